@@ -1,0 +1,120 @@
+"""The ``symgen`` command line."""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import click
+
+from . import __version__, codegen, table
+from .describe import summary
+from .errors import TableError
+from .models.registry import DEFAULT_MODELS, MODELS
+from .writer import diff_folder, write_folder
+
+EXIT_BAD_INPUT = 2
+
+
+def _csv(allowed):
+    def convert(ctx, param, value):
+        if value is None:
+            return None
+        items = [v.strip() for v in value.split(",") if v.strip()]
+        bad = [v for v in items if v not in allowed]
+        if bad or not items:
+            raise click.BadParameter(
+                f"unknown {', '.join(bad) or 'empty list'}; choose from {', '.join(allowed)}")
+        return tuple(items)
+    return convert
+
+
+def _load_all(paths) -> list:
+    robots, problems = [], []
+    for p in paths:
+        try:
+            robots.append(table.load(p))
+        except TableError as exc:
+            problems.extend(exc.problems)
+    if problems:
+        for pr in problems:
+            click.echo(str(pr), err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    names = {}
+    for r in robots:
+        if r.name in names:
+            click.echo(f"{r.path}:1:1: name: robot name {r.name!r} is also used by "
+                       f"{names[r.name]}", err=True)
+            sys.exit(EXIT_BAD_INPUT)
+        names[r.name] = r.path
+    return robots
+
+
+@click.group()
+@click.version_option(__version__, prog_name="symgen")
+def main():
+    """Symbolic models of serial robots (Khalil-Kleinfinger notation) as C and Python."""
+
+
+@main.command()
+@click.argument("tables", nargs=-1, required=True, type=click.Path(dir_okay=False))
+@click.option("-o", "--output", default="generated", show_default=True,
+              type=click.Path(file_okay=False), help="folder receiving one sub-folder per robot")
+@click.option("--lang", "languages", default="c,python", show_default=True,
+              callback=_csv(codegen.LANGUAGES), help="comma-separated target languages")
+@click.option("--models", default=",".join(DEFAULT_MODELS), show_default=True,
+              callback=_csv(tuple(MODELS)), help="comma-separated models to generate")
+@click.option("--float", "use_float", is_flag=True, help="use float instead of double in C")
+@click.option("--check", is_flag=True,
+              help="write nothing; exit 1 with a diff when the files on disk differ")
+@click.option("-q", "--quiet", is_flag=True, help="print only errors and diffs")
+def build(tables, output, languages, models, use_float, check, quiet):
+    """Generate the models of each robot TABLE into OUTPUT/<name>/."""
+    robots = _load_all(tables)
+    scalar = "float" if use_float else "double"
+    results = []
+    for robot in robots:
+        t0 = time.perf_counter()
+
+        def progress(model, seconds, robot=robot):
+            if not quiet:
+                click.echo(f"  {robot.name}: {model} built in {seconds:.2f} s", err=True)
+
+        built = codegen.build_models(robot, models, progress)
+        files = codegen.render(robot, built, languages, scalar)
+        results.append((robot, built, files, time.perf_counter() - t0))
+
+    if check:
+        stale = False
+        for robot, _, files, _ in results:
+            d = diff_folder(Path(output) / robot.name, files)
+            if d:
+                stale = True
+                click.echo(d, nl=False)
+                click.echo(f"{Path(output) / robot.name}: out of date", err=True)
+            elif not quiet:
+                click.echo(f"{Path(output) / robot.name}: up to date")
+        sys.exit(1 if stale else 0)
+
+    for robot, built, files, seconds in results:
+        target = Path(output) / robot.name
+        write_folder(target, files)
+        if quiet:
+            continue
+        click.echo(f"{robot.name}: wrote {', '.join(str(target / f) for f in sorted(files))} "
+                   f"in {seconds:.2f} s")
+        for b in built:
+            click.echo(f"  {robot.name}_{b.program.name:<16} {b.ops}")
+
+
+@main.command()
+@click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
+def show(table_path):
+    """Print the parsed TABLE like the course's table 1."""
+    (robot,) = _load_all([table_path])
+    click.echo(summary(robot))
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

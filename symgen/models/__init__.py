@@ -1,0 +1,1 @@
+"""Model builders: each turns a :class:`~symgen.robot.Robot` into programs."""

@@ -1,0 +1,68 @@
+"""Direct geometric model (course section 1.2.2): 0Tn, Z 0Tn E, and 0Tj for every frame."""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from ..program import Program
+from ..robot import Robot, index_label
+from ..transforms import Placement, backward_transform, forward_transforms
+
+
+def _q_input(prog: Program, robot: Robot) -> None:
+    units = ", ".join(f"q{f.j} {'m' if f.sigma == 1 else 'rad'}" for f in robot.joints)
+    prog.add_input("q", robot.q, f"joint variables [{units}]")
+
+
+def _geom_input(prog: Program, robot: Robot) -> None:
+    if robot.parameters:
+        names = ", ".join(s.name for s in robot.parameters)
+        prog.add_input("geom", robot.parameters, f"symbolic geometric parameters [{names}]")
+
+
+def new_program(robot: Robot, name: str, doc: str) -> Program:
+    prog = Program(name=name, doc=doc, constants=dict(robot.constant_symbols))
+    prog.reserve(*(s.name for s in robot.constant_symbols))
+    _q_input(prog, robot)
+    _geom_input(prog, robot)
+    return prog
+
+
+def _flat(T: Placement) -> list[sp.Expr]:
+    return list(T.matrix())  # row-major
+
+
+def terminal(robot: Robot) -> int:
+    """The terminal frame n: the last frame of the table."""
+    return robot.frames[-1].j
+
+
+def dgm(robot: Robot) -> Program:
+    n = terminal(robot)
+    what = f"0T{n}" if robot.Z is None and robot.E is None else f"Z 0T{n} E"
+    prog = new_program(
+        robot, "dgm",
+        f"Direct geometric model: the pose {what} of frame {n}"
+        + (" (tool frame E)" if robot.E is not None else "")
+        + " in frame 0" + (" (world frame, through Z)" if robot.Z is not None else "") + ".",
+    )
+    T = backward_transform(prog, robot, n)
+    if robot.E is not None:
+        T = (T * Placement.from_matrix(robot.E)).named(prog, index_label(0, n) + "E")
+    if robot.Z is not None:
+        T = (Placement.from_matrix(robot.Z) * T).named(prog, "Z" + index_label(0, n))
+    prog.add_output("T", (4, 4), _flat(T), "homogeneous transform, row-major 4x4 "
+                    "[[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]")
+    return prog
+
+
+def transforms(robot: Robot) -> Program:
+    prog = new_program(
+        robot, "transforms",
+        "Pose 0Tj of every frame j = 1..%d in frame 0 (without Z and E)." % robot.n_frames,
+    )
+    T = forward_transforms(prog, robot)
+    flat = [e for f in robot.frames for e in _flat(T[f.j])]
+    prog.add_output("T", (robot.n_frames, 4, 4), flat,
+                    "T[j-1] is 0Tj, row-major 4x4; frames in table order")
+    return prog

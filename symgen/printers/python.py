@@ -1,0 +1,81 @@
+"""Python printer: programs -> function bodies for ``templates/python`` (math + numpy)."""
+
+from __future__ import annotations
+
+import math
+
+import sympy as sp
+from sympy.printing.pycode import PythonCodePrinter
+
+from ..opcount import count_program
+from ..program import Program
+from .function import Arg, Function
+
+MATH_FUNCTIONS = ("sin", "cos", "sqrt", "atan2", "copysign")
+
+
+class PyExprPrinter(PythonCodePrinter):
+    def __init__(self, symbol_map: dict[sp.Symbol, str]):
+        super().__init__({"fully_qualified_modules": False, "standard": "python3"})
+        self._map = symbol_map
+
+    def _print_Symbol(self, expr):
+        return self._map.get(expr, expr.name)
+
+    def _print_Float(self, expr):
+        return repr(float(expr))
+
+    def _print_Rational(self, expr):
+        return repr(float(expr.p) / float(expr.q))
+
+    def _print_Pi(self, expr):
+        return repr(math.pi)
+
+    def _print_Pow(self, expr, rational=False):
+        base, exp = expr.base, expr.exp
+        if exp.is_Integer and 2 <= abs(int(exp)) <= 8:
+            b = self.parenthesize(base, 100)
+            prod = "*".join([b] * abs(int(exp)))
+            return prod if exp > 0 else f"1.0/({prod})"
+        if exp == -1:
+            return f"1.0/{self.parenthesize(base, 100)}"
+        if exp == sp.Rational(1, 2):
+            return f"sqrt({self._print(base)})"
+        if exp == sp.Rational(-1, 2):
+            return f"1.0/sqrt({self._print(base)})"
+        return super()._print_Pow(expr, rational)
+
+    def _print_sign(self, expr):
+        a = self._print(expr.args[0])
+        return f"(({a} > 0) - ({a} < 0))"
+
+    def _print_Function(self, expr):
+        return super()._print_Function(expr)
+
+
+def print_function(prog: Program) -> Function:
+    symbol_map: dict[sp.Symbol, str] = {}
+    args = []
+    for inp in prog.inputs:
+        for k, s in enumerate(inp.symbols):
+            symbol_map[s] = f"{inp.name}[{k}]"
+        args.append(Arg(inp.name, inp.name, inp.doc, len(inp.symbols), False))
+    for out in prog.outputs:
+        args.append(Arg(out.name, out.name, out.doc, out.size, True))
+    pr = PyExprPrinter(symbol_map)
+    body: list[str] = []
+    for sym, e in prog.assignments:
+        body.append(f"{sym.name} = {pr.doprint(e)}")
+    outputs = []
+    for o in prog.outputs:
+        items = ", ".join(pr.doprint(e) for e in o.exprs)
+        shape = ", ".join(str(s) for s in o.shape)
+        outputs.append((o.name, f"np.array([{items}]).reshape({shape})"))
+    return Function(
+        name=prog.name,
+        doc=prog.doc,
+        args=tuple(args),
+        body=tuple(body),
+        ops=str(count_program(prog)),
+        extra={"outputs": outputs},
+    )

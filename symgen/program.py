@@ -1,0 +1,131 @@
+"""Programs: ordered, named assignments with declared inputs and outputs.
+
+Models write into a :class:`Program` as they compute (SYMORO's way): every non-trivial
+sub-expression gets a name when it is created, so that expressions stay small. The same
+expression, or its negative, reuses the existing name. Optimization passes
+(:mod:`symgen.passes`) and printers (:mod:`symgen.printers`) work on programs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+
+@dataclass(frozen=True)
+class Input:
+    """A read-only array argument: ``name[k]`` holds ``symbols[k]``."""
+
+    name: str
+    symbols: tuple[sp.Symbol, ...]
+    doc: str
+
+
+@dataclass
+class Output:
+    """A written array argument, row-major, with one expression per element."""
+
+    name: str
+    shape: tuple[int, ...]
+    exprs: list[sp.Expr]
+    doc: str
+
+    @property
+    def size(self) -> int:
+        n = 1
+        for s in self.shape:
+            n *= s
+        return n
+
+
+@dataclass
+class Program:
+    """One generated function."""
+
+    name: str  # function name without the robot prefix: "dgm"
+    doc: str
+    inputs: list[Input] = field(default_factory=list)
+    outputs: list[Output] = field(default_factory=list)
+    assignments: list[tuple[sp.Symbol, sp.Expr]] = field(default_factory=list)
+    constants: dict[sp.Symbol, float] = field(default_factory=dict)  # named numeric constants
+    _by_expr: dict[sp.Expr, sp.Symbol] = field(default_factory=dict, repr=False)
+    _names: set[str] = field(default_factory=set, repr=False)
+
+    # -- naming ------------------------------------------------------------------------------
+    def reserve(self, *names: str) -> None:
+        self._names.update(names)
+
+    def fresh(self, base: str) -> sp.Symbol:
+        name = base
+        k = 1
+        while name in self._names:
+            k += 1
+            name = f"{base}_{k}"
+        self._names.add(name)
+        return sp.Symbol(name, real=True)
+
+    def assign(self, base: str, expr: sp.Expr) -> sp.Expr:
+        """Name ``expr`` unless it is trivial; reuse the name of an equal or opposite one."""
+        expr = sp.sympify(expr)
+        if is_trivial(expr):
+            return expr
+        hit = self._by_expr.get(expr)
+        if hit is not None:
+            return hit
+        hit = self._by_expr.get(-expr)
+        if hit is not None:
+            return -hit
+        sym = self.fresh(base)
+        self.assignments.append((sym, expr))
+        self._by_expr[expr] = sym
+        return sym
+
+    def assign_matrix(self, names: list[list[str]], m: sp.Matrix) -> sp.Matrix:
+        return sp.Matrix(m.rows, m.cols, lambda i, k: self.assign(names[i][k], m[i, k]))
+
+    # -- inputs and outputs ------------------------------------------------------------------
+    def add_input(self, name: str, symbols, doc: str) -> None:
+        self.inputs.append(Input(name, tuple(symbols), doc))
+        self.reserve(name, *(s.name for s in symbols))
+
+    def add_output(self, name: str, shape: tuple[int, ...], exprs, doc: str) -> None:
+        self.outputs.append(Output(name, tuple(shape), [sp.sympify(e) for e in exprs], doc))
+        self.reserve(name)
+
+    def input_symbols(self) -> set[sp.Symbol]:
+        return {s for i in self.inputs for s in i.symbols}
+
+    def copy(self) -> Program:
+        return Program(
+            name=self.name,
+            doc=self.doc,
+            inputs=list(self.inputs),
+            outputs=[Output(o.name, o.shape, list(o.exprs), o.doc) for o in self.outputs],
+            assignments=list(self.assignments),
+            constants=dict(self.constants),
+            _by_expr=dict(self._by_expr),
+            _names=set(self._names),
+        )
+
+    # -- evaluation (tests, diff) --------------------------------------------------------------
+    def expand_outputs(self, numeric_constants: bool = False) -> list[list[sp.Expr]]:
+        """Outputs as expressions of the inputs only (substituting every intermediate).
+
+        Named constants (``D3``) stay symbols unless ``numeric_constants``."""
+        values: dict[sp.Symbol, sp.Expr] = (
+            {k: sp.Float(v) for k, v in self.constants.items()} if numeric_constants else {}
+        )
+        for sym, expr in self.assignments:
+            values[sym] = expr.xreplace(values)
+        return [[e.xreplace(values) for e in o.exprs] for o in self.outputs]
+
+
+def is_trivial(expr: sp.Expr) -> bool:
+    """Numbers, symbols and negated symbols never get a name of their own."""
+    if expr.is_Number or expr.is_Symbol or expr is sp.pi:
+        return True
+    if expr.is_Mul and len(expr.args) == 2:
+        a, b = expr.args
+        return (a == -1 and b.is_Symbol) or (b == -1 and a.is_Symbol)
+    return False

@@ -1,0 +1,105 @@
+"""The validated robot description that every model is built from.
+
+Khalil-Kleinfinger (modified Denavit-Hartenberg) notation: frame j is attached to link j and
+``ant(j)Tj = Rot(z, gamma) Trans(z, b) Rot(x, alpha) Trans(x, d) Rot(z, theta) Trans(z, r)``.
+Joint j is revolute (sigma = 0, q_j in theta), prismatic (sigma = 1, q_j in r) or the frame is
+fixed (sigma = 2, no joint variable).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+INERTIAL_KEYS = ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M", "IA", "FS", "FV")
+GEOMETRIC_KEYS = ("gamma", "b", "alpha", "d", "theta", "r")
+
+
+def symbol(name: str) -> sp.Symbol:
+    """Every symbol of a robot is real; one factory keeps them identical everywhere."""
+    return sp.Symbol(name, real=True)
+
+
+def index_label(*indices: int) -> str:
+    """Course-style index suffix: ``23`` for (2, 3); ``10_11`` once an index has two digits."""
+    if all(i < 10 for i in indices):
+        return "".join(str(i) for i in indices)
+    return "_".join(str(i) for i in indices)
+
+
+@dataclass(frozen=True)
+class Frame:
+    j: int
+    ant: int
+    sigma: int  # 0 revolute, 1 prismatic, 2 fixed
+    mu: int  # 1 actuated
+    gamma: sp.Expr
+    b: sp.Expr
+    alpha: sp.Expr
+    d: sp.Expr
+    theta: sp.Expr
+    r: sp.Expr
+    q: sp.Symbol | None
+    inertia: dict[str, sp.Expr] = field(default_factory=dict)
+    limits: tuple[float, float] | None = None
+    kv: float | None = None
+    ka: float | None = None
+    label: str | None = None
+
+    @property
+    def is_joint(self) -> bool:
+        return self.sigma != 2
+
+    def geometry(self) -> dict[str, sp.Expr]:
+        return {k: getattr(self, k) for k in GEOMETRIC_KEYS}
+
+
+@dataclass(frozen=True)
+class Robot:
+    name: str
+    frames: tuple[Frame, ...]
+    constants: dict[str, float]  # symbol name -> value (non-zero); the symbols stay in the algebra
+    parameters: tuple[sp.Symbol, ...]  # symbolic geometric parameters: inputs of generated code
+    gravity: tuple[sp.Expr, sp.Expr, sp.Expr]
+    Z: sp.Matrix | None = None
+    E: sp.Matrix | None = None
+    title: str = ""
+    source: str = ""
+    path: str = ""
+
+    @property
+    def n_frames(self) -> int:
+        return len(self.frames)
+
+    @property
+    def joints(self) -> tuple[Frame, ...]:
+        return tuple(f for f in self.frames if f.is_joint)
+
+    @property
+    def q(self) -> tuple[sp.Symbol, ...]:
+        return tuple(f.q for f in self.joints)
+
+    @property
+    def dof(self) -> int:
+        return len(self.joints)
+
+    def frame(self, j: int) -> Frame:
+        return self.frames[j - 1]
+
+    def chain(self, j: int) -> list[int]:
+        """Frames from the first after the base to j, following ant (a tree branch)."""
+        path = []
+        while j != 0:
+            path.append(j)
+            j = self.frame(j).ant
+        return path[::-1]
+
+    def terminal_frames(self) -> list[int]:
+        """Frames that are no frame's antecedent (the end of each branch), in order."""
+        ants = {f.ant for f in self.frames}
+        return [f.j for f in self.frames if f.j not in ants]
+
+    @property
+    def constant_symbols(self) -> dict[sp.Symbol, float]:
+        return {symbol(k): v for k, v in sorted(self.constants.items())}

@@ -1,0 +1,453 @@
+"""Robot tables (YAML) -> validated :class:`~symgen.robot.Robot`.
+
+Every problem is reported as ``file:line:col: field: what is wrong``; all problems of a file
+are collected before :class:`~symgen.errors.TableError` is raised.
+"""
+
+from __future__ import annotations
+
+import keyword
+import re
+from pathlib import Path
+
+import sympy as sp
+
+from . import expressions
+from .errors import Problem, TableError
+from .robot import GEOMETRIC_KEYS, INERTIAL_KEYS, Frame, Robot, symbol
+from .yamlnodes import DuplicateKeyError, Located, YamlSyntaxError, load_located
+
+TOP_KEYS = ("name", "title", "source", "constants", "parameters", "gravity", "frames", "Z", "E")
+FRAME_KEYS = ("j", "label", "ant", "sigma", "mu", *GEOMETRIC_KEYS, "inertia", "limits", "kv", "ka")
+
+_IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+_QNAME = re.compile(r"^q(\d+)$")
+_RESERVED = re.compile(r"^(q\d+|[SC]\d+|(" + "|".join(INERTIAL_KEYS) + r")\d+|pi|G[123])$")
+_C_KEYWORDS = frozenset(
+    "auto break case char const continue default do double else enum extern float for goto if "
+    "inline int long register restrict return short signed sizeof static struct switch typedef "
+    "union unsigned void volatile while _Bool _Complex _Imaginary".split()
+)
+
+
+class _Checker:
+    def __init__(self, path: str):
+        self.path = path
+        self.problems: list[Problem] = []
+
+    def error(self, node: Located | None, field: str, message: str, key: bool = False) -> None:
+        if node is None:
+            line, col = 1, 1
+        elif key and node.key_line:
+            line, col = node.key_line, node.key_col
+        else:
+            line, col = node.line, node.col
+        self.problems.append(Problem(self.path, line, col, field, message))
+
+    # -- scalar helpers ---------------------------------------------------------------------
+    def integer(self, node: Located, field: str, allowed=None) -> int | None:
+        v = node.value
+        if isinstance(v, bool) or not isinstance(v, int):
+            self.error(node, field, f"expected an integer, got {_describe(v)}")
+            return None
+        if allowed is not None and v not in allowed:
+            choices = ", ".join(str(a) for a in allowed)
+            self.error(node, field, f"must be one of {choices}, got {v}")
+            return None
+        return v
+
+    def real(self, node: Located, field: str) -> float | None:
+        v = node.value
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            self.error(node, field, f"expected a number, got {_describe(v)}")
+            return None
+        try:
+            expressions.number(v)
+        except expressions.ExpressionError as exc:
+            self.error(node, field, str(exc))
+            return None
+        return float(v)
+
+    def expr(self, node: Located, field: str, names: dict[str, sp.Symbol]) -> sp.Expr | None:
+        v = node.value
+        try:
+            if isinstance(v, bool):
+                raise expressions.ExpressionError("expected a number or an expression, got a boolean")
+            if isinstance(v, (int, float)):
+                return expressions.number(v)
+            if isinstance(v, str):
+                return expressions.parse(v, names)
+            raise expressions.ExpressionError(
+                f"expected a number or an expression, got {_describe(v)}"
+            )
+        except expressions.ExpressionError as exc:
+            self.error(node, field, str(exc))
+            return None
+
+    def mapping(self, node: Located, field: str, allowed: tuple[str, ...]) -> dict | None:
+        if not node.is_map():
+            self.error(node, field, f"expected a mapping, got {_describe(node.value)}")
+            return None
+        for key, val in node.value.items():
+            if key not in allowed:
+                hint = _closest(key, allowed)
+                extra = f" (did you mean {hint!r}?)" if hint else ""
+                self.error(val, f"{field}.{key}" if field else key, f"unknown key{extra}", key=True)
+        return node.value
+
+
+def _describe(v) -> str:
+    if v is None:
+        return "nothing"
+    if isinstance(v, dict):
+        return "a mapping"
+    if isinstance(v, list):
+        return "a list"
+    if isinstance(v, bool):
+        return f"boolean {v}"
+    return f"{type(v).__name__} {v!r}"
+
+
+def _closest(key: str, allowed: tuple[str, ...]) -> str | None:
+    import difflib
+
+    best = difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
+    if best:
+        return best[0]
+    lower = {a.lower(): a for a in allowed}
+    return lower.get(key.lower())
+
+
+def load(path: str | Path) -> Robot:
+    """Read and validate a robot table. Raises :class:`TableError` listing every problem."""
+    path = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except OSError as exc:
+        raise TableError([Problem(path, 1, 1, "file", f"cannot read: {exc.strerror}")]) from None
+    except UnicodeDecodeError:
+        raise TableError([Problem(path, 1, 1, "file", "not UTF-8 text")]) from None
+    return loads(text, path)
+
+
+def loads(text: str, path: str = "<string>") -> Robot:
+    """Validate a robot table given as YAML text."""
+    ck = _Checker(path)
+    try:
+        root = load_located(text)
+    except YamlSyntaxError as exc:
+        raise TableError([Problem(path, exc.line, exc.col, "yaml", exc.message)]) from None
+    except DuplicateKeyError as exc:
+        msg = f"duplicate key (first given on line {exc.first_line})"
+        raise TableError([Problem(path, exc.line, exc.col, exc.key, msg)]) from None
+    robot = _build(ck, root)
+    if ck.problems:
+        raise TableError(ck.problems)
+    assert robot is not None
+    return robot
+
+
+def _build(ck: _Checker, root: Located) -> Robot | None:
+    top = ck.mapping(root, "", TOP_KEYS)
+    if top is None:
+        return None
+
+    # -- name -----------------------------------------------------------------------------------
+    name = None
+    if "name" not in top:
+        ck.error(root, "name", "missing (a C identifier used as prefix of every generated symbol)")
+    else:
+        node = top["name"]
+        v = node.value
+        if not isinstance(v, str) or not _IDENT.match(v):
+            ck.error(node, "name", f"must be a C identifier, got {_describe(v)}")
+        elif v in _C_KEYWORDS:
+            ck.error(node, "name", f"{v!r} is a C keyword")
+        else:
+            name = v
+    texts = {}
+    for key in ("title", "source"):
+        if key in top:
+            if not isinstance(top[key].value, str):
+                ck.error(top[key], key, f"expected text, got {_describe(top[key].value)}")
+            else:
+                texts[key] = top[key].value
+
+    # -- constants and parameters ---------------------------------------------------------------
+    declared: dict[str, Located] = {}
+    constants: dict[str, float] = {}
+    parameters: list[sp.Symbol] = []
+
+    def declare(node: Located, field: str, sym: str) -> bool:
+        if not isinstance(sym, str) or not _IDENT.match(sym):
+            ck.error(node, field, f"{sym!r} is not a valid symbol name", key=True)
+            return False
+        if _RESERVED.match(sym):
+            ck.error(node, field, f"{sym!r} is a reserved name (joint variables, S/C, "
+                     "inertial parameters and G1..G3 are named by symgen)", key=True)
+            return False
+        if sym in declared:
+            ck.error(node, field, f"{sym!r} is declared twice (first on line "
+                     f"{declared[sym].key_line or declared[sym].line})", key=True)
+            return False
+        declared[sym] = node
+        return True
+
+    if "constants" in top:
+        cmap = ck.mapping(top["constants"], "constants", tuple(top["constants"].value or ())
+                          if top["constants"].is_map() else ())
+        for key, node in (cmap or {}).items():
+            if declare(node, f"constants.{key}", key):
+                val = ck.real(node, f"constants.{key}")
+                if val is not None:
+                    constants[key] = val
+    if "parameters" in top:
+        pnode = top["parameters"]
+        if not pnode.is_list():
+            ck.error(pnode, "parameters", f"expected a list of symbol names, got "
+                     f"{_describe(pnode.value)}")
+        else:
+            for i, item in enumerate(pnode.value):
+                item.key_line, item.key_col = item.line, item.col
+                if declare(item, f"parameters[{i}]", item.value):
+                    parameters.append(symbol(item.value))
+
+    names = {k: symbol(k) for k in declared}
+    zero_constants = {symbol(k): 0 for k, v in constants.items() if v == 0.0}
+    nonzero_constants = {k: v for k, v in constants.items() if v != 0.0}
+
+    def value(node: Located, field: str, extra: dict[str, sp.Symbol] | None = None):
+        allowed = dict(names)
+        if extra:
+            allowed.update(extra)
+        e = ck.expr(node, field, allowed)
+        if e is None:
+            return None
+        return e.subs(zero_constants) if zero_constants else e
+
+    # -- gravity --------------------------------------------------------------------------------
+    gravity: tuple = (sp.Integer(0), sp.Integer(0), symbol("G3"))
+    if "gravity" in top:
+        gnode = top["gravity"]
+        if not gnode.is_list() or len(gnode.value) != 3:
+            ck.error(gnode, "gravity", "expected a list of 3 components [gx, gy, gz] in frame 0")
+        else:
+            g = [value(c, f"gravity[{i}]", {f"G{i + 1}": symbol(f"G{i + 1}")})
+                 for i, c in enumerate(gnode.value)]
+            if all(x is not None for x in g):
+                gravity = tuple(g)
+
+    # -- frames ---------------------------------------------------------------------------------
+    frames: list[Frame] = []
+    if "frames" not in top:
+        ck.error(root, "frames", "missing (one entry per frame j = 1..n)")
+    elif not top["frames"].is_list() or not top["frames"].value:
+        ck.error(top["frames"], "frames", "expected a non-empty list, one entry per frame")
+    else:
+        labels: dict[str, int] = {}
+        for idx, fnode in enumerate(top["frames"].value):
+            f = _frame(ck, fnode, idx + 1, value, labels)
+            if f is not None:
+                frames.append(f)
+
+    # -- base and tool frames ------------------------------------------------------------------
+    mats = {}
+    for key in ("Z", "E"):
+        if key in top:
+            mats[key] = _placement(ck, top[key], key, value)
+
+    if ck.problems or name is None:
+        return None
+    return Robot(
+        name=name,
+        frames=tuple(frames),
+        constants=nonzero_constants,
+        parameters=tuple(parameters),
+        gravity=gravity,
+        Z=mats.get("Z"),
+        E=mats.get("E"),
+        title=texts.get("title", ""),
+        source=texts.get("source", ""),
+        path=ck.path,
+    )
+
+
+def _frame(ck: _Checker, fnode: Located, j: int, value, labels) -> Frame | None:
+    fld = f"frames[{j}]"
+    fmap = ck.mapping(fnode, fld, FRAME_KEYS)
+    if fmap is None:
+        return None
+    before = len(ck.problems)
+    if "j" in fmap:
+        jj = ck.integer(fmap["j"], f"{fld}.j")
+        if jj is not None and jj != j:
+            ck.error(fmap["j"], f"{fld}.j", f"frames must be listed in order: entry {j} says j = {jj}")
+    label = None
+    if "label" in fmap:
+        label = fmap["label"].value
+        if not isinstance(label, str):
+            ck.error(fmap["label"], f"{fld}.label", f"expected text, got {_describe(label)}")
+            label = None
+        elif label in labels:
+            ck.error(fmap["label"], f"{fld}.label",
+                     f"duplicate label {label!r} (also frame {labels[label]})")
+        else:
+            labels[label] = j
+    sigma = 0
+    if "sigma" in fmap:
+        s = ck.integer(fmap["sigma"], f"{fld}.sigma", allowed=(0, 1, 2))
+        sigma = s if s is not None else 0
+    ant = j - 1
+    if "ant" in fmap:
+        a = ck.integer(fmap["ant"], f"{fld}.ant")
+        if a is not None:
+            if not 0 <= a < j:
+                ck.error(fmap["ant"], f"{fld}.ant",
+                         f"antecedent must satisfy 0 <= ant < j = {j}, got {a}")
+            else:
+                ant = a
+    mu = 1 if sigma != 2 else 0
+    if "mu" in fmap:
+        m = ck.integer(fmap["mu"], f"{fld}.mu", allowed=(0, 1))
+        if m is not None:
+            if sigma == 2 and m == 1:
+                ck.error(fmap["mu"], f"{fld}.mu", "a fixed frame (sigma = 2) cannot be actuated")
+            mu = m
+
+    qj = symbol(f"q{j}")
+    geo: dict[str, sp.Expr] = {k: sp.Integer(0) for k in GEOMETRIC_KEYS}
+    if sigma == 0:
+        geo["theta"] = qj
+    elif sigma == 1:
+        geo["r"] = qj
+    for key in GEOMETRIC_KEYS:
+        if key not in fmap:
+            continue
+        node = fmap[key]
+        qnames = {f"q{k}": symbol(f"q{k}") for k in range(1, 100)}
+        e = value(node, f"{fld}.{key}", qnames)
+        if e is None:
+            continue
+        qs = sorted((s for s in e.free_symbols if _QNAME.match(s.name)), key=lambda s: s.name)
+        for s in qs:
+            if s != qj:
+                k = int(_QNAME.match(s.name).group(1))
+                ck.error(node, f"{fld}.{key}", f"{s.name} is the variable of joint {k}, "
+                         f"not of frame {j}")
+        geo[key] = e
+    if len(ck.problems) == before:
+        _check_joint_variable(ck, fmap, fld, sigma, geo, qj)
+
+    inertia: dict[str, sp.Expr] = {}
+    for key in INERTIAL_KEYS:
+        if sigma == 2 and key in ("IA", "FS", "FV"):
+            inertia[key] = sp.Integer(0)
+        else:
+            inertia[key] = symbol(f"{key}{j}")
+    if "inertia" in fmap:
+        imap = ck.mapping(fmap["inertia"], f"{fld}.inertia", INERTIAL_KEYS)
+        for key, node in (imap or {}).items():
+            if key in INERTIAL_KEYS:
+                e = value(node, f"{fld}.inertia.{key}")
+                if e is not None:
+                    if sigma == 2 and key in ("IA", "FS", "FV") and e != 0:
+                        ck.error(node, f"{fld}.inertia.{key}", "a fixed frame has no joint: must be 0")
+                    inertia[key] = e
+        if imap and "M" in imap and inertia["M"].is_number and inertia["M"] < 0:
+            ck.error(imap["M"], f"{fld}.inertia.M", "mass must not be negative")
+
+    limits = None
+    if "limits" in fmap:
+        lnode = fmap["limits"]
+        if not lnode.is_list() or len(lnode.value) != 2:
+            ck.error(lnode, f"{fld}.limits", "expected [lower, upper]")
+        else:
+            lo = ck.expr(lnode.value[0], f"{fld}.limits[0]", {})
+            hi = ck.expr(lnode.value[1], f"{fld}.limits[1]", {})
+            if lo is not None and hi is not None:
+                if sigma == 2:
+                    ck.error(lnode, f"{fld}.limits", "a fixed frame has no joint limits")
+                elif not float(lo) < float(hi):
+                    ck.error(lnode, f"{fld}.limits", f"lower limit {float(lo):g} must be below "
+                             f"upper limit {float(hi):g}")
+                else:
+                    limits = (float(lo), float(hi))
+    rates = {}
+    for key in ("kv", "ka"):
+        if key in fmap:
+            v = ck.real(fmap[key], f"{fld}.{key}")
+            if v is not None:
+                if v <= 0:
+                    ck.error(fmap[key], f"{fld}.{key}", f"must be positive, got {v:g}")
+                else:
+                    rates[key] = v
+
+    if len(ck.problems) != before:
+        return None
+    return Frame(j=j, ant=ant, sigma=sigma, mu=mu, q=qj if sigma != 2 else None,
+                 inertia=inertia, limits=limits, label=label, **geo, **rates)
+
+
+def _check_joint_variable(ck, fmap, fld, sigma, geo, qj):
+    where = {0: "theta", 1: "r"}.get(sigma)
+    for key in GEOMETRIC_KEYS:
+        e = geo[key]
+        if qj not in e.free_symbols:
+            continue
+        node = fmap.get(key)
+        if sigma == 2:
+            ck.error(node, f"{fld}.{key}", f"a fixed frame (sigma = 2) has no joint variable, "
+                     f"but {key} uses {qj}")
+        elif key != where:
+            kind = "prismatic" if sigma == 1 else "revolute"
+            ck.error(node, f"{fld}.{key}", f"a {kind} joint has its variable in {where}, "
+                     f"not in {key} (set sigma = {1 - sigma} for a "
+                     f"{'revolute' if sigma == 1 else 'prismatic'} joint)")
+    if where is not None:
+        e = geo[where]
+        if qj not in e.free_symbols:
+            ck.error(fmap.get(where), f"{fld}.{where}",
+                     f"joint variable {qj} missing: {where} must be {qj} plus an optional "
+                     f"constant offset")
+        elif sp.expand(e - qj).has(qj):
+            ck.error(fmap.get(where), f"{fld}.{where}",
+                     f"must be {qj} plus a constant offset (q = qc + q0), got {e}")
+
+
+def _placement(ck: _Checker, node: Located, key: str, value) -> sp.Matrix | None:
+    """``Z``/``E`` as KK parameters {gamma, b, alpha, d, theta, r} or a 4x4 matrix."""
+    from .transforms import kk_matrix
+
+    if node.is_map():
+        pmap = ck.mapping(node, key, GEOMETRIC_KEYS)
+        if pmap is None:
+            return None
+        geo = {}
+        for k in GEOMETRIC_KEYS:
+            geo[k] = value(pmap[k], f"{key}.{k}") if k in pmap else sp.Integer(0)
+        if any(v is None for v in geo.values()):
+            return None
+        return kk_matrix(**geo)
+    if node.is_list() and len(node.value) == 4 and all(r.is_list() and len(r.value) == 4
+                                                       for r in node.value):
+        rows = [[value(c, f"{key}[{i}][{k}]") for k, c in enumerate(r.value)]
+                for i, r in enumerate(node.value)]
+        if any(c is None for r in rows for c in r):
+            return None
+        m = sp.Matrix(rows)
+        if list(m[3, :]) != [0, 0, 0, 1]:
+            ck.error(node, key, "last row of a homogeneous transform must be [0, 0, 0, 1]")
+            return None
+        rot = m[:3, :3]
+        if all(x.is_number for x in rot):
+            err = (rot.T * rot - sp.eye(3)).evalf()
+            if max(abs(float(x)) for x in err) > 1e-9 or abs(float(rot.det()) - 1) > 1e-9:
+                ck.error(node, key, "rotation part is not orthonormal with determinant +1")
+                return None
+        return m
+    ck.error(node, key, "expected {gamma, b, alpha, d, theta, r} or a 4x4 matrix")
+    return None
+
+
+def is_c_identifier(text: str) -> bool:
+    return bool(_IDENT.match(text)) and text not in _C_KEYWORDS and not keyword.iskeyword(text)

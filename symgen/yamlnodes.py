@@ -1,0 +1,94 @@
+"""YAML loading that keeps line/column positions and rejects duplicate keys.
+
+PyYAML's ``safe_load`` forgets where values came from and silently keeps the last of two
+equal keys. Robot tables are edited by hand, so errors must point at a line: we compose the
+node graph ourselves and wrap every value in :class:`Located`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import yaml
+
+
+@dataclass
+class Located:
+    """A YAML value with its 1-based position in the source file."""
+
+    value: Any  # dict[str, Located] | list[Located] | scalar
+    line: int
+    col: int
+    tag: str = ""
+    key_line: int = 0  # where the mapping key naming this value is (0: not in a mapping)
+    key_col: int = 0
+
+    def is_map(self) -> bool:
+        return isinstance(self.value, dict)
+
+    def is_list(self) -> bool:
+        return isinstance(self.value, list)
+
+    def plain(self) -> Any:
+        """The value with positions stripped, recursively."""
+        if isinstance(self.value, dict):
+            return {k: v.plain() for k, v in self.value.items()}
+        if isinstance(self.value, list):
+            return [v.plain() for v in self.value]
+        return self.value
+
+
+class YamlSyntaxError(Exception):
+    def __init__(self, line: int, col: int, message: str):
+        self.line, self.col, self.message = line, col, message
+        super().__init__(message)
+
+
+class DuplicateKeyError(Exception):
+    def __init__(self, key: str, line: int, col: int, first_line: int):
+        self.key, self.line, self.col, self.first_line = key, line, col, first_line
+        super().__init__(key)
+
+
+_CONSTRUCTOR = yaml.SafeLoader  # used only to convert scalar nodes to Python values
+
+
+def _convert(node: yaml.Node, loader: yaml.SafeLoader) -> Located:
+    line, col = node.start_mark.line + 1, node.start_mark.column + 1
+    if isinstance(node, yaml.MappingNode):
+        out: dict[str, Located] = {}
+        keys: dict[str, int] = {}
+        for knode, vnode in node.value:
+            key = loader.construct_object(knode, deep=True)
+            if not isinstance(key, str):
+                key = str(key)
+            if key in keys:
+                raise DuplicateKeyError(
+                    key, knode.start_mark.line + 1, knode.start_mark.column + 1, keys[key]
+                )
+            keys[key] = knode.start_mark.line + 1
+            val = _convert(vnode, loader)
+            # remember where the key itself is, for "unknown key" messages
+            val.key_line, val.key_col = knode.start_mark.line + 1, knode.start_mark.column + 1
+            out[key] = val
+        return Located(out, line, col, node.tag)
+    if isinstance(node, yaml.SequenceNode):
+        return Located([_convert(v, loader) for v in node.value], line, col, node.tag)
+    return Located(loader.construct_object(node, deep=True), line, col, node.tag)
+
+
+def load_located(text: str) -> Located:
+    """Parse one YAML document into :class:`Located` values."""
+    loader = yaml.SafeLoader(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return Located(None, 1, 1)
+        return _convert(node, loader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+        raise YamlSyntaxError(line, col, exc.problem or str(exc)) from None
+    finally:
+        loader.dispose()
