@@ -52,9 +52,14 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None) -> list[Bui
     built = []
     for key in models:
         t0 = time.perf_counter()
-        for prog in MODELS[key](robot):
-            opt = passes.optimize(prog)
-            built.append(BuiltModel(opt, count_program(opt), time.perf_counter() - t0))
+        for alternatives in MODELS[key](robot):
+            best = None
+            for prog in alternatives:
+                opt = passes.optimize(prog)
+                ops = count_program(opt)
+                if best is None or (ops.total, ops.mul) < (best[1].total, best[1].mul):
+                    best = (opt, ops)
+            built.append(BuiltModel(best[0], best[1], time.perf_counter() - t0))
         if progress:
             progress(key, time.perf_counter() - t0)
     return built

@@ -37,7 +37,10 @@ def terminal(robot: Robot) -> int:
     return robot.frames[-1].j
 
 
-def dgm(robot: Robot) -> Program:
+def dgm(robot: Robot, order: str = "backward") -> Program:
+    """0Tn (or Z 0Tn E); ``order`` is the product order: "backward" computes U_k = kTn from
+    the right as in the course's eq. [17] (factored forms), "forward" computes 0Tk from the
+    left. Which is cheaper depends on the robot; codegen keeps the cheaper."""
     n = terminal(robot)
     what = f"0T{n}" if robot.Z is None and robot.E is None else f"Z 0T{n} E"
     prog = new_program(
@@ -46,7 +49,10 @@ def dgm(robot: Robot) -> Program:
         + (" (tool frame E)" if robot.E is not None else "")
         + " in frame 0" + (" (world frame, through Z)" if robot.Z is not None else "") + ".",
     )
-    T = backward_transform(prog, robot, n)
+    if order == "backward":
+        T = backward_transform(prog, robot, n)
+    else:
+        T = forward_transforms(prog, robot)[n]
     if robot.E is not None:
         T = (T * Placement.from_matrix(robot.E)).named(prog, index_label(0, n) + "E")
     if robot.Z is not None:

@@ -8,9 +8,11 @@ from ..program import Program
 from ..robot import Robot
 from . import geometry
 
-MODELS: dict[str, Callable[[Robot], list[Program]]] = {
-    "dgm": lambda r: [geometry.dgm(r)],
-    "transforms": lambda r: [geometry.transforms(r)],
+# Each model gives a list of functions; each function is a list of alternative formulations
+# of the same result, of which codegen keeps the one with the fewest operations.
+MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
+    "dgm": lambda r: [[geometry.dgm(r, "backward"), geometry.dgm(r, "forward")]],
+    "transforms": lambda r: [[geometry.transforms(r)]],
 }
 
 DEFAULT_MODELS = tuple(MODELS)

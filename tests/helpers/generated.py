@@ -1,0 +1,87 @@
+"""Generate a robot's code into a folder, import the Python, compile and load the C."""
+
+from __future__ import annotations
+
+import ctypes
+import importlib.util
+import subprocess
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from symgen import codegen, table
+from symgen.robot import Robot
+from symgen.writer import write_folder
+
+CFLAGS = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-O2"]
+
+
+def import_module(path: Path, name: str):
+    spec = importlib.util.spec_from_file_location(f"gen_{name}_{abs(hash(path))}", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def compile_shared(sources: list[Path], out: Path, cc: str = "gcc", extra=()) -> Path:
+    cmd = [cc, *CFLAGS, *extra, "-shared", "-fPIC", "-o", str(out), *map(str, sources), "-lm"]
+    subprocess.run(cmd, check=True, capture_output=True, text=True)
+    return out
+
+
+class CLibrary:
+    """Calls generated C functions whose arguments are all double arrays."""
+
+    def __init__(self, path: Path, prefix: str, functions):
+        self.lib = ctypes.CDLL(str(path))
+        self.prefix = prefix
+        self.functions = {f.name: f for f in functions}
+
+    def call(self, name: str, *inputs):
+        """Inputs in declaration order; returns the outputs as flat float64 arrays."""
+        fn = self.functions[name]
+        c_fn = getattr(self.lib, f"{self.prefix}_{name}")
+        c_fn.restype = None
+        args, outs = [], []
+        it = iter(inputs)
+        for a in fn.args:
+            if a.is_output:
+                buf = np.zeros(a.size)
+                outs.append(buf)
+            else:
+                buf = np.ascontiguousarray(next(it), dtype=np.float64)
+                assert buf.size == a.size, (name, a.name, buf.size, a.size)
+            args.append(buf.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
+        c_fn(*args)
+        return outs[0] if len(outs) == 1 else outs
+
+
+@dataclass
+class GeneratedRobot:
+    robot: Robot
+    folder: Path
+    py: object
+    c: CLibrary
+    programs: dict = field(default_factory=dict)  # function name -> optimized program
+
+
+def generate(table_path: Path, root: Path) -> GeneratedRobot:
+    robot = table.load(table_path)
+    built = codegen.build_models(robot)
+    files = codegen.render(robot, built)
+    folder = root / robot.name
+    write_folder(folder, files)
+    lib = compile_shared([folder / f"{robot.name}.c"], folder / f"lib{robot.name}.so")
+    from symgen.printers.c import print_function
+
+    functions = [print_function(b.program, robot.name) for b in built]
+    for f in functions:
+        object.__setattr__(f, "name", f.name[len(robot.name) + 1:])
+    return GeneratedRobot(
+        robot=robot,
+        folder=folder,
+        py=import_module(folder / f"{robot.name}.py", robot.name),
+        c=CLibrary(lib, robot.name, functions),
+        programs={b.program.name: b.program for b in built},
+    )
