@@ -39,7 +39,8 @@ def parse(text: str, names: dict[str, sp.Symbol]) -> sp.Expr:
     try:
         tree = ast.parse(text.strip(), mode="eval")
     except SyntaxError as exc:
-        raise ExpressionError(f"bad expression {text!r}: {exc.msg}", (exc.offset or 1) - 1) from None
+        msg = f"bad expression {text!r}: {exc.msg}"
+        raise ExpressionError(msg, (exc.offset or 1) - 1) from None
     return _convert(tree.body, names, text)
 
 

@@ -72,7 +72,8 @@ class _Checker:
         v = node.value
         try:
             if isinstance(v, bool):
-                raise expressions.ExpressionError("expected a number or an expression, got a boolean")
+                raise expressions.ExpressionError(
+                    "expected a number or an expression, got a boolean")
             if isinstance(v, (int, float)):
                 return expressions.number(v)
             if isinstance(v, str):
@@ -281,7 +282,8 @@ def _frame(ck: _Checker, fnode: Located, j: int, value, labels) -> Frame | None:
     if "j" in fmap:
         jj = ck.integer(fmap["j"], f"{fld}.j")
         if jj is not None and jj != j:
-            ck.error(fmap["j"], f"{fld}.j", f"frames must be listed in order: entry {j} says j = {jj}")
+            ck.error(fmap["j"], f"{fld}.j",
+                     f"frames must be listed in order: entry {j} says j = {jj}")
     label = None
     if "label" in fmap:
         label = fmap["label"].value
@@ -351,7 +353,8 @@ def _frame(ck: _Checker, fnode: Located, j: int, value, labels) -> Frame | None:
                 e = value(node, f"{fld}.inertia.{key}")
                 if e is not None:
                     if sigma == 2 and key in ("IA", "FS", "FV") and e != 0:
-                        ck.error(node, f"{fld}.inertia.{key}", "a fixed frame has no joint: must be 0")
+                        ck.error(node, f"{fld}.inertia.{key}",
+                                 "a fixed frame has no joint: must be 0")
                     inertia[key] = e
         if imap and "M" in imap and inertia["M"].is_number and inertia["M"] < 0:
             ck.error(imap["M"], f"{fld}.inertia.M", "mass must not be negative")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 import sympy as sp
 from helpers.khalil import forward, geom_vector, numeric_values, pinocchio_model, placement
 

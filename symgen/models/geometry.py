@@ -65,7 +65,7 @@ def dgm(robot: Robot, order: str = "backward") -> Program:
 def transforms(robot: Robot) -> Program:
     prog = new_program(
         robot, "transforms",
-        "Pose 0Tj of every frame j = 1..%d in frame 0 (without Z and E)." % robot.n_frames,
+        f"Pose 0Tj of every frame j = 1..{robot.n_frames} in frame 0 (without Z and E).",
     )
     T = forward_transforms(prog, robot)
     flat = [e for f in robot.frames for e in _flat(T[f.j])]

@@ -1,0 +1,140 @@
+"""symgen benchmarks: op counts, generation time, C time per call.
+
+    python bench/run.py            # all robots, all models
+    python bench/run.py --quick    # fewer repetitions
+
+Prints, for every robot and generated function: the operation count, the generation time,
+and the C time per call (gcc -O2, median over repetitions of a loop over 4096 distinct
+random inputs). For the RX-90 DGM it also times a hand-written closed-form DGM (course
+example 2) compiled the same way, and prints the ratio measured in the same run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from symgen import codegen, table  # noqa: E402
+from symgen.printers.c import print_function  # noqa: E402
+
+HARNESS = r"""
+#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+#include "%(name)s.h"
+%(extern)s
+#define NIN 4096
+static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);
+                          return t.tv_sec * 1e9 + t.tv_nsec; }
+static int cmp(const void *a, const void *b) { double x = *(const double *)a,
+                          y = *(const double *)b; return (x > y) - (x < y); }
+static double in[NIN][%(nin)d];
+static double out[%(nout)d];
+int main(void) {
+    double sink = 0, t[%(reps)d];
+    srand(1);
+    for (int i = 0; i < NIN; ++i) for (int k = 0; k < %(nin)d; ++k)
+        in[i][k] = 6.0 * rand() / RAND_MAX - 3.0;
+    for (int r = 0; r < %(reps)d; ++r) {
+        double t0 = now();
+        for (int i = 0; i < NIN; ++i) { %(call)s; sink += out[%(probe)d]; }
+        t[r] = (now() - t0) / NIN;
+    }
+    qsort(t, %(reps)d, sizeof t[0], cmp);
+    printf("%%.1f %%g\n", t[%(reps)d / 2], sink);
+    return 0;
+}
+"""
+
+
+def time_c(folder: Path, robot_name: str, fn, extra_src=(), extern="", call=None,
+           reps=101, cc="gcc", opt="-O2") -> float:
+    ins = [a for a in fn.args if not a.is_output]
+    outs = [a for a in fn.args if a.is_output]
+    nin = sum(a.size for a in ins)
+    pieces, off = [], 0
+    for a in ins:
+        pieces.append(f"in[i] + {off}")
+        off += a.size
+    if call is None:
+        call = f"{fn.name}({', '.join(pieces + ['out'])})"
+    src = HARNESS % dict(name=robot_name, extern=extern, nin=nin, nout=outs[0].size,
+                         reps=reps, call=call, probe=min(3, outs[0].size - 1))
+    (folder / "harness.c").write_text(src)
+    exe = folder / "harness"
+    subprocess.run([cc, "-std=c99", opt, "-o", str(exe), str(folder / "harness.c"),
+                    str(folder / f"{robot_name}.c"), *map(str, extra_src), "-lm"], check=True)
+    res = subprocess.run([str(exe)], capture_output=True, text=True, check=True)
+    return float(res.stdout.split()[0])
+
+
+def cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return re.sub(r"\s+", " ", line.split(":", 1)[1]).strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("robots", nargs="*")
+    args = ap.parse_args()
+    reps = 21 if args.quick else 101
+    paths = [Path(p) for p in args.robots] or sorted((ROOT / "robots").glob("*.yaml"))
+    print(f"machine: {cpu_name()}, {platform.machine()}, Python {platform.python_version()}")
+    gcc = subprocess.run(["gcc", "--version"], capture_output=True, text=True).stdout
+    print(f"compiler: {gcc.splitlines()[0]}, -O2")
+    print()
+    print(f"{'function':<24} {'mul':>5} {'add':>5} {'div':>4} {'fn':>4} {'gen s':>7} "
+          f"{'C ns/call':>10}")
+    with tempfile.TemporaryDirectory() as tmp:
+        for path in paths:
+            robot = table.load(path)
+            t0 = time.perf_counter()
+            built = codegen.build_models(robot)
+            gen = time.perf_counter() - t0
+            folder = Path(tmp) / robot.name
+            folder.mkdir()
+            for name, text in codegen.render(robot, built, ("c",)).items():
+                (folder / name).write_text(text)
+            for b in built:
+                fn = print_function(b.program, robot.name)
+                ns = time_c(folder, robot.name, fn, reps=reps)
+                o = b.ops
+                print(f"{fn.name:<24} {o.mul:>5} {o.add:>5} {o.div:>4} {o.fn:>4} "
+                      f"{b.seconds:>7.3f} {ns:>10.1f}")
+            print(f"{'  (all models)':<24} {'':>5} {'':>5} {'':>4} {'':>4} {gen:>7.3f}")
+            if robot.name == "rx90":
+                fn = next(print_function(b.program, "rx90") for b in built
+                          if b.program.name == "dgm")
+                # alternate the two programs to cancel drifts of the machine's speed
+                hands, gens = [], []
+                for _ in range(5):
+                    hands.append(time_c(
+                        folder, "rx90", fn, extra_src=[ROOT / "bench" / "handwritten_rx90_dgm.c"],
+                        extern="void hand_rx90_dgm(const double q[6], double T[16]);",
+                        call="hand_rx90_dgm(in[i], out)", reps=reps))
+                    gens.append(time_c(folder, "rx90", fn, reps=reps))
+                hand, gen_ns = sorted(hands)[2], sorted(gens)[2]
+                print(f"{'hand_rx90_dgm':<24} {'':>5} {'':>5} {'':>4} {'':>4} {'':>7} "
+                      f"{hand:>10.1f}")
+                print(f"  rx90_dgm {gen_ns:.1f} ns / hand-written {hand:.1f} ns = "
+                      f"{gen_ns / hand:.2f} (same run, medians of 5 alternated runs)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,4 @@
+# expect: 4:13: frames[1].sigma: expected an integer, got str 'revolute'
+name: r
+frames:
+  - {sigma: revolute}
