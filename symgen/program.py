@@ -20,6 +20,7 @@ class Input:
     name: str
     symbols: tuple[sp.Symbol, ...]
     doc: str
+    parameter: bool = False  # parameter arrays (geom, ...) come after the state arrays
 
 
 @dataclass
@@ -85,8 +86,9 @@ class Program:
         return sp.Matrix(m.rows, m.cols, lambda i, k: self.assign(names[i][k], m[i, k]))
 
     # -- inputs and outputs ------------------------------------------------------------------
-    def add_input(self, name: str, symbols, doc: str) -> None:
-        self.inputs.append(Input(name, tuple(symbols), doc))
+    def add_input(self, name: str, symbols, doc: str, parameter: bool = False) -> None:
+        self.inputs.append(Input(name, tuple(symbols), doc, parameter))
+        self.inputs.sort(key=lambda i: i.parameter)  # stable: state first, then parameters
         self.reserve(name, *(s.name for s in symbols))
 
     def add_output(self, name: str, shape: tuple[int, ...], exprs, doc: str) -> None:

@@ -52,6 +52,50 @@ void lwr4_dgm(const double q[7], double T[16]);
  */
 void lwr4_transforms(const double q[7], double T[112]);
 
+/**
+ * lwr4_jacobian: Kinematic Jacobian 0J7: [v; w] of frame 7 (linear velocity of O7, angular velocity) projected in frame 0, = 0J7 qd (eq. [22]).
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * out J[42]: 0J7, 6 x 7 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+ *
+ * Cost: 64 mul, 25 add, 0 div, 12 fn.
+ */
+void lwr4_jacobian(const double q[7], double J[42]);
+
+/**
+ * lwr4_velocity: Velocity of frame 7 in frame 0: [V; w] = 0J7 qd (linear velocity of O7, angular velocity).
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[7]: joint velocities [rad/s or m/s]
+ * out V[6]: [Vx Vy Vz wx wy wz] in frame 0
+ *
+ * Cost: 72 mul, 38 add, 0 div, 12 fn.
+ */
+void lwr4_velocity(const double q[7], const double qd[7], double V[6]);
+
+/**
+ * lwr4_jdot_qdot: Second-order term J'qd of frame 7 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O7 when qdd = 0.
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[7]: joint velocities [rad/s or m/s]
+ * out Jdqd[6]: [ax ay az dwx dwy dwz] in frame 0
+ *
+ * Cost: 166 mul, 89 add, 0 div, 14 fn.
+ */
+void lwr4_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6]);
+
+/**
+ * lwr4_acceleration: Operational acceleration of frame 7 in frame 0: [dV/dt; dw/dt] = 0J7 qdd + J'qd (acceleration of O7, angular acceleration).
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[7]: joint velocities [rad/s or m/s]
+ * in  qdd[7]: joint accelerations [rad/s^2 or m/s^2]
+ * out A[6]: [ax ay az dwx dwy dwz] in frame 0
+ *
+ * Cost: 169 mul, 100 add, 0 div, 14 fn.
+ */
+void lwr4_acceleration(const double q[7], const double qd[7], const double qdd[7], double A[6]);
+
 #ifdef __cplusplus
 }
 #endif

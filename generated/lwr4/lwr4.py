@@ -158,3 +158,367 @@ def transforms(q):
     nz07 = C7*nz05 - S7*sz06
     T = np.array([C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, sx02, nx02, S1, 0, sy02, ny02, -C1, 0, S2, C2, 0, 0, 0, 0, 0, 1, sx03, nx03, nx02, Px03, sy03, ny03, ny02, Py03, sz03, nz03, C2, Pz03, 0, 0, 0, 1, sx04, nx04, nx03, Px03, sy04, ny04, ny03, Py03, sz04, nz04, nz03, Pz03, 0, 0, 0, 1, sx05, nx05, -nx04, Px05, sy05, ny05, -ny04, Py05, sz05, nz05, -nz04, Pz05, 0, 0, 0, 1, sx06, nx06, -nx05, Px05, sy06, ny06, -ny05, Py05, sz06, nz06, -nz05, Pz05, 0, 0, 0, 1, sx07, nx07, nx06, Px05, sy07, ny07, ny06, Py05, sz07, nz07, nz06, Pz05, 0, 0, 0, 1]).reshape(7, 4, 4)
     return T
+
+
+def jacobian(q):
+    """Kinematic Jacobian 0J7: [v; w] of frame 7 (linear velocity of O7, angular velocity) projected in frame 0, = 0J7 qd (eq. [22]).
+
+    Input q (7 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+    Returns J (42 values): 0J7, 6 x 7 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+
+    Cost: 64 mul, 25 add, 0 div, 12 fn.
+    """
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S6 = sin(q[5])
+    C6 = cos(q[5])
+    Px37 = RL5*S4
+    Pz37 = C4*RL5
+    Px27 = C3*Px37
+    Py27 = Pz37 + RL3
+    Pz27 = -Px37*S3
+    Px17 = C2*Px27 - Py27*S2
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx03 = C3*sx02 - S1*S3
+    nx03 = -C3*S1 - S3*sx02
+    sy03 = C1*S3 + C3*sy02
+    ny03 = C1*C3 - S3*sy02
+    sz03 = C3*S2
+    nz03 = -S2*S3
+    sx04 = C4*sx03 - S4*nx02
+    nx04 = -C4*nx02 - S4*sx03
+    sy04 = C4*sy03 - S4*ny02
+    ny04 = -C4*ny02 - S4*sy03
+    sz04 = -C2*S4 + C4*sz03
+    nz04 = -C2*C4 - S4*sz03
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = C5*sz04 + S5*nz03
+    nz05 = C5*nz03 - S5*sz04
+    nx06 = -C6*nx04 - S6*sx05
+    ny06 = -C6*ny04 - S6*sy05
+    nz06 = -C6*nz04 - S6*sz05
+    J11 = C1*Pz27 - Px17*S1
+    J12 = Px27*nx02 - Py27*sx02
+    J13 = Px37*nx03
+    J14 = RL5*sx04
+    J21 = C1*Px17 + Pz27*S1
+    J22 = Px27*ny02 - Py27*sy02
+    J23 = Px37*ny03
+    J24 = RL5*sy04
+    J33 = Px37*nz03
+    J34 = RL5*sz04
+    J = np.array([J11, J12, J13, J14, 0, 0, 0, J21, J22, J23, J24, 0, 0, 0, 0, Px17, J33, J34, 0, 0, 0, 0, S1, nx02, nx03, -nx04, -nx05, nx06, 0, -C1, ny02, ny03, -ny04, -ny05, ny06, 1, 0, C2, nz03, -nz04, -nz05, nz06]).reshape(6, 7)
+    return J
+
+
+def velocity(q, qd):
+    """Velocity of frame 7 in frame 0: [V; w] = 0J7 qd (linear velocity of O7, angular velocity).
+
+    Input q (7 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (7 values): joint velocities [rad/s or m/s]
+    Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
+
+    Cost: 72 mul, 38 add, 0 div, 12 fn.
+    """
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S6 = sin(q[5])
+    C6 = cos(q[5])
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    sz13 = C3*S2
+    nz13 = -S2*S3
+    az47 = -S5*S6
+    Px37 = RL5*S4
+    Pz37 = C4*RL5
+    sx35 = C4*C5
+    nx35 = -C4*S5
+    sz35 = -C5*S4
+    nz35 = S4*S5
+    nx36 = C6*S4 - S6*sx35
+    nz36 = C4*C6 - S6*sz35
+    t1 = Pz37 + RL3
+    Jp11 = nz13*t1
+    Jp12 = -C3*t1
+    Jp21 = C2*Px37 - sz13*t1
+    Jp22 = S3*t1
+    Jp31 = -Px37*nz13
+    Jp32 = C3*Px37
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx03 = C3*sx02 - S1*S3
+    nx03 = -C3*S1 - S3*sx02
+    sy03 = C1*S3 + C3*sy02
+    ny03 = C1*C3 - S3*sy02
+    t2 = Jp21*qd[0] + Jp22*qd[1] + Px37*qd[2]
+    t3 = Jp11*qd[0] + Jp12*qd[1] + Pz37*qd[3]
+    t4 = Jp31*qd[0] + Jp32*qd[1] - Px37*qd[3]
+    t5 = C2*qd[0] + C4*qd[4] - nz35*qd[5] + nz36*qd[6] + qd[2]
+    t6 = -C3*qd[1] - C5*qd[5] + az47*qd[6] + nz13*qd[0] + qd[3]
+    t7 = -S3*qd[1] + S4*qd[4] - nx35*qd[5] + nx36*qd[6] + qd[0]*sz13
+    V = np.array([nx02*t4 + nx03*t2 + sx03*t3, ny02*t4 + ny03*t2 + sy03*t3, C2*t4 + nz13*t2 + sz13*t3, nx02*t5 + nx03*t6 + sx03*t7, ny02*t5 + ny03*t6 + sy03*t7, C2*t5 + nz13*t6 + sz13*t7]).reshape(6)
+    return V
+
+
+def jdot_qdot(q, qd):
+    """Second-order term J'qd of frame 7 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O7 when qdd = 0.
+
+    Input q (7 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (7 values): joint velocities [rad/s or m/s]
+    Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
+
+    Cost: 166 mul, 89 add, 0 div, 14 fn.
+    """
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    DV233 = qd[1]*qd[1]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S6 = sin(q[5])
+    C6 = cos(q[5])
+    S7 = sin(q[6])
+    C7 = cos(q[6])
+    WI21 = S2*qd[0]
+    WI22 = C2*qd[0]
+    WP21 = WI22*qd[1]
+    WP22 = -WI21*qd[1]
+    WI31 = C3*WI21 - S3*qd[1]
+    WI32 = -C3*qd[1] - S3*WI21
+    W33 = WI22 + qd[2]
+    WP31 = C3*WP21 + WI32*qd[2]
+    WP32 = -S3*WP21 - WI31*qd[2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    U222 = -DV211 - DV233
+    U232 = 2*WP21
+    t1 = C3*RL3
+    t2 = RL3*S3
+    VP31 = DV212*t1 - U232*t2
+    VP32 = -DV212*t2 - U232*t1
+    VP33 = RL3*U222
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[3]
+    WP41 = C4*WP31 - S4*WP22 + WI42*qd[3]
+    WP42 = -C4*WP22 - S4*WP31 - WI41*qd[3]
+    VP41 = C4*VP31 - S4*VP33
+    VP42 = -C4*VP33 - S4*VP31
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[4]
+    WP51 = C5*WP41 + S5*WP32 + WI52*qd[4]
+    WP52 = C5*WP32 - S5*WP41 - WI51*qd[4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U412 = DV412 - WP32
+    U422 = -DV411 - DV433
+    U432 = DV423 + WP41
+    t3 = -RL5*U412 + VP41
+    t4 = -RL5*U432 + VP32
+    VP51 = C5*t3 + S5*t4
+    VP52 = C5*t4 - S5*t3
+    VP53 = RL5*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[5]
+    WP61 = C6*WP51 - S6*WP42 + WI62*qd[5]
+    WP62 = -C6*WP42 - S6*WP51 - WI61*qd[5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 - S7*W63
+    WI72 = -C7*W63 - S7*WI61
+    WP71 = C7*WP61 + S7*WP52 + WI72*qd[6]
+    WP72 = C7*WP52 - S7*WP61 - WI71*qd[6]
+    VP71 = C7*VP61 + S7*VP52
+    VP72 = C7*VP52 - S7*VP61
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx03 = C3*sx02 - S1*S3
+    nx03 = -C3*S1 - S3*sx02
+    sy03 = C1*S3 + C3*sy02
+    ny03 = C1*C3 - S3*sy02
+    sz03 = C3*S2
+    nz03 = -S2*S3
+    sx04 = C4*sx03 - S4*nx02
+    nx04 = -C4*nx02 - S4*sx03
+    sy04 = C4*sy03 - S4*ny02
+    ny04 = -C4*ny02 - S4*sy03
+    sz04 = -C2*S4 + C4*sz03
+    nz04 = -C2*C4 - S4*sz03
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = C5*sz04 + S5*nz03
+    nz05 = C5*nz03 - S5*sz04
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = C6*sz05 - S6*nz04
+    nz06 = -C6*nz04 - S6*sz05
+    sx07 = C7*sx06 + S7*nx05
+    nx07 = C7*nx05 - S7*sx06
+    sy07 = C7*sy06 + S7*ny05
+    ny07 = C7*ny05 - S7*sy06
+    sz07 = C7*sz06 + S7*nz05
+    nz07 = C7*nz05 - S7*sz06
+    Jdqd = np.array([VP62*nx06 + VP71*sx07 + VP72*nx07, VP62*ny06 + VP71*sy07 + VP72*ny07, VP62*nz06 + VP71*sz07 + VP72*nz07, WP62*nx06 + WP71*sx07 + WP72*nx07, WP62*ny06 + WP71*sy07 + WP72*ny07, WP62*nz06 + WP71*sz07 + WP72*nz07]).reshape(6)
+    return Jdqd
+
+
+def acceleration(q, qd, qdd):
+    """Operational acceleration of frame 7 in frame 0: [dV/dt; dw/dt] = 0J7 qdd + J'qd (acceleration of O7, angular acceleration).
+
+    Input q (7 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (7 values): joint velocities [rad/s or m/s]
+    Input qdd (7 values): joint accelerations [rad/s^2 or m/s^2]
+    Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
+
+    Cost: 169 mul, 100 add, 0 div, 14 fn.
+    """
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    DV233 = qd[1]*qd[1]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S6 = sin(q[5])
+    C6 = cos(q[5])
+    S7 = sin(q[6])
+    C7 = cos(q[6])
+    WI21 = S2*qd[0]
+    WI22 = C2*qd[0]
+    t1 = WI22*qd[1]
+    WP21 = S2*qdd[0] + t1
+    WP22 = C2*qdd[0] - WI21*qd[1]
+    WI31 = C3*WI21 - S3*qd[1]
+    WI32 = -C3*qd[1] - S3*WI21
+    W33 = WI22 + qd[2]
+    WP31 = C3*WP21 - S3*qdd[1] + WI32*qd[2]
+    WP32 = -C3*qdd[1] - S3*WP21 - WI31*qd[2]
+    WP33 = WP22 + qdd[2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    U212 = DV212 - qdd[1]
+    U222 = -DV211 - DV233
+    U232 = WP21 + t1
+    t2 = C3*RL3
+    t3 = RL3*S3
+    VP31 = U212*t2 - U232*t3
+    VP32 = -U212*t3 - U232*t2
+    VP33 = RL3*U222
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[3]
+    WP41 = C4*WP31 - S4*WP33 + WI42*qd[3]
+    WP42 = -C4*WP33 - S4*WP31 - WI41*qd[3]
+    WP43 = WP32 + qdd[3]
+    VP41 = C4*VP31 - S4*VP33
+    VP42 = -C4*VP33 - S4*VP31
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[4]
+    WP51 = C5*WP41 + S5*WP43 + WI52*qd[4]
+    WP52 = C5*WP43 - S5*WP41 - WI51*qd[4]
+    WP53 = -WP42 + qdd[4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U412 = DV412 - WP43
+    U422 = -DV411 - DV433
+    U432 = DV423 + WP41
+    t4 = -RL5*U412 + VP41
+    t5 = -RL5*U432 + VP32
+    VP51 = C5*t4 + S5*t5
+    VP52 = C5*t5 - S5*t4
+    VP53 = RL5*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[5]
+    WP63 = -WP52 + qdd[5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 - S7*W63
+    WI72 = -C7*W63 - S7*WI61
+    WP71 = C7*WP61 - S7*WP63 + WI72*qd[6]
+    WP72 = -C7*WP63 - S7*WP61 - WI71*qd[6]
+    WP73 = WP62 + qdd[6]
+    VP71 = C7*VP61 + S7*VP52
+    VP72 = C7*VP52 - S7*VP61
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx03 = C3*sx02 - S1*S3
+    nx03 = -C3*S1 - S3*sx02
+    sy03 = C1*S3 + C3*sy02
+    ny03 = C1*C3 - S3*sy02
+    sz03 = C3*S2
+    nz03 = -S2*S3
+    sx04 = C4*sx03 - S4*nx02
+    nx04 = -C4*nx02 - S4*sx03
+    sy04 = C4*sy03 - S4*ny02
+    ny04 = -C4*ny02 - S4*sy03
+    sz04 = -C2*S4 + C4*sz03
+    nz04 = -C2*C4 - S4*sz03
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = C5*sz04 + S5*nz03
+    nz05 = C5*nz03 - S5*sz04
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = C6*sz05 - S6*nz04
+    nz06 = -C6*nz04 - S6*sz05
+    sx07 = C7*sx06 + S7*nx05
+    nx07 = C7*nx05 - S7*sx06
+    sy07 = C7*sy06 + S7*ny05
+    ny07 = C7*ny05 - S7*sy06
+    sz07 = C7*sz06 + S7*nz05
+    nz07 = C7*nz05 - S7*sz06
+    A = np.array([VP62*nx06 + VP71*sx07 + VP72*nx07, VP62*ny06 + VP71*sy07 + VP72*ny07, VP62*nz06 + VP71*sz07 + VP72*nz07, WP71*sx07 + WP72*nx07 + WP73*nx06, WP71*sy07 + WP72*ny07 + WP73*ny06, WP71*sz07 + WP72*nz07 + WP73*nz06]).reshape(6)
+    return A

@@ -100,3 +100,157 @@ void planar3r_transforms(const double q[3], const double geom[3], double T[48])
     T[46] = 0;
     T[47] = 1;
 }
+
+/* Kinematic Jacobian 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]). Cost: 8 mul, 4 add, 0 div, 4 fn. */
+void planar3r_jacobian(const double q[3], const double geom[3], double J[18])
+{
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double t1 = q[0] + q[1];
+    const double Px21 = -C2*geom[0];
+    const double Py21 = geom[0]*S2;
+    const double Jp21 = geom[1] - Px21;
+    const double S12 = sin(t1);
+    const double C12 = cos(t1);
+    const double J11 = C12*Py21 - Jp21*S12;
+    const double J12 = -geom[1]*S12;
+    const double J21 = C12*Jp21 + Py21*S12;
+    const double J22 = C12*geom[1];
+    J[0] = J11;
+    J[1] = J12;
+    J[2] = 0;
+    J[3] = J21;
+    J[4] = J22;
+    J[5] = 0;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 1;
+    J[16] = 1;
+    J[17] = 1;
+}
+
+/* Kinematic Jacobian of the tool frame E (O_E, attached to frame 3) projected in frame 0. Cost: 10 mul, 9 add, 0 div, 8 fn. */
+void planar3r_jacobian_tool(const double q[3], const double geom[3], double J[18])
+{
+    const double S1 = sin(q[0]);
+    const double C1 = cos(q[0]);
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double t1 = q[0] + q[1];
+    const double Px13 = C2*geom[1] + geom[0];
+    const double Py13 = geom[1]*S2;
+    const double S12 = sin(t1);
+    const double C12 = cos(t1);
+    const double t2 = q[2] + t1;
+    const double S123 = sin(t2);
+    const double C123 = cos(t2);
+    const double Jn11 = -C1*Py13 - Px13*S1;
+    const double Jn12 = -geom[1]*S12;
+    const double Jn21 = C1*Px13 - Py13*S1;
+    const double Jn22 = C12*geom[1];
+    const double t3 = -geom[2]*S123;
+    const double t4 = C123*geom[2];
+    J[0] = Jn11 + t3;
+    J[1] = Jn12 + t3;
+    J[2] = t3;
+    J[3] = Jn21 + t4;
+    J[4] = Jn22 + t4;
+    J[5] = t4;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 1;
+    J[16] = 1;
+    J[17] = 1;
+}
+
+/* Velocity of frame 3 in frame 0: [V; w] = 0J3 qd (linear velocity of O3, angular velocity). Cost: 9 mul, 7 add, 0 div, 4 fn. */
+void planar3r_velocity(const double q[3], const double qd[3], const double geom[3], double V[6])
+{
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double t1 = q[0] + q[1];
+    const double Px21 = -C2*geom[0];
+    const double Py21 = geom[0]*S2;
+    const double Jp21 = geom[1] - Px21;
+    const double S12 = sin(t1);
+    const double C12 = cos(t1);
+    const double t2 = Py21*qd[0];
+    const double t3 = Jp21*qd[0] + geom[1]*qd[1];
+    V[0] = C12*t2 - S12*t3;
+    V[1] = C12*t3 + S12*t2;
+    V[2] = 0;
+    V[3] = 0;
+    V[4] = 0;
+    V[5] = qd[0] + qd[1] + qd[2];
+}
+
+/* Second-order term J'qd of frame 3 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O3 when qdd = 0. Cost: 14 mul, 8 add, 0 div, 6 fn. */
+void planar3r_jdot_qdot(const double q[3], const double qd[3], const double geom[3], double Jdqd[6])
+{
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    const double t3 = q[0] + q[1] + q[2];
+    const double t1 = DV133*geom[0];
+    const double VP21 = -C2*t1;
+    const double VP22 = S2*t1;
+    const double DV233 = W23*W23;
+    const double t2 = -DV233*geom[1] + VP21;
+    const double VP31 = C3*t2 + S3*VP22;
+    const double VP32 = C3*VP22 - S3*t2;
+    const double S123 = sin(t3);
+    const double C123 = cos(t3);
+    Jdqd[0] = C123*VP31 - S123*VP32;
+    Jdqd[1] = C123*VP32 + S123*VP31;
+    Jdqd[2] = 0;
+    Jdqd[3] = 0;
+    Jdqd[4] = 0;
+    Jdqd[5] = 0;
+}
+
+/* Operational acceleration of frame 3 in frame 0: [dV/dt; dw/dt] = 0J3 qdd + J'qd (acceleration of O3, angular acceleration). Cost: 19 mul, 13 add, 0 div, 6 fn. */
+void planar3r_acceleration(const double q[3], const double qd[3], const double qdd[3], const double geom[3], double A[6])
+{
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double WP23 = qdd[0] + qdd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    const double t4 = q[0] + q[1] + q[2];
+    const double t1 = DV133*geom[0];
+    const double VP21 = -C2*t1 + geom[0]*S2*qdd[0];
+    const double VP22 = C2*geom[0]*qdd[0] + S2*t1;
+    const double WP33 = WP23 + qdd[2];
+    const double DV233 = W23*W23;
+    const double t2 = geom[1]*WP23 + VP22;
+    const double t3 = -DV233*geom[1] + VP21;
+    const double VP31 = C3*t3 + S3*t2;
+    const double VP32 = C3*t2 - S3*t3;
+    const double S123 = sin(t4);
+    const double C123 = cos(t4);
+    A[0] = C123*VP31 - S123*VP32;
+    A[1] = C123*VP32 + S123*VP31;
+    A[2] = 0;
+    A[3] = 0;
+    A[4] = 0;
+    A[5] = WP33;
+}

@@ -54,6 +54,65 @@ void planar3r_dgm(const double q[3], const double geom[3], double T[16]);
  */
 void planar3r_transforms(const double q[3], const double geom[3], double T[48]);
 
+/**
+ * planar3r_jacobian: Kinematic Jacobian 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]).
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * out J[18]: 0J3, 6 x 3 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+ *
+ * Cost: 8 mul, 4 add, 0 div, 4 fn.
+ */
+void planar3r_jacobian(const double q[3], const double geom[3], double J[18]);
+
+/**
+ * planar3r_jacobian_tool: Kinematic Jacobian of the tool frame E (O_E, attached to frame 3) projected in frame 0.
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * out J[18]: 0JE, 6 x 3 row-major, rows [vx vy vz wx wy wz] of O_E
+ *
+ * Cost: 10 mul, 9 add, 0 div, 8 fn.
+ */
+void planar3r_jacobian_tool(const double q[3], const double geom[3], double J[18]);
+
+/**
+ * planar3r_velocity: Velocity of frame 3 in frame 0: [V; w] = 0J3 qd (linear velocity of O3, angular velocity).
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  qd[3]: joint velocities [rad/s or m/s]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * out V[6]: [Vx Vy Vz wx wy wz] in frame 0
+ *
+ * Cost: 9 mul, 7 add, 0 div, 4 fn.
+ */
+void planar3r_velocity(const double q[3], const double qd[3], const double geom[3], double V[6]);
+
+/**
+ * planar3r_jdot_qdot: Second-order term J'qd of frame 3 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O3 when qdd = 0.
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  qd[3]: joint velocities [rad/s or m/s]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * out Jdqd[6]: [ax ay az dwx dwy dwz] in frame 0
+ *
+ * Cost: 14 mul, 8 add, 0 div, 6 fn.
+ */
+void planar3r_jdot_qdot(const double q[3], const double qd[3], const double geom[3], double Jdqd[6]);
+
+/**
+ * planar3r_acceleration: Operational acceleration of frame 3 in frame 0: [dV/dt; dw/dt] = 0J3 qdd + J'qd (acceleration of O3, angular acceleration).
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  qd[3]: joint velocities [rad/s or m/s]
+ * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * out A[6]: [ax ay az dwx dwy dwz] in frame 0
+ *
+ * Cost: 19 mul, 13 add, 0 div, 6 fn.
+ */
+void planar3r_acceleration(const double q[3], const double qd[3], const double qdd[3], const double geom[3], double A[6]);
+
 #ifdef __cplusplus
 }
 #endif

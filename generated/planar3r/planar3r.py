@@ -71,3 +71,147 @@ def transforms(q, geom):
     Py03 = geom[1]*S12 + t3
     T = np.array([C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, C12, -S12, 0, t2, S12, C12, 0, t3, 0, 0, 1, 0, 0, 0, 0, 1, C123, -S123, 0, Px03, S123, C123, 0, Py03, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(3, 4, 4)
     return T
+
+
+def jacobian(q, geom):
+    """Kinematic Jacobian 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]).
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Returns J (18 values): 0J3, 6 x 3 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+
+    Cost: 8 mul, 4 add, 0 div, 4 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    t1 = q[0] + q[1]
+    Px21 = -C2*geom[0]
+    Py21 = geom[0]*S2
+    Jp21 = geom[1] - Px21
+    S12 = sin(t1)
+    C12 = cos(t1)
+    J11 = C12*Py21 - Jp21*S12
+    J12 = -geom[1]*S12
+    J21 = C12*Jp21 + Py21*S12
+    J22 = C12*geom[1]
+    J = np.array([J11, J12, 0, J21, J22, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1]).reshape(6, 3)
+    return J
+
+
+def jacobian_tool(q, geom):
+    """Kinematic Jacobian of the tool frame E (O_E, attached to frame 3) projected in frame 0.
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Returns J (18 values): 0JE, 6 x 3 row-major, rows [vx vy vz wx wy wz] of O_E
+
+    Cost: 10 mul, 9 add, 0 div, 8 fn.
+    """
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    t1 = q[0] + q[1]
+    Px13 = C2*geom[1] + geom[0]
+    Py13 = geom[1]*S2
+    S12 = sin(t1)
+    C12 = cos(t1)
+    t2 = q[2] + t1
+    S123 = sin(t2)
+    C123 = cos(t2)
+    Jn11 = -C1*Py13 - Px13*S1
+    Jn12 = -geom[1]*S12
+    Jn21 = C1*Px13 - Py13*S1
+    Jn22 = C12*geom[1]
+    t3 = -geom[2]*S123
+    t4 = C123*geom[2]
+    J = np.array([Jn11 + t3, Jn12 + t3, t3, Jn21 + t4, Jn22 + t4, t4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1]).reshape(6, 3)
+    return J
+
+
+def velocity(q, qd, geom):
+    """Velocity of frame 3 in frame 0: [V; w] = 0J3 qd (linear velocity of O3, angular velocity).
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input qd (3 values): joint velocities [rad/s or m/s]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
+
+    Cost: 9 mul, 7 add, 0 div, 4 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    t1 = q[0] + q[1]
+    Px21 = -C2*geom[0]
+    Py21 = geom[0]*S2
+    Jp21 = geom[1] - Px21
+    S12 = sin(t1)
+    C12 = cos(t1)
+    t2 = Py21*qd[0]
+    t3 = Jp21*qd[0] + geom[1]*qd[1]
+    V = np.array([C12*t2 - S12*t3, C12*t3 + S12*t2, 0, 0, 0, qd[0] + qd[1] + qd[2]]).reshape(6)
+    return V
+
+
+def jdot_qdot(q, qd, geom):
+    """Second-order term J'qd of frame 3 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O3 when qdd = 0.
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input qd (3 values): joint velocities [rad/s or m/s]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
+
+    Cost: 14 mul, 8 add, 0 div, 6 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    DV133 = qd[0]*qd[0]
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    t3 = q[0] + q[1] + q[2]
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1
+    VP22 = S2*t1
+    DV233 = W23*W23
+    t2 = -DV233*geom[1] + VP21
+    VP31 = C3*t2 + S3*VP22
+    VP32 = C3*VP22 - S3*t2
+    S123 = sin(t3)
+    C123 = cos(t3)
+    Jdqd = np.array([C123*VP31 - S123*VP32, C123*VP32 + S123*VP31, 0, 0, 0, 0]).reshape(6)
+    return Jdqd
+
+
+def acceleration(q, qd, qdd, geom):
+    """Operational acceleration of frame 3 in frame 0: [dV/dt; dw/dt] = 0J3 qdd + J'qd (acceleration of O3, angular acceleration).
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input qd (3 values): joint velocities [rad/s or m/s]
+    Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
+
+    Cost: 19 mul, 13 add, 0 div, 6 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    WP23 = qdd[0] + qdd[1]
+    DV133 = qd[0]*qd[0]
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    t4 = q[0] + q[1] + q[2]
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1 + geom[0]*S2*qdd[0]
+    VP22 = C2*geom[0]*qdd[0] + S2*t1
+    WP33 = WP23 + qdd[2]
+    DV233 = W23*W23
+    t2 = geom[1]*WP23 + VP22
+    t3 = -DV233*geom[1] + VP21
+    VP31 = C3*t3 + S3*t2
+    VP32 = C3*t2 - S3*t3
+    S123 = sin(t4)
+    C123 = cos(t4)
+    A = np.array([C123*VP31 - S123*VP32, C123*VP32 + S123*VP31, 0, 0, 0, WP33]).reshape(6)
+    return A

@@ -35,17 +35,19 @@ def dgm(q):
 
     Cost: 44 mul, 19 add, 0 div, 12 fn.
     """
-    S6 = sin(q[5])
-    C6 = cos(q[5])
-    S5 = sin(q[4])
-    C5 = cos(q[4])
-    S4 = sin(q[3])
-    C4 = cos(q[3])
+    S1 = sin(q[0])
+    C1 = cos(q[0])
     S2 = sin(q[1])
     C2 = cos(q[1])
     t1 = q[1] + q[2]
-    S1 = sin(q[0])
-    C1 = cos(q[0])
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S6 = sin(q[5])
+    C6 = cos(q[5])
+    S23 = sin(t1)
+    C23 = cos(t1)
     sx46 = C5*C6
     nx46 = -C5*S6
     sz46 = C6*S5
@@ -56,8 +58,6 @@ def dgm(q):
     sz36 = -C4*S6 - S4*sx46
     nz36 = -C4*C6 - S4*nx46
     az36 = S4*S5
-    S23 = sin(t1)
-    C23 = cos(t1)
     sx16 = C23*sx36 - S23*sz46
     nx16 = C23*nx36 - S23*nz46
     ax16 = C23*ax36 - C5*S23
@@ -133,3 +133,299 @@ def transforms(q):
     nz06 = C6*nz04 - S6*sz05
     T = np.array([C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, t1, nx02, S1, 0, t2, ny02, -C1, 0, S2, C2, 0, 0, 0, 0, 0, 1, sx03, nx03, S1, Px03, sy03, ny03, -C1, Py03, S23, C23, 0, Pz03, 0, 0, 0, 1, sx04, nx04, nx03, Px04, sy04, ny04, ny03, Py04, sz04, nz04, C23, Pz04, 0, 0, 0, 1, sx05, nx05, -nx04, Px04, sy05, ny05, -ny04, Py04, sz05, nz05, -nz04, Pz04, 0, 0, 0, 1, sx06, nx06, nx05, Px04, sy06, ny06, ny05, Py04, sz06, nz06, nz05, Pz04, 0, 0, 0, 1]).reshape(6, 4, 4)
     return T
+
+
+def jacobian(q):
+    """Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+    Returns J (36 values): 0J6, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+
+    Cost: 34 mul, 11 add, 0 div, 12 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    t1 = q[1] + q[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S23 = sin(t1)
+    C23 = cos(t1)
+    az36 = S4*S5
+    t2 = -RL4*S23
+    Px16 = C2*D3 + t2
+    Px26 = D3 - RL4*S3
+    Py26 = C3*RL4
+    sx14 = C23*C4
+    nx14 = -C23*S4
+    sz14 = C4*S23
+    nz14 = -S23*S4
+    nx15 = -C5*S23 - S5*sx14
+    nz15 = C23*C5 - S5*sz14
+    Jp12 = -C2*Py26 - Px26*S2
+    Jp13 = -C23*RL4
+    Jp32 = C2*Px26 - Py26*S2
+    J11 = -Px16*S1
+    J12 = C1*Jp12
+    J13 = C1*Jp13
+    J21 = C1*Px16
+    J22 = Jp12*S1
+    J23 = Jp13*S1
+    J44 = -C1*S23
+    J45 = -C1*nx14 + C4*S1
+    J46 = C1*nx15 + S1*az36
+    J54 = -S1*S23
+    J55 = -C1*C4 - S1*nx14
+    J56 = -C1*az36 + S1*nx15
+    J = np.array([J11, J12, J13, 0, 0, 0, J21, J22, J23, 0, 0, 0, 0, Jp32, t2, 0, 0, 0, 0, S1, S1, J44, J45, J46, 0, -C1, -C1, J54, J55, J56, 1, 0, 0, C23, -nz14, nz15]).reshape(6, 6)
+    return J
+
+
+def velocity(q, qd):
+    """Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
+
+    Cost: 37 mul, 21 add, 0 div, 10 fn.
+    """
+    t1 = q[1] + q[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S23 = sin(t1)
+    C23 = cos(t1)
+    ax36 = -C4*S5
+    az36 = S4*S5
+    Px31 = -C3*D3
+    Py31 = D3*S3
+    t2 = Py31 - RL4
+    t3 = C23*Px31
+    Jp31 = -S23*t2 + t3
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    t4 = Jp31*qd[0]
+    t5 = Px31*qd[1]
+    t6 = -RL4*qd[2] + qd[1]*t2
+    t7 = C23*qd[0] + C5*qd[5] + qd[3]
+    t8 = C4*qd[4] + az36*qd[5] + qd[1] + qd[2]
+    t9 = S23*qd[0] + S4*qd[4] + ax36*qd[5]
+    V = np.array([S1*t4 - nx03*t5 + sx03*t6, -C1*t4 - ny03*t5 + sy03*t6, S23*t6 - qd[1]*t3, S1*t8 + nx03*t7 + sx03*t9, -C1*t8 + ny03*t7 + sy03*t9, C23*t7 + S23*t9]).reshape(6)
+    return V
+
+
+def jdot_qdot(q, qd):
+    """Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
+
+    Cost: 128 mul, 68 add, 0 div, 14 fn.
+    """
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    W33 = qd[1] + qd[2]
+    DV233 = qd[1]*qd[1]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S6 = sin(q[5])
+    C6 = cos(q[5])
+    t5 = q[1] + q[2]
+    WI21 = S2*qd[0]
+    WI22 = C2*qd[0]
+    WP21 = WI22*qd[1]
+    WP22 = -WI21*qd[1]
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[2]
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U231 = -2*WP22
+    t1 = C3*D3
+    t2 = D3*S3
+    VP31 = DV212*t2 + U211*t1
+    VP32 = DV212*t1 - U211*t2
+    VP33 = D3*U231
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[3]
+    WP41 = C4*WP31 + WI42*qd[3]
+    WP42 = -S4*WP31 - WI41*qd[3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U322 = -DV311 - DV333
+    U332 = DV323 + WP31
+    t3 = DV312*RL4 + VP31
+    t4 = RL4*U332 + VP33
+    VP41 = C4*t3 - S4*t4
+    VP42 = -C4*t4 - S4*t3
+    VP43 = RL4*U322 + VP32
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[4]
+    WP51 = C5*WP41 + S5*WP32 + WI52*qd[4]
+    WP52 = C5*WP32 - S5*WP41 - WI51*qd[4]
+    VP51 = C5*VP41 + S5*VP43
+    VP52 = C5*VP43 - S5*VP41
+    WI61 = C6*WI51 - S6*W53
+    WI62 = -C6*W53 - S6*WI51
+    WP61 = C6*WP51 + S6*WP42 + WI62*qd[5]
+    WP62 = C6*WP42 - S6*WP51 - WI61*qd[5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    S23 = sin(t5)
+    C23 = cos(t5)
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    sx04 = C4*sx03 - S1*S4
+    nx04 = -C4*S1 - S4*sx03
+    sy04 = C1*S4 + C4*sy03
+    ny04 = C1*C4 - S4*sy03
+    sz04 = C4*S23
+    nz04 = -S23*S4
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = C23*S5 + C5*sz04
+    nz05 = C23*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    Jdqd = np.array([VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP52*nx05 + WP61*sx06 + WP62*nx06, WP52*ny05 + WP61*sy06 + WP62*ny06, WP52*nz05 + WP61*sz06 + WP62*nz06]).reshape(6)
+    return Jdqd
+
+
+def acceleration(q, qd, qdd):
+    """Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
+    Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
+
+    Cost: 131 mul, 79 add, 0 div, 14 fn.
+    """
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    W33 = qd[1] + qd[2]
+    WP33 = qdd[1] + qdd[2]
+    DV233 = qd[1]*qd[1]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S6 = sin(q[5])
+    C6 = cos(q[5])
+    t6 = q[1] + q[2]
+    WI21 = S2*qd[0]
+    WI22 = C2*qd[0]
+    WP21 = S2*qdd[0] + WI22*qd[1]
+    t1 = WI21*qd[1]
+    WP22 = C2*qdd[0] - t1
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[2]
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U221 = DV212 + qdd[1]
+    U231 = -WP22 + t1
+    t2 = C3*D3
+    t3 = D3*S3
+    VP31 = U211*t2 + U221*t3
+    VP32 = -U211*t3 + U221*t2
+    VP33 = D3*U231
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[3]
+    WP41 = C4*WP31 - S4*WP33 + WI42*qd[3]
+    WP42 = -C4*WP33 - S4*WP31 - WI41*qd[3]
+    WP43 = WP32 + qdd[3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U312 = DV312 - WP33
+    U322 = -DV311 - DV333
+    U332 = DV323 + WP31
+    t4 = RL4*U312 + VP31
+    t5 = RL4*U332 + VP33
+    VP41 = C4*t4 - S4*t5
+    VP42 = -C4*t5 - S4*t4
+    VP43 = RL4*U322 + VP32
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[4]
+    WP51 = C5*WP41 + S5*WP43 + WI52*qd[4]
+    WP52 = C5*WP43 - S5*WP41 - WI51*qd[4]
+    WP53 = -WP42 + qdd[4]
+    VP51 = C5*VP41 + S5*VP43
+    VP52 = C5*VP43 - S5*VP41
+    WI61 = C6*WI51 - S6*W53
+    WI62 = -C6*W53 - S6*WI51
+    WP61 = C6*WP51 - S6*WP53 + WI62*qd[5]
+    WP62 = -C6*WP53 - S6*WP51 - WI61*qd[5]
+    WP63 = WP52 + qdd[5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    S23 = sin(t6)
+    C23 = cos(t6)
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    sx04 = C4*sx03 - S1*S4
+    nx04 = -C4*S1 - S4*sx03
+    sy04 = C1*S4 + C4*sy03
+    ny04 = C1*C4 - S4*sy03
+    sz04 = C4*S23
+    nz04 = -S23*S4
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = C23*S5 + C5*sz04
+    nz05 = C23*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    A = np.array([VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP61*sx06 + WP62*nx06 + WP63*nx05, WP61*sy06 + WP62*ny06 + WP63*ny05, WP61*sz06 + WP62*nz06 + WP63*nz05]).reshape(6)
+    return A

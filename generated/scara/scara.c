@@ -118,3 +118,130 @@ void scara_transforms(const double q[4], double T[64])
     T[62] = 0;
     T[63] = 1;
 }
+
+/* Kinematic Jacobian 0J4: [v; w] of frame 4 (linear velocity of O4, angular velocity) projected in frame 0, = 0J4 qd (eq. [22]). Cost: 8 mul, 4 add, 0 div, 4 fn. */
+void scara_jacobian(const double q[4], double J[24])
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double t1 = q[0] + q[1];
+    const double Px21 = -C2*D2;
+    const double Py21 = D2*S2;
+    const double Jp21 = D3 - Px21;
+    const double S12 = sin(t1);
+    const double C12 = cos(t1);
+    const double J11 = C12*Py21 - Jp21*S12;
+    const double J12 = -D3*S12;
+    const double J21 = C12*Jp21 + Py21*S12;
+    const double J22 = C12*D3;
+    J[0] = J11;
+    J[1] = J12;
+    J[2] = 0;
+    J[3] = 0;
+    J[4] = J21;
+    J[5] = J22;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 1;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = 0;
+    J[20] = 1;
+    J[21] = 1;
+    J[22] = 0;
+    J[23] = 1;
+}
+
+/* Velocity of frame 4 in frame 0: [V; w] = 0J4 qd (linear velocity of O4, angular velocity). Cost: 9 mul, 7 add, 0 div, 4 fn. */
+void scara_velocity(const double q[4], const double qd[4], double V[6])
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double t1 = q[0] + q[1];
+    const double Px21 = -C2*D2;
+    const double Py21 = D2*S2;
+    const double Jp21 = D3 - Px21;
+    const double S12 = sin(t1);
+    const double C12 = cos(t1);
+    const double t2 = Py21*qd[0];
+    const double t3 = D3*qd[1] + Jp21*qd[0];
+    V[0] = C12*t2 - S12*t3;
+    V[1] = C12*t3 + S12*t2;
+    V[2] = qd[2];
+    V[3] = 0;
+    V[4] = 0;
+    V[5] = qd[0] + qd[1] + qd[3];
+}
+
+/* Second-order term J'qd of frame 4 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O4 when qdd = 0. Cost: 14 mul, 8 add, 0 div, 6 fn. */
+void scara_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6])
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double t2 = q[0] + q[1] + q[3];
+    const double t1 = D2*DV133;
+    const double VP21 = -C2*t1;
+    const double VP22 = S2*t1;
+    const double DV233 = W23*W23;
+    const double VP31 = -D3*DV233 + VP21;
+    const double VP41 = C4*VP31 + S4*VP22;
+    const double VP42 = C4*VP22 - S4*VP31;
+    const double S124 = sin(t2);
+    const double C124 = cos(t2);
+    Jdqd[0] = C124*VP41 - S124*VP42;
+    Jdqd[1] = C124*VP42 + S124*VP41;
+    Jdqd[2] = 0;
+    Jdqd[3] = 0;
+    Jdqd[4] = 0;
+    Jdqd[5] = 0;
+}
+
+/* Operational acceleration of frame 4 in frame 0: [dV/dt; dw/dt] = 0J4 qdd + J'qd (acceleration of O4, angular acceleration). Cost: 19 mul, 13 add, 0 div, 6 fn. */
+void scara_acceleration(const double q[4], const double qd[4], const double qdd[4], double A[6])
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double WP23 = qdd[0] + qdd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double t2 = q[0] + q[1] + q[3];
+    const double t1 = D2*DV133;
+    const double VP21 = -C2*t1 + D2*S2*qdd[0];
+    const double VP22 = C2*D2*qdd[0] + S2*t1;
+    const double DV233 = W23*W23;
+    const double VP31 = -D3*DV233 + VP21;
+    const double VP32 = D3*WP23 + VP22;
+    const double WP43 = WP23 + qdd[3];
+    const double VP41 = C4*VP31 + S4*VP32;
+    const double VP42 = C4*VP32 - S4*VP31;
+    const double S124 = sin(t2);
+    const double C124 = cos(t2);
+    A[0] = C124*VP41 - S124*VP42;
+    A[1] = C124*VP42 + S124*VP41;
+    A[2] = qdd[2];
+    A[3] = 0;
+    A[4] = 0;
+    A[5] = WP43;
+}

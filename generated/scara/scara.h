@@ -49,6 +49,50 @@ void scara_dgm(const double q[4], double T[16]);
  */
 void scara_transforms(const double q[4], double T[64]);
 
+/**
+ * scara_jacobian: Kinematic Jacobian 0J4: [v; w] of frame 4 (linear velocity of O4, angular velocity) projected in frame 0, = 0J4 qd (eq. [22]).
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * out J[24]: 0J4, 6 x 4 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+ *
+ * Cost: 8 mul, 4 add, 0 div, 4 fn.
+ */
+void scara_jacobian(const double q[4], double J[24]);
+
+/**
+ * scara_velocity: Velocity of frame 4 in frame 0: [V; w] = 0J4 qd (linear velocity of O4, angular velocity).
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * in  qd[4]: joint velocities [rad/s or m/s]
+ * out V[6]: [Vx Vy Vz wx wy wz] in frame 0
+ *
+ * Cost: 9 mul, 7 add, 0 div, 4 fn.
+ */
+void scara_velocity(const double q[4], const double qd[4], double V[6]);
+
+/**
+ * scara_jdot_qdot: Second-order term J'qd of frame 4 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O4 when qdd = 0.
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * in  qd[4]: joint velocities [rad/s or m/s]
+ * out Jdqd[6]: [ax ay az dwx dwy dwz] in frame 0
+ *
+ * Cost: 14 mul, 8 add, 0 div, 6 fn.
+ */
+void scara_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6]);
+
+/**
+ * scara_acceleration: Operational acceleration of frame 4 in frame 0: [dV/dt; dw/dt] = 0J4 qdd + J'qd (acceleration of O4, angular acceleration).
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * in  qd[4]: joint velocities [rad/s or m/s]
+ * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
+ * out A[6]: [ax ay az dwx dwy dwz] in frame 0
+ *
+ * Cost: 19 mul, 13 add, 0 div, 6 fn.
+ */
+void scara_acceleration(const double q[4], const double qd[4], const double qdd[4], double A[6]);
+
 #ifdef __cplusplus
 }
 #endif

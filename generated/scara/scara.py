@@ -69,3 +69,112 @@ def transforms(q):
     C124 = cos(t4)
     T = np.array([C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, C12, -S12, 0, t2, S12, C12, 0, t3, 0, 0, 1, 0, 0, 0, 0, 1, C12, -S12, 0, Px03, S12, C12, 0, Py03, 0, 0, 1, q[2], 0, 0, 0, 1, C124, -S124, 0, Px03, S124, C124, 0, Py03, 0, 0, 1, q[2], 0, 0, 0, 1]).reshape(4, 4, 4)
     return T
+
+
+def jacobian(q):
+    """Kinematic Jacobian 0J4: [v; w] of frame 4 (linear velocity of O4, angular velocity) projected in frame 0, = 0J4 qd (eq. [22]).
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Returns J (24 values): 0J4, 6 x 4 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+
+    Cost: 8 mul, 4 add, 0 div, 4 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    t1 = q[0] + q[1]
+    Px21 = -C2*D2
+    Py21 = D2*S2
+    Jp21 = D3 - Px21
+    S12 = sin(t1)
+    C12 = cos(t1)
+    J11 = C12*Py21 - Jp21*S12
+    J12 = -D3*S12
+    J21 = C12*Jp21 + Py21*S12
+    J22 = C12*D3
+    J = np.array([J11, J12, 0, 0, J21, J22, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 0, 1]).reshape(6, 4)
+    return J
+
+
+def velocity(q, qd):
+    """Velocity of frame 4 in frame 0: [V; w] = 0J4 qd (linear velocity of O4, angular velocity).
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Input qd (4 values): joint velocities [rad/s or m/s]
+    Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
+
+    Cost: 9 mul, 7 add, 0 div, 4 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    t1 = q[0] + q[1]
+    Px21 = -C2*D2
+    Py21 = D2*S2
+    Jp21 = D3 - Px21
+    S12 = sin(t1)
+    C12 = cos(t1)
+    t2 = Py21*qd[0]
+    t3 = D3*qd[1] + Jp21*qd[0]
+    V = np.array([C12*t2 - S12*t3, C12*t3 + S12*t2, qd[2], 0, 0, qd[0] + qd[1] + qd[3]]).reshape(6)
+    return V
+
+
+def jdot_qdot(q, qd):
+    """Second-order term J'qd of frame 4 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O4 when qdd = 0.
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Input qd (4 values): joint velocities [rad/s or m/s]
+    Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
+
+    Cost: 14 mul, 8 add, 0 div, 6 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    DV133 = qd[0]*qd[0]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    t2 = q[0] + q[1] + q[3]
+    t1 = D2*DV133
+    VP21 = -C2*t1
+    VP22 = S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    VP41 = C4*VP31 + S4*VP22
+    VP42 = C4*VP22 - S4*VP31
+    S124 = sin(t2)
+    C124 = cos(t2)
+    Jdqd = np.array([C124*VP41 - S124*VP42, C124*VP42 + S124*VP41, 0, 0, 0, 0]).reshape(6)
+    return Jdqd
+
+
+def acceleration(q, qd, qdd):
+    """Operational acceleration of frame 4 in frame 0: [dV/dt; dw/dt] = 0J4 qdd + J'qd (acceleration of O4, angular acceleration).
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Input qd (4 values): joint velocities [rad/s or m/s]
+    Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
+    Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
+
+    Cost: 19 mul, 13 add, 0 div, 6 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    WP23 = qdd[0] + qdd[1]
+    DV133 = qd[0]*qd[0]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    t2 = q[0] + q[1] + q[3]
+    t1 = D2*DV133
+    VP21 = -C2*t1 + D2*S2*qdd[0]
+    VP22 = C2*D2*qdd[0] + S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    VP32 = D3*WP23 + VP22
+    WP43 = WP23 + qdd[3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    S124 = sin(t2)
+    C124 = cos(t2)
+    A = np.array([C124*VP41 - S124*VP42, C124*VP42 + S124*VP41, qdd[2], 0, 0, WP43]).reshape(6)
+    return A

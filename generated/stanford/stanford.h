@@ -51,6 +51,50 @@ void stanford_dgm(const double q[6], double T[16]);
  */
 void stanford_transforms(const double q[6], double T[96]);
 
+/**
+ * stanford_jacobian: Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * out J[36]: 0J6, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+ *
+ * Cost: 27 mul, 8 add, 0 div, 8 fn.
+ */
+void stanford_jacobian(const double q[6], double J[36]);
+
+/**
+ * stanford_velocity: Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * out V[6]: [Vx Vy Vz wx wy wz] in frame 0
+ *
+ * Cost: 33 mul, 16 add, 0 div, 8 fn.
+ */
+void stanford_velocity(const double q[6], const double qd[6], double V[6]);
+
+/**
+ * stanford_jdot_qdot: Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * out Jdqd[6]: [ax ay az dwx dwy dwz] in frame 0
+ *
+ * Cost: 113 mul, 56 add, 0 div, 10 fn.
+ */
+void stanford_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
+
+/**
+ * stanford_acceleration: Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * out A[6]: [ax ay az dwx dwy dwz] in frame 0
+ *
+ * Cost: 118 mul, 68 add, 0 div, 10 fn.
+ */
+void stanford_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6]);
+
 #ifdef __cplusplus
 }
 #endif

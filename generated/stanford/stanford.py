@@ -122,3 +122,245 @@ def transforms(q):
     nz06 = C6*nz04 - S6*sz05
     T = np.array([C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, sx02, nx02, -S1, Px02, sy02, ny02, C1, Py02, -S2, -C2, 0, 0, 0, 0, 0, 1, sx02, -S1, -nx02, Px03, sy02, C1, -ny02, Py03, -S2, 0, C2, Pz03, 0, 0, 0, 1, sx04, nx04, -nx02, Px03, sy04, ny04, -ny02, Py03, sz04, nz04, C2, Pz03, 0, 0, 0, 1, sx05, nx05, nx04, Px03, sy05, ny05, ny04, Py03, sz05, nz05, nz04, Pz03, 0, 0, 0, 1, sx06, nx06, -nx05, Px03, sy06, ny06, -ny05, Py03, sz06, nz06, -nz05, Pz03, 0, 0, 0, 1]).reshape(6, 4, 4)
     return T
+
+
+def jacobian(q):
+    """Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+    Returns J (36 values): 0J6, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+
+    Cost: 27 mul, 8 add, 0 div, 8 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    az26 = S4*S5
+    Px16 = S2*q[2]
+    Pz16 = C2*q[2]
+    sx14 = C2*C4
+    nx14 = -C2*S4
+    sz14 = -C4*S2
+    nz14 = S2*S4
+    nx15 = -C5*S2 - S5*sx14
+    nz15 = -C2*C5 - S5*sz14
+    J11 = -C1*RL2 - Px16*S1
+    J12 = C1*Pz16
+    J13 = C1*S2
+    J21 = C1*Px16 - RL2*S1
+    J22 = Pz16*S1
+    J23 = S1*S2
+    J45 = C1*nx14 - C4*S1
+    J46 = -C1*nx15 - S1*az26
+    J55 = C1*C4 + S1*nx14
+    J56 = C1*az26 - S1*nx15
+    J = np.array([J11, J12, J13, 0, 0, 0, J21, J22, J23, 0, 0, 0, 0, -Px16, C2, 0, 0, 0, 0, -S1, 0, J13, J45, J46, 0, C1, 0, J23, J55, J56, 1, 0, 0, C2, nz14, -nz15]).reshape(6, 6)
+    return J
+
+
+def velocity(q, qd):
+    """Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
+
+    Cost: 33 mul, 16 add, 0 div, 8 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    az26 = S4*S5
+    Px16 = S2*q[2]
+    Pz16 = C2*q[2]
+    sx14 = C2*C4
+    nx14 = -C2*S4
+    sz14 = -C4*S2
+    nz14 = S2*S4
+    nx15 = -C5*S2 - S5*sx14
+    nz15 = -C2*C5 - S5*sz14
+    t1 = Px16*qd[0]
+    t2 = Pz16*qd[1] - RL2*qd[0] + S2*qd[2]
+    t3 = C4*qd[4] + az26*qd[5] + qd[1]
+    t4 = S2*qd[3] + nx14*qd[4] - nx15*qd[5]
+    V = np.array([C1*t2 - S1*t1, C1*t1 + S1*t2, C2*qd[2] - Px16*qd[1], C1*t4 - S1*t3, C1*t3 + S1*t4, C2*qd[3] + nz14*qd[4] - nz15*qd[5] + qd[0]]).reshape(6)
+    return V
+
+
+def jdot_qdot(q, qd):
+    """Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
+
+    Cost: 113 mul, 56 add, 0 div, 10 fn.
+    """
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    DV133 = qd[0]*qd[0]
+    DV233 = qd[1]*qd[1]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S6 = sin(q[5])
+    C6 = cos(q[5])
+    WI21 = -S2*qd[0]
+    WI22 = -C2*qd[0]
+    WP21 = WI22*qd[1]
+    WP22 = -WI21*qd[1]
+    VP23 = -DV133*RL2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    U222 = -DV211 - DV233
+    U232 = 2*WP21
+    VP31 = -DV212*q[2] + 2*qd[1]*qd[2]
+    VP32 = -U232*q[2] + VP23 - 2*WI21*qd[2]
+    VP33 = U222*q[2]
+    WI41 = C4*WI21 + S4*qd[1]
+    WI42 = C4*qd[1] - S4*WI21
+    W43 = -WI22 + qd[3]
+    WP41 = C4*WP21 + WI42*qd[3]
+    WP42 = -S4*WP21 - WI41*qd[3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[4]
+    WP51 = C5*WP41 + S5*WP22 + WI52*qd[4]
+    WP52 = C5*WP22 - S5*WP41 - WI51*qd[4]
+    VP51 = C5*VP41 - S5*VP33
+    VP52 = -C5*VP33 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    WP61 = C6*WP51 + S6*WP42 + WI62*qd[5]
+    WP62 = C6*WP42 - S6*WP51 - WI61*qd[5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx04 = C4*sx02 - S1*S4
+    nx04 = -C4*S1 - S4*sx02
+    sy04 = C1*S4 + C4*sy02
+    ny04 = C1*C4 - S4*sy02
+    sz04 = -C4*S2
+    nz04 = S2*S4
+    sx05 = C5*sx04 + S5*nx02
+    nx05 = C5*nx02 - S5*sx04
+    sy05 = C5*sy04 + S5*ny02
+    ny05 = C5*ny02 - S5*sy04
+    sz05 = -C2*S5 + C5*sz04
+    nz05 = -C2*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    Jdqd = np.array([VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP52*nx05 + WP61*sx06 + WP62*nx06, WP52*ny05 + WP61*sy06 + WP62*ny06, WP52*nz05 + WP61*sz06 + WP62*nz06]).reshape(6)
+    return Jdqd
+
+
+def acceleration(q, qd, qdd):
+    """Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
+    Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
+
+    Cost: 118 mul, 68 add, 0 div, 10 fn.
+    """
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    DV133 = qd[0]*qd[0]
+    DV233 = qd[1]*qd[1]
+    t3 = 2*qd[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S6 = sin(q[5])
+    C6 = cos(q[5])
+    WI21 = -S2*qd[0]
+    WI22 = -C2*qd[0]
+    t1 = S2*qdd[0]
+    WP21 = WI22*qd[1] - t1
+    t2 = C2*qdd[0]
+    WP22 = -WI21*qd[1] - t2
+    VP21 = -RL2*t2
+    VP22 = RL2*t1
+    VP23 = -DV133*RL2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV223 = WI22*qd[1]
+    U212 = DV212 - qdd[1]
+    U222 = -DV211 - DV233
+    U232 = DV223 + WP21
+    VP31 = -U212*q[2] + VP21 + qd[1]*t3
+    VP32 = -U232*q[2] + VP23 - WI21*t3
+    VP33 = U222*q[2] - VP22 + qdd[2]
+    WI41 = C4*WI21 + S4*qd[1]
+    WI42 = C4*qd[1] - S4*WI21
+    W43 = -WI22 + qd[3]
+    WP41 = C4*WP21 + S4*qdd[1] + WI42*qd[3]
+    WP42 = C4*qdd[1] - S4*WP21 - WI41*qd[3]
+    WP43 = -WP22 + qdd[3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[4]
+    WP51 = C5*WP41 - S5*WP43 + WI52*qd[4]
+    WP52 = -C5*WP43 - S5*WP41 - WI51*qd[4]
+    WP53 = WP42 + qdd[4]
+    VP51 = C5*VP41 - S5*VP33
+    VP52 = -C5*VP33 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[5]
+    WP63 = -WP52 + qdd[5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx04 = C4*sx02 - S1*S4
+    nx04 = -C4*S1 - S4*sx02
+    sy04 = C1*S4 + C4*sy02
+    ny04 = C1*C4 - S4*sy02
+    sz04 = -C4*S2
+    nz04 = S2*S4
+    sx05 = C5*sx04 + S5*nx02
+    nx05 = C5*nx02 - S5*sx04
+    sy05 = C5*sy04 + S5*ny02
+    ny05 = C5*ny02 - S5*sy04
+    sz05 = -C2*S5 + C5*sz04
+    nz05 = -C2*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    A = np.array([VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP61*sx06 + WP62*nx06 - WP63*nx05, WP61*sy06 + WP62*ny06 - WP63*ny05, WP61*sz06 + WP62*nz06 - WP63*nz05]).reshape(6)
+    return A

@@ -17,7 +17,8 @@ def _q_input(prog: Program, robot: Robot) -> None:
 def _geom_input(prog: Program, robot: Robot) -> None:
     if robot.parameters:
         names = ", ".join(s.name for s in robot.parameters)
-        prog.add_input("geom", robot.parameters, f"symbolic geometric parameters [{names}]")
+        prog.add_input("geom", robot.parameters, f"symbolic geometric parameters [{names}]",
+                       parameter=True)
 
 
 def new_program(robot: Robot, name: str, doc: str) -> Program:

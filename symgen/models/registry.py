@@ -6,13 +6,18 @@ from collections.abc import Callable
 
 from ..program import Program
 from ..robot import Robot
-from . import geometry
+from . import geometry, kinematics
 
 # Each model gives a list of functions; each function is a list of alternative formulations
 # of the same result, of which codegen keeps the one with the fewest operations.
 MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     "dgm": lambda r: [[geometry.dgm(r, "backward"), geometry.dgm(r, "forward")]],
     "transforms": lambda r: [[geometry.transforms(r)]],
+    "jacobian": lambda r: [kinematics.jacobian_alternatives(r)]
+    + ([[kinematics.tool_jacobian(r)]] if r.E is not None else []),
+    "velocity": lambda r: [kinematics.velocity_alternatives(r)],
+    "jdot_qdot": lambda r: [[kinematics.jdot_qdot(r)]],
+    "acceleration": lambda r: [[kinematics.acceleration(r)]],
 }
 
 DEFAULT_MODELS = tuple(MODELS)

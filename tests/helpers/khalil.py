@@ -91,3 +91,20 @@ def pinocchio_model(robot: Robot, values: dict):
         joint = pin.JointModelRZ() if f.sigma == 0 else pin.JointModelPZ()
         ids[f.j] = model.addJoint(ids[f.ant], joint, se3, f"joint{f.j}")
     return model, ids
+
+
+def add_tool_frame(model, robot: Robot, values: dict, parent_joint: int):
+    """A Pinocchio operational frame at E (tool frame) on the last joint."""
+    import pinocchio as pin
+
+    E = placement(robot, values, "E", None)
+    return model.addFrame(pin.Frame("tool", parent_joint, 0, pin.SE3(E[:3, :3], E[:3, 3]),
+                                    pin.FrameType.OP_FRAME))
+
+
+def random_state(robot: Robot, rng):
+    q = rng.uniform(-np.pi, np.pi, robot.dof)
+    for k, f in enumerate(robot.joints):
+        if f.sigma == 1:
+            q[k] = rng.uniform(-0.5, 0.5)
+    return q, rng.uniform(-2, 2, robot.dof), rng.uniform(-3, 3, robot.dof)
