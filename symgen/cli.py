@@ -82,7 +82,7 @@ def build(tables, output, languages, models, use_float, check, quiet):
                 click.echo(f"  {robot.name}: {model} built in {seconds:.2f} s", err=True)
 
         built = codegen.build_models(robot, models, progress)
-        files = codegen.render(robot, built, languages, scalar)
+        files = codegen.render(robot, built, languages, scalar, models)
         results.append((robot, built, files, time.perf_counter() - t0))
 
     if check:

@@ -10,7 +10,7 @@ import jinja2
 
 from . import __version__, passes
 from .describe import parameter_table
-from .models.registry import DEFAULT_MODELS, MODELS
+from .models.registry import DEFAULT_MODELS, MODELS, REQUIRES
 from .opcount import OpCount, count_program
 from .printers import c as c_printer
 from .printers import python as py_printer
@@ -48,9 +48,17 @@ class BuiltModel:
     seconds: float
 
 
+def resolve(models) -> tuple[str, ...]:
+    """The requested models plus what they need, in registry order."""
+    wanted = set(models)
+    for m in models:
+        wanted |= set(REQUIRES.get(m, ()))
+    return tuple(m for m in MODELS if m in wanted)
+
+
 def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None) -> list[BuiltModel]:
     built = []
-    for key in models:
+    for key in resolve(models):
         t0 = time.perf_counter()
         for alternatives in MODELS[key](robot):
             best = None
@@ -65,10 +73,42 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None) -> list[Bui
     return built
 
 
+def _ikm_context(robot: Robot, built: list[BuiltModel]) -> dict | None:
+    """What the templates need to place the numeric inverse kinematic model."""
+    if not any(b.program.name == "jacobian" for b in built):
+        return None
+    from .printers.function import Arg
+
+    n = robot.dof
+    redundant = n > 6
+    geom = bool(robot.parameters)
+    frame = robot.frames[-1].j
+    args = [Arg("q", f"const double q[{n}]", "joint variables", n, False),
+            Arg("xdot", "const double xdot[6]",
+                f"[Vx Vy Vz wx wy wz] wanted for frame {frame}, in frame 0", 6, False)]
+    if redundant:
+        args.append(Arg("z", f"const double z[{n}]", "joint velocity projected on the null "
+                        "space of J (eq. [39]); alpha grad(phi) gives eq. [40]", n, False))
+    if geom:
+        args.append(Arg("geom", f"const double geom[{len(robot.parameters)}]",
+                        "symbolic geometric parameters", len(robot.parameters), False))
+    args += [Arg("qdot", f"double qdot[{n}]", "joint velocities", n, True),
+             Arg("info", "double info[2]", "[smallest singular value of J, manipulability "
+                 "sqrt(det(J J^T))]", 2, True)]
+    return dict(
+        n=n, k=min(n, 6), redundant=redundant, square=(n == 6), frame=frame, args=args,
+        c_args=", ".join(a.decl for a in args),
+        jacobian_call="q, geom, J" if geom else "q, J",
+        py_args=", ".join(a.name for a in args if not a.is_output),
+        py_jacobian_call="q, geom" if geom else "q",
+    )
+
+
 def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
-           scalar: str = "double") -> dict[str, str]:
+           scalar: str = "double", models=DEFAULT_MODELS) -> dict[str, str]:
     """File name (relative to the robot's output folder) -> text."""
     env = _env()
+    ikm = _ikm_context(robot, built) if "ikm" in models else None
     source = Path(robot.path).name if robot.path else "<string>"
     common = dict(
         version=__version__,
@@ -78,16 +118,18 @@ def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
         scalar=scalar,
         guard=robot.name.upper(),
         constants=sorted(robot.constants.items()),
+        p=robot.name,
     )
     files: dict[str, str] = {}
     if "c" in languages:
         functions = [c_printer.print_function(b.program, robot.name, scalar) for b in built]
+        c_ikm = ikm if scalar == "double" else None  # the solver is written in double
         files[f"{robot.name}.h"] = env.get_template("c/header.h.j2").render(
-            functions=functions, **common)
+            functions=functions, ikm=c_ikm, **common)
         files[f"{robot.name}.c"] = env.get_template("c/source.c.j2").render(
-            functions=functions, **common)
+            functions=functions, ikm=c_ikm, **common)
     if "python" in languages:
         functions = [py_printer.print_function(b.program) for b in built]
         files[f"{robot.name}.py"] = env.get_template("python/module.py.j2").render(
-            functions=functions, math_functions=py_printer.MATH_FUNCTIONS, **common)
+            functions=functions, math_functions=py_printer.MATH_FUNCTIONS, ikm=ikm, **common)
     return files

@@ -19,8 +19,13 @@ def propagate(prog: Program) -> Program:
     subs: dict[sp.Symbol, sp.Expr] = {}
     seen: dict[sp.Expr, sp.Symbol] = {}
     kept = []
+    guards = set(prog.guards)
     for sym, expr in prog.assignments:
         e = expr.xreplace(subs) if subs else expr
+        if sym in guards:
+            seen.setdefault(e, sym)
+            kept.append((sym, e))
+            continue
         if is_trivial(e):
             subs[sym] = e
             continue
@@ -41,7 +46,7 @@ def propagate(prog: Program) -> Program:
 def dead_code(prog: Program) -> Program:
     """Keep only the assignments that the outputs need."""
     out = prog.copy()
-    needed: set[sp.Symbol] = set()
+    needed: set[sp.Symbol] = set(prog.guards)
     for o in prog.outputs:
         for e in o.exprs:
             needed |= e.free_symbols
@@ -99,7 +104,7 @@ def inline_single_use(prog: Program, candidates: set[sp.Symbol]) -> Program:
     for e in [e for _, e in prog.assignments] + [e for o in prog.outputs for e in o.exprs]:
         for s in e.free_symbols & candidates:
             uses[s] = uses.get(s, 0) + 1
-    inline = {s for s in candidates if uses.get(s, 0) == 1}
+    inline = {s for s in candidates if uses.get(s, 0) == 1} - set(prog.guards)
     if not inline:
         return prog
     out = prog.copy()

@@ -50,6 +50,9 @@ class Program:
     outputs: list[Output] = field(default_factory=list)
     assignments: list[tuple[sp.Symbol, sp.Expr]] = field(default_factory=list)
     constants: dict[sp.Symbol, float] = field(default_factory=dict)  # named numeric constants
+    # symbols that must not vanish (denominators): the generated function checks each one
+    # right after computing it and returns a "singular" status instead of dividing by zero
+    guards: list[sp.Symbol] = field(default_factory=list)
     _by_expr: dict[sp.Expr, sp.Symbol] = field(default_factory=dict, repr=False)
     _names: set[str] = field(default_factory=set, repr=False)
 
@@ -82,6 +85,16 @@ class Program:
         self._by_expr[expr] = sym
         return sym
 
+    def guard(self, base: str, expr: sp.Expr) -> sp.Symbol:
+        """Name ``expr`` as a denominator that the generated code checks against zero."""
+        sym = self.assign(base, expr)
+        if not sym.is_Symbol:
+            sym = self.fresh(base)
+            self.assignments.append((sym, expr))
+        if sym not in self.guards:
+            self.guards.append(sym)
+        return sym
+
     def assign_matrix(self, names: list[list[str]], m: sp.Matrix) -> sp.Matrix:
         return sp.Matrix(m.rows, m.cols, lambda i, k: self.assign(names[i][k], m[i, k]))
 
@@ -106,6 +119,7 @@ class Program:
             outputs=[Output(o.name, o.shape, list(o.exprs), o.doc) for o in self.outputs],
             assignments=list(self.assignments),
             constants=dict(self.constants),
+            guards=list(self.guards),
             _by_expr=dict(self._by_expr),
             _names=set(self._names),
         )

@@ -652,3 +652,123 @@ void lwr4_acceleration(const double q[7], const double qd[7], const double qdd[7
     A[4] = WP71*sy07 + WP72*ny07 + WP73*ny06;
     A[5] = WP71*sz07 + WP72*nz07 + WP73*nz06;
 }
+
+/* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */
+static void lwr4_sym_eigenvalues(int k, double *a, double *eig)
+{
+    for (int sweep = 0; sweep < 50; ++sweep) {
+        double off = 0.0, diag = 0.0;
+        for (int i = 0; i < k; ++i) {
+            diag += a[i * k + i] * a[i * k + i];
+            for (int j = i + 1; j < k; ++j) off += a[i * k + j] * a[i * k + j];
+        }
+        if (off <= 1e-32 * diag || off == 0.0) break;
+        for (int p = 0; p < k; ++p) {
+            for (int q = p + 1; q < k; ++q) {
+                const double apq = a[p * k + q];
+                if (apq == 0.0) continue;
+                const double theta = (a[q * k + q] - a[p * k + p]) / (2.0 * apq);
+                const double t = (theta >= 0.0 ? 1.0 : -1.0)
+                                 / (fabs(theta) + sqrt(theta * theta + 1.0));
+                const double c = 1.0 / sqrt(t * t + 1.0), s = t * c;
+                for (int r = 0; r < k; ++r) {
+                    const double arp = a[r * k + p], arq = a[r * k + q];
+                    a[r * k + p] = c * arp - s * arq;
+                    a[r * k + q] = s * arp + c * arq;
+                }
+                for (int r = 0; r < k; ++r) {
+                    const double apr = a[p * k + r], aqr = a[q * k + r];
+                    a[p * k + r] = c * apr - s * aqr;
+                    a[q * k + r] = s * apr + c * aqr;
+                }
+            }
+        }
+    }
+    for (int i = 0; i < k; ++i) eig[i] = a[i * k + i];
+}
+
+/* Solves (symmetric positive definite k x k) g x = b by Cholesky; g is destroyed.
+ * Returns 0, or 1 if g is not positive definite. */
+static int lwr4_cholesky_solve(int k, double *g, const double *b, double *x)
+{
+    for (int j = 0; j < k; ++j) {
+        double d = g[j * k + j];
+        for (int m = 0; m < j; ++m) d -= g[j * k + m] * g[j * k + m];
+        if (!(d > 0.0)) return 1;
+        d = sqrt(d);
+        g[j * k + j] = d;
+        for (int i = j + 1; i < k; ++i) {
+            double v = g[i * k + j];
+            for (int m = 0; m < j; ++m) v -= g[i * k + m] * g[j * k + m];
+            g[i * k + j] = v / d;
+        }
+    }
+    for (int i = 0; i < k; ++i) {
+        double v = b[i];
+        for (int m = 0; m < i; ++m) v -= g[i * k + m] * x[m];
+        x[i] = v / g[i * k + i];
+    }
+    for (int i = k - 1; i >= 0; --i) {
+        double v = x[i];
+        for (int m = i + 1; m < k; ++m) v -= g[m * k + i] * x[m];
+        x[i] = v / g[i * k + i];
+    }
+    return 0;
+}
+
+int lwr4_ikm(const double q[7], const double xdot[6], const double z[7], double qdot[7], double info[2])
+{
+    double J[42], G[36], E[36], eig[6], rhs[6];
+    int status = 0;
+    for (int i = 0; i < 6; ++i)
+        if (!isfinite(xdot[i])) status = 2;
+    for (int i = 0; i < 7; ++i)
+        if (!isfinite(q[i]) || !isfinite(z[i])) status = 2;
+    if (status == 2) {
+        for (int i = 0; i < 7; ++i) qdot[i] = 0.0;
+        info[0] = info[1] = 0.0;
+        return 2;
+    }
+    lwr4_jacobian(q, J);
+    /* G = J J^T (6 x 6) */
+    for (int r = 0; r < 6; ++r)
+        for (int c = 0; c < 6; ++c) {
+            double v = 0.0;
+            for (int m = 0; m < 7; ++m) v += J[r * 7 + m] * J[c * 7 + m];
+            G[r * 6 + c] = v;
+            E[r * 6 + c] = v;
+        }
+    lwr4_sym_eigenvalues(6, E, eig);
+    double emin = eig[0], det = 1.0;
+    for (int i = 0; i < 6; ++i) {
+        if (eig[i] < emin) emin = eig[i];
+        det *= eig[i] > 0.0 ? eig[i] : 0.0;
+    }
+    const double smin = emin > 0.0 ? sqrt(emin) : 0.0;
+    info[0] = smin;
+    info[1] = sqrt(det);
+    double lambda2 = 0.0;
+    if (smin < LWR4_IKM_EPS) {
+        const double ratio = smin / LWR4_IKM_EPS;
+        lambda2 = (1.0 - ratio * ratio) * LWR4_IKM_LAMBDA_MAX * LWR4_IKM_LAMBDA_MAX;
+        status = 1;
+    }
+    for (int i = 0; i < 6; ++i) G[i * 6 + i] += lambda2;
+    /* qdot = J^T (J J^T + lambda^2 I)^-1 (xdot - J z) + z   (eqs. [38], [39]) */
+    for (int r = 0; r < 6; ++r) {
+        double v = xdot[r];
+        for (int m = 0; m < 7; ++m) v -= J[r * 7 + m] * z[m];
+        rhs[r] = v;
+    }
+    double y[6];
+    if (lwr4_cholesky_solve(6, G, rhs, y) != 0) {
+        for (int i = 0; i < 7; ++i) qdot[i] = 0.0;
+        return 2;
+    }
+    for (int m = 0; m < 7; ++m) {
+        double v = z[m];
+        for (int r = 0; r < 6; ++r) v += J[r * 7 + m] * y[r];
+        qdot[m] = v;
+    }
+    return status;
+}

@@ -32,6 +32,21 @@ extern "C" {
 /** Number of joint variables (length of q). */
 #define LWR4_NQ 7
 
+/** Threshold below which a denominator counts as zero: functions that divide return 1
+ * (singular) and zero their outputs instead. Define before including to change it. */
+#ifndef LWR4_SINGULAR_EPS
+#define LWR4_SINGULAR_EPS 1e-12
+#endif
+
+/** lwr4_ikm: damping starts when the smallest singular value of J is below
+ * IKM_EPS; the damping factor reaches IKM_LAMBDA_MAX at the singularity. */
+#ifndef LWR4_IKM_EPS
+#define LWR4_IKM_EPS 1e-2
+#endif
+#ifndef LWR4_IKM_LAMBDA_MAX
+#define LWR4_IKM_LAMBDA_MAX 0.1
+#endif
+
 /**
  * lwr4_dgm: Direct geometric model: the pose 0T7 of frame 7 in frame 0.
  *
@@ -95,6 +110,26 @@ void lwr4_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6]);
  * Cost: 169 mul, 100 add, 0 div, 14 fn.
  */
 void lwr4_acceleration(const double q[7], const double qd[7], const double qdd[7], double A[6]);
+
+/**
+ * lwr4_ikm: inverse kinematic model, numeric. Joint velocities qdot for the
+ * velocity xdot = [V; w] of frame 7 in frame 0 (the rows of lwr4_jacobian).
+ * Regular 6-joint case: J qdot = xdot by LU with partial pivoting. Near a singularity
+ * (smallest singular value of J below LWR4_IKM_EPS) or for n != 6: damped least squares
+ * qdot = J^T (J J^T + l^2 I)^-1 xdot (eq. [38]), l^2 = (1 - (smin/eps)^2) lambda_max^2.
+ * Redundant robot: z adds the null-space term of eq. [39] (z = alpha grad(phi) gives
+ * eq. [40]): qdot = J+ xdot + (I - J+ J) z.
+ *
+ * in  q[7]: joint variables
+ * in  xdot[6]: [Vx Vy Vz wx wy wz] wanted for frame 7, in frame 0
+ * in  z[7]: joint velocity projected on the null space of J (eq. [39]); alpha grad(phi) gives eq. [40]
+ * out qdot[7]: joint velocities
+ * out info[2]: [smallest singular value of J, manipulability sqrt(det(J J^T))]
+ *
+ * Returns 0 (regular), 1 (damped near a singularity: qdot is the damped least-squares
+ * solution) or 2 (non-finite input: qdot is zero). Never NaN or Inf for finite inputs.
+ */
+int lwr4_ikm(const double q[7], const double xdot[6], const double z[7], double qdot[7], double info[2]);
 
 #ifdef __cplusplus
 }

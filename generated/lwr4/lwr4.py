@@ -24,6 +24,14 @@ from math import sin, cos, sqrt, atan2, copysign  # noqa: F401
 import numpy as np
 
 NQ = 7
+SINGULAR_EPS = 1e-12  # a denominator below this raises Singular
+IKM_EPS = 1e-2  # ikm: damping starts when the smallest singular value of J is below this
+IKM_LAMBDA_MAX = 0.1  # ikm: damping factor at the singularity
+
+
+class Singular(ArithmeticError):
+    """The configuration is singular for the function called (a denominator vanishes)."""
+
 RL3 = 0.4
 RL5 = 0.39
 
@@ -522,3 +530,37 @@ def acceleration(q, qd, qdd):
     nz07 = C7*nz05 - S7*sz06
     A = np.array([VP62*nx06 + VP71*sx07 + VP72*nx07, VP62*ny06 + VP71*sy07 + VP72*ny07, VP62*nz06 + VP71*sz07 + VP72*nz07, WP71*sx07 + WP72*nx07 + WP73*nx06, WP71*sy07 + WP72*ny07 + WP73*ny06, WP71*sz07 + WP72*nz07 + WP73*nz06]).reshape(6)
     return A
+
+
+def ikm(q, xdot, z, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
+    """Inverse kinematic model, numeric: joint velocities for the velocity [V; w] of frame
+    7 in frame 0 (the rows of jacobian()).
+
+    Regular 6-joint case: J qdot = xdot solved directly. Near a singularity (smallest
+    singular value of J below eps) or for n != 6: damped least squares
+    qdot = J^T (J J^T + l^2 I)^-1 xdot (eq. [38]), l^2 = (1 - (smin/eps)^2) lambda_max^2.
+    Redundant robot: z adds the null-space term of eq. [39] (z = alpha grad(phi) for eq. [40]):
+    qdot = J+ xdot + (I - J+ J) z.
+
+    Returns (qdot, status, info): status 0 regular, 1 damped near a singularity,
+    2 invalid input (non-finite); info = (smallest singular value, manipulability
+    sqrt(det(J J^T))).
+    """
+    q = np.asarray(q, dtype=float)
+    xdot = np.asarray(xdot, dtype=float)
+    n = 7
+    z = np.asarray(z, dtype=float)
+    bad = not (np.all(np.isfinite(q)) and np.all(np.isfinite(xdot)) and np.all(np.isfinite(z)))
+    if bad:
+        return np.zeros(n), 2, np.zeros(2)
+    J = np.reshape(jacobian(q), (6, n))
+    sv = np.linalg.svd(J, compute_uv=False)
+    smin = float(sv[-1]) if n >= 6 else float(sv[n - 1])
+    info = np.array([smin, float(np.prod(sv[: min(n, 6)]))])
+    status = 0
+    lam2 = 0.0
+    if smin < eps:
+        lam2 = (1.0 - (smin / eps) ** 2) * lambda_max**2
+        status = 1
+    y = np.linalg.solve(J @ J.T + lam2 * np.eye(6), xdot - J @ z)
+    return J.T @ y + z, status, info

@@ -254,3 +254,117 @@ void planar3r_acceleration(const double q[3], const double qd[3], const double q
     A[4] = 0;
     A[5] = WP33;
 }
+
+/* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */
+static void planar3r_sym_eigenvalues(int k, double *a, double *eig)
+{
+    for (int sweep = 0; sweep < 50; ++sweep) {
+        double off = 0.0, diag = 0.0;
+        for (int i = 0; i < k; ++i) {
+            diag += a[i * k + i] * a[i * k + i];
+            for (int j = i + 1; j < k; ++j) off += a[i * k + j] * a[i * k + j];
+        }
+        if (off <= 1e-32 * diag || off == 0.0) break;
+        for (int p = 0; p < k; ++p) {
+            for (int q = p + 1; q < k; ++q) {
+                const double apq = a[p * k + q];
+                if (apq == 0.0) continue;
+                const double theta = (a[q * k + q] - a[p * k + p]) / (2.0 * apq);
+                const double t = (theta >= 0.0 ? 1.0 : -1.0)
+                                 / (fabs(theta) + sqrt(theta * theta + 1.0));
+                const double c = 1.0 / sqrt(t * t + 1.0), s = t * c;
+                for (int r = 0; r < k; ++r) {
+                    const double arp = a[r * k + p], arq = a[r * k + q];
+                    a[r * k + p] = c * arp - s * arq;
+                    a[r * k + q] = s * arp + c * arq;
+                }
+                for (int r = 0; r < k; ++r) {
+                    const double apr = a[p * k + r], aqr = a[q * k + r];
+                    a[p * k + r] = c * apr - s * aqr;
+                    a[q * k + r] = s * apr + c * aqr;
+                }
+            }
+        }
+    }
+    for (int i = 0; i < k; ++i) eig[i] = a[i * k + i];
+}
+
+/* Solves (symmetric positive definite k x k) g x = b by Cholesky; g is destroyed.
+ * Returns 0, or 1 if g is not positive definite. */
+static int planar3r_cholesky_solve(int k, double *g, const double *b, double *x)
+{
+    for (int j = 0; j < k; ++j) {
+        double d = g[j * k + j];
+        for (int m = 0; m < j; ++m) d -= g[j * k + m] * g[j * k + m];
+        if (!(d > 0.0)) return 1;
+        d = sqrt(d);
+        g[j * k + j] = d;
+        for (int i = j + 1; i < k; ++i) {
+            double v = g[i * k + j];
+            for (int m = 0; m < j; ++m) v -= g[i * k + m] * g[j * k + m];
+            g[i * k + j] = v / d;
+        }
+    }
+    for (int i = 0; i < k; ++i) {
+        double v = b[i];
+        for (int m = 0; m < i; ++m) v -= g[i * k + m] * x[m];
+        x[i] = v / g[i * k + i];
+    }
+    for (int i = k - 1; i >= 0; --i) {
+        double v = x[i];
+        for (int m = i + 1; m < k; ++m) v -= g[m * k + i] * x[m];
+        x[i] = v / g[i * k + i];
+    }
+    return 0;
+}
+
+int planar3r_ikm(const double q[3], const double xdot[6], const double geom[3], double qdot[3], double info[2])
+{
+    double J[18], G[9], E[9], eig[3], rhs[3];
+    int status = 0;
+    for (int i = 0; i < 6; ++i)
+        if (!isfinite(xdot[i])) status = 2;
+    for (int i = 0; i < 3; ++i)
+        if (!isfinite(q[i])) status = 2;
+    if (status == 2) {
+        for (int i = 0; i < 3; ++i) qdot[i] = 0.0;
+        info[0] = info[1] = 0.0;
+        return 2;
+    }
+    planar3r_jacobian(q, geom, J);
+    /* G = J^T J (3 x 3) */
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) {
+            double v = 0.0;
+            for (int m = 0; m < 6; ++m) v += J[m * 3 + r] * J[m * 3 + c];
+            G[r * 3 + c] = v;
+            E[r * 3 + c] = v;
+        }
+    planar3r_sym_eigenvalues(3, E, eig);
+    double emin = eig[0], det = 1.0;
+    for (int i = 0; i < 3; ++i) {
+        if (eig[i] < emin) emin = eig[i];
+        det *= eig[i] > 0.0 ? eig[i] : 0.0;
+    }
+    const double smin = emin > 0.0 ? sqrt(emin) : 0.0;
+    info[0] = smin;
+    info[1] = sqrt(det);
+    double lambda2 = 0.0;
+    if (smin < PLANAR3R_IKM_EPS) {
+        const double ratio = smin / PLANAR3R_IKM_EPS;
+        lambda2 = (1.0 - ratio * ratio) * PLANAR3R_IKM_LAMBDA_MAX * PLANAR3R_IKM_LAMBDA_MAX;
+        status = 1;
+    }
+    for (int i = 0; i < 3; ++i) G[i * 3 + i] += lambda2;
+    /* qdot = (J^T J + lambda^2 I)^-1 J^T xdot   (least squares, n < 6) */
+    for (int m = 0; m < 3; ++m) {
+        double v = 0.0;
+        for (int r = 0; r < 6; ++r) v += J[r * 3 + m] * xdot[r];
+        rhs[m] = v;
+    }
+    if (planar3r_cholesky_solve(3, G, rhs, qdot) != 0) {
+        for (int i = 0; i < 3; ++i) qdot[i] = 0.0;
+        return 2;
+    }
+    return status;
+}

@@ -32,6 +32,21 @@ extern "C" {
 #define PLANAR3R_GEOM_L2 1
 #define PLANAR3R_GEOM_L3 2
 
+/** Threshold below which a denominator counts as zero: functions that divide return 1
+ * (singular) and zero their outputs instead. Define before including to change it. */
+#ifndef PLANAR3R_SINGULAR_EPS
+#define PLANAR3R_SINGULAR_EPS 1e-12
+#endif
+
+/** planar3r_ikm: damping starts when the smallest singular value of J is below
+ * IKM_EPS; the damping factor reaches IKM_LAMBDA_MAX at the singularity. */
+#ifndef PLANAR3R_IKM_EPS
+#define PLANAR3R_IKM_EPS 1e-2
+#endif
+#ifndef PLANAR3R_IKM_LAMBDA_MAX
+#define PLANAR3R_IKM_LAMBDA_MAX 0.1
+#endif
+
 /**
  * planar3r_dgm: Direct geometric model: the pose Z 0T3 E of frame 3 (tool frame E) in frame 0.
  *
@@ -112,6 +127,24 @@ void planar3r_jdot_qdot(const double q[3], const double qd[3], const double geom
  * Cost: 19 mul, 13 add, 0 div, 6 fn.
  */
 void planar3r_acceleration(const double q[3], const double qd[3], const double qdd[3], const double geom[3], double A[6]);
+
+/**
+ * planar3r_ikm: inverse kinematic model, numeric. Joint velocities qdot for the
+ * velocity xdot = [V; w] of frame 3 in frame 0 (the rows of planar3r_jacobian).
+ * Regular 6-joint case: J qdot = xdot by LU with partial pivoting. Near a singularity
+ * (smallest singular value of J below PLANAR3R_IKM_EPS) or for n != 6: damped least squares
+ * qdot = J^T (J J^T + l^2 I)^-1 xdot (eq. [38]), l^2 = (1 - (smin/eps)^2) lambda_max^2.
+ *
+ * in  q[3]: joint variables
+ * in  xdot[6]: [Vx Vy Vz wx wy wz] wanted for frame 3, in frame 0
+ * in  geom[3]: symbolic geometric parameters
+ * out qdot[3]: joint velocities
+ * out info[2]: [smallest singular value of J, manipulability sqrt(det(J J^T))]
+ *
+ * Returns 0 (regular), 1 (damped near a singularity: qdot is the damped least-squares
+ * solution) or 2 (non-finite input: qdot is zero). Never NaN or Inf for finite inputs.
+ */
+int planar3r_ikm(const double q[3], const double xdot[6], const double geom[3], double qdot[3], double info[2]);
 
 #ifdef __cplusplus
 }

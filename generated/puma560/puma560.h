@@ -29,6 +29,21 @@ extern "C" {
 /** Number of joint variables (length of q). */
 #define PUMA560_NQ 6
 
+/** Threshold below which a denominator counts as zero: functions that divide return 1
+ * (singular) and zero their outputs instead. Define before including to change it. */
+#ifndef PUMA560_SINGULAR_EPS
+#define PUMA560_SINGULAR_EPS 1e-12
+#endif
+
+/** puma560_ikm: damping starts when the smallest singular value of J is below
+ * IKM_EPS; the damping factor reaches IKM_LAMBDA_MAX at the singularity. */
+#ifndef PUMA560_IKM_EPS
+#define PUMA560_IKM_EPS 1e-2
+#endif
+#ifndef PUMA560_IKM_LAMBDA_MAX
+#define PUMA560_IKM_LAMBDA_MAX 0.1
+#endif
+
 /**
  * puma560_dgm: Direct geometric model: the pose 0T6 of frame 6 in frame 0.
  *
@@ -92,6 +107,47 @@ void puma560_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
  * Cost: 145 mul, 94 add, 0 div, 14 fn.
  */
 void puma560_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6]);
+
+/**
+ * puma560_ijacobian: Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0.
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * out Jinv[36]: (0J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
+ *
+ * Cost: 144 mul, 77 add, 2 div, 10 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * PUMA560_SINGULAR_EPS); the outputs are then all zero.
+ */
+int puma560_ijacobian(const double q[6], double Jinv[36]);
+
+/**
+ * puma560_ijacobian_3: Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3.
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * out Jinv[36]: (3J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
+ *
+ * Cost: 85 mul, 44 add, 2 div, 8 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * PUMA560_SINGULAR_EPS); the outputs are then all zero.
+ */
+int puma560_ijacobian_3(const double q[6], double Jinv[36]);
+
+/**
+ * puma560_ikm: inverse kinematic model, numeric. Joint velocities qdot for the
+ * velocity xdot = [V; w] of frame 6 in frame 0 (the rows of puma560_jacobian).
+ * Regular 6-joint case: J qdot = xdot by LU with partial pivoting. Near a singularity
+ * (smallest singular value of J below PUMA560_IKM_EPS) or for n != 6: damped least squares
+ * qdot = J^T (J J^T + l^2 I)^-1 xdot (eq. [38]), l^2 = (1 - (smin/eps)^2) lambda_max^2.
+ *
+ * in  q[6]: joint variables
+ * in  xdot[6]: [Vx Vy Vz wx wy wz] wanted for frame 6, in frame 0
+ * out qdot[6]: joint velocities
+ * out info[2]: [smallest singular value of J, manipulability sqrt(det(J J^T))]
+ *
+ * Returns 0 (regular), 1 (damped near a singularity: qdot is the damped least-squares
+ * solution) or 2 (non-finite input: qdot is zero). Never NaN or Inf for finite inputs.
+ */
+int puma560_ikm(const double q[6], const double xdot[6], double qdot[6], double info[2]);
 
 #ifdef __cplusplus
 }

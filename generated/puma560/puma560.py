@@ -23,6 +23,14 @@ from math import sin, cos, sqrt, atan2, copysign  # noqa: F401
 import numpy as np
 
 NQ = 6
+SINGULAR_EPS = 1e-12  # a denominator below this raises Singular
+IKM_EPS = 1e-2  # ikm: damping starts when the smallest singular value of J is below this
+IKM_LAMBDA_MAX = 0.1  # ikm: damping factor at the singularity
+
+
+class Singular(ArithmeticError):
+    """The configuration is singular for the function called (a denominator vanishes)."""
+
 
 
 def dgm(q):
@@ -457,3 +465,164 @@ def acceleration(q, qd, qdd):
     nz06 = C6*nz04 - S6*sz05
     A = np.array([VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP61*sx06 + WP62*nx06 - WP63*nx05, WP61*sy06 + WP62*ny06 - WP63*ny05, WP61*sz06 + WP62*nz06 - WP63*nz05]).reshape(6)
     return A
+
+
+def ijacobian(q):
+    """Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0.
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+    Returns Jinv (36 values): (0J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
+
+    Cost: 144 mul, 77 add, 2 div, 10 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+    """
+    t1 = q[1] + q[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    if not abs(S5) > SINGULAR_EPS:
+        raise Singular("ijacobian: S5 = sin(q5) vanishes")
+    C5 = cos(q[4])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S23 = sin(t1)
+    C23 = cos(t1)
+    t3 = C23*C3
+    t5 = S23*S3
+    t6 = S3*t3
+    t7 = S3*S3
+    t8 = S23*t7
+    DJ1 = -0.002196927415030131*C23*S3 - 0.9969983837450938*C23*t7 + 0.9969983837450938*C23 + 0.9969983837450938*C3*S23*S3 + 1.0*C3*S23 - 0.046871392288155164*t3 + 0.04687139228815517*t5 + 0.04673070235517294*t6 + 0.04673070235517294*t8
+    if not abs(DJ1) > SINGULAR_EPS:
+        raise Singular("ijacobian: DJ1 = -0.00219692741503013*C23*S3 - 0.996998383745094*C23*t7 + 0.996998383745094*C23 + 0.996998383745094*C3*S23*S3 + 1.0*C3*S23 - 0.0468713922881552*t3 + 0.0468713922881552*t5 + 0.0467307023551729*t6 + 0.0467307023551729*t8 vanishes")
+    V1 = 1.0/DJ1
+    t9 = 2.3089355806972987*C3
+    t10 = 0.10822302537094242*S3
+    AI13 = V1*(t10 + t9)
+    AI21 = V1*(-0.00508783560683217*C23 + 0.1085488473556164*S23 + 0.10822302537094243*t3 + 0.10822302537094243*t5)
+    t11 = C23*t9 + 2.3158869847151458*S23
+    AI22 = V1*(-0.10854884735561642*C23 + t11 + 2.3089355806972987*t5)
+    t12 = 0.03761990761504969*C23
+    t13 = 0.8026198023683754*S23
+    AI23 = V1*(t12 - t13)
+    AI31 = V1*(-2.302005042126746*C23*t7 + 2.307092877733578*C23 + 2.302005042126746*C3*S23*S3 + 2.3089355806972987*C3*S23 - S23*t10 - 0.10854884735561639*S23 - 0.21644605074188483*t3)
+    AI32 = V1*(0.10822302537094242*C23*S3 + 0.10854884735561639*C23 - t11 - 4.617871161394597*t5 - 2.302005042126746*t6 - 2.302005042126746*t8)
+    AI33 = V1*(-t12 + t13 + 0.8002106457230769*t3 + 0.8002106457230769*t5)
+    V2 = 1.0/S5
+    t14 = C4*V2
+    CI11 = -C5*t14
+    t15 = S4*V2
+    CI13 = -C5*t15
+    BI11 = -AI21*CI13 - AI31*CI13
+    BI12 = -AI22*CI13 - AI32*CI13
+    t16 = C23 - CI11*S23
+    BI13 = -AI13*t16 - AI23*CI13 - AI33*CI13
+    BI21 = -AI21*C4 - AI31*C4
+    BI22 = -AI22*C4 - AI32*C4
+    t17 = S23*S4
+    BI23 = -AI13*t17 - AI23*C4 - AI33*C4
+    BI31 = -AI21*t15 - AI31*t15
+    BI32 = -AI22*t15 - AI32*t15
+    BI33 = AI13*S23*t14 - AI23*t15 - AI33*t15
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    Jinv = np.array([-AI13*S1, AI13*C1, 0, 0, 0, 0, AI21*sx03 + AI22*nx03 - AI23*S1, AI21*sy03 + AI22*ny03 + AI23*C1, -AI21*S23 - AI22*C23, 0, 0, 0, AI31*sx03 + AI32*nx03 - AI33*S1, AI31*sy03 + AI32*ny03 + AI33*C1, -AI31*S23 - AI32*C23, 0, 0, 0, BI11*sx03 + BI12*nx03 - BI13*S1, BI11*sy03 + BI12*ny03 + BI13*C1, -BI11*S23 - BI12*C23, CI11*sx03 - CI13*S1 - nx03, C1*CI13 + CI11*sy03 - ny03, t16, BI21*sx03 + BI22*nx03 - BI23*S1, BI21*sy03 + BI22*ny03 + BI23*C1, -BI21*S23 - BI22*C23, -C4*S1 - S4*sx03, C1*C4 - S4*sy03, t17, BI31*sx03 + BI32*nx03 - BI33*S1, BI31*sy03 + BI32*ny03 + BI33*C1, -BI31*S23 - BI32*C23, -S1*t15 + sx03*t14, C1*t15 + sy03*t14, -S23*t14]).reshape(6, 6)
+    return Jinv
+
+
+def ijacobian_3(q):
+    """Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3.
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+    Returns Jinv (36 values): (3J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
+
+    Cost: 85 mul, 44 add, 2 div, 8 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+    """
+    t1 = q[1] + q[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    if not abs(S5) > SINGULAR_EPS:
+        raise Singular("ijacobian_3: S5 = sin(q5) vanishes")
+    C5 = cos(q[4])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    S23 = sin(t1)
+    C23 = cos(t1)
+    t3 = C23*C3
+    t5 = S23*S3
+    t6 = S3*t3
+    t7 = S3*S3
+    t8 = S23*t7
+    DJ1 = -0.002196927415030131*C23*S3 - 0.9969983837450938*C23*t7 + 0.9969983837450938*C23 + 0.9969983837450938*C3*S23*S3 + 1.0*C3*S23 - 0.046871392288155164*t3 + 0.04687139228815517*t5 + 0.04673070235517294*t6 + 0.04673070235517294*t8
+    if not abs(DJ1) > SINGULAR_EPS:
+        raise Singular("ijacobian_3: DJ1 = -0.00219692741503013*C23*S3 - 0.996998383745094*C23*t7 + 0.996998383745094*C23 + 0.996998383745094*C3*S23*S3 + 1.0*C3*S23 - 0.0468713922881552*t3 + 0.0468713922881552*t5 + 0.0467307023551729*t6 + 0.0467307023551729*t8 vanishes")
+    V1 = 1.0/DJ1
+    t9 = 2.3089355806972987*C3
+    t10 = 0.10822302537094242*S3
+    AI13 = V1*(t10 + t9)
+    AI21 = V1*(-0.00508783560683217*C23 + 0.1085488473556164*S23 + 0.10822302537094243*t3 + 0.10822302537094243*t5)
+    t11 = C23*t9 + 2.3158869847151458*S23
+    AI22 = V1*(-0.10854884735561642*C23 + t11 + 2.3089355806972987*t5)
+    t12 = 0.03761990761504969*C23
+    t13 = 0.8026198023683754*S23
+    AI23 = V1*(t12 - t13)
+    AI31 = V1*(-2.302005042126746*C23*t7 + 2.307092877733578*C23 + 2.302005042126746*C3*S23*S3 + 2.3089355806972987*C3*S23 - S23*t10 - 0.10854884735561639*S23 - 0.21644605074188483*t3)
+    AI32 = V1*(0.10822302537094242*C23*S3 + 0.10854884735561639*C23 - t11 - 4.617871161394597*t5 - 2.302005042126746*t6 - 2.302005042126746*t8)
+    AI33 = V1*(-t12 + t13 + 0.8002106457230769*t3 + 0.8002106457230769*t5)
+    V2 = 1.0/S5
+    t14 = C4*V2
+    CI11 = -C5*t14
+    t15 = S4*V2
+    CI13 = -C5*t15
+    BI11 = -AI21*CI13 - AI31*CI13
+    BI12 = -AI22*CI13 - AI32*CI13
+    BI13 = AI13*(-C23 + CI11*S23) - AI23*CI13 - AI33*CI13
+    BI21 = -AI21*C4 - AI31*C4
+    BI22 = -AI22*C4 - AI32*C4
+    BI23 = -AI13*S23*S4 - AI23*C4 - AI33*C4
+    BI31 = -AI21*t15 - AI31*t15
+    BI32 = -AI22*t15 - AI32*t15
+    BI33 = AI13*S23*t14 - AI23*t15 - AI33*t15
+    Jinv = np.array([0, 0, AI13, 0, 0, 0, AI21, AI22, AI23, 0, 0, 0, AI31, AI32, AI33, 0, 0, 0, BI11, BI12, BI13, CI11, -1, CI13, BI21, BI22, BI23, -S4, 0, C4, BI31, BI32, BI33, t14, 0, t15]).reshape(6, 6)
+    return Jinv
+
+
+def ikm(q, xdot, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
+    """Inverse kinematic model, numeric: joint velocities for the velocity [V; w] of frame
+    6 in frame 0 (the rows of jacobian()).
+
+    Regular 6-joint case: J qdot = xdot solved directly. Near a singularity (smallest
+    singular value of J below eps) or for n != 6: damped least squares
+    qdot = J^T (J J^T + l^2 I)^-1 xdot (eq. [38]), l^2 = (1 - (smin/eps)^2) lambda_max^2.
+
+    Returns (qdot, status, info): status 0 regular, 1 damped near a singularity,
+    2 invalid input (non-finite); info = (smallest singular value, manipulability
+    sqrt(det(J J^T))).
+    """
+    q = np.asarray(q, dtype=float)
+    xdot = np.asarray(xdot, dtype=float)
+    n = 6
+    bad = not (np.all(np.isfinite(q)) and np.all(np.isfinite(xdot)))
+    if bad:
+        return np.zeros(n), 2, np.zeros(2)
+    J = np.reshape(jacobian(q), (6, n))
+    sv = np.linalg.svd(J, compute_uv=False)
+    smin = float(sv[-1]) if n >= 6 else float(sv[n - 1])
+    info = np.array([smin, float(np.prod(sv[: min(n, 6)]))])
+    status = 0
+    lam2 = 0.0
+    if smin < eps:
+        lam2 = (1.0 - (smin / eps) ** 2) * lambda_max**2
+        status = 1
+    if status == 0:
+        return np.linalg.solve(J, xdot), 0, info
+    y = np.linalg.solve(J @ J.T + lam2 * np.eye(6), xdot)
+    return J.T @ y, status, info

@@ -23,6 +23,14 @@ from math import sin, cos, sqrt, atan2, copysign  # noqa: F401
 import numpy as np
 
 NQ = 6
+SINGULAR_EPS = 1e-12  # a denominator below this raises Singular
+IKM_EPS = 1e-2  # ikm: damping starts when the smallest singular value of J is below this
+IKM_LAMBDA_MAX = 0.1  # ikm: damping factor at the singularity
+
+
+class Singular(ArithmeticError):
+    """The configuration is singular for the function called (a denominator vanishes)."""
+
 D3 = 0.45
 RL4 = 0.45
 
@@ -429,3 +437,148 @@ def acceleration(q, qd, qdd):
     nz06 = C6*nz04 - S6*sz05
     A = np.array([VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP61*sx06 + WP62*nx06 + WP63*nx05, WP61*sy06 + WP62*ny06 + WP63*ny05, WP61*sz06 + WP62*nz06 + WP63*nz05]).reshape(6)
     return A
+
+
+def ijacobian(q):
+    """Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0.
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+    Returns Jinv (36 values): (0J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
+
+    Cost: 78 mul, 34 add, 5 div, 10 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+    """
+    t1 = q[1] + q[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    if not abs(S5) > SINGULAR_EPS:
+        raise Singular("ijacobian: S5 = sin(q5) vanishes")
+    C5 = cos(q[4])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    if not abs(C3) > SINGULAR_EPS:
+        raise Singular("ijacobian: C3 = cos(q3) vanishes")
+    V3 = 1.0/D3
+    V4 = 1.0/RL4
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S23 = sin(t1)
+    C23 = cos(t1)
+    t2 = D3*S3
+    DJ1 = C23*C3*D3 - RL4*S23 + S23*t2
+    if not abs(DJ1) > SINGULAR_EPS:
+        raise Singular("ijacobian: DJ1 = C23*C3*D3 - RL4*S23 + S23*t2 vanishes")
+    V1 = 1.0/DJ1
+    V2 = 1.0/C3
+    t3 = V2*V3
+    AI32 = V4*t3*(-RL4 + t2)
+    V5 = 1.0/S5
+    t4 = C4*V5
+    CI11 = C5*t4
+    t5 = S4*V5
+    CI13 = -C5*t5
+    BI11 = CI13*V4
+    BI12 = -AI32*CI13 - CI13*t3
+    t6 = C23 + CI11*S23
+    BI13 = V1*t6
+    BI21 = C4*V4
+    BI22 = -AI32*C4 - C4*t3
+    t7 = S23*S4
+    BI23 = V1*t7
+    BI31 = V4*t5
+    BI32 = -AI32*t5 - t3*t5
+    t8 = -S23*t4
+    BI33 = V1*t8
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    Jinv = np.array([-S1*V1, C1*V1, 0, 0, 0, 0, nx03*t3, ny03*t3, C23*t3, 0, 0, 0, AI32*nx03 - V4*sx03, AI32*ny03 - V4*sy03, AI32*C23 - S23*V4, 0, 0, 0, BI11*sx03 + BI12*nx03 + BI13*S1, BI11*sy03 + BI12*ny03 - BI13*C1, BI11*S23 + BI12*C23, CI11*sx03 + CI13*S1 + nx03, -C1*CI13 + CI11*sy03 + ny03, t6, BI21*sx03 + BI22*nx03 + BI23*S1, BI21*sy03 + BI22*ny03 - BI23*C1, BI21*S23 + BI22*C23, C4*S1 + S4*sx03, -C1*C4 + S4*sy03, t7, BI31*sx03 + BI32*nx03 + BI33*S1, BI31*sy03 + BI32*ny03 - BI33*C1, BI31*S23 + BI32*C23, S1*t5 - sx03*t4, -C1*t5 - sy03*t4, t8]).reshape(6, 6)
+    return Jinv
+
+
+def ijacobian_3(q):
+    """Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3.
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+    Returns Jinv (36 values): (3J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
+
+    Cost: 26 mul, 8 add, 5 div, 8 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+    """
+    t1 = q[1] + q[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    if not abs(S5) > SINGULAR_EPS:
+        raise Singular("ijacobian_3: S5 = sin(q5) vanishes")
+    C5 = cos(q[4])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    if not abs(C3) > SINGULAR_EPS:
+        raise Singular("ijacobian_3: C3 = cos(q3) vanishes")
+    V3 = 1.0/D3
+    V4 = 1.0/RL4
+    S23 = sin(t1)
+    C23 = cos(t1)
+    t2 = D3*S3
+    DJ1 = C23*C3*D3 - RL4*S23 + S23*t2
+    if not abs(DJ1) > SINGULAR_EPS:
+        raise Singular("ijacobian_3: DJ1 = C23*C3*D3 - RL4*S23 + S23*t2 vanishes")
+    V1 = 1.0/DJ1
+    V2 = 1.0/C3
+    t3 = V2*V3
+    AI32 = V4*t3*(-RL4 + t2)
+    V5 = 1.0/S5
+    t4 = C4*V5
+    CI11 = C5*t4
+    t5 = S4*V5
+    CI13 = -C5*t5
+    BI11 = CI13*V4
+    BI12 = -AI32*CI13 - CI13*t3
+    BI13 = -V1*(-C23 - CI11*S23)
+    BI21 = C4*V4
+    BI22 = -AI32*C4 - C4*t3
+    t6 = S23*V1
+    BI23 = S4*t6
+    BI31 = V4*t5
+    BI32 = -AI32*t5 - t3*t5
+    BI33 = -t4*t6
+    Jinv = np.array([0, 0, -V1, 0, 0, 0, 0, t3, 0, 0, 0, 0, -V4, AI32, 0, 0, 0, 0, BI11, BI12, BI13, CI11, 1, CI13, BI21, BI22, BI23, S4, 0, C4, BI31, BI32, BI33, -t4, 0, t5]).reshape(6, 6)
+    return Jinv
+
+
+def ikm(q, xdot, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
+    """Inverse kinematic model, numeric: joint velocities for the velocity [V; w] of frame
+    6 in frame 0 (the rows of jacobian()).
+
+    Regular 6-joint case: J qdot = xdot solved directly. Near a singularity (smallest
+    singular value of J below eps) or for n != 6: damped least squares
+    qdot = J^T (J J^T + l^2 I)^-1 xdot (eq. [38]), l^2 = (1 - (smin/eps)^2) lambda_max^2.
+
+    Returns (qdot, status, info): status 0 regular, 1 damped near a singularity,
+    2 invalid input (non-finite); info = (smallest singular value, manipulability
+    sqrt(det(J J^T))).
+    """
+    q = np.asarray(q, dtype=float)
+    xdot = np.asarray(xdot, dtype=float)
+    n = 6
+    bad = not (np.all(np.isfinite(q)) and np.all(np.isfinite(xdot)))
+    if bad:
+        return np.zeros(n), 2, np.zeros(2)
+    J = np.reshape(jacobian(q), (6, n))
+    sv = np.linalg.svd(J, compute_uv=False)
+    smin = float(sv[-1]) if n >= 6 else float(sv[n - 1])
+    info = np.array([smin, float(np.prod(sv[: min(n, 6)]))])
+    status = 0
+    lam2 = 0.0
+    if smin < eps:
+        lam2 = (1.0 - (smin / eps) ** 2) * lambda_max**2
+        status = 1
+    if status == 0:
+        return np.linalg.solve(J, xdot), 0, info
+    y = np.linalg.solve(J @ J.T + lam2 * np.eye(6), xdot)
+    return J.T @ y, status, info

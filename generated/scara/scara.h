@@ -29,6 +29,21 @@ extern "C" {
 /** Number of joint variables (length of q). */
 #define SCARA_NQ 4
 
+/** Threshold below which a denominator counts as zero: functions that divide return 1
+ * (singular) and zero their outputs instead. Define before including to change it. */
+#ifndef SCARA_SINGULAR_EPS
+#define SCARA_SINGULAR_EPS 1e-12
+#endif
+
+/** scara_ikm: damping starts when the smallest singular value of J is below
+ * IKM_EPS; the damping factor reaches IKM_LAMBDA_MAX at the singularity. */
+#ifndef SCARA_IKM_EPS
+#define SCARA_IKM_EPS 1e-2
+#endif
+#ifndef SCARA_IKM_LAMBDA_MAX
+#define SCARA_IKM_LAMBDA_MAX 0.1
+#endif
+
 /**
  * scara_dgm: Direct geometric model: the pose 0T4 of frame 4 in frame 0.
  *
@@ -92,6 +107,23 @@ void scara_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6]);
  * Cost: 19 mul, 13 add, 0 div, 6 fn.
  */
 void scara_acceleration(const double q[4], const double qd[4], const double qdd[4], double A[6]);
+
+/**
+ * scara_ikm: inverse kinematic model, numeric. Joint velocities qdot for the
+ * velocity xdot = [V; w] of frame 4 in frame 0 (the rows of scara_jacobian).
+ * Regular 6-joint case: J qdot = xdot by LU with partial pivoting. Near a singularity
+ * (smallest singular value of J below SCARA_IKM_EPS) or for n != 6: damped least squares
+ * qdot = J^T (J J^T + l^2 I)^-1 xdot (eq. [38]), l^2 = (1 - (smin/eps)^2) lambda_max^2.
+ *
+ * in  q[4]: joint variables
+ * in  xdot[6]: [Vx Vy Vz wx wy wz] wanted for frame 4, in frame 0
+ * out qdot[4]: joint velocities
+ * out info[2]: [smallest singular value of J, manipulability sqrt(det(J J^T))]
+ *
+ * Returns 0 (regular), 1 (damped near a singularity: qdot is the damped least-squares
+ * solution) or 2 (non-finite input: qdot is zero). Never NaN or Inf for finite inputs.
+ */
+int scara_ikm(const double q[4], const double xdot[6], double qdot[4], double info[2]);
 
 #ifdef __cplusplus
 }

@@ -21,6 +21,14 @@ from math import sin, cos, sqrt, atan2, copysign  # noqa: F401
 import numpy as np
 
 NQ = 4
+SINGULAR_EPS = 1e-12  # a denominator below this raises Singular
+IKM_EPS = 1e-2  # ikm: damping starts when the smallest singular value of J is below this
+IKM_LAMBDA_MAX = 0.1  # ikm: damping factor at the singularity
+
+
+class Singular(ArithmeticError):
+    """The configuration is singular for the function called (a denominator vanishes)."""
+
 D2 = 0.4
 D3 = 0.3
 
@@ -178,3 +186,33 @@ def acceleration(q, qd, qdd):
     C124 = cos(t2)
     A = np.array([C124*VP41 - S124*VP42, C124*VP42 + S124*VP41, qdd[2], 0, 0, WP43]).reshape(6)
     return A
+
+
+def ikm(q, xdot, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
+    """Inverse kinematic model, numeric: joint velocities for the velocity [V; w] of frame
+    4 in frame 0 (the rows of jacobian()).
+
+    Regular 6-joint case: J qdot = xdot solved directly. Near a singularity (smallest
+    singular value of J below eps) or for n != 6: damped least squares
+    qdot = J^T (J J^T + l^2 I)^-1 xdot (eq. [38]), l^2 = (1 - (smin/eps)^2) lambda_max^2.
+
+    Returns (qdot, status, info): status 0 regular, 1 damped near a singularity,
+    2 invalid input (non-finite); info = (smallest singular value, manipulability
+    sqrt(det(J J^T))).
+    """
+    q = np.asarray(q, dtype=float)
+    xdot = np.asarray(xdot, dtype=float)
+    n = 4
+    bad = not (np.all(np.isfinite(q)) and np.all(np.isfinite(xdot)))
+    if bad:
+        return np.zeros(n), 2, np.zeros(2)
+    J = np.reshape(jacobian(q), (6, n))
+    sv = np.linalg.svd(J, compute_uv=False)
+    smin = float(sv[-1]) if n >= 6 else float(sv[n - 1])
+    info = np.array([smin, float(np.prod(sv[: min(n, 6)]))])
+    status = 0
+    lam2 = 0.0
+    if smin < eps:
+        lam2 = (1.0 - (smin / eps) ** 2) * lambda_max**2
+        status = 1
+    return np.linalg.solve(J.T @ J + lam2 * np.eye(n), J.T @ xdot), status, info

@@ -468,3 +468,312 @@ void stanford_acceleration(const double q[6], const double qd[6], const double q
     A[4] = WP61*sy06 + WP62*ny06 - WP63*ny05;
     A[5] = WP61*sz06 + WP62*nz06 - WP63*nz05;
 }
+
+/* Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0. Cost: 62 mul, 22 add, 3 div, 8 fn. */
+int stanford_ijacobian(const double q[6], double Jinv[36])
+{
+    const double RL2 = 0.1;
+    const double S2 = sin(q[1]);
+    if (!(fabs(S2) > STANFORD_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
+    const double C2 = cos(q[1]);
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double S5 = sin(q[4]);
+    if (!(fabs(S5) > STANFORD_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
+    const double C5 = cos(q[4]);
+    const double V2 = 1.0/q[2];
+    const double S1 = sin(q[0]);
+    const double C1 = cos(q[0]);
+    const double V1 = 1.0/S2;
+    const double AI12 = V1*V2;
+    const double AI22 = C2*RL2*V1*V2*V2;
+    const double AI32 = RL2*V2;
+    const double V3 = 1.0/S5;
+    const double t1 = C4*V3;
+    const double CI11 = -C5*t1;
+    const double t2 = S4*V3;
+    const double CI12 = -C5*t2;
+    const double BI11 = -CI12*V2;
+    const double t3 = C2 - CI11*S2;
+    const double BI12 = -AI12*t3 - AI22*CI12;
+    const double BI21 = -C4*V2;
+    const double t4 = S2*S4;
+    const double BI22 = -AI12*t4 - AI22*C4;
+    const double BI31 = -V2*t2;
+    const double t5 = S2*t1;
+    const double BI32 = AI12*t5 - AI22*t2;
+    const double sx02 = C1*C2;
+    const double nx02 = -C1*S2;
+    const double sy02 = C2*S1;
+    const double ny02 = -S1*S2;
+    Jinv[0] = -AI12*S1;
+    Jinv[1] = AI12*C1;
+    Jinv[2] = 0;
+    Jinv[3] = 0;
+    Jinv[4] = 0;
+    Jinv[5] = 0;
+    Jinv[6] = -AI22*S1 + V2*sx02;
+    Jinv[7] = AI22*C1 + V2*sy02;
+    Jinv[8] = -S2*V2;
+    Jinv[9] = 0;
+    Jinv[10] = 0;
+    Jinv[11] = 0;
+    Jinv[12] = -AI32*S1 - nx02;
+    Jinv[13] = AI32*C1 - ny02;
+    Jinv[14] = C2;
+    Jinv[15] = 0;
+    Jinv[16] = 0;
+    Jinv[17] = 0;
+    Jinv[18] = BI11*sx02 - BI12*S1;
+    Jinv[19] = BI11*sy02 + BI12*C1;
+    Jinv[20] = -BI11*S2;
+    Jinv[21] = CI11*sx02 - CI12*S1 - nx02;
+    Jinv[22] = C1*CI12 + CI11*sy02 - ny02;
+    Jinv[23] = t3;
+    Jinv[24] = BI21*sx02 - BI22*S1;
+    Jinv[25] = BI21*sy02 + BI22*C1;
+    Jinv[26] = -BI21*S2;
+    Jinv[27] = -C4*S1 - S4*sx02;
+    Jinv[28] = C1*C4 - S4*sy02;
+    Jinv[29] = t4;
+    Jinv[30] = BI31*sx02 - BI32*S1;
+    Jinv[31] = BI31*sy02 + BI32*C1;
+    Jinv[32] = -BI31*S2;
+    Jinv[33] = -S1*t2 + sx02*t1;
+    Jinv[34] = C1*t2 + sy02*t1;
+    Jinv[35] = -t5;
+    return 0;
+}
+
+/* Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3. Cost: 21 mul, 4 add, 3 div, 6 fn. */
+int stanford_ijacobian_3(const double q[6], double Jinv[36])
+{
+    const double RL2 = 0.1;
+    const double S2 = sin(q[1]);
+    if (!(fabs(S2) > STANFORD_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
+    const double C2 = cos(q[1]);
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double S5 = sin(q[4]);
+    if (!(fabs(S5) > STANFORD_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
+    const double C5 = cos(q[4]);
+    const double V2 = 1.0/q[2];
+    const double V1 = 1.0/S2;
+    const double AI12 = V1*V2;
+    const double AI22 = C2*RL2*V1*V2*V2;
+    const double AI32 = RL2*V2;
+    const double V3 = 1.0/S5;
+    const double t1 = C4*V3;
+    const double CI11 = -C5*t1;
+    const double t2 = S4*V3;
+    const double CI12 = -C5*t2;
+    const double BI11 = -CI12*V2;
+    const double BI12 = AI12*(-C2 + CI11*S2) - AI22*CI12;
+    const double BI21 = -C4*V2;
+    const double t3 = AI12*S2;
+    const double BI22 = -AI22*C4 - S4*t3;
+    const double BI31 = -V2*t2;
+    const double BI32 = -AI22*t2 + t1*t3;
+    Jinv[0] = 0;
+    Jinv[1] = AI12;
+    Jinv[2] = 0;
+    Jinv[3] = 0;
+    Jinv[4] = 0;
+    Jinv[5] = 0;
+    Jinv[6] = V2;
+    Jinv[7] = AI22;
+    Jinv[8] = 0;
+    Jinv[9] = 0;
+    Jinv[10] = 0;
+    Jinv[11] = 0;
+    Jinv[12] = 0;
+    Jinv[13] = AI32;
+    Jinv[14] = 1;
+    Jinv[15] = 0;
+    Jinv[16] = 0;
+    Jinv[17] = 0;
+    Jinv[18] = BI11;
+    Jinv[19] = BI12;
+    Jinv[20] = 0;
+    Jinv[21] = CI11;
+    Jinv[22] = CI12;
+    Jinv[23] = 1;
+    Jinv[24] = BI21;
+    Jinv[25] = BI22;
+    Jinv[26] = 0;
+    Jinv[27] = -S4;
+    Jinv[28] = C4;
+    Jinv[29] = 0;
+    Jinv[30] = BI31;
+    Jinv[31] = BI32;
+    Jinv[32] = 0;
+    Jinv[33] = t1;
+    Jinv[34] = t2;
+    Jinv[35] = 0;
+    return 0;
+}
+
+/* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */
+static void stanford_sym_eigenvalues(int k, double *a, double *eig)
+{
+    for (int sweep = 0; sweep < 50; ++sweep) {
+        double off = 0.0, diag = 0.0;
+        for (int i = 0; i < k; ++i) {
+            diag += a[i * k + i] * a[i * k + i];
+            for (int j = i + 1; j < k; ++j) off += a[i * k + j] * a[i * k + j];
+        }
+        if (off <= 1e-32 * diag || off == 0.0) break;
+        for (int p = 0; p < k; ++p) {
+            for (int q = p + 1; q < k; ++q) {
+                const double apq = a[p * k + q];
+                if (apq == 0.0) continue;
+                const double theta = (a[q * k + q] - a[p * k + p]) / (2.0 * apq);
+                const double t = (theta >= 0.0 ? 1.0 : -1.0)
+                                 / (fabs(theta) + sqrt(theta * theta + 1.0));
+                const double c = 1.0 / sqrt(t * t + 1.0), s = t * c;
+                for (int r = 0; r < k; ++r) {
+                    const double arp = a[r * k + p], arq = a[r * k + q];
+                    a[r * k + p] = c * arp - s * arq;
+                    a[r * k + q] = s * arp + c * arq;
+                }
+                for (int r = 0; r < k; ++r) {
+                    const double apr = a[p * k + r], aqr = a[q * k + r];
+                    a[p * k + r] = c * apr - s * aqr;
+                    a[q * k + r] = s * apr + c * aqr;
+                }
+            }
+        }
+    }
+    for (int i = 0; i < k; ++i) eig[i] = a[i * k + i];
+}
+
+/* Solves (symmetric positive definite k x k) g x = b by Cholesky; g is destroyed.
+ * Returns 0, or 1 if g is not positive definite. */
+static int stanford_cholesky_solve(int k, double *g, const double *b, double *x)
+{
+    for (int j = 0; j < k; ++j) {
+        double d = g[j * k + j];
+        for (int m = 0; m < j; ++m) d -= g[j * k + m] * g[j * k + m];
+        if (!(d > 0.0)) return 1;
+        d = sqrt(d);
+        g[j * k + j] = d;
+        for (int i = j + 1; i < k; ++i) {
+            double v = g[i * k + j];
+            for (int m = 0; m < j; ++m) v -= g[i * k + m] * g[j * k + m];
+            g[i * k + j] = v / d;
+        }
+    }
+    for (int i = 0; i < k; ++i) {
+        double v = b[i];
+        for (int m = 0; m < i; ++m) v -= g[i * k + m] * x[m];
+        x[i] = v / g[i * k + i];
+    }
+    for (int i = k - 1; i >= 0; --i) {
+        double v = x[i];
+        for (int m = i + 1; m < k; ++m) v -= g[m * k + i] * x[m];
+        x[i] = v / g[i * k + i];
+    }
+    return 0;
+}
+
+/* Solves the 6 x 6 system a x = b by LU with partial pivoting; a is destroyed.
+ * Returns 0, or 1 if a pivot vanishes. */
+static int stanford_lu_solve(double *a, const double *b, double *x)
+{
+    int perm[6];
+    double y[6];
+    for (int i = 0; i < 6; ++i) perm[i] = i;
+    for (int c = 0; c < 6; ++c) {
+        int best = c;
+        for (int r = c + 1; r < 6; ++r)
+            if (fabs(a[r * 6 + c]) > fabs(a[best * 6 + c])) best = r;
+        if (!(fabs(a[best * 6 + c]) > 0.0)) return 1;
+        if (best != c) {
+            for (int m = 0; m < 6; ++m) {
+                const double t = a[c * 6 + m];
+                a[c * 6 + m] = a[best * 6 + m];
+                a[best * 6 + m] = t;
+            }
+            const int t = perm[c]; perm[c] = perm[best]; perm[best] = t;
+        }
+        for (int r = c + 1; r < 6; ++r) {
+            const double f = a[r * 6 + c] / a[c * 6 + c];
+            a[r * 6 + c] = f;
+            for (int m = c + 1; m < 6; ++m) a[r * 6 + m] -= f * a[c * 6 + m];
+        }
+    }
+    for (int i = 0; i < 6; ++i) {
+        double v = b[perm[i]];
+        for (int m = 0; m < i; ++m) v -= a[i * 6 + m] * y[m];
+        y[i] = v;
+    }
+    for (int i = 5; i >= 0; --i) {
+        double v = y[i];
+        for (int m = i + 1; m < 6; ++m) v -= a[i * 6 + m] * x[m];
+        x[i] = v / a[i * 6 + i];
+    }
+    return 0;
+}
+
+int stanford_ikm(const double q[6], const double xdot[6], double qdot[6], double info[2])
+{
+    double J[36], G[36], E[36], eig[6], rhs[6];
+    int status = 0;
+    for (int i = 0; i < 6; ++i)
+        if (!isfinite(xdot[i])) status = 2;
+    for (int i = 0; i < 6; ++i)
+        if (!isfinite(q[i])) status = 2;
+    if (status == 2) {
+        for (int i = 0; i < 6; ++i) qdot[i] = 0.0;
+        info[0] = info[1] = 0.0;
+        return 2;
+    }
+    stanford_jacobian(q, J);
+    /* G = J J^T (6 x 6) */
+    for (int r = 0; r < 6; ++r)
+        for (int c = 0; c < 6; ++c) {
+            double v = 0.0;
+            for (int m = 0; m < 6; ++m) v += J[r * 6 + m] * J[c * 6 + m];
+            G[r * 6 + c] = v;
+            E[r * 6 + c] = v;
+        }
+    stanford_sym_eigenvalues(6, E, eig);
+    double emin = eig[0], det = 1.0;
+    for (int i = 0; i < 6; ++i) {
+        if (eig[i] < emin) emin = eig[i];
+        det *= eig[i] > 0.0 ? eig[i] : 0.0;
+    }
+    const double smin = emin > 0.0 ? sqrt(emin) : 0.0;
+    info[0] = smin;
+    info[1] = sqrt(det);
+    double lambda2 = 0.0;
+    if (smin < STANFORD_IKM_EPS) {
+        const double ratio = smin / STANFORD_IKM_EPS;
+        lambda2 = (1.0 - ratio * ratio) * STANFORD_IKM_LAMBDA_MAX * STANFORD_IKM_LAMBDA_MAX;
+        status = 1;
+    }
+    if (status == 0) {
+        double A[36];
+        for (int i = 0; i < 36; ++i) A[i] = J[i];
+        if (stanford_lu_solve(A, xdot, qdot) == 0) return 0;
+        status = 1;
+        lambda2 = STANFORD_IKM_LAMBDA_MAX * STANFORD_IKM_LAMBDA_MAX;
+    }
+    for (int i = 0; i < 6; ++i) G[i * 6 + i] += lambda2;
+    /* qdot = J^T (J J^T + lambda^2 I)^-1 (xdot - J z) + z   (eqs. [38], [39]) */
+    for (int r = 0; r < 6; ++r) {
+        double v = xdot[r];
+        rhs[r] = v;
+    }
+    double y[6];
+    if (stanford_cholesky_solve(6, G, rhs, y) != 0) {
+        for (int i = 0; i < 6; ++i) qdot[i] = 0.0;
+        return 2;
+    }
+    for (int m = 0; m < 6; ++m) {
+        double v = 0.0;
+        for (int r = 0; r < 6; ++r) v += J[r * 6 + m] * y[r];
+        qdot[m] = v;
+    }
+    return status;
+}

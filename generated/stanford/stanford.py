@@ -23,6 +23,14 @@ from math import sin, cos, sqrt, atan2, copysign  # noqa: F401
 import numpy as np
 
 NQ = 6
+SINGULAR_EPS = 1e-12  # a denominator below this raises Singular
+IKM_EPS = 1e-2  # ikm: damping starts when the smallest singular value of J is below this
+IKM_LAMBDA_MAX = 0.1  # ikm: damping factor at the singularity
+
+
+class Singular(ArithmeticError):
+    """The configuration is singular for the function called (a denominator vanishes)."""
+
 RL2 = 0.1
 
 
@@ -364,3 +372,126 @@ def acceleration(q, qd, qdd):
     nz06 = C6*nz04 - S6*sz05
     A = np.array([VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP61*sx06 + WP62*nx06 - WP63*nx05, WP61*sy06 + WP62*ny06 - WP63*ny05, WP61*sz06 + WP62*nz06 - WP63*nz05]).reshape(6)
     return A
+
+
+def ijacobian(q):
+    """Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0.
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+    Returns Jinv (36 values): (0J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
+
+    Cost: 62 mul, 22 add, 3 div, 8 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+    """
+    S2 = sin(q[1])
+    if not abs(S2) > SINGULAR_EPS:
+        raise Singular("ijacobian: S2 = sin(q2) vanishes")
+    C2 = cos(q[1])
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    if not abs(S5) > SINGULAR_EPS:
+        raise Singular("ijacobian: S5 = sin(q5) vanishes")
+    C5 = cos(q[4])
+    V2 = 1.0/q[2]
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    V1 = 1.0/S2
+    AI12 = V1*V2
+    AI22 = C2*RL2*V1*V2*V2
+    AI32 = RL2*V2
+    V3 = 1.0/S5
+    t1 = C4*V3
+    CI11 = -C5*t1
+    t2 = S4*V3
+    CI12 = -C5*t2
+    BI11 = -CI12*V2
+    t3 = C2 - CI11*S2
+    BI12 = -AI12*t3 - AI22*CI12
+    BI21 = -C4*V2
+    t4 = S2*S4
+    BI22 = -AI12*t4 - AI22*C4
+    BI31 = -V2*t2
+    t5 = S2*t1
+    BI32 = AI12*t5 - AI22*t2
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    Jinv = np.array([-AI12*S1, AI12*C1, 0, 0, 0, 0, -AI22*S1 + V2*sx02, AI22*C1 + V2*sy02, -S2*V2, 0, 0, 0, -AI32*S1 - nx02, AI32*C1 - ny02, C2, 0, 0, 0, BI11*sx02 - BI12*S1, BI11*sy02 + BI12*C1, -BI11*S2, CI11*sx02 - CI12*S1 - nx02, C1*CI12 + CI11*sy02 - ny02, t3, BI21*sx02 - BI22*S1, BI21*sy02 + BI22*C1, -BI21*S2, -C4*S1 - S4*sx02, C1*C4 - S4*sy02, t4, BI31*sx02 - BI32*S1, BI31*sy02 + BI32*C1, -BI31*S2, -S1*t2 + sx02*t1, C1*t2 + sy02*t1, -t5]).reshape(6, 6)
+    return Jinv
+
+
+def ijacobian_3(q):
+    """Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3.
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+    Returns Jinv (36 values): (3J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
+
+    Cost: 21 mul, 4 add, 3 div, 6 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+    """
+    S2 = sin(q[1])
+    if not abs(S2) > SINGULAR_EPS:
+        raise Singular("ijacobian_3: S2 = sin(q2) vanishes")
+    C2 = cos(q[1])
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    if not abs(S5) > SINGULAR_EPS:
+        raise Singular("ijacobian_3: S5 = sin(q5) vanishes")
+    C5 = cos(q[4])
+    V2 = 1.0/q[2]
+    V1 = 1.0/S2
+    AI12 = V1*V2
+    AI22 = C2*RL2*V1*V2*V2
+    AI32 = RL2*V2
+    V3 = 1.0/S5
+    t1 = C4*V3
+    CI11 = -C5*t1
+    t2 = S4*V3
+    CI12 = -C5*t2
+    BI11 = -CI12*V2
+    BI12 = AI12*(-C2 + CI11*S2) - AI22*CI12
+    BI21 = -C4*V2
+    t3 = AI12*S2
+    BI22 = -AI22*C4 - S4*t3
+    BI31 = -V2*t2
+    BI32 = -AI22*t2 + t1*t3
+    Jinv = np.array([0, AI12, 0, 0, 0, 0, V2, AI22, 0, 0, 0, 0, 0, AI32, 1, 0, 0, 0, BI11, BI12, 0, CI11, CI12, 1, BI21, BI22, 0, -S4, C4, 0, BI31, BI32, 0, t1, t2, 0]).reshape(6, 6)
+    return Jinv
+
+
+def ikm(q, xdot, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
+    """Inverse kinematic model, numeric: joint velocities for the velocity [V; w] of frame
+    6 in frame 0 (the rows of jacobian()).
+
+    Regular 6-joint case: J qdot = xdot solved directly. Near a singularity (smallest
+    singular value of J below eps) or for n != 6: damped least squares
+    qdot = J^T (J J^T + l^2 I)^-1 xdot (eq. [38]), l^2 = (1 - (smin/eps)^2) lambda_max^2.
+
+    Returns (qdot, status, info): status 0 regular, 1 damped near a singularity,
+    2 invalid input (non-finite); info = (smallest singular value, manipulability
+    sqrt(det(J J^T))).
+    """
+    q = np.asarray(q, dtype=float)
+    xdot = np.asarray(xdot, dtype=float)
+    n = 6
+    bad = not (np.all(np.isfinite(q)) and np.all(np.isfinite(xdot)))
+    if bad:
+        return np.zeros(n), 2, np.zeros(2)
+    J = np.reshape(jacobian(q), (6, n))
+    sv = np.linalg.svd(J, compute_uv=False)
+    smin = float(sv[-1]) if n >= 6 else float(sv[n - 1])
+    info = np.array([smin, float(np.prod(sv[: min(n, 6)]))])
+    status = 0
+    lam2 = 0.0
+    if smin < eps:
+        lam2 = (1.0 - (smin / eps) ** 2) * lambda_max**2
+        status = 1
+    if status == 0:
+        return np.linalg.solve(J, xdot), 0, info
+    y = np.linalg.solve(J @ J.T + lam2 * np.eye(6), xdot)
+    return J.T @ y, status, info

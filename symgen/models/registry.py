@@ -6,7 +6,7 @@ from collections.abc import Callable
 
 from ..program import Program
 from ..robot import Robot
-from . import geometry, kinematics
+from . import geometry, inverse_kinematics, kinematics
 
 # Each model gives a list of functions; each function is a list of alternative formulations
 # of the same result, of which codegen keeps the one with the fewest operations.
@@ -18,6 +18,12 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     "velocity": lambda r: [kinematics.velocity_alternatives(r)],
     "jdot_qdot": lambda r: [[kinematics.jdot_qdot(r)]],
     "acceleration": lambda r: [[kinematics.acceleration(r)]],
+    "ijacobian": inverse_kinematics.ijacobian_models,
+    # numeric solver written by the templates around the generated Jacobian
+    "ikm": lambda r: [],
 }
+
+# models that need others to be generated too
+REQUIRES = {"ikm": ("jacobian",)}
 
 DEFAULT_MODELS = tuple(MODELS)

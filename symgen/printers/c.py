@@ -80,8 +80,15 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
     for inp in prog.inputs:
         if not any(s in used for s in inp.symbols):
             body.append(f"(void){inp.name};")
+    guards = set(prog.guards)
+    zero_outputs = " ".join(f"for (int k = 0; k < {o.size}; ++k) {o.name}[k] = 0;"
+                            for o in prog.outputs)
+    eps = f"{robot_name.upper()}_SINGULAR_EPS"
     for sym, e in prog.assignments:
         body.append(f"const {scalar} {sym.name} = {pr.doprint(e)};")
+        if sym in guards:
+            fabs = "fabsf" if scalar == "float" else "fabs"
+            body.append(f"if (!({fabs}({sym.name}) > {eps})) {{ {zero_outputs} return 1; }}")
     for o in prog.outputs:
         for k, e in enumerate(o.exprs):
             body.append(f"{o.name}[{k}] = {pr.doprint(e)};")
@@ -91,4 +98,5 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
         args=tuple(args),
         body=tuple(body),
         ops=str(count_program(prog)),
+        status=bool(prog.guards),
     )

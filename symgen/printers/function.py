@@ -21,4 +21,5 @@ class Function:
     args: tuple[Arg, ...]
     body: tuple[str, ...]  # statements, one per line, without indentation
     ops: str  # operation count summary
+    status: bool = False  # returns 0 (ok) or 1 (singular) instead of nothing
     extra: dict = field(default_factory=dict)

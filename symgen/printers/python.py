@@ -64,8 +64,12 @@ def print_function(prog: Program) -> Function:
         args.append(Arg(out.name, out.name, out.doc, out.size, True))
     pr = PyExprPrinter(symbol_map)
     body: list[str] = []
+    guards = set(prog.guards)
     for sym, e in prog.assignments:
         body.append(f"{sym.name} = {pr.doprint(e)}")
+        if sym in guards:
+            body.append(f"if not abs({sym.name}) > SINGULAR_EPS:")
+            body.append(f"    raise Singular(\"{prog.name}: {sym.name} = {e} vanishes\")")
     outputs = []
     for o in prog.outputs:
         items = ", ".join(pr.doprint(e) for e in o.exprs)
@@ -77,5 +81,6 @@ def print_function(prog: Program) -> Function:
         args=tuple(args),
         body=tuple(body),
         ops=str(count_program(prog)),
+        status=bool(prog.guards),
         extra={"outputs": outputs},
     )

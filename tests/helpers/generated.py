@@ -40,9 +40,13 @@ class CLibrary:
 
     def call(self, name: str, *inputs):
         """Inputs in declaration order; returns the outputs as flat float64 arrays."""
+        return self.call_status(name, *inputs)[1]
+
+    def call_status(self, name: str, *inputs):
+        """(returned status or None, outputs)."""
         fn = self.functions[name]
         c_fn = getattr(self.lib, f"{self.prefix}_{name}")
-        c_fn.restype = None
+        c_fn.restype = ctypes.c_int if fn.status else None
         args, outs = [], []
         it = iter(inputs)
         for a in fn.args:
@@ -53,8 +57,8 @@ class CLibrary:
                 buf = np.ascontiguousarray(next(it), dtype=np.float64)
                 assert buf.size == a.size, (name, a.name, buf.size, a.size)
             args.append(buf.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
-        c_fn(*args)
-        return outs[0] if len(outs) == 1 else outs
+        status = c_fn(*args)
+        return status, (outs[0] if len(outs) == 1 else outs)
 
 
 @dataclass
@@ -78,6 +82,11 @@ def generate(table_path: Path, root: Path) -> GeneratedRobot:
     functions = [print_function(b.program, robot.name) for b in built]
     for f in functions:
         object.__setattr__(f, "name", f.name[len(robot.name) + 1:])
+    ikm = codegen._ikm_context(robot, built)
+    if ikm:
+        from symgen.printers.function import Function
+
+        functions.append(Function("ikm", "", tuple(ikm["args"]), (), "", status=True))
     return GeneratedRobot(
         robot=robot,
         folder=folder,
