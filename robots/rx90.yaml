@@ -14,3 +14,5 @@ frames:
   - {j: 4, sigma: 0, alpha: -pi/2, d: 0,  theta: q4, r: RL4}
   - {j: 5, sigma: 0, alpha: pi/2,  d: 0,  theta: q5, r: 0}
   - {j: 6, sigma: 0, alpha: -pi/2, d: 0,  theta: q6, r: 0}
+kinematics:
+  projections: [3]   # also generate 3J6, the course's example 5 (simplest projection)

@@ -110,6 +110,16 @@ def build(tables, output, languages, models, use_float, check, quiet):
 
 @main.command()
 @click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
+def singularities(table_path):
+    """Print the factored Jacobian determinant of TABLE and the singular configurations."""
+    from .singularities import report
+
+    (robot,) = _load_all([table_path])
+    click.echo(report(robot))
+
+
+@main.command()
+@click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
 def show(table_path):
     """Print the parsed TABLE like the course's table 1."""
     (robot,) = _load_all([table_path])

@@ -67,6 +67,8 @@ class Robot:
     title: str = ""
     source: str = ""
     path: str = ""
+    # extra kinematic functions: {"projections": (i, ...), "frames": (k, ...)}
+    kinematics: dict = field(default_factory=dict)
 
     @property
     def n_frames(self) -> int:

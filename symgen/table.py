@@ -17,7 +17,9 @@ from .errors import Problem, TableError
 from .robot import GEOMETRIC_KEYS, INERTIAL_KEYS, Frame, Robot, symbol
 from .yamlnodes import DuplicateKeyError, Located, YamlSyntaxError, load_located
 
-TOP_KEYS = ("name", "title", "source", "constants", "parameters", "gravity", "frames", "Z", "E")
+TOP_KEYS = ("name", "title", "source", "constants", "parameters", "gravity", "frames", "Z", "E",
+            "kinematics")
+KINEMATICS_KEYS = ("projections", "frames")
 FRAME_KEYS = ("j", "label", "ant", "sigma", "mu", *GEOMETRIC_KEYS, "inertia", "limits", "kv", "ka")
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -257,9 +259,12 @@ def _build(ck: _Checker, root: Located) -> Robot | None:
         if key in top:
             mats[key] = _placement(ck, top[key], key, value)
 
+    kin = _kinematics(ck, top.get("kinematics"), len(frames)) if "kinematics" in top else {}
+
     if ck.problems or name is None:
         return None
     return Robot(
+        kinematics=kin,
         name=name,
         frames=tuple(frames),
         constants=nonzero_constants,
@@ -415,6 +420,34 @@ def _check_joint_variable(ck, fmap, fld, sigma, geo, qj):
         elif sp.expand(e - qj).has(qj):
             ck.error(fmap.get(where), f"{fld}.{where}",
                      f"must be {qj} plus a constant offset (q = qc + q0), got {e}")
+
+
+def _kinematics(ck: _Checker, node: Located, nframes: int) -> dict:
+    """``kinematics: {projections: [i, ...], frames: [k, ...]}``: extra Jacobians iJn and
+    0Jk."""
+    kmap = ck.mapping(node, "kinematics", KINEMATICS_KEYS)
+    out: dict[str, tuple[int, ...]] = {}
+    for key, lo in (("projections", 0), ("frames", 1)):
+        if not kmap or key not in kmap:
+            continue
+        lnode = kmap[key]
+        if not lnode.is_list():
+            ck.error(lnode, f"kinematics.{key}", "expected a list of frame numbers")
+            continue
+        vals = []
+        for k, item in enumerate(lnode.value):
+            v = ck.integer(item, f"kinematics.{key}[{k}]")
+            if v is None:
+                continue
+            if not lo <= v <= nframes:
+                ck.error(item, f"kinematics.{key}[{k}]",
+                         f"frame {v} does not exist (frames {lo}..{nframes})")
+            elif v in vals:
+                ck.error(item, f"kinematics.{key}[{k}]", f"frame {v} is listed twice")
+            else:
+                vals.append(v)
+        out[key] = tuple(vals)
+    return out
 
 
 def _placement(ck: _Checker, node: Located, key: str, value) -> sp.Matrix | None:

@@ -200,3 +200,66 @@ def test_planar3r_jacobian_matches_course_example_4():
     # equal as functions of q: expand the sums of angles, then the difference vanishes
     diff = (got - course).applyfunc(lambda e: sp.expand(sp.expand_trig(e)))
     assert diff == sp.zeros(3, 3), diff
+
+
+def test_projected_jacobians_against_pinocchio(generated):
+    """jacobian_<i> (requested in the table's kinematics: section) = [iA0 0; 0 iA0] 0Jn."""
+    import pinocchio as pin
+
+    g = generated
+    extra = [name for name in g.programs if name.startswith("jacobian_") and
+             name.split("_")[1].isdigit()]
+    if not extra:
+        import pytest
+
+        pytest.skip("no projection requested")
+    values = numeric_values(g.robot)
+    model, ids = pinocchio_model(g.robot, values)
+    data = model.createData()
+    n = ids[g.robot.frames[-1].j]
+    rng = np.random.default_rng(15)
+    for _ in range(N):
+        q, _, _ = random_state(g.robot, rng)
+        pin.computeJointJacobians(model, data, q)
+        J0 = pin.getJointJacobian(model, data, n, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        for name in extra:
+            i = int(name.split("_")[1])
+            R = data.oMi[ids[i]].rotation.T
+            ref = np.block([[R, np.zeros((3, 3))], [np.zeros((3, 3)), R]]) @ J0
+            for J in _call(g, name, values, q):
+                np.testing.assert_allclose(np.reshape(J, (6, -1)), ref, atol=1e-12)
+
+
+def test_singularities_rx90_course():
+    """det(3J6) = -C3 D3 RL4 S5 (S23 RL4 - C2 D3) and the course's three conditions."""
+    from symgen.singularities import analyse
+
+    s = analyse(table.load(ROOT / "robots" / "rx90.yaml"))
+    C3, D3, RL4, S5, S23, C2 = _course("C3", "D3", "RL4", "S5", "S23", "C2")
+    assert s.matrix == "det(3J6)"
+    assert sp.expand(s.determinant - (-C3 * D3 * RL4 * S5 * (S23 * RL4 - C2 * D3))) == 0
+    conds = {sp.factor(c) for c in s.conditions}
+    assert conds == {C3, S5, sp.factor(C2 * D3 - RL4 * S23)} or \
+        conds == {C3, S5, sp.factor(RL4 * S23 - C2 * D3)}
+
+
+def test_singularities_other_robots():
+    from symgen.singularities import analyse
+
+    planar = analyse(table.load(ROOT / "robots" / "planar3r.yaml"))
+    L1, L2, S2 = _course("L1", "L2", "S2")
+    assert sp.expand(planar.determinant - L1 * L2 * S2) == 0 and planar.conditions == [S2]
+    stanford = analyse(table.load(ROOT / "robots" / "stanford.yaml"))
+    assert set(map(str, stanford.conditions)) == {"S2", "S5", "q3"}
+    lwr = analyse(table.load(ROOT / "robots" / "lwr4.yaml"))
+    assert len(lwr.minors) == 7  # Cauchy-Binet: det(J J^T) = sum of the 7 squared minors
+
+
+def test_singularities_cli():
+    from click.testing import CliRunner
+
+    from symgen.cli import main
+
+    res = CliRunner().invoke(main, ["singularities", str(ROOT / "robots" / "rx90.yaml")])
+    assert res.exit_code == 0
+    assert "C3 = 0" in res.output and "S5 = 0" in res.output

@@ -295,6 +295,64 @@ void rx90_jacobian(const double q[6], double J[36])
     J[35] = nz15;
 }
 
+/* Kinematic Jacobian 3J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 3, = 3J6 qd (eq. [22]). Cost: 6 mul, 3 add, 0 div, 8 fn. */
+void rx90_jacobian_3(const double q[6], double J[36])
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    const double t1 = q[1] + q[2];
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double S5 = sin(q[4]);
+    const double C5 = cos(q[4]);
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    const double S23 = sin(t1);
+    const double C23 = cos(t1);
+    const double ax36 = -C4*S5;
+    const double az36 = S4*S5;
+    const double Px31 = -C3*D3;
+    const double Py31 = D3*S3;
+    const double t3 = Py31 - RL4;
+    const double J31 = C23*Px31 - S23*t3;
+    J[0] = 0;
+    J[1] = t3;
+    J[2] = -RL4;
+    J[3] = 0;
+    J[4] = 0;
+    J[5] = 0;
+    J[6] = 0;
+    J[7] = -Px31;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = 0;
+    J[11] = 0;
+    J[12] = J31;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = S23;
+    J[19] = 0;
+    J[20] = 0;
+    J[21] = 0;
+    J[22] = S4;
+    J[23] = ax36;
+    J[24] = C23;
+    J[25] = 0;
+    J[26] = 0;
+    J[27] = 1;
+    J[28] = 0;
+    J[29] = C5;
+    J[30] = 0;
+    J[31] = 1;
+    J[32] = 1;
+    J[33] = 0;
+    J[34] = C4;
+    J[35] = az36;
+}
+
 /* Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity). Cost: 37 mul, 21 add, 0 div, 10 fn. */
 void rx90_velocity(const double q[6], const double qd[6], double V[6])
 {

@@ -77,6 +77,16 @@ void rx90_transforms(const double q[6], double T[96]);
 void rx90_jacobian(const double q[6], double J[36]);
 
 /**
+ * rx90_jacobian_3: Kinematic Jacobian 3J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 3, = 3J6 qd (eq. [22]).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * out J[36]: 3J6, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+ *
+ * Cost: 6 mul, 3 add, 0 div, 8 fn.
+ */
+void rx90_jacobian_3(const double q[6], double J[36]);
+
+/**
  * rx90_velocity: Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
  *
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]

@@ -194,6 +194,33 @@ def jacobian(q):
     return J
 
 
+def jacobian_3(q):
+    """Kinematic Jacobian 3J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 3, = 3J6 qd (eq. [22]).
+
+    Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+    Returns J (36 values): 3J6, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+
+    Cost: 6 mul, 3 add, 0 div, 8 fn.
+    """
+    t1 = q[1] + q[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S5 = sin(q[4])
+    C5 = cos(q[4])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    S23 = sin(t1)
+    C23 = cos(t1)
+    ax36 = -C4*S5
+    az36 = S4*S5
+    Px31 = -C3*D3
+    Py31 = D3*S3
+    t3 = Py31 - RL4
+    J31 = C23*Px31 - S23*t3
+    J = np.array([0, t3, -RL4, 0, 0, 0, 0, -Px31, 0, 0, 0, 0, J31, 0, 0, 0, 0, 0, S23, 0, 0, 0, S4, ax36, C23, 0, 0, 1, 0, C5, 0, 1, 1, 0, C4, az36]).reshape(6, 6)
+    return J
+
+
 def velocity(q, qd):
     """Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
 

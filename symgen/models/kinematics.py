@@ -73,18 +73,21 @@ def change_frame(prog: Program, chain: Chain, J: sp.Matrix, s: int, i: int, j: i
 
 
 def _jacobian_doc(robot: Robot, s: int, n: int) -> str:
-    return (f"Kinematic Jacobian {s}J{n}: [v; w] of frame {n} (linear velocity of O{n}, angular "
-            f"velocity) projected in frame {s}, = {s}J{n} qd (eq. [22]).")
+    return (f"Kinematic Jacobian {s}J{n}: [v; w] of frame {n} (linear velocity of O{n}, "
+            f"angular velocity) projected in frame {s}, = {s}J{n} qd (eq. [22]).")
 
 
 def jacobian(robot: Robot, s: int = 0, via: int | None = None, point: int | None = None,
-             name: str | None = None) -> Program:
-    """sJn, computed through projection frame ``via`` and intermediate point ``point``."""
-    n = terminal(robot)
+             name: str | None = None, n: int | None = None) -> Program:
+    """sJn, computed through projection frame ``via`` and intermediate point ``point``
+    (n: the frame whose Jacobian it is, the terminal frame by default)."""
+    n = terminal(robot) if n is None else n
     i = s if via is None else via
     j = n if point is None else point
     prog = new_program(robot, name or ("jacobian" if s == 0 else f"jacobian_{s}"),
                        _jacobian_doc(robot, s, n))
+    if n != terminal(robot):
+        prog.doc = prog.doc.replace("Kinematic Jacobian", "Jacobian of the intermediate frame")
     chain = Chain(prog, robot)
     J = projected_jacobian(prog, chain, robot, i, j, n, tag="p" if (i, j) != (s, n) else "")
     if (i, j) != (s, n):
@@ -94,11 +97,26 @@ def jacobian(robot: Robot, s: int = 0, via: int | None = None, point: int | None
     return prog
 
 
-def jacobian_alternatives(robot: Robot, s: int = 0, name: str | None = None) -> list[Program]:
+def jacobian_alternatives(robot: Robot, s: int = 0, name: str | None = None,
+                          n: int | None = None) -> list[Program]:
     """sJn through every projection frame of the branch (codegen keeps the cheapest)."""
-    n = terminal(robot)
+    n = terminal(robot) if n is None else n
     frames = [0, *robot.chain(n)]
-    return [jacobian(robot, s, via=i, name=name) for i in frames]
+    if s not in frames:
+        raise ValueError(f"frame {s} is not on the branch of frame {n}")
+    return [jacobian(robot, s, via=i, name=name, n=n) for i in frames]
+
+
+def extra_jacobians(robot: Robot) -> list[list[Program]]:
+    """The table's ``kinematics:`` requests: iJn (projections) and 0Jk (frames)."""
+    out = []
+    for i in robot.kinematics.get("projections", ()):
+        if i != 0:
+            out.append(jacobian_alternatives(robot, s=i))
+    for k in robot.kinematics.get("frames", ()):
+        if k != terminal(robot):
+            out.append(jacobian_alternatives(robot, name=f"jacobian_frame_{k}", n=k))
+    return out
 
 
 def tool_jacobian(robot: Robot) -> Program:

@@ -14,7 +14,8 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     "dgm": lambda r: [[geometry.dgm(r, "backward"), geometry.dgm(r, "forward")]],
     "transforms": lambda r: [[geometry.transforms(r)]],
     "jacobian": lambda r: [kinematics.jacobian_alternatives(r)]
-    + ([[kinematics.tool_jacobian(r)]] if r.E is not None else []),
+    + ([[kinematics.tool_jacobian(r)]] if r.E is not None else [])
+    + kinematics.extra_jacobians(r),
     "velocity": lambda r: [kinematics.velocity_alternatives(r)],
     "jdot_qdot": lambda r: [[kinematics.jdot_qdot(r)]],
     "acceleration": lambda r: [[kinematics.acceleration(r)]],
