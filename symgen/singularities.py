@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import sympy as sp
 
 from .models.geometry import new_program, terminal
-from .models.kinematics import projected_jacobian
 from .models.inverse_kinematics import block_form_candidates
+from .models.kinematics import projected_jacobian
 from .robot import Robot
 from .transforms import Chain
 from .trigreduce import reduce, to_trig_level, trig_pairs

@@ -170,3 +170,14 @@ def test_ikm_rejects_non_finite_input(generated):
     status, (qdot, _) = g.c.call_status("ikm", *args)
     assert status == 2 and not np.any(qdot)
     assert g.py.ikm(*args)[1] == 2
+
+
+def test_degenerate_robot_gets_no_closed_form_inverse():
+    """Six parallel revolute axes: every block-form inverse is singular everywhere, so none
+    is generated; the numeric ikm still is (found by the property tests)."""
+    from symgen import codegen
+
+    text = "name: flat\nframes:\n" + "".join("  - {alpha: 0}\n" for _ in range(6))
+    robot = table.loads(text)
+    names = [b.program.name for b in codegen.build_models(robot)]
+    assert "jacobian" in names and not any(n.startswith("ijacobian") for n in names)

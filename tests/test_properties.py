@@ -38,8 +38,9 @@ def tables(draw):
 
 
 def _module(robot):
-    built = codegen.build_models(robot)
-    text = codegen.render(robot, built, ("python",))[f"{robot.name}.py"]
+    built = codegen.build_models(robot, ("dgm", "transforms"))
+    text = codegen.render(robot, built, ("python",), models=("dgm", "transforms"))[
+        f"{robot.name}.py"]
     ns: dict = {}
     exec(compile(text, "<generated>", "exec"), ns)
     return ns

@@ -131,10 +131,15 @@ def ijacobian(robot: Robot, s: int | None = 0) -> Program | None:
 
 
 def ijacobian_models(robot: Robot) -> list[list[Program]]:
+    """(0Jn)^-1 and (iJn)^-1 in closed form when the robot has the block form; none for a
+    degenerate robot whose block is singular in every configuration."""
     cands = block_form_candidates(robot)
     if not cands:
         return []
-    out = [[ijacobian(robot, 0)]]
-    if cands[0][0] != 0:
-        out.append([ijacobian(robot, None)])
+    try:
+        out = [[ijacobian(robot, 0)]]
+        if cands[0][0] != 0:
+            out.append([ijacobian(robot, None)])
+    except ValueError:
+        return []
     return out
