@@ -104,6 +104,23 @@ def _ikm_context(robot: Robot, built: list[BuiltModel]) -> dict | None:
     )
 
 
+def _base_context(robot: Robot, built: list[BuiltModel]) -> dict | None:
+    """Names and grouping relations of the base parameters, for the headers."""
+    if not any(i.name == "base" for b in built for i in b.program.inputs) and \
+            not any(b.program.name == "regressor" for b in built):
+        return None
+    from .models.dynamics import base_of
+
+    base = base_of(robot)
+    return dict(
+        names=base.names,
+        inputs=[n for n, v in zip(base.names, base.values) if not v.is_number],
+        relations=[f"{n} = {v}" for n, v in zip(base.names, base.values)],
+        eliminated=base.eliminated,
+        counts=base.counts(),
+    )
+
+
 def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
            scalar: str = "double", models=DEFAULT_MODELS) -> dict[str, str]:
     """File name (relative to the robot's output folder) -> text."""
@@ -119,6 +136,7 @@ def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
         guard=robot.name.upper(),
         constants=sorted(robot.constants.items()),
         p=robot.name,
+        base=_base_context(robot, built),
     )
     files: dict[str, str] = {}
     if "c" in languages:

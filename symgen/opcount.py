@@ -65,10 +65,7 @@ def count_expr(e: sp.Expr) -> OpCount:
             if a.is_Number:
                 if a in (1, -1):
                     continue
-                if a.is_Rational and not a.is_Integer and abs(a.p) == 1:
-                    den += 1  # x/2
-                else:
-                    num += 1
+                num += 1  # printed as a literal factor: 0.5*x
                 continue
             if a.is_Pow and a.exp.is_Integer and a.exp < 0:
                 den += 1

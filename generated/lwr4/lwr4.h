@@ -38,6 +38,77 @@ extern "C" {
 #define LWR4_SINGULAR_EPS 1e-12
 #endif
 
+/*
+ * Base inertial parameters (62: 43 inertial, 5 rotor inertias,
+ * 14 friction), the columns of lwr4_regressor in this order, with their
+ * grouping relations in the standard parameters:
+ *   ZZR1 = IA1 + YY2 + ZZ1
+ *   FS1 = FS1
+ *   FV1 = FV1
+ *   XXR2 = M3*RL3**2 + M4*RL3**2 + M5*RL3**2 + M6*RL3**2 + M7*RL3**2 + 2*MZ3*RL3 + XX2 - YY2 + YY3
+ *   XY2 = XY2
+ *   XZ2 = XZ2
+ *   YZ2 = YZ2
+ *   ZZR2 = IA2 + M3*RL3**2 + M4*RL3**2 + M5*RL3**2 + M6*RL3**2 + M7*RL3**2 + 2*MZ3*RL3 + YY3 + ZZ2
+ *   MX2 = MX2
+ *   MYR2 = M3*RL3 + M4*RL3 + M5*RL3 + M6*RL3 + M7*RL3 + MY2 + MZ3
+ *   FS2 = FS2
+ *   FV2 = FV2
+ *   XXR3 = XX3 - YY3 + YY4
+ *   XY3 = XY3
+ *   XZ3 = XZ3
+ *   YZ3 = YZ3
+ *   ZZR3 = YY4 + ZZ3
+ *   MX3 = MX3
+ *   MYR3 = MY3 + MZ4
+ *   IA3 = IA3
+ *   FS3 = FS3
+ *   FV3 = FV3
+ *   XXR4 = M5*RL5**2 + M6*RL5**2 + M7*RL5**2 + 2*MZ5*RL5 + XX4 - YY4 + YY5
+ *   XY4 = XY4
+ *   XZ4 = XZ4
+ *   YZ4 = YZ4
+ *   ZZR4 = M5*RL5**2 + M6*RL5**2 + M7*RL5**2 + 2*MZ5*RL5 + YY5 + ZZ4
+ *   MX4 = MX4
+ *   MYR4 = -M5*RL5 - M6*RL5 - M7*RL5 + MY4 - MZ5
+ *   IA4 = IA4
+ *   FS4 = FS4
+ *   FV4 = FV4
+ *   XXR5 = XX5 - YY5 + YY6
+ *   XY5 = XY5
+ *   XZ5 = XZ5
+ *   YZ5 = YZ5
+ *   ZZR5 = YY6 + ZZ5
+ *   MX5 = MX5
+ *   MYR5 = MY5 - MZ6
+ *   IA5 = IA5
+ *   FS5 = FS5
+ *   FV5 = FV5
+ *   XXR6 = XX6 - YY6 + YY7
+ *   XY6 = XY6
+ *   XZ6 = XZ6
+ *   YZ6 = YZ6
+ *   ZZR6 = YY7 + ZZ6
+ *   MX6 = MX6
+ *   MYR6 = MY6 + MZ7
+ *   IA6 = IA6
+ *   FS6 = FS6
+ *   FV6 = FV6
+ *   XXR7 = XX7 - YY7
+ *   XY7 = XY7
+ *   XZ7 = XZ7
+ *   YZ7 = YZ7
+ *   ZZ7 = ZZ7
+ *   MX7 = MX7
+ *   MY7 = MY7
+ *   IA7 = IA7
+ *   FS7 = FS7
+ *   FV7 = FV7
+ * Without effect on the model (regrouped or eliminated): XX1, XY1, XZ1, YZ1, MX1, MY1, IA1, IA2.
+ */
+#define LWR4_NBASE 62
+#define LWR4_BASE_NAMES { "ZZR1", "FS1", "FV1", "XXR2", "XY2", "XZ2", "YZ2", "ZZR2", "MX2", "MYR2", "FS2", "FV2", "XXR3", "XY3", "XZ3", "YZ3", "ZZR3", "MX3", "MYR3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZ4", "YZ4", "ZZR4", "MX4", "MYR4", "IA4", "FS4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "IA5", "FS5", "FV5", "XXR6", "XY6", "XZ6", "YZ6", "ZZR6", "MX6", "MYR6", "IA6", "FS6", "FV6", "XXR7", "XY7", "XZ7", "YZ7", "ZZ7", "MX7", "MY7", "IA7", "FS7", "FV7" }
+
 /** lwr4_ikm: damping starts when the smallest singular value of J is below
  * IKM_EPS; the damping factor reaches IKM_LAMBDA_MAX at the singularity. */
 #ifndef LWR4_IKM_EPS
@@ -110,6 +181,136 @@ void lwr4_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6]);
  * Cost: 169 mul, 100 add, 0 div, 14 fn.
  */
 void lwr4_acceleration(const double q[7], const double qd[7], const double qdd[7], double A[6]);
+
+/**
+ * lwr4_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[7]: joint velocities [rad/s or m/s]
+ * in  qdd[7]: joint accelerations [rad/s^2 or m/s^2]
+ * in  base[62]: base inertial parameters, in the order of LWR4_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[7]: joint torques/forces [N m or N]
+ *
+ * Cost: 361 mul, 290 add, 0 div, 19 fn.
+ */
+void lwr4_idm(const double q[7], const double qd[7], const double qdd[7], const double base[62], const double grav[1], double tau[7]);
+
+/**
+ * lwr4_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[7]: joint velocities [rad/s or m/s]
+ * in  qdd[7]: joint accelerations [rad/s^2 or m/s^2]
+ * in  std[91]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[7]: joint torques/forces [N m or N]
+ *
+ * Cost: 417 mul, 358 add, 0 div, 19 fn.
+ */
+void lwr4_idm_standard(const double q[7], const double qd[7], const double qdd[7], const double std[91], const double grav[1], double tau[7]);
+
+/**
+ * lwr4_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 7 exerts fe = [f; m] on the environment (in frame 7, at O7).
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[7]: joint velocities [rad/s or m/s]
+ * in  qdd[7]: joint accelerations [rad/s^2 or m/s^2]
+ * in  fe[6]: [fx fy fz mx my mz] exerted by link 7 on the environment, in frame 7
+ * in  base[62]: base inertial parameters, in the order of LWR4_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[7]: joint torques/forces [N m or N]
+ *
+ * Cost: 361 mul, 296 add, 0 div, 19 fn.
+ */
+void lwr4_idm_wrench(const double q[7], const double qd[7], const double qdd[7], const double fe[6], const double base[62], const double grav[1], double tau[7]);
+
+/**
+ * lwr4_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
+ *
+ * in  std[91]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * out base[62]: base inertial parameters in the order of LWR4_BASE_NAMES
+ *
+ * Cost: 28 mul, 42 add, 0 div, 0 fn.
+ */
+void lwr4_base_parameters(const double std[91], double base[62]);
+
+/**
+ * lwr4_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  base[62]: base inertial parameters, in the order of LWR4_BASE_NAMES
+ * out A[49]: A(q), 7 x 7 row-major
+ *
+ * Cost: 196 mul, 153 add, 0 div, 12 fn.
+ */
+void lwr4_inertia(const double q[7], const double base[62], double A[49]);
+
+/**
+ * lwr4_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  base[62]: base inertial parameters, in the order of LWR4_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out Q[7]: gravity torques [N m or N]
+ *
+ * Cost: 64 mul, 38 add, 0 div, 12 fn.
+ */
+void lwr4_gravity(const double q[7], const double base[62], const double grav[1], double Q[7]);
+
+/**
+ * lwr4_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[7]: joint velocities [rad/s or m/s]
+ * in  base[62]: base inertial parameters, in the order of LWR4_BASE_NAMES
+ * out C[49]: C(q, qd), 7 x 7 row-major
+ *
+ * Cost: 966 mul, 769 add, 0 div, 12 fn.
+ */
+void lwr4_coriolis(const double q[7], const double qd[7], const double base[62], double C[49]);
+
+/**
+ * lwr4_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[7]: joint velocities [rad/s or m/s]
+ * in  base[62]: base inertial parameters, in the order of LWR4_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out H[7]: H(q, qd) [N m or N]
+ *
+ * Cost: 349 mul, 270 add, 0 div, 19 fn.
+ */
+void lwr4_h(const double q[7], const double qd[7], const double base[62], const double grav[1], double H[7]);
+
+/**
+ * lwr4_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[7]: joint velocities [rad/s or m/s]
+ * in  tau[7]: joint torques/forces [N m or N]
+ * in  base[62]: base inertial parameters, in the order of LWR4_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out qdd[7]: joint accelerations [rad/s^2 or m/s^2]
+ *
+ * Cost: 707 mul, 528 add, 7 div, 19 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * LWR4_SINGULAR_EPS); the outputs are then all zero.
+ */
+int lwr4_ddm(const double q[7], const double qd[7], const double tau[7], const double base[62], const double grav[1], double qdd[7]);
+
+/**
+ * lwr4_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of LWR4_BASE_NAMES.
+ *
+ * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[7]: joint velocities [rad/s or m/s]
+ * in  qdd[7]: joint accelerations [rad/s^2 or m/s^2]
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out Phi[434]: Phi, 7 x 62 row-major; column k multiplies chi[k]
+ *
+ * Cost: 723 mul, 448 add, 0 div, 19 fn.
+ */
+void lwr4_regressor(const double q[7], const double qd[7], const double qdd[7], const double grav[1], double Phi[434]);
 
 /**
  * lwr4_ikm: inverse kinematic model, numeric. Joint velocities qdot for the

@@ -255,6 +255,447 @@ void planar3r_acceleration(const double q[3], const double qd[3], const double q
     A[5] = WP33;
 }
 
+/* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 47 mul, 35 add, 0 div, 7 fn. */
+void planar3r_idm(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double base[15], const double grav[1], double tau[3])
+{
+    (void)grav;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double WP23 = qdd[0] + qdd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    const double No13 = base[0]*qdd[0];
+    const double t1 = DV133*geom[0];
+    const double VP21 = -C2*t1 + geom[0]*S2*qdd[0];
+    const double VP22 = C2*geom[0]*qdd[0] + S2*t1;
+    const double W33 = W23 + qd[2];
+    const double WP33 = WP23 + qdd[2];
+    const double DV233 = W23*W23;
+    const double t2 = geom[1]*WP23 + VP22;
+    const double t3 = -DV233*geom[1] + VP21;
+    const double VP31 = C3*t3 + S3*t2;
+    const double VP32 = C3*t2 - S3*t3;
+    const double F21 = -DV233*base[4] - base[5]*WP23;
+    const double F22 = -DV233*base[5] + base[4]*WP23;
+    const double No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3];
+    const double DV333 = W33*W33;
+    const double F31 = -DV333*base[10] - base[11]*WP33;
+    const double F32 = -DV333*base[11] + base[10]*WP33;
+    const double No33 = base[10]*VP32 - base[11]*VP31 + WP33*base[9];
+    const double E21 = C3*F31 + F21 - F32*S3;
+    const double t4 = C3*F32 + F31*S3;
+    const double E22 = F22 + t4;
+    const double N23 = geom[1]*t4 + No23 + No33;
+    const double N13 = geom[0]*(C2*E22 + E21*S2) + N23 + No13;
+    const double GAM1 = base[1]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[2]*qd[0] + N13;
+    const double GAM2 = base[7]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[8]*qd[1] + base[6]*qdd[1] + N23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + base[12]*qdd[2] + No33;
+    tau[0] = GAM1;
+    tau[1] = GAM2;
+    tau[2] = GAM3;
+}
+
+/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 52 mul, 40 add, 0 div, 7 fn. */
+void planar3r_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double std[39], const double grav[1], double tau[3])
+{
+    (void)grav;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double WP23 = qdd[0] + qdd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    const double No13 = std[5]*qdd[0];
+    const double t1 = DV133*geom[0];
+    const double VP21 = -C2*t1 + geom[0]*S2*qdd[0];
+    const double VP22 = C2*geom[0]*qdd[0] + S2*t1;
+    const double W33 = W23 + qd[2];
+    const double WP33 = WP23 + qdd[2];
+    const double DV233 = W23*W23;
+    const double t2 = geom[1]*WP23 + VP22;
+    const double t3 = -DV233*geom[1] + VP21;
+    const double VP31 = C3*t3 + S3*t2;
+    const double VP32 = C3*t2 - S3*t3;
+    const double F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23;
+    const double F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23;
+    const double No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18];
+    const double DV333 = W33*W33;
+    const double F31 = -DV333*std[32] + std[35]*VP31 - std[33]*WP33;
+    const double F32 = -DV333*std[33] + std[35]*VP32 + std[32]*WP33;
+    const double No33 = std[32]*VP32 - std[33]*VP31 + WP33*std[31];
+    const double E21 = C3*F31 + F21 - F32*S3;
+    const double t4 = C3*F32 + F31*S3;
+    const double E22 = F22 + t4;
+    const double N23 = geom[1]*t4 + No23 + No33;
+    const double N13 = geom[0]*(C2*E22 + E21*S2) + N23 + No13;
+    const double GAM1 = std[11]*(((qd[0]) > 0) - ((qd[0]) < 0)) + std[12]*qd[0] + std[10]*qdd[0] + N13;
+    const double GAM2 = std[24]*(((qd[1]) > 0) - ((qd[1]) < 0)) + std[25]*qd[1] + std[23]*qdd[1] + N23;
+    const double GAM3 = std[37]*(((qd[2]) > 0) - ((qd[2]) < 0)) + std[38]*qd[2] + std[36]*qdd[2] + No33;
+    tau[0] = GAM1;
+    tau[1] = GAM2;
+    tau[2] = GAM3;
+}
+
+/* Inverse dynamic model with an external wrench: the terminal link 3 exerts fe = [f; m] on the environment (in frame 3, at O3). Cost: 47 mul, 38 add, 0 div, 7 fn. */
+void planar3r_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double geom[3], const double base[15], const double grav[1], double tau[3])
+{
+    (void)grav;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double WP23 = qdd[0] + qdd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    const double No13 = base[0]*qdd[0];
+    const double t1 = DV133*geom[0];
+    const double VP21 = -C2*t1 + geom[0]*S2*qdd[0];
+    const double VP22 = C2*geom[0]*qdd[0] + S2*t1;
+    const double W33 = W23 + qd[2];
+    const double WP33 = WP23 + qdd[2];
+    const double DV233 = W23*W23;
+    const double t2 = geom[1]*WP23 + VP22;
+    const double t3 = -DV233*geom[1] + VP21;
+    const double VP31 = C3*t3 + S3*t2;
+    const double VP32 = C3*t2 - S3*t3;
+    const double F21 = -DV233*base[4] - base[5]*WP23;
+    const double F22 = -DV233*base[5] + base[4]*WP23;
+    const double No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3];
+    const double DV333 = W33*W33;
+    const double F31 = -DV333*base[10] - base[11]*WP33;
+    const double F32 = -DV333*base[11] + base[10]*WP33;
+    const double No33 = base[10]*VP32 - base[11]*VP31 + WP33*base[9];
+    const double E31 = F31 + fe[0];
+    const double E32 = F32 + fe[1];
+    const double N33 = fe[5] + No33;
+    const double E21 = C3*E31 - E32*S3 + F21;
+    const double t4 = C3*E32 + E31*S3;
+    const double E22 = F22 + t4;
+    const double N23 = geom[1]*t4 + N33 + No23;
+    const double N13 = geom[0]*(C2*E22 + E21*S2) + N23 + No13;
+    const double GAM1 = base[1]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[2]*qd[0] + N13;
+    const double GAM2 = base[7]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[8]*qd[1] + base[6]*qdd[1] + N23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + base[12]*qdd[2] + N33;
+    tau[0] = GAM1;
+    tau[1] = GAM2;
+    tau[2] = GAM3;
+}
+
+/* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 7 mul, 5 add, 0 div, 0 fn. */
+void planar3r_base_parameters(const double geom[3], const double std[39], double base[15])
+{
+    base[0] = std[10] + geom[0]*geom[0]*std[22] + geom[0]*geom[0]*std[35] + std[5];
+    base[1] = std[11];
+    base[2] = std[12];
+    base[3] = geom[1]*geom[1]*std[35] + std[18];
+    base[4] = geom[1]*std[35] + std[19];
+    base[5] = std[20];
+    base[6] = std[23];
+    base[7] = std[24];
+    base[8] = std[25];
+    base[9] = std[31];
+    base[10] = std[32];
+    base[11] = std[33];
+    base[12] = std[36];
+    base[13] = std[37];
+    base[14] = std[38];
+}
+
+/* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 13 mul, 15 add, 0 div, 4 fn. */
+void planar3r_inertia(const double q[3], const double geom[3], const double base[15], double A[9])
+{
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double A33 = base[12] + base[9];
+    const double t1 = C3*base[10] - base[11]*S3;
+    const double t2 = geom[1]*t1 + base[9];
+    const double JC2ZZ = geom[1]*t1 + base[3] + t2;
+    const double MSC2X = base[4] + t1;
+    const double t3 = C3*base[11] + base[10]*S3;
+    const double MSC2Y = base[5] + t3;
+    const double t4 = C2*MSC2X - MSC2Y*S2;
+    const double t5 = JC2ZZ + geom[0]*t4;
+    const double JC1ZZ = geom[0]*t4 + base[0] + t5;
+    const double AN31Z = geom[0]*(C2*t1 - S2*t3) + t2;
+    const double A22 = base[6] + JC2ZZ;
+    A[0] = JC1ZZ;
+    A[1] = t5;
+    A[2] = AN31Z;
+    A[3] = t5;
+    A[4] = A22;
+    A[5] = t2;
+    A[6] = AN31Z;
+    A[7] = t2;
+    A[8] = A33;
+}
+
+/* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 0 mul, 0 add, 0 div, 0 fn. */
+void planar3r_gravity(const double q[3], const double geom[3], const double base[15], const double grav[1], double Q[3])
+{
+    (void)q;
+    (void)geom;
+    (void)base;
+    (void)grav;
+    Q[0] = 0;
+    Q[1] = 0;
+    Q[2] = 0;
+}
+
+/* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 40 mul, 25 add, 0 div, 4 fn. */
+void planar3r_coriolis(const double q[3], const double qd[3], const double geom[3], const double base[15], double C[9])
+{
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double t15 = (0.5)*qd[2];
+    const double t18 = (0.5)*qd[0];
+    const double t20 = (0.5)*qd[1];
+    const double t1 = C3*base[10] - base[11]*S3;
+    const double MSC2X = base[4] + t1;
+    const double t2 = C3*base[11];
+    const double t3 = base[10]*S3;
+    const double t4 = t2 + t3;
+    const double MSC2Y = base[5] + t4;
+    const double t5 = geom[1]*t2;
+    const double t6 = geom[1]*t3;
+    const double dJC2YY_3 = -2*t5 - 2*t6;
+    const double t7 = C2*geom[0];
+    const double t8 = MSC2Y*t7;
+    const double t9 = geom[0]*S2;
+    const double t10 = MSC2X*t9;
+    const double dJC1ZZ_2 = -2*t10 - 2*t8;
+    const double t11 = -t4*t7;
+    const double t12 = t1*t9;
+    const double dJC1ZZ_3 = dJC2YY_3 + 2*t11 - 2*t12;
+    const double dAN21Z_2 = -t10 - t8;
+    const double t13 = t11 - t12;
+    const double dAN21Z_3 = dJC2YY_3 + t13;
+    const double dAN32Z_3 = -t5 - t6;
+    const double dAN31Z_3 = dAN32Z_3 + t13;
+    const double t14 = (0.5)*dJC1ZZ_2;
+    const double CC11 = dJC1ZZ_3*t15 + qd[1]*t14;
+    const double t16 = qd[0]*t14;
+    const double t17 = dAN21Z_3 + t13;
+    const double CC12 = dAN21Z_2*qd[1] + t15*t17 + t16;
+    const double t19 = dJC1ZZ_3*t18;
+    const double CC13 = dAN31Z_3*qd[2] + t17*t20 + t19;
+    const double t21 = dAN21Z_3 - t13;
+    const double CC21 = (0.5)*qd[2]*t21 - t16;
+    const double CC22 = dJC2YY_3*t15;
+    const double t22 = dJC2YY_3*t20;
+    const double CC23 = dAN32Z_3*qd[2] + t18*t21 + t22;
+    const double CC31 = -0.5*qd[1]*t21 - t19;
+    const double CC32 = -0.5*qd[0]*t21 - t22;
+    C[0] = CC11;
+    C[1] = CC12;
+    C[2] = CC13;
+    C[3] = CC21;
+    C[4] = CC22;
+    C[5] = CC23;
+    C[6] = CC31;
+    C[7] = CC32;
+    C[8] = 0;
+}
+
+/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 33 mul, 21 add, 0 div, 7 fn. */
+void planar3r_h(const double q[3], const double qd[3], const double geom[3], const double base[15], const double grav[1], double H[3])
+{
+    (void)grav;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    const double t1 = DV133*geom[0];
+    const double VP21 = -C2*t1;
+    const double VP22 = S2*t1;
+    const double W33 = W23 + qd[2];
+    const double DV233 = W23*W23;
+    const double t2 = -DV233*geom[1] + VP21;
+    const double VP31 = C3*t2 + S3*VP22;
+    const double VP32 = C3*VP22 - S3*t2;
+    const double F21 = -DV233*base[4];
+    const double F22 = -DV233*base[5];
+    const double No23 = base[4]*VP22 - base[5]*VP21;
+    const double DV333 = W33*W33;
+    const double F31 = -DV333*base[10];
+    const double F32 = -DV333*base[11];
+    const double No33 = base[10]*VP32 - base[11]*VP31;
+    const double E21 = C3*F31 + F21 - F32*S3;
+    const double t3 = C3*F32 + F31*S3;
+    const double E22 = F22 + t3;
+    const double N23 = geom[1]*t3 + No23 + No33;
+    const double N13 = geom[0]*(C2*E22 + E21*S2) + N23;
+    const double GAM1 = base[1]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[2]*qd[0] + N13;
+    const double GAM2 = base[7]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[8]*qd[1] + N23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + No33;
+    H[0] = GAM1;
+    H[1] = GAM2;
+    H[2] = GAM3;
+}
+
+/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 66 mul, 49 add, 3 div, 7 fn. */
+int planar3r_ddm(const double q[3], const double qd[3], const double tau[3], const double geom[3], const double base[15], const double grav[1], double qdd[3])
+{
+    (void)grav;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    const double A33 = base[12] + base[9];
+    const double t1 = DV133*geom[0];
+    const double VP21 = -C2*t1;
+    const double VP22 = S2*t1;
+    const double W33 = W23 + qd[2];
+    const double DV233 = W23*W23;
+    const double t2 = -DV233*geom[1] + VP21;
+    const double VP31 = C3*t2 + S3*VP22;
+    const double VP32 = C3*VP22 - S3*t2;
+    const double F21 = -DV233*base[4];
+    const double F22 = -DV233*base[5];
+    const double No23 = base[4]*VP22 - base[5]*VP21;
+    const double DV333 = W33*W33;
+    const double F31 = -DV333*base[10];
+    const double F32 = -DV333*base[11];
+    const double No33 = base[10]*VP32 - base[11]*VP31;
+    const double E21 = C3*F31 + F21 - F32*S3;
+    const double t3 = C3*F32 + F31*S3;
+    const double E22 = F22 + t3;
+    const double N23 = geom[1]*t3 + No23 + No33;
+    const double N13 = geom[0]*(C2*E22 + E21*S2) + N23;
+    const double GAM1 = base[1]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[2]*qd[0] + N13;
+    const double GAM2 = base[7]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[8]*qd[1] + N23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + No33;
+    const double t4 = C3*base[10] - base[11]*S3;
+    const double t5 = geom[1]*t4 + base[9];
+    const double JC2ZZ = geom[1]*t4 + base[3] + t5;
+    const double MSC2X = base[4] + t4;
+    const double t6 = C3*base[11] + base[10]*S3;
+    const double MSC2Y = base[5] + t6;
+    const double t7 = C2*MSC2X - MSC2Y*S2;
+    const double t8 = JC2ZZ + geom[0]*t7;
+    const double JC1ZZ = geom[0]*t7 + base[0] + t8;
+    if (!(fabs(JC1ZZ) > PLANAR3R_SINGULAR_EPS)) { for (int k = 0; k < 3; ++k) qdd[k] = 0; return 1; }
+    const double AN31Z = geom[0]*(C2*t4 - S2*t6) + t5;
+    const double A22 = base[6] + JC2ZZ;
+    const double DI1 = 1.0/JC1ZZ;
+    const double L21 = DI1*t8;
+    const double L31 = AN31Z*DI1;
+    const double DL2 = A22 - JC1ZZ*L21*L21;
+    if (!(fabs(DL2) > PLANAR3R_SINGULAR_EPS)) { for (int k = 0; k < 3; ++k) qdd[k] = 0; return 1; }
+    const double DI2 = 1.0/DL2;
+    const double L32 = DI2*(-JC1ZZ*L21*L31 + t5);
+    const double DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31;
+    if (!(fabs(DL3) > PLANAR3R_SINGULAR_EPS)) { for (int k = 0; k < 3; ++k) qdd[k] = 0; return 1; }
+    const double DI3 = 1.0/DL3;
+    const double R1 = -GAM1 + tau[0];
+    const double R2 = -GAM2 + tau[1];
+    const double R3 = -GAM3 + tau[2];
+    const double Y2 = -L21*R1 + R2;
+    const double Y3 = -L31*R1 - L32*Y2 + R3;
+    const double QDD3 = DI3*Y3;
+    const double QDD2 = DI2*Y2 - L32*QDD3;
+    const double QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3;
+    qdd[0] = QDD1;
+    qdd[1] = QDD2;
+    qdd[2] = QDD3;
+    return 0;
+}
+
+/* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PLANAR3R_BASE_NAMES. Cost: 35 mul, 24 add, 0 div, 7 fn. */
+void planar3r_regressor(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double grav[1], double Phi[45])
+{
+    (void)grav;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double WP23 = qdd[0] + qdd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    const double dGAM1_FS1 = (((qd[0]) > 0) - ((qd[0]) < 0));
+    const double dGAM2_FS2 = (((qd[1]) > 0) - ((qd[1]) < 0));
+    const double dGAM3_FS3 = (((qd[2]) > 0) - ((qd[2]) < 0));
+    const double t1 = DV133*geom[0];
+    const double VP21 = -C2*t1 + geom[0]*S2*qdd[0];
+    const double VP22 = C2*geom[0]*qdd[0] + S2*t1;
+    const double W33 = W23 + qd[2];
+    const double WP33 = WP23 + qdd[2];
+    const double DV233 = W23*W23;
+    const double t2 = geom[1]*WP23 + VP22;
+    const double t4 = -DV233*geom[1] + VP21;
+    const double VP31 = C3*t4 + S3*t2;
+    const double VP32 = C3*t2 - S3*t4;
+    const double DV333 = W33*W33;
+    const double t5 = C3*DV333;
+    const double t6 = S3*WP33;
+    const double dE21_MX3 = -t5 - t6;
+    const double t7 = C3*WP33;
+    const double dE21_MY3 = DV333*S3 - t7;
+    const double dN23_MX3 = -DV333*geom[1]*S3 + geom[1]*t7 + VP32;
+    const double dN23_MY3 = -geom[1]*t5 - geom[1]*t6 - VP31;
+    const double t8 = C2*geom[0];
+    const double t9 = geom[0]*S2;
+    const double dN13_MXR2 = -DV233*t9 + VP22 + WP23*t8;
+    const double dN13_MY2 = -DV233*t8 - VP21 - WP23*t9;
+    const double dN13_MX3 = dE21_MX3*t9 - dE21_MY3*t8 + dN23_MX3;
+    const double dN13_MY3 = dE21_MX3*t8 + dE21_MY3*t9 + dN23_MY3;
+    Phi[0] = qdd[0];
+    Phi[1] = dGAM1_FS1;
+    Phi[2] = qd[0];
+    Phi[3] = WP23;
+    Phi[4] = dN13_MXR2;
+    Phi[5] = dN13_MY2;
+    Phi[6] = 0;
+    Phi[7] = 0;
+    Phi[8] = 0;
+    Phi[9] = WP33;
+    Phi[10] = dN13_MX3;
+    Phi[11] = dN13_MY3;
+    Phi[12] = 0;
+    Phi[13] = 0;
+    Phi[14] = 0;
+    Phi[15] = 0;
+    Phi[16] = 0;
+    Phi[17] = 0;
+    Phi[18] = WP23;
+    Phi[19] = VP22;
+    Phi[20] = -VP21;
+    Phi[21] = qdd[1];
+    Phi[22] = dGAM2_FS2;
+    Phi[23] = qd[1];
+    Phi[24] = WP33;
+    Phi[25] = dN23_MX3;
+    Phi[26] = dN23_MY3;
+    Phi[27] = 0;
+    Phi[28] = 0;
+    Phi[29] = 0;
+    Phi[30] = 0;
+    Phi[31] = 0;
+    Phi[32] = 0;
+    Phi[33] = 0;
+    Phi[34] = 0;
+    Phi[35] = 0;
+    Phi[36] = 0;
+    Phi[37] = 0;
+    Phi[38] = 0;
+    Phi[39] = WP33;
+    Phi[40] = VP32;
+    Phi[41] = -VP31;
+    Phi[42] = qdd[2];
+    Phi[43] = dGAM3_FS3;
+    Phi[44] = qd[2];
+}
+
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */
 static void planar3r_sym_eigenvalues(int k, double *a, double *eig)
 {

@@ -38,6 +38,30 @@ extern "C" {
 #define PLANAR3R_SINGULAR_EPS 1e-12
 #endif
 
+/*
+ * Base inertial parameters (15: 7 inertial, 2 rotor inertias,
+ * 6 friction), the columns of planar3r_regressor in this order, with their
+ * grouping relations in the standard parameters:
+ *   ZZR1 = IA1 + L1**2*M2 + L1**2*M3 + ZZ1
+ *   FS1 = FS1
+ *   FV1 = FV1
+ *   ZZR2 = L2**2*M3 + ZZ2
+ *   MXR2 = L2*M3 + MX2
+ *   MY2 = MY2
+ *   IA2 = IA2
+ *   FS2 = FS2
+ *   FV2 = FV2
+ *   ZZ3 = ZZ3
+ *   MX3 = MX3
+ *   MY3 = MY3
+ *   IA3 = IA3
+ *   FS3 = FS3
+ *   FV3 = FV3
+ * Without effect on the model (regrouped or eliminated): XX1, XY1, XZ1, YZ1, MX1, MY1, IA1, XX2, XY2, XZ2, YZ2, XX3, XY3, XZ3, YZ3.
+ */
+#define PLANAR3R_NBASE 15
+#define PLANAR3R_BASE_NAMES { "ZZR1", "FS1", "FV1", "ZZR2", "MXR2", "MY2", "IA2", "FS2", "FV2", "ZZ3", "MX3", "MY3", "IA3", "FS3", "FV3" }
+
 /** planar3r_ikm: damping starts when the smallest singular value of J is below
  * IKM_EPS; the damping factor reaches IKM_LAMBDA_MAX at the singularity. */
 #ifndef PLANAR3R_IKM_EPS
@@ -127,6 +151,146 @@ void planar3r_jdot_qdot(const double q[3], const double qd[3], const double geom
  * Cost: 19 mul, 13 add, 0 div, 6 fn.
  */
 void planar3r_acceleration(const double q[3], const double qd[3], const double qdd[3], const double geom[3], double A[6]);
+
+/**
+ * planar3r_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  qd[3]: joint velocities [rad/s or m/s]
+ * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * in  base[15]: base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[3]: joint torques/forces [N m or N]
+ *
+ * Cost: 47 mul, 35 add, 0 div, 7 fn.
+ */
+void planar3r_idm(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double base[15], const double grav[1], double tau[3]);
+
+/**
+ * planar3r_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  qd[3]: joint velocities [rad/s or m/s]
+ * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * in  std[39]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[3]: joint torques/forces [N m or N]
+ *
+ * Cost: 52 mul, 40 add, 0 div, 7 fn.
+ */
+void planar3r_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double std[39], const double grav[1], double tau[3]);
+
+/**
+ * planar3r_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 3 exerts fe = [f; m] on the environment (in frame 3, at O3).
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  qd[3]: joint velocities [rad/s or m/s]
+ * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
+ * in  fe[6]: [fx fy fz mx my mz] exerted by link 3 on the environment, in frame 3
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * in  base[15]: base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[3]: joint torques/forces [N m or N]
+ *
+ * Cost: 47 mul, 38 add, 0 div, 7 fn.
+ */
+void planar3r_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double geom[3], const double base[15], const double grav[1], double tau[3]);
+
+/**
+ * planar3r_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
+ *
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * in  std[39]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * out base[15]: base inertial parameters in the order of PLANAR3R_BASE_NAMES
+ *
+ * Cost: 7 mul, 5 add, 0 div, 0 fn.
+ */
+void planar3r_base_parameters(const double geom[3], const double std[39], double base[15]);
+
+/**
+ * planar3r_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * in  base[15]: base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+ * out A[9]: A(q), 3 x 3 row-major
+ *
+ * Cost: 13 mul, 15 add, 0 div, 4 fn.
+ */
+void planar3r_inertia(const double q[3], const double geom[3], const double base[15], double A[9]);
+
+/**
+ * planar3r_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * in  base[15]: base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out Q[3]: gravity torques [N m or N]
+ *
+ * Cost: 0 mul, 0 add, 0 div, 0 fn.
+ */
+void planar3r_gravity(const double q[3], const double geom[3], const double base[15], const double grav[1], double Q[3]);
+
+/**
+ * planar3r_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  qd[3]: joint velocities [rad/s or m/s]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * in  base[15]: base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+ * out C[9]: C(q, qd), 3 x 3 row-major
+ *
+ * Cost: 40 mul, 25 add, 0 div, 4 fn.
+ */
+void planar3r_coriolis(const double q[3], const double qd[3], const double geom[3], const double base[15], double C[9]);
+
+/**
+ * planar3r_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  qd[3]: joint velocities [rad/s or m/s]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * in  base[15]: base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out H[3]: H(q, qd) [N m or N]
+ *
+ * Cost: 33 mul, 21 add, 0 div, 7 fn.
+ */
+void planar3r_h(const double q[3], const double qd[3], const double geom[3], const double base[15], const double grav[1], double H[3]);
+
+/**
+ * planar3r_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  qd[3]: joint velocities [rad/s or m/s]
+ * in  tau[3]: joint torques/forces [N m or N]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * in  base[15]: base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out qdd[3]: joint accelerations [rad/s^2 or m/s^2]
+ *
+ * Cost: 66 mul, 49 add, 3 div, 7 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * PLANAR3R_SINGULAR_EPS); the outputs are then all zero.
+ */
+int planar3r_ddm(const double q[3], const double qd[3], const double tau[3], const double geom[3], const double base[15], const double grav[1], double qdd[3]);
+
+/**
+ * planar3r_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PLANAR3R_BASE_NAMES.
+ *
+ * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
+ * in  qd[3]: joint velocities [rad/s or m/s]
+ * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out Phi[45]: Phi, 3 x 15 row-major; column k multiplies chi[k]
+ *
+ * Cost: 35 mul, 24 add, 0 div, 7 fn.
+ */
+void planar3r_regressor(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double grav[1], double Phi[45]);
 
 /**
  * planar3r_ikm: inverse kinematic model, numeric. Joint velocities qdot for the

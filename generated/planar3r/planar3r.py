@@ -28,7 +28,31 @@ IKM_LAMBDA_MAX = 0.1  # ikm: damping factor at the singularity
 class Singular(ArithmeticError):
     """The configuration is singular for the function called (a denominator vanishes)."""
 
+
+def _sign(x):
+    return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
+
 GEOM = ("L1", "L2", "L3", )
+# base inertial parameters: the columns of regressor(), and their grouping relations
+BASE_NAMES = ("ZZR1", "FS1", "FV1", "ZZR2", "MXR2", "MY2", "IA2", "FS2", "FV2", "ZZ3", "MX3", "MY3", "IA3", "FS3", "FV3", )
+BASE_INPUT_NAMES = ("ZZR1", "FS1", "FV1", "ZZR2", "MXR2", "MY2", "IA2", "FS2", "FV2", "ZZ3", "MX3", "MY3", "IA3", "FS3", "FV3", )
+BASE_RELATIONS = (
+    "ZZR1 = IA1 + L1**2*M2 + L1**2*M3 + ZZ1",
+    "FS1 = FS1",
+    "FV1 = FV1",
+    "ZZR2 = L2**2*M3 + ZZ2",
+    "MXR2 = L2*M3 + MX2",
+    "MY2 = MY2",
+    "IA2 = IA2",
+    "FS2 = FS2",
+    "FV2 = FV2",
+    "ZZ3 = ZZ3",
+    "MX3 = MX3",
+    "MY3 = MY3",
+    "IA3 = IA3",
+    "FS3 = FS3",
+    "FV3 = FV3",
+)
 
 
 def dgm(q, geom):
@@ -223,6 +247,453 @@ def acceleration(q, qd, qdd, geom):
     C123 = cos(t4)
     A = np.array([C123*VP31 - S123*VP32, C123*VP32 + S123*VP31, 0, 0, 0, WP33]).reshape(6)
     return A
+
+
+def idm(q, qd, qdd, geom, base, grav):
+    """Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input qd (3 values): joint velocities [rad/s or m/s]
+    Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Input base (15 values): base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns tau (3 values): joint torques/forces [N m or N]
+
+    Cost: 47 mul, 35 add, 0 div, 7 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    WP23 = qdd[0] + qdd[1]
+    DV133 = qd[0]*qd[0]
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    No13 = base[0]*qdd[0]
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1 + geom[0]*S2*qdd[0]
+    VP22 = C2*geom[0]*qdd[0] + S2*t1
+    W33 = W23 + qd[2]
+    WP33 = WP23 + qdd[2]
+    DV233 = W23*W23
+    t2 = geom[1]*WP23 + VP22
+    t3 = -DV233*geom[1] + VP21
+    VP31 = C3*t3 + S3*t2
+    VP32 = C3*t2 - S3*t3
+    F21 = -DV233*base[4] - base[5]*WP23
+    F22 = -DV233*base[5] + base[4]*WP23
+    No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3]
+    DV333 = W33*W33
+    F31 = -DV333*base[10] - base[11]*WP33
+    F32 = -DV333*base[11] + base[10]*WP33
+    No33 = base[10]*VP32 - base[11]*VP31 + WP33*base[9]
+    E21 = C3*F31 + F21 - F32*S3
+    t4 = C3*F32 + F31*S3
+    E22 = F22 + t4
+    N23 = geom[1]*t4 + No23 + No33
+    N13 = geom[0]*(C2*E22 + E21*S2) + N23 + No13
+    GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
+    GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + base[6]*qdd[1] + N23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + base[12]*qdd[2] + No33
+    tau = np.array([GAM1, GAM2, GAM3]).reshape(3)
+    return tau
+
+
+def idm_standard(q, qd, qdd, geom, std, grav):
+    """Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input qd (3 values): joint velocities [rad/s or m/s]
+    Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Input std (39 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns tau (3 values): joint torques/forces [N m or N]
+
+    Cost: 52 mul, 40 add, 0 div, 7 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    WP23 = qdd[0] + qdd[1]
+    DV133 = qd[0]*qd[0]
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    No13 = std[5]*qdd[0]
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1 + geom[0]*S2*qdd[0]
+    VP22 = C2*geom[0]*qdd[0] + S2*t1
+    W33 = W23 + qd[2]
+    WP33 = WP23 + qdd[2]
+    DV233 = W23*W23
+    t2 = geom[1]*WP23 + VP22
+    t3 = -DV233*geom[1] + VP21
+    VP31 = C3*t3 + S3*t2
+    VP32 = C3*t2 - S3*t3
+    F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23
+    F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23
+    No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18]
+    DV333 = W33*W33
+    F31 = -DV333*std[32] + std[35]*VP31 - std[33]*WP33
+    F32 = -DV333*std[33] + std[35]*VP32 + std[32]*WP33
+    No33 = std[32]*VP32 - std[33]*VP31 + WP33*std[31]
+    E21 = C3*F31 + F21 - F32*S3
+    t4 = C3*F32 + F31*S3
+    E22 = F22 + t4
+    N23 = geom[1]*t4 + No23 + No33
+    N13 = geom[0]*(C2*E22 + E21*S2) + N23 + No13
+    GAM1 = std[11]*_sign(qd[0]) + std[12]*qd[0] + std[10]*qdd[0] + N13
+    GAM2 = std[24]*_sign(qd[1]) + std[25]*qd[1] + std[23]*qdd[1] + N23
+    GAM3 = std[37]*_sign(qd[2]) + std[38]*qd[2] + std[36]*qdd[2] + No33
+    tau = np.array([GAM1, GAM2, GAM3]).reshape(3)
+    return tau
+
+
+def idm_wrench(q, qd, qdd, fe, geom, base, grav):
+    """Inverse dynamic model with an external wrench: the terminal link 3 exerts fe = [f; m] on the environment (in frame 3, at O3).
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input qd (3 values): joint velocities [rad/s or m/s]
+    Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
+    Input fe (6 values): [fx fy fz mx my mz] exerted by link 3 on the environment, in frame 3
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Input base (15 values): base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns tau (3 values): joint torques/forces [N m or N]
+
+    Cost: 47 mul, 38 add, 0 div, 7 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    WP23 = qdd[0] + qdd[1]
+    DV133 = qd[0]*qd[0]
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    No13 = base[0]*qdd[0]
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1 + geom[0]*S2*qdd[0]
+    VP22 = C2*geom[0]*qdd[0] + S2*t1
+    W33 = W23 + qd[2]
+    WP33 = WP23 + qdd[2]
+    DV233 = W23*W23
+    t2 = geom[1]*WP23 + VP22
+    t3 = -DV233*geom[1] + VP21
+    VP31 = C3*t3 + S3*t2
+    VP32 = C3*t2 - S3*t3
+    F21 = -DV233*base[4] - base[5]*WP23
+    F22 = -DV233*base[5] + base[4]*WP23
+    No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3]
+    DV333 = W33*W33
+    F31 = -DV333*base[10] - base[11]*WP33
+    F32 = -DV333*base[11] + base[10]*WP33
+    No33 = base[10]*VP32 - base[11]*VP31 + WP33*base[9]
+    E31 = F31 + fe[0]
+    E32 = F32 + fe[1]
+    N33 = fe[5] + No33
+    E21 = C3*E31 - E32*S3 + F21
+    t4 = C3*E32 + E31*S3
+    E22 = F22 + t4
+    N23 = geom[1]*t4 + N33 + No23
+    N13 = geom[0]*(C2*E22 + E21*S2) + N23 + No13
+    GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
+    GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + base[6]*qdd[1] + N23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + base[12]*qdd[2] + N33
+    tau = np.array([GAM1, GAM2, GAM3]).reshape(3)
+    return tau
+
+
+def base_parameters(geom, std):
+    """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
+
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Input std (39 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+    Returns base (15 values): base inertial parameters in the order of PLANAR3R_BASE_NAMES
+
+    Cost: 7 mul, 5 add, 0 div, 0 fn.
+    """
+    base = np.array([std[10] + geom[0]*geom[0]*std[22] + geom[0]*geom[0]*std[35] + std[5], std[11], std[12], geom[1]*geom[1]*std[35] + std[18], geom[1]*std[35] + std[19], std[20], std[23], std[24], std[25], std[31], std[32], std[33], std[36], std[37], std[38]]).reshape(15)
+    return base
+
+
+def inertia(q, geom, base):
+    """Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Input base (15 values): base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+    Returns A (9 values): A(q), 3 x 3 row-major
+
+    Cost: 13 mul, 15 add, 0 div, 4 fn.
+    """
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    A33 = base[12] + base[9]
+    t1 = C3*base[10] - base[11]*S3
+    t2 = geom[1]*t1 + base[9]
+    JC2ZZ = geom[1]*t1 + base[3] + t2
+    MSC2X = base[4] + t1
+    t3 = C3*base[11] + base[10]*S3
+    MSC2Y = base[5] + t3
+    t4 = C2*MSC2X - MSC2Y*S2
+    t5 = JC2ZZ + geom[0]*t4
+    JC1ZZ = geom[0]*t4 + base[0] + t5
+    AN31Z = geom[0]*(C2*t1 - S2*t3) + t2
+    A22 = base[6] + JC2ZZ
+    A = np.array([JC1ZZ, t5, AN31Z, t5, A22, t2, AN31Z, t2, A33]).reshape(3, 3)
+    return A
+
+
+def gravity(q, geom, base, grav):
+    """Gravity torques Q(q) (the IDM with qd = qdd = 0).
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Input base (15 values): base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns Q (3 values): gravity torques [N m or N]
+
+    Cost: 0 mul, 0 add, 0 div, 0 fn.
+    """
+    Q = np.array([0, 0, 0]).reshape(3)
+    return Q
+
+
+def coriolis(q, qd, geom, base):
+    """Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input qd (3 values): joint velocities [rad/s or m/s]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Input base (15 values): base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+    Returns C (9 values): C(q, qd), 3 x 3 row-major
+
+    Cost: 40 mul, 25 add, 0 div, 4 fn.
+    """
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    t15 = (0.5)*qd[2]
+    t18 = (0.5)*qd[0]
+    t20 = (0.5)*qd[1]
+    t1 = C3*base[10] - base[11]*S3
+    MSC2X = base[4] + t1
+    t2 = C3*base[11]
+    t3 = base[10]*S3
+    t4 = t2 + t3
+    MSC2Y = base[5] + t4
+    t5 = geom[1]*t2
+    t6 = geom[1]*t3
+    dJC2YY_3 = -2*t5 - 2*t6
+    t7 = C2*geom[0]
+    t8 = MSC2Y*t7
+    t9 = geom[0]*S2
+    t10 = MSC2X*t9
+    dJC1ZZ_2 = -2*t10 - 2*t8
+    t11 = -t4*t7
+    t12 = t1*t9
+    dJC1ZZ_3 = dJC2YY_3 + 2*t11 - 2*t12
+    dAN21Z_2 = -t10 - t8
+    t13 = t11 - t12
+    dAN21Z_3 = dJC2YY_3 + t13
+    dAN32Z_3 = -t5 - t6
+    dAN31Z_3 = dAN32Z_3 + t13
+    t14 = (0.5)*dJC1ZZ_2
+    CC11 = dJC1ZZ_3*t15 + qd[1]*t14
+    t16 = qd[0]*t14
+    t17 = dAN21Z_3 + t13
+    CC12 = dAN21Z_2*qd[1] + t15*t17 + t16
+    t19 = dJC1ZZ_3*t18
+    CC13 = dAN31Z_3*qd[2] + t17*t20 + t19
+    t21 = dAN21Z_3 - t13
+    CC21 = (0.5)*qd[2]*t21 - t16
+    CC22 = dJC2YY_3*t15
+    t22 = dJC2YY_3*t20
+    CC23 = dAN32Z_3*qd[2] + t18*t21 + t22
+    CC31 = -0.5*qd[1]*t21 - t19
+    CC32 = -0.5*qd[0]*t21 - t22
+    C = np.array([CC11, CC12, CC13, CC21, CC22, CC23, CC31, CC32, 0]).reshape(3, 3)
+    return C
+
+
+def h(q, qd, geom, base, grav):
+    """H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input qd (3 values): joint velocities [rad/s or m/s]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Input base (15 values): base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns H (3 values): H(q, qd) [N m or N]
+
+    Cost: 33 mul, 21 add, 0 div, 7 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    DV133 = qd[0]*qd[0]
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1
+    VP22 = S2*t1
+    W33 = W23 + qd[2]
+    DV233 = W23*W23
+    t2 = -DV233*geom[1] + VP21
+    VP31 = C3*t2 + S3*VP22
+    VP32 = C3*VP22 - S3*t2
+    F21 = -DV233*base[4]
+    F22 = -DV233*base[5]
+    No23 = base[4]*VP22 - base[5]*VP21
+    DV333 = W33*W33
+    F31 = -DV333*base[10]
+    F32 = -DV333*base[11]
+    No33 = base[10]*VP32 - base[11]*VP31
+    E21 = C3*F31 + F21 - F32*S3
+    t3 = C3*F32 + F31*S3
+    E22 = F22 + t3
+    N23 = geom[1]*t3 + No23 + No33
+    N13 = geom[0]*(C2*E22 + E21*S2) + N23
+    GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
+    GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + N23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + No33
+    H = np.array([GAM1, GAM2, GAM3]).reshape(3)
+    return H
+
+
+def ddm(q, qd, tau, geom, base, grav):
+    """Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input qd (3 values): joint velocities [rad/s or m/s]
+    Input tau (3 values): joint torques/forces [N m or N]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Input base (15 values): base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
+
+    Cost: 66 mul, 49 add, 3 div, 7 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    DV133 = qd[0]*qd[0]
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    A33 = base[12] + base[9]
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1
+    VP22 = S2*t1
+    W33 = W23 + qd[2]
+    DV233 = W23*W23
+    t2 = -DV233*geom[1] + VP21
+    VP31 = C3*t2 + S3*VP22
+    VP32 = C3*VP22 - S3*t2
+    F21 = -DV233*base[4]
+    F22 = -DV233*base[5]
+    No23 = base[4]*VP22 - base[5]*VP21
+    DV333 = W33*W33
+    F31 = -DV333*base[10]
+    F32 = -DV333*base[11]
+    No33 = base[10]*VP32 - base[11]*VP31
+    E21 = C3*F31 + F21 - F32*S3
+    t3 = C3*F32 + F31*S3
+    E22 = F22 + t3
+    N23 = geom[1]*t3 + No23 + No33
+    N13 = geom[0]*(C2*E22 + E21*S2) + N23
+    GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
+    GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + N23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + No33
+    t4 = C3*base[10] - base[11]*S3
+    t5 = geom[1]*t4 + base[9]
+    JC2ZZ = geom[1]*t4 + base[3] + t5
+    MSC2X = base[4] + t4
+    t6 = C3*base[11] + base[10]*S3
+    MSC2Y = base[5] + t6
+    t7 = C2*MSC2X - MSC2Y*S2
+    t8 = JC2ZZ + geom[0]*t7
+    JC1ZZ = geom[0]*t7 + base[0] + t8
+    if not abs(JC1ZZ) > SINGULAR_EPS:
+        raise Singular("ddm: JC1ZZ = L1*t7 + ZZR1 + t8 vanishes")
+    AN31Z = geom[0]*(C2*t4 - S2*t6) + t5
+    A22 = base[6] + JC2ZZ
+    DI1 = 1.0/JC1ZZ
+    L21 = DI1*t8
+    L31 = AN31Z*DI1
+    DL2 = A22 - JC1ZZ*L21*L21
+    if not abs(DL2) > SINGULAR_EPS:
+        raise Singular("ddm: DL2 = A22 - JC1ZZ*L21**2 vanishes")
+    DI2 = 1.0/DL2
+    L32 = DI2*(-JC1ZZ*L21*L31 + t5)
+    DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31
+    if not abs(DL3) > SINGULAR_EPS:
+        raise Singular("ddm: DL3 = A33 - DL2*L32**2 - JC1ZZ*L31**2 vanishes")
+    DI3 = 1.0/DL3
+    R1 = -GAM1 + tau[0]
+    R2 = -GAM2 + tau[1]
+    R3 = -GAM3 + tau[2]
+    Y2 = -L21*R1 + R2
+    Y3 = -L31*R1 - L32*Y2 + R3
+    QDD3 = DI3*Y3
+    QDD2 = DI2*Y2 - L32*QDD3
+    QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3
+    qdd = np.array([QDD1, QDD2, QDD3]).reshape(3)
+    return qdd
+
+
+def regressor(q, qd, qdd, geom, grav):
+    """Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PLANAR3R_BASE_NAMES.
+
+    Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
+    Input qd (3 values): joint velocities [rad/s or m/s]
+    Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
+    Input geom (3 values): symbolic geometric parameters [L1, L2, L3]
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns Phi (45 values): Phi, 3 x 15 row-major; column k multiplies chi[k]
+
+    Cost: 35 mul, 24 add, 0 div, 7 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    WP23 = qdd[0] + qdd[1]
+    DV133 = qd[0]*qd[0]
+    S3 = sin(q[2])
+    C3 = cos(q[2])
+    dGAM1_FS1 = _sign(qd[0])
+    dGAM2_FS2 = _sign(qd[1])
+    dGAM3_FS3 = _sign(qd[2])
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1 + geom[0]*S2*qdd[0]
+    VP22 = C2*geom[0]*qdd[0] + S2*t1
+    W33 = W23 + qd[2]
+    WP33 = WP23 + qdd[2]
+    DV233 = W23*W23
+    t2 = geom[1]*WP23 + VP22
+    t4 = -DV233*geom[1] + VP21
+    VP31 = C3*t4 + S3*t2
+    VP32 = C3*t2 - S3*t4
+    DV333 = W33*W33
+    t5 = C3*DV333
+    t6 = S3*WP33
+    dE21_MX3 = -t5 - t6
+    t7 = C3*WP33
+    dE21_MY3 = DV333*S3 - t7
+    dN23_MX3 = -DV333*geom[1]*S3 + geom[1]*t7 + VP32
+    dN23_MY3 = -geom[1]*t5 - geom[1]*t6 - VP31
+    t8 = C2*geom[0]
+    t9 = geom[0]*S2
+    dN13_MXR2 = -DV233*t9 + VP22 + WP23*t8
+    dN13_MY2 = -DV233*t8 - VP21 - WP23*t9
+    dN13_MX3 = dE21_MX3*t9 - dE21_MY3*t8 + dN23_MX3
+    dN13_MY3 = dE21_MX3*t8 + dE21_MY3*t9 + dN23_MY3
+    Phi = np.array([qdd[0], dGAM1_FS1, qd[0], WP23, dN13_MXR2, dN13_MY2, 0, 0, 0, WP33, dN13_MX3, dN13_MY3, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[1], dGAM2_FS2, qd[1], WP33, dN23_MX3, dN23_MY3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP33, VP32, -VP31, qdd[2], dGAM3_FS3, qd[2]]).reshape(3, 15)
+    return Phi
 
 
 def ikm(q, xdot, geom, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):

@@ -35,6 +35,42 @@ extern "C" {
 #define PUMA560_SINGULAR_EPS 1e-12
 #endif
 
+/*
+ * Base inertial parameters (24: 20 inertial, 4 rotor inertias,
+ * 0 friction), the columns of puma560_regressor in this order, with their
+ * grouping relations in the standard parameters:
+ *   ZZR1 = 4.29424586937000
+ *   XXR2 = -1.60186120200000
+ *   XY2 = -0.00709920000000000
+ *   XZR2 = 0.233911466000000
+ *   YZ2 = 0.00167040000000000
+ *   ZZR2 = 6.50236036003000
+ *   MXR2 = 3.79559000000000
+ *   MY2 = 0.104400000000000
+ *   XXR3 = 0.299575024000000
+ *   XYR3 = -0.0106736385000000
+ *   YZ3 = 0.00470400000000000
+ *   ZZR3 = 0.313105249000000
+ *   MXR3 = -0.0253750000000000
+ *   MYR3 = -0.861795000000000
+ *   IA3 = 0.862425631247000
+ *   XXR4 = 0.000300000000000000
+ *   ZZR4 = 0.00160000000000000
+ *   IA4 = 0.202353694374000
+ *   XXR5 = 0.000242160000000000
+ *   ZZR5 = 0.000642160000000000
+ *   MYR5 = -0.00288000000000000
+ *   IA5 = 0.181052127515000
+ *   ZZ6 = 0.0000400000000000000
+ *   IA6 = 0.205825990860000
+ * Without effect on the model (regrouped or eliminated): XX1, MY1, IA1, IA2.
+ */
+#define PUMA560_NBASE 24
+#define PUMA560_BASE_NAMES { "ZZR1", "XXR2", "XY2", "XZR2", "YZ2", "ZZR2", "MXR2", "MY2", "XXR3", "XYR3", "YZ3", "ZZR3", "MXR3", "MYR3", "IA3", "XXR4", "ZZR4", "IA4", "XXR5", "ZZR5", "MYR5", "IA5", "ZZ6", "IA6" }
+/* The functions taking `base` read the symbolic ones only, in this order: */
+#define PUMA560_NBASE_INPUT 0
+#define PUMA560_BASE_INPUT_NAMES {  }
+
 /** puma560_ikm: damping starts when the smallest singular value of J is below
  * IKM_EPS; the damping factor reaches IKM_LAMBDA_MAX at the singularity. */
 #ifndef PUMA560_IKM_EPS
@@ -131,6 +167,111 @@ int puma560_ijacobian(const double q[6], double Jinv[36]);
  * PUMA560_SINGULAR_EPS); the outputs are then all zero.
  */
 int puma560_ijacobian_3(const double q[6], double Jinv[36]);
+
+/**
+ * puma560_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * out tau[6]: joint torques/forces [N m or N]
+ *
+ * Cost: 220 mul, 168 add, 0 div, 10 fn.
+ */
+void puma560_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
+
+/**
+ * puma560_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * out tau[6]: joint torques/forces [N m or N]
+ *
+ * Cost: 281 mul, 220 add, 0 div, 10 fn.
+ */
+void puma560_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
+
+/**
+ * puma560_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  fe[6]: [fx fy fz mx my mz] exerted by link 6 on the environment, in frame 6
+ * out tau[6]: joint torques/forces [N m or N]
+ *
+ * Cost: 224 mul, 176 add, 0 div, 10 fn.
+ */
+void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6]);
+
+/**
+ * puma560_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * out A[36]: A(q), 6 x 6 row-major
+ *
+ * Cost: 134 mul, 97 add, 0 div, 8 fn.
+ */
+void puma560_inertia(const double q[6], double A[36]);
+
+/**
+ * puma560_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * out Q[6]: gravity torques [N m or N]
+ *
+ * Cost: 28 mul, 12 add, 0 div, 8 fn.
+ */
+void puma560_gravity(const double q[6], double Q[6]);
+
+/**
+ * puma560_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * out C[36]: C(q, qd), 6 x 6 row-major
+ *
+ * Cost: 439 mul, 352 add, 0 div, 8 fn.
+ */
+void puma560_coriolis(const double q[6], const double qd[6], double C[36]);
+
+/**
+ * puma560_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * out H[6]: H(q, qd) [N m or N]
+ *
+ * Cost: 201 mul, 139 add, 0 div, 10 fn.
+ */
+void puma560_h(const double q[6], const double qd[6], double H[6]);
+
+/**
+ * puma560_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  tau[6]: joint torques/forces [N m or N]
+ * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ *
+ * Cost: 445 mul, 305 add, 6 div, 10 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * PUMA560_SINGULAR_EPS); the outputs are then all zero.
+ */
+int puma560_ddm(const double q[6], const double qd[6], const double tau[6], double qdd[6]);
+
+/**
+ * puma560_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PUMA560_BASE_NAMES.
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * out Phi[144]: Phi, 6 x 24 row-major; column k multiplies chi[k]
+ *
+ * Cost: 271 mul, 178 add, 0 div, 10 fn.
+ */
+void puma560_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[144]);
 
 /**
  * puma560_ikm: inverse kinematic model, numeric. Joint velocities qdot for the

@@ -37,6 +37,67 @@ extern "C" {
 #define RX90_SINGULAR_EPS 1e-12
 #endif
 
+/*
+ * Base inertial parameters (52: 36 inertial, 4 rotor inertias,
+ * 12 friction), the columns of rx90_regressor in this order, with their
+ * grouping relations in the standard parameters:
+ *   ZZR1 = D3**2*M3 + D3**2*M4 + D3**2*M5 + D3**2*M6 + IA1 + YY2 + YY3 + ZZ1
+ *   FS1 = FS1
+ *   FV1 = FV1
+ *   XXR2 = -D3**2*M3 - D3**2*M4 - D3**2*M5 - D3**2*M6 + XX2 - YY2
+ *   XY2 = XY2
+ *   XZR2 = -D3*MZ3 + XZ2
+ *   YZ2 = YZ2
+ *   ZZR2 = D3**2*M3 + D3**2*M4 + D3**2*M5 + D3**2*M6 + IA2 + ZZ2
+ *   MXR2 = D3*M3 + D3*M4 + D3*M5 + D3*M6 + MX2
+ *   MY2 = MY2
+ *   FS2 = FS2
+ *   FV2 = FV2
+ *   XXR3 = M4*RL4**2 + M5*RL4**2 + M6*RL4**2 + 2*MZ4*RL4 + XX3 - YY3 + YY4
+ *   XY3 = XY3
+ *   XZ3 = XZ3
+ *   YZ3 = YZ3
+ *   ZZR3 = M4*RL4**2 + M5*RL4**2 + M6*RL4**2 + 2*MZ4*RL4 + YY4 + ZZ3
+ *   MX3 = MX3
+ *   MYR3 = M4*RL4 + M5*RL4 + M6*RL4 + MY3 + MZ4
+ *   IA3 = IA3
+ *   FS3 = FS3
+ *   FV3 = FV3
+ *   XXR4 = XX4 - YY4 + YY5
+ *   XY4 = XY4
+ *   XZ4 = XZ4
+ *   YZ4 = YZ4
+ *   ZZR4 = YY5 + ZZ4
+ *   MX4 = MX4
+ *   MYR4 = MY4 - MZ5
+ *   IA4 = IA4
+ *   FS4 = FS4
+ *   FV4 = FV4
+ *   XXR5 = XX5 - YY5 + YY6
+ *   XY5 = XY5
+ *   XZ5 = XZ5
+ *   YZ5 = YZ5
+ *   ZZR5 = YY6 + ZZ5
+ *   MX5 = MX5
+ *   MYR5 = MY5 + MZ6
+ *   IA5 = IA5
+ *   FS5 = FS5
+ *   FV5 = FV5
+ *   XXR6 = XX6 - YY6
+ *   XY6 = XY6
+ *   XZ6 = XZ6
+ *   YZ6 = YZ6
+ *   ZZ6 = ZZ6
+ *   MX6 = MX6
+ *   MY6 = MY6
+ *   IA6 = IA6
+ *   FS6 = FS6
+ *   FV6 = FV6
+ * Without effect on the model (regrouped or eliminated): XX1, XY1, XZ1, YZ1, MX1, MY1, IA1, IA2.
+ */
+#define RX90_NBASE 52
+#define RX90_BASE_NAMES { "ZZR1", "FS1", "FV1", "XXR2", "XY2", "XZR2", "YZ2", "ZZR2", "MXR2", "MY2", "FS2", "FV2", "XXR3", "XY3", "XZ3", "YZ3", "ZZR3", "MX3", "MYR3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZ4", "YZ4", "ZZR4", "MX4", "MYR4", "IA4", "FS4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "IA5", "FS5", "FV5", "XXR6", "XY6", "XZ6", "YZ6", "ZZ6", "MX6", "MY6", "IA6", "FS6", "FV6" }
+
 /** rx90_ikm: damping starts when the smallest singular value of J is below
  * IKM_EPS; the damping factor reaches IKM_LAMBDA_MAX at the singularity. */
 #ifndef RX90_IKM_EPS
@@ -143,6 +204,136 @@ int rx90_ijacobian(const double q[6], double Jinv[36]);
  * RX90_SINGULAR_EPS); the outputs are then all zero.
  */
 int rx90_ijacobian_3(const double q[6], double Jinv[36]);
+
+/**
+ * rx90_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  base[52]: base inertial parameters, in the order of RX90_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[6]: joint torques/forces [N m or N]
+ *
+ * Cost: 302 mul, 242 add, 0 div, 16 fn.
+ */
+void rx90_idm(const double q[6], const double qd[6], const double qdd[6], const double base[52], const double grav[1], double tau[6]);
+
+/**
+ * rx90_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  std[78]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[6]: joint torques/forces [N m or N]
+ *
+ * Cost: 348 mul, 300 add, 0 div, 16 fn.
+ */
+void rx90_idm_standard(const double q[6], const double qd[6], const double qdd[6], const double std[78], const double grav[1], double tau[6]);
+
+/**
+ * rx90_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  fe[6]: [fx fy fz mx my mz] exerted by link 6 on the environment, in frame 6
+ * in  base[52]: base inertial parameters, in the order of RX90_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[6]: joint torques/forces [N m or N]
+ *
+ * Cost: 302 mul, 248 add, 0 div, 16 fn.
+ */
+void rx90_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[52], const double grav[1], double tau[6]);
+
+/**
+ * rx90_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
+ *
+ * in  std[78]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * out base[52]: base inertial parameters in the order of RX90_BASE_NAMES
+ *
+ * Cost: 24 mul, 35 add, 0 div, 0 fn.
+ */
+void rx90_base_parameters(const double std[78], double base[52]);
+
+/**
+ * rx90_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  base[52]: base inertial parameters, in the order of RX90_BASE_NAMES
+ * out A[36]: A(q), 6 x 6 row-major
+ *
+ * Cost: 145 mul, 117 add, 0 div, 10 fn.
+ */
+void rx90_inertia(const double q[6], const double base[52], double A[36]);
+
+/**
+ * rx90_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  base[52]: base inertial parameters, in the order of RX90_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out Q[6]: gravity torques [N m or N]
+ *
+ * Cost: 50 mul, 28 add, 0 div, 10 fn.
+ */
+void rx90_gravity(const double q[6], const double base[52], const double grav[1], double Q[6]);
+
+/**
+ * rx90_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  base[52]: base inertial parameters, in the order of RX90_BASE_NAMES
+ * out C[36]: C(q, qd), 6 x 6 row-major
+ *
+ * Cost: 601 mul, 482 add, 0 div, 10 fn.
+ */
+void rx90_coriolis(const double q[6], const double qd[6], const double base[52], double C[36]);
+
+/**
+ * rx90_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  base[52]: base inertial parameters, in the order of RX90_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out H[6]: H(q, qd) [N m or N]
+ *
+ * Cost: 288 mul, 219 add, 0 div, 16 fn.
+ */
+void rx90_h(const double q[6], const double qd[6], const double base[52], const double grav[1], double H[6]);
+
+/**
+ * rx90_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  tau[6]: joint torques/forces [N m or N]
+ * in  base[52]: base inertial parameters, in the order of RX90_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ *
+ * Cost: 544 mul, 407 add, 6 div, 16 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * RX90_SINGULAR_EPS); the outputs are then all zero.
+ */
+int rx90_ddm(const double q[6], const double qd[6], const double tau[6], const double base[52], const double grav[1], double qdd[6]);
+
+/**
+ * rx90_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of RX90_BASE_NAMES.
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out Phi[312]: Phi, 6 x 52 row-major; column k multiplies chi[k]
+ *
+ * Cost: 512 mul, 330 add, 0 div, 16 fn.
+ */
+void rx90_regressor(const double q[6], const double qd[6], const double qdd[6], const double grav[1], double Phi[312]);
 
 /**
  * rx90_ikm: inverse kinematic model, numeric. Joint velocities qdot for the

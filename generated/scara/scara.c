@@ -246,6 +246,549 @@ void scara_acceleration(const double q[4], const double qd[4], const double qdd[
     A[5] = WP43;
 }
 
+/* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 53 mul, 41 add, 0 div, 8 fn. */
+void scara_idm(const double q[4], const double qd[4], const double qdd[4], const double base[19], const double grav[1], double tau[4])
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double WP23 = qdd[0] + qdd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double VP33 = -grav[0] + qdd[2];
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double No13 = base[0]*qdd[0];
+    const double t1 = D2*DV133;
+    const double VP21 = -C2*t1 + D2*S2*qdd[0];
+    const double VP22 = C2*D2*qdd[0] + S2*t1;
+    const double DV233 = W23*W23;
+    const double VP31 = -D3*DV233 + VP21;
+    const double VP32 = D3*WP23 + VP22;
+    const double W43 = W23 + qd[3];
+    const double WP43 = WP23 + qdd[3];
+    const double VP41 = C4*VP31 + S4*VP32;
+    const double VP42 = C4*VP32 - S4*VP31;
+    const double F21 = -DV233*base[4] - base[5]*WP23;
+    const double F22 = -DV233*base[5] + base[4]*WP23;
+    const double No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3];
+    const double F31 = base[9]*VP31;
+    const double F32 = base[9]*VP32;
+    const double F33 = base[9]*VP33;
+    const double DV433 = W43*W43;
+    const double F41 = -DV433*base[14] - base[15]*WP43;
+    const double F42 = -DV433*base[15] + base[14]*WP43;
+    const double No43 = base[14]*VP42 - base[15]*VP41 + WP43*base[13];
+    const double E31 = C4*F41 + F31 - F42*S4;
+    const double E32 = C4*F42 + F32 + F41*S4;
+    const double E21 = E31 + F21;
+    const double E22 = E32 + F22;
+    const double N23 = D3*E32 + No23 + No43;
+    const double N13 = D2*(C2*E22 + E21*S2) + N23 + No13;
+    const double GAM1 = base[1]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[2]*qd[0] + N13;
+    const double GAM2 = base[7]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[8]*qd[1] + base[6]*qdd[1] + N23;
+    const double GAM3 = F33 + base[11]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[12]*qd[2] + base[10]*qdd[2];
+    const double GAM4 = base[17]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[18]*qd[3] + base[16]*qdd[3] + No43;
+    tau[0] = GAM1;
+    tau[1] = GAM2;
+    tau[2] = GAM3;
+    tau[3] = GAM4;
+}
+
+/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 66 mul, 54 add, 0 div, 8 fn. */
+void scara_idm_standard(const double q[4], const double qd[4], const double qdd[4], const double std[52], const double grav[1], double tau[4])
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double WP23 = qdd[0] + qdd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double VP33 = -grav[0] + qdd[2];
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double No13 = std[5]*qdd[0];
+    const double t1 = D2*DV133;
+    const double VP21 = -C2*t1 + D2*S2*qdd[0];
+    const double VP22 = C2*D2*qdd[0] + S2*t1;
+    const double DV233 = W23*W23;
+    const double VP31 = -D3*DV233 + VP21;
+    const double VP32 = D3*WP23 + VP22;
+    const double W43 = W23 + qd[3];
+    const double WP43 = WP23 + qdd[3];
+    const double VP41 = C4*VP31 + S4*VP32;
+    const double VP42 = C4*VP32 - S4*VP31;
+    const double F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23;
+    const double F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23;
+    const double No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18];
+    const double F31 = -DV233*std[32] + std[35]*VP31 - std[33]*WP23;
+    const double F32 = -DV233*std[33] + std[35]*VP32 + std[32]*WP23;
+    const double F33 = std[35]*VP33;
+    const double No33 = std[32]*VP32 - std[33]*VP31 + WP23*std[31];
+    const double DV433 = W43*W43;
+    const double F41 = -DV433*std[45] + std[48]*VP41 - std[46]*WP43;
+    const double F42 = -DV433*std[46] + std[48]*VP42 + std[45]*WP43;
+    const double F43 = std[48]*VP33;
+    const double No43 = std[45]*VP42 - std[46]*VP41 + WP43*std[44];
+    const double E31 = C4*F41 + F31 - F42*S4;
+    const double E32 = C4*F42 + F32 + F41*S4;
+    const double E33 = F33 + F43;
+    const double N33 = No33 + No43;
+    const double E21 = E31 + F21;
+    const double E22 = E32 + F22;
+    const double N23 = D3*E32 + N33 + No23;
+    const double N13 = D2*(C2*E22 + E21*S2) + N23 + No13;
+    const double GAM1 = std[11]*(((qd[0]) > 0) - ((qd[0]) < 0)) + std[12]*qd[0] + std[10]*qdd[0] + N13;
+    const double GAM2 = std[24]*(((qd[1]) > 0) - ((qd[1]) < 0)) + std[25]*qd[1] + std[23]*qdd[1] + N23;
+    const double GAM3 = E33 + std[37]*(((qd[2]) > 0) - ((qd[2]) < 0)) + std[38]*qd[2] + std[36]*qdd[2];
+    const double GAM4 = std[50]*(((qd[3]) > 0) - ((qd[3]) < 0)) + std[51]*qd[3] + std[49]*qdd[3] + No43;
+    tau[0] = GAM1;
+    tau[1] = GAM2;
+    tau[2] = GAM3;
+    tau[3] = GAM4;
+}
+
+/* Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4). Cost: 53 mul, 45 add, 0 div, 8 fn. */
+void scara_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[19], const double grav[1], double tau[4])
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double WP23 = qdd[0] + qdd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double VP33 = -grav[0] + qdd[2];
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double No13 = base[0]*qdd[0];
+    const double t1 = D2*DV133;
+    const double VP21 = -C2*t1 + D2*S2*qdd[0];
+    const double VP22 = C2*D2*qdd[0] + S2*t1;
+    const double DV233 = W23*W23;
+    const double VP31 = -D3*DV233 + VP21;
+    const double VP32 = D3*WP23 + VP22;
+    const double W43 = W23 + qd[3];
+    const double WP43 = WP23 + qdd[3];
+    const double VP41 = C4*VP31 + S4*VP32;
+    const double VP42 = C4*VP32 - S4*VP31;
+    const double F21 = -DV233*base[4] - base[5]*WP23;
+    const double F22 = -DV233*base[5] + base[4]*WP23;
+    const double No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3];
+    const double F31 = base[9]*VP31;
+    const double F32 = base[9]*VP32;
+    const double F33 = base[9]*VP33;
+    const double DV433 = W43*W43;
+    const double F41 = -DV433*base[14] - base[15]*WP43;
+    const double F42 = -DV433*base[15] + base[14]*WP43;
+    const double No43 = base[14]*VP42 - base[15]*VP41 + WP43*base[13];
+    const double E41 = F41 + fe[0];
+    const double E42 = F42 + fe[1];
+    const double N43 = fe[5] + No43;
+    const double E31 = C4*E41 - E42*S4 + F31;
+    const double E32 = C4*E42 + E41*S4 + F32;
+    const double E33 = F33 + fe[2];
+    const double E21 = E31 + F21;
+    const double E22 = E32 + F22;
+    const double N23 = D3*E32 + N43 + No23;
+    const double N13 = D2*(C2*E22 + E21*S2) + N23 + No13;
+    const double GAM1 = base[1]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[2]*qd[0] + N13;
+    const double GAM2 = base[7]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[8]*qd[1] + base[6]*qdd[1] + N23;
+    const double GAM3 = E33 + base[11]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[12]*qd[2] + base[10]*qdd[2];
+    const double GAM4 = base[17]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[18]*qd[3] + base[16]*qdd[3] + N43;
+    tau[0] = GAM1;
+    tau[1] = GAM2;
+    tau[2] = GAM3;
+    tau[3] = GAM4;
+}
+
+/* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 3 mul, 7 add, 0 div, 0 fn. */
+void scara_base_parameters(const double std[52], double base[19])
+{
+    const double D2 = 0.4;
+    base[0] = D2*D2*std[22] + std[10] + std[5];
+    base[1] = std[11];
+    base[2] = std[12];
+    base[3] = (0.6)*std[32] + std[18] + std[31];
+    base[4] = std[19] + std[32];
+    base[5] = std[20] + std[33];
+    base[6] = std[23];
+    base[7] = std[24];
+    base[8] = std[25];
+    base[9] = std[35] + std[48];
+    base[10] = std[36];
+    base[11] = std[37];
+    base[12] = std[38];
+    base[13] = std[44];
+    base[14] = std[45];
+    base[15] = std[46];
+    base[16] = std[49];
+    base[17] = std[50];
+    base[18] = std[51];
+}
+
+/* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 18 mul, 19 add, 0 div, 4 fn. */
+void scara_inertia(const double q[4], const double base[19], double A[16])
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double A33 = base[10] + base[9];
+    const double A44 = base[16] + base[13];
+    const double MSC3X = C4*base[14] - base[15]*S4;
+    const double MSC3Y = C4*base[15] + base[14]*S4;
+    const double t1 = D3*MSC3X;
+    const double JC2ZZ = D3*D3*base[9] + base[13] + base[3] + 2*t1;
+    const double MSC2X = D3*base[9] + MSC3X + base[4];
+    const double MSC2Y = MSC3Y + base[5];
+    const double t2 = C2*MSC2X - MSC2Y*S2;
+    const double t3 = D2*t2 + JC2ZZ;
+    const double JC1ZZ = D2*D2*base[9] + D2*t2 + base[0] + t3;
+    const double AN42Z = base[13] + t1;
+    const double AN41Z = AN42Z + D2*(C2*MSC3X - MSC3Y*S2);
+    const double A22 = base[6] + JC2ZZ;
+    A[0] = JC1ZZ;
+    A[1] = t3;
+    A[2] = 0;
+    A[3] = AN41Z;
+    A[4] = t3;
+    A[5] = A22;
+    A[6] = 0;
+    A[7] = AN42Z;
+    A[8] = 0;
+    A[9] = 0;
+    A[10] = A33;
+    A[11] = 0;
+    A[12] = AN41Z;
+    A[13] = AN42Z;
+    A[14] = 0;
+    A[15] = A44;
+}
+
+/* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 1 mul, 0 add, 0 div, 0 fn. */
+void scara_gravity(const double q[4], const double base[19], const double grav[1], double Q[4])
+{
+    (void)q;
+    const double F33 = -grav[0]*base[9];
+    Q[0] = 0;
+    Q[1] = 0;
+    Q[2] = F33;
+    Q[3] = 0;
+}
+
+/* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 39 mul, 24 add, 0 div, 4 fn. */
+void scara_coriolis(const double q[4], const double qd[4], const double base[19], double C[16])
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double t11 = (0.5)*qd[3];
+    const double t14 = (0.5)*qd[0];
+    const double t16 = (0.5)*qd[1];
+    const double MSC3X = C4*base[14] - base[15]*S4;
+    const double MSC3Y = C4*base[15] + base[14]*S4;
+    const double t1 = D3*MSC3Y;
+    const double MSC2X = D3*base[9] + MSC3X + base[4];
+    const double MSC2Y = MSC3Y + base[5];
+    const double dJC2YY_4 = -2*t1;
+    const double t2 = C2*D2;
+    const double t3 = MSC2Y*t2;
+    const double t4 = D2*S2;
+    const double t5 = MSC2X*t4;
+    const double dJC1ZZ_2 = -2*t3 - 2*t5;
+    const double t7 = MSC3Y*t2;
+    const double t8 = MSC3X*t4;
+    const double dJC1ZZ_4 = dJC2YY_4 - 2*t7 - 2*t8;
+    const double dAN21Z_2 = -t3 - t5;
+    const double t9 = t7 + t8;
+    const double dAN21Z_4 = dJC2YY_4 - t9;
+    const double dAN41Z_4 = -t1 - t9;
+    const double t10 = (0.5)*dJC1ZZ_2;
+    const double CC11 = dJC1ZZ_4*t11 + qd[1]*t10;
+    const double t12 = qd[0]*t10;
+    const double t13 = dAN21Z_4 - t9;
+    const double CC12 = dAN21Z_2*qd[1] + t11*t13 + t12;
+    const double t15 = dJC1ZZ_4*t14;
+    const double CC14 = dAN41Z_4*qd[3] + t13*t16 + t15;
+    const double t17 = dAN21Z_4 + t9;
+    const double CC21 = (0.5)*qd[3]*t17 - t12;
+    const double CC22 = dJC2YY_4*t11;
+    const double t18 = dJC2YY_4*t16;
+    const double CC24 = -qd[3]*t1 + t14*t17 + t18;
+    const double CC41 = -0.5*qd[1]*t17 - t15;
+    const double CC42 = -0.5*qd[0]*t17 - t18;
+    C[0] = CC11;
+    C[1] = CC12;
+    C[2] = 0;
+    C[3] = CC14;
+    C[4] = CC21;
+    C[5] = CC22;
+    C[6] = 0;
+    C[7] = CC24;
+    C[8] = 0;
+    C[9] = 0;
+    C[10] = 0;
+    C[11] = 0;
+    C[12] = CC41;
+    C[13] = CC42;
+    C[14] = 0;
+    C[15] = 0;
+}
+
+/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 38 mul, 25 add, 0 div, 8 fn. */
+void scara_h(const double q[4], const double qd[4], const double base[19], const double grav[1], double H[4])
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double F33 = -grav[0]*base[9];
+    const double t1 = D2*DV133;
+    const double VP21 = -C2*t1;
+    const double VP22 = S2*t1;
+    const double DV233 = W23*W23;
+    const double VP31 = -D3*DV233 + VP21;
+    const double W43 = W23 + qd[3];
+    const double VP41 = C4*VP31 + S4*VP22;
+    const double VP42 = C4*VP22 - S4*VP31;
+    const double F21 = -DV233*base[4];
+    const double F22 = -DV233*base[5];
+    const double No23 = base[4]*VP22 - base[5]*VP21;
+    const double F31 = base[9]*VP31;
+    const double F32 = base[9]*VP22;
+    const double DV433 = W43*W43;
+    const double F41 = -DV433*base[14];
+    const double F42 = -DV433*base[15];
+    const double No43 = base[14]*VP42 - base[15]*VP41;
+    const double E31 = C4*F41 + F31 - F42*S4;
+    const double E32 = C4*F42 + F32 + F41*S4;
+    const double E21 = E31 + F21;
+    const double E22 = E32 + F22;
+    const double N23 = D3*E32 + No23 + No43;
+    const double N13 = D2*(C2*E22 + E21*S2) + N23;
+    const double GAM1 = base[1]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[2]*qd[0] + N13;
+    const double GAM2 = base[7]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[8]*qd[1] + N23;
+    const double GAM3 = F33 + base[11]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[12]*qd[2];
+    const double GAM4 = base[17]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[18]*qd[3] + No43;
+    H[0] = GAM1;
+    H[1] = GAM2;
+    H[2] = GAM3;
+    H[3] = GAM4;
+}
+
+/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 77 mul, 58 add, 4 div, 8 fn. */
+int scara_ddm(const double q[4], const double qd[4], const double tau[4], const double base[19], const double grav[1], double qdd[4])
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double F33 = -grav[0]*base[9];
+    const double A33 = base[10] + base[9];
+    if (!(fabs(A33) > SCARA_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
+    const double A44 = base[16] + base[13];
+    const double t1 = D2*DV133;
+    const double VP21 = -C2*t1;
+    const double VP22 = S2*t1;
+    const double DV233 = W23*W23;
+    const double VP31 = -D3*DV233 + VP21;
+    const double W43 = W23 + qd[3];
+    const double VP41 = C4*VP31 + S4*VP22;
+    const double VP42 = C4*VP22 - S4*VP31;
+    const double F21 = -DV233*base[4];
+    const double F22 = -DV233*base[5];
+    const double No23 = base[4]*VP22 - base[5]*VP21;
+    const double F31 = base[9]*VP31;
+    const double F32 = base[9]*VP22;
+    const double DV433 = W43*W43;
+    const double F41 = -DV433*base[14];
+    const double F42 = -DV433*base[15];
+    const double No43 = base[14]*VP42 - base[15]*VP41;
+    const double E31 = C4*F41 + F31 - F42*S4;
+    const double E32 = C4*F42 + F32 + F41*S4;
+    const double E21 = E31 + F21;
+    const double E22 = E32 + F22;
+    const double N23 = D3*E32 + No23 + No43;
+    const double N13 = D2*(C2*E22 + E21*S2) + N23;
+    const double GAM1 = base[1]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[2]*qd[0] + N13;
+    const double GAM2 = base[7]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[8]*qd[1] + N23;
+    const double GAM3 = F33 + base[11]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[12]*qd[2];
+    const double GAM4 = base[17]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[18]*qd[3] + No43;
+    const double MSC3X = C4*base[14] - base[15]*S4;
+    const double MSC3Y = C4*base[15] + base[14]*S4;
+    const double t2 = D3*MSC3X;
+    const double JC2ZZ = D3*D3*base[9] + base[13] + base[3] + 2*t2;
+    const double MSC2X = D3*base[9] + MSC3X + base[4];
+    const double MSC2Y = MSC3Y + base[5];
+    const double t3 = C2*MSC2X - MSC2Y*S2;
+    const double t4 = D2*t3 + JC2ZZ;
+    const double JC1ZZ = D2*D2*base[9] + D2*t3 + base[0] + t4;
+    if (!(fabs(JC1ZZ) > SCARA_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
+    const double AN42Z = base[13] + t2;
+    const double AN41Z = AN42Z + D2*(C2*MSC3X - MSC3Y*S2);
+    const double A22 = base[6] + JC2ZZ;
+    const double DI1 = 1.0/JC1ZZ;
+    const double L21 = DI1*t4;
+    const double L41 = AN41Z*DI1;
+    const double DL2 = A22 - JC1ZZ*L21*L21;
+    if (!(fabs(DL2) > SCARA_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
+    const double DI2 = 1.0/DL2;
+    const double L42 = DI2*(AN42Z - JC1ZZ*L21*L41);
+    const double DI3 = 1.0/A33;
+    const double DL4 = A44 - DL2*L42*L42 - JC1ZZ*L41*L41;
+    if (!(fabs(DL4) > SCARA_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
+    const double DI4 = 1.0/DL4;
+    const double R1 = -GAM1 + tau[0];
+    const double R2 = -GAM2 + tau[1];
+    const double R3 = -GAM3 + tau[2];
+    const double R4 = -GAM4 + tau[3];
+    const double Y2 = -L21*R1 + R2;
+    const double Y4 = -L41*R1 - L42*Y2 + R4;
+    const double QDD4 = DI4*Y4;
+    const double QDD3 = DI3*R3;
+    const double QDD2 = DI2*Y2 - L42*QDD4;
+    const double QDD1 = DI1*R1 - L21*QDD2 - L41*QDD4;
+    qdd[0] = QDD1;
+    qdd[1] = QDD2;
+    qdd[2] = QDD3;
+    qdd[3] = QDD4;
+    return 0;
+}
+
+/* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of SCARA_BASE_NAMES. Cost: 35 mul, 25 add, 0 div, 8 fn. */
+void scara_regressor(const double q[4], const double qd[4], const double qdd[4], const double grav[1], double Phi[76])
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double W23 = qd[0] + qd[1];
+    const double WP23 = qdd[0] + qdd[1];
+    const double DV133 = qd[0]*qd[0];
+    const double VP33 = -grav[0] + qdd[2];
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double dGAM1_FS1 = (((qd[0]) > 0) - ((qd[0]) < 0));
+    const double dGAM2_FS2 = (((qd[1]) > 0) - ((qd[1]) < 0));
+    const double dGAM3_FS3 = (((qd[2]) > 0) - ((qd[2]) < 0));
+    const double dGAM4_FS4 = (((qd[3]) > 0) - ((qd[3]) < 0));
+    const double t1 = D2*DV133;
+    const double VP21 = -C2*t1 + D2*S2*qdd[0];
+    const double VP22 = C2*D2*qdd[0] + S2*t1;
+    const double DV233 = W23*W23;
+    const double VP31 = -D3*DV233 + VP21;
+    const double VP32 = D3*WP23 + VP22;
+    const double W43 = W23 + qd[3];
+    const double WP43 = WP23 + qdd[3];
+    const double VP41 = C4*VP31 + S4*VP32;
+    const double VP42 = C4*VP32 - S4*VP31;
+    const double DV433 = W43*W43;
+    const double dE31_MX4 = -C4*DV433 - S4*WP43;
+    const double dE31_MY4 = -C4*WP43 + DV433*S4;
+    const double dN23_MR3 = D3*VP32;
+    const double dN23_MX4 = -D3*dE31_MY4 + VP42;
+    const double dN23_MY4 = D3*dE31_MX4 - VP41;
+    const double t4 = C2*D2;
+    const double t5 = D2*S2;
+    const double dN13_MXR2 = -DV233*t5 + VP22 + WP23*t4;
+    const double dN13_MYR2 = -DV233*t4 - VP21 - WP23*t5;
+    const double dN13_MR3 = VP31*t5 + VP32*t4 + dN23_MR3;
+    const double dN13_MX4 = dE31_MX4*t5 - dE31_MY4*t4 + dN23_MX4;
+    const double dN13_MY4 = dE31_MX4*t4 + dE31_MY4*t5 + dN23_MY4;
+    Phi[0] = qdd[0];
+    Phi[1] = dGAM1_FS1;
+    Phi[2] = qd[0];
+    Phi[3] = WP23;
+    Phi[4] = dN13_MXR2;
+    Phi[5] = dN13_MYR2;
+    Phi[6] = 0;
+    Phi[7] = 0;
+    Phi[8] = 0;
+    Phi[9] = dN13_MR3;
+    Phi[10] = 0;
+    Phi[11] = 0;
+    Phi[12] = 0;
+    Phi[13] = WP43;
+    Phi[14] = dN13_MX4;
+    Phi[15] = dN13_MY4;
+    Phi[16] = 0;
+    Phi[17] = 0;
+    Phi[18] = 0;
+    Phi[19] = 0;
+    Phi[20] = 0;
+    Phi[21] = 0;
+    Phi[22] = WP23;
+    Phi[23] = VP22;
+    Phi[24] = -VP21;
+    Phi[25] = qdd[1];
+    Phi[26] = dGAM2_FS2;
+    Phi[27] = qd[1];
+    Phi[28] = dN23_MR3;
+    Phi[29] = 0;
+    Phi[30] = 0;
+    Phi[31] = 0;
+    Phi[32] = WP43;
+    Phi[33] = dN23_MX4;
+    Phi[34] = dN23_MY4;
+    Phi[35] = 0;
+    Phi[36] = 0;
+    Phi[37] = 0;
+    Phi[38] = 0;
+    Phi[39] = 0;
+    Phi[40] = 0;
+    Phi[41] = 0;
+    Phi[42] = 0;
+    Phi[43] = 0;
+    Phi[44] = 0;
+    Phi[45] = 0;
+    Phi[46] = 0;
+    Phi[47] = VP33;
+    Phi[48] = qdd[2];
+    Phi[49] = dGAM3_FS3;
+    Phi[50] = qd[2];
+    Phi[51] = 0;
+    Phi[52] = 0;
+    Phi[53] = 0;
+    Phi[54] = 0;
+    Phi[55] = 0;
+    Phi[56] = 0;
+    Phi[57] = 0;
+    Phi[58] = 0;
+    Phi[59] = 0;
+    Phi[60] = 0;
+    Phi[61] = 0;
+    Phi[62] = 0;
+    Phi[63] = 0;
+    Phi[64] = 0;
+    Phi[65] = 0;
+    Phi[66] = 0;
+    Phi[67] = 0;
+    Phi[68] = 0;
+    Phi[69] = 0;
+    Phi[70] = WP43;
+    Phi[71] = VP42;
+    Phi[72] = -VP41;
+    Phi[73] = qdd[3];
+    Phi[74] = dGAM4_FS4;
+    Phi[75] = qd[3];
+}
+
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */
 static void scara_sym_eigenvalues(int k, double *a, double *eig)
 {

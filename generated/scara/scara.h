@@ -35,6 +35,34 @@ extern "C" {
 #define SCARA_SINGULAR_EPS 1e-12
 #endif
 
+/*
+ * Base inertial parameters (19: 8 inertial, 3 rotor inertias,
+ * 8 friction), the columns of scara_regressor in this order, with their
+ * grouping relations in the standard parameters:
+ *   ZZR1 = D2**2*M2 + IA1 + ZZ1
+ *   FS1 = FS1
+ *   FV1 = FV1
+ *   ZZR2 = 3*MX3/5 + ZZ2 + ZZ3
+ *   MXR2 = MX2 + MX3
+ *   MYR2 = MY2 + MY3
+ *   IA2 = IA2
+ *   FS2 = FS2
+ *   FV2 = FV2
+ *   MR3 = M3 + M4
+ *   IA3 = IA3
+ *   FS3 = FS3
+ *   FV3 = FV3
+ *   ZZ4 = ZZ4
+ *   MX4 = MX4
+ *   MY4 = MY4
+ *   IA4 = IA4
+ *   FS4 = FS4
+ *   FV4 = FV4
+ * Without effect on the model (regrouped or eliminated): XX1, XY1, XZ1, YZ1, MX1, MY1, IA1, XX2, XY2, XZ2, YZ2, MX3, MY3, MZ3, XX4, XY4, XZ4, YZ4.
+ */
+#define SCARA_NBASE 19
+#define SCARA_BASE_NAMES { "ZZR1", "FS1", "FV1", "ZZR2", "MXR2", "MYR2", "IA2", "FS2", "FV2", "MR3", "IA3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "IA4", "FS4", "FV4" }
+
 /** scara_ikm: damping starts when the smallest singular value of J is below
  * IKM_EPS; the damping factor reaches IKM_LAMBDA_MAX at the singularity. */
 #ifndef SCARA_IKM_EPS
@@ -107,6 +135,136 @@ void scara_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6]);
  * Cost: 19 mul, 13 add, 0 div, 6 fn.
  */
 void scara_acceleration(const double q[4], const double qd[4], const double qdd[4], double A[6]);
+
+/**
+ * scara_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * in  qd[4]: joint velocities [rad/s or m/s]
+ * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
+ * in  base[19]: base inertial parameters, in the order of SCARA_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[4]: joint torques/forces [N m or N]
+ *
+ * Cost: 53 mul, 41 add, 0 div, 8 fn.
+ */
+void scara_idm(const double q[4], const double qd[4], const double qdd[4], const double base[19], const double grav[1], double tau[4]);
+
+/**
+ * scara_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * in  qd[4]: joint velocities [rad/s or m/s]
+ * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
+ * in  std[52]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[4]: joint torques/forces [N m or N]
+ *
+ * Cost: 66 mul, 54 add, 0 div, 8 fn.
+ */
+void scara_idm_standard(const double q[4], const double qd[4], const double qdd[4], const double std[52], const double grav[1], double tau[4]);
+
+/**
+ * scara_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4).
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * in  qd[4]: joint velocities [rad/s or m/s]
+ * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
+ * in  fe[6]: [fx fy fz mx my mz] exerted by link 4 on the environment, in frame 4
+ * in  base[19]: base inertial parameters, in the order of SCARA_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[4]: joint torques/forces [N m or N]
+ *
+ * Cost: 53 mul, 45 add, 0 div, 8 fn.
+ */
+void scara_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[19], const double grav[1], double tau[4]);
+
+/**
+ * scara_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
+ *
+ * in  std[52]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * out base[19]: base inertial parameters in the order of SCARA_BASE_NAMES
+ *
+ * Cost: 3 mul, 7 add, 0 div, 0 fn.
+ */
+void scara_base_parameters(const double std[52], double base[19]);
+
+/**
+ * scara_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * in  base[19]: base inertial parameters, in the order of SCARA_BASE_NAMES
+ * out A[16]: A(q), 4 x 4 row-major
+ *
+ * Cost: 18 mul, 19 add, 0 div, 4 fn.
+ */
+void scara_inertia(const double q[4], const double base[19], double A[16]);
+
+/**
+ * scara_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * in  base[19]: base inertial parameters, in the order of SCARA_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out Q[4]: gravity torques [N m or N]
+ *
+ * Cost: 1 mul, 0 add, 0 div, 0 fn.
+ */
+void scara_gravity(const double q[4], const double base[19], const double grav[1], double Q[4]);
+
+/**
+ * scara_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * in  qd[4]: joint velocities [rad/s or m/s]
+ * in  base[19]: base inertial parameters, in the order of SCARA_BASE_NAMES
+ * out C[16]: C(q, qd), 4 x 4 row-major
+ *
+ * Cost: 39 mul, 24 add, 0 div, 4 fn.
+ */
+void scara_coriolis(const double q[4], const double qd[4], const double base[19], double C[16]);
+
+/**
+ * scara_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * in  qd[4]: joint velocities [rad/s or m/s]
+ * in  base[19]: base inertial parameters, in the order of SCARA_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out H[4]: H(q, qd) [N m or N]
+ *
+ * Cost: 38 mul, 25 add, 0 div, 8 fn.
+ */
+void scara_h(const double q[4], const double qd[4], const double base[19], const double grav[1], double H[4]);
+
+/**
+ * scara_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * in  qd[4]: joint velocities [rad/s or m/s]
+ * in  tau[4]: joint torques/forces [N m or N]
+ * in  base[19]: base inertial parameters, in the order of SCARA_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out qdd[4]: joint accelerations [rad/s^2 or m/s^2]
+ *
+ * Cost: 77 mul, 58 add, 4 div, 8 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * SCARA_SINGULAR_EPS); the outputs are then all zero.
+ */
+int scara_ddm(const double q[4], const double qd[4], const double tau[4], const double base[19], const double grav[1], double qdd[4]);
+
+/**
+ * scara_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of SCARA_BASE_NAMES.
+ *
+ * in  q[4]: joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+ * in  qd[4]: joint velocities [rad/s or m/s]
+ * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out Phi[76]: Phi, 4 x 19 row-major; column k multiplies chi[k]
+ *
+ * Cost: 35 mul, 25 add, 0 div, 8 fn.
+ */
+void scara_regressor(const double q[4], const double qd[4], const double qdd[4], const double grav[1], double Phi[76]);
 
 /**
  * scara_ikm: inverse kinematic model, numeric. Joint velocities qdot for the

@@ -29,6 +29,34 @@ IKM_LAMBDA_MAX = 0.1  # ikm: damping factor at the singularity
 class Singular(ArithmeticError):
     """The configuration is singular for the function called (a denominator vanishes)."""
 
+
+def _sign(x):
+    return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
+
+# base inertial parameters: the columns of regressor(), and their grouping relations
+BASE_NAMES = ("ZZR1", "FS1", "FV1", "ZZR2", "MXR2", "MYR2", "IA2", "FS2", "FV2", "MR3", "IA3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "IA4", "FS4", "FV4", )
+BASE_INPUT_NAMES = ("ZZR1", "FS1", "FV1", "ZZR2", "MXR2", "MYR2", "IA2", "FS2", "FV2", "MR3", "IA3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "IA4", "FS4", "FV4", )
+BASE_RELATIONS = (
+    "ZZR1 = D2**2*M2 + IA1 + ZZ1",
+    "FS1 = FS1",
+    "FV1 = FV1",
+    "ZZR2 = 3*MX3/5 + ZZ2 + ZZ3",
+    "MXR2 = MX2 + MX3",
+    "MYR2 = MY2 + MY3",
+    "IA2 = IA2",
+    "FS2 = FS2",
+    "FV2 = FV2",
+    "MR3 = M3 + M4",
+    "IA3 = IA3",
+    "FS3 = FS3",
+    "FV3 = FV3",
+    "ZZ4 = ZZ4",
+    "MX4 = MX4",
+    "MY4 = MY4",
+    "IA4 = IA4",
+    "FS4 = FS4",
+    "FV4 = FV4",
+)
 D2 = 0.4
 D3 = 0.3
 
@@ -186,6 +214,483 @@ def acceleration(q, qd, qdd):
     C124 = cos(t2)
     A = np.array([C124*VP41 - S124*VP42, C124*VP42 + S124*VP41, qdd[2], 0, 0, WP43]).reshape(6)
     return A
+
+
+def idm(q, qd, qdd, base, grav):
+    """Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Input qd (4 values): joint velocities [rad/s or m/s]
+    Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
+    Input base (19 values): base inertial parameters, in the order of SCARA_BASE_NAMES
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns tau (4 values): joint torques/forces [N m or N]
+
+    Cost: 53 mul, 41 add, 0 div, 8 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    WP23 = qdd[0] + qdd[1]
+    DV133 = qd[0]*qd[0]
+    VP33 = -grav[0] + qdd[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    No13 = base[0]*qdd[0]
+    t1 = D2*DV133
+    VP21 = -C2*t1 + D2*S2*qdd[0]
+    VP22 = C2*D2*qdd[0] + S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    VP32 = D3*WP23 + VP22
+    W43 = W23 + qd[3]
+    WP43 = WP23 + qdd[3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    F21 = -DV233*base[4] - base[5]*WP23
+    F22 = -DV233*base[5] + base[4]*WP23
+    No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3]
+    F31 = base[9]*VP31
+    F32 = base[9]*VP32
+    F33 = base[9]*VP33
+    DV433 = W43*W43
+    F41 = -DV433*base[14] - base[15]*WP43
+    F42 = -DV433*base[15] + base[14]*WP43
+    No43 = base[14]*VP42 - base[15]*VP41 + WP43*base[13]
+    E31 = C4*F41 + F31 - F42*S4
+    E32 = C4*F42 + F32 + F41*S4
+    E21 = E31 + F21
+    E22 = E32 + F22
+    N23 = D3*E32 + No23 + No43
+    N13 = D2*(C2*E22 + E21*S2) + N23 + No13
+    GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
+    GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + base[6]*qdd[1] + N23
+    GAM3 = F33 + base[11]*_sign(qd[2]) + base[12]*qd[2] + base[10]*qdd[2]
+    GAM4 = base[17]*_sign(qd[3]) + base[18]*qd[3] + base[16]*qdd[3] + No43
+    tau = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
+    return tau
+
+
+def idm_standard(q, qd, qdd, std, grav):
+    """Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Input qd (4 values): joint velocities [rad/s or m/s]
+    Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
+    Input std (52 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns tau (4 values): joint torques/forces [N m or N]
+
+    Cost: 66 mul, 54 add, 0 div, 8 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    WP23 = qdd[0] + qdd[1]
+    DV133 = qd[0]*qd[0]
+    VP33 = -grav[0] + qdd[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    No13 = std[5]*qdd[0]
+    t1 = D2*DV133
+    VP21 = -C2*t1 + D2*S2*qdd[0]
+    VP22 = C2*D2*qdd[0] + S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    VP32 = D3*WP23 + VP22
+    W43 = W23 + qd[3]
+    WP43 = WP23 + qdd[3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23
+    F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23
+    No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18]
+    F31 = -DV233*std[32] + std[35]*VP31 - std[33]*WP23
+    F32 = -DV233*std[33] + std[35]*VP32 + std[32]*WP23
+    F33 = std[35]*VP33
+    No33 = std[32]*VP32 - std[33]*VP31 + WP23*std[31]
+    DV433 = W43*W43
+    F41 = -DV433*std[45] + std[48]*VP41 - std[46]*WP43
+    F42 = -DV433*std[46] + std[48]*VP42 + std[45]*WP43
+    F43 = std[48]*VP33
+    No43 = std[45]*VP42 - std[46]*VP41 + WP43*std[44]
+    E31 = C4*F41 + F31 - F42*S4
+    E32 = C4*F42 + F32 + F41*S4
+    E33 = F33 + F43
+    N33 = No33 + No43
+    E21 = E31 + F21
+    E22 = E32 + F22
+    N23 = D3*E32 + N33 + No23
+    N13 = D2*(C2*E22 + E21*S2) + N23 + No13
+    GAM1 = std[11]*_sign(qd[0]) + std[12]*qd[0] + std[10]*qdd[0] + N13
+    GAM2 = std[24]*_sign(qd[1]) + std[25]*qd[1] + std[23]*qdd[1] + N23
+    GAM3 = E33 + std[37]*_sign(qd[2]) + std[38]*qd[2] + std[36]*qdd[2]
+    GAM4 = std[50]*_sign(qd[3]) + std[51]*qd[3] + std[49]*qdd[3] + No43
+    tau = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
+    return tau
+
+
+def idm_wrench(q, qd, qdd, fe, base, grav):
+    """Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4).
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Input qd (4 values): joint velocities [rad/s or m/s]
+    Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
+    Input fe (6 values): [fx fy fz mx my mz] exerted by link 4 on the environment, in frame 4
+    Input base (19 values): base inertial parameters, in the order of SCARA_BASE_NAMES
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns tau (4 values): joint torques/forces [N m or N]
+
+    Cost: 53 mul, 45 add, 0 div, 8 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    WP23 = qdd[0] + qdd[1]
+    DV133 = qd[0]*qd[0]
+    VP33 = -grav[0] + qdd[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    No13 = base[0]*qdd[0]
+    t1 = D2*DV133
+    VP21 = -C2*t1 + D2*S2*qdd[0]
+    VP22 = C2*D2*qdd[0] + S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    VP32 = D3*WP23 + VP22
+    W43 = W23 + qd[3]
+    WP43 = WP23 + qdd[3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    F21 = -DV233*base[4] - base[5]*WP23
+    F22 = -DV233*base[5] + base[4]*WP23
+    No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3]
+    F31 = base[9]*VP31
+    F32 = base[9]*VP32
+    F33 = base[9]*VP33
+    DV433 = W43*W43
+    F41 = -DV433*base[14] - base[15]*WP43
+    F42 = -DV433*base[15] + base[14]*WP43
+    No43 = base[14]*VP42 - base[15]*VP41 + WP43*base[13]
+    E41 = F41 + fe[0]
+    E42 = F42 + fe[1]
+    N43 = fe[5] + No43
+    E31 = C4*E41 - E42*S4 + F31
+    E32 = C4*E42 + E41*S4 + F32
+    E33 = F33 + fe[2]
+    E21 = E31 + F21
+    E22 = E32 + F22
+    N23 = D3*E32 + N43 + No23
+    N13 = D2*(C2*E22 + E21*S2) + N23 + No13
+    GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
+    GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + base[6]*qdd[1] + N23
+    GAM3 = E33 + base[11]*_sign(qd[2]) + base[12]*qd[2] + base[10]*qdd[2]
+    GAM4 = base[17]*_sign(qd[3]) + base[18]*qd[3] + base[16]*qdd[3] + N43
+    tau = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
+    return tau
+
+
+def base_parameters(std):
+    """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
+
+    Input std (52 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+    Returns base (19 values): base inertial parameters in the order of SCARA_BASE_NAMES
+
+    Cost: 3 mul, 7 add, 0 div, 0 fn.
+    """
+    base = np.array([D2*D2*std[22] + std[10] + std[5], std[11], std[12], (0.6)*std[32] + std[18] + std[31], std[19] + std[32], std[20] + std[33], std[23], std[24], std[25], std[35] + std[48], std[36], std[37], std[38], std[44], std[45], std[46], std[49], std[50], std[51]]).reshape(19)
+    return base
+
+
+def inertia(q, base):
+    """Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Input base (19 values): base inertial parameters, in the order of SCARA_BASE_NAMES
+    Returns A (16 values): A(q), 4 x 4 row-major
+
+    Cost: 18 mul, 19 add, 0 div, 4 fn.
+    """
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    A33 = base[10] + base[9]
+    A44 = base[16] + base[13]
+    MSC3X = C4*base[14] - base[15]*S4
+    MSC3Y = C4*base[15] + base[14]*S4
+    t1 = D3*MSC3X
+    JC2ZZ = D3*D3*base[9] + base[13] + base[3] + 2*t1
+    MSC2X = D3*base[9] + MSC3X + base[4]
+    MSC2Y = MSC3Y + base[5]
+    t2 = C2*MSC2X - MSC2Y*S2
+    t3 = D2*t2 + JC2ZZ
+    JC1ZZ = D2*D2*base[9] + D2*t2 + base[0] + t3
+    AN42Z = base[13] + t1
+    AN41Z = AN42Z + D2*(C2*MSC3X - MSC3Y*S2)
+    A22 = base[6] + JC2ZZ
+    A = np.array([JC1ZZ, t3, 0, AN41Z, t3, A22, 0, AN42Z, 0, 0, A33, 0, AN41Z, AN42Z, 0, A44]).reshape(4, 4)
+    return A
+
+
+def gravity(q, base, grav):
+    """Gravity torques Q(q) (the IDM with qd = qdd = 0).
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Input base (19 values): base inertial parameters, in the order of SCARA_BASE_NAMES
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns Q (4 values): gravity torques [N m or N]
+
+    Cost: 1 mul, 0 add, 0 div, 0 fn.
+    """
+    F33 = -grav[0]*base[9]
+    Q = np.array([0, 0, F33, 0]).reshape(4)
+    return Q
+
+
+def coriolis(q, qd, base):
+    """Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Input qd (4 values): joint velocities [rad/s or m/s]
+    Input base (19 values): base inertial parameters, in the order of SCARA_BASE_NAMES
+    Returns C (16 values): C(q, qd), 4 x 4 row-major
+
+    Cost: 39 mul, 24 add, 0 div, 4 fn.
+    """
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    t11 = (0.5)*qd[3]
+    t14 = (0.5)*qd[0]
+    t16 = (0.5)*qd[1]
+    MSC3X = C4*base[14] - base[15]*S4
+    MSC3Y = C4*base[15] + base[14]*S4
+    t1 = D3*MSC3Y
+    MSC2X = D3*base[9] + MSC3X + base[4]
+    MSC2Y = MSC3Y + base[5]
+    dJC2YY_4 = -2*t1
+    t2 = C2*D2
+    t3 = MSC2Y*t2
+    t4 = D2*S2
+    t5 = MSC2X*t4
+    dJC1ZZ_2 = -2*t3 - 2*t5
+    t7 = MSC3Y*t2
+    t8 = MSC3X*t4
+    dJC1ZZ_4 = dJC2YY_4 - 2*t7 - 2*t8
+    dAN21Z_2 = -t3 - t5
+    t9 = t7 + t8
+    dAN21Z_4 = dJC2YY_4 - t9
+    dAN41Z_4 = -t1 - t9
+    t10 = (0.5)*dJC1ZZ_2
+    CC11 = dJC1ZZ_4*t11 + qd[1]*t10
+    t12 = qd[0]*t10
+    t13 = dAN21Z_4 - t9
+    CC12 = dAN21Z_2*qd[1] + t11*t13 + t12
+    t15 = dJC1ZZ_4*t14
+    CC14 = dAN41Z_4*qd[3] + t13*t16 + t15
+    t17 = dAN21Z_4 + t9
+    CC21 = (0.5)*qd[3]*t17 - t12
+    CC22 = dJC2YY_4*t11
+    t18 = dJC2YY_4*t16
+    CC24 = -qd[3]*t1 + t14*t17 + t18
+    CC41 = -0.5*qd[1]*t17 - t15
+    CC42 = -0.5*qd[0]*t17 - t18
+    C = np.array([CC11, CC12, 0, CC14, CC21, CC22, 0, CC24, 0, 0, 0, 0, CC41, CC42, 0, 0]).reshape(4, 4)
+    return C
+
+
+def h(q, qd, base, grav):
+    """H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Input qd (4 values): joint velocities [rad/s or m/s]
+    Input base (19 values): base inertial parameters, in the order of SCARA_BASE_NAMES
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns H (4 values): H(q, qd) [N m or N]
+
+    Cost: 38 mul, 25 add, 0 div, 8 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    DV133 = qd[0]*qd[0]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    F33 = -grav[0]*base[9]
+    t1 = D2*DV133
+    VP21 = -C2*t1
+    VP22 = S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    W43 = W23 + qd[3]
+    VP41 = C4*VP31 + S4*VP22
+    VP42 = C4*VP22 - S4*VP31
+    F21 = -DV233*base[4]
+    F22 = -DV233*base[5]
+    No23 = base[4]*VP22 - base[5]*VP21
+    F31 = base[9]*VP31
+    F32 = base[9]*VP22
+    DV433 = W43*W43
+    F41 = -DV433*base[14]
+    F42 = -DV433*base[15]
+    No43 = base[14]*VP42 - base[15]*VP41
+    E31 = C4*F41 + F31 - F42*S4
+    E32 = C4*F42 + F32 + F41*S4
+    E21 = E31 + F21
+    E22 = E32 + F22
+    N23 = D3*E32 + No23 + No43
+    N13 = D2*(C2*E22 + E21*S2) + N23
+    GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
+    GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + N23
+    GAM3 = F33 + base[11]*_sign(qd[2]) + base[12]*qd[2]
+    GAM4 = base[17]*_sign(qd[3]) + base[18]*qd[3] + No43
+    H = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
+    return H
+
+
+def ddm(q, qd, tau, base, grav):
+    """Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Input qd (4 values): joint velocities [rad/s or m/s]
+    Input tau (4 values): joint torques/forces [N m or N]
+    Input base (19 values): base inertial parameters, in the order of SCARA_BASE_NAMES
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
+
+    Cost: 77 mul, 58 add, 4 div, 8 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    DV133 = qd[0]*qd[0]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    F33 = -grav[0]*base[9]
+    A33 = base[10] + base[9]
+    if not abs(A33) > SINGULAR_EPS:
+        raise Singular("ddm: A33 = IA3 + MR3 vanishes")
+    A44 = base[16] + base[13]
+    t1 = D2*DV133
+    VP21 = -C2*t1
+    VP22 = S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    W43 = W23 + qd[3]
+    VP41 = C4*VP31 + S4*VP22
+    VP42 = C4*VP22 - S4*VP31
+    F21 = -DV233*base[4]
+    F22 = -DV233*base[5]
+    No23 = base[4]*VP22 - base[5]*VP21
+    F31 = base[9]*VP31
+    F32 = base[9]*VP22
+    DV433 = W43*W43
+    F41 = -DV433*base[14]
+    F42 = -DV433*base[15]
+    No43 = base[14]*VP42 - base[15]*VP41
+    E31 = C4*F41 + F31 - F42*S4
+    E32 = C4*F42 + F32 + F41*S4
+    E21 = E31 + F21
+    E22 = E32 + F22
+    N23 = D3*E32 + No23 + No43
+    N13 = D2*(C2*E22 + E21*S2) + N23
+    GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
+    GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + N23
+    GAM3 = F33 + base[11]*_sign(qd[2]) + base[12]*qd[2]
+    GAM4 = base[17]*_sign(qd[3]) + base[18]*qd[3] + No43
+    MSC3X = C4*base[14] - base[15]*S4
+    MSC3Y = C4*base[15] + base[14]*S4
+    t2 = D3*MSC3X
+    JC2ZZ = D3*D3*base[9] + base[13] + base[3] + 2*t2
+    MSC2X = D3*base[9] + MSC3X + base[4]
+    MSC2Y = MSC3Y + base[5]
+    t3 = C2*MSC2X - MSC2Y*S2
+    t4 = D2*t3 + JC2ZZ
+    JC1ZZ = D2*D2*base[9] + D2*t3 + base[0] + t4
+    if not abs(JC1ZZ) > SINGULAR_EPS:
+        raise Singular("ddm: JC1ZZ = D2**2*MR3 + D2*t3 + ZZR1 + t4 vanishes")
+    AN42Z = base[13] + t2
+    AN41Z = AN42Z + D2*(C2*MSC3X - MSC3Y*S2)
+    A22 = base[6] + JC2ZZ
+    DI1 = 1.0/JC1ZZ
+    L21 = DI1*t4
+    L41 = AN41Z*DI1
+    DL2 = A22 - JC1ZZ*L21*L21
+    if not abs(DL2) > SINGULAR_EPS:
+        raise Singular("ddm: DL2 = A22 - JC1ZZ*L21**2 vanishes")
+    DI2 = 1.0/DL2
+    L42 = DI2*(AN42Z - JC1ZZ*L21*L41)
+    DI3 = 1.0/A33
+    DL4 = A44 - DL2*L42*L42 - JC1ZZ*L41*L41
+    if not abs(DL4) > SINGULAR_EPS:
+        raise Singular("ddm: DL4 = A44 - DL2*L42**2 - JC1ZZ*L41**2 vanishes")
+    DI4 = 1.0/DL4
+    R1 = -GAM1 + tau[0]
+    R2 = -GAM2 + tau[1]
+    R3 = -GAM3 + tau[2]
+    R4 = -GAM4 + tau[3]
+    Y2 = -L21*R1 + R2
+    Y4 = -L41*R1 - L42*Y2 + R4
+    QDD4 = DI4*Y4
+    QDD3 = DI3*R3
+    QDD2 = DI2*Y2 - L42*QDD4
+    QDD1 = DI1*R1 - L21*QDD2 - L41*QDD4
+    qdd = np.array([QDD1, QDD2, QDD3, QDD4]).reshape(4)
+    return qdd
+
+
+def regressor(q, qd, qdd, grav):
+    """Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of SCARA_BASE_NAMES.
+
+    Input q (4 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad]
+    Input qd (4 values): joint velocities [rad/s or m/s]
+    Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns Phi (76 values): Phi, 4 x 19 row-major; column k multiplies chi[k]
+
+    Cost: 35 mul, 25 add, 0 div, 8 fn.
+    """
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    W23 = qd[0] + qd[1]
+    WP23 = qdd[0] + qdd[1]
+    DV133 = qd[0]*qd[0]
+    VP33 = -grav[0] + qdd[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    dGAM1_FS1 = _sign(qd[0])
+    dGAM2_FS2 = _sign(qd[1])
+    dGAM3_FS3 = _sign(qd[2])
+    dGAM4_FS4 = _sign(qd[3])
+    t1 = D2*DV133
+    VP21 = -C2*t1 + D2*S2*qdd[0]
+    VP22 = C2*D2*qdd[0] + S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    VP32 = D3*WP23 + VP22
+    W43 = W23 + qd[3]
+    WP43 = WP23 + qdd[3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    DV433 = W43*W43
+    dE31_MX4 = -C4*DV433 - S4*WP43
+    dE31_MY4 = -C4*WP43 + DV433*S4
+    dN23_MR3 = D3*VP32
+    dN23_MX4 = -D3*dE31_MY4 + VP42
+    dN23_MY4 = D3*dE31_MX4 - VP41
+    t4 = C2*D2
+    t5 = D2*S2
+    dN13_MXR2 = -DV233*t5 + VP22 + WP23*t4
+    dN13_MYR2 = -DV233*t4 - VP21 - WP23*t5
+    dN13_MR3 = VP31*t5 + VP32*t4 + dN23_MR3
+    dN13_MX4 = dE31_MX4*t5 - dE31_MY4*t4 + dN23_MX4
+    dN13_MY4 = dE31_MX4*t4 + dE31_MY4*t5 + dN23_MY4
+    Phi = np.array([qdd[0], dGAM1_FS1, qd[0], WP23, dN13_MXR2, dN13_MYR2, 0, 0, 0, dN13_MR3, 0, 0, 0, WP43, dN13_MX4, dN13_MY4, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[1], dGAM2_FS2, qd[1], dN23_MR3, 0, 0, 0, WP43, dN23_MX4, dN23_MY4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, VP33, qdd[2], dGAM3_FS3, qd[2], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP43, VP42, -VP41, qdd[3], dGAM4_FS4, qd[3]]).reshape(4, 19)
+    return Phi
 
 
 def ikm(q, xdot, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):

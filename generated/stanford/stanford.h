@@ -37,6 +37,64 @@ extern "C" {
 #define STANFORD_SINGULAR_EPS 1e-12
 #endif
 
+/*
+ * Base inertial parameters (49: 33 inertial, 4 rotor inertias,
+ * 12 friction), the columns of stanford_regressor in this order, with their
+ * grouping relations in the standard parameters:
+ *   ZZR1 = IA1 + M2*RL2**2 + 2*MZ2*RL2 + YY2 + ZZ1 + ZZ3
+ *   FS1 = FS1
+ *   FV1 = FV1
+ *   XXR2 = XX2 + XX3 - YY2 + YY4 - ZZ3
+ *   XYR2 = XY2 - XZ3
+ *   XZR2 = XY3 + XZ2
+ *   YZR2 = YZ2 - YZ3
+ *   ZZR2 = IA2 + YY3 + YY4 + ZZ2
+ *   MX2 = MX2
+ *   MY2 = MY2
+ *   FS2 = FS2
+ *   FV2 = FV2
+ *   MX3 = MX3
+ *   MY3 = MY3
+ *   MZR3 = MZ3 + MZ4
+ *   MR3 = M3 + M4 + M5 + M6
+ *   IA3 = IA3
+ *   FS3 = FS3
+ *   FV3 = FV3
+ *   XXR4 = XX4 - YY4 + YY5
+ *   XY4 = XY4
+ *   XZ4 = XZ4
+ *   YZ4 = YZ4
+ *   ZZR4 = YY5 + ZZ4
+ *   MX4 = MX4
+ *   MYR4 = MY4 + MZ5
+ *   IA4 = IA4
+ *   FS4 = FS4
+ *   FV4 = FV4
+ *   XXR5 = XX5 - YY5 + YY6
+ *   XY5 = XY5
+ *   XZ5 = XZ5
+ *   YZ5 = YZ5
+ *   ZZR5 = YY6 + ZZ5
+ *   MX5 = MX5
+ *   MYR5 = MY5 - MZ6
+ *   IA5 = IA5
+ *   FS5 = FS5
+ *   FV5 = FV5
+ *   XXR6 = XX6 - YY6
+ *   XY6 = XY6
+ *   XZ6 = XZ6
+ *   YZ6 = YZ6
+ *   ZZ6 = ZZ6
+ *   MX6 = MX6
+ *   MY6 = MY6
+ *   IA6 = IA6
+ *   FS6 = FS6
+ *   FV6 = FV6
+ * Without effect on the model (regrouped or eliminated): XX1, XY1, XZ1, YZ1, MX1, MY1, IA1, IA2.
+ */
+#define STANFORD_NBASE 49
+#define STANFORD_BASE_NAMES { "ZZR1", "FS1", "FV1", "XXR2", "XYR2", "XZR2", "YZR2", "ZZR2", "MX2", "MY2", "FS2", "FV2", "MX3", "MY3", "MZR3", "MR3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZ4", "YZ4", "ZZR4", "MX4", "MYR4", "IA4", "FS4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "IA5", "FS5", "FV5", "XXR6", "XY6", "XZ6", "YZ6", "ZZ6", "MX6", "MY6", "IA6", "FS6", "FV6" }
+
 /** stanford_ikm: damping starts when the smallest singular value of J is below
  * IKM_EPS; the damping factor reaches IKM_LAMBDA_MAX at the singularity. */
 #ifndef STANFORD_IKM_EPS
@@ -133,6 +191,136 @@ int stanford_ijacobian(const double q[6], double Jinv[36]);
  * STANFORD_SINGULAR_EPS); the outputs are then all zero.
  */
 int stanford_ijacobian_3(const double q[6], double Jinv[36]);
+
+/**
+ * stanford_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  base[49]: base inertial parameters, in the order of STANFORD_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[6]: joint torques/forces [N m or N]
+ *
+ * Cost: 275 mul, 227 add, 0 div, 14 fn.
+ */
+void stanford_idm(const double q[6], const double qd[6], const double qdd[6], const double base[49], const double grav[1], double tau[6]);
+
+/**
+ * stanford_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  std[78]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[6]: joint torques/forces [N m or N]
+ *
+ * Cost: 339 mul, 297 add, 0 div, 14 fn.
+ */
+void stanford_idm_standard(const double q[6], const double qd[6], const double qdd[6], const double std[78], const double grav[1], double tau[6]);
+
+/**
+ * stanford_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  fe[6]: [fx fy fz mx my mz] exerted by link 6 on the environment, in frame 6
+ * in  base[49]: base inertial parameters, in the order of STANFORD_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[6]: joint torques/forces [N m or N]
+ *
+ * Cost: 275 mul, 233 add, 0 div, 14 fn.
+ */
+void stanford_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[49], const double grav[1], double tau[6]);
+
+/**
+ * stanford_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
+ *
+ * in  std[78]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * out base[49]: base inertial parameters in the order of STANFORD_BASE_NAMES
+ *
+ * Cost: 4 mul, 28 add, 0 div, 0 fn.
+ */
+void stanford_base_parameters(const double std[78], double base[49]);
+
+/**
+ * stanford_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * in  base[49]: base inertial parameters, in the order of STANFORD_BASE_NAMES
+ * out A[36]: A(q), 6 x 6 row-major
+ *
+ * Cost: 118 mul, 97 add, 0 div, 8 fn.
+ */
+void stanford_inertia(const double q[6], const double base[49], double A[36]);
+
+/**
+ * stanford_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * in  base[49]: base inertial parameters, in the order of STANFORD_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out Q[6]: gravity torques [N m or N]
+ *
+ * Cost: 50 mul, 29 add, 0 div, 8 fn.
+ */
+void stanford_gravity(const double q[6], const double base[49], const double grav[1], double Q[6]);
+
+/**
+ * stanford_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  base[49]: base inertial parameters, in the order of STANFORD_BASE_NAMES
+ * out C[36]: C(q, qd), 6 x 6 row-major
+ *
+ * Cost: 411 mul, 319 add, 0 div, 8 fn.
+ */
+void stanford_coriolis(const double q[6], const double qd[6], const double base[49], double C[36]);
+
+/**
+ * stanford_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  base[49]: base inertial parameters, in the order of STANFORD_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out H[6]: H(q, qd) [N m or N]
+ *
+ * Cost: 260 mul, 201 add, 0 div, 14 fn.
+ */
+void stanford_h(const double q[6], const double qd[6], const double base[49], const double grav[1], double H[6]);
+
+/**
+ * stanford_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  tau[6]: joint torques/forces [N m or N]
+ * in  base[49]: base inertial parameters, in the order of STANFORD_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ *
+ * Cost: 489 mul, 368 add, 6 div, 14 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * STANFORD_SINGULAR_EPS); the outputs are then all zero.
+ */
+int stanford_ddm(const double q[6], const double qd[6], const double tau[6], const double base[49], const double grav[1], double qdd[6]);
+
+/**
+ * stanford_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of STANFORD_BASE_NAMES.
+ *
+ * in  q[6]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad, q6 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out Phi[294]: Phi, 6 x 49 row-major; column k multiplies chi[k]
+ *
+ * Cost: 376 mul, 249 add, 0 div, 14 fn.
+ */
+void stanford_regressor(const double q[6], const double qd[6], const double qdd[6], const double grav[1], double Phi[294]);
 
 /**
  * stanford_ikm: inverse kinematic model, numeric. Joint velocities qdot for the

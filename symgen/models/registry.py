@@ -6,7 +6,7 @@ from collections.abc import Callable
 
 from ..program import Program
 from ..robot import Robot
-from . import geometry, inverse_kinematics, kinematics
+from . import dynamics, geometry, inverse_kinematics, kinematics
 
 # Each model gives a list of functions; each function is a list of alternative formulations
 # of the same result, of which codegen keeps the one with the fewest operations.
@@ -22,6 +22,15 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     "ijacobian": inverse_kinematics.ijacobian_models,
     # numeric solver written by the templates around the generated Jacobian
     "ikm": lambda r: [],
+    "idm": lambda r: [[dynamics.idm(r)], [dynamics.idm(r, standard=True)],
+                      [dynamics.idm_wrench(r)]]
+    + ([[p]] if (p := dynamics.base_parameters_program(r)) is not None else []),
+    "inertia": lambda r: [dynamics.inertia_alternatives(r)],
+    "gravity": lambda r: [[dynamics.gravity(r)]],
+    "coriolis": lambda r: [[dynamics.coriolis(r)]],
+    "h": lambda r: [[dynamics.h_vector(r)]],
+    "ddm": lambda r: [[dynamics.ddm(r)]],
+    "regressor": lambda r: [[dynamics.regressor(r)]],
 }
 
 # models that need others to be generated too

@@ -46,8 +46,7 @@ class PyExprPrinter(PythonCodePrinter):
         return super()._print_Pow(expr, rational)
 
     def _print_sign(self, expr):
-        a = self._print(expr.args[0])
-        return f"(({a} > 0) - ({a} < 0))"
+        return f"_sign({self._print(expr.args[0])})"
 
     def _print_Function(self, expr):
         return super()._print_Function(expr)

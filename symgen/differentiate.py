@@ -1,0 +1,58 @@
+"""Forward-mode differentiation of programs: d(outputs)/d(symbol), as a new program.
+
+Each assignment ``s = e`` gets, for every variable x it depends on, the named derivative
+``ds_x = sum over y in e of (de/dy) dy_x`` (explicit occurrences of x included). Derivatives
+that are structurally zero produce nothing, so differentiating the Newton-Euler model with
+respect to the inertial parameters only touches the force recursion: that is how the
+identification regressor Phi = dGamma/dchi is obtained.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from .program import Program
+from .robot import index_label
+
+
+def derivatives(prog: Program, variables: list[sp.Symbol], label=None):
+    """Extend ``prog`` in place with derivative assignments; returns, for each output
+    element, the list of its derivatives with respect to ``variables``."""
+    label = label or (lambda k: str(k + 1))
+    d: dict[sp.Symbol, dict[int, sp.Expr]] = {}
+    var_index = {v: k for k, v in enumerate(variables)}
+
+    def grad(e: sp.Expr) -> dict[int, sp.Expr]:
+        out: dict[int, sp.Expr] = {}
+        for y in sorted(e.free_symbols, key=lambda s: s.name):
+            dy = d.get(y)
+            k = var_index.get(y)
+            if dy is None and k is None:
+                continue
+            de = sp.diff(e, y)
+            if de == 0:
+                continue
+            if k is not None:
+                out[k] = out.get(k, 0) + de
+            if dy:
+                for m, v in dy.items():
+                    out[m] = out.get(m, 0) + de * v
+        return {k: v for k, v in out.items() if v != 0}
+
+    for sym, e in list(prog.assignments):
+        g = grad(e)
+        if g:
+            d[sym] = {k: prog.assign(f"d{sym.name}_{label(k)}", v) for k, v in sorted(g.items())}
+    result = []
+    for o in prog.outputs:
+        rows = []
+        for e in o.exprs:
+            g = grad(e)
+            rows.append([g.get(k, sp.Integer(0)) for k in range(len(variables))])
+        result.append(rows)
+    return result
+
+
+def joint_label(robot):
+    joints = [f.j for f in robot.joints]
+    return lambda k: index_label(joints[k])

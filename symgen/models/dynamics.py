@@ -1,0 +1,271 @@
+"""Dynamic models (course section 1.4): inverse dynamics with base or standard parameters,
+inertia matrix, gravity, Coriolis/centrifugal terms, H, direct dynamics, identification model.
+
+All of them run the Newton-Euler model of ``newton_euler.py`` (the inertia matrix also by
+composite links in ``inertia.py``), with the base inertial parameters of
+``symgen.base_parameters`` unless stated otherwise.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from .. import base_parameters as bp
+from ..differentiate import derivatives, joint_label
+from ..program import Program
+from ..robot import INERTIAL_KEYS, Robot, index_label, symbol
+from .geometry import new_program, terminal
+from .kinematics import _add_rates
+from .newton_euler import inverse_dynamics
+
+_base_cache: dict[int, bp.BaseParameters] = {}
+
+
+def base_of(robot: Robot) -> bp.BaseParameters:
+    key = id(robot)
+    if key not in _base_cache:
+        _base_cache[key] = bp.compute(robot)
+    return _base_cache[key]
+
+
+def _symbolic(exprs) -> list[sp.Symbol]:
+    return [s for s in exprs if s.is_Symbol]
+
+
+def _gravity_input(prog: Program, robot: Robot) -> tuple[sp.Expr, ...]:
+    syms = sorted({s for g in robot.gravity for s in sp.sympify(g).free_symbols
+                   if s.name in ("G1", "G2", "G3")}, key=lambda s: s.name)
+    if syms:
+        prog.add_input("grav", syms, "symbolic gravity components [" +
+                       ", ".join(s.name for s in syms) + "] (m/s^2, in frame 0)",
+                       parameter=True)
+    return tuple(robot.gravity)
+
+
+def _base_input(prog: Program, base: bp.BaseParameters, all_symbolic: bool = False):
+    """Slots for the Newton-Euler model; the symbolic base parameters become the input."""
+    if all_symbolic:
+        slots = {j: {k: (symbol(_name_in(base, j, k)) if _name_in(base, j, k) else 0)
+                     for k in INERTIAL_KEYS} for j in base.slots}
+        syms = base.symbols
+    else:
+        slots = base.slots
+        syms = [symbol(n) for n, v in zip(base.names, base.values) if not v.is_number]
+    if syms:
+        prog.add_input("base", syms, "base inertial parameters, in the order of "
+                       f"{base.robot.name.upper()}_BASE_NAMES", parameter=True)
+    return slots
+
+
+def _name_in(base: bp.BaseParameters, j: int, k: str) -> str | None:
+    for n in (f"{k}{j}", f"{k}R{j}"):
+        if n in base.names:
+            return n
+    return None
+
+
+def _standard_input(prog: Program, robot: Robot):
+    slots = {f.j: dict(f.inertia) for f in robot.frames}
+    syms = [f.inertia[k] for f in robot.frames for k in INERTIAL_KEYS
+            if f.inertia[k].is_Symbol]
+    if syms:
+        prog.add_input("std", syms, "standard inertial parameters XXj XYj XZj YYj YZj ZZj "
+                       "MXj MYj MZj Mj IAj FSj FVj, frame by frame", parameter=True)
+    return slots
+
+
+def _torque_output(prog: Program, robot: Robot, name: str, taus, doc: str):
+    prog.add_output(name, (robot.dof,), taus, doc)
+
+
+def idm(robot: Robot, standard: bool = False) -> Program:
+    base = None if standard else base_of(robot)
+    name = "idm_standard" if standard else "idm"
+    params = "standard" if standard else "base"
+    prog = new_program(robot, name,
+                       f"Inverse dynamic model by Newton-Euler with the {params} inertial "
+                       "parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with "
+                       "friction FS sign(qd) + FV qd and rotor inertia IA qdd).")
+    qd, qdd = _add_rates(prog, robot, "qd", "qdd")
+    slots = _standard_input(prog, robot) if standard else _base_input(prog, base)
+    g = _gravity_input(prog, robot)
+    taus = inverse_dynamics(prog, robot, slots, qd, qdd, g)
+    _torque_output(prog, robot, "tau", taus, "joint torques/forces [N m or N]")
+    return prog
+
+
+def idm_wrench(robot: Robot) -> Program:
+    n = terminal(robot)
+    prog = new_program(robot, "idm_wrench",
+                       f"Inverse dynamic model with an external wrench: the terminal link "
+                       f"{n} exerts fe = [f; m] on the environment (in frame {n}, at O{n}).")
+    qd, qdd = _add_rates(prog, robot, "qd", "qdd")
+    fe = [symbol(f"FE{k}") for k in ("X", "Y", "Z")] + [symbol(f"ME{k}") for k in "XYZ"]
+    prog.add_input("fe", fe, f"[fx fy fz mx my mz] exerted by link {n} on the environment, "
+                   f"in frame {n}")
+    slots = _base_input(prog, base_of(robot))
+    g = _gravity_input(prog, robot)
+    taus = inverse_dynamics(prog, robot, slots, qd, qdd, g,
+                            fe=(n, sp.Matrix(fe[:3]), sp.Matrix(fe[3:])))
+    _torque_output(prog, robot, "tau", taus, "joint torques/forces [N m or N]")
+    return prog
+
+
+def base_parameters_program(robot: Robot) -> Program | None:
+    base = base_of(robot)
+    sym = [(n, v) for n, v in zip(base.names, base.values) if not v.is_number]
+    if not sym:
+        return None
+    prog = new_program(robot, "base_parameters",
+                       "Base inertial parameters from the standard ones (grouping "
+                       "relations, Khalil & Bennis regrouping plus the base rules).")
+    prog.inputs = [i for i in prog.inputs if i.name != "q"]
+    _standard_input(prog, robot)
+    prog.add_output("base", (len(sym),), [v for _, v in sym],
+                    f"base inertial parameters in the order of {robot.name.upper()}_BASE_NAMES")
+    return prog
+
+
+def gravity(robot: Robot) -> Program:
+    prog = new_program(robot, "gravity", "Gravity torques Q(q) (the IDM with qd = qdd = 0).")
+    slots = _base_input(prog, base_of(robot))
+    g = _gravity_input(prog, robot)
+    zeros = [0] * robot.dof
+    taus = inverse_dynamics(prog, robot, slots, zeros, zeros, g, friction=False)
+    _torque_output(prog, robot, "Q", taus, "gravity torques [N m or N]")
+    return prog
+
+
+def h_vector(robot: Robot) -> Program:
+    prog = new_program(robot, "h", "H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM "
+                       "with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).")
+    (qd,) = _add_rates(prog, robot, "qd")
+    slots = _base_input(prog, base_of(robot))
+    g = _gravity_input(prog, robot)
+    taus = inverse_dynamics(prog, robot, slots, qd, [0] * robot.dof, g)
+    _torque_output(prog, robot, "H", taus, "H(q, qd) [N m or N]")
+    return prog
+
+
+def _inertia_columns(prog: Program, robot: Robot, slots) -> sp.Matrix:
+    """A(q) column by column: the IDM with qd = 0, g = 0, qdd = e_k (IA on the diagonal)."""
+    n = robot.dof
+    cols = []
+    for k in range(n):
+        e = [0] * n
+        e[k] = 1
+        cols.append(inverse_dynamics(prog, robot, slots, [0] * n, e, [0, 0, 0],
+                                     friction=False))
+    return sp.Matrix(n, n, lambda r, c: cols[c][r])
+
+
+def inertia(robot: Robot, method: str = "composite") -> Program:
+    prog = new_program(robot, "inertia", "Inertia matrix A(q), symmetric positive definite, "
+                       "rotor inertias IA on the diagonal (eq. [43]).")
+    slots = _base_input(prog, base_of(robot))
+    if method == "composite":
+        from .inertia import composite_inertia
+
+        A = composite_inertia(prog, robot, slots)
+    else:
+        A = _inertia_columns(prog, robot, slots)
+    n = robot.dof
+    names = [[f"A{index_label(r + 1, c + 1)}" for c in range(n)] for r in range(n)]
+    A = prog.assign_matrix(names, A)
+    prog.add_output("A", (n, n), list(A), f"A(q), {n} x {n} row-major")
+    return prog
+
+
+def inertia_alternatives(robot: Robot) -> list[Program]:
+    return [inertia(robot, "composite"), inertia(robot, "columns")]
+
+
+def coriolis(robot: Robot) -> Program:
+    """C(q, qd) in the Christoffel form of eq. [49]: C_ij = sum_k c_i,jk qd_k with
+    c_i,jk = (dA_ij/dq_k + dA_ik/dq_j - dA_jk/dq_i) / 2, so that dA/dt - 2C is skew."""
+    n = robot.dof
+    prog = new_program(robot, "coriolis", "Coriolis and centrifugal matrix C(q, qd) of "
+                       "eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal "
+                       "torque and dA/dt - 2C is skew-symmetric.")
+    (qd,) = _add_rates(prog, robot, "qd")
+    slots = _base_input(prog, base_of(robot))
+    from .inertia import composite_inertia
+
+    A = composite_inertia(prog, robot, slots)
+    names = [[f"A{index_label(r + 1, c + 1)}" for c in range(n)] for r in range(n)]
+    A = prog.assign_matrix(names, A)
+    prog.add_output("_A", (n, n), list(A), "")
+    (dA,) = derivatives(prog, list(robot.q), joint_label(robot))
+    prog.outputs = []
+    D = [[dA[r * n + c] for c in range(n)] for r in range(n)]  # D[r][c][k] = dA_rc/dq_k
+    C = sp.zeros(n, n)
+    for i in range(n):
+        for j in range(n):
+            C[i, j] = sum((D[i][j][k] + D[i][k][j] - D[j][k][i]) * qd[k]
+                          for k in range(n)) / 2
+    names = [[f"CC{index_label(r + 1, c + 1)}" for c in range(n)] for r in range(n)]
+    C = prog.assign_matrix(names, C)
+    prog.add_output("C", (n, n), list(C), f"C(q, qd), {n} x {n} row-major")
+    return prog
+
+
+def ddm(robot: Robot) -> Program:
+    """qdd = A^-1 (Gamma - H) by an unrolled LDL' factorization of A (no inverse formed)."""
+    n = robot.dof
+    prog = new_program(robot, "ddm", "Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) "
+                       "(eq. [43]), solved by an LDL' factorization of A written out "
+                       "(no inverse formed).")
+    qd, = _add_rates(prog, robot, "qd")
+    tau = [symbol(f"GAMIN{f.j}") for f in robot.joints]
+    prog.add_input("tau", tau, "joint torques/forces [N m or N]")
+    slots = _base_input(prog, base_of(robot))
+    g = _gravity_input(prog, robot)
+    H = inverse_dynamics(prog, robot, slots, qd, [0] * n, g)
+    from .inertia import composite_inertia
+
+    A = composite_inertia(prog, robot, slots)
+    names = [[f"A{index_label(r + 1, c + 1)}" for c in range(n)] for r in range(n)]
+    A = prog.assign_matrix(names, A)
+    # LDL': A = L D L', L unit lower triangular
+    L = sp.eye(n)
+    D = [None] * n
+    inv = [None] * n
+    for j in range(n):
+        dj = A[j, j] - sum(L[j, k] ** 2 * D[k] for k in range(j))
+        D[j] = prog.guard(f"DL{index_label(j + 1)}", dj)
+        inv[j] = prog.assign(f"DI{index_label(j + 1)}", 1 / D[j])
+        for i in range(j + 1, n):
+            lij = (A[i, j] - sum(L[i, k] * L[j, k] * D[k] for k in range(j))) * inv[j]
+            L[i, j] = prog.assign(f"L{index_label(i + 1, j + 1)}", lij)
+    rhs = [prog.assign(f"R{index_label(k + 1)}", t - h) for k, (t, h) in enumerate(zip(tau, H))]
+    y = [None] * n
+    for i in range(n):
+        y[i] = prog.assign(f"Y{index_label(i + 1)}",
+                           rhs[i] - sum(L[i, k] * y[k] for k in range(i)))
+    x = [None] * n
+    for i in reversed(range(n)):
+        x[i] = prog.assign(f"QDD{index_label(i + 1)}",
+                           y[i] * inv[i] - sum(L[k, i] * x[k] for k in range(i + 1, n)))
+    prog.add_output("qdd", (n,), x, "joint accelerations [rad/s^2 or m/s^2]")
+    return prog
+
+
+def regressor(robot: Robot) -> Program:
+    """Identification model Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base
+    parameters (friction and the rotor inertias that are not regrouped included)."""
+    base = base_of(robot)
+    prog = new_program(robot, "regressor",
+                       "Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi "
+                       f"the base parameters in the order of {robot.name.upper()}_BASE_NAMES.")
+    qd, qdd = _add_rates(prog, robot, "qd", "qdd")
+    g = _gravity_input(prog, robot)
+    slots = {j: {k: (symbol(_name_in(base, j, k)) if _name_in(base, j, k) else 0)
+                 for k in INERTIAL_KEYS} for j in base.slots}
+    taus = inverse_dynamics(prog, robot, slots, qd, qdd, g)
+    prog.add_output("_tau", (robot.dof,), taus, "")
+    chi = base.symbols
+    (Phi,) = derivatives(prog, chi, lambda k: chi[k].name)
+    prog.outputs = []
+    prog.add_output("Phi", (robot.dof, len(chi)), [x for row in Phi for x in row],
+                    f"Phi, {robot.dof} x {len(chi)} row-major; column k multiplies chi[k]")
+    return prog

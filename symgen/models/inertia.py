@@ -1,0 +1,90 @@
+"""Inertia matrix by composite links (Khalil & Dombre; a symbolic composite-rigid-body
+algorithm), in the Khalil parameters (J about O_j, MS_j, M_j, in frame j).
+
+Composite link j = links j..n rigidly joined at the current q, parameters in frame j:
+
+    Jc_j  = J_j  + sum_k R Jc_k R' - (s^ p^ + p^ s^) - Mc_k p^ p^    (R = jA_k, p = jP_k,
+    MSc_j = MS_j + sum_k s + Mc_k p                                   s = R MSc_k)
+    Mc_j  = M_j  + sum_k Mc_k
+
+A unit acceleration of joint j (qd = 0, g = 0) needs, at O_j in frame j, the wrench
+revolute: f = a_j x MSc_j, m = Jc_j a_j;  prismatic: f = Mc_j a_j, m = MSc_j x a_j;
+A_jj is its component along the joint axis (+ IA_j), and carrying the wrench to every
+ancestor i gives A_ij. About n^2/2 small wrench transports instead of n Newton-Euler runs.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from ..program import Program
+from ..robot import Robot, index_label
+from ..transforms import Chain
+from .recursion import cross
+
+_PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
+
+
+def _hat(v):
+    return sp.Matrix([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+
+
+def composite_inertia(prog: Program, robot: Robot, slots) -> sp.Matrix:
+    chain = Chain(prog, robot)
+    comp: dict[int, tuple[sp.Matrix, sp.Matrix, sp.Expr]] = {}
+    children: dict[int, list[int]] = {}
+    for f in robot.frames:
+        children.setdefault(f.ant, []).append(f.j)
+    for f in reversed(robot.frames):
+        p = slots[f.j]
+        J = sp.Matrix([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
+                       [p["XZ"], p["YZ"], p["ZZ"]]])
+        MS = sp.Matrix([p["MX"], p["MY"], p["MZ"]])
+        M = p["M"]
+        for k in children.get(f.j, []):
+            Jk, MSk, Mk = comp[k]
+            R = chain.rotation(f.j, k)
+            pos = chain.position(f.j, k)
+            s = R * MSk
+            ph = _hat(pos)
+            J = J + R * Jk * R.T - (_hat(s) * ph + ph * _hat(s)) - Mk * ph * ph
+            MS = MS + s + Mk * pos
+            M = M + Mk
+        lab = index_label(f.j)
+        Jn = sp.zeros(3, 3)
+        for r, c in _PAIRS:
+            Jn[r, c] = Jn[c, r] = prog.assign(f"JC{lab}{'XYZ'[r]}{'XYZ'[c]}", J[r, c])
+        MSn = sp.Matrix([prog.assign(f"MSC{lab}{'XYZ'[k]}", MS[k]) for k in range(3)])
+        comp[f.j] = (Jn, MSn, prog.assign(f"MC{lab}", M))
+
+    joints = robot.joints
+    col = {f.j: k for k, f in enumerate(joints)}
+    n = len(joints)
+    A = sp.zeros(n, n)
+    z = sp.Matrix([0, 0, 1])
+    for f in joints:
+        Jc, MSc, Mc = comp[f.j]
+        if f.sigma == 0:
+            fw, mw = cross(z, MSc), Jc[:, 2]
+        else:
+            fw, mw = z * Mc, cross(MSc, z)
+        node = f.j
+        while True:
+            fr = robot.frame(node)
+            if fr.is_joint:
+                val = fw[2] if fr.sigma == 1 else mw[2]
+                if node == f.j:
+                    val = val + slots[f.j]["IA"]
+                A[col[node], col[f.j]] = A[col[f.j], col[node]] = val
+            if fr.ant == 0:
+                break
+            R = chain.rotation(fr.ant, node)
+            pos = chain.position(fr.ant, node)
+            fw2 = R * fw
+            mw = R * mw + cross(pos, fw2)
+            fw = fw2
+            lab = index_label(f.j, fr.ant)
+            fw = sp.Matrix([prog.assign(f"AF{lab}{'XYZ'[k]}", fw[k]) for k in range(3)])
+            mw = sp.Matrix([prog.assign(f"AN{lab}{'XYZ'[k]}", mw[k]) for k in range(3)])
+            node = fr.ant
+    return A

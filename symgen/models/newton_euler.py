@@ -1,0 +1,106 @@
+"""Inverse dynamic model by the customized symbolic Newton-Euler algorithm (course
+eqs. [79]-[89], Khalil & Kleinfinger 1987), linear in the inertial parameters.
+
+Forward recursion (``recursion.py``): w, wd, U, Vd per frame with Vd0 = -g. Then, in frame j,
+
+    F_j = M_j Vd_j + U_j MS_j                                    [84]
+    M_j = J_j wd_j + w_j x (J_j w_j) + MS_j x Vd_j                [85]
+
+backward recursion, j = n..1 (children summed for trees):
+
+    f_j = F_j + sum_k jA_k f_k + fe_j                            [86]
+    m_j = M_j + sum_k (jA_k m_k + jP_k x jA_k f_k) + me_j         [87]
+    Gamma_j = (sigma_j f_j + sigma_bar_j m_j)' a_j + FS_j sign(qd_j) + FV_j qd_j + IA_j qdd_j
+
+Names follow SYMORO: F, No (link wrench), E, N (joint reaction), GAM (torques).
+Inertial parameters come as one mapping per frame (standard or base parameters); zeros
+produce no code.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from ..program import Program
+from ..robot import Robot, index_label
+from ..transforms import Chain
+from .recursion import Recursion, cross
+
+Params = dict[int, dict[str, sp.Expr]]
+
+
+def inertia_tensor(p: dict[str, sp.Expr]) -> sp.Matrix:
+    return sp.Matrix([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
+                      [p["XZ"], p["YZ"], p["ZZ"]]])
+
+
+def _vec(prog: Program, base: str, j: int, v: sp.Matrix) -> sp.Matrix:
+    return sp.Matrix([prog.assign(f"{base}{index_label(j, k + 1)}", v[k]) for k in range(3)])
+
+
+def link_wrenches(prog: Program, rec: Recursion, robot: Robot, params: Params):
+    """F_j, M_j of eqs. [84], [85] for every frame."""
+    out = {}
+    for f in robot.frames:
+        p = params[f.j]
+        st = rec.state[f.j]
+        MS = sp.Matrix([p["MX"], p["MY"], p["MZ"]])
+        J = inertia_tensor(p)
+        F = sp.zeros(3, 1)
+        if p["M"] != 0:
+            F = F + st.vd * p["M"]
+        if any(x != 0 for x in MS):
+            F = F + rec.U(f.j) * MS
+        F = _vec(prog, "F", f.j, F)
+        Jw = _vec(prog, "JW", f.j, J * st.w) if any(x != 0 for x in J) else sp.zeros(3, 1)
+        M = J * st.wd + cross(st.w, Jw) + cross(MS, st.vd)
+        out[f.j] = (F, _vec(prog, "No", f.j, M))
+    return out
+
+
+def backward(prog: Program, chain: Chain, robot: Robot, wrenches, fe=None):
+    """f_j, m_j of eqs. [86], [87]; ``fe`` = (j, force, moment) exerted by link j on the
+    environment, in frame j."""
+    f_of, m_of = {}, {}
+    children: dict[int, list[int]] = {}
+    for fr in robot.frames:
+        children.setdefault(fr.ant, []).append(fr.j)
+    for fr in reversed(robot.frames):
+        j = fr.j
+        F, M = wrenches[j]
+        f, m = F, M
+        for k in children.get(j, []):
+            A = chain.rotation(j, k)
+            fk = A * f_of[k]
+            f = f + fk
+            m = m + A * m_of[k] + cross(chain.position(j, k), fk)
+        if fe is not None and fe[0] == j:
+            f = f + fe[1]
+            m = m + fe[2]
+        f_of[j] = _vec(prog, "E", j, f)
+        m_of[j] = _vec(prog, "N", j, m)
+    return f_of, m_of
+
+
+def torques(robot: Robot, f_of, m_of, params: Params, qd, qdd,
+            friction: bool = True) -> list[sp.Expr]:
+    out = []
+    for f, qdj, qddj in zip(robot.joints, qd, qdd):
+        p = params[f.j]
+        tau = f_of[f.j][2] if f.sigma == 1 else m_of[f.j][2]
+        if friction:
+            tau = tau + p["FS"] * sp.sign(qdj) + p["FV"] * qdj
+        tau = tau + p["IA"] * qddj
+        out.append(tau)
+    return out
+
+
+def inverse_dynamics(prog: Program, robot: Robot, params: Params, qd, qdd, gravity,
+                     friction: bool = True, fe=None) -> list[sp.Expr]:
+    """Named joint torques; ``gravity`` is the gravity acceleration g in frame 0."""
+    chain = Chain(prog, robot)
+    vd0 = [-g for g in gravity]
+    rec = Recursion(prog, chain, robot, qd, qdd, vd0)
+    f_of, m_of = backward(prog, chain, robot, link_wrenches(prog, rec, robot, params), fe)
+    taus = torques(robot, f_of, m_of, params, qd, qdd, friction)
+    return [prog.assign(f"GAM{f.j}", t) for f, t in zip(robot.joints, taus)]

@@ -1,0 +1,129 @@
+"""Numeric kinematics and regressors of a robot table (numpy), for the analyses symgen does
+while generating: which regrouped inertial parameters still matter (base parameters), and
+the rank checks. Geometry symbols get the numeric ``values`` given."""
+
+from __future__ import annotations
+
+import numpy as np
+import sympy as sp
+
+from .robot import INERTIAL_KEYS, Robot
+
+BODY_KEYS = INERTIAL_KEYS[:10]  # XX XY XZ YY YZ ZZ MX MY MZ M
+
+
+def _rz(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _rx(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def _hat(v):
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+class NumericRobot:
+    def __init__(self, robot: Robot, values: dict[sp.Symbol, float]):
+        self.robot = robot
+        self.geo = []
+        for f in robot.frames:
+            row = []
+            for k in ("gamma", "b", "alpha", "d", "theta", "r"):
+                e = sp.sympify(getattr(f, k)).subs(values)
+                if f.q is not None:
+                    e = e.subs(f.q, 0)
+                row.append(float(e))
+            self.geo.append(row)
+        self.gravity = np.array([float(sp.sympify(g).subs(values)) for g in robot.gravity])
+
+    def placements(self, q):
+        """ant(j)A_j and ant(j)P_j of every frame at q."""
+        qv = dict(zip((f.j for f in self.robot.joints), q))
+        out = []
+        for f, (g, b, al, d, th, r) in zip(self.robot.frames, self.geo):
+            if f.sigma == 0:
+                th = th + qv[f.j]
+            elif f.sigma == 1:
+                r = r + qv[f.j]
+            A0 = _rz(g) @ _rx(al)
+            A = A0 @ _rz(th)
+            p = np.array([0.0, 0.0, b]) + A0 @ np.array([d, 0.0, 0.0]) + A @ np.array([0, 0, r])
+            out.append((A, p))
+        return out
+
+    def regressor(self, q, qd, qdd, gravity=None):
+        """Phi (n x 13 per frame): columns (j, key) for key in INERTIAL_KEYS, frames in
+        order; Gamma = Phi chi with chi the standard parameters."""
+        robot = self.robot
+        g = self.gravity if gravity is None else gravity
+        pl = self.placements(q)
+        jidx = {f.j: k for k, f in enumerate(robot.joints)}
+        w, wd, vd = {0: np.zeros(3)}, {0: np.zeros(3)}, {0: -np.asarray(g, float)}
+        U = {0: np.zeros((3, 3))}
+        z = np.array([0.0, 0.0, 1.0])
+        for f, (A, p) in zip(robot.frames, pl):
+            At = A.T
+            i = f.ant
+            wi = At @ w[i]
+            if f.sigma == 0:
+                k = jidx[f.j]
+                w[f.j] = wi + qd[k] * z
+                wd[f.j] = At @ wd[i] + qdd[k] * z + np.cross(wi, qd[k] * z)
+            else:
+                w[f.j] = wi
+                wd[f.j] = At @ wd[i]
+            v = At @ (vd[i] + U[i] @ p)
+            if f.sigma == 1:
+                k = jidx[f.j]
+                v = v + qdd[k] * z + 2 * np.cross(wi, qd[k] * z)
+            vd[f.j] = v
+            U[f.j] = _hat(wd[f.j]) + _hat(w[f.j]) @ _hat(w[f.j])
+        n = robot.dof
+        ncol = 13 * robot.n_frames
+        Phi = np.zeros((n, ncol))
+        basis = [np.array(m, float) for m in (
+            [[1, 0, 0], [0, 0, 0], [0, 0, 0]], [[0, 1, 0], [1, 0, 0], [0, 0, 0]],
+            [[0, 0, 1], [0, 0, 0], [1, 0, 0]], [[0, 0, 0], [0, 1, 0], [0, 0, 0]],
+            [[0, 0, 0], [0, 0, 1], [0, 1, 0]], [[0, 0, 0], [0, 0, 0], [0, 0, 1]])]
+        for c, f in enumerate(robot.frames):
+            j = f.j
+            K = np.zeros((6, 10))  # wrench (F; M) at O_j in frame j per unit parameter
+            for k, E in enumerate(basis):
+                K[3:, k] = E @ wd[j] + np.cross(w[j], E @ w[j])
+            for k in range(3):
+                e = np.zeros(3)
+                e[k] = 1.0
+                K[:3, 6 + k] = U[j] @ e
+                K[3:, 6 + k] = np.cross(e, vd[j])
+            K[:3, 9] = vd[j]
+            # carry the wrench down to the base, projecting on each joint axis on the way
+            fw, mw = K[:3], K[3:]
+            node = j
+            while node != 0:
+                fr = robot.frame(node)
+                if fr.is_joint:
+                    Phi[jidx[node], 13 * c: 13 * c + 10] += fw[2] if fr.sigma == 1 else mw[2]
+                A, p = pl[node - 1]
+                fw2 = A @ fw
+                mw = A @ mw + np.cross(p, fw2.T).T
+                fw = fw2
+                node = fr.ant
+            if f.is_joint:
+                k = jidx[j]
+                Phi[k, 13 * c + 10] = qdd[k]
+                Phi[k, 13 * c + 11] = np.sign(qd[k])
+                Phi[k, 13 * c + 12] = qd[k]
+        return Phi
+
+
+def sample_states(robot: Robot, count: int, rng: np.random.Generator):
+    for _ in range(count):
+        q = rng.uniform(-np.pi, np.pi, robot.dof)
+        for k, f in enumerate(robot.joints):
+            if f.sigma == 1:
+                q[k] = rng.uniform(-0.5, 0.5)
+        yield q, rng.uniform(-2, 2, robot.dof), rng.uniform(-3, 3, robot.dof)

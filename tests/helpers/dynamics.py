@@ -1,0 +1,89 @@
+"""Random physically consistent inertial parameters and a Pinocchio model carrying them."""
+
+from __future__ import annotations
+
+import numpy as np
+import sympy as sp
+
+from symgen.robot import INERTIAL_KEYS, Robot
+
+from .khalil import numeric_values, pinocchio_model
+
+
+def _rotation(rng):
+    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    return q * np.sign(np.linalg.det(q))
+
+
+def random_link(rng) -> dict[str, float]:
+    """Khalil parameters (about O_j) of a random rigid body: mass > 0, inertia about the
+    centre of mass positive definite with the triangle inequality."""
+    m = rng.uniform(0.5, 5.0)
+    c = rng.uniform(-0.2, 0.2, 3)
+    while True:
+        d = rng.uniform(0.01, 0.1, 3)
+        if d[0] < d[1] + d[2] and d[1] < d[0] + d[2] and d[2] < d[0] + d[1]:
+            break
+    R = _rotation(rng)
+    Ic = R @ np.diag(d) @ R.T
+    J = Ic + m * (c @ c * np.eye(3) - np.outer(c, c))
+    return dict(XX=J[0, 0], XY=J[0, 1], XZ=J[0, 2], YY=J[1, 1], YZ=J[1, 2], ZZ=J[2, 2],
+                MX=m * c[0], MY=m * c[1], MZ=m * c[2], M=m, IA=rng.uniform(0, 0.5),
+                FS=rng.uniform(0, 1), FV=rng.uniform(0, 1))
+
+
+def standard_values(robot: Robot, rng) -> dict[int, dict[str, float]]:
+    """Numbers for every inertial parameter: the table's where given, random otherwise
+    (a symbolic link gets a whole random consistent body)."""
+    out = {}
+    for f in robot.frames:
+        rand = random_link(rng)
+        vals = {}
+        for k in INERTIAL_KEYS:
+            e = f.inertia[k]
+            vals[k] = float(e) if e.is_number else rand[k]
+        out[f.j] = vals
+    return out
+
+
+def std_vector(robot: Robot, std) -> np.ndarray:
+    """The ``std`` input of the generated functions: the symbolic standard parameters."""
+    return np.array([std[f.j][k] for f in robot.frames for k in INERTIAL_KEYS
+                     if f.inertia[k].is_Symbol])
+
+
+def pinocchio_dynamics(robot: Robot, std, gravity):
+    import pinocchio as pin
+
+    values = numeric_values(robot)
+    model, ids = pinocchio_model(robot, values)
+    for f in robot.frames:
+        p = std[f.j]
+        m = p["M"]
+        ms = np.array([p["MX"], p["MY"], p["MZ"]])
+        J = np.array([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
+                      [p["XZ"], p["YZ"], p["ZZ"]]])
+        c = ms / m if m > 0 else np.zeros(3)
+        Ic = J - m * (c @ c * np.eye(3) - np.outer(c, c))
+        model.inertias[ids[f.j]] = pin.Inertia(m, c, Ic)
+        model.armature[ids[f.j] - 1] = p["IA"]
+    model.gravity.linear[:] = gravity
+    return model, ids, model.createData()
+
+
+def gravity_values(robot: Robot):
+    """Numeric gravity (m/s^2) and the ``grav`` input for symbolic components."""
+    g, grav = [], []
+    for e in robot.gravity:
+        e = sp.sympify(e)
+        if e.is_number:
+            g.append(float(e))
+        else:
+            g.append(-9.81)
+            grav.append(-9.81)
+    return np.array(g), np.array(grav)
+
+
+def friction(robot: Robot, std, qd):
+    return np.array([std[f.j]["FS"] * np.sign(v) + std[f.j]["FV"] * v
+                     for f, v in zip(robot.joints, qd)])
