@@ -51,6 +51,15 @@ class BaseParameters:
     def symbols(self) -> list[sp.Symbol]:
         return [symbol(n) for n in self.names]
 
+    def is_fixed(self, value: sp.Expr) -> bool:
+        """A value known at generation time: numbers and the table's constants only."""
+        return value.free_symbols <= set(self.robot.constant_symbols)
+
+    @property
+    def inputs(self) -> list[str]:
+        """Names of the base parameters that stay symbolic (inputs of generated code)."""
+        return [n for n, v in zip(self.names, self.values) if not self.is_fixed(v)]
+
     def counts(self) -> dict[str, int]:
         kinds = {"inertial": 0, "IA": 0, "friction": 0}
         for n in self.names:
@@ -185,6 +194,11 @@ def compute(robot: Robot, samples: int = 25, seed: int = 20240) -> BaseParameter
         name = f"{key}{j}" if sp.expand(v - std) == 0 else f"{key}R{j}"
         names.append(name)
         values.append(v)
-        slots[j][key] = v if v.is_number else symbol(name)
+        slots[j][key] = symbol(name)
     elim_names = [f"{key}{j}" for j, key in eliminated]
-    return BaseParameters(robot, names, values, slots, elim_names, P)
+    result = BaseParameters(robot, names, values, slots, elim_names, P)
+    for keys in slots.values():  # values fixed by the table are written in directly
+        for key, s in keys.items():
+            if s != 0 and result.is_fixed(values[names.index(s.name)]):
+                keys[key] = values[names.index(s.name)]
+    return result

@@ -114,7 +114,7 @@ def _base_context(robot: Robot, built: list[BuiltModel]) -> dict | None:
     base = base_of(robot)
     return dict(
         names=base.names,
-        inputs=[n for n, v in zip(base.names, base.values) if not v.is_number],
+        inputs=base.inputs,
         relations=[f"{n} = {v}" for n, v in zip(base.names, base.values)],
         eliminated=base.eliminated,
         counts=base.counts(),

@@ -127,3 +127,41 @@ def sample_states(robot: Robot, count: int, rng: np.random.Generator):
             if f.sigma == 1:
                 q[k] = rng.uniform(-0.5, 0.5)
         yield q, rng.uniform(-2, 2, robot.dof), rng.uniform(-3, 3, robot.dof)
+
+
+def random_body(rng: np.random.Generator) -> dict[str, float]:
+    """Khalil parameters (about O_j) of a random rigid body: mass > 0, inertia about the
+    centre of mass positive definite with the triangle inequality, rotor inertia and
+    friction >= 0. Used by benchmarks and tests that need physically consistent numbers."""
+    m = rng.uniform(0.5, 5.0)
+    c = rng.uniform(-0.2, 0.2, 3)
+    while True:
+        d = rng.uniform(0.01, 0.1, 3)
+        if d[0] < d[1] + d[2] and d[1] < d[0] + d[2] and d[2] < d[0] + d[1]:
+            break
+    R, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    R = R * np.sign(np.linalg.det(R))
+    Ic = R @ np.diag(d) @ R.T
+    J = Ic + m * (c @ c * np.eye(3) - np.outer(c, c))
+    return dict(XX=J[0, 0], XY=J[0, 1], XZ=J[0, 2], YY=J[1, 1], YZ=J[1, 2], ZZ=J[2, 2],
+                MX=m * c[0], MY=m * c[1], MZ=m * c[2], M=m, IA=rng.uniform(0, 0.5),
+                FS=rng.uniform(0, 1), FV=rng.uniform(0, 1))
+
+
+def with_numeric_inertia(robot: Robot, rng: np.random.Generator, friction: bool = False):
+    """The robot with every symbolic inertial parameter replaced by consistent numbers
+    (and symbolic gravity by -9.81 along its axis)."""
+    import dataclasses
+
+    frames = []
+    for f in robot.frames:
+        body = random_body(rng)
+        if not friction:
+            body["FS"] = body["FV"] = 0.0
+        if not f.is_joint:
+            body["IA"] = body["FS"] = body["FV"] = 0.0
+        inertia = {k: (sp.Float(body[k]) if e.is_Symbol else e) for k, e in f.inertia.items()}
+        frames.append(dataclasses.replace(f, inertia=inertia))
+    gravity = tuple(sp.Float(-9.81) if not sp.sympify(g).is_number else g
+                    for g in robot.gravity)
+    return dataclasses.replace(robot, frames=tuple(frames), gravity=gravity)

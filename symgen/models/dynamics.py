@@ -18,14 +18,17 @@ from .geometry import new_program, terminal
 from .kinematics import _add_rates
 from .newton_euler import inverse_dynamics
 
-_base_cache: dict[int, bp.BaseParameters] = {}
+_base_cache: dict[int, tuple[Robot, bp.BaseParameters]] = {}
 
 
 def base_of(robot: Robot) -> bp.BaseParameters:
-    key = id(robot)
-    if key not in _base_cache:
-        _base_cache[key] = bp.compute(robot)
-    return _base_cache[key]
+    """Base parameters of ``robot``, computed once per robot object (the cache keeps the
+    robot alive, so its id cannot be reused by another one)."""
+    hit = _base_cache.get(id(robot))
+    if hit is None or hit[0] is not robot:
+        hit = (robot, bp.compute(robot))
+        _base_cache[id(robot)] = hit
+    return hit[1]
 
 
 def _symbolic(exprs) -> list[sp.Symbol]:
@@ -50,7 +53,7 @@ def _base_input(prog: Program, base: bp.BaseParameters, all_symbolic: bool = Fal
         syms = base.symbols
     else:
         slots = base.slots
-        syms = [symbol(n) for n, v in zip(base.names, base.values) if not v.is_number]
+        syms = [symbol(n) for n in base.inputs]
     if syms:
         prog.add_input("base", syms, "base inertial parameters, in the order of "
                        f"{base.robot.name.upper()}_BASE_NAMES", parameter=True)
@@ -78,7 +81,7 @@ def _torque_output(prog: Program, robot: Robot, name: str, taus, doc: str):
     prog.add_output(name, (robot.dof,), taus, doc)
 
 
-def idm(robot: Robot, standard: bool = False) -> Program:
+def idm(robot: Robot, standard: bool = False, gyro: str = "jw") -> Program:
     base = None if standard else base_of(robot)
     name = "idm_standard" if standard else "idm"
     params = "standard" if standard else "base"
@@ -89,12 +92,17 @@ def idm(robot: Robot, standard: bool = False) -> Program:
     qd, qdd = _add_rates(prog, robot, "qd", "qdd")
     slots = _standard_input(prog, robot) if standard else _base_input(prog, base)
     g = _gravity_input(prog, robot)
-    taus = inverse_dynamics(prog, robot, slots, qd, qdd, g)
+    taus = inverse_dynamics(prog, robot, slots, qd, qdd, g, gyro=gyro)
     _torque_output(prog, robot, "tau", taus, "joint torques/forces [N m or N]")
     return prog
 
 
-def idm_wrench(robot: Robot) -> Program:
+def idm_alternatives(robot: Robot, standard: bool = False) -> list[Program]:
+    """w x (J w) through J w (SYMORO) or through the products w_k w_l: the cheaper wins."""
+    return [idm(robot, standard, "jw"), idm(robot, standard, "dv")]
+
+
+def idm_wrench(robot: Robot, gyro: str = "jw") -> Program:
     n = terminal(robot)
     prog = new_program(robot, "idm_wrench",
                        f"Inverse dynamic model with an external wrench: the terminal link "
@@ -106,14 +114,14 @@ def idm_wrench(robot: Robot) -> Program:
     slots = _base_input(prog, base_of(robot))
     g = _gravity_input(prog, robot)
     taus = inverse_dynamics(prog, robot, slots, qd, qdd, g,
-                            fe=(n, sp.Matrix(fe[:3]), sp.Matrix(fe[3:])))
+                            fe=(n, sp.Matrix(fe[:3]), sp.Matrix(fe[3:])), gyro=gyro)
     _torque_output(prog, robot, "tau", taus, "joint torques/forces [N m or N]")
     return prog
 
 
 def base_parameters_program(robot: Robot) -> Program | None:
     base = base_of(robot)
-    sym = [(n, v) for n, v in zip(base.names, base.values) if not v.is_number]
+    sym = [(n, v) for n, v in zip(base.names, base.values) if n in base.inputs]
     if not sym:
         return None
     prog = new_program(robot, "base_parameters",
@@ -136,13 +144,13 @@ def gravity(robot: Robot) -> Program:
     return prog
 
 
-def h_vector(robot: Robot) -> Program:
+def h_vector(robot: Robot, gyro: str = "jw") -> Program:
     prog = new_program(robot, "h", "H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM "
                        "with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).")
     (qd,) = _add_rates(prog, robot, "qd")
     slots = _base_input(prog, base_of(robot))
     g = _gravity_input(prog, robot)
-    taus = inverse_dynamics(prog, robot, slots, qd, [0] * robot.dof, g)
+    taus = inverse_dynamics(prog, robot, slots, qd, [0] * robot.dof, g, gyro=gyro)
     _torque_output(prog, robot, "H", taus, "H(q, qd) [N m or N]")
     return prog
 
@@ -209,7 +217,7 @@ def coriolis(robot: Robot) -> Program:
     return prog
 
 
-def ddm(robot: Robot) -> Program:
+def ddm(robot: Robot, gyro: str = "jw") -> Program:
     """qdd = A^-1 (Gamma - H) by an unrolled LDL' factorization of A (no inverse formed)."""
     n = robot.dof
     prog = new_program(robot, "ddm", "Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) "
@@ -220,7 +228,7 @@ def ddm(robot: Robot) -> Program:
     prog.add_input("tau", tau, "joint torques/forces [N m or N]")
     slots = _base_input(prog, base_of(robot))
     g = _gravity_input(prog, robot)
-    H = inverse_dynamics(prog, robot, slots, qd, [0] * n, g)
+    H = inverse_dynamics(prog, robot, slots, qd, [0] * n, g, gyro=gyro)
     from .inertia import composite_inertia
 
     A = composite_inertia(prog, robot, slots)

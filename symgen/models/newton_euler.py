@@ -38,8 +38,22 @@ def _vec(prog: Program, base: str, j: int, v: sp.Matrix) -> sp.Matrix:
     return sp.Matrix([prog.assign(f"{base}{index_label(j, k + 1)}", v[k]) for k in range(3)])
 
 
-def link_wrenches(prog: Program, rec: Recursion, robot: Robot, params: Params):
-    """F_j, M_j of eqs. [84], [85] for every frame."""
+def _gyroscopic_dv(rec: Recursion, j: int, p: dict[str, sp.Expr]) -> sp.Matrix:
+    """w x (J w) through the products DV_kl = w_k w_l (also used by U_j):
+    [XZ DV12 - XY DV13 + YZ (DV22 - DV33) + (ZZ - YY) DV23, ...]."""
+    dv = rec.DV(j)
+    XX, XY, XZ, YY, YZ, ZZ = (p[k] for k in ("XX", "XY", "XZ", "YY", "YZ", "ZZ"))
+    return sp.Matrix([
+        XZ * dv[0, 1] - XY * dv[0, 2] + YZ * (dv[1, 1] - dv[2, 2]) + (ZZ - YY) * dv[1, 2],
+        XY * dv[1, 2] - YZ * dv[0, 1] + XZ * (dv[2, 2] - dv[0, 0]) + (XX - ZZ) * dv[0, 2],
+        YZ * dv[0, 2] - XZ * dv[1, 2] + XY * (dv[0, 0] - dv[1, 1]) + (YY - XX) * dv[0, 1],
+    ])
+
+
+def link_wrenches(prog: Program, rec: Recursion, robot: Robot, params: Params,
+                  gyro: str = "jw"):
+    """F_j, M_j of eqs. [84], [85] for every frame. ``gyro`` chooses how w x (J w) is
+    computed: "jw" names J w first (SYMORO), "dv" uses the products w_k w_l."""
     out = {}
     for f in robot.frames:
         p = params[f.j]
@@ -52,8 +66,13 @@ def link_wrenches(prog: Program, rec: Recursion, robot: Robot, params: Params):
         if any(x != 0 for x in MS):
             F = F + rec.U(f.j) * MS
         F = _vec(prog, "F", f.j, F)
-        Jw = _vec(prog, "JW", f.j, J * st.w) if any(x != 0 for x in J) else sp.zeros(3, 1)
-        M = J * st.wd + cross(st.w, Jw) + cross(MS, st.vd)
+        if not any(x != 0 for x in J):
+            gyroscopic = sp.zeros(3, 1)
+        elif gyro == "dv":
+            gyroscopic = _gyroscopic_dv(rec, f.j, p)
+        else:
+            gyroscopic = cross(st.w, _vec(prog, "JW", f.j, J * st.w))
+        M = J * st.wd + gyroscopic + cross(MS, st.vd)
         out[f.j] = (F, _vec(prog, "No", f.j, M))
     return out
 
@@ -96,11 +115,12 @@ def torques(robot: Robot, f_of, m_of, params: Params, qd, qdd,
 
 
 def inverse_dynamics(prog: Program, robot: Robot, params: Params, qd, qdd, gravity,
-                     friction: bool = True, fe=None) -> list[sp.Expr]:
+                     friction: bool = True, fe=None, gyro: str = "jw") -> list[sp.Expr]:
     """Named joint torques; ``gravity`` is the gravity acceleration g in frame 0."""
     chain = Chain(prog, robot)
     vd0 = [-g for g in gravity]
     rec = Recursion(prog, chain, robot, qd, qdd, vd0)
-    f_of, m_of = backward(prog, chain, robot, link_wrenches(prog, rec, robot, params), fe)
+    wrenches = link_wrenches(prog, rec, robot, params, gyro)
+    f_of, m_of = backward(prog, chain, robot, wrenches, fe)
     taus = torques(robot, f_of, m_of, params, qd, qdd, friction)
     return [prog.assign(f"GAM{f.j}", t) for f, t in zip(robot.joints, taus)]

@@ -81,16 +81,22 @@ class Recursion:
                 v = _vec(prog, "V", f.j, v)
             self.state[f.j] = FrameState(w, wd, vd, v, wi)
 
+    def DV(self, j: int) -> sp.Matrix:
+        """The products DV_kl = w_k w_l of frame j (symmetric 3 x 3), named."""
+        w, prog = self.state[j].w, self.prog
+        dv = sp.zeros(3, 3)
+        for k in range(3):
+            for m in range(k, 3):
+                dv[k, m] = dv[m, k] = prog.assign(f"DV{index_label(j, k + 1, m + 1)}",
+                                                  w[k] * w[m])
+        return dv
+
     def U(self, j: int) -> sp.Matrix:
         """U_j = hat(wd_j) + hat(w_j)^2 through the products DV_kl = w_k w_l."""
         st = self.state[j]
         if st._U is None:
-            w, wd, prog = st.w, st.wd, self.prog
-            dv = {}
-            for k in range(3):
-                for m in range(k, 3):
-                    dv[k, m] = dv[m, k] = prog.assign(
-                        f"DV{index_label(j, k + 1, m + 1)}", w[k] * w[m])
+            wd, prog = st.wd, self.prog
+            dv = self.DV(j)
             U = sp.zeros(3, 3)
             for r in range(3):
                 for c in range(3):

@@ -22,14 +22,14 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     "ijacobian": inverse_kinematics.ijacobian_models,
     # numeric solver written by the templates around the generated Jacobian
     "ikm": lambda r: [],
-    "idm": lambda r: [[dynamics.idm(r)], [dynamics.idm(r, standard=True)],
-                      [dynamics.idm_wrench(r)]]
+    "idm": lambda r: [dynamics.idm_alternatives(r), dynamics.idm_alternatives(r, True),
+                      [dynamics.idm_wrench(r, "jw"), dynamics.idm_wrench(r, "dv")]]
     + ([[p]] if (p := dynamics.base_parameters_program(r)) is not None else []),
     "inertia": lambda r: [dynamics.inertia_alternatives(r)],
     "gravity": lambda r: [[dynamics.gravity(r)]],
     "coriolis": lambda r: [[dynamics.coriolis(r)]],
-    "h": lambda r: [[dynamics.h_vector(r)]],
-    "ddm": lambda r: [[dynamics.ddm(r)]],
+    "h": lambda r: [[dynamics.h_vector(r, "jw"), dynamics.h_vector(r, "dv")]],
+    "ddm": lambda r: [[dynamics.ddm(r, "jw"), dynamics.ddm(r, "dv")]],
     "regressor": lambda r: [[dynamics.regressor(r)]],
 }
 

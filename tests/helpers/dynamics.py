@@ -5,31 +5,16 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 
+from symgen.numeric import random_body
 from symgen.robot import INERTIAL_KEYS, Robot
 
 from .khalil import numeric_values, pinocchio_model
 
 
-def _rotation(rng):
-    q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
-    return q * np.sign(np.linalg.det(q))
-
-
 def random_link(rng) -> dict[str, float]:
-    """Khalil parameters (about O_j) of a random rigid body: mass > 0, inertia about the
-    centre of mass positive definite with the triangle inequality."""
-    m = rng.uniform(0.5, 5.0)
-    c = rng.uniform(-0.2, 0.2, 3)
-    while True:
-        d = rng.uniform(0.01, 0.1, 3)
-        if d[0] < d[1] + d[2] and d[1] < d[0] + d[2] and d[2] < d[0] + d[1]:
-            break
-    R = _rotation(rng)
-    Ic = R @ np.diag(d) @ R.T
-    J = Ic + m * (c @ c * np.eye(3) - np.outer(c, c))
-    return dict(XX=J[0, 0], XY=J[0, 1], XZ=J[0, 2], YY=J[1, 1], YZ=J[1, 2], ZZ=J[2, 2],
-                MX=m * c[0], MY=m * c[1], MZ=m * c[2], M=m, IA=rng.uniform(0, 0.5),
-                FS=rng.uniform(0, 1), FV=rng.uniform(0, 1))
+    """A random physically consistent body (mass > 0, inertia about the centre of mass
+    positive definite with the triangle inequality), in Khalil's parameters."""
+    return random_body(rng)
 
 
 def standard_values(robot: Robot, rng) -> dict[int, dict[str, float]]:
