@@ -195,7 +195,10 @@ def compute(robot: Robot, samples: int = 25, seed: int = 20240) -> BaseParameter
         names.append(name)
         values.append(v)
         slots[j][key] = symbol(name)
-    elim_names = [f"{key}{j}" for j, key in eliminated]
+    moved = [f"{k}{f.j}" for f in robot.frames for k in INERTIAL_KEYS
+             if f.inertia[k] != 0 and P[f.j][k] == 0]  # regrouped into the antecedent
+    elim_names = sorted(set(moved) | {f"{key}{j}" for j, key in eliminated},
+                        key=lambda n: (int("".join(c for c in n if c.isdigit())), n))
     result = BaseParameters(robot, names, values, slots, elim_names, P)
     for keys in slots.values():  # values fixed by the table are written in directly
         for key, s in keys.items():

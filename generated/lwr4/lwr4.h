@@ -104,7 +104,7 @@ extern "C" {
  *   IA7 = IA7
  *   FS7 = FS7
  *   FV7 = FV7
- * Without effect on the model (regrouped or eliminated): XX1, XY1, XZ1, YZ1, MX1, MY1, IA1, IA2.
+ * Without effect on the model (regrouped or eliminated): IA1, M1, MX1, MY1, MZ1, XX1, XY1, XZ1, YY1, YZ1, IA2, M2, MZ2, YY2, M3, MZ3, YY3, M4, MZ4, YY4, M5, MZ5, YY5, M6, MZ6, YY6, M7, MZ7, YY7.
  */
 #define LWR4_NBASE 62
 #define LWR4_BASE_NAMES { "ZZR1", "FS1", "FV1", "XXR2", "XY2", "XZ2", "YZ2", "ZZR2", "MX2", "MYR2", "FS2", "FV2", "XXR3", "XY3", "XZ3", "YZ3", "ZZR3", "MX3", "MYR3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZ4", "YZ4", "ZZR4", "MX4", "MYR4", "IA4", "FS4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "IA5", "FS5", "FV5", "XXR6", "XY6", "XZ6", "YZ6", "ZZR6", "MX6", "MYR6", "IA6", "FS6", "FV6", "XXR7", "XY7", "XZ7", "YZ7", "ZZ7", "MX7", "MY7", "IA7", "FS7", "FV7" }

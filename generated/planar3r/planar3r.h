@@ -57,7 +57,7 @@ extern "C" {
  *   IA3 = IA3
  *   FS3 = FS3
  *   FV3 = FV3
- * Without effect on the model (regrouped or eliminated): XX1, XY1, XZ1, YZ1, MX1, MY1, IA1, XX2, XY2, XZ2, YZ2, XX3, XY3, XZ3, YZ3.
+ * Without effect on the model (regrouped or eliminated): IA1, M1, MX1, MY1, MZ1, XX1, XY1, XZ1, YY1, YZ1, M2, MZ2, XX2, XY2, XZ2, YY2, YZ2, M3, MZ3, XX3, XY3, XZ3, YY3, YZ3.
  */
 #define PLANAR3R_NBASE 15
 #define PLANAR3R_BASE_NAMES { "ZZR1", "FS1", "FV1", "ZZR2", "MXR2", "MY2", "IA2", "FS2", "FV2", "ZZ3", "MX3", "MY3", "IA3", "FS3", "FV3" }

@@ -63,7 +63,7 @@ extern "C" {
  *   IA5 = 0.181052127515000
  *   ZZ6 = 0.0000400000000000000
  *   IA6 = 0.205825990860000
- * Without effect on the model (regrouped or eliminated): XX1, MY1, IA1, IA2.
+ * Without effect on the model (regrouped or eliminated): IA1, MY1, XX1, IA2, M2, MZ2, YY2, M3, MZ3, YY3, M4, MZ4, YY4, M5, YY5, M6, MZ6, XX6, YY6.
  */
 #define PUMA560_NBASE 24
 #define PUMA560_BASE_NAMES { "ZZR1", "XXR2", "XY2", "XZR2", "YZ2", "ZZR2", "MXR2", "MY2", "XXR3", "XYR3", "YZ3", "ZZR3", "MXR3", "MYR3", "IA3", "XXR4", "ZZR4", "IA4", "XXR5", "ZZR5", "MYR5", "IA5", "ZZ6", "IA6" }

@@ -93,7 +93,7 @@ extern "C" {
  *   IA6 = IA6
  *   FS6 = FS6
  *   FV6 = FV6
- * Without effect on the model (regrouped or eliminated): XX1, XY1, XZ1, YZ1, MX1, MY1, IA1, IA2.
+ * Without effect on the model (regrouped or eliminated): IA1, M1, MX1, MY1, MZ1, XX1, XY1, XZ1, YY1, YZ1, IA2, M2, MZ2, YY2, M3, MZ3, YY3, M4, MZ4, YY4, M5, MZ5, YY5, M6, MZ6, YY6.
  */
 #define RX90_NBASE 52
 #define RX90_BASE_NAMES { "ZZR1", "FS1", "FV1", "XXR2", "XY2", "XZR2", "YZ2", "ZZR2", "MXR2", "MY2", "FS2", "FV2", "XXR3", "XY3", "XZ3", "YZ3", "ZZR3", "MX3", "MYR3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZ4", "YZ4", "ZZR4", "MX4", "MYR4", "IA4", "FS4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "IA5", "FS5", "FV5", "XXR6", "XY6", "XZ6", "YZ6", "ZZ6", "MX6", "MY6", "IA6", "FS6", "FV6" }

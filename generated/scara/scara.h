@@ -58,7 +58,7 @@ extern "C" {
  *   IA4 = IA4
  *   FS4 = FS4
  *   FV4 = FV4
- * Without effect on the model (regrouped or eliminated): XX1, XY1, XZ1, YZ1, MX1, MY1, IA1, XX2, XY2, XZ2, YZ2, MX3, MY3, MZ3, XX4, XY4, XZ4, YZ4.
+ * Without effect on the model (regrouped or eliminated): IA1, M1, MX1, MY1, MZ1, XX1, XY1, XZ1, YY1, YZ1, M2, MZ2, XX2, XY2, XZ2, YY2, YZ2, MX3, MY3, MZ3, XX3, XY3, XZ3, YY3, YZ3, ZZ3, M4, MZ4, XX4, XY4, XZ4, YY4, YZ4.
  */
 #define SCARA_NBASE 19
 #define SCARA_BASE_NAMES { "ZZR1", "FS1", "FV1", "ZZR2", "MXR2", "MYR2", "IA2", "FS2", "FV2", "MR3", "IA3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "IA4", "FS4", "FV4" }

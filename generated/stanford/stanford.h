@@ -90,7 +90,7 @@ extern "C" {
  *   IA6 = IA6
  *   FS6 = FS6
  *   FV6 = FV6
- * Without effect on the model (regrouped or eliminated): XX1, XY1, XZ1, YZ1, MX1, MY1, IA1, IA2.
+ * Without effect on the model (regrouped or eliminated): IA1, M1, MX1, MY1, MZ1, XX1, XY1, XZ1, YY1, YZ1, IA2, M2, MZ2, YY2, XX3, XY3, XZ3, YY3, YZ3, ZZ3, M4, MZ4, YY4, M5, MZ5, YY5, M6, MZ6, YY6.
  */
 #define STANFORD_NBASE 49
 #define STANFORD_BASE_NAMES { "ZZR1", "FS1", "FV1", "XXR2", "XYR2", "XZR2", "YZR2", "ZZR2", "MX2", "MY2", "FS2", "FV2", "MX3", "MY3", "MZR3", "MR3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZ4", "YZ4", "ZZR4", "MX4", "MYR4", "IA4", "FS4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "IA5", "FS5", "FV5", "XXR6", "XY6", "XZ6", "YZ6", "ZZ6", "MX6", "MY6", "IA6", "FS6", "FV6" }
