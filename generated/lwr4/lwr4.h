@@ -192,7 +192,7 @@ void lwr4_acceleration(const double q[7], const double qd[7], const double qdd[7
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[7]: joint torques/forces [N m or N]
  *
- * Cost: 361 mul, 290 add, 0 div, 19 fn.
+ * Cost: 316 mul, 300 add, 0 div, 19 fn.
  */
 void lwr4_idm(const double q[7], const double qd[7], const double qdd[7], const double base[62], const double grav[1], double tau[7]);
 
@@ -206,7 +206,7 @@ void lwr4_idm(const double q[7], const double qd[7], const double qdd[7], const 
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[7]: joint torques/forces [N m or N]
  *
- * Cost: 417 mul, 358 add, 0 div, 19 fn.
+ * Cost: 364 mul, 364 add, 0 div, 19 fn.
  */
 void lwr4_idm_standard(const double q[7], const double qd[7], const double qdd[7], const double std[91], const double grav[1], double tau[7]);
 
@@ -221,7 +221,7 @@ void lwr4_idm_standard(const double q[7], const double qd[7], const double qdd[7
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[7]: joint torques/forces [N m or N]
  *
- * Cost: 361 mul, 296 add, 0 div, 19 fn.
+ * Cost: 316 mul, 306 add, 0 div, 19 fn.
  */
 void lwr4_idm_wrench(const double q[7], const double qd[7], const double qdd[7], const double fe[6], const double base[62], const double grav[1], double tau[7]);
 
@@ -279,7 +279,7 @@ void lwr4_coriolis(const double q[7], const double qd[7], const double base[62],
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out H[7]: H(q, qd) [N m or N]
  *
- * Cost: 349 mul, 270 add, 0 div, 19 fn.
+ * Cost: 306 mul, 276 add, 0 div, 19 fn.
  */
 void lwr4_h(const double q[7], const double qd[7], const double base[62], const double grav[1], double H[7]);
 
@@ -293,7 +293,7 @@ void lwr4_h(const double q[7], const double qd[7], const double base[62], const 
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out qdd[7]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 707 mul, 528 add, 7 div, 19 fn.
+ * Cost: 664 mul, 534 add, 7 div, 19 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * LWR4_SINGULAR_EPS); the outputs are then all zero.
  */

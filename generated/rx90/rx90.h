@@ -215,7 +215,7 @@ int rx90_ijacobian_3(const double q[6], double Jinv[36]);
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 302 mul, 242 add, 0 div, 16 fn.
+ * Cost: 263 mul, 249 add, 0 div, 16 fn.
  */
 void rx90_idm(const double q[6], const double qd[6], const double qdd[6], const double base[52], const double grav[1], double tau[6]);
 
@@ -229,7 +229,7 @@ void rx90_idm(const double q[6], const double qd[6], const double qdd[6], const 
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 348 mul, 300 add, 0 div, 16 fn.
+ * Cost: 304 mul, 304 add, 0 div, 16 fn.
  */
 void rx90_idm_standard(const double q[6], const double qd[6], const double qdd[6], const double std[78], const double grav[1], double tau[6]);
 
@@ -244,7 +244,7 @@ void rx90_idm_standard(const double q[6], const double qd[6], const double qdd[6
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 302 mul, 248 add, 0 div, 16 fn.
+ * Cost: 263 mul, 255 add, 0 div, 16 fn.
  */
 void rx90_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[52], const double grav[1], double tau[6]);
 
@@ -302,7 +302,7 @@ void rx90_coriolis(const double q[6], const double qd[6], const double base[52],
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out H[6]: H(q, qd) [N m or N]
  *
- * Cost: 288 mul, 219 add, 0 div, 16 fn.
+ * Cost: 252 mul, 224 add, 0 div, 16 fn.
  */
 void rx90_h(const double q[6], const double qd[6], const double base[52], const double grav[1], double H[6]);
 
@@ -316,7 +316,7 @@ void rx90_h(const double q[6], const double qd[6], const double base[52], const 
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 544 mul, 407 add, 6 div, 16 fn.
+ * Cost: 508 mul, 412 add, 6 div, 16 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * RX90_SINGULAR_EPS); the outputs are then all zero.
  */

@@ -202,7 +202,7 @@ int stanford_ijacobian_3(const double q[6], double Jinv[36]);
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 275 mul, 227 add, 0 div, 14 fn.
+ * Cost: 243 mul, 229 add, 0 div, 14 fn.
  */
 void stanford_idm(const double q[6], const double qd[6], const double qdd[6], const double base[49], const double grav[1], double tau[6]);
 
@@ -216,7 +216,7 @@ void stanford_idm(const double q[6], const double qd[6], const double qdd[6], co
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 339 mul, 297 add, 0 div, 14 fn.
+ * Cost: 294 mul, 294 add, 0 div, 14 fn.
  */
 void stanford_idm_standard(const double q[6], const double qd[6], const double qdd[6], const double std[78], const double grav[1], double tau[6]);
 
@@ -231,7 +231,7 @@ void stanford_idm_standard(const double q[6], const double qd[6], const double q
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 275 mul, 233 add, 0 div, 14 fn.
+ * Cost: 243 mul, 235 add, 0 div, 14 fn.
  */
 void stanford_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[49], const double grav[1], double tau[6]);
 
@@ -289,7 +289,7 @@ void stanford_coriolis(const double q[6], const double qd[6], const double base[
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out H[6]: H(q, qd) [N m or N]
  *
- * Cost: 260 mul, 201 add, 0 div, 14 fn.
+ * Cost: 229 mul, 203 add, 0 div, 14 fn.
  */
 void stanford_h(const double q[6], const double qd[6], const double base[49], const double grav[1], double H[6]);
 
@@ -303,7 +303,7 @@ void stanford_h(const double q[6], const double qd[6], const double base[49], co
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 489 mul, 368 add, 6 div, 14 fn.
+ * Cost: 458 mul, 370 add, 6 div, 14 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * STANFORD_SINGULAR_EPS); the outputs are then all zero.
  */

@@ -97,9 +97,13 @@ def idm(robot: Robot, standard: bool = False, gyro: str = "jw") -> Program:
     return prog
 
 
+GYRO = ("jw", "dv", "grouped")
+
+
 def idm_alternatives(robot: Robot, standard: bool = False) -> list[Program]:
-    """w x (J w) through J w (SYMORO) or through the products w_k w_l: the cheaper wins."""
-    return [idm(robot, standard, "jw"), idm(robot, standard, "dv")]
+    """J wd + w x (J w) through J w (SYMORO), through the products w_k w_l, or grouped by
+    parameter on those products: the cheapest wins."""
+    return [idm(robot, standard, g) for g in GYRO]
 
 
 def idm_wrench(robot: Robot, gyro: str = "jw") -> Program:

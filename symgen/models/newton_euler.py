@@ -50,6 +50,26 @@ def _gyroscopic_dv(rec: Recursion, j: int, p: dict[str, sp.Expr]) -> sp.Matrix:
     ])
 
 
+def _moment_grouped(rec: Recursion, j: int, p: dict[str, sp.Expr]) -> sp.Matrix:
+    """J wd + w x (J w) grouped by parameter, with D = DV (w_k w_l):
+    XX [wd1, D13, -D12] + YY [-D23, wd2, D12] + ZZ [D23, -D13, wd3]
+    + XY [wd2 - D13, wd1 + D23, D11 - D22] + XZ [wd3 + D12, D33 - D11, wd1 - D23]
+    + YZ [D22 - D33, wd3 - D12, wd2 + D13]: one product per parameter and component."""
+    D = rec.DV(j)
+    wd = rec.state[j].wd
+    XX, YY, ZZ = p["XX"], p["YY"], p["ZZ"]
+    off = {
+        "XY": (wd[1] - D[0, 2], wd[0] + D[1, 2], D[0, 0] - D[1, 1]),
+        "XZ": (wd[2] + D[0, 1], D[2, 2] - D[0, 0], wd[0] - D[1, 2]),
+        "YZ": (D[1, 1] - D[2, 2], wd[2] - D[0, 1], wd[1] + D[0, 2]),
+    }
+    # the diagonal moments share one product per component: (ZZ - YY) D23, ...
+    diag = (XX * wd[0] + (ZZ - YY) * D[1, 2], YY * wd[1] + (XX - ZZ) * D[0, 2],
+            ZZ * wd[2] + (YY - XX) * D[0, 1])
+    return sp.Matrix([diag[r] + sum(p[k] * off[k][r] for k in off if p[k] != 0)
+                      for r in range(3)])
+
+
 def link_wrenches(prog: Program, rec: Recursion, robot: Robot, params: Params,
                   gyro: str = "jw"):
     """F_j, M_j of eqs. [84], [85] for every frame. ``gyro`` chooses how w x (J w) is
@@ -67,12 +87,13 @@ def link_wrenches(prog: Program, rec: Recursion, robot: Robot, params: Params,
             F = F + rec.U(f.j) * MS
         F = _vec(prog, "F", f.j, F)
         if not any(x != 0 for x in J):
-            gyroscopic = sp.zeros(3, 1)
+            M = cross(MS, st.vd)
+        elif gyro == "grouped":
+            M = _moment_grouped(rec, f.j, p) + cross(MS, st.vd)
         elif gyro == "dv":
-            gyroscopic = _gyroscopic_dv(rec, f.j, p)
+            M = J * st.wd + _gyroscopic_dv(rec, f.j, p) + cross(MS, st.vd)
         else:
-            gyroscopic = cross(st.w, _vec(prog, "JW", f.j, J * st.w))
-        M = J * st.wd + gyroscopic + cross(MS, st.vd)
+            M = J * st.wd + cross(st.w, _vec(prog, "JW", f.j, J * st.w)) + cross(MS, st.vd)
         out[f.j] = (F, _vec(prog, "No", f.j, M))
     return out
 

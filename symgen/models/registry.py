@@ -23,13 +23,13 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     # numeric solver written by the templates around the generated Jacobian
     "ikm": lambda r: [],
     "idm": lambda r: [dynamics.idm_alternatives(r), dynamics.idm_alternatives(r, True),
-                      [dynamics.idm_wrench(r, "jw"), dynamics.idm_wrench(r, "dv")]]
+                      [dynamics.idm_wrench(r, g) for g in dynamics.GYRO]]
     + ([[p]] if (p := dynamics.base_parameters_program(r)) is not None else []),
     "inertia": lambda r: [dynamics.inertia_alternatives(r)],
     "gravity": lambda r: [[dynamics.gravity(r)]],
     "coriolis": lambda r: [[dynamics.coriolis(r)]],
-    "h": lambda r: [[dynamics.h_vector(r, "jw"), dynamics.h_vector(r, "dv")]],
-    "ddm": lambda r: [[dynamics.ddm(r, "jw"), dynamics.ddm(r, "dv")]],
+    "h": lambda r: [[dynamics.h_vector(r, g) for g in dynamics.GYRO]],
+    "ddm": lambda r: [[dynamics.ddm(r, g) for g in dynamics.GYRO]],
     "regressor": lambda r: [[dynamics.regressor(r)]],
 }
 
