@@ -118,6 +118,48 @@ def singularities(table_path):
     click.echo(report(robot))
 
 
+@main.command("import-urdf")
+@click.argument("urdf", type=click.Path(dir_okay=False))
+@click.option("--base", help="first link of the chain (default: the root link)")
+@click.option("--tip", help="last link of the chain (default: the only end below the base)")
+@click.option("--name", help="robot name (default: from the URDF)")
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
+              help="table to write, e.g. robots/panda.yaml")
+def import_urdf(urdf, base, tip, name, output):
+    """Turn the serial chain of URDF between two links into a robot table."""
+    from . import urdf as urdf_mod
+
+    try:
+        data, warnings = urdf_mod.import_chain(urdf, base, tip, name)
+        text = urdf_mod.to_yaml(data, warnings)
+        table.loads(text, output)  # what we write must be a valid table
+    except TableError as exc:
+        for pr in exc.problems:
+            click.echo(str(pr), err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    for w in warnings:
+        click.echo(f"note: {w}", err=True)
+    Path(output).write_text(text)
+    click.echo(f"wrote {output}: {len(data['frames'])} joints")
+
+
+@main.command("export-urdf")
+@click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False))
+def export_urdf(table_path, output):
+    """Write TABLE as a URDF (one link per frame)."""
+    from . import urdf as urdf_mod
+
+    (robot,) = _load_all([table_path])
+    try:
+        urdf_mod.export(robot, output)
+    except TableError as exc:
+        for pr in exc.problems:
+            click.echo(str(pr), err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    click.echo(f"wrote {output}")
+
+
 @main.command()
 @click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
 def show(table_path):

@@ -40,29 +40,31 @@ def test_unknown_model_is_exit_2(tmp_path):
 
 
 def test_float_option(tmp_path):
-    run("build", RX90, "-o", str(tmp_path), "--float", "--lang", "c")
+    run("build", RX90, "-o", str(tmp_path), "--float", "--lang", "c", "--models", "dgm")
     assert "const float q[6]" in (tmp_path / "rx90" / "rx90.h").read_text()
     assert "sinf(" in (tmp_path / "rx90" / "rx90.c").read_text()
 
 
 def test_check_detects_stale_files(tmp_path):
-    run("build", RX90, "-o", str(tmp_path))
-    assert run("build", "--check", RX90, "-o", str(tmp_path)).exit_code == 0
+    fast = ("--models", "dgm")
+    run("build", RX90, "-o", str(tmp_path), *fast)
+    assert run("build", "--check", RX90, "-o", str(tmp_path), *fast).exit_code == 0
     src = tmp_path / "rx90" / "rx90.c"
     src.write_text(src.read_text().replace("sin(q[0])", "sin(q[0] + 1)"))
-    res = CliRunner().invoke(main, ["build", "--check", RX90, "-o", str(tmp_path)])
+    res = CliRunner().invoke(main, ["build", "--check", RX90, "-o", str(tmp_path), *fast])
     assert res.exit_code == 1
     assert "-    const double S1 = sin(q[0] + 1);" in res.output
     assert "+    const double S1 = sin(q[0]);" in res.output
 
 
 def test_check_on_missing_folder_fails(tmp_path):
-    res = CliRunner().invoke(main, ["build", "--check", RX90, "-o", str(tmp_path)])
+    res = CliRunner().invoke(main, ["build", "--check", RX90, "-o", str(tmp_path),
+                                    "--models", "dgm"])
     assert res.exit_code == 1
 
 
 def test_failed_write_leaves_previous_files(tmp_path, monkeypatch):
-    run("build", RX90, "-o", str(tmp_path))
+    run("build", RX90, "-o", str(tmp_path), "--models", "dgm")
     before = {p.name: p.read_text() for p in (tmp_path / "rx90").iterdir()}
     real_open = open
     calls = {"n": 0}

@@ -57,12 +57,14 @@ def test_header_documents_layout_and_costs():
 
 
 def test_output_is_byte_identical_across_hash_seeds(tmp_path):
+    """Two robots covering every model kind (tree-free 6R with closed-form inverses, a
+    prismatic SCARA), built under two hash seeds."""
     outs = []
     for seed in ("0", "12345"):
         out = tmp_path / seed
         env = {**os.environ, "PYTHONHASHSEED": seed}
         subprocess.run([sys.executable, "-m", "symgen.cli", "build", "-q", "-o", str(out),
-                        *map(str, sorted((ROOT / "robots").glob("*.yaml")))],
+                        str(ROOT / "robots" / "rx90.yaml"), str(ROOT / "robots" / "scara.yaml")],
                        env=env, check=True)
         outs.append({p.relative_to(out): p.read_bytes() for p in sorted(out.rglob("*"))
                      if p.is_file()})
@@ -70,10 +72,10 @@ def test_output_is_byte_identical_across_hash_seeds(tmp_path):
 
 
 def test_generated_folder_is_up_to_date():
-    """What is committed in generated/ is what symgen produces now (CI runs --check too)."""
+    """What is committed in generated/ is what symgen produces now, for the RX-90 (CI runs
+    ``symgen build --check robots/*.yaml`` for every robot)."""
     proc = subprocess.run([sys.executable, "-m", "symgen.cli", "build", "--check", "-q",
-                           "-o", str(ROOT / "generated"),
-                           *map(str, sorted((ROOT / "robots").glob("*.yaml")))],
+                           "-o", str(ROOT / "generated"), str(ROOT / "robots" / "rx90.yaml")],
                           capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-2000:]
 

@@ -28,7 +28,7 @@ def _ijac_names(g):
 def test_closed_form_inverse_times_jacobian_is_identity(generated):
     g = generated
     names = _ijac_names(g)
-    if g.robot.dof == 6:
+    if g.robot.name in ("rx90", "puma560", "stanford"):
         assert "ijacobian" in names, "6-joint robots with a spherical wrist get J^-1"
     if not names:
         pytest.skip("no block form (eq. [36]) for this robot")

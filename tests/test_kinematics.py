@@ -79,6 +79,8 @@ def test_jacobian_linear_rows_are_derivatives_of_dgm(generated):
             dq = np.zeros_like(q)
             dq[k] = h
             dP = (g.py.dgm(q + dq, *geom)[:3, 3] - g.py.dgm(q - dq, *geom)[:3, 3]) / (2 * h)
+            if g.robot.Z is not None:  # the DGM is in the world frame, J in frame 0
+                dP = np.array(g.robot.Z, dtype=float)[:3, :3].T @ dP
             np.testing.assert_allclose(J[:3, k], dP, atol=1e-8)
 
 

@@ -1,0 +1,436 @@
+"""URDF <-> Khalil-Kleinfinger tables.
+
+Import (``symgen import-urdf``): the serial chain of movable joints between two links
+becomes a table. At q = 0 every joint axis is a line in the base link's frame; frame j is
+placed with z_j on axis j and x_j along the common perpendicular of axes j and j+1 (course
+section 1.2.1): through the intersection point for intersecting axes (x_j = z_j x z_j+1),
+with r_j = 0 for parallel axes, x_n = x_n-1 for the last frame, frame 0 = frame 1 at q = 0.
+The base link -> frame 0 placement becomes Z, frame n -> tip link becomes E. Links rigidly
+attached (fixed joints, and branches whose joints are locked at 0) are merged into the link
+they ride on; their inertia is moved to Khalil's parameters (about O_j, in frame j, first
+moments MS = M S_j). Numbers within 1e-12 of 0, +-pi/2, +-pi are written exactly.
+
+Export (``symgen export-urdf``): one URDF link per frame, frames as link frames.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import Problem, TableError
+
+
+class URDFError(TableError):
+    pass
+
+
+def _err(path, what, message):
+    return URDFError([Problem(str(path), 1, 1, what, message)])
+
+
+def _rpy(r, p, y):
+    cr, sr, cp, sp_, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
+                               math.cos(y), math.sin(y))
+    return np.array([[cy * cp, cy * sp_ * sr - sy * cr, cy * sp_ * cr + sy * sr],
+                     [sy * cp, sy * sp_ * sr + cy * cr, sy * sp_ * cr - cy * sr],
+                     [-sp_, cp * sr, cp * cr]])
+
+
+def _origin(el) -> np.ndarray:
+    T = np.eye(4)
+    if el is None:
+        return T
+    xyz = [float(v) for v in el.get("xyz", "0 0 0").split()]
+    rpy = [float(v) for v in el.get("rpy", "0 0 0").split()]
+    T[:3, :3] = _rpy(*rpy)
+    T[:3, 3] = xyz
+    return T
+
+
+@dataclass
+class Link:
+    name: str
+    mass: float | None = None
+    com: np.ndarray = field(default_factory=lambda: np.eye(4))
+    inertia: np.ndarray = field(default_factory=lambda: np.zeros((3, 3)))
+
+
+@dataclass
+class Joint:
+    name: str
+    type: str
+    parent: str
+    child: str
+    origin: np.ndarray
+    axis: np.ndarray
+    lower: float | None = None
+    upper: float | None = None
+    velocity: float | None = None
+    damping: float = 0.0
+    friction: float = 0.0
+
+
+def parse(path: str | Path) -> tuple[str, dict[str, Link], dict[str, Joint]]:
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as exc:
+        raise _err(path, "urdf", f"cannot read: {exc}") from None
+    links, joints = {}, {}
+    for el in root.findall("link"):
+        link = Link(el.get("name"))
+        inertial = el.find("inertial")
+        if inertial is not None:
+            link.mass = float(inertial.find("mass").get("value"))
+            link.com = _origin(inertial.find("origin"))
+            i = inertial.find("inertia")
+            g = {k: float(i.get(k, 0)) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
+            link.inertia = np.array([[g["ixx"], g["ixy"], g["ixz"]],
+                                     [g["ixy"], g["iyy"], g["iyz"]],
+                                     [g["ixz"], g["iyz"], g["izz"]]])
+        links[link.name] = link
+    for el in root.findall("joint"):
+        axis = el.find("axis")
+        limit = el.find("limit")
+        dyn = el.find("dynamics")
+        j = Joint(
+            name=el.get("name"), type=el.get("type"), parent=el.find("parent").get("link"),
+            child=el.find("child").get("link"), origin=_origin(el.find("origin")),
+            axis=np.array([float(v) for v in (axis.get("xyz") if axis is not None
+                                              else "1 0 0").split()]),
+        )
+        if limit is not None:
+            j.lower = float(limit.get("lower")) if limit.get("lower") else None
+            j.upper = float(limit.get("upper")) if limit.get("upper") else None
+            j.velocity = float(limit.get("velocity")) if limit.get("velocity") else None
+        if dyn is not None:
+            j.damping = float(dyn.get("damping", 0) or 0)
+            j.friction = float(dyn.get("friction", 0) or 0)
+        joints[j.name] = j
+    return root.get("name", Path(path).stem), links, joints
+
+
+MOVABLE = {"revolute": 0, "continuous": 0, "prismatic": 1}
+
+
+def _closest(p1, u1, p2, u2):
+    """Closest points of two lines; (None, None) if parallel."""
+    w = p1 - p2
+    b = u1 @ u2
+    den = 1 - b * b
+    if den < 1e-12:
+        return None, None
+    d, e = u1 @ w, u2 @ w
+    s = (b * e - d) / den
+    t = (e - b * d) / den
+    return p1 + s * u1, p2 + t * u2
+
+
+def _frame(origin, z, x):
+    y = np.cross(z, x)
+    T = np.eye(4)
+    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = x, y, z, origin
+    return T
+
+
+def _kk(alpha, d, theta, r):
+    ca, sa, ct, st = math.cos(alpha), math.sin(alpha), math.cos(theta), math.sin(theta)
+    return np.array([[ct, -st, 0, d], [ca * st, ca * ct, -sa, -r * sa],
+                     [sa * st, sa * ct, ca, r * ca], [0, 0, 0, 1.0]])
+
+
+def _exact(x: float) -> str | float:
+    for val, text in ((0.0, 0), (math.pi / 2, "pi/2"), (-math.pi / 2, "-pi/2"),
+                      (math.pi, "pi"), (-math.pi, "-pi")):
+        if abs(x - val) < 1e-12:
+            return text
+    return float(x)
+
+
+def import_chain(path, base: str | None = None, tip: str | None = None,
+                 name: str | None = None) -> tuple[dict, list[str]]:
+    """The table (as plain data for YAML) and warnings."""
+    robot_name, links, joints = parse(path)
+    warnings: list[str] = []
+    by_child = {j.child: j for j in joints.values()}
+    children: dict[str, list[Joint]] = {}
+    for j in joints.values():
+        children.setdefault(j.parent, []).append(j)
+    for j in joints.values():
+        if j.type not in (*MOVABLE, "fixed"):
+            raise _err(path, f"joint {j.name}", f"type {j.type!r} cannot be modelled "
+                       "(symgen handles revolute, continuous, prismatic and fixed joints)")
+    roots = [n for n in links if n not in by_child]
+    if base is None:
+        if len(roots) != 1:
+            raise _err(path, "urdf", f"several root links {roots}: choose one with --base")
+        base = roots[0]
+    if base not in links:
+        raise _err(path, "--base", f"no link named {base!r}")
+    if tip is None:
+        leaves = [n for n in links if n not in children]
+        below = [n for n in leaves if base in _ancestors(n, by_child)]
+        movable_leaves = sorted({n for n in below if any(
+            j.type in MOVABLE for j in joints_on(n, base, by_child))})
+        if len(movable_leaves) != 1:
+            raise _err(path, "--tip", "the chain from the base branches (ends: "
+                       f"{', '.join(movable_leaves)}): choose the end link with --tip")
+        tip = movable_leaves[0]
+    if tip not in links:
+        raise _err(path, "--tip", f"no link named {tip!r}")
+    if base not in _ancestors(tip, by_child):
+        raise _err(path, "--tip", f"link {tip!r} is not below {base!r}")
+    path_joints = joints_on(tip, base, by_child)  # base -> tip order
+    chain_links = [base] + [j.child for j in path_joints]
+    # world (base link) transform of every link at q = 0
+    W = {base: np.eye(4)}
+    order = [base]
+    for n in order:
+        for j in children.get(n, []):
+            W[j.child] = W[n] @ j.origin
+            order.append(j.child)
+    movable = [j for j in path_joints if j.type in MOVABLE]
+    if not movable:
+        raise _err(path, "urdf", f"no movable joint between {base!r} and {tip!r}")
+    # which Khalil link each URDF link rides on (0 = base)
+    owner: dict[str, int] = {}
+    k = 0
+    for n, j in zip(chain_links, [None, *path_joints]):
+        if j is not None and j.type in MOVABLE:
+            k += 1
+        owner[n] = k
+    for n in order:
+        if n in owner:
+            continue
+        j = by_child[n]
+        owner[n] = owner[j.parent]
+        if j.type in MOVABLE:
+            warnings.append(f"joint {j.name} is off the chain: locked at 0, link {n} "
+                            f"merged into frame {owner[n]}")
+    for j in movable:
+        if links[j.child].mass is None:
+            raise _err(path, f"link {j.child}", "no <inertial>: the dynamic model needs the "
+                       "mass and inertia of every link moved by a joint")
+    # axis lines at q = 0
+    P = [W[j.child][:3, 3] for j in movable]
+    U = []
+    for j in movable:
+        a = j.axis / np.linalg.norm(j.axis)
+        U.append(W[j.child][:3, :3] @ a)
+    n = len(movable)
+    F = []
+    x_prev = None
+    for i in range(n):
+        z = U[i]
+        if i + 1 < n:
+            a, b = _closest(P[i], z, P[i + 1], U[i + 1])
+            if a is None:  # parallel: O_i at the foot of x_(i-1), r_i = 0
+                o = P[i] if i == 0 else _foot(F[i - 1], P[i], z)
+                v = (P[i + 1] - o) - ((P[i + 1] - o) @ z) * z
+                x = v / np.linalg.norm(v) if np.linalg.norm(v) > 1e-12 else \
+                    (x_prev if x_prev is not None else _any_perp(z))
+            else:
+                o = a
+                v = b - a
+                if np.linalg.norm(v) > 1e-12:
+                    x = v / np.linalg.norm(v)
+                else:
+                    c = np.cross(z, U[i + 1])
+                    x = c / np.linalg.norm(c)
+        else:
+            o = _foot(F[i - 1], P[i], z) if i > 0 else P[i]
+            x = x_prev if x_prev is not None else _any_perp(z)
+            x = x - (x @ z) * z
+            x = x / np.linalg.norm(x)
+        F.append(_frame(o, z, x))
+        x_prev = x
+    frames = []
+    for i, j in enumerate(movable):
+        sigma = MOVABLE[j.type]
+        if i == 0:
+            alpha = d = theta0 = r0 = 0.0
+        else:
+            M = np.linalg.inv(F[i - 1]) @ F[i]
+            alpha = math.atan2(-M[1, 2], M[2, 2])
+            theta0 = math.atan2(-M[0, 1], M[0, 0])
+            d = M[0, 3]
+            r0 = -M[1, 3] * math.sin(alpha) + M[2, 3] * math.cos(alpha)
+            if np.abs(_kk(alpha, d, theta0, r0) - M).max() > 1e-9:
+                raise _err(path, f"joint {j.name}", "frames do not follow the "
+                           "Khalil-Kleinfinger construction (internal error)")
+        entry: dict = {"j": i + 1, "label": j.name, "sigma": sigma, "alpha": _exact(alpha),
+                       "d": _exact(d)}
+        q = f"q{i + 1}"
+        if sigma == 0:
+            entry["theta"] = _offset(q, theta0)
+            entry["r"] = _exact(r0)
+        else:
+            entry["theta"] = _exact(theta0)
+            entry["r"] = _offset(q, r0)
+        entry["inertia"] = _inertia(i + 1, F[i], links, owner, W, j)
+        if j.type != "continuous" and j.lower is not None and j.upper is not None \
+                and j.lower < j.upper:
+            entry["limits"] = [float(j.lower), float(j.upper)]
+        if j.velocity:
+            entry["kv"] = float(j.velocity)
+        frames.append(entry)
+    g_world = np.array([0.0, 0.0, -9.81])
+    Z = F[0]
+    E = np.linalg.inv(F[-1]) @ W[tip]
+    table = {
+        "name": name or _c_name(robot_name),
+        "title": f"{robot_name} (imported from URDF, {base} to {tip})",
+        "source": f"symgen import-urdf {Path(path).name} --base {base} --tip {tip}",
+        "gravity": [_exact(v) for v in (Z[:3, :3].T @ g_world)],
+        "frames": frames,
+        "Z": [[_exact(v) for v in row] for row in Z[:3]] + [[0, 0, 0, 1]],
+        "E": [[_exact(v) for v in row] for row in E[:3]] + [[0, 0, 0, 1]],
+    }
+    return table, warnings
+
+
+def to_yaml(table: dict, warnings: list[str]) -> str:
+    import yaml
+
+    head = ["# Imported by symgen from a URDF: frames by the common perpendiculars of the joint",
+            "# axes at q = 0 (Khalil-Kleinfinger), inertia about O_j in frame j."]
+    head += [f"# note: {w}" for w in warnings]
+    body = yaml.safe_dump(table, sort_keys=False, default_flow_style=None, width=100)
+    return "\n".join(head) + "\n" + body
+
+
+def _offset(q: str, x: float) -> str:
+    """``q2 - pi/2``: the joint variable plus its offset at q = 0."""
+    e = _exact(x)
+    if e == 0:
+        return q
+    text = e if isinstance(e, str) else repr(e)
+    return f"{q} - {text[1:]}" if text.startswith("-") else f"{q} + {text}"
+
+
+def _foot(Fprev, p, z):
+    """Where x of the previous frame meets the line (p, z)."""
+    o, x = Fprev[:3, 3], Fprev[:3, 0]
+    a, b = _closest(o, x, p, z)
+    if a is None:
+        return p
+    return b
+
+
+def _any_perp(z):
+    v = np.cross(z, [1.0, 0, 0])
+    if np.linalg.norm(v) < 1e-6:
+        v = np.cross(z, [0, 1.0, 0])
+    return v / np.linalg.norm(v)
+
+
+def _c_name(text: str) -> str:
+    out = "".join(c if c.isalnum() else "_" for c in text.lower())
+    return out if out and not out[0].isdigit() else "r_" + out
+
+
+def _ancestors(link, by_child):
+    out = []
+    while link in by_child:
+        link = by_child[link].parent
+        out.append(link)
+    return out
+
+
+def joints_on(tip, base, by_child) -> list[Joint]:
+    """Joints from base to tip."""
+    out = []
+    n = tip
+    while n != base and n in by_child:
+        out.append(by_child[n])
+        n = by_child[n].parent
+    return out[::-1] if n == base else []
+
+
+def _inertia(k, Fk, links, owner, W, joint) -> dict:
+    J = np.zeros((3, 3))
+    ms = np.zeros(3)
+    m = 0.0
+    inv = np.linalg.inv(Fk)
+    for name, o in sorted(owner.items()):
+        if o != k:
+            continue
+        link = links[name]
+        if not link.mass:
+            continue
+        T = inv @ W[name] @ link.com
+        R, c = T[:3, :3], T[:3, 3]
+        Ic = R @ link.inertia @ R.T
+        J += Ic + link.mass * (c @ c * np.eye(3) - np.outer(c, c))
+        ms += link.mass * c
+        m += link.mass
+    out = {"XX": J[0, 0], "XY": J[0, 1], "XZ": J[0, 2], "YY": J[1, 1], "YZ": J[1, 2],
+           "ZZ": J[2, 2], "MX": ms[0], "MY": ms[1], "MZ": ms[2], "M": m, "IA": 0.0,
+           "FS": joint.friction, "FV": joint.damping}
+    return {key: (0 if abs(v) < 1e-12 else float(v)) for key, v in out.items()}
+
+
+def export(robot, path: str | Path) -> None:
+    """Write a URDF with one link per frame (numeric tables only)."""
+    import sympy as sp
+
+    from .transforms import kk_matrix
+
+    values = {sp.Symbol(k, real=True): v for k, v in robot.constants.items()}
+    if robot.parameters:
+        raise _err(robot.path, "parameters", "export-urdf needs numbers for every symbol")
+    root = ET.Element("robot", name=robot.name)
+    ET.SubElement(root, "link", name="frame0")
+
+    def rpy(R):
+        p = math.asin(max(-1.0, min(1.0, -R[2, 0])))
+        if abs(math.cos(p)) > 1e-9:
+            r = math.atan2(R[2, 1], R[2, 2])
+            y = math.atan2(R[1, 0], R[0, 0])
+        else:
+            r = math.atan2(-R[1, 2], R[1, 1])
+            y = 0.0
+        return f"{float(r)!r} {float(p)!r} {float(y)!r}"
+
+    for f in robot.frames:
+        geo = {k: float(sp.sympify(v).subs(values).subs({f.q: 0} if f.q is not None else {}))
+               for k, v in f.geometry().items()}
+        M = np.array(kk_matrix(**geo), dtype=float)
+        link = ET.SubElement(root, "link", name=f"frame{f.j}")
+        p = {k: float(sp.sympify(v).subs(values)) for k, v in f.inertia.items()}
+        if p["M"] > 0:
+            c = np.array([p["MX"], p["MY"], p["MZ"]]) / p["M"]
+            Jo = np.array([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
+                           [p["XZ"], p["YZ"], p["ZZ"]]])
+            Ic = Jo - p["M"] * (c @ c * np.eye(3) - np.outer(c, c))
+            inertial = ET.SubElement(link, "inertial")
+            ET.SubElement(inertial, "origin", xyz=" ".join(repr(float(v)) for v in c),
+                          rpy="0 0 0")
+            ET.SubElement(inertial, "mass", value=repr(float(p["M"])))
+            ET.SubElement(inertial, "inertia", **{
+                f"i{a}": repr(float(Ic[r, c])) for a, (r, c) in
+                {"xx": (0, 0), "xy": (0, 1), "xz": (0, 2), "yy": (1, 1), "yz": (1, 2),
+                 "zz": (2, 2)}.items()})
+        kind = {0: "continuous", 1: "prismatic", 2: "fixed"}[f.sigma]
+        if f.limits and f.sigma != 2:
+            kind = "revolute" if f.sigma == 0 else "prismatic"
+        joint = ET.SubElement(root, "joint", name=f.label or f"joint{f.j}", type=kind)
+        ET.SubElement(joint, "parent", link=f"frame{f.ant}")
+        ET.SubElement(joint, "child", link=f"frame{f.j}")
+        ET.SubElement(joint, "origin", xyz=" ".join(repr(float(v)) for v in M[:3, 3]),
+                      rpy=rpy(M[:3, :3]))
+        if f.sigma != 2:
+            ET.SubElement(joint, "axis", xyz="0 0 1")
+            lim = {"effort": "100", "velocity": repr(float(f.kv or 10.0))}
+            if f.limits:
+                lim.update(lower=repr(float(f.limits[0])), upper=repr(float(f.limits[1])))
+            ET.SubElement(joint, "limit", **lim)
+            if p["FV"] or p["FS"]:
+                ET.SubElement(joint, "dynamics", damping=repr(float(p["FV"])),
+                              friction=repr(float(p["FS"])))
+    ET.indent(root)
+    Path(path).write_text(ET.tostring(root, encoding="unicode") + "\n")
