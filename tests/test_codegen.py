@@ -18,7 +18,7 @@ STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
 COMPILERS = [cc for cc in ("gcc", "clang") if shutil.which(cc)]
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _render(name, scalar="double"):
     robot = table.load(ROOT / "robots" / f"{name}.yaml")
     return codegen.render(robot, codegen.build_models(robot), scalar=scalar)
