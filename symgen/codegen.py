@@ -57,11 +57,19 @@ def resolve(models) -> tuple[str, ...]:
 
 
 def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None) -> list[BuiltModel]:
+    keys = resolve(models)
     built = []
-    for key in resolve(models):
+    for key in keys:
         t0 = time.perf_counter()
         for alternatives in MODELS[key](robot):
             best = None
+            if len(alternatives) > 2:
+                # rank by the cost before CSE (cheap), optimize fully the two best only
+                def rough(p):
+                    ops = count_program(passes.dead_code(passes.propagate(p)))
+                    return (ops.total, ops.mul)
+
+                alternatives = sorted(alternatives, key=rough)[:2]
             for prog in alternatives:
                 opt = passes.optimize(prog)
                 ops = count_program(opt)

@@ -155,7 +155,7 @@ void lwr4_jacobian(const double q[7], double J[42]);
  * in  qd[7]: joint velocities [rad/s or m/s]
  * out V[6]: [Vx Vy Vz wx wy wz] in frame 0
  *
- * Cost: 72 mul, 38 add, 0 div, 12 fn.
+ * Cost: 77 mul, 40 add, 0 div, 12 fn.
  */
 void lwr4_velocity(const double q[7], const double qd[7], double V[6]);
 

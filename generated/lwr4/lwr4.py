@@ -311,12 +311,12 @@ def velocity(q, qd):
     Input qd (7 values): joint velocities [rad/s or m/s]
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
-    Cost: 72 mul, 38 add, 0 div, 12 fn.
+    Cost: 77 mul, 40 add, 0 div, 12 fn.
     """
-    S3 = sin(q[2])
-    C3 = cos(q[2])
     S2 = sin(q[1])
     C2 = cos(q[1])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
     S4 = sin(q[3])
     C4 = cos(q[3])
     S5 = sin(q[4])
@@ -325,39 +325,42 @@ def velocity(q, qd):
     C6 = cos(q[5])
     S1 = sin(q[0])
     C1 = cos(q[0])
-    sz13 = C3*S2
-    nz13 = -S2*S3
-    az47 = -S5*S6
     Px37 = RL5*S4
     Pz37 = C4*RL5
-    sx35 = C4*C5
-    nx35 = -C4*S5
-    sz35 = -C5*S4
-    nz35 = S4*S5
-    nx36 = C6*S4 - S6*sx35
-    nz36 = C4*C6 - S6*sz35
-    t1 = Pz37 + RL3
-    Jp11 = nz13*t1
-    Jp12 = -C3*t1
-    Jp21 = C2*Px37 - sz13*t1
-    Jp22 = S3*t1
-    Jp31 = -Px37*nz13
-    Jp32 = C3*Px37
-    sx02 = C1*C2
-    nx02 = -C1*S2
-    sy02 = C2*S1
-    ny02 = -S1*S2
-    sx03 = C3*sx02 - S1*S3
-    nx03 = -C3*S1 - S3*sx02
-    sy03 = C1*S3 + C3*sy02
-    ny03 = C1*C3 - S3*sy02
-    t2 = Jp21*qd[0] + Jp22*qd[1] + Px37*qd[2]
-    t3 = Jp11*qd[0] + Jp12*qd[1] + Pz37*qd[3]
-    t4 = Jp31*qd[0] + Jp32*qd[1] - Px37*qd[3]
-    t5 = C2*qd[0] + C4*qd[4] - nz35*qd[5] + nz36*qd[6] + qd[2]
-    t6 = -C3*qd[1] - C5*qd[5] + az47*qd[6] + nz13*qd[0] + qd[3]
-    t7 = -S3*qd[1] + S4*qd[4] - nx35*qd[5] + nx36*qd[6] + qd[0]*sz13
-    V = np.array([nx02*t4 + nx03*t2 + sx03*t3, ny02*t4 + ny03*t2 + sy03*t3, C2*t4 + nz13*t2 + sz13*t3, nx02*t5 + nx03*t6 + sx03*t7, ny02*t5 + ny03*t6 + sy03*t7, C2*t5 + nz13*t6 + sz13*t7]).reshape(6)
+    Px27 = C3*Px37
+    Py27 = Pz37 + RL3
+    Pz27 = -Px37*S3
+    Px17 = C2*Px27 - Py27*S2
+    Pz17 = C2*Py27 + Px27*S2
+    sx13 = C2*C3
+    nx13 = -C2*S3
+    sz13 = C3*S2
+    nz13 = -S2*S3
+    sx14 = C4*sx13 + S2*S4
+    nx14 = C4*S2 - S4*sx13
+    sy14 = C4*S3
+    ny14 = -S3*S4
+    sz14 = -C2*S4 + C4*sz13
+    nz14 = -C2*C4 - S4*sz13
+    sx15 = C5*sx14 + S5*nx13
+    nx15 = C5*nx13 - S5*sx14
+    sy15 = C3*S5 + C5*sy14
+    ny15 = C3*C5 - S5*sy14
+    sz15 = C5*sz14 + S5*nz13
+    nz15 = C5*nz13 - S5*sz14
+    nx16 = -C6*nx14 - S6*sx15
+    ny16 = -C6*ny14 - S6*sy15
+    nz16 = -C6*nz14 - S6*sz15
+    Jp13 = Px37*nx13
+    Jp14 = RL5*sx14
+    Jp24 = RL5*sy14
+    Jp33 = Px37*nz13
+    Jp34 = RL5*sz14
+    t1 = Jp24*qd[3] + Px17*qd[0] + Px27*qd[2]
+    t2 = Jp13*qd[2] + Jp14*qd[3] - Pz17*qd[1] + Pz27*qd[0]
+    t3 = -S2*qd[2] + nx13*qd[3] - nx14*qd[4] - nx15*qd[5] + nx16*qd[6]
+    t4 = C3*qd[3] - ny14*qd[4] - ny15*qd[5] + ny16*qd[6] - qd[1]
+    V = np.array([C1*t2 - S1*t1, C1*t1 + S1*t2, Jp33*qd[2] + Jp34*qd[3] + Px17*qd[1], C1*t3 - S1*t4, C1*t4 + S1*t3, C2*qd[2] + nz13*qd[3] - nz14*qd[4] - nz15*qd[5] + nz16*qd[6] + qd[0]]).reshape(6)
     return V
 
 

@@ -154,7 +154,7 @@ void panda_jacobian_tool(const double q[7], double J[42]);
  * in  qd[7]: joint velocities [rad/s or m/s]
  * out V[6]: [Vx Vy Vz wx wy wz] in frame 0
  *
- * Cost: 94 mul, 54 add, 0 div, 12 fn.
+ * Cost: 102 mul, 58 add, 0 div, 12 fn.
  */
 void panda_velocity(const double q[7], const double qd[7], double V[6]);
 

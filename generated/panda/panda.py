@@ -423,12 +423,12 @@ def velocity(q, qd):
     Input qd (7 values): joint velocities [rad/s or m/s]
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
-    Cost: 94 mul, 54 add, 0 div, 12 fn.
+    Cost: 102 mul, 58 add, 0 div, 12 fn.
     """
-    S3 = sin(q[2])
-    C3 = cos(q[2])
     S2 = sin(q[1])
     C2 = cos(q[1])
+    S3 = sin(q[2])
+    C3 = cos(q[2])
     S4 = sin(q[3])
     C4 = cos(q[3])
     S5 = sin(q[4])
@@ -437,52 +437,53 @@ def velocity(q, qd):
     C6 = cos(q[5])
     S1 = sin(q[0])
     C1 = cos(q[0])
-    sz13 = -C3*S2
-    nz13 = S2*S3
     Px57 = 0.088*C6
     Pz57 = 0.088*S6
-    t1 = C5*Px57
-    Px47 = 0.0825 - t1
+    Px47 = -C5*Px57 + 0.0825
     Py47 = -Pz57 - 0.3839999999999999
-    az47 = -S5*S6
     Pz47 = -Px57*S5
-    t2 = C4*Px47
-    Px37 = Py47*S4 - t2 + 0.0825
+    Px37 = -C4*Px47 + Py47*S4 + 0.0825
     Pz37 = -C4*Py47 - Px47*S4
-    sx35 = C4*C5
-    nx35 = -C4*S5
-    sz35 = C5*S4
-    nz35 = -S4*S5
-    nx36 = -C6*S4 - S6*sx35
-    nz36 = C4*C6 - S6*sz35
-    t3 = Pz37 + 0.316
-    Jp11 = C2*Pz47 + nz13*t3
-    Jp12 = C3*t3
-    Jp15 = Px57*nx35
-    Jp16 = 0.088*nx36
-    Jp21 = C2*Px37 - sz13*t3
-    Jp22 = -S3*t3
-    Jp26 = 0.088*az47
-    Jp31 = -Px37*nz13 - Pz47*sz13
-    Jp32 = -C3*Px37 - Pz47*S3
-    Jp34 = Py47*S4 - t2
-    Jp35 = Px57*nz35
-    Jp36 = 0.088*nz36
-    sx02 = -C1*C2
-    nx02 = C1*S2
-    sy02 = -C2*S1
-    ny02 = S1*S2
-    sx03 = C3*sx02 + S1*S3
-    nx03 = C3*S1 - S3*sx02
-    sy03 = -C1*S3 + C3*sy02
-    ny03 = -C1*C3 - S3*sy02
-    t4 = Jp21*qd[0] + Jp22*qd[1] + Jp26*qd[5] + Px37*qd[2] + qd[4]*t1
-    t5 = Jp31*qd[0] + Jp32*qd[1] + Jp34*qd[3] + Jp35*qd[4] + Jp36*qd[5]
-    t6 = Jp11*qd[0] + Jp12*qd[1] + Jp15*qd[4] + Jp16*qd[5] - Pz37*qd[3] + Pz47*qd[2]
-    t7 = C2*qd[0] + C4*qd[4] - nz35*qd[5] - nz36*qd[6] + qd[2]
-    t8 = C3*qd[1] - C5*qd[5] - az47*qd[6] + nz13*qd[0] - qd[3]
-    t9 = S3*qd[1] - S4*qd[4] - nx35*qd[5] - nx36*qd[6] + qd[0]*sz13
-    V = np.array([-nx02*t5 + nx03*t4 + sx03*t6, -ny02*t5 + ny03*t4 + sy03*t6, C2*t5 + nz13*t4 + sz13*t6, -nx02*t7 + nx03*t8 + sx03*t9, -ny02*t7 + ny03*t8 + sy03*t9, C2*t7 + nz13*t8 + sz13*t9]).reshape(6)
+    Px27 = C3*Px37 + Pz47*S3
+    Py27 = -Pz37 - 0.316
+    Pz27 = -C3*Pz47 + Px37*S3
+    Px17 = -C2*Px27 + Py27*S2
+    Pz17 = -C2*Py27 - Px27*S2
+    sx13 = -C2*C3
+    nx13 = C2*S3
+    sz13 = -C3*S2
+    nz13 = S2*S3
+    sx14 = -C4*sx13 + S2*S4
+    nx14 = C4*S2 + S4*sx13
+    sy14 = C4*S3
+    ny14 = -S3*S4
+    sz14 = -C2*S4 - C4*sz13
+    nz14 = -C2*C4 + S4*sz13
+    sx15 = -C5*sx14 + S5*nx13
+    nx15 = C5*nx13 + S5*sx14
+    sy15 = -C3*S5 - C5*sy14
+    ny15 = -C3*C5 + S5*sy14
+    sz15 = -C5*sz14 + S5*nz13
+    nz15 = C5*nz13 + S5*sz14
+    nx16 = -C6*nx14 - S6*sx15
+    ny16 = -C6*ny14 - S6*sy15
+    nz16 = -C6*nz14 - S6*sz15
+    Jp13 = Px37*nx13 + Pz47*sx13
+    Jp14 = Px47*nx14 - Py47*sx14
+    Jp15 = Px57*nx15
+    Jp16 = 0.088*nx16
+    Jp24 = Px47*ny14 - Py47*sy14
+    Jp25 = Px57*ny15
+    Jp26 = 0.088*ny16
+    Jp33 = Px37*nz13 + Pz47*sz13
+    Jp34 = Px47*nz14 - Py47*sz14
+    Jp35 = Px57*nz15
+    Jp36 = 0.088*nz16
+    t1 = Jp24*qd[3] + Jp25*qd[4] + Jp26*qd[5] + Px17*qd[0] - Px27*qd[2]
+    t2 = Jp13*qd[2] + Jp14*qd[3] + Jp15*qd[4] + Jp16*qd[5] - Pz17*qd[1] + Pz27*qd[0]
+    t3 = C3*qd[3] - ny14*qd[4] - ny15*qd[5] - ny16*qd[6] - qd[1]
+    t4 = -S2*qd[2] - nx13*qd[3] - nx14*qd[4] - nx15*qd[5] - nx16*qd[6]
+    V = np.array([C1*t2 - S1*t1, C1*t1 + S1*t2, Jp33*qd[2] + Jp34*qd[3] + Jp35*qd[4] + Jp36*qd[5] + Px17*qd[1], C1*t4 - S1*t3, C1*t3 + S1*t4, C2*qd[2] - nz13*qd[3] - nz14*qd[4] - nz15*qd[5] - nz16*qd[6] + qd[0]]).reshape(6)
     return V
 
 

@@ -293,9 +293,11 @@ void puma560_jacobian(const double q[6], double J[36])
     J[35] = -nz15;
 }
 
-/* Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity). Cost: 42 mul, 25 add, 0 div, 10 fn. */
+/* Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity). Cost: 44 mul, 27 add, 0 div, 12 fn. */
 void puma560_velocity(const double q[6], const double qd[6], double V[6])
 {
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
     const double t1 = q[1] + q[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
@@ -307,31 +309,32 @@ void puma560_velocity(const double q[6], const double qd[6], double V[6])
     const double C1 = cos(q[0]);
     const double S23 = sin(t1);
     const double C23 = cos(t1);
-    const double ax36 = C4*S5;
     const double az36 = S4*S5;
-    const double Px31 = -0.4318*C3;
-    const double Py31 = 0.4318*S3;
-    const double Jp11 = -0.1501*C23;
-    const double t2 = Py31 + 0.4331;
-    const double Jp21 = 0.1501*S23;
-    const double t3 = -Px31 - 0.0203;
-    const double Jp31 = C23*t3 + S23*t2;
-    const double sx03 = C1*C23;
-    const double nx03 = -C1*S23;
-    const double sy03 = C23*S1;
-    const double ny03 = -S1*S23;
-    const double t4 = Jp31*qd[0];
-    const double t5 = Jp21*qd[0] + qd[1]*t3 - 0.0203*qd[2];
-    const double t6 = Jp11*qd[0] + qd[1]*t2 + 0.4331*qd[2];
-    const double t7 = C4*qd[4] + az36*qd[5] + qd[1] + qd[2];
-    const double t8 = -C23*qd[0] - C5*qd[5] - qd[3];
-    const double t9 = -S23*qd[0] - S4*qd[4] + ax36*qd[5];
-    V[0] = -S1*t4 + nx03*t5 + sx03*t6;
-    V[1] = C1*t4 + ny03*t5 + sy03*t6;
-    V[2] = -C23*t5 - S23*t6;
-    V[3] = -S1*t7 + nx03*t8 + sx03*t9;
-    V[4] = C1*t7 + ny03*t8 + sy03*t9;
-    V[5] = -C23*t8 - S23*t9;
+    const double t2 = 0.0203*C23;
+    const double t3 = 0.4331*S23;
+    const double Px16 = 0.4318*C2 - t2 + t3;
+    const double Px26 = -0.0203*C3 + 0.4331*S3 + 0.4318;
+    const double Py26 = -0.4331*C3 - 0.0203*S3;
+    const double sx14 = C23*C4;
+    const double nx14 = -C23*S4;
+    const double sz14 = -C4*S23;
+    const double nz14 = S23*S4;
+    const double nx15 = -C5*S23 - S5*sx14;
+    const double nz15 = -C23*C5 - S5*sz14;
+    const double Jp12 = -C2*Py26 - Px26*S2;
+    const double Jp13 = 0.4331*C23 + 0.0203*S23;
+    const double Jp32 = -C2*Px26 + Py26*S2;
+    const double Jp33 = t2 - t3;
+    const double t4 = Px16*qd[0];
+    const double t5 = Jp12*qd[1] + Jp13*qd[2] - 0.1501*qd[0];
+    const double t6 = C4*qd[4] + az36*qd[5] + qd[1] + qd[2];
+    const double t7 = S23*qd[3] + nx14*qd[4] - nx15*qd[5];
+    V[0] = C1*t5 - S1*t4;
+    V[1] = C1*t4 + S1*t5;
+    V[2] = Jp32*qd[1] + Jp33*qd[2];
+    V[3] = C1*t7 - S1*t6;
+    V[4] = C1*t6 + S1*t7;
+    V[5] = C23*qd[3] + nz14*qd[4] - nz15*qd[5] + qd[0];
 }
 
 /* Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0. Cost: 137 mul, 76 add, 0 div, 14 fn. */
@@ -900,7 +903,7 @@ void puma560_idm(const double q[6], const double qd[6], const double qdd[6], dou
     tau[5] = GAM6;
 }
 
-/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 258 mul, 210 add, 0 div, 10 fn. */
+/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 281 mul, 220 add, 0 div, 10 fn. */
 void puma560_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6])
 {
     const double S2 = sin(q[1]);
@@ -992,15 +995,21 @@ void puma560_idm_standard(const double q[6], const double qd[6], const double qd
     const double VP62 = C6*VP42 - S6*VP51;
     const double F21 = 1.1832*U211 + 0.1044*U212 - 0.2784*U213 + 17.4*VP21;
     const double F22 = 1.1832*U221 + 0.1044*U222 - 0.2784*U223 + 17.4*VP22;
-    const double No21 = 0.0189312*DV212 + 0.0016704*DV222 + 0.01117199999999996*DV223 - 0.0016704*DV233 + 0.2784*VP22 + 0.1044*VP23 + 0.1350808*WP21 - 0.0070992*WP22 + 0.0189312*qdd[1] + 0.0070992*t2;
-    const double No22 = -0.0189312*DV211 - 0.0016704*DV212 - 0.0070992*DV223 + 0.0189312*DV233 - 0.2784*VP21 - 1.1832*VP23 - 0.0070992*WP21 + 0.608912*WP22 + 0.0016704*qdd[1] - 0.48500319999999997*t2;
-    const double No23 = -0.0070992*DV211 + 0.4738312*DV212 + 0.0070992*DV222 - 0.0189312*DV223 - 0.1044*VP21 + 1.1832*VP22 + 0.0189312*WP21 + 0.0016704*WP22 + 0.620084*qdd[1] + 0.0016704*t2;
+    const double JW21 = 0.1350808*WI21 - 0.0070992*WI22 + 0.0189312*qd[1];
+    const double JW22 = -0.0070992*WI21 + 0.608912*WI22 + 0.0016704*qd[1];
+    const double JW23 = 0.0189312*WI21 + 0.0016704*WI22 + 0.620084*qd[1];
+    const double No21 = -JW22*qd[1] + JW23*WI22 + 0.2784*VP22 + 0.1044*VP23 + 0.1350808*WP21 - 0.0070992*WP22 + 0.0189312*qdd[1];
+    const double No22 = JW21*qd[1] - JW23*WI21 - 0.2784*VP21 - 1.1832*VP23 - 0.0070992*WP21 + 0.608912*WP22 + 0.0016704*qdd[1];
+    const double No23 = -JW21*WI22 + JW22*WI21 - 0.1044*VP21 + 1.1832*VP22 + 0.0189312*WP21 + 0.0016704*WP22 + 0.620084*qdd[1];
     const double F31 = -0.336*U312 + 0.0672*U313 + 4.8*VP31;
     const double F32 = -0.336*U322 + 0.0672*U323 + 4.8*VP32;
     const double F33 = -0.336*U332 + 0.0672*U333 + 4.8*VP33;
-    const double No31 = 0.004704*DV322 + 0.0760792*DV323 - 0.004704*DV333 - 0.0672*VP32 - 0.336*VP33 + 0.0904608*WP31;
-    const double No32 = -0.004704*DV312 + 0.0009407999999999916*DV313 + 0.0672*VP31 + 0.0134408*WP32 + 0.004704*WP33;
-    const double No33 = -0.07701999999999999*DV312 + 0.004704*DV313 + 0.336*VP31 + 0.004704*WP32 + 0.08952*WP33;
+    const double JW31 = 0.0904608*WI31;
+    const double JW32 = 0.004704*W33 + 0.0134408*WI32;
+    const double JW33 = 0.08952*W33 + 0.004704*WI32;
+    const double No31 = -JW32*W33 + JW33*WI32 - 0.0672*VP32 - 0.336*VP33 + 0.0904608*WP31;
+    const double No32 = JW31*W33 - JW33*WI31 + 0.0672*VP31 + 0.0134408*WP32 + 0.004704*WP33;
+    const double No33 = -JW31*WI32 + JW32*WI31 + 0.336*VP31 + 0.004704*WP32 + 0.08952*WP33;
     const double DV411 = WI41*WI41;
     const double DV413 = W43*WI41;
     const double DV422 = WI42*WI42;
@@ -1011,17 +1020,21 @@ void puma560_idm_standard(const double q[6], const double qd[6], const double qd
     const double F41 = -0.01558*U413 + 0.82*VP41;
     const double F42 = -0.01558*U423 + 0.82*VP42;
     const double F43 = -0.01558*U433 + 0.82*VP43;
-    const double No41 = -0.0007960200000000001*DV423 + 0.01558*VP42 + 0.00209602*WP41;
-    const double No42 = 0.0007960200000000001*DV413 - 0.01558*VP41 + 0.00209602*WP42;
-    const double No43 = 0.0013*WP43;
+    const double JW41 = 0.00209602*WI41;
+    const double JW42 = 0.00209602*WI42;
+    const double JW43 = 0.0013*W43;
+    const double No41 = -JW42*W43 + JW43*WI42 + 0.01558*VP42 + 0.00209602*WP41;
+    const double No42 = JW41*W43 - JW43*WI41 - 0.01558*VP41 + 0.00209602*WP42;
+    const double No43 = -JW41*WI42 + JW42*WI41 + 0.0013*WP43;
     const double F51 = 0.34*VP51;
     const double F52 = 0.34*VP52;
     const double F53 = 0.34*VP42;
-    const double DV513 = W53*WI51;
-    const double DV523 = W53*WI52;
-    const double No51 = 0.00010000000000000005*DV523 + 0.0003*WP51;
-    const double No52 = -0.00010000000000000005*DV513 + 0.0003*WP52;
-    const double No53 = 0.0004*WP53;
+    const double JW51 = 0.0003*WI51;
+    const double JW52 = 0.0003*WI52;
+    const double JW53 = 0.0004*W53;
+    const double No51 = -JW52*W53 + JW53*WI52 + 0.0003*WP51;
+    const double No52 = JW51*W53 - JW53*WI51 + 0.0003*WP52;
+    const double No53 = -JW51*WI52 + JW52*WI51 + 0.0004*WP53;
     const double DV611 = WI61*WI61;
     const double DV613 = W63*WI61;
     const double DV622 = WI62*WI62;
@@ -1032,9 +1045,12 @@ void puma560_idm_standard(const double q[6], const double qd[6], const double qd
     const double F61 = 0.00288*U613 + 0.09*VP61;
     const double F62 = 0.00288*U623 + 0.09*VP62;
     const double F63 = 0.00288*U633 - 0.09*VP52;
-    const double No61 = -0.00020216*DV623 - 0.00288*VP62 + 0.00024216*WP61;
-    const double No62 = 0.00020216*DV613 + 0.00288*VP61 + 0.00024216*WP62;
-    const double No63 = 4e-05*WP63;
+    const double JW61 = 0.00024216*WI61;
+    const double JW62 = 0.00024216*WI62;
+    const double JW63 = 4e-05*W63;
+    const double No61 = -JW62*W63 + JW63*WI62 - 0.00288*VP62 + 0.00024216*WP61;
+    const double No62 = JW61*W63 - JW63*WI61 + 0.00288*VP61 + 0.00024216*WP62;
+    const double No63 = -JW61*WI62 + JW62*WI61 + 4e-05*WP63;
     const double E51 = C6*F61 + F51 - F62*S6;
     const double E52 = F52 - F63;
     const double E53 = C6*F62 + F53 + F61*S6;
@@ -1776,7 +1792,7 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36])
     C[35] = 0;
 }
 
-/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 193 mul, 136 add, 0 div, 10 fn. */
+/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 201 mul, 139 add, 0 div, 10 fn. */
 void puma560_h(const double q[6], const double qd[6], double H[6])
 {
     const double S2 = sin(q[1]);
@@ -1846,24 +1862,28 @@ void puma560_h(const double q[6], const double qd[6], double H[6])
     const double W63 = -WI52 + qd[5];
     const double F21 = 0.1044*DV212 + 3.79559*U211;
     const double F22 = 3.79559*DV212 + 0.1044*U222;
-    const double No21 = 0.23391146599999998*DV212 + 0.0016704*DV222 - 0.0016704*DV233 + 0.1044*VP23 + 4.90049915803*WP21 - 0.0141984*WP22;
-    const double No22 = -0.23391146599999998*DV211 - 0.0016704*DV212 + 0.23391146599999998*DV233 - 3.79559*VP23 - 0.0141984*WP21 + 8.10422156203*WP22;
-    const double No23 = -0.0070992*DV211 + 1.601861202*DV212 + 0.0070992*DV222 - 0.1044*VP21 + 3.79559*VP22;
+    const double JW21 = -1.601861202*WI21 - 0.0070992*WI22 + 0.23391146599999998*qd[1];
+    const double JW22 = -0.0070992*WI21 + 0.0016704*qd[1];
+    const double JW23 = 0.23391146599999998*WI21 + 0.0016704*WI22 + 6.50236036003*qd[1];
+    const double No21 = -JW22*qd[1] + JW23*WI22 + 0.1044*VP23 - 1.601861202*WP21 - 0.0070992*WP22;
+    const double No22 = JW21*qd[1] - JW23*WI21 - 3.79559*VP23 - 0.0070992*WP21;
+    const double No23 = -JW21*WI22 + JW22*WI21 - 0.1044*VP21 + 3.79559*VP22 + 0.23391146599999998*WP21 + 0.0016704*WP22;
     const double F31 = -0.8617949999999999*DV312 - 0.025374999999999998*U311;
     const double F32 = -0.025374999999999998*DV312 - 0.8617949999999999*U322;
     const double F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332;
-    const double No31 = 0.010673638499999997*DV313 + 0.004704*DV322 + 0.313105249*DV323 - 0.004704*DV333 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31 - 0.010673638499999997*WP32;
-    const double No32 = -0.004704*DV312 - 0.013530225000000007*DV313 - 0.010673638499999997*DV323 + 0.025374999999999998*VP33 - 0.010673638499999997*WP31;
-    const double No33 = -0.010673638499999997*DV311 - 0.29957502399999997*DV312 + 0.004704*DV313 + 0.010673638499999997*DV322 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.004704*WP32;
-    const double DV412 = WI41*WI42;
-    const double DV413 = W43*WI41;
-    const double DV423 = W43*WI42;
-    const double No41 = 0.0015999999999999999*DV423 + 0.0002999999999999999*WP41;
-    const double No42 = -0.0013*DV413;
-    const double No43 = -0.0002999999999999999*DV412 - 0.0015999999999999999*WP32;
+    const double JW31 = 0.29957502399999997*WI31 - 0.010673638499999997*WI32;
+    const double JW32 = 0.004704*W33 - 0.010673638499999997*WI31;
+    const double JW33 = 0.313105249*W33 + 0.004704*WI32;
+    const double No31 = -JW32*W33 + JW33*WI32 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31 - 0.010673638499999997*WP32;
+    const double No32 = JW31*W33 - JW33*WI31 + 0.025374999999999998*VP33 - 0.010673638499999997*WP31;
+    const double No33 = -JW31*WI32 + JW32*WI31 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.004704*WP32;
+    const double JW41 = 0.0002999999999999999*WI41;
+    const double JW43 = 0.0015999999999999999*W43;
+    const double No41 = JW43*WI42 + 0.0002999999999999999*WP41;
+    const double No42 = JW41*W43 - JW43*WI41;
+    const double No43 = -JW41*WI42 - 0.0015999999999999999*WP32;
     const double DV511 = WI51*WI51;
     const double DV512 = WI51*WI52;
-    const double DV513 = W53*WI51;
     const double DV523 = W53*WI52;
     const double DV533 = W53*W53;
     const double U512 = DV512 - WP42;
@@ -1872,13 +1892,14 @@ void puma560_h(const double q[6], const double qd[6], double H[6])
     const double F51 = -0.00288*U512;
     const double F52 = -0.00288*U522;
     const double F53 = -0.00288*U532;
-    const double No51 = 0.00064216*DV523 - 0.00288*VP42 + 0.00024216*WP51;
-    const double No52 = -0.0004*DV513;
-    const double No53 = -0.00024216*DV512 + 0.00288*VP51 + 0.00064216*WP42;
-    const double DV613 = W63*WI61;
-    const double DV623 = W63*WI62;
-    const double No61 = 4e-05*DV623;
-    const double No62 = -4e-05*DV613;
+    const double JW51 = 0.00024216*WI51;
+    const double JW53 = 0.00064216*W53;
+    const double No51 = JW53*WI52 - 0.00288*VP42 + 0.00024216*WP51;
+    const double No52 = JW51*W53 - JW53*WI51;
+    const double No53 = -JW51*WI52 + 0.00288*VP51 + 0.00064216*WP42;
+    const double JW63 = 4e-05*W63;
+    const double No61 = JW63*WI62;
+    const double No62 = -JW63*WI61;
     const double No63 = -4e-05*WP52;
     const double N51 = C6*No61 + No51 - No62*S6;
     const double N52 = No52 - No63;
@@ -1916,7 +1937,7 @@ void puma560_h(const double q[6], const double qd[6], double H[6])
     H[5] = No63;
 }
 
-/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 437 mul, 302 add, 6 div, 10 fn. */
+/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 445 mul, 305 add, 6 div, 10 fn. */
 int puma560_ddm(const double q[6], const double qd[6], const double tau[6], double qdd[6])
 {
     const double S2 = sin(q[1]);
@@ -1986,24 +2007,28 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
     const double W63 = -WI52 + qd[5];
     const double F21 = 0.1044*DV212 + 3.79559*U211;
     const double F22 = 3.79559*DV212 + 0.1044*U222;
-    const double No21 = 0.23391146599999998*DV212 + 0.0016704*DV222 - 0.0016704*DV233 + 0.1044*VP23 + 4.90049915803*WP21 - 0.0141984*WP22;
-    const double No22 = -0.23391146599999998*DV211 - 0.0016704*DV212 + 0.23391146599999998*DV233 - 3.79559*VP23 - 0.0141984*WP21 + 8.10422156203*WP22;
-    const double No23 = -0.0070992*DV211 + 1.601861202*DV212 + 0.0070992*DV222 - 0.1044*VP21 + 3.79559*VP22;
+    const double JW21 = -1.601861202*WI21 - 0.0070992*WI22 + 0.23391146599999998*qd[1];
+    const double JW22 = -0.0070992*WI21 + 0.0016704*qd[1];
+    const double JW23 = 0.23391146599999998*WI21 + 0.0016704*WI22 + 6.50236036003*qd[1];
+    const double No21 = -JW22*qd[1] + JW23*WI22 + 0.1044*VP23 - 1.601861202*WP21 - 0.0070992*WP22;
+    const double No22 = JW21*qd[1] - JW23*WI21 - 3.79559*VP23 - 0.0070992*WP21;
+    const double No23 = -JW21*WI22 + JW22*WI21 - 0.1044*VP21 + 3.79559*VP22 + 0.23391146599999998*WP21 + 0.0016704*WP22;
     const double F31 = -0.8617949999999999*DV312 - 0.025374999999999998*U311;
     const double F32 = -0.025374999999999998*DV312 - 0.8617949999999999*U322;
     const double F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332;
-    const double No31 = 0.010673638499999997*DV313 + 0.004704*DV322 + 0.313105249*DV323 - 0.004704*DV333 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31 - 0.010673638499999997*WP32;
-    const double No32 = -0.004704*DV312 - 0.013530225000000007*DV313 - 0.010673638499999997*DV323 + 0.025374999999999998*VP33 - 0.010673638499999997*WP31;
-    const double No33 = -0.010673638499999997*DV311 - 0.29957502399999997*DV312 + 0.004704*DV313 + 0.010673638499999997*DV322 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.004704*WP32;
-    const double DV412 = WI41*WI42;
-    const double DV413 = W43*WI41;
-    const double DV423 = W43*WI42;
-    const double No41 = 0.0015999999999999999*DV423 + 0.0002999999999999999*WP41;
-    const double No42 = -0.0013*DV413;
-    const double No43 = -0.0002999999999999999*DV412 - 0.0015999999999999999*WP32;
+    const double JW31 = 0.29957502399999997*WI31 - 0.010673638499999997*WI32;
+    const double JW32 = 0.004704*W33 - 0.010673638499999997*WI31;
+    const double JW33 = 0.313105249*W33 + 0.004704*WI32;
+    const double No31 = -JW32*W33 + JW33*WI32 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31 - 0.010673638499999997*WP32;
+    const double No32 = JW31*W33 - JW33*WI31 + 0.025374999999999998*VP33 - 0.010673638499999997*WP31;
+    const double No33 = -JW31*WI32 + JW32*WI31 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.004704*WP32;
+    const double JW41 = 0.0002999999999999999*WI41;
+    const double JW43 = 0.0015999999999999999*W43;
+    const double No41 = JW43*WI42 + 0.0002999999999999999*WP41;
+    const double No42 = JW41*W43 - JW43*WI41;
+    const double No43 = -JW41*WI42 - 0.0015999999999999999*WP32;
     const double DV511 = WI51*WI51;
     const double DV512 = WI51*WI52;
-    const double DV513 = W53*WI51;
     const double DV523 = W53*WI52;
     const double DV533 = W53*W53;
     const double U512 = DV512 - WP42;
@@ -2012,13 +2037,14 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
     const double F51 = -0.00288*U512;
     const double F52 = -0.00288*U522;
     const double F53 = -0.00288*U532;
-    const double No51 = 0.00064216*DV523 - 0.00288*VP42 + 0.00024216*WP51;
-    const double No52 = -0.0004*DV513;
-    const double No53 = -0.00024216*DV512 + 0.00288*VP51 + 0.00064216*WP42;
-    const double DV613 = W63*WI61;
-    const double DV623 = W63*WI62;
-    const double No61 = 4e-05*DV623;
-    const double No62 = -4e-05*DV613;
+    const double JW51 = 0.00024216*WI51;
+    const double JW53 = 0.00064216*W53;
+    const double No51 = JW53*WI52 - 0.00288*VP42 + 0.00024216*WP51;
+    const double No52 = JW51*W53 - JW53*WI51;
+    const double No53 = -JW51*WI52 + 0.00288*VP51 + 0.00064216*WP42;
+    const double JW63 = 4e-05*W63;
+    const double No61 = JW63*WI62;
+    const double No62 = -JW63*WI61;
     const double No63 = -4e-05*WP52;
     const double N51 = C6*No61 + No51 - No62*S6;
     const double N52 = No52 - No63;

@@ -117,7 +117,7 @@ void puma560_jacobian(const double q[6], double J[36]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out V[6]: [Vx Vy Vz wx wy wz] in frame 0
  *
- * Cost: 42 mul, 25 add, 0 div, 10 fn.
+ * Cost: 44 mul, 27 add, 0 div, 12 fn.
  */
 void puma560_velocity(const double q[6], const double qd[6], double V[6]);
 
@@ -188,7 +188,7 @@ void puma560_idm(const double q[6], const double qd[6], const double qdd[6], dou
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 258 mul, 210 add, 0 div, 10 fn.
+ * Cost: 281 mul, 220 add, 0 div, 10 fn.
  */
 void puma560_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 
@@ -243,7 +243,7 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out H[6]: H(q, qd) [N m or N]
  *
- * Cost: 193 mul, 136 add, 0 div, 10 fn.
+ * Cost: 201 mul, 139 add, 0 div, 10 fn.
  */
 void puma560_h(const double q[6], const double qd[6], double H[6]);
 
@@ -255,7 +255,7 @@ void puma560_h(const double q[6], const double qd[6], double H[6]);
  * in  tau[6]: joint torques/forces [N m or N]
  * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 437 mul, 302 add, 6 div, 10 fn.
+ * Cost: 445 mul, 305 add, 6 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * PUMA560_SINGULAR_EPS); the outputs are then all zero.
  */

@@ -98,6 +98,24 @@ def idm(robot: Robot, standard: bool = False, gyro: str = "jw") -> Program:
 
 
 GYRO = ("jw", "dv", "grouped")
+_gyro_cache: dict[int, tuple[Robot, str]] = {}
+
+
+def best_gyro(robot: Robot) -> str:
+    """The form of J wd + w x (J w) that makes this robot's IDM cheapest (after the full
+    optimization), chosen once and used by every Newton-Euler based model."""
+    from ..opcount import count_program
+    from ..passes import optimize
+
+    hit = _gyro_cache.get(id(robot))
+    if hit is None or hit[0] is not robot:
+        costs = []
+        for g in GYRO:
+            ops = count_program(optimize(idm(robot, gyro=g)))
+            costs.append(((ops.total, ops.mul), GYRO.index(g), g))
+        hit = (robot, min(costs)[2])
+        _gyro_cache[id(robot)] = hit
+    return hit[1]
 
 
 def idm_alternatives(robot: Robot, standard: bool = False) -> list[Program]:

@@ -22,14 +22,15 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     "ijacobian": inverse_kinematics.ijacobian_models,
     # numeric solver written by the templates around the generated Jacobian
     "ikm": lambda r: [],
-    "idm": lambda r: [dynamics.idm_alternatives(r), dynamics.idm_alternatives(r, True),
-                      [dynamics.idm_wrench(r, g) for g in dynamics.GYRO]]
+    "idm": lambda r: [[dynamics.idm(r, gyro=dynamics.best_gyro(r))],
+                      [dynamics.idm(r, True, dynamics.best_gyro(r))],
+                      [dynamics.idm_wrench(r, dynamics.best_gyro(r))]]
     + ([[p]] if (p := dynamics.base_parameters_program(r)) is not None else []),
     "inertia": lambda r: [dynamics.inertia_alternatives(r)],
     "gravity": lambda r: [[dynamics.gravity(r)]],
     "coriolis": lambda r: [[dynamics.coriolis(r)]],
-    "h": lambda r: [[dynamics.h_vector(r, g) for g in dynamics.GYRO]],
-    "ddm": lambda r: [[dynamics.ddm(r, g) for g in dynamics.GYRO]],
+    "h": lambda r: [[dynamics.h_vector(r, dynamics.best_gyro(r))]],
+    "ddm": lambda r: [[dynamics.ddm(r, dynamics.best_gyro(r))]],
     "regressor": lambda r: [[dynamics.regressor(r)]],
 }
 
