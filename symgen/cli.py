@@ -7,6 +7,7 @@ import time
 from pathlib import Path
 
 import click
+import numpy as np
 
 from . import __version__, codegen, table
 from .describe import summary
@@ -116,6 +117,39 @@ def singularities(table_path):
 
     (robot,) = _load_all([table_path])
     click.echo(report(robot))
+
+
+@main.command()
+@click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
+@click.option("--law", type=click.Choice(["ctc", "pid", "pd-g"]), default="ctc",
+              show_default=True)
+@click.option("--trajectory", type=click.Choice(["quintic", "bang-bang", "trapezoid",
+                                                 "smooth-trapezoid"]),
+              default="quintic", show_default=True)
+@click.option("--to", "target", default=None,
+              help="final joint positions q1,q2,... [default: 0.5 each]")
+@click.option("--omega", default=20.0, show_default=True, help="closed-loop bandwidth (rad/s)")
+@click.option("--model-error", default=0.0, show_default=True,
+              help="relative error on the controller's inertial parameters (eq. [165])")
+@click.option("--dt", default=1e-3, show_default=True, help="control period (s)")
+@click.option("-o", "--output", default="simulation", show_default=True,
+              type=click.Path(file_okay=False))
+def simulate(table_path, law, trajectory, target, omega, model_error, dt, output):
+    """Simulate TABLE under a control law along a trajectory; write CSV and PNG."""
+    from . import simulate as sim_mod
+
+    (robot,) = _load_all([table_path])
+    q_target = [float(x) for x in target.split(",")] if target else [0.5] * robot.dof
+    if len(q_target) != robot.dof:
+        raise click.BadParameter(f"--to needs {robot.dof} values", param_hint="--to")
+    sim, traj = sim_mod.run(robot, law, trajectory, q_target, omega, model_error, dt)
+    err = np.abs(sim.q - sim.q_d).max(axis=0)
+    name = f"{robot.name}_{law}_{trajectory}"
+    paths = sim_mod.write(sim, Path(output), name,
+                          f"{robot.name}: {law} on a {trajectory} move (tf = {traj.tf:.2f} s)")
+    click.echo(f"{name}: peak tracking error per joint (rad): "
+               + " ".join(f"{e:.2e}" for e in err))
+    click.echo("wrote " + ", ".join(str(p) for p in paths))
 
 
 @main.command("import-urdf")

@@ -1,0 +1,105 @@
+"""``symgen simulate``: a robot table, a motion law and a control law, integrated on the
+generated models; CSV and PNG results (plots need the optional matplotlib)."""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import importlib.util
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from . import codegen, control, motion
+from .numeric import with_numeric_inertia
+from .robot import Robot
+from .writer import write_folder
+
+MODELS = ("idm", "inertia", "gravity", "ddm")
+
+
+def numeric_model(robot: Robot, seed: int, scale: float = 1.0, name: str = "") -> control.Model:
+    """Generate the robot's dynamic models with numeric inertial parameters (the table's, or
+    random physically consistent ones where it leaves them symbolic), all scaled by
+    ``scale`` (model errors, eq. [165]), and import them."""
+    r = with_numeric_inertia(robot, np.random.default_rng(seed))
+    if scale != 1.0:
+        r = dataclasses.replace(r, frames=tuple(dataclasses.replace(
+            f, inertia={k: (v * scale if k not in ("FS", "FV") else v)
+                        for k, v in f.inertia.items()}) for f in r.frames))
+    r = dataclasses.replace(r, name=name or f"{robot.name}_sim")
+    built = codegen.build_models(r, MODELS)
+    folder = Path(tempfile.mkdtemp(prefix="symgen-sim-")) / r.name
+    write_folder(folder, codegen.render(r, built, ("python",), models=MODELS))
+    spec = importlib.util.spec_from_file_location(r.name, folder / f"{r.name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    geom = {"geom": [0.5] * len(robot.parameters)} if robot.parameters else {}
+    return control.Model(mod, **geom)
+
+
+def run(robot: Robot, law: str, trajectory: str, q_target, omega: float, model_error: float,
+        dt: float, seed: int = 0):
+    n = robot.dof
+    plant = numeric_model(robot, seed)
+    ctrl_model = plant if model_error == 0 else numeric_model(
+        robot, seed, 1.0 + model_error, f"{robot.name}_ctrl")
+    kv = np.array([f.kv or 1.0 for f in robot.joints])
+    ka = np.array([f.ka or 2.0 for f in robot.joints])
+    q0 = np.zeros(n)
+    traj = motion.LAWS[trajectory](q0, np.asarray(q_target, dtype=float), kv, ka)
+    w = np.full(n, omega)
+    if law == "ctc":
+        Kp, Kd = control.ctc_gains(w)
+        ctrl = control.ComputedTorque(ctrl_model, Kp, Kd)
+    else:
+        a = control.max_diagonal_inertia(ctrl_model, np.random.default_rng(seed + 1), 200)
+        Kp, Kd, KI = control.pid_gains(a, w)
+        ctrl = (control.PID(Kp, Kd, KI) if law == "pid"
+                else control.PDGravity(ctrl_model, Kp, Kd))
+    sim = control.simulate(plant, ctrl, lambda t: traj.sample(t), q0, np.zeros(n),
+                           traj.tf + 0.5, dt)
+    return sim, traj
+
+
+def write(sim, out: Path, name: str, title: str) -> list[Path]:
+    out.mkdir(parents=True, exist_ok=True)
+    n = sim.q.shape[1]
+    csv_path = out / f"{name}.csv"
+    with open(csv_path, "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["t"] + [f"q{j + 1}" for j in range(n)] + [f"qd{j + 1}" for j in range(n)]
+                   + [f"q{j + 1}_des" for j in range(n)] + [f"tau{j + 1}" for j in range(n)])
+        for k in range(sim.t.size):
+            w.writerow([f"{sim.t[k]:.6g}", *(f"{v:.9g}" for v in sim.q[k]),
+                        *(f"{v:.9g}" for v in sim.qd[k]), *(f"{v:.9g}" for v in sim.q_d[k]),
+                        *(f"{v:.9g}" for v in sim.tau[k])])
+    paths = [csv_path]
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return paths
+    fig, ax = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+    for j in range(n):
+        ax[0].plot(sim.t, sim.q_d[:, j], "--", lw=0.8)
+        ax[0].plot(sim.t, sim.q[:, j], lw=1, label=f"q{j + 1}")
+        ax[1].plot(sim.t, (sim.q_d[:, j] - sim.q[:, j]) * 1e3, lw=1, label=f"e{j + 1}")
+        ax[2].plot(sim.t, sim.tau[:, j], lw=1, label=f"tau{j + 1}")
+    ax[0].set_ylabel("q, q_d (rad)")
+    ax[1].set_ylabel("tracking error (mrad)")
+    ax[2].set_ylabel("torque (N m)")
+    ax[2].set_xlabel("t (s)")
+    ax[0].set_title(title)
+    for a in ax:
+        a.grid(True, lw=0.3)
+        a.legend(fontsize=7, ncol=n)
+    fig.tight_layout()
+    png = out / f"{name}.png"
+    fig.savefig(png, dpi=90)
+    plt.close(fig)
+    paths.append(png)
+    return paths

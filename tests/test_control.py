@@ -1,0 +1,115 @@
+"""Control laws on the generated models (course section 3): computed torque makes the
+loop linear, PID triple pole, PD + gravity converges with V' <= 0."""
+
+from __future__ import annotations
+
+import functools
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from symgen import codegen, control, motion, table
+from symgen.numeric import with_numeric_inertia
+from symgen.writer import write_folder
+
+ROOT = Path(__file__).resolve().parent.parent
+MODELS = ("idm", "inertia", "gravity", "ddm")
+
+
+@functools.cache
+def _rx90_numeric():
+    """The RX-90 with realistic-scale, physically consistent numeric inertia, no friction."""
+    import dataclasses
+
+    from helpers.generated import import_module
+
+    robot = with_numeric_inertia(table.load(ROOT / "robots" / "rx90.yaml"),
+                                 np.random.default_rng(40))
+    robot = dataclasses.replace(robot, name="rx90n")
+    built = codegen.build_models(robot, MODELS)
+    folder = Path(tempfile.mkdtemp()) / "rx90n"
+    write_folder(folder, codegen.render(robot, built, ("python",), models=MODELS))
+    return control.Model(import_module(folder / "rx90n.py", "rx90n"))
+
+
+def test_pid_triple_pole():
+    a, w, fv = np.array([2.0, 1.5]), np.array([10.0, 20.0]), np.array([0.1, 0.0])
+    Kp, Kd, KI = control.pid_gains(a, w, fv)
+    for j in range(2):
+        # a s^3 + (Kd + Fv) s^2 + Kp s + KI == a (s + w)^3   (eqs. [145], [146])
+        np.testing.assert_allclose([a[j], Kd[j] + fv[j], Kp[j], KI[j]],
+                                   a[j] * np.poly([-w[j]] * 3), rtol=1e-12)
+
+
+def test_computed_torque_linearizes_the_loop():
+    """Perfect model, a desired hold q_d and an initial error e0: each joint's error is the
+    critically damped e(t) = (e0 + (de0 + w e0) t) exp(-w t) of eq. [162]."""
+    m = _rx90_numeric()
+    omega = np.array([8.0, 9.0, 10.0, 11.0, 12.0, 13.0])
+    Kp, Kd = control.ctc_gains(omega)
+    q_d = np.array([0.2, -0.4, 0.9, 0.1, 0.6, -0.3])
+    e0 = np.array([0.05, -0.04, 0.03, 0.06, -0.05, 0.02])
+    ctc = control.ComputedTorque(m, Kp, Kd)
+    sim = control.simulate(m, ctc, lambda t: (q_d, np.zeros(6), np.zeros(6)),
+                           q_d - e0, np.zeros(6), 1.0, dt=1e-3, substeps=1)
+    e = q_d - sim.q
+    expected = (e0 + omega * e0 * sim.t[:, None]) * np.exp(-omega * sim.t[:, None])
+    # the controller is sampled at 1 kHz and its torque held: the continuous-time solution
+    # is met to the hold error, about w dt / 2 ~ 0.65 % of e0 at most here
+    np.testing.assert_allclose(e, expected, atol=5e-3 * np.abs(e0).max())
+
+
+def test_computed_torque_tracks_a_quintic():
+    m = _rx90_numeric()
+    traj = motion.quintic(np.zeros(6), [0.5, -0.3, 0.4, 0.6, -0.5, 0.8], 1.0, 2.0)
+    Kp, Kd = control.ctc_gains(np.full(6, 20.0))
+    for variant in ("tracking", "predictive"):
+        sim = control.simulate(m, control.ComputedTorque(m, Kp, Kd, variant),
+                               lambda t: traj.sample(t), np.zeros(6), np.zeros(6),
+                               traj.tf, dt=1e-3)
+        assert np.abs(sim.q - sim.q_d).max() < 1e-3, variant
+
+
+def test_pd_gravity_converges_with_decreasing_lyapunov():
+    """PD + gravity (eq. [150]) with a fixed q_d: V = 1/2 qd'A qd + 1/2 e'Kp e decreases
+    (eqs. [148]-[153]) and q reaches q_d."""
+    m = _rx90_numeric()
+    a = control.max_diagonal_inertia(m, np.random.default_rng(41), samples=200)
+    Kp, Kd, _ = control.pid_gains(a, np.full(6, 6.0))
+    q_d = np.array([0.3, -0.2, 0.5, -0.4, 0.7, 0.2])
+    sim = control.simulate(m, control.PDGravity(m, Kp, Kd), lambda t: (q_d, 0 * q_d, 0 * q_d),
+                           np.zeros(6), np.zeros(6), 3.0, dt=1e-3)
+    V = []
+    for q, qd in zip(sim.q, sim.qd):
+        A = np.reshape(m.inertia(q), (6, 6))
+        e = q_d - q
+        V.append(0.5 * qd @ A @ qd + 0.5 * e @ (Kp * e))
+    V = np.array(V)
+    assert np.all(np.diff(V) <= 1e-6 * V[0])
+    assert np.abs(q_d - sim.q[-1]).max() < 1e-2
+
+
+def test_bad_simulation_inputs():
+    m = _rx90_numeric()
+    with pytest.raises(ValueError):
+        control.simulate(m, lambda *a: np.zeros(6), lambda t: (0, 0, 0), np.zeros(6),
+                         np.zeros(6), 1.0, dt=0.0)
+
+
+def test_simulate_command(tmp_path):
+    from click.testing import CliRunner
+
+    from symgen.cli import main
+
+    res = CliRunner().invoke(main, ["simulate", str(ROOT / "robots" / "planar3r.yaml"),
+                                    "--law", "pd-g", "--to", "0.3,-0.2,0.4", "-o",
+                                    str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    assert "peak tracking error" in res.output
+    rows = (tmp_path / "planar3r_pd-g_quintic.csv").read_text().splitlines()
+    assert rows[0].startswith("t,q1,q2,q3,qd1") and len(rows) > 1000
+    bad = CliRunner().invoke(main, ["simulate", str(ROOT / "robots" / "planar3r.yaml"),
+                                    "--to", "0.3", "-o", str(tmp_path)])
+    assert bad.exit_code == 2
