@@ -24,6 +24,9 @@ def numeric_model(robot: Robot, seed: int, scale: float = 1.0, name: str = "") -
     random physically consistent ones where it leaves them symbolic), all scaled by
     ``scale`` (model errors, eq. [165]), and import them."""
     r = with_numeric_inertia(robot, np.random.default_rng(seed))
+    # symbolic lengths get 0.5 m: the simulated robot is fully numeric
+    r = dataclasses.replace(r, parameters=(), constants={
+        **r.constants, **{s.name: 0.5 for s in robot.parameters}})
     if scale != 1.0:
         r = dataclasses.replace(r, frames=tuple(dataclasses.replace(
             f, inertia={k: (v * scale if k not in ("FS", "FV") else v)
@@ -35,8 +38,7 @@ def numeric_model(robot: Robot, seed: int, scale: float = 1.0, name: str = "") -
     spec = importlib.util.spec_from_file_location(r.name, folder / f"{r.name}.py")
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
-    geom = {"geom": [0.5] * len(robot.parameters)} if robot.parameters else {}
-    return control.Model(mod, **geom)
+    return control.Model(mod)
 
 
 def run(robot: Robot, law: str, trajectory: str, q_target, omega: float, model_error: float,
