@@ -129,11 +129,36 @@ def _base_context(robot: Robot, built: list[BuiltModel]) -> dict | None:
     )
 
 
+def _ctc_context(robot: Robot, built: list[BuiltModel], scalar: str = "double") -> dict | None:
+    """The computed-torque step (eqs. [159]-[161]) calls the generated IDM with
+    w = qdd_d + Kd (qd_d - qd) + Kp (q_d - q)."""
+    idm = next((b.program for b in built if b.program.name == "idm"), None)
+    if idm is None:
+        return None
+    from .printers.function import Arg
+
+    n = robot.dof
+    state = [Arg(nm, f"const {scalar} {nm}[{n}]", doc, n, False) for nm, doc in (
+        ("q", "measured joint positions"), ("qd", "measured joint velocities"),
+        ("q_des", "desired joint positions"), ("qd_des", "desired joint velocities"),
+        ("qdd_des", "desired joint accelerations"), ("kp", "position gains Kp (1/s^2)"),
+        ("kd", "velocity gains Kd (1/s)"))]
+    params = [Arg(i.name, f"const {scalar} {i.name}[{len(i.symbols)}]", i.doc,
+                  len(i.symbols), False) for i in idm.inputs if i.parameter]
+    out = [Arg("tau", f"{scalar} tau[{n}]", "joint torques for this control period", n, True)]
+    args = state + params + out
+    return dict(n=n, args=args, c_args=", ".join(a.decl for a in args),
+                idm_call=", ".join(["q", "qd", "w"] + [a.name for a in params] + ["tau"]),
+                py_args=", ".join(a.name for a in state + params),
+                py_idm_call=", ".join(["q", "qd", "w"] + [a.name for a in params]))
+
+
 def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
            scalar: str = "double", models=DEFAULT_MODELS) -> dict[str, str]:
     """File name (relative to the robot's output folder) -> text."""
     env = _env()
     ikm = _ikm_context(robot, built) if "ikm" in models else None
+    ctc = _ctc_context(robot, built, scalar) if "ctc" in models else None
     source = Path(robot.path).name if robot.path else "<string>"
     common = dict(
         version=__version__,
@@ -145,6 +170,7 @@ def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
         constants=sorted(robot.constants.items()),
         p=robot.name,
         base=_base_context(robot, built),
+        ctc=ctc,
     )
     files: dict[str, str] = {}
     if "c" in languages:

@@ -113,3 +113,35 @@ def test_simulate_command(tmp_path):
     bad = CliRunner().invoke(main, ["simulate", str(ROOT / "robots" / "planar3r.yaml"),
                                     "--to", "0.3", "-o", str(tmp_path)])
     assert bad.exit_code == 2
+
+
+def test_generated_c_ctc_step_equals_python(generated):
+    """<name>_ctc_step in C gives the torques of the Python computed-torque law."""
+    from helpers.dynamics import gravity_values, standard_values, std_vector
+    from helpers.khalil import geom_vector, numeric_values
+
+    g = generated
+    n = g.robot.dof
+    rng = np.random.default_rng(42)
+    params = {}
+    if g.robot.parameters:
+        params["geom"] = geom_vector(g.robot, numeric_values(g.robot))
+    fn = g.c.functions["ctc_step"]
+    names = [a.name for a in fn.args if not a.is_output]
+    if "base" in names:
+        avail = {**params, "std": std_vector(g.robot, standard_values(g.robot, rng))}
+        bp = g.c.functions.get("base_parameters")
+        params["base"] = g.c.call("base_parameters", *[avail[a.name] for a in bp.args
+                                                        if not a.is_output]) if bp else \
+            np.zeros(0)
+    if "grav" in names:
+        params["grav"] = gravity_values(g.robot)[1]
+    model = control.Model(g.py, **params)
+    Kp, Kd = control.ctc_gains(np.full(n, 15.0))
+    law = control.ComputedTorque(model, Kp, Kd)
+    for _ in range(20):
+        q, qd, qdes, qddes, qdddes = (rng.uniform(-1, 1, n) for _ in range(5))
+        state = dict(q=q, qd=qd, q_des=qdes, qd_des=qddes, qdd_des=qdddes, kp=Kp, kd=Kd)
+        c = g.c.call("ctc_step", *[state[k] if k in state else params[k] for k in names])
+        np.testing.assert_allclose(c, law(1e-3, q, qd, qdes, qddes, qdddes), rtol=1e-12,
+                                   atol=1e-12)

@@ -3948,3 +3948,12 @@ int lwr4_ikm(const double q[7], const double xdot[6], const double z[7], double 
     }
     return status;
 }
+
+/* Computed-torque control step (eqs. [159]-[161]): the IDM with qdd = w(t). */
+void lwr4_ctc_step(const double q[7], const double qd[7], const double q_des[7], const double qd_des[7], const double qdd_des[7], const double kp[7], const double kd[7], const double base[62], const double grav[1], double tau[7])
+{
+    double w[7];
+    for (int j = 0; j < 7; ++j)
+        w[j] = qdd_des[j] + kd[j] * (qd_des[j] - qd[j]) + kp[j] * (q_des[j] - q[j]);
+    lwr4_idm(q, qd, w, base, grav, tau);
+}

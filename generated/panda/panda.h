@@ -287,6 +287,22 @@ int panda_ddm(const double q[7], const double qd[7], const double tau[7], double
 void panda_regressor(const double q[7], const double qd[7], const double qdd[7], double Phi[350]);
 
 /**
+ * panda_ctc_step: computed-torque control (eqs. [159]-[161]) for one control
+ * period: tau = IDM(q, qd, w) with w = qdd_des + Kd (qd_des - qd) + Kp (q_des - q), through
+ * panda_idm. Kp = w^2, Kd = 2 xi w give the error dynamics of eqs. [162]-[163].
+ *
+ * in  q[7]: measured joint positions
+ * in  qd[7]: measured joint velocities
+ * in  q_des[7]: desired joint positions
+ * in  qd_des[7]: desired joint velocities
+ * in  qdd_des[7]: desired joint accelerations
+ * in  kp[7]: position gains Kp (1/s^2)
+ * in  kd[7]: velocity gains Kd (1/s)
+ * out tau[7]: joint torques for this control period
+ */
+void panda_ctc_step(const double q[7], const double qd[7], const double q_des[7], const double qd_des[7], const double qdd_des[7], const double kp[7], const double kd[7], double tau[7]);
+
+/**
  * panda_ikm: inverse kinematic model, numeric. Joint velocities qdot for the
  * velocity xdot = [V; w] of frame 7 in frame 0 (the rows of panda_jacobian).
  * Regular 6-joint case: J qdot = xdot by LU with partial pivoting. Near a singularity

@@ -809,3 +809,12 @@ int planar3r_ikm(const double q[3], const double xdot[6], const double geom[3], 
     }
     return status;
 }
+
+/* Computed-torque control step (eqs. [159]-[161]): the IDM with qdd = w(t). */
+void planar3r_ctc_step(const double q[3], const double qd[3], const double q_des[3], const double qd_des[3], const double qdd_des[3], const double kp[3], const double kd[3], const double geom[3], const double base[15], const double grav[1], double tau[3])
+{
+    double w[3];
+    for (int j = 0; j < 3; ++j)
+        w[j] = qdd_des[j] + kd[j] * (qd_des[j] - qd[j]) + kp[j] * (q_des[j] - q[j]);
+    planar3r_idm(q, qd, w, geom, base, grav, tau);
+}

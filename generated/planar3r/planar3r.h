@@ -293,6 +293,25 @@ int planar3r_ddm(const double q[3], const double qd[3], const double tau[3], con
 void planar3r_regressor(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double grav[1], double Phi[45]);
 
 /**
+ * planar3r_ctc_step: computed-torque control (eqs. [159]-[161]) for one control
+ * period: tau = IDM(q, qd, w) with w = qdd_des + Kd (qd_des - qd) + Kp (q_des - q), through
+ * planar3r_idm. Kp = w^2, Kd = 2 xi w give the error dynamics of eqs. [162]-[163].
+ *
+ * in  q[3]: measured joint positions
+ * in  qd[3]: measured joint velocities
+ * in  q_des[3]: desired joint positions
+ * in  qd_des[3]: desired joint velocities
+ * in  qdd_des[3]: desired joint accelerations
+ * in  kp[3]: position gains Kp (1/s^2)
+ * in  kd[3]: velocity gains Kd (1/s)
+ * in  geom[3]: symbolic geometric parameters [L1, L2, L3]
+ * in  base[15]: base inertial parameters, in the order of PLANAR3R_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[3]: joint torques for this control period
+ */
+void planar3r_ctc_step(const double q[3], const double qd[3], const double q_des[3], const double qd_des[3], const double qdd_des[3], const double kp[3], const double kd[3], const double geom[3], const double base[15], const double grav[1], double tau[3]);
+
+/**
  * planar3r_ikm: inverse kinematic model, numeric. Joint velocities qdot for the
  * velocity xdot = [V; w] of frame 3 in frame 0 (the rows of planar3r_jacobian).
  * Regular 6-joint case: J qdot = xdot by LU with partial pivoting. Near a singularity

@@ -724,3 +724,11 @@ def ikm(q, xdot, geom, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
         lam2 = (1.0 - (smin / eps) ** 2) * lambda_max**2
         status = 1
     return np.linalg.solve(J.T @ J + lam2 * np.eye(n), J.T @ xdot), status, info
+
+
+def ctc_step(q, qd, q_des, qd_des, qdd_des, kp, kd, geom, base, grav):
+    """Computed-torque control (eqs. [159]-[161]) for one control period:
+    tau = idm(q, qd, w), w = qdd_des + kd (qd_des - qd) + kp (q_des - q)."""
+    w = [qdd_des[j] + kd[j] * (qd_des[j] - qd[j]) + kp[j] * (q_des[j] - q[j])
+         for j in range(3)]
+    return idm(q, qd, w, geom, base, grav)

@@ -2736,3 +2736,12 @@ int puma560_ikm(const double q[6], const double xdot[6], double qdot[6], double 
     }
     return status;
 }
+
+/* Computed-torque control step (eqs. [159]-[161]): the IDM with qdd = w(t). */
+void puma560_ctc_step(const double q[6], const double qd[6], const double q_des[6], const double qd_des[6], const double qdd_des[6], const double kp[6], const double kd[6], double tau[6])
+{
+    double w[6];
+    for (int j = 0; j < 6; ++j)
+        w[j] = qdd_des[j] + kd[j] * (qd_des[j] - qd[j]) + kp[j] * (q_des[j] - q[j]);
+    puma560_idm(q, qd, w, tau);
+}

@@ -274,6 +274,22 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
 void puma560_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[144]);
 
 /**
+ * puma560_ctc_step: computed-torque control (eqs. [159]-[161]) for one control
+ * period: tau = IDM(q, qd, w) with w = qdd_des + Kd (qd_des - qd) + Kp (q_des - q), through
+ * puma560_idm. Kp = w^2, Kd = 2 xi w give the error dynamics of eqs. [162]-[163].
+ *
+ * in  q[6]: measured joint positions
+ * in  qd[6]: measured joint velocities
+ * in  q_des[6]: desired joint positions
+ * in  qd_des[6]: desired joint velocities
+ * in  qdd_des[6]: desired joint accelerations
+ * in  kp[6]: position gains Kp (1/s^2)
+ * in  kd[6]: velocity gains Kd (1/s)
+ * out tau[6]: joint torques for this control period
+ */
+void puma560_ctc_step(const double q[6], const double qd[6], const double q_des[6], const double qd_des[6], const double qdd_des[6], const double kp[6], const double kd[6], double tau[6]);
+
+/**
  * puma560_ikm: inverse kinematic model, numeric. Joint velocities qdot for the
  * velocity xdot = [V; w] of frame 6 in frame 0 (the rows of puma560_jacobian).
  * Regular 6-joint case: J qdot = xdot by LU with partial pivoting. Near a singularity

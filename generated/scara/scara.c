@@ -902,3 +902,12 @@ int scara_ikm(const double q[4], const double xdot[6], double qdot[4], double in
     }
     return status;
 }
+
+/* Computed-torque control step (eqs. [159]-[161]): the IDM with qdd = w(t). */
+void scara_ctc_step(const double q[4], const double qd[4], const double q_des[4], const double qd_des[4], const double qdd_des[4], const double kp[4], const double kd[4], const double base[19], const double grav[1], double tau[4])
+{
+    double w[4];
+    for (int j = 0; j < 4; ++j)
+        w[j] = qdd_des[j] + kd[j] * (qd_des[j] - qd[j]) + kp[j] * (q_des[j] - q[j]);
+    scara_idm(q, qd, w, base, grav, tau);
+}

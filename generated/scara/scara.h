@@ -267,6 +267,24 @@ int scara_ddm(const double q[4], const double qd[4], const double tau[4], const 
 void scara_regressor(const double q[4], const double qd[4], const double qdd[4], const double grav[1], double Phi[76]);
 
 /**
+ * scara_ctc_step: computed-torque control (eqs. [159]-[161]) for one control
+ * period: tau = IDM(q, qd, w) with w = qdd_des + Kd (qd_des - qd) + Kp (q_des - q), through
+ * scara_idm. Kp = w^2, Kd = 2 xi w give the error dynamics of eqs. [162]-[163].
+ *
+ * in  q[4]: measured joint positions
+ * in  qd[4]: measured joint velocities
+ * in  q_des[4]: desired joint positions
+ * in  qd_des[4]: desired joint velocities
+ * in  qdd_des[4]: desired joint accelerations
+ * in  kp[4]: position gains Kp (1/s^2)
+ * in  kd[4]: velocity gains Kd (1/s)
+ * in  base[19]: base inertial parameters, in the order of SCARA_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[4]: joint torques for this control period
+ */
+void scara_ctc_step(const double q[4], const double qd[4], const double q_des[4], const double qd_des[4], const double qdd_des[4], const double kp[4], const double kd[4], const double base[19], const double grav[1], double tau[4]);
+
+/**
  * scara_ikm: inverse kinematic model, numeric. Joint velocities qdot for the
  * velocity xdot = [V; w] of frame 4 in frame 0 (the rows of scara_jacobian).
  * Regular 6-joint case: J qdot = xdot by LU with partial pivoting. Near a singularity

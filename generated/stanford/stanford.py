@@ -2349,3 +2349,11 @@ def ikm(q, xdot, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
         return np.linalg.solve(J, xdot), 0, info
     y = np.linalg.solve(J @ J.T + lam2 * np.eye(6), xdot)
     return J.T @ y, status, info
+
+
+def ctc_step(q, qd, q_des, qd_des, qdd_des, kp, kd, base, grav):
+    """Computed-torque control (eqs. [159]-[161]) for one control period:
+    tau = idm(q, qd, w), w = qdd_des + kd (qd_des - qd) + kp (q_des - q)."""
+    w = [qdd_des[j] + kd[j] * (qd_des[j] - qd[j]) + kp[j] * (q_des[j] - q[j])
+         for j in range(6)]
+    return idm(q, qd, w, base, grav)

@@ -252,6 +252,22 @@ int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double q
 void ur5_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[96]);
 
 /**
+ * ur5_ctc_step: computed-torque control (eqs. [159]-[161]) for one control
+ * period: tau = IDM(q, qd, w) with w = qdd_des + Kd (qd_des - qd) + Kp (q_des - q), through
+ * ur5_idm. Kp = w^2, Kd = 2 xi w give the error dynamics of eqs. [162]-[163].
+ *
+ * in  q[6]: measured joint positions
+ * in  qd[6]: measured joint velocities
+ * in  q_des[6]: desired joint positions
+ * in  qd_des[6]: desired joint velocities
+ * in  qdd_des[6]: desired joint accelerations
+ * in  kp[6]: position gains Kp (1/s^2)
+ * in  kd[6]: velocity gains Kd (1/s)
+ * out tau[6]: joint torques for this control period
+ */
+void ur5_ctc_step(const double q[6], const double qd[6], const double q_des[6], const double qd_des[6], const double qdd_des[6], const double kp[6], const double kd[6], double tau[6]);
+
+/**
  * ur5_ikm: inverse kinematic model, numeric. Joint velocities qdot for the
  * velocity xdot = [V; w] of frame 6 in frame 0 (the rows of ur5_jacobian).
  * Regular 6-joint case: J qdot = xdot by LU with partial pivoting. Near a singularity

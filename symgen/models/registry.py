@@ -32,9 +32,11 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     "h": lambda r: [[dynamics.h_vector(r, dynamics.best_gyro(r))]],
     "ddm": lambda r: [[dynamics.ddm(r, dynamics.best_gyro(r))]],
     "regressor": lambda r: [[dynamics.regressor(r)]],
+    # computed-torque controller step, written by the templates around the generated IDM
+    "ctc": lambda r: [],
 }
 
 # models that need others to be generated too
-REQUIRES = {"ikm": ("jacobian",)}
+REQUIRES = {"ikm": ("jacobian",), "ctc": ("idm",)}
 
 DEFAULT_MODELS = tuple(MODELS)

@@ -87,6 +87,11 @@ def generate(table_path: Path, root: Path) -> GeneratedRobot:
         from symgen.printers.function import Function
 
         functions.append(Function("ikm", "", tuple(ikm["args"]), (), "", status=True))
+    ctc = codegen._ctc_context(robot, built)
+    if ctc:
+        from symgen.printers.function import Function
+
+        functions.append(Function("ctc_step", "", tuple(ctc["args"]), (), ""))
     return GeneratedRobot(
         robot=robot,
         folder=folder,
