@@ -100,6 +100,49 @@ class ComputedTorque:
         return self.model.idm(q, qd, w)
 
 
+def pose_error(T_d, T):
+    """[P_d - P; rotation vector of R_d R'], in frame 0."""
+    from .motion import axis_angle
+
+    u, a = axis_angle(T_d[:3, :3] @ T[:3, :3].T)
+    return np.concatenate([T_d[:3, 3] - T[:3, 3], a * u])
+
+
+@dataclass
+class OperationalComputedTorque:
+    """Eqs. [169]-[172]: qdd = J^-1 (Xdd_d + Kd (Xd_d - J qd) + Kp e - J'qd),
+    Gamma = IDM(q, qd, qdd); ``desired(t)`` gives (T_d, [V_d; w_d], its derivative)."""
+
+    model: Model
+    Kp: np.ndarray
+    Kd: np.ndarray
+
+    def __call__(self, dt, q, qd, T_d, V_d, A_d):
+        J = np.reshape(self.model.jacobian(q), (6, -1))
+        e = pose_error(T_d, self.model.dgm(q))
+        w = A_d + self.Kd * (V_d - J @ qd) + self.Kp * e - self.model.jdot_qdot(q, qd)
+        return self.model.idm(q, qd, np.linalg.lstsq(J, w, rcond=None)[0])
+
+
+@dataclass
+class OperationalPID:
+    """Eq. [154]: Gamma = J' [Kp e + Kd (Xd_d - J qd) + KI int e] (+ Q(q) if asked)."""
+
+    model: Model
+    Kp: np.ndarray
+    Kd: np.ndarray
+    KI: np.ndarray
+    gravity: bool = True
+    integral: np.ndarray = field(default=None)
+
+    def __call__(self, dt, q, qd, T_d, V_d, A_d):
+        J = np.reshape(self.model.jacobian(q), (6, -1))
+        e = pose_error(T_d, self.model.dgm(q))
+        self.integral = (np.zeros(6) if self.integral is None else self.integral) + e * dt
+        tau = J.T @ (self.Kp * e + self.Kd * (V_d - J @ qd) + self.KI * self.integral)
+        return tau + (self.model.gravity(q) if self.gravity else 0.0)
+
+
 def ctc_gains(omega, xi=1.0):
     """Kp = w^2, Kd = 2 xi w (eq. [163])."""
     omega = np.asarray(omega, dtype=float)
@@ -133,13 +176,13 @@ def simulate(plant: Model, controller, desired, q0, qd0, t_end: float, dt: float
 
     for k in range(steps + 1):
         t = k * dt
-        q_d, qd_d, qdd_d = desired(t)
-        tau = np.asarray(controller(dt, q, qd, q_d, qd_d, qdd_d), dtype=float)
+        ref = desired(t)
+        tau = np.asarray(controller(dt, q, qd, *ref), dtype=float)
         ts.append(t)
         qs.append(q.copy())
         qds.append(qd.copy())
         taus.append(tau)
-        qdes.append(np.asarray(q_d, dtype=float))
+        qdes.append(np.asarray(ref[0], dtype=float))
         if k == steps:
             break
         x = np.concatenate([q, qd])

@@ -15,7 +15,7 @@ from symgen.numeric import with_numeric_inertia
 from symgen.writer import write_folder
 
 ROOT = Path(__file__).resolve().parent.parent
-MODELS = ("idm", "inertia", "gravity", "ddm")
+MODELS = ("idm", "inertia", "gravity", "ddm", "dgm", "jacobian", "jdot_qdot")
 
 
 @functools.cache
@@ -145,3 +145,28 @@ def test_generated_c_ctc_step_equals_python(generated):
         c = g.c.call("ctc_step", *[state[k] if k in state else params[k] for k in names])
         np.testing.assert_allclose(c, law(1e-3, q, qd, qdes, qddes, qdddes), rtol=1e-12,
                                    atol=1e-12)
+
+
+def test_operational_computed_torque_follows_a_line():
+    """Eqs. [169]-[172] with a perfect model: the tool stays on the straight line."""
+    m = _rx90_numeric()
+    q0 = np.array([0.1, -0.6, 1.2, 0.3, 0.8, -0.2])
+    Ti = m.dgm(q0)
+    Tf = Ti.copy()
+    Tf[:3, 3] += [0.06, -0.05, 0.04]
+    Tf[:3, :3] = Ti[:3, :3] @ motion.rot(np.array([0.0, 0.6, 0.8]), 0.3)
+    line = motion.line(Ti, Tf, kv=(0.5, 1.0), ka=(1.0, 2.0))
+
+    def desired(t):
+        V, A = line.twist(t)
+        return line.pose(t), V, A
+
+    Kp, Kd = control.ctc_gains(np.full(6, 25.0))
+    sim = control.simulate(m, control.OperationalComputedTorque(m, Kp, Kd), desired,
+                           q0, np.zeros(6), line.tf, dt=1e-3)
+    # perfect model: the only error left is the 1 kHz torque hold (about 1e-5 here)
+    for t, q in zip(sim.t[::20], sim.q[::20]):
+        assert np.abs(control.pose_error(line.pose(t), m.dgm(q))).max() < 5e-5
+    pid = control.OperationalPID(m, np.full(6, 4e4), np.full(6, 4e2), np.full(6, 1e5))
+    sim = control.simulate(m, pid, desired, q0, np.zeros(6), line.tf + 0.5, dt=1e-3)
+    assert np.abs(control.pose_error(Tf, m.dgm(sim.q[-1]))).max() < 2e-3
