@@ -124,8 +124,10 @@ def singularities(table_path):
 @click.option("--law", type=click.Choice(["ctc", "pid", "pd-g"]), default="ctc",
               show_default=True)
 @click.option("--trajectory", type=click.Choice(["quintic", "bang-bang", "trapezoid",
-                                                 "smooth-trapezoid"]),
+                                                 "smooth-trapezoid", "line"]),
               default="quintic", show_default=True)
+@click.option("--from", "start", default=None,
+              help="initial joint positions q1,q2,... [default: 0 each]")
 @click.option("--to", "target", default=None,
               help="final joint positions q1,q2,... [default: 0.5 each]")
 @click.option("--omega", default=20.0, show_default=True, help="closed-loop bandwidth (rad/s)")
@@ -134,15 +136,21 @@ def singularities(table_path):
 @click.option("--dt", default=1e-3, show_default=True, help="control period (s)")
 @click.option("-o", "--output", default="simulation", show_default=True,
               type=click.Path(file_okay=False))
-def simulate(table_path, law, trajectory, target, omega, model_error, dt, output):
+def simulate(table_path, law, trajectory, start, target, omega, model_error, dt, output):
     """Simulate TABLE under a control law along a trajectory; write CSV and PNG."""
     from . import simulate as sim_mod
 
     (robot,) = _load_all([table_path])
-    q_target = [float(x) for x in target.split(",")] if target else [0.5] * robot.dof
-    if len(q_target) != robot.dof:
-        raise click.BadParameter(f"--to needs {robot.dof} values", param_hint="--to")
-    sim, traj = sim_mod.run(robot, law, trajectory, q_target, omega, model_error, dt)
+    def joints(text, default, hint):
+        vals = [float(x) for x in text.split(",")] if text else [default] * robot.dof
+        if len(vals) != robot.dof:
+            raise click.BadParameter(f"needs {robot.dof} values", param_hint=hint)
+        return vals
+
+    q_target = joints(target, 0.5, "--to")
+    q_start = joints(start, 0.0, "--from")
+    sim, traj = sim_mod.run(robot, law, trajectory, q_target, omega, model_error, dt,
+                            q_start=q_start)
     err = np.abs(sim.q - sim.q_d).max(axis=0)
     name = f"{robot.name}_{law}_{trajectory}"
     paths = sim_mod.write(sim, Path(output), name,

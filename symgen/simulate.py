@@ -16,7 +16,7 @@ from .numeric import with_numeric_inertia
 from .robot import Robot
 from .writer import write_folder
 
-MODELS = ("idm", "inertia", "gravity", "ddm")
+MODELS = ("idm", "inertia", "gravity", "ddm", "dgm", "jacobian")
 
 
 def numeric_model(robot: Robot, seed: int, scale: float = 1.0, name: str = "") -> control.Model:
@@ -42,15 +42,32 @@ def numeric_model(robot: Robot, seed: int, scale: float = 1.0, name: str = "") -
 
 
 def run(robot: Robot, law: str, trajectory: str, q_target, omega: float, model_error: float,
-        dt: float, seed: int = 0):
+        dt: float, seed: int = 0, q_start=None):
     n = robot.dof
     plant = numeric_model(robot, seed)
     ctrl_model = plant if model_error == 0 else numeric_model(
         robot, seed, 1.0 + model_error, f"{robot.name}_ctrl")
     kv = np.array([f.kv or 1.0 for f in robot.joints])
     ka = np.array([f.ka or 2.0 for f in robot.joints])
-    q0 = np.zeros(n)
-    traj = motion.LAWS[trajectory](q0, np.asarray(q_target, dtype=float), kv, ka)
+    q0 = np.zeros(n) if q_start is None else np.asarray(q_start, dtype=float)
+    qf = np.asarray(q_target, dtype=float)
+    if trajectory == "line":
+        # the tool on a straight line between the poses at q0 and q_target; the joint
+        # reference by the iterative inverse kinematic model along it (eqs. [155]-[157])
+        traj = motion.line(plant.dgm(q0), plant.dgm(qf), kv=(0.5, 1.0), ka=(1.0, 2.0))
+        times = np.arange(0.0, traj.tf + dt / 2, dt)
+        ref = motion.follow_line(plant, traj, q0, times)
+
+        def desired(t):
+            k = min(int(round(t / dt)), times.size - 1)
+            hold = t > traj.tf
+            return (ref[0][k], 0 * ref[1][k] if hold else ref[1][k],
+                    0 * ref[2][k] if hold else ref[2][k])
+    else:
+        traj = motion.LAWS[trajectory](q0, qf, kv, ka)
+
+        def desired(t):
+            return traj.sample(t)
     w = np.full(n, omega)
     if law == "ctc":
         Kp, Kd = control.ctc_gains(w)
@@ -60,8 +77,7 @@ def run(robot: Robot, law: str, trajectory: str, q_target, omega: float, model_e
         Kp, Kd, KI = control.pid_gains(a, w)
         ctrl = (control.PID(Kp, Kd, KI) if law == "pid"
                 else control.PDGravity(ctrl_model, Kp, Kd))
-    sim = control.simulate(plant, ctrl, lambda t: traj.sample(t), q0, np.zeros(n),
-                           traj.tf + 0.5, dt)
+    sim = control.simulate(plant, ctrl, desired, q0, np.zeros(n), traj.tf + 0.5, dt)
     return sim, traj
 
 
