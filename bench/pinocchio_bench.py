@@ -25,6 +25,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from symgen import codegen, table  # noqa: E402
+from symgen.numeric import kk  # noqa: E402
 
 PAIRS = {
     # generated function -> (Pinocchio call, label, generated arguments after q)
@@ -113,23 +114,6 @@ def include_dirs() -> list[str]:
         if (prefix / "pinocchio").is_dir() and (prefix / "eigen3").is_dir():
             return [str(prefix), str(prefix / "eigen3")]
     raise SystemExit("Pinocchio/Eigen headers not found: pip install pin cmeel-eigen")
-
-
-def kk(gamma, b, alpha, d, theta, r):
-    def rz(a):
-        c, s = np.cos(a), np.sin(a)
-        return np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
-
-    def rx(a):
-        c, s = np.cos(a), np.sin(a)
-        return np.array([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1.0]])
-
-    def t(x=0.0, z=0.0):
-        m = np.eye(4)
-        m[0, 3], m[2, 3] = x, z
-        return m
-
-    return rz(gamma) @ t(z=b) @ rx(alpha) @ t(x=d) @ rz(theta) @ t(z=r)
 
 
 def joints_code(robot) -> str:

@@ -30,6 +30,7 @@ import sympy as sp
 from .numeric import NumericRobot, sample_states
 from .robot import INERTIAL_KEYS, Robot, symbol
 from .transforms import kk_matrix
+from .vectors import hat as _hat
 
 INERTIA_KEYS = INERTIAL_KEYS[:6]
 
@@ -71,10 +72,6 @@ class BaseParameters:
             else:
                 kinds["inertial"] += 1
         return kinds
-
-
-def _hat(v):
-    return sp.Matrix([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
 
 
 def _tensor(p):

@@ -31,6 +31,13 @@ def _csv(allowed):
     return convert
 
 
+def _fail(problems) -> None:
+    """Bad input: one line per problem on stderr, exit code 2."""
+    for pr in problems:
+        click.echo(str(pr), err=True)
+    sys.exit(EXIT_BAD_INPUT)
+
+
 def _load_all(paths) -> list:
     robots, problems = [], []
     for p in paths:
@@ -39,9 +46,7 @@ def _load_all(paths) -> list:
         except TableError as exc:
             problems.extend(exc.problems)
     if problems:
-        for pr in problems:
-            click.echo(str(pr), err=True)
-        sys.exit(EXIT_BAD_INPUT)
+        _fail(problems)
     names = {}
     for r in robots:
         if r.name in names:
@@ -176,9 +181,7 @@ def import_urdf(urdf, base, tip, name, output):
         text = urdf_mod.to_yaml(data, warnings)
         table.loads(text, output)  # what we write must be a valid table
     except TableError as exc:
-        for pr in exc.problems:
-            click.echo(str(pr), err=True)
-        sys.exit(EXIT_BAD_INPUT)
+        _fail(exc.problems)
     for w in warnings:
         click.echo(f"note: {w}", err=True)
     Path(output).write_text(text)
@@ -196,9 +199,7 @@ def export_urdf(table_path, output):
     try:
         urdf_mod.export(robot, output)
     except TableError as exc:
-        for pr in exc.problems:
-            click.echo(str(pr), err=True)
-        sys.exit(EXIT_BAD_INPUT)
+        _fail(exc.problems)
     click.echo(f"wrote {output}")
 
 

@@ -22,6 +22,16 @@ def _rx(a):
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
+def kk(gamma=0.0, b=0.0, alpha=0.0, d=0.0, theta=0.0, r=0.0) -> np.ndarray:
+    """Numeric ant(j)Tj = Rz(gamma) Tz(b) Rx(alpha) Tx(d) Rz(theta) Tz(r), 4x4."""
+    A0 = _rz(gamma) @ _rx(alpha)
+    A = A0 @ _rz(theta)
+    T = np.eye(4)
+    T[:3, :3] = A
+    T[:3, 3] = np.array([0.0, 0.0, b]) + A0 @ np.array([d, 0.0, 0.0]) + A @ np.array([0, 0, r])
+    return T
+
+
 def _hat(v):
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
@@ -49,10 +59,8 @@ class NumericRobot:
                 th = th + qv[f.j]
             elif f.sigma == 1:
                 r = r + qv[f.j]
-            A0 = _rz(g) @ _rx(al)
-            A = A0 @ _rz(th)
-            p = np.array([0.0, 0.0, b]) + A0 @ np.array([d, 0.0, 0.0]) + A @ np.array([0, 0, r])
-            out.append((A, p))
+            T = kk(g, b, al, d, th, r)
+            out.append((T[:3, :3], T[:3, 3]))
         return out
 
     def regressor(self, q, qd, qdd, gravity=None):

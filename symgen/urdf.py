@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import Problem, TableError
+from .numeric import kk
 
 
 class URDFError(TableError):
@@ -135,12 +136,6 @@ def _frame(origin, z, x):
     T = np.eye(4)
     T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = x, y, z, origin
     return T
-
-
-def _kk(alpha, d, theta, r):
-    ca, sa, ct, st = math.cos(alpha), math.sin(alpha), math.cos(theta), math.sin(theta)
-    return np.array([[ct, -st, 0, d], [ca * st, ca * ct, -sa, -r * sa],
-                     [sa * st, sa * ct, ca, r * ca], [0, 0, 0, 1.0]])
 
 
 def _exact(x: float) -> str | float:
@@ -259,7 +254,7 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
             theta0 = math.atan2(-M[0, 1], M[0, 0])
             d = M[0, 3]
             r0 = -M[1, 3] * math.sin(alpha) + M[2, 3] * math.cos(alpha)
-            if np.abs(_kk(alpha, d, theta0, r0) - M).max() > 1e-9:
+            if np.abs(kk(0.0, 0.0, alpha, d, theta0, r0) - M).max() > 1e-9:
                 raise _err(path, f"joint {j.name}", "frames do not follow the "
                            "Khalil-Kleinfinger construction (internal error)")
         entry: dict = {"j": i + 1, "label": j.name, "sigma": sigma, "alpha": _exact(alpha),

@@ -20,13 +20,10 @@ import sympy as sp
 from ..program import Program
 from ..robot import Robot, index_label
 from ..transforms import Chain
-from .recursion import cross
+from ..vectors import cross
+from ..vectors import hat as _hat
 
 _PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
-
-
-def _hat(v):
-    return sp.Matrix([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
 
 
 def composite_inertia(prog: Program, robot: Robot, slots) -> sp.Matrix:

@@ -18,8 +18,9 @@ from ..program import Program
 from ..robot import Robot
 from ..transforms import Chain
 from ..trigreduce import reduce, to_trig_level, trig_pairs
+from ..vectors import hat as _hat
 from .geometry import new_program, terminal
-from .kinematics import _hat, projected_jacobian
+from .kinematics import projected_jacobian
 
 
 def block_form_candidates(robot: Robot) -> list[tuple[int, int]]:

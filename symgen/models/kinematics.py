@@ -19,11 +19,8 @@ import sympy as sp
 from ..program import Program
 from ..robot import Robot
 from ..transforms import Chain, Placement
+from ..vectors import hat as _hat
 from .geometry import new_program, terminal
-
-
-def _hat(v: sp.Matrix) -> sp.Matrix:
-    return sp.Matrix([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
 
 
 def projected_jacobian(prog: Program, chain: Chain, robot: Robot, i: int, j: int, n: int,

@@ -22,9 +22,11 @@ from __future__ import annotations
 import sympy as sp
 
 from ..program import Program
-from ..robot import Robot, index_label
+from ..robot import Robot
 from ..transforms import Chain
-from .recursion import Recursion, cross
+from ..vectors import cross
+from ..vectors import named_vector as _vec
+from .recursion import Recursion
 
 Params = dict[int, dict[str, sp.Expr]]
 
@@ -32,10 +34,6 @@ Params = dict[int, dict[str, sp.Expr]]
 def inertia_tensor(p: dict[str, sp.Expr]) -> sp.Matrix:
     return sp.Matrix([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
                       [p["XZ"], p["YZ"], p["ZZ"]]])
-
-
-def _vec(prog: Program, base: str, j: int, v: sp.Matrix) -> sp.Matrix:
-    return sp.Matrix([prog.assign(f"{base}{index_label(j, k + 1)}", v[k]) for k in range(3)])
 
 
 def _gyroscopic_dv(rec: Recursion, j: int, p: dict[str, sp.Expr]) -> sp.Matrix:

@@ -19,17 +19,10 @@ import sympy as sp
 from ..program import Program
 from ..robot import Robot, index_label
 from ..transforms import Chain
+from ..vectors import cross
+from ..vectors import named_vector as _vec
 
 AXES = "123"
-
-
-def cross(a: sp.Matrix, b: sp.Matrix) -> sp.Matrix:
-    return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                      a[0] * b[1] - a[1] * b[0]])
-
-
-def _vec(prog: Program, base: str, j: int, v: sp.Matrix) -> sp.Matrix:
-    return sp.Matrix([prog.assign(f"{base}{index_label(j, k + 1)}", v[k]) for k in range(3)])
 
 
 @dataclass
