@@ -116,7 +116,8 @@ def test_simulate_command(tmp_path):
 
 
 def test_generated_c_ctc_step_equals_python(generated):
-    """<name>_ctc_step in C gives the torques of the Python computed-torque law."""
+    """<name>_ctc_step in C and ctc_step in the generated Python give the torques of the
+    computed-torque law of symgen.control."""
     from helpers.dynamics import gravity_values, standard_values, std_vector
     from helpers.khalil import geom_vector, numeric_values
 
@@ -142,9 +143,11 @@ def test_generated_c_ctc_step_equals_python(generated):
     for _ in range(20):
         q, qd, qdes, qddes, qdddes = (rng.uniform(-1, 1, n) for _ in range(5))
         state = dict(q=q, qd=qd, q_des=qdes, qd_des=qddes, qdd_des=qdddes, kp=Kp, kd=Kd)
-        c = g.c.call("ctc_step", *[state[k] if k in state else params[k] for k in names])
-        np.testing.assert_allclose(c, law(1e-3, q, qd, qdes, qddes, qdddes), rtol=1e-12,
-                                   atol=1e-12)
+        args = [state[k] if k in state else params[k] for k in names]
+        c = g.c.call("ctc_step", *args)
+        ref = law(1e-3, q, qd, qdes, qddes, qdddes)
+        np.testing.assert_allclose(c, ref, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(g.py.ctc_step(*args), ref, rtol=1e-12, atol=1e-12)
 
 
 def test_operational_computed_torque_follows_a_line():
