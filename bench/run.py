@@ -5,7 +5,8 @@
 
 Prints, for every robot and generated function: the operation count, the generation time,
 and the C time per call (gcc -O2, median over repetitions of a loop over 4096 distinct
-random inputs). For the RX-90 DGM it also times a hand-written closed-form DGM (course
+random inputs). The closed-form IGM is timed on 4096 reachable poses, one call returning
+every solution. For the RX-90 DGM it also times a hand-written closed-form DGM (course
 example 2) compiled the same way, and prints the ratio measured in the same run.
 """
 
@@ -78,6 +79,52 @@ def time_c(folder: Path, robot_name: str, fn, extra_src=(), extern="", call=None
     return float(res.stdout.split()[0])
 
 
+IGM_HARNESS = r"""
+#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+#include "%(name)s.h"
+#define NIN 4096
+static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);
+                          return t.tv_sec * 1e9 + t.tv_nsec; }
+static int cmp(const void *a, const void *b) { double x = *(const double *)a,
+                          y = *(const double *)b; return (x > y) - (x < y); }
+static double poses[NIN][16], qc[%(n)d], q[%(m)d * %(n)d];
+static int valid[%(m)d];
+int main(void) {
+    double t[%(reps)d], x[%(n)d];
+    long found = 0;
+    srand(1);
+    for (int i = 0; i < NIN; ++i) {  /* reachable poses: the DGM of random configurations */
+        for (int k = 0; k < %(n)d; ++k) x[k] = %(scale)s * (2.0 * rand() / RAND_MAX - 1.0);
+        %(name)s_dgm(x, poses[i]);
+    }
+    for (int r = 0; r < %(reps)d; ++r) {
+        double t0 = now();
+        for (int i = 0; i < NIN; ++i) found += %(name)s_igm(poses[i], qc, q, valid);
+        t[r] = (now() - t0) / NIN;
+    }
+    qsort(t, %(reps)d, sizeof t[0], cmp);
+    printf("%%.1f %%.2f\n", t[%(reps)d / 2], (double)found / NIN / %(reps)d);
+    return 0;
+}
+"""
+
+
+def time_igm(folder: Path, robot, built, reps: int, opt: str = "-O2") -> tuple[float, float]:
+    """(ns per call returning every solution, mean number of valid solutions)."""
+    m = built.igm.program.max_solutions
+    scale = "3.0" if all(f.sigma == 0 for f in robot.joints) else "0.2"
+    src = IGM_HARNESS % dict(name=robot.name, n=robot.dof, m=m, reps=reps, scale=scale)
+    (folder / "igm_harness.c").write_text(src)
+    exe = folder / "igm_harness"
+    subprocess.run(["gcc", "-std=c99", opt, "-o", str(exe), str(folder / "igm_harness.c"),
+                    str(folder / f"{robot.name}.c"), "-lm"], check=True)
+    out = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split()
+    return float(out[0]), float(out[1])
+
+
 def cpu_name() -> str:
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -118,6 +165,14 @@ def main() -> None:
                 print(f"{fn.name:<24} {o.mul:>5} {o.add:>5} {o.div:>4} {o.fn:>4} "
                       f"{b.seconds:>7.3f} {ns:>10.1f}")
             print(f"{'  (all models)':<24} {'':>5} {'':>5} {'':>4} {'':>4} {gen:>7.3f}")
+            igm = built.igm
+            if igm is not None and igm.program is not None and not robot.parameters:
+                ns, mean = time_igm(folder, robot, built, reps)
+                print(f"{robot.name + '_igm':<24} {igm.program.max_solutions:>3} branches "
+                      f"{igm.seconds:>9.3f} {ns:>10.1f}   (all branches per call; "
+                      f"{mean:.2f} valid on average)")
+            elif igm is not None and igm.program is None:
+                print(f"{robot.name + '_igm':<24} iterative: {igm.stalled}")
             if robot.name == "rx90":
                 fn = next(print_function(b.program, "rx90") for b in built
                           if b.program.name == "dgm")

@@ -13,3 +13,5 @@ frames:
   - {j: 5, alpha: pi/2,  r: RL5}
   - {j: 6, alpha: pi/2,  r: 0}
   - {j: 7, alpha: -pi/2, r: 0}
+igm:
+  fixed: [3]   # the redundant joint: an input of the IGM (course remark 1)

@@ -101,3 +101,6 @@ E:
 - [-0.7071067811865475, 0.7071067811865476, 0, 0]
 - [0, 0, 1.0, 0.21040000000000003]
 - [0, 0, 0, 1]
+igm:
+  fixed: [7]   # the redundant joint given as an input (course remark 1); Paul's method still
+               # stalls on the offset wrist, so the generated IGM is the iterative one

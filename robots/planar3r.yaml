@@ -10,3 +10,5 @@ frames:
   - {j: 2, alpha: 0, d: L1}
   - {j: 3, alpha: 0, d: L2}
 E: {d: L3}
+igm:
+  task: [Px, Py, sx, sy]   # position in the plane and rotation about z

@@ -10,3 +10,5 @@ frames:
   - {j: 2, sigma: 0, alpha: 0, d: D2, theta: q2, r: 0}
   - {j: 3, sigma: 1, alpha: 0, d: D3, theta: 0,  r: q3, limits: [0, 0.3]}
   - {j: 4, sigma: 0, alpha: 0, d: 0,  theta: q4, r: 0}
+igm:
+  task: [Px, Py, Pz, sx, sy]   # position and rotation about z (course remark 2)

@@ -204,6 +204,75 @@ def export_urdf(table_path, output):
 
 
 @main.command()
+@click.argument("sides", nargs=-1, metavar="[OLD] NEW")
+@click.option("--git", "rev", default=None, metavar="REV",
+              help="compare NEW at git revision REV with NEW (OLD omitted)")
+@click.option("--format", "fmt", type=click.Choice(["text", "markdown", "json"]),
+              default="text", show_default=True)
+@click.option("--samples", default=20, show_default=True,
+              help="random inputs per function for the numeric equality test")
+def diff(sides, rev, fmt, samples):
+    """What changed between two versions of a robot's models, function by function.
+
+    OLD and NEW are robot tables, generated folders, or REV:path for either at a git
+    revision (symgen diff HEAD~1:robots/rx90.yaml robots/rx90.yaml). Exit 0 when nothing
+    changed mathematically, 1 otherwise, 2 on bad input."""
+    from . import diff as diff_mod
+
+    if rev is not None and len(sides) == 1:
+        old, new = f"{rev}:{sides[0]}", sides[0]
+    elif rev is None and len(sides) == 2:
+        old, new = sides
+    else:
+        _fail(["give OLD and NEW, or --git REV and NEW"])
+    try:
+        rep = diff_mod.compare(old, new, samples=samples)
+    except diff_mod.DiffInputError as exc:
+        _fail([str(exc)])
+    except TableError as exc:
+        _fail(exc.problems)
+    if fmt == "json":
+        click.echo(diff_mod.as_json(rep))
+    else:
+        click.echo(diff_mod.as_text(rep, markdown=fmt == "markdown"), nl=False)
+    sys.exit(1 if rep.changed else 0)
+
+
+@main.command()
+@click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
+@click.option("--fixed", default=None, metavar="J,...",
+              help="joints given as inputs (redundant robots); overrides the table's igm.fixed")
+@click.option("--task", default=None, metavar="Px,Py,...",
+              help="pose elements the solution may use (n < 6); overrides igm.task")
+def igm(table_path, fixed, task):
+    """Solve TABLE's inverse geometric model by Paul's method and print the solution like
+    the course's eq. [18] (exit 1 when there is no closed form)."""
+    import dataclasses
+
+    from .describe import igm_report
+    from .table import TASK_ELEMENTS
+
+    (robot,) = _load_all([table_path])
+    over = dict(robot.igm)
+    try:
+        if fixed is not None:
+            over["fixed"] = tuple(int(v) for v in fixed.split(",") if v.strip())
+        if task is not None:
+            over["task"] = tuple(v.strip() for v in task.split(",") if v.strip())
+    except ValueError:
+        _fail([f"--fixed: expected joint numbers, got {fixed!r}"])
+    joints = {f.j for f in robot.joints}
+    bad = [f"--fixed: frame {v} is not a joint" for v in over.get("fixed", ()) if v not in joints]
+    bad += [f"--task: unknown pose element {v!r}" for v in over.get("task", ())
+            if v not in TASK_ELEMENTS]
+    if bad:
+        _fail(bad)
+    built = codegen.build_igm(dataclasses.replace(robot, igm=over))
+    click.echo(igm_report(robot, built), nl=False)
+    sys.exit(0 if built.program is not None else 1)
+
+
+@main.command()
 @click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
 def show(table_path):
     """Print the parsed TABLE like the course's table 1."""

@@ -49,18 +49,64 @@ class BuiltModel:
 
 
 def resolve(models) -> tuple[str, ...]:
-    """The requested models plus what they need, in registry order."""
+    """The requested models plus what they need (transitively), in registry order."""
     wanted = set(models)
-    for m in models:
-        wanted |= set(REQUIRES.get(m, ()))
+    while True:
+        more = set().union(*(set(REQUIRES.get(m, ())) for m in wanted)) - wanted
+        if not more:
+            break
+        wanted |= more
     return tuple(m for m in MODELS if m in wanted)
 
 
-def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None) -> list[BuiltModel]:
+@dataclass
+class BuiltIgm:
+    """Paul's closed-form solution, or why there is none (the iterative solver is used)."""
+
+    program: object | None  # symgen.models.inverse_geometry.IgmProgram
+    stalled: str | None
+    seconds: float
+
+
+class BuiltSet(list):
+    """The built programs, in registry order, and the inverse geometric model."""
+
+    igm: BuiltIgm | None = None
+
+
+def build_igm(robot: Robot) -> BuiltIgm:
+    from .models import inverse_geometry, paul
+
+    t0 = time.perf_counter()
+    chain = robot.chain(robot.frames[-1].j)
+    positions = [f for f in (robot.frame(j) for j in chain) if f.is_joint]
+    fixed = [k for k, f in enumerate(positions) if f.j in robot.igm.get("fixed", ())]
+    free = len(positions) - len(fixed)
+    try:
+        if free > 6:
+            raise paul.Stalled(f"{free} joints for a 6-dimensional pose: fix {free - 6} of "
+                               f"them in the table (igm: {{fixed: [...]}})")
+        sol = paul.solve(robot, fixed, robot.igm.get("task"))
+        prog, why = inverse_geometry.igm(robot, sol), None
+    except paul.Stalled as e:
+        prog, why = None, str(e)
+    return BuiltIgm(prog, why, time.perf_counter() - t0)
+
+
+def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None) -> BuiltSet:
     keys = resolve(models)
-    built = []
+    built = BuiltSet()
     for key in keys:
         t0 = time.perf_counter()
+        if key == "igm":
+            built.igm = build_igm(robot)
+            if built.igm.program is None:
+                from .models.inverse_geometry import pose_program
+
+                built.append(BuiltModel(pose_program(robot), OpCount(), 0.0))
+            if progress:
+                progress(key, time.perf_counter() - t0)
+            continue
         for alternatives in MODELS[key](robot):
             best = None
             if len(alternatives) > 2:
@@ -112,6 +158,36 @@ def _ikm_context(robot: Robot, built: list[BuiltModel]) -> dict | None:
     )
 
 
+def _igm_context(robot: Robot, igm: BuiltIgm | None, lang: str) -> dict | None:
+    """The closed-form solver as printed code, or what the iterative one needs."""
+    if igm is None:
+        return None
+    n = robot.dof
+    geom = bool(robot.parameters)
+    ctx = dict(n=n, k=min(n, 6), geom=geom, stalled=igm.stalled, frame=robot.frames[-1].j,
+               frames=robot.n_frames, geom_arg=", geom" if geom else "")
+    if igm.program is None:
+        ctx["max_solutions"] = 1
+        return ctx
+    prog = igm.program
+    f = (c_printer.print_igm(prog, robot.name) if lang == "c" else py_printer.print_igm(prog))
+    ctx.update(function=f, max_solutions=prog.max_solutions,
+               order=_branch_order(prog), steps=[
+                   dict(joint=f"q{st.joint.label}", kind=st.solution.kind, source=st.source,
+                        text=st.solution.text) for st in prog.solution.steps])
+    return ctx
+
+
+def _branch_order(prog) -> str:
+    """Solution s in binary, most significant bit first, is the list of branch choices."""
+    signs = [f"eps of q{b.comment.split(':')[0][1:]}" for b in prog.blocks if b.branches > 1]
+    if not signs:
+        return "a single solution"
+    return ("solution s = " + " ".join(f"b{k}" for k in range(len(signs))) + " in binary, "
+            "bit = 0 for eps = +1, 1 for eps = -1: " + ", ".join(
+                f"b{k}: {name}" for k, name in enumerate(signs)))
+
+
 def _base_context(robot: Robot, built: list[BuiltModel]) -> dict | None:
     """Names and grouping relations of the base parameters, for the headers."""
     if not any(i.name == "base" for b in built for i in b.program.inputs) and \
@@ -157,7 +233,7 @@ def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
            scalar: str = "double", models=DEFAULT_MODELS) -> dict[str, str]:
     """File name (relative to the robot's output folder) -> text."""
     env = _env()
-    ikm = _ikm_context(robot, built) if "ikm" in models else None
+    ikm = _ikm_context(robot, built) if "ikm" in resolve(models) else None
     ctc = _ctc_context(robot, built, scalar) if "ctc" in models else None
     source = Path(robot.path).name if robot.path else "<string>"
     common = dict(
@@ -172,16 +248,19 @@ def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
         base=_base_context(robot, built),
         ctc=ctc,
     )
+    igm = getattr(built, "igm", None)
     files: dict[str, str] = {}
     if "c" in languages:
         functions = [c_printer.print_function(b.program, robot.name, scalar) for b in built]
-        c_ikm = ikm if scalar == "double" else None  # the solver is written in double
+        c_ikm = ikm if scalar == "double" else None  # the solvers are written in double
+        c_igm = _igm_context(robot, igm, "c") if scalar == "double" else None
         files[f"{robot.name}.h"] = env.get_template("c/header.h.j2").render(
-            functions=functions, ikm=c_ikm, **common)
+            functions=functions, ikm=c_ikm, igm=c_igm, **common)
         files[f"{robot.name}.c"] = env.get_template("c/source.c.j2").render(
-            functions=functions, ikm=c_ikm, **common)
+            functions=functions, ikm=c_ikm, igm=c_igm, **common)
     if "python" in languages:
         functions = [py_printer.print_function(b.program) for b in built]
         files[f"{robot.name}.py"] = env.get_template("python/module.py.j2").render(
-            functions=functions, math_functions=py_printer.MATH_FUNCTIONS, ikm=ikm, **common)
+            functions=functions, math_functions=py_printer.MATH_FUNCTIONS, ikm=ikm,
+            igm=_igm_context(robot, igm, "python"), **common)
     return files

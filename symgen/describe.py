@@ -51,3 +51,57 @@ def summary(robot: Robot) -> str:
         if m is not None:
             out.append(f"{key} = {m.tolist()}")
     return "\n".join(out)
+
+
+def igm_report(robot, built) -> str:
+    """The inverse geometric model as the course writes eq. [18]: per joint, the equation
+    type, the equations it comes from and the solution; then the named elements used."""
+    import sympy as sp
+
+    lines = [f"Inverse geometric model of {robot.title or robot.name} "
+             f"(Paul's method, course section 1.2.3)"]
+    if built.program is None:
+        lines += [f"No closed form: {built.stalled}.",
+                  "The generated igm is iterative (Levenberg-Marquardt on the generated "
+                  "Jacobian, from q_current)."]
+        return "\n".join(lines) + "\n"
+    sol = built.program.solution
+    lines.append(f"U0 = the pose of frame {robot.frames[-1].j} "
+                 + ("(T with Z and E removed)" if robot.Z is not None or robot.E is not None
+                    else "(T)")
+                 + f"; {sol.n_solutions} branches; solved in {built.seconds:.2f} s.")
+    if sol.fixed:
+        lines.append("Fixed (inputs, from q_current): "
+                     + ", ".join(f"q{j.label}" for j in sol.fixed))
+    if sol.task:
+        lines.append("Task elements used: " + ", ".join(sol.task))
+    lhs = dict(sol.lhs)
+    used: list[sp.Symbol] = []
+
+    def need(e):
+        for s in sorted(e.free_symbols, key=lambda s: s.name):
+            if s in lhs and s not in used:
+                need(lhs[s])
+                used.append(s)
+
+    for st in sol.steps:
+        s = st.solution
+        lines.append("")
+        lines.append(f"q{st.joint.label}: {s.kind} ({s.branches} "
+                     f"solution{'s' if s.branches > 1 else ''}), from {st.source}")
+        lines += [f"    {t}" for t in s.text]
+        for _, e in s.pre:
+            need(e)
+        for e in (s.y, s.x, s.value):
+            if e is not None:
+                need(e)
+    if used:
+        lines += ["", "with the elements of jT0 U0 (eq. [17]):"]
+        lines += [f"    {s} = {sp.sstr(lhs[s])}" for s in sorted(used, key=_natural)]
+    return "\n".join(lines) + "\n"
+
+
+def _natural(s):
+    import re
+
+    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", s.name)]

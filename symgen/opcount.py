@@ -52,6 +52,9 @@ def _pow_ops(exp: sp.Expr) -> OpCount:
 def count_expr(e: sp.Expr) -> OpCount:
     if e.is_Atom:
         return ZERO
+    if isinstance(e, sp.Piecewise):
+        # the regular path: the last, unconditional piece (the others are fallbacks)
+        return count_expr(e.args[-1].expr)
     if e.is_Add:
         total = OpCount(add=len(e.args) - 1)
         for a in e.args:
@@ -90,4 +93,12 @@ def count_program(prog: Program) -> OpCount:
     for o in prog.outputs:
         for e in o.exprs:
             total = total + count_expr(e)
+    return total
+
+
+def count_assignments(items) -> OpCount:
+    """Cost of a list of (symbol, expression) assignments, each evaluated once."""
+    total = ZERO
+    for _, e in items:
+        total = total + count_expr(e)
     return total

@@ -69,6 +69,8 @@ class Robot:
     path: str = ""
     # extra kinematic functions: {"projections": (i, ...), "frames": (k, ...)}
     kinematics: dict = field(default_factory=dict)
+    # inverse geometric model: {"fixed": (frame j, ...), "task": ("Px", ...)}
+    igm: dict = field(default_factory=dict)
 
     @property
     def n_frames(self) -> int:

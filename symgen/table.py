@@ -18,8 +18,10 @@ from .robot import GEOMETRIC_KEYS, INERTIAL_KEYS, Frame, Robot, symbol
 from .yamlnodes import DuplicateKeyError, Located, YamlSyntaxError, load_located
 
 TOP_KEYS = ("name", "title", "source", "constants", "parameters", "gravity", "frames", "Z", "E",
-            "kinematics")
+            "kinematics", "igm")
 KINEMATICS_KEYS = ("projections", "frames")
+IGM_KEYS = ("fixed", "task")
+TASK_ELEMENTS = ("sx", "sy", "sz", "nx", "ny", "nz", "ax", "ay", "az", "Px", "Py", "Pz")
 FRAME_KEYS = ("j", "label", "ant", "sigma", "mu", *GEOMETRIC_KEYS, "inertia", "limits", "kv", "ka")
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -260,11 +262,13 @@ def _build(ck: _Checker, root: Located) -> Robot | None:
             mats[key] = _placement(ck, top[key], key, value)
 
     kin = _kinematics(ck, top.get("kinematics"), len(frames)) if "kinematics" in top else {}
+    igm = _igm(ck, top["igm"], frames) if "igm" in top else {}
 
     if ck.problems or name is None:
         return None
     return Robot(
         kinematics=kin,
+        igm=igm,
         name=name,
         frames=tuple(frames),
         constants=nonzero_constants,
@@ -444,6 +448,45 @@ def _kinematics(ck: _Checker, node: Located, nframes: int) -> dict:
                          f"frame {v} does not exist (frames {lo}..{nframes})")
             elif v in vals:
                 ck.error(item, f"kinematics.{key}[{k}]", f"frame {v} is listed twice")
+            else:
+                vals.append(v)
+        out[key] = tuple(vals)
+    return out
+
+
+def _igm(ck: _Checker, node: Located, frames) -> dict:
+    """``igm: {fixed: [j, ...], task: [Px, Py, ...]}``: joints given as inputs to the inverse
+    geometric model (redundant robots) and the elements of the pose it may use (n < 6)."""
+    imap = ck.mapping(node, "igm", IGM_KEYS)
+    out: dict[str, tuple] = {}
+    if not imap:
+        return out
+    joints = {f.j for f in frames if f.is_joint}
+    for key in IGM_KEYS:
+        if key not in imap:
+            continue
+        lnode = imap[key]
+        if not lnode.is_list():
+            ck.error(lnode, f"igm.{key}", "expected a list")
+            continue
+        vals = []
+        for k, item in enumerate(lnode.value):
+            fld = f"igm.{key}[{k}]"
+            if key == "fixed":
+                v = ck.integer(item, fld)
+                if v is None:
+                    continue
+                if v not in joints:
+                    ck.error(item, fld, f"frame {v} is not a joint")
+                    continue
+            else:
+                v = item.value
+                if v not in TASK_ELEMENTS:
+                    ck.error(item, fld, f"unknown pose element {v!r} (expected one of "
+                             f"{', '.join(TASK_ELEMENTS)})")
+                    continue
+            if v in vals:
+                ck.error(item, fld, f"{v} is listed twice")
             else:
                 vals.append(v)
         out[key] = tuple(vals)

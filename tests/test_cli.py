@@ -95,3 +95,33 @@ def test_duplicate_robot_names_are_bad_input(tmp_path):
     res = CliRunner().invoke(main, ["build", RX90, RX90, "-o", str(tmp_path)])
     assert res.exit_code == 2 and "also used by" in res.output
     assert not (tmp_path / "rx90").exists()
+
+
+def test_igm_prints_the_solution_like_eq_18():
+    res = run("igm", RX90)
+    assert res.exit_code == 0
+    out = res.output
+    assert "8 branches" in out
+    assert "q1: type 2 (2 solutions), from 1T0 U0 = 1T6, element (2,4)" in out
+    assert "X2 = -2*D3*Pz" in out and "Y2 = -2*D3*U1_14" in out
+    assert "U1_14 = C1*Px + Py*S1" in out  # B1 of eq. [18.2]
+    assert "q6 = atan2(-U5_12, U5_11)" in out
+
+
+def test_igm_without_closed_form_is_exit_1_and_says_why():
+    res = run("igm", str(ROOT / "robots" / "panda.yaml"))
+    assert res.exit_code == 1
+    assert "No closed form: Paul's method stalled: fixed q7; solved q4" in res.output
+    assert "iterative" in res.output
+
+
+def test_igm_options_override_the_table():
+    lwr = str(ROOT / "robots" / "lwr4.yaml")
+    res = run("igm", lwr, "--fixed", "1")
+    assert res.exit_code == 0 and "Fixed (inputs, from q_current): q1" in res.output
+    res = run("igm", lwr, "--fixed", "4")  # the elbow fixes |P|: no closed form
+    assert res.exit_code == 1 and "fixed q4" in res.output
+    bad = run("igm", lwr, "--fixed", "9")
+    assert bad.exit_code == 2 and "--fixed: frame 9 is not a joint" in bad.output
+    bad = run("igm", lwr, "--task", "Px,Qz")
+    assert bad.exit_code == 2 and "unknown pose element 'Qz'" in bad.output

@@ -3949,6 +3949,146 @@ int lwr4_ikm(const double q[7], const double xdot[6], const double z[7], double 
     return status;
 }
 
+/* Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 8 branches. Redundant joints fixed at q_current: q3. Cost: 145 mul, 56 add, 5 div, 17 fn. */
+int lwr4_igm(const double T[16], const double q_current[7], double q[56], int valid[8])
+{
+    int count = 0, s = 0;
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    /* the wanted pose U0 from T */
+    const double q3 = q_current[2];
+    const double S3 = sin(q3);
+    const double C3 = cos(q3);
+    const double sx = T[0];
+    const double nx = T[1];
+    const double ax = T[2];
+    const double Px = T[3];
+    const double sy = T[4];
+    const double ny = T[5];
+    const double ay = T[6];
+    const double Py = T[7];
+    const double sz = T[8];
+    const double nz = T[9];
+    const double az = T[10];
+    const double Pz = T[11];
+    const double X4 = 0;
+    const double Y4 = -2*RL3*RL5;
+    const double Z4 = -Px*Px - Py*Py - Pz*Pz + RL3*RL3 + RL5*RL5;
+    const double D4 = X4*X4 + Y4*Y4 - Z4*Z4;
+    const double X1 = -Px;
+    const double Y1 = Py;
+    /* q4: type 2, from U0 = 0T7, squared norm of the position */
+    for (int beps4 = 0; beps4 < 2; ++beps4) {
+        const double eps4 = beps4 ? -1.0 : 1.0;
+        const double RD4 = eps4*sqrt(fmax(0, D4));
+        const double NS4 = RD4*Y4 + X4*Z4;
+        const double NC4 = -RD4*X4 + Y4*Z4;
+        const double q4 = (fabs(NC4) <= 9.73e-11 && fabs(NS4) <= 9.73e-11 ? q_current[3] : atan2(NS4, NC4));
+        const double IR4 = (fabs(NC4) <= 9.73e-11 && fabs(NS4) <= 9.73e-11 ? 0 : 1.0/sqrt(NC4*NC4 + NS4*NS4));
+        const double S4 = (fabs(NC4) <= 9.73e-11 && fabs(NS4) <= 9.73e-11 ? sin(q4) : IR4*NS4);
+        const double C4 = (fabs(NC4) <= 9.73e-11 && fabs(NS4) <= 9.73e-11 ? cos(q4) : IR4*NC4);
+        const double Z1 = RL5*S3*S4;
+        const double D1 = X1*X1 + Y1*Y1 - Z1*Z1;
+        const int ok4 = D4 >= -1e-10;
+        const int sg4 = fabs(NC4) <= 9.73e-11 && fabs(NS4) <= 9.73e-11;
+        /* q1: type 2, from 1T0 U0 = 1T7, element (2,4) */
+        for (int beps1 = 0; beps1 < 2; ++beps1) {
+            const double eps1 = beps1 ? -1.0 : 1.0;
+            const double RD1 = eps1*sqrt(fmax(0, D1));
+            const double NS1 = RD1*Y1 + X1*Z1;
+            const double NC1 = -RD1*X1 + Y1*Z1;
+            const double q1 = (fabs(NC1) <= 1.38e-10 && fabs(NS1) <= 1.38e-10 ? q_current[0] : atan2(NS1, NC1));
+            const double IR1 = (fabs(NC1) <= 1.38e-10 && fabs(NS1) <= 1.38e-10 ? 0 : 1.0/sqrt(NC1*NC1 + NS1*NS1));
+            const double S1 = (fabs(NC1) <= 1.38e-10 && fabs(NS1) <= 1.38e-10 ? sin(q1) : IR1*NS1);
+            const double C1 = (fabs(NC1) <= 1.38e-10 && fabs(NS1) <= 1.38e-10 ? cos(q1) : IR1*NC1);
+            const double U1_11 = C1*sx + S1*sy;
+            const double U1_12 = C1*nx + S1*ny;
+            const double U1_13 = C1*ax + S1*ay;
+            const double U1_14 = C1*Px + Py*S1;
+            const double U1_21 = C1*sy - S1*sx;
+            const double U1_22 = C1*ny - S1*nx;
+            const double U1_23 = C1*ay - S1*ax;
+            const double U1_24 = C1*Py - Px*S1;
+            const double DET2 = -Pz*Pz*S3*S4 - S3*S4*U1_14*U1_14;
+            const int ok1 = ok4 && D1 >= -1e-10;
+            const int sg1 = sg4 || (fabs(NC1) <= 1.38e-10 && fabs(NS1) <= 1.38e-10);
+            /* q2: type 3, from 4T0 U0 = 4T7, element (1,4) and 4T0 U0 = 4T7, element (3,4) */
+            const double NS2 = DET2*(C3*C3*C4*U1_14*U1_24 - C3*Pz*S4*U1_24 + C4*S3*S3*U1_14*U1_24 + RL3*S3*S4*U1_14);
+            const double NC2 = DET2*(-C3*C3*C4*Pz*U1_24 - C3*S4*U1_14*U1_24 - C4*Pz*S3*S3*U1_24 - Pz*RL3*S3*S4);
+            const double q2 = (fabs(NC2) <= 2.8e-12 && fabs(NS2) <= 2.8e-12 ? q_current[1] : atan2(NS2, NC2));
+            const double IR2 = (fabs(NC2) <= 2.8e-12 && fabs(NS2) <= 2.8e-12 ? 0 : 1.0/sqrt(NC2*NC2 + NS2*NS2));
+            const double S2 = (fabs(NC2) <= 2.8e-12 && fabs(NS2) <= 2.8e-12 ? sin(q2) : IR2*NS2);
+            const double C2 = (fabs(NC2) <= 2.8e-12 && fabs(NS2) <= 2.8e-12 ? cos(q2) : IR2*NC2);
+            const double U2_11 = C2*U1_11 + S2*sz;
+            const double U2_12 = C2*U1_12 + S2*nz;
+            const double U2_13 = C2*U1_13 + S2*az;
+            const double U2_21 = C2*sz - S2*U1_11;
+            const double U2_22 = C2*nz - S2*U1_12;
+            const double U2_23 = C2*az - S2*U1_13;
+            const double U3_11 = C3*U2_11 + S3*U1_21;
+            const double U3_12 = C3*U2_12 + S3*U1_22;
+            const double U3_13 = C3*U2_13 + S3*U1_23;
+            const double U3_21 = C3*U1_21 - S3*U2_11;
+            const double U3_22 = C3*U1_22 - S3*U2_12;
+            const double U3_23 = C3*U1_23 - S3*U2_13;
+            const double U4_11 = C4*U3_11 - S4*U2_21;
+            const double U4_12 = C4*U3_12 - S4*U2_22;
+            const double U4_13 = C4*U3_13 - S4*U2_23;
+            const double U4_21 = -C4*U2_21 - S4*U3_11;
+            const double U4_22 = -C4*U2_22 - S4*U3_12;
+            const double U4_23 = -C4*U2_23 - S4*U3_13;
+            const double X5 = -U4_13;
+            const double Y5 = U3_23;
+            const double A5 = atan2(-Y5, X5);
+            const double IR5 = (fabs(X5) <= 5.43e-10 && fabs(Y5) <= 5.43e-10 ? 0 : 1.0/sqrt(X5*X5 + Y5*Y5));
+            const int ok2 = ok1;
+            const int sg2 = sg1 || (fabs(NC2) <= 2.8e-12 && fabs(NS2) <= 2.8e-12);
+            /* q5: type 2, from 5T0 U0 = 5T7, element (2,3) */
+            for (int beps5 = 0; beps5 < 2; ++beps5) {
+                const double eps5 = beps5 ? -1.0 : 1.0;
+                const double NS5 = -Y5*eps5;
+                const double NC5 = X5*eps5;
+                const double q5 = (fabs(X5) <= 5.43e-10 && fabs(Y5) <= 5.43e-10 ? q_current[4] : (eps5 > 0 ? A5 : (A5 > 0 ? A5 - 3.141592653589793 : A5 + 3.141592653589793)));
+                const double S5 = (fabs(X5) <= 5.43e-10 && fabs(Y5) <= 5.43e-10 ? sin(q5) : IR5*NS5);
+                const double C5 = (fabs(X5) <= 5.43e-10 && fabs(Y5) <= 5.43e-10 ? cos(q5) : IR5*NC5);
+                const double U5_11 = C5*U4_11 + S5*U3_21;
+                const double U5_12 = C5*U4_12 + S5*U3_22;
+                const double U5_13 = C5*U4_13 + S5*U3_23;
+                const int ok5 = ok2;
+                const int sg5 = sg2 || (fabs(X5) <= 5.43e-10 && fabs(Y5) <= 5.43e-10);
+                /* q6: type 3, from 5T0 U0 = 5T7, element (1,3) and 5T0 U0 = 5T7, element (3,3) */
+                const double NS6 = -U5_13;
+                const double NC6 = -U4_23;
+                const double q6 = (fabs(NC6) <= 1e-09 && fabs(NS6) <= 1e-09 ? q_current[5] : atan2(NS6, NC6));
+                const double IR6 = (fabs(NC6) <= 1e-09 && fabs(NS6) <= 1e-09 ? 0 : 1.0/sqrt(NC6*NC6 + NS6*NS6));
+                const double S6 = (fabs(NC6) <= 1e-09 && fabs(NS6) <= 1e-09 ? sin(q6) : IR6*NS6);
+                const double C6 = (fabs(NC6) <= 1e-09 && fabs(NS6) <= 1e-09 ? cos(q6) : IR6*NC6);
+                const double U6_11 = C6*U5_11 - S6*U4_21;
+                const double U6_12 = C6*U5_12 - S6*U4_22;
+                const int ok6 = ok5;
+                const int sg6 = sg5 || (fabs(NC6) <= 1e-09 && fabs(NS6) <= 1e-09);
+                /* q7: type 3, from 6T0 U0 = 6T7, element (1,1) and 6T0 U0 = 6T7, element (1,2) */
+                const double NS7 = -U6_12;
+                const double NC7 = U6_11;
+                const double q7 = (fabs(NC7) <= 1e-09 && fabs(NS7) <= 1e-09 ? q_current[6] : atan2(NS7, NC7));
+                const int ok7 = ok6;
+                const int sg7 = sg6 || (fabs(NC7) <= 1e-09 && fabs(NS7) <= 1e-09);
+                q[7*s + 0] = ok7 ? q1 : 0.0;
+                q[7*s + 1] = ok7 ? q2 : 0.0;
+                q[7*s + 2] = ok7 ? q3 : 0.0;
+                q[7*s + 3] = ok7 ? q4 : 0.0;
+                q[7*s + 4] = ok7 ? q5 : 0.0;
+                q[7*s + 5] = ok7 ? q6 : 0.0;
+                q[7*s + 6] = ok7 ? q7 : 0.0;
+                valid[s] = ok7 ? (sg7 ? 2 : 1) : 0;
+                count += ok7;
+                ++s;
+            }
+        }
+    }
+    return count;
+}
+
 /* Computed-torque control step (eqs. [159]-[161]): the IDM with qdd = w(t). */
 void lwr4_ctc_step(const double q[7], const double qd[7], const double q_des[7], const double qd_des[7], const double qdd_des[7], const double kp[7], const double kd[7], const double base[62], const double grav[1], double tau[7])
 {

@@ -350,6 +350,32 @@ void lwr4_ctc_step(const double q[7], const double qd[7], const double q_des[7],
  */
 int lwr4_ikm(const double q[7], const double xdot[6], const double z[7], double qdot[7], double info[2]);
 
+#define LWR4_IGM_MAX_SOLUTIONS 8
+
+/**
+ * lwr4_igm: Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 8 branches. Redundant joints fixed at q_current: q3.
+ *
+ * in  T[16]: wanted pose, row-major 4x4 (as the DGM returns it)
+ * in  q_current[7]: current joints: used where atan2 is undetermined (singular), and for the joints fixed as inputs
+ * out q[56]: solution s in q[7*s .. 7*s+6]
+ * out valid[8]: 0: no solution on this branch (q zeroed), 1: solution, 2: solution at a singularity (some joint from q_current)
+ *
+ * Solutions in a fixed order: solution s = b0 b1 b2 in binary, bit = 0 for eps = +1, 1 for eps = -1: b0: eps of q4, b1: eps of q1, b2: eps of q5.
+ * Joint limits from the table (wrapping revolute joints by 2 pi into them) mark the
+ * solutions outside them invalid; a negative radicand (pose out of reach) too. No NaN.
+ * Solution, as in the course's eq. [18] (symgen igm prints it in full):
+ *   q4: type 2, from U0 = 0T7, squared norm of the position
+ *   q1: type 2, from 1T0 U0 = 1T7, element (2,4)
+ *   q2: type 3, from 4T0 U0 = 4T7, element (1,4) and 4T0 U0 = 4T7, element (3,4)
+ *   q5: type 2, from 5T0 U0 = 5T7, element (2,3)
+ *   q6: type 3, from 5T0 U0 = 5T7, element (1,3) and 5T0 U0 = 5T7, element (3,3)
+ *   q7: type 3, from 6T0 U0 = 6T7, element (1,1) and 6T0 U0 = 6T7, element (1,2)
+ *
+ * Cost: 145 mul, 56 add, 5 div, 17 fn (code as written: each branch's part runs once per branch).
+ * Returns the number of valid solutions.
+ */
+int lwr4_igm(const double T[16], const double q_current[7], double q[56], int valid[8]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -3265,6 +3265,153 @@ def ikm(q, xdot, z, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
     return J.T @ y + z, status, info
 
 
+IGM_MAX_SOLUTIONS = 8
+
+
+def igm_all(T, q_current=None):
+    """Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 8 branches. Redundant joints fixed at q_current: q3.
+
+    Returns (q, valid): q of shape (8, 7), one row per branch in
+    a fixed order (solution s = b0 b1 b2 in binary, bit = 0 for eps = +1, 1 for eps = -1: b0: eps of q4, b1: eps of q1, b2: eps of q5); valid[s] is 0 (no solution: q zero), 1, or 2 (solution at
+    a singularity, a joint taken from q_current). Joint limits from the table filter.
+
+    Cost: 145 mul, 56 add, 5 div, 17 fn.
+    """
+    T = [float(v) for v in np.ravel(T)]
+    q_current = [0.0] * 7 if q_current is None else [float(v) for v in q_current]
+    out, valid = [], []
+    RL3 = 0.4
+    RL5 = 0.39
+    # the wanted pose U0 from T
+    q3 = q_current[2]
+    S3 = sin(q3)
+    C3 = cos(q3)
+    sx = T[0]
+    nx = T[1]
+    ax = T[2]
+    Px = T[3]
+    sy = T[4]
+    ny = T[5]
+    ay = T[6]
+    Py = T[7]
+    sz = T[8]
+    nz = T[9]
+    az = T[10]
+    Pz = T[11]
+    X4 = 0
+    Y4 = -2*RL3*RL5
+    Z4 = -Px*Px - Py*Py - Pz*Pz + RL3*RL3 + RL5*RL5
+    D4 = X4*X4 + Y4*Y4 - Z4*Z4
+    X1 = -Px
+    Y1 = Py
+    # q4: type 2, from U0 = 0T7, squared norm of the position
+    for eps4 in (1.0, -1.0):
+        RD4 = eps4*sqrt(max(0, D4))
+        NS4 = RD4*Y4 + X4*Z4
+        NC4 = -RD4*X4 + Y4*Z4
+        q4 = ((q_current[3]) if (abs(NC4) <= 9.73e-11) and (abs(NS4) <= 9.73e-11) else (atan2(NS4, NC4)))
+        IR4 = ((0) if (abs(NC4) <= 9.73e-11) and (abs(NS4) <= 9.73e-11) else (1.0/sqrt(NC4*NC4 + NS4*NS4)))
+        S4 = ((sin(q4)) if (abs(NC4) <= 9.73e-11) and (abs(NS4) <= 9.73e-11) else (IR4*NS4))
+        C4 = ((cos(q4)) if (abs(NC4) <= 9.73e-11) and (abs(NS4) <= 9.73e-11) else (IR4*NC4))
+        Z1 = RL5*S3*S4
+        D1 = X1*X1 + Y1*Y1 - Z1*Z1
+        ok4 = (D4 >= -1e-10)
+        sg4 = (abs(NC4) <= 9.73e-11) and (abs(NS4) <= 9.73e-11)
+        # q1: type 2, from 1T0 U0 = 1T7, element (2,4)
+        for eps1 in (1.0, -1.0):
+            RD1 = eps1*sqrt(max(0, D1))
+            NS1 = RD1*Y1 + X1*Z1
+            NC1 = -RD1*X1 + Y1*Z1
+            q1 = ((q_current[0]) if (abs(NC1) <= 1.38e-10) and (abs(NS1) <= 1.38e-10) else (atan2(NS1, NC1)))
+            IR1 = ((0) if (abs(NC1) <= 1.38e-10) and (abs(NS1) <= 1.38e-10) else (1.0/sqrt(NC1*NC1 + NS1*NS1)))
+            S1 = ((sin(q1)) if (abs(NC1) <= 1.38e-10) and (abs(NS1) <= 1.38e-10) else (IR1*NS1))
+            C1 = ((cos(q1)) if (abs(NC1) <= 1.38e-10) and (abs(NS1) <= 1.38e-10) else (IR1*NC1))
+            U1_11 = C1*sx + S1*sy
+            U1_12 = C1*nx + S1*ny
+            U1_13 = C1*ax + S1*ay
+            U1_14 = C1*Px + Py*S1
+            U1_21 = C1*sy - S1*sx
+            U1_22 = C1*ny - S1*nx
+            U1_23 = C1*ay - S1*ax
+            U1_24 = C1*Py - Px*S1
+            DET2 = -Pz*Pz*S3*S4 - S3*S4*U1_14*U1_14
+            ok1 = ok4 and (D1 >= -1e-10)
+            sg1 = sg4 or (abs(NC1) <= 1.38e-10) and (abs(NS1) <= 1.38e-10)
+            # q2: type 3, from 4T0 U0 = 4T7, element (1,4) and 4T0 U0 = 4T7, element (3,4)
+            NS2 = DET2*(C3*C3*C4*U1_14*U1_24 - C3*Pz*S4*U1_24 + C4*S3*S3*U1_14*U1_24 + RL3*S3*S4*U1_14)
+            NC2 = DET2*(-C3*C3*C4*Pz*U1_24 - C3*S4*U1_14*U1_24 - C4*Pz*S3*S3*U1_24 - Pz*RL3*S3*S4)
+            q2 = ((q_current[1]) if (abs(NC2) <= 2.8e-12) and (abs(NS2) <= 2.8e-12) else (atan2(NS2, NC2)))
+            IR2 = ((0) if (abs(NC2) <= 2.8e-12) and (abs(NS2) <= 2.8e-12) else (1.0/sqrt(NC2*NC2 + NS2*NS2)))
+            S2 = ((sin(q2)) if (abs(NC2) <= 2.8e-12) and (abs(NS2) <= 2.8e-12) else (IR2*NS2))
+            C2 = ((cos(q2)) if (abs(NC2) <= 2.8e-12) and (abs(NS2) <= 2.8e-12) else (IR2*NC2))
+            U2_11 = C2*U1_11 + S2*sz
+            U2_12 = C2*U1_12 + S2*nz
+            U2_13 = C2*U1_13 + S2*az
+            U2_21 = C2*sz - S2*U1_11
+            U2_22 = C2*nz - S2*U1_12
+            U2_23 = C2*az - S2*U1_13
+            U3_11 = C3*U2_11 + S3*U1_21
+            U3_12 = C3*U2_12 + S3*U1_22
+            U3_13 = C3*U2_13 + S3*U1_23
+            U3_21 = C3*U1_21 - S3*U2_11
+            U3_22 = C3*U1_22 - S3*U2_12
+            U3_23 = C3*U1_23 - S3*U2_13
+            U4_11 = C4*U3_11 - S4*U2_21
+            U4_12 = C4*U3_12 - S4*U2_22
+            U4_13 = C4*U3_13 - S4*U2_23
+            U4_21 = -C4*U2_21 - S4*U3_11
+            U4_22 = -C4*U2_22 - S4*U3_12
+            U4_23 = -C4*U2_23 - S4*U3_13
+            X5 = -U4_13
+            Y5 = U3_23
+            A5 = atan2(-Y5, X5)
+            IR5 = ((0) if (abs(X5) <= 5.43e-10) and (abs(Y5) <= 5.43e-10) else (1.0/sqrt(X5*X5 + Y5*Y5)))
+            ok2 = ok1
+            sg2 = sg1 or (abs(NC2) <= 2.8e-12) and (abs(NS2) <= 2.8e-12)
+            # q5: type 2, from 5T0 U0 = 5T7, element (2,3)
+            for eps5 in (1.0, -1.0):
+                NS5 = -Y5*eps5
+                NC5 = X5*eps5
+                q5 = ((q_current[4]) if (abs(X5) <= 5.43e-10) and (abs(Y5) <= 5.43e-10) else (A5) if (eps5 > 0) else (A5 - 3.141592653589793) if (A5 > 0) else (A5 + 3.141592653589793))
+                S5 = ((sin(q5)) if (abs(X5) <= 5.43e-10) and (abs(Y5) <= 5.43e-10) else (IR5*NS5))
+                C5 = ((cos(q5)) if (abs(X5) <= 5.43e-10) and (abs(Y5) <= 5.43e-10) else (IR5*NC5))
+                U5_11 = C5*U4_11 + S5*U3_21
+                U5_12 = C5*U4_12 + S5*U3_22
+                U5_13 = C5*U4_13 + S5*U3_23
+                ok5 = ok2
+                sg5 = sg2 or (abs(X5) <= 5.43e-10) and (abs(Y5) <= 5.43e-10)
+                # q6: type 3, from 5T0 U0 = 5T7, element (1,3) and 5T0 U0 = 5T7, element (3,3)
+                NS6 = -U5_13
+                NC6 = -U4_23
+                q6 = ((q_current[5]) if (abs(NC6) <= 1e-09) and (abs(NS6) <= 1e-09) else (atan2(NS6, NC6)))
+                IR6 = ((0) if (abs(NC6) <= 1e-09) and (abs(NS6) <= 1e-09) else (1.0/sqrt(NC6*NC6 + NS6*NS6)))
+                S6 = ((sin(q6)) if (abs(NC6) <= 1e-09) and (abs(NS6) <= 1e-09) else (IR6*NS6))
+                C6 = ((cos(q6)) if (abs(NC6) <= 1e-09) and (abs(NS6) <= 1e-09) else (IR6*NC6))
+                U6_11 = C6*U5_11 - S6*U4_21
+                U6_12 = C6*U5_12 - S6*U4_22
+                ok6 = ok5
+                sg6 = sg5 or (abs(NC6) <= 1e-09) and (abs(NS6) <= 1e-09)
+                # q7: type 3, from 6T0 U0 = 6T7, element (1,1) and 6T0 U0 = 6T7, element (1,2)
+                NS7 = -U6_12
+                NC7 = U6_11
+                q7 = ((q_current[6]) if (abs(NC7) <= 1e-09) and (abs(NS7) <= 1e-09) else (atan2(NS7, NC7)))
+                ok7 = ok6
+                sg7 = sg6 or (abs(NC7) <= 1e-09) and (abs(NS7) <= 1e-09)
+                if ok7:
+                    out.append([q1, q2, q3, q4, q5, q6, q7])
+                    valid.append(2 if sg7 else 1)
+                else:
+                    out.append([0.0] * 7)
+                    valid.append(0)
+    return np.array(out), np.array(valid)
+
+
+def igm(T, q_current=None):
+    """The valid solutions of igm_all, as an array of shape (k, 7)."""
+    q, valid = igm_all(T, q_current)
+    return q[valid > 0]
+
+
 def ctc_step(q, qd, q_des, qd_des, qdd_des, kp, kd, base, grav):
     """Computed-torque control (eqs. [159]-[161]) for one control period:
     tau = idm(q, qd, w), w = qdd_des + kd (qd_des - qd) + kp (q_des - q)."""

@@ -4161,6 +4161,27 @@ void panda_regressor(const double q[7], const double qd[7], const double qdd[7],
     Phi[349] = qd[6];
 }
 
+/* The pose 0Tn of the terminal frame wanted by the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns. Cost: 21 mul, 10 add, 0 div, 0 fn. */
+void panda_igm_pose(const double T[16], double U[16])
+{
+    U[0] = -0.7071067811865476*T[0] - 0.7071067811865475*T[1];
+    U[1] = 0.7071067811865475*T[0] - 0.7071067811865476*T[1];
+    U[2] = -1.0*T[2];
+    U[3] = 0.21040000000000003*T[2] - 1.0*T[3];
+    U[4] = -0.7071067811865476*T[4] - 0.7071067811865475*T[5];
+    U[5] = 0.7071067811865475*T[4] - 0.7071067811865476*T[5];
+    U[6] = -1.0*T[6];
+    U[7] = 0.21040000000000003*T[6] - 1.0*T[7];
+    U[8] = 0.7071067811865476*T[8] + 0.7071067811865475*T[9];
+    U[9] = -0.7071067811865475*T[8] + 0.7071067811865476*T[9];
+    U[10] = 1.0*T[10];
+    U[11] = -0.21040000000000003*T[10] + 1.0*T[11] - 0.333;
+    U[12] = 0;
+    U[13] = 0;
+    U[14] = 0;
+    U[15] = 1;
+}
+
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */
 static void panda_sym_eigenvalues(int k, double *a, double *eig)
 {
@@ -4279,6 +4300,55 @@ int panda_ikm(const double q[7], const double xdot[6], const double z[7], double
         qdot[m] = v;
     }
     return status;
+}
+
+/* Iterative IGM (no closed form found): Levenberg-Marquardt steps on the generated Jacobian,
+ * damping l^2 = 0.5 |e|^2 + 1e-12 (Sugihara), quadratic convergence near a regular solution. */
+int panda_igm(const double T[16], const double q_current[7], double q[7], int valid[1])
+{
+    double U[16], Tall[112], x[7], err[6], J[42];
+    double G[36], rhs[6], y[6];
+    panda_igm_pose(T, U);
+    for (int i = 0; i < 7; ++i) x[i] = q_current[i];
+    for (int it = 0; it < 200; ++it) {
+        panda_transforms(x, Tall);
+        const double *C = Tall + 96;
+        double e2 = 0.0, d2 = 0.0;
+        for (int r = 0; r < 3; ++r) {
+            const int a = (r + 1) % 3, b = (r + 2) % 3;
+            err[r] = U[4 * r + 3] - C[4 * r + 3];
+            /* orientation error 0.5 (s x sd + n x nd + a x ad), in frame 0 */
+            err[3 + r] = 0.0;
+            for (int c = 0; c < 3; ++c) {
+                err[3 + r] += 0.5 * (C[4 * a + c] * U[4 * b + c] - C[4 * b + c] * U[4 * a + c]);
+                d2 += (U[4 * r + c] - C[4 * r + c]) * (U[4 * r + c] - C[4 * r + c]);
+            }
+        }
+        for (int i = 0; i < 6; ++i) e2 += err[i] * err[i];
+        if (!isfinite(e2)) break;
+        if (e2 - err[3] * err[3] - err[4] * err[4] - err[5] * err[5] + d2 < 1e-24) {
+            for (int i = 0; i < 7; ++i) q[i] = x[i];
+            valid[0] = 1;
+            return 1;
+        }
+        const double lam2 = 0.5 * e2 + 1e-12;
+        panda_jacobian(x, J);
+        /* (J J^T + l^2 I) y = e, dq = J^T y */
+        for (int r = 0; r < 6; ++r) {
+            rhs[r] = err[r];
+            for (int c = 0; c < 6; ++c) {
+                double v = r == c ? lam2 : 0.0;
+                for (int m = 0; m < 7; ++m) v += J[r * 7 + m] * J[c * 7 + m];
+                G[r * 6 + c] = v;
+            }
+        }
+        if (panda_cholesky_solve(6, G, rhs, y)) break;
+        for (int m = 0; m < 7; ++m)
+            for (int r = 0; r < 6; ++r) x[m] += J[r * 7 + m] * y[r];
+    }
+    for (int i = 0; i < 7; ++i) q[i] = 0.0;
+    valid[0] = 0;
+    return 0;
 }
 
 /* Computed-torque control step (eqs. [159]-[161]): the IDM with qdd = w(t). */

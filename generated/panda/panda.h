@@ -287,6 +287,16 @@ int panda_ddm(const double q[7], const double qd[7], const double tau[7], double
 void panda_regressor(const double q[7], const double qd[7], const double qdd[7], double Phi[350]);
 
 /**
+ * panda_igm_pose: The pose 0Tn of the terminal frame wanted by the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns.
+ *
+ * in  T[16]: pose, row-major 4x4, as the DGM returns it
+ * out U[16]: 0Tn wanted, row-major 4x4
+ *
+ * Cost: 21 mul, 10 add, 0 div, 0 fn.
+ */
+void panda_igm_pose(const double T[16], double U[16]);
+
+/**
  * panda_ctc_step: computed-torque control (eqs. [159]-[161]) for one control
  * period: tau = IDM(q, qd, w) with w = qdd_des + Kd (qd_des - qd) + Kp (q_des - q), through
  * panda_idm. Kp = w^2, Kd = 2 xi w give the error dynamics of eqs. [162]-[163].
@@ -321,6 +331,23 @@ void panda_ctc_step(const double q[7], const double qd[7], const double q_des[7]
  * solution) or 2 (non-finite input: qdot is zero). Never NaN or Inf for finite inputs.
  */
 int panda_ikm(const double q[7], const double xdot[6], const double z[7], double qdot[7], double info[2]);
+
+#define PANDA_IGM_MAX_SOLUTIONS 1
+
+/**
+ * panda_igm: inverse geometric model, ITERATIVE (no closed form was found:
+ * Paul's method stalled: fixed q7; solved q4; no equation of a known type (1-8, ratio) in q1, q2, q3, q5, q6 at any stage jT0 U0 = jTn).
+ * Newton iterations with damped least squares (panda_ikm) from q_current, on the pose
+ * error of frame 7; one solution, the one the seed leads to.
+ *
+ * in  T[16]: wanted pose, row-major 4x4, as panda_dgm returns it
+ * in  q_current[7]: seed configuration
+ * out q[7]: the solution (zero when it did not converge)
+ * out valid[1]: 1 when converged (pose error below 1e-12), else 0
+ *
+ * Returns the number of solutions, 0 or 1.
+ */
+int panda_igm(const double T[16], const double q_current[7], double q[7], int valid[1]);
 
 #ifdef __cplusplus
 }

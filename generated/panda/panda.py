@@ -3668,6 +3668,18 @@ def regressor(q, qd, qdd):
     return Phi
 
 
+def igm_pose(T):
+    """The pose 0Tn of the terminal frame wanted by the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns.
+
+    Input T (16 values): pose, row-major 4x4, as the DGM returns it
+    Returns U (16 values): 0Tn wanted, row-major 4x4
+
+    Cost: 21 mul, 10 add, 0 div, 0 fn.
+    """
+    U = np.array([-0.7071067811865476*T[0] - 0.7071067811865475*T[1], 0.7071067811865475*T[0] - 0.7071067811865476*T[1], -1.0*T[2], 0.21040000000000003*T[2] - 1.0*T[3], -0.7071067811865476*T[4] - 0.7071067811865475*T[5], 0.7071067811865475*T[4] - 0.7071067811865476*T[5], -1.0*T[6], 0.21040000000000003*T[6] - 1.0*T[7], 0.7071067811865476*T[8] + 0.7071067811865475*T[9], -0.7071067811865475*T[8] + 0.7071067811865476*T[9], 1.0*T[10], -0.21040000000000003*T[10] + 1.0*T[11] - 0.333, 0, 0, 0, 1]).reshape(4, 4)
+    return U
+
+
 def ikm(q, xdot, z, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
     """Inverse kinematic model, numeric: joint velocities for the velocity [V; w] of frame
     7 in frame 0 (the rows of jacobian()).
@@ -3700,6 +3712,40 @@ def ikm(q, xdot, z, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
         status = 1
     y = np.linalg.solve(J @ J.T + lam2 * np.eye(6), xdot - J @ z)
     return J.T @ y + z, status, info
+
+
+IGM_MAX_SOLUTIONS = 1
+
+
+def igm_all(T, q_current):
+    """Inverse geometric model, ITERATIVE (no closed form was found:
+    Paul's method stalled: fixed q7; solved q4; no equation of a known type (1-8, ratio) in q1, q2, q3, q5, q6 at any stage jT0 U0 = jTn).
+
+    Levenberg-Marquardt steps on the generated Jacobian from the seed q_current, damping
+    l^2 = 0.5 |e|^2 + 1e-12. Returns (q, valid): q of shape (1, 7), valid [1] when
+    converged (pose error below 1e-12) else [0] with q zero."""
+    U = np.reshape(igm_pose(np.ravel(T)), (4, 4))
+    x = np.array(q_current, dtype=float)
+    for _ in range(200):
+        C = np.reshape(transforms(x), (7, 4, 4))[6]
+        err = np.zeros(6)
+        err[:3] = U[:3, 3] - C[:3, 3]
+        err[3:] = 0.5 * sum(np.cross(C[:3, c], U[:3, c]) for c in range(3))
+        e2 = float(err @ err)
+        if not np.isfinite(e2):
+            break
+        if float(err[:3] @ err[:3] + np.sum((U[:3, :3] - C[:3, :3]) ** 2)) < 1e-24:
+            return x.reshape(1, 7), np.array([1])
+        lam2 = 0.5 * e2 + 1e-12
+        J = np.reshape(jacobian(x), (6, 7))
+        x = x + J.T @ np.linalg.solve(J @ J.T + lam2 * np.eye(6), err)
+    return np.zeros((1, 7)), np.array([0])
+
+
+def igm(T, q_current=None):
+    """The valid solutions of igm_all, as an array of shape (k, 7)."""
+    q, valid = igm_all(T, np.zeros(7) if q_current is None else q_current)
+    return q[valid > 0]
 
 
 def ctc_step(q, qd, q_des, qd_des, qdd_des, kp, kd):

@@ -810,6 +810,63 @@ int planar3r_ikm(const double q[3], const double xdot[6], const double geom[3], 
     return status;
 }
 
+/* Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 2 branches. Task: uses only Px, Py, sx, sy of T. Cost: 44 mul, 18 add, 2 div, 7 fn. */
+int planar3r_igm(const double T[16], const double q_current[3], const double geom[3], double q[6], int valid[2])
+{
+    int count = 0, s = 0;
+    /* the wanted pose U0 from T */
+    const double sx = T[0];
+    const double Px = -geom[2]*T[0] + T[3];
+    const double sy = T[4];
+    const double Py = -geom[2]*T[4] + T[7];
+    const double X1 = -2*geom[0]*Py;
+    const double Y1 = -2*geom[0]*Px;
+    const double Z1 = -geom[0]*geom[0] + geom[1]*geom[1] - Px*Px - Py*Py;
+    const double D1 = X1*X1 + Y1*Y1 - Z1*Z1;
+    const double DET2 = -geom[1]*geom[1];
+    /* q1: type 2, from U0 = 0T3, element (1,4) and U0 = 0T3, element (2,4), eliminating q2 */
+    for (int beps1 = 0; beps1 < 2; ++beps1) {
+        const double eps1 = beps1 ? -1.0 : 1.0;
+        const double RD1 = eps1*sqrt(fmax(0, D1));
+        const double NS1 = RD1*Y1 + X1*Z1;
+        const double NC1 = -RD1*X1 + Y1*Z1;
+        const double q1 = (fabs(NC1) <= 1.14e-08 && fabs(NS1) <= 1.14e-08 ? q_current[0] : atan2(NS1, NC1));
+        const double IR1 = (fabs(NC1) <= 1.14e-08 && fabs(NS1) <= 1.14e-08 ? 0 : 1.0/sqrt(NC1*NC1 + NS1*NS1));
+        const double S1 = (fabs(NC1) <= 1.14e-08 && fabs(NS1) <= 1.14e-08 ? sin(q1) : IR1*NS1);
+        const double C1 = (fabs(NC1) <= 1.14e-08 && fabs(NS1) <= 1.14e-08 ? cos(q1) : IR1*NC1);
+        const double U1_11 = C1*sx + S1*sy;
+        const double U1_14 = C1*Px + Py*S1;
+        const double U1_21 = C1*sy - S1*sx;
+        const double U1_24 = C1*Py - Px*S1;
+        const int ok1 = D1 >= -1e-10;
+        const int sg1 = fabs(NC1) <= 1.14e-08 && fabs(NS1) <= 1.14e-08;
+        /* q2: type 3, from 1T0 U0 = 1T3, element (1,4) and 1T0 U0 = 1T3, element (2,4) */
+        const double NS2 = -DET2*geom[1]*U1_24;
+        const double NC2 = DET2*(geom[0]*geom[1] - geom[1]*U1_14);
+        const double q2 = (fabs(NC2) <= 3.81e-09 && fabs(NS2) <= 3.81e-09 ? q_current[1] : atan2(NS2, NC2));
+        const double IR2 = (fabs(NC2) <= 3.81e-09 && fabs(NS2) <= 3.81e-09 ? 0 : 1.0/sqrt(NC2*NC2 + NS2*NS2));
+        const double S2 = (fabs(NC2) <= 3.81e-09 && fabs(NS2) <= 3.81e-09 ? sin(q2) : IR2*NS2);
+        const double C2 = (fabs(NC2) <= 3.81e-09 && fabs(NS2) <= 3.81e-09 ? cos(q2) : IR2*NC2);
+        const double U2_11 = C2*U1_11 + S2*U1_21;
+        const double U2_21 = C2*U1_21 - S2*U1_11;
+        const int ok2 = ok1;
+        const int sg2 = sg1 || (fabs(NC2) <= 3.81e-09 && fabs(NS2) <= 3.81e-09);
+        /* q3: type 3, from 2T0 U0 = 2T3, element (1,1) and 2T0 U0 = 2T3, element (2,1) */
+        const double NS3 = U2_21;
+        const double NC3 = U2_11;
+        const double q3 = (fabs(NC3) <= 1e-09 && fabs(NS3) <= 1e-09 ? q_current[2] : atan2(NS3, NC3));
+        const int ok3 = ok2;
+        const int sg3 = sg2 || (fabs(NC3) <= 1e-09 && fabs(NS3) <= 1e-09);
+        q[3*s + 0] = ok3 ? q1 : 0.0;
+        q[3*s + 1] = ok3 ? q2 : 0.0;
+        q[3*s + 2] = ok3 ? q3 : 0.0;
+        valid[s] = ok3 ? (sg3 ? 2 : 1) : 0;
+        count += ok3;
+        ++s;
+    }
+    return count;
+}
+
 /* Computed-torque control step (eqs. [159]-[161]): the IDM with qdd = w(t). */
 void planar3r_ctc_step(const double q[3], const double qd[3], const double q_des[3], const double qd_des[3], const double qdd_des[3], const double kp[3], const double kd[3], const double geom[3], const double base[15], const double grav[1], double tau[3])
 {

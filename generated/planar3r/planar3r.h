@@ -329,6 +329,30 @@ void planar3r_ctc_step(const double q[3], const double qd[3], const double q_des
  */
 int planar3r_ikm(const double q[3], const double xdot[6], const double geom[3], double qdot[3], double info[2]);
 
+#define PLANAR3R_IGM_MAX_SOLUTIONS 2
+
+/**
+ * planar3r_igm: Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 2 branches. Task: uses only Px, Py, sx, sy of T.
+ *
+ * in  T[16]: wanted pose, row-major 4x4 (as the DGM returns it)
+ * in  q_current[3]: current joints: used where atan2 is undetermined (singular), and for the joints fixed as inputs
+ * in  geom[3]: symbolic geometric parameters
+ * out q[6]: solution s in q[3*s .. 3*s+2]
+ * out valid[2]: 0: no solution on this branch (q zeroed), 1: solution, 2: solution at a singularity (some joint from q_current)
+ *
+ * Solutions in a fixed order: solution s = b0 in binary, bit = 0 for eps = +1, 1 for eps = -1: b0: eps of q1.
+ * Joint limits from the table (wrapping revolute joints by 2 pi into them) mark the
+ * solutions outside them invalid; a negative radicand (pose out of reach) too. No NaN.
+ * Solution, as in the course's eq. [18] (symgen igm prints it in full):
+ *   q1: type 2, from U0 = 0T3, element (1,4) and U0 = 0T3, element (2,4), eliminating q2
+ *   q2: type 3, from 1T0 U0 = 1T3, element (1,4) and 1T0 U0 = 1T3, element (2,4)
+ *   q3: type 3, from 2T0 U0 = 2T3, element (1,1) and 2T0 U0 = 2T3, element (2,1)
+ *
+ * Cost: 44 mul, 18 add, 2 div, 7 fn (code as written: each branch's part runs once per branch).
+ * Returns the number of valid solutions.
+ */
+int planar3r_igm(const double T[16], const double q_current[3], const double geom[3], double q[6], int valid[2]);
+
 #ifdef __cplusplus
 }
 #endif

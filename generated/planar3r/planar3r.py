@@ -726,6 +726,78 @@ def ikm(q, xdot, geom, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
     return np.linalg.solve(J.T @ J + lam2 * np.eye(n), J.T @ xdot), status, info
 
 
+IGM_MAX_SOLUTIONS = 2
+
+
+def igm_all(T, q_current=None, geom=None):
+    """Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 2 branches. Task: uses only Px, Py, sx, sy of T.
+
+    Returns (q, valid): q of shape (2, 3), one row per branch in
+    a fixed order (solution s = b0 in binary, bit = 0 for eps = +1, 1 for eps = -1: b0: eps of q1); valid[s] is 0 (no solution: q zero), 1, or 2 (solution at
+    a singularity, a joint taken from q_current). Joint limits from the table filter.
+
+    Cost: 44 mul, 18 add, 2 div, 7 fn.
+    """
+    T = [float(v) for v in np.ravel(T)]
+    q_current = [0.0] * 3 if q_current is None else [float(v) for v in q_current]
+    out, valid = [], []
+    # the wanted pose U0 from T
+    sx = T[0]
+    Px = -geom[2]*T[0] + T[3]
+    sy = T[4]
+    Py = -geom[2]*T[4] + T[7]
+    X1 = -2*geom[0]*Py
+    Y1 = -2*geom[0]*Px
+    Z1 = -geom[0]*geom[0] + geom[1]*geom[1] - Px*Px - Py*Py
+    D1 = X1*X1 + Y1*Y1 - Z1*Z1
+    DET2 = -geom[1]*geom[1]
+    # q1: type 2, from U0 = 0T3, element (1,4) and U0 = 0T3, element (2,4), eliminating q2
+    for eps1 in (1.0, -1.0):
+        RD1 = eps1*sqrt(max(0, D1))
+        NS1 = RD1*Y1 + X1*Z1
+        NC1 = -RD1*X1 + Y1*Z1
+        q1 = ((q_current[0]) if (abs(NC1) <= 1.14e-08) and (abs(NS1) <= 1.14e-08) else (atan2(NS1, NC1)))
+        IR1 = ((0) if (abs(NC1) <= 1.14e-08) and (abs(NS1) <= 1.14e-08) else (1.0/sqrt(NC1*NC1 + NS1*NS1)))
+        S1 = ((sin(q1)) if (abs(NC1) <= 1.14e-08) and (abs(NS1) <= 1.14e-08) else (IR1*NS1))
+        C1 = ((cos(q1)) if (abs(NC1) <= 1.14e-08) and (abs(NS1) <= 1.14e-08) else (IR1*NC1))
+        U1_11 = C1*sx + S1*sy
+        U1_14 = C1*Px + Py*S1
+        U1_21 = C1*sy - S1*sx
+        U1_24 = C1*Py - Px*S1
+        ok1 = (D1 >= -1e-10)
+        sg1 = (abs(NC1) <= 1.14e-08) and (abs(NS1) <= 1.14e-08)
+        # q2: type 3, from 1T0 U0 = 1T3, element (1,4) and 1T0 U0 = 1T3, element (2,4)
+        NS2 = -DET2*geom[1]*U1_24
+        NC2 = DET2*(geom[0]*geom[1] - geom[1]*U1_14)
+        q2 = ((q_current[1]) if (abs(NC2) <= 3.81e-09) and (abs(NS2) <= 3.81e-09) else (atan2(NS2, NC2)))
+        IR2 = ((0) if (abs(NC2) <= 3.81e-09) and (abs(NS2) <= 3.81e-09) else (1.0/sqrt(NC2*NC2 + NS2*NS2)))
+        S2 = ((sin(q2)) if (abs(NC2) <= 3.81e-09) and (abs(NS2) <= 3.81e-09) else (IR2*NS2))
+        C2 = ((cos(q2)) if (abs(NC2) <= 3.81e-09) and (abs(NS2) <= 3.81e-09) else (IR2*NC2))
+        U2_11 = C2*U1_11 + S2*U1_21
+        U2_21 = C2*U1_21 - S2*U1_11
+        ok2 = ok1
+        sg2 = sg1 or (abs(NC2) <= 3.81e-09) and (abs(NS2) <= 3.81e-09)
+        # q3: type 3, from 2T0 U0 = 2T3, element (1,1) and 2T0 U0 = 2T3, element (2,1)
+        NS3 = U2_21
+        NC3 = U2_11
+        q3 = ((q_current[2]) if (abs(NC3) <= 1e-09) and (abs(NS3) <= 1e-09) else (atan2(NS3, NC3)))
+        ok3 = ok2
+        sg3 = sg2 or (abs(NC3) <= 1e-09) and (abs(NS3) <= 1e-09)
+        if ok3:
+            out.append([q1, q2, q3])
+            valid.append(2 if sg3 else 1)
+        else:
+            out.append([0.0] * 3)
+            valid.append(0)
+    return np.array(out), np.array(valid)
+
+
+def igm(T, q_current=None, geom=None):
+    """The valid solutions of igm_all, as an array of shape (k, 3)."""
+    q, valid = igm_all(T, q_current, geom)
+    return q[valid > 0]
+
+
 def ctc_step(q, qd, q_des, qd_des, qdd_des, kp, kd, geom, base, grav):
     """Computed-torque control (eqs. [159]-[161]) for one control period:
     tau = idm(q, qd, w), w = qdd_des + kd (qd_des - qd) + kp (q_des - q)."""

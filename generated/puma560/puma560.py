@@ -2327,6 +2327,148 @@ def ikm(q, xdot, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
     return J.T @ y, status, info
 
 
+IGM_MAX_SOLUTIONS = 8
+
+
+def igm_all(T, q_current=None):
+    """Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 8 branches.
+
+    Returns (q, valid): q of shape (8, 6), one row per branch in
+    a fixed order (solution s = b0 b1 b2 in binary, bit = 0 for eps = +1, 1 for eps = -1: b0: eps of q1, b1: eps of q2, b2: eps of q4); valid[s] is 0 (no solution: q zero), 1, or 2 (solution at
+    a singularity, a joint taken from q_current). Joint limits from the table filter.
+
+    Cost: 102 mul, 46 add, 5 div, 15 fn.
+    """
+    T = [float(v) for v in np.ravel(T)]
+    q_current = [0.0] * 6 if q_current is None else [float(v) for v in q_current]
+    out, valid = [], []
+    # the wanted pose U0 from T
+    sx = T[0]
+    nx = T[1]
+    ax = T[2]
+    Px = T[3]
+    sy = T[4]
+    ny = T[5]
+    ay = T[6]
+    Py = T[7]
+    sz = T[8]
+    nz = T[9]
+    az = T[10]
+    Pz = T[11]
+    X1 = -10000*Px
+    Y1 = 10000*Py
+    Z1 = 1501
+    D1 = X1*X1 + Y1*Y1 - Z1*Z1
+    X2 = (0.16234617772)*Pz
+    # q1: type 2, from 1T0 U0 = 1T6, element (2,4)
+    for eps1 in (1.0, -1.0):
+        RD1 = eps1*sqrt(max(0, D1))
+        NS1 = RD1*Y1 + X1*Z1
+        NC1 = -RD1*X1 + Y1*Z1
+        QA1 = ((q_current[0]) if (abs(NC1) <= 0.0186) and (abs(NS1) <= 0.0186) else (atan2(NS1, NC1)))
+        q1 = ((QA1 + 2*3.141592653589793) if (QA1 < -2.7925) else (QA1 - 2*3.141592653589793) if (QA1 > 2.7925) else (QA1))
+        IR1 = ((0) if (abs(NC1) <= 0.0186) and (abs(NS1) <= 0.0186) else (1.0/sqrt(NC1*NC1 + NS1*NS1)))
+        S1 = ((sin(q1)) if (abs(NC1) <= 0.0186) and (abs(NS1) <= 0.0186) else (IR1*NS1))
+        C1 = ((cos(q1)) if (abs(NC1) <= 0.0186) and (abs(NS1) <= 0.0186) else (IR1*NC1))
+        U1_11 = C1*sx + S1*sy
+        U1_12 = C1*nx + S1*ny
+        U1_13 = C1*ax + S1*ay
+        U1_14 = C1*Px + Py*S1
+        U1_21 = C1*sy - S1*sx
+        U1_22 = C1*ny - S1*nx
+        U1_23 = C1*ay - S1*ax
+        Y2 = -0.16234617772*U1_14
+        Z2 = -0.1879877*Pz*Pz - 0.1879877*U1_14*U1_14 + 0.000288835581542
+        D2 = X2*X2 + Y2*Y2 - Z2*Z2
+        Y4 = U1_23
+        ok1 = (D1 >= -1e-10) and (q1 >= -2.7925000001) and (q1 <= 2.7925000001)
+        sg1 = (abs(NC1) <= 0.0186) and (abs(NS1) <= 0.0186)
+        # q2: type 2, from 1T0 U0 = 1T6, element (1,4) and 1T0 U0 = 1T6, element (3,4), eliminating q3
+        for eps2 in (1.0, -1.0):
+            RD2 = eps2*sqrt(max(0, D2))
+            NS2 = RD2*Y2 + X2*Z2
+            NC2 = -RD2*X2 + Y2*Z2
+            QA2 = ((q_current[1]) if (abs(NC2) <= 1.06e-11) and (abs(NS2) <= 1.06e-11) else (atan2(NS2, NC2)))
+            q2 = ((QA2 + 2*3.141592653589793) if (QA2 < -3.927) else (QA2 - 2*3.141592653589793) if (QA2 > 0.7854) else (QA2))
+            IR2 = ((0) if (abs(NC2) <= 1.06e-11) and (abs(NS2) <= 1.06e-11) else (1.0/sqrt(NC2*NC2 + NS2*NS2)))
+            S2 = ((sin(q2)) if (abs(NC2) <= 1.06e-11) and (abs(NS2) <= 1.06e-11) else (IR2*NS2))
+            C2 = ((cos(q2)) if (abs(NC2) <= 1.06e-11) and (abs(NS2) <= 1.06e-11) else (IR2*NC2))
+            U2_11 = C2*U1_11 - S2*sz
+            U2_12 = C2*U1_12 - S2*nz
+            U2_13 = C2*U1_13 - S2*az
+            U2_14 = C2*U1_14 - Pz*S2
+            U2_21 = -C2*sz - S2*U1_11
+            U2_22 = -C2*nz - S2*U1_12
+            U2_23 = -C2*az - S2*U1_13
+            U2_24 = -C2*Pz - S2*U1_14
+            ok2 = ok1 and (D2 >= -1e-10) and (q2 >= -3.9270000001) and (q2 <= 0.7854000001)
+            sg2 = sg1 or (abs(NC2) <= 1.06e-11) and (abs(NS2) <= 1.06e-11)
+            # q3: type 3, from 2T0 U0 = 2T6, element (1,4) and 2T0 U0 = 2T6, element (2,4)
+            NS3 = (0.4331)*U2_14 - 0.0203*U2_24 - 0.18701258
+            NC3 = -0.0203*U2_14 - 0.4331*U2_24 + 0.00876554
+            QA3 = ((q_current[2]) if (abs(NC3) <= 1.88e-10) and (abs(NS3) <= 1.88e-10) else (atan2(NS3, NC3)))
+            q3 = ((QA3 + 2*3.141592653589793) if (QA3 < -0.7854) else (QA3 - 2*3.141592653589793) if (QA3 > 3.927) else (QA3))
+            IR3 = ((0) if (abs(NC3) <= 1.88e-10) and (abs(NS3) <= 1.88e-10) else (1.0/sqrt(NC3*NC3 + NS3*NS3)))
+            S3 = ((sin(q3)) if (abs(NC3) <= 1.88e-10) and (abs(NS3) <= 1.88e-10) else (IR3*NS3))
+            C3 = ((cos(q3)) if (abs(NC3) <= 1.88e-10) and (abs(NS3) <= 1.88e-10) else (IR3*NC3))
+            U3_11 = C3*U2_11 + S3*U2_21
+            U3_12 = C3*U2_12 + S3*U2_22
+            U3_13 = C3*U2_13 + S3*U2_23
+            U3_21 = C3*U2_21 - S3*U2_11
+            U3_22 = C3*U2_22 - S3*U2_12
+            U3_23 = C3*U2_23 - S3*U2_13
+            X4 = -U3_13
+            A4 = atan2(-Y4, X4)
+            IR4 = ((0) if (abs(X4) <= 1.57e-10) and (abs(Y4) <= 1.57e-10) else (1.0/sqrt(X4*X4 + Y4*Y4)))
+            ok3 = ok2 and (q3 >= -0.7854000001) and (q3 <= 3.9270000001)
+            sg3 = sg2 or (abs(NC3) <= 1.88e-10) and (abs(NS3) <= 1.88e-10)
+            # q4: type 2, from 4T0 U0 = 4T6, element (2,3)
+            for eps4 in (1.0, -1.0):
+                NS4 = -Y4*eps4
+                NC4 = X4*eps4
+                QA4 = ((q_current[3]) if (abs(X4) <= 1.57e-10) and (abs(Y4) <= 1.57e-10) else (A4) if (eps4 > 0) else (A4 - 3.141592653589793) if (A4 > 0) else (A4 + 3.141592653589793))
+                q4 = ((QA4 + 2*3.141592653589793) if (QA4 < -1.9199) else (QA4 - 2*3.141592653589793) if (QA4 > 2.9671) else (QA4))
+                S4 = ((sin(q4)) if (abs(X4) <= 1.57e-10) and (abs(Y4) <= 1.57e-10) else (IR4*NS4))
+                C4 = ((cos(q4)) if (abs(X4) <= 1.57e-10) and (abs(Y4) <= 1.57e-10) else (IR4*NC4))
+                U4_11 = C4*U3_11 + S4*U1_21
+                U4_12 = C4*U3_12 + S4*U1_22
+                U4_13 = C4*U3_13 + S4*U1_23
+                ok4 = ok3 and (q4 >= -1.9199000001) and (q4 <= 2.9671000001)
+                sg4 = sg3 or (abs(X4) <= 1.57e-10) and (abs(Y4) <= 1.57e-10)
+                # q5: type 3, from 4T0 U0 = 4T6, element (1,3) and 4T0 U0 = 4T6, element (3,3)
+                NS5 = U4_13
+                NC5 = -U3_23
+                QA5 = ((q_current[4]) if (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09) else (atan2(NS5, NC5)))
+                q5 = ((QA5 + 2*3.141592653589793) if (QA5 < -1.7453) else (QA5 - 2*3.141592653589793) if (QA5 > 1.7453) else (QA5))
+                IR5 = ((0) if (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09) else (1.0/sqrt(NC5*NC5 + NS5*NS5)))
+                S5 = ((sin(q5)) if (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09) else (IR5*NS5))
+                C5 = ((cos(q5)) if (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09) else (IR5*NC5))
+                U5_11 = C5*U4_11 + S5*U3_21
+                U5_12 = C5*U4_12 + S5*U3_22
+                ok5 = ok4 and (q5 >= -1.7453000001) and (q5 <= 1.7453000001)
+                sg5 = sg4 or (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09)
+                # q6: type 3, from 5T0 U0 = 5T6, element (1,1) and 5T0 U0 = 5T6, element (1,2)
+                NS6 = -U5_12
+                NC6 = U5_11
+                QA6 = ((q_current[5]) if (abs(NC6) <= 1e-09) and (abs(NS6) <= 1e-09) else (atan2(NS6, NC6)))
+                q6 = ((QA6 + 2*3.141592653589793) if (QA6 < -4.6426) else (QA6 - 2*3.141592653589793) if (QA6 > 4.6426) else (QA6))
+                ok6 = ok5 and (q6 >= -4.6426000001) and (q6 <= 4.6426000001)
+                sg6 = sg5 or (abs(NC6) <= 1e-09) and (abs(NS6) <= 1e-09)
+                if ok6:
+                    out.append([q1, q2, q3, q4, q5, q6])
+                    valid.append(2 if sg6 else 1)
+                else:
+                    out.append([0.0] * 6)
+                    valid.append(0)
+    return np.array(out), np.array(valid)
+
+
+def igm(T, q_current=None):
+    """The valid solutions of igm_all, as an array of shape (k, 6)."""
+    q, valid = igm_all(T, q_current)
+    return q[valid > 0]
+
+
 def ctc_step(q, qd, q_des, qd_des, qdd_des, kp, kd):
     """Computed-torque control (eqs. [159]-[161]) for one control period:
     tau = idm(q, qd, w), w = qdd_des + kd (qd_des - qd) + kp (q_des - q)."""

@@ -3424,6 +3424,134 @@ int rx90_ikm(const double q[6], const double xdot[6], double qdot[6], double inf
     return status;
 }
 
+/* Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 8 branches. Cost: 92 mul, 41 add, 5 div, 13 fn. */
+int rx90_igm(const double T[16], const double q_current[6], double q[48], int valid[8])
+{
+    int count = 0, s = 0;
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    /* the wanted pose U0 from T */
+    const double sx = T[0];
+    const double nx = T[1];
+    const double ax = T[2];
+    const double Px = T[3];
+    const double sy = T[4];
+    const double ny = T[5];
+    const double ay = T[6];
+    const double Py = T[7];
+    const double sz = T[8];
+    const double nz = T[9];
+    const double az = T[10];
+    const double Pz = T[11];
+    const double X1 = -Px;
+    const double Y1 = Py;
+    const double A1 = atan2(-Y1, X1);
+    const double IR1 = (fabs(X1) <= 4.39e-11 && fabs(Y1) <= 4.39e-11 ? 0 : 1.0/sqrt(X1*X1 + Y1*Y1));
+    const double X2 = -2*D3*Pz;
+    /* q1: type 2, from 1T0 U0 = 1T6, element (2,4) */
+    for (int beps1 = 0; beps1 < 2; ++beps1) {
+        const double eps1 = beps1 ? -1.0 : 1.0;
+        const double NS1 = -Y1*eps1;
+        const double NC1 = X1*eps1;
+        const double q1 = (fabs(X1) <= 4.39e-11 && fabs(Y1) <= 4.39e-11 ? q_current[0] : (eps1 > 0 ? A1 : (A1 > 0 ? A1 - 3.141592653589793 : A1 + 3.141592653589793)));
+        const double S1 = (fabs(X1) <= 4.39e-11 && fabs(Y1) <= 4.39e-11 ? sin(q1) : IR1*NS1);
+        const double C1 = (fabs(X1) <= 4.39e-11 && fabs(Y1) <= 4.39e-11 ? cos(q1) : IR1*NC1);
+        const double U1_11 = C1*sx + S1*sy;
+        const double U1_12 = C1*nx + S1*ny;
+        const double U1_13 = C1*ax + S1*ay;
+        const double U1_14 = C1*Px + Py*S1;
+        const double U1_21 = C1*sy - S1*sx;
+        const double U1_22 = C1*ny - S1*nx;
+        const double U1_23 = C1*ay - S1*ax;
+        const double Y2 = -2*D3*U1_14;
+        const double Z2 = -D3*D3 - Pz*Pz + RL4*RL4 - U1_14*U1_14;
+        const double D2 = X2*X2 + Y2*Y2 - Z2*Z2;
+        const double Y4 = U1_23;
+        const int ok1 = 1;
+        const int sg1 = fabs(X1) <= 4.39e-11 && fabs(Y1) <= 4.39e-11;
+        /* q2: type 2, from 1T0 U0 = 1T6, element (1,4) and 1T0 U0 = 1T6, element (3,4), eliminating q3 */
+        for (int beps2 = 0; beps2 < 2; ++beps2) {
+            const double eps2 = beps2 ? -1.0 : 1.0;
+            const double RD2 = eps2*sqrt(fmax(0, D2));
+            const double NS2 = RD2*Y2 + X2*Z2;
+            const double NC2 = -RD2*X2 + Y2*Z2;
+            const double q2 = (fabs(NC2) <= 3.32e-12 && fabs(NS2) <= 3.32e-12 ? q_current[1] : atan2(NS2, NC2));
+            const double IR2 = (fabs(NC2) <= 3.32e-12 && fabs(NS2) <= 3.32e-12 ? 0 : 1.0/sqrt(NC2*NC2 + NS2*NS2));
+            const double S2 = (fabs(NC2) <= 3.32e-12 && fabs(NS2) <= 3.32e-12 ? sin(q2) : IR2*NS2);
+            const double C2 = (fabs(NC2) <= 3.32e-12 && fabs(NS2) <= 3.32e-12 ? cos(q2) : IR2*NC2);
+            const double U2_11 = C2*U1_11 + S2*sz;
+            const double U2_12 = C2*U1_12 + S2*nz;
+            const double U2_13 = C2*U1_13 + S2*az;
+            const double U2_14 = C2*U1_14 + Pz*S2;
+            const double U2_21 = C2*sz - S2*U1_11;
+            const double U2_22 = C2*nz - S2*U1_12;
+            const double U2_23 = C2*az - S2*U1_13;
+            const double U2_24 = C2*Pz - S2*U1_14;
+            const int ok2 = ok1 && D2 >= -1e-10;
+            const int sg2 = sg1 || (fabs(NC2) <= 3.32e-12 && fabs(NS2) <= 3.32e-12);
+            /* q3: type 3, from 2T0 U0 = 2T6, element (1,4) and 2T0 U0 = 2T6, element (2,4) */
+            const double NS3 = D3 - U2_14;
+            const double NC3 = U2_24;
+            const double q3 = (fabs(NC3) <= 4.5e-10 && fabs(NS3) <= 4.5e-10 ? q_current[2] : atan2(NS3, NC3));
+            const double IR3 = (fabs(NC3) <= 4.5e-10 && fabs(NS3) <= 4.5e-10 ? 0 : 1.0/sqrt(NC3*NC3 + NS3*NS3));
+            const double S3 = (fabs(NC3) <= 4.5e-10 && fabs(NS3) <= 4.5e-10 ? sin(q3) : IR3*NS3);
+            const double C3 = (fabs(NC3) <= 4.5e-10 && fabs(NS3) <= 4.5e-10 ? cos(q3) : IR3*NC3);
+            const double U3_11 = C3*U2_11 + S3*U2_21;
+            const double U3_12 = C3*U2_12 + S3*U2_22;
+            const double U3_13 = C3*U2_13 + S3*U2_23;
+            const double U3_21 = C3*U2_21 - S3*U2_11;
+            const double U3_22 = C3*U2_22 - S3*U2_12;
+            const double U3_23 = C3*U2_23 - S3*U2_13;
+            const double X4 = -U3_13;
+            const double A4 = atan2(-Y4, X4);
+            const double IR4 = (fabs(X4) <= 1.57e-10 && fabs(Y4) <= 1.57e-10 ? 0 : 1.0/sqrt(X4*X4 + Y4*Y4));
+            const int ok3 = ok2;
+            const int sg3 = sg2 || (fabs(NC3) <= 4.5e-10 && fabs(NS3) <= 4.5e-10);
+            /* q4: type 2, from 4T0 U0 = 4T6, element (2,3) */
+            for (int beps4 = 0; beps4 < 2; ++beps4) {
+                const double eps4 = beps4 ? -1.0 : 1.0;
+                const double NS4 = -Y4*eps4;
+                const double NC4 = X4*eps4;
+                const double q4 = (fabs(X4) <= 1.57e-10 && fabs(Y4) <= 1.57e-10 ? q_current[3] : (eps4 > 0 ? A4 : (A4 > 0 ? A4 - 3.141592653589793 : A4 + 3.141592653589793)));
+                const double S4 = (fabs(X4) <= 1.57e-10 && fabs(Y4) <= 1.57e-10 ? sin(q4) : IR4*NS4);
+                const double C4 = (fabs(X4) <= 1.57e-10 && fabs(Y4) <= 1.57e-10 ? cos(q4) : IR4*NC4);
+                const double U4_11 = C4*U3_11 + S4*U1_21;
+                const double U4_12 = C4*U3_12 + S4*U1_22;
+                const double U4_13 = C4*U3_13 + S4*U1_23;
+                const int ok4 = ok3;
+                const int sg4 = sg3 || (fabs(X4) <= 1.57e-10 && fabs(Y4) <= 1.57e-10);
+                /* q5: type 3, from 4T0 U0 = 4T6, element (1,3) and 4T0 U0 = 4T6, element (3,3) */
+                const double NS5 = -U4_13;
+                const double NC5 = U3_23;
+                const double q5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? q_current[4] : atan2(NS5, NC5));
+                const double IR5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? 0 : 1.0/sqrt(NC5*NC5 + NS5*NS5));
+                const double S5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? sin(q5) : IR5*NS5);
+                const double C5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? cos(q5) : IR5*NC5);
+                const double U5_11 = C5*U4_11 + S5*U3_21;
+                const double U5_12 = C5*U4_12 + S5*U3_22;
+                const int ok5 = ok4;
+                const int sg5 = sg4 || (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09);
+                /* q6: type 3, from 5T0 U0 = 5T6, element (1,1) and 5T0 U0 = 5T6, element (1,2) */
+                const double NS6 = -U5_12;
+                const double NC6 = U5_11;
+                const double q6 = (fabs(NC6) <= 1e-09 && fabs(NS6) <= 1e-09 ? q_current[5] : atan2(NS6, NC6));
+                const int ok6 = ok5;
+                const int sg6 = sg5 || (fabs(NC6) <= 1e-09 && fabs(NS6) <= 1e-09);
+                q[6*s + 0] = ok6 ? q1 : 0.0;
+                q[6*s + 1] = ok6 ? q2 : 0.0;
+                q[6*s + 2] = ok6 ? q3 : 0.0;
+                q[6*s + 3] = ok6 ? q4 : 0.0;
+                q[6*s + 4] = ok6 ? q5 : 0.0;
+                q[6*s + 5] = ok6 ? q6 : 0.0;
+                valid[s] = ok6 ? (sg6 ? 2 : 1) : 0;
+                count += ok6;
+                ++s;
+            }
+        }
+    }
+    return count;
+}
+
 /* Computed-torque control step (eqs. [159]-[161]): the IDM with qdd = w(t). */
 void rx90_ctc_step(const double q[6], const double qd[6], const double q_des[6], const double qd_des[6], const double qdd_des[6], const double kp[6], const double kd[6], const double base[52], const double grav[1], double tau[6])
 {

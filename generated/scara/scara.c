@@ -903,6 +903,70 @@ int scara_ikm(const double q[4], const double xdot[6], double qdot[4], double in
     return status;
 }
 
+/* Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 2 branches. Task: uses only Px, Py, Pz, sx, sy of T. Cost: 36 mul, 16 add, 2 div, 7 fn. */
+int scara_igm(const double T[16], const double q_current[4], double q[8], int valid[2])
+{
+    int count = 0, s = 0;
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    /* the wanted pose U0 from T */
+    const double sx = T[0];
+    const double Px = T[3];
+    const double sy = T[4];
+    const double Py = T[7];
+    const double Pz = T[11];
+    const double X1 = -2*D2*Py;
+    const double Y1 = -2*D2*Px;
+    const double Z1 = -D2*D2 + D3*D3 - Px*Px - Py*Py;
+    const double D1 = X1*X1 + Y1*Y1 - Z1*Z1;
+    /* q1: type 2, from U0 = 0T4, element (1,4) and U0 = 0T4, element (2,4), eliminating q2 */
+    for (int beps1 = 0; beps1 < 2; ++beps1) {
+        const double eps1 = beps1 ? -1.0 : 1.0;
+        const double RD1 = eps1*sqrt(fmax(0, D1));
+        const double NS1 = RD1*Y1 + X1*Z1;
+        const double NC1 = -RD1*X1 + Y1*Z1;
+        const double q1 = (fabs(NC1) <= 4.31e-11 && fabs(NS1) <= 4.31e-11 ? q_current[0] : atan2(NS1, NC1));
+        const double IR1 = (fabs(NC1) <= 4.31e-11 && fabs(NS1) <= 4.31e-11 ? 0 : 1.0/sqrt(NC1*NC1 + NS1*NS1));
+        const double S1 = (fabs(NC1) <= 4.31e-11 && fabs(NS1) <= 4.31e-11 ? sin(q1) : IR1*NS1);
+        const double C1 = (fabs(NC1) <= 4.31e-11 && fabs(NS1) <= 4.31e-11 ? cos(q1) : IR1*NC1);
+        const double U1_11 = C1*sx + S1*sy;
+        const double U1_14 = C1*Px + Py*S1;
+        const double U1_21 = C1*sy - S1*sx;
+        const double U1_24 = C1*Py - Px*S1;
+        const int ok1 = D1 >= -1e-10;
+        const int sg1 = fabs(NC1) <= 4.31e-11 && fabs(NS1) <= 4.31e-11;
+        /* q2: type 3, from 1T0 U0 = 1T4, element (1,4) and 1T0 U0 = 1T4, element (2,4) */
+        const double NS2 = U1_24;
+        const double NC2 = -D2 + U1_14;
+        const double q2 = (fabs(NC2) <= 3e-10 && fabs(NS2) <= 3e-10 ? q_current[1] : atan2(NS2, NC2));
+        const double IR2 = (fabs(NC2) <= 3e-10 && fabs(NS2) <= 3e-10 ? 0 : 1.0/sqrt(NC2*NC2 + NS2*NS2));
+        const double S2 = (fabs(NC2) <= 3e-10 && fabs(NS2) <= 3e-10 ? sin(q2) : IR2*NS2);
+        const double C2 = (fabs(NC2) <= 3e-10 && fabs(NS2) <= 3e-10 ? cos(q2) : IR2*NC2);
+        const double U2_11 = C2*U1_11 + S2*U1_21;
+        const double U2_21 = C2*U1_21 - S2*U1_11;
+        const int ok2 = ok1;
+        const int sg2 = sg1 || (fabs(NC2) <= 3e-10 && fabs(NS2) <= 3e-10);
+        /* q3: type 1, from 2T0 U0 = 2T4, element (3,4) */
+        const double q3 = Pz;
+        const int ok3 = ok2 && q3 >= -1e-10 && q3 <= 0.3000000001;
+        const int sg3 = sg2;
+        /* q4: type 3, from 3T0 U0 = 3T4, element (1,1) and 3T0 U0 = 3T4, element (2,1) */
+        const double NS4 = U2_21;
+        const double NC4 = U2_11;
+        const double q4 = (fabs(NC4) <= 1e-09 && fabs(NS4) <= 1e-09 ? q_current[3] : atan2(NS4, NC4));
+        const int ok4 = ok3;
+        const int sg4 = sg3 || (fabs(NC4) <= 1e-09 && fabs(NS4) <= 1e-09);
+        q[4*s + 0] = ok4 ? q1 : 0.0;
+        q[4*s + 1] = ok4 ? q2 : 0.0;
+        q[4*s + 2] = ok4 ? q3 : 0.0;
+        q[4*s + 3] = ok4 ? q4 : 0.0;
+        valid[s] = ok4 ? (sg4 ? 2 : 1) : 0;
+        count += ok4;
+        ++s;
+    }
+    return count;
+}
+
 /* Computed-torque control step (eqs. [159]-[161]): the IDM with qdd = w(t). */
 void scara_ctc_step(const double q[4], const double qd[4], const double q_des[4], const double qd_des[4], const double qdd_des[4], const double kp[4], const double kd[4], const double base[19], const double grav[1], double tau[4])
 {

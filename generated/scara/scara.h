@@ -301,6 +301,30 @@ void scara_ctc_step(const double q[4], const double qd[4], const double q_des[4]
  */
 int scara_ikm(const double q[4], const double xdot[6], double qdot[4], double info[2]);
 
+#define SCARA_IGM_MAX_SOLUTIONS 2
+
+/**
+ * scara_igm: Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 2 branches. Task: uses only Px, Py, Pz, sx, sy of T.
+ *
+ * in  T[16]: wanted pose, row-major 4x4 (as the DGM returns it)
+ * in  q_current[4]: current joints: used where atan2 is undetermined (singular), and for the joints fixed as inputs
+ * out q[8]: solution s in q[4*s .. 4*s+3]
+ * out valid[2]: 0: no solution on this branch (q zeroed), 1: solution, 2: solution at a singularity (some joint from q_current)
+ *
+ * Solutions in a fixed order: solution s = b0 in binary, bit = 0 for eps = +1, 1 for eps = -1: b0: eps of q1.
+ * Joint limits from the table (wrapping revolute joints by 2 pi into them) mark the
+ * solutions outside them invalid; a negative radicand (pose out of reach) too. No NaN.
+ * Solution, as in the course's eq. [18] (symgen igm prints it in full):
+ *   q1: type 2, from U0 = 0T4, element (1,4) and U0 = 0T4, element (2,4), eliminating q2
+ *   q2: type 3, from 1T0 U0 = 1T4, element (1,4) and 1T0 U0 = 1T4, element (2,4)
+ *   q3: type 1, from 2T0 U0 = 2T4, element (3,4)
+ *   q4: type 3, from 3T0 U0 = 3T4, element (1,1) and 3T0 U0 = 3T4, element (2,1)
+ *
+ * Cost: 36 mul, 16 add, 2 div, 7 fn (code as written: each branch's part runs once per branch).
+ * Returns the number of valid solutions.
+ */
+int scara_igm(const double T[16], const double q_current[4], double q[8], int valid[2]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -357,6 +357,32 @@ void stanford_ctc_step(const double q[6], const double qd[6], const double q_des
  */
 int stanford_ikm(const double q[6], const double xdot[6], double qdot[6], double info[2]);
 
+#define STANFORD_IGM_MAX_SOLUTIONS 8
+
+/**
+ * stanford_igm: Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 8 branches.
+ *
+ * in  T[16]: wanted pose, row-major 4x4 (as the DGM returns it)
+ * in  q_current[6]: current joints: used where atan2 is undetermined (singular), and for the joints fixed as inputs
+ * out q[48]: solution s in q[6*s .. 6*s+5]
+ * out valid[8]: 0: no solution on this branch (q zeroed), 1: solution, 2: solution at a singularity (some joint from q_current)
+ *
+ * Solutions in a fixed order: solution s = b0 b1 b2 in binary, bit = 0 for eps = +1, 1 for eps = -1: b0: eps of q1, b1: eps of q2, b2: eps of q4.
+ * Joint limits from the table (wrapping revolute joints by 2 pi into them) mark the
+ * solutions outside them invalid; a negative radicand (pose out of reach) too. No NaN.
+ * Solution, as in the course's eq. [18] (symgen igm prints it in full):
+ *   q1: type 2, from 1T0 U0 = 1T6, element (2,4)
+ *   q2: type 2, from 2T0 U0 = 2T6, element (1,4)
+ *   q3: type 1, from 2T0 U0 = 2T6, element (2,4)
+ *   q4: type 2, from 4T0 U0 = 4T6, element (2,3)
+ *   q5: type 3, from 4T0 U0 = 4T6, element (1,3) and 4T0 U0 = 4T6, element (3,3)
+ *   q6: type 3, from 5T0 U0 = 5T6, element (1,1) and 5T0 U0 = 5T6, element (1,2)
+ *
+ * Cost: 66 mul, 29 add, 4 div, 11 fn (code as written: each branch's part runs once per branch).
+ * Returns the number of valid solutions.
+ */
+int stanford_igm(const double T[16], const double q_current[6], double q[48], int valid[8]);
+
 #ifdef __cplusplus
 }
 #endif

@@ -2351,6 +2351,129 @@ def ikm(q, xdot, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
     return J.T @ y, status, info
 
 
+IGM_MAX_SOLUTIONS = 8
+
+
+def igm_all(T, q_current=None):
+    """Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 8 branches.
+
+    Returns (q, valid): q of shape (8, 6), one row per branch in
+    a fixed order (solution s = b0 b1 b2 in binary, bit = 0 for eps = +1, 1 for eps = -1: b0: eps of q1, b1: eps of q2, b2: eps of q4); valid[s] is 0 (no solution: q zero), 1, or 2 (solution at
+    a singularity, a joint taken from q_current). Joint limits from the table filter.
+
+    Cost: 66 mul, 29 add, 4 div, 11 fn.
+    """
+    T = [float(v) for v in np.ravel(T)]
+    q_current = [0.0] * 6 if q_current is None else [float(v) for v in q_current]
+    out, valid = [], []
+    RL2 = 0.1
+    # the wanted pose U0 from T
+    sx = T[0]
+    nx = T[1]
+    ax = T[2]
+    Px = T[3]
+    sy = T[4]
+    ny = T[5]
+    ay = T[6]
+    Py = T[7]
+    sz = T[8]
+    nz = T[9]
+    az = T[10]
+    Pz = T[11]
+    X1 = -Px
+    Y1 = Py
+    Z1 = RL2
+    D1 = X1*X1 + Y1*Y1 - Z1*Z1
+    X2 = -Pz
+    # q1: type 2, from 1T0 U0 = 1T6, element (2,4)
+    for eps1 in (1.0, -1.0):
+        RD1 = eps1*sqrt(max(0, D1))
+        NS1 = RD1*Y1 + X1*Z1
+        NC1 = -RD1*X1 + Y1*Z1
+        q1 = ((q_current[0]) if (abs(NC1) <= 1.62e-09) and (abs(NS1) <= 1.62e-09) else (atan2(NS1, NC1)))
+        IR1 = ((0) if (abs(NC1) <= 1.62e-09) and (abs(NS1) <= 1.62e-09) else (1.0/sqrt(NC1*NC1 + NS1*NS1)))
+        S1 = ((sin(q1)) if (abs(NC1) <= 1.62e-09) and (abs(NS1) <= 1.62e-09) else (IR1*NS1))
+        C1 = ((cos(q1)) if (abs(NC1) <= 1.62e-09) and (abs(NS1) <= 1.62e-09) else (IR1*NC1))
+        U1_11 = C1*sx + S1*sy
+        U1_12 = C1*nx + S1*ny
+        U1_13 = C1*ax + S1*ay
+        U1_14 = C1*Px + Py*S1
+        U1_21 = C1*sy - S1*sx
+        U1_22 = C1*ny - S1*nx
+        U1_23 = C1*ay - S1*ax
+        Y2 = U1_14
+        A2 = atan2(-Y2, X2)
+        IR2 = ((0) if (abs(X2) <= 2.05e-09) and (abs(Y2) <= 2.05e-09) else (1.0/sqrt(X2*X2 + Y2*Y2)))
+        Y4 = U1_23
+        ok1 = (D1 >= -1e-10)
+        sg1 = (abs(NC1) <= 1.62e-09) and (abs(NS1) <= 1.62e-09)
+        # q2: type 2, from 2T0 U0 = 2T6, element (1,4)
+        for eps2 in (1.0, -1.0):
+            NS2 = -Y2*eps2
+            NC2 = X2*eps2
+            q2 = ((q_current[1]) if (abs(X2) <= 2.05e-09) and (abs(Y2) <= 2.05e-09) else (A2) if (eps2 > 0) else (A2 - 3.141592653589793) if (A2 > 0) else (A2 + 3.141592653589793))
+            S2 = ((sin(q2)) if (abs(X2) <= 2.05e-09) and (abs(Y2) <= 2.05e-09) else (IR2*NS2))
+            C2 = ((cos(q2)) if (abs(X2) <= 2.05e-09) and (abs(Y2) <= 2.05e-09) else (IR2*NC2))
+            U2_11 = C2*U1_11 - S2*sz
+            U2_12 = C2*U1_12 - S2*nz
+            U2_13 = C2*U1_13 - S2*az
+            U2_21 = -C2*sz - S2*U1_11
+            U2_22 = -C2*nz - S2*U1_12
+            U2_23 = -C2*az - S2*U1_13
+            U2_24 = -C2*Pz - S2*U1_14
+            X4 = -U2_13
+            A4 = atan2(-Y4, X4)
+            IR4 = ((0) if (abs(X4) <= 1.57e-10) and (abs(Y4) <= 1.57e-10) else (1.0/sqrt(X4*X4 + Y4*Y4)))
+            ok2 = ok1
+            sg2 = sg1 or (abs(X2) <= 2.05e-09) and (abs(Y2) <= 2.05e-09)
+            # q3: type 1, from 2T0 U0 = 2T6, element (2,4)
+            q3 = -U2_24
+            ok3 = ok2 and (q3 >= 0.1999999999) and (q3 <= 1.0000000001)
+            sg3 = sg2
+            # q4: type 2, from 4T0 U0 = 4T6, element (2,3)
+            for eps4 in (1.0, -1.0):
+                NS4 = -Y4*eps4
+                NC4 = X4*eps4
+                q4 = ((q_current[3]) if (abs(X4) <= 1.57e-10) and (abs(Y4) <= 1.57e-10) else (A4) if (eps4 > 0) else (A4 - 3.141592653589793) if (A4 > 0) else (A4 + 3.141592653589793))
+                S4 = ((sin(q4)) if (abs(X4) <= 1.57e-10) and (abs(Y4) <= 1.57e-10) else (IR4*NS4))
+                C4 = ((cos(q4)) if (abs(X4) <= 1.57e-10) and (abs(Y4) <= 1.57e-10) else (IR4*NC4))
+                U4_11 = C4*U2_11 + S4*U1_21
+                U4_12 = C4*U2_12 + S4*U1_22
+                U4_13 = C4*U2_13 + S4*U1_23
+                ok4 = ok3
+                sg4 = sg3 or (abs(X4) <= 1.57e-10) and (abs(Y4) <= 1.57e-10)
+                # q5: type 3, from 4T0 U0 = 4T6, element (1,3) and 4T0 U0 = 4T6, element (3,3)
+                NS5 = U4_13
+                NC5 = -U2_23
+                q5 = ((q_current[4]) if (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09) else (atan2(NS5, NC5)))
+                IR5 = ((0) if (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09) else (1.0/sqrt(NC5*NC5 + NS5*NS5)))
+                S5 = ((sin(q5)) if (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09) else (IR5*NS5))
+                C5 = ((cos(q5)) if (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09) else (IR5*NC5))
+                U5_11 = C5*U4_11 + S5*U2_21
+                U5_12 = C5*U4_12 + S5*U2_22
+                ok5 = ok4
+                sg5 = sg4 or (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09)
+                # q6: type 3, from 5T0 U0 = 5T6, element (1,1) and 5T0 U0 = 5T6, element (1,2)
+                NS6 = -U5_12
+                NC6 = U5_11
+                q6 = ((q_current[5]) if (abs(NC6) <= 1e-09) and (abs(NS6) <= 1e-09) else (atan2(NS6, NC6)))
+                ok6 = ok5
+                sg6 = sg5 or (abs(NC6) <= 1e-09) and (abs(NS6) <= 1e-09)
+                if ok6:
+                    out.append([q1, q2, q3, q4, q5, q6])
+                    valid.append(2 if sg6 else 1)
+                else:
+                    out.append([0.0] * 6)
+                    valid.append(0)
+    return np.array(out), np.array(valid)
+
+
+def igm(T, q_current=None):
+    """The valid solutions of igm_all, as an array of shape (k, 6)."""
+    q, valid = igm_all(T, q_current)
+    return q[valid > 0]
+
+
 def ctc_step(q, qd, q_des, qd_des, qdd_des, kp, kd, base, grav):
     """Computed-torque control (eqs. [159]-[161]) for one control period:
     tau = idm(q, qd, w), w = qdd_des + kd (qd_des - qd) + kp (q_des - q)."""

@@ -2374,6 +2374,149 @@ int ur5_ikm(const double q[6], const double xdot[6], double qdot[6], double info
     return status;
 }
 
+/* Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 8 branches. Cost: 133 mul, 72 add, 5 div, 17 fn. */
+int ur5_igm(const double T[16], const double q_current[6], double q[48], int valid[8])
+{
+    int count = 0, s = 0;
+    /* the wanted pose U0 from T */
+    const double sx = T[0];
+    const double nx = T[1] - 4.89658886014675e-12*T[2];
+    const double ax = -4.89658886014675e-12*T[1] - T[2];
+    const double Px = (4.029892631900775e-13)*T[1] + (0.0823)*T[2] - T[3];
+    const double sy = T[4];
+    const double ny = T[5] - 4.89658886014675e-12*T[6];
+    const double ay = -4.89658886014675e-12*T[5] - T[6];
+    const double Py = (4.029892631900775e-13)*T[5] + (0.0823)*T[6] - T[7];
+    const double sz = -T[8] + (0.089159)*T[12];
+    const double nz = -T[9] + (4.89658886014675e-12)*T[10] + (0.089159)*T[13] - 4.3657496618182404e-13*T[14];
+    const double az = (4.89658886014675e-12)*T[9] + T[10] - 4.3657496618182404e-13*T[13] - 0.089159*T[14];
+    const double Pz = -4.029892631900775e-13*T[9] - 0.0823*T[10] + T[11] + (3.5930119716764126e-14)*T[13] + (0.0073377857)*T[14] - 0.089159*T[15];
+    const double X1 = -20000*Px;
+    const double Y1 = 20000*Py;
+    const double Z1 = -2183;
+    const double D1 = X1*X1 + Y1*Y1 - Z1*Z1;
+    const double X5 = 0;
+    const double Y5 = -1;
+    /* q1: type 2, from 1T0 U0 = 1T6, element (2,4) */
+    for (int beps1 = 0; beps1 < 2; ++beps1) {
+        const double eps1 = beps1 ? -1.0 : 1.0;
+        const double RD1 = eps1*sqrt(fmax(0, D1));
+        const double NS1 = RD1*Y1 + X1*Z1;
+        const double NC1 = -RD1*X1 + Y1*Z1;
+        const double QA1 = (fabs(NC1) <= 0.0328 && fabs(NS1) <= 0.0328 ? q_current[0] : atan2(NS1, NC1));
+        const double q1 = (QA1 < -6.28318530718 ? QA1 + 2*3.141592653589793 : (QA1 > 6.28318530718 ? QA1 - 2*3.141592653589793 : QA1));
+        const double IR1 = (fabs(NC1) <= 0.0328 && fabs(NS1) <= 0.0328 ? 0 : 1.0/sqrt(NC1*NC1 + NS1*NS1));
+        const double S1 = (fabs(NC1) <= 0.0328 && fabs(NS1) <= 0.0328 ? sin(q1) : IR1*NS1);
+        const double C1 = (fabs(NC1) <= 0.0328 && fabs(NS1) <= 0.0328 ? cos(q1) : IR1*NC1);
+        const double U1_11 = C1*sx + S1*sy;
+        const double U1_12 = C1*nx + S1*ny;
+        const double U1_13 = C1*ax + S1*ay;
+        const double U1_14 = C1*Px + Py*S1;
+        const double U1_21 = C1*sy - S1*sx;
+        const double U1_22 = C1*ny - S1*nx;
+        const double U1_23 = C1*ay - S1*ax;
+        const double Z5 = -U1_23;
+        const double D5 = X5*X5 + Y5*Y5 - Z5*Z5;
+        const int ok1 = D1 >= -1e-10 && q1 >= -6.28318530728 && q1 <= 6.28318530728;
+        const int sg1 = fabs(NC1) <= 0.0328 && fabs(NS1) <= 0.0328;
+        /* q5: type 2, from 1T0 U0 = 1T6, element (2,3) */
+        for (int beps5 = 0; beps5 < 2; ++beps5) {
+            const double eps5 = beps5 ? -1.0 : 1.0;
+            const double RD5 = eps5*sqrt(fmax(0, D5));
+            const double NS5 = RD5*Y5 + X5*Z5;
+            const double NC5 = -RD5*X5 + Y5*Z5;
+            const double th5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? q_current[4] - 3.141592653589793 : atan2(NS5, NC5));
+            const double QA5 = th5 + 3.141592653589793;
+            const double q5 = (QA5 < -6.28318530718 ? QA5 + 2*3.141592653589793 : (QA5 > 6.28318530718 ? QA5 - 2*3.141592653589793 : QA5));
+            const double IR5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? 0 : 1.0/sqrt(NC5*NC5 + NS5*NS5));
+            const double S5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? sin(th5) : IR5*NS5);
+            const double C5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? cos(th5) : IR5*NC5);
+            const double DET6 = S5*S5;
+            const int ok5 = ok1 && D5 >= -1e-10 && q5 >= -6.28318530728 && q5 <= 6.28318530728;
+            const int sg5 = sg1 || (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09);
+            /* q6: type 3, from 1T0 U0 = 1T6, element (2,1) and 1T0 U0 = 1T6, element (2,2) */
+            const double NS6 = DET6*S5*U1_22;
+            const double NC6 = -DET6*S5*U1_21;
+            const double QA6 = (fabs(NC6) <= 6.13e-13 && fabs(NS6) <= 6.13e-13 ? q_current[5] : atan2(NS6, NC6));
+            const double q6 = (QA6 < -6.28318530718 ? QA6 + 2*3.141592653589793 : (QA6 > 6.28318530718 ? QA6 - 2*3.141592653589793 : QA6));
+            const double IR6 = (fabs(NC6) <= 6.13e-13 && fabs(NS6) <= 6.13e-13 ? 0 : 1.0/sqrt(NC6*NC6 + NS6*NS6));
+            const double S6 = (fabs(NC6) <= 6.13e-13 && fabs(NS6) <= 6.13e-13 ? sin(q6) : IR6*NS6);
+            const double C6 = (fabs(NC6) <= 6.13e-13 && fabs(NS6) <= 6.13e-13 ? cos(q6) : IR6*NC6);
+            const double U1_5_13 = C6*U1_12 + S6*U1_11;
+            const double U1_5_33 = C6*nz + S6*sz;
+            const double U1_4_14 = U1_14 - 0.09465*U1_5_13;
+            const double U1_4_34 = Pz - 0.09465*U1_5_33;
+            const double X2 = -0.130781053125*U1_4_34;
+            const double Y2 = -0.130781053125*U1_4_14;
+            const double Z2 = -0.1538600625*U1_4_14*U1_4_14 - 0.1538600625*U1_4_34*U1_4_34 - 0.004118054956558594;
+            const double D2 = X2*X2 + Y2*Y2 - Z2*Z2;
+            const int ok6 = ok5 && q6 >= -6.28318530728 && q6 <= 6.28318530728;
+            const int sg6 = sg5 || (fabs(NC6) <= 6.13e-13 && fabs(NS6) <= 6.13e-13);
+            /* q2: type 2, from 1T0 U0 6T4 = 1T4, element (1,4) and 1T0 U0 6T4 = 1T4, element (3,4), eliminating q3 */
+            for (int beps2 = 0; beps2 < 2; ++beps2) {
+                const double eps2 = beps2 ? -1.0 : 1.0;
+                const double RD2 = eps2*sqrt(fmax(0, D2));
+                const double NS2 = RD2*Y2 + X2*Z2;
+                const double NC2 = -RD2*X2 + Y2*Z2;
+                const double th2 = (fabs(NC2) <= 1.94e-12 && fabs(NS2) <= 1.94e-12 ? q_current[1] + 3.1415926535848966 : atan2(NS2, NC2));
+                const double QA2 = th2 - 3.1415926535848966;
+                const double q2 = (QA2 < -6.28318530718 ? QA2 + 2*3.141592653589793 : (QA2 > 6.28318530718 ? QA2 - 2*3.141592653589793 : QA2));
+                const double IR2 = (fabs(NC2) <= 1.94e-12 && fabs(NS2) <= 1.94e-12 ? 0 : 1.0/sqrt(NC2*NC2 + NS2*NS2));
+                const double S2 = (fabs(NC2) <= 1.94e-12 && fabs(NS2) <= 1.94e-12 ? sin(th2) : IR2*NS2);
+                const double C2 = (fabs(NC2) <= 1.94e-12 && fabs(NS2) <= 1.94e-12 ? cos(th2) : IR2*NC2);
+                const double U2_11 = C2*U1_11 + S2*sz;
+                const double U2_12 = C2*U1_12 + S2*nz;
+                const double U2_13 = C2*U1_13 + S2*az;
+                const double U2_14 = C2*U1_14 + Pz*S2;
+                const double U2_21 = C2*sz - S2*U1_11;
+                const double U2_22 = C2*nz - S2*U1_12;
+                const double U2_23 = C2*az - S2*U1_13;
+                const double U2_24 = C2*Pz - S2*U1_14;
+                const double U2_5_13 = C6*U2_12 + S6*U2_11;
+                const double U2_5_23 = C6*U2_22 + S6*U2_21;
+                const double U2_4_14 = U2_14 - 0.09465*U2_5_13;
+                const double U2_4_24 = U2_24 - 0.09465*U2_5_23;
+                const int ok2 = ok6 && D2 >= -1e-10 && q2 >= -6.28318530728 && q2 <= 6.28318530728;
+                const int sg2 = sg6 || (fabs(NC2) <= 1.94e-12 && fabs(NS2) <= 1.94e-12);
+                /* q3: type 3, from 2T0 U0 6T4 = 2T4, element (1,4) and 2T0 U0 6T4 = 2T4, element (2,4) */
+                const double NS3 = (0.39225)*U2_4_24;
+                const double NC3 = (0.39225)*U2_4_14 - 0.16670625;
+                const double QA3 = (fabs(NC3) <= 1.54e-10 && fabs(NS3) <= 1.54e-10 ? q_current[2] : atan2(NS3, NC3));
+                const double q3 = (QA3 < -3.14159265359 ? QA3 + 2*3.141592653589793 : (QA3 > 3.14159265359 ? QA3 - 2*3.141592653589793 : QA3));
+                const double IR3 = (fabs(NC3) <= 1.54e-10 && fabs(NS3) <= 1.54e-10 ? 0 : 1.0/sqrt(NC3*NC3 + NS3*NS3));
+                const double S3 = (fabs(NC3) <= 1.54e-10 && fabs(NS3) <= 1.54e-10 ? sin(q3) : IR3*NS3);
+                const double C3 = (fabs(NC3) <= 1.54e-10 && fabs(NS3) <= 1.54e-10 ? cos(q3) : IR3*NC3);
+                const double U3_11 = C3*U2_11 + S3*U2_21;
+                const double U3_12 = C3*U2_12 + S3*U2_22;
+                const double U3_13 = C3*U2_13 + S3*U2_23;
+                const double U3_5_11 = C6*U3_11 - S6*U3_12;
+                const double U3_5_13 = C6*U3_12 + S6*U3_11;
+                const double U3_4_11 = C5*U3_5_11 + S5*U3_13;
+                const int ok3 = ok2 && q3 >= -3.14159265369 && q3 <= 3.14159265369;
+                const int sg3 = sg2 || (fabs(NC3) <= 1.54e-10 && fabs(NS3) <= 1.54e-10);
+                /* q4: type 3, from 3T0 U0 6T4 = 3T4, element (1,1) and 3T0 U0 6T4 = 3T4, element (1,2) */
+                const double NS4 = U3_5_13;
+                const double NC4 = U3_4_11;
+                const double th4 = (fabs(NC4) <= 1e-09 && fabs(NS4) <= 1e-09 ? q_current[3] + 3.1415926535848966 : atan2(NS4, NC4));
+                const double QA4 = th4 - 3.1415926535848966;
+                const double q4 = (QA4 < -6.28318530718 ? QA4 + 2*3.141592653589793 : (QA4 > 6.28318530718 ? QA4 - 2*3.141592653589793 : QA4));
+                const int ok4 = ok3 && q4 >= -6.28318530728 && q4 <= 6.28318530728;
+                const int sg4 = sg3 || (fabs(NC4) <= 1e-09 && fabs(NS4) <= 1e-09);
+                q[6*s + 0] = ok4 ? q1 : 0.0;
+                q[6*s + 1] = ok4 ? q2 : 0.0;
+                q[6*s + 2] = ok4 ? q3 : 0.0;
+                q[6*s + 3] = ok4 ? q4 : 0.0;
+                q[6*s + 4] = ok4 ? q5 : 0.0;
+                q[6*s + 5] = ok4 ? q6 : 0.0;
+                valid[s] = ok4 ? (sg4 ? 2 : 1) : 0;
+                count += ok4;
+                ++s;
+            }
+        }
+    }
+    return count;
+}
+
 /* Computed-torque control step (eqs. [159]-[161]): the IDM with qdd = w(t). */
 void ur5_ctc_step(const double q[6], const double qd[6], const double q_des[6], const double qd_des[6], const double qdd_des[6], const double kp[6], const double kd[6], double tau[6])
 {

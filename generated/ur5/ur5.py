@@ -2027,6 +2027,157 @@ def ikm(q, xdot, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
     return J.T @ y, status, info
 
 
+IGM_MAX_SOLUTIONS = 8
+
+
+def igm_all(T, q_current=None):
+    """Inverse geometric model by Paul's method: every joint configuration that puts the terminal frame at the pose T (the pose the DGM returns). 8 branches.
+
+    Returns (q, valid): q of shape (8, 6), one row per branch in
+    a fixed order (solution s = b0 b1 b2 in binary, bit = 0 for eps = +1, 1 for eps = -1: b0: eps of q1, b1: eps of q5, b2: eps of q2); valid[s] is 0 (no solution: q zero), 1, or 2 (solution at
+    a singularity, a joint taken from q_current). Joint limits from the table filter.
+
+    Cost: 133 mul, 72 add, 5 div, 17 fn.
+    """
+    T = [float(v) for v in np.ravel(T)]
+    q_current = [0.0] * 6 if q_current is None else [float(v) for v in q_current]
+    out, valid = [], []
+    # the wanted pose U0 from T
+    sx = T[0]
+    nx = T[1] - 4.89658886014675e-12*T[2]
+    ax = -4.89658886014675e-12*T[1] - T[2]
+    Px = (4.029892631900775e-13)*T[1] + (0.0823)*T[2] - T[3]
+    sy = T[4]
+    ny = T[5] - 4.89658886014675e-12*T[6]
+    ay = -4.89658886014675e-12*T[5] - T[6]
+    Py = (4.029892631900775e-13)*T[5] + (0.0823)*T[6] - T[7]
+    sz = -T[8] + (0.089159)*T[12]
+    nz = -T[9] + (4.89658886014675e-12)*T[10] + (0.089159)*T[13] - 4.3657496618182404e-13*T[14]
+    az = (4.89658886014675e-12)*T[9] + T[10] - 4.3657496618182404e-13*T[13] - 0.089159*T[14]
+    Pz = -4.029892631900775e-13*T[9] - 0.0823*T[10] + T[11] + (3.5930119716764126e-14)*T[13] + (0.0073377857)*T[14] - 0.089159*T[15]
+    X1 = -20000*Px
+    Y1 = 20000*Py
+    Z1 = -2183
+    D1 = X1*X1 + Y1*Y1 - Z1*Z1
+    X5 = 0
+    Y5 = -1
+    # q1: type 2, from 1T0 U0 = 1T6, element (2,4)
+    for eps1 in (1.0, -1.0):
+        RD1 = eps1*sqrt(max(0, D1))
+        NS1 = RD1*Y1 + X1*Z1
+        NC1 = -RD1*X1 + Y1*Z1
+        QA1 = ((q_current[0]) if (abs(NC1) <= 0.0328) and (abs(NS1) <= 0.0328) else (atan2(NS1, NC1)))
+        q1 = ((QA1 + 2*3.141592653589793) if (QA1 < -6.28318530718) else (QA1 - 2*3.141592653589793) if (QA1 > 6.28318530718) else (QA1))
+        IR1 = ((0) if (abs(NC1) <= 0.0328) and (abs(NS1) <= 0.0328) else (1.0/sqrt(NC1*NC1 + NS1*NS1)))
+        S1 = ((sin(q1)) if (abs(NC1) <= 0.0328) and (abs(NS1) <= 0.0328) else (IR1*NS1))
+        C1 = ((cos(q1)) if (abs(NC1) <= 0.0328) and (abs(NS1) <= 0.0328) else (IR1*NC1))
+        U1_11 = C1*sx + S1*sy
+        U1_12 = C1*nx + S1*ny
+        U1_13 = C1*ax + S1*ay
+        U1_14 = C1*Px + Py*S1
+        U1_21 = C1*sy - S1*sx
+        U1_22 = C1*ny - S1*nx
+        U1_23 = C1*ay - S1*ax
+        Z5 = -U1_23
+        D5 = X5*X5 + Y5*Y5 - Z5*Z5
+        ok1 = (D1 >= -1e-10) and (q1 >= -6.28318530728) and (q1 <= 6.28318530728)
+        sg1 = (abs(NC1) <= 0.0328) and (abs(NS1) <= 0.0328)
+        # q5: type 2, from 1T0 U0 = 1T6, element (2,3)
+        for eps5 in (1.0, -1.0):
+            RD5 = eps5*sqrt(max(0, D5))
+            NS5 = RD5*Y5 + X5*Z5
+            NC5 = -RD5*X5 + Y5*Z5
+            th5 = ((q_current[4] - 3.141592653589793) if (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09) else (atan2(NS5, NC5)))
+            QA5 = th5 + 3.141592653589793
+            q5 = ((QA5 + 2*3.141592653589793) if (QA5 < -6.28318530718) else (QA5 - 2*3.141592653589793) if (QA5 > 6.28318530718) else (QA5))
+            IR5 = ((0) if (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09) else (1.0/sqrt(NC5*NC5 + NS5*NS5)))
+            S5 = ((sin(th5)) if (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09) else (IR5*NS5))
+            C5 = ((cos(th5)) if (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09) else (IR5*NC5))
+            DET6 = S5*S5
+            ok5 = ok1 and (D5 >= -1e-10) and (q5 >= -6.28318530728) and (q5 <= 6.28318530728)
+            sg5 = sg1 or (abs(NC5) <= 1e-09) and (abs(NS5) <= 1e-09)
+            # q6: type 3, from 1T0 U0 = 1T6, element (2,1) and 1T0 U0 = 1T6, element (2,2)
+            NS6 = DET6*S5*U1_22
+            NC6 = -DET6*S5*U1_21
+            QA6 = ((q_current[5]) if (abs(NC6) <= 6.13e-13) and (abs(NS6) <= 6.13e-13) else (atan2(NS6, NC6)))
+            q6 = ((QA6 + 2*3.141592653589793) if (QA6 < -6.28318530718) else (QA6 - 2*3.141592653589793) if (QA6 > 6.28318530718) else (QA6))
+            IR6 = ((0) if (abs(NC6) <= 6.13e-13) and (abs(NS6) <= 6.13e-13) else (1.0/sqrt(NC6*NC6 + NS6*NS6)))
+            S6 = ((sin(q6)) if (abs(NC6) <= 6.13e-13) and (abs(NS6) <= 6.13e-13) else (IR6*NS6))
+            C6 = ((cos(q6)) if (abs(NC6) <= 6.13e-13) and (abs(NS6) <= 6.13e-13) else (IR6*NC6))
+            U1_5_13 = C6*U1_12 + S6*U1_11
+            U1_5_33 = C6*nz + S6*sz
+            U1_4_14 = U1_14 - 0.09465*U1_5_13
+            U1_4_34 = Pz - 0.09465*U1_5_33
+            X2 = -0.130781053125*U1_4_34
+            Y2 = -0.130781053125*U1_4_14
+            Z2 = -0.1538600625*U1_4_14*U1_4_14 - 0.1538600625*U1_4_34*U1_4_34 - 0.004118054956558594
+            D2 = X2*X2 + Y2*Y2 - Z2*Z2
+            ok6 = ok5 and (q6 >= -6.28318530728) and (q6 <= 6.28318530728)
+            sg6 = sg5 or (abs(NC6) <= 6.13e-13) and (abs(NS6) <= 6.13e-13)
+            # q2: type 2, from 1T0 U0 6T4 = 1T4, element (1,4) and 1T0 U0 6T4 = 1T4, element (3,4), eliminating q3
+            for eps2 in (1.0, -1.0):
+                RD2 = eps2*sqrt(max(0, D2))
+                NS2 = RD2*Y2 + X2*Z2
+                NC2 = -RD2*X2 + Y2*Z2
+                th2 = ((q_current[1] + 3.1415926535848966) if (abs(NC2) <= 1.94e-12) and (abs(NS2) <= 1.94e-12) else (atan2(NS2, NC2)))
+                QA2 = th2 - 3.1415926535848966
+                q2 = ((QA2 + 2*3.141592653589793) if (QA2 < -6.28318530718) else (QA2 - 2*3.141592653589793) if (QA2 > 6.28318530718) else (QA2))
+                IR2 = ((0) if (abs(NC2) <= 1.94e-12) and (abs(NS2) <= 1.94e-12) else (1.0/sqrt(NC2*NC2 + NS2*NS2)))
+                S2 = ((sin(th2)) if (abs(NC2) <= 1.94e-12) and (abs(NS2) <= 1.94e-12) else (IR2*NS2))
+                C2 = ((cos(th2)) if (abs(NC2) <= 1.94e-12) and (abs(NS2) <= 1.94e-12) else (IR2*NC2))
+                U2_11 = C2*U1_11 + S2*sz
+                U2_12 = C2*U1_12 + S2*nz
+                U2_13 = C2*U1_13 + S2*az
+                U2_14 = C2*U1_14 + Pz*S2
+                U2_21 = C2*sz - S2*U1_11
+                U2_22 = C2*nz - S2*U1_12
+                U2_23 = C2*az - S2*U1_13
+                U2_24 = C2*Pz - S2*U1_14
+                U2_5_13 = C6*U2_12 + S6*U2_11
+                U2_5_23 = C6*U2_22 + S6*U2_21
+                U2_4_14 = U2_14 - 0.09465*U2_5_13
+                U2_4_24 = U2_24 - 0.09465*U2_5_23
+                ok2 = ok6 and (D2 >= -1e-10) and (q2 >= -6.28318530728) and (q2 <= 6.28318530728)
+                sg2 = sg6 or (abs(NC2) <= 1.94e-12) and (abs(NS2) <= 1.94e-12)
+                # q3: type 3, from 2T0 U0 6T4 = 2T4, element (1,4) and 2T0 U0 6T4 = 2T4, element (2,4)
+                NS3 = (0.39225)*U2_4_24
+                NC3 = (0.39225)*U2_4_14 - 0.16670625
+                QA3 = ((q_current[2]) if (abs(NC3) <= 1.54e-10) and (abs(NS3) <= 1.54e-10) else (atan2(NS3, NC3)))
+                q3 = ((QA3 + 2*3.141592653589793) if (QA3 < -3.14159265359) else (QA3 - 2*3.141592653589793) if (QA3 > 3.14159265359) else (QA3))
+                IR3 = ((0) if (abs(NC3) <= 1.54e-10) and (abs(NS3) <= 1.54e-10) else (1.0/sqrt(NC3*NC3 + NS3*NS3)))
+                S3 = ((sin(q3)) if (abs(NC3) <= 1.54e-10) and (abs(NS3) <= 1.54e-10) else (IR3*NS3))
+                C3 = ((cos(q3)) if (abs(NC3) <= 1.54e-10) and (abs(NS3) <= 1.54e-10) else (IR3*NC3))
+                U3_11 = C3*U2_11 + S3*U2_21
+                U3_12 = C3*U2_12 + S3*U2_22
+                U3_13 = C3*U2_13 + S3*U2_23
+                U3_5_11 = C6*U3_11 - S6*U3_12
+                U3_5_13 = C6*U3_12 + S6*U3_11
+                U3_4_11 = C5*U3_5_11 + S5*U3_13
+                ok3 = ok2 and (q3 >= -3.14159265369) and (q3 <= 3.14159265369)
+                sg3 = sg2 or (abs(NC3) <= 1.54e-10) and (abs(NS3) <= 1.54e-10)
+                # q4: type 3, from 3T0 U0 6T4 = 3T4, element (1,1) and 3T0 U0 6T4 = 3T4, element (1,2)
+                NS4 = U3_5_13
+                NC4 = U3_4_11
+                th4 = ((q_current[3] + 3.1415926535848966) if (abs(NC4) <= 1e-09) and (abs(NS4) <= 1e-09) else (atan2(NS4, NC4)))
+                QA4 = th4 - 3.1415926535848966
+                q4 = ((QA4 + 2*3.141592653589793) if (QA4 < -6.28318530718) else (QA4 - 2*3.141592653589793) if (QA4 > 6.28318530718) else (QA4))
+                ok4 = ok3 and (q4 >= -6.28318530728) and (q4 <= 6.28318530728)
+                sg4 = sg3 or (abs(NC4) <= 1e-09) and (abs(NS4) <= 1e-09)
+                if ok4:
+                    out.append([q1, q2, q3, q4, q5, q6])
+                    valid.append(2 if sg4 else 1)
+                else:
+                    out.append([0.0] * 6)
+                    valid.append(0)
+    return np.array(out), np.array(valid)
+
+
+def igm(T, q_current=None):
+    """The valid solutions of igm_all, as an array of shape (k, 6)."""
+    q, valid = igm_all(T, q_current)
+    return q[valid > 0]
+
+
 def ctc_step(q, qd, q_des, qd_des, qdd_des, kp, kd):
     """Computed-torque control (eqs. [159]-[161]) for one control period:
     tau = idm(q, qd, w), w = qdd_des + kd (qd_des - qd) + kp (q_des - q)."""

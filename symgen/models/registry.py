@@ -32,11 +32,15 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     "h": lambda r: [[dynamics.h_vector(r, dynamics.best_gyro(r))]],
     "ddm": lambda r: [[dynamics.ddm(r, dynamics.best_gyro(r))]],
     "regressor": lambda r: [[dynamics.regressor(r)]],
+    # inverse geometric model by Paul's method, built by codegen (not a Program: branches)
+    "igm": lambda r: [],
     # computed-torque controller step, written by the templates around the generated IDM
     "ctc": lambda r: [],
 }
 
 # models that need others to be generated too
-REQUIRES = {"ikm": ("jacobian",), "ctc": ("idm",)}
+REQUIRES = {"ikm": ("jacobian",), "ctc": ("idm",),
+            # the iterative fallback of the IGM runs on transforms, the Jacobian and ikm's solver
+            "igm": ("transforms", "ikm")}
 
 DEFAULT_MODELS = tuple(MODELS)

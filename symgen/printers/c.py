@@ -8,7 +8,7 @@ import sympy as sp
 from sympy.codegen.ast import float32, float64, real
 from sympy.printing.c import C99CodePrinter
 
-from ..opcount import count_program
+from ..opcount import count_assignments, count_program
 from ..program import Program
 from .function import Arg, Function
 
@@ -42,6 +42,27 @@ class CExprPrinter(C99CodePrinter):
 
     def _print_Pi(self, expr):
         return _float_literal(math.pi, self._suffix)
+
+    def _print_Piecewise(self, expr):
+        """One-line nested conditional expressions."""
+        *pairs, (last, cond) = expr.args
+        if cond != sp.true:
+            raise ValueError("Piecewise without a default")
+        out = self._print(last)
+        for e, c in reversed(pairs):
+            out = f"({self._print(c)} ? {self._print(e)} : {out})"
+        return out
+
+    def _print_Or(self, expr):
+        # parentheses around && inside || (gcc -Wparentheses)
+        return " || ".join(f"({self._print(a)})" if isinstance(a, sp.And) else self._print(a)
+                           for a in sorted(expr.args, key=sp.default_sort_key))
+
+    def _print_BooleanTrue(self, expr):
+        return "1"
+
+    def _print_BooleanFalse(self, expr):
+        return "0"
 
     def _print_Pow(self, expr):
         base, exp = expr.base, expr.exp
@@ -99,4 +120,69 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
         body=tuple(body),
         ops=str(count_program(prog)),
         status=bool(prog.guards),
+    )
+
+
+def print_igm(prog, robot_name: str) -> Function:
+    """The inverse geometric model: nested loops over the branches of each solved joint."""
+    symbol_map = {s: f"T[{k}]" for k, s in enumerate(prog.T)}
+    symbol_map.update({s: f"q_current[{k}]" for k, s in enumerate(prog.q_current)})
+    symbol_map.update({s: f"geom[{k}]" for k, s in enumerate(prog.geom)})
+    pr = CExprPrinter(symbol_map)
+    n, m = prog.n, prog.max_solutions
+    args = [Arg("T", "const double T[16]", "wanted pose, row-major 4x4 (as the DGM returns it)",
+                16, False),
+            Arg("q_current", f"const double q_current[{n}]",
+                "current joints: used where atan2 is undetermined (singular), and for the "
+                "joints fixed as inputs", n, False)]
+    if prog.geom:
+        args.append(Arg("geom", f"const double geom[{len(prog.geom)}]",
+                        "symbolic geometric parameters", len(prog.geom), False))
+    args += [Arg("q", f"double q[{m * n}]", f"solution s in q[{n}*s .. {n}*s+{n - 1}]",
+                 m * n, True),
+             Arg("valid", f"int valid[{m}]", "0: no solution on this branch (q zeroed), "
+                 "1: solution, 2: solution at a singularity (some joint from q_current)",
+                 m, True)]
+    used = set()
+    for _, e in prog.assignments():
+        used |= e.free_symbols
+    body = ["int count = 0, s = 0;"]
+    for c, v in sorted(prog.constants.items(), key=lambda kv: kv[0].name):
+        if c in used:
+            body.append(f"const double {c.name} = {_float_literal(v, '')};")
+    if not any(s in used for s in prog.q_current) and not any(
+            s in e.free_symbols for e in prog.q_out for s in prog.q_current):
+        body.append("(void)q_current;")
+    depth = 0
+    for b in prog.blocks:
+        pad = "    " * depth
+        body.append(f"{pad}/* {b.comment} */")
+        if b.branches > 1:
+            loop = f"b{b.eps.name}"
+            body.append(f"{pad}for (int {loop} = 0; {loop} < {b.branches}; ++{loop}) {{")
+            depth += 1
+            pad = "    " * depth
+            body.append(f"{pad}const double {b.eps.name} = {loop} ? -1.0 : 1.0;")
+        for s, e in b.reals:
+            body.append(f"{pad}const double {s.name} = {pr.doprint(e)};")
+        for s, e in b.flags:
+            body.append(f"{pad}const int {s.name} = {pr.doprint(e)};")
+    pad = "    " * depth
+    ok, sg = pr.doprint(prog.ok), pr.doprint(prog.singular)
+    for k, e in enumerate(prog.q_out):
+        body.append(f"{pad}q[{n}*s + {k}] = {ok} ? {pr.doprint(e)} : 0.0;")
+    body.append(f"{pad}valid[s] = {ok} ? ({sg} ? 2 : 1) : 0;")
+    body.append(f"{pad}count += {ok};")
+    body.append(f"{pad}++s;")
+    while depth:
+        depth -= 1
+        body.append("    " * depth + "}")
+    return Function(
+        name=f"{robot_name}_igm",
+        doc=prog.doc,
+        args=tuple(args),
+        body=tuple(body),
+        ops=str(count_assignments(list(prog.assignments()))),
+        status=False,
+        extra={"max_solutions": m, "returns": "count"},
     )

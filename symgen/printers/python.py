@@ -7,7 +7,7 @@ import math
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-from ..opcount import count_program
+from ..opcount import count_assignments, count_program
 from ..program import Program
 from .function import Arg, Function
 
@@ -82,4 +82,46 @@ def print_function(prog: Program) -> Function:
         ops=str(count_program(prog)),
         status=bool(prog.guards),
         extra={"outputs": outputs},
+    )
+
+
+def print_igm(prog) -> Function:
+    """The inverse geometric model: nested loops over the branches of each solved joint."""
+    symbol_map = {s: f"T[{k}]" for k, s in enumerate(prog.T)}
+    symbol_map.update({s: f"q_current[{k}]" for k, s in enumerate(prog.q_current)})
+    symbol_map.update({s: f"geom[{k}]" for k, s in enumerate(prog.geom)})
+    pr = PyExprPrinter(symbol_map)
+    body: list[str] = []
+    used = set()
+    for _, e in prog.assignments():
+        used |= e.free_symbols
+    for c, v in sorted(prog.constants.items(), key=lambda kv: kv[0].name):
+        if c in used:
+            body.append(f"{c.name} = {v!r}")
+    depth = 0
+    for b in prog.blocks:
+        pad = "    " * depth
+        body.append(f"{pad}# {b.comment}")
+        if b.branches > 1:
+            body.append(f"{pad}for {b.eps.name} in (1.0, -1.0):")
+            depth += 1
+            pad = "    " * depth
+        for s, e in b.reals + b.flags:
+            body.append(f"{pad}{s.name} = {pr.doprint(e)}")
+    pad = "    " * depth
+    ok, sg = pr.doprint(prog.ok), pr.doprint(prog.singular)
+    items = ", ".join(pr.doprint(e) for e in prog.q_out)
+    body.append(f"{pad}if {ok}:")
+    body.append(f"{pad}    out.append([{items}])")
+    body.append(f"{pad}    valid.append(2 if {sg} else 1)")
+    body.append(f"{pad}else:")
+    body.append(f"{pad}    out.append([0.0] * {prog.n})")
+    body.append(f"{pad}    valid.append(0)")
+    return Function(
+        name="igm_all",
+        doc=prog.doc,
+        args=(),
+        body=tuple(body),
+        ops=str(count_assignments(list(prog.assignments()))),
+        extra={"max_solutions": prog.max_solutions, "geom": bool(prog.geom)},
     )

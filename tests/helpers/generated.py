@@ -68,6 +68,26 @@ class GeneratedRobot:
     py: object
     c: CLibrary
     programs: dict = field(default_factory=dict)  # function name -> optimized program
+    igm: object = None  # codegen.BuiltIgm
+
+    def c_igm(self, T, q_current, geom=None):
+        """(count, q of shape (max_solutions, n), valid) from the generated C igm."""
+        n = self.robot.dof
+        m = 1 if self.igm.program is None else self.igm.program.max_solutions
+        fn = getattr(self.c.lib, f"{self.robot.name}_igm")
+        fn.restype = ctypes.c_int
+        dbl = ctypes.POINTER(ctypes.c_double)
+        T = np.ascontiguousarray(T, dtype=np.float64).ravel()
+        qc = np.ascontiguousarray(q_current, dtype=np.float64)
+        q = np.zeros(m * n)
+        valid = np.zeros(m, dtype=np.intc)
+        args = [T.ctypes.data_as(dbl), qc.ctypes.data_as(dbl)]
+        if geom is not None:
+            g = np.ascontiguousarray(geom, dtype=np.float64)
+            args.append(g.ctypes.data_as(dbl))
+        args += [q.ctypes.data_as(dbl), valid.ctypes.data_as(ctypes.POINTER(ctypes.c_int))]
+        count = fn(*args)
+        return count, q.reshape(m, n), valid
 
 
 def generate(table_path: Path, root: Path) -> GeneratedRobot:
@@ -98,4 +118,5 @@ def generate(table_path: Path, root: Path) -> GeneratedRobot:
         py=import_module(folder / f"{robot.name}.py", robot.name),
         c=CLibrary(lib, robot.name, functions),
         programs={b.program.name: b.program for b in built},
+        igm=built.igm,
     )

@@ -1,0 +1,245 @@
+"""The inverse geometric model as generated code: Paul's solution laid out as nested branches.
+
+:func:`igm` turns a :class:`~symgen.models.paul.PaulSolution` into an :class:`IgmProgram`:
+a list of blocks, one per solved joint, each opening a loop over its branches (the sign eps
+of a square root, theta or theta + pi) when it has two. Every named quantity sits in the
+outermost block where its inputs are known, so the eight RX-90 solutions share what they
+have in common. Validity flags (``ok``) follow radicands, denominators and joint limits;
+singular flags (``sg``) record when atan2 got two zeros and the current joint value was
+used instead, as the course recommends for the shoulder and wrist singularities.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from ..robot import Robot, symbol
+from . import paul
+
+TOL = sp.Float(1e-10)  # radicands above -TOL, denominators beyond TOL
+# atan2(y, x) is undetermined when |y| and |x| are below REL_TOL times their typical size
+# (measured on the solver's random configurations: x and y of a derived equation carry
+# products of lengths, so an absolute threshold would not do)
+REL_TOL = 1e-9
+
+
+def _typical(sol: paul.PaulSolution, step: paul.Step, exprs) -> float:
+    """sqrt(y^2 + x^2) at the solver's sample configurations (geometric mean)."""
+    import math
+
+    mags = []
+    for vals in sol.samples:
+        v = dict(vals)
+        if step.solution.eps is not None:
+            v[step.solution.eps] = sp.Integer(1)
+        for s, e in step.solution.pre + step.solution.inner:
+            v[s] = e.xreplace(v).evalf(30)
+        ys, xs = (float(sp.re(e.xreplace(v).evalf(30))) for e in exprs)
+        mags.append(max(math.hypot(ys, xs), 1e-300))
+    return math.exp(sum(math.log(m) for m in mags) / len(mags)) if mags else 1.0
+
+
+@dataclass
+class Block:
+    branches: int  # 1: straight-line code; 2: a loop over eps = +1, -1
+    eps: sp.Symbol | None
+    comment: str
+    reals: list[tuple[sp.Symbol, sp.Expr]] = field(default_factory=list)
+    flags: list[tuple[sp.Symbol, sp.Expr]] = field(default_factory=list)  # booleans, after reals
+
+
+@dataclass
+class IgmProgram:
+    name: str
+    doc: str
+    n: int  # joints of the robot
+    max_solutions: int
+    T: list[sp.Symbol]
+    q_current: list[sp.Symbol]
+    blocks: list[Block]
+    q_out: list[sp.Expr]  # per robot joint, in the innermost block
+    ok: sp.Expr  # validity flag of a solution
+    singular: sp.Expr
+    constants: dict[sp.Symbol, float]
+    solution: paul.PaulSolution
+    geom: tuple[sp.Symbol, ...] = ()
+
+    def assignments(self):
+        for b in self.blocks:
+            yield from b.reals
+
+
+def _placed(items, level_of, nblocks):
+    """Each (symbol, expr) goes to the block after which all its inputs are known."""
+    out = [[] for _ in range(nblocks)]
+    for s, e in items:
+        lv = max([level_of.get(x, 0) for x in e.free_symbols] + [0])
+        level_of[s] = lv
+        out[lv].append((s, e))
+    return out
+
+
+def igm(robot: Robot, sol: paul.PaulSolution) -> IgmProgram:
+    qcur = [symbol(f"qc{k}") for k in range(robot.dof)]
+    steps = sol.steps
+    nb = len(steps) + 1
+    level_of: dict[sp.Symbol, int] = {}
+    blocks = [Block(1, None, "the wanted pose U0 from T")]
+    ok_prev, sg_prev = sp.true, sp.false
+    own: list[tuple[list, list]] = [([], [])]  # per block: reals, flags defined by the step
+    # fixed joints are inputs
+    for jt in sol.fixed:
+        own[0][0].append((jt.q, qcur[jt.index]))
+        if jt.revolute:
+            th = jt.q + jt.offset
+            own[0][0].extend([(jt.S, sp.sin(th)), (jt.C, sp.cos(th))])
+    hoisted: list[tuple[sp.Symbol, sp.Expr]] = list(sol.pose) + list(sol.lhs)
+    for level, st in enumerate(steps, start=1):
+        jt, s = st.joint, st.solution
+        hoisted += s.pre
+        reals: list[tuple[sp.Symbol, sp.Expr]] = list(s.inner)
+        conds = [sp.GreaterThan(r, -TOL) for r in s.radicands]
+        conds += [sp.StrictGreaterThan(sp.Abs(d), TOL) for d in s.denominators]
+        sing = sp.false
+        if jt.revolute:
+            ny, nx = symbol(f"NS{jt.label}"), symbol(f"NC{jt.label}")
+            tol = sp.Float(float("%.3g" % (REL_TOL * _typical(sol, st, (s.y, s.x)))))
+            off = jt.offset
+            th = jt.theta
+            ir = symbol(f"IR{jt.label}")
+            if s.pair is not None:
+                # theta and theta + pi: one atan2 and one sqrt before the branch loop
+                A, B = s.pair
+                a0 = symbol(f"A{jt.label}")
+                degenerate = sp.And(sp.LessThan(sp.Abs(A), tol), sp.LessThan(sp.Abs(B), tol))
+                hoisted += [(a0, sp.atan2(A, B)),
+                            (ir, sp.Piecewise((0, degenerate), (1 / sp.sqrt(A**2 + B**2), True)))]
+                raw = sp.Piecewise((qcur[jt.index] + off, degenerate), (a0, s.eps > 0),
+                                   (a0 - sp.pi, a0 > 0), (a0 + sp.pi, True))
+                reals += [(ny, s.eps * A), (nx, s.eps * B)]
+            else:
+                reals += [(ny, s.y), (nx, s.x)]
+                degenerate = sp.And(sp.LessThan(sp.Abs(ny), tol), sp.LessThan(sp.Abs(nx), tol))
+                raw = sp.Piecewise((qcur[jt.index] + off, degenerate), (sp.atan2(ny, nx), True))
+            sing = degenerate
+            if off != 0:  # theta = q + offset: S and C are those of theta, as in the course
+                reals.append((th, raw))
+                raw = th - off
+            lim = jt.frame.limits
+            if lim is not None:
+                qa = symbol(f"QA{jt.label}")
+                reals.append((qa, raw))
+                lo, hi = sp.Float(lim[0]), sp.Float(lim[1])
+                raw = sp.Piecewise((qa + 2 * sp.pi, qa < lo), (qa - 2 * sp.pi, qa > hi),
+                                   (qa, True))
+            # S and C from atan2's arguments (one sqrt instead of sin and cos), unless the
+            # angle came from q_current
+            reals.append((jt.q, raw))
+            if s.pair is None:
+                reals.append((ir, sp.Piecewise((0, degenerate),
+                                               (1 / sp.sqrt(ny**2 + nx**2), True))))
+            reals += [(jt.S, sp.Piecewise((sp.sin(th), degenerate), (ny * ir, True))),
+                      (jt.C, sp.Piecewise((sp.cos(th), degenerate), (nx * ir, True)))]
+        else:
+            reals.append((jt.q, s.value))
+            lim = jt.frame.limits
+        if lim is not None:
+            conds += [sp.GreaterThan(jt.q, sp.Float(lim[0]) - TOL),
+                      sp.LessThan(jt.q, sp.Float(lim[1]) + TOL)]
+        ok = symbol(f"ok{jt.label}")
+        sg = symbol(f"sg{jt.label}")
+        flags = [(ok, sp.And(ok_prev, *conds)), (sg, sp.Or(sg_prev, sing))]
+        ok_prev, sg_prev = ok, sg
+        blocks.append(Block(s.branches, s.eps, f"q{jt.label}: {s.kind}, from {st.source}"))
+        own.append((reals, flags))
+        for x, _ in reals + flags:
+            level_of[x] = level
+        if s.eps is not None:
+            level_of[s.eps] = level
+    for x, _ in own[0][0]:
+        level_of[x] = 0
+    # hoisted items are placed after each block's own definitions
+    placed = _placed(hoisted, level_of, nb)
+    for k, b in enumerate(blocks):
+        b.reals = own[k][0] + placed[k]
+        b.flags = own[k][1]
+    q_out = []
+    by_index = {j.index: j for j in sol.joints}
+    for k in range(robot.dof):
+        q_out.append(by_index[k].q if k in by_index else qcur[k])
+    prog = IgmProgram(
+        name="igm",
+        doc=_doc(robot, sol),
+        n=robot.dof,
+        max_solutions=sol.n_solutions,
+        T=sol.T,
+        q_current=qcur,
+        blocks=blocks,
+        q_out=q_out,
+        ok=ok_prev if steps else sp.true,
+        singular=sg_prev if steps else sp.false,
+        constants={s: v for s, v in sol.constants.items()},
+        solution=sol,
+        geom=tuple(robot.parameters),
+    )
+    _dead_code(prog)
+    return prog
+
+
+def _doc(robot: Robot, sol: paul.PaulSolution) -> str:
+    fixed = ", ".join(f"q{j.label}" for j in sol.fixed)
+    text = (f"Inverse geometric model by Paul's method: every joint configuration that puts "
+            f"the terminal frame at the pose T (the pose the DGM returns). "
+            f"{sol.n_solutions} branches.")
+    if fixed:
+        text += f" Redundant joints fixed at q_current: {fixed}."
+    if sol.task:
+        text += f" Task: uses only {', '.join(sol.task)} of T."
+    return text
+
+
+def _dead_code(prog: IgmProgram) -> None:
+    need = set()
+    for e in prog.q_out + [prog.ok, prog.singular]:
+        need |= e.free_symbols
+    for b in reversed(prog.blocks):
+        keep_f = []
+        for s, e in reversed(b.flags):
+            if s in need:
+                need |= e.free_symbols
+                keep_f.append((s, e))
+        keep = []
+        for s, e in reversed(b.reals):
+            if s in need:
+                need |= e.free_symbols
+                keep.append((s, e))
+        b.reals, b.flags = keep[::-1], keep_f[::-1]
+        if b.eps is not None:
+            need.discard(b.eps)
+
+
+def pose_program(robot: Robot):
+    """``igm_pose``: the wanted pose of the terminal frame, Z^-1 T E^-1, for the iterative
+    solver used when Paul's method finds no closed form."""
+    from ..program import Program
+    from ..transforms import Placement
+
+    prog = Program(name="igm_pose", doc="The pose 0Tn of the terminal frame wanted by the "
+                   "iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns.",
+                   constants=dict(robot.constant_symbols))
+    prog.reserve(*(s.name for s in robot.constant_symbols))
+    T = [symbol(f"T{i}{k}") for i in range(4) for k in range(4)]
+    prog.add_input("T", T, "pose, row-major 4x4, as the DGM returns it")
+    if robot.parameters:
+        prog.add_input("geom", robot.parameters, "symbolic geometric parameters",
+                       parameter=True)
+    P = Placement.from_matrix(sp.Matrix(4, 4, T))
+    if robot.Z is not None:
+        P = Placement.from_matrix(robot.Z).inverse() * P
+    if robot.E is not None:
+        P = P * Placement.from_matrix(robot.E).inverse()
+    prog.add_output("U", (4, 4), [sp.expand(e) for e in P.matrix()],
+                    "0Tn wanted, row-major 4x4")
+    return prog

@@ -1,0 +1,615 @@
+"""Inverse geometric model by Paul's method (course section 1.2.3, eqs. [14]-[17]).
+
+The desired pose U0 = 0Tn is pre-multiplied step by step by jT(j-1): at stage j the
+equation ``jT0 U0 = jTn`` (eq. [16]) has the known joints and U0 on the left and the
+remaining joints on the right. Every element of the 3x4 upper part, and the squared norm of
+the position column (the invariant Pieper uses for the elbow), is an equation. The solver
+looks, for the first unknown joint, for the equations that contain it alone or with one other
+unknown, recognizes their type (:mod:`symgen.models.paul_types`) and solves it; then it goes
+on with the next unknown. The left members are named as in eq. [17] (``U1_14`` is element
+(1, 4) of 1T0 U0), so that the solution reads like the course's eq. [18].
+
+Equations are polynomials in the sine S and cosine C of each revolute joint variable (with
+the table's constant offsets expanded) and in each prismatic variable. Numbers from the table
+are made exact rationals so that zero tests are exact.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from ..robot import Frame, Robot, index_label, symbol
+from ..transforms import ELEMENT_NAMES, kk_matrix, trans
+from . import paul_types as pt
+
+U_SYMBOLS = [[symbol(n) for n in row] for row in ELEMENT_NAMES]
+ALL_U = {s for row in U_SYMBOLS for s in row}
+
+
+MAX_TERMS = 40  # longer equations are not worth the elimination's expansion
+MAX_PIECE = 12  # terms in a coefficient of an equation that is squared to eliminate an angle
+
+
+class Stalled(Exception):
+    """No closed form: the message says after which joints and for which unknowns."""
+
+
+@dataclass
+class Joint:
+    index: int  # position in robot.joints, the index into q
+    frame: Frame
+    revolute: bool
+    S: sp.Symbol | None  # revolute: sin and cos of q
+    C: sp.Symbol | None
+
+    @property
+    def q(self) -> sp.Symbol:
+        return self.frame.q
+
+    @property
+    def offset(self) -> sp.Expr:
+        """theta = q + offset (revolute), r = q + offset (prismatic)."""
+        return sp.expand((self.frame.theta if self.revolute else self.frame.r) - self.q)
+
+    @property
+    def theta(self) -> sp.Symbol:
+        """The angle the solver finds (q itself when there is no offset)."""
+        return self.q if self.offset == 0 else symbol(f"th{self.label}")
+
+    @property
+    def label(self) -> str:
+        return index_label(self.frame.j)
+
+    def unknown_symbols(self) -> set[sp.Symbol]:
+        return {self.S, self.C} if self.revolute else {self.q}
+
+
+@dataclass
+class Step:
+    joint: Joint
+    source: str  # which equation(s) of which stage
+    solution: pt.Solution
+
+
+@dataclass
+class PaulSolution:
+    robot: Robot
+    joints: list[Joint]  # the chain's joints, base to tip
+    fixed: list[Joint]  # given (redundant joints fixed at their current value)
+    pose: list[tuple[sp.Symbol, sp.Expr]]  # U0 elements from T (Z^-1 T E^-1 ...)
+    T: list[sp.Symbol]  # the 16 input symbols of T
+    lhs: list[tuple[sp.Symbol, sp.Expr]]  # named elements of jT0 U0
+    steps: list[Step] = field(default_factory=list)
+    task: tuple[str, ...] = ()
+    # named numeric constants of the robot
+    constants: dict[sp.Symbol, float] = field(default_factory=dict)
+    # every symbol's value at two random configurations (for scales of the generated tests)
+    samples: list[dict] = field(default_factory=list)
+
+    @property
+    def n_solutions(self) -> int:
+        n = 1
+        for s in self.steps:
+            n *= s.solution.branches
+        return n
+
+
+def _rational(e: sp.Expr) -> sp.Expr:
+    return sp.nsimplify(e, rational=True) if e.atoms(sp.Float) else e
+
+
+def _link_matrix(f: Frame, joint: Joint | None) -> sp.Matrix:
+    """The link's transform; a revolute joint's rotation is written with S and C, the sine and
+    cosine of theta = q + offset (the course's S1, C1): the solver finds theta."""
+    geo = {k: _rational(v) for k, v in f.geometry().items()}
+    if joint is None or not joint.revolute:
+        return kk_matrix(**geo)
+    c, s = joint.C, joint.S
+    rz = sp.Matrix([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+    # kk(theta) = Rot(z,g)Trans(z,b)Rot(x,a)Trans(x,d) Rot(z,theta) Trans(z,r)
+    head = kk_matrix(geo["gamma"], geo["b"], geo["alpha"], geo["d"], 0, 0)
+    return (head * rz * trans(z=geo["r"])).applyfunc(sp.expand)
+
+
+def _inverse(m: sp.Matrix) -> sp.Matrix:
+    R, p = m[:3, :3], m[:3, 3]
+    out = R.T.row_join(-R.T * p).col_join(sp.Matrix([[0, 0, 0, 1]]))
+    return out.applyfunc(sp.expand)
+
+
+def _gens(*exprs) -> list[sp.Symbol]:
+    return sorted(set().union(*(sp.sympify(e).free_symbols for e in exprs)),
+                  key=lambda s: s.name)
+
+
+def reduce_poly(p: sp.Poly, pairs) -> sp.Expr:
+    """Reduce a polynomial modulo S^2 + C^2 - 1 for every (S, C) pair: C^2 -> 1 - S^2
+    until every C has degree < 2 (a normal form: those polynomials are a Groebner basis)."""
+    index = {g: k for k, g in enumerate(p.gens)}
+    idx = [(index[S], index[C]) for S, C in pairs if S in index and C in index]
+    if not idx:
+        return p.as_expr()
+    terms = dict(p.as_dict())
+    out: dict[tuple, object] = {}
+    while terms:
+        m, c = terms.popitem()
+        for iS, iC in idx:
+            if m[iC] >= 2:
+                m1 = list(m)
+                m1[iC] -= 2
+                m2 = list(m1)
+                m2[iS] += 2
+                for mm, cc in ((tuple(m1), c), (tuple(m2), -c)):
+                    terms[mm] = terms.get(mm, 0) + cc
+                    if terms[mm] == 0:
+                        del terms[mm]
+                break
+        else:
+            out[m] = out.get(m, 0) + c
+            if out[m] == 0:
+                del out[m]
+    return sp.Poly.from_dict(out, *p.gens, domain=p.domain).as_expr() if out else sp.Integer(0)
+
+
+def reduce_trig(e: sp.Expr, pairs) -> sp.Expr:
+    """``e`` expanded and reduced modulo S^2 + C^2 - 1 for every (S, C) pair it contains."""
+    gens = _gens(e)
+    if not gens:
+        return sp.expand(e)
+    return reduce_poly(sp.Poly(e, *gens), pairs)
+
+
+@dataclass
+class _Eq:
+    expr: sp.Expr
+    source: str
+    unknowns: frozenset[int]  # joint positions in the chain
+    stage: tuple[int, int]
+    order: int  # creation order: ties are broken by it
+
+
+class _Solver:
+    def __init__(self, robot: Robot, fixed=(), task=None):
+        self.robot = robot
+        n = robot.frames[-1].j
+        chain = [robot.frame(j) for j in robot.chain(n)]
+        joint_of = {f.j: k for k, f in enumerate(robot.joints)}
+        self.joints: list[Joint] = []
+        links: list[tuple[Frame, Joint | None]] = []
+        for f in chain:
+            jt = None
+            if f.is_joint:
+                lab = index_label(f.j)
+                rev = f.sigma == 0
+                jt = Joint(joint_of[f.j], f, rev, symbol(f"S{lab}") if rev else None,
+                           symbol(f"C{lab}") if rev else None)
+                self.joints.append(jt)
+            links.append((f, jt))
+        # fixed frames before the first joint join Z, after the last one they join E
+        Zm = robot.Z if robot.Z is not None else sp.eye(4)
+        Em = robot.E if robot.E is not None else sp.eye(4)
+        Zm, Em = Zm.applyfunc(_rational), Em.applyfunc(_rational)
+        while links and links[0][1] is None:
+            Zm = Zm * kk_matrix(**{k: _rational(v) for k, v in links.pop(0)[0].geometry().items()})
+        while links and links[-1][1] is None:
+            Em = kk_matrix(**{k: _rational(v) for k, v in links.pop()[0].geometry().items()}) * Em
+        # r of a last revolute joint commutes with its rotation: move it to the right side, so
+        # that the position column is that of the wrist centre
+        last_f, last_j = links[-1]
+        self.mats = [_link_matrix(f, j) for f, j in links]
+        self.link_joint = [j for _, j in links]
+        if last_j.revolute and _rational(last_f.r) != 0:
+            r = _rational(last_f.r)
+            Em = trans(z=r) * Em
+            self.mats[-1] = (self.mats[-1] * trans(z=-r)).applyfunc(sp.expand)
+        self.T = [symbol(f"T{i}{k}") for i in range(4) for k in range(4)]
+        Tm = sp.Matrix(4, 4, self.T)
+        U = (_inverse(Zm) * Tm * _inverse(Em)).applyfunc(sp.expand)
+        self.pose = [(U_SYMBOLS[i][k], U[i, k]) for i in range(3) for k in range(4)]
+        self.fixed = [self.joints[k] for k in fixed]
+        self.known: set[int] = {self.joints.index(j) for j in self.fixed}
+        self.task = set(task) if task else None
+        self.steps: list[Step] = []
+        # named left members: stage -> 3x4 matrix of symbols, and their raw U dependencies
+        self.lhs: list[tuple[sp.Symbol, sp.Expr]] = []
+        self.named: dict[tuple[int, int], sp.Matrix] = {
+            (0, len(self.mats)): sp.Matrix(3, 4, lambda i, k: U_SYMBOLS[i][k])}
+        self.frame_no = [0] + [f.j for f, _ in links]
+        self.deps: dict[sp.Symbol, frozenset[sp.Symbol]] = {s: frozenset([s]) for s in ALL_U}
+        self._rhs: dict[int, sp.Matrix] = {}
+        self._lin: dict = {}
+        # named left members whose value is known once the joints are: U1_24 = 0 for the RX-90
+        self.subs: dict[sp.Symbol, sp.Expr] = {}
+        self.pairs = [(j.S, j.C) for j in self.joints if j.revolute]
+        self.constant_values = {symbol(k): sp.Float(v, 30)
+                                for k, v in sorted(robot.constants.items())}
+        self.samples = [self._sample(seed) for seed in (1, 2)]
+        self.state = set(ALL_U) | {s for j in self.joints for s in (j.S, j.C, j.q) if s}
+
+    # -- numeric samples: a test for expressions that vanish on every solution ---------------
+    def _sample(self, seed: int) -> dict[sp.Symbol, sp.Expr]:
+        """Values of every symbol at one random configuration (and its pose U0)."""
+        import random
+
+        rnd = random.Random(seed)
+        vals: dict[sp.Symbol, sp.Expr] = {}
+        for s in sorted(self.robot.parameters, key=lambda s: s.name):
+            vals[s] = sp.Float(rnd.uniform(0.5, 1.5), 30)
+        vals.update(self.constant_values)
+        for j in self.joints:
+            v = sp.Float(rnd.uniform(-3, 3), 30)
+            vals[j.q] = v
+            if j.revolute:
+                th = v + j.offset.evalf(30)
+                vals[j.S], vals[j.C] = sp.sin(th).evalf(30), sp.cos(th).evalf(30)
+        m = sp.eye(4)
+        for a in self.mats:
+            m = m * a.xreplace(vals)
+        for i in range(3):
+            for k in range(4):
+                vals[U_SYMBOLS[i][k]] = m[i, k].evalf(30)
+        return vals
+
+    def vanishes(self, e: sp.Expr) -> bool:
+        """True if e is zero at both sample solutions (to 1e-15 relative to its terms)."""
+        for vals in self.samples:
+            v = sp.expand(e).xreplace(vals)
+            terms = sp.Add.make_args(v)
+            scale = max([abs(float(t)) for t in terms] + [1.0])
+            if abs(float(v)) > 1e-15 * scale:
+                return False
+        return True
+
+    def sign_of(self, e: sp.Expr) -> int | None:
+        """+1/-1 for a constant whose value the table fixes, None for symbolic parameters."""
+        v = e.xreplace(self.constant_values)
+        if not v.is_number or v == 0:
+            return None
+        return 1 if float(v) > 0 else -1
+
+    def _bind(self, s: sp.Symbol, e: sp.Expr) -> None:
+        for vals in self.samples:
+            vals[s] = e.xreplace(vals).evalf(30)
+
+    # -- the two members of eq. [16] ----------------------------------------------------------
+    # A stage (j, k) is the equation  inv(L1..Lj) U0 inv(L(k+1)..Lm) = L(j+1)..Lk  on the
+    # chain's links L1..Lm; (j, m) is the course's jT0 U0 = jTn, k < m post-multiplies by the
+    # inverse of known links at the tip (Paul's method from both ends).
+    def rhs(self, stage: tuple[int, int]) -> sp.Matrix:
+        if stage not in self._rhs:
+            m = sp.eye(4)
+            for a in self.mats[stage[0]:stage[1]]:
+                m = (m * a).applyfunc(sp.expand)
+            self._rhs[stage] = m
+        return self._rhs[stage]
+
+    def stage_name(self, stage: tuple[int, int]) -> str:
+        j, k = stage
+        fj, fk, fn = self.frame_no[j], self.frame_no[k], self.frame_no[-1]
+        left = f"{fj}T0 U0" if j else "U0"
+        if k < len(self.mats):
+            left += f" {fn}T{fk}"
+        return f"{left} = {fj}T{fk}"
+
+    def unknown_links(self, lo: int, hi: int) -> list[int]:
+        """Chain joints (positions) among links [lo, hi) that are still unknown."""
+        return [self.joints.index(j) for j in self.link_joint[lo:hi]
+                if j is not None and self.joints.index(j) not in self.known]
+
+    def _name_matrix(self, stage, m: sp.Matrix) -> sp.Matrix:
+        j, k = stage
+        tag = f"U{j}" if k == len(self.mats) else f"U{j}_{k}"
+        out = sp.zeros(3, 4)
+        for i in range(3):
+            for c in range(4):
+                e = sp.expand(m[i, c])
+                if e.is_Symbol or e.is_Number or (-e).is_Symbol:
+                    out[i, c] = e
+                    continue
+                s = symbol(f"{tag}_{i + 1}{c + 1}")
+                self.lhs.append((s, e))
+                self._bind(s, e)
+                self.deps[s] = frozenset().union(*(self.deps.get(x, frozenset())
+                                                   for x in e.free_symbols))
+                out[i, c] = s
+        return out
+
+    def named_lhs(self, stage: tuple[int, int]) -> sp.Matrix:
+        """The left member with every element named; its links are all known."""
+        if stage in self.named:
+            return self.named[stage]
+        j, k = stage
+        bottom = sp.Matrix([[0, 0, 0, 1]])
+        if k < len(self.mats):
+            prev = self.named_lhs((j, k + 1)).xreplace(self.subs).col_join(bottom)
+            m = prev * _inverse(self.mats[k])
+        else:
+            prev = self.named_lhs((j - 1, k)).xreplace(self.subs).col_join(bottom)
+            m = _inverse(self.mats[j - 1]) * prev
+        self.named[stage] = self._name_matrix(stage, m[:3, :])
+        return self.named[stage]
+
+    def lhs_matrix(self, stage: tuple[int, int]) -> sp.Matrix | None:
+        j, k = stage
+        if self.unknown_links(k, len(self.mats)):
+            return None
+        unknown = self.unknown_links(0, j)
+        if not unknown:
+            return self.named_lhs(stage)
+        if len(unknown) > 1 or k < len(self.mats):
+            return None
+        first = next(i for i in range(j) if self.link_joint[i] is not None
+                     and self.joints.index(self.link_joint[i]) == unknown[0])
+        m = self.named_lhs((first, k)).col_join(sp.Matrix([[0, 0, 0, 1]]))
+        for i in range(first, j):
+            m = (_inverse(self.mats[i]) * m).applyfunc(sp.expand)
+        return m[:3, :]
+
+    def stages(self) -> list[tuple[int, int]]:
+        m = len(self.mats)
+        out = [(j, m) for j in range(m)]
+        tip = m
+        while tip > 0 and not self.unknown_links(tip - 1, tip):
+            tip -= 1
+        if tip < m:
+            out += [(j, tip) for j in range(tip)]
+        return out
+
+    def _allowed(self, e: sp.Expr) -> bool:
+        if self.task is None:
+            return True
+        raw = frozenset().union(*(self.deps.get(s, frozenset()) for s in e.free_symbols))
+        return {s.name for s in raw} <= self.task
+
+    def _unknowns(self, e: sp.Expr) -> frozenset[int]:
+        fs = e.free_symbols
+        return frozenset(k for k, j in enumerate(self.joints)
+                         if k not in self.known and fs & j.unknown_symbols())
+
+    def equations(self) -> list[_Eq]:
+        eqs: list[_Eq] = []
+        for stage in self.stages():
+            L = self.lhs_matrix(stage)
+            if L is None:
+                continue
+            L = L.xreplace(self.subs)
+            R = self.rhs(stage)
+            name = self.stage_name(stage)
+            for i in range(3):
+                for k in range(4):
+                    if not self._allowed(L[i, k]):
+                        continue
+                    e = sp.expand(L[i, k] - R[i, k])
+                    u = self._unknowns(e)
+                    if u and len(u) <= 2:
+                        eqs.append(_Eq(e, f"{name}, element ({i + 1},{k + 1})", u, stage,
+                                       len(eqs)))
+                    elif not u and L[i, k].is_Symbol and pt.is_constant(R[i, k], self.state):
+                        self.subs[L[i, k]] = R[i, k]  # an identity once the joints are known
+            if self._allowed(L[:, 3]):
+                e = reduce_trig(sum(L[i, 3] ** 2 - R[i, 3] ** 2 for i in range(3)), self.pairs)
+                u = self._unknowns(e)
+                if u and len(u) <= 2:
+                    eqs.append(_Eq(e, f"{name}, squared norm of the position", u, stage,
+                                   len(eqs)))
+        return eqs
+
+    # -- candidates -------------------------------------------------------------------------
+    def _single(self, t: int, eqs: list[_Eq]):
+        jt = self.joints[t]
+        lab = jt.label
+        mine = [e for e in eqs if e.unknowns == {t}]
+        out = []
+        if jt.revolute:
+            lin = []
+            for e in mine:
+                c = pt.linear_coeffs(reduce_trig(e.expr, self.pairs), jt.S, jt.C)
+                if c is not None:
+                    lin.append((c, e))
+            for (c1, e1), (c2, e2) in itertools.combinations(lin, 2):
+                if e1.stage != e2.stage:
+                    continue
+                det = reduce_trig(c1[0] * c2[1] - c2[0] * c1[1], self.pairs)
+                if det != 0 and not self.vanishes(det):
+                    sol = pt.type3(lab, jt.S, jt.C, c1, c2, self.state, self.sign_of)
+                    if sol is not None:
+                            out.append((sol, f"{e1.source} and {e2.source}"))
+            for c, e in lin:
+                if not (self.vanishes(c[0]) and self.vanishes(c[1])):
+                    out.append((pt.type2(lab, jt.S, jt.C, *c, self.state), e.source))
+        else:
+            for e in mine:
+                p = sp.Poly(e.expr, jt.q)
+                if p.degree() == 1 and not self.vanishes(p.coeff_monomial(jt.q)):
+                    out.append((pt.type1(lab, jt.q, p.coeff_monomial(jt.q),
+                                         -p.coeff_monomial(1), self.state), e.source))
+                elif p.degree() == 2 and pt.is_constant(p.coeff_monomial(jt.q**2), self.state):
+                    a, b, c = (p.coeff_monomial(m) for m in (jt.q**2, jt.q, 1))
+                    out.append((pt.quadratic(lab, jt.q, a, b, c, self.state), e.source))
+        return out
+
+    def lin(self, e: sp.Expr, S: sp.Symbol, C: sp.Symbol):
+        """pt.linear_coeffs, remembered: the same equations meet in many pairs."""
+        key = (e, S)
+        if key not in self._lin:
+            self._lin[key] = pt.linear_coeffs(e, S, C)
+        return self._lin[key]
+
+    def _derived(self, t: int, u: int, e1: _Eq, e2: _Eq) -> sp.Expr | None:
+        """Eliminate joint u between e1 and e2: an equation in t alone."""
+        ju = self.joints[u]
+        if ju.revolute:
+            c1 = self.lin(e1.expr, ju.S, ju.C)
+            c2 = self.lin(e2.expr, ju.S, ju.C)
+            if c1 is None or c2 is None:
+                return None
+            (a1, b1, A1), (a2, b2, A2) = c1, c2
+            if max(len(sp.Add.make_args(x)) for x in (a1, b1, A1, a2, b2, A2)) > MAX_PIECE:
+                return None  # squaring it would not give a usable equation anyway
+            gens = _gens(a1, b1, A1, a2, b2, A2)
+            if not gens:
+                return None
+            P = [sp.Poly(x, *gens) for x in (a1, b1, A1, a2, b2, A2)]
+            det = reduce_trig((P[0] * P[4] - P[3] * P[1]).as_expr(), self.pairs)
+            if det != 0:
+                # M [S C]' = A, so adj(M) A = det [S C]' and |adj(M) A|^2 = det^2; in
+                # polynomial arithmetic, much faster than expanding expressions
+                D = sp.Poly(det, *gens)
+                F = (P[4] * P[2] - P[1] * P[5]) ** 2 + (P[0] * P[5] - P[3] * P[2]) ** 2 - D**2
+                F = reduce_poly(F, self.pairs)
+                if F == 0 or self._unknowns(F) != {t}:
+                    return None
+                return F
+            elif (a1, a2) != (0, 0):
+                F = a2 * e1.expr - a1 * e2.expr  # proportional rows: S and C both vanish
+            else:
+                F = b2 * e1.expr - b1 * e2.expr
+        else:
+            p1, p2 = sp.Poly(e1.expr, ju.q), sp.Poly(e2.expr, ju.q)
+            if p1.degree() != 1 or p2.degree() != 1:
+                return None
+            a1, a2 = p1.coeff_monomial(ju.q), p2.coeff_monomial(ju.q)
+            F = a2 * e1.expr - a1 * e2.expr
+        F = reduce_trig(F, self.pairs)
+        if F == 0 or self._unknowns(F) != {t}:
+            return None
+        return F
+
+    def _pairs(self, t: int, eqs: list[_Eq]):
+        jt = self.joints[t]
+        lab = jt.label
+        out = []
+        two = [e for e in eqs if len(e.unknowns) == 2 and t in e.unknowns]
+        for e1, e2 in itertools.combinations(two, 2):
+            if e1.unknowns != e2.unknowns or e1.stage != e2.stage:
+                continue
+            (u,) = e1.unknowns - {t}
+            src = f"{e1.source} and {e2.source}"
+            F = self._derived(t, u, e1, e2)
+            if F is not None:
+                if jt.revolute:
+                    c = pt.linear_coeffs(F, jt.S, jt.C)
+                    if c is not None and not (self.vanishes(c[0]) and self.vanishes(c[1])):
+                        why = f"{src}, eliminating q{self.joints[u].label}"
+                        out.append((pt.type2(lab, jt.S, jt.C, *c, self.state), why))
+                else:
+                    p = sp.Poly(F, jt.q)
+                    if p.degree() == 1 and not self.vanishes(p.coeff_monomial(jt.q)):
+                        out.append((pt.type1(lab, jt.q, p.coeff_monomial(jt.q),
+                                             -p.coeff_monomial(1), self.state), src))
+                    elif p.degree() == 2 and pt.is_constant(p.coeff_monomial(jt.q**2),
+                                                            self.state):
+                        a, b, c = (p.coeff_monomial(m) for m in (jt.q**2, jt.q, 1))
+                        out.append((pt.quadratic(lab, jt.q, a, b, c, self.state), src))
+            if jt.revolute:
+                r = self._ratio(t, u, e1, e2)
+                if r is not None:
+                    out.append((r, src))
+        return out
+
+    def _ratio(self, t, u, e1, e2):
+        jt, ju = self.joints[t], self.joints[u]
+        c1 = self.lin(e1.expr, jt.S, jt.C)
+        c2 = self.lin(e2.expr, jt.S, jt.C)
+        if c1 is None or c2 is None:
+            return None
+        if self._unknowns(c1[2]) or self._unknowns(c2[2]):
+            return None  # the right-hand sides must be known
+        coeffs = [c1[0], c1[1], c2[0], c2[1]]
+        W = next(c for c in coeffs if c != 0)
+        if not self._unknowns(W):
+            return None
+        norm = [sp.cancel(c / W) for c in coeffs]
+        if any(self._unknowns(c) or not pt.is_constant(c, self.state) for c in norm):
+            return None
+        if sp.nsimplify(norm[0] * norm[3] - norm[1] * norm[2]) == 0:
+            return None
+        if self.vanishes(c1[2]) and self.vanishes(c2[2]):
+            return None
+        del ju
+        return pt.ratio(jt.label, jt.S, jt.C, [(norm[0], norm[1]), (norm[2], norm[3])],
+                        [c1[2], c2[2]], self.state)
+
+    # -- the loop ---------------------------------------------------------------------------
+    def _stage_groups(self, t: int) -> list[set[tuple[int, int]]]:
+        """Stages to search for joint t. Clean stages first, those whose right member holds
+        no solved joint: their equations do not mix a solved joint's sine or cosine into
+        the coefficients, which would make them vanish at regular configurations (S1 = 0).
+        Within each kind, Paul's natural stages first: the one whose right member starts
+        with q_t, then the one whose left member ends with it."""
+        m = len(self.mats)
+        p = next(k for k, j in enumerate(self.link_joint) if j is self.joints[t])
+        fixed = {self.joints.index(j) for j in self.fixed}
+
+        def clean(stage):
+            return not (set(self.unknown_or_known(stage)) & (self.known - fixed))
+
+        natural = [s for s in ((p, m), (p + 1, m)) if s in self.stages()]
+        others = [s for s in self.stages() if s not in natural]
+        groups = []
+        for want in (True, False):
+            nat = {s for s in natural if clean(s) == want}
+            if nat:
+                groups.append(nat)
+            groups += [{s} for s in others if clean(s) == want]
+        return groups
+
+    def unknown_or_known(self, stage: tuple[int, int]) -> list[int]:
+        """Chain joints (positions) in the right member of a stage."""
+        j, k = stage
+        return [self.joints.index(x) for x in self.link_joint[j:k] if x is not None]
+
+    def candidates(self, t: int, eqs: list[_Eq]):
+        """Solutions for joint t from the first stages that give one, or a unique one."""
+        found = []
+        for group in self._stage_groups(t):
+            mine = [e for e in eqs if e.stage in group and len(e.expr.args) <= MAX_TERMS]
+            cands = self._single(t, mine) + self._pairs(t, mine)
+            if any(c[0].branches == 1 for c in cands):
+                return [c for c in cands if c[0].branches == 1]
+            if cands and not found:
+                found = cands
+        return found
+
+    def solve(self) -> PaulSolution:
+        while len(self.known) < len(self.joints):
+            eqs = self.equations()
+            for t in range(len(self.joints)):
+                if t in self.known:
+                    continue
+                cands = self.candidates(t, eqs)
+                if cands:
+                    break
+            else:
+                fixed = {self.joints.index(j) for j in self.fixed}
+                done = ", ".join(f"q{self.joints[k].label}" for k in sorted(self.known - fixed))
+                given = ", ".join(f"q{self.joints[k].label}" for k in sorted(fixed))
+                left = ", ".join(f"q{j.label}" for k, j in enumerate(self.joints)
+                                 if k not in self.known)
+                raise Stalled("Paul's method stalled: "
+                              + (f"fixed {given}; " if given else "")
+                              + f"solved {done or 'none'}; no equation of a known type "
+                              f"(1-8, ratio) in {left} at any stage jT0 U0 = jTn")
+
+            def cost(c):
+                sol = c[0]
+                ops = sum(sp.count_ops(e) for _, e in sol.pre)
+                return (sol.branches, ops)
+
+            sol, src = min(cands, key=cost)
+            self.steps.append(Step(self.joints[t], src, sol))
+            self.known.add(t)
+        return PaulSolution(self.robot, self.joints, self.fixed, self.pose, self.T,
+                            self.lhs, self.steps, tuple(sorted(self.task or ())),
+                            {k: float(v) for k, v in self.constant_values.items()},
+                            self.samples)
+
+
+def solve(robot: Robot, fixed=(), task=None) -> PaulSolution:
+    """Paul's method for the chain of the terminal frame. ``fixed``: chain joint positions
+    given as inputs (redundant robots); ``task``: names of the elements of U0 that the
+    solution may use (robots with fewer than six joints)."""
+    return _Solver(robot, fixed, task).solve()
