@@ -274,6 +274,28 @@ def igm(table_path, fixed, task):
 
 @main.command()
 @click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
+@click.option("-o", "--output", default="reports", show_default=True,
+              help="folder; the report goes to OUTPUT/<name>/")
+@click.option("--format", "formats", default="md,tex,html", show_default=True,
+              callback=_csv(("md", "tex", "html")))
+def report(table_path, output, formats):
+    """Write TABLE's models as a person reads them: the parameter table, the DGM in the
+    course's nested form, the simplest Jacobian and its determinant, the IGM equations, the
+    base parameters with their relations, the IDM's intermediate equations, op counts."""
+    from . import report as report_mod
+
+    (robot,) = _load_all([table_path])
+    built = codegen.build_models(robot)
+    sections = report_mod.build_report(robot, built)
+    files = {f"{robot.name}.{fmt}": report_mod.render(robot, sections, fmt) for fmt in formats}
+    folder = Path(output) / robot.name
+    write_folder(folder, files)
+    for name in sorted(files):
+        click.echo(f"wrote {folder / name}")
+
+
+@main.command()
+@click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
 def show(table_path):
     """Print the parsed TABLE like the course's table 1."""
     (robot,) = _load_all([table_path])
