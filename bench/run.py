@@ -4,10 +4,11 @@
     python bench/run.py --quick    # fewer repetitions
 
 Prints, for every robot and generated function: the operation count, the generation time,
-and the C time per call (gcc -O2, median over repetitions of a loop over 4096 distinct
-random inputs). The closed-form IGM is timed on 4096 reachable poses, one call returning
-every solution. For the RX-90 DGM it also times a hand-written closed-form DGM (course
-example 2) compiled the same way, and prints the ratio measured in the same run.
+and the C time per call (gcc -O2 and -O3 in double, -O2 in float; median over repetitions
+of a loop over 4096 distinct random inputs). The closed-form IGM is timed on 4096
+reachable poses, one call returning every solution. For the RX-90 DGM it also times a
+hand-written closed-form DGM (course example 2) compiled the same way, and prints the ratio
+measured in the same run.
 """
 
 from __future__ import annotations
@@ -39,13 +40,14 @@ static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);
                           return t.tv_sec * 1e9 + t.tv_nsec; }
 static int cmp(const void *a, const void *b) { double x = *(const double *)a,
                           y = *(const double *)b; return (x > y) - (x < y); }
-static double in[NIN][%(nin)d];
-static double out[%(nout)d];
+typedef %(scalar)s real_t;
+static real_t in[NIN][%(nin)d];
+static real_t out[%(nout)d];
 int main(void) {
     double sink = 0, t[%(reps)d];
     srand(1);
     for (int i = 0; i < NIN; ++i) for (int k = 0; k < %(nin)d; ++k)
-        in[i][k] = 6.0 * rand() / RAND_MAX - 3.0;
+        in[i][k] = (real_t)(6.0 * rand() / RAND_MAX - 3.0);
     for (int r = 0; r < %(reps)d; ++r) {
         double t0 = now();
         for (int i = 0; i < NIN; ++i) { %(call)s; sink += out[%(probe)d]; }
@@ -59,7 +61,7 @@ int main(void) {
 
 
 def time_c(folder: Path, robot_name: str, fn, extra_src=(), extern="", call=None,
-           reps=101, cc="gcc", opt="-O2") -> float:
+           reps=101, cc="gcc", opt="-O2", scalar="double") -> float:
     ins = [a for a in fn.args if not a.is_output]
     outs = [a for a in fn.args if a.is_output]
     nin = sum(a.size for a in ins)
@@ -70,7 +72,7 @@ def time_c(folder: Path, robot_name: str, fn, extra_src=(), extern="", call=None
     if call is None:
         call = f"{fn.name}({', '.join(pieces + ['out'])})"
     src = HARNESS % dict(name=robot_name, extern=extern, nin=nin, nout=outs[0].size,
-                         reps=reps, call=call, probe=min(3, outs[0].size - 1))
+                         reps=reps, call=call, probe=min(3, outs[0].size - 1), scalar=scalar)
     (folder / "harness.c").write_text(src)
     exe = folder / "harness"
     subprocess.run([cc, "-std=c99", opt, "-o", str(exe), str(folder / "harness.c"),
@@ -144,10 +146,10 @@ def main() -> None:
     paths = [Path(p) for p in args.robots] or sorted((ROOT / "robots").glob("*.yaml"))
     print(f"machine: {cpu_name()}, {platform.machine()}, Python {platform.python_version()}")
     gcc = subprocess.run(["gcc", "--version"], capture_output=True, text=True).stdout
-    print(f"compiler: {gcc.splitlines()[0]}, -O2")
+    print(f"compiler: {gcc.splitlines()[0]}")
     print()
     print(f"{'function':<24} {'mul':>5} {'add':>5} {'div':>4} {'fn':>4} {'gen s':>7} "
-          f"{'C ns/call':>10}")
+          f"{'-O2 ns':>8} {'-O3 ns':>8} {'float ns':>9}")
     with tempfile.TemporaryDirectory() as tmp:
         for path in paths:
             robot = table.load(path)
@@ -158,12 +160,19 @@ def main() -> None:
             folder.mkdir()
             for name, text in codegen.render(robot, built, ("c",)).items():
                 (folder / name).write_text(text)
+            ffolder = Path(tmp) / f"{robot.name}_float"
+            ffolder.mkdir()
+            for name, text in codegen.render(robot, built, ("c",), scalar="float").items():
+                (ffolder / name).write_text(text)
             for b in built:
                 fn = print_function(b.program, robot.name)
                 ns = time_c(folder, robot.name, fn, reps=reps)
+                ns3 = time_c(folder, robot.name, fn, reps=reps, opt="-O3")
+                ffn = print_function(b.program, robot.name, "float")
+                nsf = time_c(ffolder, robot.name, ffn, reps=reps, scalar="float")
                 o = b.ops
                 print(f"{fn.name:<24} {o.mul:>5} {o.add:>5} {o.div:>4} {o.fn:>4} "
-                      f"{b.seconds:>7.3f} {ns:>10.1f}")
+                      f"{b.seconds:>7.3f} {ns:>8.1f} {ns3:>8.1f} {nsf:>9.1f}")
             print(f"{'  (all models)':<24} {'':>5} {'':>5} {'':>4} {'':>4} {gen:>7.3f}")
             igm = built.igm
             if igm is not None and igm.program is not None and not robot.parameters:

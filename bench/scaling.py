@@ -1,0 +1,99 @@
+"""Scaling study: a synthetic serial chain of n revolute joints with general geometry.
+
+    python bench/scaling.py                 # n = 2..12 and 24
+    python bench/scaling.py 2 4 8           # chosen sizes
+    python bench/scaling.py --plot docs/scaling.png
+
+Every link has a twist (alpha cycling through pi/2, -pi/3, pi/4), a length d and an offset
+r (named constants), so that no structural zero helps. Prints, for each n, the op counts and
+generation times of the DGM, the Jacobian, the IDM (base parameters) and the inertia matrix,
+and checks that the IDM op count grows linearly: the least-squares slope, and the largest
+deviation of the counts from that line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from symgen import codegen, table  # noqa: E402
+
+MODELS = ("dgm", "jacobian", "idm", "inertia")
+ALPHAS = ("pi/2", "-pi/3", "pi/4")
+
+
+def chain(n: int) -> str:
+    lines = [f"name: chain{n}", "constants:"]
+    for j in range(1, n + 1):
+        lines.append(f"  D{j}: {0.1 + 0.01 * j}")
+        lines.append(f"  R{j}: {0.05 + 0.01 * j}")
+    lines.append("frames:")
+    for j in range(1, n + 1):
+        alpha = "0" if j == 1 else ALPHAS[j % 3]
+        d = "0" if j == 1 else f"D{j}"
+        lines.append(f"  - {{j: {j}, alpha: {alpha}, d: {d}, r: R{j}}}")
+    return "\n".join(lines) + "\n"
+
+
+def measure(n: int) -> dict:
+    robot = table.loads(chain(n), f"chain{n}.yaml")
+    row = {"n": n}
+    for m in MODELS:
+        t0 = time.perf_counter()
+        built = codegen.build_models(robot, (m,))
+        dt = time.perf_counter() - t0
+        b = next(b for b in built if b.program.name == m)
+        row[m] = (b.ops.mul, b.ops.add, dt)
+    return row
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("sizes", nargs="*", type=int)
+    ap.add_argument("--plot", default=None, help="write a PNG (needs matplotlib)")
+    args = ap.parse_args()
+    sizes = args.sizes or [*range(2, 13), 24]
+    print(f"{'n':>3} " + " ".join(f"{m + ' mul/add':>16} {'s':>6}" for m in MODELS))
+    rows = []
+    for n in sizes:
+        r = measure(n)
+        rows.append(r)
+        print(f"{n:>3} " + " ".join(f"{r[m][0]:>7}/{r[m][1]:<8} {r[m][2]:>6.2f}"
+                                    for m in MODELS), flush=True)
+    ns = [r["n"] for r in rows]
+    ys = [r["idm"][0] + r["idm"][1] for r in rows]
+    if len(ns) >= 2:
+        mean_n, mean_y = sum(ns) / len(ns), sum(ys) / len(ys)
+        slope = sum((a - mean_n) * (b - mean_y) for a, b in zip(ns, ys)) / sum(
+            (a - mean_n) ** 2 for a in ns)
+        icpt = mean_y - slope * mean_n
+        dev = max(abs(y - (icpt + slope * n)) / (icpt + slope * n) for n, y in zip(ns, ys))
+        print(f"\nIDM operations (mul + add) = {slope:.1f} n {icpt:+.1f}; largest relative "
+              f"deviation from the line {dev:.1%} (linear in n)")
+    if args.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+        for m in MODELS:
+            a1.plot(ns, [r[m][0] + r[m][1] for r in rows], "o-", label=m)
+            a2.plot(ns, [r[m][2] for r in rows], "o-", label=m)
+        a1.set(xlabel="joints n", ylabel="operations (mul + add)", title="generated code")
+        a2.set(xlabel="joints n", ylabel="seconds", title="generation time")
+        for a in (a1, a2):
+            a.grid(True, alpha=0.3)
+            a.legend()
+        fig.tight_layout()
+        fig.savefig(args.plot, dpi=90)
+        print(f"wrote {args.plot}")
+
+
+if __name__ == "__main__":
+    main()
