@@ -2,13 +2,16 @@
 
     python bench/run.py            # all robots, all models
     python bench/run.py --quick    # fewer repetitions
+    python bench/run.py --no-pinocchio robots/rx90.yaml
 
 Prints, for every robot and generated function: the operation count, the generation time,
 and the C time per call (gcc -O2 and -O3 in double, -O2 in float; median over repetitions
 of a loop over 4096 distinct random inputs). The closed-form IGM is timed on 4096
 reachable poses, one call returning every solution. For the RX-90 DGM it also times a
 hand-written closed-form DGM (course example 2) compiled the same way, and prints the ratio
-measured in the same run.
+measured in the same run. Then, when Pinocchio's headers are installed, the same robots
+against Pinocchio (bench/pinocchio_bench.py: C++ in one harness) and from Python
+(bench/python_bench.py).
 """
 
 from __future__ import annotations
@@ -140,6 +143,8 @@ def cpu_name() -> str:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--no-pinocchio", action="store_true",
+                    help="skip the comparison with Pinocchio (C++ and Python)")
     ap.add_argument("robots", nargs="*")
     args = ap.parse_args()
     reps = 21 if args.quick else 101
@@ -183,6 +188,15 @@ def main() -> None:
             elif igm is not None and igm.program is None:
                 print(f"{robot.name + '_igm':<24} iterative: {igm.stalled}")
             if robot.name == "rx90":
+                from symgen import passes
+                from symgen.models import dynamics
+                from symgen.opcount import count_program
+
+                nf = count_program(passes.optimize(dynamics.idm(
+                    robot, gyro=dynamics.best_gyro(robot), friction=False)))
+                print(f"  rx90_idm without friction (base parameters, symbolic): {nf.mul} mul, "
+                      f"{nf.add} add (issue 4 target: <= 200 mul, <= 170 add; OpenSYMORO "
+                      f"287/226)")
                 fn = next(print_function(b.program, "rx90") for b in built
                           if b.program.name == "dgm")
                 # alternate the two programs to cancel drifts of the machine's speed
@@ -198,6 +212,29 @@ def main() -> None:
                       f"{hand:>10.1f}")
                 print(f"  rx90_dgm {gen_ns:.1f} ns / hand-written {hand:.1f} ns = "
                       f"{gen_ns / hand:.2f} (same run, medians of 5 alternated runs)")
+    if not args.no_pinocchio:
+        pinocchio(paths, reps=21 if args.quick else 51)
+
+
+def pinocchio(paths, reps: int) -> None:
+    """The same robots against Pinocchio: C++ header-only in one harness, then Python."""
+    sys.path.insert(0, str(ROOT / "bench"))
+    try:
+        import pinocchio_bench
+        import python_bench
+
+        pinocchio_bench.include_dirs()
+    except (ImportError, SystemExit) as exc:
+        print(f"\nPinocchio comparison skipped: {exc}")
+        return
+    print(f"\n{'generated C':<22} {'ns':>7}   {'Pinocchio (C++ -O3)':<40} {'ns':>7} {'ratio':>6}")
+    for path in paths:
+        for gen, label, t_gen, t_pin in pinocchio_bench.run(path, reps):
+            print(f"{gen:<22} {t_gen:>7.1f}   {label:<40} {t_pin:>7.1f} {t_gen / t_pin:>6.2f}")
+    print(f"\n{'generated Python':<22} {'us':>7}   {'pin (Python)':<40} {'us':>7} {'ratio':>6}")
+    for path in paths:
+        for gen, tg, label, tp in python_bench.run(path):
+            print(f"{gen:<22} {tg:>7.2f}   {label:<40} {tp:>7.2f} {tg / tp:>6.2f}")
 
 
 if __name__ == "__main__":

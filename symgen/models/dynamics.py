@@ -81,7 +81,8 @@ def _torque_output(prog: Program, robot: Robot, name: str, taus, doc: str):
     prog.add_output(name, (robot.dof,), taus, doc)
 
 
-def idm(robot: Robot, standard: bool = False, gyro: str = "jw") -> Program:
+def idm(robot: Robot, standard: bool = False, gyro: str = "jw",
+        friction: bool = True) -> Program:
     base = None if standard else base_of(robot)
     name = "idm_standard" if standard else "idm"
     params = "standard" if standard else "base"
@@ -92,7 +93,7 @@ def idm(robot: Robot, standard: bool = False, gyro: str = "jw") -> Program:
     qd, qdd = _add_rates(prog, robot, "qd", "qdd")
     slots = _standard_input(prog, robot) if standard else _base_input(prog, base)
     g = _gravity_input(prog, robot)
-    taus = inverse_dynamics(prog, robot, slots, qd, qdd, g, gyro=gyro)
+    taus = inverse_dynamics(prog, robot, slots, qd, qdd, g, gyro=gyro, friction=friction)
     _torque_output(prog, robot, "tau", taus, "joint torques/forces [N m or N]")
     return prog
 
