@@ -284,3 +284,17 @@ frames:
 """)
     with pytest.raises(paul.Stalled, match=r"stalled: solved .*; no equation of a known type"):
         paul.solve(robot)
+
+
+def test_stanford_has_four_solutions_within_its_limits(generated):
+    """Stanford arm: 8 branches (theta1 and theta1', theta2 with r3 and theta2 + pi with -r3,
+    the wrist's two), of which the 4 with r3 > 0 are in the table's limits [0.2, 1.0]."""
+    g = generated
+    if g.robot.name != "stanford":
+        pytest.skip("Stanford only")
+    rng = np.random.default_rng(8)
+    for _ in range(20):
+        q0 = _in_limits_state(g.robot, rng)
+        count, qs, valid = g.c_igm(_dgm(g, q0), np.zeros(6))
+        assert count == 4
+        assert np.all(qs[valid > 0][:, 2] > 0)
