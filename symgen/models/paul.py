@@ -505,13 +505,15 @@ class _Solver:
                         a, b, c = (p.coeff_monomial(m) for m in (jt.q**2, jt.q, 1))
                         out.append((pt.quadratic(lab, jt.q, a, b, c, self.state), src))
             if jt.revolute:
-                r = self._ratio(t, u, e1, e2)
+                r = self._ratio(t, e1, e2)
                 if r is not None:
                     out.append((r, src))
         return out
 
-    def _ratio(self, t, u, e1, e2):
-        jt, ju = self.joints[t], self.joints[u]
+    def _ratio(self, t: int, e1: _Eq, e2: _Eq):
+        """W (a1 S + b1 C) = Z1, W (a2 S + b2 C) = Z2 with W a function of the other
+        unknown of the pair and a, b constant: theta from the ratio (the wrist)."""
+        jt = self.joints[t]
         c1 = self.lin(e1.expr, jt.S, jt.C)
         c2 = self.lin(e2.expr, jt.S, jt.C)
         if c1 is None or c2 is None:
@@ -529,7 +531,6 @@ class _Solver:
             return None
         if self.vanishes(c1[2]) and self.vanishes(c2[2]):
             return None
-        del ju
         return pt.ratio(jt.label, jt.S, jt.C, [(norm[0], norm[1]), (norm[2], norm[3])],
                         [c1[2], c2[2]], self.state)
 
