@@ -49,10 +49,18 @@ def course_names(e: sp.Expr) -> sp.Expr:
     return e.replace(lambda x: isinstance(x, (sp.sin, sp.cos)), named)
 
 
-def _outputs(prog) -> list[sp.Expr]:
+def _outputs(prog, contract: bool = False) -> list[sp.Expr]:
     """Outputs with every intermediate substituted but nothing expanded: the nested
-    (factored) forms of the recursive computation, as the course prints them."""
-    return [course_names(e) for out in prog.expand_outputs() for e in out]
+    (factored) forms of the recursive computation, as the course prints them. ``contract``
+    also tries to contract sums of angles (C23 C3 + S23 S3 = C2) in short elements."""
+    out = []
+    for e in (e for o in prog.expand_outputs() for e in o):
+        if contract and 0 < sp.count_ops(e) <= 40:
+            shorter = sp.trigsimp(sp.expand(e))
+            if sp.count_ops(shorter) < sp.count_ops(e):
+                e = shorter
+        out.append(course_names(e))
+    return out
 
 
 def geometry_section(robot: Robot) -> Section:
@@ -93,7 +101,7 @@ def jacobian_section(robot: Robot, built) -> Section | None:
         return None
     best = min(cands, key=lambda b: (b.ops.total, b.program.name))
     out = best.program.outputs[0]
-    J = sp.Matrix(out.shape[0], out.shape[1], _outputs(best.program))
+    J = sp.Matrix(out.shape[0], out.shape[1], _outputs(best.program, contract=True))
     n = robot.frames[-1].j
     proj = best.program.name.split("_")[1] if "_" in best.program.name else "0"
     blocks = [Block("text", text=f"The simplest Jacobian, {proj}J{n} (rows [v; ω] of O{n} "
