@@ -88,3 +88,20 @@ def test_templates_contain_no_algebra():
         text = path.read_text()
         for forbidden in ("sympy", "expand", "simplify", "subs("):
             assert forbidden not in text, (path, forbidden)
+
+
+def test_every_template_ships_in_the_wheel():
+    """pyproject's package-data must cover every template (a wheel install has no checkout)."""
+    import fnmatch
+    import re
+
+    root = Path(__file__).resolve().parent.parent
+    # (tomllib is 3.11+; the project supports 3.10)
+    line = re.search(r'^"symgen.templates" = \[(.*)\]$', (root / "pyproject.toml").read_text(),
+                     re.M)
+    patterns = re.findall(r'"([^"]+)"', line.group(1))
+    files = [p.relative_to(root / "templates").as_posix()
+             for p in (root / "templates").rglob("*") if p.is_file()]
+    assert files
+    missing = [f for f in files if not any(fnmatch.fnmatch(f, pat) for pat in patterns)]
+    assert not missing, f"not in package-data: {missing}"
