@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sympy as sp
-from helpers.khalil import geom_vector, numeric_values
+from helpers.khalil import geom_vector, numeric_values, pinocchio_model, placement
 
 from symgen import table
 from symgen.models import paul
@@ -26,9 +26,23 @@ def _geom(g):
     return geom_vector(g.robot, numeric_values(g.robot)) if g.robot.parameters else None
 
 
+_PIN: dict[str, tuple] = {}
+
+
 def _dgm(g, q):
-    geom = _geom(g)
-    return np.reshape(g.py.dgm(q, *([geom] if geom is not None else [])), (4, 4))
+    """The pose Z 0Tn E that the DGM returns, from Pinocchio (the independent reference):
+    the IGM is checked against it, not against symgen's own DGM."""
+    import pinocchio as pin
+
+    if g.robot.name not in _PIN:
+        values = numeric_values(g.robot)
+        model, ids = pinocchio_model(g.robot, values)
+        _PIN[g.robot.name] = (model, model.createData(), ids[g.robot.frames[-1].j],
+                              placement(g.robot, values, "Z", None),
+                              placement(g.robot, values, "E", None))
+    model, data, last, Z, E = _PIN[g.robot.name]
+    pin.forwardKinematics(model, data, np.asarray(q, dtype=float))
+    return Z @ data.oMi[last].homogeneous @ E
 
 
 def _in_limits_state(robot, rng):
