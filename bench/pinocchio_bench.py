@@ -155,20 +155,25 @@ def inertias_code(robot) -> str:
     return "\n".join(lines)
 
 
-def run(path: Path, reps: int) -> list[tuple[str, str, float, float]]:
+def numeric_without_friction(robot):
+    """The robot as both sides of a comparison with Pinocchio see it: random physically
+    consistent inertial parameters baked in (seed 0), and no friction, not even the table's
+    (Pinocchio's rnea has none)."""
+    import dataclasses
+
     from symgen.numeric import with_numeric_inertia
 
+    robot = with_numeric_inertia(robot, np.random.default_rng(0))
+    return dataclasses.replace(robot, frames=tuple(
+        dataclasses.replace(f, inertia={**f.inertia, "FS": sp.Integer(0), "FV": sp.Integer(0)})
+        for f in robot.frames))
+
+
+def run(path: Path, reps: int) -> list[tuple[str, str, float, float]]:
     robot = table.load(path)
     if any(not f.is_joint for f in robot.frames):
         return []
-    # the dynamic functions are compared with numeric parameters baked in, no friction
-    # (Pinocchio's rnea has none)
-    robot = with_numeric_inertia(robot, np.random.default_rng(0))
-    import dataclasses
-
-    robot = dataclasses.replace(robot, frames=tuple(
-        dataclasses.replace(f, inertia={**f.inertia, "FS": sp.Integer(0), "FV": sp.Integer(0)})
-        for f in robot.frames))
+    robot = numeric_without_friction(robot)
     built = codegen.build_models(robot, tuple(PAIRS))
     rows = []
     with tempfile.TemporaryDirectory() as tmp:

@@ -11,7 +11,6 @@ call, and the ratio generated / Pinocchio measured in the same run.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import importlib.util
 import sys
 import tempfile
@@ -19,14 +18,15 @@ import time
 from pathlib import Path
 
 import numpy as np
-import sympy as sp
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "bench"))
+
+from pinocchio_bench import numeric_without_friction  # noqa: E402
 
 from symgen import codegen, table  # noqa: E402
-from symgen.numeric import with_numeric_inertia  # noqa: E402
 
 MODELS = ("dgm", "jacobian", "idm", "inertia", "gravity", "ddm")
 
@@ -59,10 +59,7 @@ def run(path: Path):
     robot = table.load(path)
     if any(not f.is_joint for f in robot.frames) or robot.parameters:
         return []
-    robot = with_numeric_inertia(robot, np.random.default_rng(0))
-    robot = dataclasses.replace(robot, frames=tuple(
-        dataclasses.replace(f, inertia={**f.inertia, "FS": sp.Integer(0), "FV": sp.Integer(0)})
-        for f in robot.frames))
+    robot = numeric_without_friction(robot)
     mod = _module(robot)
     std = standard_values(robot, np.random.default_rng(0))
     model, ids, data = pinocchio_dynamics(robot, std, np.array([0, 0, -9.81]))

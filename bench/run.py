@@ -31,18 +31,21 @@ sys.path.insert(0, str(ROOT))
 from symgen import codegen, table  # noqa: E402
 from symgen.printers.c import print_function  # noqa: E402
 
-HARNESS = r"""
+# what both harnesses start with: a clock, a comparison for qsort, the input count
+PRELUDE = r"""
 #define _POSIX_C_SOURCE 199309L
 #include <stdio.h>
 #include <stdlib.h>
 #include <time.h>
 #include "%(name)s.h"
-%(extern)s
 #define NIN 4096
 static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);
                           return t.tv_sec * 1e9 + t.tv_nsec; }
 static int cmp(const void *a, const void *b) { double x = *(const double *)a,
                           y = *(const double *)b; return (x > y) - (x < y); }
+"""
+
+HARNESS = PRELUDE + r"""%(extern)s
 typedef %(scalar)s real_t;
 static real_t in[NIN][%(nin)d];
 static real_t out[%(nout)d];
@@ -84,17 +87,7 @@ def time_c(folder: Path, robot_name: str, fn, extra_src=(), extern="", call=None
     return float(res.stdout.split()[0])
 
 
-IGM_HARNESS = r"""
-#define _POSIX_C_SOURCE 199309L
-#include <stdio.h>
-#include <stdlib.h>
-#include <time.h>
-#include "%(name)s.h"
-#define NIN 4096
-static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t);
-                          return t.tv_sec * 1e9 + t.tv_nsec; }
-static int cmp(const void *a, const void *b) { double x = *(const double *)a,
-                          y = *(const double *)b; return (x > y) - (x < y); }
+IGM_HARNESS = PRELUDE + r"""
 static double poses[NIN][16], qc[%(n)d], q[%(m)d * %(n)d];
 static int valid[%(m)d];
 int main(void) {

@@ -5,14 +5,14 @@ from __future__ import annotations
 from .robot import Robot
 
 
-def parameter_table(robot: Robot) -> str:
-    """The geometric parameters as a text table like the course's table 1."""
-    cols = ("j", "ant", "sigma", "mu", "gamma", "b", "alpha", "d", "theta", "r")
+def parameter_rows(robot: Robot, headers=None) -> tuple[list[str], list[list[str]]]:
+    """The geometric parameters like the course's table 1: column names and rows, without
+    the tree/actuation and gamma/b columns when they carry only their defaults."""
+    cols = headers or ("j", "ant", "sigma", "mu", "gamma", "b", "alpha", "d", "theta", "r")
     rows = []
     for f in robot.frames:
         rows.append([str(f.j), str(f.ant), str(f.sigma), str(f.mu),
                      *(str(getattr(f, k)) for k in ("gamma", "b", "alpha", "d", "theta", "r"))])
-    # drop the tree/actuation columns when they carry only their defaults
     keep = [True] * len(cols)
     if all(f.ant == f.j - 1 for f in robot.frames):
         keep[1] = False
@@ -22,7 +22,12 @@ def parameter_table(robot: Robot) -> str:
         if all(r[k] == "0" for r in rows):
             keep[k] = False
     header = [c for c, k in zip(cols, keep) if k]
-    rows = [[v for v, k in zip(r, keep) if k] for r in rows]
+    return header, [[v for v, k in zip(r, keep) if k] for r in rows]
+
+
+def parameter_table(robot: Robot) -> str:
+    """The geometric parameters as a text table like the course's table 1."""
+    header, rows = parameter_rows(robot)
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
     lines = ["  ".join(h.ljust(w) for h, w in zip(header, widths)).rstrip()]
     lines.append("  ".join("-" * w for w in widths))

@@ -64,16 +64,10 @@ def _outputs(prog, contract: bool = False) -> list[sp.Expr]:
 
 
 def geometry_section(robot: Robot) -> Section:
-    cols = ["j", "ant", "σ", "μ", "γ", "b", "α", "d", "θ", "r"]
-    rows = [[str(f.j), str(f.ant), str(f.sigma), str(f.mu), str(f.gamma), str(f.b),
-             str(f.alpha), str(f.d), str(f.theta), str(f.r)] for f in robot.frames]
-    keep = [True] * len(cols)
-    keep[1] = not all(f.ant == f.j - 1 for f in robot.frames)
-    keep[3] = not all(f.mu == (1 if f.is_joint else 0) for f in robot.frames)
-    keep[4] = any(r[4] != "0" for r in rows)
-    keep[5] = any(r[5] != "0" for r in rows)
-    blocks = [Block("table", header=[c for c, k in zip(cols, keep) if k],
-                    rows=[[v for v, k in zip(r, keep) if k] for r in rows])]
+    from .describe import parameter_rows
+
+    header, rows = parameter_rows(robot, ("j", "ant", "σ", "μ", "γ", "b", "α", "d", "θ", "r"))
+    blocks = [Block("table", header=header, rows=rows)]
     if robot.constants:
         blocks.append(Block("text", text="Constants: " + ", ".join(
             f"{k} = {v:g}" for k, v in sorted(robot.constants.items())) + "."))

@@ -70,6 +70,16 @@ class IgmProgram:
         for b in self.blocks:
             yield from b.reals
 
+    def input_arrays(self) -> list[tuple[str, tuple[sp.Symbol, ...]]]:
+        """The generated function's input arrays, in order: name and the symbol of each
+        element."""
+        out = [("T", tuple(self.T)), ("q_current", tuple(self.q_current))]
+        return out + ([("geom", self.geom)] if self.geom else [])
+
+    def used_symbols(self) -> set[sp.Symbol]:
+        """Symbols read by the assignments (the constants the code must define)."""
+        return set().union(*(e.free_symbols for _, e in self.assignments()))
+
 
 def _placed(items, level_of, nblocks):
     """Each (symbol, expr) goes to the block after which all its inputs are known."""

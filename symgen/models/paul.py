@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from ..robot import Frame, Robot, index_label, symbol
-from ..transforms import ELEMENT_NAMES, kk_matrix, trans
+from ..transforms import ELEMENT_NAMES, Placement, kk_matrix, trans
 from . import paul_types as pt
 
 U_SYMBOLS = [[symbol(n) for n in row] for row in ELEMENT_NAMES]
@@ -115,9 +115,7 @@ def _link_matrix(f: Frame, joint: Joint | None) -> sp.Matrix:
 
 
 def _inverse(m: sp.Matrix) -> sp.Matrix:
-    R, p = m[:3, :3], m[:3, 3]
-    out = R.T.row_join(-R.T * p).col_join(sp.Matrix([[0, 0, 0, 1]]))
-    return out.applyfunc(sp.expand)
+    return Placement.from_matrix(m).inverse().matrix().applyfunc(sp.expand)
 
 
 def _gens(*exprs) -> list[sp.Symbol]:
@@ -416,20 +414,34 @@ class _Solver:
                 if det != 0 and not self.vanishes(det):
                     sol = pt.type3(lab, jt.S, jt.C, c1, c2, self.state, self.sign_of)
                     if sol is not None:
-                            out.append((sol, f"{e1.source} and {e2.source}"))
+                        out.append((sol, f"{e1.source} and {e2.source}"))
             for c, e in lin:
-                if not (self.vanishes(c[0]) and self.vanishes(c[1])):
-                    out.append((pt.type2(lab, jt.S, jt.C, *c, self.state), e.source))
+                sol = self._angle(jt, c)
+                if sol is not None:
+                    out.append((sol, e.source))
         else:
             for e in mine:
-                p = sp.Poly(e.expr, jt.q)
-                if p.degree() == 1 and not self.vanishes(p.coeff_monomial(jt.q)):
-                    out.append((pt.type1(lab, jt.q, p.coeff_monomial(jt.q),
-                                         -p.coeff_monomial(1), self.state), e.source))
-                elif p.degree() == 2 and pt.is_constant(p.coeff_monomial(jt.q**2), self.state):
-                    a, b, c = (p.coeff_monomial(m) for m in (jt.q**2, jt.q, 1))
-                    out.append((pt.quadratic(lab, jt.q, a, b, c, self.state), e.source))
+                sol = self._length(jt, e.expr)
+                if sol is not None:
+                    out.append((sol, e.source))
         return out
+
+    def _angle(self, jt: Joint, c) -> pt.Solution | None:
+        """Type 2 from (X, Y, Z) of X S + Y C = Z, unless X and Y vanish on every solution."""
+        if c is None or (self.vanishes(c[0]) and self.vanishes(c[1])):
+            return None
+        return pt.type2(jt.label, jt.S, jt.C, *c, self.state)
+
+    def _length(self, jt: Joint, e: sp.Expr) -> pt.Solution | None:
+        """Type 1 (X r = Y) or the quadratic for a prismatic variable, if e is one."""
+        p = sp.Poly(e, jt.q)
+        if p.degree() == 1 and not self.vanishes(p.coeff_monomial(jt.q)):
+            return pt.type1(jt.label, jt.q, p.coeff_monomial(jt.q), -p.coeff_monomial(1),
+                            self.state)
+        if p.degree() == 2 and pt.is_constant(p.coeff_monomial(jt.q**2), self.state):
+            a, b, c = (p.coeff_monomial(m) for m in (jt.q**2, jt.q, 1))
+            return pt.quadratic(jt.label, jt.q, a, b, c, self.state)
+        return None
 
     def lin(self, e: sp.Expr, S: sp.Symbol, C: sp.Symbol):
         """pt.linear_coeffs, remembered: the same equations meet in many pairs."""
@@ -480,7 +492,6 @@ class _Solver:
 
     def _pairs(self, t: int, eqs: list[_Eq]):
         jt = self.joints[t]
-        lab = jt.label
         out = []
         two = [e for e in eqs if len(e.unknowns) == 2 and t in e.unknowns]
         for e1, e2 in itertools.combinations(two, 2):
@@ -491,19 +502,12 @@ class _Solver:
             F = self._derived(t, u, e1, e2)
             if F is not None:
                 if jt.revolute:
-                    c = pt.linear_coeffs(F, jt.S, jt.C)
-                    if c is not None and not (self.vanishes(c[0]) and self.vanishes(c[1])):
-                        why = f"{src}, eliminating q{self.joints[u].label}"
-                        out.append((pt.type2(lab, jt.S, jt.C, *c, self.state), why))
+                    sol = self._angle(jt, pt.linear_coeffs(F, jt.S, jt.C))
+                    src_f = f"{src}, eliminating q{self.joints[u].label}"
                 else:
-                    p = sp.Poly(F, jt.q)
-                    if p.degree() == 1 and not self.vanishes(p.coeff_monomial(jt.q)):
-                        out.append((pt.type1(lab, jt.q, p.coeff_monomial(jt.q),
-                                             -p.coeff_monomial(1), self.state), src))
-                    elif p.degree() == 2 and pt.is_constant(p.coeff_monomial(jt.q**2),
-                                                            self.state):
-                        a, b, c = (p.coeff_monomial(m) for m in (jt.q**2, jt.q, 1))
-                        out.append((pt.quadratic(lab, jt.q, a, b, c, self.state), src))
+                    sol, src_f = self._length(jt, F), src
+                if sol is not None:
+                    out.append((sol, src_f))
             if jt.revolute:
                 r = self._ratio(t, e1, e2)
                 if r is not None:

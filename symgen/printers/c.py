@@ -125,9 +125,8 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
 
 def print_igm(prog, robot_name: str) -> Function:
     """The inverse geometric model: nested loops over the branches of each solved joint."""
-    symbol_map = {s: f"T[{k}]" for k, s in enumerate(prog.T)}
-    symbol_map.update({s: f"q_current[{k}]" for k, s in enumerate(prog.q_current)})
-    symbol_map.update({s: f"geom[{k}]" for k, s in enumerate(prog.geom)})
+    symbol_map = {s: f"{name}[{k}]" for name, syms in prog.input_arrays()
+                  for k, s in enumerate(syms)}
     pr = CExprPrinter(symbol_map)
     n, m = prog.n, prog.max_solutions
     args = [Arg("T", "const double T[16]", "wanted pose, row-major 4x4 (as the DGM returns it)",
@@ -143,9 +142,7 @@ def print_igm(prog, robot_name: str) -> Function:
              Arg("valid", f"int valid[{m}]", "0: no solution on this branch (q zeroed), "
                  "1: solution, 2: solution at a singularity (some joint from q_current)",
                  m, True)]
-    used = set()
-    for _, e in prog.assignments():
-        used |= e.free_symbols
+    used = prog.used_symbols()
     body = ["int count = 0, s = 0;"]
     for c, v in sorted(prog.constants.items(), key=lambda kv: kv[0].name):
         if c in used:

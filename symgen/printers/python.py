@@ -87,14 +87,11 @@ def print_function(prog: Program) -> Function:
 
 def print_igm(prog) -> Function:
     """The inverse geometric model: nested loops over the branches of each solved joint."""
-    symbol_map = {s: f"T[{k}]" for k, s in enumerate(prog.T)}
-    symbol_map.update({s: f"q_current[{k}]" for k, s in enumerate(prog.q_current)})
-    symbol_map.update({s: f"geom[{k}]" for k, s in enumerate(prog.geom)})
+    symbol_map = {s: f"{name}[{k}]" for name, syms in prog.input_arrays()
+                  for k, s in enumerate(syms)}
     pr = PyExprPrinter(symbol_map)
     body: list[str] = []
-    used = set()
-    for _, e in prog.assignments():
-        used |= e.free_symbols
+    used = prog.used_symbols()
     for c, v in sorted(prog.constants.items(), key=lambda kv: kv[0].name):
         if c in used:
             body.append(f"{c.name} = {v!r}")
