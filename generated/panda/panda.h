@@ -189,7 +189,7 @@ void panda_acceleration(const double q[7], const double qd[7], const double qdd[
  * in  qdd[7]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[7]: joint torques/forces [N m or N]
  *
- * Cost: 374 mul, 299 add, 0 div, 12 fn.
+ * Cost: 328 mul, 302 add, 0 div, 12 fn.
  */
 void panda_idm(const double q[7], const double qd[7], const double qdd[7], double tau[7]);
 
@@ -201,7 +201,7 @@ void panda_idm(const double q[7], const double qd[7], const double qdd[7], doubl
  * in  qdd[7]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[7]: joint torques/forces [N m or N]
  *
- * Cost: 427 mul, 365 add, 0 div, 12 fn.
+ * Cost: 374 mul, 352 add, 0 div, 12 fn.
  */
 void panda_idm_standard(const double q[7], const double qd[7], const double qdd[7], double tau[7]);
 
@@ -214,7 +214,7 @@ void panda_idm_standard(const double q[7], const double qd[7], const double qdd[
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 7 on the environment, in frame 7
  * out tau[7]: joint torques/forces [N m or N]
  *
- * Cost: 374 mul, 305 add, 0 div, 12 fn.
+ * Cost: 328 mul, 308 add, 0 div, 12 fn.
  */
 void panda_idm_wrench(const double q[7], const double qd[7], const double qdd[7], const double fe[6], double tau[7]);
 
@@ -256,7 +256,7 @@ void panda_coriolis(const double q[7], const double qd[7], double C[49]);
  * in  qd[7]: joint velocities [rad/s or m/s]
  * out H[7]: H(q, qd) [N m or N]
  *
- * Cost: 366 mul, 284 add, 0 div, 12 fn.
+ * Cost: 320 mul, 282 add, 0 div, 12 fn.
  */
 void panda_h(const double q[7], const double qd[7], double H[7]);
 
@@ -268,7 +268,7 @@ void panda_h(const double q[7], const double qd[7], double H[7]);
  * in  tau[7]: joint torques/forces [N m or N]
  * out qdd[7]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 774 mul, 580 add, 7 div, 12 fn.
+ * Cost: 728 mul, 578 add, 7 div, 12 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * PANDA_SINGULAR_EPS); the outputs are then all zero.
  */

@@ -176,7 +176,7 @@ int puma560_ijacobian_3(const double q[6], double Jinv[36]);
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 220 mul, 168 add, 0 div, 10 fn.
+ * Cost: 204 mul, 164 add, 0 div, 10 fn.
  */
 void puma560_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 
@@ -188,7 +188,7 @@ void puma560_idm(const double q[6], const double qd[6], const double qdd[6], dou
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 281 mul, 220 add, 0 div, 10 fn.
+ * Cost: 246 mul, 203 add, 0 div, 10 fn.
  */
 void puma560_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 
@@ -201,7 +201,7 @@ void puma560_idm_standard(const double q[6], const double qd[6], const double qd
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 6 on the environment, in frame 6
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 224 mul, 176 add, 0 div, 10 fn.
+ * Cost: 208 mul, 172 add, 0 div, 10 fn.
  */
 void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6]);
 
@@ -243,7 +243,7 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out H[6]: H(q, qd) [N m or N]
  *
- * Cost: 201 mul, 139 add, 0 div, 10 fn.
+ * Cost: 186 mul, 134 add, 0 div, 10 fn.
  */
 void puma560_h(const double q[6], const double qd[6], double H[6]);
 
@@ -255,7 +255,7 @@ void puma560_h(const double q[6], const double qd[6], double H[6]);
  * in  tau[6]: joint torques/forces [N m or N]
  * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 445 mul, 305 add, 6 div, 10 fn.
+ * Cost: 430 mul, 300 add, 6 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * PUMA560_SINGULAR_EPS); the outputs are then all zero.
  */

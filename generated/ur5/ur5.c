@@ -682,7 +682,7 @@ void ur5_acceleration(const double q[6], const double qd[6], const double qdd[6]
     A[5] = WP61*sz06 + WP62*nz06 - WP63*nz05;
 }
 
-/* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 164 mul, 121 add, 0 div, 10 fn. */
+/* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 158 mul, 118 add, 0 div, 10 fn. */
 void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6])
 {
     const double t1 = q[1] + 3.1415926535848966;
@@ -716,6 +716,7 @@ void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double 
     const double DV222 = WI22*WI22;
     const double U211 = -DV222 - DV233;
     const double U221 = DV212 + qdd[1];
+    const double U223 = -WP21 + t2;
     const double U231 = -WP22 + t3;
     const double t4 = 0.425*U211 + VP21;
     const double t5 = 0.425*U221 + VP22;
@@ -763,15 +764,17 @@ void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double 
     const double W63 = -WI52 + qd[5];
     const double WP61 = C6*WP51 + S6*WP53 + WI62*qd[5];
     const double WP63 = -WP52 + qdd[5];
-    const double No21 = -0.408499208875*DV212 - 1.75501953841*WP21 - 0.408499208875*qdd[1] + 1.7701269384099998*t2;
-    const double No22 = 0.408499208875*DV211 - 0.408499208875*DV233 - 3.52514647682*t3;
-    const double No23 = 1.75501953841*DV212 + 4.4329225*VP22 - 0.408499208875*WP21 + 1.7701269384099998*qdd[1] + 0.408499208875*t2;
+    const double DU22 = -DV211 + DV233;
+    const double No21 = -0.408499208875*U221 - 1.75501953841*WP21 + 1.7701269384099998*t2;
+    const double No22 = -0.408499208875*DU22 - 3.52514647682*t3;
+    const double No23 = 1.75501953841*DV212 + 0.408499208875*U223 + 4.4329225*VP22 + 1.7701269384099998*qdd[1];
     const double F31 = 1.598759275*U311;
     const double F32 = 1.598759275*U321;
     const double F33 = 1.598759275*U331;
-    const double No31 = -0.07714261911624999*DV312 + 0.59565195167475*DV323 - 0.5915569516747501*WP31 - 0.07714261911624999*WP33;
-    const double No32 = 0.07714261911624999*DV311 - 1.1872089033495001*DV313 - 0.07714261911624999*DV333 - 1.598759275*VP33;
-    const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*DV323 + 1.598759275*VP32 - 0.07714261911624999*WP31 + 0.59565195167475*WP33;
+    const double DU32 = -DV311 + DV333;
+    const double No31 = 0.59565195167475*DV323 - 0.07714261911624999*U321 - 0.5915569516747501*WP31;
+    const double No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33;
+    const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32 + 0.59565195167475*WP33;
     const double F41 = -0.01778473500000001*U412;
     const double F42 = -0.01778473500000001*U422;
     const double F43 = -0.01778473500000001*U432;
@@ -818,7 +821,7 @@ void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double 
     tau[5] = No63;
 }
 
-/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 221 mul, 172 add, 0 div, 10 fn. */
+/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 215 mul, 169 add, 0 div, 10 fn. */
 void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6])
 {
     const double t1 = q[1] + 3.1415926535848966;
@@ -852,6 +855,7 @@ void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6]
     const double DV222 = WI22*WI22;
     const double U211 = -DV222 - DV233;
     const double U221 = DV212 + qdd[1];
+    const double U223 = -WP21 + t2;
     const double U231 = -WP22 + t3;
     const double t4 = 0.425*U211 + VP21;
     const double t5 = 0.425*U221 + VP22;
@@ -914,15 +918,17 @@ void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6]
     const double WP63 = -WP52 + qdd[5];
     const double VP61 = C6*VP51 + S6*VP53;
     const double VP62 = C6*VP53 - S6*VP51;
-    const double No21 = -0.31925293400000004*DV212 - 1.14018905*VP22 + 0.17000208244249995*WP21 - 0.31925293400000004*qdd[1] - 0.15489468244250015*t2;
-    const double No22 = 0.31925293400000004*DV211 - 0.31925293400000004*DV233 + 1.14018905*VP21 + 1.0397965583525002*WP22 - 0.7148997934675001*t3;
-    const double No23 = 0.8697944759100003*DV212 + 2.3500400000000004*VP22 - 0.31925293400000004*WP21 + 0.88490187591*qdd[1] + 0.31925293400000004*t2;
+    const double DU22 = -DV211 + DV233;
+    const double No21 = -0.31925293400000004*U221 - 1.14018905*VP22 + 0.17000208244249995*WP21 - 0.15489468244250015*t2;
+    const double No22 = -0.31925293400000004*DU22 + 1.14018905*VP21 + 1.0397965583525002*WP22 - 0.7148997934675001*t3;
+    const double No23 = 0.8697944759100003*DV212 + 0.31925293400000004*U223 + 2.3500400000000004*VP22 + 0.88490187591*qdd[1];
     const double F31 = 0.56875*U311 + 0.036741249999999996*U313 + 2.275*VP31;
     const double F32 = 0.56875*U321 + 0.036741249999999996*U323 + 2.275*VP32;
     const double F33 = 0.56875*U331 + 0.036741249999999996*U333 + 2.275*VP33;
-    const double No31 = -0.009185312499999999*DV312 - 0.0005933711875000247*DV323 - 0.036741249999999996*VP32 + 0.004688371187499985*WP31 - 0.009185312499999999*WP33;
-    const double No32 = 0.009185312499999999*DV311 - 0.1869424423685*DV313 - 0.009185312499999999*DV333 + 0.036741249999999996*VP31 - 0.56875*VP33 + 0.1922241847435*WP32;
-    const double No33 = 0.18753581355600002*DV312 + 0.009185312499999999*DV323 + 0.56875*VP32 - 0.009185312499999999*WP31 + 0.19163081355599998*WP33;
+    const double DU32 = -DV311 + DV333;
+    const double No31 = -0.0005933711875000247*DV323 - 0.009185312499999999*U321 - 0.036741249999999996*VP32 + 0.004688371187499985*WP31;
+    const double No32 = -0.009185312499999999*DU32 - 0.1869424423685*DV313 + 0.036741249999999996*VP31 - 0.56875*VP33 + 0.1922241847435*WP32;
+    const double No33 = 0.18753581355600002*DV312 + 0.009185312499999999*U323 + 0.56875*VP32 + 0.19163081355599998*WP33;
     const double F41 = -0.11336700000000001*U413 + 1.219*VP41;
     const double F42 = -0.11336700000000001*U423 + 1.219*VP42;
     const double F43 = -0.11336700000000001*U433 + 1.219*VP43;
@@ -987,7 +993,7 @@ void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6]
     tau[5] = No63;
 }
 
-/* Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6). Cost: 176 mul, 135 add, 0 div, 10 fn. */
+/* Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6). Cost: 170 mul, 132 add, 0 div, 10 fn. */
 void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6])
 {
     const double t1 = q[1] + 3.1415926535848966;
@@ -1021,6 +1027,7 @@ void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], 
     const double DV222 = WI22*WI22;
     const double U211 = -DV222 - DV233;
     const double U221 = DV212 + qdd[1];
+    const double U223 = -WP21 + t2;
     const double U231 = -WP22 + t3;
     const double t4 = 0.425*U211 + VP21;
     const double t5 = 0.425*U221 + VP22;
@@ -1068,15 +1075,17 @@ void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], 
     const double W63 = -WI52 + qd[5];
     const double WP61 = C6*WP51 + S6*WP53 + WI62*qd[5];
     const double WP63 = -WP52 + qdd[5];
-    const double No21 = -0.408499208875*DV212 - 1.75501953841*WP21 - 0.408499208875*qdd[1] + 1.7701269384099998*t2;
-    const double No22 = 0.408499208875*DV211 - 0.408499208875*DV233 - 3.52514647682*t3;
-    const double No23 = 1.75501953841*DV212 + 4.4329225*VP22 - 0.408499208875*WP21 + 1.7701269384099998*qdd[1] + 0.408499208875*t2;
+    const double DU22 = -DV211 + DV233;
+    const double No21 = -0.408499208875*U221 - 1.75501953841*WP21 + 1.7701269384099998*t2;
+    const double No22 = -0.408499208875*DU22 - 3.52514647682*t3;
+    const double No23 = 1.75501953841*DV212 + 0.408499208875*U223 + 4.4329225*VP22 + 1.7701269384099998*qdd[1];
     const double F31 = 1.598759275*U311;
     const double F32 = 1.598759275*U321;
     const double F33 = 1.598759275*U331;
-    const double No31 = -0.07714261911624999*DV312 + 0.59565195167475*DV323 - 0.5915569516747501*WP31 - 0.07714261911624999*WP33;
-    const double No32 = 0.07714261911624999*DV311 - 1.1872089033495001*DV313 - 0.07714261911624999*DV333 - 1.598759275*VP33;
-    const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*DV323 + 1.598759275*VP32 - 0.07714261911624999*WP31 + 0.59565195167475*WP33;
+    const double DU32 = -DV311 + DV333;
+    const double No31 = 0.59565195167475*DV323 - 0.07714261911624999*U321 - 0.5915569516747501*WP31;
+    const double No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33;
+    const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32 + 0.59565195167475*WP33;
     const double F41 = -0.01778473500000001*U412;
     const double F42 = -0.01778473500000001*U422;
     const double F43 = -0.01778473500000001*U432;
@@ -1570,7 +1579,7 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36])
     C[35] = 0;
 }
 
-/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 152 mul, 100 add, 0 div, 10 fn. */
+/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 149 mul, 99 add, 0 div, 10 fn. */
 void ur5_h(const double q[6], const double qd[6], double H[6])
 {
     const double t1 = q[1] + 3.1415926535848966;
@@ -1641,15 +1650,17 @@ void ur5_h(const double q[6], const double qd[6], double H[6])
     const double WI62 = C6*W53 - S6*WI51;
     const double W63 = -WI52 + qd[5];
     const double WP61 = C6*WP51 - S6*WP42 + WI62*qd[5];
+    const double DU22 = -DV211 + DV233;
     const double No21 = -0.408499208875*DV212 + 0.015107399999999771*WP21;
-    const double No22 = 0.408499208875*DV211 - 0.408499208875*DV233 + 3.52514647682*WP22;
+    const double No22 = -0.408499208875*DU22 + 3.52514647682*WP22;
     const double No23 = 1.75501953841*DV212 + 4.4329225*VP22;
     const double F31 = 1.598759275*U311;
     const double F32 = 1.598759275*DV312;
     const double F33 = 1.598759275*U331;
+    const double DU32 = -DV311 + DV333;
     const double No31 = -0.07714261911624999*DV312 + 0.59565195167475*DV323 - 0.5915569516747501*WP31;
-    const double No32 = 0.07714261911624999*DV311 - 1.1872089033495001*DV313 - 0.07714261911624999*DV333 - 1.598759275*VP33;
-    const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*DV323 + 1.598759275*VP32 - 0.07714261911624999*WP31;
+    const double No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33;
+    const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32;
     const double F41 = -0.01778473500000001*DV412;
     const double F42 = -0.01778473500000001*U422;
     const double F43 = -0.01778473500000001*U432;
@@ -1696,7 +1707,7 @@ void ur5_h(const double q[6], const double qd[6], double H[6])
     H[5] = No63;
 }
 
-/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 358 mul, 233 add, 6 div, 10 fn. */
+/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 355 mul, 232 add, 6 div, 10 fn. */
 int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double qdd[6])
 {
     const double t1 = q[1] + 3.1415926535848966;
@@ -1767,15 +1778,17 @@ int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double q
     const double WI62 = C6*W53 - S6*WI51;
     const double W63 = -WI52 + qd[5];
     const double WP61 = C6*WP51 - S6*WP42 + WI62*qd[5];
+    const double DU22 = -DV211 + DV233;
     const double No21 = -0.408499208875*DV212 + 0.015107399999999771*WP21;
-    const double No22 = 0.408499208875*DV211 - 0.408499208875*DV233 + 3.52514647682*WP22;
+    const double No22 = -0.408499208875*DU22 + 3.52514647682*WP22;
     const double No23 = 1.75501953841*DV212 + 4.4329225*VP22;
     const double F31 = 1.598759275*U311;
     const double F32 = 1.598759275*DV312;
     const double F33 = 1.598759275*U331;
+    const double DU32 = -DV311 + DV333;
     const double No31 = -0.07714261911624999*DV312 + 0.59565195167475*DV323 - 0.5915569516747501*WP31;
-    const double No32 = 0.07714261911624999*DV311 - 1.1872089033495001*DV313 - 0.07714261911624999*DV333 - 1.598759275*VP33;
-    const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*DV323 + 1.598759275*VP32 - 0.07714261911624999*WP31;
+    const double No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33;
+    const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32;
     const double F41 = -0.01778473500000001*DV412;
     const double F42 = -0.01778473500000001*U422;
     const double F43 = -0.01778473500000001*U432;

@@ -154,7 +154,7 @@ void ur5_acceleration(const double q[6], const double qd[6], const double qdd[6]
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 164 mul, 121 add, 0 div, 10 fn.
+ * Cost: 158 mul, 118 add, 0 div, 10 fn.
  */
 void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 
@@ -166,7 +166,7 @@ void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double 
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 221 mul, 172 add, 0 div, 10 fn.
+ * Cost: 215 mul, 169 add, 0 div, 10 fn.
  */
 void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 
@@ -179,7 +179,7 @@ void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6]
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 6 on the environment, in frame 6
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 176 mul, 135 add, 0 div, 10 fn.
+ * Cost: 170 mul, 132 add, 0 div, 10 fn.
  */
 void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6]);
 
@@ -221,7 +221,7 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out H[6]: H(q, qd) [N m or N]
  *
- * Cost: 152 mul, 100 add, 0 div, 10 fn.
+ * Cost: 149 mul, 99 add, 0 div, 10 fn.
  */
 void ur5_h(const double q[6], const double qd[6], double H[6]);
 
@@ -233,7 +233,7 @@ void ur5_h(const double q[6], const double qd[6], double H[6]);
  * in  tau[6]: joint torques/forces [N m or N]
  * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 358 mul, 233 add, 6 div, 10 fn.
+ * Cost: 355 mul, 232 add, 6 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * UR5_SINGULAR_EPS); the outputs are then all zero.
  */

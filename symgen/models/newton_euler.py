@@ -22,7 +22,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ..program import Program
-from ..robot import Robot
+from ..robot import Robot, index_label
 from ..transforms import Chain
 from ..vectors import cross
 from ..vectors import named_vector as _vec
@@ -52,14 +52,22 @@ def _moment_grouped(rec: Recursion, j: int, p: dict[str, sp.Expr]) -> sp.Matrix:
     """J wd + w x (J w) grouped by parameter, with D = DV (w_k w_l):
     XX [wd1, D13, -D12] + YY [-D23, wd2, D12] + ZZ [D23, -D13, wd3]
     + XY [wd2 - D13, wd1 + D23, D11 - D22] + XZ [wd3 + D12, D33 - D11, wd1 - D23]
-    + YZ [D22 - D33, wd3 - D12, wd2 + D13]: one product per parameter and component."""
+    + YZ [D22 - D33, wd3 - D12, wd2 + D13]: one product per parameter and component.
+
+    The sums multiplying XY, XZ, YZ are the off-diagonal elements of U_j and the named
+    differences of its diagonal, DU_j1 = D22 - D33, DU_j2 = D33 - D11, DU_j3 = D11 - D22, so
+    that a numeric parameter multiplies one named quantity (sympy would distribute a number
+    over a sum and spend a multiplication per term)."""
     D = rec.DV(j)
+    U = rec.U(j)
     wd = rec.state[j].wd
+    du = [rec.prog.assign(f"DU{index_label(j, r + 1)}", D[a, a] - D[b, b])
+          for r, (a, b) in enumerate(((1, 2), (2, 0), (0, 1)))]
     XX, YY, ZZ = p["XX"], p["YY"], p["ZZ"]
     off = {
-        "XY": (wd[1] - D[0, 2], wd[0] + D[1, 2], D[0, 0] - D[1, 1]),
-        "XZ": (wd[2] + D[0, 1], D[2, 2] - D[0, 0], wd[0] - D[1, 2]),
-        "YZ": (D[1, 1] - D[2, 2], wd[2] - D[0, 1], wd[1] + D[0, 2]),
+        "XY": (-U[2, 0], U[2, 1], du[2]),
+        "XZ": (U[1, 0], du[1], -U[1, 2]),
+        "YZ": (du[0], -U[0, 1], U[0, 2]),
     }
     # the diagonal moments share one product per component: (ZZ - YY) D23, ...
     diag = (XX * wd[0] + (ZZ - YY) * D[1, 2], YY * wd[1] + (XX - ZZ) * D[0, 2],
