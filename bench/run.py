@@ -189,7 +189,7 @@ def main() -> None:
                     robot, gyro=dynamics.best_gyro(robot), friction=False)))
                 print(f"  rx90_idm without friction (base parameters, symbolic): {nf.mul} mul, "
                       f"{nf.add} add (issue 4 target: <= 200 mul, <= 170 add; OpenSYMORO "
-                      f"287/226)")
+                      f"287/226; breakdown: bench/idm_opcount.py)")
                 fn = next(print_function(b.program, "rx90") for b in built
                           if b.program.name == "dgm")
                 # alternate the two programs to cancel drifts of the machine's speed

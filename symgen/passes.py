@@ -2,8 +2,9 @@
 
 ``optimize`` runs the standard pipeline: propagation of numbers, symbols and negated symbols
 (zero/one elimination is done by sympy as expressions are built), dead-code removal,
-common-subexpression elimination across all outputs, then propagation and dead-code removal
-again. Passes never change what a program computes; tests check it numerically.
+common-subexpression elimination across all outputs, factoring of numbers that sympy
+distributed over sums, then propagation and dead-code removal again. Passes never change
+what a program computes; tests check it numerically.
 """
 
 from __future__ import annotations
@@ -133,6 +134,59 @@ def _numbered(prog: Program, prefix: str):
         yield sp.Symbol(name, real=True)
 
 
+def factor_numbers(prog: Program, prefix: str = "t") -> Program:
+    """Undo sympy's distribution of a number over a sum: in every sum, the terms that share
+    a numeric factor c (|c| != 1), such as ``0.4331*t10 - 0.4331*t11``, become ``c*tk`` with
+    ``tk = t10 - t11`` named (a name keeps sympy from distributing c again). Saves one
+    multiplication per extra term and never adds an operation."""
+    out = prog.copy()
+    names = _numbered(out, prefix)
+    emitted: list[tuple[sp.Symbol, sp.Expr]] = []
+
+    def walk(e: sp.Expr) -> sp.Expr:
+        if not (e.is_Add or e.is_Mul or e.is_Pow):
+            return e
+        args = [walk(a) for a in e.args]
+        if not e.is_Add:
+            return e.func(*args)
+        groups: dict[sp.Number, list[sp.Expr]] = {}
+        rest = []
+        for a in args:
+            c, r = a.as_coeff_Mul()
+            if c.is_Number and abs(c) != 1 and not r.is_Number:
+                groups.setdefault(abs(c), []).append(sp.sign(c) * r)
+            else:
+                rest.append(a)
+        if all(len(g) < 2 for g in groups.values()):
+            return e.func(*args)
+        for c in sorted(groups, key=sp.default_sort_key):
+            terms = groups[c]
+            if len(terms) < 2:
+                rest.append(c * terms[0])
+                continue
+            total = sp.Add(*terms)
+            sign = -1 if total.could_extract_minus_sign() else 1
+            sym = next(names)
+            emitted.append((sym, sign * total))
+            rest.append(sign * c * sym)
+        return sp.Add(*rest)
+
+    assignments = []
+    for sym, expr in prog.assignments:
+        e = walk(expr)
+        assignments.extend(emitted)
+        emitted.clear()
+        assignments.append((sym, e))
+    for o in out.outputs:
+        exprs = []
+        for expr in o.exprs:
+            exprs.append(walk(expr))
+        o.exprs = exprs
+    assignments.extend(emitted)  # from the outputs: every output follows all assignments
+    out.assignments = assignments
+    return out
+
+
 def hoist(prog: Program) -> Program:
     """Move assignments that read only inputs (S1, C1, ...) to the top, keeping order."""
     out = prog.copy()
@@ -145,6 +199,6 @@ def hoist(prog: Program) -> Program:
 
 def optimize(prog: Program) -> Program:
     p = dead_code(propagate(prog))
-    p = cse(p)
+    p = factor_numbers(cse(p))
     p = dead_code(propagate(p))
     return hoist(p)

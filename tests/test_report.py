@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
+from symgen import codegen, table
 from symgen.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -37,7 +38,12 @@ def test_markdown_reads_like_the_course(report):
     assert "q1: type 2 (2 solutions)" in md  # IGM, eq. [18]
     assert "36 base inertial parameters" in md or "base inertial parameters:" in md
     assert "XXR_{2}" in md  # a grouping relation
-    assert "| idm |" in md and "| inertia | 145 |" in md  # op counts
+    # op counts: the generated models' own
+    built = {b.program.name: b.ops for b in codegen.build_models(
+        table.load(ROOT / "robots" / "rx90.yaml"), ("idm", "inertia"))}
+    for name in ("idm", "inertia"):
+        o = built[name]
+        assert f"| {name} | {o.mul} | {o.add} | {o.div} | {o.fn} |" in md, name
 
 
 def test_latex_is_a_document(report):

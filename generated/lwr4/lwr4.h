@@ -242,7 +242,7 @@ void lwr4_base_parameters(const double std[91], double base[62]);
  * in  base[62]: base inertial parameters, in the order of LWR4_BASE_NAMES
  * out A[49]: A(q), 7 x 7 row-major
  *
- * Cost: 196 mul, 153 add, 0 div, 12 fn.
+ * Cost: 194 mul, 153 add, 0 div, 12 fn.
  */
 void lwr4_inertia(const double q[7], const double base[62], double A[49]);
 
@@ -266,7 +266,7 @@ void lwr4_gravity(const double q[7], const double base[62], const double grav[1]
  * in  base[62]: base inertial parameters, in the order of LWR4_BASE_NAMES
  * out C[49]: C(q, qd), 7 x 7 row-major
  *
- * Cost: 966 mul, 769 add, 0 div, 12 fn.
+ * Cost: 922 mul, 738 add, 0 div, 12 fn.
  */
 void lwr4_coriolis(const double q[7], const double qd[7], const double base[62], double C[49]);
 
@@ -293,7 +293,7 @@ void lwr4_h(const double q[7], const double qd[7], const double base[62], const 
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out qdd[7]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 663 mul, 534 add, 7 div, 19 fn.
+ * Cost: 661 mul, 534 add, 7 div, 19 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * LWR4_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -308,7 +308,7 @@ int lwr4_ddm(const double q[7], const double qd[7], const double tau[7], const d
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out Phi[434]: Phi, 7 x 62 row-major; column k multiplies chi[k]
  *
- * Cost: 723 mul, 448 add, 0 div, 19 fn.
+ * Cost: 714 mul, 436 add, 0 div, 19 fn.
  */
 void lwr4_regressor(const double q[7], const double qd[7], const double qdd[7], const double grav[1], double Phi[434]);
 

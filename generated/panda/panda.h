@@ -189,7 +189,7 @@ void panda_acceleration(const double q[7], const double qd[7], const double qdd[
  * in  qdd[7]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[7]: joint torques/forces [N m or N]
  *
- * Cost: 328 mul, 302 add, 0 div, 12 fn.
+ * Cost: 322 mul, 298 add, 0 div, 12 fn.
  */
 void panda_idm(const double q[7], const double qd[7], const double qdd[7], double tau[7]);
 
@@ -201,7 +201,7 @@ void panda_idm(const double q[7], const double qd[7], const double qdd[7], doubl
  * in  qdd[7]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[7]: joint torques/forces [N m or N]
  *
- * Cost: 374 mul, 352 add, 0 div, 12 fn.
+ * Cost: 368 mul, 348 add, 0 div, 12 fn.
  */
 void panda_idm_standard(const double q[7], const double qd[7], const double qdd[7], double tau[7]);
 
@@ -214,7 +214,7 @@ void panda_idm_standard(const double q[7], const double qd[7], const double qdd[
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 7 on the environment, in frame 7
  * out tau[7]: joint torques/forces [N m or N]
  *
- * Cost: 328 mul, 308 add, 0 div, 12 fn.
+ * Cost: 322 mul, 304 add, 0 div, 12 fn.
  */
 void panda_idm_wrench(const double q[7], const double qd[7], const double qdd[7], const double fe[6], double tau[7]);
 
@@ -224,7 +224,7 @@ void panda_idm_wrench(const double q[7], const double qd[7], const double qdd[7]
  * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
  * out A[49]: A(q), 7 x 7 row-major
  *
- * Cost: 248 mul, 191 add, 0 div, 12 fn.
+ * Cost: 220 mul, 173 add, 0 div, 12 fn.
  */
 void panda_inertia(const double q[7], double A[49]);
 
@@ -245,7 +245,7 @@ void panda_gravity(const double q[7], double Q[7]);
  * in  qd[7]: joint velocities [rad/s or m/s]
  * out C[49]: C(q, qd), 7 x 7 row-major
  *
- * Cost: 1076 mul, 914 add, 0 div, 12 fn.
+ * Cost: 1005 mul, 845 add, 0 div, 12 fn.
  */
 void panda_coriolis(const double q[7], const double qd[7], double C[49]);
 
@@ -256,7 +256,7 @@ void panda_coriolis(const double q[7], const double qd[7], double C[49]);
  * in  qd[7]: joint velocities [rad/s or m/s]
  * out H[7]: H(q, qd) [N m or N]
  *
- * Cost: 320 mul, 282 add, 0 div, 12 fn.
+ * Cost: 313 mul, 278 add, 0 div, 12 fn.
  */
 void panda_h(const double q[7], const double qd[7], double H[7]);
 
@@ -268,7 +268,7 @@ void panda_h(const double q[7], const double qd[7], double H[7]);
  * in  tau[7]: joint torques/forces [N m or N]
  * out qdd[7]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 728 mul, 578 add, 7 div, 12 fn.
+ * Cost: 695 mul, 556 add, 7 div, 12 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * PANDA_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -282,7 +282,7 @@ int panda_ddm(const double q[7], const double qd[7], const double tau[7], double
  * in  qdd[7]: joint accelerations [rad/s^2 or m/s^2]
  * out Phi[350]: Phi, 7 x 50 row-major; column k multiplies chi[k]
  *
- * Cost: 782 mul, 505 add, 0 div, 12 fn.
+ * Cost: 763 mul, 485 add, 0 div, 12 fn.
  */
 void panda_regressor(const double q[7], const double qd[7], const double qdd[7], double Phi[350]);
 

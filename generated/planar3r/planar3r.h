@@ -243,7 +243,7 @@ void planar3r_gravity(const double q[3], const double geom[3], const double base
  * in  base[15]: base inertial parameters, in the order of PLANAR3R_BASE_NAMES
  * out C[9]: C(q, qd), 3 x 3 row-major
  *
- * Cost: 40 mul, 25 add, 0 div, 4 fn.
+ * Cost: 36 mul, 21 add, 0 div, 4 fn.
  */
 void planar3r_coriolis(const double q[3], const double qd[3], const double geom[3], const double base[15], double C[9]);
 
@@ -288,7 +288,7 @@ int planar3r_ddm(const double q[3], const double qd[3], const double tau[3], con
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out Phi[45]: Phi, 3 x 15 row-major; column k multiplies chi[k]
  *
- * Cost: 35 mul, 24 add, 0 div, 7 fn.
+ * Cost: 34 mul, 22 add, 0 div, 7 fn.
  */
 void planar3r_regressor(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double grav[1], double Phi[45]);
 

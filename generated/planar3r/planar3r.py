@@ -287,11 +287,13 @@ def idm(q, qd, qdd, geom, base, grav):
     F31 = -DV333*base[10] - base[11]*WP33
     F32 = -DV333*base[11] + base[10]*WP33
     No33 = base[10]*VP32 - base[11]*VP31 + WP33*base[9]
-    E21 = C3*F31 + F21 - F32*S3
-    t4 = C3*F32 + F31*S3
-    E22 = F22 + t4
-    N23 = geom[1]*t4 + No23 + No33
-    N13 = geom[0]*(C2*E22 + E21*S2) + N23 + No13
+    FDI31 = C3*F31 - F32*S3
+    FDI32 = C3*F32 + F31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N23 = FDI32*geom[1] + No23 + No33
+    FDI22 = C2*E22 + E21*S2
+    N13 = FDI22*geom[0] + N23 + No13
     GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
     GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + base[6]*qdd[1] + N23
     GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + base[12]*qdd[2] + No33
@@ -337,11 +339,13 @@ def idm_standard(q, qd, qdd, geom, std, grav):
     F31 = -DV333*std[32] + std[35]*VP31 - std[33]*WP33
     F32 = -DV333*std[33] + std[35]*VP32 + std[32]*WP33
     No33 = std[32]*VP32 - std[33]*VP31 + WP33*std[31]
-    E21 = C3*F31 + F21 - F32*S3
-    t4 = C3*F32 + F31*S3
-    E22 = F22 + t4
-    N23 = geom[1]*t4 + No23 + No33
-    N13 = geom[0]*(C2*E22 + E21*S2) + N23 + No13
+    FDI31 = C3*F31 - F32*S3
+    FDI32 = C3*F32 + F31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N23 = FDI32*geom[1] + No23 + No33
+    FDI22 = C2*E22 + E21*S2
+    N13 = FDI22*geom[0] + N23 + No13
     GAM1 = std[11]*_sign(qd[0]) + std[12]*qd[0] + std[10]*qdd[0] + N13
     GAM2 = std[24]*_sign(qd[1]) + std[25]*qd[1] + std[23]*qdd[1] + N23
     GAM3 = std[37]*_sign(qd[2]) + std[38]*qd[2] + std[36]*qdd[2] + No33
@@ -391,11 +395,13 @@ def idm_wrench(q, qd, qdd, fe, geom, base, grav):
     E31 = F31 + fe[0]
     E32 = F32 + fe[1]
     N33 = fe[5] + No33
-    E21 = C3*E31 - E32*S3 + F21
-    t4 = C3*E32 + E31*S3
-    E22 = F22 + t4
-    N23 = geom[1]*t4 + N33 + No23
-    N13 = geom[0]*(C2*E22 + E21*S2) + N23 + No13
+    FDI31 = C3*E31 - E32*S3
+    FDI32 = C3*E32 + E31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N23 = FDI32*geom[1] + N33 + No23
+    FDI22 = C2*E22 + E21*S2
+    N13 = FDI22*geom[0] + N23 + No13
     GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
     GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + base[6]*qdd[1] + N23
     GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + base[12]*qdd[2] + N33
@@ -431,18 +437,21 @@ def inertia(q, geom, base):
     S2 = sin(q[1])
     C2 = cos(q[1])
     A33 = base[12] + base[9]
-    t1 = C3*base[10] - base[11]*S3
-    t2 = geom[1]*t1 + base[9]
-    JC2ZZ = geom[1]*t1 + base[3] + t2
-    MSC2X = base[4] + t1
-    t3 = C3*base[11] + base[10]*S3
-    MSC2Y = base[5] + t3
-    t4 = C2*MSC2X - MSC2Y*S2
-    t5 = JC2ZZ + geom[0]*t4
-    JC1ZZ = geom[0]*t4 + base[0] + t5
-    AN31Z = geom[0]*(C2*t1 - S2*t3) + t2
+    AS3X = C3*base[10] - base[11]*S3
+    AS3Y = C3*base[11] + base[10]*S3
+    t1 = AS3X*geom[1]
+    JC2ZZ = base[9] + base[3] + 2*t1
+    MSC2X = AS3X + base[4]
+    MSC2Y = AS3Y + base[5]
+    AS2X = C2*MSC2X - MSC2Y*S2
+    t2 = AS2X*geom[0]
+    JC1ZZ = JC2ZZ + base[0] + 2*t2
+    AN21Z = JC2ZZ + t2
+    AN32Z = base[9] + t1
+    AF31Y = AS3X*C2 - AS3Y*S2
+    AN31Z = AF31Y*geom[0] + AN32Z
     A22 = base[6] + JC2ZZ
-    A = np.array([JC1ZZ, t5, AN31Z, t5, A22, t2, AN31Z, t2, A33]).reshape(3, 3)
+    A = np.array([JC1ZZ, AN21Z, AN31Z, AN21Z, A22, AN32Z, AN31Z, AN32Z, A33]).reshape(3, 3)
     return A
 
 
@@ -470,51 +479,43 @@ def coriolis(q, qd, geom, base):
     Input base (15 values): base inertial parameters, in the order of PLANAR3R_BASE_NAMES
     Returns C (9 values): C(q, qd), 3 x 3 row-major
 
-    Cost: 40 mul, 25 add, 0 div, 4 fn.
+    Cost: 36 mul, 21 add, 0 div, 4 fn.
     """
     S3 = sin(q[2])
     C3 = cos(q[2])
     S2 = sin(q[1])
     C2 = cos(q[1])
-    t15 = (0.5)*qd[2]
-    t18 = (0.5)*qd[0]
-    t20 = (0.5)*qd[1]
-    t1 = C3*base[10] - base[11]*S3
-    MSC2X = base[4] + t1
-    t2 = C3*base[11]
-    t3 = base[10]*S3
-    t4 = t2 + t3
-    MSC2Y = base[5] + t4
-    t5 = geom[1]*t2
-    t6 = geom[1]*t3
-    dJC2YY_3 = -2*t5 - 2*t6
-    t7 = C2*geom[0]
-    t8 = MSC2Y*t7
-    t9 = geom[0]*S2
-    t10 = MSC2X*t9
-    dJC1ZZ_2 = -2*t10 - 2*t8
-    t11 = -t4*t7
-    t12 = t1*t9
-    dJC1ZZ_3 = dJC2YY_3 + 2*t11 - 2*t12
-    dAN21Z_2 = -t10 - t8
-    t13 = t11 - t12
-    dAN21Z_3 = dJC2YY_3 + t13
-    dAN32Z_3 = -t5 - t6
-    dAN31Z_3 = dAN32Z_3 + t13
-    t14 = (0.5)*dJC1ZZ_2
-    CC11 = dJC1ZZ_3*t15 + qd[1]*t14
-    t16 = qd[0]*t14
-    t17 = dAN21Z_3 + t13
-    CC12 = dAN21Z_2*qd[1] + t15*t17 + t16
-    t19 = dJC1ZZ_3*t18
-    CC13 = dAN31Z_3*qd[2] + t17*t20 + t19
-    t21 = dAN21Z_3 - t13
-    CC21 = (0.5)*qd[2]*t21 - t16
-    CC22 = dJC2YY_3*t15
-    t22 = dJC2YY_3*t20
-    CC23 = dAN32Z_3*qd[2] + t18*t21 + t22
-    CC31 = -0.5*qd[1]*t21 - t19
-    CC32 = -0.5*qd[0]*t21 - t22
+    t5 = (0.5)*qd[2]
+    t8 = (0.5)*qd[0]
+    t10 = (0.5)*qd[1]
+    AS3X = C3*base[10] - base[11]*S3
+    AS3Y = C3*base[11] + base[10]*S3
+    t1 = AS3Y*geom[1]
+    MSC2X = AS3X + base[4]
+    MSC2Y = AS3Y + base[5]
+    AS2Y = C2*MSC2Y + MSC2X*S2
+    AF31X = -AS3X*S2 - AS3Y*C2
+    dJC2YY_3 = -2*t1
+    t2 = AS2Y*geom[0]
+    dJC1ZZ_2 = -2*t2
+    t3 = AF31X*geom[0]
+    dJC1ZZ_3 = dJC2YY_3 + 2*t3
+    dAN21Z_3 = dJC2YY_3 + t3
+    dAN31Z_3 = -t1 + t3
+    t4 = (0.5)*dJC1ZZ_2
+    CC11 = dJC1ZZ_3*t5 + qd[1]*t4
+    t6 = qd[0]*t4
+    t7 = dAN21Z_3 + t3
+    CC12 = -qd[1]*t2 + t5*t7 + t6
+    t9 = dJC1ZZ_3*t8
+    CC13 = dAN31Z_3*qd[2] + t10*t7 + t9
+    t11 = dAN21Z_3 - t3
+    CC21 = (0.5)*qd[2]*t11 - t6
+    CC22 = dJC2YY_3*t5
+    t12 = dJC2YY_3*t10
+    CC23 = -qd[2]*t1 + t11*t8 + t12
+    CC31 = -0.5*qd[1]*t11 - t9
+    CC32 = -0.5*qd[0]*t11 - t12
     C = np.array([CC11, CC12, CC13, CC21, CC22, CC23, CC31, CC32, 0]).reshape(3, 3)
     return C
 
@@ -552,11 +553,13 @@ def h(q, qd, geom, base, grav):
     F31 = -DV333*base[10]
     F32 = -DV333*base[11]
     No33 = base[10]*VP32 - base[11]*VP31
-    E21 = C3*F31 + F21 - F32*S3
-    t3 = C3*F32 + F31*S3
-    E22 = F22 + t3
-    N23 = geom[1]*t3 + No23 + No33
-    N13 = geom[0]*(C2*E22 + E21*S2) + N23
+    FDI31 = C3*F31 - F32*S3
+    FDI32 = C3*F32 + F31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N23 = FDI32*geom[1] + No23 + No33
+    FDI22 = C2*E22 + E21*S2
+    N13 = FDI22*geom[0] + N23
     GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
     GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + N23
     GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + No33
@@ -601,35 +604,40 @@ def ddm(q, qd, tau, geom, base, grav):
     F31 = -DV333*base[10]
     F32 = -DV333*base[11]
     No33 = base[10]*VP32 - base[11]*VP31
-    E21 = C3*F31 + F21 - F32*S3
-    t3 = C3*F32 + F31*S3
-    E22 = F22 + t3
-    N23 = geom[1]*t3 + No23 + No33
-    N13 = geom[0]*(C2*E22 + E21*S2) + N23
+    FDI31 = C3*F31 - F32*S3
+    FDI32 = C3*F32 + F31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N23 = FDI32*geom[1] + No23 + No33
+    FDI22 = C2*E22 + E21*S2
+    N13 = FDI22*geom[0] + N23
     GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
     GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + N23
     GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + No33
-    t4 = C3*base[10] - base[11]*S3
-    t5 = geom[1]*t4 + base[9]
-    JC2ZZ = geom[1]*t4 + base[3] + t5
-    MSC2X = base[4] + t4
-    t6 = C3*base[11] + base[10]*S3
-    MSC2Y = base[5] + t6
-    t7 = C2*MSC2X - MSC2Y*S2
-    t8 = JC2ZZ + geom[0]*t7
-    JC1ZZ = geom[0]*t7 + base[0] + t8
+    AS3X = C3*base[10] - base[11]*S3
+    AS3Y = C3*base[11] + base[10]*S3
+    t3 = AS3X*geom[1]
+    JC2ZZ = base[9] + base[3] + 2*t3
+    MSC2X = AS3X + base[4]
+    MSC2Y = AS3Y + base[5]
+    AS2X = C2*MSC2X - MSC2Y*S2
+    t4 = AS2X*geom[0]
+    JC1ZZ = JC2ZZ + base[0] + 2*t4
     if not abs(JC1ZZ) > SINGULAR_EPS:
-        raise Singular("ddm: JC1ZZ = L1*t7 + ZZR1 + t8 vanishes")
-    AN31Z = geom[0]*(C2*t4 - S2*t6) + t5
+        raise Singular("ddm: JC1ZZ = JC2ZZ + ZZR1 + 2*t4 vanishes")
+    AN21Z = JC2ZZ + t4
+    AN32Z = base[9] + t3
+    AF31Y = AS3X*C2 - AS3Y*S2
+    AN31Z = AF31Y*geom[0] + AN32Z
     A22 = base[6] + JC2ZZ
     DI1 = 1.0/JC1ZZ
-    L21 = DI1*t8
+    L21 = AN21Z*DI1
     L31 = AN31Z*DI1
     DL2 = A22 - JC1ZZ*L21*L21
     if not abs(DL2) > SINGULAR_EPS:
         raise Singular("ddm: DL2 = A22 - JC1ZZ*L21**2 vanishes")
     DI2 = 1.0/DL2
-    L32 = DI2*(-JC1ZZ*L21*L31 + t5)
+    L32 = DI2*(AN32Z - JC1ZZ*L21*L31)
     DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31
     if not abs(DL3) > SINGULAR_EPS:
         raise Singular("ddm: DL3 = A33 - DL2*L32**2 - JC1ZZ*L31**2 vanishes")
@@ -656,7 +664,7 @@ def regressor(q, qd, qdd, geom, grav):
     Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
     Returns Phi (45 values): Phi, 3 x 15 row-major; column k multiplies chi[k]
 
-    Cost: 35 mul, 24 add, 0 div, 7 fn.
+    Cost: 34 mul, 22 add, 0 div, 7 fn.
     """
     S2 = sin(q[1])
     C2 = cos(q[1])
@@ -679,19 +687,18 @@ def regressor(q, qd, qdd, geom, grav):
     VP31 = C3*t4 + S3*t2
     VP32 = C3*t2 - S3*t4
     DV333 = W33*W33
-    t5 = C3*DV333
-    t6 = S3*WP33
-    dE21_MX3 = -t5 - t6
-    t7 = C3*WP33
-    dE21_MY3 = DV333*S3 - t7
-    dN23_MX3 = -DV333*geom[1]*S3 + geom[1]*t7 + VP32
-    dN23_MY3 = -geom[1]*t5 - geom[1]*t6 - VP31
-    t8 = C2*geom[0]
-    t9 = geom[0]*S2
-    dN13_MXR2 = -DV233*t9 + VP22 + WP23*t8
-    dN13_MY2 = -DV233*t8 - VP21 - WP23*t9
-    dN13_MX3 = dE21_MX3*t9 - dE21_MY3*t8 + dN23_MX3
-    dN13_MY3 = dE21_MX3*t8 + dE21_MY3*t9 + dN23_MY3
+    dFDI31_MX3 = -C3*DV333 - S3*WP33
+    dFDI31_MY3 = -C3*WP33 + DV333*S3
+    dN23_MX3 = -geom[1]*dFDI31_MY3 + VP32
+    dN23_MY3 = geom[1]*dFDI31_MX3 - VP31
+    dFDI21_MXR2 = -C2*DV233 - S2*WP23
+    dFDI21_MY2 = -C2*WP23 + DV233*S2
+    dFDI21_MX3 = C2*dFDI31_MX3 + S2*dFDI31_MY3
+    dFDI21_MY3 = C2*dFDI31_MY3 - S2*dFDI31_MX3
+    dN13_MXR2 = -geom[0]*dFDI21_MY2 + VP22
+    dN13_MY2 = geom[0]*dFDI21_MXR2 - VP21
+    dN13_MX3 = -geom[0]*dFDI21_MY3 + dN23_MX3
+    dN13_MY3 = geom[0]*dFDI21_MX3 + dN23_MY3
     Phi = np.array([qdd[0], dGAM1_FS1, qd[0], WP23, dN13_MXR2, dN13_MY2, 0, 0, 0, WP33, dN13_MX3, dN13_MY3, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[1], dGAM2_FS2, qd[1], WP33, dN23_MX3, dN23_MY3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP33, VP32, -VP31, qdd[2], dGAM3_FS3, qd[2]]).reshape(3, 15)
     return Phi
 

@@ -150,7 +150,7 @@ void puma560_acceleration(const double q[6], const double qd[6], const double qd
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out Jinv[36]: (0J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
  *
- * Cost: 144 mul, 77 add, 2 div, 10 fn.
+ * Cost: 137 mul, 75 add, 2 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * PUMA560_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -162,7 +162,7 @@ int puma560_ijacobian(const double q[6], double Jinv[36]);
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out Jinv[36]: (3J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
  *
- * Cost: 85 mul, 44 add, 2 div, 8 fn.
+ * Cost: 78 mul, 42 add, 2 div, 8 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * PUMA560_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -176,7 +176,7 @@ int puma560_ijacobian_3(const double q[6], double Jinv[36]);
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 204 mul, 164 add, 0 div, 10 fn.
+ * Cost: 197 mul, 158 add, 0 div, 10 fn.
  */
 void puma560_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 
@@ -188,7 +188,7 @@ void puma560_idm(const double q[6], const double qd[6], const double qdd[6], dou
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 246 mul, 203 add, 0 div, 10 fn.
+ * Cost: 239 mul, 197 add, 0 div, 10 fn.
  */
 void puma560_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 
@@ -201,7 +201,7 @@ void puma560_idm_standard(const double q[6], const double qd[6], const double qd
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 6 on the environment, in frame 6
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 208 mul, 172 add, 0 div, 10 fn.
+ * Cost: 201 mul, 166 add, 0 div, 10 fn.
  */
 void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6]);
 
@@ -211,7 +211,7 @@ void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out A[36]: A(q), 6 x 6 row-major
  *
- * Cost: 134 mul, 97 add, 0 div, 8 fn.
+ * Cost: 124 mul, 89 add, 0 div, 8 fn.
  */
 void puma560_inertia(const double q[6], double A[36]);
 
@@ -232,7 +232,7 @@ void puma560_gravity(const double q[6], double Q[6]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out C[36]: C(q, qd), 6 x 6 row-major
  *
- * Cost: 439 mul, 352 add, 0 div, 8 fn.
+ * Cost: 387 mul, 314 add, 0 div, 8 fn.
  */
 void puma560_coriolis(const double q[6], const double qd[6], double C[36]);
 
@@ -243,7 +243,7 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out H[6]: H(q, qd) [N m or N]
  *
- * Cost: 186 mul, 134 add, 0 div, 10 fn.
+ * Cost: 178 mul, 128 add, 0 div, 10 fn.
  */
 void puma560_h(const double q[6], const double qd[6], double H[6]);
 
@@ -255,7 +255,7 @@ void puma560_h(const double q[6], const double qd[6], double H[6]);
  * in  tau[6]: joint torques/forces [N m or N]
  * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 430 mul, 300 add, 6 div, 10 fn.
+ * Cost: 413 mul, 286 add, 6 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * PUMA560_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -269,7 +269,7 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out Phi[144]: Phi, 6 x 24 row-major; column k multiplies chi[k]
  *
- * Cost: 271 mul, 178 add, 0 div, 10 fn.
+ * Cost: 254 mul, 166 add, 0 div, 10 fn.
  */
 void puma560_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[144]);
 

@@ -265,7 +265,7 @@ void rx90_base_parameters(const double std[78], double base[52]);
  * in  base[52]: base inertial parameters, in the order of RX90_BASE_NAMES
  * out A[36]: A(q), 6 x 6 row-major
  *
- * Cost: 145 mul, 117 add, 0 div, 10 fn.
+ * Cost: 144 mul, 117 add, 0 div, 10 fn.
  */
 void rx90_inertia(const double q[6], const double base[52], double A[36]);
 
@@ -289,7 +289,7 @@ void rx90_gravity(const double q[6], const double base[52], const double grav[1]
  * in  base[52]: base inertial parameters, in the order of RX90_BASE_NAMES
  * out C[36]: C(q, qd), 6 x 6 row-major
  *
- * Cost: 601 mul, 482 add, 0 div, 10 fn.
+ * Cost: 583 mul, 464 add, 0 div, 10 fn.
  */
 void rx90_coriolis(const double q[6], const double qd[6], const double base[52], double C[36]);
 
@@ -316,7 +316,7 @@ void rx90_h(const double q[6], const double qd[6], const double base[52], const 
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 508 mul, 412 add, 6 div, 16 fn.
+ * Cost: 507 mul, 412 add, 6 div, 16 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * RX90_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -331,7 +331,7 @@ int rx90_ddm(const double q[6], const double qd[6], const double tau[6], const d
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out Phi[312]: Phi, 6 x 52 row-major; column k multiplies chi[k]
  *
- * Cost: 512 mul, 330 add, 0 div, 16 fn.
+ * Cost: 504 mul, 318 add, 0 div, 16 fn.
  */
 void rx90_regressor(const double q[6], const double qd[6], const double qdd[6], const double grav[1], double Phi[312]);
 

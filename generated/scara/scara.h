@@ -220,7 +220,7 @@ void scara_gravity(const double q[4], const double base[19], const double grav[1
  * in  base[19]: base inertial parameters, in the order of SCARA_BASE_NAMES
  * out C[16]: C(q, qd), 4 x 4 row-major
  *
- * Cost: 39 mul, 24 add, 0 div, 4 fn.
+ * Cost: 37 mul, 22 add, 0 div, 4 fn.
  */
 void scara_coriolis(const double q[4], const double qd[4], const double base[19], double C[16]);
 
@@ -262,7 +262,7 @@ int scara_ddm(const double q[4], const double qd[4], const double tau[4], const 
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out Phi[76]: Phi, 4 x 19 row-major; column k multiplies chi[k]
  *
- * Cost: 35 mul, 25 add, 0 div, 8 fn.
+ * Cost: 38 mul, 25 add, 0 div, 8 fn.
  */
 void scara_regressor(const double q[4], const double qd[4], const double qdd[4], const double grav[1], double Phi[76]);
 

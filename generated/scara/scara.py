@@ -257,12 +257,15 @@ def idm(q, qd, qdd, base, grav):
     F41 = -DV433*base[14] - base[15]*WP43
     F42 = -DV433*base[15] + base[14]*WP43
     No43 = base[14]*VP42 - base[15]*VP41 + WP43*base[13]
-    E31 = C4*F41 + F31 - F42*S4
-    E32 = C4*F42 + F32 + F41*S4
+    FDI41 = C4*F41 - F42*S4
+    FDI42 = C4*F42 + F41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
     E21 = E31 + F21
     E22 = E32 + F22
     N23 = D3*E32 + No23 + No43
-    N13 = D2*(C2*E22 + E21*S2) + N23 + No13
+    FDI22 = C2*E22 + E21*S2
+    N13 = D2*FDI22 + N23 + No13
     GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
     GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + base[6]*qdd[1] + N23
     GAM3 = F33 + base[11]*_sign(qd[2]) + base[12]*qd[2] + base[10]*qdd[2]
@@ -314,14 +317,17 @@ def idm_standard(q, qd, qdd, std, grav):
     F42 = -DV433*std[46] + std[48]*VP42 + std[45]*WP43
     F43 = std[48]*VP33
     No43 = std[45]*VP42 - std[46]*VP41 + WP43*std[44]
-    E31 = C4*F41 + F31 - F42*S4
-    E32 = C4*F42 + F32 + F41*S4
+    FDI41 = C4*F41 - F42*S4
+    FDI42 = C4*F42 + F41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
     E33 = F33 + F43
     N33 = No33 + No43
     E21 = E31 + F21
     E22 = E32 + F22
     N23 = D3*E32 + N33 + No23
-    N13 = D2*(C2*E22 + E21*S2) + N23 + No13
+    FDI22 = C2*E22 + E21*S2
+    N13 = D2*FDI22 + N23 + No13
     GAM1 = std[11]*_sign(qd[0]) + std[12]*qd[0] + std[10]*qdd[0] + N13
     GAM2 = std[24]*_sign(qd[1]) + std[25]*qd[1] + std[23]*qdd[1] + N23
     GAM3 = E33 + std[37]*_sign(qd[2]) + std[38]*qd[2] + std[36]*qdd[2]
@@ -375,13 +381,16 @@ def idm_wrench(q, qd, qdd, fe, base, grav):
     E41 = F41 + fe[0]
     E42 = F42 + fe[1]
     N43 = fe[5] + No43
-    E31 = C4*E41 - E42*S4 + F31
-    E32 = C4*E42 + E41*S4 + F32
+    FDI41 = C4*E41 - E42*S4
+    FDI42 = C4*E42 + E41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
     E33 = F33 + fe[2]
     E21 = E31 + F21
     E22 = E32 + F22
     N23 = D3*E32 + N43 + No23
-    N13 = D2*(C2*E22 + E21*S2) + N23 + No13
+    FDI22 = C2*E22 + E21*S2
+    N13 = D2*FDI22 + N23 + No13
     GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
     GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + base[6]*qdd[1] + N23
     GAM3 = E33 + base[11]*_sign(qd[2]) + base[12]*qd[2] + base[10]*qdd[2]
@@ -417,19 +426,21 @@ def inertia(q, base):
     C2 = cos(q[1])
     A33 = base[10] + base[9]
     A44 = base[16] + base[13]
-    MSC3X = C4*base[14] - base[15]*S4
-    MSC3Y = C4*base[15] + base[14]*S4
-    t1 = D3*MSC3X
+    AS4X = C4*base[14] - base[15]*S4
+    AS4Y = C4*base[15] + base[14]*S4
+    t1 = AS4X*D3
     JC2ZZ = D3*D3*base[9] + base[13] + base[3] + 2*t1
-    MSC2X = D3*base[9] + MSC3X + base[4]
-    MSC2Y = MSC3Y + base[5]
-    t2 = C2*MSC2X - MSC2Y*S2
-    t3 = D2*t2 + JC2ZZ
-    JC1ZZ = D2*D2*base[9] + D2*t2 + base[0] + t3
+    MSC2X = AS4X + D3*base[9] + base[4]
+    MSC2Y = AS4Y + base[5]
+    AS2X = C2*MSC2X - MSC2Y*S2
+    t2 = AS2X*D2
+    JC1ZZ = D2*D2*base[9] + JC2ZZ + base[0] + 2*t2
+    AN21Z = JC2ZZ + t2
     AN42Z = base[13] + t1
-    AN41Z = AN42Z + D2*(C2*MSC3X - MSC3Y*S2)
+    AF41Y = AS4X*C2 - AS4Y*S2
+    AN41Z = AF41Y*D2 + AN42Z
     A22 = base[6] + JC2ZZ
-    A = np.array([JC1ZZ, t3, 0, AN41Z, t3, A22, 0, AN42Z, 0, 0, A33, 0, AN41Z, AN42Z, 0, A44]).reshape(4, 4)
+    A = np.array([JC1ZZ, AN21Z, 0, AN41Z, AN21Z, A22, 0, AN42Z, 0, 0, A33, 0, AN41Z, AN42Z, 0, A44]).reshape(4, 4)
     return A
 
 
@@ -456,47 +467,43 @@ def coriolis(q, qd, base):
     Input base (19 values): base inertial parameters, in the order of SCARA_BASE_NAMES
     Returns C (16 values): C(q, qd), 4 x 4 row-major
 
-    Cost: 39 mul, 24 add, 0 div, 4 fn.
+    Cost: 37 mul, 22 add, 0 div, 4 fn.
     """
     S4 = sin(q[3])
     C4 = cos(q[3])
     S2 = sin(q[1])
     C2 = cos(q[1])
-    t11 = (0.5)*qd[3]
-    t14 = (0.5)*qd[0]
-    t16 = (0.5)*qd[1]
-    MSC3X = C4*base[14] - base[15]*S4
-    MSC3Y = C4*base[15] + base[14]*S4
-    t1 = D3*MSC3Y
-    MSC2X = D3*base[9] + MSC3X + base[4]
-    MSC2Y = MSC3Y + base[5]
+    t5 = (0.5)*qd[3]
+    t8 = (0.5)*qd[0]
+    t10 = (0.5)*qd[1]
+    AS4X = C4*base[14] - base[15]*S4
+    AS4Y = C4*base[15] + base[14]*S4
+    t1 = AS4Y*D3
+    MSC2X = AS4X + D3*base[9] + base[4]
+    MSC2Y = AS4Y + base[5]
+    AS2Y = C2*MSC2Y + MSC2X*S2
+    AF41X = -AS4X*S2 - AS4Y*C2
     dJC2YY_4 = -2*t1
-    t2 = C2*D2
-    t3 = MSC2Y*t2
-    t4 = D2*S2
-    t5 = MSC2X*t4
-    dJC1ZZ_2 = -2*t3 - 2*t5
-    t7 = MSC3Y*t2
-    t8 = MSC3X*t4
-    dJC1ZZ_4 = dJC2YY_4 - 2*t7 - 2*t8
-    dAN21Z_2 = -t3 - t5
-    t9 = t7 + t8
-    dAN21Z_4 = dJC2YY_4 - t9
-    dAN41Z_4 = -t1 - t9
-    t10 = (0.5)*dJC1ZZ_2
-    CC11 = dJC1ZZ_4*t11 + qd[1]*t10
-    t12 = qd[0]*t10
-    t13 = dAN21Z_4 - t9
-    CC12 = dAN21Z_2*qd[1] + t11*t13 + t12
-    t15 = dJC1ZZ_4*t14
-    CC14 = dAN41Z_4*qd[3] + t13*t16 + t15
-    t17 = dAN21Z_4 + t9
-    CC21 = (0.5)*qd[3]*t17 - t12
-    CC22 = dJC2YY_4*t11
-    t18 = dJC2YY_4*t16
-    CC24 = -qd[3]*t1 + t14*t17 + t18
-    CC41 = -0.5*qd[1]*t17 - t15
-    CC42 = -0.5*qd[0]*t17 - t18
+    t2 = AS2Y*D2
+    dJC1ZZ_2 = -2*t2
+    t3 = AF41X*D2
+    dJC1ZZ_4 = dJC2YY_4 + 2*t3
+    dAN21Z_4 = dJC2YY_4 + t3
+    dAN41Z_4 = -t1 + t3
+    t4 = (0.5)*dJC1ZZ_2
+    CC11 = dJC1ZZ_4*t5 + qd[1]*t4
+    t6 = qd[0]*t4
+    t7 = dAN21Z_4 + t3
+    CC12 = -qd[1]*t2 + t5*t7 + t6
+    t9 = dJC1ZZ_4*t8
+    CC14 = dAN41Z_4*qd[3] + t10*t7 + t9
+    t11 = dAN21Z_4 - t3
+    CC21 = (0.5)*qd[3]*t11 - t6
+    CC22 = dJC2YY_4*t5
+    t12 = dJC2YY_4*t10
+    CC24 = -qd[3]*t1 + t11*t8 + t12
+    CC41 = -0.5*qd[1]*t11 - t9
+    CC42 = -0.5*qd[0]*t11 - t12
     C = np.array([CC11, CC12, 0, CC14, CC21, CC22, 0, CC24, 0, 0, 0, 0, CC41, CC42, 0, 0]).reshape(4, 4)
     return C
 
@@ -536,12 +543,15 @@ def h(q, qd, base, grav):
     F41 = -DV433*base[14]
     F42 = -DV433*base[15]
     No43 = base[14]*VP42 - base[15]*VP41
-    E31 = C4*F41 + F31 - F42*S4
-    E32 = C4*F42 + F32 + F41*S4
+    FDI41 = C4*F41 - F42*S4
+    FDI42 = C4*F42 + F41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
     E21 = E31 + F21
     E22 = E32 + F22
     N23 = D3*E32 + No23 + No43
-    N13 = D2*(C2*E22 + E21*S2) + N23
+    FDI22 = C2*E22 + E21*S2
+    N13 = D2*FDI22 + N23
     GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
     GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + N23
     GAM3 = F33 + base[11]*_sign(qd[2]) + base[12]*qd[2]
@@ -592,32 +602,37 @@ def ddm(q, qd, tau, base, grav):
     F41 = -DV433*base[14]
     F42 = -DV433*base[15]
     No43 = base[14]*VP42 - base[15]*VP41
-    E31 = C4*F41 + F31 - F42*S4
-    E32 = C4*F42 + F32 + F41*S4
+    FDI41 = C4*F41 - F42*S4
+    FDI42 = C4*F42 + F41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
     E21 = E31 + F21
     E22 = E32 + F22
     N23 = D3*E32 + No23 + No43
-    N13 = D2*(C2*E22 + E21*S2) + N23
+    FDI22 = C2*E22 + E21*S2
+    N13 = D2*FDI22 + N23
     GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
     GAM2 = base[7]*_sign(qd[1]) + base[8]*qd[1] + N23
     GAM3 = F33 + base[11]*_sign(qd[2]) + base[12]*qd[2]
     GAM4 = base[17]*_sign(qd[3]) + base[18]*qd[3] + No43
-    MSC3X = C4*base[14] - base[15]*S4
-    MSC3Y = C4*base[15] + base[14]*S4
-    t2 = D3*MSC3X
+    AS4X = C4*base[14] - base[15]*S4
+    AS4Y = C4*base[15] + base[14]*S4
+    t2 = AS4X*D3
     JC2ZZ = D3*D3*base[9] + base[13] + base[3] + 2*t2
-    MSC2X = D3*base[9] + MSC3X + base[4]
-    MSC2Y = MSC3Y + base[5]
-    t3 = C2*MSC2X - MSC2Y*S2
-    t4 = D2*t3 + JC2ZZ
-    JC1ZZ = D2*D2*base[9] + D2*t3 + base[0] + t4
+    MSC2X = AS4X + D3*base[9] + base[4]
+    MSC2Y = AS4Y + base[5]
+    AS2X = C2*MSC2X - MSC2Y*S2
+    t3 = AS2X*D2
+    JC1ZZ = D2*D2*base[9] + JC2ZZ + base[0] + 2*t3
     if not abs(JC1ZZ) > SINGULAR_EPS:
-        raise Singular("ddm: JC1ZZ = D2**2*MR3 + D2*t3 + ZZR1 + t4 vanishes")
+        raise Singular("ddm: JC1ZZ = D2**2*MR3 + JC2ZZ + ZZR1 + 2*t3 vanishes")
+    AN21Z = JC2ZZ + t3
     AN42Z = base[13] + t2
-    AN41Z = AN42Z + D2*(C2*MSC3X - MSC3Y*S2)
+    AF41Y = AS4X*C2 - AS4Y*S2
+    AN41Z = AF41Y*D2 + AN42Z
     A22 = base[6] + JC2ZZ
     DI1 = 1.0/JC1ZZ
-    L21 = DI1*t4
+    L21 = AN21Z*DI1
     L41 = AN41Z*DI1
     DL2 = A22 - JC1ZZ*L21*L21
     if not abs(DL2) > SINGULAR_EPS:
@@ -652,7 +667,7 @@ def regressor(q, qd, qdd, grav):
     Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
     Returns Phi (76 values): Phi, 4 x 19 row-major; column k multiplies chi[k]
 
-    Cost: 35 mul, 25 add, 0 div, 8 fn.
+    Cost: 38 mul, 25 add, 0 div, 8 fn.
     """
     S2 = sin(q[1])
     C2 = cos(q[1])
@@ -677,18 +692,21 @@ def regressor(q, qd, qdd, grav):
     VP41 = C4*VP31 + S4*VP32
     VP42 = C4*VP32 - S4*VP31
     DV433 = W43*W43
-    dE31_MX4 = -C4*DV433 - S4*WP43
-    dE31_MY4 = -C4*WP43 + DV433*S4
+    dFDI41_MX4 = -C4*DV433 - S4*WP43
+    dFDI41_MY4 = -C4*WP43 + DV433*S4
     dN23_MR3 = D3*VP32
-    dN23_MX4 = -D3*dE31_MY4 + VP42
-    dN23_MY4 = D3*dE31_MX4 - VP41
-    t4 = C2*D2
-    t5 = D2*S2
-    dN13_MXR2 = -DV233*t5 + VP22 + WP23*t4
-    dN13_MYR2 = -DV233*t4 - VP21 - WP23*t5
-    dN13_MR3 = VP31*t5 + VP32*t4 + dN23_MR3
-    dN13_MX4 = dE31_MX4*t5 - dE31_MY4*t4 + dN23_MX4
-    dN13_MY4 = dE31_MX4*t4 + dE31_MY4*t5 + dN23_MY4
+    dN23_MX4 = -D3*dFDI41_MY4 + VP42
+    dN23_MY4 = D3*dFDI41_MX4 - VP41
+    dFDI21_MXR2 = -C2*DV233 - S2*WP23
+    dFDI21_MYR2 = -C2*WP23 + DV233*S2
+    dFDI21_MX4 = C2*dFDI41_MX4 + S2*dFDI41_MY4
+    dFDI21_MY4 = C2*dFDI41_MY4 - S2*dFDI41_MX4
+    dFDI22_MR3 = C2*VP32 + S2*VP31
+    dN13_MXR2 = -D2*dFDI21_MYR2 + VP22
+    dN13_MYR2 = D2*dFDI21_MXR2 - VP21
+    dN13_MR3 = D2*dFDI22_MR3 + dN23_MR3
+    dN13_MX4 = -D2*dFDI21_MY4 + dN23_MX4
+    dN13_MY4 = D2*dFDI21_MX4 + dN23_MY4
     Phi = np.array([qdd[0], dGAM1_FS1, qd[0], WP23, dN13_MXR2, dN13_MYR2, 0, 0, 0, dN13_MR3, 0, 0, 0, WP43, dN13_MX4, dN13_MY4, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[1], dGAM2_FS2, qd[1], dN23_MR3, 0, 0, 0, WP43, dN23_MX4, dN23_MY4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, VP33, qdd[2], dGAM3_FS3, qd[2], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP43, VP42, -VP41, qdd[3], dGAM4_FS4, qd[3]]).reshape(4, 19)
     return Phi
 

@@ -276,7 +276,7 @@ void stanford_gravity(const double q[6], const double base[49], const double gra
  * in  base[49]: base inertial parameters, in the order of STANFORD_BASE_NAMES
  * out C[36]: C(q, qd), 6 x 6 row-major
  *
- * Cost: 411 mul, 319 add, 0 div, 8 fn.
+ * Cost: 405 mul, 309 add, 0 div, 8 fn.
  */
 void stanford_coriolis(const double q[6], const double qd[6], const double base[49], double C[36]);
 
@@ -318,7 +318,7 @@ int stanford_ddm(const double q[6], const double qd[6], const double tau[6], con
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out Phi[294]: Phi, 6 x 49 row-major; column k multiplies chi[k]
  *
- * Cost: 376 mul, 249 add, 0 div, 14 fn.
+ * Cost: 380 mul, 247 add, 0 div, 14 fn.
  */
 void stanford_regressor(const double q[6], const double qd[6], const double qdd[6], const double grav[1], double Phi[294]);
 

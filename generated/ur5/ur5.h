@@ -154,7 +154,7 @@ void ur5_acceleration(const double q[6], const double qd[6], const double qdd[6]
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 158 mul, 118 add, 0 div, 10 fn.
+ * Cost: 154 mul, 115 add, 0 div, 10 fn.
  */
 void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 
@@ -166,7 +166,7 @@ void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double 
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 215 mul, 169 add, 0 div, 10 fn.
+ * Cost: 208 mul, 164 add, 0 div, 10 fn.
  */
 void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 
@@ -179,7 +179,7 @@ void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6]
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 6 on the environment, in frame 6
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 170 mul, 132 add, 0 div, 10 fn.
+ * Cost: 164 mul, 127 add, 0 div, 10 fn.
  */
 void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6]);
 
@@ -189,7 +189,7 @@ void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], 
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out A[36]: A(q), 6 x 6 row-major
  *
- * Cost: 97 mul, 65 add, 0 div, 10 fn.
+ * Cost: 95 mul, 64 add, 0 div, 10 fn.
  */
 void ur5_inertia(const double q[6], double A[36]);
 
@@ -210,7 +210,7 @@ void ur5_gravity(const double q[6], double Q[6]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out C[36]: C(q, qd), 6 x 6 row-major
  *
- * Cost: 359 mul, 250 add, 0 div, 10 fn.
+ * Cost: 340 mul, 231 add, 0 div, 10 fn.
  */
 void ur5_coriolis(const double q[6], const double qd[6], double C[36]);
 
@@ -221,7 +221,7 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out H[6]: H(q, qd) [N m or N]
  *
- * Cost: 149 mul, 99 add, 0 div, 10 fn.
+ * Cost: 145 mul, 96 add, 0 div, 10 fn.
  */
 void ur5_h(const double q[6], const double qd[6], double H[6]);
 
@@ -233,7 +233,7 @@ void ur5_h(const double q[6], const double qd[6], double H[6]);
  * in  tau[6]: joint torques/forces [N m or N]
  * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 355 mul, 232 add, 6 div, 10 fn.
+ * Cost: 351 mul, 228 add, 6 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * UR5_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -247,7 +247,7 @@ int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double q
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out Phi[96]: Phi, 6 x 16 row-major; column k multiplies chi[k]
  *
- * Cost: 211 mul, 133 add, 0 div, 10 fn.
+ * Cost: 208 mul, 130 add, 0 div, 10 fn.
  */
 void ur5_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[96]);
 

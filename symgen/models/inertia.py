@@ -42,7 +42,9 @@ def composite_inertia(prog: Program, robot: Robot, slots) -> sp.Matrix:
             Jk, MSk, Mk = comp[k]
             R = chain.rotation(f.j, k)
             pos = chain.position(f.j, k)
-            s = R * MSk
+            # named first (SYMORO's AS): numeric lengths in p then multiply one quantity each
+            s = sp.Matrix([prog.assign(f"AS{index_label(k)}{'XYZ'[i]}", e)
+                           for i, e in enumerate(R * MSk)])
             ph = _hat(pos)
             J = J + R * Jk * R.T - (_hat(s) * ph + ph * _hat(s)) - Mk * ph * ph
             MS = MS + s + Mk * pos
@@ -77,11 +79,9 @@ def composite_inertia(prog: Program, robot: Robot, slots) -> sp.Matrix:
                 break
             R = chain.rotation(fr.ant, node)
             pos = chain.position(fr.ant, node)
-            fw2 = R * fw
-            mw = R * mw + cross(pos, fw2)
-            fw = fw2
             lab = index_label(f.j, fr.ant)
-            fw = sp.Matrix([prog.assign(f"AF{lab}{'XYZ'[k]}", fw[k]) for k in range(3)])
+            fw = sp.Matrix([prog.assign(f"AF{lab}{'XYZ'[k]}", e) for k, e in enumerate(R * fw)])
+            mw = R * mw + cross(pos, fw)
             mw = sp.Matrix([prog.assign(f"AN{lab}{'XYZ'[k]}", mw[k]) for k in range(3)])
             node = fr.ant
     return A

@@ -117,7 +117,9 @@ def backward(prog: Program, chain: Chain, robot: Robot, wrenches, fe=None):
         f, m = F, M
         for k in children.get(j, []):
             A = chain.rotation(j, k)
-            fk = A * f_of[k]
+            # named (SYMORO's FDI) so that numeric lengths in jP_k x fk multiply one
+            # quantity each instead of being distributed over the sums
+            fk = _vec(prog, "FDI", k, A * f_of[k])
             f = f + fk
             m = m + A * m_of[k] + cross(chain.position(j, k), fk)
         if fe is not None and fe[0] == j:
