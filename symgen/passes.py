@@ -2,8 +2,9 @@
 
 ``optimize`` runs the standard pipeline: propagation of numbers, symbols and negated symbols
 (zero/one elimination is done by sympy as expressions are built), dead-code removal,
-common-subexpression elimination across all outputs, factoring of numbers that sympy
-distributed over sums, then propagation and dead-code removal again. Passes never change
+common-subexpression elimination across all outputs, factoring of sums (a factor shared by
+several terms, then the numbers that sympy distributed over sums), then propagation and
+dead-code removal again. Passes never change
 what a program computes; tests check it numerically.
 """
 
@@ -187,6 +188,82 @@ def factor_numbers(prog: Program, prefix: str = "t") -> Program:
     return out
 
 
+def _cost(e: sp.Expr) -> int:
+    from .opcount import count_expr
+
+    c = count_expr(e)
+    return c.mul + c.add + c.div + c.fn
+
+
+def _factors(term: sp.Expr) -> list[sp.Expr]:
+    return [f for f in sp.Mul.make_args(term) if not f.is_Number]
+
+
+def _factor_sum(e: sp.Expr, name) -> sp.Expr:
+    """Greedy multivariate Horner on one sum: take out the factor shared by the most terms
+    (ties: by name), keep it only if the sum gets cheaper, and go on inside and outside.
+    ``name`` names the sums taken out, so that equal ones are computed once."""
+    terms = list(sp.Add.make_args(e))
+    counts: dict[sp.Expr, int] = {}
+    for t in terms:
+        for f in set(_factors(t)):
+            counts[f] = counts.get(f, 0) + 1
+    shared = sorted((f for f, n in counts.items() if n >= 2),
+                    key=lambda f: (-counts[f], sp.default_sort_key(f)))
+    for f in shared:
+        with_f = [t for t in terms if f in _factors(t)]
+        rest = [t for t in terms if f not in _factors(t)]
+        inner = sp.Add(*[t / f for t in with_f])
+        if inner.is_Add:
+            inner = _factor_sum(inner, name)
+        outer = sp.Add(*rest)
+        if outer.is_Add:
+            outer = _factor_sum(outer, name)
+        candidate = outer + f * inner
+        if _cost(candidate) < _cost(e):
+            return outer + f * name(inner) if inner.is_Add else candidate
+    return e
+
+
+def factor_common(prog: Program, prefix: str = "t") -> Program:
+    """Take a factor shared by several terms of a sum out of it (``D3**2*M3 + D3**2*M4`` ->
+    ``D3**2*(M3 + M4)``), where that saves operations. The sums taken out are named and
+    shared (the same sum, or its negative, is computed once), then inlined where they are
+    used once. Piecewise expressions are left as they are."""
+    out = prog.copy()
+    names = _numbered(out, prefix)
+    known: dict[sp.Expr, sp.Symbol] = {}
+    emitted: list[tuple[sp.Symbol, sp.Expr]] = []
+
+    def name(inner: sp.Expr) -> sp.Expr:
+        if inner in known:
+            return known[inner]
+        if -inner in known:
+            return -known[-inner]
+        sym = next(names)
+        known[inner] = sym
+        emitted.append((sym, inner))
+        return sym
+
+    def walk(e: sp.Expr) -> sp.Expr:
+        if not (e.is_Add or e.is_Mul or e.is_Pow):
+            return e
+        e2 = e.func(*[walk(a) for a in e.args])
+        return _factor_sum(e2, name) if e2.is_Add else e2
+
+    assignments = []
+    for s, e in prog.assignments:
+        e = walk(e)
+        assignments.extend(emitted)
+        emitted.clear()
+        assignments.append((s, e))
+    for o in out.outputs:
+        o.exprs = [walk(e) for e in o.exprs]
+    assignments.extend(emitted)  # from the outputs: every output follows all assignments
+    out.assignments = assignments
+    return inline_single_use(out, set(known.values()))
+
+
 def hoist(prog: Program) -> Program:
     """Move assignments that read only inputs (S1, C1, ...) to the top, keeping order."""
     out = prog.copy()
@@ -199,6 +276,6 @@ def hoist(prog: Program) -> Program:
 
 def optimize(prog: Program) -> Program:
     p = dead_code(propagate(prog))
-    p = factor_numbers(cse(p))
+    p = factor_numbers(factor_common(cse(p)))
     p = dead_code(propagate(p))
     return hoist(p)

@@ -85,3 +85,37 @@ def test_numeric_robot_models_keep_no_distributed_number():
         saved[build.__name__] = count_program(unfactored).mul - count_program(prog).mul
         assert saved[build.__name__] >= 0
     assert saved["coriolis"] > 0, saved
+
+
+def test_factor_common_takes_a_shared_factor_out():
+    x, y, z, w = sp.symbols("x y z w", real=True)
+    e = x**2 * y + x**2 * z + x**2 * w + y * z
+    prog, _ = _program([e])
+    out = passes.factor_common(prog)
+    _same_outputs(prog, out)
+    (got,) = out.outputs[0].exprs
+    assert sp.expand(got - e) == 0 and got != e
+    assert count_program(out).mul == count_program(prog).mul - 4  # x**2 once, one product
+    assert count_program(out).add == count_program(prog).add
+
+
+def test_factor_common_keeps_a_sum_it_cannot_improve():
+    x, y, z, w = sp.symbols("x y z w", real=True)
+    prog, _ = _program([x * y + z * w, x + x * y])
+    out = passes.factor_common(prog)
+    assert out.outputs[0].exprs == prog.outputs[0].exprs
+
+
+def test_base_parameter_relations_factor_the_lengths():
+    """XXR2 = XX2 - YY2 - D3**2*(M3 + M4 + M5 + M6): one product by D3**2, not four."""
+    robot = table.load(ROOT / "robots" / "rx90.yaml")
+    prog = passes.optimize(dynamics.base_parameters_program(robot))
+    D3 = sp.Symbol("D3", real=True)
+    assert count_program(prog).mul <= 10, count_program(prog)
+    exprs = [e for _, e in prog.assignments] + prog.outputs[0].exprs
+    products = [a for e in exprs for a in sp.preorder_traversal(e)
+                if a.is_Mul and D3**2 in a.args]
+    assert len(products) == 1, products  # D3**2 (M3 + M4 + M5 + M6), computed once
+    (mass,) = [x for x in products[0].args if x != D3**2]
+    value = dict(prog.assignments).get(mass, mass)
+    assert value == sum(sp.Symbol(f"M{j}", real=True) for j in (3, 4, 5, 6)), value

@@ -1431,13 +1431,15 @@ void lwr4_idm_wrench(const double q[7], const double qd[7], const double qdd[7],
     tau[6] = GAM7;
 }
 
-/* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 28 mul, 42 add, 0 div, 0 fn. */
+/* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 10 mul, 36 add, 0 div, 0 fn. */
 void lwr4_base_parameters(const double std[91], double base[62])
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
-    const double t2 = std[35]*RL3*RL3 + std[48]*RL3*RL3 + std[61]*RL3*RL3 + std[74]*RL3*RL3 + std[87]*RL3*RL3 + 2*std[34]*RL3 + std[29];
-    const double t4 = std[61]*RL5*RL5 + std[74]*RL5*RL5 + std[87]*RL5*RL5 + 2*std[60]*RL5 + std[55];
+    const double t5 = std[35] + std[48] + std[61] + std[74] + std[87];
+    const double t6 = std[61] + std[74] + std[87];
+    const double t2 = 2*std[34]*RL3 + RL3*RL3*t5 + std[29];
+    const double t4 = 2*std[60]*RL5 + RL5*RL5*t6 + std[55];
     base[0] = std[10] + std[16] + std[5];
     base[1] = std[11];
     base[2] = std[12];
@@ -1447,7 +1449,7 @@ void lwr4_base_parameters(const double std[91], double base[62])
     base[6] = std[17];
     base[7] = std[23] + std[18] + t2;
     base[8] = std[19];
-    base[9] = std[35]*RL3 + std[48]*RL3 + std[61]*RL3 + std[74]*RL3 + std[87]*RL3 + std[20] + std[34];
+    base[9] = std[20] + std[34] + RL3*t5;
     base[10] = std[24];
     base[11] = std[25];
     base[12] = std[26] - std[29] + std[42];
@@ -1466,7 +1468,7 @@ void lwr4_base_parameters(const double std[91], double base[62])
     base[25] = std[43];
     base[26] = std[44] + t4;
     base[27] = std[45];
-    base[28] = -std[61]*RL5 - std[74]*RL5 - std[87]*RL5 + std[46] - std[60];
+    base[28] = std[46] - std[60] - RL5*t6;
     base[29] = std[49];
     base[30] = std[50];
     base[31] = std[51];
@@ -2421,7 +2423,7 @@ void lwr4_coriolis(const double q[7], const double qd[7], const double base[62],
     C[48] = 0;
 }
 
-/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 305 mul, 276 add, 0 div, 19 fn. */
+/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 304 mul, 276 add, 0 div, 19 fn. */
 void lwr4_h(const double q[7], const double qd[7], const double base[62], const double grav[1], double H[7])
 {
     const double RL3 = 0.4;
@@ -2509,7 +2511,7 @@ void lwr4_h(const double q[7], const double qd[7], const double base[62], const 
     const double DU21 = DV222 - DV233;
     const double DU22 = -DV211 + DV233;
     const double DU23 = DV211 - DV222;
-    const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*base[3] + WP21*base[7];
+    const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
     const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
     const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
     const double DV311 = WI31*WI31;
@@ -2664,7 +2666,7 @@ void lwr4_h(const double q[7], const double qd[7], const double base[62], const 
     H[6] = GAM7;
 }
 
-/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 661 mul, 534 add, 7 div, 19 fn. */
+/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 660 mul, 534 add, 7 div, 19 fn. */
 int lwr4_ddm(const double q[7], const double qd[7], const double tau[7], const double base[62], const double grav[1], double qdd[7])
 {
     const double RL3 = 0.4;
@@ -2753,7 +2755,7 @@ int lwr4_ddm(const double q[7], const double qd[7], const double tau[7], const d
     const double DU21 = DV222 - DV233;
     const double DU22 = -DV211 + DV233;
     const double DU23 = DV211 - DV222;
-    const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*base[3] + WP21*base[7];
+    const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
     const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
     const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
     const double DV311 = WI31*WI31;

@@ -231,7 +231,7 @@ void lwr4_idm_wrench(const double q[7], const double qd[7], const double qdd[7],
  * in  std[91]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
  * out base[62]: base inertial parameters in the order of LWR4_BASE_NAMES
  *
- * Cost: 28 mul, 42 add, 0 div, 0 fn.
+ * Cost: 10 mul, 36 add, 0 div, 0 fn.
  */
 void lwr4_base_parameters(const double std[91], double base[62]);
 
@@ -279,7 +279,7 @@ void lwr4_coriolis(const double q[7], const double qd[7], const double base[62],
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out H[7]: H(q, qd) [N m or N]
  *
- * Cost: 305 mul, 276 add, 0 div, 19 fn.
+ * Cost: 304 mul, 276 add, 0 div, 19 fn.
  */
 void lwr4_h(const double q[7], const double qd[7], const double base[62], const double grav[1], double H[7]);
 
@@ -293,7 +293,7 @@ void lwr4_h(const double q[7], const double qd[7], const double base[62], const 
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out qdd[7]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 661 mul, 534 add, 7 div, 19 fn.
+ * Cost: 660 mul, 534 add, 7 div, 19 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * LWR4_SINGULAR_EPS); the outputs are then all zero.
  */

@@ -1394,11 +1394,13 @@ def base_parameters(std):
     Input std (91 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
     Returns base (62 values): base inertial parameters in the order of LWR4_BASE_NAMES
 
-    Cost: 28 mul, 42 add, 0 div, 0 fn.
+    Cost: 10 mul, 36 add, 0 div, 0 fn.
     """
-    t2 = std[35]*RL3*RL3 + std[48]*RL3*RL3 + std[61]*RL3*RL3 + std[74]*RL3*RL3 + std[87]*RL3*RL3 + 2*std[34]*RL3 + std[29]
-    t4 = std[61]*RL5*RL5 + std[74]*RL5*RL5 + std[87]*RL5*RL5 + 2*std[60]*RL5 + std[55]
-    base = np.array([std[10] + std[16] + std[5], std[11], std[12], std[13] - std[16] + t2, std[14], std[15], std[17], std[23] + std[18] + t2, std[19], std[35]*RL3 + std[48]*RL3 + std[61]*RL3 + std[74]*RL3 + std[87]*RL3 + std[20] + std[34], std[24], std[25], std[26] - std[29] + std[42], std[27], std[28], std[30], std[42] + std[31], std[32], std[33] + std[47], std[36], std[37], std[38], std[39] - std[42] + t4, std[40], std[41], std[43], std[44] + t4, std[45], -std[61]*RL5 - std[74]*RL5 - std[87]*RL5 + std[46] - std[60], std[49], std[50], std[51], std[52] - std[55] + std[68], std[53], std[54], std[56], std[68] + std[57], std[58], std[59] - std[73], std[62], std[63], std[64], std[65] - std[68] + std[81], std[66], std[67], std[69], std[81] + std[70], std[71], std[72] + std[86], std[75], std[76], std[77], std[78] - std[81], std[79], std[80], std[82], std[83], std[84], std[85], std[88], std[89], std[90]]).reshape(62)
+    t5 = std[35] + std[48] + std[61] + std[74] + std[87]
+    t6 = std[61] + std[74] + std[87]
+    t2 = 2*std[34]*RL3 + RL3*RL3*t5 + std[29]
+    t4 = 2*std[60]*RL5 + RL5*RL5*t6 + std[55]
+    base = np.array([std[10] + std[16] + std[5], std[11], std[12], std[13] - std[16] + t2, std[14], std[15], std[17], std[23] + std[18] + t2, std[19], std[20] + std[34] + RL3*t5, std[24], std[25], std[26] - std[29] + std[42], std[27], std[28], std[30], std[42] + std[31], std[32], std[33] + std[47], std[36], std[37], std[38], std[39] - std[42] + t4, std[40], std[41], std[43], std[44] + t4, std[45], std[46] - std[60] - RL5*t6, std[49], std[50], std[51], std[52] - std[55] + std[68], std[53], std[54], std[56], std[68] + std[57], std[58], std[59] - std[73], std[62], std[63], std[64], std[65] - std[68] + std[81], std[66], std[67], std[69], std[81] + std[70], std[71], std[72] + std[86], std[75], std[76], std[77], std[78] - std[81], std[79], std[80], std[82], std[83], std[84], std[85], std[88], std[89], std[90]]).reshape(62)
     return base
 
 
@@ -2247,7 +2249,7 @@ def h(q, qd, base, grav):
     Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
     Returns H (7 values): H(q, qd) [N m or N]
 
-    Cost: 305 mul, 276 add, 0 div, 19 fn.
+    Cost: 304 mul, 276 add, 0 div, 19 fn.
     """
     S2 = sin(q[1])
     C2 = cos(q[1])
@@ -2332,7 +2334,7 @@ def h(q, qd, base, grav):
     DU21 = DV222 - DV233
     DU22 = -DV211 + DV233
     DU23 = DV211 - DV222
-    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*base[3] + WP21*base[7]
+    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7])
     No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7])
     No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
     DV311 = WI31*WI31
@@ -2492,7 +2494,7 @@ def ddm(q, qd, tau, base, grav):
     Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
     Returns qdd (7 values): joint accelerations [rad/s^2 or m/s^2]
 
-    Cost: 661 mul, 534 add, 7 div, 19 fn.
+    Cost: 660 mul, 534 add, 7 div, 19 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
     """
@@ -2580,7 +2582,7 @@ def ddm(q, qd, tau, base, grav):
     DU21 = DV222 - DV233
     DU22 = -DV211 + DV233
     DU23 = DV211 - DV222
-    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*base[3] + WP21*base[7]
+    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7])
     No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7])
     No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
     DV311 = WI31*WI31

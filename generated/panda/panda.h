@@ -245,7 +245,7 @@ void panda_gravity(const double q[7], double Q[7]);
  * in  qd[7]: joint velocities [rad/s or m/s]
  * out C[49]: C(q, qd), 7 x 7 row-major
  *
- * Cost: 1005 mul, 845 add, 0 div, 12 fn.
+ * Cost: 998 mul, 845 add, 0 div, 12 fn.
  */
 void panda_coriolis(const double q[7], const double qd[7], double C[49]);
 
@@ -256,7 +256,7 @@ void panda_coriolis(const double q[7], const double qd[7], double C[49]);
  * in  qd[7]: joint velocities [rad/s or m/s]
  * out H[7]: H(q, qd) [N m or N]
  *
- * Cost: 313 mul, 278 add, 0 div, 12 fn.
+ * Cost: 314 mul, 278 add, 0 div, 12 fn.
  */
 void panda_h(const double q[7], const double qd[7], double H[7]);
 
@@ -268,7 +268,7 @@ void panda_h(const double q[7], const double qd[7], double H[7]);
  * in  tau[7]: joint torques/forces [N m or N]
  * out qdd[7]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 695 mul, 556 add, 7 div, 12 fn.
+ * Cost: 696 mul, 556 add, 7 div, 12 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * PANDA_SINGULAR_EPS); the outputs are then all zero.
  */

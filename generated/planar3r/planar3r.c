@@ -390,10 +390,10 @@ void planar3r_idm_wrench(const double q[3], const double qd[3], const double qdd
     tau[2] = GAM3;
 }
 
-/* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 7 mul, 5 add, 0 div, 0 fn. */
+/* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 5 mul, 5 add, 0 div, 0 fn. */
 void planar3r_base_parameters(const double geom[3], const double std[39], double base[15])
 {
-    base[0] = std[10] + geom[0]*geom[0]*std[22] + geom[0]*geom[0]*std[35] + std[5];
+    base[0] = std[10] + geom[0]*geom[0]*(std[22] + std[35]) + std[5];
     base[1] = std[11];
     base[2] = std[12];
     base[3] = geom[1]*geom[1]*std[35] + std[18];

@@ -205,7 +205,7 @@ void planar3r_idm_wrench(const double q[3], const double qd[3], const double qdd
  * in  std[39]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
  * out base[15]: base inertial parameters in the order of PLANAR3R_BASE_NAMES
  *
- * Cost: 7 mul, 5 add, 0 div, 0 fn.
+ * Cost: 5 mul, 5 add, 0 div, 0 fn.
  */
 void planar3r_base_parameters(const double geom[3], const double std[39], double base[15]);
 

@@ -416,9 +416,9 @@ def base_parameters(geom, std):
     Input std (39 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
     Returns base (15 values): base inertial parameters in the order of PLANAR3R_BASE_NAMES
 
-    Cost: 7 mul, 5 add, 0 div, 0 fn.
+    Cost: 5 mul, 5 add, 0 div, 0 fn.
     """
-    base = np.array([std[10] + geom[0]*geom[0]*std[22] + geom[0]*geom[0]*std[35] + std[5], std[11], std[12], geom[1]*geom[1]*std[35] + std[18], geom[1]*std[35] + std[19], std[20], std[23], std[24], std[25], std[31], std[32], std[33], std[36], std[37], std[38]]).reshape(15)
+    base = np.array([std[10] + geom[0]*geom[0]*(std[22] + std[35]) + std[5], std[11], std[12], geom[1]*geom[1]*std[35] + std[18], geom[1]*std[35] + std[19], std[20], std[23], std[24], std[25], std[31], std[32], std[33], std[36], std[37], std[38]]).reshape(15)
     return base
 
 

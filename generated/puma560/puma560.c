@@ -560,7 +560,7 @@ void puma560_acceleration(const double q[6], const double qd[6], const double qd
     A[5] = WP61*sz06 + WP62*nz06 - WP63*nz05;
 }
 
-/* Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0. Cost: 137 mul, 75 add, 2 div, 10 fn. */
+/* Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0. Cost: 121 mul, 69 add, 2 div, 10 fn. */
 int puma560_ijacobian(const double q[6], double Jinv[36])
 {
     const double t1 = q[1] + q[2];
@@ -580,41 +580,42 @@ int puma560_ijacobian(const double q[6], double Jinv[36])
     const double t6 = S3*t3;
     const double t7 = S3*S3;
     const double t8 = S23*t7;
-    const double t18 = t6 + t8;
-    const double t19 = -C23*t7 + C23 + C3*S23*S3;
-    const double DJ1 = -0.002196927415030131*C23*S3 + 1.0*C3*S23 + 0.04673070235517294*t18 + 0.9969983837450938*t19 - 0.046871392288155164*t3 + 0.04687139228815517*t5;
+    const double t27 = t6 + t8;
+    const double DJ1 = C23*(-0.002196927415030131*S3 - 0.9969983837450938*t7 + 0.9969983837450938) + C3*S23*(0.9969983837450938*S3 + 1.0) + 0.04673070235517294*t27 - 0.046871392288155164*t3 + 0.04687139228815517*t5;
     if (!(fabs(DJ1) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double V1 = 1.0/DJ1;
     const double t9 = 2.3089355806972987*C3;
     const double t10 = 0.10822302537094242*S3;
     const double AI13 = V1*(t10 + t9);
-    const double t20 = t3 + t5;
-    const double AI21 = V1*(-0.00508783560683217*C23 + 0.1085488473556164*S23 + 0.10822302537094243*t20);
+    const double t28 = t3 + t5;
+    const double AI21 = V1*(-0.00508783560683217*C23 + 0.1085488473556164*S23 + 0.10822302537094243*t28);
     const double t11 = C23*t9 + 2.3158869847151458*S23;
     const double AI22 = V1*(-0.10854884735561642*C23 + t11 + 2.3089355806972987*t5);
     const double t12 = 0.03761990761504969*C23;
     const double t13 = 0.8026198023683754*S23;
     const double AI23 = V1*(t12 - t13);
-    const double t21 = C23*t7 - C3*S23*S3;
-    const double AI31 = V1*(2.307092877733578*C23 + 2.3089355806972987*C3*S23 - S23*t10 - 0.10854884735561639*S23 - 2.302005042126746*t21 - 0.21644605074188483*t3);
-    const double AI32 = V1*(0.10822302537094242*C23*S3 + 0.10854884735561639*C23 - t11 - 2.302005042126746*t18 - 4.617871161394597*t5);
-    const double AI33 = V1*(-t12 + t13 + 0.8002106457230769*t20);
+    const double AI31 = V1*(C23*(2.307092877733578 - 2.302005042126746*t7) + S23*(C3*(2.302005042126746*S3 + 2.3089355806972987) - t10 - 0.10854884735561639) - 0.21644605074188483*t3);
+    const double AI32 = V1*(C23*(0.10822302537094242*S3 + 0.10854884735561639) - t11 - 2.302005042126746*t27 - 4.617871161394597*t5);
+    const double AI33 = V1*(-t12 + t13 + 0.8002106457230769*t28);
     const double V2 = 1.0/S5;
     const double t14 = C4*V2;
     const double CI11 = -C5*t14;
     const double t15 = S4*V2;
     const double CI13 = -C5*t15;
-    const double BI11 = -AI21*CI13 - AI31*CI13;
-    const double BI12 = -AI22*CI13 - AI32*CI13;
+    const double t24 = -AI21 - AI31;
+    const double BI11 = CI13*t24;
+    const double t25 = -AI22 - AI32;
+    const double BI12 = CI13*t25;
     const double t16 = C23 - CI11*S23;
-    const double BI13 = -AI13*t16 - AI23*CI13 - AI33*CI13;
-    const double BI21 = -AI21*C4 - AI31*C4;
-    const double BI22 = -AI22*C4 - AI32*C4;
+    const double t26 = -AI23 - AI33;
+    const double BI13 = -AI13*t16 + CI13*t26;
+    const double BI21 = C4*t24;
+    const double BI22 = C4*t25;
     const double t17 = S23*S4;
-    const double BI23 = -AI13*t17 - AI23*C4 - AI33*C4;
-    const double BI31 = -AI21*t15 - AI31*t15;
-    const double BI32 = -AI22*t15 - AI32*t15;
-    const double BI33 = AI13*S23*t14 - AI23*t15 - AI33*t15;
+    const double BI23 = -AI13*t17 + C4*t26;
+    const double BI31 = t15*t24;
+    const double BI32 = t15*t25;
+    const double BI33 = AI13*S23*t14 + t15*t26;
     const double sx03 = C1*C23;
     const double nx03 = -C1*S23;
     const double sy03 = C23*S1;
@@ -658,7 +659,7 @@ int puma560_ijacobian(const double q[6], double Jinv[36])
     return 0;
 }
 
-/* Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3. Cost: 78 mul, 42 add, 2 div, 8 fn. */
+/* Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3. Cost: 62 mul, 36 add, 2 div, 8 fn. */
 int puma560_ijacobian_3(const double q[6], double Jinv[36])
 {
     const double t1 = q[1] + q[2];
@@ -676,39 +677,40 @@ int puma560_ijacobian_3(const double q[6], double Jinv[36])
     const double t6 = S3*t3;
     const double t7 = S3*S3;
     const double t8 = S23*t7;
-    const double t16 = t6 + t8;
-    const double t17 = -C23*t7 + C23 + C3*S23*S3;
-    const double DJ1 = -0.002196927415030131*C23*S3 + 1.0*C3*S23 + 0.04673070235517294*t16 + 0.9969983837450938*t17 - 0.046871392288155164*t3 + 0.04687139228815517*t5;
+    const double t25 = t6 + t8;
+    const double DJ1 = C23*(-0.002196927415030131*S3 - 0.9969983837450938*t7 + 0.9969983837450938) + C3*S23*(0.9969983837450938*S3 + 1.0) + 0.04673070235517294*t25 - 0.046871392288155164*t3 + 0.04687139228815517*t5;
     if (!(fabs(DJ1) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double V1 = 1.0/DJ1;
     const double t9 = 2.3089355806972987*C3;
     const double t10 = 0.10822302537094242*S3;
     const double AI13 = V1*(t10 + t9);
-    const double t18 = t3 + t5;
-    const double AI21 = V1*(-0.00508783560683217*C23 + 0.1085488473556164*S23 + 0.10822302537094243*t18);
+    const double t26 = t3 + t5;
+    const double AI21 = V1*(-0.00508783560683217*C23 + 0.1085488473556164*S23 + 0.10822302537094243*t26);
     const double t11 = C23*t9 + 2.3158869847151458*S23;
     const double AI22 = V1*(-0.10854884735561642*C23 + t11 + 2.3089355806972987*t5);
     const double t12 = 0.03761990761504969*C23;
     const double t13 = 0.8026198023683754*S23;
     const double AI23 = V1*(t12 - t13);
-    const double t19 = C23*t7 - C3*S23*S3;
-    const double AI31 = V1*(2.307092877733578*C23 + 2.3089355806972987*C3*S23 - S23*t10 - 0.10854884735561639*S23 - 2.302005042126746*t19 - 0.21644605074188483*t3);
-    const double AI32 = V1*(0.10822302537094242*C23*S3 + 0.10854884735561639*C23 - t11 - 2.302005042126746*t16 - 4.617871161394597*t5);
-    const double AI33 = V1*(-t12 + t13 + 0.8002106457230769*t18);
+    const double AI31 = V1*(C23*(2.307092877733578 - 2.302005042126746*t7) + S23*(C3*(2.302005042126746*S3 + 2.3089355806972987) - t10 - 0.10854884735561639) - 0.21644605074188483*t3);
+    const double AI32 = V1*(C23*(0.10822302537094242*S3 + 0.10854884735561639) - t11 - 2.302005042126746*t25 - 4.617871161394597*t5);
+    const double AI33 = V1*(-t12 + t13 + 0.8002106457230769*t26);
     const double V2 = 1.0/S5;
     const double t14 = C4*V2;
     const double CI11 = -C5*t14;
     const double t15 = S4*V2;
     const double CI13 = -C5*t15;
-    const double BI11 = -AI21*CI13 - AI31*CI13;
-    const double BI12 = -AI22*CI13 - AI32*CI13;
-    const double BI13 = AI13*(-C23 + CI11*S23) - AI23*CI13 - AI33*CI13;
-    const double BI21 = -AI21*C4 - AI31*C4;
-    const double BI22 = -AI22*C4 - AI32*C4;
-    const double BI23 = -AI13*S23*S4 - AI23*C4 - AI33*C4;
-    const double BI31 = -AI21*t15 - AI31*t15;
-    const double BI32 = -AI22*t15 - AI32*t15;
-    const double BI33 = AI13*S23*t14 - AI23*t15 - AI33*t15;
+    const double t22 = -AI21 - AI31;
+    const double BI11 = CI13*t22;
+    const double t23 = -AI22 - AI32;
+    const double BI12 = CI13*t23;
+    const double t24 = -AI23 - AI33;
+    const double BI13 = AI13*(-C23 + CI11*S23) + CI13*t24;
+    const double BI21 = C4*t22;
+    const double BI22 = C4*t23;
+    const double BI23 = -AI13*S23*S4 + C4*t24;
+    const double BI31 = t15*t22;
+    const double BI32 = t15*t23;
+    const double BI33 = AI13*S23*t14 + t15*t24;
     Jinv[0] = 0;
     Jinv[1] = 0;
     Jinv[2] = AI13;
@@ -790,6 +792,7 @@ void puma560_idm(const double q[6], const double qd[6], const double qdd[6], dou
     const double U222 = -DV211 - DV233;
     const double U223 = DV223 - WP21;
     const double U231 = -WP22 + t2;
+    const double U232 = DV223 + WP21;
     const double U233 = -DV211 - DV222;
     const double t3 = 0.4318*U211 - 0.0934*U213 + VP21;
     const double t4 = 0.4318*U221 - 0.0934*U223 + VP22;
@@ -810,6 +813,7 @@ void puma560_idm(const double q[6], const double qd[6], const double qdd[6], dou
     const double DV333 = W33*W33;
     const double U311 = -DV322 - DV333;
     const double U312 = DV312 - WP33;
+    const double U313 = DV313 + WP32;
     const double U321 = DV312 + WP33;
     const double U322 = -DV311 - DV333;
     const double U331 = DV313 - WP32;
@@ -832,22 +836,20 @@ void puma560_idm(const double q[6], const double qd[6], const double qdd[6], dou
     const double WP63 = -WP52 + qdd[5];
     const double F21 = 3.79559*U211 + 0.1044*U212;
     const double F22 = 3.79559*U221 + 0.1044*U222;
-    const double t7 = DV222 - DV233;
-    const double No21 = 6.50236036003*DV223 + 0.23391146599999998*U221 + 0.0070992*U231 + 0.1044*VP23 - 1.601861202*WP21 + 0.0016704*t7;
-    const double t11 = DV223 + WP21;
-    const double t12 = DV211 - DV233;
-    const double No22 = -0.0016704*U212 - 3.79559*VP23 - 0.0070992*t11 - 0.23391146599999998*t12 - 8.10422156203*t2;
-    const double t14 = DV211 - DV222;
-    const double No23 = 1.601861202*DV212 + 0.0016704*U213 - 0.23391146599999998*U223 - 0.1044*VP21 + 3.79559*VP22 + 6.50236036003*qdd[1] - 0.0070992*t14;
+    const double DU21 = DV222 - DV233;
+    const double DU22 = -DV211 + DV233;
+    const double DU23 = DV211 - DV222;
+    const double No21 = 0.0016704*DU21 + 6.50236036003*DV223 + 0.23391146599999998*U221 + 0.0070992*U231 + 0.1044*VP23 - 1.601861202*WP21;
+    const double No22 = 0.23391146599999998*DU22 - 0.0016704*U212 - 0.0070992*U232 - 3.79559*VP23 - 8.10422156203*t2;
+    const double No23 = -0.0070992*DU23 + 1.601861202*DV212 + 0.0016704*U213 - 0.23391146599999998*U223 - 0.1044*VP21 + 3.79559*VP22 + 6.50236036003*qdd[1];
     const double F31 = -0.025374999999999998*U311 - 0.8617949999999999*U312;
     const double F32 = -0.025374999999999998*U321 - 0.8617949999999999*U322;
     const double F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332;
-    const double t16 = DV322 - DV333;
-    const double No31 = 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31 + 0.004704*t16;
+    const double DU31 = DV322 - DV333;
+    const double DU33 = DV311 - DV322;
+    const double No31 = 0.004704*DU31 + 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31;
     const double No32 = -0.013530225000000007*DV313 - 0.004704*U312 - 0.010673638499999997*U332 + 0.025374999999999998*VP33;
-    const double t20 = DV313 + WP32;
-    const double t21 = DV311 - DV322;
-    const double No33 = -0.29957502399999997*DV312 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.313105249*WP33 + 0.004704*t20 - 0.010673638499999997*t21;
+    const double No33 = -0.010673638499999997*DU33 - 0.29957502399999997*DV312 + 0.004704*U313 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.313105249*WP33;
     const double DV412 = WI41*WI42;
     const double DV413 = W43*WI41;
     const double DV423 = W43*WI42;
@@ -952,6 +954,7 @@ void puma560_idm_standard(const double q[6], const double qd[6], const double qd
     const double U222 = -DV211 - DV233;
     const double U223 = DV223 - WP21;
     const double U231 = -WP22 + t2;
+    const double U232 = DV223 + WP21;
     const double U233 = -DV211 - DV222;
     const double t3 = 0.4318*U211 - 0.0934*U213 + VP21;
     const double t4 = 0.4318*U221 - 0.0934*U223 + VP22;
@@ -1002,18 +1005,17 @@ void puma560_idm_standard(const double q[6], const double qd[6], const double qd
     const double VP62 = C6*VP42 - S6*VP51;
     const double F21 = 1.1832*U211 + 0.1044*U212 - 0.2784*U213 + 17.4*VP21;
     const double F22 = 1.1832*U221 + 0.1044*U222 - 0.2784*U223 + 17.4*VP22;
-    const double t7 = DV222 - DV233;
-    const double No21 = 0.01117199999999996*DV223 + 0.0189312*U221 + 0.0070992*U231 + 0.2784*VP22 + 0.1044*VP23 + 0.1350808*WP21 + 0.0016704*t7;
-    const double t11 = DV223 + WP21;
-    const double t12 = DV211 - DV233;
-    const double No22 = -0.0016704*U212 - 0.2784*VP21 - 1.1832*VP23 + 0.608912*WP22 - 0.0070992*t11 - 0.0189312*t12 - 0.48500319999999997*t2;
-    const double t14 = DV211 - DV222;
-    const double No23 = 0.4738312*DV212 + 0.0016704*U213 - 0.0189312*U223 - 0.1044*VP21 + 1.1832*VP22 + 0.620084*qdd[1] - 0.0070992*t14;
+    const double DU21 = DV222 - DV233;
+    const double DU22 = -DV211 + DV233;
+    const double DU23 = DV211 - DV222;
+    const double No21 = 0.0016704*DU21 + 0.01117199999999996*DV223 + 0.0189312*U221 + 0.0070992*U231 + 0.2784*VP22 + 0.1044*VP23 + 0.1350808*WP21;
+    const double No22 = 0.0189312*DU22 - 0.0016704*U212 - 0.0070992*U232 - 0.2784*VP21 - 1.1832*VP23 + 0.608912*WP22 - 0.48500319999999997*t2;
+    const double No23 = -0.0070992*DU23 + 0.4738312*DV212 + 0.0016704*U213 - 0.0189312*U223 - 0.1044*VP21 + 1.1832*VP22 + 0.620084*qdd[1];
     const double F31 = -0.336*U312 + 0.0672*U313 + 4.8*VP31;
     const double F32 = -0.336*U322 + 0.0672*U323 + 4.8*VP32;
     const double F33 = -0.336*U332 + 0.0672*U333 + 4.8*VP33;
-    const double t16 = DV322 - DV333;
-    const double No31 = 0.0760792*DV323 - 0.0672*VP32 - 0.336*VP33 + 0.0904608*WP31 + 0.004704*t16;
+    const double DU31 = DV322 - DV333;
+    const double No31 = 0.004704*DU31 + 0.0760792*DV323 - 0.0672*VP32 - 0.336*VP33 + 0.0904608*WP31;
     const double No32 = 0.0009407999999999916*DV313 - 0.004704*U312 + 0.0672*VP31 + 0.0134408*WP32;
     const double No33 = -0.07701999999999999*DV312 + 0.004704*U313 + 0.336*VP31 + 0.08952*WP33;
     const double DV411 = WI41*WI41;
@@ -1139,6 +1141,7 @@ void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[
     const double U222 = -DV211 - DV233;
     const double U223 = DV223 - WP21;
     const double U231 = -WP22 + t2;
+    const double U232 = DV223 + WP21;
     const double U233 = -DV211 - DV222;
     const double t3 = 0.4318*U211 - 0.0934*U213 + VP21;
     const double t4 = 0.4318*U221 - 0.0934*U223 + VP22;
@@ -1159,6 +1162,7 @@ void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[
     const double DV333 = W33*W33;
     const double U311 = -DV322 - DV333;
     const double U312 = DV312 - WP33;
+    const double U313 = DV313 + WP32;
     const double U321 = DV312 + WP33;
     const double U322 = -DV311 - DV333;
     const double U331 = DV313 - WP32;
@@ -1181,22 +1185,20 @@ void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[
     const double WP63 = -WP52 + qdd[5];
     const double F21 = 3.79559*U211 + 0.1044*U212;
     const double F22 = 3.79559*U221 + 0.1044*U222;
-    const double t7 = DV222 - DV233;
-    const double No21 = 6.50236036003*DV223 + 0.23391146599999998*U221 + 0.0070992*U231 + 0.1044*VP23 - 1.601861202*WP21 + 0.0016704*t7;
-    const double t11 = DV223 + WP21;
-    const double t12 = DV211 - DV233;
-    const double No22 = -0.0016704*U212 - 3.79559*VP23 - 0.0070992*t11 - 0.23391146599999998*t12 - 8.10422156203*t2;
-    const double t14 = DV211 - DV222;
-    const double No23 = 1.601861202*DV212 + 0.0016704*U213 - 0.23391146599999998*U223 - 0.1044*VP21 + 3.79559*VP22 + 6.50236036003*qdd[1] - 0.0070992*t14;
+    const double DU21 = DV222 - DV233;
+    const double DU22 = -DV211 + DV233;
+    const double DU23 = DV211 - DV222;
+    const double No21 = 0.0016704*DU21 + 6.50236036003*DV223 + 0.23391146599999998*U221 + 0.0070992*U231 + 0.1044*VP23 - 1.601861202*WP21;
+    const double No22 = 0.23391146599999998*DU22 - 0.0016704*U212 - 0.0070992*U232 - 3.79559*VP23 - 8.10422156203*t2;
+    const double No23 = -0.0070992*DU23 + 1.601861202*DV212 + 0.0016704*U213 - 0.23391146599999998*U223 - 0.1044*VP21 + 3.79559*VP22 + 6.50236036003*qdd[1];
     const double F31 = -0.025374999999999998*U311 - 0.8617949999999999*U312;
     const double F32 = -0.025374999999999998*U321 - 0.8617949999999999*U322;
     const double F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332;
-    const double t16 = DV322 - DV333;
-    const double No31 = 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31 + 0.004704*t16;
+    const double DU31 = DV322 - DV333;
+    const double DU33 = DV311 - DV322;
+    const double No31 = 0.004704*DU31 + 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31;
     const double No32 = -0.013530225000000007*DV313 - 0.004704*U312 - 0.010673638499999997*U332 + 0.025374999999999998*VP33;
-    const double t20 = DV313 + WP32;
-    const double t21 = DV311 - DV322;
-    const double No33 = -0.29957502399999997*DV312 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.313105249*WP33 + 0.004704*t20 - 0.010673638499999997*t21;
+    const double No33 = -0.010673638499999997*DU33 - 0.29957502399999997*DV312 + 0.004704*U313 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.313105249*WP33;
     const double DV412 = WI41*WI42;
     const double DV413 = W43*WI41;
     const double DV423 = W43*WI42;
@@ -1267,7 +1269,7 @@ void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[
     tau[5] = GAM6;
 }
 
-/* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 124 mul, 89 add, 0 div, 8 fn. */
+/* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 123 mul, 89 add, 0 div, 8 fn. */
 void puma560_inertia(const double q[6], double A[36])
 {
     const double S5 = sin(q[4]);
@@ -1295,7 +1297,7 @@ void puma560_inertia(const double q[6], double A[36])
     const double t7 = C4*JC4XZ;
     const double JC3XY = -0.0203*AS5Z + t6 - t7 - 0.010673638499999997;
     const double t8 = 0.00064216*S4;
-    const double JC3XZ = 0.0203*AS4Z + C4*JC4XX*S4 - C4*t8;
+    const double JC3XZ = 0.0203*AS4Z + C4*(JC4XX*S4 - t8);
     const double t9 = 0.0406*AS4X;
     const double JC3YY = JC4ZZ - t9;
     const double t11 = 0.4331*AS4Z - JC4XZ*S4;
@@ -1433,7 +1435,7 @@ void puma560_gravity(const double q[6], double Q[6])
     Q[5] = 0;
 }
 
-/* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 387 mul, 314 add, 0 div, 8 fn. */
+/* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 384 mul, 312 add, 0 div, 8 fn. */
 void puma560_coriolis(const double q[6], const double qd[6], double C[36])
 {
     const double S5 = sin(q[4]);
@@ -1547,8 +1549,8 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36])
     const double AN62Y = AN63X*S3 - AN64Z*C3;
     const double AN61X = AN62X*C2 - AN62Y*S2;
     const double dJC4XX_5 = -0.00040432*t3;
-    const double t148 = t1 - t2;
-    const double dJC4XZ_5 = -0.00020216*t148;
+    const double t149 = t1 - t2;
+    const double dJC4XZ_5 = -0.00020216*t149;
     const double t48 = C4*S4;
     const double t49 = 2*t12 - 0.00128432*t48;
     const double t50 = 0.8662*AS5X;
@@ -1668,13 +1670,13 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36])
     const double t96 = -AN51X + dJC1YZ_5;
     const double t98 = AN61X*t97;
     const double t99 = -qd[0]*t90 + t98;
-    const double t149 = qd[3]*t95 + qd[4]*t96;
-    const double CC12 = -JC1XY*qd[1] + (0.5)*t149 - t94 - t99;
+    const double t150 = qd[3]*t95 + qd[4]*t96;
+    const double CC12 = -JC1XY*qd[1] + (0.5)*t150 - t94 - t99;
     const double t100 = dAN31Z_4 + dAN41Z_3;
     const double t101 = dAN31Z_5 + dAN51Z_3;
     const double t102 = -qd[0]*t91 + t98;
-    const double t150 = qd[3]*t100 + qd[4]*t101;
-    const double CC13 = -AN31X*qd[1] - t102 + (0.5)*t150 - t94;
+    const double t151 = qd[3]*t100 + qd[4]*t101;
+    const double CC13 = -AN31X*qd[1] - t102 + (0.5)*t151 - t94;
     const double t103 = dAN61Z_4*t97;
     const double t105 = dJC1ZZ_4*t104;
     const double t107 = dAN41Z_5 + dAN51Z_4;
@@ -1682,8 +1684,9 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36])
     const double t109 = dAN61Z_5*t97;
     const double t110 = dJC1ZZ_5*t104;
     const double CC15 = dAN51Z_5*qd[4] + t101*t106 + t107*t92 + t108*t96 + t109 + t110;
-    const double t151 = dAN61Z_4*qd[3] + dAN61Z_5*qd[4];
-    const double CC16 = -AN61X*t106 - AN61X*t108 + (0.5)*t151;
+    const double t148 = -t106 - t108;
+    const double t152 = dAN61Z_4*qd[3] + dAN61Z_5*qd[4];
+    const double CC16 = AN61X*t148 + (0.5)*t152;
     const double t111 = AN41X + dJC1YZ_4;
     const double t112 = AN51X + dJC1YZ_5;
     const double CC21 = t111*t92 + t112*t93 + t99;
@@ -1725,12 +1728,12 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36])
     const double t139 = dJC4XX_5*t92;
     const double CC45 = t104*t131 - t106*t136 + t108*t135 - t138 - t139;
     const double t140 = AN64X*t93;
-    const double t141 = AN63X*t106 + AN63X*t108 + dAN61Z_4*t104;
+    const double t141 = -AN63X*t148 + dAN61Z_4*t104;
     const double CC46 = -t140 - t141;
     const double CC51 = -t106*t124 - t108*t112 - t109 - t110 - t131*t92;
     const double CC52 = -t104*t112 - t106*t126 - t119 - t120 - t135*t92;
     const double CC53 = -t104*t124 - t108*t126 - t119 - t129 + t136*t92;
-    const double CC56 = (0.5)*AN64X*qd[3] - dAN61Z_5*t104 - dAN63Z_5*t106 - dAN63Z_5*t108;
+    const double CC56 = (0.5)*AN64X*qd[3] - dAN61Z_5*t104 + dAN63Z_5*t148;
     const double CC62 = -t121 + t122;
     const double CC64 = -t140 + t141;
     C[0] = CC11;
@@ -1771,7 +1774,7 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36])
     C[35] = 0;
 }
 
-/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 178 mul, 128 add, 0 div, 10 fn. */
+/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 179 mul, 128 add, 0 div, 10 fn. */
 void puma560_h(const double q[6], const double qd[6], double H[6])
 {
     const double S2 = sin(q[1]);
@@ -1804,6 +1807,7 @@ void puma560_h(const double q[6], const double qd[6], double H[6])
     const double U211 = -DV222 - DV233;
     const double U222 = -DV211 - DV233;
     const double U231 = -2*WP22;
+    const double U232 = 2*WP21;
     const double U233 = -DV211 - DV222;
     const double t1 = 0.4318*U211 + VP21;
     const double t2 = 0.4318*DV212 + VP22;
@@ -1822,6 +1826,7 @@ void puma560_h(const double q[6], const double qd[6], double H[6])
     const double DV323 = W33*WI32;
     const double DV333 = W33*W33;
     const double U311 = -DV322 - DV333;
+    const double U313 = DV313 + WP32;
     const double U322 = -DV311 - DV333;
     const double U331 = DV313 - WP32;
     const double U332 = DV323 + WP31;
@@ -1841,21 +1846,20 @@ void puma560_h(const double q[6], const double qd[6], double H[6])
     const double W63 = -WI52 + qd[5];
     const double F21 = 0.1044*DV212 + 3.79559*U211;
     const double F22 = 3.79559*DV212 + 0.1044*U222;
-    const double t5 = DV222 - DV233;
-    const double No21 = 0.23391146599999998*DV212 + 0.1044*VP23 + 4.90049915803*WP21 - 0.0141984*WP22 + 0.0016704*t5;
-    const double t6 = DV211 - DV233;
-    const double No22 = -0.0016704*DV212 - 3.79559*VP23 - 0.0141984*WP21 + 8.10422156203*WP22 - 0.23391146599999998*t6;
-    const double t7 = DV211 - DV222;
-    const double No23 = 1.601861202*DV212 - 0.1044*VP21 + 3.79559*VP22 - 0.0070992*t7;
+    const double DU21 = DV222 - DV233;
+    const double DU22 = -DV211 + DV233;
+    const double DU23 = DV211 - DV222;
+    const double No21 = 0.0016704*DU21 + 0.23391146599999998*DV212 + 0.0070992*U231 + 0.1044*VP23 + 4.90049915803*WP21;
+    const double No22 = 0.23391146599999998*DU22 - 0.0016704*DV212 - 0.0070992*U232 - 3.79559*VP23 + 8.10422156203*WP22;
+    const double No23 = -0.0070992*DU23 + 1.601861202*DV212 - 0.1044*VP21 + 3.79559*VP22;
     const double F31 = -0.8617949999999999*DV312 - 0.025374999999999998*U311;
     const double F32 = -0.025374999999999998*DV312 - 0.8617949999999999*U322;
     const double F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332;
-    const double t8 = DV322 - DV333;
-    const double No31 = 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31 + 0.004704*t8;
+    const double DU31 = DV322 - DV333;
+    const double DU33 = DV311 - DV322;
+    const double No31 = 0.004704*DU31 + 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31;
     const double No32 = -0.004704*DV312 - 0.013530225000000007*DV313 - 0.010673638499999997*U332 + 0.025374999999999998*VP33;
-    const double t11 = DV313 + WP32;
-    const double t12 = DV311 - DV322;
-    const double No33 = -0.29957502399999997*DV312 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.004704*t11 - 0.010673638499999997*t12;
+    const double No33 = -0.010673638499999997*DU33 - 0.29957502399999997*DV312 + 0.004704*U313 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32;
     const double DV412 = WI41*WI42;
     const double DV413 = W43*WI41;
     const double DV423 = W43*WI42;
@@ -1947,6 +1951,7 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
     const double U211 = -DV222 - DV233;
     const double U222 = -DV211 - DV233;
     const double U231 = -2*WP22;
+    const double U232 = 2*WP21;
     const double U233 = -DV211 - DV222;
     const double t1 = 0.4318*U211 + VP21;
     const double t2 = 0.4318*DV212 + VP22;
@@ -1965,6 +1970,7 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
     const double DV323 = W33*WI32;
     const double DV333 = W33*W33;
     const double U311 = -DV322 - DV333;
+    const double U313 = DV313 + WP32;
     const double U322 = -DV311 - DV333;
     const double U331 = DV313 - WP32;
     const double U332 = DV323 + WP31;
@@ -1984,21 +1990,20 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
     const double W63 = -WI52 + qd[5];
     const double F21 = 0.1044*DV212 + 3.79559*U211;
     const double F22 = 3.79559*DV212 + 0.1044*U222;
-    const double t32 = DV222 - DV233;
-    const double No21 = 0.23391146599999998*DV212 + 0.1044*VP23 + 4.90049915803*WP21 - 0.0141984*WP22 + 0.0016704*t32;
-    const double t33 = DV211 - DV233;
-    const double No22 = -0.0016704*DV212 - 3.79559*VP23 - 0.0141984*WP21 + 8.10422156203*WP22 - 0.23391146599999998*t33;
-    const double t34 = DV211 - DV222;
-    const double No23 = 1.601861202*DV212 - 0.1044*VP21 + 3.79559*VP22 - 0.0070992*t34;
+    const double DU21 = DV222 - DV233;
+    const double DU22 = -DV211 + DV233;
+    const double DU23 = DV211 - DV222;
+    const double No21 = 0.0016704*DU21 + 0.23391146599999998*DV212 + 0.0070992*U231 + 0.1044*VP23 + 4.90049915803*WP21;
+    const double No22 = 0.23391146599999998*DU22 - 0.0016704*DV212 - 0.0070992*U232 - 3.79559*VP23 + 8.10422156203*WP22;
+    const double No23 = -0.0070992*DU23 + 1.601861202*DV212 - 0.1044*VP21 + 3.79559*VP22;
     const double F31 = -0.8617949999999999*DV312 - 0.025374999999999998*U311;
     const double F32 = -0.025374999999999998*DV312 - 0.8617949999999999*U322;
     const double F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332;
-    const double t35 = DV322 - DV333;
-    const double No31 = 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31 + 0.004704*t35;
+    const double DU31 = DV322 - DV333;
+    const double DU33 = DV311 - DV322;
+    const double No31 = 0.004704*DU31 + 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31;
     const double No32 = -0.004704*DV312 - 0.013530225000000007*DV313 - 0.010673638499999997*U332 + 0.025374999999999998*VP33;
-    const double t38 = DV313 + WP32;
-    const double t39 = DV311 - DV322;
-    const double No33 = -0.29957502399999997*DV312 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.004704*t38 - 0.010673638499999997*t39;
+    const double No33 = -0.010673638499999997*DU33 - 0.29957502399999997*DV312 + 0.004704*U313 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32;
     const double DV412 = WI41*WI42;
     const double DV413 = W43*WI41;
     const double DV423 = W43*WI42;
@@ -2051,45 +2056,45 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
     const double N13 = -C2*N22 - 0.2435*FDI21 - N21*S2;
     const double AS5X = 0.00288*S5;
     const double AS5Z = 0.00288*C5;
-    const double t7 = C5*C5;
-    const double t8 = S5*S5;
-    const double JC4XX = 0.00024216*t7 + 4e-05*t8 + 0.0002999999999999999;
+    const double t8 = C5*C5;
+    const double t9 = S5*S5;
+    const double JC4XX = 0.00024216*t8 + 4e-05*t9 + 0.0002999999999999999;
     const double JC4XZ = -0.00020216*C5*S5;
-    const double JC4ZZ = 4e-05*t7 + 0.00024216*t8 + 0.0015999999999999999;
+    const double JC4ZZ = 4e-05*t8 + 0.00024216*t9 + 0.0015999999999999999;
     const double AS4X = AS5X*C4;
     const double AS4Z = AS5X*S4;
-    const double t9 = 0.8662*AS5Z;
-    const double t10 = S4*S4;
-    const double t11 = C4*C4;
-    const double JC3XX = JC4XX*t11 + 0.00064216*t10 + t9 + 0.29957502399999997;
-    const double t12 = 0.4331*AS4X;
-    const double t13 = C4*JC4XZ;
-    const double JC3XY = -0.0203*AS5Z + t12 - t13 - 0.010673638499999997;
-    const double t14 = 0.00064216*S4;
-    const double JC3XZ = 0.0203*AS4Z + C4*JC4XX*S4 - C4*t14;
-    const double t15 = 0.0406*AS4X;
-    const double JC3YY = JC4ZZ - t15;
-    const double t17 = 0.4331*AS4Z - JC4XZ*S4;
-    const double JC3YZ = t17 + 0.004704;
-    const double JC3ZZ = JC4XX*t10 + 0.00064216*t11 - t15 + t9 + 0.313105249;
+    const double t10 = 0.8662*AS5Z;
+    const double t11 = S4*S4;
+    const double t12 = C4*C4;
+    const double JC3XX = JC4XX*t12 + t10 + 0.00064216*t11 + 0.29957502399999997;
+    const double t13 = 0.4331*AS4X;
+    const double t14 = C4*JC4XZ;
+    const double JC3XY = -0.0203*AS5Z + t13 - t14 - 0.010673638499999997;
+    const double t15 = 0.00064216*S4;
+    const double JC3XZ = 0.0203*AS4Z + C4*(JC4XX*S4 - t15);
+    const double t16 = 0.0406*AS4X;
+    const double JC3YY = JC4ZZ - t16;
+    const double t18 = 0.4331*AS4Z - JC4XZ*S4;
+    const double JC3YZ = t18 + 0.004704;
+    const double JC3ZZ = JC4XX*t11 + t10 + 0.00064216*t12 - t16 + 0.313105249;
     const double MSC3X = AS4X - 0.025374999999999998;
     const double MSC3Y = -AS5Z - 0.8617949999999999;
     const double AS3X = C3*MSC3X - MSC3Y*S3;
     const double AS3Y = C3*MSC3Y + MSC3X*S3;
-    const double t18 = 0.1868*AS4Z;
-    const double t19 = C3*JC3XY;
-    const double t20 = -JC3YY*S3 + t19;
-    const double t21 = JC3XY*S3;
-    const double t22 = C3*JC3XX - t21;
-    const double JC2XX = C3*t22 - S3*t20 - t18 - 1.601861202;
-    const double JC2XY = -0.4318*AS3Y + C3*t20 + S3*t22 - 0.0070992;
-    const double t23 = 0.0934*AS3X + C3*JC3XZ - JC3YZ*S3;
-    const double JC2XZ = -0.4318*AS4Z + t23 + 0.23391146599999998;
-    const double t24 = 0.8636*AS3X;
-    const double JC2YY = C3*(C3*JC3YY + t21) + S3*(JC3XX*S3 + t19) - t18 + t24;
-    const double t25 = 0.0934*AS3Y + C3*JC3YZ + JC3XZ*S3;
-    const double JC2YZ = t25 + 0.0016704;
-    const double JC2ZZ = JC3ZZ + t24 + 6.50236036003;
+    const double t19 = 0.1868*AS4Z;
+    const double t20 = C3*JC3XY;
+    const double t21 = -JC3YY*S3 + t20;
+    const double t22 = JC3XY*S3;
+    const double t23 = C3*JC3XX - t22;
+    const double JC2XX = C3*t23 - S3*t21 - t19 - 1.601861202;
+    const double JC2XY = -0.4318*AS3Y + C3*t21 + S3*t23 - 0.0070992;
+    const double t24 = 0.0934*AS3X + C3*JC3XZ - JC3YZ*S3;
+    const double JC2XZ = -0.4318*AS4Z + t24 + 0.23391146599999998;
+    const double t25 = 0.8636*AS3X;
+    const double JC2YY = C3*(C3*JC3YY + t22) + S3*(JC3XX*S3 + t20) - t19 + t25;
+    const double t26 = 0.0934*AS3Y + C3*JC3YZ + JC3XZ*S3;
+    const double JC2YZ = t26 + 0.0016704;
+    const double JC2ZZ = JC3ZZ + t25 + 6.50236036003;
     const double MSC2X = AS3X + 3.79559;
     const double MSC2Y = AS3Y + 0.1044;
     const double AS2Z = -C2*MSC2Y - MSC2X*S2;
@@ -2098,19 +2103,19 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
     if (!(fabs(JC1ZZ) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) qdd[k] = 0; return 1; }
     const double AN32Z = 0.4318*AS3X + JC3ZZ;
     const double AF31X = -AS3X*S2 - AS3Y*C2;
-    const double AN31Z = -0.2435*AF31X - C2*t25 - S2*t23;
-    const double AN43X = -t12 + t13;
+    const double AN31Z = -0.2435*AF31X - C2*t26 - S2*t24;
+    const double AN43X = -t13 + t14;
     const double AN43Y = 0.0203*AS4X - JC4ZZ;
     const double AF42X = -AS4Z*C3;
     const double AF42Y = -AS4Z*S3;
     const double AN42X = 0.0934*AF42Y + AN43X*C3 - AN43Y*S3;
     const double AN42Y = -0.0934*AF42X + AN43X*S3 + AN43Y*C3 - 0.4318*AS4X;
-    const double AN42Z = 0.4318*AF42Y - t17;
+    const double AN42Z = 0.4318*AF42Y - t18;
     const double AF41X = AF42X*C2 - AF42Y*S2;
     const double AN41Z = -0.2435*AF41X - AN42X*S2 - AN42Y*C2;
     const double AF53X = AS5Z*C4;
     const double AF53Z = AS5Z*S4;
-    const double AN53X = -0.4331*AF53Z - t14;
+    const double AN53X = -0.4331*AF53Z - t15;
     const double AN53Y = 0.0203*AF53Z;
     const double AN53Z = 0.4331*AF53X - 0.0203*AS5X + 0.00064216*C4;
     const double AF52X = AF53X*C3 - AS5X*S3;
@@ -2138,27 +2143,27 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
     const double DL2 = -JC1ZZ*L21*L21 + JC2ZZ;
     if (!(fabs(DL2) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) qdd[k] = 0; return 1; }
     const double DI2 = 1.0/DL2;
-    const double t26 = JC1ZZ*L21;
-    const double L32 = DI2*(AN32Z - L31*t26);
-    const double L42 = DI2*(AN42Z - L41*t26);
-    const double L52 = DI2*(AN52Z - L51*t26);
-    const double L62 = DI2*(AN63Z - L61*t26);
+    const double t27 = JC1ZZ*L21;
+    const double L32 = DI2*(AN32Z - L31*t27);
+    const double L42 = DI2*(AN42Z - L41*t27);
+    const double L52 = DI2*(AN52Z - L51*t27);
+    const double L62 = DI2*(AN63Z - L61*t27);
     const double DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31;
     if (!(fabs(DL3) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) qdd[k] = 0; return 1; }
     const double DI3 = 1.0/DL3;
-    const double t27 = DL2*L32;
-    const double t28 = JC1ZZ*L31;
-    const double L43 = DI3*(-L41*t28 - L42*t27 - t17);
-    const double L53 = DI3*(AN53Z - L51*t28 - L52*t27);
-    const double L63 = DI3*(AN63Z - L61*t28 - L62*t27);
+    const double t28 = DL2*L32;
+    const double t29 = JC1ZZ*L31;
+    const double L43 = DI3*(-L41*t29 - L42*t28 - t18);
+    const double L53 = DI3*(AN53Z - L51*t29 - L52*t28);
+    const double L63 = DI3*(AN63Z - L61*t29 - L62*t28);
     const double DL4 = A44 - DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41;
     if (!(fabs(DL4) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) qdd[k] = 0; return 1; }
     const double DI4 = 1.0/DL4;
-    const double t29 = DL2*L42;
-    const double t30 = DL3*L43;
-    const double t31 = JC1ZZ*L41;
-    const double L54 = DI4*(-L51*t31 - L52*t29 - L53*t30);
-    const double L64 = DI4*(AN64Z - L61*t31 - L62*t29 - L63*t30);
+    const double t30 = DL2*L42;
+    const double t31 = DL3*L43;
+    const double t32 = JC1ZZ*L41;
+    const double L54 = DI4*(-L51*t32 - L52*t30 - L53*t31);
+    const double L64 = DI4*(AN64Z - L61*t32 - L62*t30 - L63*t31);
     const double DL5 = -DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51 + 0.181694287515;
     if (!(fabs(DL5) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) qdd[k] = 0; return 1; }
     const double DI5 = 1.0/DL5;

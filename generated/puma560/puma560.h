@@ -150,7 +150,7 @@ void puma560_acceleration(const double q[6], const double qd[6], const double qd
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out Jinv[36]: (0J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
  *
- * Cost: 137 mul, 75 add, 2 div, 10 fn.
+ * Cost: 121 mul, 69 add, 2 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * PUMA560_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -162,7 +162,7 @@ int puma560_ijacobian(const double q[6], double Jinv[36]);
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out Jinv[36]: (3J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
  *
- * Cost: 78 mul, 42 add, 2 div, 8 fn.
+ * Cost: 62 mul, 36 add, 2 div, 8 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * PUMA560_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -211,7 +211,7 @@ void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out A[36]: A(q), 6 x 6 row-major
  *
- * Cost: 124 mul, 89 add, 0 div, 8 fn.
+ * Cost: 123 mul, 89 add, 0 div, 8 fn.
  */
 void puma560_inertia(const double q[6], double A[36]);
 
@@ -232,7 +232,7 @@ void puma560_gravity(const double q[6], double Q[6]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out C[36]: C(q, qd), 6 x 6 row-major
  *
- * Cost: 387 mul, 314 add, 0 div, 8 fn.
+ * Cost: 384 mul, 312 add, 0 div, 8 fn.
  */
 void puma560_coriolis(const double q[6], const double qd[6], double C[36]);
 
@@ -243,7 +243,7 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out H[6]: H(q, qd) [N m or N]
  *
- * Cost: 178 mul, 128 add, 0 div, 10 fn.
+ * Cost: 179 mul, 128 add, 0 div, 10 fn.
  */
 void puma560_h(const double q[6], const double qd[6], double H[6]);
 

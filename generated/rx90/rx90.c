@@ -597,7 +597,7 @@ void rx90_acceleration(const double q[6], const double qd[6], const double qdd[6
     A[5] = WP61*sz06 + WP62*nz06 + WP63*nz05;
 }
 
-/* Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0. Cost: 78 mul, 34 add, 5 div, 10 fn. */
+/* Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0. Cost: 74 mul, 32 add, 5 div, 10 fn. */
 int rx90_ijacobian(const double q[6], double Jinv[36])
 {
     const double D3 = 0.45;
@@ -618,7 +618,7 @@ int rx90_ijacobian(const double q[6], double Jinv[36])
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double t2 = D3*S3;
-    const double DJ1 = C23*C3*D3 - RL4*S23 + S23*t2;
+    const double DJ1 = C23*C3*D3 + S23*(-RL4 + t2);
     if (!(fabs(DJ1) > RX90_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double V1 = 1.0/DJ1;
     const double V2 = 1.0/C3;
@@ -630,15 +630,16 @@ int rx90_ijacobian(const double q[6], double Jinv[36])
     const double t5 = S4*V5;
     const double CI13 = -C5*t5;
     const double BI11 = CI13*V4;
-    const double BI12 = -AI32*CI13 - CI13*t3;
+    const double t10 = -AI32 - t3;
+    const double BI12 = CI13*t10;
     const double t6 = C23 + CI11*S23;
     const double BI13 = V1*t6;
     const double BI21 = C4*V4;
-    const double BI22 = -AI32*C4 - C4*t3;
+    const double BI22 = C4*t10;
     const double t7 = S23*S4;
     const double BI23 = V1*t7;
     const double BI31 = V4*t5;
-    const double BI32 = -AI32*t5 - t3*t5;
+    const double BI32 = t10*t5;
     const double t8 = -S23*t4;
     const double BI33 = V1*t8;
     const double sx03 = C1*C23;
@@ -684,7 +685,7 @@ int rx90_ijacobian(const double q[6], double Jinv[36])
     return 0;
 }
 
-/* Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3. Cost: 26 mul, 8 add, 5 div, 8 fn. */
+/* Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3. Cost: 22 mul, 6 add, 5 div, 8 fn. */
 int rx90_ijacobian_3(const double q[6], double Jinv[36])
 {
     const double D3 = 0.45;
@@ -703,7 +704,7 @@ int rx90_ijacobian_3(const double q[6], double Jinv[36])
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double t2 = D3*S3;
-    const double DJ1 = C23*C3*D3 - RL4*S23 + S23*t2;
+    const double DJ1 = C23*C3*D3 + S23*(-RL4 + t2);
     if (!(fabs(DJ1) > RX90_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double V1 = 1.0/DJ1;
     const double V2 = 1.0/C3;
@@ -715,14 +716,15 @@ int rx90_ijacobian_3(const double q[6], double Jinv[36])
     const double t5 = S4*V5;
     const double CI13 = -C5*t5;
     const double BI11 = CI13*V4;
-    const double BI12 = -AI32*CI13 - CI13*t3;
+    const double t8 = -AI32 - t3;
+    const double BI12 = CI13*t8;
     const double BI13 = -V1*(-C23 - CI11*S23);
     const double BI21 = C4*V4;
-    const double BI22 = -AI32*C4 - C4*t3;
+    const double BI22 = C4*t8;
     const double t6 = S23*V1;
     const double BI23 = S4*t6;
     const double BI31 = V4*t5;
-    const double BI32 = -AI32*t5 - t3*t5;
+    const double BI32 = t5*t8;
     const double BI33 = -t4*t6;
     Jinv[0] = 0;
     Jinv[1] = 0;
@@ -1415,14 +1417,16 @@ void rx90_idm_wrench(const double q[6], const double qd[6], const double qdd[6],
     tau[5] = GAM6;
 }
 
-/* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 24 mul, 35 add, 0 div, 0 fn. */
+/* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 9 mul, 30 add, 0 div, 0 fn. */
 void rx90_base_parameters(const double std[78], double base[52])
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
-    const double t2 = D3*D3*std[35] + D3*D3*std[48] + D3*D3*std[61] + D3*D3*std[74];
-    const double t5 = std[48]*RL4*RL4 + std[61]*RL4*RL4 + std[74]*RL4*RL4 + 2*std[47]*RL4 + std[42];
+    const double t6 = std[35] + std[48] + std[61] + std[74];
+    const double t7 = std[48] + std[61] + std[74];
+    const double t2 = D3*D3*t6;
     const double t3 = std[16] + t2;
+    const double t5 = 2*std[47]*RL4 + RL4*RL4*t7 + std[42];
     base[0] = std[10] + std[29] + std[5] + t3;
     base[1] = std[11];
     base[2] = std[12];
@@ -1431,7 +1435,7 @@ void rx90_base_parameters(const double std[78], double base[52])
     base[5] = -D3*std[34] + std[15];
     base[6] = std[17];
     base[7] = std[23] + std[18] + t2;
-    base[8] = D3*std[35] + D3*std[48] + D3*std[61] + D3*std[74] + std[19];
+    base[8] = D3*t6 + std[19];
     base[9] = std[20];
     base[10] = std[24];
     base[11] = std[25];
@@ -1441,7 +1445,7 @@ void rx90_base_parameters(const double std[78], double base[52])
     base[15] = std[30];
     base[16] = std[31] + t5;
     base[17] = std[32];
-    base[18] = std[48]*RL4 + std[61]*RL4 + std[74]*RL4 + std[33] + std[47];
+    base[18] = std[33] + std[47] + RL4*t7;
     base[19] = std[36];
     base[20] = std[37];
     base[21] = std[38];
@@ -1688,7 +1692,7 @@ void rx90_gravity(const double q[6], const double base[52], const double grav[1]
     Q[5] = No63;
 }
 
-/* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 583 mul, 464 add, 0 div, 10 fn. */
+/* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 581 mul, 464 add, 0 div, 10 fn. */
 void rx90_coriolis(const double q[6], const double qd[6], const double base[52], double C[36])
 {
     const double D3 = 0.45;
@@ -1899,9 +1903,9 @@ void rx90_coriolis(const double q[6], const double qd[6], const double base[52],
     const double t98 = t92 - t93;
     const double dJC2XY_4 = -AF42Y*D3 + C3*S3*dJC3XX_4 - t30*t98;
     const double t99 = S3*dJC4ZZ_5;
-    const double dJC2XY_5 = -AF52Y*D3 + C3*S3*dJC3XX_5 - C3*t99 + dJC3XY_5*t98;
+    const double dJC2XY_5 = -AF52Y*D3 + C3*(S3*dJC3XX_5 - t99) + dJC3XY_5*t98;
     const double t100 = S3*dJC4ZZ_6;
-    const double dJC2XY_6 = -AF62Y*D3 + C3*S3*dJC3XX_6 - C3*t100 + dJC3XY_6*t98;
+    const double dJC2XY_6 = -AF62Y*D3 + C3*(S3*dJC3XX_6 - t100) + dJC3XY_6*t98;
     const double t101 = C3*dJC3XZ_4 + t47;
     const double dJC2XZ_4 = t101 + t46;
     const double t102 = S3*dJC3YZ_5;
@@ -2143,7 +2147,7 @@ void rx90_coriolis(const double q[6], const double qd[6], const double base[52],
     C[35] = 0;
 }
 
-/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 252 mul, 224 add, 0 div, 16 fn. */
+/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 251 mul, 224 add, 0 div, 16 fn. */
 void rx90_h(const double q[6], const double qd[6], const double base[52], const double grav[1], double H[6])
 {
     const double D3 = 0.45;
@@ -2220,7 +2224,7 @@ void rx90_h(const double q[6], const double qd[6], const double base[52], const 
     const double DU21 = DV222 - DV233;
     const double DU22 = -DV211 + DV233;
     const double DU23 = DV211 - DV222;
-    const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*base[3] + WP21*base[7];
+    const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
     const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
     const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
     const double F31 = DV312*base[18] + base[17]*U311;
@@ -2344,7 +2348,7 @@ void rx90_h(const double q[6], const double qd[6], const double base[52], const 
     H[5] = GAM6;
 }
 
-/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 507 mul, 412 add, 6 div, 16 fn. */
+/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 506 mul, 412 add, 6 div, 16 fn. */
 int rx90_ddm(const double q[6], const double qd[6], const double tau[6], const double base[52], const double grav[1], double qdd[6])
 {
     const double D3 = 0.45;
@@ -2422,7 +2426,7 @@ int rx90_ddm(const double q[6], const double qd[6], const double tau[6], const d
     const double DU21 = DV222 - DV233;
     const double DU22 = -DV211 + DV233;
     const double DU23 = DV211 - DV222;
-    const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*base[3] + WP21*base[7];
+    const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
     const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
     const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
     const double F31 = DV312*base[18] + base[17]*U311;

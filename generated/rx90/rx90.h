@@ -187,7 +187,7 @@ void rx90_acceleration(const double q[6], const double qd[6], const double qdd[6
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out Jinv[36]: (0J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
  *
- * Cost: 78 mul, 34 add, 5 div, 10 fn.
+ * Cost: 74 mul, 32 add, 5 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * RX90_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -199,7 +199,7 @@ int rx90_ijacobian(const double q[6], double Jinv[36]);
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out Jinv[36]: (3J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
  *
- * Cost: 26 mul, 8 add, 5 div, 8 fn.
+ * Cost: 22 mul, 6 add, 5 div, 8 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * RX90_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -254,7 +254,7 @@ void rx90_idm_wrench(const double q[6], const double qd[6], const double qdd[6],
  * in  std[78]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
  * out base[52]: base inertial parameters in the order of RX90_BASE_NAMES
  *
- * Cost: 24 mul, 35 add, 0 div, 0 fn.
+ * Cost: 9 mul, 30 add, 0 div, 0 fn.
  */
 void rx90_base_parameters(const double std[78], double base[52]);
 
@@ -289,7 +289,7 @@ void rx90_gravity(const double q[6], const double base[52], const double grav[1]
  * in  base[52]: base inertial parameters, in the order of RX90_BASE_NAMES
  * out C[36]: C(q, qd), 6 x 6 row-major
  *
- * Cost: 583 mul, 464 add, 0 div, 10 fn.
+ * Cost: 581 mul, 464 add, 0 div, 10 fn.
  */
 void rx90_coriolis(const double q[6], const double qd[6], const double base[52], double C[36]);
 
@@ -302,7 +302,7 @@ void rx90_coriolis(const double q[6], const double qd[6], const double base[52],
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out H[6]: H(q, qd) [N m or N]
  *
- * Cost: 252 mul, 224 add, 0 div, 16 fn.
+ * Cost: 251 mul, 224 add, 0 div, 16 fn.
  */
 void rx90_h(const double q[6], const double qd[6], const double base[52], const double grav[1], double H[6]);
 
@@ -316,7 +316,7 @@ void rx90_h(const double q[6], const double qd[6], const double base[52], const 
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 507 mul, 412 add, 6 div, 16 fn.
+ * Cost: 506 mul, 412 add, 6 div, 16 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * RX90_SINGULAR_EPS); the outputs are then all zero.
  */

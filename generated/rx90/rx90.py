@@ -533,7 +533,7 @@ def ijacobian(q):
     Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
     Returns Jinv (36 values): (0J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
 
-    Cost: 78 mul, 34 add, 5 div, 10 fn.
+    Cost: 74 mul, 32 add, 5 div, 10 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
     """
@@ -555,9 +555,9 @@ def ijacobian(q):
     S23 = sin(t1)
     C23 = cos(t1)
     t2 = D3*S3
-    DJ1 = C23*C3*D3 - RL4*S23 + S23*t2
+    DJ1 = C23*C3*D3 + S23*(-RL4 + t2)
     if not abs(DJ1) > SINGULAR_EPS:
-        raise Singular("ijacobian: DJ1 = C23*C3*D3 - RL4*S23 + S23*t2 vanishes")
+        raise Singular("ijacobian: DJ1 = C23*C3*D3 + S23*(-RL4 + t2) vanishes")
     V1 = 1.0/DJ1
     V2 = 1.0/C3
     t3 = V2*V3
@@ -568,15 +568,16 @@ def ijacobian(q):
     t5 = S4*V5
     CI13 = -C5*t5
     BI11 = CI13*V4
-    BI12 = -AI32*CI13 - CI13*t3
+    t10 = -AI32 - t3
+    BI12 = CI13*t10
     t6 = C23 + CI11*S23
     BI13 = V1*t6
     BI21 = C4*V4
-    BI22 = -AI32*C4 - C4*t3
+    BI22 = C4*t10
     t7 = S23*S4
     BI23 = V1*t7
     BI31 = V4*t5
-    BI32 = -AI32*t5 - t3*t5
+    BI32 = t10*t5
     t8 = -S23*t4
     BI33 = V1*t8
     sx03 = C1*C23
@@ -593,7 +594,7 @@ def ijacobian_3(q):
     Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
     Returns Jinv (36 values): (3J6)^-1, 6 x 6 row-major: rows q1..q6, columns [Vx Vy Vz wx wy wz]
 
-    Cost: 26 mul, 8 add, 5 div, 8 fn.
+    Cost: 22 mul, 6 add, 5 div, 8 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
     """
@@ -613,9 +614,9 @@ def ijacobian_3(q):
     S23 = sin(t1)
     C23 = cos(t1)
     t2 = D3*S3
-    DJ1 = C23*C3*D3 - RL4*S23 + S23*t2
+    DJ1 = C23*C3*D3 + S23*(-RL4 + t2)
     if not abs(DJ1) > SINGULAR_EPS:
-        raise Singular("ijacobian_3: DJ1 = C23*C3*D3 - RL4*S23 + S23*t2 vanishes")
+        raise Singular("ijacobian_3: DJ1 = C23*C3*D3 + S23*(-RL4 + t2) vanishes")
     V1 = 1.0/DJ1
     V2 = 1.0/C3
     t3 = V2*V3
@@ -626,14 +627,15 @@ def ijacobian_3(q):
     t5 = S4*V5
     CI13 = -C5*t5
     BI11 = CI13*V4
-    BI12 = -AI32*CI13 - CI13*t3
+    t8 = -AI32 - t3
+    BI12 = CI13*t8
     BI13 = -V1*(-C23 - CI11*S23)
     BI21 = C4*V4
-    BI22 = -AI32*C4 - C4*t3
+    BI22 = C4*t8
     t6 = S23*V1
     BI23 = S4*t6
     BI31 = V4*t5
-    BI32 = -AI32*t5 - t3*t5
+    BI32 = t5*t8
     BI33 = -t4*t6
     Jinv = np.array([0, 0, -V1, 0, 0, 0, 0, t3, 0, 0, 0, 0, -V4, AI32, 0, 0, 0, 0, BI11, BI12, BI13, CI11, 1, CI13, BI21, BI22, BI23, S4, 0, C4, BI31, BI32, BI33, -t4, 0, t5]).reshape(6, 6)
     return Jinv
@@ -1307,12 +1309,14 @@ def base_parameters(std):
     Input std (78 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
     Returns base (52 values): base inertial parameters in the order of RX90_BASE_NAMES
 
-    Cost: 24 mul, 35 add, 0 div, 0 fn.
+    Cost: 9 mul, 30 add, 0 div, 0 fn.
     """
-    t2 = D3*D3*std[35] + D3*D3*std[48] + D3*D3*std[61] + D3*D3*std[74]
-    t5 = std[48]*RL4*RL4 + std[61]*RL4*RL4 + std[74]*RL4*RL4 + 2*std[47]*RL4 + std[42]
+    t6 = std[35] + std[48] + std[61] + std[74]
+    t7 = std[48] + std[61] + std[74]
+    t2 = D3*D3*t6
     t3 = std[16] + t2
-    base = np.array([std[10] + std[29] + std[5] + t3, std[11], std[12], std[13] - t3, std[14], -D3*std[34] + std[15], std[17], std[23] + std[18] + t2, D3*std[35] + D3*std[48] + D3*std[61] + D3*std[74] + std[19], std[20], std[24], std[25], std[26] - std[29] + t5, std[27], std[28], std[30], std[31] + t5, std[32], std[48]*RL4 + std[61]*RL4 + std[74]*RL4 + std[33] + std[47], std[36], std[37], std[38], std[39] - std[42] + std[55], std[40], std[41], std[43], std[55] + std[44], std[45], std[46] - std[60], std[49], std[50], std[51], std[52] - std[55] + std[68], std[53], std[54], std[56], std[68] + std[57], std[58], std[59] + std[73], std[62], std[63], std[64], std[65] - std[68], std[66], std[67], std[69], std[70], std[71], std[72], std[75], std[76], std[77]]).reshape(52)
+    t5 = 2*std[47]*RL4 + RL4*RL4*t7 + std[42]
+    base = np.array([std[10] + std[29] + std[5] + t3, std[11], std[12], std[13] - t3, std[14], -D3*std[34] + std[15], std[17], std[23] + std[18] + t2, D3*t6 + std[19], std[20], std[24], std[25], std[26] - std[29] + t5, std[27], std[28], std[30], std[31] + t5, std[32], std[33] + std[47] + RL4*t7, std[36], std[37], std[38], std[39] - std[42] + std[55], std[40], std[41], std[43], std[55] + std[44], std[45], std[46] - std[60], std[49], std[50], std[51], std[52] - std[55] + std[68], std[53], std[54], std[56], std[68] + std[57], std[58], std[59] + std[73], std[62], std[63], std[64], std[65] - std[68], std[66], std[67], std[69], std[70], std[71], std[72], std[75], std[76], std[77]]).reshape(52)
     return base
 
 
@@ -1508,7 +1512,7 @@ def coriolis(q, qd, base):
     Input base (52 values): base inertial parameters, in the order of RX90_BASE_NAMES
     Returns C (36 values): C(q, qd), 6 x 6 row-major
 
-    Cost: 583 mul, 464 add, 0 div, 10 fn.
+    Cost: 581 mul, 464 add, 0 div, 10 fn.
     """
     S6 = sin(q[5])
     C6 = cos(q[5])
@@ -1716,9 +1720,9 @@ def coriolis(q, qd, base):
     t98 = t92 - t93
     dJC2XY_4 = -AF42Y*D3 + C3*S3*dJC3XX_4 - t30*t98
     t99 = S3*dJC4ZZ_5
-    dJC2XY_5 = -AF52Y*D3 + C3*S3*dJC3XX_5 - C3*t99 + dJC3XY_5*t98
+    dJC2XY_5 = -AF52Y*D3 + C3*(S3*dJC3XX_5 - t99) + dJC3XY_5*t98
     t100 = S3*dJC4ZZ_6
-    dJC2XY_6 = -AF62Y*D3 + C3*S3*dJC3XX_6 - C3*t100 + dJC3XY_6*t98
+    dJC2XY_6 = -AF62Y*D3 + C3*(S3*dJC3XX_6 - t100) + dJC3XY_6*t98
     t101 = C3*dJC3XZ_4 + t47
     dJC2XZ_4 = t101 + t46
     t102 = S3*dJC3YZ_5
@@ -1935,7 +1939,7 @@ def h(q, qd, base, grav):
     Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
     Returns H (6 values): H(q, qd) [N m or N]
 
-    Cost: 252 mul, 224 add, 0 div, 16 fn.
+    Cost: 251 mul, 224 add, 0 div, 16 fn.
     """
     S2 = sin(q[1])
     C2 = cos(q[1])
@@ -2009,7 +2013,7 @@ def h(q, qd, base, grav):
     DU21 = DV222 - DV233
     DU22 = -DV211 + DV233
     DU23 = DV211 - DV222
-    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*base[3] + WP21*base[7]
+    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7])
     No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7])
     No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
     F31 = DV312*base[18] + base[17]*U311
@@ -2139,7 +2143,7 @@ def ddm(q, qd, tau, base, grav):
     Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
     Returns qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
 
-    Cost: 507 mul, 412 add, 6 div, 16 fn.
+    Cost: 506 mul, 412 add, 6 div, 16 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
     """
@@ -2216,7 +2220,7 @@ def ddm(q, qd, tau, base, grav):
     DU21 = DV222 - DV233
     DU22 = -DV211 + DV233
     DU23 = DV211 - DV222
-    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*base[3] + WP21*base[7]
+    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7])
     No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7])
     No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
     F31 = DV312*base[18] + base[17]*U311

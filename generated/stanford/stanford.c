@@ -1795,7 +1795,7 @@ void stanford_coriolis(const double q[6], const double qd[6], const double base[
     C[35] = 0;
 }
 
-/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 228 mul, 203 add, 0 div, 14 fn. */
+/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 227 mul, 203 add, 0 div, 14 fn. */
 void stanford_h(const double q[6], const double qd[6], const double base[49], const double grav[1], double H[6])
 {
     const double RL2 = 0.1;
@@ -1854,7 +1854,7 @@ void stanford_h(const double q[6], const double qd[6], const double base[49], co
     const double DU21 = DV222 - DV233;
     const double DU22 = -DV211 + DV233;
     const double DU23 = DV211 - DV222;
-    const double No21 = DU21*base[6] + DV212*base[5] + base[9]*VP23 - U231*base[4] + WP21*base[3] + WP21*base[7];
+    const double No21 = DU21*base[6] + DV212*base[5] + base[9]*VP23 - U231*base[4] + WP21*(base[3] + base[7]);
     const double No22 = DU22*base[5] - DV212*base[6] - base[8]*VP23 + U232*base[4] - WP22*(base[3] - base[7]);
     const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
     const double F31 = -DV212*base[14] + base[15]*VP31 + base[12]*U211;
@@ -1977,7 +1977,7 @@ void stanford_h(const double q[6], const double qd[6], const double base[49], co
     H[5] = GAM6;
 }
 
-/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 457 mul, 370 add, 6 div, 14 fn. */
+/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 456 mul, 370 add, 6 div, 14 fn. */
 int stanford_ddm(const double q[6], const double qd[6], const double tau[6], const double base[49], const double grav[1], double qdd[6])
 {
     const double RL2 = 0.1;
@@ -2038,7 +2038,7 @@ int stanford_ddm(const double q[6], const double qd[6], const double tau[6], con
     const double DU21 = DV222 - DV233;
     const double DU22 = -DV211 + DV233;
     const double DU23 = DV211 - DV222;
-    const double No21 = DU21*base[6] + DV212*base[5] + base[9]*VP23 - U231*base[4] + WP21*base[3] + WP21*base[7];
+    const double No21 = DU21*base[6] + DV212*base[5] + base[9]*VP23 - U231*base[4] + WP21*(base[3] + base[7]);
     const double No22 = DU22*base[5] - DV212*base[6] - base[8]*VP23 + U232*base[4] - WP22*(base[3] - base[7]);
     const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
     const double F31 = -DV212*base[14] + base[15]*VP31 + base[12]*U211;

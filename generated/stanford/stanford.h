@@ -289,7 +289,7 @@ void stanford_coriolis(const double q[6], const double qd[6], const double base[
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out H[6]: H(q, qd) [N m or N]
  *
- * Cost: 228 mul, 203 add, 0 div, 14 fn.
+ * Cost: 227 mul, 203 add, 0 div, 14 fn.
  */
 void stanford_h(const double q[6], const double qd[6], const double base[49], const double grav[1], double H[6]);
 
@@ -303,7 +303,7 @@ void stanford_h(const double q[6], const double qd[6], const double base[49], co
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 457 mul, 370 add, 6 div, 14 fn.
+ * Cost: 456 mul, 370 add, 6 div, 14 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * STANFORD_SINGULAR_EPS); the outputs are then all zero.
  */

@@ -1628,7 +1628,7 @@ def h(q, qd, base, grav):
     Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
     Returns H (6 values): H(q, qd) [N m or N]
 
-    Cost: 228 mul, 203 add, 0 div, 14 fn.
+    Cost: 227 mul, 203 add, 0 div, 14 fn.
     """
     S2 = sin(q[1])
     C2 = cos(q[1])
@@ -1685,7 +1685,7 @@ def h(q, qd, base, grav):
     DU21 = DV222 - DV233
     DU22 = -DV211 + DV233
     DU23 = DV211 - DV222
-    No21 = DU21*base[6] + DV212*base[5] + base[9]*VP23 - U231*base[4] + WP21*base[3] + WP21*base[7]
+    No21 = DU21*base[6] + DV212*base[5] + base[9]*VP23 - U231*base[4] + WP21*(base[3] + base[7])
     No22 = DU22*base[5] - DV212*base[6] - base[8]*VP23 + U232*base[4] - WP22*(base[3] - base[7])
     No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
     F31 = -DV212*base[14] + base[15]*VP31 + base[12]*U211
@@ -1814,7 +1814,7 @@ def ddm(q, qd, tau, base, grav):
     Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
     Returns qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
 
-    Cost: 457 mul, 370 add, 6 div, 14 fn.
+    Cost: 456 mul, 370 add, 6 div, 14 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
     """
@@ -1875,7 +1875,7 @@ def ddm(q, qd, tau, base, grav):
     DU21 = DV222 - DV233
     DU22 = -DV211 + DV233
     DU23 = DV211 - DV222
-    No21 = DU21*base[6] + DV212*base[5] + base[9]*VP23 - U231*base[4] + WP21*base[3] + WP21*base[7]
+    No21 = DU21*base[6] + DV212*base[5] + base[9]*VP23 - U231*base[4] + WP21*(base[3] + base[7])
     No22 = DU22*base[5] - DV212*base[6] - base[8]*VP23 + U232*base[4] - WP22*(base[3] - base[7])
     No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
     F31 = -DV212*base[14] + base[15]*VP31 + base[12]*U211

@@ -716,6 +716,7 @@ void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double 
     const double DV222 = WI22*WI22;
     const double U211 = -DV222 - DV233;
     const double U221 = DV212 + qdd[1];
+    const double U223 = -WP21 + t2;
     const double U231 = -WP22 + t3;
     const double t4 = 0.425*U211 + VP21;
     const double t5 = 0.425*U221 + VP22;
@@ -763,17 +764,16 @@ void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double 
     const double W63 = -WI52 + qd[5];
     const double WP61 = C6*WP51 + S6*WP53 + WI62*qd[5];
     const double WP63 = -WP52 + qdd[5];
+    const double DU22 = -DV211 + DV233;
     const double No21 = -0.408499208875*U221 - 1.75501953841*WP21 + 1.7701269384099998*t2;
-    const double t8 = DV211 - DV233;
-    const double No22 = -3.52514647682*t3 + 0.408499208875*t8;
-    const double t9 = -WP21 + t2;
-    const double No23 = 1.75501953841*DV212 + 4.4329225*VP22 + 1.7701269384099998*qdd[1] + 0.408499208875*t9;
+    const double No22 = -0.408499208875*DU22 - 3.52514647682*t3;
+    const double No23 = 1.75501953841*DV212 + 0.408499208875*U223 + 4.4329225*VP22 + 1.7701269384099998*qdd[1];
     const double F31 = 1.598759275*U311;
     const double F32 = 1.598759275*U321;
     const double F33 = 1.598759275*U331;
+    const double DU32 = -DV311 + DV333;
     const double No31 = 0.59565195167475*DV323 - 0.07714261911624999*U321 - 0.5915569516747501*WP31;
-    const double t11 = DV311 - DV333;
-    const double No32 = -1.1872089033495001*DV313 - 1.598759275*VP33 + 0.07714261911624999*t11;
+    const double No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33;
     const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32 + 0.59565195167475*WP33;
     const double F41 = -0.01778473500000001*U412;
     const double F42 = -0.01778473500000001*U422;
@@ -854,6 +854,7 @@ void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6]
     const double DV222 = WI22*WI22;
     const double U211 = -DV222 - DV233;
     const double U221 = DV212 + qdd[1];
+    const double U223 = -WP21 + t2;
     const double U231 = -WP22 + t3;
     const double t4 = 0.425*U211 + VP21;
     const double t5 = 0.425*U221 + VP22;
@@ -916,17 +917,16 @@ void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6]
     const double WP63 = -WP52 + qdd[5];
     const double VP61 = C6*VP51 + S6*VP53;
     const double VP62 = C6*VP53 - S6*VP51;
+    const double DU22 = -DV211 + DV233;
     const double No21 = -0.31925293400000004*U221 - 1.14018905*VP22 + 0.17000208244249995*WP21 - 0.15489468244250015*t2;
-    const double t12 = DV211 - DV233;
-    const double No22 = 1.14018905*VP21 + 1.0397965583525002*WP22 + 0.31925293400000004*t12 - 0.7148997934675001*t3;
-    const double t13 = -WP21 + t2;
-    const double No23 = 0.8697944759100003*DV212 + 2.3500400000000004*VP22 + 0.88490187591*qdd[1] + 0.31925293400000004*t13;
+    const double No22 = -0.31925293400000004*DU22 + 1.14018905*VP21 + 1.0397965583525002*WP22 - 0.7148997934675001*t3;
+    const double No23 = 0.8697944759100003*DV212 + 0.31925293400000004*U223 + 2.3500400000000004*VP22 + 0.88490187591*qdd[1];
     const double F31 = 0.56875*U311 + 0.036741249999999996*U313 + 2.275*VP31;
     const double F32 = 0.56875*U321 + 0.036741249999999996*U323 + 2.275*VP32;
     const double F33 = 0.56875*U331 + 0.036741249999999996*U333 + 2.275*VP33;
+    const double DU32 = -DV311 + DV333;
     const double No31 = -0.0005933711875000247*DV323 - 0.009185312499999999*U321 - 0.036741249999999996*VP32 + 0.004688371187499985*WP31;
-    const double t15 = DV311 - DV333;
-    const double No32 = -0.1869424423685*DV313 + 0.036741249999999996*VP31 - 0.56875*VP33 + 0.1922241847435*WP32 + 0.009185312499999999*t15;
+    const double No32 = -0.009185312499999999*DU32 - 0.1869424423685*DV313 + 0.036741249999999996*VP31 - 0.56875*VP33 + 0.1922241847435*WP32;
     const double No33 = 0.18753581355600002*DV312 + 0.009185312499999999*U323 + 0.56875*VP32 + 0.19163081355599998*WP33;
     const double F41 = -0.11336700000000001*U413 + 1.219*VP41;
     const double F42 = -0.11336700000000001*U423 + 1.219*VP42;
@@ -1026,6 +1026,7 @@ void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], 
     const double DV222 = WI22*WI22;
     const double U211 = -DV222 - DV233;
     const double U221 = DV212 + qdd[1];
+    const double U223 = -WP21 + t2;
     const double U231 = -WP22 + t3;
     const double t4 = 0.425*U211 + VP21;
     const double t5 = 0.425*U221 + VP22;
@@ -1073,17 +1074,16 @@ void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], 
     const double W63 = -WI52 + qd[5];
     const double WP61 = C6*WP51 + S6*WP53 + WI62*qd[5];
     const double WP63 = -WP52 + qdd[5];
+    const double DU22 = -DV211 + DV233;
     const double No21 = -0.408499208875*U221 - 1.75501953841*WP21 + 1.7701269384099998*t2;
-    const double t8 = DV211 - DV233;
-    const double No22 = -3.52514647682*t3 + 0.408499208875*t8;
-    const double t9 = -WP21 + t2;
-    const double No23 = 1.75501953841*DV212 + 4.4329225*VP22 + 1.7701269384099998*qdd[1] + 0.408499208875*t9;
+    const double No22 = -0.408499208875*DU22 - 3.52514647682*t3;
+    const double No23 = 1.75501953841*DV212 + 0.408499208875*U223 + 4.4329225*VP22 + 1.7701269384099998*qdd[1];
     const double F31 = 1.598759275*U311;
     const double F32 = 1.598759275*U321;
     const double F33 = 1.598759275*U331;
+    const double DU32 = -DV311 + DV333;
     const double No31 = 0.59565195167475*DV323 - 0.07714261911624999*U321 - 0.5915569516747501*WP31;
-    const double t11 = DV311 - DV333;
-    const double No32 = -1.1872089033495001*DV313 - 1.598759275*VP33 + 0.07714261911624999*t11;
+    const double No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33;
     const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32 + 0.59565195167475*WP33;
     const double F41 = -0.01778473500000001*U412;
     const double F42 = -0.01778473500000001*U422;
@@ -1140,7 +1140,7 @@ void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], 
     tau[5] = N63;
 }
 
-/* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 95 mul, 64 add, 0 div, 10 fn. */
+/* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 94 mul, 64 add, 0 div, 10 fn. */
 void ur5_inertia(const double q[6], double A[36])
 {
     const double S6 = sin(q[5]);
@@ -1159,7 +1159,7 @@ void ur5_inertia(const double q[6], double A[36])
     const double JC4XX = JC5XX*t2 + 0.0171364731454*t1 + 0.004608836229749974;
     const double JC4XY = C5*JC5XZ;
     const double t3 = 0.0171364731454*S5;
-    const double JC4XZ = C5*JC5XX*S5 - C5*t3;
+    const double JC4XZ = C5*(JC5XX*S5 - t3);
     const double JC4YZ = JC5XZ*S5;
     const double JC4ZZ = JC5XX*t1 + 0.0171364731454*t2 + 0.22402883622975;
     const double S4 = sin(t4);
@@ -1286,7 +1286,7 @@ void ur5_gravity(const double q[6], double Q[6])
     Q[5] = 0;
 }
 
-/* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 340 mul, 231 add, 0 div, 10 fn. */
+/* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 322 mul, 221 add, 0 div, 10 fn. */
 void ur5_coriolis(const double q[6], const double qd[6], double C[36])
 {
     const double S6 = sin(q[5]);
@@ -1300,6 +1300,7 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36])
     const double t74 = (0.5)*qd[4];
     const double t75 = (0.5)*qd[5];
     const double t83 = (0.5)*qd[0];
+    const double t120 = qd[1] + qd[2] + qd[3];
     const double t95 = (0.5)*qd[3];
     const double t100 = (0.5)*qd[1];
     const double t102 = (0.5)*qd[2];
@@ -1430,8 +1431,8 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36])
     const double dJC2XY_3 = -0.425*AS3X + C3*(C3*JC3XX - t34 - t54) - S3*(t27 + t35 + t53);
     const double t62 = t55 - t56;
     const double dJC2XY_4 = -0.425*AF42Y + C3*S3*dJC3XX_4 + dJC3XY_4*t62 - dJC3YY_4*t57;
-    const double dJC2XY_5 = dJC3XX_5*t57 + dJC3XY_5*t62 - dJC3YY_5*t57;
-    const double dJC2XY_6 = dJC3XX_6*t57 + dJC3XY_6*t62 - dJC3YY_6*t57;
+    const double dJC2XY_5 = dJC3XY_5*t62 + t57*(dJC3XX_5 - dJC3YY_5);
+    const double dJC2XY_6 = dJC3XY_6*t62 + t57*(dJC3XX_6 - dJC3YY_6);
     const double dJC2XZ_5 = C3*dJC3XZ_5 - S3*dJC3YZ_5;
     const double dJC2XZ_6 = C3*dJC3XZ_6 - S3*dJC3YZ_6;
     const double t63 = 0.85*AS3Y;
@@ -1483,14 +1484,13 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36])
     const double t81 = qd[0]*t72;
     const double CC13 = AN31X*qd[1] + t80 + t81;
     const double t82 = qd[0]*t73;
-    const double CC14 = AN41X*qd[1] + AN41X*qd[2] + t79 + t82;
+    const double CC14 = AN41X*(qd[1] + qd[2]) + t79 + t82;
     const double t84 = dJC1ZZ_5*t83;
     const double t85 = dAN51Z_6 + dAN61Z_5;
-    const double t115 = qd[1]*t77 + qd[2]*t77 + qd[3]*t77;
-    const double CC15 = dAN51Z_5*qd[4] + (0.5)*t115 + t75*t85 + t84;
+    const double t118 = (0.5)*t120;
+    const double CC15 = dAN51Z_5*qd[4] + t118*t77 + t75*t85 + t84;
     const double t87 = dJC1ZZ_6*t83;
-    const double t116 = qd[1]*t78 + qd[2]*t78 + qd[3]*t78;
-    const double CC16 = (0.5)*t116 + t74*t85 + t87;
+    const double CC16 = t118*t78 + t74*t85 + t87;
     const double t89 = AN51X + dJC1YZ_5;
     const double t91 = AN61X + dJC1YZ_6;
     const double t93 = -t74*t89 - t75*t91;
@@ -1505,10 +1505,11 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36])
     const double t101 = dJC2ZZ_4*t100;
     const double CC24 = dAN42Z_4*qd[3] + t101 + t102*t99 + t97;
     const double t103 = -dJC4YZ_6 - t6;
-    const double t104 = dJC4XX_5*t100 + dJC4XX_5*t102 + dJC4XX_5*t95;
-    const double t117 = -qd[0]*t89 + qd[5]*t103;
-    const double CC25 = -JC4XY*qd[4] - t104 + (0.5)*t117;
-    const double t105 = dJC4ZZ_6*t100 + dJC4ZZ_6*t102 + dJC4ZZ_6*t95;
+    const double t119 = t100 + t102 + t95;
+    const double t104 = dJC4XX_5*t119;
+    const double t121 = -qd[0]*t89 + qd[5]*t103;
+    const double CC25 = -JC4XY*qd[4] - t104 + (0.5)*t121;
+    const double t105 = dJC4ZZ_6*t119;
     const double CC26 = t103*t74 + t105 - t83*t91;
     const double CC31 = -t81 + t93;
     const double t106 = dAN32Z_4 - t70;
@@ -1521,15 +1522,15 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36])
     const double CC42 = -0.5*qd[2]*t106 - t101 - t107;
     const double CC43 = -0.5*qd[1]*t106 - t107 - t108;
     const double t110 = dAN51Z_6 - dAN61Z_5;
-    const double CC51 = t100*t89 + t102*t89 + t110*t75 - t84 + t89*t95;
+    const double CC51 = t110*t75 + t119*t89 - t84;
     const double t111 = dJC4YZ_6 - t6;
     const double CC52 = t104 - t111*t75 + t83*t89;
     const double CC55 = -dJC5XX_6*t75;
     const double t113 = dJC5XX_6*t74;
-    const double CC56 = -t100*t111 - t102*t111 + t110*t83 - t111*t95 - t113;
-    const double CC61 = t100*t91 + t102*t91 - t110*t74 - t87 + t91*t95;
-    const double t118 = qd[0]*t91 + qd[4]*t111;
-    const double CC62 = -t105 + (0.5)*t118;
+    const double CC56 = t110*t83 - t111*t119 - t113;
+    const double CC61 = -t110*t74 + t119*t91 - t87;
+    const double t122 = qd[0]*t91 + qd[4]*t111;
+    const double CC62 = -t105 + (0.5)*t122;
     C[0] = CC11;
     C[1] = CC12;
     C[2] = CC13;
@@ -1639,16 +1640,16 @@ void ur5_h(const double q[6], const double qd[6], double H[6])
     const double WI62 = C6*W53 - S6*WI51;
     const double W63 = -WI52 + qd[5];
     const double WP61 = C6*WP51 - S6*WP42 + WI62*qd[5];
+    const double DU22 = -DV211 + DV233;
     const double No21 = -0.408499208875*DV212 + 0.015107399999999771*WP21;
-    const double t5 = DV211 - DV233;
-    const double No22 = 3.52514647682*WP22 + 0.408499208875*t5;
+    const double No22 = -0.408499208875*DU22 + 3.52514647682*WP22;
     const double No23 = 1.75501953841*DV212 + 4.4329225*VP22;
     const double F31 = 1.598759275*U311;
     const double F32 = 1.598759275*DV312;
     const double F33 = 1.598759275*U331;
+    const double DU32 = -DV311 + DV333;
     const double No31 = -0.07714261911624999*DV312 + 0.59565195167475*DV323 - 0.5915569516747501*WP31;
-    const double t6 = DV311 - DV333;
-    const double No32 = -1.1872089033495001*DV313 - 1.598759275*VP33 + 0.07714261911624999*t6;
+    const double No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33;
     const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32;
     const double F41 = -0.01778473500000001*DV412;
     const double F42 = -0.01778473500000001*U422;
@@ -1695,7 +1696,7 @@ void ur5_h(const double q[6], const double qd[6], double H[6])
     H[5] = No63;
 }
 
-/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 351 mul, 228 add, 6 div, 10 fn. */
+/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 350 mul, 228 add, 6 div, 10 fn. */
 int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double qdd[6])
 {
     const double t1 = q[1] + 3.1415926535848966;
@@ -1766,16 +1767,16 @@ int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double q
     const double WI62 = C6*W53 - S6*WI51;
     const double W63 = -WI52 + qd[5];
     const double WP61 = C6*WP51 - S6*WP42 + WI62*qd[5];
+    const double DU22 = -DV211 + DV233;
     const double No21 = -0.408499208875*DV212 + 0.015107399999999771*WP21;
-    const double t33 = DV211 - DV233;
-    const double No22 = 3.52514647682*WP22 + 0.408499208875*t33;
+    const double No22 = -0.408499208875*DU22 + 3.52514647682*WP22;
     const double No23 = 1.75501953841*DV212 + 4.4329225*VP22;
     const double F31 = 1.598759275*U311;
     const double F32 = 1.598759275*DV312;
     const double F33 = 1.598759275*U331;
+    const double DU32 = -DV311 + DV333;
     const double No31 = -0.07714261911624999*DV312 + 0.59565195167475*DV323 - 0.5915569516747501*WP31;
-    const double t34 = DV311 - DV333;
-    const double No32 = -1.1872089033495001*DV313 - 1.598759275*VP33 + 0.07714261911624999*t34;
+    const double No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33;
     const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32;
     const double F41 = -0.01778473500000001*DV412;
     const double F42 = -0.01778473500000001*U422;
@@ -1822,7 +1823,7 @@ int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double q
     const double JC4XX = JC5XX*t7 + 0.0171364731454*t6 + 0.004608836229749974;
     const double JC4XY = C5*JC5XZ;
     const double t8 = 0.0171364731454*S5;
-    const double JC4XZ = C5*JC5XX*S5 - C5*t8;
+    const double JC4XZ = C5*(JC5XX*S5 - t8);
     const double JC4YZ = JC5XZ*S5;
     const double JC4ZZ = JC5XX*t6 + 0.0171364731454*t7 + 0.22402883622975;
     const double AS4X = 0.01778473500000001*S4;

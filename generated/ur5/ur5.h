@@ -189,7 +189,7 @@ void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], 
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out A[36]: A(q), 6 x 6 row-major
  *
- * Cost: 95 mul, 64 add, 0 div, 10 fn.
+ * Cost: 94 mul, 64 add, 0 div, 10 fn.
  */
 void ur5_inertia(const double q[6], double A[36]);
 
@@ -210,7 +210,7 @@ void ur5_gravity(const double q[6], double Q[6]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out C[36]: C(q, qd), 6 x 6 row-major
  *
- * Cost: 340 mul, 231 add, 0 div, 10 fn.
+ * Cost: 322 mul, 221 add, 0 div, 10 fn.
  */
 void ur5_coriolis(const double q[6], const double qd[6], double C[36]);
 
@@ -233,7 +233,7 @@ void ur5_h(const double q[6], const double qd[6], double H[6]);
  * in  tau[6]: joint torques/forces [N m or N]
  * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 351 mul, 228 add, 6 div, 10 fn.
+ * Cost: 350 mul, 228 add, 6 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * UR5_SINGULAR_EPS); the outputs are then all zero.
  */

@@ -98,7 +98,7 @@ def idm(robot: Robot, standard: bool = False, gyro: str = "jw",
     return prog
 
 
-GYRO = ("jw", "dv", "grouped")
+GYRO = ("jw", "grouped", "dv")
 _gyro_cache: dict[int, tuple[Robot, str]] = {}
 
 
