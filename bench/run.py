@@ -8,10 +8,10 @@ Prints, for every robot and generated function: the operation count, the generat
 and the C time per call (gcc -O2 and -O3 in double, -O2 in float; median over repetitions
 of a loop over 4096 distinct random inputs). The closed-form IGM is timed on 4096
 reachable poses, one call returning every solution. For the RX-90 DGM it also times a
-hand-written closed-form DGM (course example 2) compiled the same way, and prints the ratio
-measured in the same run. Then, when Pinocchio's headers are installed, the same robots
-against Pinocchio (bench/pinocchio_bench.py: C++ in one harness) and from Python
-(bench/python_bench.py).
+hand-written closed-form DGM (course example 2) in the same executable, the two loops
+alternated, and prints the ratio of the medians. Then, when Pinocchio's headers are
+installed, the same robots against Pinocchio (bench/pinocchio_bench.py: C++ in one
+harness) and from Python (bench/python_bench.py).
 """
 
 from __future__ import annotations
@@ -123,6 +123,41 @@ def time_igm(folder: Path, robot, built, reps: int, opt: str = "-O2") -> tuple[f
     return float(out[0]), float(out[1])
 
 
+HAND_HARNESS = PRELUDE + r"""
+void hand_rx90_dgm(const double q[6], double T[16]);
+static double in[NIN][6], out[16];
+int main(void) {
+    double sink = 0, tg[%(reps)d], th[%(reps)d];
+    srand(1);
+    for (int i = 0; i < NIN; ++i) for (int k = 0; k < 6; ++k)
+        in[i][k] = 6.0 * rand() / RAND_MAX - 3.0;
+    for (int r = 0; r < %(reps)d; ++r) {  /* alternated: both see the same machine */
+        double t0 = now();
+        for (int i = 0; i < NIN; ++i) { rx90_dgm(in[i], out); sink += out[3]; }
+        double t1 = now();
+        for (int i = 0; i < NIN; ++i) { hand_rx90_dgm(in[i], out); sink += out[3]; }
+        tg[r] = (t1 - t0) / NIN;
+        th[r] = (now() - t1) / NIN;
+    }
+    qsort(tg, %(reps)d, sizeof tg[0], cmp);
+    qsort(th, %(reps)d, sizeof th[0], cmp);
+    printf("%%.1f %%.1f %%g\n", th[%(reps)d / 2], tg[%(reps)d / 2], sink);
+    return 0;
+}
+"""
+
+
+def time_hand_dgm(folder: Path, reps: int) -> tuple[float, float]:
+    """(hand-written, generated) RX-90 DGM ns per call, timed in one executable."""
+    (folder / "hand_harness.c").write_text(HAND_HARNESS % dict(name="rx90", reps=reps))
+    exe = folder / "hand_harness"
+    subprocess.run(["gcc", "-std=c99", "-O2", "-o", str(exe), str(folder / "hand_harness.c"),
+                    str(folder / "rx90.c"), str(ROOT / "bench" / "handwritten_rx90_dgm.c"),
+                    "-lm"], check=True)
+    out = subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split()
+    return float(out[0]), float(out[1])
+
+
 def cpu_name() -> str:
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
@@ -190,21 +225,12 @@ def main() -> None:
                 print(f"  rx90_idm without friction (base parameters, symbolic): {nf.mul} mul, "
                       f"{nf.add} add (issue 4 target: <= 200 mul, <= 170 add; OpenSYMORO "
                       f"287/226; breakdown: bench/idm_opcount.py)")
-                fn = next(print_function(b.program, "rx90") for b in built
-                          if b.program.name == "dgm")
-                # alternate the two programs to cancel drifts of the machine's speed
-                hands, gens = [], []
-                for _ in range(5):
-                    hands.append(time_c(
-                        folder, "rx90", fn, extra_src=[ROOT / "bench" / "handwritten_rx90_dgm.c"],
-                        extern="void hand_rx90_dgm(const double q[6], double T[16]);",
-                        call="hand_rx90_dgm(in[i], out)", reps=reps))
-                    gens.append(time_c(folder, "rx90", fn, reps=reps))
-                hand, gen_ns = sorted(hands)[2], sorted(gens)[2]
+                hand, gen_ns = time_hand_dgm(folder, reps)
                 print(f"{'hand_rx90_dgm':<24} {'':>5} {'':>5} {'':>4} {'':>4} {'':>7} "
                       f"{hand:>10.1f}")
                 print(f"  rx90_dgm {gen_ns:.1f} ns / hand-written {hand:.1f} ns = "
-                      f"{gen_ns / hand:.2f} (same run, medians of 5 alternated runs)")
+                      f"{gen_ns / hand:.2f} (one executable, the two loops alternated, "
+                      f"medians)")
     if not args.no_pinocchio:
         pinocchio(paths, reps=21 if args.quick else 51)
 
