@@ -135,6 +135,23 @@ def _numbered(prog: Program, prefix: str):
         yield sp.Symbol(name, real=True)
 
 
+def _rewrite(prog: Program, walk, emitted: list) -> None:
+    """Apply ``walk`` to every assignment and output of ``prog`` in place; the temporaries
+    that ``walk`` appends to ``emitted`` are placed just before the assignment that uses
+    them (those of the outputs after every assignment)."""
+    assignments = []
+    for sym, expr in prog.assignments:
+        e = walk(expr)
+        assignments.extend(emitted)
+        emitted.clear()
+        assignments.append((sym, e))
+    for o in prog.outputs:
+        o.exprs = [walk(e) for e in o.exprs]
+    assignments.extend(emitted)
+    emitted.clear()
+    prog.assignments = assignments
+
+
 def factor_numbers(prog: Program, prefix: str = "t") -> Program:
     """Undo sympy's distribution of a number over a sum: in every sum, the terms that share
     a numeric factor c (|c| != 1), such as ``0.4331*t10 - 0.4331*t11``, become ``c*tk`` with
@@ -172,19 +189,7 @@ def factor_numbers(prog: Program, prefix: str = "t") -> Program:
             rest.append(sign * c * sym)
         return sp.Add(*rest)
 
-    assignments = []
-    for sym, expr in prog.assignments:
-        e = walk(expr)
-        assignments.extend(emitted)
-        emitted.clear()
-        assignments.append((sym, e))
-    for o in out.outputs:
-        exprs = []
-        for expr in o.exprs:
-            exprs.append(walk(expr))
-        o.exprs = exprs
-    assignments.extend(emitted)  # from the outputs: every output follows all assignments
-    out.assignments = assignments
+    _rewrite(out, walk, emitted)
     return out
 
 
@@ -251,16 +256,7 @@ def factor_common(prog: Program, prefix: str = "t") -> Program:
         e2 = e.func(*[walk(a) for a in e.args])
         return _factor_sum(e2, name) if e2.is_Add else e2
 
-    assignments = []
-    for s, e in prog.assignments:
-        e = walk(e)
-        assignments.extend(emitted)
-        emitted.clear()
-        assignments.append((s, e))
-    for o in out.outputs:
-        o.exprs = [walk(e) for e in o.exprs]
-    assignments.extend(emitted)  # from the outputs: every output follows all assignments
-    out.assignments = assignments
+    _rewrite(out, walk, emitted)
     return inline_single_use(out, set(known.values()))
 
 
