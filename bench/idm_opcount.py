@@ -44,13 +44,20 @@ def breakdown(prog) -> dict[str, OpCount]:
     return out
 
 
+def frictionless_idm(robot, gyro: str | None = None):
+    """The optimized IDM with the base parameters and no friction (IA kept), in the moment
+    form ``gyro`` (default: the one symgen generates)."""
+    gyro = gyro or dynamics.best_gyro(robot)
+    return passes.optimize(dynamics.idm(robot, gyro=gyro, friction=False))
+
+
 def report(robot, label: str) -> OpCount:
     print(f"{label}")
     for g in dynamics.GYRO:
-        ops = count_program(passes.optimize(dynamics.idm(robot, gyro=g, friction=False)))
+        ops = count_program(frictionless_idm(robot, g))
         print(f"  form {g:<8} {ops.mul:>4} mul {ops.add:>4} add")
     g = dynamics.best_gyro(robot)
-    prog = passes.optimize(dynamics.idm(robot, gyro=g, friction=False))
+    prog = frictionless_idm(robot, g)
     parts = breakdown(prog)
     for k in sorted(parts, key=lambda k: -(parts[k].mul + parts[k].add)):
         o = parts[k]

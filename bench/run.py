@@ -216,12 +216,11 @@ def main() -> None:
             elif igm is not None and igm.program is None:
                 print(f"{robot.name + '_igm':<24} iterative: {igm.stalled}")
             if robot.name == "rx90":
-                from symgen import passes
-                from symgen.models import dynamics
+                from idm_opcount import frictionless_idm
+
                 from symgen.opcount import count_program
 
-                nf = count_program(passes.optimize(dynamics.idm(
-                    robot, gyro=dynamics.best_gyro(robot), friction=False)))
+                nf = count_program(frictionless_idm(robot))
                 print(f"  rx90_idm without friction (base parameters, symbolic): {nf.mul} mul, "
                       f"{nf.add} add (issue 4 target: <= 200 mul, <= 170 add; OpenSYMORO "
                       f"287/226; breakdown: bench/idm_opcount.py)")

@@ -86,19 +86,14 @@ def count_expr(e: sp.Expr) -> OpCount:
     return total
 
 
-def count_program(prog: Program) -> OpCount:
-    total = ZERO
-    for _, e in prog.assignments:
-        total = total + count_expr(e)
-    for o in prog.outputs:
-        for e in o.exprs:
-            total = total + count_expr(e)
-    return total
-
-
 def count_assignments(items) -> OpCount:
     """Cost of a list of (symbol, expression) assignments, each evaluated once."""
     total = ZERO
     for _, e in items:
         total = total + count_expr(e)
     return total
+
+
+def count_program(prog: Program) -> OpCount:
+    return count_assignments(prog.assignments) + count_assignments(
+        (o.name, e) for o in prog.outputs for e in o.exprs)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import sympy as sp
 
+from .opcount import count_expr
 from .program import Program, is_trivial
 
 
@@ -194,20 +195,17 @@ def factor_numbers(prog: Program, prefix: str = "t") -> Program:
 
 
 def _cost(e: sp.Expr) -> int:
-    from .opcount import count_expr
-
-    c = count_expr(e)
-    return c.mul + c.add + c.div + c.fn
+    return count_expr(e).total
 
 
 def _factors(term: sp.Expr) -> list[sp.Expr]:
     return [f for f in sp.Mul.make_args(term) if not f.is_Number]
 
 
-def _factor_sum(e: sp.Expr, name) -> sp.Expr:
+def _factor_sum(e: sp.Expr, made: list[sp.Expr]) -> sp.Expr:
     """Greedy multivariate Horner on one sum: take out the factor shared by the most terms
     (ties: by name), keep it only if the sum gets cheaper, and go on inside and outside.
-    ``name`` names the sums taken out, so that equal ones are computed once."""
+    The sums taken out of the result are appended to ``made``, innermost first."""
     terms = list(sp.Add.make_args(e))
     counts: dict[sp.Expr, int] = {}
     for t in terms:
@@ -216,17 +214,19 @@ def _factor_sum(e: sp.Expr, name) -> sp.Expr:
     shared = sorted((f for f, n in counts.items() if n >= 2),
                     key=lambda f: (-counts[f], sp.default_sort_key(f)))
     for f in shared:
-        with_f = [t for t in terms if f in _factors(t)]
-        rest = [t for t in terms if f not in _factors(t)]
-        inner = sp.Add(*[t / f for t in with_f])
+        sub: list[sp.Expr] = []  # kept only if this factoring is
+        inner = sp.Add(*[t / f for t in terms if f in _factors(t)])
         if inner.is_Add:
-            inner = _factor_sum(inner, name)
-        outer = sp.Add(*rest)
+            inner = _factor_sum(inner, sub)
+        outer = sp.Add(*[t for t in terms if f not in _factors(t)])
         if outer.is_Add:
-            outer = _factor_sum(outer, name)
+            outer = _factor_sum(outer, sub)
         candidate = outer + f * inner
         if _cost(candidate) < _cost(e):
-            return outer + f * name(inner) if inner.is_Add else candidate
+            made.extend(sub)
+            if inner.is_Add:
+                made.append(inner)
+            return candidate
     return e
 
 
@@ -254,7 +254,14 @@ def factor_common(prog: Program, prefix: str = "t") -> Program:
         if not (e.is_Add or e.is_Mul or e.is_Pow):
             return e
         e2 = e.func(*[walk(a) for a in e.args])
-        return _factor_sum(e2, name) if e2.is_Add else e2
+        if not e2.is_Add:
+            return e2
+        made: list[sp.Expr] = []
+        e2 = _factor_sum(e2, made)
+        named: dict[sp.Expr, sp.Expr] = {}
+        for s in made:  # innermost first: each is named with its inner sums named
+            named[s] = name(s.xreplace(named))
+        return e2.xreplace(named)
 
     _rewrite(out, walk, emitted)
     return inline_single_use(out, set(known.values()))

@@ -426,6 +426,26 @@ def _check_joint_variable(ck, fmap, fld, sigma, geo, qj):
                      f"must be {qj} plus a constant offset (q = qc + q0), got {e}")
 
 
+def _unique_list(ck: _Checker, lnode: Located, fld: str, expected: str, check,
+                 twice) -> tuple | None:
+    """The items of a YAML list, each read by ``check(item, field)`` (None: already
+    reported), each at most once (``twice(value)`` says so otherwise)."""
+    if not lnode.is_list():
+        ck.error(lnode, fld, f"expected {expected}")
+        return None
+    vals = []
+    for k, item in enumerate(lnode.value):
+        ifld = f"{fld}[{k}]"
+        v = check(item, ifld)
+        if v is None:
+            continue
+        if v in vals:
+            ck.error(item, ifld, twice(v))
+        else:
+            vals.append(v)
+    return tuple(vals)
+
+
 def _kinematics(ck: _Checker, node: Located, nframes: int) -> dict:
     """``kinematics: {projections: [i, ...], frames: [k, ...]}``: extra Jacobians iJn and
     0Jk."""
@@ -434,23 +454,18 @@ def _kinematics(ck: _Checker, node: Located, nframes: int) -> dict:
     for key, lo in (("projections", 0), ("frames", 1)):
         if not kmap or key not in kmap:
             continue
-        lnode = kmap[key]
-        if not lnode.is_list():
-            ck.error(lnode, f"kinematics.{key}", "expected a list of frame numbers")
-            continue
-        vals = []
-        for k, item in enumerate(lnode.value):
-            v = ck.integer(item, f"kinematics.{key}[{k}]")
-            if v is None:
-                continue
-            if not lo <= v <= nframes:
-                ck.error(item, f"kinematics.{key}[{k}]",
-                         f"frame {v} does not exist (frames {lo}..{nframes})")
-            elif v in vals:
-                ck.error(item, f"kinematics.{key}[{k}]", f"frame {v} is listed twice")
-            else:
-                vals.append(v)
-        out[key] = tuple(vals)
+
+        def frame(item, fld, lo=lo):
+            v = ck.integer(item, fld)
+            if v is not None and not lo <= v <= nframes:
+                ck.error(item, fld, f"frame {v} does not exist (frames {lo}..{nframes})")
+                return None
+            return v
+
+        vals = _unique_list(ck, kmap[key], f"kinematics.{key}", "a list of frame numbers",
+                            frame, lambda v: f"frame {v} is listed twice")
+        if vals is not None:
+            out[key] = vals
     return out
 
 
@@ -462,34 +477,27 @@ def _igm(ck: _Checker, node: Located, frames) -> dict:
     if not imap:
         return out
     joints = {f.j for f in frames if f.is_joint}
-    for key in IGM_KEYS:
-        if key not in imap:
-            continue
-        lnode = imap[key]
-        if not lnode.is_list():
-            ck.error(lnode, f"igm.{key}", "expected a list")
-            continue
-        vals = []
-        for k, item in enumerate(lnode.value):
-            fld = f"igm.{key}[{k}]"
-            if key == "fixed":
-                v = ck.integer(item, fld)
-                if v is None:
-                    continue
-                if v not in joints:
-                    ck.error(item, fld, f"frame {v} is not a joint")
-                    continue
-            else:
-                v = item.value
-                if v not in TASK_ELEMENTS:
-                    ck.error(item, fld, f"unknown pose element {v!r} (expected one of "
-                             f"{', '.join(TASK_ELEMENTS)})")
-                    continue
-            if v in vals:
-                ck.error(item, fld, f"{v} is listed twice")
-            else:
-                vals.append(v)
-        out[key] = tuple(vals)
+
+    def joint(item, fld):
+        v = ck.integer(item, fld)
+        if v is not None and v not in joints:
+            ck.error(item, fld, f"frame {v} is not a joint")
+            return None
+        return v
+
+    def element(item, fld):
+        if item.value not in TASK_ELEMENTS:
+            ck.error(item, fld, f"unknown pose element {item.value!r} (expected one of "
+                     f"{', '.join(TASK_ELEMENTS)})")
+            return None
+        return item.value
+
+    for key, check in (("fixed", joint), ("task", element)):
+        if key in imap:
+            vals = _unique_list(ck, imap[key], f"igm.{key}", "a list", check,
+                                lambda v: f"{v} is listed twice")
+            if vals is not None:
+                out[key] = vals
     return out
 
 
