@@ -13,7 +13,13 @@ from . import __version__, codegen, table
 from .describe import summary
 from .errors import TableError
 from .models.registry import DEFAULT_MODELS, MODELS
-from .writer import diff_folder, write_folder
+from .writer import (
+    OutputError,
+    diff_folder,
+    os_error_message,
+    write_file,
+    write_folders,
+)
 
 EXIT_BAD_INPUT = 2
 
@@ -57,7 +63,21 @@ def _load_all(paths) -> list:
     return robots
 
 
-@click.group()
+class _Group(click.Group):
+    """Every command: an error from the file system or a refused output folder is one line
+    on stderr naming the path and the cause, exit code 2 (never a traceback)."""
+
+    def invoke(self, ctx):
+        try:
+            return super().invoke(ctx)
+        except OutputError as exc:
+            click.echo(f"symgen: {exc}", err=True)
+        except OSError as exc:
+            click.echo(f"symgen: {os_error_message(exc)}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+
+
+@click.group(cls=_Group)
 @click.version_option(__version__, prog_name="symgen")
 def main():
     """Symbolic models of serial robots (Khalil-Kleinfinger notation) as C and Python."""
@@ -75,7 +95,9 @@ def main():
 @click.option("--check", is_flag=True,
               help="write nothing; exit 1 with a diff when the files on disk differ")
 @click.option("-q", "--quiet", is_flag=True, help="print only errors and diffs")
-def build(tables, output, languages, models, use_float, check, quiet):
+@click.option("--force", is_flag=True,
+              help="replace OUTPUT/<name>/ even when it holds files symgen did not write")
+def build(tables, output, languages, models, use_float, check, quiet, force):
     """Generate the models of each robot TABLE into OUTPUT/<name>/."""
     robots = _load_all(tables)
     scalar = "float" if use_float else "double"
@@ -103,9 +125,10 @@ def build(tables, output, languages, models, use_float, check, quiet):
                 click.echo(f"{Path(output) / robot.name}: up to date")
         sys.exit(1 if stale else 0)
 
+    write_folders([(Path(output) / robot.name, files) for robot, _, files, _ in results],
+                  force=force)
     for robot, built, files, seconds in results:
         target = Path(output) / robot.name
-        write_folder(target, files)
         if quiet:
             continue
         click.echo(f"{robot.name}: wrote {', '.join(str(target / f) for f in sorted(files))} "
@@ -184,7 +207,7 @@ def import_urdf(urdf, base, tip, name, output):
         _fail(exc.problems)
     for w in warnings:
         click.echo(f"note: {w}", err=True)
-    Path(output).write_text(text)
+    write_file(Path(output), text)
     click.echo(f"wrote {output}: {len(data['frames'])} joints")
 
 
@@ -278,7 +301,9 @@ def igm(table_path, fixed, task):
               help="folder; the report goes to OUTPUT/<name>/")
 @click.option("--format", "formats", default="md,tex,html", show_default=True,
               callback=_csv(("md", "tex", "html")))
-def report(table_path, output, formats):
+@click.option("--force", is_flag=True,
+              help="replace OUTPUT/<name>/ even when it holds files symgen did not write")
+def report(table_path, output, formats, force):
     """Write TABLE's models as a person reads them: the parameter table, the DGM in the
     course's nested form, the simplest Jacobian and its determinant, the IGM equations, the
     base parameters with their relations, the IDM's intermediate equations, op counts."""
@@ -289,7 +314,7 @@ def report(table_path, output, formats):
     sections = report_mod.build_report(robot, built)
     files = {f"{robot.name}.{fmt}": report_mod.render(robot, sections, fmt) for fmt in formats}
     folder = Path(output) / robot.name
-    write_folder(folder, files)
+    write_folders([(folder, files)], force=force)
     for name in sorted(files):
         click.echo(f"wrote {folder / name}")
 

@@ -21,15 +21,16 @@ def run(*args):
 def test_build_writes_folder_and_reports_ops(tmp_path):
     res = run("build", RX90, "-o", str(tmp_path))
     assert res.exit_code == 0, res.output
-    assert sorted(p.name for p in (tmp_path / "rx90").iterdir()) == ["rx90.c", "rx90.h",
-                                                                      "rx90.py"]
+    assert sorted(p.name for p in (tmp_path / "rx90").iterdir()) == [
+        ".symgen-manifest", "rx90.c", "rx90.h", "rx90.py"]
     assert "rx90_dgm" in res.output and "mul" in res.output
 
 
 def test_lang_and_models_options(tmp_path):
     res = run("build", RX90, "-o", str(tmp_path), "--lang", "python", "--models", "dgm")
     assert res.exit_code == 0
-    assert [p.name for p in (tmp_path / "rx90").iterdir()] == ["rx90.py"]
+    assert sorted(p.name for p in (tmp_path / "rx90").iterdir()) == [".symgen-manifest",
+                                                                      "rx90.py"]
     text = (tmp_path / "rx90" / "rx90.py").read_text()
     assert "def dgm(" in text and "def transforms(" not in text
 
@@ -125,3 +126,104 @@ def test_igm_options_override_the_table():
     assert bad.exit_code == 2 and "--fixed: frame 9 is not a joint" in bad.output
     bad = run("igm", lwr, "--task", "Px,Qz")
     assert bad.exit_code == 2 and "unknown pose element 'Qz'" in bad.output
+
+
+# --- data safety: symgen replaces only what it wrote; file-system errors are one line ---
+
+FAST = ("--models", "dgm", "--lang", "c")
+
+
+def test_build_refuses_a_folder_with_user_files_and_touches_nothing(tmp_path):
+    user = tmp_path / "rx90"
+    (user / "src").mkdir(parents=True)
+    (user / "src" / "main.cpp").write_text("int main() { return 0; }\n")
+    (user / "CMakeLists.txt").write_text("project(controller)\n")
+    res = CliRunner().invoke(main, ["build", RX90, "-o", str(tmp_path), *FAST])
+    assert res.exit_code == 2
+    assert "holds files symgen did not write (CMakeLists.txt, src/)" in res.output
+    assert "--force" in res.output and "Traceback" not in res.output
+    assert (user / "src" / "main.cpp").read_text() == "int main() { return 0; }\n"
+    assert sorted(p.name for p in user.iterdir()) == ["CMakeLists.txt", "src"]
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+def test_build_force_replaces_the_whole_folder(tmp_path):
+    (tmp_path / "rx90").mkdir()
+    (tmp_path / "rx90" / "notes.txt").write_text("mine")
+    res = run("build", RX90, "-o", str(tmp_path), *FAST, "--force")
+    assert res.exit_code == 0, res.output
+    assert sorted(p.name for p in (tmp_path / "rx90").iterdir()) == [
+        ".symgen-manifest", "rx90.c", "rx90.h"]
+
+
+def test_build_refuses_a_generated_file_edited_by_hand(tmp_path):
+    run("build", RX90, "-o", str(tmp_path), *FAST)
+    src = tmp_path / "rx90" / "rx90.c"
+    src.write_text(src.read_text() + "/* my fix */\n")
+    res = CliRunner().invoke(main, ["build", RX90, "-o", str(tmp_path), *FAST])
+    assert res.exit_code == 2
+    assert "rx90.c (edited since symgen wrote it)" in res.output
+    assert src.read_text().endswith("/* my fix */\n")
+
+
+def test_rebuild_over_own_files_and_bytecode_cache(tmp_path):
+    run("build", RX90, "-o", str(tmp_path), "--models", "dgm")
+    cache = tmp_path / "rx90" / "__pycache__"
+    cache.mkdir()
+    (cache / "rx90.cpython-311.pyc").write_bytes(b"\0")
+    res = run("build", RX90, "-o", str(tmp_path), "--models", "dgm")
+    assert res.exit_code == 0, res.output
+    manifest = (tmp_path / "rx90" / ".symgen-manifest").read_text()
+    assert "  rx90.c\n" in manifest and "  rx90.py\n" in manifest
+
+
+def test_folder_written_before_manifests_is_recognized_by_its_banner(tmp_path):
+    run("build", RX90, "-o", str(tmp_path), *FAST)
+    (tmp_path / "rx90" / ".symgen-manifest").unlink()
+    assert run("build", RX90, "-o", str(tmp_path), *FAST).exit_code == 0
+    (tmp_path / "rx90" / ".symgen-manifest").unlink()
+    (tmp_path / "rx90" / "plain.c").write_text("int x;\n")
+    res = CliRunner().invoke(main, ["build", RX90, "-o", str(tmp_path), *FAST])
+    assert res.exit_code == 2 and "(plain.c)" in res.output
+
+
+def test_several_tables_write_nothing_when_one_folder_is_refused(tmp_path):
+    scara = str(ROOT / "robots" / "scara.yaml")
+    (tmp_path / "scara").mkdir()
+    (tmp_path / "scara" / "keep.txt").write_text("mine")
+    res = CliRunner().invoke(main, ["build", RX90, scara, "-o", str(tmp_path), *FAST])
+    assert res.exit_code == 2
+    assert not (tmp_path / "rx90").exists()
+
+
+@pytest.mark.parametrize("where", ["proc", "under_a_file"])
+def test_unwritable_output_is_one_line_and_exit_2(tmp_path, where):
+    if where == "proc":
+        out = "/proc/symgen-test"
+    else:
+        (tmp_path / "plain").write_text("x")
+        out = str(tmp_path / "plain" / "sub")
+    res = CliRunner().invoke(main, ["build", RX90, "-o", out, *FAST, "-q"])
+    assert res.exit_code == 2, res.output
+    lines = res.output.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("symgen: ") and out in lines[0]
+    assert res.exception is None or isinstance(res.exception, SystemExit)
+
+
+def test_file_name_too_long_is_one_line_and_exit_2(tmp_path):
+    text = Path(RX90).read_text().replace("name: rx90", "name: r" + "x" * 299)
+    t = tmp_path / "long.yaml"
+    t.write_text(text)
+    res = CliRunner().invoke(main, ["build", str(t), "-o", str(tmp_path / "out"), *FAST, "-q"])
+    assert res.exit_code == 2, res.output
+    assert "File name too long" in res.output and "Traceback" not in res.output
+    out = tmp_path / "out"
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_import_urdf_to_unwritable_path_is_exit_2(tmp_path):
+    exported = tmp_path / "s.urdf"
+    assert run("export-urdf", str(ROOT / "robots" / "ur5.yaml"), "-o", str(exported)
+               ).exit_code == 0
+    res = CliRunner().invoke(main, ["import-urdf", str(exported), "-o", "/proc/x/s.yaml"])
+    assert res.exit_code == 2 and res.output.startswith("symgen: /proc/x")
