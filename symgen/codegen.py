@@ -242,6 +242,9 @@ def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
         source=source,
         table=parameter_table(robot),
         scalar=scalar,
+        # a denominator below this is zero: about 4500 ulps of 1 in double; in float the
+        # same 1e-12 would be meaningless (its ulp of 1 is 1.2e-7), so 1e-6f, 8 ulps
+        singular_eps="1e-6f" if scalar == "float" else "1e-12",
         guard=robot.name.upper(),
         constants=sorted(robot.constants.items()),
         p=robot.name,

@@ -1,5 +1,6 @@
-"""Shared fixtures: every robot in robots/, generated into a temporary folder once per
-session, its Python module imported and its C compiled into a shared library."""
+"""Shared fixtures: every robot in robots/ and tests/tables/, generated into a temporary
+folder once per session, its Python module imported and its C compiled into a shared library
+by gcc and by clang."""
 
 from __future__ import annotations
 
@@ -12,9 +13,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from helpers.generated import GeneratedRobot, generate  # noqa: E402
-
-ROBOT_FILES = sorted((ROOT / "robots").glob("*.yaml"))
-ROBOT_NAMES = [p.stem for p in ROBOT_FILES]
+from helpers.tables import ROBOT_NAMES, TABLE_PATHS  # noqa: E402
 
 
 @pytest.fixture(scope="session")
@@ -33,5 +32,5 @@ def robot_name(request) -> str:
 @pytest.fixture(scope="session")
 def generated(robot_name, generated_root) -> GeneratedRobot:
     if robot_name not in _CACHE:
-        _CACHE[robot_name] = generate(ROOT / "robots" / f"{robot_name}.yaml", generated_root)
+        _CACHE[robot_name] = generate(TABLE_PATHS[robot_name], generated_root)
     return _CACHE[robot_name]

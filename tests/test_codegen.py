@@ -10,17 +10,19 @@ import sys
 from pathlib import Path
 
 import pytest
+from helpers.generated import compilers
+from helpers.tables import TABLE_PATHS
 
 from symgen import __version__, codegen, table
 
 ROOT = Path(__file__).resolve().parent.parent
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror"]
-COMPILERS = [cc for cc in ("gcc", "clang") if shutil.which(cc)]
+COMPILERS = compilers()
 
 
 @functools.cache
 def _render(name, scalar="double"):
-    robot = table.load(ROOT / "robots" / f"{name}.yaml")
+    robot = table.load(TABLE_PATHS[name])
     return codegen.render(robot, codegen.build_models(robot), scalar=scalar)
 
 
@@ -30,11 +32,66 @@ def test_c_compiles_strict(robot_name, cc, scalar, tmp_path):
     files = _render(robot_name, scalar)
     for name, text in files.items():
         (tmp_path / name).write_text(text)
-    # the header must also be usable from C++ and from a translation unit of its own
+    # the header must also be usable from a translation unit of its own
     (tmp_path / "use.c").write_text(f'#include "{robot_name}.h"\nint main(void) {{ return 0; }}\n')
+    flags = [*STRICT, "-O2"] + (["-Wdouble-promotion"] if scalar == "float" else [])
     for src in (f"{robot_name}.c", "use.c"):
-        subprocess.run([cc, *STRICT, "-O2", "-c", src, "-o", "/dev/null"], cwd=tmp_path,
-                       check=True)
+        proc = subprocess.run([cc, *flags, "-c", src, "-o", "/dev/null"], cwd=tmp_path,
+                              capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stderr[-3000:]
+
+
+@pytest.mark.parametrize("cc", COMPILERS)
+def test_header_is_usable_from_cpp(cc, tmp_path):
+    """A C++ translation unit includes the header, calls the DGM, and links with the C
+    object (the header's extern "C" guard)."""
+    cxx = {"gcc": "g++", "clang": "clang++"}[cc]
+    if not shutil.which(cxx):
+        pytest.fail(f"{cxx} is missing") if os.environ.get("CI") else pytest.skip(cxx)
+    files = _render("rx90")
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    (tmp_path / "use.cpp").write_text(
+        '#include "rx90.h"\n#include <cstdio>\nint main() {\n'
+        '  const double q[6] = {0, 0, 0, 0, 0, 0};\n  double T[16];\n'
+        '  rx90_dgm(q, T);\n  std::printf("%.6f %.6f\\n", T[3], T[11]);\n  return 0;\n}\n')
+    subprocess.run([cc, *STRICT, "-O2", "-c", "rx90.c", "-o", "rx90.o"], cwd=tmp_path,
+                   check=True)
+    subprocess.run([cxx, "-std=c++17", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "use.cpp",
+                    "rx90.o", "-o", "use", "-lm"], cwd=tmp_path, check=True)
+    out = subprocess.run(["./use"], cwd=tmp_path, capture_output=True, text=True, check=True)
+    # q = 0: the wrist centre at (D3, 0, RL4) = (0.45, 0, 0.45), course example 2
+    assert out.stdout.split() == ["0.450000", "0.450000"]
+
+
+def test_other_compilers_build_the_same_functions(generated):
+    """The clang build is loaded and called: every function gives what the gcc build gives
+    (which the Pinocchio tests check) on random inputs."""
+    import numpy as np
+
+    if not generated.c_other:
+        pytest.skip("only gcc here")
+    rng = np.random.default_rng(5)
+    for cc, lib in generated.c_other.items():
+        for name, fn in generated.c.functions.items():
+            for _ in range(3):
+                inputs = [rng.uniform(-1.5, 1.5, a.size) for a in fn.args if not a.is_output]
+                st_g, out_g = generated.c.call_status(name, *inputs)
+                st_o, out_o = lib.call_status(name, *inputs)
+                assert st_g == st_o, (cc, name)
+                pairs = zip(out_g, out_o) if isinstance(out_g, list) else [(out_g, out_o)]
+                for a, b in pairs:
+                    np.testing.assert_allclose(a, b, rtol=1e-11, atol=1e-11,
+                                               err_msg=f"{cc} {name}")
+        if generated.igm is not None:
+            qc = rng.uniform(-1, 1, generated.robot.dof)
+            geom = np.full(len(generated.robot.parameters), 0.4) \
+                if generated.robot.parameters else None
+            T = np.asarray(generated.py.dgm(qc, *([] if geom is None else [geom])))
+            g = generated.c_igm(T, qc, geom)
+            o = generated.c_igm(T, qc, geom, lib=lib)
+            assert g[0] == o[0]
+            np.testing.assert_allclose(g[1], o[1], atol=1e-9)
 
 
 def test_clang_is_available_in_ci():

@@ -15,6 +15,7 @@ from helpers.dynamics import (
     std_vector,
 )
 from helpers.khalil import geom_vector, numeric_values, random_state
+from helpers.tables import TABLE_PATHS
 
 from symgen import table
 from symgen.numeric import NumericRobot, sample_states
@@ -194,7 +195,7 @@ def _symbolic_inertia(robot_name):
     """The table with every inertial parameter symbolic (generic values)."""
     import re
 
-    text = (ROOT / "robots" / f"{robot_name}.yaml").read_text()
+    text = (TABLE_PATHS[robot_name]).read_text()
     return table.loads(re.sub(r"\n    inertia: \{[^}]*\}", "", text))
 
 

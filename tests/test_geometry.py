@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import sympy as sp
 from helpers.khalil import forward, geom_vector, numeric_values, pinocchio_model, placement
+from helpers.tables import TABLE_PATHS
 
 from symgen import passes, table
 from symgen.models import geometry
@@ -71,7 +72,7 @@ def test_pinocchio_conversion_matches_plain_product(robot_name):
     """The test helper itself: Pinocchio joint placements reproduce eq. [3] products."""
     import pinocchio as pin
 
-    robot = table.load(ROOT / "robots" / f"{robot_name}.yaml")
+    robot = table.load(TABLE_PATHS[robot_name])
     values = numeric_values(robot)
     model, ids = pinocchio_model(robot, values)
     data = model.createData()

@@ -2730,7 +2730,7 @@ int puma560_igm(const double T[16], const double q_current[6], double q[48], int
         const double NS1 = RD1*Y1 + X1*Z1;
         const double NC1 = -RD1*X1 + Y1*Z1;
         const double QA1 = (fabs(NC1) <= 0.0186 && fabs(NS1) <= 0.0186 ? q_current[0] : atan2(NS1, NC1));
-        const double q1 = (QA1 < -2.7925 ? QA1 + 2*3.141592653589793 : (QA1 > 2.7925 ? QA1 - 2*3.141592653589793 : QA1));
+        const double q1 = (QA1 < -2.7925 ? QA1 + 6.283185307179586 : (QA1 > 2.7925 ? QA1 - 6.283185307179586 : QA1));
         const double IR1 = (fabs(NC1) <= 0.0186 && fabs(NS1) <= 0.0186 ? 0 : 1.0/sqrt(NC1*NC1 + NS1*NS1));
         const double S1 = (fabs(NC1) <= 0.0186 && fabs(NS1) <= 0.0186 ? sin(q1) : IR1*NS1);
         const double C1 = (fabs(NC1) <= 0.0186 && fabs(NS1) <= 0.0186 ? cos(q1) : IR1*NC1);
@@ -2754,7 +2754,7 @@ int puma560_igm(const double T[16], const double q_current[6], double q[48], int
             const double NS2 = RD2*Y2 + X2*Z2;
             const double NC2 = -RD2*X2 + Y2*Z2;
             const double QA2 = (fabs(NC2) <= 1.06e-11 && fabs(NS2) <= 1.06e-11 ? q_current[1] : atan2(NS2, NC2));
-            const double q2 = (QA2 < -3.927 ? QA2 + 2*3.141592653589793 : (QA2 > 0.7854 ? QA2 - 2*3.141592653589793 : QA2));
+            const double q2 = (QA2 < -3.927 ? QA2 + 6.283185307179586 : (QA2 > 0.7854 ? QA2 - 6.283185307179586 : QA2));
             const double IR2 = (fabs(NC2) <= 1.06e-11 && fabs(NS2) <= 1.06e-11 ? 0 : 1.0/sqrt(NC2*NC2 + NS2*NS2));
             const double S2 = (fabs(NC2) <= 1.06e-11 && fabs(NS2) <= 1.06e-11 ? sin(q2) : IR2*NS2);
             const double C2 = (fabs(NC2) <= 1.06e-11 && fabs(NS2) <= 1.06e-11 ? cos(q2) : IR2*NC2);
@@ -2772,7 +2772,7 @@ int puma560_igm(const double T[16], const double q_current[6], double q[48], int
             const double NS3 = (0.4331)*U2_14 - 0.0203*U2_24 - 0.18701258;
             const double NC3 = -0.0203*U2_14 - 0.4331*U2_24 + 0.00876554;
             const double QA3 = (fabs(NC3) <= 1.88e-10 && fabs(NS3) <= 1.88e-10 ? q_current[2] : atan2(NS3, NC3));
-            const double q3 = (QA3 < -0.7854 ? QA3 + 2*3.141592653589793 : (QA3 > 3.927 ? QA3 - 2*3.141592653589793 : QA3));
+            const double q3 = (QA3 < -0.7854 ? QA3 + 6.283185307179586 : (QA3 > 3.927 ? QA3 - 6.283185307179586 : QA3));
             const double IR3 = (fabs(NC3) <= 1.88e-10 && fabs(NS3) <= 1.88e-10 ? 0 : 1.0/sqrt(NC3*NC3 + NS3*NS3));
             const double S3 = (fabs(NC3) <= 1.88e-10 && fabs(NS3) <= 1.88e-10 ? sin(q3) : IR3*NS3);
             const double C3 = (fabs(NC3) <= 1.88e-10 && fabs(NS3) <= 1.88e-10 ? cos(q3) : IR3*NC3);
@@ -2793,7 +2793,7 @@ int puma560_igm(const double T[16], const double q_current[6], double q[48], int
                 const double NS4 = -Y4*eps4;
                 const double NC4 = X4*eps4;
                 const double QA4 = (fabs(X4) <= 1.57e-10 && fabs(Y4) <= 1.57e-10 ? q_current[3] : (eps4 > 0 ? A4 : (A4 > 0 ? A4 - 3.141592653589793 : A4 + 3.141592653589793)));
-                const double q4 = (QA4 < -1.9199 ? QA4 + 2*3.141592653589793 : (QA4 > 2.9671 ? QA4 - 2*3.141592653589793 : QA4));
+                const double q4 = (QA4 < -1.9199 ? QA4 + 6.283185307179586 : (QA4 > 2.9671 ? QA4 - 6.283185307179586 : QA4));
                 const double S4 = (fabs(X4) <= 1.57e-10 && fabs(Y4) <= 1.57e-10 ? sin(q4) : IR4*NS4);
                 const double C4 = (fabs(X4) <= 1.57e-10 && fabs(Y4) <= 1.57e-10 ? cos(q4) : IR4*NC4);
                 const double U4_11 = C4*U3_11 + S4*U1_21;
@@ -2805,7 +2805,7 @@ int puma560_igm(const double T[16], const double q_current[6], double q[48], int
                 const double NS5 = U4_13;
                 const double NC5 = -U3_23;
                 const double QA5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? q_current[4] : atan2(NS5, NC5));
-                const double q5 = (QA5 < -1.7453 ? QA5 + 2*3.141592653589793 : (QA5 > 1.7453 ? QA5 - 2*3.141592653589793 : QA5));
+                const double q5 = (QA5 < -1.7453 ? QA5 + 6.283185307179586 : (QA5 > 1.7453 ? QA5 - 6.283185307179586 : QA5));
                 const double IR5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? 0 : 1.0/sqrt(NC5*NC5 + NS5*NS5));
                 const double S5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? sin(q5) : IR5*NS5);
                 const double C5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? cos(q5) : IR5*NC5);
@@ -2817,7 +2817,7 @@ int puma560_igm(const double T[16], const double q_current[6], double q[48], int
                 const double NS6 = -U5_12;
                 const double NC6 = U5_11;
                 const double QA6 = (fabs(NC6) <= 1e-09 && fabs(NS6) <= 1e-09 ? q_current[5] : atan2(NS6, NC6));
-                const double q6 = (QA6 < -4.6426 ? QA6 + 2*3.141592653589793 : (QA6 > 4.6426 ? QA6 - 2*3.141592653589793 : QA6));
+                const double q6 = (QA6 < -4.6426 ? QA6 + 6.283185307179586 : (QA6 > 4.6426 ? QA6 - 6.283185307179586 : QA6));
                 const int ok6 = ok5 && q6 >= -4.6426000001 && q6 <= 4.6426000001;
                 const int sg6 = sg5 || (fabs(NC6) <= 1e-09 && fabs(NS6) <= 1e-09);
                 q[6*s + 0] = ok6 ? q1 : 0.0;

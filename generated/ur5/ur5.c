@@ -2402,7 +2402,7 @@ int ur5_igm(const double T[16], const double q_current[6], double q[48], int val
         const double NS1 = RD1*Y1 + X1*Z1;
         const double NC1 = -RD1*X1 + Y1*Z1;
         const double QA1 = (fabs(NC1) <= 0.0328 && fabs(NS1) <= 0.0328 ? q_current[0] : atan2(NS1, NC1));
-        const double q1 = (QA1 < -6.28318530718 ? QA1 + 2*3.141592653589793 : (QA1 > 6.28318530718 ? QA1 - 2*3.141592653589793 : QA1));
+        const double q1 = (QA1 < -6.28318530718 ? QA1 + 6.283185307179586 : (QA1 > 6.28318530718 ? QA1 - 6.283185307179586 : QA1));
         const double IR1 = (fabs(NC1) <= 0.0328 && fabs(NS1) <= 0.0328 ? 0 : 1.0/sqrt(NC1*NC1 + NS1*NS1));
         const double S1 = (fabs(NC1) <= 0.0328 && fabs(NS1) <= 0.0328 ? sin(q1) : IR1*NS1);
         const double C1 = (fabs(NC1) <= 0.0328 && fabs(NS1) <= 0.0328 ? cos(q1) : IR1*NC1);
@@ -2425,7 +2425,7 @@ int ur5_igm(const double T[16], const double q_current[6], double q[48], int val
             const double NC5 = -RD5*X5 + Y5*Z5;
             const double th5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? q_current[4] - 3.141592653589793 : atan2(NS5, NC5));
             const double QA5 = th5 + 3.141592653589793;
-            const double q5 = (QA5 < -6.28318530718 ? QA5 + 2*3.141592653589793 : (QA5 > 6.28318530718 ? QA5 - 2*3.141592653589793 : QA5));
+            const double q5 = (QA5 < -6.28318530718 ? QA5 + 6.283185307179586 : (QA5 > 6.28318530718 ? QA5 - 6.283185307179586 : QA5));
             const double IR5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? 0 : 1.0/sqrt(NC5*NC5 + NS5*NS5));
             const double S5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? sin(th5) : IR5*NS5);
             const double C5 = (fabs(NC5) <= 1e-09 && fabs(NS5) <= 1e-09 ? cos(th5) : IR5*NC5);
@@ -2436,7 +2436,7 @@ int ur5_igm(const double T[16], const double q_current[6], double q[48], int val
             const double NS6 = DET6*S5*U1_22;
             const double NC6 = -DET6*S5*U1_21;
             const double QA6 = (fabs(NC6) <= 6.13e-13 && fabs(NS6) <= 6.13e-13 ? q_current[5] : atan2(NS6, NC6));
-            const double q6 = (QA6 < -6.28318530718 ? QA6 + 2*3.141592653589793 : (QA6 > 6.28318530718 ? QA6 - 2*3.141592653589793 : QA6));
+            const double q6 = (QA6 < -6.28318530718 ? QA6 + 6.283185307179586 : (QA6 > 6.28318530718 ? QA6 - 6.283185307179586 : QA6));
             const double IR6 = (fabs(NC6) <= 6.13e-13 && fabs(NS6) <= 6.13e-13 ? 0 : 1.0/sqrt(NC6*NC6 + NS6*NS6));
             const double S6 = (fabs(NC6) <= 6.13e-13 && fabs(NS6) <= 6.13e-13 ? sin(q6) : IR6*NS6);
             const double C6 = (fabs(NC6) <= 6.13e-13 && fabs(NS6) <= 6.13e-13 ? cos(q6) : IR6*NC6);
@@ -2458,7 +2458,7 @@ int ur5_igm(const double T[16], const double q_current[6], double q[48], int val
                 const double NC2 = -RD2*X2 + Y2*Z2;
                 const double th2 = (fabs(NC2) <= 1.94e-12 && fabs(NS2) <= 1.94e-12 ? q_current[1] + 3.1415926535848966 : atan2(NS2, NC2));
                 const double QA2 = th2 - 3.1415926535848966;
-                const double q2 = (QA2 < -6.28318530718 ? QA2 + 2*3.141592653589793 : (QA2 > 6.28318530718 ? QA2 - 2*3.141592653589793 : QA2));
+                const double q2 = (QA2 < -6.28318530718 ? QA2 + 6.283185307179586 : (QA2 > 6.28318530718 ? QA2 - 6.283185307179586 : QA2));
                 const double IR2 = (fabs(NC2) <= 1.94e-12 && fabs(NS2) <= 1.94e-12 ? 0 : 1.0/sqrt(NC2*NC2 + NS2*NS2));
                 const double S2 = (fabs(NC2) <= 1.94e-12 && fabs(NS2) <= 1.94e-12 ? sin(th2) : IR2*NS2);
                 const double C2 = (fabs(NC2) <= 1.94e-12 && fabs(NS2) <= 1.94e-12 ? cos(th2) : IR2*NC2);
@@ -2480,7 +2480,7 @@ int ur5_igm(const double T[16], const double q_current[6], double q[48], int val
                 const double NS3 = (0.39225)*U2_4_24;
                 const double NC3 = (0.39225)*U2_4_14 - 0.16670625;
                 const double QA3 = (fabs(NC3) <= 1.54e-10 && fabs(NS3) <= 1.54e-10 ? q_current[2] : atan2(NS3, NC3));
-                const double q3 = (QA3 < -3.14159265359 ? QA3 + 2*3.141592653589793 : (QA3 > 3.14159265359 ? QA3 - 2*3.141592653589793 : QA3));
+                const double q3 = (QA3 < -3.14159265359 ? QA3 + 6.283185307179586 : (QA3 > 3.14159265359 ? QA3 - 6.283185307179586 : QA3));
                 const double IR3 = (fabs(NC3) <= 1.54e-10 && fabs(NS3) <= 1.54e-10 ? 0 : 1.0/sqrt(NC3*NC3 + NS3*NS3));
                 const double S3 = (fabs(NC3) <= 1.54e-10 && fabs(NS3) <= 1.54e-10 ? sin(q3) : IR3*NS3);
                 const double C3 = (fabs(NC3) <= 1.54e-10 && fabs(NS3) <= 1.54e-10 ? cos(q3) : IR3*NC3);
@@ -2497,7 +2497,7 @@ int ur5_igm(const double T[16], const double q_current[6], double q[48], int val
                 const double NC4 = U3_4_11;
                 const double th4 = (fabs(NC4) <= 1e-09 && fabs(NS4) <= 1e-09 ? q_current[3] + 3.1415926535848966 : atan2(NS4, NC4));
                 const double QA4 = th4 - 3.1415926535848966;
-                const double q4 = (QA4 < -6.28318530718 ? QA4 + 2*3.141592653589793 : (QA4 > 6.28318530718 ? QA4 - 2*3.141592653589793 : QA4));
+                const double q4 = (QA4 < -6.28318530718 ? QA4 + 6.283185307179586 : (QA4 > 6.28318530718 ? QA4 - 6.283185307179586 : QA4));
                 const int ok4 = ok3 && q4 >= -6.28318530728 && q4 <= 6.28318530728;
                 const int sg4 = sg3 || (fabs(NC4) <= 1e-09 && fabs(NS4) <= 1e-09);
                 q[6*s + 0] = ok4 ? q1 : 0.0;

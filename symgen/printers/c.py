@@ -25,8 +25,30 @@ class CExprPrinter(C99CodePrinter):
 
     def __init__(self, symbol_map: dict[sp.Symbol, str], scalar: str = "double"):
         super().__init__({"type_aliases": {real: float32 if scalar == "float" else float64}})
+        # sympy would write M_PI_2, M_SQRT2, M_LN2, ...: POSIX macros that strict C99 does
+        # not define. Irrational constants print as plain literals instead (_irrational).
+        self.math_macros = {}
         self._map = symbol_map
         self._suffix = "f" if scalar == "float" else ""
+
+    def _irrational(self, expr) -> str | None:
+        """A number that is not a rational (pi/2, sqrt(2), 3*sqrt(3)/2): its double literal."""
+        if isinstance(expr, sp.Expr) and not expr.free_symbols and expr.is_number \
+                and not expr.is_Rational and not expr.is_Float:
+            try:
+                return _float_literal(float(expr), self._suffix)
+            except TypeError:  # not real
+                return None
+        return None
+
+    def _print_Mul(self, expr):
+        num, rest = expr.as_independent(*expr.free_symbols, as_Add=False)
+        if rest != 1 and self._irrational(num) is not None:
+            return f"{self._irrational(num)}*{self.parenthesize(rest, 50, strict=True)}"
+        return self._irrational(expr) or super()._print_Mul(expr)
+
+    def _print_Add(self, expr, order=None):
+        return self._irrational(expr) or super()._print_Add(expr, order)
 
     def _print_Symbol(self, expr):
         return self._map.get(expr, expr.name)
@@ -65,6 +87,8 @@ class CExprPrinter(C99CodePrinter):
         return "0"
 
     def _print_Pow(self, expr):
+        if self._irrational(expr) is not None:
+            return self._irrational(expr)
         base, exp = expr.base, expr.exp
         if exp.is_Integer and 2 <= abs(int(exp)) <= 8:
             b = self.parenthesize(base, 100)  # atoms print bare, anything else in parentheses

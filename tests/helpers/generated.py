@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import ctypes
 import importlib.util
+import os
+import shutil
 import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -15,6 +17,15 @@ from symgen.robot import Robot
 from symgen.writer import write_folder
 
 CFLAGS = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-O2"]
+
+
+def compilers() -> list[str]:
+    """gcc and clang: every generated C file is compiled (strict C99) and run with both.
+    Under CI a missing one is a failure, never a silent skip."""
+    found = [cc for cc in ("gcc", "clang") if shutil.which(cc)]
+    if os.environ.get("CI") and found != ["gcc", "clang"]:
+        raise RuntimeError(f"CI needs gcc and clang; found {found}")
+    return found
 
 
 def import_module(path: Path, name: str):
@@ -70,11 +81,14 @@ class GeneratedRobot:
     programs: dict = field(default_factory=dict)  # function name -> optimized program
     igm: object = None  # codegen.BuiltIgm
 
-    def c_igm(self, T, q_current, geom=None):
+    # the same C compiled by the other compilers (clang), loaded and callable like ``c``
+    c_other: dict = field(default_factory=dict)
+
+    def c_igm(self, T, q_current, geom=None, lib=None):
         """(count, q of shape (max_solutions, n), valid) from the generated C igm."""
         n = self.robot.dof
         m = 1 if self.igm.program is None else self.igm.program.max_solutions
-        fn = getattr(self.c.lib, f"{self.robot.name}_igm")
+        fn = getattr((lib or self.c).lib, f"{self.robot.name}_igm")
         fn.restype = ctypes.c_int
         dbl = ctypes.POINTER(ctypes.c_double)
         T = np.ascontiguousarray(T, dtype=np.float64).ravel()
@@ -96,7 +110,9 @@ def generate(table_path: Path, root: Path) -> GeneratedRobot:
     files = codegen.render(robot, built)
     folder = root / robot.name
     write_folder(folder, files)
-    lib = compile_shared([folder / f"{robot.name}.c"], folder / f"lib{robot.name}.so")
+    libs = {cc: compile_shared([folder / f"{robot.name}.c"],
+                               folder / f"lib{robot.name}_{cc}.so", cc)
+            for cc in compilers()}
     from symgen.printers.c import print_function
 
     functions = [print_function(b.program, robot.name) for b in built]
@@ -116,7 +132,9 @@ def generate(table_path: Path, root: Path) -> GeneratedRobot:
         robot=robot,
         folder=folder,
         py=import_module(folder / f"{robot.name}.py", robot.name),
-        c=CLibrary(lib, robot.name, functions),
+        c=CLibrary(libs["gcc"], robot.name, functions),
+        c_other={cc: CLibrary(path, robot.name, functions) for cc, path in libs.items()
+                 if cc != "gcc"},
         programs={b.program.name: b.program for b in built},
         igm=built.igm,
     )
