@@ -1,7 +1,7 @@
 # Imported by symgen from a URDF: frames by the common perpendiculars of the joint
 # axes at q = 0 (Khalil-Kleinfinger), inertia about O_j in frame j.
-# note: joint panda_finger_joint1 is off the chain: locked at 0, link panda_leftfinger merged into frame 7
-# note: joint panda_finger_joint2 is off the chain: locked at 0, link panda_rightfinger merged into frame 7
+# note: joint panda_finger_joint1 (prismatic) is off the chain: locked at 0, link panda_leftfinger merged into frame 7
+# note: joint panda_finger_joint2 (prismatic) is off the chain: locked at 0, link panda_rightfinger merged into frame 7
 name: panda
 title: panda (imported from URDF, panda_link0 to panda_hand_tcp)
 source: symgen import-urdf panda.urdf --base panda_link0 --tip panda_hand_tcp
@@ -61,7 +61,7 @@ frames:
   alpha: pi/2
   d: 0.0825
   theta: q5 - pi
-  r: 0.3839999999999999
+  r: 0.384
   inertia: {XX: 0.03942757095803552, XY: -0.0015152444733270301, XZ: -0.004600245517563105, YY: 0.03146037232526039,
     YZ: 0.0021640520520981297, ZZ: 0.010869510762828563, MX: -0.014653732538, MY: 0.05034347249, MZ: -0.047121686402,
     M: 1.225946, IA: 0, FS: 0, FV: 0.003}
@@ -92,14 +92,14 @@ frames:
   limits: [-2.8973, 2.8973]
   kv: 2.61
 Z:
-- [-1.0, 0, 0, 0]
-- [0, -1.0, 0, 0]
-- [0, 0, 1.0, 0.333]
+- [-1, 0, 0, 0]
+- [0, -1, 0, 0]
+- [0, 0, 1, 0.333]
 - [0, 0, 0, 1]
 E:
 - [0.7071067811865476, 0.7071067811865475, 0, 0]
 - [-0.7071067811865475, 0.7071067811865476, 0, 0]
-- [0, 0, 1.0, 0.21040000000000003]
+- [0, 0, 1, 0.2104]
 - [0, 0, 0, 1]
 igm:
   fixed: [7]   # the redundant joint given as an input (course remark 1); Paul's method still

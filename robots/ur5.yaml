@@ -1,5 +1,6 @@
 # Imported by symgen from a URDF: frames by the common perpendiculars of the joint
 # axes at q = 0 (Khalil-Kleinfinger), inertia about O_j in frame j.
+# note: numbers read as exact: angles moved by at most 4.9e-12 rad (to multiples of pi/2)
 name: ur5
 title: ur5 (imported from URDF, world to tool0)
 source: symgen import-urdf ur5_robot.urdf --base world --tip tool0
@@ -21,7 +22,7 @@ frames:
   sigma: 0
   alpha: pi/2
   d: 0
-  theta: q2 + 3.1415926535848966
+  theta: q2 + pi
   r: 0
   inertia: {XX: 0.17000208244249995, XY: 0, XZ: -0.31925293400000004, YY: 1.0397965583525002, YZ: 0, ZZ: 0.88490187591,
     MX: 2.3500400000000004, MY: 0, MZ: 1.14018905, M: 8.393, IA: 0, FS: 0, FV: 0}
@@ -43,7 +44,7 @@ frames:
   sigma: 0
   alpha: 0
   d: 0.39225
-  theta: q4 + 3.1415926535848966
+  theta: q4 + pi
   r: 0.10915
   inertia: {XX: 0.121715886531, XY: 0, XZ: 0, YY: 0.22996313100000002, YZ: 0, ZZ: 0.111172755531, MX: 0,
     MY: 0, MZ: -0.11336700000000001, M: 1.219, IA: 0, FS: 0, FV: 0}
@@ -72,12 +73,12 @@ frames:
   limits: [-6.28318530718, 6.28318530718]
   kv: 3.2
 Z:
-- [-1.0, 0, 0, 0]
-- [0, -1.0, 0, 0]
-- [0, 0, 1.0, 0.089159]
+- [-1, 0, 0, 0]
+- [0, -1, 0, 0]
+- [0, 0, 1, 0.089159]
 - [0, 0, 0, 1]
 E:
-- [-1.0, 0, 0, 0]
-- [0, -1.0, 4.8965888601467475e-12, 0]
-- [0, 4.8965888601467475e-12, 1.0, 0.08230000000000001]
+- [-1, 0, 0, 0]
+- [0, -1, 0, 0]
+- [0, 0, 1, 0.0823]
 - [0, 0, 0, 1]

@@ -193,14 +193,24 @@ def simulate(table_path, law, trajectory, start, target, omega, model_error, dt,
 @click.option("--base", help="first link of the chain (default: the root link)")
 @click.option("--tip", help="last link of the chain (default: the only end below the base)")
 @click.option("--name", help="robot name (default: from the URDF)")
+@click.option("--gravity", default=None, metavar="GX,GY,GZ",
+              help="gravity in the URDF's root link (the world) [default: 0,0,-9.81]")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
               help="table to write, e.g. robots/panda.yaml")
-def import_urdf(urdf, base, tip, name, output):
+def import_urdf(urdf, base, tip, name, gravity, output):
     """Turn the serial chain of URDF between two links into a robot table."""
     from . import urdf as urdf_mod
 
+    g = None
+    if gravity is not None:
+        try:
+            g = [float(v) for v in gravity.split(",")]
+        except ValueError:
+            g = []
+        if len(g) != 3 or not all(np.isfinite(g)):
+            _fail([f"--gravity: expected three numbers gx,gy,gz, got {gravity!r}"])
     try:
-        data, warnings = urdf_mod.import_chain(urdf, base, tip, name)
+        data, warnings = urdf_mod.import_chain(urdf, base, tip, name, g)
         text = urdf_mod.to_yaml(data, warnings)
         table.loads(text, output)  # what we write must be a valid table
     except TableError as exc:

@@ -42,12 +42,46 @@ def _rpy(r, p, y):
                      [-sp_, cp * sr, cp * cr]])
 
 
-def _origin(el) -> np.ndarray:
+# An angle of the URDF within this of a multiple of pi/2 is read as that multiple: the
+# author's rounding of pi/2 (3.1415926535849, 1.57079632679). Its effect on a pose is below
+# SNAP_ANGLE times the arm's reach, within the 1e-11 the import promises against the URDF.
+SNAP_ANGLE = 1e-11
+# A length below this (m) is rounding noise of a frame computation and is written as 0.
+SNAP_LENGTH = 1e-11
+
+
+@dataclass
+class Snaps:
+    """The largest change made by reading a number as exact, for the table's comments."""
+
+    angle: float = 0.0
+    length: float = 0.0
+
+    def note(self) -> str | None:
+        if not (self.angle or self.length):
+            return None
+        parts = ([f"angles moved by at most {self.angle:.1e} rad (to multiples of pi/2)"]
+                 if self.angle else [])
+        parts += [f"lengths by at most {self.length:.1e} m (to 0)"] if self.length else []
+        return "numbers read as exact: " + ", ".join(parts)
+
+
+def _snap_angle(x: float, snaps: Snaps | None = None) -> float:
+    k = round(x / (math.pi / 2))
+    exact = k * (math.pi / 2)
+    if x != exact and abs(x - exact) <= SNAP_ANGLE:
+        if snaps is not None:
+            snaps.angle = max(snaps.angle, abs(x - exact))
+        return exact
+    return x
+
+
+def _origin(el, snaps: Snaps | None = None) -> np.ndarray:
     T = np.eye(4)
     if el is None:
         return T
     xyz = [float(v) for v in el.get("xyz", "0 0 0").split()]
-    rpy = [float(v) for v in el.get("rpy", "0 0 0").split()]
+    rpy = [_snap_angle(float(v), snaps) for v in el.get("rpy", "0 0 0").split()]
     T[:3, :3] = _rpy(*rpy)
     T[:3, 3] = xyz
     return T
@@ -74,9 +108,11 @@ class Joint:
     velocity: float | None = None
     damping: float = 0.0
     friction: float = 0.0
+    mimic: str | None = None  # the joint this one follows (q = k q_master + c)
 
 
-def parse(path: str | Path) -> tuple[str, dict[str, Link], dict[str, Joint]]:
+def parse(path: str | Path, snaps: Snaps | None = None
+          ) -> tuple[str, dict[str, Link], dict[str, Joint]]:
     try:
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError) as exc:
@@ -87,7 +123,7 @@ def parse(path: str | Path) -> tuple[str, dict[str, Link], dict[str, Joint]]:
         inertial = el.find("inertial")
         if inertial is not None:
             link.mass = float(inertial.find("mass").get("value"))
-            link.com = _origin(inertial.find("origin"))
+            link.com = _origin(inertial.find("origin"), snaps)
             i = inertial.find("inertia")
             g = {k: float(i.get(k, 0)) for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
             link.inertia = np.array([[g["ixx"], g["ixy"], g["ixz"]],
@@ -100,7 +136,7 @@ def parse(path: str | Path) -> tuple[str, dict[str, Link], dict[str, Joint]]:
         dyn = el.find("dynamics")
         j = Joint(
             name=el.get("name"), type=el.get("type"), parent=el.find("parent").get("link"),
-            child=el.find("child").get("link"), origin=_origin(el.find("origin")),
+            child=el.find("child").get("link"), origin=_origin(el.find("origin"), snaps),
             axis=np.array([float(v) for v in (axis.get("xyz") if axis is not None
                                               else "1 0 0").split()]),
         )
@@ -111,6 +147,9 @@ def parse(path: str | Path) -> tuple[str, dict[str, Link], dict[str, Joint]]:
         if dyn is not None:
             j.damping = float(dyn.get("damping", 0) or 0)
             j.friction = float(dyn.get("friction", 0) or 0)
+        mimic = el.find("mimic")
+        if mimic is not None:
+            j.mimic = mimic.get("joint")
         joints[j.name] = j
     return root.get("name", Path(path).stem), links, joints
 
@@ -138,27 +177,78 @@ def _frame(origin, z, x):
     return T
 
 
-def _exact(x: float) -> str | float:
-    for val, text in ((0.0, 0), (math.pi / 2, "pi/2"), (-math.pi / 2, "-pi/2"),
-                      (math.pi, "pi"), (-math.pi, "-pi")):
-        if abs(x - val) < 1e-12:
+_EXACT = ((0.0, 0), (math.pi / 2, "pi/2"), (-math.pi / 2, "-pi/2"), (math.pi, "pi"),
+          (-math.pi, "-pi"))
+# A derived angle (alpha, theta offset) within this of 0, +-pi/2, +-pi is that value: with
+# the URDF's angles read exactly, what is left is floating-point noise of the construction.
+_NOISE = 1e-13
+
+
+def _exact(x: float) -> str | float | int:
+    """The YAML value of a number: 0, pi/2, ... as exact text, 1 and -1 as integers."""
+    for val, text in _EXACT:
+        if x == val:
             return text
-    return float(x)
+    if x in (1.0, -1.0):
+        return int(x)
+    # 0.39225, not 0.39225000000000004: 15 significant digits when that moves x by at
+    # most two units in its last place, else every digit
+    short = float(f"{float(x):.15g}")
+    return short if abs(short - x) <= 2 * np.spacing(abs(x)) else float(x)
+
+
+def _snap(x: float, kind: str, snaps: Snaps) -> float:
+    """x, or the exact value it is noise around: an angle near a multiple of pi/2, a length
+    (or a matrix entry) near zero, a matrix entry near +-1."""
+    if kind == "angle":
+        for val, _ in _EXACT:
+            if abs(x - val) <= _NOISE:
+                return val
+        return x
+    if kind == "length":
+        if x != 0 and abs(x) <= SNAP_LENGTH:
+            if abs(x) > 1e-15:  # below, plain floating-point noise of the construction
+                snaps.length = max(snaps.length, abs(x))
+            return 0.0
+        return x
+    for val in (0.0, 1.0, -1.0):  # a rotation entry
+        if abs(x - val) <= _NOISE:
+            return val
+    return x
+
+
+def _chain_pose(chain: list[Joint], q: np.ndarray) -> np.ndarray:
+    """Tip link in the base link's frame, straight from the URDF's joints."""
+    T = np.eye(4)
+    k = 0
+    for j in chain:
+        T = T @ j.origin
+        if j.type in MOVABLE:
+            a = j.axis / np.linalg.norm(j.axis)
+            M = np.eye(4)
+            if MOVABLE[j.type] == 0:  # Rodrigues about the unit axis a
+                K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+                M[:3, :3] = np.eye(3) + math.sin(q[k]) * K + (1 - math.cos(q[k])) * K @ K
+            else:
+                M[:3, 3] = a * q[k]
+            T = T @ M
+            k += 1
+    return T
 
 
 def import_chain(path, base: str | None = None, tip: str | None = None,
-                 name: str | None = None) -> tuple[dict, list[str]]:
-    """The table (as plain data for YAML) and warnings."""
-    robot_name, links, joints = parse(path)
+                 name: str | None = None, gravity=None) -> tuple[dict, list[str]]:
+    """The table (as plain data for YAML) and warnings.
+
+    ``gravity``: the gravity vector in the URDF's root link (the world), default
+    (0, 0, -9.81); the table gets it in frame 0 (Khalil: Vdot0 = -g)."""
+    snaps = Snaps()
+    robot_name, links, joints = parse(path, snaps)
     warnings: list[str] = []
     by_child = {j.child: j for j in joints.values()}
     children: dict[str, list[Joint]] = {}
     for j in joints.values():
         children.setdefault(j.parent, []).append(j)
-    for j in joints.values():
-        if j.type not in (*MOVABLE, "fixed"):
-            raise _err(path, f"joint {j.name}", f"type {j.type!r} cannot be modelled "
-                       "(symgen handles revolute, continuous, prismatic and fixed joints)")
     roots = [n for n in links if n not in by_child]
     if base is None:
         if len(roots) != 1:
@@ -170,7 +260,9 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
         leaves = [n for n in links if n not in children]
         below = [n for n in leaves if base in _ancestors(n, by_child)]
         movable_leaves = sorted({n for n in below if any(
-            j.type in MOVABLE for j in joints_on(n, base, by_child))})
+            j.type != "fixed" for j in joints_on(n, base, by_child))})
+        if not movable_leaves:
+            raise _err(path, "urdf", f"no movable joint below {base!r}")
         if len(movable_leaves) != 1:
             raise _err(path, "--tip", "the chain from the base branches (ends: "
                        f"{', '.join(movable_leaves)}): choose the end link with --tip")
@@ -180,12 +272,22 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
     if base not in _ancestors(tip, by_child):
         raise _err(path, "--tip", f"link {tip!r} is not below {base!r}")
     path_joints = joints_on(tip, base, by_child)  # base -> tip order
+    for j in path_joints:  # joints off the chain are locked, whatever their type
+        if j.type not in (*MOVABLE, "fixed"):
+            raise _err(path, f"joint {j.name}", f"type {j.type!r} on the chain from {base} "
+                       f"to {tip} cannot be modelled (symgen handles revolute, continuous, "
+                       "prismatic and fixed joints)")
+        if j.mimic is not None:
+            raise _err(path, f"joint {j.name}", f"follows joint {j.mimic} (<mimic>): coupled "
+                       "joints are not modelled, and making it independent would change the "
+                       "robot; choose a chain without it (--base/--tip)")
     chain_links = [base] + [j.child for j in path_joints]
+    chain_names = {j.name for j in path_joints if j.type in MOVABLE}
     # world (base link) transform of every link at q = 0
     W = {base: np.eye(4)}
     order = [base]
     for n in order:
-        for j in children.get(n, []):
+        for j in sorted(children.get(n, []), key=lambda j: j.name):
             W[j.child] = W[n] @ j.origin
             order.append(j.child)
     movable = [j for j in path_joints if j.type in MOVABLE]
@@ -203,9 +305,13 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
             continue
         j = by_child[n]
         owner[n] = owner[j.parent]
-        if j.type in MOVABLE:
-            warnings.append(f"joint {j.name} is off the chain: locked at 0, link {n} "
-                            f"merged into frame {owner[n]}")
+        if j.mimic in chain_names:
+            raise _err(path, f"joint {j.name}", f"follows joint {j.mimic} of the chain "
+                       "(<mimic>): the link it carries moves with that joint, which symgen "
+                       "does not model; choose a chain without it")
+        if j.type != "fixed":
+            warnings.append(f"joint {j.name} ({j.type}) is off the chain: locked at 0, "
+                            f"link {n} merged into frame {owner[n]}")
     for j in movable:
         if links[j.child].mass is None:
             raise _err(path, f"link {j.child}", "no <inertial>: the dynamic model needs the "
@@ -226,16 +332,17 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
             if a is None:  # parallel: O_i at the foot of x_(i-1), r_i = 0
                 o = P[i] if i == 0 else _foot(F[i - 1], P[i], z)
                 v = (P[i + 1] - o) - ((P[i + 1] - o) @ z) * z
-                x = v / np.linalg.norm(v) if np.linalg.norm(v) > 1e-12 else \
+                x = v / np.linalg.norm(v) if np.linalg.norm(v) > SNAP_LENGTH else \
                     (x_prev if x_prev is not None else _any_perp(z))
             else:
+                # x_i along the common perpendicular: its direction is exactly
+                # +-z_i x z_i+1, well conditioned however close the axes pass; the feet a, b
+                # give only its sign (towards axis i+1), and none when they (nearly) meet
                 o = a
-                v = b - a
-                if np.linalg.norm(v) > 1e-12:
-                    x = v / np.linalg.norm(v)
-                else:
-                    c = np.cross(z, U[i + 1])
-                    x = c / np.linalg.norm(c)
+                c = np.cross(z, U[i + 1])
+                x = c / np.linalg.norm(c)
+                if (b - a) @ x < -SNAP_LENGTH:
+                    x = -x
         else:
             o = _foot(F[i - 1], P[i], z) if i > 0 else P[i]
             x = x_prev if x_prev is not None else _any_perp(z)
@@ -244,19 +351,18 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
         F.append(_frame(o, z, x))
         x_prev = x
     frames = []
+    geometry = []  # the numbers written, for the self-check
     for i, j in enumerate(movable):
         sigma = MOVABLE[j.type]
         if i == 0:
             alpha = d = theta0 = r0 = 0.0
         else:
             M = np.linalg.inv(F[i - 1]) @ F[i]
-            alpha = math.atan2(-M[1, 2], M[2, 2])
-            theta0 = math.atan2(-M[0, 1], M[0, 0])
-            d = M[0, 3]
-            r0 = -M[1, 3] * math.sin(alpha) + M[2, 3] * math.cos(alpha)
-            if np.abs(kk(0.0, 0.0, alpha, d, theta0, r0) - M).max() > 1e-9:
-                raise _err(path, f"joint {j.name}", "frames do not follow the "
-                           "Khalil-Kleinfinger construction (internal error)")
+            alpha = _snap(math.atan2(-M[1, 2], M[2, 2]), "angle", snaps)
+            theta0 = _snap(math.atan2(-M[0, 1], M[0, 0]), "angle", snaps)
+            d = _snap(M[0, 3], "length", snaps)
+            r0 = _snap(-M[1, 3] * math.sin(alpha) + M[2, 3] * math.cos(alpha), "length", snaps)
+        geometry.append((sigma, alpha, d, theta0, r0))
         entry: dict = {"j": i + 1, "label": j.name, "sigma": sigma, "alpha": _exact(alpha),
                        "d": _exact(d)}
         q = f"q{i + 1}"
@@ -273,19 +379,72 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
         if j.velocity:
             entry["kv"] = float(j.velocity)
         frames.append(entry)
-    g_world = np.array([0.0, 0.0, -9.81])
-    Z = F[0]
-    E = np.linalg.inv(F[-1]) @ W[tip]
+    Z = _snap_matrix(F[0], snaps)
+    E = _snap_matrix(np.linalg.inv(F[-1]) @ W[tip], snaps)
+    _self_check(path, path_joints, geometry, Z, E, snaps)
+    # gravity: given in the root link of the URDF (the world), not in the base link, which
+    # may be tilted (an arm on a torso); joints between the two are taken at 0
+    root = ([base] + _ancestors(base, by_child))[-1]
+    above = joints_on(base, root, by_child)
+    R_root_base = np.eye(3)
+    for j in above:
+        R_root_base = R_root_base @ j.origin[:3, :3]
+    if any(j.type in MOVABLE for j in above):
+        warnings.append("gravity assumes the joints between the root link "
+                        f"{root} and the base link {base} at 0: "
+                        + ", ".join(j.name for j in above if j.type in MOVABLE))
+    g_root = np.array([0.0, 0.0, -9.81] if gravity is None else gravity, dtype=float)
+    g0 = (R_root_base @ Z[:3, :3]).T @ g_root
+    g0 = [_exact(v) for v in (0.0 if abs(v) <= 1e-12 * np.linalg.norm(g_root) else float(v)
+                              for v in g0)]
+    if np.abs(R_root_base[:, 2] - [0, 0, 1]).max() > 1e-12:
+        warnings.append(f"the base link {base} is tilted in the root link {root}: gravity in "
+                        f"frame 0 is {g0}")
+    note = snaps.note()
+    if note:
+        warnings.append(note)
     table = {
         "name": name or _c_name(robot_name),
         "title": f"{robot_name} (imported from URDF, {base} to {tip})",
         "source": f"symgen import-urdf {Path(path).name} --base {base} --tip {tip}",
-        "gravity": [_exact(v) for v in (Z[:3, :3].T @ g_world)],
+        "gravity": g0,
         "frames": frames,
         "Z": [[_exact(v) for v in row] for row in Z[:3]] + [[0, 0, 0, 1]],
         "E": [[_exact(v) for v in row] for row in E[:3]] + [[0, 0, 0, 1]],
     }
     return table, warnings
+
+
+def _snap_matrix(T: np.ndarray, snaps: Snaps) -> np.ndarray:
+    out = T.copy()
+    for r in range(3):
+        for c in range(3):
+            out[r, c] = _snap(T[r, c], "entry", snaps)
+        out[r, 3] = _snap(T[r, 3], "length", snaps)
+    return out
+
+
+def _self_check(path, chain, geometry, Z, E, snaps: Snaps) -> None:
+    """The table's DGM, from the numbers written, against the URDF's chain at random q: a
+    table is written only when they agree to 1e-13 (plus the lengths dropped as noise)."""
+
+    rng = np.random.default_rng(0)
+    n = len(geometry)
+    reach = 1.0 + sum(abs(g[2]) + abs(g[4]) for g in geometry) + np.abs(Z[:3, 3]).sum() \
+        + np.abs(E[:3, 3]).sum()
+    tol = 1e-13 * reach + 4 * n * snaps.length
+    worst = 0.0
+    for _ in range(20):
+        q = rng.uniform(-math.pi, math.pi, n)
+        T = Z.copy()
+        for k, (sigma, alpha, d, theta0, r0) in enumerate(geometry):
+            T = T @ kk(alpha=alpha, d=d, theta=theta0 + (q[k] if sigma == 0 else 0.0),
+                       r=r0 + (q[k] if sigma == 1 else 0.0))
+        T = T @ E
+        worst = max(worst, float(np.abs(T - _chain_pose(chain, q)).max()))
+    if worst > tol:
+        raise _err(path, "urdf", f"the frames built for this chain reproduce its poses only "
+                   f"to {worst:.1e} (> {tol:.1e}): internal error, please report it")
 
 
 def to_yaml(table: dict, warnings: list[str]) -> str:

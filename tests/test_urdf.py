@@ -35,8 +35,8 @@ ARMS = {
 }
 
 
-def _import(urdf, base, tip, name, out: Path):
-    args = ["import-urdf", str(urdf), "--name", name, "-o", str(out)]
+def _import(urdf, base, tip, name, out: Path, *extra):
+    args = ["import-urdf", str(urdf), "--name", name, "-o", str(out), *extra]
     if base:
         args += ["--base", base]
     if tip:
@@ -53,18 +53,23 @@ def _generate(robot, folder: Path):
     return import_module(folder / f"{robot.name}.py", robot.name)
 
 
-def _compare(urdf: Path, tip: str, robot, py, tmp_path):
+def _compare(urdf: Path, tip: str, robot, py, tmp_path, base: str | None = None,
+             atol: float = 1e-9, gravity=None):
     """Tool pose, tool Jacobian, inverse dynamics and inertia matrix against Pinocchio
-    built from the URDF (joints off the chain locked at 0)."""
+    built from the URDF (joints off the chain locked at 0). Poses and Jacobians are in the
+    base link's frame; gravity is Pinocchio's, in the URDF's root link."""
     import pinocchio as pin
 
     full = pin.buildModelFromUrdf(str(urdf))
+    if gravity is not None:
+        full.gravity.linear = np.asarray(gravity, dtype=float)
     chain = {f.label for f in robot.frames}
     lock = [full.getJointId(n) for n in full.names[1:] if n not in chain]
     model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
     assert [model.names[i] for i in range(1, model.njoints)] == [f.label for f in robot.frames]
     data = model.createData()
     fid = model.getFrameId(tip)
+    bid = model.getFrameId(base) if base else None
     Z = np.array(robot.Z, dtype=float)
     RZ = np.kron(np.eye(2), Z[:3, :3])
     fv = np.array([float(f.inertia["FV"]) for f in robot.frames])
@@ -82,15 +87,19 @@ def _compare(urdf: Path, tip: str, robot, py, tmp_path):
         qd, qdd = rng.uniform(-2, 2, n), rng.uniform(-3, 3, n)
         qp = config(q)
         pin.framesForwardKinematics(model, data, qp)
-        np.testing.assert_allclose(py.dgm(q), data.oMf[fid].homogeneous, atol=1e-9)
+        B = data.oMf[bid].homogeneous if bid is not None else np.eye(4)
+        np.testing.assert_allclose(py.dgm(q), np.linalg.inv(B) @ data.oMf[fid].homogeneous,
+                                   atol=atol)
         pin.computeJointJacobians(model, data, qp)
         Jref = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-        np.testing.assert_allclose(RZ @ py.jacobian_tool(q), Jref, atol=1e-9)
+        Jref = np.kron(np.eye(2), B[:3, :3].T) @ Jref
+        np.testing.assert_allclose(RZ @ py.jacobian_tool(q), Jref, atol=atol)
         tau = pin.rnea(model, data, qp, qd, qdd) + fv * qd  # URDF damping -> FV
-        np.testing.assert_allclose(py.idm(q, qd, qdd), tau, atol=1e-9 * max(1, np.abs(tau).max()))
+        np.testing.assert_allclose(py.idm(q, qd, qdd), tau,
+                                   atol=atol * max(1, np.abs(tau).max()))
         M = pin.crba(model, data, qp)
         M = np.triu(M) + np.triu(M, 1).T
-        np.testing.assert_allclose(py.inertia(q), M, atol=1e-9)
+        np.testing.assert_allclose(py.inertia(q), M, atol=atol)
 
 
 @pytest.mark.skipif(ERD is None, reason="example-robot-data is not installed")
@@ -141,7 +150,7 @@ def test_import_errors(tmp_path):
                    '</joint></robot>')
     res = CliRunner().invoke(main, ["import-urdf", str(bad), "-o", str(tmp_path / "x.yaml")])
     assert res.exit_code == 2
-    assert "joint j: type 'floating' cannot be modelled" in res.output
+    assert "joint j: type 'floating' on the chain from a to b cannot be modelled" in res.output
     assert not (tmp_path / "x.yaml").exists()
     noinertia = tmp_path / "noi.urdf"
     noinertia.write_text('<robot name="r"><link name="a"/><link name="b"/>'
@@ -150,3 +159,101 @@ def test_import_errors(tmp_path):
     res = CliRunner().invoke(main, ["import-urdf", str(noinertia), "-o",
                                     str(tmp_path / "y.yaml")])
     assert res.exit_code == 2 and "link b: no <inertial>" in res.output
+
+
+# --- real descriptions: regressions found on example-robot-data ---
+
+needs_erd = pytest.mark.skipif(ERD is None and not __import__("os").environ.get("CI"),
+                               reason="example-robot-data is not installed")
+
+
+@needs_erd
+def test_tilted_base_link_gets_gravity_from_the_root(tmp_path):
+    """UR5 from its upper arm: that link is turned by 90 deg about y in the URDF's root, so
+    gravity in frame 0 is not -9.81 along z; idm and gravity agree with Pinocchio, whose
+    gravity is in the root link."""
+    urdf = ERD / "ur_description/urdf/ur5_robot.urdf"
+    robot = _import(urdf, "upper_arm_link", "tool0", "ur5_fore", tmp_path / "fore.yaml")
+    g = np.array([float(v) for v in robot.gravity])
+    assert np.abs(g - [0, 0, -9.81]).max() > 1.0
+    text = (tmp_path / "fore.yaml").read_text()
+    assert "# note: the base link upper_arm_link is tilted in the root link world" in text
+    assert "shoulder_pan_joint, shoulder_lift_joint" in text  # taken at 0 for gravity
+    py = _generate(robot, tmp_path / "fore")
+    _compare(urdf, "tool0", robot, py, tmp_path, base="upper_arm_link", atol=1e-11)
+
+
+@needs_erd
+def test_gravity_option_is_in_the_root_frame(tmp_path):
+    urdf = ERD / "ur_description/urdf/ur5_robot.urdf"
+    robot = _import(urdf, "upper_arm_link", "tool0", "ur5_g", tmp_path / "g.yaml",
+                    "--gravity", "1.5,-2,-9")
+    py = _generate(robot, tmp_path / "g")
+    _compare(urdf, "tool0", robot, py, tmp_path, base="upper_arm_link", atol=1e-11,
+             gravity=[1.5, -2, -9])
+    bad = CliRunner().invoke(main, ["import-urdf", str(urdf), "--gravity", "1,2", "-o",
+                                    str(tmp_path / "b.yaml")])
+    assert bad.exit_code == 2 and "--gravity: expected three numbers" in bad.output
+
+
+@needs_erd
+def test_mimic_joint_on_or_driving_the_chain_is_refused(tmp_path):
+    urdf = ERD / "panda_description/urdf/panda.urdf"
+    for tip, msg in (("panda_rightfinger",
+                      "joint panda_finger_joint2: follows joint panda_finger_joint1 (<mimic>)"),
+                     ("panda_leftfinger",
+                      "joint panda_finger_joint2: follows joint panda_finger_joint1 of the "
+                      "chain")):
+        out = tmp_path / f"{tip}.yaml"
+        res = CliRunner().invoke(main, ["import-urdf", str(urdf), "--tip", tip, "-o",
+                                        str(out)])
+        assert res.exit_code == 2, res.output
+        assert msg in res.output
+        assert not out.exists()
+
+
+@needs_erd
+def test_floating_joint_off_the_chain_is_ignored(tmp_path):
+    """A floating joint elsewhere in the file (a camera on a free mount) does not reject
+    the arm; the link it carries is locked and merged, with a note."""
+    text = (ERD / "ur_description/urdf/ur5_robot.urdf").read_text()
+    extra = ('<link name="camera"><inertial><mass value="0"/><inertia ixx="0" ixy="0" '
+             'ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>'
+             '<joint name="camera_mount" type="floating"><parent link="base_link"/>'
+             '<child link="camera"/></joint></robot>')
+    urdf = tmp_path / "ur5_camera.urdf"
+    urdf.write_text(text.replace("</robot>", extra))
+    robot = _import(urdf, None, "tool0", "ur5cam", tmp_path / "cam.yaml")
+    assert "joint camera_mount (floating) is off the chain" in (tmp_path / "cam.yaml").read_text()
+    assert robot.dof == 6
+
+
+@needs_erd
+def test_nearly_intersecting_axes_build_exact_frames(tmp_path):
+    """Panda axes 1 and 2 meet; moved 3e-8 m apart the common perpendicular is tiny. The
+    frames still fit the Khalil-Kleinfinger form: poses and Jacobians to 1e-12."""
+    text = (ERD / "panda_description/urdf/panda.urdf").read_text()
+    old = '<origin rpy="-1.5707963267948966 0 0" xyz="0 0 0"/>'
+    assert text.count(old) >= 1
+    urdf = tmp_path / "panda_near.urdf"
+    urdf.write_text(text.replace(old, old.replace("0 0 0\"", "3e-8 0 0\""), 1))
+    robot = _import(urdf, None, "panda_hand_tcp", "panda_near", tmp_path / "near.yaml")
+    assert abs(float(robot.frames[1].d) - 3e-8) < 1e-15
+    py = _generate(robot, tmp_path / "near")
+    _compare(urdf, "panda_hand_tcp", robot, py, tmp_path, atol=1e-12)
+
+
+@needs_erd
+def test_author_rounded_pi_reads_exactly(tmp_path):
+    """ur5_robot.urdf writes pi as 3.14159265359 and pi/2 as 1.57079632679: the table says
+    pi and pi/2 (no 3.1415926535848966 offsets, no 4.9e-12 matrix entries, no 1.0 factors),
+    notes the largest change, and still matches Pinocchio on the URDF itself to 1e-11."""
+    urdf = ERD / "ur_description/urdf/ur5_robot.urdf"
+    robot = _import(urdf, None, "tool0", "ur5_exact", tmp_path / "u.yaml")
+    text = (tmp_path / "u.yaml").read_text()
+    body = "\n".join(line for line in text.splitlines() if not line.startswith("#"))
+    assert "theta: q2 + pi" in body and "+ 3.14159" not in body and "e-12" not in body
+    assert "1.0," not in body and "angles moved by at most 4.9e-12 rad" in text
+    py = _generate(robot, tmp_path / "u")
+    _compare(urdf, "tool0", robot, py, tmp_path, atol=1e-11)
+    assert "1.0*" not in (tmp_path / "u" / "ur5_exact.py").read_text()

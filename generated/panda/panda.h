@@ -113,7 +113,7 @@ extern "C" {
  * in  q[7]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad]
  * out T[16]: homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
  *
- * Cost: 107 mul, 50 add, 0 div, 14 fn.
+ * Cost: 92 mul, 50 add, 0 div, 14 fn.
  */
 void panda_dgm(const double q[7], double T[16]);
 
@@ -292,7 +292,7 @@ void panda_regressor(const double q[7], const double qd[7], const double qdd[7],
  * in  T[16]: pose, row-major 4x4, as the DGM returns it
  * out U[16]: 0Tn wanted, row-major 4x4
  *
- * Cost: 21 mul, 10 add, 0 div, 0 fn.
+ * Cost: 15 mul, 10 add, 0 div, 0 fn.
  */
 void panda_igm_pose(const double T[16], double U[16]);
 

@@ -6,14 +6,14 @@
  * Khalil-Kleinfinger parameters (frame j on link j,
  * ant(j)Tj = Rot(z,gamma) Trans(z,b) Rot(x,alpha) Trans(x,d) Rot(z,theta) Trans(z,r)):
  *
- *   j  sigma  alpha  d                  theta                 r
- *   -  -----  -----  -----------------  --------------------  ------------------
- *   1  0      0      0                  q1                    0
- *   2  0      pi/2   0                  q2 + 3.1415926535849  0
- *   3  0      0      0.425000000000000  q3                    0
- *   4  0      0      0.392250000000000  q4 + 3.1415926535849  0.109150000000000
- *   5  0      pi/2   0                  q5 - pi               0.0946500000000000
- *   6  0      pi/2   0                  q6                    0
+ *   j  sigma  alpha  d                  theta    r
+ *   -  -----  -----  -----------------  -------  ------------------
+ *   1  0      0      0                  q1       0
+ *   2  0      pi/2   0                  q2 + pi  0
+ *   3  0      0      0.425000000000000  q3       0
+ *   4  0      0      0.392250000000000  q4 + pi  0.109150000000000
+ *   5  0      pi/2   0                  q5 - pi  0.0946500000000000
+ *   6  0      pi/2   0                  q6       0
  *
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
@@ -78,7 +78,7 @@ extern "C" {
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out T[16]: homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
  *
- * Cost: 66 mul, 31 add, 0 div, 12 fn.
+ * Cost: 39 mul, 22 add, 0 div, 12 fn.
  */
 void ur5_dgm(const double q[6], double T[16]);
 
@@ -88,7 +88,7 @@ void ur5_dgm(const double q[6], double T[16]);
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out T[96]: T[j-1] is 0Tj, row-major 4x4; frames in table order
  *
- * Cost: 47 mul, 22 add, 0 div, 12 fn.
+ * Cost: 47 mul, 19 add, 0 div, 12 fn.
  */
 void ur5_transforms(const double q[6], double T[96]);
 
@@ -98,7 +98,7 @@ void ur5_transforms(const double q[6], double T[96]);
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out J[36]: 0J6, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
  *
- * Cost: 36 mul, 21 add, 0 div, 16 fn.
+ * Cost: 37 mul, 17 add, 0 div, 16 fn.
  */
 void ur5_jacobian(const double q[6], double J[36]);
 
@@ -108,7 +108,7 @@ void ur5_jacobian(const double q[6], double J[36]);
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out J[36]: 0JE, 6 x 6 row-major, rows [vx vy vz wx wy wz] of O_E
  *
- * Cost: 57 mul, 38 add, 0 div, 16 fn.
+ * Cost: 58 mul, 34 add, 0 div, 16 fn.
  */
 void ur5_jacobian_tool(const double q[6], double J[36]);
 
@@ -119,7 +119,7 @@ void ur5_jacobian_tool(const double q[6], double J[36]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out V[6]: [Vx Vy Vz wx wy wz] in frame 0
  *
- * Cost: 40 mul, 30 add, 0 div, 10 fn.
+ * Cost: 40 mul, 27 add, 0 div, 10 fn.
  */
 void ur5_velocity(const double q[6], const double qd[6], double V[6]);
 
@@ -130,7 +130,7 @@ void ur5_velocity(const double q[6], const double qd[6], double V[6]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out Jdqd[6]: [ax ay az dwx dwy dwz] in frame 0
  *
- * Cost: 128 mul, 77 add, 0 div, 14 fn.
+ * Cost: 128 mul, 74 add, 0 div, 14 fn.
  */
 void ur5_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
 
@@ -142,7 +142,7 @@ void ur5_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out A[6]: [ax ay az dwx dwy dwz] in frame 0
  *
- * Cost: 131 mul, 89 add, 0 div, 14 fn.
+ * Cost: 131 mul, 86 add, 0 div, 14 fn.
  */
 void ur5_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6]);
 
@@ -154,7 +154,7 @@ void ur5_acceleration(const double q[6], const double qd[6], const double qdd[6]
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 154 mul, 115 add, 0 div, 10 fn.
+ * Cost: 155 mul, 113 add, 0 div, 10 fn.
  */
 void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 
@@ -166,7 +166,7 @@ void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double 
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 208 mul, 164 add, 0 div, 10 fn.
+ * Cost: 209 mul, 162 add, 0 div, 10 fn.
  */
 void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 
@@ -179,7 +179,7 @@ void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6]
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 6 on the environment, in frame 6
  * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 164 mul, 127 add, 0 div, 10 fn.
+ * Cost: 165 mul, 125 add, 0 div, 10 fn.
  */
 void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6]);
 
@@ -189,7 +189,7 @@ void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], 
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out A[36]: A(q), 6 x 6 row-major
  *
- * Cost: 94 mul, 64 add, 0 div, 10 fn.
+ * Cost: 95 mul, 62 add, 0 div, 10 fn.
  */
 void ur5_inertia(const double q[6], double A[36]);
 
@@ -199,7 +199,7 @@ void ur5_inertia(const double q[6], double A[36]);
  * in  q[6]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
  * out Q[6]: gravity torques [N m or N]
  *
- * Cost: 11 mul, 7 add, 0 div, 6 fn.
+ * Cost: 11 mul, 5 add, 0 div, 6 fn.
  */
 void ur5_gravity(const double q[6], double Q[6]);
 
@@ -210,7 +210,7 @@ void ur5_gravity(const double q[6], double Q[6]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out C[36]: C(q, qd), 6 x 6 row-major
  *
- * Cost: 322 mul, 221 add, 0 div, 10 fn.
+ * Cost: 321 mul, 219 add, 0 div, 10 fn.
  */
 void ur5_coriolis(const double q[6], const double qd[6], double C[36]);
 
@@ -221,7 +221,7 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36]);
  * in  qd[6]: joint velocities [rad/s or m/s]
  * out H[6]: H(q, qd) [N m or N]
  *
- * Cost: 145 mul, 96 add, 0 div, 10 fn.
+ * Cost: 145 mul, 94 add, 0 div, 10 fn.
  */
 void ur5_h(const double q[6], const double qd[6], double H[6]);
 
@@ -233,7 +233,7 @@ void ur5_h(const double q[6], const double qd[6], double H[6]);
  * in  tau[6]: joint torques/forces [N m or N]
  * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 350 mul, 228 add, 6 div, 10 fn.
+ * Cost: 351 mul, 226 add, 6 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * UR5_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -247,7 +247,7 @@ int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double q
  * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out Phi[96]: Phi, 6 x 16 row-major; column k multiplies chi[k]
  *
- * Cost: 208 mul, 130 add, 0 div, 10 fn.
+ * Cost: 208 mul, 128 add, 0 div, 10 fn.
  */
 void ur5_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[96]);
 
@@ -305,7 +305,7 @@ int ur5_ikm(const double q[6], const double xdot[6], double qdot[6], double info
  *   q3: type 3, from 2T0 U0 6T4 = 2T4, element (1,4) and 2T0 U0 6T4 = 2T4, element (2,4)
  *   q4: type 3, from 3T0 U0 6T4 = 3T4, element (1,1) and 3T0 U0 6T4 = 3T4, element (1,2)
  *
- * Cost: 133 mul, 72 add, 5 div, 17 fn (code as written: each branch's part runs once per branch).
+ * Cost: 121 mul, 60 add, 5 div, 17 fn (code as written: each branch's part runs once per branch).
  * Returns the number of valid solutions.
  */
 int ur5_igm(const double T[16], const double q_current[6], double q[48], int valid[8]);

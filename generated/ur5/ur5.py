@@ -5,14 +5,14 @@ ur5 (imported from URDF, world to tool0) (symgen import-urdf ur5_robot.urdf --ba
 Khalil-Kleinfinger parameters (frame j on link j,
 ant(j)Tj = Rot(z,gamma) Trans(z,b) Rot(x,alpha) Trans(x,d) Rot(z,theta) Trans(z,r)):
 
-    j  sigma  alpha  d                  theta                 r
-    -  -----  -----  -----------------  --------------------  ------------------
-    1  0      0      0                  q1                    0
-    2  0      pi/2   0                  q2 + 3.1415926535849  0
-    3  0      0      0.425000000000000  q3                    0
-    4  0      0      0.392250000000000  q4 + 3.1415926535849  0.109150000000000
-    5  0      pi/2   0                  q5 - pi               0.0946500000000000
-    6  0      pi/2   0                  q6                    0
+    j  sigma  alpha  d                  theta    r
+    -  -----  -----  -----------------  -------  ------------------
+    1  0      0      0                  q1       0
+    2  0      pi/2   0                  q2 + pi  0
+    3  0      0      0.425000000000000  q3       0
+    4  0      0      0.392250000000000  q4 + pi  0.109150000000000
+    5  0      pi/2   0                  q5 - pi  0.0946500000000000
+    6  0      pi/2   0                  q6       0
 
 Conventions: SI units (m, rad, kg); matrices are numpy arrays; inputs are sequences of floats
 indexed like the C arrays. Needs only numpy.
@@ -64,23 +64,22 @@ def dgm(q):
     Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
-    Cost: 66 mul, 31 add, 0 div, 12 fn.
+    Cost: 39 mul, 22 add, 0 div, 12 fn.
     """
     S1 = sin(q[0])
     C1 = cos(q[0])
-    t1 = q[1] + 3.1415926535848966
-    t3 = q[1] + q[2] + q[3] + 6.283185307169793
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    t1 = q[1] + q[2]
     S5 = sin(q[4])
     C5 = cos(q[4])
     S6 = sin(q[5])
     C6 = cos(q[5])
-    S2 = sin(t1)
-    C2 = cos(t1)
-    t2 = q[2] + t1
-    S23 = sin(t2)
-    C23 = cos(t2)
-    S234 = sin(t3)
-    C234 = cos(t3)
+    S23 = sin(t1)
+    C23 = cos(t1)
+    t2 = q[3] + t1
+    S234 = sin(t2)
+    C234 = cos(t2)
     sx46 = -C5*C6
     nx46 = C5*S6
     sz46 = -C6*S5
@@ -88,11 +87,11 @@ def dgm(q):
     sx16 = C234*sx46 + S234*S6
     nx16 = C234*nx46 + C6*S234
     ax16 = -C234*S5
-    Px16 = 0.425*C2 + 0.39225*C23 + 0.09465*S234
+    Px16 = -0.425*C2 - 0.39225*C23 + 0.09465*S234
     sz16 = -C234*S6 + S234*sx46
     nz16 = -C234*C6 + S234*nx46
     az16 = -S234*S5
-    Pz16 = -0.09465*C234 + 0.425*S2 + 0.39225*S23
+    Pz16 = -0.09465*C234 - 0.425*S2 - 0.39225*S23
     sx06 = C1*sx16 + S1*sz46
     nx06 = C1*nx16 + S1*nz46
     ax06 = C1*ax16 + C5*S1
@@ -101,31 +100,11 @@ def dgm(q):
     ny06 = -C1*nz46 + S1*nx16
     ay06 = -C1*C5 + S1*ax16
     Py06 = -0.10915*C1 + Px16*S1
-    sx06E = -1.0*sx06
-    nx06E = 4.8965888601467475e-12*ax06 - 1.0*nx06
-    ax06E = 1.0*ax06 + 4.8965888601467475e-12*nx06
-    Px06E = Px06 + 0.08230000000000001*ax06
-    sy06E = -1.0*sy06
-    ny06E = 4.8965888601467475e-12*ay06 - 1.0*ny06
-    ay06E = 1.0*ay06 + 4.8965888601467475e-12*ny06
-    Py06E = Py06 + 0.08230000000000001*ay06
-    sz06E = -1.0*sz16
-    nz06E = 4.8965888601467475e-12*az16 - 1.0*nz16
-    az06E = 1.0*az16 + 4.8965888601467475e-12*nz16
-    Pz06E = Pz16 + 0.08230000000000001*az16
-    sxZ06 = -1.0*sx06E
-    nxZ06 = -1.0*nx06E
-    axZ06 = -1.0*ax06E
-    PxZ06 = -1.0*Px06E
-    syZ06 = -1.0*sy06E
-    nyZ06 = -1.0*ny06E
-    ayZ06 = -1.0*ay06E
-    PyZ06 = -1.0*Py06E
-    szZ06 = 1.0*sz06E
-    nzZ06 = 1.0*nz06E
-    azZ06 = 1.0*az06E
-    PzZ06 = 1.0*Pz06E + 0.089159
-    T = np.array([sxZ06, nxZ06, axZ06, PxZ06, syZ06, nyZ06, ayZ06, PyZ06, szZ06, nzZ06, azZ06, PzZ06, 0, 0, 0, 1]).reshape(4, 4)
+    Px06E = Px06 + 0.0823*ax06
+    Py06E = Py06 + 0.0823*ay06
+    Pz06E = Pz16 + 0.0823*az16
+    PzZ06 = Pz06E + 0.089159
+    T = np.array([sx06, nx06, -ax06, -Px06E, sy06, ny06, -ay06, -Py06E, -sz16, -nz16, az16, PzZ06, 0, 0, 0, 1]).reshape(4, 4)
     return T
 
 
@@ -135,42 +114,41 @@ def transforms(q):
     Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
     Returns T (96 values): T[j-1] is 0Tj, row-major 4x4; frames in table order
 
-    Cost: 47 mul, 22 add, 0 div, 12 fn.
+    Cost: 47 mul, 19 add, 0 div, 12 fn.
     """
     S1 = sin(q[0])
     C1 = cos(q[0])
-    t1 = q[1] + 3.1415926535848966
-    t6 = q[1] + q[2] + q[3] + 6.283185307169793
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    t3 = q[1] + q[2]
     S5 = sin(q[4])
     C5 = cos(q[4])
     S6 = sin(q[5])
     C6 = cos(q[5])
-    S2 = sin(t1)
-    C2 = cos(t1)
-    t2 = C1*C2
-    nx02 = -C1*S2
-    t3 = C2*S1
-    ny02 = -S1*S2
-    t4 = q[2] + t1
-    S23 = sin(t4)
-    C23 = cos(t4)
-    sx03 = C1*C23
-    nx03 = -C1*S23
-    Px03 = 0.425*t2
-    sy03 = C23*S1
-    ny03 = -S1*S23
-    Py03 = 0.425*t3
-    t5 = 0.425*S2
-    S234 = sin(t6)
-    C234 = cos(t6)
+    t1 = C1*C2
+    nx02 = C1*S2
+    t2 = C2*S1
+    ny02 = S1*S2
+    S23 = sin(t3)
+    C23 = cos(t3)
+    sx03 = -C1*C23
+    nx03 = C1*S23
+    Px03 = -0.425*t1
+    sy03 = -C23*S1
+    ny03 = S1*S23
+    Py03 = -0.425*t2
+    t4 = 0.425*S2
+    t5 = q[3] + t3
+    S234 = sin(t5)
+    C234 = cos(t5)
     sx04 = C1*C234
     nx04 = -C1*S234
-    t7 = 0.425*C2 + 0.39225*C23
-    Px04 = C1*t7 + 0.10915*S1
+    t6 = -0.425*C2 - 0.39225*C23
+    Px04 = C1*t6 + 0.10915*S1
     sy04 = C234*S1
     ny04 = -S1*S234
-    Py04 = -0.10915*C1 + S1*t7
-    Pz04 = 0.39225*S23 + t5
+    Py04 = -0.10915*C1 + S1*t6
+    Pz04 = -0.39225*S23 - t4
     sx05 = -C5*sx04 - S1*S5
     nx05 = -C5*S1 + S5*sx04
     Px05 = Px04 - 0.09465*nx04
@@ -186,7 +164,7 @@ def transforms(q):
     ny06 = -C6*ny04 - S6*sy05
     sz06 = -C234*S6 + C6*sz05
     nz06 = -C234*C6 - S6*sz05
-    T = np.array([C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, t2, nx02, S1, 0, t3, ny02, -C1, 0, S2, C2, 0, 0, 0, 0, 0, 1, sx03, nx03, S1, Px03, sy03, ny03, -C1, Py03, S23, C23, 0, t5, 0, 0, 0, 1, sx04, nx04, S1, Px04, sy04, ny04, -C1, Py04, S234, C234, 0, Pz04, 0, 0, 0, 1, sx05, nx05, -nx04, Px05, sy05, ny05, -ny04, Py05, sz05, nz05, -C234, Pz05, 0, 0, 0, 1, sx06, nx06, -nx05, Px05, sy06, ny06, -ny05, Py05, sz06, nz06, -nz05, Pz05, 0, 0, 0, 1]).reshape(6, 4, 4)
+    T = np.array([C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, -t1, nx02, S1, 0, -t2, ny02, -C1, 0, -S2, -C2, 0, 0, 0, 0, 0, 1, sx03, nx03, S1, Px03, sy03, ny03, -C1, Py03, -S23, -C23, 0, -t4, 0, 0, 0, 1, sx04, nx04, S1, Px04, sy04, ny04, -C1, Py04, S234, C234, 0, Pz04, 0, 0, 0, 1, sx05, nx05, -nx04, Px05, sy05, ny05, -ny04, Py05, sz05, nz05, -C234, Pz05, 0, 0, 0, 1, sx06, nx06, -nx05, Px05, sy06, ny06, -ny05, Py05, sz06, nz06, -nz05, Pz05, 0, 0, 0, 1]).reshape(6, 4, 4)
     return T
 
 
@@ -196,42 +174,40 @@ def jacobian(q):
     Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
     Returns J (36 values): 0J6, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
-    Cost: 36 mul, 21 add, 0 div, 16 fn.
+    Cost: 37 mul, 17 add, 0 div, 16 fn.
     """
-    t1 = q[1] + 3.1415926535848966
-    t3 = q[1] + q[2] + q[3] + 6.283185307169793
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    t1 = q[1] + q[2]
     S5 = sin(q[4])
     C5 = cos(q[4])
     S3 = sin(q[2])
     C3 = cos(q[2])
-    t5 = q[3] + 3.1415926535848966
+    t3 = q[2] + q[3]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
     S1 = sin(q[0])
     C1 = cos(q[0])
-    S2 = sin(t1)
-    C2 = cos(t1)
-    t2 = q[2] + t1
-    S23 = sin(t2)
-    C23 = cos(t2)
-    S234 = sin(t3)
-    C234 = cos(t3)
+    S23 = sin(t1)
+    C23 = cos(t1)
+    t2 = q[3] + t1
+    S234 = sin(t2)
+    C234 = cos(t2)
     ax16 = -C234*S5
-    t4 = 0.09465*S234
-    Px16 = 0.425*C2 + 0.39225*C23 + t4
+    Px16 = -0.425*C2 - 0.39225*C23 + 0.09465*S234
     az16 = -S234*S5
-    t6 = q[2] + t5
-    S34 = sin(t6)
-    C34 = cos(t6)
-    Px26 = 0.39225*C3 + 0.09465*S34 + 0.425
-    Py26 = -0.09465*C34 + 0.39225*S3
-    S4 = sin(t5)
-    C4 = cos(t5)
-    Px36 = 0.09465*S4 + 0.39225
-    Py36 = -0.09465*C4
-    Jp12 = -C2*Py26 - Px26*S2
-    Jp13 = -C23*Py36 - Px36*S23
+    S34 = sin(t3)
+    C34 = cos(t3)
+    Px26 = 0.39225*C3 - 0.09465*S34 + 0.425
+    Py26 = 0.09465*C34 + 0.39225*S3
+    Px36 = 0.39225 - 0.09465*S4
+    Py36 = 0.09465*C4
+    Jp12 = C2*Py26 + Px26*S2
+    Jp13 = C23*Py36 + Px36*S23
     Jp14 = 0.09465*C234
-    Jp32 = C2*Px26 - Py26*S2
-    Jp33 = C23*Px36 - Py36*S23
+    Jp32 = -C2*Px26 + Py26*S2
+    Jp33 = -C23*Px36 + Py36*S23
+    Jp34 = 0.09465*S234
     J11 = 0.10915*C1 - Px16*S1
     J12 = C1*Jp12
     J13 = C1*Jp13
@@ -244,7 +220,7 @@ def jacobian(q):
     J46 = C1*ax16 + C5*S1
     J55 = S1*S234
     J56 = -C1*C5 + S1*ax16
-    J = np.array([J11, J12, J13, J14, 0, 0, J21, J22, J23, J24, 0, 0, 0, Jp32, Jp33, t4, 0, 0, 0, S1, S1, S1, J45, J46, 0, -C1, -C1, -C1, J55, J56, 1, 0, 0, 0, -C234, az16]).reshape(6, 6)
+    J = np.array([J11, J12, J13, J14, 0, 0, J21, J22, J23, J24, 0, 0, 0, Jp32, Jp33, Jp34, 0, 0, 0, S1, S1, S1, J45, J46, 0, -C1, -C1, -C1, J55, J56, 1, 0, 0, 0, -C234, az16]).reshape(6, 6)
     return J
 
 
@@ -254,44 +230,41 @@ def jacobian_tool(q):
     Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
     Returns J (36 values): 0JE, 6 x 6 row-major, rows [vx vy vz wx wy wz] of O_E
 
-    Cost: 57 mul, 38 add, 0 div, 16 fn.
+    Cost: 58 mul, 34 add, 0 div, 16 fn.
     """
     S1 = sin(q[0])
     C1 = cos(q[0])
-    t1 = q[1] + 3.1415926535848966
-    t3 = q[1] + q[2] + q[3] + 6.283185307169793
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    t1 = q[1] + q[2]
     S5 = sin(q[4])
     C5 = cos(q[4])
     S3 = sin(q[2])
     C3 = cos(q[2])
-    t5 = q[3] + 3.1415926535848966
-    S2 = sin(t1)
-    C2 = cos(t1)
-    t2 = q[2] + t1
-    S23 = sin(t2)
-    C23 = cos(t2)
-    S234 = sin(t3)
-    C234 = cos(t3)
-    t4 = 0.09465*S234
-    Px16 = 0.425*C2 + 0.39225*C23 + t4
+    t3 = q[2] + q[3]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    S23 = sin(t1)
+    C23 = cos(t1)
+    t2 = q[3] + t1
+    S234 = sin(t2)
+    C234 = cos(t2)
+    Px16 = -0.425*C2 - 0.39225*C23 + 0.09465*S234
     az16 = -S234*S5
-    sx02 = C1*C2
-    nx02 = -C1*S2
-    sy02 = C2*S1
-    ny02 = -S1*S2
-    t6 = q[2] + t5
-    S34 = sin(t6)
-    C34 = cos(t6)
-    Px26 = 0.39225*C3 + 0.09465*S34 + 0.425
-    Py26 = -0.09465*C34 + 0.39225*S3
-    sx03 = C1*C23
-    nx03 = -C1*S23
-    sy03 = C23*S1
-    ny03 = -S1*S23
-    S4 = sin(t5)
-    C4 = cos(t5)
-    Px36 = 0.09465*S4 + 0.39225
-    Py36 = -0.09465*C4
+    sx02 = -C1*C2
+    nx02 = C1*S2
+    sy02 = -C2*S1
+    ny02 = S1*S2
+    S34 = sin(t3)
+    C34 = cos(t3)
+    Px26 = 0.39225*C3 - 0.09465*S34 + 0.425
+    Py26 = 0.09465*C34 + 0.39225*S3
+    sx03 = -C1*C23
+    nx03 = C1*S23
+    sy03 = -C23*S1
+    ny03 = S1*S23
+    Px36 = 0.39225 - 0.09465*S4
+    Py36 = 0.09465*C4
     sx04 = C1*C234
     nx04 = -C1*S234
     sy04 = C234*S1
@@ -306,15 +279,16 @@ def jacobian_tool(q):
     Jn22 = Px26*ny02 - Py26*sy02
     Jn23 = Px36*ny03 - Py36*sy03
     Jn24 = 0.09465*sy04
-    Jn32 = C2*Px26 - Py26*S2
-    Jn33 = C23*Px36 - Py36*S23
-    t7 = 0.08230000000000001*ny05
-    t8 = 0.08230000000000001*az16
-    t9 = C1*t8
-    t10 = 0.08230000000000001*nx05
-    t11 = -S1*t8
-    t12 = C1*t10 + S1*t7
-    J = np.array([Jn11 + t7, Jn12 - t9, Jn13 - t9, Jn14 - t9, -C234*t7 - ny04*t8, 0, Jn21 - t10, Jn22 + t11, Jn23 + t11, Jn24 + t11, C234*t10 + nx04*t8, 0, 0, Jn32 - t12, Jn33 - t12, -t12 + t4, nx04*t7 - ny04*t10, 0, 0, S1, S1, S1, -nx04, -nx05, 0, -C1, -C1, -C1, -ny04, -ny05, 1, 0, 0, 0, -C234, az16]).reshape(6, 6)
+    Jn32 = -C2*Px26 + Py26*S2
+    Jn33 = -C23*Px36 + Py36*S23
+    Jn34 = 0.09465*S234
+    t4 = 0.0823*ny05
+    t5 = 0.0823*az16
+    t6 = C1*t5
+    t7 = 0.0823*nx05
+    t8 = -S1*t5
+    t9 = C1*t7 + S1*t4
+    J = np.array([Jn11 + t4, Jn12 - t6, Jn13 - t6, Jn14 - t6, -C234*t4 - ny04*t5, 0, Jn21 - t7, Jn22 + t8, Jn23 + t8, Jn24 + t8, C234*t7 + nx04*t5, 0, 0, Jn32 - t9, Jn33 - t9, Jn34 - t9, nx04*t4 - ny04*t7, 0, 0, S1, S1, S1, -nx04, -nx05, 0, -C1, -C1, -C1, -ny04, -ny05, 1, 0, 0, 0, -C234, az16]).reshape(6, 6)
     return J
 
 
@@ -325,41 +299,40 @@ def velocity(q, qd):
     Input qd (6 values): joint velocities [rad/s or m/s]
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
-    Cost: 40 mul, 30 add, 0 div, 10 fn.
+    Cost: 40 mul, 27 add, 0 div, 10 fn.
     """
-    t1 = q[1] + q[2] + q[3] + 6.283185307169793
+    t1 = q[2] + q[3]
     S5 = sin(q[4])
     C5 = cos(q[4])
-    t2 = q[3] + 3.1415926535848966
+    S4 = sin(q[3])
+    C4 = cos(q[3])
     S1 = sin(q[0])
     C1 = cos(q[0])
-    S234 = sin(t1)
-    C234 = cos(t1)
-    S4 = sin(t2)
-    C4 = cos(t2)
-    t3 = q[2] + t2
-    S34 = sin(t3)
-    C34 = cos(t3)
-    t4 = 0.39225*C4
-    Px41 = -0.425*C34 - t4
-    t5 = 0.39225*S4
-    Py41 = 0.425*S34 + t5
+    t2 = q[1] + t1
+    S234 = sin(t2)
+    C234 = cos(t2)
+    S34 = sin(t1)
+    C34 = cos(t1)
+    t3 = 0.39225*C4
+    Px41 = 0.425*C34 + t3
+    t4 = 0.39225*S4
+    Py41 = -0.425*S34 - t4
     Jp11 = 0.10915*C234
-    t6 = Py41 + 0.09465
-    Jp13 = t5 + 0.09465
+    t5 = Py41 + 0.09465
+    Jp13 = 0.09465 - t4
     Jp21 = -0.10915*S234
-    Jp31 = C234*Px41 - S234*t6
+    Jp31 = C234*Px41 - S234*t5
     sx04 = C1*C234
     nx04 = -C1*S234
     sy04 = C234*S1
     ny04 = -S1*S234
-    t7 = Jp31*qd[0]
-    t8 = Jp21*qd[0] - Px41*qd[1] + qd[2]*t4
-    t9 = Jp11*qd[0] + Jp13*qd[2] + qd[1]*t6 + 0.09465*qd[3]
-    t10 = C5*qd[5] + qd[1] + qd[2] + qd[3]
-    t11 = C234*qd[0] - qd[4]
-    t12 = S234*qd[0] - S5*qd[5]
-    V = np.array([S1*t7 + nx04*t8 + sx04*t9, -C1*t7 + ny04*t8 + sy04*t9, C234*t8 + S234*t9, S1*t10 + nx04*t11 + sx04*t12, -C1*t10 + ny04*t11 + sy04*t12, C234*t11 + S234*t12]).reshape(6)
+    t6 = Jp31*qd[0]
+    t7 = Jp21*qd[0] - Px41*qd[1] - qd[2]*t3
+    t8 = Jp11*qd[0] + Jp13*qd[2] + qd[1]*t5 + 0.09465*qd[3]
+    t9 = C5*qd[5] + qd[1] + qd[2] + qd[3]
+    t10 = C234*qd[0] - qd[4]
+    t11 = S234*qd[0] - S5*qd[5]
+    V = np.array([S1*t6 + nx04*t7 + sx04*t8, -C1*t6 + ny04*t7 + sy04*t8, C234*t7 + S234*t8, S1*t9 + nx04*t10 + sx04*t11, -C1*t9 + ny04*t10 + sy04*t11, C234*t10 + S234*t11]).reshape(6)
     return V
 
 
@@ -370,25 +343,25 @@ def jdot_qdot(q, qd):
     Input qd (6 values): joint velocities [rad/s or m/s]
     Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
 
-    Cost: 128 mul, 77 add, 0 div, 14 fn.
+    Cost: 128 mul, 74 add, 0 div, 14 fn.
     """
     S1 = sin(q[0])
     C1 = cos(q[0])
-    t1 = q[1] + 3.1415926535848966
+    S2 = sin(q[1])
+    C2 = cos(q[1])
     S3 = sin(q[2])
     C3 = cos(q[2])
     W33 = qd[1] + qd[2]
     DV233 = qd[1]*qd[1]
-    t4 = q[3] + 3.1415926535848966
+    S4 = sin(q[3])
+    C4 = cos(q[3])
     S5 = sin(q[4])
     C5 = cos(q[4])
     S6 = sin(q[5])
     C6 = cos(q[5])
-    t9 = q[1] + q[2] + q[3] + 6.283185307169793
-    S2 = sin(t1)
-    C2 = cos(t1)
-    WI21 = S2*qd[0]
-    WI22 = C2*qd[0]
+    t7 = q[1] + q[2] + q[3]
+    WI21 = -S2*qd[0]
+    WI22 = -C2*qd[0]
     WP21 = WI22*qd[1]
     WP22 = -WI21*qd[1]
     WI31 = C3*WI21 + S3*WI22
@@ -399,18 +372,16 @@ def jdot_qdot(q, qd):
     DV222 = WI22*WI22
     U211 = -DV222 - DV233
     U231 = -2*WP22
-    t2 = 0.425*C3
-    t3 = 0.425*S3
-    VP31 = DV212*t3 + U211*t2
-    VP32 = DV212*t2 - U211*t3
+    t1 = 0.425*C3
+    t2 = 0.425*S3
+    VP31 = DV212*t2 + U211*t1
+    VP32 = DV212*t1 - U211*t2
     VP33 = 0.425*U231
-    S4 = sin(t4)
-    C4 = cos(t4)
-    WI41 = C4*WI31 + S4*WI32
-    WI42 = C4*WI32 - S4*WI31
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
     W43 = W33 + qd[3]
-    WP41 = C4*WP31 + S4*WP32 + WI42*qd[3]
-    WP42 = C4*WP32 - S4*WP31 - WI41*qd[3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[3]
     DV311 = WI31*WI31
     DV312 = WI31*WI32
     DV313 = W33*WI31
@@ -422,10 +393,10 @@ def jdot_qdot(q, qd):
     U323 = DV323 - WP31
     U331 = DV313 - WP32
     U333 = -DV311 - DV322
-    t5 = 0.39225*U311 + 0.10915*U313 + VP31
-    t6 = 0.39225*DV312 + 0.10915*U323 + VP32
-    VP41 = C4*t5 + S4*t6
-    VP42 = C4*t6 - S4*t5
+    t3 = 0.39225*U311 + 0.10915*U313 + VP31
+    t4 = 0.39225*DV312 + 0.10915*U323 + VP32
+    VP41 = -C4*t3 - S4*t4
+    VP42 = -C4*t4 + S4*t3
     VP43 = 0.39225*U331 + 0.10915*U333 + VP33
     WI51 = -C5*WI41 - S5*W43
     WI52 = -C5*W43 + S5*WI41
@@ -438,10 +409,10 @@ def jdot_qdot(q, qd):
     DV433 = W43*W43
     U422 = -DV411 - DV433
     U432 = DV423 + WP41
-    t7 = -0.09465*DV412 + VP41
-    t8 = -0.09465*U432 + VP43
-    VP51 = -C5*t7 - S5*t8
-    VP52 = -C5*t8 + S5*t7
+    t5 = -0.09465*DV412 + VP41
+    t6 = -0.09465*U432 + VP43
+    VP51 = -C5*t5 - S5*t6
+    VP52 = -C5*t6 + S5*t5
     VP53 = 0.09465*U422 - VP42
     WI61 = C6*WI51 + S6*W53
     WI62 = C6*W53 - S6*WI51
@@ -449,8 +420,8 @@ def jdot_qdot(q, qd):
     WP62 = -C6*WP42 - S6*WP51 - WI61*qd[5]
     VP61 = C6*VP51 + S6*VP53
     VP62 = C6*VP53 - S6*VP51
-    S234 = sin(t9)
-    C234 = cos(t9)
+    S234 = sin(t7)
+    C234 = cos(t7)
     sx04 = C1*C234
     nx04 = -C1*S234
     sy04 = C234*S1
@@ -479,29 +450,29 @@ def acceleration(q, qd, qdd):
     Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
     Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
 
-    Cost: 131 mul, 89 add, 0 div, 14 fn.
+    Cost: 131 mul, 86 add, 0 div, 14 fn.
     """
     S1 = sin(q[0])
     C1 = cos(q[0])
-    t1 = q[1] + 3.1415926535848966
+    S2 = sin(q[1])
+    C2 = cos(q[1])
     S3 = sin(q[2])
     C3 = cos(q[2])
     W33 = qd[1] + qd[2]
     WP33 = qdd[1] + qdd[2]
     DV233 = qd[1]*qd[1]
-    t5 = q[3] + 3.1415926535848966
+    S4 = sin(q[3])
+    C4 = cos(q[3])
     S5 = sin(q[4])
     C5 = cos(q[4])
     S6 = sin(q[5])
     C6 = cos(q[5])
-    t10 = q[1] + q[2] + q[3] + 6.283185307169793
-    S2 = sin(t1)
-    C2 = cos(t1)
-    WI21 = S2*qd[0]
-    WI22 = C2*qd[0]
-    WP21 = S2*qdd[0] + WI22*qd[1]
-    t2 = WI21*qd[1]
-    WP22 = C2*qdd[0] - t2
+    t8 = q[1] + q[2] + q[3]
+    WI21 = -S2*qd[0]
+    WI22 = -C2*qd[0]
+    WP21 = -S2*qdd[0] + WI22*qd[1]
+    t1 = WI21*qd[1]
+    WP22 = -C2*qdd[0] - t1
     WI31 = C3*WI21 + S3*WI22
     WI32 = C3*WI22 - S3*WI21
     WP31 = C3*WP21 + S3*WP22 + WI32*qd[2]
@@ -510,19 +481,17 @@ def acceleration(q, qd, qdd):
     DV222 = WI22*WI22
     U211 = -DV222 - DV233
     U221 = DV212 + qdd[1]
-    U231 = -WP22 + t2
-    t3 = 0.425*C3
-    t4 = 0.425*S3
-    VP31 = U211*t3 + U221*t4
-    VP32 = -U211*t4 + U221*t3
+    U231 = -WP22 + t1
+    t2 = 0.425*C3
+    t3 = 0.425*S3
+    VP31 = U211*t2 + U221*t3
+    VP32 = -U211*t3 + U221*t2
     VP33 = 0.425*U231
-    S4 = sin(t5)
-    C4 = cos(t5)
-    WI41 = C4*WI31 + S4*WI32
-    WI42 = C4*WI32 - S4*WI31
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
     W43 = W33 + qd[3]
-    WP41 = C4*WP31 + S4*WP32 + WI42*qd[3]
-    WP42 = C4*WP32 - S4*WP31 - WI41*qd[3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[3]
     WP43 = WP33 + qdd[3]
     DV311 = WI31*WI31
     DV312 = WI31*WI32
@@ -536,10 +505,10 @@ def acceleration(q, qd, qdd):
     U323 = DV323 - WP31
     U331 = DV313 - WP32
     U333 = -DV311 - DV322
-    t6 = 0.39225*U311 + 0.10915*U313 + VP31
-    t7 = 0.39225*U321 + 0.10915*U323 + VP32
-    VP41 = C4*t6 + S4*t7
-    VP42 = C4*t7 - S4*t6
+    t4 = 0.39225*U311 + 0.10915*U313 + VP31
+    t5 = 0.39225*U321 + 0.10915*U323 + VP32
+    VP41 = -C4*t4 - S4*t5
+    VP42 = -C4*t5 + S4*t4
     VP43 = 0.39225*U331 + 0.10915*U333 + VP33
     WI51 = -C5*WI41 - S5*W43
     WI52 = -C5*W43 + S5*WI41
@@ -554,10 +523,10 @@ def acceleration(q, qd, qdd):
     U412 = DV412 - WP43
     U422 = -DV411 - DV433
     U432 = DV423 + WP41
-    t8 = -0.09465*U412 + VP41
-    t9 = -0.09465*U432 + VP43
-    VP51 = -C5*t8 - S5*t9
-    VP52 = -C5*t9 + S5*t8
+    t6 = -0.09465*U412 + VP41
+    t7 = -0.09465*U432 + VP43
+    VP51 = -C5*t6 - S5*t7
+    VP52 = -C5*t7 + S5*t6
     VP53 = 0.09465*U422 - VP42
     WI61 = C6*WI51 + S6*W53
     WI62 = C6*W53 - S6*WI51
@@ -566,8 +535,8 @@ def acceleration(q, qd, qdd):
     WP63 = -WP52 + qdd[5]
     VP61 = C6*VP51 + S6*VP53
     VP62 = C6*VP53 - S6*VP51
-    S234 = sin(t10)
-    C234 = cos(t10)
+    S234 = sin(t8)
+    C234 = cos(t8)
     sx04 = C1*C234
     nx04 = -C1*S234
     sy04 = C234*S1
@@ -596,30 +565,29 @@ def idm(q, qd, qdd):
     Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
     Returns tau (6 values): joint torques/forces [N m or N]
 
-    Cost: 154 mul, 115 add, 0 div, 10 fn.
+    Cost: 155 mul, 113 add, 0 div, 10 fn.
     """
-    t1 = q[1] + 3.1415926535848966
+    S2 = sin(q[1])
+    C2 = cos(q[1])
     S3 = sin(q[2])
     C3 = cos(q[2])
     W33 = qd[1] + qd[2]
     WP33 = qdd[1] + qdd[2]
     DV233 = qd[1]*qd[1]
-    t6 = q[3] + 3.1415926535848966
+    S4 = sin(q[3])
+    C4 = cos(q[3])
     S5 = sin(q[4])
     C5 = cos(q[4])
     S6 = sin(q[5])
     C6 = cos(q[5])
     No13 = 2.7644263025275*qdd[0]
-    S2 = sin(t1)
-    C2 = cos(t1)
-    WI21 = S2*qd[0]
-    WI22 = C2*qd[0]
-    t2 = WI22*qd[1]
-    WP21 = S2*qdd[0] + t2
-    t3 = WI21*qd[1]
-    WP22 = C2*qdd[0] - t3
-    VP21 = 9.81*S2
-    VP22 = 9.81*C2
+    WI21 = -S2*qd[0]
+    WI22 = -C2*qd[0]
+    WP21 = -S2*qdd[0] + WI22*qd[1]
+    t1 = WI21*qd[1]
+    WP22 = -C2*qdd[0] - t1
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
     WI31 = C3*WI21 + S3*WI22
     WI32 = C3*WI22 - S3*WI21
     WP31 = C3*WP21 + S3*WP22 + WI32*qd[2]
@@ -627,22 +595,21 @@ def idm(q, qd, qdd):
     DV211 = WI21*WI21
     DV212 = WI21*WI22
     DV222 = WI22*WI22
+    DV223 = WI22*qd[1]
     U211 = -DV222 - DV233
     U221 = DV212 + qdd[1]
-    U223 = -WP21 + t2
-    U231 = -WP22 + t3
-    t4 = 0.425*U211 + VP21
-    t5 = 0.425*U221 + VP22
-    VP31 = C3*t4 + S3*t5
-    VP32 = C3*t5 - S3*t4
+    U223 = DV223 - WP21
+    U231 = -WP22 + t1
+    t2 = 0.425*U211 + VP21
+    t3 = 0.425*U221 + VP22
+    VP31 = C3*t2 + S3*t3
+    VP32 = C3*t3 - S3*t2
     VP33 = 0.425*U231
-    S4 = sin(t6)
-    C4 = cos(t6)
-    WI41 = C4*WI31 + S4*WI32
-    WI42 = C4*WI32 - S4*WI31
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
     W43 = W33 + qd[3]
-    WP41 = C4*WP31 + S4*WP32 + WI42*qd[3]
-    WP42 = C4*WP32 - S4*WP31 - WI41*qd[3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[3]
     WP43 = WP33 + qdd[3]
     DV311 = WI31*WI31
     DV312 = WI31*WI32
@@ -656,7 +623,7 @@ def idm(q, qd, qdd):
     U323 = DV323 - WP31
     U331 = DV313 - WP32
     U333 = -DV311 - DV322
-    VP41 = C4*(0.39225*U311 + 0.10915*U313 + VP31) + S4*(0.39225*U321 + 0.10915*U323 + VP32)
+    VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*U321 + 0.10915*U323 + VP32)
     VP43 = 0.39225*U331 + 0.10915*U333 + VP33
     WI51 = -C5*WI41 - S5*W43
     WI52 = -C5*W43 + S5*WI41
@@ -678,8 +645,8 @@ def idm(q, qd, qdd):
     WP61 = C6*WP51 + S6*WP53 + WI62*qd[5]
     WP63 = -WP52 + qdd[5]
     DU22 = -DV211 + DV233
-    No21 = -0.408499208875*U221 - 1.75501953841*WP21 + 1.7701269384099998*t2
-    No22 = -0.408499208875*DU22 - 3.52514647682*t3
+    No21 = 1.7701269384099998*DV223 - 0.408499208875*U221 - 1.75501953841*WP21
+    No22 = -0.408499208875*DU22 - 3.52514647682*t1
     No23 = 1.75501953841*DV212 + 0.408499208875*U223 + 4.4329225*VP22 + 1.7701269384099998*qdd[1]
     F31 = 1.598759275*U311
     F32 = 1.598759275*U321
@@ -712,19 +679,19 @@ def idm(q, qd, qdd):
     N41 = -C5*N51 + N52*S5 + No41
     N42 = -N53 + No42
     N43 = -C5*N52 - N51*S5 + No43
-    FDI41 = C4*F41 - F42*S4
-    FDI42 = C4*F42 + F41*S4
+    FDI41 = -C4*F41 + F42*S4
+    FDI42 = -C4*F42 - F41*S4
     E31 = F31 + FDI41
     E32 = F32 + FDI42
     E33 = F33 + F43
-    N31 = C4*N41 - 0.10915*FDI42 - N42*S4 + No31
-    N32 = C4*N42 - 0.39225*F43 + 0.10915*FDI41 + N41*S4 + No32
+    N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31
+    N32 = -C4*N42 - 0.39225*F43 + 0.10915*FDI41 - N41*S4 + No32
     N33 = 0.39225*FDI42 + N43 + No33
     FDI32 = C3*E32 + E31*S3
     N21 = C3*N31 - N32*S3 + No21
     N22 = C3*N32 - 0.425*E33 + N31*S3 + No22
     N23 = 0.425*FDI32 + N33 + No23
-    N13 = C2*N22 + N21*S2 + No13
+    N13 = -C2*N22 - N21*S2 + No13
     tau = np.array([N13, N23, N33, N43, N53, No63]).reshape(6)
     return tau
 
@@ -737,30 +704,29 @@ def idm_standard(q, qd, qdd):
     Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
     Returns tau (6 values): joint torques/forces [N m or N]
 
-    Cost: 208 mul, 164 add, 0 div, 10 fn.
+    Cost: 209 mul, 162 add, 0 div, 10 fn.
     """
-    t1 = q[1] + 3.1415926535848966
+    S2 = sin(q[1])
+    C2 = cos(q[1])
     S3 = sin(q[2])
     C3 = cos(q[2])
     W33 = qd[1] + qd[2]
     WP33 = qdd[1] + qdd[2]
     DV233 = qd[1]*qd[1]
-    t6 = q[3] + 3.1415926535848966
+    S4 = sin(q[3])
+    C4 = cos(q[3])
     S5 = sin(q[4])
     C5 = cos(q[4])
     S6 = sin(q[5])
     C6 = cos(q[5])
     No13 = 0.00666*qdd[0]
-    S2 = sin(t1)
-    C2 = cos(t1)
-    WI21 = S2*qd[0]
-    WI22 = C2*qd[0]
-    t2 = WI22*qd[1]
-    WP21 = S2*qdd[0] + t2
-    t3 = WI21*qd[1]
-    WP22 = C2*qdd[0] - t3
-    VP21 = 9.81*S2
-    VP22 = 9.81*C2
+    WI21 = -S2*qd[0]
+    WI22 = -C2*qd[0]
+    WP21 = -S2*qdd[0] + WI22*qd[1]
+    t1 = WI21*qd[1]
+    WP22 = -C2*qdd[0] - t1
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
     WI31 = C3*WI21 + S3*WI22
     WI32 = C3*WI22 - S3*WI21
     WP31 = C3*WP21 + S3*WP22 + WI32*qd[2]
@@ -768,22 +734,21 @@ def idm_standard(q, qd, qdd):
     DV211 = WI21*WI21
     DV212 = WI21*WI22
     DV222 = WI22*WI22
+    DV223 = WI22*qd[1]
     U211 = -DV222 - DV233
     U221 = DV212 + qdd[1]
-    U223 = -WP21 + t2
-    U231 = -WP22 + t3
-    t4 = 0.425*U211 + VP21
-    t5 = 0.425*U221 + VP22
-    VP31 = C3*t4 + S3*t5
-    VP32 = C3*t5 - S3*t4
+    U223 = DV223 - WP21
+    U231 = -WP22 + t1
+    t2 = 0.425*U211 + VP21
+    t3 = 0.425*U221 + VP22
+    VP31 = C3*t2 + S3*t3
+    VP32 = C3*t3 - S3*t2
     VP33 = 0.425*U231
-    S4 = sin(t6)
-    C4 = cos(t6)
-    WI41 = C4*WI31 + S4*WI32
-    WI42 = C4*WI32 - S4*WI31
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
     W43 = W33 + qd[3]
-    WP41 = C4*WP31 + S4*WP32 + WI42*qd[3]
-    WP42 = C4*WP32 - S4*WP31 - WI41*qd[3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[3]
     WP43 = WP33 + qdd[3]
     DV311 = WI31*WI31
     DV312 = WI31*WI32
@@ -797,10 +762,10 @@ def idm_standard(q, qd, qdd):
     U323 = DV323 - WP31
     U331 = DV313 - WP32
     U333 = -DV311 - DV322
-    t7 = 0.39225*U311 + 0.10915*U313 + VP31
-    t8 = 0.39225*U321 + 0.10915*U323 + VP32
-    VP41 = C4*t7 + S4*t8
-    VP42 = C4*t8 - S4*t7
+    t4 = 0.39225*U311 + 0.10915*U313 + VP31
+    t5 = 0.39225*U321 + 0.10915*U323 + VP32
+    VP41 = -C4*t4 - S4*t5
+    VP42 = -C4*t5 + S4*t4
     VP43 = 0.39225*U331 + 0.10915*U333 + VP33
     WI51 = -C5*WI41 - S5*W43
     WI52 = -C5*W43 + S5*WI41
@@ -820,10 +785,10 @@ def idm_standard(q, qd, qdd):
     U423 = DV423 - WP41
     U432 = DV423 + WP41
     U433 = -DV411 - DV422
-    t9 = -0.09465*U412 + VP41
-    t10 = -0.09465*U432 + VP43
-    VP51 = -C5*t9 - S5*t10
-    VP52 = -C5*t10 + S5*t9
+    t6 = -0.09465*U412 + VP41
+    t7 = -0.09465*U432 + VP43
+    VP51 = -C5*t6 - S5*t7
+    VP52 = -C5*t7 + S5*t6
     VP53 = 0.09465*U422 - VP42
     WI61 = C6*WI51 + S6*W53
     WI62 = C6*W53 - S6*WI51
@@ -834,8 +799,8 @@ def idm_standard(q, qd, qdd):
     VP61 = C6*VP51 + S6*VP53
     VP62 = C6*VP53 - S6*VP51
     DU22 = -DV211 + DV233
-    No21 = -0.31925293400000004*U221 - 1.14018905*VP22 + 0.17000208244249995*WP21 - 0.15489468244250015*t2
-    No22 = -0.31925293400000004*DU22 + 1.14018905*VP21 + 1.0397965583525002*WP22 - 0.7148997934675001*t3
+    No21 = -0.15489468244250015*DV223 - 0.31925293400000004*U221 - 1.14018905*VP22 + 0.17000208244249995*WP21
+    No22 = -0.31925293400000004*DU22 + 1.14018905*VP21 + 1.0397965583525002*WP22 - 0.7148997934675001*t1
     No23 = 0.8697944759100003*DV212 + 0.31925293400000004*U223 + 2.3500400000000004*VP22 + 0.88490187591*qdd[1]
     F31 = 0.56875*U311 + 0.036741249999999996*U313 + 2.275*VP31
     F32 = 0.56875*U321 + 0.036741249999999996*U323 + 2.275*VP32
@@ -887,19 +852,19 @@ def idm_standard(q, qd, qdd):
     N41 = -C5*N51 - 0.09465*FDI53 + N52*S5 + No41
     N42 = -N53 + No42
     N43 = -C5*N52 + 0.09465*FDI51 - N51*S5 + No43
-    FDI41 = C4*E41 - E42*S4
-    FDI42 = C4*E42 + E41*S4
+    FDI41 = -C4*E41 + E42*S4
+    FDI42 = -C4*E42 - E41*S4
     E31 = F31 + FDI41
     E32 = F32 + FDI42
     E33 = E43 + F33
-    N31 = C4*N41 - 0.10915*FDI42 - N42*S4 + No31
-    N32 = C4*N42 - 0.39225*E43 + 0.10915*FDI41 + N41*S4 + No32
+    N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31
+    N32 = -C4*N42 - 0.39225*E43 + 0.10915*FDI41 - N41*S4 + No32
     N33 = 0.39225*FDI42 + N43 + No33
     FDI32 = C3*E32 + E31*S3
     N21 = C3*N31 - N32*S3 + No21
     N22 = C3*N32 - 0.425*E33 + N31*S3 + No22
     N23 = 0.425*FDI32 + N33 + No23
-    N13 = C2*N22 + N21*S2 + No13
+    N13 = -C2*N22 - N21*S2 + No13
     tau = np.array([N13, N23, N33, N43, N53, No63]).reshape(6)
     return tau
 
@@ -913,30 +878,29 @@ def idm_wrench(q, qd, qdd, fe):
     Input fe (6 values): [fx fy fz mx my mz] exerted by link 6 on the environment, in frame 6
     Returns tau (6 values): joint torques/forces [N m or N]
 
-    Cost: 164 mul, 127 add, 0 div, 10 fn.
+    Cost: 165 mul, 125 add, 0 div, 10 fn.
     """
-    t1 = q[1] + 3.1415926535848966
+    S2 = sin(q[1])
+    C2 = cos(q[1])
     S3 = sin(q[2])
     C3 = cos(q[2])
     W33 = qd[1] + qd[2]
     WP33 = qdd[1] + qdd[2]
     DV233 = qd[1]*qd[1]
-    t6 = q[3] + 3.1415926535848966
+    S4 = sin(q[3])
+    C4 = cos(q[3])
     S5 = sin(q[4])
     C5 = cos(q[4])
     S6 = sin(q[5])
     C6 = cos(q[5])
     No13 = 2.7644263025275*qdd[0]
-    S2 = sin(t1)
-    C2 = cos(t1)
-    WI21 = S2*qd[0]
-    WI22 = C2*qd[0]
-    t2 = WI22*qd[1]
-    WP21 = S2*qdd[0] + t2
-    t3 = WI21*qd[1]
-    WP22 = C2*qdd[0] - t3
-    VP21 = 9.81*S2
-    VP22 = 9.81*C2
+    WI21 = -S2*qd[0]
+    WI22 = -C2*qd[0]
+    WP21 = -S2*qdd[0] + WI22*qd[1]
+    t1 = WI21*qd[1]
+    WP22 = -C2*qdd[0] - t1
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
     WI31 = C3*WI21 + S3*WI22
     WI32 = C3*WI22 - S3*WI21
     WP31 = C3*WP21 + S3*WP22 + WI32*qd[2]
@@ -944,22 +908,21 @@ def idm_wrench(q, qd, qdd, fe):
     DV211 = WI21*WI21
     DV212 = WI21*WI22
     DV222 = WI22*WI22
+    DV223 = WI22*qd[1]
     U211 = -DV222 - DV233
     U221 = DV212 + qdd[1]
-    U223 = -WP21 + t2
-    U231 = -WP22 + t3
-    t4 = 0.425*U211 + VP21
-    t5 = 0.425*U221 + VP22
-    VP31 = C3*t4 + S3*t5
-    VP32 = C3*t5 - S3*t4
+    U223 = DV223 - WP21
+    U231 = -WP22 + t1
+    t2 = 0.425*U211 + VP21
+    t3 = 0.425*U221 + VP22
+    VP31 = C3*t2 + S3*t3
+    VP32 = C3*t3 - S3*t2
     VP33 = 0.425*U231
-    S4 = sin(t6)
-    C4 = cos(t6)
-    WI41 = C4*WI31 + S4*WI32
-    WI42 = C4*WI32 - S4*WI31
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
     W43 = W33 + qd[3]
-    WP41 = C4*WP31 + S4*WP32 + WI42*qd[3]
-    WP42 = C4*WP32 - S4*WP31 - WI41*qd[3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[3]
     WP43 = WP33 + qdd[3]
     DV311 = WI31*WI31
     DV312 = WI31*WI32
@@ -973,7 +936,7 @@ def idm_wrench(q, qd, qdd, fe):
     U323 = DV323 - WP31
     U331 = DV313 - WP32
     U333 = -DV311 - DV322
-    VP41 = C4*(0.39225*U311 + 0.10915*U313 + VP31) + S4*(0.39225*U321 + 0.10915*U323 + VP32)
+    VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*U321 + 0.10915*U323 + VP32)
     VP43 = 0.39225*U331 + 0.10915*U333 + VP33
     WI51 = -C5*WI41 - S5*W43
     WI52 = -C5*W43 + S5*WI41
@@ -995,8 +958,8 @@ def idm_wrench(q, qd, qdd, fe):
     WP61 = C6*WP51 + S6*WP53 + WI62*qd[5]
     WP63 = -WP52 + qdd[5]
     DU22 = -DV211 + DV233
-    No21 = -0.408499208875*U221 - 1.75501953841*WP21 + 1.7701269384099998*t2
-    No22 = -0.408499208875*DU22 - 3.52514647682*t3
+    No21 = 1.7701269384099998*DV223 - 0.408499208875*U221 - 1.75501953841*WP21
+    No22 = -0.408499208875*DU22 - 3.52514647682*t1
     No23 = 1.75501953841*DV212 + 0.408499208875*U223 + 4.4329225*VP22 + 1.7701269384099998*qdd[1]
     F31 = 1.598759275*U311
     F32 = 1.598759275*U321
@@ -1039,19 +1002,19 @@ def idm_wrench(q, qd, qdd, fe):
     N41 = -C5*N51 - 0.09465*FDI53 + N52*S5 + No41
     N42 = -N53 + No42
     N43 = -C5*N52 + 0.09465*FDI51 - N51*S5 + No43
-    FDI41 = C4*E41 - E42*S4
-    FDI42 = C4*E42 + E41*S4
+    FDI41 = -C4*E41 + E42*S4
+    FDI42 = -C4*E42 - E41*S4
     E31 = F31 + FDI41
     E32 = F32 + FDI42
     E33 = E43 + F33
-    N31 = C4*N41 - 0.10915*FDI42 - N42*S4 + No31
-    N32 = C4*N42 - 0.39225*E43 + 0.10915*FDI41 + N41*S4 + No32
+    N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31
+    N32 = -C4*N42 - 0.39225*E43 + 0.10915*FDI41 - N41*S4 + No32
     N33 = 0.39225*FDI42 + N43 + No33
     FDI32 = C3*E32 + E31*S3
     N21 = C3*N31 - N32*S3 + No21
     N22 = C3*N32 - 0.425*E33 + N31*S3 + No22
     N23 = 0.425*FDI32 + N33 + No23
-    N13 = C2*N22 + N21*S2 + No13
+    N13 = -C2*N22 - N21*S2 + No13
     tau = np.array([N13, N23, N33, N43, N53, N63]).reshape(6)
     return tau
 
@@ -1062,16 +1025,18 @@ def inertia(q):
     Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
     Returns A (36 values): A(q), 6 x 6 row-major
 
-    Cost: 94 mul, 64 add, 0 div, 10 fn.
+    Cost: 95 mul, 62 add, 0 div, 10 fn.
     """
     S6 = sin(q[5])
     C6 = cos(q[5])
     S5 = sin(q[4])
     C5 = cos(q[4])
-    t4 = q[3] + 3.1415926535848966
+    S4 = sin(q[3])
+    C4 = cos(q[3])
     S3 = sin(q[2])
     C3 = cos(q[2])
-    t20 = q[1] + 3.1415926535848966
+    S2 = sin(q[1])
+    C2 = cos(q[1])
     JC5XX = 0.033822000000000005 - 0.016685526854599998*C6*C6
     JC5XZ = -0.016685526854599998*C6*S6
     JC5ZZ = 0.253242 - 0.016685526854599998*S6*S6
@@ -1083,63 +1048,58 @@ def inertia(q):
     JC4XZ = C5*(JC5XX*S5 - t3)
     JC4YZ = JC5XZ*S5
     JC4ZZ = JC5XX*t1 + 0.0171364731454*t2 + 0.22402883622975
-    S4 = sin(t4)
-    C4 = cos(t4)
-    AS4X = 0.01778473500000001*S4
-    AS4Y = -0.01778473500000001*C4
-    t5 = C4*JC4XY
-    t6 = -JC5ZZ*S4 + t5
-    t7 = JC4XY*S4
-    t8 = C4*JC4XX - t7
-    JC3XX = C4*t8 - S4*t6 - 0.5915569516747501
-    JC3XY = -0.39225*AS4Y + C4*t6 + S4*t8
-    t9 = 0.10915*AS4X - C4*JC4XZ + JC4YZ*S4
+    AS4X = -0.01778473500000001*S4
+    AS4Y = 0.01778473500000001*C4
+    t4 = JC4XY*S4
+    t5 = -C4*JC4XX + t4
+    t6 = C4*JC4XY
+    t7 = -JC5ZZ*S4 + t6
+    JC3XX = -C4*t5 - S4*t7 - 0.5915569516747501
+    JC3XY = -0.39225*AS4Y + C4*t7 - S4*t5
+    t9 = 0.10915*AS4X + C4*JC4XZ - JC4YZ*S4
     JC3XZ = -t9 - 0.07714261911624999
-    t10 = 0.7845*AS4X
-    t11 = C4*JC5ZZ + t7
-    JC3YY = C4*t11 + S4*(JC4XX*S4 + t5) + t10
-    JC3YZ = -0.10915*AS4Y + C4*JC4YZ + JC4XZ*S4
-    JC3ZZ = JC4ZZ + t10 + 0.59565195167475
+    t10 = C4*JC5ZZ + t4
+    JC3YY = 0.7845*AS4X + C4*t10 - S4*(-JC4XX*S4 - t6)
+    JC3YZ = -0.10915*AS4Y - C4*JC4YZ - JC4XZ*S4
+    JC3ZZ = 0.7845*AS4X + JC4ZZ + 0.59565195167475
     MSC3X = AS4X + 1.598759275
-    t12 = AS4Y*S3
-    AS3X = C3*MSC3X - t12
+    t11 = AS4Y*S3
+    AS3X = C3*MSC3X - t11
     AS3Y = AS4Y*C3 + MSC3X*S3
-    t13 = C3*JC3XY
-    t14 = -JC3YY*S3 + t13
-    t15 = JC3XY*S3
-    t16 = C3*JC3XX - t15
-    JC2XX = C3*t16 - S3*t14 - 1.75501953841
-    JC2XY = -0.425*AS3Y + C3*t14 + S3*t16
-    t17 = JC3YZ*S3
-    JC2XZ = C3*JC3XZ - t17 - 0.408499208875
-    t18 = 0.85*AS3X
-    JC2YY = C3*(C3*JC3YY + t15) + S3*(JC3XX*S3 + t13) + t18
-    t19 = C3*JC3YZ
-    JC2YZ = JC3XZ*S3 + t19
-    JC2ZZ = JC3ZZ + t18 + 1.7701269384099998
-    S2 = sin(t20)
-    C2 = cos(t20)
-    t21 = C2*JC2YZ
-    JC1YZ = -JC2XZ*S2 - t21
-    JC1ZZ = C2*(C2*JC2YY + JC2XY*S2) + S2*(C2*JC2XY + JC2XX*S2) + 2.7644263025275
-    AN32X = C3*JC3XZ - t17
+    t12 = C3*JC3XY
+    t13 = -JC3YY*S3 + t12
+    t14 = JC3XY*S3
+    t15 = C3*JC3XX - t14
+    JC2XX = C3*t15 - S3*t13 - 1.75501953841
+    JC2XY = -0.425*AS3Y + C3*t13 + S3*t15
+    t16 = JC3YZ*S3
+    JC2XZ = C3*JC3XZ - t16 - 0.408499208875
+    t17 = 0.85*AS3X
+    JC2YY = C3*(C3*JC3YY + t14) + S3*(JC3XX*S3 + t12) + t17
+    t18 = C3*JC3YZ
+    JC2YZ = JC3XZ*S3 + t18
+    JC2ZZ = JC3ZZ + t17 + 1.7701269384099998
+    t19 = C2*JC2YZ
+    JC1YZ = JC2XZ*S2 + t19
+    JC1ZZ = -C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 2.7644263025275
+    AN32X = C3*JC3XZ - t16
     AN32Z = 0.425*AS3X + JC3ZZ
-    AN31Z = AN32X*S2 + t21
+    AN31Z = -AN32X*S2 - t19
     AN43Z = 0.39225*AS4X + JC4ZZ
-    AF42Y = AS4X*C3 - t12
-    AN42X = -C3*t9 - t17
-    AN42Y = -S3*t9 + t19
+    AF42Y = AS4X*C3 - t11
+    AN42X = -C3*t9 - t16
+    AN42Y = -S3*t9 + t18
     AN42Z = 0.425*AF42Y + AN43Z
-    AN41Z = AN42X*S2 + AN42Y*C2
-    AN52X = -C3*t6 + S3*t11
-    AN52Y = -C3*t11 - S3*t6
-    AN51Z = AN52X*S2 + AN52Y*C2
+    AN41Z = -AN42X*S2 - AN42Y*C2
+    AN52X = C3*t7 - S3*t10
+    AN52Y = C3*t10 + S3*t7
+    AN51Z = -AN52X*S2 - AN52Y*C2
     AN64Z = 0.0171364731454*C5
-    AN63X = -C4*t3
-    AN63Y = -S4*t3
+    AN63X = C4*t3
+    AN63Y = S4*t3
     AN62X = AN63X*C3 - AN63Y*S3
     AN62Y = AN63X*S3 + AN63Y*C3
-    AN61Z = AN62X*S2 + AN62Y*C2
+    AN61Z = -AN62X*S2 - AN62Y*C2
     A = np.array([JC1ZZ, -JC1YZ, AN31Z, AN41Z, AN51Z, AN61Z, -JC1YZ, JC2ZZ, AN32Z, AN42Z, -JC4YZ, AN64Z, AN31Z, AN32Z, JC3ZZ, AN43Z, -JC4YZ, AN64Z, AN41Z, AN42Z, AN43Z, JC4ZZ, -JC4YZ, AN64Z, AN51Z, -JC4YZ, -JC4YZ, -JC4YZ, JC5ZZ, 0, AN61Z, AN64Z, AN64Z, AN64Z, 0, 0.0171364731454]).reshape(6, 6)
     return A
 
@@ -1150,21 +1110,19 @@ def gravity(q):
     Input q (6 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad]
     Returns Q (6 values): gravity torques [N m or N]
 
-    Cost: 11 mul, 7 add, 0 div, 6 fn.
+    Cost: 11 mul, 5 add, 0 div, 6 fn.
     """
-    t1 = q[1] + 3.1415926535848966
+    S2 = sin(q[1])
+    C2 = cos(q[1])
     S3 = sin(q[2])
     C3 = cos(q[2])
-    t2 = q[3] + 3.1415926535848966
-    S2 = sin(t1)
-    C2 = cos(t1)
-    VP21 = 9.81*S2
-    VP22 = 9.81*C2
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
     VP31 = C3*VP21 + S3*VP22
     VP32 = C3*VP22 - S3*VP21
-    S4 = sin(t2)
-    C4 = cos(t2)
-    VP41 = C4*VP31 + S4*VP32
+    VP41 = -C4*VP31 - S4*VP32
     No23 = 4.4329225*VP22
     No33 = 1.598759275*VP32
     No43 = 0.01778473500000001*VP41
@@ -1181,16 +1139,18 @@ def coriolis(q, qd):
     Input qd (6 values): joint velocities [rad/s or m/s]
     Returns C (36 values): C(q, qd), 6 x 6 row-major
 
-    Cost: 322 mul, 221 add, 0 div, 10 fn.
+    Cost: 321 mul, 219 add, 0 div, 10 fn.
     """
     S6 = sin(q[5])
     C6 = cos(q[5])
     S5 = sin(q[4])
     C5 = cos(q[4])
-    t9 = q[3] + 3.1415926535848966
+    S4 = sin(q[3])
+    C4 = cos(q[3])
     S3 = sin(q[2])
     C3 = cos(q[2])
-    t37 = q[1] + 3.1415926535848966
+    S2 = sin(q[1])
+    C2 = cos(q[1])
     t74 = (0.5)*qd[4]
     t75 = (0.5)*qd[5]
     t83 = (0.5)*qd[0]
@@ -1213,69 +1173,65 @@ def coriolis(q, qd):
     t8 = S5*t7
     JC4XZ = -C5*t6 + t8
     JC4YZ = JC5XZ*S5
-    S4 = sin(t9)
-    C4 = cos(t9)
-    AS4X = 0.01778473500000001*S4
-    AS4Y = -0.01778473500000001*C4
-    t10 = C4*JC4XY
-    t11 = -JC5ZZ*S4
-    t12 = t10 + t11
-    t13 = C4*JC4XX
-    t14 = JC4XY*S4
-    t16 = t13 - t14
-    JC3XX = C4*t16 - S4*t12 - 0.5915569516747501
-    t17 = -0.39225*AS4Y
-    JC3XY = C4*t12 + S4*t16 + t17
+    AS4X = -0.01778473500000001*S4
+    AS4Y = 0.01778473500000001*C4
+    t9 = C4*JC4XX
+    t10 = JC4XY*S4
+    t12 = t10 - t9
+    t13 = C4*JC4XY
+    t14 = -JC5ZZ*S4
+    t15 = t13 + t14
+    JC3XX = -C4*t12 - S4*t15 - 0.5915569516747501
+    t17 = 0.39225*AS4Y
+    JC3XY = C4*t15 - S4*t12 - t17
     t18 = JC4YZ*S4
-    t19 = 0.10915*AS4X - C4*JC4XZ + t18
-    JC3XZ = -t19 - 0.07714261911624999
-    t20 = C4*JC5ZZ
-    t21 = t14 + t20
-    t22 = JC4XX*S4
-    JC3YY = 0.7845*AS4X + C4*t21 + S4*(t10 + t22)
-    t23 = C4*JC4YZ
-    JC3YZ = -0.10915*AS4Y + JC4XZ*S4 + t23
+    t20 = 0.10915*AS4X + C4*JC4XZ - t18
+    JC3XZ = -t20 - 0.07714261911624999
+    t21 = C4*JC5ZZ
+    t22 = t10 + t21
+    t23 = JC4XX*S4
+    JC3YY = 0.7845*AS4X + C4*t22 - S4*(-t13 - t23)
+    t24 = C4*JC4YZ
+    JC3YZ = -0.10915*AS4Y - JC4XZ*S4 - t24
     MSC3X = AS4X + 1.598759275
-    t24 = AS4Y*S3
-    AS3X = C3*MSC3X - t24
-    t25 = AS4Y*C3
-    AS3Y = MSC3X*S3 + t25
-    t26 = C3*JC3XY
-    t27 = -JC3YY*S3
-    t28 = t26 + t27
-    t29 = C3*JC3XX
-    t30 = JC3XY*S3
-    t31 = t29 - t30
-    JC2XX = C3*t31 - S3*t28 - 1.75501953841
-    t32 = -0.425*AS3Y
-    JC2XY = C3*t28 + S3*t31 + t32
-    t33 = JC3YZ*S3
-    JC2XZ = C3*JC3XZ - t33 - 0.408499208875
-    t34 = C3*JC3YY
-    t35 = JC3XX*S3
-    JC2YY = 0.85*AS3X + C3*(t30 + t34) + S3*(t26 + t35)
-    t36 = C3*JC3YZ
-    JC2YZ = JC3XZ*S3 + t36
-    S2 = sin(t37)
-    C2 = cos(t37)
+    t25 = AS4Y*S3
+    AS3X = C3*MSC3X - t25
+    t26 = AS4Y*C3
+    AS3Y = MSC3X*S3 + t26
+    t27 = C3*JC3XY
+    t28 = -JC3YY*S3
+    t29 = t27 + t28
+    t30 = C3*JC3XX
+    t31 = JC3XY*S3
+    t32 = t30 - t31
+    JC2XX = C3*t32 - S3*t29 - 1.75501953841
+    t33 = -0.425*AS3Y
+    JC2XY = C3*t29 + S3*t32 + t33
+    t34 = JC3YZ*S3
+    JC2XZ = C3*JC3XZ - t34 - 0.408499208875
+    t35 = C3*JC3YY
+    t36 = JC3XX*S3
+    JC2YY = 0.85*AS3X + C3*(t31 + t35) + S3*(t27 + t36)
+    t37 = C3*JC3YZ
+    JC2YZ = JC3XZ*S3 + t37
     t38 = -JC2YZ*S2
-    JC1XY = -C2*JC2XZ - t38
-    AN32X = C3*JC3XZ - t33
-    AN31X = AN32X*C2 + t38
-    AF42X = -AS4X*S3 - t25
-    AF42Y = AS4X*C3 - t24
-    AN42X = -C3*t19 - t33
-    AN42Y = -S3*t19 + t36
-    AN41X = AN42X*C2 - AN42Y*S2
-    AN52X = -C3*t12 + S3*t21
-    AN52Y = -C3*t21 - S3*t12
-    AN51X = AN52X*C2 - AN52Y*S2
+    JC1XY = C2*JC2XZ + t38
+    AN32X = C3*JC3XZ - t34
+    AN31X = -AN32X*C2 - t38
+    AF42X = -AS4X*S3 - t26
+    AF42Y = AS4X*C3 - t25
+    AN42X = -C3*t20 - t34
+    AN42Y = -S3*t20 + t37
+    AN41X = -AN42X*C2 + AN42Y*S2
+    AN52X = C3*t15 - S3*t22
+    AN52Y = C3*t22 + S3*t15
+    AN51X = -AN52X*C2 + AN52Y*S2
     t41 = 0.0171364731454*C5
-    AN63X = -C4*t6
-    AN63Y = -S4*t6
+    AN63X = C4*t6
+    AN63Y = S4*t6
     AN62X = AN63X*C3 - AN63Y*S3
     AN62Y = AN63X*S3 + AN63Y*C3
-    AN61X = AN62X*C2 - AN62Y*S2
+    AN61X = -AN62X*C2 + AN62Y*S2
     dJC5XX_6 = 0.033371053709199995*t2
     dJC5XZ_6 = -t1 + t3
     dJC4XX_5 = 0.0342729462908*C5*S5 - 2*t8
@@ -1285,9 +1241,9 @@ def coriolis(q, qd):
     dJC4XZ_6 = C5*S5*dJC5XX_6
     dJC4YZ_6 = S5*dJC5XZ_6
     dJC4ZZ_6 = dJC5XX_6*t4
-    t42 = 2*t10
-    t43 = 2*t14
-    dJC3XX_4 = C4*(2*JC5ZZ*S4 - t42) - S4*(2*t13 - t43)
+    t42 = 2*t13
+    t43 = 2*t10
+    dJC3XX_4 = C4*(2*JC5ZZ*S4 - t42) - S4*(-t43 + 2*t9)
     t44 = C4*C4
     t45 = 2*C4*t18
     dJC3XX_5 = dJC4XX_5*t44 + t45
@@ -1295,23 +1251,23 @@ def coriolis(q, qd):
     t47 = C4*dJC4XY_6
     t48 = 2*S4*t47
     dJC3XX_6 = dJC4XX_6*t44 - dJC5XX_6*t46 - t48
-    dJC3XY_4 = -0.39225*AS4X + C4*(C4*JC4XX - t20 - t43) - S4*(t11 + t22 + t42)
+    dJC3XY_4 = -0.39225*AS4X + C4*(-t21 - t43 + t9) - S4*(t14 + t23 + t42)
     t49 = C4*S4
     t50 = t44 - t46
     dJC3XY_5 = -JC4YZ*t50 + dJC4XX_5*t49
     t51 = S4*dJC5XX_6
     dJC3XY_6 = C4*t51 + dJC4XX_6*t49 + dJC4XY_6*t50
-    dJC3XZ_5 = C4*dJC4XZ_5 - t14
-    dJC3XZ_6 = C4*dJC4XZ_6 - S4*dJC4YZ_6
+    dJC3XZ_5 = -C4*dJC4XZ_5 + t10
+    dJC3XZ_6 = -C4*dJC4XZ_6 + S4*dJC4YZ_6
     t52 = 0.7845*AS4Y
-    dJC3YY_4 = C4*(2*t22 + t42) - S4*(2*t20 + t43) - t52
+    dJC3YY_4 = C4*(2*t23 + t42) - S4*(2*t21 + t43) - t52
     dJC3YY_5 = dJC4XX_5*t46 - t45
     dJC3YY_6 = dJC4XX_6*t46 - dJC5XX_6*t44 + t48
-    dJC3YZ_5 = S4*dJC4XZ_5 + t10
-    dJC3YZ_6 = C4*dJC4YZ_6 + S4*dJC4XZ_6
-    t53 = 2*t26
-    t54 = 2*t30
-    dJC2XX_3 = C3*(2*JC3YY*S3 - t53) - S3*(2*t29 - t54)
+    dJC3YZ_5 = -S4*dJC4XZ_5 - t13
+    dJC3YZ_6 = -C4*dJC4YZ_6 - S4*dJC4XZ_6
+    t53 = 2*t27
+    t54 = 2*t31
+    dJC2XX_3 = C3*(2*JC3YY*S3 - t53) - S3*(2*t30 - t54)
     t55 = C3*C3
     t56 = S3*S3
     t57 = C3*S3
@@ -1322,7 +1278,7 @@ def coriolis(q, qd):
     dJC2XX_5 = dJC3XX_5*t55 + dJC3YY_5*t56 - t60
     t61 = dJC3XY_6*t58
     dJC2XX_6 = dJC3XX_6*t55 + dJC3YY_6*t56 - t61
-    dJC2XY_3 = -0.425*AS3X + C3*(C3*JC3XX - t34 - t54) - S3*(t27 + t35 + t53)
+    dJC2XY_3 = -0.425*AS3X + C3*(C3*JC3XX - t35 - t54) - S3*(t28 + t36 + t53)
     t62 = t55 - t56
     dJC2XY_4 = -0.425*AF42Y + C3*S3*dJC3XX_4 + dJC3XY_4*t62 - dJC3YY_4*t57
     dJC2XY_5 = dJC3XY_5*t62 + t57*(dJC3XX_5 - dJC3YY_5)
@@ -1330,7 +1286,7 @@ def coriolis(q, qd):
     dJC2XZ_5 = C3*dJC3XZ_5 - S3*dJC3YZ_5
     dJC2XZ_6 = C3*dJC3XZ_6 - S3*dJC3YZ_6
     t63 = 0.85*AS3Y
-    dJC2YY_3 = C3*(2*t35 + t53) - S3*(2*t34 + t54) - t63
+    dJC2YY_3 = C3*(2*t36 + t53) - S3*(2*t35 + t54) - t63
     t64 = 0.85*AF42X
     dJC2YY_4 = dJC3XX_4*t56 + dJC3YY_4*t55 + t59 + t64
     dJC2YY_5 = dJC3XX_5*t56 + dJC3YY_5*t55 + t60
@@ -1338,8 +1294,8 @@ def coriolis(q, qd):
     dJC2YZ_5 = C3*dJC3YZ_5 + S3*dJC3XZ_5
     dJC2YZ_6 = C3*dJC3YZ_6 + S3*dJC3XZ_6
     dJC2ZZ_4 = -t52 + t64
-    dJC1YZ_5 = -C2*dJC2YZ_5 - S2*dJC2XZ_5
-    dJC1YZ_6 = -C2*dJC2YZ_6 - S2*dJC2XZ_6
+    dJC1YZ_5 = C2*dJC2YZ_5 + S2*dJC2XZ_5
+    dJC1YZ_6 = C2*dJC2YZ_6 + S2*dJC2XZ_6
     t65 = 2*C2
     dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t65) - S2*(2*JC2XY*S2 + JC2YY*t65)
     t67 = C2*C2
@@ -1351,20 +1307,20 @@ def coriolis(q, qd):
     dJC1ZZ_6 = dJC2XX_6*t68 + dJC2XY_6*t69 + dJC2YY_6*t67
     t70 = 0.425*AF42X
     dAN32Z_4 = -t52 + t70
-    dAN42Z_4 = t17 + t70
-    dAN53X_6 = -t47 - t51
-    dAN53Y_6 = C4*dJC5XX_6 - S4*dJC4XY_6
-    dAN52X_5 = C3*t23 - S3*t18
+    dAN42Z_4 = -t17 + t70
+    dAN53X_6 = t47 + t51
+    dAN53Y_6 = -C4*dJC5XX_6 + S4*dJC4XY_6
+    dAN52X_5 = -C3*t24 + S3*t18
     dAN52X_6 = C3*dAN53X_6 - S3*dAN53Y_6
-    dAN52Y_5 = C3*t18 + S3*t23
+    dAN52Y_5 = -C3*t18 - S3*t24
     dAN52Y_6 = C3*dAN53Y_6 + S3*dAN53X_6
-    dAN51Z_5 = C2*dAN52Y_5 + S2*dAN52X_5
-    dAN51Z_6 = C2*dAN52Y_6 + S2*dAN52X_6
-    dAN63X_5 = -C4*t41
-    dAN63Y_5 = -S4*t41
+    dAN51Z_5 = -C2*dAN52Y_5 - S2*dAN52X_5
+    dAN51Z_6 = -C2*dAN52Y_6 - S2*dAN52X_6
+    dAN63X_5 = C4*t41
+    dAN63Y_5 = S4*t41
     dAN62X_5 = C3*dAN63X_5 - S3*dAN63Y_5
     dAN62Y_5 = C3*dAN63Y_5 + S3*dAN63X_5
-    dAN61Z_5 = C2*dAN62Y_5 + S2*dAN62X_5
+    dAN61Z_5 = -C2*dAN62Y_5 - S2*dAN62X_5
     t71 = (0.5)*dJC1ZZ_2
     t72 = (0.5)*dJC1ZZ_3
     t73 = (0.5)*dJC1ZZ_4
@@ -1395,7 +1351,7 @@ def coriolis(q, qd):
     CC22 = dJC2ZZ_4*t95 + qd[2]*t94 + t97
     t98 = qd[1]*t94
     t99 = dAN32Z_4 + t70
-    CC23 = qd[2]*t32 + t95*t99 + t97 + t98
+    CC23 = qd[2]*t33 + t95*t99 + t97 + t98
     t101 = dJC2ZZ_4*t100
     CC24 = dAN42Z_4*qd[3] + t101 + t102*t99 + t97
     t103 = -dJC4YZ_6 - t6
@@ -1411,7 +1367,7 @@ def coriolis(q, qd):
     CC32 = (0.5)*qd[3]*t106 - t107 - t98
     CC33 = -t52*t95 + t97
     t108 = -t102*t52
-    CC34 = qd[3]*t17 + t100*t106 + t108 + t97
+    CC34 = -qd[3]*t17 + t100*t106 + t108 + t97
     CC41 = -t82 + t93
     CC42 = -0.5*qd[2]*t106 - t101 - t107
     CC43 = -0.5*qd[1]*t106 - t107 - t108
@@ -1436,26 +1392,26 @@ def h(q, qd):
     Input qd (6 values): joint velocities [rad/s or m/s]
     Returns H (6 values): H(q, qd) [N m or N]
 
-    Cost: 145 mul, 96 add, 0 div, 10 fn.
+    Cost: 145 mul, 94 add, 0 div, 10 fn.
     """
-    t1 = q[1] + 3.1415926535848966
+    S2 = sin(q[1])
+    C2 = cos(q[1])
     S3 = sin(q[2])
     C3 = cos(q[2])
     W33 = qd[1] + qd[2]
     DV233 = qd[1]*qd[1]
-    t4 = q[3] + 3.1415926535848966
+    S4 = sin(q[3])
+    C4 = cos(q[3])
     S5 = sin(q[4])
     C5 = cos(q[4])
     S6 = sin(q[5])
     C6 = cos(q[5])
-    S2 = sin(t1)
-    C2 = cos(t1)
-    WI21 = S2*qd[0]
-    WI22 = C2*qd[0]
+    WI21 = -S2*qd[0]
+    WI22 = -C2*qd[0]
     WP21 = WI22*qd[1]
     WP22 = -WI21*qd[1]
-    VP21 = 9.81*S2
-    VP22 = 9.81*C2
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
     WI31 = C3*WI21 + S3*WI22
     WI32 = C3*WI22 - S3*WI21
     WP31 = C3*WP21 + S3*WP22 + WI32*qd[2]
@@ -1465,18 +1421,16 @@ def h(q, qd):
     DV222 = WI22*WI22
     U211 = -DV222 - DV233
     U231 = -2*WP22
-    t2 = 0.425*U211 + VP21
-    t3 = 0.425*DV212 + VP22
-    VP31 = C3*t2 + S3*t3
-    VP32 = C3*t3 - S3*t2
+    t1 = 0.425*U211 + VP21
+    t2 = 0.425*DV212 + VP22
+    VP31 = C3*t1 + S3*t2
+    VP32 = C3*t2 - S3*t1
     VP33 = 0.425*U231
-    S4 = sin(t4)
-    C4 = cos(t4)
-    WI41 = C4*WI31 + S4*WI32
-    WI42 = C4*WI32 - S4*WI31
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
     W43 = W33 + qd[3]
-    WP41 = C4*WP31 + S4*WP32 + WI42*qd[3]
-    WP42 = C4*WP32 - S4*WP31 - WI41*qd[3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[3]
     DV311 = WI31*WI31
     DV312 = WI31*WI32
     DV313 = W33*WI31
@@ -1488,7 +1442,7 @@ def h(q, qd):
     U323 = DV323 - WP31
     U331 = DV313 - WP32
     U333 = -DV311 - DV322
-    VP41 = C4*(0.39225*U311 + 0.10915*U313 + VP31) + S4*(0.39225*DV312 + 0.10915*U323 + VP32)
+    VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*DV312 + 0.10915*U323 + VP32)
     VP43 = 0.39225*U331 + 0.10915*U333 + VP33
     WI51 = -C5*WI41 - S5*W43
     WI52 = -C5*W43 + S5*WI41
@@ -1541,19 +1495,19 @@ def h(q, qd):
     N41 = -C5*N51 + N52*S5 + No41
     N42 = -N53 + No42
     N43 = -C5*N52 - N51*S5 + No43
-    FDI41 = C4*F41 - F42*S4
-    FDI42 = C4*F42 + F41*S4
+    FDI41 = -C4*F41 + F42*S4
+    FDI42 = -C4*F42 - F41*S4
     E31 = F31 + FDI41
     E32 = F32 + FDI42
     E33 = F33 + F43
-    N31 = C4*N41 - 0.10915*FDI42 - N42*S4 + No31
-    N32 = C4*N42 - 0.39225*F43 + 0.10915*FDI41 + N41*S4 + No32
+    N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31
+    N32 = -C4*N42 - 0.39225*F43 + 0.10915*FDI41 - N41*S4 + No32
     N33 = 0.39225*FDI42 + N43 + No33
     FDI32 = C3*E32 + E31*S3
     N21 = C3*N31 - N32*S3 + No21
     N22 = C3*N32 - 0.425*E33 + N31*S3 + No22
     N23 = 0.425*FDI32 + N33 + No23
-    N13 = C2*N22 + N21*S2
+    N13 = -C2*N22 - N21*S2
     H = np.array([N13, N23, N33, N43, N53, No63]).reshape(6)
     return H
 
@@ -1566,28 +1520,28 @@ def ddm(q, qd, tau):
     Input tau (6 values): joint torques/forces [N m or N]
     Returns qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
 
-    Cost: 350 mul, 228 add, 6 div, 10 fn.
+    Cost: 351 mul, 226 add, 6 div, 10 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
     """
-    t1 = q[1] + 3.1415926535848966
+    S2 = sin(q[1])
+    C2 = cos(q[1])
     S3 = sin(q[2])
     C3 = cos(q[2])
     W33 = qd[1] + qd[2]
     DV233 = qd[1]*qd[1]
-    t4 = q[3] + 3.1415926535848966
+    S4 = sin(q[3])
+    C4 = cos(q[3])
     S5 = sin(q[4])
     C5 = cos(q[4])
     S6 = sin(q[5])
     C6 = cos(q[5])
-    S2 = sin(t1)
-    C2 = cos(t1)
-    WI21 = S2*qd[0]
-    WI22 = C2*qd[0]
+    WI21 = -S2*qd[0]
+    WI22 = -C2*qd[0]
     WP21 = WI22*qd[1]
     WP22 = -WI21*qd[1]
-    VP21 = 9.81*S2
-    VP22 = 9.81*C2
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
     WI31 = C3*WI21 + S3*WI22
     WI32 = C3*WI22 - S3*WI21
     WP31 = C3*WP21 + S3*WP22 + WI32*qd[2]
@@ -1597,18 +1551,16 @@ def ddm(q, qd, tau):
     DV222 = WI22*WI22
     U211 = -DV222 - DV233
     U231 = -2*WP22
-    t2 = 0.425*U211 + VP21
-    t3 = 0.425*DV212 + VP22
-    VP31 = C3*t2 + S3*t3
-    VP32 = C3*t3 - S3*t2
+    t1 = 0.425*U211 + VP21
+    t2 = 0.425*DV212 + VP22
+    VP31 = C3*t1 + S3*t2
+    VP32 = C3*t2 - S3*t1
     VP33 = 0.425*U231
-    S4 = sin(t4)
-    C4 = cos(t4)
-    WI41 = C4*WI31 + S4*WI32
-    WI42 = C4*WI32 - S4*WI31
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
     W43 = W33 + qd[3]
-    WP41 = C4*WP31 + S4*WP32 + WI42*qd[3]
-    WP42 = C4*WP32 - S4*WP31 - WI41*qd[3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[3]
     DV311 = WI31*WI31
     DV312 = WI31*WI32
     DV313 = W33*WI31
@@ -1620,7 +1572,7 @@ def ddm(q, qd, tau):
     U323 = DV323 - WP31
     U331 = DV313 - WP32
     U333 = -DV311 - DV322
-    VP41 = C4*(0.39225*U311 + 0.10915*U313 + VP31) + S4*(0.39225*DV312 + 0.10915*U323 + VP32)
+    VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*DV312 + 0.10915*U323 + VP32)
     VP43 = 0.39225*U331 + 0.10915*U333 + VP33
     WI51 = -C5*WI41 - S5*W43
     WI52 = -C5*W43 + S5*WI41
@@ -1673,85 +1625,84 @@ def ddm(q, qd, tau):
     N41 = -C5*N51 + N52*S5 + No41
     N42 = -N53 + No42
     N43 = -C5*N52 - N51*S5 + No43
-    FDI41 = C4*F41 - F42*S4
-    FDI42 = C4*F42 + F41*S4
+    FDI41 = -C4*F41 + F42*S4
+    FDI42 = -C4*F42 - F41*S4
     E31 = F31 + FDI41
     E32 = F32 + FDI42
     E33 = F33 + F43
-    N31 = C4*N41 - 0.10915*FDI42 - N42*S4 + No31
-    N32 = C4*N42 - 0.39225*F43 + 0.10915*FDI41 + N41*S4 + No32
+    N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31
+    N32 = -C4*N42 - 0.39225*F43 + 0.10915*FDI41 - N41*S4 + No32
     N33 = 0.39225*FDI42 + N43 + No33
     FDI32 = C3*E32 + E31*S3
     N21 = C3*N31 - N32*S3 + No21
     N22 = C3*N32 - 0.425*E33 + N31*S3 + No22
     N23 = 0.425*FDI32 + N33 + No23
-    N13 = C2*N22 + N21*S2
+    N13 = -C2*N22 - N21*S2
     JC5XX = 0.033822000000000005 - 0.016685526854599998*C6*C6
     JC5XZ = -0.016685526854599998*C6*S6
     JC5ZZ = 0.253242 - 0.016685526854599998*S6*S6
-    t6 = S5*S5
-    t7 = C5*C5
-    JC4XX = JC5XX*t7 + 0.0171364731454*t6 + 0.004608836229749974
+    t4 = S5*S5
+    t5 = C5*C5
+    JC4XX = JC5XX*t5 + 0.0171364731454*t4 + 0.004608836229749974
     JC4XY = C5*JC5XZ
-    t8 = 0.0171364731454*S5
-    JC4XZ = C5*(JC5XX*S5 - t8)
+    t6 = 0.0171364731454*S5
+    JC4XZ = C5*(JC5XX*S5 - t6)
     JC4YZ = JC5XZ*S5
-    JC4ZZ = JC5XX*t6 + 0.0171364731454*t7 + 0.22402883622975
-    AS4X = 0.01778473500000001*S4
-    AS4Y = -0.01778473500000001*C4
+    JC4ZZ = JC5XX*t4 + 0.0171364731454*t5 + 0.22402883622975
+    AS4X = -0.01778473500000001*S4
+    AS4Y = 0.01778473500000001*C4
+    t7 = JC4XY*S4
+    t8 = -C4*JC4XX + t7
     t9 = C4*JC4XY
     t10 = -JC5ZZ*S4 + t9
-    t11 = JC4XY*S4
-    t12 = C4*JC4XX - t11
-    JC3XX = C4*t12 - S4*t10 - 0.5915569516747501
-    JC3XY = -0.39225*AS4Y + C4*t10 + S4*t12
-    t13 = 0.10915*AS4X - C4*JC4XZ + JC4YZ*S4
-    JC3XZ = -t13 - 0.07714261911624999
-    t14 = 0.7845*AS4X
-    t15 = C4*JC5ZZ + t11
-    JC3YY = C4*t15 + S4*(JC4XX*S4 + t9) + t14
-    JC3YZ = -0.10915*AS4Y + C4*JC4YZ + JC4XZ*S4
-    JC3ZZ = JC4ZZ + t14 + 0.59565195167475
+    JC3XX = -C4*t8 - S4*t10 - 0.5915569516747501
+    JC3XY = -0.39225*AS4Y + C4*t10 - S4*t8
+    t12 = 0.10915*AS4X + C4*JC4XZ - JC4YZ*S4
+    JC3XZ = -t12 - 0.07714261911624999
+    t13 = C4*JC5ZZ + t7
+    JC3YY = 0.7845*AS4X + C4*t13 - S4*(-JC4XX*S4 - t9)
+    JC3YZ = -0.10915*AS4Y - C4*JC4YZ - JC4XZ*S4
+    JC3ZZ = 0.7845*AS4X + JC4ZZ + 0.59565195167475
     MSC3X = AS4X + 1.598759275
-    t16 = AS4Y*S3
-    AS3X = C3*MSC3X - t16
+    t14 = AS4Y*S3
+    AS3X = C3*MSC3X - t14
     AS3Y = AS4Y*C3 + MSC3X*S3
-    t17 = C3*JC3XY
-    t18 = -JC3YY*S3 + t17
-    t19 = JC3XY*S3
-    t20 = C3*JC3XX - t19
-    JC2XX = C3*t20 - S3*t18 - 1.75501953841
-    JC2XY = -0.425*AS3Y + C3*t18 + S3*t20
-    t21 = JC3YZ*S3
-    JC2XZ = C3*JC3XZ - t21 - 0.408499208875
-    t22 = 0.85*AS3X
-    JC2YY = C3*(C3*JC3YY + t19) + S3*(JC3XX*S3 + t17) + t22
-    t23 = C3*JC3YZ
-    JC2YZ = JC3XZ*S3 + t23
-    JC2ZZ = JC3ZZ + t22 + 1.7701269384099998
-    t24 = C2*JC2YZ
-    JC1YZ = -JC2XZ*S2 - t24
-    JC1ZZ = C2*(C2*JC2YY + JC2XY*S2) + S2*(C2*JC2XY + JC2XX*S2) + 2.7644263025275
+    t15 = C3*JC3XY
+    t16 = -JC3YY*S3 + t15
+    t17 = JC3XY*S3
+    t18 = C3*JC3XX - t17
+    JC2XX = C3*t18 - S3*t16 - 1.75501953841
+    JC2XY = -0.425*AS3Y + C3*t16 + S3*t18
+    t19 = JC3YZ*S3
+    JC2XZ = C3*JC3XZ - t19 - 0.408499208875
+    t20 = 0.85*AS3X
+    JC2YY = C3*(C3*JC3YY + t17) + S3*(JC3XX*S3 + t15) + t20
+    t21 = C3*JC3YZ
+    JC2YZ = JC3XZ*S3 + t21
+    JC2ZZ = JC3ZZ + t20 + 1.7701269384099998
+    t22 = C2*JC2YZ
+    JC1YZ = JC2XZ*S2 + t22
+    JC1ZZ = -C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 2.7644263025275
     if not abs(JC1ZZ) > SINGULAR_EPS:
-        raise Singular("ddm: JC1ZZ = C2*(C2*JC2YY + JC2XY*S2) + S2*(C2*JC2XY + JC2XX*S2) + 2.7644263025275 vanishes")
-    AN32X = C3*JC3XZ - t21
+        raise Singular("ddm: JC1ZZ = -C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 2.7644263025275 vanishes")
+    AN32X = C3*JC3XZ - t19
     AN32Z = 0.425*AS3X + JC3ZZ
-    AN31Z = AN32X*S2 + t24
+    AN31Z = -AN32X*S2 - t22
     AN43Z = 0.39225*AS4X + JC4ZZ
-    AF42Y = AS4X*C3 - t16
-    AN42X = -C3*t13 - t21
-    AN42Y = -S3*t13 + t23
+    AF42Y = AS4X*C3 - t14
+    AN42X = -C3*t12 - t19
+    AN42Y = -S3*t12 + t21
     AN42Z = 0.425*AF42Y + AN43Z
-    AN41Z = AN42X*S2 + AN42Y*C2
-    AN52X = -C3*t10 + S3*t15
-    AN52Y = -C3*t15 - S3*t10
-    AN51Z = AN52X*S2 + AN52Y*C2
+    AN41Z = -AN42X*S2 - AN42Y*C2
+    AN52X = C3*t10 - S3*t13
+    AN52Y = C3*t13 + S3*t10
+    AN51Z = -AN52X*S2 - AN52Y*C2
     AN64Z = 0.0171364731454*C5
-    AN63X = -C4*t8
-    AN63Y = -S4*t8
+    AN63X = C4*t6
+    AN63Y = S4*t6
     AN62X = AN63X*C3 - AN63Y*S3
     AN62Y = AN63X*S3 + AN63Y*C3
-    AN61Z = AN62X*S2 + AN62Y*C2
+    AN61Z = -AN62X*S2 - AN62Y*C2
     DI1 = 1.0/JC1ZZ
     L21 = -DI1*JC1YZ
     L31 = AN31Z*DI1
@@ -1762,29 +1713,29 @@ def ddm(q, qd, tau):
     if not abs(DL2) > SINGULAR_EPS:
         raise Singular("ddm: DL2 = -JC1ZZ*L21**2 + JC2ZZ vanishes")
     DI2 = 1.0/DL2
-    t26 = JC1ZZ*L21
-    L32 = DI2*(AN32Z - L31*t26)
-    L42 = DI2*(AN42Z - L41*t26)
-    L52 = DI2*(-JC4YZ - L51*t26)
-    L62 = DI2*(AN64Z - L61*t26)
+    t24 = JC1ZZ*L21
+    L32 = DI2*(AN32Z - L31*t24)
+    L42 = DI2*(AN42Z - L41*t24)
+    L52 = DI2*(-JC4YZ - L51*t24)
+    L62 = DI2*(AN64Z - L61*t24)
     DL3 = -DL2*L32*L32 - JC1ZZ*L31*L31 + JC3ZZ
     if not abs(DL3) > SINGULAR_EPS:
         raise Singular("ddm: DL3 = -DL2*L32**2 - JC1ZZ*L31**2 + JC3ZZ vanishes")
     DI3 = 1.0/DL3
-    t27 = DL2*L32
-    t28 = JC1ZZ*L31
-    L43 = DI3*(AN43Z - L41*t28 - L42*t27)
-    L53 = DI3*(-JC4YZ - L51*t28 - L52*t27)
-    L63 = DI3*(AN64Z - L61*t28 - L62*t27)
+    t25 = DL2*L32
+    t26 = JC1ZZ*L31
+    L43 = DI3*(AN43Z - L41*t26 - L42*t25)
+    L53 = DI3*(-JC4YZ - L51*t26 - L52*t25)
+    L63 = DI3*(AN64Z - L61*t26 - L62*t25)
     DL4 = -DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41 + JC4ZZ
     if not abs(DL4) > SINGULAR_EPS:
         raise Singular("ddm: DL4 = -DL2*L42**2 - DL3*L43**2 - JC1ZZ*L41**2 + JC4ZZ vanishes")
     DI4 = 1.0/DL4
-    t30 = DL2*L42
-    t31 = DL3*L43
-    t32 = JC1ZZ*L41
-    L54 = DI4*(-JC4YZ - L51*t32 - L52*t30 - L53*t31)
-    L64 = DI4*(AN64Z - L61*t32 - L62*t30 - L63*t31)
+    t28 = DL2*L42
+    t29 = DL3*L43
+    t30 = JC1ZZ*L41
+    L54 = DI4*(-JC4YZ - L51*t30 - L52*t28 - L53*t29)
+    L64 = DI4*(AN64Z - L61*t30 - L62*t28 - L63*t29)
     DL5 = -DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51 + JC5ZZ
     if not abs(DL5) > SINGULAR_EPS:
         raise Singular("ddm: DL5 = -DL2*L52**2 - DL3*L53**2 - DL4*L54**2 - JC1ZZ*L51**2 + JC5ZZ vanishes")
@@ -1823,64 +1774,62 @@ def regressor(q, qd, qdd):
     Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
     Returns Phi (96 values): Phi, 6 x 16 row-major; column k multiplies chi[k]
 
-    Cost: 208 mul, 130 add, 0 div, 10 fn.
+    Cost: 208 mul, 128 add, 0 div, 10 fn.
     """
-    t1 = q[1] + 3.1415926535848966
+    S2 = sin(q[1])
+    C2 = cos(q[1])
     S3 = sin(q[2])
     C3 = cos(q[2])
     W33 = qd[1] + qd[2]
     WP33 = qdd[1] + qdd[2]
-    t5 = qd[1]*qd[1]
-    t8 = q[3] + 3.1415926535848966
+    t4 = qd[1]*qd[1]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
     S5 = sin(q[4])
     C5 = cos(q[4])
     S6 = sin(q[5])
     C6 = cos(q[5])
-    S2 = sin(t1)
-    C2 = cos(t1)
-    WI21 = S2*qd[0]
-    WI22 = C2*qd[0]
-    t2 = WI22*qd[1]
-    WP21 = S2*qdd[0] + t2
-    t3 = WI21*qd[1]
-    WP22 = C2*qdd[0] - t3
-    VP21 = 9.81*S2
-    VP22 = 9.81*C2
+    WI21 = -S2*qd[0]
+    WI22 = -C2*qd[0]
+    t1 = WI22*qd[1]
+    WP21 = -S2*qdd[0] + t1
+    t2 = WI21*qd[1]
+    WP22 = -C2*qdd[0] - t2
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
     WI31 = C3*WI21 + S3*WI22
     WI32 = C3*WI22 - S3*WI21
     WP31 = C3*WP21 + S3*WP22 + WI32*qd[2]
     WP32 = C3*WP22 - S3*WP21 - WI31*qd[2]
-    t4 = WI21*WI22
+    t3 = WI21*WI22
     DV222 = WI22*WI22
-    U211 = -DV222 - t5
-    U221 = qdd[1] + t4
-    U231 = -WP22 + t3
-    t6 = 0.425*U211 + VP21
-    t7 = 0.425*U221 + VP22
-    VP31 = C3*t6 + S3*t7
-    VP32 = C3*t7 - S3*t6
+    U211 = -DV222 - t4
+    U221 = qdd[1] + t3
+    U231 = -WP22 + t2
+    t5 = 0.425*U211 + VP21
+    t6 = 0.425*U221 + VP22
+    VP31 = C3*t5 + S3*t6
+    VP32 = C3*t6 - S3*t5
     VP33 = 0.425*U231
-    S4 = sin(t8)
-    C4 = cos(t8)
-    WI41 = C4*WI31 + S4*WI32
-    WI42 = C4*WI32 - S4*WI31
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
     W43 = W33 + qd[3]
-    WP41 = C4*WP31 + S4*WP32 + WI42*qd[3]
-    WP42 = C4*WP32 - S4*WP31 - WI41*qd[3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[3]
     WP43 = WP33 + qdd[3]
-    t9 = WI31*WI31
-    t10 = WI31*WI32
+    t7 = WI31*WI31
+    t8 = WI31*WI32
     DV313 = W33*WI31
     DV322 = WI32*WI32
-    t11 = W33*WI32
-    t12 = W33*W33
-    U311 = -DV322 - t12
+    t9 = W33*WI32
+    t10 = W33*W33
+    U311 = -DV322 - t10
     U313 = DV313 + WP32
-    U321 = WP33 + t10
-    U323 = -WP31 + t11
+    U321 = WP33 + t8
+    U323 = -WP31 + t9
     U331 = DV313 - WP32
-    U333 = -DV322 - t9
-    VP41 = C4*(0.39225*U311 + 0.10915*U313 + VP31) + S4*(0.39225*U321 + 0.10915*U323 + VP32)
+    U333 = -DV322 - t7
+    VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*U321 + 0.10915*U323 + VP32)
     VP43 = 0.39225*U331 + 0.10915*U333 + VP33
     WI51 = -C5*WI41 - S5*W43
     WI52 = -C5*W43 + S5*WI41
@@ -1901,56 +1850,56 @@ def regressor(q, qd, qdd):
     W63 = -WI52 + qd[5]
     WP61 = C6*WP51 + S6*WP53 + WI62*qd[5]
     WP63 = -WP52 + qdd[5]
-    dNo22_XZR2 = -WI21*WI21 + t5
-    dNo23_XZR2 = WP21 - t2
-    dNo32_XZR3 = t12 - t9
+    dNo22_XZR2 = -WI21*WI21 + t4
+    dNo23_XZR2 = WP21 - t1
+    dNo32_XZR3 = t10 - t7
     dNo51_ZZR5 = W53*WI52
     dNo52_XXR5 = W53*WI51
     dNo53_XXR5 = -WI51*WI52
     dNo61_ZZ6 = W63*WI62
     dNo62_XXR6 = W63*WI61
     dNo63_XXR6 = -WI61*WI62
-    t14 = S6*dNo62_XXR6
-    dN51_XXR6 = C6*WP61 - t14
-    dN51_ZZ6 = C6*dNo61_ZZ6 + t14
-    t15 = C6*dNo62_XXR6
-    dN53_XXR6 = S6*WP61 + t15
-    dN53_ZZ6 = S6*dNo61_ZZ6 - t15
-    t16 = S5*dNo52_XXR5
-    dN41_XXR5 = -C5*WP51 + t16
-    dN41_ZZR5 = -C5*dNo51_ZZR5 - t16
+    t12 = S6*dNo62_XXR6
+    dN51_XXR6 = C6*WP61 - t12
+    dN51_ZZ6 = C6*dNo61_ZZ6 + t12
+    t13 = C6*dNo62_XXR6
+    dN53_XXR6 = S6*WP61 + t13
+    dN53_ZZ6 = S6*dNo61_ZZ6 - t13
+    t14 = S5*dNo52_XXR5
+    dN41_XXR5 = -C5*WP51 + t14
+    dN41_ZZR5 = -C5*dNo51_ZZR5 - t14
     dN41_XXR6 = -C5*dN51_XXR6 - S5*dNo63_XXR6
     dN41_ZZ6 = -C5*dN51_ZZ6 - S5*WP63
-    t17 = C5*dNo52_XXR5
-    dN43_XXR5 = -S5*WP51 - t17
-    dN43_ZZR5 = -S5*dNo51_ZZR5 + t17
+    t15 = C5*dNo52_XXR5
+    dN43_XXR5 = -S5*WP51 - t15
+    dN43_ZZR5 = -S5*dNo51_ZZR5 + t15
     dN43_XXR6 = C5*dNo63_XXR6 - S5*dN51_XXR6
     dN43_ZZ6 = C5*WP63 - S5*dN51_ZZ6
-    dFDI41_MYR4 = C4*U412 - S4*U422
-    dFDI42_MYR4 = C4*U422 + S4*U412
-    t18 = DV413*S4
-    dN31_XXR4 = C4*WP41 - t18
-    dN31_ZZR4 = C4*DV423 + t18
-    dN31_MYR4 = C4*VP43 - 0.10915*dFDI42_MYR4
-    dN31_XXR5 = C4*dN41_XXR5 + S4*dNo53_XXR5
-    dN31_ZZR5 = C4*dN41_ZZR5 + S4*WP53
-    dN31_XXR6 = C4*dN41_XXR6 + S4*dN53_XXR6
-    dN31_ZZ6 = C4*dN41_ZZ6 + S4*dN53_ZZ6
-    t19 = C4*DV413
-    dN32_XXR4 = S4*WP41 + t19
-    dN32_ZZR4 = DV423*S4 - t19
-    dN32_MYR4 = S4*VP43 - 0.39225*U432 + 0.10915*dFDI41_MYR4
-    dN32_XXR5 = -C4*dNo53_XXR5 + S4*dN41_XXR5
-    dN32_ZZR5 = -C4*WP53 + S4*dN41_ZZR5
-    dN32_XXR6 = -C4*dN53_XXR6 + S4*dN41_XXR6
-    dN32_ZZ6 = -C4*dN53_ZZ6 + S4*dN41_ZZ6
+    dFDI41_MYR4 = -C4*U412 + S4*U422
+    dFDI42_MYR4 = -C4*U422 - S4*U412
+    t16 = DV413*S4
+    dN31_XXR4 = -C4*WP41 + t16
+    dN31_ZZR4 = -C4*DV423 - t16
+    dN31_MYR4 = -C4*VP43 - 0.10915*dFDI42_MYR4
+    dN31_XXR5 = -C4*dN41_XXR5 - S4*dNo53_XXR5
+    dN31_ZZR5 = -C4*dN41_ZZR5 - S4*WP53
+    dN31_XXR6 = -C4*dN41_XXR6 - S4*dN53_XXR6
+    dN31_ZZ6 = -C4*dN41_ZZ6 - S4*dN53_ZZ6
+    t17 = C4*DV413
+    dN32_XXR4 = -S4*WP41 - t17
+    dN32_ZZR4 = -DV423*S4 + t17
+    dN32_MYR4 = -S4*VP43 - 0.39225*U432 + 0.10915*dFDI41_MYR4
+    dN32_XXR5 = C4*dNo53_XXR5 - S4*dN41_XXR5
+    dN32_ZZR5 = C4*WP53 - S4*dN41_ZZR5
+    dN32_XXR6 = C4*dN53_XXR6 - S4*dN41_XXR6
+    dN32_ZZ6 = C4*dN53_ZZ6 - S4*dN41_ZZ6
     dN33_MYR4 = -VP41 + 0.39225*dFDI42_MYR4
     dFDI32_MXR3 = C3*U321 + S3*U311
     dFDI32_MYR4 = C3*dFDI42_MYR4 + S3*dFDI41_MYR4
-    t20 = DV313*S3
-    dN21_XXR3 = C3*WP31 - t20
+    t18 = DV313*S3
+    dN21_XXR3 = C3*WP31 - t18
     dN21_XZR3 = C3*U321 - S3*dNo32_XZR3
-    dN21_ZZR3 = C3*t11 + t20
+    dN21_ZZR3 = C3*t9 + t18
     dN21_MXR3 = S3*VP33
     dN21_XXR4 = C3*dN31_XXR4 - S3*dN32_XXR4
     dN21_ZZR4 = C3*dN31_ZZR4 - S3*dN32_ZZR4
@@ -1959,10 +1908,10 @@ def regressor(q, qd, qdd):
     dN21_ZZR5 = C3*dN31_ZZR5 - S3*dN32_ZZR5
     dN21_XXR6 = C3*dN31_XXR6 - S3*dN32_XXR6
     dN21_ZZ6 = C3*dN31_ZZ6 - S3*dN32_ZZ6
-    t21 = C3*DV313
-    dN22_XXR3 = S3*WP31 + t21
+    t19 = C3*DV313
+    dN22_XXR3 = S3*WP31 + t19
     dN22_XZR3 = C3*dNo32_XZR3 + S3*U321
-    dN22_ZZR3 = S3*t11 - t21
+    dN22_ZZR3 = S3*t9 - t19
     dN22_MXR3 = -C3*VP33 - 0.425*U331
     dN22_XXR4 = C3*dN32_XXR4 + S3*dN31_XXR4
     dN22_ZZR4 = C3*dN32_ZZR4 + S3*dN31_ZZR4
@@ -1973,22 +1922,22 @@ def regressor(q, qd, qdd):
     dN22_ZZ6 = C3*dN32_ZZ6 + S3*dN31_ZZ6
     dN23_MXR3 = VP32 + 0.425*dFDI32_MXR3
     dN23_MYR4 = 0.425*dFDI32_MYR4 + dN33_MYR4
-    t22 = C2*t3
-    dN13_XXR2 = S2*WP21 + t22
-    dN13_XZR2 = C2*dNo22_XZR2 + S2*U221
-    dN13_ZZR2 = S2*t2 - t22
-    dN13_XXR3 = C2*dN22_XXR3 + S2*dN21_XXR3
-    dN13_XZR3 = C2*dN22_XZR3 + S2*dN21_XZR3
-    dN13_ZZR3 = C2*dN22_ZZR3 + S2*dN21_ZZR3
-    dN13_MXR3 = C2*dN22_MXR3 + S2*dN21_MXR3
-    dN13_XXR4 = C2*dN22_XXR4 + S2*dN21_XXR4
-    dN13_ZZR4 = C2*dN22_ZZR4 + S2*dN21_ZZR4
-    dN13_MYR4 = C2*dN22_MYR4 + S2*dN21_MYR4
-    dN13_XXR5 = C2*dN22_XXR5 + S2*dN21_XXR5
-    dN13_ZZR5 = C2*dN22_ZZR5 + S2*dN21_ZZR5
-    dN13_XXR6 = C2*dN22_XXR6 + S2*dN21_XXR6
-    dN13_ZZ6 = C2*dN22_ZZ6 + S2*dN21_ZZ6
-    Phi = np.array([qdd[0], dN13_XXR2, dN13_XZR2, dN13_ZZR2, 0, dN13_XXR3, dN13_XZR3, dN13_ZZR3, dN13_MXR3, dN13_XXR4, dN13_ZZR4, dN13_MYR4, dN13_XXR5, dN13_ZZR5, dN13_XXR6, dN13_ZZ6, 0, -t4, dNo23_XZR2, qdd[1], VP22, -t10, -U323, WP33, dN23_MXR3, -DV412, WP43, dN23_MYR4, dN43_XXR5, dN43_ZZR5, dN43_XXR6, dN43_ZZ6, 0, 0, 0, 0, 0, -t10, -U323, WP33, VP32, -DV412, WP43, dN33_MYR4, dN43_XXR5, dN43_ZZR5, dN43_XXR6, dN43_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, -DV412, WP43, -VP41, dN43_XXR5, dN43_ZZR5, dN43_XXR6, dN43_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, dNo53_XXR5, WP53, dN53_XXR6, dN53_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, dNo63_XXR6, WP63]).reshape(6, 16)
+    t20 = C2*t2
+    dN13_XXR2 = -S2*WP21 - t20
+    dN13_XZR2 = -C2*dNo22_XZR2 - S2*U221
+    dN13_ZZR2 = -S2*t1 + t20
+    dN13_XXR3 = -C2*dN22_XXR3 - S2*dN21_XXR3
+    dN13_XZR3 = -C2*dN22_XZR3 - S2*dN21_XZR3
+    dN13_ZZR3 = -C2*dN22_ZZR3 - S2*dN21_ZZR3
+    dN13_MXR3 = -C2*dN22_MXR3 - S2*dN21_MXR3
+    dN13_XXR4 = -C2*dN22_XXR4 - S2*dN21_XXR4
+    dN13_ZZR4 = -C2*dN22_ZZR4 - S2*dN21_ZZR4
+    dN13_MYR4 = -C2*dN22_MYR4 - S2*dN21_MYR4
+    dN13_XXR5 = -C2*dN22_XXR5 - S2*dN21_XXR5
+    dN13_ZZR5 = -C2*dN22_ZZR5 - S2*dN21_ZZR5
+    dN13_XXR6 = -C2*dN22_XXR6 - S2*dN21_XXR6
+    dN13_ZZ6 = -C2*dN22_ZZ6 - S2*dN21_ZZ6
+    Phi = np.array([qdd[0], dN13_XXR2, dN13_XZR2, dN13_ZZR2, 0, dN13_XXR3, dN13_XZR3, dN13_ZZR3, dN13_MXR3, dN13_XXR4, dN13_ZZR4, dN13_MYR4, dN13_XXR5, dN13_ZZR5, dN13_XXR6, dN13_ZZ6, 0, -t3, dNo23_XZR2, qdd[1], VP22, -t8, -U323, WP33, dN23_MXR3, -DV412, WP43, dN23_MYR4, dN43_XXR5, dN43_ZZR5, dN43_XXR6, dN43_ZZ6, 0, 0, 0, 0, 0, -t8, -U323, WP33, VP32, -DV412, WP43, dN33_MYR4, dN43_XXR5, dN43_ZZR5, dN43_XXR6, dN43_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, -DV412, WP43, -VP41, dN43_XXR5, dN43_ZZR5, dN43_XXR6, dN43_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, dNo53_XXR5, WP53, dN53_XXR6, dN53_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, dNo63_XXR6, WP63]).reshape(6, 16)
     return Phi
 
 
@@ -2035,24 +1984,24 @@ def igm_all(T, q_current=None):
     a fixed order (solution s = b0 b1 b2 in binary, bit = 0 for eps = +1, 1 for eps = -1: b0: eps of q1, b1: eps of q5, b2: eps of q2); valid[s] is 0 (no solution: q zero), 1, or 2 (solution at
     a singularity, a joint taken from q_current). Joint limits from the table filter.
 
-    Cost: 133 mul, 72 add, 5 div, 17 fn.
+    Cost: 121 mul, 60 add, 5 div, 17 fn.
     """
     T = [float(v) for v in np.ravel(T)]
     q_current = [0.0] * 6 if q_current is None else [float(v) for v in q_current]
     out, valid = [], []
     # the wanted pose U0 from T
     sx = T[0]
-    nx = T[1] - 4.89658886014675e-12*T[2]
-    ax = -4.89658886014675e-12*T[1] - T[2]
-    Px = (4.029892631900775e-13)*T[1] + (0.0823)*T[2] - T[3]
+    nx = T[1]
+    ax = -T[2]
+    Px = (0.0823)*T[2] - T[3]
     sy = T[4]
-    ny = T[5] - 4.89658886014675e-12*T[6]
-    ay = -4.89658886014675e-12*T[5] - T[6]
-    Py = (4.029892631900775e-13)*T[5] + (0.0823)*T[6] - T[7]
+    ny = T[5]
+    ay = -T[6]
+    Py = (0.0823)*T[6] - T[7]
     sz = -T[8] + (0.089159)*T[12]
-    nz = -T[9] + (4.89658886014675e-12)*T[10] + (0.089159)*T[13] - 4.3657496618182404e-13*T[14]
-    az = (4.89658886014675e-12)*T[9] + T[10] - 4.3657496618182404e-13*T[13] - 0.089159*T[14]
-    Pz = -4.029892631900775e-13*T[9] - 0.0823*T[10] + T[11] + (3.5930119716764126e-14)*T[13] + (0.0073377857)*T[14] - 0.089159*T[15]
+    nz = -T[9] + (0.089159)*T[13]
+    az = T[10] - 0.089159*T[14]
+    Pz = -0.0823*T[10] + T[11] + (0.0073377857)*T[14] - 0.089159*T[15]
     X1 = -20000*Px
     Y1 = 20000*Py
     Z1 = -2183
@@ -2117,8 +2066,8 @@ def igm_all(T, q_current=None):
                 RD2 = eps2*sqrt(max(0, D2))
                 NS2 = RD2*Y2 + X2*Z2
                 NC2 = -RD2*X2 + Y2*Z2
-                th2 = ((q_current[1] + 3.1415926535848966) if (abs(NC2) <= 1.94e-12) and (abs(NS2) <= 1.94e-12) else (atan2(NS2, NC2)))
-                QA2 = th2 - 3.1415926535848966
+                th2 = ((q_current[1] + 3.141592653589793) if (abs(NC2) <= 1.94e-12) and (abs(NS2) <= 1.94e-12) else (atan2(NS2, NC2)))
+                QA2 = th2 - 3.141592653589793
                 q2 = ((QA2 + 2*3.141592653589793) if (QA2 < -6.28318530718) else (QA2 - 2*3.141592653589793) if (QA2 > 6.28318530718) else (QA2))
                 IR2 = ((0) if (abs(NC2) <= 1.94e-12) and (abs(NS2) <= 1.94e-12) else (1.0/sqrt(NC2*NC2 + NS2*NS2)))
                 S2 = ((sin(th2)) if (abs(NC2) <= 1.94e-12) and (abs(NS2) <= 1.94e-12) else (IR2*NS2))
@@ -2156,8 +2105,8 @@ def igm_all(T, q_current=None):
                 # q4: type 3, from 3T0 U0 6T4 = 3T4, element (1,1) and 3T0 U0 6T4 = 3T4, element (1,2)
                 NS4 = U3_5_13
                 NC4 = U3_4_11
-                th4 = ((q_current[3] + 3.1415926535848966) if (abs(NC4) <= 1e-09) and (abs(NS4) <= 1e-09) else (atan2(NS4, NC4)))
-                QA4 = th4 - 3.1415926535848966
+                th4 = ((q_current[3] + 3.141592653589793) if (abs(NC4) <= 1e-09) and (abs(NS4) <= 1e-09) else (atan2(NS4, NC4)))
+                QA4 = th4 - 3.141592653589793
                 q4 = ((QA4 + 2*3.141592653589793) if (QA4 < -6.28318530718) else (QA4 - 2*3.141592653589793) if (QA4 > 6.28318530718) else (QA4))
                 ok4 = ok3 and (q4 >= -6.28318530728) and (q4 <= 6.28318530728)
                 sg4 = sg3 or (abs(NC4) <= 1e-09) and (abs(NS4) <= 1e-09)
