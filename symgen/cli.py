@@ -53,6 +53,9 @@ def _load_all(paths) -> list:
             problems.extend(exc.problems)
     if problems:
         _fail(problems)
+    for r in robots:
+        for note in r.notes:
+            click.echo(str(note), err=True)
     names = {}
     for r in robots:
         if r.name in names:

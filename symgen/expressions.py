@@ -30,7 +30,8 @@ def number(value: float | int) -> sp.Expr:
     if isinstance(value, int):
         return sp.Integer(value)
     if not math.isfinite(value):
-        raise ExpressionError(f"{value!r} is not a finite number")
+        raise ExpressionError(f"{value!r} is not a finite number (too large for a double, "
+                              "or not a number)")
     return sp.Float(value)
 
 

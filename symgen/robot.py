@@ -71,6 +71,8 @@ class Robot:
     kinematics: dict = field(default_factory=dict)
     # inverse geometric model: {"fixed": (frame j, ...), "task": ("Px", ...)}
     igm: dict = field(default_factory=dict)
+    # what the table leaves to an assumption (symgen.errors.Problem, printed as warnings)
+    notes: tuple = ()
 
     @property
     def n_frames(self) -> int:

@@ -38,6 +38,11 @@ class _Checker:
     def __init__(self, path: str):
         self.path = path
         self.problems: list[Problem] = []
+        self.notes: list[Problem] = []
+
+    def warn(self, node: Located, field: str, message: str) -> None:
+        """Not an error: an assumption the user should know about (printed on stderr)."""
+        self.notes.append(Problem(self.path, node.line, node.col, field, message))
 
     def error(self, node: Located | None, field: str, message: str, key: bool = False) -> None:
         if node is None:
@@ -267,6 +272,7 @@ def _build(ck: _Checker, root: Located) -> Robot | None:
     if ck.problems or name is None:
         return None
     return Robot(
+        notes=tuple(ck.notes),
         kinematics=kin,
         igm=igm,
         name=name,
@@ -367,6 +373,14 @@ def _frame(ck: _Checker, fnode: Located, j: int, value, labels) -> Frame | None:
                     inertia[key] = e
         if imap and "M" in imap and inertia["M"].is_number and inertia["M"] < 0:
             ck.error(imap["M"], f"{fld}.inertia.M", "mass must not be negative")
+        elif imap is not None:
+            _check_physical(ck, fmap["inertia"], f"{fld}.inertia", inertia)
+            missing = [k for k in INERTIAL_KEYS if k not in imap and inertia[k].is_Symbol]
+            if missing and len(missing) < len(INERTIAL_KEYS):
+                ck.warn(fmap["inertia"], f"{fld}.inertia",
+                        f"warning: {' '.join(missing)} not given: they stay symbolic inputs "
+                        f"({', '.join(str(inertia[k]) for k in missing)}); give them as 0 "
+                        "if they are zero")
 
     limits = None
     if "limits" in fmap:
@@ -398,6 +412,44 @@ def _frame(ck: _Checker, fnode: Located, j: int, value, labels) -> Frame | None:
         return None
     return Frame(j=j, ant=ant, sigma=sigma, mu=mu, q=qj if sigma != 2 else None,
                  inertia=inertia, limits=limits, label=label, **geo, **rates)
+
+
+def _check_physical(ck: _Checker, node: Located, fld: str, inertia: dict) -> None:
+    """A link that exists: its inertia about the centre of mass, I_c = J_O - (|MS|^2 I -
+    MS MS^T)/M from the table's J_O (about O_j) and first moments MS, must be positive
+    semidefinite with principal moments obeying the triangle inequalities (each at most
+    the sum of the other two), and a massless link can have neither inertia nor first
+    moments. Checked when every one of the ten parameters is a number."""
+    import numpy as np
+
+    keys = ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M")
+    if not all(inertia[k].is_number for k in keys):
+        return
+    v = {k: float(inertia[k]) for k in keys}
+    J = np.array([[v["XX"], v["XY"], v["XZ"]], [v["XY"], v["YY"], v["YZ"]],
+                  [v["XZ"], v["YZ"], v["ZZ"]]])
+    ms = np.array([v["MX"], v["MY"], v["MZ"]])
+    m = v["M"]
+    scale = max(1.0, float(np.abs(J).max()), float(np.abs(ms).max()))
+    if m == 0:
+        # published tables give only what a model uses (PUMA 560 link 1: ZZ1 alone): not a
+        # physical body, but a valid model; said, not refused
+        if np.abs(J).max() > 0 or np.abs(ms).max() > 0:
+            ck.warn(node, fld, "warning: mass 0 with inertia or first moments is not a "
+                    "physical body (fine when only the parameters the model uses are known)")
+        return
+    Ic = J - (ms @ ms * np.eye(3) - np.outer(ms, ms)) / m
+    lam = np.linalg.eigvalsh(Ic)
+    tol = 1e-9 * scale
+    text = ", ".join(f"{x:.6g}" for x in lam)
+    if lam[0] < -tol:
+        ck.error(node, fld, "inertia about the centre of mass is not positive semidefinite: "
+                 f"principal moments {text} (kg m^2); the table gives it about O_j, with "
+                 "the first moments MS = M S_j")
+    elif lam[2] > lam[0] + lam[1] + tol:
+        ck.error(node, fld, "inertia about the centre of mass violates the triangle "
+                 f"inequality: principal moments {text} (kg m^2), the largest exceeds the "
+                 "sum of the other two")
 
 
 def _check_joint_variable(ck, fmap, fld, sigma, geo, qj):

@@ -7,6 +7,7 @@ node graph ourselves and wrap every value in :class:`Located`.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from typing import Any
 
@@ -51,7 +52,20 @@ class DuplicateKeyError(Exception):
         super().__init__(key)
 
 
-_CONSTRUCTOR = yaml.SafeLoader  # used only to convert scalar nodes to Python values
+class _Loader(yaml.SafeLoader):
+    """YAML 1.1's float pattern wants a dot (``5.0e-2``): ``5e-2`` and ``1e-3`` would be
+    strings while ``d: 3e-1`` went through the expression parser, so one table accepted a
+    literal that the next field refused. Every float literal a user writes (``5e-2``,
+    ``.5``, ``1E3``, ``-2.``, ``1e400``) is a float here, as in YAML 1.2."""
+
+
+_Loader.yaml_implicit_resolvers = {k: list(v) for k, v in
+                                   yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:(?:[0-9][0-9_]*\.[0-9_]*|\.[0-9_]+)(?:[eE][-+]?[0-9]+)?"
+               r"|[0-9][0-9_]*[eE][-+]?[0-9]+)$"),
+    list("-+0123456789."))
 
 
 def _convert(node: yaml.Node, loader: yaml.SafeLoader) -> Located:
@@ -80,7 +94,7 @@ def _convert(node: yaml.Node, loader: yaml.SafeLoader) -> Located:
 
 def load_located(text: str) -> Located:
     """Parse one YAML document into :class:`Located` values."""
-    loader = yaml.SafeLoader(text)
+    loader = _Loader(text)
     try:
         node = loader.get_single_node()
         if node is None:

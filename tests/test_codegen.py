@@ -162,3 +162,25 @@ def test_every_template_ships_in_the_wheel():
     assert files
     missing = [f for f in files if not any(fnmatch.fnmatch(f, pat) for pat in patterns)]
     assert not missing, f"not in package-data: {missing}"
+
+
+def test_base_array_doc_names_the_list_it_follows():
+    """A table that fixes some inertial parameters: `base` holds only the symbolic base
+    parameters, in the order of <NAME>_BASE_INPUT_NAMES, not of <NAME>_BASE_NAMES."""
+    text = (TABLE_PATHS["planar3r"].read_text() + "\n").replace(
+        "name: planar3r", "name: partial")
+    robot = table.loads(text)
+    last = robot.frames[-1]
+    import dataclasses
+
+    import sympy as sp
+    numeric = {k: sp.Float(v) for k, v in zip(
+        ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M"),
+        (0.01, 0, 0, 0.02, 0, 0.03, 0.1, 0, 0, 1.0))}
+    robot = dataclasses.replace(robot, frames=robot.frames[:-1] + (
+        dataclasses.replace(last, inertia={**last.inertia, **numeric}),))
+    h = codegen.render(robot, codegen.build_models(robot, ("idm",)), ("c",),
+                       models=("idm",))["partial.h"]
+    assert "#define PARTIAL_BASE_INPUT_NAMES" in h
+    docs = [line for line in h.splitlines() if "base[" in line and "in the order of" in line]
+    assert docs and all("PARTIAL_BASE_INPUT_NAMES" in line for line in docs), docs

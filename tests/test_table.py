@@ -108,3 +108,31 @@ def test_unreadable_file(tmp_path):
     with pytest.raises(TableError) as exc:
         table.load(tmp_path / "missing.yaml")
     assert "file: cannot read" in str(exc.value)
+
+
+def test_every_float_literal_is_a_number():
+    """YAML 1.1 reads 5e-2 as text; a table reads it, and .5, 1E3, -2., as numbers
+    everywhere (constants took only dotted floats while d: 3e-1 went through)."""
+    robot = table.loads("name: r\nconstants: {L4: 5e-2, L5: .5, L6: 1E3, L7: -2.}\n"
+                        "frames:\n  - {d: L4 + L5 + L6 + L7, r: 1e-3}\n")
+    assert robot.constants == {"L4": 0.05, "L5": 0.5, "L6": 1000.0, "L7": -2.0}
+    assert robot.frames[0].r == sp.Float(1e-3)
+
+
+def test_partial_inertia_says_what_stays_symbolic(tmp_path):
+    robot = table.loads("name: r\nframes:\n  - {inertia: {ZZ: 0.3, M: 2}}\n", "t.yaml")
+    (note,) = robot.notes
+    assert str(note).startswith("t.yaml:3:15: frames[1].inertia: warning: XX XY XZ YY YZ MX "
+                                "MY MZ IA FS FV not given: they stay symbolic inputs (XX1, ")
+    path = tmp_path / "p.yaml"
+    path.write_text("name: p\nframes:\n  - {inertia: {ZZ: 0.3, M: 2}}\n")
+    proc = subprocess.run([sys.executable, "-m", "symgen.cli", "build", str(path), "-q",
+                           "--models", "dgm", "-o", str(tmp_path / "out")],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0 and "they stay symbolic inputs" in proc.stderr
+
+
+def test_massless_link_with_inertia_is_a_warning():
+    robot = table.load(ROOT / "robots" / "puma560.yaml")
+    assert [n.field for n in robot.notes] == ["frames[1].inertia"]
+    assert "mass 0 with inertia" in robot.notes[0].message

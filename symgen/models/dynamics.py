@@ -56,7 +56,7 @@ def _base_input(prog: Program, base: bp.BaseParameters, all_symbolic: bool = Fal
         syms = [symbol(n) for n in base.inputs]
     if syms:
         prog.add_input("base", syms, "base inertial parameters, in the order of "
-                       f"{base.robot.name.upper()}_BASE_NAMES", parameter=True)
+                       + _base_order(base), parameter=True)
     return slots
 
 
@@ -142,6 +142,15 @@ def idm_wrench(robot: Robot, gyro: str = "jw") -> Program:
     return prog
 
 
+def _base_order(base) -> str:
+    """Which list names the entries of a `base` array: all base parameters, or only those
+    that stay symbolic (the header's <NAME>_BASE_INPUT_NAMES) when some are numbers."""
+    guard = base.robot.name.upper()
+    if len(base.inputs) != len(base.names):
+        return f"{guard}_BASE_INPUT_NAMES (the symbolic ones of {guard}_BASE_NAMES)"
+    return f"{guard}_BASE_NAMES"
+
+
 def base_parameters_program(robot: Robot) -> Program | None:
     base = base_of(robot)
     sym = [(n, v) for n, v in zip(base.names, base.values) if n in base.inputs]
@@ -153,7 +162,7 @@ def base_parameters_program(robot: Robot) -> Program | None:
     prog.inputs = [i for i in prog.inputs if i.name != "q"]
     _standard_input(prog, robot)
     prog.add_output("base", (len(sym),), [v for _, v in sym],
-                    f"base inertial parameters in the order of {robot.name.upper()}_BASE_NAMES")
+                    f"base inertial parameters in the order of {_base_order(base)}")
     return prog
 
 
