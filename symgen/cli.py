@@ -165,13 +165,21 @@ def singularities(table_path):
 @click.option("--model-error", default=0.0, show_default=True,
               help="relative error on the controller's inertial parameters (eq. [165])")
 @click.option("--dt", default=1e-3, show_default=True, help="control period (s)")
+@click.option("--values", "values_path", default=None, type=click.Path(dir_okay=False),
+              help="YAML mapping SYMBOL: number for the table's symbolic lengths and "
+                   "inertial parameters (M2: 3.0, D3: 0.45, ...)")
 @click.option("-o", "--output", default="simulation", show_default=True,
               type=click.Path(file_okay=False))
-def simulate(table_path, law, trajectory, start, target, omega, model_error, dt, output):
-    """Simulate TABLE under a control law along a trajectory; write CSV and PNG."""
+def simulate(table_path, law, trajectory, start, target, omega, model_error, dt,
+             values_path, output):
+    """Simulate TABLE under a control law along a trajectory; write CSV and PNG.
+
+    What the table leaves symbolic and --values does not give is assumed (lengths 0.5 m,
+    random physically consistent inertia), and said on stderr."""
     from . import simulate as sim_mod
 
     (robot,) = _load_all([table_path])
+    values = _read_values(values_path, robot) if values_path else None
     def joints(text, default, hint):
         vals = [float(x) for x in text.split(",")] if text else [default] * robot.dof
         if len(vals) != robot.dof:
@@ -180,15 +188,53 @@ def simulate(table_path, law, trajectory, start, target, omega, model_error, dt,
 
     q_target = joints(target, 0.5, "--to")
     q_start = joints(start, 0.0, "--from")
-    sim, traj = sim_mod.run(robot, law, trajectory, q_target, omega, model_error, dt,
-                            q_start=q_start)
+    assumed: list[str] = []
+    try:
+        sim, traj = sim_mod.run(robot, law, trajectory, q_target, omega, model_error, dt,
+                                q_start=q_start, values=values, assumed=assumed)
+    except sim_mod.SingularStart as exc:
+        _fail([f"note: {a}" for a in assumed] + [f"--from: {exc}"])
+    for a in assumed:
+        click.echo(f"note: {a}", err=True)
     err = np.abs(sim.q - sim.q_d).max(axis=0)
     name = f"{robot.name}_{law}_{trajectory}"
+    notes: list[str] = []
     paths = sim_mod.write(sim, Path(output), name,
-                          f"{robot.name}: {law} on a {trajectory} move (tf = {traj.tf:.2f} s)")
+                          f"{robot.name}: {law} on a {trajectory} move (tf = {traj.tf:.2f} s)",
+                          notes)
+    for note in notes:
+        click.echo(f"note: {note}", err=True)
     click.echo(f"{name}: peak tracking error per joint (rad): "
                + " ".join(f"{e:.2e}" for e in err))
     click.echo("wrote " + ", ".join(str(p) for p in paths))
+
+
+def _read_values(path: str, robot) -> dict[str, float]:
+    """--values: a YAML mapping of symbol names (the table's parameters, inertial symbols
+    such as M2 or XX3) to numbers; bad input is file:line:col, exit 2."""
+    from .yamlnodes import DuplicateKeyError, YamlSyntaxError, load_located
+
+    try:
+        root = load_located(Path(path).read_text(encoding="utf-8"))
+    except (YamlSyntaxError, DuplicateKeyError) as exc:
+        _fail([f"{path}:{exc.line}:{exc.col}: values: {exc}"])
+    known = {s.name for s in robot.parameters} | {
+        str(e) for f in robot.frames for e in f.inertia.values() if e.is_Symbol}
+    if not root.is_map():
+        _fail([f"{path}:{root.line}:{root.col}: values: expected a mapping SYMBOL: number"])
+    out, bad = {}, []
+    for key, node in root.value.items():
+        v = node.value
+        if key not in known:
+            bad.append(f"{path}:{node.key_line}:{node.key_col}: {key}: not a symbolic length "
+                       f"or inertial parameter of {robot.name}")
+        elif isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v):
+            bad.append(f"{path}:{node.line}:{node.col}: {key}: expected a finite number")
+        else:
+            out[key] = float(v)
+    if bad:
+        _fail(bad)
+    return out
 
 
 @main.command("import-urdf")

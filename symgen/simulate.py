@@ -6,52 +6,88 @@ from __future__ import annotations
 import csv
 import dataclasses
 import importlib.util
+import os
 import tempfile
 from pathlib import Path
 
 import numpy as np
+import sympy as sp
 
 from . import codegen, control, motion
 from .numeric import with_numeric_inertia
 from .robot import Robot
-from .writer import write_folder
+from .writer import write_file, write_folder
 
 MODELS = ("idm", "inertia", "gravity", "ddm", "dgm", "jacobian")
 
 
-def numeric_model(robot: Robot, seed: int, scale: float = 1.0, name: str = "") -> control.Model:
-    """Generate the robot's dynamic models with numeric inertial parameters (the table's, or
-    random physically consistent ones where it leaves them symbolic), all scaled by
-    ``scale`` (model errors, eq. [165]), and import them."""
-    r = with_numeric_inertia(robot, np.random.default_rng(seed))
-    # symbolic lengths get 0.5 m: the simulated robot is fully numeric
-    r = dataclasses.replace(r, parameters=(), constants={
-        **r.constants, **{s.name: 0.5 for s in robot.parameters}})
+def numeric_model(robot: Robot, seed: int, scale: float = 1.0, name: str = "",
+                  values: dict[str, float] | None = None,
+                  assumed: list[str] | None = None) -> control.Model:
+    """Generate the robot's dynamic models with numeric parameters and import them:
+    ``values`` (symbol name -> number) for symbolic lengths and inertial parameters, then
+    0.5 m for the lengths still symbolic and random physically consistent inertia where the
+    table leaves it symbolic; all inertia scaled by ``scale`` (model errors, eq. [165]).
+    What was assumed is appended to ``assumed``, one sentence each."""
+    values = dict(values or {})
+    assumed = [] if assumed is None else assumed
+    frames = []
+    for f in robot.frames:
+        frames.append(dataclasses.replace(f, inertia={
+            k: (sp.Float(values[str(e)]) if e.is_Symbol and str(e) in values else e)
+            for k, e in f.inertia.items()}))
+    r = dataclasses.replace(robot, frames=tuple(frames))
+    still = sorted({str(e) for f in r.frames for k, e in f.inertia.items()
+                    if e.is_Symbol and k not in ("FS", "FV")}, key=lambda t: (len(t), t))
+    if any(e.is_Symbol for f in r.frames for k, e in f.inertia.items() if k in ("FS", "FV")):
+        assumed.append("symbolic friction (FS, FV) set to 0")
+    if still:
+        assumed.append(f"{len(still)} symbolic inertial parameters got random physically "
+                       f"consistent values (seed {seed}): {', '.join(still[:8])}"
+                       + (", ..." if len(still) > 8 else "") + "; give them with --values")
+    r = with_numeric_inertia(r, np.random.default_rng(seed))
+    lengths = {s.name: values.get(s.name, 0.5) for s in robot.parameters}
+    guessed = [k for k in lengths if k not in values]
+    if guessed:
+        assumed.append(f"symbolic lengths set to 0.5 m: {', '.join(guessed)}; give them with "
+                       "--values")
+    r = dataclasses.replace(r, parameters=(), constants={**r.constants, **lengths})
     if scale != 1.0:
         r = dataclasses.replace(r, frames=tuple(dataclasses.replace(
             f, inertia={k: (v * scale if k not in ("FS", "FV") else v)
                         for k, v in f.inertia.items()}) for f in r.frames))
     r = dataclasses.replace(r, name=name or f"{robot.name}_sim")
     built = codegen.build_models(r, MODELS)
-    folder = Path(tempfile.mkdtemp(prefix="symgen-sim-")) / r.name
-    write_folder(folder, codegen.render(r, built, ("python",), models=MODELS))
-    spec = importlib.util.spec_from_file_location(r.name, folder / f"{r.name}.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    with tempfile.TemporaryDirectory(prefix="symgen-sim-") as tmp:
+        folder = Path(tmp) / r.name
+        write_folder(folder, codegen.render(r, built, ("python",), models=MODELS))
+        spec = importlib.util.spec_from_file_location(r.name, folder / f"{r.name}.py")
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
     return control.Model(mod)
 
 
+class SingularStart(ValueError):
+    """The straight line starts at a singular configuration of the robot."""
+
+
 def run(robot: Robot, law: str, trajectory: str, q_target, omega: float, model_error: float,
-        dt: float, seed: int = 0, q_start=None):
+        dt: float, seed: int = 0, q_start=None, values=None, assumed=None):
     n = robot.dof
-    plant = numeric_model(robot, seed)
+    plant = numeric_model(robot, seed, values=values, assumed=assumed)
     ctrl_model = plant if model_error == 0 else numeric_model(
-        robot, seed, 1.0 + model_error, f"{robot.name}_ctrl")
+        robot, seed, 1.0 + model_error, f"{robot.name}_ctrl", values=values)
     kv = np.array([f.kv or 1.0 for f in robot.joints])
     ka = np.array([f.ka or 2.0 for f in robot.joints])
     q0 = np.zeros(n) if q_start is None else np.asarray(q_start, dtype=float)
     qf = np.asarray(q_target, dtype=float)
     if trajectory == "line":
+        sv = np.linalg.svd(np.asarray(plant.jacobian(q0), dtype=float), compute_uv=False)
+        if sv[-1] < 1e-3 * max(sv[0], 1e-12):
+            raise SingularStart(
+                f"the start q = {','.join(f'{v:g}' for v in q0)} is a singular configuration (smallest "
+                f"singular value of J {sv[-1]:.1e}): the inverse kinematic model cannot "
+                "follow a line from there; choose another --from")
         # the tool on a straight line between the poses at q0 and q_target; the joint
         # reference by the iterative inverse kinematic model along it (eqs. [155]-[157])
         traj = motion.line(plant.dgm(q0), plant.dgm(qf), kv=(0.5, 1.0), ka=(1.0, 2.0))
@@ -81,18 +117,24 @@ def run(robot: Robot, law: str, trajectory: str, q_target, omega: float, model_e
     return sim, traj
 
 
-def write(sim, out: Path, name: str, title: str) -> list[Path]:
+def write(sim, out: Path, name: str, title: str, notes: list[str] | None = None
+          ) -> list[Path]:
+    """CSV (and PNG with matplotlib) into ``out``, each file written whole or not at all.
+    Without matplotlib, a sentence saying so is appended to ``notes``."""
+    import io
+
     out.mkdir(parents=True, exist_ok=True)
     n = sim.q.shape[1]
     csv_path = out / f"{name}.csv"
-    with open(csv_path, "w", newline="") as fh:
-        w = csv.writer(fh)
+    with io.StringIO(newline="") as fh:
+        w = csv.writer(fh, lineterminator="\n")
         w.writerow(["t"] + [f"q{j + 1}" for j in range(n)] + [f"qd{j + 1}" for j in range(n)]
                    + [f"q{j + 1}_des" for j in range(n)] + [f"tau{j + 1}" for j in range(n)])
         for k in range(sim.t.size):
             w.writerow([f"{sim.t[k]:.6g}", *(f"{v:.9g}" for v in sim.q[k]),
                         *(f"{v:.9g}" for v in sim.qd[k]), *(f"{v:.9g}" for v in sim.q_d[k]),
                         *(f"{v:.9g}" for v in sim.tau[k])])
+        write_file(csv_path, fh.getvalue())
     paths = [csv_path]
     try:
         import matplotlib
@@ -100,6 +142,9 @@ def write(sim, out: Path, name: str, title: str) -> list[Path]:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
+        if notes is not None:
+            notes.append("no PNG written: matplotlib is not installed (pip install "
+                         "'symgen[plot]', or pip install matplotlib)")
         return paths
     fig, ax = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
     for j in range(n):
@@ -117,7 +162,13 @@ def write(sim, out: Path, name: str, title: str) -> list[Path]:
         a.legend(fontsize=7, ncol=n)
     fig.tight_layout()
     png = out / f"{name}.png"
-    fig.savefig(png, dpi=90)
-    plt.close(fig)
+    tmp = out / f".{name}.png.tmp-{os.getpid()}"
+    try:
+        fig.savefig(tmp, dpi=90, format="png")
+        os.replace(tmp, png)
+    finally:
+        plt.close(fig)
+        if tmp.exists():
+            tmp.unlink()
     paths.append(png)
     return paths

@@ -70,7 +70,7 @@ def _snap_angle(x: float, snaps: Snaps | None = None) -> float:
     k = round(x / (math.pi / 2))
     exact = k * (math.pi / 2)
     if x != exact and abs(x - exact) <= SNAP_ANGLE:
-        if snaps is not None:
+        if snaps is not None and abs(x - exact) > 1e-14:  # below: a double's last digits
             snaps.angle = max(snaps.angle, abs(x - exact))
         return exact
     return x

@@ -226,4 +226,73 @@ def test_import_urdf_to_unwritable_path_is_exit_2(tmp_path):
     assert run("export-urdf", str(ROOT / "robots" / "ur5.yaml"), "-o", str(exported)
                ).exit_code == 0
     res = CliRunner().invoke(main, ["import-urdf", str(exported), "-o", "/proc/x/s.yaml"])
-    assert res.exit_code == 2 and res.output.startswith("symgen: /proc/x")
+    assert res.exit_code == 2
+    assert "symgen: /proc/x/s.yaml: No such file or directory" in res.output.splitlines()
+
+
+# --- simulate: says what it assumes, refuses a singular start, leaves nothing behind ---
+
+def test_simulate_says_what_it_assumes_and_cleans_up(tmp_path, monkeypatch):
+    import tempfile
+
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "tmp"))
+    (tmp_path / "tmp").mkdir()
+    planar = str(ROOT / "robots" / "planar3r.yaml")
+    values = tmp_path / "v.yaml"
+    values.write_text("L1: 0.4\nL2: 0.3\nM1: 2.0\n")
+    res = CliRunner().invoke(main, ["simulate", planar, "--law", "pid", "--values",
+                                    str(values), "-o", str(tmp_path / "out")])
+    assert res.exit_code == 0, res.output
+    assert "note: symbolic lengths set to 0.5 m: L3; give them with --values" in res.output
+    assert "random physically consistent values (seed 0): M2, M3," in res.output
+    assert "note: symbolic friction (FS, FV) set to 0" in res.output
+    assert (tmp_path / "out" / "planar3r_pid_quintic.csv").is_file()
+    assert list((tmp_path / "tmp").iterdir()) == []  # no symgen-sim-* folder left
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("L9: 0.4\n")
+    res = CliRunner().invoke(main, ["simulate", planar, "--values", str(bad), "-o",
+                                    str(tmp_path / "out")])
+    assert res.exit_code == 2
+    assert f"{bad}:1:1: L9: not a symbolic length or inertial parameter" in res.output
+
+
+def test_simulate_refuses_a_singular_start_of_a_line(tmp_path):
+    res = CliRunner().invoke(main, ["simulate", RX90, "--trajectory", "line", "-o",
+                                    str(tmp_path / "out")])
+    assert res.exit_code == 2
+    assert "--from: the start q = 0,0,0,0,0,0 is a singular configuration" in res.output
+    assert not (tmp_path / "out").exists()
+
+
+def test_simulate_without_matplotlib_says_no_png(tmp_path, monkeypatch):
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_mpl(name, *a, **k):
+        if name == "matplotlib" or name.startswith("matplotlib."):
+            raise ImportError(name)
+        return real_import(name, *a, **k)
+
+    monkeypatch.setattr(builtins, "__import__", no_mpl)
+    res = CliRunner().invoke(main, ["simulate", str(ROOT / "robots" / "planar3r.yaml"),
+                                    "--law", "pid", "-o", str(tmp_path / "out")])
+    assert res.exit_code == 0, res.output
+    assert "note: no PNG written: matplotlib is not installed" in res.output
+    assert sorted(p.suffix for p in (tmp_path / "out").iterdir()) == [".csv"]
+
+
+def test_simulate_output_error_is_one_line(tmp_path):
+    (tmp_path / "file").write_text("x")
+    res = CliRunner().invoke(main, ["simulate", str(ROOT / "robots" / "planar3r.yaml"),
+                                    "--law", "pid", "-o", str(tmp_path / "file" / "out")])
+    assert res.exit_code == 2 and "symgen: " in res.output and "Traceback" not in res.output
+
+
+def test_python_dash_m_symgen():
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-m", "symgen", "--version"], capture_output=True,
+                         text=True, check=True)
+    assert out.stdout.startswith("symgen, version ")
