@@ -86,6 +86,12 @@ def build_igm(robot: Robot) -> BuiltIgm:
         if free > 6:
             raise paul.Stalled(f"{free} joints for a 6-dimensional pose: fix {free - 6} of "
                                f"them in the table (igm: {{fixed: [...]}})")
+        if free < 6 and not robot.igm.get("task"):
+            # a closed form from some elements of U0 would return branches that miss the
+            # others (a 4-joint arm's orientation solved, its position not): the task says
+            # which elements the robot controls (course remark 2)
+            raise paul.Stalled(f"{free} joints and no task: name the pose elements they "
+                               "control in the table (igm: {task: [Px, Py, ...]})")
         sol = paul.solve(robot, fixed, robot.igm.get("task"))
         prog, why = inverse_geometry.igm(robot, sol), None
     except paul.Stalled as e:

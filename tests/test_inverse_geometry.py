@@ -19,7 +19,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 # known numbers of solutions (branches of the generated code) at a generic pose
 BRANCHES = {"rx90": 8, "puma560": 8, "stanford": 8, "lwr4": 8, "scara": 2, "planar3r": 2,
-            "ur5": 8}
+            "ur5": 8, "rx90_offsets": 8}
 
 
 def _geom(g):
@@ -272,7 +272,7 @@ def test_iterative_fallback_when_paul_stalls(generated):
     g = generated
     if g.igm.program is not None:
         pytest.skip("closed form")
-    assert "stalled" in g.igm.stalled or "fix" in g.igm.stalled
+    assert any(why in g.igm.stalled for why in ("stalled", "fix", "no task"))
     rng = np.random.default_rng(4)
     for _ in range(10):
         q0 = _in_limits_state(g.robot, rng)
