@@ -86,8 +86,8 @@ def run(robot: Robot, law: str, trajectory: str, q_target, omega: float, model_e
         if sv[-1] < 1e-3 * max(sv[0], 1e-12):
             raise SingularStart(
                 f"the start q = {','.join(f'{v:g}' for v in q0)} is a singular "
-                f"configuration (smallest singular value of J {sv[-1]:.1e}): the inverse kinematic model cannot "
-                "follow a line from there; choose another --from")
+                f"configuration (smallest singular value of J {sv[-1]:.1e}): the inverse "
+                "kinematic model cannot follow a line from there; choose another --from")
         # the tool on a straight line between the poses at q0 and q_target; the joint
         # reference by the iterative inverse kinematic model along it (eqs. [155]-[157])
         traj = motion.line(plant.dgm(q0), plant.dgm(qf), kv=(0.5, 1.0), ka=(1.0, 2.0))

@@ -34,3 +34,32 @@ def generated(robot_name, generated_root) -> GeneratedRobot:
     if robot_name not in _CACHE:
         _CACHE[robot_name] = generate(TABLE_PATHS[robot_name], generated_root)
     return _CACHE[robot_name]
+
+
+# --- under CI a skip must say that a test does not apply, never that a tool is missing ---
+
+# reasons of per-robot tests that do not apply to a robot; every other skip (a compiler,
+# Chromium, example-robot-data missing) fails the run when CI is set
+ALLOWED_SKIPS = (r" only$", r"^closed form$", r"^no projection requested$",
+                 r"^no block form \(eq\. \[36\]\) for this robot$", r": no closed form \(")
+_SKIPS: list[tuple[str, str]] = []
+
+
+def pytest_runtest_logreport(report):
+    if report.skipped and isinstance(report.longrepr, tuple):
+        reason = report.longrepr[2].removeprefix("Skipped: ")
+        _SKIPS.append((report.nodeid, reason))
+
+
+def pytest_sessionfinish(session, exitstatus):
+    import os
+    import re
+
+    if not os.environ.get("CI"):
+        return
+    bad = [(n, r) for n, r in _SKIPS if not any(re.search(p, r) for p in ALLOWED_SKIPS)]
+    if bad:
+        print("\nskips not allowed under CI (a missing tool is a failure):")
+        for nodeid, reason in bad:
+            print(f"  {nodeid}: {reason}")
+        session.exitstatus = 1
