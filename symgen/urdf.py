@@ -514,7 +514,7 @@ def _inertia(k, Fk, links, owner, W, joint) -> dict:
         if o != k:
             continue
         link = links[name]
-        if not link.mass:
+        if link.mass is None:
             continue
         T = inv @ W[name] @ link.com
         R, c = T[:3, :3], T[:3, 3]
@@ -537,6 +537,15 @@ def export(robot, path: str | Path) -> None:
     values = {sp.Symbol(k, real=True): v for k, v in robot.constants.items()}
     if robot.parameters:
         raise _err(robot.path, "parameters", "export-urdf needs numbers for every symbol")
+    symbolic = [str(e) for f in robot.frames for e in f.inertia.values()
+                if not sp.sympify(e).subs(values).is_number]
+    if symbolic:
+        shown = ", ".join(symbolic[:6]) + (", ..." if len(symbolic) > 6 else "")
+        raise _err(robot.path, "inertia", f"export-urdf needs numbers for every inertial "
+                   f"parameter; {len(symbolic)} are symbolic ({shown})")
+    g = [sp.sympify(v).subs(values) for v in robot.gravity]
+    if not all(v.is_number for v in g):
+        raise _err(robot.path, "gravity", "export-urdf needs a numeric gravity")
     root = ET.Element("robot", name=robot.name)
     ET.SubElement(root, "link", name="frame0")
 
@@ -556,6 +565,13 @@ def export(robot, path: str | Path) -> None:
         M = np.array(kk_matrix(**geo), dtype=float)
         link = ET.SubElement(root, "link", name=f"frame{f.j}")
         p = {k: float(sp.sympify(v).subs(values)) for k, v in f.inertia.items()}
+        if p["M"] <= 0:  # massless: the inertia as given, about O_j (URDF needs <inertial>)
+            inertial = ET.SubElement(link, "inertial")
+            ET.SubElement(inertial, "origin", xyz="0 0 0", rpy="0 0 0")
+            ET.SubElement(inertial, "mass", value="0.0")
+            ET.SubElement(inertial, "inertia", **{
+                f"i{a}": repr(p[k]) for a, k in (("xx", "XX"), ("xy", "XY"), ("xz", "XZ"),
+                                                  ("yy", "YY"), ("yz", "YZ"), ("zz", "ZZ"))})
         if p["M"] > 0:
             c = np.array([p["MX"], p["MY"], p["MZ"]]) / p["M"]
             Jo = np.array([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],

@@ -257,3 +257,24 @@ def test_author_rounded_pi_reads_exactly(tmp_path):
     py = _generate(robot, tmp_path / "u")
     _compare(urdf, "tool0", robot, py, tmp_path, atol=1e-11)
     assert "1.0*" not in (tmp_path / "u" / "ur5_exact.py").read_text()
+
+
+def test_export_refuses_symbolic_inertia_and_keeps_massless_links(tmp_path):
+    res = CliRunner().invoke(main, ["export-urdf", str(ROOT / "robots" / "rx90.yaml"), "-o",
+                                    str(tmp_path / "rx90.urdf")])
+    assert res.exit_code == 2 and "Traceback" not in res.output
+    assert "inertia: export-urdf needs numbers for every inertial parameter; 78 are " \
+           "symbolic (XX1, XY1" in res.output
+    assert not (tmp_path / "rx90.urdf").exists()
+    # the PUMA 560's link 1 has mass 0 and ZZ1 = 0.35: exported with an <inertial>, so the
+    # URDF imports back, with ZZ1 kept
+    assert run_ok(["export-urdf", str(ROOT / "robots" / "puma560.yaml"), "-o",
+                   str(tmp_path / "puma.urdf")])
+    back = _import(tmp_path / "puma.urdf", None, "frame6", "puma_rt", tmp_path / "p.yaml")
+    assert float(back.frames[0].inertia["ZZ"]) == 0.35
+
+
+def run_ok(args) -> bool:
+    res = CliRunner().invoke(main, args)
+    assert res.exit_code == 0, res.output
+    return True
