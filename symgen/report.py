@@ -131,7 +131,9 @@ def base_section(robot: Robot, built) -> Section | None:
 
     base = base_of(robot)
     eqs = [(n, v) for n, v in zip(base.names, base.values) if v != sp.Symbol(n, real=True)]
-    blocks = [Block("text", text=f"{len(base.names)} base inertial parameters: "
+    c = base.counts()
+    blocks = [Block("text", text=f"{len(base.names)} base parameters ({c['inertial']} "
+                    f"inertial, {c['IA']} rotor inertias, {c['friction']} friction): "
                     + ", ".join(base.names) + ".")]
     if eqs:
         blocks += [Block("text", text="Grouping relations:"), Block("equations", equations=eqs)]

@@ -7,14 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers.dynamics import (
-    friction,
-    gravity_values,
-    pinocchio_dynamics,
-    standard_values,
-    std_vector,
-)
-from helpers.khalil import geom_vector, numeric_values, random_state
+from helpers.dynamics import Setup, friction
+from helpers.khalil import numeric_values, random_state
 from helpers.tables import TABLE_PATHS
 
 from symgen import table
@@ -22,36 +16,6 @@ from symgen.numeric import NumericRobot, sample_states
 
 ROOT = Path(__file__).resolve().parent.parent
 N = 100
-
-
-class Setup:
-    """One random consistent parameter set per robot, and argument builders."""
-
-    def __init__(self, g, seed=0):
-        self.g = g
-        rng = np.random.default_rng(seed)
-        self.std = standard_values(g.robot, rng)
-        self.gravity, self.grav = gravity_values(g.robot)
-        self.model, self.ids, self.data = pinocchio_dynamics(g.robot, self.std, self.gravity)
-        self.geom = geom_vector(g.robot, numeric_values(g.robot))
-        stdv = std_vector(g.robot, self.std)
-        self.params = {"std": stdv, "grav": self.grav, "geom": self.geom}
-        if "base_parameters" in g.programs:
-            self.params["base"] = self.call("base_parameters")
-        else:
-            self.params["base"] = np.zeros(0)
-
-    def args(self, name, **state):
-        fn = self.g.c.functions[name]
-        return [state[a.name] if a.name in state else self.params[a.name]
-                for a in fn.args if not a.is_output]
-
-    def call(self, name, **state):
-        args = self.args(name, **state)
-        c = self.g.c.call(name, *args)
-        py = getattr(self.g.py, name)(*args)
-        np.testing.assert_allclose(np.ravel(py), np.ravel(c), rtol=1e-12, atol=1e-12)
-        return np.asarray(c)
 
 
 def _close(a, b, rel=1e-10):

@@ -36,7 +36,8 @@ def test_markdown_reads_like_the_course(report):
     assert "3J6" in md and r"det(3J6) = C_{3} D_{3} RL_{4} S_{5}" in md
     assert r"- C_{2} D_{3} + RL_{4} S_{23}" in md  # row 3 of 3J6: S23 RL4 - C2 D3
     assert "q1: type 2 (2 solutions)" in md  # IGM, eq. [18]
-    assert "36 base inertial parameters" in md or "base inertial parameters:" in md
+    # the README's table: 36 inertial + 4 rotor inertias + 12 friction parameters
+    assert "52 base parameters (36 inertial, 4 rotor inertias, 12 friction): ZZR1, FS1," in md
     assert "XXR_{2}" in md  # a grouping relation
     # op counts: the generated models' own
     built = {b.program.name: b.ops for b in codegen.build_models(

@@ -8,7 +8,7 @@ import sympy as sp
 from symgen.numeric import random_body
 from symgen.robot import INERTIAL_KEYS, Robot
 
-from .khalil import numeric_values, pinocchio_model
+from .khalil import geom_vector, numeric_values, pinocchio_model
 
 
 def random_link(rng) -> dict[str, float]:
@@ -72,3 +72,33 @@ def gravity_values(robot: Robot):
 def friction(robot: Robot, std, qd):
     return np.array([std[f.j]["FS"] * np.sign(v) + std[f.j]["FV"] * v
                      for f, v in zip(robot.joints, qd)])
+
+
+class Setup:
+    """One random consistent parameter set per robot, and argument builders."""
+
+    def __init__(self, g, seed=0):
+        self.g = g
+        rng = np.random.default_rng(seed)
+        self.std = standard_values(g.robot, rng)
+        self.gravity, self.grav = gravity_values(g.robot)
+        self.model, self.ids, self.data = pinocchio_dynamics(g.robot, self.std, self.gravity)
+        self.geom = geom_vector(g.robot, numeric_values(g.robot))
+        stdv = std_vector(g.robot, self.std)
+        self.params = {"std": stdv, "grav": self.grav, "geom": self.geom}
+        if "base_parameters" in g.programs:
+            self.params["base"] = self.call("base_parameters")
+        else:
+            self.params["base"] = np.zeros(0)
+
+    def args(self, name, **state):
+        fn = self.g.c.functions[name]
+        return [state[a.name] if a.name in state else self.params[a.name]
+                for a in fn.args if not a.is_output]
+
+    def call(self, name, **state):
+        args = self.args(name, **state)
+        c = self.g.c.call(name, *args)
+        py = getattr(self.g.py, name)(*args)
+        np.testing.assert_allclose(np.ravel(py), np.ravel(c), rtol=1e-12, atol=1e-12)
+        return np.asarray(c)
