@@ -184,3 +184,56 @@ def test_base_array_doc_names_the_list_it_follows():
     assert "#define PARTIAL_BASE_INPUT_NAMES" in h
     docs = [line for line in h.splitlines() if "base[" in line and "in the order of" in line]
     assert docs and all("PARTIAL_BASE_INPUT_NAMES" in line for line in docs), docs
+
+
+FLOAT_MODELS = ("dgm", "jacobian", "idm", "inertia", "gravity", "ddm")
+
+
+@pytest.mark.parametrize("name", ["rx90_offsets", "twist45", "panda"])
+def test_float_build_runs_and_its_accuracy(name, tmp_path, capsys):
+    """The --float C is compiled, loaded and called: against the double build on random
+    states its relative error is a few float ulps amplified by the conditioning (printed;
+    asserted below 1e-4 relative to each output's size)."""
+    import numpy as np
+    from helpers.generated import CLibrary, compile_shared
+    from helpers.khalil import geom_vector, numeric_values, random_state
+
+    from symgen.printers.c import print_function
+
+    robot = table.load(TABLE_PATHS[name])
+    built = codegen.build_models(robot, FLOAT_MODELS)
+    libs = {}
+    for scalar in ("double", "float"):
+        folder = tmp_path / scalar
+        folder.mkdir()
+        for fname, text in codegen.render(robot, built, ("c",), scalar,
+                                          models=FLOAT_MODELS).items():
+            (folder / fname).write_text(text)
+        so = compile_shared([folder / f"{name}.c"], folder / "lib.so",
+                            extra=["-Wdouble-promotion"] if scalar == "float" else [])
+        fns = [print_function(b.program, name, scalar) for b in built]
+        for f in fns:
+            object.__setattr__(f, "name", f.name[len(name) + 1:])
+        libs[scalar] = CLibrary(so, name, fns, np.float32 if scalar == "float" else np.float64)
+    rng = np.random.default_rng(51)
+    worst = {}
+    geom = [geom_vector(robot, numeric_values(robot))] if robot.parameters else []
+    for _ in range(50):
+        q, qd, qdd = random_state(robot, rng)
+        tau = rng.uniform(-5, 5, robot.dof)
+        state = {"q": q, "qd": qd, "qdd": qdd, "tau": tau, "geom": geom[0] if geom else None}
+        for fn_name, fn in libs["double"].functions.items():
+            inputs = []
+            for a in fn.args:
+                if a.is_output:
+                    continue
+                inputs.append(state[a.name] if a.name in state and state[a.name] is not None
+                              else np.full(a.size, 0.3))  # symbolic parameters
+            ref = np.atleast_1d(libs["double"].call(fn_name, *inputs))
+            got = np.atleast_1d(libs["float"].call(fn_name, *inputs)).astype(np.float64)
+            err = np.abs(got - ref).max() / max(1.0, np.abs(ref).max())
+            worst[fn_name] = max(worst.get(fn_name, 0.0), err)
+    with capsys.disabled():
+        print(f"\n{name} --float, largest error relative to double: "
+              + ", ".join(f"{k} {v:.1e}" for k, v in sorted(worst.items())))
+    assert all(v < 1e-4 for v in worst.values()), worst

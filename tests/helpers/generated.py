@@ -44,10 +44,12 @@ def compile_shared(sources: list[Path], out: Path, cc: str = "gcc", extra=()) ->
 class CLibrary:
     """Calls generated C functions whose arguments are all double arrays."""
 
-    def __init__(self, path: Path, prefix: str, functions):
+    def __init__(self, path: Path, prefix: str, functions, dtype=np.float64):
         self.lib = ctypes.CDLL(str(path))
         self.prefix = prefix
         self.functions = {f.name: f for f in functions}
+        self.dtype = np.dtype(dtype)  # float32 for a --float build
+        self._ctype = ctypes.c_float if self.dtype == np.float32 else ctypes.c_double
 
     def call(self, name: str, *inputs):
         """Inputs in declaration order; returns the outputs as flat float64 arrays."""
@@ -62,12 +64,12 @@ class CLibrary:
         it = iter(inputs)
         for a in fn.args:
             if a.is_output:
-                buf = np.zeros(a.size)
+                buf = np.zeros(a.size, dtype=self.dtype)
                 outs.append(buf)
             else:
-                buf = np.ascontiguousarray(next(it), dtype=np.float64)
+                buf = np.ascontiguousarray(next(it), dtype=self.dtype)
                 assert buf.size == a.size, (name, a.name, buf.size, a.size)
-            args.append(buf.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
+            args.append(buf.ctypes.data_as(ctypes.POINTER(self._ctype)))
         status = c_fn(*args)
         return status, (outs[0] if len(outs) == 1 else outs)
 
