@@ -100,21 +100,20 @@ def main():
 @click.option("-q", "--quiet", is_flag=True, help="print only errors and diffs")
 @click.option("--force", is_flag=True,
               help="replace OUTPUT/<name>/ even when it holds files symgen did not write")
-def build(tables, output, languages, models, use_float, check, quiet, force):
+@click.option("-j", "--jobs", default=1, show_default=True, type=click.IntRange(1, 64),
+              help="tables built in parallel processes")
+def build(tables, output, languages, models, use_float, check, quiet, force, jobs):
     """Generate the models of each robot TABLE into OUTPUT/<name>/."""
     robots = _load_all(tables)
     scalar = "float" if use_float else "double"
-    results = []
-    for robot in robots:
-        t0 = time.perf_counter()
+    work = [(robot, models, languages, scalar, quiet) for robot in robots]
+    if jobs > 1 and len(robots) > 1:
+        import concurrent.futures
 
-        def progress(model, seconds, robot=robot):
-            if not quiet:
-                click.echo(f"  {robot.name}: {model} built in {seconds:.2f} s", err=True)
-
-        built = codegen.build_models(robot, models, progress)
-        files = codegen.render(robot, built, languages, scalar, models)
-        results.append((robot, built, files, time.perf_counter() - t0))
+        with concurrent.futures.ProcessPoolExecutor(min(jobs, len(robots))) as pool:
+            results = list(pool.map(_build_one, work))  # in table order: output is the same
+    else:
+        results = [_build_one(w) for w in work]
 
     if check:
         stale = False
@@ -136,8 +135,22 @@ def build(tables, output, languages, models, use_float, check, quiet, force):
             continue
         click.echo(f"{robot.name}: wrote {', '.join(str(target / f) for f in sorted(files))} "
                    f"in {seconds:.2f} s")
-        for b in built:
-            click.echo(f"  {robot.name}_{b.program.name:<16} {b.ops}")
+        for name, ops in codegen.cost_summary(robot, built, languages, models):
+            click.echo(f"  {robot.name}_{name:<16} {ops}")
+
+
+def _build_one(item):
+    """One table's models and files (a worker of build -j): (robot, built, files, s)."""
+    robot, models, languages, scalar, quiet = item
+    t0 = time.perf_counter()
+
+    def progress(model, seconds):
+        if not quiet:
+            click.echo(f"  {robot.name}: {model} built in {seconds:.2f} s", err=True)
+
+    built = codegen.build_models(robot, models, progress)
+    files = codegen.render(robot, built, languages, scalar, models)
+    return robot, built, files, time.perf_counter() - t0
 
 
 @main.command()

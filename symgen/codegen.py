@@ -133,6 +133,31 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None) -> BuiltSet
     return built
 
 
+def cost_summary(robot: Robot, built: BuiltSet, languages=LANGUAGES,
+                 models=DEFAULT_MODELS) -> list[tuple[str, str]]:
+    """Every generated function and its cost, for the build's summary: the straight-line
+    programs' op counts, then the IGM, the IKM and the computed-torque step."""
+    from .opcount import count_assignments
+
+    out = [(b.program.name, str(b.ops)) for b in built]
+    igm = getattr(built, "igm", None)
+    if igm is not None:
+        if igm.program is not None:
+            ops = count_assignments(igm.program.assignments())
+            out.append(("igm", f"{ops} (all {igm.program.max_solutions} solutions; "
+                               "closed form)"))
+        else:
+            out.append(("igm", "iterative: Levenberg-Marquardt steps on transforms and "
+                               "jacobian"))
+    names = {b.program.name for b in built}
+    if "ikm" in resolve(models) and "jacobian" in names:
+        out.append(("ikm", "jacobian + LU (6 joints) or damped least squares"))
+    if "ctc" in models and "idm" in names:
+        n = robot.dof
+        out.append(("ctc_step", f"idm + {2 * n} mul, {4 * n} add"))
+    return out
+
+
 def _ikm_context(robot: Robot, built: list[BuiltModel]) -> dict | None:
     """What the templates need to place the numeric inverse kinematic model."""
     if not any(b.program.name == "jacobian" for b in built):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from .readable import text
 from .robot import Robot
 
 
@@ -12,7 +13,7 @@ def parameter_rows(robot: Robot, headers=None) -> tuple[list[str], list[list[str
     rows = []
     for f in robot.frames:
         rows.append([str(f.j), str(f.ant), str(f.sigma), str(f.mu),
-                     *(str(getattr(f, k)) for k in ("gamma", "b", "alpha", "d", "theta", "r"))])
+                     *(text(getattr(f, k)) for k in ("gamma", "b", "alpha", "d", "theta", "r"))])
     keep = [True] * len(cols)
     if all(f.ant == f.j - 1 for f in robot.frames):
         keep[1] = False
@@ -27,7 +28,10 @@ def parameter_rows(robot: Robot, headers=None) -> tuple[list[str], list[list[str
 
 def parameter_table(robot: Robot) -> str:
     """The geometric parameters as a text table like the course's table 1."""
-    header, rows = parameter_rows(robot)
+    return _aligned(*parameter_rows(robot))
+
+
+def _aligned(header, rows) -> str:
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(header)]
     lines = ["  ".join(h.ljust(w) for h, w in zip(header, widths)).rstrip()]
     lines.append("  ".join("-" * w for w in widths))
@@ -50,11 +54,26 @@ def summary(robot: Robot) -> str:
                                              sorted(robot.constants.items())))
     if robot.parameters:
         out.append("symbolic parameters: " + ", ".join(s.name for s in robot.parameters))
-    out.append("gravity (frame 0): [" + ", ".join(str(g) for g in robot.gravity) + "]")
+    out.append("gravity (frame 0): [" + ", ".join(text(g) for g in robot.gravity) + "]")
     for key in ("Z", "E"):
         m = getattr(robot, key)
         if m is not None:
-            out.append(f"{key} = {m.tolist()}")
+            out.append(f"{key} = [" + ", ".join(
+                "[" + ", ".join(text(v) for v in row) + "]" for row in m.tolist()) + "]")
+    def opt(v):
+        return text(v) if v is not None else "-"
+
+    limited = [f for f in robot.joints if f.limits or f.kv or f.ka]
+    if limited:
+        out += ["", "joint limits (rad or m), maximum velocity kv and acceleration ka:"]
+        out.append(_aligned(("j", "lower", "upper", "kv", "ka"), [
+            [str(f.j), *(map(opt, f.limits) if f.limits else ("-", "-")), opt(f.kv),
+             opt(f.ka)] for f in limited]))
+    if any(e.is_number for f in robot.frames for e in f.inertia.values()):
+        keys = list(robot.frames[0].inertia)
+        out += ["", "inertial parameters (about O_j, in frame j; a name where symbolic):"]
+        out.append(_aligned(("j", *keys), [[str(f.j), *(text(f.inertia[k]) for k in keys)]
+                                           for f in robot.frames]))
     return "\n".join(out)
 
 
@@ -102,7 +121,7 @@ def igm_report(robot, built) -> str:
                 need(e)
     if used:
         lines += ["", "with the elements of jT0 U0 (eq. [17]):"]
-        lines += [f"    {s} = {sp.sstr(lhs[s])}" for s in sorted(used, key=_natural)]
+        lines += [f"    {s} = {text(lhs[s])}" for s in sorted(used, key=_natural)]
     return "\n".join(lines) + "\n"
 
 

@@ -73,6 +73,16 @@ class Report:
     new: str
     robot: str
     functions: list[FunctionDiff]
+    old_robot: str = ""  # when it differs from ``robot``, two different robots
+
+    @property
+    def robots_differ(self) -> bool:
+        return bool(self.old_robot) and self.old_robot != self.robot
+
+    @property
+    def note(self) -> str:
+        return (f"two different robots: {self.old_robot} -> {self.robot}; functions are "
+                "matched by name" if self.robots_differ else "")
 
     @property
     def changed(self) -> bool:
@@ -281,12 +291,13 @@ def compare(old_spec: str, new_spec: str, samples: int = SAMPLES, seed: int = 0)
         new = load_side(new_spec, Path(tmp), "new")
         names = list(old.functions) + [n for n in new.functions if n not in old.functions]
         funcs = [compare_function(old, new, n, samples, seed) for n in names]
-    return Report(old_spec, new_spec, new.robot, funcs)
+    return Report(old_spec, new_spec, new.robot, funcs, old.robot)
 
 
 # -- printing -------------------------------------------------------------------------------
 def as_json(rep: Report) -> str:
-    return json.dumps(dict(old=rep.old, new=rep.new, robot=rep.robot, changed=rep.changed,
+    return json.dumps(dict(old=rep.old, new=rep.new, robot=rep.robot, old_robot=rep.old_robot,
+                           robots_differ=rep.robots_differ, changed=rep.changed,
                            functions=[asdict(f) for f in rep.functions]), indent=2,
                       sort_keys=True)
 
@@ -294,12 +305,16 @@ def as_json(rep: Report) -> str:
 def as_text(rep: Report, markdown: bool = False) -> str:
     lines = []
     if markdown:
-        lines += [f"### symgen diff: {rep.robot}", "", f"`{rep.old}` → `{rep.new}`", "",
+        lines += [f"### symgen diff: {rep.robot}", "", f"`{rep.old}` → `{rep.new}`", ""]
+        lines += [f"**{rep.note}**", ""] if rep.robots_differ else []
+        lines += [
                   "| function | status | cost before | cost after |", "|---|---|---|---|"]
         for f in rep.functions:
             lines.append(f"| `{f.name}` | {f.status} | {f.ops_old} | {f.ops_new} |")
     else:
         lines.append(f"{rep.robot}: {rep.old} -> {rep.new}")
+        if rep.robots_differ:
+            lines.append(f"note: {rep.note}")
         for f in rep.functions:
             cost = f"  [{f.ops_old} -> {f.ops_new}]" if f.ops_old != f.ops_new else ""
             lines.append(f"  {f.name:<22} {f.status}{cost}")

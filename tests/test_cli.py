@@ -296,3 +296,34 @@ def test_python_dash_m_symgen():
     out = subprocess.run([sys.executable, "-m", "symgen", "--version"], capture_output=True,
                          text=True, check=True)
     assert out.stdout.startswith("symgen, version ")
+
+
+def test_build_summary_lists_every_generated_function(tmp_path):
+    res = run("build", RX90, "-o", str(tmp_path))
+    assert res.exit_code == 0
+    header = (tmp_path / "rx90" / "rx90.h").read_text()
+    import re
+
+    declared = sorted(set(re.findall(r"^(?:void|int) (rx90_\w+)\(", header, re.M)))
+    listed = sorted(set(re.findall(r"^  (rx90_\w+) ", res.output, re.M)))
+    assert declared == listed
+    assert "rx90_igm" in listed and "rx90_ikm" in listed and "rx90_ctc_step" in listed
+
+
+def test_build_jobs_gives_the_same_files(tmp_path):
+    scara = str(ROOT / "robots" / "scara.yaml")
+    planar = str(ROOT / "robots" / "planar3r.yaml")
+    assert run("build", scara, planar, "-o", str(tmp_path / "a"), "-q").exit_code == 0
+    assert run("build", scara, planar, "-o", str(tmp_path / "b"), "-q", "-j", "2"
+               ).exit_code == 0
+    for name in ("scara", "planar3r"):
+        for f in (tmp_path / "a" / name).iterdir():
+            assert f.read_bytes() == (tmp_path / "b" / name / f.name).read_bytes()
+
+
+def test_show_prints_limits_and_inertia():
+    res = run("show", str(ROOT / "robots" / "ur5.yaml"))
+    out = res.output
+    assert "3  0      0      0.425    q3       0" in out  # 0.425, not 0.425000000000000
+    assert "joint limits (rad or m)" in out and "-3.14159265359  3.14159265359  3.15" in out
+    assert "inertial parameters (about O_j, in frame j" in out and "8.393" in out

@@ -82,3 +82,11 @@ def test_bad_input_is_exit_2(tmp_path):
     bad.write_text("name: r\nframes: 3\n")
     res = run("diff", bad, SCARA)
     assert res.exit_code == 2 and "bad.yaml:2" in res.output
+
+
+def test_diff_of_two_different_robots_says_so():
+    root = Path(__file__).resolve().parent.parent
+    res = CliRunner().invoke(main, ["diff", str(root / "robots" / "scara.yaml"),
+                                    str(root / "robots" / "planar3r.yaml"), "--samples", "2"])
+    assert res.exit_code == 1
+    assert "note: two different robots: scara -> planar3r" in res.output

@@ -6,15 +6,15 @@
  * Khalil-Kleinfinger parameters (frame j on link j,
  * ant(j)Tj = Rot(z,gamma) Trans(z,b) Rot(x,alpha) Trans(x,d) Rot(z,theta) Trans(z,r)):
  *
- *   j  sigma  alpha  d                   theta    r
- *   -  -----  -----  ------------------  -------  -----------------
- *   1  0      0      0                   q1       0
- *   2  0      pi/2   0                   q2 - pi  0
- *   3  0      pi/2   0                   q3       0.316000000000000
- *   4  0      pi/2   0.0825000000000000  q4 - pi  0
- *   5  0      pi/2   0.0825000000000000  q5 - pi  0.384000000000000
- *   6  0      pi/2   0                   q6       0
- *   7  0      pi/2   0.0880000000000000  q7       0
+ *   j  sigma  alpha  d       theta    r
+ *   -  -----  -----  ------  -------  -----
+ *   1  0      0      0       q1       0
+ *   2  0      pi/2   0       q2 - pi  0
+ *   3  0      pi/2   0       q3       0.316
+ *   4  0      pi/2   0.0825  q4 - pi  0
+ *   5  0      pi/2   0.0825  q5 - pi  0.384
+ *   6  0      pi/2   0       q6       0
+ *   7  0      pi/2   0.088   q7       0
  *
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).

@@ -6,14 +6,14 @@
  * Khalil-Kleinfinger parameters (frame j on link j,
  * ant(j)Tj = Rot(z,gamma) Trans(z,b) Rot(x,alpha) Trans(x,d) Rot(z,theta) Trans(z,r)):
  *
- *   j  sigma  alpha  d                    theta  r
- *   -  -----  -----  -------------------  -----  -------------------
- *   1  0      0      0                    q1     0
- *   2  0      -pi/2  0                    q2     0.243500000000000
- *   3  0      0      0.431800000000000    q3     -0.0934000000000000
- *   4  0      pi/2   -0.0203000000000000  q4     0.433100000000000
- *   5  0      -pi/2  0                    q5     0
- *   6  0      pi/2   0                    q6     0
+ *   j  sigma  alpha  d        theta  r
+ *   -  -----  -----  -------  -----  -------
+ *   1  0      0      0        q1     0
+ *   2  0      -pi/2  0        q2     0.2435
+ *   3  0      0      0.4318   q3     -0.0934
+ *   4  0      pi/2   -0.0203  q4     0.4331
+ *   5  0      -pi/2  0        q5     0
+ *   6  0      pi/2   0        q6     0
  *
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).

@@ -5,14 +5,14 @@ Unimation PUMA 560 (Armstrong, Khatib, Burdick, "The explicit dynamic model and 
 Khalil-Kleinfinger parameters (frame j on link j,
 ant(j)Tj = Rot(z,gamma) Trans(z,b) Rot(x,alpha) Trans(x,d) Rot(z,theta) Trans(z,r)):
 
-    j  sigma  alpha  d                    theta  r
-    -  -----  -----  -------------------  -----  -------------------
-    1  0      0      0                    q1     0
-    2  0      -pi/2  0                    q2     0.243500000000000
-    3  0      0      0.431800000000000    q3     -0.0934000000000000
-    4  0      pi/2   -0.0203000000000000  q4     0.433100000000000
-    5  0      -pi/2  0                    q5     0
-    6  0      pi/2   0                    q6     0
+    j  sigma  alpha  d        theta  r
+    -  -----  -----  -------  -----  -------
+    1  0      0      0        q1     0
+    2  0      -pi/2  0        q2     0.2435
+    3  0      0      0.4318   q3     -0.0934
+    4  0      pi/2   -0.0203  q4     0.4331
+    5  0      -pi/2  0        q5     0
+    6  0      pi/2   0        q6     0
 
 Conventions: SI units (m, rad, kg); matrices are numpy arrays; inputs are sequences of floats
 indexed like the C arrays. Needs only numpy.

@@ -6,14 +6,14 @@
  * Khalil-Kleinfinger parameters (frame j on link j,
  * ant(j)Tj = Rot(z,gamma) Trans(z,b) Rot(x,alpha) Trans(x,d) Rot(z,theta) Trans(z,r)):
  *
- *   j  sigma  alpha  d                  theta    r
- *   -  -----  -----  -----------------  -------  ------------------
- *   1  0      0      0                  q1       0
- *   2  0      pi/2   0                  q2 + pi  0
- *   3  0      0      0.425000000000000  q3       0
- *   4  0      0      0.392250000000000  q4 + pi  0.109150000000000
- *   5  0      pi/2   0                  q5 - pi  0.0946500000000000
- *   6  0      pi/2   0                  q6       0
+ *   j  sigma  alpha  d        theta    r
+ *   -  -----  -----  -------  -------  -------
+ *   1  0      0      0        q1       0
+ *   2  0      pi/2   0        q2 + pi  0
+ *   3  0      0      0.425    q3       0
+ *   4  0      0      0.39225  q4 + pi  0.10915
+ *   5  0      pi/2   0        q5 - pi  0.09465
+ *   6  0      pi/2   0        q6       0
  *
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).

@@ -58,7 +58,9 @@ def is_constant(e: sp.Expr, state: set[sp.Symbol]) -> bool:
 
 
 def _fmt(e) -> str:
-    return sp.sstr(e)
+    from ..readable import text
+
+    return text(e)
 
 
 def linear_coeffs(e: sp.Expr, S: sp.Symbol, C: sp.Symbol):
