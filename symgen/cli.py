@@ -231,16 +231,19 @@ def _read_values(path: str, robot) -> dict[str, float]:
         root = load_located(Path(path).read_text(encoding="utf-8"))
     except (YamlSyntaxError, DuplicateKeyError) as exc:
         _fail([f"{path}:{exc.line}:{exc.col}: values: {exc}"])
+    import sympy as sp
+
     known = {s.name for s in robot.parameters} | {
-        str(e) for f in robot.frames for e in f.inertia.values() if e.is_Symbol}
+        str(e) for f in robot.frames for e in f.inertia.values() if e.is_Symbol} | {
+        s.name for g in robot.gravity for s in sp.sympify(g).free_symbols}
     if not root.is_map():
         _fail([f"{path}:{root.line}:{root.col}: values: expected a mapping SYMBOL: number"])
     out, bad = {}, []
     for key, node in root.value.items():
         v = node.value
         if key not in known:
-            bad.append(f"{path}:{node.key_line}:{node.key_col}: {key}: not a symbolic length "
-                       f"or inertial parameter of {robot.name}")
+            bad.append(f"{path}:{node.key_line}:{node.key_col}: {key}: not a symbolic length, "
+                       f"inertial parameter or gravity component of {robot.name}")
         elif isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v):
             bad.append(f"{path}:{node.line}:{node.col}: {key}: expected a finite number")
         else:
@@ -285,16 +288,23 @@ def import_urdf(urdf, base, tip, name, gravity, output):
 
 @main.command("export-urdf")
 @click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
+@click.option("--values", "values_path", default=None, type=click.Path(dir_okay=False),
+              help="YAML mapping SYMBOL: number for the table's symbolic lengths, inertial "
+                   "parameters and gravity")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False))
-def export_urdf(table_path, output):
-    """Write TABLE as a URDF (one link per frame)."""
+def export_urdf(table_path, values_path, output):
+    """Write TABLE as a URDF (one link per frame; Z, E as fixed joints from `world` and to
+    `tool`). import-urdf --tip tool reads it back."""
     from . import urdf as urdf_mod
 
     (robot,) = _load_all([table_path])
+    values = _read_values(values_path, robot) if values_path else None
     try:
-        urdf_mod.export(robot, output)
+        notes = urdf_mod.export(robot, output, values)
     except TableError as exc:
         _fail(exc.problems)
+    for note in notes:
+        click.echo(f"note: {note}", err=True)
     click.echo(f"wrote {output}")
 
 

@@ -109,6 +109,7 @@ class Joint:
     damping: float = 0.0
     friction: float = 0.0
     mimic: str | None = None  # the joint this one follows (q = k q_master + c)
+    rotor_inertia: float = 0.0  # IA, from symgen's own <symgen rotor_inertia=".."/>
 
 
 def parse(path: str | Path, snaps: Snaps | None = None
@@ -150,6 +151,9 @@ def parse(path: str | Path, snaps: Snaps | None = None
         mimic = el.find("mimic")
         if mimic is not None:
             j.mimic = mimic.get("joint")
+        extra = el.find("symgen")  # written by export-urdf; other URDF readers ignore it
+        if extra is not None and extra.get("rotor_inertia"):
+            j.rotor_inertia = float(extra.get("rotor_inertia"))
         joints[j.name] = j
     return root.get("name", Path(path).stem), links, joints
 
@@ -523,41 +527,51 @@ def _inertia(k, Fk, links, owner, W, joint) -> dict:
         ms += link.mass * c
         m += link.mass
     out = {"XX": J[0, 0], "XY": J[0, 1], "XZ": J[0, 2], "YY": J[1, 1], "YZ": J[1, 2],
-           "ZZ": J[2, 2], "MX": ms[0], "MY": ms[1], "MZ": ms[2], "M": m, "IA": 0.0,
+           "ZZ": J[2, 2], "MX": ms[0], "MY": ms[1], "MZ": ms[2], "M": m, "IA": joint.rotor_inertia,
            "FS": joint.friction, "FV": joint.damping}
     return {key: (0 if abs(v) < 1e-12 else float(v)) for key, v in out.items()}
 
 
-def export(robot, path: str | Path) -> None:
-    """Write a URDF with one link per frame (numeric tables only)."""
+def export(robot, path: str | Path, values: dict[str, float] | None = None) -> list[str]:
+    """Write a URDF with one link per frame; returns notes for the user.
+
+    Every symbol needs a number: the table's constants, then ``values`` (symbol name ->
+    number) for symbolic lengths, inertial parameters and gravity. Z becomes a fixed joint
+    from a ``world`` link, E a fixed joint to a ``tool`` link, the rotor inertia IA an element
+    ``<symgen rotor_inertia=".."/>`` of the joint (ignored by other URDF readers), so that
+    ``import-urdf --tip tool`` gives back every model of the table."""
     import sympy as sp
 
     from .transforms import kk_matrix
 
-    values = {sp.Symbol(k, real=True): v for k, v in robot.constants.items()}
-    if robot.parameters:
-        raise _err(robot.path, "parameters", "export-urdf needs numbers for every symbol")
-    symbolic = [str(e) for f in robot.frames for e in f.inertia.values()
+    values = {**{sp.Symbol(k, real=True): v for k, v in robot.constants.items()},
+              **{sp.Symbol(k, real=True): v for k, v in (values or {}).items()}}
+    missing = sorted({str(s) for s in robot.parameters if s not in values})
+    missing += [str(e) for f in robot.frames for e in f.inertia.values()
                 if not sp.sympify(e).subs(values).is_number]
-    if symbolic:
-        shown = ", ".join(symbolic[:6]) + (", ..." if len(symbolic) > 6 else "")
-        raise _err(robot.path, "inertia", f"export-urdf needs numbers for every inertial "
-                   f"parameter; {len(symbolic)} are symbolic ({shown})")
-    g = [sp.sympify(v).subs(values) for v in robot.gravity]
-    if not all(v.is_number for v in g):
-        raise _err(robot.path, "gravity", "export-urdf needs a numeric gravity")
+    missing += [str(g) for g in robot.gravity if not sp.sympify(g).subs(values).is_number]
+    if missing:
+        shown = ", ".join(missing[:6]) + (", ..." if len(missing) > 6 else "")
+        raise _err(robot.path, "values", f"export-urdf needs a number for every symbol; "
+                   f"{len(missing)} have none ({shown}): give them with --values FILE")
+    notes: list[str] = []
+    g0 = np.array([float(sp.sympify(v).subs(values)) for v in robot.gravity])
     root = ET.Element("robot", name=robot.name)
     ET.SubElement(root, "link", name="frame0")
-
-    def rpy(R):
-        p = math.asin(max(-1.0, min(1.0, -R[2, 0])))
-        if abs(math.cos(p)) > 1e-9:
-            r = math.atan2(R[2, 1], R[2, 2])
-            y = math.atan2(R[1, 0], R[0, 0])
-        else:
-            r = math.atan2(-R[1, 2], R[1, 1])
-            y = 0.0
-        return f"{float(r)!r} {float(p)!r} {float(y)!r}"
+    RZ = np.eye(3)
+    if robot.Z is not None:
+        Z = np.array(sp.Matrix(robot.Z).subs(values), dtype=float)
+        RZ = Z[:3, :3]
+        ET.SubElement(root, "link", name="world")
+        _fixed(root, "world_to_frame0", "world", "frame0", Z)
+    g_world = RZ @ g0
+    if np.abs(g_world - [0, 0, -9.81]).max() > 1e-12:
+        notes.append("gravity in the world link is [" + ", ".join(f"{v:.12g}" for v in g_world)
+                     + "], which URDF cannot say: import with --gravity "
+                     + ",".join(f"{v:.12g}" for v in g_world))
+    if any(sp.sympify(f.inertia["IA"]).subs(values) != 0 for f in robot.frames):
+        notes.append("rotor inertias IA are written as <symgen rotor_inertia=\"..\"/> in "
+                     "their joints: symgen reads them back, other URDF tools ignore them")
 
     for f in robot.frames:
         geo = {k: float(sp.sympify(v).subs(values).subs({f.q: 0} if f.q is not None else {}))
@@ -592,7 +606,7 @@ def export(robot, path: str | Path) -> None:
         ET.SubElement(joint, "parent", link=f"frame{f.ant}")
         ET.SubElement(joint, "child", link=f"frame{f.j}")
         ET.SubElement(joint, "origin", xyz=" ".join(repr(float(v)) for v in M[:3, 3]),
-                      rpy=rpy(M[:3, :3]))
+                      rpy=_rpy_text(M[:3, :3]))
         if f.sigma != 2:
             ET.SubElement(joint, "axis", xyz="0 0 1")
             lim = {"effort": "100", "velocity": repr(float(f.kv or 10.0))}
@@ -602,5 +616,35 @@ def export(robot, path: str | Path) -> None:
             if p["FV"] or p["FS"]:
                 ET.SubElement(joint, "dynamics", damping=repr(float(p["FV"])),
                               friction=repr(float(p["FS"])))
+            if p["IA"]:
+                ET.SubElement(joint, "symgen", rotor_inertia=repr(float(p["IA"])))
+    if robot.E is not None:
+        E = np.array(sp.Matrix(robot.E).subs(values), dtype=float)
+        ET.SubElement(root, "link", name="tool")
+        _fixed(root, f"frame{robot.frames[-1].j}_to_tool", f"frame{robot.frames[-1].j}",
+               "tool", E)
     ET.indent(root)
-    Path(path).write_text(ET.tostring(root, encoding="unicode") + "\n")
+    from .writer import write_file
+
+    write_file(Path(path), ET.tostring(root, encoding="unicode") + "\n")
+    return notes
+
+
+def _rpy_text(R) -> str:
+    """URDF roll-pitch-yaw of a rotation matrix (R = Rz(y) Ry(p) Rx(r))."""
+    p = math.asin(max(-1.0, min(1.0, -R[2, 0])))
+    if abs(math.cos(p)) > 1e-9:
+        r = math.atan2(R[2, 1], R[2, 2])
+        y = math.atan2(R[1, 0], R[0, 0])
+    else:
+        r = math.atan2(-R[1, 2], R[1, 1])
+        y = 0.0
+    return f"{float(r)!r} {float(p)!r} {float(y)!r}"
+
+
+def _fixed(root, name: str, parent: str, child: str, T: np.ndarray) -> None:
+    joint = ET.SubElement(root, "joint", name=name, type="fixed")
+    ET.SubElement(joint, "parent", link=parent)
+    ET.SubElement(joint, "child", link=child)
+    ET.SubElement(joint, "origin", xyz=" ".join(repr(float(v)) for v in T[:3, 3]),
+                  rpy=_rpy_text(T[:3, :3]))

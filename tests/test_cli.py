@@ -253,7 +253,7 @@ def test_simulate_says_what_it_assumes_and_cleans_up(tmp_path, monkeypatch):
     res = CliRunner().invoke(main, ["simulate", planar, "--values", str(bad), "-o",
                                     str(tmp_path / "out")])
     assert res.exit_code == 2
-    assert f"{bad}:1:1: L9: not a symbolic length or inertial parameter" in res.output
+    assert f"{bad}:1:1: L9: not a symbolic length, inertial parameter" in res.output
 
 
 def test_simulate_refuses_a_singular_start_of_a_line(tmp_path):

@@ -278,3 +278,69 @@ def run_ok(args) -> bool:
     res = CliRunner().invoke(main, args)
     assert res.exit_code == 0, res.output
     return True
+
+
+BUNDLED = sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
+
+
+@pytest.mark.parametrize("name", BUNDLED)
+def test_export_import_round_trip_reproduces_every_model(name, tmp_path):
+    """import-urdf(export-urdf(T)) gives T's tool pose and tool Jacobian (in the world, with
+    Z and E), inverse dynamics with friction and rotor inertia, and inertia matrix, for every
+    bundled robot; symbolic tables get numbers from --values (random consistent inertia,
+    lengths, gravity)."""
+    import dataclasses
+
+    import yaml
+
+    from symgen.numeric import random_body
+
+    robot = table.load(ROOT / "robots" / f"{name}.yaml")
+    rng = np.random.default_rng(61)
+    values = {s.name: float(rng.uniform(0.2, 0.8)) for s in robot.parameters}
+    for f in robot.frames:
+        body = random_body(rng)
+        values.update({str(e): float(body[k]) for k, e in f.inertia.items() if e.is_Symbol})
+    values.update({s.name: -9.81 for g in robot.gravity for s in sp.sympify(g).free_symbols})
+    vfile = tmp_path / "values.yaml"
+    vfile.write_text(yaml.safe_dump(values) if values else "{}\n")
+    urdf = tmp_path / f"{name}.urdf"
+    res = CliRunner().invoke(main, ["export-urdf", str(ROOT / "robots" / f"{name}.yaml"),
+                                    "--values", str(vfile), "-o", str(urdf)])
+    assert res.exit_code == 0, res.output
+    extra = []
+    for line in res.output.splitlines():
+        if "import with --gravity" in line:
+            extra = ["--gravity", line.rsplit(" ", 1)[1]]
+    tip = "tool" if robot.E is not None else f"frame{robot.frames[-1].j}"
+    back = _import(urdf, None, tip, f"{name}_rt", tmp_path / "rt.yaml", *extra)
+    # the original with the same numbers
+    subs = {sp.Symbol(k, real=True): v for k, v in values.items()}
+    num = dataclasses.replace(
+        robot, parameters=(), constants={**robot.constants, **{
+            k: v for k, v in values.items() if k in {s.name for s in robot.parameters}}},
+        gravity=tuple(sp.sympify(g).subs(subs) for g in robot.gravity),
+        frames=tuple(dataclasses.replace(f, inertia={k: sp.sympify(e).subs(subs)
+                                                     for k, e in f.inertia.items()})
+                     for f in robot.frames))
+    a = _generate(num, tmp_path / "orig")
+    b = _generate(back, tmp_path / "back")
+
+    def tool_jacobian(robot, mod, q):
+        J = mod.jacobian_tool(q) if robot.E is not None else mod.jacobian(q)
+        R = np.eye(3) if robot.Z is None else np.array(robot.Z, dtype=float)[:3, :3]
+        return np.kron(np.eye(2), R) @ np.reshape(J, (6, -1))
+
+    for _ in range(20):
+        q, qd, qdd = rng.uniform(-1, 1, robot.dof), rng.uniform(-1, 1, robot.dof), \
+            rng.uniform(-1, 1, robot.dof)
+        for k, f in enumerate(robot.joints):
+            if f.limits and f.sigma == 1:
+                q[k] = rng.uniform(*f.limits)
+        np.testing.assert_allclose(b.dgm(q), a.dgm(q), atol=1e-12)
+        np.testing.assert_allclose(tool_jacobian(back, b, q), tool_jacobian(num, a, q),
+                                   atol=1e-12)
+        tau = a.idm(q, qd, qdd)
+        np.testing.assert_allclose(b.idm(q, qd, qdd), tau,
+                                   atol=1e-10 * max(1, np.abs(tau).max()))
+        np.testing.assert_allclose(b.inertia(q), a.inertia(q), atol=1e-10)
