@@ -263,8 +263,9 @@ def test_export_refuses_symbolic_inertia_and_keeps_massless_links(tmp_path):
     res = CliRunner().invoke(main, ["export-urdf", str(ROOT / "robots" / "rx90.yaml"), "-o",
                                     str(tmp_path / "rx90.urdf")])
     assert res.exit_code == 2 and "Traceback" not in res.output
-    assert "inertia: export-urdf needs numbers for every inertial parameter; 78 are " \
-           "symbolic (XX1, XY1" in res.output
+    # 78 inertial parameters and the gravity G3
+    assert "values: export-urdf needs a number for every symbol; 79 have none (XX1, XY1" \
+        in res.output and "give them with --values FILE" in res.output
     assert not (tmp_path / "rx90.urdf").exists()
     # the PUMA 560's link 1 has mass 0 and ZZ1 = 0.35: exported with an <inertial>, so the
     # URDF imports back, with ZZ1 kept
