@@ -260,9 +260,12 @@ def _read_values(path: str, robot) -> dict[str, float]:
 @click.option("--name", help="robot name (default: from the URDF)")
 @click.option("--gravity", default=None, metavar="GX,GY,GZ",
               help="gravity in the URDF's root link (the world) [default: 0,0,-9.81]")
+@click.option("--literal-angles", is_flag=True,
+              help="keep angles the URDF rounds (1.5708) as written instead of reading "
+                   "them as multiples of pi/2")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
               help="table to write, e.g. robots/panda.yaml")
-def import_urdf(urdf, base, tip, name, gravity, output):
+def import_urdf(urdf, base, tip, name, gravity, literal_angles, output):
     """Turn the serial chain of URDF between two links into a robot table."""
     from . import urdf as urdf_mod
 
@@ -275,7 +278,7 @@ def import_urdf(urdf, base, tip, name, gravity, output):
         if len(g) != 3 or not all(np.isfinite(g)):
             _fail([f"--gravity: expected three numbers gx,gy,gz, got {gravity!r}"])
     try:
-        data, warnings = urdf_mod.import_chain(urdf, base, tip, name, g)
+        data, warnings = urdf_mod.import_chain(urdf, base, tip, name, g, literal_angles)
         text = urdf_mod.to_yaml(data, warnings)
         table.loads(text, output)  # what we write must be a valid table
     except TableError as exc:

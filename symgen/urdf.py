@@ -42,37 +42,65 @@ def _rpy(r, p, y):
                      [-sp_, cp * sr, cp * cr]])
 
 
-# An angle of the URDF within this of a multiple of pi/2 is read as that multiple: the
-# author's rounding of pi/2 (3.1415926535849, 1.57079632679). Its effect on a pose is below
-# SNAP_ANGLE times the arm's reach, within the 1e-11 the import promises against the URDF.
+# An angle of the URDF within this of a multiple of pi/2 is read as that multiple whatever
+# the digits written (3.1415926535849 for pi): its effect on a pose is below SNAP_ANGLE
+# times the arm's reach, within the 1e-11 the import keeps against the URDF.
 SNAP_ANGLE = 1e-11
+# An angle written with at least this many decimals that is a multiple of pi/2 rounded at
+# those decimals (1.5708, 3.1416, -1.571) is the author's rounding of it, read exactly too
+# (unless import-urdf --literal-angles); the poses then differ from the file's literal
+# numbers by the amount the table's note gives.
+ROUNDED_DECIMALS = 3
 # A length below this (m) is rounding noise of a frame computation and is written as 0.
 SNAP_LENGTH = 1e-11
 
 
 @dataclass
 class Snaps:
-    """The largest change made by reading a number as exact, for the table's comments."""
+    """What reading numbers as exact changed, for the table's comments."""
 
-    angle: float = 0.0
+    angle: float = 0.0  # largest change of an angle within SNAP_ANGLE
     length: float = 0.0
+    rounded: float = 0.0  # largest change of an author-rounded angle (1.5708 -> pi/2)
+    literal: bool = False  # --literal-angles: keep author-rounded angles as written
+    pose: float = 0.0  # measured effect of the rounded ones on the tool pose (m)
 
     def note(self) -> str | None:
-        if not (self.angle or self.length):
-            return None
         parts = ([f"angles moved by at most {self.angle:.1e} rad (to multiples of pi/2)"]
                  if self.angle else [])
         parts += [f"lengths by at most {self.length:.1e} m (to 0)"] if self.length else []
-        return "numbers read as exact: " + ", ".join(parts)
+        out = "numbers read as exact: " + ", ".join(parts) if parts else ""
+        if self.rounded:
+            out += ("; " if out else "") + (
+                f"angles the URDF rounds (1.5708 for pi/2) read as multiples of pi/2, "
+                f"changed by up to {self.rounded:.1e} rad: the tool pose differs from the "
+                f"file's literal numbers by up to {self.pose:.1e} m (import-urdf "
+                "--literal-angles keeps them)")
+        return out or None
 
 
-def _snap_angle(x: float, snaps: Snaps | None = None) -> float:
+def _decimals(text: str) -> int:
+    """Digits written after the decimal point (0 for exponent forms)."""
+    t = text.strip().lstrip("+-")
+    if "e" in t.lower() or "." not in t:
+        return 0
+    return len(t.split(".", 1)[1])
+
+
+def _snap_angle(x: float, snaps: Snaps | None = None, text: str | None = None) -> float:
     k = round(x / (math.pi / 2))
     exact = k * (math.pi / 2)
-    if x != exact and abs(x - exact) <= SNAP_ANGLE:
+    if x == exact:
+        return x
+    if abs(x - exact) <= SNAP_ANGLE:
         if snaps is not None and abs(x - exact) > 1e-14:  # below: a double's last digits
             snaps.angle = max(snaps.angle, abs(x - exact))
         return exact
+    if text is not None and snaps is not None and not snaps.literal:
+        dec = _decimals(text)
+        if dec >= ROUNDED_DECIMALS and abs(x - exact) <= 0.5 * 10.0 ** -dec * (1 + 1e-9):
+            snaps.rounded = max(snaps.rounded, abs(x - exact))
+            return exact
     return x
 
 
@@ -81,7 +109,7 @@ def _origin(el, snaps: Snaps | None = None) -> np.ndarray:
     if el is None:
         return T
     xyz = [float(v) for v in el.get("xyz", "0 0 0").split()]
-    rpy = [_snap_angle(float(v), snaps) for v in el.get("rpy", "0 0 0").split()]
+    rpy = [_snap_angle(float(v), snaps, v) for v in el.get("rpy", "0 0 0").split()]
     T[:3, :3] = _rpy(*rpy)
     T[:3, 3] = xyz
     return T
@@ -110,6 +138,18 @@ class Joint:
     friction: float = 0.0
     mimic: str | None = None  # the joint this one follows (q = k q_master + c)
     rotor_inertia: float = 0.0  # IA, from symgen's own <symgen rotor_inertia=".."/>
+
+
+def as_read(path: str | Path, literal_angles: bool = False) -> str:
+    """The URDF's text with every rpy angle as import-urdf reads it (author-rounded
+    multiples of pi/2 exact): a reference for other tools (Pinocchio) on the same numbers."""
+    tree = ET.parse(path)
+    snaps = Snaps(literal=literal_angles)
+    for el in tree.iter("origin"):
+        if el.get("rpy"):
+            el.set("rpy", " ".join(repr(_snap_angle(float(v), snaps, v))
+                                   for v in el.get("rpy").split()))
+    return ET.tostring(tree.getroot(), encoding="unicode")
 
 
 def parse(path: str | Path, snaps: Snaps | None = None
@@ -241,12 +281,13 @@ def _chain_pose(chain: list[Joint], q: np.ndarray) -> np.ndarray:
 
 
 def import_chain(path, base: str | None = None, tip: str | None = None,
-                 name: str | None = None, gravity=None) -> tuple[dict, list[str]]:
+                 name: str | None = None, gravity=None, literal_angles: bool = False
+                 ) -> tuple[dict, list[str]]:
     """The table (as plain data for YAML) and warnings.
 
     ``gravity``: the gravity vector in the URDF's root link (the world), default
     (0, 0, -9.81); the table gets it in frame 0 (Khalil: Vdot0 = -g)."""
-    snaps = Snaps()
+    snaps = Snaps(literal=literal_angles)
     robot_name, links, joints = parse(path, snaps)
     warnings: list[str] = []
     by_child = {j.child: j for j in joints.values()}
@@ -386,6 +427,9 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
     Z = _snap_matrix(F[0], snaps)
     E = _snap_matrix(np.linalg.inv(F[-1]) @ W[tip], snaps)
     _self_check(path, path_joints, geometry, Z, E, snaps)
+    if snaps.rounded:  # what the author-rounded angles read exactly change in the poses
+        _, _, literal = parse(path)
+        snaps.pose = _pose_change([literal[j.name] for j in path_joints], geometry, Z, E)
     # gravity: given in the root link of the URDF (the world), not in the base link, which
     # may be tilted (an arm on a torso); joints between the two are taken at 0
     root = ([base] + _ancestors(base, by_child))[-1]
@@ -428,10 +472,26 @@ def _snap_matrix(T: np.ndarray, snaps: Snaps) -> np.ndarray:
     return out
 
 
-def _self_check(path, chain, geometry, Z, E, snaps: Snaps) -> None:
-    """The table's DGM, from the numbers written, against the URDF's chain at random q: a
-    table is written only when they agree to 1e-13 (plus the lengths dropped as noise)."""
+def _table_pose(geometry, Z, E, q) -> np.ndarray:
+    T = Z.copy()
+    for k, (sigma, alpha, d, theta0, r0) in enumerate(geometry):
+        T = T @ kk(alpha=alpha, d=d, theta=theta0 + (q[k] if sigma == 0 else 0.0),
+                   r=r0 + (q[k] if sigma == 1 else 0.0))
+    return T @ E
 
+
+def _pose_change(chain, geometry, Z, E) -> float:
+    """Largest difference (position, m, and rotation entries) between the table's poses and
+    the chain's at 200 random q."""
+    rng = np.random.default_rng(1)
+    return max(float(np.abs(_table_pose(geometry, Z, E, q) - _chain_pose(chain, q)).max())
+               for q in rng.uniform(-math.pi, math.pi, (200, len(geometry))))
+
+
+def _self_check(path, chain, geometry, Z, E, snaps: Snaps) -> None:
+    """The table's DGM, from the numbers written, against the URDF's chain (as read) at
+    random q: a table is written only when they agree to 1e-13 (plus the lengths dropped as
+    noise)."""
     rng = np.random.default_rng(0)
     n = len(geometry)
     reach = 1.0 + sum(abs(g[2]) + abs(g[4]) for g in geometry) + np.abs(Z[:3, 3]).sum() \
@@ -440,12 +500,8 @@ def _self_check(path, chain, geometry, Z, E, snaps: Snaps) -> None:
     worst = 0.0
     for _ in range(20):
         q = rng.uniform(-math.pi, math.pi, n)
-        T = Z.copy()
-        for k, (sigma, alpha, d, theta0, r0) in enumerate(geometry):
-            T = T @ kk(alpha=alpha, d=d, theta=theta0 + (q[k] if sigma == 0 else 0.0),
-                       r=r0 + (q[k] if sigma == 1 else 0.0))
-        T = T @ E
-        worst = max(worst, float(np.abs(T - _chain_pose(chain, q)).max()))
+        worst = max(worst, float(np.abs(_table_pose(geometry, Z, E, q)
+                                        - _chain_pose(chain, q)).max()))
     if worst > tol:
         raise _err(path, "urdf", f"the frames built for this chain reproduce its poses only "
                    f"to {worst:.1e} (> {tol:.1e}): internal error, please report it")
