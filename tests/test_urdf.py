@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import site
 from pathlib import Path
 
@@ -73,6 +74,7 @@ def _compare(urdf: Path, tip: str, robot, py, tmp_path, base: str | None = None,
     Z = np.array(robot.Z, dtype=float)
     RZ = np.kron(np.eye(2), Z[:3, :3])
     fv = np.array([float(f.inertia["FV"]) for f in robot.frames])
+    fs = np.array([float(f.inertia["FS"]) for f in robot.frames])
     rng = np.random.default_rng(30)
     n = robot.dof
     def config(q):  # continuous joints are (cos q, sin q) in Pinocchio
@@ -94,7 +96,8 @@ def _compare(urdf: Path, tip: str, robot, py, tmp_path, base: str | None = None,
         Jref = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         Jref = np.kron(np.eye(2), B[:3, :3].T) @ Jref
         np.testing.assert_allclose(RZ @ py.jacobian_tool(q), Jref, atol=atol)
-        tau = pin.rnea(model, data, qp, qd, qdd) + fv * qd  # URDF damping -> FV
+        # URDF damping -> FV, friction -> FS
+        tau = pin.rnea(model, data, qp, qd, qdd) + fv * qd + fs * np.sign(qd)
         np.testing.assert_allclose(py.idm(q, qd, qdd), tau,
                                    atol=atol * max(1, np.abs(tau).max()))
         M = pin.crba(model, data, qp)
@@ -345,3 +348,28 @@ def test_export_import_round_trip_reproduces_every_model(name, tmp_path):
         np.testing.assert_allclose(b.idm(q, qd, qdd), tau,
                                    atol=1e-10 * max(1, np.abs(tau).max()))
         np.testing.assert_allclose(b.inertia(q), a.inertia(q), atol=1e-10)
+
+
+@needs_erd
+def test_author_rounded_angles_of_the_xarm7(tmp_path):
+    """xarm7.urdf writes pi/2 as 1.5708: read as pi/2 (the table is the xArm's own DH, no
+    1e-6 m offsets, and the algebra stays sparse), with a note giving the change of the tool
+    pose from the literal numbers; the models match Pinocchio on the URDF as read to 1e-11.
+    --literal-angles keeps 1.5708."""
+    from symgen import urdf as urdf_mod
+
+    urdf = ERD / "xarm_description/urdf/xarm7.urdf"
+    robot = _import(urdf, None, "link_eef", "xarm7", tmp_path / "x.yaml")
+    assert [str(f.alpha) for f in robot.frames] == ["0", "pi/2", "pi/2", "pi/2", "pi/2",
+                                                    "pi/2", "-pi/2"]
+    assert [float(f.r) for f in robot.frames if f.sigma == 0][:4] == [0, 0, 0.293, 0]
+    text = (tmp_path / "x.yaml").read_text()
+    m = re.search(r"changed by up to ([0-9.e+-]+) rad: the tool pose differs from the file's "
+                  r"literal numbers by up to ([0-9.e+-]+) m", text)
+    assert m and 1e-6 < float(m.group(1)) < 1e-5 and 1e-6 < float(m.group(2)) < 1e-4
+    as_read = tmp_path / "xarm7_as_read.urdf"
+    as_read.write_text(urdf_mod.as_read(urdf))
+    py = _generate(robot, tmp_path / "x")
+    _compare(as_read, "link_eef", robot, py, tmp_path, atol=1e-11)
+    literal = _import(urdf, None, "link_eef", "xarm7l", tmp_path / "l.yaml", "--literal-angles")
+    assert abs(float(literal.frames[1].alpha) - 1.5708) < 1e-12
