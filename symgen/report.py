@@ -106,7 +106,12 @@ def jacobian_section(robot: Robot, built) -> Section | None:
 
         s = analyse(robot)
         det = s.matrix if s.matrix.startswith("det") else f"det({s.matrix})"
-        blocks.append(Block("equations", equations=[(det, s.determinant)]))
+        if s.unfactored:
+            from .singularities import report as singular_text
+
+            blocks.append(Block("text", text=singular_text(robot).split(": ", 1)[1]))
+        else:
+            blocks.append(Block("equations", equations=[(det, s.determinant)]))
         if s.conditions:
             blocks.append(Block("text", text="Singular when one of these vanishes:"))
             blocks.append(Block("equations", equations=[("0", c) for c in s.conditions]))

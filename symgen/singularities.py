@@ -10,7 +10,7 @@ rows of J that are not identically zero form the reachable task space (course re
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import sympy as sp
 
@@ -29,6 +29,15 @@ class Singularities:
     minors: list[sp.Expr]  # factored minors (redundant robots / reduced task)
     conditions: list[sp.Expr]  # factors that can vanish (each "= 0")
     rows: list[str]
+    # minors left unfactored (over FACTOR_BUDGET): their index (from 1) and their size
+    unfactored: list[tuple[int, int]] = field(default_factory=list)
+
+
+# Expanding and factoring a determinant costs roughly its unexpanded size to a high power:
+# the LWR4's minors (about 1200 operations) factor in a second, the Panda's (19 000: its
+# offset links and numeric lengths) took minutes each. Above this budget a minor is kept
+# whole (numerically useful, not factored) and the report says so.
+FACTOR_BUDGET = 5000
 
 
 ROWS = ("vx", "vy", "vz", "wx", "wy", "wz")
@@ -78,6 +87,16 @@ def analyse(robot: Robot) -> Singularities:
             out += [(g, e * e2) for g, e2 in fl2]
         return coeff, out
 
+    unfactored: list[tuple[int, int]] = []
+
+    def determinant(M):
+        d = M.det(method="berkowitz")
+        size = sp.count_ops(d)
+        if size > FACTOR_BUDGET:
+            unfactored.append((len(dets) + 1, int(size)))
+            return None
+        return factored(d)
+
     rows = [r for r in range(6) if any(x != 0 for x in Jt[r, :])]
     ncol = robot.dof
     label = f"{i}J{n}" + (f",{j}" if j != n else "")
@@ -86,7 +105,8 @@ def analyse(robot: Robot) -> Singularities:
         blocks = [Jt.extract(rows, list(range(ncol)))]
         if cands and ncol == 6:
             blocks = [Jt[:3, :3], Jt[3:, 3:]]
-        dets = [factored(b.det(method="berkowitz")) for b in blocks]
+        for b in blocks:
+            dets.append(determinant(b))
         matrix = f"det({label})" if len(rows) == 6 else \
             f"det({label} rows {' '.join(ROWS[r] for r in rows)})"
     else:
@@ -95,12 +115,14 @@ def analyse(robot: Robot) -> Singularities:
         else:  # redundant: 6 x 6 minors over the columns
             subsets = [(rows, list(cs)) for cs in itertools.combinations(range(ncol), len(rows))]
         for rs, cs in subsets:
-            dets.append(factored(Jt.extract(rs, cs).det(method="berkowitz")))
+            dets.append(determinant(Jt.extract(rs, cs)))
         matrix = f"det({label} {label}^T)" if len(rows) < ncol else f"minors of {label}"
 
     def assemble(c, fl):
         return c * sp.Mul(*[_pretty_factor(f, trig, names) ** e for f, e in fl])
 
+    if unfactored:
+        return Singularities(matrix, sp.nan, [], [], [ROWS[r] for r in rows], unfactored)
     conds = []
     for _, fl in dets:
         for f, _ in fl:
@@ -120,6 +142,16 @@ def analyse(robot: Robot) -> Singularities:
 def report(robot: Robot) -> str:
     s = analyse(robot)
     lines = []
+    if s.unfactored:
+        lines.append(f"{robot.name}: {s.matrix}: not factored: "
+                     + ", ".join(f"{'minor' if len(s.rows) < robot.dof else 'determinant'} "
+                                 f"{k} has {size} operations" for k, size in s.unfactored)
+                     + f" (over the budget of {FACTOR_BUDGET}; expanding would take minutes)")
+        lines.append("singular where J loses rank: "
+                     + ("every 6x6 minor vanishes" if len(s.rows) < robot.dof else
+                        "the determinant vanishes")
+                     + "; the generated ikm reports the smallest singular value of J")
+        return "\n".join(lines)
     if not s.minors:
         lines.append(f"{robot.name}: {s.matrix} = {s.determinant}")
         lines.append("singular when one of these vanishes:" if s.conditions else "never singular")

@@ -265,3 +265,14 @@ def test_singularities_cli():
     res = CliRunner().invoke(main, ["singularities", str(ROOT / "robots" / "rx90.yaml")])
     assert res.exit_code == 0
     assert "C3 = 0" in res.output and "S5 = 0" in res.output
+
+
+def test_singularities_of_a_large_redundant_robot_degrade_with_a_message():
+    """The Panda's 6x6 minors (offset links, numeric lengths) are too large to factor in
+    seconds: symgen says so instead of running for minutes."""
+    from symgen.singularities import FACTOR_BUDGET, report
+
+    text = report(table.load(ROOT / "robots" / "panda.yaml"))
+    assert "not factored: minor 1 has " in text
+    assert f"over the budget of {FACTOR_BUDGET}" in text
+    assert "every 6x6 minor vanishes" in text
