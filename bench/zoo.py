@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import ctypes
+import os
 import re
 import site
 import subprocess
@@ -118,7 +119,7 @@ def check(name: str, erd: Path, samples: int, work: Path) -> dict:
                              [re.search(r"literal numbers by up to ([0-9.e+-]+) m", w)] if m),
                             0.0)
     t0 = time.perf_counter()
-    built = codegen.build_models(robot)
+    built = codegen.build_models(robot, jobs=os.cpu_count() or 1)  # as symgen build does
     files = codegen.render(robot, built)
     row["build_s"] = time.perf_counter() - t0
     folder = work / name
@@ -137,14 +138,21 @@ def check(name: str, erd: Path, samples: int, work: Path) -> dict:
     # Pinocchio on the URDF as read, joints off the chain locked at 0
     ref_urdf = folder / "as_read.urdf"
     ref_urdf.write_text(urdf.as_read(path))
-    full = pin.buildModelFromUrdf(str(ref_urdf))
+    # the full model with the joints off the chain held at their neutral position and still
+    # (Pinocchio's buildReducedModel trips on URDFs that give a joint and a link one name):
+    # the chain's torques, mass matrix block and gravity are those of the locked robot
+    model = pin.buildModelFromUrdf(str(ref_urdf))
     chain = [f.label for f in robot.frames]
-    lock = [full.getJointId(n) for n in full.names[1:] if n not in chain]
-    model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
-    assert [model.names[i] for i in range(1, model.njoints)] == chain, "joint order"
+    jids = [model.getJointId(n) for n in chain]
+    assert all(j < model.njoints for j in jids), "joint names"
+    iv = [model.joints[j].idx_v for j in jids]
     pdata = model.createData()
-    fid = model.getFrameId(tip)
-    bid = model.getFrameId(base) if base else None
+    fid = model.getFrameId(tip, pin.FrameType.BODY) if model.existFrame(
+        tip, pin.FrameType.BODY) else model.getFrameId(tip)
+    bid = None
+    if base:
+        bid = model.getFrameId(base, pin.FrameType.BODY) if model.existFrame(
+            base, pin.FrameType.BODY) else model.getFrameId(base)
     Z = np.array(robot.Z, dtype=float)
     RZ = np.kron(np.eye(2), Z[:3, :3])
     fv = np.array([float(f.inertia["FV"]) for f in robot.frames])
@@ -154,11 +162,19 @@ def check(name: str, erd: Path, samples: int, work: Path) -> dict:
     kin = dyn = c_err = 0.0
 
     def config(q):
-        out = []
-        for k in range(1, model.njoints):
-            v = q[model.joints[k].idx_v]
-            out += [np.cos(v), np.sin(v)] if model.joints[k].nq == 2 else [v]
-        return np.array(out)
+        out = pin.neutral(model)
+        for j, v in zip(jids, q):
+            k = model.joints[j].idx_q
+            if model.joints[j].nq == 2:  # continuous: (cos, sin)
+                out[k], out[k + 1] = np.cos(v), np.sin(v)
+            else:
+                out[k] = v
+        return out
+
+    def vel(x):
+        out = np.zeros(model.nv)
+        out[iv] = x
+        return out
 
     def rel_err(a, b):
         return float(np.abs(np.asarray(a) - b).max() / max(1.0, np.abs(b).max()))
@@ -176,13 +192,14 @@ def check(name: str, erd: Path, samples: int, work: Path) -> dict:
         T_ref = np.linalg.inv(B) @ pdata.oMf[fid].homogeneous
         pin.computeJointJacobians(model, pdata, qp)
         J_ref = np.kron(np.eye(2), B[:3, :3].T) @ pin.getFrameJacobian(
-            model, pdata, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            model, pdata, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:, iv]
         fric = fs * np.sign(qd) + fv * qd
-        tau_ref = pin.rnea(model, pdata, qp, qd, qdd) + fric
+        tau_ref = pin.rnea(model, pdata, qp, vel(qd), vel(qdd))[iv] + fric
         M = pin.crba(model, pdata, qp)
-        M = np.triu(M) + np.triu(M, 1).T
-        g_ref = pin.computeGeneralizedGravity(model, pdata, qp)
-        qdd_ref = pin.aba(model, pdata, qp, qd, tau_in - fric)
+        M = (np.triu(M) + np.triu(M, 1).T)[np.ix_(iv, iv)]
+        g_ref = pin.computeGeneralizedGravity(model, pdata, qp)[iv]
+        h_ref = pin.rnea(model, pdata, qp, vel(qd), np.zeros(model.nv))[iv]
+        qdd_ref = np.linalg.solve(M, tau_in - fric - h_ref)
         kin = max(kin, float(np.abs(py.dgm(q) - T_ref).max()),
                   float(np.abs(RZ @ np.reshape(py.jacobian_tool(q), (6, n)) - J_ref).max()))
         dyn = max(dyn, rel_err(py.idm(q, qd, qdd), tau_ref), rel_err(py.inertia(q), M),

@@ -100,20 +100,25 @@ def main():
 @click.option("-q", "--quiet", is_flag=True, help="print only errors and diffs")
 @click.option("--force", is_flag=True,
               help="replace OUTPUT/<name>/ even when it holds files symgen did not write")
-@click.option("-j", "--jobs", default=1, show_default=True, type=click.IntRange(1, 64),
-              help="tables built in parallel processes")
+@click.option("-j", "--jobs", default=0, type=click.IntRange(0, 64),
+              help="parallel processes: over the tables when there are several, over one "
+                   "table's models otherwise [default: 0, one per core]")
 def build(tables, output, languages, models, use_float, check, quiet, force, jobs):
     """Generate the models of each robot TABLE into OUTPUT/<name>/."""
+    import os
+
     robots = _load_all(tables)
     scalar = "float" if use_float else "double"
-    work = [(robot, models, languages, scalar, quiet) for robot in robots]
+    jobs = jobs or os.cpu_count() or 1
     if jobs > 1 and len(robots) > 1:
         import concurrent.futures
 
+        work = [(robot, models, languages, scalar, quiet, 1) for robot in robots]
         with concurrent.futures.ProcessPoolExecutor(min(jobs, len(robots))) as pool:
             results = list(pool.map(_build_one, work))  # in table order: output is the same
     else:
-        results = [_build_one(w) for w in work]
+        results = [_build_one((robot, models, languages, scalar, quiet, jobs))
+                   for robot in robots]
 
     if check:
         stale = False
@@ -141,14 +146,14 @@ def build(tables, output, languages, models, use_float, check, quiet, force, job
 
 def _build_one(item):
     """One table's models and files (a worker of build -j): (robot, built, files, s)."""
-    robot, models, languages, scalar, quiet = item
+    robot, models, languages, scalar, quiet, jobs = item
     t0 = time.perf_counter()
 
     def progress(model, seconds):
         if not quiet:
             click.echo(f"  {robot.name}: {model} built in {seconds:.2f} s", err=True)
 
-    built = codegen.build_models(robot, models, progress)
+    built = codegen.build_models(robot, models, progress, jobs=jobs)
     files = codegen.render(robot, built, languages, scalar, models)
     return robot, built, files, time.perf_counter() - t0
 

@@ -99,38 +99,94 @@ def build_igm(robot: Robot) -> BuiltIgm:
     return BuiltIgm(prog, why, time.perf_counter() - t0)
 
 
-def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None) -> BuiltSet:
+DYNAMIC = ("idm", "inertia", "gravity", "coriolis", "h", "ddm", "regressor", "ctc")
+
+
+def _build_one(robot: Robot, key: str) -> list[BuiltModel]:
+    """One registry entry's programs, each the cheapest of its alternatives once optimized."""
+    t0 = time.perf_counter()
+    out = []
+    for alternatives in MODELS[key](robot):
+        best = None
+        if len(alternatives) > 2:
+            # rank by the cost before CSE (cheap), optimize fully the two best only
+            def rough(p):
+                ops = count_program(passes.dead_code(passes.propagate(p)))
+                return (ops.total, ops.mul)
+
+            alternatives = sorted(alternatives, key=rough)[:2]
+        for prog in alternatives:
+            opt = passes.optimize(prog)
+            ops = count_program(opt)
+            if best is None or (ops.total, ops.mul) < (best[1].total, best[1].mul):
+                best = (opt, ops)
+        out.append(BuiltModel(best[0], best[1], time.perf_counter() - t0))
+    return out
+
+
+def _worker(args):
+    """A process of a parallel build: the per-robot results come from the parent."""
+    from .models.dynamics import seed_caches
+
+    robot, key, base, gyro = args
+    seed_caches(robot, base, gyro)
+    t0 = time.perf_counter()
+    if key == "igm":
+        return key, build_igm(robot), time.perf_counter() - t0
+    return key, _build_one(robot, key), time.perf_counter() - t0
+
+
+def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
+                 jobs: int = 1) -> BuiltSet:
+    """The requested models (and what they need), in registry order. ``jobs`` > 1 builds
+    them in that many processes; the per-robot results every dynamic model uses (base
+    parameters, the form of the gyroscopic term) are computed once, first. The programs are
+    the same either way."""
     keys = resolve(models)
     built = BuiltSet()
+    results: dict[str, tuple] = {}
+    if jobs > 1 and len(keys) > 1:
+        import concurrent.futures
+        import multiprocessing
+
+        from .models.dynamics import base_of, best_gyro
+
+        dynamic = any(k in DYNAMIC for k in keys)
+        base = base_of(robot) if dynamic else None
+        gyro = best_gyro(robot) if dynamic else None
+        # the costliest first, so that the last to finish is a short one
+        order = sorted(keys, key=lambda k: -_EXPECTED_COST.get(k, 1))
+        ctx = multiprocessing.get_context("fork")
+        with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
+            futures = [pool.submit(_worker, (robot, k, base, gyro)) for k in order]
+            for fut in concurrent.futures.as_completed(futures):
+                key, value, seconds = fut.result()
+                results[key] = (value, seconds)
+                if progress:
+                    progress(key, seconds)
     for key in keys:
-        t0 = time.perf_counter()
+        if key in results:
+            value, seconds = results[key]
+        else:
+            t0 = time.perf_counter()
+            value = build_igm(robot) if key == "igm" else _build_one(robot, key)
+            seconds = time.perf_counter() - t0
+            if progress:
+                progress(key, seconds)
         if key == "igm":
-            built.igm = build_igm(robot)
-            if built.igm.program is None:
+            built.igm = value
+            if value.program is None:
                 from .models.inverse_geometry import pose_program
 
                 built.append(BuiltModel(pose_program(robot), OpCount(), 0.0))
-            if progress:
-                progress(key, time.perf_counter() - t0)
-            continue
-        for alternatives in MODELS[key](robot):
-            best = None
-            if len(alternatives) > 2:
-                # rank by the cost before CSE (cheap), optimize fully the two best only
-                def rough(p):
-                    ops = count_program(passes.dead_code(passes.propagate(p)))
-                    return (ops.total, ops.mul)
-
-                alternatives = sorted(alternatives, key=rough)[:2]
-            for prog in alternatives:
-                opt = passes.optimize(prog)
-                ops = count_program(opt)
-                if best is None or (ops.total, ops.mul) < (best[1].total, best[1].mul):
-                    best = (opt, ops)
-            built.append(BuiltModel(best[0], best[1], time.perf_counter() - t0))
-        if progress:
-            progress(key, time.perf_counter() - t0)
+        else:
+            built.extend(value)
     return built
+
+
+# relative build times of the models on a 7-joint arm, to schedule the longest first
+_EXPECTED_COST = {"coriolis": 8, "idm": 6, "inertia": 5, "regressor": 5, "ddm": 4,
+                  "jacobian": 4, "velocity": 4, "h": 2}
 
 
 def cost_summary(robot: Robot, built: BuiltSet, languages=LANGUAGES,

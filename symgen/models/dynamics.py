@@ -31,6 +31,15 @@ def base_of(robot: Robot) -> bp.BaseParameters:
     return hit[1]
 
 
+def seed_caches(robot: Robot, base: bp.BaseParameters | None, gyro: str | None) -> None:
+    """Give ``robot`` the per-robot results computed elsewhere (a parallel build's parent
+    process), so that a worker does not compute them again."""
+    if base is not None:
+        _base_cache[id(robot)] = (robot, base)
+    if gyro is not None:
+        _gyro_cache[id(robot)] = (robot, gyro)
+
+
 def _symbolic(exprs) -> list[sp.Symbol]:
     return [s for s in exprs if s.is_Symbol]
 
