@@ -52,12 +52,56 @@ def measure(n: int) -> dict:
     return row
 
 
+def generation_times(sizes, timeout: float) -> None:
+    """Every model of the chain, one at a time (single process), its generation time per n,
+    and the growth exponent p of t ~ n^p fitted on the sizes measured (log-log slope). A
+    model that passes ``timeout`` seconds at some n is not tried at larger n."""
+    import math
+
+    from symgen.models.registry import DEFAULT_MODELS
+
+    models = [m for m in codegen.resolve(DEFAULT_MODELS)]
+    times: dict[str, list[tuple[int, float]]] = {m: [] for m in models}
+    print(f"{'model':<14}" + "".join(f"{'n=' + str(n):>9}" for n in sizes) + "   exponent")
+    for n in sizes:
+        robot = table.loads(chain(n), f"chain{n}.yaml")
+        for m in models:
+            if times[m] and times[m][-1][1] > timeout:
+                continue
+            t0 = time.perf_counter()
+            codegen.build_models(robot, (m,))
+            times[m].append((n, time.perf_counter() - t0))
+    total = [0.0] * len(sizes)
+    for m in models:
+        pts = times[m]
+        cells = []
+        for k, n in enumerate(sizes):
+            t = next((t for nn, t in pts if nn == n), None)
+            cells.append(f"{t:>9.2f}" if t is not None else f"{'-':>9}")
+            total[k] += t or 0.0
+        big = [(math.log(n), math.log(t)) for n, t in pts if t > 0.05]
+        if len(big) >= 2:
+            mx = sum(a for a, _ in big) / len(big)
+            my = sum(b for _, b in big) / len(big)
+            p = sum((a - mx) * (b - my) for a, b in big) / sum((a - mx) ** 2 for a, _ in big)
+            cells.append(f"   {p:.1f}")
+        print(f"{m:<14}" + "".join(cells), flush=True)
+    print(f"{'all (1 core)':<14}" + "".join(f"{t:>9.2f}" for t in total))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("sizes", nargs="*", type=int)
     ap.add_argument("--plot", default=None, help="write a PNG (needs matplotlib)")
+    ap.add_argument("--all-models", action="store_true",
+                    help="generation time of every model against n, with growth exponents")
+    ap.add_argument("--timeout", type=float, default=120.0,
+                    help="with --all-models: stop growing n for a model past this (s)")
     args = ap.parse_args()
     sizes = args.sizes or [*range(2, 13), 24]
+    if args.all_models:
+        generation_times(sizes, args.timeout)
+        return
     print(f"{'n':>3} " + " ".join(f"{m + ' mul/add':>16} {'s':>6}" for m in MODELS))
     rows = []
     for n in sizes:

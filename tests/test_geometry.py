@@ -41,7 +41,7 @@ def test_dgm_against_pinocchio(generated):
     for _ in range(N_SAMPLES):
         q = _random_q(g.robot, rng)
         pin.forwardKinematics(model, data, q)
-        ref = Z @ data.oMi[ids[n]].homogeneous @ E
+        ref = Z @ ids.pose(data, n) @ E
         py = g.py.dgm(*_inputs(g, values, q))
         c = g.c.call("dgm", *_inputs(g, values, q)).reshape(4, 4)
         np.testing.assert_allclose(py, ref, atol=1e-12, rtol=0)
@@ -63,7 +63,7 @@ def test_transforms_against_pinocchio(generated):
         py = g.py.transforms(*_inputs(g, values, q))
         c = g.c.call("transforms", *_inputs(g, values, q)).reshape(nf, 4, 4)
         for f in g.robot.frames:
-            ref = data.oMi[ids[f.j]].homogeneous
+            ref = ids.pose(data, f.j)
             np.testing.assert_allclose(py[f.j - 1], ref, atol=1e-12, rtol=0)
             np.testing.assert_allclose(c[f.j - 1], ref, atol=1e-12, rtol=0)
 
@@ -82,7 +82,7 @@ def test_pinocchio_conversion_matches_plain_product(robot_name):
         pin.forwardKinematics(model, data, q)
         T = forward(robot, values, q)
         for f in robot.frames:
-            np.testing.assert_allclose(data.oMi[ids[f.j]].homogeneous, T[f.j], atol=1e-13)
+            np.testing.assert_allclose(ids.pose(data, f.j), T[f.j], atol=1e-13)
 
 
 # -- course example 2 ---------------------------------------------------------------------------

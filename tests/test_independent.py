@@ -7,7 +7,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from helpers.dynamics import Setup, friction
-from helpers.khalil import geom_vector, numeric_values, pinocchio_model, random_state
+from helpers.khalil import (
+    frame_jacobian,
+    geom_vector,
+    numeric_values,
+    pinocchio_model,
+    random_state,
+)
 
 N = 30
 
@@ -34,18 +40,18 @@ def test_inverse_jacobians_against_pinocchio(generated):
     values = numeric_values(g.robot)
     model, ids = pinocchio_model(g.robot, values)
     data = model.createData()
-    n = ids[g.robot.frames[-1].j]
+    n = g.robot.frames[-1].j
     rng = np.random.default_rng(41)
     checked = 0
     for _ in range(N):
         q, _, _ = random_state(g.robot, rng)
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
-        J0 = pin.getJointJacobian(model, data, n, _lwa())
+        J0 = frame_jacobian(model, data, ids, n, _lwa())
         for name in names:
             suffix = name[len("ijacobian"):]
             if suffix:
-                R = data.oMi[ids[int(suffix[1:])]].rotation.T
+                R = ids.pose(data, int(suffix[1:]))[:3, :3].T
                 J = np.kron(np.eye(2), R) @ J0
             else:
                 J = J0
@@ -84,14 +90,16 @@ def test_idm_wrench_against_pinocchio_rnea_with_external_force(generated, setups
     import pinocchio as pin
 
     s = _setup(generated, setups)
-    n = s.ids[s.g.robot.frames[-1].j]
+    last = s.g.robot.frames[-1].j
+    n, in_joint = s.ids.joint_of[last], s.ids.in_joint[last]
     rng = np.random.default_rng(42)
     for _ in range(N):
         q, qd, qdd = random_state(s.g.robot, rng)
         fe = rng.uniform(-5, 5, 6)
         fext = pin.StdVec_Force()
+        on_link = in_joint.act(pin.Force(-fe[:3], -fe[3:]))  # at O_n, in frame n
         for k in range(s.model.njoints):
-            fext.append(pin.Force(-fe[:3], -fe[3:]) if k == n else pin.Force.Zero())
+            fext.append(on_link if k == n else pin.Force.Zero())
         tau = pin.rnea(s.model, s.data, q, qd, qdd, fext) + friction(s.g.robot, s.std, qd)
         _close(s.call("idm_wrench", q=q, qd=qd, qdd=qdd, fe=fe), tau)
 
@@ -205,13 +213,13 @@ def test_ikm_against_pinocchio_jacobian(generated):
     values = numeric_values(g.robot)
     model, ids = pinocchio_model(g.robot, values)
     data = model.createData()
-    n = ids[g.robot.frames[-1].j]
+    n = g.robot.frames[-1].j
     dof = g.robot.dof
     rng = np.random.default_rng(47)
     for _ in range(N):
         q, qd, _ = random_state(g.robot, rng)
         pin.computeJointJacobians(model, data, q)
-        J = pin.getJointJacobian(model, data, n, _lwa())
+        J = frame_jacobian(model, data, ids, n, _lwa())
         xdot = J @ qd
         args = [q, xdot] + ([np.zeros(dof)] if dof > 6 else []) + _geom(g, values)
         status, (qdot, _) = g.c.call_status("ikm", *args)

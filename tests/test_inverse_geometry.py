@@ -37,12 +37,12 @@ def _dgm(g, q):
     if g.robot.name not in _PIN:
         values = numeric_values(g.robot)
         model, ids = pinocchio_model(g.robot, values)
-        _PIN[g.robot.name] = (model, model.createData(), ids[g.robot.frames[-1].j],
+        _PIN[g.robot.name] = (model, model.createData(), (ids, g.robot.frames[-1].j),
                               placement(g.robot, values, "Z", None),
                               placement(g.robot, values, "E", None))
     model, data, last, Z, E = _PIN[g.robot.name]
     pin.forwardKinematics(model, data, np.asarray(q, dtype=float))
-    return Z @ data.oMi[last].homogeneous @ E
+    return Z @ last[0].pose(data, last[1]) @ E
 
 
 def _in_limits_state(robot, rng):

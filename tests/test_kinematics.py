@@ -9,6 +9,8 @@ import numpy as np
 import sympy as sp
 from helpers.khalil import (
     add_tool_frame,
+    frame_jacobian,
+    frame_motion,
     geom_vector,
     numeric_values,
     pinocchio_model,
@@ -34,26 +36,25 @@ def test_jacobian_velocity_accelerations_against_pinocchio(generated):
     g = generated
     values = numeric_values(g.robot)
     model, ids = pinocchio_model(g.robot, values)
-    n = ids[g.robot.frames[-1].j]
-    tool = add_tool_frame(model, g.robot, values, n) if g.robot.E is not None else None
+    n = g.robot.frames[-1].j
+    tool = add_tool_frame(model, g.robot, values, ids) if g.robot.E is not None else None
     data = model.createData()
     lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
     rng = np.random.default_rng(7)
     for _ in range(N):
         q, qd, qdd = random_state(g.robot, rng)
         pin.computeJointJacobians(model, data, q)
-        J_ref = pin.getJointJacobian(model, data, n, lwa)
+        J_ref = frame_jacobian(model, data, ids, n, lwa)
         for J in _call(g, "jacobian", values, q):
             np.testing.assert_allclose(np.reshape(J, (6, -1)), J_ref, atol=1e-12)
         pin.forwardKinematics(model, data, q, qd, np.zeros_like(q))
-        V_ref = pin.getVelocity(model, data, n, lwa).vector
-        jdqd_ref = pin.getClassicalAcceleration(model, data, n, lwa).vector
+        V_ref, jdqd_ref = frame_motion(model, data, ids, n, lwa)
         for V in _call(g, "velocity", values, q, qd):
             np.testing.assert_allclose(V, V_ref, atol=1e-12)
         for a in _call(g, "jdot_qdot", values, q, qd):
             np.testing.assert_allclose(a, jdqd_ref, atol=1e-11)
         pin.forwardKinematics(model, data, q, qd, qdd)
-        a_ref = pin.getClassicalAcceleration(model, data, n, lwa).vector
+        a_ref = frame_motion(model, data, ids, n, lwa)[1]
         for a in _call(g, "acceleration", values, q, qd, qdd):
             np.testing.assert_allclose(a, a_ref, atol=1e-11)
         if tool is not None:
@@ -218,15 +219,15 @@ def test_projected_jacobians_against_pinocchio(generated):
     values = numeric_values(g.robot)
     model, ids = pinocchio_model(g.robot, values)
     data = model.createData()
-    n = ids[g.robot.frames[-1].j]
+    n = g.robot.frames[-1].j
     rng = np.random.default_rng(15)
     for _ in range(N):
         q, _, _ = random_state(g.robot, rng)
         pin.computeJointJacobians(model, data, q)
-        J0 = pin.getJointJacobian(model, data, n, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        J0 = frame_jacobian(model, data, ids, n, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         for name in extra:
             i = int(name.split("_")[1])
-            R = data.oMi[ids[i]].rotation.T
+            R = ids.pose(data, i)[:3, :3].T
             ref = np.block([[R, np.zeros((3, 3))], [np.zeros((3, 3)), R]]) @ J0
             for J in _call(g, name, values, q):
                 np.testing.assert_allclose(np.reshape(J, (6, -1)), ref, atol=1e-12)
@@ -276,3 +277,27 @@ def test_singularities_of_a_large_redundant_robot_degrade_with_a_message():
     assert "not factored: minor 1 has " in text
     assert f"over the budget of {FACTOR_BUDGET}" in text
     assert "every 6x6 minor vanishes" in text
+
+
+def test_intermediate_frame_jacobians_against_pinocchio(generated):
+    """jacobian_frame_<k> (the table's kinematics: {frames: [k]}) = Pinocchio's Jacobian of
+    frame k's origin, in frame 0 (the tree robot's other arm)."""
+    import pinocchio as pin
+    import pytest
+
+    g = generated
+    names = [name for name in g.programs if name.startswith("jacobian_frame_")]
+    if not names:
+        pytest.skip("no projection requested")
+    values = numeric_values(g.robot)
+    model, ids = pinocchio_model(g.robot, values)
+    data = model.createData()
+    rng = np.random.default_rng(16)
+    for _ in range(N):
+        q, _, _ = random_state(g.robot, rng)
+        pin.computeJointJacobians(model, data, q)
+        for name in names:
+            k = int(name.rsplit("_", 1)[1])
+            ref = frame_jacobian(model, data, ids, k, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            for J in _call(g, name, values, q):
+                np.testing.assert_allclose(np.reshape(J, (6, -1)), ref, atol=1e-12)

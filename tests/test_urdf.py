@@ -335,19 +335,26 @@ def test_export_import_round_trip_reproduces_every_model(name, tmp_path):
         R = np.eye(3) if robot.Z is None else np.array(robot.Z, dtype=float)[:3, :3]
         return np.kron(np.eye(2), R) @ np.reshape(J, (6, -1))
 
+    # a tree exports whole and imports as the chain to its tip (the other branches locked
+    # at 0, merged into the links they ride on): compare on that chain, the rest at rest
+    on_chain = [k for k, f in enumerate(robot.joints) if f.j in robot.chain(
+        robot.frames[-1].j)]
+    assert back.dof == len(on_chain)
     for _ in range(20):
-        q, qd, qdd = rng.uniform(-1, 1, robot.dof), rng.uniform(-1, 1, robot.dof), \
-            rng.uniform(-1, 1, robot.dof)
-        for k, f in enumerate(robot.joints):
-            if f.limits and f.sigma == 1:
-                q[k] = rng.uniform(*f.limits)
-        np.testing.assert_allclose(b.dgm(q), a.dgm(q), atol=1e-12)
-        np.testing.assert_allclose(tool_jacobian(back, b, q), tool_jacobian(num, a, q),
-                                   atol=1e-12)
-        tau = a.idm(q, qd, qdd)
-        np.testing.assert_allclose(b.idm(q, qd, qdd), tau,
+        q, qd, qdd = (np.zeros(robot.dof) for _ in range(3))
+        for k in on_chain:
+            f = robot.joints[k]
+            q[k] = rng.uniform(*f.limits) if f.limits and f.sigma == 1 else rng.uniform(-1, 1)
+            qd[k], qdd[k] = rng.uniform(-1, 1, 2)
+        qc, qdc, qddc = q[on_chain], qd[on_chain], qdd[on_chain]
+        np.testing.assert_allclose(b.dgm(qc), a.dgm(q), atol=1e-12)
+        np.testing.assert_allclose(tool_jacobian(back, b, qc),
+                                   tool_jacobian(num, a, q)[:, on_chain], atol=1e-12)
+        tau = a.idm(q, qd, qdd)[on_chain]
+        np.testing.assert_allclose(b.idm(qc, qdc, qddc), tau,
                                    atol=1e-10 * max(1, np.abs(tau).max()))
-        np.testing.assert_allclose(b.inertia(q), a.inertia(q), atol=1e-10)
+        np.testing.assert_allclose(b.inertia(qc), a.inertia(q)[np.ix_(on_chain, on_chain)],
+                                   atol=1e-10)
 
 
 @needs_erd

@@ -42,16 +42,21 @@ def pinocchio_dynamics(robot: Robot, std, gravity):
 
     values = numeric_values(robot)
     model, ids = pinocchio_model(robot, values)
-    for f in robot.frames:
-        p = std[f.j]
+
+    def inertia(p):
         m = p["M"]
         ms = np.array([p["MX"], p["MY"], p["MZ"]])
         J = np.array([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
                       [p["XZ"], p["YZ"], p["ZZ"]]])
         c = ms / m if m > 0 else np.zeros(3)
-        Ic = J - m * (c @ c * np.eye(3) - np.outer(c, c))
-        model.inertias[ids[f.j]] = pin.Inertia(m, c, Ic)
-        model.armature[ids[f.j] - 1] = p["IA"]
+        return pin.Inertia(m, c, J - m * (c @ c * np.eye(3) - np.outer(c, c)))
+
+    for f in robot.joints:
+        model.inertias[ids[f.j]] = inertia(std[f.j])
+        model.armature[model.joints[ids[f.j]].idx_v] = std[f.j]["IA"]
+    for f in robot.frames:  # a fixed frame's body rides on the joint that carries it
+        if not f.is_joint:
+            model.appendBodyToJoint(ids.joint_of[f.j], inertia(std[f.j]), ids.in_joint[f.j])
     model.gravity.linear[:] = gravity
     return model, ids, model.createData()
 

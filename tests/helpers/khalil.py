@@ -72,34 +72,89 @@ def forward(robot: Robot, values: dict, q: np.ndarray) -> dict[int, np.ndarray]:
     return T
 
 
+class PinIds(dict):
+    """Table frame j -> Pinocchio id: the joint's id for a joint frame; for a fixed frame
+    (sigma = 2) the id of an operational frame, listed in ``fixed`` with the joint that
+    carries it (``joint_of``) and its placement in that joint (``in_joint``)."""
+
+    def __init__(self):
+        super().__init__({0: 0})
+        self.fixed: set[int] = set()
+        self.joint_of: dict[int, int] = {0: 0}
+        self.in_joint: dict[int, object] = {}
+
+    def pose(self, data, j: int) -> np.ndarray:
+        """0Tj after forwardKinematics (fixed frames: their joint's pose times their
+        placement, so no updateFramePlacements is needed)."""
+        if j in self.fixed:
+            return (data.oMi[self.joint_of[j]] * self.in_joint[j]).homogeneous
+        return data.oMi[self[j]].homogeneous
+
+
 def pinocchio_model(robot: Robot, values: dict):
-    """A Pinocchio model with joint j = frame j (revolute about z / prismatic along z).
+    """A Pinocchio model with joint j = frame j (revolute about z / prismatic along z);
+    a fixed frame is an operational frame of the joint that carries it.
 
     Joint placement: Rz(gamma) Tz(b) Rx(alpha) Tx(d) times the constant part of
     Rz(theta) Tz(r), i.e. the offsets of theta (revolute) or r (prismatic)."""
     import pinocchio as pin
 
     model = pin.Model()
-    ids = {0: 0}
+    ids = PinIds()
     for f in robot.frames:
-        if not f.is_joint:
-            raise NotImplementedError("fixed frames are not mapped to Pinocchio joints")
-        g = {k: float(sp.sympify(getattr(f, k)).subs(values).subs({f.q: 0}))
+        g = {k: float(sp.sympify(getattr(f, k)).subs(values).subs(
+            {f.q: 0} if f.q is not None else {}))
              for k in ("gamma", "b", "alpha", "d", "theta", "r")}
         M = kk(g["gamma"], g["b"], g["alpha"], g["d"], g["theta"], g["r"])
         se3 = pin.SE3(M[:3, :3], M[:3, 3])
+        parent = ids.joint_of[f.ant]
+        if f.ant in ids.fixed:
+            se3 = ids.in_joint[f.ant] * se3
+        if not f.is_joint:
+            ids.fixed.add(f.j)
+            ids.joint_of[f.j] = parent
+            ids.in_joint[f.j] = se3
+            ids[f.j] = model.addFrame(pin.Frame(f"frame{f.j}", parent, se3,
+                                                pin.FrameType.OP_FRAME))
+            continue
         joint = pin.JointModelRZ() if f.sigma == 0 else pin.JointModelPZ()
-        ids[f.j] = model.addJoint(ids[f.ant], joint, se3, f"joint{f.j}")
+        ids[f.j] = model.addJoint(parent, joint, se3, f"joint{f.j}")
+        ids.joint_of[f.j] = ids[f.j]
+        ids.in_joint[f.j] = pin.SE3.Identity()
     return model, ids
 
 
-def add_tool_frame(model, robot: Robot, values: dict, parent_joint: int):
-    """A Pinocchio operational frame at E (tool frame) on the last joint."""
+def frame_jacobian(model, data, ids: PinIds, j: int, rf):
+    """Jacobian of frame j's origin (after computeJointJacobians) in reference frame rf."""
     import pinocchio as pin
 
+    if j in ids.fixed:
+        pin.updateFramePlacements(model, data)
+        return pin.getFrameJacobian(model, data, ids[j], rf)
+    return pin.getJointJacobian(model, data, ids[j], rf)
+
+
+def add_tool_frame(model, robot: Robot, values: dict, ids: PinIds):
+    """A Pinocchio operational frame at E (tool frame) on the last frame."""
+    import pinocchio as pin
+
+    n = robot.frames[-1].j
     E = placement(robot, values, "E", None)
-    return model.addFrame(pin.Frame("tool", parent_joint, 0, pin.SE3(E[:3, :3], E[:3, 3]),
-                                    pin.FrameType.OP_FRAME))
+    se3 = ids.in_joint[n] * pin.SE3(E[:3, :3], E[:3, 3])
+    return model.addFrame(pin.Frame("tool", ids.joint_of[n], 0, se3, pin.FrameType.OP_FRAME))
+
+
+def frame_motion(model, data, ids: PinIds, j: int, rf):
+    """(velocity, classical acceleration) of frame j's origin after forwardKinematics with
+    velocities and accelerations, as 6-vectors in reference frame rf."""
+    import pinocchio as pin
+
+    if j in ids.fixed:
+        pin.updateFramePlacements(model, data)
+        return (pin.getFrameVelocity(model, data, ids[j], rf).vector,
+                pin.getFrameClassicalAcceleration(model, data, ids[j], rf).vector)
+    return (pin.getVelocity(model, data, ids[j], rf).vector,
+            pin.getClassicalAcceleration(model, data, ids[j], rf).vector)
 
 
 def random_state(robot: Robot, rng):
