@@ -41,7 +41,8 @@ def generated(robot_name, generated_root) -> GeneratedRobot:
 # reasons of per-robot tests that do not apply to a robot; every other skip (a compiler,
 # Chromium, example-robot-data missing) fails the run when CI is set
 ALLOWED_SKIPS = (r" only$", r"^closed form$", r"^no projection requested$",
-                 r"^no block form \(eq\. \[36\]\) for this robot$", r": no closed form \(")
+                 r"^no block form \(eq\. \[36\]\) for this robot$", r": no closed form \(",
+                 r"^the table fixes inertial parameters at 0: they have no column$")
 _SKIPS: list[tuple[str, str]] = []
 
 

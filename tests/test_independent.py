@@ -229,3 +229,54 @@ def test_ikm_against_pinocchio_jacobian(generated):
         scale = max(1.0, np.abs(xdot).max()) * np.linalg.cond(J)
         for got in (qdot, qdot_py):
             np.testing.assert_allclose(J @ got, xdot, atol=1e-13 * scale)
+
+
+def test_regressor_spans_pinocchio_joint_torque_regressor(generated, setups):
+    """Pinocchio's regressor W (10 standard parameters per body, its own parametrization) is
+    Phi K for one constant matrix K: over stacked random states the least-squares residual
+    of W on the columns of Phi vanishes (friction and rotor inertia columns aside)."""
+    import pinocchio as pin
+
+    from symgen.models.dynamics import base_of
+
+    s = _setup(generated, setups)
+    robot = s.g.robot
+    if any(f.inertia[k] == 0 for f in robot.frames for k in
+           ("XX", "XY", "XZ", "YY", "YZ", "ZZ", "MX", "MY", "MZ", "M")):
+        pytest.skip("the table fixes inertial parameters at 0: they have no column")
+    names = base_of(robot).names
+    keep = [k for k, nm in enumerate(names) if not nm.startswith(("FS", "FV", "IA"))]
+    n = robot.dof
+    rng = np.random.default_rng(48)
+    Ws, Phis = [], []
+    for _ in range(8 * n):
+        q, qd, qdd = random_state(robot, rng)
+        Ws.append(pin.computeJointTorqueRegressor(s.model, s.data, q, qd, qdd).copy())
+        Phis.append(s.call("regressor", q=q, qd=qd, qdd=qdd).reshape(n, len(names))[:, keep])
+    W, Phi = np.vstack(Ws), np.vstack(Phis)
+    K, *_ = np.linalg.lstsq(Phi, W, rcond=None)
+    assert np.abs(Phi @ K - W).max() <= 1e-9 * max(1.0, np.abs(W).max())
+
+
+def test_igm_pose_is_pinocchio_pose_of_the_terminal_frame(generated):
+    """igm_pose(T) = Z^-1 T E^-1: for T = Z 0Tn E from Pinocchio, Pinocchio's 0Tn."""
+    import pinocchio as pin
+    from helpers.khalil import placement
+
+    g = generated
+    if "igm_pose" not in g.programs:
+        pytest.skip("closed form")
+    values = numeric_values(g.robot)
+    model, ids = pinocchio_model(g.robot, values)
+    data = model.createData()
+    Z, E = placement(g.robot, values, "Z", None), placement(g.robot, values, "E", None)
+    n = g.robot.frames[-1].j
+    rng = np.random.default_rng(49)
+    for _ in range(N):
+        q, _, _ = random_state(g.robot, rng)
+        pin.forwardKinematics(model, data, q)
+        ref = ids.pose(data, n)
+        T = Z @ ref @ E
+        for got in (g.c.call("igm_pose", T.ravel(), *_geom(g, values)),
+                    g.py.igm_pose(T.ravel(), *_geom(g, values))):
+            np.testing.assert_allclose(np.reshape(got, (4, 4)), ref, atol=1e-12)
