@@ -94,14 +94,30 @@ def jacobian(robot: Robot, s: int = 0, via: int | None = None, point: int | None
     return prog
 
 
+# Branches up to this many frames try every projection frame; longer ones only those where
+# the cheapest has been found (the middle of the chain, the last frames before a wrist, and
+# the frame asked for): building every one made the Jacobian cost n^3 (11 s at n = 16).
+ALL_PROJECTIONS_UP_TO = 8
+
+
+def projection_frames(robot: Robot, n: int, s: int = 0) -> list[int]:
+    """The projection frames tried for a Jacobian of frame n (SYMORO's choice is near the
+    middle of the chain; spherical wrists give 3J6-like projections)."""
+    frames = [0, *robot.chain(n)]
+    if len(frames) <= ALL_PROJECTIONS_UP_TO + 1:
+        return frames
+    m = len(frames) // 2
+    keep = {s, frames[m - 1], frames[m], frames[m + 1], *frames[-4:]}
+    return [f for f in frames if f in keep]
+
+
 def jacobian_alternatives(robot: Robot, s: int = 0, name: str | None = None,
                           n: int | None = None) -> list[Program]:
-    """sJn through every projection frame of the branch (codegen keeps the cheapest)."""
+    """sJn through the projection frames of the branch (codegen keeps the cheapest)."""
     n = terminal(robot) if n is None else n
-    frames = [0, *robot.chain(n)]
-    if s not in frames:
+    if s not in [0, *robot.chain(n)]:
         raise ValueError(f"frame {s} is not on the branch of frame {n}")
-    return [jacobian(robot, s, via=i, name=name, n=n) for i in frames]
+    return [jacobian(robot, s, via=i, name=name, n=n) for i in projection_frames(robot, n, s)]
 
 
 def extra_jacobians(robot: Robot) -> list[list[Program]]:
@@ -156,7 +172,7 @@ def velocity_alternatives(robot: Robot) -> list[Program]:
     doc = (f"Velocity of frame {n} in frame 0: [V; w] = 0J{n} qd (linear velocity of "
            f"O{n}, angular velocity).")
     alternatives = []
-    for i in [0, *robot.chain(n)]:
+    for i in projection_frames(robot, n):
         prog = new_program(robot, "velocity", doc)
         (qd,) = _add_rates(prog, robot, "qd")
         chain = Chain(prog, robot)
