@@ -42,7 +42,8 @@ def generated(robot_name, generated_root) -> GeneratedRobot:
 # Chromium, example-robot-data missing) fails the run when CI is set
 ALLOWED_SKIPS = (r" only$", r"^closed form$", r"^no projection requested$",
                  r"^no block form \(eq\. \[36\]\) for this robot$", r": no closed form \(",
-                 r"^the table fixes inertial parameters at 0: they have no column$")
+                 r"^the table fixes inertial parameters at 0: they have no column$",
+                 r"^serial chain only$")
 _SKIPS: list[tuple[str, str]] = []
 
 

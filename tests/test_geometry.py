@@ -179,3 +179,30 @@ frames:
     q1, q2 = symbol("q1"), symbol("q2")
     # 0T2 = Rz(q1) Rx(pi/2) Rz(q2 - pi/2): sx = C1*cos(q2 - pi/2) = C1*S2
     assert sp.simplify(exprs[0] - sp.cos(q1) * sp.sin(q2)) == 0
+
+
+def test_other_leaves_of_a_tree_get_their_dgm(generated):
+    """dgm_frame_<k> for every other terminal frame of a tree: Z 0Tk against Pinocchio."""
+    import pinocchio as pin
+    import pytest
+
+    g = generated
+    names = [name for name in g.programs if name.startswith("dgm_frame_")]
+    if not names:
+        pytest.skip("serial chain only")
+    assert sorted(int(nm.rsplit("_", 1)[1]) for nm in names) == [
+        k for k in g.robot.terminal_frames() if k != g.robot.frames[-1].j]
+    values = numeric_values(g.robot)
+    model, ids = pinocchio_model(g.robot, values)
+    data = model.createData()
+    Z = placement(g.robot, values, "Z", None)
+    rng = np.random.default_rng(4)
+    for _ in range(N_SAMPLES):
+        q = _random_q(g.robot, rng)
+        pin.forwardKinematics(model, data, q)
+        for name in names:
+            ref = Z @ ids.pose(data, int(name.rsplit("_", 1)[1]))
+            np.testing.assert_allclose(getattr(g.py, name)(*_inputs(g, values, q)), ref,
+                                       atol=1e-12)
+            np.testing.assert_allclose(g.c.call(name, *_inputs(g, values, q)).reshape(4, 4),
+                                       ref, atol=1e-12)

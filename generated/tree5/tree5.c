@@ -52,6 +52,42 @@ void tree5_dgm(const double q[5], double T[16])
     T[15] = 1;
 }
 
+/* Direct geometric model: the pose 0T3 of frame 3 in frame 0. Cost: 10 mul, 5 add, 0 div, 4 fn. */
+void tree5_dgm_frame_3(const double q[5], double T[16])
+{
+    const double L1 = 0.3;
+    const double S1 = sin(q[0]);
+    const double C1 = cos(q[0]);
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double Py23 = -q[2] - 0.05;
+    const double Px13 = C2*L1 - Py23*S2 + 0.1;
+    const double Pz13 = C2*Py23 + L1*S2;
+    const double nx03 = -C1*C2;
+    const double ax03 = C1*S2;
+    const double Px03 = C1*Px13;
+    const double ny03 = -C2*S1;
+    const double ay03 = S1*S2;
+    const double Py03 = Px13*S1;
+    const double Pz03 = Pz13 + 0.2;
+    T[0] = S1;
+    T[1] = nx03;
+    T[2] = ax03;
+    T[3] = Px03;
+    T[4] = -C1;
+    T[5] = ny03;
+    T[6] = ay03;
+    T[7] = Py03;
+    T[8] = 0;
+    T[9] = -S2;
+    T[10] = -C2;
+    T[11] = Pz03;
+    T[12] = 0;
+    T[13] = 0;
+    T[14] = 0;
+    T[15] = 1;
+}
+
 /* Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E). Cost: 51 mul, 32 add, 0 div, 12 fn. */
 void tree5_transforms(const double q[5], double T[96])
 {

@@ -104,6 +104,16 @@ extern "C" {
 void tree5_dgm(const double q[5], double T[16]);
 
 /**
+ * tree5_dgm_frame_3: Direct geometric model: the pose 0T3 of frame 3 in frame 0.
+ *
+ * in  q[5]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad]
+ * out T[16]: homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
+ *
+ * Cost: 10 mul, 5 add, 0 div, 4 fn.
+ */
+void tree5_dgm_frame_3(const double q[5], double T[16]);
+
+/**
  * tree5_transforms: Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E).
  *
  * in  q[5]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad]

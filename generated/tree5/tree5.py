@@ -121,6 +121,32 @@ def dgm(q):
     return T
 
 
+def dgm_frame_3(q):
+    """Direct geometric model: the pose 0T3 of frame 3 in frame 0.
+
+    Input q (5 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad]
+    Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
+
+    Cost: 10 mul, 5 add, 0 div, 4 fn.
+    """
+    S1 = sin(q[0])
+    C1 = cos(q[0])
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    Py23 = -q[2] - 0.05
+    Px13 = C2*L1 - Py23*S2 + 0.1
+    Pz13 = C2*Py23 + L1*S2
+    nx03 = -C1*C2
+    ax03 = C1*S2
+    Px03 = C1*Px13
+    ny03 = -C2*S1
+    ay03 = S1*S2
+    Py03 = Px13*S1
+    Pz03 = Pz13 + 0.2
+    T = np.array([S1, nx03, ax03, Px03, -C1, ny03, ay03, Py03, 0, -S2, -C2, Pz03, 0, 0, 0, 1]).reshape(4, 4)
+    return T
+
+
 def transforms(q):
     """Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E).
 

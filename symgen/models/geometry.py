@@ -38,24 +38,34 @@ def terminal(robot: Robot) -> int:
     return robot.frames[-1].j
 
 
-def dgm(robot: Robot, order: str = "backward") -> Program:
+def other_leaves(robot: Robot) -> list[int]:
+    """The terminal frames of a tree's other branches (every frame that is no frame's
+    antecedent, but the last one): each gets its own DGM and Jacobian."""
+    return [k for k in robot.terminal_frames() if k != terminal(robot)]
+
+
+def dgm(robot: Robot, order: str = "backward", n: int | None = None) -> Program:
     """0Tn (or Z 0Tn E); ``order`` is the product order: "backward" computes U_k = kTn from
     the right as in the course's eq. [17] (factored forms), "forward" computes 0Tk from the
-    left. Which is cheaper depends on the robot; codegen keeps the cheaper."""
-    n = terminal(robot)
-    what = f"0T{n}" if robot.Z is None and robot.E is None else f"Z 0T{n} E"
+    left. Which is cheaper depends on the robot; codegen keeps the cheaper. ``n``: another
+    frame than the terminal one (``dgm_frame_<n>``, a tree's other leaf: Z 0Tn, no E)."""
+    last = terminal(robot)
+    n = last if n is None else n
+    E = robot.E if n == last else None
+    what = f"0T{n}" if robot.Z is None and E is None else f"Z 0T{n}" + (" E" if E is not None
+                                                                        else "")
     prog = new_program(
-        robot, "dgm",
+        robot, "dgm" if n == last else f"dgm_frame_{n}",
         f"Direct geometric model: the pose {what} of frame {n}"
-        + (" (tool frame E)" if robot.E is not None else "")
+        + (" (tool frame E)" if E is not None else "")
         + " in frame 0" + (" (world frame, through Z)" if robot.Z is not None else "") + ".",
     )
     if order == "backward":
         T = backward_transform(prog, robot, n)
     else:
         T = forward_transforms(prog, robot)[n]
-    if robot.E is not None:
-        T = (T * Placement.from_matrix(robot.E)).named(prog, index_label(0, n) + "E")
+    if E is not None:
+        T = (T * Placement.from_matrix(E)).named(prog, index_label(0, n) + "E")
     if robot.Z is not None:
         T = (Placement.from_matrix(robot.Z) * T).named(prog, "Z" + index_label(0, n))
     prog.add_output("T", (4, 4), _flat(T), "homogeneous transform, row-major 4x4 "

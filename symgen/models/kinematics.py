@@ -126,7 +126,11 @@ def extra_jacobians(robot: Robot) -> list[list[Program]]:
     for i in robot.kinematics.get("projections", ()):
         if i != 0:
             out.append(jacobian_alternatives(robot, s=i))
-    for k in robot.kinematics.get("frames", ()):
+    from .geometry import other_leaves
+
+    frames = list(robot.kinematics.get("frames", ()))
+    frames += [k for k in other_leaves(robot) if k not in frames]  # a tree's other arms
+    for k in frames:
         if k != terminal(robot):
             out.append(jacobian_alternatives(robot, name=f"jacobian_frame_{k}", n=k))
     return out

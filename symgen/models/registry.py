@@ -11,7 +11,9 @@ from . import dynamics, geometry, inverse_kinematics, kinematics
 # Each model gives a list of functions; each function is a list of alternative formulations
 # of the same result, of which codegen keeps the one with the fewest operations.
 MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
-    "dgm": lambda r: [[geometry.dgm(r, "backward"), geometry.dgm(r, "forward")]],
+    # a tree's other leaves get dgm_frame_<k> (and jacobian_frame_<k>) too
+    "dgm": lambda r: [[geometry.dgm(r, "backward", k), geometry.dgm(r, "forward", k)]
+                      for k in [None, *geometry.other_leaves(r)]],
     "transforms": lambda r: [[geometry.transforms(r)]],
     "jacobian": lambda r: [kinematics.jacobian_alternatives(r)]
     + ([[kinematics.tool_jacobian(r)]] if r.E is not None else [])
