@@ -262,6 +262,11 @@ def _read_values(path: str, robot) -> dict[str, float]:
 @click.argument("urdf", type=click.Path(dir_okay=False))
 @click.option("--base", help="first link of the chain (default: the root link)")
 @click.option("--tip", help="last link of the chain (default: the only end below the base)")
+@click.option("--tips", default=None, metavar="A,B,...",
+              help="several end links: the tree they span below the base (ant, gamma, b; "
+                   "a fixed frame at each tip)")
+@click.option("--tree", "whole_tree", is_flag=True,
+              help="every movable joint below the base, as a tree")
 @click.option("--name", help="robot name (default: from the URDF)")
 @click.option("--gravity", default=None, metavar="GX,GY,GZ",
               help="gravity in the URDF's root link (the world) [default: 0,0,-9.81]")
@@ -270,7 +275,7 @@ def _read_values(path: str, robot) -> dict[str, float]:
                    "them as multiples of pi/2")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
               help="table to write, e.g. robots/panda.yaml")
-def import_urdf(urdf, base, tip, name, gravity, literal_angles, output):
+def import_urdf(urdf, base, tip, tips, whole_tree, name, gravity, literal_angles, output):
     """Turn the serial chain of URDF between two links into a robot table."""
     from . import urdf as urdf_mod
 
@@ -282,8 +287,18 @@ def import_urdf(urdf, base, tip, name, gravity, literal_angles, output):
             g = []
         if len(g) != 3 or not all(np.isfinite(g)):
             _fail([f"--gravity: expected three numbers gx,gy,gz, got {gravity!r}"])
+    tip_list = [t.strip() for t in tips.split(",") if t.strip()] if tips else None
+    if sum(x is not None and x is not False for x in (tip, tip_list, whole_tree or None)) > 1:
+        _fail(["give one of --tip, --tips and --tree"])
     try:
-        data, warnings = urdf_mod.import_chain(urdf, base, tip, name, g, literal_angles)
+        if whole_tree or (tip_list and len(tip_list) > 1):
+            from . import urdf_tree
+
+            data, warnings = urdf_tree.import_tree(urdf, base, tip_list, name, g,
+                                                   literal_angles)
+        else:
+            data, warnings = urdf_mod.import_chain(urdf, base, tip_list[0] if tip_list
+                                                   else tip, name, g, literal_angles)
         text = urdf_mod.to_yaml(data, warnings)
         table.loads(text, output)  # what we write must be a valid table
     except TableError as exc:

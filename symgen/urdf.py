@@ -238,7 +238,7 @@ def _exact(x: float) -> str | float | int:
     # 0.39225, not 0.39225000000000004: 15 significant digits when that moves x by at
     # most two units in its last place, else every digit
     short = float(f"{float(x):.15g}")
-    return short if abs(short - x) <= 2 * np.spacing(abs(x)) else float(x)
+    return short if abs(short - x) <= max(2 * np.spacing(abs(x)), 2e-16) else float(x)
 
 
 def _snap(x: float, kind: str, snaps: Snaps) -> float:
@@ -430,8 +430,25 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
     if snaps.rounded:  # what the author-rounded angles read exactly change in the poses
         _, _, literal = parse(path)
         snaps.pose = _pose_change([literal[j.name] for j in path_joints], geometry, Z, E)
-    # gravity: given in the root link of the URDF (the world), not in the base link, which
-    # may be tilted (an arm on a torso); joints between the two are taken at 0
+    g0 = gravity_in_frame0(base, by_child, Z, gravity, warnings)
+    note = snaps.note()
+    if note:
+        warnings.append(note)
+    table = {
+        "name": name or _c_name(robot_name),
+        "title": f"{robot_name} (imported from URDF, {base} to {tip})",
+        "source": f"symgen import-urdf {Path(path).name} --base {base} --tip {tip}",
+        "gravity": g0,
+        "frames": frames,
+        "Z": [[_exact(v) for v in row] for row in Z[:3]] + [[0, 0, 0, 1]],
+        "E": [[_exact(v) for v in row] for row in E[:3]] + [[0, 0, 0, 1]],
+    }
+    return table, warnings
+
+
+def gravity_in_frame0(base, by_child, Z, gravity, warnings) -> list:
+    """Gravity in frame 0: given in the root link of the URDF (the world), not in the base
+    link, which may be tilted (an arm on a torso); joints between the two are taken at 0."""
     root = ([base] + _ancestors(base, by_child))[-1]
     above = joints_on(base, root, by_child)
     R_root_base = np.eye(3)
@@ -448,19 +465,7 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
     if np.abs(R_root_base[:, 2] - [0, 0, 1]).max() > 1e-12:
         warnings.append(f"the base link {base} is tilted in the root link {root}: gravity in "
                         f"frame 0 is {g0}")
-    note = snaps.note()
-    if note:
-        warnings.append(note)
-    table = {
-        "name": name or _c_name(robot_name),
-        "title": f"{robot_name} (imported from URDF, {base} to {tip})",
-        "source": f"symgen import-urdf {Path(path).name} --base {base} --tip {tip}",
-        "gravity": g0,
-        "frames": frames,
-        "Z": [[_exact(v) for v in row] for row in Z[:3]] + [[0, 0, 0, 1]],
-        "E": [[_exact(v) for v in row] for row in E[:3]] + [[0, 0, 0, 1]],
-    }
-    return table, warnings
+    return g0
 
 
 def _snap_matrix(T: np.ndarray, snaps: Snaps) -> np.ndarray:

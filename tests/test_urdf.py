@@ -317,7 +317,9 @@ def test_export_import_round_trip_reproduces_every_model(name, tmp_path):
         if "import with --gravity" in line:
             extra = ["--gravity", line.rsplit(" ", 1)[1]]
     tip = "tool" if robot.E is not None else f"frame{robot.frames[-1].j}"
-    back = _import(urdf, None, tip, f"{name}_rt", tmp_path / "rt.yaml", *extra)
+    tree = len(robot.terminal_frames()) > 1
+    back = _import(urdf, None, None if tree else tip, f"{name}_rt", tmp_path / "rt.yaml",
+                   *extra, *(["--tree"] if tree else []))
     # the original with the same numbers
     subs = {sp.Symbol(k, real=True): v for k, v in values.items()}
     num = dataclasses.replace(
@@ -335,26 +337,26 @@ def test_export_import_round_trip_reproduces_every_model(name, tmp_path):
         R = np.eye(3) if robot.Z is None else np.array(robot.Z, dtype=float)[:3, :3]
         return np.kron(np.eye(2), R) @ np.reshape(J, (6, -1))
 
-    # a tree exports whole and imports as the chain to its tip (the other branches locked
-    # at 0, merged into the links they ride on): compare on that chain, the rest at rest
-    on_chain = [k for k, f in enumerate(robot.joints) if f.j in robot.chain(
-        robot.frames[-1].j)]
-    assert back.dof == len(on_chain)
+    if tree:  # imported with --tree: the same joints in the same order, a frame per tip
+        assert [f.label for f in back.joints] == [f.label or f"joint{f.j}" for f in
+                                                  robot.joints]
     for _ in range(20):
-        q, qd, qdd = (np.zeros(robot.dof) for _ in range(3))
-        for k in on_chain:
-            f = robot.joints[k]
-            q[k] = rng.uniform(*f.limits) if f.limits and f.sigma == 1 else rng.uniform(-1, 1)
-            qd[k], qdd[k] = rng.uniform(-1, 1, 2)
-        qc, qdc, qddc = q[on_chain], qd[on_chain], qdd[on_chain]
-        np.testing.assert_allclose(b.dgm(qc), a.dgm(q), atol=1e-12)
-        np.testing.assert_allclose(tool_jacobian(back, b, qc),
-                                   tool_jacobian(num, a, q)[:, on_chain], atol=1e-12)
-        tau = a.idm(q, qd, qdd)[on_chain]
-        np.testing.assert_allclose(b.idm(qc, qdc, qddc), tau,
+        q, qd, qdd = (rng.uniform(-1, 1, robot.dof) for _ in range(3))
+        for k, f in enumerate(robot.joints):
+            if f.limits and f.sigma == 1:
+                q[k] = rng.uniform(*f.limits)
+        np.testing.assert_allclose(b.dgm(q), a.dgm(q), atol=1e-12)
+        np.testing.assert_allclose(tool_jacobian(back, b, q), tool_jacobian(num, a, q),
+                                   atol=1e-12)
+        for k in [k for k in robot.terminal_frames() if k != robot.frames[-1].j]:
+            # the other leaf's pose: the tip link's fixed frame of the imported tree
+            other = [f.j for f in back.frames if f.sigma == 2 and f.label == f"frame{k}"]
+            np.testing.assert_allclose(getattr(b, f"dgm_frame_{other[0]}")(q),
+                                       getattr(a, f"dgm_frame_{k}")(q), atol=1e-12)
+        tau = a.idm(q, qd, qdd)
+        np.testing.assert_allclose(b.idm(q, qd, qdd), tau,
                                    atol=1e-10 * max(1, np.abs(tau).max()))
-        np.testing.assert_allclose(b.inertia(qc), a.inertia(q)[np.ix_(on_chain, on_chain)],
-                                   atol=1e-10)
+        np.testing.assert_allclose(b.inertia(q), a.inertia(q), atol=1e-10)
 
 
 @needs_erd
@@ -380,3 +382,68 @@ def test_author_rounded_angles_of_the_xarm7(tmp_path):
     _compare(as_read, "link_eef", robot, py, tmp_path, atol=1e-11)
     literal = _import(urdf, None, "link_eef", "xarm7l", tmp_path / "l.yaml", "--literal-angles")
     assert abs(float(literal.frames[1].alpha) - 1.5708) < 1e-12
+
+
+def _tree_against_pinocchio(urdf: Path, robot, py, base: str | None, atol=1e-11):
+    """Every leaf's pose (the tips' fixed frames: dgm and dgm_frame_<k>), idm and the inertia
+    matrix of an imported tree against Pinocchio's full model of the URDF, joints matched by
+    name, joints off the tree at their neutral position."""
+    import pinocchio as pin
+
+    model = pin.buildModelFromUrdf(str(urdf))
+    data = model.createData()
+    joints = [f for f in robot.frames if f.sigma != 2]
+    iv = [model.joints[model.getJointId(f.label)].idx_v for f in joints]
+    iq = [model.joints[model.getJointId(f.label)].idx_q for f in joints]
+    rng = np.random.default_rng(71)
+    for _ in range(20):
+        q = rng.uniform(-1.5, 1.5, robot.dof)
+        qd, qdd = rng.uniform(-2, 2, robot.dof), rng.uniform(-2, 2, robot.dof)
+        qp, vp, ap = pin.neutral(model), np.zeros(model.nv), np.zeros(model.nv)
+        qp[iq], vp[iv], ap[iv] = q, qd, qdd
+        pin.framesForwardKinematics(model, data, qp)
+        B = data.oMf[model.getFrameId(base)].homogeneous if base else np.eye(4)
+        for f in robot.frames:
+            if f.sigma != 2:
+                continue
+            name = "dgm" if f.j == robot.frames[-1].j else f"dgm_frame_{f.j}"
+            ref = np.linalg.inv(B) @ data.oMf[model.getFrameId(f.label)].homogeneous
+            np.testing.assert_allclose(getattr(py, name)(q), ref, atol=atol, err_msg=name)
+        fv = np.array([float(f.inertia["FV"]) for f in joints])
+        fs = np.array([float(f.inertia["FS"]) for f in joints])
+        tau = pin.rnea(model, data, qp, vp, ap)[iv] + fv * qd + fs * np.sign(qd)
+        np.testing.assert_allclose(py.idm(q, qd, qdd), tau, atol=atol * max(1,
+                                                                             np.abs(tau).max()))
+        M = pin.crba(model, data, qp)
+        M = (np.triu(M) + np.triu(M, 1).T)[np.ix_(iv, iv)]
+        np.testing.assert_allclose(py.inertia(q), M, atol=atol)
+
+
+@needs_erd
+def test_import_a_hand_as_a_tree(tmp_path):
+    """The Allegro hand, --tree: 16 joints on four fingers from the palm (ant, gamma, b),
+    a fixed frame at each fingertip; every fingertip pose, the IDM and the inertia matrix
+    against Pinocchio on the URDF."""
+    urdf = ERD / "allegro_hand_description/urdf/allegro_right_hand.urdf"
+    robot = _import(urdf, None, None, "allegro", tmp_path / "a.yaml", "--tree")
+    assert robot.dof == 16 and len(robot.terminal_frames()) == 4
+    assert sorted(f.label for f in robot.frames if f.sigma == 2) == [
+        "link_11.0_tip", "link_15.0_tip", "link_3.0_tip", "link_7.0_tip"]
+    assert all(f.ant < f.j for f in robot.frames)
+    py = _generate(robot, tmp_path / "a")
+    _tree_against_pinocchio(urdf, robot, py, None)
+
+
+@needs_erd
+def test_import_two_arms_on_a_torso_with_tips(tmp_path):
+    """Baxter's two arms from its torso (--tips): 14 joints, the second arm's first frame
+    placed on the torso by gamma and b; both grippers' poses, IDM and inertia against
+    Pinocchio (the head and grippers' joints at neutral)."""
+    urdf = ERD / "baxter_description/urdf/baxter.urdf"
+    robot = _import(urdf, "torso", None, "baxter2", tmp_path / "b.yaml",
+                    "--tips", "right_gripper,left_gripper")
+    assert robot.dof == 14
+    second = robot.frames[7]
+    assert second.ant == 0 and (second.gamma != 0 or second.b != 0)
+    py = _generate(robot, tmp_path / "b")
+    _tree_against_pinocchio(urdf, robot, py, "torso")
