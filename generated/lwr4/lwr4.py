@@ -36,6 +36,12 @@ class Singular(ArithmeticError):
 def _sign(x):
     return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
 
+
+def _columns(n, items):
+    """Stack per-state values (arrays of n, or constants) as the columns of an (n, k) array."""
+    return np.stack([np.broadcast_to(np.asarray(v, dtype=float), (n,)) for v in items],
+                    axis=-1)
+
 # base inertial parameters: the columns of regressor(), and their grouping relations
 BASE_NAMES = ("ZZR1", "FS1", "FV1", "XXR2", "XY2", "XZ2", "YZ2", "ZZR2", "MX2", "MYR2", "FS2", "FV2", "XXR3", "XY3", "XZ3", "YZ3", "ZZR3", "MX3", "MYR3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZ4", "YZ4", "ZZR4", "MX4", "MYR4", "IA4", "FS4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "IA5", "FS5", "FV5", "XXR6", "XY6", "XZ6", "YZ6", "ZZR6", "MX6", "MYR6", "IA6", "FS6", "FV6", "XXR7", "XY7", "XZ7", "YZ7", "ZZ7", "MX7", "MY7", "IA7", "FS7", "FV7", )
 BASE_INPUT_NAMES = ("ZZR1", "FS1", "FV1", "XXR2", "XY2", "XZ2", "YZ2", "ZZR2", "MX2", "MYR2", "FS2", "FV2", "XXR3", "XY3", "XZ3", "YZ3", "ZZR3", "MX3", "MYR3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZ4", "YZ4", "ZZR4", "MX4", "MYR4", "IA4", "FS4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "IA5", "FS5", "FV5", "XXR6", "XY6", "XZ6", "YZ6", "ZZR6", "MX6", "MYR6", "IA6", "FS6", "FV6", "XXR7", "XY7", "XZ7", "YZ7", "ZZ7", "MX7", "MY7", "IA7", "FS7", "FV7", )
@@ -114,7 +120,12 @@ def dgm(q):
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
     Cost: 68 mul, 31 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_dgm(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -173,6 +184,68 @@ def dgm(q):
     return T
 
 
+def _batch_dgm(q):
+    """dgm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx03 = C3*sx02 - S1*S3
+    nx03 = -C3*S1 - S3*sx02
+    Px03 = RL3*nx02
+    sy03 = C1*S3 + C3*sy02
+    ny03 = C1*C3 - S3*sy02
+    Py03 = RL3*ny02
+    sz03 = C3*S2
+    nz03 = -S2*S3
+    Pz03 = C2*RL3
+    sx04 = C4*sx03 - S4*nx02
+    nx04 = -C4*nx02 - S4*sx03
+    sy04 = C4*sy03 - S4*ny02
+    ny04 = -C4*ny02 - S4*sy03
+    sz04 = -C2*S4 + C4*sz03
+    nz04 = -C2*C4 - S4*sz03
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    Px05 = Px03 - RL5*nx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    Py05 = Py03 - RL5*ny04
+    sz05 = C5*sz04 + S5*nz03
+    nz05 = C5*nz03 - S5*sz04
+    Pz05 = Pz03 - RL5*nz04
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = C6*sz05 - S6*nz04
+    nz06 = -C6*nz04 - S6*sz05
+    sx07 = C7*sx06 + S7*nx05
+    nx07 = C7*nx05 - S7*sx06
+    sy07 = C7*sy06 + S7*ny05
+    ny07 = C7*ny05 - S7*sy06
+    sz07 = C7*sz06 + S7*nz05
+    nz07 = C7*nz05 - S7*sz06
+    T = _columns(N, [sx07, nx07, nx06, Px05, sy07, ny07, ny06, Py05, sz07, nz07, nz06, Pz05, 0, 0, 0, 1]).reshape(N, 4, 4)
+    return T
+
+
 def transforms(q):
     """Pose 0Tj of every frame j = 1..7 in frame 0 (without Z and E).
 
@@ -180,7 +253,12 @@ def transforms(q):
     Returns T (112 values): T[j-1] is 0Tj, row-major 4x4; frames in table order
 
     Cost: 68 mul, 31 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_transforms(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -239,6 +317,68 @@ def transforms(q):
     return T
 
 
+def _batch_transforms(q):
+    """transforms on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx03 = C3*sx02 - S1*S3
+    nx03 = -C3*S1 - S3*sx02
+    Px03 = RL3*nx02
+    sy03 = C1*S3 + C3*sy02
+    ny03 = C1*C3 - S3*sy02
+    Py03 = RL3*ny02
+    sz03 = C3*S2
+    nz03 = -S2*S3
+    Pz03 = C2*RL3
+    sx04 = C4*sx03 - S4*nx02
+    nx04 = -C4*nx02 - S4*sx03
+    sy04 = C4*sy03 - S4*ny02
+    ny04 = -C4*ny02 - S4*sy03
+    sz04 = -C2*S4 + C4*sz03
+    nz04 = -C2*C4 - S4*sz03
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    Px05 = Px03 - RL5*nx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    Py05 = Py03 - RL5*ny04
+    sz05 = C5*sz04 + S5*nz03
+    nz05 = C5*nz03 - S5*sz04
+    Pz05 = Pz03 - RL5*nz04
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = C6*sz05 - S6*nz04
+    nz06 = -C6*nz04 - S6*sz05
+    sx07 = C7*sx06 + S7*nx05
+    nx07 = C7*nx05 - S7*sx06
+    sy07 = C7*sy06 + S7*ny05
+    ny07 = C7*ny05 - S7*sy06
+    sz07 = C7*sz06 + S7*nz05
+    nz07 = C7*nz05 - S7*sz06
+    T = _columns(N, [C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, sx02, nx02, S1, 0, sy02, ny02, -C1, 0, S2, C2, 0, 0, 0, 0, 0, 1, sx03, nx03, nx02, Px03, sy03, ny03, ny02, Py03, sz03, nz03, C2, Pz03, 0, 0, 0, 1, sx04, nx04, nx03, Px03, sy04, ny04, ny03, Py03, sz04, nz04, nz03, Pz03, 0, 0, 0, 1, sx05, nx05, -nx04, Px05, sy05, ny05, -ny04, Py05, sz05, nz05, -nz04, Pz05, 0, 0, 0, 1, sx06, nx06, -nx05, Px05, sy06, ny06, -ny05, Py05, sz06, nz06, -nz05, Pz05, 0, 0, 0, 1, sx07, nx07, nx06, Px05, sy07, ny07, ny06, Py05, sz07, nz07, nz06, Pz05, 0, 0, 0, 1]).reshape(N, 7, 4, 4)
+    return T
+
+
 def jacobian(q):
     """Kinematic Jacobian 0J7: [v; w] of frame 7 (linear velocity of O7, angular velocity) projected in frame 0, = 0J7 qd (eq. [22]).
 
@@ -246,7 +386,12 @@ def jacobian(q):
     Returns J (42 values): 0J7, 6 x 7 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
     Cost: 64 mul, 25 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -304,6 +449,67 @@ def jacobian(q):
     return J
 
 
+def _batch_jacobian(q):
+    """jacobian on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    Px37 = RL5*S4
+    Pz37 = C4*RL5
+    Px27 = C3*Px37
+    Py27 = Pz37 + RL3
+    Pz27 = -Px37*S3
+    Px17 = C2*Px27 - Py27*S2
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx03 = C3*sx02 - S1*S3
+    nx03 = -C3*S1 - S3*sx02
+    sy03 = C1*S3 + C3*sy02
+    ny03 = C1*C3 - S3*sy02
+    sz03 = C3*S2
+    nz03 = -S2*S3
+    sx04 = C4*sx03 - S4*nx02
+    nx04 = -C4*nx02 - S4*sx03
+    sy04 = C4*sy03 - S4*ny02
+    ny04 = -C4*ny02 - S4*sy03
+    sz04 = -C2*S4 + C4*sz03
+    nz04 = -C2*C4 - S4*sz03
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = C5*sz04 + S5*nz03
+    nz05 = C5*nz03 - S5*sz04
+    nx06 = -C6*nx04 - S6*sx05
+    ny06 = -C6*ny04 - S6*sy05
+    nz06 = -C6*nz04 - S6*sz05
+    J11 = C1*Pz27 - Px17*S1
+    J12 = Px27*nx02 - Py27*sx02
+    J13 = Px37*nx03
+    J14 = RL5*sx04
+    J21 = C1*Px17 + Pz27*S1
+    J22 = Px27*ny02 - Py27*sy02
+    J23 = Px37*ny03
+    J24 = RL5*sy04
+    J33 = Px37*nz03
+    J34 = RL5*sz04
+    J = _columns(N, [J11, J12, J13, J14, 0, 0, 0, J21, J22, J23, J24, 0, 0, 0, 0, Px17, J33, J34, 0, 0, 0, 0, S1, nx02, nx03, -nx04, -nx05, nx06, 0, -C1, ny02, ny03, -ny04, -ny05, ny06, 1, 0, C2, nz03, -nz04, -nz05, nz06]).reshape(N, 6, 7)
+    return J
+
+
 def velocity(q, qd):
     """Velocity of frame 7 in frame 0: [V; w] = 0J7 qd (linear velocity of O7, angular velocity).
 
@@ -312,7 +518,12 @@ def velocity(q, qd):
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
     Cost: 77 mul, 40 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_velocity(q, qd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -364,6 +575,62 @@ def velocity(q, qd):
     return V
 
 
+def _batch_velocity(q, qd):
+    """velocity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    Px37 = RL5*S4
+    Pz37 = C4*RL5
+    Px27 = C3*Px37
+    Py27 = Pz37 + RL3
+    Pz27 = -Px37*S3
+    Px17 = C2*Px27 - Py27*S2
+    Pz17 = C2*Py27 + Px27*S2
+    sx13 = C2*C3
+    nx13 = -C2*S3
+    sz13 = C3*S2
+    nz13 = -S2*S3
+    sx14 = C4*sx13 + S2*S4
+    nx14 = C4*S2 - S4*sx13
+    sy14 = C4*S3
+    ny14 = -S3*S4
+    sz14 = -C2*S4 + C4*sz13
+    nz14 = -C2*C4 - S4*sz13
+    sx15 = C5*sx14 + S5*nx13
+    nx15 = C5*nx13 - S5*sx14
+    sy15 = C3*S5 + C5*sy14
+    ny15 = C3*C5 - S5*sy14
+    sz15 = C5*sz14 + S5*nz13
+    nz15 = C5*nz13 - S5*sz14
+    nx16 = -C6*nx14 - S6*sx15
+    ny16 = -C6*ny14 - S6*sy15
+    nz16 = -C6*nz14 - S6*sz15
+    Jp13 = Px37*nx13
+    Jp14 = RL5*sx14
+    Jp24 = RL5*sy14
+    Jp33 = Px37*nz13
+    Jp34 = RL5*sz14
+    t1 = Jp24*qd[:, 3] + Px17*qd[:, 0] + Px27*qd[:, 2]
+    t2 = Jp13*qd[:, 2] + Jp14*qd[:, 3] - Pz17*qd[:, 1] + Pz27*qd[:, 0]
+    t3 = -S2*qd[:, 2] + nx13*qd[:, 3] - nx14*qd[:, 4] - nx15*qd[:, 5] + nx16*qd[:, 6]
+    t4 = C3*qd[:, 3] - ny14*qd[:, 4] - ny15*qd[:, 5] + ny16*qd[:, 6] - qd[:, 1]
+    V = _columns(N, [C1*t2 - S1*t1, C1*t1 + S1*t2, Jp33*qd[:, 2] + Jp34*qd[:, 3] + Px17*qd[:, 1], C1*t3 - S1*t4, C1*t4 + S1*t3, C2*qd[:, 2] + nz13*qd[:, 3] - nz14*qd[:, 4] - nz15*qd[:, 5] + nz16*qd[:, 6] + qd[:, 0]]).reshape(N, 6)
+    return V
+
+
 def jdot_qdot(q, qd):
     """Second-order term J'qd of frame 7 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O7 when qdd = 0.
 
@@ -372,7 +639,12 @@ def jdot_qdot(q, qd):
     Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 166 mul, 89 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jdot_qdot(q, qd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -481,6 +753,119 @@ def jdot_qdot(q, qd):
     return Jdqd
 
 
+def _batch_jdot_qdot(q, qd):
+    """jdot_qdot on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    WI31 = C3*WI21 - S3*qd[:, 1]
+    WI32 = -C3*qd[:, 1] - S3*WI21
+    W33 = WI22 + qd[:, 2]
+    WP31 = C3*WP21 + WI32*qd[:, 2]
+    WP32 = -S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    U222 = -DV211 - DV233
+    U232 = 2*WP21
+    t1 = C3*RL3
+    t2 = RL3*S3
+    VP31 = DV212*t1 - U232*t2
+    VP32 = -DV212*t2 - U232*t1
+    VP33 = RL3*U222
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP22 + WI42*qd[:, 3]
+    WP42 = -C4*WP22 - S4*WP31 - WI41*qd[:, 3]
+    VP41 = C4*VP31 - S4*VP33
+    VP42 = -C4*VP33 - S4*VP31
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP32 + WI52*qd[:, 4]
+    WP52 = C5*WP32 - S5*WP41 - WI51*qd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U412 = DV412 - WP32
+    U422 = -DV411 - DV433
+    U432 = DV423 + WP41
+    t3 = -RL5*U412 + VP41
+    t4 = -RL5*U432 + VP32
+    VP51 = C5*t3 + S5*t4
+    VP52 = C5*t4 - S5*t3
+    VP53 = RL5*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 - S6*WP42 + WI62*qd[:, 5]
+    WP62 = -C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 - S7*W63
+    WI72 = -C7*W63 - S7*WI61
+    WP71 = C7*WP61 + S7*WP52 + WI72*qd[:, 6]
+    WP72 = C7*WP52 - S7*WP61 - WI71*qd[:, 6]
+    VP71 = C7*VP61 + S7*VP52
+    VP72 = C7*VP52 - S7*VP61
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx03 = C3*sx02 - S1*S3
+    nx03 = -C3*S1 - S3*sx02
+    sy03 = C1*S3 + C3*sy02
+    ny03 = C1*C3 - S3*sy02
+    sz03 = C3*S2
+    nz03 = -S2*S3
+    sx04 = C4*sx03 - S4*nx02
+    nx04 = -C4*nx02 - S4*sx03
+    sy04 = C4*sy03 - S4*ny02
+    ny04 = -C4*ny02 - S4*sy03
+    sz04 = -C2*S4 + C4*sz03
+    nz04 = -C2*C4 - S4*sz03
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = C5*sz04 + S5*nz03
+    nz05 = C5*nz03 - S5*sz04
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = C6*sz05 - S6*nz04
+    nz06 = -C6*nz04 - S6*sz05
+    sx07 = C7*sx06 + S7*nx05
+    nx07 = C7*nx05 - S7*sx06
+    sy07 = C7*sy06 + S7*ny05
+    ny07 = C7*ny05 - S7*sy06
+    sz07 = C7*sz06 + S7*nz05
+    nz07 = C7*nz05 - S7*sz06
+    Jdqd = _columns(N, [VP62*nx06 + VP71*sx07 + VP72*nx07, VP62*ny06 + VP71*sy07 + VP72*ny07, VP62*nz06 + VP71*sz07 + VP72*nz07, WP62*nx06 + WP71*sx07 + WP72*nx07, WP62*ny06 + WP71*sy07 + WP72*ny07, WP62*nz06 + WP71*sz07 + WP72*nz07]).reshape(N, 6)
+    return Jdqd
+
+
 def acceleration(q, qd, qdd):
     """Operational acceleration of frame 7 in frame 0: [dV/dt; dw/dt] = 0J7 qdd + J'qd (acceleration of O7, angular acceleration).
 
@@ -490,7 +875,12 @@ def acceleration(q, qd, qdd):
     Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 169 mul, 100 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_acceleration(q, qd, qdd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -606,6 +996,127 @@ def acceleration(q, qd, qdd):
     return A
 
 
+def _batch_acceleration(q, qd, qdd):
+    """acceleration on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    WP22 = C2*qdd[:, 0] - WI21*qd[:, 1]
+    WI31 = C3*WI21 - S3*qd[:, 1]
+    WI32 = -C3*qd[:, 1] - S3*WI21
+    W33 = WI22 + qd[:, 2]
+    WP31 = C3*WP21 - S3*qdd[:, 1] + WI32*qd[:, 2]
+    WP32 = -C3*qdd[:, 1] - S3*WP21 - WI31*qd[:, 2]
+    WP33 = WP22 + qdd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    U212 = DV212 - qdd[:, 1]
+    U222 = -DV211 - DV233
+    U232 = WP21 + t1
+    t2 = C3*RL3
+    t3 = RL3*S3
+    VP31 = U212*t2 - U232*t3
+    VP32 = -U212*t3 - U232*t2
+    VP33 = RL3*U222
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP32 + qdd[:, 3]
+    VP41 = C4*VP31 - S4*VP33
+    VP42 = -C4*VP33 - S4*VP31
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP43 + WI52*qd[:, 4]
+    WP52 = C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U412 = DV412 - WP43
+    U422 = -DV411 - DV433
+    U432 = DV423 + WP41
+    t4 = -RL5*U412 + VP41
+    t5 = -RL5*U432 + VP32
+    VP51 = C5*t4 + S5*t5
+    VP52 = C5*t5 - S5*t4
+    VP53 = RL5*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 - S7*W63
+    WI72 = -C7*W63 - S7*WI61
+    WP71 = C7*WP61 - S7*WP63 + WI72*qd[:, 6]
+    WP72 = -C7*WP63 - S7*WP61 - WI71*qd[:, 6]
+    WP73 = WP62 + qdd[:, 6]
+    VP71 = C7*VP61 + S7*VP52
+    VP72 = C7*VP52 - S7*VP61
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx03 = C3*sx02 - S1*S3
+    nx03 = -C3*S1 - S3*sx02
+    sy03 = C1*S3 + C3*sy02
+    ny03 = C1*C3 - S3*sy02
+    sz03 = C3*S2
+    nz03 = -S2*S3
+    sx04 = C4*sx03 - S4*nx02
+    nx04 = -C4*nx02 - S4*sx03
+    sy04 = C4*sy03 - S4*ny02
+    ny04 = -C4*ny02 - S4*sy03
+    sz04 = -C2*S4 + C4*sz03
+    nz04 = -C2*C4 - S4*sz03
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = C5*sz04 + S5*nz03
+    nz05 = C5*nz03 - S5*sz04
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = C6*sz05 - S6*nz04
+    nz06 = -C6*nz04 - S6*sz05
+    sx07 = C7*sx06 + S7*nx05
+    nx07 = C7*nx05 - S7*sx06
+    sy07 = C7*sy06 + S7*ny05
+    ny07 = C7*ny05 - S7*sy06
+    sz07 = C7*sz06 + S7*nz05
+    nz07 = C7*nz05 - S7*sz06
+    A = _columns(N, [VP62*nx06 + VP71*sx07 + VP72*nx07, VP62*ny06 + VP71*sy07 + VP72*ny07, VP62*nz06 + VP71*sz07 + VP72*nz07, WP71*sx07 + WP72*nx07 + WP73*nx06, WP71*sy07 + WP72*ny07 + WP73*ny06, WP71*sz07 + WP72*nz07 + WP73*nz06]).reshape(N, 6)
+    return A
+
+
 def idm(q, qd, qdd, base, grav):
     """Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -617,7 +1128,12 @@ def idm(q, qd, qdd, base, grav):
     Returns tau (7 values): joint torques/forces [N m or N]
 
     Cost: 316 mul, 300 add, 0 div, 19 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm(q, qd, qdd, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -863,6 +1379,257 @@ def idm(q, qd, qdd, base, grav):
     return tau
 
 
+def _batch_idm(q, qd, qdd, base, grav):
+    """idm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    No13 = base[0]*qdd[:, 0]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    WI31 = C3*WI21 - S3*qd[:, 1]
+    WI32 = -C3*qd[:, 1] - S3*WI21
+    W33 = WI22 + qd[:, 2]
+    WP31 = C3*WP21 - S3*qdd[:, 1] + WI32*qd[:, 2]
+    WP32 = -C3*qdd[:, 1] - S3*WP21 - WI31*qd[:, 2]
+    WP33 = WP22 + qdd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = -WP21 + t1
+    U231 = -WP22 + t2
+    U232 = WP21 + t1
+    t3 = RL3*U232
+    t4 = RL3*U212 + VP21
+    VP31 = C3*t4 - S3*t3
+    VP32 = -C3*t3 - S3*t4
+    VP33 = RL3*U222 + VP22
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP32 + qdd[:, 3]
+    VP41 = C4*VP31 - S4*VP33
+    VP42 = -C4*VP33 - S4*VP31
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP43 + WI52*qd[:, 4]
+    WP52 = C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    t5 = -RL5*U412 + VP41
+    t6 = -RL5*U432 + VP32
+    VP51 = C5*t5 + S5*t6
+    VP52 = C5*t6 - S5*t5
+    VP53 = RL5*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 - S7*W63
+    WI72 = -C7*W63 - S7*WI61
+    W73 = WI62 + qd[:, 6]
+    WP71 = C7*WP61 - S7*WP63 + WI72*qd[:, 6]
+    WP72 = -C7*WP63 - S7*WP61 - WI71*qd[:, 6]
+    WP73 = WP62 + qdd[:, 6]
+    VP71 = C7*VP61 + S7*VP52
+    VP72 = C7*VP52 - S7*VP61
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1
+    No22 = DU22*base[5] - U212*base[6] + U232*base[4] + t2*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd[:, 1]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    F31 = base[17]*U311 + base[18]*U312
+    F32 = base[17]*U321 + base[18]*U322
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12]
+    No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13]
+    No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16]
+    F41 = base[27]*U411 + base[28]*U412
+    F42 = base[27]*U421 + base[28]*U422
+    F43 = base[27]*U431 + base[28]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[25] + DV423*base[26] + base[28]*VP32 + U421*base[24] - U431*base[23] + WP41*base[22]
+    No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP32 - U412*base[25] + U432*base[23]
+    No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP43*base[26]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = base[37]*U511 + base[38]*U512
+    F52 = base[37]*U521 + base[38]*U522
+    F53 = base[37]*U531 + base[38]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[35] + DV523*base[36] + base[38]*VP53 + U521*base[34] - U531*base[33] + WP51*base[32]
+    No52 = DU52*base[34] + DV513*(base[32] - base[36]) - base[37]*VP53 - U512*base[35] + U532*base[33]
+    No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] + WP53*base[36]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP63
+    U613 = DV613 + WP62
+    U621 = DV612 + WP63
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    F61 = base[47]*U611 + base[48]*U612
+    F62 = base[47]*U621 + base[48]*U622
+    F63 = base[47]*U631 + base[48]*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*base[45] + DV623*base[46] - base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42]
+    No62 = DU62*base[44] + DV613*(base[42] - base[46]) + base[47]*VP52 - U612*base[45] + U632*base[43]
+    No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] + WP63*base[46]
+    DV711 = WI71*WI71
+    DV712 = WI71*WI72
+    DV713 = W73*WI71
+    DV722 = WI72*WI72
+    DV723 = W73*WI72
+    DV733 = W73*W73
+    U711 = -DV722 - DV733
+    U712 = DV712 - WP73
+    U713 = DV713 + WP72
+    U721 = DV712 + WP73
+    U722 = -DV711 - DV733
+    U723 = DV723 - WP71
+    U731 = DV713 - WP72
+    U732 = DV723 + WP71
+    F71 = base[57]*U711 + base[58]*U712
+    F72 = base[57]*U721 + base[58]*U722
+    F73 = base[57]*U731 + base[58]*U732
+    DU71 = DV722 - DV733
+    DU72 = -DV711 + DV733
+    DU73 = DV711 - DV722
+    No71 = DU71*base[55] + DV723*base[56] + base[58]*VP62 + U721*base[54] - U731*base[53] + WP71*base[52]
+    No72 = DU72*base[54] + DV713*(base[52] - base[56]) - base[57]*VP62 - U712*base[55] + U732*base[53]
+    No73 = DU73*base[53] - DV712*base[52] + base[57]*VP72 - base[58]*VP71 + U713*base[55] - U723*base[54] + WP73*base[56]
+    FDI71 = C7*F71 - F72*S7
+    FDI73 = -C7*F72 - F71*S7
+    E61 = F61 + FDI71
+    E62 = F62 + F73
+    E63 = F63 + FDI73
+    N61 = C7*No71 + No61 - No72*S7
+    N62 = No62 + No73
+    N63 = -C7*No72 + No63 - No71*S7
+    FDI61 = C6*E61 - E62*S6
+    FDI63 = C6*E62 + E61*S6
+    E51 = F51 + FDI61
+    E52 = -E63 + F52
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = C5*E52 + E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - FDI53*RL5 - N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = C5*N52 + FDI51*RL5 + N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    E31 = F31 + FDI41
+    E32 = E43 + F32
+    N31 = C4*N41 - N42*S4 + No31
+    N32 = N43 + No32
+    N33 = -C4*N42 - N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI33 = -C3*E32 - E31*S3
+    N21 = C3*N31 + FDI33*RL3 - N32*S3 + No21
+    N22 = N33 + No22
+    N23 = -C3*N32 - FDI31*RL3 - N31*S3 + No23
+    N13 = C2*N22 + N21*S2 + No13
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = base[20]*np.sign(qd[:, 2]) + base[21]*qd[:, 2] + base[19]*qdd[:, 2] + N33
+    GAM4 = base[30]*np.sign(qd[:, 3]) + base[31]*qd[:, 3] + base[29]*qdd[:, 3] + N43
+    GAM5 = base[40]*np.sign(qd[:, 4]) + base[41]*qd[:, 4] + base[39]*qdd[:, 4] + N53
+    GAM6 = base[50]*np.sign(qd[:, 5]) + base[51]*qd[:, 5] + base[49]*qdd[:, 5] + N63
+    GAM7 = base[60]*np.sign(qd[:, 6]) + base[61]*qd[:, 6] + base[59]*qdd[:, 6] + No73
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6, GAM7]).reshape(N, 7)
+    return tau
+
+
 def idm_standard(q, qd, qdd, std, grav):
     """Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -874,7 +1641,12 @@ def idm_standard(q, qd, qdd, std, grav):
     Returns tau (7 values): joint torques/forces [N m or N]
 
     Cost: 364 mul, 364 add, 0 div, 19 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_standard(q, qd, qdd, std, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1124,6 +1896,261 @@ def idm_standard(q, qd, qdd, std, grav):
     return tau
 
 
+def _batch_idm_standard(q, qd, qdd, std, grav):
+    """idm_standard on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    No13 = std[5]*qdd[:, 0]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    WI31 = C3*WI21 - S3*qd[:, 1]
+    WI32 = -C3*qd[:, 1] - S3*WI21
+    W33 = WI22 + qd[:, 2]
+    WP31 = C3*WP21 - S3*qdd[:, 1] + WI32*qd[:, 2]
+    WP32 = -C3*qdd[:, 1] - S3*WP21 - WI31*qd[:, 2]
+    WP33 = WP22 + qdd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = -WP21 + t1
+    U231 = -WP22 + t2
+    U232 = WP21 + t1
+    t3 = RL3*U232
+    t4 = RL3*U212 + VP21
+    VP31 = C3*t4 - S3*t3
+    VP32 = -C3*t3 - S3*t4
+    VP33 = RL3*U222 + VP22
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP32 + qdd[:, 3]
+    VP41 = C4*VP31 - S4*VP33
+    VP42 = -C4*VP33 - S4*VP31
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP43 + WI52*qd[:, 4]
+    WP52 = C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    U433 = -DV411 - DV422
+    t5 = -RL5*U412 + VP41
+    t6 = -RL5*U432 + VP32
+    VP51 = C5*t5 + S5*t6
+    VP52 = C5*t6 - S5*t5
+    VP53 = RL5*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 - S7*W63
+    WI72 = -C7*W63 - S7*WI61
+    W73 = WI62 + qd[:, 6]
+    WP71 = C7*WP61 - S7*WP63 + WI72*qd[:, 6]
+    WP72 = -C7*WP63 - S7*WP61 - WI71*qd[:, 6]
+    WP73 = WP62 + qdd[:, 6]
+    VP71 = C7*VP61 + S7*VP52
+    VP72 = C7*VP52 - S7*VP61
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*std[17] - std[21]*VP22 + U221*std[15] - U231*std[14] + WP21*std[13] + t1*(-std[16] + std[18])
+    No22 = DU22*std[15] + std[21]*VP21 - U212*std[17] + U232*std[14] + WP22*std[16] + t2*(std[13] - std[18])
+    No23 = DU23*std[14] + DV212*(-std[13] + std[16]) + std[19]*VP22 - std[20]*VP21 + U213*std[17] - U223*std[15] + std[18]*qdd[:, 1]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    F31 = std[35]*VP31 + std[32]*U311 + std[33]*U312 + std[34]*U313
+    F32 = std[35]*VP32 + std[32]*U321 + std[33]*U322 + std[34]*U323
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = DU31*std[30] + DV323*(-std[29] + std[31]) + std[33]*VP33 - std[34]*VP32 + U321*std[28] - U331*std[27] + WP31*std[26]
+    No32 = DU32*std[28] + DV313*(std[26] - std[31]) - std[32]*VP33 + std[34]*VP31 - U312*std[30] + U332*std[27] + WP32*std[29]
+    No33 = DU33*std[27] + DV312*(-std[26] + std[29]) + std[32]*VP32 - std[33]*VP31 + U313*std[30] - U323*std[28] + WP33*std[31]
+    F41 = std[48]*VP41 + std[45]*U411 + std[46]*U412 + std[47]*U413
+    F42 = std[48]*VP42 + std[45]*U421 + std[46]*U422 + std[47]*U423
+    F43 = std[48]*VP32 + std[45]*U431 + std[46]*U432 + std[47]*U433
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*std[43] + DV423*(-std[42] + std[44]) + std[46]*VP32 - std[47]*VP42 + U421*std[41] - U431*std[40] + WP41*std[39]
+    No42 = DU42*std[41] + DV413*(std[39] - std[44]) - std[45]*VP32 + std[47]*VP41 - U412*std[43] + U432*std[40] + WP42*std[42]
+    No43 = DU43*std[40] + DV412*(-std[39] + std[42]) + std[45]*VP42 - std[46]*VP41 + U413*std[43] - U423*std[41] + WP43*std[44]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    U533 = -DV511 - DV522
+    F51 = std[61]*VP51 + std[58]*U511 + std[59]*U512 + std[60]*U513
+    F52 = std[61]*VP52 + std[58]*U521 + std[59]*U522 + std[60]*U523
+    F53 = std[61]*VP53 + std[58]*U531 + std[59]*U532 + std[60]*U533
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*std[56] + DV523*(-std[55] + std[57]) + std[59]*VP53 - std[60]*VP52 + U521*std[54] - U531*std[53] + WP51*std[52]
+    No52 = DU52*std[54] + DV513*(std[52] - std[57]) - std[58]*VP53 + std[60]*VP51 - U512*std[56] + U532*std[53] + WP52*std[55]
+    No53 = DU53*std[53] + DV512*(-std[52] + std[55]) + std[58]*VP52 - std[59]*VP51 + U513*std[56] - U523*std[54] + WP53*std[57]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP63
+    U613 = DV613 + WP62
+    U621 = DV612 + WP63
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    U633 = -DV611 - DV622
+    F61 = std[74]*VP61 + std[71]*U611 + std[72]*U612 + std[73]*U613
+    F62 = std[74]*VP62 + std[71]*U621 + std[72]*U622 + std[73]*U623
+    F63 = -std[74]*VP52 + std[71]*U631 + std[72]*U632 + std[73]*U633
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*std[69] + DV623*(-std[68] + std[70]) - std[72]*VP52 - std[73]*VP62 + U621*std[67] - U631*std[66] + WP61*std[65]
+    No62 = DU62*std[67] + DV613*(std[65] - std[70]) + std[71]*VP52 + std[73]*VP61 - U612*std[69] + U632*std[66] + WP62*std[68]
+    No63 = DU63*std[66] + DV612*(-std[65] + std[68]) + std[71]*VP62 - std[72]*VP61 + U613*std[69] - U623*std[67] + WP63*std[70]
+    DV711 = WI71*WI71
+    DV712 = WI71*WI72
+    DV713 = W73*WI71
+    DV722 = WI72*WI72
+    DV723 = W73*WI72
+    DV733 = W73*W73
+    U711 = -DV722 - DV733
+    U712 = DV712 - WP73
+    U713 = DV713 + WP72
+    U721 = DV712 + WP73
+    U722 = -DV711 - DV733
+    U723 = DV723 - WP71
+    U731 = DV713 - WP72
+    U732 = DV723 + WP71
+    U733 = -DV711 - DV722
+    F71 = std[87]*VP71 + std[84]*U711 + std[85]*U712 + std[86]*U713
+    F72 = std[87]*VP72 + std[84]*U721 + std[85]*U722 + std[86]*U723
+    F73 = std[87]*VP62 + std[84]*U731 + std[85]*U732 + std[86]*U733
+    DU71 = DV722 - DV733
+    DU72 = -DV711 + DV733
+    DU73 = DV711 - DV722
+    No71 = DU71*std[82] + DV723*(-std[81] + std[83]) + std[85]*VP62 - std[86]*VP72 + U721*std[80] - U731*std[79] + WP71*std[78]
+    No72 = DU72*std[80] + DV713*(std[78] - std[83]) - std[84]*VP62 + std[86]*VP71 - U712*std[82] + U732*std[79] + WP72*std[81]
+    No73 = DU73*std[79] + DV712*(-std[78] + std[81]) + std[84]*VP72 - std[85]*VP71 + U713*std[82] - U723*std[80] + WP73*std[83]
+    FDI71 = C7*F71 - F72*S7
+    FDI73 = -C7*F72 - F71*S7
+    E61 = F61 + FDI71
+    E62 = F62 + F73
+    E63 = F63 + FDI73
+    N61 = C7*No71 + No61 - No72*S7
+    N62 = No62 + No73
+    N63 = -C7*No72 + No63 - No71*S7
+    FDI61 = C6*E61 - E62*S6
+    FDI63 = C6*E62 + E61*S6
+    E51 = F51 + FDI61
+    E52 = -E63 + F52
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = C5*E52 + E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - FDI53*RL5 - N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = C5*N52 + FDI51*RL5 + N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    E31 = F31 + FDI41
+    E32 = E43 + F32
+    N31 = C4*N41 - N42*S4 + No31
+    N32 = N43 + No32
+    N33 = -C4*N42 - N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI33 = -C3*E32 - E31*S3
+    N21 = C3*N31 + FDI33*RL3 - N32*S3 + No21
+    N22 = N33 + No22
+    N23 = -C3*N32 - FDI31*RL3 - N31*S3 + No23
+    N13 = C2*N22 + N21*S2 + No13
+    GAM1 = std[11]*np.sign(qd[:, 0]) + std[12]*qd[:, 0] + std[10]*qdd[:, 0] + N13
+    GAM2 = std[24]*np.sign(qd[:, 1]) + std[25]*qd[:, 1] + std[23]*qdd[:, 1] + N23
+    GAM3 = std[37]*np.sign(qd[:, 2]) + std[38]*qd[:, 2] + std[36]*qdd[:, 2] + N33
+    GAM4 = std[50]*np.sign(qd[:, 3]) + std[51]*qd[:, 3] + std[49]*qdd[:, 3] + N43
+    GAM5 = std[63]*np.sign(qd[:, 4]) + std[64]*qd[:, 4] + std[62]*qdd[:, 4] + N53
+    GAM6 = std[76]*np.sign(qd[:, 5]) + std[77]*qd[:, 5] + std[75]*qdd[:, 5] + N63
+    GAM7 = std[89]*np.sign(qd[:, 6]) + std[90]*qd[:, 6] + std[88]*qdd[:, 6] + No73
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6, GAM7]).reshape(N, 7)
+    return tau
+
+
 def idm_wrench(q, qd, qdd, fe, base, grav):
     """Inverse dynamic model with an external wrench: the terminal link 7 exerts fe = [f; m] on the environment (in frame 7, at O7).
 
@@ -1136,7 +2163,12 @@ def idm_wrench(q, qd, qdd, fe, base, grav):
     Returns tau (7 values): joint torques/forces [N m or N]
 
     Cost: 316 mul, 306 add, 0 div, 19 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_wrench(q, qd, qdd, fe, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1388,6 +2420,264 @@ def idm_wrench(q, qd, qdd, fe, base, grav):
     return tau
 
 
+def _batch_idm_wrench(q, qd, qdd, fe, base, grav):
+    """idm_wrench on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    fe = np.asarray(fe, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    No13 = base[0]*qdd[:, 0]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    WI31 = C3*WI21 - S3*qd[:, 1]
+    WI32 = -C3*qd[:, 1] - S3*WI21
+    W33 = WI22 + qd[:, 2]
+    WP31 = C3*WP21 - S3*qdd[:, 1] + WI32*qd[:, 2]
+    WP32 = -C3*qdd[:, 1] - S3*WP21 - WI31*qd[:, 2]
+    WP33 = WP22 + qdd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = -WP21 + t1
+    U231 = -WP22 + t2
+    U232 = WP21 + t1
+    t3 = RL3*U232
+    t4 = RL3*U212 + VP21
+    VP31 = C3*t4 - S3*t3
+    VP32 = -C3*t3 - S3*t4
+    VP33 = RL3*U222 + VP22
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP32 + qdd[:, 3]
+    VP41 = C4*VP31 - S4*VP33
+    VP42 = -C4*VP33 - S4*VP31
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP43 + WI52*qd[:, 4]
+    WP52 = C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    t5 = -RL5*U412 + VP41
+    t6 = -RL5*U432 + VP32
+    VP51 = C5*t5 + S5*t6
+    VP52 = C5*t6 - S5*t5
+    VP53 = RL5*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 - S7*W63
+    WI72 = -C7*W63 - S7*WI61
+    W73 = WI62 + qd[:, 6]
+    WP71 = C7*WP61 - S7*WP63 + WI72*qd[:, 6]
+    WP72 = -C7*WP63 - S7*WP61 - WI71*qd[:, 6]
+    WP73 = WP62 + qdd[:, 6]
+    VP71 = C7*VP61 + S7*VP52
+    VP72 = C7*VP52 - S7*VP61
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1
+    No22 = DU22*base[5] - U212*base[6] + U232*base[4] + t2*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd[:, 1]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    F31 = base[17]*U311 + base[18]*U312
+    F32 = base[17]*U321 + base[18]*U322
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12]
+    No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13]
+    No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16]
+    F41 = base[27]*U411 + base[28]*U412
+    F42 = base[27]*U421 + base[28]*U422
+    F43 = base[27]*U431 + base[28]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[25] + DV423*base[26] + base[28]*VP32 + U421*base[24] - U431*base[23] + WP41*base[22]
+    No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP32 - U412*base[25] + U432*base[23]
+    No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP43*base[26]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = base[37]*U511 + base[38]*U512
+    F52 = base[37]*U521 + base[38]*U522
+    F53 = base[37]*U531 + base[38]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[35] + DV523*base[36] + base[38]*VP53 + U521*base[34] - U531*base[33] + WP51*base[32]
+    No52 = DU52*base[34] + DV513*(base[32] - base[36]) - base[37]*VP53 - U512*base[35] + U532*base[33]
+    No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] + WP53*base[36]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP63
+    U613 = DV613 + WP62
+    U621 = DV612 + WP63
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    F61 = base[47]*U611 + base[48]*U612
+    F62 = base[47]*U621 + base[48]*U622
+    F63 = base[47]*U631 + base[48]*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*base[45] + DV623*base[46] - base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42]
+    No62 = DU62*base[44] + DV613*(base[42] - base[46]) + base[47]*VP52 - U612*base[45] + U632*base[43]
+    No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] + WP63*base[46]
+    DV711 = WI71*WI71
+    DV712 = WI71*WI72
+    DV713 = W73*WI71
+    DV722 = WI72*WI72
+    DV723 = W73*WI72
+    DV733 = W73*W73
+    U711 = -DV722 - DV733
+    U712 = DV712 - WP73
+    U713 = DV713 + WP72
+    U721 = DV712 + WP73
+    U722 = -DV711 - DV733
+    U723 = DV723 - WP71
+    U731 = DV713 - WP72
+    U732 = DV723 + WP71
+    F71 = base[57]*U711 + base[58]*U712
+    F72 = base[57]*U721 + base[58]*U722
+    F73 = base[57]*U731 + base[58]*U732
+    DU71 = DV722 - DV733
+    DU72 = -DV711 + DV733
+    DU73 = DV711 - DV722
+    No71 = DU71*base[55] + DV723*base[56] + base[58]*VP62 + U721*base[54] - U731*base[53] + WP71*base[52]
+    No72 = DU72*base[54] + DV713*(base[52] - base[56]) - base[57]*VP62 - U712*base[55] + U732*base[53]
+    No73 = DU73*base[53] - DV712*base[52] + base[57]*VP72 - base[58]*VP71 + U713*base[55] - U723*base[54] + WP73*base[56]
+    E71 = F71 + fe[:, 0]
+    E72 = F72 + fe[:, 1]
+    E73 = F73 + fe[:, 2]
+    N71 = fe[:, 3] + No71
+    N72 = fe[:, 4] + No72
+    N73 = fe[:, 5] + No73
+    FDI71 = C7*E71 - E72*S7
+    FDI73 = -C7*E72 - E71*S7
+    E61 = F61 + FDI71
+    E62 = E73 + F62
+    E63 = F63 + FDI73
+    N61 = C7*N71 - N72*S7 + No61
+    N62 = N73 + No62
+    N63 = -C7*N72 - N71*S7 + No63
+    FDI61 = C6*E61 - E62*S6
+    FDI63 = C6*E62 + E61*S6
+    E51 = F51 + FDI61
+    E52 = -E63 + F52
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = C5*E52 + E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - FDI53*RL5 - N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = C5*N52 + FDI51*RL5 + N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    E31 = F31 + FDI41
+    E32 = E43 + F32
+    N31 = C4*N41 - N42*S4 + No31
+    N32 = N43 + No32
+    N33 = -C4*N42 - N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI33 = -C3*E32 - E31*S3
+    N21 = C3*N31 + FDI33*RL3 - N32*S3 + No21
+    N22 = N33 + No22
+    N23 = -C3*N32 - FDI31*RL3 - N31*S3 + No23
+    N13 = C2*N22 + N21*S2 + No13
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = base[20]*np.sign(qd[:, 2]) + base[21]*qd[:, 2] + base[19]*qdd[:, 2] + N33
+    GAM4 = base[30]*np.sign(qd[:, 3]) + base[31]*qd[:, 3] + base[29]*qdd[:, 3] + N43
+    GAM5 = base[40]*np.sign(qd[:, 4]) + base[41]*qd[:, 4] + base[39]*qdd[:, 4] + N53
+    GAM6 = base[50]*np.sign(qd[:, 5]) + base[51]*qd[:, 5] + base[49]*qdd[:, 5] + N63
+    GAM7 = base[60]*np.sign(qd[:, 6]) + base[61]*qd[:, 6] + base[59]*qdd[:, 6] + N73
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6, GAM7]).reshape(N, 7)
+    return tau
+
+
 def base_parameters(std):
     """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
 
@@ -1412,7 +2702,12 @@ def inertia(q, base):
     Returns A (49 values): A(q), 7 x 7 row-major
 
     Cost: 194 mul, 153 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_inertia(q, base)
     S7 = sin(q[6])
     C7 = cos(q[6])
     S6 = sin(q[5])
@@ -1565,6 +2860,162 @@ def inertia(q, base):
     return A
 
 
+def _batch_inertia(q, base):
+    """inertia on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    A77 = base[59] + base[56]
+    AS7X = C7*base[57] - base[58]*S7
+    AS7Z = -C7*base[58] - base[57]*S7
+    t1 = S7*base[53]
+    t2 = C7*t1
+    t3 = C7*base[52] - t1
+    JC6XX = C7*t3 + base[42] - t2
+    t4 = C7*base[54] - S7*base[55]
+    JC6XY = base[43] + t4
+    JC6XZ = -C7*C7*base[53] - S7*t3 + base[44]
+    t5 = C7*base[55] + S7*base[54]
+    JC6YZ = base[45] - t5
+    JC6ZZ = -S7*(-C7*base[53] - S7*base[52]) + base[46] + t2
+    MSC6X = AS7X + base[47]
+    AS6X = C6*MSC6X - base[48]*S6
+    AS6Z = C6*base[48] + MSC6X*S6
+    t6 = JC6XY*S6
+    t7 = C6*JC6XX - t6
+    t8 = C6*JC6XY
+    t9 = -S6*base[56]
+    t10 = t8 + t9
+    JC5XX = C6*t7 - S6*t10 + base[32]
+    t11 = JC6YZ*S6
+    t12 = C6*JC6XZ
+    JC5XY = base[33] + t11 - t12
+    JC5XZ = C6*t10 + S6*t7 + base[34]
+    t13 = C6*JC6YZ + JC6XZ*S6
+    JC5YZ = base[35] - t13
+    t14 = C6*base[56]
+    JC5ZZ = C6*(t14 + t6) + S6*(JC6XX*S6 + t8) + base[36]
+    MSC5X = AS6X + base[37]
+    MSC5Y = -AS7Z + base[38]
+    AS5X = C5*MSC5X - MSC5Y*S5
+    AS5Z = C5*MSC5Y + MSC5X*S5
+    t15 = 2*AS6Z*RL5
+    t16 = JC5XY*S5
+    t17 = C5*JC5XX - t16
+    t18 = C5*JC5XY
+    t19 = JC6ZZ*S5
+    t20 = t18 - t19
+    JC4XX = C5*t17 - S5*t20 + base[22] + t15
+    t21 = AS5X*RL5 - C5*JC5XZ + JC5YZ*S5
+    JC4XY = base[23] + t21
+    JC4XZ = C5*t20 + S5*t17 + base[24]
+    t22 = AS5Z*RL5
+    t23 = C5*JC5YZ
+    t24 = JC5XZ*S5
+    JC4YZ = base[25] + t22 - t23 - t24
+    t25 = C5*JC6ZZ
+    JC4ZZ = C5*(t16 + t25) + S5*(JC5XX*S5 + t18) + base[26] + t15
+    MSC4X = AS5X + base[27]
+    MSC4Y = -AS6Z + base[28]
+    AS4X = C4*MSC4X - MSC4Y*S4
+    AS4Z = -C4*MSC4Y - MSC4X*S4
+    t26 = JC4XY*S4
+    t27 = C4*JC4XX - t26
+    t28 = C4*JC4XY
+    t29 = JC5ZZ*S4
+    t30 = t28 - t29
+    JC3XX = C4*t27 - S4*t30 + base[12]
+    t31 = C4*JC4XZ - JC4YZ*S4
+    JC3XY = base[13] + t31
+    JC3XZ = -C4*t30 - S4*t27 + base[14]
+    t32 = C4*JC4YZ + JC4XZ*S4
+    JC3YZ = base[15] - t32
+    t33 = C4*JC5ZZ
+    JC3ZZ = -C4*(-t26 - t33) - S4*(-JC4XX*S4 - t28) + base[16]
+    MSC3X = AS4X + base[17]
+    MSC3Y = AS5Z + base[18]
+    AS3X = C3*MSC3X - MSC3Y*S3
+    AS3Z = -C3*MSC3Y - MSC3X*S3
+    t34 = 2*AS4Z*RL3
+    t35 = JC3XY*S3
+    t36 = C3*JC3XX - t35
+    t37 = C3*JC3XY
+    t38 = -JC4ZZ*S3
+    t39 = t37 + t38
+    JC2XX = C3*t36 - S3*t39 + base[3] + t34
+    t40 = AS3X*RL3 - C3*JC3XZ + JC3YZ*S3
+    JC2XY = base[4] - t40
+    JC2XZ = -C3*t39 - S3*t36 + base[5]
+    t41 = AS3Z*RL3 + C3*JC3YZ + JC3XZ*S3
+    JC2YZ = base[6] - t41
+    t42 = C3*JC4ZZ
+    JC2ZZ = -C3*(-t35 - t42) - S3*(-JC3XX*S3 - t37) + base[7] + t34
+    JC1YZ = -C2*JC2YZ - JC2XZ*S2
+    t43 = C2*JC3ZZ
+    JC1ZZ = C2*(JC2XY*S2 + t43) + S2*(C2*JC2XY + JC2XX*S2) + base[0]
+    AN31Z = -S2*t40 + t43
+    AF42X = AS4Z*C3
+    AF42Z = -AS4Z*S3
+    AN42X = AF42Z*RL3 + C3*t31 + t38
+    AN42Z = -AF42X*RL3 - S3*t31 - t42
+    AN41Z = AN42X*S2 - C2*t32
+    AN54Z = -t22 + t23 + t24
+    AF53X = -AS5Z*C4
+    AN53X = -C4*t21 + t29
+    AN53Z = S4*t21 + t33
+    AF52X = AF53X*C3 - AS5X*S3
+    AF52Z = -AF53X*S3 - AS5X*C3
+    AN52X = AF52Z*RL3 + AN53X*C3 - AN54Z*S3
+    AN52Z = -AF52X*RL3 - AN53X*S3 - AN54Z*C3
+    AN51Z = AN52X*S2 + AN53Z*C2
+    AN65X = -t11 + t12
+    AF64X = -AS6Z*C5
+    AF64Z = -AS6Z*S5
+    AN64X = -AF64Z*RL5 + AN65X*C5 + t19
+    AN64Z = AF64X*RL5 + AN65X*S5 - t25
+    AF63X = AF64X*C4 + AS6X*S4
+    AN63X = AN64X*C4 + S4*t13
+    AN63Z = -AN64X*S4 + C4*t13
+    AF62X = AF63X*C3 - AF64Z*S3
+    AF62Z = -AF63X*S3 - AF64Z*C3
+    AN62X = AF62Z*RL3 + AN63X*C3 - AN64Z*S3
+    AN62Z = -AF62X*RL3 - AN63X*S3 - AN64Z*C3
+    AN61Z = AN62X*S2 + AN63Z*C2
+    AF75X = AS7Z*C6
+    AF75Z = AS7Z*S6
+    AN75X = C6*t4 + t9
+    AN75Z = S6*t4 + t14
+    AF74X = AF75X*C5 - AS7X*S5
+    AF74Z = AF75X*S5 + AS7X*C5
+    AN74X = -AF74Z*RL5 + AN75X*C5 - S5*t5
+    AN74Z = AF74X*RL5 + AN75X*S5 + C5*t5
+    AF73X = AF74X*C4 + AF75Z*S4
+    AN73X = AN74X*C4 + AN75Z*S4
+    AN73Z = -AN74X*S4 + AN75Z*C4
+    AF72X = AF73X*C3 - AF74Z*S3
+    AF72Z = -AF73X*S3 - AF74Z*C3
+    AN72X = AF72Z*RL3 + AN73X*C3 - AN74Z*S3
+    AN72Z = -AF72X*RL3 - AN73X*S3 - AN74Z*C3
+    AN71Z = AN72X*S2 + AN73Z*C2
+    A33 = base[19] + JC3ZZ
+    A44 = base[29] + JC4ZZ
+    A55 = base[39] + JC5ZZ
+    A66 = base[49] + JC6ZZ
+    A = _columns(N, [JC1ZZ, -JC1YZ, AN31Z, AN41Z, AN51Z, AN61Z, AN71Z, -JC1YZ, JC2ZZ, -t41, AN42Z, AN52Z, AN62Z, AN72Z, AN31Z, -t41, A33, -t32, AN53Z, AN63Z, AN73Z, AN41Z, AN42Z, -t32, A44, AN54Z, AN64Z, AN74Z, AN51Z, AN52Z, AN53Z, AN54Z, A55, t13, AN75Z, AN61Z, AN62Z, AN63Z, AN64Z, t13, A66, -t5, AN71Z, AN72Z, AN73Z, AN74Z, AN75Z, -t5, A77]).reshape(N, 7, 7)
+    return A
+
+
 def gravity(q, base, grav):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
@@ -1574,7 +3025,12 @@ def gravity(q, base, grav):
     Returns Q (7 values): gravity torques [N m or N]
 
     Cost: 64 mul, 38 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_gravity(q, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1634,6 +3090,69 @@ def gravity(q, base, grav):
     return Q
 
 
+def _batch_gravity(q, base, grav):
+    """gravity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    VP31 = C3*VP21
+    VP32 = -S3*VP21
+    VP41 = C4*VP31 - S4*VP22
+    VP42 = -C4*VP22 - S4*VP31
+    VP51 = C5*VP41 + S5*VP32
+    VP52 = C5*VP32 - S5*VP41
+    VP61 = C6*VP51 - S6*VP42
+    VP62 = -C6*VP42 - S6*VP51
+    VP71 = C7*VP61 + S7*VP52
+    VP72 = C7*VP52 - S7*VP61
+    No23 = base[8]*VP22 - base[9]*VP21
+    No31 = base[18]*VP22
+    No32 = -base[17]*VP22
+    No33 = base[17]*VP32 - base[18]*VP31
+    No41 = base[28]*VP32
+    No42 = -base[27]*VP32
+    No43 = base[27]*VP42 - base[28]*VP41
+    No51 = -base[38]*VP42
+    No52 = base[37]*VP42
+    No53 = base[37]*VP52 - base[38]*VP51
+    No61 = -base[48]*VP52
+    No62 = base[47]*VP52
+    No63 = base[47]*VP62 - base[48]*VP61
+    No71 = base[58]*VP62
+    No72 = -base[57]*VP62
+    No73 = base[57]*VP72 - base[58]*VP71
+    N61 = C7*No71 + No61 - No72*S7
+    N62 = No62 + No73
+    N63 = -C7*No72 + No63 - No71*S7
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = C5*N52 + N51*S5 + No43
+    N31 = C4*N41 - N42*S4 + No31
+    N32 = N43 + No32
+    N33 = -C4*N42 - N41*S4 + No33
+    N21 = C3*N31 - N32*S3
+    N23 = -C3*N32 - N31*S3 + No23
+    N13 = C2*N33 + N21*S2
+    Q = _columns(N, [N13, N23, N33, N43, N53, N63, No73]).reshape(N, 7)
+    return Q
+
+
 def coriolis(q, qd, base):
     """Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
 
@@ -1643,7 +3162,12 @@ def coriolis(q, qd, base):
     Returns C (49 values): C(q, qd), 7 x 7 row-major
 
     Cost: 922 mul, 738 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_coriolis(q, qd, base)
     S7 = sin(q[6])
     C7 = cos(q[6])
     S6 = sin(q[5])
@@ -2240,6 +3764,607 @@ def coriolis(q, qd, base):
     return C
 
 
+def _batch_coriolis(q, qd, base):
+    """coriolis on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    t21 = 2*RL5
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    t47 = 2*RL3
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t157 = (0.5)*qd[:, 2]
+    t158 = (0.5)*qd[:, 3]
+    t159 = (0.5)*qd[:, 4]
+    t160 = (0.5)*qd[:, 5]
+    t161 = (0.5)*qd[:, 6]
+    t168 = (0.5)*qd[:, 0]
+    t174 = (0.5)*qd[:, 1]
+    AS7X = C7*base[57] - base[58]*S7
+    AS7Z = -C7*base[58] - base[57]*S7
+    t1 = S7*base[53]
+    t2 = C7*t1
+    t3 = C7*base[52]
+    t4 = -t1 + t3
+    JC6XX = C7*t4 + base[42] - t2
+    t5 = C7*base[54] - S7*base[55]
+    JC6XY = base[43] + t5
+    t6 = C7*C7*base[53]
+    JC6XZ = -S7*t4 + base[44] - t6
+    t7 = C7*base[55] + S7*base[54]
+    JC6YZ = base[45] - t7
+    t8 = C7*base[53]
+    t9 = S7*base[52]
+    JC6ZZ = -S7*(-t8 - t9) + base[46] + t2
+    MSC6X = AS7X + base[47]
+    AS6X = C6*MSC6X - base[48]*S6
+    AS6Z = C6*base[48] + MSC6X*S6
+    t10 = C6*JC6XX
+    t11 = JC6XY*S6
+    t12 = t10 - t11
+    t13 = C6*JC6XY
+    t14 = -S6*base[56]
+    t15 = t13 + t14
+    JC5XX = C6*t12 - S6*t15 + base[32]
+    t16 = JC6YZ*S6
+    t17 = C6*JC6XZ
+    JC5XY = base[33] + t16 - t17
+    JC5XZ = C6*t15 + S6*t12 + base[34]
+    t18 = C6*JC6YZ + JC6XZ*S6
+    JC5YZ = base[35] - t18
+    t19 = C6*base[56]
+    t20 = JC6XX*S6
+    JC5ZZ = C6*(t11 + t19) + S6*(t13 + t20) + base[36]
+    MSC5X = AS6X + base[37]
+    MSC5Y = -AS7Z + base[38]
+    AS5X = C5*MSC5X - MSC5Y*S5
+    AS5Z = C5*MSC5Y + MSC5X*S5
+    t22 = AS6Z*t21
+    t23 = C5*JC5XX
+    t24 = JC5XY*S5
+    t25 = t23 - t24
+    t26 = C5*JC5XY
+    t27 = JC6ZZ*S5
+    t29 = t26 - t27
+    JC4XX = C5*t25 - S5*t29 + base[22] + t22
+    t30 = AS5X*RL5 - C5*JC5XZ + JC5YZ*S5
+    JC4XY = base[23] + t30
+    JC4XZ = C5*t29 + S5*t25 + base[24]
+    t31 = AS5Z*RL5
+    t32 = C5*JC5YZ
+    t33 = JC5XZ*S5
+    JC4YZ = base[25] + t31 - t32 - t33
+    t34 = C5*JC6ZZ
+    t35 = JC5XX*S5
+    JC4ZZ = C5*(t24 + t34) + S5*(t26 + t35) + base[26] + t22
+    MSC4X = AS5X + base[27]
+    MSC4Y = -AS6Z + base[28]
+    AS4X = C4*MSC4X - MSC4Y*S4
+    AS4Z = -C4*MSC4Y - MSC4X*S4
+    t36 = C4*JC4XX
+    t37 = JC4XY*S4
+    t38 = t36 - t37
+    t39 = C4*JC4XY
+    t40 = JC5ZZ*S4
+    t42 = t39 - t40
+    JC3XX = C4*t38 - S4*t42 + base[12]
+    t43 = C4*JC4XZ - JC4YZ*S4
+    JC3XY = base[13] + t43
+    JC3XZ = -C4*t42 - S4*t38 + base[14]
+    t44 = C4*JC4YZ + JC4XZ*S4
+    JC3YZ = base[15] - t44
+    t45 = C4*JC5ZZ
+    t46 = JC4XX*S4
+    JC3ZZ = -C4*(-t37 - t45) - S4*(-t39 - t46) + base[16]
+    MSC3X = AS4X + base[17]
+    MSC3Y = AS5Z + base[18]
+    AS3X = C3*MSC3X - MSC3Y*S3
+    AS3Z = -C3*MSC3Y - MSC3X*S3
+    t48 = C3*JC3XX
+    t49 = JC3XY*S3
+    t50 = t48 - t49
+    t51 = C3*JC3XY
+    t52 = -JC4ZZ*S3
+    t53 = t51 + t52
+    JC2XX = AS4Z*t47 + C3*t50 - S3*t53 + base[3]
+    t54 = AS3X*RL3 - C3*JC3XZ + JC3YZ*S3
+    JC2XY = base[4] - t54
+    JC2XZ = -C3*t53 - S3*t50 + base[5]
+    t55 = AS3Z*RL3 + C3*JC3YZ + JC3XZ*S3
+    JC2YZ = base[6] - t55
+    JC1XY = -C2*JC2XZ + JC2YZ*S2
+    t56 = -C2*t54
+    AN31X = -JC3ZZ*S2 + t56
+    AF42X = AS4Z*C3
+    AF42Z = -AS4Z*S3
+    t57 = AF42Z*RL3
+    AN42X = C3*t43 + t52 + t57
+    t58 = AF42X*RL3
+    t59 = S3*t43
+    t60 = C3*JC4ZZ
+    AN42Z = -t58 - t59 - t60
+    AN41X = AN42X*C2 + S2*t44
+    AN54Z = -t31 + t32 + t33
+    AF53X = -AS5Z*C4
+    AF53Z = AS5Z*S4
+    t61 = -C4*t30
+    AN53X = t40 + t61
+    t62 = -S4*t30
+    AN53Z = t45 - t62
+    AF52X = AF53X*C3 - AS5X*S3
+    AF52Z = -AF53X*S3 - AS5X*C3
+    t63 = AF52Z*RL3
+    AN52X = AN53X*C3 - AN54Z*S3 + t63
+    t64 = AF52X*RL3
+    AN52Z = -AN53X*S3 - AN54Z*C3 - t64
+    AN51X = AN52X*C2 - AN53Z*S2
+    AN65X = -t16 + t17
+    AF64X = -AS6Z*C5
+    AF64Z = -AS6Z*S5
+    t65 = AN65X*C5
+    t66 = AF64Z*RL5
+    AN64X = t27 + t65 - t66
+    t67 = AN65X*S5
+    AN64Z = AF64X*RL5 - t34 + t67
+    AF63X = AF64X*C4 + AS6X*S4
+    AF63Z = -AF64X*S4 + AS6X*C4
+    AN63X = AN64X*C4 + S4*t18
+    AN63Z = -AN64X*S4 + C4*t18
+    AF62X = AF63X*C3 - AF64Z*S3
+    AF62Z = -AF63X*S3 - AF64Z*C3
+    t68 = AF62Z*RL3
+    AN62X = AN63X*C3 - AN64Z*S3 + t68
+    t69 = AF62X*RL3
+    AN62Z = -AN63X*S3 - AN64Z*C3 - t69
+    AN61X = AN62X*C2 - AN63Z*S2
+    AF75X = AS7Z*C6
+    AF75Z = AS7Z*S6
+    t70 = C6*t5
+    AN75X = t14 + t70
+    t71 = S6*t5
+    AN75Z = t19 + t71
+    AF74X = AF75X*C5 - AS7X*S5
+    AF74Z = AF75X*S5 + AS7X*C5
+    t72 = -AF74Z*RL5
+    AN74X = AN75X*C5 - S5*t7 + t72
+    t73 = AF74X*RL5
+    AN74Z = AN75X*S5 + C5*t7 + t73
+    AF73X = AF74X*C4 + AF75Z*S4
+    AF73Z = -AF74X*S4 + AF75Z*C4
+    AN73X = AN74X*C4 + AN75Z*S4
+    AN73Z = -AN74X*S4 + AN75Z*C4
+    AF72X = AF73X*C3 - AF74Z*S3
+    AF72Z = -AF73X*S3 - AF74Z*C3
+    t74 = AF72Z*RL3
+    AN72X = AN73X*C3 - AN74Z*S3 + t74
+    t75 = AF72X*RL3
+    AN72Z = -AN73X*S3 - AN74Z*C3 - t75
+    AN71X = AN72X*C2 - AN73Z*S2
+    t76 = -2*t1
+    dJC6XX_7 = -S7*(2*t3 + t76) - 2*t6
+    t77 = 2*t8
+    dJC6XZ_7 = C7*(-t3 - t76) - S7*(-t77 - t9)
+    dJC6ZZ_7 = C7*(t77 + 2*t9) - 2*S7*S7*base[53]
+    t78 = 2*t13
+    t79 = 2*t11
+    dJC5XX_6 = C6*(2*S6*base[56] - t78) - S6*(2*t10 - t79)
+    t80 = -C6*t7
+    t81 = 2*S6*t80
+    t82 = C6*C6
+    dJC5XX_7 = dJC6XX_7*t82 - t81
+    dJC5XY_7 = -C6*dJC6XZ_7 - t71
+    dJC5XZ_6 = C6*(C6*JC6XX - t19 - t79) - S6*(t14 + t20 + t78)
+    t83 = S6*S6
+    dJC5XZ_7 = C6*S6*dJC6XX_7 - t7*(t82 - t83)
+    dJC5YZ_7 = -S6*dJC6XZ_7 + t70
+    dJC5ZZ_6 = C6*(2*t20 + t78) - S6*(2*t19 + t79)
+    dJC5ZZ_7 = dJC6XX_7*t83 + t81
+    t84 = 2*t26
+    t85 = 2*t24
+    dJC4XX_5 = C5*(2*JC6ZZ*S5 - t84) - S5*(2*t23 - t85)
+    t86 = AS6X*t21
+    t87 = C5*C5
+    t88 = C5*t18
+    t89 = 2*S5
+    t90 = t88*t89
+    dJC4XX_6 = dJC5XX_6*t87 + t86 - t90
+    t91 = AF75Z*t21
+    t92 = S5*S5
+    t93 = C5*dJC5XY_7
+    t94 = t89*t93
+    dJC4XX_7 = dJC5XX_7*t87 + dJC6ZZ_7*t92 + t91 - t94
+    dJC4XY_6 = AF64X*RL5 - C5*dJC5XZ_6 - t67
+    dJC4XY_7 = -C5*dJC5XZ_7 + S5*dJC5YZ_7 + t73
+    dJC4XZ_5 = C5*(C5*JC5XX - t34 - t85) - S5*(-t27 + t35 + t84)
+    t95 = C5*S5
+    t96 = t87 - t92
+    dJC4XZ_6 = dJC5XX_6*t95 + t18*t96
+    dJC4XZ_7 = -C5*S5*dJC6ZZ_7 + dJC5XX_7*t95 + dJC5XY_7*t96
+    dJC4YZ_6 = -S5*dJC5XZ_6 + t65 + t66
+    dJC4YZ_7 = -C5*dJC5YZ_7 - S5*dJC5XZ_7 - t72
+    dJC4ZZ_5 = C5*(2*t35 + t84) - S5*(2*t34 + t85)
+    dJC4ZZ_6 = dJC5XX_6*t92 + t86 + t90
+    dJC4ZZ_7 = dJC5XX_7*t92 + dJC6ZZ_7*t87 + t91 + t94
+    t97 = 2*t39
+    t98 = 2*t37
+    dJC3XX_4 = C4*(2*JC5ZZ*S4 - t97) - S4*(2*t36 - t98)
+    t99 = AN54Z*C4
+    t100 = 2*S4
+    t101 = t100*t99
+    t102 = C4*C4
+    dJC3XX_5 = dJC4XX_5*t102 - t101
+    t103 = S4*S4
+    t104 = C4*dJC4XY_6
+    t105 = t100*t104
+    dJC3XX_6 = dJC4XX_6*t102 + dJC5ZZ_6*t103 - t105
+    t106 = C4*dJC4XY_7
+    t107 = t100*t106
+    dJC3XX_7 = dJC4XX_7*t102 + dJC5ZZ_7*t103 - t107
+    dJC3XY_5 = C4*dJC4XZ_5 + t62
+    dJC3XY_6 = C4*dJC4XZ_6 - S4*dJC4YZ_6
+    dJC3XY_7 = C4*dJC4XZ_7 - S4*dJC4YZ_7
+    dJC3XZ_4 = C4*(-t36 + t45 + t98) - S4*(t40 - t46 - t97)
+    t108 = C4*S4
+    t109 = -t102 + t103
+    dJC3XZ_5 = AN54Z*t109 - dJC4XX_5*t108
+    dJC3XZ_6 = C4*S4*dJC5ZZ_6 - dJC4XX_6*t108 + dJC4XY_6*t109
+    dJC3XZ_7 = C4*S4*dJC5ZZ_7 - dJC4XX_7*t108 + dJC4XY_7*t109
+    dJC3YZ_5 = -S4*dJC4XZ_5 + t61
+    dJC3YZ_6 = -C4*dJC4YZ_6 - S4*dJC4XZ_6
+    dJC3YZ_7 = -C4*dJC4YZ_7 - S4*dJC4XZ_7
+    dJC3ZZ_4 = C4*(2*t46 + t97) - S4*(2*t45 + t98)
+    dJC3ZZ_5 = dJC4XX_5*t103 + t101
+    dJC3ZZ_6 = dJC4XX_6*t103 + dJC5ZZ_6*t102 + t105
+    dJC3ZZ_7 = dJC4XX_7*t103 + dJC5ZZ_7*t102 + t107
+    t110 = 2*t51
+    t111 = 2*t49
+    dJC2XX_3 = C3*(2*JC4ZZ*S3 - t110) - S3*(-t111 + 2*t48)
+    t112 = AS4X*t47
+    t113 = -C3*t44
+    t114 = 2*S3
+    t115 = t113*t114
+    t116 = C3*C3
+    dJC2XX_4 = dJC3XX_4*t116 - t112 - t115
+    t117 = AF53Z*t47
+    t118 = S3*S3
+    t119 = C3*dJC3XY_5
+    t120 = t114*t119
+    dJC2XX_5 = dJC3XX_5*t116 + dJC4ZZ_5*t118 + t117 - t120
+    t121 = AF63Z*t47
+    t122 = C3*dJC3XY_6
+    t123 = t114*t122
+    dJC2XX_6 = dJC3XX_6*t116 + dJC4ZZ_6*t118 + t121 - t123
+    t124 = AF73Z*t47
+    t125 = C3*dJC3XY_7
+    t126 = t114*t125
+    dJC2XX_7 = dJC3XX_7*t116 + dJC4ZZ_7*t118 + t124 - t126
+    dJC2XY_4 = C3*dJC3XZ_4 - t58 + t59
+    dJC2XY_5 = C3*dJC3XZ_5 - S3*dJC3YZ_5 - t64
+    dJC2XY_6 = C3*dJC3XZ_6 - S3*dJC3YZ_6 - t69
+    dJC2XY_7 = C3*dJC3XZ_7 - S3*dJC3YZ_7 - t75
+    t127 = JC3XX*S3
+    dJC2XZ_3 = C3*(t111 - t48 + t60) - S3*(-t110 - t127 - t52)
+    t128 = C3*S3
+    t129 = -t116 + t118
+    dJC2XZ_4 = -dJC3XX_4*t128 - t129*t44
+    t130 = S3*dJC4ZZ_5
+    dJC2XZ_5 = C3*t130 - dJC3XX_5*t128 + dJC3XY_5*t129
+    t131 = S3*dJC4ZZ_6
+    dJC2XZ_6 = C3*t131 - dJC3XX_6*t128 + dJC3XY_6*t129
+    t132 = S3*dJC4ZZ_7
+    dJC2XZ_7 = C3*t132 - dJC3XX_7*t128 + dJC3XY_7*t129
+    dJC2YZ_4 = C3*t43 - S3*dJC3XZ_4 - t57
+    dJC2YZ_5 = -C3*dJC3YZ_5 - S3*dJC3XZ_5 - t63
+    dJC2YZ_6 = -C3*dJC3YZ_6 - S3*dJC3XZ_6 - t68
+    dJC2YZ_7 = -C3*dJC3YZ_7 - S3*dJC3XZ_7 - t74
+    dJC2ZZ_3 = C3*(t110 + 2*t127) - S3*(t111 + 2*t60)
+    dJC2ZZ_4 = dJC3XX_4*t118 - t112 + t115
+    dJC2ZZ_5 = dJC3XX_5*t118 + dJC4ZZ_5*t116 + t117 + t120
+    dJC2ZZ_6 = dJC3XX_6*t118 + dJC4ZZ_6*t116 + t121 + t123
+    dJC2ZZ_7 = dJC3XX_7*t118 + dJC4ZZ_7*t116 + t124 + t126
+    dJC1YZ_3 = -S2*dJC2XZ_3 + t56
+    dJC1YZ_4 = -C2*dJC2YZ_4 - S2*dJC2XZ_4
+    dJC1YZ_5 = -C2*dJC2YZ_5 - S2*dJC2XZ_5
+    dJC1YZ_6 = -C2*dJC2YZ_6 - S2*dJC2XZ_6
+    dJC1YZ_7 = -C2*dJC2YZ_7 - S2*dJC2XZ_7
+    t133 = 2*C2
+    dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t133) - S2*(2*JC2XY*S2 + JC3ZZ*t133)
+    t135 = S2*S2
+    t136 = -S2*t55
+    dJC1ZZ_3 = dJC2XX_3*t135 + t133*t136
+    t137 = C2*C2
+    t138 = S2*dJC2XY_4
+    dJC1ZZ_4 = dJC2XX_4*t135 + dJC3ZZ_4*t137 + t133*t138
+    t139 = S2*dJC2XY_5
+    dJC1ZZ_5 = dJC2XX_5*t135 + dJC3ZZ_5*t137 + t133*t139
+    t140 = S2*dJC2XY_6
+    dJC1ZZ_6 = dJC2XX_6*t135 + dJC3ZZ_6*t137 + t133*t140
+    t141 = S2*dJC2XY_7
+    dJC1ZZ_7 = dJC2XX_7*t135 + dJC3ZZ_7*t137 + t133*t141
+    dAN31Z_4 = C2*dJC3ZZ_4 + t138
+    dAN31Z_5 = C2*dJC3ZZ_5 + t139
+    dAN31Z_6 = C2*dJC3ZZ_6 + t140
+    dAN31Z_7 = C2*dJC3ZZ_7 + t141
+    dAF42X_4 = -AS4X*C3
+    dAF42X_5 = AF53Z*C3
+    dAF42X_6 = AF63Z*C3
+    dAF42X_7 = AF73Z*C3
+    dAF42Z_4 = AS4X*S3
+    dAF42Z_5 = -AF53Z*S3
+    dAF42Z_6 = -AF63Z*S3
+    dAF42Z_7 = -AF73Z*S3
+    dAN42X_4 = RL3*dAF42Z_4 + t113
+    t142 = RL3*dAF42Z_5
+    dAN42X_5 = t119 - t130 + t142
+    t143 = RL3*dAF42Z_6
+    dAN42X_6 = t122 - t131 + t143
+    t144 = RL3*dAF42Z_7
+    dAN42X_7 = t125 - t132 + t144
+    dAN42Z_4 = -RL3*dAF42X_4 + S3*t44
+    t145 = RL3*dAF42X_5
+    dAN42Z_5 = -C3*dJC4ZZ_5 - S3*dJC3XY_5 - t145
+    t146 = RL3*dAF42X_6
+    dAN42Z_6 = -C3*dJC4ZZ_6 - S3*dJC3XY_6 - t146
+    t147 = RL3*dAF42X_7
+    dAN42Z_7 = -C3*dJC4ZZ_7 - S3*dJC3XY_7 - t147
+    dAN41Z_3 = AN42Z*S2
+    dAN41Z_4 = -C2*t43 + S2*dAN42X_4
+    dAN41Z_5 = C2*dJC3YZ_5 + S2*dAN42X_5
+    dAN41Z_6 = C2*dJC3YZ_6 + S2*dAN42X_6
+    dAN41Z_7 = C2*dJC3YZ_7 + S2*dAN42X_7
+    dAF53X_5 = -AS5X*C4
+    dAF53X_6 = -AF64Z*C4
+    dAF53X_7 = -AF74Z*C4
+    dAN53X_6 = S4*dJC5ZZ_6 - t104
+    dAN53X_7 = S4*dJC5ZZ_7 - t106
+    dAN53Z_5 = AN54Z*S4
+    dAN53Z_6 = C4*dJC5ZZ_6 + S4*dJC4XY_6
+    dAN53Z_7 = C4*dJC5ZZ_7 + S4*dJC4XY_7
+    dAF52X_5 = AS5Z*S3 + C3*dAF53X_5
+    dAF52X_6 = -AF64X*S3 + C3*dAF53X_6
+    dAF52X_7 = -AF74X*S3 + C3*dAF53X_7
+    dAF52Z_5 = AS5Z*C3 - S3*dAF53X_5
+    dAF52Z_6 = -AF64X*C3 - S3*dAF53X_6
+    dAF52Z_7 = -AF74X*C3 - S3*dAF53X_7
+    dAN52X_4 = AN53Z*C3 + t142
+    dAN52X_5 = -C3*t99 + RL3*dAF52Z_5 + S3*t30
+    t148 = RL3*dAF52Z_6
+    dAN52X_6 = C3*dAN53X_6 + S3*dJC4YZ_6 + t148
+    t149 = RL3*dAF52Z_7
+    dAN52X_7 = C3*dAN53X_7 + S3*dJC4YZ_7 + t149
+    dAN52Z_4 = -AN53Z*S3 - t145
+    dAN52Z_5 = C3*t30 - RL3*dAF52X_5 + S3*t99
+    t150 = RL3*dAF52X_6
+    dAN52Z_6 = C3*dJC4YZ_6 - S3*dAN53X_6 - t150
+    t151 = RL3*dAF52X_7
+    dAN52Z_7 = C3*dJC4YZ_7 - S3*dAN53X_7 - t151
+    dAN51Z_3 = AN52Z*S2
+    dAN51Z_4 = -AN53X*C2 + S2*dAN52X_4
+    dAN51Z_5 = C2*dAN53Z_5 + S2*dAN52X_5
+    dAN51Z_6 = C2*dAN53Z_6 + S2*dAN52X_6
+    dAN51Z_7 = C2*dAN53Z_7 + S2*dAN52X_7
+    dAF64X_6 = -AS6X*C5
+    dAF64X_7 = -AF75Z*C5
+    dAF64Z_6 = -AS6X*S5
+    dAF64Z_7 = -AF75Z*S5
+    dAN64X_6 = -RL5*dAF64Z_6 - t88
+    t152 = RL5*dAF64Z_7
+    dAN64X_7 = S5*dJC6ZZ_7 - t152 - t93
+    dAN64Z_6 = RL5*dAF64X_6 - S5*t18
+    t153 = -RL5*dAF64X_7
+    dAN64Z_7 = -C5*dJC6ZZ_7 - S5*dJC5XY_7 - t153
+    dAF63X_6 = -AS6Z*S4 + C4*dAF64X_6
+    dAF63X_7 = AF75X*S4 + C4*dAF64X_7
+    dAN63X_5 = -AN64Z*C4
+    dAN63X_6 = AN65X*S4 + C4*dAN64X_6
+    dAN63X_7 = C4*dAN64X_7 - S4*dJC5YZ_7
+    dAN63Z_5 = AN64Z*S4
+    dAN63Z_6 = AN65X*C4 - S4*dAN64X_6
+    dAN63Z_7 = -C4*dJC5YZ_7 - S4*dAN64X_7
+    dAF62X_6 = C3*dAF63X_6 - S3*dAF64Z_6
+    dAF62X_7 = C3*dAF63X_7 - S3*dAF64Z_7
+    dAF62Z_6 = -C3*dAF64Z_6 - S3*dAF63X_6
+    dAF62Z_7 = -C3*dAF64Z_7 - S3*dAF63X_7
+    dAN62X_4 = AN63Z*C3 + t143
+    dAN62X_5 = -AN64X*S3 + C3*dAN63X_5 + t148
+    dAN62X_6 = C3*dAN63X_6 + RL3*dAF62Z_6 - S3*dAN64Z_6
+    t154 = RL3*dAF62Z_7
+    dAN62X_7 = C3*dAN63X_7 - S3*dAN64Z_7 + t154
+    dAN62Z_4 = -AN63Z*S3 - t146
+    dAN62Z_5 = -AN64X*C3 - S3*dAN63X_5 - t150
+    dAN62Z_6 = -C3*dAN64Z_6 - RL3*dAF62X_6 - S3*dAN63X_6
+    t155 = RL3*dAF62X_7
+    dAN62Z_7 = -C3*dAN64Z_7 - S3*dAN63X_7 - t155
+    dAN61Z_3 = AN62Z*S2
+    dAN61Z_4 = -AN63X*C2 + S2*dAN62X_4
+    dAN61Z_5 = C2*dAN63Z_5 + S2*dAN62X_5
+    dAN61Z_6 = C2*dAN63Z_6 + S2*dAN62X_6
+    dAN61Z_7 = C2*dAN63Z_7 + S2*dAN62X_7
+    dAF75X_7 = -AS7X*C6
+    dAF75Z_7 = -AS7X*S6
+    dAN75Z_7 = -S6*t7
+    dAF74X_7 = -AS7Z*S5 + C5*dAF75X_7
+    dAF74Z_7 = AS7Z*C5 + S5*dAF75X_7
+    dAN74X_6 = -AN75Z*C5 - t152
+    dAN74X_7 = C5*t80 - RL5*dAF74Z_7 - S5*t5
+    dAN74Z_6 = -AN75Z*S5 - t153
+    dAN74Z_7 = C5*t5 + RL5*dAF74X_7 + S5*t80
+    dAF73X_7 = C4*dAF74X_7 + S4*dAF75Z_7
+    dAN73X_5 = -AN74Z*C4
+    dAN73X_6 = AN75X*S4 + C4*dAN74X_6
+    dAN73X_7 = C4*dAN74X_7 + S4*dAN75Z_7
+    dAN73Z_5 = AN74Z*S4
+    dAN73Z_6 = AN75X*C4 - S4*dAN74X_6
+    dAN73Z_7 = C4*dAN75Z_7 - S4*dAN74X_7
+    dAF72X_7 = C3*dAF73X_7 - S3*dAF74Z_7
+    dAF72Z_7 = -C3*dAF74Z_7 - S3*dAF73X_7
+    dAN72X_4 = AN73Z*C3 + t144
+    dAN72X_5 = -AN74X*S3 + C3*dAN73X_5 + t149
+    dAN72X_6 = C3*dAN73X_6 - S3*dAN74Z_6 + t154
+    dAN72X_7 = C3*dAN73X_7 + RL3*dAF72Z_7 - S3*dAN74Z_7
+    dAN72Z_4 = -AN73Z*S3 - t147
+    dAN72Z_5 = -AN74X*C3 - S3*dAN73X_5 - t151
+    dAN72Z_6 = -C3*dAN74Z_6 - S3*dAN73X_6 - t155
+    dAN72Z_7 = -C3*dAN74Z_7 - RL3*dAF72X_7 - S3*dAN73X_7
+    dAN71Z_3 = AN72Z*S2
+    dAN71Z_4 = -AN73X*C2 + S2*dAN72X_4
+    dAN71Z_5 = C2*dAN73Z_5 + S2*dAN72X_5
+    dAN71Z_6 = C2*dAN73Z_6 + S2*dAN72X_6
+    dAN71Z_7 = C2*dAN73Z_7 + S2*dAN72X_7
+    t156 = (0.5)*dJC1ZZ_2
+    CC11 = dJC1ZZ_3*t157 + dJC1ZZ_4*t158 + dJC1ZZ_5*t159 + dJC1ZZ_6*t160 + dJC1ZZ_7*t161 + qd[:, 1]*t156
+    t162 = qd[:, 0]*t156
+    t163 = AN31X - dJC1YZ_3
+    t164 = AN41X - dJC1YZ_4
+    t165 = AN51X - dJC1YZ_5
+    t166 = AN61X - dJC1YZ_6
+    t167 = AN71X - dJC1YZ_7
+    CC12 = -JC1XY*qd[:, 1] + t157*t163 + t158*t164 + t159*t165 + t160*t166 + t161*t167 + t162
+    t169 = dJC1ZZ_3*t168
+    t170 = dAN31Z_4 + dAN41Z_3
+    t171 = dAN31Z_5 + dAN51Z_3
+    t172 = dAN31Z_6 + dAN61Z_3
+    t173 = dAN31Z_7 + dAN71Z_3
+    CC13 = qd[:, 2]*t136 + t158*t170 + t159*t171 + t160*t172 + t161*t173 + t163*t174 + t169
+    t175 = dJC1ZZ_4*t168
+    t176 = dAN41Z_5 + dAN51Z_4
+    t177 = dAN41Z_6 + dAN61Z_4
+    t178 = dAN41Z_7 + dAN71Z_4
+    CC14 = dAN41Z_4*qd[:, 3] + t157*t170 + t159*t176 + t160*t177 + t161*t178 + t164*t174 + t175
+    t179 = dJC1ZZ_5*t168
+    t180 = dAN51Z_6 + dAN61Z_5
+    t181 = dAN51Z_7 + dAN71Z_5
+    CC15 = dAN51Z_5*qd[:, 4] + t157*t171 + t158*t176 + t160*t180 + t161*t181 + t165*t174 + t179
+    t182 = dJC1ZZ_6*t168
+    t183 = dAN61Z_7 + dAN71Z_6
+    CC16 = dAN61Z_6*qd[:, 5] + t157*t172 + t158*t177 + t159*t180 + t161*t183 + t166*t174 + t182
+    t184 = dJC1ZZ_7*t168
+    CC17 = dAN71Z_7*qd[:, 6] + t157*t173 + t158*t178 + t159*t181 + t160*t183 + t167*t174 + t184
+    t185 = AN31X + dJC1YZ_3
+    t187 = AN41X + dJC1YZ_4
+    t189 = AN51X + dJC1YZ_5
+    t191 = AN61X + dJC1YZ_6
+    t193 = AN71X + dJC1YZ_7
+    CC21 = -t157*t185 - t158*t187 - t159*t189 - t160*t191 - t161*t193 - t162
+    CC22 = dJC2ZZ_3*t157 + dJC2ZZ_4*t158 + dJC2ZZ_5*t159 + dJC2ZZ_6*t160 + dJC2ZZ_7*t161
+    t195 = dJC2ZZ_3*t174
+    t196 = -AN42X + dJC2YZ_4
+    t197 = -AN52X + dJC2YZ_5
+    t198 = -AN62X + dJC2YZ_6
+    t199 = -AN72X + dJC2YZ_7
+    CC23 = qd[:, 2]*t54 + t158*t196 + t159*t197 + t160*t198 + t161*t199 - t168*t185 + t195
+    t200 = dJC2ZZ_4*t174
+    t201 = dAN42Z_5 + dAN52Z_4
+    t202 = dAN42Z_6 + dAN62Z_4
+    t203 = dAN42Z_7 + dAN72Z_4
+    CC24 = dAN42Z_4*qd[:, 3] + t157*t196 + t159*t201 + t160*t202 + t161*t203 - t168*t187 + t200
+    t204 = dJC2ZZ_5*t174
+    t205 = dAN52Z_6 + dAN62Z_5
+    t206 = dAN52Z_7 + dAN72Z_5
+    CC25 = dAN52Z_5*qd[:, 4] + t157*t197 + t158*t201 + t160*t205 + t161*t206 - t168*t189 + t204
+    t207 = dJC2ZZ_6*t174
+    t208 = dAN62Z_7 + dAN72Z_6
+    CC26 = dAN62Z_6*qd[:, 5] + t157*t198 + t158*t202 + t159*t205 + t161*t208 - t168*t191 + t207
+    t209 = dJC2ZZ_7*t174
+    CC27 = dAN72Z_7*qd[:, 6] + t157*t199 + t158*t203 + t159*t206 + t160*t208 - t168*t193 + t209
+    t210 = dAN31Z_4 - dAN41Z_3
+    t211 = dAN31Z_5 - dAN51Z_3
+    t212 = dAN31Z_6 - dAN61Z_3
+    t213 = dAN31Z_7 - dAN71Z_3
+    CC31 = t158*t210 + t159*t211 + t160*t212 + t161*t213 - t169 + t174*t185
+    t214 = AN42X + dJC2YZ_4
+    t215 = AN52X + dJC2YZ_5
+    t216 = AN62X + dJC2YZ_6
+    t217 = AN72X + dJC2YZ_7
+    CC32 = t158*t214 + t159*t215 + t160*t216 + t161*t217 + t168*t185 - t195
+    CC33 = dJC3ZZ_4*t158 + dJC3ZZ_5*t159 + dJC3ZZ_6*t160 + dJC3ZZ_7*t161
+    t218 = dJC3ZZ_4*t157
+    t219 = -AN53X + dJC3YZ_5
+    t220 = -AN63X + dJC3YZ_6
+    t221 = -AN73X + dJC3YZ_7
+    CC34 = -qd[:, 3]*t43 + t159*t219 + t160*t220 + t161*t221 + t168*t210 + t174*t214 + t218
+    t222 = dJC3ZZ_5*t157
+    t223 = dAN53Z_6 + dAN63Z_5
+    t224 = dAN53Z_7 + dAN73Z_5
+    CC35 = dAN53Z_5*qd[:, 4] + t158*t219 + t160*t223 + t161*t224 + t168*t211 + t174*t215 + t222
+    t225 = dJC3ZZ_6*t157
+    t226 = dAN63Z_7 + dAN73Z_6
+    CC36 = dAN63Z_6*qd[:, 5] + t158*t220 + t159*t223 + t161*t226 + t168*t212 + t174*t216 + t225
+    t227 = dJC3ZZ_7*t157
+    CC37 = dAN73Z_7*qd[:, 6] + t158*t221 + t159*t224 + t160*t226 + t168*t213 + t174*t217 + t227
+    t229 = dAN41Z_5 - dAN51Z_4
+    t230 = dAN41Z_6 - dAN61Z_4
+    t231 = dAN41Z_7 - dAN71Z_4
+    CC41 = -t157*t210 + t159*t229 + t160*t230 + t161*t231 + t174*t187 - t175
+    t232 = dAN42Z_5 - dAN52Z_4
+    t233 = dAN42Z_6 - dAN62Z_4
+    t234 = dAN42Z_7 - dAN72Z_4
+    CC42 = -t157*t214 + t159*t232 + t160*t233 + t161*t234 + t168*t187 - t200
+    t236 = AN53X + dJC3YZ_5
+    t237 = AN63X + dJC3YZ_6
+    t238 = AN73X + dJC3YZ_7
+    CC43 = t159*t236 + t160*t237 + t161*t238 - t168*t210 - t174*t214 - t218
+    CC44 = dJC4ZZ_5*t159 + dJC4ZZ_6*t160 + dJC4ZZ_7*t161
+    t239 = dJC4ZZ_5*t158
+    t240 = AN64X - dJC4YZ_6
+    t241 = AN74X - dJC4YZ_7
+    CC45 = -qd[:, 4]*t30 + t157*t236 + t160*t240 + t161*t241 + t168*t229 + t174*t232 + t239
+    t242 = dJC4ZZ_6*t158
+    t243 = dAN64Z_7 + dAN74Z_6
+    CC46 = dAN64Z_6*qd[:, 5] + t157*t237 + t159*t240 + t161*t243 + t168*t230 + t174*t233 + t242
+    t244 = dJC4ZZ_7*t158
+    CC47 = dAN74Z_7*qd[:, 6] + t157*t238 + t159*t241 + t160*t243 + t168*t231 + t174*t234 + t244
+    t247 = dAN51Z_6 - dAN61Z_5
+    t248 = dAN51Z_7 - dAN71Z_5
+    CC51 = -t157*t211 - t158*t229 + t160*t247 + t161*t248 + t174*t189 - t179
+    t250 = dAN52Z_6 - dAN62Z_5
+    t251 = dAN52Z_7 - dAN72Z_5
+    CC52 = -t157*t215 - t158*t232 + t160*t250 + t161*t251 + t168*t189 - t204
+    t253 = dAN53Z_6 - dAN63Z_5
+    t254 = dAN53Z_7 - dAN73Z_5
+    CC53 = -t158*t236 + t160*t253 + t161*t254 - t168*t211 - t174*t215 - t222
+    t256 = AN64X + dJC4YZ_6
+    t258 = AN74X + dJC4YZ_7
+    CC54 = -t157*t236 - t160*t256 - t161*t258 - t168*t229 - t174*t232 - t239
+    CC55 = dJC5ZZ_6*t160 + dJC5ZZ_7*t161
+    t260 = dJC5ZZ_6*t159
+    t261 = AN75X - dJC5YZ_7
+    CC56 = AN65X*qd[:, 5] + t157*t253 - t158*t256 + t161*t261 + t168*t247 + t174*t250 + t260
+    t262 = dJC5ZZ_7*t159
+    CC57 = dAN75Z_7*qd[:, 6] + t157*t254 - t158*t258 + t160*t261 + t168*t248 + t174*t251 + t262
+    t266 = dAN61Z_7 - dAN71Z_6
+    CC61 = -t157*t212 - t158*t230 - t159*t247 + t161*t266 + t174*t191 - t182
+    t269 = dAN62Z_7 - dAN72Z_6
+    CC62 = -t157*t216 - t158*t233 - t159*t250 + t161*t269 + t168*t191 - t207
+    t272 = dAN63Z_7 - dAN73Z_6
+    CC63 = -t158*t237 - t159*t253 + t161*t272 - t168*t212 - t174*t216 - t225
+    t274 = dAN64Z_7 - dAN74Z_6
+    CC64 = -t157*t237 + t159*t256 + t161*t274 - t168*t230 - t174*t233 - t242
+    t275 = AN75X + dJC5YZ_7
+    CC65 = -t157*t253 + t158*t256 - t161*t275 - t168*t247 - t174*t250 - t260
+    CC66 = dJC6ZZ_7*t161
+    t277 = dJC6ZZ_7*t160
+    CC67 = -qd[:, 6]*t5 + t157*t272 + t158*t274 - t159*t275 + t168*t266 + t174*t269 + t277
+    CC71 = -t157*t213 - t158*t231 - t159*t248 - t160*t266 + t174*t193 - t184
+    CC72 = -t157*t217 - t158*t234 - t159*t251 - t160*t269 + t168*t193 - t209
+    CC73 = -t158*t238 - t159*t254 - t160*t272 - t168*t213 - t174*t217 - t227
+    CC74 = -t157*t238 + t159*t258 - t160*t274 - t168*t231 - t174*t234 - t244
+    CC75 = -t157*t254 + t158*t258 + t160*t275 - t168*t248 - t174*t251 - t262
+    CC76 = -t157*t272 - t158*t274 + t159*t275 - t168*t266 - t174*t269 - t277
+    C = _columns(N, [CC11, CC12, CC13, CC14, CC15, CC16, CC17, CC21, CC22, CC23, CC24, CC25, CC26, CC27, CC31, CC32, CC33, CC34, CC35, CC36, CC37, CC41, CC42, CC43, CC44, CC45, CC46, CC47, CC51, CC52, CC53, CC54, CC55, CC56, CC57, CC61, CC62, CC63, CC64, CC65, CC66, CC67, CC71, CC72, CC73, CC74, CC75, CC76, 0]).reshape(N, 7, 7)
+    return C
+
+
 def h(q, qd, base, grav):
     """H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
 
@@ -2250,7 +4375,12 @@ def h(q, qd, base, grav):
     Returns H (7 values): H(q, qd) [N m or N]
 
     Cost: 304 mul, 276 add, 0 div, 19 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_h(q, qd, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -2484,6 +4614,244 @@ def h(q, qd, base, grav):
     return H
 
 
+def _batch_h(q, qd, base, grav):
+    """h on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    WI31 = C3*WI21 - S3*qd[:, 1]
+    WI32 = -C3*qd[:, 1] - S3*WI21
+    W33 = WI22 + qd[:, 2]
+    WP31 = C3*WP21 + WI32*qd[:, 2]
+    WP32 = -S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U222 = -DV211 - DV233
+    U231 = -2*WP22
+    U232 = 2*WP21
+    t1 = RL3*U232
+    t2 = DV212*RL3 + VP21
+    VP31 = C3*t2 - S3*t1
+    VP32 = -C3*t1 - S3*t2
+    VP33 = RL3*U222 + VP22
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP22 + WI42*qd[:, 3]
+    WP42 = -C4*WP22 - S4*WP31 - WI41*qd[:, 3]
+    VP41 = C4*VP31 - S4*VP33
+    VP42 = -C4*VP33 - S4*VP31
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP32 + WI52*qd[:, 4]
+    WP52 = C5*WP32 - S5*WP41 - WI51*qd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP32
+    U413 = DV413 + WP42
+    U421 = DV412 + WP32
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    t5 = -RL5*U412 + VP41
+    t6 = -RL5*U432 + VP32
+    VP51 = C5*t5 + S5*t6
+    VP52 = C5*t6 - S5*t5
+    VP53 = RL5*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 - S6*WP42 + WI62*qd[:, 5]
+    WP62 = -C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 - S7*W63
+    WI72 = -C7*W63 - S7*WI61
+    W73 = WI62 + qd[:, 6]
+    WP71 = C7*WP61 + S7*WP52 + WI72*qd[:, 6]
+    WP72 = C7*WP52 - S7*WP61 - WI71*qd[:, 6]
+    VP71 = C7*VP61 + S7*VP52
+    VP72 = C7*VP52 - S7*VP61
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7])
+    No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP22
+    U313 = DV313 + WP32
+    U321 = DV312 + WP22
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    F31 = base[17]*U311 + base[18]*U312
+    F32 = base[17]*U321 + base[18]*U322
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12]
+    No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13]
+    No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP22*base[16]
+    F41 = base[27]*U411 + base[28]*U412
+    F42 = base[27]*U421 + base[28]*U422
+    F43 = base[27]*U431 + base[28]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[25] + DV423*base[26] + base[28]*VP32 + U421*base[24] - U431*base[23] + WP41*base[22]
+    No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP32 - U412*base[25] + U432*base[23]
+    No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP32*base[26]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 + WP42
+    U513 = DV513 + WP52
+    U521 = DV512 - WP42
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = base[37]*U511 + base[38]*U512
+    F52 = base[37]*U521 + base[38]*U522
+    F53 = base[37]*U531 + base[38]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[35] + DV523*base[36] + base[38]*VP53 + U521*base[34] - U531*base[33] + WP51*base[32]
+    No52 = DU52*base[34] + DV513*(base[32] - base[36]) - base[37]*VP53 - U512*base[35] + U532*base[33]
+    No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] - WP42*base[36]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 + WP52
+    U613 = DV613 + WP62
+    U621 = DV612 - WP52
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    F61 = base[47]*U611 + base[48]*U612
+    F62 = base[47]*U621 + base[48]*U622
+    F63 = base[47]*U631 + base[48]*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*base[45] + DV623*base[46] - base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42]
+    No62 = DU62*base[44] + DV613*(base[42] - base[46]) + base[47]*VP52 - U612*base[45] + U632*base[43]
+    No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] - WP52*base[46]
+    DV711 = WI71*WI71
+    DV712 = WI71*WI72
+    DV713 = W73*WI71
+    DV722 = WI72*WI72
+    DV723 = W73*WI72
+    DV733 = W73*W73
+    U711 = -DV722 - DV733
+    U712 = DV712 - WP62
+    U713 = DV713 + WP72
+    U721 = DV712 + WP62
+    U722 = -DV711 - DV733
+    U723 = DV723 - WP71
+    U731 = DV713 - WP72
+    U732 = DV723 + WP71
+    F71 = base[57]*U711 + base[58]*U712
+    F72 = base[57]*U721 + base[58]*U722
+    F73 = base[57]*U731 + base[58]*U732
+    DU71 = DV722 - DV733
+    DU72 = -DV711 + DV733
+    DU73 = DV711 - DV722
+    No71 = DU71*base[55] + DV723*base[56] + base[58]*VP62 + U721*base[54] - U731*base[53] + WP71*base[52]
+    No72 = DU72*base[54] + DV713*(base[52] - base[56]) - base[57]*VP62 - U712*base[55] + U732*base[53]
+    No73 = DU73*base[53] - DV712*base[52] + base[57]*VP72 - base[58]*VP71 + U713*base[55] - U723*base[54] + WP62*base[56]
+    FDI71 = C7*F71 - F72*S7
+    FDI73 = -C7*F72 - F71*S7
+    E61 = F61 + FDI71
+    E62 = F62 + F73
+    E63 = F63 + FDI73
+    N61 = C7*No71 + No61 - No72*S7
+    N62 = No62 + No73
+    N63 = -C7*No72 + No63 - No71*S7
+    FDI61 = C6*E61 - E62*S6
+    FDI63 = C6*E62 + E61*S6
+    E51 = F51 + FDI61
+    E52 = -E63 + F52
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = C5*E52 + E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - FDI53*RL5 - N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = C5*N52 + FDI51*RL5 + N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    E31 = F31 + FDI41
+    E32 = E43 + F32
+    N31 = C4*N41 - N42*S4 + No31
+    N32 = N43 + No32
+    N33 = -C4*N42 - N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI33 = -C3*E32 - E31*S3
+    N21 = C3*N31 + FDI33*RL3 - N32*S3 + No21
+    N22 = N33 + No22
+    N23 = -C3*N32 - FDI31*RL3 - N31*S3 + No23
+    N13 = C2*N22 + N21*S2
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = base[20]*np.sign(qd[:, 2]) + base[21]*qd[:, 2] + N33
+    GAM4 = base[30]*np.sign(qd[:, 3]) + base[31]*qd[:, 3] + N43
+    GAM5 = base[40]*np.sign(qd[:, 4]) + base[41]*qd[:, 4] + N53
+    GAM6 = base[50]*np.sign(qd[:, 5]) + base[51]*qd[:, 5] + N63
+    GAM7 = base[60]*np.sign(qd[:, 6]) + base[61]*qd[:, 6] + No73
+    H = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6, GAM7]).reshape(N, 7)
+    return H
+
+
 def ddm(q, qd, tau, base, grav):
     """Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
 
@@ -2497,7 +4865,12 @@ def ddm(q, qd, tau, base, grav):
     Cost: 660 mul, 534 add, 7 div, 19 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ddm(q, qd, tau, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -2945,6 +5318,459 @@ def ddm(q, qd, tau, base, grav):
     return qdd
 
 
+def _batch_ddm(q, qd, tau, base, grav):
+    """ddm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    tau = np.asarray(tau, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    A77 = base[59] + base[56]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    WI31 = C3*WI21 - S3*qd[:, 1]
+    WI32 = -C3*qd[:, 1] - S3*WI21
+    W33 = WI22 + qd[:, 2]
+    WP31 = C3*WP21 + WI32*qd[:, 2]
+    WP32 = -S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U222 = -DV211 - DV233
+    U231 = -2*WP22
+    U232 = 2*WP21
+    t1 = RL3*U232
+    t2 = DV212*RL3 + VP21
+    VP31 = C3*t2 - S3*t1
+    VP32 = -C3*t1 - S3*t2
+    VP33 = RL3*U222 + VP22
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP22 + WI42*qd[:, 3]
+    WP42 = -C4*WP22 - S4*WP31 - WI41*qd[:, 3]
+    VP41 = C4*VP31 - S4*VP33
+    VP42 = -C4*VP33 - S4*VP31
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP32 + WI52*qd[:, 4]
+    WP52 = C5*WP32 - S5*WP41 - WI51*qd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP32
+    U413 = DV413 + WP42
+    U421 = DV412 + WP32
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    t5 = -RL5*U412 + VP41
+    t6 = -RL5*U432 + VP32
+    VP51 = C5*t5 + S5*t6
+    VP52 = C5*t6 - S5*t5
+    VP53 = RL5*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 - S6*WP42 + WI62*qd[:, 5]
+    WP62 = -C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 - S7*W63
+    WI72 = -C7*W63 - S7*WI61
+    W73 = WI62 + qd[:, 6]
+    WP71 = C7*WP61 + S7*WP52 + WI72*qd[:, 6]
+    WP72 = C7*WP52 - S7*WP61 - WI71*qd[:, 6]
+    VP71 = C7*VP61 + S7*VP52
+    VP72 = C7*VP52 - S7*VP61
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7])
+    No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP22
+    U313 = DV313 + WP32
+    U321 = DV312 + WP22
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    F31 = base[17]*U311 + base[18]*U312
+    F32 = base[17]*U321 + base[18]*U322
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12]
+    No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13]
+    No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP22*base[16]
+    F41 = base[27]*U411 + base[28]*U412
+    F42 = base[27]*U421 + base[28]*U422
+    F43 = base[27]*U431 + base[28]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[25] + DV423*base[26] + base[28]*VP32 + U421*base[24] - U431*base[23] + WP41*base[22]
+    No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP32 - U412*base[25] + U432*base[23]
+    No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP32*base[26]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 + WP42
+    U513 = DV513 + WP52
+    U521 = DV512 - WP42
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = base[37]*U511 + base[38]*U512
+    F52 = base[37]*U521 + base[38]*U522
+    F53 = base[37]*U531 + base[38]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[35] + DV523*base[36] + base[38]*VP53 + U521*base[34] - U531*base[33] + WP51*base[32]
+    No52 = DU52*base[34] + DV513*(base[32] - base[36]) - base[37]*VP53 - U512*base[35] + U532*base[33]
+    No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] - WP42*base[36]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 + WP52
+    U613 = DV613 + WP62
+    U621 = DV612 - WP52
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    F61 = base[47]*U611 + base[48]*U612
+    F62 = base[47]*U621 + base[48]*U622
+    F63 = base[47]*U631 + base[48]*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*base[45] + DV623*base[46] - base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42]
+    No62 = DU62*base[44] + DV613*(base[42] - base[46]) + base[47]*VP52 - U612*base[45] + U632*base[43]
+    No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] - WP52*base[46]
+    DV711 = WI71*WI71
+    DV712 = WI71*WI72
+    DV713 = W73*WI71
+    DV722 = WI72*WI72
+    DV723 = W73*WI72
+    DV733 = W73*W73
+    U711 = -DV722 - DV733
+    U712 = DV712 - WP62
+    U713 = DV713 + WP72
+    U721 = DV712 + WP62
+    U722 = -DV711 - DV733
+    U723 = DV723 - WP71
+    U731 = DV713 - WP72
+    U732 = DV723 + WP71
+    F71 = base[57]*U711 + base[58]*U712
+    F72 = base[57]*U721 + base[58]*U722
+    F73 = base[57]*U731 + base[58]*U732
+    DU71 = DV722 - DV733
+    DU72 = -DV711 + DV733
+    DU73 = DV711 - DV722
+    No71 = DU71*base[55] + DV723*base[56] + base[58]*VP62 + U721*base[54] - U731*base[53] + WP71*base[52]
+    No72 = DU72*base[54] + DV713*(base[52] - base[56]) - base[57]*VP62 - U712*base[55] + U732*base[53]
+    No73 = DU73*base[53] - DV712*base[52] + base[57]*VP72 - base[58]*VP71 + U713*base[55] - U723*base[54] + WP62*base[56]
+    FDI71 = C7*F71 - F72*S7
+    FDI73 = -C7*F72 - F71*S7
+    E61 = F61 + FDI71
+    E62 = F62 + F73
+    E63 = F63 + FDI73
+    N61 = C7*No71 + No61 - No72*S7
+    N62 = No62 + No73
+    N63 = -C7*No72 + No63 - No71*S7
+    FDI61 = C6*E61 - E62*S6
+    FDI63 = C6*E62 + E61*S6
+    E51 = F51 + FDI61
+    E52 = -E63 + F52
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = C5*E52 + E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - FDI53*RL5 - N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = C5*N52 + FDI51*RL5 + N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    E31 = F31 + FDI41
+    E32 = E43 + F32
+    N31 = C4*N41 - N42*S4 + No31
+    N32 = N43 + No32
+    N33 = -C4*N42 - N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI33 = -C3*E32 - E31*S3
+    N21 = C3*N31 + FDI33*RL3 - N32*S3 + No21
+    N22 = N33 + No22
+    N23 = -C3*N32 - FDI31*RL3 - N31*S3 + No23
+    N13 = C2*N22 + N21*S2
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = base[20]*np.sign(qd[:, 2]) + base[21]*qd[:, 2] + N33
+    GAM4 = base[30]*np.sign(qd[:, 3]) + base[31]*qd[:, 3] + N43
+    GAM5 = base[40]*np.sign(qd[:, 4]) + base[41]*qd[:, 4] + N53
+    GAM6 = base[50]*np.sign(qd[:, 5]) + base[51]*qd[:, 5] + N63
+    GAM7 = base[60]*np.sign(qd[:, 6]) + base[61]*qd[:, 6] + No73
+    AS7X = C7*base[57] - base[58]*S7
+    AS7Z = -C7*base[58] - base[57]*S7
+    t16 = S7*base[53]
+    t17 = C7*t16
+    t18 = C7*base[52] - t16
+    JC6XX = C7*t18 + base[42] - t17
+    t19 = C7*base[54] - S7*base[55]
+    JC6XY = base[43] + t19
+    JC6XZ = -C7*C7*base[53] - S7*t18 + base[44]
+    t20 = C7*base[55] + S7*base[54]
+    JC6YZ = base[45] - t20
+    JC6ZZ = -S7*(-C7*base[53] - S7*base[52]) + base[46] + t17
+    MSC6X = AS7X + base[47]
+    AS6X = C6*MSC6X - base[48]*S6
+    AS6Z = C6*base[48] + MSC6X*S6
+    t21 = JC6XY*S6
+    t22 = C6*JC6XX - t21
+    t23 = C6*JC6XY
+    t24 = -S6*base[56]
+    t25 = t23 + t24
+    JC5XX = C6*t22 - S6*t25 + base[32]
+    t26 = JC6YZ*S6
+    t27 = C6*JC6XZ
+    JC5XY = base[33] + t26 - t27
+    JC5XZ = C6*t25 + S6*t22 + base[34]
+    t28 = C6*JC6YZ + JC6XZ*S6
+    JC5YZ = base[35] - t28
+    t29 = C6*base[56]
+    JC5ZZ = C6*(t21 + t29) + S6*(JC6XX*S6 + t23) + base[36]
+    MSC5X = AS6X + base[37]
+    MSC5Y = -AS7Z + base[38]
+    AS5X = C5*MSC5X - MSC5Y*S5
+    AS5Z = C5*MSC5Y + MSC5X*S5
+    t30 = 2*AS6Z*RL5
+    t31 = JC5XY*S5
+    t32 = C5*JC5XX - t31
+    t33 = C5*JC5XY
+    t34 = JC6ZZ*S5
+    t35 = t33 - t34
+    JC4XX = C5*t32 - S5*t35 + base[22] + t30
+    t36 = AS5X*RL5 - C5*JC5XZ + JC5YZ*S5
+    JC4XY = base[23] + t36
+    JC4XZ = C5*t35 + S5*t32 + base[24]
+    t37 = AS5Z*RL5
+    t38 = C5*JC5YZ
+    t39 = JC5XZ*S5
+    JC4YZ = base[25] + t37 - t38 - t39
+    t40 = C5*JC6ZZ
+    JC4ZZ = C5*(t31 + t40) + S5*(JC5XX*S5 + t33) + base[26] + t30
+    MSC4X = AS5X + base[27]
+    MSC4Y = -AS6Z + base[28]
+    AS4X = C4*MSC4X - MSC4Y*S4
+    AS4Z = -C4*MSC4Y - MSC4X*S4
+    t41 = JC4XY*S4
+    t42 = C4*JC4XX - t41
+    t43 = C4*JC4XY
+    t44 = JC5ZZ*S4
+    t45 = t43 - t44
+    JC3XX = C4*t42 - S4*t45 + base[12]
+    t46 = C4*JC4XZ - JC4YZ*S4
+    JC3XY = base[13] + t46
+    JC3XZ = -C4*t45 - S4*t42 + base[14]
+    t47 = C4*JC4YZ + JC4XZ*S4
+    JC3YZ = base[15] - t47
+    t48 = C4*JC5ZZ
+    JC3ZZ = -C4*(-t41 - t48) - S4*(-JC4XX*S4 - t43) + base[16]
+    MSC3X = AS4X + base[17]
+    MSC3Y = AS5Z + base[18]
+    AS3X = C3*MSC3X - MSC3Y*S3
+    AS3Z = -C3*MSC3Y - MSC3X*S3
+    t49 = 2*AS4Z*RL3
+    t50 = JC3XY*S3
+    t51 = C3*JC3XX - t50
+    t52 = C3*JC3XY
+    t53 = -JC4ZZ*S3
+    t54 = t52 + t53
+    JC2XX = C3*t51 - S3*t54 + base[3] + t49
+    t55 = AS3X*RL3 - C3*JC3XZ + JC3YZ*S3
+    JC2XY = base[4] - t55
+    JC2XZ = -C3*t54 - S3*t51 + base[5]
+    t56 = AS3Z*RL3 + C3*JC3YZ + JC3XZ*S3
+    JC2YZ = base[6] - t56
+    t57 = C3*JC4ZZ
+    JC2ZZ = -C3*(-t50 - t57) - S3*(-JC3XX*S3 - t52) + base[7] + t49
+    JC1YZ = -C2*JC2YZ - JC2XZ*S2
+    t58 = C2*JC3ZZ
+    JC1ZZ = C2*(JC2XY*S2 + t58) + S2*(C2*JC2XY + JC2XX*S2) + base[0]
+    if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
+        raise Singular("ddm: JC1ZZ vanishes in a state")
+    AN31Z = -S2*t55 + t58
+    AF42X = AS4Z*C3
+    AF42Z = -AS4Z*S3
+    AN42X = AF42Z*RL3 + C3*t46 + t53
+    AN42Z = -AF42X*RL3 - S3*t46 - t57
+    AN41Z = AN42X*S2 - C2*t47
+    AN54Z = -t37 + t38 + t39
+    AF53X = -AS5Z*C4
+    AN53X = -C4*t36 + t44
+    AN53Z = S4*t36 + t48
+    AF52X = AF53X*C3 - AS5X*S3
+    AF52Z = -AF53X*S3 - AS5X*C3
+    AN52X = AF52Z*RL3 + AN53X*C3 - AN54Z*S3
+    AN52Z = -AF52X*RL3 - AN53X*S3 - AN54Z*C3
+    AN51Z = AN52X*S2 + AN53Z*C2
+    AN65X = -t26 + t27
+    AF64X = -AS6Z*C5
+    AF64Z = -AS6Z*S5
+    AN64X = -AF64Z*RL5 + AN65X*C5 + t34
+    AN64Z = AF64X*RL5 + AN65X*S5 - t40
+    AF63X = AF64X*C4 + AS6X*S4
+    AN63X = AN64X*C4 + S4*t28
+    AN63Z = -AN64X*S4 + C4*t28
+    AF62X = AF63X*C3 - AF64Z*S3
+    AF62Z = -AF63X*S3 - AF64Z*C3
+    AN62X = AF62Z*RL3 + AN63X*C3 - AN64Z*S3
+    AN62Z = -AF62X*RL3 - AN63X*S3 - AN64Z*C3
+    AN61Z = AN62X*S2 + AN63Z*C2
+    AF75X = AS7Z*C6
+    AF75Z = AS7Z*S6
+    AN75X = C6*t19 + t24
+    AN75Z = S6*t19 + t29
+    AF74X = AF75X*C5 - AS7X*S5
+    AF74Z = AF75X*S5 + AS7X*C5
+    AN74X = -AF74Z*RL5 + AN75X*C5 - S5*t20
+    AN74Z = AF74X*RL5 + AN75X*S5 + C5*t20
+    AF73X = AF74X*C4 + AF75Z*S4
+    AN73X = AN74X*C4 + AN75Z*S4
+    AN73Z = -AN74X*S4 + AN75Z*C4
+    AF72X = AF73X*C3 - AF74Z*S3
+    AF72Z = -AF73X*S3 - AF74Z*C3
+    AN72X = AF72Z*RL3 + AN73X*C3 - AN74Z*S3
+    AN72Z = -AF72X*RL3 - AN73X*S3 - AN74Z*C3
+    AN71Z = AN72X*S2 + AN73Z*C2
+    A33 = base[19] + JC3ZZ
+    A44 = base[29] + JC4ZZ
+    A55 = base[39] + JC5ZZ
+    A66 = base[49] + JC6ZZ
+    DI1 = 1.0/JC1ZZ
+    L21 = -DI1*JC1YZ
+    L31 = AN31Z*DI1
+    L41 = AN41Z*DI1
+    L51 = AN51Z*DI1
+    L61 = AN61Z*DI1
+    L71 = AN71Z*DI1
+    DL2 = -JC1ZZ*L21*L21 + JC2ZZ
+    if not np.all(np.abs(DL2) > SINGULAR_EPS):
+        raise Singular("ddm: DL2 vanishes in a state")
+    DI2 = 1.0/DL2
+    t59 = JC1ZZ*L21
+    L32 = DI2*(-L31*t59 - t56)
+    L42 = DI2*(AN42Z - L41*t59)
+    L52 = DI2*(AN52Z - L51*t59)
+    L62 = DI2*(AN62Z - L61*t59)
+    L72 = DI2*(AN72Z - L71*t59)
+    DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31
+    if not np.all(np.abs(DL3) > SINGULAR_EPS):
+        raise Singular("ddm: DL3 vanishes in a state")
+    DI3 = 1.0/DL3
+    t60 = DL2*L32
+    t61 = JC1ZZ*L31
+    L43 = DI3*(-L41*t61 - L42*t60 - t47)
+    L53 = DI3*(AN53Z - L51*t61 - L52*t60)
+    L63 = DI3*(AN63Z - L61*t61 - L62*t60)
+    L73 = DI3*(AN73Z - L71*t61 - L72*t60)
+    DL4 = A44 - DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41
+    if not np.all(np.abs(DL4) > SINGULAR_EPS):
+        raise Singular("ddm: DL4 vanishes in a state")
+    DI4 = 1.0/DL4
+    t62 = DL2*L42
+    t63 = DL3*L43
+    t64 = JC1ZZ*L41
+    L54 = DI4*(AN54Z - L51*t64 - L52*t62 - L53*t63)
+    L64 = DI4*(AN64Z - L61*t64 - L62*t62 - L63*t63)
+    L74 = DI4*(AN74Z - L71*t64 - L72*t62 - L73*t63)
+    DL5 = A55 - DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51
+    if not np.all(np.abs(DL5) > SINGULAR_EPS):
+        raise Singular("ddm: DL5 vanishes in a state")
+    DI5 = 1.0/DL5
+    t65 = DL2*L52
+    t66 = DL3*L53
+    t67 = DL4*L54
+    t68 = JC1ZZ*L51
+    L65 = DI5*(-L61*t68 - L62*t65 - L63*t66 - L64*t67 + t28)
+    L75 = DI5*(AN75Z - L71*t68 - L72*t65 - L73*t66 - L74*t67)
+    DL6 = A66 - DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61
+    if not np.all(np.abs(DL6) > SINGULAR_EPS):
+        raise Singular("ddm: DL6 vanishes in a state")
+    DI6 = 1.0/DL6
+    L76 = DI6*(-DL2*L62*L72 - DL3*L63*L73 - DL4*L64*L74 - DL5*L65*L75 - JC1ZZ*L61*L71 - t20)
+    DL7 = A77 - DL2*L72*L72 - DL3*L73*L73 - DL4*L74*L74 - DL5*L75*L75 - DL6*L76*L76 - JC1ZZ*L71*L71
+    if not np.all(np.abs(DL7) > SINGULAR_EPS):
+        raise Singular("ddm: DL7 vanishes in a state")
+    DI7 = 1.0/DL7
+    R1 = -GAM1 + tau[:, 0]
+    R2 = -GAM2 + tau[:, 1]
+    R3 = -GAM3 + tau[:, 2]
+    R4 = -GAM4 + tau[:, 3]
+    R5 = -GAM5 + tau[:, 4]
+    R6 = -GAM6 + tau[:, 5]
+    R7 = -GAM7 + tau[:, 6]
+    Y2 = -L21*R1 + R2
+    Y3 = -L31*R1 - L32*Y2 + R3
+    Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4
+    Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5
+    Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6
+    Y7 = -L71*R1 - L72*Y2 - L73*Y3 - L74*Y4 - L75*Y5 - L76*Y6 + R7
+    QDD7 = DI7*Y7
+    QDD6 = DI6*Y6 - L76*QDD7
+    QDD5 = DI5*Y5 - L65*QDD6 - L75*QDD7
+    QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6 - L74*QDD7
+    QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6 - L73*QDD7
+    QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6 - L72*QDD7
+    QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6 - L71*QDD7
+    qdd = _columns(N, [QDD1, QDD2, QDD3, QDD4, QDD5, QDD6, QDD7]).reshape(N, 7)
+    return qdd
+
+
 def regressor(q, qd, qdd, grav):
     """Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of LWR4_BASE_NAMES.
 
@@ -2955,7 +5781,12 @@ def regressor(q, qd, qdd, grav):
     Returns Phi (434 values): Phi, 7 x 62 row-major; column k multiplies chi[k]
 
     Cost: 714 mul, 436 add, 0 div, 19 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_regressor(q, qd, qdd, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -3439,6 +6270,498 @@ def regressor(q, qd, qdd, grav):
     dN13_MX7 = C2*dN33_MX7 + S2*dN21_MX7
     dN13_MY7 = C2*dN33_MY7 + S2*dN21_MY7
     Phi = np.array([qdd[0], dGAM1_FS1, qd[0], dN13_XXR2, dN13_XY2, dN13_XZ2, dN13_YZ2, dN13_ZZR2, 0, 0, 0, 0, dN13_XXR3, dN13_XY3, dN13_XZ3, dN13_YZ3, dN13_ZZR3, dN13_MX3, dN13_MYR3, 0, 0, 0, dN13_XXR4, dN13_XY4, dN13_XZ4, dN13_YZ4, dN13_ZZR4, dN13_MX4, dN13_MYR4, 0, 0, 0, dN13_XXR5, dN13_XY5, dN13_XZ5, dN13_YZ5, dN13_ZZR5, dN13_MX5, dN13_MYR5, 0, 0, 0, dN13_XXR6, dN13_XY6, dN13_XZ6, dN13_YZ6, dN13_ZZR6, dN13_MX6, dN13_MYR6, 0, 0, 0, dN13_XXR7, dN13_XY7, dN13_XZ7, dN13_YZ7, dN13_ZZ7, dN13_MX7, dN13_MY7, 0, 0, 0, 0, 0, 0, -t4, dNo23_XY2, dNo23_XZ2, dNo23_YZ2, qdd[1], VP22, -VP21, dGAM2_FS2, qd[1], dN23_XXR3, dN23_XY3, dN23_XZ3, dN23_YZ3, dN23_ZZR3, dN23_MX3, dN23_MYR3, 0, 0, 0, dN23_XXR4, dN23_XY4, dN23_XZ4, dN23_YZ4, dN23_ZZR4, dN23_MX4, dN23_MYR4, 0, 0, 0, dN23_XXR5, dN23_XY5, dN23_XZ5, dN23_YZ5, dN23_ZZR5, dN23_MX5, dN23_MYR5, 0, 0, 0, dN23_XXR6, dN23_XY6, dN23_XZ6, dN23_YZ6, dN23_ZZR6, dN23_MX6, dN23_MYR6, 0, 0, 0, dN23_XXR7, dN23_XY7, dN23_XZ7, dN23_YZ7, dN23_ZZ7, dN23_MX7, dN23_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t21, dNo33_XY3, dNo33_XZ3, dNo33_YZ3, WP33, VP32, -VP31, qdd[2], dGAM3_FS3, qd[2], dN33_XXR4, dN33_XY4, dN33_XZ4, dN33_YZ4, dN33_ZZR4, dN31_MYR4, -dN31_MX4, 0, 0, 0, dN33_XXR5, dN33_XY5, dN33_XZ5, dN33_YZ5, dN33_ZZR5, dN33_MX5, dN33_MYR5, 0, 0, 0, dN33_XXR6, dN33_XY6, dN33_XZ6, dN33_YZ6, dN33_ZZR6, dN33_MX6, dN33_MYR6, 0, 0, 0, dN33_XXR7, dN33_XY7, dN33_XZ7, dN33_YZ7, dN33_ZZ7, dN33_MX7, dN33_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t10, dNo43_XY4, dNo43_XZ4, dNo43_YZ4, WP43, VP42, -VP41, qdd[3], dGAM4_FS4, qd[3], dN43_XXR5, dN43_XY5, dN43_XZ5, dN43_YZ5, dN43_ZZR5, dN43_MX5, dN43_MYR5, 0, 0, 0, dN43_XXR6, dN43_XY6, dN43_XZ6, dN43_YZ6, dN43_ZZR6, dN43_MX6, dN43_MYR6, 0, 0, 0, dN43_XXR7, dN43_XY7, dN43_XZ7, dN43_YZ7, dN43_ZZ7, dN43_MX7, dN43_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t28, dNo53_XY5, dNo53_XZ5, dNo53_YZ5, WP53, VP52, -VP51, qdd[4], dGAM5_FS5, qd[4], dN53_XXR6, dN53_XY6, dN53_XZ6, dN53_YZ6, dN53_ZZR6, -dN51_MYR6, dN51_MX6, 0, 0, 0, dN53_XXR7, dN53_XY7, dN53_XZ7, dN53_YZ7, dN53_ZZ7, dN53_MX7, dN53_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t36, dNo63_XY6, dNo63_XZ6, dNo63_YZ6, WP63, VP62, -VP61, qdd[5], dGAM6_FS6, qd[5], dN63_XXR7, dN63_XY7, dN63_XZ7, dN63_YZ7, dN63_ZZ7, dN61_MY7, -dN61_MX7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t44, dNo73_XY7, dNo73_XZ7, dNo73_YZ7, WP73, VP72, -VP71, qdd[6], dGAM7_FS7, qd[6]]).reshape(7, 62)
+    return Phi
+
+
+def _batch_regressor(q, qd, qdd, grav):
+    """regressor on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    t5 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    dGAM1_FS1 = np.sign(qd[:, 0])
+    dGAM2_FS2 = np.sign(qd[:, 1])
+    dGAM3_FS3 = np.sign(qd[:, 2])
+    dGAM4_FS4 = np.sign(qd[:, 3])
+    dGAM5_FS5 = np.sign(qd[:, 4])
+    dGAM6_FS6 = np.sign(qd[:, 5])
+    dGAM7_FS7 = np.sign(qd[:, 6])
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    WI31 = C3*WI21 - S3*qd[:, 1]
+    WI32 = -C3*qd[:, 1] - S3*WI21
+    W33 = WI22 + qd[:, 2]
+    WP31 = C3*WP21 - S3*qdd[:, 1] + WI32*qd[:, 2]
+    WP32 = -C3*qdd[:, 1] - S3*WP21 - WI31*qd[:, 2]
+    WP33 = WP22 + qdd[:, 2]
+    t3 = WI21*WI21
+    t4 = WI21*WI22
+    U212 = -qdd[:, 1] + t4
+    U222 = -t3 - t5
+    U232 = WP21 + t1
+    t7 = RL3*U232
+    t8 = RL3*U212 + VP21
+    VP31 = C3*t8 - S3*t7
+    VP32 = -C3*t7 - S3*t8
+    VP33 = RL3*U222 + VP22
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP32 + qdd[:, 3]
+    VP41 = C4*VP31 - S4*VP33
+    VP42 = -C4*VP33 - S4*VP31
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP43 + WI52*qd[:, 4]
+    WP52 = C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    t9 = WI41*WI41
+    t10 = WI41*WI42
+    t11 = W43*WI41
+    t12 = WI42*WI42
+    t13 = W43*WI42
+    t14 = W43*W43
+    U411 = -t12 - t14
+    U412 = -WP43 + t10
+    U421 = WP43 + t10
+    U422 = -t14 - t9
+    U431 = -WP42 + t11
+    U432 = WP41 + t13
+    t18 = -RL5*U412 + VP41
+    t19 = -RL5*U432 + VP32
+    VP51 = C5*t18 + S5*t19
+    VP52 = C5*t19 - S5*t18
+    VP53 = RL5*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 - S7*W63
+    WI72 = -C7*W63 - S7*WI61
+    W73 = WI62 + qd[:, 6]
+    WP71 = C7*WP61 - S7*WP63 + WI72*qd[:, 6]
+    WP72 = -C7*WP63 - S7*WP61 - WI71*qd[:, 6]
+    WP73 = WP62 + qdd[:, 6]
+    VP71 = C7*VP61 + S7*VP52
+    VP72 = C7*VP52 - S7*VP61
+    t20 = WI31*WI31
+    t21 = WI31*WI32
+    t22 = W33*WI31
+    t23 = WI32*WI32
+    t24 = W33*WI32
+    t25 = W33*W33
+    U311 = -t23 - t25
+    U312 = -WP33 + t21
+    U321 = WP33 + t21
+    U322 = -t20 - t25
+    t27 = WI51*WI51
+    t28 = WI51*WI52
+    t29 = W53*WI51
+    t30 = WI52*WI52
+    t31 = W53*WI52
+    t32 = W53*W53
+    U511 = -t30 - t32
+    U512 = -WP53 + t28
+    U521 = WP53 + t28
+    U522 = -t27 - t32
+    U531 = -WP52 + t29
+    U532 = WP51 + t31
+    t35 = WI61*WI61
+    t36 = WI61*WI62
+    t37 = W63*WI61
+    t38 = WI62*WI62
+    t39 = W63*WI62
+    t40 = W63*W63
+    U611 = -t38 - t40
+    U612 = -WP63 + t36
+    U621 = WP63 + t36
+    U622 = -t35 - t40
+    U631 = -WP62 + t37
+    U632 = WP61 + t39
+    t43 = WI71*WI71
+    t44 = WI71*WI72
+    t45 = W73*WI71
+    t46 = WI72*WI72
+    t47 = W73*WI72
+    t48 = W73*W73
+    U711 = -t46 - t48
+    U712 = -WP73 + t44
+    U721 = WP73 + t44
+    U722 = -t43 - t48
+    U731 = -WP72 + t45
+    U732 = WP71 + t47
+    dNo21_XY2 = WP22 - t2
+    dNo21_XZ2 = qdd[:, 1] + t4
+    t51 = WI22*WI22
+    dNo21_YZ2 = -t5 + t51
+    dNo22_XZ2 = -t3 + t5
+    dNo23_XY2 = t3 - t51
+    dNo23_XZ2 = WP21 - t1
+    dNo23_YZ2 = WP22 + t2
+    dNo31_XY3 = WP32 - t22
+    dNo31_YZ3 = t23 - t25
+    dNo32_XY3 = WP31 + t24
+    dNo32_XZ3 = -t20 + t25
+    dNo33_XY3 = t20 - t23
+    dNo33_XZ3 = WP31 - t24
+    dNo33_YZ3 = WP32 + t22
+    dNo41_YZ4 = t12 - t14
+    dNo42_XZ4 = t14 - t9
+    dNo43_XY4 = -t12 + t9
+    dNo43_XZ4 = WP41 - t13
+    dNo43_YZ4 = WP42 + t11
+    dNo51_YZ5 = t30 - t32
+    dNo52_XZ5 = -t27 + t32
+    dNo53_XY5 = t27 - t30
+    dNo53_XZ5 = WP51 - t31
+    dNo53_YZ5 = WP52 + t29
+    dNo61_YZ6 = t38 - t40
+    dNo62_XZ6 = -t35 + t40
+    dNo63_XY6 = t35 - t38
+    dNo63_XZ6 = WP61 - t39
+    dNo63_YZ6 = WP62 + t37
+    dNo71_YZ7 = t46 - t48
+    dNo72_XZ7 = -t43 + t48
+    dNo73_XY7 = t43 - t46
+    dNo73_XZ7 = WP71 - t47
+    dNo73_YZ7 = WP72 + t45
+    dFDI71_MX7 = C7*U711 - S7*U721
+    dFDI71_MY7 = C7*U712 - S7*U722
+    dFDI73_MX7 = -C7*U721 - S7*U711
+    dFDI73_MY7 = -C7*U722 - S7*U712
+    t58 = S7*t45
+    dN61_XXR7 = C7*WP71 - t58
+    dN61_XY7 = -C7*U731 - S7*U732
+    dN61_XZ7 = C7*U721 - S7*dNo72_XZ7
+    dN61_YZ7 = C7*dNo71_YZ7 + S7*U712
+    dN61_ZZ7 = C7*t47 + t58
+    dN61_MX7 = S7*VP62
+    dN61_MY7 = C7*VP62
+    t59 = C7*t45
+    dN63_XXR7 = -S7*WP71 - t59
+    dN63_XY7 = -C7*U732 + S7*U731
+    dN63_XZ7 = -C7*dNo72_XZ7 - S7*U721
+    dN63_YZ7 = C7*U712 - S7*dNo71_YZ7
+    dN63_ZZ7 = -S7*t47 + t59
+    dFDI61_MX6 = C6*U611 - S6*U621
+    dFDI61_MYR6 = C6*U612 - S6*U622
+    dFDI61_MX7 = C6*dFDI71_MX7 - S6*U731
+    dFDI61_MY7 = C6*dFDI71_MY7 - S6*U732
+    dFDI63_MX6 = C6*U621 + S6*U611
+    dFDI63_MYR6 = C6*U622 + S6*U612
+    dFDI63_MX7 = C6*U731 + S6*dFDI71_MX7
+    dFDI63_MY7 = C6*U732 + S6*dFDI71_MY7
+    t60 = S6*t37
+    dN51_XXR6 = C6*WP61 - t60
+    dN51_XY6 = -C6*U631 - S6*U632
+    dN51_XZ6 = C6*U621 - S6*dNo62_XZ6
+    dN51_YZ6 = C6*dNo61_YZ6 + S6*U612
+    dN51_ZZR6 = C6*t39 + t60
+    dN51_MX6 = -S6*VP52
+    dN51_MYR6 = -C6*VP52
+    dN51_XXR7 = C6*dN61_XXR7 + S6*t44
+    dN51_XY7 = C6*dN61_XY7 - S6*dNo73_XY7
+    dN51_XZ7 = C6*dN61_XZ7 - S6*dNo73_XZ7
+    dN51_YZ7 = C6*dN61_YZ7 - S6*dNo73_YZ7
+    dN51_ZZ7 = C6*dN61_ZZ7 - S6*WP73
+    dN51_MX7 = C6*dN61_MX7 - S6*VP72
+    dN51_MY7 = C6*dN61_MY7 + S6*VP71
+    t61 = C6*t37
+    dN53_XXR6 = S6*WP61 + t61
+    dN53_XY6 = C6*U632 - S6*U631
+    dN53_XZ6 = C6*dNo62_XZ6 + S6*U621
+    dN53_YZ6 = -C6*U612 + S6*dNo61_YZ6
+    dN53_ZZR6 = S6*t39 - t61
+    dN53_XXR7 = -C6*t44 + S6*dN61_XXR7
+    dN53_XY7 = C6*dNo73_XY7 + S6*dN61_XY7
+    dN53_XZ7 = C6*dNo73_XZ7 + S6*dN61_XZ7
+    dN53_YZ7 = C6*dNo73_YZ7 + S6*dN61_YZ7
+    dN53_ZZ7 = C6*WP73 + S6*dN61_ZZ7
+    dN53_MX7 = C6*VP72 + S6*dN61_MX7
+    dN53_MY7 = -C6*VP71 + S6*dN61_MY7
+    dFDI51_MX5 = C5*U511 - S5*U521
+    dFDI51_MYR5 = C5*U512 - S5*U522
+    dFDI51_MX6 = C5*dFDI61_MX6 + S5*U631
+    dFDI51_MYR6 = C5*dFDI61_MYR6 + S5*U632
+    dFDI51_MX7 = C5*dFDI61_MX7 + S5*dFDI73_MX7
+    dFDI51_MY7 = C5*dFDI61_MY7 + S5*dFDI73_MY7
+    dFDI53_MX5 = C5*U521 + S5*U511
+    dFDI53_MYR5 = C5*U522 + S5*U512
+    dFDI53_MX6 = -C5*U631 + S5*dFDI61_MX6
+    dFDI53_MYR6 = -C5*U632 + S5*dFDI61_MYR6
+    dFDI53_MX7 = -C5*dFDI73_MX7 + S5*dFDI61_MX7
+    dFDI53_MY7 = -C5*dFDI73_MY7 + S5*dFDI61_MY7
+    t62 = S5*t29
+    dN41_XXR5 = C5*WP51 - t62
+    dN41_XY5 = -C5*U531 - S5*U532
+    dN41_XZ5 = C5*U521 - S5*dNo52_XZ5
+    dN41_YZ5 = C5*dNo51_YZ5 + S5*U512
+    dN41_ZZR5 = C5*t31 + t62
+    dN41_MX5 = -RL5*dFDI53_MX5 + S5*VP53
+    t63 = C5*VP53
+    dN41_MYR5 = -RL5*dFDI53_MYR5 + t63
+    dN41_XXR6 = C5*dN51_XXR6 - S5*t36
+    dN41_XY6 = C5*dN51_XY6 + S5*dNo63_XY6
+    dN41_XZ6 = C5*dN51_XZ6 + S5*dNo63_XZ6
+    dN41_YZ6 = C5*dN51_YZ6 + S5*dNo63_YZ6
+    dN41_ZZR6 = C5*dN51_ZZR6 + S5*WP63
+    dN41_MX6 = C5*dN51_MX6 - RL5*dFDI53_MX6 + S5*VP62
+    dN41_MYR6 = C5*dN51_MYR6 - RL5*dFDI53_MYR6 - S5*VP61
+    dN41_XXR7 = C5*dN51_XXR7 + S5*dN63_XXR7
+    dN41_XY7 = C5*dN51_XY7 + S5*dN63_XY7
+    dN41_XZ7 = C5*dN51_XZ7 + S5*dN63_XZ7
+    dN41_YZ7 = C5*dN51_YZ7 + S5*dN63_YZ7
+    dN41_ZZ7 = C5*dN51_ZZ7 + S5*dN63_ZZ7
+    dN41_MX7 = C5*dN51_MX7 - RL5*dFDI53_MX7 + S5*dN61_MY7
+    dN41_MY7 = C5*dN51_MY7 - RL5*dFDI53_MY7 - S5*dN61_MX7
+    t64 = C5*t29
+    dN43_XXR5 = S5*WP51 + t64
+    dN43_XY5 = C5*U532 - S5*U531
+    dN43_XZ5 = C5*dNo52_XZ5 + S5*U521
+    dN43_YZ5 = -C5*U512 + S5*dNo51_YZ5
+    dN43_ZZR5 = S5*t31 - t64
+    dN43_MX5 = RL5*dFDI51_MX5 - t63
+    dN43_MYR5 = RL5*dFDI51_MYR5 + S5*VP53
+    dN43_XXR6 = C5*t36 + S5*dN51_XXR6
+    dN43_XY6 = -C5*dNo63_XY6 + S5*dN51_XY6
+    dN43_XZ6 = -C5*dNo63_XZ6 + S5*dN51_XZ6
+    dN43_YZ6 = -C5*dNo63_YZ6 + S5*dN51_YZ6
+    dN43_ZZR6 = -C5*WP63 + S5*dN51_ZZR6
+    dN43_MX6 = -C5*VP62 + RL5*dFDI51_MX6 + S5*dN51_MX6
+    dN43_MYR6 = C5*VP61 + RL5*dFDI51_MYR6 + S5*dN51_MYR6
+    dN43_XXR7 = -C5*dN63_XXR7 + S5*dN51_XXR7
+    dN43_XY7 = -C5*dN63_XY7 + S5*dN51_XY7
+    dN43_XZ7 = -C5*dN63_XZ7 + S5*dN51_XZ7
+    dN43_YZ7 = -C5*dN63_YZ7 + S5*dN51_YZ7
+    dN43_ZZ7 = -C5*dN63_ZZ7 + S5*dN51_ZZ7
+    dN43_MX7 = -C5*dN61_MY7 + RL5*dFDI51_MX7 + S5*dN51_MX7
+    dN43_MY7 = C5*dN61_MX7 + RL5*dFDI51_MY7 + S5*dN51_MY7
+    dFDI41_MX4 = C4*U411 - S4*U421
+    dFDI41_MYR4 = C4*U412 - S4*U422
+    dFDI41_MX5 = C4*dFDI51_MX5 + S4*U531
+    dFDI41_MYR5 = C4*dFDI51_MYR5 + S4*U532
+    dFDI41_MX6 = C4*dFDI51_MX6 + S4*dFDI63_MX6
+    dFDI41_MYR6 = C4*dFDI51_MYR6 + S4*dFDI63_MYR6
+    dFDI41_MX7 = C4*dFDI51_MX7 + S4*dFDI63_MX7
+    dFDI41_MY7 = C4*dFDI51_MY7 + S4*dFDI63_MY7
+    t65 = S4*t11
+    dN31_XXR4 = C4*WP41 - t65
+    dN31_XY4 = -C4*U431 - S4*U432
+    dN31_XZ4 = C4*U421 - S4*dNo42_XZ4
+    dN31_YZ4 = C4*dNo41_YZ4 + S4*U412
+    dN31_ZZR4 = C4*t13 + t65
+    dN31_MX4 = S4*VP32
+    dN31_MYR4 = C4*VP32
+    dN31_XXR5 = C4*dN41_XXR5 - S4*t28
+    dN31_XY5 = C4*dN41_XY5 + S4*dNo53_XY5
+    dN31_XZ5 = C4*dN41_XZ5 + S4*dNo53_XZ5
+    dN31_YZ5 = C4*dN41_YZ5 + S4*dNo53_YZ5
+    dN31_ZZR5 = C4*dN41_ZZR5 + S4*WP53
+    dN31_MX5 = C4*dN41_MX5 + S4*VP52
+    dN31_MYR5 = C4*dN41_MYR5 - S4*VP51
+    dN31_XXR6 = C4*dN41_XXR6 + S4*dN53_XXR6
+    dN31_XY6 = C4*dN41_XY6 + S4*dN53_XY6
+    dN31_XZ6 = C4*dN41_XZ6 + S4*dN53_XZ6
+    dN31_YZ6 = C4*dN41_YZ6 + S4*dN53_YZ6
+    dN31_ZZR6 = C4*dN41_ZZR6 + S4*dN53_ZZR6
+    dN31_MX6 = C4*dN41_MX6 - S4*dN51_MYR6
+    dN31_MYR6 = C4*dN41_MYR6 + S4*dN51_MX6
+    dN31_XXR7 = C4*dN41_XXR7 + S4*dN53_XXR7
+    dN31_XY7 = C4*dN41_XY7 + S4*dN53_XY7
+    dN31_XZ7 = C4*dN41_XZ7 + S4*dN53_XZ7
+    dN31_YZ7 = C4*dN41_YZ7 + S4*dN53_YZ7
+    dN31_ZZ7 = C4*dN41_ZZ7 + S4*dN53_ZZ7
+    dN31_MX7 = C4*dN41_MX7 + S4*dN53_MX7
+    dN31_MY7 = C4*dN41_MY7 + S4*dN53_MY7
+    t66 = C4*t11
+    dN33_XXR4 = -S4*WP41 - t66
+    dN33_XY4 = -C4*U432 + S4*U431
+    dN33_XZ4 = -C4*dNo42_XZ4 - S4*U421
+    dN33_YZ4 = C4*U412 - S4*dNo41_YZ4
+    dN33_ZZR4 = -S4*t13 + t66
+    dN33_XXR5 = -C4*t28 - S4*dN41_XXR5
+    dN33_XY5 = C4*dNo53_XY5 - S4*dN41_XY5
+    dN33_XZ5 = C4*dNo53_XZ5 - S4*dN41_XZ5
+    dN33_YZ5 = C4*dNo53_YZ5 - S4*dN41_YZ5
+    dN33_ZZR5 = C4*WP53 - S4*dN41_ZZR5
+    dN33_MX5 = C4*VP52 - S4*dN41_MX5
+    dN33_MYR5 = -C4*VP51 - S4*dN41_MYR5
+    dN33_XXR6 = C4*dN53_XXR6 - S4*dN41_XXR6
+    dN33_XY6 = C4*dN53_XY6 - S4*dN41_XY6
+    dN33_XZ6 = C4*dN53_XZ6 - S4*dN41_XZ6
+    dN33_YZ6 = C4*dN53_YZ6 - S4*dN41_YZ6
+    dN33_ZZR6 = C4*dN53_ZZR6 - S4*dN41_ZZR6
+    dN33_MX6 = -C4*dN51_MYR6 - S4*dN41_MX6
+    dN33_MYR6 = C4*dN51_MX6 - S4*dN41_MYR6
+    dN33_XXR7 = C4*dN53_XXR7 - S4*dN41_XXR7
+    dN33_XY7 = C4*dN53_XY7 - S4*dN41_XY7
+    dN33_XZ7 = C4*dN53_XZ7 - S4*dN41_XZ7
+    dN33_YZ7 = C4*dN53_YZ7 - S4*dN41_YZ7
+    dN33_ZZ7 = C4*dN53_ZZ7 - S4*dN41_ZZ7
+    dN33_MX7 = C4*dN53_MX7 - S4*dN41_MX7
+    dN33_MY7 = C4*dN53_MY7 - S4*dN41_MY7
+    dFDI31_MX3 = C3*U311 - S3*U321
+    dFDI31_MYR3 = C3*U312 - S3*U322
+    dFDI31_MX4 = C3*dFDI41_MX4 - S3*U431
+    dFDI31_MYR4 = C3*dFDI41_MYR4 - S3*U432
+    dFDI31_MX5 = C3*dFDI41_MX5 - S3*dFDI53_MX5
+    dFDI31_MYR5 = C3*dFDI41_MYR5 - S3*dFDI53_MYR5
+    dFDI31_MX6 = C3*dFDI41_MX6 - S3*dFDI53_MX6
+    dFDI31_MYR6 = C3*dFDI41_MYR6 - S3*dFDI53_MYR6
+    dFDI31_MX7 = C3*dFDI41_MX7 - S3*dFDI53_MX7
+    dFDI31_MY7 = C3*dFDI41_MY7 - S3*dFDI53_MY7
+    dFDI33_MX3 = -C3*U321 - S3*U311
+    dFDI33_MYR3 = -C3*U322 - S3*U312
+    dFDI33_MX4 = -C3*U431 - S3*dFDI41_MX4
+    dFDI33_MYR4 = -C3*U432 - S3*dFDI41_MYR4
+    dFDI33_MX5 = -C3*dFDI53_MX5 - S3*dFDI41_MX5
+    dFDI33_MYR5 = -C3*dFDI53_MYR5 - S3*dFDI41_MYR5
+    dFDI33_MX6 = -C3*dFDI53_MX6 - S3*dFDI41_MX6
+    dFDI33_MYR6 = -C3*dFDI53_MYR6 - S3*dFDI41_MYR6
+    dFDI33_MX7 = -C3*dFDI53_MX7 - S3*dFDI41_MX7
+    dFDI33_MY7 = -C3*dFDI53_MY7 - S3*dFDI41_MY7
+    t67 = S3*t22
+    dN21_XXR3 = C3*WP31 - t67
+    dN21_XY3 = C3*dNo31_XY3 - S3*dNo32_XY3
+    dN21_XZ3 = C3*U321 - S3*dNo32_XZ3
+    dN21_YZ3 = C3*dNo31_YZ3 + S3*U312
+    dN21_ZZR3 = C3*t24 + t67
+    t68 = S3*VP33
+    dN21_MX3 = RL3*dFDI33_MX3 + t68
+    t69 = C3*VP33
+    dN21_MYR3 = RL3*dFDI33_MYR3 + t69
+    dN21_XXR4 = C3*dN31_XXR4 + S3*t10
+    dN21_XY4 = C3*dN31_XY4 - S3*dNo43_XY4
+    dN21_XZ4 = C3*dN31_XZ4 - S3*dNo43_XZ4
+    dN21_YZ4 = C3*dN31_YZ4 - S3*dNo43_YZ4
+    dN21_ZZR4 = C3*dN31_ZZR4 - S3*WP43
+    dN21_MX4 = C3*dN31_MX4 + RL3*dFDI33_MX4 - S3*VP42
+    dN21_MYR4 = C3*dN31_MYR4 + RL3*dFDI33_MYR4 + S3*VP41
+    dN21_XXR5 = C3*dN31_XXR5 - S3*dN43_XXR5
+    dN21_XY5 = C3*dN31_XY5 - S3*dN43_XY5
+    dN21_XZ5 = C3*dN31_XZ5 - S3*dN43_XZ5
+    dN21_YZ5 = C3*dN31_YZ5 - S3*dN43_YZ5
+    dN21_ZZR5 = C3*dN31_ZZR5 - S3*dN43_ZZR5
+    dN21_MX5 = C3*dN31_MX5 + RL3*dFDI33_MX5 - S3*dN43_MX5
+    dN21_MYR5 = C3*dN31_MYR5 + RL3*dFDI33_MYR5 - S3*dN43_MYR5
+    dN21_XXR6 = C3*dN31_XXR6 - S3*dN43_XXR6
+    dN21_XY6 = C3*dN31_XY6 - S3*dN43_XY6
+    dN21_XZ6 = C3*dN31_XZ6 - S3*dN43_XZ6
+    dN21_YZ6 = C3*dN31_YZ6 - S3*dN43_YZ6
+    dN21_ZZR6 = C3*dN31_ZZR6 - S3*dN43_ZZR6
+    dN21_MX6 = C3*dN31_MX6 + RL3*dFDI33_MX6 - S3*dN43_MX6
+    dN21_MYR6 = C3*dN31_MYR6 + RL3*dFDI33_MYR6 - S3*dN43_MYR6
+    dN21_XXR7 = C3*dN31_XXR7 - S3*dN43_XXR7
+    dN21_XY7 = C3*dN31_XY7 - S3*dN43_XY7
+    dN21_XZ7 = C3*dN31_XZ7 - S3*dN43_XZ7
+    dN21_YZ7 = C3*dN31_YZ7 - S3*dN43_YZ7
+    dN21_ZZ7 = C3*dN31_ZZ7 - S3*dN43_ZZ7
+    dN21_MX7 = C3*dN31_MX7 + RL3*dFDI33_MX7 - S3*dN43_MX7
+    dN21_MY7 = C3*dN31_MY7 + RL3*dFDI33_MY7 - S3*dN43_MY7
+    t70 = C3*t22
+    dN23_XXR3 = -S3*WP31 - t70
+    dN23_XY3 = -C3*dNo32_XY3 - S3*dNo31_XY3
+    dN23_XZ3 = -C3*dNo32_XZ3 - S3*U321
+    dN23_YZ3 = C3*U312 - S3*dNo31_YZ3
+    dN23_ZZR3 = -S3*t24 + t70
+    dN23_MX3 = -RL3*dFDI31_MX3 + t69
+    dN23_MYR3 = -RL3*dFDI31_MYR3 - t68
+    dN23_XXR4 = C3*t10 - S3*dN31_XXR4
+    dN23_XY4 = -C3*dNo43_XY4 - S3*dN31_XY4
+    dN23_XZ4 = -C3*dNo43_XZ4 - S3*dN31_XZ4
+    dN23_YZ4 = -C3*dNo43_YZ4 - S3*dN31_YZ4
+    dN23_ZZR4 = -C3*WP43 - S3*dN31_ZZR4
+    dN23_MX4 = -C3*VP42 - RL3*dFDI31_MX4 - S3*dN31_MX4
+    dN23_MYR4 = C3*VP41 - RL3*dFDI31_MYR4 - S3*dN31_MYR4
+    dN23_XXR5 = -C3*dN43_XXR5 - S3*dN31_XXR5
+    dN23_XY5 = -C3*dN43_XY5 - S3*dN31_XY5
+    dN23_XZ5 = -C3*dN43_XZ5 - S3*dN31_XZ5
+    dN23_YZ5 = -C3*dN43_YZ5 - S3*dN31_YZ5
+    dN23_ZZR5 = -C3*dN43_ZZR5 - S3*dN31_ZZR5
+    dN23_MX5 = -C3*dN43_MX5 - RL3*dFDI31_MX5 - S3*dN31_MX5
+    dN23_MYR5 = -C3*dN43_MYR5 - RL3*dFDI31_MYR5 - S3*dN31_MYR5
+    dN23_XXR6 = -C3*dN43_XXR6 - S3*dN31_XXR6
+    dN23_XY6 = -C3*dN43_XY6 - S3*dN31_XY6
+    dN23_XZ6 = -C3*dN43_XZ6 - S3*dN31_XZ6
+    dN23_YZ6 = -C3*dN43_YZ6 - S3*dN31_YZ6
+    dN23_ZZR6 = -C3*dN43_ZZR6 - S3*dN31_ZZR6
+    dN23_MX6 = -C3*dN43_MX6 - RL3*dFDI31_MX6 - S3*dN31_MX6
+    dN23_MYR6 = -C3*dN43_MYR6 - RL3*dFDI31_MYR6 - S3*dN31_MYR6
+    dN23_XXR7 = -C3*dN43_XXR7 - S3*dN31_XXR7
+    dN23_XY7 = -C3*dN43_XY7 - S3*dN31_XY7
+    dN23_XZ7 = -C3*dN43_XZ7 - S3*dN31_XZ7
+    dN23_YZ7 = -C3*dN43_YZ7 - S3*dN31_YZ7
+    dN23_ZZ7 = -C3*dN43_ZZ7 - S3*dN31_ZZ7
+    dN23_MX7 = -C3*dN43_MX7 - RL3*dFDI31_MX7 - S3*dN31_MX7
+    dN23_MY7 = -C3*dN43_MY7 - RL3*dFDI31_MY7 - S3*dN31_MY7
+    t71 = C2*t2
+    dN13_XXR2 = S2*WP21 + t71
+    dN13_XY2 = C2*U232 + S2*dNo21_XY2
+    dN13_XZ2 = C2*dNo22_XZ2 + S2*dNo21_XZ2
+    dN13_YZ2 = -C2*U212 + S2*dNo21_YZ2
+    dN13_ZZR2 = S2*t1 - t71
+    dN13_XXR3 = -C2*t21 + S2*dN21_XXR3
+    dN13_XY3 = C2*dNo33_XY3 + S2*dN21_XY3
+    dN13_XZ3 = C2*dNo33_XZ3 + S2*dN21_XZ3
+    dN13_YZ3 = C2*dNo33_YZ3 + S2*dN21_YZ3
+    dN13_ZZR3 = C2*WP33 + S2*dN21_ZZR3
+    dN13_MX3 = C2*VP32 + S2*dN21_MX3
+    dN13_MYR3 = -C2*VP31 + S2*dN21_MYR3
+    dN13_XXR4 = C2*dN33_XXR4 + S2*dN21_XXR4
+    dN13_XY4 = C2*dN33_XY4 + S2*dN21_XY4
+    dN13_XZ4 = C2*dN33_XZ4 + S2*dN21_XZ4
+    dN13_YZ4 = C2*dN33_YZ4 + S2*dN21_YZ4
+    dN13_ZZR4 = C2*dN33_ZZR4 + S2*dN21_ZZR4
+    dN13_MX4 = C2*dN31_MYR4 + S2*dN21_MX4
+    dN13_MYR4 = -C2*dN31_MX4 + S2*dN21_MYR4
+    dN13_XXR5 = C2*dN33_XXR5 + S2*dN21_XXR5
+    dN13_XY5 = C2*dN33_XY5 + S2*dN21_XY5
+    dN13_XZ5 = C2*dN33_XZ5 + S2*dN21_XZ5
+    dN13_YZ5 = C2*dN33_YZ5 + S2*dN21_YZ5
+    dN13_ZZR5 = C2*dN33_ZZR5 + S2*dN21_ZZR5
+    dN13_MX5 = C2*dN33_MX5 + S2*dN21_MX5
+    dN13_MYR5 = C2*dN33_MYR5 + S2*dN21_MYR5
+    dN13_XXR6 = C2*dN33_XXR6 + S2*dN21_XXR6
+    dN13_XY6 = C2*dN33_XY6 + S2*dN21_XY6
+    dN13_XZ6 = C2*dN33_XZ6 + S2*dN21_XZ6
+    dN13_YZ6 = C2*dN33_YZ6 + S2*dN21_YZ6
+    dN13_ZZR6 = C2*dN33_ZZR6 + S2*dN21_ZZR6
+    dN13_MX6 = C2*dN33_MX6 + S2*dN21_MX6
+    dN13_MYR6 = C2*dN33_MYR6 + S2*dN21_MYR6
+    dN13_XXR7 = C2*dN33_XXR7 + S2*dN21_XXR7
+    dN13_XY7 = C2*dN33_XY7 + S2*dN21_XY7
+    dN13_XZ7 = C2*dN33_XZ7 + S2*dN21_XZ7
+    dN13_YZ7 = C2*dN33_YZ7 + S2*dN21_YZ7
+    dN13_ZZ7 = C2*dN33_ZZ7 + S2*dN21_ZZ7
+    dN13_MX7 = C2*dN33_MX7 + S2*dN21_MX7
+    dN13_MY7 = C2*dN33_MY7 + S2*dN21_MY7
+    Phi = _columns(N, [qdd[:, 0], dGAM1_FS1, qd[:, 0], dN13_XXR2, dN13_XY2, dN13_XZ2, dN13_YZ2, dN13_ZZR2, 0, 0, 0, 0, dN13_XXR3, dN13_XY3, dN13_XZ3, dN13_YZ3, dN13_ZZR3, dN13_MX3, dN13_MYR3, 0, 0, 0, dN13_XXR4, dN13_XY4, dN13_XZ4, dN13_YZ4, dN13_ZZR4, dN13_MX4, dN13_MYR4, 0, 0, 0, dN13_XXR5, dN13_XY5, dN13_XZ5, dN13_YZ5, dN13_ZZR5, dN13_MX5, dN13_MYR5, 0, 0, 0, dN13_XXR6, dN13_XY6, dN13_XZ6, dN13_YZ6, dN13_ZZR6, dN13_MX6, dN13_MYR6, 0, 0, 0, dN13_XXR7, dN13_XY7, dN13_XZ7, dN13_YZ7, dN13_ZZ7, dN13_MX7, dN13_MY7, 0, 0, 0, 0, 0, 0, -t4, dNo23_XY2, dNo23_XZ2, dNo23_YZ2, qdd[:, 1], VP22, -VP21, dGAM2_FS2, qd[:, 1], dN23_XXR3, dN23_XY3, dN23_XZ3, dN23_YZ3, dN23_ZZR3, dN23_MX3, dN23_MYR3, 0, 0, 0, dN23_XXR4, dN23_XY4, dN23_XZ4, dN23_YZ4, dN23_ZZR4, dN23_MX4, dN23_MYR4, 0, 0, 0, dN23_XXR5, dN23_XY5, dN23_XZ5, dN23_YZ5, dN23_ZZR5, dN23_MX5, dN23_MYR5, 0, 0, 0, dN23_XXR6, dN23_XY6, dN23_XZ6, dN23_YZ6, dN23_ZZR6, dN23_MX6, dN23_MYR6, 0, 0, 0, dN23_XXR7, dN23_XY7, dN23_XZ7, dN23_YZ7, dN23_ZZ7, dN23_MX7, dN23_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t21, dNo33_XY3, dNo33_XZ3, dNo33_YZ3, WP33, VP32, -VP31, qdd[:, 2], dGAM3_FS3, qd[:, 2], dN33_XXR4, dN33_XY4, dN33_XZ4, dN33_YZ4, dN33_ZZR4, dN31_MYR4, -dN31_MX4, 0, 0, 0, dN33_XXR5, dN33_XY5, dN33_XZ5, dN33_YZ5, dN33_ZZR5, dN33_MX5, dN33_MYR5, 0, 0, 0, dN33_XXR6, dN33_XY6, dN33_XZ6, dN33_YZ6, dN33_ZZR6, dN33_MX6, dN33_MYR6, 0, 0, 0, dN33_XXR7, dN33_XY7, dN33_XZ7, dN33_YZ7, dN33_ZZ7, dN33_MX7, dN33_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t10, dNo43_XY4, dNo43_XZ4, dNo43_YZ4, WP43, VP42, -VP41, qdd[:, 3], dGAM4_FS4, qd[:, 3], dN43_XXR5, dN43_XY5, dN43_XZ5, dN43_YZ5, dN43_ZZR5, dN43_MX5, dN43_MYR5, 0, 0, 0, dN43_XXR6, dN43_XY6, dN43_XZ6, dN43_YZ6, dN43_ZZR6, dN43_MX6, dN43_MYR6, 0, 0, 0, dN43_XXR7, dN43_XY7, dN43_XZ7, dN43_YZ7, dN43_ZZ7, dN43_MX7, dN43_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t28, dNo53_XY5, dNo53_XZ5, dNo53_YZ5, WP53, VP52, -VP51, qdd[:, 4], dGAM5_FS5, qd[:, 4], dN53_XXR6, dN53_XY6, dN53_XZ6, dN53_YZ6, dN53_ZZR6, -dN51_MYR6, dN51_MX6, 0, 0, 0, dN53_XXR7, dN53_XY7, dN53_XZ7, dN53_YZ7, dN53_ZZ7, dN53_MX7, dN53_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t36, dNo63_XY6, dNo63_XZ6, dNo63_YZ6, WP63, VP62, -VP61, qdd[:, 5], dGAM6_FS6, qd[:, 5], dN63_XXR7, dN63_XY7, dN63_XZ7, dN63_YZ7, dN63_ZZ7, dN61_MY7, -dN61_MX7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t44, dNo73_XY7, dNo73_XZ7, dNo73_YZ7, WP73, VP72, -VP71, qdd[:, 6], dGAM7_FS7, qd[:, 6]]).reshape(N, 7, 62)
     return Phi
 
 

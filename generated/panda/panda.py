@@ -36,6 +36,12 @@ class Singular(ArithmeticError):
 def _sign(x):
     return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
 
+
+def _columns(n, items):
+    """Stack per-state values (arrays of n, or constants) as the columns of an (n, k) array."""
+    return np.stack([np.broadcast_to(np.asarray(v, dtype=float), (n,)) for v in items],
+                    axis=-1)
+
 # base inertial parameters: the columns of regressor(), and their grouping relations
 BASE_NAMES = ("ZZR1", "FV1", "XXR2", "XY2", "XZ2", "YZ2", "ZZR2", "MX2", "MYR2", "FV2", "XXR3", "XYR3", "XZ3", "YZ3", "ZZR3", "MXR3", "MYR3", "FV3", "XXR4", "XYR4", "XZ4", "YZ4", "ZZR4", "MXR4", "MYR4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "FV5", "XXR6", "XYR6", "XZ6", "YZ6", "ZZR6", "MXR6", "MYR6", "FV6", "XXR7", "XY7", "XZ7", "YZ7", "ZZ7", "MX7", "MY7", "FV7", )
 BASE_INPUT_NAMES = ()
@@ -100,7 +106,12 @@ def dgm(q):
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
     Cost: 92 mul, 50 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_dgm(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -175,6 +186,84 @@ def dgm(q):
     return T
 
 
+def _batch_dgm(q):
+    """dgm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    sx02 = -C1*C2
+    nx02 = C1*S2
+    sy02 = -C2*S1
+    ny02 = S1*S2
+    sx03 = C3*sx02 + S1*S3
+    nx03 = C3*S1 - S3*sx02
+    Px03 = -0.316*nx02
+    sy03 = -C1*S3 + C3*sy02
+    ny03 = -C1*C3 - S3*sy02
+    Py03 = -0.316*ny02
+    sz03 = -C3*S2
+    nz03 = S2*S3
+    Pz03 = 0.316*C2
+    sx04 = -C4*sx03 + S4*nx02
+    nx04 = C4*nx02 + S4*sx03
+    Px04 = Px03 + 0.0825*sx03
+    sy04 = -C4*sy03 + S4*ny02
+    ny04 = C4*ny02 + S4*sy03
+    Py04 = Py03 + 0.0825*sy03
+    sz04 = -C2*S4 - C4*sz03
+    nz04 = -C2*C4 + S4*sz03
+    Pz04 = Pz03 + 0.0825*sz03
+    sx05 = -C5*sx04 + S5*nx03
+    nx05 = C5*nx03 + S5*sx04
+    Px05 = Px04 - 0.384*nx04 + 0.0825*sx04
+    sy05 = -C5*sy04 + S5*ny03
+    ny05 = C5*ny03 + S5*sy04
+    Py05 = Py04 - 0.384*ny04 + 0.0825*sy04
+    sz05 = -C5*sz04 + S5*nz03
+    nz05 = C5*nz03 + S5*sz04
+    Pz05 = Pz04 - 0.384*nz04 + 0.0825*sz04
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = C6*sz05 - S6*nz04
+    nz06 = -C6*nz04 - S6*sz05
+    sx07 = C7*sx06 - S7*nx05
+    nx07 = -C7*nx05 - S7*sx06
+    Px07 = Px05 + 0.088*sx06
+    sy07 = C7*sy06 - S7*ny05
+    ny07 = -C7*ny05 - S7*sy06
+    Py07 = Py05 + 0.088*sy06
+    sz07 = C7*sz06 - S7*nz05
+    nz07 = -C7*nz05 - S7*sz06
+    Pz07 = Pz05 + 0.088*sz06
+    sx07E = -0.7071067811865475*nx07 + 0.7071067811865476*sx07
+    nx07E = 0.7071067811865476*nx07 + 0.7071067811865475*sx07
+    Px07E = Px07 - 0.2104*nx06
+    sy07E = -0.7071067811865475*ny07 + 0.7071067811865476*sy07
+    ny07E = 0.7071067811865476*ny07 + 0.7071067811865475*sy07
+    Py07E = Py07 - 0.2104*ny06
+    sz07E = -0.7071067811865475*nz07 + 0.7071067811865476*sz07
+    nz07E = 0.7071067811865476*nz07 + 0.7071067811865475*sz07
+    Pz07E = Pz07 - 0.2104*nz06
+    PzZ07 = Pz07E + 0.333
+    T = _columns(N, [-sx07E, -nx07E, nx06, -Px07E, -sy07E, -ny07E, ny06, -Py07E, sz07E, nz07E, -nz06, PzZ07, 0, 0, 0, 1]).reshape(N, 4, 4)
+    return T
+
+
 def transforms(q):
     """Pose 0Tj of every frame j = 1..7 in frame 0 (without Z and E).
 
@@ -182,7 +271,12 @@ def transforms(q):
     Returns T (112 values): T[j-1] is 0Tj, row-major 4x4; frames in table order
 
     Cost: 77 mul, 40 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_transforms(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -247,6 +341,74 @@ def transforms(q):
     return T
 
 
+def _batch_transforms(q):
+    """transforms on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    sx02 = -C1*C2
+    nx02 = C1*S2
+    sy02 = -C2*S1
+    ny02 = S1*S2
+    sx03 = C3*sx02 + S1*S3
+    nx03 = C3*S1 - S3*sx02
+    Px03 = -0.316*nx02
+    sy03 = -C1*S3 + C3*sy02
+    ny03 = -C1*C3 - S3*sy02
+    Py03 = -0.316*ny02
+    sz03 = -C3*S2
+    nz03 = S2*S3
+    Pz03 = 0.316*C2
+    sx04 = -C4*sx03 + S4*nx02
+    nx04 = C4*nx02 + S4*sx03
+    Px04 = Px03 + 0.0825*sx03
+    sy04 = -C4*sy03 + S4*ny02
+    ny04 = C4*ny02 + S4*sy03
+    Py04 = Py03 + 0.0825*sy03
+    sz04 = -C2*S4 - C4*sz03
+    nz04 = -C2*C4 + S4*sz03
+    Pz04 = Pz03 + 0.0825*sz03
+    sx05 = -C5*sx04 + S5*nx03
+    nx05 = C5*nx03 + S5*sx04
+    Px05 = Px04 - 0.384*nx04 + 0.0825*sx04
+    sy05 = -C5*sy04 + S5*ny03
+    ny05 = C5*ny03 + S5*sy04
+    Py05 = Py04 - 0.384*ny04 + 0.0825*sy04
+    sz05 = -C5*sz04 + S5*nz03
+    nz05 = C5*nz03 + S5*sz04
+    Pz05 = Pz04 - 0.384*nz04 + 0.0825*sz04
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = C6*sz05 - S6*nz04
+    nz06 = -C6*nz04 - S6*sz05
+    sx07 = C7*sx06 - S7*nx05
+    nx07 = -C7*nx05 - S7*sx06
+    Px07 = Px05 + 0.088*sx06
+    sy07 = C7*sy06 - S7*ny05
+    ny07 = -C7*ny05 - S7*sy06
+    Py07 = Py05 + 0.088*sy06
+    sz07 = C7*sz06 - S7*nz05
+    nz07 = -C7*nz05 - S7*sz06
+    Pz07 = Pz05 + 0.088*sz06
+    T = _columns(N, [C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, sx02, nx02, S1, 0, sy02, ny02, -C1, 0, -S2, -C2, 0, 0, 0, 0, 0, 1, sx03, nx03, -nx02, Px03, sy03, ny03, -ny02, Py03, sz03, nz03, C2, Pz03, 0, 0, 0, 1, sx04, nx04, -nx03, Px04, sy04, ny04, -ny03, Py04, sz04, nz04, -nz03, Pz04, 0, 0, 0, 1, sx05, nx05, -nx04, Px05, sy05, ny05, -ny04, Py05, sz05, nz05, -nz04, Pz05, 0, 0, 0, 1, sx06, nx06, -nx05, Px05, sy06, ny06, -ny05, Py05, sz06, nz06, -nz05, Pz05, 0, 0, 0, 1, sx07, nx07, -nx06, Px07, sy07, ny07, -ny06, Py07, sz07, nz07, -nz06, Pz07, 0, 0, 0, 1]).reshape(N, 7, 4, 4)
+    return T
+
+
 def jacobian(q):
     """Kinematic Jacobian 0J7: [v; w] of frame 7 (linear velocity of O7, angular velocity) projected in frame 0, = 0J7 qd (eq. [22]).
 
@@ -254,7 +416,12 @@ def jacobian(q):
     Returns J (42 values): 0J7, 6 x 7 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
     Cost: 84 mul, 38 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -323,6 +490,78 @@ def jacobian(q):
     return J
 
 
+def _batch_jacobian(q):
+    """jacobian on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    Px57 = 0.088*C6
+    Pz57 = 0.088*S6
+    Px47 = -C5*Px57 + 0.0825
+    Py47 = -Pz57 - 0.384
+    Pz47 = -Px57*S5
+    Px37 = -C4*Px47 + Py47*S4 + 0.0825
+    Pz37 = -C4*Py47 - Px47*S4
+    Px27 = C3*Px37 + Pz47*S3
+    Py27 = -Pz37 - 0.316
+    Pz27 = -C3*Pz47 + Px37*S3
+    Px17 = -C2*Px27 + Py27*S2
+    sx02 = -C1*C2
+    nx02 = C1*S2
+    sy02 = -C2*S1
+    ny02 = S1*S2
+    sx03 = C3*sx02 + S1*S3
+    nx03 = C3*S1 - S3*sx02
+    sy03 = -C1*S3 + C3*sy02
+    ny03 = -C1*C3 - S3*sy02
+    sz03 = -C3*S2
+    nz03 = S2*S3
+    sx04 = -C4*sx03 + S4*nx02
+    nx04 = C4*nx02 + S4*sx03
+    sy04 = -C4*sy03 + S4*ny02
+    ny04 = C4*ny02 + S4*sy03
+    sz04 = -C2*S4 - C4*sz03
+    nz04 = -C2*C4 + S4*sz03
+    sx05 = -C5*sx04 + S5*nx03
+    nx05 = C5*nx03 + S5*sx04
+    sy05 = -C5*sy04 + S5*ny03
+    ny05 = C5*ny03 + S5*sy04
+    sz05 = -C5*sz04 + S5*nz03
+    nz05 = C5*nz03 + S5*sz04
+    nx06 = -C6*nx04 - S6*sx05
+    ny06 = -C6*ny04 - S6*sy05
+    nz06 = -C6*nz04 - S6*sz05
+    J11 = C1*Pz27 - Px17*S1
+    J12 = Px27*nx02 - Py27*sx02
+    J13 = Px37*nx03 + Pz47*sx03
+    J14 = Px47*nx04 - Py47*sx04
+    J15 = Px57*nx05
+    J16 = 0.088*nx06
+    J21 = C1*Px17 + Pz27*S1
+    J22 = Px27*ny02 - Py27*sy02
+    J23 = Px37*ny03 + Pz47*sy03
+    J24 = Px47*ny04 - Py47*sy04
+    J25 = Px57*ny05
+    J26 = 0.088*ny06
+    J33 = Px37*nz03 + Pz47*sz03
+    J34 = Px47*nz04 - Py47*sz04
+    J35 = Px57*nz05
+    J36 = 0.088*nz06
+    J = _columns(N, [J11, J12, J13, J14, J15, J16, 0, J21, J22, J23, J24, J25, J26, 0, 0, Px17, J33, J34, J35, J36, 0, 0, S1, -nx02, -nx03, -nx04, -nx05, -nx06, 0, -C1, -ny02, -ny03, -ny04, -ny05, -ny06, 1, 0, C2, -nz03, -nz04, -nz05, -nz06]).reshape(N, 6, 7)
+    return J
+
+
 def jacobian_tool(q):
     """Kinematic Jacobian of the tool frame E (O_E, attached to frame 7) projected in frame 0.
 
@@ -330,7 +569,12 @@ def jacobian_tool(q):
     Returns J (42 values): 0JE, 6 x 7 row-major, rows [vx vy vz wx wy wz] of O_E
 
     Cost: 115 mul, 68 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian_tool(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -402,6 +646,81 @@ def jacobian_tool(q):
     return J
 
 
+def _batch_jacobian_tool(q):
+    """jacobian_tool on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    Px57 = 0.088*C6
+    Pz57 = 0.088*S6
+    Px47 = -C5*Px57 + 0.0825
+    Py47 = -Pz57 - 0.384
+    Pz47 = -Px57*S5
+    Px37 = -C4*Px47 + Py47*S4 + 0.0825
+    Pz37 = -C4*Py47 - Px47*S4
+    Px27 = C3*Px37 + Pz47*S3
+    Py27 = -Pz37 - 0.316
+    Pz27 = -C3*Pz47 + Px37*S3
+    Px17 = -C2*Px27 + Py27*S2
+    sx02 = -C1*C2
+    nx02 = C1*S2
+    sy02 = -C2*S1
+    ny02 = S1*S2
+    sx03 = C3*sx02 + S1*S3
+    nx03 = C3*S1 - S3*sx02
+    sy03 = -C1*S3 + C3*sy02
+    ny03 = -C1*C3 - S3*sy02
+    sz03 = -C3*S2
+    nz03 = S2*S3
+    sx04 = -C4*sx03 + S4*nx02
+    nx04 = C4*nx02 + S4*sx03
+    sy04 = -C4*sy03 + S4*ny02
+    ny04 = C4*ny02 + S4*sy03
+    sz04 = -C2*S4 - C4*sz03
+    nz04 = -C2*C4 + S4*sz03
+    sx05 = -C5*sx04 + S5*nx03
+    nx05 = C5*nx03 + S5*sx04
+    sy05 = -C5*sy04 + S5*ny03
+    ny05 = C5*ny03 + S5*sy04
+    sz05 = -C5*sz04 + S5*nz03
+    nz05 = C5*nz03 + S5*sz04
+    nx06 = -C6*nx04 - S6*sx05
+    ny06 = -C6*ny04 - S6*sy05
+    nz06 = -C6*nz04 - S6*sz05
+    Jn11 = C1*Pz27 - Px17*S1
+    Jn12 = Px27*nx02 - Py27*sx02
+    Jn13 = Px37*nx03 + Pz47*sx03
+    Jn14 = Px47*nx04 - Py47*sx04
+    Jn15 = Px57*nx05
+    Jn16 = 0.088*nx06
+    Jn21 = C1*Px17 + Pz27*S1
+    Jn22 = Px27*ny02 - Py27*sy02
+    Jn23 = Px37*ny03 + Pz47*sy03
+    Jn24 = Px47*ny04 - Py47*sy04
+    Jn25 = Px57*ny05
+    Jn26 = 0.088*ny06
+    Jn33 = Px37*nz03 + Pz47*sz03
+    Jn34 = Px47*nz04 - Py47*sz04
+    Jn35 = Px57*nz05
+    Jn36 = 0.088*nz06
+    t1 = 0.2104*ny06
+    t2 = 0.2104*nz06
+    t3 = 0.2104*nx06
+    J = _columns(N, [Jn11 + t1, C1*t2 + Jn12, C2*t1 + Jn13 + ny02*t2, Jn14 + ny03*t2 - nz03*t1, Jn15 + ny04*t2 - nz04*t1, Jn16 + ny05*t2 - nz05*t1, 0, Jn21 - t3, Jn22 + S1*t2, -C2*t3 + Jn23 - nx02*t2, Jn24 - nx03*t2 + nz03*t3, Jn25 - nx04*t2 + nz04*t3, Jn26 - nx05*t2 + nz05*t3, 0, 0, -C1*t3 + Px17 - S1*t1, Jn33 + nx02*t1 - ny02*t3, Jn34 + nx03*t1 - ny03*t3, Jn35 + nx04*t1 - ny04*t3, Jn36 + nx05*t1 - ny05*t3, 0, 0, S1, -nx02, -nx03, -nx04, -nx05, -nx06, 0, -C1, -ny02, -ny03, -ny04, -ny05, -ny06, 1, 0, C2, -nz03, -nz04, -nz05, -nz06]).reshape(N, 6, 7)
+    return J
+
+
 def velocity(q, qd):
     """Velocity of frame 7 in frame 0: [V; w] = 0J7 qd (linear velocity of O7, angular velocity).
 
@@ -410,7 +729,12 @@ def velocity(q, qd):
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
     Cost: 102 mul, 58 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_velocity(q, qd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -473,6 +797,73 @@ def velocity(q, qd):
     return V
 
 
+def _batch_velocity(q, qd):
+    """velocity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    Px57 = 0.088*C6
+    Pz57 = 0.088*S6
+    Px47 = -C5*Px57 + 0.0825
+    Py47 = -Pz57 - 0.384
+    Pz47 = -Px57*S5
+    Px37 = -C4*Px47 + Py47*S4 + 0.0825
+    Pz37 = -C4*Py47 - Px47*S4
+    Px27 = C3*Px37 + Pz47*S3
+    Py27 = -Pz37 - 0.316
+    Pz27 = -C3*Pz47 + Px37*S3
+    Px17 = -C2*Px27 + Py27*S2
+    Pz17 = -C2*Py27 - Px27*S2
+    sx13 = -C2*C3
+    nx13 = C2*S3
+    sz13 = -C3*S2
+    nz13 = S2*S3
+    sx14 = -C4*sx13 + S2*S4
+    nx14 = C4*S2 + S4*sx13
+    sy14 = C4*S3
+    ny14 = -S3*S4
+    sz14 = -C2*S4 - C4*sz13
+    nz14 = -C2*C4 + S4*sz13
+    sx15 = -C5*sx14 + S5*nx13
+    nx15 = C5*nx13 + S5*sx14
+    sy15 = -C3*S5 - C5*sy14
+    ny15 = -C3*C5 + S5*sy14
+    sz15 = -C5*sz14 + S5*nz13
+    nz15 = C5*nz13 + S5*sz14
+    nx16 = -C6*nx14 - S6*sx15
+    ny16 = -C6*ny14 - S6*sy15
+    nz16 = -C6*nz14 - S6*sz15
+    Jp13 = Px37*nx13 + Pz47*sx13
+    Jp14 = Px47*nx14 - Py47*sx14
+    Jp15 = Px57*nx15
+    Jp16 = 0.088*nx16
+    Jp24 = Px47*ny14 - Py47*sy14
+    Jp25 = Px57*ny15
+    Jp26 = 0.088*ny16
+    Jp33 = Px37*nz13 + Pz47*sz13
+    Jp34 = Px47*nz14 - Py47*sz14
+    Jp35 = Px57*nz15
+    Jp36 = 0.088*nz16
+    t1 = Jp24*qd[:, 3] + Jp25*qd[:, 4] + Jp26*qd[:, 5] + Px17*qd[:, 0] - Px27*qd[:, 2]
+    t2 = Jp13*qd[:, 2] + Jp14*qd[:, 3] + Jp15*qd[:, 4] + Jp16*qd[:, 5] - Pz17*qd[:, 1] + Pz27*qd[:, 0]
+    t3 = C3*qd[:, 3] - ny14*qd[:, 4] - ny15*qd[:, 5] - ny16*qd[:, 6] - qd[:, 1]
+    t4 = -S2*qd[:, 2] - nx13*qd[:, 3] - nx14*qd[:, 4] - nx15*qd[:, 5] - nx16*qd[:, 6]
+    V = _columns(N, [C1*t2 - S1*t1, C1*t1 + S1*t2, Jp33*qd[:, 2] + Jp34*qd[:, 3] + Jp35*qd[:, 4] + Jp36*qd[:, 5] + Px17*qd[:, 1], C1*t4 - S1*t3, C1*t3 + S1*t4, C2*qd[:, 2] - nz13*qd[:, 3] - nz14*qd[:, 4] - nz15*qd[:, 5] - nz16*qd[:, 6] + qd[:, 0]]).reshape(N, 6)
+    return V
+
+
 def jdot_qdot(q, qd):
     """Second-order term J'qd of frame 7 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O7 when qdd = 0.
 
@@ -481,7 +872,12 @@ def jdot_qdot(q, qd):
     Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 186 mul, 107 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jdot_qdot(q, qd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -614,6 +1010,143 @@ def jdot_qdot(q, qd):
     return Jdqd
 
 
+def _batch_jdot_qdot(q, qd):
+    """jdot_qdot on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    WI31 = C3*WI21 + S3*qd[:, 1]
+    WI32 = C3*qd[:, 1] - S3*WI21
+    W33 = -WI22 + qd[:, 2]
+    WP31 = C3*WP21 + WI32*qd[:, 2]
+    WP32 = -S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    U222 = -DV211 - DV233
+    U232 = 2*WP21
+    t1 = 0.316*U232
+    VP31 = -0.316*C3*DV212 - S3*t1
+    VP32 = -C3*t1 + 0.316*DV212*S3
+    VP33 = 0.316*U222
+    WI41 = -C4*WI31 - S4*W33
+    WI42 = -C4*W33 + S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = -C4*WP31 + S4*WP22 + WI42*qd[:, 3]
+    WP42 = C4*WP22 + S4*WP31 - WI41*qd[:, 3]
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U321 = DV312 - WP22
+    U331 = DV313 - WP32
+    t3 = 0.0825*U311 + VP31
+    t4 = 0.0825*U331 + VP33
+    VP41 = -C4*t3 - S4*t4
+    VP42 = -C4*t4 + S4*t3
+    VP43 = -0.0825*U321 - VP32
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 + S5*WP32 + WI52*qd[:, 4]
+    WP52 = C5*WP32 + S5*WP41 - WI51*qd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 + WP32
+    U421 = DV412 - WP32
+    U422 = -DV411 - DV433
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    t5 = 0.0825*U411 - 0.384*U412 + VP41
+    t6 = 0.0825*U431 - 0.384*U432 + VP43
+    VP51 = -C5*t5 - S5*t6
+    VP52 = -C5*t6 + S5*t5
+    VP53 = -0.0825*U421 + 0.384*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 - S6*WP42 + WI62*qd[:, 5]
+    WP62 = -C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 + S7*W63
+    WI72 = C7*W63 - S7*WI61
+    WP71 = C7*WP61 - S7*WP52 + WI72*qd[:, 6]
+    WP72 = -C7*WP52 - S7*WP61 - WI71*qd[:, 6]
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U621 = DV612 - WP52
+    U631 = DV613 - WP62
+    t7 = 0.088*U611 + VP61
+    t8 = 0.088*U631 - VP52
+    VP71 = C7*t7 + S7*t8
+    VP72 = C7*t8 - S7*t7
+    VP73 = -0.088*U621 - VP62
+    sx02 = -C1*C2
+    nx02 = C1*S2
+    sy02 = -C2*S1
+    ny02 = S1*S2
+    sx03 = C3*sx02 + S1*S3
+    nx03 = C3*S1 - S3*sx02
+    sy03 = -C1*S3 + C3*sy02
+    ny03 = -C1*C3 - S3*sy02
+    sz03 = -C3*S2
+    nz03 = S2*S3
+    sx04 = -C4*sx03 + S4*nx02
+    nx04 = C4*nx02 + S4*sx03
+    sy04 = -C4*sy03 + S4*ny02
+    ny04 = C4*ny02 + S4*sy03
+    sz04 = -C2*S4 - C4*sz03
+    nz04 = -C2*C4 + S4*sz03
+    sx05 = -C5*sx04 + S5*nx03
+    nx05 = C5*nx03 + S5*sx04
+    sy05 = -C5*sy04 + S5*ny03
+    ny05 = C5*ny03 + S5*sy04
+    sz05 = -C5*sz04 + S5*nz03
+    nz05 = C5*nz03 + S5*sz04
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = C6*sz05 - S6*nz04
+    nz06 = -C6*nz04 - S6*sz05
+    sx07 = C7*sx06 - S7*nx05
+    nx07 = -C7*nx05 - S7*sx06
+    sy07 = C7*sy06 - S7*ny05
+    ny07 = -C7*ny05 - S7*sy06
+    sz07 = C7*sz06 - S7*nz05
+    nz07 = -C7*nz05 - S7*sz06
+    Jdqd = _columns(N, [VP71*sx07 + VP72*nx07 - VP73*nx06, VP71*sy07 + VP72*ny07 - VP73*ny06, VP71*sz07 + VP72*nz07 - VP73*nz06, WP62*nx06 + WP71*sx07 + WP72*nx07, WP62*ny06 + WP71*sy07 + WP72*ny07, WP62*nz06 + WP71*sz07 + WP72*nz07]).reshape(N, 6)
+    return Jdqd
+
+
 def acceleration(q, qd, qdd):
     """Operational acceleration of frame 7 in frame 0: [dV/dt; dw/dt] = 0J7 qdd + J'qd (acceleration of O7, angular acceleration).
 
@@ -623,7 +1156,12 @@ def acceleration(q, qd, qdd):
     Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 190 mul, 118 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_acceleration(q, qd, qdd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -763,6 +1301,151 @@ def acceleration(q, qd, qdd):
     return A
 
 
+def _batch_acceleration(q, qd, qdd):
+    """acceleration on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = -S2*qdd[:, 0] + WI22*qd[:, 1]
+    WP22 = -C2*qdd[:, 0] - WI21*qd[:, 1]
+    WI31 = C3*WI21 + S3*qd[:, 1]
+    WI32 = C3*qd[:, 1] - S3*WI21
+    W33 = -WI22 + qd[:, 2]
+    WP31 = C3*WP21 + S3*qdd[:, 1] + WI32*qd[:, 2]
+    WP32 = C3*qdd[:, 1] - S3*WP21 - WI31*qd[:, 2]
+    WP33 = -WP22 + qdd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV223 = WI22*qd[:, 1]
+    U212 = DV212 - qdd[:, 1]
+    U222 = -DV211 - DV233
+    U232 = DV223 + WP21
+    t1 = 0.316*U232
+    VP31 = -0.316*C3*U212 - S3*t1
+    VP32 = -C3*t1 + 0.316*S3*U212
+    VP33 = 0.316*U222
+    WI41 = -C4*WI31 - S4*W33
+    WI42 = -C4*W33 + S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 + S4*WP31 - WI41*qd[:, 3]
+    WP43 = -WP32 + qdd[:, 3]
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U321 = DV312 + WP33
+    U331 = DV313 - WP32
+    t2 = 0.0825*U311 + VP31
+    t3 = 0.0825*U331 + VP33
+    VP41 = -C4*t2 - S4*t3
+    VP42 = -C4*t3 + S4*t2
+    VP43 = -0.0825*U321 - VP32
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 + S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    t4 = 0.0825*U411 - 0.384*U412 + VP41
+    t5 = 0.0825*U431 - 0.384*U432 + VP43
+    VP51 = -C5*t4 - S5*t5
+    VP52 = -C5*t5 + S5*t4
+    VP53 = -0.0825*U421 + 0.384*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 + S7*W63
+    WI72 = C7*W63 - S7*WI61
+    WP71 = C7*WP61 + S7*WP63 + WI72*qd[:, 6]
+    WP72 = C7*WP63 - S7*WP61 - WI71*qd[:, 6]
+    WP73 = -WP62 + qdd[:, 6]
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U621 = DV612 + WP63
+    U631 = DV613 - WP62
+    t6 = 0.088*U611 + VP61
+    t7 = 0.088*U631 - VP52
+    VP71 = C7*t6 + S7*t7
+    VP72 = C7*t7 - S7*t6
+    VP73 = -0.088*U621 - VP62
+    sx02 = -C1*C2
+    nx02 = C1*S2
+    sy02 = -C2*S1
+    ny02 = S1*S2
+    sx03 = C3*sx02 + S1*S3
+    nx03 = C3*S1 - S3*sx02
+    sy03 = -C1*S3 + C3*sy02
+    ny03 = -C1*C3 - S3*sy02
+    sz03 = -C3*S2
+    nz03 = S2*S3
+    sx04 = -C4*sx03 + S4*nx02
+    nx04 = C4*nx02 + S4*sx03
+    sy04 = -C4*sy03 + S4*ny02
+    ny04 = C4*ny02 + S4*sy03
+    sz04 = -C2*S4 - C4*sz03
+    nz04 = -C2*C4 + S4*sz03
+    sx05 = -C5*sx04 + S5*nx03
+    nx05 = C5*nx03 + S5*sx04
+    sy05 = -C5*sy04 + S5*ny03
+    ny05 = C5*ny03 + S5*sy04
+    sz05 = -C5*sz04 + S5*nz03
+    nz05 = C5*nz03 + S5*sz04
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = C6*sz05 - S6*nz04
+    nz06 = -C6*nz04 - S6*sz05
+    sx07 = C7*sx06 - S7*nx05
+    nx07 = -C7*nx05 - S7*sx06
+    sy07 = C7*sy06 - S7*ny05
+    ny07 = -C7*ny05 - S7*sy06
+    sz07 = C7*sz06 - S7*nz05
+    nz07 = -C7*nz05 - S7*sz06
+    A = _columns(N, [VP71*sx07 + VP72*nx07 - VP73*nx06, VP71*sy07 + VP72*ny07 - VP73*ny06, VP71*sz07 + VP72*nz07 - VP73*nz06, WP71*sx07 + WP72*nx07 - WP73*nx06, WP71*sy07 + WP72*ny07 - WP73*ny06, WP71*sz07 + WP72*nz07 - WP73*nz06]).reshape(N, 6)
+    return A
+
+
 def idm(q, qd, qdd):
     """Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -772,7 +1455,12 @@ def idm(q, qd, qdd):
     Returns tau (7 values): joint torques/forces [N m or N]
 
     Cost: 322 mul, 298 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm(q, qd, qdd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1025,6 +1713,264 @@ def idm(q, qd, qdd):
     return tau
 
 
+def _batch_idm(q, qd, qdd):
+    """idm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    No13 = 0.03733744848940618*qdd[:, 0]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = -S2*qdd[:, 0] + WI22*qd[:, 1]
+    t1 = WI21*qd[:, 1]
+    WP22 = -C2*qdd[:, 0] - t1
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    WI31 = C3*WI21 + S3*qd[:, 1]
+    WI32 = C3*qd[:, 1] - S3*WI21
+    W33 = -WI22 + qd[:, 2]
+    WP31 = C3*WP21 + S3*qdd[:, 1] + WI32*qd[:, 2]
+    WP32 = C3*qdd[:, 1] - S3*WP21 - WI31*qd[:, 2]
+    WP33 = -WP22 + qdd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t1
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = DV223 - WP21
+    U231 = -WP22 + t1
+    U232 = DV223 + WP21
+    t2 = 0.316*U232
+    t3 = -0.316*U212 + VP21
+    VP31 = C3*t3 - S3*t2
+    VP32 = -C3*t2 - S3*t3
+    VP33 = 0.316*U222 - VP22
+    WI41 = -C4*WI31 - S4*W33
+    WI42 = -C4*W33 + S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 + S4*WP31 - WI41*qd[:, 3]
+    WP43 = -WP32 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t4 = 0.0825*U311 + VP31
+    t5 = 0.0825*U331 + VP33
+    VP41 = -C4*t4 - S4*t5
+    VP42 = -C4*t5 + S4*t4
+    VP43 = -0.0825*U321 - VP32
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 + S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    t6 = 0.0825*U411 - 0.384*U412 + VP41
+    t7 = 0.0825*U431 - 0.384*U432 + VP43
+    VP51 = -C5*t6 - S5*t7
+    VP52 = -C5*t7 + S5*t6
+    VP53 = -0.0825*U421 + 0.384*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 + S7*W63
+    WI72 = C7*W63 - S7*WI61
+    W73 = -WI62 + qd[:, 6]
+    WP71 = C7*WP61 + S7*WP63 + WI72*qd[:, 6]
+    WP72 = C7*WP63 - S7*WP61 - WI71*qd[:, 6]
+    WP73 = -WP62 + qdd[:, 6]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP63
+    U613 = DV613 + WP62
+    U621 = DV612 + WP63
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    t8 = 0.088*U611 + VP61
+    t9 = 0.088*U631 - VP52
+    VP71 = C7*t8 + S7*t9
+    VP72 = C7*t9 - S7*t8
+    VP73 = -0.088*U621 - VP62
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = 0.0007689361029464003*DU21 + 1.1168423647533405*DV223 + 0.01026110182100817*U221 + 0.00398335888393552*U231 + 1.070686599763477*WP21
+    No22 = 0.01026110182100817*DU22 - 0.0007689361029464003*U212 - 0.00398335888393552*U232 - 0.046155764989863624*t1
+    No23 = -0.00398335888393552*DU23 - 1.070686599763477*DV212 + 0.0007689361029464003*U213 - 0.01026110182100817*U223 + 3.3445000435120007*VP21 - 0.002031994566*VP22 + 1.1168423647533405*qdd[:, 1]
+    F31 = 0.7468579598720001*U311 + 0.02822709487799993*U312
+    F32 = 0.7468579598720001*U321 + 0.02822709487799993*U322
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = -0.004377257121839584*DU31 + 0.13480070614822146*DV323 - 0.005487648106562256*U321 + 0.00012191242095073614*U331 + 0.02822709487799993*VP33 + 0.011595864095166039*WP31
+    No32 = -0.005487648106562256*DU32 - 0.12320484205305542*DV313 + 0.004377257121839584*U312 - 0.00012191242095073614*U332 - 0.7468579598720001*VP33
+    No33 = -0.00012191242095073614*DU33 - 0.011595864095166039*DV312 - 0.004377257121839584*U313 + 0.005487648106562256*U323 - 0.02822709487799993*VP31 + 0.7468579598720001*VP32 + 0.13480070614822146*WP33
+    F41 = 0.5527802746500001*U411 - 2.012523553603*U412
+    F42 = 0.5527802746500001*U421 - 2.012523553603*U422
+    F43 = 0.5527802746500001*U431 - 2.012523553603*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = 0.0016444875773692792*DU41 + 0.749763367252814*DV423 - 0.0039053550262761047*U421 - 0.16284087268546088*U431 - 2.012523553603*VP43 + 0.647723094939183*WP41
+    No42 = -0.0039053550262761047*DU42 - 0.102040272313631*DV413 - 0.0016444875773692792*U412 + 0.16284087268546088*U432 - 0.5527802746500001*VP43
+    No43 = 0.16284087268546088*DU43 - 0.647723094939183*DV412 + 0.0016444875773692792*U413 + 0.0039053550262761047*U423 + 2.012523553603*VP41 + 0.5527802746500001*VP42 + 0.749763367252814*WP43
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = -0.014653732538*U511 + 0.067870631425*U512
+    F52 = -0.014653732538*U521 + 0.067870631425*U522
+    F53 = -0.014653732538*U531 + 0.067870631425*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = 0.0021640520520981297*DU51 + 0.033018599263935515*DV523 - 0.004600245517563105*U521 + 0.0015152444733270301*U531 + 0.067870631425*VP53 + 0.030116287133882085*WP51
+    No52 = -0.004600245517563105*DU52 - 0.0029023121300534305*DV513 - 0.0021640520520981297*U512 - 0.0015152444733270301*U532 + 0.014653732538*VP53
+    No53 = -0.0015152444733270301*DU53 - 0.030116287133882085*DV512 + 0.0021640520520981297*U513 + 0.004600245517563105*U523 - 0.067870631425*VP51 - 0.014653732538*VP52 + 0.033018599263935515*WP53
+    F61 = 0.23184755269500001*U611 - 0.173804705569*U612
+    F62 = 0.23184755269500001*U621 - 0.173804705569*U622
+    F63 = 0.23184755269500001*U631 - 0.173804705569*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = 9.3569097314605e-05*DU61 + 0.0525882820106673*DV623 - 0.00010375891721868492*U621 - 0.014748570382675314*U631 + 0.173804705569*VP52 + 0.009543771269492192*WP61
+    No62 = -0.00010375891721868492*DU62 - 0.04304451074117511*DV613 - 9.3569097314605e-05*U612 + 0.014748570382675314*U632 + 0.23184755269500001*VP52
+    No63 = 0.014748570382675314*DU63 - 0.009543771269492192*DV612 + 9.3569097314605e-05*U613 + 0.00010375891721868492*U623 + 0.173804705569*VP61 + 0.23184755269500001*VP62 + 0.0525882820106673*WP63
+    DV711 = WI71*WI71
+    DV712 = WI71*WI72
+    DV713 = W73*WI71
+    DV722 = WI72*WI72
+    DV723 = W73*WI72
+    DV733 = W73*W73
+    U711 = -DV722 - DV733
+    U712 = DV712 - WP73
+    U713 = DV713 + WP72
+    U721 = DV712 + WP73
+    U722 = -DV711 - DV733
+    U723 = DV723 - WP71
+    U731 = DV713 - WP72
+    U732 = DV723 + WP71
+    F71 = 0.002573605371338202*U711 + 0.0020344399586617965*U712
+    F72 = 0.002573605371338202*U721 + 0.0020344399586617965*U722
+    F73 = 0.002573605371338202*U731 + 0.0020344399586617965*U732
+    DU71 = DV722 - DV733
+    DU72 = -DV711 + DV733
+    DU73 = DV711 - DV722
+    No71 = -0.001255536598272898*DU71 + 0.006684151967360948*DV723 - 0.0009653051699191118*U721 - 0.00039139128168424786*U731 + 0.0020344399586617965*VP73 + 0.002420943778521225*WP71
+    No72 = -0.0009653051699191118*DU72 - 0.004263208188839723*DV713 + 0.001255536598272898*U712 + 0.00039139128168424786*U732 - 0.002573605371338202*VP73
+    No73 = 0.00039139128168424786*DU73 - 0.002420943778521225*DV712 - 0.001255536598272898*U713 + 0.0009653051699191118*U723 - 0.0020344399586617965*VP71 + 0.002573605371338202*VP72 + 0.006684151967360948*WP73
+    FDI71 = C7*F71 - F72*S7
+    FDI73 = C7*F72 + F71*S7
+    E61 = F61 + FDI71
+    E62 = F62 - F73
+    E63 = F63 + FDI73
+    N61 = C7*No71 + No61 - No72*S7
+    N62 = -0.088*FDI73 + No62 - No73
+    N63 = C7*No72 - 0.088*F73 + No63 + No71*S7
+    FDI61 = C6*E61 - E62*S6
+    FDI63 = C6*E62 + E61*S6
+    E51 = F51 + FDI61
+    E52 = -E63 + F52
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = -C5*E51 + E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = -C5*N51 - 0.384*FDI53 + N52*S5 + No41
+    N42 = -0.0825*FDI53 - N53 + No42
+    N43 = -C5*N52 - 0.0825*E53 + 0.384*FDI51 - N51*S5 + No43
+    FDI41 = -C4*E41 + E42*S4
+    FDI43 = -C4*E42 - E41*S4
+    E31 = F31 + FDI41
+    E32 = -E43 + F32
+    N31 = -C4*N41 + N42*S4 + No31
+    N32 = -0.0825*FDI43 - N43 + No32
+    N33 = -C4*N42 - 0.0825*E43 - N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI33 = C3*E32 + E31*S3
+    N21 = C3*N31 - 0.316*FDI33 - N32*S3 + No21
+    N22 = -N33 + No22
+    N23 = C3*N32 + 0.316*FDI31 + N31*S3 + No23
+    N13 = -C2*N22 - N21*S2 + No13
+    GAM1 = N13 + 0.003*qd[:, 0]
+    GAM2 = N23 + 0.003*qd[:, 1]
+    GAM3 = N33 + 0.003*qd[:, 2]
+    GAM4 = N43 + 0.003*qd[:, 3]
+    GAM5 = N53 + 0.003*qd[:, 4]
+    GAM6 = N63 + 0.003*qd[:, 5]
+    GAM7 = No73 + 0.003*qd[:, 6]
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6, GAM7]).reshape(N, 7)
+    return tau
+
+
 def idm_standard(q, qd, qdd):
     """Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -1034,7 +1980,12 @@ def idm_standard(q, qd, qdd):
     Returns tau (7 values): joint torques/forces [N m or N]
 
     Cost: 368 mul, 348 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_standard(q, qd, qdd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1291,6 +2242,268 @@ def idm_standard(q, qd, qdd):
     return tau
 
 
+def _batch_idm_standard(q, qd, qdd):
+    """idm_standard on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    No13 = 0.009213163777211224*qdd[:, 0]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = -S2*qdd[:, 0] + WI22*qd[:, 1]
+    t1 = WI21*qd[:, 1]
+    WP22 = -C2*qdd[:, 0] - t1
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    WI31 = C3*WI21 + S3*qd[:, 1]
+    WI32 = C3*qd[:, 1] - S3*WI21
+    W33 = -WI22 + qd[:, 2]
+    WP31 = C3*WP21 + S3*qdd[:, 1] + WI32*qd[:, 2]
+    WP32 = C3*qdd[:, 1] - S3*WP21 - WI31*qd[:, 2]
+    WP33 = -WP22 + qdd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t1
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = DV223 - WP21
+    U231 = -WP22 + t1
+    U232 = DV223 + WP21
+    t2 = 0.316*U232
+    t3 = -0.316*U212 + VP21
+    VP31 = C3*t3 - S3*t2
+    VP32 = -C3*t2 - S3*t3
+    VP33 = 0.316*U222 - VP22
+    WI41 = -C4*WI31 - S4*W33
+    WI42 = -C4*W33 + S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 + S4*WP31 - WI41*qd[:, 3]
+    WP43 = -WP32 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t4 = 0.0825*U311 + VP31
+    t5 = 0.0825*U331 + VP33
+    VP41 = -C4*t4 - S4*t5
+    VP42 = -C4*t5 + S4*t4
+    VP43 = -0.0825*U321 - VP32
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 + S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    U433 = -DV411 - DV422
+    t6 = 0.0825*U411 - 0.384*U412 + VP41
+    t7 = 0.0825*U431 - 0.384*U432 + VP43
+    VP51 = -C5*t6 - S5*t7
+    VP52 = -C5*t7 + S5*t6
+    VP53 = -0.0825*U421 + 0.384*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 + S7*W63
+    WI72 = C7*W63 - S7*WI61
+    W73 = -WI62 + qd[:, 6]
+    WP71 = C7*WP61 + S7*WP63 + WI72*qd[:, 6]
+    WP72 = C7*WP63 - S7*WP61 - WI71*qd[:, 6]
+    WP73 = -WP62 + qdd[:, 6]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP63
+    U613 = DV613 + WP62
+    U621 = DV612 + WP63
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    U633 = -DV611 - DV622
+    t8 = 0.088*U611 + VP61
+    t9 = 0.088*U631 - VP52
+    VP71 = C7*t8 + S7*t9
+    VP72 = C7*t9 - S7*t8
+    VP73 = -0.088*U621 - VP62
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = 0.0007689361029464003*DU21 - 0.0015892928105047492*DV223 + 0.01026110182100817*U221 + 0.00398335888393552*U231 - 0.0022610063700000127*VP22 + 0.00850351162402155*WP21
+    No22 = 0.01026110182100817*DU22 - 0.0007689361029464003*U212 - 0.00398335888393552*U232 + 0.0022610063700000127*VP21 + 0.028124284712194955*WP22 - 0.018031480277668654*t1
+    No23 = -0.00398335888393552*DU23 + 0.019620773088173407*DV212 + 0.0007689361029464003*U213 - 0.01026110182100817*U223 + 0.018579714719999998*VP21 - 0.002031994566*VP22 + 0.026534991901690206*qdd[:, 1]
+    F31 = 0.088844724872*U311 + 0.126729164208*U312 - 0.214708623208*U313 + 3.228604*VP31
+    F32 = 0.088844724872*U321 + 0.126729164208*U322 - 0.214708623208*U323 + 3.228604*VP32
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = -0.004377257121839584*DU31 - 0.034629179707086004*DV323 - 0.005487648106562256*U321 + 0.008248333140675744*U331 + 0.214708623208*VP32 + 0.126729164208*VP33 + 0.05649492601407083*WP31
+    No32 = -0.005487648106562256*DU32 + 0.03824572372155072*DV313 + 0.004377257121839584*U312 - 0.008248333140675744*U332 - 0.214708623208*VP31 - 0.088844724872*VP33 + 0.052878381999606115*WP32
+    No33 = -0.008248333140675744*DU33 - 0.0036165440144647135*DV312 - 0.004377257121839584*U313 + 0.005487648106562256*U323 - 0.126729164208*VP31 + 0.088844724872*VP32 + 0.01824920229252011*WP33
+    F41 = 0.19076837715*U411 - 0.374644408005*U412 + 0.09850206933000008*U413 + 3.587895*VP41
+    F42 = 0.19076837715*U421 - 0.374644408005*U422 + 0.09850206933000008*U423 + 3.587895*VP42
+    F43 = 0.19076837715*U431 - 0.374644408005*U432 + 0.09850206933000008*U433 + 3.587895*VP43
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = 0.0016444875773692792*DU41 + 0.04518671862808828*DV423 - 0.0039053550262761047*U421 - 0.02771584317362585*U431 - 0.09850206933000008*VP42 - 0.374644408005*VP43 + 0.06767727025085993*WP41
+    No42 = -0.0039053550262761047*DU42 - 0.009908878801679677*DV413 - 0.0016444875773692792*U412 + 0.02771584317362585*U432 + 0.09850206933000008*VP41 - 0.19076837715*VP43 + 0.03239943042445133*WP42
+    No43 = 0.02771584317362585*DU43 - 0.0352778398264086*DV412 + 0.0016444875773692792*U413 + 0.0039053550262761047*U423 + 0.374644408005*VP41 + 0.19076837715*VP42 + 0.0775861490525396*WP43
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    U533 = -DV511 - DV522
+    F51 = -0.014653732538*U511 + 0.05034347249*U512 - 0.047121686402*U513 + 1.225946*VP51
+    F52 = -0.014653732538*U521 + 0.05034347249*U522 - 0.047121686402*U523 + 1.225946*VP52
+    F53 = -0.014653732538*U531 + 0.05034347249*U532 - 0.047121686402*U533 + 1.225946*VP53
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = 0.0021640520520981297*DU51 - 0.020590861562431825*DV523 - 0.004600245517563105*U521 + 0.0015152444733270301*U531 + 0.047121686402*VP52 + 0.05034347249*VP53 + 0.03942757095803552*WP51
+    No52 = -0.004600245517563105*DU52 + 0.028558060195206958*DV513 - 0.0021640520520981297*U512 - 0.0015152444733270301*U532 - 0.047121686402*VP51 + 0.014653732538*VP53 + 0.03146037232526039*WP52
+    No53 = -0.0015152444733270301*DU53 - 0.007967198632775133*DV512 + 0.0021640520520981297*U513 + 0.004600245517563105*U523 - 0.05034347249*VP51 - 0.014653732538*VP52 + 0.010869510762828563*WP53
+    F61 = 0.10024161669500001*U611 - 0.023526756935*U612 - 0.017527158935000002*U613 + 1.666555*VP61
+    F62 = 0.10024161669500001*U621 - 0.023526756935*U622 - 0.017527158935000002*U623 + 1.666555*VP62
+    F63 = 0.10024161669500001*U631 - 0.023526756935*U632 - 0.017527158935000002*U633 - 1.666555*VP52
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = 9.3569097314605e-05*DU61 + 0.0012267940971319984*DV623 - 0.00010375891721868492*U621 - 0.001524110902883315*U631 + 0.023526756935*VP52 + 0.017527158935000002*VP62 + 0.0024804603581707893*WP61
+    No62 = -0.00010375891721868492*DU62 - 0.00931409987206816*DV613 - 9.3569097314605e-05*U612 + 0.001524110902883315*U632 + 0.10024161669500001*VP52 - 0.017527158935000002*VP61 + 0.01056776613310695*WP62
+    No63 = 0.001524110902883315*DU63 + 0.00808730577493616*DV612 + 9.3569097314605e-05*U613 + 0.00010375891721868492*U623 + 0.023526756935*VP61 + 0.10024161669500001*VP62 + 0.011794560230238949*WP63
+    DV711 = WI71*WI71
+    DV712 = WI71*WI72
+    DV713 = W73*WI71
+    DV722 = WI72*WI72
+    DV723 = W73*WI72
+    DV733 = W73*W73
+    U711 = -DV722 - DV733
+    U712 = DV712 - WP73
+    U713 = DV713 + WP72
+    U721 = DV712 + WP73
+    U722 = -DV711 - DV733
+    U723 = DV723 - WP71
+    U731 = DV713 - WP72
+    U732 = DV723 + WP71
+    U733 = -DV711 - DV722
+    F71 = 0.002573605371338202*U711 + 0.0020344399586617965*U712 + 0.15027794863399999*U713 + 1.495522*VP71
+    F72 = 0.002573605371338202*U721 + 0.0020344399586617965*U722 + 0.15027794863399999*U723 + 1.495522*VP72
+    F73 = 0.002573605371338202*U731 + 0.0020344399586617965*U732 + 0.15027794863399999*U733 + 1.495522*VP73
+    DU71 = DV722 - DV733
+    DU72 = -DV711 + DV733
+    DU73 = DV711 - DV722
+    No71 = -0.001255536598272898*DU71 - 0.022528247445067404*DV723 - 0.0009653051699191118*U721 - 0.00039139128168424786*U731 - 0.15027794863399999*VP72 + 0.0020344399586617965*VP73 + 0.03163334319094958*WP71
+    No72 = -0.0009653051699191118*DU72 + 0.02494919122358863*DV713 + 0.001255536598272898*U712 + 0.00039139128168424786*U732 + 0.15027794863399999*VP71 - 0.002573605371338202*VP73 + 0.029212399412428352*WP72
+    No73 = 0.00039139128168424786*DU73 - 0.002420943778521225*DV712 - 0.001255536598272898*U713 + 0.0009653051699191118*U723 - 0.0020344399586617965*VP71 + 0.002573605371338202*VP72 + 0.006684151967360948*WP73
+    FDI71 = C7*F71 - F72*S7
+    FDI73 = C7*F72 + F71*S7
+    E61 = F61 + FDI71
+    E62 = F62 - F73
+    E63 = F63 + FDI73
+    N61 = C7*No71 + No61 - No72*S7
+    N62 = -0.088*FDI73 + No62 - No73
+    N63 = C7*No72 - 0.088*F73 + No63 + No71*S7
+    FDI61 = C6*E61 - E62*S6
+    FDI63 = C6*E62 + E61*S6
+    E51 = F51 + FDI61
+    E52 = -E63 + F52
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = -C5*E51 + E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = -C5*N51 - 0.384*FDI53 + N52*S5 + No41
+    N42 = -0.0825*FDI53 - N53 + No42
+    N43 = -C5*N52 - 0.0825*E53 + 0.384*FDI51 - N51*S5 + No43
+    FDI41 = -C4*E41 + E42*S4
+    FDI43 = -C4*E42 - E41*S4
+    E31 = F31 + FDI41
+    E32 = -E43 + F32
+    N31 = -C4*N41 + N42*S4 + No31
+    N32 = -0.0825*FDI43 - N43 + No32
+    N33 = -C4*N42 - 0.0825*E43 - N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI33 = C3*E32 + E31*S3
+    N21 = C3*N31 - 0.316*FDI33 - N32*S3 + No21
+    N22 = -N33 + No22
+    N23 = C3*N32 + 0.316*FDI31 + N31*S3 + No23
+    N13 = -C2*N22 - N21*S2 + No13
+    GAM1 = N13 + 0.003*qd[:, 0]
+    GAM2 = N23 + 0.003*qd[:, 1]
+    GAM3 = N33 + 0.003*qd[:, 2]
+    GAM4 = N43 + 0.003*qd[:, 3]
+    GAM5 = N53 + 0.003*qd[:, 4]
+    GAM6 = N63 + 0.003*qd[:, 5]
+    GAM7 = No73 + 0.003*qd[:, 6]
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6, GAM7]).reshape(N, 7)
+    return tau
+
+
 def idm_wrench(q, qd, qdd, fe):
     """Inverse dynamic model with an external wrench: the terminal link 7 exerts fe = [f; m] on the environment (in frame 7, at O7).
 
@@ -1301,7 +2514,12 @@ def idm_wrench(q, qd, qdd, fe):
     Returns tau (7 values): joint torques/forces [N m or N]
 
     Cost: 322 mul, 304 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_wrench(q, qd, qdd, fe)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1560,6 +2778,271 @@ def idm_wrench(q, qd, qdd, fe):
     return tau
 
 
+def _batch_idm_wrench(q, qd, qdd, fe):
+    """idm_wrench on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    fe = np.asarray(fe, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    No13 = 0.03733744848940618*qdd[:, 0]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = -S2*qdd[:, 0] + WI22*qd[:, 1]
+    t1 = WI21*qd[:, 1]
+    WP22 = -C2*qdd[:, 0] - t1
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    WI31 = C3*WI21 + S3*qd[:, 1]
+    WI32 = C3*qd[:, 1] - S3*WI21
+    W33 = -WI22 + qd[:, 2]
+    WP31 = C3*WP21 + S3*qdd[:, 1] + WI32*qd[:, 2]
+    WP32 = C3*qdd[:, 1] - S3*WP21 - WI31*qd[:, 2]
+    WP33 = -WP22 + qdd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t1
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = DV223 - WP21
+    U231 = -WP22 + t1
+    U232 = DV223 + WP21
+    t2 = 0.316*U232
+    t3 = -0.316*U212 + VP21
+    VP31 = C3*t3 - S3*t2
+    VP32 = -C3*t2 - S3*t3
+    VP33 = 0.316*U222 - VP22
+    WI41 = -C4*WI31 - S4*W33
+    WI42 = -C4*W33 + S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 + S4*WP31 - WI41*qd[:, 3]
+    WP43 = -WP32 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t4 = 0.0825*U311 + VP31
+    t5 = 0.0825*U331 + VP33
+    VP41 = -C4*t4 - S4*t5
+    VP42 = -C4*t5 + S4*t4
+    VP43 = -0.0825*U321 - VP32
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 + S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    t6 = 0.0825*U411 - 0.384*U412 + VP41
+    t7 = 0.0825*U431 - 0.384*U432 + VP43
+    VP51 = -C5*t6 - S5*t7
+    VP52 = -C5*t7 + S5*t6
+    VP53 = -0.0825*U421 + 0.384*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 + S7*W63
+    WI72 = C7*W63 - S7*WI61
+    W73 = -WI62 + qd[:, 6]
+    WP71 = C7*WP61 + S7*WP63 + WI72*qd[:, 6]
+    WP72 = C7*WP63 - S7*WP61 - WI71*qd[:, 6]
+    WP73 = -WP62 + qdd[:, 6]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP63
+    U613 = DV613 + WP62
+    U621 = DV612 + WP63
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    t8 = 0.088*U611 + VP61
+    t9 = 0.088*U631 - VP52
+    VP71 = C7*t8 + S7*t9
+    VP72 = C7*t9 - S7*t8
+    VP73 = -0.088*U621 - VP62
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = 0.0007689361029464003*DU21 + 1.1168423647533405*DV223 + 0.01026110182100817*U221 + 0.00398335888393552*U231 + 1.070686599763477*WP21
+    No22 = 0.01026110182100817*DU22 - 0.0007689361029464003*U212 - 0.00398335888393552*U232 - 0.046155764989863624*t1
+    No23 = -0.00398335888393552*DU23 - 1.070686599763477*DV212 + 0.0007689361029464003*U213 - 0.01026110182100817*U223 + 3.3445000435120007*VP21 - 0.002031994566*VP22 + 1.1168423647533405*qdd[:, 1]
+    F31 = 0.7468579598720001*U311 + 0.02822709487799993*U312
+    F32 = 0.7468579598720001*U321 + 0.02822709487799993*U322
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = -0.004377257121839584*DU31 + 0.13480070614822146*DV323 - 0.005487648106562256*U321 + 0.00012191242095073614*U331 + 0.02822709487799993*VP33 + 0.011595864095166039*WP31
+    No32 = -0.005487648106562256*DU32 - 0.12320484205305542*DV313 + 0.004377257121839584*U312 - 0.00012191242095073614*U332 - 0.7468579598720001*VP33
+    No33 = -0.00012191242095073614*DU33 - 0.011595864095166039*DV312 - 0.004377257121839584*U313 + 0.005487648106562256*U323 - 0.02822709487799993*VP31 + 0.7468579598720001*VP32 + 0.13480070614822146*WP33
+    F41 = 0.5527802746500001*U411 - 2.012523553603*U412
+    F42 = 0.5527802746500001*U421 - 2.012523553603*U422
+    F43 = 0.5527802746500001*U431 - 2.012523553603*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = 0.0016444875773692792*DU41 + 0.749763367252814*DV423 - 0.0039053550262761047*U421 - 0.16284087268546088*U431 - 2.012523553603*VP43 + 0.647723094939183*WP41
+    No42 = -0.0039053550262761047*DU42 - 0.102040272313631*DV413 - 0.0016444875773692792*U412 + 0.16284087268546088*U432 - 0.5527802746500001*VP43
+    No43 = 0.16284087268546088*DU43 - 0.647723094939183*DV412 + 0.0016444875773692792*U413 + 0.0039053550262761047*U423 + 2.012523553603*VP41 + 0.5527802746500001*VP42 + 0.749763367252814*WP43
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = -0.014653732538*U511 + 0.067870631425*U512
+    F52 = -0.014653732538*U521 + 0.067870631425*U522
+    F53 = -0.014653732538*U531 + 0.067870631425*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = 0.0021640520520981297*DU51 + 0.033018599263935515*DV523 - 0.004600245517563105*U521 + 0.0015152444733270301*U531 + 0.067870631425*VP53 + 0.030116287133882085*WP51
+    No52 = -0.004600245517563105*DU52 - 0.0029023121300534305*DV513 - 0.0021640520520981297*U512 - 0.0015152444733270301*U532 + 0.014653732538*VP53
+    No53 = -0.0015152444733270301*DU53 - 0.030116287133882085*DV512 + 0.0021640520520981297*U513 + 0.004600245517563105*U523 - 0.067870631425*VP51 - 0.014653732538*VP52 + 0.033018599263935515*WP53
+    F61 = 0.23184755269500001*U611 - 0.173804705569*U612
+    F62 = 0.23184755269500001*U621 - 0.173804705569*U622
+    F63 = 0.23184755269500001*U631 - 0.173804705569*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = 9.3569097314605e-05*DU61 + 0.0525882820106673*DV623 - 0.00010375891721868492*U621 - 0.014748570382675314*U631 + 0.173804705569*VP52 + 0.009543771269492192*WP61
+    No62 = -0.00010375891721868492*DU62 - 0.04304451074117511*DV613 - 9.3569097314605e-05*U612 + 0.014748570382675314*U632 + 0.23184755269500001*VP52
+    No63 = 0.014748570382675314*DU63 - 0.009543771269492192*DV612 + 9.3569097314605e-05*U613 + 0.00010375891721868492*U623 + 0.173804705569*VP61 + 0.23184755269500001*VP62 + 0.0525882820106673*WP63
+    DV711 = WI71*WI71
+    DV712 = WI71*WI72
+    DV713 = W73*WI71
+    DV722 = WI72*WI72
+    DV723 = W73*WI72
+    DV733 = W73*W73
+    U711 = -DV722 - DV733
+    U712 = DV712 - WP73
+    U713 = DV713 + WP72
+    U721 = DV712 + WP73
+    U722 = -DV711 - DV733
+    U723 = DV723 - WP71
+    U731 = DV713 - WP72
+    U732 = DV723 + WP71
+    F71 = 0.002573605371338202*U711 + 0.0020344399586617965*U712
+    F72 = 0.002573605371338202*U721 + 0.0020344399586617965*U722
+    F73 = 0.002573605371338202*U731 + 0.0020344399586617965*U732
+    DU71 = DV722 - DV733
+    DU72 = -DV711 + DV733
+    DU73 = DV711 - DV722
+    No71 = -0.001255536598272898*DU71 + 0.006684151967360948*DV723 - 0.0009653051699191118*U721 - 0.00039139128168424786*U731 + 0.0020344399586617965*VP73 + 0.002420943778521225*WP71
+    No72 = -0.0009653051699191118*DU72 - 0.004263208188839723*DV713 + 0.001255536598272898*U712 + 0.00039139128168424786*U732 - 0.002573605371338202*VP73
+    No73 = 0.00039139128168424786*DU73 - 0.002420943778521225*DV712 - 0.001255536598272898*U713 + 0.0009653051699191118*U723 - 0.0020344399586617965*VP71 + 0.002573605371338202*VP72 + 0.006684151967360948*WP73
+    E71 = F71 + fe[:, 0]
+    E72 = F72 + fe[:, 1]
+    E73 = F73 + fe[:, 2]
+    N71 = fe[:, 3] + No71
+    N72 = fe[:, 4] + No72
+    N73 = fe[:, 5] + No73
+    FDI71 = C7*E71 - E72*S7
+    FDI73 = C7*E72 + E71*S7
+    E61 = F61 + FDI71
+    E62 = -E73 + F62
+    E63 = F63 + FDI73
+    N61 = C7*N71 - N72*S7 + No61
+    N62 = -0.088*FDI73 - N73 + No62
+    N63 = C7*N72 - 0.088*E73 + N71*S7 + No63
+    FDI61 = C6*E61 - E62*S6
+    FDI63 = C6*E62 + E61*S6
+    E51 = F51 + FDI61
+    E52 = -E63 + F52
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = -C5*E51 + E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = -C5*N51 - 0.384*FDI53 + N52*S5 + No41
+    N42 = -0.0825*FDI53 - N53 + No42
+    N43 = -C5*N52 - 0.0825*E53 + 0.384*FDI51 - N51*S5 + No43
+    FDI41 = -C4*E41 + E42*S4
+    FDI43 = -C4*E42 - E41*S4
+    E31 = F31 + FDI41
+    E32 = -E43 + F32
+    N31 = -C4*N41 + N42*S4 + No31
+    N32 = -0.0825*FDI43 - N43 + No32
+    N33 = -C4*N42 - 0.0825*E43 - N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI33 = C3*E32 + E31*S3
+    N21 = C3*N31 - 0.316*FDI33 - N32*S3 + No21
+    N22 = -N33 + No22
+    N23 = C3*N32 + 0.316*FDI31 + N31*S3 + No23
+    N13 = -C2*N22 - N21*S2 + No13
+    GAM1 = N13 + 0.003*qd[:, 0]
+    GAM2 = N23 + 0.003*qd[:, 1]
+    GAM3 = N33 + 0.003*qd[:, 2]
+    GAM4 = N43 + 0.003*qd[:, 3]
+    GAM5 = N53 + 0.003*qd[:, 4]
+    GAM6 = N63 + 0.003*qd[:, 5]
+    GAM7 = N73 + 0.003*qd[:, 6]
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6, GAM7]).reshape(N, 7)
+    return tau
+
+
 def inertia(q):
     """Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
 
@@ -1567,7 +3050,12 @@ def inertia(q):
     Returns A (49 values): A(q), 7 x 7 row-major
 
     Cost: 220 mul, 173 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_inertia(q)
     S7 = sin(q[6])
     C7 = cos(q[6])
     S6 = sin(q[5])
@@ -1728,6 +3216,170 @@ def inertia(q):
     return A
 
 
+def _batch_inertia(q):
+    """inertia on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    AS7X = 0.002573605371338202*C7 - 0.0020344399586617965*S7
+    AS7Z = 0.0020344399586617965*C7 + 0.002573605371338202*S7
+    t1 = 0.00039139128168424786*S7
+    t2 = C7*t1
+    t3 = 0.002420943778521225*C7 - t1
+    JC6XX = C7*t3 - t2 + 0.009543771269492192
+    t4 = 0.0009653051699191118*C7 - 0.001255536598272898*S7
+    JC6XY = t4 + 0.014748570382675314
+    JC6XZ = -0.088*AS7Z + 0.00039139128168424786*C7*C7 + S7*t3 - 0.00010375891721868492
+    t5 = 0.176*AS7X
+    JC6YY = t5 + 0.006684151967360948
+    t6 = 0.001255536598272898*C7 + 0.0009653051699191118*S7
+    JC6YZ = t6 + 9.3569097314605e-05
+    JC6ZZ = S7*(0.00039139128168424786*C7 + 0.002420943778521225*S7) + t2 + t5 + 0.0525882820106673
+    MSC6X = AS7X + 0.23184755269500001
+    AS6X = C6*MSC6X + 0.173804705569*S6
+    AS6Z = -0.173804705569*C6 + MSC6X*S6
+    t7 = JC6XY*S6
+    t8 = C6*JC6XX - t7
+    t9 = C6*JC6XY
+    t10 = -JC6YY*S6 + t9
+    JC5XX = C6*t8 - S6*t10 + 0.030116287133882085
+    t11 = C6*JC6XZ - JC6YZ*S6
+    JC5XY = -t11 - 0.0015152444733270301
+    JC5XZ = C6*t10 + S6*t8 - 0.004600245517563105
+    t12 = C6*JC6YZ + JC6XZ*S6
+    JC5YZ = 0.0021640520520981297 - t12
+    JC5ZZ = C6*(C6*JC6YY + t7) + S6*(JC6XX*S6 + t9) + 0.033018599263935515
+    MSC5X = AS6X - 0.014653732538
+    MSC5Y = 0.067870631425 - AS7Z
+    AS5X = -C5*MSC5X + MSC5Y*S5
+    AS5Z = -C5*MSC5Y - MSC5X*S5
+    t13 = 0.768*AS6Z
+    t14 = C5*JC5XY
+    t15 = JC6ZZ*S5
+    t16 = -t14 + t15
+    t17 = JC5XY*S5
+    t18 = -C5*JC5XX + t17
+    JC4XX = -C5*t18 + S5*t16 + t13 + 0.647723094939183
+    t19 = 0.384*AS5X + C5*JC5XZ - JC5YZ*S5
+    JC4XY = 0.0825*AS6Z + t19 + 0.16284087268546088
+    t20 = 0.0825*AS5Z
+    JC4XZ = -C5*t16 - S5*t18 - t20 - 0.0039053550262761047
+    t21 = 0.165*AS5X
+    JC4YY = JC5ZZ + t21
+    t22 = 0.384*AS5Z + C5*JC5YZ + JC5XZ*S5
+    JC4YZ = t22 + 0.0016444875773692792
+    t23 = C5*JC6ZZ
+    JC4ZZ = -C5*(-t17 - t23) - S5*(-JC5XX*S5 - t14) + t13 + t21 + 0.749763367252814
+    MSC4X = AS5X + 0.5527802746500001
+    MSC4Y = -AS6Z - 2.012523553603
+    AS4X = -C4*MSC4X + MSC4Y*S4
+    AS4Z = -C4*MSC4Y - MSC4X*S4
+    t24 = C4*JC4XY
+    t25 = JC4YY*S4 - t24
+    t26 = JC4XY*S4
+    t27 = -C4*JC4XX + t26
+    JC3XX = -C4*t27 + S4*t25 + 0.011595864095166039
+    t28 = C4*JC4XZ - JC4YZ*S4
+    JC3XY = t20 + t28 - 0.00012191242095073614
+    JC3XZ = -0.0825*AS4Z - C4*t25 - S4*t27 - 0.005487648106562256
+    t29 = 0.165*AS4X
+    JC3YY = JC4ZZ + t29
+    t30 = C4*JC4YZ + JC4XZ*S4
+    JC3YZ = t30 - 0.004377257121839584
+    JC3ZZ = -C4*(-C4*JC4YY - t26) - S4*(-JC4XX*S4 - t24) + t29 + 0.13480070614822146
+    MSC3X = AS4X + 0.7468579598720001
+    MSC3Y = 0.02822709487799993 - AS5Z
+    AS3X = C3*MSC3X - MSC3Y*S3
+    AS3Z = C3*MSC3Y + MSC3X*S3
+    t31 = 0.632*AS4Z
+    t32 = JC3XY*S3
+    t33 = C3*JC3XX - t32
+    t34 = C3*JC3XY
+    t35 = -JC3YY*S3 + t34
+    JC2XX = C3*t33 - S3*t35 + t31 + 1.070686599763477
+    t36 = 0.316*AS3X - C3*JC3XZ + JC3YZ*S3
+    JC2XY = t36 - 0.00398335888393552
+    JC2XZ = C3*t35 + S3*t33 + 0.01026110182100817
+    t37 = 0.316*AS3Z
+    t38 = C3*JC3YZ
+    t39 = JC3XZ*S3
+    JC2YZ = t37 - t38 - t39 + 0.0007689361029464003
+    JC2ZZ = C3*(C3*JC3YY + t32) + S3*(JC3XX*S3 + t34) + t31 + 1.1168423647533405
+    JC1YZ = C2*JC2YZ + JC2XZ*S2
+    t40 = C2*JC3ZZ
+    JC1ZZ = -C2*(-JC2XY*S2 - t40) - S2*(-C2*JC2XY - JC2XX*S2) + 0.03733744848940618
+    AN32Z = -t37 + t38 + t39
+    AN31Z = S2*t36 + t40
+    AN43Y = -0.0825*AS4X - JC4ZZ
+    AF42X = -AS4Z*C3
+    AF42Z = -AS4Z*S3
+    AN42X = -0.316*AF42Z - AN43Y*S3 - C3*t28
+    AN42Z = 0.316*AF42X + AN43Y*C3 - S3*t28
+    AN41Z = -AN42X*S2 - C2*t30
+    t41 = 0.0825*AS5X
+    AN54Y = -JC5ZZ - t41
+    AF53X = AS5Z*C4
+    AF53Z = AS5Z*S4
+    AN53X = AN54Y*S4 + C4*t19
+    AN53Y = -0.0825*AF53Z + t22
+    AN53Z = -AN54Y*C4 + S4*t19 - t41
+    AF52X = AF53X*C3 + AS5X*S3
+    AF52Z = AF53X*S3 - AS5X*C3
+    AN52X = -0.316*AF52Z + AN53X*C3 - AN53Y*S3
+    AN52Z = 0.316*AF52X + AN53X*S3 + AN53Y*C3
+    AN51Z = -AN52X*S2 + AN53Z*C2
+    AF64X = AS6Z*C5
+    AF64Z = AS6Z*S5
+    AN64X = -0.384*AF64Z - C5*t11 - t15
+    t42 = 0.0825*AF64Z
+    AN64Y = -t12 - t42
+    AN64Z = 0.384*AF64X - 0.0825*AS6X - S5*t11 + t23
+    AF63X = -AF64X*C4 - AS6X*S4
+    AF63Z = -AF64X*S4 + AS6X*C4
+    AN63X = -AN64X*C4 + AN64Y*S4
+    AN63Y = -0.0825*AF63Z - AN64Z
+    AN63Z = -AN64X*S4 - AN64Y*C4 - t42
+    AF62X = AF63X*C3 + AF64Z*S3
+    AF62Z = AF63X*S3 - AF64Z*C3
+    AN62X = -0.316*AF62Z + AN63X*C3 - AN63Y*S3
+    AN62Z = 0.316*AF62X + AN63X*S3 + AN63Y*C3
+    AN61Z = -AN62X*S2 + AN63Z*C2
+    AN76Y = -0.088*AS7X - 0.006684151967360948
+    AF75X = -AS7Z*C6
+    AF75Z = -AS7Z*S6
+    AN75X = -AN76Y*S6 - C6*t4
+    AN75Z = AN76Y*C6 - S6*t4
+    AF74X = -AF75X*C5 - AS7X*S5
+    AF74Z = -AF75X*S5 + AS7X*C5
+    AN74X = -0.384*AF74Z - AN75X*C5 + S5*t6
+    t43 = 0.0825*AF74Z
+    AN74Y = -AN75Z - t43
+    AN74Z = 0.384*AF74X - 0.0825*AF75Z - AN75X*S5 - C5*t6
+    AF73X = -AF74X*C4 - AF75Z*S4
+    AF73Z = -AF74X*S4 + AF75Z*C4
+    AN73X = -AN74X*C4 + AN74Y*S4
+    AN73Y = -0.0825*AF73Z - AN74Z
+    AN73Z = -AN74X*S4 - AN74Y*C4 - t43
+    AF72X = AF73X*C3 + AF74Z*S3
+    AF72Z = AF73X*S3 - AF74Z*C3
+    AN72X = -0.316*AF72Z + AN73X*C3 - AN73Y*S3
+    AN72Z = 0.316*AF72X + AN73X*S3 + AN73Y*C3
+    AN71Z = -AN72X*S2 + AN73Z*C2
+    A = _columns(N, [JC1ZZ, -JC1YZ, AN31Z, AN41Z, AN51Z, AN61Z, AN71Z, -JC1YZ, JC2ZZ, AN32Z, AN42Z, AN52Z, AN62Z, AN72Z, AN31Z, AN32Z, JC3ZZ, -t30, AN53Z, AN63Z, AN73Z, AN41Z, AN42Z, -t30, JC4ZZ, -t22, AN64Z, AN74Z, AN51Z, AN52Z, AN53Z, -t22, JC5ZZ, t12, AN75Z, AN61Z, AN62Z, AN63Z, AN64Z, t12, JC6ZZ, -t6, AN71Z, AN72Z, AN73Z, AN74Z, AN75Z, -t6, 0.006684151967360948]).reshape(N, 7, 7)
+    return A
+
+
 def gravity(q):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
@@ -1735,7 +3387,12 @@ def gravity(q):
     Returns Q (7 values): gravity torques [N m or N]
 
     Cost: 64 mul, 38 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_gravity(q)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1795,6 +3452,69 @@ def gravity(q):
     return Q
 
 
+def _batch_gravity(q):
+    """gravity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    VP31 = C3*VP21
+    VP32 = -S3*VP21
+    VP41 = -C4*VP31 + S4*VP22
+    VP42 = C4*VP22 + S4*VP31
+    VP51 = -C5*VP41 + S5*VP32
+    VP52 = C5*VP32 + S5*VP41
+    VP61 = C6*VP51 - S6*VP42
+    VP62 = -C6*VP42 - S6*VP51
+    VP71 = C7*VP61 - S7*VP52
+    VP72 = -C7*VP52 - S7*VP61
+    No23 = 3.3445000435120007*VP21 - 0.002031994566*VP22
+    No31 = -0.02822709487799993*VP22
+    No32 = 0.7468579598720001*VP22
+    No33 = -0.02822709487799993*VP31 + 0.7468579598720001*VP32
+    No41 = 2.012523553603*VP32
+    No42 = 0.5527802746500001*VP32
+    No43 = 2.012523553603*VP41 + 0.5527802746500001*VP42
+    No51 = -0.067870631425*VP42
+    No52 = -0.014653732538*VP42
+    No53 = -0.067870631425*VP51 - 0.014653732538*VP52
+    No61 = 0.173804705569*VP52
+    No62 = 0.23184755269500001*VP52
+    No63 = 0.173804705569*VP61 + 0.23184755269500001*VP62
+    No71 = -0.0020344399586617965*VP62
+    No72 = 0.002573605371338202*VP62
+    No73 = -0.0020344399586617965*VP71 + 0.002573605371338202*VP72
+    N61 = C7*No71 + No61 - No72*S7
+    N62 = No62 - No73
+    N63 = C7*No72 + No63 + No71*S7
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    N41 = -C5*N51 + N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    N31 = -C4*N41 + N42*S4 + No31
+    N32 = -N43 + No32
+    N33 = -C4*N42 - N41*S4 + No33
+    N21 = C3*N31 - N32*S3
+    N23 = C3*N32 + N31*S3 + No23
+    N13 = C2*N33 - N21*S2
+    Q = _columns(N, [N13, N23, N33, N43, N53, N63, No73]).reshape(N, 7)
+    return Q
+
+
 def coriolis(q, qd):
     """Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
 
@@ -1803,7 +3523,12 @@ def coriolis(q, qd):
     Returns C (49 values): C(q, qd), 7 x 7 row-major
 
     Cost: 998 mul, 845 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_coriolis(q, qd)
     S7 = sin(q[6])
     C7 = cos(q[6])
     S6 = sin(q[5])
@@ -2474,6 +4199,681 @@ def coriolis(q, qd):
     return C
 
 
+def _batch_coriolis(q, qd):
+    """coriolis on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t193 = (0.5)*qd[:, 2]
+    t194 = (0.5)*qd[:, 3]
+    t195 = (0.5)*qd[:, 4]
+    t196 = (0.5)*qd[:, 5]
+    t197 = (0.5)*qd[:, 6]
+    t204 = (0.5)*qd[:, 0]
+    t210 = (0.5)*qd[:, 1]
+    AS7X = 0.002573605371338202*C7 - 0.0020344399586617965*S7
+    AS7Z = 0.0020344399586617965*C7 + 0.002573605371338202*S7
+    t1 = 0.00039139128168424786*S7
+    t2 = C7*t1
+    t3 = 0.002420943778521225*C7
+    t4 = -t1 + t3
+    JC6XX = C7*t4 - t2 + 0.009543771269492192
+    t5 = 0.0009653051699191118*C7 - 0.001255536598272898*S7
+    JC6XY = t5 + 0.014748570382675314
+    t6 = 0.088*AS7Z
+    t7 = C7*C7
+    JC6XZ = S7*t4 - t6 + 0.00039139128168424786*t7 - 0.00010375891721868492
+    t8 = 0.176*AS7X
+    JC6YY = t8 + 0.006684151967360948
+    t9 = 0.001255536598272898*C7 + 0.0009653051699191118*S7
+    JC6YZ = t9 + 9.3569097314605e-05
+    t10 = 0.002420943778521225*S7
+    JC6ZZ = S7*(0.00039139128168424786*C7 + t10) + t2 + t8 + 0.0525882820106673
+    MSC6X = AS7X + 0.23184755269500001
+    AS6X = C6*MSC6X + 0.173804705569*S6
+    AS6Z = -0.173804705569*C6 + MSC6X*S6
+    t11 = C6*JC6XX
+    t12 = JC6XY*S6
+    t13 = t11 - t12
+    t14 = C6*JC6XY
+    t15 = -JC6YY*S6
+    t16 = t14 + t15
+    JC5XX = C6*t13 - S6*t16 + 0.030116287133882085
+    t17 = C6*JC6XZ - JC6YZ*S6
+    JC5XY = -t17 - 0.0015152444733270301
+    JC5XZ = C6*t16 + S6*t13 - 0.004600245517563105
+    t18 = C6*JC6YZ + JC6XZ*S6
+    JC5YZ = 0.0021640520520981297 - t18
+    t19 = C6*JC6YY
+    t20 = JC6XX*S6
+    JC5ZZ = C6*(t12 + t19) + S6*(t14 + t20) + 0.033018599263935515
+    MSC5X = AS6X - 0.014653732538
+    MSC5Y = 0.067870631425 - AS7Z
+    AS5X = -C5*MSC5X + MSC5Y*S5
+    AS5Z = -C5*MSC5Y - MSC5X*S5
+    t21 = 0.768*AS6Z
+    t22 = C5*JC5XY
+    t23 = JC6ZZ*S5
+    t25 = -t22 + t23
+    t26 = C5*JC5XX
+    t27 = JC5XY*S5
+    t28 = -t26 + t27
+    JC4XX = -C5*t28 + S5*t25 + t21 + 0.647723094939183
+    t29 = 0.0825*AS6Z
+    t30 = 0.384*AS5X + C5*JC5XZ - JC5YZ*S5
+    JC4XY = t29 + t30 + 0.16284087268546088
+    t31 = 0.0825*AS5Z
+    JC4XZ = -C5*t25 - S5*t28 - t31 - 0.0039053550262761047
+    t32 = 0.165*AS5X
+    JC4YY = JC5ZZ + t32
+    t33 = 0.384*AS5Z + C5*JC5YZ + JC5XZ*S5
+    JC4YZ = t33 + 0.0016444875773692792
+    t34 = C5*JC6ZZ
+    t35 = JC5XX*S5
+    JC4ZZ = -C5*(-t27 - t34) - S5*(-t22 - t35) + t21 + t32 + 0.749763367252814
+    MSC4X = AS5X + 0.5527802746500001
+    MSC4Y = -AS6Z - 2.012523553603
+    AS4X = -C4*MSC4X + MSC4Y*S4
+    AS4Z = -C4*MSC4Y - MSC4X*S4
+    t36 = C4*JC4XY
+    t37 = -JC4YY*S4
+    t38 = -t36 - t37
+    t39 = C4*JC4XX
+    t40 = JC4XY*S4
+    t41 = -t39 + t40
+    JC3XX = -C4*t41 + S4*t38 + 0.011595864095166039
+    t42 = C4*JC4XZ - JC4YZ*S4
+    JC3XY = t31 + t42 - 0.00012191242095073614
+    t43 = 0.0825*AS4Z
+    JC3XZ = -C4*t38 - S4*t41 - t43 - 0.005487648106562256
+    t44 = 0.165*AS4X
+    JC3YY = JC4ZZ + t44
+    t45 = C4*JC4YZ + JC4XZ*S4
+    JC3YZ = t45 - 0.004377257121839584
+    t46 = C4*JC4YY
+    t47 = JC4XX*S4
+    JC3ZZ = -C4*(-t40 - t46) - S4*(-t36 - t47) + t44 + 0.13480070614822146
+    MSC3X = AS4X + 0.7468579598720001
+    MSC3Y = 0.02822709487799993 - AS5Z
+    AS3X = C3*MSC3X - MSC3Y*S3
+    AS3Z = C3*MSC3Y + MSC3X*S3
+    t48 = C3*JC3XX
+    t49 = JC3XY*S3
+    t50 = t48 - t49
+    t51 = C3*JC3XY
+    t52 = -JC3YY*S3
+    t53 = t51 + t52
+    JC2XX = 0.632*AS4Z + C3*t50 - S3*t53 + 1.070686599763477
+    t54 = 0.316*AS3X - C3*JC3XZ + JC3YZ*S3
+    JC2XY = t54 - 0.00398335888393552
+    JC2XZ = C3*t53 + S3*t50 + 0.01026110182100817
+    t55 = 0.316*AS3Z
+    t56 = C3*JC3YZ
+    t57 = JC3XZ*S3
+    JC2YZ = t55 - t56 - t57 + 0.0007689361029464003
+    JC1XY = C2*JC2XZ - JC2YZ*S2
+    AN32Z = -t55 + t56 + t57
+    t58 = -C2*t54
+    AN31X = -JC3ZZ*S2 - t58
+    t59 = 0.0825*AS4X
+    AN43Y = -JC4ZZ - t59
+    AF42X = -AS4Z*C3
+    AF42Z = -AS4Z*S3
+    t60 = 0.316*AF42Z
+    AN42X = -AN43Y*S3 - C3*t42 - t60
+    t61 = -S3*t42
+    AN42Z = 0.316*AF42X + AN43Y*C3 + t61
+    AN41X = -AN42X*C2 + S2*t45
+    t62 = 0.0825*AS5X
+    AN54Y = -JC5ZZ - t62
+    AF53X = AS5Z*C4
+    AF53Z = AS5Z*S4
+    t63 = -C4*t30
+    AN53X = AN54Y*S4 - t63
+    t64 = 0.0825*AF53Z
+    AN53Y = t33 - t64
+    t65 = -S4*t30
+    t66 = AN54Y*C4 + t65
+    AN53Z = -t62 - t66
+    AF52X = AF53X*C3 + AS5X*S3
+    AF52Z = AF53X*S3 - AS5X*C3
+    t67 = 0.316*AF52Z
+    AN52X = AN53X*C3 - AN53Y*S3 - t67
+    t68 = 0.316*AF52X
+    AN52Z = AN53X*S3 + AN53Y*C3 + t68
+    AN51X = -AN52X*C2 - AN53Z*S2
+    AF64X = AS6Z*C5
+    AF64Z = AS6Z*S5
+    t69 = 0.384*AF64Z
+    t70 = C5*t17
+    AN64X = -t23 - t69 - t70
+    t71 = 0.0825*AF64Z
+    AN64Y = -t18 - t71
+    t72 = 0.0825*AS6X
+    t73 = 0.384*AF64X
+    t74 = S5*t17
+    t75 = t34 + t73 - t74
+    AN64Z = -t72 + t75
+    AF63X = -AF64X*C4 - AS6X*S4
+    AF63Z = -AF64X*S4 + AS6X*C4
+    AN63X = -AN64X*C4 + AN64Y*S4
+    t76 = 0.0825*AF63Z
+    AN63Y = -AN64Z - t76
+    t77 = AN64X*S4 + AN64Y*C4
+    AN63Z = -t71 - t77
+    AF62X = AF63X*C3 + AF64Z*S3
+    AF62Z = AF63X*S3 - AF64Z*C3
+    t78 = 0.316*AF62Z
+    AN62X = AN63X*C3 - AN63Y*S3 - t78
+    t79 = 0.316*AF62X
+    AN62Z = AN63X*S3 + AN63Y*C3 + t79
+    AN61X = -AN62X*C2 - AN63Z*S2
+    t80 = 0.088*AS7X
+    AN76Y = -t80 - 0.006684151967360948
+    AF75X = -AS7Z*C6
+    AF75Z = -AS7Z*S6
+    t81 = -C6*t5
+    AN75X = -AN76Y*S6 + t81
+    t82 = -S6*t5
+    AN75Z = AN76Y*C6 + t82
+    AF74X = -AF75X*C5 - AS7X*S5
+    AF74Z = -AF75X*S5 + AS7X*C5
+    t83 = 0.384*AF74Z
+    AN74X = -AN75X*C5 + S5*t9 - t83
+    t84 = 0.0825*AF74Z
+    AN74Y = -AN75Z - t84
+    t85 = 0.0825*AF75Z
+    t86 = 0.384*AF74X
+    t87 = -AN75X*S5 - C5*t9 + t86
+    AN74Z = -t85 + t87
+    AF73X = -AF74X*C4 - AF75Z*S4
+    AF73Z = -AF74X*S4 + AF75Z*C4
+    AN73X = -AN74X*C4 + AN74Y*S4
+    t88 = 0.0825*AF73Z
+    AN73Y = -AN74Z - t88
+    t89 = AN74X*S4 + AN74Y*C4
+    AN73Z = -t84 - t89
+    AF72X = AF73X*C3 + AF74Z*S3
+    AF72Z = AF73X*S3 - AF74Z*C3
+    t90 = 0.316*AF72Z
+    AN72X = AN73X*C3 - AN73Y*S3 - t90
+    t91 = 0.316*AF72X
+    AN72Z = AN73X*S3 + AN73Y*C3 + t91
+    AN71X = -AN72X*C2 - AN73Z*S2
+    t92 = -0.0007827825633684957*S7
+    dJC6XX_7 = -S7*(0.00484188755704245*C7 + t92) - 0.0007827825633684957*t7
+    t93 = 0.0007827825633684957*C7
+    dJC6XZ_7 = C7*(t3 + t92) - S7*(t10 + t93) - t80
+    t94 = 0.176*AS7Z
+    dJC6ZZ_7 = C7*(0.00484188755704245*S7 + t93) - 0.0007827825633684957*S7*S7 - t94
+    t95 = 2*t14
+    t96 = 2*t12
+    dJC5XX_6 = C6*(2*JC6YY*S6 - t95) - S6*(2*t11 - t96)
+    t97 = C6*C6
+    t98 = S6*S6
+    t99 = -C6*t9
+    t100 = 2*S6*t99
+    dJC5XX_7 = dJC6XX_7*t97 - t100 - t94*t98
+    dJC5XY_7 = -C6*dJC6XZ_7 - t82
+    dJC5XZ_6 = C6*(C6*JC6XX - t19 - t96) - S6*(t15 + t20 + t95)
+    dJC5XZ_7 = C6*S6*(dJC6XX_7 + t94) - t9*(t97 - t98)
+    dJC5YZ_7 = -S6*dJC6XZ_7 + t81
+    dJC5ZZ_6 = C6*(2*t20 + t95) - S6*(2*t19 + t96)
+    dJC5ZZ_7 = dJC6XX_7*t98 + t100 - t94*t97
+    t102 = 2*t22
+    t103 = 2*t27
+    dJC4XX_5 = C5*(2*JC6ZZ*S5 - t102) - S5*(-t103 + 2*t26)
+    t104 = 0.768*AS6X
+    t105 = C5*C5
+    t106 = C5*t18
+    t107 = 2*S5
+    t108 = t106*t107
+    dJC4XX_6 = dJC5XX_6*t105 + t104 - t108
+    t109 = 0.768*AF75Z
+    t110 = S5*S5
+    t111 = C5*dJC5XY_7*t107
+    dJC4XX_7 = dJC5XX_7*t105 + dJC6ZZ_7*t110 + t109 - t111
+    t112 = C5*dJC5XZ_6 + t73 + t74
+    dJC4XY_6 = t112 + t72
+    t113 = C5*dJC5XZ_7 - S5*dJC5YZ_7 + t86
+    dJC4XY_7 = t113 + t85
+    dJC4XZ_5 = C5*(-t103 + t26 - t34) - S5*(t102 - t23 + t35) - t62
+    t114 = t105 - t110
+    dJC4XZ_6 = C5*S5*dJC5XX_6 + t114*t18 - t71
+    t115 = S5*dJC6ZZ_7
+    dJC4XZ_7 = C5*(S5*dJC5XX_7 - t115) + dJC5XY_7*t114 - t84
+    t116 = 0.165*AS5Z
+    t117 = 0.165*AF64X
+    dJC4YY_6 = dJC5ZZ_6 + t117
+    t118 = 0.165*AF74X
+    dJC4YY_7 = dJC5ZZ_7 + t118
+    dJC4YZ_6 = S5*dJC5XZ_6 + t69 - t70
+    dJC4YZ_7 = C5*dJC5YZ_7 + S5*dJC5XZ_7 + t83
+    dJC4ZZ_5 = C5*(t102 + 2*t35) - S5*(t103 + 2*t34) - t116
+    dJC4ZZ_6 = dJC5XX_6*t110 + t104 + t108 + t117
+    dJC4ZZ_7 = dJC5XX_7*t110 + dJC6ZZ_7*t105 + t109 + t111 + t118
+    t119 = 2*t36
+    t120 = 2*t40
+    dJC3XX_4 = C4*(2*JC4YY*S4 - t119) - S4*(-t120 + 2*t39)
+    t121 = C4*C4
+    t122 = S4*S4
+    t123 = -C4*t33
+    t124 = 2*S4*t123
+    dJC3XX_5 = dJC4XX_5*t121 - t116*t122 - t124
+    t125 = C4*S4
+    t126 = 2*t125
+    t127 = dJC4XY_6*t126
+    dJC3XX_6 = dJC4XX_6*t121 + dJC4YY_6*t122 - t127
+    t128 = dJC4XY_7*t126
+    dJC3XX_7 = dJC4XX_7*t121 + dJC4YY_7*t122 - t128
+    t129 = C4*dJC4XZ_5 + t65
+    dJC3XY_5 = t129 + t62
+    t130 = C4*dJC4XZ_6 - S4*dJC4YZ_6
+    dJC3XY_6 = t130 + t71
+    t131 = C4*dJC4XZ_7 - S4*dJC4YZ_7
+    dJC3XY_7 = t131 + t84
+    dJC3XZ_4 = C4*(-t120 + t39 - t46) - S4*(t119 + t37 + t47) - t59
+    t132 = t121 - t122
+    dJC3XZ_5 = C4*S4*dJC4XX_5 + t116*t125 - t132*t33 - t64
+    dJC3XZ_6 = C4*S4*dJC4XX_6 + dJC4XY_6*t132 - dJC4YY_6*t125 - t76
+    dJC3XZ_7 = C4*S4*dJC4XX_7 + dJC4XY_7*t132 - dJC4YY_7*t125 - t88
+    t133 = 0.165*AS4Z
+    t134 = 0.165*AF53X
+    dJC3YY_5 = dJC4ZZ_5 + t134
+    t135 = 0.165*AF63X
+    dJC3YY_6 = dJC4ZZ_6 + t135
+    t136 = 0.165*AF73X
+    dJC3YY_7 = dJC4ZZ_7 + t136
+    dJC3YZ_5 = S4*dJC4XZ_5 - t63
+    dJC3YZ_6 = C4*dJC4YZ_6 + S4*dJC4XZ_6
+    dJC3YZ_7 = C4*dJC4YZ_7 + S4*dJC4XZ_7
+    dJC3ZZ_4 = C4*(t119 + 2*t47) - S4*(t120 + 2*t46) - t133
+    dJC3ZZ_5 = dJC4XX_5*t122 - t116*t121 + t124 + t134
+    dJC3ZZ_6 = dJC4XX_6*t122 + dJC4YY_6*t121 + t127 + t135
+    dJC3ZZ_7 = dJC4XX_7*t122 + dJC4YY_7*t121 + t128 + t136
+    t137 = 2*t51
+    t138 = 2*t49
+    dJC2XX_3 = C3*(2*JC3YY*S3 - t137) - S3*(-t138 + 2*t48)
+    t139 = 0.632*AS4X
+    t140 = C3*C3
+    t141 = S3*S3
+    t142 = -C3*t45
+    t143 = 2*S3*t142
+    dJC2XX_4 = dJC3XX_4*t140 - t133*t141 + t139 - t143
+    t144 = 0.632*AF53Z
+    t145 = C3*S3
+    t146 = 2*t145
+    t147 = dJC3XY_5*t146
+    dJC2XX_5 = dJC3XX_5*t140 + dJC3YY_5*t141 + t144 - t147
+    t148 = 0.632*AF63Z
+    t149 = dJC3XY_6*t146
+    dJC2XX_6 = dJC3XX_6*t140 + dJC3YY_6*t141 + t148 - t149
+    t150 = 0.632*AF73Z
+    t151 = dJC3XY_7*t146
+    dJC2XX_7 = dJC3XX_7*t140 + dJC3YY_7*t141 + t150 - t151
+    dJC2XY_4 = 0.316*AF42X - C3*dJC3XZ_4 - t61
+    dJC2XY_5 = -C3*dJC3XZ_5 + S3*dJC3YZ_5 + t68
+    dJC2XY_6 = -C3*dJC3XZ_6 + S3*dJC3YZ_6 + t79
+    dJC2XY_7 = -C3*dJC3XZ_7 + S3*dJC3YZ_7 + t91
+    t152 = C3*JC3YY
+    t153 = JC3XX*S3
+    dJC2XZ_3 = C3*(C3*JC3XX - t138 - t152) - S3*(t137 + t153 + t52)
+    t154 = t140 - t141
+    dJC2XZ_4 = t145*(dJC3XX_4 + t133) - t154*t45
+    dJC2XZ_5 = dJC3XY_5*t154 + t145*(dJC3XX_5 - dJC3YY_5)
+    dJC2XZ_6 = dJC3XY_6*t154 + t145*(dJC3XX_6 - dJC3YY_6)
+    dJC2XZ_7 = dJC3XY_7*t154 + t145*(dJC3XX_7 - dJC3YY_7)
+    dJC2YZ_4 = -C3*t42 - S3*dJC3XZ_4 + t60
+    dJC2YZ_5 = -C3*dJC3YZ_5 - S3*dJC3XZ_5 + t67
+    dJC2YZ_6 = -C3*dJC3YZ_6 - S3*dJC3XZ_6 + t78
+    dJC2YZ_7 = -C3*dJC3YZ_7 - S3*dJC3XZ_7 + t90
+    dJC2ZZ_3 = C3*(t137 + 2*t153) - S3*(t138 + 2*t152)
+    dJC2ZZ_4 = dJC3XX_4*t141 - t133*t140 + t139 + t143
+    dJC2ZZ_5 = dJC3XX_5*t141 + dJC3YY_5*t140 + t144 + t147
+    dJC2ZZ_6 = dJC3XX_6*t141 + dJC3YY_6*t140 + t148 + t149
+    dJC2ZZ_7 = dJC3XX_7*t141 + dJC3YY_7*t140 + t150 + t151
+    dJC1YZ_3 = S2*dJC2XZ_3 - t58
+    dJC1YZ_4 = C2*dJC2YZ_4 + S2*dJC2XZ_4
+    dJC1YZ_5 = C2*dJC2YZ_5 + S2*dJC2XZ_5
+    dJC1YZ_6 = C2*dJC2YZ_6 + S2*dJC2XZ_6
+    dJC1YZ_7 = C2*dJC2YZ_7 + S2*dJC2XZ_7
+    t155 = 2*C2
+    dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t155) - S2*(2*JC2XY*S2 + JC3ZZ*t155)
+    t157 = S2*S2
+    t158 = AN32Z*S2
+    dJC1ZZ_3 = dJC2XX_3*t157 + t155*t158
+    t159 = C2*C2
+    t160 = S2*dJC2XY_4
+    dJC1ZZ_4 = dJC2XX_4*t157 + dJC3ZZ_4*t159 + t155*t160
+    t161 = S2*dJC2XY_5
+    dJC1ZZ_5 = dJC2XX_5*t157 + dJC3ZZ_5*t159 + t155*t161
+    t162 = S2*dJC2XY_6
+    dJC1ZZ_6 = dJC2XX_6*t157 + dJC3ZZ_6*t159 + t155*t162
+    t163 = S2*dJC2XY_7
+    dJC1ZZ_7 = dJC2XX_7*t157 + dJC3ZZ_7*t159 + t155*t163
+    dAN31Z_4 = C2*dJC3ZZ_4 + t160
+    dAN31Z_5 = C2*dJC3ZZ_5 + t161
+    dAN31Z_6 = C2*dJC3ZZ_6 + t162
+    dAN31Z_7 = C2*dJC3ZZ_7 + t163
+    t164 = 0.0825*AF53X
+    dAN43Y_5 = -dJC4ZZ_5 - t164
+    t165 = 0.0825*AF63X
+    dAN43Y_6 = -dJC4ZZ_6 - t165
+    t166 = 0.0825*AF73X
+    dAN43Y_7 = -dJC4ZZ_7 - t166
+    dAF42X_4 = -AS4X*C3
+    dAF42X_5 = -AF53Z*C3
+    dAF42X_6 = -AF63Z*C3
+    dAF42X_7 = -AF73Z*C3
+    dAF42Z_4 = -AS4X*S3
+    dAF42Z_5 = -AF53Z*S3
+    dAF42Z_6 = -AF63Z*S3
+    dAF42Z_7 = -AF73Z*S3
+    dAN42X_4 = -S3*t43 - 0.316*dAF42Z_4 - t142
+    t167 = 0.316*dAF42Z_5
+    dAN42X_5 = -C3*t129 - S3*dAN43Y_5 - t167
+    t168 = 0.316*dAF42Z_6
+    dAN42X_6 = -C3*t130 - S3*dAN43Y_6 - t168
+    t169 = 0.316*dAF42Z_7
+    dAN42X_7 = -C3*t131 - S3*dAN43Y_7 - t169
+    dAN42Z_4 = C3*t43 + S3*t45 + 0.316*dAF42X_4
+    t170 = 0.316*dAF42X_5
+    dAN42Z_5 = C3*dAN43Y_5 - S3*t129 + t170
+    t171 = 0.316*dAF42X_6
+    dAN42Z_6 = C3*dAN43Y_6 - S3*t130 + t171
+    t172 = 0.316*dAF42X_7
+    dAN42Z_7 = C3*dAN43Y_7 - S3*t131 + t172
+    dAN41Z_3 = AN42Z*S2
+    dAN41Z_4 = -C2*t42 - S2*dAN42X_4
+    dAN41Z_5 = -C2*dJC3YZ_5 - S2*dAN42X_5
+    dAN41Z_6 = -C2*dJC3YZ_6 - S2*dAN42X_6
+    dAN41Z_7 = -C2*dJC3YZ_7 - S2*dAN42X_7
+    t173 = 0.0825*AF64X
+    dAN54Y_6 = -dJC5ZZ_6 - t173
+    t174 = 0.0825*AF74X
+    dAN54Y_7 = -dJC5ZZ_7 - t174
+    dAF53X_5 = AS5X*C4
+    dAF53X_6 = AF64Z*C4
+    dAF53X_7 = AF74Z*C4
+    dAF53Z_5 = AS5X*S4
+    dAF53Z_6 = AF64Z*S4
+    dAF53Z_7 = AF74Z*S4
+    dAN53X_5 = S4*t31 + t123
+    dAN53X_6 = C4*t112 + S4*dAN54Y_6
+    dAN53X_7 = C4*t113 + S4*dAN54Y_7
+    dAN53Y_5 = -0.0825*dAF53Z_5 + t30
+    t175 = 0.0825*dAF53Z_6
+    dAN53Y_6 = dJC4YZ_6 - t175
+    t177 = 0.0825*dAF53Z_7
+    dAN53Y_7 = dJC4YZ_7 - t177
+    dAN53Z_5 = -C4*t31 - S4*t33 + t31
+    dAN53Z_6 = -C4*dAN54Y_6 + S4*t112 - t173
+    dAN53Z_7 = -C4*dAN54Y_7 + S4*t113 - t174
+    dAF52X_5 = -AS5Z*S3 + C3*dAF53X_5
+    dAF52X_6 = AF64X*S3 + C3*dAF53X_6
+    dAF52X_7 = AF74X*S3 + C3*dAF53X_7
+    dAF52Z_5 = AS5Z*C3 + S3*dAF53X_5
+    dAF52Z_6 = -AF64X*C3 + S3*dAF53X_6
+    dAF52Z_7 = -AF74X*C3 + S3*dAF53X_7
+    dAN52X_4 = C3*t66 + S3*t164 - t167
+    dAN52X_5 = C3*dAN53X_5 - S3*dAN53Y_5 - 0.316*dAF52Z_5
+    t179 = 0.316*dAF52Z_6
+    dAN52X_6 = C3*dAN53X_6 - S3*dAN53Y_6 - t179
+    t180 = 0.316*dAF52Z_7
+    dAN52X_7 = C3*dAN53X_7 - S3*dAN53Y_7 - t180
+    dAN52Z_4 = -C3*t164 + S3*t66 + t170
+    dAN52Z_5 = C3*dAN53Y_5 + S3*dAN53X_5 + 0.316*dAF52X_5
+    t181 = 0.316*dAF52X_6
+    dAN52Z_6 = C3*dAN53Y_6 + S3*dAN53X_6 + t181
+    t182 = 0.316*dAF52X_7
+    dAN52Z_7 = C3*dAN53Y_7 + S3*dAN53X_7 + t182
+    dAN51Z_3 = AN52Z*S2
+    dAN51Z_4 = AN53X*C2 - S2*dAN52X_4
+    dAN51Z_5 = C2*dAN53Z_5 - S2*dAN52X_5
+    dAN51Z_6 = C2*dAN53Z_6 - S2*dAN52X_6
+    dAN51Z_7 = C2*dAN53Z_7 - S2*dAN52X_7
+    dAF64X_6 = AS6X*C5
+    dAF64X_7 = AF75Z*C5
+    dAF64Z_6 = AS6X*S5
+    dAF64Z_7 = AF75Z*S5
+    dAN64X_6 = -0.384*dAF64Z_6 + t106
+    t183 = 0.384*dAF64Z_7
+    dAN64X_7 = C5*dJC5XY_7 - t115 - t183
+    t184 = 0.0825*dAF64Z_6
+    dAN64Y_6 = -t17 - t184
+    t185 = 0.0825*dAF64Z_7
+    dAN64Y_7 = dJC5YZ_7 - t185
+    dAN64Z_6 = S5*t18 + 0.384*dAF64X_6 + t29
+    t187 = -0.0825*AF75X + 0.384*dAF64X_7
+    dAN64Z_7 = C5*dJC6ZZ_7 + S5*dJC5XY_7 + t187
+    dAF63X_6 = AS6Z*S4 - C4*dAF64X_6
+    dAF63X_7 = -AF75X*S4 - C4*dAF64X_7
+    dAF63Z_6 = -AS6Z*C4 - S4*dAF64X_6
+    dAF63Z_7 = AF75X*C4 - S4*dAF64X_7
+    dAN63X_5 = C4*t75 - S4*t173
+    dAN63X_6 = -C4*dAN64X_6 + S4*dAN64Y_6
+    dAN63X_7 = -C4*dAN64X_7 + S4*dAN64Y_7
+    dAN63Y_5 = -AN64X - t175
+    dAN63Y_6 = -0.0825*dAF63Z_6 - dAN64Z_6
+    t188 = 0.0825*dAF63Z_7
+    dAN63Y_7 = -dAN64Z_7 - t188
+    dAN63Z_5 = C4*t173 + S4*t75 - t173
+    dAN63Z_6 = -C4*dAN64Y_6 - S4*dAN64X_6 - t184
+    dAN63Z_7 = -C4*dAN64Y_7 - S4*dAN64X_7 - t185
+    dAF62X_6 = C3*dAF63X_6 + S3*dAF64Z_6
+    dAF62X_7 = C3*dAF63X_7 + S3*dAF64Z_7
+    dAF62Z_6 = -C3*dAF64Z_6 + S3*dAF63X_6
+    dAF62Z_7 = -C3*dAF64Z_7 + S3*dAF63X_7
+    dAN62X_4 = C3*t77 + S3*t165 - t168
+    dAN62X_5 = C3*dAN63X_5 - S3*dAN63Y_5 - t179
+    dAN62X_6 = C3*dAN63X_6 - S3*dAN63Y_6 - 0.316*dAF62Z_6
+    t189 = 0.316*dAF62Z_7
+    dAN62X_7 = C3*dAN63X_7 - S3*dAN63Y_7 - t189
+    dAN62Z_4 = -C3*t165 + S3*t77 + t171
+    dAN62Z_5 = C3*dAN63Y_5 + S3*dAN63X_5 + t181
+    dAN62Z_6 = C3*dAN63Y_6 + S3*dAN63X_6 + 0.316*dAF62X_6
+    t190 = 0.316*dAF62X_7
+    dAN62Z_7 = C3*dAN63Y_7 + S3*dAN63X_7 + t190
+    dAN61Z_3 = AN62Z*S2
+    dAN61Z_4 = AN63X*C2 - S2*dAN62X_4
+    dAN61Z_5 = C2*dAN63Z_5 - S2*dAN62X_5
+    dAN61Z_6 = C2*dAN63Z_6 - S2*dAN62X_6
+    dAN61Z_7 = C2*dAN63Z_7 - S2*dAN62X_7
+    dAF75X_7 = -AS7X*C6
+    dAF75Z_7 = -AS7X*S6
+    dAN75X_7 = -S6*t6 - t99
+    dAN75Z_7 = C6*t6 + S6*t9
+    dAF74X_7 = AS7Z*S5 - C5*dAF75X_7
+    dAF74Z_7 = -AS7Z*C5 - S5*dAF75X_7
+    dAN74X_6 = AN75Z*C5 - t183
+    dAN74X_7 = -C5*dAN75X_7 + S5*t5 - 0.384*dAF74Z_7
+    dAN74Y_6 = -AN75X - t185
+    t191 = 0.0825*dAF74Z_7
+    dAN74Y_7 = -dAN75Z_7 - t191
+    dAN74Z_6 = AN75Z*S5 + t187
+    dAN74Z_7 = -C5*t5 - S5*dAN75X_7 + 0.384*dAF74X_7 - 0.0825*dAF75Z_7
+    dAF73X_7 = -C4*dAF74X_7 - S4*dAF75Z_7
+    dAF73Z_7 = C4*dAF75Z_7 - S4*dAF74X_7
+    dAN73X_5 = C4*t87 - S4*t174
+    dAN73X_6 = -C4*dAN74X_6 + S4*dAN74Y_6
+    dAN73X_7 = -C4*dAN74X_7 + S4*dAN74Y_7
+    dAN73Y_5 = -AN74X - t177
+    dAN73Y_6 = -dAN74Z_6 - t188
+    dAN73Y_7 = -0.0825*dAF73Z_7 - dAN74Z_7
+    dAN73Z_5 = C4*t174 + S4*t87 - t174
+    dAN73Z_6 = -C4*dAN74Y_6 - S4*dAN74X_6 - t185
+    dAN73Z_7 = -C4*dAN74Y_7 - S4*dAN74X_7 - t191
+    dAF72X_7 = C3*dAF73X_7 + S3*dAF74Z_7
+    dAF72Z_7 = -C3*dAF74Z_7 + S3*dAF73X_7
+    dAN72X_4 = C3*t89 + S3*t166 - t169
+    dAN72X_5 = C3*dAN73X_5 - S3*dAN73Y_5 - t180
+    dAN72X_6 = C3*dAN73X_6 - S3*dAN73Y_6 - t189
+    dAN72X_7 = C3*dAN73X_7 - S3*dAN73Y_7 - 0.316*dAF72Z_7
+    dAN72Z_4 = -C3*t166 + S3*t89 + t172
+    dAN72Z_5 = C3*dAN73Y_5 + S3*dAN73X_5 + t182
+    dAN72Z_6 = C3*dAN73Y_6 + S3*dAN73X_6 + t190
+    dAN72Z_7 = C3*dAN73Y_7 + S3*dAN73X_7 + 0.316*dAF72X_7
+    dAN71Z_3 = AN72Z*S2
+    dAN71Z_4 = AN73X*C2 - S2*dAN72X_4
+    dAN71Z_5 = C2*dAN73Z_5 - S2*dAN72X_5
+    dAN71Z_6 = C2*dAN73Z_6 - S2*dAN72X_6
+    dAN71Z_7 = C2*dAN73Z_7 - S2*dAN72X_7
+    t192 = (0.5)*dJC1ZZ_2
+    CC11 = dJC1ZZ_3*t193 + dJC1ZZ_4*t194 + dJC1ZZ_5*t195 + dJC1ZZ_6*t196 + dJC1ZZ_7*t197 + qd[:, 1]*t192
+    t198 = qd[:, 0]*t192
+    t199 = AN31X - dJC1YZ_3
+    t200 = AN41X - dJC1YZ_4
+    t201 = AN51X - dJC1YZ_5
+    t202 = AN61X - dJC1YZ_6
+    t203 = AN71X - dJC1YZ_7
+    CC12 = -JC1XY*qd[:, 1] + t193*t199 + t194*t200 + t195*t201 + t196*t202 + t197*t203 + t198
+    t205 = dJC1ZZ_3*t204
+    t206 = dAN31Z_4 + dAN41Z_3
+    t207 = dAN31Z_5 + dAN51Z_3
+    t208 = dAN31Z_6 + dAN61Z_3
+    t209 = dAN31Z_7 + dAN71Z_3
+    CC13 = qd[:, 2]*t158 + t194*t206 + t195*t207 + t196*t208 + t197*t209 + t199*t210 + t205
+    t211 = dJC1ZZ_4*t204
+    t212 = dAN41Z_5 + dAN51Z_4
+    t213 = dAN41Z_6 + dAN61Z_4
+    t214 = dAN41Z_7 + dAN71Z_4
+    CC14 = dAN41Z_4*qd[:, 3] + t193*t206 + t195*t212 + t196*t213 + t197*t214 + t200*t210 + t211
+    t215 = dJC1ZZ_5*t204
+    t216 = dAN51Z_6 + dAN61Z_5
+    t217 = dAN51Z_7 + dAN71Z_5
+    CC15 = dAN51Z_5*qd[:, 4] + t193*t207 + t194*t212 + t196*t216 + t197*t217 + t201*t210 + t215
+    t218 = dJC1ZZ_6*t204
+    t219 = dAN61Z_7 + dAN71Z_6
+    CC16 = dAN61Z_6*qd[:, 5] + t193*t208 + t194*t213 + t195*t216 + t197*t219 + t202*t210 + t218
+    t220 = dJC1ZZ_7*t204
+    CC17 = dAN71Z_7*qd[:, 6] + t193*t209 + t194*t214 + t195*t217 + t196*t219 + t203*t210 + t220
+    t221 = AN31X + dJC1YZ_3
+    t223 = AN41X + dJC1YZ_4
+    t225 = AN51X + dJC1YZ_5
+    t227 = AN61X + dJC1YZ_6
+    t229 = AN71X + dJC1YZ_7
+    CC21 = -t193*t221 - t194*t223 - t195*t225 - t196*t227 - t197*t229 - t198
+    CC22 = dJC2ZZ_3*t193 + dJC2ZZ_4*t194 + dJC2ZZ_5*t195 + dJC2ZZ_6*t196 + dJC2ZZ_7*t197
+    t231 = dJC2ZZ_3*t210
+    t232 = AN42X - dJC2YZ_4
+    t233 = AN52X - dJC2YZ_5
+    t234 = AN62X - dJC2YZ_6
+    t235 = AN72X - dJC2YZ_7
+    CC23 = -qd[:, 2]*t54 + t194*t232 + t195*t233 + t196*t234 + t197*t235 - t204*t221 + t231
+    t236 = dJC2ZZ_4*t210
+    t237 = dAN42Z_5 + dAN52Z_4
+    t238 = dAN42Z_6 + dAN62Z_4
+    t239 = dAN42Z_7 + dAN72Z_4
+    CC24 = dAN42Z_4*qd[:, 3] + t193*t232 + t195*t237 + t196*t238 + t197*t239 - t204*t223 + t236
+    t240 = dJC2ZZ_5*t210
+    t241 = dAN52Z_6 + dAN62Z_5
+    t242 = dAN52Z_7 + dAN72Z_5
+    CC25 = dAN52Z_5*qd[:, 4] + t193*t233 + t194*t237 + t196*t241 + t197*t242 - t204*t225 + t240
+    t243 = dJC2ZZ_6*t210
+    t244 = dAN62Z_7 + dAN72Z_6
+    CC26 = dAN62Z_6*qd[:, 5] + t193*t234 + t194*t238 + t195*t241 + t197*t244 - t204*t227 + t243
+    t245 = dJC2ZZ_7*t210
+    CC27 = dAN72Z_7*qd[:, 6] + t193*t235 + t194*t239 + t195*t242 + t196*t244 - t204*t229 + t245
+    t246 = dAN31Z_4 - dAN41Z_3
+    t247 = dAN31Z_5 - dAN51Z_3
+    t248 = dAN31Z_6 - dAN61Z_3
+    t249 = dAN31Z_7 - dAN71Z_3
+    CC31 = t194*t246 + t195*t247 + t196*t248 + t197*t249 - t205 + t210*t221
+    t250 = AN42X + dJC2YZ_4
+    t252 = AN52X + dJC2YZ_5
+    t254 = AN62X + dJC2YZ_6
+    t256 = AN72X + dJC2YZ_7
+    CC32 = -t194*t250 - t195*t252 - t196*t254 - t197*t256 + t204*t221 - t231
+    CC33 = dJC3ZZ_4*t194 + dJC3ZZ_5*t195 + dJC3ZZ_6*t196 + dJC3ZZ_7*t197
+    t258 = dJC3ZZ_4*t193
+    t259 = AN53X - dJC3YZ_5
+    t260 = AN63X - dJC3YZ_6
+    t261 = AN73X - dJC3YZ_7
+    CC34 = -qd[:, 3]*t42 + t195*t259 + t196*t260 + t197*t261 + t204*t246 - t210*t250 + t258
+    t262 = dJC3ZZ_5*t193
+    t263 = dAN53Z_6 + dAN63Z_5
+    t264 = dAN53Z_7 + dAN73Z_5
+    CC35 = dAN53Z_5*qd[:, 4] + t194*t259 + t196*t263 + t197*t264 + t204*t247 - t210*t252 + t262
+    t265 = dJC3ZZ_6*t193
+    t266 = dAN63Z_7 + dAN73Z_6
+    CC36 = dAN63Z_6*qd[:, 5] + t194*t260 + t195*t263 + t197*t266 + t204*t248 - t210*t254 + t265
+    t267 = dJC3ZZ_7*t193
+    CC37 = dAN73Z_7*qd[:, 6] + t194*t261 + t195*t264 + t196*t266 + t204*t249 - t210*t256 + t267
+    t269 = dAN41Z_5 - dAN51Z_4
+    t270 = dAN41Z_6 - dAN61Z_4
+    t271 = dAN41Z_7 - dAN71Z_4
+    CC41 = -t193*t246 + t195*t269 + t196*t270 + t197*t271 + t210*t223 - t211
+    t272 = dAN42Z_5 - dAN52Z_4
+    t273 = dAN42Z_6 - dAN62Z_4
+    t274 = dAN42Z_7 - dAN72Z_4
+    CC42 = t193*t250 + t195*t272 + t196*t273 + t197*t274 + t204*t223 - t236
+    t275 = AN53X + dJC3YZ_5
+    t277 = AN63X + dJC3YZ_6
+    t279 = AN73X + dJC3YZ_7
+    CC43 = -t195*t275 - t196*t277 - t197*t279 - t204*t246 + t210*t250 - t258
+    CC44 = dJC4ZZ_5*t195 + dJC4ZZ_6*t196 + dJC4ZZ_7*t197
+    t281 = dJC4ZZ_5*t194
+    t282 = AN64X - dJC4YZ_6
+    t283 = AN74X - dJC4YZ_7
+    CC45 = -qd[:, 4]*t30 - t193*t275 + t196*t282 + t197*t283 + t204*t269 + t210*t272 + t281
+    t284 = dJC4ZZ_6*t194
+    t285 = dAN64Z_7 + dAN74Z_6
+    CC46 = dAN64Z_6*qd[:, 5] - t193*t277 + t195*t282 + t197*t285 + t204*t270 + t210*t273 + t284
+    t286 = dJC4ZZ_7*t194
+    CC47 = dAN74Z_7*qd[:, 6] - t193*t279 + t195*t283 + t196*t285 + t204*t271 + t210*t274 + t286
+    t289 = dAN51Z_6 - dAN61Z_5
+    t290 = dAN51Z_7 - dAN71Z_5
+    CC51 = -t193*t247 - t194*t269 + t196*t289 + t197*t290 + t210*t225 - t215
+    t292 = dAN52Z_6 - dAN62Z_5
+    t293 = dAN52Z_7 - dAN72Z_5
+    CC52 = t193*t252 - t194*t272 + t196*t292 + t197*t293 + t204*t225 - t240
+    t294 = dAN53Z_6 - dAN63Z_5
+    t295 = dAN53Z_7 - dAN73Z_5
+    CC53 = t194*t275 + t196*t294 + t197*t295 - t204*t247 + t210*t252 - t262
+    t296 = AN64X + dJC4YZ_6
+    t298 = AN74X + dJC4YZ_7
+    CC54 = t193*t275 - t196*t296 - t197*t298 - t204*t269 - t210*t272 - t281
+    CC55 = dJC5ZZ_6*t196 + dJC5ZZ_7*t197
+    t300 = dJC5ZZ_6*t195
+    t301 = AN75X - dJC5YZ_7
+    CC56 = qd[:, 5]*t17 + t193*t294 - t194*t296 + t197*t301 + t204*t289 + t210*t292 + t300
+    t302 = dJC5ZZ_7*t195
+    CC57 = dAN75Z_7*qd[:, 6] + t193*t295 - t194*t298 + t196*t301 + t204*t290 + t210*t293 + t302
+    t306 = dAN61Z_7 - dAN71Z_6
+    CC61 = -t193*t248 - t194*t270 - t195*t289 + t197*t306 + t210*t227 - t218
+    t309 = dAN62Z_7 - dAN72Z_6
+    CC62 = t193*t254 - t194*t273 - t195*t292 + t197*t309 + t204*t227 - t243
+    t311 = dAN63Z_7 - dAN73Z_6
+    CC63 = t194*t277 - t195*t294 + t197*t311 - t204*t248 + t210*t254 - t265
+    t312 = dAN64Z_7 - dAN74Z_6
+    CC64 = t193*t277 + t195*t296 + t197*t312 - t204*t270 - t210*t273 - t284
+    t313 = AN75X + dJC5YZ_7
+    CC65 = -t193*t294 + t194*t296 - t197*t313 - t204*t289 - t210*t292 - t300
+    CC66 = dJC6ZZ_7*t197
+    t315 = dJC6ZZ_7*t196
+    CC67 = -qd[:, 6]*t5 + t193*t311 + t194*t312 - t195*t313 + t204*t306 + t210*t309 + t315
+    CC71 = -t193*t249 - t194*t271 - t195*t290 - t196*t306 + t210*t229 - t220
+    CC72 = t193*t256 - t194*t274 - t195*t293 - t196*t309 + t204*t229 - t245
+    CC73 = t194*t279 - t195*t295 - t196*t311 - t204*t249 + t210*t256 - t267
+    CC74 = t193*t279 + t195*t298 - t196*t312 - t204*t271 - t210*t274 - t286
+    CC75 = -t193*t295 + t194*t298 + t196*t313 - t204*t290 - t210*t293 - t302
+    CC76 = -t193*t311 - t194*t312 + t195*t313 - t204*t306 - t210*t309 - t315
+    C = _columns(N, [CC11, CC12, CC13, CC14, CC15, CC16, CC17, CC21, CC22, CC23, CC24, CC25, CC26, CC27, CC31, CC32, CC33, CC34, CC35, CC36, CC37, CC41, CC42, CC43, CC44, CC45, CC46, CC47, CC51, CC52, CC53, CC54, CC55, CC56, CC57, CC61, CC62, CC63, CC64, CC65, CC66, CC67, CC71, CC72, CC73, CC74, CC75, CC76, 0]).reshape(N, 7, 7)
+    return C
+
+
 def h(q, qd):
     """H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
 
@@ -2482,7 +4882,12 @@ def h(q, qd):
     Returns H (7 values): H(q, qd) [N m or N]
 
     Cost: 314 mul, 278 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_h(q, qd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -2723,6 +5128,251 @@ def h(q, qd):
     return H
 
 
+def _batch_h(q, qd):
+    """h on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    WI31 = C3*WI21 + S3*qd[:, 1]
+    WI32 = C3*qd[:, 1] - S3*WI21
+    W33 = -WI22 + qd[:, 2]
+    WP31 = C3*WP21 + WI32*qd[:, 2]
+    WP32 = -S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U222 = -DV211 - DV233
+    U231 = -2*WP22
+    U232 = 2*WP21
+    t1 = 0.316*U232
+    t2 = -0.316*DV212 + VP21
+    VP31 = C3*t2 - S3*t1
+    VP32 = -C3*t1 - S3*t2
+    VP33 = 0.316*U222 - VP22
+    WI41 = -C4*WI31 - S4*W33
+    WI42 = -C4*W33 + S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = -C4*WP31 + S4*WP22 + WI42*qd[:, 3]
+    WP42 = C4*WP22 + S4*WP31 - WI41*qd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 + WP22
+    U313 = DV313 + WP32
+    U321 = DV312 - WP22
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t4 = 0.0825*U311 + VP31
+    t5 = 0.0825*U331 + VP33
+    VP41 = -C4*t4 - S4*t5
+    VP42 = -C4*t5 + S4*t4
+    VP43 = -0.0825*U321 - VP32
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 + S5*WP32 + WI52*qd[:, 4]
+    WP52 = C5*WP32 + S5*WP41 - WI51*qd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 + WP32
+    U413 = DV413 + WP42
+    U421 = DV412 - WP32
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    t7 = 0.0825*U411 - 0.384*U412 + VP41
+    t8 = 0.0825*U431 - 0.384*U432 + VP43
+    VP51 = -C5*t7 - S5*t8
+    VP52 = -C5*t8 + S5*t7
+    VP53 = -0.0825*U421 + 0.384*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 - S6*WP42 + WI62*qd[:, 5]
+    WP62 = -C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 + S7*W63
+    WI72 = C7*W63 - S7*WI61
+    W73 = -WI62 + qd[:, 6]
+    WP71 = C7*WP61 - S7*WP52 + WI72*qd[:, 6]
+    WP72 = -C7*WP52 - S7*WP61 - WI71*qd[:, 6]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 + WP52
+    U613 = DV613 + WP62
+    U621 = DV612 - WP52
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    t11 = 0.088*U611 + VP61
+    t12 = 0.088*U631 - VP52
+    VP71 = C7*t11 + S7*t12
+    VP72 = C7*t12 - S7*t11
+    VP73 = -0.088*U621 - VP62
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = 0.0007689361029464003*DU21 + 0.01026110182100817*DV212 + 0.00398335888393552*U231 + 2.1875289645168174*WP21
+    No22 = 0.01026110182100817*DU22 - 0.0007689361029464003*DV212 - 0.00398335888393552*U232 + 0.046155764989863624*WP22
+    No23 = -0.00398335888393552*DU23 - 1.070686599763477*DV212 + 3.3445000435120007*VP21 - 0.002031994566*VP22
+    F31 = 0.7468579598720001*U311 + 0.02822709487799993*U312
+    F32 = 0.7468579598720001*U321 + 0.02822709487799993*U322
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = -0.004377257121839584*DU31 + 0.13480070614822146*DV323 - 0.005487648106562256*U321 + 0.00012191242095073614*U331 + 0.02822709487799993*VP33 + 0.011595864095166039*WP31
+    No32 = -0.005487648106562256*DU32 - 0.12320484205305542*DV313 + 0.004377257121839584*U312 - 0.00012191242095073614*U332 - 0.7468579598720001*VP33
+    No33 = -0.00012191242095073614*DU33 - 0.011595864095166039*DV312 - 0.004377257121839584*U313 + 0.005487648106562256*U323 - 0.02822709487799993*VP31 + 0.7468579598720001*VP32 - 0.13480070614822146*WP22
+    F41 = 0.5527802746500001*U411 - 2.012523553603*U412
+    F42 = 0.5527802746500001*U421 - 2.012523553603*U422
+    F43 = 0.5527802746500001*U431 - 2.012523553603*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = 0.0016444875773692792*DU41 + 0.749763367252814*DV423 - 0.0039053550262761047*U421 - 0.16284087268546088*U431 - 2.012523553603*VP43 + 0.647723094939183*WP41
+    No42 = -0.0039053550262761047*DU42 - 0.102040272313631*DV413 - 0.0016444875773692792*U412 + 0.16284087268546088*U432 - 0.5527802746500001*VP43
+    No43 = 0.16284087268546088*DU43 - 0.647723094939183*DV412 + 0.0016444875773692792*U413 + 0.0039053550262761047*U423 + 2.012523553603*VP41 + 0.5527802746500001*VP42 - 0.749763367252814*WP32
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 + WP42
+    U513 = DV513 + WP52
+    U521 = DV512 - WP42
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = -0.014653732538*U511 + 0.067870631425*U512
+    F52 = -0.014653732538*U521 + 0.067870631425*U522
+    F53 = -0.014653732538*U531 + 0.067870631425*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = 0.0021640520520981297*DU51 + 0.033018599263935515*DV523 - 0.004600245517563105*U521 + 0.0015152444733270301*U531 + 0.067870631425*VP53 + 0.030116287133882085*WP51
+    No52 = -0.004600245517563105*DU52 - 0.0029023121300534305*DV513 - 0.0021640520520981297*U512 - 0.0015152444733270301*U532 + 0.014653732538*VP53
+    No53 = -0.0015152444733270301*DU53 - 0.030116287133882085*DV512 + 0.0021640520520981297*U513 + 0.004600245517563105*U523 - 0.067870631425*VP51 - 0.014653732538*VP52 - 0.033018599263935515*WP42
+    F61 = 0.23184755269500001*U611 - 0.173804705569*U612
+    F62 = 0.23184755269500001*U621 - 0.173804705569*U622
+    F63 = 0.23184755269500001*U631 - 0.173804705569*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = 9.3569097314605e-05*DU61 + 0.0525882820106673*DV623 - 0.00010375891721868492*U621 - 0.014748570382675314*U631 + 0.173804705569*VP52 + 0.009543771269492192*WP61
+    No62 = -0.00010375891721868492*DU62 - 0.04304451074117511*DV613 - 9.3569097314605e-05*U612 + 0.014748570382675314*U632 + 0.23184755269500001*VP52
+    No63 = 0.014748570382675314*DU63 - 0.009543771269492192*DV612 + 9.3569097314605e-05*U613 + 0.00010375891721868492*U623 + 0.173804705569*VP61 + 0.23184755269500001*VP62 - 0.0525882820106673*WP52
+    DV711 = WI71*WI71
+    DV712 = WI71*WI72
+    DV713 = W73*WI71
+    DV722 = WI72*WI72
+    DV723 = W73*WI72
+    DV733 = W73*W73
+    U711 = -DV722 - DV733
+    U712 = DV712 + WP62
+    U713 = DV713 + WP72
+    U721 = DV712 - WP62
+    U722 = -DV711 - DV733
+    U723 = DV723 - WP71
+    U731 = DV713 - WP72
+    U732 = DV723 + WP71
+    F71 = 0.002573605371338202*U711 + 0.0020344399586617965*U712
+    F72 = 0.002573605371338202*U721 + 0.0020344399586617965*U722
+    F73 = 0.002573605371338202*U731 + 0.0020344399586617965*U732
+    DU71 = DV722 - DV733
+    DU72 = -DV711 + DV733
+    DU73 = DV711 - DV722
+    No71 = -0.001255536598272898*DU71 + 0.006684151967360948*DV723 - 0.0009653051699191118*U721 - 0.00039139128168424786*U731 + 0.0020344399586617965*VP73 + 0.002420943778521225*WP71
+    No72 = -0.0009653051699191118*DU72 - 0.004263208188839723*DV713 + 0.001255536598272898*U712 + 0.00039139128168424786*U732 - 0.002573605371338202*VP73
+    No73 = 0.00039139128168424786*DU73 - 0.002420943778521225*DV712 - 0.001255536598272898*U713 + 0.0009653051699191118*U723 - 0.0020344399586617965*VP71 + 0.002573605371338202*VP72 - 0.006684151967360948*WP62
+    FDI71 = C7*F71 - F72*S7
+    FDI73 = C7*F72 + F71*S7
+    E61 = F61 + FDI71
+    E62 = F62 - F73
+    E63 = F63 + FDI73
+    N61 = C7*No71 + No61 - No72*S7
+    N62 = -0.088*FDI73 + No62 - No73
+    N63 = C7*No72 - 0.088*F73 + No63 + No71*S7
+    FDI61 = C6*E61 - E62*S6
+    FDI63 = C6*E62 + E61*S6
+    E51 = F51 + FDI61
+    E52 = -E63 + F52
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = -C5*E51 + E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = -C5*N51 - 0.384*FDI53 + N52*S5 + No41
+    N42 = -0.0825*FDI53 - N53 + No42
+    N43 = -C5*N52 - 0.0825*E53 + 0.384*FDI51 - N51*S5 + No43
+    FDI41 = -C4*E41 + E42*S4
+    FDI43 = -C4*E42 - E41*S4
+    E31 = F31 + FDI41
+    E32 = -E43 + F32
+    N31 = -C4*N41 + N42*S4 + No31
+    N32 = -0.0825*FDI43 - N43 + No32
+    N33 = -C4*N42 - 0.0825*E43 - N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI33 = C3*E32 + E31*S3
+    N21 = C3*N31 - 0.316*FDI33 - N32*S3 + No21
+    N22 = -N33 + No22
+    N23 = C3*N32 + 0.316*FDI31 + N31*S3 + No23
+    N13 = -C2*N22 - N21*S2
+    GAM1 = N13 + 0.003*qd[:, 0]
+    GAM2 = N23 + 0.003*qd[:, 1]
+    GAM3 = N33 + 0.003*qd[:, 2]
+    GAM4 = N43 + 0.003*qd[:, 3]
+    GAM5 = N53 + 0.003*qd[:, 4]
+    GAM6 = N63 + 0.003*qd[:, 5]
+    GAM7 = No73 + 0.003*qd[:, 6]
+    H = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6, GAM7]).reshape(N, 7)
+    return H
+
+
 def ddm(q, qd, tau):
     """Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
 
@@ -2734,7 +5384,12 @@ def ddm(q, qd, tau):
     Cost: 696 mul, 556 add, 7 div, 12 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ddm(q, qd, tau)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -3197,6 +5852,474 @@ def ddm(q, qd, tau):
     return qdd
 
 
+def _batch_ddm(q, qd, tau):
+    """ddm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    tau = np.asarray(tau, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    WI31 = C3*WI21 + S3*qd[:, 1]
+    WI32 = C3*qd[:, 1] - S3*WI21
+    W33 = -WI22 + qd[:, 2]
+    WP31 = C3*WP21 + WI32*qd[:, 2]
+    WP32 = -S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U222 = -DV211 - DV233
+    U231 = -2*WP22
+    U232 = 2*WP21
+    t1 = 0.316*U232
+    t2 = -0.316*DV212 + VP21
+    VP31 = C3*t2 - S3*t1
+    VP32 = -C3*t1 - S3*t2
+    VP33 = 0.316*U222 - VP22
+    WI41 = -C4*WI31 - S4*W33
+    WI42 = -C4*W33 + S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = -C4*WP31 + S4*WP22 + WI42*qd[:, 3]
+    WP42 = C4*WP22 + S4*WP31 - WI41*qd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 + WP22
+    U313 = DV313 + WP32
+    U321 = DV312 - WP22
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t4 = 0.0825*U311 + VP31
+    t5 = 0.0825*U331 + VP33
+    VP41 = -C4*t4 - S4*t5
+    VP42 = -C4*t5 + S4*t4
+    VP43 = -0.0825*U321 - VP32
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 + S5*WP32 + WI52*qd[:, 4]
+    WP52 = C5*WP32 + S5*WP41 - WI51*qd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 + WP32
+    U413 = DV413 + WP42
+    U421 = DV412 - WP32
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    t7 = 0.0825*U411 - 0.384*U412 + VP41
+    t8 = 0.0825*U431 - 0.384*U432 + VP43
+    VP51 = -C5*t7 - S5*t8
+    VP52 = -C5*t8 + S5*t7
+    VP53 = -0.0825*U421 + 0.384*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 - S6*WP42 + WI62*qd[:, 5]
+    WP62 = -C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 + S7*W63
+    WI72 = C7*W63 - S7*WI61
+    W73 = -WI62 + qd[:, 6]
+    WP71 = C7*WP61 - S7*WP52 + WI72*qd[:, 6]
+    WP72 = -C7*WP52 - S7*WP61 - WI71*qd[:, 6]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 + WP52
+    U613 = DV613 + WP62
+    U621 = DV612 - WP52
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    t11 = 0.088*U611 + VP61
+    t12 = 0.088*U631 - VP52
+    VP71 = C7*t11 + S7*t12
+    VP72 = C7*t12 - S7*t11
+    VP73 = -0.088*U621 - VP62
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = 0.0007689361029464003*DU21 + 0.01026110182100817*DV212 + 0.00398335888393552*U231 + 2.1875289645168174*WP21
+    No22 = 0.01026110182100817*DU22 - 0.0007689361029464003*DV212 - 0.00398335888393552*U232 + 0.046155764989863624*WP22
+    No23 = -0.00398335888393552*DU23 - 1.070686599763477*DV212 + 3.3445000435120007*VP21 - 0.002031994566*VP22
+    F31 = 0.7468579598720001*U311 + 0.02822709487799993*U312
+    F32 = 0.7468579598720001*U321 + 0.02822709487799993*U322
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = -0.004377257121839584*DU31 + 0.13480070614822146*DV323 - 0.005487648106562256*U321 + 0.00012191242095073614*U331 + 0.02822709487799993*VP33 + 0.011595864095166039*WP31
+    No32 = -0.005487648106562256*DU32 - 0.12320484205305542*DV313 + 0.004377257121839584*U312 - 0.00012191242095073614*U332 - 0.7468579598720001*VP33
+    No33 = -0.00012191242095073614*DU33 - 0.011595864095166039*DV312 - 0.004377257121839584*U313 + 0.005487648106562256*U323 - 0.02822709487799993*VP31 + 0.7468579598720001*VP32 - 0.13480070614822146*WP22
+    F41 = 0.5527802746500001*U411 - 2.012523553603*U412
+    F42 = 0.5527802746500001*U421 - 2.012523553603*U422
+    F43 = 0.5527802746500001*U431 - 2.012523553603*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = 0.0016444875773692792*DU41 + 0.749763367252814*DV423 - 0.0039053550262761047*U421 - 0.16284087268546088*U431 - 2.012523553603*VP43 + 0.647723094939183*WP41
+    No42 = -0.0039053550262761047*DU42 - 0.102040272313631*DV413 - 0.0016444875773692792*U412 + 0.16284087268546088*U432 - 0.5527802746500001*VP43
+    No43 = 0.16284087268546088*DU43 - 0.647723094939183*DV412 + 0.0016444875773692792*U413 + 0.0039053550262761047*U423 + 2.012523553603*VP41 + 0.5527802746500001*VP42 - 0.749763367252814*WP32
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 + WP42
+    U513 = DV513 + WP52
+    U521 = DV512 - WP42
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = -0.014653732538*U511 + 0.067870631425*U512
+    F52 = -0.014653732538*U521 + 0.067870631425*U522
+    F53 = -0.014653732538*U531 + 0.067870631425*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = 0.0021640520520981297*DU51 + 0.033018599263935515*DV523 - 0.004600245517563105*U521 + 0.0015152444733270301*U531 + 0.067870631425*VP53 + 0.030116287133882085*WP51
+    No52 = -0.004600245517563105*DU52 - 0.0029023121300534305*DV513 - 0.0021640520520981297*U512 - 0.0015152444733270301*U532 + 0.014653732538*VP53
+    No53 = -0.0015152444733270301*DU53 - 0.030116287133882085*DV512 + 0.0021640520520981297*U513 + 0.004600245517563105*U523 - 0.067870631425*VP51 - 0.014653732538*VP52 - 0.033018599263935515*WP42
+    F61 = 0.23184755269500001*U611 - 0.173804705569*U612
+    F62 = 0.23184755269500001*U621 - 0.173804705569*U622
+    F63 = 0.23184755269500001*U631 - 0.173804705569*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = 9.3569097314605e-05*DU61 + 0.0525882820106673*DV623 - 0.00010375891721868492*U621 - 0.014748570382675314*U631 + 0.173804705569*VP52 + 0.009543771269492192*WP61
+    No62 = -0.00010375891721868492*DU62 - 0.04304451074117511*DV613 - 9.3569097314605e-05*U612 + 0.014748570382675314*U632 + 0.23184755269500001*VP52
+    No63 = 0.014748570382675314*DU63 - 0.009543771269492192*DV612 + 9.3569097314605e-05*U613 + 0.00010375891721868492*U623 + 0.173804705569*VP61 + 0.23184755269500001*VP62 - 0.0525882820106673*WP52
+    DV711 = WI71*WI71
+    DV712 = WI71*WI72
+    DV713 = W73*WI71
+    DV722 = WI72*WI72
+    DV723 = W73*WI72
+    DV733 = W73*W73
+    U711 = -DV722 - DV733
+    U712 = DV712 + WP62
+    U713 = DV713 + WP72
+    U721 = DV712 - WP62
+    U722 = -DV711 - DV733
+    U723 = DV723 - WP71
+    U731 = DV713 - WP72
+    U732 = DV723 + WP71
+    F71 = 0.002573605371338202*U711 + 0.0020344399586617965*U712
+    F72 = 0.002573605371338202*U721 + 0.0020344399586617965*U722
+    F73 = 0.002573605371338202*U731 + 0.0020344399586617965*U732
+    DU71 = DV722 - DV733
+    DU72 = -DV711 + DV733
+    DU73 = DV711 - DV722
+    No71 = -0.001255536598272898*DU71 + 0.006684151967360948*DV723 - 0.0009653051699191118*U721 - 0.00039139128168424786*U731 + 0.0020344399586617965*VP73 + 0.002420943778521225*WP71
+    No72 = -0.0009653051699191118*DU72 - 0.004263208188839723*DV713 + 0.001255536598272898*U712 + 0.00039139128168424786*U732 - 0.002573605371338202*VP73
+    No73 = 0.00039139128168424786*DU73 - 0.002420943778521225*DV712 - 0.001255536598272898*U713 + 0.0009653051699191118*U723 - 0.0020344399586617965*VP71 + 0.002573605371338202*VP72 - 0.006684151967360948*WP62
+    FDI71 = C7*F71 - F72*S7
+    FDI73 = C7*F72 + F71*S7
+    E61 = F61 + FDI71
+    E62 = F62 - F73
+    E63 = F63 + FDI73
+    N61 = C7*No71 + No61 - No72*S7
+    N62 = -0.088*FDI73 + No62 - No73
+    N63 = C7*No72 - 0.088*F73 + No63 + No71*S7
+    FDI61 = C6*E61 - E62*S6
+    FDI63 = C6*E62 + E61*S6
+    E51 = F51 + FDI61
+    E52 = -E63 + F52
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = -C5*E51 + E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = -C5*N51 - 0.384*FDI53 + N52*S5 + No41
+    N42 = -0.0825*FDI53 - N53 + No42
+    N43 = -C5*N52 - 0.0825*E53 + 0.384*FDI51 - N51*S5 + No43
+    FDI41 = -C4*E41 + E42*S4
+    FDI43 = -C4*E42 - E41*S4
+    E31 = F31 + FDI41
+    E32 = -E43 + F32
+    N31 = -C4*N41 + N42*S4 + No31
+    N32 = -0.0825*FDI43 - N43 + No32
+    N33 = -C4*N42 - 0.0825*E43 - N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI33 = C3*E32 + E31*S3
+    N21 = C3*N31 - 0.316*FDI33 - N32*S3 + No21
+    N22 = -N33 + No22
+    N23 = C3*N32 + 0.316*FDI31 + N31*S3 + No23
+    N13 = -C2*N22 - N21*S2
+    GAM1 = N13 + 0.003*qd[:, 0]
+    GAM2 = N23 + 0.003*qd[:, 1]
+    GAM3 = N33 + 0.003*qd[:, 2]
+    GAM4 = N43 + 0.003*qd[:, 3]
+    GAM5 = N53 + 0.003*qd[:, 4]
+    GAM6 = N63 + 0.003*qd[:, 5]
+    GAM7 = No73 + 0.003*qd[:, 6]
+    AS7X = 0.002573605371338202*C7 - 0.0020344399586617965*S7
+    AS7Z = 0.0020344399586617965*C7 + 0.002573605371338202*S7
+    t19 = 0.00039139128168424786*S7
+    t20 = C7*t19
+    t21 = 0.002420943778521225*C7 - t19
+    JC6XX = C7*t21 - t20 + 0.009543771269492192
+    t22 = 0.0009653051699191118*C7 - 0.001255536598272898*S7
+    JC6XY = t22 + 0.014748570382675314
+    JC6XZ = -0.088*AS7Z + 0.00039139128168424786*C7*C7 + S7*t21 - 0.00010375891721868492
+    t23 = 0.176*AS7X
+    JC6YY = t23 + 0.006684151967360948
+    t24 = 0.001255536598272898*C7 + 0.0009653051699191118*S7
+    JC6YZ = t24 + 9.3569097314605e-05
+    JC6ZZ = S7*(0.00039139128168424786*C7 + 0.002420943778521225*S7) + t20 + t23 + 0.0525882820106673
+    MSC6X = AS7X + 0.23184755269500001
+    AS6X = C6*MSC6X + 0.173804705569*S6
+    AS6Z = -0.173804705569*C6 + MSC6X*S6
+    t25 = JC6XY*S6
+    t26 = C6*JC6XX - t25
+    t27 = C6*JC6XY
+    t28 = -JC6YY*S6 + t27
+    JC5XX = C6*t26 - S6*t28 + 0.030116287133882085
+    t29 = C6*JC6XZ - JC6YZ*S6
+    JC5XY = -t29 - 0.0015152444733270301
+    JC5XZ = C6*t28 + S6*t26 - 0.004600245517563105
+    t30 = C6*JC6YZ + JC6XZ*S6
+    JC5YZ = 0.0021640520520981297 - t30
+    JC5ZZ = C6*(C6*JC6YY + t25) + S6*(JC6XX*S6 + t27) + 0.033018599263935515
+    MSC5X = AS6X - 0.014653732538
+    MSC5Y = 0.067870631425 - AS7Z
+    AS5X = -C5*MSC5X + MSC5Y*S5
+    AS5Z = -C5*MSC5Y - MSC5X*S5
+    t31 = 0.768*AS6Z
+    t32 = C5*JC5XY
+    t33 = JC6ZZ*S5
+    t34 = -t32 + t33
+    t35 = JC5XY*S5
+    t36 = -C5*JC5XX + t35
+    JC4XX = -C5*t36 + S5*t34 + t31 + 0.647723094939183
+    t37 = 0.384*AS5X + C5*JC5XZ - JC5YZ*S5
+    JC4XY = 0.0825*AS6Z + t37 + 0.16284087268546088
+    t38 = 0.0825*AS5Z
+    JC4XZ = -C5*t34 - S5*t36 - t38 - 0.0039053550262761047
+    t39 = 0.165*AS5X
+    JC4YY = JC5ZZ + t39
+    t40 = 0.384*AS5Z + C5*JC5YZ + JC5XZ*S5
+    JC4YZ = t40 + 0.0016444875773692792
+    t41 = C5*JC6ZZ
+    JC4ZZ = -C5*(-t35 - t41) - S5*(-JC5XX*S5 - t32) + t31 + t39 + 0.749763367252814
+    MSC4X = AS5X + 0.5527802746500001
+    MSC4Y = -AS6Z - 2.012523553603
+    AS4X = -C4*MSC4X + MSC4Y*S4
+    AS4Z = -C4*MSC4Y - MSC4X*S4
+    t42 = C4*JC4XY
+    t43 = JC4YY*S4 - t42
+    t44 = JC4XY*S4
+    t45 = -C4*JC4XX + t44
+    JC3XX = -C4*t45 + S4*t43 + 0.011595864095166039
+    t46 = C4*JC4XZ - JC4YZ*S4
+    JC3XY = t38 + t46 - 0.00012191242095073614
+    JC3XZ = -0.0825*AS4Z - C4*t43 - S4*t45 - 0.005487648106562256
+    t47 = 0.165*AS4X
+    JC3YY = JC4ZZ + t47
+    t48 = C4*JC4YZ + JC4XZ*S4
+    JC3YZ = t48 - 0.004377257121839584
+    JC3ZZ = -C4*(-C4*JC4YY - t44) - S4*(-JC4XX*S4 - t42) + t47 + 0.13480070614822146
+    MSC3X = AS4X + 0.7468579598720001
+    MSC3Y = 0.02822709487799993 - AS5Z
+    AS3X = C3*MSC3X - MSC3Y*S3
+    AS3Z = C3*MSC3Y + MSC3X*S3
+    t49 = 0.632*AS4Z
+    t50 = JC3XY*S3
+    t51 = C3*JC3XX - t50
+    t52 = C3*JC3XY
+    t53 = -JC3YY*S3 + t52
+    JC2XX = C3*t51 - S3*t53 + t49 + 1.070686599763477
+    t54 = 0.316*AS3X - C3*JC3XZ + JC3YZ*S3
+    JC2XY = t54 - 0.00398335888393552
+    JC2XZ = C3*t53 + S3*t51 + 0.01026110182100817
+    t55 = 0.316*AS3Z
+    t56 = C3*JC3YZ
+    t57 = JC3XZ*S3
+    JC2YZ = t55 - t56 - t57 + 0.0007689361029464003
+    JC2ZZ = C3*(C3*JC3YY + t50) + S3*(JC3XX*S3 + t52) + t49 + 1.1168423647533405
+    JC1YZ = C2*JC2YZ + JC2XZ*S2
+    t58 = C2*JC3ZZ
+    JC1ZZ = -C2*(-JC2XY*S2 - t58) - S2*(-C2*JC2XY - JC2XX*S2) + 0.03733744848940618
+    if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
+        raise Singular("ddm: JC1ZZ vanishes in a state")
+    AN32Z = -t55 + t56 + t57
+    AN31Z = S2*t54 + t58
+    AN43Y = -0.0825*AS4X - JC4ZZ
+    AF42X = -AS4Z*C3
+    AF42Z = -AS4Z*S3
+    AN42X = -0.316*AF42Z - AN43Y*S3 - C3*t46
+    AN42Z = 0.316*AF42X + AN43Y*C3 - S3*t46
+    AN41Z = -AN42X*S2 - C2*t48
+    t59 = 0.0825*AS5X
+    AN54Y = -JC5ZZ - t59
+    AF53X = AS5Z*C4
+    AF53Z = AS5Z*S4
+    AN53X = AN54Y*S4 + C4*t37
+    AN53Y = -0.0825*AF53Z + t40
+    AN53Z = -AN54Y*C4 + S4*t37 - t59
+    AF52X = AF53X*C3 + AS5X*S3
+    AF52Z = AF53X*S3 - AS5X*C3
+    AN52X = -0.316*AF52Z + AN53X*C3 - AN53Y*S3
+    AN52Z = 0.316*AF52X + AN53X*S3 + AN53Y*C3
+    AN51Z = -AN52X*S2 + AN53Z*C2
+    AF64X = AS6Z*C5
+    AF64Z = AS6Z*S5
+    AN64X = -0.384*AF64Z - C5*t29 - t33
+    t60 = 0.0825*AF64Z
+    AN64Y = -t30 - t60
+    AN64Z = 0.384*AF64X - 0.0825*AS6X - S5*t29 + t41
+    AF63X = -AF64X*C4 - AS6X*S4
+    AF63Z = -AF64X*S4 + AS6X*C4
+    AN63X = -AN64X*C4 + AN64Y*S4
+    AN63Y = -0.0825*AF63Z - AN64Z
+    AN63Z = -AN64X*S4 - AN64Y*C4 - t60
+    AF62X = AF63X*C3 + AF64Z*S3
+    AF62Z = AF63X*S3 - AF64Z*C3
+    AN62X = -0.316*AF62Z + AN63X*C3 - AN63Y*S3
+    AN62Z = 0.316*AF62X + AN63X*S3 + AN63Y*C3
+    AN61Z = -AN62X*S2 + AN63Z*C2
+    AN76Y = -0.088*AS7X - 0.006684151967360948
+    AF75X = -AS7Z*C6
+    AF75Z = -AS7Z*S6
+    AN75X = -AN76Y*S6 - C6*t22
+    AN75Z = AN76Y*C6 - S6*t22
+    AF74X = -AF75X*C5 - AS7X*S5
+    AF74Z = -AF75X*S5 + AS7X*C5
+    AN74X = -0.384*AF74Z - AN75X*C5 + S5*t24
+    t61 = 0.0825*AF74Z
+    AN74Y = -AN75Z - t61
+    AN74Z = 0.384*AF74X - 0.0825*AF75Z - AN75X*S5 - C5*t24
+    AF73X = -AF74X*C4 - AF75Z*S4
+    AF73Z = -AF74X*S4 + AF75Z*C4
+    AN73X = -AN74X*C4 + AN74Y*S4
+    AN73Y = -0.0825*AF73Z - AN74Z
+    AN73Z = -AN74X*S4 - AN74Y*C4 - t61
+    AF72X = AF73X*C3 + AF74Z*S3
+    AF72Z = AF73X*S3 - AF74Z*C3
+    AN72X = -0.316*AF72Z + AN73X*C3 - AN73Y*S3
+    AN72Z = 0.316*AF72X + AN73X*S3 + AN73Y*C3
+    AN71Z = -AN72X*S2 + AN73Z*C2
+    DI1 = 1.0/JC1ZZ
+    L21 = -DI1*JC1YZ
+    L31 = AN31Z*DI1
+    L41 = AN41Z*DI1
+    L51 = AN51Z*DI1
+    L61 = AN61Z*DI1
+    L71 = AN71Z*DI1
+    DL2 = -JC1ZZ*L21*L21 + JC2ZZ
+    if not np.all(np.abs(DL2) > SINGULAR_EPS):
+        raise Singular("ddm: DL2 vanishes in a state")
+    DI2 = 1.0/DL2
+    t62 = JC1ZZ*L21
+    L32 = DI2*(AN32Z - L31*t62)
+    L42 = DI2*(AN42Z - L41*t62)
+    L52 = DI2*(AN52Z - L51*t62)
+    L62 = DI2*(AN62Z - L61*t62)
+    L72 = DI2*(AN72Z - L71*t62)
+    DL3 = -DL2*L32*L32 - JC1ZZ*L31*L31 + JC3ZZ
+    if not np.all(np.abs(DL3) > SINGULAR_EPS):
+        raise Singular("ddm: DL3 vanishes in a state")
+    DI3 = 1.0/DL3
+    t63 = DL2*L32
+    t64 = JC1ZZ*L31
+    L43 = DI3*(-L41*t64 - L42*t63 - t48)
+    L53 = DI3*(AN53Z - L51*t64 - L52*t63)
+    L63 = DI3*(AN63Z - L61*t64 - L62*t63)
+    L73 = DI3*(AN73Z - L71*t64 - L72*t63)
+    DL4 = -DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41 + JC4ZZ
+    if not np.all(np.abs(DL4) > SINGULAR_EPS):
+        raise Singular("ddm: DL4 vanishes in a state")
+    DI4 = 1.0/DL4
+    t65 = DL2*L42
+    t66 = DL3*L43
+    t67 = JC1ZZ*L41
+    L54 = DI4*(-L51*t67 - L52*t65 - L53*t66 - t40)
+    L64 = DI4*(AN64Z - L61*t67 - L62*t65 - L63*t66)
+    L74 = DI4*(AN74Z - L71*t67 - L72*t65 - L73*t66)
+    DL5 = -DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51 + JC5ZZ
+    if not np.all(np.abs(DL5) > SINGULAR_EPS):
+        raise Singular("ddm: DL5 vanishes in a state")
+    DI5 = 1.0/DL5
+    t68 = DL2*L52
+    t69 = DL3*L53
+    t70 = DL4*L54
+    t71 = JC1ZZ*L51
+    L65 = DI5*(-L61*t71 - L62*t68 - L63*t69 - L64*t70 + t30)
+    L75 = DI5*(AN75Z - L71*t71 - L72*t68 - L73*t69 - L74*t70)
+    DL6 = -DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61 + JC6ZZ
+    if not np.all(np.abs(DL6) > SINGULAR_EPS):
+        raise Singular("ddm: DL6 vanishes in a state")
+    DI6 = 1.0/DL6
+    L76 = DI6*(-DL2*L62*L72 - DL3*L63*L73 - DL4*L64*L74 - DL5*L65*L75 - JC1ZZ*L61*L71 - t24)
+    DL7 = -DL2*L72*L72 - DL3*L73*L73 - DL4*L74*L74 - DL5*L75*L75 - DL6*L76*L76 - JC1ZZ*L71*L71 + 0.006684151967360948
+    if not np.all(np.abs(DL7) > SINGULAR_EPS):
+        raise Singular("ddm: DL7 vanishes in a state")
+    DI7 = 1.0/DL7
+    R1 = -GAM1 + tau[:, 0]
+    R2 = -GAM2 + tau[:, 1]
+    R3 = -GAM3 + tau[:, 2]
+    R4 = -GAM4 + tau[:, 3]
+    R5 = -GAM5 + tau[:, 4]
+    R6 = -GAM6 + tau[:, 5]
+    R7 = -GAM7 + tau[:, 6]
+    Y2 = -L21*R1 + R2
+    Y3 = -L31*R1 - L32*Y2 + R3
+    Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4
+    Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5
+    Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6
+    Y7 = -L71*R1 - L72*Y2 - L73*Y3 - L74*Y4 - L75*Y5 - L76*Y6 + R7
+    QDD7 = DI7*Y7
+    QDD6 = DI6*Y6 - L76*QDD7
+    QDD5 = DI5*Y5 - L65*QDD6 - L75*QDD7
+    QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6 - L74*QDD7
+    QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6 - L73*QDD7
+    QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6 - L72*QDD7
+    QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6 - L71*QDD7
+    qdd = _columns(N, [QDD1, QDD2, QDD3, QDD4, QDD5, QDD6, QDD7]).reshape(N, 7)
+    return qdd
+
+
 def regressor(q, qd, qdd):
     """Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PANDA_BASE_NAMES.
 
@@ -3206,7 +6329,12 @@ def regressor(q, qd, qdd):
     Returns Phi (350 values): Phi, 7 x 50 row-major; column k multiplies chi[k]
 
     Cost: 763 mul, 485 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 7) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_regressor(q, qd, qdd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -3728,6 +6856,533 @@ def regressor(q, qd, qdd):
     return Phi
 
 
+def _batch_regressor(q, qd, qdd):
+    """regressor on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    t5 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S7 = np.sin(q[:, 6])
+    C7 = np.cos(q[:, 6])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = -S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = -C2*qdd[:, 0] - t2
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    WI31 = C3*WI21 + S3*qd[:, 1]
+    WI32 = C3*qd[:, 1] - S3*WI21
+    W33 = -WI22 + qd[:, 2]
+    WP31 = C3*WP21 + S3*qdd[:, 1] + WI32*qd[:, 2]
+    WP32 = C3*qdd[:, 1] - S3*WP21 - WI31*qd[:, 2]
+    WP33 = -WP22 + qdd[:, 2]
+    t3 = WI21*WI21
+    t4 = WI21*WI22
+    U212 = -qdd[:, 1] + t4
+    U222 = -t3 - t5
+    U232 = WP21 + t1
+    t7 = 0.316*U232
+    t9 = -0.316*U212 + VP21
+    VP31 = C3*t9 - S3*t7
+    VP32 = -C3*t7 - S3*t9
+    VP33 = 0.316*U222 - VP22
+    WI41 = -C4*WI31 - S4*W33
+    WI42 = -C4*W33 + S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 + S4*WP31 - WI41*qd[:, 3]
+    WP43 = -WP32 + qdd[:, 3]
+    t10 = WI31*WI31
+    t11 = WI31*WI32
+    t12 = W33*WI31
+    t13 = WI32*WI32
+    t14 = W33*WI32
+    t15 = W33*W33
+    U311 = -t13 - t15
+    U312 = -WP33 + t11
+    U321 = WP33 + t11
+    U322 = -t10 - t15
+    U331 = -WP32 + t12
+    t18 = 0.0825*U311 + VP31
+    t19 = 0.0825*U331 + VP33
+    VP41 = -C4*t18 - S4*t19
+    VP42 = -C4*t19 + S4*t18
+    VP43 = -0.0825*U321 - VP32
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 + S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    t20 = WI41*WI41
+    t21 = WI41*WI42
+    t22 = W43*WI41
+    t23 = WI42*WI42
+    t24 = W43*WI42
+    t25 = W43*W43
+    U411 = -t23 - t25
+    U412 = -WP43 + t21
+    U421 = WP43 + t21
+    U422 = -t20 - t25
+    U431 = -WP42 + t22
+    U432 = WP41 + t24
+    t28 = 0.0825*U411 - 0.384*U412 + VP41
+    t29 = 0.0825*U431
+    t30 = -0.384*U432 + VP43 + t29
+    VP51 = -C5*t28 - S5*t30
+    VP52 = -C5*t30 + S5*t28
+    VP53 = -0.0825*U421 + 0.384*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    WI71 = C7*WI61 + S7*W63
+    WI72 = C7*W63 - S7*WI61
+    W73 = -WI62 + qd[:, 6]
+    WP71 = C7*WP61 + S7*WP63 + WI72*qd[:, 6]
+    WP72 = C7*WP63 - S7*WP61 - WI71*qd[:, 6]
+    WP73 = -WP62 + qdd[:, 6]
+    t31 = WI61*WI61
+    t32 = WI61*WI62
+    t33 = W63*WI61
+    t34 = WI62*WI62
+    t35 = W63*WI62
+    t36 = W63*W63
+    U611 = -t34 - t36
+    U612 = -WP63 + t32
+    U621 = WP63 + t32
+    U622 = -t31 - t36
+    U631 = -WP62 + t33
+    U632 = WP61 + t35
+    t39 = 0.088*U611 + VP61
+    t40 = 0.088*U631 - VP52
+    VP71 = C7*t39 + S7*t40
+    VP72 = C7*t40 - S7*t39
+    VP73 = -0.088*U621 - VP62
+    t41 = WI51*WI51
+    t42 = WI51*WI52
+    t43 = W53*WI51
+    t44 = WI52*WI52
+    t45 = W53*WI52
+    t46 = W53*W53
+    U511 = -t44 - t46
+    U512 = -WP53 + t42
+    U521 = WP53 + t42
+    U522 = -t41 - t46
+    U531 = -WP52 + t43
+    U532 = WP51 + t45
+    t49 = WI71*WI71
+    t50 = WI71*WI72
+    t51 = W73*WI71
+    t52 = WI72*WI72
+    t53 = W73*WI72
+    t54 = W73*W73
+    U711 = -t52 - t54
+    U712 = -WP73 + t50
+    U721 = WP73 + t50
+    U722 = -t49 - t54
+    U731 = -WP72 + t51
+    U732 = WP71 + t53
+    dNo21_XY2 = WP22 - t2
+    dNo21_XZ2 = qdd[:, 1] + t4
+    t57 = WI22*WI22
+    dNo21_YZ2 = -t5 + t57
+    dNo22_XZ2 = -t3 + t5
+    dNo23_XY2 = t3 - t57
+    dNo23_XZ2 = WP21 - t1
+    dNo23_YZ2 = WP22 + t2
+    dNo31_YZ3 = t13 - t15
+    dNo32_XYR3 = WP31 + t14
+    dNo32_XZ3 = -t10 + t15
+    dNo33_XYR3 = t10 - t13
+    dNo33_XZ3 = WP31 - t14
+    dNo33_YZ3 = WP32 + t12
+    dNo41_YZ4 = t23 - t25
+    dNo42_XZ4 = -t20 + t25
+    dNo43_XYR4 = t20 - t23
+    dNo43_XZ4 = WP41 - t24
+    dNo43_YZ4 = WP42 + t22
+    dNo51_YZ5 = t44 - t46
+    dNo52_XZ5 = -t41 + t46
+    dNo53_XY5 = t41 - t44
+    dNo53_XZ5 = WP51 - t45
+    dNo53_YZ5 = WP52 + t43
+    dNo61_YZ6 = t34 - t36
+    dNo62_XZ6 = -t31 + t36
+    dNo63_XYR6 = t31 - t34
+    dNo63_XZ6 = WP61 - t35
+    dNo63_YZ6 = WP62 + t33
+    dNo71_YZ7 = t52 - t54
+    dNo72_XZ7 = -t49 + t54
+    dNo73_XY7 = t49 - t52
+    dNo73_XZ7 = WP71 - t53
+    dNo73_YZ7 = WP72 + t51
+    dFDI71_MX7 = C7*U711 - S7*U721
+    dFDI71_MY7 = C7*U712 - S7*U722
+    dFDI73_MX7 = C7*U721 + S7*U711
+    dFDI73_MY7 = C7*U722 + S7*U712
+    t64 = S7*t51
+    dN61_XXR7 = C7*WP71 - t64
+    dN61_XY7 = -C7*U731 - S7*U732
+    dN61_XZ7 = C7*U721 - S7*dNo72_XZ7
+    dN61_YZ7 = C7*dNo71_YZ7 + S7*U712
+    dN61_ZZ7 = C7*t53 + t64
+    t65 = S7*VP73
+    t66 = C7*VP73
+    dN62_MX7 = -VP72 - 0.088*dFDI73_MX7
+    dN62_MY7 = VP71 - 0.088*dFDI73_MY7
+    t67 = C7*t51
+    dN63_XXR7 = S7*WP71 + t67
+    dN63_XY7 = C7*U732 - S7*U731
+    dN63_XZ7 = C7*dNo72_XZ7 + S7*U721
+    dN63_YZ7 = -C7*U712 + S7*dNo71_YZ7
+    dN63_ZZ7 = S7*t53 - t67
+    dN63_MX7 = -0.088*U731 - t66
+    dN63_MY7 = -0.088*U732 + t65
+    dFDI61_MXR6 = C6*U611 - S6*U621
+    dFDI61_MYR6 = C6*U612 - S6*U622
+    dFDI61_MX7 = C6*dFDI71_MX7 + S6*U731
+    dFDI61_MY7 = C6*dFDI71_MY7 + S6*U732
+    dFDI63_MXR6 = C6*U621 + S6*U611
+    dFDI63_MYR6 = C6*U622 + S6*U612
+    dFDI63_MX7 = -C6*U731 + S6*dFDI71_MX7
+    dFDI63_MY7 = -C6*U732 + S6*dFDI71_MY7
+    t68 = S6*t33
+    dN51_XXR6 = C6*WP61 - t68
+    dN51_XYR6 = -C6*U631 - S6*U632
+    dN51_XZ6 = C6*U621 - S6*dNo62_XZ6
+    dN51_YZ6 = C6*dNo61_YZ6 + S6*U612
+    dN51_ZZR6 = C6*t35 + t68
+    dN51_MXR6 = -S6*VP52
+    dN51_MYR6 = -C6*VP52
+    dN51_XXR7 = C6*dN61_XXR7 - S6*t50
+    dN51_XY7 = C6*dN61_XY7 + S6*dNo73_XY7
+    dN51_XZ7 = C6*dN61_XZ7 + S6*dNo73_XZ7
+    dN51_YZ7 = C6*dN61_YZ7 + S6*dNo73_YZ7
+    dN51_ZZ7 = C6*dN61_ZZ7 + S6*WP73
+    dN51_MX7 = C6*t65 - S6*dN62_MX7
+    dN51_MY7 = C6*t66 - S6*dN62_MY7
+    t69 = C6*t33
+    dN53_XXR6 = S6*WP61 + t69
+    dN53_XYR6 = C6*U632 - S6*U631
+    dN53_XZ6 = C6*dNo62_XZ6 + S6*U621
+    dN53_YZ6 = -C6*U612 + S6*dNo61_YZ6
+    dN53_ZZR6 = S6*t35 - t69
+    dN53_XXR7 = C6*t50 + S6*dN61_XXR7
+    dN53_XY7 = -C6*dNo73_XY7 + S6*dN61_XY7
+    dN53_XZ7 = -C6*dNo73_XZ7 + S6*dN61_XZ7
+    dN53_YZ7 = -C6*dNo73_YZ7 + S6*dN61_YZ7
+    dN53_ZZ7 = -C6*WP73 + S6*dN61_ZZ7
+    dN53_MX7 = C6*dN62_MX7 + S6*t65
+    dN53_MY7 = C6*dN62_MY7 + S6*t66
+    dFDI51_MX5 = -C5*U511 + S5*U521
+    dFDI51_MYR5 = -C5*U512 + S5*U522
+    dFDI51_MXR6 = -C5*dFDI61_MXR6 - S5*U631
+    dFDI51_MYR6 = -C5*dFDI61_MYR6 - S5*U632
+    dFDI51_MX7 = -C5*dFDI61_MX7 - S5*dFDI73_MX7
+    dFDI51_MY7 = -C5*dFDI61_MY7 - S5*dFDI73_MY7
+    dFDI53_MX5 = -C5*U521 - S5*U511
+    dFDI53_MYR5 = -C5*U522 - S5*U512
+    dFDI53_MXR6 = C5*U631 - S5*dFDI61_MXR6
+    dFDI53_MYR6 = C5*U632 - S5*dFDI61_MYR6
+    dFDI53_MX7 = C5*dFDI73_MX7 - S5*dFDI61_MX7
+    dFDI53_MY7 = C5*dFDI73_MY7 - S5*dFDI61_MY7
+    t70 = S5*t43
+    dN41_XXR5 = -C5*WP51 + t70
+    dN41_XY5 = C5*U531 + S5*U532
+    dN41_XZ5 = -C5*U521 + S5*dNo52_XZ5
+    dN41_YZ5 = -C5*dNo51_YZ5 - S5*U512
+    dN41_ZZR5 = -C5*t45 - t70
+    t71 = S5*VP53
+    dN41_MX5 = -0.384*dFDI53_MX5 - t71
+    t72 = C5*VP53
+    dN41_MYR5 = -0.384*dFDI53_MYR5 - t72
+    dN41_XXR6 = -C5*dN51_XXR6 + S5*t32
+    dN41_XYR6 = -C5*dN51_XYR6 - S5*dNo63_XYR6
+    dN41_XZ6 = -C5*dN51_XZ6 - S5*dNo63_XZ6
+    dN41_YZ6 = -C5*dN51_YZ6 - S5*dNo63_YZ6
+    dN41_ZZR6 = -C5*dN51_ZZR6 - S5*WP63
+    dN41_MXR6 = -C5*dN51_MXR6 - S5*VP62 - 0.384*dFDI53_MXR6
+    dN41_MYR6 = -C5*dN51_MYR6 + S5*VP61 - 0.384*dFDI53_MYR6
+    dN41_XXR7 = -C5*dN51_XXR7 - S5*dN63_XXR7
+    dN41_XY7 = -C5*dN51_XY7 - S5*dN63_XY7
+    dN41_XZ7 = -C5*dN51_XZ7 - S5*dN63_XZ7
+    dN41_YZ7 = -C5*dN51_YZ7 - S5*dN63_YZ7
+    dN41_ZZ7 = -C5*dN51_ZZ7 - S5*dN63_ZZ7
+    dN41_MX7 = -C5*dN51_MX7 - S5*dN63_MX7 - 0.384*dFDI53_MX7
+    dN41_MY7 = -C5*dN51_MY7 - S5*dN63_MY7 - 0.384*dFDI53_MY7
+    t73 = 0.0825*dFDI53_MX5
+    dN42_MX5 = -VP52 - t73
+    t74 = 0.0825*dFDI53_MYR5
+    dN42_MYR5 = VP51 - t74
+    t75 = 0.0825*dFDI53_MXR6
+    dN42_MXR6 = dN51_MYR6 - t75
+    t77 = 0.0825*dFDI53_MYR6
+    dN42_MYR6 = -dN51_MXR6 - t77
+    t78 = 0.0825*dFDI53_MX7
+    dN42_MX7 = -dN53_MX7 - t78
+    t79 = 0.0825*dFDI53_MY7
+    dN42_MY7 = -dN53_MY7 - t79
+    t80 = C5*t43
+    dN43_XXR5 = -S5*WP51 - t80
+    dN43_XY5 = -C5*U532 + S5*U531
+    dN43_XZ5 = -C5*dNo52_XZ5 - S5*U521
+    dN43_YZ5 = C5*U512 - S5*dNo51_YZ5
+    dN43_ZZR5 = -S5*t45 + t80
+    dN43_MX5 = -0.0825*U531 + 0.384*dFDI51_MX5 + t72
+    dN43_MYR5 = -0.0825*U532 + 0.384*dFDI51_MYR5 - t71
+    dN43_XXR6 = -C5*t32 - S5*dN51_XXR6
+    dN43_XYR6 = C5*dNo63_XYR6 - S5*dN51_XYR6
+    dN43_XZ6 = C5*dNo63_XZ6 - S5*dN51_XZ6
+    dN43_YZ6 = C5*dNo63_YZ6 - S5*dN51_YZ6
+    dN43_ZZR6 = C5*WP63 - S5*dN51_ZZR6
+    dN43_MXR6 = C5*VP62 - S5*dN51_MXR6 + 0.384*dFDI51_MXR6 - 0.0825*dFDI63_MXR6
+    dN43_MYR6 = -C5*VP61 - S5*dN51_MYR6 + 0.384*dFDI51_MYR6 - 0.0825*dFDI63_MYR6
+    dN43_XXR7 = C5*dN63_XXR7 - S5*dN51_XXR7
+    dN43_XY7 = C5*dN63_XY7 - S5*dN51_XY7
+    dN43_XZ7 = C5*dN63_XZ7 - S5*dN51_XZ7
+    dN43_YZ7 = C5*dN63_YZ7 - S5*dN51_YZ7
+    dN43_ZZ7 = C5*dN63_ZZ7 - S5*dN51_ZZ7
+    dN43_MX7 = C5*dN63_MX7 - S5*dN51_MX7 + 0.384*dFDI51_MX7 - 0.0825*dFDI63_MX7
+    dN43_MY7 = C5*dN63_MY7 - S5*dN51_MY7 + 0.384*dFDI51_MY7 - 0.0825*dFDI63_MY7
+    dFDI41_MXR4 = -C4*U411 + S4*U421
+    dFDI41_MYR4 = -C4*U412 + S4*U422
+    dFDI41_MX5 = -C4*dFDI51_MX5 - S4*U531
+    dFDI41_MYR5 = -C4*dFDI51_MYR5 - S4*U532
+    dFDI41_MXR6 = -C4*dFDI51_MXR6 - S4*dFDI63_MXR6
+    dFDI41_MYR6 = -C4*dFDI51_MYR6 - S4*dFDI63_MYR6
+    dFDI41_MX7 = -C4*dFDI51_MX7 - S4*dFDI63_MX7
+    dFDI41_MY7 = -C4*dFDI51_MY7 - S4*dFDI63_MY7
+    dFDI43_MXR4 = -C4*U421 - S4*U411
+    dFDI43_MYR4 = -C4*U422 - S4*U412
+    dFDI43_MX5 = C4*U531 - S4*dFDI51_MX5
+    dFDI43_MYR5 = C4*U532 - S4*dFDI51_MYR5
+    dFDI43_MXR6 = C4*dFDI63_MXR6 - S4*dFDI51_MXR6
+    dFDI43_MYR6 = C4*dFDI63_MYR6 - S4*dFDI51_MYR6
+    dFDI43_MX7 = C4*dFDI63_MX7 - S4*dFDI51_MX7
+    dFDI43_MY7 = C4*dFDI63_MY7 - S4*dFDI51_MY7
+    t81 = S4*t22
+    dN31_XXR4 = -C4*WP41 + t81
+    dN31_XYR4 = C4*U431 + S4*U432
+    dN31_XZ4 = -C4*U421 + S4*dNo42_XZ4
+    dN31_YZ4 = -C4*dNo41_YZ4 - S4*U412
+    dN31_ZZR4 = -C4*t24 - t81
+    t82 = S4*VP43
+    t83 = C4*VP43
+    dN31_XXR5 = -C4*dN41_XXR5 + S4*t42
+    dN31_XY5 = -C4*dN41_XY5 - S4*dNo53_XY5
+    dN31_XZ5 = -C4*dN41_XZ5 - S4*dNo53_XZ5
+    dN31_YZ5 = -C4*dN41_YZ5 - S4*dNo53_YZ5
+    dN31_ZZR5 = -C4*dN41_ZZR5 - S4*WP53
+    dN31_MX5 = -C4*dN41_MX5 + S4*dN42_MX5
+    dN31_MYR5 = -C4*dN41_MYR5 + S4*dN42_MYR5
+    dN31_XXR6 = -C4*dN41_XXR6 - S4*dN53_XXR6
+    dN31_XYR6 = -C4*dN41_XYR6 - S4*dN53_XYR6
+    dN31_XZ6 = -C4*dN41_XZ6 - S4*dN53_XZ6
+    dN31_YZ6 = -C4*dN41_YZ6 - S4*dN53_YZ6
+    dN31_ZZR6 = -C4*dN41_ZZR6 - S4*dN53_ZZR6
+    dN31_MXR6 = -C4*dN41_MXR6 + S4*dN42_MXR6
+    dN31_MYR6 = -C4*dN41_MYR6 + S4*dN42_MYR6
+    dN31_XXR7 = -C4*dN41_XXR7 - S4*dN53_XXR7
+    dN31_XY7 = -C4*dN41_XY7 - S4*dN53_XY7
+    dN31_XZ7 = -C4*dN41_XZ7 - S4*dN53_XZ7
+    dN31_YZ7 = -C4*dN41_YZ7 - S4*dN53_YZ7
+    dN31_ZZ7 = -C4*dN41_ZZ7 - S4*dN53_ZZ7
+    dN31_MX7 = -C4*dN41_MX7 + S4*dN42_MX7
+    dN31_MY7 = -C4*dN41_MY7 + S4*dN42_MY7
+    dN32_MXR4 = -VP42 - 0.0825*dFDI43_MXR4
+    dN32_MYR4 = VP41 - 0.0825*dFDI43_MYR4
+    dN32_MX5 = -0.0825*dFDI43_MX5 - dN43_MX5
+    dN32_MYR5 = -0.0825*dFDI43_MYR5 - dN43_MYR5
+    dN32_MXR6 = -0.0825*dFDI43_MXR6 - dN43_MXR6
+    dN32_MYR6 = -0.0825*dFDI43_MYR6 - dN43_MYR6
+    dN32_MX7 = -0.0825*dFDI43_MX7 - dN43_MX7
+    dN32_MY7 = -0.0825*dFDI43_MY7 - dN43_MY7
+    t84 = C4*t22
+    dN33_XXR4 = -S4*WP41 - t84
+    dN33_XYR4 = -C4*U432 + S4*U431
+    dN33_XZ4 = -C4*dNo42_XZ4 - S4*U421
+    dN33_YZ4 = C4*U412 - S4*dNo41_YZ4
+    dN33_ZZR4 = -S4*t24 + t84
+    dN33_MXR4 = -t29 + t83
+    dN33_MYR4 = -0.0825*U432 - t82
+    dN33_XXR5 = -C4*t42 - S4*dN41_XXR5
+    dN33_XY5 = C4*dNo53_XY5 - S4*dN41_XY5
+    dN33_XZ5 = C4*dNo53_XZ5 - S4*dN41_XZ5
+    dN33_YZ5 = C4*dNo53_YZ5 - S4*dN41_YZ5
+    dN33_ZZR5 = C4*WP53 - S4*dN41_ZZR5
+    dN33_MX5 = -C4*dN42_MX5 - S4*dN41_MX5 - t73
+    dN33_MYR5 = -C4*dN42_MYR5 - S4*dN41_MYR5 - t74
+    dN33_XXR6 = C4*dN53_XXR6 - S4*dN41_XXR6
+    dN33_XYR6 = C4*dN53_XYR6 - S4*dN41_XYR6
+    dN33_XZ6 = C4*dN53_XZ6 - S4*dN41_XZ6
+    dN33_YZ6 = C4*dN53_YZ6 - S4*dN41_YZ6
+    dN33_ZZR6 = C4*dN53_ZZR6 - S4*dN41_ZZR6
+    dN33_MXR6 = -C4*dN42_MXR6 - S4*dN41_MXR6 - t75
+    dN33_MYR6 = -C4*dN42_MYR6 - S4*dN41_MYR6 - t77
+    dN33_XXR7 = C4*dN53_XXR7 - S4*dN41_XXR7
+    dN33_XY7 = C4*dN53_XY7 - S4*dN41_XY7
+    dN33_XZ7 = C4*dN53_XZ7 - S4*dN41_XZ7
+    dN33_YZ7 = C4*dN53_YZ7 - S4*dN41_YZ7
+    dN33_ZZ7 = C4*dN53_ZZ7 - S4*dN41_ZZ7
+    dN33_MX7 = -C4*dN42_MX7 - S4*dN41_MX7 - t78
+    dN33_MY7 = -C4*dN42_MY7 - S4*dN41_MY7 - t79
+    dFDI31_MXR3 = C3*U311 - S3*U321
+    dFDI31_MYR3 = C3*U312 - S3*U322
+    dFDI31_MXR4 = C3*dFDI41_MXR4 + S3*U431
+    dFDI31_MYR4 = C3*dFDI41_MYR4 + S3*U432
+    dFDI31_MX5 = C3*dFDI41_MX5 + S3*dFDI53_MX5
+    dFDI31_MYR5 = C3*dFDI41_MYR5 + S3*dFDI53_MYR5
+    dFDI31_MXR6 = C3*dFDI41_MXR6 + S3*dFDI53_MXR6
+    dFDI31_MYR6 = C3*dFDI41_MYR6 + S3*dFDI53_MYR6
+    dFDI31_MX7 = C3*dFDI41_MX7 + S3*dFDI53_MX7
+    dFDI31_MY7 = C3*dFDI41_MY7 + S3*dFDI53_MY7
+    dFDI33_MXR3 = C3*U321 + S3*U311
+    dFDI33_MYR3 = C3*U322 + S3*U312
+    dFDI33_MXR4 = -C3*U431 + S3*dFDI41_MXR4
+    dFDI33_MYR4 = -C3*U432 + S3*dFDI41_MYR4
+    dFDI33_MX5 = -C3*dFDI53_MX5 + S3*dFDI41_MX5
+    dFDI33_MYR5 = -C3*dFDI53_MYR5 + S3*dFDI41_MYR5
+    dFDI33_MXR6 = -C3*dFDI53_MXR6 + S3*dFDI41_MXR6
+    dFDI33_MYR6 = -C3*dFDI53_MYR6 + S3*dFDI41_MYR6
+    dFDI33_MX7 = -C3*dFDI53_MX7 + S3*dFDI41_MX7
+    dFDI33_MY7 = -C3*dFDI53_MY7 + S3*dFDI41_MY7
+    t85 = S3*t12
+    dN21_XXR3 = C3*WP31 - t85
+    dN21_XYR3 = -C3*U331 - S3*dNo32_XYR3
+    dN21_XZ3 = C3*U321 - S3*dNo32_XZ3
+    dN21_YZ3 = C3*dNo31_YZ3 + S3*U312
+    dN21_ZZR3 = C3*t14 + t85
+    t86 = S3*VP33
+    dN21_MXR3 = -0.316*dFDI33_MXR3 + t86
+    t87 = C3*VP33
+    dN21_MYR3 = -0.316*dFDI33_MYR3 + t87
+    dN21_XXR4 = C3*dN31_XXR4 - S3*t21
+    dN21_XYR4 = C3*dN31_XYR4 + S3*dNo43_XYR4
+    dN21_XZ4 = C3*dN31_XZ4 + S3*dNo43_XZ4
+    dN21_YZ4 = C3*dN31_YZ4 + S3*dNo43_YZ4
+    dN21_ZZR4 = C3*dN31_ZZR4 + S3*WP43
+    dN21_MXR4 = -C3*t82 - S3*dN32_MXR4 - 0.316*dFDI33_MXR4
+    dN21_MYR4 = -C3*t83 - S3*dN32_MYR4 - 0.316*dFDI33_MYR4
+    dN21_XXR5 = C3*dN31_XXR5 + S3*dN43_XXR5
+    dN21_XY5 = C3*dN31_XY5 + S3*dN43_XY5
+    dN21_XZ5 = C3*dN31_XZ5 + S3*dN43_XZ5
+    dN21_YZ5 = C3*dN31_YZ5 + S3*dN43_YZ5
+    dN21_ZZR5 = C3*dN31_ZZR5 + S3*dN43_ZZR5
+    dN21_MX5 = C3*dN31_MX5 - S3*dN32_MX5 - 0.316*dFDI33_MX5
+    dN21_MYR5 = C3*dN31_MYR5 - S3*dN32_MYR5 - 0.316*dFDI33_MYR5
+    dN21_XXR6 = C3*dN31_XXR6 + S3*dN43_XXR6
+    dN21_XYR6 = C3*dN31_XYR6 + S3*dN43_XYR6
+    dN21_XZ6 = C3*dN31_XZ6 + S3*dN43_XZ6
+    dN21_YZ6 = C3*dN31_YZ6 + S3*dN43_YZ6
+    dN21_ZZR6 = C3*dN31_ZZR6 + S3*dN43_ZZR6
+    dN21_MXR6 = C3*dN31_MXR6 - S3*dN32_MXR6 - 0.316*dFDI33_MXR6
+    dN21_MYR6 = C3*dN31_MYR6 - S3*dN32_MYR6 - 0.316*dFDI33_MYR6
+    dN21_XXR7 = C3*dN31_XXR7 + S3*dN43_XXR7
+    dN21_XY7 = C3*dN31_XY7 + S3*dN43_XY7
+    dN21_XZ7 = C3*dN31_XZ7 + S3*dN43_XZ7
+    dN21_YZ7 = C3*dN31_YZ7 + S3*dN43_YZ7
+    dN21_ZZ7 = C3*dN31_ZZ7 + S3*dN43_ZZ7
+    dN21_MX7 = C3*dN31_MX7 - S3*dN32_MX7 - 0.316*dFDI33_MX7
+    dN21_MY7 = C3*dN31_MY7 - S3*dN32_MY7 - 0.316*dFDI33_MY7
+    t88 = C3*t12
+    dN23_XXR3 = S3*WP31 + t88
+    dN23_XYR3 = C3*dNo32_XYR3 - S3*U331
+    dN23_XZ3 = C3*dNo32_XZ3 + S3*U321
+    dN23_YZ3 = -C3*U312 + S3*dNo31_YZ3
+    dN23_ZZR3 = S3*t14 - t88
+    dN23_MXR3 = 0.316*dFDI31_MXR3 - t87
+    dN23_MYR3 = 0.316*dFDI31_MYR3 + t86
+    dN23_XXR4 = C3*t21 + S3*dN31_XXR4
+    dN23_XYR4 = -C3*dNo43_XYR4 + S3*dN31_XYR4
+    dN23_XZ4 = -C3*dNo43_XZ4 + S3*dN31_XZ4
+    dN23_YZ4 = -C3*dNo43_YZ4 + S3*dN31_YZ4
+    dN23_ZZR4 = -C3*WP43 + S3*dN31_ZZR4
+    dN23_MXR4 = C3*dN32_MXR4 - S3*t82 + 0.316*dFDI31_MXR4
+    dN23_MYR4 = C3*dN32_MYR4 - S3*t83 + 0.316*dFDI31_MYR4
+    dN23_XXR5 = -C3*dN43_XXR5 + S3*dN31_XXR5
+    dN23_XY5 = -C3*dN43_XY5 + S3*dN31_XY5
+    dN23_XZ5 = -C3*dN43_XZ5 + S3*dN31_XZ5
+    dN23_YZ5 = -C3*dN43_YZ5 + S3*dN31_YZ5
+    dN23_ZZR5 = -C3*dN43_ZZR5 + S3*dN31_ZZR5
+    dN23_MX5 = C3*dN32_MX5 + S3*dN31_MX5 + 0.316*dFDI31_MX5
+    dN23_MYR5 = C3*dN32_MYR5 + S3*dN31_MYR5 + 0.316*dFDI31_MYR5
+    dN23_XXR6 = -C3*dN43_XXR6 + S3*dN31_XXR6
+    dN23_XYR6 = -C3*dN43_XYR6 + S3*dN31_XYR6
+    dN23_XZ6 = -C3*dN43_XZ6 + S3*dN31_XZ6
+    dN23_YZ6 = -C3*dN43_YZ6 + S3*dN31_YZ6
+    dN23_ZZR6 = -C3*dN43_ZZR6 + S3*dN31_ZZR6
+    dN23_MXR6 = C3*dN32_MXR6 + S3*dN31_MXR6 + 0.316*dFDI31_MXR6
+    dN23_MYR6 = C3*dN32_MYR6 + S3*dN31_MYR6 + 0.316*dFDI31_MYR6
+    dN23_XXR7 = -C3*dN43_XXR7 + S3*dN31_XXR7
+    dN23_XY7 = -C3*dN43_XY7 + S3*dN31_XY7
+    dN23_XZ7 = -C3*dN43_XZ7 + S3*dN31_XZ7
+    dN23_YZ7 = -C3*dN43_YZ7 + S3*dN31_YZ7
+    dN23_ZZ7 = -C3*dN43_ZZ7 + S3*dN31_ZZ7
+    dN23_MX7 = C3*dN32_MX7 + S3*dN31_MX7 + 0.316*dFDI31_MX7
+    dN23_MY7 = C3*dN32_MY7 + S3*dN31_MY7 + 0.316*dFDI31_MY7
+    t89 = C2*t2
+    dN13_XXR2 = -S2*WP21 - t89
+    dN13_XY2 = -C2*U232 - S2*dNo21_XY2
+    dN13_XZ2 = -C2*dNo22_XZ2 - S2*dNo21_XZ2
+    dN13_YZ2 = C2*U212 - S2*dNo21_YZ2
+    dN13_ZZR2 = -S2*t1 + t89
+    dN13_XXR3 = -C2*t11 - S2*dN21_XXR3
+    dN13_XYR3 = C2*dNo33_XYR3 - S2*dN21_XYR3
+    dN13_XZ3 = C2*dNo33_XZ3 - S2*dN21_XZ3
+    dN13_YZ3 = C2*dNo33_YZ3 - S2*dN21_YZ3
+    dN13_ZZR3 = C2*WP33 - S2*dN21_ZZR3
+    dN13_MXR3 = C2*VP32 - S2*dN21_MXR3
+    dN13_MYR3 = -C2*VP31 - S2*dN21_MYR3
+    dN13_XXR4 = C2*dN33_XXR4 - S2*dN21_XXR4
+    dN13_XYR4 = C2*dN33_XYR4 - S2*dN21_XYR4
+    dN13_XZ4 = C2*dN33_XZ4 - S2*dN21_XZ4
+    dN13_YZ4 = C2*dN33_YZ4 - S2*dN21_YZ4
+    dN13_ZZR4 = C2*dN33_ZZR4 - S2*dN21_ZZR4
+    dN13_MXR4 = C2*dN33_MXR4 - S2*dN21_MXR4
+    dN13_MYR4 = C2*dN33_MYR4 - S2*dN21_MYR4
+    dN13_XXR5 = C2*dN33_XXR5 - S2*dN21_XXR5
+    dN13_XY5 = C2*dN33_XY5 - S2*dN21_XY5
+    dN13_XZ5 = C2*dN33_XZ5 - S2*dN21_XZ5
+    dN13_YZ5 = C2*dN33_YZ5 - S2*dN21_YZ5
+    dN13_ZZR5 = C2*dN33_ZZR5 - S2*dN21_ZZR5
+    dN13_MX5 = C2*dN33_MX5 - S2*dN21_MX5
+    dN13_MYR5 = C2*dN33_MYR5 - S2*dN21_MYR5
+    dN13_XXR6 = C2*dN33_XXR6 - S2*dN21_XXR6
+    dN13_XYR6 = C2*dN33_XYR6 - S2*dN21_XYR6
+    dN13_XZ6 = C2*dN33_XZ6 - S2*dN21_XZ6
+    dN13_YZ6 = C2*dN33_YZ6 - S2*dN21_YZ6
+    dN13_ZZR6 = C2*dN33_ZZR6 - S2*dN21_ZZR6
+    dN13_MXR6 = C2*dN33_MXR6 - S2*dN21_MXR6
+    dN13_MYR6 = C2*dN33_MYR6 - S2*dN21_MYR6
+    dN13_XXR7 = C2*dN33_XXR7 - S2*dN21_XXR7
+    dN13_XY7 = C2*dN33_XY7 - S2*dN21_XY7
+    dN13_XZ7 = C2*dN33_XZ7 - S2*dN21_XZ7
+    dN13_YZ7 = C2*dN33_YZ7 - S2*dN21_YZ7
+    dN13_ZZ7 = C2*dN33_ZZ7 - S2*dN21_ZZ7
+    dN13_MX7 = C2*dN33_MX7 - S2*dN21_MX7
+    dN13_MY7 = C2*dN33_MY7 - S2*dN21_MY7
+    Phi = _columns(N, [qdd[:, 0], qd[:, 0], dN13_XXR2, dN13_XY2, dN13_XZ2, dN13_YZ2, dN13_ZZR2, 0, 0, 0, dN13_XXR3, dN13_XYR3, dN13_XZ3, dN13_YZ3, dN13_ZZR3, dN13_MXR3, dN13_MYR3, 0, dN13_XXR4, dN13_XYR4, dN13_XZ4, dN13_YZ4, dN13_ZZR4, dN13_MXR4, dN13_MYR4, 0, dN13_XXR5, dN13_XY5, dN13_XZ5, dN13_YZ5, dN13_ZZR5, dN13_MX5, dN13_MYR5, 0, dN13_XXR6, dN13_XYR6, dN13_XZ6, dN13_YZ6, dN13_ZZR6, dN13_MXR6, dN13_MYR6, 0, dN13_XXR7, dN13_XY7, dN13_XZ7, dN13_YZ7, dN13_ZZ7, dN13_MX7, dN13_MY7, 0, 0, 0, -t4, dNo23_XY2, dNo23_XZ2, dNo23_YZ2, qdd[:, 1], VP22, -VP21, qd[:, 1], dN23_XXR3, dN23_XYR3, dN23_XZ3, dN23_YZ3, dN23_ZZR3, dN23_MXR3, dN23_MYR3, 0, dN23_XXR4, dN23_XYR4, dN23_XZ4, dN23_YZ4, dN23_ZZR4, dN23_MXR4, dN23_MYR4, 0, dN23_XXR5, dN23_XY5, dN23_XZ5, dN23_YZ5, dN23_ZZR5, dN23_MX5, dN23_MYR5, 0, dN23_XXR6, dN23_XYR6, dN23_XZ6, dN23_YZ6, dN23_ZZR6, dN23_MXR6, dN23_MYR6, 0, dN23_XXR7, dN23_XY7, dN23_XZ7, dN23_YZ7, dN23_ZZ7, dN23_MX7, dN23_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t11, dNo33_XYR3, dNo33_XZ3, dNo33_YZ3, WP33, VP32, -VP31, qd[:, 2], dN33_XXR4, dN33_XYR4, dN33_XZ4, dN33_YZ4, dN33_ZZR4, dN33_MXR4, dN33_MYR4, 0, dN33_XXR5, dN33_XY5, dN33_XZ5, dN33_YZ5, dN33_ZZR5, dN33_MX5, dN33_MYR5, 0, dN33_XXR6, dN33_XYR6, dN33_XZ6, dN33_YZ6, dN33_ZZR6, dN33_MXR6, dN33_MYR6, 0, dN33_XXR7, dN33_XY7, dN33_XZ7, dN33_YZ7, dN33_ZZ7, dN33_MX7, dN33_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t21, dNo43_XYR4, dNo43_XZ4, dNo43_YZ4, WP43, VP42, -VP41, qd[:, 3], dN43_XXR5, dN43_XY5, dN43_XZ5, dN43_YZ5, dN43_ZZR5, dN43_MX5, dN43_MYR5, 0, dN43_XXR6, dN43_XYR6, dN43_XZ6, dN43_YZ6, dN43_ZZR6, dN43_MXR6, dN43_MYR6, 0, dN43_XXR7, dN43_XY7, dN43_XZ7, dN43_YZ7, dN43_ZZ7, dN43_MX7, dN43_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t42, dNo53_XY5, dNo53_XZ5, dNo53_YZ5, WP53, VP52, -VP51, qd[:, 4], dN53_XXR6, dN53_XYR6, dN53_XZ6, dN53_YZ6, dN53_ZZR6, -dN51_MYR6, dN51_MXR6, 0, dN53_XXR7, dN53_XY7, dN53_XZ7, dN53_YZ7, dN53_ZZ7, dN53_MX7, dN53_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t32, dNo63_XYR6, dNo63_XZ6, dNo63_YZ6, WP63, VP62, -VP61, qd[:, 5], dN63_XXR7, dN63_XY7, dN63_XZ7, dN63_YZ7, dN63_ZZ7, dN63_MX7, dN63_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t50, dNo73_XY7, dNo73_XZ7, dNo73_YZ7, WP73, VP72, -VP71, qd[:, 6]]).reshape(N, 7, 50)
+    return Phi
+
+
 def igm_pose(T):
     """The pose 0Tn of the terminal frame wanted by the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns.
 
@@ -3735,8 +7390,21 @@ def igm_pose(T):
     Returns U (16 values): 0Tn wanted, row-major 4x4
 
     Cost: 15 mul, 10 add, 0 div, 0 fn.
+
+    Called with T of shape (N, 16) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(T) > 1:
+        return _batch_igm_pose(T)
     U = np.array([-0.7071067811865476*T[0] - 0.7071067811865475*T[1], 0.7071067811865475*T[0] - 0.7071067811865476*T[1], -T[2], 0.2104*T[2] - T[3], -0.7071067811865476*T[4] - 0.7071067811865475*T[5], 0.7071067811865475*T[4] - 0.7071067811865476*T[5], -T[6], 0.2104*T[6] - T[7], 0.7071067811865476*T[8] + 0.7071067811865475*T[9], -0.7071067811865475*T[8] + 0.7071067811865476*T[9], T[10], -0.2104*T[10] + T[11] - 0.333, 0, 0, 0, 1]).reshape(4, 4)
+    return U
+
+
+def _batch_igm_pose(T):
+    """igm_pose on N states (NumPy arrays, leading axis N)."""
+    T = np.asarray(T, dtype=float)
+    N = T.shape[0]
+    U = _columns(N, [-0.7071067811865476*T[:, 0] - 0.7071067811865475*T[:, 1], 0.7071067811865475*T[:, 0] - 0.7071067811865476*T[:, 1], -T[:, 2], 0.2104*T[:, 2] - T[:, 3], -0.7071067811865476*T[:, 4] - 0.7071067811865475*T[:, 5], 0.7071067811865475*T[:, 4] - 0.7071067811865476*T[:, 5], -T[:, 6], 0.2104*T[:, 6] - T[:, 7], 0.7071067811865476*T[:, 8] + 0.7071067811865475*T[:, 9], -0.7071067811865475*T[:, 8] + 0.7071067811865476*T[:, 9], T[:, 10], -0.2104*T[:, 10] + T[:, 11] - 0.333, 0, 0, 0, 1]).reshape(N, 4, 4)
     return U
 
 

@@ -32,6 +32,12 @@ class Singular(ArithmeticError):
 def _sign(x):
     return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
 
+
+def _columns(n, items):
+    """Stack per-state values (arrays of n, or constants) as the columns of an (n, k) array."""
+    return np.stack([np.broadcast_to(np.asarray(v, dtype=float), (n,)) for v in items],
+                    axis=-1)
+
 GEOM = ("L1", "L2", "L3", )
 # base inertial parameters: the columns of regressor(), and their grouping relations
 BASE_NAMES = ("ZZR1", "FS1", "FV1", "ZZR2", "MXR2", "MY2", "IA2", "FS2", "FV2", "ZZ3", "MX3", "MY3", "IA3", "FS3", "FV3", )
@@ -63,7 +69,12 @@ def dgm(q, geom):
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
     Cost: 6 mul, 6 add, 0 div, 6 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_dgm(q, geom)
     S1 = sin(q[0])
     C1 = cos(q[0])
     t1 = q[0] + q[1]
@@ -80,6 +91,26 @@ def dgm(q, geom):
     return T
 
 
+def _batch_dgm(q, geom):
+    """dgm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    t1 = q[:, 0] + q[:, 1]
+    S12 = np.sin(t1)
+    C12 = np.cos(t1)
+    t2 = q[:, 2] + t1
+    S123 = np.sin(t2)
+    C123 = np.cos(t2)
+    Px03 = C1*geom[0] + C12*geom[1]
+    Py03 = geom[0]*S1 + geom[1]*S12
+    Px03E = C123*geom[2] + Px03
+    Py03E = geom[2]*S123 + Py03
+    T = _columns(N, [C123, -S123, 0, Px03E, S123, C123, 0, Py03E, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(N, 4, 4)
+    return T
+
+
 def transforms(q, geom):
     """Pose 0Tj of every frame j = 1..3 in frame 0 (without Z and E).
 
@@ -88,7 +119,12 @@ def transforms(q, geom):
     Returns T (48 values): T[j-1] is 0Tj, row-major 4x4; frames in table order
 
     Cost: 4 mul, 4 add, 0 div, 6 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_transforms(q, geom)
     S1 = sin(q[0])
     C1 = cos(q[0])
     t1 = q[0] + q[1]
@@ -105,6 +141,26 @@ def transforms(q, geom):
     return T
 
 
+def _batch_transforms(q, geom):
+    """transforms on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    t1 = q[:, 0] + q[:, 1]
+    S12 = np.sin(t1)
+    C12 = np.cos(t1)
+    t2 = C1*geom[0]
+    t3 = geom[0]*S1
+    t4 = q[:, 2] + t1
+    S123 = np.sin(t4)
+    C123 = np.cos(t4)
+    Px03 = C12*geom[1] + t2
+    Py03 = geom[1]*S12 + t3
+    T = _columns(N, [C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, C12, -S12, 0, t2, S12, C12, 0, t3, 0, 0, 1, 0, 0, 0, 0, 1, C123, -S123, 0, Px03, S123, C123, 0, Py03, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(N, 3, 4, 4)
+    return T
+
+
 def jacobian(q, geom):
     """Kinematic Jacobian 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]).
 
@@ -113,7 +169,12 @@ def jacobian(q, geom):
     Returns J (18 values): 0J3, 6 x 3 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
     Cost: 8 mul, 4 add, 0 div, 4 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian(q, geom)
     S2 = sin(q[1])
     C2 = cos(q[1])
     t1 = q[0] + q[1]
@@ -130,6 +191,26 @@ def jacobian(q, geom):
     return J
 
 
+def _batch_jacobian(q, geom):
+    """jacobian on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 0] + q[:, 1]
+    Px21 = -C2*geom[0]
+    Py21 = geom[0]*S2
+    Jp21 = geom[1] - Px21
+    S12 = np.sin(t1)
+    C12 = np.cos(t1)
+    J11 = C12*Py21 - Jp21*S12
+    J12 = -geom[1]*S12
+    J21 = C12*Jp21 + Py21*S12
+    J22 = C12*geom[1]
+    J = _columns(N, [J11, J12, 0, J21, J22, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1]).reshape(N, 6, 3)
+    return J
+
+
 def jacobian_tool(q, geom):
     """Kinematic Jacobian of the tool frame E (O_E, attached to frame 3) projected in frame 0.
 
@@ -138,7 +219,12 @@ def jacobian_tool(q, geom):
     Returns J (18 values): 0JE, 6 x 3 row-major, rows [vx vy vz wx wy wz] of O_E
 
     Cost: 10 mul, 9 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian_tool(q, geom)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -161,6 +247,32 @@ def jacobian_tool(q, geom):
     return J
 
 
+def _batch_jacobian_tool(q, geom):
+    """jacobian_tool on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 0] + q[:, 1]
+    Px13 = C2*geom[1] + geom[0]
+    Py13 = geom[1]*S2
+    S12 = np.sin(t1)
+    C12 = np.cos(t1)
+    t2 = q[:, 2] + t1
+    S123 = np.sin(t2)
+    C123 = np.cos(t2)
+    Jn11 = -C1*Py13 - Px13*S1
+    Jn12 = -geom[1]*S12
+    Jn21 = C1*Px13 - Py13*S1
+    Jn22 = C12*geom[1]
+    t3 = -geom[2]*S123
+    t4 = C123*geom[2]
+    J = _columns(N, [Jn11 + t3, Jn12 + t3, t3, Jn21 + t4, Jn22 + t4, t4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1]).reshape(N, 6, 3)
+    return J
+
+
 def velocity(q, qd, geom):
     """Velocity of frame 3 in frame 0: [V; w] = 0J3 qd (linear velocity of O3, angular velocity).
 
@@ -170,7 +282,12 @@ def velocity(q, qd, geom):
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
     Cost: 9 mul, 7 add, 0 div, 4 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_velocity(q, qd, geom)
     S2 = sin(q[1])
     C2 = cos(q[1])
     t1 = q[0] + q[1]
@@ -185,6 +302,25 @@ def velocity(q, qd, geom):
     return V
 
 
+def _batch_velocity(q, qd, geom):
+    """velocity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 0] + q[:, 1]
+    Px21 = -C2*geom[0]
+    Py21 = geom[0]*S2
+    Jp21 = geom[1] - Px21
+    S12 = np.sin(t1)
+    C12 = np.cos(t1)
+    t2 = Py21*qd[:, 0]
+    t3 = Jp21*qd[:, 0] + geom[1]*qd[:, 1]
+    V = _columns(N, [C12*t2 - S12*t3, C12*t3 + S12*t2, 0, 0, 0, qd[:, 0] + qd[:, 1] + qd[:, 2]]).reshape(N, 6)
+    return V
+
+
 def jdot_qdot(q, qd, geom):
     """Second-order term J'qd of frame 3 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O3 when qdd = 0.
 
@@ -194,7 +330,12 @@ def jdot_qdot(q, qd, geom):
     Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 14 mul, 8 add, 0 div, 6 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jdot_qdot(q, qd, geom)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -215,6 +356,31 @@ def jdot_qdot(q, qd, geom):
     return Jdqd
 
 
+def _batch_jdot_qdot(q, qd, geom):
+    """jdot_qdot on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    t3 = q[:, 0] + q[:, 1] + q[:, 2]
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1
+    VP22 = S2*t1
+    DV233 = W23*W23
+    t2 = -DV233*geom[1] + VP21
+    VP31 = C3*t2 + S3*VP22
+    VP32 = C3*VP22 - S3*t2
+    S123 = np.sin(t3)
+    C123 = np.cos(t3)
+    Jdqd = _columns(N, [C123*VP31 - S123*VP32, C123*VP32 + S123*VP31, 0, 0, 0, 0]).reshape(N, 6)
+    return Jdqd
+
+
 def acceleration(q, qd, qdd, geom):
     """Operational acceleration of frame 3 in frame 0: [dV/dt; dw/dt] = 0J3 qdd + J'qd (acceleration of O3, angular acceleration).
 
@@ -225,7 +391,12 @@ def acceleration(q, qd, qdd, geom):
     Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 19 mul, 13 add, 0 div, 6 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_acceleration(q, qd, qdd, geom)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -249,6 +420,35 @@ def acceleration(q, qd, qdd, geom):
     return A
 
 
+def _batch_acceleration(q, qd, qdd, geom):
+    """acceleration on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    WP23 = qdd[:, 0] + qdd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    t4 = q[:, 0] + q[:, 1] + q[:, 2]
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1 + geom[0]*S2*qdd[:, 0]
+    VP22 = C2*geom[0]*qdd[:, 0] + S2*t1
+    WP33 = WP23 + qdd[:, 2]
+    DV233 = W23*W23
+    t2 = geom[1]*WP23 + VP22
+    t3 = -DV233*geom[1] + VP21
+    VP31 = C3*t3 + S3*t2
+    VP32 = C3*t2 - S3*t3
+    S123 = np.sin(t4)
+    C123 = np.cos(t4)
+    A = _columns(N, [C123*VP31 - S123*VP32, C123*VP32 + S123*VP31, 0, 0, 0, WP33]).reshape(N, 6)
+    return A
+
+
 def idm(q, qd, qdd, geom, base, grav):
     """Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -261,7 +461,12 @@ def idm(q, qd, qdd, geom, base, grav):
     Returns tau (3 values): joint torques/forces [N m or N]
 
     Cost: 47 mul, 35 add, 0 div, 7 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm(q, qd, qdd, geom, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -301,6 +506,51 @@ def idm(q, qd, qdd, geom, base, grav):
     return tau
 
 
+def _batch_idm(q, qd, qdd, geom, base, grav):
+    """idm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    WP23 = qdd[:, 0] + qdd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    No13 = base[0]*qdd[:, 0]
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1 + geom[0]*S2*qdd[:, 0]
+    VP22 = C2*geom[0]*qdd[:, 0] + S2*t1
+    W33 = W23 + qd[:, 2]
+    WP33 = WP23 + qdd[:, 2]
+    DV233 = W23*W23
+    t2 = geom[1]*WP23 + VP22
+    t3 = -DV233*geom[1] + VP21
+    VP31 = C3*t3 + S3*t2
+    VP32 = C3*t2 - S3*t3
+    F21 = -DV233*base[4] - base[5]*WP23
+    F22 = -DV233*base[5] + base[4]*WP23
+    No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3]
+    DV333 = W33*W33
+    F31 = -DV333*base[10] - base[11]*WP33
+    F32 = -DV333*base[11] + base[10]*WP33
+    No33 = base[10]*VP32 - base[11]*VP31 + WP33*base[9]
+    FDI31 = C3*F31 - F32*S3
+    FDI32 = C3*F32 + F31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N23 = FDI32*geom[1] + No23 + No33
+    FDI22 = C2*E22 + E21*S2
+    N13 = FDI22*geom[0] + N23 + No13
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[7]*np.sign(qd[:, 1]) + base[8]*qd[:, 1] + base[6]*qdd[:, 1] + N23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + base[12]*qdd[:, 2] + No33
+    tau = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
+    return tau
+
+
 def idm_standard(q, qd, qdd, geom, std, grav):
     """Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -313,7 +563,12 @@ def idm_standard(q, qd, qdd, geom, std, grav):
     Returns tau (3 values): joint torques/forces [N m or N]
 
     Cost: 52 mul, 40 add, 0 div, 7 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_standard(q, qd, qdd, geom, std, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -353,6 +608,51 @@ def idm_standard(q, qd, qdd, geom, std, grav):
     return tau
 
 
+def _batch_idm_standard(q, qd, qdd, geom, std, grav):
+    """idm_standard on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    WP23 = qdd[:, 0] + qdd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    No13 = std[5]*qdd[:, 0]
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1 + geom[0]*S2*qdd[:, 0]
+    VP22 = C2*geom[0]*qdd[:, 0] + S2*t1
+    W33 = W23 + qd[:, 2]
+    WP33 = WP23 + qdd[:, 2]
+    DV233 = W23*W23
+    t2 = geom[1]*WP23 + VP22
+    t3 = -DV233*geom[1] + VP21
+    VP31 = C3*t3 + S3*t2
+    VP32 = C3*t2 - S3*t3
+    F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23
+    F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23
+    No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18]
+    DV333 = W33*W33
+    F31 = -DV333*std[32] + std[35]*VP31 - std[33]*WP33
+    F32 = -DV333*std[33] + std[35]*VP32 + std[32]*WP33
+    No33 = std[32]*VP32 - std[33]*VP31 + WP33*std[31]
+    FDI31 = C3*F31 - F32*S3
+    FDI32 = C3*F32 + F31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N23 = FDI32*geom[1] + No23 + No33
+    FDI22 = C2*E22 + E21*S2
+    N13 = FDI22*geom[0] + N23 + No13
+    GAM1 = std[11]*np.sign(qd[:, 0]) + std[12]*qd[:, 0] + std[10]*qdd[:, 0] + N13
+    GAM2 = std[24]*np.sign(qd[:, 1]) + std[25]*qd[:, 1] + std[23]*qdd[:, 1] + N23
+    GAM3 = std[37]*np.sign(qd[:, 2]) + std[38]*qd[:, 2] + std[36]*qdd[:, 2] + No33
+    tau = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
+    return tau
+
+
 def idm_wrench(q, qd, qdd, fe, geom, base, grav):
     """Inverse dynamic model with an external wrench: the terminal link 3 exerts fe = [f; m] on the environment (in frame 3, at O3).
 
@@ -366,7 +666,12 @@ def idm_wrench(q, qd, qdd, fe, geom, base, grav):
     Returns tau (3 values): joint torques/forces [N m or N]
 
     Cost: 47 mul, 38 add, 0 div, 7 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_wrench(q, qd, qdd, fe, geom, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -409,6 +714,55 @@ def idm_wrench(q, qd, qdd, fe, geom, base, grav):
     return tau
 
 
+def _batch_idm_wrench(q, qd, qdd, fe, geom, base, grav):
+    """idm_wrench on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    fe = np.asarray(fe, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    WP23 = qdd[:, 0] + qdd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    No13 = base[0]*qdd[:, 0]
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1 + geom[0]*S2*qdd[:, 0]
+    VP22 = C2*geom[0]*qdd[:, 0] + S2*t1
+    W33 = W23 + qd[:, 2]
+    WP33 = WP23 + qdd[:, 2]
+    DV233 = W23*W23
+    t2 = geom[1]*WP23 + VP22
+    t3 = -DV233*geom[1] + VP21
+    VP31 = C3*t3 + S3*t2
+    VP32 = C3*t2 - S3*t3
+    F21 = -DV233*base[4] - base[5]*WP23
+    F22 = -DV233*base[5] + base[4]*WP23
+    No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3]
+    DV333 = W33*W33
+    F31 = -DV333*base[10] - base[11]*WP33
+    F32 = -DV333*base[11] + base[10]*WP33
+    No33 = base[10]*VP32 - base[11]*VP31 + WP33*base[9]
+    E31 = F31 + fe[:, 0]
+    E32 = F32 + fe[:, 1]
+    N33 = fe[:, 5] + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI32 = C3*E32 + E31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N23 = FDI32*geom[1] + N33 + No23
+    FDI22 = C2*E22 + E21*S2
+    N13 = FDI22*geom[0] + N23 + No13
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[7]*np.sign(qd[:, 1]) + base[8]*qd[:, 1] + base[6]*qdd[:, 1] + N23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + base[12]*qdd[:, 2] + N33
+    tau = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
+    return tau
+
+
 def base_parameters(geom, std):
     """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
 
@@ -431,7 +785,12 @@ def inertia(q, geom, base):
     Returns A (9 values): A(q), 3 x 3 row-major
 
     Cost: 13 mul, 15 add, 0 div, 4 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_inertia(q, geom, base)
     S3 = sin(q[2])
     C3 = cos(q[2])
     S2 = sin(q[1])
@@ -455,6 +814,33 @@ def inertia(q, geom, base):
     return A
 
 
+def _batch_inertia(q, geom, base):
+    """inertia on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    A33 = base[12] + base[9]
+    AS3X = C3*base[10] - base[11]*S3
+    AS3Y = C3*base[11] + base[10]*S3
+    t1 = AS3X*geom[1]
+    JC2ZZ = base[9] + base[3] + 2*t1
+    MSC2X = AS3X + base[4]
+    MSC2Y = AS3Y + base[5]
+    AS2X = C2*MSC2X - MSC2Y*S2
+    t2 = AS2X*geom[0]
+    JC1ZZ = JC2ZZ + base[0] + 2*t2
+    AN21Z = JC2ZZ + t2
+    AN32Z = base[9] + t1
+    AF31Y = AS3X*C2 - AS3Y*S2
+    AN31Z = AF31Y*geom[0] + AN32Z
+    A22 = base[6] + JC2ZZ
+    A = _columns(N, [JC1ZZ, AN21Z, AN31Z, AN21Z, A22, AN32Z, AN31Z, AN32Z, A33]).reshape(N, 3, 3)
+    return A
+
+
 def gravity(q, geom, base, grav):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
@@ -465,8 +851,21 @@ def gravity(q, geom, base, grav):
     Returns Q (3 values): gravity torques [N m or N]
 
     Cost: 0 mul, 0 add, 0 div, 0 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_gravity(q, geom, base, grav)
     Q = np.array([0, 0, 0]).reshape(3)
+    return Q
+
+
+def _batch_gravity(q, geom, base, grav):
+    """gravity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    Q = _columns(N, [0, 0, 0]).reshape(N, 3)
     return Q
 
 
@@ -480,7 +879,12 @@ def coriolis(q, qd, geom, base):
     Returns C (9 values): C(q, qd), 3 x 3 row-major
 
     Cost: 36 mul, 21 add, 0 div, 4 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_coriolis(q, qd, geom, base)
     S3 = sin(q[2])
     C3 = cos(q[2])
     S2 = sin(q[1])
@@ -520,6 +924,50 @@ def coriolis(q, qd, geom, base):
     return C
 
 
+def _batch_coriolis(q, qd, geom, base):
+    """coriolis on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t5 = (0.5)*qd[:, 2]
+    t8 = (0.5)*qd[:, 0]
+    t10 = (0.5)*qd[:, 1]
+    AS3X = C3*base[10] - base[11]*S3
+    AS3Y = C3*base[11] + base[10]*S3
+    t1 = AS3Y*geom[1]
+    MSC2X = AS3X + base[4]
+    MSC2Y = AS3Y + base[5]
+    AS2Y = C2*MSC2Y + MSC2X*S2
+    AF31X = -AS3X*S2 - AS3Y*C2
+    dJC2YY_3 = -2*t1
+    t2 = AS2Y*geom[0]
+    dJC1ZZ_2 = -2*t2
+    t3 = AF31X*geom[0]
+    dJC1ZZ_3 = dJC2YY_3 + 2*t3
+    dAN21Z_3 = dJC2YY_3 + t3
+    dAN31Z_3 = -t1 + t3
+    t4 = (0.5)*dJC1ZZ_2
+    CC11 = dJC1ZZ_3*t5 + qd[:, 1]*t4
+    t6 = qd[:, 0]*t4
+    t7 = dAN21Z_3 + t3
+    CC12 = -qd[:, 1]*t2 + t5*t7 + t6
+    t9 = dJC1ZZ_3*t8
+    CC13 = dAN31Z_3*qd[:, 2] + t10*t7 + t9
+    t11 = dAN21Z_3 - t3
+    CC21 = (0.5)*qd[:, 2]*t11 - t6
+    CC22 = dJC2YY_3*t5
+    t12 = dJC2YY_3*t10
+    CC23 = -qd[:, 2]*t1 + t11*t8 + t12
+    CC31 = -0.5*qd[:, 1]*t11 - t9
+    CC32 = -0.5*qd[:, 0]*t11 - t12
+    C = _columns(N, [CC11, CC12, CC13, CC21, CC22, CC23, CC31, CC32, 0]).reshape(N, 3, 3)
+    return C
+
+
 def h(q, qd, geom, base, grav):
     """H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
 
@@ -531,7 +979,12 @@ def h(q, qd, geom, base, grav):
     Returns H (3 values): H(q, qd) [N m or N]
 
     Cost: 33 mul, 21 add, 0 div, 7 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_h(q, qd, geom, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -567,6 +1020,46 @@ def h(q, qd, geom, base, grav):
     return H
 
 
+def _batch_h(q, qd, geom, base, grav):
+    """h on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1
+    VP22 = S2*t1
+    W33 = W23 + qd[:, 2]
+    DV233 = W23*W23
+    t2 = -DV233*geom[1] + VP21
+    VP31 = C3*t2 + S3*VP22
+    VP32 = C3*VP22 - S3*t2
+    F21 = -DV233*base[4]
+    F22 = -DV233*base[5]
+    No23 = base[4]*VP22 - base[5]*VP21
+    DV333 = W33*W33
+    F31 = -DV333*base[10]
+    F32 = -DV333*base[11]
+    No33 = base[10]*VP32 - base[11]*VP31
+    FDI31 = C3*F31 - F32*S3
+    FDI32 = C3*F32 + F31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N23 = FDI32*geom[1] + No23 + No33
+    FDI22 = C2*E22 + E21*S2
+    N13 = FDI22*geom[0] + N23
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[7]*np.sign(qd[:, 1]) + base[8]*qd[:, 1] + N23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + No33
+    H = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
+    return H
+
+
 def ddm(q, qd, tau, geom, base, grav):
     """Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
 
@@ -581,7 +1074,12 @@ def ddm(q, qd, tau, geom, base, grav):
     Cost: 66 mul, 49 add, 3 div, 7 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ddm(q, qd, tau, geom, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -654,6 +1152,84 @@ def ddm(q, qd, tau, geom, base, grav):
     return qdd
 
 
+def _batch_ddm(q, qd, tau, geom, base, grav):
+    """ddm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    tau = np.asarray(tau, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    A33 = base[12] + base[9]
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1
+    VP22 = S2*t1
+    W33 = W23 + qd[:, 2]
+    DV233 = W23*W23
+    t2 = -DV233*geom[1] + VP21
+    VP31 = C3*t2 + S3*VP22
+    VP32 = C3*VP22 - S3*t2
+    F21 = -DV233*base[4]
+    F22 = -DV233*base[5]
+    No23 = base[4]*VP22 - base[5]*VP21
+    DV333 = W33*W33
+    F31 = -DV333*base[10]
+    F32 = -DV333*base[11]
+    No33 = base[10]*VP32 - base[11]*VP31
+    FDI31 = C3*F31 - F32*S3
+    FDI32 = C3*F32 + F31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N23 = FDI32*geom[1] + No23 + No33
+    FDI22 = C2*E22 + E21*S2
+    N13 = FDI22*geom[0] + N23
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[7]*np.sign(qd[:, 1]) + base[8]*qd[:, 1] + N23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + No33
+    AS3X = C3*base[10] - base[11]*S3
+    AS3Y = C3*base[11] + base[10]*S3
+    t3 = AS3X*geom[1]
+    JC2ZZ = base[9] + base[3] + 2*t3
+    MSC2X = AS3X + base[4]
+    MSC2Y = AS3Y + base[5]
+    AS2X = C2*MSC2X - MSC2Y*S2
+    t4 = AS2X*geom[0]
+    JC1ZZ = JC2ZZ + base[0] + 2*t4
+    if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
+        raise Singular("ddm: JC1ZZ vanishes in a state")
+    AN21Z = JC2ZZ + t4
+    AN32Z = base[9] + t3
+    AF31Y = AS3X*C2 - AS3Y*S2
+    AN31Z = AF31Y*geom[0] + AN32Z
+    A22 = base[6] + JC2ZZ
+    DI1 = 1.0/JC1ZZ
+    L21 = AN21Z*DI1
+    L31 = AN31Z*DI1
+    DL2 = A22 - JC1ZZ*L21*L21
+    if not np.all(np.abs(DL2) > SINGULAR_EPS):
+        raise Singular("ddm: DL2 vanishes in a state")
+    DI2 = 1.0/DL2
+    L32 = DI2*(AN32Z - JC1ZZ*L21*L31)
+    DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31
+    if not np.all(np.abs(DL3) > SINGULAR_EPS):
+        raise Singular("ddm: DL3 vanishes in a state")
+    DI3 = 1.0/DL3
+    R1 = -GAM1 + tau[:, 0]
+    R2 = -GAM2 + tau[:, 1]
+    R3 = -GAM3 + tau[:, 2]
+    Y2 = -L21*R1 + R2
+    Y3 = -L31*R1 - L32*Y2 + R3
+    QDD3 = DI3*Y3
+    QDD2 = DI2*Y2 - L32*QDD3
+    QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3
+    qdd = _columns(N, [QDD1, QDD2, QDD3]).reshape(N, 3)
+    return qdd
+
+
 def regressor(q, qd, qdd, geom, grav):
     """Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PLANAR3R_BASE_NAMES.
 
@@ -665,7 +1241,12 @@ def regressor(q, qd, qdd, geom, grav):
     Returns Phi (45 values): Phi, 3 x 15 row-major; column k multiplies chi[k]
 
     Cost: 34 mul, 22 add, 0 div, 7 fn.
+
+    Called with q of shape (N, 3) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_regressor(q, qd, qdd, geom, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -700,6 +1281,49 @@ def regressor(q, qd, qdd, geom, grav):
     dN13_MX3 = -geom[0]*dFDI21_MY3 + dN23_MX3
     dN13_MY3 = geom[0]*dFDI21_MX3 + dN23_MY3
     Phi = np.array([qdd[0], dGAM1_FS1, qd[0], WP23, dN13_MXR2, dN13_MY2, 0, 0, 0, WP33, dN13_MX3, dN13_MY3, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[1], dGAM2_FS2, qd[1], WP33, dN23_MX3, dN23_MY3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP33, VP32, -VP31, qdd[2], dGAM3_FS3, qd[2]]).reshape(3, 15)
+    return Phi
+
+
+def _batch_regressor(q, qd, qdd, geom, grav):
+    """regressor on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    WP23 = qdd[:, 0] + qdd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    dGAM1_FS1 = np.sign(qd[:, 0])
+    dGAM2_FS2 = np.sign(qd[:, 1])
+    dGAM3_FS3 = np.sign(qd[:, 2])
+    t1 = DV133*geom[0]
+    VP21 = -C2*t1 + geom[0]*S2*qdd[:, 0]
+    VP22 = C2*geom[0]*qdd[:, 0] + S2*t1
+    W33 = W23 + qd[:, 2]
+    WP33 = WP23 + qdd[:, 2]
+    DV233 = W23*W23
+    t2 = geom[1]*WP23 + VP22
+    t4 = -DV233*geom[1] + VP21
+    VP31 = C3*t4 + S3*t2
+    VP32 = C3*t2 - S3*t4
+    DV333 = W33*W33
+    dFDI31_MX3 = -C3*DV333 - S3*WP33
+    dFDI31_MY3 = -C3*WP33 + DV333*S3
+    dN23_MX3 = -geom[1]*dFDI31_MY3 + VP32
+    dN23_MY3 = geom[1]*dFDI31_MX3 - VP31
+    dFDI21_MXR2 = -C2*DV233 - S2*WP23
+    dFDI21_MY2 = -C2*WP23 + DV233*S2
+    dFDI21_MX3 = C2*dFDI31_MX3 + S2*dFDI31_MY3
+    dFDI21_MY3 = C2*dFDI31_MY3 - S2*dFDI31_MX3
+    dN13_MXR2 = -geom[0]*dFDI21_MY2 + VP22
+    dN13_MY2 = geom[0]*dFDI21_MXR2 - VP21
+    dN13_MX3 = -geom[0]*dFDI21_MY3 + dN23_MX3
+    dN13_MY3 = geom[0]*dFDI21_MX3 + dN23_MY3
+    Phi = _columns(N, [qdd[:, 0], dGAM1_FS1, qd[:, 0], WP23, dN13_MXR2, dN13_MY2, 0, 0, 0, WP33, dN13_MX3, dN13_MY3, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[:, 1], dGAM2_FS2, qd[:, 1], WP33, dN23_MX3, dN23_MY3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP33, VP32, -VP31, qdd[:, 2], dGAM3_FS3, qd[:, 2]]).reshape(N, 3, 15)
     return Phi
 
 

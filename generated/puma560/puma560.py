@@ -35,6 +35,12 @@ class Singular(ArithmeticError):
 def _sign(x):
     return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
 
+
+def _columns(n, items):
+    """Stack per-state values (arrays of n, or constants) as the columns of an (n, k) array."""
+    return np.stack([np.broadcast_to(np.asarray(v, dtype=float), (n,)) for v in items],
+                    axis=-1)
+
 # base inertial parameters: the columns of regressor(), and their grouping relations
 BASE_NAMES = ("ZZR1", "XXR2", "XY2", "XZR2", "YZ2", "ZZR2", "MXR2", "MY2", "XXR3", "XYR3", "YZ3", "ZZR3", "MXR3", "MYR3", "IA3", "XXR4", "ZZR4", "IA4", "XXR5", "ZZR5", "MYR5", "IA5", "ZZ6", "IA6", )
 BASE_INPUT_NAMES = ()
@@ -73,7 +79,12 @@ def dgm(q):
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
     Cost: 48 mul, 23 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_dgm(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -117,6 +128,53 @@ def dgm(q):
     return T
 
 
+def _batch_dgm(q):
+    """dgm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    sx46 = C5*C6
+    nx46 = -C5*S6
+    sz46 = -C6*S5
+    nz46 = S5*S6
+    sx36 = C4*sx46 - S4*S6
+    nx36 = C4*nx46 - C6*S4
+    ax36 = C4*S5
+    sz36 = C4*S6 + S4*sx46
+    nz36 = C4*C6 + S4*nx46
+    az36 = S4*S5
+    sx16 = C23*sx36 + S23*sz46
+    nx16 = C23*nx36 + S23*nz46
+    ax16 = C23*ax36 + C5*S23
+    Px16 = 0.4318*C2 - 0.0203*C23 + 0.4331*S23
+    sz16 = C23*sz46 - S23*sx36
+    nz16 = C23*nz46 - S23*nx36
+    az16 = C23*C5 - S23*ax36
+    Pz16 = 0.4331*C23 - 0.4318*S2 + 0.0203*S23
+    sx06 = C1*sx16 - S1*sz36
+    nx06 = C1*nx16 - S1*nz36
+    ax06 = C1*ax16 - S1*az36
+    Px06 = C1*Px16 - 0.1501*S1
+    sy06 = C1*sz36 + S1*sx16
+    ny06 = C1*nz36 + S1*nx16
+    ay06 = C1*az36 + S1*ax16
+    Py06 = 0.1501*C1 + Px16*S1
+    T = _columns(N, [sx06, nx06, ax06, Px06, sy06, ny06, ay06, Py06, sz16, nz16, az16, Pz16, 0, 0, 0, 1]).reshape(N, 4, 4)
+    return T
+
+
 def transforms(q):
     """Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E).
 
@@ -124,7 +182,12 @@ def transforms(q):
     Returns T (96 values): T[j-1] is 0Tj, row-major 4x4; frames in table order
 
     Cost: 55 mul, 25 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_transforms(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -176,6 +239,61 @@ def transforms(q):
     return T
 
 
+def _batch_transforms(q):
+    """transforms on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t3 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    t1 = C1*C2
+    nx02 = -C1*S2
+    Px02 = -0.2435*S1
+    t2 = C2*S1
+    ny02 = -S1*S2
+    Py02 = 0.2435*C1
+    S23 = np.sin(t3)
+    C23 = np.cos(t3)
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    Px03 = -0.1501*S1 + 0.4318*t1
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    Py03 = 0.1501*C1 + 0.4318*t2
+    Pz03 = -0.4318*S2
+    sx04 = C4*sx03 - S1*S4
+    nx04 = -C4*S1 - S4*sx03
+    Px04 = Px03 - 0.4331*nx03 - 0.0203*sx03
+    sy04 = C1*S4 + C4*sy03
+    ny04 = C1*C4 - S4*sy03
+    Py04 = Py03 - 0.4331*ny03 - 0.0203*sy03
+    sz04 = -C4*S23
+    nz04 = S23*S4
+    Pz04 = 0.4331*C23 + Pz03 + 0.0203*S23
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = -C23*S5 + C5*sz04
+    nz05 = -C23*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    T = _columns(N, [C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, t1, nx02, -S1, Px02, t2, ny02, C1, Py02, -S2, -C2, 0, 0, 0, 0, 0, 1, sx03, nx03, -S1, Px03, sy03, ny03, C1, Py03, -S23, -C23, 0, Pz03, 0, 0, 0, 1, sx04, nx04, -nx03, Px04, sy04, ny04, -ny03, Py04, sz04, nz04, C23, Pz04, 0, 0, 0, 1, sx05, nx05, nx04, Px04, sy05, ny05, ny04, Py04, sz05, nz05, nz04, Pz04, 0, 0, 0, 1, sx06, nx06, -nx05, Px04, sy06, ny06, -ny05, Py04, sz06, nz06, -nz05, Pz04, 0, 0, 0, 1]).reshape(N, 6, 4, 4)
+    return T
+
+
 def jacobian(q):
     """Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
 
@@ -183,7 +301,12 @@ def jacobian(q):
     Returns J (36 values): 0J6, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
     Cost: 40 mul, 18 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian(q)
     S2 = sin(q[1])
     C2 = cos(q[1])
     t1 = q[1] + q[2]
@@ -229,6 +352,55 @@ def jacobian(q):
     return J
 
 
+def _batch_jacobian(q):
+    """jacobian on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    az36 = S4*S5
+    t2 = 0.0203*C23
+    t3 = 0.4331*S23
+    Px16 = 0.4318*C2 - t2 + t3
+    Px26 = -0.0203*C3 + 0.4331*S3 + 0.4318
+    Py26 = -0.4331*C3 - 0.0203*S3
+    sx14 = C23*C4
+    nx14 = -C23*S4
+    sz14 = -C4*S23
+    nz14 = S23*S4
+    nx15 = -C5*S23 - S5*sx14
+    nz15 = -C23*C5 - S5*sz14
+    Jp12 = -C2*Py26 - Px26*S2
+    Jp13 = 0.4331*C23 + 0.0203*S23
+    Jp32 = -C2*Px26 + Py26*S2
+    Jp33 = t2 - t3
+    J11 = -0.1501*C1 - Px16*S1
+    J12 = C1*Jp12
+    J13 = C1*Jp13
+    J21 = C1*Px16 - 0.1501*S1
+    J22 = Jp12*S1
+    J23 = Jp13*S1
+    J44 = C1*S23
+    J45 = C1*nx14 - C4*S1
+    J46 = -C1*nx15 - S1*az36
+    J54 = S1*S23
+    J55 = C1*C4 + S1*nx14
+    J56 = C1*az36 - S1*nx15
+    J = _columns(N, [J11, J12, J13, 0, 0, 0, J21, J22, J23, 0, 0, 0, 0, Jp32, Jp33, 0, 0, 0, 0, -S1, -S1, J44, J45, J46, 0, C1, C1, J54, J55, J56, 1, 0, 0, C23, nz14, -nz15]).reshape(N, 6, 6)
+    return J
+
+
 def velocity(q, qd):
     """Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
 
@@ -237,7 +409,12 @@ def velocity(q, qd):
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
     Cost: 44 mul, 27 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_velocity(q, qd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     t1 = q[1] + q[2]
@@ -275,6 +452,48 @@ def velocity(q, qd):
     return V
 
 
+def _batch_velocity(q, qd):
+    """velocity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    az36 = S4*S5
+    t2 = 0.0203*C23
+    t3 = 0.4331*S23
+    Px16 = 0.4318*C2 - t2 + t3
+    Px26 = -0.0203*C3 + 0.4331*S3 + 0.4318
+    Py26 = -0.4331*C3 - 0.0203*S3
+    sx14 = C23*C4
+    nx14 = -C23*S4
+    sz14 = -C4*S23
+    nz14 = S23*S4
+    nx15 = -C5*S23 - S5*sx14
+    nz15 = -C23*C5 - S5*sz14
+    Jp12 = -C2*Py26 - Px26*S2
+    Jp13 = 0.4331*C23 + 0.0203*S23
+    Jp32 = -C2*Px26 + Py26*S2
+    Jp33 = t2 - t3
+    t4 = Px16*qd[:, 0]
+    t5 = Jp12*qd[:, 1] + Jp13*qd[:, 2] - 0.1501*qd[:, 0]
+    t6 = C4*qd[:, 4] + az36*qd[:, 5] + qd[:, 1] + qd[:, 2]
+    t7 = S23*qd[:, 3] + nx14*qd[:, 4] - nx15*qd[:, 5]
+    V = _columns(N, [C1*t5 - S1*t4, C1*t4 + S1*t5, Jp32*qd[:, 1] + Jp33*qd[:, 2], C1*t7 - S1*t6, C1*t6 + S1*t7, C23*qd[:, 3] + nz14*qd[:, 4] - nz15*qd[:, 5] + qd[:, 0]]).reshape(N, 6)
+    return V
+
+
 def jdot_qdot(q, qd):
     """Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
 
@@ -283,7 +502,12 @@ def jdot_qdot(q, qd):
     Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 137 mul, 76 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jdot_qdot(q, qd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -381,6 +605,108 @@ def jdot_qdot(q, qd):
     return Jdqd
 
 
+def _batch_jdot_qdot(q, qd):
+    """jdot_qdot on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    t5 = q[:, 1] + q[:, 2]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP23 = -0.2435*DV133
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U231 = -2*WP22
+    U233 = -DV211 - DV222
+    t1 = 0.4318*C3
+    t2 = 0.4318*S3
+    VP31 = DV212*t2 + U211*t1
+    VP32 = DV212*t1 - U211*t2
+    VP33 = 0.4318*U231 - 0.0934*U233 + VP23
+    WI41 = C4*WI31 + S4*W33
+    WI42 = C4*W33 - S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = C4*WP31 + WI42*qd[:, 3]
+    WP42 = -S4*WP31 - WI41*qd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U322 = -DV311 - DV333
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t3 = -0.4331*DV312 - 0.0203*U311 + VP31
+    t4 = -0.0203*U331 - 0.4331*U332 + VP33
+    VP41 = C4*t3 + S4*t4
+    VP42 = C4*t4 - S4*t3
+    VP43 = 0.0203*DV312 + 0.4331*U322 - VP32
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP32 + WI52*qd[:, 4]
+    WP52 = C5*WP32 - S5*WP41 - WI51*qd[:, 4]
+    VP51 = C5*VP41 - S5*VP43
+    VP52 = -C5*VP43 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    WP61 = C6*WP51 + S6*WP42 + WI62*qd[:, 5]
+    WP62 = C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    S23 = np.sin(t5)
+    C23 = np.cos(t5)
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    sx04 = C4*sx03 - S1*S4
+    nx04 = -C4*S1 - S4*sx03
+    sy04 = C1*S4 + C4*sy03
+    ny04 = C1*C4 - S4*sy03
+    sz04 = -C4*S23
+    nz04 = S23*S4
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = -C23*S5 + C5*sz04
+    nz05 = -C23*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    Jdqd = _columns(N, [VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP52*nx05 + WP61*sx06 + WP62*nx06, WP52*ny05 + WP61*sy06 + WP62*ny06, WP52*nz05 + WP61*sz06 + WP62*nz06]).reshape(N, 6)
+    return Jdqd
+
+
 def acceleration(q, qd, qdd):
     """Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
 
@@ -390,7 +716,12 @@ def acceleration(q, qd, qdd):
     Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 145 mul, 94 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_acceleration(q, qd, qdd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -503,6 +834,124 @@ def acceleration(q, qd, qdd):
     return A
 
 
+def _batch_acceleration(q, qd, qdd):
+    """acceleration on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    t8 = q[:, 1] + q[:, 2]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    t1 = S2*qdd[:, 0]
+    WP21 = WI22*qd[:, 1] - t1
+    t2 = C2*qdd[:, 0]
+    t3 = WI21*qd[:, 1]
+    WP22 = -t2 - t3
+    VP21 = -0.2435*t2
+    VP22 = 0.2435*t1
+    VP23 = -0.2435*DV133
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U211 = -DV222 - DV233
+    U213 = WP22 + t3
+    U221 = DV212 + qdd[:, 1]
+    U223 = DV223 - WP21
+    U231 = -WP22 + t3
+    U233 = -DV211 - DV222
+    t4 = 0.4318*U211 - 0.0934*U213 + VP21
+    t5 = 0.4318*U221 - 0.0934*U223 + VP22
+    VP31 = C3*t4 + S3*t5
+    VP32 = C3*t5 - S3*t4
+    VP33 = 0.4318*U231 - 0.0934*U233 + VP23
+    WI41 = C4*WI31 + S4*W33
+    WI42 = C4*W33 - S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = C4*WP31 + S4*WP33 + WI42*qd[:, 3]
+    WP42 = C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = -WP32 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t6 = -0.0203*U311 - 0.4331*U312 + VP31
+    t7 = -0.0203*U331 - 0.4331*U332 + VP33
+    VP41 = C4*t6 + S4*t7
+    VP42 = C4*t7 - S4*t6
+    VP43 = 0.0203*U321 + 0.4331*U322 - VP32
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = WP42 + qdd[:, 4]
+    VP51 = C5*VP41 - S5*VP43
+    VP52 = -C5*VP43 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    S23 = np.sin(t8)
+    C23 = np.cos(t8)
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    sx04 = C4*sx03 - S1*S4
+    nx04 = -C4*S1 - S4*sx03
+    sy04 = C1*S4 + C4*sy03
+    ny04 = C1*C4 - S4*sy03
+    sz04 = -C4*S23
+    nz04 = S23*S4
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = -C23*S5 + C5*sz04
+    nz05 = -C23*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    A = _columns(N, [VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP61*sx06 + WP62*nx06 - WP63*nx05, WP61*sy06 + WP62*ny06 - WP63*ny05, WP61*sz06 + WP62*nz06 - WP63*nz05]).reshape(N, 6)
+    return A
+
+
 def ijacobian(q):
     """Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0.
 
@@ -512,7 +961,12 @@ def ijacobian(q):
     Cost: 121 mul, 69 add, 2 div, 10 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ijacobian(q)
     t1 = q[1] + q[2]
     S4 = sin(q[3])
     C4 = cos(q[3])
@@ -576,6 +1030,73 @@ def ijacobian(q):
     return Jinv
 
 
+def _batch_ijacobian(q):
+    """ijacobian on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    t1 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    if not np.all(np.abs(S5) > SINGULAR_EPS):
+        raise Singular("ijacobian: S5 vanishes in a state")
+    C5 = np.cos(q[:, 4])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    t3 = C23*C3
+    t5 = S23*S3
+    t6 = S3*t3
+    t7 = S3*S3
+    t8 = S23*t7
+    t27 = t6 + t8
+    DJ1 = C23*(-0.002196927415030131*S3 - 0.9969983837450938*t7 + 0.9969983837450938) + C3*S23*(0.9969983837450938*S3 + 1.0) + 0.04673070235517294*t27 - 0.046871392288155164*t3 + 0.04687139228815517*t5
+    if not np.all(np.abs(DJ1) > SINGULAR_EPS):
+        raise Singular("ijacobian: DJ1 vanishes in a state")
+    V1 = 1.0/DJ1
+    t9 = 2.3089355806972987*C3
+    t10 = 0.10822302537094242*S3
+    AI13 = V1*(t10 + t9)
+    t28 = t3 + t5
+    AI21 = V1*(-0.00508783560683217*C23 + 0.1085488473556164*S23 + 0.10822302537094243*t28)
+    t11 = C23*t9 + 2.3158869847151458*S23
+    AI22 = V1*(-0.10854884735561642*C23 + t11 + 2.3089355806972987*t5)
+    t12 = 0.03761990761504969*C23
+    t13 = 0.8026198023683754*S23
+    AI23 = V1*(t12 - t13)
+    AI31 = V1*(C23*(2.307092877733578 - 2.302005042126746*t7) + S23*(C3*(2.302005042126746*S3 + 2.3089355806972987) - t10 - 0.10854884735561639) - 0.21644605074188483*t3)
+    AI32 = V1*(C23*(0.10822302537094242*S3 + 0.10854884735561639) - t11 - 2.302005042126746*t27 - 4.617871161394597*t5)
+    AI33 = V1*(-t12 + t13 + 0.8002106457230769*t28)
+    V2 = 1.0/S5
+    t14 = C4*V2
+    CI11 = -C5*t14
+    t15 = S4*V2
+    CI13 = -C5*t15
+    t24 = -AI21 - AI31
+    BI11 = CI13*t24
+    t25 = -AI22 - AI32
+    BI12 = CI13*t25
+    t16 = C23 - CI11*S23
+    t26 = -AI23 - AI33
+    BI13 = -AI13*t16 + CI13*t26
+    BI21 = C4*t24
+    BI22 = C4*t25
+    t17 = S23*S4
+    BI23 = -AI13*t17 + C4*t26
+    BI31 = t15*t24
+    BI32 = t15*t25
+    BI33 = AI13*S23*t14 + t15*t26
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    Jinv = _columns(N, [-AI13*S1, AI13*C1, 0, 0, 0, 0, AI21*sx03 + AI22*nx03 - AI23*S1, AI21*sy03 + AI22*ny03 + AI23*C1, -AI21*S23 - AI22*C23, 0, 0, 0, AI31*sx03 + AI32*nx03 - AI33*S1, AI31*sy03 + AI32*ny03 + AI33*C1, -AI31*S23 - AI32*C23, 0, 0, 0, BI11*sx03 + BI12*nx03 - BI13*S1, BI11*sy03 + BI12*ny03 + BI13*C1, -BI11*S23 - BI12*C23, CI11*sx03 - CI13*S1 - nx03, C1*CI13 + CI11*sy03 - ny03, t16, BI21*sx03 + BI22*nx03 - BI23*S1, BI21*sy03 + BI22*ny03 + BI23*C1, -BI21*S23 - BI22*C23, -C4*S1 - S4*sx03, C1*C4 - S4*sy03, t17, BI31*sx03 + BI32*nx03 - BI33*S1, BI31*sy03 + BI32*ny03 + BI33*C1, -BI31*S23 - BI32*C23, -S1*t15 + sx03*t14, C1*t15 + sy03*t14, -S23*t14]).reshape(N, 6, 6)
+    return Jinv
+
+
 def ijacobian_3(q):
     """Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3.
 
@@ -585,7 +1106,12 @@ def ijacobian_3(q):
     Cost: 62 mul, 36 add, 2 div, 8 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ijacobian_3(q)
     t1 = q[1] + q[2]
     S4 = sin(q[3])
     C4 = cos(q[3])
@@ -641,6 +1167,65 @@ def ijacobian_3(q):
     return Jinv
 
 
+def _batch_ijacobian_3(q):
+    """ijacobian_3 on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    t1 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    if not np.all(np.abs(S5) > SINGULAR_EPS):
+        raise Singular("ijacobian_3: S5 vanishes in a state")
+    C5 = np.cos(q[:, 4])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    t3 = C23*C3
+    t5 = S23*S3
+    t6 = S3*t3
+    t7 = S3*S3
+    t8 = S23*t7
+    t25 = t6 + t8
+    DJ1 = C23*(-0.002196927415030131*S3 - 0.9969983837450938*t7 + 0.9969983837450938) + C3*S23*(0.9969983837450938*S3 + 1.0) + 0.04673070235517294*t25 - 0.046871392288155164*t3 + 0.04687139228815517*t5
+    if not np.all(np.abs(DJ1) > SINGULAR_EPS):
+        raise Singular("ijacobian_3: DJ1 vanishes in a state")
+    V1 = 1.0/DJ1
+    t9 = 2.3089355806972987*C3
+    t10 = 0.10822302537094242*S3
+    AI13 = V1*(t10 + t9)
+    t26 = t3 + t5
+    AI21 = V1*(-0.00508783560683217*C23 + 0.1085488473556164*S23 + 0.10822302537094243*t26)
+    t11 = C23*t9 + 2.3158869847151458*S23
+    AI22 = V1*(-0.10854884735561642*C23 + t11 + 2.3089355806972987*t5)
+    t12 = 0.03761990761504969*C23
+    t13 = 0.8026198023683754*S23
+    AI23 = V1*(t12 - t13)
+    AI31 = V1*(C23*(2.307092877733578 - 2.302005042126746*t7) + S23*(C3*(2.302005042126746*S3 + 2.3089355806972987) - t10 - 0.10854884735561639) - 0.21644605074188483*t3)
+    AI32 = V1*(C23*(0.10822302537094242*S3 + 0.10854884735561639) - t11 - 2.302005042126746*t25 - 4.617871161394597*t5)
+    AI33 = V1*(-t12 + t13 + 0.8002106457230769*t26)
+    V2 = 1.0/S5
+    t14 = C4*V2
+    CI11 = -C5*t14
+    t15 = S4*V2
+    CI13 = -C5*t15
+    t22 = -AI21 - AI31
+    BI11 = CI13*t22
+    t23 = -AI22 - AI32
+    BI12 = CI13*t23
+    t24 = -AI23 - AI33
+    BI13 = AI13*(-C23 + CI11*S23) + CI13*t24
+    BI21 = C4*t22
+    BI22 = C4*t23
+    BI23 = -AI13*S23*S4 + C4*t24
+    BI31 = t15*t22
+    BI32 = t15*t23
+    BI33 = AI13*S23*t14 + t15*t24
+    Jinv = _columns(N, [0, 0, AI13, 0, 0, 0, AI21, AI22, AI23, 0, 0, 0, AI31, AI32, AI33, 0, 0, 0, BI11, BI12, BI13, CI11, -1, CI13, BI21, BI22, BI23, -S4, 0, C4, BI31, BI32, BI33, t14, 0, t15]).reshape(N, 6, 6)
+    return Jinv
+
+
 def idm(q, qd, qdd):
     """Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -650,7 +1235,12 @@ def idm(q, qd, qdd):
     Returns tau (6 values): joint torques/forces [N m or N]
 
     Cost: 197 mul, 158 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm(q, qd, qdd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -806,6 +1396,167 @@ def idm(q, qd, qdd):
     return tau
 
 
+def _batch_idm(q, qd, qdd):
+    """idm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    No13 = 4.29424586937*qdd[:, 0]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = -S2*qdd[:, 0] + WI22*qd[:, 1]
+    t1 = C2*qdd[:, 0]
+    t2 = WI21*qd[:, 1]
+    WP22 = -t1 - t2
+    VP21 = -9.81*S2 - 0.2435*t1
+    VP22 = -9.81*C2 + 0.2435*S2*qdd[:, 0]
+    VP23 = -0.2435*DV133
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = DV223 - WP21
+    U231 = -WP22 + t2
+    U232 = DV223 + WP21
+    U233 = -DV211 - DV222
+    t3 = 0.4318*U211 - 0.0934*U213 + VP21
+    t4 = 0.4318*U221 - 0.0934*U223 + VP22
+    VP31 = C3*t3 + S3*t4
+    VP32 = C3*t4 - S3*t3
+    VP33 = 0.4318*U231 - 0.0934*U233 + VP23
+    WI41 = C4*WI31 + S4*W33
+    WI42 = C4*W33 - S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = C4*WP31 + S4*WP33 + WI42*qd[:, 3]
+    WP42 = C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = -WP32 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t5 = -0.0203*U311 - 0.4331*U312 + VP31
+    t6 = -0.0203*U331 - 0.4331*U332 + VP33
+    VP41 = C4*t5 + S4*t6
+    VP42 = C4*t6 - S4*t5
+    VP43 = 0.0203*U321 + 0.4331*U322 - VP32
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = WP42 + qdd[:, 4]
+    VP51 = C5*VP41 - S5*VP43
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    F21 = 3.79559*U211 + 0.1044*U212
+    F22 = 3.79559*U221 + 0.1044*U222
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = 0.0016704*DU21 + 6.50236036003*DV223 + 0.23391146599999998*U221 + 0.0070992*U231 + 0.1044*VP23 - 1.601861202*WP21
+    No22 = 0.23391146599999998*DU22 - 0.0016704*U212 - 0.0070992*U232 - 3.79559*VP23 - 8.10422156203*t2
+    No23 = -0.0070992*DU23 + 1.601861202*DV212 + 0.0016704*U213 - 0.23391146599999998*U223 - 0.1044*VP21 + 3.79559*VP22 + 6.50236036003*qdd[:, 1]
+    F31 = -0.025374999999999998*U311 - 0.8617949999999999*U312
+    F32 = -0.025374999999999998*U321 - 0.8617949999999999*U322
+    F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332
+    DU31 = DV322 - DV333
+    DU33 = DV311 - DV322
+    No31 = 0.004704*DU31 + 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31
+    No32 = -0.013530225000000007*DV313 - 0.004704*U312 - 0.010673638499999997*U332 + 0.025374999999999998*VP33
+    No33 = -0.010673638499999997*DU33 - 0.29957502399999997*DV312 + 0.004704*U313 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.313105249*WP33
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV423 = W43*WI42
+    No41 = 0.0015999999999999999*DV423 + 0.0002999999999999999*WP41
+    No42 = -0.0013*DV413
+    No43 = -0.0002999999999999999*DV412 + 0.0015999999999999999*WP43
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U512 = DV512 - WP53
+    U522 = -DV511 - DV533
+    U532 = DV523 + WP51
+    F51 = -0.00288*U512
+    F52 = -0.00288*U522
+    F53 = -0.00288*U532
+    No51 = 0.00064216*DV523 - 0.00288*VP42 + 0.00024216*WP51
+    No52 = -0.0004*DV513
+    No53 = -0.00024216*DV512 + 0.00288*VP51 + 0.00064216*WP53
+    DV613 = W63*WI61
+    DV623 = W63*WI62
+    No61 = 4e-05*DV623
+    No62 = -4e-05*DV613
+    No63 = 4e-05*WP63
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    FDI51 = C5*F51 - F52*S5
+    FDI53 = -C5*F52 - F51*S5
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = C4*FDI51 - F53*S4
+    FDI43 = C4*F53 + FDI51*S4
+    E31 = F31 + FDI41
+    E32 = F32 - FDI53
+    E33 = F33 + FDI43
+    N31 = C4*N41 - 0.4331*FDI43 - N42*S4 + No31
+    N32 = 0.0203*FDI43 - N43 + No32
+    N33 = C4*N42 + 0.4331*FDI41 + 0.0203*FDI53 + N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI32 = C3*E32 + E31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N21 = C3*N31 + 0.0934*FDI32 - N32*S3 + No21
+    N22 = C3*N32 - 0.4318*E33 - 0.0934*FDI31 + N31*S3 + No22
+    N23 = 0.4318*FDI32 + N33 + No23
+    FDI21 = C2*E21 - E22*S2
+    N13 = -C2*N22 - 0.2435*FDI21 - N21*S2 + No13
+    GAM3 = N33 + 0.862425631247*qdd[:, 2]
+    GAM4 = N43 + 0.202353694374*qdd[:, 3]
+    GAM5 = N53 + 0.181052127515*qdd[:, 4]
+    GAM6 = No63 + 0.20582599086*qdd[:, 5]
+    tau = _columns(N, [N13, N23, GAM3, GAM4, GAM5, GAM6]).reshape(N, 6)
+    return tau
+
+
 def idm_standard(q, qd, qdd):
     """Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -815,7 +1566,12 @@ def idm_standard(q, qd, qdd):
     Returns tau (6 values): joint torques/forces [N m or N]
 
     Cost: 239 mul, 197 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_standard(q, qd, qdd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -996,6 +1752,192 @@ def idm_standard(q, qd, qdd):
     return tau
 
 
+def _batch_idm_standard(q, qd, qdd):
+    """idm_standard on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    No13 = 0.35*qdd[:, 0]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = -S2*qdd[:, 0] + WI22*qd[:, 1]
+    t1 = C2*qdd[:, 0]
+    t2 = WI21*qd[:, 1]
+    WP22 = -t1 - t2
+    VP21 = -9.81*S2 - 0.2435*t1
+    VP22 = -9.81*C2 + 0.2435*S2*qdd[:, 0]
+    VP23 = -0.2435*DV133
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = DV223 - WP21
+    U231 = -WP22 + t2
+    U232 = DV223 + WP21
+    U233 = -DV211 - DV222
+    t3 = 0.4318*U211 - 0.0934*U213 + VP21
+    t4 = 0.4318*U221 - 0.0934*U223 + VP22
+    VP31 = C3*t3 + S3*t4
+    VP32 = C3*t4 - S3*t3
+    VP33 = 0.4318*U231 - 0.0934*U233 + VP23
+    WI41 = C4*WI31 + S4*W33
+    WI42 = C4*W33 - S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = C4*WP31 + S4*WP33 + WI42*qd[:, 3]
+    WP42 = C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = -WP32 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    U333 = -DV311 - DV322
+    t5 = -0.0203*U311 - 0.4331*U312 + VP31
+    t6 = -0.0203*U331 - 0.4331*U332 + VP33
+    VP41 = C4*t5 + S4*t6
+    VP42 = C4*t6 - S4*t5
+    VP43 = 0.0203*U321 + 0.4331*U322 - VP32
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = WP42 + qdd[:, 4]
+    VP51 = C5*VP41 - S5*VP43
+    VP52 = -C5*VP43 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    F21 = 1.1832*U211 + 0.1044*U212 - 0.2784*U213 + 17.4*VP21
+    F22 = 1.1832*U221 + 0.1044*U222 - 0.2784*U223 + 17.4*VP22
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = 0.0016704*DU21 + 0.01117199999999996*DV223 + 0.0189312*U221 + 0.0070992*U231 + 0.2784*VP22 + 0.1044*VP23 + 0.1350808*WP21
+    No22 = 0.0189312*DU22 - 0.0016704*U212 - 0.0070992*U232 - 0.2784*VP21 - 1.1832*VP23 + 0.608912*WP22 - 0.48500319999999997*t2
+    No23 = -0.0070992*DU23 + 0.4738312*DV212 + 0.0016704*U213 - 0.0189312*U223 - 0.1044*VP21 + 1.1832*VP22 + 0.620084*qdd[:, 1]
+    F31 = -0.336*U312 + 0.0672*U313 + 4.8*VP31
+    F32 = -0.336*U322 + 0.0672*U323 + 4.8*VP32
+    F33 = -0.336*U332 + 0.0672*U333 + 4.8*VP33
+    DU31 = DV322 - DV333
+    No31 = 0.004704*DU31 + 0.0760792*DV323 - 0.0672*VP32 - 0.336*VP33 + 0.0904608*WP31
+    No32 = 0.0009407999999999916*DV313 - 0.004704*U312 + 0.0672*VP31 + 0.0134408*WP32
+    No33 = -0.07701999999999999*DV312 + 0.004704*U313 + 0.336*VP31 + 0.08952*WP33
+    DV411 = WI41*WI41
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    U413 = DV413 + WP42
+    U423 = DV423 - WP41
+    U433 = -DV411 - DV422
+    F41 = -0.01558*U413 + 0.82*VP41
+    F42 = -0.01558*U423 + 0.82*VP42
+    F43 = -0.01558*U433 + 0.82*VP43
+    No41 = -0.0007960200000000001*DV423 + 0.01558*VP42 + 0.00209602*WP41
+    No42 = 0.0007960200000000001*DV413 - 0.01558*VP41 + 0.00209602*WP42
+    No43 = 0.0013*WP43
+    F51 = 0.34*VP51
+    F52 = 0.34*VP52
+    F53 = 0.34*VP42
+    DV513 = W53*WI51
+    DV523 = W53*WI52
+    No51 = 0.00010000000000000005*DV523 + 0.0003*WP51
+    No52 = -0.00010000000000000005*DV513 + 0.0003*WP52
+    No53 = 0.0004*WP53
+    DV611 = WI61*WI61
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    U613 = DV613 + WP62
+    U623 = DV623 - WP61
+    U633 = -DV611 - DV622
+    F61 = 0.00288*U613 + 0.09*VP61
+    F62 = 0.00288*U623 + 0.09*VP62
+    F63 = 0.00288*U633 - 0.09*VP52
+    No61 = -0.00020216*DV623 - 0.00288*VP62 + 0.00024216*WP61
+    No62 = 0.00020216*DV613 + 0.00288*VP61 + 0.00024216*WP62
+    No63 = 4e-05*WP63
+    FDI61 = C6*F61 - F62*S6
+    FDI63 = C6*F62 + F61*S6
+    E51 = F51 + FDI61
+    E52 = F52 - F63
+    E53 = F53 + FDI63
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    E41 = F41 + FDI51
+    E42 = E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    FDI43 = C4*E42 + E41*S4
+    E31 = F31 + FDI41
+    E32 = -E43 + F32
+    E33 = F33 + FDI43
+    N31 = C4*N41 - 0.4331*FDI43 - N42*S4 + No31
+    N32 = 0.0203*FDI43 - N43 + No32
+    N33 = C4*N42 + 0.0203*E43 + 0.4331*FDI41 + N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI32 = C3*E32 + E31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N21 = C3*N31 + 0.0934*FDI32 - N32*S3 + No21
+    N22 = C3*N32 - 0.4318*E33 - 0.0934*FDI31 + N31*S3 + No22
+    N23 = 0.4318*FDI32 + N33 + No23
+    FDI21 = C2*E21 - E22*S2
+    N13 = -C2*N22 - 0.2435*FDI21 - N21*S2 + No13
+    GAM1 = N13 + 1.14076360437*qdd[:, 0]
+    GAM2 = N23 + 4.75424635803*qdd[:, 1]
+    GAM3 = N33 + 0.862425631247*qdd[:, 2]
+    GAM4 = N43 + 0.202353694374*qdd[:, 3]
+    GAM5 = N53 + 0.181052127515*qdd[:, 4]
+    GAM6 = No63 + 0.20582599086*qdd[:, 5]
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6]).reshape(N, 6)
+    return tau
+
+
 def idm_wrench(q, qd, qdd, fe):
     """Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
 
@@ -1006,7 +1948,12 @@ def idm_wrench(q, qd, qdd, fe):
     Returns tau (6 values): joint torques/forces [N m or N]
 
     Cost: 201 mul, 166 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_wrench(q, qd, qdd, fe)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -1170,6 +2117,176 @@ def idm_wrench(q, qd, qdd, fe):
     return tau
 
 
+def _batch_idm_wrench(q, qd, qdd, fe):
+    """idm_wrench on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    fe = np.asarray(fe, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    No13 = 4.29424586937*qdd[:, 0]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = -S2*qdd[:, 0] + WI22*qd[:, 1]
+    t1 = C2*qdd[:, 0]
+    t2 = WI21*qd[:, 1]
+    WP22 = -t1 - t2
+    VP21 = -9.81*S2 - 0.2435*t1
+    VP22 = -9.81*C2 + 0.2435*S2*qdd[:, 0]
+    VP23 = -0.2435*DV133
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = DV223 - WP21
+    U231 = -WP22 + t2
+    U232 = DV223 + WP21
+    U233 = -DV211 - DV222
+    t3 = 0.4318*U211 - 0.0934*U213 + VP21
+    t4 = 0.4318*U221 - 0.0934*U223 + VP22
+    VP31 = C3*t3 + S3*t4
+    VP32 = C3*t4 - S3*t3
+    VP33 = 0.4318*U231 - 0.0934*U233 + VP23
+    WI41 = C4*WI31 + S4*W33
+    WI42 = C4*W33 - S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = C4*WP31 + S4*WP33 + WI42*qd[:, 3]
+    WP42 = C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = -WP32 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t5 = -0.0203*U311 - 0.4331*U312 + VP31
+    t6 = -0.0203*U331 - 0.4331*U332 + VP33
+    VP41 = C4*t5 + S4*t6
+    VP42 = C4*t6 - S4*t5
+    VP43 = 0.0203*U321 + 0.4331*U322 - VP32
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = WP42 + qdd[:, 4]
+    VP51 = C5*VP41 - S5*VP43
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    F21 = 3.79559*U211 + 0.1044*U212
+    F22 = 3.79559*U221 + 0.1044*U222
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = 0.0016704*DU21 + 6.50236036003*DV223 + 0.23391146599999998*U221 + 0.0070992*U231 + 0.1044*VP23 - 1.601861202*WP21
+    No22 = 0.23391146599999998*DU22 - 0.0016704*U212 - 0.0070992*U232 - 3.79559*VP23 - 8.10422156203*t2
+    No23 = -0.0070992*DU23 + 1.601861202*DV212 + 0.0016704*U213 - 0.23391146599999998*U223 - 0.1044*VP21 + 3.79559*VP22 + 6.50236036003*qdd[:, 1]
+    F31 = -0.025374999999999998*U311 - 0.8617949999999999*U312
+    F32 = -0.025374999999999998*U321 - 0.8617949999999999*U322
+    F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332
+    DU31 = DV322 - DV333
+    DU33 = DV311 - DV322
+    No31 = 0.004704*DU31 + 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31
+    No32 = -0.013530225000000007*DV313 - 0.004704*U312 - 0.010673638499999997*U332 + 0.025374999999999998*VP33
+    No33 = -0.010673638499999997*DU33 - 0.29957502399999997*DV312 + 0.004704*U313 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.313105249*WP33
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV423 = W43*WI42
+    No41 = 0.0015999999999999999*DV423 + 0.0002999999999999999*WP41
+    No42 = -0.0013*DV413
+    No43 = -0.0002999999999999999*DV412 + 0.0015999999999999999*WP43
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U512 = DV512 - WP53
+    U522 = -DV511 - DV533
+    U532 = DV523 + WP51
+    F51 = -0.00288*U512
+    F52 = -0.00288*U522
+    F53 = -0.00288*U532
+    No51 = 0.00064216*DV523 - 0.00288*VP42 + 0.00024216*WP51
+    No52 = -0.0004*DV513
+    No53 = -0.00024216*DV512 + 0.00288*VP51 + 0.00064216*WP53
+    DV613 = W63*WI61
+    DV623 = W63*WI62
+    No61 = 4e-05*DV623
+    No62 = -4e-05*DV613
+    No63 = 4e-05*WP63
+    N61 = fe[:, 3] + No61
+    N62 = fe[:, 4] + No62
+    N63 = fe[:, 5] + No63
+    FDI61 = C6*fe[:, 0] - fe[:, 1]*S6
+    FDI63 = C6*fe[:, 1] + fe[:, 0]*S6
+    E51 = F51 + FDI61
+    E52 = F52 - fe[:, 2]
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = C4*FDI51 - E53*S4
+    FDI43 = C4*E53 + FDI51*S4
+    E31 = F31 + FDI41
+    E32 = F32 - FDI53
+    E33 = F33 + FDI43
+    N31 = C4*N41 - 0.4331*FDI43 - N42*S4 + No31
+    N32 = 0.0203*FDI43 - N43 + No32
+    N33 = C4*N42 + 0.4331*FDI41 + 0.0203*FDI53 + N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI32 = C3*E32 + E31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N21 = C3*N31 + 0.0934*FDI32 - N32*S3 + No21
+    N22 = C3*N32 - 0.4318*E33 - 0.0934*FDI31 + N31*S3 + No22
+    N23 = 0.4318*FDI32 + N33 + No23
+    FDI21 = C2*E21 - E22*S2
+    N13 = -C2*N22 - 0.2435*FDI21 - N21*S2 + No13
+    GAM3 = N33 + 0.862425631247*qdd[:, 2]
+    GAM4 = N43 + 0.202353694374*qdd[:, 3]
+    GAM5 = N53 + 0.181052127515*qdd[:, 4]
+    GAM6 = N63 + 0.20582599086*qdd[:, 5]
+    tau = _columns(N, [N13, N23, GAM3, GAM4, GAM5, GAM6]).reshape(N, 6)
+    return tau
+
+
 def inertia(q):
     """Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
 
@@ -1177,7 +2294,12 @@ def inertia(q):
     Returns A (36 values): A(q), 6 x 6 row-major
 
     Cost: 123 mul, 89 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_inertia(q)
     S5 = sin(q[4])
     C5 = cos(q[4])
     S4 = sin(q[3])
@@ -1269,6 +2391,101 @@ def inertia(q):
     return A
 
 
+def _batch_inertia(q):
+    """inertia on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    AS5X = 0.00288*S5
+    AS5Z = 0.00288*C5
+    t1 = C5*C5
+    t2 = S5*S5
+    JC4XX = 0.00024216*t1 + 4e-05*t2 + 0.0002999999999999999
+    JC4XZ = -0.00020216*C5*S5
+    JC4ZZ = 4e-05*t1 + 0.00024216*t2 + 0.0015999999999999999
+    AS4X = AS5X*C4
+    AS4Z = AS5X*S4
+    t3 = 0.8662*AS5Z
+    t4 = S4*S4
+    t5 = C4*C4
+    JC3XX = JC4XX*t5 + t3 + 0.00064216*t4 + 0.29957502399999997
+    t6 = 0.4331*AS4X
+    t7 = C4*JC4XZ
+    JC3XY = -0.0203*AS5Z + t6 - t7 - 0.010673638499999997
+    t8 = 0.00064216*S4
+    JC3XZ = 0.0203*AS4Z + C4*(JC4XX*S4 - t8)
+    t9 = 0.0406*AS4X
+    JC3YY = JC4ZZ - t9
+    t11 = 0.4331*AS4Z - JC4XZ*S4
+    JC3YZ = t11 + 0.004704
+    JC3ZZ = JC4XX*t4 + t3 + 0.00064216*t5 - t9 + 0.313105249
+    MSC3X = AS4X - 0.025374999999999998
+    MSC3Y = -AS5Z - 0.8617949999999999
+    AS3X = C3*MSC3X - MSC3Y*S3
+    AS3Y = C3*MSC3Y + MSC3X*S3
+    t12 = 0.1868*AS4Z
+    t13 = C3*JC3XY
+    t14 = -JC3YY*S3 + t13
+    t15 = JC3XY*S3
+    t16 = C3*JC3XX - t15
+    JC2XX = C3*t16 - S3*t14 - t12 - 1.601861202
+    JC2XY = -0.4318*AS3Y + C3*t14 + S3*t16 - 0.0070992
+    t17 = 0.0934*AS3X + C3*JC3XZ - JC3YZ*S3
+    JC2XZ = -0.4318*AS4Z + t17 + 0.23391146599999998
+    t18 = 0.8636*AS3X
+    JC2YY = C3*(C3*JC3YY + t15) + S3*(JC3XX*S3 + t13) - t12 + t18
+    t19 = 0.0934*AS3Y + C3*JC3YZ + JC3XZ*S3
+    JC2YZ = t19 + 0.0016704
+    JC2ZZ = JC3ZZ + t18 + 6.50236036003
+    MSC2X = AS3X + 3.79559
+    MSC2Y = AS3Y + 0.1044
+    AS2Z = -C2*MSC2Y - MSC2X*S2
+    JC1YZ = -0.2435*AS2Z - C2*JC2YZ - JC2XZ*S2
+    JC1ZZ = 0.487*AS4Z - C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 4.29424586937
+    AN32Z = 0.4318*AS3X + JC3ZZ
+    AF31X = -AS3X*S2 - AS3Y*C2
+    AN31Z = -0.2435*AF31X - C2*t19 - S2*t17
+    AN43X = -t6 + t7
+    AN43Y = 0.0203*AS4X - JC4ZZ
+    AF42X = -AS4Z*C3
+    AF42Y = -AS4Z*S3
+    AN42X = 0.0934*AF42Y + AN43X*C3 - AN43Y*S3
+    AN42Y = -0.0934*AF42X + AN43X*S3 + AN43Y*C3 - 0.4318*AS4X
+    AN42Z = 0.4318*AF42Y - t11
+    AF41X = AF42X*C2 - AF42Y*S2
+    AN41Z = -0.2435*AF41X - AN42X*S2 - AN42Y*C2
+    AF53X = AS5Z*C4
+    AF53Z = AS5Z*S4
+    AN53X = -0.4331*AF53Z - t8
+    AN53Y = 0.0203*AF53Z
+    AN53Z = 0.4331*AF53X - 0.0203*AS5X + 0.00064216*C4
+    AF52X = AF53X*C3 - AS5X*S3
+    AF52Y = AF53X*S3 + AS5X*C3
+    AN52X = 0.0934*AF52Y + AN53X*C3 - AN53Y*S3
+    AN52Y = -0.0934*AF52X - 0.4318*AF53Z + AN53X*S3 + AN53Y*C3
+    AN52Z = 0.4318*AF52Y + AN53Z
+    AF51X = AF52X*C2 - AF52Y*S2
+    AN51Z = -0.2435*AF51X - AN52X*S2 - AN52Y*C2
+    AN64X = 4e-05*S5
+    AN64Z = 4e-05*C5
+    AN63X = AN64X*C4
+    AN63Z = AN64X*S4
+    AN62X = AN63X*C3 + AN64Z*S3
+    AN62Y = AN63X*S3 - AN64Z*C3
+    AN61Z = -AN62X*S2 - AN62Y*C2
+    A33 = JC3ZZ + 0.862425631247
+    A44 = JC4ZZ + 0.202353694374
+    A = _columns(N, [JC1ZZ, JC1YZ, AN31Z, AN41Z, AN51Z, AN61Z, JC1YZ, JC2ZZ, AN32Z, AN42Z, AN52Z, AN63Z, AN31Z, AN32Z, A33, -t11, AN53Z, AN63Z, AN41Z, AN42Z, -t11, A44, 0, AN64Z, AN51Z, AN52Z, AN53Z, 0, 0.181694287515, 0, AN61Z, AN63Z, AN63Z, AN64Z, 0, 0.20586599086000001]).reshape(N, 6, 6)
+    return A
+
+
 def gravity(q):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
@@ -1276,7 +2493,12 @@ def gravity(q):
     Returns Q (6 values): gravity torques [N m or N]
 
     Cost: 28 mul, 12 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_gravity(q)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1308,6 +2530,41 @@ def gravity(q):
     return Q
 
 
+def _batch_gravity(q):
+    """gravity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    VP31 = C3*VP21 + S3*VP22
+    VP32 = C3*VP22 - S3*VP21
+    VP41 = C4*VP31
+    VP42 = -S4*VP31
+    VP51 = C5*VP41 + S5*VP32
+    No23 = -0.1044*VP21 + 3.79559*VP22
+    No33 = 0.8617949999999999*VP31 - 0.025374999999999998*VP32
+    No51 = -0.00288*VP42
+    No53 = 0.00288*VP51
+    N41 = C5*No51
+    N43 = -No51*S5
+    N31 = C4*N41 - No53*S4
+    N33 = C4*No53 + N41*S4 + No33
+    N21 = C3*N31 + N43*S3
+    N22 = -C3*N43 + N31*S3
+    N23 = N33 + No23
+    N13 = -C2*N22 - N21*S2
+    Q = _columns(N, [N13, N23, N33, N43, No53, 0]).reshape(N, 6)
+    return Q
+
+
 def coriolis(q, qd):
     """Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
 
@@ -1316,7 +2573,12 @@ def coriolis(q, qd):
     Returns C (36 values): C(q, qd), 6 x 6 row-major
 
     Cost: 384 mul, 312 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_coriolis(q, qd)
     S5 = sin(q[4])
     C5 = cos(q[4])
     S4 = sin(q[3])
@@ -1619,6 +2881,313 @@ def coriolis(q, qd):
     return C
 
 
+def _batch_coriolis(q, qd):
+    """coriolis on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t92 = (0.5)*qd[:, 3]
+    t93 = (0.5)*qd[:, 4]
+    t97 = (0.5)*qd[:, 5]
+    t104 = (0.5)*qd[:, 0]
+    t106 = (0.5)*qd[:, 2]
+    t108 = (0.5)*qd[:, 1]
+    AS5X = 0.00288*S5
+    AS5Z = 0.00288*C5
+    t1 = C5*C5
+    t2 = S5*S5
+    JC4XX = 0.00024216*t1 + 4e-05*t2 + 0.0002999999999999999
+    t3 = C5*S5
+    JC4XZ = -0.00020216*t3
+    JC4ZZ = 4e-05*t1 + 0.00024216*t2 + 0.0015999999999999999
+    AS4X = AS5X*C4
+    AS4Z = AS5X*S4
+    t4 = S4*S4
+    t5 = C4*C4
+    JC3XX = 0.8662*AS5Z + JC4XX*t5 + 0.00064216*t4 + 0.29957502399999997
+    t6 = 0.4331*AS4X
+    t7 = 0.0203*AS5Z
+    t8 = C4*JC4XZ
+    JC3XY = t6 - t7 - t8 - 0.010673638499999997
+    t9 = 0.0203*AS4Z
+    t10 = 0.00064216*S4
+    t11 = C4*JC4XX
+    t12 = S4*t11
+    JC3XZ = -C4*t10 + t12 + t9
+    JC3YY = -0.0406*AS4X + JC4ZZ
+    t14 = 0.4331*AS4Z
+    t15 = -JC4XZ*S4 + t14
+    JC3YZ = t15 + 0.004704
+    MSC3X = AS4X - 0.025374999999999998
+    MSC3Y = -AS5Z - 0.8617949999999999
+    AS3X = C3*MSC3X - MSC3Y*S3
+    AS3Y = C3*MSC3Y + MSC3X*S3
+    t16 = 0.1868*AS4Z
+    t17 = C3*JC3XY
+    t18 = -JC3YY*S3
+    t19 = t17 + t18
+    t20 = C3*JC3XX
+    t21 = JC3XY*S3
+    t22 = t20 - t21
+    JC2XX = C3*t22 - S3*t19 - t16 - 1.601861202
+    t23 = 0.4318*AS3Y
+    JC2XY = C3*t19 + S3*t22 - t23 - 0.0070992
+    t24 = 0.4318*AS4Z
+    t26 = 0.0934*AS3X + C3*JC3XZ - JC3YZ*S3
+    JC2XZ = -t24 + t26 + 0.23391146599999998
+    t27 = C3*JC3YY
+    t28 = JC3XX*S3
+    JC2YY = 0.8636*AS3X + C3*(t21 + t27) + S3*(t17 + t28) - t16
+    t29 = 0.0934*AS3Y + C3*JC3YZ + JC3XZ*S3
+    JC2YZ = t29 + 0.0016704
+    MSC2X = AS3X + 3.79559
+    MSC2Y = AS3Y + 0.1044
+    AS2X = C2*MSC2X - MSC2Y*S2
+    JC1XY = -0.2435*AS2X + C2*JC2XZ - JC2YZ*S2
+    AF31Z = -AS3X*C2 + AS3Y*S2
+    AN31X = 0.2435*AF31Z + C2*t26 - S2*t29
+    AN43X = -t6 + t8
+    t30 = 0.0203*AS4X
+    AN43Y = -JC4ZZ + t30
+    AF42X = -AS4Z*C3
+    AF42Y = -AS4Z*S3
+    t31 = 0.0934*AF42Y
+    t32 = AN43X*C3
+    AN42X = -AN43Y*S3 + t31 + t32
+    t33 = 0.0934*AF42X
+    t34 = 0.4318*AS4X
+    t35 = AN43X*S3
+    t36 = AN43Y*C3
+    AN42Y = -t33 - t34 + t35 + t36
+    AF41Z = -AF42X*S2 - AF42Y*C2
+    t37 = 0.2435*AF41Z
+    t38 = AN42X*C2 + t37
+    AN41X = -AN42Y*S2 + t38
+    AF53X = AS5Z*C4
+    AF53Z = AS5Z*S4
+    t39 = 0.4331*AF53Z
+    AN53X = -t10 - t39
+    t40 = 0.0203*AF53Z
+    AF52X = AF53X*C3 - AS5X*S3
+    AF52Y = AF53X*S3 + AS5X*C3
+    t41 = 0.0934*AF52Y
+    AN52X = AN53X*C3 - S3*t40 + t41
+    t42 = 0.0934*AF52X
+    t43 = 0.4318*AF53Z
+    t44 = AN53X*S3
+    t45 = C3*t40
+    AN52Y = -t42 - t43 + t44 + t45
+    AF51Z = -AF52X*S2 - AF52Y*C2
+    t46 = 0.2435*AF51Z
+    t47 = AN52X*C2 + t46
+    AN51X = -AN52Y*S2 + t47
+    AN64X = 4e-05*S5
+    AN64Z = 4e-05*C5
+    AN63X = AN64X*C4
+    AN63Z = AN64X*S4
+    AN62X = AN63X*C3 + AN64Z*S3
+    AN62Y = AN63X*S3 - AN64Z*C3
+    AN61X = AN62X*C2 - AN62Y*S2
+    dJC4XX_5 = -0.00040432*t3
+    t149 = t1 - t2
+    dJC4XZ_5 = -0.00020216*t149
+    t48 = C4*S4
+    t49 = 2*t12 - 0.00128432*t48
+    t50 = 0.8662*AS5X
+    dJC3XX_5 = dJC4XX_5*t5 - t50
+    t51 = 0.4331*AF53X
+    t52 = -C4*dJC4XZ_5 + t51
+    dJC3XY_5 = 0.0203*AS5X + t52
+    t53 = 0.00064216*C4
+    dJC3XZ_4 = C4*(t11 - t53) - S4*(JC4XX*S4 - t10) + t30
+    dJC3XZ_5 = dJC4XX_5*t48 + t40
+    t54 = 0.0406*AS4Z
+    t55 = 0.0406*AF53X
+    dJC3YY_5 = -dJC4XX_5 - t55
+    dJC3YZ_5 = -S4*dJC4XZ_5 + t39
+    dJC3ZZ_4 = t49 + t54
+    dJC3ZZ_5 = dJC4XX_5*t4 - t50 - t55
+    t56 = 2*t17
+    t57 = 2*t21
+    dJC2XX_3 = C3*(2*JC3YY*S3 - t56) - S3*(2*t20 - t57)
+    t58 = 0.1868*AS4X
+    t59 = -C3*t15
+    t60 = 2*S3*t59
+    t61 = C3*C3
+    t62 = S3*S3
+    dJC2XX_4 = -t49*t61 + t54*t62 - t58 - t60
+    t63 = 0.1868*AF53Z
+    t64 = C3*S3
+    t65 = 2*dJC3XY_5*t64
+    dJC2XX_5 = dJC3XX_5*t61 + dJC3YY_5*t62 - t63 - t65
+    dJC2XY_3 = -0.4318*AS3X + C3*(C3*JC3XX - t27 - t57) - S3*(t18 + t28 + t56)
+    t66 = t61 - t62
+    dJC2XY_4 = -0.4318*AF42Y - C3*S3*t49 - t15*t66 - t54*t64
+    dJC2XY_5 = -0.4318*AF52Y + C3*S3*dJC3XX_5 + dJC3XY_5*t66 - dJC3YY_5*t64
+    t67 = C3*dJC3XZ_4 + t33 + t35
+    dJC2XZ_4 = -t34 + t67
+    t68 = C3*dJC3XZ_5 - S3*dJC3YZ_5 + t42
+    dJC2XZ_5 = -t43 + t68
+    t69 = 0.8636*AS3Y
+    dJC2YY_3 = C3*(2*t28 + t56) - S3*(2*t27 + t57) - t69
+    t70 = 0.8636*AF42X
+    dJC2YY_4 = -t49*t62 + t54*t61 - t58 + t60 + t70
+    t71 = 0.8636*AF52X
+    dJC2YY_5 = dJC3XX_5*t62 + dJC3YY_5*t61 - t63 + t65 + t71
+    dJC2YZ_4 = S3*dJC3XZ_4 + t31 - t32
+    dJC2YZ_5 = C3*dJC3YZ_5 + S3*dJC3XZ_5 + t41
+    dJC2ZZ_4 = dJC3ZZ_4 + t70
+    dJC2ZZ_5 = dJC3ZZ_5 + t71
+    t72 = C2*dJC2YZ_4 + t37
+    dJC1YZ_4 = -S2*dJC2XZ_4 - t72
+    t73 = C2*dJC2YZ_5 + t46
+    dJC1YZ_5 = -S2*dJC2XZ_5 - t73
+    t74 = 2*C2
+    dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t74) - S2*(2*JC2XY*S2 + JC2YY*t74)
+    t76 = C2*C2
+    t77 = S2*S2
+    t78 = S2*t74
+    dJC1ZZ_3 = dJC2XX_3*t77 + dJC2XY_3*t78 + dJC2YY_3*t76
+    dJC1ZZ_4 = 0.487*AS4X + dJC2XX_4*t77 + dJC2XY_4*t78 + dJC2YY_4*t76
+    dJC1ZZ_5 = 0.487*AF53Z + dJC2XX_5*t77 + dJC2XY_5*t78 + dJC2YY_5*t76
+    t79 = 0.4318*AF42X
+    dAN32Z_4 = dJC3ZZ_4 + t79
+    t80 = 0.4318*AF52X
+    dAN32Z_5 = dJC3ZZ_5 + t80
+    dAN31Z_4 = -S2*t67 - t72
+    dAN31Z_5 = -S2*t68 - t73
+    t81 = 0.0203*AF53X
+    dAN43Y_5 = dJC4XX_5 + t81
+    t82 = AS4X*C3
+    dAF42X_5 = -AF53Z*C3
+    t83 = AS4X*S3
+    dAF42Y_5 = -AF53Z*S3
+    dAN42X_3 = t33 - t35 - t36
+    t84 = -S3*t9
+    dAN42X_4 = -t59 - 0.0934*t83 - t84
+    t85 = 0.0934*dAF42Y_5
+    dAN42X_5 = -C3*t52 - S3*dAN43Y_5 + t85
+    dAN42Y_4 = -C3*t9 + S3*t15 + t24 + 0.0934*t82
+    t86 = 0.4318*AF53X + 0.0934*dAF42X_5
+    dAN42Y_5 = C3*dAN43Y_5 - S3*t52 - t86
+    dAN42Z_4 = AN43X - 0.4318*t83
+    t87 = 0.4318*dAF42Y_5
+    dAN42Z_5 = -dJC3YZ_5 + t87
+    dAF41X_4 = -C2*t82 + S2*t83
+    dAF41X_5 = C2*dAF42X_5 - S2*dAF42Y_5
+    dAN41Z_3 = -S2*dAN42X_3 - t38
+    dAN41Z_4 = -C2*dAN42Y_4 - S2*dAN42X_4 - 0.2435*dAF41X_4
+    t89 = 0.2435*dAF41X_5
+    dAN41Z_5 = -C2*dAN42Y_5 - S2*dAN42X_5 - t89
+    dAN53X_4 = -t51 - t53
+    dAN53Z_5 = -t6 - t7
+    dAF52X_5 = -AS5Z*S3 - t82
+    dAF52Y_5 = AS5Z*C3 - t83
+    dAN52X_3 = t42 - t44 - t45
+    dAN52X_4 = C3*dAN53X_4 - S3*t81 + t85
+    dAN52X_5 = C3*t14 + 0.0934*dAF52Y_5 - t84
+    dAN52Y_4 = C3*t81 + S3*dAN53X_4 - t86
+    dAN52Y_5 = -C3*t9 + S3*t14 - 0.0934*dAF52X_5 + t24
+    dAN52Z_4 = AN53X + t87
+    dAN52Z_5 = 0.4318*dAF52Y_5 + dAN53Z_5
+    dAF51X_5 = C2*dAF52X_5 - S2*dAF52Y_5
+    dAN51Z_3 = -S2*dAN52X_3 - t47
+    dAN51Z_4 = -C2*dAN52Y_4 - S2*dAN52X_4 - t89
+    dAN51Z_5 = -C2*dAN52Y_5 - S2*dAN52X_5 - 0.2435*dAF51X_5
+    dAN63X_5 = AN64Z*C4
+    dAN63Z_5 = AN64Z*S4
+    dAN62X_4 = -AN63Z*C3
+    dAN62X_5 = -AN64X*S3 + C3*dAN63X_5
+    dAN62Y_4 = -AN63Z*S3
+    dAN62Y_5 = AN64X*C3 + S3*dAN63X_5
+    dAN61Z_4 = -C2*dAN62Y_4 - S2*dAN62X_4
+    dAN61Z_5 = -C2*dAN62Y_5 - S2*dAN62X_5
+    t90 = (0.5)*dJC1ZZ_2
+    t91 = (0.5)*dJC1ZZ_3
+    CC11 = dJC1ZZ_4*t92 + dJC1ZZ_5*t93 + qd[:, 1]*t90 + qd[:, 2]*t91
+    t94 = AN31X*qd[:, 2]
+    t95 = -AN41X + dJC1YZ_4
+    t96 = -AN51X + dJC1YZ_5
+    t98 = AN61X*t97
+    t99 = -qd[:, 0]*t90 + t98
+    t150 = qd[:, 3]*t95 + qd[:, 4]*t96
+    CC12 = -JC1XY*qd[:, 1] + (0.5)*t150 - t94 - t99
+    t100 = dAN31Z_4 + dAN41Z_3
+    t101 = dAN31Z_5 + dAN51Z_3
+    t102 = -qd[:, 0]*t91 + t98
+    t151 = qd[:, 3]*t100 + qd[:, 4]*t101
+    CC13 = -AN31X*qd[:, 1] - t102 + (0.5)*t151 - t94
+    t103 = dAN61Z_4*t97
+    t105 = dJC1ZZ_4*t104
+    t107 = dAN41Z_5 + dAN51Z_4
+    CC14 = dAN41Z_4*qd[:, 3] + t100*t106 + t103 + t105 + t107*t93 + t108*t95
+    t109 = dAN61Z_5*t97
+    t110 = dJC1ZZ_5*t104
+    CC15 = dAN51Z_5*qd[:, 4] + t101*t106 + t107*t92 + t108*t96 + t109 + t110
+    t148 = -t106 - t108
+    t152 = dAN61Z_4*qd[:, 3] + dAN61Z_5*qd[:, 4]
+    CC16 = AN61X*t148 + (0.5)*t152
+    t111 = AN41X + dJC1YZ_4
+    t112 = AN51X + dJC1YZ_5
+    CC21 = t111*t92 + t112*t93 + t99
+    CC22 = dJC2ZZ_4*t92 + dJC2ZZ_5*t93 - t106*t69
+    t113 = -t108*t69
+    t114 = dAN32Z_4 + t79
+    t115 = dAN32Z_5 + t80
+    CC23 = -qd[:, 2]*t23 + t113 + t114*t92 + t115*t93
+    t116 = AN63X*t97
+    t117 = dJC2ZZ_4*t108
+    t118 = dAN42Z_5 + dAN52Z_4
+    CC24 = dAN42Z_4*qd[:, 3] + t104*t111 + t106*t114 + t116 + t117 + t118*t93
+    t119 = dAN63Z_5*t97
+    t120 = dJC2ZZ_5*t108
+    CC25 = dAN52Z_5*qd[:, 4] + t104*t112 + t106*t115 + t118*t92 + t119 + t120
+    t121 = AN61X*t104
+    t122 = AN63X*t92 + dAN63Z_5*t93
+    CC26 = t121 + t122
+    t123 = dAN31Z_4 - dAN41Z_3
+    t124 = dAN31Z_5 - dAN51Z_3
+    CC31 = t102 + t123*t92 + t124*t93
+    t125 = dAN32Z_4 - t79
+    t126 = dAN32Z_5 - t80
+    CC32 = -t113 + t125*t92 + t126*t93
+    CC33 = dJC3ZZ_4*t92 + dJC3ZZ_5*t93
+    t127 = dJC3ZZ_4*t106
+    t128 = AN53X - dJC3YZ_5
+    CC34 = AN43X*qd[:, 3] + t104*t123 + t108*t125 + t116 + t127 + t128*t93
+    t129 = dJC3ZZ_5*t106
+    CC35 = dAN53Z_5*qd[:, 4] + t104*t124 + t108*t126 + t119 + t128*t92 + t129
+    t131 = dAN41Z_5 - dAN51Z_4
+    CC41 = -t103 - t105 - t106*t123 - t108*t111 + t131*t93
+    t135 = dAN42Z_5 - dAN52Z_4
+    CC42 = -t104*t111 - t106*t125 - t116 - t117 + t135*t93
+    t136 = AN53X + dJC3YZ_5
+    CC43 = -t104*t123 - t108*t125 - t116 - t127 - t136*t93
+    CC44 = -dJC4XX_5*t93
+    t138 = AN64X*t97
+    t139 = dJC4XX_5*t92
+    CC45 = t104*t131 - t106*t136 + t108*t135 - t138 - t139
+    t140 = AN64X*t93
+    t141 = -AN63X*t148 + dAN61Z_4*t104
+    CC46 = -t140 - t141
+    CC51 = -t106*t124 - t108*t112 - t109 - t110 - t131*t92
+    CC52 = -t104*t112 - t106*t126 - t119 - t120 - t135*t92
+    CC53 = -t104*t124 - t108*t126 - t119 - t129 + t136*t92
+    CC56 = (0.5)*AN64X*qd[:, 3] - dAN61Z_5*t104 + dAN63Z_5*t148
+    CC62 = -t121 + t122
+    CC64 = -t140 + t141
+    C = _columns(N, [CC11, CC12, CC13, CC14, CC15, CC16, CC21, CC22, CC23, CC24, CC25, CC26, CC31, CC32, CC33, CC34, CC35, CC26, CC41, CC42, CC43, CC44, CC45, CC46, CC51, CC52, CC53, -CC45, 0, CC56, CC16, CC62, CC62, CC64, -CC56, 0]).reshape(N, 6, 6)
+    return C
+
+
 def h(q, qd):
     """H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
 
@@ -1627,7 +3196,12 @@ def h(q, qd):
     Returns H (6 values): H(q, qd) [N m or N]
 
     Cost: 179 mul, 128 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_h(q, qd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -1765,6 +3339,148 @@ def h(q, qd):
     return H
 
 
+def _batch_h(q, qd):
+    """h on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    VP23 = -0.2435*DV133
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U222 = -DV211 - DV233
+    U231 = -2*WP22
+    U232 = 2*WP21
+    U233 = -DV211 - DV222
+    t1 = 0.4318*U211 + VP21
+    t2 = 0.4318*DV212 + VP22
+    VP31 = C3*t1 + S3*t2
+    VP32 = C3*t2 - S3*t1
+    VP33 = 0.4318*U231 - 0.0934*U233 + VP23
+    WI41 = C4*WI31 + S4*W33
+    WI42 = C4*W33 - S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = C4*WP31 + WI42*qd[:, 3]
+    WP42 = -S4*WP31 - WI41*qd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U313 = DV313 + WP32
+    U322 = -DV311 - DV333
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t3 = -0.4331*DV312 - 0.0203*U311 + VP31
+    t4 = -0.0203*U331 - 0.4331*U332 + VP33
+    VP41 = C4*t3 + S4*t4
+    VP42 = C4*t4 - S4*t3
+    VP43 = 0.0203*DV312 + 0.4331*U322 - VP32
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP32 + WI52*qd[:, 4]
+    WP52 = C5*WP32 - S5*WP41 - WI51*qd[:, 4]
+    VP51 = C5*VP41 - S5*VP43
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    F21 = 0.1044*DV212 + 3.79559*U211
+    F22 = 3.79559*DV212 + 0.1044*U222
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = 0.0016704*DU21 + 0.23391146599999998*DV212 + 0.0070992*U231 + 0.1044*VP23 + 4.90049915803*WP21
+    No22 = 0.23391146599999998*DU22 - 0.0016704*DV212 - 0.0070992*U232 - 3.79559*VP23 + 8.10422156203*WP22
+    No23 = -0.0070992*DU23 + 1.601861202*DV212 - 0.1044*VP21 + 3.79559*VP22
+    F31 = -0.8617949999999999*DV312 - 0.025374999999999998*U311
+    F32 = -0.025374999999999998*DV312 - 0.8617949999999999*U322
+    F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332
+    DU31 = DV322 - DV333
+    DU33 = DV311 - DV322
+    No31 = 0.004704*DU31 + 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31
+    No32 = -0.004704*DV312 - 0.013530225000000007*DV313 - 0.010673638499999997*U332 + 0.025374999999999998*VP33
+    No33 = -0.010673638499999997*DU33 - 0.29957502399999997*DV312 + 0.004704*U313 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV423 = W43*WI42
+    No41 = 0.0015999999999999999*DV423 + 0.0002999999999999999*WP41
+    No42 = -0.0013*DV413
+    No43 = -0.0002999999999999999*DV412 - 0.0015999999999999999*WP32
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U512 = DV512 - WP42
+    U522 = -DV511 - DV533
+    U532 = DV523 + WP51
+    F51 = -0.00288*U512
+    F52 = -0.00288*U522
+    F53 = -0.00288*U532
+    No51 = 0.00064216*DV523 - 0.00288*VP42 + 0.00024216*WP51
+    No52 = -0.0004*DV513
+    No53 = -0.00024216*DV512 + 0.00288*VP51 + 0.00064216*WP42
+    DV613 = W63*WI61
+    DV623 = W63*WI62
+    No61 = 4e-05*DV623
+    No62 = -4e-05*DV613
+    No63 = -4e-05*WP52
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    FDI51 = C5*F51 - F52*S5
+    FDI53 = -C5*F52 - F51*S5
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = C4*FDI51 - F53*S4
+    FDI43 = C4*F53 + FDI51*S4
+    E31 = F31 + FDI41
+    E32 = F32 - FDI53
+    E33 = F33 + FDI43
+    N31 = C4*N41 - 0.4331*FDI43 - N42*S4 + No31
+    N32 = 0.0203*FDI43 - N43 + No32
+    N33 = C4*N42 + 0.4331*FDI41 + 0.0203*FDI53 + N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI32 = C3*E32 + E31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N21 = C3*N31 + 0.0934*FDI32 - N32*S3 + No21
+    N22 = C3*N32 - 0.4318*E33 - 0.0934*FDI31 + N31*S3 + No22
+    N23 = 0.4318*FDI32 + N33 + No23
+    FDI21 = C2*E21 - E22*S2
+    N13 = -C2*N22 - 0.2435*FDI21 - N21*S2
+    H = _columns(N, [N13, N23, N33, N43, N53, No63]).reshape(N, 6)
+    return H
+
+
 def ddm(q, qd, tau):
     """Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
 
@@ -1776,7 +3492,12 @@ def ddm(q, qd, tau):
     Cost: 413 mul, 286 add, 6 div, 10 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ddm(q, qd, tau)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -2054,6 +3775,289 @@ def ddm(q, qd, tau):
     return qdd
 
 
+def _batch_ddm(q, qd, tau):
+    """ddm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    tau = np.asarray(tau, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    VP23 = -0.2435*DV133
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U222 = -DV211 - DV233
+    U231 = -2*WP22
+    U232 = 2*WP21
+    U233 = -DV211 - DV222
+    t1 = 0.4318*U211 + VP21
+    t2 = 0.4318*DV212 + VP22
+    VP31 = C3*t1 + S3*t2
+    VP32 = C3*t2 - S3*t1
+    VP33 = 0.4318*U231 - 0.0934*U233 + VP23
+    WI41 = C4*WI31 + S4*W33
+    WI42 = C4*W33 - S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = C4*WP31 + WI42*qd[:, 3]
+    WP42 = -S4*WP31 - WI41*qd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U313 = DV313 + WP32
+    U322 = -DV311 - DV333
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t3 = -0.4331*DV312 - 0.0203*U311 + VP31
+    t4 = -0.0203*U331 - 0.4331*U332 + VP33
+    VP41 = C4*t3 + S4*t4
+    VP42 = C4*t4 - S4*t3
+    VP43 = 0.0203*DV312 + 0.4331*U322 - VP32
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP32 + WI52*qd[:, 4]
+    WP52 = C5*WP32 - S5*WP41 - WI51*qd[:, 4]
+    VP51 = C5*VP41 - S5*VP43
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    F21 = 0.1044*DV212 + 3.79559*U211
+    F22 = 3.79559*DV212 + 0.1044*U222
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = 0.0016704*DU21 + 0.23391146599999998*DV212 + 0.0070992*U231 + 0.1044*VP23 + 4.90049915803*WP21
+    No22 = 0.23391146599999998*DU22 - 0.0016704*DV212 - 0.0070992*U232 - 3.79559*VP23 + 8.10422156203*WP22
+    No23 = -0.0070992*DU23 + 1.601861202*DV212 - 0.1044*VP21 + 3.79559*VP22
+    F31 = -0.8617949999999999*DV312 - 0.025374999999999998*U311
+    F32 = -0.025374999999999998*DV312 - 0.8617949999999999*U322
+    F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332
+    DU31 = DV322 - DV333
+    DU33 = DV311 - DV322
+    No31 = 0.004704*DU31 + 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31
+    No32 = -0.004704*DV312 - 0.013530225000000007*DV313 - 0.010673638499999997*U332 + 0.025374999999999998*VP33
+    No33 = -0.010673638499999997*DU33 - 0.29957502399999997*DV312 + 0.004704*U313 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV423 = W43*WI42
+    No41 = 0.0015999999999999999*DV423 + 0.0002999999999999999*WP41
+    No42 = -0.0013*DV413
+    No43 = -0.0002999999999999999*DV412 - 0.0015999999999999999*WP32
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U512 = DV512 - WP42
+    U522 = -DV511 - DV533
+    U532 = DV523 + WP51
+    F51 = -0.00288*U512
+    F52 = -0.00288*U522
+    F53 = -0.00288*U532
+    No51 = 0.00064216*DV523 - 0.00288*VP42 + 0.00024216*WP51
+    No52 = -0.0004*DV513
+    No53 = -0.00024216*DV512 + 0.00288*VP51 + 0.00064216*WP42
+    DV613 = W63*WI61
+    DV623 = W63*WI62
+    No61 = 4e-05*DV623
+    No62 = -4e-05*DV613
+    No63 = -4e-05*WP52
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    FDI51 = C5*F51 - F52*S5
+    FDI53 = -C5*F52 - F51*S5
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = C4*FDI51 - F53*S4
+    FDI43 = C4*F53 + FDI51*S4
+    E31 = F31 + FDI41
+    E32 = F32 - FDI53
+    E33 = F33 + FDI43
+    N31 = C4*N41 - 0.4331*FDI43 - N42*S4 + No31
+    N32 = 0.0203*FDI43 - N43 + No32
+    N33 = C4*N42 + 0.4331*FDI41 + 0.0203*FDI53 + N41*S4 + No33
+    FDI31 = C3*E31 - E32*S3
+    FDI32 = C3*E32 + E31*S3
+    E21 = F21 + FDI31
+    E22 = F22 + FDI32
+    N21 = C3*N31 + 0.0934*FDI32 - N32*S3 + No21
+    N22 = C3*N32 - 0.4318*E33 - 0.0934*FDI31 + N31*S3 + No22
+    N23 = 0.4318*FDI32 + N33 + No23
+    FDI21 = C2*E21 - E22*S2
+    N13 = -C2*N22 - 0.2435*FDI21 - N21*S2
+    AS5X = 0.00288*S5
+    AS5Z = 0.00288*C5
+    t8 = C5*C5
+    t9 = S5*S5
+    JC4XX = 0.00024216*t8 + 4e-05*t9 + 0.0002999999999999999
+    JC4XZ = -0.00020216*C5*S5
+    JC4ZZ = 4e-05*t8 + 0.00024216*t9 + 0.0015999999999999999
+    AS4X = AS5X*C4
+    AS4Z = AS5X*S4
+    t10 = 0.8662*AS5Z
+    t11 = S4*S4
+    t12 = C4*C4
+    JC3XX = JC4XX*t12 + t10 + 0.00064216*t11 + 0.29957502399999997
+    t13 = 0.4331*AS4X
+    t14 = C4*JC4XZ
+    JC3XY = -0.0203*AS5Z + t13 - t14 - 0.010673638499999997
+    t15 = 0.00064216*S4
+    JC3XZ = 0.0203*AS4Z + C4*(JC4XX*S4 - t15)
+    t16 = 0.0406*AS4X
+    JC3YY = JC4ZZ - t16
+    t18 = 0.4331*AS4Z - JC4XZ*S4
+    JC3YZ = t18 + 0.004704
+    JC3ZZ = JC4XX*t11 + t10 + 0.00064216*t12 - t16 + 0.313105249
+    MSC3X = AS4X - 0.025374999999999998
+    MSC3Y = -AS5Z - 0.8617949999999999
+    AS3X = C3*MSC3X - MSC3Y*S3
+    AS3Y = C3*MSC3Y + MSC3X*S3
+    t19 = 0.1868*AS4Z
+    t20 = C3*JC3XY
+    t21 = -JC3YY*S3 + t20
+    t22 = JC3XY*S3
+    t23 = C3*JC3XX - t22
+    JC2XX = C3*t23 - S3*t21 - t19 - 1.601861202
+    JC2XY = -0.4318*AS3Y + C3*t21 + S3*t23 - 0.0070992
+    t24 = 0.0934*AS3X + C3*JC3XZ - JC3YZ*S3
+    JC2XZ = -0.4318*AS4Z + t24 + 0.23391146599999998
+    t25 = 0.8636*AS3X
+    JC2YY = C3*(C3*JC3YY + t22) + S3*(JC3XX*S3 + t20) - t19 + t25
+    t26 = 0.0934*AS3Y + C3*JC3YZ + JC3XZ*S3
+    JC2YZ = t26 + 0.0016704
+    JC2ZZ = JC3ZZ + t25 + 6.50236036003
+    MSC2X = AS3X + 3.79559
+    MSC2Y = AS3Y + 0.1044
+    AS2Z = -C2*MSC2Y - MSC2X*S2
+    JC1YZ = -0.2435*AS2Z - C2*JC2YZ - JC2XZ*S2
+    JC1ZZ = 0.487*AS4Z - C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 4.29424586937
+    if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
+        raise Singular("ddm: JC1ZZ vanishes in a state")
+    AN32Z = 0.4318*AS3X + JC3ZZ
+    AF31X = -AS3X*S2 - AS3Y*C2
+    AN31Z = -0.2435*AF31X - C2*t26 - S2*t24
+    AN43X = -t13 + t14
+    AN43Y = 0.0203*AS4X - JC4ZZ
+    AF42X = -AS4Z*C3
+    AF42Y = -AS4Z*S3
+    AN42X = 0.0934*AF42Y + AN43X*C3 - AN43Y*S3
+    AN42Y = -0.0934*AF42X + AN43X*S3 + AN43Y*C3 - 0.4318*AS4X
+    AN42Z = 0.4318*AF42Y - t18
+    AF41X = AF42X*C2 - AF42Y*S2
+    AN41Z = -0.2435*AF41X - AN42X*S2 - AN42Y*C2
+    AF53X = AS5Z*C4
+    AF53Z = AS5Z*S4
+    AN53X = -0.4331*AF53Z - t15
+    AN53Y = 0.0203*AF53Z
+    AN53Z = 0.4331*AF53X - 0.0203*AS5X + 0.00064216*C4
+    AF52X = AF53X*C3 - AS5X*S3
+    AF52Y = AF53X*S3 + AS5X*C3
+    AN52X = 0.0934*AF52Y + AN53X*C3 - AN53Y*S3
+    AN52Y = -0.0934*AF52X - 0.4318*AF53Z + AN53X*S3 + AN53Y*C3
+    AN52Z = 0.4318*AF52Y + AN53Z
+    AF51X = AF52X*C2 - AF52Y*S2
+    AN51Z = -0.2435*AF51X - AN52X*S2 - AN52Y*C2
+    AN64X = 4e-05*S5
+    AN64Z = 4e-05*C5
+    AN63X = AN64X*C4
+    AN63Z = AN64X*S4
+    AN62X = AN63X*C3 + AN64Z*S3
+    AN62Y = AN63X*S3 - AN64Z*C3
+    AN61Z = -AN62X*S2 - AN62Y*C2
+    A33 = JC3ZZ + 0.862425631247
+    A44 = JC4ZZ + 0.202353694374
+    DI1 = 1.0/JC1ZZ
+    L21 = DI1*JC1YZ
+    L31 = AN31Z*DI1
+    L41 = AN41Z*DI1
+    L51 = AN51Z*DI1
+    L61 = AN61Z*DI1
+    DL2 = -JC1ZZ*L21*L21 + JC2ZZ
+    if not np.all(np.abs(DL2) > SINGULAR_EPS):
+        raise Singular("ddm: DL2 vanishes in a state")
+    DI2 = 1.0/DL2
+    t27 = JC1ZZ*L21
+    L32 = DI2*(AN32Z - L31*t27)
+    L42 = DI2*(AN42Z - L41*t27)
+    L52 = DI2*(AN52Z - L51*t27)
+    L62 = DI2*(AN63Z - L61*t27)
+    DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31
+    if not np.all(np.abs(DL3) > SINGULAR_EPS):
+        raise Singular("ddm: DL3 vanishes in a state")
+    DI3 = 1.0/DL3
+    t28 = DL2*L32
+    t29 = JC1ZZ*L31
+    L43 = DI3*(-L41*t29 - L42*t28 - t18)
+    L53 = DI3*(AN53Z - L51*t29 - L52*t28)
+    L63 = DI3*(AN63Z - L61*t29 - L62*t28)
+    DL4 = A44 - DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41
+    if not np.all(np.abs(DL4) > SINGULAR_EPS):
+        raise Singular("ddm: DL4 vanishes in a state")
+    DI4 = 1.0/DL4
+    t30 = DL2*L42
+    t31 = DL3*L43
+    t32 = JC1ZZ*L41
+    L54 = DI4*(-L51*t32 - L52*t30 - L53*t31)
+    L64 = DI4*(AN64Z - L61*t32 - L62*t30 - L63*t31)
+    DL5 = -DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51 + 0.181694287515
+    if not np.all(np.abs(DL5) > SINGULAR_EPS):
+        raise Singular("ddm: DL5 vanishes in a state")
+    DI5 = 1.0/DL5
+    L65 = DI5*(-DL2*L52*L62 - DL3*L53*L63 - DL4*L54*L64 - JC1ZZ*L51*L61)
+    DL6 = -DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61 + 0.20586599086000001
+    if not np.all(np.abs(DL6) > SINGULAR_EPS):
+        raise Singular("ddm: DL6 vanishes in a state")
+    DI6 = 1.0/DL6
+    R1 = tau[:, 0] - N13
+    R2 = tau[:, 1] - N23
+    R3 = tau[:, 2] - N33
+    R4 = tau[:, 3] - N43
+    R5 = tau[:, 4] - N53
+    R6 = tau[:, 5] - No63
+    Y2 = -L21*R1 + R2
+    Y3 = -L31*R1 - L32*Y2 + R3
+    Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4
+    Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5
+    Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6
+    QDD6 = DI6*Y6
+    QDD5 = DI5*Y5 - L65*QDD6
+    QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6
+    QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6
+    QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6
+    QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6
+    qdd = _columns(N, [QDD1, QDD2, QDD3, QDD4, QDD5, QDD6]).reshape(N, 6)
+    return qdd
+
+
 def regressor(q, qd, qdd):
     """Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PUMA560_BASE_NAMES.
 
@@ -2063,7 +4067,12 @@ def regressor(q, qd, qdd):
     Returns Phi (144 values): Phi, 6 x 24 row-major; column k multiplies chi[k]
 
     Cost: 254 mul, 166 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_regressor(q, qd, qdd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -2255,6 +4264,206 @@ def regressor(q, qd, qdd):
     dN13_MYR5 = -C2*dN22_MYR5 - S2*dN21_MYR5 - 0.2435*dFDI21_MYR5
     dN13_ZZ6 = -C2*dN22_ZZ6 - S2*dN21_ZZ6
     Phi = np.array([qdd[0], dN13_XXR2, dN13_XY2, dN13_XZR2, dN13_YZ2, dN13_ZZR2, dN13_MXR2, dN13_MY2, dN13_XXR3, dN13_XYR3, dN13_YZ3, dN13_ZZR3, dN13_MXR3, dN13_MYR3, 0, dN13_XXR4, dN13_ZZR4, 0, dN13_XXR5, dN13_ZZR5, dN13_MYR5, 0, dN13_ZZ6, 0, 0, -t5, dNo23_XY2, -U223, U213, qdd[1], VP22, -VP21, -t14, dNo33_XYR3, dNo33_YZ3, WP33, dN23_MXR3, dN23_MYR3, 0, dN33_XXR4, dN33_ZZR4, 0, dN33_XXR5, dN33_ZZR5, dN23_MYR5, 0, dN33_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t14, dNo33_XYR3, dNo33_YZ3, WP33, VP32, -VP31, qdd[2], dN33_XXR4, dN33_ZZR4, 0, dN33_XXR5, dN33_ZZR5, dN33_MYR5, 0, dN33_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, dNo43_XXR4, WP43, qdd[3], dN43_XXR5, dN43_ZZR5, dN43_MYR5, 0, dN43_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -DV512, WP53, -VP51, qdd[4], dN53_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP63, qdd[5]]).reshape(6, 24)
+    return Phi
+
+
+def _batch_regressor(q, qd, qdd):
+    """regressor on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    t7 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = -S2*qdd[:, 0] + t1
+    t2 = C2*qdd[:, 0]
+    t3 = WI21*qd[:, 1]
+    WP22 = -t2 - t3
+    VP21 = -9.81*S2 - 0.2435*t2
+    VP22 = -9.81*C2 + 0.2435*S2*qdd[:, 0]
+    VP23 = -0.2435*DV133
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    t4 = WI21*WI21
+    t5 = WI21*WI22
+    t6 = WI22*WI22
+    U211 = -t6 - t7
+    U212 = -qdd[:, 1] + t5
+    U213 = WP22 + t3
+    U221 = qdd[:, 1] + t5
+    U222 = -t4 - t7
+    U223 = -WP21 + t1
+    U231 = -WP22 + t3
+    U233 = -t4 - t6
+    t11 = 0.4318*U211 - 0.0934*U213 + VP21
+    t12 = 0.4318*U221 - 0.0934*U223 + VP22
+    VP31 = C3*t11 + S3*t12
+    VP32 = C3*t12 - S3*t11
+    VP33 = 0.4318*U231 - 0.0934*U233 + VP23
+    WI41 = C4*WI31 + S4*W33
+    WI42 = C4*W33 - S4*WI31
+    W43 = -WI32 + qd[:, 3]
+    WP41 = C4*WP31 + S4*WP33 + WI42*qd[:, 3]
+    WP42 = C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = -WP32 + qdd[:, 3]
+    t13 = WI31*WI31
+    t14 = WI31*WI32
+    t15 = W33*WI31
+    t16 = WI32*WI32
+    t17 = W33*WI32
+    t18 = W33*W33
+    U311 = -t16 - t18
+    U312 = -WP33 + t14
+    U321 = WP33 + t14
+    U322 = -t13 - t18
+    U331 = -WP32 + t15
+    U332 = WP31 + t17
+    t22 = -0.0203*U311 - 0.4331*U312 + VP31
+    t23 = -0.0203*U331 - 0.4331*U332 + VP33
+    VP41 = C4*t22 + S4*t23
+    VP42 = C4*t23 - S4*t22
+    VP43 = 0.0203*U321 + 0.4331*U322 - VP32
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = WP42 + qdd[:, 4]
+    VP51 = C5*VP41 - S5*VP43
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U512 = DV512 - WP53
+    U522 = -DV511 - DV533
+    U532 = DV523 + WP51
+    dNo21_YZ2 = t6 - t7
+    dNo22_XY2 = WP21 + t1
+    dNo22_XZR2 = -t4 + t7
+    dNo23_XY2 = t4 - t6
+    dNo31_YZ3 = t16 - t18
+    dNo33_XYR3 = t13 - t16
+    dNo33_YZ3 = WP32 + t15
+    dNo41_ZZR4 = W43*WI42
+    dNo42_XXR4 = W43*WI41
+    dNo43_XXR4 = -WI41*WI42
+    dNo61_ZZ6 = W63*WI62
+    dNo62_ZZ6 = -W63*WI61
+    dN51_ZZ6 = C6*dNo61_ZZ6 - S6*dNo62_ZZ6
+    dN53_ZZ6 = C6*dNo62_ZZ6 + S6*dNo61_ZZ6
+    dFDI51_MYR5 = C5*U512 - S5*U522
+    dFDI53_MYR5 = -C5*U522 - S5*U512
+    t26 = DV513*S5
+    dN41_XXR5 = C5*WP51 - t26
+    dN41_ZZR5 = C5*DV523 + t26
+    dN41_MYR5 = C5*VP42
+    dN41_ZZ6 = C5*dN51_ZZ6 + S5*WP63
+    t27 = C5*DV513
+    dN43_XXR5 = -S5*WP51 - t27
+    dN43_ZZR5 = -DV523*S5 + t27
+    dN43_MYR5 = -S5*VP42
+    dN43_ZZ6 = C5*WP63 - S5*dN51_ZZ6
+    dFDI41_MYR5 = C4*dFDI51_MYR5 - S4*U532
+    dFDI43_MYR5 = C4*U532 + S4*dFDI51_MYR5
+    t28 = S4*dNo42_XXR4
+    dN31_XXR4 = C4*WP41 - t28
+    dN31_ZZR4 = C4*dNo41_ZZR4 + t28
+    dN31_XXR5 = C4*dN41_XXR5 + DV512*S4
+    dN31_ZZR5 = C4*dN41_ZZR5 - S4*WP53
+    dN31_MYR5 = C4*dN41_MYR5 + S4*VP51 - 0.4331*dFDI43_MYR5
+    dN31_ZZ6 = C4*dN41_ZZ6 - S4*dN53_ZZ6
+    dN32_MYR5 = 0.0203*dFDI43_MYR5 - dN43_MYR5
+    t29 = C4*dNo42_XXR4
+    dN33_XXR4 = S4*WP41 + t29
+    dN33_ZZR4 = S4*dNo41_ZZR4 - t29
+    dN33_XXR5 = -C4*DV512 + S4*dN41_XXR5
+    dN33_ZZR5 = C4*WP53 + S4*dN41_ZZR5
+    dN33_MYR5 = -C4*VP51 + S4*dN41_MYR5 + 0.4331*dFDI41_MYR5 + 0.0203*dFDI53_MYR5
+    dN33_ZZ6 = C4*dN53_ZZ6 + S4*dN41_ZZ6
+    dFDI31_MXR3 = C3*U311 - S3*U321
+    dFDI31_MYR3 = C3*U312 - S3*U322
+    dFDI31_MYR5 = C3*dFDI41_MYR5 + S3*dFDI53_MYR5
+    dFDI32_MXR3 = C3*U321 + S3*U311
+    dFDI32_MYR3 = C3*U322 + S3*U312
+    dFDI32_MYR5 = -C3*dFDI53_MYR5 + S3*dFDI41_MYR5
+    t30 = S3*t15
+    dN21_XXR3 = C3*WP31 - t30
+    dN21_XYR3 = -C3*U331 - S3*U332
+    dN21_YZ3 = C3*dNo31_YZ3 + S3*U312
+    dN21_ZZR3 = C3*t17 + t30
+    dN21_MXR3 = S3*VP33 + 0.0934*dFDI32_MXR3
+    t31 = C3*VP33
+    dN21_MYR3 = 0.0934*dFDI32_MYR3 + t31
+    dN21_XXR4 = C3*dN31_XXR4 + S3*dNo43_XXR4
+    dN21_ZZR4 = C3*dN31_ZZR4 + S3*WP43
+    dN21_XXR5 = C3*dN31_XXR5 + S3*dN43_XXR5
+    dN21_ZZR5 = C3*dN31_ZZR5 + S3*dN43_ZZR5
+    dN21_MYR5 = C3*dN31_MYR5 - S3*dN32_MYR5 + 0.0934*dFDI32_MYR5
+    dN21_ZZ6 = C3*dN31_ZZ6 + S3*dN43_ZZ6
+    t32 = C3*t15
+    dN22_XXR3 = S3*WP31 + t32
+    dN22_XYR3 = C3*U332 - S3*U331
+    dN22_YZ3 = -C3*U312 + S3*dNo31_YZ3
+    dN22_ZZR3 = S3*t17 - t32
+    dN22_MXR3 = -0.4318*U331 - 0.0934*dFDI31_MXR3 - t31
+    dN22_MYR3 = S3*VP33 - 0.4318*U332 - 0.0934*dFDI31_MYR3
+    dN22_XXR4 = -C3*dNo43_XXR4 + S3*dN31_XXR4
+    dN22_ZZR4 = -C3*WP43 + S3*dN31_ZZR4
+    dN22_XXR5 = -C3*dN43_XXR5 + S3*dN31_XXR5
+    dN22_ZZR5 = -C3*dN43_ZZR5 + S3*dN31_ZZR5
+    dN22_MYR5 = C3*dN32_MYR5 + S3*dN31_MYR5 - 0.0934*dFDI31_MYR5 - 0.4318*dFDI43_MYR5
+    dN22_ZZ6 = -C3*dN43_ZZ6 + S3*dN31_ZZ6
+    dN23_MXR3 = VP32 + 0.4318*dFDI32_MXR3
+    dN23_MYR3 = -VP31 + 0.4318*dFDI32_MYR3
+    dN23_MYR5 = 0.4318*dFDI32_MYR5 + dN33_MYR5
+    dFDI21_MXR2 = C2*U211 - S2*U221
+    dFDI21_MY2 = C2*U212 - S2*U222
+    dFDI21_MXR3 = C2*dFDI31_MXR3 - S2*dFDI32_MXR3
+    dFDI21_MYR3 = C2*dFDI31_MYR3 - S2*dFDI32_MYR3
+    dFDI21_MYR5 = C2*dFDI31_MYR5 - S2*dFDI32_MYR5
+    t33 = C2*t3
+    dN13_XXR2 = -S2*WP21 - t33
+    dN13_XY2 = -C2*dNo22_XY2 + S2*U231
+    dN13_XZR2 = -C2*dNo22_XZR2 - S2*U221
+    dN13_YZ2 = C2*U212 - S2*dNo21_YZ2
+    dN13_ZZR2 = -S2*t1 + t33
+    dN13_MXR2 = C2*VP23 - 0.2435*dFDI21_MXR2
+    dN13_MY2 = -S2*VP23 - 0.2435*dFDI21_MY2
+    dN13_XXR3 = -C2*dN22_XXR3 - S2*dN21_XXR3
+    dN13_XYR3 = -C2*dN22_XYR3 - S2*dN21_XYR3
+    dN13_YZ3 = -C2*dN22_YZ3 - S2*dN21_YZ3
+    dN13_ZZR3 = -C2*dN22_ZZR3 - S2*dN21_ZZR3
+    dN13_MXR3 = -C2*dN22_MXR3 - S2*dN21_MXR3 - 0.2435*dFDI21_MXR3
+    dN13_MYR3 = -C2*dN22_MYR3 - S2*dN21_MYR3 - 0.2435*dFDI21_MYR3
+    dN13_XXR4 = -C2*dN22_XXR4 - S2*dN21_XXR4
+    dN13_ZZR4 = -C2*dN22_ZZR4 - S2*dN21_ZZR4
+    dN13_XXR5 = -C2*dN22_XXR5 - S2*dN21_XXR5
+    dN13_ZZR5 = -C2*dN22_ZZR5 - S2*dN21_ZZR5
+    dN13_MYR5 = -C2*dN22_MYR5 - S2*dN21_MYR5 - 0.2435*dFDI21_MYR5
+    dN13_ZZ6 = -C2*dN22_ZZ6 - S2*dN21_ZZ6
+    Phi = _columns(N, [qdd[:, 0], dN13_XXR2, dN13_XY2, dN13_XZR2, dN13_YZ2, dN13_ZZR2, dN13_MXR2, dN13_MY2, dN13_XXR3, dN13_XYR3, dN13_YZ3, dN13_ZZR3, dN13_MXR3, dN13_MYR3, 0, dN13_XXR4, dN13_ZZR4, 0, dN13_XXR5, dN13_ZZR5, dN13_MYR5, 0, dN13_ZZ6, 0, 0, -t5, dNo23_XY2, -U223, U213, qdd[:, 1], VP22, -VP21, -t14, dNo33_XYR3, dNo33_YZ3, WP33, dN23_MXR3, dN23_MYR3, 0, dN33_XXR4, dN33_ZZR4, 0, dN33_XXR5, dN33_ZZR5, dN23_MYR5, 0, dN33_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t14, dNo33_XYR3, dNo33_YZ3, WP33, VP32, -VP31, qdd[:, 2], dN33_XXR4, dN33_ZZR4, 0, dN33_XXR5, dN33_ZZR5, dN33_MYR5, 0, dN33_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, dNo43_XXR4, WP43, qdd[:, 3], dN43_XXR5, dN43_ZZR5, dN43_MYR5, 0, dN43_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -DV512, WP53, -VP51, qdd[:, 4], dN53_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP63, qdd[:, 5]]).reshape(N, 6, 24)
     return Phi
 
 

@@ -35,6 +35,12 @@ class Singular(ArithmeticError):
 def _sign(x):
     return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
 
+
+def _columns(n, items):
+    """Stack per-state values (arrays of n, or constants) as the columns of an (n, k) array."""
+    return np.stack([np.broadcast_to(np.asarray(v, dtype=float), (n,)) for v in items],
+                    axis=-1)
+
 # base inertial parameters: the columns of regressor(), and their grouping relations
 BASE_NAMES = ("ZZR1", "FS1", "FV1", "XXR2", "XY2", "XZR2", "YZ2", "ZZR2", "MXR2", "MY2", "FS2", "FV2", "XXR3", "XY3", "XZ3", "YZ3", "ZZR3", "MX3", "MYR3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZ4", "YZ4", "ZZR4", "MX4", "MYR4", "IA4", "FS4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "IA5", "FS5", "FV5", "XXR6", "XY6", "XZ6", "YZ6", "ZZ6", "MX6", "MY6", "IA6", "FS6", "FV6", )
 BASE_INPUT_NAMES = ("ZZR1", "FS1", "FV1", "XXR2", "XY2", "XZR2", "YZ2", "ZZR2", "MXR2", "MY2", "FS2", "FV2", "XXR3", "XY3", "XZ3", "YZ3", "ZZR3", "MX3", "MYR3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZ4", "YZ4", "ZZR4", "MX4", "MYR4", "IA4", "FS4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "IA5", "FS5", "FV5", "XXR6", "XY6", "XZ6", "YZ6", "ZZ6", "MX6", "MY6", "IA6", "FS6", "FV6", )
@@ -103,7 +109,12 @@ def dgm(q):
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
     Cost: 44 mul, 19 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_dgm(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -147,6 +158,53 @@ def dgm(q):
     return T
 
 
+def _batch_dgm(q):
+    """dgm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    sx46 = C5*C6
+    nx46 = -C5*S6
+    sz46 = C6*S5
+    nz46 = -S5*S6
+    sx36 = C4*sx46 - S4*S6
+    nx36 = C4*nx46 - C6*S4
+    ax36 = -C4*S5
+    sz36 = -C4*S6 - S4*sx46
+    nz36 = -C4*C6 - S4*nx46
+    az36 = S4*S5
+    sx16 = C23*sx36 - S23*sz46
+    nx16 = C23*nx36 - S23*nz46
+    ax16 = C23*ax36 - C5*S23
+    Px16 = C2*D3 - RL4*S23
+    sz16 = C23*sz46 + S23*sx36
+    nz16 = C23*nz46 + S23*nx36
+    az16 = C23*C5 + S23*ax36
+    Pz16 = C23*RL4 + D3*S2
+    sx06 = C1*sx16 + S1*sz36
+    nx06 = C1*nx16 + S1*nz36
+    ax06 = C1*ax16 + S1*az36
+    Px06 = C1*Px16
+    sy06 = -C1*sz36 + S1*sx16
+    ny06 = -C1*nz36 + S1*nx16
+    ay06 = -C1*az36 + S1*ax16
+    Py06 = Px16*S1
+    T = _columns(N, [sx06, nx06, ax06, Px06, sy06, ny06, ay06, Py06, sz16, nz16, az16, Pz16, 0, 0, 0, 1]).reshape(N, 4, 4)
+    return T
+
+
 def transforms(q):
     """Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E).
 
@@ -154,7 +212,12 @@ def transforms(q):
     Returns T (96 values): T[j-1] is 0Tj, row-major 4x4; frames in table order
 
     Cost: 48 mul, 20 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_transforms(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -204,6 +267,59 @@ def transforms(q):
     return T
 
 
+def _batch_transforms(q):
+    """transforms on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t3 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    t1 = C1*C2
+    nx02 = -C1*S2
+    t2 = C2*S1
+    ny02 = -S1*S2
+    S23 = np.sin(t3)
+    C23 = np.cos(t3)
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    Px03 = D3*t1
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    Py03 = D3*t2
+    Pz03 = D3*S2
+    sx04 = C4*sx03 - S1*S4
+    nx04 = -C4*S1 - S4*sx03
+    Px04 = Px03 + RL4*nx03
+    sy04 = C1*S4 + C4*sy03
+    ny04 = C1*C4 - S4*sy03
+    Py04 = Py03 + RL4*ny03
+    sz04 = C4*S23
+    nz04 = -S23*S4
+    Pz04 = C23*RL4 + Pz03
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = C23*S5 + C5*sz04
+    nz05 = C23*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    T = _columns(N, [C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, t1, nx02, S1, 0, t2, ny02, -C1, 0, S2, C2, 0, 0, 0, 0, 0, 1, sx03, nx03, S1, Px03, sy03, ny03, -C1, Py03, S23, C23, 0, Pz03, 0, 0, 0, 1, sx04, nx04, nx03, Px04, sy04, ny04, ny03, Py04, sz04, nz04, C23, Pz04, 0, 0, 0, 1, sx05, nx05, -nx04, Px04, sy05, ny05, -ny04, Py04, sz05, nz05, -nz04, Pz04, 0, 0, 0, 1, sx06, nx06, nx05, Px04, sy06, ny06, ny05, Py04, sz06, nz06, nz05, Pz04, 0, 0, 0, 1]).reshape(N, 6, 4, 4)
+    return T
+
+
 def jacobian(q):
     """Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
 
@@ -211,7 +327,12 @@ def jacobian(q):
     Returns J (36 values): 0J6, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
     Cost: 34 mul, 11 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian(q)
     S2 = sin(q[1])
     C2 = cos(q[1])
     t1 = q[1] + q[2]
@@ -255,6 +376,53 @@ def jacobian(q):
     return J
 
 
+def _batch_jacobian(q):
+    """jacobian on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    az36 = S4*S5
+    t2 = -RL4*S23
+    Px16 = C2*D3 + t2
+    Px26 = D3 - RL4*S3
+    Py26 = C3*RL4
+    sx14 = C23*C4
+    nx14 = -C23*S4
+    sz14 = C4*S23
+    nz14 = -S23*S4
+    nx15 = -C5*S23 - S5*sx14
+    nz15 = C23*C5 - S5*sz14
+    Jp12 = -C2*Py26 - Px26*S2
+    Jp13 = -C23*RL4
+    Jp32 = C2*Px26 - Py26*S2
+    J11 = -Px16*S1
+    J12 = C1*Jp12
+    J13 = C1*Jp13
+    J21 = C1*Px16
+    J22 = Jp12*S1
+    J23 = Jp13*S1
+    J44 = -C1*S23
+    J45 = -C1*nx14 + C4*S1
+    J46 = C1*nx15 + S1*az36
+    J54 = -S1*S23
+    J55 = -C1*C4 - S1*nx14
+    J56 = -C1*az36 + S1*nx15
+    J = _columns(N, [J11, J12, J13, 0, 0, 0, J21, J22, J23, 0, 0, 0, 0, Jp32, t2, 0, 0, 0, 0, S1, S1, J44, J45, J46, 0, -C1, -C1, J54, J55, J56, 1, 0, 0, C23, -nz14, nz15]).reshape(N, 6, 6)
+    return J
+
+
 def jacobian_3(q):
     """Kinematic Jacobian 3J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 3, = 3J6 qd (eq. [22]).
 
@@ -262,7 +430,12 @@ def jacobian_3(q):
     Returns J (36 values): 3J6, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
     Cost: 6 mul, 3 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian_3(q)
     t1 = q[1] + q[2]
     S4 = sin(q[3])
     C4 = cos(q[3])
@@ -282,6 +455,29 @@ def jacobian_3(q):
     return J
 
 
+def _batch_jacobian_3(q):
+    """jacobian_3 on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    t1 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    ax36 = -C4*S5
+    az36 = S4*S5
+    Px31 = -C3*D3
+    Py31 = D3*S3
+    t3 = Py31 - RL4
+    J31 = C23*Px31 - S23*t3
+    J = _columns(N, [0, t3, -RL4, 0, 0, 0, 0, -Px31, 0, 0, 0, 0, J31, 0, 0, 0, 0, 0, S23, 0, 0, 0, S4, ax36, C23, 0, 0, 1, 0, C5, 0, 1, 1, 0, C4, az36]).reshape(N, 6, 6)
+    return J
+
+
 def velocity(q, qd):
     """Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
 
@@ -290,7 +486,12 @@ def velocity(q, qd):
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
     Cost: 37 mul, 21 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_velocity(q, qd)
     t1 = q[1] + q[2]
     S4 = sin(q[3])
     C4 = cos(q[3])
@@ -323,6 +524,43 @@ def velocity(q, qd):
     return V
 
 
+def _batch_velocity(q, qd):
+    """velocity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    t1 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    ax36 = -C4*S5
+    az36 = S4*S5
+    Px31 = -C3*D3
+    Py31 = D3*S3
+    t2 = Py31 - RL4
+    t3 = C23*Px31
+    Jp31 = -S23*t2 + t3
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    t4 = Jp31*qd[:, 0]
+    t5 = Px31*qd[:, 1]
+    t6 = -RL4*qd[:, 2] + qd[:, 1]*t2
+    t7 = C23*qd[:, 0] + C5*qd[:, 5] + qd[:, 3]
+    t8 = C4*qd[:, 4] + az36*qd[:, 5] + qd[:, 1] + qd[:, 2]
+    t9 = S23*qd[:, 0] + S4*qd[:, 4] + ax36*qd[:, 5]
+    V = _columns(N, [S1*t4 - nx03*t5 + sx03*t6, -C1*t4 - ny03*t5 + sy03*t6, S23*t6 - qd[:, 1]*t3, S1*t8 + nx03*t7 + sx03*t9, -C1*t8 + ny03*t7 + sy03*t9, C23*t7 + S23*t9]).reshape(N, 6)
+    return V
+
+
 def jdot_qdot(q, qd):
     """Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
 
@@ -331,7 +569,12 @@ def jdot_qdot(q, qd):
     Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 128 mul, 68 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jdot_qdot(q, qd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -421,6 +664,100 @@ def jdot_qdot(q, qd):
     return Jdqd
 
 
+def _batch_jdot_qdot(q, qd):
+    """jdot_qdot on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    t5 = q[:, 1] + q[:, 2]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U231 = -2*WP22
+    t1 = C3*D3
+    t2 = D3*S3
+    VP31 = DV212*t2 + U211*t1
+    VP32 = DV212*t1 - U211*t2
+    VP33 = D3*U231
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 + WI42*qd[:, 3]
+    WP42 = -S4*WP31 - WI41*qd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U322 = -DV311 - DV333
+    U332 = DV323 + WP31
+    t3 = DV312*RL4 + VP31
+    t4 = RL4*U332 + VP33
+    VP41 = C4*t3 - S4*t4
+    VP42 = -C4*t4 - S4*t3
+    VP43 = RL4*U322 + VP32
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP32 + WI52*qd[:, 4]
+    WP52 = C5*WP32 - S5*WP41 - WI51*qd[:, 4]
+    VP51 = C5*VP41 + S5*VP43
+    VP52 = C5*VP43 - S5*VP41
+    WI61 = C6*WI51 - S6*W53
+    WI62 = -C6*W53 - S6*WI51
+    WP61 = C6*WP51 + S6*WP42 + WI62*qd[:, 5]
+    WP62 = C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    S23 = np.sin(t5)
+    C23 = np.cos(t5)
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    sx04 = C4*sx03 - S1*S4
+    nx04 = -C4*S1 - S4*sx03
+    sy04 = C1*S4 + C4*sy03
+    ny04 = C1*C4 - S4*sy03
+    sz04 = C4*S23
+    nz04 = -S23*S4
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = C23*S5 + C5*sz04
+    nz05 = C23*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    Jdqd = _columns(N, [VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP52*nx05 + WP61*sx06 + WP62*nx06, WP52*ny05 + WP61*sy06 + WP62*ny06, WP52*nz05 + WP61*sz06 + WP62*nz06]).reshape(N, 6)
+    return Jdqd
+
+
 def acceleration(q, qd, qdd):
     """Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
 
@@ -430,7 +767,12 @@ def acceleration(q, qd, qdd):
     Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 131 mul, 79 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_acceleration(q, qd, qdd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -527,6 +869,108 @@ def acceleration(q, qd, qdd):
     return A
 
 
+def _batch_acceleration(q, qd, qdd):
+    """acceleration on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    t6 = q[:, 1] + q[:, 2]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    WP21 = S2*qdd[:, 0] + WI22*qd[:, 1]
+    t1 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t1
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U221 = DV212 + qdd[:, 1]
+    U231 = -WP22 + t1
+    t2 = C3*D3
+    t3 = D3*S3
+    VP31 = U211*t2 + U221*t3
+    VP32 = -U211*t3 + U221*t2
+    VP33 = D3*U231
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP32 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U312 = DV312 - WP33
+    U322 = -DV311 - DV333
+    U332 = DV323 + WP31
+    t4 = RL4*U312 + VP31
+    t5 = RL4*U332 + VP33
+    VP41 = C4*t4 - S4*t5
+    VP42 = -C4*t5 - S4*t4
+    VP43 = RL4*U322 + VP32
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP43 + WI52*qd[:, 4]
+    WP52 = C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    VP51 = C5*VP41 + S5*VP43
+    VP52 = C5*VP43 - S5*VP41
+    WI61 = C6*WI51 - S6*W53
+    WI62 = -C6*W53 - S6*WI51
+    WP61 = C6*WP51 - S6*WP53 + WI62*qd[:, 5]
+    WP62 = -C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    S23 = np.sin(t6)
+    C23 = np.cos(t6)
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    sx04 = C4*sx03 - S1*S4
+    nx04 = -C4*S1 - S4*sx03
+    sy04 = C1*S4 + C4*sy03
+    ny04 = C1*C4 - S4*sy03
+    sz04 = C4*S23
+    nz04 = -S23*S4
+    sx05 = C5*sx04 + S5*nx03
+    nx05 = C5*nx03 - S5*sx04
+    sy05 = C5*sy04 + S5*ny03
+    ny05 = C5*ny03 - S5*sy04
+    sz05 = C23*S5 + C5*sz04
+    nz05 = C23*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    A = _columns(N, [VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP61*sx06 + WP62*nx06 + WP63*nx05, WP61*sy06 + WP62*ny06 + WP63*ny05, WP61*sz06 + WP62*nz06 + WP63*nz05]).reshape(N, 6)
+    return A
+
+
 def ijacobian(q):
     """Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0.
 
@@ -536,7 +980,12 @@ def ijacobian(q):
     Cost: 74 mul, 32 add, 5 div, 10 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ijacobian(q)
     t1 = q[1] + q[2]
     S4 = sin(q[3])
     C4 = cos(q[3])
@@ -588,6 +1037,61 @@ def ijacobian(q):
     return Jinv
 
 
+def _batch_ijacobian(q):
+    """ijacobian on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    t1 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    if not np.all(np.abs(S5) > SINGULAR_EPS):
+        raise Singular("ijacobian: S5 vanishes in a state")
+    C5 = np.cos(q[:, 4])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    if not np.all(np.abs(C3) > SINGULAR_EPS):
+        raise Singular("ijacobian: C3 vanishes in a state")
+    V3 = 1.0/D3
+    V4 = 1.0/RL4
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    t2 = D3*S3
+    DJ1 = C23*C3*D3 + S23*(-RL4 + t2)
+    if not np.all(np.abs(DJ1) > SINGULAR_EPS):
+        raise Singular("ijacobian: DJ1 vanishes in a state")
+    V1 = 1.0/DJ1
+    V2 = 1.0/C3
+    t3 = V2*V3
+    AI32 = V4*t3*(-RL4 + t2)
+    V5 = 1.0/S5
+    t4 = C4*V5
+    CI11 = C5*t4
+    t5 = S4*V5
+    CI13 = -C5*t5
+    BI11 = CI13*V4
+    t10 = -AI32 - t3
+    BI12 = CI13*t10
+    t6 = C23 + CI11*S23
+    BI13 = V1*t6
+    BI21 = C4*V4
+    BI22 = C4*t10
+    t7 = S23*S4
+    BI23 = V1*t7
+    BI31 = V4*t5
+    BI32 = t10*t5
+    t8 = -S23*t4
+    BI33 = V1*t8
+    sx03 = C1*C23
+    nx03 = -C1*S23
+    sy03 = C23*S1
+    ny03 = -S1*S23
+    Jinv = _columns(N, [-S1*V1, C1*V1, 0, 0, 0, 0, nx03*t3, ny03*t3, C23*t3, 0, 0, 0, AI32*nx03 - V4*sx03, AI32*ny03 - V4*sy03, AI32*C23 - S23*V4, 0, 0, 0, BI11*sx03 + BI12*nx03 + BI13*S1, BI11*sy03 + BI12*ny03 - BI13*C1, BI11*S23 + BI12*C23, CI11*sx03 + CI13*S1 + nx03, -C1*CI13 + CI11*sy03 + ny03, t6, BI21*sx03 + BI22*nx03 + BI23*S1, BI21*sy03 + BI22*ny03 - BI23*C1, BI21*S23 + BI22*C23, C4*S1 + S4*sx03, -C1*C4 + S4*sy03, t7, BI31*sx03 + BI32*nx03 + BI33*S1, BI31*sy03 + BI32*ny03 - BI33*C1, BI31*S23 + BI32*C23, S1*t5 - sx03*t4, -C1*t5 - sy03*t4, t8]).reshape(N, 6, 6)
+    return Jinv
+
+
 def ijacobian_3(q):
     """Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3.
 
@@ -597,7 +1101,12 @@ def ijacobian_3(q):
     Cost: 22 mul, 6 add, 5 div, 8 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ijacobian_3(q)
     t1 = q[1] + q[2]
     S4 = sin(q[3])
     C4 = cos(q[3])
@@ -641,6 +1150,53 @@ def ijacobian_3(q):
     return Jinv
 
 
+def _batch_ijacobian_3(q):
+    """ijacobian_3 on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    t1 = q[:, 1] + q[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    if not np.all(np.abs(S5) > SINGULAR_EPS):
+        raise Singular("ijacobian_3: S5 vanishes in a state")
+    C5 = np.cos(q[:, 4])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    if not np.all(np.abs(C3) > SINGULAR_EPS):
+        raise Singular("ijacobian_3: C3 vanishes in a state")
+    V3 = 1.0/D3
+    V4 = 1.0/RL4
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    t2 = D3*S3
+    DJ1 = C23*C3*D3 + S23*(-RL4 + t2)
+    if not np.all(np.abs(DJ1) > SINGULAR_EPS):
+        raise Singular("ijacobian_3: DJ1 vanishes in a state")
+    V1 = 1.0/DJ1
+    V2 = 1.0/C3
+    t3 = V2*V3
+    AI32 = V4*t3*(-RL4 + t2)
+    V5 = 1.0/S5
+    t4 = C4*V5
+    CI11 = C5*t4
+    t5 = S4*V5
+    CI13 = -C5*t5
+    BI11 = CI13*V4
+    t8 = -AI32 - t3
+    BI12 = CI13*t8
+    BI13 = -V1*(-C23 - CI11*S23)
+    BI21 = C4*V4
+    BI22 = C4*t8
+    t6 = S23*V1
+    BI23 = S4*t6
+    BI31 = V4*t5
+    BI32 = t5*t8
+    BI33 = -t4*t6
+    Jinv = _columns(N, [0, 0, -V1, 0, 0, 0, 0, t3, 0, 0, 0, 0, -V4, AI32, 0, 0, 0, 0, BI11, BI12, BI13, CI11, 1, CI13, BI21, BI22, BI23, S4, 0, C4, BI31, BI32, BI33, -t4, 0, t5]).reshape(N, 6, 6)
+    return Jinv
+
+
 def idm(q, qd, qdd, base, grav):
     """Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -652,7 +1208,12 @@ def idm(q, qd, qdd, base, grav):
     Returns tau (6 values): joint torques/forces [N m or N]
 
     Cost: 263 mul, 249 add, 0 div, 16 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm(q, qd, qdd, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -858,6 +1419,217 @@ def idm(q, qd, qdd, base, grav):
     return tau
 
 
+def _batch_idm(q, qd, qdd, base, grav):
+    """idm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    No13 = base[0]*qdd[:, 0]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U223 = -WP21 + t1
+    U231 = -WP22 + t2
+    U232 = WP21 + t1
+    t3 = D3*U211 + VP21
+    t4 = D3*U221 + VP22
+    VP31 = C3*t3 + S3*t4
+    VP32 = C3*t4 - S3*t3
+    VP33 = D3*U231
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP32 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t5 = RL4*U312 + VP31
+    t6 = RL4*U332 + VP33
+    VP41 = C4*t5 - S4*t6
+    VP42 = -C4*t6 - S4*t5
+    VP43 = RL4*U322 + VP32
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP43 + WI52*qd[:, 4]
+    WP52 = C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    VP51 = C5*VP41 + S5*VP43
+    VP52 = C5*VP43 - S5*VP41
+    WI61 = C6*WI51 - S6*W53
+    WI62 = -C6*W53 - S6*WI51
+    W63 = WI52 + qd[:, 5]
+    WP61 = C6*WP51 - S6*WP53 + WI62*qd[:, 5]
+    WP62 = -C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1
+    No22 = DU22*base[5] - U212*base[6] + U232*base[4] + t2*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd[:, 1]
+    F31 = base[17]*U311 + base[18]*U312
+    F32 = base[17]*U321 + base[18]*U322
+    F33 = base[17]*U331 + base[18]*U332
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12]
+    No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13]
+    No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    F41 = base[27]*U411 + base[28]*U412
+    F42 = base[27]*U421 + base[28]*U422
+    F43 = base[27]*U431 + base[28]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[25] + DV423*base[26] + base[28]*VP43 + U421*base[24] - U431*base[23] + WP41*base[22]
+    No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP43 - U412*base[25] + U432*base[23]
+    No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP43*base[26]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = base[37]*U511 + base[38]*U512
+    F52 = base[37]*U521 + base[38]*U522
+    F53 = base[37]*U531 + base[38]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[35] + DV523*base[36] - base[38]*VP42 + U521*base[34] - U531*base[33] + WP51*base[32]
+    No52 = DU52*base[34] + DV513*(base[32] - base[36]) + base[37]*VP42 - U512*base[35] + U532*base[33]
+    No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] + WP53*base[36]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP63
+    U613 = DV613 + WP62
+    U621 = DV612 + WP63
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    F61 = base[47]*U611 + base[48]*U612
+    F62 = base[47]*U621 + base[48]*U622
+    F63 = base[47]*U631 + base[48]*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*base[45] + DV623*base[46] + base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42]
+    No62 = DU62*base[44] + DV613*(base[42] - base[46]) - base[47]*VP52 - U612*base[45] + U632*base[43]
+    No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] + WP63*base[46]
+    FDI61 = C6*F61 - F62*S6
+    FDI63 = -C6*F62 - F61*S6
+    E51 = F51 + FDI61
+    E52 = F52 + F63
+    E53 = F53 + FDI63
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 + No63
+    N53 = -C6*No62 + No53 - No61*S6
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = C5*E52 + E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = C5*N52 + N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    FDI43 = -C4*E42 - E41*S4
+    E31 = F31 + FDI41
+    E32 = E43 + F32
+    E33 = F33 + FDI43
+    N31 = C4*N41 + FDI43*RL4 - N42*S4 + No31
+    N32 = N43 + No32
+    N33 = -C4*N42 - FDI41*RL4 - N41*S4 + No33
+    FDI32 = C3*E32 + E31*S3
+    N21 = C3*N31 - N32*S3 + No21
+    N22 = C3*N32 - D3*E33 + N31*S3 + No22
+    N23 = D3*FDI32 + N33 + No23
+    N13 = C2*N22 + N21*S2 + No13
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = base[20]*np.sign(qd[:, 2]) + base[21]*qd[:, 2] + base[19]*qdd[:, 2] + N33
+    GAM4 = base[30]*np.sign(qd[:, 3]) + base[31]*qd[:, 3] + base[29]*qdd[:, 3] + N43
+    GAM5 = base[40]*np.sign(qd[:, 4]) + base[41]*qd[:, 4] + base[39]*qdd[:, 4] + N53
+    GAM6 = base[50]*np.sign(qd[:, 5]) + base[51]*qd[:, 5] + base[49]*qdd[:, 5] + No63
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6]).reshape(N, 6)
+    return tau
+
+
 def idm_standard(q, qd, qdd, std, grav):
     """Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -869,7 +1641,12 @@ def idm_standard(q, qd, qdd, std, grav):
     Returns tau (6 values): joint torques/forces [N m or N]
 
     Cost: 304 mul, 304 add, 0 div, 16 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_standard(q, qd, qdd, std, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1079,6 +1856,221 @@ def idm_standard(q, qd, qdd, std, grav):
     return tau
 
 
+def _batch_idm_standard(q, qd, qdd, std, grav):
+    """idm_standard on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    No13 = std[5]*qdd[:, 0]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U223 = -WP21 + t1
+    U231 = -WP22 + t2
+    U232 = WP21 + t1
+    t3 = D3*U211 + VP21
+    t4 = D3*U221 + VP22
+    VP31 = C3*t3 + S3*t4
+    VP32 = C3*t4 - S3*t3
+    VP33 = D3*U231
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP32 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    U333 = -DV311 - DV322
+    t5 = RL4*U312 + VP31
+    t6 = RL4*U332 + VP33
+    VP41 = C4*t5 - S4*t6
+    VP42 = -C4*t6 - S4*t5
+    VP43 = RL4*U322 + VP32
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP43 + WI52*qd[:, 4]
+    WP52 = C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    VP51 = C5*VP41 + S5*VP43
+    VP52 = C5*VP43 - S5*VP41
+    WI61 = C6*WI51 - S6*W53
+    WI62 = -C6*W53 - S6*WI51
+    W63 = WI52 + qd[:, 5]
+    WP61 = C6*WP51 - S6*WP53 + WI62*qd[:, 5]
+    WP62 = -C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*std[17] - std[21]*VP22 + U221*std[15] - U231*std[14] + WP21*std[13] + t1*(-std[16] + std[18])
+    No22 = DU22*std[15] + std[21]*VP21 - U212*std[17] + U232*std[14] + WP22*std[16] + t2*(std[13] - std[18])
+    No23 = DU23*std[14] + DV212*(-std[13] + std[16]) + std[19]*VP22 - std[20]*VP21 + U213*std[17] - U223*std[15] + std[18]*qdd[:, 1]
+    F31 = std[35]*VP31 + std[32]*U311 + std[33]*U312 + std[34]*U313
+    F32 = std[35]*VP32 + std[32]*U321 + std[33]*U322 + std[34]*U323
+    F33 = std[35]*VP33 + std[32]*U331 + std[33]*U332 + std[34]*U333
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = DU31*std[30] + DV323*(-std[29] + std[31]) + std[33]*VP33 - std[34]*VP32 + U321*std[28] - U331*std[27] + WP31*std[26]
+    No32 = DU32*std[28] + DV313*(std[26] - std[31]) - std[32]*VP33 + std[34]*VP31 - U312*std[30] + U332*std[27] + WP32*std[29]
+    No33 = DU33*std[27] + DV312*(-std[26] + std[29]) + std[32]*VP32 - std[33]*VP31 + U313*std[30] - U323*std[28] + WP33*std[31]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    U433 = -DV411 - DV422
+    F41 = std[48]*VP41 + std[45]*U411 + std[46]*U412 + std[47]*U413
+    F42 = std[48]*VP42 + std[45]*U421 + std[46]*U422 + std[47]*U423
+    F43 = std[48]*VP43 + std[45]*U431 + std[46]*U432 + std[47]*U433
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*std[43] + DV423*(-std[42] + std[44]) + std[46]*VP43 - std[47]*VP42 + U421*std[41] - U431*std[40] + WP41*std[39]
+    No42 = DU42*std[41] + DV413*(std[39] - std[44]) - std[45]*VP43 + std[47]*VP41 - U412*std[43] + U432*std[40] + WP42*std[42]
+    No43 = DU43*std[40] + DV412*(-std[39] + std[42]) + std[45]*VP42 - std[46]*VP41 + U413*std[43] - U423*std[41] + WP43*std[44]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    U533 = -DV511 - DV522
+    F51 = std[61]*VP51 + std[58]*U511 + std[59]*U512 + std[60]*U513
+    F52 = std[61]*VP52 + std[58]*U521 + std[59]*U522 + std[60]*U523
+    F53 = -std[61]*VP42 + std[58]*U531 + std[59]*U532 + std[60]*U533
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*std[56] + DV523*(-std[55] + std[57]) - std[59]*VP42 - std[60]*VP52 + U521*std[54] - U531*std[53] + WP51*std[52]
+    No52 = DU52*std[54] + DV513*(std[52] - std[57]) + std[58]*VP42 + std[60]*VP51 - U512*std[56] + U532*std[53] + WP52*std[55]
+    No53 = DU53*std[53] + DV512*(-std[52] + std[55]) + std[58]*VP52 - std[59]*VP51 + U513*std[56] - U523*std[54] + WP53*std[57]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP63
+    U613 = DV613 + WP62
+    U621 = DV612 + WP63
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    U633 = -DV611 - DV622
+    F61 = std[74]*VP61 + std[71]*U611 + std[72]*U612 + std[73]*U613
+    F62 = std[74]*VP62 + std[71]*U621 + std[72]*U622 + std[73]*U623
+    F63 = std[74]*VP52 + std[71]*U631 + std[72]*U632 + std[73]*U633
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*std[69] + DV623*(-std[68] + std[70]) + std[72]*VP52 - std[73]*VP62 + U621*std[67] - U631*std[66] + WP61*std[65]
+    No62 = DU62*std[67] + DV613*(std[65] - std[70]) - std[71]*VP52 + std[73]*VP61 - U612*std[69] + U632*std[66] + WP62*std[68]
+    No63 = DU63*std[66] + DV612*(-std[65] + std[68]) + std[71]*VP62 - std[72]*VP61 + U613*std[69] - U623*std[67] + WP63*std[70]
+    FDI61 = C6*F61 - F62*S6
+    FDI63 = -C6*F62 - F61*S6
+    E51 = F51 + FDI61
+    E52 = F52 + F63
+    E53 = F53 + FDI63
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 + No63
+    N53 = -C6*No62 + No53 - No61*S6
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = C5*E52 + E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = C5*N52 + N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    FDI43 = -C4*E42 - E41*S4
+    E31 = F31 + FDI41
+    E32 = E43 + F32
+    E33 = F33 + FDI43
+    N31 = C4*N41 + FDI43*RL4 - N42*S4 + No31
+    N32 = N43 + No32
+    N33 = -C4*N42 - FDI41*RL4 - N41*S4 + No33
+    FDI32 = C3*E32 + E31*S3
+    N21 = C3*N31 - N32*S3 + No21
+    N22 = C3*N32 - D3*E33 + N31*S3 + No22
+    N23 = D3*FDI32 + N33 + No23
+    N13 = C2*N22 + N21*S2 + No13
+    GAM1 = std[11]*np.sign(qd[:, 0]) + std[12]*qd[:, 0] + std[10]*qdd[:, 0] + N13
+    GAM2 = std[24]*np.sign(qd[:, 1]) + std[25]*qd[:, 1] + std[23]*qdd[:, 1] + N23
+    GAM3 = std[37]*np.sign(qd[:, 2]) + std[38]*qd[:, 2] + std[36]*qdd[:, 2] + N33
+    GAM4 = std[50]*np.sign(qd[:, 3]) + std[51]*qd[:, 3] + std[49]*qdd[:, 3] + N43
+    GAM5 = std[63]*np.sign(qd[:, 4]) + std[64]*qd[:, 4] + std[62]*qdd[:, 4] + N53
+    GAM6 = std[76]*np.sign(qd[:, 5]) + std[77]*qd[:, 5] + std[75]*qdd[:, 5] + No63
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6]).reshape(N, 6)
+    return tau
+
+
 def idm_wrench(q, qd, qdd, fe, base, grav):
     """Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
 
@@ -1091,7 +2083,12 @@ def idm_wrench(q, qd, qdd, fe, base, grav):
     Returns tau (6 values): joint torques/forces [N m or N]
 
     Cost: 263 mul, 255 add, 0 div, 16 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_wrench(q, qd, qdd, fe, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1303,6 +2300,224 @@ def idm_wrench(q, qd, qdd, fe, base, grav):
     return tau
 
 
+def _batch_idm_wrench(q, qd, qdd, fe, base, grav):
+    """idm_wrench on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    fe = np.asarray(fe, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    No13 = base[0]*qdd[:, 0]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U223 = -WP21 + t1
+    U231 = -WP22 + t2
+    U232 = WP21 + t1
+    t3 = D3*U211 + VP21
+    t4 = D3*U221 + VP22
+    VP31 = C3*t3 + S3*t4
+    VP32 = C3*t4 - S3*t3
+    VP33 = D3*U231
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP32 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U312 = DV312 - WP33
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t5 = RL4*U312 + VP31
+    t6 = RL4*U332 + VP33
+    VP41 = C4*t5 - S4*t6
+    VP42 = -C4*t6 - S4*t5
+    VP43 = RL4*U322 + VP32
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP43 + WI52*qd[:, 4]
+    WP52 = C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    VP51 = C5*VP41 + S5*VP43
+    VP52 = C5*VP43 - S5*VP41
+    WI61 = C6*WI51 - S6*W53
+    WI62 = -C6*W53 - S6*WI51
+    W63 = WI52 + qd[:, 5]
+    WP61 = C6*WP51 - S6*WP53 + WI62*qd[:, 5]
+    WP62 = -C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1
+    No22 = DU22*base[5] - U212*base[6] + U232*base[4] + t2*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd[:, 1]
+    F31 = base[17]*U311 + base[18]*U312
+    F32 = base[17]*U321 + base[18]*U322
+    F33 = base[17]*U331 + base[18]*U332
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12]
+    No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13]
+    No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    F41 = base[27]*U411 + base[28]*U412
+    F42 = base[27]*U421 + base[28]*U422
+    F43 = base[27]*U431 + base[28]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[25] + DV423*base[26] + base[28]*VP43 + U421*base[24] - U431*base[23] + WP41*base[22]
+    No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP43 - U412*base[25] + U432*base[23]
+    No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP43*base[26]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = base[37]*U511 + base[38]*U512
+    F52 = base[37]*U521 + base[38]*U522
+    F53 = base[37]*U531 + base[38]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[35] + DV523*base[36] - base[38]*VP42 + U521*base[34] - U531*base[33] + WP51*base[32]
+    No52 = DU52*base[34] + DV513*(base[32] - base[36]) + base[37]*VP42 - U512*base[35] + U532*base[33]
+    No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] + WP53*base[36]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP63
+    U613 = DV613 + WP62
+    U621 = DV612 + WP63
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    F61 = base[47]*U611 + base[48]*U612
+    F62 = base[47]*U621 + base[48]*U622
+    F63 = base[47]*U631 + base[48]*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*base[45] + DV623*base[46] + base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42]
+    No62 = DU62*base[44] + DV613*(base[42] - base[46]) - base[47]*VP52 - U612*base[45] + U632*base[43]
+    No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] + WP63*base[46]
+    E61 = F61 + fe[:, 0]
+    E62 = F62 + fe[:, 1]
+    E63 = F63 + fe[:, 2]
+    N61 = fe[:, 3] + No61
+    N62 = fe[:, 4] + No62
+    N63 = fe[:, 5] + No63
+    FDI61 = C6*E61 - E62*S6
+    FDI63 = -C6*E62 - E61*S6
+    E51 = F51 + FDI61
+    E52 = E63 + F52
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = N63 + No52
+    N53 = -C6*N62 - N61*S6 + No53
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = C5*E52 + E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = C5*N52 + N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    FDI43 = -C4*E42 - E41*S4
+    E31 = F31 + FDI41
+    E32 = E43 + F32
+    E33 = F33 + FDI43
+    N31 = C4*N41 + FDI43*RL4 - N42*S4 + No31
+    N32 = N43 + No32
+    N33 = -C4*N42 - FDI41*RL4 - N41*S4 + No33
+    FDI32 = C3*E32 + E31*S3
+    N21 = C3*N31 - N32*S3 + No21
+    N22 = C3*N32 - D3*E33 + N31*S3 + No22
+    N23 = D3*FDI32 + N33 + No23
+    N13 = C2*N22 + N21*S2 + No13
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = base[20]*np.sign(qd[:, 2]) + base[21]*qd[:, 2] + base[19]*qdd[:, 2] + N33
+    GAM4 = base[30]*np.sign(qd[:, 3]) + base[31]*qd[:, 3] + base[29]*qdd[:, 3] + N43
+    GAM5 = base[40]*np.sign(qd[:, 4]) + base[41]*qd[:, 4] + base[39]*qdd[:, 4] + N53
+    GAM6 = base[50]*np.sign(qd[:, 5]) + base[51]*qd[:, 5] + base[49]*qdd[:, 5] + N63
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6]).reshape(N, 6)
+    return tau
+
+
 def base_parameters(std):
     """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
 
@@ -1328,7 +2543,12 @@ def inertia(q, base):
     Returns A (36 values): A(q), 6 x 6 row-major
 
     Cost: 144 mul, 117 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_inertia(q, base)
     S6 = sin(q[5])
     C6 = cos(q[5])
     S5 = sin(q[4])
@@ -1447,6 +2667,128 @@ def inertia(q, base):
     return A
 
 
+def _batch_inertia(q, base):
+    """inertia on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    A66 = base[49] + base[46]
+    AS6X = C6*base[47] - base[48]*S6
+    AS6Z = -C6*base[48] - base[47]*S6
+    t1 = S6*base[43]
+    t2 = C6*t1
+    t3 = C6*base[42] - t1
+    JC5XX = C6*t3 + base[32] - t2
+    t4 = C6*base[44] - S6*base[45]
+    JC5XY = base[33] + t4
+    JC5XZ = -C6*C6*base[43] - S6*t3 + base[34]
+    t5 = C6*base[45] + S6*base[44]
+    JC5YZ = base[35] - t5
+    JC5ZZ = -S6*(-C6*base[43] - S6*base[42]) + base[36] + t2
+    MSC5X = AS6X + base[37]
+    AS5X = C5*MSC5X - base[38]*S5
+    AS5Z = C5*base[38] + MSC5X*S5
+    t6 = JC5XY*S5
+    t7 = C5*JC5XX - t6
+    t8 = C5*JC5XY
+    t9 = -S5*base[46]
+    t10 = t8 + t9
+    JC4XX = C5*t7 - S5*t10 + base[22]
+    t11 = JC5YZ*S5
+    t12 = C5*JC5XZ
+    JC4XY = base[23] + t11 - t12
+    JC4XZ = C5*t10 + S5*t7 + base[24]
+    t13 = C5*JC5YZ + JC5XZ*S5
+    JC4YZ = base[25] - t13
+    t14 = C5*base[46]
+    JC4ZZ = C5*(t14 + t6) + S5*(JC5XX*S5 + t8) + base[26]
+    MSC4X = AS5X + base[27]
+    MSC4Y = -AS6Z + base[28]
+    AS4X = C4*MSC4X - MSC4Y*S4
+    AS4Z = -C4*MSC4Y - MSC4X*S4
+    t15 = 2*AS5Z*RL4
+    t16 = JC4XY*S4
+    t17 = C4*JC4XX - t16
+    t18 = C4*JC4XY
+    t19 = JC5ZZ*S4
+    t20 = t18 - t19
+    JC3XX = C4*t17 - S4*t20 + base[12] + t15
+    t21 = AS4X*RL4 - C4*JC4XZ + JC4YZ*S4
+    JC3XY = base[13] - t21
+    JC3XZ = -C4*t20 - S4*t17 + base[14]
+    t22 = AS4Z*RL4 + C4*JC4YZ + JC4XZ*S4
+    JC3YZ = base[15] - t22
+    t23 = C4*JC5ZZ
+    JC3ZZ = -C4*(-t16 - t23) - S4*(-JC4XX*S4 - t18) + base[16] + t15
+    MSC3X = AS4X + base[17]
+    MSC3Y = AS5Z + base[18]
+    AS3X = C3*MSC3X - MSC3Y*S3
+    AS3Y = C3*MSC3Y + MSC3X*S3
+    t24 = JC3XY*S3
+    t25 = C3*JC3XX - t24
+    t26 = C3*JC3XY
+    t27 = -JC4ZZ*S3
+    t28 = t26 + t27
+    JC2XX = C3*t25 - S3*t28 + base[3]
+    JC2XY = -AS3Y*D3 + C3*t28 + S3*t25 + base[4]
+    t29 = JC3YZ*S3
+    JC2XZ = -AS4Z*D3 + C3*JC3XZ + base[5] - t29
+    t30 = AS3X*D3
+    t31 = 2*t30
+    t32 = C3*JC4ZZ
+    JC2YY = C3*(t24 + t32) + S3*(JC3XX*S3 + t26) + t31
+    t33 = C3*JC3YZ + JC3XZ*S3
+    JC2YZ = base[6] + t33
+    JC2ZZ = JC3ZZ + base[7] + t31
+    JC1YZ = -C2*JC2YZ - JC2XZ*S2
+    JC1ZZ = C2*(C2*JC2YY + JC2XY*S2) + S2*(C2*JC2XY + JC2XX*S2) + base[0]
+    AN32X = C3*JC3XZ - t29
+    AN32Z = JC3ZZ + t30
+    AN31Z = AN32X*S2 + C2*t33
+    AF42Y = AS4Z*S3
+    AN42X = -C3*t21 + t27
+    AN42Y = AS4X*D3 - S3*t21 + t32
+    AN42Z = AF42Y*D3 - t22
+    AN41Z = AN42X*S2 + AN42Y*C2
+    AN54X = -t11 + t12
+    AF53X = -AS5Z*C4
+    AF53Z = AS5Z*S4
+    AN53X = AF53Z*RL4 + AN54X*C4 + t19
+    AN53Z = -AF53X*RL4 - AN54X*S4 + t23
+    AF52Y = AF53X*S3 + AS5X*C3
+    AN52X = AN53X*C3 - S3*t13
+    AN52Y = -AF53Z*D3 + AN53X*S3 + C3*t13
+    AN52Z = AF52Y*D3 + AN53Z
+    AN51Z = AN52X*S2 + AN52Y*C2
+    AF64X = AS6Z*C5
+    AF64Z = AS6Z*S5
+    AN64X = C5*t4 + t9
+    AN64Z = S5*t4 + t14
+    AF63X = AF64X*C4 - AS6X*S4
+    AF63Z = -AF64X*S4 - AS6X*C4
+    AN63X = AF63Z*RL4 + AN64X*C4 - S4*t5
+    AN63Z = -AF63X*RL4 - AN64X*S4 - C4*t5
+    AF62Y = AF63X*S3 + AF64Z*C3
+    AN62X = AN63X*C3 - AN64Z*S3
+    AN62Y = -AF63Z*D3 + AN63X*S3 + AN64Z*C3
+    AN62Z = AF62Y*D3 + AN63Z
+    AN61Z = AN62X*S2 + AN62Y*C2
+    A33 = base[19] + JC3ZZ
+    A44 = base[29] + JC4ZZ
+    A55 = base[39] + JC5ZZ
+    A = _columns(N, [JC1ZZ, -JC1YZ, AN31Z, AN41Z, AN51Z, AN61Z, -JC1YZ, JC2ZZ, AN32Z, AN42Z, AN52Z, AN62Z, AN31Z, AN32Z, A33, -t22, AN53Z, AN63Z, AN41Z, AN42Z, -t22, A44, t13, AN64Z, AN51Z, AN52Z, AN53Z, t13, A55, -t5, AN61Z, AN62Z, AN63Z, AN64Z, -t5, A66]).reshape(N, 6, 6)
+    return A
+
+
 def gravity(q, base, grav):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
@@ -1456,7 +2798,12 @@ def gravity(q, base, grav):
     Returns Q (6 values): gravity torques [N m or N]
 
     Cost: 50 mul, 28 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_gravity(q, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1504,6 +2851,57 @@ def gravity(q, base, grav):
     return Q
 
 
+def _batch_gravity(q, base, grav):
+    """gravity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    VP31 = C3*VP21 + S3*VP22
+    VP32 = C3*VP22 - S3*VP21
+    VP41 = C4*VP31
+    VP42 = -S4*VP31
+    VP51 = C5*VP41 + S5*VP32
+    VP52 = C5*VP32 - S5*VP41
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    No23 = base[8]*VP22 - base[9]*VP21
+    No33 = base[17]*VP32 - base[18]*VP31
+    No41 = base[28]*VP32
+    No42 = -base[27]*VP32
+    No43 = base[27]*VP42 - base[28]*VP41
+    No51 = -base[38]*VP42
+    No52 = base[37]*VP42
+    No53 = base[37]*VP52 - base[38]*VP51
+    No61 = base[48]*VP52
+    No62 = -base[47]*VP52
+    No63 = base[47]*VP62 - base[48]*VP61
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 + No63
+    N53 = -C6*No62 + No53 - No61*S6
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = C5*N52 + N51*S5 + No43
+    N31 = C4*N41 - N42*S4
+    N33 = -C4*N42 - N41*S4 + No33
+    N21 = C3*N31 - N43*S3
+    N22 = C3*N43 + N31*S3
+    N23 = N33 + No23
+    N13 = C2*N22 + N21*S2
+    Q = _columns(N, [N13, N23, N33, N43, N53, No63]).reshape(N, 6)
+    return Q
+
+
 def coriolis(q, qd, base):
     """Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
 
@@ -1513,7 +2911,12 @@ def coriolis(q, qd, base):
     Returns C (36 values): C(q, qd), 6 x 6 row-major
 
     Cost: 581 mul, 464 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_coriolis(q, qd, base)
     S6 = sin(q[5])
     C6 = cos(q[5])
     S5 = sin(q[4])
@@ -1930,6 +3333,427 @@ def coriolis(q, qd, base):
     return C
 
 
+def _batch_coriolis(q, qd, base):
+    """coriolis on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    t21 = 2*RL4
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t126 = (0.5)*qd[:, 3]
+    t127 = (0.5)*qd[:, 4]
+    t128 = (0.5)*qd[:, 5]
+    t138 = (0.5)*qd[:, 0]
+    t140 = (0.5)*qd[:, 2]
+    t143 = (0.5)*qd[:, 1]
+    AS6X = C6*base[47] - base[48]*S6
+    AS6Z = -C6*base[48] - base[47]*S6
+    t1 = S6*base[43]
+    t2 = C6*t1
+    t3 = C6*base[42]
+    t4 = -t1 + t3
+    JC5XX = C6*t4 + base[32] - t2
+    t5 = C6*base[44] - S6*base[45]
+    JC5XY = base[33] + t5
+    t6 = C6*C6*base[43]
+    JC5XZ = -S6*t4 + base[34] - t6
+    t7 = C6*base[45] + S6*base[44]
+    JC5YZ = base[35] - t7
+    t8 = C6*base[43]
+    t9 = S6*base[42]
+    JC5ZZ = -S6*(-t8 - t9) + base[36] + t2
+    MSC5X = AS6X + base[37]
+    AS5X = C5*MSC5X - base[38]*S5
+    AS5Z = C5*base[38] + MSC5X*S5
+    t10 = C5*JC5XX
+    t11 = JC5XY*S5
+    t12 = t10 - t11
+    t13 = C5*JC5XY
+    t14 = -S5*base[46]
+    t15 = t13 + t14
+    JC4XX = C5*t12 - S5*t15 + base[22]
+    t16 = JC5YZ*S5
+    t17 = C5*JC5XZ
+    JC4XY = base[23] + t16 - t17
+    JC4XZ = C5*t15 + S5*t12 + base[24]
+    t18 = C5*JC5YZ + JC5XZ*S5
+    JC4YZ = base[25] - t18
+    t19 = C5*base[46]
+    t20 = JC5XX*S5
+    JC4ZZ = C5*(t11 + t19) + S5*(t13 + t20) + base[26]
+    MSC4X = AS5X + base[27]
+    MSC4Y = -AS6Z + base[28]
+    AS4X = C4*MSC4X - MSC4Y*S4
+    AS4Z = -C4*MSC4Y - MSC4X*S4
+    t22 = C4*JC4XX
+    t23 = JC4XY*S4
+    t24 = t22 - t23
+    t25 = C4*JC4XY
+    t26 = JC5ZZ*S4
+    t28 = t25 - t26
+    JC3XX = AS5Z*t21 + C4*t24 - S4*t28 + base[12]
+    t29 = AS4X*RL4 - C4*JC4XZ + JC4YZ*S4
+    JC3XY = base[13] - t29
+    JC3XZ = -C4*t28 - S4*t24 + base[14]
+    t30 = AS4Z*RL4 + C4*JC4YZ + JC4XZ*S4
+    JC3YZ = base[15] - t30
+    MSC3X = AS4X + base[17]
+    MSC3Y = AS5Z + base[18]
+    AS3X = C3*MSC3X - MSC3Y*S3
+    AS3Y = C3*MSC3Y + MSC3X*S3
+    t31 = C3*JC3XX
+    t32 = JC3XY*S3
+    t33 = t31 - t32
+    t34 = C3*JC3XY
+    t35 = -JC4ZZ*S3
+    t36 = t34 + t35
+    JC2XX = C3*t33 - S3*t36 + base[3]
+    t37 = AS3Y*D3
+    JC2XY = C3*t36 + S3*t33 + base[4] - t37
+    t39 = AS4Z*D3
+    t40 = JC3YZ*S3
+    JC2XZ = C3*JC3XZ + base[5] - t39 - t40
+    t41 = AS3X*D3
+    t42 = C3*JC4ZZ
+    t43 = JC3XX*S3
+    JC2YY = C3*(t32 + t42) + S3*(t34 + t43) + 2*t41
+    t44 = C3*JC3YZ + JC3XZ*S3
+    JC2YZ = base[6] + t44
+    JC1XY = -C2*JC2XZ + JC2YZ*S2
+    AN32X = C3*JC3XZ - t40
+    AN31X = AN32X*C2 - S2*t44
+    AF42X = AS4Z*C3
+    AF42Y = AS4Z*S3
+    t45 = -C3*t29
+    AN42X = t35 + t45
+    t46 = AS4X*D3
+    t47 = -S3*t29
+    t48 = t42 + t47
+    AN42Y = t46 + t48
+    t49 = AN42X*C2
+    AN41X = -AN42Y*S2 + t49
+    AN54X = -t16 + t17
+    AF53X = -AS5Z*C4
+    AF53Z = AS5Z*S4
+    t50 = AF53Z*RL4
+    AN53X = AN54X*C4 + t26 + t50
+    t51 = AF53X*RL4
+    t52 = AN54X*S4
+    AN53Z = C4*JC5ZZ - t51 - t52
+    AF52X = AF53X*C3 - AS5X*S3
+    AF52Y = AF53X*S3 + AS5X*C3
+    AN52X = AN53X*C3 - S3*t18
+    t53 = AF53Z*D3
+    t54 = AN53X*S3 + C3*t18
+    AN52Y = -t53 + t54
+    t55 = AN52X*C2
+    AN51X = -AN52Y*S2 + t55
+    AF64X = AS6Z*C5
+    AF64Z = AS6Z*S5
+    t56 = C5*t5
+    AN64X = t14 + t56
+    t57 = S5*t5
+    AN64Z = t19 + t57
+    AF63X = AF64X*C4 - AS6X*S4
+    AF63Z = -AF64X*S4 - AS6X*C4
+    t58 = AF63Z*RL4
+    AN63X = AN64X*C4 - S4*t7 + t58
+    t59 = AF63X*RL4
+    AN63Z = -AN64X*S4 - C4*t7 - t59
+    AF62X = AF63X*C3 - AF64Z*S3
+    AF62Y = AF63X*S3 + AF64Z*C3
+    AN62X = AN63X*C3 - AN64Z*S3
+    t60 = AF63Z*D3
+    t61 = AN63X*S3 + AN64Z*C3
+    AN62Y = -t60 + t61
+    t62 = AN62X*C2
+    AN61X = -AN62Y*S2 + t62
+    t63 = -2*t1
+    dJC5XX_6 = -S6*(2*t3 + t63) - 2*t6
+    t64 = 2*t8
+    dJC5XZ_6 = C6*(-t3 - t63) - S6*(-t64 - t9)
+    dJC5ZZ_6 = C6*(t64 + 2*t9) - 2*S6*S6*base[43]
+    t65 = 2*t13
+    t66 = 2*t11
+    dJC4XX_5 = C5*(2*S5*base[46] - t65) - S5*(2*t10 - t66)
+    t67 = -C5*t7
+    t68 = 2*S5*t67
+    t69 = C5*C5
+    dJC4XX_6 = dJC5XX_6*t69 - t68
+    dJC4XY_6 = -C5*dJC5XZ_6 - t57
+    dJC4XZ_5 = C5*(C5*JC5XX - t19 - t66) - S5*(t14 + t20 + t65)
+    t70 = S5*S5
+    dJC4XZ_6 = C5*S5*dJC5XX_6 - t7*(t69 - t70)
+    dJC4YZ_6 = -S5*dJC5XZ_6 + t56
+    dJC4ZZ_5 = C5*(2*t20 + t65) - S5*(2*t19 + t66)
+    dJC4ZZ_6 = dJC5XX_6*t70 + t68
+    t71 = 2*t25
+    t72 = 2*t23
+    dJC3XX_4 = C4*(2*JC5ZZ*S4 - t71) - S4*(2*t22 - t72)
+    t73 = AS5X*t21
+    t74 = C4*C4
+    t75 = C4*t18
+    t76 = 2*S4
+    t77 = t75*t76
+    dJC3XX_5 = dJC4XX_5*t74 + t73 - t77
+    t78 = AF64Z*t21
+    t79 = S4*S4
+    t80 = C4*dJC4XY_6
+    t81 = t76*t80
+    dJC3XX_6 = dJC4XX_6*t74 + dJC5ZZ_6*t79 + t78 - t81
+    dJC3XY_5 = C4*dJC4XZ_5 - t51 + t52
+    dJC3XY_6 = C4*dJC4XZ_6 - S4*dJC4YZ_6 - t59
+    t82 = C4*JC5ZZ
+    t83 = JC4XX*S4
+    dJC3XZ_4 = C4*(-t22 + t72 + t82) - S4*(t26 - t71 - t83)
+    t84 = C4*S4
+    t85 = -t74 + t79
+    dJC3XZ_5 = -dJC4XX_5*t84 + t18*t85
+    t86 = S4*dJC5ZZ_6
+    dJC3XZ_6 = C4*t86 - dJC4XX_6*t84 + dJC4XY_6*t85
+    dJC3YZ_5 = AN54X*C4 - S4*dJC4XZ_5 - t50
+    dJC3YZ_6 = -C4*dJC4YZ_6 - S4*dJC4XZ_6 - t58
+    dJC3ZZ_4 = C4*(t71 + 2*t83) - S4*(t72 + 2*t82)
+    dJC3ZZ_5 = dJC4XX_5*t79 + t73 + t77
+    dJC3ZZ_6 = dJC4XX_6*t79 + dJC5ZZ_6*t74 + t78 + t81
+    t87 = 2*t34
+    t88 = 2*t32
+    dJC2XX_3 = C3*(2*JC4ZZ*S3 - t87) - S3*(2*t31 - t88)
+    t89 = -C3*t30
+    t90 = 2*S3
+    t91 = t89*t90
+    t92 = C3*C3
+    dJC2XX_4 = dJC3XX_4*t92 - t91
+    t93 = S3*S3
+    t94 = C3*dJC3XY_5
+    t95 = t90*t94
+    dJC2XX_5 = dJC3XX_5*t92 + dJC4ZZ_5*t93 - t95
+    t96 = C3*dJC3XY_6
+    t97 = t90*t96
+    dJC2XX_6 = dJC3XX_6*t92 + dJC4ZZ_6*t93 - t97
+    dJC2XY_3 = C3*(C3*JC3XX - t42 - t88) - S3*(t35 + t43 + t87) - t41
+    t98 = t92 - t93
+    dJC2XY_4 = -AF42Y*D3 + C3*S3*dJC3XX_4 - t30*t98
+    t99 = S3*dJC4ZZ_5
+    dJC2XY_5 = -AF52Y*D3 + C3*(S3*dJC3XX_5 - t99) + dJC3XY_5*t98
+    t100 = S3*dJC4ZZ_6
+    dJC2XY_6 = -AF62Y*D3 + C3*(S3*dJC3XX_6 - t100) + dJC3XY_6*t98
+    t101 = C3*dJC3XZ_4 + t47
+    dJC2XZ_4 = t101 + t46
+    t102 = S3*dJC3YZ_5
+    dJC2XZ_5 = C3*dJC3XZ_5 - t102 - t53
+    t103 = S3*dJC3YZ_6
+    dJC2XZ_6 = C3*dJC3XZ_6 - t103 - t60
+    t104 = 2*t37
+    dJC2YY_3 = C3*(2*t43 + t87) - S3*(2*t42 + t88) - t104
+    t105 = AF42X*D3
+    t106 = 2*t105
+    dJC2YY_4 = dJC3XX_4*t93 + t106 + t91
+    t107 = AF52X*D3
+    t108 = 2*t107
+    dJC2YY_5 = dJC3XX_5*t93 + dJC4ZZ_5*t92 + t108 + t95
+    t109 = AF62X*D3
+    t110 = 2*t109
+    dJC2YY_6 = dJC3XX_6*t93 + dJC4ZZ_6*t92 + t110 + t97
+    dJC2YZ_4 = S3*dJC3XZ_4 - t45
+    dJC2YZ_5 = C3*dJC3YZ_5 + S3*dJC3XZ_5
+    dJC2YZ_6 = C3*dJC3YZ_6 + S3*dJC3XZ_6
+    dJC2ZZ_4 = dJC3ZZ_4 + t106
+    dJC2ZZ_5 = dJC3ZZ_5 + t108
+    dJC2ZZ_6 = dJC3ZZ_6 + t110
+    t111 = C2*dJC2YZ_4
+    dJC1YZ_4 = -S2*dJC2XZ_4 - t111
+    t112 = C2*dJC2YZ_5
+    dJC1YZ_5 = -S2*dJC2XZ_5 - t112
+    t113 = C2*dJC2YZ_6
+    dJC1YZ_6 = -S2*dJC2XZ_6 - t113
+    t114 = 2*C2
+    dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t114) - S2*(2*JC2XY*S2 + JC2YY*t114)
+    t116 = C2*C2
+    t117 = S2*S2
+    t118 = S2*t114
+    dJC1ZZ_3 = dJC2XX_3*t117 + dJC2XY_3*t118 + dJC2YY_3*t116
+    dJC1ZZ_4 = dJC2XX_4*t117 + dJC2XY_4*t118 + dJC2YY_4*t116
+    dJC1ZZ_5 = dJC2XX_5*t117 + dJC2XY_5*t118 + dJC2YY_5*t116
+    dJC1ZZ_6 = dJC2XX_6*t117 + dJC2XY_6*t118 + dJC2YY_6*t116
+    dAN32X_5 = C3*dJC3XZ_5 - t102
+    dAN32X_6 = C3*dJC3XZ_6 - t103
+    dAN32Z_4 = dJC3ZZ_4 + t105
+    dAN32Z_5 = dJC3ZZ_5 + t107
+    dAN32Z_6 = dJC3ZZ_6 + t109
+    dAN31Z_4 = S2*t101 + t111
+    dAN31Z_5 = S2*dAN32X_5 + t112
+    dAN31Z_6 = S2*dAN32X_6 + t113
+    dAF42Y_4 = -AS4X*S3
+    dAF42Y_5 = AF53Z*S3
+    dAF42Y_6 = AF63Z*S3
+    dAN42X_5 = t94 - t99
+    dAN42X_6 = -t100 + t96
+    dAN42Y_4 = -S3*t30 + t39
+    t119 = AF53X*D3
+    dAN42Y_5 = C3*dJC4ZZ_5 + S3*dJC3XY_5 + t119
+    t120 = AF63X*D3
+    dAN42Y_6 = C3*dJC4ZZ_6 + S3*dJC3XY_6 + t120
+    dAN42Z_4 = D3*dAF42Y_4 + t29
+    dAN42Z_5 = D3*dAF42Y_5 + dJC3YZ_5
+    dAN42Z_6 = D3*dAF42Y_6 + dJC3YZ_6
+    dAN41Z_3 = -S2*t48 + t49
+    dAN41Z_4 = C2*dAN42Y_4 + S2*t89
+    dAN41Z_5 = C2*dAN42Y_5 + S2*dAN42X_5
+    dAN41Z_6 = C2*dAN42Y_6 + S2*dAN42X_6
+    dAF53X_5 = -AS5X*C4
+    dAF53X_6 = -AF64Z*C4
+    dAF53Z_5 = AS5X*S4
+    dAF53Z_6 = AF64Z*S4
+    dAN53X_5 = RL4*dAF53Z_5 - t75
+    dAN53X_6 = RL4*dAF53Z_6 - t80 + t86
+    dAN53Z_5 = -RL4*dAF53X_5 + S4*t18
+    t121 = -RL4*dAF53X_6
+    dAN53Z_6 = C4*dJC5ZZ_6 + S4*dJC4XY_6 + t121
+    dAF52Y_5 = -AS5Z*C3 + S3*dAF53X_5
+    dAF52Y_6 = AF64X*C3 + S3*dAF53X_6
+    dAN52X_4 = AN53Z*C3
+    dAN52X_5 = -AN54X*S3 + C3*dAN53X_5
+    dAN52X_6 = C3*dAN53X_6 + S3*dJC4YZ_6
+    dAN52Y_4 = AN53Z*S3 + t119
+    dAN52Y_5 = AN54X*C3 - D3*dAF53Z_5 + S3*dAN53X_5
+    t122 = D3*dAF53Z_6
+    dAN52Y_6 = -C3*dJC4YZ_6 + S3*dAN53X_6 - t122
+    dAN52Z_4 = -AN53X + D3*dAF42Y_5
+    dAN52Z_5 = D3*dAF52Y_5 + dAN53Z_5
+    t123 = D3*dAF52Y_6
+    dAN52Z_6 = dAN53Z_6 + t123
+    dAN51Z_3 = -S2*t54 + t55
+    dAN51Z_4 = C2*dAN52Y_4 + S2*dAN52X_4
+    dAN51Z_5 = C2*dAN52Y_5 + S2*dAN52X_5
+    dAN51Z_6 = C2*dAN52Y_6 + S2*dAN52X_6
+    dAF64X_6 = -AS6X*C5
+    dAF64Z_6 = -AS6X*S5
+    dAN64Z_6 = -S5*t7
+    dAF63X_6 = -AS6Z*S4 + C4*dAF64X_6
+    dAF63Z_6 = -AS6Z*C4 - S4*dAF64X_6
+    dAN63X_5 = -AN64Z*C4 + RL4*dAF53Z_6
+    dAN63X_6 = C4*t67 + RL4*dAF63Z_6 - S4*t5
+    dAN63Z_5 = AN64Z*S4 + t121
+    dAN63Z_6 = -C4*t5 - RL4*dAF63X_6 - S4*t67
+    dAF62Y_6 = C3*dAF64Z_6 + S3*dAF63X_6
+    dAN62X_4 = AN63Z*C3
+    dAN62X_5 = -AN64X*S3 + C3*dAN63X_5
+    dAN62X_6 = C3*dAN63X_6 - S3*dAN64Z_6
+    dAN62Y_4 = AN63Z*S3 + t120
+    dAN62Y_5 = AN64X*C3 + S3*dAN63X_5 - t122
+    dAN62Y_6 = C3*dAN64Z_6 - D3*dAF63Z_6 + S3*dAN63X_6
+    dAN62Z_4 = -AN63X + D3*dAF42Y_6
+    dAN62Z_5 = dAN63Z_5 + t123
+    dAN62Z_6 = D3*dAF62Y_6 + dAN63Z_6
+    dAN61Z_3 = -S2*t61 + t62
+    dAN61Z_4 = C2*dAN62Y_4 + S2*dAN62X_4
+    dAN61Z_5 = C2*dAN62Y_5 + S2*dAN62X_5
+    dAN61Z_6 = C2*dAN62Y_6 + S2*dAN62X_6
+    t124 = (0.5)*dJC1ZZ_2
+    t125 = (0.5)*dJC1ZZ_3
+    CC11 = dJC1ZZ_4*t126 + dJC1ZZ_5*t127 + dJC1ZZ_6*t128 + qd[:, 1]*t124 + qd[:, 2]*t125
+    t129 = AN31X*qd[:, 2]
+    t130 = qd[:, 0]*t124
+    t131 = AN41X - dJC1YZ_4
+    t132 = AN51X - dJC1YZ_5
+    t133 = AN61X - dJC1YZ_6
+    CC12 = -JC1XY*qd[:, 1] + t126*t131 + t127*t132 + t128*t133 + t129 + t130
+    t134 = qd[:, 0]*t125
+    t135 = dAN31Z_4 + dAN41Z_3
+    t136 = dAN31Z_5 + dAN51Z_3
+    t137 = dAN31Z_6 + dAN61Z_3
+    CC13 = AN31X*qd[:, 1] + t126*t135 + t127*t136 + t128*t137 + t129 + t134
+    t139 = dJC1ZZ_4*t138
+    t141 = dAN41Z_5 + dAN51Z_4
+    t142 = dAN41Z_6 + dAN61Z_4
+    CC14 = dAN41Z_4*qd[:, 3] + t127*t141 + t128*t142 + t131*t143 + t135*t140 + t139
+    t144 = dJC1ZZ_5*t138
+    t145 = dAN51Z_6 + dAN61Z_5
+    CC15 = dAN51Z_5*qd[:, 4] + t126*t141 + t128*t145 + t132*t143 + t136*t140 + t144
+    t146 = dJC1ZZ_6*t138
+    CC16 = dAN61Z_6*qd[:, 5] + t126*t142 + t127*t145 + t133*t143 + t137*t140 + t146
+    t147 = AN41X + dJC1YZ_4
+    t149 = AN51X + dJC1YZ_5
+    t151 = AN61X + dJC1YZ_6
+    CC21 = -t126*t147 - t127*t149 - t128*t151 - t130
+    CC22 = dJC2ZZ_4*t126 + dJC2ZZ_5*t127 + dJC2ZZ_6*t128 - t104*t140
+    t153 = -t104*t143
+    t154 = dAN32Z_4 + t105
+    t155 = dAN32Z_5 + t107
+    t156 = dAN32Z_6 + t109
+    CC23 = -qd[:, 2]*t37 + t126*t154 + t127*t155 + t128*t156 + t153
+    t157 = dJC2ZZ_4*t143
+    t158 = dAN42Z_5 + dAN52Z_4
+    t159 = dAN42Z_6 + dAN62Z_4
+    CC24 = dAN42Z_4*qd[:, 3] + t127*t158 + t128*t159 - t138*t147 + t140*t154 + t157
+    t160 = dJC2ZZ_5*t143
+    t161 = dAN52Z_6 + dAN62Z_5
+    CC25 = dAN52Z_5*qd[:, 4] + t126*t158 + t128*t161 - t138*t149 + t140*t155 + t160
+    t162 = dJC2ZZ_6*t143
+    CC26 = dAN62Z_6*qd[:, 5] + t126*t159 + t127*t161 - t138*t151 + t140*t156 + t162
+    t163 = dAN31Z_4 - dAN41Z_3
+    t164 = dAN31Z_5 - dAN51Z_3
+    t165 = dAN31Z_6 - dAN61Z_3
+    CC31 = t126*t163 + t127*t164 + t128*t165 - t134
+    t166 = dAN32Z_4 - t105
+    t167 = dAN32Z_5 - t107
+    t168 = dAN32Z_6 - t109
+    CC32 = t126*t166 + t127*t167 + t128*t168 - t153
+    CC33 = dJC3ZZ_4*t126 + dJC3ZZ_5*t127 + dJC3ZZ_6*t128
+    t169 = dJC3ZZ_4*t140
+    t170 = -AN53X + dJC3YZ_5
+    t171 = -AN63X + dJC3YZ_6
+    CC34 = qd[:, 3]*t29 + t127*t170 + t128*t171 + t138*t163 + t143*t166 + t169
+    t172 = dJC3ZZ_5*t140
+    t173 = dAN53Z_6 + dAN63Z_5
+    CC35 = dAN53Z_5*qd[:, 4] + t126*t170 + t128*t173 + t138*t164 + t143*t167 + t172
+    t174 = dJC3ZZ_6*t140
+    CC36 = dAN63Z_6*qd[:, 5] + t126*t171 + t127*t173 + t138*t165 + t143*t168 + t174
+    t176 = dAN41Z_5 - dAN51Z_4
+    t177 = dAN41Z_6 - dAN61Z_4
+    CC41 = t127*t176 + t128*t177 - t139 - t140*t163 + t143*t147
+    t179 = dAN42Z_5 - dAN52Z_4
+    t180 = dAN42Z_6 - dAN62Z_4
+    CC42 = t127*t179 + t128*t180 + t138*t147 - t140*t166 - t157
+    t181 = AN53X + dJC3YZ_5
+    t182 = AN63X + dJC3YZ_6
+    CC43 = t127*t181 + t128*t182 - t138*t163 - t143*t166 - t169
+    CC44 = dJC4ZZ_5*t127 + dJC4ZZ_6*t128
+    t183 = dJC4ZZ_5*t126
+    t184 = AN64X - dJC4YZ_6
+    CC45 = AN54X*qd[:, 4] + t128*t184 + t138*t176 + t140*t181 + t143*t179 + t183
+    t185 = dJC4ZZ_6*t126
+    CC46 = dAN64Z_6*qd[:, 5] + t127*t184 + t138*t177 + t140*t182 + t143*t180 + t185
+    t188 = dAN51Z_6 - dAN61Z_5
+    CC51 = -t126*t176 + t128*t188 - t140*t164 + t143*t149 - t144
+    t191 = dAN52Z_6 - dAN62Z_5
+    CC52 = -t126*t179 + t128*t191 + t138*t149 - t140*t167 - t160
+    t192 = dAN53Z_6 - dAN63Z_5
+    CC53 = -t126*t181 + t128*t192 - t138*t164 - t143*t167 - t172
+    t194 = AN64X + dJC4YZ_6
+    CC54 = -t128*t194 - t138*t176 - t140*t181 - t143*t179 - t183
+    CC55 = dJC5ZZ_6*t128
+    t196 = dJC5ZZ_6*t127
+    CC56 = -qd[:, 5]*t5 - t126*t194 + t138*t188 + t140*t192 + t143*t191 + t196
+    CC61 = -t126*t177 - t127*t188 - t140*t165 + t143*t151 - t146
+    CC62 = -t126*t180 - t127*t191 + t138*t151 - t140*t168 - t162
+    CC63 = -t126*t182 - t127*t192 - t138*t165 - t143*t168 - t174
+    CC64 = t127*t194 - t138*t177 - t140*t182 - t143*t180 - t185
+    CC65 = t126*t194 - t138*t188 - t140*t192 - t143*t191 - t196
+    C = _columns(N, [CC11, CC12, CC13, CC14, CC15, CC16, CC21, CC22, CC23, CC24, CC25, CC26, CC31, CC32, CC33, CC34, CC35, CC36, CC41, CC42, CC43, CC44, CC45, CC46, CC51, CC52, CC53, CC54, CC55, CC56, CC61, CC62, CC63, CC64, CC65, 0]).reshape(N, 6, 6)
+    return C
+
+
 def h(q, qd, base, grav):
     """H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
 
@@ -1940,7 +3764,12 @@ def h(q, qd, base, grav):
     Returns H (6 values): H(q, qd) [N m or N]
 
     Cost: 251 mul, 224 add, 0 div, 16 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_h(q, qd, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -2133,6 +3962,203 @@ def h(q, qd, base, grav):
     return H
 
 
+def _batch_h(q, qd, base, grav):
+    """h on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U231 = -2*WP22
+    U232 = 2*WP21
+    t1 = D3*U211 + VP21
+    t2 = D3*DV212 + VP22
+    VP31 = C3*t1 + S3*t2
+    VP32 = C3*t2 - S3*t1
+    VP33 = D3*U231
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 + WI42*qd[:, 3]
+    WP42 = -S4*WP31 - WI41*qd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U313 = DV313 + WP32
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t4 = DV312*RL4 + VP31
+    t5 = RL4*U332 + VP33
+    VP41 = C4*t4 - S4*t5
+    VP42 = -C4*t5 - S4*t4
+    VP43 = RL4*U322 + VP32
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP32 + WI52*qd[:, 4]
+    WP52 = C5*WP32 - S5*WP41 - WI51*qd[:, 4]
+    VP51 = C5*VP41 + S5*VP43
+    VP52 = C5*VP43 - S5*VP41
+    WI61 = C6*WI51 - S6*W53
+    WI62 = -C6*W53 - S6*WI51
+    W63 = WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP42 + WI62*qd[:, 5]
+    WP62 = C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7])
+    No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
+    F31 = DV312*base[18] + base[17]*U311
+    F32 = DV312*base[17] + base[18]*U322
+    F33 = base[17]*U331 + base[18]*U332
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = DU31*base[15] + DV312*base[14] + DV323*base[16] + base[18]*VP33 - U331*base[13] + WP31*base[12]
+    No32 = DU32*base[14] - DV312*base[15] + DV313*(base[12] - base[16]) - base[17]*VP33 + U332*base[13]
+    No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP32
+    U413 = DV413 + WP42
+    U421 = DV412 + WP32
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    F41 = base[27]*U411 + base[28]*U412
+    F42 = base[27]*U421 + base[28]*U422
+    F43 = base[27]*U431 + base[28]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[25] + DV423*base[26] + base[28]*VP43 + U421*base[24] - U431*base[23] + WP41*base[22]
+    No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP43 - U412*base[25] + U432*base[23]
+    No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP32*base[26]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 + WP42
+    U513 = DV513 + WP52
+    U521 = DV512 - WP42
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = base[37]*U511 + base[38]*U512
+    F52 = base[37]*U521 + base[38]*U522
+    F53 = base[37]*U531 + base[38]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[35] + DV523*base[36] - base[38]*VP42 + U521*base[34] - U531*base[33] + WP51*base[32]
+    No52 = DU52*base[34] + DV513*(base[32] - base[36]) + base[37]*VP42 - U512*base[35] + U532*base[33]
+    No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] - WP42*base[36]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP52
+    U613 = DV613 + WP62
+    U621 = DV612 + WP52
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    F61 = base[47]*U611 + base[48]*U612
+    F62 = base[47]*U621 + base[48]*U622
+    F63 = base[47]*U631 + base[48]*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*base[45] + DV623*base[46] + base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42]
+    No62 = DU62*base[44] + DV613*(base[42] - base[46]) - base[47]*VP52 - U612*base[45] + U632*base[43]
+    No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] + WP52*base[46]
+    FDI61 = C6*F61 - F62*S6
+    FDI63 = -C6*F62 - F61*S6
+    E51 = F51 + FDI61
+    E52 = F52 + F63
+    E53 = F53 + FDI63
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 + No63
+    N53 = -C6*No62 + No53 - No61*S6
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = C5*E52 + E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = C5*N52 + N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    FDI43 = -C4*E42 - E41*S4
+    E31 = F31 + FDI41
+    E32 = E43 + F32
+    E33 = F33 + FDI43
+    N31 = C4*N41 + FDI43*RL4 - N42*S4 + No31
+    N32 = N43 + No32
+    N33 = -C4*N42 - FDI41*RL4 - N41*S4 + No33
+    FDI32 = C3*E32 + E31*S3
+    N21 = C3*N31 - N32*S3 + No21
+    N22 = C3*N32 - D3*E33 + N31*S3 + No22
+    N23 = D3*FDI32 + N33 + No23
+    N13 = C2*N22 + N21*S2
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = base[20]*np.sign(qd[:, 2]) + base[21]*qd[:, 2] + N33
+    GAM4 = base[30]*np.sign(qd[:, 3]) + base[31]*qd[:, 3] + N43
+    GAM5 = base[40]*np.sign(qd[:, 4]) + base[41]*qd[:, 4] + N53
+    GAM6 = base[50]*np.sign(qd[:, 5]) + base[51]*qd[:, 5] + No63
+    H = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6]).reshape(N, 6)
+    return H
+
+
 def ddm(q, qd, tau, base, grav):
     """Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
 
@@ -2146,7 +4172,12 @@ def ddm(q, qd, tau, base, grav):
     Cost: 506 mul, 412 add, 6 div, 16 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ddm(q, qd, tau, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -2504,6 +4535,369 @@ def ddm(q, qd, tau, base, grav):
     return qdd
 
 
+def _batch_ddm(q, qd, tau, base, grav):
+    """ddm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    tau = np.asarray(tau, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    A66 = base[49] + base[46]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U231 = -2*WP22
+    U232 = 2*WP21
+    t1 = D3*U211 + VP21
+    t2 = D3*DV212 + VP22
+    VP31 = C3*t1 + S3*t2
+    VP32 = C3*t2 - S3*t1
+    VP33 = D3*U231
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 + WI42*qd[:, 3]
+    WP42 = -S4*WP31 - WI41*qd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U313 = DV313 + WP32
+    U322 = -DV311 - DV333
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U332 = DV323 + WP31
+    t4 = DV312*RL4 + VP31
+    t5 = RL4*U332 + VP33
+    VP41 = C4*t4 - S4*t5
+    VP42 = -C4*t5 - S4*t4
+    VP43 = RL4*U322 + VP32
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP32 + WI52*qd[:, 4]
+    WP52 = C5*WP32 - S5*WP41 - WI51*qd[:, 4]
+    VP51 = C5*VP41 + S5*VP43
+    VP52 = C5*VP43 - S5*VP41
+    WI61 = C6*WI51 - S6*W53
+    WI62 = -C6*W53 - S6*WI51
+    W63 = WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP42 + WI62*qd[:, 5]
+    WP62 = C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7])
+    No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
+    F31 = DV312*base[18] + base[17]*U311
+    F32 = DV312*base[17] + base[18]*U322
+    F33 = base[17]*U331 + base[18]*U332
+    DU31 = DV322 - DV333
+    DU32 = -DV311 + DV333
+    DU33 = DV311 - DV322
+    No31 = DU31*base[15] + DV312*base[14] + DV323*base[16] + base[18]*VP33 - U331*base[13] + WP31*base[12]
+    No32 = DU32*base[14] - DV312*base[15] + DV313*(base[12] - base[16]) - base[17]*VP33 + U332*base[13]
+    No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP32
+    U413 = DV413 + WP42
+    U421 = DV412 + WP32
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    F41 = base[27]*U411 + base[28]*U412
+    F42 = base[27]*U421 + base[28]*U422
+    F43 = base[27]*U431 + base[28]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[25] + DV423*base[26] + base[28]*VP43 + U421*base[24] - U431*base[23] + WP41*base[22]
+    No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP43 - U412*base[25] + U432*base[23]
+    No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP32*base[26]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 + WP42
+    U513 = DV513 + WP52
+    U521 = DV512 - WP42
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = base[37]*U511 + base[38]*U512
+    F52 = base[37]*U521 + base[38]*U522
+    F53 = base[37]*U531 + base[38]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[35] + DV523*base[36] - base[38]*VP42 + U521*base[34] - U531*base[33] + WP51*base[32]
+    No52 = DU52*base[34] + DV513*(base[32] - base[36]) + base[37]*VP42 - U512*base[35] + U532*base[33]
+    No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] - WP42*base[36]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP52
+    U613 = DV613 + WP62
+    U621 = DV612 + WP52
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    F61 = base[47]*U611 + base[48]*U612
+    F62 = base[47]*U621 + base[48]*U622
+    F63 = base[47]*U631 + base[48]*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*base[45] + DV623*base[46] + base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42]
+    No62 = DU62*base[44] + DV613*(base[42] - base[46]) - base[47]*VP52 - U612*base[45] + U632*base[43]
+    No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] + WP52*base[46]
+    FDI61 = C6*F61 - F62*S6
+    FDI63 = -C6*F62 - F61*S6
+    E51 = F51 + FDI61
+    E52 = F52 + F63
+    E53 = F53 + FDI63
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 + No63
+    N53 = -C6*No62 + No53 - No61*S6
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = C5*E52 + E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = C5*N52 + N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    FDI43 = -C4*E42 - E41*S4
+    E31 = F31 + FDI41
+    E32 = E43 + F32
+    E33 = F33 + FDI43
+    N31 = C4*N41 + FDI43*RL4 - N42*S4 + No31
+    N32 = N43 + No32
+    N33 = -C4*N42 - FDI41*RL4 - N41*S4 + No33
+    FDI32 = C3*E32 + E31*S3
+    N21 = C3*N31 - N32*S3 + No21
+    N22 = C3*N32 - D3*E33 + N31*S3 + No22
+    N23 = D3*FDI32 + N33 + No23
+    N13 = C2*N22 + N21*S2
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = base[20]*np.sign(qd[:, 2]) + base[21]*qd[:, 2] + N33
+    GAM4 = base[30]*np.sign(qd[:, 3]) + base[31]*qd[:, 3] + N43
+    GAM5 = base[40]*np.sign(qd[:, 4]) + base[41]*qd[:, 4] + N53
+    GAM6 = base[50]*np.sign(qd[:, 5]) + base[51]*qd[:, 5] + No63
+    AS6X = C6*base[47] - base[48]*S6
+    AS6Z = -C6*base[48] - base[47]*S6
+    t13 = S6*base[43]
+    t14 = C6*t13
+    t15 = C6*base[42] - t13
+    JC5XX = C6*t15 + base[32] - t14
+    t16 = C6*base[44] - S6*base[45]
+    JC5XY = base[33] + t16
+    JC5XZ = -C6*C6*base[43] - S6*t15 + base[34]
+    t17 = C6*base[45] + S6*base[44]
+    JC5YZ = base[35] - t17
+    JC5ZZ = -S6*(-C6*base[43] - S6*base[42]) + base[36] + t14
+    MSC5X = AS6X + base[37]
+    AS5X = C5*MSC5X - base[38]*S5
+    AS5Z = C5*base[38] + MSC5X*S5
+    t18 = JC5XY*S5
+    t19 = C5*JC5XX - t18
+    t20 = C5*JC5XY
+    t21 = -S5*base[46]
+    t22 = t20 + t21
+    JC4XX = C5*t19 - S5*t22 + base[22]
+    t23 = JC5YZ*S5
+    t24 = C5*JC5XZ
+    JC4XY = base[23] + t23 - t24
+    JC4XZ = C5*t22 + S5*t19 + base[24]
+    t25 = C5*JC5YZ + JC5XZ*S5
+    JC4YZ = base[25] - t25
+    t26 = C5*base[46]
+    JC4ZZ = C5*(t18 + t26) + S5*(JC5XX*S5 + t20) + base[26]
+    MSC4X = AS5X + base[27]
+    MSC4Y = -AS6Z + base[28]
+    AS4X = C4*MSC4X - MSC4Y*S4
+    AS4Z = -C4*MSC4Y - MSC4X*S4
+    t27 = 2*AS5Z*RL4
+    t28 = JC4XY*S4
+    t29 = C4*JC4XX - t28
+    t30 = C4*JC4XY
+    t31 = JC5ZZ*S4
+    t32 = t30 - t31
+    JC3XX = C4*t29 - S4*t32 + base[12] + t27
+    t33 = AS4X*RL4 - C4*JC4XZ + JC4YZ*S4
+    JC3XY = base[13] - t33
+    JC3XZ = -C4*t32 - S4*t29 + base[14]
+    t34 = AS4Z*RL4 + C4*JC4YZ + JC4XZ*S4
+    JC3YZ = base[15] - t34
+    t35 = C4*JC5ZZ
+    JC3ZZ = -C4*(-t28 - t35) - S4*(-JC4XX*S4 - t30) + base[16] + t27
+    MSC3X = AS4X + base[17]
+    MSC3Y = AS5Z + base[18]
+    AS3X = C3*MSC3X - MSC3Y*S3
+    AS3Y = C3*MSC3Y + MSC3X*S3
+    t36 = JC3XY*S3
+    t37 = C3*JC3XX - t36
+    t38 = C3*JC3XY
+    t39 = -JC4ZZ*S3
+    t40 = t38 + t39
+    JC2XX = C3*t37 - S3*t40 + base[3]
+    JC2XY = -AS3Y*D3 + C3*t40 + S3*t37 + base[4]
+    t41 = JC3YZ*S3
+    JC2XZ = -AS4Z*D3 + C3*JC3XZ + base[5] - t41
+    t42 = AS3X*D3
+    t43 = 2*t42
+    t44 = C3*JC4ZZ
+    JC2YY = C3*(t36 + t44) + S3*(JC3XX*S3 + t38) + t43
+    t45 = C3*JC3YZ + JC3XZ*S3
+    JC2YZ = base[6] + t45
+    JC2ZZ = JC3ZZ + base[7] + t43
+    JC1YZ = -C2*JC2YZ - JC2XZ*S2
+    JC1ZZ = C2*(C2*JC2YY + JC2XY*S2) + S2*(C2*JC2XY + JC2XX*S2) + base[0]
+    if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
+        raise Singular("ddm: JC1ZZ vanishes in a state")
+    AN32X = C3*JC3XZ - t41
+    AN32Z = JC3ZZ + t42
+    AN31Z = AN32X*S2 + C2*t45
+    AF42Y = AS4Z*S3
+    AN42X = -C3*t33 + t39
+    AN42Y = AS4X*D3 - S3*t33 + t44
+    AN42Z = AF42Y*D3 - t34
+    AN41Z = AN42X*S2 + AN42Y*C2
+    AN54X = -t23 + t24
+    AF53X = -AS5Z*C4
+    AF53Z = AS5Z*S4
+    AN53X = AF53Z*RL4 + AN54X*C4 + t31
+    AN53Z = -AF53X*RL4 - AN54X*S4 + t35
+    AF52Y = AF53X*S3 + AS5X*C3
+    AN52X = AN53X*C3 - S3*t25
+    AN52Y = -AF53Z*D3 + AN53X*S3 + C3*t25
+    AN52Z = AF52Y*D3 + AN53Z
+    AN51Z = AN52X*S2 + AN52Y*C2
+    AF64X = AS6Z*C5
+    AF64Z = AS6Z*S5
+    AN64X = C5*t16 + t21
+    AN64Z = S5*t16 + t26
+    AF63X = AF64X*C4 - AS6X*S4
+    AF63Z = -AF64X*S4 - AS6X*C4
+    AN63X = AF63Z*RL4 + AN64X*C4 - S4*t17
+    AN63Z = -AF63X*RL4 - AN64X*S4 - C4*t17
+    AF62Y = AF63X*S3 + AF64Z*C3
+    AN62X = AN63X*C3 - AN64Z*S3
+    AN62Y = -AF63Z*D3 + AN63X*S3 + AN64Z*C3
+    AN62Z = AF62Y*D3 + AN63Z
+    AN61Z = AN62X*S2 + AN62Y*C2
+    A33 = base[19] + JC3ZZ
+    A44 = base[29] + JC4ZZ
+    A55 = base[39] + JC5ZZ
+    DI1 = 1.0/JC1ZZ
+    L21 = -DI1*JC1YZ
+    L31 = AN31Z*DI1
+    L41 = AN41Z*DI1
+    L51 = AN51Z*DI1
+    L61 = AN61Z*DI1
+    DL2 = -JC1ZZ*L21*L21 + JC2ZZ
+    if not np.all(np.abs(DL2) > SINGULAR_EPS):
+        raise Singular("ddm: DL2 vanishes in a state")
+    DI2 = 1.0/DL2
+    t46 = JC1ZZ*L21
+    L32 = DI2*(AN32Z - L31*t46)
+    L42 = DI2*(AN42Z - L41*t46)
+    L52 = DI2*(AN52Z - L51*t46)
+    L62 = DI2*(AN62Z - L61*t46)
+    DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31
+    if not np.all(np.abs(DL3) > SINGULAR_EPS):
+        raise Singular("ddm: DL3 vanishes in a state")
+    DI3 = 1.0/DL3
+    t47 = DL2*L32
+    t48 = JC1ZZ*L31
+    L43 = DI3*(-L41*t48 - L42*t47 - t34)
+    L53 = DI3*(AN53Z - L51*t48 - L52*t47)
+    L63 = DI3*(AN63Z - L61*t48 - L62*t47)
+    DL4 = A44 - DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41
+    if not np.all(np.abs(DL4) > SINGULAR_EPS):
+        raise Singular("ddm: DL4 vanishes in a state")
+    DI4 = 1.0/DL4
+    t49 = DL2*L42
+    t50 = DL3*L43
+    t51 = JC1ZZ*L41
+    L54 = DI4*(-L51*t51 - L52*t49 - L53*t50 + t25)
+    L64 = DI4*(AN64Z - L61*t51 - L62*t49 - L63*t50)
+    DL5 = A55 - DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51
+    if not np.all(np.abs(DL5) > SINGULAR_EPS):
+        raise Singular("ddm: DL5 vanishes in a state")
+    DI5 = 1.0/DL5
+    L65 = DI5*(-DL2*L52*L62 - DL3*L53*L63 - DL4*L54*L64 - JC1ZZ*L51*L61 - t17)
+    DL6 = A66 - DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61
+    if not np.all(np.abs(DL6) > SINGULAR_EPS):
+        raise Singular("ddm: DL6 vanishes in a state")
+    DI6 = 1.0/DL6
+    R1 = -GAM1 + tau[:, 0]
+    R2 = -GAM2 + tau[:, 1]
+    R3 = -GAM3 + tau[:, 2]
+    R4 = -GAM4 + tau[:, 3]
+    R5 = -GAM5 + tau[:, 4]
+    R6 = -GAM6 + tau[:, 5]
+    Y2 = -L21*R1 + R2
+    Y3 = -L31*R1 - L32*Y2 + R3
+    Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4
+    Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5
+    Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6
+    QDD6 = DI6*Y6
+    QDD5 = DI5*Y5 - L65*QDD6
+    QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6
+    QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6
+    QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6
+    QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6
+    qdd = _columns(N, [QDD1, QDD2, QDD3, QDD4, QDD5, QDD6]).reshape(N, 6)
+    return qdd
+
+
 def regressor(q, qd, qdd, grav):
     """Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of RX90_BASE_NAMES.
 
@@ -2514,7 +4908,12 @@ def regressor(q, qd, qdd, grav):
     Returns Phi (312 values): Phi, 6 x 52 row-major; column k multiplies chi[k]
 
     Cost: 504 mul, 318 add, 0 div, 16 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_regressor(q, qd, qdd, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -2880,6 +5279,380 @@ def regressor(q, qd, qdd, grav):
     dN13_MX6 = C2*dN22_MX6 + S2*dN21_MX6
     dN13_MY6 = C2*dN22_MY6 + S2*dN21_MY6
     Phi = np.array([qdd[0], dGAM1_FS1, qd[0], dN13_XXR2, dN13_XY2, dN13_XZR2, dN13_YZ2, dN13_ZZR2, 0, 0, 0, 0, dN13_XXR3, dN13_XY3, dN13_XZ3, dN13_YZ3, dN13_ZZR3, dN13_MX3, dN13_MYR3, 0, 0, 0, dN13_XXR4, dN13_XY4, dN13_XZ4, dN13_YZ4, dN13_ZZR4, dN13_MX4, dN13_MYR4, 0, 0, 0, dN13_XXR5, dN13_XY5, dN13_XZ5, dN13_YZ5, dN13_ZZR5, dN13_MX5, dN13_MYR5, 0, 0, 0, dN13_XXR6, dN13_XY6, dN13_XZ6, dN13_YZ6, dN13_ZZ6, dN13_MX6, dN13_MY6, 0, 0, 0, 0, 0, 0, -t3, dNo23_XY2, dNo23_XZR2, dNo23_YZ2, qdd[1], VP22, -VP21, dGAM2_FS2, qd[1], -t10, dNo33_XY3, dNo33_XZ3, dNo33_YZ3, WP33, dN23_MX3, dN23_MYR3, 0, 0, 0, dN33_XXR4, dN33_XY4, dN33_XZ4, dN33_YZ4, dN33_ZZR4, dN23_MX4, dN23_MYR4, 0, 0, 0, dN33_XXR5, dN33_XY5, dN33_XZ5, dN33_YZ5, dN33_ZZR5, dN23_MX5, dN23_MYR5, 0, 0, 0, dN33_XXR6, dN33_XY6, dN33_XZ6, dN33_YZ6, dN33_ZZ6, dN23_MX6, dN23_MY6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t10, dNo33_XY3, dNo33_XZ3, dNo33_YZ3, WP33, VP32, -VP31, qdd[2], dGAM3_FS3, qd[2], dN33_XXR4, dN33_XY4, dN33_XZ4, dN33_YZ4, dN33_ZZR4, dN33_MX4, dN33_MYR4, 0, 0, 0, dN33_XXR5, dN33_XY5, dN33_XZ5, dN33_YZ5, dN33_ZZR5, dN33_MX5, dN33_MYR5, 0, 0, 0, dN33_XXR6, dN33_XY6, dN33_XZ6, dN33_YZ6, dN33_ZZ6, dN33_MX6, dN33_MY6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t20, dNo43_XY4, dNo43_XZ4, dNo43_YZ4, WP43, VP42, -VP41, qdd[3], dGAM4_FS4, qd[3], dN43_XXR5, dN43_XY5, dN43_XZ5, dN43_YZ5, dN43_ZZR5, -dN41_MYR5, dN41_MX5, 0, 0, 0, dN43_XXR6, dN43_XY6, dN43_XZ6, dN43_YZ6, dN43_ZZ6, dN43_MX6, dN43_MY6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t28, dNo53_XY5, dNo53_XZ5, dNo53_YZ5, WP53, VP52, -VP51, qdd[4], dGAM5_FS5, qd[4], dN53_XXR6, dN53_XY6, dN53_XZ6, dN53_YZ6, dN53_ZZ6, dN51_MY6, -dN51_MX6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t36, dNo63_XY6, dNo63_XZ6, dNo63_YZ6, WP63, VP62, -VP61, qdd[5], dGAM6_FS6, qd[5]]).reshape(6, 52)
+    return Phi
+
+
+def _batch_regressor(q, qd, qdd, grav):
+    """regressor on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    t5 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    dGAM1_FS1 = np.sign(qd[:, 0])
+    dGAM2_FS2 = np.sign(qd[:, 1])
+    dGAM3_FS3 = np.sign(qd[:, 2])
+    dGAM4_FS4 = np.sign(qd[:, 3])
+    dGAM5_FS5 = np.sign(qd[:, 4])
+    dGAM6_FS6 = np.sign(qd[:, 5])
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    t3 = WI21*WI22
+    t4 = WI22*WI22
+    U211 = -t4 - t5
+    U221 = qdd[:, 1] + t3
+    U231 = -WP22 + t2
+    t7 = D3*U211 + VP21
+    t8 = D3*U221 + VP22
+    VP31 = C3*t7 + S3*t8
+    VP32 = C3*t8 - S3*t7
+    VP33 = D3*U231
+    WI41 = C4*WI31 - S4*W33
+    WI42 = -C4*W33 - S4*WI31
+    W43 = WI32 + qd[:, 3]
+    WP41 = C4*WP31 - S4*WP33 + WI42*qd[:, 3]
+    WP42 = -C4*WP33 - S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP32 + qdd[:, 3]
+    t9 = WI31*WI31
+    t10 = WI31*WI32
+    t11 = W33*WI31
+    t12 = WI32*WI32
+    t13 = W33*WI32
+    t14 = W33*W33
+    U311 = -t12 - t14
+    U312 = -WP33 + t10
+    U321 = WP33 + t10
+    U322 = -t14 - t9
+    U331 = -WP32 + t11
+    U332 = WP31 + t13
+    t17 = RL4*U312 + VP31
+    t18 = RL4*U332 + VP33
+    VP41 = C4*t17 - S4*t18
+    VP42 = -C4*t18 - S4*t17
+    VP43 = RL4*U322 + VP32
+    WI51 = C5*WI41 + S5*W43
+    WI52 = C5*W43 - S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP43 + WI52*qd[:, 4]
+    WP52 = C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    VP51 = C5*VP41 + S5*VP43
+    VP52 = C5*VP43 - S5*VP41
+    WI61 = C6*WI51 - S6*W53
+    WI62 = -C6*W53 - S6*WI51
+    W63 = WI52 + qd[:, 5]
+    WP61 = C6*WP51 - S6*WP53 + WI62*qd[:, 5]
+    WP62 = -C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    t19 = WI41*WI41
+    t20 = WI41*WI42
+    t21 = W43*WI41
+    t22 = WI42*WI42
+    t23 = W43*WI42
+    t24 = W43*W43
+    U411 = -t22 - t24
+    U412 = -WP43 + t20
+    U421 = WP43 + t20
+    U422 = -t19 - t24
+    U431 = -WP42 + t21
+    U432 = WP41 + t23
+    t27 = WI51*WI51
+    t28 = WI51*WI52
+    t29 = W53*WI51
+    t30 = WI52*WI52
+    t31 = W53*WI52
+    t32 = W53*W53
+    U511 = -t30 - t32
+    U512 = -WP53 + t28
+    U521 = WP53 + t28
+    U522 = -t27 - t32
+    U531 = -WP52 + t29
+    U532 = WP51 + t31
+    t35 = WI61*WI61
+    t36 = WI61*WI62
+    t37 = W63*WI61
+    t38 = WI62*WI62
+    t39 = W63*WI62
+    t40 = W63*W63
+    U611 = -t38 - t40
+    U612 = -WP63 + t36
+    U621 = WP63 + t36
+    U622 = -t35 - t40
+    U631 = -WP62 + t37
+    U632 = WP61 + t39
+    dNo21_YZ2 = t4 - t5
+    dNo22_XY2 = WP21 + t1
+    t44 = WI21*WI21
+    dNo22_XZR2 = -t44 + t5
+    dNo22_YZ2 = qdd[:, 1] - t3
+    dNo23_XY2 = -t4 + t44
+    dNo23_XZR2 = WP21 - t1
+    dNo23_YZ2 = WP22 + t2
+    dNo31_YZ3 = t12 - t14
+    dNo32_XZ3 = t14 - t9
+    dNo33_XY3 = -t12 + t9
+    dNo33_XZ3 = WP31 - t13
+    dNo33_YZ3 = WP32 + t11
+    dNo41_YZ4 = t22 - t24
+    dNo42_XZ4 = -t19 + t24
+    dNo43_XY4 = t19 - t22
+    dNo43_XZ4 = WP41 - t23
+    dNo43_YZ4 = WP42 + t21
+    dNo51_YZ5 = t30 - t32
+    dNo52_XZ5 = -t27 + t32
+    dNo53_XY5 = t27 - t30
+    dNo53_XZ5 = WP51 - t31
+    dNo53_YZ5 = WP52 + t29
+    dNo61_YZ6 = t38 - t40
+    dNo62_XZ6 = -t35 + t40
+    dNo63_XY6 = t35 - t38
+    dNo63_XZ6 = WP61 - t39
+    dNo63_YZ6 = WP62 + t37
+    dFDI61_MX6 = C6*U611 - S6*U621
+    dFDI61_MY6 = C6*U612 - S6*U622
+    dFDI63_MX6 = -C6*U621 - S6*U611
+    dFDI63_MY6 = -C6*U622 - S6*U612
+    t49 = S6*t37
+    dN51_XXR6 = C6*WP61 - t49
+    dN51_XY6 = -C6*U631 - S6*U632
+    dN51_XZ6 = C6*U621 - S6*dNo62_XZ6
+    dN51_YZ6 = C6*dNo61_YZ6 + S6*U612
+    dN51_ZZ6 = C6*t39 + t49
+    dN51_MX6 = S6*VP52
+    dN51_MY6 = C6*VP52
+    t50 = C6*t37
+    dN53_XXR6 = -S6*WP61 - t50
+    dN53_XY6 = -C6*U632 + S6*U631
+    dN53_XZ6 = -C6*dNo62_XZ6 - S6*U621
+    dN53_YZ6 = C6*U612 - S6*dNo61_YZ6
+    dN53_ZZ6 = -S6*t39 + t50
+    dFDI51_MX5 = C5*U511 - S5*U521
+    dFDI51_MYR5 = C5*U512 - S5*U522
+    dFDI51_MX6 = C5*dFDI61_MX6 - S5*U631
+    dFDI51_MY6 = C5*dFDI61_MY6 - S5*U632
+    dFDI53_MX5 = C5*U521 + S5*U511
+    dFDI53_MYR5 = C5*U522 + S5*U512
+    dFDI53_MX6 = C5*U631 + S5*dFDI61_MX6
+    dFDI53_MY6 = C5*U632 + S5*dFDI61_MY6
+    t51 = S5*t29
+    dN41_XXR5 = C5*WP51 - t51
+    dN41_XY5 = -C5*U531 - S5*U532
+    dN41_XZ5 = C5*U521 - S5*dNo52_XZ5
+    dN41_YZ5 = C5*dNo51_YZ5 + S5*U512
+    dN41_ZZR5 = C5*t31 + t51
+    dN41_MX5 = -S5*VP42
+    dN41_MYR5 = -C5*VP42
+    dN41_XXR6 = C5*dN51_XXR6 + S5*t36
+    dN41_XY6 = C5*dN51_XY6 - S5*dNo63_XY6
+    dN41_XZ6 = C5*dN51_XZ6 - S5*dNo63_XZ6
+    dN41_YZ6 = C5*dN51_YZ6 - S5*dNo63_YZ6
+    dN41_ZZ6 = C5*dN51_ZZ6 - S5*WP63
+    dN41_MX6 = C5*dN51_MX6 - S5*VP62
+    dN41_MY6 = C5*dN51_MY6 + S5*VP61
+    t52 = C5*t29
+    dN43_XXR5 = S5*WP51 + t52
+    dN43_XY5 = C5*U532 - S5*U531
+    dN43_XZ5 = C5*dNo52_XZ5 + S5*U521
+    dN43_YZ5 = -C5*U512 + S5*dNo51_YZ5
+    dN43_ZZR5 = S5*t31 - t52
+    dN43_XXR6 = -C5*t36 + S5*dN51_XXR6
+    dN43_XY6 = C5*dNo63_XY6 + S5*dN51_XY6
+    dN43_XZ6 = C5*dNo63_XZ6 + S5*dN51_XZ6
+    dN43_YZ6 = C5*dNo63_YZ6 + S5*dN51_YZ6
+    dN43_ZZ6 = C5*WP63 + S5*dN51_ZZ6
+    dN43_MX6 = C5*VP62 + S5*dN51_MX6
+    dN43_MY6 = -C5*VP61 + S5*dN51_MY6
+    dFDI41_MX4 = C4*U411 - S4*U421
+    dFDI41_MYR4 = C4*U412 - S4*U422
+    dFDI41_MX5 = C4*dFDI51_MX5 + S4*U531
+    dFDI41_MYR5 = C4*dFDI51_MYR5 + S4*U532
+    dFDI41_MX6 = C4*dFDI51_MX6 + S4*dFDI63_MX6
+    dFDI41_MY6 = C4*dFDI51_MY6 + S4*dFDI63_MY6
+    dFDI43_MX4 = -C4*U421 - S4*U411
+    dFDI43_MYR4 = -C4*U422 - S4*U412
+    dFDI43_MX5 = C4*U531 - S4*dFDI51_MX5
+    dFDI43_MYR5 = C4*U532 - S4*dFDI51_MYR5
+    dFDI43_MX6 = C4*dFDI63_MX6 - S4*dFDI51_MX6
+    dFDI43_MY6 = C4*dFDI63_MY6 - S4*dFDI51_MY6
+    t53 = S4*t21
+    dN31_XXR4 = C4*WP41 - t53
+    dN31_XY4 = -C4*U431 - S4*U432
+    dN31_XZ4 = C4*U421 - S4*dNo42_XZ4
+    dN31_YZ4 = C4*dNo41_YZ4 + S4*U412
+    dN31_ZZR4 = C4*t23 + t53
+    t54 = S4*VP43
+    dN31_MX4 = RL4*dFDI43_MX4 + t54
+    t55 = C4*VP43
+    dN31_MYR4 = RL4*dFDI43_MYR4 + t55
+    dN31_XXR5 = C4*dN41_XXR5 - S4*t28
+    dN31_XY5 = C4*dN41_XY5 + S4*dNo53_XY5
+    dN31_XZ5 = C4*dN41_XZ5 + S4*dNo53_XZ5
+    dN31_YZ5 = C4*dN41_YZ5 + S4*dNo53_YZ5
+    dN31_ZZR5 = C4*dN41_ZZR5 + S4*WP53
+    dN31_MX5 = C4*dN41_MX5 + RL4*dFDI43_MX5 + S4*VP52
+    dN31_MYR5 = C4*dN41_MYR5 + RL4*dFDI43_MYR5 - S4*VP51
+    dN31_XXR6 = C4*dN41_XXR6 + S4*dN53_XXR6
+    dN31_XY6 = C4*dN41_XY6 + S4*dN53_XY6
+    dN31_XZ6 = C4*dN41_XZ6 + S4*dN53_XZ6
+    dN31_YZ6 = C4*dN41_YZ6 + S4*dN53_YZ6
+    dN31_ZZ6 = C4*dN41_ZZ6 + S4*dN53_ZZ6
+    dN31_MX6 = C4*dN41_MX6 + RL4*dFDI43_MX6 + S4*dN51_MY6
+    dN31_MY6 = C4*dN41_MY6 + RL4*dFDI43_MY6 - S4*dN51_MX6
+    t56 = C4*t21
+    dN33_XXR4 = -S4*WP41 - t56
+    dN33_XY4 = -C4*U432 + S4*U431
+    dN33_XZ4 = -C4*dNo42_XZ4 - S4*U421
+    dN33_YZ4 = C4*U412 - S4*dNo41_YZ4
+    dN33_ZZR4 = -S4*t23 + t56
+    dN33_MX4 = -RL4*dFDI41_MX4 + t55
+    dN33_MYR4 = -RL4*dFDI41_MYR4 - t54
+    dN33_XXR5 = -C4*t28 - S4*dN41_XXR5
+    dN33_XY5 = C4*dNo53_XY5 - S4*dN41_XY5
+    dN33_XZ5 = C4*dNo53_XZ5 - S4*dN41_XZ5
+    dN33_YZ5 = C4*dNo53_YZ5 - S4*dN41_YZ5
+    dN33_ZZR5 = C4*WP53 - S4*dN41_ZZR5
+    dN33_MX5 = C4*VP52 - RL4*dFDI41_MX5 - S4*dN41_MX5
+    dN33_MYR5 = -C4*VP51 - RL4*dFDI41_MYR5 - S4*dN41_MYR5
+    dN33_XXR6 = C4*dN53_XXR6 - S4*dN41_XXR6
+    dN33_XY6 = C4*dN53_XY6 - S4*dN41_XY6
+    dN33_XZ6 = C4*dN53_XZ6 - S4*dN41_XZ6
+    dN33_YZ6 = C4*dN53_YZ6 - S4*dN41_YZ6
+    dN33_ZZ6 = C4*dN53_ZZ6 - S4*dN41_ZZ6
+    dN33_MX6 = C4*dN51_MY6 - RL4*dFDI41_MX6 - S4*dN41_MX6
+    dN33_MY6 = -C4*dN51_MX6 - RL4*dFDI41_MY6 - S4*dN41_MY6
+    dFDI32_MX3 = C3*U321 + S3*U311
+    dFDI32_MYR3 = C3*U322 + S3*U312
+    dFDI32_MX4 = C3*U431 + S3*dFDI41_MX4
+    dFDI32_MYR4 = C3*U432 + S3*dFDI41_MYR4
+    dFDI32_MX5 = C3*dFDI53_MX5 + S3*dFDI41_MX5
+    dFDI32_MYR5 = C3*dFDI53_MYR5 + S3*dFDI41_MYR5
+    dFDI32_MX6 = C3*dFDI53_MX6 + S3*dFDI41_MX6
+    dFDI32_MY6 = C3*dFDI53_MY6 + S3*dFDI41_MY6
+    t57 = S3*t11
+    dN21_XXR3 = C3*WP31 - t57
+    dN21_XY3 = -C3*U331 - S3*U332
+    dN21_XZ3 = C3*U321 - S3*dNo32_XZ3
+    dN21_YZ3 = C3*dNo31_YZ3 + S3*U312
+    dN21_ZZR3 = C3*t13 + t57
+    dN21_MX3 = S3*VP33
+    t58 = C3*VP33
+    dN21_XXR4 = C3*dN31_XXR4 + S3*t20
+    dN21_XY4 = C3*dN31_XY4 - S3*dNo43_XY4
+    dN21_XZ4 = C3*dN31_XZ4 - S3*dNo43_XZ4
+    dN21_YZ4 = C3*dN31_YZ4 - S3*dNo43_YZ4
+    dN21_ZZR4 = C3*dN31_ZZR4 - S3*WP43
+    dN21_MX4 = C3*dN31_MX4 - S3*VP42
+    dN21_MYR4 = C3*dN31_MYR4 + S3*VP41
+    dN21_XXR5 = C3*dN31_XXR5 - S3*dN43_XXR5
+    dN21_XY5 = C3*dN31_XY5 - S3*dN43_XY5
+    dN21_XZ5 = C3*dN31_XZ5 - S3*dN43_XZ5
+    dN21_YZ5 = C3*dN31_YZ5 - S3*dN43_YZ5
+    dN21_ZZR5 = C3*dN31_ZZR5 - S3*dN43_ZZR5
+    dN21_MX5 = C3*dN31_MX5 + S3*dN41_MYR5
+    dN21_MYR5 = C3*dN31_MYR5 - S3*dN41_MX5
+    dN21_XXR6 = C3*dN31_XXR6 - S3*dN43_XXR6
+    dN21_XY6 = C3*dN31_XY6 - S3*dN43_XY6
+    dN21_XZ6 = C3*dN31_XZ6 - S3*dN43_XZ6
+    dN21_YZ6 = C3*dN31_YZ6 - S3*dN43_YZ6
+    dN21_ZZ6 = C3*dN31_ZZ6 - S3*dN43_ZZ6
+    dN21_MX6 = C3*dN31_MX6 - S3*dN43_MX6
+    dN21_MY6 = C3*dN31_MY6 - S3*dN43_MY6
+    t59 = C3*t11
+    dN22_XXR3 = S3*WP31 + t59
+    dN22_XY3 = C3*U332 - S3*U331
+    dN22_XZ3 = C3*dNo32_XZ3 + S3*U321
+    dN22_YZ3 = -C3*U312 + S3*dNo31_YZ3
+    dN22_ZZR3 = S3*t13 - t59
+    dN22_MX3 = -D3*U331 - t58
+    dN22_MYR3 = -D3*U332 + S3*VP33
+    dN22_XXR4 = -C3*t20 + S3*dN31_XXR4
+    dN22_XY4 = C3*dNo43_XY4 + S3*dN31_XY4
+    dN22_XZ4 = C3*dNo43_XZ4 + S3*dN31_XZ4
+    dN22_YZ4 = C3*dNo43_YZ4 + S3*dN31_YZ4
+    dN22_ZZR4 = C3*WP43 + S3*dN31_ZZR4
+    dN22_MX4 = C3*VP42 - D3*dFDI43_MX4 + S3*dN31_MX4
+    dN22_MYR4 = -C3*VP41 - D3*dFDI43_MYR4 + S3*dN31_MYR4
+    dN22_XXR5 = C3*dN43_XXR5 + S3*dN31_XXR5
+    dN22_XY5 = C3*dN43_XY5 + S3*dN31_XY5
+    dN22_XZ5 = C3*dN43_XZ5 + S3*dN31_XZ5
+    dN22_YZ5 = C3*dN43_YZ5 + S3*dN31_YZ5
+    dN22_ZZR5 = C3*dN43_ZZR5 + S3*dN31_ZZR5
+    dN22_MX5 = -C3*dN41_MYR5 - D3*dFDI43_MX5 + S3*dN31_MX5
+    dN22_MYR5 = C3*dN41_MX5 - D3*dFDI43_MYR5 + S3*dN31_MYR5
+    dN22_XXR6 = C3*dN43_XXR6 + S3*dN31_XXR6
+    dN22_XY6 = C3*dN43_XY6 + S3*dN31_XY6
+    dN22_XZ6 = C3*dN43_XZ6 + S3*dN31_XZ6
+    dN22_YZ6 = C3*dN43_YZ6 + S3*dN31_YZ6
+    dN22_ZZ6 = C3*dN43_ZZ6 + S3*dN31_ZZ6
+    dN22_MX6 = C3*dN43_MX6 - D3*dFDI43_MX6 + S3*dN31_MX6
+    dN22_MY6 = C3*dN43_MY6 - D3*dFDI43_MY6 + S3*dN31_MY6
+    dN23_MX3 = D3*dFDI32_MX3 + VP32
+    dN23_MYR3 = D3*dFDI32_MYR3 - VP31
+    dN23_MX4 = D3*dFDI32_MX4 + dN33_MX4
+    dN23_MYR4 = D3*dFDI32_MYR4 + dN33_MYR4
+    dN23_MX5 = D3*dFDI32_MX5 + dN33_MX5
+    dN23_MYR5 = D3*dFDI32_MYR5 + dN33_MYR5
+    dN23_MX6 = D3*dFDI32_MX6 + dN33_MX6
+    dN23_MY6 = D3*dFDI32_MY6 + dN33_MY6
+    t61 = C2*t2
+    dN13_XXR2 = S2*WP21 + t61
+    dN13_XY2 = C2*dNo22_XY2 - S2*U231
+    dN13_XZR2 = C2*dNo22_XZR2 + S2*U221
+    dN13_YZ2 = C2*dNo22_YZ2 + S2*dNo21_YZ2
+    dN13_ZZR2 = S2*t1 - t61
+    dN13_XXR3 = C2*dN22_XXR3 + S2*dN21_XXR3
+    dN13_XY3 = C2*dN22_XY3 + S2*dN21_XY3
+    dN13_XZ3 = C2*dN22_XZ3 + S2*dN21_XZ3
+    dN13_YZ3 = C2*dN22_YZ3 + S2*dN21_YZ3
+    dN13_ZZR3 = C2*dN22_ZZR3 + S2*dN21_ZZR3
+    dN13_MX3 = C2*dN22_MX3 + S2*dN21_MX3
+    dN13_MYR3 = C2*dN22_MYR3 + S2*t58
+    dN13_XXR4 = C2*dN22_XXR4 + S2*dN21_XXR4
+    dN13_XY4 = C2*dN22_XY4 + S2*dN21_XY4
+    dN13_XZ4 = C2*dN22_XZ4 + S2*dN21_XZ4
+    dN13_YZ4 = C2*dN22_YZ4 + S2*dN21_YZ4
+    dN13_ZZR4 = C2*dN22_ZZR4 + S2*dN21_ZZR4
+    dN13_MX4 = C2*dN22_MX4 + S2*dN21_MX4
+    dN13_MYR4 = C2*dN22_MYR4 + S2*dN21_MYR4
+    dN13_XXR5 = C2*dN22_XXR5 + S2*dN21_XXR5
+    dN13_XY5 = C2*dN22_XY5 + S2*dN21_XY5
+    dN13_XZ5 = C2*dN22_XZ5 + S2*dN21_XZ5
+    dN13_YZ5 = C2*dN22_YZ5 + S2*dN21_YZ5
+    dN13_ZZR5 = C2*dN22_ZZR5 + S2*dN21_ZZR5
+    dN13_MX5 = C2*dN22_MX5 + S2*dN21_MX5
+    dN13_MYR5 = C2*dN22_MYR5 + S2*dN21_MYR5
+    dN13_XXR6 = C2*dN22_XXR6 + S2*dN21_XXR6
+    dN13_XY6 = C2*dN22_XY6 + S2*dN21_XY6
+    dN13_XZ6 = C2*dN22_XZ6 + S2*dN21_XZ6
+    dN13_YZ6 = C2*dN22_YZ6 + S2*dN21_YZ6
+    dN13_ZZ6 = C2*dN22_ZZ6 + S2*dN21_ZZ6
+    dN13_MX6 = C2*dN22_MX6 + S2*dN21_MX6
+    dN13_MY6 = C2*dN22_MY6 + S2*dN21_MY6
+    Phi = _columns(N, [qdd[:, 0], dGAM1_FS1, qd[:, 0], dN13_XXR2, dN13_XY2, dN13_XZR2, dN13_YZ2, dN13_ZZR2, 0, 0, 0, 0, dN13_XXR3, dN13_XY3, dN13_XZ3, dN13_YZ3, dN13_ZZR3, dN13_MX3, dN13_MYR3, 0, 0, 0, dN13_XXR4, dN13_XY4, dN13_XZ4, dN13_YZ4, dN13_ZZR4, dN13_MX4, dN13_MYR4, 0, 0, 0, dN13_XXR5, dN13_XY5, dN13_XZ5, dN13_YZ5, dN13_ZZR5, dN13_MX5, dN13_MYR5, 0, 0, 0, dN13_XXR6, dN13_XY6, dN13_XZ6, dN13_YZ6, dN13_ZZ6, dN13_MX6, dN13_MY6, 0, 0, 0, 0, 0, 0, -t3, dNo23_XY2, dNo23_XZR2, dNo23_YZ2, qdd[:, 1], VP22, -VP21, dGAM2_FS2, qd[:, 1], -t10, dNo33_XY3, dNo33_XZ3, dNo33_YZ3, WP33, dN23_MX3, dN23_MYR3, 0, 0, 0, dN33_XXR4, dN33_XY4, dN33_XZ4, dN33_YZ4, dN33_ZZR4, dN23_MX4, dN23_MYR4, 0, 0, 0, dN33_XXR5, dN33_XY5, dN33_XZ5, dN33_YZ5, dN33_ZZR5, dN23_MX5, dN23_MYR5, 0, 0, 0, dN33_XXR6, dN33_XY6, dN33_XZ6, dN33_YZ6, dN33_ZZ6, dN23_MX6, dN23_MY6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t10, dNo33_XY3, dNo33_XZ3, dNo33_YZ3, WP33, VP32, -VP31, qdd[:, 2], dGAM3_FS3, qd[:, 2], dN33_XXR4, dN33_XY4, dN33_XZ4, dN33_YZ4, dN33_ZZR4, dN33_MX4, dN33_MYR4, 0, 0, 0, dN33_XXR5, dN33_XY5, dN33_XZ5, dN33_YZ5, dN33_ZZR5, dN33_MX5, dN33_MYR5, 0, 0, 0, dN33_XXR6, dN33_XY6, dN33_XZ6, dN33_YZ6, dN33_ZZ6, dN33_MX6, dN33_MY6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t20, dNo43_XY4, dNo43_XZ4, dNo43_YZ4, WP43, VP42, -VP41, qdd[:, 3], dGAM4_FS4, qd[:, 3], dN43_XXR5, dN43_XY5, dN43_XZ5, dN43_YZ5, dN43_ZZR5, -dN41_MYR5, dN41_MX5, 0, 0, 0, dN43_XXR6, dN43_XY6, dN43_XZ6, dN43_YZ6, dN43_ZZ6, dN43_MX6, dN43_MY6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t28, dNo53_XY5, dNo53_XZ5, dNo53_YZ5, WP53, VP52, -VP51, qdd[:, 4], dGAM5_FS5, qd[:, 4], dN53_XXR6, dN53_XY6, dN53_XZ6, dN53_YZ6, dN53_ZZ6, dN51_MY6, -dN51_MX6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t36, dNo63_XY6, dNo63_XZ6, dNo63_YZ6, WP63, VP62, -VP61, qdd[:, 5], dGAM6_FS6, qd[:, 5]]).reshape(N, 6, 52)
     return Phi
 
 

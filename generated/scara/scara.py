@@ -33,6 +33,12 @@ class Singular(ArithmeticError):
 def _sign(x):
     return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
 
+
+def _columns(n, items):
+    """Stack per-state values (arrays of n, or constants) as the columns of an (n, k) array."""
+    return np.stack([np.broadcast_to(np.asarray(v, dtype=float), (n,)) for v in items],
+                    axis=-1)
+
 # base inertial parameters: the columns of regressor(), and their grouping relations
 BASE_NAMES = ("ZZR1", "FS1", "FV1", "ZZR2", "MXR2", "MYR2", "IA2", "FS2", "FV2", "MR3", "IA3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "IA4", "FS4", "FV4", )
 BASE_INPUT_NAMES = ("ZZR1", "FS1", "FV1", "ZZR2", "MXR2", "MYR2", "IA2", "FS2", "FV2", "MR3", "IA3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "IA4", "FS4", "FV4", )
@@ -68,7 +74,12 @@ def dgm(q):
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
     Cost: 4 mul, 4 add, 0 div, 6 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_dgm(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     t1 = q[0] + q[1]
@@ -83,6 +94,24 @@ def dgm(q):
     return T
 
 
+def _batch_dgm(q):
+    """dgm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    t1 = q[:, 0] + q[:, 1]
+    S12 = np.sin(t1)
+    C12 = np.cos(t1)
+    t2 = q[:, 3] + t1
+    S124 = np.sin(t2)
+    C124 = np.cos(t2)
+    Px04 = C1*D2 + C12*D3
+    Py04 = D2*S1 + D3*S12
+    T = _columns(N, [C124, -S124, 0, Px04, S124, C124, 0, Py04, 0, 0, 1, q[:, 2], 0, 0, 0, 1]).reshape(N, 4, 4)
+    return T
+
+
 def transforms(q):
     """Pose 0Tj of every frame j = 1..4 in frame 0 (without Z and E).
 
@@ -90,7 +119,12 @@ def transforms(q):
     Returns T (64 values): T[j-1] is 0Tj, row-major 4x4; frames in table order
 
     Cost: 4 mul, 4 add, 0 div, 6 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_transforms(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     t1 = q[0] + q[1]
@@ -107,6 +141,26 @@ def transforms(q):
     return T
 
 
+def _batch_transforms(q):
+    """transforms on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    t1 = q[:, 0] + q[:, 1]
+    S12 = np.sin(t1)
+    C12 = np.cos(t1)
+    t2 = C1*D2
+    t3 = D2*S1
+    Px03 = C12*D3 + t2
+    Py03 = D3*S12 + t3
+    t4 = q[:, 3] + t1
+    S124 = np.sin(t4)
+    C124 = np.cos(t4)
+    T = _columns(N, [C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, C12, -S12, 0, t2, S12, C12, 0, t3, 0, 0, 1, 0, 0, 0, 0, 1, C12, -S12, 0, Px03, S12, C12, 0, Py03, 0, 0, 1, q[:, 2], 0, 0, 0, 1, C124, -S124, 0, Px03, S124, C124, 0, Py03, 0, 0, 1, q[:, 2], 0, 0, 0, 1]).reshape(N, 4, 4, 4)
+    return T
+
+
 def jacobian(q):
     """Kinematic Jacobian 0J4: [v; w] of frame 4 (linear velocity of O4, angular velocity) projected in frame 0, = 0J4 qd (eq. [22]).
 
@@ -114,7 +168,12 @@ def jacobian(q):
     Returns J (24 values): 0J4, 6 x 4 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
     Cost: 8 mul, 4 add, 0 div, 4 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian(q)
     S2 = sin(q[1])
     C2 = cos(q[1])
     t1 = q[0] + q[1]
@@ -131,6 +190,26 @@ def jacobian(q):
     return J
 
 
+def _batch_jacobian(q):
+    """jacobian on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 0] + q[:, 1]
+    Px21 = -C2*D2
+    Py21 = D2*S2
+    Jp21 = D3 - Px21
+    S12 = np.sin(t1)
+    C12 = np.cos(t1)
+    J11 = C12*Py21 - Jp21*S12
+    J12 = -D3*S12
+    J21 = C12*Jp21 + Py21*S12
+    J22 = C12*D3
+    J = _columns(N, [J11, J12, 0, 0, J21, J22, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 0, 1]).reshape(N, 6, 4)
+    return J
+
+
 def velocity(q, qd):
     """Velocity of frame 4 in frame 0: [V; w] = 0J4 qd (linear velocity of O4, angular velocity).
 
@@ -139,7 +218,12 @@ def velocity(q, qd):
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
     Cost: 9 mul, 7 add, 0 div, 4 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_velocity(q, qd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     t1 = q[0] + q[1]
@@ -154,6 +238,25 @@ def velocity(q, qd):
     return V
 
 
+def _batch_velocity(q, qd):
+    """velocity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 0] + q[:, 1]
+    Px21 = -C2*D2
+    Py21 = D2*S2
+    Jp21 = D3 - Px21
+    S12 = np.sin(t1)
+    C12 = np.cos(t1)
+    t2 = Py21*qd[:, 0]
+    t3 = D3*qd[:, 1] + Jp21*qd[:, 0]
+    V = _columns(N, [C12*t2 - S12*t3, C12*t3 + S12*t2, qd[:, 2], 0, 0, qd[:, 0] + qd[:, 1] + qd[:, 3]]).reshape(N, 6)
+    return V
+
+
 def jdot_qdot(q, qd):
     """Second-order term J'qd of frame 4 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O4 when qdd = 0.
 
@@ -162,7 +265,12 @@ def jdot_qdot(q, qd):
     Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 14 mul, 8 add, 0 div, 6 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jdot_qdot(q, qd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -183,6 +291,31 @@ def jdot_qdot(q, qd):
     return Jdqd
 
 
+def _batch_jdot_qdot(q, qd):
+    """jdot_qdot on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    t2 = q[:, 0] + q[:, 1] + q[:, 3]
+    t1 = D2*DV133
+    VP21 = -C2*t1
+    VP22 = S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    VP41 = C4*VP31 + S4*VP22
+    VP42 = C4*VP22 - S4*VP31
+    S124 = np.sin(t2)
+    C124 = np.cos(t2)
+    Jdqd = _columns(N, [C124*VP41 - S124*VP42, C124*VP42 + S124*VP41, 0, 0, 0, 0]).reshape(N, 6)
+    return Jdqd
+
+
 def acceleration(q, qd, qdd):
     """Operational acceleration of frame 4 in frame 0: [dV/dt; dw/dt] = 0J4 qdd + J'qd (acceleration of O4, angular acceleration).
 
@@ -192,7 +325,12 @@ def acceleration(q, qd, qdd):
     Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 19 mul, 13 add, 0 div, 6 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_acceleration(q, qd, qdd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -216,6 +354,35 @@ def acceleration(q, qd, qdd):
     return A
 
 
+def _batch_acceleration(q, qd, qdd):
+    """acceleration on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    WP23 = qdd[:, 0] + qdd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    t2 = q[:, 0] + q[:, 1] + q[:, 3]
+    t1 = D2*DV133
+    VP21 = -C2*t1 + D2*S2*qdd[:, 0]
+    VP22 = C2*D2*qdd[:, 0] + S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    VP32 = D3*WP23 + VP22
+    WP43 = WP23 + qdd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    S124 = np.sin(t2)
+    C124 = np.cos(t2)
+    A = _columns(N, [C124*VP41 - S124*VP42, C124*VP42 + S124*VP41, qdd[:, 2], 0, 0, WP43]).reshape(N, 6)
+    return A
+
+
 def idm(q, qd, qdd, base, grav):
     """Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -227,7 +394,12 @@ def idm(q, qd, qdd, base, grav):
     Returns tau (4 values): joint torques/forces [N m or N]
 
     Cost: 53 mul, 41 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm(q, qd, qdd, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -274,6 +446,58 @@ def idm(q, qd, qdd, base, grav):
     return tau
 
 
+def _batch_idm(q, qd, qdd, base, grav):
+    """idm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    WP23 = qdd[:, 0] + qdd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    VP33 = -grav[0] + qdd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    No13 = base[0]*qdd[:, 0]
+    t1 = D2*DV133
+    VP21 = -C2*t1 + D2*S2*qdd[:, 0]
+    VP22 = C2*D2*qdd[:, 0] + S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    VP32 = D3*WP23 + VP22
+    W43 = W23 + qd[:, 3]
+    WP43 = WP23 + qdd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    F21 = -DV233*base[4] - base[5]*WP23
+    F22 = -DV233*base[5] + base[4]*WP23
+    No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3]
+    F31 = base[9]*VP31
+    F32 = base[9]*VP32
+    F33 = base[9]*VP33
+    DV433 = W43*W43
+    F41 = -DV433*base[14] - base[15]*WP43
+    F42 = -DV433*base[15] + base[14]*WP43
+    No43 = base[14]*VP42 - base[15]*VP41 + WP43*base[13]
+    FDI41 = C4*F41 - F42*S4
+    FDI42 = C4*F42 + F41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E21 = E31 + F21
+    E22 = E32 + F22
+    N23 = D3*E32 + No23 + No43
+    FDI22 = C2*E22 + E21*S2
+    N13 = D2*FDI22 + N23 + No13
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[7]*np.sign(qd[:, 1]) + base[8]*qd[:, 1] + base[6]*qdd[:, 1] + N23
+    GAM3 = F33 + base[11]*np.sign(qd[:, 2]) + base[12]*qd[:, 2] + base[10]*qdd[:, 2]
+    GAM4 = base[17]*np.sign(qd[:, 3]) + base[18]*qd[:, 3] + base[16]*qdd[:, 3] + No43
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
+    return tau
+
+
 def idm_standard(q, qd, qdd, std, grav):
     """Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -285,7 +509,12 @@ def idm_standard(q, qd, qdd, std, grav):
     Returns tau (4 values): joint torques/forces [N m or N]
 
     Cost: 66 mul, 54 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_standard(q, qd, qdd, std, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -336,6 +565,62 @@ def idm_standard(q, qd, qdd, std, grav):
     return tau
 
 
+def _batch_idm_standard(q, qd, qdd, std, grav):
+    """idm_standard on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    WP23 = qdd[:, 0] + qdd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    VP33 = -grav[0] + qdd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    No13 = std[5]*qdd[:, 0]
+    t1 = D2*DV133
+    VP21 = -C2*t1 + D2*S2*qdd[:, 0]
+    VP22 = C2*D2*qdd[:, 0] + S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    VP32 = D3*WP23 + VP22
+    W43 = W23 + qd[:, 3]
+    WP43 = WP23 + qdd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23
+    F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23
+    No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18]
+    F31 = -DV233*std[32] + std[35]*VP31 - std[33]*WP23
+    F32 = -DV233*std[33] + std[35]*VP32 + std[32]*WP23
+    F33 = std[35]*VP33
+    No33 = std[32]*VP32 - std[33]*VP31 + WP23*std[31]
+    DV433 = W43*W43
+    F41 = -DV433*std[45] + std[48]*VP41 - std[46]*WP43
+    F42 = -DV433*std[46] + std[48]*VP42 + std[45]*WP43
+    F43 = std[48]*VP33
+    No43 = std[45]*VP42 - std[46]*VP41 + WP43*std[44]
+    FDI41 = C4*F41 - F42*S4
+    FDI42 = C4*F42 + F41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E33 = F33 + F43
+    N33 = No33 + No43
+    E21 = E31 + F21
+    E22 = E32 + F22
+    N23 = D3*E32 + N33 + No23
+    FDI22 = C2*E22 + E21*S2
+    N13 = D2*FDI22 + N23 + No13
+    GAM1 = std[11]*np.sign(qd[:, 0]) + std[12]*qd[:, 0] + std[10]*qdd[:, 0] + N13
+    GAM2 = std[24]*np.sign(qd[:, 1]) + std[25]*qd[:, 1] + std[23]*qdd[:, 1] + N23
+    GAM3 = E33 + std[37]*np.sign(qd[:, 2]) + std[38]*qd[:, 2] + std[36]*qdd[:, 2]
+    GAM4 = std[50]*np.sign(qd[:, 3]) + std[51]*qd[:, 3] + std[49]*qdd[:, 3] + No43
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
+    return tau
+
+
 def idm_wrench(q, qd, qdd, fe, base, grav):
     """Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4).
 
@@ -348,7 +633,12 @@ def idm_wrench(q, qd, qdd, fe, base, grav):
     Returns tau (4 values): joint torques/forces [N m or N]
 
     Cost: 53 mul, 45 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_wrench(q, qd, qdd, fe, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -399,6 +689,63 @@ def idm_wrench(q, qd, qdd, fe, base, grav):
     return tau
 
 
+def _batch_idm_wrench(q, qd, qdd, fe, base, grav):
+    """idm_wrench on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    fe = np.asarray(fe, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    WP23 = qdd[:, 0] + qdd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    VP33 = -grav[0] + qdd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    No13 = base[0]*qdd[:, 0]
+    t1 = D2*DV133
+    VP21 = -C2*t1 + D2*S2*qdd[:, 0]
+    VP22 = C2*D2*qdd[:, 0] + S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    VP32 = D3*WP23 + VP22
+    W43 = W23 + qd[:, 3]
+    WP43 = WP23 + qdd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    F21 = -DV233*base[4] - base[5]*WP23
+    F22 = -DV233*base[5] + base[4]*WP23
+    No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3]
+    F31 = base[9]*VP31
+    F32 = base[9]*VP32
+    F33 = base[9]*VP33
+    DV433 = W43*W43
+    F41 = -DV433*base[14] - base[15]*WP43
+    F42 = -DV433*base[15] + base[14]*WP43
+    No43 = base[14]*VP42 - base[15]*VP41 + WP43*base[13]
+    E41 = F41 + fe[:, 0]
+    E42 = F42 + fe[:, 1]
+    N43 = fe[:, 5] + No43
+    FDI41 = C4*E41 - E42*S4
+    FDI42 = C4*E42 + E41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E33 = F33 + fe[:, 2]
+    E21 = E31 + F21
+    E22 = E32 + F22
+    N23 = D3*E32 + N43 + No23
+    FDI22 = C2*E22 + E21*S2
+    N13 = D2*FDI22 + N23 + No13
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[7]*np.sign(qd[:, 1]) + base[8]*qd[:, 1] + base[6]*qdd[:, 1] + N23
+    GAM3 = E33 + base[11]*np.sign(qd[:, 2]) + base[12]*qd[:, 2] + base[10]*qdd[:, 2]
+    GAM4 = base[17]*np.sign(qd[:, 3]) + base[18]*qd[:, 3] + base[16]*qdd[:, 3] + N43
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
+    return tau
+
+
 def base_parameters(std):
     """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
 
@@ -419,7 +766,12 @@ def inertia(q, base):
     Returns A (16 values): A(q), 4 x 4 row-major
 
     Cost: 18 mul, 19 add, 0 div, 4 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_inertia(q, base)
     S4 = sin(q[3])
     C4 = cos(q[3])
     S2 = sin(q[1])
@@ -444,6 +796,34 @@ def inertia(q, base):
     return A
 
 
+def _batch_inertia(q, base):
+    """inertia on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    A33 = base[10] + base[9]
+    A44 = base[16] + base[13]
+    AS4X = C4*base[14] - base[15]*S4
+    AS4Y = C4*base[15] + base[14]*S4
+    t1 = AS4X*D3
+    JC2ZZ = D3*D3*base[9] + base[13] + base[3] + 2*t1
+    MSC2X = AS4X + D3*base[9] + base[4]
+    MSC2Y = AS4Y + base[5]
+    AS2X = C2*MSC2X - MSC2Y*S2
+    t2 = AS2X*D2
+    JC1ZZ = D2*D2*base[9] + JC2ZZ + base[0] + 2*t2
+    AN21Z = JC2ZZ + t2
+    AN42Z = base[13] + t1
+    AF41Y = AS4X*C2 - AS4Y*S2
+    AN41Z = AF41Y*D2 + AN42Z
+    A22 = base[6] + JC2ZZ
+    A = _columns(N, [JC1ZZ, AN21Z, 0, AN41Z, AN21Z, A22, 0, AN42Z, 0, 0, A33, 0, AN41Z, AN42Z, 0, A44]).reshape(N, 4, 4)
+    return A
+
+
 def gravity(q, base, grav):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
@@ -453,9 +833,23 @@ def gravity(q, base, grav):
     Returns Q (4 values): gravity torques [N m or N]
 
     Cost: 1 mul, 0 add, 0 div, 0 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_gravity(q, base, grav)
     F33 = -grav[0]*base[9]
     Q = np.array([0, 0, F33, 0]).reshape(4)
+    return Q
+
+
+def _batch_gravity(q, base, grav):
+    """gravity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    F33 = -grav[0]*base[9]
+    Q = _columns(N, [0, 0, F33, 0]).reshape(N, 4)
     return Q
 
 
@@ -468,7 +862,12 @@ def coriolis(q, qd, base):
     Returns C (16 values): C(q, qd), 4 x 4 row-major
 
     Cost: 37 mul, 22 add, 0 div, 4 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_coriolis(q, qd, base)
     S4 = sin(q[3])
     C4 = cos(q[3])
     S2 = sin(q[1])
@@ -508,6 +907,50 @@ def coriolis(q, qd, base):
     return C
 
 
+def _batch_coriolis(q, qd, base):
+    """coriolis on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t5 = (0.5)*qd[:, 3]
+    t8 = (0.5)*qd[:, 0]
+    t10 = (0.5)*qd[:, 1]
+    AS4X = C4*base[14] - base[15]*S4
+    AS4Y = C4*base[15] + base[14]*S4
+    t1 = AS4Y*D3
+    MSC2X = AS4X + D3*base[9] + base[4]
+    MSC2Y = AS4Y + base[5]
+    AS2Y = C2*MSC2Y + MSC2X*S2
+    AF41X = -AS4X*S2 - AS4Y*C2
+    dJC2YY_4 = -2*t1
+    t2 = AS2Y*D2
+    dJC1ZZ_2 = -2*t2
+    t3 = AF41X*D2
+    dJC1ZZ_4 = dJC2YY_4 + 2*t3
+    dAN21Z_4 = dJC2YY_4 + t3
+    dAN41Z_4 = -t1 + t3
+    t4 = (0.5)*dJC1ZZ_2
+    CC11 = dJC1ZZ_4*t5 + qd[:, 1]*t4
+    t6 = qd[:, 0]*t4
+    t7 = dAN21Z_4 + t3
+    CC12 = -qd[:, 1]*t2 + t5*t7 + t6
+    t9 = dJC1ZZ_4*t8
+    CC14 = dAN41Z_4*qd[:, 3] + t10*t7 + t9
+    t11 = dAN21Z_4 - t3
+    CC21 = (0.5)*qd[:, 3]*t11 - t6
+    CC22 = dJC2YY_4*t5
+    t12 = dJC2YY_4*t10
+    CC24 = -qd[:, 3]*t1 + t11*t8 + t12
+    CC41 = -0.5*qd[:, 1]*t11 - t9
+    CC42 = -0.5*qd[:, 0]*t11 - t12
+    C = _columns(N, [CC11, CC12, 0, CC14, CC21, CC22, 0, CC24, 0, 0, 0, 0, CC41, CC42, 0, 0]).reshape(N, 4, 4)
+    return C
+
+
 def h(q, qd, base, grav):
     """H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
 
@@ -518,7 +961,12 @@ def h(q, qd, base, grav):
     Returns H (4 values): H(q, qd) [N m or N]
 
     Cost: 38 mul, 25 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_h(q, qd, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -560,6 +1008,52 @@ def h(q, qd, base, grav):
     return H
 
 
+def _batch_h(q, qd, base, grav):
+    """h on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    F33 = -grav[0]*base[9]
+    t1 = D2*DV133
+    VP21 = -C2*t1
+    VP22 = S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    W43 = W23 + qd[:, 3]
+    VP41 = C4*VP31 + S4*VP22
+    VP42 = C4*VP22 - S4*VP31
+    F21 = -DV233*base[4]
+    F22 = -DV233*base[5]
+    No23 = base[4]*VP22 - base[5]*VP21
+    F31 = base[9]*VP31
+    F32 = base[9]*VP22
+    DV433 = W43*W43
+    F41 = -DV433*base[14]
+    F42 = -DV433*base[15]
+    No43 = base[14]*VP42 - base[15]*VP41
+    FDI41 = C4*F41 - F42*S4
+    FDI42 = C4*F42 + F41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E21 = E31 + F21
+    E22 = E32 + F22
+    N23 = D3*E32 + No23 + No43
+    FDI22 = C2*E22 + E21*S2
+    N13 = D2*FDI22 + N23
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[7]*np.sign(qd[:, 1]) + base[8]*qd[:, 1] + N23
+    GAM3 = F33 + base[11]*np.sign(qd[:, 2]) + base[12]*qd[:, 2]
+    GAM4 = base[17]*np.sign(qd[:, 3]) + base[18]*qd[:, 3] + No43
+    H = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
+    return H
+
+
 def ddm(q, qd, tau, base, grav):
     """Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
 
@@ -573,7 +1067,12 @@ def ddm(q, qd, tau, base, grav):
     Cost: 77 mul, 58 add, 4 div, 8 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ddm(q, qd, tau, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -658,6 +1157,96 @@ def ddm(q, qd, tau, base, grav):
     return qdd
 
 
+def _batch_ddm(q, qd, tau, base, grav):
+    """ddm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    tau = np.asarray(tau, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    F33 = -grav[0]*base[9]
+    A33 = base[10] + base[9]
+    if not np.all(np.abs(A33) > SINGULAR_EPS):
+        raise Singular("ddm: A33 vanishes in a state")
+    A44 = base[16] + base[13]
+    t1 = D2*DV133
+    VP21 = -C2*t1
+    VP22 = S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    W43 = W23 + qd[:, 3]
+    VP41 = C4*VP31 + S4*VP22
+    VP42 = C4*VP22 - S4*VP31
+    F21 = -DV233*base[4]
+    F22 = -DV233*base[5]
+    No23 = base[4]*VP22 - base[5]*VP21
+    F31 = base[9]*VP31
+    F32 = base[9]*VP22
+    DV433 = W43*W43
+    F41 = -DV433*base[14]
+    F42 = -DV433*base[15]
+    No43 = base[14]*VP42 - base[15]*VP41
+    FDI41 = C4*F41 - F42*S4
+    FDI42 = C4*F42 + F41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E21 = E31 + F21
+    E22 = E32 + F22
+    N23 = D3*E32 + No23 + No43
+    FDI22 = C2*E22 + E21*S2
+    N13 = D2*FDI22 + N23
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[7]*np.sign(qd[:, 1]) + base[8]*qd[:, 1] + N23
+    GAM3 = F33 + base[11]*np.sign(qd[:, 2]) + base[12]*qd[:, 2]
+    GAM4 = base[17]*np.sign(qd[:, 3]) + base[18]*qd[:, 3] + No43
+    AS4X = C4*base[14] - base[15]*S4
+    AS4Y = C4*base[15] + base[14]*S4
+    t2 = AS4X*D3
+    JC2ZZ = D3*D3*base[9] + base[13] + base[3] + 2*t2
+    MSC2X = AS4X + D3*base[9] + base[4]
+    MSC2Y = AS4Y + base[5]
+    AS2X = C2*MSC2X - MSC2Y*S2
+    t3 = AS2X*D2
+    JC1ZZ = D2*D2*base[9] + JC2ZZ + base[0] + 2*t3
+    if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
+        raise Singular("ddm: JC1ZZ vanishes in a state")
+    AN21Z = JC2ZZ + t3
+    AN42Z = base[13] + t2
+    AF41Y = AS4X*C2 - AS4Y*S2
+    AN41Z = AF41Y*D2 + AN42Z
+    A22 = base[6] + JC2ZZ
+    DI1 = 1.0/JC1ZZ
+    L21 = AN21Z*DI1
+    L41 = AN41Z*DI1
+    DL2 = A22 - JC1ZZ*L21*L21
+    if not np.all(np.abs(DL2) > SINGULAR_EPS):
+        raise Singular("ddm: DL2 vanishes in a state")
+    DI2 = 1.0/DL2
+    L42 = DI2*(AN42Z - JC1ZZ*L21*L41)
+    DI3 = 1.0/A33
+    DL4 = A44 - DL2*L42*L42 - JC1ZZ*L41*L41
+    if not np.all(np.abs(DL4) > SINGULAR_EPS):
+        raise Singular("ddm: DL4 vanishes in a state")
+    DI4 = 1.0/DL4
+    R1 = -GAM1 + tau[:, 0]
+    R2 = -GAM2 + tau[:, 1]
+    R3 = -GAM3 + tau[:, 2]
+    R4 = -GAM4 + tau[:, 3]
+    Y2 = -L21*R1 + R2
+    Y4 = -L41*R1 - L42*Y2 + R4
+    QDD4 = DI4*Y4
+    QDD3 = DI3*R3
+    QDD2 = DI2*Y2 - L42*QDD4
+    QDD1 = DI1*R1 - L21*QDD2 - L41*QDD4
+    qdd = _columns(N, [QDD1, QDD2, QDD3, QDD4]).reshape(N, 4)
+    return qdd
+
+
 def regressor(q, qd, qdd, grav):
     """Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of SCARA_BASE_NAMES.
 
@@ -668,7 +1257,12 @@ def regressor(q, qd, qdd, grav):
     Returns Phi (76 values): Phi, 4 x 19 row-major; column k multiplies chi[k]
 
     Cost: 38 mul, 25 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 4) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_regressor(q, qd, qdd, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
@@ -708,6 +1302,54 @@ def regressor(q, qd, qdd, grav):
     dN13_MX4 = -D2*dFDI21_MY4 + dN23_MX4
     dN13_MY4 = D2*dFDI21_MX4 + dN23_MY4
     Phi = np.array([qdd[0], dGAM1_FS1, qd[0], WP23, dN13_MXR2, dN13_MYR2, 0, 0, 0, dN13_MR3, 0, 0, 0, WP43, dN13_MX4, dN13_MY4, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[1], dGAM2_FS2, qd[1], dN23_MR3, 0, 0, 0, WP43, dN23_MX4, dN23_MY4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, VP33, qdd[2], dGAM3_FS3, qd[2], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP43, VP42, -VP41, qdd[3], dGAM4_FS4, qd[3]]).reshape(4, 19)
+    return Phi
+
+
+def _batch_regressor(q, qd, qdd, grav):
+    """regressor on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    W23 = qd[:, 0] + qd[:, 1]
+    WP23 = qdd[:, 0] + qdd[:, 1]
+    DV133 = qd[:, 0]*qd[:, 0]
+    VP33 = -grav[0] + qdd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    dGAM1_FS1 = np.sign(qd[:, 0])
+    dGAM2_FS2 = np.sign(qd[:, 1])
+    dGAM3_FS3 = np.sign(qd[:, 2])
+    dGAM4_FS4 = np.sign(qd[:, 3])
+    t1 = D2*DV133
+    VP21 = -C2*t1 + D2*S2*qdd[:, 0]
+    VP22 = C2*D2*qdd[:, 0] + S2*t1
+    DV233 = W23*W23
+    VP31 = -D3*DV233 + VP21
+    VP32 = D3*WP23 + VP22
+    W43 = W23 + qd[:, 3]
+    WP43 = WP23 + qdd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    DV433 = W43*W43
+    dFDI41_MX4 = -C4*DV433 - S4*WP43
+    dFDI41_MY4 = -C4*WP43 + DV433*S4
+    dN23_MR3 = D3*VP32
+    dN23_MX4 = -D3*dFDI41_MY4 + VP42
+    dN23_MY4 = D3*dFDI41_MX4 - VP41
+    dFDI21_MXR2 = -C2*DV233 - S2*WP23
+    dFDI21_MYR2 = -C2*WP23 + DV233*S2
+    dFDI21_MX4 = C2*dFDI41_MX4 + S2*dFDI41_MY4
+    dFDI21_MY4 = C2*dFDI41_MY4 - S2*dFDI41_MX4
+    dFDI22_MR3 = C2*VP32 + S2*VP31
+    dN13_MXR2 = -D2*dFDI21_MYR2 + VP22
+    dN13_MYR2 = D2*dFDI21_MXR2 - VP21
+    dN13_MR3 = D2*dFDI22_MR3 + dN23_MR3
+    dN13_MX4 = -D2*dFDI21_MY4 + dN23_MX4
+    dN13_MY4 = D2*dFDI21_MX4 + dN23_MY4
+    Phi = _columns(N, [qdd[:, 0], dGAM1_FS1, qd[:, 0], WP23, dN13_MXR2, dN13_MYR2, 0, 0, 0, dN13_MR3, 0, 0, 0, WP43, dN13_MX4, dN13_MY4, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[:, 1], dGAM2_FS2, qd[:, 1], dN23_MR3, 0, 0, 0, WP43, dN23_MX4, dN23_MY4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, VP33, qdd[:, 2], dGAM3_FS3, qd[:, 2], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP43, VP42, -VP41, qdd[:, 3], dGAM4_FS4, qd[:, 3]]).reshape(N, 4, 19)
     return Phi
 
 

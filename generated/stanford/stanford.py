@@ -35,6 +35,12 @@ class Singular(ArithmeticError):
 def _sign(x):
     return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
 
+
+def _columns(n, items):
+    """Stack per-state values (arrays of n, or constants) as the columns of an (n, k) array."""
+    return np.stack([np.broadcast_to(np.asarray(v, dtype=float), (n,)) for v in items],
+                    axis=-1)
+
 # base inertial parameters: the columns of regressor(), and their grouping relations
 BASE_NAMES = ("ZZR1", "FS1", "FV1", "XXR2", "XYR2", "XZR2", "YZR2", "ZZR2", "MX2", "MY2", "FS2", "FV2", "MX3", "MY3", "MZR3", "MR3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZ4", "YZ4", "ZZR4", "MX4", "MYR4", "IA4", "FS4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "IA5", "FS5", "FV5", "XXR6", "XY6", "XZ6", "YZ6", "ZZ6", "MX6", "MY6", "IA6", "FS6", "FV6", )
 BASE_INPUT_NAMES = ("ZZR1", "FS1", "FV1", "XXR2", "XYR2", "XZR2", "YZR2", "ZZR2", "MX2", "MY2", "FS2", "FV2", "MX3", "MY3", "MZR3", "MR3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZ4", "YZ4", "ZZR4", "MX4", "MYR4", "IA4", "FS4", "FV4", "XXR5", "XY5", "XZ5", "YZ5", "ZZR5", "MX5", "MYR5", "IA5", "FS5", "FV5", "XXR6", "XY6", "XZ6", "YZ6", "ZZ6", "MX6", "MY6", "IA6", "FS6", "FV6", )
@@ -99,7 +105,12 @@ def dgm(q):
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
     Cost: 43 mul, 18 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_dgm(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -141,6 +152,51 @@ def dgm(q):
     return T
 
 
+def _batch_dgm(q):
+    """dgm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    Px02 = -RL2*S1
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    Py02 = C1*RL2
+    Px03 = Px02 - nx02*q[:, 2]
+    Py03 = Py02 - ny02*q[:, 2]
+    Pz03 = C2*q[:, 2]
+    sx04 = C4*sx02 - S1*S4
+    nx04 = -C4*S1 - S4*sx02
+    sy04 = C1*S4 + C4*sy02
+    ny04 = C1*C4 - S4*sy02
+    sz04 = -C4*S2
+    nz04 = S2*S4
+    sx05 = C5*sx04 + S5*nx02
+    nx05 = C5*nx02 - S5*sx04
+    sy05 = C5*sy04 + S5*ny02
+    ny05 = C5*ny02 - S5*sy04
+    sz05 = -C2*S5 + C5*sz04
+    nz05 = -C2*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    T = _columns(N, [sx06, nx06, -nx05, Px03, sy06, ny06, -ny05, Py03, sz06, nz06, -nz05, Pz03, 0, 0, 0, 1]).reshape(N, 4, 4)
+    return T
+
+
 def transforms(q):
     """Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E).
 
@@ -148,7 +204,12 @@ def transforms(q):
     Returns T (96 values): T[j-1] is 0Tj, row-major 4x4; frames in table order
 
     Cost: 43 mul, 18 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_transforms(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -190,6 +251,51 @@ def transforms(q):
     return T
 
 
+def _batch_transforms(q):
+    """transforms on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    Px02 = -RL2*S1
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    Py02 = C1*RL2
+    Px03 = Px02 - nx02*q[:, 2]
+    Py03 = Py02 - ny02*q[:, 2]
+    Pz03 = C2*q[:, 2]
+    sx04 = C4*sx02 - S1*S4
+    nx04 = -C4*S1 - S4*sx02
+    sy04 = C1*S4 + C4*sy02
+    ny04 = C1*C4 - S4*sy02
+    sz04 = -C4*S2
+    nz04 = S2*S4
+    sx05 = C5*sx04 + S5*nx02
+    nx05 = C5*nx02 - S5*sx04
+    sy05 = C5*sy04 + S5*ny02
+    ny05 = C5*ny02 - S5*sy04
+    sz05 = -C2*S5 + C5*sz04
+    nz05 = -C2*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    T = _columns(N, [C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, sx02, nx02, -S1, Px02, sy02, ny02, C1, Py02, -S2, -C2, 0, 0, 0, 0, 0, 1, sx02, -S1, -nx02, Px03, sy02, C1, -ny02, Py03, -S2, 0, C2, Pz03, 0, 0, 0, 1, sx04, nx04, -nx02, Px03, sy04, ny04, -ny02, Py03, sz04, nz04, C2, Pz03, 0, 0, 0, 1, sx05, nx05, nx04, Px03, sy05, ny05, ny04, Py03, sz05, nz05, nz04, Pz03, 0, 0, 0, 1, sx06, nx06, -nx05, Px03, sy06, ny06, -ny05, Py03, sz06, nz06, -nz05, Pz03, 0, 0, 0, 1]).reshape(N, 6, 4, 4)
+    return T
+
+
 def jacobian(q):
     """Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
 
@@ -197,7 +303,12 @@ def jacobian(q):
     Returns J (36 values): 0J6, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
     Cost: 27 mul, 8 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian(q)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S4 = sin(q[3])
@@ -229,6 +340,41 @@ def jacobian(q):
     return J
 
 
+def _batch_jacobian(q):
+    """jacobian on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    az26 = S4*S5
+    Px16 = S2*q[:, 2]
+    Pz16 = C2*q[:, 2]
+    sx14 = C2*C4
+    nx14 = -C2*S4
+    sz14 = -C4*S2
+    nz14 = S2*S4
+    nx15 = -C5*S2 - S5*sx14
+    nz15 = -C2*C5 - S5*sz14
+    J11 = -C1*RL2 - Px16*S1
+    J12 = C1*Pz16
+    J13 = C1*S2
+    J21 = C1*Px16 - RL2*S1
+    J22 = Pz16*S1
+    J23 = S1*S2
+    J45 = C1*nx14 - C4*S1
+    J46 = -C1*nx15 - S1*az26
+    J55 = C1*C4 + S1*nx14
+    J56 = C1*az26 - S1*nx15
+    J = _columns(N, [J11, J12, J13, 0, 0, 0, J21, J22, J23, 0, 0, 0, 0, -Px16, C2, 0, 0, 0, 0, -S1, 0, J13, J45, J46, 0, C1, 0, J23, J55, J56, 1, 0, 0, C2, nz14, -nz15]).reshape(N, 6, 6)
+    return J
+
+
 def velocity(q, qd):
     """Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
 
@@ -237,7 +383,12 @@ def velocity(q, qd):
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
     Cost: 33 mul, 16 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_velocity(q, qd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S4 = sin(q[3])
@@ -263,6 +414,36 @@ def velocity(q, qd):
     return V
 
 
+def _batch_velocity(q, qd):
+    """velocity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    az26 = S4*S5
+    Px16 = S2*q[:, 2]
+    Pz16 = C2*q[:, 2]
+    sx14 = C2*C4
+    nx14 = -C2*S4
+    sz14 = -C4*S2
+    nz14 = S2*S4
+    nx15 = -C5*S2 - S5*sx14
+    nz15 = -C2*C5 - S5*sz14
+    t1 = Px16*qd[:, 0]
+    t2 = Pz16*qd[:, 1] - RL2*qd[:, 0] + S2*qd[:, 2]
+    t3 = C4*qd[:, 4] + az26*qd[:, 5] + qd[:, 1]
+    t4 = S2*qd[:, 3] + nx14*qd[:, 4] - nx15*qd[:, 5]
+    V = _columns(N, [C1*t2 - S1*t1, C1*t1 + S1*t2, C2*qd[:, 2] - Px16*qd[:, 1], C1*t4 - S1*t3, C1*t3 + S1*t4, C2*qd[:, 3] + nz14*qd[:, 4] - nz15*qd[:, 5] + qd[:, 0]]).reshape(N, 6)
+    return V
+
+
 def jdot_qdot(q, qd):
     """Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
 
@@ -271,7 +452,12 @@ def jdot_qdot(q, qd):
     Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 113 mul, 56 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jdot_qdot(q, qd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -342,6 +528,81 @@ def jdot_qdot(q, qd):
     return Jdqd
 
 
+def _batch_jdot_qdot(q, qd):
+    """jdot_qdot on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP23 = -DV133*RL2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    U222 = -DV211 - DV233
+    U232 = 2*WP21
+    VP31 = -DV212*q[:, 2] + 2*qd[:, 1]*qd[:, 2]
+    VP32 = -U232*q[:, 2] + VP23 - 2*WI21*qd[:, 2]
+    VP33 = U222*q[:, 2]
+    WI41 = C4*WI21 + S4*qd[:, 1]
+    WI42 = C4*qd[:, 1] - S4*WI21
+    W43 = -WI22 + qd[:, 3]
+    WP41 = C4*WP21 + WI42*qd[:, 3]
+    WP42 = -S4*WP21 - WI41*qd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP22 + WI52*qd[:, 4]
+    WP52 = C5*WP22 - S5*WP41 - WI51*qd[:, 4]
+    VP51 = C5*VP41 - S5*VP33
+    VP52 = -C5*VP33 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    WP61 = C6*WP51 + S6*WP42 + WI62*qd[:, 5]
+    WP62 = C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx04 = C4*sx02 - S1*S4
+    nx04 = -C4*S1 - S4*sx02
+    sy04 = C1*S4 + C4*sy02
+    ny04 = C1*C4 - S4*sy02
+    sz04 = -C4*S2
+    nz04 = S2*S4
+    sx05 = C5*sx04 + S5*nx02
+    nx05 = C5*nx02 - S5*sx04
+    sy05 = C5*sy04 + S5*ny02
+    ny05 = C5*ny02 - S5*sy04
+    sz05 = -C2*S5 + C5*sz04
+    nz05 = -C2*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    Jdqd = _columns(N, [VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP52*nx05 + WP61*sx06 + WP62*nx06, WP52*ny05 + WP61*sy06 + WP62*ny06, WP52*nz05 + WP61*sz06 + WP62*nz06]).reshape(N, 6)
+    return Jdqd
+
+
 def acceleration(q, qd, qdd):
     """Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
 
@@ -351,7 +612,12 @@ def acceleration(q, qd, qdd):
     Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 118 mul, 68 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_acceleration(q, qd, qdd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -432,6 +698,92 @@ def acceleration(q, qd, qdd):
     return A
 
 
+def _batch_acceleration(q, qd, qdd):
+    """acceleration on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    DV233 = qd[:, 1]*qd[:, 1]
+    t3 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    t1 = S2*qdd[:, 0]
+    WP21 = WI22*qd[:, 1] - t1
+    t2 = C2*qdd[:, 0]
+    WP22 = -WI21*qd[:, 1] - t2
+    VP21 = -RL2*t2
+    VP22 = RL2*t1
+    VP23 = -DV133*RL2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV223 = WI22*qd[:, 1]
+    U212 = DV212 - qdd[:, 1]
+    U222 = -DV211 - DV233
+    U232 = DV223 + WP21
+    VP31 = -U212*q[:, 2] + VP21 + qd[:, 1]*t3
+    VP32 = -U232*q[:, 2] + VP23 - WI21*t3
+    VP33 = U222*q[:, 2] - VP22 + qdd[:, 2]
+    WI41 = C4*WI21 + S4*qd[:, 1]
+    WI42 = C4*qd[:, 1] - S4*WI21
+    W43 = -WI22 + qd[:, 3]
+    WP41 = C4*WP21 + S4*qdd[:, 1] + WI42*qd[:, 3]
+    WP42 = C4*qdd[:, 1] - S4*WP21 - WI41*qd[:, 3]
+    WP43 = -WP22 + qdd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = WP42 + qdd[:, 4]
+    VP51 = C5*VP41 - S5*VP33
+    VP52 = -C5*VP33 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    sx04 = C4*sx02 - S1*S4
+    nx04 = -C4*S1 - S4*sx02
+    sy04 = C1*S4 + C4*sy02
+    ny04 = C1*C4 - S4*sy02
+    sz04 = -C4*S2
+    nz04 = S2*S4
+    sx05 = C5*sx04 + S5*nx02
+    nx05 = C5*nx02 - S5*sx04
+    sy05 = C5*sy04 + S5*ny02
+    ny05 = C5*ny02 - S5*sy04
+    sz05 = -C2*S5 + C5*sz04
+    nz05 = -C2*C5 - S5*sz04
+    sx06 = C6*sx05 + S6*nx04
+    nx06 = C6*nx04 - S6*sx05
+    sy06 = C6*sy05 + S6*ny04
+    ny06 = C6*ny04 - S6*sy05
+    sz06 = C6*sz05 + S6*nz04
+    nz06 = C6*nz04 - S6*sz05
+    A = _columns(N, [VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP61*sx06 + WP62*nx06 - WP63*nx05, WP61*sy06 + WP62*ny06 - WP63*ny05, WP61*sz06 + WP62*nz06 - WP63*nz05]).reshape(N, 6)
+    return A
+
+
 def ijacobian(q):
     """Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0.
 
@@ -441,7 +793,12 @@ def ijacobian(q):
     Cost: 62 mul, 22 add, 3 div, 8 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ijacobian(q)
     S2 = sin(q[1])
     if not abs(S2) > SINGULAR_EPS:
         raise Singular("ijacobian: S2 = sin(q2) vanishes")
@@ -481,6 +838,49 @@ def ijacobian(q):
     return Jinv
 
 
+def _batch_ijacobian(q):
+    """ijacobian on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    if not np.all(np.abs(S2) > SINGULAR_EPS):
+        raise Singular("ijacobian: S2 vanishes in a state")
+    C2 = np.cos(q[:, 1])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    if not np.all(np.abs(S5) > SINGULAR_EPS):
+        raise Singular("ijacobian: S5 vanishes in a state")
+    C5 = np.cos(q[:, 4])
+    V2 = 1.0/q[:, 2]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    V1 = 1.0/S2
+    AI12 = V1*V2
+    AI22 = C2*RL2*V1*V2*V2
+    AI32 = RL2*V2
+    V3 = 1.0/S5
+    t1 = C4*V3
+    CI11 = -C5*t1
+    t2 = S4*V3
+    CI12 = -C5*t2
+    BI11 = -CI12*V2
+    t3 = C2 - CI11*S2
+    BI12 = -AI12*t3 - AI22*CI12
+    BI21 = -C4*V2
+    t4 = S2*S4
+    BI22 = -AI12*t4 - AI22*C4
+    BI31 = -V2*t2
+    t5 = S2*t1
+    BI32 = AI12*t5 - AI22*t2
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    Jinv = _columns(N, [-AI12*S1, AI12*C1, 0, 0, 0, 0, -AI22*S1 + V2*sx02, AI22*C1 + V2*sy02, -S2*V2, 0, 0, 0, -AI32*S1 - nx02, AI32*C1 - ny02, C2, 0, 0, 0, BI11*sx02 - BI12*S1, BI11*sy02 + BI12*C1, -BI11*S2, CI11*sx02 - CI12*S1 - nx02, C1*CI12 + CI11*sy02 - ny02, t3, BI21*sx02 - BI22*S1, BI21*sy02 + BI22*C1, -BI21*S2, -C4*S1 - S4*sx02, C1*C4 - S4*sy02, t4, BI31*sx02 - BI32*S1, BI31*sy02 + BI32*C1, -BI31*S2, -S1*t2 + sx02*t1, C1*t2 + sy02*t1, -t5]).reshape(N, 6, 6)
+    return Jinv
+
+
 def ijacobian_3(q):
     """Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3.
 
@@ -490,7 +890,12 @@ def ijacobian_3(q):
     Cost: 21 mul, 4 add, 3 div, 6 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ijacobian_3(q)
     S2 = sin(q[1])
     if not abs(S2) > SINGULAR_EPS:
         raise Singular("ijacobian_3: S2 = sin(q2) vanishes")
@@ -522,6 +927,41 @@ def ijacobian_3(q):
     return Jinv
 
 
+def _batch_ijacobian_3(q):
+    """ijacobian_3 on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    if not np.all(np.abs(S2) > SINGULAR_EPS):
+        raise Singular("ijacobian_3: S2 vanishes in a state")
+    C2 = np.cos(q[:, 1])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    if not np.all(np.abs(S5) > SINGULAR_EPS):
+        raise Singular("ijacobian_3: S5 vanishes in a state")
+    C5 = np.cos(q[:, 4])
+    V2 = 1.0/q[:, 2]
+    V1 = 1.0/S2
+    AI12 = V1*V2
+    AI22 = C2*RL2*V1*V2*V2
+    AI32 = RL2*V2
+    V3 = 1.0/S5
+    t1 = C4*V3
+    CI11 = -C5*t1
+    t2 = S4*V3
+    CI12 = -C5*t2
+    BI11 = -CI12*V2
+    BI12 = AI12*(-C2 + CI11*S2) - AI22*CI12
+    BI21 = -C4*V2
+    t3 = AI12*S2
+    BI22 = -AI22*C4 - S4*t3
+    BI31 = -V2*t2
+    BI32 = -AI22*t2 + t1*t3
+    Jinv = _columns(N, [0, AI12, 0, 0, 0, 0, V2, AI22, 0, 0, 0, 0, 0, AI32, 1, 0, 0, 0, BI11, BI12, 0, CI11, CI12, 1, BI21, BI22, 0, -S4, C4, 0, BI31, BI32, 0, t1, t2, 0]).reshape(N, 6, 6)
+    return Jinv
+
+
 def idm(q, qd, qdd, base, grav):
     """Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -533,7 +973,12 @@ def idm(q, qd, qdd, base, grav):
     Returns tau (6 values): joint torques/forces [N m or N]
 
     Cost: 243 mul, 229 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm(q, qd, qdd, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -720,6 +1165,198 @@ def idm(q, qd, qdd, base, grav):
     return tau
 
 
+def _batch_idm(q, qd, qdd, base, grav):
+    """idm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    DV233 = qd[:, 1]*qd[:, 1]
+    t4 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    No13 = base[0]*qdd[:, 0]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    t1 = S2*qdd[:, 0]
+    WP21 = WI22*qd[:, 1] - t1
+    t2 = C2*qdd[:, 0]
+    t3 = WI21*qd[:, 1]
+    WP22 = -t2 - t3
+    VP21 = grav[0]*S2 - RL2*t2
+    VP22 = C2*grav[0] + RL2*t1
+    VP23 = -DV133*RL2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t3
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = DV223 - WP21
+    U231 = -WP22 + t3
+    U232 = DV223 + WP21
+    U233 = -DV211 - DV222
+    VP31 = -U212*q[:, 2] + VP21 + qd[:, 1]*t4
+    VP32 = -U232*q[:, 2] + VP23 - WI21*t4
+    VP33 = U222*q[:, 2] - VP22 + qdd[:, 2]
+    WI41 = C4*WI21 + S4*qd[:, 1]
+    WI42 = C4*qd[:, 1] - S4*WI21
+    W43 = -WI22 + qd[:, 3]
+    WP41 = C4*WP21 + S4*qdd[:, 1] + WI42*qd[:, 3]
+    WP42 = C4*qdd[:, 1] - S4*WP21 - WI41*qd[:, 3]
+    WP43 = -WP22 + qdd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = WP42 + qdd[:, 4]
+    VP51 = C5*VP41 - S5*VP33
+    VP52 = -C5*VP33 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    F21 = base[8]*U211 + base[9]*U212
+    F22 = base[8]*U221 + base[9]*U222
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + DV223*base[7] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3]
+    No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t3*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd[:, 1]
+    F31 = base[15]*VP31 + base[12]*U211 + base[13]*U213 - base[14]*U212
+    F32 = base[15]*VP32 + base[12]*U231 + base[13]*U233 - base[14]*U232
+    F33 = base[15]*VP33 - base[12]*U221 - base[13]*U223 + base[14]*U222
+    No31 = base[13]*VP33 - base[14]*VP32
+    No32 = -base[12]*VP33 + base[14]*VP31
+    No33 = base[12]*VP32 - base[13]*VP31
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    F41 = base[24]*U411 + base[25]*U412
+    F42 = base[24]*U421 + base[25]*U422
+    F43 = base[24]*U431 + base[25]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[22] + DV423*base[23] + base[25]*VP33 + U421*base[21] - U431*base[20] + WP41*base[19]
+    No42 = DU42*base[21] + DV413*(base[19] - base[23]) - base[24]*VP33 - U412*base[22] + U432*base[20]
+    No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] + WP43*base[23]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = base[34]*U511 + base[35]*U512
+    F52 = base[34]*U521 + base[35]*U522
+    F53 = base[34]*U531 + base[35]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[32] + DV523*base[33] + base[35]*VP42 + U521*base[31] - U531*base[30] + WP51*base[29]
+    No52 = DU52*base[31] + DV513*(base[29] - base[33]) - base[34]*VP42 - U512*base[32] + U532*base[30]
+    No53 = DU53*base[30] - DV512*base[29] + base[34]*VP52 - base[35]*VP51 + U513*base[32] - U523*base[31] + WP53*base[33]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP63
+    U613 = DV613 + WP62
+    U621 = DV612 + WP63
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    F61 = base[44]*U611 + base[45]*U612
+    F62 = base[44]*U621 + base[45]*U622
+    F63 = base[44]*U631 + base[45]*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*base[42] + DV623*base[43] - base[45]*VP52 + U621*base[41] - U631*base[40] + WP61*base[39]
+    No62 = DU62*base[41] + DV613*(base[39] - base[43]) + base[44]*VP52 - U612*base[42] + U632*base[40]
+    No63 = DU63*base[40] - DV612*base[39] + base[44]*VP62 - base[45]*VP61 + U613*base[42] - U623*base[41] + WP63*base[43]
+    FDI61 = C6*F61 - F62*S6
+    FDI63 = C6*F62 + F61*S6
+    E51 = F51 + FDI61
+    E52 = F52 - F63
+    E53 = F53 + FDI63
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    E41 = F41 + FDI51
+    E42 = E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    FDI42 = C4*E42 + E41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E33 = E43 + F33
+    N31 = C4*N41 - N42*S4 + No31
+    N32 = C4*N42 + N41*S4 + No32
+    N33 = N43 + No33
+    E21 = E31 + F21
+    E22 = -E33 + F22
+    N21 = -E32*q[:, 2] + N31 + No21
+    N22 = -N33 + No22
+    N23 = E31*q[:, 2] + N32 + No23
+    FDI21 = C2*E21 - E22*S2
+    N13 = -C2*N22 - FDI21*RL2 - N21*S2 + No13
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = E33 + base[17]*np.sign(qd[:, 2]) + base[18]*qd[:, 2] + base[16]*qdd[:, 2]
+    GAM4 = base[27]*np.sign(qd[:, 3]) + base[28]*qd[:, 3] + base[26]*qdd[:, 3] + N43
+    GAM5 = base[37]*np.sign(qd[:, 4]) + base[38]*qd[:, 4] + base[36]*qdd[:, 4] + N53
+    GAM6 = base[47]*np.sign(qd[:, 5]) + base[48]*qd[:, 5] + base[46]*qdd[:, 5] + No63
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6]).reshape(N, 6)
+    return tau
+
+
 def idm_standard(q, qd, qdd, std, grav):
     """Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -731,7 +1368,12 @@ def idm_standard(q, qd, qdd, std, grav):
     Returns tau (6 values): joint torques/forces [N m or N]
 
     Cost: 294 mul, 294 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_standard(q, qd, qdd, std, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -921,6 +1563,201 @@ def idm_standard(q, qd, qdd, std, grav):
     return tau
 
 
+def _batch_idm_standard(q, qd, qdd, std, grav):
+    """idm_standard on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    DV233 = qd[:, 1]*qd[:, 1]
+    t4 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    No13 = std[5]*qdd[:, 0]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    t1 = S2*qdd[:, 0]
+    WP21 = WI22*qd[:, 1] - t1
+    t2 = C2*qdd[:, 0]
+    t3 = WI21*qd[:, 1]
+    WP22 = -t2 - t3
+    VP21 = grav[0]*S2 - RL2*t2
+    VP22 = C2*grav[0] + RL2*t1
+    VP23 = -DV133*RL2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t3
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = DV223 - WP21
+    U231 = -WP22 + t3
+    U232 = DV223 + WP21
+    U233 = -DV211 - DV222
+    VP31 = -U212*q[:, 2] + VP21 + qd[:, 1]*t4
+    VP32 = -U232*q[:, 2] + VP23 - WI21*t4
+    VP33 = U222*q[:, 2] - VP22 + qdd[:, 2]
+    WI41 = C4*WI21 + S4*qd[:, 1]
+    WI42 = C4*qd[:, 1] - S4*WI21
+    W43 = -WI22 + qd[:, 3]
+    WP41 = C4*WP21 + S4*qdd[:, 1] + WI42*qd[:, 3]
+    WP42 = C4*qdd[:, 1] - S4*WP21 - WI41*qd[:, 3]
+    WP43 = -WP22 + qdd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = WP42 + qdd[:, 4]
+    VP51 = C5*VP41 - S5*VP33
+    VP52 = -C5*VP33 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    F21 = std[22]*VP21 + std[19]*U211 + std[20]*U212 + std[21]*U213
+    F22 = std[22]*VP22 + std[19]*U221 + std[20]*U222 + std[21]*U223
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*std[17] + DV223*(-std[16] + std[18]) + std[20]*VP23 - std[21]*VP22 + U221*std[15] - U231*std[14] + WP21*std[13]
+    No22 = DU22*std[15] - std[19]*VP23 + std[21]*VP21 - U212*std[17] + U232*std[14] + WP22*std[16] + t3*(std[13] - std[18])
+    No23 = DU23*std[14] + DV212*(-std[13] + std[16]) + std[19]*VP22 - std[20]*VP21 + U213*std[17] - U223*std[15] + std[18]*qdd[:, 1]
+    F31 = std[35]*VP31 + std[32]*U211 + std[33]*U213 - std[34]*U212
+    F32 = std[35]*VP32 + std[32]*U231 + std[33]*U233 - std[34]*U232
+    F33 = std[35]*VP33 - std[32]*U221 - std[33]*U223 + std[34]*U222
+    No31 = -DU21*std[30] - DV223*(-std[29] + std[31]) + std[33]*VP33 - std[34]*VP32 + U221*std[27] + U231*std[28] + WP21*std[26]
+    No32 = -DU23*std[28] - DV212*(std[26] - std[31]) - std[32]*VP33 + std[34]*VP31 - U213*std[30] - U223*std[27] + std[29]*qdd[:, 1]
+    No33 = -DU22*std[27] + std[32]*VP32 - std[33]*VP31 - U212*std[30] + U232*std[28] - WP22*std[31] + t3*(-std[26] + std[29])
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    U433 = -DV411 - DV422
+    F41 = std[48]*VP41 + std[45]*U411 + std[46]*U412 + std[47]*U413
+    F42 = std[48]*VP42 + std[45]*U421 + std[46]*U422 + std[47]*U423
+    F43 = std[48]*VP33 + std[45]*U431 + std[46]*U432 + std[47]*U433
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*std[43] + DV423*(-std[42] + std[44]) + std[46]*VP33 - std[47]*VP42 + U421*std[41] - U431*std[40] + WP41*std[39]
+    No42 = DU42*std[41] + DV413*(std[39] - std[44]) - std[45]*VP33 + std[47]*VP41 - U412*std[43] + U432*std[40] + WP42*std[42]
+    No43 = DU43*std[40] + DV412*(-std[39] + std[42]) + std[45]*VP42 - std[46]*VP41 + U413*std[43] - U423*std[41] + WP43*std[44]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    U533 = -DV511 - DV522
+    F51 = std[61]*VP51 + std[58]*U511 + std[59]*U512 + std[60]*U513
+    F52 = std[61]*VP52 + std[58]*U521 + std[59]*U522 + std[60]*U523
+    F53 = std[61]*VP42 + std[58]*U531 + std[59]*U532 + std[60]*U533
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*std[56] + DV523*(-std[55] + std[57]) + std[59]*VP42 - std[60]*VP52 + U521*std[54] - U531*std[53] + WP51*std[52]
+    No52 = DU52*std[54] + DV513*(std[52] - std[57]) - std[58]*VP42 + std[60]*VP51 - U512*std[56] + U532*std[53] + WP52*std[55]
+    No53 = DU53*std[53] + DV512*(-std[52] + std[55]) + std[58]*VP52 - std[59]*VP51 + U513*std[56] - U523*std[54] + WP53*std[57]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP63
+    U613 = DV613 + WP62
+    U621 = DV612 + WP63
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    U633 = -DV611 - DV622
+    F61 = std[74]*VP61 + std[71]*U611 + std[72]*U612 + std[73]*U613
+    F62 = std[74]*VP62 + std[71]*U621 + std[72]*U622 + std[73]*U623
+    F63 = -std[74]*VP52 + std[71]*U631 + std[72]*U632 + std[73]*U633
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*std[69] + DV623*(-std[68] + std[70]) - std[72]*VP52 - std[73]*VP62 + U621*std[67] - U631*std[66] + WP61*std[65]
+    No62 = DU62*std[67] + DV613*(std[65] - std[70]) + std[71]*VP52 + std[73]*VP61 - U612*std[69] + U632*std[66] + WP62*std[68]
+    No63 = DU63*std[66] + DV612*(-std[65] + std[68]) + std[71]*VP62 - std[72]*VP61 + U613*std[69] - U623*std[67] + WP63*std[70]
+    FDI61 = C6*F61 - F62*S6
+    FDI63 = C6*F62 + F61*S6
+    E51 = F51 + FDI61
+    E52 = F52 - F63
+    E53 = F53 + FDI63
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    E41 = F41 + FDI51
+    E42 = E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    FDI42 = C4*E42 + E41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E33 = E43 + F33
+    N31 = C4*N41 - N42*S4 + No31
+    N32 = C4*N42 + N41*S4 + No32
+    N33 = N43 + No33
+    E21 = E31 + F21
+    E22 = -E33 + F22
+    N21 = -E32*q[:, 2] + N31 + No21
+    N22 = -N33 + No22
+    N23 = E31*q[:, 2] + N32 + No23
+    FDI21 = C2*E21 - E22*S2
+    N13 = -C2*N22 - FDI21*RL2 - N21*S2 + No13
+    GAM1 = std[11]*np.sign(qd[:, 0]) + std[12]*qd[:, 0] + std[10]*qdd[:, 0] + N13
+    GAM2 = std[24]*np.sign(qd[:, 1]) + std[25]*qd[:, 1] + std[23]*qdd[:, 1] + N23
+    GAM3 = E33 + std[37]*np.sign(qd[:, 2]) + std[38]*qd[:, 2] + std[36]*qdd[:, 2]
+    GAM4 = std[50]*np.sign(qd[:, 3]) + std[51]*qd[:, 3] + std[49]*qdd[:, 3] + N43
+    GAM5 = std[63]*np.sign(qd[:, 4]) + std[64]*qd[:, 4] + std[62]*qdd[:, 4] + N53
+    GAM6 = std[76]*np.sign(qd[:, 5]) + std[77]*qd[:, 5] + std[75]*qdd[:, 5] + No63
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6]).reshape(N, 6)
+    return tau
+
+
 def idm_wrench(q, qd, qdd, fe, base, grav):
     """Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
 
@@ -933,7 +1770,12 @@ def idm_wrench(q, qd, qdd, fe, base, grav):
     Returns tau (6 values): joint torques/forces [N m or N]
 
     Cost: 243 mul, 235 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_wrench(q, qd, qdd, fe, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -1126,6 +1968,205 @@ def idm_wrench(q, qd, qdd, fe, base, grav):
     return tau
 
 
+def _batch_idm_wrench(q, qd, qdd, fe, base, grav):
+    """idm_wrench on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    fe = np.asarray(fe, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    DV233 = qd[:, 1]*qd[:, 1]
+    t4 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    No13 = base[0]*qdd[:, 0]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    t1 = S2*qdd[:, 0]
+    WP21 = WI22*qd[:, 1] - t1
+    t2 = C2*qdd[:, 0]
+    t3 = WI21*qd[:, 1]
+    WP22 = -t2 - t3
+    VP21 = grav[0]*S2 - RL2*t2
+    VP22 = C2*grav[0] + RL2*t1
+    VP23 = -DV133*RL2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t3
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = DV223 - WP21
+    U231 = -WP22 + t3
+    U232 = DV223 + WP21
+    U233 = -DV211 - DV222
+    VP31 = -U212*q[:, 2] + VP21 + qd[:, 1]*t4
+    VP32 = -U232*q[:, 2] + VP23 - WI21*t4
+    VP33 = U222*q[:, 2] - VP22 + qdd[:, 2]
+    WI41 = C4*WI21 + S4*qd[:, 1]
+    WI42 = C4*qd[:, 1] - S4*WI21
+    W43 = -WI22 + qd[:, 3]
+    WP41 = C4*WP21 + S4*qdd[:, 1] + WI42*qd[:, 3]
+    WP42 = C4*qdd[:, 1] - S4*WP21 - WI41*qd[:, 3]
+    WP43 = -WP22 + qdd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = WP42 + qdd[:, 4]
+    VP51 = C5*VP41 - S5*VP33
+    VP52 = -C5*VP33 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    F21 = base[8]*U211 + base[9]*U212
+    F22 = base[8]*U221 + base[9]*U222
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + DV223*base[7] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3]
+    No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t3*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd[:, 1]
+    F31 = base[15]*VP31 + base[12]*U211 + base[13]*U213 - base[14]*U212
+    F32 = base[15]*VP32 + base[12]*U231 + base[13]*U233 - base[14]*U232
+    F33 = base[15]*VP33 - base[12]*U221 - base[13]*U223 + base[14]*U222
+    No31 = base[13]*VP33 - base[14]*VP32
+    No32 = -base[12]*VP33 + base[14]*VP31
+    No33 = base[12]*VP32 - base[13]*VP31
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U421 = DV412 + WP43
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    F41 = base[24]*U411 + base[25]*U412
+    F42 = base[24]*U421 + base[25]*U422
+    F43 = base[24]*U431 + base[25]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[22] + DV423*base[23] + base[25]*VP33 + U421*base[21] - U431*base[20] + WP41*base[19]
+    No42 = DU42*base[21] + DV413*(base[19] - base[23]) - base[24]*VP33 - U412*base[22] + U432*base[20]
+    No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] + WP43*base[23]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = base[34]*U511 + base[35]*U512
+    F52 = base[34]*U521 + base[35]*U522
+    F53 = base[34]*U531 + base[35]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[32] + DV523*base[33] + base[35]*VP42 + U521*base[31] - U531*base[30] + WP51*base[29]
+    No52 = DU52*base[31] + DV513*(base[29] - base[33]) - base[34]*VP42 - U512*base[32] + U532*base[30]
+    No53 = DU53*base[30] - DV512*base[29] + base[34]*VP52 - base[35]*VP51 + U513*base[32] - U523*base[31] + WP53*base[33]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 - WP63
+    U613 = DV613 + WP62
+    U621 = DV612 + WP63
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    F61 = base[44]*U611 + base[45]*U612
+    F62 = base[44]*U621 + base[45]*U622
+    F63 = base[44]*U631 + base[45]*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*base[42] + DV623*base[43] - base[45]*VP52 + U621*base[41] - U631*base[40] + WP61*base[39]
+    No62 = DU62*base[41] + DV613*(base[39] - base[43]) + base[44]*VP52 - U612*base[42] + U632*base[40]
+    No63 = DU63*base[40] - DV612*base[39] + base[44]*VP62 - base[45]*VP61 + U613*base[42] - U623*base[41] + WP63*base[43]
+    E61 = F61 + fe[:, 0]
+    E62 = F62 + fe[:, 1]
+    E63 = F63 + fe[:, 2]
+    N61 = fe[:, 3] + No61
+    N62 = fe[:, 4] + No62
+    N63 = fe[:, 5] + No63
+    FDI61 = C6*E61 - E62*S6
+    FDI63 = C6*E62 + E61*S6
+    E51 = F51 + FDI61
+    E52 = -E63 + F52
+    E53 = F53 + FDI63
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    E41 = F41 + FDI51
+    E42 = E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    FDI42 = C4*E42 + E41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E33 = E43 + F33
+    N31 = C4*N41 - N42*S4 + No31
+    N32 = C4*N42 + N41*S4 + No32
+    N33 = N43 + No33
+    E21 = E31 + F21
+    E22 = -E33 + F22
+    N21 = -E32*q[:, 2] + N31 + No21
+    N22 = -N33 + No22
+    N23 = E31*q[:, 2] + N32 + No23
+    FDI21 = C2*E21 - E22*S2
+    N13 = -C2*N22 - FDI21*RL2 - N21*S2 + No13
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = E33 + base[17]*np.sign(qd[:, 2]) + base[18]*qd[:, 2] + base[16]*qdd[:, 2]
+    GAM4 = base[27]*np.sign(qd[:, 3]) + base[28]*qd[:, 3] + base[26]*qdd[:, 3] + N43
+    GAM5 = base[37]*np.sign(qd[:, 4]) + base[38]*qd[:, 4] + base[36]*qdd[:, 4] + N53
+    GAM6 = base[47]*np.sign(qd[:, 5]) + base[48]*qd[:, 5] + base[46]*qdd[:, 5] + N63
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6]).reshape(N, 6)
+    return tau
+
+
 def base_parameters(std):
     """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
 
@@ -1146,7 +2187,12 @@ def inertia(q, base):
     Returns A (36 values): A(q), 6 x 6 row-major
 
     Cost: 118 mul, 97 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_inertia(q, base)
     S6 = sin(q[5])
     C6 = cos(q[5])
     S5 = sin(q[4])
@@ -1249,6 +2295,112 @@ def inertia(q, base):
     return A
 
 
+def _batch_inertia(q, base):
+    """inertia on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    A33 = base[16] + base[15]
+    A66 = base[46] + base[43]
+    AS6X = C6*base[44] - base[45]*S6
+    AS6Z = C6*base[45] + base[44]*S6
+    t1 = S6*base[40]
+    t2 = C6*t1
+    t3 = C6*base[39] - t1
+    JC5XX = C6*t3 + base[29] - t2
+    t4 = S6*base[42]
+    t5 = C6*base[41]
+    JC5XY = base[30] + t4 - t5
+    JC5XZ = C6*C6*base[40] + S6*t3 + base[31]
+    t6 = C6*base[42] + S6*base[41]
+    JC5YZ = base[32] - t6
+    JC5ZZ = S6*(C6*base[40] + S6*base[39]) + base[33] + t2
+    MSC5X = AS6X + base[34]
+    AS5X = C5*MSC5X - base[35]*S5
+    AS5Z = -C5*base[35] - MSC5X*S5
+    t7 = JC5XY*S5
+    t8 = C5*JC5XX - t7
+    t9 = C5*JC5XY
+    t10 = S5*base[43]
+    t11 = -t10 + t9
+    JC4XX = C5*t8 - S5*t11 + base[19]
+    t12 = C5*JC5XZ - JC5YZ*S5
+    JC4XY = base[20] + t12
+    JC4XZ = -C5*t11 - S5*t8 + base[21]
+    t13 = C5*JC5YZ + JC5XZ*S5
+    JC4YZ = base[22] - t13
+    t14 = C5*base[43]
+    JC4ZZ = -C5*(-t14 - t7) - S5*(-JC5XX*S5 - t9) + base[23]
+    MSC4X = AS5X + base[24]
+    MSC4Y = AS6Z + base[25]
+    AS4X = C4*MSC4X - MSC4Y*S4
+    AS4Y = C4*MSC4Y + MSC4X*S4
+    t15 = JC4XY*S4
+    t16 = C4*JC4XX - t15
+    t17 = C4*JC4XY
+    t18 = -JC5ZZ*S4
+    t19 = t17 + t18
+    JC3XX = C4*t16 - S4*t19
+    JC3XY = C4*t19 + S4*t16
+    JC3XZ = C4*JC4XZ - JC4YZ*S4
+    t20 = C4*JC5ZZ
+    JC3YY = C4*(t15 + t20) + S4*(JC4XX*S4 + t17)
+    JC3YZ = C4*JC4YZ + JC4XZ*S4
+    MSC3X = AS4X + base[12]
+    MSC3Y = AS4Y + base[13]
+    MSC3Z = AS5Z + base[14]
+    t21 = base[15]*q[:, 2]*q[:, 2] + 2*MSC3Z*q[:, 2]
+    JC2XX = JC3XX + base[3] + t21
+    JC2XY = -JC3XZ + MSC3X*q[:, 2] + base[4]
+    JC2XZ = JC3XY + base[5]
+    JC2YZ = -JC3YZ + MSC3Y*q[:, 2] + base[6]
+    JC2ZZ = JC3YY + base[7] + t21
+    MSC2X = MSC3X + base[8]
+    MSC2Y = -base[15]*q[:, 2] - MSC3Z + base[9]
+    AS2Z = -C2*MSC2Y - MSC2X*S2
+    JC1YZ = -AS2Z*RL2 - C2*JC2YZ - JC2XZ*S2
+    t24 = C2*JC4ZZ
+    JC1ZZ = -C2*(-JC2XY*S2 - t24) + base[15]*RL2*RL2 + 2*MSC3Y*RL2 - S2*(-C2*JC2XY - JC2XX*S2) + base[0]
+    AF31X = base[15]*S2
+    AN31Z = -AF31X*RL2 - MSC3Y*S2
+    AN42X = -AS4X*q[:, 2] + JC3XZ
+    AN42Z = -AS4Y*q[:, 2] + JC3YZ
+    AF41X = -AS4Y*C2
+    AN41Z = -AF41X*RL2 - AN42X*S2 + t24
+    AF53X = AS5Z*C4
+    AF53Y = AS5Z*S4
+    AN53X = C4*t12 + t18
+    AN53Y = S4*t12 + t20
+    AN52X = -AF53Y*q[:, 2] + AN53X
+    AN52Z = AF53X*q[:, 2] + AN53Y
+    AF51X = AF53X*C2 - AS5X*S2
+    AN51Z = -AF51X*RL2 - AN52X*S2 - C2*t13
+    AN65X = -t4 + t5
+    AF64X = -AS6Z*C5
+    AF64Z = AS6Z*S5
+    AN64X = AN65X*C5 + t10
+    AN64Z = -AN65X*S5 + t14
+    AF63X = AF64X*C4 - AS6X*S4
+    AF63Y = AF64X*S4 + AS6X*C4
+    AN63X = AN64X*C4 - S4*t6
+    AN63Y = AN64X*S4 + C4*t6
+    AN62X = -AF63Y*q[:, 2] + AN63X
+    AN62Z = AF63X*q[:, 2] + AN63Y
+    AF61X = AF63X*C2 + AF64Z*S2
+    AN61Z = -AF61X*RL2 - AN62X*S2 + AN64Z*C2
+    A44 = base[26] + JC4ZZ
+    A55 = base[36] + JC5ZZ
+    A = _columns(N, [JC1ZZ, JC1YZ, AN31Z, AN41Z, AN51Z, AN61Z, JC1YZ, JC2ZZ, -MSC3X, AN42Z, AN52Z, AN62Z, AN31Z, -MSC3X, A33, 0, -AS5X, AF64Z, AN41Z, AN42Z, 0, A44, -t13, AN64Z, AN51Z, AN52Z, -AS5X, -t13, A55, t6, AN61Z, AN62Z, AF64Z, AN64Z, t6, A66]).reshape(N, 6, 6)
+    return A
+
+
 def gravity(q, base, grav):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
@@ -1258,7 +2410,12 @@ def gravity(q, base, grav):
     Returns Q (6 values): gravity torques [N m or N]
 
     Cost: 50 mul, 29 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_gravity(q, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S4 = sin(q[3])
@@ -1306,6 +2463,57 @@ def gravity(q, base, grav):
     return Q
 
 
+def _batch_gravity(q, base, grav):
+    """gravity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    VP21 = grav[0]*S2
+    VP22 = C2*grav[0]
+    VP41 = C4*VP21
+    VP42 = -S4*VP21
+    VP51 = C5*VP41 + S5*VP22
+    VP52 = C5*VP22 - S5*VP41
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    No23 = base[8]*VP22 - base[9]*VP21
+    F31 = base[15]*VP21
+    F33 = -base[15]*VP22
+    No31 = -base[13]*VP22
+    No32 = base[12]*VP22 + base[14]*VP21
+    No33 = -base[13]*VP21
+    No41 = -base[25]*VP22
+    No42 = base[24]*VP22
+    No43 = base[24]*VP42 - base[25]*VP41
+    No51 = base[35]*VP42
+    No52 = -base[34]*VP42
+    No53 = base[34]*VP52 - base[35]*VP51
+    No61 = -base[45]*VP52
+    No62 = base[44]*VP52
+    No63 = base[44]*VP62 - base[45]*VP61
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    N31 = C4*N41 - N42*S4 + No31
+    N32 = C4*N42 + N41*S4 + No32
+    N33 = N43 + No33
+    N23 = F31*q[:, 2] + N32 + No23
+    FDI21 = C2*F31 + F33*S2
+    N13 = C2*N33 - FDI21*RL2 - N31*S2
+    Q = _columns(N, [N13, N23, F33, N43, N53, No63]).reshape(N, 6)
+    return Q
+
+
 def coriolis(q, qd, base):
     """Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
 
@@ -1315,7 +2523,12 @@ def coriolis(q, qd, base):
     Returns C (36 values): C(q, qd), 6 x 6 row-major
 
     Cost: 405 mul, 309 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_coriolis(q, qd, base)
     S6 = sin(q[5])
     C6 = cos(q[5])
     S5 = sin(q[4])
@@ -1619,6 +2832,314 @@ def coriolis(q, qd, base):
     return C
 
 
+def _batch_coriolis(q, qd, base):
+    """coriolis on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    t31 = base[15]*q[:, 2]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t65 = 2*q[:, 2]
+    t71 = 2*RL2
+    t83 = (0.5)*qd[:, 3]
+    t84 = (0.5)*qd[:, 4]
+    t85 = (0.5)*qd[:, 5]
+    t91 = (0.5)*qd[:, 0]
+    t95 = (0.5)*qd[:, 1]
+    AS6X = C6*base[44] - base[45]*S6
+    AS6Z = C6*base[45] + base[44]*S6
+    t1 = S6*base[40]
+    t2 = C6*t1
+    t3 = C6*base[39]
+    t4 = -t1 + t3
+    JC5XX = C6*t4 + base[29] - t2
+    t5 = S6*base[42]
+    t6 = C6*base[41]
+    JC5XY = base[30] + t5 - t6
+    t7 = C6*C6*base[40]
+    JC5XZ = S6*t4 + base[31] + t7
+    t8 = C6*base[42] + S6*base[41]
+    JC5YZ = base[32] - t8
+    t9 = C6*base[40]
+    t10 = S6*base[39]
+    JC5ZZ = S6*(t10 + t9) + base[33] + t2
+    MSC5X = AS6X + base[34]
+    AS5X = C5*MSC5X - base[35]*S5
+    AS5Z = -C5*base[35] - MSC5X*S5
+    t11 = C5*JC5XX
+    t12 = JC5XY*S5
+    t13 = t11 - t12
+    t14 = C5*JC5XY
+    t15 = S5*base[43]
+    t17 = t14 - t15
+    JC4XX = C5*t13 - S5*t17 + base[19]
+    t18 = C5*JC5XZ - JC5YZ*S5
+    JC4XY = base[20] + t18
+    JC4XZ = -C5*t17 - S5*t13 + base[21]
+    t19 = C5*JC5YZ + JC5XZ*S5
+    JC4YZ = base[22] - t19
+    t20 = C5*base[43]
+    t21 = JC5XX*S5
+    JC4ZZ = -C5*(-t12 - t20) - S5*(-t14 - t21) + base[23]
+    MSC4X = AS5X + base[24]
+    MSC4Y = AS6Z + base[25]
+    AS4X = C4*MSC4X - MSC4Y*S4
+    AS4Y = C4*MSC4Y + MSC4X*S4
+    t22 = C4*JC4XX
+    t23 = JC4XY*S4
+    t24 = t22 - t23
+    t25 = C4*JC4XY
+    t26 = -JC5ZZ*S4
+    t27 = t25 + t26
+    JC3XX = C4*t24 - S4*t27
+    JC3XY = C4*t27 + S4*t24
+    JC3XZ = C4*JC4XZ - JC4YZ*S4
+    JC3YZ = C4*JC4YZ + JC4XZ*S4
+    MSC3X = AS4X + base[12]
+    MSC3Y = AS4Y + base[13]
+    MSC3Z = AS5Z + base[14]
+    t28 = 2*MSC3Z
+    JC2XX = JC3XX + base[15]*q[:, 2]*q[:, 2] + base[3] + q[:, 2]*t28
+    JC2XY = -JC3XZ + MSC3X*q[:, 2] + base[4]
+    JC2XZ = JC3XY + base[5]
+    JC2YZ = -JC3YZ + MSC3Y*q[:, 2] + base[6]
+    MSC2X = MSC3X + base[8]
+    MSC2Y = -MSC3Z + base[9] - t31
+    AS2X = C2*MSC2X - MSC2Y*S2
+    JC1XY = -AS2X*RL2 + C2*JC2XZ - JC2YZ*S2
+    AF31Z = C2*base[15]
+    AN31X = AF31Z*RL2 + C2*MSC3Y
+    AN42X = -AS4X*q[:, 2] + JC3XZ
+    AN42Z = -AS4Y*q[:, 2] + JC3YZ
+    AF41Z = AS4Y*S2
+    t32 = AF41Z*RL2
+    AN41X = AN42X*C2 + JC4ZZ*S2 + t32
+    AF53X = AS5Z*C4
+    AF53Y = AS5Z*S4
+    t33 = C4*t18
+    AN53X = t26 + t33
+    t34 = S4*t18
+    t35 = C4*JC5ZZ
+    AN53Y = t34 + t35
+    t36 = AF53Y*q[:, 2]
+    AN52X = AN53X - t36
+    t37 = AF53X*q[:, 2]
+    AN52Z = AN53Y + t37
+    AF51Z = -AF53X*S2 - AS5X*C2
+    t38 = AF51Z*RL2
+    AN51X = AN52X*C2 - S2*t19 + t38
+    AN65X = -t5 + t6
+    AF64X = -AS6Z*C5
+    AF64Z = AS6Z*S5
+    t39 = AN65X*C5
+    AN64X = t15 + t39
+    t40 = AN65X*S5
+    AN64Z = t20 - t40
+    AF63X = AF64X*C4 - AS6X*S4
+    AF63Y = AF64X*S4 + AS6X*C4
+    AN63X = AN64X*C4 - S4*t8
+    AN63Y = AN64X*S4 + C4*t8
+    t41 = AF63Y*q[:, 2]
+    AN62X = AN63X - t41
+    t42 = AF63X*q[:, 2]
+    AN62Z = AN63Y + t42
+    AF61Z = -AF63X*S2 + AF64Z*C2
+    t43 = AF61Z*RL2
+    AN61X = AN62X*C2 + AN64Z*S2 + t43
+    t44 = -2*t1
+    dJC5XX_6 = -S6*(2*t3 + t44) - 2*t7
+    t45 = 2*t9
+    dJC5XZ_6 = C6*(t3 + t44) - S6*(t10 + t45)
+    dJC5ZZ_6 = C6*(2*t10 + t45) - 2*S6*S6*base[40]
+    t46 = 2*t14
+    t47 = 2*t12
+    dJC4XX_5 = C5*(2*S5*base[43] - t46) - S5*(2*t11 - t47)
+    t48 = C5*t8
+    t49 = 2*S5*t48
+    t50 = C5*C5
+    dJC4XX_6 = dJC5XX_6*t50 - t49
+    dJC4XY_6 = C5*dJC5XZ_6 + t40
+    dJC4XZ_5 = C5*(-t11 + t20 + t47) - S5*(t15 - t21 - t46)
+    t51 = S5*S5
+    dJC4XZ_6 = -C5*S5*dJC5XX_6 + t8*(-t50 + t51)
+    dJC4YZ_6 = -S5*dJC5XZ_6 + t39
+    dJC4ZZ_5 = C5*(2*t21 + t46) - S5*(2*t20 + t47)
+    dJC4ZZ_6 = dJC5XX_6*t51 + t49
+    t52 = 2*t25
+    t53 = 2*t23
+    dJC3XX_4 = C4*(2*JC5ZZ*S4 - t52) - S4*(2*t22 - t53)
+    t54 = -C4*t19
+    t55 = 2*S4
+    t56 = t54*t55
+    t57 = C4*C4
+    dJC3XX_5 = dJC4XX_5*t57 - t56
+    t58 = S4*S4
+    t59 = C4*dJC4XY_6
+    t60 = t55*t59
+    dJC3XX_6 = dJC4XX_6*t57 + dJC5ZZ_6*t58 - t60
+    t61 = JC4XX*S4
+    dJC3XY_4 = C4*(C4*JC4XX - t35 - t53) - S4*(t26 + t52 + t61)
+    t62 = C4*S4
+    t63 = t57 - t58
+    dJC3XY_5 = dJC4XX_5*t62 - t19*t63
+    t64 = S4*dJC5ZZ_6
+    dJC3XY_6 = -C4*t64 + dJC4XX_6*t62 + dJC4XY_6*t63
+    dJC3XZ_5 = C4*dJC4XZ_5 + t34
+    dJC3XZ_6 = C4*dJC4XZ_6 - S4*dJC4YZ_6
+    dJC3YY_4 = C4*(t52 + 2*t61) - S4*(2*t35 + t53)
+    dJC3YY_5 = dJC4XX_5*t58 + t56
+    dJC3YY_6 = dJC4XX_6*t58 + dJC5ZZ_6*t57 + t60
+    dJC3YZ_5 = S4*dJC4XZ_5 - t33
+    dJC3YZ_6 = C4*dJC4YZ_6 + S4*dJC4XZ_6
+    dJC2XX_3 = t28 + 2*t31
+    t66 = AS5X*t65
+    dJC2XX_5 = dJC3XX_5 - t66
+    t67 = AF64Z*t65
+    dJC2XX_6 = dJC3XX_6 + t67
+    dJC2XY_5 = -dJC3XZ_5 + t37
+    dJC2XY_6 = -dJC3XZ_6 + t42
+    dJC2YZ_5 = -dJC3YZ_5 + t36
+    dJC2YZ_6 = -dJC3YZ_6 + t41
+    dJC2ZZ_5 = dJC3YY_5 - t66
+    dJC2ZZ_6 = dJC3YY_6 + t67
+    dJC1YZ_4 = AN42X*C2 - S2*dJC3XY_4 - t32
+    dJC1YZ_5 = -C2*dJC2YZ_5 - S2*dJC3XY_5 - t38
+    dJC1YZ_6 = -C2*dJC2YZ_6 - S2*dJC3XY_6 - t43
+    t68 = 2*C2
+    dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t68) - S2*(2*JC2XY*S2 + JC4ZZ*t68)
+    t70 = S2*S2
+    dJC1ZZ_3 = MSC3X*S2*t68 + dJC2XX_3*t70
+    t72 = AN42Z*S2
+    dJC1ZZ_4 = AS4X*t71 + dJC3XX_4*t70 + t68*t72
+    t73 = C2*C2
+    t74 = S2*dJC2XY_5
+    dJC1ZZ_5 = AF53Y*t71 + dJC2XX_5*t70 + dJC4ZZ_5*t73 + t68*t74
+    t75 = S2*dJC2XY_6
+    dJC1ZZ_6 = AF63Y*t71 + dJC2XX_6*t70 + dJC4ZZ_6*t73 + t68*t75
+    dAN31X_4 = AS4X*C2
+    dAN31X_5 = AF53Y*C2
+    dAN31X_6 = AF63Y*C2
+    dAN31Z_4 = -AS4X*S2
+    dAN31Z_5 = -AF53Y*S2
+    dAN31Z_6 = -AF63Y*S2
+    dAN41Z_4 = RL2*dAN31X_4 + t72
+    t76 = RL2*dAN31X_5
+    dAN41Z_5 = C2*dJC4ZZ_5 + t74 + t76
+    t77 = RL2*dAN31X_6
+    dAN41Z_6 = C2*dJC4ZZ_6 + t75 + t77
+    dAF53X_5 = -AS5X*C4
+    dAF53X_6 = AF64Z*C4
+    dAF53Y_5 = -AS5X*S4
+    dAF53Y_6 = AF64Z*S4
+    dAN53X_6 = t59 - t64
+    dAN53Y_5 = -S4*t19
+    dAN53Y_6 = C4*dJC5ZZ_6 + S4*dJC4XY_6
+    dAN52X_5 = -dAF53Y_5*q[:, 2] + t54
+    t78 = dAF53Y_6*q[:, 2]
+    dAN52X_6 = dAN53X_6 - t78
+    dAN52Z_5 = dAF53X_5*q[:, 2] + dAN53Y_5
+    t79 = dAF53X_6*q[:, 2]
+    dAN52Z_6 = dAN53Y_6 + t79
+    dAF51X_5 = -AS5Z*S2 + C2*dAF53X_5
+    dAF51X_6 = -AF64X*S2 + C2*dAF53X_6
+    dAN51Z_4 = AN52Z*S2 + t76
+    dAN51Z_5 = -C2*t18 - RL2*dAF51X_5 - S2*dAN52X_5
+    t80 = RL2*dAF51X_6
+    dAN51Z_6 = C2*dJC4YZ_6 - S2*dAN52X_6 - t80
+    dAF64X_6 = -AS6X*C5
+    dAF64Z_6 = AS6X*S5
+    dAN64Z_6 = S5*t8
+    dAF63X_6 = AS6Z*S4 + C4*dAF64X_6
+    dAF63Y_6 = -AS6Z*C4 + S4*dAF64X_6
+    dAN63X_5 = AN64Z*C4
+    dAN63X_6 = -AN65X*S4 - C4*t48
+    dAN63Y_5 = AN64Z*S4
+    dAN63Y_6 = AN65X*C4 - S4*t48
+    dAN62X_5 = dAN63X_5 - t78
+    dAN62X_6 = -dAF63Y_6*q[:, 2] + dAN63X_6
+    dAN62Z_5 = dAN63Y_5 + t79
+    dAN62Z_6 = dAF63X_6*q[:, 2] + dAN63Y_6
+    dAF61X_6 = C2*dAF63X_6 + S2*dAF64Z_6
+    dAN61Z_4 = AN62Z*S2 + t77
+    dAN61Z_5 = -AN64X*C2 - S2*dAN62X_5 - t80
+    dAN61Z_6 = C2*dAN64Z_6 - RL2*dAF61X_6 - S2*dAN62X_6
+    t81 = (0.5)*dJC1ZZ_2
+    t82 = (0.5)*dJC1ZZ_3
+    CC11 = dJC1ZZ_4*t83 + dJC1ZZ_5*t84 + dJC1ZZ_6*t85 + qd[:, 1]*t81 + qd[:, 2]*t82
+    t86 = qd[:, 0]*t81
+    t87 = -AN41X + dJC1YZ_4
+    t88 = -AN51X + dJC1YZ_5
+    t89 = -AN61X + dJC1YZ_6
+    CC12 = -AN31X*qd[:, 2] - JC1XY*qd[:, 1] + t83*t87 + t84*t88 + t85*t89 + t86
+    t90 = -qd[:, 0]*t82
+    CC13 = -AN31X*qd[:, 1] - t90
+    t92 = dJC1ZZ_4*t91
+    t93 = dAN41Z_5 + dAN51Z_4
+    t94 = dAN41Z_6 + dAN61Z_4
+    CC14 = dAN41Z_4*qd[:, 3] + t84*t93 + t85*t94 + t87*t95 + t92
+    t96 = dJC1ZZ_5*t91
+    t97 = dAN51Z_6 + dAN61Z_5
+    CC15 = dAN51Z_5*qd[:, 4] + t83*t93 + t85*t97 + t88*t95 + t96
+    t98 = dJC1ZZ_6*t91
+    CC16 = dAN61Z_6*qd[:, 5] + t83*t94 + t84*t97 + t89*t95 + t98
+    t99 = AN41X + dJC1YZ_4
+    t100 = AN51X + dJC1YZ_5
+    t101 = AN61X + dJC1YZ_6
+    CC21 = t100*t84 + t101*t85 + t83*t99 - t86
+    CC22 = (0.5)*dJC2XX_3*qd[:, 2] + dJC2ZZ_5*t84 + dJC2ZZ_6*t85 + dJC3YY_4*t83
+    t102 = dJC2XX_3*t95
+    t103 = dJC3YY_4*t95
+    t104 = AN52X - dJC2YZ_5
+    t105 = AN62X - dJC2YZ_6
+    CC24 = AN42X*qd[:, 3] + t103 + t104*t84 + t105*t85 + t91*t99
+    t106 = dJC2ZZ_5*t95
+    t107 = dAN52Z_6 + dAN62Z_5
+    CC25 = dAN52Z_5*qd[:, 4] + t100*t91 + t104*t83 + t106 + t107*t85
+    t108 = dJC2ZZ_6*t95
+    CC26 = dAN62Z_6*qd[:, 5] + t101*t91 + t105*t83 + t107*t84 + t108
+    CC31 = dAN31Z_4*qd[:, 3] + dAN31Z_5*qd[:, 4] + dAN31Z_6*qd[:, 5] + t90
+    CC32 = -AF53X*qd[:, 4] - AF63X*qd[:, 5] + AS4Y*qd[:, 3] - t102
+    CC34 = AS4Y*qd[:, 1] + dAN31Z_4*qd[:, 0]
+    t109 = AF53X*qd[:, 1] - dAN31Z_5*qd[:, 0]
+    CC35 = -AF64X*qd[:, 5] - AS5Z*qd[:, 4] - t109
+    t110 = AF63X*qd[:, 1] - dAN31Z_6*qd[:, 0]
+    CC36 = -AF64X*qd[:, 4] + dAF64Z_6*qd[:, 5] - t110
+    t111 = dAN41Z_5 - dAN51Z_4
+    t112 = dAN41Z_6 - dAN61Z_4
+    CC41 = -dAN31Z_4*qd[:, 2] + t111*t84 + t112*t85 - t92 - t95*t99
+    t114 = AN52X + dJC2YZ_5
+    t116 = AN62X + dJC2YZ_6
+    CC42 = -AS4Y*qd[:, 2] - t103 - t114*t84 - t116*t85 - t91*t99
+    CC44 = dJC4ZZ_5*t84 + dJC4ZZ_6*t85
+    t118 = dJC4ZZ_5*t83
+    t119 = -AN64X + dJC4YZ_6
+    CC45 = -qd[:, 4]*t18 + t111*t91 - t114*t95 + t118 + t119*t85
+    t120 = dJC4ZZ_6*t83
+    CC46 = dAN64Z_6*qd[:, 5] + t112*t91 - t116*t95 + t119*t84 + t120
+    t122 = dAN51Z_6 - dAN61Z_5
+    CC51 = -dAN31Z_5*qd[:, 2] - t100*t95 - t111*t83 + t122*t85 - t96
+    t124 = dAN52Z_6 - dAN62Z_5
+    CC52 = AF53X*qd[:, 2] - t100*t91 - t106 + t114*t83 + t124*t85
+    t125 = AN64X + dJC4YZ_6
+    CC54 = -t111*t91 + t114*t95 - t118 + t125*t85
+    CC55 = dJC5ZZ_6*t85
+    t126 = dJC5ZZ_6*t84
+    CC56 = AN65X*qd[:, 5] + t122*t91 + t124*t95 + t125*t83 + t126
+    CC61 = -dAN31Z_6*qd[:, 2] - t101*t95 - t112*t83 - t122*t84 - t98
+    CC62 = AF63X*qd[:, 2] - t101*t91 - t108 + t116*t83 - t124*t84
+    CC64 = -t112*t91 + t116*t95 - t120 - t125*t84
+    CC65 = -t122*t91 - t124*t95 - t125*t83 - t126
+    C = _columns(N, [CC11, CC12, CC13, CC14, CC15, CC16, CC21, CC22, t102, CC24, CC25, CC26, CC31, CC32, 0, CC34, CC35, CC36, CC41, CC42, -CC34, CC44, CC45, CC46, CC51, CC52, t109, CC54, CC55, CC56, CC61, CC62, t110, CC64, CC65, 0]).reshape(N, 6, 6)
+    return C
+
+
 def h(q, qd, base, grav):
     """H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
 
@@ -1629,7 +3150,12 @@ def h(q, qd, base, grav):
     Returns H (6 values): H(q, qd) [N m or N]
 
     Cost: 227 mul, 203 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_h(q, qd, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -1804,6 +3330,185 @@ def h(q, qd, base, grav):
     return H
 
 
+def _batch_h(q, qd, base, grav):
+    """h on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    DV233 = qd[:, 1]*qd[:, 1]
+    t1 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP21 = grav[0]*S2
+    VP22 = C2*grav[0]
+    VP23 = -DV133*RL2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U222 = -DV211 - DV233
+    U231 = -2*WP22
+    U232 = 2*WP21
+    U233 = -DV211 - DV222
+    VP31 = -DV212*q[:, 2] + VP21 + qd[:, 1]*t1
+    VP32 = -U232*q[:, 2] + VP23 - WI21*t1
+    VP33 = U222*q[:, 2] - VP22
+    WI41 = C4*WI21 + S4*qd[:, 1]
+    WI42 = C4*qd[:, 1] - S4*WI21
+    W43 = -WI22 + qd[:, 3]
+    WP41 = C4*WP21 + WI42*qd[:, 3]
+    WP42 = -S4*WP21 - WI41*qd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP22 + WI52*qd[:, 4]
+    WP52 = C5*WP22 - S5*WP41 - WI51*qd[:, 4]
+    VP51 = C5*VP41 - S5*VP33
+    VP52 = -C5*VP33 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP42 + WI62*qd[:, 5]
+    WP62 = C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    F21 = DV212*base[9] + base[8]*U211
+    F22 = DV212*base[8] + base[9]*U222
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + DV212*base[5] + base[9]*VP23 - U231*base[4] + WP21*(base[3] + base[7])
+    No22 = DU22*base[5] - DV212*base[6] - base[8]*VP23 + U232*base[4] - WP22*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
+    F31 = -DV212*base[14] + base[15]*VP31 + base[12]*U211
+    F32 = base[15]*VP32 + base[12]*U231 + base[13]*U233 - base[14]*U232
+    F33 = -DV212*base[12] + base[15]*VP33 + base[14]*U222
+    No31 = base[13]*VP33 - base[14]*VP32
+    No32 = -base[12]*VP33 + base[14]*VP31
+    No33 = base[12]*VP32 - base[13]*VP31
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 + WP22
+    U413 = DV413 + WP42
+    U421 = DV412 - WP22
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    F41 = base[24]*U411 + base[25]*U412
+    F42 = base[24]*U421 + base[25]*U422
+    F43 = base[24]*U431 + base[25]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[22] + DV423*base[23] + base[25]*VP33 + U421*base[21] - U431*base[20] + WP41*base[19]
+    No42 = DU42*base[21] + DV413*(base[19] - base[23]) - base[24]*VP33 - U412*base[22] + U432*base[20]
+    No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] - WP22*base[23]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP42
+    U513 = DV513 + WP52
+    U521 = DV512 + WP42
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = base[34]*U511 + base[35]*U512
+    F52 = base[34]*U521 + base[35]*U522
+    F53 = base[34]*U531 + base[35]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[32] + DV523*base[33] + base[35]*VP42 + U521*base[31] - U531*base[30] + WP51*base[29]
+    No52 = DU52*base[31] + DV513*(base[29] - base[33]) - base[34]*VP42 - U512*base[32] + U532*base[30]
+    No53 = DU53*base[30] - DV512*base[29] + base[34]*VP52 - base[35]*VP51 + U513*base[32] - U523*base[31] + WP42*base[33]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 + WP52
+    U613 = DV613 + WP62
+    U621 = DV612 - WP52
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    F61 = base[44]*U611 + base[45]*U612
+    F62 = base[44]*U621 + base[45]*U622
+    F63 = base[44]*U631 + base[45]*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*base[42] + DV623*base[43] - base[45]*VP52 + U621*base[41] - U631*base[40] + WP61*base[39]
+    No62 = DU62*base[41] + DV613*(base[39] - base[43]) + base[44]*VP52 - U612*base[42] + U632*base[40]
+    No63 = DU63*base[40] - DV612*base[39] + base[44]*VP62 - base[45]*VP61 + U613*base[42] - U623*base[41] - WP52*base[43]
+    FDI61 = C6*F61 - F62*S6
+    FDI63 = C6*F62 + F61*S6
+    E51 = F51 + FDI61
+    E52 = F52 - F63
+    E53 = F53 + FDI63
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    E41 = F41 + FDI51
+    E42 = E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    FDI42 = C4*E42 + E41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E33 = E43 + F33
+    N31 = C4*N41 - N42*S4 + No31
+    N32 = C4*N42 + N41*S4 + No32
+    N33 = N43 + No33
+    E21 = E31 + F21
+    E22 = -E33 + F22
+    N21 = -E32*q[:, 2] + N31 + No21
+    N22 = -N33 + No22
+    N23 = E31*q[:, 2] + N32 + No23
+    FDI21 = C2*E21 - E22*S2
+    N13 = -C2*N22 - FDI21*RL2 - N21*S2
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = E33 + base[17]*np.sign(qd[:, 2]) + base[18]*qd[:, 2]
+    GAM4 = base[27]*np.sign(qd[:, 3]) + base[28]*qd[:, 3] + N43
+    GAM5 = base[37]*np.sign(qd[:, 4]) + base[38]*qd[:, 4] + N53
+    GAM6 = base[47]*np.sign(qd[:, 5]) + base[48]*qd[:, 5] + No63
+    H = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5, GAM6]).reshape(N, 6)
+    return H
+
+
 def ddm(q, qd, tau, base, grav):
     """Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
 
@@ -1817,7 +3522,12 @@ def ddm(q, qd, tau, base, grav):
     Cost: 456 mul, 370 add, 6 div, 14 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ddm(q, qd, tau, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -2143,6 +3853,337 @@ def ddm(q, qd, tau, base, grav):
     return qdd
 
 
+def _batch_ddm(q, qd, tau, base, grav):
+    """ddm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    tau = np.asarray(tau, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    DV233 = qd[:, 1]*qd[:, 1]
+    t1 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    A33 = base[16] + base[15]
+    A66 = base[46] + base[43]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP21 = grav[0]*S2
+    VP22 = C2*grav[0]
+    VP23 = -DV133*RL2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U222 = -DV211 - DV233
+    U231 = -2*WP22
+    U232 = 2*WP21
+    U233 = -DV211 - DV222
+    VP31 = -DV212*q[:, 2] + VP21 + qd[:, 1]*t1
+    VP32 = -U232*q[:, 2] + VP23 - WI21*t1
+    VP33 = U222*q[:, 2] - VP22
+    WI41 = C4*WI21 + S4*qd[:, 1]
+    WI42 = C4*qd[:, 1] - S4*WI21
+    W43 = -WI22 + qd[:, 3]
+    WP41 = C4*WP21 + WI42*qd[:, 3]
+    WP42 = -S4*WP21 - WI41*qd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 + S5*WP22 + WI52*qd[:, 4]
+    WP52 = C5*WP22 - S5*WP41 - WI51*qd[:, 4]
+    VP51 = C5*VP41 - S5*VP33
+    VP52 = -C5*VP33 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP42 + WI62*qd[:, 5]
+    WP62 = C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    F21 = DV212*base[9] + base[8]*U211
+    F22 = DV212*base[8] + base[9]*U222
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + DV212*base[5] + base[9]*VP23 - U231*base[4] + WP21*(base[3] + base[7])
+    No22 = DU22*base[5] - DV212*base[6] - base[8]*VP23 + U232*base[4] - WP22*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
+    F31 = -DV212*base[14] + base[15]*VP31 + base[12]*U211
+    F32 = base[15]*VP32 + base[12]*U231 + base[13]*U233 - base[14]*U232
+    F33 = -DV212*base[12] + base[15]*VP33 + base[14]*U222
+    No31 = base[13]*VP33 - base[14]*VP32
+    No32 = -base[12]*VP33 + base[14]*VP31
+    No33 = base[12]*VP32 - base[13]*VP31
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U411 = -DV422 - DV433
+    U412 = DV412 + WP22
+    U413 = DV413 + WP42
+    U421 = DV412 - WP22
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = DV413 - WP42
+    U432 = DV423 + WP41
+    F41 = base[24]*U411 + base[25]*U412
+    F42 = base[24]*U421 + base[25]*U422
+    F43 = base[24]*U431 + base[25]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[22] + DV423*base[23] + base[25]*VP33 + U421*base[21] - U431*base[20] + WP41*base[19]
+    No42 = DU42*base[21] + DV413*(base[19] - base[23]) - base[24]*VP33 - U412*base[22] + U432*base[20]
+    No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] - WP22*base[23]
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP42
+    U513 = DV513 + WP52
+    U521 = DV512 + WP42
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F51 = base[34]*U511 + base[35]*U512
+    F52 = base[34]*U521 + base[35]*U522
+    F53 = base[34]*U531 + base[35]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[32] + DV523*base[33] + base[35]*VP42 + U521*base[31] - U531*base[30] + WP51*base[29]
+    No52 = DU52*base[31] + DV513*(base[29] - base[33]) - base[34]*VP42 - U512*base[32] + U532*base[30]
+    No53 = DU53*base[30] - DV512*base[29] + base[34]*VP52 - base[35]*VP51 + U513*base[32] - U523*base[31] + WP42*base[33]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV622 = WI62*WI62
+    DV623 = W63*WI62
+    DV633 = W63*W63
+    U611 = -DV622 - DV633
+    U612 = DV612 + WP52
+    U613 = DV613 + WP62
+    U621 = DV612 - WP52
+    U622 = -DV611 - DV633
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    F61 = base[44]*U611 + base[45]*U612
+    F62 = base[44]*U621 + base[45]*U622
+    F63 = base[44]*U631 + base[45]*U632
+    DU61 = DV622 - DV633
+    DU62 = -DV611 + DV633
+    DU63 = DV611 - DV622
+    No61 = DU61*base[42] + DV623*base[43] - base[45]*VP52 + U621*base[41] - U631*base[40] + WP61*base[39]
+    No62 = DU62*base[41] + DV613*(base[39] - base[43]) + base[44]*VP52 - U612*base[42] + U632*base[40]
+    No63 = DU63*base[40] - DV612*base[39] + base[44]*VP62 - base[45]*VP61 + U613*base[42] - U623*base[41] - WP52*base[43]
+    FDI61 = C6*F61 - F62*S6
+    FDI63 = C6*F62 + F61*S6
+    E51 = F51 + FDI61
+    E52 = F52 - F63
+    E53 = F53 + FDI63
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    FDI51 = C5*E51 - E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    E41 = F41 + FDI51
+    E42 = E53 + F42
+    E43 = F43 + FDI53
+    N41 = C5*N51 - N52*S5 + No41
+    N42 = N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = C4*E41 - E42*S4
+    FDI42 = C4*E42 + E41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E33 = E43 + F33
+    N31 = C4*N41 - N42*S4 + No31
+    N32 = C4*N42 + N41*S4 + No32
+    N33 = N43 + No33
+    E21 = E31 + F21
+    E22 = -E33 + F22
+    N21 = -E32*q[:, 2] + N31 + No21
+    N22 = -N33 + No22
+    N23 = E31*q[:, 2] + N32 + No23
+    FDI21 = C2*E21 - E22*S2
+    N13 = -C2*N22 - FDI21*RL2 - N21*S2
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = E33 + base[17]*np.sign(qd[:, 2]) + base[18]*qd[:, 2]
+    GAM4 = base[27]*np.sign(qd[:, 3]) + base[28]*qd[:, 3] + N43
+    GAM5 = base[37]*np.sign(qd[:, 4]) + base[38]*qd[:, 4] + N53
+    GAM6 = base[47]*np.sign(qd[:, 5]) + base[48]*qd[:, 5] + No63
+    AS6X = C6*base[44] - base[45]*S6
+    AS6Z = C6*base[45] + base[44]*S6
+    t9 = S6*base[40]
+    t10 = C6*t9
+    t11 = C6*base[39] - t9
+    JC5XX = C6*t11 + base[29] - t10
+    t12 = S6*base[42]
+    t13 = C6*base[41]
+    JC5XY = base[30] + t12 - t13
+    JC5XZ = C6*C6*base[40] + S6*t11 + base[31]
+    t14 = C6*base[42] + S6*base[41]
+    JC5YZ = base[32] - t14
+    JC5ZZ = S6*(C6*base[40] + S6*base[39]) + base[33] + t10
+    MSC5X = AS6X + base[34]
+    AS5X = C5*MSC5X - base[35]*S5
+    AS5Z = -C5*base[35] - MSC5X*S5
+    t15 = JC5XY*S5
+    t16 = C5*JC5XX - t15
+    t17 = C5*JC5XY
+    t18 = S5*base[43]
+    t19 = t17 - t18
+    JC4XX = C5*t16 - S5*t19 + base[19]
+    t20 = C5*JC5XZ - JC5YZ*S5
+    JC4XY = base[20] + t20
+    JC4XZ = -C5*t19 - S5*t16 + base[21]
+    t21 = C5*JC5YZ + JC5XZ*S5
+    JC4YZ = base[22] - t21
+    t22 = C5*base[43]
+    JC4ZZ = -C5*(-t15 - t22) - S5*(-JC5XX*S5 - t17) + base[23]
+    MSC4X = AS5X + base[24]
+    MSC4Y = AS6Z + base[25]
+    AS4X = C4*MSC4X - MSC4Y*S4
+    AS4Y = C4*MSC4Y + MSC4X*S4
+    t23 = JC4XY*S4
+    t24 = C4*JC4XX - t23
+    t25 = C4*JC4XY
+    t26 = -JC5ZZ*S4
+    t27 = t25 + t26
+    JC3XX = C4*t24 - S4*t27
+    JC3XY = C4*t27 + S4*t24
+    JC3XZ = C4*JC4XZ - JC4YZ*S4
+    t28 = C4*JC5ZZ
+    JC3YY = C4*(t23 + t28) + S4*(JC4XX*S4 + t25)
+    JC3YZ = C4*JC4YZ + JC4XZ*S4
+    MSC3X = AS4X + base[12]
+    MSC3Y = AS4Y + base[13]
+    MSC3Z = AS5Z + base[14]
+    t29 = base[15]*q[:, 2]*q[:, 2] + 2*MSC3Z*q[:, 2]
+    JC2XX = JC3XX + base[3] + t29
+    JC2XY = -JC3XZ + MSC3X*q[:, 2] + base[4]
+    JC2XZ = JC3XY + base[5]
+    JC2YZ = -JC3YZ + MSC3Y*q[:, 2] + base[6]
+    JC2ZZ = JC3YY + base[7] + t29
+    MSC2X = MSC3X + base[8]
+    MSC2Y = -base[15]*q[:, 2] - MSC3Z + base[9]
+    AS2Z = -C2*MSC2Y - MSC2X*S2
+    JC1YZ = -AS2Z*RL2 - C2*JC2YZ - JC2XZ*S2
+    t32 = C2*JC4ZZ
+    JC1ZZ = -C2*(-JC2XY*S2 - t32) + base[15]*RL2*RL2 + 2*MSC3Y*RL2 - S2*(-C2*JC2XY - JC2XX*S2) + base[0]
+    if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
+        raise Singular("ddm: JC1ZZ vanishes in a state")
+    AF31X = base[15]*S2
+    AN31Z = -AF31X*RL2 - MSC3Y*S2
+    AN42X = -AS4X*q[:, 2] + JC3XZ
+    AN42Z = -AS4Y*q[:, 2] + JC3YZ
+    AF41X = -AS4Y*C2
+    AN41Z = -AF41X*RL2 - AN42X*S2 + t32
+    AF53X = AS5Z*C4
+    AF53Y = AS5Z*S4
+    AN53X = C4*t20 + t26
+    AN53Y = S4*t20 + t28
+    AN52X = -AF53Y*q[:, 2] + AN53X
+    AN52Z = AF53X*q[:, 2] + AN53Y
+    AF51X = AF53X*C2 - AS5X*S2
+    AN51Z = -AF51X*RL2 - AN52X*S2 - C2*t21
+    AN65X = -t12 + t13
+    AF64X = -AS6Z*C5
+    AF64Z = AS6Z*S5
+    AN64X = AN65X*C5 + t18
+    AN64Z = -AN65X*S5 + t22
+    AF63X = AF64X*C4 - AS6X*S4
+    AF63Y = AF64X*S4 + AS6X*C4
+    AN63X = AN64X*C4 - S4*t14
+    AN63Y = AN64X*S4 + C4*t14
+    AN62X = -AF63Y*q[:, 2] + AN63X
+    AN62Z = AF63X*q[:, 2] + AN63Y
+    AF61X = AF63X*C2 + AF64Z*S2
+    AN61Z = -AF61X*RL2 - AN62X*S2 + AN64Z*C2
+    A44 = base[26] + JC4ZZ
+    A55 = base[36] + JC5ZZ
+    DI1 = 1.0/JC1ZZ
+    L21 = DI1*JC1YZ
+    L31 = AN31Z*DI1
+    L41 = AN41Z*DI1
+    L51 = AN51Z*DI1
+    L61 = AN61Z*DI1
+    DL2 = -JC1ZZ*L21*L21 + JC2ZZ
+    if not np.all(np.abs(DL2) > SINGULAR_EPS):
+        raise Singular("ddm: DL2 vanishes in a state")
+    DI2 = 1.0/DL2
+    t33 = JC1ZZ*L21
+    L32 = DI2*(-L31*t33 - MSC3X)
+    L42 = DI2*(AN42Z - L41*t33)
+    L52 = DI2*(AN52Z - L51*t33)
+    L62 = DI2*(AN62Z - L61*t33)
+    DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31
+    if not np.all(np.abs(DL3) > SINGULAR_EPS):
+        raise Singular("ddm: DL3 vanishes in a state")
+    DI3 = 1.0/DL3
+    t34 = DL2*L32
+    t35 = JC1ZZ*L31
+    L43 = DI3*(-L41*t35 - L42*t34)
+    L53 = DI3*(-AS5X - L51*t35 - L52*t34)
+    L63 = DI3*(AF64Z - L61*t35 - L62*t34)
+    DL4 = A44 - DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41
+    if not np.all(np.abs(DL4) > SINGULAR_EPS):
+        raise Singular("ddm: DL4 vanishes in a state")
+    DI4 = 1.0/DL4
+    t36 = DL2*L42
+    t37 = DL3*L43
+    t38 = JC1ZZ*L41
+    L54 = DI4*(-L51*t38 - L52*t36 - L53*t37 - t21)
+    L64 = DI4*(AN64Z - L61*t38 - L62*t36 - L63*t37)
+    DL5 = A55 - DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51
+    if not np.all(np.abs(DL5) > SINGULAR_EPS):
+        raise Singular("ddm: DL5 vanishes in a state")
+    DI5 = 1.0/DL5
+    L65 = DI5*(-DL2*L52*L62 - DL3*L53*L63 - DL4*L54*L64 - JC1ZZ*L51*L61 + t14)
+    DL6 = A66 - DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61
+    if not np.all(np.abs(DL6) > SINGULAR_EPS):
+        raise Singular("ddm: DL6 vanishes in a state")
+    DI6 = 1.0/DL6
+    R1 = -GAM1 + tau[:, 0]
+    R2 = -GAM2 + tau[:, 1]
+    R3 = -GAM3 + tau[:, 2]
+    R4 = -GAM4 + tau[:, 3]
+    R5 = -GAM5 + tau[:, 4]
+    R6 = -GAM6 + tau[:, 5]
+    Y2 = -L21*R1 + R2
+    Y3 = -L31*R1 - L32*Y2 + R3
+    Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4
+    Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5
+    Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6
+    QDD6 = DI6*Y6
+    QDD5 = DI5*Y5 - L65*QDD6
+    QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6
+    QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6
+    QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6
+    QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6
+    qdd = _columns(N, [QDD1, QDD2, QDD3, QDD4, QDD5, QDD6]).reshape(N, 6)
+    return qdd
+
+
 def regressor(q, qd, qdd, grav):
     """Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of STANFORD_BASE_NAMES.
 
@@ -2153,7 +4194,12 @@ def regressor(q, qd, qdd, grav):
     Returns Phi (294 values): Phi, 6 x 49 row-major; column k multiplies chi[k]
 
     Cost: 380 mul, 247 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_regressor(q, qd, qdd, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -2452,6 +4498,313 @@ def regressor(q, qd, qdd, grav):
     dN13_MX6 = C2*dN43_MX6 - RL2*dFDI21_MX6 - S2*dN21_MX6
     dN13_MY6 = C2*dN43_MY6 - RL2*dFDI21_MY6 - S2*dN21_MY6
     Phi = np.array([qdd[0], dGAM1_FS1, qd[0], dN13_XXR2, dN13_XYR2, dN13_XZR2, dN13_YZR2, dN13_ZZR2, dN13_MX2, dN13_MY2, 0, 0, dN13_MX3, dN13_MY3, dN13_MZR3, dN13_MR3, 0, 0, 0, dN13_XXR4, dN13_XY4, dN13_XZ4, dN13_YZ4, dN13_ZZR4, dN13_MX4, dN13_MYR4, 0, 0, 0, dN13_XXR5, dN13_XY5, dN13_XZ5, dN13_YZ5, dN13_ZZR5, dN13_MX5, dN13_MYR5, 0, 0, 0, dN13_XXR6, dN13_XY6, dN13_XZ6, dN13_YZ6, dN13_ZZ6, dN13_MX6, dN13_MY6, 0, 0, 0, 0, 0, 0, -t6, dNo23_XYR2, -U223, U213, qdd[1], VP22, -VP21, dGAM2_FS2, qd[1], dN23_MX3, dN23_MY3, dN23_MZR3, dN23_MR3, 0, 0, 0, dN32_XXR4, dN32_XY4, dN32_XZ4, dN32_YZ4, dN32_ZZR4, dN23_MX4, dN23_MYR4, 0, 0, 0, dN32_XXR5, dN32_XY5, dN32_XZ5, dN32_YZ5, dN32_ZZR5, dN23_MX5, dN23_MYR5, 0, 0, 0, dN32_XXR6, dN32_XY6, dN32_XZ6, dN32_YZ6, dN32_ZZ6, dN23_MX6, dN23_MY6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -U221, -U223, U222, VP33, qdd[2], dGAM3_FS3, qd[2], 0, 0, 0, 0, 0, U431, U432, 0, 0, 0, 0, 0, 0, 0, 0, dFDI53_MX5, dFDI53_MYR5, 0, 0, 0, 0, 0, 0, 0, 0, dFDI53_MX6, dFDI53_MY6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t16, dNo43_XY4, dNo43_XZ4, dNo43_YZ4, WP43, VP42, -VP41, qdd[3], dGAM4_FS4, qd[3], dN43_XXR5, dN43_XY5, dN43_XZ5, dN43_YZ5, dN43_ZZR5, dN41_MYR5, -dN41_MX5, 0, 0, 0, dN43_XXR6, dN43_XY6, dN43_XZ6, dN43_YZ6, dN43_ZZ6, dN43_MX6, dN43_MY6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t24, dNo53_XY5, dNo53_XZ5, dNo53_YZ5, WP53, VP52, -VP51, qdd[4], dGAM5_FS5, qd[4], dN53_XXR6, dN53_XY6, dN53_XZ6, dN53_YZ6, dN53_ZZ6, -dN51_MY6, dN51_MX6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t32, dNo63_XY6, dNo63_XZ6, dNo63_YZ6, WP63, VP62, -VP61, qdd[5], dGAM6_FS6, qd[5]]).reshape(6, 49)
+    return Phi
+
+
+def _batch_regressor(q, qd, qdd, grav):
+    """regressor on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    t8 = qd[:, 1]*qd[:, 1]
+    t13 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    dGAM1_FS1 = np.sign(qd[:, 0])
+    dGAM2_FS2 = np.sign(qd[:, 1])
+    dGAM3_FS3 = np.sign(qd[:, 2])
+    dGAM4_FS4 = np.sign(qd[:, 3])
+    dGAM5_FS5 = np.sign(qd[:, 4])
+    dGAM6_FS6 = np.sign(qd[:, 5])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    t1 = S2*qdd[:, 0]
+    t2 = WI22*qd[:, 1]
+    WP21 = -t1 + t2
+    t3 = C2*qdd[:, 0]
+    t4 = WI21*qd[:, 1]
+    WP22 = -t3 - t4
+    VP21 = grav[0]*S2 - RL2*t3
+    VP22 = C2*grav[0] + RL2*t1
+    VP23 = -DV133*RL2
+    t5 = WI21*WI21
+    t6 = WI21*WI22
+    t7 = WI22*WI22
+    U211 = -t7 - t8
+    U212 = -qdd[:, 1] + t6
+    U213 = WP22 + t4
+    U221 = qdd[:, 1] + t6
+    U222 = -t5 - t8
+    U223 = -WP21 + t2
+    U231 = -WP22 + t4
+    U232 = WP21 + t2
+    U233 = -t5 - t7
+    t12 = U212*q[:, 2]
+    VP31 = VP21 + qd[:, 1]*t13 - t12
+    t14 = U232*q[:, 2]
+    VP32 = VP23 - WI21*t13 - t14
+    VP33 = U222*q[:, 2] - VP22 + qdd[:, 2]
+    WI41 = C4*WI21 + S4*qd[:, 1]
+    WI42 = C4*qd[:, 1] - S4*WI21
+    W43 = -WI22 + qd[:, 3]
+    WP41 = C4*WP21 + S4*qdd[:, 1] + WI42*qd[:, 3]
+    WP42 = C4*qdd[:, 1] - S4*WP21 - WI41*qd[:, 3]
+    WP43 = -WP22 + qdd[:, 3]
+    VP41 = C4*VP31 + S4*VP32
+    VP42 = C4*VP32 - S4*VP31
+    WI51 = C5*WI41 - S5*W43
+    WI52 = -C5*W43 - S5*WI41
+    W53 = WI42 + qd[:, 4]
+    WP51 = C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 - S5*WP41 - WI51*qd[:, 4]
+    WP53 = WP42 + qdd[:, 4]
+    VP51 = C5*VP41 - S5*VP33
+    VP52 = -C5*VP33 - S5*VP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP42
+    VP62 = C6*VP42 - S6*VP51
+    t15 = WI41*WI41
+    t16 = WI41*WI42
+    t17 = W43*WI41
+    t18 = WI42*WI42
+    t19 = W43*WI42
+    t20 = W43*W43
+    U411 = -t18 - t20
+    U412 = -WP43 + t16
+    U421 = WP43 + t16
+    U422 = -t15 - t20
+    U431 = -WP42 + t17
+    U432 = WP41 + t19
+    t23 = WI51*WI51
+    t24 = WI51*WI52
+    t25 = W53*WI51
+    t26 = WI52*WI52
+    t27 = W53*WI52
+    t28 = W53*W53
+    U511 = -t26 - t28
+    U512 = -WP53 + t24
+    U521 = WP53 + t24
+    U522 = -t23 - t28
+    U531 = -WP52 + t25
+    U532 = WP51 + t27
+    t31 = WI61*WI61
+    t32 = WI61*WI62
+    t33 = W63*WI61
+    t34 = WI62*WI62
+    t35 = W63*WI62
+    t36 = W63*W63
+    U611 = -t34 - t36
+    U612 = -WP63 + t32
+    U621 = WP63 + t32
+    U622 = -t31 - t36
+    U631 = -WP62 + t33
+    U632 = WP61 + t35
+    dNo21_YZR2 = t7 - t8
+    dNo22_XZR2 = -t5 + t8
+    dNo23_XYR2 = t5 - t7
+    dNo41_YZ4 = t18 - t20
+    dNo42_XZ4 = -t15 + t20
+    dNo43_XY4 = t15 - t18
+    dNo43_XZ4 = WP41 - t19
+    dNo43_YZ4 = WP42 + t17
+    dNo51_YZ5 = t26 - t28
+    dNo52_XZ5 = -t23 + t28
+    dNo53_XY5 = t23 - t26
+    dNo53_XZ5 = WP51 - t27
+    dNo53_YZ5 = WP52 + t25
+    dNo61_YZ6 = t34 - t36
+    dNo62_XZ6 = -t31 + t36
+    dNo63_XY6 = t31 - t34
+    dNo63_XZ6 = WP61 - t35
+    dNo63_YZ6 = WP62 + t33
+    dFDI61_MX6 = C6*U611 - S6*U621
+    dFDI61_MY6 = C6*U612 - S6*U622
+    dFDI63_MX6 = C6*U621 + S6*U611
+    dFDI63_MY6 = C6*U622 + S6*U612
+    t43 = S6*t33
+    dN51_XXR6 = C6*WP61 - t43
+    dN51_XY6 = -C6*U631 - S6*U632
+    dN51_XZ6 = C6*U621 - S6*dNo62_XZ6
+    dN51_YZ6 = C6*dNo61_YZ6 + S6*U612
+    dN51_ZZ6 = C6*t35 + t43
+    dN51_MX6 = -S6*VP52
+    dN51_MY6 = -C6*VP52
+    t44 = C6*t33
+    dN53_XXR6 = S6*WP61 + t44
+    dN53_XY6 = C6*U632 - S6*U631
+    dN53_XZ6 = C6*dNo62_XZ6 + S6*U621
+    dN53_YZ6 = -C6*U612 + S6*dNo61_YZ6
+    dN53_ZZ6 = S6*t35 - t44
+    dFDI51_MX5 = C5*U511 - S5*U521
+    dFDI51_MYR5 = C5*U512 - S5*U522
+    dFDI51_MX6 = C5*dFDI61_MX6 + S5*U631
+    dFDI51_MY6 = C5*dFDI61_MY6 + S5*U632
+    dFDI53_MX5 = -C5*U521 - S5*U511
+    dFDI53_MYR5 = -C5*U522 - S5*U512
+    dFDI53_MX6 = C5*U631 - S5*dFDI61_MX6
+    dFDI53_MY6 = C5*U632 - S5*dFDI61_MY6
+    t45 = S5*t25
+    dN41_XXR5 = C5*WP51 - t45
+    dN41_XY5 = -C5*U531 - S5*U532
+    dN41_XZ5 = C5*U521 - S5*dNo52_XZ5
+    dN41_YZ5 = C5*dNo51_YZ5 + S5*U512
+    dN41_ZZR5 = C5*t27 + t45
+    dN41_MX5 = S5*VP42
+    dN41_MYR5 = C5*VP42
+    dN41_XXR6 = C5*dN51_XXR6 - S5*t32
+    dN41_XY6 = C5*dN51_XY6 + S5*dNo63_XY6
+    dN41_XZ6 = C5*dN51_XZ6 + S5*dNo63_XZ6
+    dN41_YZ6 = C5*dN51_YZ6 + S5*dNo63_YZ6
+    dN41_ZZ6 = C5*dN51_ZZ6 + S5*WP63
+    dN41_MX6 = C5*dN51_MX6 + S5*VP62
+    dN41_MY6 = C5*dN51_MY6 - S5*VP61
+    t46 = C5*t25
+    dN43_XXR5 = -S5*WP51 - t46
+    dN43_XY5 = -C5*U532 + S5*U531
+    dN43_XZ5 = -C5*dNo52_XZ5 - S5*U521
+    dN43_YZ5 = C5*U512 - S5*dNo51_YZ5
+    dN43_ZZR5 = -S5*t27 + t46
+    dN43_XXR6 = -C5*t32 - S5*dN51_XXR6
+    dN43_XY6 = C5*dNo63_XY6 - S5*dN51_XY6
+    dN43_XZ6 = C5*dNo63_XZ6 - S5*dN51_XZ6
+    dN43_YZ6 = C5*dNo63_YZ6 - S5*dN51_YZ6
+    dN43_ZZ6 = C5*WP63 - S5*dN51_ZZ6
+    dN43_MX6 = C5*VP62 - S5*dN51_MX6
+    dN43_MY6 = -C5*VP61 - S5*dN51_MY6
+    dFDI41_MX4 = C4*U411 - S4*U421
+    dFDI41_MYR4 = C4*U412 - S4*U422
+    dFDI41_MX5 = C4*dFDI51_MX5 - S4*U531
+    dFDI41_MYR5 = C4*dFDI51_MYR5 - S4*U532
+    dFDI41_MX6 = C4*dFDI51_MX6 - S4*dFDI63_MX6
+    dFDI41_MY6 = C4*dFDI51_MY6 - S4*dFDI63_MY6
+    dFDI42_MX4 = C4*U421 + S4*U411
+    dFDI42_MYR4 = C4*U422 + S4*U412
+    dFDI42_MX5 = C4*U531 + S4*dFDI51_MX5
+    dFDI42_MYR5 = C4*U532 + S4*dFDI51_MYR5
+    dFDI42_MX6 = C4*dFDI63_MX6 + S4*dFDI51_MX6
+    dFDI42_MY6 = C4*dFDI63_MY6 + S4*dFDI51_MY6
+    t47 = S4*t17
+    dN31_XXR4 = C4*WP41 - t47
+    dN31_XY4 = -C4*U431 - S4*U432
+    dN31_XZ4 = C4*U421 - S4*dNo42_XZ4
+    dN31_YZ4 = C4*dNo41_YZ4 + S4*U412
+    dN31_ZZR4 = C4*t19 + t47
+    dN31_MX4 = S4*VP33
+    dN31_MYR4 = C4*VP33
+    dN31_XXR5 = C4*dN41_XXR5 + S4*t24
+    dN31_XY5 = C4*dN41_XY5 - S4*dNo53_XY5
+    dN31_XZ5 = C4*dN41_XZ5 - S4*dNo53_XZ5
+    dN31_YZ5 = C4*dN41_YZ5 - S4*dNo53_YZ5
+    dN31_ZZR5 = C4*dN41_ZZR5 - S4*WP53
+    dN31_MX5 = C4*dN41_MX5 - S4*VP52
+    dN31_MYR5 = C4*dN41_MYR5 + S4*VP51
+    dN31_XXR6 = C4*dN41_XXR6 - S4*dN53_XXR6
+    dN31_XY6 = C4*dN41_XY6 - S4*dN53_XY6
+    dN31_XZ6 = C4*dN41_XZ6 - S4*dN53_XZ6
+    dN31_YZ6 = C4*dN41_YZ6 - S4*dN53_YZ6
+    dN31_ZZ6 = C4*dN41_ZZ6 - S4*dN53_ZZ6
+    dN31_MX6 = C4*dN41_MX6 + S4*dN51_MY6
+    dN31_MY6 = C4*dN41_MY6 - S4*dN51_MX6
+    t48 = C4*t17
+    dN32_XXR4 = S4*WP41 + t48
+    dN32_XY4 = C4*U432 - S4*U431
+    dN32_XZ4 = C4*dNo42_XZ4 + S4*U421
+    dN32_YZ4 = -C4*U412 + S4*dNo41_YZ4
+    dN32_ZZR4 = S4*t19 - t48
+    dN32_XXR5 = -C4*t24 + S4*dN41_XXR5
+    dN32_XY5 = C4*dNo53_XY5 + S4*dN41_XY5
+    dN32_XZ5 = C4*dNo53_XZ5 + S4*dN41_XZ5
+    dN32_YZ5 = C4*dNo53_YZ5 + S4*dN41_YZ5
+    dN32_ZZR5 = C4*WP53 + S4*dN41_ZZR5
+    dN32_MX5 = C4*VP52 + S4*dN41_MX5
+    dN32_MYR5 = -C4*VP51 + S4*dN41_MYR5
+    dN32_XXR6 = C4*dN53_XXR6 + S4*dN41_XXR6
+    dN32_XY6 = C4*dN53_XY6 + S4*dN41_XY6
+    dN32_XZ6 = C4*dN53_XZ6 + S4*dN41_XZ6
+    dN32_YZ6 = C4*dN53_YZ6 + S4*dN41_YZ6
+    dN32_ZZ6 = C4*dN53_ZZ6 + S4*dN41_ZZ6
+    dN32_MX6 = -C4*dN51_MY6 + S4*dN41_MX6
+    dN32_MY6 = C4*dN51_MX6 + S4*dN41_MY6
+    dN21_MX3 = -U231*q[:, 2]
+    dN21_MY3 = -U233*q[:, 2] + VP33
+    dN21_MZR3 = -VP32 + t14
+    dN21_MR3 = -VP32*q[:, 2]
+    dN21_MX4 = -dFDI42_MX4*q[:, 2] + dN31_MX4
+    dN21_MYR4 = -dFDI42_MYR4*q[:, 2] + dN31_MYR4
+    dN21_MX5 = -dFDI42_MX5*q[:, 2] + dN31_MX5
+    dN21_MYR5 = -dFDI42_MYR5*q[:, 2] + dN31_MYR5
+    dN21_MX6 = -dFDI42_MX6*q[:, 2] + dN31_MX6
+    dN21_MY6 = -dFDI42_MY6*q[:, 2] + dN31_MY6
+    dN23_MX3 = U211*q[:, 2] - VP33
+    dN23_MY3 = U213*q[:, 2]
+    dN23_MZR3 = VP31 - t12
+    dN23_MR3 = VP31*q[:, 2]
+    dN23_MX4 = dFDI41_MX4*q[:, 2] - dN31_MYR4
+    dN23_MYR4 = dFDI41_MYR4*q[:, 2] + dN31_MX4
+    dN23_MX5 = dFDI41_MX5*q[:, 2] + dN32_MX5
+    dN23_MYR5 = dFDI41_MYR5*q[:, 2] + dN32_MYR5
+    dN23_MX6 = dFDI41_MX6*q[:, 2] + dN32_MX6
+    dN23_MY6 = dFDI41_MY6*q[:, 2] + dN32_MY6
+    dFDI21_MX2 = C2*U211 - S2*U221
+    dFDI21_MY2 = C2*U212 - S2*U222
+    dFDI21_MY3 = C2*U213 - S2*U223
+    t51 = C2*VP31
+    dFDI21_MR3 = S2*VP33 + t51
+    dFDI21_MX4 = C2*dFDI41_MX4 + S2*U431
+    dFDI21_MYR4 = C2*dFDI41_MYR4 + S2*U432
+    dFDI21_MX5 = C2*dFDI41_MX5 + S2*dFDI53_MX5
+    dFDI21_MYR5 = C2*dFDI41_MYR5 + S2*dFDI53_MYR5
+    dFDI21_MX6 = C2*dFDI41_MX6 + S2*dFDI53_MX6
+    dFDI21_MY6 = C2*dFDI41_MY6 + S2*dFDI53_MY6
+    t52 = C2*t4
+    dN13_XXR2 = -S2*WP21 - t52
+    dN13_XYR2 = -C2*U232 + S2*U231
+    dN13_XZR2 = -C2*dNo22_XZR2 - S2*U221
+    dN13_YZR2 = C2*U212 - S2*dNo21_YZR2
+    dN13_ZZR2 = -S2*t2 + t52
+    t53 = RL2*dFDI21_MX2
+    dN13_MX2 = C2*VP23 - t53
+    t54 = RL2*dFDI21_MY2
+    dN13_MY2 = -S2*VP23 - t54
+    dN13_MX3 = C2*VP32 - S2*dN21_MX3 - t53
+    dN13_MY3 = -RL2*dFDI21_MY3 - S2*dN21_MY3 - t51
+    dN13_MZR3 = -S2*dN21_MZR3 + t54
+    dN13_MR3 = -RL2*dFDI21_MR3 - S2*dN21_MR3
+    dN13_XXR4 = -C2*t16 - S2*dN31_XXR4
+    dN13_XY4 = C2*dNo43_XY4 - S2*dN31_XY4
+    dN13_XZ4 = C2*dNo43_XZ4 - S2*dN31_XZ4
+    dN13_YZ4 = C2*dNo43_YZ4 - S2*dN31_YZ4
+    dN13_ZZR4 = C2*WP43 - S2*dN31_ZZR4
+    dN13_MX4 = C2*VP42 - RL2*dFDI21_MX4 - S2*dN21_MX4
+    dN13_MYR4 = -C2*VP41 - RL2*dFDI21_MYR4 - S2*dN21_MYR4
+    dN13_XXR5 = C2*dN43_XXR5 - S2*dN31_XXR5
+    dN13_XY5 = C2*dN43_XY5 - S2*dN31_XY5
+    dN13_XZ5 = C2*dN43_XZ5 - S2*dN31_XZ5
+    dN13_YZ5 = C2*dN43_YZ5 - S2*dN31_YZ5
+    dN13_ZZR5 = C2*dN43_ZZR5 - S2*dN31_ZZR5
+    dN13_MX5 = C2*dN41_MYR5 - RL2*dFDI21_MX5 - S2*dN21_MX5
+    dN13_MYR5 = -C2*dN41_MX5 - RL2*dFDI21_MYR5 - S2*dN21_MYR5
+    dN13_XXR6 = C2*dN43_XXR6 - S2*dN31_XXR6
+    dN13_XY6 = C2*dN43_XY6 - S2*dN31_XY6
+    dN13_XZ6 = C2*dN43_XZ6 - S2*dN31_XZ6
+    dN13_YZ6 = C2*dN43_YZ6 - S2*dN31_YZ6
+    dN13_ZZ6 = C2*dN43_ZZ6 - S2*dN31_ZZ6
+    dN13_MX6 = C2*dN43_MX6 - RL2*dFDI21_MX6 - S2*dN21_MX6
+    dN13_MY6 = C2*dN43_MY6 - RL2*dFDI21_MY6 - S2*dN21_MY6
+    Phi = _columns(N, [qdd[:, 0], dGAM1_FS1, qd[:, 0], dN13_XXR2, dN13_XYR2, dN13_XZR2, dN13_YZR2, dN13_ZZR2, dN13_MX2, dN13_MY2, 0, 0, dN13_MX3, dN13_MY3, dN13_MZR3, dN13_MR3, 0, 0, 0, dN13_XXR4, dN13_XY4, dN13_XZ4, dN13_YZ4, dN13_ZZR4, dN13_MX4, dN13_MYR4, 0, 0, 0, dN13_XXR5, dN13_XY5, dN13_XZ5, dN13_YZ5, dN13_ZZR5, dN13_MX5, dN13_MYR5, 0, 0, 0, dN13_XXR6, dN13_XY6, dN13_XZ6, dN13_YZ6, dN13_ZZ6, dN13_MX6, dN13_MY6, 0, 0, 0, 0, 0, 0, -t6, dNo23_XYR2, -U223, U213, qdd[:, 1], VP22, -VP21, dGAM2_FS2, qd[:, 1], dN23_MX3, dN23_MY3, dN23_MZR3, dN23_MR3, 0, 0, 0, dN32_XXR4, dN32_XY4, dN32_XZ4, dN32_YZ4, dN32_ZZR4, dN23_MX4, dN23_MYR4, 0, 0, 0, dN32_XXR5, dN32_XY5, dN32_XZ5, dN32_YZ5, dN32_ZZR5, dN23_MX5, dN23_MYR5, 0, 0, 0, dN32_XXR6, dN32_XY6, dN32_XZ6, dN32_YZ6, dN32_ZZ6, dN23_MX6, dN23_MY6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -U221, -U223, U222, VP33, qdd[:, 2], dGAM3_FS3, qd[:, 2], 0, 0, 0, 0, 0, U431, U432, 0, 0, 0, 0, 0, 0, 0, 0, dFDI53_MX5, dFDI53_MYR5, 0, 0, 0, 0, 0, 0, 0, 0, dFDI53_MX6, dFDI53_MY6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t16, dNo43_XY4, dNo43_XZ4, dNo43_YZ4, WP43, VP42, -VP41, qdd[:, 3], dGAM4_FS4, qd[:, 3], dN43_XXR5, dN43_XY5, dN43_XZ5, dN43_YZ5, dN43_ZZR5, dN41_MYR5, -dN41_MX5, 0, 0, 0, dN43_XXR6, dN43_XY6, dN43_XZ6, dN43_YZ6, dN43_ZZ6, dN43_MX6, dN43_MY6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t24, dNo53_XY5, dNo53_XZ5, dNo53_YZ5, WP53, VP52, -VP51, qdd[:, 4], dGAM5_FS5, qd[:, 4], dN53_XXR6, dN53_XY6, dN53_XZ6, dN53_YZ6, dN53_ZZ6, -dN51_MY6, dN51_MX6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t32, dNo63_XY6, dNo63_XZ6, dNo63_YZ6, WP63, VP62, -VP61, qdd[:, 5], dGAM6_FS6, qd[:, 5]]).reshape(N, 6, 49)
     return Phi
 
 

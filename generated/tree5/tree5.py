@@ -35,6 +35,12 @@ class Singular(ArithmeticError):
 def _sign(x):
     return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
 
+
+def _columns(n, items):
+    """Stack per-state values (arrays of n, or constants) as the columns of an (n, k) array."""
+    return np.stack([np.broadcast_to(np.asarray(v, dtype=float), (n,)) for v in items],
+                    axis=-1)
+
 # base inertial parameters: the columns of regressor(), and their grouping relations
 BASE_NAMES = ("ZZR1", "FS1", "FV1", "XXR2", "XYR2", "XZR2", "YZR2", "ZZR2", "MX2", "MY2", "FS2", "FV2", "MX3", "MY3", "MZ3", "M3", "IA3", "FS3", "FV3", "XXR4", "XYR4", "XZ4", "YZ4", "ZZR4", "MXR4", "MYR4", "FS4", "FV4", "XXR5", "XYR5", "XZR5", "YZR5", "ZZR5", "MXR5", "MYR5", "IA5", "FS5", "FV5", )
 BASE_INPUT_NAMES = ("ZZR1", "FS1", "FV1", "XXR2", "XYR2", "XZR2", "YZR2", "ZZR2", "MX2", "MY2", "FS2", "FV2", "MX3", "MY3", "MZ3", "M3", "IA3", "FS3", "FV3", "XXR4", "XYR4", "XZ4", "YZ4", "ZZR4", "MXR4", "MYR4", "FS4", "FV4", "XXR5", "XYR5", "XZR5", "YZR5", "ZZR5", "MXR5", "MYR5", "IA5", "FS5", "FV5", )
@@ -89,7 +95,12 @@ def dgm(q):
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
     Cost: 24 mul, 14 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_dgm(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S4 = sin(q[3])
@@ -121,6 +132,41 @@ def dgm(q):
     return T
 
 
+def _batch_dgm(q):
+    """dgm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    t1 = q[:, 4] + 0.3
+    t2 = q[:, 4] + 0.5
+    C5 = np.cos(t1)
+    S5 = np.sin(t1)
+    C5_2 = np.cos(t2)
+    S5_2 = np.sin(t2)
+    Px46 = L2 + 0.1*S5
+    Pz46 = -0.1*C5
+    sy16 = C4*S5_2
+    ny16 = C4*C5_2
+    Py16 = C4*Px46 + 0.12000000000000001*S4 + 0.1
+    sz16 = -S4*S5_2
+    nz16 = -C5_2*S4
+    Pz16 = 0.12000000000000001*C4 - Px46*S4 + 0.15
+    sx06 = C1*C5_2 - S1*sy16
+    nx06 = -C1*S5_2 - S1*ny16
+    ax06 = -S1*S4
+    Px06 = -C1*Pz46 - Py16*S1
+    sy06 = C1*sy16 + C5_2*S1
+    ny06 = C1*ny16 - S1*S5_2
+    ay06 = C1*S4
+    Py06 = C1*Py16 - Pz46*S1
+    Pz06 = Pz16 + 0.2
+    T = _columns(N, [sx06, nx06, ax06, Px06, sy06, ny06, ay06, Py06, sz16, nz16, C4, Pz06, 0, 0, 0, 1]).reshape(N, 4, 4)
+    return T
+
+
 def dgm_frame_3(q):
     """Direct geometric model: the pose 0T3 of frame 3 in frame 0.
 
@@ -128,7 +174,12 @@ def dgm_frame_3(q):
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
     Cost: 10 mul, 5 add, 0 div, 4 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_dgm_frame_3(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -147,6 +198,28 @@ def dgm_frame_3(q):
     return T
 
 
+def _batch_dgm_frame_3(q):
+    """dgm_frame_3 on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    Py23 = -q[:, 2] - 0.05
+    Px13 = C2*L1 - Py23*S2 + 0.1
+    Pz13 = C2*Py23 + L1*S2
+    nx03 = -C1*C2
+    ax03 = C1*S2
+    Px03 = C1*Px13
+    ny03 = -C2*S1
+    ay03 = S1*S2
+    Py03 = Px13*S1
+    Pz03 = Pz13 + 0.2
+    T = _columns(N, [S1, nx03, ax03, Px03, -C1, ny03, ay03, Py03, 0, -S2, -C2, Pz03, 0, 0, 0, 1]).reshape(N, 4, 4)
+    return T
+
+
 def transforms(q):
     """Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E).
 
@@ -154,7 +227,12 @@ def transforms(q):
     Returns T (96 values): T[j-1] is 0Tj, row-major 4x4; frames in table order
 
     Cost: 51 mul, 32 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_transforms(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -206,6 +284,61 @@ def transforms(q):
     return T
 
 
+def _batch_transforms(q):
+    """transforms on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t3 = -q[:, 2] - 0.05
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    t4 = q[:, 4] + 0.3
+    t5 = q[:, 4] + 0.5
+    sx02 = C1*C2
+    nx02 = -C1*S2
+    t1 = 0.1*C1
+    sy02 = C2*S1
+    ny02 = -S1*S2
+    t2 = 0.1*S1
+    Px03 = L1*sx02 + nx02*t3 + t1
+    Py03 = L1*sy02 + ny02*t3 + t2
+    Pz03 = C2*t3 + L1*S2 + 0.2
+    sx04 = -C4*S1
+    nx04 = S1*S4
+    sy04 = C1*C4
+    ny04 = -C1*S4
+    sx05 = C1*C5 + S5*sx04
+    nx05 = -C1*S5 + C5*sx04
+    Px05 = L2*sx04 - 0.05*nx04 - t2
+    sy05 = C5*S1 + S5*sy04
+    ny05 = C5*sy04 - S1*S5
+    Py05 = L2*sy04 - 0.05*ny04 + t1
+    sz05 = -S4*S5
+    nz05 = -C5*S4
+    Pz05 = 0.05*C4 - L2*S4 + 0.35
+    C5_2 = np.cos(t4)
+    S5_2 = np.sin(t4)
+    C5_3 = np.cos(t5)
+    S5_3 = np.sin(t5)
+    sx06 = C1*C5_3 + S5_3*sx04
+    nx06 = -C1*S5_3 + C5_3*sx04
+    t7 = L2 + 0.1*S5_2
+    Px06 = C5_2*t1 - 0.12000000000000001*nx04 + sx04*t7 - t2
+    sy06 = C5_3*S1 + S5_3*sy04
+    ny06 = C5_3*sy04 - S1*S5_3
+    Py06 = C5_2*t2 - 0.12000000000000001*ny04 + sy04*t7 + t1
+    sz06 = -S4*S5_3
+    nz06 = -C5_3*S4
+    Pz06 = 0.12000000000000001*C4 - S4*t7 + 0.35
+    T = _columns(N, [C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0.2, 0, 0, 0, 1, sx02, nx02, S1, t1, sy02, ny02, -C1, t2, S2, C2, 0, 0.2, 0, 0, 0, 1, S1, -sx02, -nx02, Px03, -C1, -sy02, -ny02, Py03, 0, -S2, -C2, Pz03, 0, 0, 0, 1, sx04, nx04, -C1, -t2, sy04, ny04, -S1, t1, -S4, -C4, 0, 0.35, 0, 0, 0, 1, sx05, nx05, -nx04, Px05, sy05, ny05, -ny04, Py05, sz05, nz05, C4, Pz05, 0, 0, 0, 1, sx06, nx06, -nx04, Px06, sy06, ny06, -ny04, Py06, sz06, nz06, C4, Pz06, 0, 0, 0, 1]).reshape(N, 6, 4, 4)
+    return T
+
+
 def jacobian(q):
     """Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
 
@@ -213,7 +346,12 @@ def jacobian(q):
     Returns J (30 values): 0J6, 6 x 5 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
     Cost: 28 mul, 12 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian(q)
     S4 = sin(q[3])
     C4 = cos(q[3])
     t1 = q[4] + 0.3
@@ -247,6 +385,43 @@ def jacobian(q):
     return J
 
 
+def _batch_jacobian(q):
+    """jacobian on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    t1 = q[:, 4] + 0.3
+    C5_3 = np.cos(q[:, 4])
+    S5_3 = np.sin(q[:, 4])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    C5 = np.cos(t1)
+    S5 = np.sin(t1)
+    Px46 = L2 + 0.1*S5
+    Pz46 = -0.1*C5
+    t2 = C4*Px46 + 0.12000000000000001*S4
+    Py16 = t2 + 0.1
+    sy15 = C4*S5_3
+    ny15 = C4*C5_3
+    sz15 = -S4*S5_3
+    nz15 = -C5_3*S4
+    Jp15 = -0.029552020666133955*C5_3 - 0.09553364891256061*S5_3
+    Jp24 = 0.12000000000000001*C4 - Px46*S4
+    Jp25 = 0.09553364891256061*ny15 - 0.029552020666133955*sy15
+    Jp35 = 0.09553364891256061*nz15 - 0.029552020666133955*sz15
+    J11 = -C1*Py16 + Pz46*S1
+    J14 = -Jp24*S1
+    J15 = C1*Jp15 - Jp25*S1
+    J21 = -C1*Pz46 - Py16*S1
+    J24 = C1*Jp24
+    J25 = C1*Jp25 + Jp15*S1
+    J45 = -S1*S4
+    J55 = C1*S4
+    J = _columns(N, [J11, 0, 0, J14, J15, J21, 0, 0, J24, J25, 0, 0, 0, -t2, Jp35, 0, 0, 0, -C1, J45, 0, 0, 0, -S1, J55, 1, 0, 0, 0, C4]).reshape(N, 6, 5)
+    return J
+
+
 def jacobian_frame_3(q):
     """Jacobian of the intermediate frame 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]).
 
@@ -254,7 +429,12 @@ def jacobian_frame_3(q):
     Returns J (30 values): 0J3, 6 x 5 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
     Cost: 10 mul, 4 add, 0 div, 4 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian_frame_3(q)
     S2 = sin(q[1])
     C2 = cos(q[1])
     Py23 = -q[2] - 0.05
@@ -273,6 +453,28 @@ def jacobian_frame_3(q):
     return J
 
 
+def _batch_jacobian_frame_3(q):
+    """jacobian_frame_3 on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    Py23 = -q[:, 2] - 0.05
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    t1 = C2*L1 - Py23*S2
+    Px13 = t1 + 0.1
+    Pz13 = C2*Py23 + L1*S2
+    J11 = -Px13*S1
+    J12 = -C1*Pz13
+    J13 = C1*S2
+    J21 = C1*Px13
+    J22 = -Pz13*S1
+    J23 = S1*S2
+    J = _columns(N, [J11, J12, J13, 0, 0, J21, J22, J23, 0, 0, 0, t1, -C2, 0, 0, 0, S1, 0, 0, 0, 0, -C1, 0, 0, 0, 1, 0, 0, 0, 0]).reshape(N, 6, 5)
+    return J
+
+
 def velocity(q, qd):
     """Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
 
@@ -281,7 +483,12 @@ def velocity(q, qd):
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
     Cost: 33 mul, 17 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_velocity(q, qd)
     S4 = sin(q[3])
     C4 = cos(q[3])
     t1 = q[4] + 0.3
@@ -310,6 +517,39 @@ def velocity(q, qd):
     return V
 
 
+def _batch_velocity(q, qd):
+    """velocity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    t1 = q[:, 4] + 0.3
+    C5_3 = np.cos(q[:, 4])
+    S5_3 = np.sin(q[:, 4])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    C5 = np.cos(t1)
+    S5 = np.sin(t1)
+    Px46 = L2 + 0.1*S5
+    Pz46 = -0.1*C5
+    t2 = C4*Px46 + 0.12000000000000001*S4
+    Py16 = t2 + 0.1
+    sy15 = C4*S5_3
+    ny15 = C4*C5_3
+    sz15 = -S4*S5_3
+    nz15 = -C5_3*S4
+    Jp15 = -0.029552020666133955*C5_3 - 0.09553364891256061*S5_3
+    Jp24 = 0.12000000000000001*C4 - Px46*S4
+    Jp25 = 0.09553364891256061*ny15 - 0.029552020666133955*sy15
+    Jp35 = 0.09553364891256061*nz15 - 0.029552020666133955*sz15
+    t3 = Jp15*qd[:, 4] - Py16*qd[:, 0]
+    t4 = Jp24*qd[:, 3] + Jp25*qd[:, 4] - Pz46*qd[:, 0]
+    t5 = S4*qd[:, 4]
+    V = _columns(N, [C1*t3 - S1*t4, C1*t4 + S1*t3, Jp35*qd[:, 4] - qd[:, 3]*t2, -C1*qd[:, 3] - S1*t5, C1*t5 - S1*qd[:, 3], C4*qd[:, 4] + qd[:, 0]]).reshape(N, 6)
+    return V
+
+
 def jdot_qdot(q, qd):
     """Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
 
@@ -318,7 +558,12 @@ def jdot_qdot(q, qd):
     Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 93 mul, 59 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jdot_qdot(q, qd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     DV133 = qd[0]*qd[0]
@@ -388,6 +633,80 @@ def jdot_qdot(q, qd):
     return Jdqd
 
 
+def _batch_jdot_qdot(q, qd):
+    """jdot_qdot on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    DV133 = qd[:, 0]*qd[:, 0]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    DV433 = qd[:, 3]*qd[:, 3]
+    t4 = q[:, 4] + 0.5
+    WI41 = -S4*qd[:, 0]
+    WI42 = -C4*qd[:, 0]
+    WP41 = WI42*qd[:, 3]
+    WP42 = -WI41*qd[:, 3]
+    t1 = 0.1*DV133
+    VP41 = -C4*t1
+    VP42 = S4*t1
+    WI51 = -C5*qd[:, 3] + S5*WI41
+    WI52 = C5*WI41 + S5*qd[:, 3]
+    W53 = -WI42 + qd[:, 4]
+    WP51 = S5*WP41 + WI52*qd[:, 4]
+    WP52 = C5*WP41 - WI51*qd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV422 = WI42*WI42
+    U411 = -DV422 - DV433
+    U422 = -DV411 - DV433
+    U431 = -2*WP42
+    U432 = 2*WP41
+    t2 = L2*U431 - 0.05*U432
+    t3 = -0.05*DV412 + L2*U411 + VP41
+    VP51 = -C5*t2 + S5*t3
+    VP52 = C5*t3 + S5*t2
+    VP53 = -DV412*L2 + 0.05*U422 - VP42
+    WP61 = 0.8775825618903728*WP51 + 0.479425538604203*WP52
+    WP62 = -0.479425538604203*WP51 + 0.8775825618903728*WP52
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 + WP42
+    U513 = DV513 + WP52
+    U521 = DV512 - WP42
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    U533 = -DV511 - DV522
+    VP61 = 0.08383866435942036*U511 + 0.025934338005223077*U512 + 0.0614307793323261*U513 + 0.0458012710847292*U521 + 0.014167993424703809*U522 + 0.033559787702294216*U523 + 0.8775825618903728*VP51 + 0.479425538604203*VP52
+    VP62 = -0.0458012710847292*U511 - 0.014167993424703809*U512 - 0.033559787702294216*U513 + 0.08383866435942036*U521 + 0.025934338005223077*U522 + 0.0614307793323261*U523 - 0.479425538604203*VP51 + 0.8775825618903728*VP52
+    VP63 = 0.09553364891256061*U531 + 0.029552020666133955*U532 + 0.07*U533 + VP53
+    C5_3 = np.cos(t4)
+    S5_3 = np.sin(t4)
+    sx04 = -C4*S1
+    nx04 = S1*S4
+    sy04 = C1*C4
+    ny04 = -C1*S4
+    sx06 = C1*C5_3 + S5_3*sx04
+    nx06 = -C1*S5_3 + C5_3*sx04
+    sy06 = C5_3*S1 + S5_3*sy04
+    ny06 = C5_3*sy04 - S1*S5_3
+    sz06 = -S4*S5_3
+    nz06 = -C5_3*S4
+    Jdqd = _columns(N, [VP61*sx06 + VP62*nx06 - VP63*nx04, VP61*sy06 + VP62*ny06 - VP63*ny04, C4*VP63 + VP61*sz06 + VP62*nz06, WP42*nx04 + WP61*sx06 + WP62*nx06, WP42*ny04 + WP61*sy06 + WP62*ny06, -C4*WP42 + WP61*sz06 + WP62*nz06]).reshape(N, 6)
+    return Jdqd
+
+
 def acceleration(q, qd, qdd):
     """Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
 
@@ -397,7 +716,12 @@ def acceleration(q, qd, qdd):
     Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 97 mul, 69 add, 0 div, 8 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_acceleration(q, qd, qdd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     DV133 = qd[0]*qd[0]
@@ -473,6 +797,87 @@ def acceleration(q, qd, qdd):
     return A
 
 
+def _batch_acceleration(q, qd, qdd):
+    """acceleration on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    DV133 = qd[:, 0]*qd[:, 0]
+    VP23 = -0.1*qdd[:, 0]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    DV433 = qd[:, 3]*qd[:, 3]
+    t5 = q[:, 4] + 0.5
+    WI41 = -S4*qd[:, 0]
+    WI42 = -C4*qd[:, 0]
+    WP41 = -S4*qdd[:, 0] + WI42*qd[:, 3]
+    t1 = WI41*qd[:, 3]
+    WP42 = -C4*qdd[:, 0] - t1
+    t2 = 0.1*DV133
+    VP41 = -C4*t2
+    VP42 = S4*t2
+    WI51 = -C5*qd[:, 3] + S5*WI41
+    WI52 = C5*WI41 + S5*qd[:, 3]
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*qdd[:, 3] + S5*WP41 + WI52*qd[:, 4]
+    WP52 = C5*WP41 + S5*qdd[:, 3] - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV422 = WI42*WI42
+    DV423 = WI42*qd[:, 3]
+    U411 = -DV422 - DV433
+    U412 = DV412 - qdd[:, 3]
+    U421 = DV412 + qdd[:, 3]
+    U422 = -DV411 - DV433
+    U431 = -WP42 + t1
+    U432 = DV423 + WP41
+    t3 = L2*U411 - 0.05*U412 + VP41
+    t4 = L2*U431 - 0.05*U432 - VP23
+    VP51 = -C5*t4 + S5*t3
+    VP52 = C5*t3 + S5*t4
+    VP53 = -L2*U421 + 0.05*U422 - VP42
+    WP61 = 0.8775825618903728*WP51 + 0.479425538604203*WP52
+    WP62 = -0.479425538604203*WP51 + 0.8775825618903728*WP52
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    U533 = -DV511 - DV522
+    VP61 = 0.08383866435942036*U511 + 0.025934338005223077*U512 + 0.0614307793323261*U513 + 0.0458012710847292*U521 + 0.014167993424703809*U522 + 0.033559787702294216*U523 + 0.8775825618903728*VP51 + 0.479425538604203*VP52
+    VP62 = -0.0458012710847292*U511 - 0.014167993424703809*U512 - 0.033559787702294216*U513 + 0.08383866435942036*U521 + 0.025934338005223077*U522 + 0.0614307793323261*U523 - 0.479425538604203*VP51 + 0.8775825618903728*VP52
+    VP63 = 0.09553364891256061*U531 + 0.029552020666133955*U532 + 0.07*U533 + VP53
+    C5_3 = np.cos(t5)
+    S5_3 = np.sin(t5)
+    sx04 = -C4*S1
+    nx04 = S1*S4
+    sy04 = C1*C4
+    ny04 = -C1*S4
+    sx06 = C1*C5_3 + S5_3*sx04
+    nx06 = -C1*S5_3 + C5_3*sx04
+    sy06 = C5_3*S1 + S5_3*sy04
+    ny06 = C5_3*sy04 - S1*S5_3
+    sz06 = -S4*S5_3
+    nz06 = -C5_3*S4
+    A = _columns(N, [VP61*sx06 + VP62*nx06 - VP63*nx04, VP61*sy06 + VP62*ny06 - VP63*ny04, C4*VP63 + VP61*sz06 + VP62*nz06, -WP53*nx04 + WP61*sx06 + WP62*nx06, -WP53*ny04 + WP61*sy06 + WP62*ny06, C4*WP53 + WP61*sz06 + WP62*nz06]).reshape(N, 6)
+    return A
+
+
 def idm(q, qd, qdd, base, grav):
     """Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -484,7 +889,12 @@ def idm(q, qd, qdd, base, grav):
     Returns tau (5 values): joint torques/forces [N m or N]
 
     Cost: 184 mul, 171 add, 0 div, 11 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm(q, qd, qdd, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -616,6 +1026,143 @@ def idm(q, qd, qdd, base, grav):
     return tau
 
 
+def _batch_idm(q, qd, qdd, base, grav):
+    """idm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    VP23 = -0.1*qdd[:, 0]
+    Py23 = -q[:, 2] - 0.05
+    DV233 = qd[:, 1]*qd[:, 1]
+    t4 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    DV433 = qd[:, 3]*qd[:, 3]
+    No13 = base[0]*qdd[:, 0]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    t3 = 0.1*DV133
+    VP21 = -C2*t3 - grav[0]*S2
+    VP22 = -C2*grav[0] + 0.1*DV133*S2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = -WP21 + t1
+    U231 = -WP22 + t2
+    U232 = WP21 + t1
+    U233 = -DV211 - DV222
+    VP31 = L1*U231 + Py23*U232 + VP23 - WI21*t4
+    VP32 = -L1*U211 - Py23*U212 - VP21 - qd[:, 1]*t4
+    VP33 = -L1*U221 - Py23*U222 - VP22 + qdd[:, 2]
+    WI41 = -S4*qd[:, 0]
+    WI42 = -C4*qd[:, 0]
+    WP41 = -S4*qdd[:, 0] + WI42*qd[:, 3]
+    t5 = WI41*qd[:, 3]
+    WP42 = -C4*qdd[:, 0] - t5
+    VP41 = -C4*t3 + grav[0]*S4
+    VP42 = C4*grav[0] + S4*t3
+    WI51 = -C5*qd[:, 3] + S5*WI41
+    WI52 = C5*WI41 + S5*qd[:, 3]
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*qdd[:, 3] + S5*WP41 + WI52*qd[:, 4]
+    WP52 = C5*WP41 + S5*qdd[:, 3] - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV422 = WI42*WI42
+    DV423 = WI42*qd[:, 3]
+    U411 = -DV422 - DV433
+    U412 = DV412 - qdd[:, 3]
+    U413 = WP42 + t5
+    U421 = DV412 + qdd[:, 3]
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = -WP42 + t5
+    U432 = DV423 + WP41
+    t6 = L2*U411 - 0.05*U412 + VP41
+    t7 = L2*U431 - 0.05*U432 - VP23
+    VP51 = -C5*t7 + S5*t6
+    VP52 = C5*t6 + S5*t7
+    VP53 = -L2*U421 + 0.05*U422 - VP42
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F23 = base[8]*U231 + base[9]*U232
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1
+    No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t2*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd[:, 1]
+    F31 = base[15]*VP31 + base[12]*U233 - base[13]*U231 - base[14]*U232
+    F32 = base[15]*VP32 - base[12]*U213 + base[13]*U211 + base[14]*U212
+    F33 = base[15]*VP33 - base[12]*U223 + base[13]*U221 + base[14]*U222
+    No31 = base[13]*VP33 - base[14]*VP32
+    No32 = -base[12]*VP33 + base[14]*VP31
+    No33 = base[12]*VP32 - base[13]*VP31
+    F43 = base[24]*U431 + base[25]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[22] + DV423*base[23] - base[25]*VP23 + U421*base[21] - U431*base[20] + WP41*base[19]
+    No42 = DU42*base[21] + base[24]*VP23 - U412*base[22] + U432*base[20] + t5*(base[19] - base[23])
+    No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] + base[23]*qdd[:, 3]
+    F51 = base[33]*U511 + base[34]*U512
+    F52 = base[33]*U521 + base[34]*U522
+    F53 = base[33]*U531 + base[34]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[31] + DV523*base[32] + base[34]*VP53 + U521*base[30] - U531*base[29] + WP51*base[28]
+    No52 = DU52*base[30] + DV513*(base[28] - base[32]) - base[33]*VP53 - U512*base[31] + U532*base[29]
+    No53 = DU53*base[29] - DV512*base[28] + base[33]*VP52 - base[34]*VP51 + U513*base[31] - U523*base[30] + WP53*base[32]
+    FDI51 = C5*F52 + F51*S5
+    FDI53 = -C5*F51 + F52*S5
+    E43 = F43 + FDI53
+    N41 = C5*No52 - 0.05*FDI53 + No41 + No51*S5
+    N42 = -FDI53*L2 + No42 - No53
+    N43 = -C5*No51 - F53*L2 + 0.05*FDI51 + No43 + No52*S5
+    E23 = F23 + F31
+    N21 = F31*Py23 + No21 - No32
+    N22 = -F31*L1 + No22 - No33
+    N23 = F32*Py23 - F33*L1 + No23 + No31
+    t11 = E23 - E43
+    N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 + No13 - 0.1*t11
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = F33 + base[17]*np.sign(qd[:, 2]) + base[18]*qd[:, 2] + base[16]*qdd[:, 2]
+    GAM4 = base[26]*np.sign(qd[:, 3]) + base[27]*qd[:, 3] + N43
+    GAM5 = base[36]*np.sign(qd[:, 4]) + base[37]*qd[:, 4] + base[35]*qdd[:, 4] + No53
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5]).reshape(N, 5)
+    return tau
+
+
 def idm_standard(q, qd, qdd, std, grav):
     """Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -627,7 +1174,12 @@ def idm_standard(q, qd, qdd, std, grav):
     Returns tau (5 values): joint torques/forces [N m or N]
 
     Cost: 300 mul, 298 add, 0 div, 11 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_standard(q, qd, qdd, std, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -799,6 +1351,183 @@ def idm_standard(q, qd, qdd, std, grav):
     return tau
 
 
+def _batch_idm_standard(q, qd, qdd, std, grav):
+    """idm_standard on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    VP23 = -0.1*qdd[:, 0]
+    Py23 = -q[:, 2] - 0.05
+    DV233 = qd[:, 1]*qd[:, 1]
+    t4 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    DV433 = qd[:, 3]*qd[:, 3]
+    No13 = std[5]*qdd[:, 0]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    t3 = 0.1*DV133
+    VP21 = -C2*t3 - grav[0]*S2
+    VP22 = -C2*grav[0] + 0.1*DV133*S2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = -WP21 + t1
+    U231 = -WP22 + t2
+    U232 = WP21 + t1
+    U233 = -DV211 - DV222
+    VP31 = L1*U231 + Py23*U232 + VP23 - WI21*t4
+    VP32 = -L1*U211 - Py23*U212 - VP21 - qd[:, 1]*t4
+    VP33 = -L1*U221 - Py23*U222 - VP22 + qdd[:, 2]
+    WI41 = -S4*qd[:, 0]
+    WI42 = -C4*qd[:, 0]
+    WP41 = -S4*qdd[:, 0] + WI42*qd[:, 3]
+    t5 = WI41*qd[:, 3]
+    WP42 = -C4*qdd[:, 0] - t5
+    VP41 = -C4*t3 + grav[0]*S4
+    VP42 = C4*grav[0] + S4*t3
+    WI51 = -C5*qd[:, 3] + S5*WI41
+    WI52 = C5*WI41 + S5*qd[:, 3]
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*qdd[:, 3] + S5*WP41 + WI52*qd[:, 4]
+    WP52 = C5*WP41 + S5*qdd[:, 3] - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV422 = WI42*WI42
+    DV423 = WI42*qd[:, 3]
+    U411 = -DV422 - DV433
+    U412 = DV412 - qdd[:, 3]
+    U413 = WP42 + t5
+    U421 = DV412 + qdd[:, 3]
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = -WP42 + t5
+    U432 = DV423 + WP41
+    U433 = -DV411 - DV422
+    t6 = L2*U411 - 0.05*U412 + VP41
+    t7 = L2*U431 - 0.05*U432 - VP23
+    VP51 = -C5*t7 + S5*t6
+    VP52 = C5*t6 + S5*t7
+    VP53 = -L2*U421 + 0.05*U422 - VP42
+    WI61 = 0.8775825618903728*WI51 + 0.479425538604203*WI52
+    WI62 = -0.479425538604203*WI51 + 0.8775825618903728*WI52
+    WP61 = 0.8775825618903728*WP51 + 0.479425538604203*WP52
+    WP62 = -0.479425538604203*WP51 + 0.8775825618903728*WP52
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    U533 = -DV511 - DV522
+    VP61 = 0.08383866435942036*U511 + 0.025934338005223077*U512 + 0.0614307793323261*U513 + 0.0458012710847292*U521 + 0.014167993424703809*U522 + 0.033559787702294216*U523 + 0.8775825618903728*VP51 + 0.479425538604203*VP52
+    VP62 = -0.0458012710847292*U511 - 0.014167993424703809*U512 - 0.033559787702294216*U513 + 0.08383866435942036*U521 + 0.025934338005223077*U522 + 0.0614307793323261*U523 - 0.479425538604203*VP51 + 0.8775825618903728*VP52
+    VP63 = 0.09553364891256061*U531 + 0.029552020666133955*U532 + 0.07*U533 + VP53
+    F23 = std[22]*VP23 + std[19]*U231 + std[20]*U232 + std[21]*U233
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*std[17] + std[20]*VP23 - std[21]*VP22 + U221*std[15] - U231*std[14] + WP21*std[13] + t1*(-std[16] + std[18])
+    No22 = DU22*std[15] - std[19]*VP23 + std[21]*VP21 - U212*std[17] + U232*std[14] + WP22*std[16] + t2*(std[13] - std[18])
+    No23 = DU23*std[14] + DV212*(-std[13] + std[16]) + std[19]*VP22 - std[20]*VP21 + U213*std[17] - U223*std[15] + std[18]*qdd[:, 1]
+    F31 = std[35]*VP31 + std[32]*U233 - std[33]*U231 - std[34]*U232
+    F32 = std[35]*VP32 - std[32]*U213 + std[33]*U211 + std[34]*U212
+    F33 = std[35]*VP33 - std[32]*U223 + std[33]*U221 + std[34]*U222
+    No31 = DU23*std[30] + DV212*(-std[29] + std[31]) + std[33]*VP33 - std[34]*VP32 - U213*std[28] + U223*std[27] + std[26]*qdd[:, 1]
+    No32 = DU21*std[28] - std[32]*VP33 + std[34]*VP31 + U221*std[27] + U231*std[30] - WP21*std[29] - t1*(std[26] - std[31])
+    No33 = DU22*std[27] + std[32]*VP32 - std[33]*VP31 - U212*std[28] - U232*std[30] - WP22*std[31] - t2*(-std[26] + std[29])
+    F43 = -std[48]*VP23 + std[45]*U431 + std[46]*U432 + std[47]*U433
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*std[43] + DV423*(-std[42] + std[44]) - std[46]*VP23 - std[47]*VP42 + U421*std[41] - U431*std[40] + WP41*std[39]
+    No42 = DU42*std[41] + std[45]*VP23 + std[47]*VP41 - U412*std[43] + U432*std[40] + WP42*std[42] + t5*(std[39] - std[44])
+    No43 = DU43*std[40] + DV412*(-std[39] + std[42]) + std[45]*VP42 - std[46]*VP41 + U413*std[43] - U423*std[41] + std[44]*qdd[:, 3]
+    F51 = std[61]*VP51 + std[58]*U511 + std[59]*U512 + std[60]*U513
+    F52 = std[61]*VP52 + std[58]*U521 + std[59]*U522 + std[60]*U523
+    F53 = std[61]*VP53 + std[58]*U531 + std[59]*U532 + std[60]*U533
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*std[56] + DV523*(-std[55] + std[57]) + std[59]*VP53 - std[60]*VP52 + U521*std[54] - U531*std[53] + WP51*std[52]
+    No52 = DU52*std[54] + DV513*(std[52] - std[57]) - std[58]*VP53 + std[60]*VP51 - U512*std[56] + U532*std[53] + WP52*std[55]
+    No53 = DU53*std[53] + DV512*(-std[52] + std[55]) + std[58]*VP52 - std[59]*VP51 + U513*std[56] - U523*std[54] + WP53*std[57]
+    DV611 = WI61*WI61
+    DV612 = WI61*WI62
+    DV613 = W53*WI61
+    DV622 = WI62*WI62
+    DV623 = W53*WI62
+    U611 = -DV533 - DV622
+    U612 = DV612 - WP53
+    U613 = DV613 + WP62
+    U621 = DV612 + WP53
+    U622 = -DV533 - DV611
+    U623 = DV623 - WP61
+    U631 = DV613 - WP62
+    U632 = DV623 + WP61
+    U633 = -DV611 - DV622
+    F61 = std[74]*VP61 + std[71]*U611 + std[72]*U612 + std[73]*U613
+    F62 = std[74]*VP62 + std[71]*U621 + std[72]*U622 + std[73]*U623
+    F63 = std[74]*VP63 + std[71]*U631 + std[72]*U632 + std[73]*U633
+    DU61 = -DV533 + DV622
+    DU62 = DV533 - DV611
+    DU63 = DV611 - DV622
+    No61 = DU61*std[69] + DV623*(-std[68] + std[70]) + std[72]*VP63 - std[73]*VP62 + U621*std[67] - U631*std[66] + WP61*std[65]
+    No62 = DU62*std[67] + DV613*(std[65] - std[70]) - std[71]*VP63 + std[73]*VP61 - U612*std[69] + U632*std[66] + WP62*std[68]
+    No63 = DU63*std[66] + DV612*(-std[65] + std[68]) + std[71]*VP62 - std[72]*VP61 + U613*std[69] - U623*std[67] + WP53*std[70]
+    FDI61 = 0.8775825618903728*F61 - 0.479425538604203*F62
+    FDI62 = 0.479425538604203*F61 + 0.8775825618903728*F62
+    E51 = F51 + FDI61
+    E52 = F52 + FDI62
+    E53 = F53 + F63
+    N51 = 0.029552020666133955*F63 - 0.07*FDI62 + No51 + 0.8775825618903728*No61 - 0.479425538604203*No62
+    N52 = -0.09553364891256061*F63 + 0.07*FDI61 + No52 + 0.479425538604203*No61 + 0.8775825618903728*No62
+    N53 = -0.029552020666133955*FDI61 + 0.09553364891256061*FDI62 + No53 + No63
+    FDI51 = C5*E52 + E51*S5
+    FDI53 = -C5*E51 + E52*S5
+    E43 = F43 + FDI53
+    N41 = C5*N52 - 0.05*FDI53 + N51*S5 + No41
+    N42 = -FDI53*L2 - N53 + No42
+    N43 = -C5*N51 - E53*L2 + 0.05*FDI51 + N52*S5 + No43
+    E23 = F23 + F31
+    N21 = F31*Py23 + No21 - No32
+    N22 = -F31*L1 + No22 - No33
+    N23 = F32*Py23 - F33*L1 + No23 + No31
+    t18 = E23 - E43
+    N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 + No13 - 0.1*t18
+    GAM1 = std[11]*np.sign(qd[:, 0]) + std[12]*qd[:, 0] + std[10]*qdd[:, 0] + N13
+    GAM2 = std[24]*np.sign(qd[:, 1]) + std[25]*qd[:, 1] + std[23]*qdd[:, 1] + N23
+    GAM3 = F33 + std[37]*np.sign(qd[:, 2]) + std[38]*qd[:, 2] + std[36]*qdd[:, 2]
+    GAM4 = std[50]*np.sign(qd[:, 3]) + std[51]*qd[:, 3] + std[49]*qdd[:, 3] + N43
+    GAM5 = std[63]*np.sign(qd[:, 4]) + std[64]*qd[:, 4] + std[62]*qdd[:, 4] + N53
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5]).reshape(N, 5)
+    return tau
+
+
 def idm_wrench(q, qd, qdd, fe, base, grav):
     """Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
 
@@ -811,7 +1540,12 @@ def idm_wrench(q, qd, qdd, fe, base, grav):
     Returns tau (5 values): joint torques/forces [N m or N]
 
     Cost: 198 mul, 187 add, 0 div, 11 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_wrench(q, qd, qdd, fe, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -951,6 +1685,152 @@ def idm_wrench(q, qd, qdd, fe, base, grav):
     return tau
 
 
+def _batch_idm_wrench(q, qd, qdd, fe, base, grav):
+    """idm_wrench on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    fe = np.asarray(fe, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    VP23 = -0.1*qdd[:, 0]
+    Py23 = -q[:, 2] - 0.05
+    DV233 = qd[:, 1]*qd[:, 1]
+    t4 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    DV433 = qd[:, 3]*qd[:, 3]
+    No13 = base[0]*qdd[:, 0]
+    FDI61 = 0.8775825618903728*fe[:, 0] - 0.479425538604203*fe[:, 1]
+    FDI62 = 0.479425538604203*fe[:, 0] + 0.8775825618903728*fe[:, 1]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    t3 = 0.1*DV133
+    VP21 = -C2*t3 - grav[0]*S2
+    VP22 = -C2*grav[0] + 0.1*DV133*S2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = -WP21 + t1
+    U231 = -WP22 + t2
+    U232 = WP21 + t1
+    U233 = -DV211 - DV222
+    VP31 = L1*U231 + Py23*U232 + VP23 - WI21*t4
+    VP32 = -L1*U211 - Py23*U212 - VP21 - qd[:, 1]*t4
+    VP33 = -L1*U221 - Py23*U222 - VP22 + qdd[:, 2]
+    WI41 = -S4*qd[:, 0]
+    WI42 = -C4*qd[:, 0]
+    WP41 = -S4*qdd[:, 0] + WI42*qd[:, 3]
+    t5 = WI41*qd[:, 3]
+    WP42 = -C4*qdd[:, 0] - t5
+    VP41 = -C4*t3 + grav[0]*S4
+    VP42 = C4*grav[0] + S4*t3
+    WI51 = -C5*qd[:, 3] + S5*WI41
+    WI52 = C5*WI41 + S5*qd[:, 3]
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*qdd[:, 3] + S5*WP41 + WI52*qd[:, 4]
+    WP52 = C5*WP41 + S5*qdd[:, 3] - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV422 = WI42*WI42
+    DV423 = WI42*qd[:, 3]
+    U411 = -DV422 - DV433
+    U412 = DV412 - qdd[:, 3]
+    U413 = WP42 + t5
+    U421 = DV412 + qdd[:, 3]
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = -WP42 + t5
+    U432 = DV423 + WP41
+    t6 = L2*U411 - 0.05*U412 + VP41
+    t7 = L2*U431 - 0.05*U432 - VP23
+    VP51 = -C5*t7 + S5*t6
+    VP52 = C5*t6 + S5*t7
+    VP53 = -L2*U421 + 0.05*U422 - VP42
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F23 = base[8]*U231 + base[9]*U232
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1
+    No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t2*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd[:, 1]
+    F31 = base[15]*VP31 + base[12]*U233 - base[13]*U231 - base[14]*U232
+    F32 = base[15]*VP32 - base[12]*U213 + base[13]*U211 + base[14]*U212
+    F33 = base[15]*VP33 - base[12]*U223 + base[13]*U221 + base[14]*U222
+    No31 = base[13]*VP33 - base[14]*VP32
+    No32 = -base[12]*VP33 + base[14]*VP31
+    No33 = base[12]*VP32 - base[13]*VP31
+    F43 = base[24]*U431 + base[25]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[22] + DV423*base[23] - base[25]*VP23 + U421*base[21] - U431*base[20] + WP41*base[19]
+    No42 = DU42*base[21] + base[24]*VP23 - U412*base[22] + U432*base[20] + t5*(base[19] - base[23])
+    No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] + base[23]*qdd[:, 3]
+    F51 = base[33]*U511 + base[34]*U512
+    F52 = base[33]*U521 + base[34]*U522
+    F53 = base[33]*U531 + base[34]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[31] + DV523*base[32] + base[34]*VP53 + U521*base[30] - U531*base[29] + WP51*base[28]
+    No52 = DU52*base[30] + DV513*(base[28] - base[32]) - base[33]*VP53 - U512*base[31] + U532*base[29]
+    No53 = DU53*base[29] - DV512*base[28] + base[33]*VP52 - base[34]*VP51 + U513*base[31] - U523*base[30] + WP53*base[32]
+    E51 = F51 + FDI61
+    E52 = F52 + FDI62
+    E53 = F53 + fe[:, 2]
+    N51 = -0.07*FDI62 + 0.029552020666133955*fe[:, 2] + 0.8775825618903728*fe[:, 3] - 0.479425538604203*fe[:, 4] + No51
+    N52 = 0.07*FDI61 - 0.09553364891256061*fe[:, 2] + 0.479425538604203*fe[:, 3] + 0.8775825618903728*fe[:, 4] + No52
+    N53 = -0.029552020666133955*FDI61 + 0.09553364891256061*FDI62 + fe[:, 5] + No53
+    FDI51 = C5*E52 + E51*S5
+    FDI53 = -C5*E51 + E52*S5
+    E43 = F43 + FDI53
+    N41 = C5*N52 - 0.05*FDI53 + N51*S5 + No41
+    N42 = -FDI53*L2 - N53 + No42
+    N43 = -C5*N51 - E53*L2 + 0.05*FDI51 + N52*S5 + No43
+    E23 = F23 + F31
+    N21 = F31*Py23 + No21 - No32
+    N22 = -F31*L1 + No22 - No33
+    N23 = F32*Py23 - F33*L1 + No23 + No31
+    t11 = E23 - E43
+    N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 + No13 - 0.1*t11
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = F33 + base[17]*np.sign(qd[:, 2]) + base[18]*qd[:, 2] + base[16]*qdd[:, 2]
+    GAM4 = base[26]*np.sign(qd[:, 3]) + base[27]*qd[:, 3] + N43
+    GAM5 = base[36]*np.sign(qd[:, 4]) + base[37]*qd[:, 4] + base[35]*qdd[:, 4] + N53
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5]).reshape(N, 5)
+    return tau
+
+
 def base_parameters(std):
     """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
 
@@ -981,7 +1861,12 @@ def inertia(q, base):
     Returns A (25 values): A(q), 5 x 5 row-major
 
     Cost: 63 mul, 57 add, 0 div, 6 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_inertia(q, base)
     C5 = cos(q[4])
     S5 = sin(q[4])
     Py23 = -q[2] - 0.05
@@ -1034,6 +1919,62 @@ def inertia(q, base):
     return A
 
 
+def _batch_inertia(q, base):
+    """inertia on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    Py23 = -q[:, 2] - 0.05
+    t11 = L1*base[15]
+    JC2XZ = -L1*base[12] + base[5]
+    t12 = L1*L1*base[15] - 2*L1*base[13]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    A33 = base[16] + base[15]
+    A55 = base[35] + base[32]
+    AS5X = C5*base[34] + base[33]*S5
+    AS5Z = -C5*base[33] + base[34]*S5
+    t1 = C5*base[29]
+    t2 = S5*t1
+    t3 = S5*base[28] + t1
+    JC4XX = S5*t3 + base[19] + t2
+    t4 = 0.05*AS5X
+    t5 = C5*base[31]
+    t6 = S5*base[30]
+    JC4XY = base[20] + t4 - t5 - t6
+    JC4XZ = -AS5Z*L2 - C5*t3 + S5*S5*base[29] + base[21]
+    t7 = AS5X*L2
+    t8 = 2*t7
+    JC4YY = base[32] + t8
+    t9 = 0.05*AS5Z + C5*base[30] - S5*base[31]
+    JC4YZ = base[22] + t9
+    JC4ZZ = -C5*(-C5*base[28] + S5*base[29]) + base[23] - t2 + t8
+    MSC4X = AS5X + base[24]
+    t10 = base[15]*Py23*Py23 - 2*base[14]*Py23
+    JC2XX = base[3] + t10
+    JC2XY = L1*base[14] + Py23*(base[13] - t11) + base[4]
+    JC2YZ = -base[12]*Py23 + base[6]
+    JC2ZZ = base[7] + t10 + t12
+    t13 = -base[13] + t11
+    MSC2X = base[8] + t13
+    MSC2Y = base[15]*Py23 + base[9] - base[14]
+    AS2X = C2*MSC2X - MSC2Y*S2
+    AS4Y = C4*MSC4X - base[25]*S4
+    t15 = AS2X + AS4Y
+    JC1ZZ = C2*(C2*t12 + JC2XY*S2) - C4*(-C4*JC4YY - JC4XY*S4) + 0.010000000000000002*base[15] + S2*(C2*JC2XY + JC2XX*S2) - S4*(-C4*JC4XY - JC4XX*S4) + base[0] + 0.2*t15
+    AN21Z = C2*JC2YZ + JC2XZ*S2
+    AN31Z = base[12]*S2
+    AN41Z = -C4*JC4YZ - JC4XZ*S4
+    AN54X = -t4 + t5 + t6
+    AN54Y = -base[32] - t7
+    AN51Z = -AN54X*S4 - AN54Y*C4 + 0.1*AS5X
+    A = _columns(N, [JC1ZZ, AN21Z, AN31Z, AN41Z, AN51Z, AN21Z, JC2ZZ, -t13, 0, 0, AN31Z, -t13, A33, 0, 0, AN41Z, 0, 0, JC4ZZ, -t9, AN51Z, 0, 0, -t9, A55]).reshape(N, 5, 5)
+    return A
+
+
 def gravity(q, base, grav):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
@@ -1043,7 +1984,12 @@ def gravity(q, base, grav):
     Returns Q (5 values): gravity torques [N m or N]
 
     Cost: 30 mul, 14 add, 0 div, 6 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_gravity(q, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     Py23 = -q[2] - 0.05
@@ -1075,6 +2021,41 @@ def gravity(q, base, grav):
     return Q
 
 
+def _batch_gravity(q, base, grav):
+    """gravity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    Py23 = -q[:, 2] - 0.05
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    VP21 = -grav[0]*S2
+    VP22 = -C2*grav[0]
+    VP41 = grav[0]*S4
+    VP42 = C4*grav[0]
+    VP51 = S5*VP41
+    VP52 = C5*VP41
+    No23 = base[8]*VP22 - base[9]*VP21
+    F32 = -base[15]*VP21
+    F33 = -base[15]*VP22
+    No31 = -base[13]*VP22 + base[14]*VP21
+    No32 = base[12]*VP22
+    No33 = -base[12]*VP21
+    No43 = base[24]*VP42 - base[25]*VP41
+    No51 = -base[34]*VP42
+    No52 = base[33]*VP42
+    No53 = base[33]*VP52 - base[34]*VP51
+    N41 = C5*No52 + No51*S5
+    N43 = -C5*No51 + No43 + No52*S5
+    N23 = F32*Py23 - F33*L1 + No23 + No31
+    N13 = -C2*No33 + C4*No53 - N41*S4 - No32*S2
+    Q = _columns(N, [N13, N23, F33, N43, No53]).reshape(N, 5)
+    return Q
+
+
 def coriolis(q, qd, base):
     """Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
 
@@ -1084,7 +2065,12 @@ def coriolis(q, qd, base):
     Returns C (25 values): C(q, qd), 5 x 5 row-major
 
     Cost: 132 mul, 80 add, 0 div, 6 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_coriolis(q, qd, base)
     C5 = cos(q[4])
     S5 = sin(q[4])
     Py23 = -q[2] - 0.05
@@ -1179,6 +2165,105 @@ def coriolis(q, qd, base):
     return C
 
 
+def _batch_coriolis(q, qd, base):
+    """coriolis on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    Py23 = -q[:, 2] - 0.05
+    t11 = L1*base[15]
+    JC2XZ = -L1*base[12] + base[5]
+    JC2YY = L1*L1*base[15] - 2*L1*base[13]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    t16 = 2*base[29]
+    t27 = (0.5)*qd[:, 4]
+    t32 = (0.5)*qd[:, 0]
+    t34 = (0.5)*qd[:, 3]
+    AS5X = C5*base[34] + base[33]*S5
+    AS5Z = -C5*base[33] + base[34]*S5
+    t1 = C5*base[29]
+    t2 = S5*base[28]
+    t3 = t1 + t2
+    JC4XX = S5*(t1 + t3) + base[19]
+    t4 = 0.05*AS5X
+    t5 = C5*base[31]
+    t6 = S5*base[30]
+    JC4XY = base[20] + t4 - t5 - t6
+    t7 = AS5Z*L2
+    t8 = S5*S5
+    JC4XZ = -C5*t3 + base[29]*t8 + base[21] - t7
+    t9 = AS5X*L2
+    JC4YY = base[32] + 2*t9
+    t10 = 0.05*AS5Z + C5*base[30] - S5*base[31]
+    JC4YZ = base[22] + t10
+    MSC4X = AS5X + base[24]
+    JC2XX = base[15]*Py23*Py23 - 2*base[14]*Py23 + base[3]
+    JC2XY = L1*base[14] + Py23*(base[13] - t11) + base[4]
+    JC2YZ = -base[12]*Py23 + base[6]
+    t12 = -base[13] + t11
+    MSC2X = base[8] + t12
+    t13 = base[15]*Py23
+    MSC2Y = base[9] - base[14] + t13
+    AS2Z = C2*MSC2Y + MSC2X*S2
+    AS4Z = -C4*base[25] - MSC4X*S4
+    AN21X = C2*JC2XZ - JC2YZ*S2
+    AF31X = base[15]*S2
+    AN31X = C2*base[12]
+    AN41Y = C4*JC4XZ - JC4YZ*S4
+    AN54X = -t4 + t5 + t6
+    AN54Y = -base[32] - t9
+    AF51Y = -AS5Z*C4
+    t14 = 2*t1
+    dJC4XX_5 = C5*(t14 + 2*t2) - 2*base[29]*t8
+    t15 = C5*base[28]
+    t17 = -S5*t16
+    dJC4XZ_5 = C5*(-t15 - t17) - S5*(-t14 - t2) - t9
+    t18 = 2*t7
+    dJC4ZZ_5 = -C5*C5*t16 - S5*(2*t15 + t17) - t18
+    t41 = base[14] - t13
+    dJC2XX_3 = 2*t41
+    t19 = 2*C2
+    dJC1ZZ_2 = -0.2*AS2Z + C2*(2*JC2XX*S2 + JC2XY*t19) - S2*(2*JC2XY*S2 + JC2YY*t19)
+    dJC1ZZ_3 = 0.2*AF31X + S2*S2*dJC2XX_3 + S2*t12*t19
+    t21 = 2*C4
+    dJC1ZZ_4 = 0.2*AS4Z + C4*(2*JC4XX*S4 + JC4XY*t21) - S4*(2*JC4XY*S4 + JC4YY*t21)
+    dJC1ZZ_5 = 0.2*AF51Y - C4*C4*t18 + S4*S4*dJC4XX_5 - S4*t10*t21
+    t23 = AN54X*C4
+    dAN41Z_5 = -S4*dJC4XZ_5 + t23
+    dAN51Z_4 = AN54Y*S4 - t23
+    dAN51Z_5 = -0.1*AS5Z - C4*t7 - S4*t10
+    t24 = (0.5)*dJC1ZZ_2
+    t25 = (0.5)*dJC1ZZ_3
+    t26 = (0.5)*dJC1ZZ_4
+    CC11 = dJC1ZZ_5*t27 + qd[:, 1]*t24 + qd[:, 2]*t25 + qd[:, 3]*t26
+    t28 = qd[:, 0]*t24
+    CC12 = AN21X*qd[:, 1] + AN31X*qd[:, 2] + t28
+    t29 = qd[:, 0]*t25
+    CC13 = AN31X*qd[:, 1] + t29
+    t30 = qd[:, 0]*t26
+    t31 = dAN41Z_5 + dAN51Z_4
+    CC14 = -AN41Y*qd[:, 3] + t27*t31 + t30
+    t33 = dJC1ZZ_5*t32
+    CC15 = dAN51Z_5*qd[:, 4] + t31*t34 + t33
+    t35 = (0.5)*dJC2XX_3
+    CC22 = qd[:, 2]*t35
+    CC23 = qd[:, 1]*t35
+    t36 = dAN41Z_5 - dAN51Z_4
+    CC41 = (0.5)*qd[:, 4]*t36 - t30
+    CC44 = dJC4ZZ_5*t27
+    t37 = dJC4ZZ_5*t34
+    CC45 = AN54X*qd[:, 4] + t32*t36 + t37
+    CC51 = -0.5*qd[:, 3]*t36 - t33
+    CC54 = -0.5*qd[:, 0]*t36 - t37
+    C = _columns(N, [CC11, CC12, CC13, CC14, CC15, -t28, CC22, CC23, 0, 0, -t29, -CC23, 0, 0, 0, CC41, 0, 0, CC44, CC45, CC51, 0, 0, CC54, 0]).reshape(N, 5, 5)
+    return C
+
+
 def h(q, qd, base, grav):
     """H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
 
@@ -1189,7 +2274,12 @@ def h(q, qd, base, grav):
     Returns H (5 values): H(q, qd) [N m or N]
 
     Cost: 163 mul, 134 add, 0 div, 11 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_h(q, qd, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -1306,6 +2396,127 @@ def h(q, qd, base, grav):
     return H
 
 
+def _batch_h(q, qd, base, grav):
+    """h on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    Py23 = -q[:, 2] - 0.05
+    DV233 = qd[:, 1]*qd[:, 1]
+    t2 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    DV433 = qd[:, 3]*qd[:, 3]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    t1 = 0.1*DV133
+    VP21 = -C2*t1 - grav[0]*S2
+    VP22 = -C2*grav[0] + 0.1*DV133*S2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U222 = -DV211 - DV233
+    U231 = -2*WP22
+    U232 = 2*WP21
+    U233 = -DV211 - DV222
+    VP31 = L1*U231 + Py23*U232 - WI21*t2
+    VP32 = -DV212*Py23 - L1*U211 - VP21 - qd[:, 1]*t2
+    VP33 = -DV212*L1 - Py23*U222 - VP22
+    WI41 = -S4*qd[:, 0]
+    WI42 = -C4*qd[:, 0]
+    WP41 = WI42*qd[:, 3]
+    WP42 = -WI41*qd[:, 3]
+    VP41 = -C4*t1 + grav[0]*S4
+    VP42 = C4*grav[0] + S4*t1
+    WI51 = -C5*qd[:, 3] + S5*WI41
+    WI52 = C5*WI41 + S5*qd[:, 3]
+    W53 = -WI42 + qd[:, 4]
+    WP51 = S5*WP41 + WI52*qd[:, 4]
+    WP52 = C5*WP41 - WI51*qd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV422 = WI42*WI42
+    U411 = -DV422 - DV433
+    U422 = -DV411 - DV433
+    U431 = -2*WP42
+    U432 = 2*WP41
+    t3 = L2*U431 - 0.05*U432
+    t4 = -0.05*DV412 + L2*U411 + VP41
+    VP51 = -C5*t3 + S5*t4
+    VP52 = C5*t4 + S5*t3
+    VP53 = -DV412*L2 + 0.05*U422 - VP42
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 + WP42
+    U513 = DV513 + WP52
+    U521 = DV512 - WP42
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F23 = base[8]*U231 + base[9]*U232
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7])
+    No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
+    F31 = base[15]*VP31 + base[12]*U233 - base[13]*U231 - base[14]*U232
+    F32 = DV212*base[14] + base[15]*VP32 + base[13]*U211
+    F33 = DV212*base[13] + base[15]*VP33 + base[14]*U222
+    No31 = base[13]*VP33 - base[14]*VP32
+    No32 = -base[12]*VP33 + base[14]*VP31
+    No33 = base[12]*VP32 - base[13]*VP31
+    F43 = base[24]*U431 + base[25]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[22] + DV412*base[21] - U431*base[20] + WP41*(base[19] + base[23])
+    No42 = DU42*base[21] - DV412*base[22] + U432*base[20] - WP42*(base[19] - base[23])
+    No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41
+    F51 = base[33]*U511 + base[34]*U512
+    F52 = base[33]*U521 + base[34]*U522
+    F53 = base[33]*U531 + base[34]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[31] + DV523*base[32] + base[34]*VP53 + U521*base[30] - U531*base[29] + WP51*base[28]
+    No52 = DU52*base[30] + DV513*(base[28] - base[32]) - base[33]*VP53 - U512*base[31] + U532*base[29]
+    No53 = DU53*base[29] - DV512*base[28] + base[33]*VP52 - base[34]*VP51 + U513*base[31] - U523*base[30] - WP42*base[32]
+    FDI51 = C5*F52 + F51*S5
+    FDI53 = -C5*F51 + F52*S5
+    E43 = F43 + FDI53
+    N41 = C5*No52 - 0.05*FDI53 + No41 + No51*S5
+    N42 = -FDI53*L2 + No42 - No53
+    N43 = -C5*No51 - F53*L2 + 0.05*FDI51 + No43 + No52*S5
+    E23 = F23 + F31
+    N21 = F31*Py23 + No21 - No32
+    N22 = -F31*L1 + No22 - No33
+    N23 = F32*Py23 - F33*L1 + No23 + No31
+    t10 = E23 - E43
+    N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 - 0.1*t10
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = F33 + base[17]*np.sign(qd[:, 2]) + base[18]*qd[:, 2]
+    GAM4 = base[26]*np.sign(qd[:, 3]) + base[27]*qd[:, 3] + N43
+    GAM5 = base[36]*np.sign(qd[:, 4]) + base[37]*qd[:, 4] + No53
+    H = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5]).reshape(N, 5)
+    return H
+
+
 def ddm(q, qd, tau, base, grav):
     """Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
 
@@ -1319,7 +2530,12 @@ def ddm(q, qd, tau, base, grav):
     Cost: 296 mul, 231 add, 5 div, 11 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ddm(q, qd, tau, base, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -1524,6 +2740,216 @@ def ddm(q, qd, tau, base, grav):
     return qdd
 
 
+def _batch_ddm(q, qd, tau, base, grav):
+    """ddm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    tau = np.asarray(tau, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    Py23 = -q[:, 2] - 0.05
+    DV233 = qd[:, 1]*qd[:, 1]
+    t2 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    DV433 = qd[:, 3]*qd[:, 3]
+    t18 = L1*base[15]
+    JC2XZ = -L1*base[12] + base[5]
+    t19 = L1*L1*base[15] - 2*L1*base[13]
+    A33 = base[16] + base[15]
+    A55 = base[35] + base[32]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    t1 = 0.1*DV133
+    VP21 = -C2*t1 - grav[0]*S2
+    VP22 = -C2*grav[0] + 0.1*DV133*S2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U222 = -DV211 - DV233
+    U231 = -2*WP22
+    U232 = 2*WP21
+    U233 = -DV211 - DV222
+    VP31 = L1*U231 + Py23*U232 - WI21*t2
+    VP32 = -DV212*Py23 - L1*U211 - VP21 - qd[:, 1]*t2
+    VP33 = -DV212*L1 - Py23*U222 - VP22
+    WI41 = -S4*qd[:, 0]
+    WI42 = -C4*qd[:, 0]
+    WP41 = WI42*qd[:, 3]
+    WP42 = -WI41*qd[:, 3]
+    VP41 = -C4*t1 + grav[0]*S4
+    VP42 = C4*grav[0] + S4*t1
+    WI51 = -C5*qd[:, 3] + S5*WI41
+    WI52 = C5*WI41 + S5*qd[:, 3]
+    W53 = -WI42 + qd[:, 4]
+    WP51 = S5*WP41 + WI52*qd[:, 4]
+    WP52 = C5*WP41 - WI51*qd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV422 = WI42*WI42
+    U411 = -DV422 - DV433
+    U422 = -DV411 - DV433
+    U431 = -2*WP42
+    U432 = 2*WP41
+    t3 = L2*U431 - 0.05*U432
+    t4 = -0.05*DV412 + L2*U411 + VP41
+    VP51 = -C5*t3 + S5*t4
+    VP52 = C5*t4 + S5*t3
+    VP53 = -DV412*L2 + 0.05*U422 - VP42
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 + WP42
+    U513 = DV513 + WP52
+    U521 = DV512 - WP42
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F23 = base[8]*U231 + base[9]*U232
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7])
+    No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21
+    F31 = base[15]*VP31 + base[12]*U233 - base[13]*U231 - base[14]*U232
+    F32 = DV212*base[14] + base[15]*VP32 + base[13]*U211
+    F33 = DV212*base[13] + base[15]*VP33 + base[14]*U222
+    No31 = base[13]*VP33 - base[14]*VP32
+    No32 = -base[12]*VP33 + base[14]*VP31
+    No33 = base[12]*VP32 - base[13]*VP31
+    F43 = base[24]*U431 + base[25]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[22] + DV412*base[21] - U431*base[20] + WP41*(base[19] + base[23])
+    No42 = DU42*base[21] - DV412*base[22] + U432*base[20] - WP42*(base[19] - base[23])
+    No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41
+    F51 = base[33]*U511 + base[34]*U512
+    F52 = base[33]*U521 + base[34]*U522
+    F53 = base[33]*U531 + base[34]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[31] + DV523*base[32] + base[34]*VP53 + U521*base[30] - U531*base[29] + WP51*base[28]
+    No52 = DU52*base[30] + DV513*(base[28] - base[32]) - base[33]*VP53 - U512*base[31] + U532*base[29]
+    No53 = DU53*base[29] - DV512*base[28] + base[33]*VP52 - base[34]*VP51 + U513*base[31] - U523*base[30] - WP42*base[32]
+    FDI51 = C5*F52 + F51*S5
+    FDI53 = -C5*F51 + F52*S5
+    E43 = F43 + FDI53
+    N41 = C5*No52 - 0.05*FDI53 + No41 + No51*S5
+    N42 = -FDI53*L2 + No42 - No53
+    N43 = -C5*No51 - F53*L2 + 0.05*FDI51 + No43 + No52*S5
+    E23 = F23 + F31
+    N21 = F31*Py23 + No21 - No32
+    N22 = -F31*L1 + No22 - No33
+    N23 = F32*Py23 - F33*L1 + No23 + No31
+    t28 = E23 - E43
+    N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 - 0.1*t28
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = F33 + base[17]*np.sign(qd[:, 2]) + base[18]*qd[:, 2]
+    GAM4 = base[26]*np.sign(qd[:, 3]) + base[27]*qd[:, 3] + N43
+    GAM5 = base[36]*np.sign(qd[:, 4]) + base[37]*qd[:, 4] + No53
+    AS5X = C5*base[34] + base[33]*S5
+    AS5Z = -C5*base[33] + base[34]*S5
+    t8 = C5*base[29]
+    t9 = S5*t8
+    t10 = S5*base[28] + t8
+    JC4XX = S5*t10 + base[19] + t9
+    t11 = 0.05*AS5X
+    t12 = C5*base[31]
+    t13 = S5*base[30]
+    JC4XY = base[20] + t11 - t12 - t13
+    JC4XZ = -AS5Z*L2 - C5*t10 + S5*S5*base[29] + base[21]
+    t14 = AS5X*L2
+    t15 = 2*t14
+    JC4YY = base[32] + t15
+    t16 = 0.05*AS5Z + C5*base[30] - S5*base[31]
+    JC4YZ = base[22] + t16
+    JC4ZZ = -C5*(-C5*base[28] + S5*base[29]) + base[23] + t15 - t9
+    MSC4X = AS5X + base[24]
+    t17 = base[15]*Py23*Py23 - 2*base[14]*Py23
+    JC2XX = base[3] + t17
+    JC2XY = L1*base[14] + Py23*(base[13] - t18) + base[4]
+    JC2YZ = -base[12]*Py23 + base[6]
+    JC2ZZ = base[7] + t17 + t19
+    t20 = -base[13] + t18
+    MSC2X = base[8] + t20
+    MSC2Y = base[15]*Py23 + base[9] - base[14]
+    AS2X = C2*MSC2X - MSC2Y*S2
+    AS4Y = C4*MSC4X - base[25]*S4
+    t29 = AS2X + AS4Y
+    JC1ZZ = C2*(C2*t19 + JC2XY*S2) - C4*(-C4*JC4YY - JC4XY*S4) + 0.010000000000000002*base[15] + S2*(C2*JC2XY + JC2XX*S2) - S4*(-C4*JC4XY - JC4XX*S4) + base[0] + 0.2*t29
+    if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
+        raise Singular("ddm: JC1ZZ vanishes in a state")
+    AN21Z = C2*JC2YZ + JC2XZ*S2
+    AN31Z = base[12]*S2
+    AN41Z = -C4*JC4YZ - JC4XZ*S4
+    AN54X = -t11 + t12 + t13
+    AN54Y = -base[32] - t14
+    AN51Z = -AN54X*S4 - AN54Y*C4 + 0.1*AS5X
+    DI1 = 1.0/JC1ZZ
+    L21 = AN21Z*DI1
+    L31 = AN31Z*DI1
+    L41 = AN41Z*DI1
+    L51 = AN51Z*DI1
+    DL2 = -JC1ZZ*L21*L21 + JC2ZZ
+    if not np.all(np.abs(DL2) > SINGULAR_EPS):
+        raise Singular("ddm: DL2 vanishes in a state")
+    DI2 = 1.0/DL2
+    t21 = JC1ZZ*L31
+    L32 = DI2*(-L21*t21 - t20)
+    t22 = JC1ZZ*L41
+    t23 = DI2*L21
+    L42 = -t22*t23
+    L52 = -JC1ZZ*L51*t23
+    DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31
+    if not np.all(np.abs(DL3) > SINGULAR_EPS):
+        raise Singular("ddm: DL3 vanishes in a state")
+    DI3 = 1.0/DL3
+    t24 = DL2*L32
+    L43 = DI3*(-L41*t21 - L42*t24)
+    L53 = DI3*(-L51*t21 - L52*t24)
+    DL4 = -DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41 + JC4ZZ
+    if not np.all(np.abs(DL4) > SINGULAR_EPS):
+        raise Singular("ddm: DL4 vanishes in a state")
+    DI4 = 1.0/DL4
+    L54 = DI4*(-DL2*L42*L52 - DL3*L43*L53 - L51*t22 - t16)
+    DL5 = A55 - DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51
+    if not np.all(np.abs(DL5) > SINGULAR_EPS):
+        raise Singular("ddm: DL5 vanishes in a state")
+    DI5 = 1.0/DL5
+    R1 = -GAM1 + tau[:, 0]
+    R2 = -GAM2 + tau[:, 1]
+    R3 = -GAM3 + tau[:, 2]
+    R4 = -GAM4 + tau[:, 3]
+    R5 = -GAM5 + tau[:, 4]
+    Y2 = -L21*R1 + R2
+    Y3 = -L31*R1 - L32*Y2 + R3
+    Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4
+    Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5
+    QDD5 = DI5*Y5
+    QDD4 = DI4*Y4 - L54*QDD5
+    QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5
+    QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5
+    QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5
+    qdd = _columns(N, [QDD1, QDD2, QDD3, QDD4, QDD5]).reshape(N, 5)
+    return qdd
+
+
 def regressor(q, qd, qdd, grav):
     """Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of TREE5_BASE_NAMES.
 
@@ -1534,7 +2960,12 @@ def regressor(q, qd, qdd, grav):
     Returns Phi (190 values): Phi, 5 x 38 row-major; column k multiplies chi[k]
 
     Cost: 167 mul, 131 add, 0 div, 11 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_regressor(q, qd, qdd, grav)
     S2 = sin(q[1])
     C2 = cos(q[1])
     DV133 = qd[0]*qd[0]
@@ -1702,6 +3133,179 @@ def regressor(q, qd, qdd, grav):
     return Phi
 
 
+def _batch_regressor(q, qd, qdd, grav):
+    """regressor on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    VP23 = -0.1*qdd[:, 0]
+    Py23 = -q[:, 2] - 0.05
+    t7 = qd[:, 1]*qd[:, 1]
+    t13 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    t21 = qd[:, 3]*qd[:, 3]
+    dGAM1_FS1 = np.sign(qd[:, 0])
+    dGAM2_FS2 = np.sign(qd[:, 1])
+    dGAM3_FS3 = np.sign(qd[:, 2])
+    dGAM4_FS4 = np.sign(qd[:, 3])
+    dGAM5_FS5 = np.sign(qd[:, 4])
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    t3 = 0.1*DV133
+    VP21 = -C2*t3 - grav[0]*S2
+    VP22 = -C2*grav[0] + 0.1*DV133*S2
+    t4 = WI21*WI21
+    t5 = WI21*WI22
+    t6 = WI22*WI22
+    U211 = -t6 - t7
+    U212 = -qdd[:, 1] + t5
+    U213 = WP22 + t2
+    U221 = qdd[:, 1] + t5
+    U222 = -t4 - t7
+    U223 = -WP21 + t1
+    U231 = -WP22 + t2
+    U232 = WP21 + t1
+    U233 = -t4 - t6
+    t11 = L1*U231
+    t12 = Py23*U232
+    VP31 = VP23 - WI21*t13 + t11 + t12
+    t14 = Py23*U212
+    VP32 = -L1*U211 - VP21 - qd[:, 1]*t13 - t14
+    t15 = L1*U221
+    VP33 = -Py23*U222 - VP22 + qdd[:, 2] - t15
+    WI41 = -S4*qd[:, 0]
+    WI42 = -C4*qd[:, 0]
+    t16 = WI42*qd[:, 3]
+    WP41 = -S4*qdd[:, 0] + t16
+    t17 = WI41*qd[:, 3]
+    WP42 = -C4*qdd[:, 0] - t17
+    VP41 = -C4*t3 + grav[0]*S4
+    VP42 = C4*grav[0] + S4*t3
+    WI51 = -C5*qd[:, 3] + S5*WI41
+    WI52 = C5*WI41 + S5*qd[:, 3]
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*qdd[:, 3] + S5*WP41 + WI52*qd[:, 4]
+    WP52 = C5*WP41 + S5*qdd[:, 3] - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    t18 = WI41*WI41
+    t19 = WI41*WI42
+    t20 = WI42*WI42
+    U411 = -t20 - t21
+    U412 = -qdd[:, 3] + t19
+    U421 = qdd[:, 3] + t19
+    U422 = -t18 - t21
+    U431 = -WP42 + t17
+    U432 = WP41 + t16
+    t24 = L2*U411 - 0.05*U412 + VP41
+    t25 = L2*U431 - 0.05*U432 - VP23
+    VP51 = -C5*t25 + S5*t24
+    VP52 = C5*t24 + S5*t25
+    VP53 = -L2*U421 + 0.05*U422 - VP42
+    t26 = WI51*WI51
+    t27 = WI51*WI52
+    t28 = W53*WI51
+    t29 = WI52*WI52
+    t30 = W53*WI52
+    t31 = W53*W53
+    U511 = -t29 - t31
+    U512 = -WP53 + t27
+    U521 = WP53 + t27
+    U522 = -t26 - t31
+    U531 = -WP52 + t28
+    U532 = WP51 + t30
+    dNo21_YZR2 = t6 - t7
+    dNo22_XZR2 = -t4 + t7
+    dNo23_XYR2 = t4 - t6
+    dNo41_YZ4 = t20 - t21
+    dNo42_XZ4 = -t18 + t21
+    dNo43_XYR4 = t18 - t20
+    dNo43_XZ4 = WP41 - t16
+    dNo43_YZ4 = WP42 + t17
+    dNo51_YZR5 = t29 - t31
+    dNo52_XZR5 = -t26 + t31
+    dNo53_XYR5 = t26 - t29
+    dNo53_XZR5 = WP51 - t30
+    dNo53_YZR5 = WP52 + t28
+    dFDI51_MXR5 = C5*U521 + S5*U511
+    dFDI51_MYR5 = C5*U522 + S5*U512
+    dFDI53_MXR5 = -C5*U511 + S5*U521
+    dFDI53_MYR5 = -C5*U512 + S5*U522
+    t37 = C5*t28
+    dN41_XXR5 = S5*WP51 + t37
+    dN41_XYR5 = C5*U532 - S5*U531
+    dN41_XZR5 = C5*dNo52_XZR5 + S5*U521
+    dN41_YZR5 = -C5*U512 + S5*dNo51_YZR5
+    dN41_ZZR5 = S5*t30 - t37
+    t38 = C5*VP53
+    dN41_MXR5 = -0.05*dFDI53_MXR5 - t38
+    t39 = S5*VP53
+    dN41_MYR5 = -0.05*dFDI53_MYR5 + t39
+    dN42_MXR5 = -L2*dFDI53_MXR5 - VP52
+    dN42_MYR5 = -L2*dFDI53_MYR5 + VP51
+    t41 = S5*t28
+    dN43_XXR5 = -C5*WP51 + t41
+    dN43_XYR5 = C5*U531 + S5*U532
+    dN43_XZR5 = -C5*U521 + S5*dNo52_XZR5
+    dN43_YZR5 = -C5*dNo51_YZR5 - S5*U512
+    dN43_ZZR5 = -C5*t30 - t41
+    dN43_MXR5 = -L2*U531 + 0.05*dFDI51_MXR5 - t39
+    dN43_MYR5 = -L2*U532 + 0.05*dFDI51_MYR5 - t38
+    dN21_MX3 = Py23*U233 + VP33
+    dN21_MY3 = -Py23*U231
+    dN21_MZ3 = -VP31 - t12
+    dN21_M3 = Py23*VP31
+    dN22_MX3 = -L1*U233 - VP32
+    dN22_MY3 = VP31 + t11
+    dN22_MZ3 = L1*U232
+    dN22_M3 = -L1*VP31
+    dN23_MX3 = L1*U223 - Py23*U213
+    dN23_MY3 = Py23*U211 + VP33 - t15
+    dN23_MZ3 = -L1*U222 - VP32 + t14
+    dN23_M3 = -L1*VP33 + Py23*VP32
+    t42 = C2*t2
+    dN13_XXR2 = S2*WP21 + t42
+    dN13_XYR2 = C2*U232 - S2*U231
+    dN13_XZR2 = C2*dNo22_XZR2 + S2*U221
+    dN13_YZR2 = -C2*U212 + S2*dNo21_YZR2
+    dN13_ZZR2 = S2*t1 - t42
+    t43 = 0.1*U231
+    dN13_MX2 = -C2*VP23 - t43
+    t44 = 0.1*U232
+    dN13_MY2 = S2*VP23 - t44
+    dN13_MX3 = C2*dN22_MX3 + S2*dN21_MX3 - 0.1*U233
+    dN13_MY3 = C2*dN22_MY3 + S2*dN21_MY3 + t43
+    dN13_MZ3 = C2*dN22_MZ3 + S2*dN21_MZ3 + t44
+    dN13_M3 = C2*dN22_M3 + S2*dN21_M3 - 0.1*VP31
+    t45 = C4*t17
+    dN13_XXR4 = -S4*WP41 - t45
+    dN13_XYR4 = -C4*U432 + S4*U431
+    dN13_XZ4 = -C4*dNo42_XZ4 - S4*U421
+    dN13_YZ4 = C4*U412 - S4*dNo41_YZ4
+    dN13_ZZR4 = -S4*t16 + t45
+    dN13_MXR4 = -C4*VP23 + 0.1*U431
+    dN13_MYR4 = S4*VP23 + 0.1*U432
+    dN13_XXR5 = -C4*t27 - S4*dN41_XXR5
+    dN13_XYR5 = C4*dNo53_XYR5 - S4*dN41_XYR5
+    dN13_XZR5 = C4*dNo53_XZR5 - S4*dN41_XZR5
+    dN13_YZR5 = C4*dNo53_YZR5 - S4*dN41_YZR5
+    dN13_ZZR5 = C4*WP53 - S4*dN41_ZZR5
+    dN13_MXR5 = -C4*dN42_MXR5 - S4*dN41_MXR5 + 0.1*dFDI53_MXR5
+    dN13_MYR5 = -C4*dN42_MYR5 - S4*dN41_MYR5 + 0.1*dFDI53_MYR5
+    Phi = _columns(N, [qdd[:, 0], dGAM1_FS1, qd[:, 0], dN13_XXR2, dN13_XYR2, dN13_XZR2, dN13_YZR2, dN13_ZZR2, dN13_MX2, dN13_MY2, 0, 0, dN13_MX3, dN13_MY3, dN13_MZ3, dN13_M3, 0, 0, 0, dN13_XXR4, dN13_XYR4, dN13_XZ4, dN13_YZ4, dN13_ZZR4, dN13_MXR4, dN13_MYR4, 0, 0, dN13_XXR5, dN13_XYR5, dN13_XZR5, dN13_YZR5, dN13_ZZR5, dN13_MXR5, dN13_MYR5, 0, 0, 0, 0, 0, 0, -t5, dNo23_XYR2, -U223, U213, qdd[:, 1], VP22, -VP21, dGAM2_FS2, qd[:, 1], dN23_MX3, dN23_MY3, dN23_MZ3, dN23_M3, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -U223, U221, U222, VP33, qdd[:, 2], dGAM3_FS3, qd[:, 2], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t19, dNo43_XYR4, dNo43_XZ4, dNo43_YZ4, qdd[:, 3], VP42, -VP41, dGAM4_FS4, qd[:, 3], dN43_XXR5, dN43_XYR5, dN43_XZR5, dN43_YZR5, dN43_ZZR5, dN43_MXR5, dN43_MYR5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, -t27, dNo53_XYR5, dNo53_XZR5, dNo53_YZR5, WP53, VP52, -VP51, qdd[:, 4], dGAM5_FS5, qd[:, 4]]).reshape(N, 5, 38)
+    return Phi
+
+
 def igm_pose(T):
     """The pose 0Tn of the terminal frame wanted by the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns.
 
@@ -1709,8 +3313,21 @@ def igm_pose(T):
     Returns U (16 values): 0Tn wanted, row-major 4x4
 
     Cost: 0 mul, 0 add, 0 div, 0 fn.
+
+    Called with T of shape (N, 16) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(T) > 1:
+        return _batch_igm_pose(T)
     U = np.array([T[0], T[1], T[2], T[3], T[4], T[5], T[6], T[7], T[8], T[9], T[10], T[11], 0, 0, 0, 1]).reshape(4, 4)
+    return U
+
+
+def _batch_igm_pose(T):
+    """igm_pose on N states (NumPy arrays, leading axis N)."""
+    T = np.asarray(T, dtype=float)
+    N = T.shape[0]
+    U = _columns(N, [T[:, 0], T[:, 1], T[:, 2], T[:, 3], T[:, 4], T[:, 5], T[:, 6], T[:, 7], T[:, 8], T[:, 9], T[:, 10], T[:, 11], 0, 0, 0, 1]).reshape(N, 4, 4)
     return U
 
 

@@ -35,6 +35,12 @@ class Singular(ArithmeticError):
 def _sign(x):
     return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)
 
+
+def _columns(n, items):
+    """Stack per-state values (arrays of n, or constants) as the columns of an (n, k) array."""
+    return np.stack([np.broadcast_to(np.asarray(v, dtype=float), (n,)) for v in items],
+                    axis=-1)
+
 # base inertial parameters: the columns of regressor(), and their grouping relations
 BASE_NAMES = ("ZZR1", "XXR2", "XZR2", "ZZR2", "MXR2", "XXR3", "XZR3", "ZZR3", "MXR3", "XXR4", "ZZR4", "MYR4", "XXR5", "ZZR5", "XXR6", "ZZ6", )
 BASE_INPUT_NAMES = ()
@@ -65,7 +71,12 @@ def dgm(q):
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
     Cost: 39 mul, 22 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_dgm(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -108,6 +119,52 @@ def dgm(q):
     return T
 
 
+def _batch_dgm(q):
+    """dgm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 1] + q[:, 2]
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    t2 = q[:, 3] + t1
+    S234 = np.sin(t2)
+    C234 = np.cos(t2)
+    sx46 = -C5*C6
+    nx46 = C5*S6
+    sz46 = -C6*S5
+    nz46 = S5*S6
+    sx16 = C234*sx46 + S234*S6
+    nx16 = C234*nx46 + C6*S234
+    ax16 = -C234*S5
+    Px16 = -0.425*C2 - 0.39225*C23 + 0.09465*S234
+    sz16 = -C234*S6 + S234*sx46
+    nz16 = -C234*C6 + S234*nx46
+    az16 = -S234*S5
+    Pz16 = -0.09465*C234 - 0.425*S2 - 0.39225*S23
+    sx06 = C1*sx16 + S1*sz46
+    nx06 = C1*nx16 + S1*nz46
+    ax06 = C1*ax16 + C5*S1
+    Px06 = C1*Px16 + 0.10915*S1
+    sy06 = -C1*sz46 + S1*sx16
+    ny06 = -C1*nz46 + S1*nx16
+    ay06 = -C1*C5 + S1*ax16
+    Py06 = -0.10915*C1 + Px16*S1
+    Px06E = Px06 + 0.0823*ax06
+    Py06E = Py06 + 0.0823*ay06
+    Pz06E = Pz16 + 0.0823*az16
+    PzZ06 = Pz06E + 0.089159
+    T = _columns(N, [sx06, nx06, -ax06, -Px06E, sy06, ny06, -ay06, -Py06E, -sz16, -nz16, az16, PzZ06, 0, 0, 0, 1]).reshape(N, 4, 4)
+    return T
+
+
 def transforms(q):
     """Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E).
 
@@ -115,7 +172,12 @@ def transforms(q):
     Returns T (96 values): T[j-1] is 0Tj, row-major 4x4; frames in table order
 
     Cost: 47 mul, 19 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_transforms(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -168,6 +230,62 @@ def transforms(q):
     return T
 
 
+def _batch_transforms(q):
+    """transforms on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t3 = q[:, 1] + q[:, 2]
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    t1 = C1*C2
+    nx02 = C1*S2
+    t2 = C2*S1
+    ny02 = S1*S2
+    S23 = np.sin(t3)
+    C23 = np.cos(t3)
+    sx03 = -C1*C23
+    nx03 = C1*S23
+    Px03 = -0.425*t1
+    sy03 = -C23*S1
+    ny03 = S1*S23
+    Py03 = -0.425*t2
+    t4 = 0.425*S2
+    t5 = q[:, 3] + t3
+    S234 = np.sin(t5)
+    C234 = np.cos(t5)
+    sx04 = C1*C234
+    nx04 = -C1*S234
+    t6 = -0.425*C2 - 0.39225*C23
+    Px04 = C1*t6 + 0.10915*S1
+    sy04 = C234*S1
+    ny04 = -S1*S234
+    Py04 = -0.10915*C1 + S1*t6
+    Pz04 = -0.39225*S23 - t4
+    sx05 = -C5*sx04 - S1*S5
+    nx05 = -C5*S1 + S5*sx04
+    Px05 = Px04 - 0.09465*nx04
+    sy05 = C1*S5 - C5*sy04
+    ny05 = C1*C5 + S5*sy04
+    Py05 = Py04 - 0.09465*ny04
+    sz05 = -C5*S234
+    nz05 = S234*S5
+    Pz05 = -0.09465*C234 + Pz04
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = -C234*S6 + C6*sz05
+    nz06 = -C234*C6 - S6*sz05
+    T = _columns(N, [C1, -S1, 0, 0, S1, C1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, -t1, nx02, S1, 0, -t2, ny02, -C1, 0, -S2, -C2, 0, 0, 0, 0, 0, 1, sx03, nx03, S1, Px03, sy03, ny03, -C1, Py03, -S23, -C23, 0, -t4, 0, 0, 0, 1, sx04, nx04, S1, Px04, sy04, ny04, -C1, Py04, S234, C234, 0, Pz04, 0, 0, 0, 1, sx05, nx05, -nx04, Px05, sy05, ny05, -ny04, Py05, sz05, nz05, -C234, Pz05, 0, 0, 0, 1, sx06, nx06, -nx05, Px05, sy06, ny06, -ny05, Py05, sz06, nz06, -nz05, Pz05, 0, 0, 0, 1]).reshape(N, 6, 4, 4)
+    return T
+
+
 def jacobian(q):
     """Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
 
@@ -175,7 +293,12 @@ def jacobian(q):
     Returns J (36 values): 0J6, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
     Cost: 37 mul, 17 add, 0 div, 16 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian(q)
     S2 = sin(q[1])
     C2 = cos(q[1])
     t1 = q[1] + q[2]
@@ -224,6 +347,58 @@ def jacobian(q):
     return J
 
 
+def _batch_jacobian(q):
+    """jacobian on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 1] + q[:, 2]
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    t3 = q[:, 2] + q[:, 3]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    t2 = q[:, 3] + t1
+    S234 = np.sin(t2)
+    C234 = np.cos(t2)
+    ax16 = -C234*S5
+    Px16 = -0.425*C2 - 0.39225*C23 + 0.09465*S234
+    az16 = -S234*S5
+    S34 = np.sin(t3)
+    C34 = np.cos(t3)
+    Px26 = 0.39225*C3 - 0.09465*S34 + 0.425
+    Py26 = 0.09465*C34 + 0.39225*S3
+    Px36 = 0.39225 - 0.09465*S4
+    Py36 = 0.09465*C4
+    Jp12 = C2*Py26 + Px26*S2
+    Jp13 = C23*Py36 + Px36*S23
+    Jp14 = 0.09465*C234
+    Jp32 = -C2*Px26 + Py26*S2
+    Jp33 = -C23*Px36 + Py36*S23
+    Jp34 = 0.09465*S234
+    J11 = 0.10915*C1 - Px16*S1
+    J12 = C1*Jp12
+    J13 = C1*Jp13
+    J14 = C1*Jp14
+    J21 = C1*Px16 + 0.10915*S1
+    J22 = Jp12*S1
+    J23 = Jp13*S1
+    J24 = Jp14*S1
+    J45 = C1*S234
+    J46 = C1*ax16 + C5*S1
+    J55 = S1*S234
+    J56 = -C1*C5 + S1*ax16
+    J = _columns(N, [J11, J12, J13, J14, 0, 0, J21, J22, J23, J24, 0, 0, 0, Jp32, Jp33, Jp34, 0, 0, 0, S1, S1, S1, J45, J46, 0, -C1, -C1, -C1, J55, J56, 1, 0, 0, 0, -C234, az16]).reshape(N, 6, 6)
+    return J
+
+
 def jacobian_tool(q):
     """Kinematic Jacobian of the tool frame E (O_E, attached to frame 6) projected in frame 0.
 
@@ -231,7 +406,12 @@ def jacobian_tool(q):
     Returns J (36 values): 0JE, 6 x 6 row-major, rows [vx vy vz wx wy wz] of O_E
 
     Cost: 58 mul, 34 add, 0 div, 16 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jacobian_tool(q)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -292,6 +472,70 @@ def jacobian_tool(q):
     return J
 
 
+def _batch_jacobian_tool(q):
+    """jacobian_tool on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t1 = q[:, 1] + q[:, 2]
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    t3 = q[:, 2] + q[:, 3]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S23 = np.sin(t1)
+    C23 = np.cos(t1)
+    t2 = q[:, 3] + t1
+    S234 = np.sin(t2)
+    C234 = np.cos(t2)
+    Px16 = -0.425*C2 - 0.39225*C23 + 0.09465*S234
+    az16 = -S234*S5
+    sx02 = -C1*C2
+    nx02 = C1*S2
+    sy02 = -C2*S1
+    ny02 = S1*S2
+    S34 = np.sin(t3)
+    C34 = np.cos(t3)
+    Px26 = 0.39225*C3 - 0.09465*S34 + 0.425
+    Py26 = 0.09465*C34 + 0.39225*S3
+    sx03 = -C1*C23
+    nx03 = C1*S23
+    sy03 = -C23*S1
+    ny03 = S1*S23
+    Px36 = 0.39225 - 0.09465*S4
+    Py36 = 0.09465*C4
+    sx04 = C1*C234
+    nx04 = -C1*S234
+    sy04 = C234*S1
+    ny04 = -S1*S234
+    nx05 = -C5*S1 + S5*sx04
+    ny05 = C1*C5 + S5*sy04
+    Jn11 = 0.10915*C1 - Px16*S1
+    Jn12 = Px26*nx02 - Py26*sx02
+    Jn13 = Px36*nx03 - Py36*sx03
+    Jn14 = 0.09465*sx04
+    Jn21 = C1*Px16 + 0.10915*S1
+    Jn22 = Px26*ny02 - Py26*sy02
+    Jn23 = Px36*ny03 - Py36*sy03
+    Jn24 = 0.09465*sy04
+    Jn32 = -C2*Px26 + Py26*S2
+    Jn33 = -C23*Px36 + Py36*S23
+    Jn34 = 0.09465*S234
+    t4 = 0.0823*ny05
+    t5 = 0.0823*az16
+    t6 = C1*t5
+    t7 = 0.0823*nx05
+    t8 = -S1*t5
+    t9 = C1*t7 + S1*t4
+    J = _columns(N, [Jn11 + t4, Jn12 - t6, Jn13 - t6, Jn14 - t6, -C234*t4 - ny04*t5, 0, Jn21 - t7, Jn22 + t8, Jn23 + t8, Jn24 + t8, C234*t7 + nx04*t5, 0, 0, Jn32 - t9, Jn33 - t9, Jn34 - t9, nx04*t4 - ny04*t7, 0, 0, S1, S1, S1, -nx04, -nx05, 0, -C1, -C1, -C1, -ny04, -ny05, 1, 0, 0, 0, -C234, az16]).reshape(N, 6, 6)
+    return J
+
+
 def velocity(q, qd):
     """Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
 
@@ -300,7 +544,12 @@ def velocity(q, qd):
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
     Cost: 40 mul, 27 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_velocity(q, qd)
     t1 = q[2] + q[3]
     S5 = sin(q[4])
     C5 = cos(q[4])
@@ -336,6 +585,46 @@ def velocity(q, qd):
     return V
 
 
+def _batch_velocity(q, qd):
+    """velocity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    t1 = q[:, 2] + q[:, 3]
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    t2 = q[:, 1] + t1
+    S234 = np.sin(t2)
+    C234 = np.cos(t2)
+    S34 = np.sin(t1)
+    C34 = np.cos(t1)
+    t3 = 0.39225*C4
+    Px41 = 0.425*C34 + t3
+    t4 = 0.39225*S4
+    Py41 = -0.425*S34 - t4
+    Jp11 = 0.10915*C234
+    t5 = Py41 + 0.09465
+    Jp13 = 0.09465 - t4
+    Jp21 = -0.10915*S234
+    Jp31 = C234*Px41 - S234*t5
+    sx04 = C1*C234
+    nx04 = -C1*S234
+    sy04 = C234*S1
+    ny04 = -S1*S234
+    t6 = Jp31*qd[:, 0]
+    t7 = Jp21*qd[:, 0] - Px41*qd[:, 1] - qd[:, 2]*t3
+    t8 = Jp11*qd[:, 0] + Jp13*qd[:, 2] + qd[:, 1]*t5 + 0.09465*qd[:, 3]
+    t9 = C5*qd[:, 5] + qd[:, 1] + qd[:, 2] + qd[:, 3]
+    t10 = C234*qd[:, 0] - qd[:, 4]
+    t11 = S234*qd[:, 0] - S5*qd[:, 5]
+    V = _columns(N, [S1*t6 + nx04*t7 + sx04*t8, -C1*t6 + ny04*t7 + sy04*t8, C234*t7 + S234*t8, S1*t9 + nx04*t10 + sx04*t11, -C1*t9 + ny04*t10 + sy04*t11, C234*t10 + S234*t11]).reshape(N, 6)
+    return V
+
+
 def jdot_qdot(q, qd):
     """Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
 
@@ -344,7 +633,12 @@ def jdot_qdot(q, qd):
     Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 128 mul, 74 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_jdot_qdot(q, qd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -442,6 +736,108 @@ def jdot_qdot(q, qd):
     return Jdqd
 
 
+def _batch_jdot_qdot(q, qd):
+    """jdot_qdot on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    t7 = q[:, 1] + q[:, 2] + q[:, 3]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U231 = -2*WP22
+    t1 = 0.425*C3
+    t2 = 0.425*S3
+    VP31 = DV212*t2 + U211*t1
+    VP32 = DV212*t1 - U211*t2
+    VP33 = 0.425*U231
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
+    W43 = W33 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[:, 3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U313 = DV313 + WP32
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U333 = -DV311 - DV322
+    t3 = 0.39225*U311 + 0.10915*U313 + VP31
+    t4 = 0.39225*DV312 + 0.10915*U323 + VP32
+    VP41 = -C4*t3 - S4*t4
+    VP42 = -C4*t4 + S4*t3
+    VP43 = 0.39225*U331 + 0.10915*U333 + VP33
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 + WI52*qd[:, 4]
+    WP52 = S5*WP41 - WI51*qd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U422 = -DV411 - DV433
+    U432 = DV423 + WP41
+    t5 = -0.09465*DV412 + VP41
+    t6 = -0.09465*U432 + VP43
+    VP51 = -C5*t5 - S5*t6
+    VP52 = -C5*t6 + S5*t5
+    VP53 = 0.09465*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    WP61 = C6*WP51 - S6*WP42 + WI62*qd[:, 5]
+    WP62 = -C6*WP42 - S6*WP51 - WI61*qd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    S234 = np.sin(t7)
+    C234 = np.cos(t7)
+    sx04 = C1*C234
+    nx04 = -C1*S234
+    sy04 = C234*S1
+    ny04 = -S1*S234
+    sx05 = -C5*sx04 - S1*S5
+    nx05 = -C5*S1 + S5*sx04
+    sy05 = C1*S5 - C5*sy04
+    ny05 = C1*C5 + S5*sy04
+    sz05 = -C5*S234
+    nz05 = S234*S5
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = -C234*S6 + C6*sz05
+    nz06 = -C234*C6 - S6*sz05
+    Jdqd = _columns(N, [VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP52*nx05 + WP61*sx06 + WP62*nx06, WP52*ny05 + WP61*sy06 + WP62*ny06, WP52*nz05 + WP61*sz06 + WP62*nz06]).reshape(N, 6)
+    return Jdqd
+
+
 def acceleration(q, qd, qdd):
     """Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
 
@@ -451,7 +847,12 @@ def acceleration(q, qd, qdd):
     Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
 
     Cost: 131 mul, 86 add, 0 div, 14 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_acceleration(q, qd, qdd)
     S1 = sin(q[0])
     C1 = cos(q[0])
     S2 = sin(q[1])
@@ -557,6 +958,117 @@ def acceleration(q, qd, qdd):
     return A
 
 
+def _batch_acceleration(q, qd, qdd):
+    """acceleration on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S1 = np.sin(q[:, 0])
+    C1 = np.cos(q[:, 0])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    t8 = q[:, 1] + q[:, 2] + q[:, 3]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = -S2*qdd[:, 0] + WI22*qd[:, 1]
+    t1 = WI21*qd[:, 1]
+    WP22 = -C2*qdd[:, 0] - t1
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U221 = DV212 + qdd[:, 1]
+    U231 = -WP22 + t1
+    t2 = 0.425*C3
+    t3 = 0.425*S3
+    VP31 = U211*t2 + U221*t3
+    VP32 = -U211*t3 + U221*t2
+    VP33 = 0.425*U231
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
+    W43 = W33 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[:, 3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP33 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U333 = -DV311 - DV322
+    t4 = 0.39225*U311 + 0.10915*U313 + VP31
+    t5 = 0.39225*U321 + 0.10915*U323 + VP32
+    VP41 = -C4*t4 - S4*t5
+    VP42 = -C4*t5 + S4*t4
+    VP43 = 0.39225*U331 + 0.10915*U333 + VP33
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 + S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U412 = DV412 - WP43
+    U422 = -DV411 - DV433
+    U432 = DV423 + WP41
+    t6 = -0.09465*U412 + VP41
+    t7 = -0.09465*U432 + VP43
+    VP51 = -C5*t6 - S5*t7
+    VP52 = -C5*t7 + S5*t6
+    VP53 = 0.09465*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    S234 = np.sin(t8)
+    C234 = np.cos(t8)
+    sx04 = C1*C234
+    nx04 = -C1*S234
+    sy04 = C234*S1
+    ny04 = -S1*S234
+    sx05 = -C5*sx04 - S1*S5
+    nx05 = -C5*S1 + S5*sx04
+    sy05 = C1*S5 - C5*sy04
+    ny05 = C1*C5 + S5*sy04
+    sz05 = -C5*S234
+    nz05 = S234*S5
+    sx06 = C6*sx05 - S6*nx04
+    nx06 = -C6*nx04 - S6*sx05
+    sy06 = C6*sy05 - S6*ny04
+    ny06 = -C6*ny04 - S6*sy05
+    sz06 = -C234*S6 + C6*sz05
+    nz06 = -C234*C6 - S6*sz05
+    A = _columns(N, [VP52*nx05 + VP61*sx06 + VP62*nx06, VP52*ny05 + VP61*sy06 + VP62*ny06, VP52*nz05 + VP61*sz06 + VP62*nz06, WP61*sx06 + WP62*nx06 - WP63*nx05, WP61*sy06 + WP62*ny06 - WP63*ny05, WP61*sz06 + WP62*nz06 - WP63*nz05]).reshape(N, 6)
+    return A
+
+
 def idm(q, qd, qdd):
     """Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -566,7 +1078,12 @@ def idm(q, qd, qdd):
     Returns tau (6 values): joint torques/forces [N m or N]
 
     Cost: 155 mul, 113 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm(q, qd, qdd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -696,6 +1213,141 @@ def idm(q, qd, qdd):
     return tau
 
 
+def _batch_idm(q, qd, qdd):
+    """idm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    No13 = 2.7644263025275*qdd[:, 0]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = -S2*qdd[:, 0] + WI22*qd[:, 1]
+    t1 = WI21*qd[:, 1]
+    WP22 = -C2*qdd[:, 0] - t1
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U211 = -DV222 - DV233
+    U221 = DV212 + qdd[:, 1]
+    U223 = DV223 - WP21
+    U231 = -WP22 + t1
+    t2 = 0.425*U211 + VP21
+    t3 = 0.425*U221 + VP22
+    VP31 = C3*t2 + S3*t3
+    VP32 = C3*t3 - S3*t2
+    VP33 = 0.425*U231
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
+    W43 = W33 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[:, 3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP33 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U333 = -DV311 - DV322
+    VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*U321 + 0.10915*U323 + VP32)
+    VP43 = 0.39225*U331 + 0.10915*U333 + VP33
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 + S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U412 = DV412 - WP43
+    U422 = -DV411 - DV433
+    U432 = DV423 + WP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    DU22 = -DV211 + DV233
+    No21 = 1.7701269384099998*DV223 - 0.408499208875*U221 - 1.75501953841*WP21
+    No22 = -0.408499208875*DU22 - 3.52514647682*t1
+    No23 = 1.75501953841*DV212 + 0.408499208875*U223 + 4.4329225*VP22 + 1.7701269384099998*qdd[:, 1]
+    F31 = 1.598759275*U311
+    F32 = 1.598759275*U321
+    F33 = 1.598759275*U331
+    DU32 = -DV311 + DV333
+    No31 = 0.59565195167475*DV323 - 0.07714261911624999*U321 - 0.5915569516747501*WP31
+    No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33
+    No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32 + 0.59565195167475*WP33
+    F41 = -0.01778473500000001*U412
+    F42 = -0.01778473500000001*U422
+    F43 = -0.01778473500000001*U432
+    No41 = 0.22402883622975*DV423 - 0.01778473500000001*VP43 + 0.004608836229749974*WP41
+    No42 = -0.21942000000000003*DV413
+    No43 = -0.004608836229749974*DV412 + 0.01778473500000001*VP41 + 0.22402883622975*WP43
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV523 = W53*WI52
+    No51 = 0.253242*DV523 + 0.033822000000000005*WP51
+    No52 = -0.21942*DV513
+    No53 = -0.033822000000000005*DV512 + 0.253242*WP53
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV623 = W63*WI62
+    No61 = 0.0171364731454*DV623 - 0.016685526854599998*WP61
+    No62 = -0.033822*DV613
+    No63 = 0.016685526854599998*DV612 + 0.0171364731454*WP63
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    N41 = -C5*N51 + N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = -C4*F41 + F42*S4
+    FDI42 = -C4*F42 - F41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E33 = F33 + F43
+    N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31
+    N32 = -C4*N42 - 0.39225*F43 + 0.10915*FDI41 - N41*S4 + No32
+    N33 = 0.39225*FDI42 + N43 + No33
+    FDI32 = C3*E32 + E31*S3
+    N21 = C3*N31 - N32*S3 + No21
+    N22 = C3*N32 - 0.425*E33 + N31*S3 + No22
+    N23 = 0.425*FDI32 + N33 + No23
+    N13 = -C2*N22 - N21*S2 + No13
+    tau = _columns(N, [N13, N23, N33, N43, N53, No63]).reshape(N, 6)
+    return tau
+
+
 def idm_standard(q, qd, qdd):
     """Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
@@ -705,7 +1357,12 @@ def idm_standard(q, qd, qdd):
     Returns tau (6 values): joint torques/forces [N m or N]
 
     Cost: 209 mul, 162 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_standard(q, qd, qdd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -869,6 +1526,175 @@ def idm_standard(q, qd, qdd):
     return tau
 
 
+def _batch_idm_standard(q, qd, qdd):
+    """idm_standard on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    No13 = 0.00666*qdd[:, 0]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = -S2*qdd[:, 0] + WI22*qd[:, 1]
+    t1 = WI21*qd[:, 1]
+    WP22 = -C2*qdd[:, 0] - t1
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U211 = -DV222 - DV233
+    U221 = DV212 + qdd[:, 1]
+    U223 = DV223 - WP21
+    U231 = -WP22 + t1
+    t2 = 0.425*U211 + VP21
+    t3 = 0.425*U221 + VP22
+    VP31 = C3*t2 + S3*t3
+    VP32 = C3*t3 - S3*t2
+    VP33 = 0.425*U231
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
+    W43 = W33 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[:, 3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP33 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U333 = -DV311 - DV322
+    t4 = 0.39225*U311 + 0.10915*U313 + VP31
+    t5 = 0.39225*U321 + 0.10915*U323 + VP32
+    VP41 = -C4*t4 - S4*t5
+    VP42 = -C4*t5 + S4*t4
+    VP43 = 0.39225*U331 + 0.10915*U333 + VP33
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 + S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV422 = WI42*WI42
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U412 = DV412 - WP43
+    U413 = DV413 + WP42
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U432 = DV423 + WP41
+    U433 = -DV411 - DV422
+    t6 = -0.09465*U412 + VP41
+    t7 = -0.09465*U432 + VP43
+    VP51 = -C5*t6 - S5*t7
+    VP52 = -C5*t7 + S5*t6
+    VP53 = 0.09465*U422 - VP42
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP62 = C6*WP53 - S6*WP51 - WI61*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    VP61 = C6*VP51 + S6*VP53
+    VP62 = C6*VP53 - S6*VP51
+    DU22 = -DV211 + DV233
+    No21 = -0.15489468244250015*DV223 - 0.31925293400000004*U221 - 1.14018905*VP22 + 0.17000208244249995*WP21
+    No22 = -0.31925293400000004*DU22 + 1.14018905*VP21 + 1.0397965583525002*WP22 - 0.7148997934675001*t1
+    No23 = 0.8697944759100003*DV212 + 0.31925293400000004*U223 + 2.3500400000000004*VP22 + 0.88490187591*qdd[:, 1]
+    F31 = 0.56875*U311 + 0.036741249999999996*U313 + 2.275*VP31
+    F32 = 0.56875*U321 + 0.036741249999999996*U323 + 2.275*VP32
+    F33 = 0.56875*U331 + 0.036741249999999996*U333 + 2.275*VP33
+    DU32 = -DV311 + DV333
+    No31 = -0.0005933711875000247*DV323 - 0.009185312499999999*U321 - 0.036741249999999996*VP32 + 0.004688371187499985*WP31
+    No32 = -0.009185312499999999*DU32 - 0.1869424423685*DV313 + 0.036741249999999996*VP31 - 0.56875*VP33 + 0.1922241847435*WP32
+    No33 = 0.18753581355600002*DV312 + 0.009185312499999999*U323 + 0.56875*VP32 + 0.19163081355599998*WP33
+    F41 = -0.11336700000000001*U413 + 1.219*VP41
+    F42 = -0.11336700000000001*U423 + 1.219*VP42
+    F43 = -0.11336700000000001*U433 + 1.219*VP43
+    No41 = -0.11879037546900001*DV423 + 0.11336700000000001*VP42 + 0.121715886531*WP41
+    No42 = 0.010543130999999997*DV413 - 0.11336700000000001*VP41 + 0.22996313100000002*WP42
+    No43 = 0.10824724446900001*DV412 + 0.111172755531*WP43
+    DV511 = WI51*WI51
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    U513 = DV513 + WP52
+    U523 = DV523 - WP51
+    U533 = -DV511 - DV522
+    F51 = -0.11537835*U513 + 1.219*VP51
+    F52 = -0.11537835*U523 + 1.219*VP52
+    F53 = -0.11537835*U533 + 1.219*VP53
+    No51 = 0.0973266836415*DV523 + 0.11537835*VP52 + 0.1220933163585*WP51
+    No52 = -0.0973266836415*DV513 - 0.11537835*VP51 + 0.1220933163585*WP52
+    No53 = 0.21942*WP53
+    F61 = 0.1879*VP61
+    F62 = 0.1879*VP62
+    F63 = -0.1879*VP52
+    DV612 = WI61*WI62
+    DV623 = W63*WI62
+    No61 = -0.016685526854599998*DV623 + 0.0171364731454*WP61
+    No62 = 0.033822*WP62
+    No63 = 0.016685526854599998*DV612 + 0.0171364731454*WP63
+    FDI61 = C6*F61 - F62*S6
+    FDI63 = C6*F62 + F61*S6
+    E51 = F51 + FDI61
+    E52 = F52 - F63
+    E53 = F53 + FDI63
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    FDI51 = -C5*E51 + E52*S5
+    FDI53 = -C5*E52 - E51*S5
+    E41 = F41 + FDI51
+    E42 = -E53 + F42
+    E43 = F43 + FDI53
+    N41 = -C5*N51 - 0.09465*FDI53 + N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = -C5*N52 + 0.09465*FDI51 - N51*S5 + No43
+    FDI41 = -C4*E41 + E42*S4
+    FDI42 = -C4*E42 - E41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E33 = E43 + F33
+    N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31
+    N32 = -C4*N42 - 0.39225*E43 + 0.10915*FDI41 - N41*S4 + No32
+    N33 = 0.39225*FDI42 + N43 + No33
+    FDI32 = C3*E32 + E31*S3
+    N21 = C3*N31 - N32*S3 + No21
+    N22 = C3*N32 - 0.425*E33 + N31*S3 + No22
+    N23 = 0.425*FDI32 + N33 + No23
+    N13 = -C2*N22 - N21*S2 + No13
+    tau = _columns(N, [N13, N23, N33, N43, N53, No63]).reshape(N, 6)
+    return tau
+
+
 def idm_wrench(q, qd, qdd, fe):
     """Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
 
@@ -879,7 +1705,12 @@ def idm_wrench(q, qd, qdd, fe):
     Returns tau (6 values): joint torques/forces [N m or N]
 
     Cost: 165 mul, 125 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_idm_wrench(q, qd, qdd, fe)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1019,6 +1850,152 @@ def idm_wrench(q, qd, qdd, fe):
     return tau
 
 
+def _batch_idm_wrench(q, qd, qdd, fe):
+    """idm_wrench on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    fe = np.asarray(fe, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    No13 = 2.7644263025275*qdd[:, 0]
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = -S2*qdd[:, 0] + WI22*qd[:, 1]
+    t1 = WI21*qd[:, 1]
+    WP22 = -C2*qdd[:, 0] - t1
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    DV223 = WI22*qd[:, 1]
+    U211 = -DV222 - DV233
+    U221 = DV212 + qdd[:, 1]
+    U223 = DV223 - WP21
+    U231 = -WP22 + t1
+    t2 = 0.425*U211 + VP21
+    t3 = 0.425*U221 + VP22
+    VP31 = C3*t2 + S3*t3
+    VP32 = C3*t3 - S3*t2
+    VP33 = 0.425*U231
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
+    W43 = W33 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[:, 3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP33 + qdd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U313 = DV313 + WP32
+    U321 = DV312 + WP33
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U333 = -DV311 - DV322
+    VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*U321 + 0.10915*U323 + VP32)
+    VP43 = 0.39225*U331 + 0.10915*U333 + VP33
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 + S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U412 = DV412 - WP43
+    U422 = -DV411 - DV433
+    U432 = DV423 + WP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    DU22 = -DV211 + DV233
+    No21 = 1.7701269384099998*DV223 - 0.408499208875*U221 - 1.75501953841*WP21
+    No22 = -0.408499208875*DU22 - 3.52514647682*t1
+    No23 = 1.75501953841*DV212 + 0.408499208875*U223 + 4.4329225*VP22 + 1.7701269384099998*qdd[:, 1]
+    F31 = 1.598759275*U311
+    F32 = 1.598759275*U321
+    F33 = 1.598759275*U331
+    DU32 = -DV311 + DV333
+    No31 = 0.59565195167475*DV323 - 0.07714261911624999*U321 - 0.5915569516747501*WP31
+    No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33
+    No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32 + 0.59565195167475*WP33
+    F41 = -0.01778473500000001*U412
+    F42 = -0.01778473500000001*U422
+    F43 = -0.01778473500000001*U432
+    No41 = 0.22402883622975*DV423 - 0.01778473500000001*VP43 + 0.004608836229749974*WP41
+    No42 = -0.21942000000000003*DV413
+    No43 = -0.004608836229749974*DV412 + 0.01778473500000001*VP41 + 0.22402883622975*WP43
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV523 = W53*WI52
+    No51 = 0.253242*DV523 + 0.033822000000000005*WP51
+    No52 = -0.21942*DV513
+    No53 = -0.033822000000000005*DV512 + 0.253242*WP53
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV623 = W63*WI62
+    No61 = 0.0171364731454*DV623 - 0.016685526854599998*WP61
+    No62 = -0.033822*DV613
+    No63 = 0.016685526854599998*DV612 + 0.0171364731454*WP63
+    N61 = fe[:, 3] + No61
+    N62 = fe[:, 4] + No62
+    N63 = fe[:, 5] + No63
+    FDI61 = C6*fe[:, 0] - fe[:, 1]*S6
+    FDI63 = C6*fe[:, 1] + fe[:, 0]*S6
+    N51 = C6*N61 - N62*S6 + No51
+    N52 = -N63 + No52
+    N53 = C6*N62 + N61*S6 + No53
+    FDI51 = -C5*FDI61 - fe[:, 2]*S5
+    FDI53 = C5*fe[:, 2] - FDI61*S5
+    E41 = F41 + FDI51
+    E42 = F42 - FDI63
+    E43 = F43 + FDI53
+    N41 = -C5*N51 - 0.09465*FDI53 + N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = -C5*N52 + 0.09465*FDI51 - N51*S5 + No43
+    FDI41 = -C4*E41 + E42*S4
+    FDI42 = -C4*E42 - E41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E33 = E43 + F33
+    N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31
+    N32 = -C4*N42 - 0.39225*E43 + 0.10915*FDI41 - N41*S4 + No32
+    N33 = 0.39225*FDI42 + N43 + No33
+    FDI32 = C3*E32 + E31*S3
+    N21 = C3*N31 - N32*S3 + No21
+    N22 = C3*N32 - 0.425*E33 + N31*S3 + No22
+    N23 = 0.425*FDI32 + N33 + No23
+    N13 = -C2*N22 - N21*S2 + No13
+    tau = _columns(N, [N13, N23, N33, N43, N53, N63]).reshape(N, 6)
+    return tau
+
+
 def inertia(q):
     """Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
 
@@ -1026,7 +2003,12 @@ def inertia(q):
     Returns A (36 values): A(q), 6 x 6 row-major
 
     Cost: 95 mul, 62 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_inertia(q)
     S6 = sin(q[5])
     C6 = cos(q[5])
     S5 = sin(q[4])
@@ -1104,6 +2086,87 @@ def inertia(q):
     return A
 
 
+def _batch_inertia(q):
+    """inertia on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    JC5XX = 0.033822000000000005 - 0.016685526854599998*C6*C6
+    JC5XZ = -0.016685526854599998*C6*S6
+    JC5ZZ = 0.253242 - 0.016685526854599998*S6*S6
+    t1 = S5*S5
+    t2 = C5*C5
+    JC4XX = JC5XX*t2 + 0.0171364731454*t1 + 0.004608836229749974
+    JC4XY = C5*JC5XZ
+    t3 = 0.0171364731454*S5
+    JC4XZ = C5*(JC5XX*S5 - t3)
+    JC4YZ = JC5XZ*S5
+    JC4ZZ = JC5XX*t1 + 0.0171364731454*t2 + 0.22402883622975
+    AS4X = -0.01778473500000001*S4
+    AS4Y = 0.01778473500000001*C4
+    t4 = JC4XY*S4
+    t5 = -C4*JC4XX + t4
+    t6 = C4*JC4XY
+    t7 = -JC5ZZ*S4 + t6
+    JC3XX = -C4*t5 - S4*t7 - 0.5915569516747501
+    JC3XY = -0.39225*AS4Y + C4*t7 - S4*t5
+    t9 = 0.10915*AS4X + C4*JC4XZ - JC4YZ*S4
+    JC3XZ = -t9 - 0.07714261911624999
+    t10 = C4*JC5ZZ + t4
+    JC3YY = 0.7845*AS4X + C4*t10 - S4*(-JC4XX*S4 - t6)
+    JC3YZ = -0.10915*AS4Y - C4*JC4YZ - JC4XZ*S4
+    JC3ZZ = 0.7845*AS4X + JC4ZZ + 0.59565195167475
+    MSC3X = AS4X + 1.598759275
+    t11 = AS4Y*S3
+    AS3X = C3*MSC3X - t11
+    AS3Y = AS4Y*C3 + MSC3X*S3
+    t12 = C3*JC3XY
+    t13 = -JC3YY*S3 + t12
+    t14 = JC3XY*S3
+    t15 = C3*JC3XX - t14
+    JC2XX = C3*t15 - S3*t13 - 1.75501953841
+    JC2XY = -0.425*AS3Y + C3*t13 + S3*t15
+    t16 = JC3YZ*S3
+    JC2XZ = C3*JC3XZ - t16 - 0.408499208875
+    t17 = 0.85*AS3X
+    JC2YY = C3*(C3*JC3YY + t14) + S3*(JC3XX*S3 + t12) + t17
+    t18 = C3*JC3YZ
+    JC2YZ = JC3XZ*S3 + t18
+    JC2ZZ = JC3ZZ + t17 + 1.7701269384099998
+    t19 = C2*JC2YZ
+    JC1YZ = JC2XZ*S2 + t19
+    JC1ZZ = -C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 2.7644263025275
+    AN32X = C3*JC3XZ - t16
+    AN32Z = 0.425*AS3X + JC3ZZ
+    AN31Z = -AN32X*S2 - t19
+    AN43Z = 0.39225*AS4X + JC4ZZ
+    AF42Y = AS4X*C3 - t11
+    AN42X = -C3*t9 - t16
+    AN42Y = -S3*t9 + t18
+    AN42Z = 0.425*AF42Y + AN43Z
+    AN41Z = -AN42X*S2 - AN42Y*C2
+    AN52X = C3*t7 - S3*t10
+    AN52Y = C3*t10 + S3*t7
+    AN51Z = -AN52X*S2 - AN52Y*C2
+    AN64Z = 0.0171364731454*C5
+    AN63X = C4*t3
+    AN63Y = S4*t3
+    AN62X = AN63X*C3 - AN63Y*S3
+    AN62Y = AN63X*S3 + AN63Y*C3
+    AN61Z = -AN62X*S2 - AN62Y*C2
+    A = _columns(N, [JC1ZZ, -JC1YZ, AN31Z, AN41Z, AN51Z, AN61Z, -JC1YZ, JC2ZZ, AN32Z, AN42Z, -JC4YZ, AN64Z, AN31Z, AN32Z, JC3ZZ, AN43Z, -JC4YZ, AN64Z, AN41Z, AN42Z, AN43Z, JC4ZZ, -JC4YZ, AN64Z, AN51Z, -JC4YZ, -JC4YZ, -JC4YZ, JC5ZZ, 0, AN61Z, AN64Z, AN64Z, AN64Z, 0, 0.0171364731454]).reshape(N, 6, 6)
+    return A
+
+
 def gravity(q):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
@@ -1111,7 +2174,12 @@ def gravity(q):
     Returns Q (6 values): gravity torques [N m or N]
 
     Cost: 11 mul, 5 add, 0 div, 6 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_gravity(q)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1132,6 +2200,30 @@ def gravity(q):
     return Q
 
 
+def _batch_gravity(q):
+    """gravity on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    VP31 = C3*VP21 + S3*VP22
+    VP32 = C3*VP22 - S3*VP21
+    VP41 = -C4*VP31 - S4*VP32
+    No23 = 4.4329225*VP22
+    No33 = 1.598759275*VP32
+    No43 = 0.01778473500000001*VP41
+    N33 = No33 + No43
+    N23 = N33 + No23
+    Q = _columns(N, [0, N23, N33, No43, 0, 0]).reshape(N, 6)
+    return Q
+
+
 def coriolis(q, qd):
     """Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
 
@@ -1140,7 +2232,12 @@ def coriolis(q, qd):
     Returns C (36 values): C(q, qd), 6 x 6 row-major
 
     Cost: 321 mul, 219 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_coriolis(q, qd)
     S6 = sin(q[5])
     C6 = cos(q[5])
     S5 = sin(q[4])
@@ -1385,6 +2482,255 @@ def coriolis(q, qd):
     return C
 
 
+def _batch_coriolis(q, qd):
+    """coriolis on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    t74 = (0.5)*qd[:, 4]
+    t75 = (0.5)*qd[:, 5]
+    t83 = (0.5)*qd[:, 0]
+    t120 = qd[:, 1] + qd[:, 2] + qd[:, 3]
+    t95 = (0.5)*qd[:, 3]
+    t100 = (0.5)*qd[:, 1]
+    t102 = (0.5)*qd[:, 2]
+    t1 = 0.016685526854599998*C6*C6
+    JC5XX = 0.033822000000000005 - t1
+    t2 = C6*S6
+    JC5XZ = -0.016685526854599998*t2
+    t3 = 0.016685526854599998*S6*S6
+    JC5ZZ = 0.253242 - t3
+    t4 = S5*S5
+    t5 = C5*C5
+    JC4XX = JC5XX*t5 + 0.0171364731454*t4 + 0.004608836229749974
+    JC4XY = C5*JC5XZ
+    t6 = 0.0171364731454*S5
+    t7 = C5*JC5XX
+    t8 = S5*t7
+    JC4XZ = -C5*t6 + t8
+    JC4YZ = JC5XZ*S5
+    AS4X = -0.01778473500000001*S4
+    AS4Y = 0.01778473500000001*C4
+    t9 = C4*JC4XX
+    t10 = JC4XY*S4
+    t12 = t10 - t9
+    t13 = C4*JC4XY
+    t14 = -JC5ZZ*S4
+    t15 = t13 + t14
+    JC3XX = -C4*t12 - S4*t15 - 0.5915569516747501
+    t17 = 0.39225*AS4Y
+    JC3XY = C4*t15 - S4*t12 - t17
+    t18 = JC4YZ*S4
+    t20 = 0.10915*AS4X + C4*JC4XZ - t18
+    JC3XZ = -t20 - 0.07714261911624999
+    t21 = C4*JC5ZZ
+    t22 = t10 + t21
+    t23 = JC4XX*S4
+    JC3YY = 0.7845*AS4X + C4*t22 - S4*(-t13 - t23)
+    t24 = C4*JC4YZ
+    JC3YZ = -0.10915*AS4Y - JC4XZ*S4 - t24
+    MSC3X = AS4X + 1.598759275
+    t25 = AS4Y*S3
+    AS3X = C3*MSC3X - t25
+    t26 = AS4Y*C3
+    AS3Y = MSC3X*S3 + t26
+    t27 = C3*JC3XY
+    t28 = -JC3YY*S3
+    t29 = t27 + t28
+    t30 = C3*JC3XX
+    t31 = JC3XY*S3
+    t32 = t30 - t31
+    JC2XX = C3*t32 - S3*t29 - 1.75501953841
+    t33 = -0.425*AS3Y
+    JC2XY = C3*t29 + S3*t32 + t33
+    t34 = JC3YZ*S3
+    JC2XZ = C3*JC3XZ - t34 - 0.408499208875
+    t35 = C3*JC3YY
+    t36 = JC3XX*S3
+    JC2YY = 0.85*AS3X + C3*(t31 + t35) + S3*(t27 + t36)
+    t37 = C3*JC3YZ
+    JC2YZ = JC3XZ*S3 + t37
+    t38 = -JC2YZ*S2
+    JC1XY = C2*JC2XZ + t38
+    AN32X = C3*JC3XZ - t34
+    AN31X = -AN32X*C2 - t38
+    AF42X = -AS4X*S3 - t26
+    AF42Y = AS4X*C3 - t25
+    AN42X = -C3*t20 - t34
+    AN42Y = -S3*t20 + t37
+    AN41X = -AN42X*C2 + AN42Y*S2
+    AN52X = C3*t15 - S3*t22
+    AN52Y = C3*t22 + S3*t15
+    AN51X = -AN52X*C2 + AN52Y*S2
+    t41 = 0.0171364731454*C5
+    AN63X = C4*t6
+    AN63Y = S4*t6
+    AN62X = AN63X*C3 - AN63Y*S3
+    AN62Y = AN63X*S3 + AN63Y*C3
+    AN61X = -AN62X*C2 + AN62Y*S2
+    dJC5XX_6 = 0.033371053709199995*t2
+    dJC5XZ_6 = -t1 + t3
+    dJC4XX_5 = 0.0342729462908*C5*S5 - 2*t8
+    dJC4XX_6 = dJC5XX_6*t5
+    dJC4XY_6 = C5*dJC5XZ_6
+    dJC4XZ_5 = C5*(-t41 + t7) - S5*(JC5XX*S5 - t6)
+    dJC4XZ_6 = C5*S5*dJC5XX_6
+    dJC4YZ_6 = S5*dJC5XZ_6
+    dJC4ZZ_6 = dJC5XX_6*t4
+    t42 = 2*t13
+    t43 = 2*t10
+    dJC3XX_4 = C4*(2*JC5ZZ*S4 - t42) - S4*(-t43 + 2*t9)
+    t44 = C4*C4
+    t45 = 2*C4*t18
+    dJC3XX_5 = dJC4XX_5*t44 + t45
+    t46 = S4*S4
+    t47 = C4*dJC4XY_6
+    t48 = 2*S4*t47
+    dJC3XX_6 = dJC4XX_6*t44 - dJC5XX_6*t46 - t48
+    dJC3XY_4 = -0.39225*AS4X + C4*(-t21 - t43 + t9) - S4*(t14 + t23 + t42)
+    t49 = C4*S4
+    t50 = t44 - t46
+    dJC3XY_5 = -JC4YZ*t50 + dJC4XX_5*t49
+    t51 = S4*dJC5XX_6
+    dJC3XY_6 = C4*t51 + dJC4XX_6*t49 + dJC4XY_6*t50
+    dJC3XZ_5 = -C4*dJC4XZ_5 + t10
+    dJC3XZ_6 = -C4*dJC4XZ_6 + S4*dJC4YZ_6
+    t52 = 0.7845*AS4Y
+    dJC3YY_4 = C4*(2*t23 + t42) - S4*(2*t21 + t43) - t52
+    dJC3YY_5 = dJC4XX_5*t46 - t45
+    dJC3YY_6 = dJC4XX_6*t46 - dJC5XX_6*t44 + t48
+    dJC3YZ_5 = -S4*dJC4XZ_5 - t13
+    dJC3YZ_6 = -C4*dJC4YZ_6 - S4*dJC4XZ_6
+    t53 = 2*t27
+    t54 = 2*t31
+    dJC2XX_3 = C3*(2*JC3YY*S3 - t53) - S3*(2*t30 - t54)
+    t55 = C3*C3
+    t56 = S3*S3
+    t57 = C3*S3
+    t58 = 2*t57
+    t59 = dJC3XY_4*t58
+    dJC2XX_4 = dJC3XX_4*t55 + dJC3YY_4*t56 - t59
+    t60 = dJC3XY_5*t58
+    dJC2XX_5 = dJC3XX_5*t55 + dJC3YY_5*t56 - t60
+    t61 = dJC3XY_6*t58
+    dJC2XX_6 = dJC3XX_6*t55 + dJC3YY_6*t56 - t61
+    dJC2XY_3 = -0.425*AS3X + C3*(C3*JC3XX - t35 - t54) - S3*(t28 + t36 + t53)
+    t62 = t55 - t56
+    dJC2XY_4 = -0.425*AF42Y + C3*S3*dJC3XX_4 + dJC3XY_4*t62 - dJC3YY_4*t57
+    dJC2XY_5 = dJC3XY_5*t62 + t57*(dJC3XX_5 - dJC3YY_5)
+    dJC2XY_6 = dJC3XY_6*t62 + t57*(dJC3XX_6 - dJC3YY_6)
+    dJC2XZ_5 = C3*dJC3XZ_5 - S3*dJC3YZ_5
+    dJC2XZ_6 = C3*dJC3XZ_6 - S3*dJC3YZ_6
+    t63 = 0.85*AS3Y
+    dJC2YY_3 = C3*(2*t36 + t53) - S3*(2*t35 + t54) - t63
+    t64 = 0.85*AF42X
+    dJC2YY_4 = dJC3XX_4*t56 + dJC3YY_4*t55 + t59 + t64
+    dJC2YY_5 = dJC3XX_5*t56 + dJC3YY_5*t55 + t60
+    dJC2YY_6 = dJC3XX_6*t56 + dJC3YY_6*t55 + t61
+    dJC2YZ_5 = C3*dJC3YZ_5 + S3*dJC3XZ_5
+    dJC2YZ_6 = C3*dJC3YZ_6 + S3*dJC3XZ_6
+    dJC2ZZ_4 = -t52 + t64
+    dJC1YZ_5 = C2*dJC2YZ_5 + S2*dJC2XZ_5
+    dJC1YZ_6 = C2*dJC2YZ_6 + S2*dJC2XZ_6
+    t65 = 2*C2
+    dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t65) - S2*(2*JC2XY*S2 + JC2YY*t65)
+    t67 = C2*C2
+    t68 = S2*S2
+    t69 = S2*t65
+    dJC1ZZ_3 = dJC2XX_3*t68 + dJC2XY_3*t69 + dJC2YY_3*t67
+    dJC1ZZ_4 = dJC2XX_4*t68 + dJC2XY_4*t69 + dJC2YY_4*t67
+    dJC1ZZ_5 = dJC2XX_5*t68 + dJC2XY_5*t69 + dJC2YY_5*t67
+    dJC1ZZ_6 = dJC2XX_6*t68 + dJC2XY_6*t69 + dJC2YY_6*t67
+    t70 = 0.425*AF42X
+    dAN32Z_4 = -t52 + t70
+    dAN42Z_4 = -t17 + t70
+    dAN53X_6 = t47 + t51
+    dAN53Y_6 = -C4*dJC5XX_6 + S4*dJC4XY_6
+    dAN52X_5 = -C3*t24 + S3*t18
+    dAN52X_6 = C3*dAN53X_6 - S3*dAN53Y_6
+    dAN52Y_5 = -C3*t18 - S3*t24
+    dAN52Y_6 = C3*dAN53Y_6 + S3*dAN53X_6
+    dAN51Z_5 = -C2*dAN52Y_5 - S2*dAN52X_5
+    dAN51Z_6 = -C2*dAN52Y_6 - S2*dAN52X_6
+    dAN63X_5 = C4*t41
+    dAN63Y_5 = S4*t41
+    dAN62X_5 = C3*dAN63X_5 - S3*dAN63Y_5
+    dAN62Y_5 = C3*dAN63Y_5 + S3*dAN63X_5
+    dAN61Z_5 = -C2*dAN62Y_5 - S2*dAN62X_5
+    t71 = (0.5)*dJC1ZZ_2
+    t72 = (0.5)*dJC1ZZ_3
+    t73 = (0.5)*dJC1ZZ_4
+    CC11 = dJC1ZZ_5*t74 + dJC1ZZ_6*t75 + qd[:, 1]*t71 + qd[:, 2]*t72 + qd[:, 3]*t73
+    t76 = qd[:, 0]*t71
+    t77 = AN51X - dJC1YZ_5
+    t78 = AN61X - dJC1YZ_6
+    t79 = AN41X*qd[:, 3] + t74*t77 + t75*t78
+    t80 = AN31X*qd[:, 2] + t79
+    CC12 = -JC1XY*qd[:, 1] + t76 + t80
+    t81 = qd[:, 0]*t72
+    CC13 = AN31X*qd[:, 1] + t80 + t81
+    t82 = qd[:, 0]*t73
+    CC14 = AN41X*(qd[:, 1] + qd[:, 2]) + t79 + t82
+    t84 = dJC1ZZ_5*t83
+    t85 = dAN51Z_6 + dAN61Z_5
+    t118 = (0.5)*t120
+    CC15 = dAN51Z_5*qd[:, 4] + t118*t77 + t75*t85 + t84
+    t87 = dJC1ZZ_6*t83
+    CC16 = t118*t78 + t74*t85 + t87
+    t89 = AN51X + dJC1YZ_5
+    t91 = AN61X + dJC1YZ_6
+    t93 = -t74*t89 - t75*t91
+    CC21 = -t76 + t93
+    t94 = -0.5*t63
+    t96 = dJC4XX_5*t74
+    t97 = dJC4ZZ_6*t75 - t96
+    CC22 = dJC2ZZ_4*t95 + qd[:, 2]*t94 + t97
+    t98 = qd[:, 1]*t94
+    t99 = dAN32Z_4 + t70
+    CC23 = qd[:, 2]*t33 + t95*t99 + t97 + t98
+    t101 = dJC2ZZ_4*t100
+    CC24 = dAN42Z_4*qd[:, 3] + t101 + t102*t99 + t97
+    t103 = -dJC4YZ_6 - t6
+    t119 = t100 + t102 + t95
+    t104 = dJC4XX_5*t119
+    t121 = -qd[:, 0]*t89 + qd[:, 5]*t103
+    CC25 = -JC4XY*qd[:, 4] - t104 + (0.5)*t121
+    t105 = dJC4ZZ_6*t119
+    CC26 = t103*t74 + t105 - t83*t91
+    CC31 = -t81 + t93
+    t106 = dAN32Z_4 - t70
+    t107 = -0.5*dJC4ZZ_6*qd[:, 5] + t96
+    CC32 = (0.5)*qd[:, 3]*t106 - t107 - t98
+    CC33 = -t52*t95 + t97
+    t108 = -t102*t52
+    CC34 = -qd[:, 3]*t17 + t100*t106 + t108 + t97
+    CC41 = -t82 + t93
+    CC42 = -0.5*qd[:, 2]*t106 - t101 - t107
+    CC43 = -0.5*qd[:, 1]*t106 - t107 - t108
+    t110 = dAN51Z_6 - dAN61Z_5
+    CC51 = t110*t75 + t119*t89 - t84
+    t111 = dJC4YZ_6 - t6
+    CC52 = t104 - t111*t75 + t83*t89
+    CC55 = -dJC5XX_6*t75
+    t113 = dJC5XX_6*t74
+    CC56 = t110*t83 - t111*t119 - t113
+    CC61 = -t110*t74 + t119*t91 - t87
+    t122 = qd[:, 0]*t91 + qd[:, 4]*t111
+    CC62 = -t105 + (0.5)*t122
+    C = _columns(N, [CC11, CC12, CC13, CC14, CC15, CC16, CC21, CC22, CC23, CC24, CC25, CC26, CC31, CC32, CC33, CC34, CC25, CC26, CC41, CC42, CC43, -t107, CC25, CC26, CC51, CC52, CC52, CC52, CC55, CC56, CC61, CC62, CC62, CC62, -CC56, 0]).reshape(N, 6, 6)
+    return C
+
+
 def h(q, qd):
     """H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
 
@@ -1393,7 +2739,12 @@ def h(q, qd):
     Returns H (6 values): H(q, qd) [N m or N]
 
     Cost: 145 mul, 94 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_h(q, qd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1512,6 +2863,129 @@ def h(q, qd):
     return H
 
 
+def _batch_h(q, qd):
+    """h on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U231 = -2*WP22
+    t1 = 0.425*U211 + VP21
+    t2 = 0.425*DV212 + VP22
+    VP31 = C3*t1 + S3*t2
+    VP32 = C3*t2 - S3*t1
+    VP33 = 0.425*U231
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
+    W43 = W33 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[:, 3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U313 = DV313 + WP32
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U333 = -DV311 - DV322
+    VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*DV312 + 0.10915*U323 + VP32)
+    VP43 = 0.39225*U331 + 0.10915*U333 + VP33
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 + WI52*qd[:, 4]
+    WP52 = S5*WP41 - WI51*qd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U422 = -DV411 - DV433
+    U432 = DV423 + WP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 - S6*WP42 + WI62*qd[:, 5]
+    DU22 = -DV211 + DV233
+    No21 = -0.408499208875*DV212 + 0.015107399999999771*WP21
+    No22 = -0.408499208875*DU22 + 3.52514647682*WP22
+    No23 = 1.75501953841*DV212 + 4.4329225*VP22
+    F31 = 1.598759275*U311
+    F32 = 1.598759275*DV312
+    F33 = 1.598759275*U331
+    DU32 = -DV311 + DV333
+    No31 = -0.07714261911624999*DV312 + 0.59565195167475*DV323 - 0.5915569516747501*WP31
+    No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33
+    No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32
+    F41 = -0.01778473500000001*DV412
+    F42 = -0.01778473500000001*U422
+    F43 = -0.01778473500000001*U432
+    No41 = 0.22402883622975*DV423 - 0.01778473500000001*VP43 + 0.004608836229749974*WP41
+    No42 = -0.21942000000000003*DV413
+    No43 = -0.004608836229749974*DV412 + 0.01778473500000001*VP41
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV523 = W53*WI52
+    No51 = 0.253242*DV523 + 0.033822000000000005*WP51
+    No52 = -0.21942*DV513
+    No53 = -0.033822000000000005*DV512 - 0.253242*WP42
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV623 = W63*WI62
+    No61 = 0.0171364731454*DV623 - 0.016685526854599998*WP61
+    No62 = -0.033822*DV613
+    No63 = 0.016685526854599998*DV612 - 0.0171364731454*WP52
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    N41 = -C5*N51 + N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = -C4*F41 + F42*S4
+    FDI42 = -C4*F42 - F41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E33 = F33 + F43
+    N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31
+    N32 = -C4*N42 - 0.39225*F43 + 0.10915*FDI41 - N41*S4 + No32
+    N33 = 0.39225*FDI42 + N43 + No33
+    FDI32 = C3*E32 + E31*S3
+    N21 = C3*N31 - N32*S3 + No21
+    N22 = C3*N32 - 0.425*E33 + N31*S3 + No22
+    N23 = 0.425*FDI32 + N33 + No23
+    N13 = -C2*N22 - N21*S2
+    H = _columns(N, [N13, N23, N33, N43, N53, No63]).reshape(N, 6)
+    return H
+
+
 def ddm(q, qd, tau):
     """Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
 
@@ -1523,7 +2997,12 @@ def ddm(q, qd, tau):
     Cost: 351 mul, 226 add, 6 div, 10 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_ddm(q, qd, tau)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1766,6 +3245,254 @@ def ddm(q, qd, tau):
     return qdd
 
 
+def _batch_ddm(q, qd, tau):
+    """ddm on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    tau = np.asarray(tau, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    DV233 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    WP21 = WI22*qd[:, 1]
+    WP22 = -WI21*qd[:, 1]
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U231 = -2*WP22
+    t1 = 0.425*U211 + VP21
+    t2 = 0.425*DV212 + VP22
+    VP31 = C3*t1 + S3*t2
+    VP32 = C3*t2 - S3*t1
+    VP33 = 0.425*U231
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
+    W43 = W33 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[:, 3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[:, 3]
+    DV311 = WI31*WI31
+    DV312 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    DV323 = W33*WI32
+    DV333 = W33*W33
+    U311 = -DV322 - DV333
+    U313 = DV313 + WP32
+    U323 = DV323 - WP31
+    U331 = DV313 - WP32
+    U333 = -DV311 - DV322
+    VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*DV312 + 0.10915*U323 + VP32)
+    VP43 = 0.39225*U331 + 0.10915*U333 + VP33
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 + WI52*qd[:, 4]
+    WP52 = S5*WP41 - WI51*qd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U422 = -DV411 - DV433
+    U432 = DV423 + WP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 - S6*WP42 + WI62*qd[:, 5]
+    DU22 = -DV211 + DV233
+    No21 = -0.408499208875*DV212 + 0.015107399999999771*WP21
+    No22 = -0.408499208875*DU22 + 3.52514647682*WP22
+    No23 = 1.75501953841*DV212 + 4.4329225*VP22
+    F31 = 1.598759275*U311
+    F32 = 1.598759275*DV312
+    F33 = 1.598759275*U331
+    DU32 = -DV311 + DV333
+    No31 = -0.07714261911624999*DV312 + 0.59565195167475*DV323 - 0.5915569516747501*WP31
+    No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33
+    No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32
+    F41 = -0.01778473500000001*DV412
+    F42 = -0.01778473500000001*U422
+    F43 = -0.01778473500000001*U432
+    No41 = 0.22402883622975*DV423 - 0.01778473500000001*VP43 + 0.004608836229749974*WP41
+    No42 = -0.21942000000000003*DV413
+    No43 = -0.004608836229749974*DV412 + 0.01778473500000001*VP41
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV523 = W53*WI52
+    No51 = 0.253242*DV523 + 0.033822000000000005*WP51
+    No52 = -0.21942*DV513
+    No53 = -0.033822000000000005*DV512 - 0.253242*WP42
+    DV612 = WI61*WI62
+    DV613 = W63*WI61
+    DV623 = W63*WI62
+    No61 = 0.0171364731454*DV623 - 0.016685526854599998*WP61
+    No62 = -0.033822*DV613
+    No63 = 0.016685526854599998*DV612 - 0.0171364731454*WP52
+    N51 = C6*No61 + No51 - No62*S6
+    N52 = No52 - No63
+    N53 = C6*No62 + No53 + No61*S6
+    N41 = -C5*N51 + N52*S5 + No41
+    N42 = -N53 + No42
+    N43 = -C5*N52 - N51*S5 + No43
+    FDI41 = -C4*F41 + F42*S4
+    FDI42 = -C4*F42 - F41*S4
+    E31 = F31 + FDI41
+    E32 = F32 + FDI42
+    E33 = F33 + F43
+    N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31
+    N32 = -C4*N42 - 0.39225*F43 + 0.10915*FDI41 - N41*S4 + No32
+    N33 = 0.39225*FDI42 + N43 + No33
+    FDI32 = C3*E32 + E31*S3
+    N21 = C3*N31 - N32*S3 + No21
+    N22 = C3*N32 - 0.425*E33 + N31*S3 + No22
+    N23 = 0.425*FDI32 + N33 + No23
+    N13 = -C2*N22 - N21*S2
+    JC5XX = 0.033822000000000005 - 0.016685526854599998*C6*C6
+    JC5XZ = -0.016685526854599998*C6*S6
+    JC5ZZ = 0.253242 - 0.016685526854599998*S6*S6
+    t4 = S5*S5
+    t5 = C5*C5
+    JC4XX = JC5XX*t5 + 0.0171364731454*t4 + 0.004608836229749974
+    JC4XY = C5*JC5XZ
+    t6 = 0.0171364731454*S5
+    JC4XZ = C5*(JC5XX*S5 - t6)
+    JC4YZ = JC5XZ*S5
+    JC4ZZ = JC5XX*t4 + 0.0171364731454*t5 + 0.22402883622975
+    AS4X = -0.01778473500000001*S4
+    AS4Y = 0.01778473500000001*C4
+    t7 = JC4XY*S4
+    t8 = -C4*JC4XX + t7
+    t9 = C4*JC4XY
+    t10 = -JC5ZZ*S4 + t9
+    JC3XX = -C4*t8 - S4*t10 - 0.5915569516747501
+    JC3XY = -0.39225*AS4Y + C4*t10 - S4*t8
+    t12 = 0.10915*AS4X + C4*JC4XZ - JC4YZ*S4
+    JC3XZ = -t12 - 0.07714261911624999
+    t13 = C4*JC5ZZ + t7
+    JC3YY = 0.7845*AS4X + C4*t13 - S4*(-JC4XX*S4 - t9)
+    JC3YZ = -0.10915*AS4Y - C4*JC4YZ - JC4XZ*S4
+    JC3ZZ = 0.7845*AS4X + JC4ZZ + 0.59565195167475
+    MSC3X = AS4X + 1.598759275
+    t14 = AS4Y*S3
+    AS3X = C3*MSC3X - t14
+    AS3Y = AS4Y*C3 + MSC3X*S3
+    t15 = C3*JC3XY
+    t16 = -JC3YY*S3 + t15
+    t17 = JC3XY*S3
+    t18 = C3*JC3XX - t17
+    JC2XX = C3*t18 - S3*t16 - 1.75501953841
+    JC2XY = -0.425*AS3Y + C3*t16 + S3*t18
+    t19 = JC3YZ*S3
+    JC2XZ = C3*JC3XZ - t19 - 0.408499208875
+    t20 = 0.85*AS3X
+    JC2YY = C3*(C3*JC3YY + t17) + S3*(JC3XX*S3 + t15) + t20
+    t21 = C3*JC3YZ
+    JC2YZ = JC3XZ*S3 + t21
+    JC2ZZ = JC3ZZ + t20 + 1.7701269384099998
+    t22 = C2*JC2YZ
+    JC1YZ = JC2XZ*S2 + t22
+    JC1ZZ = -C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 2.7644263025275
+    if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
+        raise Singular("ddm: JC1ZZ vanishes in a state")
+    AN32X = C3*JC3XZ - t19
+    AN32Z = 0.425*AS3X + JC3ZZ
+    AN31Z = -AN32X*S2 - t22
+    AN43Z = 0.39225*AS4X + JC4ZZ
+    AF42Y = AS4X*C3 - t14
+    AN42X = -C3*t12 - t19
+    AN42Y = -S3*t12 + t21
+    AN42Z = 0.425*AF42Y + AN43Z
+    AN41Z = -AN42X*S2 - AN42Y*C2
+    AN52X = C3*t10 - S3*t13
+    AN52Y = C3*t13 + S3*t10
+    AN51Z = -AN52X*S2 - AN52Y*C2
+    AN64Z = 0.0171364731454*C5
+    AN63X = C4*t6
+    AN63Y = S4*t6
+    AN62X = AN63X*C3 - AN63Y*S3
+    AN62Y = AN63X*S3 + AN63Y*C3
+    AN61Z = -AN62X*S2 - AN62Y*C2
+    DI1 = 1.0/JC1ZZ
+    L21 = -DI1*JC1YZ
+    L31 = AN31Z*DI1
+    L41 = AN41Z*DI1
+    L51 = AN51Z*DI1
+    L61 = AN61Z*DI1
+    DL2 = -JC1ZZ*L21*L21 + JC2ZZ
+    if not np.all(np.abs(DL2) > SINGULAR_EPS):
+        raise Singular("ddm: DL2 vanishes in a state")
+    DI2 = 1.0/DL2
+    t24 = JC1ZZ*L21
+    L32 = DI2*(AN32Z - L31*t24)
+    L42 = DI2*(AN42Z - L41*t24)
+    L52 = DI2*(-JC4YZ - L51*t24)
+    L62 = DI2*(AN64Z - L61*t24)
+    DL3 = -DL2*L32*L32 - JC1ZZ*L31*L31 + JC3ZZ
+    if not np.all(np.abs(DL3) > SINGULAR_EPS):
+        raise Singular("ddm: DL3 vanishes in a state")
+    DI3 = 1.0/DL3
+    t25 = DL2*L32
+    t26 = JC1ZZ*L31
+    L43 = DI3*(AN43Z - L41*t26 - L42*t25)
+    L53 = DI3*(-JC4YZ - L51*t26 - L52*t25)
+    L63 = DI3*(AN64Z - L61*t26 - L62*t25)
+    DL4 = -DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41 + JC4ZZ
+    if not np.all(np.abs(DL4) > SINGULAR_EPS):
+        raise Singular("ddm: DL4 vanishes in a state")
+    DI4 = 1.0/DL4
+    t28 = DL2*L42
+    t29 = DL3*L43
+    t30 = JC1ZZ*L41
+    L54 = DI4*(-JC4YZ - L51*t30 - L52*t28 - L53*t29)
+    L64 = DI4*(AN64Z - L61*t30 - L62*t28 - L63*t29)
+    DL5 = -DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51 + JC5ZZ
+    if not np.all(np.abs(DL5) > SINGULAR_EPS):
+        raise Singular("ddm: DL5 vanishes in a state")
+    DI5 = 1.0/DL5
+    L65 = DI5*(-DL2*L52*L62 - DL3*L53*L63 - DL4*L54*L64 - JC1ZZ*L51*L61)
+    DL6 = -DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61 + 0.0171364731454
+    if not np.all(np.abs(DL6) > SINGULAR_EPS):
+        raise Singular("ddm: DL6 vanishes in a state")
+    DI6 = 1.0/DL6
+    R1 = tau[:, 0] - N13
+    R2 = tau[:, 1] - N23
+    R3 = tau[:, 2] - N33
+    R4 = tau[:, 3] - N43
+    R5 = tau[:, 4] - N53
+    R6 = tau[:, 5] - No63
+    Y2 = -L21*R1 + R2
+    Y3 = -L31*R1 - L32*Y2 + R3
+    Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4
+    Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5
+    Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6
+    QDD6 = DI6*Y6
+    QDD5 = DI5*Y5 - L65*QDD6
+    QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6
+    QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6
+    QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6
+    QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6
+    qdd = _columns(N, [QDD1, QDD2, QDD3, QDD4, QDD5, QDD6]).reshape(N, 6)
+    return qdd
+
+
 def regressor(q, qd, qdd):
     """Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of UR5_BASE_NAMES.
 
@@ -1775,7 +3502,12 @@ def regressor(q, qd, qdd):
     Returns Phi (96 values): Phi, 6 x 16 row-major; column k multiplies chi[k]
 
     Cost: 208 mul, 128 add, 0 div, 10 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
+    if np.ndim(q) > 1:
+        return _batch_regressor(q, qd, qdd)
     S2 = sin(q[1])
     C2 = cos(q[1])
     S3 = sin(q[2])
@@ -1938,6 +3670,177 @@ def regressor(q, qd, qdd):
     dN13_XXR6 = -C2*dN22_XXR6 - S2*dN21_XXR6
     dN13_ZZ6 = -C2*dN22_ZZ6 - S2*dN21_ZZ6
     Phi = np.array([qdd[0], dN13_XXR2, dN13_XZR2, dN13_ZZR2, 0, dN13_XXR3, dN13_XZR3, dN13_ZZR3, dN13_MXR3, dN13_XXR4, dN13_ZZR4, dN13_MYR4, dN13_XXR5, dN13_ZZR5, dN13_XXR6, dN13_ZZ6, 0, -t3, dNo23_XZR2, qdd[1], VP22, -t8, -U323, WP33, dN23_MXR3, -DV412, WP43, dN23_MYR4, dN43_XXR5, dN43_ZZR5, dN43_XXR6, dN43_ZZ6, 0, 0, 0, 0, 0, -t8, -U323, WP33, VP32, -DV412, WP43, dN33_MYR4, dN43_XXR5, dN43_ZZR5, dN43_XXR6, dN43_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, -DV412, WP43, -VP41, dN43_XXR5, dN43_ZZR5, dN43_XXR6, dN43_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, dNo53_XXR5, WP53, dN53_XXR6, dN53_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, dNo63_XXR6, WP63]).reshape(6, 16)
+    return Phi
+
+
+def _batch_regressor(q, qd, qdd):
+    """regressor on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    S3 = np.sin(q[:, 2])
+    C3 = np.cos(q[:, 2])
+    W33 = qd[:, 1] + qd[:, 2]
+    WP33 = qdd[:, 1] + qdd[:, 2]
+    t4 = qd[:, 1]*qd[:, 1]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    S5 = np.sin(q[:, 4])
+    C5 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 5])
+    C6 = np.cos(q[:, 5])
+    WI21 = -S2*qd[:, 0]
+    WI22 = -C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = -S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = -C2*qdd[:, 0] - t2
+    VP21 = -9.81*S2
+    VP22 = -9.81*C2
+    WI31 = C3*WI21 + S3*WI22
+    WI32 = C3*WI22 - S3*WI21
+    WP31 = C3*WP21 + S3*WP22 + WI32*qd[:, 2]
+    WP32 = C3*WP22 - S3*WP21 - WI31*qd[:, 2]
+    t3 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - t4
+    U221 = qdd[:, 1] + t3
+    U231 = -WP22 + t2
+    t5 = 0.425*U211 + VP21
+    t6 = 0.425*U221 + VP22
+    VP31 = C3*t5 + S3*t6
+    VP32 = C3*t6 - S3*t5
+    VP33 = 0.425*U231
+    WI41 = -C4*WI31 - S4*WI32
+    WI42 = -C4*WI32 + S4*WI31
+    W43 = W33 + qd[:, 3]
+    WP41 = -C4*WP31 - S4*WP32 + WI42*qd[:, 3]
+    WP42 = -C4*WP32 + S4*WP31 - WI41*qd[:, 3]
+    WP43 = WP33 + qdd[:, 3]
+    t7 = WI31*WI31
+    t8 = WI31*WI32
+    DV313 = W33*WI31
+    DV322 = WI32*WI32
+    t9 = W33*WI32
+    t10 = W33*W33
+    U311 = -DV322 - t10
+    U313 = DV313 + WP32
+    U321 = WP33 + t8
+    U323 = -WP31 + t9
+    U331 = DV313 - WP32
+    U333 = -DV322 - t7
+    VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*U321 + 0.10915*U323 + VP32)
+    VP43 = 0.39225*U331 + 0.10915*U333 + VP33
+    WI51 = -C5*WI41 - S5*W43
+    WI52 = -C5*W43 + S5*WI41
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*WP41 - S5*WP43 + WI52*qd[:, 4]
+    WP52 = -C5*WP43 + S5*WP41 - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV413 = W43*WI41
+    DV423 = W43*WI42
+    DV433 = W43*W43
+    U412 = DV412 - WP43
+    U422 = -DV411 - DV433
+    U432 = DV423 + WP41
+    WI61 = C6*WI51 + S6*W53
+    WI62 = C6*W53 - S6*WI51
+    W63 = -WI52 + qd[:, 5]
+    WP61 = C6*WP51 + S6*WP53 + WI62*qd[:, 5]
+    WP63 = -WP52 + qdd[:, 5]
+    dNo22_XZR2 = -WI21*WI21 + t4
+    dNo23_XZR2 = WP21 - t1
+    dNo32_XZR3 = t10 - t7
+    dNo51_ZZR5 = W53*WI52
+    dNo52_XXR5 = W53*WI51
+    dNo53_XXR5 = -WI51*WI52
+    dNo61_ZZ6 = W63*WI62
+    dNo62_XXR6 = W63*WI61
+    dNo63_XXR6 = -WI61*WI62
+    t12 = S6*dNo62_XXR6
+    dN51_XXR6 = C6*WP61 - t12
+    dN51_ZZ6 = C6*dNo61_ZZ6 + t12
+    t13 = C6*dNo62_XXR6
+    dN53_XXR6 = S6*WP61 + t13
+    dN53_ZZ6 = S6*dNo61_ZZ6 - t13
+    t14 = S5*dNo52_XXR5
+    dN41_XXR5 = -C5*WP51 + t14
+    dN41_ZZR5 = -C5*dNo51_ZZR5 - t14
+    dN41_XXR6 = -C5*dN51_XXR6 - S5*dNo63_XXR6
+    dN41_ZZ6 = -C5*dN51_ZZ6 - S5*WP63
+    t15 = C5*dNo52_XXR5
+    dN43_XXR5 = -S5*WP51 - t15
+    dN43_ZZR5 = -S5*dNo51_ZZR5 + t15
+    dN43_XXR6 = C5*dNo63_XXR6 - S5*dN51_XXR6
+    dN43_ZZ6 = C5*WP63 - S5*dN51_ZZ6
+    dFDI41_MYR4 = -C4*U412 + S4*U422
+    dFDI42_MYR4 = -C4*U422 - S4*U412
+    t16 = DV413*S4
+    dN31_XXR4 = -C4*WP41 + t16
+    dN31_ZZR4 = -C4*DV423 - t16
+    dN31_MYR4 = -C4*VP43 - 0.10915*dFDI42_MYR4
+    dN31_XXR5 = -C4*dN41_XXR5 - S4*dNo53_XXR5
+    dN31_ZZR5 = -C4*dN41_ZZR5 - S4*WP53
+    dN31_XXR6 = -C4*dN41_XXR6 - S4*dN53_XXR6
+    dN31_ZZ6 = -C4*dN41_ZZ6 - S4*dN53_ZZ6
+    t17 = C4*DV413
+    dN32_XXR4 = -S4*WP41 - t17
+    dN32_ZZR4 = -DV423*S4 + t17
+    dN32_MYR4 = -S4*VP43 - 0.39225*U432 + 0.10915*dFDI41_MYR4
+    dN32_XXR5 = C4*dNo53_XXR5 - S4*dN41_XXR5
+    dN32_ZZR5 = C4*WP53 - S4*dN41_ZZR5
+    dN32_XXR6 = C4*dN53_XXR6 - S4*dN41_XXR6
+    dN32_ZZ6 = C4*dN53_ZZ6 - S4*dN41_ZZ6
+    dN33_MYR4 = -VP41 + 0.39225*dFDI42_MYR4
+    dFDI32_MXR3 = C3*U321 + S3*U311
+    dFDI32_MYR4 = C3*dFDI42_MYR4 + S3*dFDI41_MYR4
+    t18 = DV313*S3
+    dN21_XXR3 = C3*WP31 - t18
+    dN21_XZR3 = C3*U321 - S3*dNo32_XZR3
+    dN21_ZZR3 = C3*t9 + t18
+    dN21_MXR3 = S3*VP33
+    dN21_XXR4 = C3*dN31_XXR4 - S3*dN32_XXR4
+    dN21_ZZR4 = C3*dN31_ZZR4 - S3*dN32_ZZR4
+    dN21_MYR4 = C3*dN31_MYR4 - S3*dN32_MYR4
+    dN21_XXR5 = C3*dN31_XXR5 - S3*dN32_XXR5
+    dN21_ZZR5 = C3*dN31_ZZR5 - S3*dN32_ZZR5
+    dN21_XXR6 = C3*dN31_XXR6 - S3*dN32_XXR6
+    dN21_ZZ6 = C3*dN31_ZZ6 - S3*dN32_ZZ6
+    t19 = C3*DV313
+    dN22_XXR3 = S3*WP31 + t19
+    dN22_XZR3 = C3*dNo32_XZR3 + S3*U321
+    dN22_ZZR3 = S3*t9 - t19
+    dN22_MXR3 = -C3*VP33 - 0.425*U331
+    dN22_XXR4 = C3*dN32_XXR4 + S3*dN31_XXR4
+    dN22_ZZR4 = C3*dN32_ZZR4 + S3*dN31_ZZR4
+    dN22_MYR4 = C3*dN32_MYR4 + S3*dN31_MYR4 - 0.425*U432
+    dN22_XXR5 = C3*dN32_XXR5 + S3*dN31_XXR5
+    dN22_ZZR5 = C3*dN32_ZZR5 + S3*dN31_ZZR5
+    dN22_XXR6 = C3*dN32_XXR6 + S3*dN31_XXR6
+    dN22_ZZ6 = C3*dN32_ZZ6 + S3*dN31_ZZ6
+    dN23_MXR3 = VP32 + 0.425*dFDI32_MXR3
+    dN23_MYR4 = 0.425*dFDI32_MYR4 + dN33_MYR4
+    t20 = C2*t2
+    dN13_XXR2 = -S2*WP21 - t20
+    dN13_XZR2 = -C2*dNo22_XZR2 - S2*U221
+    dN13_ZZR2 = -S2*t1 + t20
+    dN13_XXR3 = -C2*dN22_XXR3 - S2*dN21_XXR3
+    dN13_XZR3 = -C2*dN22_XZR3 - S2*dN21_XZR3
+    dN13_ZZR3 = -C2*dN22_ZZR3 - S2*dN21_ZZR3
+    dN13_MXR3 = -C2*dN22_MXR3 - S2*dN21_MXR3
+    dN13_XXR4 = -C2*dN22_XXR4 - S2*dN21_XXR4
+    dN13_ZZR4 = -C2*dN22_ZZR4 - S2*dN21_ZZR4
+    dN13_MYR4 = -C2*dN22_MYR4 - S2*dN21_MYR4
+    dN13_XXR5 = -C2*dN22_XXR5 - S2*dN21_XXR5
+    dN13_ZZR5 = -C2*dN22_ZZR5 - S2*dN21_ZZR5
+    dN13_XXR6 = -C2*dN22_XXR6 - S2*dN21_XXR6
+    dN13_ZZ6 = -C2*dN22_ZZ6 - S2*dN21_ZZ6
+    Phi = _columns(N, [qdd[:, 0], dN13_XXR2, dN13_XZR2, dN13_ZZR2, 0, dN13_XXR3, dN13_XZR3, dN13_ZZR3, dN13_MXR3, dN13_XXR4, dN13_ZZR4, dN13_MYR4, dN13_XXR5, dN13_ZZR5, dN13_XXR6, dN13_ZZ6, 0, -t3, dNo23_XZR2, qdd[:, 1], VP22, -t8, -U323, WP33, dN23_MXR3, -DV412, WP43, dN23_MYR4, dN43_XXR5, dN43_ZZR5, dN43_XXR6, dN43_ZZ6, 0, 0, 0, 0, 0, -t8, -U323, WP33, VP32, -DV412, WP43, dN33_MYR4, dN43_XXR5, dN43_ZZR5, dN43_XXR6, dN43_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, -DV412, WP43, -VP41, dN43_XXR5, dN43_ZZR5, dN43_XXR6, dN43_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, dNo53_XXR5, WP53, dN53_XXR6, dN53_ZZ6, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, dNo63_XXR6, WP63]).reshape(N, 6, 16)
     return Phi
 
 
