@@ -100,6 +100,15 @@ def build_igm(robot: Robot) -> BuiltIgm:
 
 
 DYNAMIC = ("idm", "inertia", "gravity", "coriolis", "h", "ddm", "regressor", "ctc")
+# the models built around the Newton-Euler IDM, whose gyroscopic form is chosen per robot
+NEEDS_GYRO = ("idm", "h", "ddm")
+
+
+def _choose_gyro(robot: Robot, base) -> str:
+    from .models.dynamics import best_gyro, seed_caches
+
+    seed_caches(robot, base, None)
+    return best_gyro(robot)
 
 
 def _build_one(robot: Robot, key: str) -> list[BuiltModel]:
@@ -149,16 +158,23 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
         import concurrent.futures
         import multiprocessing
 
-        from .models.dynamics import base_of, best_gyro
+        from .models.dynamics import base_of
 
         dynamic = any(k in DYNAMIC for k in keys)
         base = base_of(robot) if dynamic else None
-        gyro = best_gyro(robot) if dynamic else None
-        # the costliest first, so that the last to finish is a short one
-        order = sorted(keys, key=lambda k: -_EXPECTED_COST.get(k, 1))
+        # the form of the gyroscopic term is chosen by building the IDM three ways: a task
+        # of its own, run while the models that do not need it are built
+        gyro_needed = [k for k in keys if k in NEEDS_GYRO]
+        first = sorted((k for k in keys if k not in NEEDS_GYRO),
+                       key=lambda k: -_EXPECTED_COST.get(k, 1))
         ctx = multiprocessing.get_context("fork")
         with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
-            futures = [pool.submit(_worker, (robot, k, base, gyro)) for k in order]
+            gyro_future = pool.submit(_choose_gyro, robot, base) if gyro_needed else None
+            futures = [pool.submit(_worker, (robot, k, base, None)) for k in first]
+            if gyro_future is not None:
+                gyro = gyro_future.result()
+                futures += [pool.submit(_worker, (robot, k, base, gyro)) for k in
+                            sorted(gyro_needed, key=lambda k: -_EXPECTED_COST.get(k, 1))]
             for fut in concurrent.futures.as_completed(futures):
                 key, value, seconds = fut.result()
                 results[key] = (value, seconds)

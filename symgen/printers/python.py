@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import math
+import re
 
 import sympy as sp
-from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.pycode import PythonCodePrinter
 
 from ..opcount import count_assignments, count_program
@@ -53,74 +53,44 @@ class PyExprPrinter(PythonCodePrinter):
         return super()._print_Function(expr)
 
 
-class PyBatchPrinter(NumPyPrinter):
-    """The same straight-line code on NumPy arrays: a state input's element k is the column
-    ``q[:, k]`` of an (N, n) array, functions are NumPy's (np.sin, np.sign, ...)."""
-
-    def __init__(self, symbol_map: dict[sp.Symbol, str]):
-        super().__init__({"fully_qualified_modules": True})
-        self._map = symbol_map
-
-    def doprint(self, expr, assign_to=None):
-        return super().doprint(expr, assign_to).replace("numpy.", "np.")
-
-    def _print_Symbol(self, expr):
-        return self._map.get(expr, expr.name)
-
-    def _print_Float(self, expr):
-        return repr(float(expr))
-
-    def _print_Rational(self, expr):
-        return repr(float(expr.p) / float(expr.q))
-
-    def _print_Pi(self, expr):
-        return repr(math.pi)
-
-    def _print_Pow(self, expr, rational=False):
-        base, exp = expr.base, expr.exp
-        if exp.is_Integer and 2 <= abs(int(exp)) <= 8:
-            b = self.parenthesize(base, 100)
-            prod = "*".join([b] * abs(int(exp)))
-            return prod if exp > 0 else f"1.0/({prod})"
-        if exp == -1:
-            return f"1.0/{self.parenthesize(base, 100)}"
-        if exp == sp.Rational(1, 2):
-            return f"np.sqrt({self._print(base)})"
-        if exp == sp.Rational(-1, 2):
-            return f"1.0/np.sqrt({self._print(base)})"
-        return super()._print_Pow(expr, rational)
+# the scalar code's functions and their NumPy versions, for the batch form
+_NUMPY = {"sin": "np.sin", "cos": "np.cos", "sqrt": "np.sqrt", "atan2": "np.arctan2",
+          "copysign": "np.copysign", "_sign": "np.sign", "abs": "np.abs"}
+_CALL = re.compile(r"(?<![\w.])(" + "|".join(_NUMPY) + r")\(")
 
 
-def print_batch_function(prog: Program) -> Function | None:
-    """``_batch_<name>``: the program evaluated on N states at once (state inputs of shape
-    (N, size), parameters as for one state), outputs of shape (N, ...); None for a program
-    without state input."""
-    states = [inp for inp in prog.inputs if not inp.parameter]
+def _batch_text(text: str, states: list[str]) -> str:
+    """The printed scalar expression on columns of state arrays: q[3] -> q[:, 3] for the
+    state inputs, sin( -> np.sin( ... (the same operations, in the same order)."""
+    for name in states:
+        text = re.sub(rf"(?<![\w.]){name}\[(\d+)\]", rf"{name}[:, \1]", text)
+    return _CALL.sub(lambda m: _NUMPY[m.group(1)] + "(", text)
+
+
+def _batch_function(prog: Program, assigned: list[tuple[str, str]],
+                    outputs: list[tuple[str, list[str]]]) -> Function | None:
+    """``_batch_<name>``: the program on N states at once (state inputs of shape (N, size),
+    parameters as for one state), outputs of shape (N, ...); None without a state input."""
+    states = [inp.name for inp in prog.inputs if not inp.parameter]
     if not states:
         return None
-    symbol_map: dict[sp.Symbol, str] = {}
-    for inp in prog.inputs:
-        for k, s in enumerate(inp.symbols):
-            symbol_map[s] = f"{inp.name}[:, {k}]" if not inp.parameter else f"{inp.name}[{k}]"
-    pr = PyBatchPrinter(symbol_map)
-    body = [f"{inp.name} = np.asarray({inp.name}, dtype=float)" for inp in states]
-    body.append(f"N = {states[0].name}.shape[0]")
-    guards = set(prog.guards)
-    for sym, e in prog.assignments:
-        body.append(f"{sym.name} = {pr.doprint(e)}")
-        if sym in guards:
-            body.append(f"if not np.all(np.abs({sym.name}) > SINGULAR_EPS):")
-            body.append(f"    raise Singular(\"{prog.name}: {sym.name} vanishes in a state\")")
-    outputs = []
-    for o in prog.outputs:
-        items = ", ".join(pr.doprint(e) for e in o.exprs)
+    body = [f"{name} = np.asarray({name}, dtype=float)" for name in states]
+    body.append(f"N = {states[0]}.shape[0]")
+    guards = {g.name for g in prog.guards}
+    for name, text in assigned:
+        body.append(f"{name} = {_batch_text(text, states)}")
+        if name in guards:
+            body.append(f"if not np.all(np.abs({name}) > SINGULAR_EPS):")
+            body.append(f"    raise Singular(\"{prog.name}: {name} vanishes in a state\")")
+    outs = []
+    for o, (name, items) in zip(prog.outputs, outputs):
         shape = ", ".join(str(s) for s in o.shape)
-        outputs.append((o.name, f"_columns(N, [{items}]).reshape(N, {shape})"))
+        joined = ", ".join(_batch_text(t, states) for t in items)
+        outs.append((name, f"_columns(N, [{joined}]).reshape(N, {shape})"))
     return Function(name=f"_batch_{prog.name}", doc=prog.doc,
                     args=tuple(Arg(i.name, i.name, i.doc, len(i.symbols), False)
                                for i in prog.inputs),
-                    body=tuple(body), ops="", extra={"outputs": outputs,
-                                                     "state": states[0].name})
+                    body=tuple(body), ops="", extra={"outputs": outs, "state": states[0]})
 
 
 def print_function(prog: Program) -> Function:
@@ -135,17 +105,22 @@ def print_function(prog: Program) -> Function:
     pr = PyExprPrinter(symbol_map)
     body: list[str] = []
     guards = set(prog.guards)
+    assigned: list[tuple[str, str]] = []
     for sym, e in prog.assignments:
-        body.append(f"{sym.name} = {pr.doprint(e)}")
+        text = pr.doprint(e)
+        assigned.append((sym.name, text))
+        body.append(f"{sym.name} = {text}")
         if sym in guards:
             body.append(f"if not abs({sym.name}) > SINGULAR_EPS:")
             body.append(f"    raise Singular(\"{prog.name}: {sym.name} = {e} vanishes\")")
     outputs = []
+    printed = []
     for o in prog.outputs:
-        items = ", ".join(pr.doprint(e) for e in o.exprs)
+        items = [pr.doprint(e) for e in o.exprs]
+        printed.append((o.name, items))
         shape = ", ".join(str(s) for s in o.shape)
-        outputs.append((o.name, f"np.array([{items}]).reshape({shape})"))
-    batch = print_batch_function(prog)
+        outputs.append((o.name, f"np.array([{', '.join(items)}]).reshape({shape})"))
+    batch = _batch_function(prog, assigned, printed)
     return Function(
         name=prog.name,
         doc=prog.doc,
