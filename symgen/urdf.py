@@ -328,13 +328,7 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
                        "robot; choose a chain without it (--base/--tip)")
     chain_links = [base] + [j.child for j in path_joints]
     chain_names = {j.name for j in path_joints if j.type in MOVABLE}
-    # world (base link) transform of every link at q = 0
-    W = {base: np.eye(4)}
-    order = [base]
-    for n in order:
-        for j in sorted(children.get(n, []), key=lambda j: j.name):
-            W[j.child] = W[n] @ j.origin
-            order.append(j.child)
+    W, order = link_poses(base, children)
     movable = [j for j in path_joints if j.type in MOVABLE]
     if not movable:
         raise _err(path, "urdf", f"no movable joint between {base!r} and {tip!r}")
@@ -408,22 +402,8 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
             d = _snap(M[0, 3], "length", snaps)
             r0 = _snap(-M[1, 3] * math.sin(alpha) + M[2, 3] * math.cos(alpha), "length", snaps)
         geometry.append((sigma, alpha, d, theta0, r0))
-        entry: dict = {"j": i + 1, "label": j.name, "sigma": sigma, "alpha": _exact(alpha),
-                       "d": _exact(d)}
-        q = f"q{i + 1}"
-        if sigma == 0:
-            entry["theta"] = _offset(q, theta0)
-            entry["r"] = _exact(r0)
-        else:
-            entry["theta"] = _exact(theta0)
-            entry["r"] = _offset(q, r0)
-        entry["inertia"] = _inertia(i + 1, F[i], links, owner, W, j)
-        if j.type != "continuous" and j.lower is not None and j.upper is not None \
-                and j.lower < j.upper:
-            entry["limits"] = [float(j.lower), float(j.upper)]
-        if j.velocity:
-            entry["kv"] = float(j.velocity)
-        frames.append(entry)
+        frames.append(joint_entry({"j": i + 1}, j, sigma, (alpha, d, theta0, r0),
+                                  _inertia(i + 1, F[i], links, owner, W, j)))
     Z = _snap_matrix(F[0], snaps)
     E = _snap_matrix(np.linalg.inv(F[-1]) @ W[tip], snaps)
     _self_check(path, path_joints, geometry, Z, E, snaps)
@@ -444,6 +424,40 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
         "E": [[_exact(v) for v in row] for row in E[:3]] + [[0, 0, 0, 1]],
     }
     return table, warnings
+
+
+def link_poses(base: str, children: dict) -> tuple[dict[str, np.ndarray], list[str]]:
+    """Every link below ``base`` at q = 0, in the base link's frame, and the links in the
+    order visited (parents first, siblings by joint name)."""
+    W = {base: np.eye(4)}
+    order = [base]
+    for n in order:
+        for j in sorted(children.get(n, []), key=lambda j: j.name):
+            W[j.child] = W[n] @ j.origin
+            order.append(j.child)
+    return W, order
+
+
+def joint_entry(head: dict, joint: Joint, sigma: int, kk_params, inertia: dict) -> dict:
+    """A table frame for a movable URDF joint: ``head`` (j, ant, gamma, b), then the label,
+    alpha, d, theta, r with the joint variable, the inertia, the limits and kv."""
+    alpha, d, theta, r = kk_params
+    entry = {**head, "label": joint.name, "sigma": sigma, "alpha": _exact(alpha),
+             "d": _exact(d)}
+    q = f"q{head['j']}"
+    if sigma == 0:
+        entry["theta"] = _offset(q, theta)
+        entry["r"] = _exact(r)
+    else:
+        entry["theta"] = _exact(theta)
+        entry["r"] = _offset(q, r)
+    entry["inertia"] = inertia
+    if joint.type != "continuous" and joint.lower is not None and joint.upper is not None \
+            and joint.lower < joint.upper:
+        entry["limits"] = [float(joint.lower), float(joint.upper)]
+    if joint.velocity:
+        entry["kv"] = float(joint.velocity)
+    return entry
 
 
 def gravity_in_frame0(base, by_child, Z, gravity, warnings) -> list:

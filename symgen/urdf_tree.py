@@ -135,13 +135,7 @@ def import_tree(path, base: str | None, tips: list[str] | None, name: str | None
     # every tip gets a fixed frame after its last joint (the last tip's is the table's last
     # frame, whose DGM is the default one)
     fixed_tips = list(tips)
-    # poses of every link at q = 0 in the base link
-    W = {base: np.eye(4)}
-    queue = [base]
-    for n in queue:
-        for j in sorted(children.get(n, []), key=lambda j: j.name):
-            W[j.child] = W[n] @ j.origin
-            queue.append(j.child)
+    W, queue = U.link_poses(base, children)
     # which frame each link rides on (0 = base)
     owner: dict[str, int] = {base: 0}
     for n in queue[1:]:
@@ -221,23 +215,11 @@ def import_tree(path, base: str | None, tips: list[str] | None, name: str | None
         alpha, d, theta, r = (0.0, 0.0, 0.0, 0.0) if k == 1 else _relative(A, F[k], snaps)
         sigma = U.MOVABLE[j.type]
         geometry[k] = (ant, sigma, gamma, b, alpha, d, theta, r)
-        entry: dict = {"j": k, "ant": ant, "label": jn, "sigma": sigma}
+        head: dict = {"j": k, "ant": ant}
         if gamma or b:
-            entry.update(gamma=U._exact(gamma), b=U._exact(b))
-        entry.update(alpha=U._exact(alpha), d=U._exact(d))
-        q = f"q{k}"
-        if sigma == 0:
-            entry["theta"] = U._offset(q, theta)
-            entry["r"] = U._exact(r)
-        else:
-            entry["theta"] = U._exact(theta)
-            entry["r"] = U._offset(q, r)
-        entry["inertia"] = U._inertia(k, F[k], links, owner, W, j)
-        if j.type != "continuous" and j.lower is not None and j.upper is not None \
-                and j.lower < j.upper:
-            entry["limits"] = [float(j.lower), float(j.upper)]
-        if j.velocity:
-            entry["kv"] = float(j.velocity)
+            head.update(gamma=U._exact(gamma), b=U._exact(b))
+        entry = U.joint_entry(head, j, sigma, (alpha, d, theta, r),
+                              U._inertia(k, F[k], links, owner, W, j))
         entries.append(entry)
     n_joints = len(order)
     for m, t in enumerate(fixed_tips):  # fixed frames at the other tips' links
