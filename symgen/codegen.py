@@ -101,7 +101,7 @@ def build_igm(robot: Robot) -> BuiltIgm:
 
 DYNAMIC = ("idm", "inertia", "gravity", "coriolis", "h", "ddm", "regressor", "ctc")
 # the models built around the Newton-Euler IDM, whose gyroscopic form is chosen per robot
-NEEDS_GYRO = ("idm", "h", "ddm")
+NEEDS_GYRO = ("idm", "h", "ddm", "coriolis")
 
 
 def _choose_gyro(robot: Robot, base) -> str:

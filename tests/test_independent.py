@@ -280,3 +280,49 @@ def test_igm_pose_is_pinocchio_pose_of_the_terminal_frame(generated):
         for got in (g.c.call("igm_pose", T.ravel(), *_geom(g, values)),
                     g.py.igm_pose(T.ravel(), *_geom(g, values))):
             np.testing.assert_allclose(np.reshape(got, (4, 4)), ref, atol=1e-12)
+
+
+def test_coriolis_of_a_long_chain_from_newton_euler(tmp_path):
+    """Past 8 joints C(q, qd) is half the qd-derivative of the Newton-Euler velocity
+    torques: on a 9-joint chain with numeric inertia, against the Christoffel symbols of
+    Pinocchio's crba."""
+    import pinocchio as pin
+    from helpers.dynamics import pinocchio_dynamics, standard_values
+    from helpers.generated import import_module
+
+    from symgen import codegen, table
+    from symgen.writer import write_folder
+
+    lines = ["name: chain9", "frames:"]
+    alphas = ("pi/2", "-pi/3", "pi/4")
+    for j in range(1, 10):
+        lines.append(f"  - {{alpha: {'0' if j == 1 else alphas[j % 3]}, d: {0.1 * (j > 1)}, "
+                     f"r: {0.05 + 0.01 * j}}}")
+    robot = table.loads("\n".join(lines) + "\n")
+    rng = np.random.default_rng(50)
+    std = standard_values(robot, rng)
+    import dataclasses
+
+    import sympy as sp
+    robot = dataclasses.replace(robot, gravity=(0, 0, sp.Float(-9.81)), frames=tuple(
+        dataclasses.replace(f, inertia={k: sp.Float(v) for k, v in std[f.j].items()})
+        for f in robot.frames))
+    built = codegen.build_models(robot, ("coriolis",))
+    # built as the derivative of the Newton-Euler torques (intermediates d<name>_qd<k>)
+    assert any("_qd" in sym.name for sym, _ in built[0].program.assignments)
+    write_folder(tmp_path / "c9", codegen.render(robot, built, ("python",),
+                                                 models=("coriolis",)))
+    py = import_module(tmp_path / "c9" / "chain9.py", "chain9")
+    model, _, data = pinocchio_dynamics(robot, std, np.array([0, 0, -9.81]))
+    n, h = 9, 1e-6
+
+    def M(q):
+        m = pin.crba(model, data, q).copy()
+        return np.triu(m) + np.triu(m, 1).T
+
+    for _ in range(3):
+        q, qd = rng.uniform(-1, 1, n), rng.uniform(-1, 1, n)
+        dM = np.array([(M(q + h * e) - M(q - h * e)) / (2 * h) for e in np.eye(n)])
+        C = 0.5 * (np.einsum("kij,k->ij", dM, qd) + np.einsum("jik,k->ij", dM, qd)
+                   - np.einsum("ijk,k->ij", dM, qd))
+        _close(np.reshape(py.coriolis(q, qd), (n, n)), C, 1e-7)

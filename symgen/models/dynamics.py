@@ -258,6 +258,30 @@ def coriolis(robot: Robot) -> Program:
     return prog
 
 
+def coriolis_from_newton_euler(robot: Robot, gyro: str = "jw") -> Program:
+    """The same C(q, qd) as the Christoffel form, as half the derivative of the
+    velocity torques with respect to qd: h_i = sum_jk c_i,jk qd_j qd_k with c_i,jk symmetric
+    in j, k, so dh_i/dqd_j = 2 sum_k c_i,jk qd_k = 2 C_ij. h is the Newton-Euler IDM with
+    qdd = 0, no gravity and no friction: n derivatives of a program of size O(n), O(n^2),
+    where the Christoffel form takes the n^3 derivatives of A(q)."""
+    n = robot.dof
+    prog = new_program(robot, "coriolis", "Coriolis and centrifugal matrix C(q, qd) of "
+                       "eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal "
+                       "torque and dA/dt - 2C is skew-symmetric.")
+    (qd,) = _add_rates(prog, robot, "qd")
+    slots = _base_input(prog, base_of(robot))
+    taus = inverse_dynamics(prog, robot, slots, qd, [0] * n, [0, 0, 0], friction=False,
+                            gyro=gyro)
+    prog.add_output("_h", (n,), list(taus), "")
+    (dh,) = derivatives(prog, list(qd), lambda k: f"qd{joint_label(robot)(k)}")
+    prog.outputs = []
+    C = sp.Matrix(n, n, lambda i, j: dh[i][j] / 2)
+    names = [[f"CC{index_label(r + 1, c + 1)}" for c in range(n)] for r in range(n)]
+    C = prog.assign_matrix(names, C)
+    prog.add_output("C", (n, n), list(C), f"C(q, qd), {n} x {n} row-major")
+    return prog
+
+
 def ddm(robot: Robot, gyro: str = "jw") -> Program:
     """qdd = A^-1 (Gamma - H) by an unrolled LDL' factorization of A (no inverse formed)."""
     n = robot.dof

@@ -8,6 +8,8 @@ from ..program import Program
 from ..robot import Robot
 from . import dynamics, geometry, inverse_kinematics, kinematics
 
+CHRISTOFFEL_UP_TO = 8
+
 # Each model gives a list of functions; each function is a list of alternative formulations
 # of the same result, of which codegen keeps the one with the fewest operations.
 MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
@@ -30,7 +32,11 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     + ([[p]] if (p := dynamics.base_parameters_program(r)) is not None else []),
     "inertia": lambda r: [dynamics.inertia_alternatives(r)],
     "gravity": lambda r: [[dynamics.gravity(r)]],
-    "coriolis": lambda r: [[dynamics.coriolis(r)]],
+    # the Christoffel form is the cheaper code up to 8 joints; past that, building it from
+    # A(q)'s n^3 derivatives dominates the generation time (280 s at n = 24), and half the
+    # derivative of the Newton-Euler velocity torques gives the same matrix in O(n^2)
+    "coriolis": lambda r: [[dynamics.coriolis(r)] if r.dof <= CHRISTOFFEL_UP_TO else
+                           [dynamics.coriolis_from_newton_euler(r, dynamics.best_gyro(r))]],
     "h": lambda r: [[dynamics.h_vector(r, dynamics.best_gyro(r))]],
     "ddm": lambda r: [[dynamics.ddm(r, dynamics.best_gyro(r))]],
     "regressor": lambda r: [[dynamics.regressor(r)]],
