@@ -86,22 +86,25 @@ def _close(a, b, rel=1e-10):
 
 def test_idm_wrench_against_pinocchio_rnea_with_external_force(generated, setups):
     """idm_wrench(q, qd, qdd, fe): fe = [f; m] exerted by link n on the environment, in
-    frame n, so -fe acts on link n: pin.rnea with that force on the last joint."""
+    frame n, so -fe acts on link n: pin.rnea with that force on the joint carrying link n;
+    idm_wrench_frame_<k> likewise on a tree's other leaf k."""
     import pinocchio as pin
 
     s = _setup(generated, setups)
-    last = s.g.robot.frames[-1].j
-    n, in_joint = s.ids.joint_of[last], s.ids.in_joint[last]
+    names = [nm for nm in s.g.programs if nm.startswith("idm_wrench")]
     rng = np.random.default_rng(42)
-    for _ in range(N):
-        q, qd, qdd = random_state(s.g.robot, rng)
-        fe = rng.uniform(-5, 5, 6)
-        fext = pin.StdVec_Force()
-        on_link = in_joint.act(pin.Force(-fe[:3], -fe[3:]))  # at O_n, in frame n
-        for k in range(s.model.njoints):
-            fext.append(on_link if k == n else pin.Force.Zero())
-        tau = pin.rnea(s.model, s.data, q, qd, qdd, fext) + friction(s.g.robot, s.std, qd)
-        _close(s.call("idm_wrench", q=q, qd=qd, qdd=qdd, fe=fe), tau)
+    for name in names:
+        frame = s.g.robot.frames[-1].j if name == "idm_wrench" else int(name.rsplit("_", 1)[1])
+        n, in_joint = s.ids.joint_of[frame], s.ids.in_joint[frame]
+        for _ in range(N):
+            q, qd, qdd = random_state(s.g.robot, rng)
+            fe = rng.uniform(-5, 5, 6)
+            fext = pin.StdVec_Force()
+            on_link = in_joint.act(pin.Force(-fe[:3], -fe[3:]))  # at O_n, in frame n
+            for k in range(s.model.njoints):
+                fext.append(on_link if k == n else pin.Force.Zero())
+            tau = pin.rnea(s.model, s.data, q, qd, qdd, fext) + friction(s.g.robot, s.std, qd)
+            _close(s.call(name, q=q, qd=qd, qdd=qdd, fe=fe), tau)
 
 
 def test_coriolis_matrix_is_christoffel_of_pinocchio_crba(generated, setups):

@@ -221,6 +221,21 @@ void tree5_idm_standard(const double q[5], const double qd[5], const double qdd[
 void tree5_idm_wrench(const double q[5], const double qd[5], const double qdd[5], const double fe[6], const double base[38], const double grav[1], double tau[5]);
 
 /**
+ * tree5_idm_wrench_frame_3: Inverse dynamic model with an external wrench: the link 3 exerts fe = [f; m] on the environment (in frame 3, at O3).
+ *
+ * in  q[5]: joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad]
+ * in  qd[5]: joint velocities [rad/s or m/s]
+ * in  qdd[5]: joint accelerations [rad/s^2 or m/s^2]
+ * in  fe[6]: [fx fy fz mx my mz] exerted by link 3 on the environment, in frame 3
+ * in  base[38]: base inertial parameters, in the order of TREE5_BASE_NAMES
+ * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
+ * out tau[5]: joint torques/forces [N m or N]
+ *
+ * Cost: 184 mul, 177 add, 0 div, 11 fn.
+ */
+void tree5_idm_wrench_frame_3(const double q[5], const double qd[5], const double qdd[5], const double fe[6], const double base[38], const double grav[1], double tau[5]);
+
+/**
  * tree5_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
  *
  * in  std[75]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame

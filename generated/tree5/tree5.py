@@ -1831,6 +1831,305 @@ def _batch_idm_wrench(q, qd, qdd, fe, base, grav):
     return tau
 
 
+def idm_wrench_frame_3(q, qd, qdd, fe, base, grav):
+    """Inverse dynamic model with an external wrench: the link 3 exerts fe = [f; m] on the environment (in frame 3, at O3).
+
+    Input q (5 values): joint variables [q1 rad, q2 rad, q3 m, q4 rad, q5 rad]
+    Input qd (5 values): joint velocities [rad/s or m/s]
+    Input qdd (5 values): joint accelerations [rad/s^2 or m/s^2]
+    Input fe (6 values): [fx fy fz mx my mz] exerted by link 3 on the environment, in frame 3
+    Input base (38 values): base inertial parameters, in the order of TREE5_BASE_NAMES
+    Input grav (1 values): symbolic gravity components [G3] (m/s^2, in frame 0)
+    Returns tau (5 values): joint torques/forces [N m or N]
+
+    Cost: 184 mul, 177 add, 0 div, 11 fn.
+
+    Called with q of shape (N, 5) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(q) > 1:
+        return _batch_idm_wrench_frame_3(q, qd, qdd, fe, base, grav)
+    S2 = sin(q[1])
+    C2 = cos(q[1])
+    DV133 = qd[0]*qd[0]
+    VP23 = -0.1*qdd[0]
+    Py23 = -q[2] - 0.05
+    DV233 = qd[1]*qd[1]
+    t4 = 2*qd[2]
+    S4 = sin(q[3])
+    C4 = cos(q[3])
+    C5 = cos(q[4])
+    S5 = sin(q[4])
+    DV433 = qd[3]*qd[3]
+    No13 = base[0]*qdd[0]
+    WI21 = S2*qd[0]
+    WI22 = C2*qd[0]
+    t1 = WI22*qd[1]
+    WP21 = S2*qdd[0] + t1
+    t2 = WI21*qd[1]
+    WP22 = C2*qdd[0] - t2
+    t3 = 0.1*DV133
+    VP21 = -C2*t3 - grav[0]*S2
+    VP22 = -C2*grav[0] + 0.1*DV133*S2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[1]
+    U222 = -DV211 - DV233
+    U223 = -WP21 + t1
+    U231 = -WP22 + t2
+    U232 = WP21 + t1
+    U233 = -DV211 - DV222
+    VP31 = L1*U231 + Py23*U232 + VP23 - WI21*t4
+    VP32 = -L1*U211 - Py23*U212 - VP21 - qd[1]*t4
+    VP33 = -L1*U221 - Py23*U222 - VP22 + qdd[2]
+    WI41 = -S4*qd[0]
+    WI42 = -C4*qd[0]
+    WP41 = -S4*qdd[0] + WI42*qd[3]
+    t5 = WI41*qd[3]
+    WP42 = -C4*qdd[0] - t5
+    VP41 = -C4*t3 + grav[0]*S4
+    VP42 = C4*grav[0] + S4*t3
+    WI51 = -C5*qd[3] + S5*WI41
+    WI52 = C5*WI41 + S5*qd[3]
+    W53 = -WI42 + qd[4]
+    WP51 = -C5*qdd[3] + S5*WP41 + WI52*qd[4]
+    WP52 = C5*WP41 + S5*qdd[3] - WI51*qd[4]
+    WP53 = -WP42 + qdd[4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV422 = WI42*WI42
+    DV423 = WI42*qd[3]
+    U411 = -DV422 - DV433
+    U412 = DV412 - qdd[3]
+    U413 = WP42 + t5
+    U421 = DV412 + qdd[3]
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = -WP42 + t5
+    U432 = DV423 + WP41
+    t6 = L2*U411 - 0.05*U412 + VP41
+    t7 = L2*U431 - 0.05*U432 - VP23
+    VP51 = -C5*t7 + S5*t6
+    VP52 = C5*t6 + S5*t7
+    VP53 = -L2*U421 + 0.05*U422 - VP42
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F23 = base[8]*U231 + base[9]*U232
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1
+    No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t2*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd[1]
+    F31 = base[15]*VP31 + base[12]*U233 - base[13]*U231 - base[14]*U232
+    F32 = base[15]*VP32 - base[12]*U213 + base[13]*U211 + base[14]*U212
+    F33 = base[15]*VP33 - base[12]*U223 + base[13]*U221 + base[14]*U222
+    No31 = base[13]*VP33 - base[14]*VP32
+    No32 = -base[12]*VP33 + base[14]*VP31
+    No33 = base[12]*VP32 - base[13]*VP31
+    F43 = base[24]*U431 + base[25]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[22] + DV423*base[23] - base[25]*VP23 + U421*base[21] - U431*base[20] + WP41*base[19]
+    No42 = DU42*base[21] + base[24]*VP23 - U412*base[22] + U432*base[20] + t5*(base[19] - base[23])
+    No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] + base[23]*qdd[3]
+    F51 = base[33]*U511 + base[34]*U512
+    F52 = base[33]*U521 + base[34]*U522
+    F53 = base[33]*U531 + base[34]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[31] + DV523*base[32] + base[34]*VP53 + U521*base[30] - U531*base[29] + WP51*base[28]
+    No52 = DU52*base[30] + DV513*(base[28] - base[32]) - base[33]*VP53 - U512*base[31] + U532*base[29]
+    No53 = DU53*base[29] - DV512*base[28] + base[33]*VP52 - base[34]*VP51 + U513*base[31] - U523*base[30] + WP53*base[32]
+    FDI51 = C5*F52 + F51*S5
+    FDI53 = -C5*F51 + F52*S5
+    E43 = F43 + FDI53
+    N41 = C5*No52 - 0.05*FDI53 + No41 + No51*S5
+    N42 = -FDI53*L2 + No42 - No53
+    N43 = -C5*No51 - F53*L2 + 0.05*FDI51 + No43 + No52*S5
+    E31 = F31 + fe[0]
+    E32 = F32 + fe[1]
+    E33 = F33 + fe[2]
+    N31 = fe[3] + No31
+    N32 = fe[4] + No32
+    N33 = fe[5] + No33
+    E23 = E31 + F23
+    N21 = E31*Py23 - N32 + No21
+    N22 = -E31*L1 - N33 + No22
+    N23 = E32*Py23 - E33*L1 + N31 + No23
+    t11 = E23 - E43
+    N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 + No13 - 0.1*t11
+    GAM1 = base[1]*_sign(qd[0]) + base[2]*qd[0] + N13
+    GAM2 = base[10]*_sign(qd[1]) + base[11]*qd[1] + N23
+    GAM3 = E33 + base[17]*_sign(qd[2]) + base[18]*qd[2] + base[16]*qdd[2]
+    GAM4 = base[26]*_sign(qd[3]) + base[27]*qd[3] + N43
+    GAM5 = base[36]*_sign(qd[4]) + base[37]*qd[4] + base[35]*qdd[4] + No53
+    tau = np.array([GAM1, GAM2, GAM3, GAM4, GAM5]).reshape(5)
+    return tau
+
+
+def _batch_idm_wrench_frame_3(q, qd, qdd, fe, base, grav):
+    """idm_wrench_frame_3 on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    fe = np.asarray(fe, dtype=float)
+    N = q.shape[0]
+    S2 = np.sin(q[:, 1])
+    C2 = np.cos(q[:, 1])
+    DV133 = qd[:, 0]*qd[:, 0]
+    VP23 = -0.1*qdd[:, 0]
+    Py23 = -q[:, 2] - 0.05
+    DV233 = qd[:, 1]*qd[:, 1]
+    t4 = 2*qd[:, 2]
+    S4 = np.sin(q[:, 3])
+    C4 = np.cos(q[:, 3])
+    C5 = np.cos(q[:, 4])
+    S5 = np.sin(q[:, 4])
+    DV433 = qd[:, 3]*qd[:, 3]
+    No13 = base[0]*qdd[:, 0]
+    WI21 = S2*qd[:, 0]
+    WI22 = C2*qd[:, 0]
+    t1 = WI22*qd[:, 1]
+    WP21 = S2*qdd[:, 0] + t1
+    t2 = WI21*qd[:, 1]
+    WP22 = C2*qdd[:, 0] - t2
+    t3 = 0.1*DV133
+    VP21 = -C2*t3 - grav[0]*S2
+    VP22 = -C2*grav[0] + 0.1*DV133*S2
+    DV211 = WI21*WI21
+    DV212 = WI21*WI22
+    DV222 = WI22*WI22
+    U211 = -DV222 - DV233
+    U212 = DV212 - qdd[:, 1]
+    U213 = WP22 + t2
+    U221 = DV212 + qdd[:, 1]
+    U222 = -DV211 - DV233
+    U223 = -WP21 + t1
+    U231 = -WP22 + t2
+    U232 = WP21 + t1
+    U233 = -DV211 - DV222
+    VP31 = L1*U231 + Py23*U232 + VP23 - WI21*t4
+    VP32 = -L1*U211 - Py23*U212 - VP21 - qd[:, 1]*t4
+    VP33 = -L1*U221 - Py23*U222 - VP22 + qdd[:, 2]
+    WI41 = -S4*qd[:, 0]
+    WI42 = -C4*qd[:, 0]
+    WP41 = -S4*qdd[:, 0] + WI42*qd[:, 3]
+    t5 = WI41*qd[:, 3]
+    WP42 = -C4*qdd[:, 0] - t5
+    VP41 = -C4*t3 + grav[0]*S4
+    VP42 = C4*grav[0] + S4*t3
+    WI51 = -C5*qd[:, 3] + S5*WI41
+    WI52 = C5*WI41 + S5*qd[:, 3]
+    W53 = -WI42 + qd[:, 4]
+    WP51 = -C5*qdd[:, 3] + S5*WP41 + WI52*qd[:, 4]
+    WP52 = C5*WP41 + S5*qdd[:, 3] - WI51*qd[:, 4]
+    WP53 = -WP42 + qdd[:, 4]
+    DV411 = WI41*WI41
+    DV412 = WI41*WI42
+    DV422 = WI42*WI42
+    DV423 = WI42*qd[:, 3]
+    U411 = -DV422 - DV433
+    U412 = DV412 - qdd[:, 3]
+    U413 = WP42 + t5
+    U421 = DV412 + qdd[:, 3]
+    U422 = -DV411 - DV433
+    U423 = DV423 - WP41
+    U431 = -WP42 + t5
+    U432 = DV423 + WP41
+    t6 = L2*U411 - 0.05*U412 + VP41
+    t7 = L2*U431 - 0.05*U432 - VP23
+    VP51 = -C5*t7 + S5*t6
+    VP52 = C5*t6 + S5*t7
+    VP53 = -L2*U421 + 0.05*U422 - VP42
+    DV511 = WI51*WI51
+    DV512 = WI51*WI52
+    DV513 = W53*WI51
+    DV522 = WI52*WI52
+    DV523 = W53*WI52
+    DV533 = W53*W53
+    U511 = -DV522 - DV533
+    U512 = DV512 - WP53
+    U513 = DV513 + WP52
+    U521 = DV512 + WP53
+    U522 = -DV511 - DV533
+    U523 = DV523 - WP51
+    U531 = DV513 - WP52
+    U532 = DV523 + WP51
+    F23 = base[8]*U231 + base[9]*U232
+    DU21 = DV222 - DV233
+    DU22 = -DV211 + DV233
+    DU23 = DV211 - DV222
+    No21 = DU21*base[6] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1
+    No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t2*(base[3] - base[7])
+    No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd[:, 1]
+    F31 = base[15]*VP31 + base[12]*U233 - base[13]*U231 - base[14]*U232
+    F32 = base[15]*VP32 - base[12]*U213 + base[13]*U211 + base[14]*U212
+    F33 = base[15]*VP33 - base[12]*U223 + base[13]*U221 + base[14]*U222
+    No31 = base[13]*VP33 - base[14]*VP32
+    No32 = -base[12]*VP33 + base[14]*VP31
+    No33 = base[12]*VP32 - base[13]*VP31
+    F43 = base[24]*U431 + base[25]*U432
+    DU41 = DV422 - DV433
+    DU42 = -DV411 + DV433
+    DU43 = DV411 - DV422
+    No41 = DU41*base[22] + DV423*base[23] - base[25]*VP23 + U421*base[21] - U431*base[20] + WP41*base[19]
+    No42 = DU42*base[21] + base[24]*VP23 - U412*base[22] + U432*base[20] + t5*(base[19] - base[23])
+    No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] + base[23]*qdd[:, 3]
+    F51 = base[33]*U511 + base[34]*U512
+    F52 = base[33]*U521 + base[34]*U522
+    F53 = base[33]*U531 + base[34]*U532
+    DU51 = DV522 - DV533
+    DU52 = -DV511 + DV533
+    DU53 = DV511 - DV522
+    No51 = DU51*base[31] + DV523*base[32] + base[34]*VP53 + U521*base[30] - U531*base[29] + WP51*base[28]
+    No52 = DU52*base[30] + DV513*(base[28] - base[32]) - base[33]*VP53 - U512*base[31] + U532*base[29]
+    No53 = DU53*base[29] - DV512*base[28] + base[33]*VP52 - base[34]*VP51 + U513*base[31] - U523*base[30] + WP53*base[32]
+    FDI51 = C5*F52 + F51*S5
+    FDI53 = -C5*F51 + F52*S5
+    E43 = F43 + FDI53
+    N41 = C5*No52 - 0.05*FDI53 + No41 + No51*S5
+    N42 = -FDI53*L2 + No42 - No53
+    N43 = -C5*No51 - F53*L2 + 0.05*FDI51 + No43 + No52*S5
+    E31 = F31 + fe[:, 0]
+    E32 = F32 + fe[:, 1]
+    E33 = F33 + fe[:, 2]
+    N31 = fe[:, 3] + No31
+    N32 = fe[:, 4] + No32
+    N33 = fe[:, 5] + No33
+    E23 = E31 + F23
+    N21 = E31*Py23 - N32 + No21
+    N22 = -E31*L1 - N33 + No22
+    N23 = E32*Py23 - E33*L1 + N31 + No23
+    t11 = E23 - E43
+    N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 + No13 - 0.1*t11
+    GAM1 = base[1]*np.sign(qd[:, 0]) + base[2]*qd[:, 0] + N13
+    GAM2 = base[10]*np.sign(qd[:, 1]) + base[11]*qd[:, 1] + N23
+    GAM3 = E33 + base[17]*np.sign(qd[:, 2]) + base[18]*qd[:, 2] + base[16]*qdd[:, 2]
+    GAM4 = base[26]*np.sign(qd[:, 3]) + base[27]*qd[:, 3] + N43
+    GAM5 = base[36]*np.sign(qd[:, 4]) + base[37]*qd[:, 4] + base[35]*qdd[:, 4] + No53
+    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4, GAM5]).reshape(N, 5)
+    return tau
+
+
 def base_parameters(std):
     """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
 

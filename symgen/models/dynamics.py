@@ -134,11 +134,15 @@ def idm_alternatives(robot: Robot, standard: bool = False) -> list[Program]:
     return [idm(robot, standard, g) for g in GYRO]
 
 
-def idm_wrench(robot: Robot, gyro: str = "jw") -> Program:
-    n = terminal(robot)
-    prog = new_program(robot, "idm_wrench",
-                       f"Inverse dynamic model with an external wrench: the terminal link "
-                       f"{n} exerts fe = [f; m] on the environment (in frame {n}, at O{n}).")
+def idm_wrench(robot: Robot, gyro: str = "jw", n: int | None = None) -> Program:
+    """The IDM with an external wrench on link n: the terminal one (``idm_wrench``) or a
+    tree's other leaf (``idm_wrench_frame_<n>``)."""
+    last = terminal(robot)
+    n = last if n is None else n
+    prog = new_program(robot, "idm_wrench" if n == last else f"idm_wrench_frame_{n}",
+                       f"Inverse dynamic model with an external wrench: the "
+                       f"{'terminal ' if n == last else ''}link {n} exerts fe = [f; m] on "
+                       f"the environment (in frame {n}, at O{n}).")
     qd, qdd = _add_rates(prog, robot, "qd", "qdd")
     fe = [symbol(f"FE{k}") for k in ("X", "Y", "Z")] + [symbol(f"ME{k}") for k in "XYZ"]
     prog.add_input("fe", fe, f"[fx fy fz mx my mz] exerted by link {n} on the environment, "

@@ -29,6 +29,7 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     "idm": lambda r: [[dynamics.idm(r, gyro=dynamics.best_gyro(r))],
                       [dynamics.idm(r, True, dynamics.best_gyro(r))],
                       [dynamics.idm_wrench(r, dynamics.best_gyro(r))]]
+    + [[dynamics.idm_wrench(r, dynamics.best_gyro(r), k)] for k in geometry.other_leaves(r)]
     + ([[p]] if (p := dynamics.base_parameters_program(r)) is not None else []),
     "inertia": lambda r: [dynamics.inertia_alternatives(r)],
     "gravity": lambda r: [[dynamics.gravity(r)]],
