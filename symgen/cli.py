@@ -9,10 +9,11 @@ from pathlib import Path
 import click
 import numpy as np
 
-from . import __version__, codegen, table
+from . import codegen, table
 from .describe import summary
 from .errors import TableError
 from .models.registry import DEFAULT_MODELS, MODELS
+from .version import __version__
 from .writer import (
     OutputError,
     diff_folder,

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import jinja2
 
-from . import __version__, passes
+from . import passes
 from .describe import parameter_table
 from .models.registry import DEFAULT_MODELS, MODELS, REQUIRES
 from .opcount import OpCount, count_program
@@ -16,6 +16,7 @@ from .printers import c as c_printer
 from .printers import python as py_printer
 from .program import Program
 from .robot import Robot
+from .version import __version__
 
 LANGUAGES = ("c", "python")
 

@@ -181,9 +181,9 @@ FORMATS = {"md": "report.md.j2", "tex": "report.tex.j2", "html": "report.html.j2
 
 
 def render(robot: Robot, sections: list[Section], fmt: str) -> str:
-    from . import __version__
     from .codegen import _env
     from .printers import math as mp
+    from .version import __version__
 
     eq = mp.latex_equation if fmt in ("md", "tex") else mp.mathml_equation
     esc = {"html": mp.html_escape, "tex": mp.tex_escape}.get(fmt, str)

@@ -1,0 +1,3 @@
+"""The version of symgen, written in every generated banner."""
+
+__version__ = "0.1.0"
