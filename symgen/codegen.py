@@ -100,9 +100,10 @@ def build_igm(robot: Robot) -> BuiltIgm:
     return BuiltIgm(prog, why, time.perf_counter() - t0)
 
 
-DYNAMIC = ("idm", "inertia", "gravity", "coriolis", "h", "ddm", "regressor", "ctc")
+DYNAMIC = ("idm", "inertia", "gravity", "coriolis", "h", "ddm", "regressor", "ctc",
+           "dynamics")
 # the models built around the Newton-Euler IDM, whose gyroscopic form is chosen per robot
-NEEDS_GYRO = ("idm", "h", "ddm", "coriolis")
+NEEDS_GYRO = ("idm", "h", "ddm", "coriolis", "dynamics")
 
 
 def _choose_gyro(robot: Robot, base) -> str:

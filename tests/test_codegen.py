@@ -237,3 +237,49 @@ def test_float_build_runs_and_its_accuracy(name, tmp_path, capsys):
         print(f"\n{name} --float, largest error relative to double: "
               + ", ".join(f"{k} {v:.1e}" for k, v in sorted(worst.items())))
     assert all(v < 1e-4 for v in worst.values()), worst
+
+
+@pytest.mark.parametrize("name", ["rx90_offsets", "panda", "tree5"])
+def test_fused_dynamics_equals_idm_inertia_gravity(name, tmp_path):
+    """--models ...,dynamics: one function giving tau, A and Q equal to idm, inertia and
+    gravity (which the Pinocchio tests check), in C and in Python, sharing the trig."""
+    import numpy as np
+    from helpers.generated import CLibrary, compile_shared, import_module
+    from helpers.khalil import random_state
+
+    from symgen.printers.c import print_function
+    from symgen.writer import write_folder
+
+    models = ("idm", "inertia", "gravity", "dynamics")
+    robot = table.load(TABLE_PATHS[name])
+    built = codegen.build_models(robot, models)
+    progs = {b.program.name: b for b in built}
+    assert progs["dynamics"].ops.fn <= progs["idm"].ops.fn  # the trig once
+    write_folder(tmp_path / name, codegen.render(robot, built, models=models))
+    py = import_module(tmp_path / name / f"{name}.py", name)
+    so = compile_shared([tmp_path / name / f"{name}.c"], tmp_path / "lib.so")
+    fns = [print_function(b.program, name) for b in built]
+    for f in fns:
+        object.__setattr__(f, "name", f.name[len(name) + 1:])
+    lib = CLibrary(so, name, fns)
+    rng = np.random.default_rng(91)
+
+    def args(prog, state):
+        return [state[i.name] if i.name in state else rng_params[i.name] for i in prog.inputs]
+
+    rng_params = {i.name: rng.uniform(0.2, 0.8, len(i.symbols))
+                  for b in built for i in b.program.inputs if i.parameter}
+    for _ in range(20):
+        q, qd, qdd = random_state(robot, rng)
+        state = {"q": q, "qd": qd, "qdd": qdd}
+        tau, A, Q = py.dynamics(*args(progs["dynamics"].program, state))
+        np.testing.assert_allclose(tau, py.idm(*args(progs["idm"].program, state)),
+                                   rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(A, py.inertia(*args(progs["inertia"].program, state)),
+                                   rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(Q, py.gravity(*args(progs["gravity"].program, state)),
+                                   rtol=1e-12, atol=1e-12)
+        c_tau, c_A, c_Q = lib.call("dynamics", *args(progs["dynamics"].program, state))
+        np.testing.assert_allclose(c_tau, tau, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(c_A, np.ravel(A), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(c_Q, Q, rtol=1e-12, atol=1e-12)

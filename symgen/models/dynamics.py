@@ -229,6 +229,36 @@ def inertia(robot: Robot, method: str = "composite") -> Program:
     return prog
 
 
+def fused_dynamics(robot: Robot, gyro: str = "jw", method: str = "composite") -> Program:
+    """``dynamics``: the IDM tau, the inertia matrix A and the gravity torques Q of one
+    state in one function, sharing every intermediate (the sines and cosines, the
+    rotations, the velocities): a controller that needs all three pays the trigonometry
+    once. The same equations as idm, inertia and gravity."""
+    n = robot.dof
+    prog = new_program(robot, "dynamics", "Fused dynamics: the joint torques tau of the IDM "
+                       "(eqs. [79]-[89], with friction and rotor inertia), the inertia matrix "
+                       "A(q) and the gravity torques Q(q) of one state, sharing their "
+                       "intermediates.")
+    qd, qdd = _add_rates(prog, robot, "qd", "qdd")
+    slots = _base_input(prog, base_of(robot))
+    g = _gravity_input(prog, robot)
+    taus = inverse_dynamics(prog, robot, slots, qd, qdd, g, gyro=gyro)
+    _torque_output(prog, robot, "tau", taus, "joint torques/forces [N m or N]")
+    if method == "composite":
+        from .inertia import composite_inertia
+
+        A = composite_inertia(prog, robot, slots)
+    else:
+        A = _inertia_columns(prog, robot, slots)
+    names = [[f"A{index_label(r + 1, c + 1)}" for c in range(n)] for r in range(n)]
+    A = prog.assign_matrix(names, A)
+    prog.add_output("A", (n, n), list(A), f"A(q), {n} x {n} row-major")
+    zeros = [0] * n
+    Q = inverse_dynamics(prog, robot, slots, zeros, zeros, g, friction=False)
+    _torque_output(prog, robot, "Q", Q, "gravity torques [N m or N]")
+    return prog
+
+
 def inertia_alternatives(robot: Robot) -> list[Program]:
     return [inertia(robot, "composite"), inertia(robot, "columns")]
 

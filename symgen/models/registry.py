@@ -45,11 +45,17 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     "igm": lambda r: [],
     # computed-torque controller step, written by the templates around the generated IDM
     "ctc": lambda r: [],
+    # optional: tau, A and Q of one state in one call, sharing intermediates
+    "dynamics": lambda r: [[dynamics.fused_dynamics(r, dynamics.best_gyro(r), m)
+                            for m in ("composite", "columns")]],
 }
+
+# generated when asked for (--models or the table), not by default
+OPTIONAL = ("dynamics",)
 
 # models that need others to be generated too
 REQUIRES = {"ikm": ("jacobian",), "ctc": ("idm",),
             # the iterative fallback of the IGM runs on transforms, the Jacobian and ikm's solver
             "igm": ("transforms", "ikm")}
 
-DEFAULT_MODELS = tuple(MODELS)
+DEFAULT_MODELS = tuple(m for m in MODELS if m not in OPTIONAL)
