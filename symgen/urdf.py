@@ -214,6 +214,21 @@ def _closest(p1, u1, p2, u2):
     return p1 + s * u1, p2 + t * u2
 
 
+def common_normal(p1, z1, p2, z2):
+    """(foot on line 1, unit x, foot on line 2) of the common perpendicular of two lines,
+    or None when they are parallel. x is exactly +-z1 x z2, well conditioned however close
+    the lines pass; the feet give only its sign (towards line 2), and none when the lines
+    (nearly) meet."""
+    a, b = _closest(p1, z1, p2, z2)
+    if a is None:
+        return None
+    c = np.cross(z1, z2)
+    x = c / np.linalg.norm(c)
+    if (b - a) @ x < -SNAP_LENGTH:
+        x = -x
+    return a, x, b
+
+
 def _frame(origin, z, x):
     y = np.cross(z, x)
     T = np.eye(4)
@@ -367,21 +382,14 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
     for i in range(n):
         z = U[i]
         if i + 1 < n:
-            a, b = _closest(P[i], z, P[i + 1], U[i + 1])
-            if a is None:  # parallel: O_i at the foot of x_(i-1), r_i = 0
+            normal = common_normal(P[i], z, P[i + 1], U[i + 1])
+            if normal is None:  # parallel: O_i at the foot of x_(i-1), r_i = 0
                 o = P[i] if i == 0 else _foot(F[i - 1], P[i], z)
                 v = (P[i + 1] - o) - ((P[i + 1] - o) @ z) * z
                 x = v / np.linalg.norm(v) if np.linalg.norm(v) > SNAP_LENGTH else \
                     (x_prev if x_prev is not None else _any_perp(z))
             else:
-                # x_i along the common perpendicular: its direction is exactly
-                # +-z_i x z_i+1, well conditioned however close the axes pass; the feet a, b
-                # give only its sign (towards axis i+1), and none when they (nearly) meet
-                o = a
-                c = np.cross(z, U[i + 1])
-                x = c / np.linalg.norm(c)
-                if (b - a) @ x < -SNAP_LENGTH:
-                    x = -x
+                o, x, _ = normal
         else:
             o = _foot(F[i - 1], P[i], z) if i > 0 else P[i]
             x = x_prev if x_prev is not None else _any_perp(z)

@@ -27,16 +27,13 @@ def _intermediate(A: np.ndarray, p: np.ndarray, z: np.ndarray, snaps: U.Snaps):
     """(gamma, b, A') with A' = A Rot(z, gamma) Trans(z, b) whose x axis is the common
     perpendicular of A's z axis and the line (p, z)."""
     o, za, xa = A[:3, 3], A[:3, 2], A[:3, 0]
-    a, bb = U._closest(o, za, p, z)
-    if a is None:  # parallel: x' towards the line, b = 0
+    normal = U.common_normal(o, za, p, z)
+    if normal is None:  # parallel: x' towards the line, b = 0
         v = (p - o) - ((p - o) @ za) * za
         x = v / np.linalg.norm(v) if np.linalg.norm(v) > U.SNAP_LENGTH else xa
         b = 0.0
     else:
-        c = np.cross(za, z)
-        x = c / np.linalg.norm(c)
-        if (bb - a) @ x < -U.SNAP_LENGTH:
-            x = -x
+        a, x, _ = normal
         b = U._snap(float((a - o) @ za), "length", snaps)
     gamma = U._snap(math.atan2(float(np.cross(xa, x) @ za), float(xa @ x)), "angle", snaps)
     A2 = A @ U.kk(gamma=gamma, b=b)
@@ -189,14 +186,9 @@ def import_tree(path, base: str | None, tips: list[str] | None, name: str | None
             gamma, b, A = _intermediate(A, P[jn], z, snaps)
         # origin and x of frame k
         nxt = first_successor(jn)
-        if nxt is not None:
-            a, bb = U._closest(P[jn], z, nxt[0], nxt[1])
-        if nxt is not None and a is not None:
-            o = a
-            c = np.cross(z, nxt[1])
-            x = c / np.linalg.norm(c)
-            if (bb - a) @ x < -U.SNAP_LENGTH:
-                x = -x
+        normal = U.common_normal(P[jn], z, nxt[0], nxt[1]) if nxt is not None else None
+        if normal is not None:
+            o, x, _ = normal
         else:
             o = U._foot(A, P[jn], z) if A is not None else P[jn]
             if nxt is not None:  # parallel successor

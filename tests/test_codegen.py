@@ -257,11 +257,12 @@ def test_fused_dynamics_equals_idm_inertia_gravity(name, tmp_path):
     assert progs["dynamics"].ops.fn <= progs["idm"].ops.fn  # the trig once
     write_folder(tmp_path / name, codegen.render(robot, built, models=models))
     py = import_module(tmp_path / name / f"{name}.py", name)
-    so = compile_shared([tmp_path / name / f"{name}.c"], tmp_path / "lib.so")
     fns = [print_function(b.program, name) for b in built]
     for f in fns:
         object.__setattr__(f, "name", f.name[len(name) + 1:])
-    lib = CLibrary(so, name, fns)
+    libs = [CLibrary(compile_shared([tmp_path / name / f"{name}.c"],
+                                    tmp_path / f"lib_{cc}.so", cc), name, fns)
+            for cc in COMPILERS]
     rng = np.random.default_rng(91)
 
     def args(prog, state):
@@ -279,7 +280,8 @@ def test_fused_dynamics_equals_idm_inertia_gravity(name, tmp_path):
                                    rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(Q, py.gravity(*args(progs["gravity"].program, state)),
                                    rtol=1e-12, atol=1e-12)
-        c_tau, c_A, c_Q = lib.call("dynamics", *args(progs["dynamics"].program, state))
-        np.testing.assert_allclose(c_tau, tau, rtol=1e-12, atol=1e-12)
-        np.testing.assert_allclose(c_A, np.ravel(A), rtol=1e-12, atol=1e-12)
-        np.testing.assert_allclose(c_Q, Q, rtol=1e-12, atol=1e-12)
+        for lib in libs:  # gcc and clang
+            c_tau, c_A, c_Q = lib.call("dynamics", *args(progs["dynamics"].program, state))
+            np.testing.assert_allclose(c_tau, tau, rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(c_A, np.ravel(A), rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(c_Q, Q, rtol=1e-12, atol=1e-12)

@@ -313,9 +313,16 @@ def test_coriolis_of_a_long_chain_from_newton_euler(tmp_path):
     built = codegen.build_models(robot, ("coriolis",))
     # built as the derivative of the Newton-Euler torques (intermediates d<name>_qd<k>)
     assert any("_qd" in sym.name for sym, _ in built[0].program.assignments)
-    write_folder(tmp_path / "c9", codegen.render(robot, built, ("python",),
-                                                 models=("coriolis",)))
+    write_folder(tmp_path / "c9", codegen.render(robot, built, models=("coriolis",)))
     py = import_module(tmp_path / "c9" / "chain9.py", "chain9")
+    from helpers.generated import CLibrary, compile_shared, compilers
+
+    from symgen.printers.c import print_function
+
+    fn = print_function(built[0].program, "chain9")
+    object.__setattr__(fn, "name", "coriolis")
+    libs = [CLibrary(compile_shared([tmp_path / "c9" / "chain9.c"], tmp_path / f"{cc}.so",
+                                    cc), "chain9", [fn]) for cc in compilers()]
     model, _, data = pinocchio_dynamics(robot, std, np.array([0, 0, -9.81]))
     n, h = 9, 1e-6
 
@@ -329,3 +336,5 @@ def test_coriolis_of_a_long_chain_from_newton_euler(tmp_path):
         C = 0.5 * (np.einsum("kij,k->ij", dM, qd) + np.einsum("jik,k->ij", dM, qd)
                    - np.einsum("ijk,k->ij", dM, qd))
         _close(np.reshape(py.coriolis(q, qd), (n, n)), C, 1e-7)
+        for lib in libs:  # the C, strict C99, gcc and clang
+            _close(np.reshape(lib.call("coriolis", q, qd), (n, n)), C, 1e-7)
