@@ -175,12 +175,9 @@ def import_tree(path, base: str | None, tips: list[str] | None, name: str | None
         k = number[jn]
         j = joints[jn]
         z = Uz[jn]
-        ant = number.get(parent[jn], 0) if parent[jn] else 0
-        first = (kids[parent[jn]][0] == jn)
-        if k == 1:
-            A = None
-        else:
-            A = F[ant]
+        ant = number[parent[jn]] if parent[jn] else 0
+        first = kids[parent[jn]][0] == jn
+        A = None if k == 1 else F[ant]
         gamma = b = 0.0
         if A is not None and not first:
             gamma, b, A = _intermediate(A, P[jn], z, snaps)

@@ -194,7 +194,7 @@ def write_file(path: Path, text: str) -> None:
 
 def os_error_message(exc: OSError) -> str:
     """One line: the path and the cause."""
-    where = exc.filename if exc.filename is not None else None
+    where = exc.filename
     cause = exc.strerror or str(exc)
     if where is None:
         return cause
