@@ -433,5 +433,117 @@ def show(table_path):
     click.echo(summary(robot))
 
 
+def _needs(*modules: str) -> None:
+    """Identification's optional dependencies: one line and exit 2 when missing."""
+    import importlib.util
+
+    missing = [m for m in modules if importlib.util.find_spec(m) is None]
+    if missing:
+        _fail([f"symgen: this command needs {', '.join(missing)}: pip install "
+               "'symgen[ident]'"])
+
+
+@main.command()
+@click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
+@click.argument("log_path", metavar="LOG", type=click.Path(dir_okay=False, exists=True))
+@click.option("--validate", default=0.3, show_default=True, type=click.FloatRange(0, 0.9),
+              help="share of the log, at its end, held out for validation")
+@click.option("--cutoff", default="auto", show_default=True, metavar="auto|HZ",
+              help="low-pass cutoff of positions, velocities and torques")
+@click.option("--consistent", "want_consistent", is_flag=True,
+              help="physically consistent standard parameters (semidefinite program)")
+@click.option("-o", "--output", default="ident", show_default=True,
+              type=click.Path(file_okay=False))
+@click.option("--values", "values_path", default=None, type=click.Path(dir_okay=False),
+              help="YAML mapping SYMBOL: number for the table's symbolic lengths and gravity")
+@click.option("--force", is_flag=True,
+              help="replace OUTPUT even when it holds files symgen did not write")
+def identify(table_path, log_path, validate, cutoff, want_consistent, values_path, output,
+             force):
+    """Identify TABLE's base parameters, friction and torque offsets from LOG (CSV with a
+    header t, q1..qn, [qd1..qdn], tau1..taun, or .npz with the same names): weighted least
+    squares on the filtered, decimated log; with --consistent, the nearest physically
+    consistent standard parameters. Writes identified.yaml, summary.json, report.md and
+    its plots, and the identified table."""
+    _needs("scipy", *(("cvxpy",) if want_consistent else ()))
+    from .identification import estimate, log, model, pipeline
+    from .identification import output as out
+
+    (robot,) = _load_all([table_path])
+    if values_path:
+        robot = model.with_values(robot, _read_values(values_path, robot))
+    cutoff_hz = None
+    if cutoff != "auto":
+        try:
+            cutoff_hz = float(cutoff)
+        except ValueError:
+            cutoff_hz = -1.0
+        if not (np.isfinite(cutoff_hz) and cutoff_hz > 0):
+            _fail([f"--cutoff: expected auto or a frequency in Hz, got {cutoff!r}"])
+    try:
+        res = pipeline.identify(robot, log_path, validate, cutoff_hz, want_consistent)
+    except log.LogError as exc:
+        _fail(exc.problems)
+    except (estimate.EstimateError, model.ModelError) as exc:
+        _fail([f"{log_path}: {exc}"])
+    for note in res.notes:
+        click.echo(f"note: {note}", err=True)
+    bad = res.poorly_determined()
+    if bad:
+        click.echo(f"warning: %sigma above {pipeline.RSD_WARN:g} %: {', '.join(bad)}",
+                   err=True)
+    files = out.files(res)
+    write_folders([(Path(output), files)], force=force)
+    fit = res.final
+    click.echo(f"{robot.name}: {len(res.estimate.names)} parameters from "
+               f"{res.estimate.equations} equations, condition number "
+               f"{res.estimate.condition_number:.4g}, cutoff {res.settings.cutoff_hz:.3g} Hz")
+    click.echo("  held-out RMS per joint: " + " ".join(f"{v:.4g}" for v in fit.rms_validation)
+               + f" (all {fit.rms_validation_all:.4g})"
+               + (", physically consistent" if res.consistent else ""))
+    click.echo(f"wrote {', '.join(str(Path(output) / f) for f in sorted(files))}")
+
+
+@main.command()
+@click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
+@click.option("--harmonics", default=5, show_default=True, type=click.IntRange(1, 20))
+@click.option("--period", default=10.0, show_default=True, type=click.FloatRange(0.1, 1e4),
+              help="period of the trajectory (s)")
+@click.option("--samples", default=200, show_default=True, type=click.IntRange(10, 100000),
+              help="samples per period in the condition number")
+@click.option("--iterations", default=40, show_default=True, type=click.IntRange(0, 10000),
+              help="SLSQP iterations at most")
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
+              help="trajectory YAML; the samples go to the same name with .csv")
+@click.option("--values", "values_path", default=None, type=click.Path(dir_okay=False),
+              help="YAML mapping SYMBOL: number for the table's symbolic lengths and gravity")
+def excite(table_path, harmonics, period, samples, iterations, output, values_path):
+    """Optimize a periodic Fourier-series trajectory that excites TABLE's base parameters:
+    minimum condition number of the observation matrix within the joint range, kv and ka."""
+    _needs("scipy")
+    from .identification import excite as ex_mod
+    from .identification import model
+
+    if Path(output).suffix.lower() == ".csv":
+        _fail([f"-o {output}: name the trajectory YAML (traj.yaml); the samples go next to "
+               "it as .csv"])
+    (robot,) = _load_all([table_path])
+    if values_path:
+        robot = model.with_values(robot, _read_values(values_path, robot))
+    try:
+        m = model.build(robot)
+    except model.ModelError as exc:
+        _fail([str(exc)])
+    ex = ex_mod.optimize(m, harmonics, period, samples, iterations)
+    for note in ex.limits.notes:
+        click.echo(f"note: {note}", err=True)
+    yaml_text, csv_text = ex_mod.files(robot, ex, samples, Path(output).with_suffix(".csv").name)
+    write_file(Path(output).with_suffix(".csv"), csv_text)
+    write_file(Path(output), yaml_text)
+    click.echo(f"{robot.name}: condition number {ex.condition_number:.4g} (start "
+               f"{ex.start_condition_number:.4g}, {ex.iterations} iterations); wrote {output} "
+               f"and {Path(output).with_suffix('.csv')}")
+
+
 if __name__ == "__main__":  # pragma: no cover
     main()

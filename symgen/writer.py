@@ -28,11 +28,12 @@ class OutputError(Exception):
     """An output folder cannot be written: the message names the path and the reason."""
 
 
-def _sha(text: str) -> str:
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+def _sha(content: str | bytes) -> str:
+    data = content.encode("utf-8") if isinstance(content, str) else content
+    return hashlib.sha256(data).hexdigest()
 
 
-def with_manifest(files: dict[str, str]) -> dict[str, str]:
+def with_manifest(files: dict[str, str | bytes]) -> dict[str, str | bytes]:
     """``files`` plus the manifest that lists them (sorted: output is order independent)."""
     if MANIFEST in files:
         raise ValueError(f"{MANIFEST} is reserved")
@@ -93,19 +94,24 @@ class _Staged:
     old: Path
 
 
-def _stage(staged: _Staged, files: dict[str, str]) -> None:
+def _stage(staged: _Staged, files: dict[str, str | bytes]) -> None:
     staged.target.parent.mkdir(parents=True, exist_ok=True)
     if staged.staging.exists():
         shutil.rmtree(staged.staging)
     staged.staging.mkdir()
-    for name, text in sorted(files.items()):
-        with open(staged.staging / name, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
+    for name, content in sorted(files.items()):
+        if isinstance(content, bytes):  # images of a report
+            fh = open(staged.staging / name, "wb")
+        else:
+            fh = open(staged.staging / name, "w", encoding="utf-8", newline="\n")
+        with fh:
+            fh.write(content)
             fh.flush()
             os.fsync(fh.fileno())
 
 
-def write_folders(outputs: list[tuple[Path, dict[str, str]]], force: bool = False) -> None:
+def write_folders(outputs: list[tuple[Path, dict[str, str | bytes]]], force: bool = False
+                  ) -> None:
     """Replace each target folder by one holding exactly its files and their manifest.
 
     Raises :class:`OutputError` (before anything is written) when a target holds files that
@@ -149,7 +155,7 @@ def write_folders(outputs: list[tuple[Path, dict[str, str]]], force: bool = Fals
                 shutil.rmtree(s.staging, ignore_errors=True)
 
 
-def write_folder(target: Path, files: dict[str, str], force: bool = False) -> None:
+def write_folder(target: Path, files: dict[str, str | bytes], force: bool = False) -> None:
     """:func:`write_folders` for one folder."""
     write_folders([(Path(target), files)], force=force)
 

@@ -6,6 +6,10 @@ ch. 12, "the weighted least-squares solution"):
 2. every equation of joint j is divided by sigma_j and the system solved again;
 3. with the weighted residual variance s^2 = |rho_w|^2 / (n r - c), the covariance of x is
    s^2 (Ww' Ww)^-1: sigma_x, and the relative standard deviation %sigma = 100 sigma_x/|x|.
+   Filtered and decimated residuals are still correlated from one sample to the next
+   (lag-one autocorrelation rho of about 0.25 on simulated logs, where sigma_x then came
+   out 13 % too small against the true errors); sigma_x is multiplied by
+   sqrt((1 + rho) / (1 - rho)), the effective-sample-size correction of an AR(1) residual.
 
 A system whose columns are dependent on the data (a joint that does not move, a trajectory
 that does not excite a parameter) is refused with the parameters involved."""
@@ -33,6 +37,8 @@ class Estimate:
     joint_sigma: np.ndarray  # the weights' sigma_j (N m or N)
     condition_number: float  # of the weighted observation matrix
     equations: int
+    autocorrelation: float = 0.0  # lag-one, of the weighted residual
+    inflation: float = 1.0  # applied to sigma
 
     @property
     def rsd(self) -> np.ndarray:
@@ -94,8 +100,16 @@ def wls(W: np.ndarray, y: np.ndarray, names: list[str]) -> Estimate:
     s2 = float(rw @ rw) / max(r * n - c, 1)
     Rinv = np.linalg.inv(R)
     cov_scaled = s2 * (Rinv @ Rinv.T)
-    sigma = np.sqrt(np.diag(cov_scaled)) / scale
-    return Estimate(list(names), x, sigma, sig, float(np.linalg.cond(Aw)), r * n)
+    rw2 = rw.reshape(r, n)
+    if r > 2:
+        num = float(np.sum(rw2[1:] * rw2[:-1]))
+        rho = float(np.clip(num / max(float(np.sum(rw2 * rw2)), 1e-300), 0.0, 0.9))
+    else:
+        rho = 0.0
+    inflation = float(np.sqrt((1.0 + rho) / (1.0 - rho)))
+    sigma = inflation * np.sqrt(np.diag(cov_scaled)) / scale
+    return Estimate(list(names), x, sigma, sig, float(np.linalg.cond(Aw)), r * n, rho,
+                    inflation)
 
 
 def predict(W: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -103,5 +117,7 @@ def predict(W: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 
 def rms(residual: np.ndarray) -> np.ndarray:
-    """Per joint RMS of a (samples, n) residual."""
+    """Per joint RMS of a (samples, n) residual (NaN when there is no sample)."""
+    if residual.shape[0] == 0:
+        return np.full(residual.shape[1], np.nan)
     return np.sqrt(np.mean(residual ** 2, axis=0))

@@ -59,7 +59,8 @@ def _expected(n: int) -> str:
     return f"t, q1..q{n}, optionally qd1..qd{n}, and tau1..tau{n}"
 
 
-def _header(path: str, line: int, header: list[str], n: int) -> tuple[dict[str, int], bool, list[str]]:
+def _header(path: str, line: int, header: list[str], n: int
+            ) -> tuple[dict[str, int], bool, list[str]]:
     names = [h.strip() for h in header]
     where = {}
     problems = []

@@ -79,12 +79,24 @@ class IdentificationModel:
         return str(self.base.values[k])
 
 
+def with_values(robot: Robot, values: dict[str, float]) -> Robot:
+    """The table's symbolic lengths and gravity given numbers (``--values``): the lengths
+    become constants, the gravity components numbers."""
+    given = {s.name: float(values[s.name]) for s in robot.parameters if s.name in values}
+    gravity = tuple(sp.sympify(g).subs({symbol(k): v for k, v in values.items()})
+                    for g in robot.gravity)
+    return dataclasses.replace(
+        robot, constants={**robot.constants, **{k: v for k, v in given.items() if v != 0}},
+        parameters=tuple(s for s in robot.parameters if s.name not in given),
+        gravity=gravity)
+
+
 def _check_numeric(robot: Robot) -> None:
     if robot.parameters:
         raise ModelError(
             f"{robot.path}: the lengths {', '.join(s.name for s in robot.parameters)} have "
             "no value; identification needs the geometry in numbers (give them under "
-            "constants:)")
+            "constants: or with --values)")
     grav = [g for g in robot.gravity if not sp.sympify(g).is_number]
     if grav:
         raise ModelError(f"{robot.path}: gravity is symbolic; identification needs it in "

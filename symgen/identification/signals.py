@@ -129,14 +129,33 @@ def time_base(t: np.ndarray, lines: np.ndarray | None, path: str):
                         "the log is not in time order (two logs joined?)"])
     i = np.arange(t.size)
     window = min(MEDIAN_WINDOW, 2 * ((t.size - 1) // 2) + 1)
-    drift = ndimage.median_filter(t - t[0] - i * period, size=window, mode="reflect")
-    clean = t[0] + i * period + drift
+
+    def drift(period):
+        raw = t - t[0] - i * period
+        out = ndimage.median_filter(raw, size=window, mode="nearest")
+        for k in range(min(window // 2, t.size)):  # near the ends, shrinking symmetric
+            out[k] = np.median(raw[:2 * k + 1])  # windows: a step close to an end stays
+            out[-1 - k] = np.median(raw[t.size - 1 - 2 * k:])
+        return out
+
+    # The median step is off by the jitter's noise and by the missing samples; a wrong
+    # period is a slope of the drift, a missing sample a step of one period: the slope is
+    # the mean rise over short spans that hold no step.
+    span = window
+    for _ in range(2):
+        s = drift(period)
+        if t.size <= 4 * span:
+            break
+        rise = s[span:] - s[:-span]
+        flat = rise < 0.5 * period
+        if flat.sum() > 0.5 * rise.size:
+            period += float(np.mean(rise[flat])) / span
+    s = drift(period)
+    clean = t[0] + i * period + s
     # the median of a staircase can tie over a window; keep the times strictly increasing
-    clean = np.maximum.accumulate(clean + 1e-6 * period * i) - 1e-6 * period * i
     step = np.diff(clean)
     if step.size and step.min() <= 0:
         clean = t[0] + np.cumsum(np.concatenate([[0.0], np.maximum(step, 0.05 * period)]))
-    period = float(np.median(np.diff(clean)))
     return clean, period, float(np.sqrt(np.mean((t - clean) ** 2)))
 
 
