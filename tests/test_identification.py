@@ -216,9 +216,10 @@ def test_consistent_when_least_squares_is_not(puma_log):
     assert est_like.consistent
     assert not cons.problems(m, est_like.standard)
     assert cons.inertia_positive(m, m.K @ est_like.standard) > 0
-    if not plain.consistent:
-        assert plain.standard is None
-    assert est_like.standard_fit.rms_validation_all < 1.3 * plain.wls.rms_validation_all
+    assert not plain.consistent and plain.standard is None  # no table written
+    assert any("pseudo-inertia" in p for p in plain.physical_problems)
+    # on held-out samples the consistent set does about as well (here: better)
+    assert est_like.standard_fit.rms_validation_all < 1.05 * plain.wls.rms_validation_all
 
 
 def test_identify_is_deterministic(puma_log, tmp_path):
