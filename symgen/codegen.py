@@ -101,9 +101,9 @@ def build_igm(robot: Robot) -> BuiltIgm:
 
 
 DYNAMIC = ("idm", "inertia", "gravity", "coriolis", "h", "ddm", "regressor", "ctc",
-           "dynamics")
+           "dynamics", "floating")
 # the models built around the Newton-Euler IDM, whose gyroscopic form is chosen per robot
-NEEDS_GYRO = ("idm", "h", "ddm", "coriolis", "dynamics")
+NEEDS_GYRO = ("idm", "h", "ddm", "coriolis", "dynamics", "floating")
 
 
 def _choose_gyro(robot: Robot, base) -> str:

@@ -73,6 +73,9 @@ class Robot:
     igm: dict = field(default_factory=dict)
     # what the table leaves to an assumption (symgen.errors.Problem, printed as warnings)
     notes: tuple = ()
+    # a free 6-DOF base (frame 0 moves) and the base link's XX..M (about O_0, in frame 0)
+    floating: bool = False
+    base_inertia: dict = field(default_factory=dict)
 
     @property
     def n_frames(self) -> int:

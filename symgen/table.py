@@ -17,8 +17,9 @@ from .errors import Problem, TableError
 from .robot import GEOMETRIC_KEYS, INERTIAL_KEYS, Frame, Robot, symbol
 from .yamlnodes import DuplicateKeyError, Located, YamlSyntaxError, load_located
 
-TOP_KEYS = ("name", "title", "source", "constants", "parameters", "gravity", "frames", "Z", "E",
-            "kinematics", "igm")
+TOP_KEYS = ("name", "title", "source", "constants", "parameters", "gravity", "base",
+            "base_inertia", "frames", "Z", "E", "kinematics", "igm")
+BASE_BODY_KEYS = INERTIAL_KEYS[:10]
 KINEMATICS_KEYS = ("projections", "frames")
 IGM_KEYS = ("fixed", "task")
 TASK_ELEMENTS = ("sx", "sy", "sz", "nx", "ny", "nz", "ax", "ay", "az", "Px", "Py", "Pz")
@@ -266,6 +267,8 @@ def _build(ck: _Checker, root: Located) -> Robot | None:
         if key in top:
             mats[key] = _placement(ck, top[key], key, value)
 
+    floating, base_inertia = _base(ck, top, value)
+
     kin = _kinematics(ck, top.get("kinematics"), len(frames)) if "kinematics" in top else {}
     igm = _igm(ck, top["igm"], frames) if "igm" in top else {}
 
@@ -285,7 +288,39 @@ def _build(ck: _Checker, root: Located) -> Robot | None:
         title=texts.get("title", ""),
         source=texts.get("source", ""),
         path=ck.path,
+        floating=floating,
+        base_inertia=base_inertia,
     )
+
+
+def _base(ck: _Checker, top: dict, value) -> tuple[bool, dict]:
+    """``base: fixed`` (default) or ``floating`` (a free 6-DOF base: frame 0 moves), and
+    the base link's inertial parameters (about O_0, in frame 0; symbolic XX0..M0 unless
+    given)."""
+    floating = False
+    if "base" in top:
+        node = top["base"]
+        if node.value not in ("fixed", "floating"):
+            ck.error(node, "base", f"expected fixed or floating, got {_describe(node.value)}")
+        floating = node.value == "floating"
+    inertia = {k: symbol(f"{k}0") for k in BASE_BODY_KEYS}
+    if "base_inertia" in top:
+        node = top["base_inertia"]
+        if not floating:
+            ck.error(node, "base_inertia", "only a floating base (base: floating) has "
+                     "inertial parameters that matter")
+            return floating, {}
+        imap = ck.mapping(node, "base_inertia", BASE_BODY_KEYS)
+        for key, item in (imap or {}).items():
+            e = value(item, f"base_inertia.{key}")
+            if e is not None:
+                inertia[key] = e
+        if imap is not None:
+            if inertia["M"].is_number and inertia["M"] < 0:
+                ck.error(imap.get("M", node), "base_inertia.M", "mass must not be negative")
+            else:
+                _check_physical(ck, node, "base_inertia", inertia)
+    return floating, (inertia if floating else {})
 
 
 def _frame(ck: _Checker, fnode: Located, j: int, value, labels) -> Frame | None:

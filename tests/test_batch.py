@@ -30,7 +30,13 @@ def test_batch_equals_scalar_calls(generated):
             one = [batch[i.name][k] if i.name in batch else params[i.name]
                    for i in prog.inputs]
             ref.append(fn(*one))
-        np.testing.assert_allclose(got, np.array(ref), rtol=1e-12, atol=1e-12, err_msg=name)
+        if isinstance(got, tuple):  # several outputs (idm_floating: F0, tau)
+            for k, part in enumerate(got):
+                np.testing.assert_allclose(part, np.array([r[k] for r in ref]), rtol=1e-12,
+                                           atol=1e-12, err_msg=f"{name} output {k}")
+        else:
+            np.testing.assert_allclose(got, np.array(ref), rtol=1e-12, atol=1e-12,
+                                       err_msg=name)
         checked += 1
     assert checked >= 5
 

@@ -333,7 +333,17 @@ def ddm(robot: Robot, gyro: str = "jw") -> Program:
     A = composite_inertia(prog, robot, slots)
     names = [[f"A{index_label(r + 1, c + 1)}" for c in range(n)] for r in range(n)]
     A = prog.assign_matrix(names, A)
-    # LDL': A = L D L', L unit lower triangular
+    x = ldl_solve(prog, A, [t - h for t, h in zip(tau, H)],
+                  [f"QDD{index_label(k + 1)}" for k in range(n)])
+    prog.add_output("qdd", (n,), x, "joint accelerations [rad/s^2 or m/s^2]")
+    return prog
+
+
+def ldl_solve(prog: Program, A: sp.Matrix, rhs, out_names) -> list[sp.Expr]:
+    """x with A x = rhs by an LDL' factorization written out (A = L D L', L unit lower
+    triangular): no inverse formed; each pivot DLk is a guarded denominator. The right-hand
+    side is named Rk after the factorization."""
+    n = A.shape[0]
     L = sp.eye(n)
     D = [None] * n
     inv = [None] * n
@@ -344,17 +354,16 @@ def ddm(robot: Robot, gyro: str = "jw") -> Program:
         for i in range(j + 1, n):
             lij = (A[i, j] - sum(L[i, k] * L[j, k] * D[k] for k in range(j))) * inv[j]
             L[i, j] = prog.assign(f"L{index_label(i + 1, j + 1)}", lij)
-    rhs = [prog.assign(f"R{index_label(k + 1)}", t - h) for k, (t, h) in enumerate(zip(tau, H))]
+    rhs = [prog.assign(f"R{index_label(k + 1)}", r) for k, r in enumerate(rhs)]
     y = [None] * n
     for i in range(n):
         y[i] = prog.assign(f"Y{index_label(i + 1)}",
                            rhs[i] - sum(L[i, k] * y[k] for k in range(i)))
     x = [None] * n
     for i in reversed(range(n)):
-        x[i] = prog.assign(f"QDD{index_label(i + 1)}",
+        x[i] = prog.assign(out_names[i],
                            y[i] * inv[i] - sum(L[k, i] * x[k] for k in range(i + 1, n)))
-    prog.add_output("qdd", (n,), x, "joint accelerations [rad/s^2 or m/s^2]")
-    return prog
+    return x
 
 
 def regressor(robot: Robot) -> Program:

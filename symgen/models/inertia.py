@@ -26,39 +26,57 @@ from ..vectors import hat as _hat
 _PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2))
 
 
+def _composite(prog: Program, chain: Chain, j: int, p, kids, comp):
+    """Composite link j: its own parameters plus its children's composites, named."""
+    J = sp.Matrix([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
+                   [p["XZ"], p["YZ"], p["ZZ"]]])
+    MS = sp.Matrix([p["MX"], p["MY"], p["MZ"]])
+    M = p["M"]
+    for k in kids:
+        Jk, MSk, Mk = comp[k]
+        R = chain.rotation(j, k)
+        pos = chain.position(j, k)
+        # named first (SYMORO's AS): numeric lengths in p then multiply one quantity each
+        s = sp.Matrix([prog.assign(f"AS{index_label(k)}{'XYZ'[i]}", e)
+                       for i, e in enumerate(R * MSk)])
+        ph = _hat(pos)
+        J = J + R * Jk * R.T - (_hat(s) * ph + ph * _hat(s)) - Mk * ph * ph
+        MS = MS + s + Mk * pos
+        M = M + Mk
+    lab = index_label(j)
+    Jn = sp.zeros(3, 3)
+    for r, c in _PAIRS:
+        Jn[r, c] = Jn[c, r] = prog.assign(f"JC{lab}{'XYZ'[r]}{'XYZ'[c]}", J[r, c])
+    MSn = sp.Matrix([prog.assign(f"MSC{lab}{'XYZ'[k]}", MS[k]) for k in range(3)])
+    return Jn, MSn, prog.assign(f"MC{lab}", M)
+
+
 def composite_inertia(prog: Program, robot: Robot, slots) -> sp.Matrix:
+    """A(q) of a fixed-base robot, n x n."""
+    return composite(prog, robot, slots)[0]
+
+
+def composite(prog: Program, robot: Robot, slots, floating: bool = False):
+    """(A, composites). With ``floating``, frame 0 is a moving base with parameters
+    ``slots[0]`` and A is the (6 + n) x (6 + n) matrix of [dV0; qdd], dV0 = [a0; wd0] in
+    frame 0 (Featherstone's floating-base composite-rigid-body algorithm in Khalil's
+    parameters): the base block is the spatial inertia of the whole robot at O_0,
+    [[Mc0 1, -hat(MSc0)], [hat(MSc0), Jc0]], and the column of joint j's unit acceleration
+    holds the wrench it needs at O_0, carried there like the joint rows."""
     chain = Chain(prog, robot)
     comp: dict[int, tuple[sp.Matrix, sp.Matrix, sp.Expr]] = {}
     children: dict[int, list[int]] = {}
     for f in robot.frames:
         children.setdefault(f.ant, []).append(f.j)
     for f in reversed(robot.frames):
-        p = slots[f.j]
-        J = sp.Matrix([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
-                       [p["XZ"], p["YZ"], p["ZZ"]]])
-        MS = sp.Matrix([p["MX"], p["MY"], p["MZ"]])
-        M = p["M"]
-        for k in children.get(f.j, []):
-            Jk, MSk, Mk = comp[k]
-            R = chain.rotation(f.j, k)
-            pos = chain.position(f.j, k)
-            # named first (SYMORO's AS): numeric lengths in p then multiply one quantity each
-            s = sp.Matrix([prog.assign(f"AS{index_label(k)}{'XYZ'[i]}", e)
-                           for i, e in enumerate(R * MSk)])
-            ph = _hat(pos)
-            J = J + R * Jk * R.T - (_hat(s) * ph + ph * _hat(s)) - Mk * ph * ph
-            MS = MS + s + Mk * pos
-            M = M + Mk
-        lab = index_label(f.j)
-        Jn = sp.zeros(3, 3)
-        for r, c in _PAIRS:
-            Jn[r, c] = Jn[c, r] = prog.assign(f"JC{lab}{'XYZ'[r]}{'XYZ'[c]}", J[r, c])
-        MSn = sp.Matrix([prog.assign(f"MSC{lab}{'XYZ'[k]}", MS[k]) for k in range(3)])
-        comp[f.j] = (Jn, MSn, prog.assign(f"MC{lab}", M))
+        comp[f.j] = _composite(prog, chain, f.j, slots[f.j], children.get(f.j, []), comp)
+    if floating:
+        comp[0] = _composite(prog, chain, 0, slots[0], children.get(0, []), comp)
 
     joints = robot.joints
-    col = {f.j: k for k, f in enumerate(joints)}
-    n = len(joints)
+    off = 6 if floating else 0
+    col = {f.j: off + k for k, f in enumerate(joints)}
+    n = len(joints) + off
     A = sp.zeros(n, n)
     z = sp.Matrix([0, 0, 1])
     for f in joints:
@@ -75,7 +93,7 @@ def composite_inertia(prog: Program, robot: Robot, slots) -> sp.Matrix:
                 if node == f.j:
                     val = val + slots[f.j]["IA"]
                 A[col[node], col[f.j]] = A[col[f.j], col[node]] = val
-            if fr.ant == 0:
+            if fr.ant == 0 and not floating:
                 break
             R = chain.rotation(fr.ant, node)
             pos = chain.position(fr.ant, node)
@@ -84,4 +102,15 @@ def composite_inertia(prog: Program, robot: Robot, slots) -> sp.Matrix:
             mw = R * mw + cross(pos, fw)
             mw = sp.Matrix([prog.assign(f"AN{lab}{'XYZ'[k]}", mw[k]) for k in range(3)])
             node = fr.ant
-    return A
+            if node == 0:  # floating: the wrench joint j needs at the base
+                for k in range(3):
+                    A[k, col[f.j]] = A[col[f.j], k] = fw[k]
+                    A[3 + k, col[f.j]] = A[col[f.j], 3 + k] = mw[k]
+                break
+    if floating:
+        J0, MS0, M0 = comp[0]
+        A[:3, :3] = M0 * sp.eye(3)
+        A[:3, 3:6] = -_hat(MS0)
+        A[3:6, :3] = _hat(MS0)
+        A[3:6, 3:6] = J0
+    return A, comp

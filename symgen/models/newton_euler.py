@@ -80,28 +80,30 @@ def link_wrenches(prog: Program, rec: Recursion, robot: Robot, params: Params,
                   gyro: str = "jw"):
     """F_j, M_j of eqs. [84], [85] for every frame. ``gyro`` chooses how w x (J w) is
     computed: "jw" names J w first (SYMORO), "dv" uses the products w_k w_l."""
-    out = {}
-    for f in robot.frames:
-        p = params[f.j]
-        st = rec.state[f.j]
-        MS = sp.Matrix([p["MX"], p["MY"], p["MZ"]])
-        J = inertia_tensor(p)
-        F = sp.zeros(3, 1)
-        if p["M"] != 0:
-            F = F + st.vd * p["M"]
-        if any(x != 0 for x in MS):
-            F = F + rec.U(f.j) * MS
-        F = _vec(prog, "F", f.j, F)
-        if not any(x != 0 for x in J):
-            M = cross(MS, st.vd)
-        elif gyro == "grouped":
-            M = _moment_grouped(rec, f.j, p) + cross(MS, st.vd)
-        elif gyro == "dv":
-            M = J * st.wd + _gyroscopic_dv(rec, f.j, p) + cross(MS, st.vd)
-        else:
-            M = J * st.wd + cross(st.w, _vec(prog, "JW", f.j, J * st.w)) + cross(MS, st.vd)
-        out[f.j] = (F, _vec(prog, "No", f.j, M))
-    return out
+    return {f.j: link_wrench(prog, rec, f.j, params[f.j], gyro) for f in robot.frames}
+
+
+def link_wrench(prog: Program, rec: Recursion, j: int, p: dict[str, sp.Expr],
+                gyro: str = "jw"):
+    """F_j, M_j of eqs. [84], [85] for one link (frame 0 too, when the base moves)."""
+    st = rec.state[j]
+    MS = sp.Matrix([p["MX"], p["MY"], p["MZ"]])
+    J = inertia_tensor(p)
+    F = sp.zeros(3, 1)
+    if p["M"] != 0:
+        F = F + st.vd * p["M"]
+    if any(x != 0 for x in MS):
+        F = F + rec.U(j) * MS
+    F = _vec(prog, "F", j, F)
+    if not any(x != 0 for x in J):
+        M = cross(MS, st.vd)
+    elif gyro == "grouped":
+        M = _moment_grouped(rec, j, p) + cross(MS, st.vd)
+    elif gyro == "dv":
+        M = J * st.wd + _gyroscopic_dv(rec, j, p) + cross(MS, st.vd)
+    else:
+        M = J * st.wd + cross(st.w, _vec(prog, "JW", j, J * st.w)) + cross(MS, st.vd)
+    return F, _vec(prog, "No", j, M)
 
 
 def backward(prog: Program, chain: Chain, robot: Robot, wrenches, fe=None):

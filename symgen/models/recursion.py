@@ -39,11 +39,14 @@ class Recursion:
     """Runs the forward recursion once; ``U(j)`` is named only where it is needed."""
 
     def __init__(self, prog: Program, chain: Chain, robot: Robot, qd, qdd, vd0,
-                 velocity: bool = False):
+                 velocity: bool = False, base: FrameState | None = None):
+        """``base``: the state of frame 0 when the base moves (a floating base: w0, wd0,
+        vd0 = its acceleration minus gravity, v0); a fixed base has w0 = wd0 = 0 and
+        vd0 = -g."""
         self.prog, self.chain, self.robot = prog, chain, robot
         zero = sp.zeros(3, 1)
-        self.state: dict[int, FrameState] = {0: FrameState(zero, zero, sp.Matrix(vd0),
-                                                           zero if velocity else None)}
+        self.state: dict[int, FrameState] = {0: base if base is not None else FrameState(
+            zero, zero, sp.Matrix(vd0), zero if velocity else None)}
         qd_of = dict(zip((f.j for f in robot.joints), qd))
         qdd_of = dict(zip((f.j for f in robot.joints), qdd))
         for f in robot.frames:

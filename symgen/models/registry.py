@@ -6,7 +6,7 @@ from collections.abc import Callable
 
 from ..program import Program
 from ..robot import Robot
-from . import dynamics, geometry, inverse_kinematics, kinematics
+from . import dynamics, floating, geometry, inverse_kinematics, kinematics
 
 CHRISTOFFEL_UP_TO = 8
 
@@ -41,6 +41,12 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     "h": lambda r: [[dynamics.h_vector(r, dynamics.best_gyro(r))]],
     "ddm": lambda r: [[dynamics.ddm(r, dynamics.best_gyro(r))]],
     "regressor": lambda r: [[dynamics.regressor(r)]],
+    # a floating base (table: base: floating): F0 and tau, the (6+n)^2 inertia matrix, the
+    # base and joint accelerations, the centre of mass and its Jacobian; nothing otherwise
+    "floating": lambda r: [[floating.idm_floating(r, dynamics.best_gyro(r))],
+                           [floating.inertia_floating(r)],
+                           [floating.ddm_floating(r, dynamics.best_gyro(r))],
+                           [floating.com_floating(r)]] if r.floating else [],
     # inverse geometric model by Paul's method, built by codegen (not a Program: branches)
     "igm": lambda r: [],
     # computed-torque controller step, written by the templates around the generated IDM

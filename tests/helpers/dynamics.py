@@ -21,6 +21,10 @@ def standard_values(robot: Robot, rng) -> dict[int, dict[str, float]]:
     """Numbers for every inertial parameter: the table's where given, random otherwise
     (a symbolic link gets a whole random consistent body)."""
     out = {}
+    if robot.floating:  # the base link (frame 0)
+        rand = random_link(rng)
+        out[0] = {k: float(e) if e.is_number else rand[k]
+                  for k, e in robot.base_inertia.items()}
     for f in robot.frames:
         rand = random_link(rng)
         vals = {}
@@ -32,16 +36,18 @@ def standard_values(robot: Robot, rng) -> dict[int, dict[str, float]]:
 
 
 def std_vector(robot: Robot, std) -> np.ndarray:
-    """The ``std`` input of the generated functions: the symbolic standard parameters."""
-    return np.array([std[f.j][k] for f in robot.frames for k in INERTIAL_KEYS
-                     if f.inertia[k].is_Symbol])
+    """The ``std`` input of the generated functions: the symbolic standard parameters
+    (a floating base's first)."""
+    base = [std[0][k] for k, e in robot.base_inertia.items() if e.is_Symbol]
+    return np.array(base + [std[f.j][k] for f in robot.frames for k in INERTIAL_KEYS
+                            if f.inertia[k].is_Symbol])
 
 
-def pinocchio_dynamics(robot: Robot, std, gravity):
+def pinocchio_dynamics(robot: Robot, std, gravity, floating: bool = False):
     import pinocchio as pin
 
     values = numeric_values(robot)
-    model, ids = pinocchio_model(robot, values)
+    model, ids = pinocchio_model(robot, values, floating)
 
     def inertia(p):
         m = p["M"]
@@ -51,6 +57,8 @@ def pinocchio_dynamics(robot: Robot, std, gravity):
         c = ms / m if m > 0 else np.zeros(3)
         return pin.Inertia(m, c, J - m * (c @ c * np.eye(3) - np.outer(c, c)))
 
+    if floating:
+        model.inertias[ids[0]] = inertia(std[0])
     for f in robot.joints:
         model.inertias[ids[f.j]] = inertia(std[f.j])
         model.armature[model.joints[ids[f.j]].idx_v] = std[f.j]["IA"]

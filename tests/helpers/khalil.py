@@ -91,16 +91,22 @@ class PinIds(dict):
         return data.oMi[self[j]].homogeneous
 
 
-def pinocchio_model(robot: Robot, values: dict):
+def pinocchio_model(robot: Robot, values: dict, floating: bool = False):
     """A Pinocchio model with joint j = frame j (revolute about z / prismatic along z);
     a fixed frame is an operational frame of the joint that carries it.
 
     Joint placement: Rz(gamma) Tz(b) Rx(alpha) Tx(d) times the constant part of
-    Rz(theta) Tz(r), i.e. the offsets of theta (revolute) or r (prismatic)."""
+    Rz(theta) Tz(r), i.e. the offsets of theta (revolute) or r (prismatic).
+
+    ``floating``: the base moves, on a free-flyer root joint (the table's base: floating);
+    otherwise frame 0 is the universe (every fixed-base model, floating tables too)."""
     import pinocchio as pin
 
     model = pin.Model()
     ids = PinIds()
+    if floating:  # frame 0 moves: a free-flyer root joint carries the base link
+        ids.joint_of[0] = ids[0] = model.addJoint(0, pin.JointModelFreeFlyer(),
+                                                  pin.SE3.Identity(), "base")
     for f in robot.frames:
         g = {k: float(sp.sympify(getattr(f, k)).subs(values).subs(
             {f.q: 0} if f.q is not None else {}))
