@@ -271,12 +271,16 @@ def _read_values(path: str, robot) -> dict[str, float]:
 @click.option("--name", help="robot name (default: from the URDF)")
 @click.option("--gravity", default=None, metavar="GX,GY,GZ",
               help="gravity in the URDF's root link (the world) [default: 0,0,-9.81]")
+@click.option("--floating", is_flag=True,
+              help="the base link floats (a free 6-DOF base): floating-base models; with "
+                   "no --tip/--tips, the whole tree")
 @click.option("--literal-angles", is_flag=True,
               help="keep angles the URDF rounds (1.5708) as written instead of reading "
                    "them as multiples of pi/2")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
               help="table to write, e.g. robots/panda.yaml")
-def import_urdf(urdf, base, tip, tips, whole_tree, name, gravity, literal_angles, output):
+def import_urdf(urdf, base, tip, tips, whole_tree, name, gravity, floating, literal_angles,
+                output):
     """Turn the serial chain of URDF between two links into a robot table."""
     from . import urdf as urdf_mod
 
@@ -292,11 +296,13 @@ def import_urdf(urdf, base, tip, tips, whole_tree, name, gravity, literal_angles
     if sum(x is not None and x is not False for x in (tip, tip_list, whole_tree or None)) > 1:
         _fail(["give one of --tip, --tips and --tree"])
     try:
-        if whole_tree or (tip_list and len(tip_list) > 1):
+        if whole_tree or (tip_list and len(tip_list) > 1) or floating:
             from . import urdf_tree
 
+            if floating and tip is not None:
+                tip_list = [tip]
             data, warnings = urdf_tree.import_tree(urdf, base, tip_list, name, g,
-                                                   literal_angles)
+                                                   literal_angles, floating)
         else:
             data, warnings = urdf_mod.import_chain(urdf, base, tip_list[0] if tip_list
                                                    else tip, name, g, literal_angles)

@@ -610,8 +610,9 @@ def _inertia(k, Fk, links, owner, W, joint) -> dict:
         ms += link.mass * c
         m += link.mass
     out = {"XX": J[0, 0], "XY": J[0, 1], "XZ": J[0, 2], "YY": J[1, 1], "YZ": J[1, 2],
-           "ZZ": J[2, 2], "MX": ms[0], "MY": ms[1], "MZ": ms[2], "M": m, "IA": joint.rotor_inertia,
-           "FS": joint.friction, "FV": joint.damping}
+           "ZZ": J[2, 2], "MX": ms[0], "MY": ms[1], "MZ": ms[2], "M": m}
+    if joint is not None:  # None: the base link of a floating robot, which has no joint
+        out.update(IA=joint.rotor_inertia, FS=joint.friction, FV=joint.damping)
     return {key: (0 if abs(v) < 1e-12 else float(v)) for key, v in out.items()}
 
 

@@ -51,9 +51,13 @@ def _relative(A: np.ndarray, F: np.ndarray, snaps: U.Snaps):
 
 
 def import_tree(path, base: str | None, tips: list[str] | None, name: str | None = None,
-                gravity=None, literal_angles: bool = False) -> tuple[dict, list[str]]:
+                gravity=None, literal_angles: bool = False, floating: bool = False
+                ) -> tuple[dict, list[str]]:
     """The table of the subtree spanned by ``tips`` (None: every movable joint below the
-    base) and warnings."""
+    base) and warnings. ``floating``: the base link floats (``base: floating``); frame 0 is
+    then the base link's own frame (no Z: the base's velocity is given in it), every frame
+    on the base is placed from it with gamma and b, the base link's inertia (and that of the
+    links fixed to it) is ``base_inertia``, and gravity is the world's."""
     snaps = U.Snaps(literal=literal_angles)
     robot_name, links, joints = U.parse(path, snaps)
     warnings: list[str] = []
@@ -177,9 +181,11 @@ def import_tree(path, base: str | None, tips: list[str] | None, name: str | None
         z = Uz[jn]
         ant = number[parent[jn]] if parent[jn] else 0
         first = kids[parent[jn]][0] == jn
-        A = None if k == 1 else F[ant]
+        if floating and k == 1:
+            F[0] = np.eye(4)  # the base link's frame
+        A = None if k == 1 and not floating else F[ant]
         gamma = b = 0.0
-        if A is not None and not first:
+        if A is not None and (not first or (floating and ant == 0)):
             gamma, b, A = _intermediate(A, P[jn], z, snaps)
         # origin and x of frame k
         nxt = first_successor(jn)
@@ -198,10 +204,11 @@ def import_tree(path, base: str | None, tips: list[str] | None, name: str | None
                 x = x - (x @ z) * z
                 x = x / np.linalg.norm(x)
         F[k] = U._frame(o, z, x)
-        if k == 1:
+        if k == 1 and not floating:
             F[0] = F[1]
             A = F[0]
-        alpha, d, theta, r = (0.0, 0.0, 0.0, 0.0) if k == 1 else _relative(A, F[k], snaps)
+        alpha, d, theta, r = ((0.0, 0.0, 0.0, 0.0) if k == 1 and not floating
+                              else _relative(A, F[k], snaps))
         sigma = U.MOVABLE[j.type]
         geometry[k] = (ant, sigma, gamma, b, alpha, d, theta, r)
         head: dict = {"j": k, "ant": ant}
@@ -234,7 +241,11 @@ def import_tree(path, base: str | None, tips: list[str] | None, name: str | None
         snaps.pose = _self_check_tree(path, tips, {t: [literal[j.name] for j in paths[t]]
                                                    for t in tips}, geometry, Z, number,
                                       check=False)
-    g0 = U.gravity_in_frame0(base, by_child, Z, gravity, warnings)
+    if floating:  # gravity in the world, the base's orientation an input of the models
+        g0 = [U._exact(float(v)) for v in (gravity if gravity is not None
+                                             else (0.0, 0.0, -9.81))]
+    else:
+        g0 = U.gravity_in_frame0(base, by_child, Z, gravity, warnings)
     note = snaps.note()
     if note:
         warnings.append(note)
@@ -247,6 +258,14 @@ def import_tree(path, base: str | None, tips: list[str] | None, name: str | None
         "frames": entries,
         "Z": [[U._exact(v) for v in row] for row in Z[:3]] + [[0, 0, 0, 1]],
     }
+    if floating:
+        del table["Z"]
+        body = U._inertia(0, F[0], links, owner, W, None)
+        table = {**{k: v for k, v in table.items() if k != "frames"}, "base": "floating",
+                 "base_inertia": {k: body[k] for k in ("XX", "XY", "XZ", "YY", "YZ", "ZZ",
+                                                       "MX", "MY", "MZ", "M")},
+                 "frames": entries}
+        table["source"] += " --floating"
     return table, warnings
 
 

@@ -131,3 +131,92 @@ def test_floating_table_errors(tmp_path):
     bad.write_text("name: b\nbase: floating\nbase_inertia: {M: -1}\nframes:\n  - {j: 1}\n")
     with pytest.raises(symgen.TableError, match="mass must not be negative"):
         symgen.load(bad)
+
+
+# --- a real quadruped: Solo 12 from example-robot-data, imported with --floating ---
+
+@pytest.fixture(scope="module")
+def solo(tmp_path_factory):
+    from helpers.generated import CLibrary, compile_shared, compilers, import_module
+    from test_urdf import ERD
+
+    from symgen import codegen, table, urdf_tree
+    from symgen.printers.c import print_function
+    from symgen.urdf import to_yaml
+    from symgen.writer import write_folder
+
+    if ERD is None:
+        pytest.skip("example-robot-data is not installed")
+    path = str(ERD / "solo_description" / "robots" / "solo12.urdf")
+    data, warnings = urdf_tree.import_tree(path, None, None, floating=True)
+    root = tmp_path_factory.mktemp("solo")
+    (root / "solo12.yaml").write_text(to_yaml(data, warnings))
+    robot = table.load(root / "solo12.yaml")
+    built = codegen.build_models(robot, ("floating",), jobs=2)
+    folder = root / robot.name
+    write_folder(folder, codegen.render(robot, built, models=("floating",)))
+    functions = [print_function(b.program, robot.name) for b in built]
+    for f in functions:
+        object.__setattr__(f, "name", f.name[len(robot.name) + 1:])
+    libs = [CLibrary(compile_shared([folder / f"{robot.name}.c"],
+                                    folder / f"lib_{cc}.so", cc), robot.name, functions)
+            for cc in compilers()]
+    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
+    return robot, import_module(folder / f"{robot.name}.py", robot.name), libs, model
+
+
+def test_solo12_floating_models_against_pinocchio_from_the_urdf(solo):
+    """The table imported with --floating, every floating-base model in C (gcc, clang) and
+    Python, against Pinocchio's model built from the same URDF with a free flyer."""
+    robot, py, libs, model = solo
+    data = model.createData()
+    n = robot.dof
+    assert n == 12 and model.nv == 18
+    # table joint k -> Pinocchio velocity index, by the URDF joint names
+    iv = [model.joints[model.getJointId(f.label)].idx_v for f in robot.joints]
+    iq = [model.joints[model.getJointId(f.label)].idx_q for f in robot.joints]
+    perm = list(range(6)) + iv
+    rng = np.random.default_rng(12)
+    for _ in range(10):
+        qj, qd, qdd = rng.uniform(-1, 1, n), rng.normal(size=n), rng.normal(size=n)
+        quat = pin.Quaternion(rng.normal(size=4)).normalized()
+        R0 = quat.toRotationMatrix()
+        v0, w0, a_sp, wd0 = (rng.normal(size=3) for _ in range(4))
+        q = np.zeros(model.nq)
+        q[:3] = rng.normal(size=3)
+        q[3:7] = quat.coeffs()
+        q[iq] = qj
+        v, a = np.zeros(model.nv), np.zeros(model.nv)
+        v[:6], a[:6] = np.r_[v0, w0], np.r_[a_sp, wd0]
+        v[iv], a[iv] = qd, qdd
+        a0 = a_sp + np.cross(w0, v0)
+        ref = pin.rnea(model, data, q, v, a)
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        tau_in, fext = rng.normal(size=n), rng.normal(size=6)
+        u = np.zeros(model.nv)
+        u[:6], u[iv] = fext, tau_in
+        acc = pin.aba(model, data, q, v, u)
+        pin.centerOfMass(model, data, q)
+        Jcom = pin.jacobianCenterOfMass(model, data, q)
+        for lib in libs:
+            F0, tau = lib.call("idm_floating", qj, qd, qdd, np.r_[v0, w0], np.r_[a0, wd0],
+                               R0.ravel())
+            pF0, ptau = py.idm_floating(qj, qd, qdd, np.r_[v0, w0], np.r_[a0, wd0],
+                                        R0.ravel())
+            scale = 1.0 + np.abs(ref).max()
+            for x in (F0, pF0):
+                np.testing.assert_allclose(x, ref[:6], atol=1e-10 * scale)
+            for x in (tau, ptau):
+                np.testing.assert_allclose(x, ref[iv], atol=1e-10 * scale)
+            A = lib.call("inertia_floating", qj).reshape(18, 18)
+            np.testing.assert_allclose(A, M[np.ix_(perm, perm)], atol=1e-12)
+            dV0, qdd_out = lib.call("ddm_floating", qj, qd, np.r_[v0, w0], R0.ravel(), tau_in,
+                                    fext)
+            np.testing.assert_allclose(dV0, np.r_[acc[:3] + np.cross(w0, v0), acc[3:6]],
+                                       atol=1e-8 * (1 + np.abs(acc).max()))
+            np.testing.assert_allclose(qdd_out, acc[iv], atol=1e-8 * (1 + np.abs(acc).max()))
+            mass, c, Jc = lib.call("com_floating", qj)
+            assert mass[0] == pytest.approx(sum(i.mass for i in model.inertias), rel=1e-12)
+            np.testing.assert_allclose(R0 @ c + q[:3], data.com[0], atol=1e-12)
+            np.testing.assert_allclose((R0 @ Jc.reshape(3, -1))[:, perm], Jcom, atol=1e-12)
