@@ -54,7 +54,13 @@ def summary(robot: Robot) -> str:
                                              sorted(robot.constants.items())))
     if robot.parameters:
         out.append("symbolic parameters: " + ", ".join(s.name for s in robot.parameters))
-    out.append("gravity (frame 0): [" + ", ".join(text(g) for g in robot.gravity) + "]")
+    if robot.floating:
+        out.append("base: floating (frame 0 is the base link's frame and moves); gravity in "
+                   "the world: [" + ", ".join(text(g) for g in robot.gravity) + "]")
+        out.append("base link (about O_0, in frame 0): " + ", ".join(
+            f"{k} = {text(v)}" for k, v in robot.base_inertia.items()))
+    else:
+        out.append("gravity (frame 0): [" + ", ".join(text(g) for g in robot.gravity) + "]")
     for key in ("Z", "E"):
         m = getattr(robot, key)
         if m is not None:

@@ -641,7 +641,17 @@ def export(robot, path: str | Path, values: dict[str, float] | None = None) -> l
     notes: list[str] = []
     g0 = np.array([float(sp.sympify(v).subs(values)) for v in robot.gravity])
     root = ET.Element("robot", name=robot.name)
-    ET.SubElement(root, "link", name="frame0")
+    base_link = ET.SubElement(root, "link", name="frame0")
+    if robot.floating:  # a URDF's root link floats when loaded with a free-flyer joint
+        missing = [str(e) for e in robot.base_inertia.values()
+                   if not sp.sympify(e).subs(values).is_number]
+        if missing:
+            raise _err(robot.path, "values", "export-urdf needs a number for the base's "
+                       f"{', '.join(missing)}: give them with --values FILE")
+        _inertial(base_link, {k: float(sp.sympify(v).subs(values))
+                              for k, v in robot.base_inertia.items()})
+        notes.append("the base floats: load the URDF with a free-flyer root joint and import "
+                     "it back with --floating")
     RZ = np.eye(3)
     if robot.Z is not None:
         Z = np.array(sp.Matrix(robot.Z).subs(values), dtype=float)
@@ -663,26 +673,7 @@ def export(robot, path: str | Path, values: dict[str, float] | None = None) -> l
         M = np.array(kk_matrix(**geo), dtype=float)
         link = ET.SubElement(root, "link", name=f"frame{f.j}")
         p = {k: float(sp.sympify(v).subs(values)) for k, v in f.inertia.items()}
-        if p["M"] <= 0:  # massless: the inertia as given, about O_j (URDF needs <inertial>)
-            inertial = ET.SubElement(link, "inertial")
-            ET.SubElement(inertial, "origin", xyz="0 0 0", rpy="0 0 0")
-            ET.SubElement(inertial, "mass", value="0.0")
-            ET.SubElement(inertial, "inertia", **{
-                f"i{a}": repr(p[k]) for a, k in (("xx", "XX"), ("xy", "XY"), ("xz", "XZ"),
-                                                  ("yy", "YY"), ("yz", "YZ"), ("zz", "ZZ"))})
-        if p["M"] > 0:
-            c = np.array([p["MX"], p["MY"], p["MZ"]]) / p["M"]
-            Jo = np.array([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
-                           [p["XZ"], p["YZ"], p["ZZ"]]])
-            Ic = Jo - p["M"] * (c @ c * np.eye(3) - np.outer(c, c))
-            inertial = ET.SubElement(link, "inertial")
-            ET.SubElement(inertial, "origin", xyz=" ".join(repr(float(v)) for v in c),
-                          rpy="0 0 0")
-            ET.SubElement(inertial, "mass", value=repr(float(p["M"])))
-            ET.SubElement(inertial, "inertia", **{
-                f"i{a}": repr(float(Ic[r, c])) for a, (r, c) in
-                {"xx": (0, 0), "xy": (0, 1), "xz": (0, 2), "yy": (1, 1), "yz": (1, 2),
-                 "zz": (2, 2)}.items()})
+        _inertial(link, p)
         kind = {0: "continuous", 1: "prismatic", 2: "fixed"}[f.sigma]
         if f.limits and f.sigma != 2:
             kind = "revolute" if f.sigma == 0 else "prismatic"
@@ -712,6 +703,29 @@ def export(robot, path: str | Path, values: dict[str, float] | None = None) -> l
 
     write_file(Path(path), ET.tostring(root, encoding="unicode") + "\n")
     return notes
+
+
+def _inertial(link, p: dict) -> None:
+    """<inertial> of a link from Khalil's parameters about its frame's origin."""
+    if p["M"] <= 0:  # massless: the inertia as given, about O_j (URDF needs <inertial>)
+        inertial = ET.SubElement(link, "inertial")
+        ET.SubElement(inertial, "origin", xyz="0 0 0", rpy="0 0 0")
+        ET.SubElement(inertial, "mass", value="0.0")
+        ET.SubElement(inertial, "inertia", **{
+            f"i{a}": repr(p[k]) for a, k in (("xx", "XX"), ("xy", "XY"), ("xz", "XZ"),
+                                              ("yy", "YY"), ("yz", "YZ"), ("zz", "ZZ"))})
+        return
+    c = np.array([p["MX"], p["MY"], p["MZ"]]) / p["M"]
+    Jo = np.array([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
+                   [p["XZ"], p["YZ"], p["ZZ"]]])
+    Ic = Jo - p["M"] * (c @ c * np.eye(3) - np.outer(c, c))
+    inertial = ET.SubElement(link, "inertial")
+    ET.SubElement(inertial, "origin", xyz=" ".join(repr(float(v)) for v in c), rpy="0 0 0")
+    ET.SubElement(inertial, "mass", value=repr(float(p["M"])))
+    ET.SubElement(inertial, "inertia", **{
+        f"i{a}": repr(float(Ic[r, k])) for a, (r, k) in
+        {"xx": (0, 0), "xy": (0, 1), "xz": (0, 2), "yy": (1, 1), "yz": (1, 2),
+         "zz": (2, 2)}.items()})
 
 
 def _rpy_text(R) -> str:

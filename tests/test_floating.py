@@ -220,3 +220,36 @@ def test_solo12_floating_models_against_pinocchio_from_the_urdf(solo):
             assert mass[0] == pytest.approx(sum(i.mass for i in model.inertias), rel=1e-12)
             np.testing.assert_allclose(R0 @ c + q[:3], data.com[0], atol=1e-12)
             np.testing.assert_allclose((R0 @ Jc.reshape(3, -1))[:, perm], Jcom, atol=1e-12)
+
+
+def test_floating_round_trip_through_urdf(tmp_path):
+    """export-urdf then import-urdf --floating: the same floating-base dynamics (the table's
+    frames may differ, the models may not)."""
+    from click.testing import CliRunner
+
+    import symgen
+    from symgen.cli import main
+
+    src = TABLE_PATHS["floating_tree"]
+    urdf, back = tmp_path / "ft.urdf", tmp_path / "back.yaml"
+    for args in (["export-urdf", str(src), "-o", str(urdf)],
+                 ["import-urdf", str(urdf), "--floating", "-o", str(back)]):
+        res = CliRunner().invoke(main, args)
+        assert res.exit_code == 0, res.output
+    mods = []
+    for path in (src, back):
+        robot = symgen.load(path)
+        assert robot.floating
+        built = symgen.build(robot, ["floating"])
+        files = symgen.render(robot, built, ["python"], models=["floating"])
+        folder = tmp_path / f"gen_{path.stem}"
+        symgen.write(folder / robot.name, files)
+        mods.append(symgen.generated_module(robot.name, folder))
+    rng = np.random.default_rng(3)
+    for _ in range(10):
+        args = (rng.uniform(-1, 1, 4), rng.normal(size=4), rng.normal(size=4),
+                rng.normal(size=6), rng.normal(size=6),
+                pin.Quaternion(rng.normal(size=4)).normalized().toRotationMatrix().ravel())
+        a, b = (m.idm_floating(*args) for m in mods)
+        for x, y in zip(a, b):
+            np.testing.assert_allclose(x, y, rtol=1e-9, atol=1e-9)

@@ -129,7 +129,11 @@ def test_ikm_solves_velocities(generated):
         status, (qdot, info) = g.c.call_status("ikm", *args)
         qdot_py, st_py, info_py = g.py.ikm(*args)
         sv = np.linalg.svd(J, compute_uv=False)
-        np.testing.assert_allclose(info[0], sv[min(n, 6) - 1], rtol=1e-6, atol=1e-9)
+        # the generated solver takes sqrt of the smallest eigenvalue of J J': a zero
+        # singular value (a tree leaf's Jacobian has the other branches' zero columns)
+        # comes out at about sqrt(eps) sigma_max, 1.5e-8 sigma_max
+        np.testing.assert_allclose(info[0], sv[min(n, 6) - 1], rtol=1e-6,
+                                   atol=max(1e-9, 2e-8 * sv[0]))
         np.testing.assert_allclose(info[1], np.prod(sv[:min(n, 6)]), rtol=1e-6, atol=1e-9)
         assert status == st_py
         if status == 0:
