@@ -104,7 +104,7 @@ def test_ddm_floating_against_aba(floating):
         np.testing.assert_allclose(qdd, ref[6:], atol=1e-9 * scale)
 
 
-def test_com_floating_against_pinocchio(floating):
+def test_com_and_momentum_floating_against_pinocchio(floating):
     g, std, model, data, rng = floating
     total = sum(i.mass for i in model.inertias)
     for _ in range(20):
@@ -115,6 +115,11 @@ def test_com_floating_against_pinocchio(floating):
         np.testing.assert_allclose(s["R0"] @ c + s["pos"], data.com[0], atol=1e-12)
         J = pin.jacobianCenterOfMass(model, data, s["q"])  # world axes, local base velocity
         np.testing.assert_allclose(s["R0"] @ Jc.reshape(3, -1), J, atol=1e-12)
+        (h,) = _both(g, "momentum_floating", s["qj"], s["qd"], np.r_[s["v0"], s["w0"]],
+                     *_params(g, std))
+        hg = pin.computeCentroidalMomentum(model, data, s["q"], s["v"])
+        np.testing.assert_allclose(s["R0"] @ h[:3], hg.linear, atol=1e-12)
+        np.testing.assert_allclose(s["R0"] @ h[3:], hg.angular, atol=1e-12)
 
 
 def test_floating_table_errors(tmp_path):
@@ -133,10 +138,11 @@ def test_floating_table_errors(tmp_path):
         symgen.load(bad)
 
 
-# --- a real quadruped: Solo 12 from example-robot-data, imported with --floating ---
+# --- real robots from example-robot-data, imported with --floating ---
 
-@pytest.fixture(scope="module")
-def solo(tmp_path_factory):
+def _imported(urdf: str, root):
+    """(robot, Python module, C libraries, Pinocchio free-flyer model of the URDF) of the
+    floating-base models only."""
     from helpers.generated import CLibrary, compile_shared, compilers, import_module
     from test_urdf import ERD
 
@@ -147,11 +153,10 @@ def solo(tmp_path_factory):
 
     if ERD is None:
         pytest.skip("example-robot-data is not installed")
-    path = str(ERD / "solo_description" / "robots" / "solo12.urdf")
+    path = str(ERD / urdf)
     data, warnings = urdf_tree.import_tree(path, None, None, floating=True)
-    root = tmp_path_factory.mktemp("solo")
-    (root / "solo12.yaml").write_text(to_yaml(data, warnings))
-    robot = table.load(root / "solo12.yaml")
+    (root / "robot.yaml").write_text(to_yaml(data, warnings))
+    robot = table.load(root / "robot.yaml")
     built = codegen.build_models(robot, ("floating",), jobs=2)
     folder = root / robot.name
     write_folder(folder, codegen.render(robot, built, models=("floating",)))
@@ -165,19 +170,17 @@ def solo(tmp_path_factory):
     return robot, import_module(folder / f"{robot.name}.py", robot.name), libs, model
 
 
-def test_solo12_floating_models_against_pinocchio_from_the_urdf(solo):
-    """The table imported with --floating, every floating-base model in C (gcc, clang) and
-    Python, against Pinocchio's model built from the same URDF with a free flyer."""
-    robot, py, libs, model = solo
+def _against_pinocchio(robot, py, libs, model, trials: int = 10):
+    """Every floating-base model in C (gcc, clang) and Python against Pinocchio's model
+    built from the same URDF with a free flyer; joints matched by their URDF names."""
     data = model.createData()
     n = robot.dof
-    assert n == 12 and model.nv == 18
-    # table joint k -> Pinocchio velocity index, by the URDF joint names
+    assert model.nv == n + 6
     iv = [model.joints[model.getJointId(f.label)].idx_v for f in robot.joints]
     iq = [model.joints[model.getJointId(f.label)].idx_q for f in robot.joints]
     perm = list(range(6)) + iv
     rng = np.random.default_rng(12)
-    for _ in range(10):
+    for _ in range(trials):
         qj, qd, qdd = rng.uniform(-1, 1, n), rng.normal(size=n), rng.normal(size=n)
         quat = pin.Quaternion(rng.normal(size=4)).normalized()
         R0 = quat.toRotationMatrix()
@@ -199,27 +202,46 @@ def test_solo12_floating_models_against_pinocchio_from_the_urdf(solo):
         acc = pin.aba(model, data, q, v, u)
         pin.centerOfMass(model, data, q)
         Jcom = pin.jacobianCenterOfMass(model, data, q)
+        scale = 1.0 + np.abs(ref).max()
+        pF0, ptau = py.idm_floating(qj, qd, qdd, np.r_[v0, w0], np.r_[a0, wd0], R0.ravel())
+        np.testing.assert_allclose(pF0, ref[:6], atol=1e-10 * scale)
+        np.testing.assert_allclose(ptau, ref[iv], atol=1e-10 * scale)
         for lib in libs:
             F0, tau = lib.call("idm_floating", qj, qd, qdd, np.r_[v0, w0], np.r_[a0, wd0],
                                R0.ravel())
-            pF0, ptau = py.idm_floating(qj, qd, qdd, np.r_[v0, w0], np.r_[a0, wd0],
-                                        R0.ravel())
-            scale = 1.0 + np.abs(ref).max()
-            for x in (F0, pF0):
-                np.testing.assert_allclose(x, ref[:6], atol=1e-10 * scale)
-            for x in (tau, ptau):
-                np.testing.assert_allclose(x, ref[iv], atol=1e-10 * scale)
-            A = lib.call("inertia_floating", qj).reshape(18, 18)
-            np.testing.assert_allclose(A, M[np.ix_(perm, perm)], atol=1e-12)
+            np.testing.assert_allclose(F0, ref[:6], atol=1e-10 * scale)
+            np.testing.assert_allclose(tau, ref[iv], atol=1e-10 * scale)
+            A = lib.call("inertia_floating", qj).reshape(n + 6, n + 6)
+            np.testing.assert_allclose(A, M[np.ix_(perm, perm)], atol=1e-12 * (1 + M.max()))
             dV0, qdd_out = lib.call("ddm_floating", qj, qd, np.r_[v0, w0], R0.ravel(), tau_in,
                                     fext)
+            big = 1e-8 * (1 + np.abs(acc).max())
             np.testing.assert_allclose(dV0, np.r_[acc[:3] + np.cross(w0, v0), acc[3:6]],
-                                       atol=1e-8 * (1 + np.abs(acc).max()))
-            np.testing.assert_allclose(qdd_out, acc[iv], atol=1e-8 * (1 + np.abs(acc).max()))
+                                       atol=big)
+            np.testing.assert_allclose(qdd_out, acc[iv], atol=big)
             mass, c, Jc = lib.call("com_floating", qj)
             assert mass[0] == pytest.approx(sum(i.mass for i in model.inertias), rel=1e-12)
             np.testing.assert_allclose(R0 @ c + q[:3], data.com[0], atol=1e-12)
             np.testing.assert_allclose((R0 @ Jc.reshape(3, -1))[:, perm], Jcom, atol=1e-12)
+            h = lib.call("momentum_floating", qj, qd, np.r_[v0, w0])
+            hg = pin.computeCentroidalMomentum(model, data, q, v)
+            np.testing.assert_allclose(R0 @ h[:3], hg.linear, atol=1e-12 * scale)
+            np.testing.assert_allclose(R0 @ h[3:], hg.angular, atol=1e-12 * scale)
+
+
+def test_solo12_floating_models_against_pinocchio_from_the_urdf(tmp_path):
+    """A quadruped, 12 joints on four legs (default run)."""
+    robot, py, libs, model = _imported("solo_description/robots/solo12.urdf", tmp_path)
+    assert robot.dof == 12
+    _against_pinocchio(robot, py, libs, model)
+
+
+@pytest.mark.slow
+def test_humanoid_floating_models_against_pinocchio_from_the_urdf(tmp_path):
+    """A humanoid, Unitree G1 with 29 joints (python -m pytest -m slow)."""
+    robot, py, libs, model = _imported("g1_description/urdf/g1_29dof_rev_1_0.urdf", tmp_path)
+    assert robot.dof == 29
+    _against_pinocchio(robot, py, libs, model, trials=5)
 
 
 def test_floating_round_trip_through_urdf(tmp_path):

@@ -445,6 +445,20 @@ int solo12_ddm_floating(const double q[12], const double qd[12], const double V0
 int solo12_com_floating(const double q[12], double mass[1], double c[3], double Jcom[54]);
 
 /**
+ * solo12_momentum_floating: Centroidal momentum [p; k_G] in frame 0: linear momentum and angular momentum about the centre of mass, for q, qd and the base's V0.
+ *
+ * in  q[12]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q6 rad, q7 rad, q8 rad, q9 rad, q10 rad, q11 rad, q12 rad]
+ * in  qd[12]: joint velocities [rad/s or m/s]
+ * in  V0[6]: [v0; w0] velocity of O_0 and angular velocity of the base, in frame 0
+ * out h[6]: [p; k_G] linear momentum [kg m/s] and angular momentum about the centre of mass [kg m^2/s], in frame 0
+ *
+ * Cost: 454 mul, 390 add, 1 div, 24 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * SOLO12_SINGULAR_EPS); the outputs are then all zero.
+ */
+int solo12_momentum_floating(const double q[12], const double qd[12], const double V0[6], double h[6]);
+
+/**
  * solo12_igm_pose: The pose 0Tn of the terminal frame wanted by the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns.
  *
  * in  T[16]: pose, row-major 4x4, as the DGM returns it

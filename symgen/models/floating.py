@@ -192,3 +192,30 @@ def com_floating(robot: Robot) -> Program:
     prog.add_output("Jcom", (3, n), [A[r, c] * inv for r in range(3) for c in range(n)],
                     f"Jcom, 3 x {n} row-major, columns [v0 (3), w0 (3), qd (n)]")
     return prog
+
+
+def momentum_floating(robot: Robot) -> Program:
+    """Centroidal momentum: the base rows of the floating-base inertia matrix times the
+    velocity give the spatial momentum at O_0, [p; k_O]; about the centre of mass,
+    k_G = k_O - c x p (Orin, Goswami & Lee 2013, in Khalil's parameters)."""
+    from .inertia import composite
+
+    prog = new_program(robot, "momentum_floating",
+                       "Centroidal momentum [p; k_G] in frame 0: linear momentum and angular "
+                       "momentum about the centre of mass, for q, qd and the base's V0.")
+    (qd,) = _add_rates(prog, robot, "qd")
+    v0, w0 = _twist(prog, "V0", V0_DOC)
+    slots = _slots(prog, robot)
+    A, comp = composite(prog, robot, slots, floating=True)
+    nu = list(v0) + list(w0) + list(qd)
+    h = [prog.assign(f"HM{k + 1}", sum(A[k, c] * nu[c] for c in range(A.shape[1])))
+         for k in range(6)]
+    _, MS0, M0 = comp[0]
+    inv = prog.assign("IMTOT", 1 / prog.guard("MTOT", M0))
+    c = sp.Matrix([prog.assign(f"COM{a}", MS0[k] * inv) for k, a in enumerate("XYZ")])
+    p = sp.Matrix(h[:3])
+    kG = sp.Matrix(h[3:]) - cross(c, p)
+    prog.add_output("h", (6,), list(p) + list(kG),
+                    "[p; k_G] linear momentum [kg m/s] and angular momentum about the centre "
+                    "of mass [kg m^2/s], in frame 0")
+    return prog

@@ -46,7 +46,8 @@ MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
     "floating": lambda r: [[floating.idm_floating(r, dynamics.best_gyro(r))],
                            [floating.inertia_floating(r)],
                            [floating.ddm_floating(r, dynamics.best_gyro(r))],
-                           [floating.com_floating(r)]] if r.floating else [],
+                           [floating.com_floating(r)],
+                           [floating.momentum_floating(r)]] if r.floating else [],
     # inverse geometric model by Paul's method, built by codegen (not a Program: branches)
     "igm": lambda r: [],
     # computed-torque controller step, written by the templates around the generated IDM
