@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from symgen import codegen, table  # noqa: E402
-from symgen.printers.c import print_function  # noqa: E402
+from symgen.backends.c.printer import print_function  # noqa: E402
 
 # what both harnesses start with: a clock, a comparison for qsort, the input count
 PRELUDE = r"""

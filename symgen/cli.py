@@ -9,7 +9,7 @@ from pathlib import Path
 import click
 import numpy as np
 
-from . import codegen, table
+from . import backends, codegen, table
 from .describe import summary
 from .errors import TableError
 from .models.registry import DEFAULT_MODELS, MODELS
@@ -92,7 +92,8 @@ def main():
 @click.option("-o", "--output", default="generated", show_default=True,
               type=click.Path(file_okay=False), help="folder receiving one sub-folder per robot")
 @click.option("--lang", "languages", default="c,python", show_default=True,
-              callback=_csv(codegen.LANGUAGES), help="comma-separated target languages")
+              callback=_csv(backends.NAMES),
+              help="comma-separated target languages: " + ", ".join(backends.NAMES))
 @click.option("--models", default=",".join(DEFAULT_MODELS), show_default=True,
               callback=_csv(tuple(MODELS)), help="comma-separated models to generate")
 @click.option("--float", "use_float", is_flag=True, help="use float instead of double in C")

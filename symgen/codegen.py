@@ -6,40 +6,16 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import jinja2
-
-from . import passes
+from . import backends, passes
+from .backends.function import Arg
 from .describe import parameter_table
 from .models.registry import DEFAULT_MODELS, MODELS, REQUIRES
 from .opcount import OpCount, count_program
-from .printers import c as c_printer
-from .printers import python as py_printer
 from .program import Program
 from .robot import Robot
 from .version import __version__
 
-LANGUAGES = ("c", "python")
-
-
-def templates_dir() -> Path:
-    """Templates ship inside the wheel as ``symgen/templates``; in a checkout they are
-    ``templates/`` at the repository root."""
-    here = Path(__file__).resolve().parent
-    for candidate in (here / "templates", here.parent / "templates"):
-        if (candidate / "c").is_dir():
-            return candidate
-    raise FileNotFoundError("symgen templates not found")
-
-
-def _env() -> jinja2.Environment:
-    return jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(templates_dir())),
-        keep_trailing_newline=True,
-        trim_blocks=True,
-        lstrip_blocks=True,
-        undefined=jinja2.StrictUndefined,
-        autoescape=False,
-    )
+LANGUAGES = backends.DEFAULT
 
 
 @dataclass
@@ -232,51 +208,45 @@ def cost_summary(robot: Robot, built: BuiltSet, languages=LANGUAGES,
     return out
 
 
-def _ikm_context(robot: Robot, built: list[BuiltModel]) -> dict | None:
-    """What the templates need to place the numeric inverse kinematic model."""
+def ikm_data(robot: Robot, built: list[BuiltModel]) -> dict | None:
+    """What every backend needs to write the numeric inverse kinematic model (arguments
+    named and sized; each backend declares them in its language)."""
     if not any(b.program.name == "jacobian" for b in built):
         return None
-    from .printers.function import Arg
-
     n = robot.dof
     redundant = n > 6
     geom = bool(robot.parameters)
     frame = robot.frames[-1].j
-    args = [Arg("q", f"const double q[{n}]", "joint variables", n, False),
-            Arg("xdot", "const double xdot[6]",
-                f"[Vx Vy Vz wx wy wz] wanted for frame {frame}, in frame 0", 6, False)]
+    params = [Arg("q", "", "joint variables", n, False),
+              Arg("xdot", "", f"[Vx Vy Vz wx wy wz] wanted for frame {frame}, in frame 0",
+                  6, False)]
     if redundant:
-        args.append(Arg("z", f"const double z[{n}]", "joint velocity projected on the null "
-                        "space of J (eq. [39]); alpha grad(phi) gives eq. [40]", n, False))
+        params.append(Arg("z", "", "joint velocity projected on the null space of J (eq. "
+                          "[39]); alpha grad(phi) gives eq. [40]", n, False))
     if geom:
-        args.append(Arg("geom", f"const double geom[{len(robot.parameters)}]",
-                        "symbolic geometric parameters", len(robot.parameters), False))
-    args += [Arg("qdot", f"double qdot[{n}]", "joint velocities", n, True),
-             Arg("info", "double info[2]", "[smallest singular value of J, manipulability "
-                 "sqrt(det(J J^T))]", 2, True)]
-    return dict(
-        n=n, k=min(n, 6), redundant=redundant, square=(n == 6), frame=frame, args=args,
-        c_args=", ".join(a.decl for a in args),
-        jacobian_call="q, geom, J" if geom else "q, J",
-        py_args=", ".join(a.name for a in args if not a.is_output),
-        py_jacobian_call="q, geom" if geom else "q",
-    )
+        params.append(Arg("geom", "", "symbolic geometric parameters",
+                          len(robot.parameters), False))
+    params += [Arg("qdot", "", "joint velocities", n, True),
+               Arg("info", "", "[smallest singular value of J, manipulability "
+                   "sqrt(det(J J^T))]", 2, True)]
+    return dict(n=n, k=min(n, 6), redundant=redundant, square=(n == 6), frame=frame,
+                geom=geom, params=params)
 
 
-def _igm_context(robot: Robot, igm: BuiltIgm | None, lang: str) -> dict | None:
-    """The closed-form solver as printed code, or what the iterative one needs."""
+def igm_data(robot: Robot, igm: BuiltIgm | None) -> dict | None:
+    """The closed-form solver (``program``, printed by each backend), or what the iterative
+    one needs."""
     if igm is None:
         return None
     n = robot.dof
     geom = bool(robot.parameters)
     ctx = dict(n=n, k=min(n, 6), geom=geom, stalled=igm.stalled, frame=robot.frames[-1].j,
-               frames=robot.n_frames, geom_arg=", geom" if geom else "")
+               frames=robot.n_frames, geom_arg=", geom" if geom else "", program=None)
     if igm.program is None:
         ctx["max_solutions"] = 1
         return ctx
     prog = igm.program
-    f = (c_printer.print_igm(prog, robot.name) if lang == "c" else py_printer.print_igm(prog))
-    ctx.update(function=f, max_solutions=prog.max_solutions,
+    ctx.update(program=prog, max_solutions=prog.max_solutions,
                order=_branch_order(prog), steps=[
                    dict(joint=f"q{st.joint.label}", kind=st.solution.kind, source=st.source,
                         text=st.solution.text) for st in prog.solution.steps])
@@ -310,36 +280,28 @@ def _base_context(robot: Robot, built: list[BuiltModel]) -> dict | None:
     )
 
 
-def _ctc_context(robot: Robot, built: list[BuiltModel], scalar: str = "double") -> dict | None:
+def ctc_data(robot: Robot, built: list[BuiltModel]) -> dict | None:
     """The computed-torque step (eqs. [159]-[161]) calls the generated IDM with
-    w = qdd_d + Kd (qd_d - qd) + Kp (q_d - q)."""
+    w = qdd_d + Kd (qd_d - qd) + Kp (q_d - q): its arguments, named and sized."""
     idm = next((b.program for b in built if b.program.name == "idm"), None)
     if idm is None:
         return None
-    from .printers.function import Arg
-
     n = robot.dof
-    state = [Arg(nm, f"const {scalar} {nm}[{n}]", doc, n, False) for nm, doc in (
+    state = [Arg(nm, "", doc, n, False) for nm, doc in (
         ("q", "measured joint positions"), ("qd", "measured joint velocities"),
         ("q_des", "desired joint positions"), ("qd_des", "desired joint velocities"),
         ("qdd_des", "desired joint accelerations"), ("kp", "position gains Kp (1/s^2)"),
         ("kd", "velocity gains Kd (1/s)"))]
-    params = [Arg(i.name, f"const {scalar} {i.name}[{len(i.symbols)}]", i.doc,
-                  len(i.symbols), False) for i in idm.inputs if i.parameter]
-    out = [Arg("tau", f"{scalar} tau[{n}]", "joint torques for this control period", n, True)]
-    args = state + params + out
-    return dict(n=n, args=args, c_args=", ".join(a.decl for a in args),
-                idm_call=", ".join(["q", "qd", "w"] + [a.name for a in params] + ["tau"]),
-                py_args=", ".join(a.name for a in state + params),
-                py_idm_call=", ".join(["q", "qd", "w"] + [a.name for a in params]))
+    params = [Arg(i.name, "", i.doc, len(i.symbols), False) for i in idm.inputs
+              if i.parameter]
+    out = [Arg("tau", "", "joint torques for this control period", n, True)]
+    return dict(n=n, params=state + params + out, idm_params=[a.name for a in params])
 
 
 def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
            scalar: str = "double", models=DEFAULT_MODELS) -> dict[str, str]:
-    """File name (relative to the robot's output folder) -> text."""
-    env = _env()
-    ikm = _ikm_context(robot, built) if "ikm" in resolve(models) else None
-    ctc = _ctc_context(robot, built, scalar) if "ctc" in models else None
+    """File name (relative to the robot's output folder) -> text, for every language asked
+    (``symgen.backends``)."""
     source = Path(robot.path).name if robot.path else "<string>"
     common = dict(
         version=__version__,
@@ -354,21 +316,14 @@ def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
         constants=sorted(robot.constants.items()),
         p=robot.name,
         base=_base_context(robot, built),
-        ctc=ctc,
     )
-    igm = getattr(built, "igm", None)
+    inp = backends.RenderInput(
+        robot=robot, built=list(built), models=tuple(models), scalar=scalar, common=common,
+        ikm=ikm_data(robot, built) if "ikm" in resolve(models) else None,
+        ctc=ctc_data(robot, built) if "ctc" in models else None,
+        igm=igm_data(robot, getattr(built, "igm", None)))
     files: dict[str, str] = {}
-    if "c" in languages:
-        functions = [c_printer.print_function(b.program, robot.name, scalar) for b in built]
-        c_ikm = ikm if scalar == "double" else None  # the solvers are written in double
-        c_igm = _igm_context(robot, igm, "c") if scalar == "double" else None
-        files[f"{robot.name}.h"] = env.get_template("c/header.h.j2").render(
-            functions=functions, ikm=c_ikm, igm=c_igm, **common)
-        files[f"{robot.name}.c"] = env.get_template("c/source.c.j2").render(
-            functions=functions, ikm=c_ikm, igm=c_igm, **common)
-    if "python" in languages:
-        functions = [py_printer.print_function(b.program) for b in built]
-        files[f"{robot.name}.py"] = env.get_template("python/module.py.j2").render(
-            functions=functions, math_functions=py_printer.MATH_FUNCTIONS, ikm=ikm,
-            igm=_igm_context(robot, igm, "python"), **common)
+    for lang in backends.NAMES:
+        if lang in languages:
+            files.update(backends.get(lang).render(inp))
     return files

@@ -3,7 +3,7 @@
 Models write into a :class:`Program` as they compute (SYMORO's way): every non-trivial
 sub-expression gets a name when it is created, so that expressions stay small. The same
 expression, or its negative, reuses the existing name. Optimization passes
-(:mod:`symgen.passes`) and printers (:mod:`symgen.printers`) work on programs.
+(:mod:`symgen.passes`) and printers (:mod:`symgen.backends`) work on programs.
 """
 
 from __future__ import annotations

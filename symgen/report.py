@@ -1,7 +1,7 @@
 """``symgen report``: the robot's models as a person reads them, like the course.
 
 The report is a list of sections made of plain blocks (text, tables, equations, preformatted
-text); :mod:`symgen.printers.math` turns each equation into LaTeX or MathML, and the templates
+text); :mod:`symgen.report_math` turns each equation into LaTeX or MathML, and the templates
 in ``templates/report`` place them in Markdown, LaTeX or a self-contained HTML page (MathML:
 the browser renders the formulas, nothing is fetched at view time).
 """
@@ -181,8 +181,8 @@ FORMATS = {"md": "report.md.j2", "tex": "report.tex.j2", "html": "report.html.j2
 
 
 def render(robot: Robot, sections: list[Section], fmt: str) -> str:
-    from .codegen import _env
-    from .printers import math as mp
+    from . import report_math as mp
+    from .templates import environment as _env
     from .version import __version__
 
     eq = mp.latex_equation if fmt in ("md", "tex") else mp.mathml_equation

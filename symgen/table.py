@@ -28,11 +28,17 @@ FRAME_KEYS = ("j", "label", "ant", "sigma", "mu", *GEOMETRIC_KEYS, "inertia", "l
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _QNAME = re.compile(r"^q(\d+)$")
 _RESERVED = re.compile(r"^(q\d+|[SC]\d+|(" + "|".join(INERTIAL_KEYS) + r")\d+|pi|G[123])$")
-_C_KEYWORDS = frozenset(
-    "auto break case char const continue default do double else enum extern float for goto if "
-    "inline int long register restrict return short signed sizeof static struct switch typedef "
-    "union unsigned void volatile while _Bool _Complex _Imaginary".split()
-)
+
+
+def _reserved_by(name: str) -> str | None:
+    """The output language that reserves ``name`` (a robot's name prefixes its symbols and
+    names its C++ namespace), or None."""
+    from . import backends
+
+    for lang in backends.NAMES:
+        if name in backends.get(lang).reserved:
+            return backends.get(lang).description.split()[0]
+    return None
 
 
 class _Checker:
@@ -172,8 +178,8 @@ def _build(ck: _Checker, root: Located) -> Robot | None:
         v = node.value
         if not isinstance(v, str) or not _IDENT.match(v):
             ck.error(node, "name", f"must be a C identifier, got {_describe(v)}")
-        elif v in _C_KEYWORDS:
-            ck.error(node, "name", f"{v!r} is a C keyword")
+        elif _reserved_by(v):
+            ck.error(node, "name", f"{v!r} is a {_reserved_by(v)} keyword")
         else:
             name = v
     texts = {}
@@ -624,4 +630,5 @@ def _placement(ck: _Checker, node: Located, key: str, value) -> sp.Matrix | None
 
 
 def is_c_identifier(text: str) -> bool:
-    return bool(_IDENT.match(text)) and text not in _C_KEYWORDS and not keyword.iskeyword(text)
+    """A name every output language accepts."""
+    return bool(_IDENT.match(text)) and _reserved_by(text) is None and not keyword.iskeyword(text)

@@ -198,7 +198,7 @@ def test_float_build_runs_and_its_accuracy(name, tmp_path, capsys):
     from helpers.generated import CLibrary, compile_shared
     from helpers.khalil import geom_vector, numeric_values, random_state
 
-    from symgen.printers.c import print_function
+    from symgen.backends.c.printer import print_function
 
     robot = table.load(TABLE_PATHS[name])
     built = codegen.build_models(robot, FLOAT_MODELS)
@@ -247,7 +247,7 @@ def test_fused_dynamics_equals_idm_inertia_gravity(name, tmp_path):
     from helpers.generated import CLibrary, compile_shared, import_module
     from helpers.khalil import random_state
 
-    from symgen.printers.c import print_function
+    from symgen.backends.c.printer import print_function
     from symgen.writer import write_folder
 
     models = ("idm", "inertia", "gravity", "dynamics")

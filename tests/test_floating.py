@@ -147,7 +147,7 @@ def _imported(urdf: str, root):
     from test_urdf import ERD
 
     from symgen import codegen, table, urdf_tree
-    from symgen.printers.c import print_function
+    from symgen.backends.c.printer import print_function
     from symgen.urdf import to_yaml
     from symgen.writer import write_folder
 

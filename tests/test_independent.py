@@ -317,7 +317,7 @@ def test_coriolis_of_a_long_chain_from_newton_euler(tmp_path):
     py = import_module(tmp_path / "c9" / "chain9.py", "chain9")
     from helpers.generated import CLibrary, compile_shared, compilers
 
-    from symgen.printers.c import print_function
+    from symgen.backends.c.printer import print_function
 
     fn = print_function(built[0].program, "chain9")
     object.__setattr__(fn, "name", "coriolis")

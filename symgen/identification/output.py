@@ -184,7 +184,7 @@ def plots(res: Result) -> dict[str, bytes]:
 
 
 def report_md(res: Result, images: dict[str, bytes]) -> str:
-    from ..codegen import _env
+    from ..templates import environment as _env
 
     est = res.estimate
     order = np.argsort(-np.where(np.isfinite(est.rsd), est.rsd, 1e300), kind="stable")

@@ -115,20 +115,19 @@ def generate(table_path: Path, root: Path) -> GeneratedRobot:
     libs = {cc: compile_shared([folder / f"{robot.name}.c"],
                                folder / f"lib{robot.name}_{cc}.so", cc)
             for cc in compilers()}
-    from symgen.printers.c import print_function
+    from symgen.backends.c.printer import print_function
 
     functions = [print_function(b.program, robot.name) for b in built]
     for f in functions:
         object.__setattr__(f, "name", f.name[len(robot.name) + 1:])
-    ikm = codegen._ikm_context(robot, built)
+    from symgen.backends.c import _ctc, _ikm
+    from symgen.backends.function import Function
+
+    ikm = _ikm(codegen.ikm_data(robot, built))
     if ikm:
-        from symgen.printers.function import Function
-
         functions.append(Function("ikm", "", tuple(ikm["args"]), (), "", status=True))
-    ctc = codegen._ctc_context(robot, built)
+    ctc = _ctc(codegen.ctc_data(robot, built), "double")
     if ctc:
-        from symgen.printers.function import Function
-
         functions.append(Function("ctc_step", "", tuple(ctc["args"]), (), ""))
     return GeneratedRobot(
         robot=robot,

@@ -8,9 +8,9 @@ import re
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-from ..opcount import count_assignments, count_program
-from ..program import Program
-from .function import Arg, Function
+from ...opcount import count_assignments, count_program
+from ...program import Program
+from ..function import Arg, Function
 
 MATH_FUNCTIONS = ("sin", "cos", "sqrt", "atan2", "copysign")
 

@@ -8,9 +8,9 @@ import sympy as sp
 from sympy.codegen.ast import float32, float64, real
 from sympy.printing.c import C99CodePrinter
 
-from ..opcount import count_assignments, count_program
-from ..program import Program
-from .function import Arg, Function
+from ...opcount import count_assignments, count_program
+from ...program import Program
+from ..function import Arg, Function
 
 
 def _float_literal(value: float, suffix: str) -> str:

@@ -1,0 +1,58 @@
+"""C99: one ``<name>.h`` / ``<name>.c`` pair per robot (every model in one translation
+unit), ``double`` or ``float`` (``--float``), strict C99 for gcc and clang."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .. import Backend, RenderInput, environment
+from ..function import Arg
+from . import printer
+
+KEYWORDS = frozenset(
+    "auto break case char const continue default do double else enum extern float for goto if "
+    "inline int long register restrict return short signed sizeof static struct switch typedef "
+    "union unsigned void volatile while _Bool _Complex _Imaginary".split())
+
+
+def declare(a: Arg, scalar: str = "double") -> Arg:
+    """``a`` with its C declaration: ``const double q[6]`` or ``double tau[6]``."""
+    decl = (f"{scalar} {a.name}[{a.size}]" if a.is_output
+            else f"const {scalar} {a.name}[{a.size}]")
+    return Arg(a.name, decl, a.doc, a.size, a.is_output)
+
+
+def _ikm(data: dict | None) -> dict | None:
+    if data is None:
+        return None
+    args = [declare(a) for a in data["params"]]
+    return {**data, "args": args, "c_args": ", ".join(a.decl for a in args),
+            "jacobian_call": "q, geom, J" if data["geom"] else "q, J"}
+
+
+def _ctc(data: dict | None, scalar: str) -> dict | None:
+    if data is None:
+        return None
+    args = [declare(a, scalar) for a in data["params"]]
+    return {**data, "args": args, "c_args": ", ".join(a.decl for a in args),
+            "idm_call": ", ".join(["q", "qd", "w"] + data["idm_params"] + ["tau"])}
+
+
+def _igm(data: dict | None, robot) -> dict | None:
+    if data is None or data.get("program") is None:
+        return data
+    return {**data, "function": printer.print_igm(data["program"], robot.name)}
+
+
+def render(inp: RenderInput) -> dict[str, str]:
+    robot, scalar = inp.robot, inp.scalar
+    env = environment(Path(__file__).parent)
+    functions = [printer.print_function(b.program, robot.name, scalar) for b in inp.built]
+    double = scalar == "double"  # the numeric solvers are written in double
+    ctx = dict(inp.common, functions=functions, ikm=_ikm(inp.ikm) if double else None,
+               igm=_igm(inp.igm, robot) if double else None, ctc=_ctc(inp.ctc, scalar))
+    return {f"{robot.name}.h": env.get_template("header.h.j2").render(**ctx),
+            f"{robot.name}.c": env.get_template("source.c.j2").render(**ctx)}
+
+
+BACKEND = Backend("c", "C (C99 header and source)", render, KEYWORDS, ("double", "float"))

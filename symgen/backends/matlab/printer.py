@@ -1,0 +1,109 @@
+"""MATLAB/Octave printer: programs -> bodies of ``.m`` function files (one per model).
+
+Inputs and outputs are column vectors indexed from 1 (``q(1)``); matrices come flat in the
+C order (row-major: ``reshape(T, 4, 4).'`` is the 4x4 matrix). Numbers print as exact
+doubles, small integer powers as products (as in C)."""
+
+from __future__ import annotations
+
+import math
+
+import sympy as sp
+from sympy.printing.octave import OctaveCodePrinter
+
+from ...opcount import count_program
+from ...program import Program
+from ..function import Arg, Function
+
+
+def _literal(value: float) -> str:
+    return repr(float(value))
+
+
+class MatlabExprPrinter(OctaveCodePrinter):
+    def __init__(self, symbol_map: dict[sp.Symbol, str]):
+        super().__init__({"inline": True})
+        self._map = symbol_map
+
+    def _print_Symbol(self, expr):
+        return self._map.get(expr, expr.name)
+
+    def _print_Float(self, expr):
+        return _literal(float(expr))
+
+    def _print_Rational(self, expr):
+        return _literal(float(expr.p) / float(expr.q))
+
+    def _print_Integer(self, expr):
+        return str(int(expr))
+
+    def _print_Pi(self, expr):
+        return _literal(math.pi)
+
+    def _print_Pow(self, expr):
+        base, exp = expr.base, expr.exp
+        if base.is_number and exp.is_number and not (base.is_Rational and exp.is_Integer):
+            return _literal(float(expr))
+        if exp.is_Integer and 2 <= abs(int(exp)) <= 8:
+            b = self.parenthesize(base, 100)
+            prod = "*".join([b] * abs(int(exp)))
+            return prod if exp > 0 else f"1.0/({prod})"
+        if exp == -1:
+            return f"1.0/{self.parenthesize(base, 100)}"
+        if exp == sp.Rational(1, 2):
+            return f"sqrt({self._print(base)})"
+        if exp == sp.Rational(-1, 2):
+            return f"1.0/sqrt({self._print(base)})"
+        return super()._print_Pow(expr)
+
+    def _print_Mul(self, expr):
+        num, rest = expr.as_independent(*expr.free_symbols, as_Add=False)
+        if rest != 1 and num.is_number and not num.is_Rational:
+            return f"{_literal(float(num))}*{self.parenthesize(rest, 50)}"
+        if not expr.free_symbols and expr.is_number and not expr.is_Rational:
+            return _literal(float(expr))
+        return super()._print_Mul(expr)
+
+    def _print_Add(self, expr, order=None):
+        if not expr.free_symbols and expr.is_number and not expr.is_Rational:
+            return _literal(float(expr))
+        return super()._print_Add(expr, order)
+
+
+def print_function(prog: Program, robot_name: str) -> Function:
+    symbol_map: dict[sp.Symbol, str] = {}
+    args = []
+    for inp in prog.inputs:
+        for k, s in enumerate(inp.symbols):
+            symbol_map[s] = f"{inp.name}({k + 1})"
+        args.append(Arg(inp.name, inp.name, inp.doc, len(inp.symbols), False))
+    for out in prog.outputs:
+        args.append(Arg(out.name, out.name, out.doc, out.size, True))
+    pr = MatlabExprPrinter(symbol_map)
+    used: set[sp.Symbol] = set()
+    for _, e in prog.assignments:
+        used |= e.free_symbols
+    for o in prog.outputs:
+        for e in o.exprs:
+            used |= e.free_symbols
+    body = []
+    for c, v in sorted(prog.constants.items(), key=lambda kv: kv[0].name):
+        if c in used:
+            body.append(f"{c.name} = {_literal(v)};")
+    guards = set(prog.guards)
+    zero_outputs = " ".join(f"{o.name} = zeros({o.size}, 1);" for o in prog.outputs)
+    eps = f"{robot_name.upper()}_SINGULAR_EPS"
+    if guards:
+        body.append(f"{eps} = 1e-12;")
+        body.append("singular = 0;")
+    for sym, e in prog.assignments:
+        body.append(f"{sym.name} = {pr.doprint(e)};")
+        if sym in guards:
+            body.append(f"if ~(abs({sym.name}) > {eps}), {zero_outputs} singular = 1; "
+                        "return; end")
+    for o in prog.outputs:
+        body.append(f"{o.name} = zeros({o.size}, 1);")
+        for k, e in enumerate(o.exprs):
+            body.append(f"{o.name}({k + 1}) = {pr.doprint(e)};")
+    return Function(name=f"{robot_name}_{prog.name}", doc=prog.doc, args=tuple(args),
+                    body=tuple(body), ops=str(count_program(prog)), status=bool(prog.guards))
