@@ -9,7 +9,9 @@ from pathlib import Path
 from . import backends, passes
 from .backends.function import Arg
 from .describe import parameter_table
+from .models.inverse_geometry import BuiltIgm, build_igm  # noqa: F401 (part of the API)
 from .models.registry import DEFAULT_MODELS, MODELS, REQUIRES
+from .models.robot_data import RobotData
 from .opcount import OpCount, count_program
 from .program import Program
 from .robot import Robot
@@ -36,64 +38,29 @@ def resolve(models) -> tuple[str, ...]:
     return tuple(m for m in MODELS if m in wanted)
 
 
-@dataclass
-class BuiltIgm:
-    """Paul's closed-form solution, or why there is none (the iterative solver is used)."""
-
-    program: object | None  # symgen.models.inverse_geometry.IgmProgram
-    stalled: str | None
-    seconds: float
-
-
 class BuiltSet(list):
-    """The built programs, in registry order, and the inverse geometric model."""
+    """The built programs, in registry order, the inverse geometric model, and the per-robot
+    results they were built with."""
 
     igm: BuiltIgm | None = None
+    data: RobotData | None = None
 
 
-def build_igm(robot: Robot) -> BuiltIgm:
-    from .models import inverse_geometry, paul
-
-    t0 = time.perf_counter()
-    chain = robot.chain(robot.frames[-1].j)
-    positions = [f for f in (robot.frame(j) for j in chain) if f.is_joint]
-    fixed = [k for k, f in enumerate(positions) if f.j in robot.igm.get("fixed", ())]
-    free = len(positions) - len(fixed)
-    try:
-        if free > 6:
-            raise paul.Stalled(f"{free} joints for a 6-dimensional pose: fix {free - 6} of "
-                               f"them in the table (igm: {{fixed: [...]}})")
-        if free < 6 and not robot.igm.get("task"):
-            # a closed form from some elements of U0 would return branches that miss the
-            # others (a 4-joint arm's orientation solved, its position not): the task says
-            # which elements the robot controls (course remark 2)
-            raise paul.Stalled(f"{free} joints and no task: name the pose elements they "
-                               "control in the table (igm: {task: [Px, Py, ...]})")
-        sol = paul.solve(robot, fixed, robot.igm.get("task"))
-        prog, why = inverse_geometry.igm(robot, sol), None
-    except paul.Stalled as e:
-        prog, why = None, str(e)
-    return BuiltIgm(prog, why, time.perf_counter() - t0)
+DYNAMIC = tuple(k for k, m in MODELS.items() if m.dynamic)
+NEEDS_GYRO = tuple(k for k, m in MODELS.items() if m.gyro)
 
 
-DYNAMIC = ("idm", "inertia", "gravity", "coriolis", "h", "ddm", "regressor", "ctc",
-           "dynamics", "floating")
-# the models built around the Newton-Euler IDM, whose gyroscopic form is chosen per robot
-NEEDS_GYRO = ("idm", "h", "ddm", "coriolis", "dynamics", "floating")
-
-
-def _choose_gyro(robot: Robot, base) -> str:
-    from .models.dynamics import best_gyro, seed_caches
-
-    seed_caches(robot, base, None)
-    return best_gyro(robot)
-
-
-def _build_one(robot: Robot, key: str) -> list[BuiltModel]:
-    """One registry entry's programs, each the cheapest of its alternatives once optimized."""
+def _build_one(data: RobotData, key: str):
+    """One registry entry: the IGM, nothing for a solver, or its programs, each the cheapest
+    of its alternatives once optimized."""
+    model = MODELS[key]
+    if model.kind == "igm":
+        return model.build(data)
+    if model.kind == "solver":
+        return []
     t0 = time.perf_counter()
     out = []
-    for alternatives in MODELS[key](robot):
+    for alternatives in model.build(data):
         best = None
         if len(alternatives) > 2:
             # rank by the cost before CSE (cheap), optimize fully the two best only
@@ -111,35 +78,35 @@ def _build_one(robot: Robot, key: str) -> list[BuiltModel]:
     return out
 
 
+def _choose_gyro(data: RobotData) -> str:
+    return data.gyro
+
+
 def _worker(args):
     """A process of a parallel build: the per-robot results come from the parent."""
-    from .models.dynamics import seed_caches
-
-    robot, key, base, gyro = args
-    seed_caches(robot, base, gyro)
+    data, key = args
     t0 = time.perf_counter()
-    if key == "igm":
-        return key, build_igm(robot), time.perf_counter() - t0
-    return key, _build_one(robot, key), time.perf_counter() - t0
+    return key, _build_one(data, key), time.perf_counter() - t0
 
 
 def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
                  jobs: int = 1) -> BuiltSet:
-    """The requested models (and what they need), in registry order. ``jobs`` > 1 builds
-    them in that many processes; the per-robot results every dynamic model uses (base
-    parameters, the form of the gyroscopic term) are computed once, first. The programs are
-    the same either way."""
+    """The requested models (and what they need), in registry order. The per-robot results
+    every dynamic model uses (``RobotData``: base parameters, the form of the gyroscopic
+    term) are computed once and passed to every builder; ``jobs`` > 1 builds the models in
+    that many processes, the parent computing those results first. The programs are the
+    same either way."""
     keys = resolve(models)
     built = BuiltSet()
+    data = RobotData(robot)
+    built.data = data
     results: dict[str, tuple] = {}
     if jobs > 1 and len(keys) > 1:
         import concurrent.futures
         import multiprocessing
 
-        from .models.dynamics import base_of
-
-        dynamic = any(k in DYNAMIC for k in keys)
-        base = base_of(robot) if dynamic else None
+        if any(k in DYNAMIC for k in keys):
+            data.base  # noqa: B018 (computed here once, sent to every worker)
         # the form of the gyroscopic term is chosen by building the IDM three ways: a task
         # of its own, run while the models that do not need it are built
         gyro_needed = [k for k in keys if k in NEEDS_GYRO]
@@ -147,11 +114,11 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
                        key=lambda k: -_EXPECTED_COST.get(k, 1))
         ctx = multiprocessing.get_context("fork")
         with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
-            gyro_future = pool.submit(_choose_gyro, robot, base) if gyro_needed else None
-            futures = [pool.submit(_worker, (robot, k, base, None)) for k in first]
+            gyro_future = pool.submit(_choose_gyro, data) if gyro_needed else None
+            futures = [pool.submit(_worker, (data, k)) for k in first]
             if gyro_future is not None:
-                gyro = gyro_future.result()
-                futures += [pool.submit(_worker, (robot, k, base, gyro)) for k in
+                data._gyro = gyro_future.result()
+                futures += [pool.submit(_worker, (data, k)) for k in
                             sorted(gyro_needed, key=lambda k: -_EXPECTED_COST.get(k, 1))]
             for fut in concurrent.futures.as_completed(futures):
                 key, value, seconds = fut.result()
@@ -163,11 +130,11 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
             value, seconds = results[key]
         else:
             t0 = time.perf_counter()
-            value = build_igm(robot) if key == "igm" else _build_one(robot, key)
+            value = _build_one(data, key)
             seconds = time.perf_counter() - t0
             if progress:
                 progress(key, seconds)
-        if key == "igm":
+        if MODELS[key].kind == "igm":
             built.igm = value
             if value.program is None:
                 from .models.inverse_geometry import pose_program
@@ -268,9 +235,8 @@ def _base_context(robot: Robot, built: list[BuiltModel]) -> dict | None:
     if not any(i.name == "base" for b in built for i in b.program.inputs) and \
             not any(b.program.name == "regressor" for b in built):
         return None
-    from .models.dynamics import base_of
-
-    base = base_of(robot)
+    data = getattr(built, "data", None) or RobotData(robot)
+    base = data.base
     return dict(
         names=base.names,
         inputs=base.inputs,

@@ -277,8 +277,16 @@ def hoist(prog: Program) -> Program:
     return out
 
 
-def optimize(prog: Program) -> Program:
-    p = dead_code(propagate(prog))
-    p = factor_numbers(factor_common(cse(p)))
-    p = dead_code(propagate(p))
-    return hoist(p)
+# The standard pipeline, in order. The trigonometric grouping (S23 = sin(q2 + q3), ...)
+# happens earlier, as the models build their rotations (symgen.transforms and
+# symgen.trigreduce); ``hoist`` then moves the sines and cosines of the joint variables to
+# the top, in the course's order.
+PIPELINE = (propagate, dead_code, cse, factor_common, factor_numbers, propagate, dead_code,
+            hoist)
+
+
+def optimize(prog: Program, pipeline=PIPELINE) -> Program:
+    """``prog`` through every pass of ``pipeline`` in turn."""
+    for step in pipeline:
+        prog = step(prog)
+    return prog

@@ -132,9 +132,9 @@ def igm_section(robot: Robot, built) -> Section | None:
 def base_section(robot: Robot, built) -> Section | None:
     if _program(built, "idm") is None:
         return None
-    from .models.dynamics import base_of
+    from .models.robot_data import RobotData
 
-    base = base_of(robot)
+    base = (getattr(built, "data", None) or RobotData(robot)).base
     eqs = [(n, v) for n, v in zip(base.names, base.values) if v != sp.Symbol(n, real=True)]
     c = base.counts()
     blocks = [Block("text", text=f"{len(base.names)} base parameters ({c['inertial']} "

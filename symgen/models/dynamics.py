@@ -18,26 +18,11 @@ from .geometry import new_program, terminal
 from .kinematics import _add_rates
 from .newton_euler import inverse_dynamics
 
-_base_cache: dict[int, tuple[Robot, bp.BaseParameters]] = {}
 
-
-def base_of(robot: Robot) -> bp.BaseParameters:
-    """Base parameters of ``robot``, computed once per robot object (the cache keeps the
-    robot alive, so its id cannot be reused by another one)."""
-    hit = _base_cache.get(id(robot))
-    if hit is None or hit[0] is not robot:
-        hit = (robot, bp.compute(robot))
-        _base_cache[id(robot)] = hit
-    return hit[1]
-
-
-def seed_caches(robot: Robot, base: bp.BaseParameters | None, gyro: str | None) -> None:
-    """Give ``robot`` the per-robot results computed elsewhere (a parallel build's parent
-    process), so that a worker does not compute them again."""
-    if base is not None:
-        _base_cache[id(robot)] = (robot, base)
-    if gyro is not None:
-        _gyro_cache[id(robot)] = (robot, gyro)
+def base_of(robot: Robot, base: bp.BaseParameters | None = None) -> bp.BaseParameters:
+    """``base`` when given (a build computes it once, ``RobotData.base``, and passes it to
+    every model), else the base parameters of ``robot`` computed now."""
+    return base if base is not None else bp.compute(robot)
 
 
 def _symbolic(exprs) -> list[sp.Symbol]:
@@ -91,8 +76,8 @@ def _torque_output(prog: Program, robot: Robot, name: str, taus, doc: str):
 
 
 def idm(robot: Robot, standard: bool = False, gyro: str = "jw",
-        friction: bool = True) -> Program:
-    base = None if standard else base_of(robot)
+        friction: bool = True, base: bp.BaseParameters | None = None) -> Program:
+    base = None if standard else base_of(robot, base)
     name = "idm_standard" if standard else "idm"
     params = "standard" if standard else "base"
     prog = new_program(robot, name,
@@ -108,33 +93,32 @@ def idm(robot: Robot, standard: bool = False, gyro: str = "jw",
 
 
 GYRO = ("jw", "grouped", "dv")
-_gyro_cache: dict[int, tuple[Robot, str]] = {}
 
 
-def best_gyro(robot: Robot) -> str:
+def best_gyro(robot: Robot, base: bp.BaseParameters | None = None) -> str:
     """The form of J wd + w x (J w) that makes this robot's IDM cheapest (after the full
-    optimization), chosen once and used by every Newton-Euler based model."""
+    optimization); a build chooses it once (``RobotData.gyro``) for every Newton-Euler
+    based model."""
     from ..opcount import count_program
     from ..passes import optimize
 
-    hit = _gyro_cache.get(id(robot))
-    if hit is None or hit[0] is not robot:
-        costs = []
-        for g in GYRO:
-            ops = count_program(optimize(idm(robot, gyro=g)))
-            costs.append(((ops.total, ops.mul), GYRO.index(g), g))
-        hit = (robot, min(costs)[2])
-        _gyro_cache[id(robot)] = hit
-    return hit[1]
+    base = base_of(robot, base)
+    costs = []
+    for g in GYRO:
+        ops = count_program(optimize(idm(robot, gyro=g, base=base)))
+        costs.append(((ops.total, ops.mul), GYRO.index(g), g))
+    return min(costs)[2]
 
 
-def idm_alternatives(robot: Robot, standard: bool = False) -> list[Program]:
+def idm_alternatives(robot: Robot, standard: bool = False,
+                     base: bp.BaseParameters | None = None) -> list[Program]:
     """J wd + w x (J w) through J w (SYMORO), through the products w_k w_l, or grouped by
     parameter on those products: the cheapest wins."""
-    return [idm(robot, standard, g) for g in GYRO]
+    return [idm(robot, standard, g, base=base) for g in GYRO]
 
 
-def idm_wrench(robot: Robot, gyro: str = "jw", n: int | None = None) -> Program:
+def idm_wrench(robot: Robot, gyro: str = "jw", n: int | None = None,
+               base: bp.BaseParameters | None = None) -> Program:
     """The IDM with an external wrench on link n: the terminal one (``idm_wrench``) or a
     tree's other leaf (``idm_wrench_frame_<n>``)."""
     last = terminal(robot)
@@ -147,7 +131,7 @@ def idm_wrench(robot: Robot, gyro: str = "jw", n: int | None = None) -> Program:
     fe = [symbol(f"FE{k}") for k in ("X", "Y", "Z")] + [symbol(f"ME{k}") for k in "XYZ"]
     prog.add_input("fe", fe, f"[fx fy fz mx my mz] exerted by link {n} on the environment, "
                    f"in frame {n}")
-    slots = _base_input(prog, base_of(robot))
+    slots = _base_input(prog, base_of(robot, base))
     g = _gravity_input(prog, robot)
     taus = inverse_dynamics(prog, robot, slots, qd, qdd, g,
                             fe=(n, sp.Matrix(fe[:3]), sp.Matrix(fe[3:])), gyro=gyro)
@@ -164,8 +148,9 @@ def _base_order(base) -> str:
     return f"{guard}_BASE_NAMES"
 
 
-def base_parameters_program(robot: Robot) -> Program | None:
-    base = base_of(robot)
+def base_parameters_program(robot: Robot,
+                            base: bp.BaseParameters | None = None) -> Program | None:
+    base = base_of(robot, base)
     sym = [(n, v) for n, v in zip(base.names, base.values) if n in base.inputs]
     if not sym:
         return None
@@ -179,9 +164,9 @@ def base_parameters_program(robot: Robot) -> Program | None:
     return prog
 
 
-def gravity(robot: Robot) -> Program:
+def gravity(robot: Robot, base: bp.BaseParameters | None = None) -> Program:
     prog = new_program(robot, "gravity", "Gravity torques Q(q) (the IDM with qd = qdd = 0).")
-    slots = _base_input(prog, base_of(robot))
+    slots = _base_input(prog, base_of(robot, base))
     g = _gravity_input(prog, robot)
     zeros = [0] * robot.dof
     taus = inverse_dynamics(prog, robot, slots, zeros, zeros, g, friction=False)
@@ -189,11 +174,12 @@ def gravity(robot: Robot) -> Program:
     return prog
 
 
-def h_vector(robot: Robot, gyro: str = "jw") -> Program:
+def h_vector(robot: Robot, gyro: str = "jw", base: bp.BaseParameters | None = None
+             ) -> Program:
     prog = new_program(robot, "h", "H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM "
                        "with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).")
     (qd,) = _add_rates(prog, robot, "qd")
-    slots = _base_input(prog, base_of(robot))
+    slots = _base_input(prog, base_of(robot, base))
     g = _gravity_input(prog, robot)
     taus = inverse_dynamics(prog, robot, slots, qd, [0] * robot.dof, g, gyro=gyro)
     _torque_output(prog, robot, "H", taus, "H(q, qd) [N m or N]")
@@ -212,10 +198,11 @@ def _inertia_columns(prog: Program, robot: Robot, slots) -> sp.Matrix:
     return sp.Matrix(n, n, lambda r, c: cols[c][r])
 
 
-def inertia(robot: Robot, method: str = "composite") -> Program:
+def inertia(robot: Robot, method: str = "composite",
+            base: bp.BaseParameters | None = None) -> Program:
     prog = new_program(robot, "inertia", "Inertia matrix A(q), symmetric positive definite, "
                        "rotor inertias IA on the diagonal (eq. [43]).")
-    slots = _base_input(prog, base_of(robot))
+    slots = _base_input(prog, base_of(robot, base))
     if method == "composite":
         from .inertia import composite_inertia
 
@@ -229,7 +216,8 @@ def inertia(robot: Robot, method: str = "composite") -> Program:
     return prog
 
 
-def fused_dynamics(robot: Robot, gyro: str = "jw", method: str = "composite") -> Program:
+def fused_dynamics(robot: Robot, gyro: str = "jw", method: str = "composite",
+                   base: bp.BaseParameters | None = None) -> Program:
     """``dynamics``: the IDM tau, the inertia matrix A and the gravity torques Q of one
     state in one function, sharing every intermediate (the sines and cosines, the
     rotations, the velocities): a controller that needs all three pays the trigonometry
@@ -240,7 +228,7 @@ def fused_dynamics(robot: Robot, gyro: str = "jw", method: str = "composite") ->
                        "A(q) and the gravity torques Q(q) of one state, sharing their "
                        "intermediates.")
     qd, qdd = _add_rates(prog, robot, "qd", "qdd")
-    slots = _base_input(prog, base_of(robot))
+    slots = _base_input(prog, base_of(robot, base))
     g = _gravity_input(prog, robot)
     taus = inverse_dynamics(prog, robot, slots, qd, qdd, g, gyro=gyro)
     _torque_output(prog, robot, "tau", taus, "joint torques/forces [N m or N]")
@@ -259,11 +247,13 @@ def fused_dynamics(robot: Robot, gyro: str = "jw", method: str = "composite") ->
     return prog
 
 
-def inertia_alternatives(robot: Robot) -> list[Program]:
-    return [inertia(robot, "composite"), inertia(robot, "columns")]
+def inertia_alternatives(robot: Robot, base: bp.BaseParameters | None = None
+                         ) -> list[Program]:
+    base = base_of(robot, base)
+    return [inertia(robot, "composite", base), inertia(robot, "columns", base)]
 
 
-def coriolis(robot: Robot) -> Program:
+def coriolis(robot: Robot, base: bp.BaseParameters | None = None) -> Program:
     """C(q, qd) in the Christoffel form of eq. [49]: C_ij = sum_k c_i,jk qd_k with
     c_i,jk = (dA_ij/dq_k + dA_ik/dq_j - dA_jk/dq_i) / 2, so that dA/dt - 2C is skew."""
     n = robot.dof
@@ -271,7 +261,7 @@ def coriolis(robot: Robot) -> Program:
                        "eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal "
                        "torque and dA/dt - 2C is skew-symmetric.")
     (qd,) = _add_rates(prog, robot, "qd")
-    slots = _base_input(prog, base_of(robot))
+    slots = _base_input(prog, base_of(robot, base))
     from .inertia import composite_inertia
 
     A = composite_inertia(prog, robot, slots)
@@ -292,7 +282,8 @@ def coriolis(robot: Robot) -> Program:
     return prog
 
 
-def coriolis_from_newton_euler(robot: Robot, gyro: str = "jw") -> Program:
+def coriolis_from_newton_euler(robot: Robot, gyro: str = "jw",
+                               base: bp.BaseParameters | None = None) -> Program:
     """The same C(q, qd) as the Christoffel form, as half the derivative of the
     velocity torques with respect to qd: h_i = sum_jk c_i,jk qd_j qd_k with c_i,jk symmetric
     in j, k, so dh_i/dqd_j = 2 sum_k c_i,jk qd_k = 2 C_ij. h is the Newton-Euler IDM with
@@ -303,7 +294,7 @@ def coriolis_from_newton_euler(robot: Robot, gyro: str = "jw") -> Program:
                        "eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal "
                        "torque and dA/dt - 2C is skew-symmetric.")
     (qd,) = _add_rates(prog, robot, "qd")
-    slots = _base_input(prog, base_of(robot))
+    slots = _base_input(prog, base_of(robot, base))
     taus = inverse_dynamics(prog, robot, slots, qd, [0] * n, [0, 0, 0], friction=False,
                             gyro=gyro)
     prog.add_output("_h", (n,), list(taus), "")
@@ -316,7 +307,8 @@ def coriolis_from_newton_euler(robot: Robot, gyro: str = "jw") -> Program:
     return prog
 
 
-def ddm(robot: Robot, gyro: str = "jw") -> Program:
+def ddm(robot: Robot, gyro: str = "jw", base: bp.BaseParameters | None = None
+        ) -> Program:
     """qdd = A^-1 (Gamma - H) by an unrolled LDL' factorization of A (no inverse formed)."""
     n = robot.dof
     prog = new_program(robot, "ddm", "Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) "
@@ -325,7 +317,7 @@ def ddm(robot: Robot, gyro: str = "jw") -> Program:
     qd, = _add_rates(prog, robot, "qd")
     tau = [symbol(f"GAMIN{f.j}") for f in robot.joints]
     prog.add_input("tau", tau, "joint torques/forces [N m or N]")
-    slots = _base_input(prog, base_of(robot))
+    slots = _base_input(prog, base_of(robot, base))
     g = _gravity_input(prog, robot)
     H = inverse_dynamics(prog, robot, slots, qd, [0] * n, g, gyro=gyro)
     from .inertia import composite_inertia
@@ -366,10 +358,10 @@ def ldl_solve(prog: Program, A: sp.Matrix, rhs, out_names) -> list[sp.Expr]:
     return x
 
 
-def regressor(robot: Robot) -> Program:
+def regressor(robot: Robot, base: bp.BaseParameters | None = None) -> Program:
     """Identification model Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base
     parameters (friction and the rotor inertias that are not regrouped included)."""
-    base = base_of(robot)
+    base = base_of(robot, base)
     prog = new_program(robot, "regressor",
                        "Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi "
                        f"the base parameters in the order of {robot.name.upper()}_BASE_NAMES.")

@@ -11,6 +11,7 @@ used instead, as the course recommends for the shoulder and wrist singularities.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import sympy as sp
@@ -253,3 +254,35 @@ def pose_program(robot: Robot):
     prog.add_output("U", (4, 4), [sp.expand(e) for e in P.matrix()],
                     "0Tn wanted, row-major 4x4")
     return prog
+
+
+@dataclass
+class BuiltIgm:
+    """Paul's closed-form solution, or why there is none (the iterative solver is used)."""
+
+    program: IgmProgram | None
+    stalled: str | None
+    seconds: float
+
+
+def build_igm(robot: Robot) -> BuiltIgm:
+    t0 = time.perf_counter()
+    chain = robot.chain(robot.frames[-1].j)
+    positions = [f for f in (robot.frame(j) for j in chain) if f.is_joint]
+    fixed = [k for k, f in enumerate(positions) if f.j in robot.igm.get("fixed", ())]
+    free = len(positions) - len(fixed)
+    try:
+        if free > 6:
+            raise paul.Stalled(f"{free} joints for a 6-dimensional pose: fix {free - 6} of "
+                               f"them in the table (igm: {{fixed: [...]}})")
+        if free < 6 and not robot.igm.get("task"):
+            # a closed form from some elements of U0 would return branches that miss the
+            # others (a 4-joint arm's orientation solved, its position not): the task says
+            # which elements the robot controls (course remark 2)
+            raise paul.Stalled(f"{free} joints and no task: name the pose elements they "
+                               "control in the table (igm: {task: [Px, Py, ...]})")
+        sol = paul.solve(robot, fixed, robot.igm.get("task"))
+        prog, why = igm(robot, sol), None
+    except paul.Stalled as e:
+        prog, why = None, str(e)
+    return BuiltIgm(prog, why, time.perf_counter() - t0)

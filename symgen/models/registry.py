@@ -3,66 +3,113 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 
 from ..program import Program
-from ..robot import Robot
-from . import dynamics, floating, geometry, inverse_kinematics, kinematics
+from . import dynamics, floating, geometry, inverse_geometry, inverse_kinematics, kinematics
+from .robot_data import RobotData
 
 CHRISTOFFEL_UP_TO = 8
 
-# Each model gives a list of functions; each function is a list of alternative formulations
-# of the same result, of which codegen keeps the one with the fewest operations.
-MODELS: dict[str, Callable[[Robot], list[list[Program]]]] = {
-    # a tree's other leaves get dgm_frame_<k> (and jacobian_frame_<k>) too
-    "dgm": lambda r: [[geometry.dgm(r, "backward", k), geometry.dgm(r, "forward", k)]
-                      for k in [None, *geometry.other_leaves(r)]],
-    "transforms": lambda r: [[geometry.transforms(r)]],
-    "jacobian": lambda r: [kinematics.jacobian_alternatives(r)]
-    + ([[kinematics.tool_jacobian(r)]] if r.E is not None else [])
-    + kinematics.extra_jacobians(r),
-    "velocity": lambda r: [kinematics.velocity_alternatives(r)],
-    "jdot_qdot": lambda r: [[kinematics.jdot_qdot(r)]],
-    "acceleration": lambda r: [[kinematics.acceleration(r)]],
-    "ijacobian": inverse_kinematics.ijacobian_models,
-    # numeric solver written by the templates around the generated Jacobian
-    "ikm": lambda r: [],
-    "idm": lambda r: [[dynamics.idm(r, gyro=dynamics.best_gyro(r))],
-                      [dynamics.idm(r, True, dynamics.best_gyro(r))],
-                      [dynamics.idm_wrench(r, dynamics.best_gyro(r))]]
-    + [[dynamics.idm_wrench(r, dynamics.best_gyro(r), k)] for k in geometry.other_leaves(r)]
-    + ([[p]] if (p := dynamics.base_parameters_program(r)) is not None else []),
-    "inertia": lambda r: [dynamics.inertia_alternatives(r)],
-    "gravity": lambda r: [[dynamics.gravity(r)]],
+
+@dataclass(frozen=True)
+class Model:
+    """One entry of ``--models``.
+
+    ``kind`` says what ``build`` returns:
+    - "programs": a list of functions, each a list of alternative formulations (Programs)
+      of the same result, of which codegen keeps the one with the fewest operations;
+    - "igm": the inverse geometric model by Paul's method (``BuiltIgm``: nested branches,
+      not a straight-line program), or why there is none;
+    - "solver": nothing to build: a numeric solver that each backend writes around the
+      models it ``requires`` (``build`` is None).
+    """
+
+    build: Callable[[RobotData], object] | None
+    doc: str
+    kind: str = "programs"
+    requires: tuple[str, ...] = ()
+    dynamic: bool = False  # needs the base parameters (RobotData.base)
+    gyro: bool = False  # built around the Newton-Euler IDM (RobotData.gyro)
+    optional: bool = False  # generated when asked for, not by default
+
+
+def _idm(d: RobotData) -> list[list[Program]]:
+    r, g, b = d.robot, d.gyro, d.base
+    return ([[dynamics.idm(r, gyro=g, base=b)], [dynamics.idm(r, True, g, base=b)],
+             [dynamics.idm_wrench(r, g, base=b)]]
+            + [[dynamics.idm_wrench(r, g, k, base=b)] for k in geometry.other_leaves(r)]
+            + ([[p]] if (p := dynamics.base_parameters_program(r, b)) is not None else []))
+
+
+def _coriolis(d: RobotData) -> list[list[Program]]:
     # the Christoffel form is the cheaper code up to 8 joints; past that, building it from
     # A(q)'s n^3 derivatives dominates the generation time (280 s at n = 24), and half the
     # derivative of the Newton-Euler velocity torques gives the same matrix in O(n^2)
-    "coriolis": lambda r: [[dynamics.coriolis(r)] if r.dof <= CHRISTOFFEL_UP_TO else
-                           [dynamics.coriolis_from_newton_euler(r, dynamics.best_gyro(r))]],
-    "h": lambda r: [[dynamics.h_vector(r, dynamics.best_gyro(r))]],
-    "ddm": lambda r: [[dynamics.ddm(r, dynamics.best_gyro(r))]],
-    "regressor": lambda r: [[dynamics.regressor(r)]],
+    if d.robot.dof <= CHRISTOFFEL_UP_TO:
+        return [[dynamics.coriolis(d.robot, d.base)]]
+    return [[dynamics.coriolis_from_newton_euler(d.robot, d.gyro, d.base)]]
+
+
+def _floating(d: RobotData) -> list[list[Program]]:
+    r = d.robot
+    if not r.floating:
+        return []
+    return [[floating.idm_floating(r, d.gyro)], [floating.inertia_floating(r)],
+            [floating.ddm_floating(r, d.gyro)], [floating.com_floating(r)],
+            [floating.momentum_floating(r)]]
+
+
+MODELS: dict[str, Model] = {
+    # a tree's other leaves get dgm_frame_<k> (and jacobian_frame_<k>) too
+    "dgm": Model(lambda d: [[geometry.dgm(d.robot, "backward", k),
+                             geometry.dgm(d.robot, "forward", k)]
+                            for k in [None, *geometry.other_leaves(d.robot)]],
+                 "direct geometric model (and a tree's other leaves)"),
+    "transforms": Model(lambda d: [[geometry.transforms(d.robot)]], "0Tj of every frame"),
+    "jacobian": Model(lambda d: [kinematics.jacobian_alternatives(d.robot)]
+                      + ([[kinematics.tool_jacobian(d.robot)]] if d.robot.E is not None else [])
+                      + kinematics.extra_jacobians(d.robot),
+                      "Jacobians: 0Jn, projections, frames, tool"),
+    "velocity": Model(lambda d: [kinematics.velocity_alternatives(d.robot)],
+                      "operational velocity"),
+    "jdot_qdot": Model(lambda d: [[kinematics.jdot_qdot(d.robot)]], "J'q' (eq. [157])"),
+    "acceleration": Model(lambda d: [[kinematics.acceleration(d.robot)]],
+                          "operational acceleration"),
+    "ijacobian": Model(lambda d: inverse_kinematics.ijacobian_models(d.robot),
+                       "inverse Jacobians in closed form (eq. [37])"),
+    "ikm": Model(None, "inverse kinematic model: LU or damped least squares on the "
+                 "generated Jacobian, written by each backend", kind="solver",
+                 requires=("jacobian",)),
+    "idm": Model(_idm, "inverse dynamics (base and standard parameters, external wrench)",
+                 dynamic=True, gyro=True),
+    "inertia": Model(lambda d: [dynamics.inertia_alternatives(d.robot, d.base)],
+                     "inertia matrix A(q)", dynamic=True),
+    "gravity": Model(lambda d: [[dynamics.gravity(d.robot, d.base)]], "gravity torques Q(q)",
+                     dynamic=True),
+    "coriolis": Model(_coriolis, "Coriolis matrix C(q, qd)", dynamic=True, gyro=True),
+    "h": Model(lambda d: [[dynamics.h_vector(d.robot, d.gyro, d.base)]], "H = C qd + Q + "
+               "friction", dynamic=True, gyro=True),
+    "ddm": Model(lambda d: [[dynamics.ddm(d.robot, d.gyro, d.base)]], "direct dynamics",
+                 dynamic=True, gyro=True),
+    "regressor": Model(lambda d: [[dynamics.regressor(d.robot, d.base)]],
+                       "identification model Phi (eq. [140])", dynamic=True),
     # a floating base (table: base: floating): F0 and tau, the (6+n)^2 inertia matrix, the
-    # base and joint accelerations, the centre of mass and its Jacobian; nothing otherwise
-    "floating": lambda r: [[floating.idm_floating(r, dynamics.best_gyro(r))],
-                           [floating.inertia_floating(r)],
-                           [floating.ddm_floating(r, dynamics.best_gyro(r))],
-                           [floating.com_floating(r)],
-                           [floating.momentum_floating(r)]] if r.floating else [],
-    # inverse geometric model by Paul's method, built by codegen (not a Program: branches)
-    "igm": lambda r: [],
-    # computed-torque controller step, written by the templates around the generated IDM
-    "ctc": lambda r: [],
-    # optional: tau, A and Q of one state in one call, sharing intermediates
-    "dynamics": lambda r: [[dynamics.fused_dynamics(r, dynamics.best_gyro(r), m)
-                            for m in ("composite", "columns")]],
+    # base and joint accelerations, the centre of mass and its Jacobian, the centroidal
+    # momentum; nothing for a fixed base
+    "floating": Model(_floating, "floating-base dynamics", dynamic=True, gyro=True),
+    # the iterative fallback of the IGM runs on transforms, the Jacobian and ikm's solver
+    "igm": Model(lambda d: inverse_geometry.build_igm(d.robot),
+                 "inverse geometric model by Paul's method", kind="igm",
+                 requires=("transforms", "ikm")),
+    "ctc": Model(None, "computed-torque control step around the generated IDM, written by "
+                 "each backend", kind="solver", requires=("idm",), dynamic=True),
+    "dynamics": Model(lambda d: [[dynamics.fused_dynamics(d.robot, d.gyro, m, d.base)
+                                  for m in ("composite", "columns")]],
+                      "tau, A and Q of one state in one call, sharing intermediates",
+                      dynamic=True, gyro=True, optional=True),
 }
 
-# generated when asked for (--models or the table), not by default
-OPTIONAL = ("dynamics",)
-
-# models that need others to be generated too
-REQUIRES = {"ikm": ("jacobian",), "ctc": ("idm",),
-            # the iterative fallback of the IGM runs on transforms, the Jacobian and ikm's solver
-            "igm": ("transforms", "ikm")}
-
-DEFAULT_MODELS = tuple(m for m in MODELS if m not in OPTIONAL)
+OPTIONAL = tuple(k for k, m in MODELS.items() if m.optional)
+REQUIRES = {k: m.requires for k, m in MODELS.items() if m.requires}
+DEFAULT_MODELS = tuple(k for k, m in MODELS.items() if not m.optional)

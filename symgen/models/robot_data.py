@@ -1,0 +1,38 @@
+"""Per-robot results that several models share, computed once per build and handed to the
+model builders explicitly (as Pinocchio keeps a model's derived quantities in its Data):
+
+- ``base``: the base inertial parameters (``symgen.base_parameters``);
+- ``gyro``: the form of the gyroscopic term w x (J w) that makes this robot's IDM cheapest
+  (``dynamics.best_gyro``), used by every Newton-Euler based model.
+
+Each is computed on first use; a parallel build computes them in the parent process and
+sends the filled object to its workers."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..base_parameters import BaseParameters
+from ..base_parameters import compute as compute_base
+from ..robot import Robot
+
+
+@dataclass
+class RobotData:
+    robot: Robot
+    _base: BaseParameters | None = None
+    _gyro: str | None = None
+
+    @property
+    def base(self) -> BaseParameters:
+        if self._base is None:
+            self._base = compute_base(self.robot)
+        return self._base
+
+    @property
+    def gyro(self) -> str:
+        if self._gyro is None:
+            from .dynamics import best_gyro
+
+            self._gyro = best_gyro(self.robot, self.base)
+        return self._gyro
