@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
-from pinocchio_bench import BLOCK, include_dirs  # noqa: E402
+from pinocchio_bench import BLOCK, compile_and_time  # noqa: E402
 
 from symgen import codegen, table  # noqa: E402
 from symgen.numeric import kk  # noqa: E402
@@ -152,7 +152,6 @@ def run(path: Path, reps: int):
         dataclasses.replace(f, inertia={**f.inertia, "FS": sp.Integer(0), "FV": sp.Integer(0)})
         for f in robot.frames))
     built = codegen.build_models(robot, ("floating",), jobs=2)
-    rows = []
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
         for name, text in codegen.render(robot, built, ("c",), models=("floating",)).items():
@@ -166,19 +165,7 @@ def run(path: Path, reps: int):
         src = HARNESS % dict(name=robot.name, joints=joints_code(robot), n=robot.dof,
                              reps=reps, nout=n6 * n6 + 16, blocks="".join(blocks))
         (tmp / "h.cpp").write_text(src)
-        inc = [f"-I{d}" for d in include_dirs()]
-        subprocess.run(["g++", "-O3", "-std=c++17", "-DNDEBUG",
-                        "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
-                        "-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
-                        "-DBOOST_FUSION_INVOKE_MAX_ARITY=12",
-                        *inc, "h.cpp", "gen.o", "-o", "h"], cwd=tmp, check=True)
-        res = subprocess.run([str(tmp / "h")], capture_output=True, text=True, check=True)
-        for line in res.stdout.splitlines():
-            fn, *rest = line.split()
-            if fn in PAIRS:
-                t_pin, t_gen = map(float, rest)
-                rows.append((f"{robot.name}_{fn}", PAIRS[fn][1], t_gen, t_pin))
-    return rows
+        return compile_and_time(tmp, robot.name, PAIRS)
 
 
 def main() -> None:

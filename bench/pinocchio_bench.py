@@ -194,18 +194,27 @@ def run(path: Path, reps: int) -> list[tuple[str, str, float, float]]:
                              reps=reps, nout=nout, ngeom=max(1, len(robot.parameters)),
                              inertias=inertias_code(robot), blocks="".join(blocks))
         (tmp / "h.cpp").write_text(src)
-        inc = [f"-I{d}" for d in include_dirs()]
-        subprocess.run(["g++", "-O3", "-std=c++17", "-DNDEBUG",
-                        "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
-                        "-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
-                        "-DBOOST_FUSION_INVOKE_MAX_ARITY=12",
-                        *inc, "h.cpp", "gen.o", "-o", "h"], cwd=tmp, check=True)
-        res = subprocess.run([str(tmp / "h")], capture_output=True, text=True, check=True)
-        for line in res.stdout.splitlines():
-            fn, *rest = line.split()
-            if fn in PAIRS:
-                t_pin, t_gen = map(float, rest)
-                rows.append((f"{robot.name}_{fn}", PAIRS[fn][1], t_gen, t_pin))
+        rows = compile_and_time(tmp, robot.name, PAIRS)
+    return rows
+
+
+def compile_and_time(tmp: Path, name: str, pairs: dict) -> list[tuple[str, str, float, float]]:
+    """Compile the harness ``tmp/h.cpp`` (g++ -O3, Pinocchio header-only) with ``gen.o``,
+    run it, and read its lines ``fn t_pinocchio t_generated``: (generated function,
+    Pinocchio label, generated ns, Pinocchio ns) for every ``fn`` in ``pairs``."""
+    inc = [f"-I{d}" for d in include_dirs()]
+    subprocess.run(["g++", "-O3", "-std=c++17", "-DNDEBUG",
+                    "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
+                    "-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
+                    "-DBOOST_FUSION_INVOKE_MAX_ARITY=12",
+                    *inc, "h.cpp", "gen.o", "-o", "h"], cwd=tmp, check=True)
+    res = subprocess.run([str(tmp / "h")], capture_output=True, text=True, check=True)
+    rows = []
+    for line in res.stdout.splitlines():
+        fn, *rest = line.split()
+        if fn in pairs:
+            t_pin, t_gen = map(float, rest)
+            rows.append((f"{name}_{fn}", pairs[fn][1], t_gen, t_pin))
     return rows
 
 

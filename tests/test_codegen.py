@@ -148,19 +148,30 @@ def test_templates_contain_no_algebra():
 
 
 def test_every_template_ships_in_the_wheel():
-    """pyproject's package-data must cover every template (a wheel install has no checkout)."""
+    """pyproject's package-data must cover every template of every backend and report (a
+    wheel install has no checkout); packages listed must exist."""
     import fnmatch
     import re
 
     root = Path(__file__).resolve().parent.parent
+    text = (root / "pyproject.toml").read_text()
     # (tomllib is 3.11+; the project supports 3.10)
-    line = re.search(r'^"symgen.templates" = \[(.*)\]$', (root / "pyproject.toml").read_text(),
-                     re.M)
-    patterns = re.findall(r'"([^"]+)"', line.group(1))
-    files = [p.relative_to(root / "templates").as_posix()
-             for p in (root / "templates").rglob("*") if p.is_file()]
-    assert files
-    missing = [f for f in files if not any(fnmatch.fnmatch(f, pat) for pat in patterns)]
+    section = text.split("[tool.setuptools.package-data]", 1)[1].split("\n[", 1)[0]
+    data = {pkg: re.findall(r'"([^"]+)"', pats)
+            for pkg, pats in re.findall(r'^"([\w.]+)" = \[(.*)\]$', section, re.M)}
+    packages = re.findall(r'"(symgen[\w.]*)"', text.split("packages = [", 1)[1].split("]")[0])
+    for pkg in packages:
+        assert (root / pkg.replace(".", "/") / "__init__.py").is_file(), pkg
+    templates = [p for p in (root / "symgen").rglob("*.j2")]
+    assert len(templates) >= 10
+    missing = []
+    for path in templates:
+        rel = path.relative_to(root)
+        owners = [pkg for pkg in data if rel.as_posix().startswith(pkg.replace(".", "/") + "/")]
+        ok = any(fnmatch.fnmatch(rel.relative_to(pkg.replace(".", "/")).as_posix(), pat)
+                 for pkg in owners for pat in data[pkg])
+        if not ok:
+            missing.append(rel.as_posix())
     assert not missing, f"not in package-data: {missing}"
 
 
@@ -239,22 +250,16 @@ def test_float_build_runs_and_its_accuracy(name, tmp_path, capsys):
     assert all(v < 1e-4 for v in worst.values()), worst
 
 
-@pytest.mark.parametrize("name", ["rx90_offsets", "panda", "tree5"])
-def test_fused_dynamics_equals_idm_inertia_gravity(name, tmp_path):
-    """--models ...,dynamics: one function giving tau, A and Q equal to idm, inertia and
-    gravity (which the Pinocchio tests check), in C and in Python, sharing the trig."""
-    import numpy as np
+def _built_and_loaded(name: str, models, tmp_path):
+    """(robot, built, programs by name, Python module, C libraries for gcc and clang) of
+    the models asked for."""
     from helpers.generated import CLibrary, compile_shared, import_module
-    from helpers.khalil import random_state
 
     from symgen.backends.c.printer import print_function
     from symgen.writer import write_folder
 
-    models = ("idm", "inertia", "gravity", "dynamics")
     robot = table.load(TABLE_PATHS[name])
     built = codegen.build_models(robot, models)
-    progs = {b.program.name: b for b in built}
-    assert progs["dynamics"].ops.fn <= progs["idm"].ops.fn  # the trig once
     write_folder(tmp_path / name, codegen.render(robot, built, models=models))
     py = import_module(tmp_path / name / f"{name}.py", name)
     fns = [print_function(b.program, name) for b in built]
@@ -263,6 +268,19 @@ def test_fused_dynamics_equals_idm_inertia_gravity(name, tmp_path):
     libs = [CLibrary(compile_shared([tmp_path / name / f"{name}.c"],
                                     tmp_path / f"lib_{cc}.so", cc), name, fns)
             for cc in COMPILERS]
+    return robot, built, {b.program.name: b for b in built}, py, libs
+
+
+@pytest.mark.parametrize("name", ["rx90_offsets", "panda", "tree5"])
+def test_fused_dynamics_equals_idm_inertia_gravity(name, tmp_path):
+    """--models ...,dynamics: one function giving tau, A and Q equal to idm, inertia and
+    gravity (which the Pinocchio tests check), in C and in Python, sharing the trig."""
+    import numpy as np
+    from helpers.khalil import random_state
+
+    robot, built, progs, py, libs = _built_and_loaded(
+        name, ("idm", "inertia", "gravity", "dynamics"), tmp_path)
+    assert progs["dynamics"].ops.fn <= progs["idm"].ops.fn  # the trig once
     rng = np.random.default_rng(91)
 
     def args(prog, state):
@@ -285,3 +303,37 @@ def test_fused_dynamics_equals_idm_inertia_gravity(name, tmp_path):
             np.testing.assert_allclose(c_tau, tau, rtol=1e-12, atol=1e-12)
             np.testing.assert_allclose(c_A, np.ravel(A), rtol=1e-12, atol=1e-12)
             np.testing.assert_allclose(c_Q, Q, rtol=1e-12, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["rx90", "panda", "tree5"])
+def test_fused_kinematics_equals_dgm_jacobian_jdot_qdot(name, tmp_path):
+    """--models ...,kinematics: one function giving T, J and J'qd equal to dgm, jacobian and
+    jdot_qdot (which the Pinocchio tests check), in C and in Python, sharing the trig."""
+    import numpy as np
+    from helpers.khalil import random_state
+
+    robot, built, progs, py, libs = _built_and_loaded(
+        name, ("dgm", "jacobian", "jdot_qdot", "kinematics"), tmp_path)
+    assert progs["kinematics"].ops.fn <= progs["jdot_qdot"].ops.fn + progs["dgm"].ops.fn
+    rng = np.random.default_rng(92)
+    params = {i.name: rng.uniform(0.2, 0.8, len(i.symbols))
+              for b in built for i in b.program.inputs if i.parameter}
+
+    def args(prog, state):
+        return [state[i.name] if i.name in state else params[i.name] for i in prog.inputs]
+
+    for _ in range(20):
+        q, qd, _ = random_state(robot, rng)
+        state = {"q": q, "qd": qd}
+        T, J, Jdqd = py.kinematics(*args(progs["kinematics"].program, state))
+        np.testing.assert_allclose(T, py.dgm(*args(progs["dgm"].program, state)),
+                                   rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(J, py.jacobian(*args(progs["jacobian"].program, state)),
+                                   rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(Jdqd, py.jdot_qdot(*args(progs["jdot_qdot"].program,
+                                                           state)), rtol=1e-12, atol=1e-12)
+        for lib in libs:  # gcc and clang
+            c_T, c_J, c_Jdqd = lib.call("kinematics", *args(progs["kinematics"].program, state))
+            np.testing.assert_allclose(c_T, np.ravel(T), rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(c_J, np.ravel(J), rtol=1e-12, atol=1e-12)
+            np.testing.assert_allclose(c_Jdqd, Jdqd, rtol=1e-12, atol=1e-12)

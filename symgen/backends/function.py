@@ -23,3 +23,29 @@ class Function:
     ops: str  # operation count summary
     status: bool = False  # returns 0 (ok) or 1 (singular) instead of nothing
     extra: dict = field(default_factory=dict)
+
+
+def signature(prog, declare, index) -> tuple[dict, list[Arg]]:
+    """(symbol -> printed array element, arguments) of a program, the same for every
+    backend: ``index(name, k)`` prints element k of input ``name`` (``q[0]``, ``q(1)``),
+    ``declare(name, size, is_output)`` its declaration in the language."""
+    symbol_map, args = {}, []
+    for inp in prog.inputs:
+        for k, s in enumerate(inp.symbols):
+            symbol_map[s] = index(inp.name, k)
+        args.append(Arg(inp.name, declare(inp.name, len(inp.symbols), False), inp.doc,
+                        len(inp.symbols), False))
+    for out in prog.outputs:
+        args.append(Arg(out.name, declare(out.name, out.size, True), out.doc, out.size, True))
+    return symbol_map, args
+
+
+def used_symbols(prog) -> set:
+    """Every symbol the program's assignments and outputs read."""
+    used: set = set()
+    for _, e in prog.assignments:
+        used |= e.free_symbols
+    for o in prog.outputs:
+        for e in o.exprs:
+            used |= e.free_symbols
+    return used

@@ -6,7 +6,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..program import Program
-from . import dynamics, floating, geometry, inverse_geometry, inverse_kinematics, kinematics
+from . import dynamics, floating, fused, geometry, inverse_geometry, inverse_kinematics, kinematics
 from .robot_data import RobotData
 
 CHRISTOFFEL_UP_TO = 8
@@ -108,6 +108,9 @@ MODELS: dict[str, Model] = {
                                   for m in ("composite", "columns")]],
                       "tau, A and Q of one state in one call, sharing intermediates",
                       dynamic=True, gyro=True, optional=True),
+    "kinematics": Model(lambda d: [fused.kinematics_alternatives(d.robot)],
+                        "T, J and J'qd of one state in one call, sharing intermediates",
+                        optional=True),
 }
 
 OPTIONAL = tuple(k for k, m in MODELS.items() if m.optional)

@@ -10,7 +10,8 @@ from sympy.printing.c import C99CodePrinter
 
 from ...opcount import count_assignments, count_program
 from ...program import Program
-from ..function import Arg, Function
+from ..function import Arg, Function, signature, used_symbols
+from ..numbers import small_power
 
 
 def _float_literal(value: float, suffix: str) -> str:
@@ -90,35 +91,21 @@ class CExprPrinter(C99CodePrinter):
         if self._irrational(expr) is not None:
             return self._irrational(expr)
         base, exp = expr.base, expr.exp
-        if exp.is_Integer and 2 <= abs(int(exp)) <= 8:
-            b = self.parenthesize(base, 100)  # atoms print bare, anything else in parentheses
-            prod = "*".join([b] * abs(int(exp)))
-            return prod if exp > 0 else f"{_float_literal(1.0, self._suffix)}/({prod})"
-        if exp == -1:
-            return f"{_float_literal(1.0, self._suffix)}/{self.parenthesize(base, 100)}"
+        small = small_power(self, base, exp, _float_literal(1.0, self._suffix))
+        if small is not None:
+            return small
         if exp == sp.Rational(-1, 2):
             return f"{_float_literal(1.0, self._suffix)}/{self._print(sp.sqrt(base))}"
         return super()._print_Pow(expr)
 
 
 def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Function:
-    symbol_map: dict[sp.Symbol, str] = {}
-    args = []
-    for inp in prog.inputs:
-        for k, s in enumerate(inp.symbols):
-            symbol_map[s] = f"{inp.name}[{k}]"
-        args.append(Arg(inp.name, f"const {scalar} {inp.name}[{len(inp.symbols)}]", inp.doc,
-                        len(inp.symbols), False))
-    for out in prog.outputs:
-        args.append(Arg(out.name, f"{scalar} {out.name}[{out.size}]", out.doc, out.size, True))
+    symbol_map, args = signature(
+        prog, lambda name, size, out: f"{'' if out else 'const '}{scalar} {name}[{size}]",
+        lambda name, k: f"{name}[{k}]")
     pr = CExprPrinter(symbol_map, scalar)
     body: list[str] = []
-    used: set[sp.Symbol] = set()
-    for _, e in prog.assignments:
-        used |= e.free_symbols
-    for o in prog.outputs:
-        for e in o.exprs:
-            used |= e.free_symbols
+    used = used_symbols(prog)
     for c, v in sorted(prog.constants.items(), key=lambda kv: kv[0].name):
         if c in used:
             body.append(f"const {scalar} {c.name} = {_float_literal(v, pr._suffix)};")

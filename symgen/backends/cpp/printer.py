@@ -8,12 +8,10 @@ CasADi, ceres Jets, a dual number) brings its own."""
 
 from __future__ import annotations
 
-import sympy as sp
-
 from ...opcount import count_program
 from ...program import Program
 from ..c.printer import CExprPrinter, _float_literal
-from ..function import Arg, Function
+from ..function import Function, signature, used_symbols
 
 STD_FUNCTIONS = ("sin", "cos", "sqrt", "atan2", "abs")
 
@@ -31,22 +29,11 @@ class CppExprPrinter(CExprPrinter):
 
 
 def print_function(prog: Program) -> Function:
-    symbol_map: dict[sp.Symbol, str] = {}
-    args = []
-    for inp in prog.inputs:
-        for k, s in enumerate(inp.symbols):
-            symbol_map[s] = f"{inp.name}[{k}]"
-        args.append(Arg(inp.name, f"const Scalar* {inp.name}", inp.doc, len(inp.symbols),
-                        False))
-    for out in prog.outputs:
-        args.append(Arg(out.name, f"Scalar* {out.name}", out.doc, out.size, True))
+    symbol_map, args = signature(
+        prog, lambda name, size, out: f"{'' if out else 'const '}Scalar* {name}",
+        lambda name, k: f"{name}[{k}]")
     pr = CppExprPrinter(symbol_map)
-    used: set[sp.Symbol] = set()
-    for _, e in prog.assignments:
-        used |= e.free_symbols
-    for o in prog.outputs:
-        for e in o.exprs:
-            used |= e.free_symbols
+    used = used_symbols(prog)
     body = [f"using std::{f};" for f in STD_FUNCTIONS]
     for c, v in sorted(prog.constants.items(), key=lambda kv: kv[0].name):
         if c in used:

@@ -6,21 +6,20 @@ doubles, small integer powers as products (as in C)."""
 
 from __future__ import annotations
 
-import math
-
 import sympy as sp
 from sympy.printing.octave import OctaveCodePrinter
 
 from ...opcount import count_program
 from ...program import Program
-from ..function import Arg, Function
+from ..function import Function, signature, used_symbols
+from ..numbers import ExactNumbers, small_power
 
 
 def _literal(value: float) -> str:
     return repr(float(value))
 
 
-class MatlabExprPrinter(OctaveCodePrinter):
+class MatlabExprPrinter(ExactNumbers, OctaveCodePrinter):
     def __init__(self, symbol_map: dict[sp.Symbol, str]):
         super().__init__({"inline": True})
         self._map = symbol_map
@@ -28,28 +27,16 @@ class MatlabExprPrinter(OctaveCodePrinter):
     def _print_Symbol(self, expr):
         return self._map.get(expr, expr.name)
 
-    def _print_Float(self, expr):
-        return _literal(float(expr))
-
-    def _print_Rational(self, expr):
-        return _literal(float(expr.p) / float(expr.q))
-
     def _print_Integer(self, expr):
         return str(int(expr))
-
-    def _print_Pi(self, expr):
-        return _literal(math.pi)
 
     def _print_Pow(self, expr):
         base, exp = expr.base, expr.exp
         if base.is_number and exp.is_number and not (base.is_Rational and exp.is_Integer):
             return _literal(float(expr))
-        if exp.is_Integer and 2 <= abs(int(exp)) <= 8:
-            b = self.parenthesize(base, 100)
-            prod = "*".join([b] * abs(int(exp)))
-            return prod if exp > 0 else f"1.0/({prod})"
-        if exp == -1:
-            return f"1.0/{self.parenthesize(base, 100)}"
+        small = small_power(self, base, exp)
+        if small is not None:
+            return small
         if exp == sp.Rational(1, 2):
             return f"sqrt({self._print(base)})"
         if exp == sp.Rational(-1, 2):
@@ -71,21 +58,10 @@ class MatlabExprPrinter(OctaveCodePrinter):
 
 
 def print_function(prog: Program, robot_name: str) -> Function:
-    symbol_map: dict[sp.Symbol, str] = {}
-    args = []
-    for inp in prog.inputs:
-        for k, s in enumerate(inp.symbols):
-            symbol_map[s] = f"{inp.name}({k + 1})"
-        args.append(Arg(inp.name, inp.name, inp.doc, len(inp.symbols), False))
-    for out in prog.outputs:
-        args.append(Arg(out.name, out.name, out.doc, out.size, True))
+    symbol_map, args = signature(prog, lambda name, size, out: name,
+                                 lambda name, k: f"{name}({k + 1})")
     pr = MatlabExprPrinter(symbol_map)
-    used: set[sp.Symbol] = set()
-    for _, e in prog.assignments:
-        used |= e.free_symbols
-    for o in prog.outputs:
-        for e in o.exprs:
-            used |= e.free_symbols
+    used = used_symbols(prog)
     body = []
     for c, v in sorted(prog.constants.items(), key=lambda kv: kv[0].name):
         if c in used:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import re
 
 import sympy as sp
@@ -10,12 +9,13 @@ from sympy.printing.pycode import PythonCodePrinter
 
 from ...opcount import count_assignments, count_program
 from ...program import Program
-from ..function import Arg, Function
+from ..function import Arg, Function, signature
+from ..numbers import ExactNumbers, small_power
 
 MATH_FUNCTIONS = ("sin", "cos", "sqrt", "atan2", "copysign")
 
 
-class PyExprPrinter(PythonCodePrinter):
+class PyExprPrinter(ExactNumbers, PythonCodePrinter):
     def __init__(self, symbol_map: dict[sp.Symbol, str]):
         super().__init__({"fully_qualified_modules": False, "standard": "python3"})
         self._map = symbol_map
@@ -23,23 +23,11 @@ class PyExprPrinter(PythonCodePrinter):
     def _print_Symbol(self, expr):
         return self._map.get(expr, expr.name)
 
-    def _print_Float(self, expr):
-        return repr(float(expr))
-
-    def _print_Rational(self, expr):
-        return repr(float(expr.p) / float(expr.q))
-
-    def _print_Pi(self, expr):
-        return repr(math.pi)
-
     def _print_Pow(self, expr, rational=False):
         base, exp = expr.base, expr.exp
-        if exp.is_Integer and 2 <= abs(int(exp)) <= 8:
-            b = self.parenthesize(base, 100)
-            prod = "*".join([b] * abs(int(exp)))
-            return prod if exp > 0 else f"1.0/({prod})"
-        if exp == -1:
-            return f"1.0/{self.parenthesize(base, 100)}"
+        small = small_power(self, base, exp)
+        if small is not None:
+            return small
         if exp == sp.Rational(1, 2):
             return f"sqrt({self._print(base)})"
         if exp == sp.Rational(-1, 2):
@@ -94,14 +82,8 @@ def _batch_function(prog: Program, assigned: list[tuple[str, str]],
 
 
 def print_function(prog: Program) -> Function:
-    symbol_map: dict[sp.Symbol, str] = {}
-    args = []
-    for inp in prog.inputs:
-        for k, s in enumerate(inp.symbols):
-            symbol_map[s] = f"{inp.name}[{k}]"
-        args.append(Arg(inp.name, inp.name, inp.doc, len(inp.symbols), False))
-    for out in prog.outputs:
-        args.append(Arg(out.name, out.name, out.doc, out.size, True))
+    symbol_map, args = signature(prog, lambda name, size, out: name,
+                                 lambda name, k: f"{name}[{k}]")
     pr = PyExprPrinter(symbol_map)
     body: list[str] = []
     guards = set(prog.guards)

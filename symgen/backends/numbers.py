@@ -1,0 +1,33 @@
+"""What the expression printers of several backends print the same way."""
+
+from __future__ import annotations
+
+import math
+
+import sympy as sp
+
+
+class ExactNumbers:
+    """Printer mixin: every number as the shortest double literal that reads back to the
+    same double (Python's repr), pi included."""
+
+    def _print_Float(self, expr):
+        return repr(float(expr))
+
+    def _print_Rational(self, expr):
+        return repr(float(expr.p) / float(expr.q))
+
+    def _print_Pi(self, expr):
+        return repr(math.pi)
+
+
+def small_power(printer, base: sp.Expr, exp: sp.Expr, one: str = "1.0") -> str | None:
+    """x**k for 2 <= |k| <= 8 as a product (x*x*x, one/(x*x)), and x**-1 as one/x: cheaper
+    and exact where pow() is neither; None for any other power."""
+    if exp.is_Integer and 2 <= abs(int(exp)) <= 8:
+        b = printer.parenthesize(base, 100)  # atoms print bare, anything else in parentheses
+        prod = "*".join([b] * abs(int(exp)))
+        return prod if exp > 0 else f"{one}/({prod})"
+    if exp == -1:
+        return f"{one}/{printer.parenthesize(base, 100)}"
+    return None
