@@ -80,6 +80,13 @@ void lwr4_dgm(const double q[7], double T[16])
     T[15] = 1;
 }
 
+/* lwr4_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
+void lwr4_dgm_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_dgm(q + (long)k * 7, T + (long)k * 16);
+}
+
 /* Pose 0Tj of every frame j = 1..7 in frame 0 (without Z and E). Cost: 68 mul, 31 add, 0 div, 14 fn. */
 void lwr4_transforms(const double q[7], double T[112])
 {
@@ -253,6 +260,13 @@ void lwr4_transforms(const double q[7], double T[112])
     T[111] = 1;
 }
 
+/* lwr4_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
+void lwr4_transforms_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_transforms(q + (long)k * 7, T + (long)k * 112);
+}
+
 /* Kinematic Jacobian 0J7: [v; w] of frame 7 (linear velocity of O7, angular velocity) projected in frame 0, = 0J7 qd (eq. [22]). Cost: 64 mul, 25 add, 0 div, 12 fn. */
 void lwr4_jacobian(const double q[7], double J[42])
 {
@@ -355,6 +369,13 @@ void lwr4_jacobian(const double q[7], double J[42])
     J[41] = nz06;
 }
 
+/* lwr4_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+void lwr4_jacobian_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_jacobian(q + (long)k * 7, J + (long)k * 42);
+}
+
 /* Velocity of frame 7 in frame 0: [V; w] = 0J7 qd (linear velocity of O7, angular velocity). Cost: 77 mul, 40 add, 0 div, 12 fn. */
 void lwr4_velocity(const double q[7], const double qd[7], double V[6])
 {
@@ -413,6 +434,13 @@ void lwr4_velocity(const double q[7], const double qd[7], double V[6])
     V[3] = C1*t3 - S1*t4;
     V[4] = C1*t4 + S1*t3;
     V[5] = C2*qd[2] + nz13*qd[3] - nz14*qd[4] - nz15*qd[5] + nz16*qd[6] + qd[0];
+}
+
+/* lwr4_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void lwr4_velocity_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, double *LWR4_RESTRICT V)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_velocity(q + (long)k * 7, qd + (long)k * 7, V + (long)k * 6);
 }
 
 /* Second-order term J'qd of frame 7 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O7 when qdd = 0. Cost: 166 mul, 89 add, 0 div, 14 fn. */
@@ -530,6 +558,13 @@ void lwr4_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6])
     Jdqd[3] = WP62*nx06 + WP71*sx07 + WP72*nx07;
     Jdqd[4] = WP62*ny06 + WP71*sy07 + WP72*ny07;
     Jdqd[5] = WP62*nz06 + WP71*sz07 + WP72*nz07;
+}
+
+/* lwr4_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void lwr4_jdot_qdot_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, double *LWR4_RESTRICT Jdqd)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_jdot_qdot(q + (long)k * 7, qd + (long)k * 7, Jdqd + (long)k * 6);
 }
 
 /* Operational acceleration of frame 7 in frame 0: [dV/dt; dw/dt] = 0J7 qdd + J'qd (acceleration of O7, angular acceleration). Cost: 169 mul, 100 add, 0 div, 14 fn. */
@@ -654,6 +689,13 @@ void lwr4_acceleration(const double q[7], const double qd[7], const double qdd[7
     A[3] = WP71*sx07 + WP72*nx07 + WP73*nx06;
     A[4] = WP71*sy07 + WP72*ny07 + WP73*ny06;
     A[5] = WP71*sz07 + WP72*nz07 + WP73*nz06;
+}
+
+/* lwr4_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void lwr4_acceleration_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, double *LWR4_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_acceleration(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, A + (long)k * 6);
 }
 
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 316 mul, 300 add, 0 div, 19 fn. */
@@ -909,6 +951,13 @@ void lwr4_idm(const double q[7], const double qd[7], const double qdd[7], const 
     tau[4] = GAM5;
     tau[5] = GAM6;
     tau[6] = GAM7;
+}
+
+/* lwr4_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void lwr4_idm_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double base[62], const double grav[1], double *LWR4_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_idm(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, base, grav, tau + (long)k * 7);
 }
 
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 364 mul, 364 add, 0 div, 19 fn. */
@@ -1170,6 +1219,13 @@ void lwr4_idm_standard(const double q[7], const double qd[7], const double qdd[7
     tau[6] = GAM7;
 }
 
+/* lwr4_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void lwr4_idm_standard_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double std[91], const double grav[1], double *LWR4_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_idm_standard(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, std, grav, tau + (long)k * 7);
+}
+
 /* Inverse dynamic model with an external wrench: the terminal link 7 exerts fe = [f; m] on the environment (in frame 7, at O7). Cost: 316 mul, 306 add, 0 div, 19 fn. */
 void lwr4_idm_wrench(const double q[7], const double qd[7], const double qdd[7], const double fe[6], const double base[62], const double grav[1], double tau[7])
 {
@@ -1429,6 +1485,13 @@ void lwr4_idm_wrench(const double q[7], const double qd[7], const double qdd[7],
     tau[4] = GAM5;
     tau[5] = GAM6;
     tau[6] = GAM7;
+}
+
+/* lwr4_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void lwr4_idm_wrench_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double *LWR4_RESTRICT fe, const double base[62], const double grav[1], double *LWR4_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_idm_wrench(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, fe + (long)k * 6, base, grav, tau + (long)k * 7);
 }
 
 /* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 10 mul, 36 add, 0 div, 0 fn. */
@@ -1708,6 +1771,13 @@ void lwr4_inertia(const double q[7], const double base[62], double A[49])
     A[48] = A77;
 }
 
+/* lwr4_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
+void lwr4_inertia_batch(int count, const double *LWR4_RESTRICT q, const double base[62], double *LWR4_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_inertia(q + (long)k * 7, base, A + (long)k * 49);
+}
+
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 64 mul, 38 add, 0 div, 12 fn. */
 void lwr4_gravity(const double q[7], const double base[62], const double grav[1], double Q[7])
 {
@@ -1773,6 +1843,13 @@ void lwr4_gravity(const double q[7], const double base[62], const double grav[1]
     Q[4] = N53;
     Q[5] = N63;
     Q[6] = No73;
+}
+
+/* lwr4_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
+void lwr4_gravity_batch(int count, const double *LWR4_RESTRICT q, const double base[62], const double grav[1], double *LWR4_RESTRICT Q)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_gravity(q + (long)k * 7, base, grav, Q + (long)k * 7);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 922 mul, 738 add, 0 div, 12 fn. */
@@ -2423,6 +2500,13 @@ void lwr4_coriolis(const double q[7], const double qd[7], const double base[62],
     C[48] = 0;
 }
 
+/* lwr4_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void lwr4_coriolis_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double base[62], double *LWR4_RESTRICT C)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_coriolis(q + (long)k * 7, qd + (long)k * 7, base, C + (long)k * 49);
+}
+
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 304 mul, 276 add, 0 div, 19 fn. */
 void lwr4_h(const double q[7], const double qd[7], const double base[62], const double grav[1], double H[7])
 {
@@ -2664,6 +2748,13 @@ void lwr4_h(const double q[7], const double qd[7], const double base[62], const 
     H[4] = GAM5;
     H[5] = GAM6;
     H[6] = GAM7;
+}
+
+/* lwr4_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void lwr4_h_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double base[62], const double grav[1], double *LWR4_RESTRICT H)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_h(q + (long)k * 7, qd + (long)k * 7, base, grav, H + (long)k * 7);
 }
 
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 660 mul, 534 add, 7 div, 19 fn. */
@@ -3115,6 +3206,15 @@ int lwr4_ddm(const double q[7], const double qd[7], const double tau[7], const d
     qdd[5] = QDD6;
     qdd[6] = QDD7;
     return 0;
+}
+
+/* lwr4_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
+int lwr4_ddm_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT tau, const double base[62], const double grav[1], double *LWR4_RESTRICT qdd)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += lwr4_ddm(q + (long)k * 7, qd + (long)k * 7, tau + (long)k * 7, base, grav, qdd + (long)k * 7);
+    return singular;
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of LWR4_BASE_NAMES. Cost: 714 mul, 436 add, 0 div, 19 fn. */
@@ -4038,6 +4138,13 @@ void lwr4_regressor(const double q[7], const double qd[7], const double qdd[7], 
     Phi[431] = qdd[6];
     Phi[432] = dGAM7_FS7;
     Phi[433] = qd[6];
+}
+
+/* lwr4_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void lwr4_regressor_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double grav[1], double *LWR4_RESTRICT Phi)
+{
+    for (int k = 0; k < count; ++k)
+        lwr4_regressor(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, grav, Phi + (long)k * 434);
 }
 
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */

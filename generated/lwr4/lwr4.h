@@ -29,6 +29,13 @@
 extern "C" {
 #endif
 
+/* restrict-qualified pointers of the _batch functions (C99; C++ has no restrict) */
+#ifdef __cplusplus
+#define LWR4_RESTRICT
+#else
+#define LWR4_RESTRICT restrict
+#endif
+
 /** Number of joint variables (length of q). */
 #define LWR4_NQ 7
 
@@ -127,6 +134,9 @@ extern "C" {
  * Cost: 68 mul, 31 add, 0 div, 14 fn.
  */
 void lwr4_dgm(const double q[7], double T[16]);
+/** lwr4_dgm_batch: lwr4_dgm on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_dgm gives. */
+void lwr4_dgm_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTRICT T);
 
 /**
  * lwr4_transforms: Pose 0Tj of every frame j = 1..7 in frame 0 (without Z and E).
@@ -137,6 +147,9 @@ void lwr4_dgm(const double q[7], double T[16]);
  * Cost: 68 mul, 31 add, 0 div, 14 fn.
  */
 void lwr4_transforms(const double q[7], double T[112]);
+/** lwr4_transforms_batch: lwr4_transforms on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_transforms gives. */
+void lwr4_transforms_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTRICT T);
 
 /**
  * lwr4_jacobian: Kinematic Jacobian 0J7: [v; w] of frame 7 (linear velocity of O7, angular velocity) projected in frame 0, = 0J7 qd (eq. [22]).
@@ -147,6 +160,9 @@ void lwr4_transforms(const double q[7], double T[112]);
  * Cost: 64 mul, 25 add, 0 div, 12 fn.
  */
 void lwr4_jacobian(const double q[7], double J[42]);
+/** lwr4_jacobian_batch: lwr4_jacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_jacobian gives. */
+void lwr4_jacobian_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTRICT J);
 
 /**
  * lwr4_velocity: Velocity of frame 7 in frame 0: [V; w] = 0J7 qd (linear velocity of O7, angular velocity).
@@ -158,6 +174,9 @@ void lwr4_jacobian(const double q[7], double J[42]);
  * Cost: 77 mul, 40 add, 0 div, 12 fn.
  */
 void lwr4_velocity(const double q[7], const double qd[7], double V[6]);
+/** lwr4_velocity_batch: lwr4_velocity on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_velocity gives. */
+void lwr4_velocity_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, double *LWR4_RESTRICT V);
 
 /**
  * lwr4_jdot_qdot: Second-order term J'qd of frame 7 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O7 when qdd = 0.
@@ -169,6 +188,9 @@ void lwr4_velocity(const double q[7], const double qd[7], double V[6]);
  * Cost: 166 mul, 89 add, 0 div, 14 fn.
  */
 void lwr4_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6]);
+/** lwr4_jdot_qdot_batch: lwr4_jdot_qdot on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_jdot_qdot gives. */
+void lwr4_jdot_qdot_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, double *LWR4_RESTRICT Jdqd);
 
 /**
  * lwr4_acceleration: Operational acceleration of frame 7 in frame 0: [dV/dt; dw/dt] = 0J7 qdd + J'qd (acceleration of O7, angular acceleration).
@@ -181,6 +203,9 @@ void lwr4_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6]);
  * Cost: 169 mul, 100 add, 0 div, 14 fn.
  */
 void lwr4_acceleration(const double q[7], const double qd[7], const double qdd[7], double A[6]);
+/** lwr4_acceleration_batch: lwr4_acceleration on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_acceleration gives. */
+void lwr4_acceleration_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, double *LWR4_RESTRICT A);
 
 /**
  * lwr4_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -195,6 +220,9 @@ void lwr4_acceleration(const double q[7], const double qd[7], const double qdd[7
  * Cost: 316 mul, 300 add, 0 div, 19 fn.
  */
 void lwr4_idm(const double q[7], const double qd[7], const double qdd[7], const double base[62], const double grav[1], double tau[7]);
+/** lwr4_idm_batch: lwr4_idm on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_idm gives. */
+void lwr4_idm_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double base[62], const double grav[1], double *LWR4_RESTRICT tau);
 
 /**
  * lwr4_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -209,6 +237,9 @@ void lwr4_idm(const double q[7], const double qd[7], const double qdd[7], const 
  * Cost: 364 mul, 364 add, 0 div, 19 fn.
  */
 void lwr4_idm_standard(const double q[7], const double qd[7], const double qdd[7], const double std[91], const double grav[1], double tau[7]);
+/** lwr4_idm_standard_batch: lwr4_idm_standard on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_idm_standard gives. */
+void lwr4_idm_standard_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double std[91], const double grav[1], double *LWR4_RESTRICT tau);
 
 /**
  * lwr4_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 7 exerts fe = [f; m] on the environment (in frame 7, at O7).
@@ -224,6 +255,9 @@ void lwr4_idm_standard(const double q[7], const double qd[7], const double qdd[7
  * Cost: 316 mul, 306 add, 0 div, 19 fn.
  */
 void lwr4_idm_wrench(const double q[7], const double qd[7], const double qdd[7], const double fe[6], const double base[62], const double grav[1], double tau[7]);
+/** lwr4_idm_wrench_batch: lwr4_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what lwr4_idm_wrench gives. */
+void lwr4_idm_wrench_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double *LWR4_RESTRICT fe, const double base[62], const double grav[1], double *LWR4_RESTRICT tau);
 
 /**
  * lwr4_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
@@ -245,6 +279,9 @@ void lwr4_base_parameters(const double std[91], double base[62]);
  * Cost: 194 mul, 153 add, 0 div, 12 fn.
  */
 void lwr4_inertia(const double q[7], const double base[62], double A[49]);
+/** lwr4_inertia_batch: lwr4_inertia on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_inertia gives. */
+void lwr4_inertia_batch(int count, const double *LWR4_RESTRICT q, const double base[62], double *LWR4_RESTRICT A);
 
 /**
  * lwr4_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
@@ -257,6 +294,9 @@ void lwr4_inertia(const double q[7], const double base[62], double A[49]);
  * Cost: 64 mul, 38 add, 0 div, 12 fn.
  */
 void lwr4_gravity(const double q[7], const double base[62], const double grav[1], double Q[7]);
+/** lwr4_gravity_batch: lwr4_gravity on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_gravity gives. */
+void lwr4_gravity_batch(int count, const double *LWR4_RESTRICT q, const double base[62], const double grav[1], double *LWR4_RESTRICT Q);
 
 /**
  * lwr4_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
@@ -269,6 +309,9 @@ void lwr4_gravity(const double q[7], const double base[62], const double grav[1]
  * Cost: 922 mul, 738 add, 0 div, 12 fn.
  */
 void lwr4_coriolis(const double q[7], const double qd[7], const double base[62], double C[49]);
+/** lwr4_coriolis_batch: lwr4_coriolis on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_coriolis gives. */
+void lwr4_coriolis_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double base[62], double *LWR4_RESTRICT C);
 
 /**
  * lwr4_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
@@ -282,6 +325,9 @@ void lwr4_coriolis(const double q[7], const double qd[7], const double base[62],
  * Cost: 304 mul, 276 add, 0 div, 19 fn.
  */
 void lwr4_h(const double q[7], const double qd[7], const double base[62], const double grav[1], double H[7]);
+/** lwr4_h_batch: lwr4_h on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_h gives. */
+void lwr4_h_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double base[62], const double grav[1], double *LWR4_RESTRICT H);
 
 /**
  * lwr4_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -298,6 +344,10 @@ void lwr4_h(const double q[7], const double qd[7], const double base[62], const 
  * LWR4_SINGULAR_EPS); the outputs are then all zero.
  */
 int lwr4_ddm(const double q[7], const double qd[7], const double tau[7], const double base[62], const double grav[1], double qdd[7]);
+/** lwr4_ddm_batch: lwr4_ddm on count states in one call. Row k of q, qd, tau and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what lwr4_ddm gives. */
+int lwr4_ddm_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT tau, const double base[62], const double grav[1], double *LWR4_RESTRICT qdd);
 
 /**
  * lwr4_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of LWR4_BASE_NAMES.
@@ -311,6 +361,9 @@ int lwr4_ddm(const double q[7], const double qd[7], const double tau[7], const d
  * Cost: 714 mul, 436 add, 0 div, 19 fn.
  */
 void lwr4_regressor(const double q[7], const double qd[7], const double qdd[7], const double grav[1], double Phi[434]);
+/** lwr4_regressor_batch: lwr4_regressor on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_regressor gives. */
+void lwr4_regressor_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double grav[1], double *LWR4_RESTRICT Phi);
 
 /**
  * lwr4_ctc_step: computed-torque control (eqs. [159]-[161]) for one control

@@ -94,6 +94,13 @@ void panda_dgm(const double q[7], double T[16])
     T[15] = 1;
 }
 
+/* panda_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
+void panda_dgm_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        panda_dgm(q + (long)k * 7, T + (long)k * 16);
+}
+
 /* Pose 0Tj of every frame j = 1..7 in frame 0 (without Z and E). Cost: 77 mul, 40 add, 0 div, 14 fn. */
 void panda_transforms(const double q[7], double T[112])
 {
@@ -271,6 +278,13 @@ void panda_transforms(const double q[7], double T[112])
     T[111] = 1;
 }
 
+/* panda_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
+void panda_transforms_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        panda_transforms(q + (long)k * 7, T + (long)k * 112);
+}
+
 /* Kinematic Jacobian 0J7: [v; w] of frame 7 (linear velocity of O7, angular velocity) projected in frame 0, = 0J7 qd (eq. [22]). Cost: 84 mul, 38 add, 0 div, 12 fn. */
 void panda_jacobian(const double q[7], double J[42])
 {
@@ -380,6 +394,13 @@ void panda_jacobian(const double q[7], double J[42])
     J[39] = -nz04;
     J[40] = -nz05;
     J[41] = -nz06;
+}
+
+/* panda_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+void panda_jacobian_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        panda_jacobian(q + (long)k * 7, J + (long)k * 42);
 }
 
 /* Kinematic Jacobian of the tool frame E (O_E, attached to frame 7) projected in frame 0. Cost: 115 mul, 68 add, 0 div, 12 fn. */
@@ -496,6 +517,13 @@ void panda_jacobian_tool(const double q[7], double J[42])
     J[41] = -nz06;
 }
 
+/* panda_jacobian_tool on count states, one after the other (row k of q and of the outputs at k times their size). */
+void panda_jacobian_tool_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        panda_jacobian_tool(q + (long)k * 7, J + (long)k * 42);
+}
+
 /* Velocity of frame 7 in frame 0: [V; w] = 0J7 qd (linear velocity of O7, angular velocity). Cost: 102 mul, 58 add, 0 div, 12 fn. */
 void panda_velocity(const double q[7], const double qd[7], double V[6])
 {
@@ -563,6 +591,13 @@ void panda_velocity(const double q[7], const double qd[7], double V[6])
     V[3] = C1*t4 - S1*t3;
     V[4] = C1*t3 + S1*t4;
     V[5] = C2*qd[2] - nz13*qd[3] - nz14*qd[4] - nz15*qd[5] - nz16*qd[6] + qd[0];
+}
+
+/* panda_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void panda_velocity_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT V)
+{
+    for (int k = 0; k < count; ++k)
+        panda_velocity(q + (long)k * 7, qd + (long)k * 7, V + (long)k * 6);
 }
 
 /* Second-order term J'qd of frame 7 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O7 when qdd = 0. Cost: 186 mul, 107 add, 0 div, 14 fn. */
@@ -702,6 +737,13 @@ void panda_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6])
     Jdqd[3] = WP62*nx06 + WP71*sx07 + WP72*nx07;
     Jdqd[4] = WP62*ny06 + WP71*sy07 + WP72*ny07;
     Jdqd[5] = WP62*nz06 + WP71*sz07 + WP72*nz07;
+}
+
+/* panda_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void panda_jdot_qdot_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT Jdqd)
+{
+    for (int k = 0; k < count; ++k)
+        panda_jdot_qdot(q + (long)k * 7, qd + (long)k * 7, Jdqd + (long)k * 6);
 }
 
 /* Operational acceleration of frame 7 in frame 0: [dV/dt; dw/dt] = 0J7 qdd + J'qd (acceleration of O7, angular acceleration). Cost: 190 mul, 118 add, 0 div, 14 fn. */
@@ -848,6 +890,13 @@ void panda_acceleration(const double q[7], const double qd[7], const double qdd[
     A[3] = WP71*sx07 + WP72*nx07 - WP73*nx06;
     A[4] = WP71*sy07 + WP72*ny07 - WP73*ny06;
     A[5] = WP71*sz07 + WP72*nz07 - WP73*nz06;
+}
+
+/* panda_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void panda_acceleration_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        panda_acceleration(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, A + (long)k * 6);
 }
 
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 322 mul, 298 add, 0 div, 12 fn. */
@@ -1108,6 +1157,13 @@ void panda_idm(const double q[7], const double qd[7], const double qdd[7], doubl
     tau[4] = GAM5;
     tau[5] = GAM6;
     tau[6] = GAM7;
+}
+
+/* panda_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void panda_idm_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        panda_idm(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, tau + (long)k * 7);
 }
 
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 368 mul, 348 add, 0 div, 12 fn. */
@@ -1372,6 +1428,13 @@ void panda_idm_standard(const double q[7], const double qd[7], const double qdd[
     tau[4] = GAM5;
     tau[5] = GAM6;
     tau[6] = GAM7;
+}
+
+/* panda_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void panda_idm_standard_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        panda_idm_standard(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, tau + (long)k * 7);
 }
 
 /* Inverse dynamic model with an external wrench: the terminal link 7 exerts fe = [f; m] on the environment (in frame 7, at O7). Cost: 322 mul, 304 add, 0 div, 12 fn. */
@@ -1640,6 +1703,13 @@ void panda_idm_wrench(const double q[7], const double qd[7], const double qdd[7]
     tau[6] = GAM7;
 }
 
+/* panda_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void panda_idm_wrench_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, const double *PANDA_RESTRICT fe, double *PANDA_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        panda_idm_wrench(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, fe + (long)k * 6, tau + (long)k * 7);
+}
+
 /* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 220 mul, 173 add, 0 div, 12 fn. */
 void panda_inertia(const double q[7], double A[49])
 {
@@ -1850,6 +1920,13 @@ void panda_inertia(const double q[7], double A[49])
     A[48] = 0.006684151967360948;
 }
 
+/* panda_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
+void panda_inertia_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        panda_inertia(q + (long)k * 7, A + (long)k * 49);
+}
+
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 64 mul, 38 add, 0 div, 12 fn. */
 void panda_gravity(const double q[7], double Q[7])
 {
@@ -1915,6 +1992,13 @@ void panda_gravity(const double q[7], double Q[7])
     Q[4] = N53;
     Q[5] = N63;
     Q[6] = No73;
+}
+
+/* panda_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
+void panda_gravity_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT Q)
+{
+    for (int k = 0; k < count; ++k)
+        panda_gravity(q + (long)k * 7, Q + (long)k * 7);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 998 mul, 845 add, 0 div, 12 fn. */
@@ -2637,6 +2721,13 @@ void panda_coriolis(const double q[7], const double qd[7], double C[49])
     C[48] = 0;
 }
 
+/* panda_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void panda_coriolis_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT C)
+{
+    for (int k = 0; k < count; ++k)
+        panda_coriolis(q + (long)k * 7, qd + (long)k * 7, C + (long)k * 49);
+}
+
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 314 mul, 278 add, 0 div, 12 fn. */
 void panda_h(const double q[7], const double qd[7], double H[7])
 {
@@ -2883,6 +2974,13 @@ void panda_h(const double q[7], const double qd[7], double H[7])
     H[4] = GAM5;
     H[5] = GAM6;
     H[6] = GAM7;
+}
+
+/* panda_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void panda_h_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT H)
+{
+    for (int k = 0; k < count; ++k)
+        panda_h(q + (long)k * 7, qd + (long)k * 7, H + (long)k * 7);
 }
 
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 696 mul, 556 add, 7 div, 12 fn. */
@@ -3347,6 +3445,15 @@ int panda_ddm(const double q[7], const double qd[7], const double tau[7], double
     qdd[5] = QDD6;
     qdd[6] = QDD7;
     return 0;
+}
+
+/* panda_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
+int panda_ddm_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT tau, double *PANDA_RESTRICT qdd)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += panda_ddm(q + (long)k * 7, qd + (long)k * 7, tau + (long)k * 7, qdd + (long)k * 7);
+    return singular;
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PANDA_BASE_NAMES. Cost: 763 mul, 485 add, 0 div, 12 fn. */
@@ -4221,6 +4328,13 @@ void panda_regressor(const double q[7], const double qd[7], const double qdd[7],
     Phi[349] = qd[6];
 }
 
+/* panda_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void panda_regressor_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT Phi)
+{
+    for (int k = 0; k < count; ++k)
+        panda_regressor(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, Phi + (long)k * 350);
+}
+
 /* The pose 0Tn of the terminal frame wanted by the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns. Cost: 15 mul, 10 add, 0 div, 0 fn. */
 void panda_igm_pose(const double T[16], double U[16])
 {
@@ -4240,6 +4354,13 @@ void panda_igm_pose(const double T[16], double U[16])
     U[13] = 0;
     U[14] = 0;
     U[15] = 1;
+}
+
+/* panda_igm_pose on count states, one after the other (row k of T and of the outputs at k times their size). */
+void panda_igm_pose_batch(int count, const double *PANDA_RESTRICT T, double *PANDA_RESTRICT U)
+{
+    for (int k = 0; k < count; ++k)
+        panda_igm_pose(T + (long)k * 16, U + (long)k * 16);
 }
 
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */

@@ -27,6 +27,13 @@
 extern "C" {
 #endif
 
+/* restrict-qualified pointers of the _batch functions (C99; C++ has no restrict) */
+#ifdef __cplusplus
+#define PANDA_RESTRICT
+#else
+#define PANDA_RESTRICT restrict
+#endif
+
 /** Number of joint variables (length of q). */
 #define PANDA_NQ 7
 
@@ -116,6 +123,9 @@ extern "C" {
  * Cost: 92 mul, 50 add, 0 div, 14 fn.
  */
 void panda_dgm(const double q[7], double T[16]);
+/** panda_dgm_batch: panda_dgm on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_dgm gives. */
+void panda_dgm_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT T);
 
 /**
  * panda_transforms: Pose 0Tj of every frame j = 1..7 in frame 0 (without Z and E).
@@ -126,6 +136,9 @@ void panda_dgm(const double q[7], double T[16]);
  * Cost: 77 mul, 40 add, 0 div, 14 fn.
  */
 void panda_transforms(const double q[7], double T[112]);
+/** panda_transforms_batch: panda_transforms on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_transforms gives. */
+void panda_transforms_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT T);
 
 /**
  * panda_jacobian: Kinematic Jacobian 0J7: [v; w] of frame 7 (linear velocity of O7, angular velocity) projected in frame 0, = 0J7 qd (eq. [22]).
@@ -136,6 +149,9 @@ void panda_transforms(const double q[7], double T[112]);
  * Cost: 84 mul, 38 add, 0 div, 12 fn.
  */
 void panda_jacobian(const double q[7], double J[42]);
+/** panda_jacobian_batch: panda_jacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_jacobian gives. */
+void panda_jacobian_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT J);
 
 /**
  * panda_jacobian_tool: Kinematic Jacobian of the tool frame E (O_E, attached to frame 7) projected in frame 0.
@@ -146,6 +162,9 @@ void panda_jacobian(const double q[7], double J[42]);
  * Cost: 115 mul, 68 add, 0 div, 12 fn.
  */
 void panda_jacobian_tool(const double q[7], double J[42]);
+/** panda_jacobian_tool_batch: panda_jacobian_tool on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_jacobian_tool gives. */
+void panda_jacobian_tool_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT J);
 
 /**
  * panda_velocity: Velocity of frame 7 in frame 0: [V; w] = 0J7 qd (linear velocity of O7, angular velocity).
@@ -157,6 +176,9 @@ void panda_jacobian_tool(const double q[7], double J[42]);
  * Cost: 102 mul, 58 add, 0 div, 12 fn.
  */
 void panda_velocity(const double q[7], const double qd[7], double V[6]);
+/** panda_velocity_batch: panda_velocity on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_velocity gives. */
+void panda_velocity_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT V);
 
 /**
  * panda_jdot_qdot: Second-order term J'qd of frame 7 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O7 when qdd = 0.
@@ -168,6 +190,9 @@ void panda_velocity(const double q[7], const double qd[7], double V[6]);
  * Cost: 186 mul, 107 add, 0 div, 14 fn.
  */
 void panda_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6]);
+/** panda_jdot_qdot_batch: panda_jdot_qdot on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_jdot_qdot gives. */
+void panda_jdot_qdot_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT Jdqd);
 
 /**
  * panda_acceleration: Operational acceleration of frame 7 in frame 0: [dV/dt; dw/dt] = 0J7 qdd + J'qd (acceleration of O7, angular acceleration).
@@ -180,6 +205,9 @@ void panda_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6]);
  * Cost: 190 mul, 118 add, 0 div, 14 fn.
  */
 void panda_acceleration(const double q[7], const double qd[7], const double qdd[7], double A[6]);
+/** panda_acceleration_batch: panda_acceleration on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_acceleration gives. */
+void panda_acceleration_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT A);
 
 /**
  * panda_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -192,6 +220,9 @@ void panda_acceleration(const double q[7], const double qd[7], const double qdd[
  * Cost: 322 mul, 298 add, 0 div, 12 fn.
  */
 void panda_idm(const double q[7], const double qd[7], const double qdd[7], double tau[7]);
+/** panda_idm_batch: panda_idm on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_idm gives. */
+void panda_idm_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT tau);
 
 /**
  * panda_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -204,6 +235,9 @@ void panda_idm(const double q[7], const double qd[7], const double qdd[7], doubl
  * Cost: 368 mul, 348 add, 0 div, 12 fn.
  */
 void panda_idm_standard(const double q[7], const double qd[7], const double qdd[7], double tau[7]);
+/** panda_idm_standard_batch: panda_idm_standard on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_idm_standard gives. */
+void panda_idm_standard_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT tau);
 
 /**
  * panda_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 7 exerts fe = [f; m] on the environment (in frame 7, at O7).
@@ -217,6 +251,9 @@ void panda_idm_standard(const double q[7], const double qd[7], const double qdd[
  * Cost: 322 mul, 304 add, 0 div, 12 fn.
  */
 void panda_idm_wrench(const double q[7], const double qd[7], const double qdd[7], const double fe[6], double tau[7]);
+/** panda_idm_wrench_batch: panda_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what panda_idm_wrench gives. */
+void panda_idm_wrench_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, const double *PANDA_RESTRICT fe, double *PANDA_RESTRICT tau);
 
 /**
  * panda_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
@@ -227,6 +264,9 @@ void panda_idm_wrench(const double q[7], const double qd[7], const double qdd[7]
  * Cost: 220 mul, 173 add, 0 div, 12 fn.
  */
 void panda_inertia(const double q[7], double A[49]);
+/** panda_inertia_batch: panda_inertia on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_inertia gives. */
+void panda_inertia_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT A);
 
 /**
  * panda_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
@@ -237,6 +277,9 @@ void panda_inertia(const double q[7], double A[49]);
  * Cost: 64 mul, 38 add, 0 div, 12 fn.
  */
 void panda_gravity(const double q[7], double Q[7]);
+/** panda_gravity_batch: panda_gravity on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_gravity gives. */
+void panda_gravity_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT Q);
 
 /**
  * panda_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
@@ -248,6 +291,9 @@ void panda_gravity(const double q[7], double Q[7]);
  * Cost: 998 mul, 845 add, 0 div, 12 fn.
  */
 void panda_coriolis(const double q[7], const double qd[7], double C[49]);
+/** panda_coriolis_batch: panda_coriolis on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_coriolis gives. */
+void panda_coriolis_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT C);
 
 /**
  * panda_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
@@ -259,6 +305,9 @@ void panda_coriolis(const double q[7], const double qd[7], double C[49]);
  * Cost: 314 mul, 278 add, 0 div, 12 fn.
  */
 void panda_h(const double q[7], const double qd[7], double H[7]);
+/** panda_h_batch: panda_h on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_h gives. */
+void panda_h_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT H);
 
 /**
  * panda_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -273,6 +322,10 @@ void panda_h(const double q[7], const double qd[7], double H[7]);
  * PANDA_SINGULAR_EPS); the outputs are then all zero.
  */
 int panda_ddm(const double q[7], const double qd[7], const double tau[7], double qdd[7]);
+/** panda_ddm_batch: panda_ddm on count states in one call. Row k of q, qd, tau and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what panda_ddm gives. */
+int panda_ddm_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT tau, double *PANDA_RESTRICT qdd);
 
 /**
  * panda_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PANDA_BASE_NAMES.
@@ -285,6 +338,9 @@ int panda_ddm(const double q[7], const double qd[7], const double tau[7], double
  * Cost: 763 mul, 485 add, 0 div, 12 fn.
  */
 void panda_regressor(const double q[7], const double qd[7], const double qdd[7], double Phi[350]);
+/** panda_regressor_batch: panda_regressor on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_regressor gives. */
+void panda_regressor_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT Phi);
 
 /**
  * panda_igm_pose: The pose 0Tn of the terminal frame wanted by the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns.
@@ -295,6 +351,9 @@ void panda_regressor(const double q[7], const double qd[7], const double qdd[7],
  * Cost: 15 mul, 10 add, 0 div, 0 fn.
  */
 void panda_igm_pose(const double T[16], double U[16]);
+/** panda_igm_pose_batch: panda_igm_pose on count states in one call. Row k of T and of
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what panda_igm_pose gives. */
+void panda_igm_pose_batch(int count, const double *PANDA_RESTRICT T, double *PANDA_RESTRICT U);
 
 /**
  * panda_ctc_step: computed-torque control (eqs. [159]-[161]) for one control

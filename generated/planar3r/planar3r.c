@@ -36,6 +36,13 @@ void planar3r_dgm(const double q[3], const double geom[3], double T[16])
     T[15] = 1;
 }
 
+/* planar3r_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
+void planar3r_dgm_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_dgm(q + (long)k * 3, geom, T + (long)k * 16);
+}
+
 /* Pose 0Tj of every frame j = 1..3 in frame 0 (without Z and E). Cost: 4 mul, 4 add, 0 div, 6 fn. */
 void planar3r_transforms(const double q[3], const double geom[3], double T[48])
 {
@@ -101,6 +108,13 @@ void planar3r_transforms(const double q[3], const double geom[3], double T[48])
     T[47] = 1;
 }
 
+/* planar3r_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
+void planar3r_transforms_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_transforms(q + (long)k * 3, geom, T + (long)k * 48);
+}
+
 /* Kinematic Jacobian 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]). Cost: 8 mul, 4 add, 0 div, 4 fn. */
 void planar3r_jacobian(const double q[3], const double geom[3], double J[18])
 {
@@ -134,6 +148,13 @@ void planar3r_jacobian(const double q[3], const double geom[3], double J[18])
     J[15] = 1;
     J[16] = 1;
     J[17] = 1;
+}
+
+/* planar3r_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+void planar3r_jacobian_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_jacobian(q + (long)k * 3, geom, J + (long)k * 18);
 }
 
 /* Kinematic Jacobian of the tool frame E (O_E, attached to frame 3) projected in frame 0. Cost: 10 mul, 9 add, 0 div, 8 fn. */
@@ -177,6 +198,13 @@ void planar3r_jacobian_tool(const double q[3], const double geom[3], double J[18
     J[17] = 1;
 }
 
+/* planar3r_jacobian_tool on count states, one after the other (row k of q and of the outputs at k times their size). */
+void planar3r_jacobian_tool_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_jacobian_tool(q + (long)k * 3, geom, J + (long)k * 18);
+}
+
 /* Velocity of frame 3 in frame 0: [V; w] = 0J3 qd (linear velocity of O3, angular velocity). Cost: 9 mul, 7 add, 0 div, 4 fn. */
 void planar3r_velocity(const double q[3], const double qd[3], const double geom[3], double V[6])
 {
@@ -196,6 +224,13 @@ void planar3r_velocity(const double q[3], const double qd[3], const double geom[
     V[3] = 0;
     V[4] = 0;
     V[5] = qd[0] + qd[1] + qd[2];
+}
+
+/* planar3r_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void planar3r_velocity_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], double *PLANAR3R_RESTRICT V)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_velocity(q + (long)k * 3, qd + (long)k * 3, geom, V + (long)k * 6);
 }
 
 /* Second-order term J'qd of frame 3 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O3 when qdd = 0. Cost: 14 mul, 8 add, 0 div, 6 fn. */
@@ -223,6 +258,13 @@ void planar3r_jdot_qdot(const double q[3], const double qd[3], const double geom
     Jdqd[3] = 0;
     Jdqd[4] = 0;
     Jdqd[5] = 0;
+}
+
+/* planar3r_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void planar3r_jdot_qdot_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], double *PLANAR3R_RESTRICT Jdqd)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_jdot_qdot(q + (long)k * 3, qd + (long)k * 3, geom, Jdqd + (long)k * 6);
 }
 
 /* Operational acceleration of frame 3 in frame 0: [dV/dt; dw/dt] = 0J3 qdd + J'qd (acceleration of O3, angular acceleration). Cost: 19 mul, 13 add, 0 div, 6 fn. */
@@ -253,6 +295,13 @@ void planar3r_acceleration(const double q[3], const double qd[3], const double q
     A[3] = 0;
     A[4] = 0;
     A[5] = WP33;
+}
+
+/* planar3r_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void planar3r_acceleration_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], double *PLANAR3R_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_acceleration(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, geom, A + (long)k * 6);
 }
 
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 47 mul, 35 add, 0 div, 7 fn. */
@@ -299,6 +348,13 @@ void planar3r_idm(const double q[3], const double qd[3], const double qdd[3], co
     tau[2] = GAM3;
 }
 
+/* planar3r_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void planar3r_idm_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_idm(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, geom, base, grav, tau + (long)k * 3);
+}
+
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 52 mul, 40 add, 0 div, 7 fn. */
 void planar3r_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double std[39], const double grav[1], double tau[3])
 {
@@ -341,6 +397,13 @@ void planar3r_idm_standard(const double q[3], const double qd[3], const double q
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
+}
+
+/* planar3r_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void planar3r_idm_standard_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double std[39], const double grav[1], double *PLANAR3R_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_idm_standard(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, geom, std, grav, tau + (long)k * 3);
 }
 
 /* Inverse dynamic model with an external wrench: the terminal link 3 exerts fe = [f; m] on the environment (in frame 3, at O3). Cost: 47 mul, 38 add, 0 div, 7 fn. */
@@ -388,6 +451,13 @@ void planar3r_idm_wrench(const double q[3], const double qd[3], const double qdd
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
+}
+
+/* planar3r_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void planar3r_idm_wrench_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double *PLANAR3R_RESTRICT fe, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_idm_wrench(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, geom, base, grav, tau + (long)k * 3);
 }
 
 /* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 5 mul, 5 add, 0 div, 0 fn. */
@@ -443,6 +513,13 @@ void planar3r_inertia(const double q[3], const double geom[3], const double base
     A[8] = A33;
 }
 
+/* planar3r_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
+void planar3r_inertia_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], const double base[15], double *PLANAR3R_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_inertia(q + (long)k * 3, geom, base, A + (long)k * 9);
+}
+
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 0 mul, 0 add, 0 div, 0 fn. */
 void planar3r_gravity(const double q[3], const double geom[3], const double base[15], const double grav[1], double Q[3])
 {
@@ -453,6 +530,13 @@ void planar3r_gravity(const double q[3], const double geom[3], const double base
     Q[0] = 0;
     Q[1] = 0;
     Q[2] = 0;
+}
+
+/* planar3r_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
+void planar3r_gravity_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT Q)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_gravity(q + (long)k * 3, geom, base, grav, Q + (long)k * 3);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 36 mul, 21 add, 0 div, 4 fn. */
@@ -504,6 +588,13 @@ void planar3r_coriolis(const double q[3], const double qd[3], const double geom[
     C[8] = 0;
 }
 
+/* planar3r_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void planar3r_coriolis_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], const double base[15], double *PLANAR3R_RESTRICT C)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_coriolis(q + (long)k * 3, qd + (long)k * 3, geom, base, C + (long)k * 9);
+}
+
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 33 mul, 21 add, 0 div, 7 fn. */
 void planar3r_h(const double q[3], const double qd[3], const double geom[3], const double base[15], const double grav[1], double H[3])
 {
@@ -542,6 +633,13 @@ void planar3r_h(const double q[3], const double qd[3], const double geom[3], con
     H[0] = GAM1;
     H[1] = GAM2;
     H[2] = GAM3;
+}
+
+/* planar3r_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void planar3r_h_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT H)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_h(q + (long)k * 3, qd + (long)k * 3, geom, base, grav, H + (long)k * 3);
 }
 
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 66 mul, 49 add, 3 div, 7 fn. */
@@ -617,6 +715,15 @@ int planar3r_ddm(const double q[3], const double qd[3], const double tau[3], con
     qdd[1] = QDD2;
     qdd[2] = QDD3;
     return 0;
+}
+
+/* planar3r_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
+int planar3r_ddm_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT tau, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT qdd)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += planar3r_ddm(q + (long)k * 3, qd + (long)k * 3, tau + (long)k * 3, geom, base, grav, qdd + (long)k * 3);
+    return singular;
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PLANAR3R_BASE_NAMES. Cost: 34 mul, 22 add, 0 div, 7 fn. */
@@ -701,6 +808,13 @@ void planar3r_regressor(const double q[3], const double qd[3], const double qdd[
     Phi[42] = qdd[2];
     Phi[43] = dGAM3_FS3;
     Phi[44] = qd[2];
+}
+
+/* planar3r_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void planar3r_regressor_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double grav[1], double *PLANAR3R_RESTRICT Phi)
+{
+    for (int k = 0; k < count; ++k)
+        planar3r_regressor(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, geom, grav, Phi + (long)k * 45);
 }
 
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */

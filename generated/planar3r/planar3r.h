@@ -23,6 +23,13 @@
 extern "C" {
 #endif
 
+/* restrict-qualified pointers of the _batch functions (C99; C++ has no restrict) */
+#ifdef __cplusplus
+#define PLANAR3R_RESTRICT
+#else
+#define PLANAR3R_RESTRICT restrict
+#endif
+
 /** Number of joint variables (length of q). */
 #define PLANAR3R_NQ 3
 /** Number of symbolic geometric parameters (length of geom). */
@@ -81,6 +88,9 @@ extern "C" {
  * Cost: 6 mul, 6 add, 0 div, 6 fn.
  */
 void planar3r_dgm(const double q[3], const double geom[3], double T[16]);
+/** planar3r_dgm_batch: planar3r_dgm on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_dgm gives. */
+void planar3r_dgm_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT T);
 
 /**
  * planar3r_transforms: Pose 0Tj of every frame j = 1..3 in frame 0 (without Z and E).
@@ -92,6 +102,9 @@ void planar3r_dgm(const double q[3], const double geom[3], double T[16]);
  * Cost: 4 mul, 4 add, 0 div, 6 fn.
  */
 void planar3r_transforms(const double q[3], const double geom[3], double T[48]);
+/** planar3r_transforms_batch: planar3r_transforms on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_transforms gives. */
+void planar3r_transforms_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT T);
 
 /**
  * planar3r_jacobian: Kinematic Jacobian 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]).
@@ -103,6 +116,9 @@ void planar3r_transforms(const double q[3], const double geom[3], double T[48]);
  * Cost: 8 mul, 4 add, 0 div, 4 fn.
  */
 void planar3r_jacobian(const double q[3], const double geom[3], double J[18]);
+/** planar3r_jacobian_batch: planar3r_jacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_jacobian gives. */
+void planar3r_jacobian_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT J);
 
 /**
  * planar3r_jacobian_tool: Kinematic Jacobian of the tool frame E (O_E, attached to frame 3) projected in frame 0.
@@ -114,6 +130,9 @@ void planar3r_jacobian(const double q[3], const double geom[3], double J[18]);
  * Cost: 10 mul, 9 add, 0 div, 8 fn.
  */
 void planar3r_jacobian_tool(const double q[3], const double geom[3], double J[18]);
+/** planar3r_jacobian_tool_batch: planar3r_jacobian_tool on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_jacobian_tool gives. */
+void planar3r_jacobian_tool_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT J);
 
 /**
  * planar3r_velocity: Velocity of frame 3 in frame 0: [V; w] = 0J3 qd (linear velocity of O3, angular velocity).
@@ -126,6 +145,9 @@ void planar3r_jacobian_tool(const double q[3], const double geom[3], double J[18
  * Cost: 9 mul, 7 add, 0 div, 4 fn.
  */
 void planar3r_velocity(const double q[3], const double qd[3], const double geom[3], double V[6]);
+/** planar3r_velocity_batch: planar3r_velocity on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_velocity gives. */
+void planar3r_velocity_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], double *PLANAR3R_RESTRICT V);
 
 /**
  * planar3r_jdot_qdot: Second-order term J'qd of frame 3 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O3 when qdd = 0.
@@ -138,6 +160,9 @@ void planar3r_velocity(const double q[3], const double qd[3], const double geom[
  * Cost: 14 mul, 8 add, 0 div, 6 fn.
  */
 void planar3r_jdot_qdot(const double q[3], const double qd[3], const double geom[3], double Jdqd[6]);
+/** planar3r_jdot_qdot_batch: planar3r_jdot_qdot on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_jdot_qdot gives. */
+void planar3r_jdot_qdot_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], double *PLANAR3R_RESTRICT Jdqd);
 
 /**
  * planar3r_acceleration: Operational acceleration of frame 3 in frame 0: [dV/dt; dw/dt] = 0J3 qdd + J'qd (acceleration of O3, angular acceleration).
@@ -151,6 +176,9 @@ void planar3r_jdot_qdot(const double q[3], const double qd[3], const double geom
  * Cost: 19 mul, 13 add, 0 div, 6 fn.
  */
 void planar3r_acceleration(const double q[3], const double qd[3], const double qdd[3], const double geom[3], double A[6]);
+/** planar3r_acceleration_batch: planar3r_acceleration on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_acceleration gives. */
+void planar3r_acceleration_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], double *PLANAR3R_RESTRICT A);
 
 /**
  * planar3r_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -166,6 +194,9 @@ void planar3r_acceleration(const double q[3], const double qd[3], const double q
  * Cost: 47 mul, 35 add, 0 div, 7 fn.
  */
 void planar3r_idm(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double base[15], const double grav[1], double tau[3]);
+/** planar3r_idm_batch: planar3r_idm on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_idm gives. */
+void planar3r_idm_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT tau);
 
 /**
  * planar3r_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -181,6 +212,9 @@ void planar3r_idm(const double q[3], const double qd[3], const double qdd[3], co
  * Cost: 52 mul, 40 add, 0 div, 7 fn.
  */
 void planar3r_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double std[39], const double grav[1], double tau[3]);
+/** planar3r_idm_standard_batch: planar3r_idm_standard on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_idm_standard gives. */
+void planar3r_idm_standard_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double std[39], const double grav[1], double *PLANAR3R_RESTRICT tau);
 
 /**
  * planar3r_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 3 exerts fe = [f; m] on the environment (in frame 3, at O3).
@@ -197,6 +231,9 @@ void planar3r_idm_standard(const double q[3], const double qd[3], const double q
  * Cost: 47 mul, 38 add, 0 div, 7 fn.
  */
 void planar3r_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double geom[3], const double base[15], const double grav[1], double tau[3]);
+/** planar3r_idm_wrench_batch: planar3r_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what planar3r_idm_wrench gives. */
+void planar3r_idm_wrench_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double *PLANAR3R_RESTRICT fe, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT tau);
 
 /**
  * planar3r_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
@@ -220,6 +257,9 @@ void planar3r_base_parameters(const double geom[3], const double std[39], double
  * Cost: 13 mul, 15 add, 0 div, 4 fn.
  */
 void planar3r_inertia(const double q[3], const double geom[3], const double base[15], double A[9]);
+/** planar3r_inertia_batch: planar3r_inertia on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_inertia gives. */
+void planar3r_inertia_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], const double base[15], double *PLANAR3R_RESTRICT A);
 
 /**
  * planar3r_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
@@ -233,6 +273,9 @@ void planar3r_inertia(const double q[3], const double geom[3], const double base
  * Cost: 0 mul, 0 add, 0 div, 0 fn.
  */
 void planar3r_gravity(const double q[3], const double geom[3], const double base[15], const double grav[1], double Q[3]);
+/** planar3r_gravity_batch: planar3r_gravity on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_gravity gives. */
+void planar3r_gravity_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT Q);
 
 /**
  * planar3r_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
@@ -246,6 +289,9 @@ void planar3r_gravity(const double q[3], const double geom[3], const double base
  * Cost: 36 mul, 21 add, 0 div, 4 fn.
  */
 void planar3r_coriolis(const double q[3], const double qd[3], const double geom[3], const double base[15], double C[9]);
+/** planar3r_coriolis_batch: planar3r_coriolis on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_coriolis gives. */
+void planar3r_coriolis_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], const double base[15], double *PLANAR3R_RESTRICT C);
 
 /**
  * planar3r_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
@@ -260,6 +306,9 @@ void planar3r_coriolis(const double q[3], const double qd[3], const double geom[
  * Cost: 33 mul, 21 add, 0 div, 7 fn.
  */
 void planar3r_h(const double q[3], const double qd[3], const double geom[3], const double base[15], const double grav[1], double H[3]);
+/** planar3r_h_batch: planar3r_h on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_h gives. */
+void planar3r_h_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT H);
 
 /**
  * planar3r_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -277,6 +326,10 @@ void planar3r_h(const double q[3], const double qd[3], const double geom[3], con
  * PLANAR3R_SINGULAR_EPS); the outputs are then all zero.
  */
 int planar3r_ddm(const double q[3], const double qd[3], const double tau[3], const double geom[3], const double base[15], const double grav[1], double qdd[3]);
+/** planar3r_ddm_batch: planar3r_ddm on count states in one call. Row k of q, qd, tau and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what planar3r_ddm gives. */
+int planar3r_ddm_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT tau, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT qdd);
 
 /**
  * planar3r_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PLANAR3R_BASE_NAMES.
@@ -291,6 +344,9 @@ int planar3r_ddm(const double q[3], const double qd[3], const double tau[3], con
  * Cost: 34 mul, 22 add, 0 div, 7 fn.
  */
 void planar3r_regressor(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double grav[1], double Phi[45]);
+/** planar3r_regressor_batch: planar3r_regressor on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_regressor gives. */
+void planar3r_regressor_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double grav[1], double *PLANAR3R_RESTRICT Phi);
 
 /**
  * planar3r_ctc_step: computed-torque control (eqs. [159]-[161]) for one control

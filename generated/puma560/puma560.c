@@ -63,6 +63,13 @@ void puma560_dgm(const double q[6], double T[16])
     T[15] = 1;
 }
 
+/* puma560_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
+void puma560_dgm_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_dgm(q + (long)k * 6, T + (long)k * 16);
+}
+
 /* Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E). Cost: 55 mul, 25 add, 0 div, 12 fn. */
 void puma560_transforms(const double q[6], double T[96])
 {
@@ -211,6 +218,13 @@ void puma560_transforms(const double q[6], double T[96])
     T[95] = 1;
 }
 
+/* puma560_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
+void puma560_transforms_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_transforms(q + (long)k * 6, T + (long)k * 96);
+}
+
 /* Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]). Cost: 40 mul, 18 add, 0 div, 12 fn. */
 void puma560_jacobian(const double q[6], double J[36])
 {
@@ -293,6 +307,13 @@ void puma560_jacobian(const double q[6], double J[36])
     J[35] = -nz15;
 }
 
+/* puma560_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+void puma560_jacobian_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_jacobian(q + (long)k * 6, J + (long)k * 36);
+}
+
 /* Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity). Cost: 44 mul, 27 add, 0 div, 12 fn. */
 void puma560_velocity(const double q[6], const double qd[6], double V[6])
 {
@@ -335,6 +356,13 @@ void puma560_velocity(const double q[6], const double qd[6], double V[6])
     V[3] = C1*t7 - S1*t6;
     V[4] = C1*t6 + S1*t7;
     V[5] = C23*qd[3] + nz14*qd[4] - nz15*qd[5] + qd[0];
+}
+
+/* puma560_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void puma560_velocity_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT V)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_velocity(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6);
 }
 
 /* Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0. Cost: 137 mul, 76 add, 0 div, 14 fn. */
@@ -439,6 +467,13 @@ void puma560_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
     Jdqd[3] = WP52*nx05 + WP61*sx06 + WP62*nx06;
     Jdqd[4] = WP52*ny05 + WP61*sy06 + WP62*ny06;
     Jdqd[5] = WP52*nz05 + WP61*sz06 + WP62*nz06;
+}
+
+/* puma560_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void puma560_jdot_qdot_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT Jdqd)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_jdot_qdot(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6);
 }
 
 /* Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration). Cost: 145 mul, 94 add, 0 div, 14 fn. */
@@ -560,6 +595,13 @@ void puma560_acceleration(const double q[6], const double qd[6], const double qd
     A[5] = WP61*sz06 + WP62*nz06 - WP63*nz05;
 }
 
+/* puma560_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void puma560_acceleration_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_acceleration(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6);
+}
+
 /* Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0. Cost: 121 mul, 69 add, 2 div, 10 fn. */
 int puma560_ijacobian(const double q[6], double Jinv[36])
 {
@@ -659,6 +701,15 @@ int puma560_ijacobian(const double q[6], double Jinv[36])
     return 0;
 }
 
+/* puma560_ijacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+int puma560_ijacobian_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Jinv)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += puma560_ijacobian(q + (long)k * 6, Jinv + (long)k * 36);
+    return singular;
+}
+
 /* Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3. Cost: 62 mul, 36 add, 2 div, 8 fn. */
 int puma560_ijacobian_3(const double q[6], double Jinv[36])
 {
@@ -748,6 +799,15 @@ int puma560_ijacobian_3(const double q[6], double Jinv[36])
     Jinv[34] = 0;
     Jinv[35] = t15;
     return 0;
+}
+
+/* puma560_ijacobian_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
+int puma560_ijacobian_3_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Jinv)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += puma560_ijacobian_3(q + (long)k * 6, Jinv + (long)k * 36);
+    return singular;
 }
 
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 197 mul, 158 add, 0 div, 10 fn. */
@@ -910,6 +970,13 @@ void puma560_idm(const double q[6], const double qd[6], const double qdd[6], dou
     tau[3] = GAM4;
     tau[4] = GAM5;
     tau[5] = GAM6;
+}
+
+/* puma560_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void puma560_idm_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_idm(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, tau + (long)k * 6);
 }
 
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 239 mul, 197 add, 0 div, 10 fn. */
@@ -1099,6 +1166,13 @@ void puma560_idm_standard(const double q[6], const double qd[6], const double qd
     tau[5] = GAM6;
 }
 
+/* puma560_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void puma560_idm_standard_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_idm_standard(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, tau + (long)k * 6);
+}
+
 /* Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6). Cost: 201 mul, 166 add, 0 div, 10 fn. */
 void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6])
 {
@@ -1269,6 +1343,13 @@ void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[
     tau[5] = GAM6;
 }
 
+/* puma560_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void puma560_idm_wrench_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, const double *PUMA560_RESTRICT fe, double *PUMA560_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_idm_wrench(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, tau + (long)k * 6);
+}
+
 /* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 123 mul, 89 add, 0 div, 8 fn. */
 void puma560_inertia(const double q[6], double A[36])
 {
@@ -1397,6 +1478,13 @@ void puma560_inertia(const double q[6], double A[36])
     A[35] = 0.20586599086000001;
 }
 
+/* puma560_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
+void puma560_inertia_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_inertia(q + (long)k * 6, A + (long)k * 36);
+}
+
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 28 mul, 12 add, 0 div, 8 fn. */
 void puma560_gravity(const double q[6], double Q[6])
 {
@@ -1433,6 +1521,13 @@ void puma560_gravity(const double q[6], double Q[6])
     Q[3] = N43;
     Q[4] = No53;
     Q[5] = 0;
+}
+
+/* puma560_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
+void puma560_gravity_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Q)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_gravity(q + (long)k * 6, Q + (long)k * 6);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 384 mul, 312 add, 0 div, 8 fn. */
@@ -1774,6 +1869,13 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36])
     C[35] = 0;
 }
 
+/* puma560_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void puma560_coriolis_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT C)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_coriolis(q + (long)k * 6, qd + (long)k * 6, C + (long)k * 36);
+}
+
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 179 mul, 128 add, 0 div, 10 fn. */
 void puma560_h(const double q[6], const double qd[6], double H[6])
 {
@@ -1916,6 +2018,13 @@ void puma560_h(const double q[6], const double qd[6], double H[6])
     H[3] = N43;
     H[4] = N53;
     H[5] = No63;
+}
+
+/* puma560_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void puma560_h_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT H)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_h(q + (long)k * 6, qd + (long)k * 6, H + (long)k * 6);
 }
 
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 413 mul, 286 add, 6 div, 10 fn. */
@@ -2195,6 +2304,15 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
     qdd[4] = QDD5;
     qdd[5] = QDD6;
     return 0;
+}
+
+/* puma560_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
+int puma560_ddm_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT tau, double *PUMA560_RESTRICT qdd)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += puma560_ddm(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, qdd + (long)k * 6);
+    return singular;
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PUMA560_BASE_NAMES. Cost: 254 mul, 166 add, 0 div, 10 fn. */
@@ -2534,6 +2652,13 @@ void puma560_regressor(const double q[6], const double qd[6], const double qdd[6
     Phi[141] = 0;
     Phi[142] = WP63;
     Phi[143] = qdd[5];
+}
+
+/* puma560_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void puma560_regressor_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT Phi)
+{
+    for (int k = 0; k < count; ++k)
+        puma560_regressor(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, Phi + (long)k * 144);
 }
 
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */

@@ -26,6 +26,13 @@
 extern "C" {
 #endif
 
+/* restrict-qualified pointers of the _batch functions (C99; C++ has no restrict) */
+#ifdef __cplusplus
+#define PUMA560_RESTRICT
+#else
+#define PUMA560_RESTRICT restrict
+#endif
+
 /** Number of joint variables (length of q). */
 #define PUMA560_NQ 6
 
@@ -89,6 +96,9 @@ extern "C" {
  * Cost: 48 mul, 23 add, 0 div, 12 fn.
  */
 void puma560_dgm(const double q[6], double T[16]);
+/** puma560_dgm_batch: puma560_dgm on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_dgm gives. */
+void puma560_dgm_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT T);
 
 /**
  * puma560_transforms: Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E).
@@ -99,6 +109,9 @@ void puma560_dgm(const double q[6], double T[16]);
  * Cost: 55 mul, 25 add, 0 div, 12 fn.
  */
 void puma560_transforms(const double q[6], double T[96]);
+/** puma560_transforms_batch: puma560_transforms on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_transforms gives. */
+void puma560_transforms_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT T);
 
 /**
  * puma560_jacobian: Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
@@ -109,6 +122,9 @@ void puma560_transforms(const double q[6], double T[96]);
  * Cost: 40 mul, 18 add, 0 div, 12 fn.
  */
 void puma560_jacobian(const double q[6], double J[36]);
+/** puma560_jacobian_batch: puma560_jacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_jacobian gives. */
+void puma560_jacobian_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT J);
 
 /**
  * puma560_velocity: Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
@@ -120,6 +136,9 @@ void puma560_jacobian(const double q[6], double J[36]);
  * Cost: 44 mul, 27 add, 0 div, 12 fn.
  */
 void puma560_velocity(const double q[6], const double qd[6], double V[6]);
+/** puma560_velocity_batch: puma560_velocity on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_velocity gives. */
+void puma560_velocity_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT V);
 
 /**
  * puma560_jdot_qdot: Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
@@ -131,6 +150,9 @@ void puma560_velocity(const double q[6], const double qd[6], double V[6]);
  * Cost: 137 mul, 76 add, 0 div, 14 fn.
  */
 void puma560_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
+/** puma560_jdot_qdot_batch: puma560_jdot_qdot on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_jdot_qdot gives. */
+void puma560_jdot_qdot_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT Jdqd);
 
 /**
  * puma560_acceleration: Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
@@ -143,6 +165,9 @@ void puma560_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
  * Cost: 145 mul, 94 add, 0 div, 14 fn.
  */
 void puma560_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6]);
+/** puma560_acceleration_batch: puma560_acceleration on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_acceleration gives. */
+void puma560_acceleration_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT A);
 
 /**
  * puma560_ijacobian: Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0.
@@ -155,6 +180,10 @@ void puma560_acceleration(const double q[6], const double qd[6], const double qd
  * PUMA560_SINGULAR_EPS); the outputs are then all zero.
  */
 int puma560_ijacobian(const double q[6], double Jinv[36]);
+/** puma560_ijacobian_batch: puma560_ijacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what puma560_ijacobian gives. */
+int puma560_ijacobian_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Jinv);
 
 /**
  * puma560_ijacobian_3: Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3.
@@ -167,6 +196,10 @@ int puma560_ijacobian(const double q[6], double Jinv[36]);
  * PUMA560_SINGULAR_EPS); the outputs are then all zero.
  */
 int puma560_ijacobian_3(const double q[6], double Jinv[36]);
+/** puma560_ijacobian_3_batch: puma560_ijacobian_3 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what puma560_ijacobian_3 gives. */
+int puma560_ijacobian_3_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Jinv);
 
 /**
  * puma560_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -179,6 +212,9 @@ int puma560_ijacobian_3(const double q[6], double Jinv[36]);
  * Cost: 197 mul, 158 add, 0 div, 10 fn.
  */
 void puma560_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
+/** puma560_idm_batch: puma560_idm on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_idm gives. */
+void puma560_idm_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT tau);
 
 /**
  * puma560_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -191,6 +227,9 @@ void puma560_idm(const double q[6], const double qd[6], const double qdd[6], dou
  * Cost: 239 mul, 197 add, 0 div, 10 fn.
  */
 void puma560_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
+/** puma560_idm_standard_batch: puma560_idm_standard on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_idm_standard gives. */
+void puma560_idm_standard_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT tau);
 
 /**
  * puma560_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
@@ -204,6 +243,9 @@ void puma560_idm_standard(const double q[6], const double qd[6], const double qd
  * Cost: 201 mul, 166 add, 0 div, 10 fn.
  */
 void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6]);
+/** puma560_idm_wrench_batch: puma560_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what puma560_idm_wrench gives. */
+void puma560_idm_wrench_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, const double *PUMA560_RESTRICT fe, double *PUMA560_RESTRICT tau);
 
 /**
  * puma560_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
@@ -214,6 +256,9 @@ void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[
  * Cost: 123 mul, 89 add, 0 div, 8 fn.
  */
 void puma560_inertia(const double q[6], double A[36]);
+/** puma560_inertia_batch: puma560_inertia on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_inertia gives. */
+void puma560_inertia_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT A);
 
 /**
  * puma560_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
@@ -224,6 +269,9 @@ void puma560_inertia(const double q[6], double A[36]);
  * Cost: 28 mul, 12 add, 0 div, 8 fn.
  */
 void puma560_gravity(const double q[6], double Q[6]);
+/** puma560_gravity_batch: puma560_gravity on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_gravity gives. */
+void puma560_gravity_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Q);
 
 /**
  * puma560_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
@@ -235,6 +283,9 @@ void puma560_gravity(const double q[6], double Q[6]);
  * Cost: 384 mul, 312 add, 0 div, 8 fn.
  */
 void puma560_coriolis(const double q[6], const double qd[6], double C[36]);
+/** puma560_coriolis_batch: puma560_coriolis on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_coriolis gives. */
+void puma560_coriolis_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT C);
 
 /**
  * puma560_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
@@ -246,6 +297,9 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36]);
  * Cost: 179 mul, 128 add, 0 div, 10 fn.
  */
 void puma560_h(const double q[6], const double qd[6], double H[6]);
+/** puma560_h_batch: puma560_h on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_h gives. */
+void puma560_h_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT H);
 
 /**
  * puma560_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -260,6 +314,10 @@ void puma560_h(const double q[6], const double qd[6], double H[6]);
  * PUMA560_SINGULAR_EPS); the outputs are then all zero.
  */
 int puma560_ddm(const double q[6], const double qd[6], const double tau[6], double qdd[6]);
+/** puma560_ddm_batch: puma560_ddm on count states in one call. Row k of q, qd, tau and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what puma560_ddm gives. */
+int puma560_ddm_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT tau, double *PUMA560_RESTRICT qdd);
 
 /**
  * puma560_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PUMA560_BASE_NAMES.
@@ -272,6 +330,9 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
  * Cost: 254 mul, 166 add, 0 div, 10 fn.
  */
 void puma560_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[144]);
+/** puma560_regressor_batch: puma560_regressor on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_regressor gives. */
+void puma560_regressor_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT Phi);
 
 /**
  * puma560_ctc_step: computed-torque control (eqs. [159]-[161]) for one control

@@ -65,6 +65,13 @@ void rx90_dgm(const double q[6], double T[16])
     T[15] = 1;
 }
 
+/* rx90_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
+void rx90_dgm_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_dgm(q + (long)k * 6, T + (long)k * 16);
+}
+
 /* Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E). Cost: 48 mul, 20 add, 0 div, 12 fn. */
 void rx90_transforms(const double q[6], double T[96])
 {
@@ -213,6 +220,13 @@ void rx90_transforms(const double q[6], double T[96])
     T[95] = 1;
 }
 
+/* rx90_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
+void rx90_transforms_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_transforms(q + (long)k * 6, T + (long)k * 96);
+}
+
 /* Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]). Cost: 34 mul, 11 add, 0 div, 12 fn. */
 void rx90_jacobian(const double q[6], double J[36])
 {
@@ -295,6 +309,13 @@ void rx90_jacobian(const double q[6], double J[36])
     J[35] = nz15;
 }
 
+/* rx90_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+void rx90_jacobian_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_jacobian(q + (long)k * 6, J + (long)k * 36);
+}
+
 /* Kinematic Jacobian 3J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 3, = 3J6 qd (eq. [22]). Cost: 6 mul, 3 add, 0 div, 8 fn. */
 void rx90_jacobian_3(const double q[6], double J[36])
 {
@@ -353,6 +374,13 @@ void rx90_jacobian_3(const double q[6], double J[36])
     J[35] = az36;
 }
 
+/* rx90_jacobian_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void rx90_jacobian_3_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_jacobian_3(q + (long)k * 6, J + (long)k * 36);
+}
+
 /* Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity). Cost: 37 mul, 21 add, 0 div, 10 fn. */
 void rx90_velocity(const double q[6], const double qd[6], double V[6])
 {
@@ -392,6 +420,13 @@ void rx90_velocity(const double q[6], const double qd[6], double V[6])
     V[3] = S1*t8 + nx03*t7 + sx03*t9;
     V[4] = -C1*t8 + ny03*t7 + sy03*t9;
     V[5] = C23*t7 + S23*t9;
+}
+
+/* rx90_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void rx90_velocity_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, double *RX90_RESTRICT V)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_velocity(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6);
 }
 
 /* Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0. Cost: 128 mul, 68 add, 0 div, 14 fn. */
@@ -490,6 +525,13 @@ void rx90_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
     Jdqd[3] = WP52*nx05 + WP61*sx06 + WP62*nx06;
     Jdqd[4] = WP52*ny05 + WP61*sy06 + WP62*ny06;
     Jdqd[5] = WP52*nz05 + WP61*sz06 + WP62*nz06;
+}
+
+/* rx90_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void rx90_jdot_qdot_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, double *RX90_RESTRICT Jdqd)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_jdot_qdot(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6);
 }
 
 /* Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration). Cost: 131 mul, 79 add, 0 div, 14 fn. */
@@ -597,6 +639,13 @@ void rx90_acceleration(const double q[6], const double qd[6], const double qdd[6
     A[5] = WP61*sz06 + WP62*nz06 + WP63*nz05;
 }
 
+/* rx90_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void rx90_acceleration_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, double *RX90_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_acceleration(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6);
+}
+
 /* Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0. Cost: 74 mul, 32 add, 5 div, 10 fn. */
 int rx90_ijacobian(const double q[6], double Jinv[36])
 {
@@ -685,6 +734,15 @@ int rx90_ijacobian(const double q[6], double Jinv[36])
     return 0;
 }
 
+/* rx90_ijacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+int rx90_ijacobian_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT Jinv)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += rx90_ijacobian(q + (long)k * 6, Jinv + (long)k * 36);
+    return singular;
+}
+
 /* Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3. Cost: 22 mul, 6 add, 5 div, 8 fn. */
 int rx90_ijacobian_3(const double q[6], double Jinv[36])
 {
@@ -763,6 +821,15 @@ int rx90_ijacobian_3(const double q[6], double Jinv[36])
     Jinv[34] = 0;
     Jinv[35] = t5;
     return 0;
+}
+
+/* rx90_ijacobian_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
+int rx90_ijacobian_3_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT Jinv)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += rx90_ijacobian_3(q + (long)k * 6, Jinv + (long)k * 36);
+    return singular;
 }
 
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 263 mul, 249 add, 0 div, 16 fn. */
@@ -977,6 +1044,13 @@ void rx90_idm(const double q[6], const double qd[6], const double qdd[6], const 
     tau[3] = GAM4;
     tau[4] = GAM5;
     tau[5] = GAM6;
+}
+
+/* rx90_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void rx90_idm_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double base[52], const double grav[1], double *RX90_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_idm(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, base, grav, tau + (long)k * 6);
 }
 
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 304 mul, 304 add, 0 div, 16 fn. */
@@ -1197,6 +1271,13 @@ void rx90_idm_standard(const double q[6], const double qd[6], const double qdd[6
     tau[5] = GAM6;
 }
 
+/* rx90_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void rx90_idm_standard_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double std[78], const double grav[1], double *RX90_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_idm_standard(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, std, grav, tau + (long)k * 6);
+}
+
 /* Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6). Cost: 263 mul, 255 add, 0 div, 16 fn. */
 void rx90_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[52], const double grav[1], double tau[6])
 {
@@ -1415,6 +1496,13 @@ void rx90_idm_wrench(const double q[6], const double qd[6], const double qdd[6],
     tau[3] = GAM4;
     tau[4] = GAM5;
     tau[5] = GAM6;
+}
+
+/* rx90_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void rx90_idm_wrench_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double *RX90_RESTRICT fe, const double base[52], const double grav[1], double *RX90_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_idm_wrench(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, base, grav, tau + (long)k * 6);
 }
 
 /* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 9 mul, 30 add, 0 div, 0 fn. */
@@ -1638,6 +1726,13 @@ void rx90_inertia(const double q[6], const double base[52], double A[36])
     A[35] = A66;
 }
 
+/* rx90_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
+void rx90_inertia_batch(int count, const double *RX90_RESTRICT q, const double base[52], double *RX90_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_inertia(q + (long)k * 6, base, A + (long)k * 36);
+}
+
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 50 mul, 28 add, 0 div, 10 fn. */
 void rx90_gravity(const double q[6], const double base[52], const double grav[1], double Q[6])
 {
@@ -1690,6 +1785,13 @@ void rx90_gravity(const double q[6], const double base[52], const double grav[1]
     Q[3] = N43;
     Q[4] = N53;
     Q[5] = No63;
+}
+
+/* rx90_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
+void rx90_gravity_batch(int count, const double *RX90_RESTRICT q, const double base[52], const double grav[1], double *RX90_RESTRICT Q)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_gravity(q + (long)k * 6, base, grav, Q + (long)k * 6);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 581 mul, 464 add, 0 div, 10 fn. */
@@ -2147,6 +2249,13 @@ void rx90_coriolis(const double q[6], const double qd[6], const double base[52],
     C[35] = 0;
 }
 
+/* rx90_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void rx90_coriolis_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double base[52], double *RX90_RESTRICT C)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_coriolis(q + (long)k * 6, qd + (long)k * 6, base, C + (long)k * 36);
+}
+
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 251 mul, 224 add, 0 div, 16 fn. */
 void rx90_h(const double q[6], const double qd[6], const double base[52], const double grav[1], double H[6])
 {
@@ -2346,6 +2455,13 @@ void rx90_h(const double q[6], const double qd[6], const double base[52], const 
     H[3] = GAM4;
     H[4] = GAM5;
     H[5] = GAM6;
+}
+
+/* rx90_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void rx90_h_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double base[52], const double grav[1], double *RX90_RESTRICT H)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_h(q + (long)k * 6, qd + (long)k * 6, base, grav, H + (long)k * 6);
 }
 
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 506 mul, 412 add, 6 div, 16 fn. */
@@ -2707,6 +2823,15 @@ int rx90_ddm(const double q[6], const double qd[6], const double tau[6], const d
     qdd[4] = QDD5;
     qdd[5] = QDD6;
     return 0;
+}
+
+/* rx90_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
+int rx90_ddm_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT tau, const double base[52], const double grav[1], double *RX90_RESTRICT qdd)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += rx90_ddm(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, base, grav, qdd + (long)k * 6);
+    return singular;
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of RX90_BASE_NAMES. Cost: 504 mul, 318 add, 0 div, 16 fn. */
@@ -3390,6 +3515,13 @@ void rx90_regressor(const double q[6], const double qd[6], const double qdd[6], 
     Phi[309] = qdd[5];
     Phi[310] = dGAM6_FS6;
     Phi[311] = qd[5];
+}
+
+/* rx90_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void rx90_regressor_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double grav[1], double *RX90_RESTRICT Phi)
+{
+    for (int k = 0; k < count; ++k)
+        rx90_regressor(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, grav, Phi + (long)k * 312);
 }
 
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */

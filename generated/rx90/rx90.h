@@ -28,6 +28,13 @@
 extern "C" {
 #endif
 
+/* restrict-qualified pointers of the _batch functions (C99; C++ has no restrict) */
+#ifdef __cplusplus
+#define RX90_RESTRICT
+#else
+#define RX90_RESTRICT restrict
+#endif
+
 /** Number of joint variables (length of q). */
 #define RX90_NQ 6
 
@@ -116,6 +123,9 @@ extern "C" {
  * Cost: 44 mul, 19 add, 0 div, 12 fn.
  */
 void rx90_dgm(const double q[6], double T[16]);
+/** rx90_dgm_batch: rx90_dgm on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_dgm gives. */
+void rx90_dgm_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT T);
 
 /**
  * rx90_transforms: Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E).
@@ -126,6 +136,9 @@ void rx90_dgm(const double q[6], double T[16]);
  * Cost: 48 mul, 20 add, 0 div, 12 fn.
  */
 void rx90_transforms(const double q[6], double T[96]);
+/** rx90_transforms_batch: rx90_transforms on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_transforms gives. */
+void rx90_transforms_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT T);
 
 /**
  * rx90_jacobian: Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
@@ -136,6 +149,9 @@ void rx90_transforms(const double q[6], double T[96]);
  * Cost: 34 mul, 11 add, 0 div, 12 fn.
  */
 void rx90_jacobian(const double q[6], double J[36]);
+/** rx90_jacobian_batch: rx90_jacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_jacobian gives. */
+void rx90_jacobian_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT J);
 
 /**
  * rx90_jacobian_3: Kinematic Jacobian 3J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 3, = 3J6 qd (eq. [22]).
@@ -146,6 +162,9 @@ void rx90_jacobian(const double q[6], double J[36]);
  * Cost: 6 mul, 3 add, 0 div, 8 fn.
  */
 void rx90_jacobian_3(const double q[6], double J[36]);
+/** rx90_jacobian_3_batch: rx90_jacobian_3 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_jacobian_3 gives. */
+void rx90_jacobian_3_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT J);
 
 /**
  * rx90_velocity: Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
@@ -157,6 +176,9 @@ void rx90_jacobian_3(const double q[6], double J[36]);
  * Cost: 37 mul, 21 add, 0 div, 10 fn.
  */
 void rx90_velocity(const double q[6], const double qd[6], double V[6]);
+/** rx90_velocity_batch: rx90_velocity on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_velocity gives. */
+void rx90_velocity_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, double *RX90_RESTRICT V);
 
 /**
  * rx90_jdot_qdot: Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
@@ -168,6 +190,9 @@ void rx90_velocity(const double q[6], const double qd[6], double V[6]);
  * Cost: 128 mul, 68 add, 0 div, 14 fn.
  */
 void rx90_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
+/** rx90_jdot_qdot_batch: rx90_jdot_qdot on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_jdot_qdot gives. */
+void rx90_jdot_qdot_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, double *RX90_RESTRICT Jdqd);
 
 /**
  * rx90_acceleration: Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
@@ -180,6 +205,9 @@ void rx90_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
  * Cost: 131 mul, 79 add, 0 div, 14 fn.
  */
 void rx90_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6]);
+/** rx90_acceleration_batch: rx90_acceleration on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_acceleration gives. */
+void rx90_acceleration_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, double *RX90_RESTRICT A);
 
 /**
  * rx90_ijacobian: Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0.
@@ -192,6 +220,10 @@ void rx90_acceleration(const double q[6], const double qd[6], const double qdd[6
  * RX90_SINGULAR_EPS); the outputs are then all zero.
  */
 int rx90_ijacobian(const double q[6], double Jinv[36]);
+/** rx90_ijacobian_batch: rx90_ijacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what rx90_ijacobian gives. */
+int rx90_ijacobian_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT Jinv);
 
 /**
  * rx90_ijacobian_3: Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3.
@@ -204,6 +236,10 @@ int rx90_ijacobian(const double q[6], double Jinv[36]);
  * RX90_SINGULAR_EPS); the outputs are then all zero.
  */
 int rx90_ijacobian_3(const double q[6], double Jinv[36]);
+/** rx90_ijacobian_3_batch: rx90_ijacobian_3 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what rx90_ijacobian_3 gives. */
+int rx90_ijacobian_3_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT Jinv);
 
 /**
  * rx90_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -218,6 +254,9 @@ int rx90_ijacobian_3(const double q[6], double Jinv[36]);
  * Cost: 263 mul, 249 add, 0 div, 16 fn.
  */
 void rx90_idm(const double q[6], const double qd[6], const double qdd[6], const double base[52], const double grav[1], double tau[6]);
+/** rx90_idm_batch: rx90_idm on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_idm gives. */
+void rx90_idm_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double base[52], const double grav[1], double *RX90_RESTRICT tau);
 
 /**
  * rx90_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -232,6 +271,9 @@ void rx90_idm(const double q[6], const double qd[6], const double qdd[6], const 
  * Cost: 304 mul, 304 add, 0 div, 16 fn.
  */
 void rx90_idm_standard(const double q[6], const double qd[6], const double qdd[6], const double std[78], const double grav[1], double tau[6]);
+/** rx90_idm_standard_batch: rx90_idm_standard on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_idm_standard gives. */
+void rx90_idm_standard_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double std[78], const double grav[1], double *RX90_RESTRICT tau);
 
 /**
  * rx90_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
@@ -247,6 +289,9 @@ void rx90_idm_standard(const double q[6], const double qd[6], const double qdd[6
  * Cost: 263 mul, 255 add, 0 div, 16 fn.
  */
 void rx90_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[52], const double grav[1], double tau[6]);
+/** rx90_idm_wrench_batch: rx90_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what rx90_idm_wrench gives. */
+void rx90_idm_wrench_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double *RX90_RESTRICT fe, const double base[52], const double grav[1], double *RX90_RESTRICT tau);
 
 /**
  * rx90_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
@@ -268,6 +313,9 @@ void rx90_base_parameters(const double std[78], double base[52]);
  * Cost: 144 mul, 117 add, 0 div, 10 fn.
  */
 void rx90_inertia(const double q[6], const double base[52], double A[36]);
+/** rx90_inertia_batch: rx90_inertia on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_inertia gives. */
+void rx90_inertia_batch(int count, const double *RX90_RESTRICT q, const double base[52], double *RX90_RESTRICT A);
 
 /**
  * rx90_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
@@ -280,6 +328,9 @@ void rx90_inertia(const double q[6], const double base[52], double A[36]);
  * Cost: 50 mul, 28 add, 0 div, 10 fn.
  */
 void rx90_gravity(const double q[6], const double base[52], const double grav[1], double Q[6]);
+/** rx90_gravity_batch: rx90_gravity on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_gravity gives. */
+void rx90_gravity_batch(int count, const double *RX90_RESTRICT q, const double base[52], const double grav[1], double *RX90_RESTRICT Q);
 
 /**
  * rx90_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
@@ -292,6 +343,9 @@ void rx90_gravity(const double q[6], const double base[52], const double grav[1]
  * Cost: 581 mul, 464 add, 0 div, 10 fn.
  */
 void rx90_coriolis(const double q[6], const double qd[6], const double base[52], double C[36]);
+/** rx90_coriolis_batch: rx90_coriolis on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_coriolis gives. */
+void rx90_coriolis_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double base[52], double *RX90_RESTRICT C);
 
 /**
  * rx90_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
@@ -305,6 +359,9 @@ void rx90_coriolis(const double q[6], const double qd[6], const double base[52],
  * Cost: 251 mul, 224 add, 0 div, 16 fn.
  */
 void rx90_h(const double q[6], const double qd[6], const double base[52], const double grav[1], double H[6]);
+/** rx90_h_batch: rx90_h on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_h gives. */
+void rx90_h_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double base[52], const double grav[1], double *RX90_RESTRICT H);
 
 /**
  * rx90_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -321,6 +378,10 @@ void rx90_h(const double q[6], const double qd[6], const double base[52], const 
  * RX90_SINGULAR_EPS); the outputs are then all zero.
  */
 int rx90_ddm(const double q[6], const double qd[6], const double tau[6], const double base[52], const double grav[1], double qdd[6]);
+/** rx90_ddm_batch: rx90_ddm on count states in one call. Row k of q, qd, tau and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what rx90_ddm gives. */
+int rx90_ddm_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT tau, const double base[52], const double grav[1], double *RX90_RESTRICT qdd);
 
 /**
  * rx90_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of RX90_BASE_NAMES.
@@ -334,6 +395,9 @@ int rx90_ddm(const double q[6], const double qd[6], const double tau[6], const d
  * Cost: 504 mul, 318 add, 0 div, 16 fn.
  */
 void rx90_regressor(const double q[6], const double qd[6], const double qdd[6], const double grav[1], double Phi[312]);
+/** rx90_regressor_batch: rx90_regressor on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_regressor gives. */
+void rx90_regressor_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double grav[1], double *RX90_RESTRICT Phi);
 
 /**
  * rx90_ctc_step: computed-torque control (eqs. [159]-[161]) for one control

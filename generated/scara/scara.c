@@ -36,6 +36,13 @@ void scara_dgm(const double q[4], double T[16])
     T[15] = 1;
 }
 
+/* scara_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
+void scara_dgm_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        scara_dgm(q + (long)k * 4, T + (long)k * 16);
+}
+
 /* Pose 0Tj of every frame j = 1..4 in frame 0 (without Z and E). Cost: 4 mul, 4 add, 0 div, 6 fn. */
 void scara_transforms(const double q[4], double T[64])
 {
@@ -119,6 +126,13 @@ void scara_transforms(const double q[4], double T[64])
     T[63] = 1;
 }
 
+/* scara_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
+void scara_transforms_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        scara_transforms(q + (long)k * 4, T + (long)k * 64);
+}
+
 /* Kinematic Jacobian 0J4: [v; w] of frame 4 (linear velocity of O4, angular velocity) projected in frame 0, = 0J4 qd (eq. [22]). Cost: 8 mul, 4 add, 0 div, 4 fn. */
 void scara_jacobian(const double q[4], double J[24])
 {
@@ -162,6 +176,13 @@ void scara_jacobian(const double q[4], double J[24])
     J[23] = 1;
 }
 
+/* scara_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+void scara_jacobian_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        scara_jacobian(q + (long)k * 4, J + (long)k * 24);
+}
+
 /* Velocity of frame 4 in frame 0: [V; w] = 0J4 qd (linear velocity of O4, angular velocity). Cost: 9 mul, 7 add, 0 div, 4 fn. */
 void scara_velocity(const double q[4], const double qd[4], double V[6])
 {
@@ -183,6 +204,13 @@ void scara_velocity(const double q[4], const double qd[4], double V[6])
     V[3] = 0;
     V[4] = 0;
     V[5] = qd[0] + qd[1] + qd[3];
+}
+
+/* scara_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void scara_velocity_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, double *SCARA_RESTRICT V)
+{
+    for (int k = 0; k < count; ++k)
+        scara_velocity(q + (long)k * 4, qd + (long)k * 4, V + (long)k * 6);
 }
 
 /* Second-order term J'qd of frame 4 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O4 when qdd = 0. Cost: 14 mul, 8 add, 0 div, 6 fn. */
@@ -212,6 +240,13 @@ void scara_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6])
     Jdqd[3] = 0;
     Jdqd[4] = 0;
     Jdqd[5] = 0;
+}
+
+/* scara_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void scara_jdot_qdot_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, double *SCARA_RESTRICT Jdqd)
+{
+    for (int k = 0; k < count; ++k)
+        scara_jdot_qdot(q + (long)k * 4, qd + (long)k * 4, Jdqd + (long)k * 6);
 }
 
 /* Operational acceleration of frame 4 in frame 0: [dV/dt; dw/dt] = 0J4 qdd + J'qd (acceleration of O4, angular acceleration). Cost: 19 mul, 13 add, 0 div, 6 fn. */
@@ -244,6 +279,13 @@ void scara_acceleration(const double q[4], const double qd[4], const double qdd[
     A[3] = 0;
     A[4] = 0;
     A[5] = WP43;
+}
+
+/* scara_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void scara_acceleration_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, double *SCARA_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        scara_acceleration(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, A + (long)k * 6);
 }
 
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 53 mul, 41 add, 0 div, 8 fn. */
@@ -297,6 +339,13 @@ void scara_idm(const double q[4], const double qd[4], const double qdd[4], const
     tau[1] = GAM2;
     tau[2] = GAM3;
     tau[3] = GAM4;
+}
+
+/* scara_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void scara_idm_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double base[19], const double grav[1], double *SCARA_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        scara_idm(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, base, grav, tau + (long)k * 4);
 }
 
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 66 mul, 54 add, 0 div, 8 fn. */
@@ -356,6 +405,13 @@ void scara_idm_standard(const double q[4], const double qd[4], const double qdd[
     tau[3] = GAM4;
 }
 
+/* scara_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void scara_idm_standard_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double std[52], const double grav[1], double *SCARA_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        scara_idm_standard(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, std, grav, tau + (long)k * 4);
+}
+
 /* Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4). Cost: 53 mul, 45 add, 0 div, 8 fn. */
 void scara_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[19], const double grav[1], double tau[4])
 {
@@ -411,6 +467,13 @@ void scara_idm_wrench(const double q[4], const double qd[4], const double qdd[4]
     tau[1] = GAM2;
     tau[2] = GAM3;
     tau[3] = GAM4;
+}
+
+/* scara_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void scara_idm_wrench_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double *SCARA_RESTRICT fe, const double base[19], const double grav[1], double *SCARA_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        scara_idm_wrench(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, grav, tau + (long)k * 4);
 }
 
 /* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 3 mul, 7 add, 0 div, 0 fn. */
@@ -481,6 +544,13 @@ void scara_inertia(const double q[4], const double base[19], double A[16])
     A[15] = A44;
 }
 
+/* scara_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
+void scara_inertia_batch(int count, const double *SCARA_RESTRICT q, const double base[19], double *SCARA_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        scara_inertia(q + (long)k * 4, base, A + (long)k * 16);
+}
+
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 1 mul, 0 add, 0 div, 0 fn. */
 void scara_gravity(const double q[4], const double base[19], const double grav[1], double Q[4])
 {
@@ -490,6 +560,13 @@ void scara_gravity(const double q[4], const double base[19], const double grav[1
     Q[1] = 0;
     Q[2] = F33;
     Q[3] = 0;
+}
+
+/* scara_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
+void scara_gravity_batch(int count, const double *SCARA_RESTRICT q, const double base[19], const double grav[1], double *SCARA_RESTRICT Q)
+{
+    for (int k = 0; k < count; ++k)
+        scara_gravity(q + (long)k * 4, base, grav, Q + (long)k * 4);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 37 mul, 22 add, 0 div, 4 fn. */
@@ -550,6 +627,13 @@ void scara_coriolis(const double q[4], const double qd[4], const double base[19]
     C[15] = 0;
 }
 
+/* scara_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void scara_coriolis_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double base[19], double *SCARA_RESTRICT C)
+{
+    for (int k = 0; k < count; ++k)
+        scara_coriolis(q + (long)k * 4, qd + (long)k * 4, base, C + (long)k * 16);
+}
+
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 38 mul, 25 add, 0 div, 8 fn. */
 void scara_h(const double q[4], const double qd[4], const double base[19], const double grav[1], double H[4])
 {
@@ -596,6 +680,13 @@ void scara_h(const double q[4], const double qd[4], const double base[19], const
     H[1] = GAM2;
     H[2] = GAM3;
     H[3] = GAM4;
+}
+
+/* scara_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void scara_h_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double base[19], const double grav[1], double *SCARA_RESTRICT H)
+{
+    for (int k = 0; k < count; ++k)
+        scara_h(q + (long)k * 4, qd + (long)k * 4, base, grav, H + (long)k * 4);
 }
 
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 77 mul, 58 add, 4 div, 8 fn. */
@@ -684,6 +775,15 @@ int scara_ddm(const double q[4], const double qd[4], const double tau[4], const 
     qdd[2] = QDD3;
     qdd[3] = QDD4;
     return 0;
+}
+
+/* scara_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
+int scara_ddm_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT tau, const double base[19], const double grav[1], double *SCARA_RESTRICT qdd)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += scara_ddm(q + (long)k * 4, qd + (long)k * 4, tau + (long)k * 4, base, grav, qdd + (long)k * 4);
+    return singular;
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of SCARA_BASE_NAMES. Cost: 38 mul, 25 add, 0 div, 8 fn. */
@@ -805,6 +905,13 @@ void scara_regressor(const double q[4], const double qd[4], const double qdd[4],
     Phi[73] = qdd[3];
     Phi[74] = dGAM4_FS4;
     Phi[75] = qd[3];
+}
+
+/* scara_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void scara_regressor_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double grav[1], double *SCARA_RESTRICT Phi)
+{
+    for (int k = 0; k < count; ++k)
+        scara_regressor(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, grav, Phi + (long)k * 76);
 }
 
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */

@@ -26,6 +26,13 @@
 extern "C" {
 #endif
 
+/* restrict-qualified pointers of the _batch functions (C99; C++ has no restrict) */
+#ifdef __cplusplus
+#define SCARA_RESTRICT
+#else
+#define SCARA_RESTRICT restrict
+#endif
+
 /** Number of joint variables (length of q). */
 #define SCARA_NQ 4
 
@@ -81,6 +88,9 @@ extern "C" {
  * Cost: 4 mul, 4 add, 0 div, 6 fn.
  */
 void scara_dgm(const double q[4], double T[16]);
+/** scara_dgm_batch: scara_dgm on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_dgm gives. */
+void scara_dgm_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RESTRICT T);
 
 /**
  * scara_transforms: Pose 0Tj of every frame j = 1..4 in frame 0 (without Z and E).
@@ -91,6 +101,9 @@ void scara_dgm(const double q[4], double T[16]);
  * Cost: 4 mul, 4 add, 0 div, 6 fn.
  */
 void scara_transforms(const double q[4], double T[64]);
+/** scara_transforms_batch: scara_transforms on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_transforms gives. */
+void scara_transforms_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RESTRICT T);
 
 /**
  * scara_jacobian: Kinematic Jacobian 0J4: [v; w] of frame 4 (linear velocity of O4, angular velocity) projected in frame 0, = 0J4 qd (eq. [22]).
@@ -101,6 +114,9 @@ void scara_transforms(const double q[4], double T[64]);
  * Cost: 8 mul, 4 add, 0 div, 4 fn.
  */
 void scara_jacobian(const double q[4], double J[24]);
+/** scara_jacobian_batch: scara_jacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_jacobian gives. */
+void scara_jacobian_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RESTRICT J);
 
 /**
  * scara_velocity: Velocity of frame 4 in frame 0: [V; w] = 0J4 qd (linear velocity of O4, angular velocity).
@@ -112,6 +128,9 @@ void scara_jacobian(const double q[4], double J[24]);
  * Cost: 9 mul, 7 add, 0 div, 4 fn.
  */
 void scara_velocity(const double q[4], const double qd[4], double V[6]);
+/** scara_velocity_batch: scara_velocity on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_velocity gives. */
+void scara_velocity_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, double *SCARA_RESTRICT V);
 
 /**
  * scara_jdot_qdot: Second-order term J'qd of frame 4 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O4 when qdd = 0.
@@ -123,6 +142,9 @@ void scara_velocity(const double q[4], const double qd[4], double V[6]);
  * Cost: 14 mul, 8 add, 0 div, 6 fn.
  */
 void scara_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6]);
+/** scara_jdot_qdot_batch: scara_jdot_qdot on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_jdot_qdot gives. */
+void scara_jdot_qdot_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, double *SCARA_RESTRICT Jdqd);
 
 /**
  * scara_acceleration: Operational acceleration of frame 4 in frame 0: [dV/dt; dw/dt] = 0J4 qdd + J'qd (acceleration of O4, angular acceleration).
@@ -135,6 +157,9 @@ void scara_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6]);
  * Cost: 19 mul, 13 add, 0 div, 6 fn.
  */
 void scara_acceleration(const double q[4], const double qd[4], const double qdd[4], double A[6]);
+/** scara_acceleration_batch: scara_acceleration on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_acceleration gives. */
+void scara_acceleration_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, double *SCARA_RESTRICT A);
 
 /**
  * scara_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -149,6 +174,9 @@ void scara_acceleration(const double q[4], const double qd[4], const double qdd[
  * Cost: 53 mul, 41 add, 0 div, 8 fn.
  */
 void scara_idm(const double q[4], const double qd[4], const double qdd[4], const double base[19], const double grav[1], double tau[4]);
+/** scara_idm_batch: scara_idm on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_idm gives. */
+void scara_idm_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double base[19], const double grav[1], double *SCARA_RESTRICT tau);
 
 /**
  * scara_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -163,6 +191,9 @@ void scara_idm(const double q[4], const double qd[4], const double qdd[4], const
  * Cost: 66 mul, 54 add, 0 div, 8 fn.
  */
 void scara_idm_standard(const double q[4], const double qd[4], const double qdd[4], const double std[52], const double grav[1], double tau[4]);
+/** scara_idm_standard_batch: scara_idm_standard on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_idm_standard gives. */
+void scara_idm_standard_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double std[52], const double grav[1], double *SCARA_RESTRICT tau);
 
 /**
  * scara_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4).
@@ -178,6 +209,9 @@ void scara_idm_standard(const double q[4], const double qd[4], const double qdd[
  * Cost: 53 mul, 45 add, 0 div, 8 fn.
  */
 void scara_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[19], const double grav[1], double tau[4]);
+/** scara_idm_wrench_batch: scara_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what scara_idm_wrench gives. */
+void scara_idm_wrench_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double *SCARA_RESTRICT fe, const double base[19], const double grav[1], double *SCARA_RESTRICT tau);
 
 /**
  * scara_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
@@ -199,6 +233,9 @@ void scara_base_parameters(const double std[52], double base[19]);
  * Cost: 18 mul, 19 add, 0 div, 4 fn.
  */
 void scara_inertia(const double q[4], const double base[19], double A[16]);
+/** scara_inertia_batch: scara_inertia on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_inertia gives. */
+void scara_inertia_batch(int count, const double *SCARA_RESTRICT q, const double base[19], double *SCARA_RESTRICT A);
 
 /**
  * scara_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
@@ -211,6 +248,9 @@ void scara_inertia(const double q[4], const double base[19], double A[16]);
  * Cost: 1 mul, 0 add, 0 div, 0 fn.
  */
 void scara_gravity(const double q[4], const double base[19], const double grav[1], double Q[4]);
+/** scara_gravity_batch: scara_gravity on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_gravity gives. */
+void scara_gravity_batch(int count, const double *SCARA_RESTRICT q, const double base[19], const double grav[1], double *SCARA_RESTRICT Q);
 
 /**
  * scara_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
@@ -223,6 +263,9 @@ void scara_gravity(const double q[4], const double base[19], const double grav[1
  * Cost: 37 mul, 22 add, 0 div, 4 fn.
  */
 void scara_coriolis(const double q[4], const double qd[4], const double base[19], double C[16]);
+/** scara_coriolis_batch: scara_coriolis on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_coriolis gives. */
+void scara_coriolis_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double base[19], double *SCARA_RESTRICT C);
 
 /**
  * scara_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
@@ -236,6 +279,9 @@ void scara_coriolis(const double q[4], const double qd[4], const double base[19]
  * Cost: 38 mul, 25 add, 0 div, 8 fn.
  */
 void scara_h(const double q[4], const double qd[4], const double base[19], const double grav[1], double H[4]);
+/** scara_h_batch: scara_h on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_h gives. */
+void scara_h_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double base[19], const double grav[1], double *SCARA_RESTRICT H);
 
 /**
  * scara_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -252,6 +298,10 @@ void scara_h(const double q[4], const double qd[4], const double base[19], const
  * SCARA_SINGULAR_EPS); the outputs are then all zero.
  */
 int scara_ddm(const double q[4], const double qd[4], const double tau[4], const double base[19], const double grav[1], double qdd[4]);
+/** scara_ddm_batch: scara_ddm on count states in one call. Row k of q, qd, tau and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what scara_ddm gives. */
+int scara_ddm_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT tau, const double base[19], const double grav[1], double *SCARA_RESTRICT qdd);
 
 /**
  * scara_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of SCARA_BASE_NAMES.
@@ -265,6 +315,9 @@ int scara_ddm(const double q[4], const double qd[4], const double tau[4], const 
  * Cost: 38 mul, 25 add, 0 div, 8 fn.
  */
 void scara_regressor(const double q[4], const double qd[4], const double qdd[4], const double grav[1], double Phi[76]);
+/** scara_regressor_batch: scara_regressor on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_regressor gives. */
+void scara_regressor_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double grav[1], double *SCARA_RESTRICT Phi);
 
 /**
  * scara_ctc_step: computed-torque control (eqs. [159]-[161]) for one control

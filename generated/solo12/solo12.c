@@ -42,6 +42,13 @@ void solo12_dgm(const double q[12], double T[16])
     T[15] = 1;
 }
 
+/* solo12_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
+void solo12_dgm_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_dgm(q + (long)k * 12, T + (long)k * 16);
+}
+
 /* Direct geometric model: the pose 0T13 of frame 13 in frame 0. Cost: 10 mul, 7 add, 0 div, 6 fn. */
 void solo12_dgm_frame_13(const double q[12], double T[16])
 {
@@ -79,6 +86,13 @@ void solo12_dgm_frame_13(const double q[12], double T[16])
     T[13] = 0;
     T[14] = 0;
     T[15] = 1;
+}
+
+/* solo12_dgm_frame_13 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void solo12_dgm_frame_13_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_dgm_frame_13(q + (long)k * 12, T + (long)k * 16);
 }
 
 /* Direct geometric model: the pose 0T14 of frame 14 in frame 0. Cost: 10 mul, 7 add, 0 div, 6 fn. */
@@ -120,6 +134,13 @@ void solo12_dgm_frame_14(const double q[12], double T[16])
     T[15] = 1;
 }
 
+/* solo12_dgm_frame_14 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void solo12_dgm_frame_14_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_dgm_frame_14(q + (long)k * 12, T + (long)k * 16);
+}
+
 /* Direct geometric model: the pose 0T15 of frame 15 in frame 0. Cost: 10 mul, 7 add, 0 div, 6 fn. */
 void solo12_dgm_frame_15(const double q[12], double T[16])
 {
@@ -157,6 +178,13 @@ void solo12_dgm_frame_15(const double q[12], double T[16])
     T[13] = 0;
     T[14] = 0;
     T[15] = 1;
+}
+
+/* solo12_dgm_frame_15 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void solo12_dgm_frame_15_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_dgm_frame_15(q + (long)k * 12, T + (long)k * 16);
 }
 
 /* Pose 0Tj of every frame j = 1..16 in frame 0 (without Z and E). Cost: 66 mul, 32 add, 0 div, 24 fn. */
@@ -504,6 +532,13 @@ void solo12_transforms(const double q[12], double T[256])
     T[255] = 1;
 }
 
+/* solo12_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
+void solo12_transforms_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_transforms(q + (long)k * 12, T + (long)k * 256);
+}
+
 /* Kinematic Jacobian 0J16: [v; w] of frame 16 (linear velocity of O16, angular velocity) projected in frame 0, = 0J16 qd (eq. [22]). Cost: 17 mul, 7 add, 0 div, 8 fn. */
 void solo12_jacobian(const double q[12], double J[72])
 {
@@ -601,6 +636,13 @@ void solo12_jacobian(const double q[12], double J[72])
     J[69] = 0;
     J[70] = S10;
     J[71] = S10;
+}
+
+/* solo12_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+void solo12_jacobian_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_jacobian(q + (long)k * 12, J + (long)k * 72);
 }
 
 /* Jacobian of the intermediate frame 0J13: [v; w] of frame 13 (linear velocity of O13, angular velocity) projected in frame 0, = 0J13 qd (eq. [22]). Cost: 17 mul, 7 add, 0 div, 8 fn. */
@@ -702,6 +744,13 @@ void solo12_jacobian_frame_13(const double q[12], double J[72])
     J[71] = 0;
 }
 
+/* solo12_jacobian_frame_13 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void solo12_jacobian_frame_13_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_jacobian_frame_13(q + (long)k * 12, J + (long)k * 72);
+}
+
 /* Jacobian of the intermediate frame 0J14: [v; w] of frame 14 (linear velocity of O14, angular velocity) projected in frame 0, = 0J14 qd (eq. [22]). Cost: 17 mul, 7 add, 0 div, 8 fn. */
 void solo12_jacobian_frame_14(const double q[12], double J[72])
 {
@@ -799,6 +848,13 @@ void solo12_jacobian_frame_14(const double q[12], double J[72])
     J[69] = 0;
     J[70] = 0;
     J[71] = 0;
+}
+
+/* solo12_jacobian_frame_14 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void solo12_jacobian_frame_14_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_jacobian_frame_14(q + (long)k * 12, J + (long)k * 72);
 }
 
 /* Jacobian of the intermediate frame 0J15: [v; w] of frame 15 (linear velocity of O15, angular velocity) projected in frame 0, = 0J15 qd (eq. [22]). Cost: 17 mul, 7 add, 0 div, 8 fn. */
@@ -900,6 +956,13 @@ void solo12_jacobian_frame_15(const double q[12], double J[72])
     J[71] = 0;
 }
 
+/* solo12_jacobian_frame_15 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void solo12_jacobian_frame_15_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_jacobian_frame_15(q + (long)k * 12, J + (long)k * 72);
+}
+
 /* Velocity of frame 16 in frame 0: [V; w] = 0J16 qd (linear velocity of O16, angular velocity). Cost: 21 mul, 11 add, 0 div, 8 fn. */
 void solo12_velocity(const double q[12], const double qd[12], double V[6])
 {
@@ -928,6 +991,13 @@ void solo12_velocity(const double q[12], const double qd[12], double V[6])
     V[3] = qd[9];
     V[4] = -C10*t5;
     V[5] = -S10*t5;
+}
+
+/* solo12_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void solo12_velocity_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT V)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_velocity(q + (long)k * 12, qd + (long)k * 12, V + (long)k * 6);
 }
 
 /* Second-order term J'qd of frame 16 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O16 when qdd = 0. Cost: 53 mul, 26 add, 0 div, 8 fn. */
@@ -981,6 +1051,13 @@ void solo12_jdot_qdot(const double q[12], const double qd[12], double Jdqd[6])
     Jdqd[3] = C11_12*WP12_1 - S11_12*WP12_2;
     Jdqd[4] = WP12_1*sy0_12 + WP12_2*ny0_12;
     Jdqd[5] = WP12_1*sz0_12 + WP12_2*nz0_12;
+}
+
+/* solo12_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void solo12_jdot_qdot_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT Jdqd)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_jdot_qdot(q + (long)k * 12, qd + (long)k * 12, Jdqd + (long)k * 6);
 }
 
 /* Operational acceleration of frame 16 in frame 0: [dV/dt; dw/dt] = 0J16 qdd + J'qd (acceleration of O16, angular acceleration). Cost: 58 mul, 38 add, 0 div, 8 fn. */
@@ -1042,6 +1119,13 @@ void solo12_acceleration(const double q[12], const double qd[12], const double q
     A[3] = C11_12*WP12_1 - S11_12*WP12_2;
     A[4] = C10*WP12_3 + WP12_1*sy0_12 + WP12_2*ny0_12;
     A[5] = S10*WP12_3 + WP12_1*sz0_12 + WP12_2*nz0_12;
+}
+
+/* solo12_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void solo12_acceleration_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_acceleration(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, A + (long)k * 6);
 }
 
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 344 mul, 276 add, 0 div, 24 fn. */
@@ -1323,6 +1407,13 @@ void solo12_idm(const double q[12], const double qd[12], const double qdd[12], d
     tau[9] = N10_3;
     tau[10] = N11_3;
     tau[11] = No12_3;
+}
+
+/* solo12_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void solo12_idm_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_idm(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, tau + (long)k * 12);
 }
 
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 400 mul, 336 add, 0 div, 24 fn. */
@@ -1626,6 +1717,13 @@ void solo12_idm_standard(const double q[12], const double qd[12], const double q
     tau[11] = No12_3;
 }
 
+/* solo12_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void solo12_idm_standard_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_idm_standard(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, tau + (long)k * 12);
+}
+
 /* Inverse dynamic model with an external wrench: the terminal link 16 exerts fe = [f; m] on the environment (in frame 16, at O16). Cost: 346 mul, 284 add, 0 div, 24 fn. */
 void solo12_idm_wrench(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12])
 {
@@ -1911,6 +2009,13 @@ void solo12_idm_wrench(const double q[12], const double qd[12], const double qdd
     tau[9] = N10_3;
     tau[10] = N11_3;
     tau[11] = N12_3;
+}
+
+/* solo12_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void solo12_idm_wrench_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_idm_wrench(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, fe + (long)k * 6, tau + (long)k * 12);
 }
 
 /* Inverse dynamic model with an external wrench: the link 13 exerts fe = [f; m] on the environment (in frame 13, at O13). Cost: 346 mul, 284 add, 0 div, 24 fn. */
@@ -2200,6 +2305,13 @@ void solo12_idm_wrench_frame_13(const double q[12], const double qd[12], const d
     tau[11] = No12_3;
 }
 
+/* solo12_idm_wrench_frame_13 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void solo12_idm_wrench_frame_13_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_idm_wrench_frame_13(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, fe + (long)k * 6, tau + (long)k * 12);
+}
+
 /* Inverse dynamic model with an external wrench: the link 14 exerts fe = [f; m] on the environment (in frame 14, at O14). Cost: 346 mul, 284 add, 0 div, 24 fn. */
 void solo12_idm_wrench_frame_14(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12])
 {
@@ -2485,6 +2597,13 @@ void solo12_idm_wrench_frame_14(const double q[12], const double qd[12], const d
     tau[9] = N10_3;
     tau[10] = N11_3;
     tau[11] = No12_3;
+}
+
+/* solo12_idm_wrench_frame_14 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void solo12_idm_wrench_frame_14_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_idm_wrench_frame_14(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, fe + (long)k * 6, tau + (long)k * 12);
 }
 
 /* Inverse dynamic model with an external wrench: the link 15 exerts fe = [f; m] on the environment (in frame 15, at O15). Cost: 346 mul, 284 add, 0 div, 24 fn. */
@@ -2774,6 +2893,13 @@ void solo12_idm_wrench_frame_15(const double q[12], const double qd[12], const d
     tau[11] = No12_3;
 }
 
+/* solo12_idm_wrench_frame_15 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void solo12_idm_wrench_frame_15_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_idm_wrench_frame_15(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, fe + (long)k * 6, tau + (long)k * 12);
+}
+
 /* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 100 mul, 64 add, 0 div, 16 fn. */
 void solo12_inertia(const double q[12], double A[144])
 {
@@ -2999,6 +3125,13 @@ void solo12_inertia(const double q[12], double A[144])
     A[143] = 0.0005426192213171668;
 }
 
+/* solo12_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
+void solo12_inertia_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_inertia(q + (long)k * 12, A + (long)k * 144);
+}
+
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 68 mul, 28 add, 0 div, 24 fn. */
 void solo12_gravity(const double q[12], double Q[12])
 {
@@ -3098,6 +3231,13 @@ void solo12_gravity(const double q[12], double Q[12])
     Q[9] = N10_3;
     Q[10] = N11_3;
     Q[11] = No12_3;
+}
+
+/* solo12_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
+void solo12_gravity_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT Q)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_gravity(q + (long)k * 12, Q + (long)k * 12);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 472 mul, 244 add, 0 div, 16 fn. */
@@ -3577,6 +3717,13 @@ void solo12_coriolis(const double q[12], const double qd[12], double C[144])
     C[143] = 0;
 }
 
+/* solo12_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void solo12_coriolis_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT C)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_coriolis(q + (long)k * 12, qd + (long)k * 12, C + (long)k * 144);
+}
+
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 308 mul, 204 add, 0 div, 24 fn. */
 void solo12_h(const double q[12], const double qd[12], double H[12])
 {
@@ -3824,6 +3971,13 @@ void solo12_h(const double q[12], const double qd[12], double H[12])
     H[9] = N10_3;
     H[10] = N11_3;
     H[11] = No12_3;
+}
+
+/* solo12_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void solo12_h_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT H)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_h(q + (long)k * 12, qd + (long)k * 12, H + (long)k * 12);
 }
 
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 488 mul, 320 add, 12 div, 24 fn. */
@@ -4210,6 +4364,15 @@ int solo12_ddm(const double q[12], const double qd[12], const double tau[12], do
     qdd[10] = QDD11;
     qdd[11] = QDD12;
     return 0;
+}
+
+/* solo12_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
+int solo12_ddm_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT tau, double *SOLO12_RESTRICT qdd)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += solo12_ddm(q + (long)k * 12, qd + (long)k * 12, tau + (long)k * 12, qdd + (long)k * 12);
+    return singular;
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of SOLO12_BASE_NAMES. Cost: 308 mul, 216 add, 0 div, 24 fn. */
@@ -5137,6 +5300,13 @@ void solo12_regressor(const double q[12], const double qd[12], const double qdd[
     Phi[623] = -VP12_1;
 }
 
+/* solo12_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void solo12_regressor_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT Phi)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_regressor(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, Phi + (long)k * 624);
+}
+
 /* Inverse dynamics of the floating-base robot: the wrench F0 the base needs and the joint torques for q, qd, qdd and the base's motion (Newton-Euler from a moving frame 0, standard parameters). Cost: 706 mul, 669 add, 0 div, 24 fn. */
 void solo12_idm_floating(const double q[12], const double qd[12], const double qdd[12], const double V0[6], const double dV0[6], const double R0[9], double F0[6], double tau[12])
 {
@@ -5671,6 +5841,13 @@ void solo12_idm_floating(const double q[12], const double qd[12], const double q
     tau[9] = N10_3;
     tau[10] = N11_3;
     tau[11] = No12_3;
+}
+
+/* solo12_idm_floating on count states, one after the other (row k of R0, V0, dV0, q, qd, qdd and of the outputs at k times their size). */
+void solo12_idm_floating_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT V0, const double *SOLO12_RESTRICT dV0, const double *SOLO12_RESTRICT R0, double *SOLO12_RESTRICT F0, double *SOLO12_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_idm_floating(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, V0 + (long)k * 6, dV0 + (long)k * 6, R0 + (long)k * 9, F0 + (long)k * 6, tau + (long)k * 12);
 }
 
 /* Inertia matrix of the floating-base robot, 18 x 18, of [dV0; qdd] (composite rigid bodies with a moving base): A [dV0; qdd] + C = [F0; tau]. Cost: 353 mul, 298 add, 0 div, 24 fn. */
@@ -6256,6 +6433,13 @@ void solo12_inertia_floating(const double q[12], double A[324])
     A[321] = AN12_10Z;
     A[322] = AN12_11Z;
     A[323] = 0.0005426192213171668;
+}
+
+/* solo12_inertia_floating on count states, one after the other (row k of q and of the outputs at k times their size). */
+void solo12_inertia_floating_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_inertia_floating(q + (long)k * 12, A + (long)k * 324);
 }
 
 /* Direct dynamics of the floating-base robot: base and joint accelerations for given joint torques and an external wrench F0 on the base (zero for a free-floating robot), A [dV0; qdd] = [F0; tau] - C(q, qd, V0), solved by an LDL' factorization written out. Cost: 2569 mul, 1988 add, 18 div, 24 fn. */
@@ -7362,6 +7546,15 @@ int solo12_ddm_floating(const double q[12], const double qd[12], const double V0
     return 0;
 }
 
+/* solo12_ddm_floating on count states, one after the other (row k of F0, R0, V0, q, qd, tau and of the outputs at k times their size). */
+int solo12_ddm_floating_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT V0, const double *SOLO12_RESTRICT R0, const double *SOLO12_RESTRICT tau, const double *SOLO12_RESTRICT F0, double *SOLO12_RESTRICT dV0, double *SOLO12_RESTRICT qdd)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += solo12_ddm_floating(q + (long)k * 12, qd + (long)k * 12, V0 + (long)k * 6, R0 + (long)k * 9, tau + (long)k * 12, F0 + (long)k * 6, dV0 + (long)k * 6, qdd + (long)k * 12);
+    return singular;
+}
+
 /* Total mass, centre of mass (in frame 0) and its Jacobian: v_com = Jcom [V0; qd] in frame 0 (the first three rows of the floating-base inertia matrix over the mass). Cost: 108 mul, 45 add, 1 div, 24 fn. */
 int solo12_com_floating(const double q[12], double mass[1], double c[3], double Jcom[54])
 {
@@ -7518,6 +7711,15 @@ int solo12_com_floating(const double q[12], double mass[1], double c[3], double 
     Jcom[52] = AF11_0Z*IMTOT;
     Jcom[53] = AF12_0Z*IMTOT;
     return 0;
+}
+
+/* solo12_com_floating on count states, one after the other (row k of q and of the outputs at k times their size). */
+int solo12_com_floating_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT mass, double *SOLO12_RESTRICT c, double *SOLO12_RESTRICT Jcom)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += solo12_com_floating(q + (long)k * 12, mass + (long)k * 1, c + (long)k * 3, Jcom + (long)k * 54);
+    return singular;
 }
 
 /* Centroidal momentum [p; k_G] in frame 0: linear momentum and angular momentum about the centre of mass, for q, qd and the base's V0. Cost: 454 mul, 390 add, 1 div, 24 fn. */
@@ -7800,6 +8002,15 @@ int solo12_momentum_floating(const double q[12], const double qd[12], const doub
     return 0;
 }
 
+/* solo12_momentum_floating on count states, one after the other (row k of V0, q, qd and of the outputs at k times their size). */
+int solo12_momentum_floating_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT V0, double *SOLO12_RESTRICT h)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += solo12_momentum_floating(q + (long)k * 12, qd + (long)k * 12, V0 + (long)k * 6, h + (long)k * 6);
+    return singular;
+}
+
 /* The pose 0Tn of the terminal frame wanted by the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns. Cost: 0 mul, 0 add, 0 div, 0 fn. */
 void solo12_igm_pose(const double T[16], double U[16])
 {
@@ -7819,6 +8030,13 @@ void solo12_igm_pose(const double T[16], double U[16])
     U[13] = 0;
     U[14] = 0;
     U[15] = 1;
+}
+
+/* solo12_igm_pose on count states, one after the other (row k of T and of the outputs at k times their size). */
+void solo12_igm_pose_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_igm_pose(T + (long)k * 16, U + (long)k * 16);
 }
 
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */

@@ -36,6 +36,13 @@
 extern "C" {
 #endif
 
+/* restrict-qualified pointers of the _batch functions (C99; C++ has no restrict) */
+#ifdef __cplusplus
+#define SOLO12_RESTRICT
+#else
+#define SOLO12_RESTRICT restrict
+#endif
+
 /** Number of joint variables (length of q). */
 #define SOLO12_NQ 12
 
@@ -127,6 +134,9 @@ extern "C" {
  * Cost: 10 mul, 7 add, 0 div, 6 fn.
  */
 void solo12_dgm(const double q[12], double T[16]);
+/** solo12_dgm_batch: solo12_dgm on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_dgm gives. */
+void solo12_dgm_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T);
 
 /**
  * solo12_dgm_frame_13: Direct geometric model: the pose 0T13 of frame 13 in frame 0.
@@ -137,6 +147,9 @@ void solo12_dgm(const double q[12], double T[16]);
  * Cost: 10 mul, 7 add, 0 div, 6 fn.
  */
 void solo12_dgm_frame_13(const double q[12], double T[16]);
+/** solo12_dgm_frame_13_batch: solo12_dgm_frame_13 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_dgm_frame_13 gives. */
+void solo12_dgm_frame_13_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T);
 
 /**
  * solo12_dgm_frame_14: Direct geometric model: the pose 0T14 of frame 14 in frame 0.
@@ -147,6 +160,9 @@ void solo12_dgm_frame_13(const double q[12], double T[16]);
  * Cost: 10 mul, 7 add, 0 div, 6 fn.
  */
 void solo12_dgm_frame_14(const double q[12], double T[16]);
+/** solo12_dgm_frame_14_batch: solo12_dgm_frame_14 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_dgm_frame_14 gives. */
+void solo12_dgm_frame_14_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T);
 
 /**
  * solo12_dgm_frame_15: Direct geometric model: the pose 0T15 of frame 15 in frame 0.
@@ -157,6 +173,9 @@ void solo12_dgm_frame_14(const double q[12], double T[16]);
  * Cost: 10 mul, 7 add, 0 div, 6 fn.
  */
 void solo12_dgm_frame_15(const double q[12], double T[16]);
+/** solo12_dgm_frame_15_batch: solo12_dgm_frame_15 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_dgm_frame_15 gives. */
+void solo12_dgm_frame_15_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T);
 
 /**
  * solo12_transforms: Pose 0Tj of every frame j = 1..16 in frame 0 (without Z and E).
@@ -167,6 +186,9 @@ void solo12_dgm_frame_15(const double q[12], double T[16]);
  * Cost: 66 mul, 32 add, 0 div, 24 fn.
  */
 void solo12_transforms(const double q[12], double T[256]);
+/** solo12_transforms_batch: solo12_transforms on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_transforms gives. */
+void solo12_transforms_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T);
 
 /**
  * solo12_jacobian: Kinematic Jacobian 0J16: [v; w] of frame 16 (linear velocity of O16, angular velocity) projected in frame 0, = 0J16 qd (eq. [22]).
@@ -177,6 +199,9 @@ void solo12_transforms(const double q[12], double T[256]);
  * Cost: 17 mul, 7 add, 0 div, 8 fn.
  */
 void solo12_jacobian(const double q[12], double J[72]);
+/** solo12_jacobian_batch: solo12_jacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jacobian gives. */
+void solo12_jacobian_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J);
 
 /**
  * solo12_jacobian_frame_13: Jacobian of the intermediate frame 0J13: [v; w] of frame 13 (linear velocity of O13, angular velocity) projected in frame 0, = 0J13 qd (eq. [22]).
@@ -187,6 +212,9 @@ void solo12_jacobian(const double q[12], double J[72]);
  * Cost: 17 mul, 7 add, 0 div, 8 fn.
  */
 void solo12_jacobian_frame_13(const double q[12], double J[72]);
+/** solo12_jacobian_frame_13_batch: solo12_jacobian_frame_13 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jacobian_frame_13 gives. */
+void solo12_jacobian_frame_13_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J);
 
 /**
  * solo12_jacobian_frame_14: Jacobian of the intermediate frame 0J14: [v; w] of frame 14 (linear velocity of O14, angular velocity) projected in frame 0, = 0J14 qd (eq. [22]).
@@ -197,6 +225,9 @@ void solo12_jacobian_frame_13(const double q[12], double J[72]);
  * Cost: 17 mul, 7 add, 0 div, 8 fn.
  */
 void solo12_jacobian_frame_14(const double q[12], double J[72]);
+/** solo12_jacobian_frame_14_batch: solo12_jacobian_frame_14 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jacobian_frame_14 gives. */
+void solo12_jacobian_frame_14_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J);
 
 /**
  * solo12_jacobian_frame_15: Jacobian of the intermediate frame 0J15: [v; w] of frame 15 (linear velocity of O15, angular velocity) projected in frame 0, = 0J15 qd (eq. [22]).
@@ -207,6 +238,9 @@ void solo12_jacobian_frame_14(const double q[12], double J[72]);
  * Cost: 17 mul, 7 add, 0 div, 8 fn.
  */
 void solo12_jacobian_frame_15(const double q[12], double J[72]);
+/** solo12_jacobian_frame_15_batch: solo12_jacobian_frame_15 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jacobian_frame_15 gives. */
+void solo12_jacobian_frame_15_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J);
 
 /**
  * solo12_velocity: Velocity of frame 16 in frame 0: [V; w] = 0J16 qd (linear velocity of O16, angular velocity).
@@ -218,6 +252,9 @@ void solo12_jacobian_frame_15(const double q[12], double J[72]);
  * Cost: 21 mul, 11 add, 0 div, 8 fn.
  */
 void solo12_velocity(const double q[12], const double qd[12], double V[6]);
+/** solo12_velocity_batch: solo12_velocity on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_velocity gives. */
+void solo12_velocity_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT V);
 
 /**
  * solo12_jdot_qdot: Second-order term J'qd of frame 16 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O16 when qdd = 0.
@@ -229,6 +266,9 @@ void solo12_velocity(const double q[12], const double qd[12], double V[6]);
  * Cost: 53 mul, 26 add, 0 div, 8 fn.
  */
 void solo12_jdot_qdot(const double q[12], const double qd[12], double Jdqd[6]);
+/** solo12_jdot_qdot_batch: solo12_jdot_qdot on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jdot_qdot gives. */
+void solo12_jdot_qdot_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT Jdqd);
 
 /**
  * solo12_acceleration: Operational acceleration of frame 16 in frame 0: [dV/dt; dw/dt] = 0J16 qdd + J'qd (acceleration of O16, angular acceleration).
@@ -241,6 +281,9 @@ void solo12_jdot_qdot(const double q[12], const double qd[12], double Jdqd[6]);
  * Cost: 58 mul, 38 add, 0 div, 8 fn.
  */
 void solo12_acceleration(const double q[12], const double qd[12], const double qdd[12], double A[6]);
+/** solo12_acceleration_batch: solo12_acceleration on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_acceleration gives. */
+void solo12_acceleration_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT A);
 
 /**
  * solo12_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -253,6 +296,9 @@ void solo12_acceleration(const double q[12], const double qd[12], const double q
  * Cost: 344 mul, 276 add, 0 div, 24 fn.
  */
 void solo12_idm(const double q[12], const double qd[12], const double qdd[12], double tau[12]);
+/** solo12_idm_batch: solo12_idm on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_idm gives. */
+void solo12_idm_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT tau);
 
 /**
  * solo12_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -265,6 +311,9 @@ void solo12_idm(const double q[12], const double qd[12], const double qdd[12], d
  * Cost: 400 mul, 336 add, 0 div, 24 fn.
  */
 void solo12_idm_standard(const double q[12], const double qd[12], const double qdd[12], double tau[12]);
+/** solo12_idm_standard_batch: solo12_idm_standard on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_idm_standard gives. */
+void solo12_idm_standard_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT tau);
 
 /**
  * solo12_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 16 exerts fe = [f; m] on the environment (in frame 16, at O16).
@@ -278,6 +327,9 @@ void solo12_idm_standard(const double q[12], const double qd[12], const double q
  * Cost: 346 mul, 284 add, 0 div, 24 fn.
  */
 void solo12_idm_wrench(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12]);
+/** solo12_idm_wrench_batch: solo12_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what solo12_idm_wrench gives. */
+void solo12_idm_wrench_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau);
 
 /**
  * solo12_idm_wrench_frame_13: Inverse dynamic model with an external wrench: the link 13 exerts fe = [f; m] on the environment (in frame 13, at O13).
@@ -291,6 +343,9 @@ void solo12_idm_wrench(const double q[12], const double qd[12], const double qdd
  * Cost: 346 mul, 284 add, 0 div, 24 fn.
  */
 void solo12_idm_wrench_frame_13(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12]);
+/** solo12_idm_wrench_frame_13_batch: solo12_idm_wrench_frame_13 on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what solo12_idm_wrench_frame_13 gives. */
+void solo12_idm_wrench_frame_13_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau);
 
 /**
  * solo12_idm_wrench_frame_14: Inverse dynamic model with an external wrench: the link 14 exerts fe = [f; m] on the environment (in frame 14, at O14).
@@ -304,6 +359,9 @@ void solo12_idm_wrench_frame_13(const double q[12], const double qd[12], const d
  * Cost: 346 mul, 284 add, 0 div, 24 fn.
  */
 void solo12_idm_wrench_frame_14(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12]);
+/** solo12_idm_wrench_frame_14_batch: solo12_idm_wrench_frame_14 on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what solo12_idm_wrench_frame_14 gives. */
+void solo12_idm_wrench_frame_14_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau);
 
 /**
  * solo12_idm_wrench_frame_15: Inverse dynamic model with an external wrench: the link 15 exerts fe = [f; m] on the environment (in frame 15, at O15).
@@ -317,6 +375,9 @@ void solo12_idm_wrench_frame_14(const double q[12], const double qd[12], const d
  * Cost: 346 mul, 284 add, 0 div, 24 fn.
  */
 void solo12_idm_wrench_frame_15(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12]);
+/** solo12_idm_wrench_frame_15_batch: solo12_idm_wrench_frame_15 on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what solo12_idm_wrench_frame_15 gives. */
+void solo12_idm_wrench_frame_15_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau);
 
 /**
  * solo12_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
@@ -327,6 +388,9 @@ void solo12_idm_wrench_frame_15(const double q[12], const double qd[12], const d
  * Cost: 100 mul, 64 add, 0 div, 16 fn.
  */
 void solo12_inertia(const double q[12], double A[144]);
+/** solo12_inertia_batch: solo12_inertia on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_inertia gives. */
+void solo12_inertia_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT A);
 
 /**
  * solo12_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
@@ -337,6 +401,9 @@ void solo12_inertia(const double q[12], double A[144]);
  * Cost: 68 mul, 28 add, 0 div, 24 fn.
  */
 void solo12_gravity(const double q[12], double Q[12]);
+/** solo12_gravity_batch: solo12_gravity on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_gravity gives. */
+void solo12_gravity_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT Q);
 
 /**
  * solo12_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
@@ -348,6 +415,9 @@ void solo12_gravity(const double q[12], double Q[12]);
  * Cost: 472 mul, 244 add, 0 div, 16 fn.
  */
 void solo12_coriolis(const double q[12], const double qd[12], double C[144]);
+/** solo12_coriolis_batch: solo12_coriolis on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_coriolis gives. */
+void solo12_coriolis_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT C);
 
 /**
  * solo12_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
@@ -359,6 +429,9 @@ void solo12_coriolis(const double q[12], const double qd[12], double C[144]);
  * Cost: 308 mul, 204 add, 0 div, 24 fn.
  */
 void solo12_h(const double q[12], const double qd[12], double H[12]);
+/** solo12_h_batch: solo12_h on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_h gives. */
+void solo12_h_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT H);
 
 /**
  * solo12_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -373,6 +446,10 @@ void solo12_h(const double q[12], const double qd[12], double H[12]);
  * SOLO12_SINGULAR_EPS); the outputs are then all zero.
  */
 int solo12_ddm(const double q[12], const double qd[12], const double tau[12], double qdd[12]);
+/** solo12_ddm_batch: solo12_ddm on count states in one call. Row k of q, qd, tau and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what solo12_ddm gives. */
+int solo12_ddm_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT tau, double *SOLO12_RESTRICT qdd);
 
 /**
  * solo12_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of SOLO12_BASE_NAMES.
@@ -385,6 +462,9 @@ int solo12_ddm(const double q[12], const double qd[12], const double tau[12], do
  * Cost: 308 mul, 216 add, 0 div, 24 fn.
  */
 void solo12_regressor(const double q[12], const double qd[12], const double qdd[12], double Phi[624]);
+/** solo12_regressor_batch: solo12_regressor on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_regressor gives. */
+void solo12_regressor_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT Phi);
 
 /**
  * solo12_idm_floating: Inverse dynamics of the floating-base robot: the wrench F0 the base needs and the joint torques for q, qd, qdd and the base's motion (Newton-Euler from a moving frame 0, standard parameters).
@@ -401,6 +481,9 @@ void solo12_regressor(const double q[12], const double qd[12], const double qdd[
  * Cost: 706 mul, 669 add, 0 div, 24 fn.
  */
 void solo12_idm_floating(const double q[12], const double qd[12], const double qdd[12], const double V0[6], const double dV0[6], const double R0[9], double F0[6], double tau[12]);
+/** solo12_idm_floating_batch: solo12_idm_floating on count states in one call. Row k of R0, V0, dV0, q, qd, qdd and of
+ * every output is at k times its size (R0 + k * 9, ...); parameters are shared. Each state gives exactly what solo12_idm_floating gives. */
+void solo12_idm_floating_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT V0, const double *SOLO12_RESTRICT dV0, const double *SOLO12_RESTRICT R0, double *SOLO12_RESTRICT F0, double *SOLO12_RESTRICT tau);
 
 /**
  * solo12_inertia_floating: Inertia matrix of the floating-base robot, 18 x 18, of [dV0; qdd] (composite rigid bodies with a moving base): A [dV0; qdd] + C = [F0; tau].
@@ -411,6 +494,9 @@ void solo12_idm_floating(const double q[12], const double qd[12], const double q
  * Cost: 353 mul, 298 add, 0 div, 24 fn.
  */
 void solo12_inertia_floating(const double q[12], double A[324]);
+/** solo12_inertia_floating_batch: solo12_inertia_floating on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_inertia_floating gives. */
+void solo12_inertia_floating_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT A);
 
 /**
  * solo12_ddm_floating: Direct dynamics of the floating-base robot: base and joint accelerations for given joint torques and an external wrench F0 on the base (zero for a free-floating robot), A [dV0; qdd] = [F0; tau] - C(q, qd, V0), solved by an LDL' factorization written out.
@@ -429,6 +515,10 @@ void solo12_inertia_floating(const double q[12], double A[324]);
  * SOLO12_SINGULAR_EPS); the outputs are then all zero.
  */
 int solo12_ddm_floating(const double q[12], const double qd[12], const double V0[6], const double R0[9], const double tau[12], const double F0[6], double dV0[6], double qdd[12]);
+/** solo12_ddm_floating_batch: solo12_ddm_floating on count states in one call. Row k of F0, R0, V0, q, qd, tau and of
+ * every output is at k times its size (F0 + k * 6, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what solo12_ddm_floating gives. */
+int solo12_ddm_floating_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT V0, const double *SOLO12_RESTRICT R0, const double *SOLO12_RESTRICT tau, const double *SOLO12_RESTRICT F0, double *SOLO12_RESTRICT dV0, double *SOLO12_RESTRICT qdd);
 
 /**
  * solo12_com_floating: Total mass, centre of mass (in frame 0) and its Jacobian: v_com = Jcom [V0; qd] in frame 0 (the first three rows of the floating-base inertia matrix over the mass).
@@ -443,6 +533,10 @@ int solo12_ddm_floating(const double q[12], const double qd[12], const double V0
  * SOLO12_SINGULAR_EPS); the outputs are then all zero.
  */
 int solo12_com_floating(const double q[12], double mass[1], double c[3], double Jcom[54]);
+/** solo12_com_floating_batch: solo12_com_floating on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what solo12_com_floating gives. */
+int solo12_com_floating_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT mass, double *SOLO12_RESTRICT c, double *SOLO12_RESTRICT Jcom);
 
 /**
  * solo12_momentum_floating: Centroidal momentum [p; k_G] in frame 0: linear momentum and angular momentum about the centre of mass, for q, qd and the base's V0.
@@ -457,6 +551,10 @@ int solo12_com_floating(const double q[12], double mass[1], double c[3], double 
  * SOLO12_SINGULAR_EPS); the outputs are then all zero.
  */
 int solo12_momentum_floating(const double q[12], const double qd[12], const double V0[6], double h[6]);
+/** solo12_momentum_floating_batch: solo12_momentum_floating on count states in one call. Row k of V0, q, qd and of
+ * every output is at k times its size (V0 + k * 6, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what solo12_momentum_floating gives. */
+int solo12_momentum_floating_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT V0, double *SOLO12_RESTRICT h);
 
 /**
  * solo12_igm_pose: The pose 0Tn of the terminal frame wanted by the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns.
@@ -467,6 +565,9 @@ int solo12_momentum_floating(const double q[12], const double qd[12], const doub
  * Cost: 0 mul, 0 add, 0 div, 0 fn.
  */
 void solo12_igm_pose(const double T[16], double U[16]);
+/** solo12_igm_pose_batch: solo12_igm_pose on count states in one call. Row k of T and of
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what solo12_igm_pose gives. */
+void solo12_igm_pose_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U);
 
 /**
  * solo12_ctc_step: computed-torque control (eqs. [159]-[161]) for one control

@@ -62,6 +62,13 @@ void stanford_dgm(const double q[6], double T[16])
     T[15] = 1;
 }
 
+/* stanford_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
+void stanford_dgm_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_dgm(q + (long)k * 6, T + (long)k * 16);
+}
+
 /* Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E). Cost: 43 mul, 18 add, 0 div, 10 fn. */
 void stanford_transforms(const double q[6], double T[96])
 {
@@ -201,6 +208,13 @@ void stanford_transforms(const double q[6], double T[96])
     T[95] = 1;
 }
 
+/* stanford_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
+void stanford_transforms_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_transforms(q + (long)k * 6, T + (long)k * 96);
+}
+
 /* Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]). Cost: 27 mul, 8 add, 0 div, 8 fn. */
 void stanford_jacobian(const double q[6], double J[36])
 {
@@ -270,6 +284,13 @@ void stanford_jacobian(const double q[6], double J[36])
     J[35] = -nz15;
 }
 
+/* stanford_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+void stanford_jacobian_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_jacobian(q + (long)k * 6, J + (long)k * 36);
+}
+
 /* Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity). Cost: 33 mul, 16 add, 0 div, 8 fn. */
 void stanford_velocity(const double q[6], const double qd[6], double V[6])
 {
@@ -301,6 +322,13 @@ void stanford_velocity(const double q[6], const double qd[6], double V[6])
     V[3] = C1*t4 - S1*t3;
     V[4] = C1*t3 + S1*t4;
     V[5] = C2*qd[3] + nz14*qd[4] - nz15*qd[5] + qd[0];
+}
+
+/* stanford_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void stanford_velocity_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, double *STANFORD_RESTRICT V)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_velocity(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6);
 }
 
 /* Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0. Cost: 113 mul, 56 add, 0 div, 10 fn. */
@@ -379,6 +407,13 @@ void stanford_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
     Jdqd[3] = WP52*nx05 + WP61*sx06 + WP62*nx06;
     Jdqd[4] = WP52*ny05 + WP61*sy06 + WP62*ny06;
     Jdqd[5] = WP52*nz05 + WP61*sz06 + WP62*nz06;
+}
+
+/* stanford_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void stanford_jdot_qdot_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, double *STANFORD_RESTRICT Jdqd)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_jdot_qdot(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6);
 }
 
 /* Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration). Cost: 118 mul, 68 add, 0 div, 10 fn. */
@@ -469,6 +504,13 @@ void stanford_acceleration(const double q[6], const double qd[6], const double q
     A[5] = WP61*sz06 + WP62*nz06 - WP63*nz05;
 }
 
+/* stanford_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void stanford_acceleration_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, double *STANFORD_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_acceleration(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6);
+}
+
 /* Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0. Cost: 62 mul, 22 add, 3 div, 8 fn. */
 int stanford_ijacobian(const double q[6], double Jinv[36])
 {
@@ -545,6 +587,15 @@ int stanford_ijacobian(const double q[6], double Jinv[36])
     return 0;
 }
 
+/* stanford_ijacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+int stanford_ijacobian_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT Jinv)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += stanford_ijacobian(q + (long)k * 6, Jinv + (long)k * 36);
+    return singular;
+}
+
 /* Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3. Cost: 21 mul, 4 add, 3 div, 6 fn. */
 int stanford_ijacobian_3(const double q[6], double Jinv[36])
 {
@@ -611,6 +662,15 @@ int stanford_ijacobian_3(const double q[6], double Jinv[36])
     Jinv[34] = t2;
     Jinv[35] = 0;
     return 0;
+}
+
+/* stanford_ijacobian_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
+int stanford_ijacobian_3_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT Jinv)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += stanford_ijacobian_3(q + (long)k * 6, Jinv + (long)k * 36);
+    return singular;
 }
 
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 243 mul, 229 add, 0 div, 14 fn. */
@@ -805,6 +865,13 @@ void stanford_idm(const double q[6], const double qd[6], const double qdd[6], co
     tau[3] = GAM4;
     tau[4] = GAM5;
     tau[5] = GAM6;
+}
+
+/* stanford_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void stanford_idm_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double base[49], const double grav[1], double *STANFORD_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_idm(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, base, grav, tau + (long)k * 6);
 }
 
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 294 mul, 294 add, 0 div, 14 fn. */
@@ -1002,6 +1069,13 @@ void stanford_idm_standard(const double q[6], const double qd[6], const double q
     tau[3] = GAM4;
     tau[4] = GAM5;
     tau[5] = GAM6;
+}
+
+/* stanford_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void stanford_idm_standard_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double std[78], const double grav[1], double *STANFORD_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_idm_standard(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, std, grav, tau + (long)k * 6);
 }
 
 /* Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6). Cost: 243 mul, 235 add, 0 div, 14 fn. */
@@ -1204,6 +1278,13 @@ void stanford_idm_wrench(const double q[6], const double qd[6], const double qdd
     tau[5] = GAM6;
 }
 
+/* stanford_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void stanford_idm_wrench_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double *STANFORD_RESTRICT fe, const double base[49], const double grav[1], double *STANFORD_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_idm_wrench(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, base, grav, tau + (long)k * 6);
+}
+
 /* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 4 mul, 28 add, 0 div, 0 fn. */
 void stanford_base_parameters(const double std[78], double base[49])
 {
@@ -1399,6 +1480,13 @@ void stanford_inertia(const double q[6], const double base[49], double A[36])
     A[35] = A66;
 }
 
+/* stanford_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
+void stanford_inertia_batch(int count, const double *STANFORD_RESTRICT q, const double base[49], double *STANFORD_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_inertia(q + (long)k * 6, base, A + (long)k * 36);
+}
+
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 50 mul, 29 add, 0 div, 8 fn. */
 void stanford_gravity(const double q[6], const double base[49], const double grav[1], double Q[6])
 {
@@ -1452,6 +1540,13 @@ void stanford_gravity(const double q[6], const double base[49], const double gra
     Q[3] = N43;
     Q[4] = N53;
     Q[5] = No63;
+}
+
+/* stanford_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
+void stanford_gravity_batch(int count, const double *STANFORD_RESTRICT q, const double base[49], const double grav[1], double *STANFORD_RESTRICT Q)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_gravity(q + (long)k * 6, base, grav, Q + (long)k * 6);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 405 mul, 309 add, 0 div, 8 fn. */
@@ -1795,6 +1890,13 @@ void stanford_coriolis(const double q[6], const double qd[6], const double base[
     C[35] = 0;
 }
 
+/* stanford_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void stanford_coriolis_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double base[49], double *STANFORD_RESTRICT C)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_coriolis(q + (long)k * 6, qd + (long)k * 6, base, C + (long)k * 36);
+}
+
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 227 mul, 203 add, 0 div, 14 fn. */
 void stanford_h(const double q[6], const double qd[6], const double base[49], const double grav[1], double H[6])
 {
@@ -1975,6 +2077,13 @@ void stanford_h(const double q[6], const double qd[6], const double base[49], co
     H[3] = GAM4;
     H[4] = GAM5;
     H[5] = GAM6;
+}
+
+/* stanford_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void stanford_h_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double base[49], const double grav[1], double *STANFORD_RESTRICT H)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_h(q + (long)k * 6, qd + (long)k * 6, base, grav, H + (long)k * 6);
 }
 
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 456 mul, 370 add, 6 div, 14 fn. */
@@ -2303,6 +2412,15 @@ int stanford_ddm(const double q[6], const double qd[6], const double tau[6], con
     qdd[4] = QDD5;
     qdd[5] = QDD6;
     return 0;
+}
+
+/* stanford_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
+int stanford_ddm_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT tau, const double base[49], const double grav[1], double *STANFORD_RESTRICT qdd)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += stanford_ddm(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, base, grav, qdd + (long)k * 6);
+    return singular;
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of STANFORD_BASE_NAMES. Cost: 380 mul, 247 add, 0 div, 14 fn. */
@@ -2900,6 +3018,13 @@ void stanford_regressor(const double q[6], const double qd[6], const double qdd[
     Phi[291] = qdd[5];
     Phi[292] = dGAM6_FS6;
     Phi[293] = qd[5];
+}
+
+/* stanford_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void stanford_regressor_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double grav[1], double *STANFORD_RESTRICT Phi)
+{
+    for (int k = 0; k < count; ++k)
+        stanford_regressor(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, grav, Phi + (long)k * 294);
 }
 
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */

@@ -28,6 +28,13 @@
 extern "C" {
 #endif
 
+/* restrict-qualified pointers of the _batch functions (C99; C++ has no restrict) */
+#ifdef __cplusplus
+#define STANFORD_RESTRICT
+#else
+#define STANFORD_RESTRICT restrict
+#endif
+
 /** Number of joint variables (length of q). */
 #define STANFORD_NQ 6
 
@@ -113,6 +120,9 @@ extern "C" {
  * Cost: 43 mul, 18 add, 0 div, 10 fn.
  */
 void stanford_dgm(const double q[6], double T[16]);
+/** stanford_dgm_batch: stanford_dgm on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_dgm gives. */
+void stanford_dgm_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT T);
 
 /**
  * stanford_transforms: Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E).
@@ -123,6 +133,9 @@ void stanford_dgm(const double q[6], double T[16]);
  * Cost: 43 mul, 18 add, 0 div, 10 fn.
  */
 void stanford_transforms(const double q[6], double T[96]);
+/** stanford_transforms_batch: stanford_transforms on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_transforms gives. */
+void stanford_transforms_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT T);
 
 /**
  * stanford_jacobian: Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
@@ -133,6 +146,9 @@ void stanford_transforms(const double q[6], double T[96]);
  * Cost: 27 mul, 8 add, 0 div, 8 fn.
  */
 void stanford_jacobian(const double q[6], double J[36]);
+/** stanford_jacobian_batch: stanford_jacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_jacobian gives. */
+void stanford_jacobian_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT J);
 
 /**
  * stanford_velocity: Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
@@ -144,6 +160,9 @@ void stanford_jacobian(const double q[6], double J[36]);
  * Cost: 33 mul, 16 add, 0 div, 8 fn.
  */
 void stanford_velocity(const double q[6], const double qd[6], double V[6]);
+/** stanford_velocity_batch: stanford_velocity on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_velocity gives. */
+void stanford_velocity_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, double *STANFORD_RESTRICT V);
 
 /**
  * stanford_jdot_qdot: Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
@@ -155,6 +174,9 @@ void stanford_velocity(const double q[6], const double qd[6], double V[6]);
  * Cost: 113 mul, 56 add, 0 div, 10 fn.
  */
 void stanford_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
+/** stanford_jdot_qdot_batch: stanford_jdot_qdot on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_jdot_qdot gives. */
+void stanford_jdot_qdot_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, double *STANFORD_RESTRICT Jdqd);
 
 /**
  * stanford_acceleration: Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
@@ -167,6 +189,9 @@ void stanford_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
  * Cost: 118 mul, 68 add, 0 div, 10 fn.
  */
 void stanford_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6]);
+/** stanford_acceleration_batch: stanford_acceleration on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_acceleration gives. */
+void stanford_acceleration_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, double *STANFORD_RESTRICT A);
 
 /**
  * stanford_ijacobian: Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0.
@@ -179,6 +204,10 @@ void stanford_acceleration(const double q[6], const double qd[6], const double q
  * STANFORD_SINGULAR_EPS); the outputs are then all zero.
  */
 int stanford_ijacobian(const double q[6], double Jinv[36]);
+/** stanford_ijacobian_batch: stanford_ijacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what stanford_ijacobian gives. */
+int stanford_ijacobian_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT Jinv);
 
 /**
  * stanford_ijacobian_3: Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3.
@@ -191,6 +220,10 @@ int stanford_ijacobian(const double q[6], double Jinv[36]);
  * STANFORD_SINGULAR_EPS); the outputs are then all zero.
  */
 int stanford_ijacobian_3(const double q[6], double Jinv[36]);
+/** stanford_ijacobian_3_batch: stanford_ijacobian_3 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what stanford_ijacobian_3 gives. */
+int stanford_ijacobian_3_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT Jinv);
 
 /**
  * stanford_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -205,6 +238,9 @@ int stanford_ijacobian_3(const double q[6], double Jinv[36]);
  * Cost: 243 mul, 229 add, 0 div, 14 fn.
  */
 void stanford_idm(const double q[6], const double qd[6], const double qdd[6], const double base[49], const double grav[1], double tau[6]);
+/** stanford_idm_batch: stanford_idm on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_idm gives. */
+void stanford_idm_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double base[49], const double grav[1], double *STANFORD_RESTRICT tau);
 
 /**
  * stanford_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -219,6 +255,9 @@ void stanford_idm(const double q[6], const double qd[6], const double qdd[6], co
  * Cost: 294 mul, 294 add, 0 div, 14 fn.
  */
 void stanford_idm_standard(const double q[6], const double qd[6], const double qdd[6], const double std[78], const double grav[1], double tau[6]);
+/** stanford_idm_standard_batch: stanford_idm_standard on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_idm_standard gives. */
+void stanford_idm_standard_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double std[78], const double grav[1], double *STANFORD_RESTRICT tau);
 
 /**
  * stanford_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
@@ -234,6 +273,9 @@ void stanford_idm_standard(const double q[6], const double qd[6], const double q
  * Cost: 243 mul, 235 add, 0 div, 14 fn.
  */
 void stanford_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[49], const double grav[1], double tau[6]);
+/** stanford_idm_wrench_batch: stanford_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what stanford_idm_wrench gives. */
+void stanford_idm_wrench_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double *STANFORD_RESTRICT fe, const double base[49], const double grav[1], double *STANFORD_RESTRICT tau);
 
 /**
  * stanford_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
@@ -255,6 +297,9 @@ void stanford_base_parameters(const double std[78], double base[49]);
  * Cost: 118 mul, 97 add, 0 div, 8 fn.
  */
 void stanford_inertia(const double q[6], const double base[49], double A[36]);
+/** stanford_inertia_batch: stanford_inertia on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_inertia gives. */
+void stanford_inertia_batch(int count, const double *STANFORD_RESTRICT q, const double base[49], double *STANFORD_RESTRICT A);
 
 /**
  * stanford_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
@@ -267,6 +312,9 @@ void stanford_inertia(const double q[6], const double base[49], double A[36]);
  * Cost: 50 mul, 29 add, 0 div, 8 fn.
  */
 void stanford_gravity(const double q[6], const double base[49], const double grav[1], double Q[6]);
+/** stanford_gravity_batch: stanford_gravity on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_gravity gives. */
+void stanford_gravity_batch(int count, const double *STANFORD_RESTRICT q, const double base[49], const double grav[1], double *STANFORD_RESTRICT Q);
 
 /**
  * stanford_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
@@ -279,6 +327,9 @@ void stanford_gravity(const double q[6], const double base[49], const double gra
  * Cost: 405 mul, 309 add, 0 div, 8 fn.
  */
 void stanford_coriolis(const double q[6], const double qd[6], const double base[49], double C[36]);
+/** stanford_coriolis_batch: stanford_coriolis on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_coriolis gives. */
+void stanford_coriolis_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double base[49], double *STANFORD_RESTRICT C);
 
 /**
  * stanford_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
@@ -292,6 +343,9 @@ void stanford_coriolis(const double q[6], const double qd[6], const double base[
  * Cost: 227 mul, 203 add, 0 div, 14 fn.
  */
 void stanford_h(const double q[6], const double qd[6], const double base[49], const double grav[1], double H[6]);
+/** stanford_h_batch: stanford_h on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_h gives. */
+void stanford_h_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double base[49], const double grav[1], double *STANFORD_RESTRICT H);
 
 /**
  * stanford_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -308,6 +362,10 @@ void stanford_h(const double q[6], const double qd[6], const double base[49], co
  * STANFORD_SINGULAR_EPS); the outputs are then all zero.
  */
 int stanford_ddm(const double q[6], const double qd[6], const double tau[6], const double base[49], const double grav[1], double qdd[6]);
+/** stanford_ddm_batch: stanford_ddm on count states in one call. Row k of q, qd, tau and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what stanford_ddm gives. */
+int stanford_ddm_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT tau, const double base[49], const double grav[1], double *STANFORD_RESTRICT qdd);
 
 /**
  * stanford_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of STANFORD_BASE_NAMES.
@@ -321,6 +379,9 @@ int stanford_ddm(const double q[6], const double qd[6], const double tau[6], con
  * Cost: 380 mul, 247 add, 0 div, 14 fn.
  */
 void stanford_regressor(const double q[6], const double qd[6], const double qdd[6], const double grav[1], double Phi[294]);
+/** stanford_regressor_batch: stanford_regressor on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_regressor gives. */
+void stanford_regressor_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double grav[1], double *STANFORD_RESTRICT Phi);
 
 /**
  * stanford_ctc_step: computed-torque control (eqs. [159]-[161]) for one control

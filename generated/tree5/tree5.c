@@ -52,6 +52,13 @@ void tree5_dgm(const double q[5], double T[16])
     T[15] = 1;
 }
 
+/* tree5_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
+void tree5_dgm_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_dgm(q + (long)k * 5, T + (long)k * 16);
+}
+
 /* Direct geometric model: the pose 0T3 of frame 3 in frame 0. Cost: 10 mul, 5 add, 0 div, 4 fn. */
 void tree5_dgm_frame_3(const double q[5], double T[16])
 {
@@ -86,6 +93,13 @@ void tree5_dgm_frame_3(const double q[5], double T[16])
     T[13] = 0;
     T[14] = 0;
     T[15] = 1;
+}
+
+/* tree5_dgm_frame_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void tree5_dgm_frame_3_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_dgm_frame_3(q + (long)k * 5, T + (long)k * 16);
 }
 
 /* Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E). Cost: 51 mul, 32 add, 0 div, 12 fn. */
@@ -238,6 +252,13 @@ void tree5_transforms(const double q[5], double T[96])
     T[95] = 1;
 }
 
+/* tree5_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
+void tree5_transforms_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_transforms(q + (long)k * 5, T + (long)k * 96);
+}
+
 /* Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]). Cost: 28 mul, 12 add, 0 div, 8 fn. */
 void tree5_jacobian(const double q[5], double J[30])
 {
@@ -303,6 +324,13 @@ void tree5_jacobian(const double q[5], double J[30])
     J[29] = C4;
 }
 
+/* tree5_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+void tree5_jacobian_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_jacobian(q + (long)k * 5, J + (long)k * 30);
+}
+
 /* Jacobian of the intermediate frame 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]). Cost: 10 mul, 4 add, 0 div, 4 fn. */
 void tree5_jacobian_frame_3(const double q[5], double J[30])
 {
@@ -353,6 +381,13 @@ void tree5_jacobian_frame_3(const double q[5], double J[30])
     J[29] = 0;
 }
 
+/* tree5_jacobian_frame_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void tree5_jacobian_frame_3_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_jacobian_frame_3(q + (long)k * 5, J + (long)k * 30);
+}
+
 /* Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity). Cost: 33 mul, 17 add, 0 div, 8 fn. */
 void tree5_velocity(const double q[5], const double qd[5], double V[6])
 {
@@ -387,6 +422,13 @@ void tree5_velocity(const double q[5], const double qd[5], double V[6])
     V[3] = -C1*qd[3] - S1*t5;
     V[4] = C1*t5 - S1*qd[3];
     V[5] = C4*qd[4] + qd[0];
+}
+
+/* tree5_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void tree5_velocity_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, double *TREE5_RESTRICT V)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_velocity(q + (long)k * 5, qd + (long)k * 5, V + (long)k * 6);
 }
 
 /* Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0. Cost: 93 mul, 59 add, 0 div, 8 fn. */
@@ -464,6 +506,13 @@ void tree5_jdot_qdot(const double q[5], const double qd[5], double Jdqd[6])
     Jdqd[3] = WP42*nx04 + WP61*sx06 + WP62*nx06;
     Jdqd[4] = WP42*ny04 + WP61*sy06 + WP62*ny06;
     Jdqd[5] = -C4*WP42 + WP61*sz06 + WP62*nz06;
+}
+
+/* tree5_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void tree5_jdot_qdot_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, double *TREE5_RESTRICT Jdqd)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_jdot_qdot(q + (long)k * 5, qd + (long)k * 5, Jdqd + (long)k * 6);
 }
 
 /* Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration). Cost: 97 mul, 69 add, 0 div, 8 fn. */
@@ -547,6 +596,13 @@ void tree5_acceleration(const double q[5], const double qd[5], const double qdd[
     A[3] = -WP53*nx04 + WP61*sx06 + WP62*nx06;
     A[4] = -WP53*ny04 + WP61*sy06 + WP62*ny06;
     A[5] = C4*WP53 + WP61*sz06 + WP62*nz06;
+}
+
+/* tree5_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void tree5_acceleration_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, double *TREE5_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_acceleration(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, A + (long)k * 6);
 }
 
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 184 mul, 171 add, 0 div, 11 fn. */
@@ -686,6 +742,13 @@ void tree5_idm(const double q[5], const double qd[5], const double qdd[5], const
     tau[2] = GAM3;
     tau[3] = GAM4;
     tau[4] = GAM5;
+}
+
+/* tree5_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void tree5_idm_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double base[38], const double grav[1], double *TREE5_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_idm(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, base, grav, tau + (long)k * 5);
 }
 
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 300 mul, 298 add, 0 div, 11 fn. */
@@ -867,6 +930,13 @@ void tree5_idm_standard(const double q[5], const double qd[5], const double qdd[
     tau[4] = GAM5;
 }
 
+/* tree5_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void tree5_idm_standard_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double std[75], const double grav[1], double *TREE5_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_idm_standard(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, std, grav, tau + (long)k * 5);
+}
+
 /* Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6). Cost: 198 mul, 187 add, 0 div, 11 fn. */
 void tree5_idm_wrench(const double q[5], const double qd[5], const double qdd[5], const double fe[6], const double base[38], const double grav[1], double tau[5])
 {
@@ -1014,6 +1084,13 @@ void tree5_idm_wrench(const double q[5], const double qd[5], const double qdd[5]
     tau[4] = GAM5;
 }
 
+/* tree5_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void tree5_idm_wrench_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double *TREE5_RESTRICT fe, const double base[38], const double grav[1], double *TREE5_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_idm_wrench(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, fe + (long)k * 6, base, grav, tau + (long)k * 5);
+}
+
 /* Inverse dynamic model with an external wrench: the link 3 exerts fe = [f; m] on the environment (in frame 3, at O3). Cost: 184 mul, 177 add, 0 div, 11 fn. */
 void tree5_idm_wrench_frame_3(const double q[5], const double qd[5], const double qdd[5], const double fe[6], const double base[38], const double grav[1], double tau[5])
 {
@@ -1159,6 +1236,13 @@ void tree5_idm_wrench_frame_3(const double q[5], const double qd[5], const doubl
     tau[4] = GAM5;
 }
 
+/* tree5_idm_wrench_frame_3 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void tree5_idm_wrench_frame_3_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double *TREE5_RESTRICT fe, const double base[38], const double grav[1], double *TREE5_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_idm_wrench_frame_3(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, fe + (long)k * 6, base, grav, tau + (long)k * 5);
+}
+
 /* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 51 mul, 78 add, 0 div, 0 fn. */
 void tree5_base_parameters(const double std[75], double base[38])
 {
@@ -1293,6 +1377,13 @@ void tree5_inertia(const double q[5], const double base[38], double A[25])
     A[24] = A55;
 }
 
+/* tree5_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
+void tree5_inertia_batch(int count, const double *TREE5_RESTRICT q, const double base[38], double *TREE5_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_inertia(q + (long)k * 5, base, A + (long)k * 25);
+}
+
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 30 mul, 14 add, 0 div, 6 fn. */
 void tree5_gravity(const double q[5], const double base[38], const double grav[1], double Q[5])
 {
@@ -1329,6 +1420,13 @@ void tree5_gravity(const double q[5], const double base[38], const double grav[1
     Q[2] = F33;
     Q[3] = N43;
     Q[4] = No53;
+}
+
+/* tree5_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
+void tree5_gravity_batch(int count, const double *TREE5_RESTRICT q, const double base[38], const double grav[1], double *TREE5_RESTRICT Q)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_gravity(q + (long)k * 5, base, grav, Q + (long)k * 5);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 132 mul, 80 add, 0 div, 6 fn. */
@@ -1453,6 +1551,13 @@ void tree5_coriolis(const double q[5], const double qd[5], const double base[38]
     C[24] = 0;
 }
 
+/* tree5_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void tree5_coriolis_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double base[38], double *TREE5_RESTRICT C)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_coriolis(q + (long)k * 5, qd + (long)k * 5, base, C + (long)k * 25);
+}
+
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 163 mul, 134 add, 0 div, 11 fn. */
 void tree5_h(const double q[5], const double qd[5], const double base[38], const double grav[1], double H[5])
 {
@@ -1575,6 +1680,13 @@ void tree5_h(const double q[5], const double qd[5], const double base[38], const
     H[2] = GAM3;
     H[3] = GAM4;
     H[4] = GAM5;
+}
+
+/* tree5_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void tree5_h_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double base[38], const double grav[1], double *TREE5_RESTRICT H)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_h(q + (long)k * 5, qd + (long)k * 5, base, grav, H + (long)k * 5);
 }
 
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 296 mul, 231 add, 5 div, 11 fn. */
@@ -1783,6 +1895,15 @@ int tree5_ddm(const double q[5], const double qd[5], const double tau[5], const 
     qdd[3] = QDD4;
     qdd[4] = QDD5;
     return 0;
+}
+
+/* tree5_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
+int tree5_ddm_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT tau, const double base[38], const double grav[1], double *TREE5_RESTRICT qdd)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += tree5_ddm(q + (long)k * 5, qd + (long)k * 5, tau + (long)k * 5, base, grav, qdd + (long)k * 5);
+    return singular;
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of TREE5_BASE_NAMES. Cost: 167 mul, 131 add, 0 div, 11 fn. */
@@ -2145,6 +2266,13 @@ void tree5_regressor(const double q[5], const double qd[5], const double qdd[5],
     Phi[189] = qd[4];
 }
 
+/* tree5_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void tree5_regressor_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double grav[1], double *TREE5_RESTRICT Phi)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_regressor(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, grav, Phi + (long)k * 190);
+}
+
 /* The pose 0Tn of the terminal frame wanted by the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns. Cost: 0 mul, 0 add, 0 div, 0 fn. */
 void tree5_igm_pose(const double T[16], double U[16])
 {
@@ -2164,6 +2292,13 @@ void tree5_igm_pose(const double T[16], double U[16])
     U[13] = 0;
     U[14] = 0;
     U[15] = 1;
+}
+
+/* tree5_igm_pose on count states, one after the other (row k of T and of the outputs at k times their size). */
+void tree5_igm_pose_batch(int count, const double *TREE5_RESTRICT T, double *TREE5_RESTRICT U)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_igm_pose(T + (long)k * 16, U + (long)k * 16);
 }
 
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */

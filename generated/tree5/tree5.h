@@ -28,6 +28,13 @@
 extern "C" {
 #endif
 
+/* restrict-qualified pointers of the _batch functions (C99; C++ has no restrict) */
+#ifdef __cplusplus
+#define TREE5_RESTRICT
+#else
+#define TREE5_RESTRICT restrict
+#endif
+
 /** Number of joint variables (length of q). */
 #define TREE5_NQ 5
 
@@ -102,6 +109,9 @@ extern "C" {
  * Cost: 24 mul, 14 add, 0 div, 8 fn.
  */
 void tree5_dgm(const double q[5], double T[16]);
+/** tree5_dgm_batch: tree5_dgm on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_dgm gives. */
+void tree5_dgm_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T);
 
 /**
  * tree5_dgm_frame_3: Direct geometric model: the pose 0T3 of frame 3 in frame 0.
@@ -112,6 +122,9 @@ void tree5_dgm(const double q[5], double T[16]);
  * Cost: 10 mul, 5 add, 0 div, 4 fn.
  */
 void tree5_dgm_frame_3(const double q[5], double T[16]);
+/** tree5_dgm_frame_3_batch: tree5_dgm_frame_3 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_dgm_frame_3 gives. */
+void tree5_dgm_frame_3_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T);
 
 /**
  * tree5_transforms: Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E).
@@ -122,6 +135,9 @@ void tree5_dgm_frame_3(const double q[5], double T[16]);
  * Cost: 51 mul, 32 add, 0 div, 12 fn.
  */
 void tree5_transforms(const double q[5], double T[96]);
+/** tree5_transforms_batch: tree5_transforms on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_transforms gives. */
+void tree5_transforms_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T);
 
 /**
  * tree5_jacobian: Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
@@ -132,6 +148,9 @@ void tree5_transforms(const double q[5], double T[96]);
  * Cost: 28 mul, 12 add, 0 div, 8 fn.
  */
 void tree5_jacobian(const double q[5], double J[30]);
+/** tree5_jacobian_batch: tree5_jacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_jacobian gives. */
+void tree5_jacobian_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT J);
 
 /**
  * tree5_jacobian_frame_3: Jacobian of the intermediate frame 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]).
@@ -142,6 +161,9 @@ void tree5_jacobian(const double q[5], double J[30]);
  * Cost: 10 mul, 4 add, 0 div, 4 fn.
  */
 void tree5_jacobian_frame_3(const double q[5], double J[30]);
+/** tree5_jacobian_frame_3_batch: tree5_jacobian_frame_3 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_jacobian_frame_3 gives. */
+void tree5_jacobian_frame_3_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT J);
 
 /**
  * tree5_velocity: Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
@@ -153,6 +175,9 @@ void tree5_jacobian_frame_3(const double q[5], double J[30]);
  * Cost: 33 mul, 17 add, 0 div, 8 fn.
  */
 void tree5_velocity(const double q[5], const double qd[5], double V[6]);
+/** tree5_velocity_batch: tree5_velocity on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_velocity gives. */
+void tree5_velocity_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, double *TREE5_RESTRICT V);
 
 /**
  * tree5_jdot_qdot: Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
@@ -164,6 +189,9 @@ void tree5_velocity(const double q[5], const double qd[5], double V[6]);
  * Cost: 93 mul, 59 add, 0 div, 8 fn.
  */
 void tree5_jdot_qdot(const double q[5], const double qd[5], double Jdqd[6]);
+/** tree5_jdot_qdot_batch: tree5_jdot_qdot on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_jdot_qdot gives. */
+void tree5_jdot_qdot_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, double *TREE5_RESTRICT Jdqd);
 
 /**
  * tree5_acceleration: Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
@@ -176,6 +204,9 @@ void tree5_jdot_qdot(const double q[5], const double qd[5], double Jdqd[6]);
  * Cost: 97 mul, 69 add, 0 div, 8 fn.
  */
 void tree5_acceleration(const double q[5], const double qd[5], const double qdd[5], double A[6]);
+/** tree5_acceleration_batch: tree5_acceleration on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_acceleration gives. */
+void tree5_acceleration_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, double *TREE5_RESTRICT A);
 
 /**
  * tree5_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -190,6 +221,9 @@ void tree5_acceleration(const double q[5], const double qd[5], const double qdd[
  * Cost: 184 mul, 171 add, 0 div, 11 fn.
  */
 void tree5_idm(const double q[5], const double qd[5], const double qdd[5], const double base[38], const double grav[1], double tau[5]);
+/** tree5_idm_batch: tree5_idm on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_idm gives. */
+void tree5_idm_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double base[38], const double grav[1], double *TREE5_RESTRICT tau);
 
 /**
  * tree5_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -204,6 +238,9 @@ void tree5_idm(const double q[5], const double qd[5], const double qdd[5], const
  * Cost: 300 mul, 298 add, 0 div, 11 fn.
  */
 void tree5_idm_standard(const double q[5], const double qd[5], const double qdd[5], const double std[75], const double grav[1], double tau[5]);
+/** tree5_idm_standard_batch: tree5_idm_standard on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_idm_standard gives. */
+void tree5_idm_standard_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double std[75], const double grav[1], double *TREE5_RESTRICT tau);
 
 /**
  * tree5_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
@@ -219,6 +256,9 @@ void tree5_idm_standard(const double q[5], const double qd[5], const double qdd[
  * Cost: 198 mul, 187 add, 0 div, 11 fn.
  */
 void tree5_idm_wrench(const double q[5], const double qd[5], const double qdd[5], const double fe[6], const double base[38], const double grav[1], double tau[5]);
+/** tree5_idm_wrench_batch: tree5_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what tree5_idm_wrench gives. */
+void tree5_idm_wrench_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double *TREE5_RESTRICT fe, const double base[38], const double grav[1], double *TREE5_RESTRICT tau);
 
 /**
  * tree5_idm_wrench_frame_3: Inverse dynamic model with an external wrench: the link 3 exerts fe = [f; m] on the environment (in frame 3, at O3).
@@ -234,6 +274,9 @@ void tree5_idm_wrench(const double q[5], const double qd[5], const double qdd[5]
  * Cost: 184 mul, 177 add, 0 div, 11 fn.
  */
 void tree5_idm_wrench_frame_3(const double q[5], const double qd[5], const double qdd[5], const double fe[6], const double base[38], const double grav[1], double tau[5]);
+/** tree5_idm_wrench_frame_3_batch: tree5_idm_wrench_frame_3 on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what tree5_idm_wrench_frame_3 gives. */
+void tree5_idm_wrench_frame_3_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double *TREE5_RESTRICT fe, const double base[38], const double grav[1], double *TREE5_RESTRICT tau);
 
 /**
  * tree5_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
@@ -255,6 +298,9 @@ void tree5_base_parameters(const double std[75], double base[38]);
  * Cost: 63 mul, 57 add, 0 div, 6 fn.
  */
 void tree5_inertia(const double q[5], const double base[38], double A[25]);
+/** tree5_inertia_batch: tree5_inertia on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_inertia gives. */
+void tree5_inertia_batch(int count, const double *TREE5_RESTRICT q, const double base[38], double *TREE5_RESTRICT A);
 
 /**
  * tree5_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
@@ -267,6 +313,9 @@ void tree5_inertia(const double q[5], const double base[38], double A[25]);
  * Cost: 30 mul, 14 add, 0 div, 6 fn.
  */
 void tree5_gravity(const double q[5], const double base[38], const double grav[1], double Q[5]);
+/** tree5_gravity_batch: tree5_gravity on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_gravity gives. */
+void tree5_gravity_batch(int count, const double *TREE5_RESTRICT q, const double base[38], const double grav[1], double *TREE5_RESTRICT Q);
 
 /**
  * tree5_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
@@ -279,6 +328,9 @@ void tree5_gravity(const double q[5], const double base[38], const double grav[1
  * Cost: 132 mul, 80 add, 0 div, 6 fn.
  */
 void tree5_coriolis(const double q[5], const double qd[5], const double base[38], double C[25]);
+/** tree5_coriolis_batch: tree5_coriolis on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_coriolis gives. */
+void tree5_coriolis_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double base[38], double *TREE5_RESTRICT C);
 
 /**
  * tree5_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
@@ -292,6 +344,9 @@ void tree5_coriolis(const double q[5], const double qd[5], const double base[38]
  * Cost: 163 mul, 134 add, 0 div, 11 fn.
  */
 void tree5_h(const double q[5], const double qd[5], const double base[38], const double grav[1], double H[5]);
+/** tree5_h_batch: tree5_h on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_h gives. */
+void tree5_h_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double base[38], const double grav[1], double *TREE5_RESTRICT H);
 
 /**
  * tree5_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -308,6 +363,10 @@ void tree5_h(const double q[5], const double qd[5], const double base[38], const
  * TREE5_SINGULAR_EPS); the outputs are then all zero.
  */
 int tree5_ddm(const double q[5], const double qd[5], const double tau[5], const double base[38], const double grav[1], double qdd[5]);
+/** tree5_ddm_batch: tree5_ddm on count states in one call. Row k of q, qd, tau and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what tree5_ddm gives. */
+int tree5_ddm_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT tau, const double base[38], const double grav[1], double *TREE5_RESTRICT qdd);
 
 /**
  * tree5_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of TREE5_BASE_NAMES.
@@ -321,6 +380,9 @@ int tree5_ddm(const double q[5], const double qd[5], const double tau[5], const 
  * Cost: 167 mul, 131 add, 0 div, 11 fn.
  */
 void tree5_regressor(const double q[5], const double qd[5], const double qdd[5], const double grav[1], double Phi[190]);
+/** tree5_regressor_batch: tree5_regressor on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_regressor gives. */
+void tree5_regressor_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double grav[1], double *TREE5_RESTRICT Phi);
 
 /**
  * tree5_igm_pose: The pose 0Tn of the terminal frame wanted by the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns.
@@ -331,6 +393,9 @@ void tree5_regressor(const double q[5], const double qd[5], const double qdd[5],
  * Cost: 0 mul, 0 add, 0 div, 0 fn.
  */
 void tree5_igm_pose(const double T[16], double U[16]);
+/** tree5_igm_pose_batch: tree5_igm_pose on count states in one call. Row k of T and of
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what tree5_igm_pose gives. */
+void tree5_igm_pose_batch(int count, const double *TREE5_RESTRICT T, double *TREE5_RESTRICT U);
 
 /**
  * tree5_ctc_step: computed-torque control (eqs. [159]-[161]) for one control

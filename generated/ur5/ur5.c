@@ -62,6 +62,13 @@ void ur5_dgm(const double q[6], double T[16])
     T[15] = 1;
 }
 
+/* ur5_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
+void ur5_dgm_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_dgm(q + (long)k * 6, T + (long)k * 16);
+}
+
 /* Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E). Cost: 47 mul, 19 add, 0 div, 12 fn. */
 void ur5_transforms(const double q[6], double T[96])
 {
@@ -211,6 +218,13 @@ void ur5_transforms(const double q[6], double T[96])
     T[95] = 1;
 }
 
+/* ur5_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
+void ur5_transforms_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT T)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_transforms(q + (long)k * 6, T + (long)k * 96);
+}
+
 /* Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]). Cost: 37 mul, 17 add, 0 div, 16 fn. */
 void ur5_jacobian(const double q[6], double J[36])
 {
@@ -294,6 +308,13 @@ void ur5_jacobian(const double q[6], double J[36])
     J[33] = 0;
     J[34] = -C234;
     J[35] = az16;
+}
+
+/* ur5_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+void ur5_jacobian_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_jacobian(q + (long)k * 6, J + (long)k * 36);
 }
 
 /* Kinematic Jacobian of the tool frame E (O_E, attached to frame 6) projected in frame 0. Cost: 58 mul, 34 add, 0 div, 16 fn. */
@@ -393,6 +414,13 @@ void ur5_jacobian_tool(const double q[6], double J[36])
     J[35] = az16;
 }
 
+/* ur5_jacobian_tool on count states, one after the other (row k of q and of the outputs at k times their size). */
+void ur5_jacobian_tool_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT J)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_jacobian_tool(q + (long)k * 6, J + (long)k * 36);
+}
+
 /* Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity). Cost: 40 mul, 27 add, 0 div, 10 fn. */
 void ur5_velocity(const double q[6], const double qd[6], double V[6])
 {
@@ -433,6 +461,13 @@ void ur5_velocity(const double q[6], const double qd[6], double V[6])
     V[3] = S1*t9 + nx04*t10 + sx04*t11;
     V[4] = -C1*t9 + ny04*t10 + sy04*t11;
     V[5] = C234*t10 + S234*t11;
+}
+
+/* ur5_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void ur5_velocity_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT V)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_velocity(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6);
 }
 
 /* Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0. Cost: 128 mul, 74 add, 0 div, 14 fn. */
@@ -537,6 +572,13 @@ void ur5_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
     Jdqd[3] = WP52*nx05 + WP61*sx06 + WP62*nx06;
     Jdqd[4] = WP52*ny05 + WP61*sy06 + WP62*ny06;
     Jdqd[5] = WP52*nz05 + WP61*sz06 + WP62*nz06;
+}
+
+/* ur5_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void ur5_jdot_qdot_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT Jdqd)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_jdot_qdot(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6);
 }
 
 /* Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration). Cost: 131 mul, 86 add, 0 div, 14 fn. */
@@ -649,6 +691,13 @@ void ur5_acceleration(const double q[6], const double qd[6], const double qdd[6]
     A[3] = WP61*sx06 + WP62*nx06 - WP63*nx05;
     A[4] = WP61*sy06 + WP62*ny06 - WP63*ny05;
     A[5] = WP61*sz06 + WP62*nz06 - WP63*nz05;
+}
+
+/* ur5_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void ur5_acceleration_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_acceleration(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6);
 }
 
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 155 mul, 113 add, 0 div, 10 fn. */
@@ -785,6 +834,13 @@ void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double 
     tau[3] = N43;
     tau[4] = N53;
     tau[5] = No63;
+}
+
+/* ur5_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void ur5_idm_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_idm(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, tau + (long)k * 6);
 }
 
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 209 mul, 162 add, 0 div, 10 fn. */
@@ -957,6 +1013,13 @@ void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6]
     tau[5] = No63;
 }
 
+/* ur5_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void ur5_idm_standard_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_idm_standard(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, tau + (long)k * 6);
+}
+
 /* Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6). Cost: 165 mul, 125 add, 0 div, 10 fn. */
 void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6])
 {
@@ -1103,6 +1166,13 @@ void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], 
     tau[5] = N63;
 }
 
+/* ur5_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void ur5_idm_wrench_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, const double *UR5_RESTRICT fe, double *UR5_RESTRICT tau)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_idm_wrench(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, tau + (long)k * 6);
+}
+
 /* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 95 mul, 62 add, 0 div, 10 fn. */
 void ur5_inertia(const double q[6], double A[36])
 {
@@ -1217,6 +1287,13 @@ void ur5_inertia(const double q[6], double A[36])
     A[35] = 0.0171364731454;
 }
 
+/* ur5_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
+void ur5_inertia_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT A)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_inertia(q + (long)k * 6, A + (long)k * 36);
+}
+
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 11 mul, 5 add, 0 div, 6 fn. */
 void ur5_gravity(const double q[6], double Q[6])
 {
@@ -1242,6 +1319,13 @@ void ur5_gravity(const double q[6], double Q[6])
     Q[3] = No43;
     Q[4] = 0;
     Q[5] = 0;
+}
+
+/* ur5_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
+void ur5_gravity_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT Q)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_gravity(q + (long)k * 6, Q + (long)k * 6);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 321 mul, 219 add, 0 div, 10 fn. */
@@ -1525,6 +1609,13 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36])
     C[35] = 0;
 }
 
+/* ur5_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void ur5_coriolis_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT C)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_coriolis(q + (long)k * 6, qd + (long)k * 6, C + (long)k * 36);
+}
+
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 145 mul, 94 add, 0 div, 10 fn. */
 void ur5_h(const double q[6], const double qd[6], double H[6])
 {
@@ -1648,6 +1739,13 @@ void ur5_h(const double q[6], const double qd[6], double H[6])
     H[3] = N43;
     H[4] = N53;
     H[5] = No63;
+}
+
+/* ur5_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
+void ur5_h_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT H)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_h(q + (long)k * 6, qd + (long)k * 6, H + (long)k * 6);
 }
 
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 351 mul, 226 add, 6 div, 10 fn. */
@@ -1892,6 +1990,15 @@ int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double q
     qdd[4] = QDD5;
     qdd[5] = QDD6;
     return 0;
+}
+
+/* ur5_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
+int ur5_ddm_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT tau, double *UR5_RESTRICT qdd)
+{
+    int singular = 0;
+    for (int k = 0; k < count; ++k)
+        singular += ur5_ddm(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, qdd + (long)k * 6);
+    return singular;
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of UR5_BASE_NAMES. Cost: 208 mul, 128 add, 0 div, 10 fn. */
@@ -2154,6 +2261,13 @@ void ur5_regressor(const double q[6], const double qd[6], const double qdd[6], d
     Phi[93] = 0;
     Phi[94] = dNo63_XXR6;
     Phi[95] = WP63;
+}
+
+/* ur5_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
+void ur5_regressor_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT Phi)
+{
+    for (int k = 0; k < count; ++k)
+        ur5_regressor(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, Phi + (long)k * 96);
 }
 
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */

@@ -26,6 +26,13 @@
 extern "C" {
 #endif
 
+/* restrict-qualified pointers of the _batch functions (C99; C++ has no restrict) */
+#ifdef __cplusplus
+#define UR5_RESTRICT
+#else
+#define UR5_RESTRICT restrict
+#endif
+
 /** Number of joint variables (length of q). */
 #define UR5_NQ 6
 
@@ -81,6 +88,9 @@ extern "C" {
  * Cost: 39 mul, 22 add, 0 div, 12 fn.
  */
 void ur5_dgm(const double q[6], double T[16]);
+/** ur5_dgm_batch: ur5_dgm on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_dgm gives. */
+void ur5_dgm_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT T);
 
 /**
  * ur5_transforms: Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E).
@@ -91,6 +101,9 @@ void ur5_dgm(const double q[6], double T[16]);
  * Cost: 47 mul, 19 add, 0 div, 12 fn.
  */
 void ur5_transforms(const double q[6], double T[96]);
+/** ur5_transforms_batch: ur5_transforms on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_transforms gives. */
+void ur5_transforms_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT T);
 
 /**
  * ur5_jacobian: Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]).
@@ -101,6 +114,9 @@ void ur5_transforms(const double q[6], double T[96]);
  * Cost: 37 mul, 17 add, 0 div, 16 fn.
  */
 void ur5_jacobian(const double q[6], double J[36]);
+/** ur5_jacobian_batch: ur5_jacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_jacobian gives. */
+void ur5_jacobian_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT J);
 
 /**
  * ur5_jacobian_tool: Kinematic Jacobian of the tool frame E (O_E, attached to frame 6) projected in frame 0.
@@ -111,6 +127,9 @@ void ur5_jacobian(const double q[6], double J[36]);
  * Cost: 58 mul, 34 add, 0 div, 16 fn.
  */
 void ur5_jacobian_tool(const double q[6], double J[36]);
+/** ur5_jacobian_tool_batch: ur5_jacobian_tool on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_jacobian_tool gives. */
+void ur5_jacobian_tool_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT J);
 
 /**
  * ur5_velocity: Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity).
@@ -122,6 +141,9 @@ void ur5_jacobian_tool(const double q[6], double J[36]);
  * Cost: 40 mul, 27 add, 0 div, 10 fn.
  */
 void ur5_velocity(const double q[6], const double qd[6], double V[6]);
+/** ur5_velocity_batch: ur5_velocity on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_velocity gives. */
+void ur5_velocity_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT V);
 
 /**
  * ur5_jdot_qdot: Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0.
@@ -133,6 +155,9 @@ void ur5_velocity(const double q[6], const double qd[6], double V[6]);
  * Cost: 128 mul, 74 add, 0 div, 14 fn.
  */
 void ur5_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
+/** ur5_jdot_qdot_batch: ur5_jdot_qdot on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_jdot_qdot gives. */
+void ur5_jdot_qdot_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT Jdqd);
 
 /**
  * ur5_acceleration: Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration).
@@ -145,6 +170,9 @@ void ur5_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
  * Cost: 131 mul, 86 add, 0 div, 14 fn.
  */
 void ur5_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6]);
+/** ur5_acceleration_batch: ur5_acceleration on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_acceleration gives. */
+void ur5_acceleration_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT A);
 
 /**
  * ur5_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -157,6 +185,9 @@ void ur5_acceleration(const double q[6], const double qd[6], const double qdd[6]
  * Cost: 155 mul, 113 add, 0 div, 10 fn.
  */
 void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
+/** ur5_idm_batch: ur5_idm on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_idm gives. */
+void ur5_idm_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT tau);
 
 /**
  * ur5_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -169,6 +200,9 @@ void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double 
  * Cost: 209 mul, 162 add, 0 div, 10 fn.
  */
 void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
+/** ur5_idm_standard_batch: ur5_idm_standard on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_idm_standard gives. */
+void ur5_idm_standard_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT tau);
 
 /**
  * ur5_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
@@ -182,6 +216,9 @@ void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6]
  * Cost: 165 mul, 125 add, 0 div, 10 fn.
  */
 void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6]);
+/** ur5_idm_wrench_batch: ur5_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what ur5_idm_wrench gives. */
+void ur5_idm_wrench_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, const double *UR5_RESTRICT fe, double *UR5_RESTRICT tau);
 
 /**
  * ur5_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
@@ -192,6 +229,9 @@ void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], 
  * Cost: 95 mul, 62 add, 0 div, 10 fn.
  */
 void ur5_inertia(const double q[6], double A[36]);
+/** ur5_inertia_batch: ur5_inertia on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_inertia gives. */
+void ur5_inertia_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT A);
 
 /**
  * ur5_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
@@ -202,6 +242,9 @@ void ur5_inertia(const double q[6], double A[36]);
  * Cost: 11 mul, 5 add, 0 div, 6 fn.
  */
 void ur5_gravity(const double q[6], double Q[6]);
+/** ur5_gravity_batch: ur5_gravity on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_gravity gives. */
+void ur5_gravity_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT Q);
 
 /**
  * ur5_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
@@ -213,6 +256,9 @@ void ur5_gravity(const double q[6], double Q[6]);
  * Cost: 321 mul, 219 add, 0 div, 10 fn.
  */
 void ur5_coriolis(const double q[6], const double qd[6], double C[36]);
+/** ur5_coriolis_batch: ur5_coriolis on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_coriolis gives. */
+void ur5_coriolis_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT C);
 
 /**
  * ur5_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
@@ -224,6 +270,9 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36]);
  * Cost: 145 mul, 94 add, 0 div, 10 fn.
  */
 void ur5_h(const double q[6], const double qd[6], double H[6]);
+/** ur5_h_batch: ur5_h on count states in one call. Row k of q, qd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_h gives. */
+void ur5_h_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT H);
 
 /**
  * ur5_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -238,6 +287,10 @@ void ur5_h(const double q[6], const double qd[6], double H[6]);
  * UR5_SINGULAR_EPS); the outputs are then all zero.
  */
 int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double qdd[6]);
+/** ur5_ddm_batch: ur5_ddm on count states in one call. Row k of q, qd, tau and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what ur5_ddm gives. */
+int ur5_ddm_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT tau, double *UR5_RESTRICT qdd);
 
 /**
  * ur5_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of UR5_BASE_NAMES.
@@ -250,6 +303,9 @@ int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double q
  * Cost: 208 mul, 128 add, 0 div, 10 fn.
  */
 void ur5_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[96]);
+/** ur5_regressor_batch: ur5_regressor on count states in one call. Row k of q, qd, qdd and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_regressor gives. */
+void ur5_regressor_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT Phi);
 
 /**
  * ur5_ctc_step: computed-torque control (eqs. [159]-[161]) for one control

@@ -44,12 +44,37 @@ def _igm(data: dict | None, robot) -> dict | None:
     return {**data, "function": printer.print_igm(data["program"], robot.name)}
 
 
+def _batch(prog, f, scalar: str, guard: str) -> dict | None:
+    """``<name>_<model>_batch(count, ...)``: the function on ``count`` states, each state
+    input and output holding ``count`` rows of its size one after the other, parameters
+    shared; None for a function without a state input."""
+    states = {i.name for i in prog.inputs if not i.parameter}
+    if not states:
+        return None
+    decls, call = ["int count"], []
+    restrict = f"{guard}_RESTRICT"  # restrict in C99, nothing for a C++ includer
+    for a in f.args:
+        if a.is_output:
+            decls.append(f"{scalar} *{restrict} {a.name}")
+            call.append(f"{a.name} + (long)k * {a.size}")
+        elif a.name in states:
+            decls.append(f"const {scalar} *{restrict} {a.name}")
+            call.append(f"{a.name} + (long)k * {a.size}")
+        else:
+            decls.append(a.decl)
+            call.append(a.name)
+    return dict(decl=", ".join(decls), call=", ".join(call), states=sorted(states))
+
+
 def render(inp: RenderInput) -> dict[str, str]:
     robot, scalar = inp.robot, inp.scalar
     env = environment(Path(__file__).parent)
     functions = [printer.print_function(b.program, robot.name, scalar) for b in inp.built]
+    batches = {f.name: _batch(b.program, f, scalar, robot.name.upper())
+               for b, f in zip(inp.built, functions)}
     double = scalar == "double"  # the numeric solvers are written in double
-    ctx = dict(inp.common, functions=functions, ikm=_ikm(inp.ikm) if double else None,
+    ctx = dict(inp.common, functions=functions, batches=batches,
+               ikm=_ikm(inp.ikm) if double else None,
                igm=_igm(inp.igm, robot) if double else None, ctc=_ctc(inp.ctc, scalar))
     return {f"{robot.name}.h": env.get_template("header.h.j2").render(**ctx),
             f"{robot.name}.c": env.get_template("source.c.j2").render(**ctx)}
