@@ -222,7 +222,8 @@ def _against_pinocchio(robot, py, libs, model, trials: int = 10):
             mass, c, Jc = lib.call("com_floating", qj)
             assert mass[0] == pytest.approx(sum(i.mass for i in model.inertias), rel=1e-12)
             np.testing.assert_allclose(R0 @ c + q[:3], data.com[0], atol=1e-12)
-            np.testing.assert_allclose((R0 @ Jc.reshape(3, -1))[:, perm], Jcom, atol=1e-12)
+            # Pinocchio's columns in our joint order, as for A
+            np.testing.assert_allclose(R0 @ Jc.reshape(3, -1), Jcom[:, perm], atol=1e-12)
             h = lib.call("momentum_floating", qj, qd, np.r_[v0, w0])
             hg = pin.computeCentroidalMomentum(model, data, q, v)
             np.testing.assert_allclose(R0 @ h[:3], hg.linear, atol=1e-12 * scale)
