@@ -135,11 +135,14 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
             if progress:
                 progress(key, seconds)
         if MODELS[key].kind == "igm":
+            from .models.geometry import other_leaves
+            from .models.inverse_geometry import pose_program
+
             built.igm = value
             if value.program is None:
-                from .models.inverse_geometry import pose_program
-
                 built.append(BuiltModel(pose_program(robot), OpCount(), 0.0))
+            for k in other_leaves(robot):  # each other leaf: an iterative IGM of its own
+                built.append(BuiltModel(pose_program(robot, k), OpCount(), 0.0))
         else:
             built.extend(value)
     return built
@@ -207,8 +210,12 @@ def igm_data(robot: Robot, igm: BuiltIgm | None) -> dict | None:
         return None
     n = robot.dof
     geom = bool(robot.parameters)
+    from .models.geometry import other_leaves
+
     ctx = dict(n=n, k=min(n, 6), geom=geom, stalled=igm.stalled, frame=robot.frames[-1].j,
-               frames=robot.n_frames, geom_arg=", geom" if geom else "", program=None)
+               frames=robot.n_frames, geom_arg=", geom" if geom else "", program=None,
+               # a tree's other leaves: iterative IGMs on transforms and jacobian_frame_<k>
+               leaves=[dict(frame=k) for k in other_leaves(robot)])
     if igm.program is None:
         ctx["max_solutions"] = 1
         return ctx

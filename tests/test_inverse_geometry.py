@@ -312,3 +312,47 @@ def test_stanford_has_four_solutions_within_its_limits(generated):
         count, qs, valid = g.c_igm(_dgm(g, q0), np.zeros(6))
         assert count == 4
         assert np.all(qs[valid > 0][:, 2] > 0)
+
+
+def test_iterative_igm_of_every_other_leaf(generated):
+    """A tree's other leaves get igm_frame_<k> (C and Python): from a seed near a random
+    configuration, the solution reproduces the pose dgm_frame_<k> gave (dgm_frame_<k> is
+    checked against Pinocchio), and only the joints of k's branch move."""
+    import ctypes
+
+    from symgen.models.geometry import other_leaves
+
+    g = generated
+    leaves = other_leaves(g.robot)
+    if not leaves:
+        pytest.skip("serial chain only")
+    geom = [] if _geom(g) is None else [_geom(g)]
+    n = g.robot.dof
+    rng = np.random.default_rng(31)
+    dbl = ctypes.POINTER(ctypes.c_double)
+    for k in leaves:
+        branch = {idx for idx, f in enumerate(g.robot.joints) if f.j in g.robot.chain(k)}
+        c_fn = getattr(g.c.lib, f"{g.robot.name}_igm_frame_{k}")
+        c_fn.restype = ctypes.c_int
+        for _ in range(10):
+            q = rng.uniform(-1.0, 1.0, n)
+            T = np.asarray(getattr(g.py, f"dgm_frame_{k}")(q, *geom))
+            seed = q + rng.uniform(-0.1, 0.1, n)
+            sol = getattr(g.py, f"igm_frame_{k}")(T, seed, *geom)
+            assert sol.shape == (1, n)
+            Tc = np.ascontiguousarray(np.ravel(T))
+            sc = np.ascontiguousarray(seed)
+            qc, valid = np.zeros(n), np.zeros(1, dtype=np.intc)
+            args = [Tc.ctypes.data_as(dbl), sc.ctypes.data_as(dbl)]
+            if geom:
+                gv = np.ascontiguousarray(geom[0], dtype=float)
+                args.append(gv.ctypes.data_as(dbl))
+            count = c_fn(*args, qc.ctypes.data_as(dbl),
+                         valid.ctypes.data_as(ctypes.POINTER(ctypes.c_int)))
+            assert count == 1 and valid[0] == 1
+            for x in (sol[0], qc):
+                np.testing.assert_allclose(getattr(g.py, f"dgm_frame_{k}")(x, *geom), T,
+                                           atol=1e-10)
+                off = [i for i in range(n) if i not in branch]
+                np.testing.assert_array_equal(x[off], seed[off])
+            np.testing.assert_allclose(qc, sol[0], atol=1e-9)

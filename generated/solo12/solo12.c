@@ -8039,6 +8039,90 @@ void solo12_igm_pose_batch(int count, const double *SOLO12_RESTRICT T, double *S
         solo12_igm_pose(T + (long)k * 16, U + (long)k * 16);
 }
 
+/* The pose 0T13 wanted by the iterative IGM of frame 13: Z^-1 T for the pose T that dgm_frame_13 returns. Cost: 0 mul, 0 add, 0 div, 0 fn. */
+void solo12_igm_pose_frame_13(const double T[16], double U[16])
+{
+    U[0] = T[0];
+    U[1] = T[1];
+    U[2] = T[2];
+    U[3] = T[3];
+    U[4] = T[4];
+    U[5] = T[5];
+    U[6] = T[6];
+    U[7] = T[7];
+    U[8] = T[8];
+    U[9] = T[9];
+    U[10] = T[10];
+    U[11] = T[11];
+    U[12] = 0;
+    U[13] = 0;
+    U[14] = 0;
+    U[15] = 1;
+}
+
+/* solo12_igm_pose_frame_13 on count states, one after the other (row k of T and of the outputs at k times their size). */
+void solo12_igm_pose_frame_13_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_igm_pose_frame_13(T + (long)k * 16, U + (long)k * 16);
+}
+
+/* The pose 0T14 wanted by the iterative IGM of frame 14: Z^-1 T for the pose T that dgm_frame_14 returns. Cost: 0 mul, 0 add, 0 div, 0 fn. */
+void solo12_igm_pose_frame_14(const double T[16], double U[16])
+{
+    U[0] = T[0];
+    U[1] = T[1];
+    U[2] = T[2];
+    U[3] = T[3];
+    U[4] = T[4];
+    U[5] = T[5];
+    U[6] = T[6];
+    U[7] = T[7];
+    U[8] = T[8];
+    U[9] = T[9];
+    U[10] = T[10];
+    U[11] = T[11];
+    U[12] = 0;
+    U[13] = 0;
+    U[14] = 0;
+    U[15] = 1;
+}
+
+/* solo12_igm_pose_frame_14 on count states, one after the other (row k of T and of the outputs at k times their size). */
+void solo12_igm_pose_frame_14_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_igm_pose_frame_14(T + (long)k * 16, U + (long)k * 16);
+}
+
+/* The pose 0T15 wanted by the iterative IGM of frame 15: Z^-1 T for the pose T that dgm_frame_15 returns. Cost: 0 mul, 0 add, 0 div, 0 fn. */
+void solo12_igm_pose_frame_15(const double T[16], double U[16])
+{
+    U[0] = T[0];
+    U[1] = T[1];
+    U[2] = T[2];
+    U[3] = T[3];
+    U[4] = T[4];
+    U[5] = T[5];
+    U[6] = T[6];
+    U[7] = T[7];
+    U[8] = T[8];
+    U[9] = T[9];
+    U[10] = T[10];
+    U[11] = T[11];
+    U[12] = 0;
+    U[13] = 0;
+    U[14] = 0;
+    U[15] = 1;
+}
+
+/* solo12_igm_pose_frame_15 on count states, one after the other (row k of T and of the outputs at k times their size). */
+void solo12_igm_pose_frame_15_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U)
+{
+    for (int k = 0; k < count; ++k)
+        solo12_igm_pose_frame_15(T + (long)k * 16, U + (long)k * 16);
+}
+
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */
 static void solo12_sym_eigenvalues(int k, double *a, double *eig)
 {
@@ -8190,6 +8274,153 @@ int solo12_igm(const double T[16], const double q_current[12], double q[12], int
         }
         const double lam2 = 0.5 * e2 + 1e-12;
         solo12_jacobian(x, J);
+        /* (J J^T + l^2 I) y = e, dq = J^T y */
+        for (int r = 0; r < 6; ++r) {
+            rhs[r] = err[r];
+            for (int c = 0; c < 6; ++c) {
+                double v = r == c ? lam2 : 0.0;
+                for (int m = 0; m < 12; ++m) v += J[r * 12 + m] * J[c * 12 + m];
+                G[r * 6 + c] = v;
+            }
+        }
+        if (solo12_cholesky_solve(6, G, rhs, y)) break;
+        for (int m = 0; m < 12; ++m)
+            for (int r = 0; r < 6; ++r) x[m] += J[r * 12 + m] * y[r];
+    }
+    for (int i = 0; i < 12; ++i) q[i] = 0.0;
+    valid[0] = 0;
+    return 0;
+}
+
+/* Iterative IGM (no closed form found): Levenberg-Marquardt steps on the generated Jacobian,
+ * damping l^2 = 0.5 |e|^2 + 1e-12 (Sugihara), quadratic convergence near a regular solution. */
+int solo12_igm_frame_13(const double T[16], const double q_current[12], double q[12], int valid[1])
+{
+    double U[16], Tall[256], x[12], err[6], J[72];
+    double G[36], rhs[6], y[6];
+    solo12_igm_pose_frame_13(T, U);
+    for (int i = 0; i < 12; ++i) x[i] = q_current[i];
+    for (int it = 0; it < 200; ++it) {
+        solo12_transforms(x, Tall);
+        const double *C = Tall + 192;
+        double e2 = 0.0, d2 = 0.0;
+        for (int r = 0; r < 3; ++r) {
+            const int a = (r + 1) % 3, b = (r + 2) % 3;
+            err[r] = U[4 * r + 3] - C[4 * r + 3];
+            /* orientation error 0.5 (s x sd + n x nd + a x ad), in frame 0 */
+            err[3 + r] = 0.0;
+            for (int c = 0; c < 3; ++c) {
+                err[3 + r] += 0.5 * (C[4 * a + c] * U[4 * b + c] - C[4 * b + c] * U[4 * a + c]);
+                d2 += (U[4 * r + c] - C[4 * r + c]) * (U[4 * r + c] - C[4 * r + c]);
+            }
+        }
+        for (int i = 0; i < 6; ++i) e2 += err[i] * err[i];
+        if (!isfinite(e2)) break;
+        if (e2 - err[3] * err[3] - err[4] * err[4] - err[5] * err[5] + d2 < 1e-24) {
+            for (int i = 0; i < 12; ++i) q[i] = x[i];
+            valid[0] = 1;
+            return 1;
+        }
+        const double lam2 = 0.5 * e2 + 1e-12;
+        solo12_jacobian_frame_13(x, J);
+        /* (J J^T + l^2 I) y = e, dq = J^T y */
+        for (int r = 0; r < 6; ++r) {
+            rhs[r] = err[r];
+            for (int c = 0; c < 6; ++c) {
+                double v = r == c ? lam2 : 0.0;
+                for (int m = 0; m < 12; ++m) v += J[r * 12 + m] * J[c * 12 + m];
+                G[r * 6 + c] = v;
+            }
+        }
+        if (solo12_cholesky_solve(6, G, rhs, y)) break;
+        for (int m = 0; m < 12; ++m)
+            for (int r = 0; r < 6; ++r) x[m] += J[r * 12 + m] * y[r];
+    }
+    for (int i = 0; i < 12; ++i) q[i] = 0.0;
+    valid[0] = 0;
+    return 0;
+}
+
+/* Iterative IGM (no closed form found): Levenberg-Marquardt steps on the generated Jacobian,
+ * damping l^2 = 0.5 |e|^2 + 1e-12 (Sugihara), quadratic convergence near a regular solution. */
+int solo12_igm_frame_14(const double T[16], const double q_current[12], double q[12], int valid[1])
+{
+    double U[16], Tall[256], x[12], err[6], J[72];
+    double G[36], rhs[6], y[6];
+    solo12_igm_pose_frame_14(T, U);
+    for (int i = 0; i < 12; ++i) x[i] = q_current[i];
+    for (int it = 0; it < 200; ++it) {
+        solo12_transforms(x, Tall);
+        const double *C = Tall + 208;
+        double e2 = 0.0, d2 = 0.0;
+        for (int r = 0; r < 3; ++r) {
+            const int a = (r + 1) % 3, b = (r + 2) % 3;
+            err[r] = U[4 * r + 3] - C[4 * r + 3];
+            /* orientation error 0.5 (s x sd + n x nd + a x ad), in frame 0 */
+            err[3 + r] = 0.0;
+            for (int c = 0; c < 3; ++c) {
+                err[3 + r] += 0.5 * (C[4 * a + c] * U[4 * b + c] - C[4 * b + c] * U[4 * a + c]);
+                d2 += (U[4 * r + c] - C[4 * r + c]) * (U[4 * r + c] - C[4 * r + c]);
+            }
+        }
+        for (int i = 0; i < 6; ++i) e2 += err[i] * err[i];
+        if (!isfinite(e2)) break;
+        if (e2 - err[3] * err[3] - err[4] * err[4] - err[5] * err[5] + d2 < 1e-24) {
+            for (int i = 0; i < 12; ++i) q[i] = x[i];
+            valid[0] = 1;
+            return 1;
+        }
+        const double lam2 = 0.5 * e2 + 1e-12;
+        solo12_jacobian_frame_14(x, J);
+        /* (J J^T + l^2 I) y = e, dq = J^T y */
+        for (int r = 0; r < 6; ++r) {
+            rhs[r] = err[r];
+            for (int c = 0; c < 6; ++c) {
+                double v = r == c ? lam2 : 0.0;
+                for (int m = 0; m < 12; ++m) v += J[r * 12 + m] * J[c * 12 + m];
+                G[r * 6 + c] = v;
+            }
+        }
+        if (solo12_cholesky_solve(6, G, rhs, y)) break;
+        for (int m = 0; m < 12; ++m)
+            for (int r = 0; r < 6; ++r) x[m] += J[r * 12 + m] * y[r];
+    }
+    for (int i = 0; i < 12; ++i) q[i] = 0.0;
+    valid[0] = 0;
+    return 0;
+}
+
+/* Iterative IGM (no closed form found): Levenberg-Marquardt steps on the generated Jacobian,
+ * damping l^2 = 0.5 |e|^2 + 1e-12 (Sugihara), quadratic convergence near a regular solution. */
+int solo12_igm_frame_15(const double T[16], const double q_current[12], double q[12], int valid[1])
+{
+    double U[16], Tall[256], x[12], err[6], J[72];
+    double G[36], rhs[6], y[6];
+    solo12_igm_pose_frame_15(T, U);
+    for (int i = 0; i < 12; ++i) x[i] = q_current[i];
+    for (int it = 0; it < 200; ++it) {
+        solo12_transforms(x, Tall);
+        const double *C = Tall + 224;
+        double e2 = 0.0, d2 = 0.0;
+        for (int r = 0; r < 3; ++r) {
+            const int a = (r + 1) % 3, b = (r + 2) % 3;
+            err[r] = U[4 * r + 3] - C[4 * r + 3];
+            /* orientation error 0.5 (s x sd + n x nd + a x ad), in frame 0 */
+            err[3 + r] = 0.0;
+            for (int c = 0; c < 3; ++c) {
+                err[3 + r] += 0.5 * (C[4 * a + c] * U[4 * b + c] - C[4 * b + c] * U[4 * a + c]);
+                d2 += (U[4 * r + c] - C[4 * r + c]) * (U[4 * r + c] - C[4 * r + c]);
+            }
+        }
+        for (int i = 0; i < 6; ++i) e2 += err[i] * err[i];
+        if (!isfinite(e2)) break;
+        if (e2 - err[3] * err[3] - err[4] * err[4] - err[5] * err[5] + d2 < 1e-24) {
+            for (int i = 0; i < 12; ++i) q[i] = x[i];
+            valid[0] = 1;
+            return 1;
+        }
+        const double lam2 = 0.5 * e2 + 1e-12;
+        solo12_jacobian_frame_15(x, J);
         /* (J J^T + l^2 I) y = e, dq = J^T y */
         for (int r = 0; r < 6; ++r) {
             rhs[r] = err[r];

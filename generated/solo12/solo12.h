@@ -570,6 +570,45 @@ void solo12_igm_pose(const double T[16], double U[16]);
 void solo12_igm_pose_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U);
 
 /**
+ * solo12_igm_pose_frame_13: The pose 0T13 wanted by the iterative IGM of frame 13: Z^-1 T for the pose T that dgm_frame_13 returns.
+ *
+ * in  T[16]: pose, row-major 4x4, as the DGM returns it
+ * out U[16]: 0Tn wanted, row-major 4x4
+ *
+ * Cost: 0 mul, 0 add, 0 div, 0 fn.
+ */
+void solo12_igm_pose_frame_13(const double T[16], double U[16]);
+/** solo12_igm_pose_frame_13_batch: solo12_igm_pose_frame_13 on count states in one call. Row k of T and of
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what solo12_igm_pose_frame_13 gives. */
+void solo12_igm_pose_frame_13_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U);
+
+/**
+ * solo12_igm_pose_frame_14: The pose 0T14 wanted by the iterative IGM of frame 14: Z^-1 T for the pose T that dgm_frame_14 returns.
+ *
+ * in  T[16]: pose, row-major 4x4, as the DGM returns it
+ * out U[16]: 0Tn wanted, row-major 4x4
+ *
+ * Cost: 0 mul, 0 add, 0 div, 0 fn.
+ */
+void solo12_igm_pose_frame_14(const double T[16], double U[16]);
+/** solo12_igm_pose_frame_14_batch: solo12_igm_pose_frame_14 on count states in one call. Row k of T and of
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what solo12_igm_pose_frame_14 gives. */
+void solo12_igm_pose_frame_14_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U);
+
+/**
+ * solo12_igm_pose_frame_15: The pose 0T15 wanted by the iterative IGM of frame 15: Z^-1 T for the pose T that dgm_frame_15 returns.
+ *
+ * in  T[16]: pose, row-major 4x4, as the DGM returns it
+ * out U[16]: 0Tn wanted, row-major 4x4
+ *
+ * Cost: 0 mul, 0 add, 0 div, 0 fn.
+ */
+void solo12_igm_pose_frame_15(const double T[16], double U[16]);
+/** solo12_igm_pose_frame_15_batch: solo12_igm_pose_frame_15 on count states in one call. Row k of T and of
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what solo12_igm_pose_frame_15 gives. */
+void solo12_igm_pose_frame_15_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U);
+
+/**
  * solo12_ctc_step: computed-torque control (eqs. [159]-[161]) for one control
  * period: tau = IDM(q, qd, w) with w = qdd_des + Kd (qd_des - qd) + Kp (q_des - q), through
  * solo12_idm. Kp = w^2, Kd = 2 xi w give the error dynamics of eqs. [162]-[163].
@@ -621,6 +660,51 @@ int solo12_ikm(const double q[12], const double xdot[6], const double z[12], dou
  * Returns the number of solutions, 0 or 1.
  */
 int solo12_igm(const double T[16], const double q_current[12], double q[12], int valid[1]);
+
+/**
+ * solo12_igm_frame_13: inverse geometric model of the tree's leaf frame 13,
+ * ITERATIVE: Levenberg-Marquardt steps on solo12_jacobian_frame_13 from q_current, on the
+ * pose error of frame 13. Only the joints of its branch move (the other columns of
+ * that Jacobian are zero): a two-arm robot solves each arm separately.
+ *
+ * in  T[16]: wanted pose, row-major 4x4, as solo12_dgm_frame_13 returns it
+ * in  q_current[12]: seed configuration (the other branches' joints are copied)
+ * out q[12]: the solution (zero when it did not converge)
+ * out valid[1]: 1 when converged (pose error below 1e-12), else 0
+ *
+ * Returns the number of solutions, 0 or 1.
+ */
+int solo12_igm_frame_13(const double T[16], const double q_current[12], double q[12], int valid[1]);
+
+/**
+ * solo12_igm_frame_14: inverse geometric model of the tree's leaf frame 14,
+ * ITERATIVE: Levenberg-Marquardt steps on solo12_jacobian_frame_14 from q_current, on the
+ * pose error of frame 14. Only the joints of its branch move (the other columns of
+ * that Jacobian are zero): a two-arm robot solves each arm separately.
+ *
+ * in  T[16]: wanted pose, row-major 4x4, as solo12_dgm_frame_14 returns it
+ * in  q_current[12]: seed configuration (the other branches' joints are copied)
+ * out q[12]: the solution (zero when it did not converge)
+ * out valid[1]: 1 when converged (pose error below 1e-12), else 0
+ *
+ * Returns the number of solutions, 0 or 1.
+ */
+int solo12_igm_frame_14(const double T[16], const double q_current[12], double q[12], int valid[1]);
+
+/**
+ * solo12_igm_frame_15: inverse geometric model of the tree's leaf frame 15,
+ * ITERATIVE: Levenberg-Marquardt steps on solo12_jacobian_frame_15 from q_current, on the
+ * pose error of frame 15. Only the joints of its branch move (the other columns of
+ * that Jacobian are zero): a two-arm robot solves each arm separately.
+ *
+ * in  T[16]: wanted pose, row-major 4x4, as solo12_dgm_frame_15 returns it
+ * in  q_current[12]: seed configuration (the other branches' joints are copied)
+ * out q[12]: the solution (zero when it did not converge)
+ * out valid[1]: 1 when converged (pose error below 1e-12), else 0
+ *
+ * Returns the number of solutions, 0 or 1.
+ */
+int solo12_igm_frame_15(const double T[16], const double q_current[12], double q[12], int valid[1]);
 
 #ifdef __cplusplus
 }

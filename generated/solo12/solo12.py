@@ -12176,6 +12176,81 @@ def _batch_igm_pose(T):
     return U
 
 
+def igm_pose_frame_13(T):
+    """The pose 0T13 wanted by the iterative IGM of frame 13: Z^-1 T for the pose T that dgm_frame_13 returns.
+
+    Input T (16 values): pose, row-major 4x4, as the DGM returns it
+    Returns U (16 values): 0Tn wanted, row-major 4x4
+
+    Cost: 0 mul, 0 add, 0 div, 0 fn.
+
+    Called with T of shape (N, 16) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(T) > 1:
+        return _batch_igm_pose_frame_13(T)
+    U = np.array([T[0], T[1], T[2], T[3], T[4], T[5], T[6], T[7], T[8], T[9], T[10], T[11], 0, 0, 0, 1]).reshape(4, 4)
+    return U
+
+
+def _batch_igm_pose_frame_13(T):
+    """igm_pose_frame_13 on N states (NumPy arrays, leading axis N)."""
+    T = np.asarray(T, dtype=float)
+    N = T.shape[0]
+    U = _columns(N, [T[:, 0], T[:, 1], T[:, 2], T[:, 3], T[:, 4], T[:, 5], T[:, 6], T[:, 7], T[:, 8], T[:, 9], T[:, 10], T[:, 11], 0, 0, 0, 1]).reshape(N, 4, 4)
+    return U
+
+
+def igm_pose_frame_14(T):
+    """The pose 0T14 wanted by the iterative IGM of frame 14: Z^-1 T for the pose T that dgm_frame_14 returns.
+
+    Input T (16 values): pose, row-major 4x4, as the DGM returns it
+    Returns U (16 values): 0Tn wanted, row-major 4x4
+
+    Cost: 0 mul, 0 add, 0 div, 0 fn.
+
+    Called with T of shape (N, 16) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(T) > 1:
+        return _batch_igm_pose_frame_14(T)
+    U = np.array([T[0], T[1], T[2], T[3], T[4], T[5], T[6], T[7], T[8], T[9], T[10], T[11], 0, 0, 0, 1]).reshape(4, 4)
+    return U
+
+
+def _batch_igm_pose_frame_14(T):
+    """igm_pose_frame_14 on N states (NumPy arrays, leading axis N)."""
+    T = np.asarray(T, dtype=float)
+    N = T.shape[0]
+    U = _columns(N, [T[:, 0], T[:, 1], T[:, 2], T[:, 3], T[:, 4], T[:, 5], T[:, 6], T[:, 7], T[:, 8], T[:, 9], T[:, 10], T[:, 11], 0, 0, 0, 1]).reshape(N, 4, 4)
+    return U
+
+
+def igm_pose_frame_15(T):
+    """The pose 0T15 wanted by the iterative IGM of frame 15: Z^-1 T for the pose T that dgm_frame_15 returns.
+
+    Input T (16 values): pose, row-major 4x4, as the DGM returns it
+    Returns U (16 values): 0Tn wanted, row-major 4x4
+
+    Cost: 0 mul, 0 add, 0 div, 0 fn.
+
+    Called with T of shape (N, 16) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(T) > 1:
+        return _batch_igm_pose_frame_15(T)
+    U = np.array([T[0], T[1], T[2], T[3], T[4], T[5], T[6], T[7], T[8], T[9], T[10], T[11], 0, 0, 0, 1]).reshape(4, 4)
+    return U
+
+
+def _batch_igm_pose_frame_15(T):
+    """igm_pose_frame_15 on N states (NumPy arrays, leading axis N)."""
+    T = np.asarray(T, dtype=float)
+    N = T.shape[0]
+    U = _columns(N, [T[:, 0], T[:, 1], T[:, 2], T[:, 3], T[:, 4], T[:, 5], T[:, 6], T[:, 7], T[:, 8], T[:, 9], T[:, 10], T[:, 11], 0, 0, 0, 1]).reshape(N, 4, 4)
+    return U
+
+
 def ikm(q, xdot, z, eps=IKM_EPS, lambda_max=IKM_LAMBDA_MAX):
     """Inverse kinematic model, numeric: joint velocities for the velocity [V; w] of frame
     16 in frame 0 (the rows of jacobian()).
@@ -12241,6 +12316,99 @@ def igm_all(T, q_current):
 def igm(T, q_current=None):
     """The valid solutions of igm_all, as an array of shape (k, 12)."""
     q, valid = igm_all(T, np.zeros(12) if q_current is None else q_current)
+    return q[valid > 0]
+
+
+def igm_all_frame_13(T, q_current):
+    """Inverse geometric model, ITERATIVE (of frame 13, another leaf of the tree:
+    only the joints of its branch move).
+
+    Levenberg-Marquardt steps on the generated Jacobian from the seed q_current, damping
+    l^2 = 0.5 |e|^2 + 1e-12. Returns (q, valid): q of shape (1, 12), valid [1] when
+    converged (pose error below 1e-12) else [0] with q zero."""
+    U = np.reshape(igm_pose_frame_13(np.ravel(T)), (4, 4))
+    x = np.array(q_current, dtype=float)
+    for _ in range(200):
+        C = np.reshape(transforms(x), (16, 4, 4))[12]
+        err = np.zeros(6)
+        err[:3] = U[:3, 3] - C[:3, 3]
+        err[3:] = 0.5 * sum(np.cross(C[:3, c], U[:3, c]) for c in range(3))
+        e2 = float(err @ err)
+        if not np.isfinite(e2):
+            break
+        if float(err[:3] @ err[:3] + np.sum((U[:3, :3] - C[:3, :3]) ** 2)) < 1e-24:
+            return x.reshape(1, 12), np.array([1])
+        lam2 = 0.5 * e2 + 1e-12
+        J = np.reshape(jacobian_frame_13(x), (6, 12))
+        x = x + J.T @ np.linalg.solve(J @ J.T + lam2 * np.eye(6), err)
+    return np.zeros((1, 12)), np.array([0])
+
+
+def igm_frame_13(T, q_current=None):
+    """The IGM of leaf frame 13 (iterative, from q_current): the solutions, shape (k, 12)."""
+    q, valid = igm_all_frame_13(T, np.zeros(12) if q_current is None else q_current)
+    return q[valid > 0]
+
+
+def igm_all_frame_14(T, q_current):
+    """Inverse geometric model, ITERATIVE (of frame 14, another leaf of the tree:
+    only the joints of its branch move).
+
+    Levenberg-Marquardt steps on the generated Jacobian from the seed q_current, damping
+    l^2 = 0.5 |e|^2 + 1e-12. Returns (q, valid): q of shape (1, 12), valid [1] when
+    converged (pose error below 1e-12) else [0] with q zero."""
+    U = np.reshape(igm_pose_frame_14(np.ravel(T)), (4, 4))
+    x = np.array(q_current, dtype=float)
+    for _ in range(200):
+        C = np.reshape(transforms(x), (16, 4, 4))[13]
+        err = np.zeros(6)
+        err[:3] = U[:3, 3] - C[:3, 3]
+        err[3:] = 0.5 * sum(np.cross(C[:3, c], U[:3, c]) for c in range(3))
+        e2 = float(err @ err)
+        if not np.isfinite(e2):
+            break
+        if float(err[:3] @ err[:3] + np.sum((U[:3, :3] - C[:3, :3]) ** 2)) < 1e-24:
+            return x.reshape(1, 12), np.array([1])
+        lam2 = 0.5 * e2 + 1e-12
+        J = np.reshape(jacobian_frame_14(x), (6, 12))
+        x = x + J.T @ np.linalg.solve(J @ J.T + lam2 * np.eye(6), err)
+    return np.zeros((1, 12)), np.array([0])
+
+
+def igm_frame_14(T, q_current=None):
+    """The IGM of leaf frame 14 (iterative, from q_current): the solutions, shape (k, 12)."""
+    q, valid = igm_all_frame_14(T, np.zeros(12) if q_current is None else q_current)
+    return q[valid > 0]
+
+
+def igm_all_frame_15(T, q_current):
+    """Inverse geometric model, ITERATIVE (of frame 15, another leaf of the tree:
+    only the joints of its branch move).
+
+    Levenberg-Marquardt steps on the generated Jacobian from the seed q_current, damping
+    l^2 = 0.5 |e|^2 + 1e-12. Returns (q, valid): q of shape (1, 12), valid [1] when
+    converged (pose error below 1e-12) else [0] with q zero."""
+    U = np.reshape(igm_pose_frame_15(np.ravel(T)), (4, 4))
+    x = np.array(q_current, dtype=float)
+    for _ in range(200):
+        C = np.reshape(transforms(x), (16, 4, 4))[14]
+        err = np.zeros(6)
+        err[:3] = U[:3, 3] - C[:3, 3]
+        err[3:] = 0.5 * sum(np.cross(C[:3, c], U[:3, c]) for c in range(3))
+        e2 = float(err @ err)
+        if not np.isfinite(e2):
+            break
+        if float(err[:3] @ err[:3] + np.sum((U[:3, :3] - C[:3, :3]) ** 2)) < 1e-24:
+            return x.reshape(1, 12), np.array([1])
+        lam2 = 0.5 * e2 + 1e-12
+        J = np.reshape(jacobian_frame_15(x), (6, 12))
+        x = x + J.T @ np.linalg.solve(J @ J.T + lam2 * np.eye(6), err)
+    return np.zeros((1, 12)), np.array([0])
+
+
+def igm_frame_15(T, q_current=None):
+    """The IGM of leaf frame 15 (iterative, from q_current): the solutions, shape (k, 12)."""
+    q, valid = igm_all_frame_15(T, np.zeros(12) if q_current is None else q_current)
     return q[valid > 0]
 
 

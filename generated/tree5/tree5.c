@@ -2301,6 +2301,34 @@ void tree5_igm_pose_batch(int count, const double *TREE5_RESTRICT T, double *TRE
         tree5_igm_pose(T + (long)k * 16, U + (long)k * 16);
 }
 
+/* The pose 0T3 wanted by the iterative IGM of frame 3: Z^-1 T for the pose T that dgm_frame_3 returns. Cost: 0 mul, 0 add, 0 div, 0 fn. */
+void tree5_igm_pose_frame_3(const double T[16], double U[16])
+{
+    U[0] = T[0];
+    U[1] = T[1];
+    U[2] = T[2];
+    U[3] = T[3];
+    U[4] = T[4];
+    U[5] = T[5];
+    U[6] = T[6];
+    U[7] = T[7];
+    U[8] = T[8];
+    U[9] = T[9];
+    U[10] = T[10];
+    U[11] = T[11];
+    U[12] = 0;
+    U[13] = 0;
+    U[14] = 0;
+    U[15] = 1;
+}
+
+/* tree5_igm_pose_frame_3 on count states, one after the other (row k of T and of the outputs at k times their size). */
+void tree5_igm_pose_frame_3_batch(int count, const double *TREE5_RESTRICT T, double *TREE5_RESTRICT U)
+{
+    for (int k = 0; k < count; ++k)
+        tree5_igm_pose_frame_3(T + (long)k * 16, U + (long)k * 16);
+}
+
 /* Eigenvalues of the symmetric k x k matrix a (row-major, destroyed), cyclic Jacobi. */
 static void tree5_sym_eigenvalues(int k, double *a, double *eig)
 {
@@ -2446,6 +2474,55 @@ int tree5_igm(const double T[16], const double q_current[5], double q[5], int va
         }
         const double lam2 = 0.5 * e2 + 1e-12;
         tree5_jacobian(x, J);
+        /* (J^T J + l^2 I) dq = J^T e */
+        for (int r = 0; r < 5; ++r) {
+            rhs[r] = 0.0;
+            for (int m = 0; m < 6; ++m) rhs[r] += J[m * 5 + r] * err[m];
+            for (int c = 0; c < 5; ++c) {
+                double v = r == c ? lam2 : 0.0;
+                for (int m = 0; m < 6; ++m) v += J[m * 5 + r] * J[m * 5 + c];
+                G[r * 5 + c] = v;
+            }
+        }
+        if (tree5_cholesky_solve(5, G, rhs, y)) break;
+        for (int m = 0; m < 5; ++m) x[m] += y[m];
+    }
+    for (int i = 0; i < 5; ++i) q[i] = 0.0;
+    valid[0] = 0;
+    return 0;
+}
+
+/* Iterative IGM (no closed form found): Levenberg-Marquardt steps on the generated Jacobian,
+ * damping l^2 = 0.5 |e|^2 + 1e-12 (Sugihara), quadratic convergence near a regular solution. */
+int tree5_igm_frame_3(const double T[16], const double q_current[5], double q[5], int valid[1])
+{
+    double U[16], Tall[96], x[5], err[6], J[30];
+    double G[25], rhs[5], y[5];
+    tree5_igm_pose_frame_3(T, U);
+    for (int i = 0; i < 5; ++i) x[i] = q_current[i];
+    for (int it = 0; it < 200; ++it) {
+        tree5_transforms(x, Tall);
+        const double *C = Tall + 32;
+        double e2 = 0.0, d2 = 0.0;
+        for (int r = 0; r < 3; ++r) {
+            const int a = (r + 1) % 3, b = (r + 2) % 3;
+            err[r] = U[4 * r + 3] - C[4 * r + 3];
+            /* orientation error 0.5 (s x sd + n x nd + a x ad), in frame 0 */
+            err[3 + r] = 0.0;
+            for (int c = 0; c < 3; ++c) {
+                err[3 + r] += 0.5 * (C[4 * a + c] * U[4 * b + c] - C[4 * b + c] * U[4 * a + c]);
+                d2 += (U[4 * r + c] - C[4 * r + c]) * (U[4 * r + c] - C[4 * r + c]);
+            }
+        }
+        for (int i = 0; i < 6; ++i) e2 += err[i] * err[i];
+        if (!isfinite(e2)) break;
+        if (e2 - err[3] * err[3] - err[4] * err[4] - err[5] * err[5] + d2 < 1e-24) {
+            for (int i = 0; i < 5; ++i) q[i] = x[i];
+            valid[0] = 1;
+            return 1;
+        }
+        const double lam2 = 0.5 * e2 + 1e-12;
+        tree5_jacobian_frame_3(x, J);
         /* (J^T J + l^2 I) dq = J^T e */
         for (int r = 0; r < 5; ++r) {
             rhs[r] = 0.0;

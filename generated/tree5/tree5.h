@@ -398,6 +398,19 @@ void tree5_igm_pose(const double T[16], double U[16]);
 void tree5_igm_pose_batch(int count, const double *TREE5_RESTRICT T, double *TREE5_RESTRICT U);
 
 /**
+ * tree5_igm_pose_frame_3: The pose 0T3 wanted by the iterative IGM of frame 3: Z^-1 T for the pose T that dgm_frame_3 returns.
+ *
+ * in  T[16]: pose, row-major 4x4, as the DGM returns it
+ * out U[16]: 0Tn wanted, row-major 4x4
+ *
+ * Cost: 0 mul, 0 add, 0 div, 0 fn.
+ */
+void tree5_igm_pose_frame_3(const double T[16], double U[16]);
+/** tree5_igm_pose_frame_3_batch: tree5_igm_pose_frame_3 on count states in one call. Row k of T and of
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what tree5_igm_pose_frame_3 gives. */
+void tree5_igm_pose_frame_3_batch(int count, const double *TREE5_RESTRICT T, double *TREE5_RESTRICT U);
+
+/**
  * tree5_ctc_step: computed-torque control (eqs. [159]-[161]) for one control
  * period: tau = IDM(q, qd, w) with w = qdd_des + Kd (qd_des - qd) + Kp (q_des - q), through
  * tree5_idm. Kp = w^2, Kd = 2 xi w give the error dynamics of eqs. [162]-[163].
@@ -448,6 +461,21 @@ int tree5_ikm(const double q[5], const double xdot[6], double qdot[5], double in
  * Returns the number of solutions, 0 or 1.
  */
 int tree5_igm(const double T[16], const double q_current[5], double q[5], int valid[1]);
+
+/**
+ * tree5_igm_frame_3: inverse geometric model of the tree's leaf frame 3,
+ * ITERATIVE: Levenberg-Marquardt steps on tree5_jacobian_frame_3 from q_current, on the
+ * pose error of frame 3. Only the joints of its branch move (the other columns of
+ * that Jacobian are zero): a two-arm robot solves each arm separately.
+ *
+ * in  T[16]: wanted pose, row-major 4x4, as tree5_dgm_frame_3 returns it
+ * in  q_current[5]: seed configuration (the other branches' joints are copied)
+ * out q[5]: the solution (zero when it did not converge)
+ * out valid[1]: 1 when converged (pose error below 1e-12), else 0
+ *
+ * Returns the number of solutions, 0 or 1.
+ */
+int tree5_igm_frame_3(const double T[16], const double q_current[5], double q[5], int valid[1]);
 
 #ifdef __cplusplus
 }

@@ -231,15 +231,21 @@ def _dead_code(prog: IgmProgram) -> None:
             need.discard(b.eps)
 
 
-def pose_program(robot: Robot):
+def pose_program(robot: Robot, leaf: int | None = None):
     """``igm_pose``: the wanted pose of the terminal frame, Z^-1 T E^-1, for the iterative
-    solver used when Paul's method finds no closed form."""
+    solver used when Paul's method finds no closed form; ``igm_pose_frame_<k>``: Z^-1 T for
+    a tree's other leaf k (the pose dgm_frame_<k> returns), for its iterative IGM."""
     from ..program import Program
     from ..transforms import Placement
 
-    prog = Program(name="igm_pose", doc="The pose 0Tn of the terminal frame wanted by the "
-                   "iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns.",
-                   constants=dict(robot.constant_symbols))
+    if leaf is None:
+        prog = Program(name="igm_pose", doc="The pose 0Tn of the terminal frame wanted by "
+                       "the iterative IGM: Z^-1 T E^-1 for the pose T that the DGM returns.",
+                       constants=dict(robot.constant_symbols))
+    else:
+        prog = Program(name=f"igm_pose_frame_{leaf}", doc=f"The pose 0T{leaf} wanted by the "
+                       f"iterative IGM of frame {leaf}: Z^-1 T for the pose T that "
+                       f"dgm_frame_{leaf} returns.", constants=dict(robot.constant_symbols))
     prog.reserve(*(s.name for s in robot.constant_symbols))
     T = [symbol(f"T{i}{k}") for i in range(4) for k in range(4)]
     prog.add_input("T", T, "pose, row-major 4x4, as the DGM returns it")
@@ -249,7 +255,7 @@ def pose_program(robot: Robot):
     P = Placement.from_matrix(sp.Matrix(4, 4, T))
     if robot.Z is not None:
         P = Placement.from_matrix(robot.Z).inverse() * P
-    if robot.E is not None:
+    if robot.E is not None and leaf is None:
         P = P * Placement.from_matrix(robot.E).inverse()
     prog.add_output("U", (4, 4), [sp.expand(e) for e in P.matrix()],
                     "0Tn wanted, row-major 4x4")
