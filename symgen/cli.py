@@ -84,7 +84,8 @@ class _Group(click.Group):
 @click.group(cls=_Group)
 @click.version_option(__version__, prog_name="symgen")
 def main():
-    """Symbolic models of serial robots (Khalil-Kleinfinger notation) as C and Python."""
+    """Symbolic models of robots (serial chains, trees, floating bases; Khalil-Kleinfinger
+    notation) as C, Python, C++ and MATLAB/Octave, and their identification from logs."""
 
 
 @main.command()
@@ -453,7 +454,8 @@ def _needs(*modules: str) -> None:
 @main.command()
 @click.argument("table_path", metavar="TABLE", type=click.Path(dir_okay=False))
 @click.argument("log_path", metavar="LOG", type=click.Path(dir_okay=False, exists=True))
-@click.option("--validate", default=0.3, show_default=True, type=click.FloatRange(0, 0.9),
+@click.option("--validate", default=0.3, show_default=True,
+              type=click.FloatRange(0, 0.9, max_open=True),
               help="share of the log, at its end, held out for validation")
 @click.option("--cutoff", default="auto", show_default=True, metavar="auto|HZ",
               help="low-pass cutoff of positions, velocities and torques")
