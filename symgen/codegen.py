@@ -169,12 +169,20 @@ def cost_summary(robot: Robot, built: BuiltSet, languages=LANGUAGES,
         else:
             out.append(("igm", "iterative: Levenberg-Marquardt steps on transforms and "
                                "jacobian"))
+        from .models.geometry import other_leaves
+
+        for k in other_leaves(robot):
+            out.append((f"igm_frame_{k}", "iterative: Levenberg-Marquardt steps on transforms "
+                                          f"and jacobian_frame_{k}"))
     names = {b.program.name for b in built}
     if "ikm" in resolve(models) and "jacobian" in names:
         out.append(("ikm", "jacobian + LU (6 joints) or damped least squares"))
     if "ctc" in models and "idm" in names:
         n = robot.dof
         out.append(("ctc_step", f"idm + {2 * n} mul, {4 * n} add"))
+    if "c" in languages:  # the C batches: every function with a state input, in a loop
+        out += [(f"{b.program.name}_batch", f"{b.program.name} on count states (C)")
+                for b in built if any(not i.parameter for i in b.program.inputs)]
     return out
 
 
