@@ -5,6 +5,8 @@ again; small fractions such as 1/2 stay fractions."""
 
 from __future__ import annotations
 
+import math
+
 import sympy as sp
 from sympy.printing.str import StrPrinter
 
@@ -39,3 +41,12 @@ def decimals(e):
         return e
     reps = {r: sp.Float(float(r)) for r in e.atoms(sp.Rational) if r.q > MAX_DENOMINATOR}
     return e.xreplace(reps) if reps else e
+
+
+def rounded(x: float, digits: int = 10) -> float | None:
+    """``x`` to ``digits`` significant digits, for files people read (identified.yaml,
+    trajectories); None (YAML null, JSON null) for a value that does not exist (NaN)."""
+    x = float(x)
+    if math.isnan(x):
+        return None
+    return float(f"{x:.{digits}g}") if math.isfinite(x) else x

@@ -186,7 +186,11 @@ def files(robot: Robot, ex: Excitation, samples: int, csv_name: str) -> tuple[st
 
     import yaml
 
+    from ..readable import rounded
     from ..version import __version__
+
+    def _num(x, digits=12):
+        return rounded(x, digits)
 
     f = ex.trajectory
     t = np.arange(samples) * f.period / samples
@@ -225,7 +229,3 @@ def files(robot: Robot, ex: Excitation, samples: int, csv_name: str) -> tuple[st
     for k in range(t.size):
         w.writerow([f"{t[k]:.9g}", *(f"{v:.12g}" for v in (*q[k], *qd[k], *qdd[k]))])
     return yaml_text, buf.getvalue()
-
-
-def _num(x: float, digits: int = 12) -> float:
-    return float(f"{float(x):.{digits}g}")

@@ -12,17 +12,10 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from ..readable import rounded as _num
 from ..version import __version__
 from .model import BODY_KEYS, JOINT_KEYS
 from .pipeline import Result
-
-
-def _num(x: float, digits: int = 10) -> float | None:
-    """Rounded for reading; None (null) for a value that does not exist (NaN)."""
-    x = float(x)
-    if np.isnan(x):
-        return None
-    return float(f"{x:.{digits}g}") if np.isfinite(x) else x
 
 
 def _list(a, digits: int = 6) -> list[float | None]:

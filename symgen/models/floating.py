@@ -62,14 +62,23 @@ def _twist(prog: Program, name: str, doc: str) -> tuple[sp.Matrix, sp.Matrix]:
 
 
 def _gravity0(prog: Program, robot: Robot) -> sp.Matrix:
+    """g0 = R0' g: the table's gravity (in the world; symbolic components are the ``grav``
+    input, as for a fixed base) in the moving frame 0."""
+    from .dynamics import _gravity_input
+
     R = [symbol(f"R0{r}{c}") for r in (1, 2, 3) for c in (1, 2, 3)]
     prog.add_input("R0", R, "orientation of frame 0 in the world (wR0), 3 x 3 row-major")
-    for s in sorted({s for g in robot.gravity for s in sp.sympify(g).free_symbols
-                     if s.name in ("G1", "G2", "G3")}, key=lambda s: s.name):
-        raise ValueError(f"{robot.name}: a floating base needs numeric gravity ({s})")
-    Rm = sp.Matrix(3, 3, R)
-    g = sp.Matrix([sp.sympify(x) for x in robot.gravity])
-    return _vec(prog, "GV", 0, Rm.T * g)
+    g = sp.Matrix([sp.sympify(x) for x in _gravity_input(prog, robot)])
+    return _vec(prog, "GV", 0, sp.Matrix(3, 3, R).T * g)
+
+
+def _centre_of_mass(prog: Program, comp) -> tuple[sp.Expr, sp.Expr, sp.Matrix]:
+    """(total mass, its guarded inverse, centre of mass in frame 0) from the composite of
+    the whole robot, comp[0] = (J, MS, M)."""
+    _, MS0, M0 = comp[0]
+    inv = prog.assign("IMTOT", 1 / prog.guard("MTOT", M0))
+    return M0, inv, sp.Matrix([prog.assign(f"COM{a}", MS0[k] * inv)
+                               for k, a in enumerate("XYZ")])
 
 
 V0_DOC = "[v0; w0] velocity of O_0 and angular velocity of the base, in frame 0"
@@ -182,13 +191,9 @@ def com_floating(robot: Robot) -> Program:
                        "inertia matrix over the mass).")
     slots = _slots(prog, robot)
     A, comp = composite(prog, robot, slots, floating=True)
-    _, MS0, M0 = comp[0]
-    inv = prog.guard("MTOT", M0)
-    inv = prog.assign("IMTOT", 1 / inv)
+    M0, inv, c = _centre_of_mass(prog, comp)
     prog.add_output("mass", (1,), [M0], "total mass [kg]")
-    prog.add_output("c", (3,), [prog.assign(f"COM{a}", MS0[k] * inv)
-                                for k, a in enumerate("XYZ")],
-                    "centre of mass in frame 0 [m]")
+    prog.add_output("c", (3,), list(c), "centre of mass in frame 0 [m]")
     prog.add_output("Jcom", (3, n), [A[r, c] * inv for r in range(3) for c in range(n)],
                     f"Jcom, 3 x {n} row-major, columns [v0 (3), w0 (3), qd (n)]")
     return prog
@@ -210,9 +215,7 @@ def momentum_floating(robot: Robot) -> Program:
     nu = list(v0) + list(w0) + list(qd)
     h = [prog.assign(f"HM{k + 1}", sum(A[k, c] * nu[c] for c in range(A.shape[1])))
          for k in range(6)]
-    _, MS0, M0 = comp[0]
-    inv = prog.assign("IMTOT", 1 / prog.guard("MTOT", M0))
-    c = sp.Matrix([prog.assign(f"COM{a}", MS0[k] * inv) for k, a in enumerate("XYZ")])
+    _, _, c = _centre_of_mass(prog, comp)
     p = sp.Matrix(h[:3])
     kG = sp.Matrix(h[3:]) - cross(c, p)
     prog.add_output("h", (6,), list(p) + list(kG),
