@@ -10,7 +10,7 @@ from . import backends, passes
 from .backends.function import Arg
 from .describe import parameter_table
 from .models.inverse_geometry import BuiltIgm, build_igm  # noqa: F401 (part of the API)
-from .models.registry import DEFAULT_MODELS, MODELS, REQUIRES
+from .models.registry import DEFAULT_MODELS, MODELS, REQUIRES, applicable
 from .models.robot_data import RobotData
 from .opcount import OpCount, count_program
 from .program import Program
@@ -96,7 +96,7 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
     term) are computed once and passed to every builder; ``jobs`` > 1 builds the models in
     that many processes, the parent computing those results first. The programs are the
     same either way."""
-    keys = resolve(models)
+    keys = applicable(robot, resolve(models))
     built = BuiltSet()
     data = RobotData(robot)
     built.data = data
@@ -175,9 +175,9 @@ def cost_summary(robot: Robot, built: BuiltSet, languages=LANGUAGES,
             out.append((f"igm_frame_{k}", "iterative: Levenberg-Marquardt steps on transforms "
                                           f"and jacobian_frame_{k}"))
     names = {b.program.name for b in built}
-    if "ikm" in resolve(models) and "jacobian" in names:
+    if "ikm" in applicable(robot, resolve(models)) and "jacobian" in names:
         out.append(("ikm", "jacobian + LU (6 joints) or damped least squares"))
-    if "ctc" in models and "idm" in names:
+    if "ctc" in applicable(robot, models) and "idm" in names:
         n = robot.dof
         out.append(("ctc_step", f"idm + {2 * n} mul, {4 * n} add"))
     if "c" in languages:  # the C batches: every function with a state input, in a loop
@@ -300,8 +300,8 @@ def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
     )
     inp = backends.RenderInput(
         robot=robot, built=list(built), models=tuple(models), scalar=scalar, common=common,
-        ikm=ikm_data(robot, built) if "ikm" in resolve(models) else None,
-        ctc=ctc_data(robot, built) if "ctc" in models else None,
+        ikm=ikm_data(robot, built) if "ikm" in applicable(robot, resolve(models)) else None,
+        ctc=ctc_data(robot, built) if "ctc" in applicable(robot, models) else None,
         igm=igm_data(robot, getattr(built, "igm", None)))
     files: dict[str, str] = {}
     for lang in backends.NAMES:

@@ -56,6 +56,17 @@ class Frame:
 
 
 @dataclass(frozen=True)
+class Cut:
+    """A cut joint of a closed loop (Khalil & Dombre, closed structures): ``frame`` (n+k
+    in the table) is carried by link ``frame.ant`` through the cut joint's own variable,
+    and when the loop is closed its origin and joint axis coincide with those of frame
+    ``closes``, on the link at the other side of the cut joint. It carries no mass."""
+
+    frame: Frame
+    closes: int
+
+
+@dataclass(frozen=True)
 class Robot:
     name: str
     frames: tuple[Frame, ...]
@@ -76,6 +87,23 @@ class Robot:
     # a free 6-DOF base (frame 0 moves) and the base link's XX..M (about O_0, in frame 0)
     floating: bool = False
     base_inertia: dict = field(default_factory=dict)
+    # the cut joints of a closed structure (frames n+1..n+B of the table); frames 1..n are
+    # its equivalent tree, on which every tree model is built
+    cuts: tuple[Cut, ...] = ()
+
+    @property
+    def closed(self) -> bool:
+        return bool(self.cuts)
+
+    @property
+    def actuated(self) -> tuple[Frame, ...]:
+        """The actuated joints (mu = 1); all joints of an open structure."""
+        return tuple(f for f in self.joints if f.mu == 1)
+
+    @property
+    def passive(self) -> tuple[Frame, ...]:
+        """The tree's passive joints (mu = 0), solved from the loop constraints."""
+        return tuple(f for f in self.joints if f.mu == 0)
 
     @property
     def n_frames(self) -> int:

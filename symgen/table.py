@@ -14,7 +14,7 @@ import sympy as sp
 
 from . import expressions
 from .errors import Problem, TableError
-from .robot import GEOMETRIC_KEYS, INERTIAL_KEYS, Frame, Robot, symbol
+from .robot import GEOMETRIC_KEYS, INERTIAL_KEYS, Cut, Frame, Robot, symbol
 from .yamlnodes import DuplicateKeyError, Located, YamlSyntaxError, load_located
 
 TOP_KEYS = ("name", "title", "source", "constants", "parameters", "gravity", "base",
@@ -23,7 +23,8 @@ BASE_BODY_KEYS = INERTIAL_KEYS[:10]
 KINEMATICS_KEYS = ("projections", "frames")
 IGM_KEYS = ("fixed", "task")
 TASK_ELEMENTS = ("sx", "sy", "sz", "nx", "ny", "nz", "ax", "ay", "az", "Px", "Py", "Pz")
-FRAME_KEYS = ("j", "label", "ant", "sigma", "mu", *GEOMETRIC_KEYS, "inertia", "limits", "kv", "ka")
+FRAME_KEYS = ("j", "label", "ant", "sigma", "mu", *GEOMETRIC_KEYS, "inertia", "limits", "kv", "ka",
+              "closes")
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 _QNAME = re.compile(r"^q(\d+)$")
@@ -256,6 +257,7 @@ def _build(ck: _Checker, root: Located) -> Robot | None:
 
     # -- frames ---------------------------------------------------------------------------------
     frames: list[Frame] = []
+    cuts: tuple[Cut, ...] = ()
     if "frames" not in top:
         ck.error(root, "frames", "missing (one entry per frame j = 1..n)")
     elif not top["frames"].is_list() or not top["frames"].value:
@@ -266,6 +268,8 @@ def _build(ck: _Checker, root: Located) -> Robot | None:
             f = _frame(ck, fnode, idx + 1, value, labels)
             if f is not None:
                 frames.append(f)
+        if not ck.problems:
+            frames, cuts = _cuts(ck, top["frames"].value, frames)
 
     # -- base and tool frames ------------------------------------------------------------------
     mats = {}
@@ -280,7 +284,7 @@ def _build(ck: _Checker, root: Located) -> Robot | None:
 
     if ck.problems or name is None:
         return None
-    return Robot(
+    robot = Robot(
         notes=tuple(ck.notes),
         kinematics=kin,
         igm=igm,
@@ -296,7 +300,74 @@ def _build(ck: _Checker, root: Located) -> Robot | None:
         path=ck.path,
         floating=floating,
         base_inertia=base_inertia,
+        cuts=cuts,
     )
+    if cuts or robot.passive:
+        _check_loops(ck, top["frames"].value, robot)
+    return robot
+
+
+def _cuts(ck: _Checker, fnodes: list[Located], frames: list[Frame]
+          ) -> tuple[list[Frame], tuple[Cut, ...]]:
+    """Split the table into its equivalent tree (frames 1..n) and the cut frames n+1..n+B,
+    which come last and name with ``closes`` the frame they coincide with."""
+    cut_at = [k for k, node in enumerate(fnodes) if node.is_map() and "closes" in node.value]
+    if not cut_at:
+        return frames, ()
+    n = cut_at[0]
+    tree, cuts = frames[:n], []
+    for k, (node, f) in enumerate(zip(fnodes[n:], frames[n:]), start=n):
+        fld = f"frames[{k + 1}]"
+        fmap = node.value
+        if "closes" not in fmap:
+            ck.error(node, fld, f"the cut frames (with closes) come last: frame {k + 1} "
+                     f"follows the cut frame {n + 1}")
+            continue
+        c = ck.integer(fmap["closes"], f"{fld}.closes")
+        if c is None:
+            continue
+        if not 1 <= c <= n:
+            ck.error(fmap["closes"], f"{fld}.closes", f"must name a frame of the tree "
+                     f"(1..{n}), got {c}")
+            continue
+        if f.ant > n:
+            ck.error(fmap.get("ant", node), f"{fld}.ant", f"a cut frame is carried by a "
+                     f"frame of the tree (0..{n}), got {f.ant}")
+            continue
+        if c == f.ant:
+            ck.error(fmap["closes"], f"{fld}.closes", f"frame {c} is the cut frame's own "
+                     "antecedent: the loop encloses nothing")
+            continue
+        if f.sigma == 2:
+            ck.error(fmap.get("sigma", node), f"{fld}.sigma", "a cut frame is a joint: "
+                     "0 (revolute) or 1 (prismatic)")
+            continue
+        if "mu" in fmap and f.mu == 1:
+            ck.error(fmap["mu"], f"{fld}.mu", "a cut joint is passive: must be 0")
+            continue
+        for key in ("inertia", "limits", "kv", "ka"):
+            if key in fmap:
+                ck.error(fmap[key], f"{fld}.{key}", "a cut frame carries no link: "
+                         f"no {key}", key=True)
+        cuts.append(Cut(frame=Frame(j=f.j, ant=f.ant, sigma=f.sigma, mu=0, q=f.q,
+                                    label=f.label, **f.geometry()), closes=c))
+    return tree, tuple(cuts)
+
+
+def _check_loops(ck: _Checker, fnodes: list[Located], robot: Robot) -> None:
+    """A closed structure must close at its reference configuration (every q = 0) and
+    have as many actuated joints as it has degrees of freedom (``symgen.loops``)."""
+    from .loops import LoopError, analyze
+
+    try:
+        analyze(robot)
+    except LoopError as exc:
+        node = fnodes[exc.frame - 1] if exc.frame and exc.frame <= len(fnodes) else None
+        if node is not None and exc.key and node.is_map() and exc.key in node.value:
+            node = node.value[exc.key]
+        field = f"frames[{exc.frame}]" + (f".{exc.key}" if exc.key else "") if exc.frame \
+            else "frames"
+        ck.error(node, field, exc.message)
 
 
 def _base(ck: _Checker, top: dict, value) -> tuple[bool, dict]:

@@ -6,7 +6,16 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..program import Program
-from . import dynamics, floating, fused, geometry, inverse_geometry, inverse_kinematics, kinematics
+from . import (
+    closed_loop,
+    dynamics,
+    floating,
+    fused,
+    geometry,
+    inverse_geometry,
+    inverse_kinematics,
+    kinematics,
+)
 from .robot_data import RobotData
 
 CHRISTOFFEL_UP_TO = 8
@@ -32,6 +41,7 @@ class Model:
     dynamic: bool = False  # needs the base parameters (RobotData.base)
     gyro: bool = False  # built around the Newton-Euler IDM (RobotData.gyro)
     optional: bool = False  # generated when asked for, not by default
+    open_only: bool = False  # meaningless for a closed structure's equivalent tree
 
 
 def _idm(d: RobotData) -> list[list[Program]]:
@@ -60,6 +70,23 @@ def _floating(d: RobotData) -> list[list[Program]]:
             [floating.momentum_floating(r)]]
 
 
+def _closed(d: RobotData) -> list[list[Program]]:
+    """A closed structure's models in its actuated joints, each the tree's model closed
+    by the loops' solution (``closed_loop``); nothing for an open structure."""
+    r = d.robot
+    if not r.closed:
+        return []
+    cl, g, b = d.closure, d.gyro, d.base
+    c = closed_loop
+    return [[c.passive(cl)], [c.loop_jacobian(cl)], [c.loop_rates(cl)],
+            [c.dgm_closed(cl, geometry.dgm(r, o)) for o in ("backward", "forward")],
+            [c.idm_closed(cl, dynamics.idm(r, gyro=g, base=b))],
+            [c.inertia_closed(cl, dynamics.inertia(r, "composite", b))],
+            [c.gravity_closed(cl, dynamics.gravity(r, b))],
+            [c.ddm_closed(cl, dynamics.fused_dynamics(r, g, "composite", b))],
+            [c.regressor_closed(cl, dynamics.regressor(r, b))]]
+
+
 MODELS: dict[str, Model] = {
     # a tree's other leaves get dgm_frame_<k> (and jacobian_frame_<k>) too
     "dgm": Model(lambda d: [[geometry.dgm(d.robot, "backward", k),
@@ -77,10 +104,10 @@ MODELS: dict[str, Model] = {
     "acceleration": Model(lambda d: [[kinematics.acceleration(d.robot)]],
                           "operational acceleration"),
     "ijacobian": Model(lambda d: inverse_kinematics.ijacobian_models(d.robot),
-                       "inverse Jacobians in closed form (eq. [37])"),
+                       "inverse Jacobians in closed form (eq. [37])", open_only=True),
     "ikm": Model(None, "inverse kinematic model: LU or damped least squares on the "
                  "generated Jacobian, written by each backend", kind="solver",
-                 requires=("jacobian",)),
+                 requires=("jacobian",), open_only=True),
     "idm": Model(_idm, "inverse dynamics (base and standard parameters, external wrench)",
                  dynamic=True, gyro=True),
     "inertia": Model(lambda d: [dynamics.inertia_alternatives(d.robot, d.base)],
@@ -101,9 +128,14 @@ MODELS: dict[str, Model] = {
     # the iterative fallback of the IGM runs on transforms, the Jacobian and ikm's solver
     "igm": Model(lambda d: inverse_geometry.build_igm(d.robot),
                  "inverse geometric model by Paul's method", kind="igm",
-                 requires=("transforms", "ikm")),
+                 requires=("transforms", "ikm"), open_only=True),
     "ctc": Model(None, "computed-torque control step around the generated IDM, written by "
-                 "each backend", kind="solver", requires=("idm",), dynamic=True),
+                 "each backend", kind="solver", requires=("idm",), dynamic=True,
+                 open_only=True),
+    # a closed structure (cut frames in the table): passive joints, W, the rates, and the
+    # DGM, IDM, inertia, gravity, DDM and regressor in the actuated joints
+    "closed": Model(_closed, "closed-loop models in the actuated joints", dynamic=True,
+                    gyro=True),
     "dynamics": Model(lambda d: [[dynamics.fused_dynamics(d.robot, d.gyro, m, d.base)
                                   for m in ("composite", "columns")]],
                       "tau, A and Q of one state in one call, sharing intermediates",
@@ -112,6 +144,11 @@ MODELS: dict[str, Model] = {
                         "T, J and J'qd of one state in one call, sharing intermediates",
                         optional=True),
 }
+
+def applicable(robot, keys) -> tuple[str, ...]:
+    """``keys`` without the models a closed structure's equivalent tree has no use for."""
+    return tuple(k for k in keys if not (robot.closed and MODELS[k].open_only))
+
 
 OPTIONAL = tuple(k for k, m in MODELS.items() if m.optional)
 REQUIRES = {k: m.requires for k, m in MODELS.items() if m.requires}

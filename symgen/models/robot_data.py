@@ -2,6 +2,7 @@
 model builders explicitly (as Pinocchio keeps a model's derived quantities in its Data):
 
 - ``base``: the base inertial parameters (``symgen.base_parameters``);
+- ``closure``: a closed structure's loops (``symgen.loops``) and their solution;
 - ``gyro``: the form of the gyroscopic term w x (J w) that makes this robot's IDM cheapest
   (``dynamics.best_gyro``), used by every Newton-Euler based model.
 
@@ -22,6 +23,7 @@ class RobotData:
     robot: Robot
     _base: BaseParameters | None = None
     _gyro: str | None = None
+    _closure: object | None = None
 
     @property
     def base(self) -> BaseParameters:
@@ -36,3 +38,14 @@ class RobotData:
 
             self._gyro = best_gyro(self.robot, self.base)
         return self._gyro
+
+    @property
+    def closure(self):
+        """A closed structure's loops and their closed-form solution
+        (``closed_loop.Closure``)."""
+        if self._closure is None:
+            from ..loops import analyze
+            from .closed_loop import Closure
+
+            self._closure = Closure(analyze(self.robot))
+        return self._closure

@@ -107,7 +107,17 @@ def pinocchio_model(robot: Robot, values: dict, floating: bool = False):
     if floating:  # frame 0 moves: a free-flyer root joint carries the base link
         ids.joint_of[0] = ids[0] = model.addJoint(0, pin.JointModelFreeFlyer(),
                                                   pin.SE3.Identity(), "base")
+    # depth first: Pinocchio's algorithms on trees (crba, the constrained dynamics) take
+    # each subtree's joints to be contiguous; a table may list its branches interleaved
+    children: dict[int, list] = {}
     for f in robot.frames:
+        children.setdefault(f.ant, []).append(f)
+    order, stack = [], list(reversed(children.get(0, [])))
+    while stack:
+        f = stack.pop()
+        order.append(f)
+        stack.extend(reversed(children.get(f.j, [])))
+    for f in order:
         g = {k: float(sp.sympify(getattr(f, k)).subs(values).subs(
             {f.q: 0} if f.q is not None else {}))
              for k in ("gamma", "b", "alpha", "d", "theta", "r")}
