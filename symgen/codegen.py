@@ -189,7 +189,8 @@ def cost_summary(robot: Robot, built: BuiltSet, languages=LANGUAGES,
 def ikm_data(robot: Robot, built: list[BuiltModel]) -> dict | None:
     """What every backend needs to write the numeric inverse kinematic model (arguments
     named and sized; each backend declares them in its language)."""
-    if not any(b.program.name == "jacobian" for b in built):
+    if not applicable(robot, ("ikm",)) or not any(b.program.name == "jacobian"
+                                                   for b in built):
         return None
     n = robot.dof
     redundant = n > 6
@@ -265,7 +266,7 @@ def ctc_data(robot: Robot, built: list[BuiltModel]) -> dict | None:
     """The computed-torque step (eqs. [159]-[161]) calls the generated IDM with
     w = qdd_d + Kd (qd_d - qd) + Kp (q_d - q): its arguments, named and sized."""
     idm = next((b.program for b in built if b.program.name == "idm"), None)
-    if idm is None:
+    if idm is None or not applicable(robot, ("ctc",)):
         return None
     n = robot.dof
     state = [Arg(nm, "", doc, n, False) for nm, doc in (

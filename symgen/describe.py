@@ -11,9 +11,14 @@ def parameter_rows(robot: Robot, headers=None) -> tuple[list[str], list[list[str
     the tree/actuation and gamma/b columns when they carry only their defaults."""
     cols = headers or ("j", "ant", "sigma", "mu", "gamma", "b", "alpha", "d", "theta", "r")
     rows = []
-    for f in robot.frames:
+    # a closed structure's cut frames come last, with the frame each closes on
+    frames = [(f, "") for f in robot.frames] + [(c.frame, str(c.closes)) for c in robot.cuts]
+    for f, closes in frames:
         rows.append([str(f.j), str(f.ant), str(f.sigma), str(f.mu),
-                     *(text(getattr(f, k)) for k in ("gamma", "b", "alpha", "d", "theta", "r"))])
+                     *(text(getattr(f, k)) for k in ("gamma", "b", "alpha", "d", "theta", "r"))]
+                    + ([closes] if robot.cuts else []))
+    if robot.cuts:
+        cols = (*cols, "closes")
     keep = [True] * len(cols)
     if all(f.ant == f.j - 1 for f in robot.frames):
         keep[1] = False

@@ -628,6 +628,10 @@ def export(robot, path: str | Path, values: dict[str, float] | None = None) -> l
 
     from .transforms import kk_matrix
 
+    if robot.closed:  # URDF describes trees only: the loops would be silently lost
+        cuts = ", ".join(str(c.frame.j) for c in robot.cuts)
+        raise _err(robot.path, "frames", f"a URDF cannot describe closed loops (cut frames "
+                   f"{cuts}): export-urdf writes open structures only")
     values = {**{sp.Symbol(k, real=True): v for k, v in robot.constants.items()},
               **{sp.Symbol(k, real=True): v for k, v in (values or {}).items()}}
     missing = sorted({str(s) for s in robot.parameters if s not in values})

@@ -36,6 +36,13 @@ def generated(robot_name, generated_root) -> GeneratedRobot:
     return _CACHE[robot_name]
 
 
+def open_structure_only(g: GeneratedRobot) -> None:
+    """The IGM, the IKM and the computed-torque step are not generated for a closed
+    structure's equivalent tree (its passive joints are no inputs)."""
+    if g.robot.closed:
+        pytest.skip("open structures only")
+
+
 # --- under CI a skip must say that a test does not apply, never that a tool is missing ---
 
 # reasons of per-robot tests that do not apply to a robot; every other skip (a compiler,

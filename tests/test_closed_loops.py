@@ -331,3 +331,54 @@ def test_singular_loop_reports_status(closed):
     assert status == 1
     with pytest.raises(g.py.Singular):
         g.py.passive(qa)
+
+
+FOURBAR = """name: fb
+gravity: [0, -9.81, 0]
+frames:
+  - {j: 1, mu: 1, theta: q1}
+  - {j: 2, ant: 1, mu: 0, d: 0.1, theta: q2 + 0.8956647938578651}
+  - {j: 3, ant: 0, mu: 0, d: 0.3, theta: q3 + 1.79132958771573}
+  - {j: 4, ant: 3, sigma: 2, d: 0.2}
+  - {j: 5, ant: 2, d: 0.25, theta: q5, closes: 4}
+"""
+
+
+@pytest.mark.parametrize("edit, where, message", [
+    (("q3 + 1.79132958771573", "q3 + 1.7"), "8:48", "loop 1 does not close at the reference "
+     "configuration \\(every q = 0\\): frame 5 is 0.0\\d+ m from frame 4"),
+    (("closes: 4", "closes: 9"), "8:48", "closes: must name a frame of the tree \\(1..4\\)"),
+    (("{j: 2, ant: 1, mu: 0", "{j: 2, ant: 1, mu: 1"), "5:", "the loops constrain the "
+     "actuated joints: the structure has 1 degrees of freedom, 2 joints are actuated; 1 "
+     "must be passive"),
+    (("{j: 1, mu: 1", "{j: 1, mu: 0"), "6:", "the loops determine 2 of the 3 passive "
+     "joints: 1 more must be actuated"),
+    (("d: 0.25, theta: q5, closes: 4}", "d: 0.25, theta: q5, closes: 4, inertia: {M: 1}}"),
+     "8:", "a cut frame carries no link: no inertia"),
+    (("closes: 4}", "closes: 4}\n  - {j: 6, ant: 3}"), "9:", "the cut frames \\(with "
+     "closes\\) come last"),
+    (("  - {j: 5, ant: 2, d: 0.25, theta: q5, closes: 4}\n", ""), "5:24",
+     "frames\\[2\\].mu: joint 2 is passive \\(mu: 0\\) in an open structure: nothing "
+     "determines it"),
+])
+def test_closed_table_errors(tmp_path, edit, where, message):
+    """Bad closed structures: file:line:col, the field and what is wrong."""
+    import symgen
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(FOURBAR.replace(*edit))
+    with pytest.raises(symgen.TableError, match=f"bad.yaml:{where}.*{message}"):
+        symgen.load(bad)
+
+
+def test_closed_table_error_exit_code(tmp_path):
+    from click.testing import CliRunner
+
+    from symgen.cli import main
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(FOURBAR.replace("closes: 4", "closes: 9"))
+    out = tmp_path / "out"
+    res = CliRunner().invoke(main, ["build", str(bad), "-o", str(out)])
+    assert res.exit_code == 2 and "bad.yaml:8:48: frames[5].closes" in res.output
+    assert not out.exists()

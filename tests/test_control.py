@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import open_structure_only
 
 from symgen import codegen, control, motion, table
 from symgen.numeric import with_numeric_inertia
@@ -118,6 +119,7 @@ def test_simulate_command(tmp_path):
 def test_generated_c_ctc_step_equals_python(generated):
     """<name>_ctc_step in C and ctc_step in the generated Python give the torques of the
     computed-torque law of symgen.control."""
+    open_structure_only(generated)
     from helpers.dynamics import gravity_values, standard_values, std_vector
     from helpers.khalil import geom_vector, numeric_values
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import open_structure_only
 from helpers.dynamics import Setup, friction
 from helpers.khalil import (
     frame_jacobian,
@@ -175,8 +176,10 @@ def test_base_parameter_count_is_rank_of_pinocchio_regressor(generated):
     generic = dataclasses.replace(g.robot, frames=tuple(dataclasses.replace(
         f, inertia={k: (symbol(f"{k}{f.j}") if k not in ("IA", "FS", "FV") else e)
                     for k, e in f.inertia.items()}) for f in g.robot.frames))
+    from helpers.dynamics import gravity_values
+
     model, _ = pinocchio_model(g.robot, numeric_values(g.robot))
-    model.gravity.linear[:] = [0.0, 0.0, -9.81]
+    model.gravity.linear[:] = gravity_values(g.robot)[0]  # the table's direction
     data = model.createData()
     rng = np.random.default_rng(45)
     W = np.vstack([pin.computeJointTorqueRegressor(model, data, *random_state(g.robot, rng))
@@ -192,6 +195,7 @@ def test_ctc_step_is_pinocchio_rnea_at_the_commanded_acceleration(generated, set
     [159]-[161]): Pinocchio's rnea at w, plus friction."""
     import pinocchio as pin
 
+    open_structure_only(generated)
     s = _setup(generated, setups)
     if "ctc_step" not in s.g.c.functions:
         pytest.skip("no ctc_step")
@@ -210,6 +214,7 @@ def test_ctc_step_is_pinocchio_rnea_at_the_commanded_acceleration(generated, set
 def test_ikm_against_pinocchio_jacobian(generated):
     """ikm's joint velocities reproduce the operational velocity through Pinocchio's
     Jacobian (not symgen's) at regular configurations, to 1e-12 relative."""
+    open_structure_only(generated)
     import pinocchio as pin
 
     g = generated

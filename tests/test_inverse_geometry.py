@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import open_structure_only
 from helpers.khalil import geom_vector, numeric_values, pinocchio_model, placement
 
 from symgen import table
@@ -70,6 +71,7 @@ def _closed_form(g):
 def test_round_trip_dgm_igm_dgm(generated):
     """Every valid solution reproduces the pose to 1e-12, the original q is among them, in C
     and in Python, and the number of branches is the known one."""
+    open_structure_only(generated)
     g = generated
     _closed_form(g)
     assert g.igm.program.max_solutions == BRANCHES[g.robot.name]
@@ -269,6 +271,7 @@ def test_reduced_task_ignores_other_elements(generated):
 def test_iterative_fallback_when_paul_stalls(generated):
     """Robots without a closed form get the damped Newton solver; it converges from a seed
     near a solution, and says when it did not."""
+    open_structure_only(generated)
     g = generated
     if g.igm.program is not None:
         pytest.skip("closed form")
@@ -318,6 +321,7 @@ def test_iterative_igm_of_every_other_leaf(generated):
     """A tree's other leaves get igm_frame_<k> (C and Python): from a seed near a random
     configuration, the solution reproduces the pose dgm_frame_<k> gave (dgm_frame_<k> is
     checked against Pinocchio), and only the joints of k's branch move."""
+    open_structure_only(generated)
     import ctypes
 
     from symgen.models.geometry import other_leaves

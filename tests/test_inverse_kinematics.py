@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import open_structure_only
 from helpers.khalil import geom_vector, numeric_values, random_state
 
 from symgen import passes, table
@@ -118,6 +119,7 @@ def test_rx90_3J6_inverse_op_count():
 
 
 def test_ikm_solves_velocities(generated):
+    open_structure_only(generated)
     g = generated
     n = g.robot.dof
     rng = np.random.default_rng(13)
@@ -166,6 +168,7 @@ def test_ikm_redundant_null_space_term():
 
 
 def test_ikm_rejects_non_finite_input(generated):
+    open_structure_only(generated)
     g = generated
     n = g.robot.dof
     q = np.zeros(n)

@@ -284,7 +284,16 @@ def run_ok(args) -> bool:
     return True
 
 
-BUNDLED = sorted(p.stem for p in (ROOT / "robots").glob("*.yaml"))
+BUNDLED = sorted(p.stem for p in (ROOT / "robots").glob("*.yaml")
+                 if "closes:" not in p.read_text())  # URDF has no closed loops
+
+
+def test_export_refuses_a_closed_structure(tmp_path):
+    res = CliRunner().invoke(main, ["export-urdf", str(ROOT / "robots" / "fourbar.yaml"),
+                                    "-o", str(tmp_path / "x.urdf")])
+    assert res.exit_code == 2 and "a URDF cannot describe closed loops (cut frames 5)" \
+        in res.output
+    assert not (tmp_path / "x.urdf").exists()
 
 
 @pytest.mark.parametrize("name", BUNDLED)
