@@ -1,8 +1,9 @@
 """Closed structures against Pinocchio (C++, header-only, -O3), in one process, same
 inputs: the generated direct dynamics of the closed structure in its actuated joints
 (``ddm_closed``) against ``pinocchio::constraintDynamics`` on the equivalent tree with each
-cut joint closed by a 3D point contact (proximal settings: accuracy 1e-12, mu 0, at most
-3 iterations). Also the generated ``idm_closed`` and ``inertia_closed`` for scale.
+cut joint closed by a 3D point contact (proximal settings: accuracy 1e-12, mu 1e-10, at
+most 20 iterations: a planar loop's point contact has a redundant row, which mu = 0 turns
+into NaN). Also the generated ``idm_closed`` and ``inertia_closed`` for scale.
 
     python bench/closed_bench.py [robots/palletizer.yaml ...]
 
@@ -65,7 +66,7 @@ int main() {
 %(contacts)s
     for (auto &c : contacts) cdatas.push_back(RCD(c));
     pinocchio::initConstraintDynamics(model, data, contacts, cdatas);
-    pinocchio::ProximalSettings prox(1e-12, 0.0, 3);
+    pinocchio::ProximalSettings prox(1e-12, 1e-10, 20);
     const int N = 1024, REPS = %(reps)d, NA = %(na)d, NP = %(np)d, NJ = %(nj)d;
     const int act[NA] = {%(act)s}, pas[NP] = {%(pas)s};
     const double lo[NA] = {%(lo)s}, hi[NA] = {%(hi)s};
@@ -95,14 +96,18 @@ int main() {
     }
     (void)NJ;
     static double out[%(nout)d];
-    double err = 0, sink = 0;
+    double err = 0, sink = 0, size = 0;
+    int singular = 0;
     for (int i = 0; i < N; ++i) {
         pinocchio::constraintDynamics(model, data, qs[i], vs[i], ts[i], contacts, cdatas, prox);
-        %(p)s_ddm_closed(qa[i].data(), qda[i].data(), tau[i].data(), out);
-        for (int k = 0; k < NA; ++k)
-            err = std::max(err, std::fabs(out[k] - data.ddq[vidx[act[k]]]));
+        singular += %(p)s_ddm_closed(qa[i].data(), qda[i].data(), tau[i].data(), out);
+        for (int k = 0; k < NA; ++k) {
+            double d = std::fabs(out[k] - data.ddq[vidx[act[k]]]);
+            err = (d > err || d != d) ? d : err;  // a NaN shows
+            size = std::max(size, std::fabs(out[k]));
+        }
     }
-    std::printf("err %%.3g\n", err);
+    std::printf("err %%.3g\nsize %%.3g\nsingular %%d\n", err, size, singular);
     {
         std::vector<double> tp, tg, ti, tm;
         for (int r = 0; r < REPS; ++r) {
@@ -237,6 +242,9 @@ def run(path: Path, reps: int):
         res = subprocess.run([str(tmp / "h")], capture_output=True, text=True, check=True)
     out = dict(line.split(maxsplit=1) for line in res.stdout.splitlines())
     t_pin, t_ddm, t_idm, t_inertia = map(float, out["times"].split())
+    if int(out["singular"]):
+        raise SystemExit(f"{path}: {out['singular']} singular states")
+    print(f"{robot.name}: largest |qdd_a| {float(out['size']):.3g}")
     return robot, float(out["err"]), t_pin, t_ddm, t_idm, t_inertia, built
 
 
