@@ -23,7 +23,7 @@ from helpers.tables import TABLE_PATHS
 
 pin = pytest.importorskip("pinocchio")
 
-CLOSED = [n for n in ("fourbar", "fivebar", "palletizer") if n in TABLE_PATHS]
+CLOSED = [n for n in ("fourbar", "fivebar", "palletizer", "slidercrank") if n in TABLE_PATHS]
 
 
 class Reference:
@@ -172,9 +172,40 @@ def _args(g, name, params, **state):
             for a in fn.args if not a.is_output]
 
 
+def test_iterative_passive_reports_failure(closed):
+    """The iterative solution returns 1 (C) or raises Singular (Python) when it does not
+    meet the loop equations, here from a non-finite seed; the outputs are zero, not NaN."""
+    g, ref, params = closed
+    if not _iterative(g):
+        pytest.skip("iterative solution only")
+    qa = np.full(len(ref.act), 0.3)
+    status, qp = g.c.call_status("passive", qa, np.full(len(ref.pas), np.nan))
+    assert status == 1 and np.all(qp == 0)
+    with pytest.raises(g.py.Singular):
+        g.py.passive(qa, np.full(len(ref.pas), np.nan))
+    assert g.c.call_status("passive", qa, ref.solve(qa)[ref.pas] + 0.05)[0] == 0
+
+
 def _random_qa(g, rng, count):
     lims = [f.limits or (-np.pi, np.pi) for f in g.robot.actuated]
     return [np.array([rng.uniform(lo, hi) for lo, hi in lims]) for _ in range(count)]
+
+
+def _iterative(g) -> bool:
+    return any(a.name == "qp0" for a in g.c.functions["passive"].args)
+
+
+def _passive(g, ref, qa, rng, seed=None, both=True):
+    """q_p from the generated passive: closed form from qa alone; the iterative solution
+    from a seed near the solution Pinocchio's Newton finds (or ``seed``)."""
+    args = [qa]
+    if _iterative(g):
+        if seed is None:
+            seed = ref.solve(qa)[ref.pas] + rng.uniform(-0.02, 0.02, len(ref.pas))
+        args.append(seed)
+    status, out = _call(g, "passive", *args) if both else g.c.call_status("passive", *args)
+    assert not status
+    return out[0] if isinstance(out, list) else out
 
 
 def _full(ref, qa, qp):
@@ -191,9 +222,7 @@ def test_passive_closes_the_loops(closed):
     rng = np.random.default_rng(0)
     worst = 0.0
     for k, qa in enumerate(_random_qa(g, rng, 1000)):
-        status, (qp,) = _call(g, "passive", qa) if k < 50 else (
-            g.c.call_status("passive", qa)[0], [g.c.call("passive", qa)])
-        assert not status
+        qp = _passive(g, ref, qa, rng, both=k < 50)
         q = _full(ref, qa, qp)
         worst = max(worst, np.abs(ref.residual(q)).max())
         if k < 30:
@@ -213,7 +242,9 @@ def test_passive_branch_is_continuous(closed):
     for s in t:
         qa = lims[:, 0] + (lims[:, 1] - lims[:, 0]) * (0.5 + 0.49 * np.sin(2 * np.pi * s
                                                                          + np.arange(len(lims))))
-        (qp,) = [g.c.call("passive", qa)]
+        # the iterative solution starts from the previous one, as in a control loop
+        qp = _passive(g, ref, qa, None, seed=prev if prev is not None else np.zeros(
+            len(ref.pas)), both=False)
         if prev is not None:
             assert np.abs(np.angle(np.exp(1j * (qp - prev)))).max() < 0.05
         prev = qp
@@ -223,13 +254,14 @@ def test_kinematic_constraints(closed):
     g, ref, params = closed
     rng = np.random.default_rng(1)
     for qa in _random_qa(g, rng, 30):
-        (qp,) = _call(g, "passive", qa)[1]
+        qp = _passive(g, ref, qa, rng)
         q = _full(ref, qa, qp)
-        (W,) = _call(g, "loop_jacobian", qa)[1]
+        (W,) = _call(g, "loop_jacobian", *_args(g, "loop_jacobian", {}, qa=qa, qp=qp))[1]
         W = W.reshape(len(ref.pas), len(ref.act))
         np.testing.assert_allclose(W, ref.W(q), atol=1e-10)
         qda, qdda = rng.normal(size=len(ref.act)), rng.normal(size=len(ref.act))
-        _, (qdp, qddp) = _call(g, "loop_rates", qa, qda, qdda)
+        _, (qdp, qddp) = _call(g, "loop_rates", *_args(g, "loop_rates", {}, qa=qa, qp=qp,
+                                                         qda=qda, qdda=qdda))
         np.testing.assert_allclose(qdp, W @ qda, atol=1e-10)
         qd = _full(ref, qda, qdp)
         np.testing.assert_allclose(ref.constraint_jacobian(q) @ qd, 0, atol=1e-10)
@@ -241,19 +273,20 @@ def test_closed_geometry(closed):
     rng = np.random.default_rng(2)
     last = g.robot.frames[-1].j
     for qa in _random_qa(g, rng, 20):
-        (qp,) = _call(g, "passive", qa)[1]
+        qp = _passive(g, ref, qa, rng)
         q = _full(ref, qa, qp)
-        (T,) = _call(g, "dgm_closed", *_args(g, "dgm_closed", params, qa=qa))[1]
+        (T,) = _call(g, "dgm_closed", *_args(g, "dgm_closed", params, qa=qa, qp=qp))[1]
         pin.framesForwardKinematics(ref.model, ref.data, ref.pin_q(q))
         np.testing.assert_allclose(T.reshape(4, 4), ref.ids.pose(ref.data, last), atol=1e-12)
 
 
 def _closed_state(g, ref, rng, qa):
-    (qp,) = _call(g, "passive", qa)[1]
+    qp = _passive(g, ref, qa, rng)
     q = _full(ref, qa, qp)
     qda, qdda = rng.normal(size=len(ref.act)), rng.normal(size=len(ref.act))
-    _, (qdp, qddp) = _call(g, "loop_rates", qa, qda, qdda)
-    return q, _full(ref, qda, qdp), _full(ref, qdda, qddp), qda, qdda
+    _, (qdp, qddp) = _call(g, "loop_rates", *_args(g, "loop_rates", {}, qa=qa, qp=qp,
+                                                     qda=qda, qdda=qdda))
+    return q, _full(ref, qda, qdp), _full(ref, qdda, qddp), qda, qdda, qp
 
 
 def test_closed_dynamics_against_pinocchio(closed):
@@ -263,27 +296,27 @@ def test_closed_dynamics_against_pinocchio(closed):
     rng = np.random.default_rng(4)
     m, d = ref.model, ref.data
     for qa in _random_qa(g, rng, 20):
-        q, qd, qdd, qda, qdda = _closed_state(g, ref, rng, qa)
+        q, qd, qdd, qda, qdda, qp = _closed_state(g, ref, rng, qa)
         G = ref.G(q)
         tau_tree = ref.back(pin.rnea(m, d, ref.pin_q(q), ref.vec(qd), ref.vec(qdd)))
         tau_tree = tau_tree + friction(g.robot, ref.std, qd)
-        (tau,) = _call(g, "idm_closed", *_args(g, "idm_closed", params, qa=qa, qda=qda,
+        (tau,) = _call(g, "idm_closed", *_args(g, "idm_closed", params, qa=qa, qp=qp, qda=qda,
                                                 qdda=qdda))[1]
         scale = 1 + np.abs(tau_tree).max()
         np.testing.assert_allclose(tau, G.T @ tau_tree, atol=1e-10 * scale)
         M = pin.crba(m, d, ref.pin_q(q))
         M = np.triu(M) + np.triu(M, 1).T
         M = M[np.ix_(ref.v, ref.v)]
-        (A,) = _call(g, "inertia_closed", *_args(g, "inertia_closed", params, qa=qa))[1]
+        (A,) = _call(g, "inertia_closed", *_args(g, "inertia_closed", params, qa=qa, qp=qp))[1]
         na = len(ref.act)
         np.testing.assert_allclose(A.reshape(na, na), G.T @ M @ G,
                                    atol=1e-10 * (1 + np.abs(M).max()))
         Q = ref.back(pin.computeGeneralizedGravity(m, d, ref.pin_q(q)))
-        (Qa,) = _call(g, "gravity_closed", *_args(g, "gravity_closed", params, qa=qa))[1]
+        (Qa,) = _call(g, "gravity_closed", *_args(g, "gravity_closed", params, qa=qa, qp=qp))[1]
         np.testing.assert_allclose(Qa, G.T @ Q, atol=1e-10 * (1 + np.abs(Q).max()))
         if "regressor_closed" in g.programs and "base" in params:
-            (Phi,) = _call(g, "regressor_closed", *_args(g, "regressor_closed", params, qa=qa,
-                                                          qda=qda, qdda=qdda))[1]
+            (Phi,) = _call(g, "regressor_closed", *_args(
+                g, "regressor_closed", params, qa=qa, qp=qp, qda=qda, qdda=qdda))[1]
             np.testing.assert_allclose(Phi.reshape(na, -1) @ params["base"], G.T @ tau_tree,
                                        atol=1e-10 * scale)
 
@@ -307,9 +340,9 @@ def test_closed_ddm_against_constraint_dynamics(closed):
     pin.initConstraintDynamics(m, data, contacts, cdatas)
     prox = pin.ProximalSettings(1e-14, 1e-10, 200)
     for qa in _random_qa(g, rng, 20):
-        q, qd, _, qda, _ = _closed_state(g, ref, rng, qa)
+        q, qd, _, qda, _, qp = _closed_state(g, ref, rng, qa)
         tau_a = rng.normal(size=len(ref.act))
-        (qdda,) = _call(g, "ddm_closed", *_args(g, "ddm_closed", params, qa=qa, qda=qda,
+        (qdda,) = _call(g, "ddm_closed", *_args(g, "ddm_closed", params, qa=qa, qp=qp, qda=qda,
                                                  tau=tau_a))[1]
         tau = np.zeros(g.robot.dof)
         tau[ref.act] = tau_a

@@ -34,6 +34,10 @@ class NoClosedForm(NotImplementedError):
     pass
 
 
+NEWTON_STEPS = 6  # unrolled Newton iterations of the iterative geometric solution
+NEWTON_TOL = 1e-10  # its residual (m, rad) above which it reports failure
+
+
 def _exact(x: float):
     r = round(x)
     return sp.Integer(r) if abs(x - r) < 1e-12 else sp.Float(x)
@@ -69,6 +73,9 @@ class Closure:
         self.an = analysis
         self.robot: Robot = analysis.robot
         self.plan = self._plan()
+        # no closed form for some loop: the passive joints come from Newton iterations
+        # (``passive`` from a seed) and every other model takes them as an input
+        self.iterative = any(kind == "iterative" for kind, _, _ in self.plan)
 
     # -- which loop solves which passive joints, how --------------------------------------
     def _plan(self):
@@ -87,18 +94,27 @@ class Closure:
             u = an.planar(lp)
             ok = (u is not None and len(mine) == 2 and lp.cut.frame.sigma == 0
                   and all(joints[k].sigma == 0 for k in mine) and len(lp.rows) == 2)
-            if not ok:
+            if len(lp.rows) != len(mine):
                 raise NoClosedForm(
-                    f"loop {lp.k}: no closed-form solution (neither a parallelogram nor a "
-                    "planar loop with two passive revolute joints and a revolute cut)")
-            plan.append(("triangle", lp, mine))
+                    f"loop {lp.k}: {len(lp.rows)} independent equations for its "
+                    f"{len(mine)} passive joints not solved by earlier loops; number the "
+                    "cut frames so that each loop determines its own passive joints")
+            plan.append(("triangle" if ok else "iterative", lp, mine))
             solved |= set(mine)
         return plan
 
     # -- geometry ---------------------------------------------------------------------------
     def write_positions(self, prog: Program) -> None:
-        """Assignments q_p = ... (the passive joints' symbols), loop by loop."""
+        """Assignments q_p = ... (the passive joints' symbols), loop by loop; with an
+        iterative solution, the passive joints are an input ``qp`` instead."""
         joints = self.robot.joints
+        if self.iterative:
+            pas = self.robot.passive
+            k = next((m for m, i in enumerate(prog.inputs) if i.name == "qa"), -1) + 1
+            prog.inputs.insert(k, Input("qp", tuple(f.q for f in pas), "passive joint "
+                                        "variables [" + ", ".join(f"q{f.j}" for f in pas)
+                                        + "] (from passive)"))
+            return
         for kind, lp, mine in self.plan:
             if kind == "linear":
                 for k in mine:
@@ -107,6 +123,47 @@ class Closure:
                     prog.assignments.append((joints[k].q, sp.sympify(e)))
             else:
                 self._triangle(prog, lp, mine)
+
+    def write_newton(self, prog: Program) -> None:
+        """The iterative geometric solution: NEWTON_STEPS Newton iterations on the loops'
+        independent equations E(q) = 0 from the seed ``qp0``, q_p <- q_p - Jp^-1 E
+        (Jp = dE/dq_p, by its adjugate up to 3 passive joints, else an LDL' of Jp'Jp),
+        written out: a fixed cost, as a real-time controller wants. Returns 1 when a Jp
+        is singular or the residual stays above NEWTON_TOL (a seed too far, a
+        configuration the loops cannot reach)."""
+        joints = self.robot.joints
+        pas = self.an.passive
+        seed = [symbol(f"QS{joints[k].j}") for k in pas]
+        prog.inputs.insert(1, Input("qp0", tuple(seed), "seed of the passive joints (the "
+                                    "previous solution)"))
+        prog.reserve("qp0", *(s.name for s in seed))
+        eqs = [lp.equations[r] for lp in self.an.loops for r in lp.rows]
+        cur = {joints[k].q: s for k, s in zip(pas, seed)}
+        for it in range(1, NEWTON_STEPS + 1):
+            E = [prog.assign(f"EN{index_label(it, m + 1)}", _named_trig(prog, e.xreplace(cur)))
+                 for m, e in enumerate(eqs)]
+            J = sp.Matrix([[prog.assign(
+                f"JN{index_label(it, r + 1, c + 1)}",
+                _named_trig(prog, sp.diff(eqs[r], joints[pas[c]].q).xreplace(cur)))
+                for c in range(len(pas))] for r in range(len(eqs))])
+            if len(pas) <= 3:
+                det = prog.guard(f"DN{index_label(it)}", J.det())
+                adj = J.adjugate()
+                step = [sum(adj[r, c] * E[c] for c in range(len(pas))) / det
+                        for r in range(len(pas))]
+            else:
+                from .dynamics import ldl_solve
+
+                N = J.T * J
+                step = ldl_solve(prog, N, list(J.T * sp.Matrix(E)),
+                                 [f"DQN{index_label(it, m + 1)}" for m in range(len(pas))])
+            cur = {joints[k].q: prog.assign(f"Q{index_label(joints[k].j)}_{it}",
+                                            cur[joints[k].q] - step[m])
+                   for m, k in enumerate(pas)}
+        res = sum(_named_trig(prog, e.xreplace(cur)) ** 2 for e in eqs)
+        prog.guard("NEWTON_OK", sp.Max(0, 1 - res / sp.Float(NEWTON_TOL ** 2)))
+        for k in pas:
+            prog.assignments.append((joints[k].q, cur[joints[k].q]))
 
     def _path(self, side, upto: int, start: int | None = None) -> sp.Matrix:
         """Product of the frames of ``side`` after ``start`` up to ``upto`` (included)."""
@@ -265,7 +322,7 @@ class Closure:
                 continue
             Jc = self._loop_jacobian(prog, lp)
             self._jc[lp.k] = Jc
-            Jp = sp.Matrix([[Jc[r][k] for k in mine] for r in range(len(lp.rows))])
+            Jp = sp.Matrix([[Jc[r].get(k, 0) for k in mine] for r in range(len(lp.rows))])
             inv = self._inverse(prog, Jp, lp.k)
             self._inv = getattr(self, "_inv", {})
             self._inv[lp.k] = inv
@@ -371,7 +428,13 @@ def passive(cl: Closure) -> Program:
     prog = _closure_program(r, "passive", "Geometric constraints: the passive joints "
                             "q_p(q_a) of the closed loops, in closed form (returns 1 where "
                             "a loop cannot be assembled).", ("qa",))
-    cl.write_positions(prog)
+    if cl.iterative:
+        prog.doc = ("Geometric constraints: the passive joints q_p(q_a) of the closed loops, "
+                    f"by {NEWTON_STEPS} Newton iterations from the seed qp0 (returns 1 if "
+                    f"the loop equations are not met to {NEWTON_TOL:g} then).")
+        cl.write_newton(prog)
+    else:
+        cl.write_positions(prog)
     prog.add_output("qp", (len(pas),), [f.q for f in pas],
                     "passive joint variables [" + ", ".join(f"q{f.j}" for f in pas) + "]")
     return prog
@@ -397,7 +460,8 @@ def loop_rates(cl: Closure) -> Program:
                             ("qa", "qda", "qdda"))
     cl.write_positions(prog)
     W = cl.write_w(prog)
-    cl.write_rates(prog, W, prog.inputs[1].symbols, prog.inputs[2].symbols)
+    rates = {i.name: i.symbols for i in prog.inputs}
+    cl.write_rates(prog, W, rates["qda"], rates["qdda"])
     prog.add_output("qdp", (len(pas),), [symbol(f"qd{f.j}") for f in pas],
                     "passive joint velocities")
     prog.add_output("qddp", (len(pas),), [symbol(f"qdd{f.j}") for f in pas],

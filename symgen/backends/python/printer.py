@@ -43,7 +43,8 @@ class PyExprPrinter(ExactNumbers, PythonCodePrinter):
 
 # the scalar code's functions and their NumPy versions, for the batch form
 _NUMPY = {"sin": "np.sin", "cos": "np.cos", "sqrt": "np.sqrt", "atan2": "np.arctan2",
-          "copysign": "np.copysign", "_sign": "np.sign", "abs": "np.abs"}
+          "copysign": "np.copysign", "_sign": "np.sign", "abs": "np.abs",
+          "max": "np.maximum"}
 _CALL = re.compile(r"(?<![\w.])(" + "|".join(_NUMPY) + r")\(")
 
 
