@@ -469,8 +469,8 @@ def _frame(ck: _Checker, fnode: Located, j: int, value, labels) -> Frame | None:
 
     inertia: dict[str, sp.Expr] = {}
     for key in INERTIAL_KEYS:
-        if sigma == 2 and key in ("IA", "FS", "FV"):
-            inertia[key] = sp.Integer(0)
+        if (sigma == 2 and key in ("IA", "FS", "FV")) or (mu == 0 and key == "IA"):
+            inertia[key] = sp.Integer(0)  # no joint, or a passive joint: no rotor
         else:
             inertia[key] = symbol(f"{key}{j}")
     if "inertia" in fmap:

@@ -146,8 +146,10 @@ def closed(request, generated_root):
     g = _CACHE[name]
     ref = Reference(g)
     params = {"std": std_vector(g.robot, ref.std), "grav": ref.grav}
-    if "base_parameters" in g.programs:
-        params["base"] = np.ravel(g.c.call("base_parameters", params["std"]))
+    params["base"] = np.ravel(g.c.call("base_parameters", params["std"]))
+    # every tree base parameter is symbolic in these tables: base is the whole chi
+    assert list(g.py.BASE_INPUT_NAMES) == list(g.py.BASE_NAMES)
+    params["chi_closed"] = np.ravel(_call(g, "base_parameters_closed", params["base"])[1][0])
     return g, ref, params
 
 
@@ -314,11 +316,32 @@ def test_closed_dynamics_against_pinocchio(closed):
         Q = ref.back(pin.computeGeneralizedGravity(m, d, ref.pin_q(q)))
         (Qa,) = _call(g, "gravity_closed", *_args(g, "gravity_closed", params, qa=qa, qp=qp))[1]
         np.testing.assert_allclose(Qa, G.T @ Q, atol=1e-10 * (1 + np.abs(Q).max()))
-        if "regressor_closed" in g.programs and "base" in params:
-            (Phi,) = _call(g, "regressor_closed", *_args(
-                g, "regressor_closed", params, qa=qa, qp=qp, qda=qda, qdda=qdda))[1]
-            np.testing.assert_allclose(Phi.reshape(na, -1) @ params["base"], G.T @ tau_tree,
-                                       atol=1e-10 * scale)
+        (Phi,) = _call(g, "regressor_closed", *_args(
+            g, "regressor_closed", params, qa=qa, qp=qp, qda=qda, qdda=qdda))[1]
+        np.testing.assert_allclose(Phi.reshape(na, -1) @ params["chi_closed"],
+                                   G.T @ tau_tree, atol=1e-10 * scale)
+
+
+def test_closed_base_parameters_are_the_rank_of_pinocchio_closed_regressor(closed):
+    """As many closed-structure base parameters (rotor inertia and friction apart) as the
+    rank of G' Y, Y Pinocchio's joint torque regressor, stacked over closed states; fewer
+    than the tree's whenever a loop links its bodies' motions."""
+    g, ref, params = closed
+    rng = np.random.default_rng(9)
+    rows = []
+    for qa in _random_qa(g, rng, 12 * g.robot.dof):
+        q, qd, qdd, *_ = _closed_state(g, ref, rng, qa)
+        Y = pin.computeJointTorqueRegressor(ref.model, ref.data, ref.pin_q(q), ref.vec(qd),
+                                            ref.vec(qdd))
+        rows.append(ref.G(q).T @ Y[ref.v])
+    sv = np.linalg.svd(np.vstack(rows), compute_uv=False)
+    rank = int((sv > 1e-9 * sv[0]).sum())
+    names = g.py.BASE_NAMES
+    prog = g.programs["base_parameters_closed"]
+    kept = prog.outputs[0].doc.split(": ")[-1].split(", ")
+    inertial = [n for n in kept if not n.startswith(("IA", "FS", "FV"))]
+    assert len(inertial) == rank
+    assert len(kept) < len(names)
 
 
 def test_closed_ddm_against_constraint_dynamics(closed):

@@ -363,8 +363,8 @@ void fivebar_acceleration_batch(int count, const double *FIVEBAR_RESTRICT q, con
         fivebar_acceleration(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, A + (long)k * 6);
 }
 
-/* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 56 mul, 42 add, 0 div, 12 fn. */
-void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], const double base[22], double tau[4])
+/* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 54 mul, 40 add, 0 div, 12 fn. */
+void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], const double base[20], double tau[4])
 {
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
@@ -400,18 +400,18 @@ void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], con
     const double F21 = -DV233*base[6] - base[7]*WP23;
     const double F22 = -DV233*base[7] + base[6]*WP23;
     const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[2];
-    const double F41 = -DV433*base[17] - base[18]*WP43;
-    const double F42 = -DV433*base[18] + base[17]*WP43;
-    const double No43 = base[17]*VP42 - base[18]*VP41 + WP43*base[16];
+    const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2];
+    const double F41 = -DV433*base[16] - base[17]*WP43;
+    const double F42 = -DV433*base[17] + base[16]*WP43;
+    const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
     const double FDI42 = C4*F42 + F41*S4;
     const double N33 = 0.25*FDI42 + No33 + No43;
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.25*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + base[8]*qdd[1] + No23;
-    const double GAM3 = base[14]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[15]*qd[2] + N33;
-    const double GAM4 = base[20]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[21]*qd[3] + base[19]*qdd[3] + No43;
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + N33;
+    const double GAM4 = base[18]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[19]*qd[3] + No43;
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
@@ -419,14 +419,14 @@ void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], con
 }
 
 /* fivebar_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
-void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[22], double *FIVEBAR_RESTRICT tau)
+void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[20], double *FIVEBAR_RESTRICT tau)
 {
     for (int k = 0; k < count; ++k)
         fivebar_idm(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, base, tau + (long)k * 4);
 }
 
-/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 62 mul, 48 add, 0 div, 12 fn. */
-void fivebar_idm_standard(const double q[4], const double qd[4], const double qdd[4], const double std[52], double tau[4])
+/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 60 mul, 46 add, 0 div, 12 fn. */
+void fivebar_idm_standard(const double q[4], const double qd[4], const double qdd[4], const double std[50], double tau[4])
 {
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
@@ -462,18 +462,18 @@ void fivebar_idm_standard(const double q[4], const double qd[4], const double qd
     const double F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23;
     const double F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23;
     const double No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18];
-    const double No33 = std[32]*VP32 - std[33]*VP31 + std[31]*qdd[2];
-    const double F41 = -DV433*std[45] + std[48]*VP41 - std[46]*WP43;
-    const double F42 = -DV433*std[46] + std[48]*VP42 + std[45]*WP43;
-    const double No43 = std[45]*VP42 - std[46]*VP41 + WP43*std[44];
+    const double No33 = std[31]*VP32 - std[32]*VP31 + std[30]*qdd[2];
+    const double F41 = -DV433*std[44] + std[47]*VP41 - std[45]*WP43;
+    const double F42 = -DV433*std[45] + std[47]*VP42 + std[44]*WP43;
+    const double No43 = std[44]*VP42 - std[45]*VP41 + WP43*std[43];
     const double FDI42 = C4*F42 + F41*S4;
     const double N33 = 0.25*FDI42 + No33 + No43;
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.25*FDI22 + No13 + No23;
     const double GAM1 = std[11]*(((qd[0]) > 0) - ((qd[0]) < 0)) + std[12]*qd[0] + std[10]*qdd[0] + N13;
-    const double GAM2 = std[24]*(((qd[1]) > 0) - ((qd[1]) < 0)) + std[25]*qd[1] + std[23]*qdd[1] + No23;
-    const double GAM3 = std[37]*(((qd[2]) > 0) - ((qd[2]) < 0)) + std[38]*qd[2] + std[36]*qdd[2] + N33;
-    const double GAM4 = std[50]*(((qd[3]) > 0) - ((qd[3]) < 0)) + std[51]*qd[3] + std[49]*qdd[3] + No43;
+    const double GAM2 = std[23]*(((qd[1]) > 0) - ((qd[1]) < 0)) + std[24]*qd[1] + No23;
+    const double GAM3 = std[36]*(((qd[2]) > 0) - ((qd[2]) < 0)) + std[37]*qd[2] + std[35]*qdd[2] + N33;
+    const double GAM4 = std[48]*(((qd[3]) > 0) - ((qd[3]) < 0)) + std[49]*qd[3] + No43;
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
@@ -481,14 +481,14 @@ void fivebar_idm_standard(const double q[4], const double qd[4], const double qd
 }
 
 /* fivebar_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
-void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[52], double *FIVEBAR_RESTRICT tau)
+void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[50], double *FIVEBAR_RESTRICT tau)
 {
     for (int k = 0; k < count; ++k)
         fivebar_idm_standard(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, std, tau + (long)k * 4);
 }
 
-/* Inverse dynamic model with an external wrench: the terminal link 5 exerts fe = [f; m] on the environment (in frame 5, at O5). Cost: 57 mul, 46 add, 0 div, 12 fn. */
-void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[22], double tau[4])
+/* Inverse dynamic model with an external wrench: the terminal link 5 exerts fe = [f; m] on the environment (in frame 5, at O5). Cost: 55 mul, 44 add, 0 div, 12 fn. */
+void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[20], double tau[4])
 {
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
@@ -524,10 +524,10 @@ void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[
     const double F21 = -DV233*base[6] - base[7]*WP23;
     const double F22 = -DV233*base[7] + base[6]*WP23;
     const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[2];
-    const double F41 = -DV433*base[17] - base[18]*WP43;
-    const double F42 = -DV433*base[18] + base[17]*WP43;
-    const double No43 = base[17]*VP42 - base[18]*VP41 + WP43*base[16];
+    const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2];
+    const double F41 = -DV433*base[16] - base[17]*WP43;
+    const double F42 = -DV433*base[17] + base[16]*WP43;
+    const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
     const double E41 = F41 + fe[0];
     const double E42 = F42 + fe[1];
     const double N43 = 0.3*fe[1] + fe[5] + No43;
@@ -536,9 +536,9 @@ void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.25*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + base[8]*qdd[1] + No23;
-    const double GAM3 = base[14]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[15]*qd[2] + N33;
-    const double GAM4 = base[20]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[21]*qd[3] + base[19]*qdd[3] + N43;
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + N33;
+    const double GAM4 = base[18]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[19]*qd[3] + N43;
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
@@ -546,14 +546,14 @@ void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[
 }
 
 /* fivebar_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
-void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[22], double *FIVEBAR_RESTRICT tau)
+void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau)
 {
     for (int k = 0; k < count; ++k)
         fivebar_idm_wrench(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, tau + (long)k * 4);
 }
 
-/* Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2). Cost: 56 mul, 45 add, 0 div, 12 fn. */
-void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[22], double tau[4])
+/* Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2). Cost: 54 mul, 43 add, 0 div, 12 fn. */
+void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[20], double tau[4])
 {
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
@@ -589,10 +589,10 @@ void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const dou
     const double F21 = -DV233*base[6] - base[7]*WP23;
     const double F22 = -DV233*base[7] + base[6]*WP23;
     const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[2];
-    const double F41 = -DV433*base[17] - base[18]*WP43;
-    const double F42 = -DV433*base[18] + base[17]*WP43;
-    const double No43 = base[17]*VP42 - base[18]*VP41 + WP43*base[16];
+    const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2];
+    const double F41 = -DV433*base[16] - base[17]*WP43;
+    const double F42 = -DV433*base[17] + base[16]*WP43;
+    const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
     const double FDI42 = C4*F42 + F41*S4;
     const double N33 = 0.25*FDI42 + No33 + No43;
     const double E21 = F21 + fe[0];
@@ -601,9 +601,9 @@ void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const dou
     const double FDI22 = C2*E22 + E21*S2;
     const double N13 = 0.25*FDI22 + N23 + No13;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + base[8]*qdd[1] + N23;
-    const double GAM3 = base[14]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[15]*qd[2] + N33;
-    const double GAM4 = base[20]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[21]*qd[3] + base[19]*qdd[3] + No43;
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + N23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + N33;
+    const double GAM4 = base[18]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[19]*qd[3] + No43;
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
@@ -611,14 +611,14 @@ void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const dou
 }
 
 /* fivebar_idm_wrench_frame_2 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
-void fivebar_idm_wrench_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[22], double *FIVEBAR_RESTRICT tau)
+void fivebar_idm_wrench_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau)
 {
     for (int k = 0; k < count; ++k)
         fivebar_idm_wrench_frame_2(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, tau + (long)k * 4);
 }
 
 /* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 4 mul, 6 add, 0 div, 0 fn. */
-void fivebar_base_parameters(const double std[52], double base[22])
+void fivebar_base_parameters(const double std[50], double base[20])
 {
     base[0] = std[10] + 0.0625*std[22] + std[5];
     base[1] = 0.25*std[22] + std[6];
@@ -630,43 +630,39 @@ void fivebar_base_parameters(const double std[52], double base[22])
     base[7] = std[20];
     base[8] = std[23];
     base[9] = std[24];
-    base[10] = std[25];
-    base[11] = std[36] + 0.0625*std[48] + std[31];
-    base[12] = 0.25*std[48] + std[32];
-    base[13] = std[33];
+    base[10] = std[35] + 0.0625*std[47] + std[30];
+    base[11] = 0.25*std[47] + std[31];
+    base[12] = std[32];
+    base[13] = std[36];
     base[14] = std[37];
-    base[15] = std[38];
+    base[15] = std[43];
     base[16] = std[44];
     base[17] = std[45];
-    base[18] = std[46];
+    base[18] = std[48];
     base[19] = std[49];
-    base[20] = std[50];
-    base[21] = std[51];
 }
 
-/* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 8 mul, 12 add, 0 div, 4 fn. */
-void fivebar_inertia(const double q[4], const double base[22], double A[16])
+/* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 8 mul, 10 add, 0 div, 4 fn. */
+void fivebar_inertia(const double q[4], const double base[20], double A[16])
 {
     const double t1 = q[3] + 0.339836909454122;
     const double t2 = q[1] - 0.3398369094541218;
-    const double A22 = base[8] + base[5];
-    const double A44 = base[19] + base[16];
     const double S4 = sin(t1);
     const double C4 = cos(t1);
-    const double AS4X = C4*base[17] - base[18]*S4;
-    const double JC3ZZ = 0.5*AS4X + base[16] + base[11];
+    const double AS4X = C4*base[16] - base[17]*S4;
+    const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
     const double S2 = sin(t2);
     const double C2 = cos(t2);
     const double AS2X = C2*base[6] - base[7]*S2;
     const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
     const double AN21Z = 0.25*AS2X + base[5];
-    const double AN43Z = 0.25*AS4X + base[16];
+    const double AN43Z = 0.25*AS4X + base[15];
     A[0] = JC1ZZ;
     A[1] = AN21Z;
     A[2] = 0;
     A[3] = 0;
     A[4] = AN21Z;
-    A[5] = A22;
+    A[5] = base[5];
     A[6] = 0;
     A[7] = 0;
     A[8] = 0;
@@ -676,18 +672,18 @@ void fivebar_inertia(const double q[4], const double base[22], double A[16])
     A[12] = 0;
     A[13] = 0;
     A[14] = AN43Z;
-    A[15] = A44;
+    A[15] = base[15];
 }
 
 /* fivebar_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
-void fivebar_inertia_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[22], double *FIVEBAR_RESTRICT A)
+void fivebar_inertia_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT A)
 {
     for (int k = 0; k < count; ++k)
         fivebar_inertia(q + (long)k * 4, base, A + (long)k * 16);
 }
 
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 20 mul, 12 add, 0 div, 8 fn. */
-void fivebar_gravity(const double q[4], const double base[22], double Q[4])
+void fivebar_gravity(const double q[4], const double base[20], double Q[4])
 {
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
@@ -709,8 +705,8 @@ void fivebar_gravity(const double q[4], const double base[22], double Q[4])
     const double VP42 = C4*VP32 - S4*VP31;
     const double No13 = base[1]*VP12 - base[2]*VP11;
     const double No23 = base[6]*VP22 - base[7]*VP21;
-    const double No33 = base[12]*VP32 - base[13]*VP31;
-    const double No43 = base[17]*VP42 - base[18]*VP41;
+    const double No33 = base[11]*VP32 - base[12]*VP31;
+    const double No43 = base[16]*VP42 - base[17]*VP41;
     const double N33 = No33 + No43;
     const double N13 = No13 + No23;
     Q[0] = N13;
@@ -720,20 +716,20 @@ void fivebar_gravity(const double q[4], const double base[22], double Q[4])
 }
 
 /* fivebar_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
-void fivebar_gravity_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[22], double *FIVEBAR_RESTRICT Q)
+void fivebar_gravity_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT Q)
 {
     for (int k = 0; k < count; ++k)
         fivebar_gravity(q + (long)k * 4, base, Q + (long)k * 4);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 16 mul, 6 add, 0 div, 4 fn. */
-void fivebar_coriolis(const double q[4], const double qd[4], const double base[22], double C[16])
+void fivebar_coriolis(const double q[4], const double qd[4], const double base[20], double C[16])
 {
     const double t1 = q[3] + 0.339836909454122;
     const double t2 = q[1] - 0.3398369094541218;
     const double S4 = sin(t1);
     const double C4 = cos(t1);
-    const double AS4Y = C4*base[18] + base[17]*S4;
+    const double AS4Y = C4*base[17] + base[16]*S4;
     const double JC3XY = -0.25*AS4Y;
     const double S2 = sin(t2);
     const double C2 = cos(t2);
@@ -768,14 +764,14 @@ void fivebar_coriolis(const double q[4], const double qd[4], const double base[2
 }
 
 /* fivebar_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
-void fivebar_coriolis_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[22], double *FIVEBAR_RESTRICT C)
+void fivebar_coriolis_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT C)
 {
     for (int k = 0; k < count; ++k)
         fivebar_coriolis(q + (long)k * 4, qd + (long)k * 4, base, C + (long)k * 16);
 }
 
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 44 mul, 28 add, 0 div, 12 fn. */
-void fivebar_h(const double q[4], const double qd[4], const double base[22], double H[4])
+void fivebar_h(const double q[4], const double qd[4], const double base[20], double H[4])
 {
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
@@ -807,18 +803,18 @@ void fivebar_h(const double q[4], const double qd[4], const double base[22], dou
     const double F21 = -DV233*base[6];
     const double F22 = -DV233*base[7];
     const double No23 = base[6]*VP22 - base[7]*VP21;
-    const double No33 = base[12]*VP32 - base[13]*VP31;
-    const double F41 = -DV433*base[17];
-    const double F42 = -DV433*base[18];
-    const double No43 = base[17]*VP42 - base[18]*VP41;
+    const double No33 = base[11]*VP32 - base[12]*VP31;
+    const double F41 = -DV433*base[16];
+    const double F42 = -DV433*base[17];
+    const double No43 = base[16]*VP42 - base[17]*VP41;
     const double FDI42 = C4*F42 + F41*S4;
     const double N33 = 0.25*FDI42 + No33 + No43;
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.25*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + No23;
-    const double GAM3 = base[14]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[15]*qd[2] + N33;
-    const double GAM4 = base[20]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[21]*qd[3] + No43;
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + N33;
+    const double GAM4 = base[18]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[19]*qd[3] + No43;
     H[0] = GAM1;
     H[1] = GAM2;
     H[2] = GAM3;
@@ -826,14 +822,14 @@ void fivebar_h(const double q[4], const double qd[4], const double base[22], dou
 }
 
 /* fivebar_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
-void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[22], double *FIVEBAR_RESTRICT H)
+void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT H)
 {
     for (int k = 0; k < count; ++k)
         fivebar_h(q + (long)k * 4, qd + (long)k * 4, base, H + (long)k * 4);
 }
 
-/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 66 mul, 48 add, 4 div, 12 fn. */
-int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], const double base[22], double qdd[4])
+/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 66 mul, 46 add, 4 div, 12 fn. */
+int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], const double base[20], double qdd[4])
 {
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
@@ -845,8 +841,6 @@ int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], cons
     const double t3 = q[3] + 0.339836909454122;
     const double W43 = qd[2] + qd[3];
     const double DV333 = qd[2]*qd[2];
-    const double A22 = base[8] + base[5];
-    const double A44 = base[19] + base[16];
     const double VP11 = 9.81*C1;
     const double VP12 = -9.81*S1;
     const double S2 = sin(t1);
@@ -867,34 +861,34 @@ int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], cons
     const double F21 = -DV233*base[6];
     const double F22 = -DV233*base[7];
     const double No23 = base[6]*VP22 - base[7]*VP21;
-    const double No33 = base[12]*VP32 - base[13]*VP31;
-    const double F41 = -DV433*base[17];
-    const double F42 = -DV433*base[18];
-    const double No43 = base[17]*VP42 - base[18]*VP41;
+    const double No33 = base[11]*VP32 - base[12]*VP31;
+    const double F41 = -DV433*base[16];
+    const double F42 = -DV433*base[17];
+    const double No43 = base[16]*VP42 - base[17]*VP41;
     const double FDI42 = C4*F42 + F41*S4;
     const double N33 = 0.25*FDI42 + No33 + No43;
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.25*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + No23;
-    const double GAM3 = base[14]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[15]*qd[2] + N33;
-    const double GAM4 = base[20]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[21]*qd[3] + No43;
-    const double AS4X = C4*base[17] - base[18]*S4;
-    const double JC3ZZ = 0.5*AS4X + base[16] + base[11];
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + N33;
+    const double GAM4 = base[18]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[19]*qd[3] + No43;
+    const double AS4X = C4*base[16] - base[17]*S4;
+    const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
     if (!(fabs(JC3ZZ) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
     const double AS2X = C2*base[6] - base[7]*S2;
     const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
     if (!(fabs(JC1ZZ) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
     const double AN21Z = 0.25*AS2X + base[5];
-    const double AN43Z = 0.25*AS4X + base[16];
+    const double AN43Z = 0.25*AS4X + base[15];
     const double DI1 = 1.0/JC1ZZ;
     const double L21 = AN21Z*DI1;
-    const double DL2 = A22 - JC1ZZ*L21*L21;
+    const double DL2 = -JC1ZZ*L21*L21 + base[5];
     if (!(fabs(DL2) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
     const double DI2 = 1.0/DL2;
     const double DI3 = 1.0/JC3ZZ;
     const double L43 = AN43Z*DI3;
-    const double DL4 = A44 - JC3ZZ*L43*L43;
+    const double DL4 = -JC3ZZ*L43*L43 + base[15];
     if (!(fabs(DL4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
     const double DI4 = 1.0/DL4;
     const double R1 = -GAM1 + tau[0];
@@ -915,7 +909,7 @@ int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], cons
 }
 
 /* fivebar_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
-int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[22], double *FIVEBAR_RESTRICT qdd)
+int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdd)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -924,7 +918,7 @@ int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double 
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of FIVEBAR_BASE_NAMES. Cost: 32 mul, 22 add, 0 div, 12 fn. */
-void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4], double Phi[88])
+void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4], double Phi[80])
 {
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
@@ -993,14 +987,14 @@ void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4
     Phi[22] = 0;
     Phi[23] = 0;
     Phi[24] = 0;
-    Phi[25] = 0;
-    Phi[26] = 0;
-    Phi[27] = WP23;
-    Phi[28] = VP22;
-    Phi[29] = -VP21;
-    Phi[30] = qdd[1];
-    Phi[31] = dGAM2_FS2;
-    Phi[32] = qd[1];
+    Phi[25] = WP23;
+    Phi[26] = VP22;
+    Phi[27] = -VP21;
+    Phi[28] = dGAM2_FS2;
+    Phi[29] = qd[1];
+    Phi[30] = 0;
+    Phi[31] = 0;
+    Phi[32] = 0;
     Phi[33] = 0;
     Phi[34] = 0;
     Phi[35] = 0;
@@ -1018,19 +1012,19 @@ void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4
     Phi[47] = 0;
     Phi[48] = 0;
     Phi[49] = 0;
-    Phi[50] = 0;
-    Phi[51] = 0;
-    Phi[52] = 0;
-    Phi[53] = 0;
-    Phi[54] = 0;
-    Phi[55] = qdd[2];
-    Phi[56] = VP32;
-    Phi[57] = -VP31;
-    Phi[58] = dGAM3_FS3;
-    Phi[59] = qd[2];
-    Phi[60] = WP43;
-    Phi[61] = dN33_MX4;
-    Phi[62] = dN33_MY4;
+    Phi[50] = qdd[2];
+    Phi[51] = VP32;
+    Phi[52] = -VP31;
+    Phi[53] = dGAM3_FS3;
+    Phi[54] = qd[2];
+    Phi[55] = WP43;
+    Phi[56] = dN33_MX4;
+    Phi[57] = dN33_MY4;
+    Phi[58] = 0;
+    Phi[59] = 0;
+    Phi[60] = 0;
+    Phi[61] = 0;
+    Phi[62] = 0;
     Phi[63] = 0;
     Phi[64] = 0;
     Phi[65] = 0;
@@ -1043,26 +1037,18 @@ void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4
     Phi[72] = 0;
     Phi[73] = 0;
     Phi[74] = 0;
-    Phi[75] = 0;
-    Phi[76] = 0;
-    Phi[77] = 0;
-    Phi[78] = 0;
-    Phi[79] = 0;
-    Phi[80] = 0;
-    Phi[81] = 0;
-    Phi[82] = WP43;
-    Phi[83] = VP42;
-    Phi[84] = -VP41;
-    Phi[85] = qdd[3];
-    Phi[86] = dGAM4_FS4;
-    Phi[87] = qd[3];
+    Phi[75] = WP43;
+    Phi[76] = VP42;
+    Phi[77] = -VP41;
+    Phi[78] = dGAM4_FS4;
+    Phi[79] = qd[3];
 }
 
 /* fivebar_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void fivebar_regressor_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, double *FIVEBAR_RESTRICT Phi)
 {
     for (int k = 0; k < count; ++k)
-        fivebar_regressor(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, Phi + (long)k * 88);
+        fivebar_regressor(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, Phi + (long)k * 80);
 }
 
 /* Geometric constraints: the passive joints q_p(q_a) of the closed loops, in closed form (returns 1 where a loop cannot be assembled). Cost: 26 mul, 22 add, 1 div, 8 fn. */
@@ -1143,14 +1129,14 @@ int fivebar_loop_jacobian(const double qa[2], double W[4])
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double S2 = sin(t11);
     const double C2 = cos(t11);
+    const double S2 = sin(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double JL111 = -t13 - t2;
     const double t14 = q4 + 0.339836909454122;
-    const double C4 = cos(t14);
     const double S4 = sin(t14);
+    const double C4 = cos(t14);
     const double t15 = 0.3*C3;
     const double t16 = 0.3*S3;
     const double t17 = C4*t15 - S4*t16;
@@ -1219,14 +1205,14 @@ int fivebar_loop_rates(const double qa[2], const double qda[2], const double qdd
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double S2 = sin(t11);
     const double C2 = cos(t11);
+    const double S2 = sin(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double t14 = -t13 - t2;
     const double t16 = q4 + 0.339836909454122;
-    const double C4 = cos(t16);
     const double S4 = sin(t16);
+    const double C4 = cos(t16);
     const double t17 = 0.3*C3;
     const double t18 = 0.3*S3;
     const double t19 = C4*t17 - S4*t18;
@@ -1331,8 +1317,8 @@ int fivebar_dgm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, doubl
     return singular;
 }
 
-/* Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters. Cost: 145 mul, 99 add, 2 div, 16 fn. */
-int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdda[2], const double base[22], double tau[2])
+/* Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters. Cost: 143 mul, 97 add, 2 div, 16 fn. */
+int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdda[2], const double base[20], double tau[2])
 {
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
@@ -1366,14 +1352,14 @@ int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdd
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double S2 = sin(t11);
     const double C2 = cos(t11);
+    const double S2 = sin(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double t14 = -t13 - t2;
     const double t16 = q4 + 0.339836909454122;
-    const double C4 = cos(t16);
     const double S4 = sin(t16);
+    const double C4 = cos(t16);
     const double t17 = 0.3*C3;
     const double t18 = 0.3*S3;
     const double t19 = C4*t17 - S4*t18;
@@ -1423,25 +1409,25 @@ int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdd
     const double F21 = -DV233*base[6] - base[7]*WP23;
     const double F22 = -DV233*base[7] + base[6]*WP23;
     const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdda[1];
-    const double F41 = -DV433*base[17] - base[18]*WP43;
-    const double F42 = -DV433*base[18] + base[17]*WP43;
-    const double No43 = base[17]*VP42 - base[18]*VP41 + WP43*base[16];
+    const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdda[1];
+    const double F41 = -DV433*base[16] - base[17]*WP43;
+    const double F42 = -DV433*base[17] + base[16]*WP43;
+    const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
     const double FDI42 = C4*F42 + F41*S4;
     const double N33 = 0.25*FDI42 + No33 + No43;
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.25*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qda[0]) > 0) - ((qda[0]) < 0)) + base[4]*qda[0] + N13;
-    const double GAM2 = base[9]*(((qd2) > 0) - ((qd2) < 0)) + base[10]*qd2 + base[8]*qdd2 + No23;
-    const double GAM3 = base[14]*(((qda[1]) > 0) - ((qda[1]) < 0)) + base[15]*qda[1] + N33;
-    const double GAM4 = base[20]*(((qd4) > 0) - ((qd4) < 0)) + base[21]*qd4 + base[19]*qdd4 + No43;
+    const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
+    const double GAM3 = base[13]*(((qda[1]) > 0) - ((qda[1]) < 0)) + base[14]*qda[1] + N33;
+    const double GAM4 = base[18]*(((qd4) > 0) - ((qd4) < 0)) + base[19]*qd4 + No43;
     tau[0] = GAM1 + GAM2*W21 + GAM4*W41;
     tau[1] = GAM2*W23_2 + GAM3 + GAM4*W43_2;
     return 0;
 }
 
 /* fivebar_idm_closed on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
-int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[22], double *FIVEBAR_RESTRICT tau)
+int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[20], double *FIVEBAR_RESTRICT tau)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -1449,15 +1435,13 @@ int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const
     return singular;
 }
 
-/* Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite. Cost: 74 mul, 57 add, 2 div, 12 fn. */
-int fivebar_inertia_closed(const double qa[2], const double base[22], double A[4])
+/* Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite. Cost: 74 mul, 55 add, 2 div, 12 fn. */
+int fivebar_inertia_closed(const double qa[2], const double base[20], double A[4])
 {
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
     const double S3 = sin(qa[1]);
     const double C3 = cos(qa[1]);
-    const double A22 = base[8] + base[5];
-    const double A44 = base[19] + base[16];
     const double t1 = 0.25*S1;
     const double t2 = 0.25*C1;
     const double t3 = 0.25*S3;
@@ -1484,14 +1468,14 @@ int fivebar_inertia_closed(const double qa[2], const double base[22], double A[4
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double S2 = sin(t11);
     const double C2 = cos(t11);
+    const double S2 = sin(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double JL111 = -t13 - t2;
     const double t14 = q4 + 0.339836909454122;
-    const double C4 = cos(t14);
     const double S4 = sin(t14);
+    const double C4 = cos(t14);
     const double t15 = 0.3*C3;
     const double t16 = 0.3*S3;
     const double t17 = C4*t15 - S4*t16;
@@ -1511,19 +1495,19 @@ int fivebar_inertia_closed(const double qa[2], const double base[22], double A[4
     const double W41 = -JL111*MI121 - JL121*MI122;
     const double W23 = -JL113*MI111 - JL123*MI112;
     const double W43 = -JL113*MI121 - JL123*MI122;
-    const double AS4X = C4*base[17] - base[18]*S4;
-    const double JC3ZZ = 0.5*AS4X + base[16] + base[11];
+    const double AS4X = C4*base[16] - base[17]*S4;
+    const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
     const double AS2X = C2*base[6] - base[7]*S2;
     const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
     const double AN21Z = 0.25*AS2X + base[5];
-    const double AN43Z = 0.25*AS4X + base[16];
+    const double AN43Z = 0.25*AS4X + base[15];
     const double AG11 = AN21Z*W21 + JC1ZZ;
     const double AG12 = AN21Z*W23;
-    const double AG21 = A22*W21 + AN21Z;
-    const double AG22 = A22*W23;
+    const double AG21 = AN21Z + W21*base[5];
+    const double AG22 = W23*base[5];
     const double AG32 = AN43Z*W43 + JC3ZZ;
-    const double AG41 = A44*W41;
-    const double AG42 = A44*W43 + AN43Z;
+    const double AG41 = W41*base[15];
+    const double AG42 = AN43Z + W43*base[15];
     const double AA11 = AG11 + AG21*W21 + AG41*W41;
     const double AA12 = AG12 + AG22*W21 + AG42*W41;
     const double AA22 = AG22*W23 + AG32 + AG42*W43;
@@ -1535,7 +1519,7 @@ int fivebar_inertia_closed(const double qa[2], const double base[22], double A[4
 }
 
 /* fivebar_inertia_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
-int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[22], double *FIVEBAR_RESTRICT A)
+int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT A)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -1544,7 +1528,7 @@ int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, c
 }
 
 /* Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q). Cost: 77 mul, 51 add, 2 div, 12 fn. */
-int fivebar_gravity_closed(const double qa[2], const double base[22], double Q[2])
+int fivebar_gravity_closed(const double qa[2], const double base[20], double Q[2])
 {
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
@@ -1576,14 +1560,14 @@ int fivebar_gravity_closed(const double qa[2], const double base[22], double Q[2
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double S2 = sin(t11);
     const double C2 = cos(t11);
+    const double S2 = sin(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double JL111 = -t13 - t2;
     const double t14 = q4 + 0.339836909454122;
-    const double C4 = cos(t14);
     const double S4 = sin(t14);
+    const double C4 = cos(t14);
     const double t15 = 0.3*C3;
     const double t16 = 0.3*S3;
     const double t17 = C4*t15 - S4*t16;
@@ -1613,8 +1597,8 @@ int fivebar_gravity_closed(const double qa[2], const double base[22], double Q[2
     const double VP42 = C4*VP32 - S4*VP31;
     const double No13 = base[1]*VP12 - base[2]*VP11;
     const double No23 = base[6]*VP22 - base[7]*VP21;
-    const double No33 = base[12]*VP32 - base[13]*VP31;
-    const double No43 = base[17]*VP42 - base[18]*VP41;
+    const double No33 = base[11]*VP32 - base[12]*VP31;
+    const double No43 = base[16]*VP42 - base[17]*VP41;
     const double N33 = No33 + No43;
     const double N13 = No13 + No23;
     Q[0] = N13 + No23*W21 + No43*W41;
@@ -1623,7 +1607,7 @@ int fivebar_gravity_closed(const double qa[2], const double base[22], double Q[2
 }
 
 /* fivebar_gravity_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
-int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[22], double *FIVEBAR_RESTRICT Q)
+int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT Q)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -1631,8 +1615,8 @@ int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, c
     return singular;
 }
 
-/* Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed). Cost: 165 mul, 114 add, 4 div, 16 fn. */
-int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau[2], const double base[22], double qdda[2])
+/* Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed). Cost: 163 mul, 110 add, 4 div, 16 fn. */
+int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau[2], const double base[20], double qdda[2])
 {
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
@@ -1640,8 +1624,6 @@ int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau
     const double C3 = cos(qa[1]);
     const double DV133 = qda[0]*qda[0];
     const double DV333 = qda[1]*qda[1];
-    const double A22 = base[8] + base[5];
-    const double A44 = base[19] + base[16];
     const double t1 = 0.25*S1;
     const double t2 = 0.25*C1;
     const double t3 = 0.25*S3;
@@ -1668,14 +1650,14 @@ int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double S2 = sin(t11);
     const double C2 = cos(t11);
+    const double S2 = sin(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double t14 = -t13 - t2;
     const double t16 = q4 + 0.339836909454122;
-    const double C4 = cos(t16);
     const double S4 = sin(t16);
+    const double C4 = cos(t16);
     const double t17 = 0.3*C3;
     const double t18 = 0.3*S3;
     const double t19 = C4*t17 - S4*t18;
@@ -1719,31 +1701,31 @@ int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau
     const double F21 = -DV233*base[6] - base[7]*WD2;
     const double F22 = -DV233*base[7] + base[6]*WD2;
     const double No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5];
-    const double No33 = base[12]*VP32 - base[13]*VP31;
-    const double F41 = -DV433*base[17] - base[18]*WD4;
-    const double F42 = -DV433*base[18] + base[17]*WD4;
-    const double No43 = base[17]*VP42 - base[18]*VP41 + WD4*base[16];
+    const double No33 = base[11]*VP32 - base[12]*VP31;
+    const double F41 = -DV433*base[16] - base[17]*WD4;
+    const double F42 = -DV433*base[17] + base[16]*WD4;
+    const double No43 = base[16]*VP42 - base[17]*VP41 + WD4*base[15];
     const double FDI42 = C4*F42 + F41*S4;
     const double N33 = 0.25*FDI42 + No33 + No43;
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.25*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qda[0]) > 0) - ((qda[0]) < 0)) + base[4]*qda[0] + N13;
-    const double GAM2 = base[9]*(((qd2) > 0) - ((qd2) < 0)) + base[10]*qd2 + base[8]*WD2 + No23;
-    const double GAM3 = base[14]*(((qda[1]) > 0) - ((qda[1]) < 0)) + base[15]*qda[1] + N33;
-    const double GAM4 = base[20]*(((qd4) > 0) - ((qd4) < 0)) + base[21]*qd4 + base[19]*WD4 + No43;
-    const double AS4X = C4*base[17] - base[18]*S4;
-    const double JC3ZZ = 0.5*AS4X + base[16] + base[11];
+    const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
+    const double GAM3 = base[13]*(((qda[1]) > 0) - ((qda[1]) < 0)) + base[14]*qda[1] + N33;
+    const double GAM4 = base[18]*(((qd4) > 0) - ((qd4) < 0)) + base[19]*qd4 + No43;
+    const double AS4X = C4*base[16] - base[17]*S4;
+    const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
     const double AS2X = C2*base[6] - base[7]*S2;
     const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
     const double AN21Z = 0.25*AS2X + base[5];
-    const double AN43Z = 0.25*AS4X + base[16];
+    const double AN43Z = 0.25*AS4X + base[15];
     const double AG11 = AN21Z*W21 + JC1ZZ;
     const double AG12 = AN21Z*W23_2;
-    const double AG21 = A22*W21 + AN21Z;
-    const double AG22 = A22*W23_2;
+    const double AG21 = AN21Z + W21*base[5];
+    const double AG22 = W23_2*base[5];
     const double AG32 = AN43Z*W43_2 + JC3ZZ;
-    const double AG41 = A44*W41;
-    const double AG42 = A44*W43_2 + AN43Z;
+    const double AG41 = W41*base[15];
+    const double AG42 = AN43Z + W43_2*base[15];
     const double AA11 = AG11 + AG21*W21 + AG41*W41;
     if (!(fabs(AA11) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdda[k] = 0; return 1; }
     const double AA12 = AG12 + AG22*W21 + AG42*W41;
@@ -1764,7 +1746,7 @@ int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau
 }
 
 /* fivebar_ddm_closed on count states, one after the other (row k of qa, qda, tau and of the outputs at k times their size). */
-int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[22], double *FIVEBAR_RESTRICT qdda)
+int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdda)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -1772,8 +1754,8 @@ int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const
     return singular;
 }
 
-/* Identification model of the closed structure: Gamma_a = G' Phi(q, qd, qdd) chi, chi the tree's base parameters. Cost: 141 mul, 81 add, 2 div, 16 fn. */
-int fivebar_regressor_closed(const double qa[2], const double qda[2], const double qdda[2], double Phi[44])
+/* Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method). Cost: 130 mul, 77 add, 2 div, 16 fn. */
+int fivebar_regressor_closed(const double qa[2], const double qda[2], const double qdda[2], double Phi[38])
 {
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
@@ -1791,10 +1773,10 @@ int fivebar_regressor_closed(const double qa[2], const double qda[2], const doub
     const double DL11 = t1 - t4;
     const double DL12 = -t2 + t5;
     const double DD1 = DL11*DL11 + DL12*DL12;
-    if (!(fabs(DD1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 44; ++k) Phi[k] = 0; return 1; }
+    if (!(fabs(DD1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
     const double HL1 = -0.25 + (0.09)/DD1;
     const double AL1 = HL1 + fabs(HL1);
-    if (!(fabs(AL1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 44; ++k) Phi[k] = 0; return 1; }
+    if (!(fabs(AL1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
     const double KL12 = sqrt(HL1);
     const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
     const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
@@ -1809,14 +1791,14 @@ int fivebar_regressor_closed(const double qa[2], const double qda[2], const doub
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double S2 = sin(t11);
     const double C2 = cos(t11);
+    const double S2 = sin(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double t14 = -t13 - t2;
     const double t16 = q4 + 0.339836909454122;
-    const double C4 = cos(t16);
     const double S4 = sin(t16);
+    const double C4 = cos(t16);
     const double t17 = 0.3*C3;
     const double t18 = 0.3*S3;
     const double t19 = C4*t17 - S4*t18;
@@ -1826,7 +1808,7 @@ int fivebar_regressor_closed(const double qa[2], const double qda[2], const doub
     const double t23 = C4*t18 + S4*t17;
     const double t24 = t23 + t3;
     const double DJ1 = -t13*t23 + t19*t21;
-    if (!(fabs(DJ1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 44; ++k) Phi[k] = 0; return 1; }
+    if (!(fabs(DJ1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
     const double IJ1 = 1.0/DJ1;
     const double MI111 = IJ1*t23;
     const double MI112 = -IJ1*t19;
@@ -1838,10 +1820,10 @@ int fivebar_regressor_closed(const double qa[2], const double qda[2], const doub
     const double W43_2 = -MI121*t20 - MI122*t24;
     const double qd2 = W21*qda[0] + W23_2*qda[1];
     const double qd4 = W41*qda[0] + W43_2*qda[1];
-    const double t36 = qda[0] + qd2;
-    const double t37 = qda[1] + qd4;
-    const double GL11 = qda[0]*(qda[0]*t22 + qd2*t21) + qd2*t21*t36 + qda[1]*(-qda[1]*t24 - qd4*t23) - qd4*t23*t37;
-    const double GL12 = qda[0]*(qda[0]*t14 - qd2*t13) - qd2*t13*t36 + qda[1]*(qda[1]*t20 + qd4*t19) + qd4*t19*t37;
+    const double t34 = qda[0] + qd2;
+    const double t35 = qda[1] + qd4;
+    const double GL11 = qda[0]*(qda[0]*t22 + qd2*t21) + qd2*t21*t34 + qda[1]*(-qda[1]*t24 - qd4*t23) - qd4*t23*t35;
+    const double GL12 = qda[0]*(qda[0]*t14 - qd2*t13) - qd2*t13*t34 + qda[1]*(qda[1]*t20 + qd4*t19) + qd4*t19*t35;
     const double WD2 = -GL11*MI111 - GL12*MI112;
     const double WD4 = -GL11*MI121 - GL12*MI122;
     const double qdd2 = W21*qdda[0] + W23_2*qdda[1] + WD2;
@@ -1856,15 +1838,10 @@ int fivebar_regressor_closed(const double qa[2], const double qda[2], const doub
     const double VP31 = 9.81*C3;
     const double VP32 = -9.81*S3;
     const double WP43 = qdda[1] + qdd4;
-    const double t34 = -0.25*DV333 + VP31;
-    const double t35 = VP32 + 0.25*qdda[1];
-    const double VP41 = C4*t34 + S4*t35;
-    const double VP42 = C4*t35 - S4*t34;
-    const double DV433 = t37*t37;
-    const double DV233 = t36*t36;
+    const double VP41 = C4*(-0.25*DV333 + VP31) + S4*(VP32 + 0.25*qdda[1]);
+    const double DV433 = t35*t35;
+    const double DV233 = t34*t34;
     const double dFDI41_MX4 = -C4*DV433 - S4*WP43;
-    const double dFDI41_MY4 = -C4*WP43 + DV433*S4;
-    const double dN33_MX4 = VP42 - 0.25*dFDI41_MY4;
     const double dN33_MY4 = -VP41 + 0.25*dFDI41_MX4;
     const double dFDI21_MX2 = -C2*DV233 - S2*WP23;
     const double dFDI21_MY2 = -C2*WP23 + DV233*S2;
@@ -1880,42 +1857,36 @@ int fivebar_regressor_closed(const double qa[2], const double qda[2], const doub
     Phi[5] = W21*WP23 + WP23;
     Phi[6] = VP22*W21 + dN13_MX2;
     Phi[7] = -VP21*W21 + dN13_MY2;
-    Phi[8] = W21*qdd2;
-    Phi[9] = W21*dGAM2_FS2;
-    Phi[10] = W21*qd2;
+    Phi[8] = W21*dGAM2_FS2;
+    Phi[9] = W21*qd2;
+    Phi[10] = 0;
     Phi[11] = 0;
     Phi[12] = 0;
     Phi[13] = 0;
     Phi[14] = 0;
-    Phi[15] = 0;
-    Phi[16] = W41*WP43;
-    Phi[17] = VP42*W41;
-    Phi[18] = -VP41*W41;
-    Phi[19] = W41*qdd4;
-    Phi[20] = W41*dGAM4_FS4;
-    Phi[21] = W41*qd4;
+    Phi[15] = W41*WP43;
+    Phi[16] = -VP41*W41;
+    Phi[17] = W41*dGAM4_FS4;
+    Phi[18] = W41*qd4;
+    Phi[19] = 0;
+    Phi[20] = 0;
+    Phi[21] = 0;
     Phi[22] = 0;
     Phi[23] = 0;
-    Phi[24] = 0;
-    Phi[25] = 0;
-    Phi[26] = 0;
-    Phi[27] = W23_2*WP23;
-    Phi[28] = VP22*W23_2;
-    Phi[29] = -VP21*W23_2;
-    Phi[30] = W23_2*qdd2;
-    Phi[31] = W23_2*dGAM2_FS2;
-    Phi[32] = W23_2*qd2;
-    Phi[33] = qdda[1];
-    Phi[34] = VP32;
-    Phi[35] = -VP31;
-    Phi[36] = dGAM3_FS3;
-    Phi[37] = qda[1];
-    Phi[38] = W43_2*WP43 + WP43;
-    Phi[39] = VP42*W43_2 + dN33_MX4;
-    Phi[40] = -VP41*W43_2 + dN33_MY4;
-    Phi[41] = W43_2*qdd4;
-    Phi[42] = W43_2*dGAM4_FS4;
-    Phi[43] = W43_2*qd4;
+    Phi[24] = W23_2*WP23;
+    Phi[25] = VP22*W23_2;
+    Phi[26] = -VP21*W23_2;
+    Phi[27] = W23_2*dGAM2_FS2;
+    Phi[28] = W23_2*qd2;
+    Phi[29] = qdda[1];
+    Phi[30] = VP32;
+    Phi[31] = -VP31;
+    Phi[32] = dGAM3_FS3;
+    Phi[33] = qda[1];
+    Phi[34] = W43_2*WP43 + WP43;
+    Phi[35] = -VP41*W43_2 + dN33_MY4;
+    Phi[36] = W43_2*dGAM4_FS4;
+    Phi[37] = W43_2*qd4;
     return 0;
 }
 
@@ -1924,6 +1895,40 @@ int fivebar_regressor_closed_batch(int count, const double *FIVEBAR_RESTRICT qa,
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
-        singular += fivebar_regressor_closed(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, Phi + (long)k * 44);
+        singular += fivebar_regressor_closed(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, Phi + (long)k * 38);
     return singular;
+}
+
+/* Base inertial parameters of the closed structure (19, against 20 for its equivalent tree): ZZR1 + 0.208333333333*MX4; MXR1 + 0.833333333333*MX4; MY1; FS1; FV1; ZZ2 + 0.3*MX4; MX2 + MX4; MY2; FS2; FV2; ZZR3 - 0.208333333333*MX4; MXR3 - 0.833333333333*MX4; MY3; FS3; FV3; ZZ4 - 0.3*MX4; MY4; FS4; FV4. Cost: 3 mul, 7 add, 0 div, 0 fn. */
+void fivebar_base_parameters_closed(const double chi[20], double chi_closed[19])
+{
+    const double t1 = 0.208333333333*chi[16];
+    const double t2 = 0.833333333333*chi[16];
+    const double t3 = 0.3*chi[16];
+    chi_closed[0] = chi[0] + t1;
+    chi_closed[1] = chi[1] + t2;
+    chi_closed[2] = chi[2];
+    chi_closed[3] = chi[3];
+    chi_closed[4] = chi[4];
+    chi_closed[5] = chi[5] + t3;
+    chi_closed[6] = chi[6] + chi[16];
+    chi_closed[7] = chi[7];
+    chi_closed[8] = chi[8];
+    chi_closed[9] = chi[9];
+    chi_closed[10] = chi[10] - t1;
+    chi_closed[11] = chi[11] - t2;
+    chi_closed[12] = chi[12];
+    chi_closed[13] = chi[13];
+    chi_closed[14] = chi[14];
+    chi_closed[15] = chi[15] - t3;
+    chi_closed[16] = chi[17];
+    chi_closed[17] = chi[18];
+    chi_closed[18] = chi[19];
+}
+
+/* fivebar_base_parameters_closed on count states, one after the other (row k of chi and of the outputs at k times their size). */
+void fivebar_base_parameters_closed_batch(int count, const double *FIVEBAR_RESTRICT chi, double *FIVEBAR_RESTRICT chi_closed)
+{
+    for (int k = 0; k < count; ++k)
+        fivebar_base_parameters_closed(chi + (long)k * 20, chi_closed + (long)k * 19);
 }

@@ -43,7 +43,7 @@ extern "C" {
 #endif
 
 /*
- * Base inertial parameters (22: 12 inertial, 2 rotor inertias,
+ * Base inertial parameters (20: 12 inertial, 0 rotor inertias,
  * 8 friction), the columns of fivebar_regressor in this order, with their
  * grouping relations in the standard parameters:
  *   ZZR1 = IA1 + 0.0625*M2 + ZZ1
@@ -54,7 +54,6 @@ extern "C" {
  *   ZZ2 = ZZ2
  *   MX2 = MX2
  *   MY2 = MY2
- *   IA2 = IA2
  *   FS2 = FS2
  *   FV2 = FV2
  *   ZZR3 = IA3 + 0.0625*M4 + ZZ3
@@ -65,13 +64,12 @@ extern "C" {
  *   ZZ4 = ZZ4
  *   MX4 = MX4
  *   MY4 = MY4
- *   IA4 = IA4
  *   FS4 = FS4
  *   FV4 = FV4
  * Without effect on the model (regrouped or eliminated): IA1, M1, MZ1, XX1, XY1, XZ1, YY1, YZ1, M2, MZ2, XX2, XY2, XZ2, YY2, YZ2, IA3, M3, MZ3, XX3, XY3, XZ3, YY3, YZ3, M4, MZ4, XX4, XY4, XZ4, YY4, YZ4.
  */
-#define FIVEBAR_NBASE 22
-#define FIVEBAR_BASE_NAMES { "ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "IA2", "FS2", "FV2", "ZZR3", "MXR3", "MY3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "IA4", "FS4", "FV4" }
+#define FIVEBAR_NBASE 20
+#define FIVEBAR_BASE_NAMES { "ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "FS2", "FV2", "ZZR3", "MXR3", "MY3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "FS4", "FV4" }
 
 /**
  * fivebar_dgm: Direct geometric model: the pose 0T5 of frame 5 in frame 0.
@@ -187,15 +185,15 @@ void fivebar_acceleration_batch(int count, const double *FIVEBAR_RESTRICT q, con
  * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
  * in  qd[4]: joint velocities [rad/s or m/s]
  * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
- * in  base[22]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
  * out tau[4]: joint torques/forces [N m or N]
  *
- * Cost: 56 mul, 42 add, 0 div, 12 fn.
+ * Cost: 54 mul, 40 add, 0 div, 12 fn.
  */
-void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], const double base[22], double tau[4]);
+void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], const double base[20], double tau[4]);
 /** fivebar_idm_batch: fivebar_idm on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_idm gives. */
-void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[22], double *FIVEBAR_RESTRICT tau);
+void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[20], double *FIVEBAR_RESTRICT tau);
 
 /**
  * fivebar_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -203,15 +201,15 @@ void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double
  * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
  * in  qd[4]: joint velocities [rad/s or m/s]
  * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
- * in  std[52]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * in  std[50]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
  * out tau[4]: joint torques/forces [N m or N]
  *
- * Cost: 62 mul, 48 add, 0 div, 12 fn.
+ * Cost: 60 mul, 46 add, 0 div, 12 fn.
  */
-void fivebar_idm_standard(const double q[4], const double qd[4], const double qdd[4], const double std[52], double tau[4]);
+void fivebar_idm_standard(const double q[4], const double qd[4], const double qdd[4], const double std[50], double tau[4]);
 /** fivebar_idm_standard_batch: fivebar_idm_standard on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_idm_standard gives. */
-void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[52], double *FIVEBAR_RESTRICT tau);
+void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[50], double *FIVEBAR_RESTRICT tau);
 
 /**
  * fivebar_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 5 exerts fe = [f; m] on the environment (in frame 5, at O5).
@@ -220,15 +218,15 @@ void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, con
  * in  qd[4]: joint velocities [rad/s or m/s]
  * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 5 on the environment, in frame 5
- * in  base[22]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
  * out tau[4]: joint torques/forces [N m or N]
  *
- * Cost: 57 mul, 46 add, 0 div, 12 fn.
+ * Cost: 55 mul, 44 add, 0 div, 12 fn.
  */
-void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[22], double tau[4]);
+void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[20], double tau[4]);
 /** fivebar_idm_wrench_batch: fivebar_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
  * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_idm_wrench gives. */
-void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[22], double *FIVEBAR_RESTRICT tau);
+void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau);
 
 /**
  * fivebar_idm_wrench_frame_2: Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2).
@@ -237,83 +235,83 @@ void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const
  * in  qd[4]: joint velocities [rad/s or m/s]
  * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 2 on the environment, in frame 2
- * in  base[22]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
  * out tau[4]: joint torques/forces [N m or N]
  *
- * Cost: 56 mul, 45 add, 0 div, 12 fn.
+ * Cost: 54 mul, 43 add, 0 div, 12 fn.
  */
-void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[22], double tau[4]);
+void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[20], double tau[4]);
 /** fivebar_idm_wrench_frame_2_batch: fivebar_idm_wrench_frame_2 on count states in one call. Row k of fe, q, qd, qdd and of
  * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_idm_wrench_frame_2 gives. */
-void fivebar_idm_wrench_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[22], double *FIVEBAR_RESTRICT tau);
+void fivebar_idm_wrench_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau);
 
 /**
  * fivebar_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
  *
- * in  std[52]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
- * out base[22]: base inertial parameters in the order of FIVEBAR_BASE_NAMES
+ * in  std[50]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * out base[20]: base inertial parameters in the order of FIVEBAR_BASE_NAMES
  *
  * Cost: 4 mul, 6 add, 0 div, 0 fn.
  */
-void fivebar_base_parameters(const double std[52], double base[22]);
+void fivebar_base_parameters(const double std[50], double base[20]);
 
 /**
  * fivebar_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
  *
  * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  base[22]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
  * out A[16]: A(q), 4 x 4 row-major
  *
- * Cost: 8 mul, 12 add, 0 div, 4 fn.
+ * Cost: 8 mul, 10 add, 0 div, 4 fn.
  */
-void fivebar_inertia(const double q[4], const double base[22], double A[16]);
+void fivebar_inertia(const double q[4], const double base[20], double A[16]);
 /** fivebar_inertia_batch: fivebar_inertia on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_inertia gives. */
-void fivebar_inertia_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[22], double *FIVEBAR_RESTRICT A);
+void fivebar_inertia_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT A);
 
 /**
  * fivebar_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
  *
  * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  base[22]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
  * out Q[4]: gravity torques [N m or N]
  *
  * Cost: 20 mul, 12 add, 0 div, 8 fn.
  */
-void fivebar_gravity(const double q[4], const double base[22], double Q[4]);
+void fivebar_gravity(const double q[4], const double base[20], double Q[4]);
 /** fivebar_gravity_batch: fivebar_gravity on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_gravity gives. */
-void fivebar_gravity_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[22], double *FIVEBAR_RESTRICT Q);
+void fivebar_gravity_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT Q);
 
 /**
  * fivebar_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
  *
  * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
  * in  qd[4]: joint velocities [rad/s or m/s]
- * in  base[22]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
  * out C[16]: C(q, qd), 4 x 4 row-major
  *
  * Cost: 16 mul, 6 add, 0 div, 4 fn.
  */
-void fivebar_coriolis(const double q[4], const double qd[4], const double base[22], double C[16]);
+void fivebar_coriolis(const double q[4], const double qd[4], const double base[20], double C[16]);
 /** fivebar_coriolis_batch: fivebar_coriolis on count states in one call. Row k of q, qd and of
  * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_coriolis gives. */
-void fivebar_coriolis_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[22], double *FIVEBAR_RESTRICT C);
+void fivebar_coriolis_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT C);
 
 /**
  * fivebar_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
  *
  * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
  * in  qd[4]: joint velocities [rad/s or m/s]
- * in  base[22]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
  * out H[4]: H(q, qd) [N m or N]
  *
  * Cost: 44 mul, 28 add, 0 div, 12 fn.
  */
-void fivebar_h(const double q[4], const double qd[4], const double base[22], double H[4]);
+void fivebar_h(const double q[4], const double qd[4], const double base[20], double H[4]);
 /** fivebar_h_batch: fivebar_h on count states in one call. Row k of q, qd and of
  * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_h gives. */
-void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[22], double *FIVEBAR_RESTRICT H);
+void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT H);
 
 /**
  * fivebar_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -321,18 +319,18 @@ void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *
  * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
  * in  qd[4]: joint velocities [rad/s or m/s]
  * in  tau[4]: joint torques/forces [N m or N]
- * in  base[22]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
  * out qdd[4]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 66 mul, 48 add, 4 div, 12 fn.
+ * Cost: 66 mul, 46 add, 4 div, 12 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], const double base[22], double qdd[4]);
+int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], const double base[20], double qdd[4]);
 /** fivebar_ddm_batch: fivebar_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 4, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fivebar_ddm gives. */
-int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[22], double *FIVEBAR_RESTRICT qdd);
+int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdd);
 
 /**
  * fivebar_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of FIVEBAR_BASE_NAMES.
@@ -340,11 +338,11 @@ int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double 
  * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
  * in  qd[4]: joint velocities [rad/s or m/s]
  * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
- * out Phi[88]: Phi, 4 x 22 row-major; column k multiplies chi[k]
+ * out Phi[80]: Phi, 4 x 20 row-major; column k multiplies chi[k]
  *
  * Cost: 32 mul, 22 add, 0 div, 12 fn.
  */
-void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4], double Phi[88]);
+void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4], double Phi[80]);
 /** fivebar_regressor_batch: fivebar_regressor on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_regressor gives. */
 void fivebar_regressor_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, double *FIVEBAR_RESTRICT Phi);
@@ -422,52 +420,52 @@ int fivebar_dgm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, doubl
  * in  qa[2]: actuated joint variables [q1, q3]
  * in  qda[2]: actuated joint velocities
  * in  qdda[2]: actuated joint accelerations
- * in  base[22]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
  * out tau[2]: actuated joint torques/forces [2]
  *
- * Cost: 145 mul, 99 add, 2 div, 16 fn.
+ * Cost: 143 mul, 97 add, 2 div, 16 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdda[2], const double base[22], double tau[2]);
+int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdda[2], const double base[20], double tau[2]);
 /** fivebar_idm_closed_batch: fivebar_idm_closed on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fivebar_idm_closed gives. */
-int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[22], double *FIVEBAR_RESTRICT tau);
+int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[20], double *FIVEBAR_RESTRICT tau);
 
 /**
  * fivebar_inertia_closed: Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite.
  *
  * in  qa[2]: actuated joint variables [q1, q3]
- * in  base[22]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
  * out A[4]: A_a, 2 x 2 row-major
  *
- * Cost: 74 mul, 57 add, 2 div, 12 fn.
+ * Cost: 74 mul, 55 add, 2 div, 12 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fivebar_inertia_closed(const double qa[2], const double base[22], double A[4]);
+int fivebar_inertia_closed(const double qa[2], const double base[20], double A[4]);
 /** fivebar_inertia_closed_batch: fivebar_inertia_closed on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fivebar_inertia_closed gives. */
-int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[22], double *FIVEBAR_RESTRICT A);
+int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT A);
 
 /**
  * fivebar_gravity_closed: Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q).
  *
  * in  qa[2]: actuated joint variables [q1, q3]
- * in  base[22]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
  * out Q[2]: actuated gravity torques
  *
  * Cost: 77 mul, 51 add, 2 div, 12 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fivebar_gravity_closed(const double qa[2], const double base[22], double Q[2]);
+int fivebar_gravity_closed(const double qa[2], const double base[20], double Q[2]);
 /** fivebar_gravity_closed_batch: fivebar_gravity_closed on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fivebar_gravity_closed gives. */
-int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[22], double *FIVEBAR_RESTRICT Q);
+int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT Q);
 
 /**
  * fivebar_ddm_closed: Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed).
@@ -475,36 +473,49 @@ int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, c
  * in  qa[2]: actuated joint variables [q1, q3]
  * in  qda[2]: actuated joint velocities
  * in  tau[2]: actuated joint torques/forces
- * in  base[22]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
  * out qdda[2]: actuated joint accelerations
  *
- * Cost: 165 mul, 114 add, 4 div, 16 fn.
+ * Cost: 163 mul, 110 add, 4 div, 16 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau[2], const double base[22], double qdda[2]);
+int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau[2], const double base[20], double qdda[2]);
 /** fivebar_ddm_closed_batch: fivebar_ddm_closed on count states in one call. Row k of qa, qda, tau and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fivebar_ddm_closed gives. */
-int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[22], double *FIVEBAR_RESTRICT qdda);
+int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdda);
 
 /**
- * fivebar_regressor_closed: Identification model of the closed structure: Gamma_a = G' Phi(q, qd, qdd) chi, chi the tree's base parameters.
+ * fivebar_regressor_closed: Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method).
  *
  * in  qa[2]: actuated joint variables [q1, q3]
  * in  qda[2]: actuated joint velocities
  * in  qdda[2]: actuated joint accelerations
- * out Phi[44]: Phi_a = G' Phi, 2 x 22 row-major; column k multiplies the tree's base parameter k
+ * out Phi[38]: Phi_a, 2 x 19 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
  *
- * Cost: 141 mul, 81 add, 2 div, 16 fn.
+ * Cost: 130 mul, 77 add, 2 div, 16 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fivebar_regressor_closed(const double qa[2], const double qda[2], const double qdda[2], double Phi[44]);
+int fivebar_regressor_closed(const double qa[2], const double qda[2], const double qdda[2], double Phi[38]);
 /** fivebar_regressor_closed_batch: fivebar_regressor_closed on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fivebar_regressor_closed gives. */
 int fivebar_regressor_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, double *FIVEBAR_RESTRICT Phi);
+
+/**
+ * fivebar_base_parameters_closed: Base inertial parameters of the closed structure (19, against 20 for its equivalent tree): ZZR1 + 0.208333333333*MX4; MXR1 + 0.833333333333*MX4; MY1; FS1; FV1; ZZ2 + 0.3*MX4; MX2 + MX4; MY2; FS2; FV2; ZZR3 - 0.208333333333*MX4; MXR3 - 0.833333333333*MX4; MY3; FS3; FV3; ZZ4 - 0.3*MX4; MY4; FS4; FV4.
+ *
+ * in  chi[20]: the equivalent tree's base parameters, in the order of FIVEBAR_BASE_NAMES
+ * out chi_closed[19]: the closed structure's base parameters, named after their first term: ZZR1, MXR1, MY1, FS1, FV1, ZZ2, MX2, MY2, FS2, FV2, ZZR3, MXR3, MY3, FS3, FV3, ZZ4, MY4, FS4, FV4
+ *
+ * Cost: 3 mul, 7 add, 0 div, 0 fn.
+ */
+void fivebar_base_parameters_closed(const double chi[20], double chi_closed[19]);
+/** fivebar_base_parameters_closed_batch: fivebar_base_parameters_closed on count states in one call. Row k of chi and of
+ * every output is at k times its size (chi + k * 20, ...); parameters are shared. Each state gives exactly what fivebar_base_parameters_closed gives. */
+void fivebar_base_parameters_closed_batch(int count, const double *FIVEBAR_RESTRICT chi, double *FIVEBAR_RESTRICT chi_closed);
 
 #ifdef __cplusplus
 }

@@ -40,8 +40,8 @@ def _columns(n, items):
                     axis=-1)
 
 # base inertial parameters: the columns of regressor(), and their grouping relations
-BASE_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "IA2", "FS2", "FV2", "ZZR3", "MXR3", "MY3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "IA4", "FS4", "FV4", )
-BASE_INPUT_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "IA2", "FS2", "FV2", "ZZR3", "MXR3", "MY3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "IA4", "FS4", "FV4", )
+BASE_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "FS2", "FV2", "ZZR3", "MXR3", "MY3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "FS4", "FV4", )
+BASE_INPUT_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "FS2", "FV2", "ZZR3", "MXR3", "MY3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "FS4", "FV4", )
 BASE_RELATIONS = (
     "ZZR1 = IA1 + 0.0625*M2 + ZZ1",
     "MXR1 = 0.25*M2 + MX1",
@@ -51,7 +51,6 @@ BASE_RELATIONS = (
     "ZZ2 = ZZ2",
     "MX2 = MX2",
     "MY2 = MY2",
-    "IA2 = IA2",
     "FS2 = FS2",
     "FV2 = FV2",
     "ZZR3 = IA3 + 0.0625*M4 + ZZ3",
@@ -62,7 +61,6 @@ BASE_RELATIONS = (
     "ZZ4 = ZZ4",
     "MX4 = MX4",
     "MY4 = MY4",
-    "IA4 = IA4",
     "FS4 = FS4",
     "FV4 = FV4",
 )
@@ -454,10 +452,10 @@ def idm(q, qd, qdd, base):
     Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
     Input qd (4 values): joint velocities [rad/s or m/s]
     Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
-    Input base (22 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns tau (4 values): joint torques/forces [N m or N]
 
-    Cost: 56 mul, 42 add, 0 div, 12 fn.
+    Cost: 54 mul, 40 add, 0 div, 12 fn.
 
     Called with q of shape (N, 4) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -498,18 +496,18 @@ def idm(q, qd, qdd, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[2]
-    F41 = -DV433*base[17] - base[18]*WP43
-    F42 = -DV433*base[18] + base[17]*WP43
-    No43 = base[17]*VP42 - base[18]*VP41 + WP43*base[16]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2]
+    F41 = -DV433*base[16] - base[17]*WP43
+    F42 = -DV433*base[17] + base[16]*WP43
+    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + base[8]*qdd[1] + No23
-    GAM3 = base[14]*_sign(qd[2]) + base[15]*qd[2] + N33
-    GAM4 = base[20]*_sign(qd[3]) + base[21]*qd[3] + base[19]*qdd[3] + No43
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + N33
+    GAM4 = base[18]*_sign(qd[3]) + base[19]*qd[3] + No43
     tau = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
     return tau
 
@@ -554,18 +552,18 @@ def _batch_idm(q, qd, qdd, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[:, 2]
-    F41 = -DV433*base[17] - base[18]*WP43
-    F42 = -DV433*base[18] + base[17]*WP43
-    No43 = base[17]*VP42 - base[18]*VP41 + WP43*base[16]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[:, 2]
+    F41 = -DV433*base[16] - base[17]*WP43
+    F42 = -DV433*base[17] + base[16]*WP43
+    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + base[8]*qdd[:, 1] + No23
-    GAM3 = base[14]*np.sign(qd[:, 2]) + base[15]*qd[:, 2] + N33
-    GAM4 = base[20]*np.sign(qd[:, 3]) + base[21]*qd[:, 3] + base[19]*qdd[:, 3] + No43
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + N33
+    GAM4 = base[18]*np.sign(qd[:, 3]) + base[19]*qd[:, 3] + No43
     tau = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
     return tau
 
@@ -576,10 +574,10 @@ def idm_standard(q, qd, qdd, std):
     Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
     Input qd (4 values): joint velocities [rad/s or m/s]
     Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
-    Input std (52 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+    Input std (50 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
     Returns tau (4 values): joint torques/forces [N m or N]
 
-    Cost: 62 mul, 48 add, 0 div, 12 fn.
+    Cost: 60 mul, 46 add, 0 div, 12 fn.
 
     Called with q of shape (N, 4) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -620,18 +618,18 @@ def idm_standard(q, qd, qdd, std):
     F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23
     F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23
     No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18]
-    No33 = std[32]*VP32 - std[33]*VP31 + std[31]*qdd[2]
-    F41 = -DV433*std[45] + std[48]*VP41 - std[46]*WP43
-    F42 = -DV433*std[46] + std[48]*VP42 + std[45]*WP43
-    No43 = std[45]*VP42 - std[46]*VP41 + WP43*std[44]
+    No33 = std[31]*VP32 - std[32]*VP31 + std[30]*qdd[2]
+    F41 = -DV433*std[44] + std[47]*VP41 - std[45]*WP43
+    F42 = -DV433*std[45] + std[47]*VP42 + std[44]*WP43
+    No43 = std[44]*VP42 - std[45]*VP41 + WP43*std[43]
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = std[11]*_sign(qd[0]) + std[12]*qd[0] + std[10]*qdd[0] + N13
-    GAM2 = std[24]*_sign(qd[1]) + std[25]*qd[1] + std[23]*qdd[1] + No23
-    GAM3 = std[37]*_sign(qd[2]) + std[38]*qd[2] + std[36]*qdd[2] + N33
-    GAM4 = std[50]*_sign(qd[3]) + std[51]*qd[3] + std[49]*qdd[3] + No43
+    GAM2 = std[23]*_sign(qd[1]) + std[24]*qd[1] + No23
+    GAM3 = std[36]*_sign(qd[2]) + std[37]*qd[2] + std[35]*qdd[2] + N33
+    GAM4 = std[48]*_sign(qd[3]) + std[49]*qd[3] + No43
     tau = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
     return tau
 
@@ -676,18 +674,18 @@ def _batch_idm_standard(q, qd, qdd, std):
     F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23
     F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23
     No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18]
-    No33 = std[32]*VP32 - std[33]*VP31 + std[31]*qdd[:, 2]
-    F41 = -DV433*std[45] + std[48]*VP41 - std[46]*WP43
-    F42 = -DV433*std[46] + std[48]*VP42 + std[45]*WP43
-    No43 = std[45]*VP42 - std[46]*VP41 + WP43*std[44]
+    No33 = std[31]*VP32 - std[32]*VP31 + std[30]*qdd[:, 2]
+    F41 = -DV433*std[44] + std[47]*VP41 - std[45]*WP43
+    F42 = -DV433*std[45] + std[47]*VP42 + std[44]*WP43
+    No43 = std[44]*VP42 - std[45]*VP41 + WP43*std[43]
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = std[11]*np.sign(qd[:, 0]) + std[12]*qd[:, 0] + std[10]*qdd[:, 0] + N13
-    GAM2 = std[24]*np.sign(qd[:, 1]) + std[25]*qd[:, 1] + std[23]*qdd[:, 1] + No23
-    GAM3 = std[37]*np.sign(qd[:, 2]) + std[38]*qd[:, 2] + std[36]*qdd[:, 2] + N33
-    GAM4 = std[50]*np.sign(qd[:, 3]) + std[51]*qd[:, 3] + std[49]*qdd[:, 3] + No43
+    GAM2 = std[23]*np.sign(qd[:, 1]) + std[24]*qd[:, 1] + No23
+    GAM3 = std[36]*np.sign(qd[:, 2]) + std[37]*qd[:, 2] + std[35]*qdd[:, 2] + N33
+    GAM4 = std[48]*np.sign(qd[:, 3]) + std[49]*qd[:, 3] + No43
     tau = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
     return tau
 
@@ -699,10 +697,10 @@ def idm_wrench(q, qd, qdd, fe, base):
     Input qd (4 values): joint velocities [rad/s or m/s]
     Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
     Input fe (6 values): [fx fy fz mx my mz] exerted by link 5 on the environment, in frame 5
-    Input base (22 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns tau (4 values): joint torques/forces [N m or N]
 
-    Cost: 57 mul, 46 add, 0 div, 12 fn.
+    Cost: 55 mul, 44 add, 0 div, 12 fn.
 
     Called with q of shape (N, 4) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -743,10 +741,10 @@ def idm_wrench(q, qd, qdd, fe, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[2]
-    F41 = -DV433*base[17] - base[18]*WP43
-    F42 = -DV433*base[18] + base[17]*WP43
-    No43 = base[17]*VP42 - base[18]*VP41 + WP43*base[16]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2]
+    F41 = -DV433*base[16] - base[17]*WP43
+    F42 = -DV433*base[17] + base[16]*WP43
+    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
     E41 = F41 + fe[0]
     E42 = F42 + fe[1]
     N43 = 0.3*fe[1] + fe[5] + No43
@@ -755,9 +753,9 @@ def idm_wrench(q, qd, qdd, fe, base):
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + base[8]*qdd[1] + No23
-    GAM3 = base[14]*_sign(qd[2]) + base[15]*qd[2] + N33
-    GAM4 = base[20]*_sign(qd[3]) + base[21]*qd[3] + base[19]*qdd[3] + N43
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + N33
+    GAM4 = base[18]*_sign(qd[3]) + base[19]*qd[3] + N43
     tau = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
     return tau
 
@@ -803,10 +801,10 @@ def _batch_idm_wrench(q, qd, qdd, fe, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[:, 2]
-    F41 = -DV433*base[17] - base[18]*WP43
-    F42 = -DV433*base[18] + base[17]*WP43
-    No43 = base[17]*VP42 - base[18]*VP41 + WP43*base[16]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[:, 2]
+    F41 = -DV433*base[16] - base[17]*WP43
+    F42 = -DV433*base[17] + base[16]*WP43
+    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
     E41 = F41 + fe[:, 0]
     E42 = F42 + fe[:, 1]
     N43 = 0.3*fe[:, 1] + fe[:, 5] + No43
@@ -815,9 +813,9 @@ def _batch_idm_wrench(q, qd, qdd, fe, base):
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + base[8]*qdd[:, 1] + No23
-    GAM3 = base[14]*np.sign(qd[:, 2]) + base[15]*qd[:, 2] + N33
-    GAM4 = base[20]*np.sign(qd[:, 3]) + base[21]*qd[:, 3] + base[19]*qdd[:, 3] + N43
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + N33
+    GAM4 = base[18]*np.sign(qd[:, 3]) + base[19]*qd[:, 3] + N43
     tau = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
     return tau
 
@@ -829,10 +827,10 @@ def idm_wrench_frame_2(q, qd, qdd, fe, base):
     Input qd (4 values): joint velocities [rad/s or m/s]
     Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
     Input fe (6 values): [fx fy fz mx my mz] exerted by link 2 on the environment, in frame 2
-    Input base (22 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns tau (4 values): joint torques/forces [N m or N]
 
-    Cost: 56 mul, 45 add, 0 div, 12 fn.
+    Cost: 54 mul, 43 add, 0 div, 12 fn.
 
     Called with q of shape (N, 4) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -873,10 +871,10 @@ def idm_wrench_frame_2(q, qd, qdd, fe, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[2]
-    F41 = -DV433*base[17] - base[18]*WP43
-    F42 = -DV433*base[18] + base[17]*WP43
-    No43 = base[17]*VP42 - base[18]*VP41 + WP43*base[16]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2]
+    F41 = -DV433*base[16] - base[17]*WP43
+    F42 = -DV433*base[17] + base[16]*WP43
+    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     E21 = F21 + fe[0]
@@ -885,9 +883,9 @@ def idm_wrench_frame_2(q, qd, qdd, fe, base):
     FDI22 = C2*E22 + E21*S2
     N13 = 0.25*FDI22 + N23 + No13
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + base[8]*qdd[1] + N23
-    GAM3 = base[14]*_sign(qd[2]) + base[15]*qd[2] + N33
-    GAM4 = base[20]*_sign(qd[3]) + base[21]*qd[3] + base[19]*qdd[3] + No43
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + N23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + N33
+    GAM4 = base[18]*_sign(qd[3]) + base[19]*qd[3] + No43
     tau = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
     return tau
 
@@ -933,10 +931,10 @@ def _batch_idm_wrench_frame_2(q, qd, qdd, fe, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[:, 2]
-    F41 = -DV433*base[17] - base[18]*WP43
-    F42 = -DV433*base[18] + base[17]*WP43
-    No43 = base[17]*VP42 - base[18]*VP41 + WP43*base[16]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[:, 2]
+    F41 = -DV433*base[16] - base[17]*WP43
+    F42 = -DV433*base[17] + base[16]*WP43
+    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     E21 = F21 + fe[:, 0]
@@ -945,9 +943,9 @@ def _batch_idm_wrench_frame_2(q, qd, qdd, fe, base):
     FDI22 = C2*E22 + E21*S2
     N13 = 0.25*FDI22 + N23 + No13
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + base[8]*qdd[:, 1] + N23
-    GAM3 = base[14]*np.sign(qd[:, 2]) + base[15]*qd[:, 2] + N33
-    GAM4 = base[20]*np.sign(qd[:, 3]) + base[21]*qd[:, 3] + base[19]*qdd[:, 3] + No43
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + N23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + N33
+    GAM4 = base[18]*np.sign(qd[:, 3]) + base[19]*qd[:, 3] + No43
     tau = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
     return tau
 
@@ -955,12 +953,12 @@ def _batch_idm_wrench_frame_2(q, qd, qdd, fe, base):
 def base_parameters(std):
     """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
 
-    Input std (52 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
-    Returns base (22 values): base inertial parameters in the order of FIVEBAR_BASE_NAMES
+    Input std (50 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+    Returns base (20 values): base inertial parameters in the order of FIVEBAR_BASE_NAMES
 
     Cost: 4 mul, 6 add, 0 div, 0 fn.
     """
-    base = np.array([std[10] + 0.0625*std[22] + std[5], 0.25*std[22] + std[6], std[7], std[11], std[12], std[18], std[19], std[20], std[23], std[24], std[25], std[36] + 0.0625*std[48] + std[31], 0.25*std[48] + std[32], std[33], std[37], std[38], std[44], std[45], std[46], std[49], std[50], std[51]]).reshape(22)
+    base = np.array([std[10] + 0.0625*std[22] + std[5], 0.25*std[22] + std[6], std[7], std[11], std[12], std[18], std[19], std[20], std[23], std[24], std[35] + 0.0625*std[47] + std[30], 0.25*std[47] + std[31], std[32], std[36], std[37], std[43], std[44], std[45], std[48], std[49]]).reshape(20)
     return base
 
 
@@ -968,10 +966,10 @@ def inertia(q, base):
     """Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
 
     Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input base (22 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns A (16 values): A(q), 4 x 4 row-major
 
-    Cost: 8 mul, 12 add, 0 div, 4 fn.
+    Cost: 8 mul, 10 add, 0 div, 4 fn.
 
     Called with q of shape (N, 4) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -980,19 +978,17 @@ def inertia(q, base):
         return _batch_inertia(q, base)
     t1 = q[3] + 0.339836909454122
     t2 = q[1] - 0.3398369094541218
-    A22 = base[8] + base[5]
-    A44 = base[19] + base[16]
     S4 = sin(t1)
     C4 = cos(t1)
-    AS4X = C4*base[17] - base[18]*S4
-    JC3ZZ = 0.5*AS4X + base[16] + base[11]
+    AS4X = C4*base[16] - base[17]*S4
+    JC3ZZ = 0.5*AS4X + base[15] + base[10]
     S2 = sin(t2)
     C2 = cos(t2)
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.5*AS2X + base[5] + base[0]
     AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[16]
-    A = np.array([JC1ZZ, AN21Z, 0, 0, AN21Z, A22, 0, 0, 0, 0, JC3ZZ, AN43Z, 0, 0, AN43Z, A44]).reshape(4, 4)
+    AN43Z = 0.25*AS4X + base[15]
+    A = np.array([JC1ZZ, AN21Z, 0, 0, AN21Z, base[5], 0, 0, 0, 0, JC3ZZ, AN43Z, 0, 0, AN43Z, base[15]]).reshape(4, 4)
     return A
 
 
@@ -1002,19 +998,17 @@ def _batch_inertia(q, base):
     N = q.shape[0]
     t1 = q[:, 3] + 0.339836909454122
     t2 = q[:, 1] - 0.3398369094541218
-    A22 = base[8] + base[5]
-    A44 = base[19] + base[16]
     S4 = np.sin(t1)
     C4 = np.cos(t1)
-    AS4X = C4*base[17] - base[18]*S4
-    JC3ZZ = 0.5*AS4X + base[16] + base[11]
+    AS4X = C4*base[16] - base[17]*S4
+    JC3ZZ = 0.5*AS4X + base[15] + base[10]
     S2 = np.sin(t2)
     C2 = np.cos(t2)
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.5*AS2X + base[5] + base[0]
     AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[16]
-    A = _columns(N, [JC1ZZ, AN21Z, 0, 0, AN21Z, A22, 0, 0, 0, 0, JC3ZZ, AN43Z, 0, 0, AN43Z, A44]).reshape(N, 4, 4)
+    AN43Z = 0.25*AS4X + base[15]
+    A = _columns(N, [JC1ZZ, AN21Z, 0, 0, AN21Z, base[5], 0, 0, 0, 0, JC3ZZ, AN43Z, 0, 0, AN43Z, base[15]]).reshape(N, 4, 4)
     return A
 
 
@@ -1022,7 +1016,7 @@ def gravity(q, base):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
     Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input base (22 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns Q (4 values): gravity torques [N m or N]
 
     Cost: 20 mul, 12 add, 0 div, 8 fn.
@@ -1052,8 +1046,8 @@ def gravity(q, base):
     VP42 = C4*VP32 - S4*VP31
     No13 = base[1]*VP12 - base[2]*VP11
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
-    No43 = base[17]*VP42 - base[18]*VP41
+    No33 = base[11]*VP32 - base[12]*VP31
+    No43 = base[16]*VP42 - base[17]*VP41
     N33 = No33 + No43
     N13 = No13 + No23
     Q = np.array([N13, No23, N33, No43]).reshape(4)
@@ -1084,8 +1078,8 @@ def _batch_gravity(q, base):
     VP42 = C4*VP32 - S4*VP31
     No13 = base[1]*VP12 - base[2]*VP11
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
-    No43 = base[17]*VP42 - base[18]*VP41
+    No33 = base[11]*VP32 - base[12]*VP31
+    No43 = base[16]*VP42 - base[17]*VP41
     N33 = No33 + No43
     N13 = No13 + No23
     Q = _columns(N, [N13, No23, N33, No43]).reshape(N, 4)
@@ -1097,7 +1091,7 @@ def coriolis(q, qd, base):
 
     Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
     Input qd (4 values): joint velocities [rad/s or m/s]
-    Input base (22 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns C (16 values): C(q, qd), 4 x 4 row-major
 
     Cost: 16 mul, 6 add, 0 div, 4 fn.
@@ -1111,7 +1105,7 @@ def coriolis(q, qd, base):
     t2 = q[1] - 0.3398369094541218
     S4 = sin(t1)
     C4 = cos(t1)
-    AS4Y = C4*base[18] + base[17]*S4
+    AS4Y = C4*base[17] + base[16]*S4
     JC3XY = -0.25*AS4Y
     S2 = sin(t2)
     C2 = cos(t2)
@@ -1140,7 +1134,7 @@ def _batch_coriolis(q, qd, base):
     t2 = q[:, 1] - 0.3398369094541218
     S4 = np.sin(t1)
     C4 = np.cos(t1)
-    AS4Y = C4*base[18] + base[17]*S4
+    AS4Y = C4*base[17] + base[16]*S4
     JC3XY = -0.25*AS4Y
     S2 = np.sin(t2)
     C2 = np.cos(t2)
@@ -1165,7 +1159,7 @@ def h(q, qd, base):
 
     Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
     Input qd (4 values): joint velocities [rad/s or m/s]
-    Input base (22 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns H (4 values): H(q, qd) [N m or N]
 
     Cost: 44 mul, 28 add, 0 div, 12 fn.
@@ -1205,18 +1199,18 @@ def h(q, qd, base):
     F21 = -DV233*base[6]
     F22 = -DV233*base[7]
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
-    F41 = -DV433*base[17]
-    F42 = -DV433*base[18]
-    No43 = base[17]*VP42 - base[18]*VP41
+    No33 = base[11]*VP32 - base[12]*VP31
+    F41 = -DV433*base[16]
+    F42 = -DV433*base[17]
+    No43 = base[16]*VP42 - base[17]*VP41
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + No23
-    GAM3 = base[14]*_sign(qd[2]) + base[15]*qd[2] + N33
-    GAM4 = base[20]*_sign(qd[3]) + base[21]*qd[3] + No43
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + N33
+    GAM4 = base[18]*_sign(qd[3]) + base[19]*qd[3] + No43
     H = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
     return H
 
@@ -1256,18 +1250,18 @@ def _batch_h(q, qd, base):
     F21 = -DV233*base[6]
     F22 = -DV233*base[7]
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
-    F41 = -DV433*base[17]
-    F42 = -DV433*base[18]
-    No43 = base[17]*VP42 - base[18]*VP41
+    No33 = base[11]*VP32 - base[12]*VP31
+    F41 = -DV433*base[16]
+    F42 = -DV433*base[17]
+    No43 = base[16]*VP42 - base[17]*VP41
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + No23
-    GAM3 = base[14]*np.sign(qd[:, 2]) + base[15]*qd[:, 2] + N33
-    GAM4 = base[20]*np.sign(qd[:, 3]) + base[21]*qd[:, 3] + No43
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + N33
+    GAM4 = base[18]*np.sign(qd[:, 3]) + base[19]*qd[:, 3] + No43
     H = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
     return H
 
@@ -1278,10 +1272,10 @@ def ddm(q, qd, tau, base):
     Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
     Input qd (4 values): joint velocities [rad/s or m/s]
     Input tau (4 values): joint torques/forces [N m or N]
-    Input base (22 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
 
-    Cost: 66 mul, 48 add, 4 div, 12 fn.
+    Cost: 66 mul, 46 add, 4 div, 12 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -1300,8 +1294,6 @@ def ddm(q, qd, tau, base):
     t3 = q[3] + 0.339836909454122
     W43 = qd[2] + qd[3]
     DV333 = qd[2]*qd[2]
-    A22 = base[8] + base[5]
-    A44 = base[19] + base[16]
     VP11 = 9.81*C1
     VP12 = -9.81*S1
     S2 = sin(t1)
@@ -1322,20 +1314,20 @@ def ddm(q, qd, tau, base):
     F21 = -DV233*base[6]
     F22 = -DV233*base[7]
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
-    F41 = -DV433*base[17]
-    F42 = -DV433*base[18]
-    No43 = base[17]*VP42 - base[18]*VP41
+    No33 = base[11]*VP32 - base[12]*VP31
+    F41 = -DV433*base[16]
+    F42 = -DV433*base[17]
+    No43 = base[16]*VP42 - base[17]*VP41
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + No23
-    GAM3 = base[14]*_sign(qd[2]) + base[15]*qd[2] + N33
-    GAM4 = base[20]*_sign(qd[3]) + base[21]*qd[3] + No43
-    AS4X = C4*base[17] - base[18]*S4
-    JC3ZZ = 0.5*AS4X + base[16] + base[11]
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + N33
+    GAM4 = base[18]*_sign(qd[3]) + base[19]*qd[3] + No43
+    AS4X = C4*base[16] - base[17]*S4
+    JC3ZZ = 0.5*AS4X + base[15] + base[10]
     if not abs(JC3ZZ) > SINGULAR_EPS:
         raise Singular("ddm: JC3ZZ = 0.5*AS4X + ZZ4 + ZZR3 vanishes")
     AS2X = C2*base[6] - base[7]*S2
@@ -1343,18 +1335,18 @@ def ddm(q, qd, tau, base):
     if not abs(JC1ZZ) > SINGULAR_EPS:
         raise Singular("ddm: JC1ZZ = 0.5*AS2X + ZZ2 + ZZR1 vanishes")
     AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[16]
+    AN43Z = 0.25*AS4X + base[15]
     DI1 = 1.0/JC1ZZ
     L21 = AN21Z*DI1
-    DL2 = A22 - JC1ZZ*L21*L21
+    DL2 = -JC1ZZ*L21*L21 + base[5]
     if not abs(DL2) > SINGULAR_EPS:
-        raise Singular("ddm: DL2 = A22 - JC1ZZ*L21**2 vanishes")
+        raise Singular("ddm: DL2 = -JC1ZZ*L21**2 + ZZ2 vanishes")
     DI2 = 1.0/DL2
     DI3 = 1.0/JC3ZZ
     L43 = AN43Z*DI3
-    DL4 = A44 - JC3ZZ*L43*L43
+    DL4 = -JC3ZZ*L43*L43 + base[15]
     if not abs(DL4) > SINGULAR_EPS:
-        raise Singular("ddm: DL4 = A44 - JC3ZZ*L43**2 vanishes")
+        raise Singular("ddm: DL4 = -JC3ZZ*L43**2 + ZZ4 vanishes")
     DI4 = 1.0/DL4
     R1 = -GAM1 + tau[0]
     R2 = -GAM2 + tau[1]
@@ -1386,8 +1378,6 @@ def _batch_ddm(q, qd, tau, base):
     t3 = q[:, 3] + 0.339836909454122
     W43 = qd[:, 2] + qd[:, 3]
     DV333 = qd[:, 2]*qd[:, 2]
-    A22 = base[8] + base[5]
-    A44 = base[19] + base[16]
     VP11 = 9.81*C1
     VP12 = -9.81*S1
     S2 = np.sin(t1)
@@ -1408,20 +1398,20 @@ def _batch_ddm(q, qd, tau, base):
     F21 = -DV233*base[6]
     F22 = -DV233*base[7]
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
-    F41 = -DV433*base[17]
-    F42 = -DV433*base[18]
-    No43 = base[17]*VP42 - base[18]*VP41
+    No33 = base[11]*VP32 - base[12]*VP31
+    F41 = -DV433*base[16]
+    F42 = -DV433*base[17]
+    No43 = base[16]*VP42 - base[17]*VP41
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + No23
-    GAM3 = base[14]*np.sign(qd[:, 2]) + base[15]*qd[:, 2] + N33
-    GAM4 = base[20]*np.sign(qd[:, 3]) + base[21]*qd[:, 3] + No43
-    AS4X = C4*base[17] - base[18]*S4
-    JC3ZZ = 0.5*AS4X + base[16] + base[11]
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + N33
+    GAM4 = base[18]*np.sign(qd[:, 3]) + base[19]*qd[:, 3] + No43
+    AS4X = C4*base[16] - base[17]*S4
+    JC3ZZ = 0.5*AS4X + base[15] + base[10]
     if not np.all(np.abs(JC3ZZ) > SINGULAR_EPS):
         raise Singular("ddm: JC3ZZ vanishes in a state")
     AS2X = C2*base[6] - base[7]*S2
@@ -1429,16 +1419,16 @@ def _batch_ddm(q, qd, tau, base):
     if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
         raise Singular("ddm: JC1ZZ vanishes in a state")
     AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[16]
+    AN43Z = 0.25*AS4X + base[15]
     DI1 = 1.0/JC1ZZ
     L21 = AN21Z*DI1
-    DL2 = A22 - JC1ZZ*L21*L21
+    DL2 = -JC1ZZ*L21*L21 + base[5]
     if not np.all(np.abs(DL2) > SINGULAR_EPS):
         raise Singular("ddm: DL2 vanishes in a state")
     DI2 = 1.0/DL2
     DI3 = 1.0/JC3ZZ
     L43 = AN43Z*DI3
-    DL4 = A44 - JC3ZZ*L43*L43
+    DL4 = -JC3ZZ*L43*L43 + base[15]
     if not np.all(np.abs(DL4) > SINGULAR_EPS):
         raise Singular("ddm: DL4 vanishes in a state")
     DI4 = 1.0/DL4
@@ -1462,7 +1452,7 @@ def regressor(q, qd, qdd):
     Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
     Input qd (4 values): joint velocities [rad/s or m/s]
     Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
-    Returns Phi (88 values): Phi, 4 x 22 row-major; column k multiplies chi[k]
+    Returns Phi (80 values): Phi, 4 x 20 row-major; column k multiplies chi[k]
 
     Cost: 32 mul, 22 add, 0 div, 12 fn.
 
@@ -1513,7 +1503,7 @@ def regressor(q, qd, qdd):
     dFDI21_MY2 = -C2*WP23 + DV233*S2
     dN13_MX2 = VP22 - 0.25*dFDI21_MY2
     dN13_MY2 = -VP21 + 0.25*dFDI21_MX2
-    Phi = np.array([qdd[0], VP12, -VP11, dGAM1_FS1, qd[0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[1], dGAM2_FS2, qd[1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[2], VP32, -VP31, dGAM3_FS3, qd[2], WP43, dN33_MX4, dN33_MY4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP43, VP42, -VP41, qdd[3], dGAM4_FS4, qd[3]]).reshape(4, 22)
+    Phi = np.array([qdd[0], VP12, -VP11, dGAM1_FS1, qd[0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, dGAM2_FS2, qd[1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[2], VP32, -VP31, dGAM3_FS3, qd[2], WP43, dN33_MX4, dN33_MY4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP43, VP42, -VP41, dGAM4_FS4, qd[3]]).reshape(4, 20)
     return Phi
 
 
@@ -1565,7 +1555,7 @@ def _batch_regressor(q, qd, qdd):
     dFDI21_MY2 = -C2*WP23 + DV233*S2
     dN13_MX2 = VP22 - 0.25*dFDI21_MY2
     dN13_MY2 = -VP21 + 0.25*dFDI21_MX2
-    Phi = _columns(N, [qdd[:, 0], VP12, -VP11, dGAM1_FS1, qd[:, 0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[:, 1], dGAM2_FS2, qd[:, 1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[:, 2], VP32, -VP31, dGAM3_FS3, qd[:, 2], WP43, dN33_MX4, dN33_MY4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP43, VP42, -VP41, qdd[:, 3], dGAM4_FS4, qd[:, 3]]).reshape(N, 4, 22)
+    Phi = _columns(N, [qdd[:, 0], VP12, -VP11, dGAM1_FS1, qd[:, 0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, dGAM2_FS2, qd[:, 1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[:, 2], VP32, -VP31, dGAM3_FS3, qd[:, 2], WP43, dN33_MX4, dN33_MY4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP43, VP42, -VP41, dGAM4_FS4, qd[:, 3]]).reshape(N, 4, 20)
     return Phi
 
 
@@ -1703,14 +1693,14 @@ def loop_jacobian(qa):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = sin(t11)
     C2 = cos(t11)
+    S2 = sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     JL111 = -t13 - t2
     t14 = q4 + 0.339836909454122
-    C4 = cos(t14)
     S4 = sin(t14)
+    C4 = cos(t14)
     t15 = 0.3*C3
     t16 = 0.3*S3
     t17 = C4*t15 - S4*t16
@@ -1771,14 +1761,14 @@ def _batch_loop_jacobian(qa):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = np.sin(t11)
     C2 = np.cos(t11)
+    S2 = np.sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     JL111 = -t13 - t2
     t14 = q4 + 0.339836909454122
-    C4 = np.cos(t14)
     S4 = np.sin(t14)
+    C4 = np.cos(t14)
     t15 = 0.3*C3
     t16 = 0.3*S3
     t17 = C4*t15 - S4*t16
@@ -1853,14 +1843,14 @@ def loop_rates(qa, qda, qdda):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = sin(t11)
     C2 = cos(t11)
+    S2 = sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
     t16 = q4 + 0.339836909454122
-    C4 = cos(t16)
     S4 = sin(t16)
+    C4 = cos(t16)
     t17 = 0.3*C3
     t18 = 0.3*S3
     t19 = C4*t17 - S4*t18
@@ -1934,14 +1924,14 @@ def _batch_loop_rates(qa, qda, qdda):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = np.sin(t11)
     C2 = np.cos(t11)
+    S2 = np.sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
     t16 = q4 + 0.339836909454122
-    C4 = np.cos(t16)
     S4 = np.sin(t16)
+    C4 = np.cos(t16)
     t17 = 0.3*C3
     t18 = 0.3*S3
     t19 = C4*t17 - S4*t18
@@ -2070,10 +2060,10 @@ def idm_closed(qa, qda, qdda, base):
     Input qa (2 values): actuated joint variables [q1, q3]
     Input qda (2 values): actuated joint velocities
     Input qdda (2 values): actuated joint accelerations
-    Input base (22 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns tau (2 values): actuated joint torques/forces [2]
 
-    Cost: 145 mul, 99 add, 2 div, 16 fn.
+    Cost: 143 mul, 97 add, 2 div, 16 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -2116,14 +2106,14 @@ def idm_closed(qa, qda, qdda, base):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = sin(t11)
     C2 = cos(t11)
+    S2 = sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
     t16 = q4 + 0.339836909454122
-    C4 = cos(t16)
     S4 = sin(t16)
+    C4 = cos(t16)
     t17 = 0.3*C3
     t18 = 0.3*S3
     t19 = C4*t17 - S4*t18
@@ -2174,18 +2164,18 @@ def idm_closed(qa, qda, qdda, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdda[1]
-    F41 = -DV433*base[17] - base[18]*WP43
-    F42 = -DV433*base[18] + base[17]*WP43
-    No43 = base[17]*VP42 - base[18]*VP41 + WP43*base[16]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdda[1]
+    F41 = -DV433*base[16] - base[17]*WP43
+    F42 = -DV433*base[17] + base[16]*WP43
+    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qda[0]) + base[4]*qda[0] + N13
-    GAM2 = base[9]*_sign(qd2) + base[10]*qd2 + base[8]*qdd2 + No23
-    GAM3 = base[14]*_sign(qda[1]) + base[15]*qda[1] + N33
-    GAM4 = base[20]*_sign(qd4) + base[21]*qd4 + base[19]*qdd4 + No43
+    GAM2 = base[8]*_sign(qd2) + base[9]*qd2 + No23
+    GAM3 = base[13]*_sign(qda[1]) + base[14]*qda[1] + N33
+    GAM4 = base[18]*_sign(qd4) + base[19]*qd4 + No43
     tau = np.array([GAM1 + GAM2*W21 + GAM4*W41, GAM2*W23_2 + GAM3 + GAM4*W43_2]).reshape(2)
     return tau
 
@@ -2230,14 +2220,14 @@ def _batch_idm_closed(qa, qda, qdda, base):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = np.sin(t11)
     C2 = np.cos(t11)
+    S2 = np.sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
     t16 = q4 + 0.339836909454122
-    C4 = np.cos(t16)
     S4 = np.sin(t16)
+    C4 = np.cos(t16)
     t17 = 0.3*C3
     t18 = 0.3*S3
     t19 = C4*t17 - S4*t18
@@ -2288,18 +2278,18 @@ def _batch_idm_closed(qa, qda, qdda, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdda[:, 1]
-    F41 = -DV433*base[17] - base[18]*WP43
-    F42 = -DV433*base[18] + base[17]*WP43
-    No43 = base[17]*VP42 - base[18]*VP41 + WP43*base[16]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdda[:, 1]
+    F41 = -DV433*base[16] - base[17]*WP43
+    F42 = -DV433*base[17] + base[16]*WP43
+    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qda[:, 0]) + base[4]*qda[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd2) + base[10]*qd2 + base[8]*qdd2 + No23
-    GAM3 = base[14]*np.sign(qda[:, 1]) + base[15]*qda[:, 1] + N33
-    GAM4 = base[20]*np.sign(qd4) + base[21]*qd4 + base[19]*qdd4 + No43
+    GAM2 = base[8]*np.sign(qd2) + base[9]*qd2 + No23
+    GAM3 = base[13]*np.sign(qda[:, 1]) + base[14]*qda[:, 1] + N33
+    GAM4 = base[18]*np.sign(qd4) + base[19]*qd4 + No43
     tau = _columns(N, [GAM1 + GAM2*W21 + GAM4*W41, GAM2*W23_2 + GAM3 + GAM4*W43_2]).reshape(N, 2)
     return tau
 
@@ -2308,10 +2298,10 @@ def inertia_closed(qa, base):
     """Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite.
 
     Input qa (2 values): actuated joint variables [q1, q3]
-    Input base (22 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns A (4 values): A_a, 2 x 2 row-major
 
-    Cost: 74 mul, 57 add, 2 div, 12 fn.
+    Cost: 74 mul, 55 add, 2 div, 12 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -2324,8 +2314,6 @@ def inertia_closed(qa, base):
     C1 = cos(qa[0])
     S3 = sin(qa[1])
     C3 = cos(qa[1])
-    A22 = base[8] + base[5]
-    A44 = base[19] + base[16]
     t1 = 0.25*S1
     t2 = 0.25*C1
     t3 = 0.25*S3
@@ -2354,14 +2342,14 @@ def inertia_closed(qa, base):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = sin(t11)
     C2 = cos(t11)
+    S2 = sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     JL111 = -t13 - t2
     t14 = q4 + 0.339836909454122
-    C4 = cos(t14)
     S4 = sin(t14)
+    C4 = cos(t14)
     t15 = 0.3*C3
     t16 = 0.3*S3
     t17 = C4*t15 - S4*t16
@@ -2382,19 +2370,19 @@ def inertia_closed(qa, base):
     W41 = -JL111*MI121 - JL121*MI122
     W23 = -JL113*MI111 - JL123*MI112
     W43 = -JL113*MI121 - JL123*MI122
-    AS4X = C4*base[17] - base[18]*S4
-    JC3ZZ = 0.5*AS4X + base[16] + base[11]
+    AS4X = C4*base[16] - base[17]*S4
+    JC3ZZ = 0.5*AS4X + base[15] + base[10]
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.5*AS2X + base[5] + base[0]
     AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[16]
+    AN43Z = 0.25*AS4X + base[15]
     AG11 = AN21Z*W21 + JC1ZZ
     AG12 = AN21Z*W23
-    AG21 = A22*W21 + AN21Z
-    AG22 = A22*W23
+    AG21 = AN21Z + W21*base[5]
+    AG22 = W23*base[5]
     AG32 = AN43Z*W43 + JC3ZZ
-    AG41 = A44*W41
-    AG42 = A44*W43 + AN43Z
+    AG41 = W41*base[15]
+    AG42 = AN43Z + W43*base[15]
     AA11 = AG11 + AG21*W21 + AG41*W41
     AA12 = AG12 + AG22*W21 + AG42*W41
     AA22 = AG22*W23 + AG32 + AG42*W43
@@ -2410,8 +2398,6 @@ def _batch_inertia_closed(qa, base):
     C1 = np.cos(qa[:, 0])
     S3 = np.sin(qa[:, 1])
     C3 = np.cos(qa[:, 1])
-    A22 = base[8] + base[5]
-    A44 = base[19] + base[16]
     t1 = 0.25*S1
     t2 = 0.25*C1
     t3 = 0.25*S3
@@ -2440,14 +2426,14 @@ def _batch_inertia_closed(qa, base):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = np.sin(t11)
     C2 = np.cos(t11)
+    S2 = np.sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     JL111 = -t13 - t2
     t14 = q4 + 0.339836909454122
-    C4 = np.cos(t14)
     S4 = np.sin(t14)
+    C4 = np.cos(t14)
     t15 = 0.3*C3
     t16 = 0.3*S3
     t17 = C4*t15 - S4*t16
@@ -2468,19 +2454,19 @@ def _batch_inertia_closed(qa, base):
     W41 = -JL111*MI121 - JL121*MI122
     W23 = -JL113*MI111 - JL123*MI112
     W43 = -JL113*MI121 - JL123*MI122
-    AS4X = C4*base[17] - base[18]*S4
-    JC3ZZ = 0.5*AS4X + base[16] + base[11]
+    AS4X = C4*base[16] - base[17]*S4
+    JC3ZZ = 0.5*AS4X + base[15] + base[10]
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.5*AS2X + base[5] + base[0]
     AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[16]
+    AN43Z = 0.25*AS4X + base[15]
     AG11 = AN21Z*W21 + JC1ZZ
     AG12 = AN21Z*W23
-    AG21 = A22*W21 + AN21Z
-    AG22 = A22*W23
+    AG21 = AN21Z + W21*base[5]
+    AG22 = W23*base[5]
     AG32 = AN43Z*W43 + JC3ZZ
-    AG41 = A44*W41
-    AG42 = A44*W43 + AN43Z
+    AG41 = W41*base[15]
+    AG42 = AN43Z + W43*base[15]
     AA11 = AG11 + AG21*W21 + AG41*W41
     AA12 = AG12 + AG22*W21 + AG42*W41
     AA22 = AG22*W23 + AG32 + AG42*W43
@@ -2492,7 +2478,7 @@ def gravity_closed(qa, base):
     """Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q).
 
     Input qa (2 values): actuated joint variables [q1, q3]
-    Input base (22 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns Q (2 values): actuated gravity torques
 
     Cost: 77 mul, 51 add, 2 div, 12 fn.
@@ -2536,14 +2522,14 @@ def gravity_closed(qa, base):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = sin(t11)
     C2 = cos(t11)
+    S2 = sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     JL111 = -t13 - t2
     t14 = q4 + 0.339836909454122
-    C4 = cos(t14)
     S4 = sin(t14)
+    C4 = cos(t14)
     t15 = 0.3*C3
     t16 = 0.3*S3
     t17 = C4*t15 - S4*t16
@@ -2574,8 +2560,8 @@ def gravity_closed(qa, base):
     VP42 = C4*VP32 - S4*VP31
     No13 = base[1]*VP12 - base[2]*VP11
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
-    No43 = base[17]*VP42 - base[18]*VP41
+    No33 = base[11]*VP32 - base[12]*VP31
+    No43 = base[16]*VP42 - base[17]*VP41
     N33 = No33 + No43
     N13 = No13 + No23
     Q = np.array([N13 + No23*W21 + No43*W41, N33 + No23*W23 + No43*W43]).reshape(2)
@@ -2618,14 +2604,14 @@ def _batch_gravity_closed(qa, base):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = np.sin(t11)
     C2 = np.cos(t11)
+    S2 = np.sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     JL111 = -t13 - t2
     t14 = q4 + 0.339836909454122
-    C4 = np.cos(t14)
     S4 = np.sin(t14)
+    C4 = np.cos(t14)
     t15 = 0.3*C3
     t16 = 0.3*S3
     t17 = C4*t15 - S4*t16
@@ -2656,8 +2642,8 @@ def _batch_gravity_closed(qa, base):
     VP42 = C4*VP32 - S4*VP31
     No13 = base[1]*VP12 - base[2]*VP11
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
-    No43 = base[17]*VP42 - base[18]*VP41
+    No33 = base[11]*VP32 - base[12]*VP31
+    No43 = base[16]*VP42 - base[17]*VP41
     N33 = No33 + No43
     N13 = No13 + No23
     Q = _columns(N, [N13 + No23*W21 + No43*W41, N33 + No23*W23 + No43*W43]).reshape(N, 2)
@@ -2670,10 +2656,10 @@ def ddm_closed(qa, qda, tau, base):
     Input qa (2 values): actuated joint variables [q1, q3]
     Input qda (2 values): actuated joint velocities
     Input tau (2 values): actuated joint torques/forces
-    Input base (22 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns qdda (2 values): actuated joint accelerations
 
-    Cost: 165 mul, 114 add, 4 div, 16 fn.
+    Cost: 163 mul, 110 add, 4 div, 16 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -2688,8 +2674,6 @@ def ddm_closed(qa, qda, tau, base):
     C3 = cos(qa[1])
     DV133 = qda[0]*qda[0]
     DV333 = qda[1]*qda[1]
-    A22 = base[8] + base[5]
-    A44 = base[19] + base[16]
     t1 = 0.25*S1
     t2 = 0.25*C1
     t3 = 0.25*S3
@@ -2718,14 +2702,14 @@ def ddm_closed(qa, qda, tau, base):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = sin(t11)
     C2 = cos(t11)
+    S2 = sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
     t16 = q4 + 0.339836909454122
-    C4 = cos(t16)
     S4 = sin(t16)
+    C4 = cos(t16)
     t17 = 0.3*C3
     t18 = 0.3*S3
     t19 = C4*t17 - S4*t18
@@ -2770,31 +2754,31 @@ def ddm_closed(qa, qda, tau, base):
     F21 = -DV233*base[6] - base[7]*WD2
     F22 = -DV233*base[7] + base[6]*WD2
     No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31
-    F41 = -DV433*base[17] - base[18]*WD4
-    F42 = -DV433*base[18] + base[17]*WD4
-    No43 = base[17]*VP42 - base[18]*VP41 + WD4*base[16]
+    No33 = base[11]*VP32 - base[12]*VP31
+    F41 = -DV433*base[16] - base[17]*WD4
+    F42 = -DV433*base[17] + base[16]*WD4
+    No43 = base[16]*VP42 - base[17]*VP41 + WD4*base[15]
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qda[0]) + base[4]*qda[0] + N13
-    GAM2 = base[9]*_sign(qd2) + base[10]*qd2 + base[8]*WD2 + No23
-    GAM3 = base[14]*_sign(qda[1]) + base[15]*qda[1] + N33
-    GAM4 = base[20]*_sign(qd4) + base[21]*qd4 + base[19]*WD4 + No43
-    AS4X = C4*base[17] - base[18]*S4
-    JC3ZZ = 0.5*AS4X + base[16] + base[11]
+    GAM2 = base[8]*_sign(qd2) + base[9]*qd2 + No23
+    GAM3 = base[13]*_sign(qda[1]) + base[14]*qda[1] + N33
+    GAM4 = base[18]*_sign(qd4) + base[19]*qd4 + No43
+    AS4X = C4*base[16] - base[17]*S4
+    JC3ZZ = 0.5*AS4X + base[15] + base[10]
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.5*AS2X + base[5] + base[0]
     AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[16]
+    AN43Z = 0.25*AS4X + base[15]
     AG11 = AN21Z*W21 + JC1ZZ
     AG12 = AN21Z*W23_2
-    AG21 = A22*W21 + AN21Z
-    AG22 = A22*W23_2
+    AG21 = AN21Z + W21*base[5]
+    AG22 = W23_2*base[5]
     AG32 = AN43Z*W43_2 + JC3ZZ
-    AG41 = A44*W41
-    AG42 = A44*W43_2 + AN43Z
+    AG41 = W41*base[15]
+    AG42 = AN43Z + W43_2*base[15]
     AA11 = AG11 + AG21*W21 + AG41*W41
     if not abs(AA11) > SINGULAR_EPS:
         raise Singular("ddm_closed: AA11 = AG11 + AG21*W21 + AG41*W41 vanishes")
@@ -2827,8 +2811,6 @@ def _batch_ddm_closed(qa, qda, tau, base):
     C3 = np.cos(qa[:, 1])
     DV133 = qda[:, 0]*qda[:, 0]
     DV333 = qda[:, 1]*qda[:, 1]
-    A22 = base[8] + base[5]
-    A44 = base[19] + base[16]
     t1 = 0.25*S1
     t2 = 0.25*C1
     t3 = 0.25*S3
@@ -2857,14 +2839,14 @@ def _batch_ddm_closed(qa, qda, tau, base):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = np.sin(t11)
     C2 = np.cos(t11)
+    S2 = np.sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
     t16 = q4 + 0.339836909454122
-    C4 = np.cos(t16)
     S4 = np.sin(t16)
+    C4 = np.cos(t16)
     t17 = 0.3*C3
     t18 = 0.3*S3
     t19 = C4*t17 - S4*t18
@@ -2909,31 +2891,31 @@ def _batch_ddm_closed(qa, qda, tau, base):
     F21 = -DV233*base[6] - base[7]*WD2
     F22 = -DV233*base[7] + base[6]*WD2
     No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31
-    F41 = -DV433*base[17] - base[18]*WD4
-    F42 = -DV433*base[18] + base[17]*WD4
-    No43 = base[17]*VP42 - base[18]*VP41 + WD4*base[16]
+    No33 = base[11]*VP32 - base[12]*VP31
+    F41 = -DV433*base[16] - base[17]*WD4
+    F42 = -DV433*base[17] + base[16]*WD4
+    No43 = base[16]*VP42 - base[17]*VP41 + WD4*base[15]
     FDI42 = C4*F42 + F41*S4
     N33 = 0.25*FDI42 + No33 + No43
     FDI22 = C2*F22 + F21*S2
     N13 = 0.25*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qda[:, 0]) + base[4]*qda[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd2) + base[10]*qd2 + base[8]*WD2 + No23
-    GAM3 = base[14]*np.sign(qda[:, 1]) + base[15]*qda[:, 1] + N33
-    GAM4 = base[20]*np.sign(qd4) + base[21]*qd4 + base[19]*WD4 + No43
-    AS4X = C4*base[17] - base[18]*S4
-    JC3ZZ = 0.5*AS4X + base[16] + base[11]
+    GAM2 = base[8]*np.sign(qd2) + base[9]*qd2 + No23
+    GAM3 = base[13]*np.sign(qda[:, 1]) + base[14]*qda[:, 1] + N33
+    GAM4 = base[18]*np.sign(qd4) + base[19]*qd4 + No43
+    AS4X = C4*base[16] - base[17]*S4
+    JC3ZZ = 0.5*AS4X + base[15] + base[10]
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.5*AS2X + base[5] + base[0]
     AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[16]
+    AN43Z = 0.25*AS4X + base[15]
     AG11 = AN21Z*W21 + JC1ZZ
     AG12 = AN21Z*W23_2
-    AG21 = A22*W21 + AN21Z
-    AG22 = A22*W23_2
+    AG21 = AN21Z + W21*base[5]
+    AG22 = W23_2*base[5]
     AG32 = AN43Z*W43_2 + JC3ZZ
-    AG41 = A44*W41
-    AG42 = A44*W43_2 + AN43Z
+    AG41 = W41*base[15]
+    AG42 = AN43Z + W43_2*base[15]
     AA11 = AG11 + AG21*W21 + AG41*W41
     if not np.all(np.abs(AA11) > SINGULAR_EPS):
         raise Singular("ddm_closed: AA11 vanishes in a state")
@@ -2955,14 +2937,14 @@ def _batch_ddm_closed(qa, qda, tau, base):
 
 
 def regressor_closed(qa, qda, qdda):
-    """Identification model of the closed structure: Gamma_a = G' Phi(q, qd, qdd) chi, chi the tree's base parameters.
+    """Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method).
 
     Input qa (2 values): actuated joint variables [q1, q3]
     Input qda (2 values): actuated joint velocities
     Input qdda (2 values): actuated joint accelerations
-    Returns Phi (44 values): Phi_a = G' Phi, 2 x 22 row-major; column k multiplies the tree's base parameter k
+    Returns Phi (38 values): Phi_a, 2 x 19 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
 
-    Cost: 141 mul, 81 add, 2 div, 16 fn.
+    Cost: 130 mul, 77 add, 2 div, 16 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -3007,14 +2989,14 @@ def regressor_closed(qa, qda, qdda):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = sin(t11)
     C2 = cos(t11)
+    S2 = sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
     t16 = q4 + 0.339836909454122
-    C4 = cos(t16)
     S4 = sin(t16)
+    C4 = cos(t16)
     t17 = 0.3*C3
     t18 = 0.3*S3
     t19 = C4*t17 - S4*t18
@@ -3037,10 +3019,10 @@ def regressor_closed(qa, qda, qdda):
     W43_2 = -MI121*t20 - MI122*t24
     qd2 = W21*qda[0] + W23_2*qda[1]
     qd4 = W41*qda[0] + W43_2*qda[1]
-    t36 = qda[0] + qd2
-    t37 = qda[1] + qd4
-    GL11 = qda[0]*(qda[0]*t22 + qd2*t21) + qd2*t21*t36 + qda[1]*(-qda[1]*t24 - qd4*t23) - qd4*t23*t37
-    GL12 = qda[0]*(qda[0]*t14 - qd2*t13) - qd2*t13*t36 + qda[1]*(qda[1]*t20 + qd4*t19) + qd4*t19*t37
+    t34 = qda[0] + qd2
+    t35 = qda[1] + qd4
+    GL11 = qda[0]*(qda[0]*t22 + qd2*t21) + qd2*t21*t34 + qda[1]*(-qda[1]*t24 - qd4*t23) - qd4*t23*t35
+    GL12 = qda[0]*(qda[0]*t14 - qd2*t13) - qd2*t13*t34 + qda[1]*(qda[1]*t20 + qd4*t19) + qd4*t19*t35
     WD2 = -GL11*MI111 - GL12*MI112
     WD4 = -GL11*MI121 - GL12*MI122
     qdd2 = W21*qdda[0] + W23_2*qdda[1] + WD2
@@ -3055,15 +3037,10 @@ def regressor_closed(qa, qda, qdda):
     VP31 = 9.81*C3
     VP32 = -9.81*S3
     WP43 = qdda[1] + qdd4
-    t34 = -0.25*DV333 + VP31
-    t35 = VP32 + 0.25*qdda[1]
-    VP41 = C4*t34 + S4*t35
-    VP42 = C4*t35 - S4*t34
-    DV433 = t37*t37
-    DV233 = t36*t36
+    VP41 = C4*(-0.25*DV333 + VP31) + S4*(VP32 + 0.25*qdda[1])
+    DV433 = t35*t35
+    DV233 = t34*t34
     dFDI41_MX4 = -C4*DV433 - S4*WP43
-    dFDI41_MY4 = -C4*WP43 + DV433*S4
-    dN33_MX4 = VP42 - 0.25*dFDI41_MY4
     dN33_MY4 = -VP41 + 0.25*dFDI41_MX4
     dFDI21_MX2 = -C2*DV233 - S2*WP23
     dFDI21_MY2 = -C2*WP23 + DV233*S2
@@ -3071,7 +3048,7 @@ def regressor_closed(qa, qda, qdda):
     dN13_MY2 = -VP21 + 0.25*dFDI21_MX2
     dGAM2_FS2 = _sign(qd2)
     dGAM4_FS4 = _sign(qd4)
-    Phi = np.array([qdda[0], VP12, -VP11, dGAM1_FS1, qda[0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*qdd2, W21*dGAM2_FS2, W21*qd2, 0, 0, 0, 0, 0, W41*WP43, VP42*W41, -VP41*W41, W41*qdd4, W41*dGAM4_FS4, W41*qd4, 0, 0, 0, 0, 0, W23_2*WP23, VP22*W23_2, -VP21*W23_2, W23_2*qdd2, W23_2*dGAM2_FS2, W23_2*qd2, qdda[1], VP32, -VP31, dGAM3_FS3, qda[1], W43_2*WP43 + WP43, VP42*W43_2 + dN33_MX4, -VP41*W43_2 + dN33_MY4, W43_2*qdd4, W43_2*dGAM4_FS4, W43_2*qd4]).reshape(2, 22)
+    Phi = np.array([qdda[0], VP12, -VP11, dGAM1_FS1, qda[0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*dGAM2_FS2, W21*qd2, 0, 0, 0, 0, 0, W41*WP43, -VP41*W41, W41*dGAM4_FS4, W41*qd4, 0, 0, 0, 0, 0, W23_2*WP23, VP22*W23_2, -VP21*W23_2, W23_2*dGAM2_FS2, W23_2*qd2, qdda[1], VP32, -VP31, dGAM3_FS3, qda[1], W43_2*WP43 + WP43, -VP41*W43_2 + dN33_MY4, W43_2*dGAM4_FS4, W43_2*qd4]).reshape(2, 19)
     return Phi
 
 
@@ -3117,14 +3094,14 @@ def _batch_regressor_closed(qa, qda, qdda):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    S2 = np.sin(t11)
     C2 = np.cos(t11)
+    S2 = np.sin(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
     t16 = q4 + 0.339836909454122
-    C4 = np.cos(t16)
     S4 = np.sin(t16)
+    C4 = np.cos(t16)
     t17 = 0.3*C3
     t18 = 0.3*S3
     t19 = C4*t17 - S4*t18
@@ -3147,10 +3124,10 @@ def _batch_regressor_closed(qa, qda, qdda):
     W43_2 = -MI121*t20 - MI122*t24
     qd2 = W21*qda[:, 0] + W23_2*qda[:, 1]
     qd4 = W41*qda[:, 0] + W43_2*qda[:, 1]
-    t36 = qda[:, 0] + qd2
-    t37 = qda[:, 1] + qd4
-    GL11 = qda[:, 0]*(qda[:, 0]*t22 + qd2*t21) + qd2*t21*t36 + qda[:, 1]*(-qda[:, 1]*t24 - qd4*t23) - qd4*t23*t37
-    GL12 = qda[:, 0]*(qda[:, 0]*t14 - qd2*t13) - qd2*t13*t36 + qda[:, 1]*(qda[:, 1]*t20 + qd4*t19) + qd4*t19*t37
+    t34 = qda[:, 0] + qd2
+    t35 = qda[:, 1] + qd4
+    GL11 = qda[:, 0]*(qda[:, 0]*t22 + qd2*t21) + qd2*t21*t34 + qda[:, 1]*(-qda[:, 1]*t24 - qd4*t23) - qd4*t23*t35
+    GL12 = qda[:, 0]*(qda[:, 0]*t14 - qd2*t13) - qd2*t13*t34 + qda[:, 1]*(qda[:, 1]*t20 + qd4*t19) + qd4*t19*t35
     WD2 = -GL11*MI111 - GL12*MI112
     WD4 = -GL11*MI121 - GL12*MI122
     qdd2 = W21*qdda[:, 0] + W23_2*qdda[:, 1] + WD2
@@ -3165,15 +3142,10 @@ def _batch_regressor_closed(qa, qda, qdda):
     VP31 = 9.81*C3
     VP32 = -9.81*S3
     WP43 = qdda[:, 1] + qdd4
-    t34 = -0.25*DV333 + VP31
-    t35 = VP32 + 0.25*qdda[:, 1]
-    VP41 = C4*t34 + S4*t35
-    VP42 = C4*t35 - S4*t34
-    DV433 = t37*t37
-    DV233 = t36*t36
+    VP41 = C4*(-0.25*DV333 + VP31) + S4*(VP32 + 0.25*qdda[:, 1])
+    DV433 = t35*t35
+    DV233 = t34*t34
     dFDI41_MX4 = -C4*DV433 - S4*WP43
-    dFDI41_MY4 = -C4*WP43 + DV433*S4
-    dN33_MX4 = VP42 - 0.25*dFDI41_MY4
     dN33_MY4 = -VP41 + 0.25*dFDI41_MX4
     dFDI21_MX2 = -C2*DV233 - S2*WP23
     dFDI21_MY2 = -C2*WP23 + DV233*S2
@@ -3181,5 +3153,36 @@ def _batch_regressor_closed(qa, qda, qdda):
     dN13_MY2 = -VP21 + 0.25*dFDI21_MX2
     dGAM2_FS2 = np.sign(qd2)
     dGAM4_FS4 = np.sign(qd4)
-    Phi = _columns(N, [qdda[:, 0], VP12, -VP11, dGAM1_FS1, qda[:, 0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*qdd2, W21*dGAM2_FS2, W21*qd2, 0, 0, 0, 0, 0, W41*WP43, VP42*W41, -VP41*W41, W41*qdd4, W41*dGAM4_FS4, W41*qd4, 0, 0, 0, 0, 0, W23_2*WP23, VP22*W23_2, -VP21*W23_2, W23_2*qdd2, W23_2*dGAM2_FS2, W23_2*qd2, qdda[:, 1], VP32, -VP31, dGAM3_FS3, qda[:, 1], W43_2*WP43 + WP43, VP42*W43_2 + dN33_MX4, -VP41*W43_2 + dN33_MY4, W43_2*qdd4, W43_2*dGAM4_FS4, W43_2*qd4]).reshape(N, 2, 22)
+    Phi = _columns(N, [qdda[:, 0], VP12, -VP11, dGAM1_FS1, qda[:, 0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*dGAM2_FS2, W21*qd2, 0, 0, 0, 0, 0, W41*WP43, -VP41*W41, W41*dGAM4_FS4, W41*qd4, 0, 0, 0, 0, 0, W23_2*WP23, VP22*W23_2, -VP21*W23_2, W23_2*dGAM2_FS2, W23_2*qd2, qdda[:, 1], VP32, -VP31, dGAM3_FS3, qda[:, 1], W43_2*WP43 + WP43, -VP41*W43_2 + dN33_MY4, W43_2*dGAM4_FS4, W43_2*qd4]).reshape(N, 2, 19)
     return Phi
+
+
+def base_parameters_closed(chi):
+    """Base inertial parameters of the closed structure (19, against 20 for its equivalent tree): ZZR1 + 0.208333333333*MX4; MXR1 + 0.833333333333*MX4; MY1; FS1; FV1; ZZ2 + 0.3*MX4; MX2 + MX4; MY2; FS2; FV2; ZZR3 - 0.208333333333*MX4; MXR3 - 0.833333333333*MX4; MY3; FS3; FV3; ZZ4 - 0.3*MX4; MY4; FS4; FV4.
+
+    Input chi (20 values): the equivalent tree's base parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns chi_closed (19 values): the closed structure's base parameters, named after their first term: ZZR1, MXR1, MY1, FS1, FV1, ZZ2, MX2, MY2, FS2, FV2, ZZR3, MXR3, MY3, FS3, FV3, ZZ4, MY4, FS4, FV4
+
+    Cost: 3 mul, 7 add, 0 div, 0 fn.
+
+    Called with chi of shape (N, 20) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(chi) > 1:
+        return _batch_base_parameters_closed(chi)
+    t1 = 0.208333333333*chi[16]
+    t2 = 0.833333333333*chi[16]
+    t3 = 0.3*chi[16]
+    chi_closed = np.array([chi[0] + t1, chi[1] + t2, chi[2], chi[3], chi[4], chi[5] + t3, chi[6] + chi[16], chi[7], chi[8], chi[9], chi[10] - t1, chi[11] - t2, chi[12], chi[13], chi[14], chi[15] - t3, chi[17], chi[18], chi[19]]).reshape(19)
+    return chi_closed
+
+
+def _batch_base_parameters_closed(chi):
+    """base_parameters_closed on N states (NumPy arrays, leading axis N)."""
+    chi = np.asarray(chi, dtype=float)
+    N = chi.shape[0]
+    t1 = 0.208333333333*chi[:, 16]
+    t2 = 0.833333333333*chi[:, 16]
+    t3 = 0.3*chi[:, 16]
+    chi_closed = _columns(N, [chi[:, 0] + t1, chi[:, 1] + t2, chi[:, 2], chi[:, 3], chi[:, 4], chi[:, 5] + t3, chi[:, 6] + chi[:, 16], chi[:, 7], chi[:, 8], chi[:, 9], chi[:, 10] - t1, chi[:, 11] - t2, chi[:, 12], chi[:, 13], chi[:, 14], chi[:, 15] - t3, chi[:, 17], chi[:, 18], chi[:, 19]]).reshape(N, 19)
+    return chi_closed

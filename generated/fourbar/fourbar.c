@@ -297,8 +297,8 @@ void fourbar_acceleration_batch(int count, const double *FOURBAR_RESTRICT q, con
         fourbar_acceleration(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, A + (long)k * 6);
 }
 
-/* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 35 mul, 26 add, 0 div, 9 fn. */
-void fourbar_idm(const double q[3], const double qd[3], const double qdd[3], const double base[16], double tau[3])
+/* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 34 mul, 25 add, 0 div, 9 fn. */
+void fourbar_idm(const double q[3], const double qd[3], const double qdd[3], const double base[15], double tau[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -324,26 +324,26 @@ void fourbar_idm(const double q[3], const double qd[3], const double qdd[3], con
     const double F21 = -DV233*base[6] - base[7]*WP23;
     const double F22 = -DV233*base[7] + base[6]*WP23;
     const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[2];
+    const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2];
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.1*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + base[8]*qdd[1] + No23;
-    const double GAM3 = base[14]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[15]*qd[2] + No33;
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + No33;
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
 }
 
 /* fourbar_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
-void fourbar_idm_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double base[16], double *FOURBAR_RESTRICT tau)
+void fourbar_idm_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double base[15], double *FOURBAR_RESTRICT tau)
 {
     for (int k = 0; k < count; ++k)
         fourbar_idm(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, base, tau + (long)k * 3);
 }
 
-/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 39 mul, 30 add, 0 div, 9 fn. */
-void fourbar_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double std[39], double tau[3])
+/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 37 mul, 28 add, 0 div, 9 fn. */
+void fourbar_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double std[37], double tau[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -369,26 +369,26 @@ void fourbar_idm_standard(const double q[3], const double qd[3], const double qd
     const double F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23;
     const double F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23;
     const double No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18];
-    const double No33 = std[32]*VP32 - std[33]*VP31 + std[31]*qdd[2];
+    const double No33 = std[31]*VP32 - std[32]*VP31 + std[30]*qdd[2];
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.1*FDI22 + No13 + No23;
     const double GAM1 = std[11]*(((qd[0]) > 0) - ((qd[0]) < 0)) + std[12]*qd[0] + std[10]*qdd[0] + N13;
-    const double GAM2 = std[24]*(((qd[1]) > 0) - ((qd[1]) < 0)) + std[25]*qd[1] + std[23]*qdd[1] + No23;
-    const double GAM3 = std[37]*(((qd[2]) > 0) - ((qd[2]) < 0)) + std[38]*qd[2] + std[36]*qdd[2] + No33;
+    const double GAM2 = std[23]*(((qd[1]) > 0) - ((qd[1]) < 0)) + std[24]*qd[1] + No23;
+    const double GAM3 = std[35]*(((qd[2]) > 0) - ((qd[2]) < 0)) + std[36]*qd[2] + No33;
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
 }
 
 /* fourbar_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
-void fourbar_idm_standard_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double std[39], double *FOURBAR_RESTRICT tau)
+void fourbar_idm_standard_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double std[37], double *FOURBAR_RESTRICT tau)
 {
     for (int k = 0; k < count; ++k)
         fourbar_idm_standard(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, std, tau + (long)k * 3);
 }
 
-/* Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4). Cost: 36 mul, 28 add, 0 div, 9 fn. */
-void fourbar_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[16], double tau[3])
+/* Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4). Cost: 35 mul, 27 add, 0 div, 9 fn. */
+void fourbar_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[15], double tau[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -414,27 +414,27 @@ void fourbar_idm_wrench(const double q[3], const double qd[3], const double qdd[
     const double F21 = -DV233*base[6] - base[7]*WP23;
     const double F22 = -DV233*base[7] + base[6]*WP23;
     const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[2];
+    const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2];
     const double N33 = 0.2*fe[1] + fe[5] + No33;
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.1*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + base[8]*qdd[1] + No23;
-    const double GAM3 = base[14]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[15]*qd[2] + N33;
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + N33;
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
 }
 
 /* fourbar_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
-void fourbar_idm_wrench_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[16], double *FOURBAR_RESTRICT tau)
+void fourbar_idm_wrench_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[15], double *FOURBAR_RESTRICT tau)
 {
     for (int k = 0; k < count; ++k)
         fourbar_idm_wrench(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, base, tau + (long)k * 3);
 }
 
-/* Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2). Cost: 35 mul, 29 add, 0 div, 9 fn. */
-void fourbar_idm_wrench_frame_2(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[16], double tau[3])
+/* Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2). Cost: 34 mul, 28 add, 0 div, 9 fn. */
+void fourbar_idm_wrench_frame_2(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[15], double tau[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -460,29 +460,29 @@ void fourbar_idm_wrench_frame_2(const double q[3], const double qd[3], const dou
     const double F21 = -DV233*base[6] - base[7]*WP23;
     const double F22 = -DV233*base[7] + base[6]*WP23;
     const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[2];
+    const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2];
     const double E21 = F21 + fe[0];
     const double E22 = F22 + fe[1];
     const double N23 = fe[5] + No23;
     const double FDI22 = C2*E22 + E21*S2;
     const double N13 = 0.1*FDI22 + N23 + No13;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + base[8]*qdd[1] + N23;
-    const double GAM3 = base[14]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[15]*qd[2] + No33;
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + N23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + No33;
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
 }
 
 /* fourbar_idm_wrench_frame_2 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
-void fourbar_idm_wrench_frame_2_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[16], double *FOURBAR_RESTRICT tau)
+void fourbar_idm_wrench_frame_2_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[15], double *FOURBAR_RESTRICT tau)
 {
     for (int k = 0; k < count; ++k)
         fourbar_idm_wrench_frame_2(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, base, tau + (long)k * 3);
 }
 
-/* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 2 mul, 4 add, 0 div, 0 fn. */
-void fourbar_base_parameters(const double std[39], double base[16])
+/* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 2 mul, 3 add, 0 div, 0 fn. */
+void fourbar_base_parameters(const double std[37], double base[15])
 {
     base[0] = std[10] + 0.010000000000000002*std[22] + std[5];
     base[1] = 0.1*std[22] + std[6];
@@ -494,19 +494,17 @@ void fourbar_base_parameters(const double std[39], double base[16])
     base[7] = std[20];
     base[8] = std[23];
     base[9] = std[24];
-    base[10] = std[25];
-    base[11] = std[36] + std[31];
+    base[10] = std[30];
+    base[11] = std[31];
     base[12] = std[32];
-    base[13] = std[33];
-    base[14] = std[37];
-    base[15] = std[38];
+    base[13] = std[35];
+    base[14] = std[36];
 }
 
-/* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 4 mul, 6 add, 0 div, 2 fn. */
-void fourbar_inertia(const double q[3], const double base[16], double A[9])
+/* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 4 mul, 5 add, 0 div, 2 fn. */
+void fourbar_inertia(const double q[3], const double base[15], double A[9])
 {
     const double t1 = q[1] + 0.8956647938578651;
-    const double A22 = base[8] + base[5];
     const double S2 = sin(t1);
     const double C2 = cos(t1);
     const double AS2X = C2*base[6] - base[7]*S2;
@@ -516,22 +514,22 @@ void fourbar_inertia(const double q[3], const double base[16], double A[9])
     A[1] = AN21Z;
     A[2] = 0;
     A[3] = AN21Z;
-    A[4] = A22;
+    A[4] = base[5];
     A[5] = 0;
     A[6] = 0;
     A[7] = 0;
-    A[8] = base[11];
+    A[8] = base[10];
 }
 
 /* fourbar_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
-void fourbar_inertia_batch(int count, const double *FOURBAR_RESTRICT q, const double base[16], double *FOURBAR_RESTRICT A)
+void fourbar_inertia_batch(int count, const double *FOURBAR_RESTRICT q, const double base[15], double *FOURBAR_RESTRICT A)
 {
     for (int k = 0; k < count; ++k)
         fourbar_inertia(q + (long)k * 3, base, A + (long)k * 9);
 }
 
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 14 mul, 8 add, 0 div, 6 fn. */
-void fourbar_gravity(const double q[3], const double base[16], double Q[3])
+void fourbar_gravity(const double q[3], const double base[15], double Q[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -549,7 +547,7 @@ void fourbar_gravity(const double q[3], const double base[16], double Q[3])
     const double VP32 = 9.81*C3;
     const double No13 = base[1]*VP12 - base[2]*VP11;
     const double No23 = base[6]*VP22 - base[7]*VP21;
-    const double No33 = base[12]*VP32 - base[13]*VP31;
+    const double No33 = base[11]*VP32 - base[12]*VP31;
     const double N13 = No13 + No23;
     Q[0] = N13;
     Q[1] = No23;
@@ -557,14 +555,14 @@ void fourbar_gravity(const double q[3], const double base[16], double Q[3])
 }
 
 /* fourbar_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
-void fourbar_gravity_batch(int count, const double *FOURBAR_RESTRICT q, const double base[16], double *FOURBAR_RESTRICT Q)
+void fourbar_gravity_batch(int count, const double *FOURBAR_RESTRICT q, const double base[15], double *FOURBAR_RESTRICT Q)
 {
     for (int k = 0; k < count; ++k)
         fourbar_gravity(q + (long)k * 3, base, Q + (long)k * 3);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 8 mul, 3 add, 0 div, 2 fn. */
-void fourbar_coriolis(const double q[3], const double qd[3], const double base[16], double C[9])
+void fourbar_coriolis(const double q[3], const double qd[3], const double base[15], double C[9])
 {
     const double t1 = q[1] + 0.8956647938578651;
     const double S2 = sin(t1);
@@ -588,14 +586,14 @@ void fourbar_coriolis(const double q[3], const double qd[3], const double base[1
 }
 
 /* fourbar_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
-void fourbar_coriolis_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[16], double *FOURBAR_RESTRICT C)
+void fourbar_coriolis_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[15], double *FOURBAR_RESTRICT C)
 {
     for (int k = 0; k < count; ++k)
         fourbar_coriolis(q + (long)k * 3, qd + (long)k * 3, base, C + (long)k * 9);
 }
 
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 28 mul, 18 add, 0 div, 9 fn. */
-void fourbar_h(const double q[3], const double qd[3], const double base[16], double H[3])
+void fourbar_h(const double q[3], const double qd[3], const double base[15], double H[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -619,26 +617,26 @@ void fourbar_h(const double q[3], const double qd[3], const double base[16], dou
     const double F21 = -DV233*base[6];
     const double F22 = -DV233*base[7];
     const double No23 = base[6]*VP22 - base[7]*VP21;
-    const double No33 = base[12]*VP32 - base[13]*VP31;
+    const double No33 = base[11]*VP32 - base[12]*VP31;
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.1*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + No23;
-    const double GAM3 = base[14]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[15]*qd[2] + No33;
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + No33;
     H[0] = GAM1;
     H[1] = GAM2;
     H[2] = GAM3;
 }
 
 /* fourbar_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
-void fourbar_h_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[16], double *FOURBAR_RESTRICT H)
+void fourbar_h_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[15], double *FOURBAR_RESTRICT H)
 {
     for (int k = 0; k < count; ++k)
         fourbar_h(q + (long)k * 3, qd + (long)k * 3, base, H + (long)k * 3);
 }
 
-/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 40 mul, 29 add, 3 div, 9 fn. */
-int fourbar_ddm(const double q[3], const double qd[3], const double tau[3], const double base[16], double qdd[3])
+/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 40 mul, 28 add, 3 div, 9 fn. */
+int fourbar_ddm(const double q[3], const double qd[3], const double tau[3], const double base[15], double qdd[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -646,8 +644,7 @@ int fourbar_ddm(const double q[3], const double qd[3], const double tau[3], cons
     const double W23 = qd[0] + qd[1];
     const double DV133 = qd[0]*qd[0];
     const double t3 = q[2] + 1.79132958771573;
-    const double A22 = base[8] + base[5];
-    const double DI3 = 1.0/base[11];
+    const double DI3 = 1.0/base[10];
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
     const double S2 = sin(t1);
@@ -664,19 +661,19 @@ int fourbar_ddm(const double q[3], const double qd[3], const double tau[3], cons
     const double F21 = -DV233*base[6];
     const double F22 = -DV233*base[7];
     const double No23 = base[6]*VP22 - base[7]*VP21;
-    const double No33 = base[12]*VP32 - base[13]*VP31;
+    const double No33 = base[11]*VP32 - base[12]*VP31;
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.1*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + No23;
-    const double GAM3 = base[14]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[15]*qd[2] + No33;
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
+    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + No33;
     const double AS2X = C2*base[6] - base[7]*S2;
     const double JC1ZZ = 0.2*AS2X + base[5] + base[0];
     if (!(fabs(JC1ZZ) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 3; ++k) qdd[k] = 0; return 1; }
     const double AN21Z = 0.1*AS2X + base[5];
     const double DI1 = 1.0/JC1ZZ;
     const double L21 = AN21Z*DI1;
-    const double DL2 = A22 - JC1ZZ*L21*L21;
+    const double DL2 = -JC1ZZ*L21*L21 + base[5];
     if (!(fabs(DL2) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 3; ++k) qdd[k] = 0; return 1; }
     const double DI2 = 1.0/DL2;
     const double R1 = -GAM1 + tau[0];
@@ -693,7 +690,7 @@ int fourbar_ddm(const double q[3], const double qd[3], const double tau[3], cons
 }
 
 /* fourbar_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
-int fourbar_ddm_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT tau, const double base[16], double *FOURBAR_RESTRICT qdd)
+int fourbar_ddm_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT tau, const double base[15], double *FOURBAR_RESTRICT qdd)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -702,7 +699,7 @@ int fourbar_ddm_batch(int count, const double *FOURBAR_RESTRICT q, const double 
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of FOURBAR_BASE_NAMES. Cost: 18 mul, 12 add, 0 div, 9 fn. */
-void fourbar_regressor(const double q[3], const double qd[3], const double qdd[3], double Phi[48])
+void fourbar_regressor(const double q[3], const double qd[3], const double qdd[3], double Phi[45])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -751,13 +748,13 @@ void fourbar_regressor(const double q[3], const double qd[3], const double qdd[3
     Phi[17] = 0;
     Phi[18] = 0;
     Phi[19] = 0;
-    Phi[20] = 0;
-    Phi[21] = WP23;
-    Phi[22] = VP22;
-    Phi[23] = -VP21;
-    Phi[24] = qdd[1];
-    Phi[25] = dGAM2_FS2;
-    Phi[26] = qd[1];
+    Phi[20] = WP23;
+    Phi[21] = VP22;
+    Phi[22] = -VP21;
+    Phi[23] = dGAM2_FS2;
+    Phi[24] = qd[1];
+    Phi[25] = 0;
+    Phi[26] = 0;
     Phi[27] = 0;
     Phi[28] = 0;
     Phi[29] = 0;
@@ -771,21 +768,18 @@ void fourbar_regressor(const double q[3], const double qd[3], const double qdd[3
     Phi[37] = 0;
     Phi[38] = 0;
     Phi[39] = 0;
-    Phi[40] = 0;
-    Phi[41] = 0;
-    Phi[42] = 0;
-    Phi[43] = qdd[2];
-    Phi[44] = VP32;
-    Phi[45] = -VP31;
-    Phi[46] = dGAM3_FS3;
-    Phi[47] = qd[2];
+    Phi[40] = qdd[2];
+    Phi[41] = VP32;
+    Phi[42] = -VP31;
+    Phi[43] = dGAM3_FS3;
+    Phi[44] = qd[2];
 }
 
 /* fourbar_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void fourbar_regressor_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, double *FOURBAR_RESTRICT Phi)
 {
     for (int k = 0; k < count; ++k)
-        fourbar_regressor(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, Phi + (long)k * 48);
+        fourbar_regressor(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, Phi + (long)k * 45);
 }
 
 /* Geometric constraints: the passive joints q_p(q_a) of the closed loops, in closed form (returns 1 where a loop cannot be assembled). Cost: 24 mul, 18 add, 1 div, 6 fn. */
@@ -1016,8 +1010,8 @@ int fourbar_dgm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, doubl
     return singular;
 }
 
-/* Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters. Cost: 100 mul, 63 add, 2 div, 13 fn. */
-int fourbar_idm_closed(const double qa[1], const double qda[1], const double qdda[1], const double base[16], double tau[1])
+/* Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters. Cost: 99 mul, 62 add, 2 div, 13 fn. */
+int fourbar_idm_closed(const double qa[1], const double qda[1], const double qdda[1], const double base[15], double tau[1])
 {
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
@@ -1089,18 +1083,18 @@ int fourbar_idm_closed(const double qa[1], const double qda[1], const double qdd
     const double F21 = -DV233*base[6] - base[7]*WP23;
     const double F22 = -DV233*base[7] + base[6]*WP23;
     const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd3;
+    const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd3;
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.1*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qda[0]) > 0) - ((qda[0]) < 0)) + base[4]*qda[0] + N13;
-    const double GAM2 = base[9]*(((qd2) > 0) - ((qd2) < 0)) + base[10]*qd2 + base[8]*qdd2 + No23;
-    const double GAM3 = base[14]*(((qd3) > 0) - ((qd3) < 0)) + base[15]*qd3 + No33;
+    const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
+    const double GAM3 = base[13]*(((qd3) > 0) - ((qd3) < 0)) + base[14]*qd3 + No33;
     tau[0] = GAM1 + GAM2*W21 + GAM3*W31;
     return 0;
 }
 
 /* fourbar_idm_closed on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
-int fourbar_idm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, const double base[16], double *FOURBAR_RESTRICT tau)
+int fourbar_idm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, const double base[15], double *FOURBAR_RESTRICT tau)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -1108,12 +1102,11 @@ int fourbar_idm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const
     return singular;
 }
 
-/* Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite. Cost: 51 mul, 36 add, 2 div, 10 fn. */
-int fourbar_inertia_closed(const double qa[1], const double base[16], double A[1])
+/* Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite. Cost: 51 mul, 35 add, 2 div, 10 fn. */
+int fourbar_inertia_closed(const double qa[1], const double base[15], double A[1])
 {
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
-    const double A22 = base[8] + base[5];
     const double t1 = 0.1*C1;
     const double t2 = 0.1*S1;
     const double DL11 = 0.3 - t1;
@@ -1161,15 +1154,15 @@ int fourbar_inertia_closed(const double qa[1], const double base[16], double A[1
     const double JC1ZZ = 0.2*AS2X + base[5] + base[0];
     const double AN21Z = 0.1*AS2X + base[5];
     const double AG11 = AN21Z*W21 + JC1ZZ;
-    const double AG21 = A22*W21 + AN21Z;
-    const double AG31 = W31*base[11];
+    const double AG21 = AN21Z + W21*base[5];
+    const double AG31 = W31*base[10];
     const double AA11 = AG11 + AG21*W21 + AG31*W31;
     A[0] = AA11;
     return 0;
 }
 
 /* fourbar_inertia_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
-int fourbar_inertia_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double base[16], double *FOURBAR_RESTRICT A)
+int fourbar_inertia_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double base[15], double *FOURBAR_RESTRICT A)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -1178,7 +1171,7 @@ int fourbar_inertia_closed_batch(int count, const double *FOURBAR_RESTRICT qa, c
 }
 
 /* Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q). Cost: 58 mul, 35 add, 2 div, 10 fn. */
-int fourbar_gravity_closed(const double qa[1], const double base[16], double Q[1])
+int fourbar_gravity_closed(const double qa[1], const double base[15], double Q[1])
 {
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
@@ -1233,14 +1226,14 @@ int fourbar_gravity_closed(const double qa[1], const double base[16], double Q[1
     const double VP32 = 9.81*C3;
     const double No13 = base[1]*VP12 - base[2]*VP11;
     const double No23 = base[6]*VP22 - base[7]*VP21;
-    const double No33 = base[12]*VP32 - base[13]*VP31;
+    const double No33 = base[11]*VP32 - base[12]*VP31;
     const double N13 = No13 + No23;
     Q[0] = N13 + No23*W21 + No33*W31;
     return 0;
 }
 
 /* fourbar_gravity_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
-int fourbar_gravity_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double base[16], double *FOURBAR_RESTRICT Q)
+int fourbar_gravity_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double base[15], double *FOURBAR_RESTRICT Q)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -1248,13 +1241,12 @@ int fourbar_gravity_closed_batch(int count, const double *FOURBAR_RESTRICT qa, c
     return singular;
 }
 
-/* Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed). Cost: 106 mul, 68 add, 3 div, 13 fn. */
-int fourbar_ddm_closed(const double qa[1], const double qda[1], const double tau[1], const double base[16], double qdda[1])
+/* Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed). Cost: 105 mul, 66 add, 3 div, 13 fn. */
+int fourbar_ddm_closed(const double qa[1], const double qda[1], const double tau[1], const double base[15], double qdda[1])
 {
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
     const double DV133 = qda[0]*qda[0];
-    const double A22 = base[8] + base[5];
     const double t1 = 0.1*C1;
     const double t2 = 0.1*S1;
     const double DL11 = 0.3 - t1;
@@ -1318,18 +1310,18 @@ int fourbar_ddm_closed(const double qa[1], const double qda[1], const double tau
     const double F21 = -DV233*base[6] - base[7]*WD2;
     const double F22 = -DV233*base[7] + base[6]*WD2;
     const double No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5];
-    const double No33 = base[12]*VP32 - base[13]*VP31 + WD3*base[11];
+    const double No33 = base[11]*VP32 - base[12]*VP31 + WD3*base[10];
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.1*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qda[0]) > 0) - ((qda[0]) < 0)) + base[4]*qda[0] + N13;
-    const double GAM2 = base[9]*(((qd2) > 0) - ((qd2) < 0)) + base[10]*qd2 + base[8]*WD2 + No23;
-    const double GAM3 = base[14]*(((qd3) > 0) - ((qd3) < 0)) + base[15]*qd3 + No33;
+    const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
+    const double GAM3 = base[13]*(((qd3) > 0) - ((qd3) < 0)) + base[14]*qd3 + No33;
     const double AS2X = C2*base[6] - base[7]*S2;
     const double JC1ZZ = 0.2*AS2X + base[5] + base[0];
     const double AN21Z = 0.1*AS2X + base[5];
     const double AG11 = AN21Z*W21 + JC1ZZ;
-    const double AG21 = A22*W21 + AN21Z;
-    const double AG31 = W31*base[11];
+    const double AG21 = AN21Z + W21*base[5];
+    const double AG31 = W31*base[10];
     const double AA11 = AG11 + AG21*W21 + AG31*W31;
     if (!(fabs(AA11) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 1; ++k) qdda[k] = 0; return 1; }
     const double DI1 = 1.0/AA11;
@@ -1340,7 +1332,7 @@ int fourbar_ddm_closed(const double qa[1], const double qda[1], const double tau
 }
 
 /* fourbar_ddm_closed on count states, one after the other (row k of qa, qda, tau and of the outputs at k times their size). */
-int fourbar_ddm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT tau, const double base[16], double *FOURBAR_RESTRICT qdda)
+int fourbar_ddm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT tau, const double base[15], double *FOURBAR_RESTRICT qdda)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -1348,8 +1340,8 @@ int fourbar_ddm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const
     return singular;
 }
 
-/* Identification model of the closed structure: Gamma_a = G' Phi(q, qd, qdd) chi, chi the tree's base parameters. Cost: 92 mul, 50 add, 2 div, 13 fn. */
-int fourbar_regressor_closed(const double qa[1], const double qda[1], const double qdda[1], double Phi[16])
+/* Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method). Cost: 89 mul, 50 add, 2 div, 13 fn. */
+int fourbar_regressor_closed(const double qa[1], const double qda[1], const double qdda[1], double Phi[14])
 {
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
@@ -1359,12 +1351,12 @@ int fourbar_regressor_closed(const double qa[1], const double qda[1], const doub
     const double t2 = 0.1*S1;
     const double DL11 = 0.3 - t1;
     const double DD1 = DL11*DL11 + t2*t2;
-    if (!(fabs(DD1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 16; ++k) Phi[k] = 0; return 1; }
+    if (!(fabs(DD1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 14; ++k) Phi[k] = 0; return 1; }
     const double t3 = 1.0/DD1;
     const double KL11 = (0.5)*t3*(DD1 + 0.0225);
     const double HL1 = -KL11*KL11 + (0.0625)*t3;
     const double AL1 = HL1 + fabs(HL1);
-    if (!(fabs(AL1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 16; ++k) Phi[k] = 0; return 1; }
+    if (!(fabs(AL1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 14; ++k) Phi[k] = 0; return 1; }
     const double KL12 = sqrt(HL1);
     const double PL121 = DL11*KL11 + KL12*t2 + t1;
     const double PL122 = DL11*KL12 - KL11*t2 + t2;
@@ -1390,7 +1382,7 @@ int fourbar_regressor_closed(const double qa[1], const double qda[1], const doub
     const double C3 = cos(t12);
     const double t16 = 0.2*C3;
     const double DJ1 = -t13*t14 + t16*t9;
-    if (!(fabs(DJ1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 16; ++k) Phi[k] = 0; return 1; }
+    if (!(fabs(DJ1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 14; ++k) Phi[k] = 0; return 1; }
     const double IJ1 = 1.0/DJ1;
     const double MI111 = -IJ1*t16;
     const double MI112 = -IJ1*t13;
@@ -1416,7 +1408,6 @@ int fourbar_regressor_closed(const double qa[1], const double qda[1], const doub
     const double VP21 = C2*t22 + S2*t23;
     const double VP22 = C2*t23 - S2*t22;
     const double VP31 = 9.81*S3;
-    const double VP32 = 9.81*C3;
     const double DV233 = t24*t24;
     const double dFDI21_MX2 = -C2*DV233 - S2*WP23;
     const double dFDI21_MY2 = -C2*WP23 + DV233*S2;
@@ -1432,14 +1423,12 @@ int fourbar_regressor_closed(const double qa[1], const double qda[1], const doub
     Phi[5] = W21*WP23 + WP23;
     Phi[6] = VP22*W21 + dN13_MX2;
     Phi[7] = -VP21*W21 + dN13_MY2;
-    Phi[8] = W21*qdd2;
-    Phi[9] = W21*dGAM2_FS2;
-    Phi[10] = W21*qd2;
-    Phi[11] = W31*qdd3;
-    Phi[12] = VP32*W31;
-    Phi[13] = -VP31*W31;
-    Phi[14] = W31*dGAM3_FS3;
-    Phi[15] = W31*qd3;
+    Phi[8] = W21*dGAM2_FS2;
+    Phi[9] = W21*qd2;
+    Phi[10] = W31*qdd3;
+    Phi[11] = -VP31*W31;
+    Phi[12] = W31*dGAM3_FS3;
+    Phi[13] = W31*qd3;
     return 0;
 }
 
@@ -1448,6 +1437,32 @@ int fourbar_regressor_closed_batch(int count, const double *FOURBAR_RESTRICT qa,
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
-        singular += fourbar_regressor_closed(qa + (long)k * 1, qda + (long)k * 1, qdda + (long)k * 1, Phi + (long)k * 16);
+        singular += fourbar_regressor_closed(qa + (long)k * 1, qda + (long)k * 1, qdda + (long)k * 1, Phi + (long)k * 14);
     return singular;
+}
+
+/* Base inertial parameters of the closed structure (14, against 15 for its equivalent tree): ZZR1 + 0.05*MX3; MXR1 + 0.5*MX3; MY1; FS1; FV1; ZZ2 + 0.3125*MX3; MX2 + 1.25*MX3; MY2; FS2; FV2; ZZ3 - 0.2*MX3; MY3; FS3; FV3. Cost: 5 mul, 5 add, 0 div, 0 fn. */
+void fourbar_base_parameters_closed(const double chi[15], double chi_closed[14])
+{
+    chi_closed[0] = 0.05*chi[11] + chi[0];
+    chi_closed[1] = 0.5*chi[11] + chi[1];
+    chi_closed[2] = chi[2];
+    chi_closed[3] = chi[3];
+    chi_closed[4] = chi[4];
+    chi_closed[5] = 0.3125*chi[11] + chi[5];
+    chi_closed[6] = chi[6] + 1.25*chi[11];
+    chi_closed[7] = chi[7];
+    chi_closed[8] = chi[8];
+    chi_closed[9] = chi[9];
+    chi_closed[10] = -0.2*chi[11] + chi[10];
+    chi_closed[11] = chi[12];
+    chi_closed[12] = chi[13];
+    chi_closed[13] = chi[14];
+}
+
+/* fourbar_base_parameters_closed on count states, one after the other (row k of chi and of the outputs at k times their size). */
+void fourbar_base_parameters_closed_batch(int count, const double *FOURBAR_RESTRICT chi, double *FOURBAR_RESTRICT chi_closed)
+{
+    for (int k = 0; k < count; ++k)
+        fourbar_base_parameters_closed(chi + (long)k * 15, chi_closed + (long)k * 14);
 }

@@ -42,7 +42,7 @@ extern "C" {
 #endif
 
 /*
- * Base inertial parameters (16: 9 inertial, 1 rotor inertias,
+ * Base inertial parameters (15: 9 inertial, 0 rotor inertias,
  * 6 friction), the columns of fourbar_regressor in this order, with their
  * grouping relations in the standard parameters:
  *   ZZR1 = IA1 + 0.01*M2 + ZZ1
@@ -53,18 +53,17 @@ extern "C" {
  *   ZZ2 = ZZ2
  *   MX2 = MX2
  *   MY2 = MY2
- *   IA2 = IA2
  *   FS2 = FS2
  *   FV2 = FV2
- *   ZZR3 = IA3 + ZZ3
+ *   ZZ3 = ZZ3
  *   MX3 = MX3
  *   MY3 = MY3
  *   FS3 = FS3
  *   FV3 = FV3
- * Without effect on the model (regrouped or eliminated): IA1, M1, MZ1, XX1, XY1, XZ1, YY1, YZ1, M2, MZ2, XX2, XY2, XZ2, YY2, YZ2, IA3, M3, MZ3, XX3, XY3, XZ3, YY3, YZ3.
+ * Without effect on the model (regrouped or eliminated): IA1, M1, MZ1, XX1, XY1, XZ1, YY1, YZ1, M2, MZ2, XX2, XY2, XZ2, YY2, YZ2, M3, MZ3, XX3, XY3, XZ3, YY3, YZ3.
  */
-#define FOURBAR_NBASE 16
-#define FOURBAR_BASE_NAMES { "ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "IA2", "FS2", "FV2", "ZZR3", "MX3", "MY3", "FS3", "FV3" }
+#define FOURBAR_NBASE 15
+#define FOURBAR_BASE_NAMES { "ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "FS2", "FV2", "ZZ3", "MX3", "MY3", "FS3", "FV3" }
 
 /**
  * fourbar_dgm: Direct geometric model: the pose 0T4 of frame 4 in frame 0.
@@ -180,15 +179,15 @@ void fourbar_acceleration_batch(int count, const double *FOURBAR_RESTRICT q, con
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
  * in  qd[3]: joint velocities [rad/s or m/s]
  * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
- * in  base[16]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
+ * in  base[15]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
  * out tau[3]: joint torques/forces [N m or N]
  *
- * Cost: 35 mul, 26 add, 0 div, 9 fn.
+ * Cost: 34 mul, 25 add, 0 div, 9 fn.
  */
-void fourbar_idm(const double q[3], const double qd[3], const double qdd[3], const double base[16], double tau[3]);
+void fourbar_idm(const double q[3], const double qd[3], const double qdd[3], const double base[15], double tau[3]);
 /** fourbar_idm_batch: fourbar_idm on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_idm gives. */
-void fourbar_idm_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double base[16], double *FOURBAR_RESTRICT tau);
+void fourbar_idm_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double base[15], double *FOURBAR_RESTRICT tau);
 
 /**
  * fourbar_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -196,15 +195,15 @@ void fourbar_idm_batch(int count, const double *FOURBAR_RESTRICT q, const double
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
  * in  qd[3]: joint velocities [rad/s or m/s]
  * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
- * in  std[39]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * in  std[37]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
  * out tau[3]: joint torques/forces [N m or N]
  *
- * Cost: 39 mul, 30 add, 0 div, 9 fn.
+ * Cost: 37 mul, 28 add, 0 div, 9 fn.
  */
-void fourbar_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double std[39], double tau[3]);
+void fourbar_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double std[37], double tau[3]);
 /** fourbar_idm_standard_batch: fourbar_idm_standard on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_idm_standard gives. */
-void fourbar_idm_standard_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double std[39], double *FOURBAR_RESTRICT tau);
+void fourbar_idm_standard_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double std[37], double *FOURBAR_RESTRICT tau);
 
 /**
  * fourbar_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4).
@@ -213,15 +212,15 @@ void fourbar_idm_standard_batch(int count, const double *FOURBAR_RESTRICT q, con
  * in  qd[3]: joint velocities [rad/s or m/s]
  * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 4 on the environment, in frame 4
- * in  base[16]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
+ * in  base[15]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
  * out tau[3]: joint torques/forces [N m or N]
  *
- * Cost: 36 mul, 28 add, 0 div, 9 fn.
+ * Cost: 35 mul, 27 add, 0 div, 9 fn.
  */
-void fourbar_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[16], double tau[3]);
+void fourbar_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[15], double tau[3]);
 /** fourbar_idm_wrench_batch: fourbar_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
  * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fourbar_idm_wrench gives. */
-void fourbar_idm_wrench_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[16], double *FOURBAR_RESTRICT tau);
+void fourbar_idm_wrench_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[15], double *FOURBAR_RESTRICT tau);
 
 /**
  * fourbar_idm_wrench_frame_2: Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2).
@@ -230,83 +229,83 @@ void fourbar_idm_wrench_batch(int count, const double *FOURBAR_RESTRICT q, const
  * in  qd[3]: joint velocities [rad/s or m/s]
  * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 2 on the environment, in frame 2
- * in  base[16]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
+ * in  base[15]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
  * out tau[3]: joint torques/forces [N m or N]
  *
- * Cost: 35 mul, 29 add, 0 div, 9 fn.
+ * Cost: 34 mul, 28 add, 0 div, 9 fn.
  */
-void fourbar_idm_wrench_frame_2(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[16], double tau[3]);
+void fourbar_idm_wrench_frame_2(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[15], double tau[3]);
 /** fourbar_idm_wrench_frame_2_batch: fourbar_idm_wrench_frame_2 on count states in one call. Row k of fe, q, qd, qdd and of
  * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fourbar_idm_wrench_frame_2 gives. */
-void fourbar_idm_wrench_frame_2_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[16], double *FOURBAR_RESTRICT tau);
+void fourbar_idm_wrench_frame_2_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[15], double *FOURBAR_RESTRICT tau);
 
 /**
  * fourbar_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
  *
- * in  std[39]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
- * out base[16]: base inertial parameters in the order of FOURBAR_BASE_NAMES
+ * in  std[37]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * out base[15]: base inertial parameters in the order of FOURBAR_BASE_NAMES
  *
- * Cost: 2 mul, 4 add, 0 div, 0 fn.
+ * Cost: 2 mul, 3 add, 0 div, 0 fn.
  */
-void fourbar_base_parameters(const double std[39], double base[16]);
+void fourbar_base_parameters(const double std[37], double base[15]);
 
 /**
  * fourbar_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
  *
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
- * in  base[16]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
+ * in  base[15]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
  * out A[9]: A(q), 3 x 3 row-major
  *
- * Cost: 4 mul, 6 add, 0 div, 2 fn.
+ * Cost: 4 mul, 5 add, 0 div, 2 fn.
  */
-void fourbar_inertia(const double q[3], const double base[16], double A[9]);
+void fourbar_inertia(const double q[3], const double base[15], double A[9]);
 /** fourbar_inertia_batch: fourbar_inertia on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_inertia gives. */
-void fourbar_inertia_batch(int count, const double *FOURBAR_RESTRICT q, const double base[16], double *FOURBAR_RESTRICT A);
+void fourbar_inertia_batch(int count, const double *FOURBAR_RESTRICT q, const double base[15], double *FOURBAR_RESTRICT A);
 
 /**
  * fourbar_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
  *
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
- * in  base[16]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
+ * in  base[15]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
  * out Q[3]: gravity torques [N m or N]
  *
  * Cost: 14 mul, 8 add, 0 div, 6 fn.
  */
-void fourbar_gravity(const double q[3], const double base[16], double Q[3]);
+void fourbar_gravity(const double q[3], const double base[15], double Q[3]);
 /** fourbar_gravity_batch: fourbar_gravity on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_gravity gives. */
-void fourbar_gravity_batch(int count, const double *FOURBAR_RESTRICT q, const double base[16], double *FOURBAR_RESTRICT Q);
+void fourbar_gravity_batch(int count, const double *FOURBAR_RESTRICT q, const double base[15], double *FOURBAR_RESTRICT Q);
 
 /**
  * fourbar_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
  *
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
  * in  qd[3]: joint velocities [rad/s or m/s]
- * in  base[16]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
+ * in  base[15]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
  * out C[9]: C(q, qd), 3 x 3 row-major
  *
  * Cost: 8 mul, 3 add, 0 div, 2 fn.
  */
-void fourbar_coriolis(const double q[3], const double qd[3], const double base[16], double C[9]);
+void fourbar_coriolis(const double q[3], const double qd[3], const double base[15], double C[9]);
 /** fourbar_coriolis_batch: fourbar_coriolis on count states in one call. Row k of q, qd and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_coriolis gives. */
-void fourbar_coriolis_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[16], double *FOURBAR_RESTRICT C);
+void fourbar_coriolis_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[15], double *FOURBAR_RESTRICT C);
 
 /**
  * fourbar_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
  *
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
  * in  qd[3]: joint velocities [rad/s or m/s]
- * in  base[16]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
+ * in  base[15]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
  * out H[3]: H(q, qd) [N m or N]
  *
  * Cost: 28 mul, 18 add, 0 div, 9 fn.
  */
-void fourbar_h(const double q[3], const double qd[3], const double base[16], double H[3]);
+void fourbar_h(const double q[3], const double qd[3], const double base[15], double H[3]);
 /** fourbar_h_batch: fourbar_h on count states in one call. Row k of q, qd and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_h gives. */
-void fourbar_h_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[16], double *FOURBAR_RESTRICT H);
+void fourbar_h_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[15], double *FOURBAR_RESTRICT H);
 
 /**
  * fourbar_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -314,18 +313,18 @@ void fourbar_h_batch(int count, const double *FOURBAR_RESTRICT q, const double *
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
  * in  qd[3]: joint velocities [rad/s or m/s]
  * in  tau[3]: joint torques/forces [N m or N]
- * in  base[16]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
+ * in  base[15]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
  * out qdd[3]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 40 mul, 29 add, 3 div, 9 fn.
+ * Cost: 40 mul, 28 add, 3 div, 9 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FOURBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fourbar_ddm(const double q[3], const double qd[3], const double tau[3], const double base[16], double qdd[3]);
+int fourbar_ddm(const double q[3], const double qd[3], const double tau[3], const double base[15], double qdd[3]);
 /** fourbar_ddm_batch: fourbar_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fourbar_ddm gives. */
-int fourbar_ddm_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT tau, const double base[16], double *FOURBAR_RESTRICT qdd);
+int fourbar_ddm_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT tau, const double base[15], double *FOURBAR_RESTRICT qdd);
 
 /**
  * fourbar_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of FOURBAR_BASE_NAMES.
@@ -333,11 +332,11 @@ int fourbar_ddm_batch(int count, const double *FOURBAR_RESTRICT q, const double 
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 rad]
  * in  qd[3]: joint velocities [rad/s or m/s]
  * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
- * out Phi[48]: Phi, 3 x 16 row-major; column k multiplies chi[k]
+ * out Phi[45]: Phi, 3 x 15 row-major; column k multiplies chi[k]
  *
  * Cost: 18 mul, 12 add, 0 div, 9 fn.
  */
-void fourbar_regressor(const double q[3], const double qd[3], const double qdd[3], double Phi[48]);
+void fourbar_regressor(const double q[3], const double qd[3], const double qdd[3], double Phi[45]);
 /** fourbar_regressor_batch: fourbar_regressor on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_regressor gives. */
 void fourbar_regressor_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, double *FOURBAR_RESTRICT Phi);
@@ -415,52 +414,52 @@ int fourbar_dgm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, doubl
  * in  qa[1]: actuated joint variables [q1]
  * in  qda[1]: actuated joint velocities
  * in  qdda[1]: actuated joint accelerations
- * in  base[16]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
+ * in  base[15]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
  * out tau[1]: actuated joint torques/forces [1]
  *
- * Cost: 100 mul, 63 add, 2 div, 13 fn.
+ * Cost: 99 mul, 62 add, 2 div, 13 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FOURBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fourbar_idm_closed(const double qa[1], const double qda[1], const double qdda[1], const double base[16], double tau[1]);
+int fourbar_idm_closed(const double qa[1], const double qda[1], const double qdda[1], const double base[15], double tau[1]);
 /** fourbar_idm_closed_batch: fourbar_idm_closed on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fourbar_idm_closed gives. */
-int fourbar_idm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, const double base[16], double *FOURBAR_RESTRICT tau);
+int fourbar_idm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, const double base[15], double *FOURBAR_RESTRICT tau);
 
 /**
  * fourbar_inertia_closed: Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite.
  *
  * in  qa[1]: actuated joint variables [q1]
- * in  base[16]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
+ * in  base[15]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
  * out A[1]: A_a, 1 x 1 row-major
  *
- * Cost: 51 mul, 36 add, 2 div, 10 fn.
+ * Cost: 51 mul, 35 add, 2 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FOURBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fourbar_inertia_closed(const double qa[1], const double base[16], double A[1]);
+int fourbar_inertia_closed(const double qa[1], const double base[15], double A[1]);
 /** fourbar_inertia_closed_batch: fourbar_inertia_closed on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fourbar_inertia_closed gives. */
-int fourbar_inertia_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double base[16], double *FOURBAR_RESTRICT A);
+int fourbar_inertia_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double base[15], double *FOURBAR_RESTRICT A);
 
 /**
  * fourbar_gravity_closed: Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q).
  *
  * in  qa[1]: actuated joint variables [q1]
- * in  base[16]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
+ * in  base[15]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
  * out Q[1]: actuated gravity torques
  *
  * Cost: 58 mul, 35 add, 2 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FOURBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fourbar_gravity_closed(const double qa[1], const double base[16], double Q[1]);
+int fourbar_gravity_closed(const double qa[1], const double base[15], double Q[1]);
 /** fourbar_gravity_closed_batch: fourbar_gravity_closed on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fourbar_gravity_closed gives. */
-int fourbar_gravity_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double base[16], double *FOURBAR_RESTRICT Q);
+int fourbar_gravity_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double base[15], double *FOURBAR_RESTRICT Q);
 
 /**
  * fourbar_ddm_closed: Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed).
@@ -468,36 +467,49 @@ int fourbar_gravity_closed_batch(int count, const double *FOURBAR_RESTRICT qa, c
  * in  qa[1]: actuated joint variables [q1]
  * in  qda[1]: actuated joint velocities
  * in  tau[1]: actuated joint torques/forces
- * in  base[16]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
+ * in  base[15]: base inertial parameters, in the order of FOURBAR_BASE_NAMES
  * out qdda[1]: actuated joint accelerations
  *
- * Cost: 106 mul, 68 add, 3 div, 13 fn.
+ * Cost: 105 mul, 66 add, 3 div, 13 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FOURBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fourbar_ddm_closed(const double qa[1], const double qda[1], const double tau[1], const double base[16], double qdda[1]);
+int fourbar_ddm_closed(const double qa[1], const double qda[1], const double tau[1], const double base[15], double qdda[1]);
 /** fourbar_ddm_closed_batch: fourbar_ddm_closed on count states in one call. Row k of qa, qda, tau and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fourbar_ddm_closed gives. */
-int fourbar_ddm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT tau, const double base[16], double *FOURBAR_RESTRICT qdda);
+int fourbar_ddm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT tau, const double base[15], double *FOURBAR_RESTRICT qdda);
 
 /**
- * fourbar_regressor_closed: Identification model of the closed structure: Gamma_a = G' Phi(q, qd, qdd) chi, chi the tree's base parameters.
+ * fourbar_regressor_closed: Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method).
  *
  * in  qa[1]: actuated joint variables [q1]
  * in  qda[1]: actuated joint velocities
  * in  qdda[1]: actuated joint accelerations
- * out Phi[16]: Phi_a = G' Phi, 1 x 16 row-major; column k multiplies the tree's base parameter k
+ * out Phi[14]: Phi_a, 1 x 14 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
  *
- * Cost: 92 mul, 50 add, 2 div, 13 fn.
+ * Cost: 89 mul, 50 add, 2 div, 13 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FOURBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fourbar_regressor_closed(const double qa[1], const double qda[1], const double qdda[1], double Phi[16]);
+int fourbar_regressor_closed(const double qa[1], const double qda[1], const double qdda[1], double Phi[14]);
 /** fourbar_regressor_closed_batch: fourbar_regressor_closed on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fourbar_regressor_closed gives. */
 int fourbar_regressor_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, double *FOURBAR_RESTRICT Phi);
+
+/**
+ * fourbar_base_parameters_closed: Base inertial parameters of the closed structure (14, against 15 for its equivalent tree): ZZR1 + 0.05*MX3; MXR1 + 0.5*MX3; MY1; FS1; FV1; ZZ2 + 0.3125*MX3; MX2 + 1.25*MX3; MY2; FS2; FV2; ZZ3 - 0.2*MX3; MY3; FS3; FV3.
+ *
+ * in  chi[15]: the equivalent tree's base parameters, in the order of FOURBAR_BASE_NAMES
+ * out chi_closed[14]: the closed structure's base parameters, named after their first term: ZZR1, MXR1, MY1, FS1, FV1, ZZ2, MX2, MY2, FS2, FV2, ZZ3, MY3, FS3, FV3
+ *
+ * Cost: 5 mul, 5 add, 0 div, 0 fn.
+ */
+void fourbar_base_parameters_closed(const double chi[15], double chi_closed[14]);
+/** fourbar_base_parameters_closed_batch: fourbar_base_parameters_closed on count states in one call. Row k of chi and of
+ * every output is at k times its size (chi + k * 15, ...); parameters are shared. Each state gives exactly what fourbar_base_parameters_closed gives. */
+void fourbar_base_parameters_closed_batch(int count, const double *FOURBAR_RESTRICT chi, double *FOURBAR_RESTRICT chi_closed);
 
 #ifdef __cplusplus
 }

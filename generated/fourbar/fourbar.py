@@ -39,8 +39,8 @@ def _columns(n, items):
                     axis=-1)
 
 # base inertial parameters: the columns of regressor(), and their grouping relations
-BASE_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "IA2", "FS2", "FV2", "ZZR3", "MX3", "MY3", "FS3", "FV3", )
-BASE_INPUT_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "IA2", "FS2", "FV2", "ZZR3", "MX3", "MY3", "FS3", "FV3", )
+BASE_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "FS2", "FV2", "ZZ3", "MX3", "MY3", "FS3", "FV3", )
+BASE_INPUT_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "FS2", "FV2", "ZZ3", "MX3", "MY3", "FS3", "FV3", )
 BASE_RELATIONS = (
     "ZZR1 = IA1 + 0.01*M2 + ZZ1",
     "MXR1 = 0.1*M2 + MX1",
@@ -50,10 +50,9 @@ BASE_RELATIONS = (
     "ZZ2 = ZZ2",
     "MX2 = MX2",
     "MY2 = MY2",
-    "IA2 = IA2",
     "FS2 = FS2",
     "FV2 = FV2",
-    "ZZR3 = IA3 + ZZ3",
+    "ZZ3 = ZZ3",
     "MX3 = MX3",
     "MY3 = MY3",
     "FS3 = FS3",
@@ -371,10 +370,10 @@ def idm(q, qd, qdd, base):
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
     Input qd (3 values): joint velocities [rad/s or m/s]
     Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
-    Input base (16 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
+    Input base (15 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
     Returns tau (3 values): joint torques/forces [N m or N]
 
-    Cost: 35 mul, 26 add, 0 div, 9 fn.
+    Cost: 34 mul, 25 add, 0 div, 9 fn.
 
     Called with q of shape (N, 3) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -405,12 +404,12 @@ def idm(q, qd, qdd, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[2]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2]
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + base[8]*qdd[1] + No23
-    GAM3 = base[14]*_sign(qd[2]) + base[15]*qd[2] + No33
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + No33
     tau = np.array([GAM1, GAM2, GAM3]).reshape(3)
     return tau
 
@@ -445,12 +444,12 @@ def _batch_idm(q, qd, qdd, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[:, 2]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[:, 2]
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + base[8]*qdd[:, 1] + No23
-    GAM3 = base[14]*np.sign(qd[:, 2]) + base[15]*qd[:, 2] + No33
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + No33
     tau = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
     return tau
 
@@ -461,10 +460,10 @@ def idm_standard(q, qd, qdd, std):
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
     Input qd (3 values): joint velocities [rad/s or m/s]
     Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
-    Input std (39 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+    Input std (37 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
     Returns tau (3 values): joint torques/forces [N m or N]
 
-    Cost: 39 mul, 30 add, 0 div, 9 fn.
+    Cost: 37 mul, 28 add, 0 div, 9 fn.
 
     Called with q of shape (N, 3) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -495,12 +494,12 @@ def idm_standard(q, qd, qdd, std):
     F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23
     F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23
     No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18]
-    No33 = std[32]*VP32 - std[33]*VP31 + std[31]*qdd[2]
+    No33 = std[31]*VP32 - std[32]*VP31 + std[30]*qdd[2]
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = std[11]*_sign(qd[0]) + std[12]*qd[0] + std[10]*qdd[0] + N13
-    GAM2 = std[24]*_sign(qd[1]) + std[25]*qd[1] + std[23]*qdd[1] + No23
-    GAM3 = std[37]*_sign(qd[2]) + std[38]*qd[2] + std[36]*qdd[2] + No33
+    GAM2 = std[23]*_sign(qd[1]) + std[24]*qd[1] + No23
+    GAM3 = std[35]*_sign(qd[2]) + std[36]*qd[2] + No33
     tau = np.array([GAM1, GAM2, GAM3]).reshape(3)
     return tau
 
@@ -535,12 +534,12 @@ def _batch_idm_standard(q, qd, qdd, std):
     F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23
     F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23
     No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18]
-    No33 = std[32]*VP32 - std[33]*VP31 + std[31]*qdd[:, 2]
+    No33 = std[31]*VP32 - std[32]*VP31 + std[30]*qdd[:, 2]
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = std[11]*np.sign(qd[:, 0]) + std[12]*qd[:, 0] + std[10]*qdd[:, 0] + N13
-    GAM2 = std[24]*np.sign(qd[:, 1]) + std[25]*qd[:, 1] + std[23]*qdd[:, 1] + No23
-    GAM3 = std[37]*np.sign(qd[:, 2]) + std[38]*qd[:, 2] + std[36]*qdd[:, 2] + No33
+    GAM2 = std[23]*np.sign(qd[:, 1]) + std[24]*qd[:, 1] + No23
+    GAM3 = std[35]*np.sign(qd[:, 2]) + std[36]*qd[:, 2] + No33
     tau = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
     return tau
 
@@ -552,10 +551,10 @@ def idm_wrench(q, qd, qdd, fe, base):
     Input qd (3 values): joint velocities [rad/s or m/s]
     Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
     Input fe (6 values): [fx fy fz mx my mz] exerted by link 4 on the environment, in frame 4
-    Input base (16 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
+    Input base (15 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
     Returns tau (3 values): joint torques/forces [N m or N]
 
-    Cost: 36 mul, 28 add, 0 div, 9 fn.
+    Cost: 35 mul, 27 add, 0 div, 9 fn.
 
     Called with q of shape (N, 3) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -586,13 +585,13 @@ def idm_wrench(q, qd, qdd, fe, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[2]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2]
     N33 = 0.2*fe[1] + fe[5] + No33
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + base[8]*qdd[1] + No23
-    GAM3 = base[14]*_sign(qd[2]) + base[15]*qd[2] + N33
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + N33
     tau = np.array([GAM1, GAM2, GAM3]).reshape(3)
     return tau
 
@@ -628,13 +627,13 @@ def _batch_idm_wrench(q, qd, qdd, fe, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[:, 2]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[:, 2]
     N33 = 0.2*fe[:, 1] + fe[:, 5] + No33
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + base[8]*qdd[:, 1] + No23
-    GAM3 = base[14]*np.sign(qd[:, 2]) + base[15]*qd[:, 2] + N33
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + N33
     tau = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
     return tau
 
@@ -646,10 +645,10 @@ def idm_wrench_frame_2(q, qd, qdd, fe, base):
     Input qd (3 values): joint velocities [rad/s or m/s]
     Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
     Input fe (6 values): [fx fy fz mx my mz] exerted by link 2 on the environment, in frame 2
-    Input base (16 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
+    Input base (15 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
     Returns tau (3 values): joint torques/forces [N m or N]
 
-    Cost: 35 mul, 29 add, 0 div, 9 fn.
+    Cost: 34 mul, 28 add, 0 div, 9 fn.
 
     Called with q of shape (N, 3) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -680,15 +679,15 @@ def idm_wrench_frame_2(q, qd, qdd, fe, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[2]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2]
     E21 = F21 + fe[0]
     E22 = F22 + fe[1]
     N23 = fe[5] + No23
     FDI22 = C2*E22 + E21*S2
     N13 = 0.1*FDI22 + N23 + No13
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + base[8]*qdd[1] + N23
-    GAM3 = base[14]*_sign(qd[2]) + base[15]*qd[2] + No33
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + N23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + No33
     tau = np.array([GAM1, GAM2, GAM3]).reshape(3)
     return tau
 
@@ -724,15 +723,15 @@ def _batch_idm_wrench_frame_2(q, qd, qdd, fe, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd[:, 2]
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[:, 2]
     E21 = F21 + fe[:, 0]
     E22 = F22 + fe[:, 1]
     N23 = fe[:, 5] + No23
     FDI22 = C2*E22 + E21*S2
     N13 = 0.1*FDI22 + N23 + No13
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + base[8]*qdd[:, 1] + N23
-    GAM3 = base[14]*np.sign(qd[:, 2]) + base[15]*qd[:, 2] + No33
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + N23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + No33
     tau = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
     return tau
 
@@ -740,12 +739,12 @@ def _batch_idm_wrench_frame_2(q, qd, qdd, fe, base):
 def base_parameters(std):
     """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
 
-    Input std (39 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
-    Returns base (16 values): base inertial parameters in the order of FOURBAR_BASE_NAMES
+    Input std (37 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+    Returns base (15 values): base inertial parameters in the order of FOURBAR_BASE_NAMES
 
-    Cost: 2 mul, 4 add, 0 div, 0 fn.
+    Cost: 2 mul, 3 add, 0 div, 0 fn.
     """
-    base = np.array([std[10] + 0.010000000000000002*std[22] + std[5], 0.1*std[22] + std[6], std[7], std[11], std[12], std[18], std[19], std[20], std[23], std[24], std[25], std[36] + std[31], std[32], std[33], std[37], std[38]]).reshape(16)
+    base = np.array([std[10] + 0.010000000000000002*std[22] + std[5], 0.1*std[22] + std[6], std[7], std[11], std[12], std[18], std[19], std[20], std[23], std[24], std[30], std[31], std[32], std[35], std[36]]).reshape(15)
     return base
 
 
@@ -753,10 +752,10 @@ def inertia(q, base):
     """Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
 
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
-    Input base (16 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
+    Input base (15 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
     Returns A (9 values): A(q), 3 x 3 row-major
 
-    Cost: 4 mul, 6 add, 0 div, 2 fn.
+    Cost: 4 mul, 5 add, 0 div, 2 fn.
 
     Called with q of shape (N, 3) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -764,13 +763,12 @@ def inertia(q, base):
     if np.ndim(q) > 1:
         return _batch_inertia(q, base)
     t1 = q[1] + 0.8956647938578651
-    A22 = base[8] + base[5]
     S2 = sin(t1)
     C2 = cos(t1)
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.2*AS2X + base[5] + base[0]
     AN21Z = 0.1*AS2X + base[5]
-    A = np.array([JC1ZZ, AN21Z, 0, AN21Z, A22, 0, 0, 0, base[11]]).reshape(3, 3)
+    A = np.array([JC1ZZ, AN21Z, 0, AN21Z, base[5], 0, 0, 0, base[10]]).reshape(3, 3)
     return A
 
 
@@ -779,13 +777,12 @@ def _batch_inertia(q, base):
     q = np.asarray(q, dtype=float)
     N = q.shape[0]
     t1 = q[:, 1] + 0.8956647938578651
-    A22 = base[8] + base[5]
     S2 = np.sin(t1)
     C2 = np.cos(t1)
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.2*AS2X + base[5] + base[0]
     AN21Z = 0.1*AS2X + base[5]
-    A = _columns(N, [JC1ZZ, AN21Z, 0, AN21Z, A22, 0, 0, 0, base[11]]).reshape(N, 3, 3)
+    A = _columns(N, [JC1ZZ, AN21Z, 0, AN21Z, base[5], 0, 0, 0, base[10]]).reshape(N, 3, 3)
     return A
 
 
@@ -793,7 +790,7 @@ def gravity(q, base):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
-    Input base (16 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
+    Input base (15 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
     Returns Q (3 values): gravity torques [N m or N]
 
     Cost: 14 mul, 8 add, 0 div, 6 fn.
@@ -819,7 +816,7 @@ def gravity(q, base):
     VP32 = 9.81*C3
     No13 = base[1]*VP12 - base[2]*VP11
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
+    No33 = base[11]*VP32 - base[12]*VP31
     N13 = No13 + No23
     Q = np.array([N13, No23, No33]).reshape(3)
     return Q
@@ -845,7 +842,7 @@ def _batch_gravity(q, base):
     VP32 = 9.81*C3
     No13 = base[1]*VP12 - base[2]*VP11
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
+    No33 = base[11]*VP32 - base[12]*VP31
     N13 = No13 + No23
     Q = _columns(N, [N13, No23, No33]).reshape(N, 3)
     return Q
@@ -856,7 +853,7 @@ def coriolis(q, qd, base):
 
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
     Input qd (3 values): joint velocities [rad/s or m/s]
-    Input base (16 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
+    Input base (15 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
     Returns C (9 values): C(q, qd), 3 x 3 row-major
 
     Cost: 8 mul, 3 add, 0 div, 2 fn.
@@ -904,7 +901,7 @@ def h(q, qd, base):
 
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
     Input qd (3 values): joint velocities [rad/s or m/s]
-    Input base (16 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
+    Input base (15 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
     Returns H (3 values): H(q, qd) [N m or N]
 
     Cost: 28 mul, 18 add, 0 div, 9 fn.
@@ -936,12 +933,12 @@ def h(q, qd, base):
     F21 = -DV233*base[6]
     F22 = -DV233*base[7]
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
+    No33 = base[11]*VP32 - base[12]*VP31
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + No23
-    GAM3 = base[14]*_sign(qd[2]) + base[15]*qd[2] + No33
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + No33
     H = np.array([GAM1, GAM2, GAM3]).reshape(3)
     return H
 
@@ -973,12 +970,12 @@ def _batch_h(q, qd, base):
     F21 = -DV233*base[6]
     F22 = -DV233*base[7]
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
+    No33 = base[11]*VP32 - base[12]*VP31
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + No23
-    GAM3 = base[14]*np.sign(qd[:, 2]) + base[15]*qd[:, 2] + No33
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + No33
     H = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
     return H
 
@@ -989,10 +986,10 @@ def ddm(q, qd, tau, base):
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
     Input qd (3 values): joint velocities [rad/s or m/s]
     Input tau (3 values): joint torques/forces [N m or N]
-    Input base (16 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
+    Input base (15 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
     Returns qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
 
-    Cost: 40 mul, 29 add, 3 div, 9 fn.
+    Cost: 40 mul, 28 add, 3 div, 9 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -1007,8 +1004,7 @@ def ddm(q, qd, tau, base):
     W23 = qd[0] + qd[1]
     DV133 = qd[0]*qd[0]
     t3 = q[2] + 1.79132958771573
-    A22 = base[8] + base[5]
-    DI3 = 1.0/base[11]
+    DI3 = 1.0/base[10]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     S2 = sin(t1)
@@ -1025,12 +1021,12 @@ def ddm(q, qd, tau, base):
     F21 = -DV233*base[6]
     F22 = -DV233*base[7]
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
+    No33 = base[11]*VP32 - base[12]*VP31
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + No23
-    GAM3 = base[14]*_sign(qd[2]) + base[15]*qd[2] + No33
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
+    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + No33
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.2*AS2X + base[5] + base[0]
     if not abs(JC1ZZ) > SINGULAR_EPS:
@@ -1038,9 +1034,9 @@ def ddm(q, qd, tau, base):
     AN21Z = 0.1*AS2X + base[5]
     DI1 = 1.0/JC1ZZ
     L21 = AN21Z*DI1
-    DL2 = A22 - JC1ZZ*L21*L21
+    DL2 = -JC1ZZ*L21*L21 + base[5]
     if not abs(DL2) > SINGULAR_EPS:
-        raise Singular("ddm: DL2 = A22 - JC1ZZ*L21**2 vanishes")
+        raise Singular("ddm: DL2 = -JC1ZZ*L21**2 + ZZ2 vanishes")
     DI2 = 1.0/DL2
     R1 = -GAM1 + tau[0]
     R2 = -GAM2 + tau[1]
@@ -1065,8 +1061,7 @@ def _batch_ddm(q, qd, tau, base):
     W23 = qd[:, 0] + qd[:, 1]
     DV133 = qd[:, 0]*qd[:, 0]
     t3 = q[:, 2] + 1.79132958771573
-    A22 = base[8] + base[5]
-    DI3 = 1.0/base[11]
+    DI3 = 1.0/base[10]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     S2 = np.sin(t1)
@@ -1083,12 +1078,12 @@ def _batch_ddm(q, qd, tau, base):
     F21 = -DV233*base[6]
     F22 = -DV233*base[7]
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
+    No33 = base[11]*VP32 - base[12]*VP31
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + No23
-    GAM3 = base[14]*np.sign(qd[:, 2]) + base[15]*qd[:, 2] + No33
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
+    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + No33
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.2*AS2X + base[5] + base[0]
     if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
@@ -1096,7 +1091,7 @@ def _batch_ddm(q, qd, tau, base):
     AN21Z = 0.1*AS2X + base[5]
     DI1 = 1.0/JC1ZZ
     L21 = AN21Z*DI1
-    DL2 = A22 - JC1ZZ*L21*L21
+    DL2 = -JC1ZZ*L21*L21 + base[5]
     if not np.all(np.abs(DL2) > SINGULAR_EPS):
         raise Singular("ddm: DL2 vanishes in a state")
     DI2 = 1.0/DL2
@@ -1117,7 +1112,7 @@ def regressor(q, qd, qdd):
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 rad]
     Input qd (3 values): joint velocities [rad/s or m/s]
     Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
-    Returns Phi (48 values): Phi, 3 x 16 row-major; column k multiplies chi[k]
+    Returns Phi (45 values): Phi, 3 x 15 row-major; column k multiplies chi[k]
 
     Cost: 18 mul, 12 add, 0 div, 9 fn.
 
@@ -1153,7 +1148,7 @@ def regressor(q, qd, qdd):
     dFDI21_MY2 = -C2*WP23 + DV233*S2
     dN13_MX2 = VP22 - 0.1*dFDI21_MY2
     dN13_MY2 = -VP21 + 0.1*dFDI21_MX2
-    Phi = np.array([qdd[0], VP12, -VP11, dGAM1_FS1, qd[0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[1], dGAM2_FS2, qd[1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[2], VP32, -VP31, dGAM3_FS3, qd[2]]).reshape(3, 16)
+    Phi = np.array([qdd[0], VP12, -VP11, dGAM1_FS1, qd[0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, dGAM2_FS2, qd[1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[2], VP32, -VP31, dGAM3_FS3, qd[2]]).reshape(3, 15)
     return Phi
 
 
@@ -1190,7 +1185,7 @@ def _batch_regressor(q, qd, qdd):
     dFDI21_MY2 = -C2*WP23 + DV233*S2
     dN13_MX2 = VP22 - 0.1*dFDI21_MY2
     dN13_MY2 = -VP21 + 0.1*dFDI21_MX2
-    Phi = _columns(N, [qdd[:, 0], VP12, -VP11, dGAM1_FS1, qd[:, 0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[:, 1], dGAM2_FS2, qd[:, 1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[:, 2], VP32, -VP31, dGAM3_FS3, qd[:, 2]]).reshape(N, 3, 16)
+    Phi = _columns(N, [qdd[:, 0], VP12, -VP11, dGAM1_FS1, qd[:, 0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, dGAM2_FS2, qd[:, 1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[:, 2], VP32, -VP31, dGAM3_FS3, qd[:, 2]]).reshape(N, 3, 15)
     return Phi
 
 
@@ -1623,10 +1618,10 @@ def idm_closed(qa, qda, qdda, base):
     Input qa (1 values): actuated joint variables [q1]
     Input qda (1 values): actuated joint velocities
     Input qdda (1 values): actuated joint accelerations
-    Input base (16 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
+    Input base (15 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
     Returns tau (1 values): actuated joint torques/forces [1]
 
-    Cost: 100 mul, 63 add, 2 div, 13 fn.
+    Cost: 99 mul, 62 add, 2 div, 13 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -1708,12 +1703,12 @@ def idm_closed(qa, qda, qdda, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd3
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd3
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qda[0]) + base[4]*qda[0] + N13
-    GAM2 = base[9]*_sign(qd2) + base[10]*qd2 + base[8]*qdd2 + No23
-    GAM3 = base[14]*_sign(qd3) + base[15]*qd3 + No33
+    GAM2 = base[8]*_sign(qd2) + base[9]*qd2 + No23
+    GAM3 = base[13]*_sign(qd3) + base[14]*qd3 + No33
     tau = np.array([GAM1 + GAM2*W21 + GAM3*W31]).reshape(1)
     return tau
 
@@ -1797,12 +1792,12 @@ def _batch_idm_closed(qa, qda, qdda, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + base[11]*qdd3
+    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd3
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qda[:, 0]) + base[4]*qda[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd2) + base[10]*qd2 + base[8]*qdd2 + No23
-    GAM3 = base[14]*np.sign(qd3) + base[15]*qd3 + No33
+    GAM2 = base[8]*np.sign(qd2) + base[9]*qd2 + No23
+    GAM3 = base[13]*np.sign(qd3) + base[14]*qd3 + No33
     tau = _columns(N, [GAM1 + GAM2*W21 + GAM3*W31]).reshape(N, 1)
     return tau
 
@@ -1811,10 +1806,10 @@ def inertia_closed(qa, base):
     """Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite.
 
     Input qa (1 values): actuated joint variables [q1]
-    Input base (16 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
+    Input base (15 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
     Returns A (1 values): A_a, 1 x 1 row-major
 
-    Cost: 51 mul, 36 add, 2 div, 10 fn.
+    Cost: 51 mul, 35 add, 2 div, 10 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -1825,7 +1820,6 @@ def inertia_closed(qa, base):
         return _batch_inertia_closed(qa, base)
     C1 = cos(qa[0])
     S1 = sin(qa[0])
-    A22 = base[8] + base[5]
     t1 = 0.1*C1
     t2 = 0.1*S1
     DL11 = 0.3 - t1
@@ -1876,8 +1870,8 @@ def inertia_closed(qa, base):
     JC1ZZ = 0.2*AS2X + base[5] + base[0]
     AN21Z = 0.1*AS2X + base[5]
     AG11 = AN21Z*W21 + JC1ZZ
-    AG21 = A22*W21 + AN21Z
-    AG31 = W31*base[11]
+    AG21 = AN21Z + W21*base[5]
+    AG31 = W31*base[10]
     AA11 = AG11 + AG21*W21 + AG31*W31
     A = np.array([AA11]).reshape(1, 1)
     return A
@@ -1889,7 +1883,6 @@ def _batch_inertia_closed(qa, base):
     N = qa.shape[0]
     C1 = np.cos(qa[:, 0])
     S1 = np.sin(qa[:, 0])
-    A22 = base[8] + base[5]
     t1 = 0.1*C1
     t2 = 0.1*S1
     DL11 = 0.3 - t1
@@ -1940,8 +1933,8 @@ def _batch_inertia_closed(qa, base):
     JC1ZZ = 0.2*AS2X + base[5] + base[0]
     AN21Z = 0.1*AS2X + base[5]
     AG11 = AN21Z*W21 + JC1ZZ
-    AG21 = A22*W21 + AN21Z
-    AG31 = W31*base[11]
+    AG21 = AN21Z + W21*base[5]
+    AG31 = W31*base[10]
     AA11 = AG11 + AG21*W21 + AG31*W31
     A = _columns(N, [AA11]).reshape(N, 1, 1)
     return A
@@ -1951,7 +1944,7 @@ def gravity_closed(qa, base):
     """Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q).
 
     Input qa (1 values): actuated joint variables [q1]
-    Input base (16 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
+    Input base (15 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
     Returns Q (1 values): actuated gravity torques
 
     Cost: 58 mul, 35 add, 2 div, 10 fn.
@@ -2019,7 +2012,7 @@ def gravity_closed(qa, base):
     VP32 = 9.81*C3
     No13 = base[1]*VP12 - base[2]*VP11
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
+    No33 = base[11]*VP32 - base[12]*VP31
     N13 = No13 + No23
     Q = np.array([N13 + No23*W21 + No33*W31]).reshape(1)
     return Q
@@ -2085,7 +2078,7 @@ def _batch_gravity_closed(qa, base):
     VP32 = 9.81*C3
     No13 = base[1]*VP12 - base[2]*VP11
     No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[12]*VP32 - base[13]*VP31
+    No33 = base[11]*VP32 - base[12]*VP31
     N13 = No13 + No23
     Q = _columns(N, [N13 + No23*W21 + No33*W31]).reshape(N, 1)
     return Q
@@ -2097,10 +2090,10 @@ def ddm_closed(qa, qda, tau, base):
     Input qa (1 values): actuated joint variables [q1]
     Input qda (1 values): actuated joint velocities
     Input tau (1 values): actuated joint torques/forces
-    Input base (16 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
+    Input base (15 values): base inertial parameters, in the order of FOURBAR_BASE_NAMES
     Returns qdda (1 values): actuated joint accelerations
 
-    Cost: 106 mul, 68 add, 3 div, 13 fn.
+    Cost: 105 mul, 66 add, 3 div, 13 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -2112,7 +2105,6 @@ def ddm_closed(qa, qda, tau, base):
     C1 = cos(qa[0])
     S1 = sin(qa[0])
     DV133 = qda[0]*qda[0]
-    A22 = base[8] + base[5]
     t1 = 0.1*C1
     t2 = 0.1*S1
     DL11 = 0.3 - t1
@@ -2179,18 +2171,18 @@ def ddm_closed(qa, qda, tau, base):
     F21 = -DV233*base[6] - base[7]*WD2
     F22 = -DV233*base[7] + base[6]*WD2
     No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + WD3*base[11]
+    No33 = base[11]*VP32 - base[12]*VP31 + WD3*base[10]
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qda[0]) + base[4]*qda[0] + N13
-    GAM2 = base[9]*_sign(qd2) + base[10]*qd2 + base[8]*WD2 + No23
-    GAM3 = base[14]*_sign(qd3) + base[15]*qd3 + No33
+    GAM2 = base[8]*_sign(qd2) + base[9]*qd2 + No23
+    GAM3 = base[13]*_sign(qd3) + base[14]*qd3 + No33
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.2*AS2X + base[5] + base[0]
     AN21Z = 0.1*AS2X + base[5]
     AG11 = AN21Z*W21 + JC1ZZ
-    AG21 = A22*W21 + AN21Z
-    AG31 = W31*base[11]
+    AG21 = AN21Z + W21*base[5]
+    AG31 = W31*base[10]
     AA11 = AG11 + AG21*W21 + AG31*W31
     if not abs(AA11) > SINGULAR_EPS:
         raise Singular("ddm_closed: AA11 = AG11 + AG21*W21 + AG31*W31 vanishes")
@@ -2210,7 +2202,6 @@ def _batch_ddm_closed(qa, qda, tau, base):
     C1 = np.cos(qa[:, 0])
     S1 = np.sin(qa[:, 0])
     DV133 = qda[:, 0]*qda[:, 0]
-    A22 = base[8] + base[5]
     t1 = 0.1*C1
     t2 = 0.1*S1
     DL11 = 0.3 - t1
@@ -2277,18 +2268,18 @@ def _batch_ddm_closed(qa, qda, tau, base):
     F21 = -DV233*base[6] - base[7]*WD2
     F22 = -DV233*base[7] + base[6]*WD2
     No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5]
-    No33 = base[12]*VP32 - base[13]*VP31 + WD3*base[11]
+    No33 = base[11]*VP32 - base[12]*VP31 + WD3*base[10]
     FDI22 = C2*F22 + F21*S2
     N13 = 0.1*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qda[:, 0]) + base[4]*qda[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd2) + base[10]*qd2 + base[8]*WD2 + No23
-    GAM3 = base[14]*np.sign(qd3) + base[15]*qd3 + No33
+    GAM2 = base[8]*np.sign(qd2) + base[9]*qd2 + No23
+    GAM3 = base[13]*np.sign(qd3) + base[14]*qd3 + No33
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.2*AS2X + base[5] + base[0]
     AN21Z = 0.1*AS2X + base[5]
     AG11 = AN21Z*W21 + JC1ZZ
-    AG21 = A22*W21 + AN21Z
-    AG31 = W31*base[11]
+    AG21 = AN21Z + W21*base[5]
+    AG31 = W31*base[10]
     AA11 = AG11 + AG21*W21 + AG31*W31
     if not np.all(np.abs(AA11) > SINGULAR_EPS):
         raise Singular("ddm_closed: AA11 vanishes in a state")
@@ -2300,14 +2291,14 @@ def _batch_ddm_closed(qa, qda, tau, base):
 
 
 def regressor_closed(qa, qda, qdda):
-    """Identification model of the closed structure: Gamma_a = G' Phi(q, qd, qdd) chi, chi the tree's base parameters.
+    """Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method).
 
     Input qa (1 values): actuated joint variables [q1]
     Input qda (1 values): actuated joint velocities
     Input qdda (1 values): actuated joint accelerations
-    Returns Phi (16 values): Phi_a = G' Phi, 1 x 16 row-major; column k multiplies the tree's base parameter k
+    Returns Phi (14 values): Phi_a, 1 x 14 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
 
-    Cost: 92 mul, 50 add, 2 div, 13 fn.
+    Cost: 89 mul, 50 add, 2 div, 13 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -2384,7 +2375,6 @@ def regressor_closed(qa, qda, qdda):
     VP21 = C2*t22 + S2*t23
     VP22 = C2*t23 - S2*t22
     VP31 = 9.81*S3
-    VP32 = 9.81*C3
     DV233 = t24*t24
     dFDI21_MX2 = -C2*DV233 - S2*WP23
     dFDI21_MY2 = -C2*WP23 + DV233*S2
@@ -2392,7 +2382,7 @@ def regressor_closed(qa, qda, qdda):
     dN13_MY2 = -VP21 + 0.1*dFDI21_MX2
     dGAM2_FS2 = _sign(qd2)
     dGAM3_FS3 = _sign(qd3)
-    Phi = np.array([qdda[0], VP12, -VP11, dGAM1_FS1, qda[0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*qdd2, W21*dGAM2_FS2, W21*qd2, W31*qdd3, VP32*W31, -VP31*W31, W31*dGAM3_FS3, W31*qd3]).reshape(1, 16)
+    Phi = np.array([qdda[0], VP12, -VP11, dGAM1_FS1, qda[0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*dGAM2_FS2, W21*qd2, W31*qdd3, -VP31*W31, W31*dGAM3_FS3, W31*qd3]).reshape(1, 14)
     return Phi
 
 
@@ -2470,7 +2460,6 @@ def _batch_regressor_closed(qa, qda, qdda):
     VP21 = C2*t22 + S2*t23
     VP22 = C2*t23 - S2*t22
     VP31 = 9.81*S3
-    VP32 = 9.81*C3
     DV233 = t24*t24
     dFDI21_MX2 = -C2*DV233 - S2*WP23
     dFDI21_MY2 = -C2*WP23 + DV233*S2
@@ -2478,5 +2467,30 @@ def _batch_regressor_closed(qa, qda, qdda):
     dN13_MY2 = -VP21 + 0.1*dFDI21_MX2
     dGAM2_FS2 = np.sign(qd2)
     dGAM3_FS3 = np.sign(qd3)
-    Phi = _columns(N, [qdda[:, 0], VP12, -VP11, dGAM1_FS1, qda[:, 0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*qdd2, W21*dGAM2_FS2, W21*qd2, W31*qdd3, VP32*W31, -VP31*W31, W31*dGAM3_FS3, W31*qd3]).reshape(N, 1, 16)
+    Phi = _columns(N, [qdda[:, 0], VP12, -VP11, dGAM1_FS1, qda[:, 0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*dGAM2_FS2, W21*qd2, W31*qdd3, -VP31*W31, W31*dGAM3_FS3, W31*qd3]).reshape(N, 1, 14)
     return Phi
+
+
+def base_parameters_closed(chi):
+    """Base inertial parameters of the closed structure (14, against 15 for its equivalent tree): ZZR1 + 0.05*MX3; MXR1 + 0.5*MX3; MY1; FS1; FV1; ZZ2 + 0.3125*MX3; MX2 + 1.25*MX3; MY2; FS2; FV2; ZZ3 - 0.2*MX3; MY3; FS3; FV3.
+
+    Input chi (15 values): the equivalent tree's base parameters, in the order of FOURBAR_BASE_NAMES
+    Returns chi_closed (14 values): the closed structure's base parameters, named after their first term: ZZR1, MXR1, MY1, FS1, FV1, ZZ2, MX2, MY2, FS2, FV2, ZZ3, MY3, FS3, FV3
+
+    Cost: 5 mul, 5 add, 0 div, 0 fn.
+
+    Called with chi of shape (N, 15) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(chi) > 1:
+        return _batch_base_parameters_closed(chi)
+    chi_closed = np.array([0.05*chi[11] + chi[0], 0.5*chi[11] + chi[1], chi[2], chi[3], chi[4], 0.3125*chi[11] + chi[5], chi[6] + 1.25*chi[11], chi[7], chi[8], chi[9], -0.2*chi[11] + chi[10], chi[12], chi[13], chi[14]]).reshape(14)
+    return chi_closed
+
+
+def _batch_base_parameters_closed(chi):
+    """base_parameters_closed on N states (NumPy arrays, leading axis N)."""
+    chi = np.asarray(chi, dtype=float)
+    N = chi.shape[0]
+    chi_closed = _columns(N, [0.05*chi[:, 11] + chi[:, 0], 0.5*chi[:, 11] + chi[:, 1], chi[:, 2], chi[:, 3], chi[:, 4], 0.3125*chi[:, 11] + chi[:, 5], chi[:, 6] + 1.25*chi[:, 11], chi[:, 7], chi[:, 8], chi[:, 9], -0.2*chi[:, 11] + chi[:, 10], chi[:, 12], chi[:, 13], chi[:, 14]]).reshape(N, 14)
+    return chi_closed

@@ -49,7 +49,7 @@ extern "C" {
 #endif
 
 /*
- * Base inertial parameters (71: 50 inertial, 5 rotor inertias,
+ * Base inertial parameters (69: 50 inertial, 3 rotor inertias,
  * 16 friction), the columns of palletizer_regressor in this order, with their
  * grouping relations in the standard parameters:
  *   ZZR1 = D2**2*M2 + D2**2*M3 + D2**2*M4 + D2**2*M5 + D2**2*M7 + D2**2*M8 + D2**2*M9 + D5**2*M5 + D5**2*M7 + D5**2*M8 + D5**2*M9 + D7**2*M7 + D7**2*M8 + D7**2*M9 + IA1 + LC**2*M3 + YY2 + YY3 + YY4 + YY5 + ZZ1
@@ -71,7 +71,6 @@ extern "C" {
  *   ZZ3 = ZZ3
  *   MX3 = MX3
  *   MY3 = MY3
- *   IA3 = IA3
  *   FS3 = FS3
  *   FV3 = FV3
  *   XXR4 = -D5**2*M5 - D5**2*M7 - D5**2*M8 - D5**2*M9 + XX4 - YY4
@@ -90,7 +89,6 @@ extern "C" {
  *   ZZR5 = D7**2*M7 + D7**2*M8 + D7**2*M9 + M7*RL7**2 + M8*RL7**2 + M9*RL7**2 + 2*MZ7*RL7 + YY7 + ZZ5
  *   MXR5 = D7*M7 + D7*M8 + D7*M9 + MX5
  *   MYR5 = -M7*RL7 - M8*RL7 - M9*RL7 + MY5 - MZ7
- *   IA5 = IA5
  *   FS5 = FS5
  *   FV5 = FV5
  *   XXR7 = XX7 - YY7 + YY8
@@ -125,8 +123,8 @@ extern "C" {
  *   FV9 = FV9
  * Without effect on the model (regrouped or eliminated): IA1, M1, MX1, MY1, MZ1, XX1, XY1, XZ1, YY1, YZ1, IA2, M2, MZ2, YY2, M3, MZ3, YY3, IA4, M4, MZ4, YY4, M5, MZ5, YY5, M7, MZ7, YY7, M8, MZ8, YY8, M9, MZ9, YY9.
  */
-#define PALLETIZER_NBASE 71
-#define PALLETIZER_BASE_NAMES { "ZZR1", "FS1", "FV1", "XXR2", "XY2", "XZR2", "YZ2", "ZZR2", "MXR2", "MY2", "FS2", "FV2", "XXR3", "XY3", "XZ3", "YZ3", "ZZ3", "MX3", "MY3", "IA3", "FS3", "FV3", "XXR4", "XY4", "XZR4", "YZ4", "ZZR4", "MXR4", "MY4", "FS4", "FV4", "XXR5", "XYR5", "XZ5", "YZ5", "ZZR5", "MXR5", "MYR5", "IA5", "FS5", "FV5", "XXR7", "XY7", "XZ7", "YZ7", "ZZR7", "MX7", "MYR7", "IA7", "FS7", "FV7", "XXR8", "XY8", "XZ8", "YZ8", "ZZR8", "MX8", "MYR8", "IA8", "FS8", "FV8", "XXR9", "XY9", "XZ9", "YZ9", "ZZ9", "MX9", "MY9", "IA9", "FS9", "FV9" }
+#define PALLETIZER_NBASE 69
+#define PALLETIZER_BASE_NAMES { "ZZR1", "FS1", "FV1", "XXR2", "XY2", "XZR2", "YZ2", "ZZR2", "MXR2", "MY2", "FS2", "FV2", "XXR3", "XY3", "XZ3", "YZ3", "ZZ3", "MX3", "MY3", "FS3", "FV3", "XXR4", "XY4", "XZR4", "YZ4", "ZZR4", "MXR4", "MY4", "FS4", "FV4", "XXR5", "XYR5", "XZ5", "YZ5", "ZZR5", "MXR5", "MYR5", "FS5", "FV5", "XXR7", "XY7", "XZ7", "YZ7", "ZZR7", "MX7", "MYR7", "IA7", "FS7", "FV7", "XXR8", "XY8", "XZ8", "YZ8", "ZZR8", "MX8", "MYR8", "IA8", "FS8", "FV8", "XXR9", "XY9", "XZ9", "YZ9", "ZZ9", "MX9", "MY9", "IA9", "FS9", "FV9" }
 
 /**
  * palletizer_dgm: Direct geometric model: the pose 0T9 of frame 9 in frame 0.
@@ -268,16 +266,16 @@ void palletizer_acceleration_batch(int count, const double *PALLETIZER_RESTRICT 
  * in  q[8]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q7 rad, q8 rad, q9 rad]
  * in  qd[8]: joint velocities [rad/s or m/s]
  * in  qdd[8]: joint accelerations [rad/s^2 or m/s^2]
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[8]: joint torques/forces [N m or N]
  *
- * Cost: 376 mul, 353 add, 0 div, 22 fn.
+ * Cost: 374 mul, 351 add, 0 div, 22 fn.
  */
-void palletizer_idm(const double q[8], const double qd[8], const double qdd[8], const double base[71], const double grav[1], double tau[8]);
+void palletizer_idm(const double q[8], const double qd[8], const double qdd[8], const double base[69], const double grav[1], double tau[8]);
 /** palletizer_idm_batch: palletizer_idm on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_idm gives. */
-void palletizer_idm_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double base[71], const double grav[1], double *PALLETIZER_RESTRICT tau);
+void palletizer_idm_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau);
 
 /**
  * palletizer_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -285,16 +283,16 @@ void palletizer_idm_batch(int count, const double *PALLETIZER_RESTRICT q, const 
  * in  q[8]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q7 rad, q8 rad, q9 rad]
  * in  qd[8]: joint velocities [rad/s or m/s]
  * in  qdd[8]: joint accelerations [rad/s^2 or m/s^2]
- * in  std[104]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * in  std[102]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[8]: joint torques/forces [N m or N]
  *
- * Cost: 434 mul, 432 add, 0 div, 22 fn.
+ * Cost: 432 mul, 430 add, 0 div, 22 fn.
  */
-void palletizer_idm_standard(const double q[8], const double qd[8], const double qdd[8], const double std[104], const double grav[1], double tau[8]);
+void palletizer_idm_standard(const double q[8], const double qd[8], const double qdd[8], const double std[102], const double grav[1], double tau[8]);
 /** palletizer_idm_standard_batch: palletizer_idm_standard on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_idm_standard gives. */
-void palletizer_idm_standard_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double std[104], const double grav[1], double *PALLETIZER_RESTRICT tau);
+void palletizer_idm_standard_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double std[102], const double grav[1], double *PALLETIZER_RESTRICT tau);
 
 /**
  * palletizer_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 9 exerts fe = [f; m] on the environment (in frame 9, at O9).
@@ -303,16 +301,16 @@ void palletizer_idm_standard_batch(int count, const double *PALLETIZER_RESTRICT 
  * in  qd[8]: joint velocities [rad/s or m/s]
  * in  qdd[8]: joint accelerations [rad/s^2 or m/s^2]
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 9 on the environment, in frame 9
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[8]: joint torques/forces [N m or N]
  *
- * Cost: 376 mul, 359 add, 0 div, 22 fn.
+ * Cost: 374 mul, 357 add, 0 div, 22 fn.
  */
-void palletizer_idm_wrench(const double q[8], const double qd[8], const double qdd[8], const double fe[6], const double base[71], const double grav[1], double tau[8]);
+void palletizer_idm_wrench(const double q[8], const double qd[8], const double qdd[8], const double fe[6], const double base[69], const double grav[1], double tau[8]);
 /** palletizer_idm_wrench_batch: palletizer_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
  * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_idm_wrench gives. */
-void palletizer_idm_wrench_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[71], const double grav[1], double *PALLETIZER_RESTRICT tau);
+void palletizer_idm_wrench_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau);
 
 /**
  * palletizer_idm_wrench_frame_3: Inverse dynamic model with an external wrench: the link 3 exerts fe = [f; m] on the environment (in frame 3, at O3).
@@ -321,16 +319,16 @@ void palletizer_idm_wrench_batch(int count, const double *PALLETIZER_RESTRICT q,
  * in  qd[8]: joint velocities [rad/s or m/s]
  * in  qdd[8]: joint accelerations [rad/s^2 or m/s^2]
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 3 on the environment, in frame 3
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[8]: joint torques/forces [N m or N]
  *
- * Cost: 376 mul, 359 add, 0 div, 22 fn.
+ * Cost: 374 mul, 357 add, 0 div, 22 fn.
  */
-void palletizer_idm_wrench_frame_3(const double q[8], const double qd[8], const double qdd[8], const double fe[6], const double base[71], const double grav[1], double tau[8]);
+void palletizer_idm_wrench_frame_3(const double q[8], const double qd[8], const double qdd[8], const double fe[6], const double base[69], const double grav[1], double tau[8]);
 /** palletizer_idm_wrench_frame_3_batch: palletizer_idm_wrench_frame_3 on count states in one call. Row k of fe, q, qd, qdd and of
  * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_idm_wrench_frame_3 gives. */
-void palletizer_idm_wrench_frame_3_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[71], const double grav[1], double *PALLETIZER_RESTRICT tau);
+void palletizer_idm_wrench_frame_3_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau);
 
 /**
  * palletizer_idm_wrench_frame_6: Inverse dynamic model with an external wrench: the link 6 exerts fe = [f; m] on the environment (in frame 6, at O6).
@@ -339,86 +337,86 @@ void palletizer_idm_wrench_frame_3_batch(int count, const double *PALLETIZER_RES
  * in  qd[8]: joint velocities [rad/s or m/s]
  * in  qdd[8]: joint accelerations [rad/s^2 or m/s^2]
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 6 on the environment, in frame 6
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[8]: joint torques/forces [N m or N]
  *
- * Cost: 378 mul, 361 add, 0 div, 22 fn.
+ * Cost: 376 mul, 359 add, 0 div, 22 fn.
  */
-void palletizer_idm_wrench_frame_6(const double q[8], const double qd[8], const double qdd[8], const double fe[6], const double base[71], const double grav[1], double tau[8]);
+void palletizer_idm_wrench_frame_6(const double q[8], const double qd[8], const double qdd[8], const double fe[6], const double base[69], const double grav[1], double tau[8]);
 /** palletizer_idm_wrench_frame_6_batch: palletizer_idm_wrench_frame_6 on count states in one call. Row k of fe, q, qd, qdd and of
  * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_idm_wrench_frame_6 gives. */
-void palletizer_idm_wrench_frame_6_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[71], const double grav[1], double *PALLETIZER_RESTRICT tau);
+void palletizer_idm_wrench_frame_6_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau);
 
 /**
  * palletizer_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
  *
- * in  std[104]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
- * out base[71]: base inertial parameters in the order of PALLETIZER_BASE_NAMES
+ * in  std[102]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * out base[69]: base inertial parameters in the order of PALLETIZER_BASE_NAMES
  *
  * Cost: 24 mul, 60 add, 0 div, 0 fn.
  */
-void palletizer_base_parameters(const double std[104], double base[71]);
+void palletizer_base_parameters(const double std[102], double base[69]);
 
 /**
  * palletizer_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
  *
  * in  q[8]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q7 rad, q8 rad, q9 rad]
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * out A[64]: A(q), 8 x 8 row-major
  *
- * Cost: 197 mul, 165 add, 0 div, 14 fn.
+ * Cost: 197 mul, 163 add, 0 div, 14 fn.
  */
-void palletizer_inertia(const double q[8], const double base[71], double A[64]);
+void palletizer_inertia(const double q[8], const double base[69], double A[64]);
 /** palletizer_inertia_batch: palletizer_inertia on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_inertia gives. */
-void palletizer_inertia_batch(int count, const double *PALLETIZER_RESTRICT q, const double base[71], double *PALLETIZER_RESTRICT A);
+void palletizer_inertia_batch(int count, const double *PALLETIZER_RESTRICT q, const double base[69], double *PALLETIZER_RESTRICT A);
 
 /**
  * palletizer_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
  *
  * in  q[8]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q7 rad, q8 rad, q9 rad]
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out Q[8]: gravity torques [N m or N]
  *
  * Cost: 60 mul, 33 add, 0 div, 14 fn.
  */
-void palletizer_gravity(const double q[8], const double base[71], const double grav[1], double Q[8]);
+void palletizer_gravity(const double q[8], const double base[69], const double grav[1], double Q[8]);
 /** palletizer_gravity_batch: palletizer_gravity on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_gravity gives. */
-void palletizer_gravity_batch(int count, const double *PALLETIZER_RESTRICT q, const double base[71], const double grav[1], double *PALLETIZER_RESTRICT Q);
+void palletizer_gravity_batch(int count, const double *PALLETIZER_RESTRICT q, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT Q);
 
 /**
  * palletizer_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
  *
  * in  q[8]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q7 rad, q8 rad, q9 rad]
  * in  qd[8]: joint velocities [rad/s or m/s]
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * out C[64]: C(q, qd), 8 x 8 row-major
  *
  * Cost: 708 mul, 566 add, 0 div, 14 fn.
  */
-void palletizer_coriolis(const double q[8], const double qd[8], const double base[71], double C[64]);
+void palletizer_coriolis(const double q[8], const double qd[8], const double base[69], double C[64]);
 /** palletizer_coriolis_batch: palletizer_coriolis on count states in one call. Row k of q, qd and of
  * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_coriolis gives. */
-void palletizer_coriolis_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double base[71], double *PALLETIZER_RESTRICT C);
+void palletizer_coriolis_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double base[69], double *PALLETIZER_RESTRICT C);
 
 /**
  * palletizer_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
  *
  * in  q[8]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q7 rad, q8 rad, q9 rad]
  * in  qd[8]: joint velocities [rad/s or m/s]
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out H[8]: H(q, qd) [N m or N]
  *
  * Cost: 351 mul, 306 add, 0 div, 22 fn.
  */
-void palletizer_h(const double q[8], const double qd[8], const double base[71], const double grav[1], double H[8]);
+void palletizer_h(const double q[8], const double qd[8], const double base[69], const double grav[1], double H[8]);
 /** palletizer_h_batch: palletizer_h on count states in one call. Row k of q, qd and of
  * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_h gives. */
-void palletizer_h_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double base[71], const double grav[1], double *PALLETIZER_RESTRICT H);
+void palletizer_h_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT H);
 
 /**
  * palletizer_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -426,19 +424,19 @@ void palletizer_h_batch(int count, const double *PALLETIZER_RESTRICT q, const do
  * in  q[8]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad, q5 rad, q7 rad, q8 rad, q9 rad]
  * in  qd[8]: joint velocities [rad/s or m/s]
  * in  tau[8]: joint torques/forces [N m or N]
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out qdd[8]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 769 mul, 609 add, 8 div, 22 fn.
+ * Cost: 769 mul, 607 add, 8 div, 22 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * PALLETIZER_SINGULAR_EPS); the outputs are then all zero.
  */
-int palletizer_ddm(const double q[8], const double qd[8], const double tau[8], const double base[71], const double grav[1], double qdd[8]);
+int palletizer_ddm(const double q[8], const double qd[8], const double tau[8], const double base[69], const double grav[1], double qdd[8]);
 /** palletizer_ddm_batch: palletizer_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 8, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what palletizer_ddm gives. */
-int palletizer_ddm_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT tau, const double base[71], const double grav[1], double *PALLETIZER_RESTRICT qdd);
+int palletizer_ddm_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT tau, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT qdd);
 
 /**
  * palletizer_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PALLETIZER_BASE_NAMES.
@@ -447,11 +445,11 @@ int palletizer_ddm_batch(int count, const double *PALLETIZER_RESTRICT q, const d
  * in  qd[8]: joint velocities [rad/s or m/s]
  * in  qdd[8]: joint accelerations [rad/s^2 or m/s^2]
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
- * out Phi[568]: Phi, 8 x 71 row-major; column k multiplies chi[k]
+ * out Phi[552]: Phi, 8 x 69 row-major; column k multiplies chi[k]
  *
  * Cost: 631 mul, 416 add, 0 div, 22 fn.
  */
-void palletizer_regressor(const double q[8], const double qd[8], const double qdd[8], const double grav[1], double Phi[568]);
+void palletizer_regressor(const double q[8], const double qd[8], const double qdd[8], const double grav[1], double Phi[552]);
 /** palletizer_regressor_batch: palletizer_regressor on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_regressor gives. */
 void palletizer_regressor_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double grav[1], double *PALLETIZER_RESTRICT Phi);
@@ -517,45 +515,45 @@ void palletizer_dgm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa
  * in  qa[6]: actuated joint variables [q1, q2, q4, q7, q8, q9]
  * in  qda[6]: actuated joint velocities
  * in  qdda[6]: actuated joint accelerations
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out tau[6]: actuated joint torques/forces [6]
  *
- * Cost: 376 mul, 360 add, 0 div, 19 fn.
+ * Cost: 374 mul, 358 add, 0 div, 19 fn.
  */
-void palletizer_idm_closed(const double qa[6], const double qda[6], const double qdda[6], const double base[71], const double grav[1], double tau[6]);
+void palletizer_idm_closed(const double qa[6], const double qda[6], const double qdda[6], const double base[69], const double grav[1], double tau[6]);
 /** palletizer_idm_closed_batch: palletizer_idm_closed on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_idm_closed gives. */
-void palletizer_idm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT qdda, const double base[71], const double grav[1], double *PALLETIZER_RESTRICT tau);
+void palletizer_idm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT qdda, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau);
 
 /**
  * palletizer_inertia_closed: Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite.
  *
  * in  qa[6]: actuated joint variables [q1, q2, q4, q7, q8, q9]
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * out A[36]: A_a, 6 x 6 row-major
  *
- * Cost: 194 mul, 182 add, 0 div, 12 fn.
+ * Cost: 194 mul, 179 add, 0 div, 12 fn.
  */
-void palletizer_inertia_closed(const double qa[6], const double base[71], double A[36]);
+void palletizer_inertia_closed(const double qa[6], const double base[69], double A[36]);
 /** palletizer_inertia_closed_batch: palletizer_inertia_closed on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_inertia_closed gives. */
-void palletizer_inertia_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double base[71], double *PALLETIZER_RESTRICT A);
+void palletizer_inertia_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double base[69], double *PALLETIZER_RESTRICT A);
 
 /**
  * palletizer_gravity_closed: Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q).
  *
  * in  qa[6]: actuated joint variables [q1, q2, q4, q7, q8, q9]
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out Q[6]: actuated gravity torques
  *
  * Cost: 60 mul, 38 add, 0 div, 12 fn.
  */
-void palletizer_gravity_closed(const double qa[6], const double base[71], const double grav[1], double Q[6]);
+void palletizer_gravity_closed(const double qa[6], const double base[69], const double grav[1], double Q[6]);
 /** palletizer_gravity_closed_batch: palletizer_gravity_closed on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_gravity_closed gives. */
-void palletizer_gravity_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double base[71], const double grav[1], double *PALLETIZER_RESTRICT Q);
+void palletizer_gravity_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT Q);
 
 /**
  * palletizer_ddm_closed: Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed).
@@ -563,35 +561,48 @@ void palletizer_gravity_closed_batch(int count, const double *PALLETIZER_RESTRIC
  * in  qa[6]: actuated joint variables [q1, q2, q4, q7, q8, q9]
  * in  qda[6]: actuated joint velocities
  * in  tau[6]: actuated joint torques/forces
- * in  base[71]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
+ * in  base[69]: base inertial parameters, in the order of PALLETIZER_BASE_NAMES
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
  * out qdda[6]: actuated joint accelerations
  *
- * Cost: 658 mul, 564 add, 6 div, 19 fn.
+ * Cost: 658 mul, 561 add, 6 div, 19 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * PALLETIZER_SINGULAR_EPS); the outputs are then all zero.
  */
-int palletizer_ddm_closed(const double qa[6], const double qda[6], const double tau[6], const double base[71], const double grav[1], double qdda[6]);
+int palletizer_ddm_closed(const double qa[6], const double qda[6], const double tau[6], const double base[69], const double grav[1], double qdda[6]);
 /** palletizer_ddm_closed_batch: palletizer_ddm_closed on count states in one call. Row k of qa, qda, tau and of
  * every output is at k times its size (qa + k * 6, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what palletizer_ddm_closed gives. */
-int palletizer_ddm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT tau, const double base[71], const double grav[1], double *PALLETIZER_RESTRICT qdda);
+int palletizer_ddm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT tau, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT qdda);
 
 /**
- * palletizer_regressor_closed: Identification model of the closed structure: Gamma_a = G' Phi(q, qd, qdd) chi, chi the tree's base parameters.
+ * palletizer_regressor_closed: Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method).
  *
  * in  qa[6]: actuated joint variables [q1, q2, q4, q7, q8, q9]
  * in  qda[6]: actuated joint velocities
  * in  qdda[6]: actuated joint accelerations
  * in  grav[1]: symbolic gravity components [G3] (m/s^2, in frame 0)
- * out Phi[426]: Phi_a = G' Phi, 6 x 71 row-major; column k multiplies the tree's base parameter k
+ * out Phi[336]: Phi_a, 6 x 56 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
  *
- * Cost: 630 mul, 429 add, 0 div, 19 fn.
+ * Cost: 586 mul, 392 add, 0 div, 19 fn.
  */
-void palletizer_regressor_closed(const double qa[6], const double qda[6], const double qdda[6], const double grav[1], double Phi[426]);
+void palletizer_regressor_closed(const double qa[6], const double qda[6], const double qdda[6], const double grav[1], double Phi[336]);
 /** palletizer_regressor_closed_batch: palletizer_regressor_closed on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_regressor_closed gives. */
 void palletizer_regressor_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT qdda, const double grav[1], double *PALLETIZER_RESTRICT Phi);
+
+/**
+ * palletizer_base_parameters_closed: Base inertial parameters of the closed structure (56, against 69 for its equivalent tree): ZZR1 + XXR5; FS1; FV1; XXR2 - XXR5; XY2 - XYR5; XZR2 + YZ5; YZ2 - XZ5; ZZR2 + ZZR5; MXR2 + MYR5; MY2; FS2; FV2; XXR3 + XXR4; XY3 + XY4; XZ3 + XZR4; YZ3 + YZ4; ZZ3 + ZZR4; MX3 + 3.66666666667*MYR5; MY3; FS3 + FS5; FV3 + FV5; MXR4 - 3.66666666667*MYR5; MY4; FS4; FV4; MXR5; XXR7; XY7; XZ7; YZ7; ZZR7; MX7; MYR7; IA7; FS7; FV7; XXR8; XY8; XZ8; YZ8; ZZR8; MX8; MYR8; IA8; FS8; FV8; XXR9; XY9; XZ9; YZ9; ZZ9; MX9; MY9; IA9; FS9; FV9.
+ *
+ * in  chi[69]: the equivalent tree's base parameters, in the order of PALLETIZER_BASE_NAMES
+ * out chi_closed[56]: the closed structure's base parameters, named after their first term: ZZR1, FS1, FV1, XXR2, XY2, XZR2, YZ2, ZZR2, MXR2, MY2, FS2, FV2, XXR3, XY3, XZ3, YZ3, ZZ3, MX3, MY3, FS3, FV3, MXR4, MY4, FS4, FV4, MXR5, XXR7, XY7, XZ7, YZ7, ZZR7, MX7, MYR7, IA7, FS7, FV7, XXR8, XY8, XZ8, YZ8, ZZR8, MX8, MYR8, IA8, FS8, FV8, XXR9, XY9, XZ9, YZ9, ZZ9, MX9, MY9, IA9, FS9, FV9
+ *
+ * Cost: 1 mul, 16 add, 0 div, 0 fn.
+ */
+void palletizer_base_parameters_closed(const double chi[69], double chi_closed[56]);
+/** palletizer_base_parameters_closed_batch: palletizer_base_parameters_closed on count states in one call. Row k of chi and of
+ * every output is at k times its size (chi + k * 69, ...); parameters are shared. Each state gives exactly what palletizer_base_parameters_closed gives. */
+void palletizer_base_parameters_closed_batch(int count, const double *PALLETIZER_RESTRICT chi, double *PALLETIZER_RESTRICT chi_closed);
 
 #ifdef __cplusplus
 }

@@ -275,8 +275,8 @@ void slidercrank_acceleration_batch(int count, const double *SLIDERCRANK_RESTRIC
         slidercrank_acceleration(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, A + (long)k * 6);
 }
 
-/* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 31 mul, 22 add, 0 div, 7 fn. */
-void slidercrank_idm(const double q[3], const double qd[3], const double qdd[3], const double base[14], double tau[3])
+/* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 30 mul, 21 add, 0 div, 7 fn. */
+void slidercrank_idm(const double q[3], const double qd[3], const double qdd[3], const double base[13], double tau[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -285,7 +285,7 @@ void slidercrank_idm(const double q[3], const double qd[3], const double qdd[3],
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double F33 = base[11]*qdd[2];
+    const double F33 = base[10]*qdd[2];
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
     const double t1 = -0.05*DV133 + VP11;
@@ -300,22 +300,22 @@ void slidercrank_idm(const double q[3], const double qd[3], const double qdd[3],
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.05*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + base[8]*qdd[1] + No23;
-    const double GAM3 = F33 + base[12]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[13]*qd[2];
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
+    const double GAM3 = F33 + base[11]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[12]*qd[2];
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
 }
 
 /* slidercrank_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
-void slidercrank_idm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double base[14], double *SLIDERCRANK_RESTRICT tau)
+void slidercrank_idm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double base[13], double *SLIDERCRANK_RESTRICT tau)
 {
     for (int k = 0; k < count; ++k)
         slidercrank_idm(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, base, tau + (long)k * 3);
 }
 
-/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 35 mul, 26 add, 0 div, 7 fn. */
-void slidercrank_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double std[39], double tau[3])
+/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 33 mul, 24 add, 0 div, 7 fn. */
+void slidercrank_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double std[37], double tau[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -324,7 +324,7 @@ void slidercrank_idm_standard(const double q[3], const double qd[3], const doubl
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double F33 = std[35]*qdd[2];
+    const double F33 = std[34]*qdd[2];
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
     const double t1 = -0.05*DV133 + VP11;
@@ -339,22 +339,22 @@ void slidercrank_idm_standard(const double q[3], const double qd[3], const doubl
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.05*FDI22 + No13 + No23;
     const double GAM1 = std[11]*(((qd[0]) > 0) - ((qd[0]) < 0)) + std[12]*qd[0] + std[10]*qdd[0] + N13;
-    const double GAM2 = std[24]*(((qd[1]) > 0) - ((qd[1]) < 0)) + std[25]*qd[1] + std[23]*qdd[1] + No23;
-    const double GAM3 = F33 + std[37]*(((qd[2]) > 0) - ((qd[2]) < 0)) + std[38]*qd[2] + std[36]*qdd[2];
+    const double GAM2 = std[23]*(((qd[1]) > 0) - ((qd[1]) < 0)) + std[24]*qd[1] + No23;
+    const double GAM3 = F33 + std[35]*(((qd[2]) > 0) - ((qd[2]) < 0)) + std[36]*qd[2];
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
 }
 
 /* slidercrank_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
-void slidercrank_idm_standard_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double std[39], double *SLIDERCRANK_RESTRICT tau)
+void slidercrank_idm_standard_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double std[37], double *SLIDERCRANK_RESTRICT tau)
 {
     for (int k = 0; k < count; ++k)
         slidercrank_idm_standard(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, std, tau + (long)k * 3);
 }
 
-/* Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4). Cost: 31 mul, 23 add, 0 div, 7 fn. */
-void slidercrank_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[14], double tau[3])
+/* Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4). Cost: 30 mul, 22 add, 0 div, 7 fn. */
+void slidercrank_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[13], double tau[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -363,7 +363,7 @@ void slidercrank_idm_wrench(const double q[3], const double qd[3], const double 
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double F33 = base[11]*qdd[2];
+    const double F33 = base[10]*qdd[2];
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
     const double t1 = -0.05*DV133 + VP11;
@@ -379,22 +379,22 @@ void slidercrank_idm_wrench(const double q[3], const double qd[3], const double 
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.05*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + base[8]*qdd[1] + No23;
-    const double GAM3 = E33 + base[12]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[13]*qd[2];
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
+    const double GAM3 = E33 + base[11]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[12]*qd[2];
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
 }
 
 /* slidercrank_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
-void slidercrank_idm_wrench_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[14], double *SLIDERCRANK_RESTRICT tau)
+void slidercrank_idm_wrench_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[13], double *SLIDERCRANK_RESTRICT tau)
 {
     for (int k = 0; k < count; ++k)
         slidercrank_idm_wrench(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, base, tau + (long)k * 3);
 }
 
-/* Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2). Cost: 31 mul, 25 add, 0 div, 7 fn. */
-void slidercrank_idm_wrench_frame_2(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[14], double tau[3])
+/* Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2). Cost: 30 mul, 24 add, 0 div, 7 fn. */
+void slidercrank_idm_wrench_frame_2(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[13], double tau[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -403,7 +403,7 @@ void slidercrank_idm_wrench_frame_2(const double q[3], const double qd[3], const
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double F33 = base[11]*qdd[2];
+    const double F33 = base[10]*qdd[2];
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
     const double t1 = -0.05*DV133 + VP11;
@@ -421,22 +421,22 @@ void slidercrank_idm_wrench_frame_2(const double q[3], const double qd[3], const
     const double FDI22 = C2*E22 + E21*S2;
     const double N13 = 0.05*FDI22 + N23 + No13;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + base[8]*qdd[1] + N23;
-    const double GAM3 = F33 + base[12]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[13]*qd[2];
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + N23;
+    const double GAM3 = F33 + base[11]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[12]*qd[2];
     tau[0] = GAM1;
     tau[1] = GAM2;
     tau[2] = GAM3;
 }
 
 /* slidercrank_idm_wrench_frame_2 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
-void slidercrank_idm_wrench_frame_2_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[14], double *SLIDERCRANK_RESTRICT tau)
+void slidercrank_idm_wrench_frame_2_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[13], double *SLIDERCRANK_RESTRICT tau)
 {
     for (int k = 0; k < count; ++k)
         slidercrank_idm_wrench_frame_2(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, base, tau + (long)k * 3);
 }
 
-/* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 2 mul, 4 add, 0 div, 0 fn. */
-void slidercrank_base_parameters(const double std[39], double base[14])
+/* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 2 mul, 3 add, 0 div, 0 fn. */
+void slidercrank_base_parameters(const double std[37], double base[13])
 {
     base[0] = std[10] + 0.0025000000000000005*std[22] + std[5];
     base[1] = 0.05*std[22] + std[6];
@@ -448,18 +448,16 @@ void slidercrank_base_parameters(const double std[39], double base[14])
     base[7] = std[20];
     base[8] = std[23];
     base[9] = std[24];
-    base[10] = std[25];
-    base[11] = std[36] + std[35];
-    base[12] = std[37];
-    base[13] = std[38];
+    base[10] = std[34];
+    base[11] = std[35];
+    base[12] = std[36];
 }
 
-/* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 4 mul, 5 add, 0 div, 2 fn. */
-void slidercrank_inertia(const double q[3], const double base[14], double A[9])
+/* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 4 mul, 4 add, 0 div, 2 fn. */
+void slidercrank_inertia(const double q[3], const double base[13], double A[9])
 {
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double A22 = base[8] + base[5];
     const double AS2X = C2*base[6] - base[7]*S2;
     const double JC1ZZ = 0.1*AS2X + base[5] + base[0];
     const double AN21Z = 0.05*AS2X + base[5];
@@ -467,22 +465,22 @@ void slidercrank_inertia(const double q[3], const double base[14], double A[9])
     A[1] = AN21Z;
     A[2] = 0;
     A[3] = AN21Z;
-    A[4] = A22;
+    A[4] = base[5];
     A[5] = 0;
     A[6] = 0;
     A[7] = 0;
-    A[8] = base[11];
+    A[8] = base[10];
 }
 
 /* slidercrank_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
-void slidercrank_inertia_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double base[14], double *SLIDERCRANK_RESTRICT A)
+void slidercrank_inertia_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double base[13], double *SLIDERCRANK_RESTRICT A)
 {
     for (int k = 0; k < count; ++k)
         slidercrank_inertia(q + (long)k * 3, base, A + (long)k * 9);
 }
 
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 10 mul, 5 add, 0 div, 4 fn. */
-void slidercrank_gravity(const double q[3], const double base[14], double Q[3])
+void slidercrank_gravity(const double q[3], const double base[13], double Q[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -501,14 +499,14 @@ void slidercrank_gravity(const double q[3], const double base[14], double Q[3])
 }
 
 /* slidercrank_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
-void slidercrank_gravity_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double base[14], double *SLIDERCRANK_RESTRICT Q)
+void slidercrank_gravity_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double base[13], double *SLIDERCRANK_RESTRICT Q)
 {
     for (int k = 0; k < count; ++k)
         slidercrank_gravity(q + (long)k * 3, base, Q + (long)k * 3);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 8 mul, 2 add, 0 div, 2 fn. */
-void slidercrank_coriolis(const double q[3], const double qd[3], const double base[14], double C[9])
+void slidercrank_coriolis(const double q[3], const double qd[3], const double base[13], double C[9])
 {
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
@@ -531,14 +529,14 @@ void slidercrank_coriolis(const double q[3], const double qd[3], const double ba
 }
 
 /* slidercrank_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
-void slidercrank_coriolis_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[14], double *SLIDERCRANK_RESTRICT C)
+void slidercrank_coriolis_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[13], double *SLIDERCRANK_RESTRICT C)
 {
     for (int k = 0; k < count; ++k)
         slidercrank_coriolis(q + (long)k * 3, qd + (long)k * 3, base, C + (long)k * 9);
 }
 
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 24 mul, 14 add, 0 div, 7 fn. */
-void slidercrank_h(const double q[3], const double qd[3], const double base[14], double H[3])
+void slidercrank_h(const double q[3], const double qd[3], const double base[13], double H[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -546,7 +544,7 @@ void slidercrank_h(const double q[3], const double qd[3], const double base[14],
     const double C2 = cos(q[1]);
     const double W23 = qd[0] + qd[1];
     const double DV133 = qd[0]*qd[0];
-    const double GAM3 = base[12]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[13]*qd[2];
+    const double GAM3 = base[11]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[12]*qd[2];
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
     const double t1 = -0.05*DV133 + VP11;
@@ -560,21 +558,21 @@ void slidercrank_h(const double q[3], const double qd[3], const double base[14],
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.05*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + No23;
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
     H[0] = GAM1;
     H[1] = GAM2;
     H[2] = GAM3;
 }
 
 /* slidercrank_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
-void slidercrank_h_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[14], double *SLIDERCRANK_RESTRICT H)
+void slidercrank_h_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[13], double *SLIDERCRANK_RESTRICT H)
 {
     for (int k = 0; k < count; ++k)
         slidercrank_h(q + (long)k * 3, qd + (long)k * 3, base, H + (long)k * 3);
 }
 
-/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 36 mul, 25 add, 3 div, 7 fn. */
-int slidercrank_ddm(const double q[3], const double qd[3], const double tau[3], const double base[14], double qdd[3])
+/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 36 mul, 24 add, 3 div, 7 fn. */
+int slidercrank_ddm(const double q[3], const double qd[3], const double tau[3], const double base[13], double qdd[3])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -582,9 +580,8 @@ int slidercrank_ddm(const double q[3], const double qd[3], const double tau[3], 
     const double C2 = cos(q[1]);
     const double W23 = qd[0] + qd[1];
     const double DV133 = qd[0]*qd[0];
-    const double GAM3 = base[12]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[13]*qd[2];
-    const double A22 = base[8] + base[5];
-    const double DI3 = 1.0/base[11];
+    const double GAM3 = base[11]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[12]*qd[2];
+    const double DI3 = 1.0/base[10];
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
     const double t1 = -0.05*DV133 + VP11;
@@ -598,14 +595,14 @@ int slidercrank_ddm(const double q[3], const double qd[3], const double tau[3], 
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.05*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[9]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[10]*qd[1] + No23;
+    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
     const double AS2X = C2*base[6] - base[7]*S2;
     const double JC1ZZ = 0.1*AS2X + base[5] + base[0];
     if (!(fabs(JC1ZZ) > SLIDERCRANK_SINGULAR_EPS)) { for (int k = 0; k < 3; ++k) qdd[k] = 0; return 1; }
     const double AN21Z = 0.05*AS2X + base[5];
     const double DI1 = 1.0/JC1ZZ;
     const double L21 = AN21Z*DI1;
-    const double DL2 = A22 - JC1ZZ*L21*L21;
+    const double DL2 = -JC1ZZ*L21*L21 + base[5];
     if (!(fabs(DL2) > SLIDERCRANK_SINGULAR_EPS)) { for (int k = 0; k < 3; ++k) qdd[k] = 0; return 1; }
     const double DI2 = 1.0/DL2;
     const double R1 = -GAM1 + tau[0];
@@ -622,7 +619,7 @@ int slidercrank_ddm(const double q[3], const double qd[3], const double tau[3], 
 }
 
 /* slidercrank_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
-int slidercrank_ddm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT tau, const double base[14], double *SLIDERCRANK_RESTRICT qdd)
+int slidercrank_ddm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT tau, const double base[13], double *SLIDERCRANK_RESTRICT qdd)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -631,7 +628,7 @@ int slidercrank_ddm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const
 }
 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of SLIDERCRANK_BASE_NAMES. Cost: 16 mul, 10 add, 0 div, 7 fn. */
-void slidercrank_regressor(const double q[3], const double qd[3], const double qdd[3], double Phi[42])
+void slidercrank_regressor(const double q[3], const double qd[3], const double qdd[3], double Phi[39])
 {
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
@@ -672,13 +669,13 @@ void slidercrank_regressor(const double q[3], const double qd[3], const double q
     Phi[15] = 0;
     Phi[16] = 0;
     Phi[17] = 0;
-    Phi[18] = 0;
-    Phi[19] = WP23;
-    Phi[20] = VP22;
-    Phi[21] = -VP21;
-    Phi[22] = qdd[1];
-    Phi[23] = dGAM2_FS2;
-    Phi[24] = qd[1];
+    Phi[18] = WP23;
+    Phi[19] = VP22;
+    Phi[20] = -VP21;
+    Phi[21] = dGAM2_FS2;
+    Phi[22] = qd[1];
+    Phi[23] = 0;
+    Phi[24] = 0;
     Phi[25] = 0;
     Phi[26] = 0;
     Phi[27] = 0;
@@ -690,28 +687,25 @@ void slidercrank_regressor(const double q[3], const double qd[3], const double q
     Phi[33] = 0;
     Phi[34] = 0;
     Phi[35] = 0;
-    Phi[36] = 0;
-    Phi[37] = 0;
-    Phi[38] = 0;
-    Phi[39] = qdd[2];
-    Phi[40] = dGAM3_FS3;
-    Phi[41] = qd[2];
+    Phi[36] = qdd[2];
+    Phi[37] = dGAM3_FS3;
+    Phi[38] = qd[2];
 }
 
 /* slidercrank_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void slidercrank_regressor_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, double *SLIDERCRANK_RESTRICT Phi)
 {
     for (int k = 0; k < count; ++k)
-        slidercrank_regressor(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, Phi + (long)k * 42);
+        slidercrank_regressor(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, Phi + (long)k * 39);
 }
 
 /* Geometric constraints: the passive joints q_p(q_a) of the closed loops, by 6 Newton iterations from the seed qp0 (returns 1 if the loop equations are not met to 1e-10 then). Cost: 73 mul, 62 add, 6 div, 17 fn. */
 int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
 {
-    const double SQS2 = sin(qp0[0]);
     const double C1 = cos(qa[0]);
-    const double S1 = sin(qa[0]);
     const double CQS2 = cos(qp0[0]);
+    const double SQS2 = sin(qp0[0]);
+    const double S1 = sin(qa[0]);
     const double t1 = 0.2*S1;
     const double t2 = SQS2*t1;
     const double t3 = 0.25 - 0.05*C1;
@@ -736,8 +730,8 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t10 = 1.0/JN221;
     const double Q2_2 = -EN22*t10 + Q2_1;
     const double Q3_2 = Q3_1 - t10*(-EN21*JN221 - EN22*t9);
-    const double SQ2_2 = sin(Q2_2);
     const double CQ2_2 = cos(Q2_2);
+    const double SQ2_2 = sin(Q2_2);
     const double t11 = SQ2_2*t1;
     const double EN31 = 0.2*C1*CQ2_2 - Q3_2 - t11 - t3;
     const double t12 = CQ2_2*t1 + SQ2_2*t5;
@@ -769,8 +763,8 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t19 = 1.0/JN521;
     const double Q2_5 = -EN52*t19 + Q2_4;
     const double Q3_5 = Q3_4 - t19*(-EN51*JN521 - EN52*t18);
-    const double CQ2_5 = cos(Q2_5);
     const double SQ2_5 = sin(Q2_5);
+    const double CQ2_5 = cos(Q2_5);
     const double t20 = SQ2_5*t1;
     const double EN61 = 0.2*C1*CQ2_5 - Q3_5 - t20 - t3;
     const double t21 = CQ2_5*t1 + SQ2_5*t5;
@@ -780,8 +774,8 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t22 = 1.0/JN621;
     const double Q2_6 = -EN62*t22 + Q2_5;
     const double Q3_6 = Q3_5 - t22*(-EN61*JN621 - EN62*t21);
-    const double SQ2_6 = sin(Q2_6);
     const double CQ2_6 = cos(Q2_6);
+    const double SQ2_6 = sin(Q2_6);
     const double NEWTON_OK = fmax(0, -9.999999999999998e+19*(CQ2_6*t1 + SQ2_6*t5 + t4)*(CQ2_6*t1 + SQ2_6*t5 + t4) - 9.999999999999998e+19*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3)*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3) + 1);
     if (!(fabs(NEWTON_OK) > SLIDERCRANK_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qp[k] = 0; return 1; }
     qp[0] = Q2_6;
@@ -801,10 +795,10 @@ int slidercrank_passive_batch(int count, const double *SLIDERCRANK_RESTRICT qa, 
 /* Kinematic constraints: qd_p = W qd_a, W = -Jp^-1 Ja from the loop equations' Jacobian. Cost: 13 mul, 5 add, 1 div, 4 fn. */
 int slidercrank_loop_jacobian(const double qa[1], const double qp[2], double W[2])
 {
-    const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
-    const double S1 = sin(qa[0]);
     const double C2 = cos(qp[0]);
+    const double S1 = sin(qa[0]);
+    const double S2 = sin(qp[0]);
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
     const double t3 = C2*t2 + S2*t1;
@@ -835,10 +829,10 @@ int slidercrank_loop_jacobian_batch(int count, const double *SLIDERCRANK_RESTRIC
 /* Passive joint velocities and accelerations: qd_p = W qd_a, qdd_p = W qdd_a + w (w = -Jp^-1 dJc/dt qd). Cost: 30 mul, 13 add, 1 div, 4 fn. */
 int slidercrank_loop_rates(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], double qdp[2], double qddp[2])
 {
-    const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
-    const double S1 = sin(qa[0]);
     const double C2 = cos(qp[0]);
+    const double S1 = sin(qa[0]);
+    const double S2 = sin(qp[0]);
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
     const double t3 = C2*t2 + S2*t1;
@@ -907,13 +901,13 @@ void slidercrank_dgm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT 
         slidercrank_dgm_closed(qa + (long)k * 1, qp + (long)k * 2, T + (long)k * 16);
 }
 
-/* Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters. Cost: 63 mul, 36 add, 1 div, 7 fn. */
-int slidercrank_idm_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], const double base[14], double tau[1])
+/* Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters. Cost: 62 mul, 35 add, 1 div, 7 fn. */
+int slidercrank_idm_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], const double base[13], double tau[1])
 {
-    const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
-    const double S1 = sin(qa[0]);
     const double C2 = cos(qp[0]);
+    const double S1 = sin(qa[0]);
+    const double S2 = sin(qp[0]);
     const double DV133 = qda[0]*qda[0];
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
@@ -949,18 +943,18 @@ int slidercrank_idm_closed(const double qa[1], const double qp[2], const double 
     const double F21 = -DV233*base[6] - base[7]*WP23;
     const double F22 = -DV233*base[7] + base[6]*WP23;
     const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double F33 = base[11]*qdd3;
+    const double F33 = base[10]*qdd3;
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.05*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qda[0]) > 0) - ((qda[0]) < 0)) + base[4]*qda[0] + N13;
-    const double GAM2 = base[9]*(((qd2) > 0) - ((qd2) < 0)) + base[10]*qd2 + base[8]*qdd2 + No23;
-    const double GAM3 = F33 + base[12]*(((qd3) > 0) - ((qd3) < 0)) + base[13]*qd3;
+    const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
+    const double GAM3 = F33 + base[11]*(((qd3) > 0) - ((qd3) < 0)) + base[12]*qd3;
     tau[0] = GAM1 + GAM2*W21 + GAM3*W31;
     return 0;
 }
 
 /* slidercrank_idm_closed on count states, one after the other (row k of qa, qda, qdda, qp and of the outputs at k times their size). */
-int slidercrank_idm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, const double base[14], double *SLIDERCRANK_RESTRICT tau)
+int slidercrank_idm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, const double base[13], double *SLIDERCRANK_RESTRICT tau)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -968,14 +962,13 @@ int slidercrank_idm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT q
     return singular;
 }
 
-/* Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite. Cost: 22 mul, 14 add, 1 div, 4 fn. */
-int slidercrank_inertia_closed(const double qa[1], const double qp[2], const double base[14], double A[1])
+/* Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite. Cost: 22 mul, 13 add, 1 div, 4 fn. */
+int slidercrank_inertia_closed(const double qa[1], const double qp[2], const double base[13], double A[1])
 {
-    const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
-    const double S1 = sin(qa[0]);
     const double C2 = cos(qp[0]);
-    const double A22 = base[8] + base[5];
+    const double S1 = sin(qa[0]);
+    const double S2 = sin(qp[0]);
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
     const double t3 = C2*t2 + S2*t1;
@@ -993,15 +986,15 @@ int slidercrank_inertia_closed(const double qa[1], const double qp[2], const dou
     const double JC1ZZ = 0.1*AS2X + base[5] + base[0];
     const double AN21Z = 0.05*AS2X + base[5];
     const double AG11 = AN21Z*W21 + JC1ZZ;
-    const double AG21 = A22*W21 + AN21Z;
-    const double AG31 = base[11]*W31;
+    const double AG21 = AN21Z + W21*base[5];
+    const double AG31 = base[10]*W31;
     const double AA11 = AG11 + AG21*W21 + AG31*W31;
     A[0] = AA11;
     return 0;
 }
 
 /* slidercrank_inertia_closed on count states, one after the other (row k of qa, qp and of the outputs at k times their size). */
-int slidercrank_inertia_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[14], double *SLIDERCRANK_RESTRICT A)
+int slidercrank_inertia_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[13], double *SLIDERCRANK_RESTRICT A)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -1010,12 +1003,12 @@ int slidercrank_inertia_closed_batch(int count, const double *SLIDERCRANK_RESTRI
 }
 
 /* Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q). Cost: 16 mul, 8 add, 1 div, 4 fn. */
-int slidercrank_gravity_closed(const double qa[1], const double qp[2], const double base[14], double Q[1])
+int slidercrank_gravity_closed(const double qa[1], const double qp[2], const double base[13], double Q[1])
 {
-    const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
-    const double S1 = sin(qa[0]);
     const double C2 = cos(qp[0]);
+    const double S1 = sin(qa[0]);
+    const double S2 = sin(qp[0]);
     const double t2 = C1*C2 - S1*S2;
     const double t1 = 0.2*t2;
     const double JL121 = 0.05*C1 + t1;
@@ -1035,7 +1028,7 @@ int slidercrank_gravity_closed(const double qa[1], const double qp[2], const dou
 }
 
 /* slidercrank_gravity_closed on count states, one after the other (row k of qa, qp and of the outputs at k times their size). */
-int slidercrank_gravity_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[14], double *SLIDERCRANK_RESTRICT Q)
+int slidercrank_gravity_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[13], double *SLIDERCRANK_RESTRICT Q)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -1043,15 +1036,14 @@ int slidercrank_gravity_closed_batch(int count, const double *SLIDERCRANK_RESTRI
     return singular;
 }
 
-/* Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed). Cost: 69 mul, 41 add, 2 div, 7 fn. */
-int slidercrank_ddm_closed(const double qa[1], const double qp[2], const double qda[1], const double tau[1], const double base[14], double qdda[1])
+/* Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed). Cost: 68 mul, 39 add, 2 div, 7 fn. */
+int slidercrank_ddm_closed(const double qa[1], const double qp[2], const double qda[1], const double tau[1], const double base[13], double qdda[1])
 {
-    const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
-    const double S1 = sin(qa[0]);
     const double C2 = cos(qp[0]);
+    const double S1 = sin(qa[0]);
+    const double S2 = sin(qp[0]);
     const double DV133 = qda[0]*qda[0];
-    const double A22 = base[8] + base[5];
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
     const double t3 = C2*t2 + S2*t1;
@@ -1082,18 +1074,18 @@ int slidercrank_ddm_closed(const double qa[1], const double qp[2], const double 
     const double F21 = -DV233*base[6] - base[7]*WD2;
     const double F22 = -DV233*base[7] + base[6]*WD2;
     const double No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5];
-    const double F33 = base[11]*WD3;
+    const double F33 = base[10]*WD3;
     const double FDI22 = C2*F22 + F21*S2;
     const double N13 = 0.05*FDI22 + No13 + No23;
     const double GAM1 = base[3]*(((qda[0]) > 0) - ((qda[0]) < 0)) + base[4]*qda[0] + N13;
-    const double GAM2 = base[9]*(((qd2) > 0) - ((qd2) < 0)) + base[10]*qd2 + base[8]*WD2 + No23;
-    const double GAM3 = F33 + base[12]*(((qd3) > 0) - ((qd3) < 0)) + base[13]*qd3;
+    const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
+    const double GAM3 = F33 + base[11]*(((qd3) > 0) - ((qd3) < 0)) + base[12]*qd3;
     const double AS2X = C2*base[6] - base[7]*S2;
     const double JC1ZZ = 0.1*AS2X + base[5] + base[0];
     const double AN21Z = 0.05*AS2X + base[5];
     const double AG11 = AN21Z*W21 + JC1ZZ;
-    const double AG21 = A22*W21 + AN21Z;
-    const double AG31 = base[11]*W31;
+    const double AG21 = AN21Z + W21*base[5];
+    const double AG31 = base[10]*W31;
     const double AA11 = AG11 + AG21*W21 + AG31*W31;
     if (!(fabs(AA11) > SLIDERCRANK_SINGULAR_EPS)) { for (int k = 0; k < 1; ++k) qdda[k] = 0; return 1; }
     const double DI1 = 1.0/AA11;
@@ -1104,7 +1096,7 @@ int slidercrank_ddm_closed(const double qa[1], const double qp[2], const double 
 }
 
 /* slidercrank_ddm_closed on count states, one after the other (row k of qa, qda, qp, tau and of the outputs at k times their size). */
-int slidercrank_ddm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT tau, const double base[14], double *SLIDERCRANK_RESTRICT qdda)
+int slidercrank_ddm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT tau, const double base[13], double *SLIDERCRANK_RESTRICT qdda)
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
@@ -1112,13 +1104,13 @@ int slidercrank_ddm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT q
     return singular;
 }
 
-/* Identification model of the closed structure: Gamma_a = G' Phi(q, qd, qdd) chi, chi the tree's base parameters. Cost: 55 mul, 25 add, 1 div, 7 fn. */
-int slidercrank_regressor_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], double Phi[14])
+/* Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method). Cost: 45 mul, 22 add, 1 div, 7 fn. */
+int slidercrank_regressor_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], double Phi[12])
 {
-    const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
-    const double S1 = sin(qa[0]);
     const double C2 = cos(qp[0]);
+    const double S1 = sin(qa[0]);
+    const double S2 = sin(qp[0]);
     const double DV133 = qda[0]*qda[0];
     const double dGAM1_FS1 = (((qda[0]) > 0) - ((qda[0]) < 0));
     const double t1 = 0.2*C1;
@@ -1126,31 +1118,28 @@ int slidercrank_regressor_closed(const double qa[1], const double qp[2], const d
     const double t3 = C2*t2 + S2*t1;
     const double t4 = -0.05*S1 - t3;
     const double t6 = C2*t1 - S2*t2;
-    const double t7 = 0.05*C1 + t6;
+    const double JL121 = 0.05*C1 + t6;
     const double JL122 = t6;
-    if (!(fabs(JL122) > SLIDERCRANK_SINGULAR_EPS)) { for (int k = 0; k < 14; ++k) Phi[k] = 0; return 1; }
+    if (!(fabs(JL122) > SLIDERCRANK_SINGULAR_EPS)) { for (int k = 0; k < 12; ++k) Phi[k] = 0; return 1; }
     const double IJ1 = 1.0/JL122;
     const double MI121 = -IJ1*JL122;
     const double MI122 = -IJ1*t3;
-    const double W21 = -IJ1*t7;
-    const double W31 = -MI121*t4 - MI122*t7;
+    const double W21 = -IJ1*JL121;
+    const double W31 = -JL121*MI122 - MI121*t4;
     const double qd2 = W21*qda[0];
     const double qd3 = W31*qda[0];
-    const double t14 = qda[0] + qd2;
-    const double GL11 = qda[0]*(-qda[0]*t7 - qd2*t6) - qd2*t14*t6;
-    const double GL12 = qda[0]*(qda[0]*t4 - qd2*t3) - qd2*t14*t3;
+    const double GL12 = qda[0]*(qda[0]*t4 - qd2*t3) - qd2*t3*(qda[0] + qd2);
     const double WD2 = -GL12*IJ1;
-    const double WD3 = -GL11*MI121 - GL12*MI122;
     const double qdd2 = W21*qdda[0] + WD2;
-    const double qdd3 = W31*qdda[0] + WD3;
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
+    const double W23 = qda[0] + qd2;
     const double WP23 = qdda[0] + qdd2;
-    const double t12 = -0.05*DV133 + VP11;
-    const double t13 = VP12 + 0.05*qdda[0];
-    const double VP21 = C2*t12 + S2*t13;
-    const double VP22 = C2*t13 - S2*t12;
-    const double DV233 = t14*t14;
+    const double t9 = -0.05*DV133 + VP11;
+    const double t10 = VP12 + 0.05*qdda[0];
+    const double VP21 = C2*t9 + S2*t10;
+    const double VP22 = C2*t10 - S2*t9;
+    const double DV233 = W23*W23;
     const double dFDI21_MX2 = -C2*DV233 - S2*WP23;
     const double dFDI21_MY2 = -C2*WP23 + DV233*S2;
     const double dN13_MX2 = VP22 - 0.05*dFDI21_MY2;
@@ -1165,12 +1154,10 @@ int slidercrank_regressor_closed(const double qa[1], const double qp[2], const d
     Phi[5] = W21*WP23 + WP23;
     Phi[6] = VP22*W21 + dN13_MX2;
     Phi[7] = -VP21*W21 + dN13_MY2;
-    Phi[8] = W21*qdd2;
-    Phi[9] = W21*dGAM2_FS2;
-    Phi[10] = W21*qd2;
-    Phi[11] = W31*qdd3;
-    Phi[12] = W31*dGAM3_FS3;
-    Phi[13] = W31*qd3;
+    Phi[8] = W21*dGAM2_FS2;
+    Phi[9] = W21*qd2;
+    Phi[10] = W31*dGAM3_FS3;
+    Phi[11] = W31*qd3;
     return 0;
 }
 
@@ -1179,6 +1166,30 @@ int slidercrank_regressor_closed_batch(int count, const double *SLIDERCRANK_REST
 {
     int singular = 0;
     for (int k = 0; k < count; ++k)
-        singular += slidercrank_regressor_closed(qa + (long)k * 1, qp + (long)k * 2, qda + (long)k * 1, qdda + (long)k * 1, Phi + (long)k * 14);
+        singular += slidercrank_regressor_closed(qa + (long)k * 1, qp + (long)k * 2, qda + (long)k * 1, qdda + (long)k * 1, Phi + (long)k * 12);
     return singular;
+}
+
+/* Base inertial parameters of the closed structure (12, against 13 for its equivalent tree): ZZR1 + 0.0025*M3; MXR1 + 0.05*M3; MY1; FS1; FV1; ZZ2 + 0.04*M3; MX2 + 0.2*M3; MY2; FS2; FV2; FS3; FV3. Cost: 4 mul, 4 add, 0 div, 0 fn. */
+void slidercrank_base_parameters_closed(const double chi[13], double chi_closed[12])
+{
+    chi_closed[0] = 0.0025*chi[10] + chi[0];
+    chi_closed[1] = 0.05*chi[10] + chi[1];
+    chi_closed[2] = chi[2];
+    chi_closed[3] = chi[3];
+    chi_closed[4] = chi[4];
+    chi_closed[5] = 0.04*chi[10] + chi[5];
+    chi_closed[6] = 0.2*chi[10] + chi[6];
+    chi_closed[7] = chi[7];
+    chi_closed[8] = chi[8];
+    chi_closed[9] = chi[9];
+    chi_closed[10] = chi[11];
+    chi_closed[11] = chi[12];
+}
+
+/* slidercrank_base_parameters_closed on count states, one after the other (row k of chi and of the outputs at k times their size). */
+void slidercrank_base_parameters_closed_batch(int count, const double *SLIDERCRANK_RESTRICT chi, double *SLIDERCRANK_RESTRICT chi_closed)
+{
+    for (int k = 0; k < count; ++k)
+        slidercrank_base_parameters_closed(chi + (long)k * 13, chi_closed + (long)k * 12);
 }

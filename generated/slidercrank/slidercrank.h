@@ -42,7 +42,7 @@ extern "C" {
 #endif
 
 /*
- * Base inertial parameters (14: 7 inertial, 1 rotor inertias,
+ * Base inertial parameters (13: 7 inertial, 0 rotor inertias,
  * 6 friction), the columns of slidercrank_regressor in this order, with their
  * grouping relations in the standard parameters:
  *   ZZR1 = IA1 + 0.0025*M2 + ZZ1
@@ -53,16 +53,15 @@ extern "C" {
  *   ZZ2 = ZZ2
  *   MX2 = MX2
  *   MY2 = MY2
- *   IA2 = IA2
  *   FS2 = FS2
  *   FV2 = FV2
- *   MR3 = IA3 + M3
+ *   M3 = M3
  *   FS3 = FS3
  *   FV3 = FV3
- * Without effect on the model (regrouped or eliminated): IA1, M1, MZ1, XX1, XY1, XZ1, YY1, YZ1, M2, MZ2, XX2, XY2, XZ2, YY2, YZ2, IA3, MX3, MY3, MZ3, XX3, XY3, XZ3, YY3, YZ3, ZZ3.
+ * Without effect on the model (regrouped or eliminated): IA1, M1, MZ1, XX1, XY1, XZ1, YY1, YZ1, M2, MZ2, XX2, XY2, XZ2, YY2, YZ2, MX3, MY3, MZ3, XX3, XY3, XZ3, YY3, YZ3, ZZ3.
  */
-#define SLIDERCRANK_NBASE 14
-#define SLIDERCRANK_BASE_NAMES { "ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "IA2", "FS2", "FV2", "MR3", "FS3", "FV3" }
+#define SLIDERCRANK_NBASE 13
+#define SLIDERCRANK_BASE_NAMES { "ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "FS2", "FV2", "M3", "FS3", "FV3" }
 
 /**
  * slidercrank_dgm: Direct geometric model: the pose 0T4 of frame 4 in frame 0.
@@ -178,15 +177,15 @@ void slidercrank_acceleration_batch(int count, const double *SLIDERCRANK_RESTRIC
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 m]
  * in  qd[3]: joint velocities [rad/s or m/s]
  * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
- * in  base[14]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * in  base[13]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
  * out tau[3]: joint torques/forces [N m or N]
  *
- * Cost: 31 mul, 22 add, 0 div, 7 fn.
+ * Cost: 30 mul, 21 add, 0 div, 7 fn.
  */
-void slidercrank_idm(const double q[3], const double qd[3], const double qdd[3], const double base[14], double tau[3]);
+void slidercrank_idm(const double q[3], const double qd[3], const double qdd[3], const double base[13], double tau[3]);
 /** slidercrank_idm_batch: slidercrank_idm on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_idm gives. */
-void slidercrank_idm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double base[14], double *SLIDERCRANK_RESTRICT tau);
+void slidercrank_idm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double base[13], double *SLIDERCRANK_RESTRICT tau);
 
 /**
  * slidercrank_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
@@ -194,15 +193,15 @@ void slidercrank_idm_batch(int count, const double *SLIDERCRANK_RESTRICT q, cons
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 m]
  * in  qd[3]: joint velocities [rad/s or m/s]
  * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
- * in  std[39]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * in  std[37]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
  * out tau[3]: joint torques/forces [N m or N]
  *
- * Cost: 35 mul, 26 add, 0 div, 7 fn.
+ * Cost: 33 mul, 24 add, 0 div, 7 fn.
  */
-void slidercrank_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double std[39], double tau[3]);
+void slidercrank_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double std[37], double tau[3]);
 /** slidercrank_idm_standard_batch: slidercrank_idm_standard on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_idm_standard gives. */
-void slidercrank_idm_standard_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double std[39], double *SLIDERCRANK_RESTRICT tau);
+void slidercrank_idm_standard_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double std[37], double *SLIDERCRANK_RESTRICT tau);
 
 /**
  * slidercrank_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4).
@@ -211,15 +210,15 @@ void slidercrank_idm_standard_batch(int count, const double *SLIDERCRANK_RESTRIC
  * in  qd[3]: joint velocities [rad/s or m/s]
  * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 4 on the environment, in frame 4
- * in  base[14]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * in  base[13]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
  * out tau[3]: joint torques/forces [N m or N]
  *
- * Cost: 31 mul, 23 add, 0 div, 7 fn.
+ * Cost: 30 mul, 22 add, 0 div, 7 fn.
  */
-void slidercrank_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[14], double tau[3]);
+void slidercrank_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[13], double tau[3]);
 /** slidercrank_idm_wrench_batch: slidercrank_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
  * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what slidercrank_idm_wrench gives. */
-void slidercrank_idm_wrench_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[14], double *SLIDERCRANK_RESTRICT tau);
+void slidercrank_idm_wrench_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[13], double *SLIDERCRANK_RESTRICT tau);
 
 /**
  * slidercrank_idm_wrench_frame_2: Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2).
@@ -228,83 +227,83 @@ void slidercrank_idm_wrench_batch(int count, const double *SLIDERCRANK_RESTRICT 
  * in  qd[3]: joint velocities [rad/s or m/s]
  * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
  * in  fe[6]: [fx fy fz mx my mz] exerted by link 2 on the environment, in frame 2
- * in  base[14]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * in  base[13]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
  * out tau[3]: joint torques/forces [N m or N]
  *
- * Cost: 31 mul, 25 add, 0 div, 7 fn.
+ * Cost: 30 mul, 24 add, 0 div, 7 fn.
  */
-void slidercrank_idm_wrench_frame_2(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[14], double tau[3]);
+void slidercrank_idm_wrench_frame_2(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[13], double tau[3]);
 /** slidercrank_idm_wrench_frame_2_batch: slidercrank_idm_wrench_frame_2 on count states in one call. Row k of fe, q, qd, qdd and of
  * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what slidercrank_idm_wrench_frame_2 gives. */
-void slidercrank_idm_wrench_frame_2_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[14], double *SLIDERCRANK_RESTRICT tau);
+void slidercrank_idm_wrench_frame_2_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[13], double *SLIDERCRANK_RESTRICT tau);
 
 /**
  * slidercrank_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
  *
- * in  std[39]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
- * out base[14]: base inertial parameters in the order of SLIDERCRANK_BASE_NAMES
+ * in  std[37]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * out base[13]: base inertial parameters in the order of SLIDERCRANK_BASE_NAMES
  *
- * Cost: 2 mul, 4 add, 0 div, 0 fn.
+ * Cost: 2 mul, 3 add, 0 div, 0 fn.
  */
-void slidercrank_base_parameters(const double std[39], double base[14]);
+void slidercrank_base_parameters(const double std[37], double base[13]);
 
 /**
  * slidercrank_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
  *
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 m]
- * in  base[14]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * in  base[13]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
  * out A[9]: A(q), 3 x 3 row-major
  *
- * Cost: 4 mul, 5 add, 0 div, 2 fn.
+ * Cost: 4 mul, 4 add, 0 div, 2 fn.
  */
-void slidercrank_inertia(const double q[3], const double base[14], double A[9]);
+void slidercrank_inertia(const double q[3], const double base[13], double A[9]);
 /** slidercrank_inertia_batch: slidercrank_inertia on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_inertia gives. */
-void slidercrank_inertia_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double base[14], double *SLIDERCRANK_RESTRICT A);
+void slidercrank_inertia_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double base[13], double *SLIDERCRANK_RESTRICT A);
 
 /**
  * slidercrank_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
  *
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 m]
- * in  base[14]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * in  base[13]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
  * out Q[3]: gravity torques [N m or N]
  *
  * Cost: 10 mul, 5 add, 0 div, 4 fn.
  */
-void slidercrank_gravity(const double q[3], const double base[14], double Q[3]);
+void slidercrank_gravity(const double q[3], const double base[13], double Q[3]);
 /** slidercrank_gravity_batch: slidercrank_gravity on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_gravity gives. */
-void slidercrank_gravity_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double base[14], double *SLIDERCRANK_RESTRICT Q);
+void slidercrank_gravity_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double base[13], double *SLIDERCRANK_RESTRICT Q);
 
 /**
  * slidercrank_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
  *
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 m]
  * in  qd[3]: joint velocities [rad/s or m/s]
- * in  base[14]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * in  base[13]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
  * out C[9]: C(q, qd), 3 x 3 row-major
  *
  * Cost: 8 mul, 2 add, 0 div, 2 fn.
  */
-void slidercrank_coriolis(const double q[3], const double qd[3], const double base[14], double C[9]);
+void slidercrank_coriolis(const double q[3], const double qd[3], const double base[13], double C[9]);
 /** slidercrank_coriolis_batch: slidercrank_coriolis on count states in one call. Row k of q, qd and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_coriolis gives. */
-void slidercrank_coriolis_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[14], double *SLIDERCRANK_RESTRICT C);
+void slidercrank_coriolis_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[13], double *SLIDERCRANK_RESTRICT C);
 
 /**
  * slidercrank_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
  *
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 m]
  * in  qd[3]: joint velocities [rad/s or m/s]
- * in  base[14]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * in  base[13]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
  * out H[3]: H(q, qd) [N m or N]
  *
  * Cost: 24 mul, 14 add, 0 div, 7 fn.
  */
-void slidercrank_h(const double q[3], const double qd[3], const double base[14], double H[3]);
+void slidercrank_h(const double q[3], const double qd[3], const double base[13], double H[3]);
 /** slidercrank_h_batch: slidercrank_h on count states in one call. Row k of q, qd and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_h gives. */
-void slidercrank_h_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[14], double *SLIDERCRANK_RESTRICT H);
+void slidercrank_h_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[13], double *SLIDERCRANK_RESTRICT H);
 
 /**
  * slidercrank_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
@@ -312,18 +311,18 @@ void slidercrank_h_batch(int count, const double *SLIDERCRANK_RESTRICT q, const 
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 m]
  * in  qd[3]: joint velocities [rad/s or m/s]
  * in  tau[3]: joint torques/forces [N m or N]
- * in  base[14]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * in  base[13]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
  * out qdd[3]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 36 mul, 25 add, 3 div, 7 fn.
+ * Cost: 36 mul, 24 add, 3 div, 7 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * SLIDERCRANK_SINGULAR_EPS); the outputs are then all zero.
  */
-int slidercrank_ddm(const double q[3], const double qd[3], const double tau[3], const double base[14], double qdd[3]);
+int slidercrank_ddm(const double q[3], const double qd[3], const double tau[3], const double base[13], double qdd[3]);
 /** slidercrank_ddm_batch: slidercrank_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what slidercrank_ddm gives. */
-int slidercrank_ddm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT tau, const double base[14], double *SLIDERCRANK_RESTRICT qdd);
+int slidercrank_ddm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT tau, const double base[13], double *SLIDERCRANK_RESTRICT qdd);
 
 /**
  * slidercrank_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of SLIDERCRANK_BASE_NAMES.
@@ -331,11 +330,11 @@ int slidercrank_ddm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const
  * in  q[3]: joint variables [q1 rad, q2 rad, q3 m]
  * in  qd[3]: joint velocities [rad/s or m/s]
  * in  qdd[3]: joint accelerations [rad/s^2 or m/s^2]
- * out Phi[42]: Phi, 3 x 14 row-major; column k multiplies chi[k]
+ * out Phi[39]: Phi, 3 x 13 row-major; column k multiplies chi[k]
  *
  * Cost: 16 mul, 10 add, 0 div, 7 fn.
  */
-void slidercrank_regressor(const double q[3], const double qd[3], const double qdd[3], double Phi[42]);
+void slidercrank_regressor(const double q[3], const double qd[3], const double qdd[3], double Phi[39]);
 /** slidercrank_regressor_batch: slidercrank_regressor on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_regressor gives. */
 void slidercrank_regressor_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, double *SLIDERCRANK_RESTRICT Phi);
@@ -415,54 +414,54 @@ void slidercrank_dgm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT 
  * in  qp[2]: passive joint variables [q2, q3] (from passive)
  * in  qda[1]: actuated joint velocities
  * in  qdda[1]: actuated joint accelerations
- * in  base[14]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * in  base[13]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
  * out tau[1]: actuated joint torques/forces [1]
  *
- * Cost: 63 mul, 36 add, 1 div, 7 fn.
+ * Cost: 62 mul, 35 add, 1 div, 7 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * SLIDERCRANK_SINGULAR_EPS); the outputs are then all zero.
  */
-int slidercrank_idm_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], const double base[14], double tau[1]);
+int slidercrank_idm_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], const double base[13], double tau[1]);
 /** slidercrank_idm_closed_batch: slidercrank_idm_closed on count states in one call. Row k of qa, qda, qdda, qp and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what slidercrank_idm_closed gives. */
-int slidercrank_idm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, const double base[14], double *SLIDERCRANK_RESTRICT tau);
+int slidercrank_idm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, const double base[13], double *SLIDERCRANK_RESTRICT tau);
 
 /**
  * slidercrank_inertia_closed: Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite.
  *
  * in  qa[1]: actuated joint variables [q1]
  * in  qp[2]: passive joint variables [q2, q3] (from passive)
- * in  base[14]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * in  base[13]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
  * out A[1]: A_a, 1 x 1 row-major
  *
- * Cost: 22 mul, 14 add, 1 div, 4 fn.
+ * Cost: 22 mul, 13 add, 1 div, 4 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * SLIDERCRANK_SINGULAR_EPS); the outputs are then all zero.
  */
-int slidercrank_inertia_closed(const double qa[1], const double qp[2], const double base[14], double A[1]);
+int slidercrank_inertia_closed(const double qa[1], const double qp[2], const double base[13], double A[1]);
 /** slidercrank_inertia_closed_batch: slidercrank_inertia_closed on count states in one call. Row k of qa, qp and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what slidercrank_inertia_closed gives. */
-int slidercrank_inertia_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[14], double *SLIDERCRANK_RESTRICT A);
+int slidercrank_inertia_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[13], double *SLIDERCRANK_RESTRICT A);
 
 /**
  * slidercrank_gravity_closed: Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q).
  *
  * in  qa[1]: actuated joint variables [q1]
  * in  qp[2]: passive joint variables [q2, q3] (from passive)
- * in  base[14]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * in  base[13]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
  * out Q[1]: actuated gravity torques
  *
  * Cost: 16 mul, 8 add, 1 div, 4 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * SLIDERCRANK_SINGULAR_EPS); the outputs are then all zero.
  */
-int slidercrank_gravity_closed(const double qa[1], const double qp[2], const double base[14], double Q[1]);
+int slidercrank_gravity_closed(const double qa[1], const double qp[2], const double base[13], double Q[1]);
 /** slidercrank_gravity_closed_batch: slidercrank_gravity_closed on count states in one call. Row k of qa, qp and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what slidercrank_gravity_closed gives. */
-int slidercrank_gravity_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[14], double *SLIDERCRANK_RESTRICT Q);
+int slidercrank_gravity_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[13], double *SLIDERCRANK_RESTRICT Q);
 
 /**
  * slidercrank_ddm_closed: Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed).
@@ -471,37 +470,50 @@ int slidercrank_gravity_closed_batch(int count, const double *SLIDERCRANK_RESTRI
  * in  qp[2]: passive joint variables [q2, q3] (from passive)
  * in  qda[1]: actuated joint velocities
  * in  tau[1]: actuated joint torques/forces
- * in  base[14]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * in  base[13]: base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
  * out qdda[1]: actuated joint accelerations
  *
- * Cost: 69 mul, 41 add, 2 div, 7 fn.
+ * Cost: 68 mul, 39 add, 2 div, 7 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * SLIDERCRANK_SINGULAR_EPS); the outputs are then all zero.
  */
-int slidercrank_ddm_closed(const double qa[1], const double qp[2], const double qda[1], const double tau[1], const double base[14], double qdda[1]);
+int slidercrank_ddm_closed(const double qa[1], const double qp[2], const double qda[1], const double tau[1], const double base[13], double qdda[1]);
 /** slidercrank_ddm_closed_batch: slidercrank_ddm_closed on count states in one call. Row k of qa, qda, qp, tau and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what slidercrank_ddm_closed gives. */
-int slidercrank_ddm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT tau, const double base[14], double *SLIDERCRANK_RESTRICT qdda);
+int slidercrank_ddm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT tau, const double base[13], double *SLIDERCRANK_RESTRICT qdda);
 
 /**
- * slidercrank_regressor_closed: Identification model of the closed structure: Gamma_a = G' Phi(q, qd, qdd) chi, chi the tree's base parameters.
+ * slidercrank_regressor_closed: Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method).
  *
  * in  qa[1]: actuated joint variables [q1]
  * in  qp[2]: passive joint variables [q2, q3] (from passive)
  * in  qda[1]: actuated joint velocities
  * in  qdda[1]: actuated joint accelerations
- * out Phi[14]: Phi_a = G' Phi, 1 x 14 row-major; column k multiplies the tree's base parameter k
+ * out Phi[12]: Phi_a, 1 x 12 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
  *
- * Cost: 55 mul, 25 add, 1 div, 7 fn.
+ * Cost: 45 mul, 22 add, 1 div, 7 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * SLIDERCRANK_SINGULAR_EPS); the outputs are then all zero.
  */
-int slidercrank_regressor_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], double Phi[14]);
+int slidercrank_regressor_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], double Phi[12]);
 /** slidercrank_regressor_closed_batch: slidercrank_regressor_closed on count states in one call. Row k of qa, qda, qdda, qp and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what slidercrank_regressor_closed gives. */
 int slidercrank_regressor_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, double *SLIDERCRANK_RESTRICT Phi);
+
+/**
+ * slidercrank_base_parameters_closed: Base inertial parameters of the closed structure (12, against 13 for its equivalent tree): ZZR1 + 0.0025*M3; MXR1 + 0.05*M3; MY1; FS1; FV1; ZZ2 + 0.04*M3; MX2 + 0.2*M3; MY2; FS2; FV2; FS3; FV3.
+ *
+ * in  chi[13]: the equivalent tree's base parameters, in the order of SLIDERCRANK_BASE_NAMES
+ * out chi_closed[12]: the closed structure's base parameters, named after their first term: ZZR1, MXR1, MY1, FS1, FV1, ZZ2, MX2, MY2, FS2, FV2, FS3, FV3
+ *
+ * Cost: 4 mul, 4 add, 0 div, 0 fn.
+ */
+void slidercrank_base_parameters_closed(const double chi[13], double chi_closed[12]);
+/** slidercrank_base_parameters_closed_batch: slidercrank_base_parameters_closed on count states in one call. Row k of chi and of
+ * every output is at k times its size (chi + k * 13, ...); parameters are shared. Each state gives exactly what slidercrank_base_parameters_closed gives. */
+void slidercrank_base_parameters_closed_batch(int count, const double *SLIDERCRANK_RESTRICT chi, double *SLIDERCRANK_RESTRICT chi_closed);
 
 #ifdef __cplusplus
 }

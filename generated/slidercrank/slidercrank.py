@@ -39,8 +39,8 @@ def _columns(n, items):
                     axis=-1)
 
 # base inertial parameters: the columns of regressor(), and their grouping relations
-BASE_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "IA2", "FS2", "FV2", "MR3", "FS3", "FV3", )
-BASE_INPUT_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "IA2", "FS2", "FV2", "MR3", "FS3", "FV3", )
+BASE_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "FS2", "FV2", "M3", "FS3", "FV3", )
+BASE_INPUT_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "FS2", "FV2", "M3", "FS3", "FV3", )
 BASE_RELATIONS = (
     "ZZR1 = IA1 + 0.0025*M2 + ZZ1",
     "MXR1 = 0.05*M2 + MX1",
@@ -50,10 +50,9 @@ BASE_RELATIONS = (
     "ZZ2 = ZZ2",
     "MX2 = MX2",
     "MY2 = MY2",
-    "IA2 = IA2",
     "FS2 = FS2",
     "FV2 = FV2",
-    "MR3 = IA3 + M3",
+    "M3 = M3",
     "FS3 = FS3",
     "FV3 = FV3",
 )
@@ -313,10 +312,10 @@ def idm(q, qd, qdd, base):
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 m]
     Input qd (3 values): joint velocities [rad/s or m/s]
     Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
-    Input base (14 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Input base (13 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
     Returns tau (3 values): joint torques/forces [N m or N]
 
-    Cost: 31 mul, 22 add, 0 div, 7 fn.
+    Cost: 30 mul, 21 add, 0 div, 7 fn.
 
     Called with q of shape (N, 3) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -330,7 +329,7 @@ def idm(q, qd, qdd, base):
     W23 = qd[0] + qd[1]
     WP23 = qdd[0] + qdd[1]
     DV133 = qd[0]*qd[0]
-    F33 = base[11]*qdd[2]
+    F33 = base[10]*qdd[2]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     t1 = -0.05*DV133 + VP11
@@ -345,8 +344,8 @@ def idm(q, qd, qdd, base):
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + base[8]*qdd[1] + No23
-    GAM3 = F33 + base[12]*_sign(qd[2]) + base[13]*qd[2]
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
+    GAM3 = F33 + base[11]*_sign(qd[2]) + base[12]*qd[2]
     tau = np.array([GAM1, GAM2, GAM3]).reshape(3)
     return tau
 
@@ -364,7 +363,7 @@ def _batch_idm(q, qd, qdd, base):
     W23 = qd[:, 0] + qd[:, 1]
     WP23 = qdd[:, 0] + qdd[:, 1]
     DV133 = qd[:, 0]*qd[:, 0]
-    F33 = base[11]*qdd[:, 2]
+    F33 = base[10]*qdd[:, 2]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     t1 = -0.05*DV133 + VP11
@@ -379,8 +378,8 @@ def _batch_idm(q, qd, qdd, base):
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + base[8]*qdd[:, 1] + No23
-    GAM3 = F33 + base[12]*np.sign(qd[:, 2]) + base[13]*qd[:, 2]
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
+    GAM3 = F33 + base[11]*np.sign(qd[:, 2]) + base[12]*qd[:, 2]
     tau = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
     return tau
 
@@ -391,10 +390,10 @@ def idm_standard(q, qd, qdd, std):
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 m]
     Input qd (3 values): joint velocities [rad/s or m/s]
     Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
-    Input std (39 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+    Input std (37 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
     Returns tau (3 values): joint torques/forces [N m or N]
 
-    Cost: 35 mul, 26 add, 0 div, 7 fn.
+    Cost: 33 mul, 24 add, 0 div, 7 fn.
 
     Called with q of shape (N, 3) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -408,7 +407,7 @@ def idm_standard(q, qd, qdd, std):
     W23 = qd[0] + qd[1]
     WP23 = qdd[0] + qdd[1]
     DV133 = qd[0]*qd[0]
-    F33 = std[35]*qdd[2]
+    F33 = std[34]*qdd[2]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     t1 = -0.05*DV133 + VP11
@@ -423,8 +422,8 @@ def idm_standard(q, qd, qdd, std):
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = std[11]*_sign(qd[0]) + std[12]*qd[0] + std[10]*qdd[0] + N13
-    GAM2 = std[24]*_sign(qd[1]) + std[25]*qd[1] + std[23]*qdd[1] + No23
-    GAM3 = F33 + std[37]*_sign(qd[2]) + std[38]*qd[2] + std[36]*qdd[2]
+    GAM2 = std[23]*_sign(qd[1]) + std[24]*qd[1] + No23
+    GAM3 = F33 + std[35]*_sign(qd[2]) + std[36]*qd[2]
     tau = np.array([GAM1, GAM2, GAM3]).reshape(3)
     return tau
 
@@ -442,7 +441,7 @@ def _batch_idm_standard(q, qd, qdd, std):
     W23 = qd[:, 0] + qd[:, 1]
     WP23 = qdd[:, 0] + qdd[:, 1]
     DV133 = qd[:, 0]*qd[:, 0]
-    F33 = std[35]*qdd[:, 2]
+    F33 = std[34]*qdd[:, 2]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     t1 = -0.05*DV133 + VP11
@@ -457,8 +456,8 @@ def _batch_idm_standard(q, qd, qdd, std):
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = std[11]*np.sign(qd[:, 0]) + std[12]*qd[:, 0] + std[10]*qdd[:, 0] + N13
-    GAM2 = std[24]*np.sign(qd[:, 1]) + std[25]*qd[:, 1] + std[23]*qdd[:, 1] + No23
-    GAM3 = F33 + std[37]*np.sign(qd[:, 2]) + std[38]*qd[:, 2] + std[36]*qdd[:, 2]
+    GAM2 = std[23]*np.sign(qd[:, 1]) + std[24]*qd[:, 1] + No23
+    GAM3 = F33 + std[35]*np.sign(qd[:, 2]) + std[36]*qd[:, 2]
     tau = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
     return tau
 
@@ -470,10 +469,10 @@ def idm_wrench(q, qd, qdd, fe, base):
     Input qd (3 values): joint velocities [rad/s or m/s]
     Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
     Input fe (6 values): [fx fy fz mx my mz] exerted by link 4 on the environment, in frame 4
-    Input base (14 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Input base (13 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
     Returns tau (3 values): joint torques/forces [N m or N]
 
-    Cost: 31 mul, 23 add, 0 div, 7 fn.
+    Cost: 30 mul, 22 add, 0 div, 7 fn.
 
     Called with q of shape (N, 3) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -487,7 +486,7 @@ def idm_wrench(q, qd, qdd, fe, base):
     W23 = qd[0] + qd[1]
     WP23 = qdd[0] + qdd[1]
     DV133 = qd[0]*qd[0]
-    F33 = base[11]*qdd[2]
+    F33 = base[10]*qdd[2]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     t1 = -0.05*DV133 + VP11
@@ -503,8 +502,8 @@ def idm_wrench(q, qd, qdd, fe, base):
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + base[8]*qdd[1] + No23
-    GAM3 = E33 + base[12]*_sign(qd[2]) + base[13]*qd[2]
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
+    GAM3 = E33 + base[11]*_sign(qd[2]) + base[12]*qd[2]
     tau = np.array([GAM1, GAM2, GAM3]).reshape(3)
     return tau
 
@@ -523,7 +522,7 @@ def _batch_idm_wrench(q, qd, qdd, fe, base):
     W23 = qd[:, 0] + qd[:, 1]
     WP23 = qdd[:, 0] + qdd[:, 1]
     DV133 = qd[:, 0]*qd[:, 0]
-    F33 = base[11]*qdd[:, 2]
+    F33 = base[10]*qdd[:, 2]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     t1 = -0.05*DV133 + VP11
@@ -539,8 +538,8 @@ def _batch_idm_wrench(q, qd, qdd, fe, base):
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + base[8]*qdd[:, 1] + No23
-    GAM3 = E33 + base[12]*np.sign(qd[:, 2]) + base[13]*qd[:, 2]
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
+    GAM3 = E33 + base[11]*np.sign(qd[:, 2]) + base[12]*qd[:, 2]
     tau = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
     return tau
 
@@ -552,10 +551,10 @@ def idm_wrench_frame_2(q, qd, qdd, fe, base):
     Input qd (3 values): joint velocities [rad/s or m/s]
     Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
     Input fe (6 values): [fx fy fz mx my mz] exerted by link 2 on the environment, in frame 2
-    Input base (14 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Input base (13 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
     Returns tau (3 values): joint torques/forces [N m or N]
 
-    Cost: 31 mul, 25 add, 0 div, 7 fn.
+    Cost: 30 mul, 24 add, 0 div, 7 fn.
 
     Called with q of shape (N, 3) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -569,7 +568,7 @@ def idm_wrench_frame_2(q, qd, qdd, fe, base):
     W23 = qd[0] + qd[1]
     WP23 = qdd[0] + qdd[1]
     DV133 = qd[0]*qd[0]
-    F33 = base[11]*qdd[2]
+    F33 = base[10]*qdd[2]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     t1 = -0.05*DV133 + VP11
@@ -587,8 +586,8 @@ def idm_wrench_frame_2(q, qd, qdd, fe, base):
     FDI22 = C2*E22 + E21*S2
     N13 = 0.05*FDI22 + N23 + No13
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + base[8]*qdd[1] + N23
-    GAM3 = F33 + base[12]*_sign(qd[2]) + base[13]*qd[2]
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + N23
+    GAM3 = F33 + base[11]*_sign(qd[2]) + base[12]*qd[2]
     tau = np.array([GAM1, GAM2, GAM3]).reshape(3)
     return tau
 
@@ -607,7 +606,7 @@ def _batch_idm_wrench_frame_2(q, qd, qdd, fe, base):
     W23 = qd[:, 0] + qd[:, 1]
     WP23 = qdd[:, 0] + qdd[:, 1]
     DV133 = qd[:, 0]*qd[:, 0]
-    F33 = base[11]*qdd[:, 2]
+    F33 = base[10]*qdd[:, 2]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     t1 = -0.05*DV133 + VP11
@@ -625,8 +624,8 @@ def _batch_idm_wrench_frame_2(q, qd, qdd, fe, base):
     FDI22 = C2*E22 + E21*S2
     N13 = 0.05*FDI22 + N23 + No13
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + base[8]*qdd[:, 1] + N23
-    GAM3 = F33 + base[12]*np.sign(qd[:, 2]) + base[13]*qd[:, 2]
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + N23
+    GAM3 = F33 + base[11]*np.sign(qd[:, 2]) + base[12]*qd[:, 2]
     tau = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
     return tau
 
@@ -634,12 +633,12 @@ def _batch_idm_wrench_frame_2(q, qd, qdd, fe, base):
 def base_parameters(std):
     """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
 
-    Input std (39 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
-    Returns base (14 values): base inertial parameters in the order of SLIDERCRANK_BASE_NAMES
+    Input std (37 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+    Returns base (13 values): base inertial parameters in the order of SLIDERCRANK_BASE_NAMES
 
-    Cost: 2 mul, 4 add, 0 div, 0 fn.
+    Cost: 2 mul, 3 add, 0 div, 0 fn.
     """
-    base = np.array([std[10] + 0.0025000000000000005*std[22] + std[5], 0.05*std[22] + std[6], std[7], std[11], std[12], std[18], std[19], std[20], std[23], std[24], std[25], std[36] + std[35], std[37], std[38]]).reshape(14)
+    base = np.array([std[10] + 0.0025000000000000005*std[22] + std[5], 0.05*std[22] + std[6], std[7], std[11], std[12], std[18], std[19], std[20], std[23], std[24], std[34], std[35], std[36]]).reshape(13)
     return base
 
 
@@ -647,10 +646,10 @@ def inertia(q, base):
     """Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
 
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 m]
-    Input base (14 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Input base (13 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
     Returns A (9 values): A(q), 3 x 3 row-major
 
-    Cost: 4 mul, 5 add, 0 div, 2 fn.
+    Cost: 4 mul, 4 add, 0 div, 2 fn.
 
     Called with q of shape (N, 3) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
@@ -659,11 +658,10 @@ def inertia(q, base):
         return _batch_inertia(q, base)
     S2 = sin(q[1])
     C2 = cos(q[1])
-    A22 = base[8] + base[5]
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.1*AS2X + base[5] + base[0]
     AN21Z = 0.05*AS2X + base[5]
-    A = np.array([JC1ZZ, AN21Z, 0, AN21Z, A22, 0, 0, 0, base[11]]).reshape(3, 3)
+    A = np.array([JC1ZZ, AN21Z, 0, AN21Z, base[5], 0, 0, 0, base[10]]).reshape(3, 3)
     return A
 
 
@@ -673,11 +671,10 @@ def _batch_inertia(q, base):
     N = q.shape[0]
     S2 = np.sin(q[:, 1])
     C2 = np.cos(q[:, 1])
-    A22 = base[8] + base[5]
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.1*AS2X + base[5] + base[0]
     AN21Z = 0.05*AS2X + base[5]
-    A = _columns(N, [JC1ZZ, AN21Z, 0, AN21Z, A22, 0, 0, 0, base[11]]).reshape(N, 3, 3)
+    A = _columns(N, [JC1ZZ, AN21Z, 0, AN21Z, base[5], 0, 0, 0, base[10]]).reshape(N, 3, 3)
     return A
 
 
@@ -685,7 +682,7 @@ def gravity(q, base):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 m]
-    Input base (14 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Input base (13 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
     Returns Q (3 values): gravity torques [N m or N]
 
     Cost: 10 mul, 5 add, 0 div, 4 fn.
@@ -734,7 +731,7 @@ def coriolis(q, qd, base):
 
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 m]
     Input qd (3 values): joint velocities [rad/s or m/s]
-    Input base (14 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Input base (13 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
     Returns C (9 values): C(q, qd), 3 x 3 row-major
 
     Cost: 8 mul, 2 add, 0 div, 2 fn.
@@ -780,7 +777,7 @@ def h(q, qd, base):
 
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 m]
     Input qd (3 values): joint velocities [rad/s or m/s]
-    Input base (14 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Input base (13 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
     Returns H (3 values): H(q, qd) [N m or N]
 
     Cost: 24 mul, 14 add, 0 div, 7 fn.
@@ -796,7 +793,7 @@ def h(q, qd, base):
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
     DV133 = qd[0]*qd[0]
-    GAM3 = base[12]*_sign(qd[2]) + base[13]*qd[2]
+    GAM3 = base[11]*_sign(qd[2]) + base[12]*qd[2]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     t1 = -0.05*DV133 + VP11
@@ -810,7 +807,7 @@ def h(q, qd, base):
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + No23
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
     H = np.array([GAM1, GAM2, GAM3]).reshape(3)
     return H
 
@@ -826,7 +823,7 @@ def _batch_h(q, qd, base):
     C2 = np.cos(q[:, 1])
     W23 = qd[:, 0] + qd[:, 1]
     DV133 = qd[:, 0]*qd[:, 0]
-    GAM3 = base[12]*np.sign(qd[:, 2]) + base[13]*qd[:, 2]
+    GAM3 = base[11]*np.sign(qd[:, 2]) + base[12]*qd[:, 2]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     t1 = -0.05*DV133 + VP11
@@ -840,7 +837,7 @@ def _batch_h(q, qd, base):
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + No23
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
     H = _columns(N, [GAM1, GAM2, GAM3]).reshape(N, 3)
     return H
 
@@ -851,10 +848,10 @@ def ddm(q, qd, tau, base):
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 m]
     Input qd (3 values): joint velocities [rad/s or m/s]
     Input tau (3 values): joint torques/forces [N m or N]
-    Input base (14 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Input base (13 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
     Returns qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
 
-    Cost: 36 mul, 25 add, 3 div, 7 fn.
+    Cost: 36 mul, 24 add, 3 div, 7 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -869,9 +866,8 @@ def ddm(q, qd, tau, base):
     C2 = cos(q[1])
     W23 = qd[0] + qd[1]
     DV133 = qd[0]*qd[0]
-    GAM3 = base[12]*_sign(qd[2]) + base[13]*qd[2]
-    A22 = base[8] + base[5]
-    DI3 = 1.0/base[11]
+    GAM3 = base[11]*_sign(qd[2]) + base[12]*qd[2]
+    DI3 = 1.0/base[10]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     t1 = -0.05*DV133 + VP11
@@ -885,7 +881,7 @@ def ddm(q, qd, tau, base):
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[9]*_sign(qd[1]) + base[10]*qd[1] + No23
+    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.1*AS2X + base[5] + base[0]
     if not abs(JC1ZZ) > SINGULAR_EPS:
@@ -893,9 +889,9 @@ def ddm(q, qd, tau, base):
     AN21Z = 0.05*AS2X + base[5]
     DI1 = 1.0/JC1ZZ
     L21 = AN21Z*DI1
-    DL2 = A22 - JC1ZZ*L21*L21
+    DL2 = -JC1ZZ*L21*L21 + base[5]
     if not abs(DL2) > SINGULAR_EPS:
-        raise Singular("ddm: DL2 = A22 - JC1ZZ*L21**2 vanishes")
+        raise Singular("ddm: DL2 = -JC1ZZ*L21**2 + ZZ2 vanishes")
     DI2 = 1.0/DL2
     R1 = -GAM1 + tau[0]
     R2 = -GAM2 + tau[1]
@@ -920,9 +916,8 @@ def _batch_ddm(q, qd, tau, base):
     C2 = np.cos(q[:, 1])
     W23 = qd[:, 0] + qd[:, 1]
     DV133 = qd[:, 0]*qd[:, 0]
-    GAM3 = base[12]*np.sign(qd[:, 2]) + base[13]*qd[:, 2]
-    A22 = base[8] + base[5]
-    DI3 = 1.0/base[11]
+    GAM3 = base[11]*np.sign(qd[:, 2]) + base[12]*qd[:, 2]
+    DI3 = 1.0/base[10]
     VP11 = 9.81*S1
     VP12 = 9.81*C1
     t1 = -0.05*DV133 + VP11
@@ -936,7 +931,7 @@ def _batch_ddm(q, qd, tau, base):
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd[:, 1]) + base[10]*qd[:, 1] + No23
+    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.1*AS2X + base[5] + base[0]
     if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
@@ -944,7 +939,7 @@ def _batch_ddm(q, qd, tau, base):
     AN21Z = 0.05*AS2X + base[5]
     DI1 = 1.0/JC1ZZ
     L21 = AN21Z*DI1
-    DL2 = A22 - JC1ZZ*L21*L21
+    DL2 = -JC1ZZ*L21*L21 + base[5]
     if not np.all(np.abs(DL2) > SINGULAR_EPS):
         raise Singular("ddm: DL2 vanishes in a state")
     DI2 = 1.0/DL2
@@ -965,7 +960,7 @@ def regressor(q, qd, qdd):
     Input q (3 values): joint variables [q1 rad, q2 rad, q3 m]
     Input qd (3 values): joint velocities [rad/s or m/s]
     Input qdd (3 values): joint accelerations [rad/s^2 or m/s^2]
-    Returns Phi (42 values): Phi, 3 x 14 row-major; column k multiplies chi[k]
+    Returns Phi (39 values): Phi, 3 x 13 row-major; column k multiplies chi[k]
 
     Cost: 16 mul, 10 add, 0 div, 7 fn.
 
@@ -995,7 +990,7 @@ def regressor(q, qd, qdd):
     dFDI21_MY2 = -C2*WP23 + DV233*S2
     dN13_MX2 = VP22 - 0.05*dFDI21_MY2
     dN13_MY2 = -VP21 + 0.05*dFDI21_MX2
-    Phi = np.array([qdd[0], VP12, -VP11, dGAM1_FS1, qd[0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[1], dGAM2_FS2, qd[1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[2], dGAM3_FS3, qd[2]]).reshape(3, 14)
+    Phi = np.array([qdd[0], VP12, -VP11, dGAM1_FS1, qd[0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, dGAM2_FS2, qd[1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[2], dGAM3_FS3, qd[2]]).reshape(3, 13)
     return Phi
 
 
@@ -1026,7 +1021,7 @@ def _batch_regressor(q, qd, qdd):
     dFDI21_MY2 = -C2*WP23 + DV233*S2
     dN13_MX2 = VP22 - 0.05*dFDI21_MY2
     dN13_MY2 = -VP21 + 0.05*dFDI21_MX2
-    Phi = _columns(N, [qdd[:, 0], VP12, -VP11, dGAM1_FS1, qd[:, 0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, qdd[:, 1], dGAM2_FS2, qd[:, 1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[:, 2], dGAM3_FS3, qd[:, 2]]).reshape(N, 3, 14)
+    Phi = _columns(N, [qdd[:, 0], VP12, -VP11, dGAM1_FS1, qd[:, 0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, dGAM2_FS2, qd[:, 1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[:, 2], dGAM3_FS3, qd[:, 2]]).reshape(N, 3, 13)
     return Phi
 
 
@@ -1046,10 +1041,10 @@ def passive(qa, qp0):
     """
     if np.ndim(qa) > 1:
         return _batch_passive(qa, qp0)
-    SQS2 = sin(qp0[0])
     C1 = cos(qa[0])
-    S1 = sin(qa[0])
     CQS2 = cos(qp0[0])
+    SQS2 = sin(qp0[0])
+    S1 = sin(qa[0])
     t1 = 0.2*S1
     t2 = SQS2*t1
     t3 = 0.25 - 0.05*C1
@@ -1076,8 +1071,8 @@ def passive(qa, qp0):
     t10 = 1.0/JN221
     Q2_2 = -EN22*t10 + Q2_1
     Q3_2 = Q3_1 - t10*(-EN21*JN221 - EN22*t9)
-    SQ2_2 = sin(Q2_2)
     CQ2_2 = cos(Q2_2)
+    SQ2_2 = sin(Q2_2)
     t11 = SQ2_2*t1
     EN31 = 0.2*C1*CQ2_2 - Q3_2 - t11 - t3
     t12 = CQ2_2*t1 + SQ2_2*t5
@@ -1112,8 +1107,8 @@ def passive(qa, qp0):
     t19 = 1.0/JN521
     Q2_5 = -EN52*t19 + Q2_4
     Q3_5 = Q3_4 - t19*(-EN51*JN521 - EN52*t18)
-    CQ2_5 = cos(Q2_5)
     SQ2_5 = sin(Q2_5)
+    CQ2_5 = cos(Q2_5)
     t20 = SQ2_5*t1
     EN61 = 0.2*C1*CQ2_5 - Q3_5 - t20 - t3
     t21 = CQ2_5*t1 + SQ2_5*t5
@@ -1124,8 +1119,8 @@ def passive(qa, qp0):
     t22 = 1.0/JN621
     Q2_6 = -EN62*t22 + Q2_5
     Q3_6 = Q3_5 - t22*(-EN61*JN621 - EN62*t21)
-    SQ2_6 = sin(Q2_6)
     CQ2_6 = cos(Q2_6)
+    SQ2_6 = sin(Q2_6)
     NEWTON_OK = max(0, -9.999999999999998e+19*(CQ2_6*t1 + SQ2_6*t5 + t4)*(CQ2_6*t1 + SQ2_6*t5 + t4) - 9.999999999999998e+19*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3)*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3) + 1)
     if not abs(NEWTON_OK) > SINGULAR_EPS:
         raise Singular("passive: NEWTON_OK = Max(0, -1.0e+20*(CQ2_6*t1 + SQ2_6*t5 + t4)**2 - 1.0e+20*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3)**2 + 1) vanishes")
@@ -1138,10 +1133,10 @@ def _batch_passive(qa, qp0):
     qa = np.asarray(qa, dtype=float)
     qp0 = np.asarray(qp0, dtype=float)
     N = qa.shape[0]
-    SQS2 = np.sin(qp0[:, 0])
     C1 = np.cos(qa[:, 0])
-    S1 = np.sin(qa[:, 0])
     CQS2 = np.cos(qp0[:, 0])
+    SQS2 = np.sin(qp0[:, 0])
+    S1 = np.sin(qa[:, 0])
     t1 = 0.2*S1
     t2 = SQS2*t1
     t3 = 0.25 - 0.05*C1
@@ -1168,8 +1163,8 @@ def _batch_passive(qa, qp0):
     t10 = 1.0/JN221
     Q2_2 = -EN22*t10 + Q2_1
     Q3_2 = Q3_1 - t10*(-EN21*JN221 - EN22*t9)
-    SQ2_2 = np.sin(Q2_2)
     CQ2_2 = np.cos(Q2_2)
+    SQ2_2 = np.sin(Q2_2)
     t11 = SQ2_2*t1
     EN31 = 0.2*C1*CQ2_2 - Q3_2 - t11 - t3
     t12 = CQ2_2*t1 + SQ2_2*t5
@@ -1204,8 +1199,8 @@ def _batch_passive(qa, qp0):
     t19 = 1.0/JN521
     Q2_5 = -EN52*t19 + Q2_4
     Q3_5 = Q3_4 - t19*(-EN51*JN521 - EN52*t18)
-    CQ2_5 = np.cos(Q2_5)
     SQ2_5 = np.sin(Q2_5)
+    CQ2_5 = np.cos(Q2_5)
     t20 = SQ2_5*t1
     EN61 = 0.2*C1*CQ2_5 - Q3_5 - t20 - t3
     t21 = CQ2_5*t1 + SQ2_5*t5
@@ -1216,8 +1211,8 @@ def _batch_passive(qa, qp0):
     t22 = 1.0/JN621
     Q2_6 = -EN62*t22 + Q2_5
     Q3_6 = Q3_5 - t22*(-EN61*JN621 - EN62*t21)
-    SQ2_6 = np.sin(Q2_6)
     CQ2_6 = np.cos(Q2_6)
+    SQ2_6 = np.sin(Q2_6)
     NEWTON_OK = np.maximum(0, -9.999999999999998e+19*(CQ2_6*t1 + SQ2_6*t5 + t4)*(CQ2_6*t1 + SQ2_6*t5 + t4) - 9.999999999999998e+19*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3)*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3) + 1)
     if not np.all(np.abs(NEWTON_OK) > SINGULAR_EPS):
         raise Singular("passive: NEWTON_OK vanishes in a state")
@@ -1241,10 +1236,10 @@ def loop_jacobian(qa, qp):
     """
     if np.ndim(qa) > 1:
         return _batch_loop_jacobian(qa, qp)
-    S2 = sin(qp[0])
     C1 = cos(qa[0])
-    S1 = sin(qa[0])
     C2 = cos(qp[0])
+    S1 = sin(qa[0])
+    S2 = sin(qp[0])
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1268,10 +1263,10 @@ def _batch_loop_jacobian(qa, qp):
     qa = np.asarray(qa, dtype=float)
     qp = np.asarray(qp, dtype=float)
     N = qa.shape[0]
-    S2 = np.sin(qp[:, 0])
     C1 = np.cos(qa[:, 0])
-    S1 = np.sin(qa[:, 0])
     C2 = np.cos(qp[:, 0])
+    S1 = np.sin(qa[:, 0])
+    S2 = np.sin(qp[:, 0])
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1309,10 +1304,10 @@ def loop_rates(qa, qp, qda, qdda):
     """
     if np.ndim(qa) > 1:
         return _batch_loop_rates(qa, qp, qda, qdda)
-    S2 = sin(qp[0])
     C1 = cos(qa[0])
-    S1 = sin(qa[0])
     C2 = cos(qp[0])
+    S1 = sin(qa[0])
+    S2 = sin(qp[0])
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1348,10 +1343,10 @@ def _batch_loop_rates(qa, qp, qda, qdda):
     qda = np.asarray(qda, dtype=float)
     qdda = np.asarray(qdda, dtype=float)
     N = qa.shape[0]
-    S2 = np.sin(qp[:, 0])
     C1 = np.cos(qa[:, 0])
-    S1 = np.sin(qa[:, 0])
     C2 = np.cos(qp[:, 0])
+    S1 = np.sin(qa[:, 0])
+    S2 = np.sin(qp[:, 0])
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1416,10 +1411,10 @@ def idm_closed(qa, qp, qda, qdda, base):
     Input qp (2 values): passive joint variables [q2, q3] (from passive)
     Input qda (1 values): actuated joint velocities
     Input qdda (1 values): actuated joint accelerations
-    Input base (14 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Input base (13 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
     Returns tau (1 values): actuated joint torques/forces [1]
 
-    Cost: 63 mul, 36 add, 1 div, 7 fn.
+    Cost: 62 mul, 35 add, 1 div, 7 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -1428,10 +1423,10 @@ def idm_closed(qa, qp, qda, qdda, base):
     """
     if np.ndim(qa) > 1:
         return _batch_idm_closed(qa, qp, qda, qdda, base)
-    S2 = sin(qp[0])
     C1 = cos(qa[0])
-    S1 = sin(qa[0])
     C2 = cos(qp[0])
+    S1 = sin(qa[0])
+    S2 = sin(qp[0])
     DV133 = qda[0]*qda[0]
     t1 = 0.2*C1
     t2 = 0.2*S1
@@ -1468,12 +1463,12 @@ def idm_closed(qa, qp, qda, qdda, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    F33 = base[11]*qdd3
+    F33 = base[10]*qdd3
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qda[0]) + base[4]*qda[0] + N13
-    GAM2 = base[9]*_sign(qd2) + base[10]*qd2 + base[8]*qdd2 + No23
-    GAM3 = F33 + base[12]*_sign(qd3) + base[13]*qd3
+    GAM2 = base[8]*_sign(qd2) + base[9]*qd2 + No23
+    GAM3 = F33 + base[11]*_sign(qd3) + base[12]*qd3
     tau = np.array([GAM1 + GAM2*W21 + GAM3*W31]).reshape(1)
     return tau
 
@@ -1485,10 +1480,10 @@ def _batch_idm_closed(qa, qp, qda, qdda, base):
     qda = np.asarray(qda, dtype=float)
     qdda = np.asarray(qdda, dtype=float)
     N = qa.shape[0]
-    S2 = np.sin(qp[:, 0])
     C1 = np.cos(qa[:, 0])
-    S1 = np.sin(qa[:, 0])
     C2 = np.cos(qp[:, 0])
+    S1 = np.sin(qa[:, 0])
+    S2 = np.sin(qp[:, 0])
     DV133 = qda[:, 0]*qda[:, 0]
     t1 = 0.2*C1
     t2 = 0.2*S1
@@ -1525,12 +1520,12 @@ def _batch_idm_closed(qa, qp, qda, qdda, base):
     F21 = -DV233*base[6] - base[7]*WP23
     F22 = -DV233*base[7] + base[6]*WP23
     No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    F33 = base[11]*qdd3
+    F33 = base[10]*qdd3
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qda[:, 0]) + base[4]*qda[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd2) + base[10]*qd2 + base[8]*qdd2 + No23
-    GAM3 = F33 + base[12]*np.sign(qd3) + base[13]*qd3
+    GAM2 = base[8]*np.sign(qd2) + base[9]*qd2 + No23
+    GAM3 = F33 + base[11]*np.sign(qd3) + base[12]*qd3
     tau = _columns(N, [GAM1 + GAM2*W21 + GAM3*W31]).reshape(N, 1)
     return tau
 
@@ -1540,10 +1535,10 @@ def inertia_closed(qa, qp, base):
 
     Input qa (1 values): actuated joint variables [q1]
     Input qp (2 values): passive joint variables [q2, q3] (from passive)
-    Input base (14 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Input base (13 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
     Returns A (1 values): A_a, 1 x 1 row-major
 
-    Cost: 22 mul, 14 add, 1 div, 4 fn.
+    Cost: 22 mul, 13 add, 1 div, 4 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -1552,11 +1547,10 @@ def inertia_closed(qa, qp, base):
     """
     if np.ndim(qa) > 1:
         return _batch_inertia_closed(qa, qp, base)
-    S2 = sin(qp[0])
     C1 = cos(qa[0])
-    S1 = sin(qa[0])
     C2 = cos(qp[0])
-    A22 = base[8] + base[5]
+    S1 = sin(qa[0])
+    S2 = sin(qp[0])
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1575,8 +1569,8 @@ def inertia_closed(qa, qp, base):
     JC1ZZ = 0.1*AS2X + base[5] + base[0]
     AN21Z = 0.05*AS2X + base[5]
     AG11 = AN21Z*W21 + JC1ZZ
-    AG21 = A22*W21 + AN21Z
-    AG31 = base[11]*W31
+    AG21 = AN21Z + W21*base[5]
+    AG31 = base[10]*W31
     AA11 = AG11 + AG21*W21 + AG31*W31
     A = np.array([AA11]).reshape(1, 1)
     return A
@@ -1587,11 +1581,10 @@ def _batch_inertia_closed(qa, qp, base):
     qa = np.asarray(qa, dtype=float)
     qp = np.asarray(qp, dtype=float)
     N = qa.shape[0]
-    S2 = np.sin(qp[:, 0])
     C1 = np.cos(qa[:, 0])
-    S1 = np.sin(qa[:, 0])
     C2 = np.cos(qp[:, 0])
-    A22 = base[8] + base[5]
+    S1 = np.sin(qa[:, 0])
+    S2 = np.sin(qp[:, 0])
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1610,8 +1603,8 @@ def _batch_inertia_closed(qa, qp, base):
     JC1ZZ = 0.1*AS2X + base[5] + base[0]
     AN21Z = 0.05*AS2X + base[5]
     AG11 = AN21Z*W21 + JC1ZZ
-    AG21 = A22*W21 + AN21Z
-    AG31 = base[11]*W31
+    AG21 = AN21Z + W21*base[5]
+    AG31 = base[10]*W31
     AA11 = AG11 + AG21*W21 + AG31*W31
     A = _columns(N, [AA11]).reshape(N, 1, 1)
     return A
@@ -1622,7 +1615,7 @@ def gravity_closed(qa, qp, base):
 
     Input qa (1 values): actuated joint variables [q1]
     Input qp (2 values): passive joint variables [q2, q3] (from passive)
-    Input base (14 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Input base (13 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
     Returns Q (1 values): actuated gravity torques
 
     Cost: 16 mul, 8 add, 1 div, 4 fn.
@@ -1634,10 +1627,10 @@ def gravity_closed(qa, qp, base):
     """
     if np.ndim(qa) > 1:
         return _batch_gravity_closed(qa, qp, base)
-    S2 = sin(qp[0])
     C1 = cos(qa[0])
-    S1 = sin(qa[0])
     C2 = cos(qp[0])
+    S1 = sin(qa[0])
+    S2 = sin(qp[0])
     t2 = C1*C2 - S1*S2
     t1 = 0.2*t2
     JL121 = 0.05*C1 + t1
@@ -1662,10 +1655,10 @@ def _batch_gravity_closed(qa, qp, base):
     qa = np.asarray(qa, dtype=float)
     qp = np.asarray(qp, dtype=float)
     N = qa.shape[0]
-    S2 = np.sin(qp[:, 0])
     C1 = np.cos(qa[:, 0])
-    S1 = np.sin(qa[:, 0])
     C2 = np.cos(qp[:, 0])
+    S1 = np.sin(qa[:, 0])
+    S2 = np.sin(qp[:, 0])
     t2 = C1*C2 - S1*S2
     t1 = 0.2*t2
     JL121 = 0.05*C1 + t1
@@ -1692,10 +1685,10 @@ def ddm_closed(qa, qp, qda, tau, base):
     Input qp (2 values): passive joint variables [q2, q3] (from passive)
     Input qda (1 values): actuated joint velocities
     Input tau (1 values): actuated joint torques/forces
-    Input base (14 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Input base (13 values): base inertial parameters, in the order of SLIDERCRANK_BASE_NAMES
     Returns qdda (1 values): actuated joint accelerations
 
-    Cost: 69 mul, 41 add, 2 div, 7 fn.
+    Cost: 68 mul, 39 add, 2 div, 7 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -1704,12 +1697,11 @@ def ddm_closed(qa, qp, qda, tau, base):
     """
     if np.ndim(qa) > 1:
         return _batch_ddm_closed(qa, qp, qda, tau, base)
-    S2 = sin(qp[0])
     C1 = cos(qa[0])
-    S1 = sin(qa[0])
     C2 = cos(qp[0])
+    S1 = sin(qa[0])
+    S2 = sin(qp[0])
     DV133 = qda[0]*qda[0]
-    A22 = base[8] + base[5]
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1741,18 +1733,18 @@ def ddm_closed(qa, qp, qda, tau, base):
     F21 = -DV233*base[6] - base[7]*WD2
     F22 = -DV233*base[7] + base[6]*WD2
     No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5]
-    F33 = base[11]*WD3
+    F33 = base[10]*WD3
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = base[3]*_sign(qda[0]) + base[4]*qda[0] + N13
-    GAM2 = base[9]*_sign(qd2) + base[10]*qd2 + base[8]*WD2 + No23
-    GAM3 = F33 + base[12]*_sign(qd3) + base[13]*qd3
+    GAM2 = base[8]*_sign(qd2) + base[9]*qd2 + No23
+    GAM3 = F33 + base[11]*_sign(qd3) + base[12]*qd3
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.1*AS2X + base[5] + base[0]
     AN21Z = 0.05*AS2X + base[5]
     AG11 = AN21Z*W21 + JC1ZZ
-    AG21 = A22*W21 + AN21Z
-    AG31 = base[11]*W31
+    AG21 = AN21Z + W21*base[5]
+    AG31 = base[10]*W31
     AA11 = AG11 + AG21*W21 + AG31*W31
     if not abs(AA11) > SINGULAR_EPS:
         raise Singular("ddm_closed: AA11 = AG11 + AG21*W21 + AG31*W31 vanishes")
@@ -1770,12 +1762,11 @@ def _batch_ddm_closed(qa, qp, qda, tau, base):
     qda = np.asarray(qda, dtype=float)
     tau = np.asarray(tau, dtype=float)
     N = qa.shape[0]
-    S2 = np.sin(qp[:, 0])
     C1 = np.cos(qa[:, 0])
-    S1 = np.sin(qa[:, 0])
     C2 = np.cos(qp[:, 0])
+    S1 = np.sin(qa[:, 0])
+    S2 = np.sin(qp[:, 0])
     DV133 = qda[:, 0]*qda[:, 0]
-    A22 = base[8] + base[5]
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1807,18 +1798,18 @@ def _batch_ddm_closed(qa, qp, qda, tau, base):
     F21 = -DV233*base[6] - base[7]*WD2
     F22 = -DV233*base[7] + base[6]*WD2
     No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5]
-    F33 = base[11]*WD3
+    F33 = base[10]*WD3
     FDI22 = C2*F22 + F21*S2
     N13 = 0.05*FDI22 + No13 + No23
     GAM1 = base[3]*np.sign(qda[:, 0]) + base[4]*qda[:, 0] + N13
-    GAM2 = base[9]*np.sign(qd2) + base[10]*qd2 + base[8]*WD2 + No23
-    GAM3 = F33 + base[12]*np.sign(qd3) + base[13]*qd3
+    GAM2 = base[8]*np.sign(qd2) + base[9]*qd2 + No23
+    GAM3 = F33 + base[11]*np.sign(qd3) + base[12]*qd3
     AS2X = C2*base[6] - base[7]*S2
     JC1ZZ = 0.1*AS2X + base[5] + base[0]
     AN21Z = 0.05*AS2X + base[5]
     AG11 = AN21Z*W21 + JC1ZZ
-    AG21 = A22*W21 + AN21Z
-    AG31 = base[11]*W31
+    AG21 = AN21Z + W21*base[5]
+    AG31 = base[10]*W31
     AA11 = AG11 + AG21*W21 + AG31*W31
     if not np.all(np.abs(AA11) > SINGULAR_EPS):
         raise Singular("ddm_closed: AA11 vanishes in a state")
@@ -1830,15 +1821,15 @@ def _batch_ddm_closed(qa, qp, qda, tau, base):
 
 
 def regressor_closed(qa, qp, qda, qdda):
-    """Identification model of the closed structure: Gamma_a = G' Phi(q, qd, qdd) chi, chi the tree's base parameters.
+    """Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method).
 
     Input qa (1 values): actuated joint variables [q1]
     Input qp (2 values): passive joint variables [q2, q3] (from passive)
     Input qda (1 values): actuated joint velocities
     Input qdda (1 values): actuated joint accelerations
-    Returns Phi (14 values): Phi_a = G' Phi, 1 x 14 row-major; column k multiplies the tree's base parameter k
+    Returns Phi (12 values): Phi_a, 1 x 12 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
 
-    Cost: 55 mul, 25 add, 1 div, 7 fn.
+    Cost: 45 mul, 22 add, 1 div, 7 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -1847,10 +1838,10 @@ def regressor_closed(qa, qp, qda, qdda):
     """
     if np.ndim(qa) > 1:
         return _batch_regressor_closed(qa, qp, qda, qdda)
-    S2 = sin(qp[0])
     C1 = cos(qa[0])
-    S1 = sin(qa[0])
     C2 = cos(qp[0])
+    S1 = sin(qa[0])
+    S2 = sin(qp[0])
     DV133 = qda[0]*qda[0]
     dGAM1_FS1 = _sign(qda[0])
     t1 = 0.2*C1
@@ -1858,39 +1849,36 @@ def regressor_closed(qa, qp, qda, qdda):
     t3 = C2*t2 + S2*t1
     t4 = -0.05*S1 - t3
     t6 = C2*t1 - S2*t2
-    t7 = 0.05*C1 + t6
+    JL121 = 0.05*C1 + t6
     JL122 = t6
     if not abs(JL122) > SINGULAR_EPS:
         raise Singular("regressor_closed: JL122 = t6 vanishes")
     IJ1 = 1.0/JL122
     MI121 = -IJ1*JL122
     MI122 = -IJ1*t3
-    W21 = -IJ1*t7
-    W31 = -MI121*t4 - MI122*t7
+    W21 = -IJ1*JL121
+    W31 = -JL121*MI122 - MI121*t4
     qd2 = W21*qda[0]
     qd3 = W31*qda[0]
-    t14 = qda[0] + qd2
-    GL11 = qda[0]*(-qda[0]*t7 - qd2*t6) - qd2*t14*t6
-    GL12 = qda[0]*(qda[0]*t4 - qd2*t3) - qd2*t14*t3
+    GL12 = qda[0]*(qda[0]*t4 - qd2*t3) - qd2*t3*(qda[0] + qd2)
     WD2 = -GL12*IJ1
-    WD3 = -GL11*MI121 - GL12*MI122
     qdd2 = W21*qdda[0] + WD2
-    qdd3 = W31*qdda[0] + WD3
     VP11 = 9.81*S1
     VP12 = 9.81*C1
+    W23 = qda[0] + qd2
     WP23 = qdda[0] + qdd2
-    t12 = -0.05*DV133 + VP11
-    t13 = VP12 + 0.05*qdda[0]
-    VP21 = C2*t12 + S2*t13
-    VP22 = C2*t13 - S2*t12
-    DV233 = t14*t14
+    t9 = -0.05*DV133 + VP11
+    t10 = VP12 + 0.05*qdda[0]
+    VP21 = C2*t9 + S2*t10
+    VP22 = C2*t10 - S2*t9
+    DV233 = W23*W23
     dFDI21_MX2 = -C2*DV233 - S2*WP23
     dFDI21_MY2 = -C2*WP23 + DV233*S2
     dN13_MX2 = VP22 - 0.05*dFDI21_MY2
     dN13_MY2 = -VP21 + 0.05*dFDI21_MX2
     dGAM2_FS2 = _sign(qd2)
     dGAM3_FS3 = _sign(qd3)
-    Phi = np.array([qdda[0], VP12, -VP11, dGAM1_FS1, qda[0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*qdd2, W21*dGAM2_FS2, W21*qd2, W31*qdd3, W31*dGAM3_FS3, W31*qd3]).reshape(1, 14)
+    Phi = np.array([qdda[0], VP12, -VP11, dGAM1_FS1, qda[0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*dGAM2_FS2, W21*qd2, W31*dGAM3_FS3, W31*qd3]).reshape(1, 12)
     return Phi
 
 
@@ -1901,10 +1889,10 @@ def _batch_regressor_closed(qa, qp, qda, qdda):
     qda = np.asarray(qda, dtype=float)
     qdda = np.asarray(qdda, dtype=float)
     N = qa.shape[0]
-    S2 = np.sin(qp[:, 0])
     C1 = np.cos(qa[:, 0])
-    S1 = np.sin(qa[:, 0])
     C2 = np.cos(qp[:, 0])
+    S1 = np.sin(qa[:, 0])
+    S2 = np.sin(qp[:, 0])
     DV133 = qda[:, 0]*qda[:, 0]
     dGAM1_FS1 = np.sign(qda[:, 0])
     t1 = 0.2*C1
@@ -1912,37 +1900,59 @@ def _batch_regressor_closed(qa, qp, qda, qdda):
     t3 = C2*t2 + S2*t1
     t4 = -0.05*S1 - t3
     t6 = C2*t1 - S2*t2
-    t7 = 0.05*C1 + t6
+    JL121 = 0.05*C1 + t6
     JL122 = t6
     if not np.all(np.abs(JL122) > SINGULAR_EPS):
         raise Singular("regressor_closed: JL122 vanishes in a state")
     IJ1 = 1.0/JL122
     MI121 = -IJ1*JL122
     MI122 = -IJ1*t3
-    W21 = -IJ1*t7
-    W31 = -MI121*t4 - MI122*t7
+    W21 = -IJ1*JL121
+    W31 = -JL121*MI122 - MI121*t4
     qd2 = W21*qda[:, 0]
     qd3 = W31*qda[:, 0]
-    t14 = qda[:, 0] + qd2
-    GL11 = qda[:, 0]*(-qda[:, 0]*t7 - qd2*t6) - qd2*t14*t6
-    GL12 = qda[:, 0]*(qda[:, 0]*t4 - qd2*t3) - qd2*t14*t3
+    GL12 = qda[:, 0]*(qda[:, 0]*t4 - qd2*t3) - qd2*t3*(qda[:, 0] + qd2)
     WD2 = -GL12*IJ1
-    WD3 = -GL11*MI121 - GL12*MI122
     qdd2 = W21*qdda[:, 0] + WD2
-    qdd3 = W31*qdda[:, 0] + WD3
     VP11 = 9.81*S1
     VP12 = 9.81*C1
+    W23 = qda[:, 0] + qd2
     WP23 = qdda[:, 0] + qdd2
-    t12 = -0.05*DV133 + VP11
-    t13 = VP12 + 0.05*qdda[:, 0]
-    VP21 = C2*t12 + S2*t13
-    VP22 = C2*t13 - S2*t12
-    DV233 = t14*t14
+    t9 = -0.05*DV133 + VP11
+    t10 = VP12 + 0.05*qdda[:, 0]
+    VP21 = C2*t9 + S2*t10
+    VP22 = C2*t10 - S2*t9
+    DV233 = W23*W23
     dFDI21_MX2 = -C2*DV233 - S2*WP23
     dFDI21_MY2 = -C2*WP23 + DV233*S2
     dN13_MX2 = VP22 - 0.05*dFDI21_MY2
     dN13_MY2 = -VP21 + 0.05*dFDI21_MX2
     dGAM2_FS2 = np.sign(qd2)
     dGAM3_FS3 = np.sign(qd3)
-    Phi = _columns(N, [qdda[:, 0], VP12, -VP11, dGAM1_FS1, qda[:, 0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*qdd2, W21*dGAM2_FS2, W21*qd2, W31*qdd3, W31*dGAM3_FS3, W31*qd3]).reshape(N, 1, 14)
+    Phi = _columns(N, [qdda[:, 0], VP12, -VP11, dGAM1_FS1, qda[:, 0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*dGAM2_FS2, W21*qd2, W31*dGAM3_FS3, W31*qd3]).reshape(N, 1, 12)
     return Phi
+
+
+def base_parameters_closed(chi):
+    """Base inertial parameters of the closed structure (12, against 13 for its equivalent tree): ZZR1 + 0.0025*M3; MXR1 + 0.05*M3; MY1; FS1; FV1; ZZ2 + 0.04*M3; MX2 + 0.2*M3; MY2; FS2; FV2; FS3; FV3.
+
+    Input chi (13 values): the equivalent tree's base parameters, in the order of SLIDERCRANK_BASE_NAMES
+    Returns chi_closed (12 values): the closed structure's base parameters, named after their first term: ZZR1, MXR1, MY1, FS1, FV1, ZZ2, MX2, MY2, FS2, FV2, FS3, FV3
+
+    Cost: 4 mul, 4 add, 0 div, 0 fn.
+
+    Called with chi of shape (N, 13) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(chi) > 1:
+        return _batch_base_parameters_closed(chi)
+    chi_closed = np.array([0.0025*chi[10] + chi[0], 0.05*chi[10] + chi[1], chi[2], chi[3], chi[4], 0.04*chi[10] + chi[5], 0.2*chi[10] + chi[6], chi[7], chi[8], chi[9], chi[11], chi[12]]).reshape(12)
+    return chi_closed
+
+
+def _batch_base_parameters_closed(chi):
+    """base_parameters_closed on N states (NumPy arrays, leading axis N)."""
+    chi = np.asarray(chi, dtype=float)
+    N = chi.shape[0]
+    chi_closed = _columns(N, [0.0025*chi[:, 10] + chi[:, 0], 0.05*chi[:, 10] + chi[:, 1], chi[:, 2], chi[:, 3], chi[:, 4], 0.04*chi[:, 10] + chi[:, 5], 0.2*chi[:, 10] + chi[:, 6], chi[:, 7], chi[:, 8], chi[:, 9], chi[:, 11], chi[:, 12]]).reshape(N, 12)
+    return chi_closed

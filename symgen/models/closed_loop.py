@@ -634,3 +634,41 @@ def ddm_closed(cl: Closure, tree: Program) -> Program:
     prog.inputs.insert(idx, Input("tau", tuple(tau), "actuated joint torques/forces"))
     prog.reserve("tau", *(s.name for s in tau))
     return prog
+
+
+def restrict_regressor(prog: Program, cb) -> Program:
+    """The closed regressor on the closed structure's base parameters only: the kept
+    columns of G' Phi (``closed_base_parameters``)."""
+    prog = prog.copy()
+    o = _output(prog, "Phi")
+    rows, cols = o.shape
+    exprs = [o.exprs[r * cols + c] for r in range(rows) for c in cb.kept]
+    prog.outputs[prog.outputs.index(o)] = type(o)(
+        "Phi", (rows, len(cb.kept)), exprs,
+        f"Phi_a, {rows} x {len(cb.kept)} row-major; column k multiplies the closed "
+        "structure's base parameter k (base_parameters_closed)")
+    prog.doc = ("Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, "
+                "qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; "
+                "numerical rank of G' Phi, Gautier's method).")
+    return prog
+
+
+def base_parameters_closed(cl: Closure, cb, base) -> Program:
+    """chi_closed = chi_kept + K chi_dropped from the tree's base parameters chi."""
+    robot = cl.robot
+    prog = Program(name="base_parameters_closed", doc="", constants={})
+    chi = base.symbols
+    prog.add_input("chi", chi, f"the equivalent tree's base parameters, in the order of "
+                   f"{robot.name.upper()}_BASE_NAMES")
+    out = []
+    for r, k in enumerate(cb.kept):
+        e = chi[k] + sum(sp.Float(c) * chi[d] if c != int(c) else int(c) * chi[d]
+                         for c, d in zip(cb.K[r], cb.dropped) if c != 0)
+        out.append(e)
+    relations = cb.relations()
+    prog.doc = (f"Base inertial parameters of the closed structure ({len(cb.kept)}, against "
+                f"{len(chi)} for its equivalent tree): " + "; ".join(relations) + ".")
+    prog.add_output("chi_closed", (len(out),), out, "the closed structure's base parameters, "
+                    "named after their first term: " + ", ".join(
+                        cb.names[k] for k in cb.kept))
+    return prog

@@ -78,13 +78,16 @@ def _closed(d: RobotData) -> list[list[Program]]:
         return []
     cl, g, b = d.closure, d.gyro, d.base
     c = closed_loop
-    return [[c.passive(cl)], [c.loop_jacobian(cl)], [c.loop_rates(cl)],
+    regressor = c.regressor_closed(cl, dynamics.regressor(r, b))
+    rates = c.loop_rates(cl)
+    cb = d.closed_base(regressor, rates)
+    return [[c.passive(cl)], [c.loop_jacobian(cl)], [rates],
             [c.dgm_closed(cl, geometry.dgm(r, o)) for o in ("backward", "forward")],
             [c.idm_closed(cl, dynamics.idm(r, gyro=g, base=b))],
             [c.inertia_closed(cl, dynamics.inertia(r, "composite", b))],
             [c.gravity_closed(cl, dynamics.gravity(r, b))],
             [c.ddm_closed(cl, dynamics.fused_dynamics(r, g, "composite", b))],
-            [c.regressor_closed(cl, dynamics.regressor(r, b))]]
+            [c.restrict_regressor(regressor, cb)], [c.base_parameters_closed(cl, cb, b)]]
 
 
 MODELS: dict[str, Model] = {

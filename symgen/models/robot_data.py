@@ -2,7 +2,8 @@
 model builders explicitly (as Pinocchio keeps a model's derived quantities in its Data):
 
 - ``base``: the base inertial parameters (``symgen.base_parameters``);
-- ``closure``: a closed structure's loops (``symgen.loops``) and their solution;
+- ``closure``: a closed structure's loops (``symgen.loops``) and their solution, and
+  ``closed_base``: its base parameters;
 - ``gyro``: the form of the gyroscopic term w x (J w) that makes this robot's IDM cheapest
   (``dynamics.best_gyro``), used by every Newton-Euler based model.
 
@@ -24,6 +25,7 @@ class RobotData:
     _base: BaseParameters | None = None
     _gyro: str | None = None
     _closure: object | None = None
+    _closed_base: object | None = None
 
     @property
     def base(self) -> BaseParameters:
@@ -49,3 +51,15 @@ class RobotData:
 
             self._closure = Closure(analyze(self.robot))
         return self._closure
+
+    def closed_base(self, regressor, rates):
+        """A closed structure's base parameters (``closed_base_parameters``), from its
+        regressor in the tree's base parameters and its loop rates (unoptimized
+        programs, optimized here once)."""
+        if self._closed_base is None:
+            from ..closed_base_parameters import compute
+            from ..passes import optimize
+
+            self._closed_base = compute(self.closure, [optimize(rates), optimize(regressor)],
+                                        self.base)
+        return self._closed_base

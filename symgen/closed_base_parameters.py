@@ -1,0 +1,135 @@
+"""Base inertial parameters of a closed structure (Khalil & Dombre, ch. 12: the base
+parameters of closed chains, by the numerical method of Gautier 1991).
+
+The closed structure's identification model is Gamma_a = Phi_a chi, Phi_a = G' Phi with
+chi the equivalent tree's base parameters. The loops make more columns of Phi_a dependent
+(the links of a parallelogram move together; a loop link's parameters combine with its
+neighbours'), so that fewer combinations are identifiable. Which: Phi_a is evaluated on
+random closed states (the generated Python of ``passive``, ``loop_rates`` and
+``regressor_closed``, compiled in memory), its columns scaled to unit norm, and kept in
+order when they raise the rank (so that, as in the tree's regrouping, a parameter of an
+earlier link absorbs those of later ones); each dropped column is the kept ones times K
+(least squares, checked to 1e-9), so that
+
+    chi_closed = chi_kept + K chi_dropped,   Gamma_a = Phi_a[:, kept] chi_closed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import sympy as sp
+
+RANK_TOL = 1e-8
+SAMPLES = 60
+
+
+@dataclass(frozen=True)
+class ClosedBase:
+    names: list[str]  # the tree's base parameters (columns of the full Phi_a)
+    kept: list[int]  # the closed structure's base parameters: these columns
+    K: np.ndarray  # len(kept) x len(dropped)
+    dropped: list[int]
+
+    def relations(self) -> list[str]:
+        out = []
+        for r, k in enumerate(self.kept):
+            text = self.names[k]
+            for c, d in zip(self.K[r], self.dropped):
+                if c != 0:
+                    mag = "" if abs(c) == 1 else f"{_num(abs(c))}*"
+                    text += f" {'-' if c < 0 else '+'} {mag}{self.names[d]}"
+            out.append(text)
+        return out
+
+
+def _num(x: float) -> str:
+    return repr(float(x)) if x != round(x) else str(int(round(x)))
+
+
+def _clean(x: float) -> float:
+    """Integers and zeros exact; other coefficients (ratios of lengths) to 12 digits, what
+    the least squares give them to."""
+    r = round(x)
+    if abs(x - r) < 1e-10:
+        return float(r)
+    return 0.0 if abs(x) < 1e-12 else float(f"{x:.12g}")
+
+
+def compute(cl, programs, base) -> ClosedBase:
+    """``programs``: the optimized passive, loop_rates and regressor_closed (with every
+    tree base parameter as a column); ``base``: the tree's base parameters."""
+    from .backends.python import printer
+
+    robot = cl.robot
+    text = _module(robot, programs, printer)
+    ns: dict = {}
+    exec(compile(text, f"<closed base parameters of {robot.name}>", "exec"), ns)
+    rng = np.random.default_rng(7)
+    an = cl.an
+    lims = [f.limits or (-np.pi, np.pi) for f in robot.actuated]
+    grav = [-9.81 for g in robot.gravity if not sp.sympify(g).is_number]
+    rows = []
+    tries = 0
+    while len(rows) < SAMPLES and tries < 20 * SAMPLES:
+        tries += 1
+        qa = np.array([rng.uniform(lo, hi) for lo, hi in lims])
+        q = an.solve(qa)
+        if q is None:
+            continue
+        qp = q[an.passive]
+        qda, qdda = rng.normal(size=len(qa)), rng.normal(size=len(qa))
+        try:
+            args = {"qa": qa, "qp": qp, "qda": qda, "qdda": qdda, "grav": np.array(grav)}
+            rates = ns["loop_rates"]
+            phi = ns["regressor_closed"]
+            rates(*[args[a] for a in _arg_names(rates)])
+            Phi = phi(*[args[a] for a in _arg_names(phi)])
+        except ns["Singular"]:
+            continue
+        rows.append(np.asarray(Phi, dtype=float).reshape(len(qa), -1))
+    if len(rows) < SAMPLES // 2:
+        raise RuntimeError(f"{robot.name}: too few closed states for the base parameters")
+    W = np.vstack(rows)
+    norms = np.linalg.norm(W, axis=0)
+    live = [c for c in range(W.shape[1]) if norms[c] > 1e-12 * norms.max()]
+    S = W[:, live] / norms[live]
+    kept_local: list[int] = []
+    for c in range(S.shape[1]):  # unit columns: a dependent one leaves sv ~ 1e-14
+        trial = kept_local + [c]
+        if np.linalg.svd(S[:, trial], compute_uv=False)[-1] > RANK_TOL:
+            kept_local = trial
+    kept = [live[c] for c in kept_local]
+    dropped = [c for c in range(W.shape[1]) if c not in kept]
+    K = np.zeros((len(kept), len(dropped)))
+    if dropped:
+        K, *_ = np.linalg.lstsq(W[:, kept], W[:, dropped], rcond=None)
+        err = np.abs(W[:, kept] @ K - W[:, dropped]).max()
+        if err > 1e-9 * max(1.0, np.abs(W).max()):
+            raise RuntimeError(f"{robot.name}: a dropped column of the closed regressor is "
+                               f"no combination of the kept ones ({err:.2g})")
+        K = np.vectorize(_clean)(K)
+    return ClosedBase([s.name for s in base.symbols], kept, K, dropped)
+
+
+def _arg_names(fn) -> list[str]:
+    import inspect
+
+    return list(inspect.signature(fn).parameters)
+
+
+def _module(robot, programs, printer) -> str:
+    """The programs as plain Python functions (scalar, NumPy), for evaluation here."""
+    lines = ["import numpy as np", f"from math import {', '.join(printer.MATH_FUNCTIONS)}",
+             "SINGULAR_EPS = 1e-12", "class Singular(ArithmeticError):", "    pass",
+             "def _sign(x):", "    return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)"]
+    lines += [f"{k} = {v!r}" for k, v in sorted(robot.constants.items())]
+    for prog in programs:
+        f = printer.print_function(prog)
+        args = ", ".join(a.name for a in f.args if not a.is_output)
+        lines.append(f"def {f.name}({args}):")
+        lines += [f"    {b}" for b in f.body] or ["    pass"]
+        outs = ", ".join(text for _, text in f.extra["outputs"])
+        lines.append(f"    return {outs}")
+    return "\n".join(lines) + "\n"
