@@ -51,6 +51,11 @@ def summary(robot: Robot) -> str:
         out.append(f"source: {robot.source}")
     kinds = "".join("RP-"[f.sigma] for f in robot.frames)
     out.append(f"{robot.dof} joints ({kinds}), {robot.n_frames} frames")
+    if robot.cuts:
+        act = ", ".join(f"q{f.j}" for f in robot.actuated)
+        out.append(f"closed: {len(robot.cuts)} loop{'s' if len(robot.cuts) > 1 else ''} "
+                   f"(cut frames {', '.join(str(c.frame.j) for c in robot.cuts)}), "
+                   f"{len(robot.actuated)} actuated joints ({act})")
     out.append("")
     out.append(parameter_table(robot))
     if robot.constants:

@@ -302,7 +302,10 @@ def _build(ck: _Checker, root: Located) -> Robot | None:
         base_inertia=base_inertia,
         cuts=cuts,
     )
-    if cuts or robot.passive:
+    if cuts and floating:
+        ck.error(top["base"], "base", "closed loops on a floating base are not supported: "
+                 "model the loops on a fixed base")
+    elif cuts or robot.passive:
         _check_loops(ck, top["frames"].value, robot)
     return robot
 

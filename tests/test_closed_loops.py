@@ -373,7 +373,8 @@ def test_closed_ddm_against_constraint_dynamics(closed):
         a = pin.constraintDynamics(m, data, ref.pin_q(q), ref.vec(qd), ref.vec(tau), contacts,
                                    cdatas, prox)
         ref_qdd = ref.back(a)
-        np.testing.assert_allclose(qdda, ref_qdd[ref.act], atol=1e-8 * (1 + np.abs(ref_qdd).max()))
+        np.testing.assert_allclose(qdda, ref_qdd[ref.act],
+                                   atol=1e-10 * (1 + np.abs(ref_qdd).max()))
 
 
 def test_singular_loop_reports_status(closed):
@@ -413,6 +414,8 @@ frames:
      "8:", "a cut frame carries no link: no inertia"),
     (("closes: 4}", "closes: 4}\n  - {j: 6, ant: 3}"), "9:", "the cut frames \\(with "
      "closes\\) come last"),
+    (("gravity:", "base: floating\ngravity:"), "2:7", "base: closed loops on a floating "
+     "base are not supported"),
     (("  - {j: 5, ant: 2, d: 0.25, theta: q5, closes: 4}\n", ""), "5:24",
      "frames\\[2\\].mu: joint 2 is passive \\(mu: 0\\) in an open structure: nothing "
      "determines it"),
@@ -438,3 +441,15 @@ def test_closed_table_error_exit_code(tmp_path):
     res = CliRunner().invoke(main, ["build", str(bad), "-o", str(out)])
     assert res.exit_code == 2 and "bad.yaml:8:48: frames[5].closes" in res.output
     assert not out.exists()
+
+
+def test_show_describes_the_loops():
+    from click.testing import CliRunner
+
+    from symgen.cli import main
+
+    res = CliRunner().invoke(main, ["show", str(TABLE_PATHS["palletizer"])])
+    assert res.exit_code == 0
+    assert "closed: 1 loop (cut frames 10), 6 actuated joints (q1, q2, q4, q7, q8, q9)" \
+        in res.output
+    assert any(line.split()[-1:] == ["closes"] for line in res.output.splitlines())
