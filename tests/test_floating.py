@@ -31,8 +31,8 @@ def floating(request, generated_root):
     return g, std, model, data, rng
 
 
-def _state(g, rng):
-    n = g.robot.dof
+def _state(robot, rng):
+    n = robot.dof
     quat = pin.Quaternion(rng.normal(size=4)).normalized()
     s = dict(qj=rng.uniform(-1.2, 1.2, n), qd=rng.normal(size=n), qdd=rng.normal(size=n),
              R0=quat.toRotationMatrix(), pos=rng.normal(size=3), v0=rng.normal(size=3),
@@ -65,7 +65,7 @@ def _params(g, std):
 def test_idm_floating_against_rnea(floating):
     g, std, model, data, rng = floating
     for _ in range(20):
-        s = _state(g, rng)
+        s = _state(g.robot, rng)
         a = np.concatenate([s["a_spatial"], s["wd0"], s["qdd"]])
         ref = pin.rnea(model, data, s["q"], s["v"], a)
         F0, tau = _both(g, "idm_floating", s["qj"], s["qd"], s["qdd"], np.r_[s["v0"], s["w0"]],
@@ -80,7 +80,7 @@ def test_inertia_floating_against_crba(floating):
     g, std, model, data, rng = floating
     n = g.robot.dof + 6
     for _ in range(20):
-        s = _state(g, rng)
+        s = _state(g.robot, rng)
         M = pin.crba(model, data, s["q"])
         M = np.triu(M) + np.triu(M, 1).T
         (A,) = _both(g, "inertia_floating", s["qj"], *_params(g, std))
@@ -90,7 +90,7 @@ def test_inertia_floating_against_crba(floating):
 def test_ddm_floating_against_aba(floating):
     g, std, model, data, rng = floating
     for _ in range(20):
-        s = _state(g, rng)
+        s = _state(g.robot, rng)
         tau = rng.normal(size=g.robot.dof)
         fext = rng.normal(size=6)
         dV0, qdd = _both(g, "ddm_floating", s["qj"], s["qd"], np.r_[s["v0"], s["w0"]],
@@ -108,7 +108,7 @@ def test_com_and_momentum_floating_against_pinocchio(floating):
     g, std, model, data, rng = floating
     total = sum(i.mass for i in model.inertias)
     for _ in range(20):
-        s = _state(g, rng)
+        s = _state(g.robot, rng)
         mass, c, Jc = _both(g, "com_floating", s["qj"], *_params(g, std))
         assert mass[0] == pytest.approx(total, rel=1e-14)
         pin.centerOfMass(model, data, s["q"])
@@ -276,3 +276,43 @@ def test_floating_round_trip_through_urdf(tmp_path):
         a, b = (m.idm_floating(*args) for m in mods)
         for x, y in zip(a, b):
             np.testing.assert_allclose(x, y, rtol=1e-9, atol=1e-9)
+
+
+def test_floating_base_parameters_against_pinocchio(tmp_path):
+    """regressor_floating (on the base parameters found numerically, base link included)
+    times base_parameters_floating(chi_std) is Pinocchio's free-flyer rnea plus friction,
+    and the number of base parameters (rotor inertia and friction apart) is the rank of
+    Pinocchio's joint torque regressor with the free flyer."""
+    from helpers.generated import import_module
+
+    from symgen import codegen, table
+    from symgen.models.floating import standard_symbols, unknown
+    from symgen.writer import write_folder
+
+    robot = table.load(TABLE_PATHS["floating_tree"])
+    models = ("floating_regressor",)
+    built = codegen.build_models(robot, models)
+    write_folder(tmp_path / "out", codegen.render(robot, built, ("python",), models=models))
+    py = import_module(tmp_path / "out" / f"{robot.name}.py", "floating_base")
+    rng = np.random.default_rng(11)
+    std = standard_values(unknown(robot), rng)
+    names = [s.name for s in standard_symbols(unknown(robot))]
+    values = {f"{k}{j}": v for j, p in std.items() for k, v in p.items()}
+    chi = py.base_parameters_floating(np.array([values[n] for n in names]))
+    model, _, data = pinocchio_dynamics(robot, std, np.array([0.0, 0.0, -9.81]),
+                                        floating=True)
+    rows = []
+    for _ in range(30):
+        s = _state(robot, rng)
+        a = np.concatenate([s["a_spatial"], s["wd0"], s["qdd"]])
+        ref = pin.rnea(model, data, s["q"], s["v"], a)
+        ref[6:] += friction(robot, std, s["qd"])
+        Phi = py.regressor_floating(s["qj"], s["qd"], s["qdd"], np.r_[s["v0"], s["w0"]],
+                                    np.r_[s["a0"], s["wd0"]], s["R0"].ravel())
+        np.testing.assert_allclose(Phi @ chi, ref, atol=1e-10 * (1 + np.abs(ref).max()))
+        rows.append(pin.computeJointTorqueRegressor(model, data, s["q"], s["v"], a).copy())
+    sv = np.linalg.svd(np.vstack(rows), compute_uv=False)
+    rank = int((sv > 1e-9 * sv[0]).sum())
+    kept = built[-1].program.outputs[0].doc.split(": ")[-1].split(", ")
+    assert len([n for n in kept if not n.startswith(("IA", "FS", "FV"))]) == rank
+    assert len(kept) < len(names)

@@ -638,7 +638,7 @@ def ddm_closed(cl: Closure, tree: Program) -> Program:
 
 def restrict_regressor(prog: Program, cb) -> Program:
     """The closed regressor on the closed structure's base parameters only: the kept
-    columns of G' Phi (``closed_base_parameters``)."""
+    columns of G' Phi (``numeric_base_parameters``)."""
     prog = prog.copy()
     o = _output(prog, "Phi")
     rows, cols = o.shape

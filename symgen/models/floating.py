@@ -222,3 +222,77 @@ def momentum_floating(robot: Robot) -> Program:
                     "[p; k_G] linear momentum [kg m/s] and angular momentum about the centre "
                     "of mass [kg m^2/s], in frame 0")
     return prog
+
+
+def unknown(robot: Robot) -> Robot:
+    """``robot`` with every inertial parameter symbolic, the base's included (a fixed frame:
+    its body only; a passive joint: no rotor): the unknowns of identification."""
+    import dataclasses
+
+    frames = []
+    for f in robot.frames:
+        keys = INERTIAL_KEYS if f.is_joint else BODY
+        inertia = {k: (symbol(f"{k}{f.j}") if k in keys and not (k == "IA" and f.mu == 0)
+                       else sp.Integer(0)) for k in INERTIAL_KEYS}
+        frames.append(dataclasses.replace(f, inertia=inertia))
+    return dataclasses.replace(robot, frames=tuple(frames), notes=(),
+                               base_inertia={k: symbol(f"{k}0") for k in BODY})
+
+
+def standard_symbols(robot: Robot) -> list[sp.Symbol]:
+    """The ``std`` input's symbols, in order: the base's, then frame by frame."""
+    return [v for v in robot.base_inertia.values() if v.is_Symbol] + [
+        f.inertia[k] for f in robot.frames for k in INERTIAL_KEYS if f.inertia[k].is_Symbol]
+
+
+def regressor_floating_full(robot: Robot, gyro: str = "jw") -> Program:
+    """[F0; tau] = Phi_f chi: the derivative of idm_floating with respect to every standard
+    parameter (all unknown), (6 + n) x (13 n + 10)."""
+    from ..differentiate import derivatives
+
+    robot = unknown(robot)
+    prog = idm_floating(robot, gyro)
+    prog.name = "regressor_floating"
+    chi = standard_symbols(robot)
+    (F0, tau) = (prog.outputs[0], prog.outputs[1])
+    prog.outputs = []
+    prog.add_output("_y", (6 + robot.dof,), list(F0.exprs) + list(tau.exprs), "")
+    (Phi,) = derivatives(prog, chi, lambda k: chi[k].name)
+    prog.outputs = []
+    prog.inputs = [i for i in prog.inputs if i.name != "std"]
+    prog.add_output("Phi", (6 + robot.dof, len(chi)), [x for row in Phi for x in row], "")
+    return prog
+
+
+def regressor_floating(full: Program, nb, robot: Robot) -> Program:
+    """The floating regressor on the floating base's base parameters (the kept columns of
+    ``numeric_base_parameters.floating``)."""
+    prog = full.copy()
+    o = prog.outputs[0]
+    rows, cols = o.shape
+    prog.outputs = []
+    prog.add_output("Phi", (rows, len(nb.kept)),
+                    [o.exprs[r * cols + c] for r in range(rows) for c in nb.kept],
+                    f"Phi_f, {rows} x {len(nb.kept)} row-major, rows [F0 (6), tau (n)]; "
+                    "column k multiplies base parameter k (base_parameters_floating)")
+    prog.doc = ("Identification model of the floating-base robot: [F0; tau] = Phi_f(q, qd, "
+                "qdd, V0, dV0, R0) chi_f, chi_f its base parameters (base_parameters_floating;"
+                " numerical rank, Gautier's method), the base link's among them.")
+    return prog
+
+
+def base_parameters_floating(robot: Robot, nb) -> Program:
+    """chi_f = chi_kept + K chi_dropped from the standard parameters (all of them)."""
+    chi = standard_symbols(unknown(robot))
+    prog = Program(name="base_parameters_floating", doc="", constants={})
+    prog.add_input("chi_std", chi, "every standard parameter: the base's XX0..M0, then "
+                   "XXj..FVj frame by frame (rotor inertia of passive joints and fixed "
+                   "frames' IA, FS, FV excluded)")
+    out = [chi[k] + sum((int(c) if c == int(c) else sp.Float(c)) * chi[d]
+                        for c, d in zip(nb.K[r], nb.dropped) if c != 0)
+           for r, k in enumerate(nb.kept)]
+    prog.doc = (f"Base inertial parameters of the floating-base robot ({len(out)} of "
+                f"{len(chi)} standard ones): " + "; ".join(nb.relations()) + ".")
+    prog.add_output("chi_f", (len(out),), out, "base parameters, named after their first "
+                    "term: " + ", ".join(nb.names[k] for k in nb.kept))
+    return prog

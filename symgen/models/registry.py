@@ -70,6 +70,17 @@ def _floating(d: RobotData) -> list[list[Program]]:
             [floating.momentum_floating(r)]]
 
 
+def _floating_identification(d: RobotData) -> list[list[Program]]:
+    """A floating-base robot's regressor on its base parameters, found numerically."""
+    r = d.robot
+    if not r.floating:
+        return []
+    full = floating.regressor_floating_full(r, d.gyro)
+    nb = d.floating_base(full)
+    return [[floating.regressor_floating(full, nb, r)],
+            [floating.base_parameters_floating(r, nb)]]
+
+
 def _closed(d: RobotData) -> list[list[Program]]:
     """A closed structure's models in its actuated joints, each the tree's model closed
     by the loops' solution (``closed_loop``); nothing for an open structure."""
@@ -128,6 +139,9 @@ MODELS: dict[str, Model] = {
     # base and joint accelerations, the centre of mass and its Jacobian, the centroidal
     # momentum; nothing for a fixed base
     "floating": Model(_floating, "floating-base dynamics", dynamic=True, gyro=True),
+    "floating_regressor": Model(_floating_identification, "floating-base identification "
+                                "model on its base parameters (numerical)", dynamic=True,
+                                gyro=True, optional=True),
     # the iterative fallback of the IGM runs on transforms, the Jacobian and ikm's solver
     "igm": Model(lambda d: inverse_geometry.build_igm(d.robot),
                  "inverse geometric model by Paul's method", kind="igm",

@@ -26,6 +26,7 @@ class RobotData:
     _gyro: str | None = None
     _closure: object | None = None
     _closed_base: object | None = None
+    _floating_base: object | None = None
 
     @property
     def base(self) -> BaseParameters:
@@ -53,13 +54,25 @@ class RobotData:
         return self._closure
 
     def closed_base(self, regressor, rates):
-        """A closed structure's base parameters (``closed_base_parameters``), from its
+        """A closed structure's base parameters (``numeric_base_parameters``), from its
         regressor in the tree's base parameters and its loop rates (unoptimized
         programs, optimized here once)."""
         if self._closed_base is None:
-            from ..closed_base_parameters import compute
+            from ..numeric_base_parameters import closed
             from ..passes import optimize
 
-            self._closed_base = compute(self.closure, [optimize(rates), optimize(regressor)],
-                                        self.base)
+            self._closed_base = closed(self.closure, [optimize(rates), optimize(regressor)],
+                                       self.base)
         return self._closed_base
+
+    def floating_base(self, regressor):
+        """A floating-base robot's base parameters (``numeric_base_parameters``), from its
+        full regressor (unoptimized, optimized here once)."""
+        if self._floating_base is None:
+            from ..numeric_base_parameters import floating
+            from ..passes import optimize
+            from .floating import standard_symbols, unknown
+
+            names = [s.name for s in standard_symbols(unknown(self.robot))]
+            self._floating_base = floating(self.robot, optimize(regressor), names)
+        return self._floating_base
