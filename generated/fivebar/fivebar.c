@@ -1129,8 +1129,8 @@ int fivebar_loop_jacobian(const double qa[2], double W[4])
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double C2 = cos(t11);
     const double S2 = sin(t11);
+    const double C2 = cos(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double JL111 = -t13 - t2;
@@ -1205,8 +1205,8 @@ int fivebar_loop_rates(const double qa[2], const double qda[2], const double qdd
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double C2 = cos(t11);
     const double S2 = sin(t11);
+    const double C2 = cos(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double t14 = -t13 - t2;
@@ -1352,8 +1352,8 @@ int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdd
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double C2 = cos(t11);
     const double S2 = sin(t11);
+    const double C2 = cos(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double t14 = -t13 - t2;
@@ -1468,8 +1468,8 @@ int fivebar_inertia_closed(const double qa[2], const double base[20], double A[4
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double C2 = cos(t11);
     const double S2 = sin(t11);
+    const double C2 = cos(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double JL111 = -t13 - t2;
@@ -1560,8 +1560,8 @@ int fivebar_gravity_closed(const double qa[2], const double base[20], double Q[2
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double C2 = cos(t11);
     const double S2 = sin(t11);
+    const double C2 = cos(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double JL111 = -t13 - t2;
@@ -1650,8 +1650,8 @@ int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double C2 = cos(t11);
     const double S2 = sin(t11);
+    const double C2 = cos(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double t14 = -t13 - t2;
@@ -1791,8 +1791,8 @@ int fivebar_regressor_closed(const double qa[2], const double qda[2], const doub
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
-    const double C2 = cos(t11);
     const double S2 = sin(t11);
+    const double C2 = cos(t11);
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double t14 = -t13 - t2;

@@ -1693,8 +1693,8 @@ def loop_jacobian(qa):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = cos(t11)
     S2 = sin(t11)
+    C2 = cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     JL111 = -t13 - t2
@@ -1761,8 +1761,8 @@ def _batch_loop_jacobian(qa):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = np.cos(t11)
     S2 = np.sin(t11)
+    C2 = np.cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     JL111 = -t13 - t2
@@ -1843,8 +1843,8 @@ def loop_rates(qa, qda, qdda):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = cos(t11)
     S2 = sin(t11)
+    C2 = cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
@@ -1924,8 +1924,8 @@ def _batch_loop_rates(qa, qda, qdda):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = np.cos(t11)
     S2 = np.sin(t11)
+    C2 = np.cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
@@ -2106,8 +2106,8 @@ def idm_closed(qa, qda, qdda, base):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = cos(t11)
     S2 = sin(t11)
+    C2 = cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
@@ -2220,8 +2220,8 @@ def _batch_idm_closed(qa, qda, qdda, base):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = np.cos(t11)
     S2 = np.sin(t11)
+    C2 = np.cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
@@ -2342,8 +2342,8 @@ def inertia_closed(qa, base):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = cos(t11)
     S2 = sin(t11)
+    C2 = cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     JL111 = -t13 - t2
@@ -2426,8 +2426,8 @@ def _batch_inertia_closed(qa, base):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = np.cos(t11)
     S2 = np.sin(t11)
+    C2 = np.cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     JL111 = -t13 - t2
@@ -2522,8 +2522,8 @@ def gravity_closed(qa, base):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = cos(t11)
     S2 = sin(t11)
+    C2 = cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     JL111 = -t13 - t2
@@ -2604,8 +2604,8 @@ def _batch_gravity_closed(qa, base):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = np.cos(t11)
     S2 = np.sin(t11)
+    C2 = np.cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     JL111 = -t13 - t2
@@ -2702,8 +2702,8 @@ def ddm_closed(qa, qda, tau, base):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = cos(t11)
     S2 = sin(t11)
+    C2 = cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
@@ -2839,8 +2839,8 @@ def _batch_ddm_closed(qa, qda, tau, base):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = np.cos(t11)
     S2 = np.sin(t11)
+    C2 = np.cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
@@ -2989,8 +2989,8 @@ def regressor_closed(qa, qda, qdda):
     YL4 = -C3*t10 - S3*t9
     q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = cos(t11)
     S2 = sin(t11)
+    C2 = cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2
@@ -3094,8 +3094,8 @@ def _batch_regressor_closed(qa, qda, qdda):
     YL4 = -C3*t10 - S3*t9
     q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
     t11 = q2 - 0.3398369094541218
-    C2 = np.cos(t11)
     S2 = np.sin(t11)
+    C2 = np.cos(t11)
     t12 = 0.3*C2
     t13 = C1*t12 - 0.3*S1*S2
     t14 = -t13 - t2

@@ -702,10 +702,10 @@ void slidercrank_regressor_batch(int count, const double *SLIDERCRANK_RESTRICT q
 /* Geometric constraints: the passive joints q_p(q_a) of the closed loops, by 6 Newton iterations from the seed qp0 (returns 1 if the loop equations are not met to 1e-10 then). Cost: 73 mul, 62 add, 6 div, 17 fn. */
 int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
 {
-    const double C1 = cos(qa[0]);
-    const double CQS2 = cos(qp0[0]);
     const double SQS2 = sin(qp0[0]);
     const double S1 = sin(qa[0]);
+    const double CQS2 = cos(qp0[0]);
+    const double C1 = cos(qa[0]);
     const double t1 = 0.2*S1;
     const double t2 = SQS2*t1;
     const double t3 = 0.25 - 0.05*C1;
@@ -730,8 +730,8 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t10 = 1.0/JN221;
     const double Q2_2 = -EN22*t10 + Q2_1;
     const double Q3_2 = Q3_1 - t10*(-EN21*JN221 - EN22*t9);
-    const double CQ2_2 = cos(Q2_2);
     const double SQ2_2 = sin(Q2_2);
+    const double CQ2_2 = cos(Q2_2);
     const double t11 = SQ2_2*t1;
     const double EN31 = 0.2*C1*CQ2_2 - Q3_2 - t11 - t3;
     const double t12 = CQ2_2*t1 + SQ2_2*t5;
@@ -741,8 +741,8 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t13 = 1.0/JN321;
     const double Q2_3 = -EN32*t13 + Q2_2;
     const double Q3_3 = Q3_2 - t13*(-EN31*JN321 - EN32*t12);
-    const double CQ2_3 = cos(Q2_3);
     const double SQ2_3 = sin(Q2_3);
+    const double CQ2_3 = cos(Q2_3);
     const double t14 = SQ2_3*t1;
     const double EN41 = 0.2*C1*CQ2_3 - Q3_3 - t14 - t3;
     const double t15 = CQ2_3*t1 + SQ2_3*t5;
@@ -752,8 +752,8 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t16 = 1.0/JN421;
     const double Q2_4 = -EN42*t16 + Q2_3;
     const double Q3_4 = Q3_3 - t16*(-EN41*JN421 - EN42*t15);
-    const double CQ2_4 = cos(Q2_4);
     const double SQ2_4 = sin(Q2_4);
+    const double CQ2_4 = cos(Q2_4);
     const double t17 = SQ2_4*t1;
     const double EN51 = 0.2*C1*CQ2_4 - Q3_4 - t17 - t3;
     const double t18 = CQ2_4*t1 + SQ2_4*t5;
@@ -774,8 +774,8 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t22 = 1.0/JN621;
     const double Q2_6 = -EN62*t22 + Q2_5;
     const double Q3_6 = Q3_5 - t22*(-EN61*JN621 - EN62*t21);
-    const double CQ2_6 = cos(Q2_6);
     const double SQ2_6 = sin(Q2_6);
+    const double CQ2_6 = cos(Q2_6);
     const double NEWTON_OK = fmax(0, -9.999999999999998e+19*(CQ2_6*t1 + SQ2_6*t5 + t4)*(CQ2_6*t1 + SQ2_6*t5 + t4) - 9.999999999999998e+19*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3)*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3) + 1);
     if (!(fabs(NEWTON_OK) > SLIDERCRANK_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qp[k] = 0; return 1; }
     qp[0] = Q2_6;
@@ -795,10 +795,10 @@ int slidercrank_passive_batch(int count, const double *SLIDERCRANK_RESTRICT qa, 
 /* Kinematic constraints: qd_p = W qd_a, W = -Jp^-1 Ja from the loop equations' Jacobian. Cost: 13 mul, 5 add, 1 div, 4 fn. */
 int slidercrank_loop_jacobian(const double qa[1], const double qp[2], double W[2])
 {
-    const double C1 = cos(qa[0]);
-    const double C2 = cos(qp[0]);
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
+    const double C1 = cos(qa[0]);
+    const double C2 = cos(qp[0]);
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
     const double t3 = C2*t2 + S2*t1;
@@ -829,10 +829,10 @@ int slidercrank_loop_jacobian_batch(int count, const double *SLIDERCRANK_RESTRIC
 /* Passive joint velocities and accelerations: qd_p = W qd_a, qdd_p = W qdd_a + w (w = -Jp^-1 dJc/dt qd). Cost: 30 mul, 13 add, 1 div, 4 fn. */
 int slidercrank_loop_rates(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], double qdp[2], double qddp[2])
 {
-    const double C1 = cos(qa[0]);
-    const double C2 = cos(qp[0]);
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
+    const double C1 = cos(qa[0]);
+    const double C2 = cos(qp[0]);
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
     const double t3 = C2*t2 + S2*t1;
@@ -904,10 +904,10 @@ void slidercrank_dgm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT 
 /* Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters. Cost: 62 mul, 35 add, 1 div, 7 fn. */
 int slidercrank_idm_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], const double base[13], double tau[1])
 {
-    const double C1 = cos(qa[0]);
-    const double C2 = cos(qp[0]);
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
+    const double C1 = cos(qa[0]);
+    const double C2 = cos(qp[0]);
     const double DV133 = qda[0]*qda[0];
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
@@ -965,10 +965,10 @@ int slidercrank_idm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT q
 /* Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite. Cost: 22 mul, 13 add, 1 div, 4 fn. */
 int slidercrank_inertia_closed(const double qa[1], const double qp[2], const double base[13], double A[1])
 {
-    const double C1 = cos(qa[0]);
-    const double C2 = cos(qp[0]);
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
+    const double C1 = cos(qa[0]);
+    const double C2 = cos(qp[0]);
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
     const double t3 = C2*t2 + S2*t1;
@@ -1005,10 +1005,10 @@ int slidercrank_inertia_closed_batch(int count, const double *SLIDERCRANK_RESTRI
 /* Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q). Cost: 16 mul, 8 add, 1 div, 4 fn. */
 int slidercrank_gravity_closed(const double qa[1], const double qp[2], const double base[13], double Q[1])
 {
-    const double C1 = cos(qa[0]);
-    const double C2 = cos(qp[0]);
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
+    const double C1 = cos(qa[0]);
+    const double C2 = cos(qp[0]);
     const double t2 = C1*C2 - S1*S2;
     const double t1 = 0.2*t2;
     const double JL121 = 0.05*C1 + t1;
@@ -1039,10 +1039,10 @@ int slidercrank_gravity_closed_batch(int count, const double *SLIDERCRANK_RESTRI
 /* Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed). Cost: 68 mul, 39 add, 2 div, 7 fn. */
 int slidercrank_ddm_closed(const double qa[1], const double qp[2], const double qda[1], const double tau[1], const double base[13], double qdda[1])
 {
-    const double C1 = cos(qa[0]);
-    const double C2 = cos(qp[0]);
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
+    const double C1 = cos(qa[0]);
+    const double C2 = cos(qp[0]);
     const double DV133 = qda[0]*qda[0];
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
@@ -1107,10 +1107,10 @@ int slidercrank_ddm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT q
 /* Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method). Cost: 45 mul, 22 add, 1 div, 7 fn. */
 int slidercrank_regressor_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], double Phi[12])
 {
-    const double C1 = cos(qa[0]);
-    const double C2 = cos(qp[0]);
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
+    const double C1 = cos(qa[0]);
+    const double C2 = cos(qp[0]);
     const double DV133 = qda[0]*qda[0];
     const double dGAM1_FS1 = (((qda[0]) > 0) - ((qda[0]) < 0));
     const double t1 = 0.2*C1;

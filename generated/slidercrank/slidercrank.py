@@ -1041,10 +1041,10 @@ def passive(qa, qp0):
     """
     if np.ndim(qa) > 1:
         return _batch_passive(qa, qp0)
-    C1 = cos(qa[0])
-    CQS2 = cos(qp0[0])
     SQS2 = sin(qp0[0])
     S1 = sin(qa[0])
+    CQS2 = cos(qp0[0])
+    C1 = cos(qa[0])
     t1 = 0.2*S1
     t2 = SQS2*t1
     t3 = 0.25 - 0.05*C1
@@ -1071,8 +1071,8 @@ def passive(qa, qp0):
     t10 = 1.0/JN221
     Q2_2 = -EN22*t10 + Q2_1
     Q3_2 = Q3_1 - t10*(-EN21*JN221 - EN22*t9)
-    CQ2_2 = cos(Q2_2)
     SQ2_2 = sin(Q2_2)
+    CQ2_2 = cos(Q2_2)
     t11 = SQ2_2*t1
     EN31 = 0.2*C1*CQ2_2 - Q3_2 - t11 - t3
     t12 = CQ2_2*t1 + SQ2_2*t5
@@ -1083,8 +1083,8 @@ def passive(qa, qp0):
     t13 = 1.0/JN321
     Q2_3 = -EN32*t13 + Q2_2
     Q3_3 = Q3_2 - t13*(-EN31*JN321 - EN32*t12)
-    CQ2_3 = cos(Q2_3)
     SQ2_3 = sin(Q2_3)
+    CQ2_3 = cos(Q2_3)
     t14 = SQ2_3*t1
     EN41 = 0.2*C1*CQ2_3 - Q3_3 - t14 - t3
     t15 = CQ2_3*t1 + SQ2_3*t5
@@ -1095,8 +1095,8 @@ def passive(qa, qp0):
     t16 = 1.0/JN421
     Q2_4 = -EN42*t16 + Q2_3
     Q3_4 = Q3_3 - t16*(-EN41*JN421 - EN42*t15)
-    CQ2_4 = cos(Q2_4)
     SQ2_4 = sin(Q2_4)
+    CQ2_4 = cos(Q2_4)
     t17 = SQ2_4*t1
     EN51 = 0.2*C1*CQ2_4 - Q3_4 - t17 - t3
     t18 = CQ2_4*t1 + SQ2_4*t5
@@ -1119,8 +1119,8 @@ def passive(qa, qp0):
     t22 = 1.0/JN621
     Q2_6 = -EN62*t22 + Q2_5
     Q3_6 = Q3_5 - t22*(-EN61*JN621 - EN62*t21)
-    CQ2_6 = cos(Q2_6)
     SQ2_6 = sin(Q2_6)
+    CQ2_6 = cos(Q2_6)
     NEWTON_OK = max(0, -9.999999999999998e+19*(CQ2_6*t1 + SQ2_6*t5 + t4)*(CQ2_6*t1 + SQ2_6*t5 + t4) - 9.999999999999998e+19*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3)*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3) + 1)
     if not abs(NEWTON_OK) > SINGULAR_EPS:
         raise Singular("passive: NEWTON_OK = Max(0, -1.0e+20*(CQ2_6*t1 + SQ2_6*t5 + t4)**2 - 1.0e+20*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3)**2 + 1) vanishes")
@@ -1133,10 +1133,10 @@ def _batch_passive(qa, qp0):
     qa = np.asarray(qa, dtype=float)
     qp0 = np.asarray(qp0, dtype=float)
     N = qa.shape[0]
-    C1 = np.cos(qa[:, 0])
-    CQS2 = np.cos(qp0[:, 0])
     SQS2 = np.sin(qp0[:, 0])
     S1 = np.sin(qa[:, 0])
+    CQS2 = np.cos(qp0[:, 0])
+    C1 = np.cos(qa[:, 0])
     t1 = 0.2*S1
     t2 = SQS2*t1
     t3 = 0.25 - 0.05*C1
@@ -1163,8 +1163,8 @@ def _batch_passive(qa, qp0):
     t10 = 1.0/JN221
     Q2_2 = -EN22*t10 + Q2_1
     Q3_2 = Q3_1 - t10*(-EN21*JN221 - EN22*t9)
-    CQ2_2 = np.cos(Q2_2)
     SQ2_2 = np.sin(Q2_2)
+    CQ2_2 = np.cos(Q2_2)
     t11 = SQ2_2*t1
     EN31 = 0.2*C1*CQ2_2 - Q3_2 - t11 - t3
     t12 = CQ2_2*t1 + SQ2_2*t5
@@ -1175,8 +1175,8 @@ def _batch_passive(qa, qp0):
     t13 = 1.0/JN321
     Q2_3 = -EN32*t13 + Q2_2
     Q3_3 = Q3_2 - t13*(-EN31*JN321 - EN32*t12)
-    CQ2_3 = np.cos(Q2_3)
     SQ2_3 = np.sin(Q2_3)
+    CQ2_3 = np.cos(Q2_3)
     t14 = SQ2_3*t1
     EN41 = 0.2*C1*CQ2_3 - Q3_3 - t14 - t3
     t15 = CQ2_3*t1 + SQ2_3*t5
@@ -1187,8 +1187,8 @@ def _batch_passive(qa, qp0):
     t16 = 1.0/JN421
     Q2_4 = -EN42*t16 + Q2_3
     Q3_4 = Q3_3 - t16*(-EN41*JN421 - EN42*t15)
-    CQ2_4 = np.cos(Q2_4)
     SQ2_4 = np.sin(Q2_4)
+    CQ2_4 = np.cos(Q2_4)
     t17 = SQ2_4*t1
     EN51 = 0.2*C1*CQ2_4 - Q3_4 - t17 - t3
     t18 = CQ2_4*t1 + SQ2_4*t5
@@ -1211,8 +1211,8 @@ def _batch_passive(qa, qp0):
     t22 = 1.0/JN621
     Q2_6 = -EN62*t22 + Q2_5
     Q3_6 = Q3_5 - t22*(-EN61*JN621 - EN62*t21)
-    CQ2_6 = np.cos(Q2_6)
     SQ2_6 = np.sin(Q2_6)
+    CQ2_6 = np.cos(Q2_6)
     NEWTON_OK = np.maximum(0, -9.999999999999998e+19*(CQ2_6*t1 + SQ2_6*t5 + t4)*(CQ2_6*t1 + SQ2_6*t5 + t4) - 9.999999999999998e+19*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3)*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3) + 1)
     if not np.all(np.abs(NEWTON_OK) > SINGULAR_EPS):
         raise Singular("passive: NEWTON_OK vanishes in a state")
@@ -1236,10 +1236,10 @@ def loop_jacobian(qa, qp):
     """
     if np.ndim(qa) > 1:
         return _batch_loop_jacobian(qa, qp)
-    C1 = cos(qa[0])
-    C2 = cos(qp[0])
     S1 = sin(qa[0])
     S2 = sin(qp[0])
+    C1 = cos(qa[0])
+    C2 = cos(qp[0])
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1263,10 +1263,10 @@ def _batch_loop_jacobian(qa, qp):
     qa = np.asarray(qa, dtype=float)
     qp = np.asarray(qp, dtype=float)
     N = qa.shape[0]
-    C1 = np.cos(qa[:, 0])
-    C2 = np.cos(qp[:, 0])
     S1 = np.sin(qa[:, 0])
     S2 = np.sin(qp[:, 0])
+    C1 = np.cos(qa[:, 0])
+    C2 = np.cos(qp[:, 0])
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1304,10 +1304,10 @@ def loop_rates(qa, qp, qda, qdda):
     """
     if np.ndim(qa) > 1:
         return _batch_loop_rates(qa, qp, qda, qdda)
-    C1 = cos(qa[0])
-    C2 = cos(qp[0])
     S1 = sin(qa[0])
     S2 = sin(qp[0])
+    C1 = cos(qa[0])
+    C2 = cos(qp[0])
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1343,10 +1343,10 @@ def _batch_loop_rates(qa, qp, qda, qdda):
     qda = np.asarray(qda, dtype=float)
     qdda = np.asarray(qdda, dtype=float)
     N = qa.shape[0]
-    C1 = np.cos(qa[:, 0])
-    C2 = np.cos(qp[:, 0])
     S1 = np.sin(qa[:, 0])
     S2 = np.sin(qp[:, 0])
+    C1 = np.cos(qa[:, 0])
+    C2 = np.cos(qp[:, 0])
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1423,10 +1423,10 @@ def idm_closed(qa, qp, qda, qdda, base):
     """
     if np.ndim(qa) > 1:
         return _batch_idm_closed(qa, qp, qda, qdda, base)
-    C1 = cos(qa[0])
-    C2 = cos(qp[0])
     S1 = sin(qa[0])
     S2 = sin(qp[0])
+    C1 = cos(qa[0])
+    C2 = cos(qp[0])
     DV133 = qda[0]*qda[0]
     t1 = 0.2*C1
     t2 = 0.2*S1
@@ -1480,10 +1480,10 @@ def _batch_idm_closed(qa, qp, qda, qdda, base):
     qda = np.asarray(qda, dtype=float)
     qdda = np.asarray(qdda, dtype=float)
     N = qa.shape[0]
-    C1 = np.cos(qa[:, 0])
-    C2 = np.cos(qp[:, 0])
     S1 = np.sin(qa[:, 0])
     S2 = np.sin(qp[:, 0])
+    C1 = np.cos(qa[:, 0])
+    C2 = np.cos(qp[:, 0])
     DV133 = qda[:, 0]*qda[:, 0]
     t1 = 0.2*C1
     t2 = 0.2*S1
@@ -1547,10 +1547,10 @@ def inertia_closed(qa, qp, base):
     """
     if np.ndim(qa) > 1:
         return _batch_inertia_closed(qa, qp, base)
-    C1 = cos(qa[0])
-    C2 = cos(qp[0])
     S1 = sin(qa[0])
     S2 = sin(qp[0])
+    C1 = cos(qa[0])
+    C2 = cos(qp[0])
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1581,10 +1581,10 @@ def _batch_inertia_closed(qa, qp, base):
     qa = np.asarray(qa, dtype=float)
     qp = np.asarray(qp, dtype=float)
     N = qa.shape[0]
-    C1 = np.cos(qa[:, 0])
-    C2 = np.cos(qp[:, 0])
     S1 = np.sin(qa[:, 0])
     S2 = np.sin(qp[:, 0])
+    C1 = np.cos(qa[:, 0])
+    C2 = np.cos(qp[:, 0])
     t1 = 0.2*C1
     t2 = 0.2*S1
     t3 = C2*t2 + S2*t1
@@ -1627,10 +1627,10 @@ def gravity_closed(qa, qp, base):
     """
     if np.ndim(qa) > 1:
         return _batch_gravity_closed(qa, qp, base)
-    C1 = cos(qa[0])
-    C2 = cos(qp[0])
     S1 = sin(qa[0])
     S2 = sin(qp[0])
+    C1 = cos(qa[0])
+    C2 = cos(qp[0])
     t2 = C1*C2 - S1*S2
     t1 = 0.2*t2
     JL121 = 0.05*C1 + t1
@@ -1655,10 +1655,10 @@ def _batch_gravity_closed(qa, qp, base):
     qa = np.asarray(qa, dtype=float)
     qp = np.asarray(qp, dtype=float)
     N = qa.shape[0]
-    C1 = np.cos(qa[:, 0])
-    C2 = np.cos(qp[:, 0])
     S1 = np.sin(qa[:, 0])
     S2 = np.sin(qp[:, 0])
+    C1 = np.cos(qa[:, 0])
+    C2 = np.cos(qp[:, 0])
     t2 = C1*C2 - S1*S2
     t1 = 0.2*t2
     JL121 = 0.05*C1 + t1
@@ -1697,10 +1697,10 @@ def ddm_closed(qa, qp, qda, tau, base):
     """
     if np.ndim(qa) > 1:
         return _batch_ddm_closed(qa, qp, qda, tau, base)
-    C1 = cos(qa[0])
-    C2 = cos(qp[0])
     S1 = sin(qa[0])
     S2 = sin(qp[0])
+    C1 = cos(qa[0])
+    C2 = cos(qp[0])
     DV133 = qda[0]*qda[0]
     t1 = 0.2*C1
     t2 = 0.2*S1
@@ -1762,10 +1762,10 @@ def _batch_ddm_closed(qa, qp, qda, tau, base):
     qda = np.asarray(qda, dtype=float)
     tau = np.asarray(tau, dtype=float)
     N = qa.shape[0]
-    C1 = np.cos(qa[:, 0])
-    C2 = np.cos(qp[:, 0])
     S1 = np.sin(qa[:, 0])
     S2 = np.sin(qp[:, 0])
+    C1 = np.cos(qa[:, 0])
+    C2 = np.cos(qp[:, 0])
     DV133 = qda[:, 0]*qda[:, 0]
     t1 = 0.2*C1
     t2 = 0.2*S1
@@ -1838,10 +1838,10 @@ def regressor_closed(qa, qp, qda, qdda):
     """
     if np.ndim(qa) > 1:
         return _batch_regressor_closed(qa, qp, qda, qdda)
-    C1 = cos(qa[0])
-    C2 = cos(qp[0])
     S1 = sin(qa[0])
     S2 = sin(qp[0])
+    C1 = cos(qa[0])
+    C2 = cos(qp[0])
     DV133 = qda[0]*qda[0]
     dGAM1_FS1 = _sign(qda[0])
     t1 = 0.2*C1
@@ -1889,10 +1889,10 @@ def _batch_regressor_closed(qa, qp, qda, qdda):
     qda = np.asarray(qda, dtype=float)
     qdda = np.asarray(qdda, dtype=float)
     N = qa.shape[0]
-    C1 = np.cos(qa[:, 0])
-    C2 = np.cos(qp[:, 0])
     S1 = np.sin(qa[:, 0])
     S2 = np.sin(qp[:, 0])
+    C1 = np.cos(qa[:, 0])
+    C2 = np.cos(qp[:, 0])
     DV133 = qda[:, 0]*qda[:, 0]
     dGAM1_FS1 = np.sign(qda[:, 0])
     t1 = 0.2*C1

@@ -62,7 +62,8 @@ def _plane(u: np.ndarray) -> tuple[sp.Matrix, sp.Matrix]:
 
 def _named_trig(prog: Program, e: sp.Expr) -> sp.Expr:
     """sin/cos of joint angles under the course's names (S1, C23, ...)."""
-    reps = {a: trig.named(prog, a) for a in e.atoms(sp.sin, sp.cos)}
+    reps = {a: trig.named(prog, a)
+            for a in sorted(e.atoms(sp.sin, sp.cos), key=sp.default_sort_key)}
     return e.xreplace(reps) if reps else e
 
 
