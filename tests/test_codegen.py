@@ -116,14 +116,16 @@ def test_header_documents_layout_and_costs():
 
 
 def test_output_is_byte_identical_across_hash_seeds(tmp_path):
-    """Two robots covering every model kind (tree-free 6R with closed-form inverses, a
-    prismatic SCARA), built under two hash seeds."""
+    """Robots covering every model kind (tree-free 6R with closed-form inverses, a
+    prismatic SCARA, a closed loop in closed form and one solved iteratively), built under
+    two hash seeds."""
     outs = []
     for seed in ("0", "12345"):
         out = tmp_path / seed
         env = {**os.environ, "PYTHONHASHSEED": seed}
         subprocess.run([sys.executable, "-m", "symgen.cli", "build", "-q", "-o", str(out),
-                        str(ROOT / "robots" / "rx90.yaml"), str(ROOT / "robots" / "scara.yaml")],
+                        *(str(ROOT / "robots" / f"{r}.yaml")
+                          for r in ("rx90", "scara", "fourbar", "slidercrank"))],
                        env=env, check=True)
         outs.append({p.relative_to(out): p.read_bytes() for p in sorted(out.rglob("*"))
                      if p.is_file()})
