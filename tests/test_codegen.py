@@ -22,20 +22,36 @@ COMPILERS = compilers()
 
 @functools.cache
 def _render(name, scalar="double"):
-    robot = table.load(TABLE_PATHS[name])
-    return codegen.render(robot, codegen.build_models(robot), scalar=scalar)
+    """The robot's files; its models come from the session's generated robot when there
+    is one (building them is most of the time)."""
+    from conftest import _CACHE
+
+    if name in _CACHE and _CACHE[name].built is not None:
+        robot, built = _CACHE[name].robot, _CACHE[name].built
+    else:
+        robot = table.load(TABLE_PATHS[name])
+        built = codegen.build_models(robot)
+    return codegen.render(robot, built, scalar=scalar)
 
 
 @pytest.mark.parametrize("scalar", ["double", "float"])
 @pytest.mark.parametrize("cc", COMPILERS)
-def test_c_compiles_strict(robot_name, cc, scalar, tmp_path):
+def test_c_compiles_strict(generated, robot_name, cc, scalar, tmp_path):
     files = _render(robot_name, scalar)
     for name, text in files.items():
         (tmp_path / name).write_text(text)
     # the header must also be usable from a translation unit of its own
     (tmp_path / "use.c").write_text(f'#include "{robot_name}.h"\nint main(void) {{ return 0; }}\n')
     flags = [*STRICT, "-O2"] + (["-Wdouble-promotion"] if scalar == "float" else [])
-    for src in (f"{robot_name}.c", "use.c"):
+    # the double source was compiled with these flags by gcc and clang when the session
+    # generated the robot (helpers.generated.CFLAGS): only the float one is compiled here
+    from helpers.generated import CFLAGS
+
+    assert set(STRICT) <= set(CFLAGS)
+    if scalar == "double":
+        assert files[f"{robot_name}.c"] == (generated.folder / f"{robot_name}.c").read_text()
+    sources = ["use.c"] if scalar == "double" else [f"{robot_name}.c", "use.c"]
+    for src in sources:
         proc = subprocess.run([cc, *flags, "-c", src, "-o", "/dev/null"], cwd=tmp_path,
                               capture_output=True, text=True)
         assert proc.returncode == 0, proc.stderr[-3000:]

@@ -82,6 +82,7 @@ class GeneratedRobot:
     c: CLibrary
     programs: dict = field(default_factory=dict)  # function name -> optimized program
     igm: object = None  # codegen.BuiltIgm
+    built: object = None  # codegen.BuiltSet, to render other variants without rebuilding
 
     # the same C compiled by the other compilers (clang), loaded and callable like ``c``
     c_other: dict = field(default_factory=dict)
@@ -138,4 +139,5 @@ def generate(table_path: Path, root: Path) -> GeneratedRobot:
                  if cc != "gcc"},
         programs={b.program.name: b.program for b in built},
         igm=built.igm,
+        built=built,
     )
