@@ -3,11 +3,73 @@
 
 #include "fivebar.h"
 
+#ifndef FIVEBAR_VECTOR_TRIG
+#define FIVEBAR_VECTOR_TRIG 0
+#endif
+#if FIVEBAR_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DFIVEBAR_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void fivebar_sincos(int n, const double *FIVEBAR_RESTRICT x,
+                           double *FIVEBAR_RESTRICT s, double *FIVEBAR_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose 0T5 of frame 5 in frame 0. Cost: 4 mul, 5 add, 0 div, 4 fn. */
 void fivebar_dgm(const double q[4], double T[16])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[2];
+    fivebar_sincos(1, TRA_, TRS_, TRC_);
+    const double C3 = TRC_[0];
+    const double S3 = TRS_[0];
+    #else
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
+    #endif
     const double t1 = q[2] + q[3] + 0.339836909454122;
     const double C34 = cos(t1);
     const double S34 = sin(t1);
@@ -41,8 +103,16 @@ void fivebar_dgm_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVE
 /* Direct geometric model: the pose 0T2 of frame 2 in frame 0. Cost: 2 mul, 2 add, 0 div, 4 fn. */
 void fivebar_dgm_frame_2(const double q[4], double T[16])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fivebar_sincos(1, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
+    #endif
     const double t1 = q[0] + q[1] - 0.3398369094541218;
     const double C12 = cos(t1);
     const double S12 = sin(t1);
@@ -76,11 +146,22 @@ void fivebar_dgm_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, doub
 /* Pose 0Tj of every frame j = 1..5 in frame 0 (without Z and E). Cost: 6 mul, 7 add, 0 div, 8 fn. */
 void fivebar_transforms(const double q[4], double T[80])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[2];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
-    const double t1 = q[0] + q[1] - 0.3398369094541218;
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
+    #endif
+    const double t1 = q[0] + q[1] - 0.3398369094541218;
     const double t2 = q[2] + q[3] + 0.339836909454122;
     const double C12 = cos(t1);
     const double S12 = sin(t1);
@@ -233,8 +314,16 @@ void fivebar_jacobian_batch(int count, const double *FIVEBAR_RESTRICT q, double 
 /* Jacobian of the intermediate frame 0J2: [v; w] of frame 2 (linear velocity of O2, angular velocity) projected in frame 0, = 0J2 qd (eq. [22]). Cost: 2 mul, 0 add, 0 div, 2 fn. */
 void fivebar_jacobian_frame_2(const double q[4], double J[24])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fivebar_sincos(1, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
+    #endif
     const double Px02 = -0.25*S1;
     const double Py02 = 0.25*C1;
     J[0] = -Py02;
@@ -366,14 +455,25 @@ void fivebar_acceleration_batch(int count, const double *FIVEBAR_RESTRICT q, con
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 54 mul, 40 add, 0 div, 12 fn. */
 void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], const double base[20], double tau[4])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[2];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
+    const double C3 = cos(q[2]);
+    const double S3 = sin(q[2]);
+    #endif
     const double t1 = q[1] - 0.3398369094541218;
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
     const double t4 = q[3] + 0.339836909454122;
     const double W43 = qd[2] + qd[3];
     const double WP43 = qdd[2] + qdd[3];
@@ -428,14 +528,25 @@ void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 60 mul, 46 add, 0 div, 12 fn. */
 void fivebar_idm_standard(const double q[4], const double qd[4], const double qdd[4], const double std[50], double tau[4])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[2];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
+    const double C3 = cos(q[2]);
+    const double S3 = sin(q[2]);
+    #endif
     const double t1 = q[1] - 0.3398369094541218;
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
     const double t4 = q[3] + 0.339836909454122;
     const double W43 = qd[2] + qd[3];
     const double WP43 = qdd[2] + qdd[3];
@@ -490,14 +601,25 @@ void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, con
 /* Inverse dynamic model with an external wrench: the terminal link 5 exerts fe = [f; m] on the environment (in frame 5, at O5). Cost: 55 mul, 44 add, 0 div, 12 fn. */
 void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[20], double tau[4])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[2];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
+    const double C3 = cos(q[2]);
+    const double S3 = sin(q[2]);
+    #endif
     const double t1 = q[1] - 0.3398369094541218;
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
     const double t4 = q[3] + 0.339836909454122;
     const double W43 = qd[2] + qd[3];
     const double WP43 = qdd[2] + qdd[3];
@@ -555,14 +677,25 @@ void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const
 /* Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2). Cost: 54 mul, 43 add, 0 div, 12 fn. */
 void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[20], double tau[4])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[2];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
+    const double C3 = cos(q[2]);
+    const double S3 = sin(q[2]);
+    #endif
     const double t1 = q[1] - 0.3398369094541218;
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
     const double t4 = q[3] + 0.339836909454122;
     const double W43 = qd[2] + qd[3];
     const double WP43 = qdd[2] + qdd[3];
@@ -685,11 +818,22 @@ void fivebar_inertia_batch(int count, const double *FIVEBAR_RESTRICT q, const do
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 20 mul, 12 add, 0 div, 8 fn. */
 void fivebar_gravity(const double q[4], const double base[20], double Q[4])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[2];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
-    const double t1 = q[1] - 0.3398369094541218;
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
+    #endif
+    const double t1 = q[1] - 0.3398369094541218;
     const double t2 = q[3] + 0.339836909454122;
     const double VP11 = 9.81*C1;
     const double VP12 = -9.81*S1;
@@ -773,13 +917,24 @@ void fivebar_coriolis_batch(int count, const double *FIVEBAR_RESTRICT q, const d
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 44 mul, 28 add, 0 div, 12 fn. */
 void fivebar_h(const double q[4], const double qd[4], const double base[20], double H[4])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[2];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
+    const double C3 = cos(q[2]);
+    const double S3 = sin(q[2]);
+    #endif
     const double t1 = q[1] - 0.3398369094541218;
     const double W23 = qd[0] + qd[1];
     const double DV133 = qd[0]*qd[0];
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
     const double t3 = q[3] + 0.339836909454122;
     const double W43 = qd[2] + qd[3];
     const double DV333 = qd[2]*qd[2];
@@ -831,13 +986,24 @@ void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 66 mul, 46 add, 4 div, 12 fn. */
 int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], const double base[20], double qdd[4])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[2];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
+    const double C3 = cos(q[2]);
+    const double S3 = sin(q[2]);
+    #endif
     const double t1 = q[1] - 0.3398369094541218;
     const double W23 = qd[0] + qd[1];
     const double DV133 = qd[0]*qd[0];
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
     const double t3 = q[3] + 0.339836909454122;
     const double W43 = qd[2] + qd[3];
     const double DV333 = qd[2]*qd[2];
@@ -920,14 +1086,25 @@ int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of FIVEBAR_BASE_NAMES. Cost: 32 mul, 22 add, 0 div, 12 fn. */
 void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4], double Phi[80])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[2];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
+    const double C3 = cos(q[2]);
+    const double S3 = sin(q[2]);
+    #endif
     const double t1 = q[1] - 0.3398369094541218;
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
     const double t5 = q[3] + 0.339836909454122;
     const double W43 = qd[2] + qd[3];
     const double WP43 = qdd[2] + qdd[3];
@@ -1054,10 +1231,21 @@ void fivebar_regressor_batch(int count, const double *FIVEBAR_RESTRICT q, const 
 /* Geometric constraints: the passive joints q_p(q_a) of the closed loops, in closed form (returns 1 where a loop cannot be assembled). Cost: 26 mul, 22 add, 1 div, 8 fn. */
 int fivebar_passive(const double qa[2], double qp[2])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
     const double S3 = sin(qa[1]);
     const double C3 = cos(qa[1]);
+    #endif
     const double t1 = 0.25*S1;
     const double t2 = 0.25*C1;
     const double t3 = 0.25*S3 - 0.2;
@@ -1099,10 +1287,21 @@ int fivebar_passive_batch(int count, const double *FIVEBAR_RESTRICT qa, double *
 /* Kinematic constraints: qd_p = W qd_a, W = -Jp^-1 Ja from the loop equations' Jacobian. Cost: 53 mul, 37 add, 2 div, 12 fn. */
 int fivebar_loop_jacobian(const double qa[2], double W[4])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
     const double S3 = sin(qa[1]);
     const double C3 = cos(qa[1]);
+    #endif
     const double t1 = 0.25*S1;
     const double t2 = 0.25*C1;
     const double t3 = 0.25*S3;
@@ -1175,10 +1374,21 @@ int fivebar_loop_jacobian_batch(int count, const double *FIVEBAR_RESTRICT qa, do
 /* Passive joint velocities and accelerations: qd_p = W qd_a, qdd_p = W qdd_a + w (w = -Jp^-1 dJc/dt qd). Cost: 85 mul, 57 add, 2 div, 12 fn. */
 int fivebar_loop_rates(const double qa[2], const double qda[2], const double qdda[2], double qdp[2], double qddp[2])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
     const double S3 = sin(qa[1]);
     const double C3 = cos(qa[1]);
+    #endif
     const double t1 = 0.25*S1;
     const double t2 = 0.25*C1;
     const double t3 = 0.25*S3;
@@ -1261,10 +1471,21 @@ int fivebar_loop_rates_batch(int count, const double *FIVEBAR_RESTRICT qa, const
 /* Direct geometric model of the closed structure in its actuated joints: the tree's DGM at q = (q_a, q_p(q_a)). Cost: 20 mul, 20 add, 1 div, 9 fn. */
 int fivebar_dgm_closed(const double qa[2], double T[16])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
     const double S3 = sin(qa[1]);
     const double C3 = cos(qa[1]);
+    #endif
     const double PL111 = -0.25*S1;
     const double PL112 = 0.25*C1;
     const double t1 = 0.25*S3 - 0.2;
@@ -1320,10 +1541,21 @@ int fivebar_dgm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, doubl
 /* Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters. Cost: 143 mul, 97 add, 2 div, 16 fn. */
 int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdda[2], const double base[20], double tau[2])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
     const double S3 = sin(qa[1]);
     const double C3 = cos(qa[1]);
+    #endif
     const double DV133 = qda[0]*qda[0];
     const double DV333 = qda[1]*qda[1];
     const double t1 = 0.25*S1;
@@ -1438,10 +1670,21 @@ int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const
 /* Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite. Cost: 74 mul, 55 add, 2 div, 12 fn. */
 int fivebar_inertia_closed(const double qa[2], const double base[20], double A[4])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
     const double S3 = sin(qa[1]);
     const double C3 = cos(qa[1]);
+    #endif
     const double t1 = 0.25*S1;
     const double t2 = 0.25*C1;
     const double t3 = 0.25*S3;
@@ -1530,10 +1773,21 @@ int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, c
 /* Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q). Cost: 77 mul, 51 add, 2 div, 12 fn. */
 int fivebar_gravity_closed(const double qa[2], const double base[20], double Q[2])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
     const double S3 = sin(qa[1]);
     const double C3 = cos(qa[1]);
+    #endif
     const double t1 = 0.25*S1;
     const double t2 = 0.25*C1;
     const double t3 = 0.25*S3;
@@ -1618,10 +1872,21 @@ int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, c
 /* Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed). Cost: 163 mul, 110 add, 4 div, 16 fn. */
 int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau[2], const double base[20], double qdda[2])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
     const double S3 = sin(qa[1]);
     const double C3 = cos(qa[1]);
+    #endif
     const double DV133 = qda[0]*qda[0];
     const double DV333 = qda[1]*qda[1];
     const double t1 = 0.25*S1;
@@ -1757,10 +2022,21 @@ int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const
 /* Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method). Cost: 130 mul, 77 add, 2 div, 16 fn. */
 int fivebar_regressor_closed(const double qa[2], const double qda[2], const double qdda[2], double Phi[38])
 {
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
     const double S3 = sin(qa[1]);
     const double C3 = cos(qa[1]);
+    #endif
     const double DV133 = qda[0]*qda[0];
     const double DV333 = qda[1]*qda[1];
     const double dGAM1_FS1 = (((qda[0]) > 0) - ((qda[0]) < 0));

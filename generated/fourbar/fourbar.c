@@ -3,6 +3,60 @@
 
 #include "fourbar.h"
 
+#ifndef FOURBAR_VECTOR_TRIG
+#define FOURBAR_VECTOR_TRIG 0
+#endif
+#if FOURBAR_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DFOURBAR_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void fourbar_sincos(int n, const double *FOURBAR_RESTRICT x,
+                           double *FOURBAR_RESTRICT s, double *FOURBAR_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose 0T4 of frame 4 in frame 0. Cost: 2 mul, 2 add, 0 div, 2 fn. */
 void fourbar_dgm(const double q[3], double T[16])
 {
@@ -39,8 +93,16 @@ void fourbar_dgm_batch(int count, const double *FOURBAR_RESTRICT q, double *FOUR
 /* Direct geometric model: the pose 0T2 of frame 2 in frame 0. Cost: 2 mul, 2 add, 0 div, 4 fn. */
 void fourbar_dgm_frame_2(const double q[3], double T[16])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[0] + q[1] + 0.8956647938578651;
     const double S12 = sin(t1);
     const double C12 = cos(t1);
@@ -74,8 +136,16 @@ void fourbar_dgm_frame_2_batch(int count, const double *FOURBAR_RESTRICT q, doub
 /* Pose 0Tj of every frame j = 1..4 in frame 0 (without Z and E). Cost: 4 mul, 4 add, 0 div, 6 fn. */
 void fourbar_transforms(const double q[3], double T[64])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[0] + q[1] + 0.8956647938578651;
     const double t2 = q[2] + 1.79132958771573;
     const double S12 = sin(t1);
@@ -197,8 +267,16 @@ void fourbar_jacobian_batch(int count, const double *FOURBAR_RESTRICT q, double 
 /* Jacobian of the intermediate frame 0J2: [v; w] of frame 2 (linear velocity of O2, angular velocity) projected in frame 0, = 0J2 qd (eq. [22]). Cost: 2 mul, 0 add, 0 div, 2 fn. */
 void fourbar_jacobian_frame_2(const double q[3], double J[18])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double Px02 = 0.1*C1;
     const double Py02 = 0.1*S1;
     J[0] = -Py02;
@@ -300,8 +378,16 @@ void fourbar_acceleration_batch(int count, const double *FOURBAR_RESTRICT q, con
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 34 mul, 25 add, 0 div, 9 fn. */
 void fourbar_idm(const double q[3], const double qd[3], const double qdd[3], const double base[15], double tau[3])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[1] + 0.8956647938578651;
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
@@ -345,8 +431,16 @@ void fourbar_idm_batch(int count, const double *FOURBAR_RESTRICT q, const double
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 37 mul, 28 add, 0 div, 9 fn. */
 void fourbar_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double std[37], double tau[3])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[1] + 0.8956647938578651;
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
@@ -390,8 +484,16 @@ void fourbar_idm_standard_batch(int count, const double *FOURBAR_RESTRICT q, con
 /* Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4). Cost: 35 mul, 27 add, 0 div, 9 fn. */
 void fourbar_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[15], double tau[3])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[1] + 0.8956647938578651;
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
@@ -436,8 +538,16 @@ void fourbar_idm_wrench_batch(int count, const double *FOURBAR_RESTRICT q, const
 /* Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2). Cost: 34 mul, 28 add, 0 div, 9 fn. */
 void fourbar_idm_wrench_frame_2(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[15], double tau[3])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[1] + 0.8956647938578651;
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
@@ -531,8 +641,16 @@ void fourbar_inertia_batch(int count, const double *FOURBAR_RESTRICT q, const do
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 14 mul, 8 add, 0 div, 6 fn. */
 void fourbar_gravity(const double q[3], const double base[15], double Q[3])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[1] + 0.8956647938578651;
     const double t2 = q[2] + 1.79132958771573;
     const double VP11 = 9.81*S1;
@@ -595,8 +713,16 @@ void fourbar_coriolis_batch(int count, const double *FOURBAR_RESTRICT q, const d
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 28 mul, 18 add, 0 div, 9 fn. */
 void fourbar_h(const double q[3], const double qd[3], const double base[15], double H[3])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[1] + 0.8956647938578651;
     const double W23 = qd[0] + qd[1];
     const double DV133 = qd[0]*qd[0];
@@ -638,8 +764,16 @@ void fourbar_h_batch(int count, const double *FOURBAR_RESTRICT q, const double *
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 40 mul, 28 add, 3 div, 9 fn. */
 int fourbar_ddm(const double q[3], const double qd[3], const double tau[3], const double base[15], double qdd[3])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[1] + 0.8956647938578651;
     const double W23 = qd[0] + qd[1];
     const double DV133 = qd[0]*qd[0];
@@ -701,8 +835,16 @@ int fourbar_ddm_batch(int count, const double *FOURBAR_RESTRICT q, const double 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of FOURBAR_BASE_NAMES. Cost: 18 mul, 12 add, 0 div, 9 fn. */
 void fourbar_regressor(const double q[3], const double qd[3], const double qdd[3], double Phi[45])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[1] + 0.8956647938578651;
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
@@ -785,8 +927,16 @@ void fourbar_regressor_batch(int count, const double *FOURBAR_RESTRICT q, const 
 /* Geometric constraints: the passive joints q_p(q_a) of the closed loops, in closed form (returns 1 where a loop cannot be assembled). Cost: 24 mul, 18 add, 1 div, 6 fn. */
 int fourbar_passive(const double qa[1], double qp[2])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = qa[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    #else
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
+    #endif
     const double t1 = 0.1*C1;
     const double t2 = 0.1*S1;
     const double DL11 = 0.3 - t1;
@@ -824,8 +974,16 @@ int fourbar_passive_batch(int count, const double *FOURBAR_RESTRICT qa, double *
 /* Kinematic constraints: qd_p = W qd_a, W = -Jp^-1 Ja from the loop equations' Jacobian. Cost: 42 mul, 27 add, 2 div, 10 fn. */
 int fourbar_loop_jacobian(const double qa[1], double W[2])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = qa[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    #else
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
+    #endif
     const double t1 = 0.1*C1;
     const double t2 = 0.1*S1;
     const double DL11 = 0.3 - t1;
@@ -886,8 +1044,16 @@ int fourbar_loop_jacobian_batch(int count, const double *FOURBAR_RESTRICT qa, do
 /* Passive joint velocities and accelerations: qd_p = W qd_a, qdd_p = W qdd_a + w (w = -Jp^-1 dJc/dt qd). Cost: 63 mul, 38 add, 2 div, 10 fn. */
 int fourbar_loop_rates(const double qa[1], const double qda[1], const double qdda[1], double qdp[2], double qddp[2])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = qa[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    #else
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
+    #endif
     const double t1 = 0.1*C1;
     const double t2 = 0.1*S1;
     const double DL11 = 0.3 - t1;
@@ -960,8 +1126,16 @@ int fourbar_loop_rates_batch(int count, const double *FOURBAR_RESTRICT qa, const
 /* Direct geometric model of the closed structure in its actuated joints: the tree's DGM at q = (q_a, q_p(q_a)). Cost: 18 mul, 14 add, 1 div, 7 fn. */
 int fourbar_dgm_closed(const double qa[1], double T[16])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = qa[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    #else
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
+    #endif
     const double PL111 = 0.1*C1;
     const double PL112 = 0.1*S1;
     const double DL11 = 0.3 - PL111;
@@ -1013,8 +1187,16 @@ int fourbar_dgm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, doubl
 /* Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters. Cost: 99 mul, 62 add, 2 div, 13 fn. */
 int fourbar_idm_closed(const double qa[1], const double qda[1], const double qdda[1], const double base[15], double tau[1])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = qa[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    #else
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
+    #endif
     const double DV133 = qda[0]*qda[0];
     const double t1 = 0.1*C1;
     const double t2 = 0.1*S1;
@@ -1105,8 +1287,16 @@ int fourbar_idm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const
 /* Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite. Cost: 51 mul, 35 add, 2 div, 10 fn. */
 int fourbar_inertia_closed(const double qa[1], const double base[15], double A[1])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = qa[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    #else
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
+    #endif
     const double t1 = 0.1*C1;
     const double t2 = 0.1*S1;
     const double DL11 = 0.3 - t1;
@@ -1173,8 +1363,16 @@ int fourbar_inertia_closed_batch(int count, const double *FOURBAR_RESTRICT qa, c
 /* Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q). Cost: 58 mul, 35 add, 2 div, 10 fn. */
 int fourbar_gravity_closed(const double qa[1], const double base[15], double Q[1])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = qa[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    #else
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
+    #endif
     const double t1 = 0.1*C1;
     const double t2 = 0.1*S1;
     const double DL11 = 0.3 - t1;
@@ -1244,8 +1442,16 @@ int fourbar_gravity_closed_batch(int count, const double *FOURBAR_RESTRICT qa, c
 /* Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed). Cost: 105 mul, 66 add, 3 div, 13 fn. */
 int fourbar_ddm_closed(const double qa[1], const double qda[1], const double tau[1], const double base[15], double qdda[1])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = qa[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    #else
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
+    #endif
     const double DV133 = qda[0]*qda[0];
     const double t1 = 0.1*C1;
     const double t2 = 0.1*S1;
@@ -1343,8 +1549,16 @@ int fourbar_ddm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const
 /* Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method). Cost: 89 mul, 50 add, 2 div, 13 fn. */
 int fourbar_regressor_closed(const double qa[1], const double qda[1], const double qdda[1], double Phi[14])
 {
+    #if FOURBAR_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = qa[0];
+    fourbar_sincos(1, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    #else
     const double C1 = cos(qa[0]);
     const double S1 = sin(qa[0]);
+    #endif
     const double DV133 = qda[0]*qda[0];
     const double dGAM1_FS1 = (((qda[0]) > 0) - ((qda[0]) < 0));
     const double t1 = 0.1*C1;

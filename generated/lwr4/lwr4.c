@@ -3,11 +3,90 @@
 
 #include "lwr4.h"
 
+#ifndef LWR4_VECTOR_TRIG
+#define LWR4_VECTOR_TRIG 0
+#endif
+#if LWR4_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DLWR4_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void lwr4_sincos(int n, const double *LWR4_RESTRICT x,
+                           double *LWR4_RESTRICT s, double *LWR4_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose 0T7 of frame 7 in frame 0. Cost: 68 mul, 31 add, 0 div, 14 fn. */
 void lwr4_dgm(const double q[7], double T[16])
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    lwr4_sincos(7, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    const double S7 = TRS_[6];
+    const double C7 = TRC_[6];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
@@ -22,6 +101,7 @@ void lwr4_dgm(const double q[7], double T[16])
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
     const double sx02 = C1*C2;
     const double nx02 = -C1*S2;
     const double sy02 = C2*S1;
@@ -92,6 +172,31 @@ void lwr4_transforms(const double q[7], double T[112])
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    lwr4_sincos(7, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    const double S7 = TRS_[6];
+    const double C7 = TRC_[6];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
@@ -106,6 +211,7 @@ void lwr4_transforms(const double q[7], double T[112])
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
     const double sx02 = C1*C2;
     const double nx02 = -C1*S2;
     const double sy02 = C2*S1;
@@ -272,6 +378,28 @@ void lwr4_jacobian(const double q[7], double J[42])
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    lwr4_sincos(6, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
@@ -284,6 +412,7 @@ void lwr4_jacobian(const double q[7], double J[42])
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
     const double Px37 = RL5*S4;
     const double Pz37 = C4*RL5;
     const double Px27 = C3*Px37;
@@ -381,6 +510,28 @@ void lwr4_velocity(const double q[7], const double qd[7], double V[6])
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[0];
+    lwr4_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S1 = TRS_[5];
+    const double C1 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
@@ -393,6 +544,7 @@ void lwr4_velocity(const double q[7], const double qd[7], double V[6])
     const double C6 = cos(q[5]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double Px37 = RL5*S4;
     const double Pz37 = C4*RL5;
     const double Px27 = C3*Px37;
@@ -448,13 +600,37 @@ void lwr4_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6])
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    lwr4_sincos(7, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    const double S7 = TRS_[6];
+    const double C7 = TRC_[6];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -463,6 +639,8 @@ void lwr4_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6])
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -572,13 +750,37 @@ void lwr4_acceleration(const double q[7], const double qd[7], const double qdd[7
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    lwr4_sincos(7, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    const double S7 = TRS_[6];
+    const double C7 = TRC_[6];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -587,6 +789,8 @@ void lwr4_acceleration(const double q[7], const double qd[7], const double qdd[7
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
     const double t1 = WI22*qd[1];
@@ -703,11 +907,32 @@ void lwr4_idm(const double q[7], const double qd[7], const double qdd[7], const 
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    lwr4_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -716,6 +941,8 @@ void lwr4_idm(const double q[7], const double qd[7], const double qdd[7], const 
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double No13 = base[0]*qdd[0];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
@@ -965,11 +1192,32 @@ void lwr4_idm_standard(const double q[7], const double qd[7], const double qdd[7
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    lwr4_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -978,6 +1226,8 @@ void lwr4_idm_standard(const double q[7], const double qd[7], const double qdd[7
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double No13 = std[5]*qdd[0];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
@@ -1231,11 +1481,32 @@ void lwr4_idm_wrench(const double q[7], const double qd[7], const double qdd[7],
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    lwr4_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -1244,6 +1515,8 @@ void lwr4_idm_wrench(const double q[7], const double qd[7], const double qdd[7],
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double No13 = base[0]*qdd[0];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
@@ -1572,6 +1845,28 @@ void lwr4_inertia(const double q[7], const double base[62], double A[49])
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[6];
+    TRA_[1] = q[5];
+    TRA_[2] = q[4];
+    TRA_[3] = q[3];
+    TRA_[4] = q[2];
+    TRA_[5] = q[1];
+    lwr4_sincos(6, TRA_, TRS_, TRC_);
+    const double S7 = TRS_[0];
+    const double C7 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S3 = TRS_[4];
+    const double C3 = TRC_[4];
+    const double S2 = TRS_[5];
+    const double C2 = TRC_[5];
+    #else
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
     const double S6 = sin(q[5]);
@@ -1584,6 +1879,7 @@ void lwr4_inertia(const double q[7], const double base[62], double A[49])
     const double C3 = cos(q[2]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double A77 = base[59] + base[56];
     const double AS7X = C7*base[57] - base[58]*S7;
     const double AS7Z = -C7*base[58] - base[57]*S7;
@@ -1781,6 +2077,28 @@ void lwr4_inertia_batch(int count, const double *LWR4_RESTRICT q, const double b
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 64 mul, 38 add, 0 div, 12 fn. */
 void lwr4_gravity(const double q[7], const double base[62], const double grav[1], double Q[7])
 {
+    #if LWR4_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    lwr4_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
@@ -1793,6 +2111,7 @@ void lwr4_gravity(const double q[7], const double base[62], const double grav[1]
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
     const double VP21 = -grav[0]*S2;
     const double VP22 = -C2*grav[0];
     const double VP31 = C3*VP21;
@@ -1857,20 +2176,43 @@ void lwr4_coriolis(const double q[7], const double qd[7], const double base[62],
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[6];
+    TRA_[1] = q[5];
+    TRA_[2] = q[4];
+    TRA_[3] = q[3];
+    TRA_[4] = q[2];
+    TRA_[5] = q[1];
+    lwr4_sincos(6, TRA_, TRS_, TRC_);
+    const double S7 = TRS_[0];
+    const double C7 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S3 = TRS_[4];
+    const double C3 = TRC_[4];
+    const double S2 = TRS_[5];
+    const double C2 = TRC_[5];
+    #else
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double t21 = 2*RL5;
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double t47 = 2*RL3;
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
+    const double t21 = 2*RL5;
+    const double t47 = 2*RL3;
     const double t157 = (0.5)*qd[2];
     const double t158 = (0.5)*qd[3];
     const double t159 = (0.5)*qd[4];
@@ -2512,11 +2854,32 @@ void lwr4_h(const double q[7], const double qd[7], const double base[62], const 
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    lwr4_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -2525,6 +2888,8 @@ void lwr4_h(const double q[7], const double qd[7], const double base[62], const 
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -2762,11 +3127,32 @@ int lwr4_ddm(const double q[7], const double qd[7], const double tau[7], const d
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    lwr4_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -2775,6 +3161,8 @@ int lwr4_ddm(const double q[7], const double qd[7], const double tau[7], const d
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double A77 = base[59] + base[56];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
@@ -3222,11 +3610,32 @@ void lwr4_regressor(const double q[7], const double qd[7], const double qdd[7], 
 {
     const double RL3 = 0.4;
     const double RL5 = 0.39;
+    #if LWR4_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    lwr4_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double t5 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -3235,6 +3644,8 @@ void lwr4_regressor(const double q[7], const double qd[7], const double qdd[7], 
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double t5 = qd[1]*qd[1];
     const double dGAM1_FS1 = (((qd[0]) > 0) - ((qd[0]) < 0));
     const double dGAM2_FS2 = (((qd[1]) > 0) - ((qd[1]) < 0));
     const double dGAM3_FS3 = (((qd[2]) > 0) - ((qd[2]) < 0));

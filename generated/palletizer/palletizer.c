@@ -3,6 +3,60 @@
 
 #include "palletizer.h"
 
+#ifndef PALLETIZER_VECTOR_TRIG
+#define PALLETIZER_VECTOR_TRIG 0
+#endif
+#if PALLETIZER_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DPALLETIZER_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void palletizer_sincos(int n, const double *PALLETIZER_RESTRICT x,
+                           double *PALLETIZER_RESTRICT s, double *PALLETIZER_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose 0T9 of frame 9 in frame 0. Cost: 46 mul, 22 add, 0 div, 12 fn. */
 void palletizer_dgm(const double q[8], double T[16])
 {
@@ -10,17 +64,37 @@ void palletizer_dgm(const double q[8], double T[16])
     const double D5 = 1.1;
     const double D7 = 0.2;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[0];
+    TRA_[1] = q[3];
+    TRA_[2] = q[5];
+    TRA_[3] = q[6];
+    TRA_[4] = q[7];
+    palletizer_sincos(5, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S7 = TRS_[2];
+    const double C7 = TRC_[2];
+    const double S8 = TRS_[3];
+    const double C8 = TRC_[3];
+    const double S9 = TRS_[4];
+    const double C9 = TRC_[4];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double t1 = q[3] + q[4];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
+    const double t1 = q[3] + q[4];
     const double S45 = sin(t1);
     const double C45 = cos(t1);
     const double sx79 = C8*C9;
@@ -79,10 +153,21 @@ void palletizer_dgm_frame_3(const double q[8], double T[16])
 {
     const double D2 = 0.3;
     const double LC = 0.3;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    palletizer_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double C2 = TRC_[1];
+    const double S2 = TRS_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
+    #endif
     const double t1 = q[1] + q[2];
     const double S23 = sin(t1);
     const double C23 = cos(t1);
@@ -125,10 +210,21 @@ void palletizer_dgm_frame_6(const double q[8], double T[16])
     const double D2 = 0.3;
     const double D5 = 1.1;
     const double LC = 0.3;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[3];
+    palletizer_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
+    #endif
     const double t1 = q[3] + q[4];
     const double C45 = cos(t1);
     const double S45 = sin(t1);
@@ -173,20 +269,43 @@ void palletizer_transforms(const double q[8], double T[144])
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    TRA_[3] = q[5];
+    TRA_[4] = q[6];
+    TRA_[5] = q[7];
+    palletizer_sincos(6, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double C2 = TRC_[1];
+    const double S2 = TRS_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S7 = TRS_[3];
+    const double C7 = TRC_[3];
+    const double S8 = TRS_[4];
+    const double C8 = TRC_[4];
+    const double S9 = TRS_[5];
+    const double C9 = TRC_[5];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double t1 = q[1] + q[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double t3 = q[3] + q[4];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
+    const double t1 = q[1] + q[2];
+    const double t3 = q[3] + q[4];
     const double sx02 = -C1*S2;
     const double nx02 = -C1*C2;
     const double Px02 = C1*D2;
@@ -402,9 +521,27 @@ void palletizer_jacobian(const double q[8], double J[48])
     const double D5 = 1.1;
     const double D7 = 0.2;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[3];
+    TRA_[1] = q[5];
+    TRA_[2] = q[6];
+    TRA_[3] = q[4];
+    TRA_[4] = q[0];
+    palletizer_sincos(5, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S7 = TRS_[1];
+    const double C7 = TRC_[1];
+    const double S8 = TRS_[2];
+    const double C8 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S1 = TRS_[4];
+    const double C1 = TRC_[4];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double t1 = q[3] + q[4];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
@@ -413,6 +550,8 @@ void palletizer_jacobian(const double q[8], double J[48])
     const double C5 = cos(q[4]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[3] + q[4];
     const double S45 = sin(t1);
     const double C45 = cos(t1);
     const double az59 = S7*S8;
@@ -503,10 +642,21 @@ void palletizer_jacobian_frame_3(const double q[8], double J[48])
 {
     const double D2 = 0.3;
     const double LC = 0.3;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[0];
+    palletizer_sincos(2, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double S1 = TRS_[1];
+    const double C1 = TRC_[1];
+    #else
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = LC*S2;
     const double Px13 = D2 - t1;
     const double Pz13 = -C2*LC;
@@ -577,13 +727,27 @@ void palletizer_jacobian_frame_6(const double q[8], double J[48])
     const double D2 = 0.3;
     const double D5 = 1.1;
     const double LC = 0.3;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[3];
+    TRA_[1] = q[4];
+    TRA_[2] = q[0];
+    palletizer_sincos(3, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double C5 = TRC_[1];
+    const double S5 = TRS_[1];
+    const double S1 = TRS_[2];
+    const double C1 = TRC_[2];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double t1 = q[3] + q[4];
     const double C5 = cos(q[4]);
     const double S5 = sin(q[4]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[3] + q[4];
     const double C45 = cos(t1);
     const double S45 = sin(t1);
     const double t2 = LC*S45;
@@ -663,9 +827,27 @@ void palletizer_velocity(const double q[8], const double qd[8], double V[6])
     const double D5 = 1.1;
     const double D7 = 0.2;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[3];
+    TRA_[1] = q[5];
+    TRA_[2] = q[6];
+    TRA_[3] = q[4];
+    TRA_[4] = q[0];
+    palletizer_sincos(5, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S7 = TRS_[1];
+    const double C7 = TRC_[1];
+    const double S8 = TRS_[2];
+    const double C8 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S1 = TRS_[4];
+    const double C1 = TRC_[4];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double t1 = q[3] + q[4];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
@@ -674,6 +856,8 @@ void palletizer_velocity(const double q[8], const double qd[8], double V[6])
     const double C5 = cos(q[4]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[3] + q[4];
     const double S45 = sin(t1);
     const double C45 = cos(t1);
     const double az59 = S7*S8;
@@ -716,21 +900,44 @@ void palletizer_jdot_qdot(const double q[8], const double qd[8], double Jdqd[6])
     const double D5 = 1.1;
     const double D7 = 0.2;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[0];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[5];
+    TRA_[4] = q[6];
+    TRA_[5] = q[7];
+    palletizer_sincos(6, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S7 = TRS_[3];
+    const double C7 = TRC_[3];
+    const double S8 = TRS_[4];
+    const double C8 = TRC_[4];
+    const double S9 = TRS_[5];
+    const double C9 = TRC_[5];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
-    const double DV133 = qd[0]*qd[0];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double W53 = qd[3] + qd[4];
-    const double DV433 = qd[3]*qd[3];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double W53 = qd[3] + qd[4];
+    const double DV433 = qd[3]*qd[3];
     const double t6 = q[3] + q[4];
     const double WI41 = -S4*qd[0];
     const double WI42 = -C4*qd[0];
@@ -831,23 +1038,46 @@ void palletizer_acceleration(const double q[8], const double qd[8], const double
     const double D5 = 1.1;
     const double D7 = 0.2;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[0];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[5];
+    TRA_[4] = q[6];
+    TRA_[5] = q[7];
+    palletizer_sincos(6, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S7 = TRS_[3];
+    const double C7 = TRC_[3];
+    const double S8 = TRS_[4];
+    const double C8 = TRC_[4];
+    const double S9 = TRS_[5];
+    const double C9 = TRC_[5];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
-    const double DV133 = qd[0]*qd[0];
-    const double VP23 = D2*qdd[0];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double W53 = qd[3] + qd[4];
-    const double WP53 = qdd[3] + qdd[4];
-    const double DV433 = qd[3]*qd[3];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double VP23 = D2*qdd[0];
+    const double W53 = qd[3] + qd[4];
+    const double WP53 = qdd[3] + qdd[4];
+    const double DV433 = qd[3]*qd[3];
     const double t7 = q[3] + q[4];
     const double WI41 = -S4*qd[0];
     const double WI42 = -C4*qd[0];
@@ -956,28 +1186,54 @@ void palletizer_idm(const double q[8], const double qd[8], const double qdd[8], 
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    TRA_[6] = q[7];
+    palletizer_sincos(7, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S7 = TRS_[4];
+    const double C7 = TRC_[4];
+    const double S8 = TRS_[5];
+    const double C8 = TRC_[5];
+    const double S9 = TRS_[6];
+    const double C9 = TRC_[6];
+    #else
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double VP23 = D2*qdd[0];
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double W53 = qd[3] + qd[4];
-    const double WP53 = qdd[3] + qdd[4];
-    const double DV433 = qd[3]*qd[3];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double VP23 = D2*qdd[0];
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W53 = qd[3] + qd[4];
+    const double WP53 = qdd[3] + qdd[4];
+    const double DV433 = qd[3]*qd[3];
     const double No13 = base[0]*qdd[0];
     const double WI21 = -C2*qd[0];
     const double WI22 = S2*qd[0];
@@ -1258,28 +1514,54 @@ void palletizer_idm_standard(const double q[8], const double qd[8], const double
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    TRA_[6] = q[7];
+    palletizer_sincos(7, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S7 = TRS_[4];
+    const double C7 = TRC_[4];
+    const double S8 = TRS_[5];
+    const double C8 = TRC_[5];
+    const double S9 = TRS_[6];
+    const double C9 = TRC_[6];
+    #else
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double VP23 = D2*qdd[0];
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double W53 = qd[3] + qd[4];
-    const double WP53 = qdd[3] + qdd[4];
-    const double DV433 = qd[3]*qd[3];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double VP23 = D2*qdd[0];
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W53 = qd[3] + qd[4];
+    const double WP53 = qdd[3] + qdd[4];
+    const double DV433 = qd[3]*qd[3];
     const double No13 = std[5]*qdd[0];
     const double WI21 = -C2*qd[0];
     const double WI22 = S2*qd[0];
@@ -1567,28 +1849,54 @@ void palletizer_idm_wrench(const double q[8], const double qd[8], const double q
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    TRA_[6] = q[7];
+    palletizer_sincos(7, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S7 = TRS_[4];
+    const double C7 = TRC_[4];
+    const double S8 = TRS_[5];
+    const double C8 = TRC_[5];
+    const double S9 = TRS_[6];
+    const double C9 = TRC_[6];
+    #else
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double VP23 = D2*qdd[0];
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double W53 = qd[3] + qd[4];
-    const double WP53 = qdd[3] + qdd[4];
-    const double DV433 = qd[3]*qd[3];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double VP23 = D2*qdd[0];
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W53 = qd[3] + qd[4];
+    const double WP53 = qdd[3] + qdd[4];
+    const double DV433 = qd[3]*qd[3];
     const double No13 = base[0]*qdd[0];
     const double WI21 = -C2*qd[0];
     const double WI22 = S2*qd[0];
@@ -1875,28 +2183,54 @@ void palletizer_idm_wrench_frame_3(const double q[8], const double qd[8], const 
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    TRA_[6] = q[7];
+    palletizer_sincos(7, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S7 = TRS_[4];
+    const double C7 = TRC_[4];
+    const double S8 = TRS_[5];
+    const double C8 = TRC_[5];
+    const double S9 = TRS_[6];
+    const double C9 = TRC_[6];
+    #else
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double VP23 = D2*qdd[0];
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double W53 = qd[3] + qd[4];
-    const double WP53 = qdd[3] + qdd[4];
-    const double DV433 = qd[3]*qd[3];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double VP23 = D2*qdd[0];
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W53 = qd[3] + qd[4];
+    const double WP53 = qdd[3] + qdd[4];
+    const double DV433 = qd[3]*qd[3];
     const double No13 = base[0]*qdd[0];
     const double WI21 = -C2*qd[0];
     const double WI22 = S2*qd[0];
@@ -2183,28 +2517,54 @@ void palletizer_idm_wrench_frame_6(const double q[8], const double qd[8], const 
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    TRA_[6] = q[7];
+    palletizer_sincos(7, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S7 = TRS_[4];
+    const double C7 = TRC_[4];
+    const double S8 = TRS_[5];
+    const double C8 = TRC_[5];
+    const double S9 = TRS_[6];
+    const double C9 = TRC_[6];
+    #else
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double VP23 = D2*qdd[0];
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double W53 = qd[3] + qd[4];
-    const double WP53 = qdd[3] + qdd[4];
-    const double DV433 = qd[3]*qd[3];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double VP23 = D2*qdd[0];
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W53 = qd[3] + qd[4];
+    const double WP53 = qdd[3] + qdd[4];
+    const double DV433 = qd[3]*qd[3];
     const double No13 = base[0]*qdd[0];
     const double WI21 = -C2*qd[0];
     const double WI22 = S2*qd[0];
@@ -2579,6 +2939,31 @@ void palletizer_inertia(const double q[8], const double base[69], double A[64])
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[7];
+    TRA_[1] = q[6];
+    TRA_[2] = q[5];
+    TRA_[3] = q[4];
+    TRA_[4] = q[2];
+    TRA_[5] = q[1];
+    TRA_[6] = q[3];
+    palletizer_sincos(7, TRA_, TRS_, TRC_);
+    const double S9 = TRS_[0];
+    const double C9 = TRC_[0];
+    const double S8 = TRS_[1];
+    const double C8 = TRC_[1];
+    const double S7 = TRS_[2];
+    const double C7 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double C3 = TRC_[4];
+    const double S3 = TRS_[4];
+    const double C2 = TRC_[5];
+    const double S2 = TRS_[5];
+    const double S4 = TRS_[6];
+    const double C4 = TRC_[6];
+    #else
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
     const double S8 = sin(q[6]);
@@ -2593,6 +2978,7 @@ void palletizer_inertia(const double q[8], const double base[69], double A[64])
     const double S2 = sin(q[1]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
+    #endif
     const double A88 = base[66] + base[63];
     const double AS9X = C9*base[64] - base[65]*S9;
     const double AS9Z = C9*base[65] + base[64]*S9;
@@ -2804,6 +3190,31 @@ void palletizer_inertia_batch(int count, const double *PALLETIZER_RESTRICT q, co
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 60 mul, 33 add, 0 div, 14 fn. */
 void palletizer_gravity(const double q[8], const double base[69], const double grav[1], double Q[8])
 {
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    TRA_[6] = q[7];
+    palletizer_sincos(7, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S7 = TRS_[4];
+    const double C7 = TRC_[4];
+    const double S8 = TRS_[5];
+    const double C8 = TRC_[5];
+    const double S9 = TRS_[6];
+    const double C9 = TRC_[6];
+    #else
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
     const double C3 = cos(q[2]);
@@ -2818,6 +3229,7 @@ void palletizer_gravity(const double q[8], const double base[69], const double g
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
     const double VP21 = C2*grav[0];
     const double VP22 = -grav[0]*S2;
     const double VP31 = -C3*VP22 + S3*VP21;
@@ -2883,13 +3295,37 @@ void palletizer_coriolis(const double q[8], const double qd[8], const double bas
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[7];
+    TRA_[1] = q[6];
+    TRA_[2] = q[5];
+    TRA_[3] = q[4];
+    TRA_[4] = q[2];
+    TRA_[5] = q[1];
+    TRA_[6] = q[3];
+    palletizer_sincos(7, TRA_, TRS_, TRC_);
+    const double S9 = TRS_[0];
+    const double C9 = TRC_[0];
+    const double S8 = TRS_[1];
+    const double C8 = TRC_[1];
+    const double S7 = TRS_[2];
+    const double C7 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double C3 = TRC_[4];
+    const double S3 = TRS_[4];
+    const double C2 = TRC_[5];
+    const double S2 = TRS_[5];
+    const double S4 = TRS_[6];
+    const double C4 = TRC_[6];
+    #else
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
-    const double t22 = 2*RL7;
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double C3 = cos(q[2]);
@@ -2898,6 +3334,8 @@ void palletizer_coriolis(const double q[8], const double qd[8], const double bas
     const double S2 = sin(q[1]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
+    #endif
+    const double t22 = 2*RL7;
     const double t136 = 2*D2;
     const double t161 = (0.5)*qd[5];
     const double t162 = (0.5)*qd[6];
@@ -3463,25 +3901,51 @@ void palletizer_h(const double q[8], const double qd[8], const double base[69], 
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    TRA_[6] = q[7];
+    palletizer_sincos(7, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S7 = TRS_[4];
+    const double C7 = TRC_[4];
+    const double S8 = TRS_[5];
+    const double C8 = TRC_[5];
+    const double S9 = TRS_[6];
+    const double C9 = TRC_[6];
+    #else
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double DV133 = qd[0]*qd[0];
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double W53 = qd[3] + qd[4];
-    const double DV433 = qd[3]*qd[3];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W53 = qd[3] + qd[4];
+    const double DV433 = qd[3]*qd[3];
     const double WI21 = -C2*qd[0];
     const double WI22 = S2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -3742,25 +4206,51 @@ int palletizer_ddm(const double q[8], const double qd[8], const double tau[8], c
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    TRA_[6] = q[7];
+    palletizer_sincos(7, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S7 = TRS_[4];
+    const double C7 = TRC_[4];
+    const double S8 = TRS_[5];
+    const double C8 = TRC_[5];
+    const double S9 = TRS_[6];
+    const double C9 = TRC_[6];
+    #else
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double DV133 = qd[0]*qd[0];
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double W53 = qd[3] + qd[4];
-    const double DV433 = qd[3]*qd[3];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W53 = qd[3] + qd[4];
+    const double DV433 = qd[3]*qd[3];
     const double A88 = base[66] + base[63];
     const double WI21 = -C2*qd[0];
     const double WI22 = S2*qd[0];
@@ -4249,28 +4739,54 @@ void palletizer_regressor(const double q[8], const double qd[8], const double qd
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    TRA_[6] = q[7];
+    palletizer_sincos(7, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S7 = TRS_[4];
+    const double C7 = TRC_[4];
+    const double S8 = TRS_[5];
+    const double C8 = TRC_[5];
+    const double S9 = TRS_[6];
+    const double C9 = TRC_[6];
+    #else
     const double C2 = cos(q[1]);
     const double S2 = sin(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double VP23 = D2*qdd[0];
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double t6 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double W53 = qd[3] + qd[4];
-    const double WP53 = qdd[3] + qdd[4];
-    const double t14 = qd[3]*qd[3];
     const double S7 = sin(q[5]);
     const double C7 = cos(q[5]);
     const double S8 = sin(q[6]);
     const double C8 = cos(q[6]);
     const double S9 = sin(q[7]);
     const double C9 = cos(q[7]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double VP23 = D2*qdd[0];
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double t6 = qd[1]*qd[1];
+    const double W53 = qd[3] + qd[4];
+    const double WP53 = qdd[3] + qdd[4];
+    const double t14 = qd[3]*qd[3];
     const double dGAM1_FS1 = (((qd[0]) > 0) - ((qd[0]) < 0));
     const double dGAM2_FS2 = (((qd[1]) > 0) - ((qd[1]) < 0));
     const double dGAM3_FS3 = (((qd[2]) > 0) - ((qd[2]) < 0));
@@ -5341,7 +5857,25 @@ void palletizer_dgm_closed(const double qa[6], double T[16])
     const double D5 = 1.1;
     const double D7 = 0.2;
     const double RL7 = 1.2;
-    const double q3 = -qa[1] + qa[2];
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[2];
+    TRA_[2] = qa[3];
+    TRA_[3] = qa[4];
+    TRA_[4] = qa[5];
+    palletizer_sincos(5, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S7 = TRS_[2];
+    const double C7 = TRC_[2];
+    const double S8 = TRS_[3];
+    const double C8 = TRC_[3];
+    const double S9 = TRS_[4];
+    const double C9 = TRC_[4];
+    #else
     const double S1 = sin(qa[0]);
     const double C1 = cos(qa[0]);
     const double S4 = sin(qa[2]);
@@ -5352,6 +5886,8 @@ void palletizer_dgm_closed(const double qa[6], double T[16])
     const double C8 = cos(qa[4]);
     const double S9 = sin(qa[5]);
     const double C9 = cos(qa[5]);
+    #endif
+    const double q3 = -qa[1] + qa[2];
     const double t2 = q3 - qa[2];
     const double S45 = -sin(t2);
     const double C45 = cos(t2);
@@ -5414,23 +5950,43 @@ void palletizer_idm_closed(const double qa[6], const double qda[6], const double
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
-    const double q3 = -qa[1] + qa[2];
-    const double qd3 = -qda[1] + qda[2];
-    const double qdd3 = -qdda[1] + qdda[2];
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = qa[1];
+    TRA_[1] = qa[2];
+    TRA_[2] = qa[3];
+    TRA_[3] = qa[4];
+    TRA_[4] = qa[5];
+    palletizer_sincos(5, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S7 = TRS_[2];
+    const double C7 = TRC_[2];
+    const double S8 = TRS_[3];
+    const double C8 = TRC_[3];
+    const double S9 = TRS_[4];
+    const double C9 = TRC_[4];
+    #else
     const double C2 = cos(qa[1]);
     const double S2 = sin(qa[1]);
-    const double DV133 = qda[0]*qda[0];
-    const double VP23 = D2*qdda[0];
-    const double DV233 = qda[1]*qda[1];
     const double S4 = sin(qa[2]);
     const double C4 = cos(qa[2]);
-    const double DV433 = qda[2]*qda[2];
     const double S7 = sin(qa[3]);
     const double C7 = cos(qa[3]);
     const double S8 = sin(qa[4]);
     const double C8 = cos(qa[4]);
     const double S9 = sin(qa[5]);
     const double C9 = cos(qa[5]);
+    #endif
+    const double q3 = -qa[1] + qa[2];
+    const double qd3 = -qda[1] + qda[2];
+    const double qdd3 = -qdda[1] + qdda[2];
+    const double DV133 = qda[0]*qda[0];
+    const double VP23 = D2*qdda[0];
+    const double DV233 = qda[1]*qda[1];
+    const double DV433 = qda[2]*qda[2];
     const double No13 = base[0]*qdda[0];
     const double WI21 = -C2*qda[0];
     const double WI22 = S2*qda[0];
@@ -5716,7 +6272,25 @@ void palletizer_inertia_closed(const double qa[6], const double base[69], double
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
-    const double q3 = -qa[1] + qa[2];
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = qa[5];
+    TRA_[1] = qa[4];
+    TRA_[2] = qa[3];
+    TRA_[3] = qa[1];
+    TRA_[4] = qa[2];
+    palletizer_sincos(5, TRA_, TRS_, TRC_);
+    const double S9 = TRS_[0];
+    const double C9 = TRC_[0];
+    const double S8 = TRS_[1];
+    const double C8 = TRC_[1];
+    const double S7 = TRS_[2];
+    const double C7 = TRC_[2];
+    const double C2 = TRC_[3];
+    const double S2 = TRS_[3];
+    const double S4 = TRS_[4];
+    const double C4 = TRC_[4];
+    #else
     const double S9 = sin(qa[5]);
     const double C9 = cos(qa[5]);
     const double S8 = sin(qa[4]);
@@ -5727,6 +6301,8 @@ void palletizer_inertia_closed(const double qa[6], const double base[69], double
     const double S2 = sin(qa[1]);
     const double S4 = sin(qa[2]);
     const double C4 = cos(qa[2]);
+    #endif
+    const double q3 = -qa[1] + qa[2];
     const double A88 = base[66] + base[63];
     const double AS9X = C9*base[64] - base[65]*S9;
     const double AS9Z = C9*base[65] + base[64]*S9;
@@ -5924,7 +6500,25 @@ void palletizer_inertia_closed_batch(int count, const double *PALLETIZER_RESTRIC
 /* Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q). Cost: 60 mul, 38 add, 0 div, 12 fn. */
 void palletizer_gravity_closed(const double qa[6], const double base[69], const double grav[1], double Q[6])
 {
-    const double q3 = -qa[1] + qa[2];
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = qa[1];
+    TRA_[1] = qa[2];
+    TRA_[2] = qa[3];
+    TRA_[3] = qa[4];
+    TRA_[4] = qa[5];
+    palletizer_sincos(5, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S7 = TRS_[2];
+    const double C7 = TRC_[2];
+    const double S8 = TRS_[3];
+    const double C8 = TRC_[3];
+    const double S9 = TRS_[4];
+    const double C9 = TRC_[4];
+    #else
     const double C2 = cos(qa[1]);
     const double S2 = sin(qa[1]);
     const double S4 = sin(qa[2]);
@@ -5935,6 +6529,8 @@ void palletizer_gravity_closed(const double qa[6], const double base[69], const 
     const double C8 = cos(qa[4]);
     const double S9 = sin(qa[5]);
     const double C9 = cos(qa[5]);
+    #endif
+    const double q3 = -qa[1] + qa[2];
     const double VP21 = C2*grav[0];
     const double VP22 = -grav[0]*S2;
     const double C3 = cos(q3);
@@ -6000,21 +6596,41 @@ int palletizer_ddm_closed(const double qa[6], const double qda[6], const double 
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
-    const double q3 = -qa[1] + qa[2];
-    const double qd3 = -qda[1] + qda[2];
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = qa[1];
+    TRA_[1] = qa[2];
+    TRA_[2] = qa[3];
+    TRA_[3] = qa[4];
+    TRA_[4] = qa[5];
+    palletizer_sincos(5, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S7 = TRS_[2];
+    const double C7 = TRC_[2];
+    const double S8 = TRS_[3];
+    const double C8 = TRC_[3];
+    const double S9 = TRS_[4];
+    const double C9 = TRC_[4];
+    #else
     const double C2 = cos(qa[1]);
     const double S2 = sin(qa[1]);
-    const double DV133 = qda[0]*qda[0];
-    const double DV233 = qda[1]*qda[1];
     const double S4 = sin(qa[2]);
     const double C4 = cos(qa[2]);
-    const double DV433 = qda[2]*qda[2];
     const double S7 = sin(qa[3]);
     const double C7 = cos(qa[3]);
     const double S8 = sin(qa[4]);
     const double C8 = cos(qa[4]);
     const double S9 = sin(qa[5]);
     const double C9 = cos(qa[5]);
+    #endif
+    const double q3 = -qa[1] + qa[2];
+    const double qd3 = -qda[1] + qda[2];
+    const double DV133 = qda[0]*qda[0];
+    const double DV233 = qda[1]*qda[1];
+    const double DV433 = qda[2]*qda[2];
     const double A88 = base[66] + base[63];
     const double WI21 = -C2*qda[0];
     const double WI22 = S2*qda[0];
@@ -6482,23 +7098,43 @@ void palletizer_regressor_closed(const double qa[6], const double qda[6], const 
     const double D7 = 0.2;
     const double LC = 0.3;
     const double RL7 = 1.2;
-    const double q3 = -qa[1] + qa[2];
-    const double qd3 = -qda[1] + qda[2];
-    const double qdd3 = -qdda[1] + qdda[2];
+    #if PALLETIZER_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = qa[1];
+    TRA_[1] = qa[2];
+    TRA_[2] = qa[3];
+    TRA_[3] = qa[4];
+    TRA_[4] = qa[5];
+    palletizer_sincos(5, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S2 = TRS_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S7 = TRS_[2];
+    const double C7 = TRC_[2];
+    const double S8 = TRS_[3];
+    const double C8 = TRC_[3];
+    const double S9 = TRS_[4];
+    const double C9 = TRC_[4];
+    #else
     const double C2 = cos(qa[1]);
     const double S2 = sin(qa[1]);
-    const double DV133 = qda[0]*qda[0];
-    const double VP23 = D2*qdda[0];
-    const double t8 = qda[1]*qda[1];
     const double S4 = sin(qa[2]);
     const double C4 = cos(qa[2]);
-    const double DV433 = qda[2]*qda[2];
     const double S7 = sin(qa[3]);
     const double C7 = cos(qa[3]);
     const double S8 = sin(qa[4]);
     const double C8 = cos(qa[4]);
     const double S9 = sin(qa[5]);
     const double C9 = cos(qa[5]);
+    #endif
+    const double q3 = -qa[1] + qa[2];
+    const double qd3 = -qda[1] + qda[2];
+    const double qdd3 = -qdda[1] + qdda[2];
+    const double DV133 = qda[0]*qda[0];
+    const double VP23 = D2*qdda[0];
+    const double t8 = qda[1]*qda[1];
+    const double DV433 = qda[2]*qda[2];
     const double dGAM1_FS1 = (((qda[0]) > 0) - ((qda[0]) < 0));
     const double dGAM2_FS2 = (((qda[1]) > 0) - ((qda[1]) < 0));
     const double dGAM4_FS4 = (((qda[2]) > 0) - ((qda[2]) < 0));

@@ -3,9 +3,88 @@
 
 #include "panda.h"
 
+#ifndef PANDA_VECTOR_TRIG
+#define PANDA_VECTOR_TRIG 0
+#endif
+#if PANDA_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DPANDA_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void panda_sincos(int n, const double *PANDA_RESTRICT x,
+                           double *PANDA_RESTRICT s, double *PANDA_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose Z 0T7 E of frame 7 (tool frame E) in frame 0 (world frame, through Z). Cost: 92 mul, 50 add, 0 div, 14 fn. */
 void panda_dgm(const double q[7], double T[16])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    panda_sincos(7, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    const double S7 = TRS_[6];
+    const double C7 = TRC_[6];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
@@ -20,6 +99,7 @@ void panda_dgm(const double q[7], double T[16])
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
     const double sx02 = -C1*C2;
     const double nx02 = C1*S2;
     const double sy02 = -C2*S1;
@@ -104,6 +184,31 @@ void panda_dgm_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RE
 /* Pose 0Tj of every frame j = 1..7 in frame 0 (without Z and E). Cost: 77 mul, 40 add, 0 div, 14 fn. */
 void panda_transforms(const double q[7], double T[112])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    panda_sincos(7, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    const double S7 = TRS_[6];
+    const double C7 = TRC_[6];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
@@ -118,6 +223,7 @@ void panda_transforms(const double q[7], double T[112])
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
     const double sx02 = -C1*C2;
     const double nx02 = C1*S2;
     const double sy02 = -C2*S1;
@@ -288,6 +394,28 @@ void panda_transforms_batch(int count, const double *PANDA_RESTRICT q, double *P
 /* Kinematic Jacobian 0J7: [v; w] of frame 7 (linear velocity of O7, angular velocity) projected in frame 0, = 0J7 qd (eq. [22]). Cost: 84 mul, 38 add, 0 div, 12 fn. */
 void panda_jacobian(const double q[7], double J[42])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    panda_sincos(6, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
@@ -300,6 +428,7 @@ void panda_jacobian(const double q[7], double J[42])
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
     const double Px57 = 0.088*C6;
     const double Pz57 = 0.088*S6;
     const double Px47 = -C5*Px57 + 0.0825;
@@ -406,6 +535,28 @@ void panda_jacobian_batch(int count, const double *PANDA_RESTRICT q, double *PAN
 /* Kinematic Jacobian of the tool frame E (O_E, attached to frame 7) projected in frame 0. Cost: 115 mul, 68 add, 0 div, 12 fn. */
 void panda_jacobian_tool(const double q[7], double J[42])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    panda_sincos(6, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
@@ -418,6 +569,7 @@ void panda_jacobian_tool(const double q[7], double J[42])
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
     const double Px57 = 0.088*C6;
     const double Pz57 = 0.088*S6;
     const double Px47 = -C5*Px57 + 0.0825;
@@ -527,6 +679,28 @@ void panda_jacobian_tool_batch(int count, const double *PANDA_RESTRICT q, double
 /* Velocity of frame 7 in frame 0: [V; w] = 0J7 qd (linear velocity of O7, angular velocity). Cost: 102 mul, 58 add, 0 div, 12 fn. */
 void panda_velocity(const double q[7], const double qd[7], double V[6])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[0];
+    panda_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S1 = TRS_[5];
+    const double C1 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
@@ -539,6 +713,7 @@ void panda_velocity(const double q[7], const double qd[7], double V[6])
     const double C6 = cos(q[5]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double Px57 = 0.088*C6;
     const double Pz57 = 0.088*S6;
     const double Px47 = -C5*Px57 + 0.0825;
@@ -603,13 +778,37 @@ void panda_velocity_batch(int count, const double *PANDA_RESTRICT q, const doubl
 /* Second-order term J'qd of frame 7 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O7 when qdd = 0. Cost: 186 mul, 107 add, 0 div, 14 fn. */
 void panda_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    panda_sincos(7, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    const double S7 = TRS_[6];
+    const double C7 = TRC_[6];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -618,6 +817,8 @@ void panda_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6])
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -749,13 +950,37 @@ void panda_jdot_qdot_batch(int count, const double *PANDA_RESTRICT q, const doub
 /* Operational acceleration of frame 7 in frame 0: [dV/dt; dw/dt] = 0J7 qdd + J'qd (acceleration of O7, angular acceleration). Cost: 190 mul, 118 add, 0 div, 14 fn. */
 void panda_acceleration(const double q[7], const double qd[7], const double qdd[7], double A[6])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[7], TRS_[7], TRC_[7];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    panda_sincos(7, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    const double S7 = TRS_[6];
+    const double C7 = TRC_[6];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -764,6 +989,8 @@ void panda_acceleration(const double q[7], const double qd[7], const double qdd[
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double WP21 = -S2*qdd[0] + WI22*qd[1];
@@ -902,11 +1129,32 @@ void panda_acceleration_batch(int count, const double *PANDA_RESTRICT q, const d
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 322 mul, 298 add, 0 div, 12 fn. */
 void panda_idm(const double q[7], const double qd[7], const double qdd[7], double tau[7])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    panda_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -915,6 +1163,8 @@ void panda_idm(const double q[7], const double qd[7], const double qdd[7], doubl
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double No13 = 0.03733744848940618*qdd[0];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -1169,11 +1419,32 @@ void panda_idm_batch(int count, const double *PANDA_RESTRICT q, const double *PA
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 368 mul, 348 add, 0 div, 12 fn. */
 void panda_idm_standard(const double q[7], const double qd[7], const double qdd[7], double tau[7])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    panda_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -1182,6 +1453,8 @@ void panda_idm_standard(const double q[7], const double qd[7], const double qdd[
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double No13 = 0.009213163777211224*qdd[0];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -1440,11 +1713,32 @@ void panda_idm_standard_batch(int count, const double *PANDA_RESTRICT q, const d
 /* Inverse dynamic model with an external wrench: the terminal link 7 exerts fe = [f; m] on the environment (in frame 7, at O7). Cost: 322 mul, 304 add, 0 div, 12 fn. */
 void panda_idm_wrench(const double q[7], const double qd[7], const double qdd[7], const double fe[6], double tau[7])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    panda_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -1453,6 +1747,8 @@ void panda_idm_wrench(const double q[7], const double qd[7], const double qdd[7]
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double No13 = 0.03733744848940618*qdd[0];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -1713,6 +2009,28 @@ void panda_idm_wrench_batch(int count, const double *PANDA_RESTRICT q, const dou
 /* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 220 mul, 173 add, 0 div, 12 fn. */
 void panda_inertia(const double q[7], double A[49])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[6];
+    TRA_[1] = q[5];
+    TRA_[2] = q[4];
+    TRA_[3] = q[3];
+    TRA_[4] = q[2];
+    TRA_[5] = q[1];
+    panda_sincos(6, TRA_, TRS_, TRC_);
+    const double S7 = TRS_[0];
+    const double C7 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S3 = TRS_[4];
+    const double C3 = TRC_[4];
+    const double S2 = TRS_[5];
+    const double C2 = TRC_[5];
+    #else
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
     const double S6 = sin(q[5]);
@@ -1725,6 +2043,7 @@ void panda_inertia(const double q[7], double A[49])
     const double C3 = cos(q[2]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double AS7X = 0.002573605371338202*C7 - 0.0020344399586617965*S7;
     const double AS7Z = 0.0020344399586617965*C7 + 0.002573605371338202*S7;
     const double t1 = 0.00039139128168424786*S7;
@@ -1930,6 +2249,28 @@ void panda_inertia_batch(int count, const double *PANDA_RESTRICT q, double *PAND
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 64 mul, 38 add, 0 div, 12 fn. */
 void panda_gravity(const double q[7], double Q[7])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    panda_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
@@ -1942,6 +2283,7 @@ void panda_gravity(const double q[7], double Q[7])
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
     const double VP21 = -9.81*S2;
     const double VP22 = -9.81*C2;
     const double VP31 = C3*VP21;
@@ -2004,6 +2346,28 @@ void panda_gravity_batch(int count, const double *PANDA_RESTRICT q, double *PAND
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 998 mul, 845 add, 0 div, 12 fn. */
 void panda_coriolis(const double q[7], const double qd[7], double C[49])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[6];
+    TRA_[1] = q[5];
+    TRA_[2] = q[4];
+    TRA_[3] = q[3];
+    TRA_[4] = q[2];
+    TRA_[5] = q[1];
+    panda_sincos(6, TRA_, TRS_, TRC_);
+    const double S7 = TRS_[0];
+    const double C7 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S3 = TRS_[4];
+    const double C3 = TRC_[4];
+    const double S2 = TRS_[5];
+    const double C2 = TRC_[5];
+    #else
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
     const double S6 = sin(q[5]);
@@ -2016,6 +2380,7 @@ void panda_coriolis(const double q[7], const double qd[7], double C[49])
     const double C3 = cos(q[2]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double t193 = (0.5)*qd[2];
     const double t194 = (0.5)*qd[3];
     const double t195 = (0.5)*qd[4];
@@ -2731,11 +3096,32 @@ void panda_coriolis_batch(int count, const double *PANDA_RESTRICT q, const doubl
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 314 mul, 278 add, 0 div, 12 fn. */
 void panda_h(const double q[7], const double qd[7], double H[7])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    panda_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -2744,6 +3130,8 @@ void panda_h(const double q[7], const double qd[7], double H[7])
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -2986,11 +3374,32 @@ void panda_h_batch(int count, const double *PANDA_RESTRICT q, const double *PAND
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 696 mul, 556 add, 7 div, 12 fn. */
 int panda_ddm(const double q[7], const double qd[7], const double tau[7], double qdd[7])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    panda_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -2999,6 +3408,8 @@ int panda_ddm(const double q[7], const double qd[7], const double tau[7], double
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -3459,11 +3870,32 @@ int panda_ddm_batch(int count, const double *PANDA_RESTRICT q, const double *PAN
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PANDA_BASE_NAMES. Cost: 763 mul, 485 add, 0 div, 12 fn. */
 void panda_regressor(const double q[7], const double qd[7], const double qdd[7], double Phi[350])
 {
+    #if PANDA_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    TRA_[5] = q[6];
+    panda_sincos(6, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    const double S7 = TRS_[5];
+    const double C7 = TRC_[5];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double t5 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -3472,6 +3904,8 @@ void panda_regressor(const double q[7], const double qd[7], const double qdd[7],
     const double C6 = cos(q[5]);
     const double S7 = sin(q[6]);
     const double C7 = cos(q[6]);
+    #endif
+    const double t5 = qd[1]*qd[1];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double t1 = WI22*qd[1];

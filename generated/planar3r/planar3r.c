@@ -3,11 +3,73 @@
 
 #include "planar3r.h"
 
+#ifndef PLANAR3R_VECTOR_TRIG
+#define PLANAR3R_VECTOR_TRIG 0
+#endif
+#if PLANAR3R_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DPLANAR3R_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void planar3r_sincos(int n, const double *PLANAR3R_RESTRICT x,
+                           double *PLANAR3R_RESTRICT s, double *PLANAR3R_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose Z 0T3 E of frame 3 (tool frame E) in frame 0. Cost: 6 mul, 6 add, 0 div, 6 fn. */
 void planar3r_dgm(const double q[3], const double geom[3], double T[16])
 {
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    planar3r_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[0] + q[1];
     const double S12 = sin(t1);
     const double C12 = cos(t1);
@@ -46,8 +108,16 @@ void planar3r_dgm_batch(int count, const double *PLANAR3R_RESTRICT q, const doub
 /* Pose 0Tj of every frame j = 1..3 in frame 0 (without Z and E). Cost: 4 mul, 4 add, 0 div, 6 fn. */
 void planar3r_transforms(const double q[3], const double geom[3], double T[48])
 {
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    planar3r_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[0] + q[1];
     const double S12 = sin(t1);
     const double C12 = cos(t1);
@@ -118,8 +188,16 @@ void planar3r_transforms_batch(int count, const double *PLANAR3R_RESTRICT q, con
 /* Kinematic Jacobian 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]). Cost: 8 mul, 4 add, 0 div, 4 fn. */
 void planar3r_jacobian(const double q[3], const double geom[3], double J[18])
 {
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[1];
+    planar3r_sincos(1, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double t1 = q[0] + q[1];
     const double Px21 = -C2*geom[0];
     const double Py21 = geom[0]*S2;
@@ -160,10 +238,21 @@ void planar3r_jacobian_batch(int count, const double *PLANAR3R_RESTRICT q, const
 /* Kinematic Jacobian of the tool frame E (O_E, attached to frame 3) projected in frame 0. Cost: 10 mul, 9 add, 0 div, 8 fn. */
 void planar3r_jacobian_tool(const double q[3], const double geom[3], double J[18])
 {
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    planar3r_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double t1 = q[0] + q[1];
     const double Px13 = C2*geom[1] + geom[0];
     const double Py13 = geom[1]*S2;
@@ -208,8 +297,16 @@ void planar3r_jacobian_tool_batch(int count, const double *PLANAR3R_RESTRICT q, 
 /* Velocity of frame 3 in frame 0: [V; w] = 0J3 qd (linear velocity of O3, angular velocity). Cost: 9 mul, 7 add, 0 div, 4 fn. */
 void planar3r_velocity(const double q[3], const double qd[3], const double geom[3], double V[6])
 {
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[1];
+    planar3r_sincos(1, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double t1 = q[0] + q[1];
     const double Px21 = -C2*geom[0];
     const double Py21 = geom[0]*S2;
@@ -236,12 +333,23 @@ void planar3r_velocity_batch(int count, const double *PLANAR3R_RESTRICT q, const
 /* Second-order term J'qd of frame 3 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O3 when qdd = 0. Cost: 14 mul, 8 add, 0 div, 6 fn. */
 void planar3r_jdot_qdot(const double q[3], const double qd[3], const double geom[3], double Jdqd[6])
 {
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    planar3r_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double W23 = qd[0] + qd[1];
-    const double DV133 = qd[0]*qd[0];
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
+    #endif
+    const double W23 = qd[0] + qd[1];
+    const double DV133 = qd[0]*qd[0];
     const double t3 = q[0] + q[1] + q[2];
     const double t1 = DV133*geom[0];
     const double VP21 = -C2*t1;
@@ -270,13 +378,24 @@ void planar3r_jdot_qdot_batch(int count, const double *PLANAR3R_RESTRICT q, cons
 /* Operational acceleration of frame 3 in frame 0: [dV/dt; dw/dt] = 0J3 qdd + J'qd (acceleration of O3, angular acceleration). Cost: 19 mul, 13 add, 0 div, 6 fn. */
 void planar3r_acceleration(const double q[3], const double qd[3], const double qdd[3], const double geom[3], double A[6])
 {
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    planar3r_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double S3 = sin(q[2]);
-    const double C3 = cos(q[2]);
     const double t4 = q[0] + q[1] + q[2];
     const double t1 = DV133*geom[0];
     const double VP21 = -C2*t1 + geom[0]*S2*qdd[0];
@@ -308,13 +427,24 @@ void planar3r_acceleration_batch(int count, const double *PLANAR3R_RESTRICT q, c
 void planar3r_idm(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double base[15], const double grav[1], double tau[3])
 {
     (void)grav;
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    planar3r_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double S3 = sin(q[2]);
-    const double C3 = cos(q[2]);
     const double No13 = base[0]*qdd[0];
     const double t1 = DV133*geom[0];
     const double VP21 = -C2*t1 + geom[0]*S2*qdd[0];
@@ -359,13 +489,24 @@ void planar3r_idm_batch(int count, const double *PLANAR3R_RESTRICT q, const doub
 void planar3r_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double std[39], const double grav[1], double tau[3])
 {
     (void)grav;
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    planar3r_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double S3 = sin(q[2]);
-    const double C3 = cos(q[2]);
     const double No13 = std[5]*qdd[0];
     const double t1 = DV133*geom[0];
     const double VP21 = -C2*t1 + geom[0]*S2*qdd[0];
@@ -410,13 +551,24 @@ void planar3r_idm_standard_batch(int count, const double *PLANAR3R_RESTRICT q, c
 void planar3r_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double geom[3], const double base[15], const double grav[1], double tau[3])
 {
     (void)grav;
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    planar3r_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double S3 = sin(q[2]);
-    const double C3 = cos(q[2]);
     const double No13 = base[0]*qdd[0];
     const double t1 = DV133*geom[0];
     const double VP21 = -C2*t1 + geom[0]*S2*qdd[0];
@@ -483,10 +635,21 @@ void planar3r_base_parameters(const double geom[3], const double std[39], double
 /* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 13 mul, 15 add, 0 div, 4 fn. */
 void planar3r_inertia(const double q[3], const double geom[3], const double base[15], double A[9])
 {
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[2];
+    TRA_[1] = q[1];
+    planar3r_sincos(2, TRA_, TRS_, TRC_);
+    const double S3 = TRS_[0];
+    const double C3 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double A33 = base[12] + base[9];
     const double AS3X = C3*base[10] - base[11]*S3;
     const double AS3Y = C3*base[11] + base[10]*S3;
@@ -542,10 +705,21 @@ void planar3r_gravity_batch(int count, const double *PLANAR3R_RESTRICT q, const 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 36 mul, 21 add, 0 div, 4 fn. */
 void planar3r_coriolis(const double q[3], const double qd[3], const double geom[3], const double base[15], double C[9])
 {
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[2];
+    TRA_[1] = q[1];
+    planar3r_sincos(2, TRA_, TRS_, TRC_);
+    const double S3 = TRS_[0];
+    const double C3 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double t5 = (0.5)*qd[2];
     const double t8 = (0.5)*qd[0];
     const double t10 = (0.5)*qd[1];
@@ -599,12 +773,23 @@ void planar3r_coriolis_batch(int count, const double *PLANAR3R_RESTRICT q, const
 void planar3r_h(const double q[3], const double qd[3], const double geom[3], const double base[15], const double grav[1], double H[3])
 {
     (void)grav;
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    planar3r_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double W23 = qd[0] + qd[1];
-    const double DV133 = qd[0]*qd[0];
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
+    #endif
+    const double W23 = qd[0] + qd[1];
+    const double DV133 = qd[0]*qd[0];
     const double t1 = DV133*geom[0];
     const double VP21 = -C2*t1;
     const double VP22 = S2*t1;
@@ -646,12 +831,23 @@ void planar3r_h_batch(int count, const double *PLANAR3R_RESTRICT q, const double
 int planar3r_ddm(const double q[3], const double qd[3], const double tau[3], const double geom[3], const double base[15], const double grav[1], double qdd[3])
 {
     (void)grav;
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    planar3r_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double W23 = qd[0] + qd[1];
-    const double DV133 = qd[0]*qd[0];
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
+    #endif
+    const double W23 = qd[0] + qd[1];
+    const double DV133 = qd[0]*qd[0];
     const double A33 = base[12] + base[9];
     const double t1 = DV133*geom[0];
     const double VP21 = -C2*t1;
@@ -730,13 +926,24 @@ int planar3r_ddm_batch(int count, const double *PLANAR3R_RESTRICT q, const doubl
 void planar3r_regressor(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double grav[1], double Phi[45])
 {
     (void)grav;
+    #if PLANAR3R_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    planar3r_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S3 = sin(q[2]);
+    const double C3 = cos(q[2]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double S3 = sin(q[2]);
-    const double C3 = cos(q[2]);
     const double dGAM1_FS1 = (((qd[0]) > 0) - ((qd[0]) < 0));
     const double dGAM2_FS2 = (((qd[1]) > 0) - ((qd[1]) < 0));
     const double dGAM3_FS3 = (((qd[2]) > 0) - ((qd[2]) < 0));

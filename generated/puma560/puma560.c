@@ -3,20 +3,94 @@
 
 #include "puma560.h"
 
+#ifndef PUMA560_VECTOR_TRIG
+#define PUMA560_VECTOR_TRIG 0
+#endif
+#if PUMA560_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DPUMA560_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void puma560_sincos(int n, const double *PUMA560_RESTRICT x,
+                           double *PUMA560_RESTRICT s, double *PUMA560_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose 0T6 of frame 6 in frame 0. Cost: 48 mul, 23 add, 0 div, 12 fn. */
 void puma560_dgm(const double q[6], double T[16])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    puma560_sincos(5, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t1 = q[1] + q[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double t1 = q[1] + q[2];
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double sx46 = C5*C6;
@@ -73,17 +147,37 @@ void puma560_dgm_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA
 /* Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E). Cost: 55 mul, 25 add, 0 div, 12 fn. */
 void puma560_transforms(const double q[6], double T[96])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    puma560_sincos(5, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t3 = q[1] + q[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double t3 = q[1] + q[2];
     const double t1 = C1*C2;
     const double nx02 = -C1*S2;
     const double Px02 = -0.2435*S1;
@@ -228,9 +322,27 @@ void puma560_transforms_batch(int count, const double *PUMA560_RESTRICT q, doubl
 /* Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]). Cost: 40 mul, 18 add, 0 div, 12 fn. */
 void puma560_jacobian(const double q[6], double J[36])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[2];
+    TRA_[4] = q[0];
+    puma560_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S3 = TRS_[3];
+    const double C3 = TRC_[3];
+    const double S1 = TRS_[4];
+    const double C1 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t1 = q[1] + q[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -239,6 +351,8 @@ void puma560_jacobian(const double q[6], double J[36])
     const double C3 = cos(q[2]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[1] + q[2];
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double az36 = S4*S5;
@@ -317,9 +431,27 @@ void puma560_jacobian_batch(int count, const double *PUMA560_RESTRICT q, double 
 /* Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity). Cost: 44 mul, 27 add, 0 div, 12 fn. */
 void puma560_velocity(const double q[6], const double qd[6], double V[6])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[2];
+    TRA_[4] = q[0];
+    puma560_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S3 = TRS_[3];
+    const double C3 = TRC_[3];
+    const double S1 = TRS_[4];
+    const double C1 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t1 = q[1] + q[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -328,6 +460,8 @@ void puma560_velocity(const double q[6], const double qd[6], double V[6])
     const double C3 = cos(q[2]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[1] + q[2];
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double az36 = S4*S5;
@@ -368,21 +502,44 @@ void puma560_velocity_batch(int count, const double *PUMA560_RESTRICT q, const d
 /* Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0. Cost: 137 mul, 76 add, 0 div, 14 fn. */
 void puma560_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    puma560_sincos(6, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
     const double t5 = q[1] + q[2];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -479,22 +636,45 @@ void puma560_jdot_qdot_batch(int count, const double *PUMA560_RESTRICT q, const 
 /* Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration). Cost: 145 mul, 94 add, 0 div, 14 fn. */
 void puma560_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    puma560_sincos(6, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
     const double t8 = q[1] + q[2];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -605,16 +785,32 @@ void puma560_acceleration_batch(int count, const double *PUMA560_RESTRICT q, con
 /* Inverse kinematic model in closed form (eq. [37]): qd = (0J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 0. Cost: 121 mul, 69 add, 2 div, 10 fn. */
 int puma560_ijacobian(const double q[6], double Jinv[36])
 {
-    const double t1 = q[1] + q[2];
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[3];
+    TRA_[1] = q[4];
+    TRA_[2] = q[2];
+    TRA_[3] = q[0];
+    puma560_sincos(4, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double C5 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S1 = TRS_[3];
+    const double C1 = TRC_[3];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double S5 = sin(q[4]);
-    if (!(fabs(S5) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double C5 = cos(q[4]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[1] + q[2];
+    const double S5 = sin(q[4]);
+    if (!(fabs(S5) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double t3 = C23*C3;
@@ -713,14 +909,27 @@ int puma560_ijacobian_batch(int count, const double *PUMA560_RESTRICT q, double 
 /* Inverse kinematic model in closed form (eq. [37]): qd = (3J6)^-1 [V; w], [V; w] the velocity of frame 6 (O6) in frame 3. Cost: 62 mul, 36 add, 2 div, 8 fn. */
 int puma560_ijacobian_3(const double q[6], double Jinv[36])
 {
-    const double t1 = q[1] + q[2];
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[3];
+    TRA_[1] = q[4];
+    TRA_[2] = q[2];
+    puma560_sincos(3, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double C5 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double S5 = sin(q[4]);
-    if (!(fabs(S5) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double C5 = cos(q[4]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
+    #endif
+    const double t1 = q[1] + q[2];
+    const double S5 = sin(q[4]);
+    if (!(fabs(S5) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double t3 = C23*C3;
@@ -813,20 +1022,40 @@ int puma560_ijacobian_3_batch(int count, const double *PUMA560_RESTRICT q, doubl
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 197 mul, 158 add, 0 div, 10 fn. */
 void puma560_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    puma560_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
     const double No13 = 4.29424586937*qdd[0];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -982,20 +1211,40 @@ void puma560_idm_batch(int count, const double *PUMA560_RESTRICT q, const double
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 239 mul, 197 add, 0 div, 10 fn. */
 void puma560_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    puma560_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
     const double No13 = 0.35*qdd[0];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -1176,20 +1425,40 @@ void puma560_idm_standard_batch(int count, const double *PUMA560_RESTRICT q, con
 /* Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6). Cost: 201 mul, 166 add, 0 div, 10 fn. */
 void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    puma560_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
     const double No13 = 4.29424586937*qdd[0];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -1353,6 +1622,22 @@ void puma560_idm_wrench_batch(int count, const double *PUMA560_RESTRICT q, const
 /* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 123 mul, 89 add, 0 div, 8 fn. */
 void puma560_inertia(const double q[6], double A[36])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[4];
+    TRA_[1] = q[3];
+    TRA_[2] = q[2];
+    TRA_[3] = q[1];
+    puma560_sincos(4, TRA_, TRS_, TRC_);
+    const double S5 = TRS_[0];
+    const double C5 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S2 = TRS_[3];
+    const double C2 = TRC_[3];
+    #else
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S4 = sin(q[3]);
@@ -1361,6 +1646,7 @@ void puma560_inertia(const double q[6], double A[36])
     const double C3 = cos(q[2]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double AS5X = 0.00288*S5;
     const double AS5Z = 0.00288*C5;
     const double t1 = C5*C5;
@@ -1488,6 +1774,22 @@ void puma560_inertia_batch(int count, const double *PUMA560_RESTRICT q, double *
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 28 mul, 12 add, 0 div, 8 fn. */
 void puma560_gravity(const double q[6], double Q[6])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    puma560_sincos(4, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
@@ -1496,6 +1798,7 @@ void puma560_gravity(const double q[6], double Q[6])
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
+    #endif
     const double VP21 = -9.81*S2;
     const double VP22 = -9.81*C2;
     const double VP31 = C3*VP21 + S3*VP22;
@@ -1533,6 +1836,22 @@ void puma560_gravity_batch(int count, const double *PUMA560_RESTRICT q, double *
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 384 mul, 312 add, 0 div, 8 fn. */
 void puma560_coriolis(const double q[6], const double qd[6], double C[36])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[4];
+    TRA_[1] = q[3];
+    TRA_[2] = q[2];
+    TRA_[3] = q[1];
+    puma560_sincos(4, TRA_, TRS_, TRC_);
+    const double S5 = TRS_[0];
+    const double C5 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S2 = TRS_[3];
+    const double C2 = TRC_[3];
+    #else
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S4 = sin(q[3]);
@@ -1541,6 +1860,7 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36])
     const double C3 = cos(q[2]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double t92 = (0.5)*qd[3];
     const double t93 = (0.5)*qd[4];
     const double t97 = (0.5)*qd[5];
@@ -1879,19 +2199,39 @@ void puma560_coriolis_batch(int count, const double *PUMA560_RESTRICT q, const d
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 179 mul, 128 add, 0 div, 10 fn. */
 void puma560_h(const double q[6], const double qd[6], double H[6])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    puma560_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -2030,19 +2370,39 @@ void puma560_h_batch(int count, const double *PUMA560_RESTRICT q, const double *
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 413 mul, 286 add, 6 div, 10 fn. */
 int puma560_ddm(const double q[6], const double qd[6], const double tau[6], double qdd[6])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    puma560_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -2318,20 +2678,40 @@ int puma560_ddm_batch(int count, const double *PUMA560_RESTRICT q, const double 
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of PUMA560_BASE_NAMES. Cost: 254 mul, 166 add, 0 div, 10 fn. */
 void puma560_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[144])
 {
+    #if PUMA560_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    puma560_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double t7 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double t7 = qd[1]*qd[1];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double t1 = WI22*qd[1];

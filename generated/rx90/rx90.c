@@ -3,22 +3,96 @@
 
 #include "rx90.h"
 
+#ifndef RX90_VECTOR_TRIG
+#define RX90_VECTOR_TRIG 0
+#endif
+#if RX90_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DRX90_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void rx90_sincos(int n, const double *RX90_RESTRICT x,
+                           double *RX90_RESTRICT s, double *RX90_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose 0T6 of frame 6 in frame 0. Cost: 44 mul, 19 add, 0 div, 12 fn. */
 void rx90_dgm(const double q[6], double T[16])
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    rx90_sincos(5, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t1 = q[1] + q[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double t1 = q[1] + q[2];
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double sx46 = C5*C6;
@@ -77,17 +151,37 @@ void rx90_transforms(const double q[6], double T[96])
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    rx90_sincos(5, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t3 = q[1] + q[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double t3 = q[1] + q[2];
     const double t1 = C1*C2;
     const double nx02 = -C1*S2;
     const double t2 = C2*S1;
@@ -232,9 +326,27 @@ void rx90_jacobian(const double q[6], double J[36])
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[2];
+    TRA_[4] = q[0];
+    rx90_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S3 = TRS_[3];
+    const double C3 = TRC_[3];
+    const double S1 = TRS_[4];
+    const double C1 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t1 = q[1] + q[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -243,6 +355,8 @@ void rx90_jacobian(const double q[6], double J[36])
     const double C3 = cos(q[2]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[1] + q[2];
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double az36 = S4*S5;
@@ -321,13 +435,27 @@ void rx90_jacobian_3(const double q[6], double J[36])
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
-    const double t1 = q[1] + q[2];
+    #if RX90_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[3];
+    TRA_[1] = q[4];
+    TRA_[2] = q[2];
+    rx90_sincos(3, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S5 = TRS_[1];
+    const double C5 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
+    #endif
+    const double t1 = q[1] + q[2];
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double ax36 = -C4*S5;
@@ -386,7 +514,22 @@ void rx90_velocity(const double q[6], const double qd[6], double V[6])
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
-    const double t1 = q[1] + q[2];
+    #if RX90_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[3];
+    TRA_[1] = q[4];
+    TRA_[2] = q[2];
+    TRA_[3] = q[0];
+    rx90_sincos(4, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S5 = TRS_[1];
+    const double C5 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S1 = TRS_[3];
+    const double C1 = TRC_[3];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
@@ -395,6 +538,8 @@ void rx90_velocity(const double q[6], const double qd[6], double V[6])
     const double C3 = cos(q[2]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[1] + q[2];
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double ax36 = -C4*S5;
@@ -434,20 +579,43 @@ void rx90_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    rx90_sincos(6, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
     const double t5 = q[1] + q[2];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
@@ -539,21 +707,44 @@ void rx90_acceleration(const double q[6], const double qd[6], const double qdd[6
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    rx90_sincos(6, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
     const double t6 = q[1] + q[2];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
@@ -651,19 +842,34 @@ int rx90_ijacobian(const double q[6], double Jinv[36])
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
-    const double t1 = q[1] + q[2];
+    #if RX90_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[3];
+    TRA_[1] = q[4];
+    TRA_[2] = q[2];
+    TRA_[3] = q[0];
+    rx90_sincos(4, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double C5 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double S1 = TRS_[3];
+    const double C1 = TRC_[3];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double S5 = sin(q[4]);
-    if (!(fabs(S5) > RX90_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double C5 = cos(q[4]);
     const double S3 = sin(q[2]);
+    const double S1 = sin(q[0]);
+    const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[1] + q[2];
+    const double S5 = sin(q[4]);
+    if (!(fabs(S5) > RX90_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double C3 = cos(q[2]);
     if (!(fabs(C3) > RX90_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double V3 = 1.0/D3;
     const double V4 = 1.0/RL4;
-    const double S1 = sin(q[0]);
-    const double C1 = cos(q[0]);
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double t2 = D3*S3;
@@ -748,13 +954,25 @@ int rx90_ijacobian_3(const double q[6], double Jinv[36])
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
-    const double t1 = q[1] + q[2];
+    #if RX90_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[3];
+    TRA_[1] = q[4];
+    TRA_[2] = q[2];
+    rx90_sincos(3, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double C5 = TRC_[1];
+    const double S3 = TRS_[2];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double S5 = sin(q[4]);
-    if (!(fabs(S5) > RX90_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double C5 = cos(q[4]);
     const double S3 = sin(q[2]);
+    #endif
+    const double t1 = q[1] + q[2];
+    const double S5 = sin(q[4]);
+    if (!(fabs(S5) > RX90_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double C3 = cos(q[2]);
     if (!(fabs(C3) > RX90_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double V3 = 1.0/D3;
@@ -837,19 +1055,39 @@ void rx90_idm(const double q[6], const double qd[6], const double qdd[6], const 
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    rx90_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
     const double No13 = base[0]*qdd[0];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
@@ -1058,19 +1296,39 @@ void rx90_idm_standard(const double q[6], const double qd[6], const double qdd[6
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    rx90_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
     const double No13 = std[5]*qdd[0];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
@@ -1283,19 +1541,39 @@ void rx90_idm_wrench(const double q[6], const double qd[6], const double qdd[6],
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    rx90_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
     const double No13 = base[0]*qdd[0];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
@@ -1574,6 +1852,25 @@ void rx90_inertia(const double q[6], const double base[52], double A[36])
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[5];
+    TRA_[1] = q[4];
+    TRA_[2] = q[3];
+    TRA_[3] = q[2];
+    TRA_[4] = q[1];
+    rx90_sincos(5, TRA_, TRS_, TRC_);
+    const double S6 = TRS_[0];
+    const double C6 = TRC_[0];
+    const double S5 = TRS_[1];
+    const double C5 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S3 = TRS_[3];
+    const double C3 = TRC_[3];
+    const double S2 = TRS_[4];
+    const double C2 = TRC_[4];
+    #else
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
     const double S5 = sin(q[4]);
@@ -1584,6 +1881,7 @@ void rx90_inertia(const double q[6], const double base[52], double A[36])
     const double C3 = cos(q[2]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double A66 = base[49] + base[46];
     const double AS6X = C6*base[47] - base[48]*S6;
     const double AS6Z = -C6*base[48] - base[47]*S6;
@@ -1736,6 +2034,25 @@ void rx90_inertia_batch(int count, const double *RX90_RESTRICT q, const double b
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 50 mul, 28 add, 0 div, 10 fn. */
 void rx90_gravity(const double q[6], const double base[52], const double grav[1], double Q[6])
 {
+    #if RX90_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    rx90_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
@@ -1746,6 +2063,7 @@ void rx90_gravity(const double q[6], const double base[52], const double grav[1]
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
     const double VP21 = -grav[0]*S2;
     const double VP22 = -C2*grav[0];
     const double VP31 = C3*VP21 + S3*VP22;
@@ -1799,17 +2117,37 @@ void rx90_coriolis(const double q[6], const double qd[6], const double base[52],
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[5];
+    TRA_[1] = q[4];
+    TRA_[2] = q[3];
+    TRA_[3] = q[2];
+    TRA_[4] = q[1];
+    rx90_sincos(5, TRA_, TRS_, TRC_);
+    const double S6 = TRS_[0];
+    const double C6 = TRC_[0];
+    const double S5 = TRS_[1];
+    const double C5 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S3 = TRS_[3];
+    const double C3 = TRC_[3];
+    const double S2 = TRS_[4];
+    const double C2 = TRC_[4];
+    #else
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double t21 = 2*RL4;
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
+    const double t21 = 2*RL4;
     const double t126 = (0.5)*qd[3];
     const double t127 = (0.5)*qd[4];
     const double t128 = (0.5)*qd[5];
@@ -2261,18 +2599,38 @@ void rx90_h(const double q[6], const double qd[6], const double base[52], const 
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    rx90_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -2469,18 +2827,38 @@ int rx90_ddm(const double q[6], const double qd[6], const double tau[6], const d
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    rx90_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
     const double A66 = base[49] + base[46];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
@@ -2839,19 +3217,39 @@ void rx90_regressor(const double q[6], const double qd[6], const double qdd[6], 
 {
     const double D3 = 0.45;
     const double RL4 = 0.45;
+    #if RX90_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    rx90_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double t5 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double t5 = qd[1]*qd[1];
     const double dGAM1_FS1 = (((qd[0]) > 0) - ((qd[0]) < 0));
     const double dGAM2_FS2 = (((qd[1]) > 0) - ((qd[1]) < 0));
     const double dGAM3_FS3 = (((qd[2]) > 0) - ((qd[2]) < 0));

@@ -3,13 +3,75 @@
 
 #include "scara.h"
 
+#ifndef SCARA_VECTOR_TRIG
+#define SCARA_VECTOR_TRIG 0
+#endif
+#if SCARA_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DSCARA_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void scara_sincos(int n, const double *SCARA_RESTRICT x,
+                           double *SCARA_RESTRICT s, double *SCARA_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose 0T4 of frame 4 in frame 0. Cost: 4 mul, 4 add, 0 div, 6 fn. */
 void scara_dgm(const double q[4], double T[16])
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    scara_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[0] + q[1];
     const double S12 = sin(t1);
     const double C12 = cos(t1);
@@ -48,8 +110,16 @@ void scara_transforms(const double q[4], double T[64])
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    scara_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[0] + q[1];
     const double S12 = sin(t1);
     const double C12 = cos(t1);
@@ -138,8 +208,16 @@ void scara_jacobian(const double q[4], double J[24])
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[1];
+    scara_sincos(1, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double t1 = q[0] + q[1];
     const double Px21 = -C2*D2;
     const double Py21 = D2*S2;
@@ -188,8 +266,16 @@ void scara_velocity(const double q[4], const double qd[4], double V[6])
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[1];
+    scara_sincos(1, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double t1 = q[0] + q[1];
     const double Px21 = -C2*D2;
     const double Py21 = D2*S2;
@@ -218,12 +304,23 @@ void scara_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6])
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    scara_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double W23 = qd[0] + qd[1];
-    const double DV133 = qd[0]*qd[0];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
+    #endif
+    const double W23 = qd[0] + qd[1];
+    const double DV133 = qd[0]*qd[0];
     const double t2 = q[0] + q[1] + q[3];
     const double t1 = D2*DV133;
     const double VP21 = -C2*t1;
@@ -254,13 +351,24 @@ void scara_acceleration(const double q[4], const double qd[4], const double qdd[
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    scara_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
-    const double S4 = sin(q[3]);
-    const double C4 = cos(q[3]);
     const double t2 = q[0] + q[1] + q[3];
     const double t1 = D2*DV133;
     const double VP21 = -C2*t1 + D2*S2*qdd[0];
@@ -293,14 +401,25 @@ void scara_idm(const double q[4], const double qd[4], const double qdd[4], const
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    scara_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
     const double VP33 = -grav[0] + qdd[2];
-    const double S4 = sin(q[3]);
-    const double C4 = cos(q[3]);
     const double No13 = base[0]*qdd[0];
     const double t1 = D2*DV133;
     const double VP21 = -C2*t1 + D2*S2*qdd[0];
@@ -353,14 +472,25 @@ void scara_idm_standard(const double q[4], const double qd[4], const double qdd[
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    scara_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
     const double VP33 = -grav[0] + qdd[2];
-    const double S4 = sin(q[3]);
-    const double C4 = cos(q[3]);
     const double No13 = std[5]*qdd[0];
     const double t1 = D2*DV133;
     const double VP21 = -C2*t1 + D2*S2*qdd[0];
@@ -417,14 +547,25 @@ void scara_idm_wrench(const double q[4], const double qd[4], const double qdd[4]
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    scara_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
     const double VP33 = -grav[0] + qdd[2];
-    const double S4 = sin(q[3]);
-    const double C4 = cos(q[3]);
     const double No13 = base[0]*qdd[0];
     const double t1 = D2*DV133;
     const double VP21 = -C2*t1 + D2*S2*qdd[0];
@@ -506,10 +647,21 @@ void scara_inertia(const double q[4], const double base[19], double A[16])
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[3];
+    TRA_[1] = q[1];
+    scara_sincos(2, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double A33 = base[10] + base[9];
     const double A44 = base[16] + base[13];
     const double AS4X = C4*base[14] - base[15]*S4;
@@ -574,10 +726,21 @@ void scara_coriolis(const double q[4], const double qd[4], const double base[19]
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[3];
+    TRA_[1] = q[1];
+    scara_sincos(2, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double t5 = (0.5)*qd[3];
     const double t8 = (0.5)*qd[0];
     const double t10 = (0.5)*qd[1];
@@ -639,12 +802,23 @@ void scara_h(const double q[4], const double qd[4], const double base[19], const
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    scara_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double W23 = qd[0] + qd[1];
-    const double DV133 = qd[0]*qd[0];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
+    #endif
+    const double W23 = qd[0] + qd[1];
+    const double DV133 = qd[0]*qd[0];
     const double F33 = -grav[0]*base[9];
     const double t1 = D2*DV133;
     const double VP21 = -C2*t1;
@@ -694,12 +868,23 @@ int scara_ddm(const double q[4], const double qd[4], const double tau[4], const 
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    scara_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double W23 = qd[0] + qd[1];
-    const double DV133 = qd[0]*qd[0];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
+    #endif
+    const double W23 = qd[0] + qd[1];
+    const double DV133 = qd[0]*qd[0];
     const double F33 = -grav[0]*base[9];
     const double A33 = base[10] + base[9];
     if (!(fabs(A33) > SCARA_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
@@ -791,14 +976,25 @@ void scara_regressor(const double q[4], const double qd[4], const double qdd[4],
 {
     const double D2 = 0.4;
     const double D3 = 0.3;
+    #if SCARA_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    scara_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
     const double VP33 = -grav[0] + qdd[2];
-    const double S4 = sin(q[3]);
-    const double C4 = cos(q[3]);
     const double dGAM1_FS1 = (((qd[0]) > 0) - ((qd[0]) < 0));
     const double dGAM2_FS2 = (((qd[1]) > 0) - ((qd[1]) < 0));
     const double dGAM3_FS3 = (((qd[2]) > 0) - ((qd[2]) < 0));

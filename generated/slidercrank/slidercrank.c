@@ -3,6 +3,60 @@
 
 #include "slidercrank.h"
 
+#ifndef SLIDERCRANK_VECTOR_TRIG
+#define SLIDERCRANK_VECTOR_TRIG 0
+#endif
+#if SLIDERCRANK_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DSLIDERCRANK_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void slidercrank_sincos(int n, const double *SLIDERCRANK_RESTRICT x,
+                           double *SLIDERCRANK_RESTRICT s, double *SLIDERCRANK_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose 0T4 of frame 4 in frame 0. Cost: 0 mul, 1 add, 0 div, 0 fn. */
 void slidercrank_dgm(const double q[3], double T[16])
 {
@@ -35,8 +89,16 @@ void slidercrank_dgm_batch(int count, const double *SLIDERCRANK_RESTRICT q, doub
 /* Direct geometric model: the pose 0T2 of frame 2 in frame 0. Cost: 2 mul, 1 add, 0 div, 4 fn. */
 void slidercrank_dgm_frame_2(const double q[3], double T[16])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    slidercrank_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[0] + q[1];
     const double S12 = sin(t1);
     const double C12 = cos(t1);
@@ -70,8 +132,16 @@ void slidercrank_dgm_frame_2_batch(int count, const double *SLIDERCRANK_RESTRICT
 /* Pose 0Tj of every frame j = 1..4 in frame 0 (without Z and E). Cost: 2 mul, 2 add, 0 div, 4 fn. */
 void slidercrank_transforms(const double q[3], double T[64])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    slidercrank_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double t1 = q[0] + q[1];
     const double Px03 = q[2] + 0.25;
     const double S12 = sin(t1);
@@ -185,8 +255,16 @@ void slidercrank_jacobian_batch(int count, const double *SLIDERCRANK_RESTRICT q,
 /* Jacobian of the intermediate frame 0J2: [v; w] of frame 2 (linear velocity of O2, angular velocity) projected in frame 0, = 0J2 qd (eq. [22]). Cost: 2 mul, 0 add, 0 div, 2 fn. */
 void slidercrank_jacobian_frame_2(const double q[3], double J[18])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[0];
+    slidercrank_sincos(1, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double Px02 = 0.05*C1;
     const double Py02 = 0.05*S1;
     J[0] = -Py02;
@@ -278,10 +356,21 @@ void slidercrank_acceleration_batch(int count, const double *SLIDERCRANK_RESTRIC
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 30 mul, 21 add, 0 div, 7 fn. */
 void slidercrank_idm(const double q[3], const double qd[3], const double qdd[3], const double base[13], double tau[3])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
@@ -317,10 +406,21 @@ void slidercrank_idm_batch(int count, const double *SLIDERCRANK_RESTRICT q, cons
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 33 mul, 24 add, 0 div, 7 fn. */
 void slidercrank_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double std[37], double tau[3])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
@@ -356,10 +456,21 @@ void slidercrank_idm_standard_batch(int count, const double *SLIDERCRANK_RESTRIC
 /* Inverse dynamic model with an external wrench: the terminal link 4 exerts fe = [f; m] on the environment (in frame 4, at O4). Cost: 30 mul, 22 add, 0 div, 7 fn. */
 void slidercrank_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[13], double tau[3])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
@@ -396,10 +507,21 @@ void slidercrank_idm_wrench_batch(int count, const double *SLIDERCRANK_RESTRICT 
 /* Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2). Cost: 30 mul, 24 add, 0 div, 7 fn. */
 void slidercrank_idm_wrench_frame_2(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[13], double tau[3])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
@@ -456,8 +578,16 @@ void slidercrank_base_parameters(const double std[37], double base[13])
 /* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 4 mul, 4 add, 0 div, 2 fn. */
 void slidercrank_inertia(const double q[3], const double base[13], double A[9])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[1];
+    slidercrank_sincos(1, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double AS2X = C2*base[6] - base[7]*S2;
     const double JC1ZZ = 0.1*AS2X + base[5] + base[0];
     const double AN21Z = 0.05*AS2X + base[5];
@@ -482,10 +612,21 @@ void slidercrank_inertia_batch(int count, const double *SLIDERCRANK_RESTRICT q, 
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 10 mul, 5 add, 0 div, 4 fn. */
 void slidercrank_gravity(const double q[3], const double base[13], double Q[3])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
     const double VP21 = C2*VP11 + S2*VP12;
@@ -508,8 +649,16 @@ void slidercrank_gravity_batch(int count, const double *SLIDERCRANK_RESTRICT q, 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 8 mul, 2 add, 0 div, 2 fn. */
 void slidercrank_coriolis(const double q[3], const double qd[3], const double base[13], double C[9])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[1];
+    slidercrank_sincos(1, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double AS2Y = C2*base[7] + base[6]*S2;
     const double JC1XY = -0.05*AS2Y;
     const double dJC1YY_2 = -0.1*AS2Y;
@@ -538,10 +687,21 @@ void slidercrank_coriolis_batch(int count, const double *SLIDERCRANK_RESTRICT q,
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 24 mul, 14 add, 0 div, 7 fn. */
 void slidercrank_h(const double q[3], const double qd[3], const double base[13], double H[3])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double DV133 = qd[0]*qd[0];
     const double GAM3 = base[11]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[12]*qd[2];
@@ -574,10 +734,21 @@ void slidercrank_h_batch(int count, const double *SLIDERCRANK_RESTRICT q, const 
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 36 mul, 24 add, 3 div, 7 fn. */
 int slidercrank_ddm(const double q[3], const double qd[3], const double tau[3], const double base[13], double qdd[3])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double DV133 = qd[0]*qd[0];
     const double GAM3 = base[11]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[12]*qd[2];
@@ -630,10 +801,21 @@ int slidercrank_ddm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of SLIDERCRANK_BASE_NAMES. Cost: 16 mul, 10 add, 0 div, 7 fn. */
 void slidercrank_regressor(const double q[3], const double qd[3], const double qdd[3], double Phi[39])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double W23 = qd[0] + qd[1];
     const double WP23 = qdd[0] + qdd[1];
     const double DV133 = qd[0]*qd[0];
@@ -702,10 +884,21 @@ void slidercrank_regressor_batch(int count, const double *SLIDERCRANK_RESTRICT q
 /* Geometric constraints: the passive joints q_p(q_a) of the closed loops, by 6 Newton iterations from the seed qp0 (returns 1 if the loop equations are not met to 1e-10 then). Cost: 73 mul, 62 add, 6 div, 17 fn. */
 int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qp0[0];
+    TRA_[1] = qa[0];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double SQS2 = TRS_[0];
+    const double S1 = TRS_[1];
+    const double CQS2 = TRC_[0];
+    const double C1 = TRC_[1];
+    #else
     const double SQS2 = sin(qp0[0]);
     const double S1 = sin(qa[0]);
     const double CQS2 = cos(qp0[0]);
     const double C1 = cos(qa[0]);
+    #endif
     const double t1 = 0.2*S1;
     const double t2 = SQS2*t1;
     const double t3 = 0.25 - 0.05*C1;
@@ -795,10 +988,21 @@ int slidercrank_passive_batch(int count, const double *SLIDERCRANK_RESTRICT qa, 
 /* Kinematic constraints: qd_p = W qd_a, W = -Jp^-1 Ja from the loop equations' Jacobian. Cost: 13 mul, 5 add, 1 div, 4 fn. */
 int slidercrank_loop_jacobian(const double qa[1], const double qp[2], double W[2])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qp[0];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C1 = TRC_[0];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
     const double C2 = cos(qp[0]);
+    #endif
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
     const double t3 = C2*t2 + S2*t1;
@@ -829,10 +1033,21 @@ int slidercrank_loop_jacobian_batch(int count, const double *SLIDERCRANK_RESTRIC
 /* Passive joint velocities and accelerations: qd_p = W qd_a, qdd_p = W qdd_a + w (w = -Jp^-1 dJc/dt qd). Cost: 30 mul, 13 add, 1 div, 4 fn. */
 int slidercrank_loop_rates(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], double qdp[2], double qddp[2])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qp[0];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C1 = TRC_[0];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
     const double C2 = cos(qp[0]);
+    #endif
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
     const double t3 = C2*t2 + S2*t1;
@@ -904,10 +1119,21 @@ void slidercrank_dgm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT 
 /* Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters. Cost: 62 mul, 35 add, 1 div, 7 fn. */
 int slidercrank_idm_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], const double base[13], double tau[1])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qp[0];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C1 = TRC_[0];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
     const double C2 = cos(qp[0]);
+    #endif
     const double DV133 = qda[0]*qda[0];
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
@@ -965,10 +1191,21 @@ int slidercrank_idm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT q
 /* Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite. Cost: 22 mul, 13 add, 1 div, 4 fn. */
 int slidercrank_inertia_closed(const double qa[1], const double qp[2], const double base[13], double A[1])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qp[0];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C1 = TRC_[0];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
     const double C2 = cos(qp[0]);
+    #endif
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
     const double t3 = C2*t2 + S2*t1;
@@ -1005,10 +1242,21 @@ int slidercrank_inertia_closed_batch(int count, const double *SLIDERCRANK_RESTRI
 /* Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q). Cost: 16 mul, 8 add, 1 div, 4 fn. */
 int slidercrank_gravity_closed(const double qa[1], const double qp[2], const double base[13], double Q[1])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qp[0];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C1 = TRC_[0];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
     const double C2 = cos(qp[0]);
+    #endif
     const double t2 = C1*C2 - S1*S2;
     const double t1 = 0.2*t2;
     const double JL121 = 0.05*C1 + t1;
@@ -1039,10 +1287,21 @@ int slidercrank_gravity_closed_batch(int count, const double *SLIDERCRANK_RESTRI
 /* Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed). Cost: 68 mul, 39 add, 2 div, 7 fn. */
 int slidercrank_ddm_closed(const double qa[1], const double qp[2], const double qda[1], const double tau[1], const double base[13], double qdda[1])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qp[0];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C1 = TRC_[0];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
     const double C2 = cos(qp[0]);
+    #endif
     const double DV133 = qda[0]*qda[0];
     const double t1 = 0.2*C1;
     const double t2 = 0.2*S1;
@@ -1107,10 +1366,21 @@ int slidercrank_ddm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT q
 /* Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method). Cost: 45 mul, 22 add, 1 div, 7 fn. */
 int slidercrank_regressor_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], double Phi[12])
 {
+    #if SLIDERCRANK_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qp[0];
+    slidercrank_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C1 = TRC_[0];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(qa[0]);
     const double S2 = sin(qp[0]);
     const double C1 = cos(qa[0]);
     const double C2 = cos(qp[0]);
+    #endif
     const double DV133 = qda[0]*qda[0];
     const double dGAM1_FS1 = (((qda[0]) > 0) - ((qda[0]) < 0));
     const double t1 = 0.2*C1;

@@ -3,13 +3,78 @@
 
 #include "solo12.h"
 
+#ifndef SOLO12_VECTOR_TRIG
+#define SOLO12_VECTOR_TRIG 0
+#endif
+#if SOLO12_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DSOLO12_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void solo12_sincos(int n, const double *SOLO12_RESTRICT x,
+                           double *SOLO12_RESTRICT s, double *SOLO12_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose 0T16 of frame 16 in frame 0. Cost: 10 mul, 7 add, 0 div, 6 fn. */
 void solo12_dgm(const double q[12], double T[16])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[9];
+    TRA_[1] = q[10];
+    solo12_sincos(2, TRA_, TRS_, TRC_);
+    const double C10 = TRC_[0];
+    const double S10 = TRS_[0];
+    const double S11 = TRS_[1];
+    const double C11 = TRC_[1];
+    #else
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
+    #endif
     const double t1 = q[10] + q[11];
     const double C11_12 = cos(t1);
     const double S11_12 = sin(t1);
@@ -52,10 +117,21 @@ void solo12_dgm_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12
 /* Direct geometric model: the pose 0T13 of frame 13 in frame 0. Cost: 10 mul, 7 add, 0 div, 6 fn. */
 void solo12_dgm_frame_13(const double q[12], double T[16])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    solo12_sincos(2, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double t1 = q[1] + q[2];
     const double C23 = cos(t1);
     const double S23 = sin(t1);
@@ -98,10 +174,21 @@ void solo12_dgm_frame_13_batch(int count, const double *SOLO12_RESTRICT q, doubl
 /* Direct geometric model: the pose 0T14 of frame 14 in frame 0. Cost: 10 mul, 7 add, 0 div, 6 fn. */
 void solo12_dgm_frame_14(const double q[12], double T[16])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[3];
+    TRA_[1] = q[4];
+    solo12_sincos(2, TRA_, TRS_, TRC_);
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
+    const double S5 = TRS_[1];
+    const double C5 = TRC_[1];
+    #else
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
+    #endif
     const double t1 = q[4] + q[5];
     const double C56 = cos(t1);
     const double S56 = sin(t1);
@@ -144,10 +231,21 @@ void solo12_dgm_frame_14_batch(int count, const double *SOLO12_RESTRICT q, doubl
 /* Direct geometric model: the pose 0T15 of frame 15 in frame 0. Cost: 10 mul, 7 add, 0 div, 6 fn. */
 void solo12_dgm_frame_15(const double q[12], double T[16])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[6];
+    TRA_[1] = q[7];
+    solo12_sincos(2, TRA_, TRS_, TRC_);
+    const double C7 = TRC_[0];
+    const double S7 = TRS_[0];
+    const double S8 = TRS_[1];
+    const double C8 = TRC_[1];
+    #else
     const double C7 = cos(q[6]);
     const double S7 = sin(q[6]);
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
+    #endif
     const double t1 = q[7] + q[8];
     const double C89 = cos(t1);
     const double S89 = sin(t1);
@@ -190,25 +288,54 @@ void solo12_dgm_frame_15_batch(int count, const double *SOLO12_RESTRICT q, doubl
 /* Pose 0Tj of every frame j = 1..16 in frame 0 (without Z and E). Cost: 66 mul, 32 add, 0 div, 24 fn. */
 void solo12_transforms(const double q[12], double T[256])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[8], TRS_[8], TRC_[8];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[6];
+    TRA_[5] = q[7];
+    TRA_[6] = q[9];
+    TRA_[7] = q[10];
+    solo12_sincos(8, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C4 = TRC_[2];
+    const double S4 = TRS_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double C7 = TRC_[4];
+    const double S7 = TRS_[4];
+    const double S8 = TRS_[5];
+    const double C8 = TRC_[5];
+    const double C10 = TRC_[6];
+    const double S10 = TRS_[6];
+    const double S11 = TRS_[7];
+    const double C11 = TRC_[7];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t3 = q[1] + q[2];
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double t5 = q[4] + q[5];
     const double C7 = cos(q[6]);
     const double S7 = sin(q[6]);
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
-    const double t8 = q[7] + q[8];
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
+    #endif
+    const double t3 = q[1] + q[2];
+    const double t5 = q[4] + q[5];
+    const double t8 = q[7] + q[8];
     const double t10 = q[10] + q[11];
     const double t1 = C2*S1;
     const double ny02 = -S1*S2;
@@ -542,13 +669,27 @@ void solo12_transforms_batch(int count, const double *SOLO12_RESTRICT q, double 
 /* Kinematic Jacobian 0J16: [v; w] of frame 16 (linear velocity of O16, angular velocity) projected in frame 0, = 0J16 qd (eq. [22]). Cost: 17 mul, 7 add, 0 div, 8 fn. */
 void solo12_jacobian(const double q[12], double J[72])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[10];
+    TRA_[1] = q[11];
+    TRA_[2] = q[9];
+    solo12_sincos(3, TRA_, TRS_, TRC_);
+    const double S11 = TRS_[0];
+    const double C11 = TRC_[0];
+    const double C12 = TRC_[1];
+    const double S12 = TRS_[1];
+    const double C10 = TRC_[2];
+    const double S10 = TRS_[2];
+    #else
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
-    const double t1 = q[10] + q[11];
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
+    #endif
+    const double t1 = q[10] + q[11];
     const double C11_12 = cos(t1);
     const double S11_12 = sin(t1);
     const double t2 = 0.16*C11_12;
@@ -648,13 +789,27 @@ void solo12_jacobian_batch(int count, const double *SOLO12_RESTRICT q, double *S
 /* Jacobian of the intermediate frame 0J13: [v; w] of frame 13 (linear velocity of O13, angular velocity) projected in frame 0, = 0J13 qd (eq. [22]). Cost: 17 mul, 7 add, 0 div, 8 fn. */
 void solo12_jacobian_frame_13(const double q[12], double J[72])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[0];
+    solo12_sincos(3, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    const double C1 = TRC_[2];
+    const double S1 = TRS_[2];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t1 = q[1] + q[2];
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
+    #endif
+    const double t1 = q[1] + q[2];
     const double C23 = cos(t1);
     const double S23 = sin(t1);
     const double t2 = 0.16*C23;
@@ -754,13 +909,27 @@ void solo12_jacobian_frame_13_batch(int count, const double *SOLO12_RESTRICT q, 
 /* Jacobian of the intermediate frame 0J14: [v; w] of frame 14 (linear velocity of O14, angular velocity) projected in frame 0, = 0J14 qd (eq. [22]). Cost: 17 mul, 7 add, 0 div, 8 fn. */
 void solo12_jacobian_frame_14(const double q[12], double J[72])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[4];
+    TRA_[1] = q[5];
+    TRA_[2] = q[3];
+    solo12_sincos(3, TRA_, TRS_, TRC_);
+    const double S5 = TRS_[0];
+    const double C5 = TRC_[0];
+    const double C6 = TRC_[1];
+    const double S6 = TRS_[1];
+    const double C4 = TRC_[2];
+    const double S4 = TRS_[2];
+    #else
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
-    const double t1 = q[4] + q[5];
     const double C6 = cos(q[5]);
     const double S6 = sin(q[5]);
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
+    #endif
+    const double t1 = q[4] + q[5];
     const double C56 = cos(t1);
     const double S56 = sin(t1);
     const double t2 = 0.16*C56;
@@ -860,13 +1029,27 @@ void solo12_jacobian_frame_14_batch(int count, const double *SOLO12_RESTRICT q, 
 /* Jacobian of the intermediate frame 0J15: [v; w] of frame 15 (linear velocity of O15, angular velocity) projected in frame 0, = 0J15 qd (eq. [22]). Cost: 17 mul, 7 add, 0 div, 8 fn. */
 void solo12_jacobian_frame_15(const double q[12], double J[72])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[7];
+    TRA_[1] = q[8];
+    TRA_[2] = q[6];
+    solo12_sincos(3, TRA_, TRS_, TRC_);
+    const double S8 = TRS_[0];
+    const double C8 = TRC_[0];
+    const double C9 = TRC_[1];
+    const double S9 = TRS_[1];
+    const double C7 = TRC_[2];
+    const double S7 = TRS_[2];
+    #else
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
-    const double t1 = q[7] + q[8];
     const double C9 = cos(q[8]);
     const double S9 = sin(q[8]);
     const double C7 = cos(q[6]);
     const double S7 = sin(q[6]);
+    #endif
+    const double t1 = q[7] + q[8];
     const double C89 = cos(t1);
     const double S89 = sin(t1);
     const double t2 = 0.16*C89;
@@ -966,13 +1149,27 @@ void solo12_jacobian_frame_15_batch(int count, const double *SOLO12_RESTRICT q, 
 /* Velocity of frame 16 in frame 0: [V; w] = 0J16 qd (linear velocity of O16, angular velocity). Cost: 21 mul, 11 add, 0 div, 8 fn. */
 void solo12_velocity(const double q[12], const double qd[12], double V[6])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[10];
+    TRA_[1] = q[11];
+    TRA_[2] = q[9];
+    solo12_sincos(3, TRA_, TRS_, TRC_);
+    const double S11 = TRS_[0];
+    const double C11 = TRC_[0];
+    const double C12 = TRC_[1];
+    const double S12 = TRS_[1];
+    const double C10 = TRC_[2];
+    const double S10 = TRS_[2];
+    #else
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
-    const double t1 = q[10] + q[11];
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
+    #endif
+    const double t1 = q[10] + q[11];
     const double t5 = -qd[10] - qd[11];
     const double C11_12 = cos(t1);
     const double S11_12 = sin(t1);
@@ -1003,12 +1200,26 @@ void solo12_velocity_batch(int count, const double *SOLO12_RESTRICT q, const dou
 /* Second-order term J'qd of frame 16 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O16 when qdd = 0. Cost: 53 mul, 26 add, 0 div, 8 fn. */
 void solo12_jdot_qdot(const double q[12], const double qd[12], double Jdqd[6])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[9];
+    TRA_[1] = q[10];
+    TRA_[2] = q[11];
+    solo12_sincos(3, TRA_, TRS_, TRC_);
+    const double C10 = TRC_[0];
+    const double S10 = TRS_[0];
+    const double S11 = TRS_[1];
+    const double C11 = TRC_[1];
+    const double C12 = TRC_[2];
+    const double S12 = TRS_[2];
+    #else
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
     const double W12_3 = qd[10] + qd[11];
     const double DV11_3_3 = qd[10]*qd[10];
     const double t2 = q[10] + q[11];
@@ -1063,12 +1274,26 @@ void solo12_jdot_qdot_batch(int count, const double *SOLO12_RESTRICT q, const do
 /* Operational acceleration of frame 16 in frame 0: [dV/dt; dw/dt] = 0J16 qdd + J'qd (acceleration of O16, angular acceleration). Cost: 58 mul, 38 add, 0 div, 8 fn. */
 void solo12_acceleration(const double q[12], const double qd[12], const double qdd[12], double A[6])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[9];
+    TRA_[1] = q[10];
+    TRA_[2] = q[11];
+    solo12_sincos(3, TRA_, TRS_, TRC_);
+    const double C10 = TRC_[0];
+    const double S10 = TRS_[0];
+    const double S11 = TRS_[1];
+    const double C11 = TRC_[1];
+    const double C12 = TRC_[2];
+    const double S12 = TRS_[2];
+    #else
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
     const double W12_3 = qd[10] + qd[11];
     const double WP12_3 = qdd[10] + qdd[11];
     const double DV11_3_3 = qd[10]*qd[10];
@@ -1131,39 +1356,80 @@ void solo12_acceleration_batch(int count, const double *SOLO12_RESTRICT q, const
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 344 mul, 276 add, 0 div, 24 fn. */
 void solo12_idm(const double q[12], const double qd[12], const double qdd[12], double tau[12])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    TRA_[7] = q[7];
+    TRA_[8] = q[8];
+    TRA_[9] = q[9];
+    TRA_[10] = q[10];
+    TRA_[11] = q[11];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C3 = TRC_[2];
+    const double S3 = TRS_[2];
+    const double C4 = TRC_[3];
+    const double S4 = TRS_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double C6 = TRC_[5];
+    const double S6 = TRS_[5];
+    const double C7 = TRC_[6];
+    const double S7 = TRS_[6];
+    const double S8 = TRS_[7];
+    const double C8 = TRC_[7];
+    const double C9 = TRC_[8];
+    const double S9 = TRS_[8];
+    const double C10 = TRC_[9];
+    const double S10 = TRS_[9];
+    const double S11 = TRS_[10];
+    const double C11 = TRC_[10];
+    const double C12 = TRC_[11];
+    const double S12 = TRS_[11];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double C6 = cos(q[5]);
     const double S6 = sin(q[5]);
-    const double W63 = qd[4] + qd[5];
-    const double WP63 = qdd[4] + qdd[5];
-    const double DV533 = qd[4]*qd[4];
     const double C7 = cos(q[6]);
     const double S7 = sin(q[6]);
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
     const double C9 = cos(q[8]);
     const double S9 = sin(q[8]);
-    const double W93 = qd[7] + qd[8];
-    const double WP93 = qdd[7] + qdd[8];
-    const double DV833 = qd[7]*qd[7];
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W63 = qd[4] + qd[5];
+    const double WP63 = qdd[4] + qdd[5];
+    const double DV533 = qd[4]*qd[4];
+    const double W93 = qd[7] + qd[8];
+    const double WP93 = qdd[7] + qdd[8];
+    const double DV833 = qd[7]*qd[7];
     const double W12_3 = qd[10] + qd[11];
     const double WP12_3 = qdd[10] + qdd[11];
     const double DV11_3_3 = qd[10]*qd[10];
@@ -1419,39 +1685,80 @@ void solo12_idm_batch(int count, const double *SOLO12_RESTRICT q, const double *
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 400 mul, 336 add, 0 div, 24 fn. */
 void solo12_idm_standard(const double q[12], const double qd[12], const double qdd[12], double tau[12])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    TRA_[7] = q[7];
+    TRA_[8] = q[8];
+    TRA_[9] = q[9];
+    TRA_[10] = q[10];
+    TRA_[11] = q[11];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C3 = TRC_[2];
+    const double S3 = TRS_[2];
+    const double C4 = TRC_[3];
+    const double S4 = TRS_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double C6 = TRC_[5];
+    const double S6 = TRS_[5];
+    const double C7 = TRC_[6];
+    const double S7 = TRS_[6];
+    const double S8 = TRS_[7];
+    const double C8 = TRC_[7];
+    const double C9 = TRC_[8];
+    const double S9 = TRS_[8];
+    const double C10 = TRC_[9];
+    const double S10 = TRS_[9];
+    const double S11 = TRS_[10];
+    const double C11 = TRC_[10];
+    const double C12 = TRC_[11];
+    const double S12 = TRS_[11];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double C6 = cos(q[5]);
     const double S6 = sin(q[5]);
-    const double W63 = qd[4] + qd[5];
-    const double WP63 = qdd[4] + qdd[5];
-    const double DV533 = qd[4]*qd[4];
     const double C7 = cos(q[6]);
     const double S7 = sin(q[6]);
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
     const double C9 = cos(q[8]);
     const double S9 = sin(q[8]);
-    const double W93 = qd[7] + qd[8];
-    const double WP93 = qdd[7] + qdd[8];
-    const double DV833 = qd[7]*qd[7];
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W63 = qd[4] + qd[5];
+    const double WP63 = qdd[4] + qdd[5];
+    const double DV533 = qd[4]*qd[4];
+    const double W93 = qd[7] + qd[8];
+    const double WP93 = qdd[7] + qdd[8];
+    const double DV833 = qd[7]*qd[7];
     const double W12_3 = qd[10] + qd[11];
     const double WP12_3 = qdd[10] + qdd[11];
     const double DV11_3_3 = qd[10]*qd[10];
@@ -1727,39 +2034,80 @@ void solo12_idm_standard_batch(int count, const double *SOLO12_RESTRICT q, const
 /* Inverse dynamic model with an external wrench: the terminal link 16 exerts fe = [f; m] on the environment (in frame 16, at O16). Cost: 346 mul, 284 add, 0 div, 24 fn. */
 void solo12_idm_wrench(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    TRA_[7] = q[7];
+    TRA_[8] = q[8];
+    TRA_[9] = q[9];
+    TRA_[10] = q[10];
+    TRA_[11] = q[11];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C3 = TRC_[2];
+    const double S3 = TRS_[2];
+    const double C4 = TRC_[3];
+    const double S4 = TRS_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double C6 = TRC_[5];
+    const double S6 = TRS_[5];
+    const double C7 = TRC_[6];
+    const double S7 = TRS_[6];
+    const double S8 = TRS_[7];
+    const double C8 = TRC_[7];
+    const double C9 = TRC_[8];
+    const double S9 = TRS_[8];
+    const double C10 = TRC_[9];
+    const double S10 = TRS_[9];
+    const double S11 = TRS_[10];
+    const double C11 = TRC_[10];
+    const double C12 = TRC_[11];
+    const double S12 = TRS_[11];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double C6 = cos(q[5]);
     const double S6 = sin(q[5]);
-    const double W63 = qd[4] + qd[5];
-    const double WP63 = qdd[4] + qdd[5];
-    const double DV533 = qd[4]*qd[4];
     const double C7 = cos(q[6]);
     const double S7 = sin(q[6]);
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
     const double C9 = cos(q[8]);
     const double S9 = sin(q[8]);
-    const double W93 = qd[7] + qd[8];
-    const double WP93 = qdd[7] + qdd[8];
-    const double DV833 = qd[7]*qd[7];
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W63 = qd[4] + qd[5];
+    const double WP63 = qdd[4] + qdd[5];
+    const double DV533 = qd[4]*qd[4];
+    const double W93 = qd[7] + qd[8];
+    const double WP93 = qdd[7] + qdd[8];
+    const double DV833 = qd[7]*qd[7];
     const double W12_3 = qd[10] + qd[11];
     const double WP12_3 = qdd[10] + qdd[11];
     const double DV11_3_3 = qd[10]*qd[10];
@@ -2021,39 +2369,80 @@ void solo12_idm_wrench_batch(int count, const double *SOLO12_RESTRICT q, const d
 /* Inverse dynamic model with an external wrench: the link 13 exerts fe = [f; m] on the environment (in frame 13, at O13). Cost: 346 mul, 284 add, 0 div, 24 fn. */
 void solo12_idm_wrench_frame_13(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    TRA_[7] = q[7];
+    TRA_[8] = q[8];
+    TRA_[9] = q[9];
+    TRA_[10] = q[10];
+    TRA_[11] = q[11];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C3 = TRC_[2];
+    const double S3 = TRS_[2];
+    const double C4 = TRC_[3];
+    const double S4 = TRS_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double C6 = TRC_[5];
+    const double S6 = TRS_[5];
+    const double C7 = TRC_[6];
+    const double S7 = TRS_[6];
+    const double S8 = TRS_[7];
+    const double C8 = TRC_[7];
+    const double C9 = TRC_[8];
+    const double S9 = TRS_[8];
+    const double C10 = TRC_[9];
+    const double S10 = TRS_[9];
+    const double S11 = TRS_[10];
+    const double C11 = TRC_[10];
+    const double C12 = TRC_[11];
+    const double S12 = TRS_[11];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double C6 = cos(q[5]);
     const double S6 = sin(q[5]);
-    const double W63 = qd[4] + qd[5];
-    const double WP63 = qdd[4] + qdd[5];
-    const double DV533 = qd[4]*qd[4];
     const double C7 = cos(q[6]);
     const double S7 = sin(q[6]);
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
     const double C9 = cos(q[8]);
     const double S9 = sin(q[8]);
-    const double W93 = qd[7] + qd[8];
-    const double WP93 = qdd[7] + qdd[8];
-    const double DV833 = qd[7]*qd[7];
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W63 = qd[4] + qd[5];
+    const double WP63 = qdd[4] + qdd[5];
+    const double DV533 = qd[4]*qd[4];
+    const double W93 = qd[7] + qd[8];
+    const double WP93 = qdd[7] + qdd[8];
+    const double DV833 = qd[7]*qd[7];
     const double W12_3 = qd[10] + qd[11];
     const double WP12_3 = qdd[10] + qdd[11];
     const double DV11_3_3 = qd[10]*qd[10];
@@ -2315,39 +2704,80 @@ void solo12_idm_wrench_frame_13_batch(int count, const double *SOLO12_RESTRICT q
 /* Inverse dynamic model with an external wrench: the link 14 exerts fe = [f; m] on the environment (in frame 14, at O14). Cost: 346 mul, 284 add, 0 div, 24 fn. */
 void solo12_idm_wrench_frame_14(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    TRA_[7] = q[7];
+    TRA_[8] = q[8];
+    TRA_[9] = q[9];
+    TRA_[10] = q[10];
+    TRA_[11] = q[11];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C3 = TRC_[2];
+    const double S3 = TRS_[2];
+    const double C4 = TRC_[3];
+    const double S4 = TRS_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double C6 = TRC_[5];
+    const double S6 = TRS_[5];
+    const double C7 = TRC_[6];
+    const double S7 = TRS_[6];
+    const double S8 = TRS_[7];
+    const double C8 = TRC_[7];
+    const double C9 = TRC_[8];
+    const double S9 = TRS_[8];
+    const double C10 = TRC_[9];
+    const double S10 = TRS_[9];
+    const double S11 = TRS_[10];
+    const double C11 = TRC_[10];
+    const double C12 = TRC_[11];
+    const double S12 = TRS_[11];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double C6 = cos(q[5]);
     const double S6 = sin(q[5]);
-    const double W63 = qd[4] + qd[5];
-    const double WP63 = qdd[4] + qdd[5];
-    const double DV533 = qd[4]*qd[4];
     const double C7 = cos(q[6]);
     const double S7 = sin(q[6]);
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
     const double C9 = cos(q[8]);
     const double S9 = sin(q[8]);
-    const double W93 = qd[7] + qd[8];
-    const double WP93 = qdd[7] + qdd[8];
-    const double DV833 = qd[7]*qd[7];
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W63 = qd[4] + qd[5];
+    const double WP63 = qdd[4] + qdd[5];
+    const double DV533 = qd[4]*qd[4];
+    const double W93 = qd[7] + qd[8];
+    const double WP93 = qdd[7] + qdd[8];
+    const double DV833 = qd[7]*qd[7];
     const double W12_3 = qd[10] + qd[11];
     const double WP12_3 = qdd[10] + qdd[11];
     const double DV11_3_3 = qd[10]*qd[10];
@@ -2609,39 +3039,80 @@ void solo12_idm_wrench_frame_14_batch(int count, const double *SOLO12_RESTRICT q
 /* Inverse dynamic model with an external wrench: the link 15 exerts fe = [f; m] on the environment (in frame 15, at O15). Cost: 346 mul, 284 add, 0 div, 24 fn. */
 void solo12_idm_wrench_frame_15(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    TRA_[7] = q[7];
+    TRA_[8] = q[8];
+    TRA_[9] = q[9];
+    TRA_[10] = q[10];
+    TRA_[11] = q[11];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C3 = TRC_[2];
+    const double S3 = TRS_[2];
+    const double C4 = TRC_[3];
+    const double S4 = TRS_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double C6 = TRC_[5];
+    const double S6 = TRS_[5];
+    const double C7 = TRC_[6];
+    const double S7 = TRS_[6];
+    const double S8 = TRS_[7];
+    const double C8 = TRC_[7];
+    const double C9 = TRC_[8];
+    const double S9 = TRS_[8];
+    const double C10 = TRC_[9];
+    const double S10 = TRS_[9];
+    const double S11 = TRS_[10];
+    const double C11 = TRC_[10];
+    const double C12 = TRC_[11];
+    const double S12 = TRS_[11];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double C6 = cos(q[5]);
     const double S6 = sin(q[5]);
-    const double W63 = qd[4] + qd[5];
-    const double WP63 = qdd[4] + qdd[5];
-    const double DV533 = qd[4]*qd[4];
     const double C7 = cos(q[6]);
     const double S7 = sin(q[6]);
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
     const double C9 = cos(q[8]);
     const double S9 = sin(q[8]);
-    const double W93 = qd[7] + qd[8];
-    const double WP93 = qdd[7] + qdd[8];
-    const double DV833 = qd[7]*qd[7];
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W63 = qd[4] + qd[5];
+    const double WP63 = qdd[4] + qdd[5];
+    const double DV533 = qd[4]*qd[4];
+    const double W93 = qd[7] + qd[8];
+    const double WP93 = qdd[7] + qdd[8];
+    const double DV833 = qd[7]*qd[7];
     const double W12_3 = qd[10] + qd[11];
     const double WP12_3 = qdd[10] + qdd[11];
     const double DV11_3_3 = qd[10]*qd[10];
@@ -2903,6 +3374,34 @@ void solo12_idm_wrench_frame_15_batch(int count, const double *SOLO12_RESTRICT q
 /* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 100 mul, 64 add, 0 div, 16 fn. */
 void solo12_inertia(const double q[12], double A[144])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[8], TRS_[8], TRC_[8];
+    TRA_[0] = q[11];
+    TRA_[1] = q[10];
+    TRA_[2] = q[8];
+    TRA_[3] = q[7];
+    TRA_[4] = q[5];
+    TRA_[5] = q[4];
+    TRA_[6] = q[2];
+    TRA_[7] = q[1];
+    solo12_sincos(8, TRA_, TRS_, TRC_);
+    const double C12 = TRC_[0];
+    const double S12 = TRS_[0];
+    const double S11 = TRS_[1];
+    const double C11 = TRC_[1];
+    const double C9 = TRC_[2];
+    const double S9 = TRS_[2];
+    const double S8 = TRS_[3];
+    const double C8 = TRC_[3];
+    const double C6 = TRC_[4];
+    const double S6 = TRS_[4];
+    const double S5 = TRS_[5];
+    const double C5 = TRC_[5];
+    const double C3 = TRC_[6];
+    const double S3 = TRS_[6];
+    const double S2 = TRS_[7];
+    const double C2 = TRC_[7];
+    #else
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
     const double S11 = sin(q[10]);
@@ -2919,6 +3418,7 @@ void solo12_inertia(const double q[12], double A[144])
     const double S3 = sin(q[2]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double AS12X = 0.0038482516772413004*C12;
     const double AS12Y = 0.0038482516772413004*S12;
     const double JC11XX = 0.0005396092213171668*S12*S12 - 0.0022644781431582876;
@@ -3135,6 +3635,46 @@ void solo12_inertia_batch(int count, const double *SOLO12_RESTRICT q, double *SO
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 68 mul, 28 add, 0 div, 24 fn. */
 void solo12_gravity(const double q[12], double Q[12])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    TRA_[7] = q[7];
+    TRA_[8] = q[8];
+    TRA_[9] = q[9];
+    TRA_[10] = q[10];
+    TRA_[11] = q[11];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C3 = TRC_[2];
+    const double S3 = TRS_[2];
+    const double C4 = TRC_[3];
+    const double S4 = TRS_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double C6 = TRC_[5];
+    const double S6 = TRS_[5];
+    const double C7 = TRC_[6];
+    const double S7 = TRS_[6];
+    const double S8 = TRS_[7];
+    const double C8 = TRC_[7];
+    const double C9 = TRC_[8];
+    const double S9 = TRS_[8];
+    const double C10 = TRC_[9];
+    const double S10 = TRS_[9];
+    const double S11 = TRS_[10];
+    const double C11 = TRC_[10];
+    const double C12 = TRC_[11];
+    const double S12 = TRS_[11];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double S2 = sin(q[1]);
@@ -3159,6 +3699,7 @@ void solo12_gravity(const double q[12], double Q[12])
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
     const double VP11 = 9.81*C1;
     const double VP12 = -9.81*S1;
     const double VP21 = -C2*VP11;
@@ -3243,25 +3784,54 @@ void solo12_gravity_batch(int count, const double *SOLO12_RESTRICT q, double *SO
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 472 mul, 244 add, 0 div, 16 fn. */
 void solo12_coriolis(const double q[12], const double qd[12], double C[144])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[8], TRS_[8], TRC_[8];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[4];
+    TRA_[3] = q[5];
+    TRA_[4] = q[7];
+    TRA_[5] = q[8];
+    TRA_[6] = q[10];
+    TRA_[7] = q[11];
+    solo12_sincos(8, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double C3 = TRC_[1];
+    const double S3 = TRS_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double C6 = TRC_[3];
+    const double S6 = TRS_[3];
+    const double S8 = TRS_[4];
+    const double C8 = TRC_[4];
+    const double C9 = TRC_[5];
+    const double S9 = TRS_[5];
+    const double S11 = TRS_[6];
+    const double C11 = TRC_[6];
+    const double C12 = TRC_[7];
+    const double S12 = TRS_[7];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double C6 = cos(q[5]);
     const double S6 = sin(q[5]);
-    const double W63 = qd[4] + qd[5];
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
     const double C9 = cos(q[8]);
     const double S9 = sin(q[8]);
-    const double W93 = qd[7] + qd[8];
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double W63 = qd[4] + qd[5];
+    const double W93 = qd[7] + qd[8];
     const double W12_3 = qd[10] + qd[11];
     const double dDV233_qd2 = 2*qd[1];
     const double dDV533_qd5 = 2*qd[4];
@@ -3727,36 +4297,77 @@ void solo12_coriolis_batch(int count, const double *SOLO12_RESTRICT q, const dou
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 308 mul, 204 add, 0 div, 24 fn. */
 void solo12_h(const double q[12], const double qd[12], double H[12])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    TRA_[7] = q[7];
+    TRA_[8] = q[8];
+    TRA_[9] = q[9];
+    TRA_[10] = q[10];
+    TRA_[11] = q[11];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C3 = TRC_[2];
+    const double S3 = TRS_[2];
+    const double C4 = TRC_[3];
+    const double S4 = TRS_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double C6 = TRC_[5];
+    const double S6 = TRS_[5];
+    const double C7 = TRC_[6];
+    const double S7 = TRS_[6];
+    const double S8 = TRS_[7];
+    const double C8 = TRC_[7];
+    const double C9 = TRC_[8];
+    const double S9 = TRS_[8];
+    const double C10 = TRC_[9];
+    const double S10 = TRS_[9];
+    const double S11 = TRS_[10];
+    const double C11 = TRC_[10];
+    const double C12 = TRC_[11];
+    const double S12 = TRS_[11];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double C6 = cos(q[5]);
     const double S6 = sin(q[5]);
-    const double W63 = qd[4] + qd[5];
-    const double DV533 = qd[4]*qd[4];
     const double C7 = cos(q[6]);
     const double S7 = sin(q[6]);
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
     const double C9 = cos(q[8]);
     const double S9 = sin(q[8]);
-    const double W93 = qd[7] + qd[8];
-    const double DV833 = qd[7]*qd[7];
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W63 = qd[4] + qd[5];
+    const double DV533 = qd[4]*qd[4];
+    const double W93 = qd[7] + qd[8];
+    const double DV833 = qd[7]*qd[7];
     const double W12_3 = qd[10] + qd[11];
     const double DV11_3_3 = qd[10]*qd[10];
     const double VP11 = 9.81*C1;
@@ -3983,36 +4594,77 @@ void solo12_h_batch(int count, const double *SOLO12_RESTRICT q, const double *SO
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 488 mul, 320 add, 12 div, 24 fn. */
 int solo12_ddm(const double q[12], const double qd[12], const double tau[12], double qdd[12])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    TRA_[7] = q[7];
+    TRA_[8] = q[8];
+    TRA_[9] = q[9];
+    TRA_[10] = q[10];
+    TRA_[11] = q[11];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C3 = TRC_[2];
+    const double S3 = TRS_[2];
+    const double C4 = TRC_[3];
+    const double S4 = TRS_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double C6 = TRC_[5];
+    const double S6 = TRS_[5];
+    const double C7 = TRC_[6];
+    const double S7 = TRS_[6];
+    const double S8 = TRS_[7];
+    const double C8 = TRC_[7];
+    const double C9 = TRC_[8];
+    const double S9 = TRS_[8];
+    const double C10 = TRC_[9];
+    const double S10 = TRS_[9];
+    const double S11 = TRS_[10];
+    const double C11 = TRC_[10];
+    const double C12 = TRC_[11];
+    const double S12 = TRS_[11];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double C6 = cos(q[5]);
     const double S6 = sin(q[5]);
-    const double W63 = qd[4] + qd[5];
-    const double DV533 = qd[4]*qd[4];
     const double C7 = cos(q[6]);
     const double S7 = sin(q[6]);
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
     const double C9 = cos(q[8]);
     const double S9 = sin(q[8]);
-    const double W93 = qd[7] + qd[8];
-    const double DV833 = qd[7]*qd[7];
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
+    const double W63 = qd[4] + qd[5];
+    const double DV533 = qd[4]*qd[4];
+    const double W93 = qd[7] + qd[8];
+    const double DV833 = qd[7]*qd[7];
     const double W12_3 = qd[10] + qd[11];
     const double DV11_3_3 = qd[10]*qd[10];
     const double VP11 = 9.81*C1;
@@ -4378,39 +5030,80 @@ int solo12_ddm_batch(int count, const double *SOLO12_RESTRICT q, const double *S
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of SOLO12_BASE_NAMES. Cost: 308 mul, 216 add, 0 div, 24 fn. */
 void solo12_regressor(const double q[12], const double qd[12], const double qdd[12], double Phi[624])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    TRA_[7] = q[7];
+    TRA_[8] = q[8];
+    TRA_[9] = q[9];
+    TRA_[10] = q[10];
+    TRA_[11] = q[11];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C3 = TRC_[2];
+    const double S3 = TRS_[2];
+    const double C4 = TRC_[3];
+    const double S4 = TRS_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double C6 = TRC_[5];
+    const double S6 = TRS_[5];
+    const double C7 = TRC_[6];
+    const double S7 = TRS_[6];
+    const double S8 = TRS_[7];
+    const double C8 = TRC_[7];
+    const double C9 = TRC_[8];
+    const double S9 = TRS_[8];
+    const double C10 = TRC_[9];
+    const double S10 = TRS_[9];
+    const double S11 = TRS_[10];
+    const double C11 = TRC_[10];
+    const double C12 = TRC_[11];
+    const double S12 = TRS_[11];
+    #else
     const double C1 = cos(q[0]);
     const double S1 = sin(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double C3 = cos(q[2]);
     const double S3 = sin(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double t6 = qd[1]*qd[1];
     const double C4 = cos(q[3]);
     const double S4 = sin(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double C6 = cos(q[5]);
     const double S6 = sin(q[5]);
-    const double W63 = qd[4] + qd[5];
-    const double WP63 = qdd[4] + qdd[5];
-    const double t14 = qd[4]*qd[4];
     const double C7 = cos(q[6]);
     const double S7 = sin(q[6]);
     const double S8 = sin(q[7]);
     const double C8 = cos(q[7]);
     const double C9 = cos(q[8]);
     const double S9 = sin(q[8]);
-    const double W93 = qd[7] + qd[8];
-    const double WP93 = qdd[7] + qdd[8];
-    const double t22 = qd[7]*qd[7];
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
     const double S11 = sin(q[10]);
     const double C11 = cos(q[10]);
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double t6 = qd[1]*qd[1];
+    const double W63 = qd[4] + qd[5];
+    const double WP63 = qdd[4] + qdd[5];
+    const double t14 = qd[4]*qd[4];
+    const double W93 = qd[7] + qd[8];
+    const double WP93 = qdd[7] + qdd[8];
+    const double t22 = qd[7]*qd[7];
     const double W12_3 = qd[10] + qd[11];
     const double WP12_3 = qdd[10] + qdd[11];
     const double t30 = qd[10]*qd[10];
@@ -5310,11 +6003,74 @@ void solo12_regressor_batch(int count, const double *SOLO12_RESTRICT q, const do
 /* Inverse dynamics of the floating-base robot: the wrench F0 the base needs and the joint torques for q, qd, qdd and the base's motion (Newton-Euler from a moving frame 0, standard parameters). Cost: 706 mul, 669 add, 0 div, 24 fn. */
 void solo12_idm_floating(const double q[12], const double qd[12], const double qdd[12], const double V0[6], const double dV0[6], const double R0[9], double F0[6], double tau[12])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    TRA_[7] = q[7];
+    TRA_[8] = q[8];
+    TRA_[9] = q[9];
+    TRA_[10] = q[10];
+    TRA_[11] = q[11];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C3 = TRC_[2];
+    const double S3 = TRS_[2];
+    const double C4 = TRC_[3];
+    const double S4 = TRS_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double C6 = TRC_[5];
+    const double S6 = TRS_[5];
+    const double C7 = TRC_[6];
+    const double S7 = TRS_[6];
+    const double S8 = TRS_[7];
+    const double C8 = TRC_[7];
+    const double C9 = TRC_[8];
+    const double S9 = TRS_[8];
+    const double C10 = TRC_[9];
+    const double S10 = TRS_[9];
+    const double S11 = TRS_[10];
+    const double C11 = TRC_[10];
+    const double C12 = TRC_[11];
+    const double S12 = TRS_[11];
+    #else
+    const double C1 = cos(q[0]);
+    const double S1 = sin(q[0]);
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double C3 = cos(q[2]);
+    const double S3 = sin(q[2]);
+    const double C4 = cos(q[3]);
+    const double S4 = sin(q[3]);
+    const double S5 = sin(q[4]);
+    const double C5 = cos(q[4]);
+    const double C6 = cos(q[5]);
+    const double S6 = sin(q[5]);
+    const double C7 = cos(q[6]);
+    const double S7 = sin(q[6]);
+    const double S8 = sin(q[7]);
+    const double C8 = cos(q[7]);
+    const double C9 = cos(q[8]);
+    const double S9 = sin(q[8]);
+    const double C10 = cos(q[9]);
+    const double S10 = sin(q[9]);
+    const double S11 = sin(q[10]);
+    const double C11 = cos(q[10]);
+    const double C12 = cos(q[11]);
+    const double S12 = sin(q[11]);
+    #endif
     const double GV01 = -9.81*R0[6];
     const double GV02 = -9.81*R0[7];
     const double GV03 = -9.81*R0[8];
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
     const double W13 = V0[3] + qd[0];
     const double WP13 = dV0[3] + qdd[0];
     const double DV011 = V0[3]*V0[3];
@@ -5323,34 +6079,12 @@ void solo12_idm_floating(const double q[12], const double qd[12], const double q
     const double DV022 = V0[4]*V0[4];
     const double DV023 = V0[4]*V0[5];
     const double DV033 = V0[5]*V0[5];
-    const double S2 = sin(q[1]);
-    const double C2 = cos(q[1]);
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
-    const double C4 = cos(q[3]);
-    const double S4 = sin(q[3]);
     const double W43 = V0[3] + qd[3];
     const double WP43 = dV0[3] + qdd[3];
-    const double S5 = sin(q[4]);
-    const double C5 = cos(q[4]);
-    const double C6 = cos(q[5]);
-    const double S6 = sin(q[5]);
-    const double C7 = cos(q[6]);
-    const double S7 = sin(q[6]);
     const double W73 = V0[3] + qd[6];
     const double WP73 = dV0[3] + qdd[6];
-    const double S8 = sin(q[7]);
-    const double C8 = cos(q[7]);
-    const double C9 = cos(q[8]);
-    const double S9 = sin(q[8]);
-    const double C10 = cos(q[9]);
-    const double S10 = sin(q[9]);
     const double W10_3 = V0[3] + qd[9];
     const double WP10_3 = dV0[3] + qdd[9];
-    const double S11 = sin(q[10]);
-    const double C11 = cos(q[10]);
-    const double C12 = cos(q[11]);
-    const double S12 = sin(q[11]);
     const double VP01 = dV0[0] - GV01;
     const double VP02 = dV0[1] - GV02;
     const double VP03 = dV0[2] - GV03;
@@ -5853,6 +6587,46 @@ void solo12_idm_floating_batch(int count, const double *SOLO12_RESTRICT q, const
 /* Inertia matrix of the floating-base robot, 18 x 18, of [dV0; qdd] (composite rigid bodies with a moving base): A [dV0; qdd] + C = [F0; tau]. Cost: 353 mul, 298 add, 0 div, 24 fn. */
 void solo12_inertia_floating(const double q[12], double A[324])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[11];
+    TRA_[1] = q[10];
+    TRA_[2] = q[8];
+    TRA_[3] = q[7];
+    TRA_[4] = q[5];
+    TRA_[5] = q[4];
+    TRA_[6] = q[2];
+    TRA_[7] = q[1];
+    TRA_[8] = q[0];
+    TRA_[9] = q[3];
+    TRA_[10] = q[6];
+    TRA_[11] = q[9];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C12 = TRC_[0];
+    const double S12 = TRS_[0];
+    const double S11 = TRS_[1];
+    const double C11 = TRC_[1];
+    const double C9 = TRC_[2];
+    const double S9 = TRS_[2];
+    const double S8 = TRS_[3];
+    const double C8 = TRC_[3];
+    const double C6 = TRC_[4];
+    const double S6 = TRS_[4];
+    const double S5 = TRS_[5];
+    const double C5 = TRC_[5];
+    const double C3 = TRC_[6];
+    const double S3 = TRS_[6];
+    const double S2 = TRS_[7];
+    const double C2 = TRC_[7];
+    const double C1 = TRC_[8];
+    const double S1 = TRS_[8];
+    const double C4 = TRC_[9];
+    const double S4 = TRS_[9];
+    const double C7 = TRC_[10];
+    const double S7 = TRS_[10];
+    const double C10 = TRC_[11];
+    const double S10 = TRS_[11];
+    #else
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
     const double S11 = sin(q[10]);
@@ -5877,6 +6651,7 @@ void solo12_inertia_floating(const double q[12], double A[324])
     const double S7 = sin(q[6]);
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
+    #endif
     const double AS12X = 0.0038482516772413004*C12;
     const double AS12Y = 0.0038482516772413004*S12;
     const double t1 = C12*C12;
@@ -6445,11 +7220,74 @@ void solo12_inertia_floating_batch(int count, const double *SOLO12_RESTRICT q, d
 /* Direct dynamics of the floating-base robot: base and joint accelerations for given joint torques and an external wrench F0 on the base (zero for a free-floating robot), A [dV0; qdd] = [F0; tau] - C(q, qd, V0), solved by an LDL' factorization written out. Cost: 2569 mul, 1988 add, 18 div, 24 fn. */
 int solo12_ddm_floating(const double q[12], const double qd[12], const double V0[6], const double R0[9], const double tau[12], const double F0[6], double dV0[6], double qdd[12])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    TRA_[6] = q[6];
+    TRA_[7] = q[7];
+    TRA_[8] = q[8];
+    TRA_[9] = q[9];
+    TRA_[10] = q[10];
+    TRA_[11] = q[11];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C1 = TRC_[0];
+    const double S1 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double C3 = TRC_[2];
+    const double S3 = TRS_[2];
+    const double C4 = TRC_[3];
+    const double S4 = TRS_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double C6 = TRC_[5];
+    const double S6 = TRS_[5];
+    const double C7 = TRC_[6];
+    const double S7 = TRS_[6];
+    const double S8 = TRS_[7];
+    const double C8 = TRC_[7];
+    const double C9 = TRC_[8];
+    const double S9 = TRS_[8];
+    const double C10 = TRC_[9];
+    const double S10 = TRS_[9];
+    const double S11 = TRS_[10];
+    const double C11 = TRC_[10];
+    const double C12 = TRC_[11];
+    const double S12 = TRS_[11];
+    #else
+    const double C1 = cos(q[0]);
+    const double S1 = sin(q[0]);
+    const double S2 = sin(q[1]);
+    const double C2 = cos(q[1]);
+    const double C3 = cos(q[2]);
+    const double S3 = sin(q[2]);
+    const double C4 = cos(q[3]);
+    const double S4 = sin(q[3]);
+    const double S5 = sin(q[4]);
+    const double C5 = cos(q[4]);
+    const double C6 = cos(q[5]);
+    const double S6 = sin(q[5]);
+    const double C7 = cos(q[6]);
+    const double S7 = sin(q[6]);
+    const double S8 = sin(q[7]);
+    const double C8 = cos(q[7]);
+    const double C9 = cos(q[8]);
+    const double S9 = sin(q[8]);
+    const double C10 = cos(q[9]);
+    const double S10 = sin(q[9]);
+    const double S11 = sin(q[10]);
+    const double C11 = cos(q[10]);
+    const double C12 = cos(q[11]);
+    const double S12 = sin(q[11]);
+    #endif
     const double GV01 = -9.81*R0[6];
     const double GV02 = -9.81*R0[7];
     const double GV03 = -9.81*R0[8];
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
     const double W13 = V0[3] + qd[0];
     const double DV011 = V0[3]*V0[3];
     const double DV012 = V0[3]*V0[4];
@@ -6457,31 +7295,9 @@ int solo12_ddm_floating(const double q[12], const double qd[12], const double V0
     const double DV022 = V0[4]*V0[4];
     const double DV023 = V0[4]*V0[5];
     const double DV033 = V0[5]*V0[5];
-    const double S2 = sin(q[1]);
-    const double C2 = cos(q[1]);
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
-    const double C4 = cos(q[3]);
-    const double S4 = sin(q[3]);
     const double W43 = V0[3] + qd[3];
-    const double S5 = sin(q[4]);
-    const double C5 = cos(q[4]);
-    const double C6 = cos(q[5]);
-    const double S6 = sin(q[5]);
-    const double C7 = cos(q[6]);
-    const double S7 = sin(q[6]);
     const double W73 = V0[3] + qd[6];
-    const double S8 = sin(q[7]);
-    const double C8 = cos(q[7]);
-    const double C9 = cos(q[8]);
-    const double S9 = sin(q[8]);
-    const double C10 = cos(q[9]);
-    const double S10 = sin(q[9]);
     const double W10_3 = V0[3] + qd[9];
-    const double S11 = sin(q[10]);
-    const double C11 = cos(q[10]);
-    const double C12 = cos(q[11]);
-    const double S12 = sin(q[11]);
     const double DL1 = 2.50000279;
     if (!(fabs(DL1) > SOLO12_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) dV0[k] = 0; for (int k = 0; k < 12; ++k) qdd[k] = 0; return 1; }
     const double DL2 = 2.50000279;
@@ -7558,6 +8374,46 @@ int solo12_ddm_floating_batch(int count, const double *SOLO12_RESTRICT q, const 
 /* Total mass, centre of mass (in frame 0) and its Jacobian: v_com = Jcom [V0; qd] in frame 0 (the first three rows of the floating-base inertia matrix over the mass). Cost: 108 mul, 45 add, 1 div, 24 fn. */
 int solo12_com_floating(const double q[12], double mass[1], double c[3], double Jcom[54])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[11];
+    TRA_[1] = q[10];
+    TRA_[2] = q[8];
+    TRA_[3] = q[7];
+    TRA_[4] = q[5];
+    TRA_[5] = q[4];
+    TRA_[6] = q[2];
+    TRA_[7] = q[1];
+    TRA_[8] = q[0];
+    TRA_[9] = q[3];
+    TRA_[10] = q[6];
+    TRA_[11] = q[9];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C12 = TRC_[0];
+    const double S12 = TRS_[0];
+    const double S11 = TRS_[1];
+    const double C11 = TRC_[1];
+    const double C9 = TRC_[2];
+    const double S9 = TRS_[2];
+    const double S8 = TRS_[3];
+    const double C8 = TRC_[3];
+    const double C6 = TRC_[4];
+    const double S6 = TRS_[4];
+    const double S5 = TRS_[5];
+    const double C5 = TRC_[5];
+    const double C3 = TRC_[6];
+    const double S3 = TRS_[6];
+    const double S2 = TRS_[7];
+    const double C2 = TRC_[7];
+    const double C1 = TRC_[8];
+    const double S1 = TRS_[8];
+    const double C4 = TRC_[9];
+    const double S4 = TRS_[9];
+    const double C7 = TRC_[10];
+    const double S7 = TRS_[10];
+    const double C10 = TRC_[11];
+    const double S10 = TRS_[11];
+    #else
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
     const double S11 = sin(q[10]);
@@ -7582,6 +8438,7 @@ int solo12_com_floating(const double q[12], double mass[1], double c[3], double 
     const double S7 = sin(q[6]);
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
+    #endif
     const double MTOT = 2.50000279;
     if (!(fabs(MTOT) > SOLO12_SINGULAR_EPS)) { for (int k = 0; k < 1; ++k) mass[k] = 0; for (int k = 0; k < 3; ++k) c[k] = 0; for (int k = 0; k < 54; ++k) Jcom[k] = 0; return 1; }
     const double AS12X = 0.0038482516772413004*C12;
@@ -7725,6 +8582,46 @@ int solo12_com_floating_batch(int count, const double *SOLO12_RESTRICT q, double
 /* Centroidal momentum [p; k_G] in frame 0: linear momentum and angular momentum about the centre of mass, for q, qd and the base's V0. Cost: 454 mul, 390 add, 1 div, 24 fn. */
 int solo12_momentum_floating(const double q[12], const double qd[12], const double V0[6], double h[6])
 {
+    #if SOLO12_VECTOR_TRIG
+    double TRA_[12], TRS_[12], TRC_[12];
+    TRA_[0] = q[11];
+    TRA_[1] = q[10];
+    TRA_[2] = q[8];
+    TRA_[3] = q[7];
+    TRA_[4] = q[5];
+    TRA_[5] = q[4];
+    TRA_[6] = q[2];
+    TRA_[7] = q[1];
+    TRA_[8] = q[0];
+    TRA_[9] = q[3];
+    TRA_[10] = q[6];
+    TRA_[11] = q[9];
+    solo12_sincos(12, TRA_, TRS_, TRC_);
+    const double C12 = TRC_[0];
+    const double S12 = TRS_[0];
+    const double S11 = TRS_[1];
+    const double C11 = TRC_[1];
+    const double C9 = TRC_[2];
+    const double S9 = TRS_[2];
+    const double S8 = TRS_[3];
+    const double C8 = TRC_[3];
+    const double C6 = TRC_[4];
+    const double S6 = TRS_[4];
+    const double S5 = TRS_[5];
+    const double C5 = TRC_[5];
+    const double C3 = TRC_[6];
+    const double S3 = TRS_[6];
+    const double S2 = TRS_[7];
+    const double C2 = TRC_[7];
+    const double C1 = TRC_[8];
+    const double S1 = TRS_[8];
+    const double C4 = TRC_[9];
+    const double S4 = TRS_[9];
+    const double C7 = TRC_[10];
+    const double S7 = TRS_[10];
+    const double C10 = TRC_[11];
+    const double S10 = TRS_[11];
+    #else
     const double C12 = cos(q[11]);
     const double S12 = sin(q[11]);
     const double S11 = sin(q[10]);
@@ -7749,6 +8646,7 @@ int solo12_momentum_floating(const double q[12], const double qd[12], const doub
     const double S7 = sin(q[6]);
     const double C10 = cos(q[9]);
     const double S10 = sin(q[9]);
+    #endif
     const double MTOT = 2.50000279;
     if (!(fabs(MTOT) > SOLO12_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) h[k] = 0; return 1; }
     const double AS12X = 0.0038482516772413004*C12;

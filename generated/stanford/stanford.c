@@ -3,10 +3,83 @@
 
 #include "stanford.h"
 
+#ifndef STANFORD_VECTOR_TRIG
+#define STANFORD_VECTOR_TRIG 0
+#endif
+#if STANFORD_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DSTANFORD_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void stanford_sincos(int n, const double *STANFORD_RESTRICT x,
+                           double *STANFORD_RESTRICT s, double *STANFORD_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose 0T6 of frame 6 in frame 0. Cost: 43 mul, 18 add, 0 div, 10 fn. */
 void stanford_dgm(const double q[6], double T[16])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    stanford_sincos(5, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
@@ -17,6 +90,7 @@ void stanford_dgm(const double q[6], double T[16])
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
     const double sx02 = C1*C2;
     const double nx02 = -C1*S2;
     const double Px02 = -RL2*S1;
@@ -73,6 +147,25 @@ void stanford_dgm_batch(int count, const double *STANFORD_RESTRICT q, double *ST
 void stanford_transforms(const double q[6], double T[96])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    stanford_sincos(5, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
@@ -83,6 +176,7 @@ void stanford_transforms(const double q[6], double T[96])
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
     const double sx02 = C1*C2;
     const double nx02 = -C1*S2;
     const double Px02 = -RL2*S1;
@@ -219,6 +313,22 @@ void stanford_transforms_batch(int count, const double *STANFORD_RESTRICT q, dou
 void stanford_jacobian(const double q[6], double J[36])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[0];
+    stanford_sincos(4, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S1 = TRS_[3];
+    const double C1 = TRC_[3];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S4 = sin(q[3]);
@@ -227,6 +337,7 @@ void stanford_jacobian(const double q[6], double J[36])
     const double C5 = cos(q[4]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double az26 = S4*S5;
     const double Px16 = S2*q[2];
     const double Pz16 = C2*q[2];
@@ -295,6 +406,22 @@ void stanford_jacobian_batch(int count, const double *STANFORD_RESTRICT q, doubl
 void stanford_velocity(const double q[6], const double qd[6], double V[6])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[0];
+    stanford_sincos(4, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S1 = TRS_[3];
+    const double C1 = TRC_[3];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S4 = sin(q[3]);
@@ -303,6 +430,7 @@ void stanford_velocity(const double q[6], const double qd[6], double V[6])
     const double C5 = cos(q[4]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
     const double az26 = S4*S5;
     const double Px16 = S2*q[2];
     const double Pz16 = C2*q[2];
@@ -335,18 +463,38 @@ void stanford_velocity_batch(int count, const double *STANFORD_RESTRICT q, const
 void stanford_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    stanford_sincos(5, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -420,19 +568,39 @@ void stanford_jdot_qdot_batch(int count, const double *STANFORD_RESTRICT q, cons
 void stanford_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    stanford_sincos(5, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double DV233 = qd[1]*qd[1];
-    const double t3 = 2*qd[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double DV233 = qd[1]*qd[1];
+    const double t3 = 2*qd[2];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double t1 = S2*qdd[0];
@@ -515,17 +683,32 @@ void stanford_acceleration_batch(int count, const double *STANFORD_RESTRICT q, c
 int stanford_ijacobian(const double q[6], double Jinv[36])
 {
     const double RL2 = 0.1;
-    const double S2 = sin(q[1]);
-    if (!(fabs(S2) > STANFORD_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[0];
+    stanford_sincos(4, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double C5 = TRC_[2];
+    const double S1 = TRS_[3];
+    const double C1 = TRC_[3];
+    #else
     const double C2 = cos(q[1]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double S5 = sin(q[4]);
-    if (!(fabs(S5) > STANFORD_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double C5 = cos(q[4]);
-    const double V2 = 1.0/q[2];
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double S2 = sin(q[1]);
+    if (!(fabs(S2) > STANFORD_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
+    const double S5 = sin(q[4]);
+    if (!(fabs(S5) > STANFORD_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
+    const double V2 = 1.0/q[2];
     const double V1 = 1.0/S2;
     const double AI12 = V1*V2;
     const double AI22 = C2*RL2*V1*V2*V2;
@@ -600,14 +783,26 @@ int stanford_ijacobian_batch(int count, const double *STANFORD_RESTRICT q, doubl
 int stanford_ijacobian_3(const double q[6], double Jinv[36])
 {
     const double RL2 = 0.1;
-    const double S2 = sin(q[1]);
-    if (!(fabs(S2) > STANFORD_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    stanford_sincos(3, TRA_, TRS_, TRC_);
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double C5 = TRC_[2];
+    #else
     const double C2 = cos(q[1]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
+    const double C5 = cos(q[4]);
+    #endif
+    const double S2 = sin(q[1]);
+    if (!(fabs(S2) > STANFORD_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double S5 = sin(q[4]);
     if (!(fabs(S5) > STANFORD_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
-    const double C5 = cos(q[4]);
     const double V2 = 1.0/q[2];
     const double V1 = 1.0/S2;
     const double AI12 = V1*V2;
@@ -677,17 +872,34 @@ int stanford_ijacobian_3_batch(int count, const double *STANFORD_RESTRICT q, dou
 void stanford_idm(const double q[6], const double qd[6], const double qdd[6], const double base[49], const double grav[1], double tau[6])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[5];
+    stanford_sincos(4, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S6 = TRS_[3];
+    const double C6 = TRC_[3];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double DV233 = qd[1]*qd[1];
-    const double t4 = 2*qd[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double DV233 = qd[1]*qd[1];
+    const double t4 = 2*qd[2];
     const double No13 = base[0]*qdd[0];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -878,17 +1090,34 @@ void stanford_idm_batch(int count, const double *STANFORD_RESTRICT q, const doub
 void stanford_idm_standard(const double q[6], const double qd[6], const double qdd[6], const double std[78], const double grav[1], double tau[6])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[5];
+    stanford_sincos(4, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S6 = TRS_[3];
+    const double C6 = TRC_[3];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double DV233 = qd[1]*qd[1];
-    const double t4 = 2*qd[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double DV233 = qd[1]*qd[1];
+    const double t4 = 2*qd[2];
     const double No13 = std[5]*qdd[0];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -1082,17 +1311,34 @@ void stanford_idm_standard_batch(int count, const double *STANFORD_RESTRICT q, c
 void stanford_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[49], const double grav[1], double tau[6])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[5];
+    stanford_sincos(4, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S6 = TRS_[3];
+    const double C6 = TRC_[3];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double DV233 = qd[1]*qd[1];
-    const double t4 = 2*qd[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double DV233 = qd[1]*qd[1];
+    const double t4 = 2*qd[2];
     const double No13 = base[0]*qdd[0];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -1344,6 +1590,22 @@ void stanford_base_parameters(const double std[78], double base[49])
 void stanford_inertia(const double q[6], const double base[49], double A[36])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[5];
+    TRA_[1] = q[4];
+    TRA_[2] = q[3];
+    TRA_[3] = q[1];
+    stanford_sincos(4, TRA_, TRS_, TRC_);
+    const double S6 = TRS_[0];
+    const double C6 = TRC_[0];
+    const double S5 = TRS_[1];
+    const double C5 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S2 = TRS_[3];
+    const double C2 = TRC_[3];
+    #else
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
     const double S5 = sin(q[4]);
@@ -1352,6 +1614,7 @@ void stanford_inertia(const double q[6], const double base[49], double A[36])
     const double C4 = cos(q[3]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double A33 = base[16] + base[15];
     const double A66 = base[46] + base[43];
     const double AS6X = C6*base[44] - base[45]*S6;
@@ -1491,6 +1754,22 @@ void stanford_inertia_batch(int count, const double *STANFORD_RESTRICT q, const 
 void stanford_gravity(const double q[6], const double base[49], const double grav[1], double Q[6])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[5];
+    stanford_sincos(4, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S6 = TRS_[3];
+    const double C6 = TRC_[3];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S4 = sin(q[3]);
@@ -1499,6 +1778,7 @@ void stanford_gravity(const double q[6], const double base[49], const double gra
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
     const double VP21 = grav[0]*S2;
     const double VP22 = C2*grav[0];
     const double VP41 = C4*VP21;
@@ -1553,15 +1833,32 @@ void stanford_gravity_batch(int count, const double *STANFORD_RESTRICT q, const 
 void stanford_coriolis(const double q[6], const double qd[6], const double base[49], double C[36])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[5];
+    TRA_[1] = q[4];
+    TRA_[2] = q[3];
+    TRA_[3] = q[1];
+    stanford_sincos(4, TRA_, TRS_, TRC_);
+    const double S6 = TRS_[0];
+    const double C6 = TRC_[0];
+    const double S5 = TRS_[1];
+    const double C5 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S2 = TRS_[3];
+    const double C2 = TRC_[3];
+    #else
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double t31 = base[15]*q[2];
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
+    const double t31 = base[15]*q[2];
     const double t65 = 2*q[2];
     const double t71 = 2*RL2;
     const double t83 = (0.5)*qd[3];
@@ -1901,17 +2198,34 @@ void stanford_coriolis_batch(int count, const double *STANFORD_RESTRICT q, const
 void stanford_h(const double q[6], const double qd[6], const double base[49], const double grav[1], double H[6])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[5];
+    stanford_sincos(4, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S6 = TRS_[3];
+    const double C6 = TRC_[3];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double DV233 = qd[1]*qd[1];
-    const double t1 = 2*qd[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double DV233 = qd[1]*qd[1];
+    const double t1 = 2*qd[2];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -2090,17 +2404,34 @@ void stanford_h_batch(int count, const double *STANFORD_RESTRICT q, const double
 int stanford_ddm(const double q[6], const double qd[6], const double tau[6], const double base[49], const double grav[1], double qdd[6])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[5];
+    stanford_sincos(4, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S6 = TRS_[3];
+    const double C6 = TRC_[3];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double DV233 = qd[1]*qd[1];
-    const double t1 = 2*qd[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double DV233 = qd[1]*qd[1];
+    const double t1 = 2*qd[2];
     const double A33 = base[16] + base[15];
     const double A66 = base[46] + base[43];
     const double WI21 = -S2*qd[0];
@@ -2427,17 +2758,34 @@ int stanford_ddm_batch(int count, const double *STANFORD_RESTRICT q, const doubl
 void stanford_regressor(const double q[6], const double qd[6], const double qdd[6], const double grav[1], double Phi[294])
 {
     const double RL2 = 0.1;
+    #if STANFORD_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    TRA_[3] = q[5];
+    stanford_sincos(4, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S6 = TRS_[3];
+    const double C6 = TRC_[3];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double t8 = qd[1]*qd[1];
-    const double t13 = 2*qd[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double t8 = qd[1]*qd[1];
+    const double t13 = 2*qd[2];
     const double dGAM1_FS1 = (((qd[0]) > 0) - ((qd[0]) < 0));
     const double dGAM2_FS2 = (((qd[1]) > 0) - ((qd[1]) < 0));
     const double dGAM3_FS3 = (((qd[2]) > 0) - ((qd[2]) < 0));

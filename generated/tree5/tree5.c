@@ -3,14 +3,79 @@
 
 #include "tree5.h"
 
+#ifndef TREE5_VECTOR_TRIG
+#define TREE5_VECTOR_TRIG 0
+#endif
+#if TREE5_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DTREE5_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void tree5_sincos(int n, const double *TREE5_RESTRICT x,
+                           double *TREE5_RESTRICT s, double *TREE5_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose 0T6 of frame 6 in frame 0. Cost: 24 mul, 14 add, 0 div, 8 fn. */
 void tree5_dgm(const double q[5], double T[16])
 {
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[3];
+    tree5_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
+    #endif
     const double t1 = q[4] + 0.3;
     const double t2 = q[4] + 0.5;
     const double C5 = cos(t1);
@@ -63,10 +128,21 @@ void tree5_dgm_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RE
 void tree5_dgm_frame_3(const double q[5], double T[16])
 {
     const double L1 = 0.3;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    tree5_sincos(2, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double Py23 = -q[2] - 0.05;
     const double Px13 = C2*L1 - Py23*S2 + 0.1;
     const double Pz13 = C2*Py23 + L1*S2;
@@ -107,15 +183,32 @@ void tree5_transforms(const double q[5], double T[96])
 {
     const double L1 = 0.3;
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    tree5_sincos(4, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double C5 = TRC_[3];
+    const double S5 = TRS_[3];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t3 = -q[2] - 0.05;
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double C5 = cos(q[4]);
     const double S5 = sin(q[4]);
+    #endif
+    const double t3 = -q[2] - 0.05;
     const double t4 = q[4] + 0.3;
     const double t5 = q[4] + 0.5;
     const double sx02 = C1*C2;
@@ -263,13 +356,27 @@ void tree5_transforms_batch(int count, const double *TREE5_RESTRICT q, double *T
 void tree5_jacobian(const double q[5], double J[30])
 {
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[3];
+    TRA_[1] = q[4];
+    TRA_[2] = q[0];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double C5_3 = TRC_[1];
+    const double S5_3 = TRS_[1];
+    const double S1 = TRS_[2];
+    const double C1 = TRC_[2];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double t1 = q[4] + 0.3;
     const double C5_3 = cos(q[4]);
     const double S5_3 = sin(q[4]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[4] + 0.3;
     const double C5 = cos(t1);
     const double S5 = sin(t1);
     const double Px46 = L2 + 0.1*S5;
@@ -335,11 +442,22 @@ void tree5_jacobian_batch(int count, const double *TREE5_RESTRICT q, double *TRE
 void tree5_jacobian_frame_3(const double q[5], double J[30])
 {
     const double L1 = 0.3;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[1];
+    TRA_[1] = q[0];
+    tree5_sincos(2, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S1 = TRS_[1];
+    const double C1 = TRC_[1];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double Py23 = -q[2] - 0.05;
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double Py23 = -q[2] - 0.05;
     const double t1 = C2*L1 - Py23*S2;
     const double Px13 = t1 + 0.1;
     const double Pz13 = C2*Py23 + L1*S2;
@@ -392,13 +510,27 @@ void tree5_jacobian_frame_3_batch(int count, const double *TREE5_RESTRICT q, dou
 void tree5_velocity(const double q[5], const double qd[5], double V[6])
 {
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[3];
+    TRA_[1] = q[4];
+    TRA_[2] = q[0];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double C5_3 = TRC_[1];
+    const double S5_3 = TRS_[1];
+    const double S1 = TRS_[2];
+    const double C1 = TRC_[2];
+    #else
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
-    const double t1 = q[4] + 0.3;
     const double C5_3 = cos(q[4]);
     const double S5_3 = sin(q[4]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[4] + 0.3;
     const double C5 = cos(t1);
     const double S5 = sin(t1);
     const double Px46 = L2 + 0.1*S5;
@@ -435,13 +567,27 @@ void tree5_velocity_batch(int count, const double *TREE5_RESTRICT q, const doubl
 void tree5_jdot_qdot(const double q[5], const double qd[5], double Jdqd[6])
 {
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[0];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double C5 = TRC_[2];
+    const double S5 = TRS_[2];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
-    const double DV133 = qd[0]*qd[0];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double C5 = cos(q[4]);
     const double S5 = sin(q[4]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
     const double DV433 = qd[3]*qd[3];
     const double t4 = q[4] + 0.5;
     const double WI41 = -S4*qd[0];
@@ -519,14 +665,28 @@ void tree5_jdot_qdot_batch(int count, const double *TREE5_RESTRICT q, const doub
 void tree5_acceleration(const double q[5], const double qd[5], const double qdd[5], double A[6])
 {
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[0];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double C5 = TRC_[2];
+    const double S5 = TRS_[2];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
-    const double DV133 = qd[0]*qd[0];
-    const double VP23 = -0.1*qdd[0];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double C5 = cos(q[4]);
     const double S5 = sin(q[4]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double VP23 = -0.1*qdd[0];
     const double DV433 = qd[3]*qd[3];
     const double t5 = q[4] + 0.5;
     const double WI41 = -S4*qd[0];
@@ -610,17 +770,31 @@ void tree5_idm(const double q[5], const double qd[5], const double qdd[5], const
 {
     const double L1 = 0.3;
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double C5 = TRC_[2];
+    const double S5 = TRS_[2];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double C5 = cos(q[4]);
+    const double S5 = sin(q[4]);
+    #endif
     const double DV133 = qd[0]*qd[0];
     const double VP23 = -0.1*qdd[0];
     const double Py23 = -q[2] - 0.05;
     const double DV233 = qd[1]*qd[1];
     const double t4 = 2*qd[2];
-    const double S4 = sin(q[3]);
-    const double C4 = cos(q[3]);
-    const double C5 = cos(q[4]);
-    const double S5 = sin(q[4]);
     const double DV433 = qd[3]*qd[3];
     const double No13 = base[0]*qdd[0];
     const double WI21 = S2*qd[0];
@@ -756,17 +930,31 @@ void tree5_idm_standard(const double q[5], const double qd[5], const double qdd[
 {
     const double L1 = 0.3;
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double C5 = TRC_[2];
+    const double S5 = TRS_[2];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double C5 = cos(q[4]);
+    const double S5 = sin(q[4]);
+    #endif
     const double DV133 = qd[0]*qd[0];
     const double VP23 = -0.1*qdd[0];
     const double Py23 = -q[2] - 0.05;
     const double DV233 = qd[1]*qd[1];
     const double t4 = 2*qd[2];
-    const double S4 = sin(q[3]);
-    const double C4 = cos(q[3]);
-    const double C5 = cos(q[4]);
-    const double S5 = sin(q[4]);
     const double DV433 = qd[3]*qd[3];
     const double No13 = std[5]*qdd[0];
     const double WI21 = S2*qd[0];
@@ -942,17 +1130,31 @@ void tree5_idm_wrench(const double q[5], const double qd[5], const double qdd[5]
 {
     const double L1 = 0.3;
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double C5 = TRC_[2];
+    const double S5 = TRS_[2];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double C5 = cos(q[4]);
+    const double S5 = sin(q[4]);
+    #endif
     const double DV133 = qd[0]*qd[0];
     const double VP23 = -0.1*qdd[0];
     const double Py23 = -q[2] - 0.05;
     const double DV233 = qd[1]*qd[1];
     const double t4 = 2*qd[2];
-    const double S4 = sin(q[3]);
-    const double C4 = cos(q[3]);
-    const double C5 = cos(q[4]);
-    const double S5 = sin(q[4]);
     const double DV433 = qd[3]*qd[3];
     const double No13 = base[0]*qdd[0];
     const double FDI61 = 0.8775825618903728*fe[0] - 0.479425538604203*fe[1];
@@ -1096,17 +1298,31 @@ void tree5_idm_wrench_frame_3(const double q[5], const double qd[5], const doubl
 {
     const double L1 = 0.3;
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double C5 = TRC_[2];
+    const double S5 = TRS_[2];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double C5 = cos(q[4]);
+    const double S5 = sin(q[4]);
+    #endif
     const double DV133 = qd[0]*qd[0];
     const double VP23 = -0.1*qdd[0];
     const double Py23 = -q[2] - 0.05;
     const double DV233 = qd[1]*qd[1];
     const double t4 = 2*qd[2];
-    const double S4 = sin(q[3]);
-    const double C4 = cos(q[3]);
-    const double C5 = cos(q[4]);
-    const double S5 = sin(q[4]);
     const double DV433 = qd[3]*qd[3];
     const double No13 = base[0]*qdd[0];
     const double WI21 = S2*qd[0];
@@ -1302,16 +1518,30 @@ void tree5_inertia(const double q[5], const double base[38], double A[25])
 {
     const double L1 = 0.3;
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[4];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double C5 = TRC_[0];
+    const double S5 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    #else
     const double C5 = cos(q[4]);
     const double S5 = sin(q[4]);
-    const double Py23 = -q[2] - 0.05;
-    const double t11 = L1*base[15];
-    const double JC2XZ = -L1*base[12] + base[5];
-    const double t12 = L1*L1*base[15] - 2*L1*base[13];
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
+    #endif
+    const double Py23 = -q[2] - 0.05;
+    const double t11 = L1*base[15];
+    const double JC2XZ = -L1*base[12] + base[5];
+    const double t12 = L1*L1*base[15] - 2*L1*base[13];
     const double A33 = base[16] + base[15];
     const double A55 = base[35] + base[32];
     const double AS5X = C5*base[34] + base[33]*S5;
@@ -1388,13 +1618,27 @@ void tree5_inertia_batch(int count, const double *TREE5_RESTRICT q, const double
 void tree5_gravity(const double q[5], const double base[38], const double grav[1], double Q[5])
 {
     const double L1 = 0.3;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double C5 = TRC_[2];
+    const double S5 = TRS_[2];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double Py23 = -q[2] - 0.05;
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double C5 = cos(q[4]);
     const double S5 = sin(q[4]);
+    #endif
+    const double Py23 = -q[2] - 0.05;
     const double VP21 = -grav[0]*S2;
     const double VP22 = -C2*grav[0];
     const double VP41 = grav[0]*S4;
@@ -1434,16 +1678,30 @@ void tree5_coriolis(const double q[5], const double qd[5], const double base[38]
 {
     const double L1 = 0.3;
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[4];
+    TRA_[1] = q[1];
+    TRA_[2] = q[3];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double C5 = TRC_[0];
+    const double S5 = TRS_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    #else
     const double C5 = cos(q[4]);
     const double S5 = sin(q[4]);
-    const double Py23 = -q[2] - 0.05;
-    const double t11 = L1*base[15];
-    const double JC2XZ = -L1*base[12] + base[5];
-    const double JC2YY = L1*L1*base[15] - 2*L1*base[13];
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
+    #endif
+    const double Py23 = -q[2] - 0.05;
+    const double t11 = L1*base[15];
+    const double JC2XZ = -L1*base[12] + base[5];
+    const double JC2YY = L1*L1*base[15] - 2*L1*base[13];
     const double t16 = 2*base[29];
     const double t27 = (0.5)*qd[4];
     const double t32 = (0.5)*qd[0];
@@ -1563,16 +1821,30 @@ void tree5_h(const double q[5], const double qd[5], const double base[38], const
 {
     const double L1 = 0.3;
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double C5 = TRC_[2];
+    const double S5 = TRS_[2];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double Py23 = -q[2] - 0.05;
-    const double DV233 = qd[1]*qd[1];
-    const double t2 = 2*qd[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double C5 = cos(q[4]);
     const double S5 = sin(q[4]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double Py23 = -q[2] - 0.05;
+    const double DV233 = qd[1]*qd[1];
+    const double t2 = 2*qd[2];
     const double DV433 = qd[3]*qd[3];
     const double WI21 = S2*qd[0];
     const double WI22 = C2*qd[0];
@@ -1694,16 +1966,30 @@ int tree5_ddm(const double q[5], const double qd[5], const double tau[5], const 
 {
     const double L1 = 0.3;
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double C5 = TRC_[2];
+    const double S5 = TRS_[2];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double DV133 = qd[0]*qd[0];
-    const double Py23 = -q[2] - 0.05;
-    const double DV233 = qd[1]*qd[1];
-    const double t2 = 2*qd[2];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double C5 = cos(q[4]);
     const double S5 = sin(q[4]);
+    #endif
+    const double DV133 = qd[0]*qd[0];
+    const double Py23 = -q[2] - 0.05;
+    const double DV233 = qd[1]*qd[1];
+    const double t2 = 2*qd[2];
     const double DV433 = qd[3]*qd[3];
     const double t18 = L1*base[15];
     const double JC2XZ = -L1*base[12] + base[5];
@@ -1911,17 +2197,31 @@ void tree5_regressor(const double q[5], const double qd[5], const double qdd[5],
 {
     const double L1 = 0.3;
     const double L2 = 0.25;
+    #if TREE5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[1];
+    TRA_[1] = q[3];
+    TRA_[2] = q[4];
+    tree5_sincos(3, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double C5 = TRC_[2];
+    const double S5 = TRS_[2];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    const double S4 = sin(q[3]);
+    const double C4 = cos(q[3]);
+    const double C5 = cos(q[4]);
+    const double S5 = sin(q[4]);
+    #endif
     const double DV133 = qd[0]*qd[0];
     const double VP23 = -0.1*qdd[0];
     const double Py23 = -q[2] - 0.05;
     const double t7 = qd[1]*qd[1];
     const double t13 = 2*qd[2];
-    const double S4 = sin(q[3]);
-    const double C4 = cos(q[3]);
-    const double C5 = cos(q[4]);
-    const double S5 = sin(q[4]);
     const double t21 = qd[3]*qd[3];
     const double dGAM1_FS1 = (((qd[0]) > 0) - ((qd[0]) < 0));
     const double dGAM2_FS2 = (((qd[1]) > 0) - ((qd[1]) < 0));

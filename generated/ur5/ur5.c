@@ -3,18 +3,89 @@
 
 #include "ur5.h"
 
+#ifndef UR5_VECTOR_TRIG
+#define UR5_VECTOR_TRIG 0
+#endif
+#if UR5_VECTOR_TRIG
+/* The sines and cosines of n angles in one loop without calls or branches, which the
+   compiler can vectorize (compile with -DUR5_VECTOR_TRIG=1; the default calls
+   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
+   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
+   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
+   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+static void ur5_sincos(int n, const double *UR5_RESTRICT x,
+                           double *UR5_RESTRICT s, double *UR5_RESTRICT c)
+{
+    int big = 0;
+    for (int k = 0; k < n; ++k)
+        big |= !(fabs(x[k]) <= 1000.0);
+    if (big) {
+        for (int k = 0; k < n; ++k) {
+            s[k] = sin(x[k]);
+            c[k] = cos(x[k]);
+        }
+        return;
+    }
+    for (int k = 0; k < n; ++k) {
+        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
+                         - 6755399441055744.0;
+        /* x - m pi/2 as r + e (double-double): the first product and difference are
+           exact, the second difference's rounding error is recovered */
+        const double t = x[k] - m * 1.57079632673412561417e+00;
+        const double w = m * 6.07710050630396597660e-11;
+        const double r = t - w;
+        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                          + m * 8.47842766036889956997e-32);
+        const double z = r * r;
+        const double hz = 0.5 * z;
+        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+            + z * -1.5619206968586225e-16))))))) - r * e));
+        const int quadrant = (int)m & 3;
+        const double a = (quadrant & 1) ? pc : ps;
+        const double b = (quadrant & 1) ? ps : pc;
+        s[k] = (quadrant & 2) ? -a : a;
+        c[k] = ((quadrant + 1) & 2) ? -b : b;
+    }
+}
+#endif
+
 /* Direct geometric model: the pose Z 0T6 E of frame 6 (tool frame E) in frame 0 (world frame, through Z). Cost: 39 mul, 22 add, 0 div, 12 fn. */
 void ur5_dgm(const double q[6], double T[16])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[4];
+    TRA_[3] = q[5];
+    ur5_sincos(4, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S6 = TRS_[3];
+    const double C6 = TRC_[3];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t1 = q[1] + q[2];
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double t1 = q[1] + q[2];
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double t2 = q[3] + t1;
@@ -72,15 +143,32 @@ void ur5_dgm_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT
 /* Pose 0Tj of every frame j = 1..6 in frame 0 (without Z and E). Cost: 47 mul, 19 add, 0 div, 12 fn. */
 void ur5_transforms(const double q[6], double T[96])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[4], TRS_[4], TRC_[4];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[4];
+    TRA_[3] = q[5];
+    ur5_sincos(4, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S6 = TRS_[3];
+    const double C6 = TRC_[3];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t3 = q[1] + q[2];
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double t3 = q[1] + q[2];
     const double t1 = C1*C2;
     const double nx02 = C1*S2;
     const double t2 = C2*S1;
@@ -228,18 +316,38 @@ void ur5_transforms_batch(int count, const double *UR5_RESTRICT q, double *UR5_R
 /* Kinematic Jacobian 0J6: [v; w] of frame 6 (linear velocity of O6, angular velocity) projected in frame 0, = 0J6 qd (eq. [22]). Cost: 37 mul, 17 add, 0 div, 16 fn. */
 void ur5_jacobian(const double q[6], double J[36])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[4];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[0];
+    ur5_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S5 = TRS_[1];
+    const double C5 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S1 = TRS_[4];
+    const double C1 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t1 = q[1] + q[2];
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double t3 = q[2] + q[3];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[1] + q[2];
+    const double t3 = q[2] + q[3];
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double t2 = q[3] + t1;
@@ -320,18 +428,38 @@ void ur5_jacobian_batch(int count, const double *UR5_RESTRICT q, double *UR5_RES
 /* Kinematic Jacobian of the tool frame E (O_E, attached to frame 6) projected in frame 0. Cost: 58 mul, 34 add, 0 div, 16 fn. */
 void ur5_jacobian_tool(const double q[6], double J[36])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[4];
+    TRA_[3] = q[2];
+    TRA_[4] = q[3];
+    ur5_sincos(5, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S5 = TRS_[2];
+    const double C5 = TRC_[2];
+    const double S3 = TRS_[3];
+    const double C3 = TRC_[3];
+    const double S4 = TRS_[4];
+    const double C4 = TRC_[4];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
-    const double t1 = q[1] + q[2];
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double t3 = q[2] + q[3];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
+    #endif
+    const double t1 = q[1] + q[2];
+    const double t3 = q[2] + q[3];
     const double S23 = sin(t1);
     const double C23 = cos(t1);
     const double t2 = q[3] + t1;
@@ -424,13 +552,27 @@ void ur5_jacobian_tool_batch(int count, const double *UR5_RESTRICT q, double *UR
 /* Velocity of frame 6 in frame 0: [V; w] = 0J6 qd (linear velocity of O6, angular velocity). Cost: 40 mul, 27 add, 0 div, 10 fn. */
 void ur5_velocity(const double q[6], const double qd[6], double V[6])
 {
-    const double t1 = q[2] + q[3];
+    #if UR5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[4];
+    TRA_[1] = q[3];
+    TRA_[2] = q[0];
+    ur5_sincos(3, TRA_, TRS_, TRC_);
+    const double S5 = TRS_[0];
+    const double C5 = TRC_[0];
+    const double S4 = TRS_[1];
+    const double C4 = TRC_[1];
+    const double S1 = TRS_[2];
+    const double C1 = TRC_[2];
+    #else
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
+    #endif
+    const double t1 = q[2] + q[3];
     const double t2 = q[1] + t1;
     const double S234 = sin(t2);
     const double C234 = cos(t2);
@@ -473,20 +615,43 @@ void ur5_velocity_batch(int count, const double *UR5_RESTRICT q, const double *U
 /* Second-order term J'qd of frame 6 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O6 when qdd = 0. Cost: 128 mul, 74 add, 0 div, 14 fn. */
 void ur5_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    ur5_sincos(6, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
     const double t7 = q[1] + q[2] + q[3];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -584,21 +749,44 @@ void ur5_jdot_qdot_batch(int count, const double *UR5_RESTRICT q, const double *
 /* Operational acceleration of frame 6 in frame 0: [dV/dt; dw/dt] = 0J6 qdd + J'qd (acceleration of O6, angular acceleration). Cost: 131 mul, 86 add, 0 div, 14 fn. */
 void ur5_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[6], TRS_[6], TRC_[6];
+    TRA_[0] = q[0];
+    TRA_[1] = q[1];
+    TRA_[2] = q[2];
+    TRA_[3] = q[3];
+    TRA_[4] = q[4];
+    TRA_[5] = q[5];
+    ur5_sincos(6, TRA_, TRS_, TRC_);
+    const double S1 = TRS_[0];
+    const double C1 = TRC_[0];
+    const double S2 = TRS_[1];
+    const double C2 = TRC_[1];
+    const double S3 = TRS_[2];
+    const double C3 = TRC_[2];
+    const double S4 = TRS_[3];
+    const double C4 = TRC_[3];
+    const double S5 = TRS_[4];
+    const double C5 = TRC_[4];
+    const double S6 = TRS_[5];
+    const double C6 = TRC_[5];
+    #else
     const double S1 = sin(q[0]);
     const double C1 = cos(q[0]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
     const double t8 = q[1] + q[2] + q[3];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -703,19 +891,39 @@ void ur5_acceleration_batch(int count, const double *UR5_RESTRICT q, const doubl
 /* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 155 mul, 113 add, 0 div, 10 fn. */
 void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    ur5_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
     const double No13 = 2.7644263025275*qdd[0];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -846,19 +1054,39 @@ void ur5_idm_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RE
 /* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 209 mul, 162 add, 0 div, 10 fn. */
 void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    ur5_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
     const double No13 = 0.00666*qdd[0];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -1023,19 +1251,39 @@ void ur5_idm_standard_batch(int count, const double *UR5_RESTRICT q, const doubl
 /* Inverse dynamic model with an external wrench: the terminal link 6 exerts fe = [f; m] on the environment (in frame 6, at O6). Cost: 165 mul, 125 add, 0 div, 10 fn. */
 void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    ur5_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double DV233 = qd[1]*qd[1];
     const double No13 = 2.7644263025275*qdd[0];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
@@ -1176,6 +1424,25 @@ void ur5_idm_wrench_batch(int count, const double *UR5_RESTRICT q, const double 
 /* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 95 mul, 62 add, 0 div, 10 fn. */
 void ur5_inertia(const double q[6], double A[36])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[5];
+    TRA_[1] = q[4];
+    TRA_[2] = q[3];
+    TRA_[3] = q[2];
+    TRA_[4] = q[1];
+    ur5_sincos(5, TRA_, TRS_, TRC_);
+    const double S6 = TRS_[0];
+    const double C6 = TRC_[0];
+    const double S5 = TRS_[1];
+    const double C5 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S3 = TRS_[3];
+    const double C3 = TRC_[3];
+    const double S2 = TRS_[4];
+    const double C2 = TRC_[4];
+    #else
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
     const double S5 = sin(q[4]);
@@ -1186,6 +1453,7 @@ void ur5_inertia(const double q[6], double A[36])
     const double C3 = cos(q[2]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double JC5XX = 0.033822000000000005 - 0.016685526854599998*C6*C6;
     const double JC5XZ = -0.016685526854599998*C6*S6;
     const double JC5ZZ = 0.253242 - 0.016685526854599998*S6*S6;
@@ -1297,12 +1565,26 @@ void ur5_inertia_batch(int count, const double *UR5_RESTRICT q, double *UR5_REST
 /* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 11 mul, 5 add, 0 div, 6 fn. */
 void ur5_gravity(const double q[6], double Q[6])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[3], TRS_[3], TRC_[3];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    ur5_sincos(3, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
+    #endif
     const double VP21 = -9.81*S2;
     const double VP22 = -9.81*C2;
     const double VP31 = C3*VP21 + S3*VP22;
@@ -1331,6 +1613,25 @@ void ur5_gravity_batch(int count, const double *UR5_RESTRICT q, double *UR5_REST
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 321 mul, 219 add, 0 div, 10 fn. */
 void ur5_coriolis(const double q[6], const double qd[6], double C[36])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[5];
+    TRA_[1] = q[4];
+    TRA_[2] = q[3];
+    TRA_[3] = q[2];
+    TRA_[4] = q[1];
+    ur5_sincos(5, TRA_, TRS_, TRC_);
+    const double S6 = TRS_[0];
+    const double C6 = TRC_[0];
+    const double S5 = TRS_[1];
+    const double C5 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S3 = TRS_[3];
+    const double C3 = TRC_[3];
+    const double S2 = TRS_[4];
+    const double C2 = TRC_[4];
+    #else
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
     const double S5 = sin(q[4]);
@@ -1341,6 +1642,7 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36])
     const double C3 = cos(q[2]);
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
+    #endif
     const double t74 = (0.5)*qd[4];
     const double t75 = (0.5)*qd[5];
     const double t83 = (0.5)*qd[0];
@@ -1619,18 +1921,38 @@ void ur5_coriolis_batch(int count, const double *UR5_RESTRICT q, const double *U
 /* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 145 mul, 94 add, 0 div, 10 fn. */
 void ur5_h(const double q[6], const double qd[6], double H[6])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    ur5_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -1751,18 +2073,38 @@ void ur5_h_batch(int count, const double *UR5_RESTRICT q, const double *UR5_REST
 /* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 351 mul, 226 add, 6 div, 10 fn. */
 int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double qdd[6])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    ur5_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double DV233 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double DV233 = qd[1]*qd[1];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double WP21 = WI22*qd[1];
@@ -2004,19 +2346,39 @@ int ur5_ddm_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RES
 /* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of UR5_BASE_NAMES. Cost: 208 mul, 128 add, 0 div, 10 fn. */
 void ur5_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[96])
 {
+    #if UR5_VECTOR_TRIG
+    double TRA_[5], TRS_[5], TRC_[5];
+    TRA_[0] = q[1];
+    TRA_[1] = q[2];
+    TRA_[2] = q[3];
+    TRA_[3] = q[4];
+    TRA_[4] = q[5];
+    ur5_sincos(5, TRA_, TRS_, TRC_);
+    const double S2 = TRS_[0];
+    const double C2 = TRC_[0];
+    const double S3 = TRS_[1];
+    const double C3 = TRC_[1];
+    const double S4 = TRS_[2];
+    const double C4 = TRC_[2];
+    const double S5 = TRS_[3];
+    const double C5 = TRC_[3];
+    const double S6 = TRS_[4];
+    const double C6 = TRC_[4];
+    #else
     const double S2 = sin(q[1]);
     const double C2 = cos(q[1]);
     const double S3 = sin(q[2]);
     const double C3 = cos(q[2]);
-    const double W33 = qd[1] + qd[2];
-    const double WP33 = qdd[1] + qdd[2];
-    const double t4 = qd[1]*qd[1];
     const double S4 = sin(q[3]);
     const double C4 = cos(q[3]);
     const double S5 = sin(q[4]);
     const double C5 = cos(q[4]);
     const double S6 = sin(q[5]);
     const double C6 = cos(q[5]);
+    #endif
+    const double W33 = qd[1] + qd[2];
+    const double WP33 = qdd[1] + qdd[2];
+    const double t4 = qd[1]*qd[1];
     const double WI21 = -S2*qd[0];
     const double WI22 = -C2*qd[0];
     const double t1 = WI22*qd[1];

@@ -73,7 +73,9 @@ def render(inp: RenderInput) -> dict[str, str]:
     batches = {f.name: _batch(b.program, f, scalar, robot.name.upper())
                for b, f in zip(inp.built, functions)}
     double = scalar == "double"  # the numeric solvers are written in double
-    ctx = dict(inp.common, functions=functions, batches=batches,
+    # the vectorizable sin/cos kernel, for the functions that use it (-D<NAME>_VECTOR_TRIG=1)
+    vector_trig = any(f"{robot.name}_sincos(" in line for f in functions for line in f.body)
+    ctx = dict(inp.common, functions=functions, batches=batches, vector_trig=vector_trig,
                ikm=_ikm(inp.ikm) if double else None,
                igm=_igm(inp.igm, robot) if double else None, ctc=_ctc(inp.ctc, scalar))
     return {f"{robot.name}.h": env.get_template("header.h.j2").render(**ctx),

@@ -116,7 +116,13 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
     zero_outputs = " ".join(f"for (int k = 0; k < {o.size}; ++k) {o.name}[k] = 0;"
                             for o in prog.outputs)
     eps = f"{robot_name.upper()}_SINGULAR_EPS"
+    trig = _vector_trig(prog) if scalar == "double" else []
+    if trig:
+        body += _trig_block(trig, pr, robot_name)
+    done = {t[0] for t in trig}
     for sym, e in prog.assignments:
+        if sym in done:
+            continue
         body.append(f"const {scalar} {sym.name} = {pr.doprint(e)};")
         if sym in guards:
             fabs = "fabsf" if scalar == "float" else "fabs"
@@ -132,6 +138,41 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
         ops=str(count_program(prog)),
         status=bool(prog.guards),
     )
+
+
+def _vector_trig(prog: Program) -> list[tuple]:
+    """The sines and cosines of the inputs (the ``hoist`` pass put them first): (symbol,
+    "sin" or "cos", angle, expression), to be evaluated together; none when fewer than
+    two."""
+    leaves = prog.input_symbols() | set(prog.constants)
+    guards = set(prog.guards)
+    out = []
+    for sym, e in prog.assignments:
+        if isinstance(e, (sp.sin, sp.cos)) and e.args[0].free_symbols <= leaves \
+                and sym not in guards:
+            out.append((sym, "sin" if isinstance(e, sp.sin) else "cos", e.args[0], e))
+    return out if len(out) >= 2 else []
+
+
+def _trig_block(trig, pr, robot_name: str) -> list[str]:
+    """With <NAME>_VECTOR_TRIG set, the angles go through <name>_sincos at once (a
+    polynomial kernel the compiler can vectorize); otherwise one sin/cos call each."""
+    guard = robot_name.upper()
+    angles: list[sp.Expr] = []
+    for _, _, a, _ in trig:
+        if a not in angles:
+            angles.append(a)
+    k = len(angles)
+    lines = [f"#if {guard}_VECTOR_TRIG", f"double TRA_[{k}], TRS_[{k}], TRC_[{k}];"]
+    lines += [f"TRA_[{i}] = {pr.doprint(a)};" for i, a in enumerate(angles)]
+    lines.append(f"{robot_name}_sincos({k}, TRA_, TRS_, TRC_);")
+    for sym, kind, a, _ in trig:
+        lines.append(f"const double {sym.name} = TR{'S' if kind == 'sin' else 'C'}_"
+                     f"[{angles.index(a)}];")
+    lines.append("#else")
+    lines += [f"const double {sym.name} = {pr.doprint(e)};" for sym, _, _, e in trig]
+    lines.append("#endif")
+    return lines
 
 
 def print_igm(prog, robot_name: str) -> Function:
