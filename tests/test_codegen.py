@@ -220,7 +220,8 @@ FLOAT_MODELS = ("dgm", "jacobian", "idm", "inertia", "gravity", "ddm")
 
 @pytest.mark.parametrize("name", ["rx90_offsets", "twist45", "panda"])
 def test_float_build_runs_and_its_accuracy(name, tmp_path, capsys):
-    """The --float C is compiled, loaded and called: against the double build on random
+    """The --float C is compiled, loaded and called, with libm's sinf/cosf and with the
+    float sine/cosine kernel (-D<NAME>_VECTOR_TRIG=1): against the double build on random
     states its relative error is a few float ulps amplified by the conditioning (printed;
     asserted below 1e-4 relative to each output's size)."""
     import numpy as np
@@ -232,18 +233,22 @@ def test_float_build_runs_and_its_accuracy(name, tmp_path, capsys):
     robot = table.load(TABLE_PATHS[name])
     built = codegen.build_models(robot, FLOAT_MODELS)
     libs = {}
-    for scalar in ("double", "float"):
-        folder = tmp_path / scalar
+    # "float_vt": the float build with its sines and cosines by the float kernel
+    for variant in ("double", "float", "float_vt"):
+        scalar = variant[:5].rstrip("_") if variant != "double" else "double"
+        folder = tmp_path / variant
         folder.mkdir()
         for fname, text in codegen.render(robot, built, ("c",), scalar,
                                           models=FLOAT_MODELS).items():
             (folder / fname).write_text(text)
-        so = compile_shared([folder / f"{name}.c"], folder / "lib.so",
-                            extra=["-Wdouble-promotion"] if scalar == "float" else [])
+        extra = ["-Wdouble-promotion"] if scalar == "float" else []
+        if variant == "float_vt":
+            extra.append(f"-D{name.upper()}_VECTOR_TRIG=1")
+        so = compile_shared([folder / f"{name}.c"], folder / "lib.so", extra=extra)
         fns = [print_function(b.program, name, scalar) for b in built]
         for f in fns:
             object.__setattr__(f, "name", f.name[len(name) + 1:])
-        libs[scalar] = CLibrary(so, name, fns, np.float32 if scalar == "float" else np.float64)
+        libs[variant] = CLibrary(so, name, fns, np.float32 if scalar == "float" else np.float64)
     rng = np.random.default_rng(51)
     worst = {}
     geom = [geom_vector(robot, numeric_values(robot))] if robot.parameters else []
@@ -259,9 +264,11 @@ def test_float_build_runs_and_its_accuracy(name, tmp_path, capsys):
                 inputs.append(state[a.name] if a.name in state and state[a.name] is not None
                               else np.full(a.size, 0.3))  # symbolic parameters
             ref = np.atleast_1d(libs["double"].call(fn_name, *inputs))
-            got = np.atleast_1d(libs["float"].call(fn_name, *inputs)).astype(np.float64)
-            err = np.abs(got - ref).max() / max(1.0, np.abs(ref).max())
-            worst[fn_name] = max(worst.get(fn_name, 0.0), err)
+            for variant in ("float", "float_vt"):
+                got = np.atleast_1d(libs[variant].call(fn_name, *inputs)).astype(np.float64)
+                err = np.abs(got - ref).max() / max(1.0, np.abs(ref).max())
+                key = fn_name + (" (kernel)" if variant == "float_vt" else "")
+                worst[key] = max(worst.get(key, 0.0), err)
     with capsys.disabled():
         print(f"\n{name} --float, largest error relative to double: "
               + ", ".join(f"{k} {v:.1e}" for k, v in sorted(worst.items())))

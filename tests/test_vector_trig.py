@@ -86,3 +86,40 @@ def test_vector_trig_build_equals_the_default(generated, tmp_path):
                     np.testing.assert_allclose(x, y, rtol=1e-13, atol=1e-13, err_msg=name)
             checked += 1
         assert checked >= 5
+
+
+def test_float_kernel_accuracy(generated, tmp_path):
+    """The float kernel (--float): within 1 float ulp of the exact sine and cosine for
+    |x| <= 1000 (exact: libm in double, rounded to float)."""
+    g = generated
+    if g.robot.name != "rx90":
+        pytest.skip("RX-90 only")
+    from symgen import codegen
+
+    folder = tmp_path / "float"
+    folder.mkdir()
+    for fname, text in codegen.render(g.robot, g.built, ("c",), "float").items():
+        (folder / fname).write_text(text)
+    src = tmp_path / "k.c"
+    src.write_text(f'#include "{folder}/rx90.c"\n'
+                   "void test_sincos(int n, const float *x, float *s, float *c)"
+                   " { rx90_sincos(n, x, s, c); }\n")
+    import subprocess
+
+    for cc in compilers():
+        so = tmp_path / f"k_{cc}.so"
+        subprocess.run([cc, *CFLAGS, "-Wdouble-promotion", f"-I{folder}",
+                        "-DRX90_VECTOR_TRIG=1", "-shared", "-fPIC", "-o", str(so), str(src),
+                        "-lm"], check=True, capture_output=True, text=True)
+        lib = ctypes.CDLL(str(so))
+        P = ctypes.POINTER(ctypes.c_float)
+        rng = np.random.default_rng(5)
+        for limit, ulps_max in ((10.0, 1.0), (1000.0, 1.0)):
+            x = rng.uniform(-limit, limit, 200000).astype(np.float32)
+            s, c = np.empty_like(x), np.empty_like(x)
+            lib.test_sincos(len(x), x.ctypes.data_as(P), s.ctypes.data_as(P),
+                            c.ctypes.data_as(P))
+            for got, ref in ((s, np.sin(x.astype(float))), (c, np.cos(x.astype(float)))):
+                ref32 = ref.astype(np.float32)
+                ulps = np.abs(got.astype(float) - ref32) / np.spacing(np.abs(ref32))
+                assert ulps.max() <= ulps_max, (cc, limit, ulps.max())

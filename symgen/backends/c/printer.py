@@ -116,9 +116,9 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
     zero_outputs = " ".join(f"for (int k = 0; k < {o.size}; ++k) {o.name}[k] = 0;"
                             for o in prog.outputs)
     eps = f"{robot_name.upper()}_SINGULAR_EPS"
-    trig = _vector_trig(prog) if scalar == "double" else []
+    trig = _vector_trig(prog)
     if trig:
-        body += _trig_block(trig, pr, robot_name)
+        body += _trig_block(trig, pr, robot_name, scalar)
     done = {t[0] for t in trig}
     for sym, e in prog.assignments:
         if sym in done:
@@ -154,7 +154,7 @@ def _vector_trig(prog: Program) -> list[tuple]:
     return out if len(out) >= 2 else []
 
 
-def _trig_block(trig, pr, robot_name: str) -> list[str]:
+def _trig_block(trig, pr, robot_name: str, scalar: str) -> list[str]:
     """With <NAME>_VECTOR_TRIG set, the angles go through <name>_sincos at once (a
     polynomial kernel the compiler can vectorize); otherwise one sin/cos call each."""
     guard = robot_name.upper()
@@ -163,14 +163,14 @@ def _trig_block(trig, pr, robot_name: str) -> list[str]:
         if a not in angles:
             angles.append(a)
     k = len(angles)
-    lines = [f"#if {guard}_VECTOR_TRIG", f"double TRA_[{k}], TRS_[{k}], TRC_[{k}];"]
+    lines = [f"#if {guard}_VECTOR_TRIG", f"{scalar} TRA_[{k}], TRS_[{k}], TRC_[{k}];"]
     lines += [f"TRA_[{i}] = {pr.doprint(a)};" for i, a in enumerate(angles)]
     lines.append(f"{robot_name}_sincos({k}, TRA_, TRS_, TRC_);")
     for sym, kind, a, _ in trig:
-        lines.append(f"const double {sym.name} = TR{'S' if kind == 'sin' else 'C'}_"
+        lines.append(f"const {scalar} {sym.name} = TR{'S' if kind == 'sin' else 'C'}_"
                      f"[{angles.index(a)}];")
     lines.append("#else")
-    lines += [f"const double {sym.name} = {pr.doprint(e)};" for sym, _, _, e in trig]
+    lines += [f"const {scalar} {sym.name} = {pr.doprint(e)};" for sym, _, _, e in trig]
     lines.append("#endif")
     return lines
 
