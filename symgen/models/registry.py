@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from ..program import Program
 from . import (
     closed_loop,
+    closed_models,
     dynamics,
     floating,
     fused,
@@ -82,17 +83,18 @@ def _floating_identification(d: RobotData) -> list[list[Program]]:
 
 
 def _closed(d: RobotData) -> list[list[Program]]:
-    """A closed structure's models in its actuated joints, each the tree's model closed
-    by the loops' solution (``closed_loop``); nothing for an open structure."""
+    """A closed structure's models in its actuated joints: the loops' solution
+    (``closed_loop``) and each tree model closed by it (``closed_models``); nothing for an
+    open structure."""
     r = d.robot
     if not r.closed:
         return []
     cl, g, b = d.closure, d.gyro, d.base
-    c = closed_loop
+    c = closed_models
     regressor = c.regressor_closed(cl, dynamics.regressor(r, b))
-    rates = c.loop_rates(cl)
+    rates = closed_loop.loop_rates(cl)
     cb = d.closed_base(regressor, rates)
-    return [[c.passive(cl)], [c.loop_jacobian(cl)], [rates],
+    return [[closed_loop.passive(cl)], [closed_loop.loop_jacobian(cl)], [rates],
             [c.dgm_closed(cl, geometry.dgm(r, o)) for o in ("backward", "forward")],
             [c.idm_closed(cl, dynamics.idm(r, gyro=g, base=b))],
             [c.inertia_closed(cl, dynamics.inertia(r, "composite", b))],
