@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
-from pinocchio_bench import include_dirs, numeric_without_friction  # noqa: E402
+from pinocchio_bench import include_dirs, inertia_cpp, numeric_without_friction  # noqa: E402
 
 from symgen import codegen, table  # noqa: E402
 from symgen.numeric import kk  # noqa: E402
@@ -181,20 +181,11 @@ def model_code(robot) -> tuple[str, str]:
             continue
         pid += 1
         joint = "JointModelRZ" if f.sigma == 0 else "JointModelPZ"
-        p = {k: float(v) for k, v in f.inertia.items()}
-        m = p["M"]
-        ms = np.array([p["MX"], p["MY"], p["MZ"]])
-        J = np.array([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
-                      [p["XZ"], p["YZ"], p["ZZ"]]])
-        c = ms / m if m > 0 else np.zeros(3)
-        Ic = J - m * (c @ c * np.eye(3) - np.outer(c, c))
-        ic = ", ".join(repr(float(x)) for x in Ic.ravel())
-        cs = ", ".join(repr(float(x)) for x in c)
         lines.append(
             f"    {{ int id = model.addJoint({joint_of[f.ant]}, pinocchio::{joint}(), "
             f"{_se3(M)}, \"j{f.j}\");\n"
-            f"      Eigen::Matrix3d I; I << {ic}; model.inertias[id] = pinocchio::Inertia("
-            f"{m!r}, Eigen::Vector3d({cs}), I); model.armature[id - 1] = {p['IA']!r};\n"
+            f"      {inertia_cpp('model.inertias[id]', f.inertia)} "
+            f"model.armature[id - 1] = {float(f.inertia['IA'])!r};\n"
             f"      vidx[{index[f.j]}] = model.joints[id].idx_v(); }}")
         joint_of[f.j], in_joint[f.j] = pid, np.eye(4)
     g = ", ".join(repr(float(x)) for x in robot.gravity)

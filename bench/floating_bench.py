@@ -18,14 +18,13 @@ import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
 import sympy as sp
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
-from pinocchio_bench import BLOCK, compile_and_time  # noqa: E402
+from pinocchio_bench import BLOCK, compile_and_time, inertia_cpp  # noqa: E402
 
 from symgen import codegen, table  # noqa: E402
 from symgen.numeric import kk  # noqa: E402
@@ -126,18 +125,8 @@ def joints_code(robot) -> str:
 
 
 def _inertia(pin_id, p, arm) -> str:
-    p = {k: float(v) for k, v in p.items()}
-    m = p["M"]
-    ms = np.array([p["MX"], p["MY"], p["MZ"]])
-    J = np.array([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
-                  [p["XZ"], p["YZ"], p["ZZ"]]])
-    c = ms / m if m > 0 else np.zeros(3)
-    Ic = J - m * (c @ c * np.eye(3) - np.outer(c, c))
-    ic = ", ".join(repr(float(x)) for x in Ic.ravel())
-    cs = ", ".join(repr(float(x)) for x in c)
-    armature = f" model.armature[{6 + arm}] = {p['IA']!r};" if arm is not None else ""
-    return (f"    {{ Eigen::Matrix3d I; I << {ic}; model.inertias[{pin_id}] = "
-            f"pinocchio::Inertia({m!r}, Eigen::Vector3d({cs}), I);{armature} }}")
+    armature = f" model.armature[{6 + arm}] = {float(p['IA'])!r};" if arm is not None else ""
+    return f"    {{ {inertia_cpp(f'model.inertias[{pin_id}]', p)}{armature} }}"
 
 
 def run(path: Path, reps: int):

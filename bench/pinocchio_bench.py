@@ -134,22 +134,29 @@ def joints_code(robot) -> str:
     return "\n".join(lines)
 
 
+def inertia_cpp(target: str, p: dict) -> str:
+    """C++ statements setting ``target`` (a Pinocchio inertia) from Khalil's parameters
+    XX..M (about O_j, first moments MS): Pinocchio wants the mass, the centre of mass and
+    the inertia about it."""
+    p = {k: float(v) for k, v in p.items()}
+    m = p["M"]
+    ms = np.array([p["MX"], p["MY"], p["MZ"]])
+    J = np.array([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
+                  [p["XZ"], p["YZ"], p["ZZ"]]])
+    c = ms / m if m > 0 else np.zeros(3)
+    Ic = J - m * (c @ c * np.eye(3) - np.outer(c, c))
+    ic = ", ".join(repr(float(x)) for x in Ic.ravel())
+    cs = ", ".join(repr(float(x)) for x in c)
+    return (f"Eigen::Matrix3d I; I << {ic}; {target} = "
+            f"pinocchio::Inertia({m!r}, Eigen::Vector3d({cs}), I);")
+
+
 def inertias_code(robot) -> str:
     """Numeric inertial parameters of the table as Pinocchio inertias and armature."""
     lines = []
     for k, f in enumerate(robot.frames):
-        p = {key: float(v) for key, v in f.inertia.items()}
-        m = p["M"]
-        ms = np.array([p["MX"], p["MY"], p["MZ"]])
-        J = np.array([[p["XX"], p["XY"], p["XZ"]], [p["XY"], p["YY"], p["YZ"]],
-                      [p["XZ"], p["YZ"], p["ZZ"]]])
-        c = ms / m if m > 0 else np.zeros(3)
-        Ic = J - m * (c @ c * np.eye(3) - np.outer(c, c))
-        ic = ", ".join(repr(float(x)) for x in Ic.ravel())
-        cs = ", ".join(repr(float(x)) for x in c)
-        lines.append(f"    {{ Eigen::Matrix3d I; I << {ic}; model.inertias[{k + 1}] = "
-                     f"pinocchio::Inertia({m!r}, Eigen::Vector3d({cs}), I); "
-                     f"model.armature[{k}] = {p['IA']!r}; }}")
+        lines.append(f"    {{ {inertia_cpp(f'model.inertias[{k + 1}]', f.inertia)} "
+                     f"model.armature[{k}] = {float(f.inertia['IA'])!r}; }}")
     g = ", ".join(repr(float(x)) for x in robot.gravity)
     lines.append(f"    model.gravity.linear(Eigen::Vector3d({g}));")
     return "\n".join(lines)

@@ -63,14 +63,14 @@ def _product(robot: Robot, frames) -> sp.Matrix:
     return T
 
 
-def transform_a(robot: Robot, loop_root: int, side_a, cut: Cut) -> sp.Matrix:
+def transform_a(robot: Robot, side_a, cut: Cut) -> sp.Matrix:
     """rootT(n+k) through the cut frame's carrier, the cut joint at 0."""
     f = cut.frame
     return _product(robot, side_a) * frame_matrix(f).subs(f.q, 0)
 
 
-def closure_equations(robot: Robot, root: int, side_a, side_b, cut: Cut) -> list[sp.Expr]:
-    Ta = transform_a(robot, root, side_a, cut)
+def closure_equations(robot: Robot, side_a, side_b, cut: Cut) -> list[sp.Expr]:
+    Ta = transform_a(robot, side_a, cut)
     Tb = _product(robot, side_b)
     pa, pb = Ta[:3, 3], Tb[:3, 3]
     za, zb = Ta[:3, 2], Tb[:3, 2]
@@ -254,7 +254,7 @@ def analyze(robot: Robot) -> LoopAnalysis:
     for k, cut in enumerate(robot.cuts, start=1):
         root, side_a, side_b = _sides(robot, cut.frame.ant, cut.closes)
         loop_frames |= set(side_a) | set(side_b)
-        eqs = closure_equations(robot, root, side_a, side_b, cut)
+        eqs = closure_equations(robot, side_a, side_b, cut)
         loops.append(Loop(k, cut, root, side_a, side_b, tuple(eqs)))
     symbolic = set(robot.parameters)
     for lp in loops:

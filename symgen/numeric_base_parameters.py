@@ -62,10 +62,8 @@ def _clean(x: float) -> float:
 def closed(cl, programs, base) -> NumericBase:
     """A closed structure's base parameters. ``programs``: its optimized loop_rates and
     regressor_closed (a column per tree base parameter); ``base``: the tree's."""
-    from .backends.python import printer
-
     robot = cl.robot
-    ns = _compiled(robot, programs, printer)
+    ns = _compiled(robot, programs)
     rng = np.random.default_rng(7)
     an = cl.an
     lims = [f.limits or (-np.pi, np.pi) for f in robot.actuated]
@@ -95,9 +93,7 @@ def closed(cl, programs, base) -> NumericBase:
 def floating(robot, program, names) -> NumericBase:
     """A floating-base tree's base parameters: ``program`` the optimized
     regressor_floating (a column per symbolic standard parameter, ``names``)."""
-    from .backends.python import printer
-
-    ns = _compiled(robot, [program], printer)
+    ns = _compiled(robot, [program])
     fn = ns["regressor_floating"]
     rng = np.random.default_rng(8)
     n = robot.dof
@@ -139,9 +135,14 @@ def from_samples(W: np.ndarray, names: list[str], what: str) -> NumericBase:
     return NumericBase(list(names), kept, K, dropped)
 
 
-def _compiled(robot, programs, printer) -> dict:
+def _compiled(robot, programs) -> dict:
+    """The programs' generated Python module (the Python backend's own), executed here."""
+    from . import codegen
+    from .opcount import count_program
+
+    built = [codegen.BuiltModel(p, count_program(p), 0.0) for p in programs]
+    text = codegen.render(robot, built, ("python",), models=())[f"{robot.name}.py"]
     ns: dict = {}
-    text = _module(robot, programs, printer)
     exec(compile(text, f"<symgen numeric base parameters of {robot.name}>", "exec"), ns)
     return ns
 
@@ -150,19 +151,3 @@ def _arg_names(fn) -> list[str]:
     import inspect
 
     return list(inspect.signature(fn).parameters)
-
-
-def _module(robot, programs, printer) -> str:
-    """The programs as plain Python functions (scalar, NumPy), for evaluation here."""
-    lines = ["import numpy as np", f"from math import {', '.join(printer.MATH_FUNCTIONS)}",
-             "SINGULAR_EPS = 1e-12", "class Singular(ArithmeticError):", "    pass",
-             "def _sign(x):", "    return 1.0 if x > 0 else (-1.0 if x < 0 else 0.0)"]
-    lines += [f"{k} = {v!r}" for k, v in sorted(robot.constants.items())]
-    for prog in programs:
-        f = printer.print_function(prog)
-        args = ", ".join(a.name for a in f.args if not a.is_output)
-        lines.append(f"def {f.name}({args}):")
-        lines += [f"    {b}" for b in f.body] or ["    pass"]
-        outs = ", ".join(text for _, text in f.extra["outputs"])
-        lines.append(f"    return {outs}")
-    return "\n".join(lines) + "\n"

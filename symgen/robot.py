@@ -140,3 +140,20 @@ class Robot:
     @property
     def constant_symbols(self) -> dict[sp.Symbol, float]:
         return {symbol(k): v for k, v in sorted(self.constants.items())}
+
+
+def unknown_inertia(robot: Robot) -> Robot:
+    """``robot`` with every inertial parameter symbolic (XXj ... FVj), the unknowns of
+    identification: a fixed frame keeps its body only (no joint: no IA, FS, FV), a passive
+    joint has no rotor (IA = 0), and a floating base link gets XX0 ... M0."""
+    import dataclasses
+
+    body = INERTIAL_KEYS[:10]
+    frames = []
+    for f in robot.frames:
+        keys = INERTIAL_KEYS if f.is_joint else body
+        inertia = {k: (symbol(f"{k}{f.j}") if k in keys and not (k == "IA" and f.mu == 0)
+                       else sp.Integer(0)) for k in INERTIAL_KEYS}
+        frames.append(dataclasses.replace(f, inertia=inertia))
+    base = {k: symbol(f"{k}0") for k in body} if robot.floating else robot.base_inertia
+    return dataclasses.replace(robot, frames=tuple(frames), notes=(), base_inertia=base)

@@ -18,7 +18,7 @@ import numpy as np
 import sympy as sp
 
 from ..base_parameters import BaseParameters
-from ..robot import INERTIAL_KEYS, Robot, symbol
+from ..robot import INERTIAL_KEYS, Robot, symbol, unknown_inertia
 
 BODY_KEYS = INERTIAL_KEYS[:10]
 JOINT_KEYS = INERTIAL_KEYS[10:]
@@ -26,17 +26,6 @@ JOINT_KEYS = INERTIAL_KEYS[10:]
 
 class ModelError(Exception):
     """The table cannot be identified as it stands (the message says why)."""
-
-
-def unknown_inertia(robot: Robot) -> Robot:
-    """``robot`` with every inertial parameter symbolic (a fixed frame: its body only)."""
-    frames = []
-    for f in robot.frames:
-        keys = INERTIAL_KEYS if f.is_joint else BODY_KEYS
-        inertia = {k: (symbol(f"{k}{f.j}") if k in keys else sp.Integer(0))
-                   for k in INERTIAL_KEYS}
-        frames.append(dataclasses.replace(f, inertia=inertia))
-    return dataclasses.replace(robot, frames=tuple(frames), notes=())
 
 
 def standard_names(robot: Robot) -> list[str]:

@@ -18,6 +18,8 @@ structure in its actuated joints are in ``closed_models.py``.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import sympy as sp
 
@@ -63,6 +65,12 @@ def _named_trig(prog: Program, e: sp.Expr) -> sp.Expr:
     reps = {a: trig.named(prog, a)
             for a in sorted(e.atoms(sp.sin, sp.cos), key=sp.default_sort_key)}
     return e.xreplace(reps) if reps else e
+
+
+@dataclass(frozen=True)
+class LoopKinematics:
+    W: dict  # (passive index, actuated index) -> expression
+    loops: dict  # loop number -> (named loop Jacobian rows, named inverse of its Jp)
 
 
 class Closure:
@@ -184,7 +192,7 @@ class Closure:
         a_pass = [joints[k].j for k in mine if joints[k].j in lp.side_a]
         b_pass = [joints[k].j for k in mine if joints[k].j in lp.side_b]
         cycle = a_pass + ["X"] + b_pass[::-1]
-        cut_on_a = transform_a(robot, lp.root, lp.side_a, lp.cut)
+        cut_on_a = transform_a(robot, lp.side_a, lp.cut)
         side_b_end = self._path(lp.side_b, lp.side_b[-1]) if lp.side_b else sp.eye(4)
 
         def origin(v):  # root-frame position of a vertex known from the tree
@@ -227,9 +235,8 @@ class Closure:
         def side_sq(p, q):
             owner, target = (p, q) if owners.get(p) == q else (q, p)
             w = in_owner(owner, target)
-            return sp.nsimplify(w[0] ** 2 + w[1] ** 2) if not (w[0] ** 2 + w[1] ** 2
-                                                                ).free_symbols else \
-                w[0] ** 2 + w[1] ** 2
+            sq = w[0] ** 2 + w[1] ** 2
+            return sq if sq.free_symbols else sp.nsimplify(sq)
 
         r01 = prog.assign(f"RL{lab(k, 1)}", _named_trig(prog, side_sq(cycle[0], cycle[1])))
         r21 = prog.assign(f"RL{lab(k, 2)}", _named_trig(prog, side_sq(cycle[2], cycle[1])))
@@ -281,7 +288,7 @@ class Closure:
         zero = {q: 0 for q in self.robot.q}
         zero.update(self.an.values)
         if v == "X":
-            p = transform_a(self.robot, lp.root, lp.side_a, lp.cut)[:3, 3]
+            p = transform_a(self.robot, lp.side_a, lp.cut)[:3, 3]
         else:
             p = origin(v)
         return np.array([float(x) for x in proj(p).subs(zero)])
@@ -307,12 +314,13 @@ class Closure:
         return best[1]
 
     # -- kinematic constraints -----------------------------------------------------------
-    def write_w(self, prog: Program) -> dict[tuple[int, int], sp.Expr]:
-        """W (passive index, actuated index) -> expression: qd_p = W qd_a."""
+    def write_w(self, prog: Program) -> LoopKinematics:
+        """W (passive index, actuated index) -> expression, qd_p = W qd_a, and the named
+        loop Jacobians and inverses it was built from (the rates reuse them)."""
         joints = self.robot.joints
         act = self.an.actuated
         W: dict[tuple[int, int], sp.Expr] = {}
-        self._jc = {}
+        per_loop: dict[int, tuple] = {}
         for kind, lp, mine in self.plan:
             if kind == "linear":
                 for k in mine:
@@ -320,11 +328,9 @@ class Closure:
                         W[k, a] = sp.Integer(self.an.linear[lp.k][k].get(a, 0))
                 continue
             Jc = self._loop_jacobian(prog, lp)
-            self._jc[lp.k] = Jc
             Jp = sp.Matrix([[Jc[r].get(k, 0) for k in mine] for r in range(len(lp.rows))])
             inv = self._inverse(prog, Jp, lp.k)
-            self._inv = getattr(self, "_inv", {})
-            self._inv[lp.k] = inv
+            per_loop[lp.k] = (Jc, inv)
             for a in act:
                 rhs = []
                 for r in range(len(lp.rows)):
@@ -336,7 +342,7 @@ class Closure:
                 for m, k in enumerate(mine):
                     e = -sum(inv[m, r] * rhs[r] for r in range(len(rhs)))
                     W[k, a] = prog.assign(f"W{index_label(joints[k].j, joints[a].j)}", e)
-        return W
+        return LoopKinematics(W, per_loop)
 
     def _loop_jacobian(self, prog: Program, lp) -> list[dict[int, sp.Expr]]:
         """d(equation)/dq_k for the loop's independent equations: row -> {joint index:
@@ -365,8 +371,10 @@ class Closure:
         return sp.Matrix(n, n, lambda i, c: prog.assign(
             f"MI{index_label(k, i + 1, c + 1)}", adj[i, c] * idet))
 
-    def write_rates(self, prog: Program, W, qda, qdda=None) -> None:
-        """qd_p = W qd_a (and qdd_p = W qdd_a + w) assigned to the passive rate symbols."""
+    def write_rates(self, prog: Program, kin: LoopKinematics, qda, qdda=None) -> None:
+        """qd_p = W qd_a (and qdd_p = W qdd_a + w) assigned to the passive rate symbols,
+        with ``kin`` what ``write_w`` wrote into the same program."""
+        W = kin.W
         joints = self.robot.joints
         act, pas = self.an.actuated, self.an.passive
         qd = {a: v for a, v in zip(act, qda)}
@@ -383,7 +391,7 @@ class Closure:
                 for k in mine:
                     wterm[k] = sp.Integer(0)
                 continue
-            Jc, inv = self._jc[lp.k], self._inv[lp.k]
+            Jc, inv = kin.loops[lp.k]
             gam = []
             for r, row in enumerate(Jc):
                 e = lp.equations[lp.rows[r]]
@@ -445,7 +453,7 @@ def loop_jacobian(cl: Closure) -> Program:
     prog = _closure_program(r, "loop_jacobian", "Kinematic constraints: qd_p = W qd_a, "
                             "W = -Jp^-1 Ja from the loop equations' Jacobian.", ("qa",))
     cl.write_positions(prog)
-    W = cl.write_w(prog)
+    W = cl.write_w(prog).W
     prog.add_output("W", (len(pas), len(act)), [W[p, a] for p in pas for a in act],
                     f"W, {len(pas)} x {len(act)} row-major (passive rows, actuated columns)")
     return prog
@@ -458,9 +466,9 @@ def loop_rates(cl: Closure) -> Program:
                             "qd_p = W qd_a, qdd_p = W qdd_a + w (w = -Jp^-1 dJc/dt qd).",
                             ("qa", "qda", "qdda"))
     cl.write_positions(prog)
-    W = cl.write_w(prog)
+    kin = cl.write_w(prog)
     rates = {i.name: i.symbols for i in prog.inputs}
-    cl.write_rates(prog, W, rates["qda"], rates["qdda"])
+    cl.write_rates(prog, kin, rates["qda"], rates["qdda"])
     prog.add_output("qdp", (len(pas),), [symbol(f"qd{f.j}") for f in pas],
                     "passive joint velocities")
     prog.add_output("qddp", (len(pas),), [symbol(f"qdd{f.j}") for f in pas],

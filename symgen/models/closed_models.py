@@ -30,13 +30,13 @@ def close(tree: Program, cl: Closure, name: str, doc: str, project=None,
                   and not (zero_qdd and w == "qdda"))
     closure = _closure_program(robot, name, doc, which)
     cl.write_positions(closure)
-    W = cl.write_w(closure) if ("qd" in names or project is not None) else None
+    kin = cl.write_w(closure) if ("qd" in names or project is not None) else None
     act = robot.actuated
     if "qd" in names:
         qdda = None
         if "qdd" in names:
             qdda = [0] * len(act) if zero_qdd else [symbol(f"qdd{f.j}") for f in act]
-        cl.write_rates(closure, W, [symbol(f"qd{f.j}") for f in act], qdda)
+        cl.write_rates(closure, kin, [symbol(f"qd{f.j}") for f in act], qdda)
         if zero_qdd:
             for f in act:
                 closure.assignments.append((symbol(f"qdd{f.j}"), sp.Integer(0)))
@@ -47,7 +47,7 @@ def close(tree: Program, cl: Closure, name: str, doc: str, project=None,
     prog.inputs.sort(key=lambda i: i.parameter)
     rename = _merge(closure, prog)
     if project is not None:
-        G = _g_matrix(robot, {k: sp.sympify(v).xreplace(rename) for k, v in W.items()})
+        G = _g_matrix(robot, {k: sp.sympify(v).xreplace(rename) for k, v in kin.W.items()})
         project(prog, G)
     return prog
 

@@ -26,7 +26,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ..program import Program
-from ..robot import INERTIAL_KEYS, Robot, symbol
+from ..robot import INERTIAL_KEYS, Robot, symbol, unknown_inertia
 from ..transforms import Chain
 from ..vectors import cross
 from ..vectors import named_vector as _vec
@@ -224,21 +224,6 @@ def momentum_floating(robot: Robot) -> Program:
     return prog
 
 
-def unknown(robot: Robot) -> Robot:
-    """``robot`` with every inertial parameter symbolic, the base's included (a fixed frame:
-    its body only; a passive joint: no rotor): the unknowns of identification."""
-    import dataclasses
-
-    frames = []
-    for f in robot.frames:
-        keys = INERTIAL_KEYS if f.is_joint else BODY
-        inertia = {k: (symbol(f"{k}{f.j}") if k in keys and not (k == "IA" and f.mu == 0)
-                       else sp.Integer(0)) for k in INERTIAL_KEYS}
-        frames.append(dataclasses.replace(f, inertia=inertia))
-    return dataclasses.replace(robot, frames=tuple(frames), notes=(),
-                               base_inertia={k: symbol(f"{k}0") for k in BODY})
-
-
 def standard_symbols(robot: Robot) -> list[sp.Symbol]:
     """The ``std`` input's symbols, in order: the base's, then frame by frame."""
     return [v for v in robot.base_inertia.values() if v.is_Symbol] + [
@@ -250,7 +235,7 @@ def regressor_floating_full(robot: Robot, gyro: str = "jw") -> Program:
     parameter (all unknown), (6 + n) x (13 n + 10)."""
     from ..differentiate import derivatives
 
-    robot = unknown(robot)
+    robot = unknown_inertia(robot)
     prog = idm_floating(robot, gyro)
     prog.name = "regressor_floating"
     chi = standard_symbols(robot)
@@ -283,7 +268,7 @@ def regressor_floating(full: Program, nb, robot: Robot) -> Program:
 
 def base_parameters_floating(robot: Robot, nb) -> Program:
     """chi_f = chi_kept + K chi_dropped from the standard parameters (all of them)."""
-    chi = standard_symbols(unknown(robot))
+    chi = standard_symbols(unknown_inertia(robot))
     prog = Program(name="base_parameters_floating", doc="", constants={})
     prog.add_input("chi_std", chi, "every standard parameter: the base's XX0..M0, then "
                    "XXj..FVj frame by frame (rotor inertia of passive joints and fixed "

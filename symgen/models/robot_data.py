@@ -71,8 +71,9 @@ class RobotData:
         if self._floating_base is None:
             from ..numeric_base_parameters import floating
             from ..passes import optimize
-            from .floating import standard_symbols, unknown
+            from ..robot import unknown_inertia
+            from .floating import standard_symbols
 
-            names = [s.name for s in standard_symbols(unknown(self.robot))]
+            names = [s.name for s in standard_symbols(unknown_inertia(self.robot))]
             self._floating_base = floating(self.robot, optimize(regressor), names)
         return self._floating_base
