@@ -278,41 +278,106 @@ def test_floating_round_trip_through_urdf(tmp_path):
             np.testing.assert_allclose(x, y, rtol=1e-9, atol=1e-9)
 
 
-def test_floating_base_parameters_against_pinocchio(tmp_path):
-    """regressor_floating (on the base parameters found numerically, base link included)
-    times base_parameters_floating(chi_std) is Pinocchio's free-flyer rnea plus friction,
-    and the number of base parameters (rotor inertia and friction apart) is the rank of
-    Pinocchio's joint torque regressor with the free flyer."""
-    from helpers.generated import import_module
+def _base_parameter_models(robot, tmp_path):
+    """regressor_floating and base_parameters_floating of ``robot``: the Python module and
+    the C compiled by gcc and clang."""
+    from helpers.generated import CLibrary, compile_shared, compilers, import_module
 
-    from symgen import codegen, table
-    from symgen.models.floating import standard_symbols, unknown
+    from symgen import codegen
+    from symgen.backends.c.printer import print_function
     from symgen.writer import write_folder
 
-    robot = table.load(TABLE_PATHS["floating_tree"])
     models = ("floating_regressor",)
-    built = codegen.build_models(robot, models)
-    write_folder(tmp_path / "out", codegen.render(robot, built, ("python",), models=models))
-    py = import_module(tmp_path / "out" / f"{robot.name}.py", "floating_base")
+    built = codegen.build_models(robot, models, jobs=2)
+    folder = tmp_path / robot.name
+    write_folder(folder, codegen.render(robot, built, ("c", "python"), models=models))
+    functions = [print_function(b.program, robot.name) for b in built]
+    for f in functions:
+        object.__setattr__(f, "name", f.name[len(robot.name) + 1:])
+    libs = [CLibrary(compile_shared([folder / f"{robot.name}.c"], folder / f"lib_{cc}.so",
+                                    cc), robot.name, functions) for cc in compilers()]
+    py = import_module(folder / f"{robot.name}.py", f"{robot.name}_base")
+    kept = built[-1].program.outputs[0].doc.split(": ")[-1].split(", ")
+    return py, libs, kept
+
+
+def _check_base_parameters(robot, std, model, iq, iv, tmp_path, trials: int = 30):
+    """Phi_f times base_parameters_floating(chi_std) is Pinocchio's free-flyer rnea plus
+    friction (C, gcc and clang, and Python); the number of base parameters, rotor inertia
+    and friction apart, is the rank of Pinocchio's joint torque regressor. ``iq``, ``iv``:
+    Pinocchio's configuration and velocity index of each table joint."""
+    from symgen.models.floating import standard_symbols
+    from symgen.robot import unknown_inertia
+
+    py, libs, kept = _base_parameter_models(robot, tmp_path)
+    names = [s.name for s in standard_symbols(unknown_inertia(robot))]
+    values = {f"{k}{j}": float(v) for j, p in std.items() for k, v in p.items()}
+    chi_std = np.array([values[n] for n in names])
+    chi = py.base_parameters_floating(chi_std)
+    for lib in libs:
+        np.testing.assert_allclose(lib.call("base_parameters_floating", chi_std), chi,
+                                   rtol=1e-13, atol=1e-13)
+    data = model.createData()
+    n = robot.dof
+    rows_of_table = list(range(6)) + list(iv)
     rng = np.random.default_rng(11)
-    std = standard_values(unknown(robot), rng)
-    names = [s.name for s in standard_symbols(unknown(robot))]
-    values = {f"{k}{j}": v for j, p in std.items() for k, v in p.items()}
-    chi = py.base_parameters_floating(np.array([values[n] for n in names]))
-    model, _, data = pinocchio_dynamics(robot, std, np.array([0.0, 0.0, -9.81]),
-                                        floating=True)
     rows = []
-    for _ in range(30):
+    for _ in range(trials):
         s = _state(robot, rng)
-        a = np.concatenate([s["a_spatial"], s["wd0"], s["qdd"]])
-        ref = pin.rnea(model, data, s["q"], s["v"], a)
+        q, v, a = np.zeros(model.nq), np.zeros(model.nv), np.zeros(model.nv)
+        q[:3], q[3:7], q[iq] = s["pos"], s["q"][3:7], s["qj"]
+        v[:6], v[iv] = np.r_[s["v0"], s["w0"]], s["qd"]
+        a[:6], a[iv] = np.r_[s["a_spatial"], s["wd0"]], s["qdd"]
+        ref = pin.rnea(model, data, q, v, a)[rows_of_table]
         ref[6:] += friction(robot, std, s["qd"])
-        Phi = py.regressor_floating(s["qj"], s["qd"], s["qdd"], np.r_[s["v0"], s["w0"]],
-                                    np.r_[s["a0"], s["wd0"]], s["R0"].ravel())
-        np.testing.assert_allclose(Phi @ chi, ref, atol=1e-10 * (1 + np.abs(ref).max()))
-        rows.append(pin.computeJointTorqueRegressor(model, data, s["q"], s["v"], a).copy())
+        args = (s["qj"], s["qd"], s["qdd"], np.r_[s["v0"], s["w0"]], np.r_[s["a0"], s["wd0"]],
+                s["R0"].ravel())
+        atol = 1e-10 * (1 + np.abs(ref).max())
+        Phi = py.regressor_floating(*args)
+        np.testing.assert_allclose(Phi @ chi, ref, atol=atol)
+        for lib in libs:
+            np.testing.assert_allclose(lib.call("regressor_floating", *args),
+                                       np.ravel(Phi), rtol=1e-12, atol=1e-12)
+        rows.append(pin.computeJointTorqueRegressor(model, data, q, v, a).copy())
     sv = np.linalg.svd(np.vstack(rows), compute_uv=False)
     rank = int((sv > 1e-9 * sv[0]).sum())
-    kept = built[-1].program.outputs[0].doc.split(": ")[-1].split(", ")
-    assert len([n for n in kept if not n.startswith(("IA", "FS", "FV"))]) == rank
+    assert len([k for k in kept if not k.startswith(("IA", "FS", "FV"))]) == rank
     assert len(kept) < len(names)
+    assert Phi.shape == (6 + n, len(kept))
+
+
+def test_floating_base_parameters_against_pinocchio(tmp_path):
+    """The floating test tree, random consistent parameters, Pinocchio built from the
+    table by the test helpers."""
+    from symgen import table
+    from symgen.robot import unknown_inertia
+
+    robot = table.load(TABLE_PATHS["floating_tree"])
+    std = standard_values(unknown_inertia(robot), np.random.default_rng(11))
+    model, ids, _ = pinocchio_dynamics(robot, std, np.array([0.0, 0.0, -9.81]),
+                                       floating=True)
+    iq = [model.joints[ids[f.j]].idx_q for f in robot.joints]
+    iv = [model.joints[ids[f.j]].idx_v for f in robot.joints]
+    _check_base_parameters(robot, std, model, iq, iv, tmp_path)
+
+
+def test_solo12_base_parameters_against_pinocchio_from_the_urdf(tmp_path):
+    """Solo 12 imported with --floating, its URDF's own inertia: Phi_f chi_f against
+    pin.buildModelFromUrdf with a free flyer, joints matched by their URDF names."""
+    from test_urdf import ERD
+
+    from symgen import table, urdf_tree
+    from symgen.urdf import to_yaml
+
+    if ERD is None:
+        pytest.skip("example-robot-data is not installed")
+    path = str(ERD / "solo_description/robots/solo12.urdf")
+    data, warnings = urdf_tree.import_tree(path, None, None, floating=True)
+    (tmp_path / "solo12.yaml").write_text(to_yaml(data, warnings))
+    robot = table.load(tmp_path / "solo12.yaml")
+    model = pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer())
+    std = {j: {k: float(v) for k, v in p.items()} for j, p in
+           [(0, robot.base_inertia), *((f.j, f.inertia) for f in robot.frames)]}
+    iq = [model.joints[model.getJointId(f.label)].idx_q for f in robot.joints]
+    iv = [model.joints[model.getJointId(f.label)].idx_v for f in robot.joints]
+    _check_base_parameters(robot, std, model, iq, iv, tmp_path, trials=10)
