@@ -24,6 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
+from builds import compile_renamed  # noqa: E402
 from pinocchio_bench import numeric_without_friction  # noqa: E402
 
 from symgen import codegen, table  # noqa: E402
@@ -136,17 +137,10 @@ def run(path: Path, reps: int):
                   "kernel, -O3 -march=native": ["-O3", "-march=native",
                                                 f"-D{guard}_VECTOR_TRIG=1"]}
         p = robot.name
-        objects, loops, protos = [], [], []
-        for k, flags in enumerate(builds.values()):
+        loops, protos = [], []
+        objects = compile_renamed(tmp, f"{p}.c", list(builds.values()))
+        for k in range(len(builds)):
             v = f"v{k}"  # each build's functions renamed, all in one executable
-            subprocess.run(["gcc", "-std=c99", *flags, "-c", f"{p}.c", "-o", f"{v}.o"],
-                           cwd=tmp, check=True)
-            nm = subprocess.run(["nm", "--defined-only", "-g", f"{v}.o"], cwd=tmp,
-                                check=True, capture_output=True, text=True).stdout
-            renames = [f"--redefine-sym={sym}={v}_{sym}"
-                       for sym in (line.split()[-1] for line in nm.splitlines() if line)]
-            subprocess.run(["objcopy", *renames, f"{v}.o"], cwd=tmp, check=True)
-            objects.append(f"{v}.o")
             loops.append(LOOP % dict(v=v, p=p, c0=4 * k, c1=4 * k + 1, c2=4 * k + 2,
                                      c3=4 * k + 3))
             protos.append(PROTOS % dict(v=v, p=p))

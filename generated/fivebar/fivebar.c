@@ -6,13 +6,77 @@
 #ifndef FIVEBAR_VECTOR_TRIG
 #define FIVEBAR_VECTOR_TRIG 0
 #endif
+#ifndef FIVEBAR_VECTOR_BATCH
+#define FIVEBAR_VECTOR_BATCH 0
+#endif
+#if FIVEBAR_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef FIVEBAR_LANES
+#define FIVEBAR_LANES 8
+#endif
+#endif
+#if FIVEBAR_VECTOR_TRIG || FIVEBAR_VECTOR_BATCH
+#if defined(__GNUC__)
+#define FIVEBAR_INLINE static inline __attribute__((always_inline))
+#else
+#define FIVEBAR_INLINE static inline
+#endif
+typedef struct { double s, c; } fivebar_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+FIVEBAR_INLINE fivebar_sc fivebar_sincos1(double x)
+{
+    fivebar_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
+#if FIVEBAR_VECTOR_TRIG
+/* One cosine by the kernel (cos beyond |x| = 1000 or for a non-finite angle). */
+FIVEBAR_INLINE double fivebar_cos1(double x)
+{
+    return fabs(x) <= 1000.0 ? fivebar_sincos1(x).c : cos(x);
+}
+/* One sine by the kernel (sin beyond |x| = 1000 or for a non-finite angle). */
+FIVEBAR_INLINE double fivebar_sin1(double x)
+{
+    return fabs(x) <= 1000.0 ? fivebar_sincos1(x).s : sin(x);
+}
+#endif
 #if FIVEBAR_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DFIVEBAR_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void fivebar_sincos(int n, const double *FIVEBAR_RESTRICT x,
                            double *FIVEBAR_RESTRICT s, double *FIVEBAR_RESTRICT c)
 {
@@ -27,32 +91,9 @@ static void fivebar_sincos(int n, const double *FIVEBAR_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const fivebar_sc v = fivebar_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -71,8 +112,16 @@ void fivebar_dgm(const double q[4], double T[16])
     const double S3 = sin(q[2]);
     #endif
     const double t1 = q[2] + q[3] + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double C34 = fivebar_cos1(t1);
+    #else
     const double C34 = cos(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double S34 = fivebar_sin1(t1);
+    #else
     const double S34 = sin(t1);
+    #endif
     const double Px05 = -0.25*S3 - 0.3*S34 + 0.2;
     const double Py05 = 0.25*C3 + 0.3*C34;
     T[0] = -S34;
@@ -93,10 +142,69 @@ void fivebar_dgm(const double q[4], double T[16])
     T[15] = 1;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_dgm on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_dgm_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
+{
+    double q_[4][FIVEBAR_LANES];
+    double T_[16][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[2][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C3 = TR0_.c;
+        const double S3 = TR0_.s;
+        const double t1 = q_[2][l] + q_[3][l] + 0.339836909454122;
+        const double TRA1_ = t1;
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C34 = TR1_.c;
+        const double S34 = TR1_.s;
+        const double Px05 = -0.25*S3 - 0.3*S34 + 0.2;
+        const double Py05 = 0.25*C3 + 0.3*C34;
+        T_[0][l] = -S34;
+        T_[1][l] = -C34;
+        T_[2][l] = 0;
+        T_[3][l] = Px05;
+        T_[4][l] = C34;
+        T_[5][l] = -S34;
+        T_[6][l] = 0;
+        T_[7][l] = Py05;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fivebar_dgm_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_dgm_lanes(q + (long)k * 4, T + (long)k * 16))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_dgm(q + (long)i * 4, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         fivebar_dgm(q + (long)k * 4, T + (long)k * 16);
 }
 
@@ -114,8 +222,16 @@ void fivebar_dgm_frame_2(const double q[4], double T[16])
     const double S1 = sin(q[0]);
     #endif
     const double t1 = q[0] + q[1] - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double C12 = fivebar_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double S12 = fivebar_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
     const double Px02 = -0.25*S1;
     const double Py02 = 0.25*C1;
     T[0] = -S12;
@@ -136,10 +252,69 @@ void fivebar_dgm_frame_2(const double q[4], double T[16])
     T[15] = 1;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_dgm_frame_2 on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_dgm_frame_2_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
+{
+    double q_[4][FIVEBAR_LANES];
+    double T_[16][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = q_[0][l] + q_[1][l] - 0.3398369094541218;
+        const double TRA1_ = t1;
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C12 = TR1_.c;
+        const double S12 = TR1_.s;
+        const double Px02 = -0.25*S1;
+        const double Py02 = 0.25*C1;
+        T_[0][l] = -S12;
+        T_[1][l] = -C12;
+        T_[2][l] = 0;
+        T_[3][l] = Px02;
+        T_[4][l] = C12;
+        T_[5][l] = -S12;
+        T_[6][l] = 0;
+        T_[7][l] = Py02;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_dgm_frame_2 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fivebar_dgm_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_dgm_frame_2_lanes(q + (long)k * 4, T + (long)k * 16))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_dgm_frame_2(q + (long)i * 4, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         fivebar_dgm_frame_2(q + (long)k * 4, T + (long)k * 16);
 }
 
@@ -163,12 +338,28 @@ void fivebar_transforms(const double q[4], double T[80])
     #endif
     const double t1 = q[0] + q[1] - 0.3398369094541218;
     const double t2 = q[2] + q[3] + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double C12 = fivebar_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double S12 = fivebar_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
     const double Px02 = -0.25*S1;
     const double Py02 = 0.25*C1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double C34 = fivebar_cos1(t2);
+    #else
     const double C34 = cos(t2);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double S34 = fivebar_sin1(t2);
+    #else
     const double S34 = sin(t2);
+    #endif
     const double t3 = 0.25*S3 - 0.2;
     const double t4 = 0.25*C3;
     const double Px05 = -0.3*S34 - t3;
@@ -255,10 +446,148 @@ void fivebar_transforms(const double q[4], double T[80])
     T[79] = 1;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_transforms on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_transforms_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
+{
+    double q_[4][FIVEBAR_LANES];
+    double T_[80][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = q_[0][l] + q_[1][l] - 0.3398369094541218;
+        const double TRA1_ = q_[2][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double t2 = q_[2][l] + q_[3][l] + 0.339836909454122;
+        const double TRA2_ = t1;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C12 = TR2_.c;
+        const double S12 = TR2_.s;
+        const double Px02 = -0.25*S1;
+        const double Py02 = 0.25*C1;
+        const double TRA3_ = t2;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C34 = TR3_.c;
+        const double S34 = TR3_.s;
+        const double t3 = 0.25*S3 - 0.2;
+        const double t4 = 0.25*C3;
+        const double Px05 = -0.3*S34 - t3;
+        const double Py05 = 0.3*C34 + t4;
+        T_[0][l] = -S1;
+        T_[1][l] = -C1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = C1;
+        T_[5][l] = -S1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = -S12;
+        T_[17][l] = -C12;
+        T_[18][l] = 0;
+        T_[19][l] = Px02;
+        T_[20][l] = C12;
+        T_[21][l] = -S12;
+        T_[22][l] = 0;
+        T_[23][l] = Py02;
+        T_[24][l] = 0;
+        T_[25][l] = 0;
+        T_[26][l] = 1;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = -S3;
+        T_[33][l] = -C3;
+        T_[34][l] = 0;
+        T_[35][l] = 0.2;
+        T_[36][l] = C3;
+        T_[37][l] = -S3;
+        T_[38][l] = 0;
+        T_[39][l] = 0;
+        T_[40][l] = 0;
+        T_[41][l] = 0;
+        T_[42][l] = 1;
+        T_[43][l] = 0;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = -S34;
+        T_[49][l] = -C34;
+        T_[50][l] = 0;
+        T_[51][l] = -t3;
+        T_[52][l] = C34;
+        T_[53][l] = -S34;
+        T_[54][l] = 0;
+        T_[55][l] = t4;
+        T_[56][l] = 0;
+        T_[57][l] = 0;
+        T_[58][l] = 1;
+        T_[59][l] = 0;
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+        T_[64][l] = -S34;
+        T_[65][l] = -C34;
+        T_[66][l] = 0;
+        T_[67][l] = Px05;
+        T_[68][l] = C34;
+        T_[69][l] = -S34;
+        T_[70][l] = 0;
+        T_[71][l] = Py05;
+        T_[72][l] = 0;
+        T_[73][l] = 0;
+        T_[74][l] = 1;
+        T_[75][l] = 0;
+        T_[76][l] = 0;
+        T_[77][l] = 0;
+        T_[78][l] = 0;
+        T_[79][l] = 1;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 80; ++j)
+            T[80 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fivebar_transforms_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_transforms_lanes(q + (long)k * 4, T + (long)k * 80))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_transforms(q + (long)i * 4, T + (long)i * 80);
+#endif
+    for (; k < count; ++k)
         fivebar_transforms(q + (long)k * 4, T + (long)k * 80);
 }
 
@@ -266,14 +595,30 @@ void fivebar_transforms_batch(int count, const double *FIVEBAR_RESTRICT q, doubl
 void fivebar_jacobian(const double q[4], double J[24])
 {
     const double t1 = q[3] + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t1);
+    #else
     const double S4 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t1);
+    #else
     const double C4 = cos(t1);
+    #endif
     const double Px43 = -0.25*C4;
     const double Py43 = 0.25*S4;
     const double Jp23 = 0.3 - Px43;
     const double t2 = q[2] + t1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double C34 = fivebar_cos1(t2);
+    #else
     const double C34 = cos(t2);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double S34 = fivebar_sin1(t2);
+    #else
     const double S34 = sin(t2);
+    #endif
     const double J13 = -C34*Jp23 - Py43*S34;
     const double J14 = -0.3*C34;
     const double J23 = C34*Py43 - Jp23*S34;
@@ -304,10 +649,83 @@ void fivebar_jacobian(const double q[4], double J[24])
     J[23] = 1;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_jacobian on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_jacobian_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
+{
+    double q_[4][FIVEBAR_LANES];
+    double J_[24][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double t1 = q_[3][l] + 0.339836909454122;
+        const double TRA0_ = t1;
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double Px43 = -0.25*C4;
+        const double Py43 = 0.25*S4;
+        const double Jp23 = 0.3 - Px43;
+        const double t2 = q_[2][l] + t1;
+        const double TRA1_ = t2;
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C34 = TR1_.c;
+        const double S34 = TR1_.s;
+        const double J13 = -C34*Jp23 - Py43*S34;
+        const double J14 = -0.3*C34;
+        const double J23 = C34*Py43 - Jp23*S34;
+        const double J24 = -0.3*S34;
+        J_[0][l] = 0;
+        J_[1][l] = 0;
+        J_[2][l] = J13;
+        J_[3][l] = J14;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = J23;
+        J_[7][l] = J24;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = 0;
+        J_[20][l] = 0;
+        J_[21][l] = 0;
+        J_[22][l] = 1;
+        J_[23][l] = 1;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 24; ++j)
+            J[24 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fivebar_jacobian_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_jacobian_lanes(q + (long)k * 4, J + (long)k * 24))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_jacobian(q + (long)i * 4, J + (long)i * 24);
+#endif
+    for (; k < count; ++k)
         fivebar_jacobian(q + (long)k * 4, J + (long)k * 24);
 }
 
@@ -352,10 +770,71 @@ void fivebar_jacobian_frame_2(const double q[4], double J[24])
     J[23] = 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_jacobian_frame_2 on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_jacobian_frame_2_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
+{
+    double q_[4][FIVEBAR_LANES];
+    double J_[24][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double Px02 = -0.25*S1;
+        const double Py02 = 0.25*C1;
+        J_[0][l] = -Py02;
+        J_[1][l] = 0;
+        J_[2][l] = 0;
+        J_[3][l] = 0;
+        J_[4][l] = Px02;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = 0;
+        J_[20][l] = 1;
+        J_[21][l] = 1;
+        J_[22][l] = 0;
+        J_[23][l] = 0;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 24; ++j)
+            J[24 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_jacobian_frame_2 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fivebar_jacobian_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_jacobian_frame_2_lanes(q + (long)k * 4, J + (long)k * 24))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_jacobian_frame_2(q + (long)i * 4, J + (long)i * 24);
+#endif
+    for (; k < count; ++k)
         fivebar_jacobian_frame_2(q + (long)k * 4, J + (long)k * 24);
 }
 
@@ -365,14 +844,30 @@ void fivebar_velocity(const double q[4], const double qd[4], double V[6])
     const double t1 = q[3] + 0.339836909454122;
     const double W43 = qd[2] + qd[3];
     const double t2 = 0.25*qd[2];
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t1);
+    #else
     const double S4 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t1);
+    #else
     const double C4 = cos(t1);
+    #endif
     const double V41 = S4*t2;
     const double V42 = C4*t2;
     const double V52 = V42 + 0.3*W43;
     const double t3 = q[2] + t1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double C34 = fivebar_cos1(t3);
+    #else
     const double C34 = cos(t3);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double S34 = fivebar_sin1(t3);
+    #else
     const double S34 = sin(t3);
+    #endif
     V[0] = -C34*V52 - S34*V41;
     V[1] = C34*V41 - S34*V52;
     V[2] = 0;
@@ -381,10 +876,67 @@ void fivebar_velocity(const double q[4], const double qd[4], double V[6])
     V[5] = W43;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_velocity on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_velocity_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, double *FIVEBAR_RESTRICT V)
+{
+    double q_[4][FIVEBAR_LANES];
+    double qd_[4][FIVEBAR_LANES];
+    double V_[6][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double t1 = q_[3][l] + 0.339836909454122;
+        const double W43 = qd_[2][l] + qd_[3][l];
+        const double t2 = 0.25*qd_[2][l];
+        const double TRA0_ = t1;
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double V41 = S4*t2;
+        const double V42 = C4*t2;
+        const double V52 = V42 + 0.3*W43;
+        const double t3 = q_[2][l] + t1;
+        const double TRA1_ = t3;
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C34 = TR1_.c;
+        const double S34 = TR1_.s;
+        V_[0][l] = -C34*V52 - S34*V41;
+        V_[1][l] = C34*V41 - S34*V52;
+        V_[2][l] = 0;
+        V_[3][l] = 0;
+        V_[4][l] = 0;
+        V_[5][l] = W43;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void fivebar_velocity_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, double *FIVEBAR_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_velocity_lanes(q + (long)k * 4, qd + (long)k * 4, V + (long)k * 6))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_velocity(q + (long)i * 4, qd + (long)i * 4, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         fivebar_velocity(q + (long)k * 4, qd + (long)k * 4, V + (long)k * 6);
 }
 
@@ -394,16 +946,32 @@ void fivebar_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6])
     const double t1 = q[3] + 0.339836909454122;
     const double W43 = qd[2] + qd[3];
     const double DV333 = qd[2]*qd[2];
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t1);
+    #else
     const double S4 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t1);
+    #else
     const double C4 = cos(t1);
+    #endif
     const double t2 = 0.25*DV333;
     const double VP41 = -C4*t2;
     const double VP42 = S4*t2;
     const double DV433 = W43*W43;
     const double VP51 = -0.3*DV433 + VP41;
     const double t3 = q[2] + t1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double C34 = fivebar_cos1(t3);
+    #else
     const double C34 = cos(t3);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double S34 = fivebar_sin1(t3);
+    #else
     const double S34 = sin(t3);
+    #endif
     Jdqd[0] = -C34*VP42 - S34*VP51;
     Jdqd[1] = C34*VP51 - S34*VP42;
     Jdqd[2] = 0;
@@ -412,10 +980,69 @@ void fivebar_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6])
     Jdqd[5] = 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_jdot_qdot on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_jdot_qdot_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, double *FIVEBAR_RESTRICT Jdqd)
+{
+    double q_[4][FIVEBAR_LANES];
+    double qd_[4][FIVEBAR_LANES];
+    double Jdqd_[6][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double t1 = q_[3][l] + 0.339836909454122;
+        const double W43 = qd_[2][l] + qd_[3][l];
+        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double TRA0_ = t1;
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double t2 = 0.25*DV333;
+        const double VP41 = -C4*t2;
+        const double VP42 = S4*t2;
+        const double DV433 = W43*W43;
+        const double VP51 = -0.3*DV433 + VP41;
+        const double t3 = q_[2][l] + t1;
+        const double TRA1_ = t3;
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C34 = TR1_.c;
+        const double S34 = TR1_.s;
+        Jdqd_[0][l] = -C34*VP42 - S34*VP51;
+        Jdqd_[1][l] = C34*VP51 - S34*VP42;
+        Jdqd_[2][l] = 0;
+        Jdqd_[3][l] = 0;
+        Jdqd_[4][l] = 0;
+        Jdqd_[5][l] = 0;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void fivebar_jdot_qdot_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, double *FIVEBAR_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_jdot_qdot_lanes(q + (long)k * 4, qd + (long)k * 4, Jdqd + (long)k * 6))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_jdot_qdot(q + (long)i * 4, qd + (long)i * 4, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         fivebar_jdot_qdot(q + (long)k * 4, qd + (long)k * 4, Jdqd + (long)k * 6);
 }
 
@@ -426,8 +1053,16 @@ void fivebar_acceleration(const double q[4], const double qd[4], const double qd
     const double W43 = qd[2] + qd[3];
     const double WP43 = qdd[2] + qdd[3];
     const double DV333 = qd[2]*qd[2];
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t1);
+    #else
     const double S4 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t1);
+    #else
     const double C4 = cos(t1);
+    #endif
     const double t2 = 0.25*DV333;
     const double VP41 = -C4*t2 + 0.25*S4*qdd[2];
     const double VP42 = 0.25*C4*qdd[2] + S4*t2;
@@ -435,8 +1070,16 @@ void fivebar_acceleration(const double q[4], const double qd[4], const double qd
     const double VP51 = -0.3*DV433 + VP41;
     const double VP52 = VP42 + 0.3*WP43;
     const double t3 = q[2] + t1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double C34 = fivebar_cos1(t3);
+    #else
     const double C34 = cos(t3);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double S34 = fivebar_sin1(t3);
+    #else
     const double S34 = sin(t3);
+    #endif
     A[0] = -C34*VP52 - S34*VP51;
     A[1] = C34*VP51 - S34*VP52;
     A[2] = 0;
@@ -445,10 +1088,75 @@ void fivebar_acceleration(const double q[4], const double qd[4], const double qd
     A[5] = WP43;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_acceleration on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_acceleration_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, double *FIVEBAR_RESTRICT A)
+{
+    double q_[4][FIVEBAR_LANES];
+    double qd_[4][FIVEBAR_LANES];
+    double qdd_[4][FIVEBAR_LANES];
+    double A_[6][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd_[j][l] = qdd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double t1 = q_[3][l] + 0.339836909454122;
+        const double W43 = qd_[2][l] + qd_[3][l];
+        const double WP43 = qdd_[2][l] + qdd_[3][l];
+        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double TRA0_ = t1;
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double t2 = 0.25*DV333;
+        const double VP41 = -C4*t2 + 0.25*S4*qdd_[2][l];
+        const double VP42 = 0.25*C4*qdd_[2][l] + S4*t2;
+        const double DV433 = W43*W43;
+        const double VP51 = -0.3*DV433 + VP41;
+        const double VP52 = VP42 + 0.3*WP43;
+        const double t3 = q_[2][l] + t1;
+        const double TRA1_ = t3;
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C34 = TR1_.c;
+        const double S34 = TR1_.s;
+        A_[0][l] = -C34*VP52 - S34*VP51;
+        A_[1][l] = C34*VP51 - S34*VP52;
+        A_[2][l] = 0;
+        A_[3][l] = 0;
+        A_[4][l] = 0;
+        A_[5][l] = WP43;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void fivebar_acceleration_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, double *FIVEBAR_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_acceleration_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, A + (long)k * 6))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_acceleration(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         fivebar_acceleration(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, A + (long)k * 6);
 }
 
@@ -480,16 +1188,32 @@ void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], con
     const double DV333 = qd[2]*qd[2];
     const double VP11 = 9.81*C1;
     const double VP12 = -9.81*S1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t2 = -0.25*DV133 + VP11;
     const double t3 = VP12 + 0.25*qdd[0];
     const double VP21 = C2*t2 + S2*t3;
     const double VP22 = C2*t3 - S2*t2;
     const double VP31 = 9.81*C3;
     const double VP32 = -9.81*S3;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t4);
+    #else
     const double S4 = sin(t4);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t4);
+    #else
     const double C4 = cos(t4);
+    #endif
     const double t5 = -0.25*DV333 + VP31;
     const double t6 = VP32 + 0.25*qdd[2];
     const double VP41 = C4*t5 + S4*t6;
@@ -518,10 +1242,110 @@ void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], con
     tau[3] = GAM4;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_idm on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_idm_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[20], double *FIVEBAR_RESTRICT tau)
+{
+    double q_[4][FIVEBAR_LANES];
+    double qd_[4][FIVEBAR_LANES];
+    double qdd_[4][FIVEBAR_LANES];
+    double tau_[4][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd_[j][l] = qdd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = q_[1][l] - 0.3398369094541218;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double t4 = q_[3][l] + 0.339836909454122;
+        const double W43 = qd_[2][l] + qd_[3][l];
+        const double WP43 = qdd_[2][l] + qdd_[3][l];
+        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double TRA2_ = t1;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t2 = -0.25*DV133 + VP11;
+        const double t3 = VP12 + 0.25*qdd_[0][l];
+        const double VP21 = C2*t2 + S2*t3;
+        const double VP22 = C2*t3 - S2*t2;
+        const double VP31 = 9.81*C3;
+        const double VP32 = -9.81*S3;
+        const double TRA3_ = t4;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t5 = -0.25*DV333 + VP31;
+        const double t6 = VP32 + 0.25*qdd_[2][l];
+        const double VP41 = C4*t5 + S4*t6;
+        const double VP42 = C4*t6 - S4*t5;
+        const double DV433 = W43*W43;
+        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd_[0][l];
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6] - base[7]*WP23;
+        const double F22 = -DV233*base[7] + base[6]*WP23;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
+        const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd_[2][l];
+        const double F41 = -DV433*base[16] - base[17]*WP43;
+        const double F42 = -DV433*base[17] + base[16]*WP43;
+        const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
+        const double FDI42 = C4*F42 + F41*S4;
+        const double N33 = 0.25*FDI42 + No33 + No43;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.25*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + N33;
+        const double GAM4 = base[18]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[19]*qd_[3][l] + No43;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            tau[4 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[20], double *FIVEBAR_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_idm_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, base, tau + (long)k * 4))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_idm(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, base, tau + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         fivebar_idm(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, base, tau + (long)k * 4);
 }
 
@@ -553,16 +1377,32 @@ void fivebar_idm_standard(const double q[4], const double qd[4], const double qd
     const double DV333 = qd[2]*qd[2];
     const double VP11 = 9.81*C1;
     const double VP12 = -9.81*S1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t2 = -0.25*DV133 + VP11;
     const double t3 = VP12 + 0.25*qdd[0];
     const double VP21 = C2*t2 + S2*t3;
     const double VP22 = C2*t3 - S2*t2;
     const double VP31 = 9.81*C3;
     const double VP32 = -9.81*S3;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t4);
+    #else
     const double S4 = sin(t4);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t4);
+    #else
     const double C4 = cos(t4);
+    #endif
     const double t5 = -0.25*DV333 + VP31;
     const double t6 = VP32 + 0.25*qdd[2];
     const double VP41 = C4*t5 + S4*t6;
@@ -591,10 +1431,110 @@ void fivebar_idm_standard(const double q[4], const double qd[4], const double qd
     tau[3] = GAM4;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_idm_standard on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_idm_standard_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[50], double *FIVEBAR_RESTRICT tau)
+{
+    double q_[4][FIVEBAR_LANES];
+    double qd_[4][FIVEBAR_LANES];
+    double qdd_[4][FIVEBAR_LANES];
+    double tau_[4][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd_[j][l] = qdd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = q_[1][l] - 0.3398369094541218;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double t4 = q_[3][l] + 0.339836909454122;
+        const double W43 = qd_[2][l] + qd_[3][l];
+        const double WP43 = qdd_[2][l] + qdd_[3][l];
+        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double TRA2_ = t1;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t2 = -0.25*DV133 + VP11;
+        const double t3 = VP12 + 0.25*qdd_[0][l];
+        const double VP21 = C2*t2 + S2*t3;
+        const double VP22 = C2*t3 - S2*t2;
+        const double VP31 = 9.81*C3;
+        const double VP32 = -9.81*S3;
+        const double TRA3_ = t4;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t5 = -0.25*DV333 + VP31;
+        const double t6 = VP32 + 0.25*qdd_[2][l];
+        const double VP41 = C4*t5 + S4*t6;
+        const double VP42 = C4*t6 - S4*t5;
+        const double DV433 = W43*W43;
+        const double No13 = std[6]*VP12 - std[7]*VP11 + std[5]*qdd_[0][l];
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23;
+        const double F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23;
+        const double No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18];
+        const double No33 = std[31]*VP32 - std[32]*VP31 + std[30]*qdd_[2][l];
+        const double F41 = -DV433*std[44] + std[47]*VP41 - std[45]*WP43;
+        const double F42 = -DV433*std[45] + std[47]*VP42 + std[44]*WP43;
+        const double No43 = std[44]*VP42 - std[45]*VP41 + WP43*std[43];
+        const double FDI42 = C4*F42 + F41*S4;
+        const double N33 = 0.25*FDI42 + No33 + No43;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.25*FDI22 + No13 + No23;
+        const double GAM1 = std[11]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + std[12]*qd_[0][l] + std[10]*qdd_[0][l] + N13;
+        const double GAM2 = std[23]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + std[24]*qd_[1][l] + No23;
+        const double GAM3 = std[36]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + std[37]*qd_[2][l] + std[35]*qdd_[2][l] + N33;
+        const double GAM4 = std[48]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + std[49]*qd_[3][l] + No43;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            tau[4 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[50], double *FIVEBAR_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_idm_standard_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, std, tau + (long)k * 4))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_idm_standard(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, std, tau + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         fivebar_idm_standard(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, std, tau + (long)k * 4);
 }
 
@@ -626,16 +1566,32 @@ void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[
     const double DV333 = qd[2]*qd[2];
     const double VP11 = 9.81*C1;
     const double VP12 = -9.81*S1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t2 = -0.25*DV133 + VP11;
     const double t3 = VP12 + 0.25*qdd[0];
     const double VP21 = C2*t2 + S2*t3;
     const double VP22 = C2*t3 - S2*t2;
     const double VP31 = 9.81*C3;
     const double VP32 = -9.81*S3;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t4);
+    #else
     const double S4 = sin(t4);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t4);
+    #else
     const double C4 = cos(t4);
+    #endif
     const double t5 = -0.25*DV333 + VP31;
     const double t6 = VP32 + 0.25*qdd[2];
     const double VP41 = C4*t5 + S4*t6;
@@ -667,10 +1623,117 @@ void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[
     tau[3] = GAM4;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_idm_wrench on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_idm_wrench_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau)
+{
+    double q_[4][FIVEBAR_LANES];
+    double qd_[4][FIVEBAR_LANES];
+    double qdd_[4][FIVEBAR_LANES];
+    double fe_[6][FIVEBAR_LANES];
+    double tau_[4][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd_[j][l] = qdd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = q_[1][l] - 0.3398369094541218;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double t4 = q_[3][l] + 0.339836909454122;
+        const double W43 = qd_[2][l] + qd_[3][l];
+        const double WP43 = qdd_[2][l] + qdd_[3][l];
+        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double TRA2_ = t1;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t2 = -0.25*DV133 + VP11;
+        const double t3 = VP12 + 0.25*qdd_[0][l];
+        const double VP21 = C2*t2 + S2*t3;
+        const double VP22 = C2*t3 - S2*t2;
+        const double VP31 = 9.81*C3;
+        const double VP32 = -9.81*S3;
+        const double TRA3_ = t4;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t5 = -0.25*DV333 + VP31;
+        const double t6 = VP32 + 0.25*qdd_[2][l];
+        const double VP41 = C4*t5 + S4*t6;
+        const double VP42 = C4*t6 - S4*t5;
+        const double DV433 = W43*W43;
+        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd_[0][l];
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6] - base[7]*WP23;
+        const double F22 = -DV233*base[7] + base[6]*WP23;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
+        const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd_[2][l];
+        const double F41 = -DV433*base[16] - base[17]*WP43;
+        const double F42 = -DV433*base[17] + base[16]*WP43;
+        const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
+        const double E41 = F41 + fe_[0][l];
+        const double E42 = F42 + fe_[1][l];
+        const double N43 = 0.3*fe_[1][l] + fe_[5][l] + No43;
+        const double FDI42 = C4*E42 + E41*S4;
+        const double N33 = 0.25*FDI42 + N43 + No33;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.25*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + N33;
+        const double GAM4 = base[18]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[19]*qd_[3][l] + N43;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            tau[4 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_idm_wrench_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, tau + (long)k * 4))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_idm_wrench(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, fe + (long)i * 6, base, tau + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         fivebar_idm_wrench(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, tau + (long)k * 4);
 }
 
@@ -702,16 +1765,32 @@ void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const dou
     const double DV333 = qd[2]*qd[2];
     const double VP11 = 9.81*C1;
     const double VP12 = -9.81*S1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t2 = -0.25*DV133 + VP11;
     const double t3 = VP12 + 0.25*qdd[0];
     const double VP21 = C2*t2 + S2*t3;
     const double VP22 = C2*t3 - S2*t2;
     const double VP31 = 9.81*C3;
     const double VP32 = -9.81*S3;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t4);
+    #else
     const double S4 = sin(t4);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t4);
+    #else
     const double C4 = cos(t4);
+    #endif
     const double t5 = -0.25*DV333 + VP31;
     const double t6 = VP32 + 0.25*qdd[2];
     const double VP41 = C4*t5 + S4*t6;
@@ -743,10 +1822,117 @@ void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const dou
     tau[3] = GAM4;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_idm_wrench_frame_2 on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_idm_wrench_frame_2_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau)
+{
+    double q_[4][FIVEBAR_LANES];
+    double qd_[4][FIVEBAR_LANES];
+    double qdd_[4][FIVEBAR_LANES];
+    double fe_[6][FIVEBAR_LANES];
+    double tau_[4][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd_[j][l] = qdd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = q_[1][l] - 0.3398369094541218;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double t4 = q_[3][l] + 0.339836909454122;
+        const double W43 = qd_[2][l] + qd_[3][l];
+        const double WP43 = qdd_[2][l] + qdd_[3][l];
+        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double TRA2_ = t1;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t2 = -0.25*DV133 + VP11;
+        const double t3 = VP12 + 0.25*qdd_[0][l];
+        const double VP21 = C2*t2 + S2*t3;
+        const double VP22 = C2*t3 - S2*t2;
+        const double VP31 = 9.81*C3;
+        const double VP32 = -9.81*S3;
+        const double TRA3_ = t4;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t5 = -0.25*DV333 + VP31;
+        const double t6 = VP32 + 0.25*qdd_[2][l];
+        const double VP41 = C4*t5 + S4*t6;
+        const double VP42 = C4*t6 - S4*t5;
+        const double DV433 = W43*W43;
+        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd_[0][l];
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6] - base[7]*WP23;
+        const double F22 = -DV233*base[7] + base[6]*WP23;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
+        const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd_[2][l];
+        const double F41 = -DV433*base[16] - base[17]*WP43;
+        const double F42 = -DV433*base[17] + base[16]*WP43;
+        const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
+        const double FDI42 = C4*F42 + F41*S4;
+        const double N33 = 0.25*FDI42 + No33 + No43;
+        const double E21 = F21 + fe_[0][l];
+        const double E22 = F22 + fe_[1][l];
+        const double N23 = fe_[5][l] + No23;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = 0.25*FDI22 + N23 + No13;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + N23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + N33;
+        const double GAM4 = base[18]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[19]*qd_[3][l] + No43;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            tau[4 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_idm_wrench_frame_2 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void fivebar_idm_wrench_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_idm_wrench_frame_2_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, tau + (long)k * 4))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_idm_wrench_frame_2(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, fe + (long)i * 6, base, tau + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         fivebar_idm_wrench_frame_2(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, tau + (long)k * 4);
 }
 
@@ -780,12 +1966,28 @@ void fivebar_inertia(const double q[4], const double base[20], double A[16])
 {
     const double t1 = q[3] + 0.339836909454122;
     const double t2 = q[1] - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t1);
+    #else
     const double S4 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t1);
+    #else
     const double C4 = cos(t1);
+    #endif
     const double AS4X = C4*base[16] - base[17]*S4;
     const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t2);
+    #else
     const double S2 = sin(t2);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t2);
+    #else
     const double C2 = cos(t2);
+    #endif
     const double AS2X = C2*base[6] - base[7]*S2;
     const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
     const double AN21Z = 0.25*AS2X + base[5];
@@ -808,10 +2010,74 @@ void fivebar_inertia(const double q[4], const double base[20], double A[16])
     A[15] = base[15];
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_inertia on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_inertia_lanes(const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT A)
+{
+    double q_[4][FIVEBAR_LANES];
+    double A_[16][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double t1 = q_[3][l] + 0.339836909454122;
+        const double t2 = q_[1][l] - 0.3398369094541218;
+        const double TRA0_ = t1;
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double AS4X = C4*base[16] - base[17]*S4;
+        const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
+        const double TRA1_ = t2;
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double AS2X = C2*base[6] - base[7]*S2;
+        const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
+        const double AN21Z = 0.25*AS2X + base[5];
+        const double AN43Z = 0.25*AS4X + base[15];
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = AN21Z;
+        A_[2][l] = 0;
+        A_[3][l] = 0;
+        A_[4][l] = AN21Z;
+        A_[5][l] = base[5];
+        A_[6][l] = 0;
+        A_[7][l] = 0;
+        A_[8][l] = 0;
+        A_[9][l] = 0;
+        A_[10][l] = JC3ZZ;
+        A_[11][l] = AN43Z;
+        A_[12][l] = 0;
+        A_[13][l] = 0;
+        A_[14][l] = AN43Z;
+        A_[15][l] = base[15];
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            A[16 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fivebar_inertia_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_inertia_lanes(q + (long)k * 4, base, A + (long)k * 16))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_inertia(q + (long)i * 4, base, A + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         fivebar_inertia(q + (long)k * 4, base, A + (long)k * 16);
 }
 
@@ -837,14 +2103,30 @@ void fivebar_gravity(const double q[4], const double base[20], double Q[4])
     const double t2 = q[3] + 0.339836909454122;
     const double VP11 = 9.81*C1;
     const double VP12 = -9.81*S1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double VP21 = C2*VP11 + S2*VP12;
     const double VP22 = C2*VP12 - S2*VP11;
     const double VP31 = 9.81*C3;
     const double VP32 = -9.81*S3;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t2);
+    #else
     const double S4 = sin(t2);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t2);
+    #else
     const double C4 = cos(t2);
+    #endif
     const double VP41 = C4*VP31 + S4*VP32;
     const double VP42 = C4*VP32 - S4*VP31;
     const double No13 = base[1]*VP12 - base[2]*VP11;
@@ -859,10 +2141,80 @@ void fivebar_gravity(const double q[4], const double base[20], double Q[4])
     Q[3] = No43;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_gravity on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_gravity_lanes(const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT Q)
+{
+    double q_[4][FIVEBAR_LANES];
+    double Q_[4][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = q_[1][l] - 0.3398369094541218;
+        const double TRA1_ = q_[2][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double t2 = q_[3][l] + 0.339836909454122;
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double TRA2_ = t1;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double VP21 = C2*VP11 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*VP11;
+        const double VP31 = 9.81*C3;
+        const double VP32 = -9.81*S3;
+        const double TRA3_ = t2;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double No23 = base[6]*VP22 - base[7]*VP21;
+        const double No33 = base[11]*VP32 - base[12]*VP31;
+        const double No43 = base[16]*VP42 - base[17]*VP41;
+        const double N33 = No33 + No43;
+        const double N13 = No13 + No23;
+        Q_[0][l] = N13;
+        Q_[1][l] = No23;
+        Q_[2][l] = N33;
+        Q_[3][l] = No43;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            Q[4 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fivebar_gravity_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_gravity_lanes(q + (long)k * 4, base, Q + (long)k * 4))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_gravity(q + (long)i * 4, base, Q + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         fivebar_gravity(q + (long)k * 4, base, Q + (long)k * 4);
 }
 
@@ -871,12 +2223,28 @@ void fivebar_coriolis(const double q[4], const double qd[4], const double base[2
 {
     const double t1 = q[3] + 0.339836909454122;
     const double t2 = q[1] - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t1);
+    #else
     const double S4 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t1);
+    #else
     const double C4 = cos(t1);
+    #endif
     const double AS4Y = C4*base[17] + base[16]*S4;
     const double JC3XY = -0.25*AS4Y;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t2);
+    #else
     const double S2 = sin(t2);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t2);
+    #else
     const double C2 = cos(t2);
+    #endif
     const double AS2Y = C2*base[7] + base[6]*S2;
     const double JC1XY = -0.25*AS2Y;
     const double dJC3YY_4 = -0.5*AS4Y;
@@ -907,10 +2275,86 @@ void fivebar_coriolis(const double q[4], const double qd[4], const double base[2
     C[15] = 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_coriolis on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_coriolis_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT C)
+{
+    double q_[4][FIVEBAR_LANES];
+    double qd_[4][FIVEBAR_LANES];
+    double C_[16][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double t1 = q_[3][l] + 0.339836909454122;
+        const double t2 = q_[1][l] - 0.3398369094541218;
+        const double TRA0_ = t1;
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double AS4Y = C4*base[17] + base[16]*S4;
+        const double JC3XY = -0.25*AS4Y;
+        const double TRA1_ = t2;
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double AS2Y = C2*base[7] + base[6]*S2;
+        const double JC1XY = -0.25*AS2Y;
+        const double dJC3YY_4 = -0.5*AS4Y;
+        const double dJC1YY_2 = -0.5*AS2Y;
+        const double t3 = (0.5)*dJC1YY_2;
+        const double CC11 = qd_[1][l]*t3;
+        const double t4 = qd_[0][l]*t3;
+        const double CC12 = JC1XY*qd_[1][l] + t4;
+        const double t5 = (0.5)*dJC3YY_4;
+        const double CC33 = qd_[3][l]*t5;
+        const double t6 = qd_[2][l]*t5;
+        const double CC34 = JC3XY*qd_[3][l] + t6;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = 0;
+        C_[3][l] = 0;
+        C_[4][l] = -t4;
+        C_[5][l] = 0;
+        C_[6][l] = 0;
+        C_[7][l] = 0;
+        C_[8][l] = 0;
+        C_[9][l] = 0;
+        C_[10][l] = CC33;
+        C_[11][l] = CC34;
+        C_[12][l] = 0;
+        C_[13][l] = 0;
+        C_[14][l] = -t6;
+        C_[15][l] = 0;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            C[16 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void fivebar_coriolis_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_coriolis_lanes(q + (long)k * 4, qd + (long)k * 4, base, C + (long)k * 16))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_coriolis(q + (long)i * 4, qd + (long)i * 4, base, C + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         fivebar_coriolis(q + (long)k * 4, qd + (long)k * 4, base, C + (long)k * 16);
 }
 
@@ -940,15 +2384,31 @@ void fivebar_h(const double q[4], const double qd[4], const double base[20], dou
     const double DV333 = qd[2]*qd[2];
     const double VP11 = 9.81*C1;
     const double VP12 = -9.81*S1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t2 = -0.25*DV133 + VP11;
     const double VP21 = C2*t2 + S2*VP12;
     const double VP22 = C2*VP12 - S2*t2;
     const double VP31 = 9.81*C3;
     const double VP32 = -9.81*S3;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t3);
+    #else
     const double S4 = sin(t3);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t3);
+    #else
     const double C4 = cos(t3);
+    #endif
     const double t4 = -0.25*DV333 + VP31;
     const double VP41 = C4*t4 + S4*VP32;
     const double VP42 = C4*VP32 - S4*t4;
@@ -976,10 +2436,102 @@ void fivebar_h(const double q[4], const double qd[4], const double base[20], dou
     H[3] = GAM4;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_h on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_h_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT H)
+{
+    double q_[4][FIVEBAR_LANES];
+    double qd_[4][FIVEBAR_LANES];
+    double H_[4][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = q_[1][l] - 0.3398369094541218;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double t3 = q_[3][l] + 0.339836909454122;
+        const double W43 = qd_[2][l] + qd_[3][l];
+        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double TRA2_ = t1;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t2 = -0.25*DV133 + VP11;
+        const double VP21 = C2*t2 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*t2;
+        const double VP31 = 9.81*C3;
+        const double VP32 = -9.81*S3;
+        const double TRA3_ = t3;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t4 = -0.25*DV333 + VP31;
+        const double VP41 = C4*t4 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*t4;
+        const double DV433 = W43*W43;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6];
+        const double F22 = -DV233*base[7];
+        const double No23 = base[6]*VP22 - base[7]*VP21;
+        const double No33 = base[11]*VP32 - base[12]*VP31;
+        const double F41 = -DV433*base[16];
+        const double F42 = -DV433*base[17];
+        const double No43 = base[16]*VP42 - base[17]*VP41;
+        const double FDI42 = C4*F42 + F41*S4;
+        const double N33 = 0.25*FDI42 + No33 + No43;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.25*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + N33;
+        const double GAM4 = base[18]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[19]*qd_[3][l] + No43;
+        H_[0][l] = GAM1;
+        H_[1][l] = GAM2;
+        H_[2][l] = GAM3;
+        H_[3][l] = GAM4;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            H[4 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_h_lanes(q + (long)k * 4, qd + (long)k * 4, base, H + (long)k * 4))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_h(q + (long)i * 4, qd + (long)i * 4, base, H + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         fivebar_h(q + (long)k * 4, qd + (long)k * 4, base, H + (long)k * 4);
 }
 
@@ -1009,15 +2561,31 @@ int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], cons
     const double DV333 = qd[2]*qd[2];
     const double VP11 = 9.81*C1;
     const double VP12 = -9.81*S1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t2 = -0.25*DV133 + VP11;
     const double VP21 = C2*t2 + S2*VP12;
     const double VP22 = C2*VP12 - S2*t2;
     const double VP31 = 9.81*C3;
     const double VP32 = -9.81*S3;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t3);
+    #else
     const double S4 = sin(t3);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t3);
+    #else
     const double C4 = cos(t3);
+    #endif
     const double t4 = -0.25*DV333 + VP31;
     const double VP41 = C4*t4 + S4*VP32;
     const double VP42 = C4*VP32 - S4*t4;
@@ -1074,11 +2642,134 @@ int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], cons
     return 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_ddm on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_ddm_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdd)
+{
+    double q_[4][FIVEBAR_LANES];
+    double qd_[4][FIVEBAR_LANES];
+    double tau_[4][FIVEBAR_LANES];
+    double qdd_[4][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            tau_[j][l] = tau[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = q_[1][l] - 0.3398369094541218;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double t3 = q_[3][l] + 0.339836909454122;
+        const double W43 = qd_[2][l] + qd_[3][l];
+        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double TRA2_ = t1;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t2 = -0.25*DV133 + VP11;
+        const double VP21 = C2*t2 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*t2;
+        const double VP31 = 9.81*C3;
+        const double VP32 = -9.81*S3;
+        const double TRA3_ = t3;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t4 = -0.25*DV333 + VP31;
+        const double VP41 = C4*t4 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*t4;
+        const double DV433 = W43*W43;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6];
+        const double F22 = -DV233*base[7];
+        const double No23 = base[6]*VP22 - base[7]*VP21;
+        const double No33 = base[11]*VP32 - base[12]*VP31;
+        const double F41 = -DV433*base[16];
+        const double F42 = -DV433*base[17];
+        const double No43 = base[16]*VP42 - base[17]*VP41;
+        const double FDI42 = C4*F42 + F41*S4;
+        const double N33 = 0.25*FDI42 + No33 + No43;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.25*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + N33;
+        const double GAM4 = base[18]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[19]*qd_[3][l] + No43;
+        const double AS4X = C4*base[16] - base[17]*S4;
+        const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
+        bad_ |= !(fabs(JC3ZZ) > FIVEBAR_SINGULAR_EPS);
+        const double AS2X = C2*base[6] - base[7]*S2;
+        const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
+        bad_ |= !(fabs(JC1ZZ) > FIVEBAR_SINGULAR_EPS);
+        const double AN21Z = 0.25*AS2X + base[5];
+        const double AN43Z = 0.25*AS4X + base[15];
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = AN21Z*DI1;
+        const double DL2 = -JC1ZZ*L21*L21 + base[5];
+        bad_ |= !(fabs(DL2) > FIVEBAR_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double DI3 = 1.0/JC3ZZ;
+        const double L43 = AN43Z*DI3;
+        const double DL4 = -JC3ZZ*L43*L43 + base[15];
+        bad_ |= !(fabs(DL4) > FIVEBAR_SINGULAR_EPS);
+        const double DI4 = 1.0/DL4;
+        const double R1 = -GAM1 + tau_[0][l];
+        const double R2 = -GAM2 + tau_[1][l];
+        const double R3 = -GAM3 + tau_[2][l];
+        const double R4 = -GAM4 + tau_[3][l];
+        const double Y2 = -L21*R1 + R2;
+        const double Y4 = -L43*R3 + R4;
+        const double QDD4 = DI4*Y4;
+        const double QDD3 = DI3*R3 - L43*QDD4;
+        const double QDD2 = DI2*Y2;
+        const double QDD1 = DI1*R1 - L21*QDD2;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+        qdd_[3][l] = QDD4;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd[4 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_ddm_lanes(q + (long)k * 4, qd + (long)k * 4, tau + (long)k * 4, base, qdd + (long)k * 4))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_ddm(q + (long)i * 4, qd + (long)i * 4, tau + (long)i * 4, base, qdd + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         singular += fivebar_ddm(q + (long)k * 4, qd + (long)k * 4, tau + (long)k * 4, base, qdd + (long)k * 4);
     return singular;
 }
@@ -1115,16 +2806,32 @@ void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4
     const double dGAM4_FS4 = (((qd[3]) > 0) - ((qd[3]) < 0));
     const double VP11 = 9.81*C1;
     const double VP12 = -9.81*S1;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t3 = -0.25*DV133 + VP11;
     const double t4 = VP12 + 0.25*qdd[0];
     const double VP21 = C2*t3 + S2*t4;
     const double VP22 = C2*t4 - S2*t3;
     const double VP31 = 9.81*C3;
     const double VP32 = -9.81*S3;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t5);
+    #else
     const double S4 = sin(t5);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t5);
+    #else
     const double C4 = cos(t5);
+    #endif
     const double t7 = -0.25*DV333 + VP31;
     const double t8 = VP32 + 0.25*qdd[2];
     const double VP41 = C4*t7 + S4*t8;
@@ -1221,10 +2928,182 @@ void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4
     Phi[79] = qd[3];
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_regressor on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_regressor_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, double *FIVEBAR_RESTRICT Phi)
+{
+    double q_[4][FIVEBAR_LANES];
+    double qd_[4][FIVEBAR_LANES];
+    double qdd_[4][FIVEBAR_LANES];
+    double Phi_[80][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd_[j][l] = qdd[4 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = q_[1][l] - 0.3398369094541218;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double t5 = q_[3][l] + 0.339836909454122;
+        const double W43 = qd_[2][l] + qd_[3][l];
+        const double WP43 = qdd_[2][l] + qdd_[3][l];
+        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double dGAM1_FS1 = (((qd_[0][l]) > 0) - ((qd_[0][l]) < 0));
+        const double dGAM2_FS2 = (((qd_[1][l]) > 0) - ((qd_[1][l]) < 0));
+        const double dGAM3_FS3 = (((qd_[2][l]) > 0) - ((qd_[2][l]) < 0));
+        const double dGAM4_FS4 = (((qd_[3][l]) > 0) - ((qd_[3][l]) < 0));
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double TRA2_ = t1;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t3 = -0.25*DV133 + VP11;
+        const double t4 = VP12 + 0.25*qdd_[0][l];
+        const double VP21 = C2*t3 + S2*t4;
+        const double VP22 = C2*t4 - S2*t3;
+        const double VP31 = 9.81*C3;
+        const double VP32 = -9.81*S3;
+        const double TRA3_ = t5;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t7 = -0.25*DV333 + VP31;
+        const double t8 = VP32 + 0.25*qdd_[2][l];
+        const double VP41 = C4*t7 + S4*t8;
+        const double VP42 = C4*t8 - S4*t7;
+        const double DV433 = W43*W43;
+        const double DV233 = W23*W23;
+        const double dFDI41_MX4 = -C4*DV433 - S4*WP43;
+        const double dFDI41_MY4 = -C4*WP43 + DV433*S4;
+        const double dN33_MX4 = VP42 - 0.25*dFDI41_MY4;
+        const double dN33_MY4 = -VP41 + 0.25*dFDI41_MX4;
+        const double dFDI21_MX2 = -C2*DV233 - S2*WP23;
+        const double dFDI21_MY2 = -C2*WP23 + DV233*S2;
+        const double dN13_MX2 = VP22 - 0.25*dFDI21_MY2;
+        const double dN13_MY2 = -VP21 + 0.25*dFDI21_MX2;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = VP12;
+        Phi_[2][l] = -VP11;
+        Phi_[3][l] = dGAM1_FS1;
+        Phi_[4][l] = qd_[0][l];
+        Phi_[5][l] = WP23;
+        Phi_[6][l] = dN13_MX2;
+        Phi_[7][l] = dN13_MY2;
+        Phi_[8][l] = 0;
+        Phi_[9][l] = 0;
+        Phi_[10][l] = 0;
+        Phi_[11][l] = 0;
+        Phi_[12][l] = 0;
+        Phi_[13][l] = 0;
+        Phi_[14][l] = 0;
+        Phi_[15][l] = 0;
+        Phi_[16][l] = 0;
+        Phi_[17][l] = 0;
+        Phi_[18][l] = 0;
+        Phi_[19][l] = 0;
+        Phi_[20][l] = 0;
+        Phi_[21][l] = 0;
+        Phi_[22][l] = 0;
+        Phi_[23][l] = 0;
+        Phi_[24][l] = 0;
+        Phi_[25][l] = WP23;
+        Phi_[26][l] = VP22;
+        Phi_[27][l] = -VP21;
+        Phi_[28][l] = dGAM2_FS2;
+        Phi_[29][l] = qd_[1][l];
+        Phi_[30][l] = 0;
+        Phi_[31][l] = 0;
+        Phi_[32][l] = 0;
+        Phi_[33][l] = 0;
+        Phi_[34][l] = 0;
+        Phi_[35][l] = 0;
+        Phi_[36][l] = 0;
+        Phi_[37][l] = 0;
+        Phi_[38][l] = 0;
+        Phi_[39][l] = 0;
+        Phi_[40][l] = 0;
+        Phi_[41][l] = 0;
+        Phi_[42][l] = 0;
+        Phi_[43][l] = 0;
+        Phi_[44][l] = 0;
+        Phi_[45][l] = 0;
+        Phi_[46][l] = 0;
+        Phi_[47][l] = 0;
+        Phi_[48][l] = 0;
+        Phi_[49][l] = 0;
+        Phi_[50][l] = qdd_[2][l];
+        Phi_[51][l] = VP32;
+        Phi_[52][l] = -VP31;
+        Phi_[53][l] = dGAM3_FS3;
+        Phi_[54][l] = qd_[2][l];
+        Phi_[55][l] = WP43;
+        Phi_[56][l] = dN33_MX4;
+        Phi_[57][l] = dN33_MY4;
+        Phi_[58][l] = 0;
+        Phi_[59][l] = 0;
+        Phi_[60][l] = 0;
+        Phi_[61][l] = 0;
+        Phi_[62][l] = 0;
+        Phi_[63][l] = 0;
+        Phi_[64][l] = 0;
+        Phi_[65][l] = 0;
+        Phi_[66][l] = 0;
+        Phi_[67][l] = 0;
+        Phi_[68][l] = 0;
+        Phi_[69][l] = 0;
+        Phi_[70][l] = 0;
+        Phi_[71][l] = 0;
+        Phi_[72][l] = 0;
+        Phi_[73][l] = 0;
+        Phi_[74][l] = 0;
+        Phi_[75][l] = WP43;
+        Phi_[76][l] = VP42;
+        Phi_[77][l] = -VP41;
+        Phi_[78][l] = dGAM4_FS4;
+        Phi_[79][l] = qd_[3][l];
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 80; ++j)
+            Phi[80 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void fivebar_regressor_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, double *FIVEBAR_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_regressor_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, Phi + (long)k * 80))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_regressor(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, Phi + (long)i * 80);
+#endif
+    for (; k < count; ++k)
         fivebar_regressor(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, Phi + (long)k * 80);
 }
 
@@ -1275,11 +3154,76 @@ int fivebar_passive(const double qa[2], double qp[2])
     return 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_passive on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_passive_lanes(const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT qp)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double qp_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double t1 = 0.25*S1;
+        const double t2 = 0.25*C1;
+        const double t3 = 0.25*S3 - 0.2;
+        const double t4 = 0.25*C3;
+        const double DL11 = t1 - t3;
+        const double DL12 = -t2 + t4;
+        const double DD1 = DL11*DL11 + DL12*DL12;
+        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
+        const double HL1 = -0.25 + (0.09)/DD1;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
+        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
+        const double t6 = PL122 - t2;
+        const double t7 = PL121 + t1;
+        const double XL2 = C1*t6 - S1*t7;
+        const double YL2 = -C1*t7 - S1*t6;
+        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
+        const double t8 = PL122 - t4;
+        const double t9 = PL121 + t3;
+        const double XL4 = C3*t8 - S3*t9;
+        const double YL4 = -C3*t9 - S3*t8;
+        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
+        qp_[0][l] = q2;
+        qp_[1][l] = q4;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp[2 * l + j] = qp_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_passive on count states, one after the other (row k of qa and of the outputs at k times their size). */
 int fivebar_passive_batch(int count, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT qp)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_passive_lanes(qa + (long)k * 2, qp + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_passive(qa + (long)i * 2, qp + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         singular += fivebar_passive(qa + (long)k * 2, qp + (long)k * 2);
     return singular;
 }
@@ -1328,14 +3272,30 @@ int fivebar_loop_jacobian(const double qa[2], double W[4])
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t11);
+    #else
     const double S2 = sin(t11);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t11);
+    #else
     const double C2 = cos(t11);
+    #endif
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double JL111 = -t13 - t2;
     const double t14 = q4 + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t14);
+    #else
     const double S4 = sin(t14);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t14);
+    #else
     const double C4 = cos(t14);
+    #endif
     const double t15 = 0.3*C3;
     const double t16 = 0.3*S3;
     const double t17 = C4*t15 - S4*t16;
@@ -1362,11 +3322,113 @@ int fivebar_loop_jacobian(const double qa[2], double W[4])
     return 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_loop_jacobian on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_loop_jacobian_lanes(const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT W)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double W_[4][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double t1 = 0.25*S1;
+        const double t2 = 0.25*C1;
+        const double t3 = 0.25*S3;
+        const double t4 = t3 - 0.2;
+        const double t5 = 0.25*C3;
+        const double DL11 = t1 - t4;
+        const double DL12 = -t2 + t5;
+        const double DD1 = DL11*DL11 + DL12*DL12;
+        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
+        const double HL1 = -0.25 + (0.09)/DD1;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
+        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
+        const double t7 = PL122 - t2;
+        const double t8 = PL121 + t1;
+        const double XL2 = C1*t7 - S1*t8;
+        const double YL2 = -C1*t8 - S1*t7;
+        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
+        const double t9 = PL122 - t5;
+        const double t10 = PL121 + t4;
+        const double XL4 = C3*t9 - S3*t10;
+        const double YL4 = -C3*t10 - S3*t9;
+        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
+        const double t11 = q2 - 0.3398369094541218;
+        const double TRA2_ = t11;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t12 = 0.3*C2;
+        const double t13 = C1*t12 - 0.3*S1*S2;
+        const double JL111 = -t13 - t2;
+        const double t14 = q4 + 0.339836909454122;
+        const double TRA3_ = t14;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t15 = 0.3*C3;
+        const double t16 = 0.3*S3;
+        const double t17 = C4*t15 - S4*t16;
+        const double JL113 = t17 + t5;
+        const double t18 = 0.3*C1*S2 + S1*t12;
+        const double JL121 = -t1 - t18;
+        const double t19 = C4*t16 + S4*t15;
+        const double JL123 = t19 + t3;
+        const double DJ1 = -t13*t19 + t17*t18;
+        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = IJ1*t19;
+        const double MI112 = -IJ1*t17;
+        const double MI121 = IJ1*t18;
+        const double MI122 = -IJ1*t13;
+        const double W21 = -JL111*MI111 - JL121*MI112;
+        const double W41 = -JL111*MI121 - JL121*MI122;
+        const double W23 = -JL113*MI111 - JL123*MI112;
+        const double W43 = -JL113*MI121 - JL123*MI122;
+        W_[0][l] = W21;
+        W_[1][l] = W23;
+        W_[2][l] = W41;
+        W_[3][l] = W43;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            W[4 * l + j] = W_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_loop_jacobian on count states, one after the other (row k of qa and of the outputs at k times their size). */
 int fivebar_loop_jacobian_batch(int count, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT W)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_loop_jacobian_lanes(qa + (long)k * 2, W + (long)k * 4))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_loop_jacobian(qa + (long)i * 2, W + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         singular += fivebar_loop_jacobian(qa + (long)k * 2, W + (long)k * 4);
     return singular;
 }
@@ -1415,14 +3477,30 @@ int fivebar_loop_rates(const double qa[2], const double qda[2], const double qdd
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t11);
+    #else
     const double S2 = sin(t11);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t11);
+    #else
     const double C2 = cos(t11);
+    #endif
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double t14 = -t13 - t2;
     const double t16 = q4 + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t16);
+    #else
     const double S4 = sin(t16);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t16);
+    #else
     const double C4 = cos(t16);
+    #endif
     const double t17 = 0.3*C3;
     const double t18 = 0.3*S3;
     const double t19 = C4*t17 - S4*t18;
@@ -1459,11 +3537,135 @@ int fivebar_loop_rates(const double qa[2], const double qda[2], const double qdd
     return 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_loop_rates on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_loop_rates_lanes(const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, double *FIVEBAR_RESTRICT qdp, double *FIVEBAR_RESTRICT qddp)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double qda_[2][FIVEBAR_LANES];
+    double qdda_[2][FIVEBAR_LANES];
+    double qdp_[2][FIVEBAR_LANES];
+    double qddp_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qda_[j][l] = qda[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qdda_[j][l] = qdda[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double t1 = 0.25*S1;
+        const double t2 = 0.25*C1;
+        const double t3 = 0.25*S3;
+        const double t4 = t3 - 0.2;
+        const double t5 = 0.25*C3;
+        const double DL11 = t1 - t4;
+        const double DL12 = -t2 + t5;
+        const double DD1 = DL11*DL11 + DL12*DL12;
+        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
+        const double HL1 = -0.25 + (0.09)/DD1;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
+        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
+        const double t7 = PL122 - t2;
+        const double t8 = PL121 + t1;
+        const double XL2 = C1*t7 - S1*t8;
+        const double YL2 = -C1*t8 - S1*t7;
+        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
+        const double t9 = PL122 - t5;
+        const double t10 = PL121 + t4;
+        const double XL4 = C3*t9 - S3*t10;
+        const double YL4 = -C3*t10 - S3*t9;
+        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
+        const double t11 = q2 - 0.3398369094541218;
+        const double TRA2_ = t11;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t12 = 0.3*C2;
+        const double t13 = C1*t12 - 0.3*S1*S2;
+        const double t14 = -t13 - t2;
+        const double t16 = q4 + 0.339836909454122;
+        const double TRA3_ = t16;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t17 = 0.3*C3;
+        const double t18 = 0.3*S3;
+        const double t19 = C4*t17 - S4*t18;
+        const double t20 = t19 + t5;
+        const double t21 = 0.3*C1*S2 + S1*t12;
+        const double t22 = t1 + t21;
+        const double t23 = C4*t18 + S4*t17;
+        const double t24 = t23 + t3;
+        const double DJ1 = -t13*t23 + t19*t21;
+        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = IJ1*t23;
+        const double MI112 = -IJ1*t19;
+        const double MI121 = IJ1*t21;
+        const double MI122 = -IJ1*t13;
+        const double W21 = -MI111*t14 + MI112*t22;
+        const double W41 = -MI121*t14 + MI122*t22;
+        const double W23 = -MI111*t20 - MI112*t24;
+        const double W43 = -MI121*t20 - MI122*t24;
+        const double qd2 = W21*qda_[0][l] + W23*qda_[1][l];
+        const double qd4 = W41*qda_[0][l] + W43*qda_[1][l];
+        const double t30 = qda_[0][l] + qd2;
+        const double t31 = qda_[1][l] + qd4;
+        const double GL11 = qda_[0][l]*(qda_[0][l]*t22 + qd2*t21) + qd2*t21*t30 + qda_[1][l]*(-qda_[1][l]*t24 - qd4*t23) - qd4*t23*t31;
+        const double GL12 = qda_[0][l]*(qda_[0][l]*t14 - qd2*t13) - qd2*t13*t30 + qda_[1][l]*(qda_[1][l]*t20 + qd4*t19) + qd4*t19*t31;
+        const double WD2 = -GL11*MI111 - GL12*MI112;
+        const double WD4 = -GL11*MI121 - GL12*MI122;
+        const double qdd2 = W21*qdda_[0][l] + W23*qdda_[1][l] + WD2;
+        const double qdd4 = W41*qdda_[0][l] + W43*qdda_[1][l] + WD4;
+        qdp_[0][l] = qd2;
+        qdp_[1][l] = qd4;
+        qddp_[0][l] = qdd2;
+        qddp_[1][l] = qdd4;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qdp[2 * l + j] = qdp_[j][l];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qddp[2 * l + j] = qddp_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_loop_rates on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
 int fivebar_loop_rates_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, double *FIVEBAR_RESTRICT qdp, double *FIVEBAR_RESTRICT qddp)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_loop_rates_lanes(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, qdp + (long)k * 2, qddp + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_loop_rates(qa + (long)i * 2, qda + (long)i * 2, qdda + (long)i * 2, qdp + (long)i * 2, qddp + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         singular += fivebar_loop_rates(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, qdp + (long)k * 2, qddp + (long)k * 2);
     return singular;
 }
@@ -1506,8 +3708,16 @@ int fivebar_dgm_closed(const double qa[2], double T[16])
     const double YL4 = -C3*t4 - S3*t3;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t5 = qa[1] + q4 + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double C34 = fivebar_cos1(t5);
+    #else
     const double C34 = cos(t5);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double S34 = fivebar_sin1(t5);
+    #else
     const double S34 = sin(t5);
+    #endif
     const double Px05 = -0.3*S34 - t1;
     const double Py05 = 0.3*C34 + t2;
     T[0] = -S34;
@@ -1529,11 +3739,93 @@ int fivebar_dgm_closed(const double qa[2], double T[16])
     return 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_dgm_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_dgm_closed_lanes(const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT T)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double T_[16][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double PL111 = -0.25*S1;
+        const double PL112 = 0.25*C1;
+        const double t1 = 0.25*S3 - 0.2;
+        const double t2 = 0.25*C3;
+        const double DL11 = -PL111 - t1;
+        const double DL12 = -PL112 + t2;
+        const double DD1 = DL11*DL11 + DL12*DL12;
+        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
+        const double HL1 = -0.25 + (0.09)/DD1;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = (0.5)*DL11 - DL12*KL12 + PL111;
+        const double PL122 = DL11*KL12 + (0.5)*DL12 + PL112;
+        const double t3 = PL122 - t2;
+        const double t4 = PL121 + t1;
+        const double XL4 = C3*t3 - S3*t4;
+        const double YL4 = -C3*t4 - S3*t3;
+        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
+        const double t5 = qa_[1][l] + q4 + 0.339836909454122;
+        const double TRA2_ = t5;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C34 = TR2_.c;
+        const double S34 = TR2_.s;
+        const double Px05 = -0.3*S34 - t1;
+        const double Py05 = 0.3*C34 + t2;
+        T_[0][l] = -S34;
+        T_[1][l] = -C34;
+        T_[2][l] = 0;
+        T_[3][l] = Px05;
+        T_[4][l] = C34;
+        T_[5][l] = -S34;
+        T_[6][l] = 0;
+        T_[7][l] = Py05;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_dgm_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
 int fivebar_dgm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT T)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_dgm_closed_lanes(qa + (long)k * 2, T + (long)k * 16))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_dgm_closed(qa + (long)i * 2, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         singular += fivebar_dgm_closed(qa + (long)k * 2, T + (long)k * 16);
     return singular;
 }
@@ -1584,14 +3876,30 @@ int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdd
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t11);
+    #else
     const double S2 = sin(t11);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t11);
+    #else
     const double C2 = cos(t11);
+    #endif
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double t14 = -t13 - t2;
     const double t16 = q4 + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t16);
+    #else
     const double S4 = sin(t16);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t16);
+    #else
     const double C4 = cos(t16);
+    #endif
     const double t17 = 0.3*C3;
     const double t18 = 0.3*S3;
     const double t19 = C4*t17 - S4*t18;
@@ -1658,11 +3966,163 @@ int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdd
     return 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_idm_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_idm_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[20], double *FIVEBAR_RESTRICT tau)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double qda_[2][FIVEBAR_LANES];
+    double qdda_[2][FIVEBAR_LANES];
+    double tau_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qda_[j][l] = qda[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qdda_[j][l] = qdda[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV133 = qda_[0][l]*qda_[0][l];
+        const double DV333 = qda_[1][l]*qda_[1][l];
+        const double t1 = 0.25*S1;
+        const double t2 = 0.25*C1;
+        const double t3 = 0.25*S3;
+        const double t4 = t3 - 0.2;
+        const double t5 = 0.25*C3;
+        const double DL11 = t1 - t4;
+        const double DL12 = -t2 + t5;
+        const double DD1 = DL11*DL11 + DL12*DL12;
+        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
+        const double HL1 = -0.25 + (0.09)/DD1;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
+        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
+        const double t7 = PL122 - t2;
+        const double t8 = PL121 + t1;
+        const double XL2 = C1*t7 - S1*t8;
+        const double YL2 = -C1*t8 - S1*t7;
+        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
+        const double t9 = PL122 - t5;
+        const double t10 = PL121 + t4;
+        const double XL4 = C3*t9 - S3*t10;
+        const double YL4 = -C3*t10 - S3*t9;
+        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
+        const double t11 = q2 - 0.3398369094541218;
+        const double TRA2_ = t11;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t12 = 0.3*C2;
+        const double t13 = C1*t12 - 0.3*S1*S2;
+        const double t14 = -t13 - t2;
+        const double t16 = q4 + 0.339836909454122;
+        const double TRA3_ = t16;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t17 = 0.3*C3;
+        const double t18 = 0.3*S3;
+        const double t19 = C4*t17 - S4*t18;
+        const double t20 = t19 + t5;
+        const double t21 = 0.3*C1*S2 + S1*t12;
+        const double t22 = t1 + t21;
+        const double t23 = C4*t18 + S4*t17;
+        const double t24 = t23 + t3;
+        const double DJ1 = -t13*t23 + t19*t21;
+        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = IJ1*t23;
+        const double MI112 = -IJ1*t19;
+        const double MI121 = IJ1*t21;
+        const double MI122 = -IJ1*t13;
+        const double W21 = -MI111*t14 + MI112*t22;
+        const double W41 = -MI121*t14 + MI122*t22;
+        const double W23_2 = -MI111*t20 - MI112*t24;
+        const double W43_2 = -MI121*t20 - MI122*t24;
+        const double qd2 = W21*qda_[0][l] + W23_2*qda_[1][l];
+        const double qd4 = W41*qda_[0][l] + W43_2*qda_[1][l];
+        const double t34 = qda_[0][l] + qd2;
+        const double t35 = qda_[1][l] + qd4;
+        const double GL11 = qda_[0][l]*(qda_[0][l]*t22 + qd2*t21) + qd2*t21*t34 + qda_[1][l]*(-qda_[1][l]*t24 - qd4*t23) - qd4*t23*t35;
+        const double GL12 = qda_[0][l]*(qda_[0][l]*t14 - qd2*t13) - qd2*t13*t34 + qda_[1][l]*(qda_[1][l]*t20 + qd4*t19) + qd4*t19*t35;
+        const double WD2 = -GL11*MI111 - GL12*MI112;
+        const double WD4 = -GL11*MI121 - GL12*MI122;
+        const double qdd2 = W21*qdda_[0][l] + W23_2*qdda_[1][l] + WD2;
+        const double qdd4 = W41*qdda_[0][l] + W43_2*qdda_[1][l] + WD4;
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double WP23 = qdda_[0][l] + qdd2;
+        const double t30 = -0.25*DV133 + VP11;
+        const double t31 = VP12 + 0.25*qdda_[0][l];
+        const double VP21 = C2*t30 + S2*t31;
+        const double VP22 = C2*t31 - S2*t30;
+        const double VP31 = 9.81*C3;
+        const double VP32 = -9.81*S3;
+        const double WP43 = qdda_[1][l] + qdd4;
+        const double t32 = -0.25*DV333 + VP31;
+        const double t33 = VP32 + 0.25*qdda_[1][l];
+        const double VP41 = C4*t32 + S4*t33;
+        const double VP42 = C4*t33 - S4*t32;
+        const double DV433 = t35*t35;
+        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdda_[0][l];
+        const double DV233 = t34*t34;
+        const double F21 = -DV233*base[6] - base[7]*WP23;
+        const double F22 = -DV233*base[7] + base[6]*WP23;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
+        const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdda_[1][l];
+        const double F41 = -DV433*base[16] - base[17]*WP43;
+        const double F42 = -DV433*base[17] + base[16]*WP43;
+        const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
+        const double FDI42 = C4*F42 + F41*S4;
+        const double N33 = 0.25*FDI42 + No33 + No43;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.25*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qda_[0][l]) > 0) - ((qda_[0][l]) < 0)) + base[4]*qda_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
+        const double GAM3 = base[13]*(((qda_[1][l]) > 0) - ((qda_[1][l]) < 0)) + base[14]*qda_[1][l] + N33;
+        const double GAM4 = base[18]*(((qd4) > 0) - ((qd4) < 0)) + base[19]*qd4 + No43;
+        tau_[0][l] = GAM1 + GAM2*W21 + GAM4*W41;
+        tau_[1][l] = GAM2*W23_2 + GAM3 + GAM4*W43_2;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            tau[2 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_idm_closed on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
 int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[20], double *FIVEBAR_RESTRICT tau)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_idm_closed_lanes(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, base, tau + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_idm_closed(qa + (long)i * 2, qda + (long)i * 2, qdda + (long)i * 2, base, tau + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         singular += fivebar_idm_closed(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, base, tau + (long)k * 2);
     return singular;
 }
@@ -1711,14 +4171,30 @@ int fivebar_inertia_closed(const double qa[2], const double base[20], double A[4
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t11);
+    #else
     const double S2 = sin(t11);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t11);
+    #else
     const double C2 = cos(t11);
+    #endif
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double JL111 = -t13 - t2;
     const double t14 = q4 + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t14);
+    #else
     const double S4 = sin(t14);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t14);
+    #else
     const double C4 = cos(t14);
+    #endif
     const double t15 = 0.3*C3;
     const double t16 = 0.3*S3;
     const double t17 = C4*t15 - S4*t16;
@@ -1761,11 +4237,129 @@ int fivebar_inertia_closed(const double qa[2], const double base[20], double A[4
     return 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_inertia_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_inertia_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT A)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double A_[4][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double t1 = 0.25*S1;
+        const double t2 = 0.25*C1;
+        const double t3 = 0.25*S3;
+        const double t4 = t3 - 0.2;
+        const double t5 = 0.25*C3;
+        const double DL11 = t1 - t4;
+        const double DL12 = -t2 + t5;
+        const double DD1 = DL11*DL11 + DL12*DL12;
+        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
+        const double HL1 = -0.25 + (0.09)/DD1;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
+        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
+        const double t7 = PL122 - t2;
+        const double t8 = PL121 + t1;
+        const double XL2 = C1*t7 - S1*t8;
+        const double YL2 = -C1*t8 - S1*t7;
+        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
+        const double t9 = PL122 - t5;
+        const double t10 = PL121 + t4;
+        const double XL4 = C3*t9 - S3*t10;
+        const double YL4 = -C3*t10 - S3*t9;
+        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
+        const double t11 = q2 - 0.3398369094541218;
+        const double TRA2_ = t11;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t12 = 0.3*C2;
+        const double t13 = C1*t12 - 0.3*S1*S2;
+        const double JL111 = -t13 - t2;
+        const double t14 = q4 + 0.339836909454122;
+        const double TRA3_ = t14;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t15 = 0.3*C3;
+        const double t16 = 0.3*S3;
+        const double t17 = C4*t15 - S4*t16;
+        const double JL113 = t17 + t5;
+        const double t18 = 0.3*C1*S2 + S1*t12;
+        const double JL121 = -t1 - t18;
+        const double t19 = C4*t16 + S4*t15;
+        const double JL123 = t19 + t3;
+        const double DJ1 = -t13*t19 + t17*t18;
+        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = IJ1*t19;
+        const double MI112 = -IJ1*t17;
+        const double MI121 = IJ1*t18;
+        const double MI122 = -IJ1*t13;
+        const double W21 = -JL111*MI111 - JL121*MI112;
+        const double W41 = -JL111*MI121 - JL121*MI122;
+        const double W23 = -JL113*MI111 - JL123*MI112;
+        const double W43 = -JL113*MI121 - JL123*MI122;
+        const double AS4X = C4*base[16] - base[17]*S4;
+        const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
+        const double AS2X = C2*base[6] - base[7]*S2;
+        const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
+        const double AN21Z = 0.25*AS2X + base[5];
+        const double AN43Z = 0.25*AS4X + base[15];
+        const double AG11 = AN21Z*W21 + JC1ZZ;
+        const double AG12 = AN21Z*W23;
+        const double AG21 = AN21Z + W21*base[5];
+        const double AG22 = W23*base[5];
+        const double AG32 = AN43Z*W43 + JC3ZZ;
+        const double AG41 = W41*base[15];
+        const double AG42 = AN43Z + W43*base[15];
+        const double AA11 = AG11 + AG21*W21 + AG41*W41;
+        const double AA12 = AG12 + AG22*W21 + AG42*W41;
+        const double AA22 = AG22*W23 + AG32 + AG42*W43;
+        A_[0][l] = AA11;
+        A_[1][l] = AA12;
+        A_[2][l] = AA12;
+        A_[3][l] = AA22;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            A[4 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_inertia_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
 int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT A)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_inertia_closed_lanes(qa + (long)k * 2, base, A + (long)k * 4))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_inertia_closed(qa + (long)i * 2, base, A + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         singular += fivebar_inertia_closed(qa + (long)k * 2, base, A + (long)k * 4);
     return singular;
 }
@@ -1814,14 +4408,30 @@ int fivebar_gravity_closed(const double qa[2], const double base[20], double Q[2
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t11);
+    #else
     const double S2 = sin(t11);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t11);
+    #else
     const double C2 = cos(t11);
+    #endif
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double JL111 = -t13 - t2;
     const double t14 = q4 + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t14);
+    #else
     const double S4 = sin(t14);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t14);
+    #else
     const double C4 = cos(t14);
+    #endif
     const double t15 = 0.3*C3;
     const double t16 = 0.3*S3;
     const double t17 = C4*t15 - S4*t16;
@@ -1860,11 +4470,125 @@ int fivebar_gravity_closed(const double qa[2], const double base[20], double Q[2
     return 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_gravity_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_gravity_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT Q)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double Q_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double t1 = 0.25*S1;
+        const double t2 = 0.25*C1;
+        const double t3 = 0.25*S3;
+        const double t4 = t3 - 0.2;
+        const double t5 = 0.25*C3;
+        const double DL11 = t1 - t4;
+        const double DL12 = -t2 + t5;
+        const double DD1 = DL11*DL11 + DL12*DL12;
+        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
+        const double HL1 = -0.25 + (0.09)/DD1;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
+        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
+        const double t7 = PL122 - t2;
+        const double t8 = PL121 + t1;
+        const double XL2 = C1*t7 - S1*t8;
+        const double YL2 = -C1*t8 - S1*t7;
+        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
+        const double t9 = PL122 - t5;
+        const double t10 = PL121 + t4;
+        const double XL4 = C3*t9 - S3*t10;
+        const double YL4 = -C3*t10 - S3*t9;
+        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
+        const double t11 = q2 - 0.3398369094541218;
+        const double TRA2_ = t11;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t12 = 0.3*C2;
+        const double t13 = C1*t12 - 0.3*S1*S2;
+        const double JL111 = -t13 - t2;
+        const double t14 = q4 + 0.339836909454122;
+        const double TRA3_ = t14;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t15 = 0.3*C3;
+        const double t16 = 0.3*S3;
+        const double t17 = C4*t15 - S4*t16;
+        const double JL113 = t17 + t5;
+        const double t18 = 0.3*C1*S2 + S1*t12;
+        const double JL121 = -t1 - t18;
+        const double t19 = C4*t16 + S4*t15;
+        const double JL123 = t19 + t3;
+        const double DJ1 = -t13*t19 + t17*t18;
+        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = IJ1*t19;
+        const double MI112 = -IJ1*t17;
+        const double MI121 = IJ1*t18;
+        const double MI122 = -IJ1*t13;
+        const double W21 = -JL111*MI111 - JL121*MI112;
+        const double W41 = -JL111*MI121 - JL121*MI122;
+        const double W23 = -JL113*MI111 - JL123*MI112;
+        const double W43 = -JL113*MI121 - JL123*MI122;
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double VP21 = C2*VP11 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*VP11;
+        const double VP31 = 9.81*C3;
+        const double VP32 = -9.81*S3;
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double No23 = base[6]*VP22 - base[7]*VP21;
+        const double No33 = base[11]*VP32 - base[12]*VP31;
+        const double No43 = base[16]*VP42 - base[17]*VP41;
+        const double N33 = No33 + No43;
+        const double N13 = No13 + No23;
+        Q_[0][l] = N13 + No23*W21 + No43*W41;
+        Q_[1][l] = N33 + No23*W23 + No43*W43;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            Q[2 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_gravity_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
 int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT Q)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_gravity_closed_lanes(qa + (long)k * 2, base, Q + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_gravity_closed(qa + (long)i * 2, base, Q + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         singular += fivebar_gravity_closed(qa + (long)k * 2, base, Q + (long)k * 2);
     return singular;
 }
@@ -1915,14 +4639,30 @@ int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t11);
+    #else
     const double S2 = sin(t11);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t11);
+    #else
     const double C2 = cos(t11);
+    #endif
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double t14 = -t13 - t2;
     const double t16 = q4 + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t16);
+    #else
     const double S4 = sin(t16);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t16);
+    #else
     const double C4 = cos(t16);
+    #endif
     const double t17 = 0.3*C3;
     const double t18 = 0.3*S3;
     const double t19 = C4*t17 - S4*t18;
@@ -2010,11 +4750,184 @@ int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau
     return 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_ddm_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_ddm_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdda)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double qda_[2][FIVEBAR_LANES];
+    double tau_[2][FIVEBAR_LANES];
+    double qdda_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qda_[j][l] = qda[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            tau_[j][l] = tau[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV133 = qda_[0][l]*qda_[0][l];
+        const double DV333 = qda_[1][l]*qda_[1][l];
+        const double t1 = 0.25*S1;
+        const double t2 = 0.25*C1;
+        const double t3 = 0.25*S3;
+        const double t4 = t3 - 0.2;
+        const double t5 = 0.25*C3;
+        const double DL11 = t1 - t4;
+        const double DL12 = -t2 + t5;
+        const double DD1 = DL11*DL11 + DL12*DL12;
+        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
+        const double HL1 = -0.25 + (0.09)/DD1;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
+        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
+        const double t7 = PL122 - t2;
+        const double t8 = PL121 + t1;
+        const double XL2 = C1*t7 - S1*t8;
+        const double YL2 = -C1*t8 - S1*t7;
+        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
+        const double t9 = PL122 - t5;
+        const double t10 = PL121 + t4;
+        const double XL4 = C3*t9 - S3*t10;
+        const double YL4 = -C3*t10 - S3*t9;
+        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
+        const double t11 = q2 - 0.3398369094541218;
+        const double TRA2_ = t11;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t12 = 0.3*C2;
+        const double t13 = C1*t12 - 0.3*S1*S2;
+        const double t14 = -t13 - t2;
+        const double t16 = q4 + 0.339836909454122;
+        const double TRA3_ = t16;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t17 = 0.3*C3;
+        const double t18 = 0.3*S3;
+        const double t19 = C4*t17 - S4*t18;
+        const double t20 = t19 + t5;
+        const double t21 = 0.3*C1*S2 + S1*t12;
+        const double t22 = t1 + t21;
+        const double t23 = C4*t18 + S4*t17;
+        const double t24 = t23 + t3;
+        const double DJ1 = -t13*t23 + t19*t21;
+        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = IJ1*t23;
+        const double MI112 = -IJ1*t19;
+        const double MI121 = IJ1*t21;
+        const double MI122 = -IJ1*t13;
+        const double W21 = -MI111*t14 + MI112*t22;
+        const double W41 = -MI121*t14 + MI122*t22;
+        const double W23_2 = -MI111*t20 - MI112*t24;
+        const double W43_2 = -MI121*t20 - MI122*t24;
+        const double qd2 = W21*qda_[0][l] + W23_2*qda_[1][l];
+        const double qd4 = W41*qda_[0][l] + W43_2*qda_[1][l];
+        const double t32 = qda_[0][l] + qd2;
+        const double t33 = qda_[1][l] + qd4;
+        const double GL11 = qda_[0][l]*(qda_[0][l]*t22 + qd2*t21) + qd2*t21*t32 + qda_[1][l]*(-qda_[1][l]*t24 - qd4*t23) - qd4*t23*t33;
+        const double GL12 = qda_[0][l]*(qda_[0][l]*t14 - qd2*t13) - qd2*t13*t32 + qda_[1][l]*(qda_[1][l]*t20 + qd4*t19) + qd4*t19*t33;
+        const double WD2 = -GL11*MI111 - GL12*MI112;
+        const double WD4 = -GL11*MI121 - GL12*MI122;
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double t30 = -0.25*DV133 + VP11;
+        const double VP21 = C2*t30 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*t30;
+        const double VP31 = 9.81*C3;
+        const double VP32 = -9.81*S3;
+        const double t31 = -0.25*DV333 + VP31;
+        const double VP41 = C4*t31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*t31;
+        const double DV433 = t33*t33;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double DV233 = t32*t32;
+        const double F21 = -DV233*base[6] - base[7]*WD2;
+        const double F22 = -DV233*base[7] + base[6]*WD2;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5];
+        const double No33 = base[11]*VP32 - base[12]*VP31;
+        const double F41 = -DV433*base[16] - base[17]*WD4;
+        const double F42 = -DV433*base[17] + base[16]*WD4;
+        const double No43 = base[16]*VP42 - base[17]*VP41 + WD4*base[15];
+        const double FDI42 = C4*F42 + F41*S4;
+        const double N33 = 0.25*FDI42 + No33 + No43;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.25*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qda_[0][l]) > 0) - ((qda_[0][l]) < 0)) + base[4]*qda_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
+        const double GAM3 = base[13]*(((qda_[1][l]) > 0) - ((qda_[1][l]) < 0)) + base[14]*qda_[1][l] + N33;
+        const double GAM4 = base[18]*(((qd4) > 0) - ((qd4) < 0)) + base[19]*qd4 + No43;
+        const double AS4X = C4*base[16] - base[17]*S4;
+        const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
+        const double AS2X = C2*base[6] - base[7]*S2;
+        const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
+        const double AN21Z = 0.25*AS2X + base[5];
+        const double AN43Z = 0.25*AS4X + base[15];
+        const double AG11 = AN21Z*W21 + JC1ZZ;
+        const double AG12 = AN21Z*W23_2;
+        const double AG21 = AN21Z + W21*base[5];
+        const double AG22 = W23_2*base[5];
+        const double AG32 = AN43Z*W43_2 + JC3ZZ;
+        const double AG41 = W41*base[15];
+        const double AG42 = AN43Z + W43_2*base[15];
+        const double AA11 = AG11 + AG21*W21 + AG41*W41;
+        bad_ |= !(fabs(AA11) > FIVEBAR_SINGULAR_EPS);
+        const double AA12 = AG12 + AG22*W21 + AG42*W41;
+        const double AA22 = AG22*W23_2 + AG32 + AG42*W43_2;
+        const double DI1 = 1.0/AA11;
+        const double L21 = AA12*DI1;
+        const double DL2 = -AA11*L21*L21 + AA22;
+        bad_ |= !(fabs(DL2) > FIVEBAR_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double R1 = -GAM1 - GAM2*W21 - GAM4*W41 + tau_[0][l];
+        const double R2 = -GAM2*W23_2 - GAM3 - GAM4*W43_2 + tau_[1][l];
+        const double Y2 = -L21*R1 + R2;
+        const double QDDA2 = DI2*Y2;
+        const double QDDA1 = DI1*R1 - L21*QDDA2;
+        qdda_[0][l] = QDDA1;
+        qdda_[1][l] = QDDA2;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qdda[2 * l + j] = qdda_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_ddm_closed on count states, one after the other (row k of qa, qda, tau and of the outputs at k times their size). */
 int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdda)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_ddm_closed_lanes(qa + (long)k * 2, qda + (long)k * 2, tau + (long)k * 2, base, qdda + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_ddm_closed(qa + (long)i * 2, qda + (long)i * 2, tau + (long)i * 2, base, qdda + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         singular += fivebar_ddm_closed(qa + (long)k * 2, qda + (long)k * 2, tau + (long)k * 2, base, qdda + (long)k * 2);
     return singular;
 }
@@ -2067,14 +4980,30 @@ int fivebar_regressor_closed(const double qa[2], const double qda[2], const doub
     const double YL4 = -C3*t10 - S3*t9;
     const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
     const double t11 = q2 - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S2 = fivebar_sin1(t11);
+    #else
     const double S2 = sin(t11);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C2 = fivebar_cos1(t11);
+    #else
     const double C2 = cos(t11);
+    #endif
     const double t12 = 0.3*C2;
     const double t13 = C1*t12 - 0.3*S1*S2;
     const double t14 = -t13 - t2;
     const double t16 = q4 + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S4 = fivebar_sin1(t16);
+    #else
     const double S4 = sin(t16);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C4 = fivebar_cos1(t16);
+    #else
     const double C4 = cos(t16);
+    #endif
     const double t17 = 0.3*C3;
     const double t18 = 0.3*S3;
     const double t19 = C4*t17 - S4*t18;
@@ -2166,11 +5095,190 @@ int fivebar_regressor_closed(const double qa[2], const double qda[2], const doub
     return 0;
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_regressor_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_regressor_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, double *FIVEBAR_RESTRICT Phi)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double qda_[2][FIVEBAR_LANES];
+    double qdda_[2][FIVEBAR_LANES];
+    double Phi_[38][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qda_[j][l] = qda[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qdda_[j][l] = qdda[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV133 = qda_[0][l]*qda_[0][l];
+        const double DV333 = qda_[1][l]*qda_[1][l];
+        const double dGAM1_FS1 = (((qda_[0][l]) > 0) - ((qda_[0][l]) < 0));
+        const double dGAM3_FS3 = (((qda_[1][l]) > 0) - ((qda_[1][l]) < 0));
+        const double t1 = 0.25*S1;
+        const double t2 = 0.25*C1;
+        const double t3 = 0.25*S3;
+        const double t4 = t3 - 0.2;
+        const double t5 = 0.25*C3;
+        const double DL11 = t1 - t4;
+        const double DL12 = -t2 + t5;
+        const double DD1 = DL11*DL11 + DL12*DL12;
+        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
+        const double HL1 = -0.25 + (0.09)/DD1;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
+        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
+        const double t7 = PL122 - t2;
+        const double t8 = PL121 + t1;
+        const double XL2 = C1*t7 - S1*t8;
+        const double YL2 = -C1*t8 - S1*t7;
+        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
+        const double t9 = PL122 - t5;
+        const double t10 = PL121 + t4;
+        const double XL4 = C3*t9 - S3*t10;
+        const double YL4 = -C3*t10 - S3*t9;
+        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
+        const double t11 = q2 - 0.3398369094541218;
+        const double TRA2_ = t11;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S2 = TR2_.s;
+        const double C2 = TR2_.c;
+        const double t12 = 0.3*C2;
+        const double t13 = C1*t12 - 0.3*S1*S2;
+        const double t14 = -t13 - t2;
+        const double t16 = q4 + 0.339836909454122;
+        const double TRA3_ = t16;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double t17 = 0.3*C3;
+        const double t18 = 0.3*S3;
+        const double t19 = C4*t17 - S4*t18;
+        const double t20 = t19 + t5;
+        const double t21 = 0.3*C1*S2 + S1*t12;
+        const double t22 = t1 + t21;
+        const double t23 = C4*t18 + S4*t17;
+        const double t24 = t23 + t3;
+        const double DJ1 = -t13*t23 + t19*t21;
+        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = IJ1*t23;
+        const double MI112 = -IJ1*t19;
+        const double MI121 = IJ1*t21;
+        const double MI122 = -IJ1*t13;
+        const double W21 = -MI111*t14 + MI112*t22;
+        const double W41 = -MI121*t14 + MI122*t22;
+        const double W23_2 = -MI111*t20 - MI112*t24;
+        const double W43_2 = -MI121*t20 - MI122*t24;
+        const double qd2 = W21*qda_[0][l] + W23_2*qda_[1][l];
+        const double qd4 = W41*qda_[0][l] + W43_2*qda_[1][l];
+        const double t34 = qda_[0][l] + qd2;
+        const double t35 = qda_[1][l] + qd4;
+        const double GL11 = qda_[0][l]*(qda_[0][l]*t22 + qd2*t21) + qd2*t21*t34 + qda_[1][l]*(-qda_[1][l]*t24 - qd4*t23) - qd4*t23*t35;
+        const double GL12 = qda_[0][l]*(qda_[0][l]*t14 - qd2*t13) - qd2*t13*t34 + qda_[1][l]*(qda_[1][l]*t20 + qd4*t19) + qd4*t19*t35;
+        const double WD2 = -GL11*MI111 - GL12*MI112;
+        const double WD4 = -GL11*MI121 - GL12*MI122;
+        const double qdd2 = W21*qdda_[0][l] + W23_2*qdda_[1][l] + WD2;
+        const double qdd4 = W41*qdda_[0][l] + W43_2*qdda_[1][l] + WD4;
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double WP23 = qdda_[0][l] + qdd2;
+        const double t31 = -0.25*DV133 + VP11;
+        const double t32 = VP12 + 0.25*qdda_[0][l];
+        const double VP21 = C2*t31 + S2*t32;
+        const double VP22 = C2*t32 - S2*t31;
+        const double VP31 = 9.81*C3;
+        const double VP32 = -9.81*S3;
+        const double WP43 = qdda_[1][l] + qdd4;
+        const double VP41 = C4*(-0.25*DV333 + VP31) + S4*(VP32 + 0.25*qdda_[1][l]);
+        const double DV433 = t35*t35;
+        const double DV233 = t34*t34;
+        const double dFDI41_MX4 = -C4*DV433 - S4*WP43;
+        const double dN33_MY4 = -VP41 + 0.25*dFDI41_MX4;
+        const double dFDI21_MX2 = -C2*DV233 - S2*WP23;
+        const double dFDI21_MY2 = -C2*WP23 + DV233*S2;
+        const double dN13_MX2 = VP22 - 0.25*dFDI21_MY2;
+        const double dN13_MY2 = -VP21 + 0.25*dFDI21_MX2;
+        const double dGAM2_FS2 = (((qd2) > 0) - ((qd2) < 0));
+        const double dGAM4_FS4 = (((qd4) > 0) - ((qd4) < 0));
+        Phi_[0][l] = qdda_[0][l];
+        Phi_[1][l] = VP12;
+        Phi_[2][l] = -VP11;
+        Phi_[3][l] = dGAM1_FS1;
+        Phi_[4][l] = qda_[0][l];
+        Phi_[5][l] = W21*WP23 + WP23;
+        Phi_[6][l] = VP22*W21 + dN13_MX2;
+        Phi_[7][l] = -VP21*W21 + dN13_MY2;
+        Phi_[8][l] = W21*dGAM2_FS2;
+        Phi_[9][l] = W21*qd2;
+        Phi_[10][l] = 0;
+        Phi_[11][l] = 0;
+        Phi_[12][l] = 0;
+        Phi_[13][l] = 0;
+        Phi_[14][l] = 0;
+        Phi_[15][l] = W41*WP43;
+        Phi_[16][l] = -VP41*W41;
+        Phi_[17][l] = W41*dGAM4_FS4;
+        Phi_[18][l] = W41*qd4;
+        Phi_[19][l] = 0;
+        Phi_[20][l] = 0;
+        Phi_[21][l] = 0;
+        Phi_[22][l] = 0;
+        Phi_[23][l] = 0;
+        Phi_[24][l] = W23_2*WP23;
+        Phi_[25][l] = VP22*W23_2;
+        Phi_[26][l] = -VP21*W23_2;
+        Phi_[27][l] = W23_2*dGAM2_FS2;
+        Phi_[28][l] = W23_2*qd2;
+        Phi_[29][l] = qdda_[1][l];
+        Phi_[30][l] = VP32;
+        Phi_[31][l] = -VP31;
+        Phi_[32][l] = dGAM3_FS3;
+        Phi_[33][l] = qda_[1][l];
+        Phi_[34][l] = W43_2*WP43 + WP43;
+        Phi_[35][l] = -VP41*W43_2 + dN33_MY4;
+        Phi_[36][l] = W43_2*dGAM4_FS4;
+        Phi_[37][l] = W43_2*qd4;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 38; ++j)
+            Phi[38 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_regressor_closed on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
 int fivebar_regressor_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, double *FIVEBAR_RESTRICT Phi)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_regressor_closed_lanes(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, Phi + (long)k * 38))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_regressor_closed(qa + (long)i * 2, qda + (long)i * 2, qdda + (long)i * 2, Phi + (long)i * 38);
+#endif
+    for (; k < count; ++k)
         singular += fivebar_regressor_closed(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, Phi + (long)k * 38);
     return singular;
 }
@@ -2202,9 +5310,61 @@ void fivebar_base_parameters_closed(const double chi[20], double chi_closed[19])
     chi_closed[18] = chi[19];
 }
 
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_base_parameters_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_base_parameters_closed_lanes(const double *FIVEBAR_RESTRICT chi, double *FIVEBAR_RESTRICT chi_closed)
+{
+    double chi_[20][FIVEBAR_LANES];
+    double chi_closed_[19][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 20; ++j)
+            chi_[j][l] = chi[20 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double t1 = 0.208333333333*chi_[16][l];
+        const double t2 = 0.833333333333*chi_[16][l];
+        const double t3 = 0.3*chi_[16][l];
+        chi_closed_[0][l] = chi_[0][l] + t1;
+        chi_closed_[1][l] = chi_[1][l] + t2;
+        chi_closed_[2][l] = chi_[2][l];
+        chi_closed_[3][l] = chi_[3][l];
+        chi_closed_[4][l] = chi_[4][l];
+        chi_closed_[5][l] = chi_[5][l] + t3;
+        chi_closed_[6][l] = chi_[6][l] + chi_[16][l];
+        chi_closed_[7][l] = chi_[7][l];
+        chi_closed_[8][l] = chi_[8][l];
+        chi_closed_[9][l] = chi_[9][l];
+        chi_closed_[10][l] = chi_[10][l] - t1;
+        chi_closed_[11][l] = chi_[11][l] - t2;
+        chi_closed_[12][l] = chi_[12][l];
+        chi_closed_[13][l] = chi_[13][l];
+        chi_closed_[14][l] = chi_[14][l];
+        chi_closed_[15][l] = chi_[15][l] - t3;
+        chi_closed_[16][l] = chi_[17][l];
+        chi_closed_[17][l] = chi_[18][l];
+        chi_closed_[18][l] = chi_[19][l];
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 19; ++j)
+            chi_closed[19 * l + j] = chi_closed_[j][l];
+    return bad_;
+}
+#endif
+
 /* fivebar_base_parameters_closed on count states, one after the other (row k of chi and of the outputs at k times their size). */
 void fivebar_base_parameters_closed_batch(int count, const double *FIVEBAR_RESTRICT chi, double *FIVEBAR_RESTRICT chi_closed)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_base_parameters_closed_lanes(chi + (long)k * 20, chi_closed + (long)k * 19))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_base_parameters_closed(chi + (long)i * 20, chi_closed + (long)i * 19);
+#endif
+    for (; k < count; ++k)
         fivebar_base_parameters_closed(chi + (long)k * 20, chi_closed + (long)k * 19);
 }

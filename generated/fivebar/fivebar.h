@@ -18,6 +18,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of fivebar.c (all off by default, which is plain C99 calling libm):
+ *   -DFIVEBAR_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DFIVEBAR_VECTOR_BATCH=1  the _batch functions evaluate FIVEBAR_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          FIVEBAR_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef FIVEBAR_H
 #define FIVEBAR_H
@@ -81,7 +91,7 @@ extern "C" {
  */
 void fivebar_dgm(const double q[4], double T[16]);
 /** fivebar_dgm_batch: fivebar_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_dgm gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_dgm gives (see the build options above). */
 void fivebar_dgm_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T);
 
 /**
@@ -94,7 +104,7 @@ void fivebar_dgm_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVE
  */
 void fivebar_dgm_frame_2(const double q[4], double T[16]);
 /** fivebar_dgm_frame_2_batch: fivebar_dgm_frame_2 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_dgm_frame_2 gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_dgm_frame_2 gives (see the build options above). */
 void fivebar_dgm_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T);
 
 /**
@@ -107,7 +117,7 @@ void fivebar_dgm_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, doub
  */
 void fivebar_transforms(const double q[4], double T[80]);
 /** fivebar_transforms_batch: fivebar_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_transforms gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_transforms gives (see the build options above). */
 void fivebar_transforms_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T);
 
 /**
@@ -120,7 +130,7 @@ void fivebar_transforms_batch(int count, const double *FIVEBAR_RESTRICT q, doubl
  */
 void fivebar_jacobian(const double q[4], double J[24]);
 /** fivebar_jacobian_batch: fivebar_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_jacobian gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_jacobian gives (see the build options above). */
 void fivebar_jacobian_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J);
 
 /**
@@ -133,7 +143,7 @@ void fivebar_jacobian_batch(int count, const double *FIVEBAR_RESTRICT q, double 
  */
 void fivebar_jacobian_frame_2(const double q[4], double J[24]);
 /** fivebar_jacobian_frame_2_batch: fivebar_jacobian_frame_2 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_jacobian_frame_2 gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_jacobian_frame_2 gives (see the build options above). */
 void fivebar_jacobian_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J);
 
 /**
@@ -147,7 +157,7 @@ void fivebar_jacobian_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q,
  */
 void fivebar_velocity(const double q[4], const double qd[4], double V[6]);
 /** fivebar_velocity_batch: fivebar_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_velocity gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_velocity gives (see the build options above). */
 void fivebar_velocity_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, double *FIVEBAR_RESTRICT V);
 
 /**
@@ -161,7 +171,7 @@ void fivebar_velocity_batch(int count, const double *FIVEBAR_RESTRICT q, const d
  */
 void fivebar_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6]);
 /** fivebar_jdot_qdot_batch: fivebar_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_jdot_qdot gives (see the build options above). */
 void fivebar_jdot_qdot_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, double *FIVEBAR_RESTRICT Jdqd);
 
 /**
@@ -176,7 +186,7 @@ void fivebar_jdot_qdot_batch(int count, const double *FIVEBAR_RESTRICT q, const 
  */
 void fivebar_acceleration(const double q[4], const double qd[4], const double qdd[4], double A[6]);
 /** fivebar_acceleration_batch: fivebar_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_acceleration gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_acceleration gives (see the build options above). */
 void fivebar_acceleration_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, double *FIVEBAR_RESTRICT A);
 
 /**
@@ -192,7 +202,7 @@ void fivebar_acceleration_batch(int count, const double *FIVEBAR_RESTRICT q, con
  */
 void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], const double base[20], double tau[4]);
 /** fivebar_idm_batch: fivebar_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_idm gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_idm gives (see the build options above). */
 void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[20], double *FIVEBAR_RESTRICT tau);
 
 /**
@@ -208,7 +218,7 @@ void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double
  */
 void fivebar_idm_standard(const double q[4], const double qd[4], const double qdd[4], const double std[50], double tau[4]);
 /** fivebar_idm_standard_batch: fivebar_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_idm_standard gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_idm_standard gives (see the build options above). */
 void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[50], double *FIVEBAR_RESTRICT tau);
 
 /**
@@ -225,7 +235,7 @@ void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, con
  */
 void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[20], double tau[4]);
 /** fivebar_idm_wrench_batch: fivebar_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_idm_wrench gives (see the build options above). */
 void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau);
 
 /**
@@ -242,7 +252,7 @@ void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const
  */
 void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[20], double tau[4]);
 /** fivebar_idm_wrench_frame_2_batch: fivebar_idm_wrench_frame_2 on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_idm_wrench_frame_2 gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_idm_wrench_frame_2 gives (see the build options above). */
 void fivebar_idm_wrench_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau);
 
 /**
@@ -266,7 +276,7 @@ void fivebar_base_parameters(const double std[50], double base[20]);
  */
 void fivebar_inertia(const double q[4], const double base[20], double A[16]);
 /** fivebar_inertia_batch: fivebar_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_inertia gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_inertia gives (see the build options above). */
 void fivebar_inertia_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT A);
 
 /**
@@ -280,7 +290,7 @@ void fivebar_inertia_batch(int count, const double *FIVEBAR_RESTRICT q, const do
  */
 void fivebar_gravity(const double q[4], const double base[20], double Q[4]);
 /** fivebar_gravity_batch: fivebar_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_gravity gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_gravity gives (see the build options above). */
 void fivebar_gravity_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT Q);
 
 /**
@@ -295,7 +305,7 @@ void fivebar_gravity_batch(int count, const double *FIVEBAR_RESTRICT q, const do
  */
 void fivebar_coriolis(const double q[4], const double qd[4], const double base[20], double C[16]);
 /** fivebar_coriolis_batch: fivebar_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_coriolis gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_coriolis gives (see the build options above). */
 void fivebar_coriolis_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT C);
 
 /**
@@ -310,7 +320,7 @@ void fivebar_coriolis_batch(int count, const double *FIVEBAR_RESTRICT q, const d
  */
 void fivebar_h(const double q[4], const double qd[4], const double base[20], double H[4]);
 /** fivebar_h_batch: fivebar_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_h gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_h gives (see the build options above). */
 void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT H);
 
 /**
@@ -329,7 +339,7 @@ void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *
 int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], const double base[20], double qdd[4]);
 /** fivebar_ddm_batch: fivebar_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 4, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_ddm gives (see the build options above). */
 int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdd);
 
 /**
@@ -344,7 +354,7 @@ int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double 
  */
 void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4], double Phi[80]);
 /** fivebar_regressor_batch: fivebar_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_regressor gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_regressor gives (see the build options above). */
 void fivebar_regressor_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, double *FIVEBAR_RESTRICT Phi);
 
 /**
@@ -360,7 +370,7 @@ void fivebar_regressor_batch(int count, const double *FIVEBAR_RESTRICT q, const 
 int fivebar_passive(const double qa[2], double qp[2]);
 /** fivebar_passive_batch: fivebar_passive on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_passive gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_passive gives (see the build options above). */
 int fivebar_passive_batch(int count, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT qp);
 
 /**
@@ -376,7 +386,7 @@ int fivebar_passive_batch(int count, const double *FIVEBAR_RESTRICT qa, double *
 int fivebar_loop_jacobian(const double qa[2], double W[4]);
 /** fivebar_loop_jacobian_batch: fivebar_loop_jacobian on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_loop_jacobian gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_loop_jacobian gives (see the build options above). */
 int fivebar_loop_jacobian_batch(int count, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT W);
 
 /**
@@ -395,7 +405,7 @@ int fivebar_loop_jacobian_batch(int count, const double *FIVEBAR_RESTRICT qa, do
 int fivebar_loop_rates(const double qa[2], const double qda[2], const double qdda[2], double qdp[2], double qddp[2]);
 /** fivebar_loop_rates_batch: fivebar_loop_rates on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_loop_rates gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_loop_rates gives (see the build options above). */
 int fivebar_loop_rates_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, double *FIVEBAR_RESTRICT qdp, double *FIVEBAR_RESTRICT qddp);
 
 /**
@@ -411,7 +421,7 @@ int fivebar_loop_rates_batch(int count, const double *FIVEBAR_RESTRICT qa, const
 int fivebar_dgm_closed(const double qa[2], double T[16]);
 /** fivebar_dgm_closed_batch: fivebar_dgm_closed on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_dgm_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_dgm_closed gives (see the build options above). */
 int fivebar_dgm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT T);
 
 /**
@@ -430,7 +440,7 @@ int fivebar_dgm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, doubl
 int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdda[2], const double base[20], double tau[2]);
 /** fivebar_idm_closed_batch: fivebar_idm_closed on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_idm_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_idm_closed gives (see the build options above). */
 int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[20], double *FIVEBAR_RESTRICT tau);
 
 /**
@@ -447,7 +457,7 @@ int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const
 int fivebar_inertia_closed(const double qa[2], const double base[20], double A[4]);
 /** fivebar_inertia_closed_batch: fivebar_inertia_closed on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_inertia_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_inertia_closed gives (see the build options above). */
 int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT A);
 
 /**
@@ -464,7 +474,7 @@ int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, c
 int fivebar_gravity_closed(const double qa[2], const double base[20], double Q[2]);
 /** fivebar_gravity_closed_batch: fivebar_gravity_closed on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_gravity_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_gravity_closed gives (see the build options above). */
 int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT Q);
 
 /**
@@ -483,7 +493,7 @@ int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, c
 int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau[2], const double base[20], double qdda[2]);
 /** fivebar_ddm_closed_batch: fivebar_ddm_closed on count states in one call. Row k of qa, qda, tau and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_ddm_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_ddm_closed gives (see the build options above). */
 int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdda);
 
 /**
@@ -501,7 +511,7 @@ int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const
 int fivebar_regressor_closed(const double qa[2], const double qda[2], const double qdda[2], double Phi[38]);
 /** fivebar_regressor_closed_batch: fivebar_regressor_closed on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_regressor_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_regressor_closed gives (see the build options above). */
 int fivebar_regressor_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, double *FIVEBAR_RESTRICT Phi);
 
 /**
@@ -514,7 +524,7 @@ int fivebar_regressor_closed_batch(int count, const double *FIVEBAR_RESTRICT qa,
  */
 void fivebar_base_parameters_closed(const double chi[20], double chi_closed[19]);
 /** fivebar_base_parameters_closed_batch: fivebar_base_parameters_closed on count states in one call. Row k of chi and of
- * every output is at k times its size (chi + k * 20, ...); parameters are shared. Each state gives exactly what fivebar_base_parameters_closed gives. */
+ * every output is at k times its size (chi + k * 20, ...); parameters are shared. Each state gives exactly what fivebar_base_parameters_closed gives (see the build options above). */
 void fivebar_base_parameters_closed_batch(int count, const double *FIVEBAR_RESTRICT chi, double *FIVEBAR_RESTRICT chi_closed);
 
 #ifdef __cplusplus

@@ -6,13 +6,77 @@
 #ifndef FOURBAR_VECTOR_TRIG
 #define FOURBAR_VECTOR_TRIG 0
 #endif
+#ifndef FOURBAR_VECTOR_BATCH
+#define FOURBAR_VECTOR_BATCH 0
+#endif
+#if FOURBAR_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef FOURBAR_LANES
+#define FOURBAR_LANES 8
+#endif
+#endif
+#if FOURBAR_VECTOR_TRIG || FOURBAR_VECTOR_BATCH
+#if defined(__GNUC__)
+#define FOURBAR_INLINE static inline __attribute__((always_inline))
+#else
+#define FOURBAR_INLINE static inline
+#endif
+typedef struct { double s, c; } fourbar_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+FOURBAR_INLINE fourbar_sc fourbar_sincos1(double x)
+{
+    fourbar_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
+#if FOURBAR_VECTOR_TRIG
+/* One cosine by the kernel (cos beyond |x| = 1000 or for a non-finite angle). */
+FOURBAR_INLINE double fourbar_cos1(double x)
+{
+    return fabs(x) <= 1000.0 ? fourbar_sincos1(x).c : cos(x);
+}
+/* One sine by the kernel (sin beyond |x| = 1000 or for a non-finite angle). */
+FOURBAR_INLINE double fourbar_sin1(double x)
+{
+    return fabs(x) <= 1000.0 ? fourbar_sincos1(x).s : sin(x);
+}
+#endif
 #if FOURBAR_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DFOURBAR_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void fourbar_sincos(int n, const double *FOURBAR_RESTRICT x,
                            double *FOURBAR_RESTRICT s, double *FOURBAR_RESTRICT c)
 {
@@ -27,32 +91,9 @@ static void fourbar_sincos(int n, const double *FOURBAR_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const fourbar_sc v = fourbar_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -61,8 +102,16 @@ static void fourbar_sincos(int n, const double *FOURBAR_RESTRICT x,
 void fourbar_dgm(const double q[3], double T[16])
 {
     const double t1 = q[2] + 1.79132958771573;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t1);
+    #else
     const double S3 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t1);
+    #else
     const double C3 = cos(t1);
+    #endif
     const double Px04 = 0.2*C3 + 0.3;
     const double Py04 = 0.2*S3;
     T[0] = C3;
@@ -83,10 +132,64 @@ void fourbar_dgm(const double q[3], double T[16])
     T[15] = 1;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_dgm on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_dgm_lanes(const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT T)
+{
+    double q_[3][FOURBAR_LANES];
+    double T_[16][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double t1 = q_[2][l] + 1.79132958771573;
+        const double TRA0_ = t1;
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S3 = TR0_.s;
+        const double C3 = TR0_.c;
+        const double Px04 = 0.2*C3 + 0.3;
+        const double Py04 = 0.2*S3;
+        T_[0][l] = C3;
+        T_[1][l] = -S3;
+        T_[2][l] = 0;
+        T_[3][l] = Px04;
+        T_[4][l] = S3;
+        T_[5][l] = C3;
+        T_[6][l] = 0;
+        T_[7][l] = Py04;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fourbar_dgm_batch(int count, const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_dgm_lanes(q + (long)k * 3, T + (long)k * 16))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_dgm(q + (long)i * 3, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         fourbar_dgm(q + (long)k * 3, T + (long)k * 16);
 }
 
@@ -104,8 +207,16 @@ void fourbar_dgm_frame_2(const double q[3], double T[16])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[0] + q[1] + 0.8956647938578651;
+    #if FOURBAR_VECTOR_TRIG
+    const double S12 = fourbar_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C12 = fourbar_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double Px02 = 0.1*C1;
     const double Py02 = 0.1*S1;
     T[0] = C12;
@@ -126,10 +237,69 @@ void fourbar_dgm_frame_2(const double q[3], double T[16])
     T[15] = 1;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_dgm_frame_2 on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_dgm_frame_2_lanes(const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT T)
+{
+    double q_[3][FOURBAR_LANES];
+    double T_[16][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[0][l] + q_[1][l] + 0.8956647938578651;
+        const double TRA1_ = t1;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S12 = TR1_.s;
+        const double C12 = TR1_.c;
+        const double Px02 = 0.1*C1;
+        const double Py02 = 0.1*S1;
+        T_[0][l] = C12;
+        T_[1][l] = -S12;
+        T_[2][l] = 0;
+        T_[3][l] = Px02;
+        T_[4][l] = S12;
+        T_[5][l] = C12;
+        T_[6][l] = 0;
+        T_[7][l] = Py02;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_dgm_frame_2 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fourbar_dgm_frame_2_batch(int count, const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_dgm_frame_2_lanes(q + (long)k * 3, T + (long)k * 16))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_dgm_frame_2(q + (long)i * 3, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         fourbar_dgm_frame_2(q + (long)k * 3, T + (long)k * 16);
 }
 
@@ -148,12 +318,28 @@ void fourbar_transforms(const double q[3], double T[64])
     #endif
     const double t1 = q[0] + q[1] + 0.8956647938578651;
     const double t2 = q[2] + 1.79132958771573;
+    #if FOURBAR_VECTOR_TRIG
+    const double S12 = fourbar_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C12 = fourbar_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double Px02 = 0.1*C1;
     const double Py02 = 0.1*S1;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t2);
+    #else
     const double S3 = sin(t2);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t2);
+    #else
     const double C3 = cos(t2);
+    #endif
     const double Px04 = 0.2*C3 + 0.3;
     const double Py04 = 0.2*S3;
     T[0] = C1;
@@ -222,10 +408,125 @@ void fourbar_transforms(const double q[3], double T[64])
     T[63] = 1;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_transforms on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_transforms_lanes(const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT T)
+{
+    double q_[3][FOURBAR_LANES];
+    double T_[64][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[0][l] + q_[1][l] + 0.8956647938578651;
+        const double t2 = q_[2][l] + 1.79132958771573;
+        const double TRA1_ = t1;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S12 = TR1_.s;
+        const double C12 = TR1_.c;
+        const double Px02 = 0.1*C1;
+        const double Py02 = 0.1*S1;
+        const double TRA2_ = t2;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double Px04 = 0.2*C3 + 0.3;
+        const double Py04 = 0.2*S3;
+        T_[0][l] = C1;
+        T_[1][l] = -S1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = S1;
+        T_[5][l] = C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = C12;
+        T_[17][l] = -S12;
+        T_[18][l] = 0;
+        T_[19][l] = Px02;
+        T_[20][l] = S12;
+        T_[21][l] = C12;
+        T_[22][l] = 0;
+        T_[23][l] = Py02;
+        T_[24][l] = 0;
+        T_[25][l] = 0;
+        T_[26][l] = 1;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = C3;
+        T_[33][l] = -S3;
+        T_[34][l] = 0;
+        T_[35][l] = 0.3;
+        T_[36][l] = S3;
+        T_[37][l] = C3;
+        T_[38][l] = 0;
+        T_[39][l] = 0;
+        T_[40][l] = 0;
+        T_[41][l] = 0;
+        T_[42][l] = 1;
+        T_[43][l] = 0;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = C3;
+        T_[49][l] = -S3;
+        T_[50][l] = 0;
+        T_[51][l] = Px04;
+        T_[52][l] = S3;
+        T_[53][l] = C3;
+        T_[54][l] = 0;
+        T_[55][l] = Py04;
+        T_[56][l] = 0;
+        T_[57][l] = 0;
+        T_[58][l] = 1;
+        T_[59][l] = 0;
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 64; ++j)
+            T[64 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fourbar_transforms_batch(int count, const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_transforms_lanes(q + (long)k * 3, T + (long)k * 64))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_transforms(q + (long)i * 3, T + (long)i * 64);
+#endif
+    for (; k < count; ++k)
         fourbar_transforms(q + (long)k * 3, T + (long)k * 64);
 }
 
@@ -233,8 +534,16 @@ void fourbar_transforms_batch(int count, const double *FOURBAR_RESTRICT q, doubl
 void fourbar_jacobian(const double q[3], double J[18])
 {
     const double t1 = q[2] + 1.79132958771573;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t1);
+    #else
     const double S3 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t1);
+    #else
     const double C3 = cos(t1);
+    #endif
     const double J13 = -0.2*S3;
     const double J23 = 0.2*C3;
     J[0] = 0;
@@ -257,10 +566,66 @@ void fourbar_jacobian(const double q[3], double J[18])
     J[17] = 1;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_jacobian on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_jacobian_lanes(const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT J)
+{
+    double q_[3][FOURBAR_LANES];
+    double J_[18][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double t1 = q_[2][l] + 1.79132958771573;
+        const double TRA0_ = t1;
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S3 = TR0_.s;
+        const double C3 = TR0_.c;
+        const double J13 = -0.2*S3;
+        const double J23 = 0.2*C3;
+        J_[0][l] = 0;
+        J_[1][l] = 0;
+        J_[2][l] = J13;
+        J_[3][l] = 0;
+        J_[4][l] = 0;
+        J_[5][l] = J23;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 1;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 18; ++j)
+            J[18 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fourbar_jacobian_batch(int count, const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_jacobian_lanes(q + (long)k * 3, J + (long)k * 18))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_jacobian(q + (long)i * 3, J + (long)i * 18);
+#endif
+    for (; k < count; ++k)
         fourbar_jacobian(q + (long)k * 3, J + (long)k * 18);
 }
 
@@ -299,10 +664,65 @@ void fourbar_jacobian_frame_2(const double q[3], double J[18])
     J[17] = 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_jacobian_frame_2 on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_jacobian_frame_2_lanes(const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT J)
+{
+    double q_[3][FOURBAR_LANES];
+    double J_[18][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double Px02 = 0.1*C1;
+        const double Py02 = 0.1*S1;
+        J_[0][l] = -Py02;
+        J_[1][l] = 0;
+        J_[2][l] = 0;
+        J_[3][l] = Px02;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 1;
+        J_[16][l] = 1;
+        J_[17][l] = 0;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 18; ++j)
+            J[18 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_jacobian_frame_2 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fourbar_jacobian_frame_2_batch(int count, const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_jacobian_frame_2_lanes(q + (long)k * 3, J + (long)k * 18))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_jacobian_frame_2(q + (long)i * 3, J + (long)i * 18);
+#endif
+    for (; k < count; ++k)
         fourbar_jacobian_frame_2(q + (long)k * 3, J + (long)k * 18);
 }
 
@@ -311,8 +731,16 @@ void fourbar_velocity(const double q[3], const double qd[3], double V[6])
 {
     const double t1 = q[2] + 1.79132958771573;
     const double V42 = 0.2*qd[2];
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t1);
+    #else
     const double S3 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t1);
+    #else
     const double C3 = cos(t1);
+    #endif
     V[0] = -S3*V42;
     V[1] = C3*V42;
     V[2] = 0;
@@ -321,10 +749,57 @@ void fourbar_velocity(const double q[3], const double qd[3], double V[6])
     V[5] = qd[2];
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_velocity on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_velocity_lanes(const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, double *FOURBAR_RESTRICT V)
+{
+    double q_[3][FOURBAR_LANES];
+    double qd_[3][FOURBAR_LANES];
+    double V_[6][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double t1 = q_[2][l] + 1.79132958771573;
+        const double V42 = 0.2*qd_[2][l];
+        const double TRA0_ = t1;
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S3 = TR0_.s;
+        const double C3 = TR0_.c;
+        V_[0][l] = -S3*V42;
+        V_[1][l] = C3*V42;
+        V_[2][l] = 0;
+        V_[3][l] = 0;
+        V_[4][l] = 0;
+        V_[5][l] = qd_[2][l];
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void fourbar_velocity_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, double *FOURBAR_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_velocity_lanes(q + (long)k * 3, qd + (long)k * 3, V + (long)k * 6))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_velocity(q + (long)i * 3, qd + (long)i * 3, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         fourbar_velocity(q + (long)k * 3, qd + (long)k * 3, V + (long)k * 6);
 }
 
@@ -333,8 +808,16 @@ void fourbar_jdot_qdot(const double q[3], const double qd[3], double Jdqd[6])
 {
     const double t1 = q[2] + 1.79132958771573;
     const double DV333 = qd[2]*qd[2];
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t1);
+    #else
     const double S3 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t1);
+    #else
     const double C3 = cos(t1);
+    #endif
     const double VP41 = -0.2*DV333;
     Jdqd[0] = C3*VP41;
     Jdqd[1] = S3*VP41;
@@ -344,10 +827,58 @@ void fourbar_jdot_qdot(const double q[3], const double qd[3], double Jdqd[6])
     Jdqd[5] = 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_jdot_qdot on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_jdot_qdot_lanes(const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, double *FOURBAR_RESTRICT Jdqd)
+{
+    double q_[3][FOURBAR_LANES];
+    double qd_[3][FOURBAR_LANES];
+    double Jdqd_[6][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double t1 = q_[2][l] + 1.79132958771573;
+        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double TRA0_ = t1;
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S3 = TR0_.s;
+        const double C3 = TR0_.c;
+        const double VP41 = -0.2*DV333;
+        Jdqd_[0][l] = C3*VP41;
+        Jdqd_[1][l] = S3*VP41;
+        Jdqd_[2][l] = 0;
+        Jdqd_[3][l] = 0;
+        Jdqd_[4][l] = 0;
+        Jdqd_[5][l] = 0;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void fourbar_jdot_qdot_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, double *FOURBAR_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_jdot_qdot_lanes(q + (long)k * 3, qd + (long)k * 3, Jdqd + (long)k * 6))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_jdot_qdot(q + (long)i * 3, qd + (long)i * 3, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         fourbar_jdot_qdot(q + (long)k * 3, qd + (long)k * 3, Jdqd + (long)k * 6);
 }
 
@@ -357,8 +888,16 @@ void fourbar_acceleration(const double q[3], const double qd[3], const double qd
     const double t1 = q[2] + 1.79132958771573;
     const double DV333 = qd[2]*qd[2];
     const double VP42 = 0.2*qdd[2];
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t1);
+    #else
     const double S3 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t1);
+    #else
     const double C3 = cos(t1);
+    #endif
     const double VP41 = -0.2*DV333;
     A[0] = C3*VP41 - S3*VP42;
     A[1] = C3*VP42 + S3*VP41;
@@ -368,10 +907,63 @@ void fourbar_acceleration(const double q[3], const double qd[3], const double qd
     A[5] = qdd[2];
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_acceleration on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_acceleration_lanes(const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, double *FOURBAR_RESTRICT A)
+{
+    double q_[3][FOURBAR_LANES];
+    double qd_[3][FOURBAR_LANES];
+    double qdd_[3][FOURBAR_LANES];
+    double A_[6][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double t1 = q_[2][l] + 1.79132958771573;
+        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double VP42 = 0.2*qdd_[2][l];
+        const double TRA0_ = t1;
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S3 = TR0_.s;
+        const double C3 = TR0_.c;
+        const double VP41 = -0.2*DV333;
+        A_[0][l] = C3*VP41 - S3*VP42;
+        A_[1][l] = C3*VP42 + S3*VP41;
+        A_[2][l] = 0;
+        A_[3][l] = 0;
+        A_[4][l] = 0;
+        A_[5][l] = qdd_[2][l];
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void fourbar_acceleration_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, double *FOURBAR_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_acceleration_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, A + (long)k * 6))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_acceleration(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         fourbar_acceleration(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, A + (long)k * 6);
 }
 
@@ -395,14 +987,30 @@ void fourbar_idm(const double q[3], const double qd[3], const double qdd[3], con
     const double t4 = q[2] + 1.79132958771573;
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t2 = -0.1*DV133 + VP11;
     const double t3 = VP12 + 0.1*qdd[0];
     const double VP21 = C2*t2 + S2*t3;
     const double VP22 = C2*t3 - S2*t2;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t4);
+    #else
     const double S3 = sin(t4);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t4);
+    #else
     const double C3 = cos(t4);
+    #endif
     const double VP31 = 9.81*S3;
     const double VP32 = 9.81*C3;
     const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd[0];
@@ -421,10 +1029,90 @@ void fourbar_idm(const double q[3], const double qd[3], const double qdd[3], con
     tau[2] = GAM3;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_idm on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_idm_lanes(const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double base[15], double *FOURBAR_RESTRICT tau)
+{
+    double q_[3][FOURBAR_LANES];
+    double qd_[3][FOURBAR_LANES];
+    double qdd_[3][FOURBAR_LANES];
+    double tau_[3][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[1][l] + 0.8956647938578651;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double t4 = q_[2][l] + 1.79132958771573;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double TRA1_ = t1;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t2 = -0.1*DV133 + VP11;
+        const double t3 = VP12 + 0.1*qdd_[0][l];
+        const double VP21 = C2*t2 + S2*t3;
+        const double VP22 = C2*t3 - S2*t2;
+        const double TRA2_ = t4;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double VP31 = 9.81*S3;
+        const double VP32 = 9.81*C3;
+        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd_[0][l];
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6] - base[7]*WP23;
+        const double F22 = -DV233*base[7] + base[6]*WP23;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
+        const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd_[2][l];
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.1*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + No33;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau[3 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void fourbar_idm_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double base[15], double *FOURBAR_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_idm_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, base, tau + (long)k * 3))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_idm(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, base, tau + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         fourbar_idm(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, base, tau + (long)k * 3);
 }
 
@@ -448,14 +1136,30 @@ void fourbar_idm_standard(const double q[3], const double qd[3], const double qd
     const double t4 = q[2] + 1.79132958771573;
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t2 = -0.1*DV133 + VP11;
     const double t3 = VP12 + 0.1*qdd[0];
     const double VP21 = C2*t2 + S2*t3;
     const double VP22 = C2*t3 - S2*t2;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t4);
+    #else
     const double S3 = sin(t4);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t4);
+    #else
     const double C3 = cos(t4);
+    #endif
     const double VP31 = 9.81*S3;
     const double VP32 = 9.81*C3;
     const double No13 = std[6]*VP12 - std[7]*VP11 + std[5]*qdd[0];
@@ -474,10 +1178,90 @@ void fourbar_idm_standard(const double q[3], const double qd[3], const double qd
     tau[2] = GAM3;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_idm_standard on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_idm_standard_lanes(const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double std[37], double *FOURBAR_RESTRICT tau)
+{
+    double q_[3][FOURBAR_LANES];
+    double qd_[3][FOURBAR_LANES];
+    double qdd_[3][FOURBAR_LANES];
+    double tau_[3][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[1][l] + 0.8956647938578651;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double t4 = q_[2][l] + 1.79132958771573;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double TRA1_ = t1;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t2 = -0.1*DV133 + VP11;
+        const double t3 = VP12 + 0.1*qdd_[0][l];
+        const double VP21 = C2*t2 + S2*t3;
+        const double VP22 = C2*t3 - S2*t2;
+        const double TRA2_ = t4;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double VP31 = 9.81*S3;
+        const double VP32 = 9.81*C3;
+        const double No13 = std[6]*VP12 - std[7]*VP11 + std[5]*qdd_[0][l];
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23;
+        const double F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23;
+        const double No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18];
+        const double No33 = std[31]*VP32 - std[32]*VP31 + std[30]*qdd_[2][l];
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.1*FDI22 + No13 + No23;
+        const double GAM1 = std[11]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + std[12]*qd_[0][l] + std[10]*qdd_[0][l] + N13;
+        const double GAM2 = std[23]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + std[24]*qd_[1][l] + No23;
+        const double GAM3 = std[35]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + std[36]*qd_[2][l] + No33;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau[3 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void fourbar_idm_standard_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double std[37], double *FOURBAR_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_idm_standard_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, std, tau + (long)k * 3))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_idm_standard(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, std, tau + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         fourbar_idm_standard(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, std, tau + (long)k * 3);
 }
 
@@ -501,14 +1285,30 @@ void fourbar_idm_wrench(const double q[3], const double qd[3], const double qdd[
     const double t4 = q[2] + 1.79132958771573;
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t2 = -0.1*DV133 + VP11;
     const double t3 = VP12 + 0.1*qdd[0];
     const double VP21 = C2*t2 + S2*t3;
     const double VP22 = C2*t3 - S2*t2;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t4);
+    #else
     const double S3 = sin(t4);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t4);
+    #else
     const double C3 = cos(t4);
+    #endif
     const double VP31 = 9.81*S3;
     const double VP32 = 9.81*C3;
     const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd[0];
@@ -528,10 +1328,95 @@ void fourbar_idm_wrench(const double q[3], const double qd[3], const double qdd[
     tau[2] = GAM3;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_idm_wrench on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_idm_wrench_lanes(const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[15], double *FOURBAR_RESTRICT tau)
+{
+    double q_[3][FOURBAR_LANES];
+    double qd_[3][FOURBAR_LANES];
+    double qdd_[3][FOURBAR_LANES];
+    double fe_[6][FOURBAR_LANES];
+    double tau_[3][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[1][l] + 0.8956647938578651;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double t4 = q_[2][l] + 1.79132958771573;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double TRA1_ = t1;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t2 = -0.1*DV133 + VP11;
+        const double t3 = VP12 + 0.1*qdd_[0][l];
+        const double VP21 = C2*t2 + S2*t3;
+        const double VP22 = C2*t3 - S2*t2;
+        const double TRA2_ = t4;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double VP31 = 9.81*S3;
+        const double VP32 = 9.81*C3;
+        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd_[0][l];
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6] - base[7]*WP23;
+        const double F22 = -DV233*base[7] + base[6]*WP23;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
+        const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd_[2][l];
+        const double N33 = 0.2*fe_[1][l] + fe_[5][l] + No33;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.1*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + N33;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau[3 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void fourbar_idm_wrench_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[15], double *FOURBAR_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_idm_wrench_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, base, tau + (long)k * 3))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_idm_wrench(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, fe + (long)i * 6, base, tau + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         fourbar_idm_wrench(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, base, tau + (long)k * 3);
 }
 
@@ -555,14 +1440,30 @@ void fourbar_idm_wrench_frame_2(const double q[3], const double qd[3], const dou
     const double t4 = q[2] + 1.79132958771573;
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t2 = -0.1*DV133 + VP11;
     const double t3 = VP12 + 0.1*qdd[0];
     const double VP21 = C2*t2 + S2*t3;
     const double VP22 = C2*t3 - S2*t2;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t4);
+    #else
     const double S3 = sin(t4);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t4);
+    #else
     const double C3 = cos(t4);
+    #endif
     const double VP31 = 9.81*S3;
     const double VP32 = 9.81*C3;
     const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd[0];
@@ -584,10 +1485,97 @@ void fourbar_idm_wrench_frame_2(const double q[3], const double qd[3], const dou
     tau[2] = GAM3;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_idm_wrench_frame_2 on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_idm_wrench_frame_2_lanes(const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[15], double *FOURBAR_RESTRICT tau)
+{
+    double q_[3][FOURBAR_LANES];
+    double qd_[3][FOURBAR_LANES];
+    double qdd_[3][FOURBAR_LANES];
+    double fe_[6][FOURBAR_LANES];
+    double tau_[3][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[1][l] + 0.8956647938578651;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double t4 = q_[2][l] + 1.79132958771573;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double TRA1_ = t1;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t2 = -0.1*DV133 + VP11;
+        const double t3 = VP12 + 0.1*qdd_[0][l];
+        const double VP21 = C2*t2 + S2*t3;
+        const double VP22 = C2*t3 - S2*t2;
+        const double TRA2_ = t4;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double VP31 = 9.81*S3;
+        const double VP32 = 9.81*C3;
+        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd_[0][l];
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6] - base[7]*WP23;
+        const double F22 = -DV233*base[7] + base[6]*WP23;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
+        const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd_[2][l];
+        const double E21 = F21 + fe_[0][l];
+        const double E22 = F22 + fe_[1][l];
+        const double N23 = fe_[5][l] + No23;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = 0.1*FDI22 + N23 + No13;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + N23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + No33;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau[3 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_idm_wrench_frame_2 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void fourbar_idm_wrench_frame_2_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[15], double *FOURBAR_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_idm_wrench_frame_2_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, base, tau + (long)k * 3))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_idm_wrench_frame_2(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, fe + (long)i * 6, base, tau + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         fourbar_idm_wrench_frame_2(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, base, tau + (long)k * 3);
 }
 
@@ -615,8 +1603,16 @@ void fourbar_base_parameters(const double std[37], double base[15])
 void fourbar_inertia(const double q[3], const double base[15], double A[9])
 {
     const double t1 = q[1] + 0.8956647938578651;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double AS2X = C2*base[6] - base[7]*S2;
     const double JC1ZZ = 0.2*AS2X + base[5] + base[0];
     const double AN21Z = 0.1*AS2X + base[5];
@@ -631,10 +1627,58 @@ void fourbar_inertia(const double q[3], const double base[15], double A[9])
     A[8] = base[10];
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_inertia on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_inertia_lanes(const double *FOURBAR_RESTRICT q, const double base[15], double *FOURBAR_RESTRICT A)
+{
+    double q_[3][FOURBAR_LANES];
+    double A_[9][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double t1 = q_[1][l] + 0.8956647938578651;
+        const double TRA0_ = t1;
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double AS2X = C2*base[6] - base[7]*S2;
+        const double JC1ZZ = 0.2*AS2X + base[5] + base[0];
+        const double AN21Z = 0.1*AS2X + base[5];
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = AN21Z;
+        A_[2][l] = 0;
+        A_[3][l] = AN21Z;
+        A_[4][l] = base[5];
+        A_[5][l] = 0;
+        A_[6][l] = 0;
+        A_[7][l] = 0;
+        A_[8][l] = base[10];
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 9; ++j)
+            A[9 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fourbar_inertia_batch(int count, const double *FOURBAR_RESTRICT q, const double base[15], double *FOURBAR_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_inertia_lanes(q + (long)k * 3, base, A + (long)k * 9))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_inertia(q + (long)i * 3, base, A + (long)i * 9);
+#endif
+    for (; k < count; ++k)
         fourbar_inertia(q + (long)k * 3, base, A + (long)k * 9);
 }
 
@@ -655,12 +1699,28 @@ void fourbar_gravity(const double q[3], const double base[15], double Q[3])
     const double t2 = q[2] + 1.79132958771573;
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double VP21 = C2*VP11 + S2*VP12;
     const double VP22 = C2*VP12 - S2*VP11;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t2);
+    #else
     const double S3 = sin(t2);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t2);
+    #else
     const double C3 = cos(t2);
+    #endif
     const double VP31 = 9.81*S3;
     const double VP32 = 9.81*C3;
     const double No13 = base[1]*VP12 - base[2]*VP11;
@@ -672,10 +1732,70 @@ void fourbar_gravity(const double q[3], const double base[15], double Q[3])
     Q[2] = No33;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_gravity on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_gravity_lanes(const double *FOURBAR_RESTRICT q, const double base[15], double *FOURBAR_RESTRICT Q)
+{
+    double q_[3][FOURBAR_LANES];
+    double Q_[3][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[1][l] + 0.8956647938578651;
+        const double t2 = q_[2][l] + 1.79132958771573;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double TRA1_ = t1;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double VP21 = C2*VP11 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*VP11;
+        const double TRA2_ = t2;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double VP31 = 9.81*S3;
+        const double VP32 = 9.81*C3;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double No23 = base[6]*VP22 - base[7]*VP21;
+        const double No33 = base[11]*VP32 - base[12]*VP31;
+        const double N13 = No13 + No23;
+        Q_[0][l] = N13;
+        Q_[1][l] = No23;
+        Q_[2][l] = No33;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            Q[3 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void fourbar_gravity_batch(int count, const double *FOURBAR_RESTRICT q, const double base[15], double *FOURBAR_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_gravity_lanes(q + (long)k * 3, base, Q + (long)k * 3))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_gravity(q + (long)i * 3, base, Q + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         fourbar_gravity(q + (long)k * 3, base, Q + (long)k * 3);
 }
 
@@ -683,8 +1803,16 @@ void fourbar_gravity_batch(int count, const double *FOURBAR_RESTRICT q, const do
 void fourbar_coriolis(const double q[3], const double qd[3], const double base[15], double C[9])
 {
     const double t1 = q[1] + 0.8956647938578651;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double AS2Y = C2*base[7] + base[6]*S2;
     const double JC1XY = -0.1*AS2Y;
     const double dJC1YY_2 = -0.2*AS2Y;
@@ -703,10 +1831,66 @@ void fourbar_coriolis(const double q[3], const double qd[3], const double base[1
     C[8] = 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_coriolis on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_coriolis_lanes(const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[15], double *FOURBAR_RESTRICT C)
+{
+    double q_[3][FOURBAR_LANES];
+    double qd_[3][FOURBAR_LANES];
+    double C_[9][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double t1 = q_[1][l] + 0.8956647938578651;
+        const double TRA0_ = t1;
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double AS2Y = C2*base[7] + base[6]*S2;
+        const double JC1XY = -0.1*AS2Y;
+        const double dJC1YY_2 = -0.2*AS2Y;
+        const double t2 = (0.5)*dJC1YY_2;
+        const double CC11 = qd_[1][l]*t2;
+        const double t3 = qd_[0][l]*t2;
+        const double CC12 = JC1XY*qd_[1][l] + t3;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = 0;
+        C_[3][l] = -t3;
+        C_[4][l] = 0;
+        C_[5][l] = 0;
+        C_[6][l] = 0;
+        C_[7][l] = 0;
+        C_[8][l] = 0;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 9; ++j)
+            C[9 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void fourbar_coriolis_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[15], double *FOURBAR_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_coriolis_lanes(q + (long)k * 3, qd + (long)k * 3, base, C + (long)k * 9))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_coriolis(q + (long)i * 3, qd + (long)i * 3, base, C + (long)i * 9);
+#endif
+    for (; k < count; ++k)
         fourbar_coriolis(q + (long)k * 3, qd + (long)k * 3, base, C + (long)k * 9);
 }
 
@@ -729,13 +1913,29 @@ void fourbar_h(const double q[3], const double qd[3], const double base[15], dou
     const double t3 = q[2] + 1.79132958771573;
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t2 = -0.1*DV133 + VP11;
     const double VP21 = C2*t2 + S2*VP12;
     const double VP22 = C2*VP12 - S2*t2;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t3);
+    #else
     const double S3 = sin(t3);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t3);
+    #else
     const double C3 = cos(t3);
+    #endif
     const double VP31 = 9.81*S3;
     const double VP32 = 9.81*C3;
     const double No13 = base[1]*VP12 - base[2]*VP11;
@@ -754,10 +1954,84 @@ void fourbar_h(const double q[3], const double qd[3], const double base[15], dou
     H[2] = GAM3;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_h on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_h_lanes(const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[15], double *FOURBAR_RESTRICT H)
+{
+    double q_[3][FOURBAR_LANES];
+    double qd_[3][FOURBAR_LANES];
+    double H_[3][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[1][l] + 0.8956647938578651;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double t3 = q_[2][l] + 1.79132958771573;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double TRA1_ = t1;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t2 = -0.1*DV133 + VP11;
+        const double VP21 = C2*t2 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*t2;
+        const double TRA2_ = t3;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double VP31 = 9.81*S3;
+        const double VP32 = 9.81*C3;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6];
+        const double F22 = -DV233*base[7];
+        const double No23 = base[6]*VP22 - base[7]*VP21;
+        const double No33 = base[11]*VP32 - base[12]*VP31;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.1*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + No33;
+        H_[0][l] = GAM1;
+        H_[1][l] = GAM2;
+        H_[2][l] = GAM3;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            H[3 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void fourbar_h_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[15], double *FOURBAR_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_h_lanes(q + (long)k * 3, qd + (long)k * 3, base, H + (long)k * 3))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_h(q + (long)i * 3, qd + (long)i * 3, base, H + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         fourbar_h(q + (long)k * 3, qd + (long)k * 3, base, H + (long)k * 3);
 }
 
@@ -781,13 +2055,29 @@ int fourbar_ddm(const double q[3], const double qd[3], const double tau[3], cons
     const double DI3 = 1.0/base[10];
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t2 = -0.1*DV133 + VP11;
     const double VP21 = C2*t2 + S2*VP12;
     const double VP22 = C2*VP12 - S2*t2;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t3);
+    #else
     const double S3 = sin(t3);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t3);
+    #else
     const double C3 = cos(t3);
+    #endif
     const double VP31 = 9.81*S3;
     const double VP32 = 9.81*C3;
     const double No13 = base[1]*VP12 - base[2]*VP11;
@@ -823,11 +2113,105 @@ int fourbar_ddm(const double q[3], const double qd[3], const double tau[3], cons
     return 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_ddm on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_ddm_lanes(const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT tau, const double base[15], double *FOURBAR_RESTRICT qdd)
+{
+    double q_[3][FOURBAR_LANES];
+    double qd_[3][FOURBAR_LANES];
+    double tau_[3][FOURBAR_LANES];
+    double qdd_[3][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau_[j][l] = tau[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[1][l] + 0.8956647938578651;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double t3 = q_[2][l] + 1.79132958771573;
+        const double DI3 = 1.0/base[10];
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double TRA1_ = t1;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t2 = -0.1*DV133 + VP11;
+        const double VP21 = C2*t2 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*t2;
+        const double TRA2_ = t3;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double VP31 = 9.81*S3;
+        const double VP32 = 9.81*C3;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6];
+        const double F22 = -DV233*base[7];
+        const double No23 = base[6]*VP22 - base[7]*VP21;
+        const double No33 = base[11]*VP32 - base[12]*VP31;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.1*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + No33;
+        const double AS2X = C2*base[6] - base[7]*S2;
+        const double JC1ZZ = 0.2*AS2X + base[5] + base[0];
+        bad_ |= !(fabs(JC1ZZ) > FOURBAR_SINGULAR_EPS);
+        const double AN21Z = 0.1*AS2X + base[5];
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = AN21Z*DI1;
+        const double DL2 = -JC1ZZ*L21*L21 + base[5];
+        bad_ |= !(fabs(DL2) > FOURBAR_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double R1 = -GAM1 + tau_[0][l];
+        const double R2 = -GAM2 + tau_[1][l];
+        const double R3 = -GAM3 + tau_[2][l];
+        const double Y2 = -L21*R1 + R2;
+        const double QDD3 = DI3*R3;
+        const double QDD2 = DI2*Y2;
+        const double QDD1 = DI1*R1 - L21*QDD2;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd[3 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int fourbar_ddm_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT tau, const double base[15], double *FOURBAR_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_ddm_lanes(q + (long)k * 3, qd + (long)k * 3, tau + (long)k * 3, base, qdd + (long)k * 3))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                singular += fourbar_ddm(q + (long)i * 3, qd + (long)i * 3, tau + (long)i * 3, base, qdd + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         singular += fourbar_ddm(q + (long)k * 3, qd + (long)k * 3, tau + (long)k * 3, base, qdd + (long)k * 3);
     return singular;
 }
@@ -855,14 +2239,30 @@ void fourbar_regressor(const double q[3], const double qd[3], const double qdd[3
     const double dGAM3_FS3 = (((qd[2]) > 0) - ((qd[2]) < 0));
     const double VP11 = 9.81*S1;
     const double VP12 = 9.81*C1;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t1);
+    #else
     const double S2 = sin(t1);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t1);
+    #else
     const double C2 = cos(t1);
+    #endif
     const double t3 = -0.1*DV133 + VP11;
     const double t4 = VP12 + 0.1*qdd[0];
     const double VP21 = C2*t3 + S2*t4;
     const double VP22 = C2*t4 - S2*t3;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t5);
+    #else
     const double S3 = sin(t5);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t5);
+    #else
     const double C3 = cos(t5);
+    #endif
     const double VP31 = 9.81*S3;
     const double VP32 = 9.81*C3;
     const double DV233 = W23*W23;
@@ -917,10 +2317,129 @@ void fourbar_regressor(const double q[3], const double qd[3], const double qdd[3
     Phi[44] = qd[2];
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_regressor on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_regressor_lanes(const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, double *FOURBAR_RESTRICT Phi)
+{
+    double q_[3][FOURBAR_LANES];
+    double qd_[3][FOURBAR_LANES];
+    double qdd_[3][FOURBAR_LANES];
+    double Phi_[45][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[1][l] + 0.8956647938578651;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double t5 = q_[2][l] + 1.79132958771573;
+        const double dGAM1_FS1 = (((qd_[0][l]) > 0) - ((qd_[0][l]) < 0));
+        const double dGAM2_FS2 = (((qd_[1][l]) > 0) - ((qd_[1][l]) < 0));
+        const double dGAM3_FS3 = (((qd_[2][l]) > 0) - ((qd_[2][l]) < 0));
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double TRA1_ = t1;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t3 = -0.1*DV133 + VP11;
+        const double t4 = VP12 + 0.1*qdd_[0][l];
+        const double VP21 = C2*t3 + S2*t4;
+        const double VP22 = C2*t4 - S2*t3;
+        const double TRA2_ = t5;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double VP31 = 9.81*S3;
+        const double VP32 = 9.81*C3;
+        const double DV233 = W23*W23;
+        const double dFDI21_MX2 = -C2*DV233 - S2*WP23;
+        const double dFDI21_MY2 = -C2*WP23 + DV233*S2;
+        const double dN13_MX2 = VP22 - 0.1*dFDI21_MY2;
+        const double dN13_MY2 = -VP21 + 0.1*dFDI21_MX2;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = VP12;
+        Phi_[2][l] = -VP11;
+        Phi_[3][l] = dGAM1_FS1;
+        Phi_[4][l] = qd_[0][l];
+        Phi_[5][l] = WP23;
+        Phi_[6][l] = dN13_MX2;
+        Phi_[7][l] = dN13_MY2;
+        Phi_[8][l] = 0;
+        Phi_[9][l] = 0;
+        Phi_[10][l] = 0;
+        Phi_[11][l] = 0;
+        Phi_[12][l] = 0;
+        Phi_[13][l] = 0;
+        Phi_[14][l] = 0;
+        Phi_[15][l] = 0;
+        Phi_[16][l] = 0;
+        Phi_[17][l] = 0;
+        Phi_[18][l] = 0;
+        Phi_[19][l] = 0;
+        Phi_[20][l] = WP23;
+        Phi_[21][l] = VP22;
+        Phi_[22][l] = -VP21;
+        Phi_[23][l] = dGAM2_FS2;
+        Phi_[24][l] = qd_[1][l];
+        Phi_[25][l] = 0;
+        Phi_[26][l] = 0;
+        Phi_[27][l] = 0;
+        Phi_[28][l] = 0;
+        Phi_[29][l] = 0;
+        Phi_[30][l] = 0;
+        Phi_[31][l] = 0;
+        Phi_[32][l] = 0;
+        Phi_[33][l] = 0;
+        Phi_[34][l] = 0;
+        Phi_[35][l] = 0;
+        Phi_[36][l] = 0;
+        Phi_[37][l] = 0;
+        Phi_[38][l] = 0;
+        Phi_[39][l] = 0;
+        Phi_[40][l] = qdd_[2][l];
+        Phi_[41][l] = VP32;
+        Phi_[42][l] = -VP31;
+        Phi_[43][l] = dGAM3_FS3;
+        Phi_[44][l] = qd_[2][l];
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 45; ++j)
+            Phi[45 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void fourbar_regressor_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, double *FOURBAR_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_regressor_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, Phi + (long)k * 45))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_regressor(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, Phi + (long)i * 45);
+#endif
+    for (; k < count; ++k)
         fourbar_regressor(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, Phi + (long)k * 45);
 }
 
@@ -962,11 +2481,67 @@ int fourbar_passive(const double qa[1], double qp[2])
     return 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_passive on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_passive_lanes(const double *FOURBAR_RESTRICT qa, double *FOURBAR_RESTRICT qp)
+{
+    double qa_[1][FOURBAR_LANES];
+    double qp_[2][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = 0.1*C1;
+        const double t2 = 0.1*S1;
+        const double DL11 = 0.3 - t1;
+        const double DD1 = DL11*DL11 + t2*t2;
+        bad_ |= !(fabs(DD1) > FOURBAR_SINGULAR_EPS);
+        const double t3 = 1.0/DD1;
+        const double KL11 = (0.5)*t3*(DD1 + 0.0225);
+        const double HL1 = -KL11*KL11 + (0.0625)*t3;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FOURBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = DL11*KL11 + KL12*t2 + t1;
+        const double PL122 = DL11*KL12 - KL11*t2 + t2;
+        const double t4 = PL121 - t1;
+        const double t5 = PL122 - t2;
+        const double XL2 = C1*t4 + S1*t5;
+        const double YL2 = C1*t5 - S1*t4;
+        const double q2 = atan2(-0.19515618744994997*XL2 + 0.15624999999999997*YL2, 0.15624999999999997*XL2 + 0.19515618744994997*YL2);
+        const double XL3 = PL121 - 0.3;
+        const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
+        qp_[0][l] = q2;
+        qp_[1][l] = q3;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp[2 * l + j] = qp_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_passive on count states, one after the other (row k of qa and of the outputs at k times their size). */
 int fourbar_passive_batch(int count, const double *FOURBAR_RESTRICT qa, double *FOURBAR_RESTRICT qp)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_passive_lanes(qa + (long)k * 1, qp + (long)k * 2))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                singular += fourbar_passive(qa + (long)i * 1, qp + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         singular += fourbar_passive(qa + (long)k * 1, qp + (long)k * 2);
     return singular;
 }
@@ -1005,18 +2580,34 @@ int fourbar_loop_jacobian(const double qa[1], double W[2])
     const double XL3 = PL121 - 0.3;
     const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
     const double t6 = q2 + 0.8956647938578651;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t6);
+    #else
     const double S2 = sin(t6);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t6);
+    #else
     const double C2 = cos(t6);
+    #endif
     const double t7 = 0.25*C1;
     const double t8 = 0.25*S1;
     const double t9 = C2*t8 + S2*t7;
     const double JL111 = -t2 - t9;
     const double t10 = q3 + 1.79132958771573;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t10);
+    #else
     const double S3 = sin(t10);
+    #endif
     const double JL113 = 0.2*S3;
     const double t11 = C2*t7 - S2*t8;
     const double JL121 = t1 + t11;
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t10);
+    #else
     const double C3 = cos(t10);
+    #endif
     const double JL123 = -0.2*C3;
     const double DJ1 = -JL113*t11 - JL123*t9;
     if (!(fabs(DJ1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) W[k] = 0; return 1; }
@@ -1032,11 +2623,96 @@ int fourbar_loop_jacobian(const double qa[1], double W[2])
     return 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_loop_jacobian on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_loop_jacobian_lanes(const double *FOURBAR_RESTRICT qa, double *FOURBAR_RESTRICT W)
+{
+    double qa_[1][FOURBAR_LANES];
+    double W_[2][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = 0.1*C1;
+        const double t2 = 0.1*S1;
+        const double DL11 = 0.3 - t1;
+        const double DD1 = DL11*DL11 + t2*t2;
+        bad_ |= !(fabs(DD1) > FOURBAR_SINGULAR_EPS);
+        const double t3 = 1.0/DD1;
+        const double KL11 = (0.5)*t3*(DD1 + 0.0225);
+        const double HL1 = -KL11*KL11 + (0.0625)*t3;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FOURBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = DL11*KL11 + KL12*t2 + t1;
+        const double PL122 = DL11*KL12 - KL11*t2 + t2;
+        const double t4 = PL121 - t1;
+        const double t5 = PL122 - t2;
+        const double XL2 = C1*t4 + S1*t5;
+        const double YL2 = C1*t5 - S1*t4;
+        const double q2 = atan2(-0.19515618744994997*XL2 + 0.15624999999999997*YL2, 0.15624999999999997*XL2 + 0.19515618744994997*YL2);
+        const double XL3 = PL121 - 0.3;
+        const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
+        const double t6 = q2 + 0.8956647938578651;
+        const double TRA1_ = t6;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t7 = 0.25*C1;
+        const double t8 = 0.25*S1;
+        const double t9 = C2*t8 + S2*t7;
+        const double JL111 = -t2 - t9;
+        const double t10 = q3 + 1.79132958771573;
+        const double TRA2_ = t10;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double JL113 = 0.2*S3;
+        const double t11 = C2*t7 - S2*t8;
+        const double JL121 = t1 + t11;
+        const double C3 = TR2_.c;
+        const double JL123 = -0.2*C3;
+        const double DJ1 = -JL113*t11 - JL123*t9;
+        bad_ |= !(fabs(DJ1) > FOURBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = IJ1*JL123;
+        const double MI112 = -IJ1*JL113;
+        const double MI121 = -IJ1*t11;
+        const double MI122 = -IJ1*t9;
+        const double W21 = -JL111*MI111 - JL121*MI112;
+        const double W31 = -JL111*MI121 - JL121*MI122;
+        W_[0][l] = W21;
+        W_[1][l] = W31;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            W[2 * l + j] = W_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_loop_jacobian on count states, one after the other (row k of qa and of the outputs at k times their size). */
 int fourbar_loop_jacobian_batch(int count, const double *FOURBAR_RESTRICT qa, double *FOURBAR_RESTRICT W)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_loop_jacobian_lanes(qa + (long)k * 1, W + (long)k * 2))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                singular += fourbar_loop_jacobian(qa + (long)i * 1, W + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         singular += fourbar_loop_jacobian(qa + (long)k * 1, W + (long)k * 2);
     return singular;
 }
@@ -1075,18 +2751,34 @@ int fourbar_loop_rates(const double qa[1], const double qda[1], const double qdd
     const double XL3 = PL121 - 0.3;
     const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
     const double t6 = q2 + 0.8956647938578651;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t6);
+    #else
     const double S2 = sin(t6);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t6);
+    #else
     const double C2 = cos(t6);
+    #endif
     const double t7 = 0.25*C1;
     const double t8 = 0.25*S1;
     const double t9 = C2*t8 + S2*t7;
     const double t10 = -t2 - t9;
     const double t12 = q3 + 1.79132958771573;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t12);
+    #else
     const double S3 = sin(t12);
+    #endif
     const double t13 = 0.2*S3;
     const double t14 = C2*t7 - S2*t8;
     const double t15 = t1 + t14;
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t12);
+    #else
     const double C3 = cos(t12);
+    #endif
     const double t16 = 0.2*C3;
     const double DJ1 = -t13*t14 + t16*t9;
     if (!(fabs(DJ1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdp[k] = 0; for (int k = 0; k < 2; ++k) qddp[k] = 0; return 1; }
@@ -1114,11 +2806,120 @@ int fourbar_loop_rates(const double qa[1], const double qda[1], const double qdd
     return 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_loop_rates on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_loop_rates_lanes(const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, double *FOURBAR_RESTRICT qdp, double *FOURBAR_RESTRICT qddp)
+{
+    double qa_[1][FOURBAR_LANES];
+    double qda_[1][FOURBAR_LANES];
+    double qdda_[1][FOURBAR_LANES];
+    double qdp_[2][FOURBAR_LANES];
+    double qddp_[2][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qda_[j][l] = qda[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qdda_[j][l] = qdda[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = 0.1*C1;
+        const double t2 = 0.1*S1;
+        const double DL11 = 0.3 - t1;
+        const double DD1 = DL11*DL11 + t2*t2;
+        bad_ |= !(fabs(DD1) > FOURBAR_SINGULAR_EPS);
+        const double t3 = 1.0/DD1;
+        const double KL11 = (0.5)*t3*(DD1 + 0.0225);
+        const double HL1 = -KL11*KL11 + (0.0625)*t3;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FOURBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = DL11*KL11 + KL12*t2 + t1;
+        const double PL122 = DL11*KL12 - KL11*t2 + t2;
+        const double t4 = PL121 - t1;
+        const double t5 = PL122 - t2;
+        const double XL2 = C1*t4 + S1*t5;
+        const double YL2 = C1*t5 - S1*t4;
+        const double q2 = atan2(-0.19515618744994997*XL2 + 0.15624999999999997*YL2, 0.15624999999999997*XL2 + 0.19515618744994997*YL2);
+        const double XL3 = PL121 - 0.3;
+        const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
+        const double t6 = q2 + 0.8956647938578651;
+        const double TRA1_ = t6;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t7 = 0.25*C1;
+        const double t8 = 0.25*S1;
+        const double t9 = C2*t8 + S2*t7;
+        const double t10 = -t2 - t9;
+        const double t12 = q3 + 1.79132958771573;
+        const double TRA2_ = t12;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double t13 = 0.2*S3;
+        const double t14 = C2*t7 - S2*t8;
+        const double t15 = t1 + t14;
+        const double C3 = TR2_.c;
+        const double t16 = 0.2*C3;
+        const double DJ1 = -t13*t14 + t16*t9;
+        bad_ |= !(fabs(DJ1) > FOURBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = -IJ1*t16;
+        const double MI112 = -IJ1*t13;
+        const double MI121 = -IJ1*t14;
+        const double MI122 = -IJ1*t9;
+        const double W21 = -MI111*t10 - MI112*t15;
+        const double W31 = -MI121*t10 - MI122*t15;
+        const double qd2 = W21*qda_[0][l];
+        const double qd3 = W31*qda_[0][l];
+        const double t17 = qd3*qd3;
+        const double t21 = qda_[0][l] + qd2;
+        const double GL11 = qda_[0][l]*(-qda_[0][l]*t15 - qd2*t14) - qd2*t14*t21 + t16*t17;
+        const double GL12 = qda_[0][l]*(qda_[0][l]*t10 - qd2*t9) - qd2*t21*t9 + t13*t17;
+        const double WD2 = -GL11*MI111 - GL12*MI112;
+        const double WD3 = -GL11*MI121 - GL12*MI122;
+        const double qdd2 = W21*qdda_[0][l] + WD2;
+        const double qdd3 = W31*qdda_[0][l] + WD3;
+        qdp_[0][l] = qd2;
+        qdp_[1][l] = qd3;
+        qddp_[0][l] = qdd2;
+        qddp_[1][l] = qdd3;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qdp[2 * l + j] = qdp_[j][l];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qddp[2 * l + j] = qddp_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_loop_rates on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
 int fourbar_loop_rates_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, double *FOURBAR_RESTRICT qdp, double *FOURBAR_RESTRICT qddp)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_loop_rates_lanes(qa + (long)k * 1, qda + (long)k * 1, qdda + (long)k * 1, qdp + (long)k * 2, qddp + (long)k * 2))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                singular += fourbar_loop_rates(qa + (long)i * 1, qda + (long)i * 1, qdda + (long)i * 1, qdp + (long)i * 2, qddp + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         singular += fourbar_loop_rates(qa + (long)k * 1, qda + (long)k * 1, qdda + (long)k * 1, qdp + (long)k * 2, qddp + (long)k * 2);
     return singular;
 }
@@ -1152,8 +2953,16 @@ int fourbar_dgm_closed(const double qa[1], double T[16])
     const double XL3 = PL121 - 0.3;
     const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
     const double t2 = q3 + 1.79132958771573;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t2);
+    #else
     const double S3 = sin(t2);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t2);
+    #else
     const double C3 = cos(t2);
+    #endif
     const double Px04 = 0.2*C3 + 0.3;
     const double Py04 = 0.2*S3;
     T[0] = C3;
@@ -1175,11 +2984,84 @@ int fourbar_dgm_closed(const double qa[1], double T[16])
     return 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_dgm_closed on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_dgm_closed_lanes(const double *FOURBAR_RESTRICT qa, double *FOURBAR_RESTRICT T)
+{
+    double qa_[1][FOURBAR_LANES];
+    double T_[16][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double PL111 = 0.1*C1;
+        const double PL112 = 0.1*S1;
+        const double DL11 = 0.3 - PL111;
+        const double DD1 = DL11*DL11 + PL112*PL112;
+        bad_ |= !(fabs(DD1) > FOURBAR_SINGULAR_EPS);
+        const double t1 = 1.0/DD1;
+        const double KL11 = (0.5)*t1*(DD1 + 0.0225);
+        const double HL1 = -KL11*KL11 + (0.0625)*t1;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FOURBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = DL11*KL11 + KL12*PL112 + PL111;
+        const double PL122 = DL11*KL12 - KL11*PL112 + PL112;
+        const double XL3 = PL121 - 0.3;
+        const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
+        const double t2 = q3 + 1.79132958771573;
+        const double TRA1_ = t2;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double Px04 = 0.2*C3 + 0.3;
+        const double Py04 = 0.2*S3;
+        T_[0][l] = C3;
+        T_[1][l] = -S3;
+        T_[2][l] = 0;
+        T_[3][l] = Px04;
+        T_[4][l] = S3;
+        T_[5][l] = C3;
+        T_[6][l] = 0;
+        T_[7][l] = Py04;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_dgm_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
 int fourbar_dgm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, double *FOURBAR_RESTRICT T)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_dgm_closed_lanes(qa + (long)k * 1, T + (long)k * 16))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                singular += fourbar_dgm_closed(qa + (long)i * 1, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         singular += fourbar_dgm_closed(qa + (long)k * 1, T + (long)k * 16);
     return singular;
 }
@@ -1219,18 +3101,34 @@ int fourbar_idm_closed(const double qa[1], const double qda[1], const double qdd
     const double XL3 = PL121 - 0.3;
     const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
     const double t6 = q2 + 0.8956647938578651;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t6);
+    #else
     const double S2 = sin(t6);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t6);
+    #else
     const double C2 = cos(t6);
+    #endif
     const double t7 = 0.25*C1;
     const double t8 = 0.25*S1;
     const double t9 = C2*t8 + S2*t7;
     const double t10 = -t2 - t9;
     const double t12 = q3 + 1.79132958771573;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t12);
+    #else
     const double S3 = sin(t12);
+    #endif
     const double t13 = 0.2*S3;
     const double t14 = C2*t7 - S2*t8;
     const double t15 = t1 + t14;
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t12);
+    #else
     const double C3 = cos(t12);
+    #endif
     const double t16 = 0.2*C3;
     const double DJ1 = -t13*t14 + t16*t9;
     if (!(fabs(DJ1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 1; ++k) tau[k] = 0; return 1; }
@@ -1275,11 +3173,134 @@ int fourbar_idm_closed(const double qa[1], const double qda[1], const double qdd
     return 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_idm_closed on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_idm_closed_lanes(const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, const double base[15], double *FOURBAR_RESTRICT tau)
+{
+    double qa_[1][FOURBAR_LANES];
+    double qda_[1][FOURBAR_LANES];
+    double qdda_[1][FOURBAR_LANES];
+    double tau_[1][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qda_[j][l] = qda[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qdda_[j][l] = qdda[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double DV133 = qda_[0][l]*qda_[0][l];
+        const double t1 = 0.1*C1;
+        const double t2 = 0.1*S1;
+        const double DL11 = 0.3 - t1;
+        const double DD1 = DL11*DL11 + t2*t2;
+        bad_ |= !(fabs(DD1) > FOURBAR_SINGULAR_EPS);
+        const double t3 = 1.0/DD1;
+        const double KL11 = (0.5)*t3*(DD1 + 0.0225);
+        const double HL1 = -KL11*KL11 + (0.0625)*t3;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FOURBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = DL11*KL11 + KL12*t2 + t1;
+        const double PL122 = DL11*KL12 - KL11*t2 + t2;
+        const double t4 = PL121 - t1;
+        const double t5 = PL122 - t2;
+        const double XL2 = C1*t4 + S1*t5;
+        const double YL2 = C1*t5 - S1*t4;
+        const double q2 = atan2(-0.19515618744994997*XL2 + 0.15624999999999997*YL2, 0.15624999999999997*XL2 + 0.19515618744994997*YL2);
+        const double XL3 = PL121 - 0.3;
+        const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
+        const double t6 = q2 + 0.8956647938578651;
+        const double TRA1_ = t6;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t7 = 0.25*C1;
+        const double t8 = 0.25*S1;
+        const double t9 = C2*t8 + S2*t7;
+        const double t10 = -t2 - t9;
+        const double t12 = q3 + 1.79132958771573;
+        const double TRA2_ = t12;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double t13 = 0.2*S3;
+        const double t14 = C2*t7 - S2*t8;
+        const double t15 = t1 + t14;
+        const double C3 = TR2_.c;
+        const double t16 = 0.2*C3;
+        const double DJ1 = -t13*t14 + t16*t9;
+        bad_ |= !(fabs(DJ1) > FOURBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = -IJ1*t16;
+        const double MI112 = -IJ1*t13;
+        const double MI121 = -IJ1*t14;
+        const double MI122 = -IJ1*t9;
+        const double W21 = -MI111*t10 - MI112*t15;
+        const double W31 = -MI121*t10 - MI122*t15;
+        const double qd2 = W21*qda_[0][l];
+        const double qd3 = W31*qda_[0][l];
+        const double t17 = qd3*qd3;
+        const double t23 = qda_[0][l] + qd2;
+        const double GL11 = qda_[0][l]*(-qda_[0][l]*t15 - qd2*t14) - qd2*t14*t23 + t16*t17;
+        const double GL12 = qda_[0][l]*(qda_[0][l]*t10 - qd2*t9) - qd2*t23*t9 + t13*t17;
+        const double WD2 = -GL11*MI111 - GL12*MI112;
+        const double WD3 = -GL11*MI121 - GL12*MI122;
+        const double qdd2 = W21*qdda_[0][l] + WD2;
+        const double qdd3 = W31*qdda_[0][l] + WD3;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double WP23 = qdda_[0][l] + qdd2;
+        const double t21 = -0.1*DV133 + VP11;
+        const double t22 = VP12 + 0.1*qdda_[0][l];
+        const double VP21 = C2*t21 + S2*t22;
+        const double VP22 = C2*t22 - S2*t21;
+        const double VP31 = 9.81*S3;
+        const double VP32 = 9.81*C3;
+        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdda_[0][l];
+        const double DV233 = t23*t23;
+        const double F21 = -DV233*base[6] - base[7]*WP23;
+        const double F22 = -DV233*base[7] + base[6]*WP23;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
+        const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd3;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.1*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qda_[0][l]) > 0) - ((qda_[0][l]) < 0)) + base[4]*qda_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
+        const double GAM3 = base[13]*(((qd3) > 0) - ((qd3) < 0)) + base[14]*qd3 + No33;
+        tau_[0][l] = GAM1 + GAM2*W21 + GAM3*W31;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            tau[1 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_idm_closed on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
 int fourbar_idm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, const double base[15], double *FOURBAR_RESTRICT tau)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_idm_closed_lanes(qa + (long)k * 1, qda + (long)k * 1, qdda + (long)k * 1, base, tau + (long)k * 1))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                singular += fourbar_idm_closed(qa + (long)i * 1, qda + (long)i * 1, qdda + (long)i * 1, base, tau + (long)i * 1);
+#endif
+    for (; k < count; ++k)
         singular += fourbar_idm_closed(qa + (long)k * 1, qda + (long)k * 1, qdda + (long)k * 1, base, tau + (long)k * 1);
     return singular;
 }
@@ -1318,18 +3339,34 @@ int fourbar_inertia_closed(const double qa[1], const double base[15], double A[1
     const double XL3 = PL121 - 0.3;
     const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
     const double t6 = q2 + 0.8956647938578651;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t6);
+    #else
     const double S2 = sin(t6);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t6);
+    #else
     const double C2 = cos(t6);
+    #endif
     const double t7 = 0.25*C1;
     const double t8 = 0.25*S1;
     const double t9 = C2*t8 + S2*t7;
     const double JL111 = -t2 - t9;
     const double t10 = q3 + 1.79132958771573;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t10);
+    #else
     const double S3 = sin(t10);
+    #endif
     const double JL113 = 0.2*S3;
     const double t11 = C2*t7 - S2*t8;
     const double JL121 = t1 + t11;
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t10);
+    #else
     const double C3 = cos(t10);
+    #endif
     const double JL123 = -0.2*C3;
     const double DJ1 = -JL113*t11 - JL123*t9;
     if (!(fabs(DJ1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 1; ++k) A[k] = 0; return 1; }
@@ -1351,11 +3388,102 @@ int fourbar_inertia_closed(const double qa[1], const double base[15], double A[1
     return 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_inertia_closed on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_inertia_closed_lanes(const double *FOURBAR_RESTRICT qa, const double base[15], double *FOURBAR_RESTRICT A)
+{
+    double qa_[1][FOURBAR_LANES];
+    double A_[1][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = 0.1*C1;
+        const double t2 = 0.1*S1;
+        const double DL11 = 0.3 - t1;
+        const double DD1 = DL11*DL11 + t2*t2;
+        bad_ |= !(fabs(DD1) > FOURBAR_SINGULAR_EPS);
+        const double t3 = 1.0/DD1;
+        const double KL11 = (0.5)*t3*(DD1 + 0.0225);
+        const double HL1 = -KL11*KL11 + (0.0625)*t3;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FOURBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = DL11*KL11 + KL12*t2 + t1;
+        const double PL122 = DL11*KL12 - KL11*t2 + t2;
+        const double t4 = PL121 - t1;
+        const double t5 = PL122 - t2;
+        const double XL2 = C1*t4 + S1*t5;
+        const double YL2 = C1*t5 - S1*t4;
+        const double q2 = atan2(-0.19515618744994997*XL2 + 0.15624999999999997*YL2, 0.15624999999999997*XL2 + 0.19515618744994997*YL2);
+        const double XL3 = PL121 - 0.3;
+        const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
+        const double t6 = q2 + 0.8956647938578651;
+        const double TRA1_ = t6;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t7 = 0.25*C1;
+        const double t8 = 0.25*S1;
+        const double t9 = C2*t8 + S2*t7;
+        const double JL111 = -t2 - t9;
+        const double t10 = q3 + 1.79132958771573;
+        const double TRA2_ = t10;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double JL113 = 0.2*S3;
+        const double t11 = C2*t7 - S2*t8;
+        const double JL121 = t1 + t11;
+        const double C3 = TR2_.c;
+        const double JL123 = -0.2*C3;
+        const double DJ1 = -JL113*t11 - JL123*t9;
+        bad_ |= !(fabs(DJ1) > FOURBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = IJ1*JL123;
+        const double MI112 = -IJ1*JL113;
+        const double MI121 = -IJ1*t11;
+        const double MI122 = -IJ1*t9;
+        const double W21 = -JL111*MI111 - JL121*MI112;
+        const double W31 = -JL111*MI121 - JL121*MI122;
+        const double AS2X = C2*base[6] - base[7]*S2;
+        const double JC1ZZ = 0.2*AS2X + base[5] + base[0];
+        const double AN21Z = 0.1*AS2X + base[5];
+        const double AG11 = AN21Z*W21 + JC1ZZ;
+        const double AG21 = AN21Z + W21*base[5];
+        const double AG31 = W31*base[10];
+        const double AA11 = AG11 + AG21*W21 + AG31*W31;
+        A_[0][l] = AA11;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            A[1 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_inertia_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
 int fourbar_inertia_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double base[15], double *FOURBAR_RESTRICT A)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_inertia_closed_lanes(qa + (long)k * 1, base, A + (long)k * 1))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                singular += fourbar_inertia_closed(qa + (long)i * 1, base, A + (long)i * 1);
+#endif
+    for (; k < count; ++k)
         singular += fourbar_inertia_closed(qa + (long)k * 1, base, A + (long)k * 1);
     return singular;
 }
@@ -1394,18 +3522,34 @@ int fourbar_gravity_closed(const double qa[1], const double base[15], double Q[1
     const double XL3 = PL121 - 0.3;
     const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
     const double t6 = q2 + 0.8956647938578651;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t6);
+    #else
     const double S2 = sin(t6);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t6);
+    #else
     const double C2 = cos(t6);
+    #endif
     const double t7 = 0.25*C1;
     const double t8 = 0.25*S1;
     const double t9 = C2*t8 + S2*t7;
     const double JL111 = -t2 - t9;
     const double t10 = q3 + 1.79132958771573;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t10);
+    #else
     const double S3 = sin(t10);
+    #endif
     const double JL113 = 0.2*S3;
     const double t11 = C2*t7 - S2*t8;
     const double JL121 = t1 + t11;
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t10);
+    #else
     const double C3 = cos(t10);
+    #endif
     const double JL123 = -0.2*C3;
     const double DJ1 = -JL113*t11 - JL123*t9;
     if (!(fabs(DJ1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 1; ++k) Q[k] = 0; return 1; }
@@ -1430,11 +3574,105 @@ int fourbar_gravity_closed(const double qa[1], const double base[15], double Q[1
     return 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_gravity_closed on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_gravity_closed_lanes(const double *FOURBAR_RESTRICT qa, const double base[15], double *FOURBAR_RESTRICT Q)
+{
+    double qa_[1][FOURBAR_LANES];
+    double Q_[1][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double t1 = 0.1*C1;
+        const double t2 = 0.1*S1;
+        const double DL11 = 0.3 - t1;
+        const double DD1 = DL11*DL11 + t2*t2;
+        bad_ |= !(fabs(DD1) > FOURBAR_SINGULAR_EPS);
+        const double t3 = 1.0/DD1;
+        const double KL11 = (0.5)*t3*(DD1 + 0.0225);
+        const double HL1 = -KL11*KL11 + (0.0625)*t3;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FOURBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = DL11*KL11 + KL12*t2 + t1;
+        const double PL122 = DL11*KL12 - KL11*t2 + t2;
+        const double t4 = PL121 - t1;
+        const double t5 = PL122 - t2;
+        const double XL2 = C1*t4 + S1*t5;
+        const double YL2 = C1*t5 - S1*t4;
+        const double q2 = atan2(-0.19515618744994997*XL2 + 0.15624999999999997*YL2, 0.15624999999999997*XL2 + 0.19515618744994997*YL2);
+        const double XL3 = PL121 - 0.3;
+        const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
+        const double t6 = q2 + 0.8956647938578651;
+        const double TRA1_ = t6;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t7 = 0.25*C1;
+        const double t8 = 0.25*S1;
+        const double t9 = C2*t8 + S2*t7;
+        const double JL111 = -t2 - t9;
+        const double t10 = q3 + 1.79132958771573;
+        const double TRA2_ = t10;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double JL113 = 0.2*S3;
+        const double t11 = C2*t7 - S2*t8;
+        const double JL121 = t1 + t11;
+        const double C3 = TR2_.c;
+        const double JL123 = -0.2*C3;
+        const double DJ1 = -JL113*t11 - JL123*t9;
+        bad_ |= !(fabs(DJ1) > FOURBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = IJ1*JL123;
+        const double MI112 = -IJ1*JL113;
+        const double MI121 = -IJ1*t11;
+        const double MI122 = -IJ1*t9;
+        const double W21 = -JL111*MI111 - JL121*MI112;
+        const double W31 = -JL111*MI121 - JL121*MI122;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double VP21 = C2*VP11 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*VP11;
+        const double VP31 = 9.81*S3;
+        const double VP32 = 9.81*C3;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double No23 = base[6]*VP22 - base[7]*VP21;
+        const double No33 = base[11]*VP32 - base[12]*VP31;
+        const double N13 = No13 + No23;
+        Q_[0][l] = N13 + No23*W21 + No33*W31;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            Q[1 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_gravity_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
 int fourbar_gravity_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double base[15], double *FOURBAR_RESTRICT Q)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_gravity_closed_lanes(qa + (long)k * 1, base, Q + (long)k * 1))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                singular += fourbar_gravity_closed(qa + (long)i * 1, base, Q + (long)i * 1);
+#endif
+    for (; k < count; ++k)
         singular += fourbar_gravity_closed(qa + (long)k * 1, base, Q + (long)k * 1);
     return singular;
 }
@@ -1474,18 +3712,34 @@ int fourbar_ddm_closed(const double qa[1], const double qda[1], const double tau
     const double XL3 = PL121 - 0.3;
     const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
     const double t6 = q2 + 0.8956647938578651;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t6);
+    #else
     const double S2 = sin(t6);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t6);
+    #else
     const double C2 = cos(t6);
+    #endif
     const double t7 = 0.25*C1;
     const double t8 = 0.25*S1;
     const double t9 = C2*t8 + S2*t7;
     const double t10 = -t2 - t9;
     const double t12 = q3 + 1.79132958771573;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t12);
+    #else
     const double S3 = sin(t12);
+    #endif
     const double t13 = 0.2*S3;
     const double t14 = C2*t7 - S2*t8;
     const double t15 = t1 + t14;
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t12);
+    #else
     const double C3 = cos(t12);
+    #endif
     const double t16 = 0.2*C3;
     const double DJ1 = -t13*t14 + t16*t9;
     if (!(fabs(DJ1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 1; ++k) qdda[k] = 0; return 1; }
@@ -1537,11 +3791,141 @@ int fourbar_ddm_closed(const double qa[1], const double qda[1], const double tau
     return 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_ddm_closed on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_ddm_closed_lanes(const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT tau, const double base[15], double *FOURBAR_RESTRICT qdda)
+{
+    double qa_[1][FOURBAR_LANES];
+    double qda_[1][FOURBAR_LANES];
+    double tau_[1][FOURBAR_LANES];
+    double qdda_[1][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qda_[j][l] = qda[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            tau_[j][l] = tau[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double DV133 = qda_[0][l]*qda_[0][l];
+        const double t1 = 0.1*C1;
+        const double t2 = 0.1*S1;
+        const double DL11 = 0.3 - t1;
+        const double DD1 = DL11*DL11 + t2*t2;
+        bad_ |= !(fabs(DD1) > FOURBAR_SINGULAR_EPS);
+        const double t3 = 1.0/DD1;
+        const double KL11 = (0.5)*t3*(DD1 + 0.0225);
+        const double HL1 = -KL11*KL11 + (0.0625)*t3;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FOURBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = DL11*KL11 + KL12*t2 + t1;
+        const double PL122 = DL11*KL12 - KL11*t2 + t2;
+        const double t4 = PL121 - t1;
+        const double t5 = PL122 - t2;
+        const double XL2 = C1*t4 + S1*t5;
+        const double YL2 = C1*t5 - S1*t4;
+        const double q2 = atan2(-0.19515618744994997*XL2 + 0.15624999999999997*YL2, 0.15624999999999997*XL2 + 0.19515618744994997*YL2);
+        const double XL3 = PL121 - 0.3;
+        const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
+        const double t6 = q2 + 0.8956647938578651;
+        const double TRA1_ = t6;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t7 = 0.25*C1;
+        const double t8 = 0.25*S1;
+        const double t9 = C2*t8 + S2*t7;
+        const double t10 = -t2 - t9;
+        const double t12 = q3 + 1.79132958771573;
+        const double TRA2_ = t12;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double t13 = 0.2*S3;
+        const double t14 = C2*t7 - S2*t8;
+        const double t15 = t1 + t14;
+        const double C3 = TR2_.c;
+        const double t16 = 0.2*C3;
+        const double DJ1 = -t13*t14 + t16*t9;
+        bad_ |= !(fabs(DJ1) > FOURBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = -IJ1*t16;
+        const double MI112 = -IJ1*t13;
+        const double MI121 = -IJ1*t14;
+        const double MI122 = -IJ1*t9;
+        const double W21 = -MI111*t10 - MI112*t15;
+        const double W31 = -MI121*t10 - MI122*t15;
+        const double qd2 = W21*qda_[0][l];
+        const double qd3 = W31*qda_[0][l];
+        const double t17 = qd3*qd3;
+        const double t22 = qda_[0][l] + qd2;
+        const double GL11 = qda_[0][l]*(-qda_[0][l]*t15 - qd2*t14) - qd2*t14*t22 + t16*t17;
+        const double GL12 = qda_[0][l]*(qda_[0][l]*t10 - qd2*t9) - qd2*t22*t9 + t13*t17;
+        const double WD2 = -GL11*MI111 - GL12*MI112;
+        const double WD3 = -GL11*MI121 - GL12*MI122;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double t21 = -0.1*DV133 + VP11;
+        const double VP21 = C2*t21 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*t21;
+        const double VP31 = 9.81*S3;
+        const double VP32 = 9.81*C3;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double DV233 = t22*t22;
+        const double F21 = -DV233*base[6] - base[7]*WD2;
+        const double F22 = -DV233*base[7] + base[6]*WD2;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5];
+        const double No33 = base[11]*VP32 - base[12]*VP31 + WD3*base[10];
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.1*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qda_[0][l]) > 0) - ((qda_[0][l]) < 0)) + base[4]*qda_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
+        const double GAM3 = base[13]*(((qd3) > 0) - ((qd3) < 0)) + base[14]*qd3 + No33;
+        const double AS2X = C2*base[6] - base[7]*S2;
+        const double JC1ZZ = 0.2*AS2X + base[5] + base[0];
+        const double AN21Z = 0.1*AS2X + base[5];
+        const double AG11 = AN21Z*W21 + JC1ZZ;
+        const double AG21 = AN21Z + W21*base[5];
+        const double AG31 = W31*base[10];
+        const double AA11 = AG11 + AG21*W21 + AG31*W31;
+        bad_ |= !(fabs(AA11) > FOURBAR_SINGULAR_EPS);
+        const double DI1 = 1.0/AA11;
+        const double R1 = -GAM1 - GAM2*W21 - GAM3*W31 + tau_[0][l];
+        const double QDDA1 = DI1*R1;
+        qdda_[0][l] = QDDA1;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qdda[1 * l + j] = qdda_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_ddm_closed on count states, one after the other (row k of qa, qda, tau and of the outputs at k times their size). */
 int fourbar_ddm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT tau, const double base[15], double *FOURBAR_RESTRICT qdda)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_ddm_closed_lanes(qa + (long)k * 1, qda + (long)k * 1, tau + (long)k * 1, base, qdda + (long)k * 1))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                singular += fourbar_ddm_closed(qa + (long)i * 1, qda + (long)i * 1, tau + (long)i * 1, base, qdda + (long)i * 1);
+#endif
+    for (; k < count; ++k)
         singular += fourbar_ddm_closed(qa + (long)k * 1, qda + (long)k * 1, tau + (long)k * 1, base, qdda + (long)k * 1);
     return singular;
 }
@@ -1582,18 +3966,34 @@ int fourbar_regressor_closed(const double qa[1], const double qda[1], const doub
     const double XL3 = PL121 - 0.3;
     const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
     const double t6 = q2 + 0.8956647938578651;
+    #if FOURBAR_VECTOR_TRIG
+    const double S2 = fourbar_sin1(t6);
+    #else
     const double S2 = sin(t6);
+    #endif
+    #if FOURBAR_VECTOR_TRIG
+    const double C2 = fourbar_cos1(t6);
+    #else
     const double C2 = cos(t6);
+    #endif
     const double t7 = 0.25*C1;
     const double t8 = 0.25*S1;
     const double t9 = C2*t8 + S2*t7;
     const double t10 = -t2 - t9;
     const double t12 = q3 + 1.79132958771573;
+    #if FOURBAR_VECTOR_TRIG
+    const double S3 = fourbar_sin1(t12);
+    #else
     const double S3 = sin(t12);
+    #endif
     const double t13 = 0.2*S3;
     const double t14 = C2*t7 - S2*t8;
     const double t15 = t1 + t14;
+    #if FOURBAR_VECTOR_TRIG
+    const double C3 = fourbar_cos1(t12);
+    #else
     const double C3 = cos(t12);
+    #endif
     const double t16 = 0.2*C3;
     const double DJ1 = -t13*t14 + t16*t9;
     if (!(fabs(DJ1) > FOURBAR_SINGULAR_EPS)) { for (int k = 0; k < 14; ++k) Phi[k] = 0; return 1; }
@@ -1646,11 +4046,143 @@ int fourbar_regressor_closed(const double qa[1], const double qda[1], const doub
     return 0;
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_regressor_closed on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_regressor_closed_lanes(const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, double *FOURBAR_RESTRICT Phi)
+{
+    double qa_[1][FOURBAR_LANES];
+    double qda_[1][FOURBAR_LANES];
+    double qdda_[1][FOURBAR_LANES];
+    double Phi_[14][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qda_[j][l] = qda[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qdda_[j][l] = qdda[1 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fourbar_sc TR0_ = fourbar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double DV133 = qda_[0][l]*qda_[0][l];
+        const double dGAM1_FS1 = (((qda_[0][l]) > 0) - ((qda_[0][l]) < 0));
+        const double t1 = 0.1*C1;
+        const double t2 = 0.1*S1;
+        const double DL11 = 0.3 - t1;
+        const double DD1 = DL11*DL11 + t2*t2;
+        bad_ |= !(fabs(DD1) > FOURBAR_SINGULAR_EPS);
+        const double t3 = 1.0/DD1;
+        const double KL11 = (0.5)*t3*(DD1 + 0.0225);
+        const double HL1 = -KL11*KL11 + (0.0625)*t3;
+        const double AL1 = HL1 + fabs(HL1);
+        bad_ |= !(fabs(AL1) > FOURBAR_SINGULAR_EPS);
+        const double KL12 = sqrt(HL1);
+        const double PL121 = DL11*KL11 + KL12*t2 + t1;
+        const double PL122 = DL11*KL12 - KL11*t2 + t2;
+        const double t4 = PL121 - t1;
+        const double t5 = PL122 - t2;
+        const double XL2 = C1*t4 + S1*t5;
+        const double YL2 = C1*t5 - S1*t4;
+        const double q2 = atan2(-0.19515618744994997*XL2 + 0.15624999999999997*YL2, 0.15624999999999997*XL2 + 0.19515618744994997*YL2);
+        const double XL3 = PL121 - 0.3;
+        const double q3 = atan2(-0.04375000000000002*PL122 - 0.19515618744994995*XL3, 0.19515618744994995*PL122 - 0.04375000000000002*XL3);
+        const double t6 = q2 + 0.8956647938578651;
+        const double TRA1_ = t6;
+        const fourbar_sc TR1_ = fourbar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t7 = 0.25*C1;
+        const double t8 = 0.25*S1;
+        const double t9 = C2*t8 + S2*t7;
+        const double t10 = -t2 - t9;
+        const double t12 = q3 + 1.79132958771573;
+        const double TRA2_ = t12;
+        const fourbar_sc TR2_ = fourbar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double t13 = 0.2*S3;
+        const double t14 = C2*t7 - S2*t8;
+        const double t15 = t1 + t14;
+        const double C3 = TR2_.c;
+        const double t16 = 0.2*C3;
+        const double DJ1 = -t13*t14 + t16*t9;
+        bad_ |= !(fabs(DJ1) > FOURBAR_SINGULAR_EPS);
+        const double IJ1 = 1.0/DJ1;
+        const double MI111 = -IJ1*t16;
+        const double MI112 = -IJ1*t13;
+        const double MI121 = -IJ1*t14;
+        const double MI122 = -IJ1*t9;
+        const double W21 = -MI111*t10 - MI112*t15;
+        const double W31 = -MI121*t10 - MI122*t15;
+        const double qd2 = W21*qda_[0][l];
+        const double qd3 = W31*qda_[0][l];
+        const double t17 = qd3*qd3;
+        const double t24 = qda_[0][l] + qd2;
+        const double GL11 = qda_[0][l]*(-qda_[0][l]*t15 - qd2*t14) - qd2*t14*t24 + t16*t17;
+        const double GL12 = qda_[0][l]*(qda_[0][l]*t10 - qd2*t9) - qd2*t24*t9 + t13*t17;
+        const double WD2 = -GL11*MI111 - GL12*MI112;
+        const double WD3 = -GL11*MI121 - GL12*MI122;
+        const double qdd2 = W21*qdda_[0][l] + WD2;
+        const double qdd3 = W31*qdda_[0][l] + WD3;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double WP23 = qdda_[0][l] + qdd2;
+        const double t22 = -0.1*DV133 + VP11;
+        const double t23 = VP12 + 0.1*qdda_[0][l];
+        const double VP21 = C2*t22 + S2*t23;
+        const double VP22 = C2*t23 - S2*t22;
+        const double VP31 = 9.81*S3;
+        const double DV233 = t24*t24;
+        const double dFDI21_MX2 = -C2*DV233 - S2*WP23;
+        const double dFDI21_MY2 = -C2*WP23 + DV233*S2;
+        const double dN13_MX2 = VP22 - 0.1*dFDI21_MY2;
+        const double dN13_MY2 = -VP21 + 0.1*dFDI21_MX2;
+        const double dGAM2_FS2 = (((qd2) > 0) - ((qd2) < 0));
+        const double dGAM3_FS3 = (((qd3) > 0) - ((qd3) < 0));
+        Phi_[0][l] = qdda_[0][l];
+        Phi_[1][l] = VP12;
+        Phi_[2][l] = -VP11;
+        Phi_[3][l] = dGAM1_FS1;
+        Phi_[4][l] = qda_[0][l];
+        Phi_[5][l] = W21*WP23 + WP23;
+        Phi_[6][l] = VP22*W21 + dN13_MX2;
+        Phi_[7][l] = -VP21*W21 + dN13_MY2;
+        Phi_[8][l] = W21*dGAM2_FS2;
+        Phi_[9][l] = W21*qd2;
+        Phi_[10][l] = W31*qdd3;
+        Phi_[11][l] = -VP31*W31;
+        Phi_[12][l] = W31*dGAM3_FS3;
+        Phi_[13][l] = W31*qd3;
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 14; ++j)
+            Phi[14 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_regressor_closed on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
 int fourbar_regressor_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, double *FOURBAR_RESTRICT Phi)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_regressor_closed_lanes(qa + (long)k * 1, qda + (long)k * 1, qdda + (long)k * 1, Phi + (long)k * 14))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                singular += fourbar_regressor_closed(qa + (long)i * 1, qda + (long)i * 1, qdda + (long)i * 1, Phi + (long)i * 14);
+#endif
+    for (; k < count; ++k)
         singular += fourbar_regressor_closed(qa + (long)k * 1, qda + (long)k * 1, qdda + (long)k * 1, Phi + (long)k * 14);
     return singular;
 }
@@ -1674,9 +4206,53 @@ void fourbar_base_parameters_closed(const double chi[15], double chi_closed[14])
     chi_closed[13] = chi[14];
 }
 
+#if FOURBAR_VECTOR_BATCH
+/* fourbar_base_parameters_closed on the FOURBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fourbar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FOURBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fourbar_base_parameters_closed_lanes(const double *FOURBAR_RESTRICT chi, double *FOURBAR_RESTRICT chi_closed)
+{
+    double chi_[15][FOURBAR_LANES];
+    double chi_closed_[14][FOURBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 15; ++j)
+            chi_[j][l] = chi[15 * l + j];
+    for (int l = 0; l < FOURBAR_LANES; ++l) {
+        chi_closed_[0][l] = 0.05*chi_[11][l] + chi_[0][l];
+        chi_closed_[1][l] = 0.5*chi_[11][l] + chi_[1][l];
+        chi_closed_[2][l] = chi_[2][l];
+        chi_closed_[3][l] = chi_[3][l];
+        chi_closed_[4][l] = chi_[4][l];
+        chi_closed_[5][l] = 0.3125*chi_[11][l] + chi_[5][l];
+        chi_closed_[6][l] = chi_[6][l] + 1.25*chi_[11][l];
+        chi_closed_[7][l] = chi_[7][l];
+        chi_closed_[8][l] = chi_[8][l];
+        chi_closed_[9][l] = chi_[9][l];
+        chi_closed_[10][l] = -0.2*chi_[11][l] + chi_[10][l];
+        chi_closed_[11][l] = chi_[12][l];
+        chi_closed_[12][l] = chi_[13][l];
+        chi_closed_[13][l] = chi_[14][l];
+    }
+    for (int l = 0; l < FOURBAR_LANES; ++l)
+        for (int j = 0; j < 14; ++j)
+            chi_closed[14 * l + j] = chi_closed_[j][l];
+    return bad_;
+}
+#endif
+
 /* fourbar_base_parameters_closed on count states, one after the other (row k of chi and of the outputs at k times their size). */
 void fourbar_base_parameters_closed_batch(int count, const double *FOURBAR_RESTRICT chi, double *FOURBAR_RESTRICT chi_closed)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if FOURBAR_VECTOR_BATCH
+    for (; k + FOURBAR_LANES <= count; k += FOURBAR_LANES)
+        if (fourbar_base_parameters_closed_lanes(chi + (long)k * 15, chi_closed + (long)k * 14))
+            for (int i = k; i < k + FOURBAR_LANES; ++i)
+                fourbar_base_parameters_closed(chi + (long)i * 15, chi_closed + (long)i * 14);
+#endif
+    for (; k < count; ++k)
         fourbar_base_parameters_closed(chi + (long)k * 15, chi_closed + (long)k * 14);
 }

@@ -17,6 +17,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of fourbar.c (all off by default, which is plain C99 calling libm):
+ *   -DFOURBAR_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DFOURBAR_VECTOR_BATCH=1  the _batch functions evaluate FOURBAR_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          FOURBAR_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef FOURBAR_H
 #define FOURBAR_H
@@ -75,7 +85,7 @@ extern "C" {
  */
 void fourbar_dgm(const double q[3], double T[16]);
 /** fourbar_dgm_batch: fourbar_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_dgm gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_dgm gives (see the build options above). */
 void fourbar_dgm_batch(int count, const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT T);
 
 /**
@@ -88,7 +98,7 @@ void fourbar_dgm_batch(int count, const double *FOURBAR_RESTRICT q, double *FOUR
  */
 void fourbar_dgm_frame_2(const double q[3], double T[16]);
 /** fourbar_dgm_frame_2_batch: fourbar_dgm_frame_2 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_dgm_frame_2 gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_dgm_frame_2 gives (see the build options above). */
 void fourbar_dgm_frame_2_batch(int count, const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT T);
 
 /**
@@ -101,7 +111,7 @@ void fourbar_dgm_frame_2_batch(int count, const double *FOURBAR_RESTRICT q, doub
  */
 void fourbar_transforms(const double q[3], double T[64]);
 /** fourbar_transforms_batch: fourbar_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_transforms gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_transforms gives (see the build options above). */
 void fourbar_transforms_batch(int count, const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT T);
 
 /**
@@ -114,7 +124,7 @@ void fourbar_transforms_batch(int count, const double *FOURBAR_RESTRICT q, doubl
  */
 void fourbar_jacobian(const double q[3], double J[18]);
 /** fourbar_jacobian_batch: fourbar_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_jacobian gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_jacobian gives (see the build options above). */
 void fourbar_jacobian_batch(int count, const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT J);
 
 /**
@@ -127,7 +137,7 @@ void fourbar_jacobian_batch(int count, const double *FOURBAR_RESTRICT q, double 
  */
 void fourbar_jacobian_frame_2(const double q[3], double J[18]);
 /** fourbar_jacobian_frame_2_batch: fourbar_jacobian_frame_2 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_jacobian_frame_2 gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_jacobian_frame_2 gives (see the build options above). */
 void fourbar_jacobian_frame_2_batch(int count, const double *FOURBAR_RESTRICT q, double *FOURBAR_RESTRICT J);
 
 /**
@@ -141,7 +151,7 @@ void fourbar_jacobian_frame_2_batch(int count, const double *FOURBAR_RESTRICT q,
  */
 void fourbar_velocity(const double q[3], const double qd[3], double V[6]);
 /** fourbar_velocity_batch: fourbar_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_velocity gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_velocity gives (see the build options above). */
 void fourbar_velocity_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, double *FOURBAR_RESTRICT V);
 
 /**
@@ -155,7 +165,7 @@ void fourbar_velocity_batch(int count, const double *FOURBAR_RESTRICT q, const d
  */
 void fourbar_jdot_qdot(const double q[3], const double qd[3], double Jdqd[6]);
 /** fourbar_jdot_qdot_batch: fourbar_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_jdot_qdot gives (see the build options above). */
 void fourbar_jdot_qdot_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, double *FOURBAR_RESTRICT Jdqd);
 
 /**
@@ -170,7 +180,7 @@ void fourbar_jdot_qdot_batch(int count, const double *FOURBAR_RESTRICT q, const 
  */
 void fourbar_acceleration(const double q[3], const double qd[3], const double qdd[3], double A[6]);
 /** fourbar_acceleration_batch: fourbar_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_acceleration gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_acceleration gives (see the build options above). */
 void fourbar_acceleration_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, double *FOURBAR_RESTRICT A);
 
 /**
@@ -186,7 +196,7 @@ void fourbar_acceleration_batch(int count, const double *FOURBAR_RESTRICT q, con
  */
 void fourbar_idm(const double q[3], const double qd[3], const double qdd[3], const double base[15], double tau[3]);
 /** fourbar_idm_batch: fourbar_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_idm gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_idm gives (see the build options above). */
 void fourbar_idm_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double base[15], double *FOURBAR_RESTRICT tau);
 
 /**
@@ -202,7 +212,7 @@ void fourbar_idm_batch(int count, const double *FOURBAR_RESTRICT q, const double
  */
 void fourbar_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double std[37], double tau[3]);
 /** fourbar_idm_standard_batch: fourbar_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_idm_standard gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_idm_standard gives (see the build options above). */
 void fourbar_idm_standard_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double std[37], double *FOURBAR_RESTRICT tau);
 
 /**
@@ -219,7 +229,7 @@ void fourbar_idm_standard_batch(int count, const double *FOURBAR_RESTRICT q, con
  */
 void fourbar_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[15], double tau[3]);
 /** fourbar_idm_wrench_batch: fourbar_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fourbar_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fourbar_idm_wrench gives (see the build options above). */
 void fourbar_idm_wrench_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[15], double *FOURBAR_RESTRICT tau);
 
 /**
@@ -236,7 +246,7 @@ void fourbar_idm_wrench_batch(int count, const double *FOURBAR_RESTRICT q, const
  */
 void fourbar_idm_wrench_frame_2(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[15], double tau[3]);
 /** fourbar_idm_wrench_frame_2_batch: fourbar_idm_wrench_frame_2 on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fourbar_idm_wrench_frame_2 gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fourbar_idm_wrench_frame_2 gives (see the build options above). */
 void fourbar_idm_wrench_frame_2_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, const double *FOURBAR_RESTRICT fe, const double base[15], double *FOURBAR_RESTRICT tau);
 
 /**
@@ -260,7 +270,7 @@ void fourbar_base_parameters(const double std[37], double base[15]);
  */
 void fourbar_inertia(const double q[3], const double base[15], double A[9]);
 /** fourbar_inertia_batch: fourbar_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_inertia gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_inertia gives (see the build options above). */
 void fourbar_inertia_batch(int count, const double *FOURBAR_RESTRICT q, const double base[15], double *FOURBAR_RESTRICT A);
 
 /**
@@ -274,7 +284,7 @@ void fourbar_inertia_batch(int count, const double *FOURBAR_RESTRICT q, const do
  */
 void fourbar_gravity(const double q[3], const double base[15], double Q[3]);
 /** fourbar_gravity_batch: fourbar_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_gravity gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_gravity gives (see the build options above). */
 void fourbar_gravity_batch(int count, const double *FOURBAR_RESTRICT q, const double base[15], double *FOURBAR_RESTRICT Q);
 
 /**
@@ -289,7 +299,7 @@ void fourbar_gravity_batch(int count, const double *FOURBAR_RESTRICT q, const do
  */
 void fourbar_coriolis(const double q[3], const double qd[3], const double base[15], double C[9]);
 /** fourbar_coriolis_batch: fourbar_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_coriolis gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_coriolis gives (see the build options above). */
 void fourbar_coriolis_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[15], double *FOURBAR_RESTRICT C);
 
 /**
@@ -304,7 +314,7 @@ void fourbar_coriolis_batch(int count, const double *FOURBAR_RESTRICT q, const d
  */
 void fourbar_h(const double q[3], const double qd[3], const double base[15], double H[3]);
 /** fourbar_h_batch: fourbar_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_h gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_h gives (see the build options above). */
 void fourbar_h_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double base[15], double *FOURBAR_RESTRICT H);
 
 /**
@@ -323,7 +333,7 @@ void fourbar_h_batch(int count, const double *FOURBAR_RESTRICT q, const double *
 int fourbar_ddm(const double q[3], const double qd[3], const double tau[3], const double base[15], double qdd[3]);
 /** fourbar_ddm_batch: fourbar_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fourbar_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fourbar_ddm gives (see the build options above). */
 int fourbar_ddm_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT tau, const double base[15], double *FOURBAR_RESTRICT qdd);
 
 /**
@@ -338,7 +348,7 @@ int fourbar_ddm_batch(int count, const double *FOURBAR_RESTRICT q, const double 
  */
 void fourbar_regressor(const double q[3], const double qd[3], const double qdd[3], double Phi[45]);
 /** fourbar_regressor_batch: fourbar_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_regressor gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what fourbar_regressor gives (see the build options above). */
 void fourbar_regressor_batch(int count, const double *FOURBAR_RESTRICT q, const double *FOURBAR_RESTRICT qd, const double *FOURBAR_RESTRICT qdd, double *FOURBAR_RESTRICT Phi);
 
 /**
@@ -354,7 +364,7 @@ void fourbar_regressor_batch(int count, const double *FOURBAR_RESTRICT q, const 
 int fourbar_passive(const double qa[1], double qp[2]);
 /** fourbar_passive_batch: fourbar_passive on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fourbar_passive gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fourbar_passive gives (see the build options above). */
 int fourbar_passive_batch(int count, const double *FOURBAR_RESTRICT qa, double *FOURBAR_RESTRICT qp);
 
 /**
@@ -370,7 +380,7 @@ int fourbar_passive_batch(int count, const double *FOURBAR_RESTRICT qa, double *
 int fourbar_loop_jacobian(const double qa[1], double W[2]);
 /** fourbar_loop_jacobian_batch: fourbar_loop_jacobian on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fourbar_loop_jacobian gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fourbar_loop_jacobian gives (see the build options above). */
 int fourbar_loop_jacobian_batch(int count, const double *FOURBAR_RESTRICT qa, double *FOURBAR_RESTRICT W);
 
 /**
@@ -389,7 +399,7 @@ int fourbar_loop_jacobian_batch(int count, const double *FOURBAR_RESTRICT qa, do
 int fourbar_loop_rates(const double qa[1], const double qda[1], const double qdda[1], double qdp[2], double qddp[2]);
 /** fourbar_loop_rates_batch: fourbar_loop_rates on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fourbar_loop_rates gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fourbar_loop_rates gives (see the build options above). */
 int fourbar_loop_rates_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, double *FOURBAR_RESTRICT qdp, double *FOURBAR_RESTRICT qddp);
 
 /**
@@ -405,7 +415,7 @@ int fourbar_loop_rates_batch(int count, const double *FOURBAR_RESTRICT qa, const
 int fourbar_dgm_closed(const double qa[1], double T[16]);
 /** fourbar_dgm_closed_batch: fourbar_dgm_closed on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fourbar_dgm_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fourbar_dgm_closed gives (see the build options above). */
 int fourbar_dgm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, double *FOURBAR_RESTRICT T);
 
 /**
@@ -424,7 +434,7 @@ int fourbar_dgm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, doubl
 int fourbar_idm_closed(const double qa[1], const double qda[1], const double qdda[1], const double base[15], double tau[1]);
 /** fourbar_idm_closed_batch: fourbar_idm_closed on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fourbar_idm_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fourbar_idm_closed gives (see the build options above). */
 int fourbar_idm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, const double base[15], double *FOURBAR_RESTRICT tau);
 
 /**
@@ -441,7 +451,7 @@ int fourbar_idm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const
 int fourbar_inertia_closed(const double qa[1], const double base[15], double A[1]);
 /** fourbar_inertia_closed_batch: fourbar_inertia_closed on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fourbar_inertia_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fourbar_inertia_closed gives (see the build options above). */
 int fourbar_inertia_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double base[15], double *FOURBAR_RESTRICT A);
 
 /**
@@ -458,7 +468,7 @@ int fourbar_inertia_closed_batch(int count, const double *FOURBAR_RESTRICT qa, c
 int fourbar_gravity_closed(const double qa[1], const double base[15], double Q[1]);
 /** fourbar_gravity_closed_batch: fourbar_gravity_closed on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fourbar_gravity_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fourbar_gravity_closed gives (see the build options above). */
 int fourbar_gravity_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double base[15], double *FOURBAR_RESTRICT Q);
 
 /**
@@ -477,7 +487,7 @@ int fourbar_gravity_closed_batch(int count, const double *FOURBAR_RESTRICT qa, c
 int fourbar_ddm_closed(const double qa[1], const double qda[1], const double tau[1], const double base[15], double qdda[1]);
 /** fourbar_ddm_closed_batch: fourbar_ddm_closed on count states in one call. Row k of qa, qda, tau and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fourbar_ddm_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fourbar_ddm_closed gives (see the build options above). */
 int fourbar_ddm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT tau, const double base[15], double *FOURBAR_RESTRICT qdda);
 
 /**
@@ -495,7 +505,7 @@ int fourbar_ddm_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const
 int fourbar_regressor_closed(const double qa[1], const double qda[1], const double qdda[1], double Phi[14]);
 /** fourbar_regressor_closed_batch: fourbar_regressor_closed on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fourbar_regressor_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what fourbar_regressor_closed gives (see the build options above). */
 int fourbar_regressor_closed_batch(int count, const double *FOURBAR_RESTRICT qa, const double *FOURBAR_RESTRICT qda, const double *FOURBAR_RESTRICT qdda, double *FOURBAR_RESTRICT Phi);
 
 /**
@@ -508,7 +518,7 @@ int fourbar_regressor_closed_batch(int count, const double *FOURBAR_RESTRICT qa,
  */
 void fourbar_base_parameters_closed(const double chi[15], double chi_closed[14]);
 /** fourbar_base_parameters_closed_batch: fourbar_base_parameters_closed on count states in one call. Row k of chi and of
- * every output is at k times its size (chi + k * 15, ...); parameters are shared. Each state gives exactly what fourbar_base_parameters_closed gives. */
+ * every output is at k times its size (chi + k * 15, ...); parameters are shared. Each state gives exactly what fourbar_base_parameters_closed gives (see the build options above). */
 void fourbar_base_parameters_closed_batch(int count, const double *FOURBAR_RESTRICT chi, double *FOURBAR_RESTRICT chi_closed);
 
 #ifdef __cplusplus

@@ -6,13 +6,65 @@
 #ifndef LWR4_VECTOR_TRIG
 #define LWR4_VECTOR_TRIG 0
 #endif
+#ifndef LWR4_VECTOR_BATCH
+#define LWR4_VECTOR_BATCH 0
+#endif
+#if LWR4_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef LWR4_LANES
+#define LWR4_LANES 8
+#endif
+#endif
+#if LWR4_VECTOR_TRIG || LWR4_VECTOR_BATCH
+#if defined(__GNUC__)
+#define LWR4_INLINE static inline __attribute__((always_inline))
+#else
+#define LWR4_INLINE static inline
+#endif
+typedef struct { double s, c; } lwr4_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+LWR4_INLINE lwr4_sc lwr4_sincos1(double x)
+{
+    lwr4_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
 #if LWR4_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DLWR4_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void lwr4_sincos(int n, const double *LWR4_RESTRICT x,
                            double *LWR4_RESTRICT s, double *LWR4_RESTRICT c)
 {
@@ -27,32 +79,9 @@ static void lwr4_sincos(int n, const double *LWR4_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const lwr4_sc v = lwr4_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -160,10 +189,133 @@ void lwr4_dgm(const double q[7], double T[16])
     T[15] = 1;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_dgm on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_dgm_lanes(const double *LWR4_RESTRICT q, double *LWR4_RESTRICT T)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double T_[16][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = q_[3][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double TRA6_ = q_[6][l];
+        const lwr4_sc TR6_ = lwr4_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S7 = TR6_.s;
+        const double C7 = TR6_.c;
+        const double sx02 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double sy02 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double sx03 = C3*sx02 - S1*S3;
+        const double nx03 = -C3*S1 - S3*sx02;
+        const double Px03 = RL3*nx02;
+        const double sy03 = C1*S3 + C3*sy02;
+        const double ny03 = C1*C3 - S3*sy02;
+        const double Py03 = RL3*ny02;
+        const double sz03 = C3*S2;
+        const double nz03 = -S2*S3;
+        const double Pz03 = C2*RL3;
+        const double sx04 = C4*sx03 - S4*nx02;
+        const double nx04 = -C4*nx02 - S4*sx03;
+        const double sy04 = C4*sy03 - S4*ny02;
+        const double ny04 = -C4*ny02 - S4*sy03;
+        const double sz04 = -C2*S4 + C4*sz03;
+        const double nz04 = -C2*C4 - S4*sz03;
+        const double sx05 = C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 - S5*sx04;
+        const double Px05 = Px03 - RL5*nx04;
+        const double sy05 = C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 - S5*sy04;
+        const double Py05 = Py03 - RL5*ny04;
+        const double sz05 = C5*sz04 + S5*nz03;
+        const double nz05 = C5*nz03 - S5*sz04;
+        const double Pz05 = Pz03 - RL5*nz04;
+        const double sx06 = C6*sx05 - S6*nx04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 - S6*ny04;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 - S6*nz04;
+        const double nz06 = -C6*nz04 - S6*sz05;
+        const double sx07 = C7*sx06 + S7*nx05;
+        const double nx07 = C7*nx05 - S7*sx06;
+        const double sy07 = C7*sy06 + S7*ny05;
+        const double ny07 = C7*ny05 - S7*sy06;
+        const double sz07 = C7*sz06 + S7*nz05;
+        const double nz07 = C7*nz05 - S7*sz06;
+        T_[0][l] = sx07;
+        T_[1][l] = nx07;
+        T_[2][l] = nx06;
+        T_[3][l] = Px05;
+        T_[4][l] = sy07;
+        T_[5][l] = ny07;
+        T_[6][l] = ny06;
+        T_[7][l] = Py05;
+        T_[8][l] = sz07;
+        T_[9][l] = nz07;
+        T_[10][l] = nz06;
+        T_[11][l] = Pz05;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void lwr4_dgm_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_dgm_lanes(q + (long)k * 7, T + (long)k * 16))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_dgm(q + (long)i * 7, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         lwr4_dgm(q + (long)k * 7, T + (long)k * 16);
 }
 
@@ -366,10 +518,229 @@ void lwr4_transforms(const double q[7], double T[112])
     T[111] = 1;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_transforms on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_transforms_lanes(const double *LWR4_RESTRICT q, double *LWR4_RESTRICT T)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double T_[112][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = q_[3][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double TRA6_ = q_[6][l];
+        const lwr4_sc TR6_ = lwr4_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S7 = TR6_.s;
+        const double C7 = TR6_.c;
+        const double sx02 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double sy02 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double sx03 = C3*sx02 - S1*S3;
+        const double nx03 = -C3*S1 - S3*sx02;
+        const double Px03 = RL3*nx02;
+        const double sy03 = C1*S3 + C3*sy02;
+        const double ny03 = C1*C3 - S3*sy02;
+        const double Py03 = RL3*ny02;
+        const double sz03 = C3*S2;
+        const double nz03 = -S2*S3;
+        const double Pz03 = C2*RL3;
+        const double sx04 = C4*sx03 - S4*nx02;
+        const double nx04 = -C4*nx02 - S4*sx03;
+        const double sy04 = C4*sy03 - S4*ny02;
+        const double ny04 = -C4*ny02 - S4*sy03;
+        const double sz04 = -C2*S4 + C4*sz03;
+        const double nz04 = -C2*C4 - S4*sz03;
+        const double sx05 = C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 - S5*sx04;
+        const double Px05 = Px03 - RL5*nx04;
+        const double sy05 = C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 - S5*sy04;
+        const double Py05 = Py03 - RL5*ny04;
+        const double sz05 = C5*sz04 + S5*nz03;
+        const double nz05 = C5*nz03 - S5*sz04;
+        const double Pz05 = Pz03 - RL5*nz04;
+        const double sx06 = C6*sx05 - S6*nx04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 - S6*ny04;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 - S6*nz04;
+        const double nz06 = -C6*nz04 - S6*sz05;
+        const double sx07 = C7*sx06 + S7*nx05;
+        const double nx07 = C7*nx05 - S7*sx06;
+        const double sy07 = C7*sy06 + S7*ny05;
+        const double ny07 = C7*ny05 - S7*sy06;
+        const double sz07 = C7*sz06 + S7*nz05;
+        const double nz07 = C7*nz05 - S7*sz06;
+        T_[0][l] = C1;
+        T_[1][l] = -S1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = S1;
+        T_[5][l] = C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = sx02;
+        T_[17][l] = nx02;
+        T_[18][l] = S1;
+        T_[19][l] = 0;
+        T_[20][l] = sy02;
+        T_[21][l] = ny02;
+        T_[22][l] = -C1;
+        T_[23][l] = 0;
+        T_[24][l] = S2;
+        T_[25][l] = C2;
+        T_[26][l] = 0;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = sx03;
+        T_[33][l] = nx03;
+        T_[34][l] = nx02;
+        T_[35][l] = Px03;
+        T_[36][l] = sy03;
+        T_[37][l] = ny03;
+        T_[38][l] = ny02;
+        T_[39][l] = Py03;
+        T_[40][l] = sz03;
+        T_[41][l] = nz03;
+        T_[42][l] = C2;
+        T_[43][l] = Pz03;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = sx04;
+        T_[49][l] = nx04;
+        T_[50][l] = nx03;
+        T_[51][l] = Px03;
+        T_[52][l] = sy04;
+        T_[53][l] = ny04;
+        T_[54][l] = ny03;
+        T_[55][l] = Py03;
+        T_[56][l] = sz04;
+        T_[57][l] = nz04;
+        T_[58][l] = nz03;
+        T_[59][l] = Pz03;
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+        T_[64][l] = sx05;
+        T_[65][l] = nx05;
+        T_[66][l] = -nx04;
+        T_[67][l] = Px05;
+        T_[68][l] = sy05;
+        T_[69][l] = ny05;
+        T_[70][l] = -ny04;
+        T_[71][l] = Py05;
+        T_[72][l] = sz05;
+        T_[73][l] = nz05;
+        T_[74][l] = -nz04;
+        T_[75][l] = Pz05;
+        T_[76][l] = 0;
+        T_[77][l] = 0;
+        T_[78][l] = 0;
+        T_[79][l] = 1;
+        T_[80][l] = sx06;
+        T_[81][l] = nx06;
+        T_[82][l] = -nx05;
+        T_[83][l] = Px05;
+        T_[84][l] = sy06;
+        T_[85][l] = ny06;
+        T_[86][l] = -ny05;
+        T_[87][l] = Py05;
+        T_[88][l] = sz06;
+        T_[89][l] = nz06;
+        T_[90][l] = -nz05;
+        T_[91][l] = Pz05;
+        T_[92][l] = 0;
+        T_[93][l] = 0;
+        T_[94][l] = 0;
+        T_[95][l] = 1;
+        T_[96][l] = sx07;
+        T_[97][l] = nx07;
+        T_[98][l] = nx06;
+        T_[99][l] = Px05;
+        T_[100][l] = sy07;
+        T_[101][l] = ny07;
+        T_[102][l] = ny06;
+        T_[103][l] = Py05;
+        T_[104][l] = sz07;
+        T_[105][l] = nz07;
+        T_[106][l] = nz06;
+        T_[107][l] = Pz05;
+        T_[108][l] = 0;
+        T_[109][l] = 0;
+        T_[110][l] = 0;
+        T_[111][l] = 1;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 112; ++j)
+            T[112 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void lwr4_transforms_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_transforms_lanes(q + (long)k * 7, T + (long)k * 112))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_transforms(q + (long)i * 7, T + (long)i * 112);
+#endif
+    for (; k < count; ++k)
         lwr4_transforms(q + (long)k * 7, T + (long)k * 112);
 }
 
@@ -498,10 +869,155 @@ void lwr4_jacobian(const double q[7], double J[42])
     J[41] = nz06;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_jacobian on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_jacobian_lanes(const double *LWR4_RESTRICT q, double *LWR4_RESTRICT J)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double J_[42][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = q_[3][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double Px37 = RL5*S4;
+        const double Pz37 = C4*RL5;
+        const double Px27 = C3*Px37;
+        const double Py27 = Pz37 + RL3;
+        const double Pz27 = -Px37*S3;
+        const double Px17 = C2*Px27 - Py27*S2;
+        const double sx02 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double sy02 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double sx03 = C3*sx02 - S1*S3;
+        const double nx03 = -C3*S1 - S3*sx02;
+        const double sy03 = C1*S3 + C3*sy02;
+        const double ny03 = C1*C3 - S3*sy02;
+        const double sz03 = C3*S2;
+        const double nz03 = -S2*S3;
+        const double sx04 = C4*sx03 - S4*nx02;
+        const double nx04 = -C4*nx02 - S4*sx03;
+        const double sy04 = C4*sy03 - S4*ny02;
+        const double ny04 = -C4*ny02 - S4*sy03;
+        const double sz04 = -C2*S4 + C4*sz03;
+        const double nz04 = -C2*C4 - S4*sz03;
+        const double sx05 = C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 - S5*sy04;
+        const double sz05 = C5*sz04 + S5*nz03;
+        const double nz05 = C5*nz03 - S5*sz04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double nz06 = -C6*nz04 - S6*sz05;
+        const double J11 = C1*Pz27 - Px17*S1;
+        const double J12 = Px27*nx02 - Py27*sx02;
+        const double J13 = Px37*nx03;
+        const double J14 = RL5*sx04;
+        const double J21 = C1*Px17 + Pz27*S1;
+        const double J22 = Px27*ny02 - Py27*sy02;
+        const double J23 = Px37*ny03;
+        const double J24 = RL5*sy04;
+        const double J33 = Px37*nz03;
+        const double J34 = RL5*sz04;
+        J_[0][l] = J11;
+        J_[1][l] = J12;
+        J_[2][l] = J13;
+        J_[3][l] = J14;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = J21;
+        J_[8][l] = J22;
+        J_[9][l] = J23;
+        J_[10][l] = J24;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = Px17;
+        J_[16][l] = J33;
+        J_[17][l] = J34;
+        J_[18][l] = 0;
+        J_[19][l] = 0;
+        J_[20][l] = 0;
+        J_[21][l] = 0;
+        J_[22][l] = S1;
+        J_[23][l] = nx02;
+        J_[24][l] = nx03;
+        J_[25][l] = -nx04;
+        J_[26][l] = -nx05;
+        J_[27][l] = nx06;
+        J_[28][l] = 0;
+        J_[29][l] = -C1;
+        J_[30][l] = ny02;
+        J_[31][l] = ny03;
+        J_[32][l] = -ny04;
+        J_[33][l] = -ny05;
+        J_[34][l] = ny06;
+        J_[35][l] = 1;
+        J_[36][l] = 0;
+        J_[37][l] = C2;
+        J_[38][l] = nz03;
+        J_[39][l] = -nz04;
+        J_[40][l] = -nz05;
+        J_[41][l] = nz06;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 42; ++j)
+            J[42 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void lwr4_jacobian_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_jacobian_lanes(q + (long)k * 7, J + (long)k * 42))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_jacobian(q + (long)i * 7, J + (long)i * 42);
+#endif
+    for (; k < count; ++k)
         lwr4_jacobian(q + (long)k * 7, J + (long)k * 42);
 }
 
@@ -588,10 +1104,117 @@ void lwr4_velocity(const double q[7], const double qd[7], double V[6])
     V[5] = C2*qd[2] + nz13*qd[3] - nz14*qd[4] - nz15*qd[5] + nz16*qd[6] + qd[0];
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_velocity on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_velocity_lanes(const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, double *LWR4_RESTRICT V)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double qd_[7][LWR4_LANES];
+    double V_[6][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[0][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S1 = TR5_.s;
+        const double C1 = TR5_.c;
+        const double Px37 = RL5*S4;
+        const double Pz37 = C4*RL5;
+        const double Px27 = C3*Px37;
+        const double Py27 = Pz37 + RL3;
+        const double Pz27 = -Px37*S3;
+        const double Px17 = C2*Px27 - Py27*S2;
+        const double Pz17 = C2*Py27 + Px27*S2;
+        const double sx13 = C2*C3;
+        const double nx13 = -C2*S3;
+        const double sz13 = C3*S2;
+        const double nz13 = -S2*S3;
+        const double sx14 = C4*sx13 + S2*S4;
+        const double nx14 = C4*S2 - S4*sx13;
+        const double sy14 = C4*S3;
+        const double ny14 = -S3*S4;
+        const double sz14 = -C2*S4 + C4*sz13;
+        const double nz14 = -C2*C4 - S4*sz13;
+        const double sx15 = C5*sx14 + S5*nx13;
+        const double nx15 = C5*nx13 - S5*sx14;
+        const double sy15 = C3*S5 + C5*sy14;
+        const double ny15 = C3*C5 - S5*sy14;
+        const double sz15 = C5*sz14 + S5*nz13;
+        const double nz15 = C5*nz13 - S5*sz14;
+        const double nx16 = -C6*nx14 - S6*sx15;
+        const double ny16 = -C6*ny14 - S6*sy15;
+        const double nz16 = -C6*nz14 - S6*sz15;
+        const double Jp13 = Px37*nx13;
+        const double Jp14 = RL5*sx14;
+        const double Jp24 = RL5*sy14;
+        const double Jp33 = Px37*nz13;
+        const double Jp34 = RL5*sz14;
+        const double t1 = Jp24*qd_[3][l] + Px17*qd_[0][l] + Px27*qd_[2][l];
+        const double t2 = Jp13*qd_[2][l] + Jp14*qd_[3][l] - Pz17*qd_[1][l] + Pz27*qd_[0][l];
+        const double t3 = -S2*qd_[2][l] + nx13*qd_[3][l] - nx14*qd_[4][l] - nx15*qd_[5][l] + nx16*qd_[6][l];
+        const double t4 = C3*qd_[3][l] - ny14*qd_[4][l] - ny15*qd_[5][l] + ny16*qd_[6][l] - qd_[1][l];
+        V_[0][l] = C1*t2 - S1*t1;
+        V_[1][l] = C1*t1 + S1*t2;
+        V_[2][l] = Jp33*qd_[2][l] + Jp34*qd_[3][l] + Px17*qd_[1][l];
+        V_[3][l] = C1*t3 - S1*t4;
+        V_[4][l] = C1*t4 + S1*t3;
+        V_[5][l] = C2*qd_[2][l] + nz13*qd_[3][l] - nz14*qd_[4][l] - nz15*qd_[5][l] + nz16*qd_[6][l] + qd_[0][l];
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void lwr4_velocity_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, double *LWR4_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_velocity_lanes(q + (long)k * 7, qd + (long)k * 7, V + (long)k * 6))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_velocity(q + (long)i * 7, qd + (long)i * 7, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         lwr4_velocity(q + (long)k * 7, qd + (long)k * 7, V + (long)k * 6);
 }
 
@@ -738,10 +1361,177 @@ void lwr4_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6])
     Jdqd[5] = WP62*nz06 + WP71*sz07 + WP72*nz07;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_jdot_qdot on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_jdot_qdot_lanes(const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, double *LWR4_RESTRICT Jdqd)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double qd_[7][LWR4_LANES];
+    double Jdqd_[6][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double TRA6_ = q_[6][l];
+        const lwr4_sc TR6_ = lwr4_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S7 = TR6_.s;
+        const double C7 = TR6_.c;
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double WI31 = C3*WI21 - S3*qd_[1][l];
+        const double WI32 = -C3*qd_[1][l] - S3*WI21;
+        const double W33 = WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 + WI32*qd_[2][l];
+        const double WP32 = -S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double U222 = -DV211 - DV233;
+        const double U232 = 2*WP21;
+        const double t1 = C3*RL3;
+        const double t2 = RL3*S3;
+        const double VP31 = DV212*t1 - U232*t2;
+        const double VP32 = -DV212*t2 - U232*t1;
+        const double VP33 = RL3*U222;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP22 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP22 - S4*WP31 - WI41*qd_[3][l];
+        const double VP41 = C4*VP31 - S4*VP33;
+        const double VP42 = -C4*VP33 - S4*VP31;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP32 + WI52*qd_[4][l];
+        const double WP52 = C5*WP32 - S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U412 = DV412 - WP32;
+        const double U422 = -DV411 - DV433;
+        const double U432 = DV423 + WP41;
+        const double t3 = -RL5*U412 + VP41;
+        const double t4 = -RL5*U432 + VP32;
+        const double VP51 = C5*t3 + S5*t4;
+        const double VP52 = C5*t4 - S5*t3;
+        const double VP53 = RL5*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 - S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = -C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 - S7*W63;
+        const double WI72 = -C7*W63 - S7*WI61;
+        const double WP71 = C7*WP61 + S7*WP52 + WI72*qd_[6][l];
+        const double WP72 = C7*WP52 - S7*WP61 - WI71*qd_[6][l];
+        const double VP71 = C7*VP61 + S7*VP52;
+        const double VP72 = C7*VP52 - S7*VP61;
+        const double sx02 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double sy02 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double sx03 = C3*sx02 - S1*S3;
+        const double nx03 = -C3*S1 - S3*sx02;
+        const double sy03 = C1*S3 + C3*sy02;
+        const double ny03 = C1*C3 - S3*sy02;
+        const double sz03 = C3*S2;
+        const double nz03 = -S2*S3;
+        const double sx04 = C4*sx03 - S4*nx02;
+        const double nx04 = -C4*nx02 - S4*sx03;
+        const double sy04 = C4*sy03 - S4*ny02;
+        const double ny04 = -C4*ny02 - S4*sy03;
+        const double sz04 = -C2*S4 + C4*sz03;
+        const double nz04 = -C2*C4 - S4*sz03;
+        const double sx05 = C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 - S5*sy04;
+        const double sz05 = C5*sz04 + S5*nz03;
+        const double nz05 = C5*nz03 - S5*sz04;
+        const double sx06 = C6*sx05 - S6*nx04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 - S6*ny04;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 - S6*nz04;
+        const double nz06 = -C6*nz04 - S6*sz05;
+        const double sx07 = C7*sx06 + S7*nx05;
+        const double nx07 = C7*nx05 - S7*sx06;
+        const double sy07 = C7*sy06 + S7*ny05;
+        const double ny07 = C7*ny05 - S7*sy06;
+        const double sz07 = C7*sz06 + S7*nz05;
+        const double nz07 = C7*nz05 - S7*sz06;
+        Jdqd_[0][l] = VP62*nx06 + VP71*sx07 + VP72*nx07;
+        Jdqd_[1][l] = VP62*ny06 + VP71*sy07 + VP72*ny07;
+        Jdqd_[2][l] = VP62*nz06 + VP71*sz07 + VP72*nz07;
+        Jdqd_[3][l] = WP62*nx06 + WP71*sx07 + WP72*nx07;
+        Jdqd_[4][l] = WP62*ny06 + WP71*sy07 + WP72*ny07;
+        Jdqd_[5][l] = WP62*nz06 + WP71*sz07 + WP72*nz07;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void lwr4_jdot_qdot_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, double *LWR4_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_jdot_qdot_lanes(q + (long)k * 7, qd + (long)k * 7, Jdqd + (long)k * 6))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_jdot_qdot(q + (long)i * 7, qd + (long)i * 7, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         lwr4_jdot_qdot(q + (long)k * 7, qd + (long)k * 7, Jdqd + (long)k * 6);
 }
 
@@ -895,10 +1685,188 @@ void lwr4_acceleration(const double q[7], const double qd[7], const double qdd[7
     A[5] = WP71*sz07 + WP72*nz07 + WP73*nz06;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_acceleration on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_acceleration_lanes(const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, double *LWR4_RESTRICT A)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double qd_[7][LWR4_LANES];
+    double qdd_[7][LWR4_LANES];
+    double A_[6][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qdd_[j][l] = qdd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double TRA6_ = q_[6][l];
+        const lwr4_sc TR6_ = lwr4_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S7 = TR6_.s;
+        const double C7 = TR6_.c;
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double WP22 = C2*qdd_[0][l] - WI21*qd_[1][l];
+        const double WI31 = C3*WI21 - S3*qd_[1][l];
+        const double WI32 = -C3*qd_[1][l] - S3*WI21;
+        const double W33 = WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 - S3*qdd_[1][l] + WI32*qd_[2][l];
+        const double WP32 = -C3*qdd_[1][l] - S3*WP21 - WI31*qd_[2][l];
+        const double WP33 = WP22 + qdd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U232 = WP21 + t1;
+        const double t2 = C3*RL3;
+        const double t3 = RL3*S3;
+        const double VP31 = U212*t2 - U232*t3;
+        const double VP32 = -U212*t3 - U232*t2;
+        const double VP33 = RL3*U222;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP32 + qdd_[3][l];
+        const double VP41 = C4*VP31 - S4*VP33;
+        const double VP42 = -C4*VP33 - S4*VP31;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U412 = DV412 - WP43;
+        const double U422 = -DV411 - DV433;
+        const double U432 = DV423 + WP41;
+        const double t4 = -RL5*U412 + VP41;
+        const double t5 = -RL5*U432 + VP32;
+        const double VP51 = C5*t4 + S5*t5;
+        const double VP52 = C5*t5 - S5*t4;
+        const double VP53 = RL5*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 - S7*W63;
+        const double WI72 = -C7*W63 - S7*WI61;
+        const double WP71 = C7*WP61 - S7*WP63 + WI72*qd_[6][l];
+        const double WP72 = -C7*WP63 - S7*WP61 - WI71*qd_[6][l];
+        const double WP73 = WP62 + qdd_[6][l];
+        const double VP71 = C7*VP61 + S7*VP52;
+        const double VP72 = C7*VP52 - S7*VP61;
+        const double sx02 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double sy02 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double sx03 = C3*sx02 - S1*S3;
+        const double nx03 = -C3*S1 - S3*sx02;
+        const double sy03 = C1*S3 + C3*sy02;
+        const double ny03 = C1*C3 - S3*sy02;
+        const double sz03 = C3*S2;
+        const double nz03 = -S2*S3;
+        const double sx04 = C4*sx03 - S4*nx02;
+        const double nx04 = -C4*nx02 - S4*sx03;
+        const double sy04 = C4*sy03 - S4*ny02;
+        const double ny04 = -C4*ny02 - S4*sy03;
+        const double sz04 = -C2*S4 + C4*sz03;
+        const double nz04 = -C2*C4 - S4*sz03;
+        const double sx05 = C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 - S5*sy04;
+        const double sz05 = C5*sz04 + S5*nz03;
+        const double nz05 = C5*nz03 - S5*sz04;
+        const double sx06 = C6*sx05 - S6*nx04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 - S6*ny04;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 - S6*nz04;
+        const double nz06 = -C6*nz04 - S6*sz05;
+        const double sx07 = C7*sx06 + S7*nx05;
+        const double nx07 = C7*nx05 - S7*sx06;
+        const double sy07 = C7*sy06 + S7*ny05;
+        const double ny07 = C7*ny05 - S7*sy06;
+        const double sz07 = C7*sz06 + S7*nz05;
+        const double nz07 = C7*nz05 - S7*sz06;
+        A_[0][l] = VP62*nx06 + VP71*sx07 + VP72*nx07;
+        A_[1][l] = VP62*ny06 + VP71*sy07 + VP72*ny07;
+        A_[2][l] = VP62*nz06 + VP71*sz07 + VP72*nz07;
+        A_[3][l] = WP71*sx07 + WP72*nx07 + WP73*nx06;
+        A_[4][l] = WP71*sy07 + WP72*ny07 + WP73*ny06;
+        A_[5][l] = WP71*sz07 + WP72*nz07 + WP73*nz06;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void lwr4_acceleration_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, double *LWR4_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_acceleration_lanes(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, A + (long)k * 6))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_acceleration(q + (long)i * 7, qd + (long)i * 7, qdd + (long)i * 7, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         lwr4_acceleration(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, A + (long)k * 6);
 }
 
@@ -1180,10 +2148,316 @@ void lwr4_idm(const double q[7], const double qd[7], const double qdd[7], const 
     tau[6] = GAM7;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_idm on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_idm_lanes(const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double base[62], const double grav[1], double *LWR4_RESTRICT tau)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double qd_[7][LWR4_LANES];
+    double qdd_[7][LWR4_LANES];
+    double tau_[7][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qdd_[j][l] = qdd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double WI31 = C3*WI21 - S3*qd_[1][l];
+        const double WI32 = -C3*qd_[1][l] - S3*WI21;
+        const double W33 = WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 - S3*qdd_[1][l] + WI32*qd_[2][l];
+        const double WP32 = -C3*qdd_[1][l] - S3*WP21 - WI31*qd_[2][l];
+        const double WP33 = WP22 + qdd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t2;
+        const double U232 = WP21 + t1;
+        const double t3 = RL3*U232;
+        const double t4 = RL3*U212 + VP21;
+        const double VP31 = C3*t4 - S3*t3;
+        const double VP32 = -C3*t3 - S3*t4;
+        const double VP33 = RL3*U222 + VP22;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP32 + qdd_[3][l];
+        const double VP41 = C4*VP31 - S4*VP33;
+        const double VP42 = -C4*VP33 - S4*VP31;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double t5 = -RL5*U412 + VP41;
+        const double t6 = -RL5*U432 + VP32;
+        const double VP51 = C5*t5 + S5*t6;
+        const double VP52 = C5*t6 - S5*t5;
+        const double VP53 = RL5*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 - S7*W63;
+        const double WI72 = -C7*W63 - S7*WI61;
+        const double W73 = WI62 + qd_[6][l];
+        const double WP71 = C7*WP61 - S7*WP63 + WI72*qd_[6][l];
+        const double WP72 = -C7*WP63 - S7*WP61 - WI71*qd_[6][l];
+        const double WP73 = WP62 + qdd_[6][l];
+        const double VP71 = C7*VP61 + S7*VP52;
+        const double VP72 = C7*VP52 - S7*VP61;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1;
+        const double No22 = DU22*base[5] - U212*base[6] + U232*base[4] + t2*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = base[17]*U311 + base[18]*U312;
+        const double F32 = base[17]*U321 + base[18]*U322;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16];
+        const double F41 = base[27]*U411 + base[28]*U412;
+        const double F42 = base[27]*U421 + base[28]*U422;
+        const double F43 = base[27]*U431 + base[28]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[25] + DV423*base[26] + base[28]*VP32 + U421*base[24] - U431*base[23] + WP41*base[22];
+        const double No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP32 - U412*base[25] + U432*base[23];
+        const double No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP43*base[26];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = base[37]*U511 + base[38]*U512;
+        const double F52 = base[37]*U521 + base[38]*U522;
+        const double F53 = base[37]*U531 + base[38]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[35] + DV523*base[36] + base[38]*VP53 + U521*base[34] - U531*base[33] + WP51*base[32];
+        const double No52 = DU52*base[34] + DV513*(base[32] - base[36]) - base[37]*VP53 - U512*base[35] + U532*base[33];
+        const double No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] + WP53*base[36];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP63;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double F61 = base[47]*U611 + base[48]*U612;
+        const double F62 = base[47]*U621 + base[48]*U622;
+        const double F63 = base[47]*U631 + base[48]*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*base[45] + DV623*base[46] - base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42];
+        const double No62 = DU62*base[44] + DV613*(base[42] - base[46]) + base[47]*VP52 - U612*base[45] + U632*base[43];
+        const double No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] + WP63*base[46];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP73;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = base[57]*U711 + base[58]*U712;
+        const double F72 = base[57]*U721 + base[58]*U722;
+        const double F73 = base[57]*U731 + base[58]*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*base[55] + DV723*base[56] + base[58]*VP62 + U721*base[54] - U731*base[53] + WP71*base[52];
+        const double No72 = DU72*base[54] + DV713*(base[52] - base[56]) - base[57]*VP62 - U712*base[55] + U732*base[53];
+        const double No73 = DU73*base[53] - DV712*base[52] + base[57]*VP72 - base[58]*VP71 + U713*base[55] - U723*base[54] + WP73*base[56];
+        const double FDI71 = C7*F71 - F72*S7;
+        const double FDI73 = -C7*F72 - F71*S7;
+        const double E61 = F61 + FDI71;
+        const double E62 = F62 + F73;
+        const double E63 = F63 + FDI73;
+        const double N61 = C7*No71 + No61 - No72*S7;
+        const double N62 = No62 + No73;
+        const double N63 = -C7*No72 + No63 - No71*S7;
+        const double FDI61 = C6*E61 - E62*S6;
+        const double FDI63 = C6*E62 + E61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = -E63 + F52;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = C5*E52 + E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - FDI53*RL5 - N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = C5*N52 + FDI51*RL5 + N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = E43 + F32;
+        const double N31 = C4*N41 - N42*S4 + No31;
+        const double N32 = N43 + No32;
+        const double N33 = -C4*N42 - N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI33 = -C3*E32 - E31*S3;
+        const double N21 = C3*N31 + FDI33*RL3 - N32*S3 + No21;
+        const double N22 = N33 + No22;
+        const double N23 = -C3*N32 - FDI31*RL3 - N31*S3 + No23;
+        const double N13 = C2*N22 + N21*S2 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[20]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[21]*qd_[2][l] + base[19]*qdd_[2][l] + N33;
+        const double GAM4 = base[30]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[31]*qd_[3][l] + base[29]*qdd_[3][l] + N43;
+        const double GAM5 = base[40]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[41]*qd_[4][l] + base[39]*qdd_[4][l] + N53;
+        const double GAM6 = base[50]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[51]*qd_[5][l] + base[49]*qdd_[5][l] + N63;
+        const double GAM7 = base[60]*(((qd_[6][l]) > 0) - ((qd_[6][l]) < 0)) + base[61]*qd_[6][l] + base[59]*qdd_[6][l] + No73;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+        tau_[6][l] = GAM7;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            tau[7 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void lwr4_idm_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double base[62], const double grav[1], double *LWR4_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_idm_lanes(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, base, grav, tau + (long)k * 7))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_idm(q + (long)i * 7, qd + (long)i * 7, qdd + (long)i * 7, base, grav, tau + (long)i * 7);
+#endif
+    for (; k < count; ++k)
         lwr4_idm(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, base, grav, tau + (long)k * 7);
 }
 
@@ -1469,10 +2743,320 @@ void lwr4_idm_standard(const double q[7], const double qd[7], const double qdd[7
     tau[6] = GAM7;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_idm_standard on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_idm_standard_lanes(const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double std[91], const double grav[1], double *LWR4_RESTRICT tau)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double qd_[7][LWR4_LANES];
+    double qdd_[7][LWR4_LANES];
+    double tau_[7][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qdd_[j][l] = qdd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double No13 = std[5]*qdd_[0][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double WI31 = C3*WI21 - S3*qd_[1][l];
+        const double WI32 = -C3*qd_[1][l] - S3*WI21;
+        const double W33 = WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 - S3*qdd_[1][l] + WI32*qd_[2][l];
+        const double WP32 = -C3*qdd_[1][l] - S3*WP21 - WI31*qd_[2][l];
+        const double WP33 = WP22 + qdd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t2;
+        const double U232 = WP21 + t1;
+        const double t3 = RL3*U232;
+        const double t4 = RL3*U212 + VP21;
+        const double VP31 = C3*t4 - S3*t3;
+        const double VP32 = -C3*t3 - S3*t4;
+        const double VP33 = RL3*U222 + VP22;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP32 + qdd_[3][l];
+        const double VP41 = C4*VP31 - S4*VP33;
+        const double VP42 = -C4*VP33 - S4*VP31;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double U433 = -DV411 - DV422;
+        const double t5 = -RL5*U412 + VP41;
+        const double t6 = -RL5*U432 + VP32;
+        const double VP51 = C5*t5 + S5*t6;
+        const double VP52 = C5*t6 - S5*t5;
+        const double VP53 = RL5*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 - S7*W63;
+        const double WI72 = -C7*W63 - S7*WI61;
+        const double W73 = WI62 + qd_[6][l];
+        const double WP71 = C7*WP61 - S7*WP63 + WI72*qd_[6][l];
+        const double WP72 = -C7*WP63 - S7*WP61 - WI71*qd_[6][l];
+        const double WP73 = WP62 + qdd_[6][l];
+        const double VP71 = C7*VP61 + S7*VP52;
+        const double VP72 = C7*VP52 - S7*VP61;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*std[17] - std[21]*VP22 + U221*std[15] - U231*std[14] + WP21*std[13] + t1*(-std[16] + std[18]);
+        const double No22 = DU22*std[15] + std[21]*VP21 - U212*std[17] + U232*std[14] + WP22*std[16] + t2*(std[13] - std[18]);
+        const double No23 = DU23*std[14] + DV212*(-std[13] + std[16]) + std[19]*VP22 - std[20]*VP21 + U213*std[17] - U223*std[15] + std[18]*qdd_[1][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = std[35]*VP31 + std[32]*U311 + std[33]*U312 + std[34]*U313;
+        const double F32 = std[35]*VP32 + std[32]*U321 + std[33]*U322 + std[34]*U323;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*std[30] + DV323*(-std[29] + std[31]) + std[33]*VP33 - std[34]*VP32 + U321*std[28] - U331*std[27] + WP31*std[26];
+        const double No32 = DU32*std[28] + DV313*(std[26] - std[31]) - std[32]*VP33 + std[34]*VP31 - U312*std[30] + U332*std[27] + WP32*std[29];
+        const double No33 = DU33*std[27] + DV312*(-std[26] + std[29]) + std[32]*VP32 - std[33]*VP31 + U313*std[30] - U323*std[28] + WP33*std[31];
+        const double F41 = std[48]*VP41 + std[45]*U411 + std[46]*U412 + std[47]*U413;
+        const double F42 = std[48]*VP42 + std[45]*U421 + std[46]*U422 + std[47]*U423;
+        const double F43 = std[48]*VP32 + std[45]*U431 + std[46]*U432 + std[47]*U433;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*std[43] + DV423*(-std[42] + std[44]) + std[46]*VP32 - std[47]*VP42 + U421*std[41] - U431*std[40] + WP41*std[39];
+        const double No42 = DU42*std[41] + DV413*(std[39] - std[44]) - std[45]*VP32 + std[47]*VP41 - U412*std[43] + U432*std[40] + WP42*std[42];
+        const double No43 = DU43*std[40] + DV412*(-std[39] + std[42]) + std[45]*VP42 - std[46]*VP41 + U413*std[43] - U423*std[41] + WP43*std[44];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double F51 = std[61]*VP51 + std[58]*U511 + std[59]*U512 + std[60]*U513;
+        const double F52 = std[61]*VP52 + std[58]*U521 + std[59]*U522 + std[60]*U523;
+        const double F53 = std[61]*VP53 + std[58]*U531 + std[59]*U532 + std[60]*U533;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*std[56] + DV523*(-std[55] + std[57]) + std[59]*VP53 - std[60]*VP52 + U521*std[54] - U531*std[53] + WP51*std[52];
+        const double No52 = DU52*std[54] + DV513*(std[52] - std[57]) - std[58]*VP53 + std[60]*VP51 - U512*std[56] + U532*std[53] + WP52*std[55];
+        const double No53 = DU53*std[53] + DV512*(-std[52] + std[55]) + std[58]*VP52 - std[59]*VP51 + U513*std[56] - U523*std[54] + WP53*std[57];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP63;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double U633 = -DV611 - DV622;
+        const double F61 = std[74]*VP61 + std[71]*U611 + std[72]*U612 + std[73]*U613;
+        const double F62 = std[74]*VP62 + std[71]*U621 + std[72]*U622 + std[73]*U623;
+        const double F63 = -std[74]*VP52 + std[71]*U631 + std[72]*U632 + std[73]*U633;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*std[69] + DV623*(-std[68] + std[70]) - std[72]*VP52 - std[73]*VP62 + U621*std[67] - U631*std[66] + WP61*std[65];
+        const double No62 = DU62*std[67] + DV613*(std[65] - std[70]) + std[71]*VP52 + std[73]*VP61 - U612*std[69] + U632*std[66] + WP62*std[68];
+        const double No63 = DU63*std[66] + DV612*(-std[65] + std[68]) + std[71]*VP62 - std[72]*VP61 + U613*std[69] - U623*std[67] + WP63*std[70];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP73;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double U733 = -DV711 - DV722;
+        const double F71 = std[87]*VP71 + std[84]*U711 + std[85]*U712 + std[86]*U713;
+        const double F72 = std[87]*VP72 + std[84]*U721 + std[85]*U722 + std[86]*U723;
+        const double F73 = std[87]*VP62 + std[84]*U731 + std[85]*U732 + std[86]*U733;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*std[82] + DV723*(-std[81] + std[83]) + std[85]*VP62 - std[86]*VP72 + U721*std[80] - U731*std[79] + WP71*std[78];
+        const double No72 = DU72*std[80] + DV713*(std[78] - std[83]) - std[84]*VP62 + std[86]*VP71 - U712*std[82] + U732*std[79] + WP72*std[81];
+        const double No73 = DU73*std[79] + DV712*(-std[78] + std[81]) + std[84]*VP72 - std[85]*VP71 + U713*std[82] - U723*std[80] + WP73*std[83];
+        const double FDI71 = C7*F71 - F72*S7;
+        const double FDI73 = -C7*F72 - F71*S7;
+        const double E61 = F61 + FDI71;
+        const double E62 = F62 + F73;
+        const double E63 = F63 + FDI73;
+        const double N61 = C7*No71 + No61 - No72*S7;
+        const double N62 = No62 + No73;
+        const double N63 = -C7*No72 + No63 - No71*S7;
+        const double FDI61 = C6*E61 - E62*S6;
+        const double FDI63 = C6*E62 + E61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = -E63 + F52;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = C5*E52 + E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - FDI53*RL5 - N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = C5*N52 + FDI51*RL5 + N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = E43 + F32;
+        const double N31 = C4*N41 - N42*S4 + No31;
+        const double N32 = N43 + No32;
+        const double N33 = -C4*N42 - N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI33 = -C3*E32 - E31*S3;
+        const double N21 = C3*N31 + FDI33*RL3 - N32*S3 + No21;
+        const double N22 = N33 + No22;
+        const double N23 = -C3*N32 - FDI31*RL3 - N31*S3 + No23;
+        const double N13 = C2*N22 + N21*S2 + No13;
+        const double GAM1 = std[11]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + std[12]*qd_[0][l] + std[10]*qdd_[0][l] + N13;
+        const double GAM2 = std[24]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + std[25]*qd_[1][l] + std[23]*qdd_[1][l] + N23;
+        const double GAM3 = std[37]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + std[38]*qd_[2][l] + std[36]*qdd_[2][l] + N33;
+        const double GAM4 = std[50]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + std[51]*qd_[3][l] + std[49]*qdd_[3][l] + N43;
+        const double GAM5 = std[63]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + std[64]*qd_[4][l] + std[62]*qdd_[4][l] + N53;
+        const double GAM6 = std[76]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + std[77]*qd_[5][l] + std[75]*qdd_[5][l] + N63;
+        const double GAM7 = std[89]*(((qd_[6][l]) > 0) - ((qd_[6][l]) < 0)) + std[90]*qd_[6][l] + std[88]*qdd_[6][l] + No73;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+        tau_[6][l] = GAM7;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            tau[7 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void lwr4_idm_standard_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double std[91], const double grav[1], double *LWR4_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_idm_standard_lanes(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, std, grav, tau + (long)k * 7))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_idm_standard(q + (long)i * 7, qd + (long)i * 7, qdd + (long)i * 7, std, grav, tau + (long)i * 7);
+#endif
+    for (; k < count; ++k)
         lwr4_idm_standard(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, std, grav, tau + (long)k * 7);
 }
 
@@ -1760,10 +3344,326 @@ void lwr4_idm_wrench(const double q[7], const double qd[7], const double qdd[7],
     tau[6] = GAM7;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_idm_wrench on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_idm_wrench_lanes(const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double *LWR4_RESTRICT fe, const double base[62], const double grav[1], double *LWR4_RESTRICT tau)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double qd_[7][LWR4_LANES];
+    double qdd_[7][LWR4_LANES];
+    double fe_[6][LWR4_LANES];
+    double tau_[7][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qdd_[j][l] = qdd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double WI31 = C3*WI21 - S3*qd_[1][l];
+        const double WI32 = -C3*qd_[1][l] - S3*WI21;
+        const double W33 = WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 - S3*qdd_[1][l] + WI32*qd_[2][l];
+        const double WP32 = -C3*qdd_[1][l] - S3*WP21 - WI31*qd_[2][l];
+        const double WP33 = WP22 + qdd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t2;
+        const double U232 = WP21 + t1;
+        const double t3 = RL3*U232;
+        const double t4 = RL3*U212 + VP21;
+        const double VP31 = C3*t4 - S3*t3;
+        const double VP32 = -C3*t3 - S3*t4;
+        const double VP33 = RL3*U222 + VP22;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP32 + qdd_[3][l];
+        const double VP41 = C4*VP31 - S4*VP33;
+        const double VP42 = -C4*VP33 - S4*VP31;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double t5 = -RL5*U412 + VP41;
+        const double t6 = -RL5*U432 + VP32;
+        const double VP51 = C5*t5 + S5*t6;
+        const double VP52 = C5*t6 - S5*t5;
+        const double VP53 = RL5*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 - S7*W63;
+        const double WI72 = -C7*W63 - S7*WI61;
+        const double W73 = WI62 + qd_[6][l];
+        const double WP71 = C7*WP61 - S7*WP63 + WI72*qd_[6][l];
+        const double WP72 = -C7*WP63 - S7*WP61 - WI71*qd_[6][l];
+        const double WP73 = WP62 + qdd_[6][l];
+        const double VP71 = C7*VP61 + S7*VP52;
+        const double VP72 = C7*VP52 - S7*VP61;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1;
+        const double No22 = DU22*base[5] - U212*base[6] + U232*base[4] + t2*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = base[17]*U311 + base[18]*U312;
+        const double F32 = base[17]*U321 + base[18]*U322;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16];
+        const double F41 = base[27]*U411 + base[28]*U412;
+        const double F42 = base[27]*U421 + base[28]*U422;
+        const double F43 = base[27]*U431 + base[28]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[25] + DV423*base[26] + base[28]*VP32 + U421*base[24] - U431*base[23] + WP41*base[22];
+        const double No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP32 - U412*base[25] + U432*base[23];
+        const double No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP43*base[26];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = base[37]*U511 + base[38]*U512;
+        const double F52 = base[37]*U521 + base[38]*U522;
+        const double F53 = base[37]*U531 + base[38]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[35] + DV523*base[36] + base[38]*VP53 + U521*base[34] - U531*base[33] + WP51*base[32];
+        const double No52 = DU52*base[34] + DV513*(base[32] - base[36]) - base[37]*VP53 - U512*base[35] + U532*base[33];
+        const double No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] + WP53*base[36];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP63;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double F61 = base[47]*U611 + base[48]*U612;
+        const double F62 = base[47]*U621 + base[48]*U622;
+        const double F63 = base[47]*U631 + base[48]*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*base[45] + DV623*base[46] - base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42];
+        const double No62 = DU62*base[44] + DV613*(base[42] - base[46]) + base[47]*VP52 - U612*base[45] + U632*base[43];
+        const double No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] + WP63*base[46];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP73;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = base[57]*U711 + base[58]*U712;
+        const double F72 = base[57]*U721 + base[58]*U722;
+        const double F73 = base[57]*U731 + base[58]*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*base[55] + DV723*base[56] + base[58]*VP62 + U721*base[54] - U731*base[53] + WP71*base[52];
+        const double No72 = DU72*base[54] + DV713*(base[52] - base[56]) - base[57]*VP62 - U712*base[55] + U732*base[53];
+        const double No73 = DU73*base[53] - DV712*base[52] + base[57]*VP72 - base[58]*VP71 + U713*base[55] - U723*base[54] + WP73*base[56];
+        const double E71 = F71 + fe_[0][l];
+        const double E72 = F72 + fe_[1][l];
+        const double E73 = F73 + fe_[2][l];
+        const double N71 = fe_[3][l] + No71;
+        const double N72 = fe_[4][l] + No72;
+        const double N73 = fe_[5][l] + No73;
+        const double FDI71 = C7*E71 - E72*S7;
+        const double FDI73 = -C7*E72 - E71*S7;
+        const double E61 = F61 + FDI71;
+        const double E62 = E73 + F62;
+        const double E63 = F63 + FDI73;
+        const double N61 = C7*N71 - N72*S7 + No61;
+        const double N62 = N73 + No62;
+        const double N63 = -C7*N72 - N71*S7 + No63;
+        const double FDI61 = C6*E61 - E62*S6;
+        const double FDI63 = C6*E62 + E61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = -E63 + F52;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = C5*E52 + E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - FDI53*RL5 - N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = C5*N52 + FDI51*RL5 + N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = E43 + F32;
+        const double N31 = C4*N41 - N42*S4 + No31;
+        const double N32 = N43 + No32;
+        const double N33 = -C4*N42 - N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI33 = -C3*E32 - E31*S3;
+        const double N21 = C3*N31 + FDI33*RL3 - N32*S3 + No21;
+        const double N22 = N33 + No22;
+        const double N23 = -C3*N32 - FDI31*RL3 - N31*S3 + No23;
+        const double N13 = C2*N22 + N21*S2 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[20]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[21]*qd_[2][l] + base[19]*qdd_[2][l] + N33;
+        const double GAM4 = base[30]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[31]*qd_[3][l] + base[29]*qdd_[3][l] + N43;
+        const double GAM5 = base[40]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[41]*qd_[4][l] + base[39]*qdd_[4][l] + N53;
+        const double GAM6 = base[50]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[51]*qd_[5][l] + base[49]*qdd_[5][l] + N63;
+        const double GAM7 = base[60]*(((qd_[6][l]) > 0) - ((qd_[6][l]) < 0)) + base[61]*qd_[6][l] + base[59]*qdd_[6][l] + N73;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+        tau_[6][l] = GAM7;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            tau[7 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void lwr4_idm_wrench_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double *LWR4_RESTRICT fe, const double base[62], const double grav[1], double *LWR4_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_idm_wrench_lanes(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, fe + (long)k * 6, base, grav, tau + (long)k * 7))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_idm_wrench(q + (long)i * 7, qd + (long)i * 7, qdd + (long)i * 7, fe + (long)i * 6, base, grav, tau + (long)i * 7);
+#endif
+    for (; k < count; ++k)
         lwr4_idm_wrench(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, fe + (long)k * 6, base, grav, tau + (long)k * 7);
 }
 
@@ -2067,10 +3967,257 @@ void lwr4_inertia(const double q[7], const double base[62], double A[49])
     A[48] = A77;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_inertia on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_inertia_lanes(const double *LWR4_RESTRICT q, const double base[62], double *LWR4_RESTRICT A)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double A_[49][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[6][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S7 = TR0_.s;
+        const double C7 = TR0_.c;
+        const double TRA1_ = q_[5][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[3][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[2][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S3 = TR4_.s;
+        const double C3 = TR4_.c;
+        const double TRA5_ = q_[1][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S2 = TR5_.s;
+        const double C2 = TR5_.c;
+        const double A77 = base[59] + base[56];
+        const double AS7X = C7*base[57] - base[58]*S7;
+        const double AS7Z = -C7*base[58] - base[57]*S7;
+        const double t1 = S7*base[53];
+        const double t2 = C7*t1;
+        const double t3 = C7*base[52] - t1;
+        const double JC6XX = C7*t3 + base[42] - t2;
+        const double t4 = C7*base[54] - S7*base[55];
+        const double JC6XY = base[43] + t4;
+        const double JC6XZ = -C7*C7*base[53] - S7*t3 + base[44];
+        const double t5 = C7*base[55] + S7*base[54];
+        const double JC6YZ = base[45] - t5;
+        const double JC6ZZ = -S7*(-C7*base[53] - S7*base[52]) + base[46] + t2;
+        const double MSC6X = AS7X + base[47];
+        const double AS6X = C6*MSC6X - base[48]*S6;
+        const double AS6Z = C6*base[48] + MSC6X*S6;
+        const double t6 = JC6XY*S6;
+        const double t7 = C6*JC6XX - t6;
+        const double t8 = C6*JC6XY;
+        const double t9 = -S6*base[56];
+        const double t10 = t8 + t9;
+        const double JC5XX = C6*t7 - S6*t10 + base[32];
+        const double t11 = JC6YZ*S6;
+        const double t12 = C6*JC6XZ;
+        const double JC5XY = base[33] + t11 - t12;
+        const double JC5XZ = C6*t10 + S6*t7 + base[34];
+        const double t13 = C6*JC6YZ + JC6XZ*S6;
+        const double JC5YZ = base[35] - t13;
+        const double t14 = C6*base[56];
+        const double JC5ZZ = C6*(t14 + t6) + S6*(JC6XX*S6 + t8) + base[36];
+        const double MSC5X = AS6X + base[37];
+        const double MSC5Y = -AS7Z + base[38];
+        const double AS5X = C5*MSC5X - MSC5Y*S5;
+        const double AS5Z = C5*MSC5Y + MSC5X*S5;
+        const double t15 = 2*AS6Z*RL5;
+        const double t16 = JC5XY*S5;
+        const double t17 = C5*JC5XX - t16;
+        const double t18 = C5*JC5XY;
+        const double t19 = JC6ZZ*S5;
+        const double t20 = t18 - t19;
+        const double JC4XX = C5*t17 - S5*t20 + base[22] + t15;
+        const double t21 = AS5X*RL5 - C5*JC5XZ + JC5YZ*S5;
+        const double JC4XY = base[23] + t21;
+        const double JC4XZ = C5*t20 + S5*t17 + base[24];
+        const double t22 = AS5Z*RL5;
+        const double t23 = C5*JC5YZ;
+        const double t24 = JC5XZ*S5;
+        const double JC4YZ = base[25] + t22 - t23 - t24;
+        const double t25 = C5*JC6ZZ;
+        const double JC4ZZ = C5*(t16 + t25) + S5*(JC5XX*S5 + t18) + base[26] + t15;
+        const double MSC4X = AS5X + base[27];
+        const double MSC4Y = -AS6Z + base[28];
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double AS4Z = -C4*MSC4Y - MSC4X*S4;
+        const double t26 = JC4XY*S4;
+        const double t27 = C4*JC4XX - t26;
+        const double t28 = C4*JC4XY;
+        const double t29 = JC5ZZ*S4;
+        const double t30 = t28 - t29;
+        const double JC3XX = C4*t27 - S4*t30 + base[12];
+        const double t31 = C4*JC4XZ - JC4YZ*S4;
+        const double JC3XY = base[13] + t31;
+        const double JC3XZ = -C4*t30 - S4*t27 + base[14];
+        const double t32 = C4*JC4YZ + JC4XZ*S4;
+        const double JC3YZ = base[15] - t32;
+        const double t33 = C4*JC5ZZ;
+        const double JC3ZZ = -C4*(-t26 - t33) - S4*(-JC4XX*S4 - t28) + base[16];
+        const double MSC3X = AS4X + base[17];
+        const double MSC3Y = AS5Z + base[18];
+        const double AS3X = C3*MSC3X - MSC3Y*S3;
+        const double AS3Z = -C3*MSC3Y - MSC3X*S3;
+        const double t34 = 2*AS4Z*RL3;
+        const double t35 = JC3XY*S3;
+        const double t36 = C3*JC3XX - t35;
+        const double t37 = C3*JC3XY;
+        const double t38 = -JC4ZZ*S3;
+        const double t39 = t37 + t38;
+        const double JC2XX = C3*t36 - S3*t39 + base[3] + t34;
+        const double t40 = AS3X*RL3 - C3*JC3XZ + JC3YZ*S3;
+        const double JC2XY = base[4] - t40;
+        const double JC2XZ = -C3*t39 - S3*t36 + base[5];
+        const double t41 = AS3Z*RL3 + C3*JC3YZ + JC3XZ*S3;
+        const double JC2YZ = base[6] - t41;
+        const double t42 = C3*JC4ZZ;
+        const double JC2ZZ = -C3*(-t35 - t42) - S3*(-JC3XX*S3 - t37) + base[7] + t34;
+        const double JC1YZ = -C2*JC2YZ - JC2XZ*S2;
+        const double t43 = C2*JC3ZZ;
+        const double JC1ZZ = C2*(JC2XY*S2 + t43) + S2*(C2*JC2XY + JC2XX*S2) + base[0];
+        const double AN31Z = -S2*t40 + t43;
+        const double AF42X = AS4Z*C3;
+        const double AF42Z = -AS4Z*S3;
+        const double AN42X = AF42Z*RL3 + C3*t31 + t38;
+        const double AN42Z = -AF42X*RL3 - S3*t31 - t42;
+        const double AN41Z = AN42X*S2 - C2*t32;
+        const double AN54Z = -t22 + t23 + t24;
+        const double AF53X = -AS5Z*C4;
+        const double AN53X = -C4*t21 + t29;
+        const double AN53Z = S4*t21 + t33;
+        const double AF52X = AF53X*C3 - AS5X*S3;
+        const double AF52Z = -AF53X*S3 - AS5X*C3;
+        const double AN52X = AF52Z*RL3 + AN53X*C3 - AN54Z*S3;
+        const double AN52Z = -AF52X*RL3 - AN53X*S3 - AN54Z*C3;
+        const double AN51Z = AN52X*S2 + AN53Z*C2;
+        const double AN65X = -t11 + t12;
+        const double AF64X = -AS6Z*C5;
+        const double AF64Z = -AS6Z*S5;
+        const double AN64X = -AF64Z*RL5 + AN65X*C5 + t19;
+        const double AN64Z = AF64X*RL5 + AN65X*S5 - t25;
+        const double AF63X = AF64X*C4 + AS6X*S4;
+        const double AN63X = AN64X*C4 + S4*t13;
+        const double AN63Z = -AN64X*S4 + C4*t13;
+        const double AF62X = AF63X*C3 - AF64Z*S3;
+        const double AF62Z = -AF63X*S3 - AF64Z*C3;
+        const double AN62X = AF62Z*RL3 + AN63X*C3 - AN64Z*S3;
+        const double AN62Z = -AF62X*RL3 - AN63X*S3 - AN64Z*C3;
+        const double AN61Z = AN62X*S2 + AN63Z*C2;
+        const double AF75X = AS7Z*C6;
+        const double AF75Z = AS7Z*S6;
+        const double AN75X = C6*t4 + t9;
+        const double AN75Z = S6*t4 + t14;
+        const double AF74X = AF75X*C5 - AS7X*S5;
+        const double AF74Z = AF75X*S5 + AS7X*C5;
+        const double AN74X = -AF74Z*RL5 + AN75X*C5 - S5*t5;
+        const double AN74Z = AF74X*RL5 + AN75X*S5 + C5*t5;
+        const double AF73X = AF74X*C4 + AF75Z*S4;
+        const double AN73X = AN74X*C4 + AN75Z*S4;
+        const double AN73Z = -AN74X*S4 + AN75Z*C4;
+        const double AF72X = AF73X*C3 - AF74Z*S3;
+        const double AF72Z = -AF73X*S3 - AF74Z*C3;
+        const double AN72X = AF72Z*RL3 + AN73X*C3 - AN74Z*S3;
+        const double AN72Z = -AF72X*RL3 - AN73X*S3 - AN74Z*C3;
+        const double AN71Z = AN72X*S2 + AN73Z*C2;
+        const double A33 = base[19] + JC3ZZ;
+        const double A44 = base[29] + JC4ZZ;
+        const double A55 = base[39] + JC5ZZ;
+        const double A66 = base[49] + JC6ZZ;
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = -JC1YZ;
+        A_[2][l] = AN31Z;
+        A_[3][l] = AN41Z;
+        A_[4][l] = AN51Z;
+        A_[5][l] = AN61Z;
+        A_[6][l] = AN71Z;
+        A_[7][l] = -JC1YZ;
+        A_[8][l] = JC2ZZ;
+        A_[9][l] = -t41;
+        A_[10][l] = AN42Z;
+        A_[11][l] = AN52Z;
+        A_[12][l] = AN62Z;
+        A_[13][l] = AN72Z;
+        A_[14][l] = AN31Z;
+        A_[15][l] = -t41;
+        A_[16][l] = A33;
+        A_[17][l] = -t32;
+        A_[18][l] = AN53Z;
+        A_[19][l] = AN63Z;
+        A_[20][l] = AN73Z;
+        A_[21][l] = AN41Z;
+        A_[22][l] = AN42Z;
+        A_[23][l] = -t32;
+        A_[24][l] = A44;
+        A_[25][l] = AN54Z;
+        A_[26][l] = AN64Z;
+        A_[27][l] = AN74Z;
+        A_[28][l] = AN51Z;
+        A_[29][l] = AN52Z;
+        A_[30][l] = AN53Z;
+        A_[31][l] = AN54Z;
+        A_[32][l] = A55;
+        A_[33][l] = t13;
+        A_[34][l] = AN75Z;
+        A_[35][l] = AN61Z;
+        A_[36][l] = AN62Z;
+        A_[37][l] = AN63Z;
+        A_[38][l] = AN64Z;
+        A_[39][l] = t13;
+        A_[40][l] = A66;
+        A_[41][l] = -t5;
+        A_[42][l] = AN71Z;
+        A_[43][l] = AN72Z;
+        A_[44][l] = AN73Z;
+        A_[45][l] = AN74Z;
+        A_[46][l] = AN75Z;
+        A_[47][l] = -t5;
+        A_[48][l] = A77;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 49; ++j)
+            A[49 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void lwr4_inertia_batch(int count, const double *LWR4_RESTRICT q, const double base[62], double *LWR4_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_inertia_lanes(q + (long)k * 7, base, A + (long)k * 49))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_inertia(q + (long)i * 7, base, A + (long)i * 49);
+#endif
+    for (; k < count; ++k)
         lwr4_inertia(q + (long)k * 7, base, A + (long)k * 49);
 }
 
@@ -2164,10 +4311,120 @@ void lwr4_gravity(const double q[7], const double base[62], const double grav[1]
     Q[6] = No73;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_gravity on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_gravity_lanes(const double *LWR4_RESTRICT q, const double base[62], const double grav[1], double *LWR4_RESTRICT Q)
+{
+    double q_[7][LWR4_LANES];
+    double Q_[7][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double VP31 = C3*VP21;
+        const double VP32 = -S3*VP21;
+        const double VP41 = C4*VP31 - S4*VP22;
+        const double VP42 = -C4*VP22 - S4*VP31;
+        const double VP51 = C5*VP41 + S5*VP32;
+        const double VP52 = C5*VP32 - S5*VP41;
+        const double VP61 = C6*VP51 - S6*VP42;
+        const double VP62 = -C6*VP42 - S6*VP51;
+        const double VP71 = C7*VP61 + S7*VP52;
+        const double VP72 = C7*VP52 - S7*VP61;
+        const double No23 = base[8]*VP22 - base[9]*VP21;
+        const double No31 = base[18]*VP22;
+        const double No32 = -base[17]*VP22;
+        const double No33 = base[17]*VP32 - base[18]*VP31;
+        const double No41 = base[28]*VP32;
+        const double No42 = -base[27]*VP32;
+        const double No43 = base[27]*VP42 - base[28]*VP41;
+        const double No51 = -base[38]*VP42;
+        const double No52 = base[37]*VP42;
+        const double No53 = base[37]*VP52 - base[38]*VP51;
+        const double No61 = -base[48]*VP52;
+        const double No62 = base[47]*VP52;
+        const double No63 = base[47]*VP62 - base[48]*VP61;
+        const double No71 = base[58]*VP62;
+        const double No72 = -base[57]*VP62;
+        const double No73 = base[57]*VP72 - base[58]*VP71;
+        const double N61 = C7*No71 + No61 - No72*S7;
+        const double N62 = No62 + No73;
+        const double N63 = -C7*No72 + No63 - No71*S7;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = C5*N52 + N51*S5 + No43;
+        const double N31 = C4*N41 - N42*S4 + No31;
+        const double N32 = N43 + No32;
+        const double N33 = -C4*N42 - N41*S4 + No33;
+        const double N21 = C3*N31 - N32*S3;
+        const double N23 = -C3*N32 - N31*S3 + No23;
+        const double N13 = C2*N33 + N21*S2;
+        Q_[0][l] = N13;
+        Q_[1][l] = N23;
+        Q_[2][l] = N33;
+        Q_[3][l] = N43;
+        Q_[4][l] = N53;
+        Q_[5][l] = N63;
+        Q_[6][l] = No73;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            Q[7 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void lwr4_gravity_batch(int count, const double *LWR4_RESTRICT q, const double base[62], const double grav[1], double *LWR4_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_gravity_lanes(q + (long)k * 7, base, grav, Q + (long)k * 7))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_gravity(q + (long)i * 7, base, grav, Q + (long)i * 7);
+#endif
+    for (; k < count; ++k)
         lwr4_gravity(q + (long)k * 7, base, grav, Q + (long)k * 7);
 }
 
@@ -2842,10 +5099,705 @@ void lwr4_coriolis(const double q[7], const double qd[7], const double base[62],
     C[48] = 0;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_coriolis on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_coriolis_lanes(const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double base[62], double *LWR4_RESTRICT C)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double qd_[7][LWR4_LANES];
+    double C_[49][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[6][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S7 = TR0_.s;
+        const double C7 = TR0_.c;
+        const double TRA1_ = q_[5][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double t21 = 2*RL5;
+        const double TRA3_ = q_[3][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[2][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S3 = TR4_.s;
+        const double C3 = TR4_.c;
+        const double t47 = 2*RL3;
+        const double TRA5_ = q_[1][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S2 = TR5_.s;
+        const double C2 = TR5_.c;
+        const double t157 = (0.5)*qd_[2][l];
+        const double t158 = (0.5)*qd_[3][l];
+        const double t159 = (0.5)*qd_[4][l];
+        const double t160 = (0.5)*qd_[5][l];
+        const double t161 = (0.5)*qd_[6][l];
+        const double t168 = (0.5)*qd_[0][l];
+        const double t174 = (0.5)*qd_[1][l];
+        const double AS7X = C7*base[57] - base[58]*S7;
+        const double AS7Z = -C7*base[58] - base[57]*S7;
+        const double t1 = S7*base[53];
+        const double t2 = C7*t1;
+        const double t3 = C7*base[52];
+        const double t4 = -t1 + t3;
+        const double JC6XX = C7*t4 + base[42] - t2;
+        const double t5 = C7*base[54] - S7*base[55];
+        const double JC6XY = base[43] + t5;
+        const double t6 = C7*C7*base[53];
+        const double JC6XZ = -S7*t4 + base[44] - t6;
+        const double t7 = C7*base[55] + S7*base[54];
+        const double JC6YZ = base[45] - t7;
+        const double t8 = C7*base[53];
+        const double t9 = S7*base[52];
+        const double JC6ZZ = -S7*(-t8 - t9) + base[46] + t2;
+        const double MSC6X = AS7X + base[47];
+        const double AS6X = C6*MSC6X - base[48]*S6;
+        const double AS6Z = C6*base[48] + MSC6X*S6;
+        const double t10 = C6*JC6XX;
+        const double t11 = JC6XY*S6;
+        const double t12 = t10 - t11;
+        const double t13 = C6*JC6XY;
+        const double t14 = -S6*base[56];
+        const double t15 = t13 + t14;
+        const double JC5XX = C6*t12 - S6*t15 + base[32];
+        const double t16 = JC6YZ*S6;
+        const double t17 = C6*JC6XZ;
+        const double JC5XY = base[33] + t16 - t17;
+        const double JC5XZ = C6*t15 + S6*t12 + base[34];
+        const double t18 = C6*JC6YZ + JC6XZ*S6;
+        const double JC5YZ = base[35] - t18;
+        const double t19 = C6*base[56];
+        const double t20 = JC6XX*S6;
+        const double JC5ZZ = C6*(t11 + t19) + S6*(t13 + t20) + base[36];
+        const double MSC5X = AS6X + base[37];
+        const double MSC5Y = -AS7Z + base[38];
+        const double AS5X = C5*MSC5X - MSC5Y*S5;
+        const double AS5Z = C5*MSC5Y + MSC5X*S5;
+        const double t22 = AS6Z*t21;
+        const double t23 = C5*JC5XX;
+        const double t24 = JC5XY*S5;
+        const double t25 = t23 - t24;
+        const double t26 = C5*JC5XY;
+        const double t27 = JC6ZZ*S5;
+        const double t29 = t26 - t27;
+        const double JC4XX = C5*t25 - S5*t29 + base[22] + t22;
+        const double t30 = AS5X*RL5 - C5*JC5XZ + JC5YZ*S5;
+        const double JC4XY = base[23] + t30;
+        const double JC4XZ = C5*t29 + S5*t25 + base[24];
+        const double t31 = AS5Z*RL5;
+        const double t32 = C5*JC5YZ;
+        const double t33 = JC5XZ*S5;
+        const double JC4YZ = base[25] + t31 - t32 - t33;
+        const double t34 = C5*JC6ZZ;
+        const double t35 = JC5XX*S5;
+        const double JC4ZZ = C5*(t24 + t34) + S5*(t26 + t35) + base[26] + t22;
+        const double MSC4X = AS5X + base[27];
+        const double MSC4Y = -AS6Z + base[28];
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double AS4Z = -C4*MSC4Y - MSC4X*S4;
+        const double t36 = C4*JC4XX;
+        const double t37 = JC4XY*S4;
+        const double t38 = t36 - t37;
+        const double t39 = C4*JC4XY;
+        const double t40 = JC5ZZ*S4;
+        const double t42 = t39 - t40;
+        const double JC3XX = C4*t38 - S4*t42 + base[12];
+        const double t43 = C4*JC4XZ - JC4YZ*S4;
+        const double JC3XY = base[13] + t43;
+        const double JC3XZ = -C4*t42 - S4*t38 + base[14];
+        const double t44 = C4*JC4YZ + JC4XZ*S4;
+        const double JC3YZ = base[15] - t44;
+        const double t45 = C4*JC5ZZ;
+        const double t46 = JC4XX*S4;
+        const double JC3ZZ = -C4*(-t37 - t45) - S4*(-t39 - t46) + base[16];
+        const double MSC3X = AS4X + base[17];
+        const double MSC3Y = AS5Z + base[18];
+        const double AS3X = C3*MSC3X - MSC3Y*S3;
+        const double AS3Z = -C3*MSC3Y - MSC3X*S3;
+        const double t48 = C3*JC3XX;
+        const double t49 = JC3XY*S3;
+        const double t50 = t48 - t49;
+        const double t51 = C3*JC3XY;
+        const double t52 = -JC4ZZ*S3;
+        const double t53 = t51 + t52;
+        const double JC2XX = AS4Z*t47 + C3*t50 - S3*t53 + base[3];
+        const double t54 = AS3X*RL3 - C3*JC3XZ + JC3YZ*S3;
+        const double JC2XY = base[4] - t54;
+        const double JC2XZ = -C3*t53 - S3*t50 + base[5];
+        const double t55 = AS3Z*RL3 + C3*JC3YZ + JC3XZ*S3;
+        const double JC2YZ = base[6] - t55;
+        const double JC1XY = -C2*JC2XZ + JC2YZ*S2;
+        const double t56 = -C2*t54;
+        const double AN31X = -JC3ZZ*S2 + t56;
+        const double AF42X = AS4Z*C3;
+        const double AF42Z = -AS4Z*S3;
+        const double t57 = AF42Z*RL3;
+        const double AN42X = C3*t43 + t52 + t57;
+        const double t58 = AF42X*RL3;
+        const double t59 = S3*t43;
+        const double t60 = C3*JC4ZZ;
+        const double AN42Z = -t58 - t59 - t60;
+        const double AN41X = AN42X*C2 + S2*t44;
+        const double AN54Z = -t31 + t32 + t33;
+        const double AF53X = -AS5Z*C4;
+        const double AF53Z = AS5Z*S4;
+        const double t61 = -C4*t30;
+        const double AN53X = t40 + t61;
+        const double t62 = -S4*t30;
+        const double AN53Z = t45 - t62;
+        const double AF52X = AF53X*C3 - AS5X*S3;
+        const double AF52Z = -AF53X*S3 - AS5X*C3;
+        const double t63 = AF52Z*RL3;
+        const double AN52X = AN53X*C3 - AN54Z*S3 + t63;
+        const double t64 = AF52X*RL3;
+        const double AN52Z = -AN53X*S3 - AN54Z*C3 - t64;
+        const double AN51X = AN52X*C2 - AN53Z*S2;
+        const double AN65X = -t16 + t17;
+        const double AF64X = -AS6Z*C5;
+        const double AF64Z = -AS6Z*S5;
+        const double t65 = AN65X*C5;
+        const double t66 = AF64Z*RL5;
+        const double AN64X = t27 + t65 - t66;
+        const double t67 = AN65X*S5;
+        const double AN64Z = AF64X*RL5 - t34 + t67;
+        const double AF63X = AF64X*C4 + AS6X*S4;
+        const double AF63Z = -AF64X*S4 + AS6X*C4;
+        const double AN63X = AN64X*C4 + S4*t18;
+        const double AN63Z = -AN64X*S4 + C4*t18;
+        const double AF62X = AF63X*C3 - AF64Z*S3;
+        const double AF62Z = -AF63X*S3 - AF64Z*C3;
+        const double t68 = AF62Z*RL3;
+        const double AN62X = AN63X*C3 - AN64Z*S3 + t68;
+        const double t69 = AF62X*RL3;
+        const double AN62Z = -AN63X*S3 - AN64Z*C3 - t69;
+        const double AN61X = AN62X*C2 - AN63Z*S2;
+        const double AF75X = AS7Z*C6;
+        const double AF75Z = AS7Z*S6;
+        const double t70 = C6*t5;
+        const double AN75X = t14 + t70;
+        const double t71 = S6*t5;
+        const double AN75Z = t19 + t71;
+        const double AF74X = AF75X*C5 - AS7X*S5;
+        const double AF74Z = AF75X*S5 + AS7X*C5;
+        const double t72 = -AF74Z*RL5;
+        const double AN74X = AN75X*C5 - S5*t7 + t72;
+        const double t73 = AF74X*RL5;
+        const double AN74Z = AN75X*S5 + C5*t7 + t73;
+        const double AF73X = AF74X*C4 + AF75Z*S4;
+        const double AF73Z = -AF74X*S4 + AF75Z*C4;
+        const double AN73X = AN74X*C4 + AN75Z*S4;
+        const double AN73Z = -AN74X*S4 + AN75Z*C4;
+        const double AF72X = AF73X*C3 - AF74Z*S3;
+        const double AF72Z = -AF73X*S3 - AF74Z*C3;
+        const double t74 = AF72Z*RL3;
+        const double AN72X = AN73X*C3 - AN74Z*S3 + t74;
+        const double t75 = AF72X*RL3;
+        const double AN72Z = -AN73X*S3 - AN74Z*C3 - t75;
+        const double AN71X = AN72X*C2 - AN73Z*S2;
+        const double t76 = -2*t1;
+        const double dJC6XX_7 = -S7*(2*t3 + t76) - 2*t6;
+        const double t77 = 2*t8;
+        const double dJC6XZ_7 = C7*(-t3 - t76) - S7*(-t77 - t9);
+        const double dJC6ZZ_7 = C7*(t77 + 2*t9) - 2*S7*S7*base[53];
+        const double t78 = 2*t13;
+        const double t79 = 2*t11;
+        const double dJC5XX_6 = C6*(2*S6*base[56] - t78) - S6*(2*t10 - t79);
+        const double t80 = -C6*t7;
+        const double t81 = 2*S6*t80;
+        const double t82 = C6*C6;
+        const double dJC5XX_7 = dJC6XX_7*t82 - t81;
+        const double dJC5XY_7 = -C6*dJC6XZ_7 - t71;
+        const double dJC5XZ_6 = C6*(C6*JC6XX - t19 - t79) - S6*(t14 + t20 + t78);
+        const double t83 = S6*S6;
+        const double dJC5XZ_7 = C6*S6*dJC6XX_7 - t7*(t82 - t83);
+        const double dJC5YZ_7 = -S6*dJC6XZ_7 + t70;
+        const double dJC5ZZ_6 = C6*(2*t20 + t78) - S6*(2*t19 + t79);
+        const double dJC5ZZ_7 = dJC6XX_7*t83 + t81;
+        const double t84 = 2*t26;
+        const double t85 = 2*t24;
+        const double dJC4XX_5 = C5*(2*JC6ZZ*S5 - t84) - S5*(2*t23 - t85);
+        const double t86 = AS6X*t21;
+        const double t87 = C5*C5;
+        const double t88 = C5*t18;
+        const double t89 = 2*S5;
+        const double t90 = t88*t89;
+        const double dJC4XX_6 = dJC5XX_6*t87 + t86 - t90;
+        const double t91 = AF75Z*t21;
+        const double t92 = S5*S5;
+        const double t93 = C5*dJC5XY_7;
+        const double t94 = t89*t93;
+        const double dJC4XX_7 = dJC5XX_7*t87 + dJC6ZZ_7*t92 + t91 - t94;
+        const double dJC4XY_6 = AF64X*RL5 - C5*dJC5XZ_6 - t67;
+        const double dJC4XY_7 = -C5*dJC5XZ_7 + S5*dJC5YZ_7 + t73;
+        const double dJC4XZ_5 = C5*(C5*JC5XX - t34 - t85) - S5*(-t27 + t35 + t84);
+        const double t95 = C5*S5;
+        const double t96 = t87 - t92;
+        const double dJC4XZ_6 = dJC5XX_6*t95 + t18*t96;
+        const double dJC4XZ_7 = -C5*S5*dJC6ZZ_7 + dJC5XX_7*t95 + dJC5XY_7*t96;
+        const double dJC4YZ_6 = -S5*dJC5XZ_6 + t65 + t66;
+        const double dJC4YZ_7 = -C5*dJC5YZ_7 - S5*dJC5XZ_7 - t72;
+        const double dJC4ZZ_5 = C5*(2*t35 + t84) - S5*(2*t34 + t85);
+        const double dJC4ZZ_6 = dJC5XX_6*t92 + t86 + t90;
+        const double dJC4ZZ_7 = dJC5XX_7*t92 + dJC6ZZ_7*t87 + t91 + t94;
+        const double t97 = 2*t39;
+        const double t98 = 2*t37;
+        const double dJC3XX_4 = C4*(2*JC5ZZ*S4 - t97) - S4*(2*t36 - t98);
+        const double t99 = AN54Z*C4;
+        const double t100 = 2*S4;
+        const double t101 = t100*t99;
+        const double t102 = C4*C4;
+        const double dJC3XX_5 = dJC4XX_5*t102 - t101;
+        const double t103 = S4*S4;
+        const double t104 = C4*dJC4XY_6;
+        const double t105 = t100*t104;
+        const double dJC3XX_6 = dJC4XX_6*t102 + dJC5ZZ_6*t103 - t105;
+        const double t106 = C4*dJC4XY_7;
+        const double t107 = t100*t106;
+        const double dJC3XX_7 = dJC4XX_7*t102 + dJC5ZZ_7*t103 - t107;
+        const double dJC3XY_5 = C4*dJC4XZ_5 + t62;
+        const double dJC3XY_6 = C4*dJC4XZ_6 - S4*dJC4YZ_6;
+        const double dJC3XY_7 = C4*dJC4XZ_7 - S4*dJC4YZ_7;
+        const double dJC3XZ_4 = C4*(-t36 + t45 + t98) - S4*(t40 - t46 - t97);
+        const double t108 = C4*S4;
+        const double t109 = -t102 + t103;
+        const double dJC3XZ_5 = AN54Z*t109 - dJC4XX_5*t108;
+        const double dJC3XZ_6 = C4*S4*dJC5ZZ_6 - dJC4XX_6*t108 + dJC4XY_6*t109;
+        const double dJC3XZ_7 = C4*S4*dJC5ZZ_7 - dJC4XX_7*t108 + dJC4XY_7*t109;
+        const double dJC3YZ_5 = -S4*dJC4XZ_5 + t61;
+        const double dJC3YZ_6 = -C4*dJC4YZ_6 - S4*dJC4XZ_6;
+        const double dJC3YZ_7 = -C4*dJC4YZ_7 - S4*dJC4XZ_7;
+        const double dJC3ZZ_4 = C4*(2*t46 + t97) - S4*(2*t45 + t98);
+        const double dJC3ZZ_5 = dJC4XX_5*t103 + t101;
+        const double dJC3ZZ_6 = dJC4XX_6*t103 + dJC5ZZ_6*t102 + t105;
+        const double dJC3ZZ_7 = dJC4XX_7*t103 + dJC5ZZ_7*t102 + t107;
+        const double t110 = 2*t51;
+        const double t111 = 2*t49;
+        const double dJC2XX_3 = C3*(2*JC4ZZ*S3 - t110) - S3*(-t111 + 2*t48);
+        const double t112 = AS4X*t47;
+        const double t113 = -C3*t44;
+        const double t114 = 2*S3;
+        const double t115 = t113*t114;
+        const double t116 = C3*C3;
+        const double dJC2XX_4 = dJC3XX_4*t116 - t112 - t115;
+        const double t117 = AF53Z*t47;
+        const double t118 = S3*S3;
+        const double t119 = C3*dJC3XY_5;
+        const double t120 = t114*t119;
+        const double dJC2XX_5 = dJC3XX_5*t116 + dJC4ZZ_5*t118 + t117 - t120;
+        const double t121 = AF63Z*t47;
+        const double t122 = C3*dJC3XY_6;
+        const double t123 = t114*t122;
+        const double dJC2XX_6 = dJC3XX_6*t116 + dJC4ZZ_6*t118 + t121 - t123;
+        const double t124 = AF73Z*t47;
+        const double t125 = C3*dJC3XY_7;
+        const double t126 = t114*t125;
+        const double dJC2XX_7 = dJC3XX_7*t116 + dJC4ZZ_7*t118 + t124 - t126;
+        const double dJC2XY_4 = C3*dJC3XZ_4 - t58 + t59;
+        const double dJC2XY_5 = C3*dJC3XZ_5 - S3*dJC3YZ_5 - t64;
+        const double dJC2XY_6 = C3*dJC3XZ_6 - S3*dJC3YZ_6 - t69;
+        const double dJC2XY_7 = C3*dJC3XZ_7 - S3*dJC3YZ_7 - t75;
+        const double t127 = JC3XX*S3;
+        const double dJC2XZ_3 = C3*(t111 - t48 + t60) - S3*(-t110 - t127 - t52);
+        const double t128 = C3*S3;
+        const double t129 = -t116 + t118;
+        const double dJC2XZ_4 = -dJC3XX_4*t128 - t129*t44;
+        const double t130 = S3*dJC4ZZ_5;
+        const double dJC2XZ_5 = C3*t130 - dJC3XX_5*t128 + dJC3XY_5*t129;
+        const double t131 = S3*dJC4ZZ_6;
+        const double dJC2XZ_6 = C3*t131 - dJC3XX_6*t128 + dJC3XY_6*t129;
+        const double t132 = S3*dJC4ZZ_7;
+        const double dJC2XZ_7 = C3*t132 - dJC3XX_7*t128 + dJC3XY_7*t129;
+        const double dJC2YZ_4 = C3*t43 - S3*dJC3XZ_4 - t57;
+        const double dJC2YZ_5 = -C3*dJC3YZ_5 - S3*dJC3XZ_5 - t63;
+        const double dJC2YZ_6 = -C3*dJC3YZ_6 - S3*dJC3XZ_6 - t68;
+        const double dJC2YZ_7 = -C3*dJC3YZ_7 - S3*dJC3XZ_7 - t74;
+        const double dJC2ZZ_3 = C3*(t110 + 2*t127) - S3*(t111 + 2*t60);
+        const double dJC2ZZ_4 = dJC3XX_4*t118 - t112 + t115;
+        const double dJC2ZZ_5 = dJC3XX_5*t118 + dJC4ZZ_5*t116 + t117 + t120;
+        const double dJC2ZZ_6 = dJC3XX_6*t118 + dJC4ZZ_6*t116 + t121 + t123;
+        const double dJC2ZZ_7 = dJC3XX_7*t118 + dJC4ZZ_7*t116 + t124 + t126;
+        const double dJC1YZ_3 = -S2*dJC2XZ_3 + t56;
+        const double dJC1YZ_4 = -C2*dJC2YZ_4 - S2*dJC2XZ_4;
+        const double dJC1YZ_5 = -C2*dJC2YZ_5 - S2*dJC2XZ_5;
+        const double dJC1YZ_6 = -C2*dJC2YZ_6 - S2*dJC2XZ_6;
+        const double dJC1YZ_7 = -C2*dJC2YZ_7 - S2*dJC2XZ_7;
+        const double t133 = 2*C2;
+        const double dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t133) - S2*(2*JC2XY*S2 + JC3ZZ*t133);
+        const double t135 = S2*S2;
+        const double t136 = -S2*t55;
+        const double dJC1ZZ_3 = dJC2XX_3*t135 + t133*t136;
+        const double t137 = C2*C2;
+        const double t138 = S2*dJC2XY_4;
+        const double dJC1ZZ_4 = dJC2XX_4*t135 + dJC3ZZ_4*t137 + t133*t138;
+        const double t139 = S2*dJC2XY_5;
+        const double dJC1ZZ_5 = dJC2XX_5*t135 + dJC3ZZ_5*t137 + t133*t139;
+        const double t140 = S2*dJC2XY_6;
+        const double dJC1ZZ_6 = dJC2XX_6*t135 + dJC3ZZ_6*t137 + t133*t140;
+        const double t141 = S2*dJC2XY_7;
+        const double dJC1ZZ_7 = dJC2XX_7*t135 + dJC3ZZ_7*t137 + t133*t141;
+        const double dAN31Z_4 = C2*dJC3ZZ_4 + t138;
+        const double dAN31Z_5 = C2*dJC3ZZ_5 + t139;
+        const double dAN31Z_6 = C2*dJC3ZZ_6 + t140;
+        const double dAN31Z_7 = C2*dJC3ZZ_7 + t141;
+        const double dAF42X_4 = -AS4X*C3;
+        const double dAF42X_5 = AF53Z*C3;
+        const double dAF42X_6 = AF63Z*C3;
+        const double dAF42X_7 = AF73Z*C3;
+        const double dAF42Z_4 = AS4X*S3;
+        const double dAF42Z_5 = -AF53Z*S3;
+        const double dAF42Z_6 = -AF63Z*S3;
+        const double dAF42Z_7 = -AF73Z*S3;
+        const double dAN42X_4 = RL3*dAF42Z_4 + t113;
+        const double t142 = RL3*dAF42Z_5;
+        const double dAN42X_5 = t119 - t130 + t142;
+        const double t143 = RL3*dAF42Z_6;
+        const double dAN42X_6 = t122 - t131 + t143;
+        const double t144 = RL3*dAF42Z_7;
+        const double dAN42X_7 = t125 - t132 + t144;
+        const double dAN42Z_4 = -RL3*dAF42X_4 + S3*t44;
+        const double t145 = RL3*dAF42X_5;
+        const double dAN42Z_5 = -C3*dJC4ZZ_5 - S3*dJC3XY_5 - t145;
+        const double t146 = RL3*dAF42X_6;
+        const double dAN42Z_6 = -C3*dJC4ZZ_6 - S3*dJC3XY_6 - t146;
+        const double t147 = RL3*dAF42X_7;
+        const double dAN42Z_7 = -C3*dJC4ZZ_7 - S3*dJC3XY_7 - t147;
+        const double dAN41Z_3 = AN42Z*S2;
+        const double dAN41Z_4 = -C2*t43 + S2*dAN42X_4;
+        const double dAN41Z_5 = C2*dJC3YZ_5 + S2*dAN42X_5;
+        const double dAN41Z_6 = C2*dJC3YZ_6 + S2*dAN42X_6;
+        const double dAN41Z_7 = C2*dJC3YZ_7 + S2*dAN42X_7;
+        const double dAF53X_5 = -AS5X*C4;
+        const double dAF53X_6 = -AF64Z*C4;
+        const double dAF53X_7 = -AF74Z*C4;
+        const double dAN53X_6 = S4*dJC5ZZ_6 - t104;
+        const double dAN53X_7 = S4*dJC5ZZ_7 - t106;
+        const double dAN53Z_5 = AN54Z*S4;
+        const double dAN53Z_6 = C4*dJC5ZZ_6 + S4*dJC4XY_6;
+        const double dAN53Z_7 = C4*dJC5ZZ_7 + S4*dJC4XY_7;
+        const double dAF52X_5 = AS5Z*S3 + C3*dAF53X_5;
+        const double dAF52X_6 = -AF64X*S3 + C3*dAF53X_6;
+        const double dAF52X_7 = -AF74X*S3 + C3*dAF53X_7;
+        const double dAF52Z_5 = AS5Z*C3 - S3*dAF53X_5;
+        const double dAF52Z_6 = -AF64X*C3 - S3*dAF53X_6;
+        const double dAF52Z_7 = -AF74X*C3 - S3*dAF53X_7;
+        const double dAN52X_4 = AN53Z*C3 + t142;
+        const double dAN52X_5 = -C3*t99 + RL3*dAF52Z_5 + S3*t30;
+        const double t148 = RL3*dAF52Z_6;
+        const double dAN52X_6 = C3*dAN53X_6 + S3*dJC4YZ_6 + t148;
+        const double t149 = RL3*dAF52Z_7;
+        const double dAN52X_7 = C3*dAN53X_7 + S3*dJC4YZ_7 + t149;
+        const double dAN52Z_4 = -AN53Z*S3 - t145;
+        const double dAN52Z_5 = C3*t30 - RL3*dAF52X_5 + S3*t99;
+        const double t150 = RL3*dAF52X_6;
+        const double dAN52Z_6 = C3*dJC4YZ_6 - S3*dAN53X_6 - t150;
+        const double t151 = RL3*dAF52X_7;
+        const double dAN52Z_7 = C3*dJC4YZ_7 - S3*dAN53X_7 - t151;
+        const double dAN51Z_3 = AN52Z*S2;
+        const double dAN51Z_4 = -AN53X*C2 + S2*dAN52X_4;
+        const double dAN51Z_5 = C2*dAN53Z_5 + S2*dAN52X_5;
+        const double dAN51Z_6 = C2*dAN53Z_6 + S2*dAN52X_6;
+        const double dAN51Z_7 = C2*dAN53Z_7 + S2*dAN52X_7;
+        const double dAF64X_6 = -AS6X*C5;
+        const double dAF64X_7 = -AF75Z*C5;
+        const double dAF64Z_6 = -AS6X*S5;
+        const double dAF64Z_7 = -AF75Z*S5;
+        const double dAN64X_6 = -RL5*dAF64Z_6 - t88;
+        const double t152 = RL5*dAF64Z_7;
+        const double dAN64X_7 = S5*dJC6ZZ_7 - t152 - t93;
+        const double dAN64Z_6 = RL5*dAF64X_6 - S5*t18;
+        const double t153 = -RL5*dAF64X_7;
+        const double dAN64Z_7 = -C5*dJC6ZZ_7 - S5*dJC5XY_7 - t153;
+        const double dAF63X_6 = -AS6Z*S4 + C4*dAF64X_6;
+        const double dAF63X_7 = AF75X*S4 + C4*dAF64X_7;
+        const double dAN63X_5 = -AN64Z*C4;
+        const double dAN63X_6 = AN65X*S4 + C4*dAN64X_6;
+        const double dAN63X_7 = C4*dAN64X_7 - S4*dJC5YZ_7;
+        const double dAN63Z_5 = AN64Z*S4;
+        const double dAN63Z_6 = AN65X*C4 - S4*dAN64X_6;
+        const double dAN63Z_7 = -C4*dJC5YZ_7 - S4*dAN64X_7;
+        const double dAF62X_6 = C3*dAF63X_6 - S3*dAF64Z_6;
+        const double dAF62X_7 = C3*dAF63X_7 - S3*dAF64Z_7;
+        const double dAF62Z_6 = -C3*dAF64Z_6 - S3*dAF63X_6;
+        const double dAF62Z_7 = -C3*dAF64Z_7 - S3*dAF63X_7;
+        const double dAN62X_4 = AN63Z*C3 + t143;
+        const double dAN62X_5 = -AN64X*S3 + C3*dAN63X_5 + t148;
+        const double dAN62X_6 = C3*dAN63X_6 + RL3*dAF62Z_6 - S3*dAN64Z_6;
+        const double t154 = RL3*dAF62Z_7;
+        const double dAN62X_7 = C3*dAN63X_7 - S3*dAN64Z_7 + t154;
+        const double dAN62Z_4 = -AN63Z*S3 - t146;
+        const double dAN62Z_5 = -AN64X*C3 - S3*dAN63X_5 - t150;
+        const double dAN62Z_6 = -C3*dAN64Z_6 - RL3*dAF62X_6 - S3*dAN63X_6;
+        const double t155 = RL3*dAF62X_7;
+        const double dAN62Z_7 = -C3*dAN64Z_7 - S3*dAN63X_7 - t155;
+        const double dAN61Z_3 = AN62Z*S2;
+        const double dAN61Z_4 = -AN63X*C2 + S2*dAN62X_4;
+        const double dAN61Z_5 = C2*dAN63Z_5 + S2*dAN62X_5;
+        const double dAN61Z_6 = C2*dAN63Z_6 + S2*dAN62X_6;
+        const double dAN61Z_7 = C2*dAN63Z_7 + S2*dAN62X_7;
+        const double dAF75X_7 = -AS7X*C6;
+        const double dAF75Z_7 = -AS7X*S6;
+        const double dAN75Z_7 = -S6*t7;
+        const double dAF74X_7 = -AS7Z*S5 + C5*dAF75X_7;
+        const double dAF74Z_7 = AS7Z*C5 + S5*dAF75X_7;
+        const double dAN74X_6 = -AN75Z*C5 - t152;
+        const double dAN74X_7 = C5*t80 - RL5*dAF74Z_7 - S5*t5;
+        const double dAN74Z_6 = -AN75Z*S5 - t153;
+        const double dAN74Z_7 = C5*t5 + RL5*dAF74X_7 + S5*t80;
+        const double dAF73X_7 = C4*dAF74X_7 + S4*dAF75Z_7;
+        const double dAN73X_5 = -AN74Z*C4;
+        const double dAN73X_6 = AN75X*S4 + C4*dAN74X_6;
+        const double dAN73X_7 = C4*dAN74X_7 + S4*dAN75Z_7;
+        const double dAN73Z_5 = AN74Z*S4;
+        const double dAN73Z_6 = AN75X*C4 - S4*dAN74X_6;
+        const double dAN73Z_7 = C4*dAN75Z_7 - S4*dAN74X_7;
+        const double dAF72X_7 = C3*dAF73X_7 - S3*dAF74Z_7;
+        const double dAF72Z_7 = -C3*dAF74Z_7 - S3*dAF73X_7;
+        const double dAN72X_4 = AN73Z*C3 + t144;
+        const double dAN72X_5 = -AN74X*S3 + C3*dAN73X_5 + t149;
+        const double dAN72X_6 = C3*dAN73X_6 - S3*dAN74Z_6 + t154;
+        const double dAN72X_7 = C3*dAN73X_7 + RL3*dAF72Z_7 - S3*dAN74Z_7;
+        const double dAN72Z_4 = -AN73Z*S3 - t147;
+        const double dAN72Z_5 = -AN74X*C3 - S3*dAN73X_5 - t151;
+        const double dAN72Z_6 = -C3*dAN74Z_6 - S3*dAN73X_6 - t155;
+        const double dAN72Z_7 = -C3*dAN74Z_7 - RL3*dAF72X_7 - S3*dAN73X_7;
+        const double dAN71Z_3 = AN72Z*S2;
+        const double dAN71Z_4 = -AN73X*C2 + S2*dAN72X_4;
+        const double dAN71Z_5 = C2*dAN73Z_5 + S2*dAN72X_5;
+        const double dAN71Z_6 = C2*dAN73Z_6 + S2*dAN72X_6;
+        const double dAN71Z_7 = C2*dAN73Z_7 + S2*dAN72X_7;
+        const double t156 = (0.5)*dJC1ZZ_2;
+        const double CC11 = dJC1ZZ_3*t157 + dJC1ZZ_4*t158 + dJC1ZZ_5*t159 + dJC1ZZ_6*t160 + dJC1ZZ_7*t161 + qd_[1][l]*t156;
+        const double t162 = qd_[0][l]*t156;
+        const double t163 = AN31X - dJC1YZ_3;
+        const double t164 = AN41X - dJC1YZ_4;
+        const double t165 = AN51X - dJC1YZ_5;
+        const double t166 = AN61X - dJC1YZ_6;
+        const double t167 = AN71X - dJC1YZ_7;
+        const double CC12 = -JC1XY*qd_[1][l] + t157*t163 + t158*t164 + t159*t165 + t160*t166 + t161*t167 + t162;
+        const double t169 = dJC1ZZ_3*t168;
+        const double t170 = dAN31Z_4 + dAN41Z_3;
+        const double t171 = dAN31Z_5 + dAN51Z_3;
+        const double t172 = dAN31Z_6 + dAN61Z_3;
+        const double t173 = dAN31Z_7 + dAN71Z_3;
+        const double CC13 = qd_[2][l]*t136 + t158*t170 + t159*t171 + t160*t172 + t161*t173 + t163*t174 + t169;
+        const double t175 = dJC1ZZ_4*t168;
+        const double t176 = dAN41Z_5 + dAN51Z_4;
+        const double t177 = dAN41Z_6 + dAN61Z_4;
+        const double t178 = dAN41Z_7 + dAN71Z_4;
+        const double CC14 = dAN41Z_4*qd_[3][l] + t157*t170 + t159*t176 + t160*t177 + t161*t178 + t164*t174 + t175;
+        const double t179 = dJC1ZZ_5*t168;
+        const double t180 = dAN51Z_6 + dAN61Z_5;
+        const double t181 = dAN51Z_7 + dAN71Z_5;
+        const double CC15 = dAN51Z_5*qd_[4][l] + t157*t171 + t158*t176 + t160*t180 + t161*t181 + t165*t174 + t179;
+        const double t182 = dJC1ZZ_6*t168;
+        const double t183 = dAN61Z_7 + dAN71Z_6;
+        const double CC16 = dAN61Z_6*qd_[5][l] + t157*t172 + t158*t177 + t159*t180 + t161*t183 + t166*t174 + t182;
+        const double t184 = dJC1ZZ_7*t168;
+        const double CC17 = dAN71Z_7*qd_[6][l] + t157*t173 + t158*t178 + t159*t181 + t160*t183 + t167*t174 + t184;
+        const double t185 = AN31X + dJC1YZ_3;
+        const double t187 = AN41X + dJC1YZ_4;
+        const double t189 = AN51X + dJC1YZ_5;
+        const double t191 = AN61X + dJC1YZ_6;
+        const double t193 = AN71X + dJC1YZ_7;
+        const double CC21 = -t157*t185 - t158*t187 - t159*t189 - t160*t191 - t161*t193 - t162;
+        const double CC22 = dJC2ZZ_3*t157 + dJC2ZZ_4*t158 + dJC2ZZ_5*t159 + dJC2ZZ_6*t160 + dJC2ZZ_7*t161;
+        const double t195 = dJC2ZZ_3*t174;
+        const double t196 = -AN42X + dJC2YZ_4;
+        const double t197 = -AN52X + dJC2YZ_5;
+        const double t198 = -AN62X + dJC2YZ_6;
+        const double t199 = -AN72X + dJC2YZ_7;
+        const double CC23 = qd_[2][l]*t54 + t158*t196 + t159*t197 + t160*t198 + t161*t199 - t168*t185 + t195;
+        const double t200 = dJC2ZZ_4*t174;
+        const double t201 = dAN42Z_5 + dAN52Z_4;
+        const double t202 = dAN42Z_6 + dAN62Z_4;
+        const double t203 = dAN42Z_7 + dAN72Z_4;
+        const double CC24 = dAN42Z_4*qd_[3][l] + t157*t196 + t159*t201 + t160*t202 + t161*t203 - t168*t187 + t200;
+        const double t204 = dJC2ZZ_5*t174;
+        const double t205 = dAN52Z_6 + dAN62Z_5;
+        const double t206 = dAN52Z_7 + dAN72Z_5;
+        const double CC25 = dAN52Z_5*qd_[4][l] + t157*t197 + t158*t201 + t160*t205 + t161*t206 - t168*t189 + t204;
+        const double t207 = dJC2ZZ_6*t174;
+        const double t208 = dAN62Z_7 + dAN72Z_6;
+        const double CC26 = dAN62Z_6*qd_[5][l] + t157*t198 + t158*t202 + t159*t205 + t161*t208 - t168*t191 + t207;
+        const double t209 = dJC2ZZ_7*t174;
+        const double CC27 = dAN72Z_7*qd_[6][l] + t157*t199 + t158*t203 + t159*t206 + t160*t208 - t168*t193 + t209;
+        const double t210 = dAN31Z_4 - dAN41Z_3;
+        const double t211 = dAN31Z_5 - dAN51Z_3;
+        const double t212 = dAN31Z_6 - dAN61Z_3;
+        const double t213 = dAN31Z_7 - dAN71Z_3;
+        const double CC31 = t158*t210 + t159*t211 + t160*t212 + t161*t213 - t169 + t174*t185;
+        const double t214 = AN42X + dJC2YZ_4;
+        const double t215 = AN52X + dJC2YZ_5;
+        const double t216 = AN62X + dJC2YZ_6;
+        const double t217 = AN72X + dJC2YZ_7;
+        const double CC32 = t158*t214 + t159*t215 + t160*t216 + t161*t217 + t168*t185 - t195;
+        const double CC33 = dJC3ZZ_4*t158 + dJC3ZZ_5*t159 + dJC3ZZ_6*t160 + dJC3ZZ_7*t161;
+        const double t218 = dJC3ZZ_4*t157;
+        const double t219 = -AN53X + dJC3YZ_5;
+        const double t220 = -AN63X + dJC3YZ_6;
+        const double t221 = -AN73X + dJC3YZ_7;
+        const double CC34 = -qd_[3][l]*t43 + t159*t219 + t160*t220 + t161*t221 + t168*t210 + t174*t214 + t218;
+        const double t222 = dJC3ZZ_5*t157;
+        const double t223 = dAN53Z_6 + dAN63Z_5;
+        const double t224 = dAN53Z_7 + dAN73Z_5;
+        const double CC35 = dAN53Z_5*qd_[4][l] + t158*t219 + t160*t223 + t161*t224 + t168*t211 + t174*t215 + t222;
+        const double t225 = dJC3ZZ_6*t157;
+        const double t226 = dAN63Z_7 + dAN73Z_6;
+        const double CC36 = dAN63Z_6*qd_[5][l] + t158*t220 + t159*t223 + t161*t226 + t168*t212 + t174*t216 + t225;
+        const double t227 = dJC3ZZ_7*t157;
+        const double CC37 = dAN73Z_7*qd_[6][l] + t158*t221 + t159*t224 + t160*t226 + t168*t213 + t174*t217 + t227;
+        const double t229 = dAN41Z_5 - dAN51Z_4;
+        const double t230 = dAN41Z_6 - dAN61Z_4;
+        const double t231 = dAN41Z_7 - dAN71Z_4;
+        const double CC41 = -t157*t210 + t159*t229 + t160*t230 + t161*t231 + t174*t187 - t175;
+        const double t232 = dAN42Z_5 - dAN52Z_4;
+        const double t233 = dAN42Z_6 - dAN62Z_4;
+        const double t234 = dAN42Z_7 - dAN72Z_4;
+        const double CC42 = -t157*t214 + t159*t232 + t160*t233 + t161*t234 + t168*t187 - t200;
+        const double t236 = AN53X + dJC3YZ_5;
+        const double t237 = AN63X + dJC3YZ_6;
+        const double t238 = AN73X + dJC3YZ_7;
+        const double CC43 = t159*t236 + t160*t237 + t161*t238 - t168*t210 - t174*t214 - t218;
+        const double CC44 = dJC4ZZ_5*t159 + dJC4ZZ_6*t160 + dJC4ZZ_7*t161;
+        const double t239 = dJC4ZZ_5*t158;
+        const double t240 = AN64X - dJC4YZ_6;
+        const double t241 = AN74X - dJC4YZ_7;
+        const double CC45 = -qd_[4][l]*t30 + t157*t236 + t160*t240 + t161*t241 + t168*t229 + t174*t232 + t239;
+        const double t242 = dJC4ZZ_6*t158;
+        const double t243 = dAN64Z_7 + dAN74Z_6;
+        const double CC46 = dAN64Z_6*qd_[5][l] + t157*t237 + t159*t240 + t161*t243 + t168*t230 + t174*t233 + t242;
+        const double t244 = dJC4ZZ_7*t158;
+        const double CC47 = dAN74Z_7*qd_[6][l] + t157*t238 + t159*t241 + t160*t243 + t168*t231 + t174*t234 + t244;
+        const double t247 = dAN51Z_6 - dAN61Z_5;
+        const double t248 = dAN51Z_7 - dAN71Z_5;
+        const double CC51 = -t157*t211 - t158*t229 + t160*t247 + t161*t248 + t174*t189 - t179;
+        const double t250 = dAN52Z_6 - dAN62Z_5;
+        const double t251 = dAN52Z_7 - dAN72Z_5;
+        const double CC52 = -t157*t215 - t158*t232 + t160*t250 + t161*t251 + t168*t189 - t204;
+        const double t253 = dAN53Z_6 - dAN63Z_5;
+        const double t254 = dAN53Z_7 - dAN73Z_5;
+        const double CC53 = -t158*t236 + t160*t253 + t161*t254 - t168*t211 - t174*t215 - t222;
+        const double t256 = AN64X + dJC4YZ_6;
+        const double t258 = AN74X + dJC4YZ_7;
+        const double CC54 = -t157*t236 - t160*t256 - t161*t258 - t168*t229 - t174*t232 - t239;
+        const double CC55 = dJC5ZZ_6*t160 + dJC5ZZ_7*t161;
+        const double t260 = dJC5ZZ_6*t159;
+        const double t261 = AN75X - dJC5YZ_7;
+        const double CC56 = AN65X*qd_[5][l] + t157*t253 - t158*t256 + t161*t261 + t168*t247 + t174*t250 + t260;
+        const double t262 = dJC5ZZ_7*t159;
+        const double CC57 = dAN75Z_7*qd_[6][l] + t157*t254 - t158*t258 + t160*t261 + t168*t248 + t174*t251 + t262;
+        const double t266 = dAN61Z_7 - dAN71Z_6;
+        const double CC61 = -t157*t212 - t158*t230 - t159*t247 + t161*t266 + t174*t191 - t182;
+        const double t269 = dAN62Z_7 - dAN72Z_6;
+        const double CC62 = -t157*t216 - t158*t233 - t159*t250 + t161*t269 + t168*t191 - t207;
+        const double t272 = dAN63Z_7 - dAN73Z_6;
+        const double CC63 = -t158*t237 - t159*t253 + t161*t272 - t168*t212 - t174*t216 - t225;
+        const double t274 = dAN64Z_7 - dAN74Z_6;
+        const double CC64 = -t157*t237 + t159*t256 + t161*t274 - t168*t230 - t174*t233 - t242;
+        const double t275 = AN75X + dJC5YZ_7;
+        const double CC65 = -t157*t253 + t158*t256 - t161*t275 - t168*t247 - t174*t250 - t260;
+        const double CC66 = dJC6ZZ_7*t161;
+        const double t277 = dJC6ZZ_7*t160;
+        const double CC67 = -qd_[6][l]*t5 + t157*t272 + t158*t274 - t159*t275 + t168*t266 + t174*t269 + t277;
+        const double CC71 = -t157*t213 - t158*t231 - t159*t248 - t160*t266 + t174*t193 - t184;
+        const double CC72 = -t157*t217 - t158*t234 - t159*t251 - t160*t269 + t168*t193 - t209;
+        const double CC73 = -t158*t238 - t159*t254 - t160*t272 - t168*t213 - t174*t217 - t227;
+        const double CC74 = -t157*t238 + t159*t258 - t160*t274 - t168*t231 - t174*t234 - t244;
+        const double CC75 = -t157*t254 + t158*t258 + t160*t275 - t168*t248 - t174*t251 - t262;
+        const double CC76 = -t157*t272 - t158*t274 + t159*t275 - t168*t266 - t174*t269 - t277;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = CC13;
+        C_[3][l] = CC14;
+        C_[4][l] = CC15;
+        C_[5][l] = CC16;
+        C_[6][l] = CC17;
+        C_[7][l] = CC21;
+        C_[8][l] = CC22;
+        C_[9][l] = CC23;
+        C_[10][l] = CC24;
+        C_[11][l] = CC25;
+        C_[12][l] = CC26;
+        C_[13][l] = CC27;
+        C_[14][l] = CC31;
+        C_[15][l] = CC32;
+        C_[16][l] = CC33;
+        C_[17][l] = CC34;
+        C_[18][l] = CC35;
+        C_[19][l] = CC36;
+        C_[20][l] = CC37;
+        C_[21][l] = CC41;
+        C_[22][l] = CC42;
+        C_[23][l] = CC43;
+        C_[24][l] = CC44;
+        C_[25][l] = CC45;
+        C_[26][l] = CC46;
+        C_[27][l] = CC47;
+        C_[28][l] = CC51;
+        C_[29][l] = CC52;
+        C_[30][l] = CC53;
+        C_[31][l] = CC54;
+        C_[32][l] = CC55;
+        C_[33][l] = CC56;
+        C_[34][l] = CC57;
+        C_[35][l] = CC61;
+        C_[36][l] = CC62;
+        C_[37][l] = CC63;
+        C_[38][l] = CC64;
+        C_[39][l] = CC65;
+        C_[40][l] = CC66;
+        C_[41][l] = CC67;
+        C_[42][l] = CC71;
+        C_[43][l] = CC72;
+        C_[44][l] = CC73;
+        C_[45][l] = CC74;
+        C_[46][l] = CC75;
+        C_[47][l] = CC76;
+        C_[48][l] = 0;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 49; ++j)
+            C[49 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void lwr4_coriolis_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double base[62], double *LWR4_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_coriolis_lanes(q + (long)k * 7, qd + (long)k * 7, base, C + (long)k * 49))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_coriolis(q + (long)i * 7, qd + (long)i * 7, base, C + (long)i * 49);
+#endif
+    for (; k < count; ++k)
         lwr4_coriolis(q + (long)k * 7, qd + (long)k * 7, base, C + (long)k * 49);
 }
 
@@ -3115,10 +6067,300 @@ void lwr4_h(const double q[7], const double qd[7], const double base[62], const 
     H[6] = GAM7;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_h on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_h_lanes(const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double base[62], const double grav[1], double *LWR4_RESTRICT H)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double qd_[7][LWR4_LANES];
+    double H_[7][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double WI31 = C3*WI21 - S3*qd_[1][l];
+        const double WI32 = -C3*qd_[1][l] - S3*WI21;
+        const double W33 = WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 + WI32*qd_[2][l];
+        const double WP32 = -S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U222 = -DV211 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double t1 = RL3*U232;
+        const double t2 = DV212*RL3 + VP21;
+        const double VP31 = C3*t2 - S3*t1;
+        const double VP32 = -C3*t1 - S3*t2;
+        const double VP33 = RL3*U222 + VP22;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP22 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP22 - S4*WP31 - WI41*qd_[3][l];
+        const double VP41 = C4*VP31 - S4*VP33;
+        const double VP42 = -C4*VP33 - S4*VP31;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP32 + WI52*qd_[4][l];
+        const double WP52 = C5*WP32 - S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP32;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP32;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double t5 = -RL5*U412 + VP41;
+        const double t6 = -RL5*U432 + VP32;
+        const double VP51 = C5*t5 + S5*t6;
+        const double VP52 = C5*t6 - S5*t5;
+        const double VP53 = RL5*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 - S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = -C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 - S7*W63;
+        const double WI72 = -C7*W63 - S7*WI61;
+        const double W73 = WI62 + qd_[6][l];
+        const double WP71 = C7*WP61 + S7*WP52 + WI72*qd_[6][l];
+        const double WP72 = C7*WP52 - S7*WP61 - WI71*qd_[6][l];
+        const double VP71 = C7*VP61 + S7*VP52;
+        const double VP72 = C7*VP52 - S7*VP61;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
+        const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP22;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP22;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = base[17]*U311 + base[18]*U312;
+        const double F32 = base[17]*U321 + base[18]*U322;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP22*base[16];
+        const double F41 = base[27]*U411 + base[28]*U412;
+        const double F42 = base[27]*U421 + base[28]*U422;
+        const double F43 = base[27]*U431 + base[28]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[25] + DV423*base[26] + base[28]*VP32 + U421*base[24] - U431*base[23] + WP41*base[22];
+        const double No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP32 - U412*base[25] + U432*base[23];
+        const double No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP32*base[26];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 + WP42;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 - WP42;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = base[37]*U511 + base[38]*U512;
+        const double F52 = base[37]*U521 + base[38]*U522;
+        const double F53 = base[37]*U531 + base[38]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[35] + DV523*base[36] + base[38]*VP53 + U521*base[34] - U531*base[33] + WP51*base[32];
+        const double No52 = DU52*base[34] + DV513*(base[32] - base[36]) - base[37]*VP53 - U512*base[35] + U532*base[33];
+        const double No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] - WP42*base[36];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 + WP52;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 - WP52;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double F61 = base[47]*U611 + base[48]*U612;
+        const double F62 = base[47]*U621 + base[48]*U622;
+        const double F63 = base[47]*U631 + base[48]*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*base[45] + DV623*base[46] - base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42];
+        const double No62 = DU62*base[44] + DV613*(base[42] - base[46]) + base[47]*VP52 - U612*base[45] + U632*base[43];
+        const double No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] - WP52*base[46];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP62;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP62;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = base[57]*U711 + base[58]*U712;
+        const double F72 = base[57]*U721 + base[58]*U722;
+        const double F73 = base[57]*U731 + base[58]*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*base[55] + DV723*base[56] + base[58]*VP62 + U721*base[54] - U731*base[53] + WP71*base[52];
+        const double No72 = DU72*base[54] + DV713*(base[52] - base[56]) - base[57]*VP62 - U712*base[55] + U732*base[53];
+        const double No73 = DU73*base[53] - DV712*base[52] + base[57]*VP72 - base[58]*VP71 + U713*base[55] - U723*base[54] + WP62*base[56];
+        const double FDI71 = C7*F71 - F72*S7;
+        const double FDI73 = -C7*F72 - F71*S7;
+        const double E61 = F61 + FDI71;
+        const double E62 = F62 + F73;
+        const double E63 = F63 + FDI73;
+        const double N61 = C7*No71 + No61 - No72*S7;
+        const double N62 = No62 + No73;
+        const double N63 = -C7*No72 + No63 - No71*S7;
+        const double FDI61 = C6*E61 - E62*S6;
+        const double FDI63 = C6*E62 + E61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = -E63 + F52;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = C5*E52 + E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - FDI53*RL5 - N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = C5*N52 + FDI51*RL5 + N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = E43 + F32;
+        const double N31 = C4*N41 - N42*S4 + No31;
+        const double N32 = N43 + No32;
+        const double N33 = -C4*N42 - N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI33 = -C3*E32 - E31*S3;
+        const double N21 = C3*N31 + FDI33*RL3 - N32*S3 + No21;
+        const double N22 = N33 + No22;
+        const double N23 = -C3*N32 - FDI31*RL3 - N31*S3 + No23;
+        const double N13 = C2*N22 + N21*S2;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[20]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[21]*qd_[2][l] + N33;
+        const double GAM4 = base[30]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[31]*qd_[3][l] + N43;
+        const double GAM5 = base[40]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[41]*qd_[4][l] + N53;
+        const double GAM6 = base[50]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[51]*qd_[5][l] + N63;
+        const double GAM7 = base[60]*(((qd_[6][l]) > 0) - ((qd_[6][l]) < 0)) + base[61]*qd_[6][l] + No73;
+        H_[0][l] = GAM1;
+        H_[1][l] = GAM2;
+        H_[2][l] = GAM3;
+        H_[3][l] = GAM4;
+        H_[4][l] = GAM5;
+        H_[5][l] = GAM6;
+        H_[6][l] = GAM7;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            H[7 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void lwr4_h_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double base[62], const double grav[1], double *LWR4_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_h_lanes(q + (long)k * 7, qd + (long)k * 7, base, grav, H + (long)k * 7))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_h(q + (long)i * 7, qd + (long)i * 7, base, grav, H + (long)i * 7);
+#endif
+    for (; k < count; ++k)
         lwr4_h(q + (long)k * 7, qd + (long)k * 7, base, grav, H + (long)k * 7);
 }
 
@@ -3596,11 +6838,511 @@ int lwr4_ddm(const double q[7], const double qd[7], const double tau[7], const d
     return 0;
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_ddm on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_ddm_lanes(const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT tau, const double base[62], const double grav[1], double *LWR4_RESTRICT qdd)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double qd_[7][LWR4_LANES];
+    double tau_[7][LWR4_LANES];
+    double qdd_[7][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            tau_[j][l] = tau[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double A77 = base[59] + base[56];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double WI31 = C3*WI21 - S3*qd_[1][l];
+        const double WI32 = -C3*qd_[1][l] - S3*WI21;
+        const double W33 = WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 + WI32*qd_[2][l];
+        const double WP32 = -S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U222 = -DV211 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double t1 = RL3*U232;
+        const double t2 = DV212*RL3 + VP21;
+        const double VP31 = C3*t2 - S3*t1;
+        const double VP32 = -C3*t1 - S3*t2;
+        const double VP33 = RL3*U222 + VP22;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP22 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP22 - S4*WP31 - WI41*qd_[3][l];
+        const double VP41 = C4*VP31 - S4*VP33;
+        const double VP42 = -C4*VP33 - S4*VP31;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP32 + WI52*qd_[4][l];
+        const double WP52 = C5*WP32 - S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP32;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP32;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double t5 = -RL5*U412 + VP41;
+        const double t6 = -RL5*U432 + VP32;
+        const double VP51 = C5*t5 + S5*t6;
+        const double VP52 = C5*t6 - S5*t5;
+        const double VP53 = RL5*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 - S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = -C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 - S7*W63;
+        const double WI72 = -C7*W63 - S7*WI61;
+        const double W73 = WI62 + qd_[6][l];
+        const double WP71 = C7*WP61 + S7*WP52 + WI72*qd_[6][l];
+        const double WP72 = C7*WP52 - S7*WP61 - WI71*qd_[6][l];
+        const double VP71 = C7*VP61 + S7*VP52;
+        const double VP72 = C7*VP52 - S7*VP61;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
+        const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP22;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP22;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = base[17]*U311 + base[18]*U312;
+        const double F32 = base[17]*U321 + base[18]*U322;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP22*base[16];
+        const double F41 = base[27]*U411 + base[28]*U412;
+        const double F42 = base[27]*U421 + base[28]*U422;
+        const double F43 = base[27]*U431 + base[28]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[25] + DV423*base[26] + base[28]*VP32 + U421*base[24] - U431*base[23] + WP41*base[22];
+        const double No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP32 - U412*base[25] + U432*base[23];
+        const double No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP32*base[26];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 + WP42;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 - WP42;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = base[37]*U511 + base[38]*U512;
+        const double F52 = base[37]*U521 + base[38]*U522;
+        const double F53 = base[37]*U531 + base[38]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[35] + DV523*base[36] + base[38]*VP53 + U521*base[34] - U531*base[33] + WP51*base[32];
+        const double No52 = DU52*base[34] + DV513*(base[32] - base[36]) - base[37]*VP53 - U512*base[35] + U532*base[33];
+        const double No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] - WP42*base[36];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 + WP52;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 - WP52;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double F61 = base[47]*U611 + base[48]*U612;
+        const double F62 = base[47]*U621 + base[48]*U622;
+        const double F63 = base[47]*U631 + base[48]*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*base[45] + DV623*base[46] - base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42];
+        const double No62 = DU62*base[44] + DV613*(base[42] - base[46]) + base[47]*VP52 - U612*base[45] + U632*base[43];
+        const double No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] - WP52*base[46];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP62;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP62;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = base[57]*U711 + base[58]*U712;
+        const double F72 = base[57]*U721 + base[58]*U722;
+        const double F73 = base[57]*U731 + base[58]*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*base[55] + DV723*base[56] + base[58]*VP62 + U721*base[54] - U731*base[53] + WP71*base[52];
+        const double No72 = DU72*base[54] + DV713*(base[52] - base[56]) - base[57]*VP62 - U712*base[55] + U732*base[53];
+        const double No73 = DU73*base[53] - DV712*base[52] + base[57]*VP72 - base[58]*VP71 + U713*base[55] - U723*base[54] + WP62*base[56];
+        const double FDI71 = C7*F71 - F72*S7;
+        const double FDI73 = -C7*F72 - F71*S7;
+        const double E61 = F61 + FDI71;
+        const double E62 = F62 + F73;
+        const double E63 = F63 + FDI73;
+        const double N61 = C7*No71 + No61 - No72*S7;
+        const double N62 = No62 + No73;
+        const double N63 = -C7*No72 + No63 - No71*S7;
+        const double FDI61 = C6*E61 - E62*S6;
+        const double FDI63 = C6*E62 + E61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = -E63 + F52;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = C5*E52 + E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - FDI53*RL5 - N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = C5*N52 + FDI51*RL5 + N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = E43 + F32;
+        const double N31 = C4*N41 - N42*S4 + No31;
+        const double N32 = N43 + No32;
+        const double N33 = -C4*N42 - N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI33 = -C3*E32 - E31*S3;
+        const double N21 = C3*N31 + FDI33*RL3 - N32*S3 + No21;
+        const double N22 = N33 + No22;
+        const double N23 = -C3*N32 - FDI31*RL3 - N31*S3 + No23;
+        const double N13 = C2*N22 + N21*S2;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[20]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[21]*qd_[2][l] + N33;
+        const double GAM4 = base[30]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[31]*qd_[3][l] + N43;
+        const double GAM5 = base[40]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[41]*qd_[4][l] + N53;
+        const double GAM6 = base[50]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[51]*qd_[5][l] + N63;
+        const double GAM7 = base[60]*(((qd_[6][l]) > 0) - ((qd_[6][l]) < 0)) + base[61]*qd_[6][l] + No73;
+        const double AS7X = C7*base[57] - base[58]*S7;
+        const double AS7Z = -C7*base[58] - base[57]*S7;
+        const double t16 = S7*base[53];
+        const double t17 = C7*t16;
+        const double t18 = C7*base[52] - t16;
+        const double JC6XX = C7*t18 + base[42] - t17;
+        const double t19 = C7*base[54] - S7*base[55];
+        const double JC6XY = base[43] + t19;
+        const double JC6XZ = -C7*C7*base[53] - S7*t18 + base[44];
+        const double t20 = C7*base[55] + S7*base[54];
+        const double JC6YZ = base[45] - t20;
+        const double JC6ZZ = -S7*(-C7*base[53] - S7*base[52]) + base[46] + t17;
+        const double MSC6X = AS7X + base[47];
+        const double AS6X = C6*MSC6X - base[48]*S6;
+        const double AS6Z = C6*base[48] + MSC6X*S6;
+        const double t21 = JC6XY*S6;
+        const double t22 = C6*JC6XX - t21;
+        const double t23 = C6*JC6XY;
+        const double t24 = -S6*base[56];
+        const double t25 = t23 + t24;
+        const double JC5XX = C6*t22 - S6*t25 + base[32];
+        const double t26 = JC6YZ*S6;
+        const double t27 = C6*JC6XZ;
+        const double JC5XY = base[33] + t26 - t27;
+        const double JC5XZ = C6*t25 + S6*t22 + base[34];
+        const double t28 = C6*JC6YZ + JC6XZ*S6;
+        const double JC5YZ = base[35] - t28;
+        const double t29 = C6*base[56];
+        const double JC5ZZ = C6*(t21 + t29) + S6*(JC6XX*S6 + t23) + base[36];
+        const double MSC5X = AS6X + base[37];
+        const double MSC5Y = -AS7Z + base[38];
+        const double AS5X = C5*MSC5X - MSC5Y*S5;
+        const double AS5Z = C5*MSC5Y + MSC5X*S5;
+        const double t30 = 2*AS6Z*RL5;
+        const double t31 = JC5XY*S5;
+        const double t32 = C5*JC5XX - t31;
+        const double t33 = C5*JC5XY;
+        const double t34 = JC6ZZ*S5;
+        const double t35 = t33 - t34;
+        const double JC4XX = C5*t32 - S5*t35 + base[22] + t30;
+        const double t36 = AS5X*RL5 - C5*JC5XZ + JC5YZ*S5;
+        const double JC4XY = base[23] + t36;
+        const double JC4XZ = C5*t35 + S5*t32 + base[24];
+        const double t37 = AS5Z*RL5;
+        const double t38 = C5*JC5YZ;
+        const double t39 = JC5XZ*S5;
+        const double JC4YZ = base[25] + t37 - t38 - t39;
+        const double t40 = C5*JC6ZZ;
+        const double JC4ZZ = C5*(t31 + t40) + S5*(JC5XX*S5 + t33) + base[26] + t30;
+        const double MSC4X = AS5X + base[27];
+        const double MSC4Y = -AS6Z + base[28];
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double AS4Z = -C4*MSC4Y - MSC4X*S4;
+        const double t41 = JC4XY*S4;
+        const double t42 = C4*JC4XX - t41;
+        const double t43 = C4*JC4XY;
+        const double t44 = JC5ZZ*S4;
+        const double t45 = t43 - t44;
+        const double JC3XX = C4*t42 - S4*t45 + base[12];
+        const double t46 = C4*JC4XZ - JC4YZ*S4;
+        const double JC3XY = base[13] + t46;
+        const double JC3XZ = -C4*t45 - S4*t42 + base[14];
+        const double t47 = C4*JC4YZ + JC4XZ*S4;
+        const double JC3YZ = base[15] - t47;
+        const double t48 = C4*JC5ZZ;
+        const double JC3ZZ = -C4*(-t41 - t48) - S4*(-JC4XX*S4 - t43) + base[16];
+        const double MSC3X = AS4X + base[17];
+        const double MSC3Y = AS5Z + base[18];
+        const double AS3X = C3*MSC3X - MSC3Y*S3;
+        const double AS3Z = -C3*MSC3Y - MSC3X*S3;
+        const double t49 = 2*AS4Z*RL3;
+        const double t50 = JC3XY*S3;
+        const double t51 = C3*JC3XX - t50;
+        const double t52 = C3*JC3XY;
+        const double t53 = -JC4ZZ*S3;
+        const double t54 = t52 + t53;
+        const double JC2XX = C3*t51 - S3*t54 + base[3] + t49;
+        const double t55 = AS3X*RL3 - C3*JC3XZ + JC3YZ*S3;
+        const double JC2XY = base[4] - t55;
+        const double JC2XZ = -C3*t54 - S3*t51 + base[5];
+        const double t56 = AS3Z*RL3 + C3*JC3YZ + JC3XZ*S3;
+        const double JC2YZ = base[6] - t56;
+        const double t57 = C3*JC4ZZ;
+        const double JC2ZZ = -C3*(-t50 - t57) - S3*(-JC3XX*S3 - t52) + base[7] + t49;
+        const double JC1YZ = -C2*JC2YZ - JC2XZ*S2;
+        const double t58 = C2*JC3ZZ;
+        const double JC1ZZ = C2*(JC2XY*S2 + t58) + S2*(C2*JC2XY + JC2XX*S2) + base[0];
+        bad_ |= !(fabs(JC1ZZ) > LWR4_SINGULAR_EPS);
+        const double AN31Z = -S2*t55 + t58;
+        const double AF42X = AS4Z*C3;
+        const double AF42Z = -AS4Z*S3;
+        const double AN42X = AF42Z*RL3 + C3*t46 + t53;
+        const double AN42Z = -AF42X*RL3 - S3*t46 - t57;
+        const double AN41Z = AN42X*S2 - C2*t47;
+        const double AN54Z = -t37 + t38 + t39;
+        const double AF53X = -AS5Z*C4;
+        const double AN53X = -C4*t36 + t44;
+        const double AN53Z = S4*t36 + t48;
+        const double AF52X = AF53X*C3 - AS5X*S3;
+        const double AF52Z = -AF53X*S3 - AS5X*C3;
+        const double AN52X = AF52Z*RL3 + AN53X*C3 - AN54Z*S3;
+        const double AN52Z = -AF52X*RL3 - AN53X*S3 - AN54Z*C3;
+        const double AN51Z = AN52X*S2 + AN53Z*C2;
+        const double AN65X = -t26 + t27;
+        const double AF64X = -AS6Z*C5;
+        const double AF64Z = -AS6Z*S5;
+        const double AN64X = -AF64Z*RL5 + AN65X*C5 + t34;
+        const double AN64Z = AF64X*RL5 + AN65X*S5 - t40;
+        const double AF63X = AF64X*C4 + AS6X*S4;
+        const double AN63X = AN64X*C4 + S4*t28;
+        const double AN63Z = -AN64X*S4 + C4*t28;
+        const double AF62X = AF63X*C3 - AF64Z*S3;
+        const double AF62Z = -AF63X*S3 - AF64Z*C3;
+        const double AN62X = AF62Z*RL3 + AN63X*C3 - AN64Z*S3;
+        const double AN62Z = -AF62X*RL3 - AN63X*S3 - AN64Z*C3;
+        const double AN61Z = AN62X*S2 + AN63Z*C2;
+        const double AF75X = AS7Z*C6;
+        const double AF75Z = AS7Z*S6;
+        const double AN75X = C6*t19 + t24;
+        const double AN75Z = S6*t19 + t29;
+        const double AF74X = AF75X*C5 - AS7X*S5;
+        const double AF74Z = AF75X*S5 + AS7X*C5;
+        const double AN74X = -AF74Z*RL5 + AN75X*C5 - S5*t20;
+        const double AN74Z = AF74X*RL5 + AN75X*S5 + C5*t20;
+        const double AF73X = AF74X*C4 + AF75Z*S4;
+        const double AN73X = AN74X*C4 + AN75Z*S4;
+        const double AN73Z = -AN74X*S4 + AN75Z*C4;
+        const double AF72X = AF73X*C3 - AF74Z*S3;
+        const double AF72Z = -AF73X*S3 - AF74Z*C3;
+        const double AN72X = AF72Z*RL3 + AN73X*C3 - AN74Z*S3;
+        const double AN72Z = -AF72X*RL3 - AN73X*S3 - AN74Z*C3;
+        const double AN71Z = AN72X*S2 + AN73Z*C2;
+        const double A33 = base[19] + JC3ZZ;
+        const double A44 = base[29] + JC4ZZ;
+        const double A55 = base[39] + JC5ZZ;
+        const double A66 = base[49] + JC6ZZ;
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = -DI1*JC1YZ;
+        const double L31 = AN31Z*DI1;
+        const double L41 = AN41Z*DI1;
+        const double L51 = AN51Z*DI1;
+        const double L61 = AN61Z*DI1;
+        const double L71 = AN71Z*DI1;
+        const double DL2 = -JC1ZZ*L21*L21 + JC2ZZ;
+        bad_ |= !(fabs(DL2) > LWR4_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double t59 = JC1ZZ*L21;
+        const double L32 = DI2*(-L31*t59 - t56);
+        const double L42 = DI2*(AN42Z - L41*t59);
+        const double L52 = DI2*(AN52Z - L51*t59);
+        const double L62 = DI2*(AN62Z - L61*t59);
+        const double L72 = DI2*(AN72Z - L71*t59);
+        const double DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31;
+        bad_ |= !(fabs(DL3) > LWR4_SINGULAR_EPS);
+        const double DI3 = 1.0/DL3;
+        const double t60 = DL2*L32;
+        const double t61 = JC1ZZ*L31;
+        const double L43 = DI3*(-L41*t61 - L42*t60 - t47);
+        const double L53 = DI3*(AN53Z - L51*t61 - L52*t60);
+        const double L63 = DI3*(AN63Z - L61*t61 - L62*t60);
+        const double L73 = DI3*(AN73Z - L71*t61 - L72*t60);
+        const double DL4 = A44 - DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41;
+        bad_ |= !(fabs(DL4) > LWR4_SINGULAR_EPS);
+        const double DI4 = 1.0/DL4;
+        const double t62 = DL2*L42;
+        const double t63 = DL3*L43;
+        const double t64 = JC1ZZ*L41;
+        const double L54 = DI4*(AN54Z - L51*t64 - L52*t62 - L53*t63);
+        const double L64 = DI4*(AN64Z - L61*t64 - L62*t62 - L63*t63);
+        const double L74 = DI4*(AN74Z - L71*t64 - L72*t62 - L73*t63);
+        const double DL5 = A55 - DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51;
+        bad_ |= !(fabs(DL5) > LWR4_SINGULAR_EPS);
+        const double DI5 = 1.0/DL5;
+        const double t65 = DL2*L52;
+        const double t66 = DL3*L53;
+        const double t67 = DL4*L54;
+        const double t68 = JC1ZZ*L51;
+        const double L65 = DI5*(-L61*t68 - L62*t65 - L63*t66 - L64*t67 + t28);
+        const double L75 = DI5*(AN75Z - L71*t68 - L72*t65 - L73*t66 - L74*t67);
+        const double DL6 = A66 - DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61;
+        bad_ |= !(fabs(DL6) > LWR4_SINGULAR_EPS);
+        const double DI6 = 1.0/DL6;
+        const double L76 = DI6*(-DL2*L62*L72 - DL3*L63*L73 - DL4*L64*L74 - DL5*L65*L75 - JC1ZZ*L61*L71 - t20);
+        const double DL7 = A77 - DL2*L72*L72 - DL3*L73*L73 - DL4*L74*L74 - DL5*L75*L75 - DL6*L76*L76 - JC1ZZ*L71*L71;
+        bad_ |= !(fabs(DL7) > LWR4_SINGULAR_EPS);
+        const double DI7 = 1.0/DL7;
+        const double R1 = -GAM1 + tau_[0][l];
+        const double R2 = -GAM2 + tau_[1][l];
+        const double R3 = -GAM3 + tau_[2][l];
+        const double R4 = -GAM4 + tau_[3][l];
+        const double R5 = -GAM5 + tau_[4][l];
+        const double R6 = -GAM6 + tau_[5][l];
+        const double R7 = -GAM7 + tau_[6][l];
+        const double Y2 = -L21*R1 + R2;
+        const double Y3 = -L31*R1 - L32*Y2 + R3;
+        const double Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4;
+        const double Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5;
+        const double Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6;
+        const double Y7 = -L71*R1 - L72*Y2 - L73*Y3 - L74*Y4 - L75*Y5 - L76*Y6 + R7;
+        const double QDD7 = DI7*Y7;
+        const double QDD6 = DI6*Y6 - L76*QDD7;
+        const double QDD5 = DI5*Y5 - L65*QDD6 - L75*QDD7;
+        const double QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6 - L74*QDD7;
+        const double QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6 - L73*QDD7;
+        const double QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6 - L72*QDD7;
+        const double QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6 - L71*QDD7;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+        qdd_[3][l] = QDD4;
+        qdd_[4][l] = QDD5;
+        qdd_[5][l] = QDD6;
+        qdd_[6][l] = QDD7;
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qdd[7 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int lwr4_ddm_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT tau, const double base[62], const double grav[1], double *LWR4_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_ddm_lanes(q + (long)k * 7, qd + (long)k * 7, tau + (long)k * 7, base, grav, qdd + (long)k * 7))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                singular += lwr4_ddm(q + (long)i * 7, qd + (long)i * 7, tau + (long)i * 7, base, grav, qdd + (long)i * 7);
+#endif
+    for (; k < count; ++k)
         singular += lwr4_ddm(q + (long)k * 7, qd + (long)k * 7, tau + (long)k * 7, base, grav, qdd + (long)k * 7);
     return singular;
 }
@@ -4551,10 +8293,984 @@ void lwr4_regressor(const double q[7], const double qd[7], const double qdd[7], 
     Phi[433] = qd[6];
 }
 
+#if LWR4_VECTOR_BATCH
+/* lwr4_regressor on the LWR4_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by lwr4_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below LWR4_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int lwr4_regressor_lanes(const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double grav[1], double *LWR4_RESTRICT Phi)
+{
+    const double RL3 = 0.4;
+    const double RL5 = 0.39;
+    double q_[7][LWR4_LANES];
+    double qd_[7][LWR4_LANES];
+    double qdd_[7][LWR4_LANES];
+    double Phi_[434][LWR4_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qdd_[j][l] = qdd[7 * l + j];
+    for (int l = 0; l < LWR4_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const lwr4_sc TR0_ = lwr4_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const lwr4_sc TR1_ = lwr4_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double t5 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const lwr4_sc TR2_ = lwr4_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const lwr4_sc TR3_ = lwr4_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const lwr4_sc TR4_ = lwr4_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const lwr4_sc TR5_ = lwr4_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double dGAM1_FS1 = (((qd_[0][l]) > 0) - ((qd_[0][l]) < 0));
+        const double dGAM2_FS2 = (((qd_[1][l]) > 0) - ((qd_[1][l]) < 0));
+        const double dGAM3_FS3 = (((qd_[2][l]) > 0) - ((qd_[2][l]) < 0));
+        const double dGAM4_FS4 = (((qd_[3][l]) > 0) - ((qd_[3][l]) < 0));
+        const double dGAM5_FS5 = (((qd_[4][l]) > 0) - ((qd_[4][l]) < 0));
+        const double dGAM6_FS6 = (((qd_[5][l]) > 0) - ((qd_[5][l]) < 0));
+        const double dGAM7_FS7 = (((qd_[6][l]) > 0) - ((qd_[6][l]) < 0));
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double WI31 = C3*WI21 - S3*qd_[1][l];
+        const double WI32 = -C3*qd_[1][l] - S3*WI21;
+        const double W33 = WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 - S3*qdd_[1][l] + WI32*qd_[2][l];
+        const double WP32 = -C3*qdd_[1][l] - S3*WP21 - WI31*qd_[2][l];
+        const double WP33 = WP22 + qdd_[2][l];
+        const double t3 = WI21*WI21;
+        const double t4 = WI21*WI22;
+        const double U212 = -qdd_[1][l] + t4;
+        const double U222 = -t3 - t5;
+        const double U232 = WP21 + t1;
+        const double t7 = RL3*U232;
+        const double t8 = RL3*U212 + VP21;
+        const double VP31 = C3*t8 - S3*t7;
+        const double VP32 = -C3*t7 - S3*t8;
+        const double VP33 = RL3*U222 + VP22;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP32 + qdd_[3][l];
+        const double VP41 = C4*VP31 - S4*VP33;
+        const double VP42 = -C4*VP33 - S4*VP31;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double t9 = WI41*WI41;
+        const double t10 = WI41*WI42;
+        const double t11 = W43*WI41;
+        const double t12 = WI42*WI42;
+        const double t13 = W43*WI42;
+        const double t14 = W43*W43;
+        const double U411 = -t12 - t14;
+        const double U412 = -WP43 + t10;
+        const double U421 = WP43 + t10;
+        const double U422 = -t14 - t9;
+        const double U431 = -WP42 + t11;
+        const double U432 = WP41 + t13;
+        const double t18 = -RL5*U412 + VP41;
+        const double t19 = -RL5*U432 + VP32;
+        const double VP51 = C5*t18 + S5*t19;
+        const double VP52 = C5*t19 - S5*t18;
+        const double VP53 = RL5*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 - S7*W63;
+        const double WI72 = -C7*W63 - S7*WI61;
+        const double W73 = WI62 + qd_[6][l];
+        const double WP71 = C7*WP61 - S7*WP63 + WI72*qd_[6][l];
+        const double WP72 = -C7*WP63 - S7*WP61 - WI71*qd_[6][l];
+        const double WP73 = WP62 + qdd_[6][l];
+        const double VP71 = C7*VP61 + S7*VP52;
+        const double VP72 = C7*VP52 - S7*VP61;
+        const double t20 = WI31*WI31;
+        const double t21 = WI31*WI32;
+        const double t22 = W33*WI31;
+        const double t23 = WI32*WI32;
+        const double t24 = W33*WI32;
+        const double t25 = W33*W33;
+        const double U311 = -t23 - t25;
+        const double U312 = -WP33 + t21;
+        const double U321 = WP33 + t21;
+        const double U322 = -t20 - t25;
+        const double t27 = WI51*WI51;
+        const double t28 = WI51*WI52;
+        const double t29 = W53*WI51;
+        const double t30 = WI52*WI52;
+        const double t31 = W53*WI52;
+        const double t32 = W53*W53;
+        const double U511 = -t30 - t32;
+        const double U512 = -WP53 + t28;
+        const double U521 = WP53 + t28;
+        const double U522 = -t27 - t32;
+        const double U531 = -WP52 + t29;
+        const double U532 = WP51 + t31;
+        const double t35 = WI61*WI61;
+        const double t36 = WI61*WI62;
+        const double t37 = W63*WI61;
+        const double t38 = WI62*WI62;
+        const double t39 = W63*WI62;
+        const double t40 = W63*W63;
+        const double U611 = -t38 - t40;
+        const double U612 = -WP63 + t36;
+        const double U621 = WP63 + t36;
+        const double U622 = -t35 - t40;
+        const double U631 = -WP62 + t37;
+        const double U632 = WP61 + t39;
+        const double t43 = WI71*WI71;
+        const double t44 = WI71*WI72;
+        const double t45 = W73*WI71;
+        const double t46 = WI72*WI72;
+        const double t47 = W73*WI72;
+        const double t48 = W73*W73;
+        const double U711 = -t46 - t48;
+        const double U712 = -WP73 + t44;
+        const double U721 = WP73 + t44;
+        const double U722 = -t43 - t48;
+        const double U731 = -WP72 + t45;
+        const double U732 = WP71 + t47;
+        const double dNo21_XY2 = WP22 - t2;
+        const double dNo21_XZ2 = qdd_[1][l] + t4;
+        const double t51 = WI22*WI22;
+        const double dNo21_YZ2 = -t5 + t51;
+        const double dNo22_XZ2 = -t3 + t5;
+        const double dNo23_XY2 = t3 - t51;
+        const double dNo23_XZ2 = WP21 - t1;
+        const double dNo23_YZ2 = WP22 + t2;
+        const double dNo31_XY3 = WP32 - t22;
+        const double dNo31_YZ3 = t23 - t25;
+        const double dNo32_XY3 = WP31 + t24;
+        const double dNo32_XZ3 = -t20 + t25;
+        const double dNo33_XY3 = t20 - t23;
+        const double dNo33_XZ3 = WP31 - t24;
+        const double dNo33_YZ3 = WP32 + t22;
+        const double dNo41_YZ4 = t12 - t14;
+        const double dNo42_XZ4 = t14 - t9;
+        const double dNo43_XY4 = -t12 + t9;
+        const double dNo43_XZ4 = WP41 - t13;
+        const double dNo43_YZ4 = WP42 + t11;
+        const double dNo51_YZ5 = t30 - t32;
+        const double dNo52_XZ5 = -t27 + t32;
+        const double dNo53_XY5 = t27 - t30;
+        const double dNo53_XZ5 = WP51 - t31;
+        const double dNo53_YZ5 = WP52 + t29;
+        const double dNo61_YZ6 = t38 - t40;
+        const double dNo62_XZ6 = -t35 + t40;
+        const double dNo63_XY6 = t35 - t38;
+        const double dNo63_XZ6 = WP61 - t39;
+        const double dNo63_YZ6 = WP62 + t37;
+        const double dNo71_YZ7 = t46 - t48;
+        const double dNo72_XZ7 = -t43 + t48;
+        const double dNo73_XY7 = t43 - t46;
+        const double dNo73_XZ7 = WP71 - t47;
+        const double dNo73_YZ7 = WP72 + t45;
+        const double dFDI71_MX7 = C7*U711 - S7*U721;
+        const double dFDI71_MY7 = C7*U712 - S7*U722;
+        const double dFDI73_MX7 = -C7*U721 - S7*U711;
+        const double dFDI73_MY7 = -C7*U722 - S7*U712;
+        const double t58 = S7*t45;
+        const double dN61_XXR7 = C7*WP71 - t58;
+        const double dN61_XY7 = -C7*U731 - S7*U732;
+        const double dN61_XZ7 = C7*U721 - S7*dNo72_XZ7;
+        const double dN61_YZ7 = C7*dNo71_YZ7 + S7*U712;
+        const double dN61_ZZ7 = C7*t47 + t58;
+        const double dN61_MX7 = S7*VP62;
+        const double dN61_MY7 = C7*VP62;
+        const double t59 = C7*t45;
+        const double dN63_XXR7 = -S7*WP71 - t59;
+        const double dN63_XY7 = -C7*U732 + S7*U731;
+        const double dN63_XZ7 = -C7*dNo72_XZ7 - S7*U721;
+        const double dN63_YZ7 = C7*U712 - S7*dNo71_YZ7;
+        const double dN63_ZZ7 = -S7*t47 + t59;
+        const double dFDI61_MX6 = C6*U611 - S6*U621;
+        const double dFDI61_MYR6 = C6*U612 - S6*U622;
+        const double dFDI61_MX7 = C6*dFDI71_MX7 - S6*U731;
+        const double dFDI61_MY7 = C6*dFDI71_MY7 - S6*U732;
+        const double dFDI63_MX6 = C6*U621 + S6*U611;
+        const double dFDI63_MYR6 = C6*U622 + S6*U612;
+        const double dFDI63_MX7 = C6*U731 + S6*dFDI71_MX7;
+        const double dFDI63_MY7 = C6*U732 + S6*dFDI71_MY7;
+        const double t60 = S6*t37;
+        const double dN51_XXR6 = C6*WP61 - t60;
+        const double dN51_XY6 = -C6*U631 - S6*U632;
+        const double dN51_XZ6 = C6*U621 - S6*dNo62_XZ6;
+        const double dN51_YZ6 = C6*dNo61_YZ6 + S6*U612;
+        const double dN51_ZZR6 = C6*t39 + t60;
+        const double dN51_MX6 = -S6*VP52;
+        const double dN51_MYR6 = -C6*VP52;
+        const double dN51_XXR7 = C6*dN61_XXR7 + S6*t44;
+        const double dN51_XY7 = C6*dN61_XY7 - S6*dNo73_XY7;
+        const double dN51_XZ7 = C6*dN61_XZ7 - S6*dNo73_XZ7;
+        const double dN51_YZ7 = C6*dN61_YZ7 - S6*dNo73_YZ7;
+        const double dN51_ZZ7 = C6*dN61_ZZ7 - S6*WP73;
+        const double dN51_MX7 = C6*dN61_MX7 - S6*VP72;
+        const double dN51_MY7 = C6*dN61_MY7 + S6*VP71;
+        const double t61 = C6*t37;
+        const double dN53_XXR6 = S6*WP61 + t61;
+        const double dN53_XY6 = C6*U632 - S6*U631;
+        const double dN53_XZ6 = C6*dNo62_XZ6 + S6*U621;
+        const double dN53_YZ6 = -C6*U612 + S6*dNo61_YZ6;
+        const double dN53_ZZR6 = S6*t39 - t61;
+        const double dN53_XXR7 = -C6*t44 + S6*dN61_XXR7;
+        const double dN53_XY7 = C6*dNo73_XY7 + S6*dN61_XY7;
+        const double dN53_XZ7 = C6*dNo73_XZ7 + S6*dN61_XZ7;
+        const double dN53_YZ7 = C6*dNo73_YZ7 + S6*dN61_YZ7;
+        const double dN53_ZZ7 = C6*WP73 + S6*dN61_ZZ7;
+        const double dN53_MX7 = C6*VP72 + S6*dN61_MX7;
+        const double dN53_MY7 = -C6*VP71 + S6*dN61_MY7;
+        const double dFDI51_MX5 = C5*U511 - S5*U521;
+        const double dFDI51_MYR5 = C5*U512 - S5*U522;
+        const double dFDI51_MX6 = C5*dFDI61_MX6 + S5*U631;
+        const double dFDI51_MYR6 = C5*dFDI61_MYR6 + S5*U632;
+        const double dFDI51_MX7 = C5*dFDI61_MX7 + S5*dFDI73_MX7;
+        const double dFDI51_MY7 = C5*dFDI61_MY7 + S5*dFDI73_MY7;
+        const double dFDI53_MX5 = C5*U521 + S5*U511;
+        const double dFDI53_MYR5 = C5*U522 + S5*U512;
+        const double dFDI53_MX6 = -C5*U631 + S5*dFDI61_MX6;
+        const double dFDI53_MYR6 = -C5*U632 + S5*dFDI61_MYR6;
+        const double dFDI53_MX7 = -C5*dFDI73_MX7 + S5*dFDI61_MX7;
+        const double dFDI53_MY7 = -C5*dFDI73_MY7 + S5*dFDI61_MY7;
+        const double t62 = S5*t29;
+        const double dN41_XXR5 = C5*WP51 - t62;
+        const double dN41_XY5 = -C5*U531 - S5*U532;
+        const double dN41_XZ5 = C5*U521 - S5*dNo52_XZ5;
+        const double dN41_YZ5 = C5*dNo51_YZ5 + S5*U512;
+        const double dN41_ZZR5 = C5*t31 + t62;
+        const double dN41_MX5 = -RL5*dFDI53_MX5 + S5*VP53;
+        const double t63 = C5*VP53;
+        const double dN41_MYR5 = -RL5*dFDI53_MYR5 + t63;
+        const double dN41_XXR6 = C5*dN51_XXR6 - S5*t36;
+        const double dN41_XY6 = C5*dN51_XY6 + S5*dNo63_XY6;
+        const double dN41_XZ6 = C5*dN51_XZ6 + S5*dNo63_XZ6;
+        const double dN41_YZ6 = C5*dN51_YZ6 + S5*dNo63_YZ6;
+        const double dN41_ZZR6 = C5*dN51_ZZR6 + S5*WP63;
+        const double dN41_MX6 = C5*dN51_MX6 - RL5*dFDI53_MX6 + S5*VP62;
+        const double dN41_MYR6 = C5*dN51_MYR6 - RL5*dFDI53_MYR6 - S5*VP61;
+        const double dN41_XXR7 = C5*dN51_XXR7 + S5*dN63_XXR7;
+        const double dN41_XY7 = C5*dN51_XY7 + S5*dN63_XY7;
+        const double dN41_XZ7 = C5*dN51_XZ7 + S5*dN63_XZ7;
+        const double dN41_YZ7 = C5*dN51_YZ7 + S5*dN63_YZ7;
+        const double dN41_ZZ7 = C5*dN51_ZZ7 + S5*dN63_ZZ7;
+        const double dN41_MX7 = C5*dN51_MX7 - RL5*dFDI53_MX7 + S5*dN61_MY7;
+        const double dN41_MY7 = C5*dN51_MY7 - RL5*dFDI53_MY7 - S5*dN61_MX7;
+        const double t64 = C5*t29;
+        const double dN43_XXR5 = S5*WP51 + t64;
+        const double dN43_XY5 = C5*U532 - S5*U531;
+        const double dN43_XZ5 = C5*dNo52_XZ5 + S5*U521;
+        const double dN43_YZ5 = -C5*U512 + S5*dNo51_YZ5;
+        const double dN43_ZZR5 = S5*t31 - t64;
+        const double dN43_MX5 = RL5*dFDI51_MX5 - t63;
+        const double dN43_MYR5 = RL5*dFDI51_MYR5 + S5*VP53;
+        const double dN43_XXR6 = C5*t36 + S5*dN51_XXR6;
+        const double dN43_XY6 = -C5*dNo63_XY6 + S5*dN51_XY6;
+        const double dN43_XZ6 = -C5*dNo63_XZ6 + S5*dN51_XZ6;
+        const double dN43_YZ6 = -C5*dNo63_YZ6 + S5*dN51_YZ6;
+        const double dN43_ZZR6 = -C5*WP63 + S5*dN51_ZZR6;
+        const double dN43_MX6 = -C5*VP62 + RL5*dFDI51_MX6 + S5*dN51_MX6;
+        const double dN43_MYR6 = C5*VP61 + RL5*dFDI51_MYR6 + S5*dN51_MYR6;
+        const double dN43_XXR7 = -C5*dN63_XXR7 + S5*dN51_XXR7;
+        const double dN43_XY7 = -C5*dN63_XY7 + S5*dN51_XY7;
+        const double dN43_XZ7 = -C5*dN63_XZ7 + S5*dN51_XZ7;
+        const double dN43_YZ7 = -C5*dN63_YZ7 + S5*dN51_YZ7;
+        const double dN43_ZZ7 = -C5*dN63_ZZ7 + S5*dN51_ZZ7;
+        const double dN43_MX7 = -C5*dN61_MY7 + RL5*dFDI51_MX7 + S5*dN51_MX7;
+        const double dN43_MY7 = C5*dN61_MX7 + RL5*dFDI51_MY7 + S5*dN51_MY7;
+        const double dFDI41_MX4 = C4*U411 - S4*U421;
+        const double dFDI41_MYR4 = C4*U412 - S4*U422;
+        const double dFDI41_MX5 = C4*dFDI51_MX5 + S4*U531;
+        const double dFDI41_MYR5 = C4*dFDI51_MYR5 + S4*U532;
+        const double dFDI41_MX6 = C4*dFDI51_MX6 + S4*dFDI63_MX6;
+        const double dFDI41_MYR6 = C4*dFDI51_MYR6 + S4*dFDI63_MYR6;
+        const double dFDI41_MX7 = C4*dFDI51_MX7 + S4*dFDI63_MX7;
+        const double dFDI41_MY7 = C4*dFDI51_MY7 + S4*dFDI63_MY7;
+        const double t65 = S4*t11;
+        const double dN31_XXR4 = C4*WP41 - t65;
+        const double dN31_XY4 = -C4*U431 - S4*U432;
+        const double dN31_XZ4 = C4*U421 - S4*dNo42_XZ4;
+        const double dN31_YZ4 = C4*dNo41_YZ4 + S4*U412;
+        const double dN31_ZZR4 = C4*t13 + t65;
+        const double dN31_MX4 = S4*VP32;
+        const double dN31_MYR4 = C4*VP32;
+        const double dN31_XXR5 = C4*dN41_XXR5 - S4*t28;
+        const double dN31_XY5 = C4*dN41_XY5 + S4*dNo53_XY5;
+        const double dN31_XZ5 = C4*dN41_XZ5 + S4*dNo53_XZ5;
+        const double dN31_YZ5 = C4*dN41_YZ5 + S4*dNo53_YZ5;
+        const double dN31_ZZR5 = C4*dN41_ZZR5 + S4*WP53;
+        const double dN31_MX5 = C4*dN41_MX5 + S4*VP52;
+        const double dN31_MYR5 = C4*dN41_MYR5 - S4*VP51;
+        const double dN31_XXR6 = C4*dN41_XXR6 + S4*dN53_XXR6;
+        const double dN31_XY6 = C4*dN41_XY6 + S4*dN53_XY6;
+        const double dN31_XZ6 = C4*dN41_XZ6 + S4*dN53_XZ6;
+        const double dN31_YZ6 = C4*dN41_YZ6 + S4*dN53_YZ6;
+        const double dN31_ZZR6 = C4*dN41_ZZR6 + S4*dN53_ZZR6;
+        const double dN31_MX6 = C4*dN41_MX6 - S4*dN51_MYR6;
+        const double dN31_MYR6 = C4*dN41_MYR6 + S4*dN51_MX6;
+        const double dN31_XXR7 = C4*dN41_XXR7 + S4*dN53_XXR7;
+        const double dN31_XY7 = C4*dN41_XY7 + S4*dN53_XY7;
+        const double dN31_XZ7 = C4*dN41_XZ7 + S4*dN53_XZ7;
+        const double dN31_YZ7 = C4*dN41_YZ7 + S4*dN53_YZ7;
+        const double dN31_ZZ7 = C4*dN41_ZZ7 + S4*dN53_ZZ7;
+        const double dN31_MX7 = C4*dN41_MX7 + S4*dN53_MX7;
+        const double dN31_MY7 = C4*dN41_MY7 + S4*dN53_MY7;
+        const double t66 = C4*t11;
+        const double dN33_XXR4 = -S4*WP41 - t66;
+        const double dN33_XY4 = -C4*U432 + S4*U431;
+        const double dN33_XZ4 = -C4*dNo42_XZ4 - S4*U421;
+        const double dN33_YZ4 = C4*U412 - S4*dNo41_YZ4;
+        const double dN33_ZZR4 = -S4*t13 + t66;
+        const double dN33_XXR5 = -C4*t28 - S4*dN41_XXR5;
+        const double dN33_XY5 = C4*dNo53_XY5 - S4*dN41_XY5;
+        const double dN33_XZ5 = C4*dNo53_XZ5 - S4*dN41_XZ5;
+        const double dN33_YZ5 = C4*dNo53_YZ5 - S4*dN41_YZ5;
+        const double dN33_ZZR5 = C4*WP53 - S4*dN41_ZZR5;
+        const double dN33_MX5 = C4*VP52 - S4*dN41_MX5;
+        const double dN33_MYR5 = -C4*VP51 - S4*dN41_MYR5;
+        const double dN33_XXR6 = C4*dN53_XXR6 - S4*dN41_XXR6;
+        const double dN33_XY6 = C4*dN53_XY6 - S4*dN41_XY6;
+        const double dN33_XZ6 = C4*dN53_XZ6 - S4*dN41_XZ6;
+        const double dN33_YZ6 = C4*dN53_YZ6 - S4*dN41_YZ6;
+        const double dN33_ZZR6 = C4*dN53_ZZR6 - S4*dN41_ZZR6;
+        const double dN33_MX6 = -C4*dN51_MYR6 - S4*dN41_MX6;
+        const double dN33_MYR6 = C4*dN51_MX6 - S4*dN41_MYR6;
+        const double dN33_XXR7 = C4*dN53_XXR7 - S4*dN41_XXR7;
+        const double dN33_XY7 = C4*dN53_XY7 - S4*dN41_XY7;
+        const double dN33_XZ7 = C4*dN53_XZ7 - S4*dN41_XZ7;
+        const double dN33_YZ7 = C4*dN53_YZ7 - S4*dN41_YZ7;
+        const double dN33_ZZ7 = C4*dN53_ZZ7 - S4*dN41_ZZ7;
+        const double dN33_MX7 = C4*dN53_MX7 - S4*dN41_MX7;
+        const double dN33_MY7 = C4*dN53_MY7 - S4*dN41_MY7;
+        const double dFDI31_MX3 = C3*U311 - S3*U321;
+        const double dFDI31_MYR3 = C3*U312 - S3*U322;
+        const double dFDI31_MX4 = C3*dFDI41_MX4 - S3*U431;
+        const double dFDI31_MYR4 = C3*dFDI41_MYR4 - S3*U432;
+        const double dFDI31_MX5 = C3*dFDI41_MX5 - S3*dFDI53_MX5;
+        const double dFDI31_MYR5 = C3*dFDI41_MYR5 - S3*dFDI53_MYR5;
+        const double dFDI31_MX6 = C3*dFDI41_MX6 - S3*dFDI53_MX6;
+        const double dFDI31_MYR6 = C3*dFDI41_MYR6 - S3*dFDI53_MYR6;
+        const double dFDI31_MX7 = C3*dFDI41_MX7 - S3*dFDI53_MX7;
+        const double dFDI31_MY7 = C3*dFDI41_MY7 - S3*dFDI53_MY7;
+        const double dFDI33_MX3 = -C3*U321 - S3*U311;
+        const double dFDI33_MYR3 = -C3*U322 - S3*U312;
+        const double dFDI33_MX4 = -C3*U431 - S3*dFDI41_MX4;
+        const double dFDI33_MYR4 = -C3*U432 - S3*dFDI41_MYR4;
+        const double dFDI33_MX5 = -C3*dFDI53_MX5 - S3*dFDI41_MX5;
+        const double dFDI33_MYR5 = -C3*dFDI53_MYR5 - S3*dFDI41_MYR5;
+        const double dFDI33_MX6 = -C3*dFDI53_MX6 - S3*dFDI41_MX6;
+        const double dFDI33_MYR6 = -C3*dFDI53_MYR6 - S3*dFDI41_MYR6;
+        const double dFDI33_MX7 = -C3*dFDI53_MX7 - S3*dFDI41_MX7;
+        const double dFDI33_MY7 = -C3*dFDI53_MY7 - S3*dFDI41_MY7;
+        const double t67 = S3*t22;
+        const double dN21_XXR3 = C3*WP31 - t67;
+        const double dN21_XY3 = C3*dNo31_XY3 - S3*dNo32_XY3;
+        const double dN21_XZ3 = C3*U321 - S3*dNo32_XZ3;
+        const double dN21_YZ3 = C3*dNo31_YZ3 + S3*U312;
+        const double dN21_ZZR3 = C3*t24 + t67;
+        const double t68 = S3*VP33;
+        const double dN21_MX3 = RL3*dFDI33_MX3 + t68;
+        const double t69 = C3*VP33;
+        const double dN21_MYR3 = RL3*dFDI33_MYR3 + t69;
+        const double dN21_XXR4 = C3*dN31_XXR4 + S3*t10;
+        const double dN21_XY4 = C3*dN31_XY4 - S3*dNo43_XY4;
+        const double dN21_XZ4 = C3*dN31_XZ4 - S3*dNo43_XZ4;
+        const double dN21_YZ4 = C3*dN31_YZ4 - S3*dNo43_YZ4;
+        const double dN21_ZZR4 = C3*dN31_ZZR4 - S3*WP43;
+        const double dN21_MX4 = C3*dN31_MX4 + RL3*dFDI33_MX4 - S3*VP42;
+        const double dN21_MYR4 = C3*dN31_MYR4 + RL3*dFDI33_MYR4 + S3*VP41;
+        const double dN21_XXR5 = C3*dN31_XXR5 - S3*dN43_XXR5;
+        const double dN21_XY5 = C3*dN31_XY5 - S3*dN43_XY5;
+        const double dN21_XZ5 = C3*dN31_XZ5 - S3*dN43_XZ5;
+        const double dN21_YZ5 = C3*dN31_YZ5 - S3*dN43_YZ5;
+        const double dN21_ZZR5 = C3*dN31_ZZR5 - S3*dN43_ZZR5;
+        const double dN21_MX5 = C3*dN31_MX5 + RL3*dFDI33_MX5 - S3*dN43_MX5;
+        const double dN21_MYR5 = C3*dN31_MYR5 + RL3*dFDI33_MYR5 - S3*dN43_MYR5;
+        const double dN21_XXR6 = C3*dN31_XXR6 - S3*dN43_XXR6;
+        const double dN21_XY6 = C3*dN31_XY6 - S3*dN43_XY6;
+        const double dN21_XZ6 = C3*dN31_XZ6 - S3*dN43_XZ6;
+        const double dN21_YZ6 = C3*dN31_YZ6 - S3*dN43_YZ6;
+        const double dN21_ZZR6 = C3*dN31_ZZR6 - S3*dN43_ZZR6;
+        const double dN21_MX6 = C3*dN31_MX6 + RL3*dFDI33_MX6 - S3*dN43_MX6;
+        const double dN21_MYR6 = C3*dN31_MYR6 + RL3*dFDI33_MYR6 - S3*dN43_MYR6;
+        const double dN21_XXR7 = C3*dN31_XXR7 - S3*dN43_XXR7;
+        const double dN21_XY7 = C3*dN31_XY7 - S3*dN43_XY7;
+        const double dN21_XZ7 = C3*dN31_XZ7 - S3*dN43_XZ7;
+        const double dN21_YZ7 = C3*dN31_YZ7 - S3*dN43_YZ7;
+        const double dN21_ZZ7 = C3*dN31_ZZ7 - S3*dN43_ZZ7;
+        const double dN21_MX7 = C3*dN31_MX7 + RL3*dFDI33_MX7 - S3*dN43_MX7;
+        const double dN21_MY7 = C3*dN31_MY7 + RL3*dFDI33_MY7 - S3*dN43_MY7;
+        const double t70 = C3*t22;
+        const double dN23_XXR3 = -S3*WP31 - t70;
+        const double dN23_XY3 = -C3*dNo32_XY3 - S3*dNo31_XY3;
+        const double dN23_XZ3 = -C3*dNo32_XZ3 - S3*U321;
+        const double dN23_YZ3 = C3*U312 - S3*dNo31_YZ3;
+        const double dN23_ZZR3 = -S3*t24 + t70;
+        const double dN23_MX3 = -RL3*dFDI31_MX3 + t69;
+        const double dN23_MYR3 = -RL3*dFDI31_MYR3 - t68;
+        const double dN23_XXR4 = C3*t10 - S3*dN31_XXR4;
+        const double dN23_XY4 = -C3*dNo43_XY4 - S3*dN31_XY4;
+        const double dN23_XZ4 = -C3*dNo43_XZ4 - S3*dN31_XZ4;
+        const double dN23_YZ4 = -C3*dNo43_YZ4 - S3*dN31_YZ4;
+        const double dN23_ZZR4 = -C3*WP43 - S3*dN31_ZZR4;
+        const double dN23_MX4 = -C3*VP42 - RL3*dFDI31_MX4 - S3*dN31_MX4;
+        const double dN23_MYR4 = C3*VP41 - RL3*dFDI31_MYR4 - S3*dN31_MYR4;
+        const double dN23_XXR5 = -C3*dN43_XXR5 - S3*dN31_XXR5;
+        const double dN23_XY5 = -C3*dN43_XY5 - S3*dN31_XY5;
+        const double dN23_XZ5 = -C3*dN43_XZ5 - S3*dN31_XZ5;
+        const double dN23_YZ5 = -C3*dN43_YZ5 - S3*dN31_YZ5;
+        const double dN23_ZZR5 = -C3*dN43_ZZR5 - S3*dN31_ZZR5;
+        const double dN23_MX5 = -C3*dN43_MX5 - RL3*dFDI31_MX5 - S3*dN31_MX5;
+        const double dN23_MYR5 = -C3*dN43_MYR5 - RL3*dFDI31_MYR5 - S3*dN31_MYR5;
+        const double dN23_XXR6 = -C3*dN43_XXR6 - S3*dN31_XXR6;
+        const double dN23_XY6 = -C3*dN43_XY6 - S3*dN31_XY6;
+        const double dN23_XZ6 = -C3*dN43_XZ6 - S3*dN31_XZ6;
+        const double dN23_YZ6 = -C3*dN43_YZ6 - S3*dN31_YZ6;
+        const double dN23_ZZR6 = -C3*dN43_ZZR6 - S3*dN31_ZZR6;
+        const double dN23_MX6 = -C3*dN43_MX6 - RL3*dFDI31_MX6 - S3*dN31_MX6;
+        const double dN23_MYR6 = -C3*dN43_MYR6 - RL3*dFDI31_MYR6 - S3*dN31_MYR6;
+        const double dN23_XXR7 = -C3*dN43_XXR7 - S3*dN31_XXR7;
+        const double dN23_XY7 = -C3*dN43_XY7 - S3*dN31_XY7;
+        const double dN23_XZ7 = -C3*dN43_XZ7 - S3*dN31_XZ7;
+        const double dN23_YZ7 = -C3*dN43_YZ7 - S3*dN31_YZ7;
+        const double dN23_ZZ7 = -C3*dN43_ZZ7 - S3*dN31_ZZ7;
+        const double dN23_MX7 = -C3*dN43_MX7 - RL3*dFDI31_MX7 - S3*dN31_MX7;
+        const double dN23_MY7 = -C3*dN43_MY7 - RL3*dFDI31_MY7 - S3*dN31_MY7;
+        const double t71 = C2*t2;
+        const double dN13_XXR2 = S2*WP21 + t71;
+        const double dN13_XY2 = C2*U232 + S2*dNo21_XY2;
+        const double dN13_XZ2 = C2*dNo22_XZ2 + S2*dNo21_XZ2;
+        const double dN13_YZ2 = -C2*U212 + S2*dNo21_YZ2;
+        const double dN13_ZZR2 = S2*t1 - t71;
+        const double dN13_XXR3 = -C2*t21 + S2*dN21_XXR3;
+        const double dN13_XY3 = C2*dNo33_XY3 + S2*dN21_XY3;
+        const double dN13_XZ3 = C2*dNo33_XZ3 + S2*dN21_XZ3;
+        const double dN13_YZ3 = C2*dNo33_YZ3 + S2*dN21_YZ3;
+        const double dN13_ZZR3 = C2*WP33 + S2*dN21_ZZR3;
+        const double dN13_MX3 = C2*VP32 + S2*dN21_MX3;
+        const double dN13_MYR3 = -C2*VP31 + S2*dN21_MYR3;
+        const double dN13_XXR4 = C2*dN33_XXR4 + S2*dN21_XXR4;
+        const double dN13_XY4 = C2*dN33_XY4 + S2*dN21_XY4;
+        const double dN13_XZ4 = C2*dN33_XZ4 + S2*dN21_XZ4;
+        const double dN13_YZ4 = C2*dN33_YZ4 + S2*dN21_YZ4;
+        const double dN13_ZZR4 = C2*dN33_ZZR4 + S2*dN21_ZZR4;
+        const double dN13_MX4 = C2*dN31_MYR4 + S2*dN21_MX4;
+        const double dN13_MYR4 = -C2*dN31_MX4 + S2*dN21_MYR4;
+        const double dN13_XXR5 = C2*dN33_XXR5 + S2*dN21_XXR5;
+        const double dN13_XY5 = C2*dN33_XY5 + S2*dN21_XY5;
+        const double dN13_XZ5 = C2*dN33_XZ5 + S2*dN21_XZ5;
+        const double dN13_YZ5 = C2*dN33_YZ5 + S2*dN21_YZ5;
+        const double dN13_ZZR5 = C2*dN33_ZZR5 + S2*dN21_ZZR5;
+        const double dN13_MX5 = C2*dN33_MX5 + S2*dN21_MX5;
+        const double dN13_MYR5 = C2*dN33_MYR5 + S2*dN21_MYR5;
+        const double dN13_XXR6 = C2*dN33_XXR6 + S2*dN21_XXR6;
+        const double dN13_XY6 = C2*dN33_XY6 + S2*dN21_XY6;
+        const double dN13_XZ6 = C2*dN33_XZ6 + S2*dN21_XZ6;
+        const double dN13_YZ6 = C2*dN33_YZ6 + S2*dN21_YZ6;
+        const double dN13_ZZR6 = C2*dN33_ZZR6 + S2*dN21_ZZR6;
+        const double dN13_MX6 = C2*dN33_MX6 + S2*dN21_MX6;
+        const double dN13_MYR6 = C2*dN33_MYR6 + S2*dN21_MYR6;
+        const double dN13_XXR7 = C2*dN33_XXR7 + S2*dN21_XXR7;
+        const double dN13_XY7 = C2*dN33_XY7 + S2*dN21_XY7;
+        const double dN13_XZ7 = C2*dN33_XZ7 + S2*dN21_XZ7;
+        const double dN13_YZ7 = C2*dN33_YZ7 + S2*dN21_YZ7;
+        const double dN13_ZZ7 = C2*dN33_ZZ7 + S2*dN21_ZZ7;
+        const double dN13_MX7 = C2*dN33_MX7 + S2*dN21_MX7;
+        const double dN13_MY7 = C2*dN33_MY7 + S2*dN21_MY7;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = dGAM1_FS1;
+        Phi_[2][l] = qd_[0][l];
+        Phi_[3][l] = dN13_XXR2;
+        Phi_[4][l] = dN13_XY2;
+        Phi_[5][l] = dN13_XZ2;
+        Phi_[6][l] = dN13_YZ2;
+        Phi_[7][l] = dN13_ZZR2;
+        Phi_[8][l] = 0;
+        Phi_[9][l] = 0;
+        Phi_[10][l] = 0;
+        Phi_[11][l] = 0;
+        Phi_[12][l] = dN13_XXR3;
+        Phi_[13][l] = dN13_XY3;
+        Phi_[14][l] = dN13_XZ3;
+        Phi_[15][l] = dN13_YZ3;
+        Phi_[16][l] = dN13_ZZR3;
+        Phi_[17][l] = dN13_MX3;
+        Phi_[18][l] = dN13_MYR3;
+        Phi_[19][l] = 0;
+        Phi_[20][l] = 0;
+        Phi_[21][l] = 0;
+        Phi_[22][l] = dN13_XXR4;
+        Phi_[23][l] = dN13_XY4;
+        Phi_[24][l] = dN13_XZ4;
+        Phi_[25][l] = dN13_YZ4;
+        Phi_[26][l] = dN13_ZZR4;
+        Phi_[27][l] = dN13_MX4;
+        Phi_[28][l] = dN13_MYR4;
+        Phi_[29][l] = 0;
+        Phi_[30][l] = 0;
+        Phi_[31][l] = 0;
+        Phi_[32][l] = dN13_XXR5;
+        Phi_[33][l] = dN13_XY5;
+        Phi_[34][l] = dN13_XZ5;
+        Phi_[35][l] = dN13_YZ5;
+        Phi_[36][l] = dN13_ZZR5;
+        Phi_[37][l] = dN13_MX5;
+        Phi_[38][l] = dN13_MYR5;
+        Phi_[39][l] = 0;
+        Phi_[40][l] = 0;
+        Phi_[41][l] = 0;
+        Phi_[42][l] = dN13_XXR6;
+        Phi_[43][l] = dN13_XY6;
+        Phi_[44][l] = dN13_XZ6;
+        Phi_[45][l] = dN13_YZ6;
+        Phi_[46][l] = dN13_ZZR6;
+        Phi_[47][l] = dN13_MX6;
+        Phi_[48][l] = dN13_MYR6;
+        Phi_[49][l] = 0;
+        Phi_[50][l] = 0;
+        Phi_[51][l] = 0;
+        Phi_[52][l] = dN13_XXR7;
+        Phi_[53][l] = dN13_XY7;
+        Phi_[54][l] = dN13_XZ7;
+        Phi_[55][l] = dN13_YZ7;
+        Phi_[56][l] = dN13_ZZ7;
+        Phi_[57][l] = dN13_MX7;
+        Phi_[58][l] = dN13_MY7;
+        Phi_[59][l] = 0;
+        Phi_[60][l] = 0;
+        Phi_[61][l] = 0;
+        Phi_[62][l] = 0;
+        Phi_[63][l] = 0;
+        Phi_[64][l] = 0;
+        Phi_[65][l] = -t4;
+        Phi_[66][l] = dNo23_XY2;
+        Phi_[67][l] = dNo23_XZ2;
+        Phi_[68][l] = dNo23_YZ2;
+        Phi_[69][l] = qdd_[1][l];
+        Phi_[70][l] = VP22;
+        Phi_[71][l] = -VP21;
+        Phi_[72][l] = dGAM2_FS2;
+        Phi_[73][l] = qd_[1][l];
+        Phi_[74][l] = dN23_XXR3;
+        Phi_[75][l] = dN23_XY3;
+        Phi_[76][l] = dN23_XZ3;
+        Phi_[77][l] = dN23_YZ3;
+        Phi_[78][l] = dN23_ZZR3;
+        Phi_[79][l] = dN23_MX3;
+        Phi_[80][l] = dN23_MYR3;
+        Phi_[81][l] = 0;
+        Phi_[82][l] = 0;
+        Phi_[83][l] = 0;
+        Phi_[84][l] = dN23_XXR4;
+        Phi_[85][l] = dN23_XY4;
+        Phi_[86][l] = dN23_XZ4;
+        Phi_[87][l] = dN23_YZ4;
+        Phi_[88][l] = dN23_ZZR4;
+        Phi_[89][l] = dN23_MX4;
+        Phi_[90][l] = dN23_MYR4;
+        Phi_[91][l] = 0;
+        Phi_[92][l] = 0;
+        Phi_[93][l] = 0;
+        Phi_[94][l] = dN23_XXR5;
+        Phi_[95][l] = dN23_XY5;
+        Phi_[96][l] = dN23_XZ5;
+        Phi_[97][l] = dN23_YZ5;
+        Phi_[98][l] = dN23_ZZR5;
+        Phi_[99][l] = dN23_MX5;
+        Phi_[100][l] = dN23_MYR5;
+        Phi_[101][l] = 0;
+        Phi_[102][l] = 0;
+        Phi_[103][l] = 0;
+        Phi_[104][l] = dN23_XXR6;
+        Phi_[105][l] = dN23_XY6;
+        Phi_[106][l] = dN23_XZ6;
+        Phi_[107][l] = dN23_YZ6;
+        Phi_[108][l] = dN23_ZZR6;
+        Phi_[109][l] = dN23_MX6;
+        Phi_[110][l] = dN23_MYR6;
+        Phi_[111][l] = 0;
+        Phi_[112][l] = 0;
+        Phi_[113][l] = 0;
+        Phi_[114][l] = dN23_XXR7;
+        Phi_[115][l] = dN23_XY7;
+        Phi_[116][l] = dN23_XZ7;
+        Phi_[117][l] = dN23_YZ7;
+        Phi_[118][l] = dN23_ZZ7;
+        Phi_[119][l] = dN23_MX7;
+        Phi_[120][l] = dN23_MY7;
+        Phi_[121][l] = 0;
+        Phi_[122][l] = 0;
+        Phi_[123][l] = 0;
+        Phi_[124][l] = 0;
+        Phi_[125][l] = 0;
+        Phi_[126][l] = 0;
+        Phi_[127][l] = 0;
+        Phi_[128][l] = 0;
+        Phi_[129][l] = 0;
+        Phi_[130][l] = 0;
+        Phi_[131][l] = 0;
+        Phi_[132][l] = 0;
+        Phi_[133][l] = 0;
+        Phi_[134][l] = 0;
+        Phi_[135][l] = 0;
+        Phi_[136][l] = -t21;
+        Phi_[137][l] = dNo33_XY3;
+        Phi_[138][l] = dNo33_XZ3;
+        Phi_[139][l] = dNo33_YZ3;
+        Phi_[140][l] = WP33;
+        Phi_[141][l] = VP32;
+        Phi_[142][l] = -VP31;
+        Phi_[143][l] = qdd_[2][l];
+        Phi_[144][l] = dGAM3_FS3;
+        Phi_[145][l] = qd_[2][l];
+        Phi_[146][l] = dN33_XXR4;
+        Phi_[147][l] = dN33_XY4;
+        Phi_[148][l] = dN33_XZ4;
+        Phi_[149][l] = dN33_YZ4;
+        Phi_[150][l] = dN33_ZZR4;
+        Phi_[151][l] = dN31_MYR4;
+        Phi_[152][l] = -dN31_MX4;
+        Phi_[153][l] = 0;
+        Phi_[154][l] = 0;
+        Phi_[155][l] = 0;
+        Phi_[156][l] = dN33_XXR5;
+        Phi_[157][l] = dN33_XY5;
+        Phi_[158][l] = dN33_XZ5;
+        Phi_[159][l] = dN33_YZ5;
+        Phi_[160][l] = dN33_ZZR5;
+        Phi_[161][l] = dN33_MX5;
+        Phi_[162][l] = dN33_MYR5;
+        Phi_[163][l] = 0;
+        Phi_[164][l] = 0;
+        Phi_[165][l] = 0;
+        Phi_[166][l] = dN33_XXR6;
+        Phi_[167][l] = dN33_XY6;
+        Phi_[168][l] = dN33_XZ6;
+        Phi_[169][l] = dN33_YZ6;
+        Phi_[170][l] = dN33_ZZR6;
+        Phi_[171][l] = dN33_MX6;
+        Phi_[172][l] = dN33_MYR6;
+        Phi_[173][l] = 0;
+        Phi_[174][l] = 0;
+        Phi_[175][l] = 0;
+        Phi_[176][l] = dN33_XXR7;
+        Phi_[177][l] = dN33_XY7;
+        Phi_[178][l] = dN33_XZ7;
+        Phi_[179][l] = dN33_YZ7;
+        Phi_[180][l] = dN33_ZZ7;
+        Phi_[181][l] = dN33_MX7;
+        Phi_[182][l] = dN33_MY7;
+        Phi_[183][l] = 0;
+        Phi_[184][l] = 0;
+        Phi_[185][l] = 0;
+        Phi_[186][l] = 0;
+        Phi_[187][l] = 0;
+        Phi_[188][l] = 0;
+        Phi_[189][l] = 0;
+        Phi_[190][l] = 0;
+        Phi_[191][l] = 0;
+        Phi_[192][l] = 0;
+        Phi_[193][l] = 0;
+        Phi_[194][l] = 0;
+        Phi_[195][l] = 0;
+        Phi_[196][l] = 0;
+        Phi_[197][l] = 0;
+        Phi_[198][l] = 0;
+        Phi_[199][l] = 0;
+        Phi_[200][l] = 0;
+        Phi_[201][l] = 0;
+        Phi_[202][l] = 0;
+        Phi_[203][l] = 0;
+        Phi_[204][l] = 0;
+        Phi_[205][l] = 0;
+        Phi_[206][l] = 0;
+        Phi_[207][l] = 0;
+        Phi_[208][l] = -t10;
+        Phi_[209][l] = dNo43_XY4;
+        Phi_[210][l] = dNo43_XZ4;
+        Phi_[211][l] = dNo43_YZ4;
+        Phi_[212][l] = WP43;
+        Phi_[213][l] = VP42;
+        Phi_[214][l] = -VP41;
+        Phi_[215][l] = qdd_[3][l];
+        Phi_[216][l] = dGAM4_FS4;
+        Phi_[217][l] = qd_[3][l];
+        Phi_[218][l] = dN43_XXR5;
+        Phi_[219][l] = dN43_XY5;
+        Phi_[220][l] = dN43_XZ5;
+        Phi_[221][l] = dN43_YZ5;
+        Phi_[222][l] = dN43_ZZR5;
+        Phi_[223][l] = dN43_MX5;
+        Phi_[224][l] = dN43_MYR5;
+        Phi_[225][l] = 0;
+        Phi_[226][l] = 0;
+        Phi_[227][l] = 0;
+        Phi_[228][l] = dN43_XXR6;
+        Phi_[229][l] = dN43_XY6;
+        Phi_[230][l] = dN43_XZ6;
+        Phi_[231][l] = dN43_YZ6;
+        Phi_[232][l] = dN43_ZZR6;
+        Phi_[233][l] = dN43_MX6;
+        Phi_[234][l] = dN43_MYR6;
+        Phi_[235][l] = 0;
+        Phi_[236][l] = 0;
+        Phi_[237][l] = 0;
+        Phi_[238][l] = dN43_XXR7;
+        Phi_[239][l] = dN43_XY7;
+        Phi_[240][l] = dN43_XZ7;
+        Phi_[241][l] = dN43_YZ7;
+        Phi_[242][l] = dN43_ZZ7;
+        Phi_[243][l] = dN43_MX7;
+        Phi_[244][l] = dN43_MY7;
+        Phi_[245][l] = 0;
+        Phi_[246][l] = 0;
+        Phi_[247][l] = 0;
+        Phi_[248][l] = 0;
+        Phi_[249][l] = 0;
+        Phi_[250][l] = 0;
+        Phi_[251][l] = 0;
+        Phi_[252][l] = 0;
+        Phi_[253][l] = 0;
+        Phi_[254][l] = 0;
+        Phi_[255][l] = 0;
+        Phi_[256][l] = 0;
+        Phi_[257][l] = 0;
+        Phi_[258][l] = 0;
+        Phi_[259][l] = 0;
+        Phi_[260][l] = 0;
+        Phi_[261][l] = 0;
+        Phi_[262][l] = 0;
+        Phi_[263][l] = 0;
+        Phi_[264][l] = 0;
+        Phi_[265][l] = 0;
+        Phi_[266][l] = 0;
+        Phi_[267][l] = 0;
+        Phi_[268][l] = 0;
+        Phi_[269][l] = 0;
+        Phi_[270][l] = 0;
+        Phi_[271][l] = 0;
+        Phi_[272][l] = 0;
+        Phi_[273][l] = 0;
+        Phi_[274][l] = 0;
+        Phi_[275][l] = 0;
+        Phi_[276][l] = 0;
+        Phi_[277][l] = 0;
+        Phi_[278][l] = 0;
+        Phi_[279][l] = 0;
+        Phi_[280][l] = -t28;
+        Phi_[281][l] = dNo53_XY5;
+        Phi_[282][l] = dNo53_XZ5;
+        Phi_[283][l] = dNo53_YZ5;
+        Phi_[284][l] = WP53;
+        Phi_[285][l] = VP52;
+        Phi_[286][l] = -VP51;
+        Phi_[287][l] = qdd_[4][l];
+        Phi_[288][l] = dGAM5_FS5;
+        Phi_[289][l] = qd_[4][l];
+        Phi_[290][l] = dN53_XXR6;
+        Phi_[291][l] = dN53_XY6;
+        Phi_[292][l] = dN53_XZ6;
+        Phi_[293][l] = dN53_YZ6;
+        Phi_[294][l] = dN53_ZZR6;
+        Phi_[295][l] = -dN51_MYR6;
+        Phi_[296][l] = dN51_MX6;
+        Phi_[297][l] = 0;
+        Phi_[298][l] = 0;
+        Phi_[299][l] = 0;
+        Phi_[300][l] = dN53_XXR7;
+        Phi_[301][l] = dN53_XY7;
+        Phi_[302][l] = dN53_XZ7;
+        Phi_[303][l] = dN53_YZ7;
+        Phi_[304][l] = dN53_ZZ7;
+        Phi_[305][l] = dN53_MX7;
+        Phi_[306][l] = dN53_MY7;
+        Phi_[307][l] = 0;
+        Phi_[308][l] = 0;
+        Phi_[309][l] = 0;
+        Phi_[310][l] = 0;
+        Phi_[311][l] = 0;
+        Phi_[312][l] = 0;
+        Phi_[313][l] = 0;
+        Phi_[314][l] = 0;
+        Phi_[315][l] = 0;
+        Phi_[316][l] = 0;
+        Phi_[317][l] = 0;
+        Phi_[318][l] = 0;
+        Phi_[319][l] = 0;
+        Phi_[320][l] = 0;
+        Phi_[321][l] = 0;
+        Phi_[322][l] = 0;
+        Phi_[323][l] = 0;
+        Phi_[324][l] = 0;
+        Phi_[325][l] = 0;
+        Phi_[326][l] = 0;
+        Phi_[327][l] = 0;
+        Phi_[328][l] = 0;
+        Phi_[329][l] = 0;
+        Phi_[330][l] = 0;
+        Phi_[331][l] = 0;
+        Phi_[332][l] = 0;
+        Phi_[333][l] = 0;
+        Phi_[334][l] = 0;
+        Phi_[335][l] = 0;
+        Phi_[336][l] = 0;
+        Phi_[337][l] = 0;
+        Phi_[338][l] = 0;
+        Phi_[339][l] = 0;
+        Phi_[340][l] = 0;
+        Phi_[341][l] = 0;
+        Phi_[342][l] = 0;
+        Phi_[343][l] = 0;
+        Phi_[344][l] = 0;
+        Phi_[345][l] = 0;
+        Phi_[346][l] = 0;
+        Phi_[347][l] = 0;
+        Phi_[348][l] = 0;
+        Phi_[349][l] = 0;
+        Phi_[350][l] = 0;
+        Phi_[351][l] = 0;
+        Phi_[352][l] = -t36;
+        Phi_[353][l] = dNo63_XY6;
+        Phi_[354][l] = dNo63_XZ6;
+        Phi_[355][l] = dNo63_YZ6;
+        Phi_[356][l] = WP63;
+        Phi_[357][l] = VP62;
+        Phi_[358][l] = -VP61;
+        Phi_[359][l] = qdd_[5][l];
+        Phi_[360][l] = dGAM6_FS6;
+        Phi_[361][l] = qd_[5][l];
+        Phi_[362][l] = dN63_XXR7;
+        Phi_[363][l] = dN63_XY7;
+        Phi_[364][l] = dN63_XZ7;
+        Phi_[365][l] = dN63_YZ7;
+        Phi_[366][l] = dN63_ZZ7;
+        Phi_[367][l] = dN61_MY7;
+        Phi_[368][l] = -dN61_MX7;
+        Phi_[369][l] = 0;
+        Phi_[370][l] = 0;
+        Phi_[371][l] = 0;
+        Phi_[372][l] = 0;
+        Phi_[373][l] = 0;
+        Phi_[374][l] = 0;
+        Phi_[375][l] = 0;
+        Phi_[376][l] = 0;
+        Phi_[377][l] = 0;
+        Phi_[378][l] = 0;
+        Phi_[379][l] = 0;
+        Phi_[380][l] = 0;
+        Phi_[381][l] = 0;
+        Phi_[382][l] = 0;
+        Phi_[383][l] = 0;
+        Phi_[384][l] = 0;
+        Phi_[385][l] = 0;
+        Phi_[386][l] = 0;
+        Phi_[387][l] = 0;
+        Phi_[388][l] = 0;
+        Phi_[389][l] = 0;
+        Phi_[390][l] = 0;
+        Phi_[391][l] = 0;
+        Phi_[392][l] = 0;
+        Phi_[393][l] = 0;
+        Phi_[394][l] = 0;
+        Phi_[395][l] = 0;
+        Phi_[396][l] = 0;
+        Phi_[397][l] = 0;
+        Phi_[398][l] = 0;
+        Phi_[399][l] = 0;
+        Phi_[400][l] = 0;
+        Phi_[401][l] = 0;
+        Phi_[402][l] = 0;
+        Phi_[403][l] = 0;
+        Phi_[404][l] = 0;
+        Phi_[405][l] = 0;
+        Phi_[406][l] = 0;
+        Phi_[407][l] = 0;
+        Phi_[408][l] = 0;
+        Phi_[409][l] = 0;
+        Phi_[410][l] = 0;
+        Phi_[411][l] = 0;
+        Phi_[412][l] = 0;
+        Phi_[413][l] = 0;
+        Phi_[414][l] = 0;
+        Phi_[415][l] = 0;
+        Phi_[416][l] = 0;
+        Phi_[417][l] = 0;
+        Phi_[418][l] = 0;
+        Phi_[419][l] = 0;
+        Phi_[420][l] = 0;
+        Phi_[421][l] = 0;
+        Phi_[422][l] = 0;
+        Phi_[423][l] = 0;
+        Phi_[424][l] = -t44;
+        Phi_[425][l] = dNo73_XY7;
+        Phi_[426][l] = dNo73_XZ7;
+        Phi_[427][l] = dNo73_YZ7;
+        Phi_[428][l] = WP73;
+        Phi_[429][l] = VP72;
+        Phi_[430][l] = -VP71;
+        Phi_[431][l] = qdd_[6][l];
+        Phi_[432][l] = dGAM7_FS7;
+        Phi_[433][l] = qd_[6][l];
+    }
+    for (int l = 0; l < LWR4_LANES; ++l)
+        for (int j = 0; j < 434; ++j)
+            Phi[434 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* lwr4_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void lwr4_regressor_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double grav[1], double *LWR4_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if LWR4_VECTOR_BATCH
+    for (; k + LWR4_LANES <= count; k += LWR4_LANES)
+        if (lwr4_regressor_lanes(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, grav, Phi + (long)k * 434))
+            for (int i = k; i < k + LWR4_LANES; ++i)
+                lwr4_regressor(q + (long)i * 7, qd + (long)i * 7, qdd + (long)i * 7, grav, Phi + (long)i * 434);
+#endif
+    for (; k < count; ++k)
         lwr4_regressor(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, grav, Phi + (long)k * 434);
 }
 

@@ -21,6 +21,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of lwr4.c (all off by default, which is plain C99 calling libm):
+ *   -DLWR4_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DLWR4_VECTOR_BATCH=1  the _batch functions evaluate LWR4_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          LWR4_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef LWR4_H
 #define LWR4_H
@@ -135,7 +145,7 @@ extern "C" {
  */
 void lwr4_dgm(const double q[7], double T[16]);
 /** lwr4_dgm_batch: lwr4_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_dgm gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_dgm gives (see the build options above). */
 void lwr4_dgm_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTRICT T);
 
 /**
@@ -148,7 +158,7 @@ void lwr4_dgm_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTR
  */
 void lwr4_transforms(const double q[7], double T[112]);
 /** lwr4_transforms_batch: lwr4_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_transforms gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_transforms gives (see the build options above). */
 void lwr4_transforms_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTRICT T);
 
 /**
@@ -161,7 +171,7 @@ void lwr4_transforms_batch(int count, const double *LWR4_RESTRICT q, double *LWR
  */
 void lwr4_jacobian(const double q[7], double J[42]);
 /** lwr4_jacobian_batch: lwr4_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_jacobian gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_jacobian gives (see the build options above). */
 void lwr4_jacobian_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_RESTRICT J);
 
 /**
@@ -175,7 +185,7 @@ void lwr4_jacobian_batch(int count, const double *LWR4_RESTRICT q, double *LWR4_
  */
 void lwr4_velocity(const double q[7], const double qd[7], double V[6]);
 /** lwr4_velocity_batch: lwr4_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_velocity gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_velocity gives (see the build options above). */
 void lwr4_velocity_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, double *LWR4_RESTRICT V);
 
 /**
@@ -189,7 +199,7 @@ void lwr4_velocity_batch(int count, const double *LWR4_RESTRICT q, const double 
  */
 void lwr4_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6]);
 /** lwr4_jdot_qdot_batch: lwr4_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_jdot_qdot gives (see the build options above). */
 void lwr4_jdot_qdot_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, double *LWR4_RESTRICT Jdqd);
 
 /**
@@ -204,7 +214,7 @@ void lwr4_jdot_qdot_batch(int count, const double *LWR4_RESTRICT q, const double
  */
 void lwr4_acceleration(const double q[7], const double qd[7], const double qdd[7], double A[6]);
 /** lwr4_acceleration_batch: lwr4_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_acceleration gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_acceleration gives (see the build options above). */
 void lwr4_acceleration_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, double *LWR4_RESTRICT A);
 
 /**
@@ -221,7 +231,7 @@ void lwr4_acceleration_batch(int count, const double *LWR4_RESTRICT q, const dou
  */
 void lwr4_idm(const double q[7], const double qd[7], const double qdd[7], const double base[62], const double grav[1], double tau[7]);
 /** lwr4_idm_batch: lwr4_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_idm gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_idm gives (see the build options above). */
 void lwr4_idm_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double base[62], const double grav[1], double *LWR4_RESTRICT tau);
 
 /**
@@ -238,7 +248,7 @@ void lwr4_idm_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4
  */
 void lwr4_idm_standard(const double q[7], const double qd[7], const double qdd[7], const double std[91], const double grav[1], double tau[7]);
 /** lwr4_idm_standard_batch: lwr4_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_idm_standard gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_idm_standard gives (see the build options above). */
 void lwr4_idm_standard_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double std[91], const double grav[1], double *LWR4_RESTRICT tau);
 
 /**
@@ -256,7 +266,7 @@ void lwr4_idm_standard_batch(int count, const double *LWR4_RESTRICT q, const dou
  */
 void lwr4_idm_wrench(const double q[7], const double qd[7], const double qdd[7], const double fe[6], const double base[62], const double grav[1], double tau[7]);
 /** lwr4_idm_wrench_batch: lwr4_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what lwr4_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what lwr4_idm_wrench gives (see the build options above). */
 void lwr4_idm_wrench_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double *LWR4_RESTRICT fe, const double base[62], const double grav[1], double *LWR4_RESTRICT tau);
 
 /**
@@ -280,7 +290,7 @@ void lwr4_base_parameters(const double std[91], double base[62]);
  */
 void lwr4_inertia(const double q[7], const double base[62], double A[49]);
 /** lwr4_inertia_batch: lwr4_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_inertia gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_inertia gives (see the build options above). */
 void lwr4_inertia_batch(int count, const double *LWR4_RESTRICT q, const double base[62], double *LWR4_RESTRICT A);
 
 /**
@@ -295,7 +305,7 @@ void lwr4_inertia_batch(int count, const double *LWR4_RESTRICT q, const double b
  */
 void lwr4_gravity(const double q[7], const double base[62], const double grav[1], double Q[7]);
 /** lwr4_gravity_batch: lwr4_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_gravity gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_gravity gives (see the build options above). */
 void lwr4_gravity_batch(int count, const double *LWR4_RESTRICT q, const double base[62], const double grav[1], double *LWR4_RESTRICT Q);
 
 /**
@@ -310,7 +320,7 @@ void lwr4_gravity_batch(int count, const double *LWR4_RESTRICT q, const double b
  */
 void lwr4_coriolis(const double q[7], const double qd[7], const double base[62], double C[49]);
 /** lwr4_coriolis_batch: lwr4_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_coriolis gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_coriolis gives (see the build options above). */
 void lwr4_coriolis_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double base[62], double *LWR4_RESTRICT C);
 
 /**
@@ -326,7 +336,7 @@ void lwr4_coriolis_batch(int count, const double *LWR4_RESTRICT q, const double 
  */
 void lwr4_h(const double q[7], const double qd[7], const double base[62], const double grav[1], double H[7]);
 /** lwr4_h_batch: lwr4_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_h gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_h gives (see the build options above). */
 void lwr4_h_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double base[62], const double grav[1], double *LWR4_RESTRICT H);
 
 /**
@@ -346,7 +356,7 @@ void lwr4_h_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_R
 int lwr4_ddm(const double q[7], const double qd[7], const double tau[7], const double base[62], const double grav[1], double qdd[7]);
 /** lwr4_ddm_batch: lwr4_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 7, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what lwr4_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what lwr4_ddm gives (see the build options above). */
 int lwr4_ddm_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT tau, const double base[62], const double grav[1], double *LWR4_RESTRICT qdd);
 
 /**
@@ -362,7 +372,7 @@ int lwr4_ddm_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_
  */
 void lwr4_regressor(const double q[7], const double qd[7], const double qdd[7], const double grav[1], double Phi[434]);
 /** lwr4_regressor_batch: lwr4_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_regressor gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what lwr4_regressor gives (see the build options above). */
 void lwr4_regressor_batch(int count, const double *LWR4_RESTRICT q, const double *LWR4_RESTRICT qd, const double *LWR4_RESTRICT qdd, const double grav[1], double *LWR4_RESTRICT Phi);
 
 /**

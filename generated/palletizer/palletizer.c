@@ -6,13 +6,77 @@
 #ifndef PALLETIZER_VECTOR_TRIG
 #define PALLETIZER_VECTOR_TRIG 0
 #endif
+#ifndef PALLETIZER_VECTOR_BATCH
+#define PALLETIZER_VECTOR_BATCH 0
+#endif
+#if PALLETIZER_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef PALLETIZER_LANES
+#define PALLETIZER_LANES 8
+#endif
+#endif
+#if PALLETIZER_VECTOR_TRIG || PALLETIZER_VECTOR_BATCH
+#if defined(__GNUC__)
+#define PALLETIZER_INLINE static inline __attribute__((always_inline))
+#else
+#define PALLETIZER_INLINE static inline
+#endif
+typedef struct { double s, c; } palletizer_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+PALLETIZER_INLINE palletizer_sc palletizer_sincos1(double x)
+{
+    palletizer_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
+#if PALLETIZER_VECTOR_TRIG
+/* One cosine by the kernel (cos beyond |x| = 1000 or for a non-finite angle). */
+PALLETIZER_INLINE double palletizer_cos1(double x)
+{
+    return fabs(x) <= 1000.0 ? palletizer_sincos1(x).c : cos(x);
+}
+/* One sine by the kernel (sin beyond |x| = 1000 or for a non-finite angle). */
+PALLETIZER_INLINE double palletizer_sin1(double x)
+{
+    return fabs(x) <= 1000.0 ? palletizer_sincos1(x).s : sin(x);
+}
+#endif
 #if PALLETIZER_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DPALLETIZER_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void palletizer_sincos(int n, const double *PALLETIZER_RESTRICT x,
                            double *PALLETIZER_RESTRICT s, double *PALLETIZER_RESTRICT c)
 {
@@ -27,32 +91,9 @@ static void palletizer_sincos(int n, const double *PALLETIZER_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const palletizer_sc v = palletizer_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -95,8 +136,16 @@ void palletizer_dgm(const double q[8], double T[16])
     const double C9 = cos(q[7]);
     #endif
     const double t1 = q[3] + q[4];
+    #if PALLETIZER_VECTOR_TRIG
+    const double S45 = palletizer_sin1(t1);
+    #else
     const double S45 = sin(t1);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double C45 = palletizer_cos1(t1);
+    #else
     const double C45 = cos(t1);
+    #endif
     const double sx79 = C8*C9;
     const double nx79 = -C8*S9;
     const double sz79 = -C9*S8;
@@ -141,10 +190,117 @@ void palletizer_dgm(const double q[8], double T[16])
     T[15] = 1;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_dgm on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_dgm_lanes(const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT T)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double T_[16][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[3][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double t1 = q_[3][l] + q_[4][l];
+        const double TRA2_ = q_[5][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S7 = TR2_.s;
+        const double C7 = TR2_.c;
+        const double TRA3_ = q_[6][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S8 = TR3_.s;
+        const double C8 = TR3_.c;
+        const double TRA4_ = q_[7][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S9 = TR4_.s;
+        const double C9 = TR4_.c;
+        const double TRA5_ = t1;
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S45 = TR5_.s;
+        const double C45 = TR5_.c;
+        const double sx79 = C8*C9;
+        const double nx79 = -C8*S9;
+        const double sz79 = -C9*S8;
+        const double nz79 = S8*S9;
+        const double sx59 = C7*sx79 - S7*S9;
+        const double nx59 = C7*nx79 - C9*S7;
+        const double ax59 = C7*S8;
+        const double sz59 = C7*S9 + S7*sx79;
+        const double nz59 = C7*C9 + S7*nx79;
+        const double az59 = S7*S8;
+        const double sx19 = C45*sx59 + S45*sz79;
+        const double nx19 = C45*nx59 + S45*nz79;
+        const double ax19 = C45*ax59 + C8*S45;
+        const double Px19 = C4*D5 + C45*D7 + D2 + RL7*S45;
+        const double sz19 = C45*sz79 - S45*sx59;
+        const double nz19 = C45*nz79 - S45*nx59;
+        const double az19 = C45*C8 - S45*ax59;
+        const double Pz19 = C45*RL7 - D5*S4 - D7*S45;
+        const double sx09 = C1*sx19 - S1*sz59;
+        const double nx09 = C1*nx19 - S1*nz59;
+        const double ax09 = C1*ax19 - S1*az59;
+        const double Px09 = C1*Px19;
+        const double sy09 = C1*sz59 + S1*sx19;
+        const double ny09 = C1*nz59 + S1*nx19;
+        const double ay09 = C1*az59 + S1*ax19;
+        const double Py09 = Px19*S1;
+        T_[0][l] = sx09;
+        T_[1][l] = nx09;
+        T_[2][l] = ax09;
+        T_[3][l] = Px09;
+        T_[4][l] = sy09;
+        T_[5][l] = ny09;
+        T_[6][l] = ay09;
+        T_[7][l] = Py09;
+        T_[8][l] = sz19;
+        T_[9][l] = nz19;
+        T_[10][l] = az19;
+        T_[11][l] = Pz19;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void palletizer_dgm_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_dgm_lanes(q + (long)k * 8, T + (long)k * 16))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_dgm(q + (long)i * 8, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         palletizer_dgm(q + (long)k * 8, T + (long)k * 16);
 }
 
@@ -169,8 +325,16 @@ void palletizer_dgm_frame_3(const double q[8], double T[16])
     const double S2 = sin(q[1]);
     #endif
     const double t1 = q[1] + q[2];
+    #if PALLETIZER_VECTOR_TRIG
+    const double S23 = palletizer_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double C23 = palletizer_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double Px13 = D2 - LC*S2;
     const double Pz13 = -C2*LC;
     const double sx03 = C1*C23;
@@ -197,10 +361,82 @@ void palletizer_dgm_frame_3(const double q[8], double T[16])
     T[15] = 1;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_dgm_frame_3 on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_dgm_frame_3_lanes(const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT T)
+{
+    const double D2 = 0.3;
+    const double LC = 0.3;
+    double q_[8][PALLETIZER_LANES];
+    double T_[16][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C2 = TR1_.c;
+        const double S2 = TR1_.s;
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA2_ = t1;
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S23 = TR2_.s;
+        const double C23 = TR2_.c;
+        const double Px13 = D2 - LC*S2;
+        const double Pz13 = -C2*LC;
+        const double sx03 = C1*C23;
+        const double nx03 = -C1*S23;
+        const double Px03 = C1*Px13;
+        const double sy03 = C23*S1;
+        const double ny03 = -S1*S23;
+        const double Py03 = Px13*S1;
+        T_[0][l] = sx03;
+        T_[1][l] = nx03;
+        T_[2][l] = -S1;
+        T_[3][l] = Px03;
+        T_[4][l] = sy03;
+        T_[5][l] = ny03;
+        T_[6][l] = C1;
+        T_[7][l] = Py03;
+        T_[8][l] = -S23;
+        T_[9][l] = -C23;
+        T_[10][l] = 0;
+        T_[11][l] = Pz13;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_dgm_frame_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void palletizer_dgm_frame_3_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_dgm_frame_3_lanes(q + (long)k * 8, T + (long)k * 16))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_dgm_frame_3(q + (long)i * 8, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         palletizer_dgm_frame_3(q + (long)k * 8, T + (long)k * 16);
 }
 
@@ -226,8 +462,16 @@ void palletizer_dgm_frame_6(const double q[8], double T[16])
     const double C4 = cos(q[3]);
     #endif
     const double t1 = q[3] + q[4];
+    #if PALLETIZER_VECTOR_TRIG
+    const double C45 = palletizer_cos1(t1);
+    #else
     const double C45 = cos(t1);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double S45 = palletizer_sin1(t1);
+    #else
     const double S45 = sin(t1);
+    #endif
     const double Px16 = C4*D5 + D2 - LC*S45;
     const double Pz16 = -C45*LC - D5*S4;
     const double sx06 = -C1*S45;
@@ -254,10 +498,83 @@ void palletizer_dgm_frame_6(const double q[8], double T[16])
     T[15] = 1;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_dgm_frame_6 on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_dgm_frame_6_lanes(const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT T)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double LC = 0.3;
+    double q_[8][PALLETIZER_LANES];
+    double T_[16][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[3][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double t1 = q_[3][l] + q_[4][l];
+        const double TRA2_ = t1;
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C45 = TR2_.c;
+        const double S45 = TR2_.s;
+        const double Px16 = C4*D5 + D2 - LC*S45;
+        const double Pz16 = -C45*LC - D5*S4;
+        const double sx06 = -C1*S45;
+        const double nx06 = -C1*C45;
+        const double Px06 = C1*Px16;
+        const double sy06 = -S1*S45;
+        const double ny06 = -C45*S1;
+        const double Py06 = Px16*S1;
+        T_[0][l] = sx06;
+        T_[1][l] = nx06;
+        T_[2][l] = -S1;
+        T_[3][l] = Px06;
+        T_[4][l] = sy06;
+        T_[5][l] = ny06;
+        T_[6][l] = C1;
+        T_[7][l] = Py06;
+        T_[8][l] = -C45;
+        T_[9][l] = S45;
+        T_[10][l] = 0;
+        T_[11][l] = Pz16;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_dgm_frame_6 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void palletizer_dgm_frame_6_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_dgm_frame_6_lanes(q + (long)k * 8, T + (long)k * 16))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_dgm_frame_6(q + (long)i * 8, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         palletizer_dgm_frame_6(q + (long)k * 8, T + (long)k * 16);
 }
 
@@ -312,8 +629,16 @@ void palletizer_transforms(const double q[8], double T[144])
     const double sy02 = -S1*S2;
     const double ny02 = -C2*S1;
     const double Py02 = D2*S1;
+    #if PALLETIZER_VECTOR_TRIG
+    const double S23 = palletizer_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double C23 = palletizer_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double sx03 = C1*C23;
     const double nx03 = -C1*S23;
     const double t2 = D2 - LC*S2;
@@ -326,8 +651,16 @@ void palletizer_transforms(const double q[8], double T[144])
     const double nx04 = -C1*S4;
     const double sy04 = C4*S1;
     const double ny04 = -S1*S4;
+    #if PALLETIZER_VECTOR_TRIG
+    const double S45 = palletizer_sin1(t3);
+    #else
     const double S45 = sin(t3);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double C45 = palletizer_cos1(t3);
+    #else
     const double C45 = cos(t3);
+    #endif
     const double sx05 = C1*C45;
     const double nx05 = -C1*S45;
     const double t4 = C4*D5 + D2;
@@ -507,10 +840,282 @@ void palletizer_transforms(const double q[8], double T[144])
     T[143] = 1;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_transforms on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_transforms_lanes(const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT T)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double T_[144][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C2 = TR1_.c;
+        const double S2 = TR1_.s;
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA2_ = q_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double t3 = q_[3][l] + q_[4][l];
+        const double TRA3_ = q_[5][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double TRA4_ = q_[6][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S8 = TR4_.s;
+        const double C8 = TR4_.c;
+        const double TRA5_ = q_[7][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S9 = TR5_.s;
+        const double C9 = TR5_.c;
+        const double sx02 = -C1*S2;
+        const double nx02 = -C1*C2;
+        const double Px02 = C1*D2;
+        const double sy02 = -S1*S2;
+        const double ny02 = -C2*S1;
+        const double Py02 = D2*S1;
+        const double TRA6_ = t1;
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S23 = TR6_.s;
+        const double C23 = TR6_.c;
+        const double sx03 = C1*C23;
+        const double nx03 = -C1*S23;
+        const double t2 = D2 - LC*S2;
+        const double Px03 = C1*t2;
+        const double sy03 = C23*S1;
+        const double ny03 = -S1*S23;
+        const double Py03 = S1*t2;
+        const double Pz03 = -C2*LC;
+        const double sx04 = C1*C4;
+        const double nx04 = -C1*S4;
+        const double sy04 = C4*S1;
+        const double ny04 = -S1*S4;
+        const double TRA7_ = t3;
+        const palletizer_sc TR7_ = palletizer_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S45 = TR7_.s;
+        const double C45 = TR7_.c;
+        const double sx05 = C1*C45;
+        const double nx05 = -C1*S45;
+        const double t4 = C4*D5 + D2;
+        const double Px05 = C1*t4;
+        const double sy05 = C45*S1;
+        const double ny05 = -S1*S45;
+        const double Py05 = S1*t4;
+        const double t5 = D5*S4;
+        const double t6 = -LC*S45 + t4;
+        const double Px06 = C1*t6;
+        const double Py06 = S1*t6;
+        const double Pz06 = -C45*LC - t5;
+        const double sx07 = C7*sx05 - S1*S7;
+        const double nx07 = -C7*S1 - S7*sx05;
+        const double Px07 = D7*sx05 + Px05 - RL7*nx05;
+        const double sy07 = C1*S7 + C7*sy05;
+        const double ny07 = C1*C7 - S7*sy05;
+        const double Py07 = D7*sy05 + Py05 - RL7*ny05;
+        const double sz07 = -C7*S45;
+        const double nz07 = S45*S7;
+        const double Pz07 = C45*RL7 - D7*S45 - t5;
+        const double sx08 = C8*sx07 + S8*nx05;
+        const double nx08 = C8*nx05 - S8*sx07;
+        const double sy08 = C8*sy07 + S8*ny05;
+        const double ny08 = C8*ny05 - S8*sy07;
+        const double sz08 = -C45*S8 + C8*sz07;
+        const double nz08 = -C45*C8 - S8*sz07;
+        const double sx09 = C9*sx08 + S9*nx07;
+        const double nx09 = C9*nx07 - S9*sx08;
+        const double sy09 = C9*sy08 + S9*ny07;
+        const double ny09 = C9*ny07 - S9*sy08;
+        const double sz09 = C9*sz08 + S9*nz07;
+        const double nz09 = C9*nz07 - S9*sz08;
+        T_[0][l] = C1;
+        T_[1][l] = -S1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = S1;
+        T_[5][l] = C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = sx02;
+        T_[17][l] = nx02;
+        T_[18][l] = -S1;
+        T_[19][l] = Px02;
+        T_[20][l] = sy02;
+        T_[21][l] = ny02;
+        T_[22][l] = C1;
+        T_[23][l] = Py02;
+        T_[24][l] = -C2;
+        T_[25][l] = S2;
+        T_[26][l] = 0;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = sx03;
+        T_[33][l] = nx03;
+        T_[34][l] = -S1;
+        T_[35][l] = Px03;
+        T_[36][l] = sy03;
+        T_[37][l] = ny03;
+        T_[38][l] = C1;
+        T_[39][l] = Py03;
+        T_[40][l] = -S23;
+        T_[41][l] = -C23;
+        T_[42][l] = 0;
+        T_[43][l] = Pz03;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = sx04;
+        T_[49][l] = nx04;
+        T_[50][l] = -S1;
+        T_[51][l] = Px02;
+        T_[52][l] = sy04;
+        T_[53][l] = ny04;
+        T_[54][l] = C1;
+        T_[55][l] = Py02;
+        T_[56][l] = -S4;
+        T_[57][l] = -C4;
+        T_[58][l] = 0;
+        T_[59][l] = 0;
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+        T_[64][l] = sx05;
+        T_[65][l] = nx05;
+        T_[66][l] = -S1;
+        T_[67][l] = Px05;
+        T_[68][l] = sy05;
+        T_[69][l] = ny05;
+        T_[70][l] = C1;
+        T_[71][l] = Py05;
+        T_[72][l] = -S45;
+        T_[73][l] = -C45;
+        T_[74][l] = 0;
+        T_[75][l] = -t5;
+        T_[76][l] = 0;
+        T_[77][l] = 0;
+        T_[78][l] = 0;
+        T_[79][l] = 1;
+        T_[80][l] = nx05;
+        T_[81][l] = -sx05;
+        T_[82][l] = -S1;
+        T_[83][l] = Px06;
+        T_[84][l] = ny05;
+        T_[85][l] = -sy05;
+        T_[86][l] = C1;
+        T_[87][l] = Py06;
+        T_[88][l] = -C45;
+        T_[89][l] = S45;
+        T_[90][l] = 0;
+        T_[91][l] = Pz06;
+        T_[92][l] = 0;
+        T_[93][l] = 0;
+        T_[94][l] = 0;
+        T_[95][l] = 1;
+        T_[96][l] = sx07;
+        T_[97][l] = nx07;
+        T_[98][l] = -nx05;
+        T_[99][l] = Px07;
+        T_[100][l] = sy07;
+        T_[101][l] = ny07;
+        T_[102][l] = -ny05;
+        T_[103][l] = Py07;
+        T_[104][l] = sz07;
+        T_[105][l] = nz07;
+        T_[106][l] = C45;
+        T_[107][l] = Pz07;
+        T_[108][l] = 0;
+        T_[109][l] = 0;
+        T_[110][l] = 0;
+        T_[111][l] = 1;
+        T_[112][l] = sx08;
+        T_[113][l] = nx08;
+        T_[114][l] = nx07;
+        T_[115][l] = Px07;
+        T_[116][l] = sy08;
+        T_[117][l] = ny08;
+        T_[118][l] = ny07;
+        T_[119][l] = Py07;
+        T_[120][l] = sz08;
+        T_[121][l] = nz08;
+        T_[122][l] = nz07;
+        T_[123][l] = Pz07;
+        T_[124][l] = 0;
+        T_[125][l] = 0;
+        T_[126][l] = 0;
+        T_[127][l] = 1;
+        T_[128][l] = sx09;
+        T_[129][l] = nx09;
+        T_[130][l] = -nx08;
+        T_[131][l] = Px07;
+        T_[132][l] = sy09;
+        T_[133][l] = ny09;
+        T_[134][l] = -ny08;
+        T_[135][l] = Py07;
+        T_[136][l] = sz09;
+        T_[137][l] = nz09;
+        T_[138][l] = -nz08;
+        T_[139][l] = Pz07;
+        T_[140][l] = 0;
+        T_[141][l] = 0;
+        T_[142][l] = 0;
+        T_[143][l] = 1;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 144; ++j)
+            T[144 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void palletizer_transforms_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_transforms_lanes(q + (long)k * 8, T + (long)k * 144))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_transforms(q + (long)i * 8, T + (long)i * 144);
+#endif
+    for (; k < count; ++k)
         palletizer_transforms(q + (long)k * 8, T + (long)k * 144);
 }
 
@@ -552,8 +1157,16 @@ void palletizer_jacobian(const double q[8], double J[48])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[3] + q[4];
+    #if PALLETIZER_VECTOR_TRIG
+    const double S45 = palletizer_sin1(t1);
+    #else
     const double S45 = sin(t1);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double C45 = palletizer_cos1(t1);
+    #else
     const double C45 = cos(t1);
+    #endif
     const double az59 = S7*S8;
     const double t2 = C45*D7 + RL7*S45;
     const double Px19 = C4*D5 + D2 + t2;
@@ -630,10 +1243,149 @@ void palletizer_jacobian(const double q[8], double J[48])
     J[47] = -nz18;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_jacobian on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_jacobian_lanes(const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT J)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double J_[48][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[3][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double t1 = q_[3][l] + q_[4][l];
+        const double TRA1_ = q_[5][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S7 = TR1_.s;
+        const double C7 = TR1_.c;
+        const double TRA2_ = q_[6][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S8 = TR2_.s;
+        const double C8 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[0][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S1 = TR4_.s;
+        const double C1 = TR4_.c;
+        const double TRA5_ = t1;
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S45 = TR5_.s;
+        const double C45 = TR5_.c;
+        const double az59 = S7*S8;
+        const double t2 = C45*D7 + RL7*S45;
+        const double Px19 = C4*D5 + D2 + t2;
+        const double Px49 = C5*D7 + D5 + RL7*S5;
+        const double Py49 = -C5*RL7 + D7*S5;
+        const double sx17 = C45*C7;
+        const double nx17 = -C45*S7;
+        const double sz17 = -C7*S45;
+        const double nz17 = S45*S7;
+        const double nx18 = -C8*S45 - S8*sx17;
+        const double nz18 = -C45*C8 - S8*sz17;
+        const double Jp14 = -C4*Py49 - Px49*S4;
+        const double Jp15 = C45*RL7 - D7*S45;
+        const double Jp34 = -C4*Px49 + Py49*S4;
+        const double J11 = -Px19*S1;
+        const double J14 = C1*Jp14;
+        const double J15 = C1*Jp15;
+        const double J21 = C1*Px19;
+        const double J24 = Jp14*S1;
+        const double J25 = Jp15*S1;
+        const double J46 = C1*S45;
+        const double J47 = C1*nx17 - C7*S1;
+        const double J48 = -C1*nx18 - S1*az59;
+        const double J56 = S1*S45;
+        const double J57 = C1*C7 + S1*nx17;
+        const double J58 = C1*az59 - S1*nx18;
+        J_[0][l] = J11;
+        J_[1][l] = 0;
+        J_[2][l] = 0;
+        J_[3][l] = J14;
+        J_[4][l] = J15;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = J21;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = J24;
+        J_[12][l] = J25;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = Jp34;
+        J_[20][l] = -t2;
+        J_[21][l] = 0;
+        J_[22][l] = 0;
+        J_[23][l] = 0;
+        J_[24][l] = 0;
+        J_[25][l] = 0;
+        J_[26][l] = 0;
+        J_[27][l] = -S1;
+        J_[28][l] = -S1;
+        J_[29][l] = J46;
+        J_[30][l] = J47;
+        J_[31][l] = J48;
+        J_[32][l] = 0;
+        J_[33][l] = 0;
+        J_[34][l] = 0;
+        J_[35][l] = C1;
+        J_[36][l] = C1;
+        J_[37][l] = J56;
+        J_[38][l] = J57;
+        J_[39][l] = J58;
+        J_[40][l] = 1;
+        J_[41][l] = 0;
+        J_[42][l] = 0;
+        J_[43][l] = 0;
+        J_[44][l] = 0;
+        J_[45][l] = C45;
+        J_[46][l] = nz17;
+        J_[47][l] = -nz18;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 48; ++j)
+            J[48 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void palletizer_jacobian_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_jacobian_lanes(q + (long)k * 8, J + (long)k * 48))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_jacobian(q + (long)i * 8, J + (long)i * 48);
+#endif
+    for (; k < count; ++k)
         palletizer_jacobian(q + (long)k * 8, J + (long)k * 48);
 }
 
@@ -714,10 +1466,107 @@ void palletizer_jacobian_frame_3(const double q[8], double J[48])
     J[47] = 0;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_jacobian_frame_3 on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_jacobian_frame_3_lanes(const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT J)
+{
+    const double D2 = 0.3;
+    const double LC = 0.3;
+    double q_[8][PALLETIZER_LANES];
+    double J_[48][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double TRA1_ = q_[0][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S1 = TR1_.s;
+        const double C1 = TR1_.c;
+        const double t1 = LC*S2;
+        const double Px13 = D2 - t1;
+        const double Pz13 = -C2*LC;
+        const double J11 = -Px13*S1;
+        const double J12 = C1*Pz13;
+        const double J21 = C1*Px13;
+        const double J22 = Pz13*S1;
+        J_[0][l] = J11;
+        J_[1][l] = J12;
+        J_[2][l] = 0;
+        J_[3][l] = 0;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = J21;
+        J_[9][l] = J22;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = t1;
+        J_[18][l] = 0;
+        J_[19][l] = 0;
+        J_[20][l] = 0;
+        J_[21][l] = 0;
+        J_[22][l] = 0;
+        J_[23][l] = 0;
+        J_[24][l] = 0;
+        J_[25][l] = -S1;
+        J_[26][l] = -S1;
+        J_[27][l] = 0;
+        J_[28][l] = 0;
+        J_[29][l] = 0;
+        J_[30][l] = 0;
+        J_[31][l] = 0;
+        J_[32][l] = 0;
+        J_[33][l] = C1;
+        J_[34][l] = C1;
+        J_[35][l] = 0;
+        J_[36][l] = 0;
+        J_[37][l] = 0;
+        J_[38][l] = 0;
+        J_[39][l] = 0;
+        J_[40][l] = 1;
+        J_[41][l] = 0;
+        J_[42][l] = 0;
+        J_[43][l] = 0;
+        J_[44][l] = 0;
+        J_[45][l] = 0;
+        J_[46][l] = 0;
+        J_[47][l] = 0;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 48; ++j)
+            J[48 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_jacobian_frame_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void palletizer_jacobian_frame_3_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_jacobian_frame_3_lanes(q + (long)k * 8, J + (long)k * 48))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_jacobian_frame_3(q + (long)i * 8, J + (long)i * 48);
+#endif
+    for (; k < count; ++k)
         palletizer_jacobian_frame_3(q + (long)k * 8, J + (long)k * 48);
 }
 
@@ -748,8 +1597,16 @@ void palletizer_jacobian_frame_6(const double q[8], double J[48])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[3] + q[4];
+    #if PALLETIZER_VECTOR_TRIG
+    const double C45 = palletizer_cos1(t1);
+    #else
     const double C45 = cos(t1);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double S45 = palletizer_sin1(t1);
+    #else
     const double S45 = sin(t1);
+    #endif
     const double t2 = LC*S45;
     const double Px16 = C4*D5 + D2 - t2;
     const double Px46 = D5 - LC*S5;
@@ -813,10 +1670,125 @@ void palletizer_jacobian_frame_6(const double q[8], double J[48])
     J[47] = 0;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_jacobian_frame_6 on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_jacobian_frame_6_lanes(const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT J)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double LC = 0.3;
+    double q_[8][PALLETIZER_LANES];
+    double J_[48][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[3][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double t1 = q_[3][l] + q_[4][l];
+        const double TRA1_ = q_[4][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C5 = TR1_.c;
+        const double S5 = TR1_.s;
+        const double TRA2_ = q_[0][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S1 = TR2_.s;
+        const double C1 = TR2_.c;
+        const double TRA3_ = t1;
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C45 = TR3_.c;
+        const double S45 = TR3_.s;
+        const double t2 = LC*S45;
+        const double Px16 = C4*D5 + D2 - t2;
+        const double Px46 = D5 - LC*S5;
+        const double Py46 = C5*LC;
+        const double Jp14 = -C4*Py46 - Px46*S4;
+        const double Jp15 = -C45*LC;
+        const double Jp34 = -C4*Px46 + Py46*S4;
+        const double J11 = -Px16*S1;
+        const double J14 = C1*Jp14;
+        const double J15 = C1*Jp15;
+        const double J21 = C1*Px16;
+        const double J24 = Jp14*S1;
+        const double J25 = Jp15*S1;
+        J_[0][l] = J11;
+        J_[1][l] = 0;
+        J_[2][l] = 0;
+        J_[3][l] = J14;
+        J_[4][l] = J15;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = J21;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = J24;
+        J_[12][l] = J25;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = Jp34;
+        J_[20][l] = t2;
+        J_[21][l] = 0;
+        J_[22][l] = 0;
+        J_[23][l] = 0;
+        J_[24][l] = 0;
+        J_[25][l] = 0;
+        J_[26][l] = 0;
+        J_[27][l] = -S1;
+        J_[28][l] = -S1;
+        J_[29][l] = 0;
+        J_[30][l] = 0;
+        J_[31][l] = 0;
+        J_[32][l] = 0;
+        J_[33][l] = 0;
+        J_[34][l] = 0;
+        J_[35][l] = C1;
+        J_[36][l] = C1;
+        J_[37][l] = 0;
+        J_[38][l] = 0;
+        J_[39][l] = 0;
+        J_[40][l] = 1;
+        J_[41][l] = 0;
+        J_[42][l] = 0;
+        J_[43][l] = 0;
+        J_[44][l] = 0;
+        J_[45][l] = 0;
+        J_[46][l] = 0;
+        J_[47][l] = 0;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 48; ++j)
+            J[48 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_jacobian_frame_6 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void palletizer_jacobian_frame_6_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_jacobian_frame_6_lanes(q + (long)k * 8, J + (long)k * 48))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_jacobian_frame_6(q + (long)i * 8, J + (long)i * 48);
+#endif
+    for (; k < count; ++k)
         palletizer_jacobian_frame_6(q + (long)k * 8, J + (long)k * 48);
 }
 
@@ -858,8 +1830,16 @@ void palletizer_velocity(const double q[8], const double qd[8], double V[6])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[3] + q[4];
+    #if PALLETIZER_VECTOR_TRIG
+    const double S45 = palletizer_sin1(t1);
+    #else
     const double S45 = sin(t1);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double C45 = palletizer_cos1(t1);
+    #else
     const double C45 = cos(t1);
+    #endif
     const double az59 = S7*S8;
     const double t2 = C45*D7 + RL7*S45;
     const double Px19 = C4*D5 + D2 + t2;
@@ -886,10 +1866,103 @@ void palletizer_velocity(const double q[8], const double qd[8], double V[6])
     V[5] = C45*qd[5] + nz17*qd[6] - nz18*qd[7] + qd[0];
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_velocity on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_velocity_lanes(const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, double *PALLETIZER_RESTRICT V)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double qd_[8][PALLETIZER_LANES];
+    double V_[6][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qd_[j][l] = qd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[3][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double t1 = q_[3][l] + q_[4][l];
+        const double TRA1_ = q_[5][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S7 = TR1_.s;
+        const double C7 = TR1_.c;
+        const double TRA2_ = q_[6][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S8 = TR2_.s;
+        const double C8 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[0][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S1 = TR4_.s;
+        const double C1 = TR4_.c;
+        const double TRA5_ = t1;
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S45 = TR5_.s;
+        const double C45 = TR5_.c;
+        const double az59 = S7*S8;
+        const double t2 = C45*D7 + RL7*S45;
+        const double Px19 = C4*D5 + D2 + t2;
+        const double Px49 = C5*D7 + D5 + RL7*S5;
+        const double Py49 = -C5*RL7 + D7*S5;
+        const double sx17 = C45*C7;
+        const double nx17 = -C45*S7;
+        const double sz17 = -C7*S45;
+        const double nz17 = S45*S7;
+        const double nx18 = -C8*S45 - S8*sx17;
+        const double nz18 = -C45*C8 - S8*sz17;
+        const double Jp14 = -C4*Py49 - Px49*S4;
+        const double Jp15 = C45*RL7 - D7*S45;
+        const double Jp34 = -C4*Px49 + Py49*S4;
+        const double t3 = Px19*qd_[0][l];
+        const double t4 = Jp14*qd_[3][l] + Jp15*qd_[4][l];
+        const double t5 = C7*qd_[6][l] + az59*qd_[7][l] + qd_[3][l] + qd_[4][l];
+        const double t6 = S45*qd_[5][l] + nx17*qd_[6][l] - nx18*qd_[7][l];
+        V_[0][l] = C1*t4 - S1*t3;
+        V_[1][l] = C1*t3 + S1*t4;
+        V_[2][l] = Jp34*qd_[3][l] - qd_[4][l]*t2;
+        V_[3][l] = C1*t6 - S1*t5;
+        V_[4][l] = C1*t5 + S1*t6;
+        V_[5][l] = C45*qd_[5][l] + nz17*qd_[6][l] - nz18*qd_[7][l] + qd_[0][l];
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void palletizer_velocity_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, double *PALLETIZER_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_velocity_lanes(q + (long)k * 8, qd + (long)k * 8, V + (long)k * 6))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_velocity(q + (long)i * 8, qd + (long)i * 8, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         palletizer_velocity(q + (long)k * 8, qd + (long)k * 8, V + (long)k * 6);
 }
 
@@ -992,8 +2065,16 @@ void palletizer_jdot_qdot(const double q[8], const double qd[8], double Jdqd[6])
     const double WP92 = C9*WP72 - S9*WP81 - WI91*qd[7];
     const double VP91 = C9*VP81 + S9*VP72;
     const double VP92 = C9*VP72 - S9*VP81;
+    #if PALLETIZER_VECTOR_TRIG
+    const double S45 = palletizer_sin1(t6);
+    #else
     const double S45 = sin(t6);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double C45 = palletizer_cos1(t6);
+    #else
     const double C45 = cos(t6);
+    #endif
     const double sx05 = C1*C45;
     const double nx05 = -C1*S45;
     const double sy05 = C45*S1;
@@ -1024,10 +2105,168 @@ void palletizer_jdot_qdot(const double q[8], const double qd[8], double Jdqd[6])
     Jdqd[5] = WP82*nz08 + WP91*sz09 + WP92*nz09;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_jdot_qdot on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_jdot_qdot_lanes(const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, double *PALLETIZER_RESTRICT Jdqd)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double qd_[8][PALLETIZER_LANES];
+    double Jdqd_[6][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qd_[j][l] = qd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[3][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double W53 = qd_[3][l] + qd_[4][l];
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double TRA3_ = q_[5][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double TRA4_ = q_[6][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S8 = TR4_.s;
+        const double C8 = TR4_.c;
+        const double TRA5_ = q_[7][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S9 = TR5_.s;
+        const double C9 = TR5_.c;
+        const double t6 = q_[3][l] + q_[4][l];
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = WI42*qd_[3][l];
+        const double WP42 = -WI41*qd_[3][l];
+        const double t1 = D2*DV133;
+        const double VP41 = -C4*t1;
+        const double VP42 = S4*t1;
+        const double WI51 = C5*WI41 + S5*WI42;
+        const double WI52 = C5*WI42 - S5*WI41;
+        const double WP51 = C5*WP41 + S5*WP42 + WI52*qd_[4][l];
+        const double WP52 = C5*WP42 - S5*WP41 - WI51*qd_[4][l];
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double U411 = -DV422 - DV433;
+        const double U431 = -2*WP42;
+        const double t2 = D5*U411 + VP41;
+        const double t3 = D5*DV412 + VP42;
+        const double VP51 = C5*t2 + S5*t3;
+        const double VP52 = C5*t3 - S5*t2;
+        const double VP53 = D5*U431;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U522 = -DV511 - DV533;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qd_[5][l];
+        const double WP71 = C7*WP51 + WI72*qd_[5][l];
+        const double WP72 = -S7*WP51 - WI71*qd_[5][l];
+        const double t4 = D7*U511 - DV512*RL7 + VP51;
+        const double t5 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t4 + S7*t5;
+        const double VP72 = C7*t5 - S7*t4;
+        const double VP73 = -D7*DV512 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qd_[6][l];
+        const double WP81 = C8*WP71 + S8*WP52 + WI82*qd_[6][l];
+        const double WP82 = C8*WP52 - S8*WP71 - WI81*qd_[6][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double WP91 = C9*WP81 + S9*WP72 + WI92*qd_[7][l];
+        const double WP92 = C9*WP72 - S9*WP81 - WI91*qd_[7][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double TRA6_ = t6;
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S45 = TR6_.s;
+        const double C45 = TR6_.c;
+        const double sx05 = C1*C45;
+        const double nx05 = -C1*S45;
+        const double sy05 = C45*S1;
+        const double ny05 = -S1*S45;
+        const double sx07 = C7*sx05 - S1*S7;
+        const double nx07 = -C7*S1 - S7*sx05;
+        const double sy07 = C1*S7 + C7*sy05;
+        const double ny07 = C1*C7 - S7*sy05;
+        const double sz07 = -C7*S45;
+        const double nz07 = S45*S7;
+        const double sx08 = C8*sx07 + S8*nx05;
+        const double nx08 = C8*nx05 - S8*sx07;
+        const double sy08 = C8*sy07 + S8*ny05;
+        const double ny08 = C8*ny05 - S8*sy07;
+        const double sz08 = -C45*S8 + C8*sz07;
+        const double nz08 = -C45*C8 - S8*sz07;
+        const double sx09 = C9*sx08 + S9*nx07;
+        const double nx09 = C9*nx07 - S9*sx08;
+        const double sy09 = C9*sy08 + S9*ny07;
+        const double ny09 = C9*ny07 - S9*sy08;
+        const double sz09 = C9*sz08 + S9*nz07;
+        const double nz09 = C9*nz07 - S9*sz08;
+        Jdqd_[0][l] = VP82*nx08 + VP91*sx09 + VP92*nx09;
+        Jdqd_[1][l] = VP82*ny08 + VP91*sy09 + VP92*ny09;
+        Jdqd_[2][l] = VP82*nz08 + VP91*sz09 + VP92*nz09;
+        Jdqd_[3][l] = WP82*nx08 + WP91*sx09 + WP92*nx09;
+        Jdqd_[4][l] = WP82*ny08 + WP91*sy09 + WP92*ny09;
+        Jdqd_[5][l] = WP82*nz08 + WP91*sz09 + WP92*nz09;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void palletizer_jdot_qdot_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, double *PALLETIZER_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_jdot_qdot_lanes(q + (long)k * 8, qd + (long)k * 8, Jdqd + (long)k * 6))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_jdot_qdot(q + (long)i * 8, qd + (long)i * 8, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         palletizer_jdot_qdot(q + (long)k * 8, qd + (long)k * 8, Jdqd + (long)k * 6);
 }
 
@@ -1139,8 +2378,16 @@ void palletizer_acceleration(const double q[8], const double qd[8], const double
     const double WP93 = -WP82 + qdd[7];
     const double VP91 = C9*VP81 + S9*VP72;
     const double VP92 = C9*VP72 - S9*VP81;
+    #if PALLETIZER_VECTOR_TRIG
+    const double S45 = palletizer_sin1(t7);
+    #else
     const double S45 = sin(t7);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double C45 = palletizer_cos1(t7);
+    #else
     const double C45 = cos(t7);
+    #endif
     const double sx05 = C1*C45;
     const double nx05 = -C1*S45;
     const double sy05 = C45*S1;
@@ -1171,10 +2418,181 @@ void palletizer_acceleration(const double q[8], const double qd[8], const double
     A[5] = WP91*sz09 + WP92*nz09 - WP93*nz08;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_acceleration on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_acceleration_lanes(const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, double *PALLETIZER_RESTRICT A)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double qd_[8][PALLETIZER_LANES];
+    double qdd_[8][PALLETIZER_LANES];
+    double A_[6][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qd_[j][l] = qd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qdd_[j][l] = qdd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = D2*qdd_[0][l];
+        const double TRA1_ = q_[3][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double W53 = qd_[3][l] + qd_[4][l];
+        const double WP53 = qdd_[3][l] + qdd_[4][l];
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double TRA3_ = q_[5][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double TRA4_ = q_[6][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S8 = TR4_.s;
+        const double C8 = TR4_.c;
+        const double TRA5_ = q_[7][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S9 = TR5_.s;
+        const double C9 = TR5_.c;
+        const double t7 = q_[3][l] + q_[4][l];
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = -S4*qdd_[0][l] + WI42*qd_[3][l];
+        const double t1 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t1;
+        const double t2 = D2*DV133;
+        const double VP41 = -C4*t2;
+        const double VP42 = S4*t2;
+        const double WI51 = C5*WI41 + S5*WI42;
+        const double WI52 = C5*WI42 - S5*WI41;
+        const double WP51 = C5*WP41 + S5*WP42 + WI52*qd_[4][l];
+        const double WP52 = C5*WP42 - S5*WP41 - WI51*qd_[4][l];
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double U411 = -DV422 - DV433;
+        const double U421 = DV412 + qdd_[3][l];
+        const double U431 = -WP42 + t1;
+        const double t3 = D5*U411 + VP41;
+        const double t4 = D5*U421 + VP42;
+        const double VP51 = C5*t3 + S5*t4;
+        const double VP52 = C5*t4 - S5*t3;
+        const double VP53 = D5*U431 + VP23;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qd_[5][l];
+        const double WP71 = C7*WP51 + S7*WP53 + WI72*qd_[5][l];
+        const double WP72 = C7*WP53 - S7*WP51 - WI71*qd_[5][l];
+        const double WP73 = -WP52 + qdd_[5][l];
+        const double t5 = D7*U511 - RL7*U512 + VP51;
+        const double t6 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t5 + S7*t6;
+        const double VP72 = C7*t6 - S7*t5;
+        const double VP73 = -D7*U521 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qd_[6][l];
+        const double WP81 = C8*WP71 - S8*WP73 + WI82*qd_[6][l];
+        const double WP82 = -C8*WP73 - S8*WP71 - WI81*qd_[6][l];
+        const double WP83 = WP72 + qdd_[6][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double WP91 = C9*WP81 + S9*WP83 + WI92*qd_[7][l];
+        const double WP92 = C9*WP83 - S9*WP81 - WI91*qd_[7][l];
+        const double WP93 = -WP82 + qdd_[7][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double TRA6_ = t7;
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S45 = TR6_.s;
+        const double C45 = TR6_.c;
+        const double sx05 = C1*C45;
+        const double nx05 = -C1*S45;
+        const double sy05 = C45*S1;
+        const double ny05 = -S1*S45;
+        const double sx07 = C7*sx05 - S1*S7;
+        const double nx07 = -C7*S1 - S7*sx05;
+        const double sy07 = C1*S7 + C7*sy05;
+        const double ny07 = C1*C7 - S7*sy05;
+        const double sz07 = -C7*S45;
+        const double nz07 = S45*S7;
+        const double sx08 = C8*sx07 + S8*nx05;
+        const double nx08 = C8*nx05 - S8*sx07;
+        const double sy08 = C8*sy07 + S8*ny05;
+        const double ny08 = C8*ny05 - S8*sy07;
+        const double sz08 = -C45*S8 + C8*sz07;
+        const double nz08 = -C45*C8 - S8*sz07;
+        const double sx09 = C9*sx08 + S9*nx07;
+        const double nx09 = C9*nx07 - S9*sx08;
+        const double sy09 = C9*sy08 + S9*ny07;
+        const double ny09 = C9*ny07 - S9*sy08;
+        const double sz09 = C9*sz08 + S9*nz07;
+        const double nz09 = C9*nz07 - S9*sz08;
+        A_[0][l] = VP82*nx08 + VP91*sx09 + VP92*nx09;
+        A_[1][l] = VP82*ny08 + VP91*sy09 + VP92*ny09;
+        A_[2][l] = VP82*nz08 + VP91*sz09 + VP92*nz09;
+        A_[3][l] = WP91*sx09 + WP92*nx09 - WP93*nx08;
+        A_[4][l] = WP91*sy09 + WP92*ny09 - WP93*ny08;
+        A_[5][l] = WP91*sz09 + WP92*nz09 - WP93*nz08;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void palletizer_acceleration_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, double *PALLETIZER_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_acceleration_lanes(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, A + (long)k * 6))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_acceleration(q + (long)i * 8, qd + (long)i * 8, qdd + (long)i * 8, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         palletizer_acceleration(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, A + (long)k * 6);
 }
 
@@ -1499,10 +2917,359 @@ void palletizer_idm(const double q[8], const double qd[8], const double qdd[8], 
     tau[7] = GAM9;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_idm on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_idm_lanes(const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double qd_[8][PALLETIZER_LANES];
+    double qdd_[8][PALLETIZER_LANES];
+    double tau_[8][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qd_[j][l] = qd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qdd_[j][l] = qdd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = D2*qdd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double W53 = qd_[3][l] + qd_[4][l];
+        const double WP53 = qdd_[3][l] + qdd_[4][l];
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double TRA4_ = q_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S7 = TR4_.s;
+        const double C7 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S8 = TR5_.s;
+        const double C8 = TR5_.c;
+        const double TRA6_ = q_[7][l];
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S9 = TR6_.s;
+        const double C9 = TR6_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double WI21 = -C2*qd_[0][l];
+        const double WI22 = S2*qd_[0][l];
+        const double WP21 = -C2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = S2*qdd_[0][l] - t1;
+        const double t2 = D2*DV133;
+        const double VP21 = C2*grav[0] + S2*t2;
+        const double VP22 = C2*t2 - grav[0]*S2;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double t3 = LC*U221 + VP22;
+        const double t4 = LC*U211 + VP21;
+        const double VP31 = -C3*t3 + S3*t4;
+        const double VP32 = C3*t4 + S3*t3;
+        const double VP33 = LC*U231 + VP23;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = -S4*qdd_[0][l] + WI42*qd_[3][l];
+        const double t5 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t5;
+        const double VP41 = -C4*t2 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t2;
+        const double WI51 = C5*WI41 + S5*WI42;
+        const double WI52 = C5*WI42 - S5*WI41;
+        const double WP51 = C5*WP41 + S5*WP42 + WI52*qd_[4][l];
+        const double WP52 = C5*WP42 - S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double DV423 = WI42*qd_[3][l];
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - qdd_[3][l];
+        const double U413 = WP42 + t5;
+        const double U421 = DV412 + qdd_[3][l];
+        const double U423 = DV423 - WP41;
+        const double U431 = -WP42 + t5;
+        const double U432 = DV423 + WP41;
+        const double t6 = D5*U411 + VP41;
+        const double t7 = D5*U421 + VP42;
+        const double VP51 = C5*t6 + S5*t7;
+        const double VP52 = C5*t7 - S5*t6;
+        const double VP53 = D5*U431 + VP23;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qd_[5][l];
+        const double WP71 = C7*WP51 + S7*WP53 + WI72*qd_[5][l];
+        const double WP72 = C7*WP53 - S7*WP51 - WI71*qd_[5][l];
+        const double WP73 = -WP52 + qdd_[5][l];
+        const double t8 = D7*U511 - RL7*U512 + VP51;
+        const double t9 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t8 + S7*t9;
+        const double VP72 = C7*t9 - S7*t8;
+        const double VP73 = -D7*U521 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qd_[6][l];
+        const double WP81 = C8*WP71 - S8*WP73 + WI82*qd_[6][l];
+        const double WP82 = -C8*WP73 - S8*WP71 - WI81*qd_[6][l];
+        const double WP83 = WP72 + qdd_[6][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double W93 = -WI82 + qd_[7][l];
+        const double WP91 = C9*WP81 + S9*WP83 + WI92*qd_[7][l];
+        const double WP92 = C9*WP83 - S9*WP81 - WI91*qd_[7][l];
+        const double WP93 = -WP82 + qdd_[7][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV223*base[7] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3];
+        const double No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t1*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = base[17]*U311 + base[18]*U312;
+        const double F32 = base[17]*U321 + base[18]*U322;
+        const double F33 = base[17]*U331 + base[18]*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16];
+        const double F43 = base[26]*U431 + base[27]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[24] + DV423*base[25] + base[27]*VP23 + U421*base[23] - U431*base[22] + WP41*base[21];
+        const double No42 = DU42*base[23] - base[26]*VP23 - U412*base[24] + U432*base[22] + t5*(base[21] - base[25]);
+        const double No43 = DU43*base[22] - DV412*base[21] + base[26]*VP42 - base[27]*VP41 + U413*base[24] - U423*base[23] + base[25]*qdd_[3][l];
+        const double F51 = base[35]*U511 + base[36]*U512;
+        const double F52 = base[35]*U521 + base[36]*U522;
+        const double F53 = base[35]*U531 + base[36]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[33] + DV523*base[34] + base[36]*VP53 + U521*base[32] - U531*base[31] + WP51*base[30];
+        const double No52 = DU52*base[32] + DV513*(base[30] - base[34]) - base[35]*VP53 - U512*base[33] + U532*base[31];
+        const double No53 = DU53*base[31] - DV512*base[30] + base[35]*VP52 - base[36]*VP51 + U513*base[33] - U523*base[32] + WP53*base[34];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP73;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = base[44]*U711 + base[45]*U712;
+        const double F72 = base[44]*U721 + base[45]*U722;
+        const double F73 = base[44]*U731 + base[45]*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*base[42] + DV723*base[43] + base[45]*VP73 + U721*base[41] - U731*base[40] + WP71*base[39];
+        const double No72 = DU72*base[41] + DV713*(base[39] - base[43]) - base[44]*VP73 - U712*base[42] + U732*base[40];
+        const double No73 = DU73*base[40] - DV712*base[39] + base[44]*VP72 - base[45]*VP71 + U713*base[42] - U723*base[41] + WP73*base[43];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV813 = W83*WI81;
+        const double DV822 = WI82*WI82;
+        const double DV823 = W83*WI82;
+        const double DV833 = W83*W83;
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - WP83;
+        const double U813 = DV813 + WP82;
+        const double U821 = DV812 + WP83;
+        const double U822 = -DV811 - DV833;
+        const double U823 = DV823 - WP81;
+        const double U831 = DV813 - WP82;
+        const double U832 = DV823 + WP81;
+        const double F81 = base[54]*U811 + base[55]*U812;
+        const double F82 = base[54]*U821 + base[55]*U822;
+        const double F83 = base[54]*U831 + base[55]*U832;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = DU81*base[52] + DV823*base[53] + base[55]*VP72 + U821*base[51] - U831*base[50] + WP81*base[49];
+        const double No82 = DU82*base[51] + DV813*(base[49] - base[53]) - base[54]*VP72 - U812*base[52] + U832*base[50];
+        const double No83 = DU83*base[50] - DV812*base[49] + base[54]*VP82 - base[55]*VP81 + U813*base[52] - U823*base[51] + WP83*base[53];
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U911 = -DV922 - DV933;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U921 = DV912 + WP93;
+        const double U922 = -DV911 - DV933;
+        const double U923 = DV923 - WP91;
+        const double U931 = DV913 - WP92;
+        const double U932 = DV923 + WP91;
+        const double F91 = base[64]*U911 + base[65]*U912;
+        const double F92 = base[64]*U921 + base[65]*U922;
+        const double F93 = base[64]*U931 + base[65]*U932;
+        const double DU91 = DV922 - DV933;
+        const double DU92 = -DV911 + DV933;
+        const double DU93 = DV911 - DV922;
+        const double No91 = DU91*base[62] + DV923*base[63] - base[65]*VP82 + U921*base[61] - U931*base[60] + WP91*base[59];
+        const double No92 = DU92*base[61] + DV913*(base[59] - base[63]) + base[64]*VP82 - U912*base[62] + U932*base[60];
+        const double No93 = DU93*base[60] - DV912*base[59] + base[64]*VP92 - base[65]*VP91 + U913*base[62] - U923*base[61] + WP93*base[63];
+        const double FDI91 = C9*F91 - F92*S9;
+        const double FDI93 = C9*F92 + F91*S9;
+        const double E81 = F81 + FDI91;
+        const double E82 = F82 - F93;
+        const double E83 = F83 + FDI93;
+        const double N81 = C9*No91 + No81 - No92*S9;
+        const double N82 = No82 - No93;
+        const double N83 = C9*No92 + No83 + No91*S9;
+        const double FDI81 = C8*E81 - E82*S8;
+        const double FDI83 = -C8*E82 - E81*S8;
+        const double E71 = F71 + FDI81;
+        const double E72 = E83 + F72;
+        const double E73 = F73 + FDI83;
+        const double N71 = C8*N81 - N82*S8 + No71;
+        const double N72 = N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI71 = C7*E71 - E72*S7;
+        const double FDI73 = C7*E72 + E71*S7;
+        const double E51 = F51 + FDI71;
+        const double E52 = -E73 + F52;
+        const double E53 = F53 + FDI73;
+        const double N51 = C7*N71 - FDI73*RL7 - N72*S7 + No51;
+        const double N52 = -D7*FDI73 - N73 + No52;
+        const double N53 = C7*N72 - D7*E73 + FDI71*RL7 + N71*S7 + No53;
+        const double FDI52 = C5*E52 + E51*S5;
+        const double E43 = E53 + F43;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = C5*N52 - D5*E53 + N51*S5 + No42;
+        const double N43 = D5*FDI52 + N53 + No43;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double E23 = F23 + F33;
+        const double N21 = C3*No32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - F33*LC + No22 + No32*S3;
+        const double N23 = FDI32*LC + No23 + No33;
+        const double N13 = -C2*N21 - C4*N42 + D2*(E23 + E43) + N22*S2 - N41*S4 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[19]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[20]*qd_[2][l] + No33;
+        const double GAM4 = base[28]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[29]*qd_[3][l] + N43;
+        const double GAM5 = base[37]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[38]*qd_[4][l] + N53;
+        const double GAM7 = base[47]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[48]*qd_[5][l] + base[46]*qdd_[5][l] + N73;
+        const double GAM8 = base[57]*(((qd_[6][l]) > 0) - ((qd_[6][l]) < 0)) + base[58]*qd_[6][l] + base[56]*qdd_[6][l] + N83;
+        const double GAM9 = base[67]*(((qd_[7][l]) > 0) - ((qd_[7][l]) < 0)) + base[68]*qd_[7][l] + base[66]*qdd_[7][l] + No93;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM7;
+        tau_[6][l] = GAM8;
+        tau_[7][l] = GAM9;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            tau[8 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void palletizer_idm_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_idm_lanes(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, base, grav, tau + (long)k * 8))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_idm(q + (long)i * 8, qd + (long)i * 8, qdd + (long)i * 8, base, grav, tau + (long)i * 8);
+#endif
+    for (; k < count; ++k)
         palletizer_idm(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, base, grav, tau + (long)k * 8);
 }
 
@@ -1834,10 +3601,366 @@ void palletizer_idm_standard(const double q[8], const double qd[8], const double
     tau[7] = GAM9;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_idm_standard on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_idm_standard_lanes(const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double std[102], const double grav[1], double *PALLETIZER_RESTRICT tau)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double qd_[8][PALLETIZER_LANES];
+    double qdd_[8][PALLETIZER_LANES];
+    double tau_[8][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qd_[j][l] = qd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qdd_[j][l] = qdd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = D2*qdd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double W53 = qd_[3][l] + qd_[4][l];
+        const double WP53 = qdd_[3][l] + qdd_[4][l];
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double TRA4_ = q_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S7 = TR4_.s;
+        const double C7 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S8 = TR5_.s;
+        const double C8 = TR5_.c;
+        const double TRA6_ = q_[7][l];
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S9 = TR6_.s;
+        const double C9 = TR6_.c;
+        const double No13 = std[5]*qdd_[0][l];
+        const double WI21 = -C2*qd_[0][l];
+        const double WI22 = S2*qd_[0][l];
+        const double WP21 = -C2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = S2*qdd_[0][l] - t1;
+        const double t2 = D2*DV133;
+        const double VP21 = C2*grav[0] + S2*t2;
+        const double VP22 = C2*t2 - grav[0]*S2;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double t3 = LC*U221 + VP22;
+        const double t4 = LC*U211 + VP21;
+        const double VP31 = -C3*t3 + S3*t4;
+        const double VP32 = C3*t4 + S3*t3;
+        const double VP33 = LC*U231 + VP23;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = -S4*qdd_[0][l] + WI42*qd_[3][l];
+        const double t5 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t5;
+        const double VP41 = -C4*t2 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t2;
+        const double WI51 = C5*WI41 + S5*WI42;
+        const double WI52 = C5*WI42 - S5*WI41;
+        const double WP51 = C5*WP41 + S5*WP42 + WI52*qd_[4][l];
+        const double WP52 = C5*WP42 - S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double DV423 = WI42*qd_[3][l];
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - qdd_[3][l];
+        const double U413 = WP42 + t5;
+        const double U421 = DV412 + qdd_[3][l];
+        const double U423 = DV423 - WP41;
+        const double U431 = -WP42 + t5;
+        const double U432 = DV423 + WP41;
+        const double U433 = -DV411 - DV422;
+        const double t6 = D5*U411 + VP41;
+        const double t7 = D5*U421 + VP42;
+        const double VP51 = C5*t6 + S5*t7;
+        const double VP52 = C5*t7 - S5*t6;
+        const double VP53 = D5*U431 + VP23;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qd_[5][l];
+        const double WP71 = C7*WP51 + S7*WP53 + WI72*qd_[5][l];
+        const double WP72 = C7*WP53 - S7*WP51 - WI71*qd_[5][l];
+        const double WP73 = -WP52 + qdd_[5][l];
+        const double t8 = D7*U511 - RL7*U512 + VP51;
+        const double t9 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t8 + S7*t9;
+        const double VP72 = C7*t9 - S7*t8;
+        const double VP73 = -D7*U521 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qd_[6][l];
+        const double WP81 = C8*WP71 - S8*WP73 + WI82*qd_[6][l];
+        const double WP82 = -C8*WP73 - S8*WP71 - WI81*qd_[6][l];
+        const double WP83 = WP72 + qdd_[6][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double W93 = -WI82 + qd_[7][l];
+        const double WP91 = C9*WP81 + S9*WP83 + WI92*qd_[7][l];
+        const double WP92 = C9*WP83 - S9*WP81 - WI91*qd_[7][l];
+        const double WP93 = -WP82 + qdd_[7][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double F23 = std[22]*VP23 + std[19]*U231 + std[20]*U232 + std[21]*U233;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*std[17] + DV223*(-std[16] + std[18]) + std[20]*VP23 - std[21]*VP22 + U221*std[15] - U231*std[14] + WP21*std[13];
+        const double No22 = DU22*std[15] - std[19]*VP23 + std[21]*VP21 - U212*std[17] + U232*std[14] + WP22*std[16] + t1*(std[13] - std[18]);
+        const double No23 = DU23*std[14] + DV212*(-std[13] + std[16]) + std[19]*VP22 - std[20]*VP21 + U213*std[17] - U223*std[15] + std[18]*qdd_[1][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double U333 = -DV311 - DV322;
+        const double F31 = std[35]*VP31 + std[32]*U311 + std[33]*U312 + std[34]*U313;
+        const double F32 = std[35]*VP32 + std[32]*U321 + std[33]*U322 + std[34]*U323;
+        const double F33 = std[35]*VP33 + std[32]*U331 + std[33]*U332 + std[34]*U333;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*std[30] + DV323*(-std[29] + std[31]) + std[33]*VP33 - std[34]*VP32 + U321*std[28] - U331*std[27] + WP31*std[26];
+        const double No32 = DU32*std[28] + DV313*(std[26] - std[31]) - std[32]*VP33 + std[34]*VP31 - U312*std[30] + U332*std[27] + WP32*std[29];
+        const double No33 = DU33*std[27] + DV312*(-std[26] + std[29]) + std[32]*VP32 - std[33]*VP31 + U313*std[30] - U323*std[28] + WP33*std[31];
+        const double F43 = std[47]*VP23 + std[44]*U431 + std[45]*U432 + std[46]*U433;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*std[42] + DV423*(-std[41] + std[43]) + std[45]*VP23 - std[46]*VP42 + U421*std[40] - U431*std[39] + WP41*std[38];
+        const double No42 = DU42*std[40] - std[44]*VP23 + std[46]*VP41 - U412*std[42] + U432*std[39] + WP42*std[41] + t5*(std[38] - std[43]);
+        const double No43 = DU43*std[39] + DV412*(-std[38] + std[41]) + std[44]*VP42 - std[45]*VP41 + U413*std[42] - U423*std[40] + std[43]*qdd_[3][l];
+        const double F51 = std[60]*VP51 + std[57]*U511 + std[58]*U512 + std[59]*U513;
+        const double F52 = std[60]*VP52 + std[57]*U521 + std[58]*U522 + std[59]*U523;
+        const double F53 = std[60]*VP53 + std[57]*U531 + std[58]*U532 + std[59]*U533;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*std[55] + DV523*(-std[54] + std[56]) + std[58]*VP53 - std[59]*VP52 + U521*std[53] - U531*std[52] + WP51*std[51];
+        const double No52 = DU52*std[53] + DV513*(std[51] - std[56]) - std[57]*VP53 + std[59]*VP51 - U512*std[55] + U532*std[52] + WP52*std[54];
+        const double No53 = DU53*std[52] + DV512*(-std[51] + std[54]) + std[57]*VP52 - std[58]*VP51 + U513*std[55] - U523*std[53] + WP53*std[56];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP73;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double U733 = -DV711 - DV722;
+        const double F71 = std[72]*VP71 + std[69]*U711 + std[70]*U712 + std[71]*U713;
+        const double F72 = std[72]*VP72 + std[69]*U721 + std[70]*U722 + std[71]*U723;
+        const double F73 = std[72]*VP73 + std[69]*U731 + std[70]*U732 + std[71]*U733;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*std[67] + DV723*(-std[66] + std[68]) + std[70]*VP73 - std[71]*VP72 + U721*std[65] - U731*std[64] + WP71*std[63];
+        const double No72 = DU72*std[65] + DV713*(std[63] - std[68]) - std[69]*VP73 + std[71]*VP71 - U712*std[67] + U732*std[64] + WP72*std[66];
+        const double No73 = DU73*std[64] + DV712*(-std[63] + std[66]) + std[69]*VP72 - std[70]*VP71 + U713*std[67] - U723*std[65] + WP73*std[68];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV813 = W83*WI81;
+        const double DV822 = WI82*WI82;
+        const double DV823 = W83*WI82;
+        const double DV833 = W83*W83;
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - WP83;
+        const double U813 = DV813 + WP82;
+        const double U821 = DV812 + WP83;
+        const double U822 = -DV811 - DV833;
+        const double U823 = DV823 - WP81;
+        const double U831 = DV813 - WP82;
+        const double U832 = DV823 + WP81;
+        const double U833 = -DV811 - DV822;
+        const double F81 = std[85]*VP81 + std[82]*U811 + std[83]*U812 + std[84]*U813;
+        const double F82 = std[85]*VP82 + std[82]*U821 + std[83]*U822 + std[84]*U823;
+        const double F83 = std[85]*VP72 + std[82]*U831 + std[83]*U832 + std[84]*U833;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = DU81*std[80] + DV823*(-std[79] + std[81]) + std[83]*VP72 - std[84]*VP82 + U821*std[78] - U831*std[77] + WP81*std[76];
+        const double No82 = DU82*std[78] + DV813*(std[76] - std[81]) - std[82]*VP72 + std[84]*VP81 - U812*std[80] + U832*std[77] + WP82*std[79];
+        const double No83 = DU83*std[77] + DV812*(-std[76] + std[79]) + std[82]*VP82 - std[83]*VP81 + U813*std[80] - U823*std[78] + WP83*std[81];
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U911 = -DV922 - DV933;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U921 = DV912 + WP93;
+        const double U922 = -DV911 - DV933;
+        const double U923 = DV923 - WP91;
+        const double U931 = DV913 - WP92;
+        const double U932 = DV923 + WP91;
+        const double U933 = -DV911 - DV922;
+        const double F91 = std[98]*VP91 + std[95]*U911 + std[96]*U912 + std[97]*U913;
+        const double F92 = std[98]*VP92 + std[95]*U921 + std[96]*U922 + std[97]*U923;
+        const double F93 = -std[98]*VP82 + std[95]*U931 + std[96]*U932 + std[97]*U933;
+        const double DU91 = DV922 - DV933;
+        const double DU92 = -DV911 + DV933;
+        const double DU93 = DV911 - DV922;
+        const double No91 = DU91*std[93] + DV923*(-std[92] + std[94]) - std[96]*VP82 - std[97]*VP92 + U921*std[91] - U931*std[90] + WP91*std[89];
+        const double No92 = DU92*std[91] + DV913*(std[89] - std[94]) + std[95]*VP82 + std[97]*VP91 - U912*std[93] + U932*std[90] + WP92*std[92];
+        const double No93 = DU93*std[90] + DV912*(-std[89] + std[92]) + std[95]*VP92 - std[96]*VP91 + U913*std[93] - U923*std[91] + WP93*std[94];
+        const double FDI91 = C9*F91 - F92*S9;
+        const double FDI93 = C9*F92 + F91*S9;
+        const double E81 = F81 + FDI91;
+        const double E82 = F82 - F93;
+        const double E83 = F83 + FDI93;
+        const double N81 = C9*No91 + No81 - No92*S9;
+        const double N82 = No82 - No93;
+        const double N83 = C9*No92 + No83 + No91*S9;
+        const double FDI81 = C8*E81 - E82*S8;
+        const double FDI83 = -C8*E82 - E81*S8;
+        const double E71 = F71 + FDI81;
+        const double E72 = E83 + F72;
+        const double E73 = F73 + FDI83;
+        const double N71 = C8*N81 - N82*S8 + No71;
+        const double N72 = N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI71 = C7*E71 - E72*S7;
+        const double FDI73 = C7*E72 + E71*S7;
+        const double E51 = F51 + FDI71;
+        const double E52 = -E73 + F52;
+        const double E53 = F53 + FDI73;
+        const double N51 = C7*N71 - FDI73*RL7 - N72*S7 + No51;
+        const double N52 = -D7*FDI73 - N73 + No52;
+        const double N53 = C7*N72 - D7*E73 + FDI71*RL7 + N71*S7 + No53;
+        const double FDI52 = C5*E52 + E51*S5;
+        const double E43 = E53 + F43;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = C5*N52 - D5*E53 + N51*S5 + No42;
+        const double N43 = D5*FDI52 + N53 + No43;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double E23 = F23 + F33;
+        const double N21 = C3*No32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - F33*LC + No22 + No32*S3;
+        const double N23 = FDI32*LC + No23 + No33;
+        const double N13 = -C2*N21 - C4*N42 + D2*(E23 + E43) + N22*S2 - N41*S4 + No13;
+        const double GAM1 = std[11]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + std[12]*qd_[0][l] + std[10]*qdd_[0][l] + N13;
+        const double GAM2 = std[24]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + std[25]*qd_[1][l] + std[23]*qdd_[1][l] + N23;
+        const double GAM3 = std[36]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + std[37]*qd_[2][l] + No33;
+        const double GAM4 = std[49]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + std[50]*qd_[3][l] + std[48]*qdd_[3][l] + N43;
+        const double GAM5 = std[61]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + std[62]*qd_[4][l] + N53;
+        const double GAM7 = std[74]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + std[75]*qd_[5][l] + std[73]*qdd_[5][l] + N73;
+        const double GAM8 = std[87]*(((qd_[6][l]) > 0) - ((qd_[6][l]) < 0)) + std[88]*qd_[6][l] + std[86]*qdd_[6][l] + N83;
+        const double GAM9 = std[100]*(((qd_[7][l]) > 0) - ((qd_[7][l]) < 0)) + std[101]*qd_[7][l] + std[99]*qdd_[7][l] + No93;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM7;
+        tau_[6][l] = GAM8;
+        tau_[7][l] = GAM9;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            tau[8 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void palletizer_idm_standard_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double std[102], const double grav[1], double *PALLETIZER_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_idm_standard_lanes(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, std, grav, tau + (long)k * 8))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_idm_standard(q + (long)i * 8, qd + (long)i * 8, qdd + (long)i * 8, std, grav, tau + (long)i * 8);
+#endif
+    for (; k < count; ++k)
         palletizer_idm_standard(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, std, grav, tau + (long)k * 8);
 }
 
@@ -2168,10 +4291,369 @@ void palletizer_idm_wrench(const double q[8], const double qd[8], const double q
     tau[7] = GAM9;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_idm_wrench on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_idm_wrench_lanes(const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double qd_[8][PALLETIZER_LANES];
+    double qdd_[8][PALLETIZER_LANES];
+    double fe_[6][PALLETIZER_LANES];
+    double tau_[8][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qd_[j][l] = qd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qdd_[j][l] = qdd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = D2*qdd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double W53 = qd_[3][l] + qd_[4][l];
+        const double WP53 = qdd_[3][l] + qdd_[4][l];
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double TRA4_ = q_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S7 = TR4_.s;
+        const double C7 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S8 = TR5_.s;
+        const double C8 = TR5_.c;
+        const double TRA6_ = q_[7][l];
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S9 = TR6_.s;
+        const double C9 = TR6_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double WI21 = -C2*qd_[0][l];
+        const double WI22 = S2*qd_[0][l];
+        const double WP21 = -C2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = S2*qdd_[0][l] - t1;
+        const double t2 = D2*DV133;
+        const double VP21 = C2*grav[0] + S2*t2;
+        const double VP22 = C2*t2 - grav[0]*S2;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double t3 = LC*U221 + VP22;
+        const double t4 = LC*U211 + VP21;
+        const double VP31 = -C3*t3 + S3*t4;
+        const double VP32 = C3*t4 + S3*t3;
+        const double VP33 = LC*U231 + VP23;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = -S4*qdd_[0][l] + WI42*qd_[3][l];
+        const double t5 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t5;
+        const double VP41 = -C4*t2 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t2;
+        const double WI51 = C5*WI41 + S5*WI42;
+        const double WI52 = C5*WI42 - S5*WI41;
+        const double WP51 = C5*WP41 + S5*WP42 + WI52*qd_[4][l];
+        const double WP52 = C5*WP42 - S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double DV423 = WI42*qd_[3][l];
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - qdd_[3][l];
+        const double U413 = WP42 + t5;
+        const double U421 = DV412 + qdd_[3][l];
+        const double U423 = DV423 - WP41;
+        const double U431 = -WP42 + t5;
+        const double U432 = DV423 + WP41;
+        const double t6 = D5*U411 + VP41;
+        const double t7 = D5*U421 + VP42;
+        const double VP51 = C5*t6 + S5*t7;
+        const double VP52 = C5*t7 - S5*t6;
+        const double VP53 = D5*U431 + VP23;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qd_[5][l];
+        const double WP71 = C7*WP51 + S7*WP53 + WI72*qd_[5][l];
+        const double WP72 = C7*WP53 - S7*WP51 - WI71*qd_[5][l];
+        const double WP73 = -WP52 + qdd_[5][l];
+        const double t8 = D7*U511 - RL7*U512 + VP51;
+        const double t9 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t8 + S7*t9;
+        const double VP72 = C7*t9 - S7*t8;
+        const double VP73 = -D7*U521 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qd_[6][l];
+        const double WP81 = C8*WP71 - S8*WP73 + WI82*qd_[6][l];
+        const double WP82 = -C8*WP73 - S8*WP71 - WI81*qd_[6][l];
+        const double WP83 = WP72 + qdd_[6][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double W93 = -WI82 + qd_[7][l];
+        const double WP91 = C9*WP81 + S9*WP83 + WI92*qd_[7][l];
+        const double WP92 = C9*WP83 - S9*WP81 - WI91*qd_[7][l];
+        const double WP93 = -WP82 + qdd_[7][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV223*base[7] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3];
+        const double No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t1*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = base[17]*U311 + base[18]*U312;
+        const double F32 = base[17]*U321 + base[18]*U322;
+        const double F33 = base[17]*U331 + base[18]*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16];
+        const double F43 = base[26]*U431 + base[27]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[24] + DV423*base[25] + base[27]*VP23 + U421*base[23] - U431*base[22] + WP41*base[21];
+        const double No42 = DU42*base[23] - base[26]*VP23 - U412*base[24] + U432*base[22] + t5*(base[21] - base[25]);
+        const double No43 = DU43*base[22] - DV412*base[21] + base[26]*VP42 - base[27]*VP41 + U413*base[24] - U423*base[23] + base[25]*qdd_[3][l];
+        const double F51 = base[35]*U511 + base[36]*U512;
+        const double F52 = base[35]*U521 + base[36]*U522;
+        const double F53 = base[35]*U531 + base[36]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[33] + DV523*base[34] + base[36]*VP53 + U521*base[32] - U531*base[31] + WP51*base[30];
+        const double No52 = DU52*base[32] + DV513*(base[30] - base[34]) - base[35]*VP53 - U512*base[33] + U532*base[31];
+        const double No53 = DU53*base[31] - DV512*base[30] + base[35]*VP52 - base[36]*VP51 + U513*base[33] - U523*base[32] + WP53*base[34];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP73;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = base[44]*U711 + base[45]*U712;
+        const double F72 = base[44]*U721 + base[45]*U722;
+        const double F73 = base[44]*U731 + base[45]*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*base[42] + DV723*base[43] + base[45]*VP73 + U721*base[41] - U731*base[40] + WP71*base[39];
+        const double No72 = DU72*base[41] + DV713*(base[39] - base[43]) - base[44]*VP73 - U712*base[42] + U732*base[40];
+        const double No73 = DU73*base[40] - DV712*base[39] + base[44]*VP72 - base[45]*VP71 + U713*base[42] - U723*base[41] + WP73*base[43];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV813 = W83*WI81;
+        const double DV822 = WI82*WI82;
+        const double DV823 = W83*WI82;
+        const double DV833 = W83*W83;
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - WP83;
+        const double U813 = DV813 + WP82;
+        const double U821 = DV812 + WP83;
+        const double U822 = -DV811 - DV833;
+        const double U823 = DV823 - WP81;
+        const double U831 = DV813 - WP82;
+        const double U832 = DV823 + WP81;
+        const double F81 = base[54]*U811 + base[55]*U812;
+        const double F82 = base[54]*U821 + base[55]*U822;
+        const double F83 = base[54]*U831 + base[55]*U832;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = DU81*base[52] + DV823*base[53] + base[55]*VP72 + U821*base[51] - U831*base[50] + WP81*base[49];
+        const double No82 = DU82*base[51] + DV813*(base[49] - base[53]) - base[54]*VP72 - U812*base[52] + U832*base[50];
+        const double No83 = DU83*base[50] - DV812*base[49] + base[54]*VP82 - base[55]*VP81 + U813*base[52] - U823*base[51] + WP83*base[53];
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U911 = -DV922 - DV933;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U921 = DV912 + WP93;
+        const double U922 = -DV911 - DV933;
+        const double U923 = DV923 - WP91;
+        const double U931 = DV913 - WP92;
+        const double U932 = DV923 + WP91;
+        const double F91 = base[64]*U911 + base[65]*U912;
+        const double F92 = base[64]*U921 + base[65]*U922;
+        const double F93 = base[64]*U931 + base[65]*U932;
+        const double DU91 = DV922 - DV933;
+        const double DU92 = -DV911 + DV933;
+        const double DU93 = DV911 - DV922;
+        const double No91 = DU91*base[62] + DV923*base[63] - base[65]*VP82 + U921*base[61] - U931*base[60] + WP91*base[59];
+        const double No92 = DU92*base[61] + DV913*(base[59] - base[63]) + base[64]*VP82 - U912*base[62] + U932*base[60];
+        const double No93 = DU93*base[60] - DV912*base[59] + base[64]*VP92 - base[65]*VP91 + U913*base[62] - U923*base[61] + WP93*base[63];
+        const double E91 = F91 + fe_[0][l];
+        const double E92 = F92 + fe_[1][l];
+        const double E93 = F93 + fe_[2][l];
+        const double N91 = fe_[3][l] + No91;
+        const double N92 = fe_[4][l] + No92;
+        const double N93 = fe_[5][l] + No93;
+        const double FDI91 = C9*E91 - E92*S9;
+        const double FDI93 = C9*E92 + E91*S9;
+        const double E81 = F81 + FDI91;
+        const double E82 = -E93 + F82;
+        const double E83 = F83 + FDI93;
+        const double N81 = C9*N91 - N92*S9 + No81;
+        const double N82 = -N93 + No82;
+        const double N83 = C9*N92 + N91*S9 + No83;
+        const double FDI81 = C8*E81 - E82*S8;
+        const double FDI83 = -C8*E82 - E81*S8;
+        const double E71 = F71 + FDI81;
+        const double E72 = E83 + F72;
+        const double E73 = F73 + FDI83;
+        const double N71 = C8*N81 - N82*S8 + No71;
+        const double N72 = N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI71 = C7*E71 - E72*S7;
+        const double FDI73 = C7*E72 + E71*S7;
+        const double E51 = F51 + FDI71;
+        const double E52 = -E73 + F52;
+        const double E53 = F53 + FDI73;
+        const double N51 = C7*N71 - FDI73*RL7 - N72*S7 + No51;
+        const double N52 = -D7*FDI73 - N73 + No52;
+        const double N53 = C7*N72 - D7*E73 + FDI71*RL7 + N71*S7 + No53;
+        const double FDI52 = C5*E52 + E51*S5;
+        const double E43 = E53 + F43;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = C5*N52 - D5*E53 + N51*S5 + No42;
+        const double N43 = D5*FDI52 + N53 + No43;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double E23 = F23 + F33;
+        const double N21 = C3*No32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - F33*LC + No22 + No32*S3;
+        const double N23 = FDI32*LC + No23 + No33;
+        const double N13 = -C2*N21 - C4*N42 + D2*(E23 + E43) + N22*S2 - N41*S4 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[19]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[20]*qd_[2][l] + No33;
+        const double GAM4 = base[28]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[29]*qd_[3][l] + N43;
+        const double GAM5 = base[37]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[38]*qd_[4][l] + N53;
+        const double GAM7 = base[47]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[48]*qd_[5][l] + base[46]*qdd_[5][l] + N73;
+        const double GAM8 = base[57]*(((qd_[6][l]) > 0) - ((qd_[6][l]) < 0)) + base[58]*qd_[6][l] + base[56]*qdd_[6][l] + N83;
+        const double GAM9 = base[67]*(((qd_[7][l]) > 0) - ((qd_[7][l]) < 0)) + base[68]*qd_[7][l] + base[66]*qdd_[7][l] + N93;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM7;
+        tau_[6][l] = GAM8;
+        tau_[7][l] = GAM9;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            tau[8 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void palletizer_idm_wrench_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_idm_wrench_lanes(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, fe + (long)k * 6, base, grav, tau + (long)k * 8))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_idm_wrench(q + (long)i * 8, qd + (long)i * 8, qdd + (long)i * 8, fe + (long)i * 6, base, grav, tau + (long)i * 8);
+#endif
+    for (; k < count; ++k)
         palletizer_idm_wrench(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, fe + (long)k * 6, base, grav, tau + (long)k * 8);
 }
 
@@ -2502,10 +4984,369 @@ void palletizer_idm_wrench_frame_3(const double q[8], const double qd[8], const 
     tau[7] = GAM9;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_idm_wrench_frame_3 on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_idm_wrench_frame_3_lanes(const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double qd_[8][PALLETIZER_LANES];
+    double qdd_[8][PALLETIZER_LANES];
+    double fe_[6][PALLETIZER_LANES];
+    double tau_[8][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qd_[j][l] = qd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qdd_[j][l] = qdd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = D2*qdd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double W53 = qd_[3][l] + qd_[4][l];
+        const double WP53 = qdd_[3][l] + qdd_[4][l];
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double TRA4_ = q_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S7 = TR4_.s;
+        const double C7 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S8 = TR5_.s;
+        const double C8 = TR5_.c;
+        const double TRA6_ = q_[7][l];
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S9 = TR6_.s;
+        const double C9 = TR6_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double WI21 = -C2*qd_[0][l];
+        const double WI22 = S2*qd_[0][l];
+        const double WP21 = -C2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = S2*qdd_[0][l] - t1;
+        const double t2 = D2*DV133;
+        const double VP21 = C2*grav[0] + S2*t2;
+        const double VP22 = C2*t2 - grav[0]*S2;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double t3 = LC*U221 + VP22;
+        const double t4 = LC*U211 + VP21;
+        const double VP31 = -C3*t3 + S3*t4;
+        const double VP32 = C3*t4 + S3*t3;
+        const double VP33 = LC*U231 + VP23;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = -S4*qdd_[0][l] + WI42*qd_[3][l];
+        const double t5 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t5;
+        const double VP41 = -C4*t2 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t2;
+        const double WI51 = C5*WI41 + S5*WI42;
+        const double WI52 = C5*WI42 - S5*WI41;
+        const double WP51 = C5*WP41 + S5*WP42 + WI52*qd_[4][l];
+        const double WP52 = C5*WP42 - S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double DV423 = WI42*qd_[3][l];
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - qdd_[3][l];
+        const double U413 = WP42 + t5;
+        const double U421 = DV412 + qdd_[3][l];
+        const double U423 = DV423 - WP41;
+        const double U431 = -WP42 + t5;
+        const double U432 = DV423 + WP41;
+        const double t6 = D5*U411 + VP41;
+        const double t7 = D5*U421 + VP42;
+        const double VP51 = C5*t6 + S5*t7;
+        const double VP52 = C5*t7 - S5*t6;
+        const double VP53 = D5*U431 + VP23;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qd_[5][l];
+        const double WP71 = C7*WP51 + S7*WP53 + WI72*qd_[5][l];
+        const double WP72 = C7*WP53 - S7*WP51 - WI71*qd_[5][l];
+        const double WP73 = -WP52 + qdd_[5][l];
+        const double t8 = D7*U511 - RL7*U512 + VP51;
+        const double t9 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t8 + S7*t9;
+        const double VP72 = C7*t9 - S7*t8;
+        const double VP73 = -D7*U521 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qd_[6][l];
+        const double WP81 = C8*WP71 - S8*WP73 + WI82*qd_[6][l];
+        const double WP82 = -C8*WP73 - S8*WP71 - WI81*qd_[6][l];
+        const double WP83 = WP72 + qdd_[6][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double W93 = -WI82 + qd_[7][l];
+        const double WP91 = C9*WP81 + S9*WP83 + WI92*qd_[7][l];
+        const double WP92 = C9*WP83 - S9*WP81 - WI91*qd_[7][l];
+        const double WP93 = -WP82 + qdd_[7][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV223*base[7] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3];
+        const double No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t1*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = base[17]*U311 + base[18]*U312;
+        const double F32 = base[17]*U321 + base[18]*U322;
+        const double F33 = base[17]*U331 + base[18]*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16];
+        const double F43 = base[26]*U431 + base[27]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[24] + DV423*base[25] + base[27]*VP23 + U421*base[23] - U431*base[22] + WP41*base[21];
+        const double No42 = DU42*base[23] - base[26]*VP23 - U412*base[24] + U432*base[22] + t5*(base[21] - base[25]);
+        const double No43 = DU43*base[22] - DV412*base[21] + base[26]*VP42 - base[27]*VP41 + U413*base[24] - U423*base[23] + base[25]*qdd_[3][l];
+        const double F51 = base[35]*U511 + base[36]*U512;
+        const double F52 = base[35]*U521 + base[36]*U522;
+        const double F53 = base[35]*U531 + base[36]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[33] + DV523*base[34] + base[36]*VP53 + U521*base[32] - U531*base[31] + WP51*base[30];
+        const double No52 = DU52*base[32] + DV513*(base[30] - base[34]) - base[35]*VP53 - U512*base[33] + U532*base[31];
+        const double No53 = DU53*base[31] - DV512*base[30] + base[35]*VP52 - base[36]*VP51 + U513*base[33] - U523*base[32] + WP53*base[34];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP73;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = base[44]*U711 + base[45]*U712;
+        const double F72 = base[44]*U721 + base[45]*U722;
+        const double F73 = base[44]*U731 + base[45]*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*base[42] + DV723*base[43] + base[45]*VP73 + U721*base[41] - U731*base[40] + WP71*base[39];
+        const double No72 = DU72*base[41] + DV713*(base[39] - base[43]) - base[44]*VP73 - U712*base[42] + U732*base[40];
+        const double No73 = DU73*base[40] - DV712*base[39] + base[44]*VP72 - base[45]*VP71 + U713*base[42] - U723*base[41] + WP73*base[43];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV813 = W83*WI81;
+        const double DV822 = WI82*WI82;
+        const double DV823 = W83*WI82;
+        const double DV833 = W83*W83;
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - WP83;
+        const double U813 = DV813 + WP82;
+        const double U821 = DV812 + WP83;
+        const double U822 = -DV811 - DV833;
+        const double U823 = DV823 - WP81;
+        const double U831 = DV813 - WP82;
+        const double U832 = DV823 + WP81;
+        const double F81 = base[54]*U811 + base[55]*U812;
+        const double F82 = base[54]*U821 + base[55]*U822;
+        const double F83 = base[54]*U831 + base[55]*U832;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = DU81*base[52] + DV823*base[53] + base[55]*VP72 + U821*base[51] - U831*base[50] + WP81*base[49];
+        const double No82 = DU82*base[51] + DV813*(base[49] - base[53]) - base[54]*VP72 - U812*base[52] + U832*base[50];
+        const double No83 = DU83*base[50] - DV812*base[49] + base[54]*VP82 - base[55]*VP81 + U813*base[52] - U823*base[51] + WP83*base[53];
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U911 = -DV922 - DV933;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U921 = DV912 + WP93;
+        const double U922 = -DV911 - DV933;
+        const double U923 = DV923 - WP91;
+        const double U931 = DV913 - WP92;
+        const double U932 = DV923 + WP91;
+        const double F91 = base[64]*U911 + base[65]*U912;
+        const double F92 = base[64]*U921 + base[65]*U922;
+        const double F93 = base[64]*U931 + base[65]*U932;
+        const double DU91 = DV922 - DV933;
+        const double DU92 = -DV911 + DV933;
+        const double DU93 = DV911 - DV922;
+        const double No91 = DU91*base[62] + DV923*base[63] - base[65]*VP82 + U921*base[61] - U931*base[60] + WP91*base[59];
+        const double No92 = DU92*base[61] + DV913*(base[59] - base[63]) + base[64]*VP82 - U912*base[62] + U932*base[60];
+        const double No93 = DU93*base[60] - DV912*base[59] + base[64]*VP92 - base[65]*VP91 + U913*base[62] - U923*base[61] + WP93*base[63];
+        const double FDI91 = C9*F91 - F92*S9;
+        const double FDI93 = C9*F92 + F91*S9;
+        const double E81 = F81 + FDI91;
+        const double E82 = F82 - F93;
+        const double E83 = F83 + FDI93;
+        const double N81 = C9*No91 + No81 - No92*S9;
+        const double N82 = No82 - No93;
+        const double N83 = C9*No92 + No83 + No91*S9;
+        const double FDI81 = C8*E81 - E82*S8;
+        const double FDI83 = -C8*E82 - E81*S8;
+        const double E71 = F71 + FDI81;
+        const double E72 = E83 + F72;
+        const double E73 = F73 + FDI83;
+        const double N71 = C8*N81 - N82*S8 + No71;
+        const double N72 = N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI71 = C7*E71 - E72*S7;
+        const double FDI73 = C7*E72 + E71*S7;
+        const double E51 = F51 + FDI71;
+        const double E52 = -E73 + F52;
+        const double E53 = F53 + FDI73;
+        const double N51 = C7*N71 - FDI73*RL7 - N72*S7 + No51;
+        const double N52 = -D7*FDI73 - N73 + No52;
+        const double N53 = C7*N72 - D7*E73 + FDI71*RL7 + N71*S7 + No53;
+        const double FDI52 = C5*E52 + E51*S5;
+        const double E43 = E53 + F43;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = C5*N52 - D5*E53 + N51*S5 + No42;
+        const double N43 = D5*FDI52 + N53 + No43;
+        const double E31 = F31 + fe_[0][l];
+        const double E32 = F32 + fe_[1][l];
+        const double E33 = F33 + fe_[2][l];
+        const double N31 = fe_[3][l] + No31;
+        const double N32 = fe_[4][l] + No32;
+        const double N33 = fe_[5][l] + No33;
+        const double FDI32 = -C3*E31 + E32*S3;
+        const double E23 = E33 + F23;
+        const double N21 = C3*N32 + N31*S3 + No21;
+        const double N22 = -C3*N31 - E33*LC + N32*S3 + No22;
+        const double N23 = FDI32*LC + N33 + No23;
+        const double N13 = -C2*N21 - C4*N42 + D2*(E23 + E43) + N22*S2 - N41*S4 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[19]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[20]*qd_[2][l] + N33;
+        const double GAM4 = base[28]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[29]*qd_[3][l] + N43;
+        const double GAM5 = base[37]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[38]*qd_[4][l] + N53;
+        const double GAM7 = base[47]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[48]*qd_[5][l] + base[46]*qdd_[5][l] + N73;
+        const double GAM8 = base[57]*(((qd_[6][l]) > 0) - ((qd_[6][l]) < 0)) + base[58]*qd_[6][l] + base[56]*qdd_[6][l] + N83;
+        const double GAM9 = base[67]*(((qd_[7][l]) > 0) - ((qd_[7][l]) < 0)) + base[68]*qd_[7][l] + base[66]*qdd_[7][l] + No93;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM7;
+        tau_[6][l] = GAM8;
+        tau_[7][l] = GAM9;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            tau[8 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_idm_wrench_frame_3 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void palletizer_idm_wrench_frame_3_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_idm_wrench_frame_3_lanes(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, fe + (long)k * 6, base, grav, tau + (long)k * 8))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_idm_wrench_frame_3(q + (long)i * 8, qd + (long)i * 8, qdd + (long)i * 8, fe + (long)i * 6, base, grav, tau + (long)i * 8);
+#endif
+    for (; k < count; ++k)
         palletizer_idm_wrench_frame_3(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, fe + (long)k * 6, base, grav, tau + (long)k * 8);
 }
 
@@ -2830,10 +5671,363 @@ void palletizer_idm_wrench_frame_6(const double q[8], const double qd[8], const 
     tau[7] = GAM9;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_idm_wrench_frame_6 on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_idm_wrench_frame_6_lanes(const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double qd_[8][PALLETIZER_LANES];
+    double qdd_[8][PALLETIZER_LANES];
+    double fe_[6][PALLETIZER_LANES];
+    double tau_[8][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qd_[j][l] = qd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qdd_[j][l] = qdd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = D2*qdd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double W53 = qd_[3][l] + qd_[4][l];
+        const double WP53 = qdd_[3][l] + qdd_[4][l];
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double TRA4_ = q_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S7 = TR4_.s;
+        const double C7 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S8 = TR5_.s;
+        const double C8 = TR5_.c;
+        const double TRA6_ = q_[7][l];
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S9 = TR6_.s;
+        const double C9 = TR6_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double WI21 = -C2*qd_[0][l];
+        const double WI22 = S2*qd_[0][l];
+        const double WP21 = -C2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = S2*qdd_[0][l] - t1;
+        const double t2 = D2*DV133;
+        const double VP21 = C2*grav[0] + S2*t2;
+        const double VP22 = C2*t2 - grav[0]*S2;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double t3 = LC*U221 + VP22;
+        const double t4 = LC*U211 + VP21;
+        const double VP31 = -C3*t3 + S3*t4;
+        const double VP32 = C3*t4 + S3*t3;
+        const double VP33 = LC*U231 + VP23;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = -S4*qdd_[0][l] + WI42*qd_[3][l];
+        const double t5 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t5;
+        const double VP41 = -C4*t2 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t2;
+        const double WI51 = C5*WI41 + S5*WI42;
+        const double WI52 = C5*WI42 - S5*WI41;
+        const double WP51 = C5*WP41 + S5*WP42 + WI52*qd_[4][l];
+        const double WP52 = C5*WP42 - S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double DV423 = WI42*qd_[3][l];
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - qdd_[3][l];
+        const double U413 = WP42 + t5;
+        const double U421 = DV412 + qdd_[3][l];
+        const double U423 = DV423 - WP41;
+        const double U431 = -WP42 + t5;
+        const double U432 = DV423 + WP41;
+        const double t6 = D5*U411 + VP41;
+        const double t7 = D5*U421 + VP42;
+        const double VP51 = C5*t6 + S5*t7;
+        const double VP52 = C5*t7 - S5*t6;
+        const double VP53 = D5*U431 + VP23;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qd_[5][l];
+        const double WP71 = C7*WP51 + S7*WP53 + WI72*qd_[5][l];
+        const double WP72 = C7*WP53 - S7*WP51 - WI71*qd_[5][l];
+        const double WP73 = -WP52 + qdd_[5][l];
+        const double t8 = D7*U511 - RL7*U512 + VP51;
+        const double t9 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t8 + S7*t9;
+        const double VP72 = C7*t9 - S7*t8;
+        const double VP73 = -D7*U521 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qd_[6][l];
+        const double WP81 = C8*WP71 - S8*WP73 + WI82*qd_[6][l];
+        const double WP82 = -C8*WP73 - S8*WP71 - WI81*qd_[6][l];
+        const double WP83 = WP72 + qdd_[6][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double W93 = -WI82 + qd_[7][l];
+        const double WP91 = C9*WP81 + S9*WP83 + WI92*qd_[7][l];
+        const double WP92 = C9*WP83 - S9*WP81 - WI91*qd_[7][l];
+        const double WP93 = -WP82 + qdd_[7][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV223*base[7] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3];
+        const double No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t1*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = base[17]*U311 + base[18]*U312;
+        const double F32 = base[17]*U321 + base[18]*U322;
+        const double F33 = base[17]*U331 + base[18]*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16];
+        const double F43 = base[26]*U431 + base[27]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[24] + DV423*base[25] + base[27]*VP23 + U421*base[23] - U431*base[22] + WP41*base[21];
+        const double No42 = DU42*base[23] - base[26]*VP23 - U412*base[24] + U432*base[22] + t5*(base[21] - base[25]);
+        const double No43 = DU43*base[22] - DV412*base[21] + base[26]*VP42 - base[27]*VP41 + U413*base[24] - U423*base[23] + base[25]*qdd_[3][l];
+        const double F51 = base[35]*U511 + base[36]*U512;
+        const double F52 = base[35]*U521 + base[36]*U522;
+        const double F53 = base[35]*U531 + base[36]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[33] + DV523*base[34] + base[36]*VP53 + U521*base[32] - U531*base[31] + WP51*base[30];
+        const double No52 = DU52*base[32] + DV513*(base[30] - base[34]) - base[35]*VP53 - U512*base[33] + U532*base[31];
+        const double No53 = DU53*base[31] - DV512*base[30] + base[35]*VP52 - base[36]*VP51 + U513*base[33] - U523*base[32] + WP53*base[34];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP73;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = base[44]*U711 + base[45]*U712;
+        const double F72 = base[44]*U721 + base[45]*U722;
+        const double F73 = base[44]*U731 + base[45]*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*base[42] + DV723*base[43] + base[45]*VP73 + U721*base[41] - U731*base[40] + WP71*base[39];
+        const double No72 = DU72*base[41] + DV713*(base[39] - base[43]) - base[44]*VP73 - U712*base[42] + U732*base[40];
+        const double No73 = DU73*base[40] - DV712*base[39] + base[44]*VP72 - base[45]*VP71 + U713*base[42] - U723*base[41] + WP73*base[43];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV813 = W83*WI81;
+        const double DV822 = WI82*WI82;
+        const double DV823 = W83*WI82;
+        const double DV833 = W83*W83;
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - WP83;
+        const double U813 = DV813 + WP82;
+        const double U821 = DV812 + WP83;
+        const double U822 = -DV811 - DV833;
+        const double U823 = DV823 - WP81;
+        const double U831 = DV813 - WP82;
+        const double U832 = DV823 + WP81;
+        const double F81 = base[54]*U811 + base[55]*U812;
+        const double F82 = base[54]*U821 + base[55]*U822;
+        const double F83 = base[54]*U831 + base[55]*U832;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = DU81*base[52] + DV823*base[53] + base[55]*VP72 + U821*base[51] - U831*base[50] + WP81*base[49];
+        const double No82 = DU82*base[51] + DV813*(base[49] - base[53]) - base[54]*VP72 - U812*base[52] + U832*base[50];
+        const double No83 = DU83*base[50] - DV812*base[49] + base[54]*VP82 - base[55]*VP81 + U813*base[52] - U823*base[51] + WP83*base[53];
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U911 = -DV922 - DV933;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U921 = DV912 + WP93;
+        const double U922 = -DV911 - DV933;
+        const double U923 = DV923 - WP91;
+        const double U931 = DV913 - WP92;
+        const double U932 = DV923 + WP91;
+        const double F91 = base[64]*U911 + base[65]*U912;
+        const double F92 = base[64]*U921 + base[65]*U922;
+        const double F93 = base[64]*U931 + base[65]*U932;
+        const double DU91 = DV922 - DV933;
+        const double DU92 = -DV911 + DV933;
+        const double DU93 = DV911 - DV922;
+        const double No91 = DU91*base[62] + DV923*base[63] - base[65]*VP82 + U921*base[61] - U931*base[60] + WP91*base[59];
+        const double No92 = DU92*base[61] + DV913*(base[59] - base[63]) + base[64]*VP82 - U912*base[62] + U932*base[60];
+        const double No93 = DU93*base[60] - DV912*base[59] + base[64]*VP92 - base[65]*VP91 + U913*base[62] - U923*base[61] + WP93*base[63];
+        const double FDI91 = C9*F91 - F92*S9;
+        const double FDI93 = C9*F92 + F91*S9;
+        const double E81 = F81 + FDI91;
+        const double E82 = F82 - F93;
+        const double E83 = F83 + FDI93;
+        const double N81 = C9*No91 + No81 - No92*S9;
+        const double N82 = No82 - No93;
+        const double N83 = C9*No92 + No83 + No91*S9;
+        const double FDI81 = C8*E81 - E82*S8;
+        const double FDI83 = -C8*E82 - E81*S8;
+        const double E71 = F71 + FDI81;
+        const double E72 = E83 + F72;
+        const double E73 = F73 + FDI83;
+        const double N71 = C8*N81 - N82*S8 + No71;
+        const double N72 = N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI71 = C7*E71 - E72*S7;
+        const double FDI73 = C7*E72 + E71*S7;
+        const double E51 = F51 + FDI71 - fe_[1][l];
+        const double E52 = -E73 + F52 + fe_[0][l];
+        const double E53 = F53 + FDI73 + fe_[2][l];
+        const double N51 = C7*N71 - FDI73*RL7 + fe_[2][l]*LC - fe_[4][l] - N72*S7 + No51;
+        const double N52 = -D7*FDI73 + fe_[3][l] - N73 + No52;
+        const double N53 = C7*N72 - D7*E73 + FDI71*RL7 + fe_[1][l]*LC + fe_[5][l] + N71*S7 + No53;
+        const double FDI52 = C5*E52 + E51*S5;
+        const double E43 = E53 + F43;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = C5*N52 - D5*E53 + N51*S5 + No42;
+        const double N43 = D5*FDI52 + N53 + No43;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double E23 = F23 + F33;
+        const double N21 = C3*No32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - F33*LC + No22 + No32*S3;
+        const double N23 = FDI32*LC + No23 + No33;
+        const double N13 = -C2*N21 - C4*N42 + D2*(E23 + E43) + N22*S2 - N41*S4 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[19]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[20]*qd_[2][l] + No33;
+        const double GAM4 = base[28]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[29]*qd_[3][l] + N43;
+        const double GAM5 = base[37]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[38]*qd_[4][l] + N53;
+        const double GAM7 = base[47]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[48]*qd_[5][l] + base[46]*qdd_[5][l] + N73;
+        const double GAM8 = base[57]*(((qd_[6][l]) > 0) - ((qd_[6][l]) < 0)) + base[58]*qd_[6][l] + base[56]*qdd_[6][l] + N83;
+        const double GAM9 = base[67]*(((qd_[7][l]) > 0) - ((qd_[7][l]) < 0)) + base[68]*qd_[7][l] + base[66]*qdd_[7][l] + No93;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM7;
+        tau_[6][l] = GAM8;
+        tau_[7][l] = GAM9;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            tau[8 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_idm_wrench_frame_6 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void palletizer_idm_wrench_frame_6_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_idm_wrench_frame_6_lanes(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, fe + (long)k * 6, base, grav, tau + (long)k * 8))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_idm_wrench_frame_6(q + (long)i * 8, qd + (long)i * 8, qdd + (long)i * 8, fe + (long)i * 6, base, grav, tau + (long)i * 8);
+#endif
+    for (; k < count; ++k)
         palletizer_idm_wrench_frame_6(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, fe + (long)k * 6, base, grav, tau + (long)k * 8);
 }
 
@@ -3180,10 +6374,279 @@ void palletizer_inertia(const double q[8], const double base[69], double A[64])
     A[63] = A88;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_inertia on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_inertia_lanes(const double *PALLETIZER_RESTRICT q, const double base[69], double *PALLETIZER_RESTRICT A)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double A_[64][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[7][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S9 = TR0_.s;
+        const double C9 = TR0_.c;
+        const double TRA1_ = q_[6][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S8 = TR1_.s;
+        const double C8 = TR1_.c;
+        const double TRA2_ = q_[5][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S7 = TR2_.s;
+        const double C7 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[2][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double C3 = TR4_.c;
+        const double S3 = TR4_.s;
+        const double TRA5_ = q_[1][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C2 = TR5_.c;
+        const double S2 = TR5_.s;
+        const double TRA6_ = q_[3][l];
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S4 = TR6_.s;
+        const double C4 = TR6_.c;
+        const double A88 = base[66] + base[63];
+        const double AS9X = C9*base[64] - base[65]*S9;
+        const double AS9Z = C9*base[65] + base[64]*S9;
+        const double t1 = S9*base[60];
+        const double t2 = C9*t1;
+        const double t3 = C9*base[59] - t1;
+        const double JC8XX = C9*t3 + base[49] - t2;
+        const double t4 = S9*base[62];
+        const double t5 = C9*base[61];
+        const double JC8XY = base[50] + t4 - t5;
+        const double JC8XZ = C9*C9*base[60] + S9*t3 + base[51];
+        const double t6 = C9*base[62] + S9*base[61];
+        const double JC8YZ = base[52] - t6;
+        const double JC8ZZ = S9*(C9*base[60] + S9*base[59]) + base[53] + t2;
+        const double MSC8X = AS9X + base[54];
+        const double AS8X = C8*MSC8X - base[55]*S8;
+        const double AS8Z = -C8*base[55] - MSC8X*S8;
+        const double t7 = JC8XY*S8;
+        const double t8 = C8*JC8XX - t7;
+        const double t9 = C8*JC8XY;
+        const double t10 = S8*base[63];
+        const double t11 = -t10 + t9;
+        const double JC7XX = C8*t8 - S8*t11 + base[39];
+        const double t12 = C8*JC8XZ - JC8YZ*S8;
+        const double JC7XY = base[40] + t12;
+        const double JC7XZ = -C8*t11 - S8*t8 + base[41];
+        const double t13 = C8*JC8YZ + JC8XZ*S8;
+        const double JC7YZ = base[42] - t13;
+        const double t14 = C8*base[63];
+        const double JC7ZZ = -C8*(-t14 - t7) - S8*(-JC8XX*S8 - t9) + base[43];
+        const double MSC7X = AS8X + base[44];
+        const double MSC7Y = AS9Z + base[45];
+        const double AS7X = C7*MSC7X - MSC7Y*S7;
+        const double AS7Z = C7*MSC7Y + MSC7X*S7;
+        const double t15 = 2*AS8Z*RL7;
+        const double t16 = JC7XY*S7;
+        const double t17 = C7*JC7XX - t16;
+        const double t18 = C7*JC7XY;
+        const double t19 = JC8ZZ*S7;
+        const double t20 = t18 - t19;
+        const double JC5XX = C7*t17 - S7*t20 + base[30] + t15;
+        const double t21 = AS7X*RL7 - C7*JC7XZ + JC7YZ*S7;
+        const double JC5XY = AS8Z*D7 + base[31] + t21;
+        const double JC5XZ = -AS7Z*D7 + C7*t20 + S7*t17 + base[32];
+        const double t22 = AS7X*D7;
+        const double t23 = 2*t22;
+        const double JC5YY = JC7ZZ + t23;
+        const double t24 = AS7Z*RL7;
+        const double t25 = C7*JC7YZ;
+        const double t26 = JC7XZ*S7;
+        const double JC5YZ = base[33] + t24 - t25 - t26;
+        const double t27 = C7*JC8ZZ;
+        const double JC5ZZ = C7*(t16 + t27) + S7*(JC7XX*S7 + t18) + base[34] + t15 + t23;
+        const double MSC5X = AS7X + base[35];
+        const double MSC5Y = -AS8Z + base[36];
+        const double AS5X = C5*MSC5X - MSC5Y*S5;
+        const double AS5Y = C5*MSC5Y + MSC5X*S5;
+        const double t28 = JC5XY*S5;
+        const double t29 = C5*JC5XX - t28;
+        const double t30 = C5*JC5XY;
+        const double t31 = -JC5YY*S5 + t30;
+        const double JC4XX = C5*t29 - S5*t31 + base[21];
+        const double JC4XY = -AS5Y*D5 + C5*t31 + S5*t29 + base[22];
+        const double t32 = JC5YZ*S5;
+        const double JC4XZ = -AS7Z*D5 + C5*JC5XZ + base[23] - t32;
+        const double t33 = AS5X*D5;
+        const double t34 = 2*t33;
+        const double JC4YY = C5*(C5*JC5YY + t28) + S5*(JC5XX*S5 + t30) + t34;
+        const double t35 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = base[24] + t35;
+        const double JC4ZZ = JC5ZZ + base[25] + t34;
+        const double MSC4X = AS5X + base[26];
+        const double MSC4Y = AS5Y + base[27];
+        const double AS3X = C3*base[18] + base[17]*S3;
+        const double AS3Y = -C3*base[17] + base[18]*S3;
+        const double t36 = C3*base[13];
+        const double t37 = S3*t36;
+        const double t38 = S3*base[12] + t36;
+        const double JC2XX = S3*t38 + base[3] + t37;
+        const double JC2XY = -AS3Y*LC - C3*t38 + S3*S3*base[13] + base[4];
+        const double t39 = C3*base[15] + S3*base[14];
+        const double JC2XZ = base[5] + t39;
+        const double JC2YY = 2*AS3X*LC - C3*(-C3*base[12] + S3*base[13]) - t37;
+        const double t40 = C3*base[14];
+        const double JC2YZ = S3*base[15] + base[6] - t40;
+        const double t41 = AS3X*LC;
+        const double JC2ZZ = base[16] + base[7] + 2*t41;
+        const double MSC2X = AS3X + base[8];
+        const double MSC2Y = AS3Y + base[9];
+        const double AS2X = -C2*MSC2Y - MSC2X*S2;
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double t44 = AS2X + AS4X;
+        const double JC1ZZ = -C2*(-C2*JC2XX + JC2XY*S2) - C4*(-C4*JC4YY - JC4XY*S4) + 2*D2*t44 + S2*(-C2*JC2XY + JC2YY*S2) - S4*(-C4*JC4XY - JC4XX*S4) + base[0];
+        const double AN21Z = -C2*JC2XZ + JC2YZ*S2;
+        const double AN32Y = S3*base[15] - t40;
+        const double AN32Z = base[16] + t41;
+        const double AN31Z = AN32Y*S2 - C2*t39;
+        const double AN41Z = -C4*JC4YZ - JC4XZ*S4;
+        const double AN54X = C5*JC5XZ - t32;
+        const double AN54Z = JC5ZZ + t33;
+        const double AN51Z = -AN54X*S4 - C4*t35;
+        const double AN75Y = -JC7ZZ - t22;
+        const double AN75Z = -t24 + t25 + t26;
+        const double AF74Y = -AS7Z*S5;
+        const double AN74X = -AN75Y*S5 - C5*t21;
+        const double AN74Y = AN75Y*C5 - AS7X*D5 - S5*t21;
+        const double AN74Z = AF74Y*D5 + AN75Z;
+        const double AN71Z = -AN74X*S4 - AN74Y*C4 + AS7X*D2;
+        const double AF85X = AS8Z*C7;
+        const double AF85Z = AS8Z*S7;
+        const double AN85X = -AF85Z*RL7 + C7*t12 - t19;
+        const double AN85Y = -AF85Z*D7 + t13;
+        const double AN85Z = AF85X*RL7 + AS8X*D7 + S7*t12 + t27;
+        const double AF84Y = AF85X*S5 + AS8X*C5;
+        const double AN84X = AN85X*C5 - AN85Y*S5;
+        const double AN84Y = -AF85Z*D5 + AN85X*S5 + AN85Y*C5;
+        const double AN84Z = AF84Y*D5 + AN85Z;
+        const double AN81Z = AF85Z*D2 - AN84X*S4 - AN84Y*C4;
+        const double AN98X = -t4 + t5;
+        const double AF97X = -AS9Z*C8;
+        const double AF97Z = AS9Z*S8;
+        const double AN97X = AN98X*C8 + t10;
+        const double AN97Z = -AN98X*S8 + t14;
+        const double AF95X = AF97X*C7 - AS9X*S7;
+        const double AF95Z = AF97X*S7 + AS9X*C7;
+        const double AN95X = -AF95Z*RL7 + AN97X*C7 - S7*t6;
+        const double AN95Y = -AF95Z*D7 - AN97Z;
+        const double AN95Z = AF95X*RL7 - AF97Z*D7 + AN97X*S7 + C7*t6;
+        const double AF94Y = AF95X*S5 - AF97Z*C5;
+        const double AN94X = AN95X*C5 - AN95Y*S5;
+        const double AN94Y = -AF95Z*D5 + AN95X*S5 + AN95Y*C5;
+        const double AN94Z = AF94Y*D5 + AN95Z;
+        const double AN91Z = AF95Z*D2 - AN94X*S4 - AN94Y*C4;
+        const double A66 = base[46] + JC7ZZ;
+        const double A77 = base[56] + JC8ZZ;
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = AN21Z;
+        A_[2][l] = AN31Z;
+        A_[3][l] = AN41Z;
+        A_[4][l] = AN51Z;
+        A_[5][l] = AN71Z;
+        A_[6][l] = AN81Z;
+        A_[7][l] = AN91Z;
+        A_[8][l] = AN21Z;
+        A_[9][l] = JC2ZZ;
+        A_[10][l] = AN32Z;
+        A_[11][l] = 0;
+        A_[12][l] = 0;
+        A_[13][l] = 0;
+        A_[14][l] = 0;
+        A_[15][l] = 0;
+        A_[16][l] = AN31Z;
+        A_[17][l] = AN32Z;
+        A_[18][l] = base[16];
+        A_[19][l] = 0;
+        A_[20][l] = 0;
+        A_[21][l] = 0;
+        A_[22][l] = 0;
+        A_[23][l] = 0;
+        A_[24][l] = AN41Z;
+        A_[25][l] = 0;
+        A_[26][l] = 0;
+        A_[27][l] = JC4ZZ;
+        A_[28][l] = AN54Z;
+        A_[29][l] = AN74Z;
+        A_[30][l] = AN84Z;
+        A_[31][l] = AN94Z;
+        A_[32][l] = AN51Z;
+        A_[33][l] = 0;
+        A_[34][l] = 0;
+        A_[35][l] = AN54Z;
+        A_[36][l] = JC5ZZ;
+        A_[37][l] = AN75Z;
+        A_[38][l] = AN85Z;
+        A_[39][l] = AN95Z;
+        A_[40][l] = AN71Z;
+        A_[41][l] = 0;
+        A_[42][l] = 0;
+        A_[43][l] = AN74Z;
+        A_[44][l] = AN75Z;
+        A_[45][l] = A66;
+        A_[46][l] = -t13;
+        A_[47][l] = AN97Z;
+        A_[48][l] = AN81Z;
+        A_[49][l] = 0;
+        A_[50][l] = 0;
+        A_[51][l] = AN84Z;
+        A_[52][l] = AN85Z;
+        A_[53][l] = -t13;
+        A_[54][l] = A77;
+        A_[55][l] = t6;
+        A_[56][l] = AN91Z;
+        A_[57][l] = 0;
+        A_[58][l] = 0;
+        A_[59][l] = AN94Z;
+        A_[60][l] = AN95Z;
+        A_[61][l] = AN97Z;
+        A_[62][l] = t6;
+        A_[63][l] = A88;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 64; ++j)
+            A[64 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void palletizer_inertia_batch(int count, const double *PALLETIZER_RESTRICT q, const double base[69], double *PALLETIZER_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_inertia_lanes(q + (long)k * 8, base, A + (long)k * 64))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_inertia(q + (long)i * 8, base, A + (long)i * 64);
+#endif
+    for (; k < count; ++k)
         palletizer_inertia(q + (long)k * 8, base, A + (long)k * 64);
 }
 
@@ -3280,10 +6743,123 @@ void palletizer_gravity(const double q[8], const double base[69], const double g
     Q[7] = No93;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_gravity on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_gravity_lanes(const double *PALLETIZER_RESTRICT q, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT Q)
+{
+    double q_[8][PALLETIZER_LANES];
+    double Q_[8][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double TRA1_ = q_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double TRA2_ = q_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S7 = TR4_.s;
+        const double C7 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S8 = TR5_.s;
+        const double C8 = TR5_.c;
+        const double TRA6_ = q_[7][l];
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S9 = TR6_.s;
+        const double C9 = TR6_.c;
+        const double VP21 = C2*grav[0];
+        const double VP22 = -grav[0]*S2;
+        const double VP31 = -C3*VP22 + S3*VP21;
+        const double VP32 = C3*VP21 + S3*VP22;
+        const double VP41 = grav[0]*S4;
+        const double VP42 = C4*grav[0];
+        const double VP51 = C5*VP41 + S5*VP42;
+        const double VP52 = C5*VP42 - S5*VP41;
+        const double VP71 = C7*VP51;
+        const double VP72 = -S7*VP51;
+        const double VP81 = C8*VP71 + S8*VP52;
+        const double VP82 = C8*VP52 - S8*VP71;
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double No23 = base[8]*VP22 - base[9]*VP21;
+        const double No33 = base[17]*VP32 - base[18]*VP31;
+        const double No43 = base[26]*VP42 - base[27]*VP41;
+        const double No53 = base[35]*VP52 - base[36]*VP51;
+        const double No71 = -base[45]*VP52;
+        const double No72 = base[44]*VP52;
+        const double No73 = base[44]*VP72 - base[45]*VP71;
+        const double No81 = base[55]*VP72;
+        const double No82 = -base[54]*VP72;
+        const double No83 = base[54]*VP82 - base[55]*VP81;
+        const double No91 = -base[65]*VP82;
+        const double No92 = base[64]*VP82;
+        const double No93 = base[64]*VP92 - base[65]*VP91;
+        const double N81 = C9*No91 + No81 - No92*S9;
+        const double N82 = No82 - No93;
+        const double N83 = C9*No92 + No83 + No91*S9;
+        const double N71 = C8*N81 - N82*S8 + No71;
+        const double N72 = N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double N51 = C7*N71 - N72*S7;
+        const double N53 = C7*N72 + N71*S7 + No53;
+        const double N41 = C5*N51 + N73*S5;
+        const double N42 = -C5*N73 + N51*S5;
+        const double N43 = N53 + No43;
+        const double N23 = No23 + No33;
+        const double N13 = -C4*N42 - N41*S4;
+        Q_[0][l] = N13;
+        Q_[1][l] = N23;
+        Q_[2][l] = No33;
+        Q_[3][l] = N43;
+        Q_[4][l] = N53;
+        Q_[5][l] = N73;
+        Q_[6][l] = N83;
+        Q_[7][l] = No93;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            Q[8 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void palletizer_gravity_batch(int count, const double *PALLETIZER_RESTRICT q, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_gravity_lanes(q + (long)k * 8, base, grav, Q + (long)k * 8))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_gravity(q + (long)i * 8, base, grav, Q + (long)i * 8);
+#endif
+    for (; k < count; ++k)
         palletizer_gravity(q + (long)k * 8, base, grav, Q + (long)k * 8);
 }
 
@@ -3886,10 +7462,633 @@ void palletizer_coriolis(const double q[8], const double qd[8], const double bas
     C[63] = 0;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_coriolis on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_coriolis_lanes(const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double base[69], double *PALLETIZER_RESTRICT C)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double qd_[8][PALLETIZER_LANES];
+    double C_[64][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qd_[j][l] = qd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[7][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S9 = TR0_.s;
+        const double C9 = TR0_.c;
+        const double TRA1_ = q_[6][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S8 = TR1_.s;
+        const double C8 = TR1_.c;
+        const double TRA2_ = q_[5][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S7 = TR2_.s;
+        const double C7 = TR2_.c;
+        const double t22 = 2*RL7;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[2][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double C3 = TR4_.c;
+        const double S3 = TR4_.s;
+        const double TRA5_ = q_[1][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C2 = TR5_.c;
+        const double S2 = TR5_.s;
+        const double TRA6_ = q_[3][l];
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S4 = TR6_.s;
+        const double C4 = TR6_.c;
+        const double t136 = 2*D2;
+        const double t161 = (0.5)*qd_[5][l];
+        const double t162 = (0.5)*qd_[6][l];
+        const double t163 = (0.5)*qd_[7][l];
+        const double t176 = (0.5)*qd_[0][l];
+        const double t178 = (0.5)*qd_[4][l];
+        const double t181 = (0.5)*qd_[3][l];
+        const double AS9X = C9*base[64] - base[65]*S9;
+        const double AS9Z = C9*base[65] + base[64]*S9;
+        const double t1 = S9*base[60];
+        const double t2 = C9*t1;
+        const double t3 = C9*base[59];
+        const double t4 = -t1 + t3;
+        const double JC8XX = C9*t4 + base[49] - t2;
+        const double t5 = S9*base[62];
+        const double t6 = C9*base[61];
+        const double JC8XY = base[50] + t5 - t6;
+        const double t7 = C9*C9*base[60];
+        const double JC8XZ = S9*t4 + base[51] + t7;
+        const double t8 = C9*base[62] + S9*base[61];
+        const double JC8YZ = base[52] - t8;
+        const double t9 = C9*base[60];
+        const double t10 = S9*base[59];
+        const double JC8ZZ = S9*(t10 + t9) + base[53] + t2;
+        const double MSC8X = AS9X + base[54];
+        const double AS8X = C8*MSC8X - base[55]*S8;
+        const double AS8Z = -C8*base[55] - MSC8X*S8;
+        const double t11 = C8*JC8XX;
+        const double t12 = JC8XY*S8;
+        const double t13 = t11 - t12;
+        const double t14 = C8*JC8XY;
+        const double t15 = S8*base[63];
+        const double t17 = t14 - t15;
+        const double JC7XX = C8*t13 - S8*t17 + base[39];
+        const double t18 = C8*JC8XZ - JC8YZ*S8;
+        const double JC7XY = base[40] + t18;
+        const double JC7XZ = -C8*t17 - S8*t13 + base[41];
+        const double t19 = C8*JC8YZ + JC8XZ*S8;
+        const double JC7YZ = base[42] - t19;
+        const double t20 = C8*base[63];
+        const double t21 = JC8XX*S8;
+        const double JC7ZZ = -C8*(-t12 - t20) - S8*(-t14 - t21) + base[43];
+        const double MSC7X = AS8X + base[44];
+        const double MSC7Y = AS9Z + base[45];
+        const double AS7X = C7*MSC7X - MSC7Y*S7;
+        const double AS7Z = C7*MSC7Y + MSC7X*S7;
+        const double t23 = C7*JC7XX;
+        const double t24 = JC7XY*S7;
+        const double t25 = t23 - t24;
+        const double t26 = C7*JC7XY;
+        const double t27 = JC8ZZ*S7;
+        const double t29 = t26 - t27;
+        const double JC5XX = AS8Z*t22 + C7*t25 - S7*t29 + base[30];
+        const double t30 = AS8Z*D7;
+        const double t31 = AS7X*RL7 - C7*JC7XZ + JC7YZ*S7;
+        const double JC5XY = base[31] + t30 + t31;
+        const double t32 = AS7Z*D7;
+        const double JC5XZ = C7*t29 + S7*t25 + base[32] - t32;
+        const double t33 = AS7X*D7;
+        const double JC5YY = JC7ZZ + 2*t33;
+        const double t34 = AS7Z*RL7;
+        const double t35 = C7*JC7YZ;
+        const double t36 = JC7XZ*S7;
+        const double JC5YZ = base[33] + t34 - t35 - t36;
+        const double MSC5X = AS7X + base[35];
+        const double MSC5Y = -AS8Z + base[36];
+        const double AS5X = C5*MSC5X - MSC5Y*S5;
+        const double AS5Y = C5*MSC5Y + MSC5X*S5;
+        const double t37 = C5*JC5XX;
+        const double t38 = JC5XY*S5;
+        const double t39 = t37 - t38;
+        const double t40 = C5*JC5XY;
+        const double t41 = -JC5YY*S5;
+        const double t42 = t40 + t41;
+        const double JC4XX = C5*t39 - S5*t42 + base[21];
+        const double t43 = AS5Y*D5;
+        const double JC4XY = C5*t42 + S5*t39 + base[22] - t43;
+        const double t45 = AS7Z*D5;
+        const double t46 = JC5YZ*S5;
+        const double JC4XZ = C5*JC5XZ + base[23] - t45 - t46;
+        const double t47 = AS5X*D5;
+        const double t48 = C5*JC5YY;
+        const double t49 = JC5XX*S5;
+        const double JC4YY = C5*(t38 + t48) + S5*(t40 + t49) + 2*t47;
+        const double t50 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = base[24] + t50;
+        const double MSC4X = AS5X + base[26];
+        const double MSC4Y = AS5Y + base[27];
+        const double AS3X = C3*base[18] + base[17]*S3;
+        const double AS3Y = -C3*base[17] + base[18]*S3;
+        const double t51 = C3*base[13];
+        const double t52 = S3*t51;
+        const double t53 = S3*base[12];
+        const double t54 = t51 + t53;
+        const double JC2XX = S3*t54 + base[3] + t52;
+        const double t55 = AS3Y*LC;
+        const double t56 = S3*S3;
+        const double JC2XY = -C3*t54 + base[4] + base[13]*t56 - t55;
+        const double t57 = C3*base[15] + S3*base[14];
+        const double JC2XZ = base[5] + t57;
+        const double t58 = C3*base[12];
+        const double JC2YY = 2*AS3X*LC - C3*(S3*base[13] - t58) - t52;
+        const double t59 = C3*base[14];
+        const double JC2YZ = S3*base[15] + base[6] - t59;
+        const double MSC2X = AS3X + base[8];
+        const double MSC2Y = AS3Y + base[9];
+        const double AS2Z = -C2*MSC2X + MSC2Y*S2;
+        const double AS4Z = -C4*MSC4Y - MSC4X*S4;
+        const double AN21X = -C2*JC2YZ - JC2XZ*S2;
+        const double AN32Y = S3*base[15] - t59;
+        const double AF31X = -AS3X*C2 + AS3Y*S2;
+        const double AN31X = -AN32Y*C2 - S2*t57;
+        const double AN41X = C4*JC4XZ - JC4YZ*S4;
+        const double AN54X = C5*JC5XZ - t46;
+        const double AF51X = -AS5X*S4 - AS5Y*C4;
+        const double AN51X = AN54X*C4 - S4*t50;
+        const double AN75Y = -JC7ZZ - t33;
+        const double AN75Z = -t34 + t35 + t36;
+        const double AF74X = -AS7Z*C5;
+        const double AF74Y = -AS7Z*S5;
+        const double t60 = -C5*t31;
+        const double AN74X = -AN75Y*S5 + t60;
+        const double t61 = -AS7X*D5;
+        const double t62 = -S5*t31;
+        const double t63 = AN75Y*C5 + t62;
+        const double AN74Y = t61 + t63;
+        const double AF71X = AF74X*C4 - AF74Y*S4;
+        const double t64 = AN74X*C4;
+        const double AN71X = -AN74Y*S4 + t64;
+        const double AF85X = AS8Z*C7;
+        const double AF85Z = AS8Z*S7;
+        const double t65 = AF85Z*RL7;
+        const double AN85X = C7*t18 - t27 - t65;
+        const double t66 = AF85Z*D7;
+        const double AN85Y = t19 - t66;
+        const double AF84X = AF85X*C5 - AS8X*S5;
+        const double AF84Y = AF85X*S5 + AS8X*C5;
+        const double AN84X = AN85X*C5 - AN85Y*S5;
+        const double t67 = AF85Z*D5;
+        const double t68 = AN85X*S5 + AN85Y*C5;
+        const double AN84Y = -t67 + t68;
+        const double AF81X = AF84X*C4 - AF84Y*S4;
+        const double t69 = AN84X*C4;
+        const double AN81X = -AN84Y*S4 + t69;
+        const double AN98X = -t5 + t6;
+        const double AF97X = -AS9Z*C8;
+        const double AF97Z = AS9Z*S8;
+        const double t70 = AN98X*C8;
+        const double AN97X = t15 + t70;
+        const double t71 = AN98X*S8;
+        const double AN97Z = t20 - t71;
+        const double AF95X = AF97X*C7 - AS9X*S7;
+        const double AF95Z = AF97X*S7 + AS9X*C7;
+        const double t72 = AF95Z*RL7;
+        const double AN95X = AN97X*C7 - S7*t8 - t72;
+        const double t73 = AF95Z*D7;
+        const double AN95Y = -AN97Z - t73;
+        const double AF94X = AF95X*C5 + AF97Z*S5;
+        const double AF94Y = AF95X*S5 - AF97Z*C5;
+        const double AN94X = AN95X*C5 - AN95Y*S5;
+        const double t74 = AF95Z*D5;
+        const double t75 = AN95X*S5 + AN95Y*C5;
+        const double AN94Y = -t74 + t75;
+        const double AF91X = AF94X*C4 - AF94Y*S4;
+        const double t76 = AN94X*C4;
+        const double AN91X = -AN94Y*S4 + t76;
+        const double t77 = -2*t1;
+        const double dJC8XX_9 = -S9*(2*t3 + t77) - 2*t7;
+        const double t78 = 2*t9;
+        const double dJC8XZ_9 = C9*(t3 + t77) - S9*(t10 + t78);
+        const double dJC8ZZ_9 = C9*(2*t10 + t78) - 2*S9*S9*base[60];
+        const double t79 = 2*t14;
+        const double t80 = 2*t12;
+        const double dJC7XX_8 = C8*(2*S8*base[63] - t79) - S8*(2*t11 - t80);
+        const double t81 = C8*t8;
+        const double t82 = 2*S8*t81;
+        const double t83 = C8*C8;
+        const double dJC7XX_9 = dJC8XX_9*t83 - t82;
+        const double dJC7XY_9 = C8*dJC8XZ_9 + t71;
+        const double dJC7XZ_8 = C8*(-t11 + t20 + t80) - S8*(t15 - t21 - t79);
+        const double t84 = S8*S8;
+        const double dJC7XZ_9 = -C8*S8*dJC8XX_9 + t8*(-t83 + t84);
+        const double dJC7YZ_9 = -S8*dJC8XZ_9 + t70;
+        const double dJC7ZZ_8 = C8*(2*t21 + t79) - S8*(2*t20 + t80);
+        const double dJC7ZZ_9 = dJC8XX_9*t84 + t82;
+        const double t85 = 2*t26;
+        const double t86 = 2*t24;
+        const double dJC5XX_7 = C7*(2*JC8ZZ*S7 - t85) - S7*(2*t23 - t86);
+        const double t87 = AS8X*t22;
+        const double t88 = -C7*t19;
+        const double t89 = 2*S7;
+        const double t90 = t88*t89;
+        const double t91 = C7*C7;
+        const double dJC5XX_8 = dJC7XX_8*t91 - t87 - t90;
+        const double t92 = AF97Z*t22;
+        const double t93 = S7*S7;
+        const double t94 = C7*dJC7XY_9*t89;
+        const double dJC5XX_9 = dJC7XX_9*t91 + dJC8ZZ_9*t93 + t92 - t94;
+        const double t95 = S7*t18;
+        const double t96 = AF85X*RL7;
+        const double t97 = C7*dJC7XZ_8 + t95 - t96;
+        const double dJC5XY_8 = -AS8X*D7 - t97;
+        const double t98 = AF95X*RL7;
+        const double t99 = -C7*dJC7XZ_9 + S7*dJC7YZ_9 + t98;
+        const double dJC5XY_9 = AF97Z*D7 + t99;
+        const double t100 = JC7XX*S7;
+        const double t101 = C7*JC8ZZ;
+        const double dJC5XZ_7 = C7*(C7*JC7XX - t101 - t86) - S7*(t100 - t27 + t85) - t33;
+        const double t102 = t91 - t93;
+        const double dJC5XZ_8 = C7*S7*dJC7XX_8 - t102*t19 - t66;
+        const double t103 = S7*dJC8ZZ_9;
+        const double dJC5XZ_9 = C7*(S7*dJC7XX_9 - t103) + dJC7XY_9*t102 - t73;
+        const double t104 = 2*t32;
+        const double t105 = AF85X*D7;
+        const double t106 = 2*t105;
+        const double dJC5YY_8 = dJC7ZZ_8 + t106;
+        const double t107 = AF95X*D7;
+        const double t108 = 2*t107;
+        const double dJC5YY_9 = dJC7ZZ_9 + t108;
+        const double dJC5YZ_8 = C7*t18 - S7*dJC7XZ_8 + t65;
+        const double dJC5YZ_9 = -C7*dJC7YZ_9 - S7*dJC7XZ_9 + t72;
+        const double dJC5ZZ_7 = C7*(2*t100 + t85) - S7*(2*t101 + t86) - t104;
+        const double dJC5ZZ_8 = dJC7XX_8*t93 + t106 - t87 + t90;
+        const double dJC5ZZ_9 = dJC7XX_9*t93 + dJC8ZZ_9*t91 + t108 + t92 + t94;
+        const double t109 = 2*t40;
+        const double t110 = 2*t38;
+        const double dJC4XX_5 = C5*(2*JC5YY*S5 - t109) - S5*(-t110 + 2*t37);
+        const double t111 = C5*C5;
+        const double t112 = S5*S5;
+        const double t113 = AN75Z*C5;
+        const double t114 = 2*S5*t113;
+        const double dJC4XX_7 = dJC5XX_7*t111 - t104*t112 - t114;
+        const double t115 = C5*S5;
+        const double t116 = 2*t115;
+        const double t117 = dJC5XY_8*t116;
+        const double dJC4XX_8 = dJC5XX_8*t111 + dJC5YY_8*t112 - t117;
+        const double t118 = dJC5XY_9*t116;
+        const double dJC4XX_9 = dJC5XX_9*t111 + dJC5YY_9*t112 - t118;
+        const double dJC4XY_5 = C5*(C5*JC5XX - t110 - t48) - S5*(t109 + t41 + t49) - t47;
+        const double t119 = t111 - t112;
+        const double dJC4XY_7 = -AF74Y*D5 + AN75Z*t119 + C5*S5*dJC5XX_7 + t104*t115;
+        const double dJC4XY_8 = -AF84Y*D5 + C5*S5*dJC5XX_8 + dJC5XY_8*t119 - dJC5YY_8*t115;
+        const double dJC4XY_9 = -AF94Y*D5 + C5*S5*dJC5XX_9 + dJC5XY_9*t119 - dJC5YY_9*t115;
+        const double t120 = C5*dJC5XZ_7 + t62;
+        const double dJC4XZ_7 = t120 + t61;
+        const double t121 = S5*dJC5YZ_8;
+        const double dJC4XZ_8 = C5*dJC5XZ_8 - t121 - t67;
+        const double t122 = S5*dJC5YZ_9;
+        const double dJC4XZ_9 = C5*dJC5XZ_9 - t122 - t74;
+        const double t123 = 2*t43;
+        const double dJC4YY_5 = C5*(t109 + 2*t49) - S5*(t110 + 2*t48) - t123;
+        const double t124 = AF74X*D5;
+        const double t125 = 2*t124;
+        const double dJC4YY_7 = dJC5XX_7*t112 - t104*t111 + t114 + t125;
+        const double t126 = AF84X*D5;
+        const double t127 = 2*t126;
+        const double dJC4YY_8 = dJC5XX_8*t112 + dJC5YY_8*t111 + t117 + t127;
+        const double t128 = AF94X*D5;
+        const double t129 = 2*t128;
+        const double dJC4YY_9 = dJC5XX_9*t112 + dJC5YY_9*t111 + t118 + t129;
+        const double dJC4YZ_7 = S5*dJC5XZ_7 - t60;
+        const double dJC4YZ_8 = C5*dJC5YZ_8 + S5*dJC5XZ_8;
+        const double dJC4YZ_9 = C5*dJC5YZ_9 + S5*dJC5XZ_9;
+        const double dJC4ZZ_7 = dJC5ZZ_7 + t125;
+        const double dJC4ZZ_8 = dJC5ZZ_8 + t127;
+        const double dJC4ZZ_9 = dJC5ZZ_9 + t129;
+        const double t130 = 2*t51;
+        const double dJC2XX_3 = C3*(t130 + 2*t53) - 2*base[13]*t56;
+        const double t131 = -2*S3*base[13];
+        const double dJC2XY_3 = -AS3X*LC + C3*(-t131 - t58) - S3*(-t130 - t53);
+        const double t132 = 2*t55;
+        const double dJC2YY_3 = -2*C3*C3*base[13] - S3*(t131 + 2*t58) - t132;
+        const double t133 = C4*dJC4YZ_7;
+        const double dJC1YZ_7 = -S4*dJC4XZ_7 - t133;
+        const double t134 = C4*dJC4YZ_8;
+        const double dJC1YZ_8 = -S4*dJC4XZ_8 - t134;
+        const double t135 = C4*dJC4YZ_9;
+        const double dJC1YZ_9 = -S4*dJC4XZ_9 - t135;
+        const double t246 = C2*JC2XY - JC2YY*S2;
+        const double t247 = C2*JC2XX - JC2XY*S2;
+        const double t248 = C2*t246 + S2*t247;
+        const double dJC1ZZ_2 = AS2Z*t136 - 2*t248;
+        const double dJC1ZZ_3 = AF31X*t136 + C2*C2*dJC2XX_3 - 2*C2*S2*dJC2XY_3 + S2*S2*dJC2YY_3;
+        const double t138 = 2*C4;
+        const double dJC1ZZ_4 = AS4Z*t136 + C4*(2*JC4XX*S4 + JC4XY*t138) - S4*(2*JC4XY*S4 + JC4YY*t138);
+        const double t140 = C4*C4;
+        const double t141 = S4*S4;
+        const double t142 = S4*t138;
+        const double dJC1ZZ_5 = AF51X*t136 + dJC4XX_5*t141 + dJC4XY_5*t142 + dJC4YY_5*t140;
+        const double dJC1ZZ_7 = AF71X*t136 + dJC4XX_7*t141 + dJC4XY_7*t142 + dJC4YY_7*t140;
+        const double dJC1ZZ_8 = AF81X*t136 + dJC4XX_8*t141 + dJC4XY_8*t142 + dJC4YY_8*t140;
+        const double dJC1ZZ_9 = AF91X*t136 + dJC4XX_9*t141 + dJC4XY_9*t142 + dJC4YY_9*t140;
+        const double dAN54X_8 = C5*dJC5XZ_8 - t121;
+        const double dAN54X_9 = C5*dJC5XZ_9 - t122;
+        const double dAN54Z_7 = dJC5ZZ_7 + t124;
+        const double dAN54Z_8 = dJC5ZZ_8 + t126;
+        const double dAN54Z_9 = dJC5ZZ_9 + t128;
+        const double dAN51Z_7 = -S4*t120 - t133;
+        const double dAN51Z_8 = -S4*dAN54X_8 - t134;
+        const double dAN51Z_9 = -S4*dAN54X_9 - t135;
+        const double dAN75Y_8 = -dJC7ZZ_8 - t105;
+        const double dAN75Y_9 = -dJC7ZZ_9 - t107;
+        const double dAF74Y_7 = -AS7X*S5;
+        const double dAF74Y_8 = -AF85Z*S5;
+        const double dAF74Y_9 = -AF95Z*S5;
+        const double dAN74X_7 = -S5*t32 - t113;
+        const double dAN74X_8 = C5*t97 - S5*dAN75Y_8;
+        const double dAN74X_9 = -C5*t99 - S5*dAN75Y_9;
+        const double dAN74Y_7 = -AN75Z*S5 + C5*t32 + t45;
+        const double t143 = -AF85X*D5;
+        const double dAN74Y_8 = C5*dAN75Y_8 + S5*t97 + t143;
+        const double t144 = -AF95X*D5;
+        const double dAN74Y_9 = C5*dAN75Y_9 - S5*t99 + t144;
+        const double dAN74Z_7 = D5*dAF74Y_7 - t31;
+        const double t146 = D5*dAF74Y_8;
+        const double dAN74Z_8 = -dJC5YZ_8 + t146;
+        const double t148 = D5*dAF74Y_9;
+        const double dAN74Z_9 = -dJC5YZ_9 + t148;
+        const double dAN71Z_5 = S4*t63 - t64;
+        const double dAN71Z_7 = -AS7Z*D2 - C4*dAN74Y_7 - S4*dAN74X_7;
+        const double t149 = -AF85X*D2;
+        const double dAN71Z_8 = -C4*dAN74Y_8 - S4*dAN74X_8 - t149;
+        const double t150 = -AF95X*D2;
+        const double dAN71Z_9 = -C4*dAN74Y_9 - S4*dAN74X_9 - t150;
+        const double dAF85X_8 = -AS8X*C7;
+        const double dAF85X_9 = AF97Z*C7;
+        const double dAF85Z_8 = -AS8X*S7;
+        const double dAF85Z_9 = AF97Z*S7;
+        const double dAN85X_7 = -t101 - t95 - t96;
+        const double dAN85X_8 = -RL7*dAF85Z_8 + t88;
+        const double t151 = RL7*dAF85Z_9;
+        const double dAN85X_9 = C7*dJC7XY_9 - t103 - t151;
+        const double dAN85Y_8 = -D7*dAF85Z_8 + t18;
+        const double t152 = D7*dAF85Z_9;
+        const double dAN85Y_9 = -dJC7YZ_9 - t152;
+        const double dAN85Z_8 = RL7*dAF85X_8 - S7*t19 + t30;
+        const double t153 = AF97X*D7 + RL7*dAF85X_9;
+        const double dAN85Z_9 = C7*dJC8ZZ_9 + S7*dJC7XY_9 + t153;
+        const double dAF84Y_8 = AS8Z*C5 + S5*dAF85X_8;
+        const double dAF84Y_9 = AF97X*C5 + S5*dAF85X_9;
+        const double dAN84X_7 = C5*dAN85X_7 + S5*t105;
+        const double dAN84X_8 = C5*dAN85X_8 - S5*dAN85Y_8;
+        const double dAN84X_9 = C5*dAN85X_9 - S5*dAN85Y_9;
+        const double dAN84Y_7 = -C5*t105 + S5*dAN85X_7 + t143;
+        const double dAN84Y_8 = C5*dAN85Y_8 - D5*dAF85Z_8 + S5*dAN85X_8;
+        const double t154 = -D5*dAF85Z_9;
+        const double dAN84Y_9 = C5*dAN85Y_9 + S5*dAN85X_9 + t154;
+        const double dAN84Z_7 = AN85X + t146;
+        const double dAN84Z_8 = D5*dAF84Y_8 + dAN85Z_8;
+        const double t155 = D5*dAF84Y_9;
+        const double dAN84Z_9 = dAN85Z_9 + t155;
+        const double dAN81Z_5 = S4*t68 - t69;
+        const double dAN81Z_7 = -C4*dAN84Y_7 - S4*dAN84X_7 - t149;
+        const double dAN81Z_8 = -C4*dAN84Y_8 + D2*dAF85Z_8 - S4*dAN84X_8;
+        const double t156 = -D2*dAF85Z_9;
+        const double dAN81Z_9 = -C4*dAN84Y_9 - S4*dAN84X_9 - t156;
+        const double dAF97X_9 = -AS9X*C8;
+        const double dAF97Z_9 = AS9X*S8;
+        const double dAN97Z_9 = S8*t8;
+        const double dAF95X_9 = AS9Z*S7 + C7*dAF97X_9;
+        const double dAF95Z_9 = -AS9Z*C7 + S7*dAF97X_9;
+        const double dAN95X_7 = -AN97X*S7 - C7*t8 - t98;
+        const double dAN95X_8 = AN97Z*C7 - t151;
+        const double dAN95X_9 = -AN98X*S7 - C7*t81 - RL7*dAF95Z_9;
+        const double dAN95Y_8 = AN97X - t152;
+        const double dAN95Y_9 = -D7*dAF95Z_9 - dAN97Z_9;
+        const double dAN95Z_8 = AN97Z*S7 + t153;
+        const double dAN95Z_9 = AN98X*C7 - D7*dAF97Z_9 + RL7*dAF95X_9 - S7*t81;
+        const double dAF94Y_9 = -C5*dAF97Z_9 + S5*dAF95X_9;
+        const double dAN94X_7 = C5*dAN95X_7 + S5*t107;
+        const double dAN94X_8 = C5*dAN95X_8 - S5*dAN95Y_8;
+        const double dAN94X_9 = C5*dAN95X_9 - S5*dAN95Y_9;
+        const double dAN94Y_7 = -C5*t107 + S5*dAN95X_7 + t144;
+        const double dAN94Y_8 = C5*dAN95Y_8 + S5*dAN95X_8 + t154;
+        const double dAN94Y_9 = C5*dAN95Y_9 - D5*dAF95Z_9 + S5*dAN95X_9;
+        const double dAN94Z_7 = AN95X + t148;
+        const double dAN94Z_8 = dAN95Z_8 + t155;
+        const double dAN94Z_9 = D5*dAF94Y_9 + dAN95Z_9;
+        const double dAN91Z_5 = S4*t75 - t76;
+        const double dAN91Z_7 = -C4*dAN94Y_7 - S4*dAN94X_7 - t150;
+        const double dAN91Z_8 = -C4*dAN94Y_8 - S4*dAN94X_8 - t156;
+        const double dAN91Z_9 = -C4*dAN94Y_9 + D2*dAF95Z_9 - S4*dAN94X_9;
+        const double t157 = (0.5)*dJC1ZZ_2;
+        const double t158 = (0.5)*dJC1ZZ_3;
+        const double t159 = (0.5)*dJC1ZZ_4;
+        const double t160 = (0.5)*dJC1ZZ_5;
+        const double CC11 = dJC1ZZ_7*t161 + dJC1ZZ_8*t162 + dJC1ZZ_9*t163 + qd_[1][l]*t157 + qd_[2][l]*t158 + qd_[3][l]*t159 + qd_[4][l]*t160;
+        const double t164 = AN31X*qd_[2][l];
+        const double t165 = -qd_[0][l]*t157;
+        const double CC12 = -AN21X*qd_[1][l] - t164 - t165;
+        const double t166 = -qd_[0][l]*t158;
+        const double CC13 = -AN31X*qd_[1][l] - t164 - t166;
+        const double t167 = -AN51X*qd_[4][l];
+        const double t168 = qd_[0][l]*t159;
+        const double t169 = -AN71X + dJC1YZ_7;
+        const double t170 = -AN81X + dJC1YZ_8;
+        const double t171 = -AN91X + dJC1YZ_9;
+        const double CC14 = -AN41X*qd_[3][l] + t161*t169 + t162*t170 + t163*t171 + t167 + t168;
+        const double t172 = qd_[0][l]*t160;
+        const double t173 = dAN51Z_7 + dAN71Z_5;
+        const double t174 = dAN51Z_8 + dAN81Z_5;
+        const double t175 = dAN51Z_9 + dAN91Z_5;
+        const double CC15 = -AN51X*qd_[3][l] + t161*t173 + t162*t174 + t163*t175 + t167 + t172;
+        const double t177 = dJC1ZZ_7*t176;
+        const double t179 = dAN71Z_8 + dAN81Z_7;
+        const double t180 = dAN71Z_9 + dAN91Z_7;
+        const double CC16 = dAN71Z_7*qd_[5][l] + t162*t179 + t163*t180 + t169*t181 + t173*t178 + t177;
+        const double t182 = dJC1ZZ_8*t176;
+        const double t183 = dAN81Z_9 + dAN91Z_8;
+        const double CC17 = dAN81Z_8*qd_[6][l] + t161*t179 + t163*t183 + t170*t181 + t174*t178 + t182;
+        const double t184 = dJC1ZZ_9*t176;
+        const double CC18 = dAN91Z_9*qd_[7][l] + t161*t180 + t162*t183 + t171*t181 + t175*t178 + t184;
+        const double t185 = -0.5*t132;
+        const double CC22 = qd_[2][l]*t185;
+        const double t186 = qd_[1][l]*t185;
+        const double CC23 = -qd_[2][l]*t55 + t186;
+        const double t187 = AN71X + dJC1YZ_7;
+        const double t188 = AN81X + dJC1YZ_8;
+        const double t189 = AN91X + dJC1YZ_9;
+        const double CC41 = t161*t187 + t162*t188 + t163*t189 - t168;
+        const double CC44 = dJC4ZZ_7*t161 + dJC4ZZ_8*t162 + dJC4ZZ_9*t163 - t123*t178;
+        const double t190 = -t123*t181;
+        const double t191 = dAN54Z_7 + t124;
+        const double t192 = dAN54Z_8 + t126;
+        const double t193 = dAN54Z_9 + t128;
+        const double CC45 = -qd_[4][l]*t43 + t161*t191 + t162*t192 + t163*t193 + t190;
+        const double t194 = dJC4ZZ_7*t181;
+        const double t195 = dAN74Z_8 + dAN84Z_7;
+        const double t196 = dAN74Z_9 + dAN94Z_7;
+        const double CC46 = dAN74Z_7*qd_[5][l] + t162*t195 + t163*t196 + t176*t187 + t178*t191 + t194;
+        const double t197 = dJC4ZZ_8*t181;
+        const double t198 = dAN84Z_9 + dAN94Z_8;
+        const double CC47 = dAN84Z_8*qd_[6][l] + t161*t195 + t163*t198 + t176*t188 + t178*t192 + t197;
+        const double t199 = dJC4ZZ_9*t181;
+        const double CC48 = dAN94Z_9*qd_[7][l] + t161*t196 + t162*t198 + t176*t189 + t178*t193 + t199;
+        const double t200 = dAN51Z_7 - dAN71Z_5;
+        const double t201 = dAN51Z_8 - dAN81Z_5;
+        const double t202 = dAN51Z_9 - dAN91Z_5;
+        const double CC51 = t161*t200 + t162*t201 + t163*t202 - t172;
+        const double t203 = dAN54Z_7 - t124;
+        const double t204 = dAN54Z_8 - t126;
+        const double t205 = dAN54Z_9 - t128;
+        const double CC54 = t161*t203 + t162*t204 + t163*t205 - t190;
+        const double CC55 = dJC5ZZ_7*t161 + dJC5ZZ_8*t162 + dJC5ZZ_9*t163;
+        const double t206 = dJC5ZZ_7*t178;
+        const double t207 = AN85X - dJC5YZ_8;
+        const double t208 = AN95X - dJC5YZ_9;
+        const double CC56 = -qd_[5][l]*t31 + t162*t207 + t163*t208 + t176*t200 + t181*t203 + t206;
+        const double t209 = dJC5ZZ_8*t178;
+        const double t210 = dAN85Z_9 + dAN95Z_8;
+        const double CC57 = dAN85Z_8*qd_[6][l] + t161*t207 + t163*t210 + t176*t201 + t181*t204 + t209;
+        const double t211 = dJC5ZZ_9*t178;
+        const double CC58 = dAN95Z_9*qd_[7][l] + t161*t208 + t162*t210 + t176*t202 + t181*t205 + t211;
+        const double t213 = dAN71Z_8 - dAN81Z_7;
+        const double t214 = dAN71Z_9 - dAN91Z_7;
+        const double CC61 = t162*t213 + t163*t214 - t177 - t178*t200 - t181*t187;
+        const double t217 = dAN74Z_8 - dAN84Z_7;
+        const double t218 = dAN74Z_9 - dAN94Z_7;
+        const double CC64 = t162*t217 + t163*t218 - t176*t187 - t178*t203 - t194;
+        const double t219 = AN85X + dJC5YZ_8;
+        const double t221 = AN95X + dJC5YZ_9;
+        const double CC65 = -t162*t219 - t163*t221 - t176*t200 - t181*t203 - t206;
+        const double CC66 = dJC7ZZ_8*t162 + dJC7ZZ_9*t163;
+        const double t223 = dJC7ZZ_8*t161;
+        const double t224 = -AN97X + dJC7YZ_9;
+        const double CC67 = -qd_[6][l]*t18 + t163*t224 + t176*t213 - t178*t219 + t181*t217 + t223;
+        const double t225 = dJC7ZZ_9*t161;
+        const double CC68 = dAN97Z_9*qd_[7][l] + t162*t224 + t176*t214 - t178*t221 + t181*t218 + t225;
+        const double t228 = dAN81Z_9 - dAN91Z_8;
+        const double CC71 = -t161*t213 + t163*t228 - t178*t201 - t181*t188 - t182;
+        const double t232 = dAN84Z_9 - dAN94Z_8;
+        const double CC74 = -t161*t217 + t163*t232 - t176*t188 - t178*t204 - t197;
+        const double t233 = dAN85Z_9 - dAN95Z_8;
+        const double CC75 = t161*t219 + t163*t233 - t176*t201 - t181*t204 - t209;
+        const double t234 = AN97X + dJC7YZ_9;
+        const double CC76 = t163*t234 - t176*t213 + t178*t219 - t181*t217 - t223;
+        const double CC77 = dJC8ZZ_9*t163;
+        const double t235 = dJC8ZZ_9*t162;
+        const double CC78 = AN98X*qd_[7][l] + t161*t234 + t176*t228 + t178*t233 + t181*t232 + t235;
+        const double CC81 = -t161*t214 - t162*t228 - t178*t202 - t181*t189 - t184;
+        const double CC84 = -t161*t218 - t162*t232 - t176*t189 - t178*t205 - t199;
+        const double CC85 = t161*t221 - t162*t233 - t176*t202 - t181*t205 - t211;
+        const double CC86 = -t162*t234 - t176*t214 + t178*t221 - t181*t218 - t225;
+        const double CC87 = -t161*t234 - t176*t228 - t178*t233 - t181*t232 - t235;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = CC13;
+        C_[3][l] = CC14;
+        C_[4][l] = CC15;
+        C_[5][l] = CC16;
+        C_[6][l] = CC17;
+        C_[7][l] = CC18;
+        C_[8][l] = t165;
+        C_[9][l] = CC22;
+        C_[10][l] = CC23;
+        C_[11][l] = 0;
+        C_[12][l] = 0;
+        C_[13][l] = 0;
+        C_[14][l] = 0;
+        C_[15][l] = 0;
+        C_[16][l] = t166;
+        C_[17][l] = -t186;
+        C_[18][l] = 0;
+        C_[19][l] = 0;
+        C_[20][l] = 0;
+        C_[21][l] = 0;
+        C_[22][l] = 0;
+        C_[23][l] = 0;
+        C_[24][l] = CC41;
+        C_[25][l] = 0;
+        C_[26][l] = 0;
+        C_[27][l] = CC44;
+        C_[28][l] = CC45;
+        C_[29][l] = CC46;
+        C_[30][l] = CC47;
+        C_[31][l] = CC48;
+        C_[32][l] = CC51;
+        C_[33][l] = 0;
+        C_[34][l] = 0;
+        C_[35][l] = CC54;
+        C_[36][l] = CC55;
+        C_[37][l] = CC56;
+        C_[38][l] = CC57;
+        C_[39][l] = CC58;
+        C_[40][l] = CC61;
+        C_[41][l] = 0;
+        C_[42][l] = 0;
+        C_[43][l] = CC64;
+        C_[44][l] = CC65;
+        C_[45][l] = CC66;
+        C_[46][l] = CC67;
+        C_[47][l] = CC68;
+        C_[48][l] = CC71;
+        C_[49][l] = 0;
+        C_[50][l] = 0;
+        C_[51][l] = CC74;
+        C_[52][l] = CC75;
+        C_[53][l] = CC76;
+        C_[54][l] = CC77;
+        C_[55][l] = CC78;
+        C_[56][l] = CC81;
+        C_[57][l] = 0;
+        C_[58][l] = 0;
+        C_[59][l] = CC84;
+        C_[60][l] = CC85;
+        C_[61][l] = CC86;
+        C_[62][l] = CC87;
+        C_[63][l] = 0;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 64; ++j)
+            C[64 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void palletizer_coriolis_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double base[69], double *PALLETIZER_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_coriolis_lanes(q + (long)k * 8, qd + (long)k * 8, base, C + (long)k * 64))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_coriolis(q + (long)i * 8, qd + (long)i * 8, base, C + (long)i * 64);
+#endif
+    for (; k < count; ++k)
         palletizer_coriolis(q + (long)k * 8, qd + (long)k * 8, base, C + (long)k * 64);
 }
 
@@ -4191,10 +8390,332 @@ void palletizer_h(const double q[8], const double qd[8], const double base[69], 
     H[7] = GAM9;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_h on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_h_lanes(const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT H)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double qd_[8][PALLETIZER_LANES];
+    double H_[8][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qd_[j][l] = qd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double W53 = qd_[3][l] + qd_[4][l];
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double TRA4_ = q_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S7 = TR4_.s;
+        const double C7 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S8 = TR5_.s;
+        const double C8 = TR5_.c;
+        const double TRA6_ = q_[7][l];
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S9 = TR6_.s;
+        const double C9 = TR6_.c;
+        const double WI21 = -C2*qd_[0][l];
+        const double WI22 = S2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double t1 = D2*DV133;
+        const double VP21 = C2*grav[0] + S2*t1;
+        const double VP22 = C2*t1 - grav[0]*S2;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double t2 = DV212*LC + VP22;
+        const double t3 = LC*U211 + VP21;
+        const double VP31 = -C3*t2 + S3*t3;
+        const double VP32 = C3*t3 + S3*t2;
+        const double VP33 = LC*U231;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = WI42*qd_[3][l];
+        const double WP42 = -WI41*qd_[3][l];
+        const double VP41 = -C4*t1 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t1;
+        const double WI51 = C5*WI41 + S5*WI42;
+        const double WI52 = C5*WI42 - S5*WI41;
+        const double WP51 = C5*WP41 + S5*WP42 + WI52*qd_[4][l];
+        const double WP52 = C5*WP42 - S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double U411 = -DV422 - DV433;
+        const double U431 = -2*WP42;
+        const double U432 = 2*WP41;
+        const double t4 = D5*U411 + VP41;
+        const double t5 = D5*DV412 + VP42;
+        const double VP51 = C5*t4 + S5*t5;
+        const double VP52 = C5*t5 - S5*t4;
+        const double VP53 = D5*U431;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U513 = DV513 + WP52;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qd_[5][l];
+        const double WP71 = C7*WP51 + WI72*qd_[5][l];
+        const double WP72 = -S7*WP51 - WI71*qd_[5][l];
+        const double t7 = D7*U511 - DV512*RL7 + VP51;
+        const double t8 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t7 + S7*t8;
+        const double VP72 = C7*t8 - S7*t7;
+        const double VP73 = -D7*DV512 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qd_[6][l];
+        const double WP81 = C8*WP71 + S8*WP52 + WI82*qd_[6][l];
+        const double WP82 = C8*WP52 - S8*WP71 - WI81*qd_[6][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double W93 = -WI82 + qd_[7][l];
+        const double WP91 = C9*WP81 + S9*WP72 + WI92*qd_[7][l];
+        const double WP92 = C9*WP72 - S9*WP81 - WI91*qd_[7][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
+        const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = DV312*base[18] + base[17]*U311;
+        const double F32 = DV312*base[17] + base[18]*U322;
+        const double F33 = base[17]*U331 + base[18]*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV312*base[14] + DV323*base[16] + base[18]*VP33 - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] - DV312*base[15] + DV313*(base[12] - base[16]) - base[17]*VP33 + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14];
+        const double F43 = base[26]*U431 + base[27]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[24] + DV412*base[23] - U431*base[22] + WP41*(base[21] + base[25]);
+        const double No42 = DU42*base[23] - DV412*base[24] + U432*base[22] - WP42*(base[21] - base[25]);
+        const double No43 = DU43*base[22] - DV412*base[21] + base[26]*VP42 - base[27]*VP41;
+        const double F51 = DV512*base[36] + base[35]*U511;
+        const double F52 = DV512*base[35] + base[36]*U522;
+        const double F53 = base[35]*U531 + base[36]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[33] + DV512*base[32] + DV523*base[34] + base[36]*VP53 - U531*base[31] + WP51*base[30];
+        const double No52 = DU52*base[32] - DV512*base[33] + DV513*(base[30] - base[34]) - base[35]*VP53 + U532*base[31];
+        const double No53 = DU53*base[31] - DV512*base[30] + base[35]*VP52 - base[36]*VP51 + U513*base[33] - U523*base[32];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 + WP52;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 - WP52;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = base[44]*U711 + base[45]*U712;
+        const double F72 = base[44]*U721 + base[45]*U722;
+        const double F73 = base[44]*U731 + base[45]*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*base[42] + DV723*base[43] + base[45]*VP73 + U721*base[41] - U731*base[40] + WP71*base[39];
+        const double No72 = DU72*base[41] + DV713*(base[39] - base[43]) - base[44]*VP73 - U712*base[42] + U732*base[40];
+        const double No73 = DU73*base[40] - DV712*base[39] + base[44]*VP72 - base[45]*VP71 + U713*base[42] - U723*base[41] - WP52*base[43];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV813 = W83*WI81;
+        const double DV822 = WI82*WI82;
+        const double DV823 = W83*WI82;
+        const double DV833 = W83*W83;
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - WP72;
+        const double U813 = DV813 + WP82;
+        const double U821 = DV812 + WP72;
+        const double U822 = -DV811 - DV833;
+        const double U823 = DV823 - WP81;
+        const double U831 = DV813 - WP82;
+        const double U832 = DV823 + WP81;
+        const double F81 = base[54]*U811 + base[55]*U812;
+        const double F82 = base[54]*U821 + base[55]*U822;
+        const double F83 = base[54]*U831 + base[55]*U832;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = DU81*base[52] + DV823*base[53] + base[55]*VP72 + U821*base[51] - U831*base[50] + WP81*base[49];
+        const double No82 = DU82*base[51] + DV813*(base[49] - base[53]) - base[54]*VP72 - U812*base[52] + U832*base[50];
+        const double No83 = DU83*base[50] - DV812*base[49] + base[54]*VP82 - base[55]*VP81 + U813*base[52] - U823*base[51] + WP72*base[53];
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U911 = -DV922 - DV933;
+        const double U912 = DV912 + WP82;
+        const double U913 = DV913 + WP92;
+        const double U921 = DV912 - WP82;
+        const double U922 = -DV911 - DV933;
+        const double U923 = DV923 - WP91;
+        const double U931 = DV913 - WP92;
+        const double U932 = DV923 + WP91;
+        const double F91 = base[64]*U911 + base[65]*U912;
+        const double F92 = base[64]*U921 + base[65]*U922;
+        const double F93 = base[64]*U931 + base[65]*U932;
+        const double DU91 = DV922 - DV933;
+        const double DU92 = -DV911 + DV933;
+        const double DU93 = DV911 - DV922;
+        const double No91 = DU91*base[62] + DV923*base[63] - base[65]*VP82 + U921*base[61] - U931*base[60] + WP91*base[59];
+        const double No92 = DU92*base[61] + DV913*(base[59] - base[63]) + base[64]*VP82 - U912*base[62] + U932*base[60];
+        const double No93 = DU93*base[60] - DV912*base[59] + base[64]*VP92 - base[65]*VP91 + U913*base[62] - U923*base[61] - WP82*base[63];
+        const double FDI91 = C9*F91 - F92*S9;
+        const double FDI93 = C9*F92 + F91*S9;
+        const double E81 = F81 + FDI91;
+        const double E82 = F82 - F93;
+        const double E83 = F83 + FDI93;
+        const double N81 = C9*No91 + No81 - No92*S9;
+        const double N82 = No82 - No93;
+        const double N83 = C9*No92 + No83 + No91*S9;
+        const double FDI81 = C8*E81 - E82*S8;
+        const double FDI83 = -C8*E82 - E81*S8;
+        const double E71 = F71 + FDI81;
+        const double E72 = E83 + F72;
+        const double E73 = F73 + FDI83;
+        const double N71 = C8*N81 - N82*S8 + No71;
+        const double N72 = N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI71 = C7*E71 - E72*S7;
+        const double FDI73 = C7*E72 + E71*S7;
+        const double E51 = F51 + FDI71;
+        const double E52 = -E73 + F52;
+        const double E53 = F53 + FDI73;
+        const double N51 = C7*N71 - FDI73*RL7 - N72*S7 + No51;
+        const double N52 = -D7*FDI73 - N73 + No52;
+        const double N53 = C7*N72 - D7*E73 + FDI71*RL7 + N71*S7 + No53;
+        const double FDI52 = C5*E52 + E51*S5;
+        const double E43 = E53 + F43;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = C5*N52 - D5*E53 + N51*S5 + No42;
+        const double N43 = D5*FDI52 + N53 + No43;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double E23 = F23 + F33;
+        const double N21 = C3*No32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - F33*LC + No22 + No32*S3;
+        const double N23 = FDI32*LC + No23 + No33;
+        const double N13 = -C2*N21 - C4*N42 + D2*(E23 + E43) + N22*S2 - N41*S4;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[19]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[20]*qd_[2][l] + No33;
+        const double GAM4 = base[28]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[29]*qd_[3][l] + N43;
+        const double GAM5 = base[37]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[38]*qd_[4][l] + N53;
+        const double GAM7 = base[47]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[48]*qd_[5][l] + N73;
+        const double GAM8 = base[57]*(((qd_[6][l]) > 0) - ((qd_[6][l]) < 0)) + base[58]*qd_[6][l] + N83;
+        const double GAM9 = base[67]*(((qd_[7][l]) > 0) - ((qd_[7][l]) < 0)) + base[68]*qd_[7][l] + No93;
+        H_[0][l] = GAM1;
+        H_[1][l] = GAM2;
+        H_[2][l] = GAM3;
+        H_[3][l] = GAM4;
+        H_[4][l] = GAM5;
+        H_[5][l] = GAM7;
+        H_[6][l] = GAM8;
+        H_[7][l] = GAM9;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            H[8 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void palletizer_h_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_h_lanes(q + (long)k * 8, qd + (long)k * 8, base, grav, H + (long)k * 8))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_h(q + (long)i * 8, qd + (long)i * 8, base, grav, H + (long)i * 8);
+#endif
+    for (; k < count; ++k)
         palletizer_h(q + (long)k * 8, qd + (long)k * 8, base, grav, H + (long)k * 8);
 }
 
@@ -4722,11 +9243,561 @@ int palletizer_ddm(const double q[8], const double qd[8], const double tau[8], c
     return 0;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_ddm on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_ddm_lanes(const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT tau, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT qdd)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double qd_[8][PALLETIZER_LANES];
+    double tau_[8][PALLETIZER_LANES];
+    double qdd_[8][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qd_[j][l] = qd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            tau_[j][l] = tau[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double W53 = qd_[3][l] + qd_[4][l];
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double TRA4_ = q_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S7 = TR4_.s;
+        const double C7 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S8 = TR5_.s;
+        const double C8 = TR5_.c;
+        const double TRA6_ = q_[7][l];
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S9 = TR6_.s;
+        const double C9 = TR6_.c;
+        const double A88 = base[66] + base[63];
+        const double WI21 = -C2*qd_[0][l];
+        const double WI22 = S2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double t1 = D2*DV133;
+        const double VP21 = C2*grav[0] + S2*t1;
+        const double VP22 = C2*t1 - grav[0]*S2;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double t2 = DV212*LC + VP22;
+        const double t3 = LC*U211 + VP21;
+        const double VP31 = -C3*t2 + S3*t3;
+        const double VP32 = C3*t3 + S3*t2;
+        const double VP33 = LC*U231;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = WI42*qd_[3][l];
+        const double WP42 = -WI41*qd_[3][l];
+        const double VP41 = -C4*t1 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t1;
+        const double WI51 = C5*WI41 + S5*WI42;
+        const double WI52 = C5*WI42 - S5*WI41;
+        const double WP51 = C5*WP41 + S5*WP42 + WI52*qd_[4][l];
+        const double WP52 = C5*WP42 - S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double U411 = -DV422 - DV433;
+        const double U431 = -2*WP42;
+        const double U432 = 2*WP41;
+        const double t4 = D5*U411 + VP41;
+        const double t5 = D5*DV412 + VP42;
+        const double VP51 = C5*t4 + S5*t5;
+        const double VP52 = C5*t5 - S5*t4;
+        const double VP53 = D5*U431;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U513 = DV513 + WP52;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qd_[5][l];
+        const double WP71 = C7*WP51 + WI72*qd_[5][l];
+        const double WP72 = -S7*WP51 - WI71*qd_[5][l];
+        const double t7 = D7*U511 - DV512*RL7 + VP51;
+        const double t8 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t7 + S7*t8;
+        const double VP72 = C7*t8 - S7*t7;
+        const double VP73 = -D7*DV512 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qd_[6][l];
+        const double WP81 = C8*WP71 + S8*WP52 + WI82*qd_[6][l];
+        const double WP82 = C8*WP52 - S8*WP71 - WI81*qd_[6][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double W93 = -WI82 + qd_[7][l];
+        const double WP91 = C9*WP81 + S9*WP72 + WI92*qd_[7][l];
+        const double WP92 = C9*WP72 - S9*WP81 - WI91*qd_[7][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
+        const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = DV312*base[18] + base[17]*U311;
+        const double F32 = DV312*base[17] + base[18]*U322;
+        const double F33 = base[17]*U331 + base[18]*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV312*base[14] + DV323*base[16] + base[18]*VP33 - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] - DV312*base[15] + DV313*(base[12] - base[16]) - base[17]*VP33 + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14];
+        const double F43 = base[26]*U431 + base[27]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[24] + DV412*base[23] - U431*base[22] + WP41*(base[21] + base[25]);
+        const double No42 = DU42*base[23] - DV412*base[24] + U432*base[22] - WP42*(base[21] - base[25]);
+        const double No43 = DU43*base[22] - DV412*base[21] + base[26]*VP42 - base[27]*VP41;
+        const double F51 = DV512*base[36] + base[35]*U511;
+        const double F52 = DV512*base[35] + base[36]*U522;
+        const double F53 = base[35]*U531 + base[36]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[33] + DV512*base[32] + DV523*base[34] + base[36]*VP53 - U531*base[31] + WP51*base[30];
+        const double No52 = DU52*base[32] - DV512*base[33] + DV513*(base[30] - base[34]) - base[35]*VP53 + U532*base[31];
+        const double No53 = DU53*base[31] - DV512*base[30] + base[35]*VP52 - base[36]*VP51 + U513*base[33] - U523*base[32];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 + WP52;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 - WP52;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = base[44]*U711 + base[45]*U712;
+        const double F72 = base[44]*U721 + base[45]*U722;
+        const double F73 = base[44]*U731 + base[45]*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*base[42] + DV723*base[43] + base[45]*VP73 + U721*base[41] - U731*base[40] + WP71*base[39];
+        const double No72 = DU72*base[41] + DV713*(base[39] - base[43]) - base[44]*VP73 - U712*base[42] + U732*base[40];
+        const double No73 = DU73*base[40] - DV712*base[39] + base[44]*VP72 - base[45]*VP71 + U713*base[42] - U723*base[41] - WP52*base[43];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV813 = W83*WI81;
+        const double DV822 = WI82*WI82;
+        const double DV823 = W83*WI82;
+        const double DV833 = W83*W83;
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - WP72;
+        const double U813 = DV813 + WP82;
+        const double U821 = DV812 + WP72;
+        const double U822 = -DV811 - DV833;
+        const double U823 = DV823 - WP81;
+        const double U831 = DV813 - WP82;
+        const double U832 = DV823 + WP81;
+        const double F81 = base[54]*U811 + base[55]*U812;
+        const double F82 = base[54]*U821 + base[55]*U822;
+        const double F83 = base[54]*U831 + base[55]*U832;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = DU81*base[52] + DV823*base[53] + base[55]*VP72 + U821*base[51] - U831*base[50] + WP81*base[49];
+        const double No82 = DU82*base[51] + DV813*(base[49] - base[53]) - base[54]*VP72 - U812*base[52] + U832*base[50];
+        const double No83 = DU83*base[50] - DV812*base[49] + base[54]*VP82 - base[55]*VP81 + U813*base[52] - U823*base[51] + WP72*base[53];
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U911 = -DV922 - DV933;
+        const double U912 = DV912 + WP82;
+        const double U913 = DV913 + WP92;
+        const double U921 = DV912 - WP82;
+        const double U922 = -DV911 - DV933;
+        const double U923 = DV923 - WP91;
+        const double U931 = DV913 - WP92;
+        const double U932 = DV923 + WP91;
+        const double F91 = base[64]*U911 + base[65]*U912;
+        const double F92 = base[64]*U921 + base[65]*U922;
+        const double F93 = base[64]*U931 + base[65]*U932;
+        const double DU91 = DV922 - DV933;
+        const double DU92 = -DV911 + DV933;
+        const double DU93 = DV911 - DV922;
+        const double No91 = DU91*base[62] + DV923*base[63] - base[65]*VP82 + U921*base[61] - U931*base[60] + WP91*base[59];
+        const double No92 = DU92*base[61] + DV913*(base[59] - base[63]) + base[64]*VP82 - U912*base[62] + U932*base[60];
+        const double No93 = DU93*base[60] - DV912*base[59] + base[64]*VP92 - base[65]*VP91 + U913*base[62] - U923*base[61] - WP82*base[63];
+        const double FDI91 = C9*F91 - F92*S9;
+        const double FDI93 = C9*F92 + F91*S9;
+        const double E81 = F81 + FDI91;
+        const double E82 = F82 - F93;
+        const double E83 = F83 + FDI93;
+        const double N81 = C9*No91 + No81 - No92*S9;
+        const double N82 = No82 - No93;
+        const double N83 = C9*No92 + No83 + No91*S9;
+        const double FDI81 = C8*E81 - E82*S8;
+        const double FDI83 = -C8*E82 - E81*S8;
+        const double E71 = F71 + FDI81;
+        const double E72 = E83 + F72;
+        const double E73 = F73 + FDI83;
+        const double N71 = C8*N81 - N82*S8 + No71;
+        const double N72 = N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI71 = C7*E71 - E72*S7;
+        const double FDI73 = C7*E72 + E71*S7;
+        const double E51 = F51 + FDI71;
+        const double E52 = -E73 + F52;
+        const double E53 = F53 + FDI73;
+        const double N51 = C7*N71 - FDI73*RL7 - N72*S7 + No51;
+        const double N52 = -D7*FDI73 - N73 + No52;
+        const double N53 = C7*N72 - D7*E73 + FDI71*RL7 + N71*S7 + No53;
+        const double FDI52 = C5*E52 + E51*S5;
+        const double E43 = E53 + F43;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = C5*N52 - D5*E53 + N51*S5 + No42;
+        const double N43 = D5*FDI52 + N53 + No43;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double E23 = F23 + F33;
+        const double N21 = C3*No32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - F33*LC + No22 + No32*S3;
+        const double N23 = FDI32*LC + No23 + No33;
+        const double N13 = -C2*N21 - C4*N42 + D2*(E23 + E43) + N22*S2 - N41*S4;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[19]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[20]*qd_[2][l] + No33;
+        const double GAM4 = base[28]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[29]*qd_[3][l] + N43;
+        const double GAM5 = base[37]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[38]*qd_[4][l] + N53;
+        const double GAM7 = base[47]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[48]*qd_[5][l] + N73;
+        const double GAM8 = base[57]*(((qd_[6][l]) > 0) - ((qd_[6][l]) < 0)) + base[58]*qd_[6][l] + N83;
+        const double GAM9 = base[67]*(((qd_[7][l]) > 0) - ((qd_[7][l]) < 0)) + base[68]*qd_[7][l] + No93;
+        const double AS9X = C9*base[64] - base[65]*S9;
+        const double AS9Z = C9*base[65] + base[64]*S9;
+        const double t20 = S9*base[60];
+        const double t21 = C9*t20;
+        const double t22 = C9*base[59] - t20;
+        const double JC8XX = C9*t22 + base[49] - t21;
+        const double t23 = S9*base[62];
+        const double t24 = C9*base[61];
+        const double JC8XY = base[50] + t23 - t24;
+        const double JC8XZ = C9*C9*base[60] + S9*t22 + base[51];
+        const double t25 = C9*base[62] + S9*base[61];
+        const double JC8YZ = base[52] - t25;
+        const double JC8ZZ = S9*(C9*base[60] + S9*base[59]) + base[53] + t21;
+        const double MSC8X = AS9X + base[54];
+        const double AS8X = C8*MSC8X - base[55]*S8;
+        const double AS8Z = -C8*base[55] - MSC8X*S8;
+        const double t26 = JC8XY*S8;
+        const double t27 = C8*JC8XX - t26;
+        const double t28 = C8*JC8XY;
+        const double t29 = S8*base[63];
+        const double t30 = t28 - t29;
+        const double JC7XX = C8*t27 - S8*t30 + base[39];
+        const double t31 = C8*JC8XZ - JC8YZ*S8;
+        const double JC7XY = base[40] + t31;
+        const double JC7XZ = -C8*t30 - S8*t27 + base[41];
+        const double t32 = C8*JC8YZ + JC8XZ*S8;
+        const double JC7YZ = base[42] - t32;
+        const double t33 = C8*base[63];
+        const double JC7ZZ = -C8*(-t26 - t33) - S8*(-JC8XX*S8 - t28) + base[43];
+        const double MSC7X = AS8X + base[44];
+        const double MSC7Y = AS9Z + base[45];
+        const double AS7X = C7*MSC7X - MSC7Y*S7;
+        const double AS7Z = C7*MSC7Y + MSC7X*S7;
+        const double t34 = 2*AS8Z*RL7;
+        const double t35 = JC7XY*S7;
+        const double t36 = C7*JC7XX - t35;
+        const double t37 = C7*JC7XY;
+        const double t38 = JC8ZZ*S7;
+        const double t39 = t37 - t38;
+        const double JC5XX = C7*t36 - S7*t39 + base[30] + t34;
+        const double t40 = AS7X*RL7 - C7*JC7XZ + JC7YZ*S7;
+        const double JC5XY = AS8Z*D7 + base[31] + t40;
+        const double JC5XZ = -AS7Z*D7 + C7*t39 + S7*t36 + base[32];
+        const double t41 = AS7X*D7;
+        const double t42 = 2*t41;
+        const double JC5YY = JC7ZZ + t42;
+        const double t43 = AS7Z*RL7;
+        const double t44 = C7*JC7YZ;
+        const double t45 = JC7XZ*S7;
+        const double JC5YZ = base[33] + t43 - t44 - t45;
+        const double t46 = C7*JC8ZZ;
+        const double JC5ZZ = C7*(t35 + t46) + S7*(JC7XX*S7 + t37) + base[34] + t34 + t42;
+        const double MSC5X = AS7X + base[35];
+        const double MSC5Y = -AS8Z + base[36];
+        const double AS5X = C5*MSC5X - MSC5Y*S5;
+        const double AS5Y = C5*MSC5Y + MSC5X*S5;
+        const double t47 = JC5XY*S5;
+        const double t48 = C5*JC5XX - t47;
+        const double t49 = C5*JC5XY;
+        const double t50 = -JC5YY*S5 + t49;
+        const double JC4XX = C5*t48 - S5*t50 + base[21];
+        const double JC4XY = -AS5Y*D5 + C5*t50 + S5*t48 + base[22];
+        const double t51 = JC5YZ*S5;
+        const double JC4XZ = -AS7Z*D5 + C5*JC5XZ + base[23] - t51;
+        const double t52 = AS5X*D5;
+        const double t53 = 2*t52;
+        const double JC4YY = C5*(C5*JC5YY + t47) + S5*(JC5XX*S5 + t49) + t53;
+        const double t54 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = base[24] + t54;
+        const double JC4ZZ = JC5ZZ + base[25] + t53;
+        const double MSC4X = AS5X + base[26];
+        const double MSC4Y = AS5Y + base[27];
+        const double AS3X = C3*base[18] + base[17]*S3;
+        const double AS3Y = -C3*base[17] + base[18]*S3;
+        const double t55 = C3*base[13];
+        const double t56 = S3*t55;
+        const double t57 = S3*base[12] + t55;
+        const double JC2XX = S3*t57 + base[3] + t56;
+        const double JC2XY = -AS3Y*LC - C3*t57 + S3*S3*base[13] + base[4];
+        const double t58 = C3*base[15] + S3*base[14];
+        const double JC2XZ = base[5] + t58;
+        const double JC2YY = 2*AS3X*LC - C3*(-C3*base[12] + S3*base[13]) - t56;
+        const double t59 = C3*base[14];
+        const double JC2YZ = S3*base[15] + base[6] - t59;
+        const double t60 = AS3X*LC;
+        const double JC2ZZ = base[16] + base[7] + 2*t60;
+        const double MSC2X = AS3X + base[8];
+        const double MSC2Y = AS3Y + base[9];
+        const double AS2X = -C2*MSC2Y - MSC2X*S2;
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double t82 = AS2X + AS4X;
+        const double JC1ZZ = -C2*(-C2*JC2XX + JC2XY*S2) - C4*(-C4*JC4YY - JC4XY*S4) + 2*D2*t82 + S2*(-C2*JC2XY + JC2YY*S2) - S4*(-C4*JC4XY - JC4XX*S4) + base[0];
+        bad_ |= !(fabs(JC1ZZ) > PALLETIZER_SINGULAR_EPS);
+        const double AN21Z = -C2*JC2XZ + JC2YZ*S2;
+        const double AN32Y = S3*base[15] - t59;
+        const double AN32Z = base[16] + t60;
+        const double AN31Z = AN32Y*S2 - C2*t58;
+        const double AN41Z = -C4*JC4YZ - JC4XZ*S4;
+        const double AN54X = C5*JC5XZ - t51;
+        const double AN54Z = JC5ZZ + t52;
+        const double AN51Z = -AN54X*S4 - C4*t54;
+        const double AN75Y = -JC7ZZ - t41;
+        const double AN75Z = -t43 + t44 + t45;
+        const double AF74Y = -AS7Z*S5;
+        const double AN74X = -AN75Y*S5 - C5*t40;
+        const double AN74Y = AN75Y*C5 - AS7X*D5 - S5*t40;
+        const double AN74Z = AF74Y*D5 + AN75Z;
+        const double AN71Z = -AN74X*S4 - AN74Y*C4 + AS7X*D2;
+        const double AF85X = AS8Z*C7;
+        const double AF85Z = AS8Z*S7;
+        const double AN85X = -AF85Z*RL7 + C7*t31 - t38;
+        const double AN85Y = -AF85Z*D7 + t32;
+        const double AN85Z = AF85X*RL7 + AS8X*D7 + S7*t31 + t46;
+        const double AF84Y = AF85X*S5 + AS8X*C5;
+        const double AN84X = AN85X*C5 - AN85Y*S5;
+        const double AN84Y = -AF85Z*D5 + AN85X*S5 + AN85Y*C5;
+        const double AN84Z = AF84Y*D5 + AN85Z;
+        const double AN81Z = AF85Z*D2 - AN84X*S4 - AN84Y*C4;
+        const double AN98X = -t23 + t24;
+        const double AF97X = -AS9Z*C8;
+        const double AF97Z = AS9Z*S8;
+        const double AN97X = AN98X*C8 + t29;
+        const double AN97Z = -AN98X*S8 + t33;
+        const double AF95X = AF97X*C7 - AS9X*S7;
+        const double AF95Z = AF97X*S7 + AS9X*C7;
+        const double AN95X = -AF95Z*RL7 + AN97X*C7 - S7*t25;
+        const double AN95Y = -AF95Z*D7 - AN97Z;
+        const double AN95Z = AF95X*RL7 - AF97Z*D7 + AN97X*S7 + C7*t25;
+        const double AF94Y = AF95X*S5 - AF97Z*C5;
+        const double AN94X = AN95X*C5 - AN95Y*S5;
+        const double AN94Y = -AF95Z*D5 + AN95X*S5 + AN95Y*C5;
+        const double AN94Z = AF94Y*D5 + AN95Z;
+        const double AN91Z = AF95Z*D2 - AN94X*S4 - AN94Y*C4;
+        const double A66 = base[46] + JC7ZZ;
+        const double A77 = base[56] + JC8ZZ;
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = AN21Z*DI1;
+        const double L31 = AN31Z*DI1;
+        const double L41 = AN41Z*DI1;
+        const double L51 = AN51Z*DI1;
+        const double L61 = AN71Z*DI1;
+        const double L71 = AN81Z*DI1;
+        const double L81 = AN91Z*DI1;
+        const double DL2 = -JC1ZZ*L21*L21 + JC2ZZ;
+        bad_ |= !(fabs(DL2) > PALLETIZER_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double t62 = JC1ZZ*L31;
+        const double L32 = DI2*(AN32Z - L21*t62);
+        const double t63 = JC1ZZ*L41;
+        const double t64 = DI2*L21;
+        const double L42 = -t63*t64;
+        const double t65 = JC1ZZ*L51;
+        const double L52 = -t64*t65;
+        const double t66 = JC1ZZ*L61;
+        const double L62 = -t64*t66;
+        const double t67 = JC1ZZ*L71;
+        const double L72 = -t64*t67;
+        const double L82 = -JC1ZZ*L81*t64;
+        const double DL3 = -DL2*L32*L32 - JC1ZZ*L31*L31 + base[16];
+        bad_ |= !(fabs(DL3) > PALLETIZER_SINGULAR_EPS);
+        const double DI3 = 1.0/DL3;
+        const double t68 = DL2*L32;
+        const double L43 = DI3*(-L41*t62 - L42*t68);
+        const double L53 = DI3*(-L51*t62 - L52*t68);
+        const double L63 = DI3*(-L61*t62 - L62*t68);
+        const double L73 = DI3*(-L71*t62 - L72*t68);
+        const double L83 = DI3*(-L81*t62 - L82*t68);
+        const double DL4 = -DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41 + JC4ZZ;
+        bad_ |= !(fabs(DL4) > PALLETIZER_SINGULAR_EPS);
+        const double DI4 = 1.0/DL4;
+        const double t69 = DL2*L42;
+        const double t70 = DL3*L43;
+        const double L54 = DI4*(AN54Z - L51*t63 - L52*t69 - L53*t70);
+        const double L64 = DI4*(AN74Z - L61*t63 - L62*t69 - L63*t70);
+        const double L74 = DI4*(AN84Z - L71*t63 - L72*t69 - L73*t70);
+        const double L84 = DI4*(AN94Z - L81*t63 - L82*t69 - L83*t70);
+        const double DL5 = -DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51 + JC5ZZ;
+        bad_ |= !(fabs(DL5) > PALLETIZER_SINGULAR_EPS);
+        const double DI5 = 1.0/DL5;
+        const double t71 = DL2*L52;
+        const double t72 = DL3*L53;
+        const double t73 = DL4*L54;
+        const double L65 = DI5*(AN75Z - L61*t65 - L62*t71 - L63*t72 - L64*t73);
+        const double L75 = DI5*(AN85Z - L71*t65 - L72*t71 - L73*t72 - L74*t73);
+        const double L85 = DI5*(AN95Z - L81*t65 - L82*t71 - L83*t72 - L84*t73);
+        const double DL6 = A66 - DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61;
+        bad_ |= !(fabs(DL6) > PALLETIZER_SINGULAR_EPS);
+        const double DI6 = 1.0/DL6;
+        const double t74 = DL2*L62;
+        const double t75 = DL3*L63;
+        const double t76 = DL4*L64;
+        const double t77 = DL5*L65;
+        const double L76 = DI6*(-L71*t66 - L72*t74 - L73*t75 - L74*t76 - L75*t77 - t32);
+        const double L86 = DI6*(AN97Z - L81*t66 - L82*t74 - L83*t75 - L84*t76 - L85*t77);
+        const double DL7 = A77 - DL2*L72*L72 - DL3*L73*L73 - DL4*L74*L74 - DL5*L75*L75 - DL6*L76*L76 - JC1ZZ*L71*L71;
+        bad_ |= !(fabs(DL7) > PALLETIZER_SINGULAR_EPS);
+        const double DI7 = 1.0/DL7;
+        const double L87 = DI7*(-DL2*L72*L82 - DL3*L73*L83 - DL4*L74*L84 - DL5*L75*L85 - DL6*L76*L86 - L81*t67 + t25);
+        const double DL8 = A88 - DL2*L82*L82 - DL3*L83*L83 - DL4*L84*L84 - DL5*L85*L85 - DL6*L86*L86 - DL7*L87*L87 - JC1ZZ*L81*L81;
+        bad_ |= !(fabs(DL8) > PALLETIZER_SINGULAR_EPS);
+        const double DI8 = 1.0/DL8;
+        const double R1 = -GAM1 + tau_[0][l];
+        const double R2 = -GAM2 + tau_[1][l];
+        const double R3 = -GAM3 + tau_[2][l];
+        const double R4 = -GAM4 + tau_[3][l];
+        const double R5 = -GAM5 + tau_[4][l];
+        const double R6 = -GAM7 + tau_[5][l];
+        const double R7 = -GAM8 + tau_[6][l];
+        const double R8 = -GAM9 + tau_[7][l];
+        const double Y2 = -L21*R1 + R2;
+        const double Y3 = -L31*R1 - L32*Y2 + R3;
+        const double Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4;
+        const double Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5;
+        const double Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6;
+        const double Y7 = -L71*R1 - L72*Y2 - L73*Y3 - L74*Y4 - L75*Y5 - L76*Y6 + R7;
+        const double Y8 = -L81*R1 - L82*Y2 - L83*Y3 - L84*Y4 - L85*Y5 - L86*Y6 - L87*Y7 + R8;
+        const double QDD8 = DI8*Y8;
+        const double QDD7 = DI7*Y7 - L87*QDD8;
+        const double QDD6 = DI6*Y6 - L76*QDD7 - L86*QDD8;
+        const double QDD5 = DI5*Y5 - L65*QDD6 - L75*QDD7 - L85*QDD8;
+        const double QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6 - L74*QDD7 - L84*QDD8;
+        const double QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6 - L73*QDD7 - L83*QDD8;
+        const double QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6 - L72*QDD7 - L82*QDD8;
+        const double QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6 - L71*QDD7 - L81*QDD8;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+        qdd_[3][l] = QDD4;
+        qdd_[4][l] = QDD5;
+        qdd_[5][l] = QDD6;
+        qdd_[6][l] = QDD7;
+        qdd_[7][l] = QDD8;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qdd[8 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int palletizer_ddm_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT tau, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_ddm_lanes(q + (long)k * 8, qd + (long)k * 8, tau + (long)k * 8, base, grav, qdd + (long)k * 8))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                singular += palletizer_ddm(q + (long)i * 8, qd + (long)i * 8, tau + (long)i * 8, base, grav, qdd + (long)i * 8);
+#endif
+    for (; k < count; ++k)
         singular += palletizer_ddm(q + (long)k * 8, qd + (long)k * 8, tau + (long)k * 8, base, grav, qdd + (long)k * 8);
     return singular;
 }
@@ -5784,10 +10855,1091 @@ void palletizer_regressor(const double q[8], const double qd[8], const double qd
     Phi[551] = qd[7];
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_regressor on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_regressor_lanes(const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double grav[1], double *PALLETIZER_RESTRICT Phi)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double q_[8][PALLETIZER_LANES];
+    double qd_[8][PALLETIZER_LANES];
+    double qdd_[8][PALLETIZER_LANES];
+    double Phi_[552][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            q_[j][l] = q[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qd_[j][l] = qd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 8; ++j)
+            qdd_[j][l] = qdd[8 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = D2*qdd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double t6 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double W53 = qd_[3][l] + qd_[4][l];
+        const double WP53 = qdd_[3][l] + qdd_[4][l];
+        const double t14 = qd_[3][l]*qd_[3][l];
+        const double TRA4_ = q_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S7 = TR4_.s;
+        const double C7 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S8 = TR5_.s;
+        const double C8 = TR5_.c;
+        const double TRA6_ = q_[7][l];
+        const palletizer_sc TR6_ = palletizer_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S9 = TR6_.s;
+        const double C9 = TR6_.c;
+        const double dGAM1_FS1 = (((qd_[0][l]) > 0) - ((qd_[0][l]) < 0));
+        const double dGAM2_FS2 = (((qd_[1][l]) > 0) - ((qd_[1][l]) < 0));
+        const double dGAM3_FS3 = (((qd_[2][l]) > 0) - ((qd_[2][l]) < 0));
+        const double dGAM4_FS4 = (((qd_[3][l]) > 0) - ((qd_[3][l]) < 0));
+        const double dGAM5_FS5 = (((qd_[4][l]) > 0) - ((qd_[4][l]) < 0));
+        const double dGAM7_FS7 = (((qd_[5][l]) > 0) - ((qd_[5][l]) < 0));
+        const double dGAM8_FS8 = (((qd_[6][l]) > 0) - ((qd_[6][l]) < 0));
+        const double dGAM9_FS9 = (((qd_[7][l]) > 0) - ((qd_[7][l]) < 0));
+        const double WI21 = -C2*qd_[0][l];
+        const double WI22 = S2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = -C2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = S2*qdd_[0][l] - t2;
+        const double t3 = D2*DV133;
+        const double VP21 = C2*grav[0] + S2*t3;
+        const double VP22 = C2*t3 - grav[0]*S2;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double t4 = WI21*WI22;
+        const double t5 = WI22*WI22;
+        const double U211 = -t5 - t6;
+        const double U221 = qdd_[1][l] + t4;
+        const double U231 = -WP22 + t2;
+        const double U232 = WP21 + t1;
+        const double t8 = LC*U221 + VP22;
+        const double t9 = LC*U211 + VP21;
+        const double VP31 = -C3*t8 + S3*t9;
+        const double VP32 = C3*t9 + S3*t8;
+        const double VP33 = LC*U231 + VP23;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double t10 = WI42*qd_[3][l];
+        const double WP41 = -S4*qdd_[0][l] + t10;
+        const double t11 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t11;
+        const double VP41 = -C4*t3 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t3;
+        const double WI51 = C5*WI41 + S5*WI42;
+        const double WI52 = C5*WI42 - S5*WI41;
+        const double WP51 = C5*WP41 + S5*WP42 + WI52*qd_[4][l];
+        const double WP52 = C5*WP42 - S5*WP41 - WI51*qd_[4][l];
+        const double t12 = WI41*WI42;
+        const double t13 = WI42*WI42;
+        const double U411 = -t13 - t14;
+        const double U421 = qdd_[3][l] + t12;
+        const double U431 = -WP42 + t11;
+        const double U432 = WP41 + t10;
+        const double t16 = D5*U411 + VP41;
+        const double t17 = D5*U421 + VP42;
+        const double VP51 = C5*t16 + S5*t17;
+        const double VP52 = C5*t17 - S5*t16;
+        const double VP53 = D5*U431 + VP23;
+        const double t18 = WI51*WI51;
+        const double t19 = WI51*WI52;
+        const double t20 = W53*WI51;
+        const double t21 = WI52*WI52;
+        const double t22 = W53*WI52;
+        const double t23 = W53*W53;
+        const double U511 = -t21 - t23;
+        const double U512 = -WP53 + t19;
+        const double U521 = WP53 + t19;
+        const double U522 = -t18 - t23;
+        const double U531 = -WP52 + t20;
+        const double U532 = WP51 + t22;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qd_[5][l];
+        const double WP71 = C7*WP51 + S7*WP53 + WI72*qd_[5][l];
+        const double WP72 = C7*WP53 - S7*WP51 - WI71*qd_[5][l];
+        const double WP73 = -WP52 + qdd_[5][l];
+        const double t26 = D7*U511 - RL7*U512 + VP51;
+        const double t27 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t26 + S7*t27;
+        const double VP72 = C7*t27 - S7*t26;
+        const double VP73 = -D7*U521 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qd_[6][l];
+        const double WP81 = C8*WP71 - S8*WP73 + WI82*qd_[6][l];
+        const double WP82 = -C8*WP73 - S8*WP71 - WI81*qd_[6][l];
+        const double WP83 = WP72 + qdd_[6][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double W93 = -WI82 + qd_[7][l];
+        const double WP91 = C9*WP81 + S9*WP83 + WI92*qd_[7][l];
+        const double WP92 = C9*WP83 - S9*WP81 - WI91*qd_[7][l];
+        const double WP93 = -WP82 + qdd_[7][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double t28 = WI31*WI31;
+        const double t29 = WI31*WI32;
+        const double t30 = W33*WI31;
+        const double t31 = WI32*WI32;
+        const double t32 = W33*WI32;
+        const double t33 = W33*W33;
+        const double U311 = -t31 - t33;
+        const double U312 = -WP33 + t29;
+        const double U321 = WP33 + t29;
+        const double U322 = -t28 - t33;
+        const double U331 = -WP32 + t30;
+        const double U332 = WP31 + t32;
+        const double t36 = WI71*WI71;
+        const double t37 = WI71*WI72;
+        const double t38 = W73*WI71;
+        const double t39 = WI72*WI72;
+        const double t40 = W73*WI72;
+        const double t41 = W73*W73;
+        const double U711 = -t39 - t41;
+        const double U712 = -WP73 + t37;
+        const double U721 = WP73 + t37;
+        const double U722 = -t36 - t41;
+        const double U731 = -WP72 + t38;
+        const double U732 = WP71 + t40;
+        const double t44 = WI81*WI81;
+        const double t45 = WI81*WI82;
+        const double t46 = W83*WI81;
+        const double t47 = WI82*WI82;
+        const double t48 = W83*WI82;
+        const double t49 = W83*W83;
+        const double U811 = -t47 - t49;
+        const double U812 = -WP83 + t45;
+        const double U821 = WP83 + t45;
+        const double U822 = -t44 - t49;
+        const double U831 = -WP82 + t46;
+        const double U832 = WP81 + t48;
+        const double t52 = WI91*WI91;
+        const double t53 = WI91*WI92;
+        const double t54 = W93*WI91;
+        const double t55 = WI92*WI92;
+        const double t56 = W93*WI92;
+        const double t57 = W93*W93;
+        const double U911 = -t55 - t57;
+        const double U912 = -WP93 + t53;
+        const double U921 = WP93 + t53;
+        const double U922 = -t52 - t57;
+        const double U931 = -WP92 + t54;
+        const double U932 = WP91 + t56;
+        const double dNo21_YZ2 = t5 - t6;
+        const double t61 = WI21*WI21;
+        const double dNo22_XZR2 = t6 - t61;
+        const double dNo22_YZ2 = qdd_[1][l] - t4;
+        const double dNo23_XY2 = -t5 + t61;
+        const double dNo23_XZR2 = WP21 - t1;
+        const double dNo23_YZ2 = WP22 + t2;
+        const double dNo31_YZ3 = t31 - t33;
+        const double dNo32_XZ3 = -t28 + t33;
+        const double dNo33_XY3 = t28 - t31;
+        const double dNo33_XZ3 = WP31 - t32;
+        const double dNo33_YZ3 = WP32 + t30;
+        const double dNo41_YZ4 = t13 - t14;
+        const double t64 = WI41*WI41;
+        const double dNo42_XZR4 = t14 - t64;
+        const double dNo42_YZ4 = qdd_[3][l] - t12;
+        const double dNo43_XY4 = -t13 + t64;
+        const double dNo43_XZR4 = WP41 - t10;
+        const double dNo43_YZ4 = WP42 + t11;
+        const double dNo51_YZ5 = t21 - t23;
+        const double dNo52_XZ5 = -t18 + t23;
+        const double dNo53_XYR5 = t18 - t21;
+        const double dNo53_XZ5 = WP51 - t22;
+        const double dNo53_YZ5 = WP52 + t20;
+        const double dNo71_YZ7 = t39 - t41;
+        const double dNo72_XZ7 = -t36 + t41;
+        const double dNo73_XY7 = t36 - t39;
+        const double dNo73_XZ7 = WP71 - t40;
+        const double dNo73_YZ7 = WP72 + t38;
+        const double dNo81_YZ8 = t47 - t49;
+        const double dNo82_XZ8 = -t44 + t49;
+        const double dNo83_XY8 = t44 - t47;
+        const double dNo83_XZ8 = WP81 - t48;
+        const double dNo83_YZ8 = WP82 + t46;
+        const double dNo91_YZ9 = t55 - t57;
+        const double dNo92_XZ9 = -t52 + t57;
+        const double dNo93_XY9 = t52 - t55;
+        const double dNo93_XZ9 = WP91 - t56;
+        const double dNo93_YZ9 = WP92 + t54;
+        const double dFDI91_MX9 = C9*U911 - S9*U921;
+        const double dFDI91_MY9 = C9*U912 - S9*U922;
+        const double dFDI93_MX9 = C9*U921 + S9*U911;
+        const double dFDI93_MY9 = C9*U922 + S9*U912;
+        const double t69 = S9*t54;
+        const double dN81_XXR9 = C9*WP91 - t69;
+        const double dN81_XY9 = -C9*U931 - S9*U932;
+        const double dN81_XZ9 = C9*U921 - S9*dNo92_XZ9;
+        const double dN81_YZ9 = C9*dNo91_YZ9 + S9*U912;
+        const double dN81_ZZ9 = C9*t56 + t69;
+        const double dN81_MX9 = -S9*VP82;
+        const double dN81_MY9 = -C9*VP82;
+        const double t70 = C9*t54;
+        const double dN83_XXR9 = S9*WP91 + t70;
+        const double dN83_XY9 = C9*U932 - S9*U931;
+        const double dN83_XZ9 = C9*dNo92_XZ9 + S9*U921;
+        const double dN83_YZ9 = -C9*U912 + S9*dNo91_YZ9;
+        const double dN83_ZZ9 = S9*t56 - t70;
+        const double dFDI81_MX8 = C8*U811 - S8*U821;
+        const double dFDI81_MYR8 = C8*U812 - S8*U822;
+        const double dFDI81_MX9 = C8*dFDI91_MX9 + S8*U931;
+        const double dFDI81_MY9 = C8*dFDI91_MY9 + S8*U932;
+        const double dFDI83_MX8 = -C8*U821 - S8*U811;
+        const double dFDI83_MYR8 = -C8*U822 - S8*U812;
+        const double dFDI83_MX9 = C8*U931 - S8*dFDI91_MX9;
+        const double dFDI83_MY9 = C8*U932 - S8*dFDI91_MY9;
+        const double t71 = S8*t46;
+        const double dN71_XXR8 = C8*WP81 - t71;
+        const double dN71_XY8 = -C8*U831 - S8*U832;
+        const double dN71_XZ8 = C8*U821 - S8*dNo82_XZ8;
+        const double dN71_YZ8 = C8*dNo81_YZ8 + S8*U812;
+        const double dN71_ZZR8 = C8*t48 + t71;
+        const double dN71_MX8 = S8*VP72;
+        const double dN71_MYR8 = C8*VP72;
+        const double dN71_XXR9 = C8*dN81_XXR9 - S8*t53;
+        const double dN71_XY9 = C8*dN81_XY9 + S8*dNo93_XY9;
+        const double dN71_XZ9 = C8*dN81_XZ9 + S8*dNo93_XZ9;
+        const double dN71_YZ9 = C8*dN81_YZ9 + S8*dNo93_YZ9;
+        const double dN71_ZZ9 = C8*dN81_ZZ9 + S8*WP93;
+        const double dN71_MX9 = C8*dN81_MX9 + S8*VP92;
+        const double dN71_MY9 = C8*dN81_MY9 - S8*VP91;
+        const double t72 = C8*t46;
+        const double dN73_XXR8 = -S8*WP81 - t72;
+        const double dN73_XY8 = -C8*U832 + S8*U831;
+        const double dN73_XZ8 = -C8*dNo82_XZ8 - S8*U821;
+        const double dN73_YZ8 = C8*U812 - S8*dNo81_YZ8;
+        const double dN73_ZZR8 = -S8*t48 + t72;
+        const double dN73_XXR9 = -C8*t53 - S8*dN81_XXR9;
+        const double dN73_XY9 = C8*dNo93_XY9 - S8*dN81_XY9;
+        const double dN73_XZ9 = C8*dNo93_XZ9 - S8*dN81_XZ9;
+        const double dN73_YZ9 = C8*dNo93_YZ9 - S8*dN81_YZ9;
+        const double dN73_ZZ9 = C8*WP93 - S8*dN81_ZZ9;
+        const double dN73_MX9 = C8*VP92 - S8*dN81_MX9;
+        const double dN73_MY9 = -C8*VP91 - S8*dN81_MY9;
+        const double dFDI71_MX7 = C7*U711 - S7*U721;
+        const double dFDI71_MYR7 = C7*U712 - S7*U722;
+        const double dFDI71_MX8 = C7*dFDI81_MX8 - S7*U831;
+        const double dFDI71_MYR8 = C7*dFDI81_MYR8 - S7*U832;
+        const double dFDI71_MX9 = C7*dFDI81_MX9 - S7*dFDI93_MX9;
+        const double dFDI71_MY9 = C7*dFDI81_MY9 - S7*dFDI93_MY9;
+        const double dFDI73_MX7 = C7*U721 + S7*U711;
+        const double dFDI73_MYR7 = C7*U722 + S7*U712;
+        const double dFDI73_MX8 = C7*U831 + S7*dFDI81_MX8;
+        const double dFDI73_MYR8 = C7*U832 + S7*dFDI81_MYR8;
+        const double dFDI73_MX9 = C7*dFDI93_MX9 + S7*dFDI81_MX9;
+        const double dFDI73_MY9 = C7*dFDI93_MY9 + S7*dFDI81_MY9;
+        const double t73 = S7*t38;
+        const double dN51_XXR7 = C7*WP71 - t73;
+        const double dN51_XY7 = -C7*U731 - S7*U732;
+        const double dN51_XZ7 = C7*U721 - S7*dNo72_XZ7;
+        const double dN51_YZ7 = C7*dNo71_YZ7 + S7*U712;
+        const double dN51_ZZR7 = C7*t40 + t73;
+        const double dN51_MX7 = -RL7*dFDI73_MX7 + S7*VP73;
+        const double t74 = C7*VP73;
+        const double dN51_MYR7 = -RL7*dFDI73_MYR7 + t74;
+        const double dN51_XXR8 = C7*dN71_XXR8 + S7*t45;
+        const double dN51_XY8 = C7*dN71_XY8 - S7*dNo83_XY8;
+        const double dN51_XZ8 = C7*dN71_XZ8 - S7*dNo83_XZ8;
+        const double dN51_YZ8 = C7*dN71_YZ8 - S7*dNo83_YZ8;
+        const double dN51_ZZR8 = C7*dN71_ZZR8 - S7*WP83;
+        const double dN51_MX8 = C7*dN71_MX8 - RL7*dFDI73_MX8 - S7*VP82;
+        const double dN51_MYR8 = C7*dN71_MYR8 - RL7*dFDI73_MYR8 + S7*VP81;
+        const double dN51_XXR9 = C7*dN71_XXR9 - S7*dN83_XXR9;
+        const double dN51_XY9 = C7*dN71_XY9 - S7*dN83_XY9;
+        const double dN51_XZ9 = C7*dN71_XZ9 - S7*dN83_XZ9;
+        const double dN51_YZ9 = C7*dN71_YZ9 - S7*dN83_YZ9;
+        const double dN51_ZZ9 = C7*dN71_ZZ9 - S7*dN83_ZZ9;
+        const double dN51_MX9 = C7*dN71_MX9 - RL7*dFDI73_MX9 + S7*dN81_MY9;
+        const double dN51_MY9 = C7*dN71_MY9 - RL7*dFDI73_MY9 - S7*dN81_MX9;
+        const double dN52_MX7 = -D7*dFDI73_MX7 - VP72;
+        const double dN52_MYR7 = -D7*dFDI73_MYR7 + VP71;
+        const double dN52_MX8 = -D7*dFDI73_MX8 - dN71_MYR8;
+        const double dN52_MYR8 = -D7*dFDI73_MYR8 + dN71_MX8;
+        const double dN52_MX9 = -D7*dFDI73_MX9 - dN73_MX9;
+        const double dN52_MY9 = -D7*dFDI73_MY9 - dN73_MY9;
+        const double t77 = C7*t38;
+        const double dN53_XXR7 = S7*WP71 + t77;
+        const double dN53_XY7 = C7*U732 - S7*U731;
+        const double dN53_XZ7 = C7*dNo72_XZ7 + S7*U721;
+        const double dN53_YZ7 = -C7*U712 + S7*dNo71_YZ7;
+        const double dN53_ZZR7 = S7*t40 - t77;
+        const double dN53_MX7 = -D7*U731 + RL7*dFDI71_MX7 - t74;
+        const double dN53_MYR7 = -D7*U732 + RL7*dFDI71_MYR7 + S7*VP73;
+        const double dN53_XXR8 = -C7*t45 + S7*dN71_XXR8;
+        const double dN53_XY8 = C7*dNo83_XY8 + S7*dN71_XY8;
+        const double dN53_XZ8 = C7*dNo83_XZ8 + S7*dN71_XZ8;
+        const double dN53_YZ8 = C7*dNo83_YZ8 + S7*dN71_YZ8;
+        const double dN53_ZZR8 = C7*WP83 + S7*dN71_ZZR8;
+        const double dN53_MX8 = C7*VP82 - D7*dFDI83_MX8 + RL7*dFDI71_MX8 + S7*dN71_MX8;
+        const double dN53_MYR8 = -C7*VP81 - D7*dFDI83_MYR8 + RL7*dFDI71_MYR8 + S7*dN71_MYR8;
+        const double dN53_XXR9 = C7*dN83_XXR9 + S7*dN71_XXR9;
+        const double dN53_XY9 = C7*dN83_XY9 + S7*dN71_XY9;
+        const double dN53_XZ9 = C7*dN83_XZ9 + S7*dN71_XZ9;
+        const double dN53_YZ9 = C7*dN83_YZ9 + S7*dN71_YZ9;
+        const double dN53_ZZ9 = C7*dN83_ZZ9 + S7*dN71_ZZ9;
+        const double dN53_MX9 = -C7*dN81_MY9 - D7*dFDI83_MX9 + RL7*dFDI71_MX9 + S7*dN71_MX9;
+        const double dN53_MY9 = C7*dN81_MX9 - D7*dFDI83_MY9 + RL7*dFDI71_MY9 + S7*dN71_MY9;
+        const double dFDI52_MXR5 = C5*U521 + S5*U511;
+        const double dFDI52_MYR5 = C5*U522 + S5*U512;
+        const double dFDI52_MX7 = -C5*U731 + S5*dFDI71_MX7;
+        const double dFDI52_MYR7 = -C5*U732 + S5*dFDI71_MYR7;
+        const double dFDI52_MX8 = -C5*dFDI83_MX8 + S5*dFDI71_MX8;
+        const double dFDI52_MYR8 = -C5*dFDI83_MYR8 + S5*dFDI71_MYR8;
+        const double dFDI52_MX9 = -C5*dFDI83_MX9 + S5*dFDI71_MX9;
+        const double dFDI52_MY9 = -C5*dFDI83_MY9 + S5*dFDI71_MY9;
+        const double t78 = S5*t20;
+        const double dN41_XXR5 = C5*WP51 - t78;
+        const double dN41_XYR5 = -C5*U531 - S5*U532;
+        const double dN41_XZ5 = C5*U521 - S5*dNo52_XZ5;
+        const double dN41_YZ5 = C5*dNo51_YZ5 + S5*U512;
+        const double dN41_ZZR5 = C5*t22 + t78;
+        const double dN41_MXR5 = S5*VP53;
+        const double t79 = C5*VP53;
+        const double dN41_XXR7 = C5*dN51_XXR7 - S5*t37;
+        const double dN41_XY7 = C5*dN51_XY7 + S5*dNo73_XY7;
+        const double dN41_XZ7 = C5*dN51_XZ7 + S5*dNo73_XZ7;
+        const double dN41_YZ7 = C5*dN51_YZ7 + S5*dNo73_YZ7;
+        const double dN41_ZZR7 = C5*dN51_ZZR7 + S5*WP73;
+        const double dN41_MX7 = C5*dN51_MX7 - S5*dN52_MX7;
+        const double dN41_MYR7 = C5*dN51_MYR7 - S5*dN52_MYR7;
+        const double dN41_XXR8 = C5*dN51_XXR8 + S5*dN73_XXR8;
+        const double dN41_XY8 = C5*dN51_XY8 + S5*dN73_XY8;
+        const double dN41_XZ8 = C5*dN51_XZ8 + S5*dN73_XZ8;
+        const double dN41_YZ8 = C5*dN51_YZ8 + S5*dN73_YZ8;
+        const double dN41_ZZR8 = C5*dN51_ZZR8 + S5*dN73_ZZR8;
+        const double dN41_MX8 = C5*dN51_MX8 - S5*dN52_MX8;
+        const double dN41_MYR8 = C5*dN51_MYR8 - S5*dN52_MYR8;
+        const double dN41_XXR9 = C5*dN51_XXR9 + S5*dN73_XXR9;
+        const double dN41_XY9 = C5*dN51_XY9 + S5*dN73_XY9;
+        const double dN41_XZ9 = C5*dN51_XZ9 + S5*dN73_XZ9;
+        const double dN41_YZ9 = C5*dN51_YZ9 + S5*dN73_YZ9;
+        const double dN41_ZZ9 = C5*dN51_ZZ9 + S5*dN73_ZZ9;
+        const double dN41_MX9 = C5*dN51_MX9 - S5*dN52_MX9;
+        const double dN41_MY9 = C5*dN51_MY9 - S5*dN52_MY9;
+        const double t80 = C5*t20;
+        const double dN42_XXR5 = S5*WP51 + t80;
+        const double dN42_XYR5 = C5*U532 - S5*U531;
+        const double dN42_XZ5 = C5*dNo52_XZ5 + S5*U521;
+        const double dN42_YZ5 = -C5*U512 + S5*dNo51_YZ5;
+        const double dN42_ZZR5 = S5*t22 - t80;
+        const double dN42_MXR5 = -D5*U531 - t79;
+        const double dN42_MYR5 = -D5*U532 + S5*VP53;
+        const double dN42_XXR7 = C5*t37 + S5*dN51_XXR7;
+        const double dN42_XY7 = -C5*dNo73_XY7 + S5*dN51_XY7;
+        const double dN42_XZ7 = -C5*dNo73_XZ7 + S5*dN51_XZ7;
+        const double dN42_YZ7 = -C5*dNo73_YZ7 + S5*dN51_YZ7;
+        const double dN42_ZZR7 = -C5*WP73 + S5*dN51_ZZR7;
+        const double dN42_MX7 = C5*dN52_MX7 - D5*dFDI73_MX7 + S5*dN51_MX7;
+        const double dN42_MYR7 = C5*dN52_MYR7 - D5*dFDI73_MYR7 + S5*dN51_MYR7;
+        const double dN42_XXR8 = -C5*dN73_XXR8 + S5*dN51_XXR8;
+        const double dN42_XY8 = -C5*dN73_XY8 + S5*dN51_XY8;
+        const double dN42_XZ8 = -C5*dN73_XZ8 + S5*dN51_XZ8;
+        const double dN42_YZ8 = -C5*dN73_YZ8 + S5*dN51_YZ8;
+        const double dN42_ZZR8 = -C5*dN73_ZZR8 + S5*dN51_ZZR8;
+        const double dN42_MX8 = C5*dN52_MX8 - D5*dFDI73_MX8 + S5*dN51_MX8;
+        const double dN42_MYR8 = C5*dN52_MYR8 - D5*dFDI73_MYR8 + S5*dN51_MYR8;
+        const double dN42_XXR9 = -C5*dN73_XXR9 + S5*dN51_XXR9;
+        const double dN42_XY9 = -C5*dN73_XY9 + S5*dN51_XY9;
+        const double dN42_XZ9 = -C5*dN73_XZ9 + S5*dN51_XZ9;
+        const double dN42_YZ9 = -C5*dN73_YZ9 + S5*dN51_YZ9;
+        const double dN42_ZZ9 = -C5*dN73_ZZ9 + S5*dN51_ZZ9;
+        const double dN42_MX9 = C5*dN52_MX9 - D5*dFDI73_MX9 + S5*dN51_MX9;
+        const double dN42_MY9 = C5*dN52_MY9 - D5*dFDI73_MY9 + S5*dN51_MY9;
+        const double dN43_MXR5 = D5*dFDI52_MXR5 + VP52;
+        const double dN43_MYR5 = D5*dFDI52_MYR5 - VP51;
+        const double dN43_MX7 = D5*dFDI52_MX7 + dN53_MX7;
+        const double dN43_MYR7 = D5*dFDI52_MYR7 + dN53_MYR7;
+        const double dN43_MX8 = D5*dFDI52_MX8 + dN53_MX8;
+        const double dN43_MYR8 = D5*dFDI52_MYR8 + dN53_MYR8;
+        const double dN43_MX9 = D5*dFDI52_MX9 + dN53_MX9;
+        const double dN43_MY9 = D5*dFDI52_MY9 + dN53_MY9;
+        const double dFDI32_MX3 = -C3*U311 + S3*U321;
+        const double dFDI32_MY3 = -C3*U312 + S3*U322;
+        const double t82 = C3*t30;
+        const double dN21_XXR3 = S3*WP31 + t82;
+        const double dN21_XY3 = C3*U332 - S3*U331;
+        const double dN21_XZ3 = C3*dNo32_XZ3 + S3*U321;
+        const double dN21_YZ3 = -C3*U312 + S3*dNo31_YZ3;
+        const double dN21_ZZ3 = S3*t32 - t82;
+        const double t83 = C3*VP33;
+        const double t84 = S3*VP33;
+        const double t85 = S3*t30;
+        const double dN22_XXR3 = -C3*WP31 + t85;
+        const double dN22_XY3 = C3*U331 + S3*U332;
+        const double dN22_XZ3 = -C3*U321 + S3*dNo32_XZ3;
+        const double dN22_YZ3 = -C3*dNo31_YZ3 - S3*U312;
+        const double dN22_ZZ3 = -C3*t32 - t85;
+        const double dN22_MX3 = -LC*U331 - t84;
+        const double dN22_MY3 = -LC*U332 - t83;
+        const double dN23_MX3 = LC*dFDI32_MX3 + VP32;
+        const double dN23_MY3 = LC*dFDI32_MY3 - VP31;
+        const double t87 = S2*t2;
+        const double dN13_XXR2 = -C2*WP21 + t87;
+        const double dN13_XY2 = C2*U231 + S2*U232;
+        const double dN13_XZR2 = -C2*U221 + S2*dNo22_XZR2;
+        const double dN13_YZ2 = -C2*dNo21_YZ2 + S2*dNo22_YZ2;
+        const double dN13_ZZR2 = -C2*t1 - t87;
+        const double dN13_MXR2 = D2*U231 - S2*VP23;
+        const double dN13_MY2 = -C2*VP23 + D2*U232;
+        const double dN13_XXR3 = -C2*dN21_XXR3 + S2*dN22_XXR3;
+        const double dN13_XY3 = -C2*dN21_XY3 + S2*dN22_XY3;
+        const double dN13_XZ3 = -C2*dN21_XZ3 + S2*dN22_XZ3;
+        const double dN13_YZ3 = -C2*dN21_YZ3 + S2*dN22_YZ3;
+        const double dN13_ZZ3 = -C2*dN21_ZZ3 + S2*dN22_ZZ3;
+        const double dN13_MX3 = C2*t83 + D2*U331 + S2*dN22_MX3;
+        const double dN13_MY3 = -C2*t84 + D2*U332 + S2*dN22_MY3;
+        const double t88 = C4*t11;
+        const double dN13_XXR4 = -S4*WP41 - t88;
+        const double dN13_XY4 = -C4*U432 + S4*U431;
+        const double dN13_XZR4 = -C4*dNo42_XZR4 - S4*U421;
+        const double dN13_YZ4 = -C4*dNo42_YZ4 - S4*dNo41_YZ4;
+        const double dN13_ZZR4 = -S4*t10 + t88;
+        const double dN13_MXR4 = C4*VP23 + D2*U431;
+        const double dN13_MY4 = D2*U432 - S4*VP23;
+        const double dN13_XXR5 = -C4*dN42_XXR5 - S4*dN41_XXR5;
+        const double dN13_XYR5 = -C4*dN42_XYR5 - S4*dN41_XYR5;
+        const double dN13_XZ5 = -C4*dN42_XZ5 - S4*dN41_XZ5;
+        const double dN13_YZ5 = -C4*dN42_YZ5 - S4*dN41_YZ5;
+        const double dN13_ZZR5 = -C4*dN42_ZZR5 - S4*dN41_ZZR5;
+        const double dN13_MXR5 = -C4*dN42_MXR5 + D2*U531 - S4*dN41_MXR5;
+        const double dN13_MYR5 = -C4*dN42_MYR5 + D2*U532 - S4*t79;
+        const double dN13_XXR7 = -C4*dN42_XXR7 - S4*dN41_XXR7;
+        const double dN13_XY7 = -C4*dN42_XY7 - S4*dN41_XY7;
+        const double dN13_XZ7 = -C4*dN42_XZ7 - S4*dN41_XZ7;
+        const double dN13_YZ7 = -C4*dN42_YZ7 - S4*dN41_YZ7;
+        const double dN13_ZZR7 = -C4*dN42_ZZR7 - S4*dN41_ZZR7;
+        const double dN13_MX7 = -C4*dN42_MX7 + D2*dFDI73_MX7 - S4*dN41_MX7;
+        const double dN13_MYR7 = -C4*dN42_MYR7 + D2*dFDI73_MYR7 - S4*dN41_MYR7;
+        const double dN13_XXR8 = -C4*dN42_XXR8 - S4*dN41_XXR8;
+        const double dN13_XY8 = -C4*dN42_XY8 - S4*dN41_XY8;
+        const double dN13_XZ8 = -C4*dN42_XZ8 - S4*dN41_XZ8;
+        const double dN13_YZ8 = -C4*dN42_YZ8 - S4*dN41_YZ8;
+        const double dN13_ZZR8 = -C4*dN42_ZZR8 - S4*dN41_ZZR8;
+        const double dN13_MX8 = -C4*dN42_MX8 + D2*dFDI73_MX8 - S4*dN41_MX8;
+        const double dN13_MYR8 = -C4*dN42_MYR8 + D2*dFDI73_MYR8 - S4*dN41_MYR8;
+        const double dN13_XXR9 = -C4*dN42_XXR9 - S4*dN41_XXR9;
+        const double dN13_XY9 = -C4*dN42_XY9 - S4*dN41_XY9;
+        const double dN13_XZ9 = -C4*dN42_XZ9 - S4*dN41_XZ9;
+        const double dN13_YZ9 = -C4*dN42_YZ9 - S4*dN41_YZ9;
+        const double dN13_ZZ9 = -C4*dN42_ZZ9 - S4*dN41_ZZ9;
+        const double dN13_MX9 = -C4*dN42_MX9 + D2*dFDI73_MX9 - S4*dN41_MX9;
+        const double dN13_MY9 = -C4*dN42_MY9 + D2*dFDI73_MY9 - S4*dN41_MY9;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = dGAM1_FS1;
+        Phi_[2][l] = qd_[0][l];
+        Phi_[3][l] = dN13_XXR2;
+        Phi_[4][l] = dN13_XY2;
+        Phi_[5][l] = dN13_XZR2;
+        Phi_[6][l] = dN13_YZ2;
+        Phi_[7][l] = dN13_ZZR2;
+        Phi_[8][l] = dN13_MXR2;
+        Phi_[9][l] = dN13_MY2;
+        Phi_[10][l] = 0;
+        Phi_[11][l] = 0;
+        Phi_[12][l] = dN13_XXR3;
+        Phi_[13][l] = dN13_XY3;
+        Phi_[14][l] = dN13_XZ3;
+        Phi_[15][l] = dN13_YZ3;
+        Phi_[16][l] = dN13_ZZ3;
+        Phi_[17][l] = dN13_MX3;
+        Phi_[18][l] = dN13_MY3;
+        Phi_[19][l] = 0;
+        Phi_[20][l] = 0;
+        Phi_[21][l] = dN13_XXR4;
+        Phi_[22][l] = dN13_XY4;
+        Phi_[23][l] = dN13_XZR4;
+        Phi_[24][l] = dN13_YZ4;
+        Phi_[25][l] = dN13_ZZR4;
+        Phi_[26][l] = dN13_MXR4;
+        Phi_[27][l] = dN13_MY4;
+        Phi_[28][l] = 0;
+        Phi_[29][l] = 0;
+        Phi_[30][l] = dN13_XXR5;
+        Phi_[31][l] = dN13_XYR5;
+        Phi_[32][l] = dN13_XZ5;
+        Phi_[33][l] = dN13_YZ5;
+        Phi_[34][l] = dN13_ZZR5;
+        Phi_[35][l] = dN13_MXR5;
+        Phi_[36][l] = dN13_MYR5;
+        Phi_[37][l] = 0;
+        Phi_[38][l] = 0;
+        Phi_[39][l] = dN13_XXR7;
+        Phi_[40][l] = dN13_XY7;
+        Phi_[41][l] = dN13_XZ7;
+        Phi_[42][l] = dN13_YZ7;
+        Phi_[43][l] = dN13_ZZR7;
+        Phi_[44][l] = dN13_MX7;
+        Phi_[45][l] = dN13_MYR7;
+        Phi_[46][l] = 0;
+        Phi_[47][l] = 0;
+        Phi_[48][l] = 0;
+        Phi_[49][l] = dN13_XXR8;
+        Phi_[50][l] = dN13_XY8;
+        Phi_[51][l] = dN13_XZ8;
+        Phi_[52][l] = dN13_YZ8;
+        Phi_[53][l] = dN13_ZZR8;
+        Phi_[54][l] = dN13_MX8;
+        Phi_[55][l] = dN13_MYR8;
+        Phi_[56][l] = 0;
+        Phi_[57][l] = 0;
+        Phi_[58][l] = 0;
+        Phi_[59][l] = dN13_XXR9;
+        Phi_[60][l] = dN13_XY9;
+        Phi_[61][l] = dN13_XZ9;
+        Phi_[62][l] = dN13_YZ9;
+        Phi_[63][l] = dN13_ZZ9;
+        Phi_[64][l] = dN13_MX9;
+        Phi_[65][l] = dN13_MY9;
+        Phi_[66][l] = 0;
+        Phi_[67][l] = 0;
+        Phi_[68][l] = 0;
+        Phi_[69][l] = 0;
+        Phi_[70][l] = 0;
+        Phi_[71][l] = 0;
+        Phi_[72][l] = -t4;
+        Phi_[73][l] = dNo23_XY2;
+        Phi_[74][l] = dNo23_XZR2;
+        Phi_[75][l] = dNo23_YZ2;
+        Phi_[76][l] = qdd_[1][l];
+        Phi_[77][l] = VP22;
+        Phi_[78][l] = -VP21;
+        Phi_[79][l] = dGAM2_FS2;
+        Phi_[80][l] = qd_[1][l];
+        Phi_[81][l] = -t29;
+        Phi_[82][l] = dNo33_XY3;
+        Phi_[83][l] = dNo33_XZ3;
+        Phi_[84][l] = dNo33_YZ3;
+        Phi_[85][l] = WP33;
+        Phi_[86][l] = dN23_MX3;
+        Phi_[87][l] = dN23_MY3;
+        Phi_[88][l] = 0;
+        Phi_[89][l] = 0;
+        Phi_[90][l] = 0;
+        Phi_[91][l] = 0;
+        Phi_[92][l] = 0;
+        Phi_[93][l] = 0;
+        Phi_[94][l] = 0;
+        Phi_[95][l] = 0;
+        Phi_[96][l] = 0;
+        Phi_[97][l] = 0;
+        Phi_[98][l] = 0;
+        Phi_[99][l] = 0;
+        Phi_[100][l] = 0;
+        Phi_[101][l] = 0;
+        Phi_[102][l] = 0;
+        Phi_[103][l] = 0;
+        Phi_[104][l] = 0;
+        Phi_[105][l] = 0;
+        Phi_[106][l] = 0;
+        Phi_[107][l] = 0;
+        Phi_[108][l] = 0;
+        Phi_[109][l] = 0;
+        Phi_[110][l] = 0;
+        Phi_[111][l] = 0;
+        Phi_[112][l] = 0;
+        Phi_[113][l] = 0;
+        Phi_[114][l] = 0;
+        Phi_[115][l] = 0;
+        Phi_[116][l] = 0;
+        Phi_[117][l] = 0;
+        Phi_[118][l] = 0;
+        Phi_[119][l] = 0;
+        Phi_[120][l] = 0;
+        Phi_[121][l] = 0;
+        Phi_[122][l] = 0;
+        Phi_[123][l] = 0;
+        Phi_[124][l] = 0;
+        Phi_[125][l] = 0;
+        Phi_[126][l] = 0;
+        Phi_[127][l] = 0;
+        Phi_[128][l] = 0;
+        Phi_[129][l] = 0;
+        Phi_[130][l] = 0;
+        Phi_[131][l] = 0;
+        Phi_[132][l] = 0;
+        Phi_[133][l] = 0;
+        Phi_[134][l] = 0;
+        Phi_[135][l] = 0;
+        Phi_[136][l] = 0;
+        Phi_[137][l] = 0;
+        Phi_[138][l] = 0;
+        Phi_[139][l] = 0;
+        Phi_[140][l] = 0;
+        Phi_[141][l] = 0;
+        Phi_[142][l] = 0;
+        Phi_[143][l] = 0;
+        Phi_[144][l] = 0;
+        Phi_[145][l] = 0;
+        Phi_[146][l] = 0;
+        Phi_[147][l] = 0;
+        Phi_[148][l] = 0;
+        Phi_[149][l] = 0;
+        Phi_[150][l] = -t29;
+        Phi_[151][l] = dNo33_XY3;
+        Phi_[152][l] = dNo33_XZ3;
+        Phi_[153][l] = dNo33_YZ3;
+        Phi_[154][l] = WP33;
+        Phi_[155][l] = VP32;
+        Phi_[156][l] = -VP31;
+        Phi_[157][l] = dGAM3_FS3;
+        Phi_[158][l] = qd_[2][l];
+        Phi_[159][l] = 0;
+        Phi_[160][l] = 0;
+        Phi_[161][l] = 0;
+        Phi_[162][l] = 0;
+        Phi_[163][l] = 0;
+        Phi_[164][l] = 0;
+        Phi_[165][l] = 0;
+        Phi_[166][l] = 0;
+        Phi_[167][l] = 0;
+        Phi_[168][l] = 0;
+        Phi_[169][l] = 0;
+        Phi_[170][l] = 0;
+        Phi_[171][l] = 0;
+        Phi_[172][l] = 0;
+        Phi_[173][l] = 0;
+        Phi_[174][l] = 0;
+        Phi_[175][l] = 0;
+        Phi_[176][l] = 0;
+        Phi_[177][l] = 0;
+        Phi_[178][l] = 0;
+        Phi_[179][l] = 0;
+        Phi_[180][l] = 0;
+        Phi_[181][l] = 0;
+        Phi_[182][l] = 0;
+        Phi_[183][l] = 0;
+        Phi_[184][l] = 0;
+        Phi_[185][l] = 0;
+        Phi_[186][l] = 0;
+        Phi_[187][l] = 0;
+        Phi_[188][l] = 0;
+        Phi_[189][l] = 0;
+        Phi_[190][l] = 0;
+        Phi_[191][l] = 0;
+        Phi_[192][l] = 0;
+        Phi_[193][l] = 0;
+        Phi_[194][l] = 0;
+        Phi_[195][l] = 0;
+        Phi_[196][l] = 0;
+        Phi_[197][l] = 0;
+        Phi_[198][l] = 0;
+        Phi_[199][l] = 0;
+        Phi_[200][l] = 0;
+        Phi_[201][l] = 0;
+        Phi_[202][l] = 0;
+        Phi_[203][l] = 0;
+        Phi_[204][l] = 0;
+        Phi_[205][l] = 0;
+        Phi_[206][l] = 0;
+        Phi_[207][l] = 0;
+        Phi_[208][l] = 0;
+        Phi_[209][l] = 0;
+        Phi_[210][l] = 0;
+        Phi_[211][l] = 0;
+        Phi_[212][l] = 0;
+        Phi_[213][l] = 0;
+        Phi_[214][l] = 0;
+        Phi_[215][l] = 0;
+        Phi_[216][l] = 0;
+        Phi_[217][l] = 0;
+        Phi_[218][l] = 0;
+        Phi_[219][l] = 0;
+        Phi_[220][l] = 0;
+        Phi_[221][l] = 0;
+        Phi_[222][l] = 0;
+        Phi_[223][l] = 0;
+        Phi_[224][l] = 0;
+        Phi_[225][l] = 0;
+        Phi_[226][l] = 0;
+        Phi_[227][l] = 0;
+        Phi_[228][l] = -t12;
+        Phi_[229][l] = dNo43_XY4;
+        Phi_[230][l] = dNo43_XZR4;
+        Phi_[231][l] = dNo43_YZ4;
+        Phi_[232][l] = qdd_[3][l];
+        Phi_[233][l] = VP42;
+        Phi_[234][l] = -VP41;
+        Phi_[235][l] = dGAM4_FS4;
+        Phi_[236][l] = qd_[3][l];
+        Phi_[237][l] = -t19;
+        Phi_[238][l] = dNo53_XYR5;
+        Phi_[239][l] = dNo53_XZ5;
+        Phi_[240][l] = dNo53_YZ5;
+        Phi_[241][l] = WP53;
+        Phi_[242][l] = dN43_MXR5;
+        Phi_[243][l] = dN43_MYR5;
+        Phi_[244][l] = 0;
+        Phi_[245][l] = 0;
+        Phi_[246][l] = dN53_XXR7;
+        Phi_[247][l] = dN53_XY7;
+        Phi_[248][l] = dN53_XZ7;
+        Phi_[249][l] = dN53_YZ7;
+        Phi_[250][l] = dN53_ZZR7;
+        Phi_[251][l] = dN43_MX7;
+        Phi_[252][l] = dN43_MYR7;
+        Phi_[253][l] = 0;
+        Phi_[254][l] = 0;
+        Phi_[255][l] = 0;
+        Phi_[256][l] = dN53_XXR8;
+        Phi_[257][l] = dN53_XY8;
+        Phi_[258][l] = dN53_XZ8;
+        Phi_[259][l] = dN53_YZ8;
+        Phi_[260][l] = dN53_ZZR8;
+        Phi_[261][l] = dN43_MX8;
+        Phi_[262][l] = dN43_MYR8;
+        Phi_[263][l] = 0;
+        Phi_[264][l] = 0;
+        Phi_[265][l] = 0;
+        Phi_[266][l] = dN53_XXR9;
+        Phi_[267][l] = dN53_XY9;
+        Phi_[268][l] = dN53_XZ9;
+        Phi_[269][l] = dN53_YZ9;
+        Phi_[270][l] = dN53_ZZ9;
+        Phi_[271][l] = dN43_MX9;
+        Phi_[272][l] = dN43_MY9;
+        Phi_[273][l] = 0;
+        Phi_[274][l] = 0;
+        Phi_[275][l] = 0;
+        Phi_[276][l] = 0;
+        Phi_[277][l] = 0;
+        Phi_[278][l] = 0;
+        Phi_[279][l] = 0;
+        Phi_[280][l] = 0;
+        Phi_[281][l] = 0;
+        Phi_[282][l] = 0;
+        Phi_[283][l] = 0;
+        Phi_[284][l] = 0;
+        Phi_[285][l] = 0;
+        Phi_[286][l] = 0;
+        Phi_[287][l] = 0;
+        Phi_[288][l] = 0;
+        Phi_[289][l] = 0;
+        Phi_[290][l] = 0;
+        Phi_[291][l] = 0;
+        Phi_[292][l] = 0;
+        Phi_[293][l] = 0;
+        Phi_[294][l] = 0;
+        Phi_[295][l] = 0;
+        Phi_[296][l] = 0;
+        Phi_[297][l] = 0;
+        Phi_[298][l] = 0;
+        Phi_[299][l] = 0;
+        Phi_[300][l] = 0;
+        Phi_[301][l] = 0;
+        Phi_[302][l] = 0;
+        Phi_[303][l] = 0;
+        Phi_[304][l] = 0;
+        Phi_[305][l] = 0;
+        Phi_[306][l] = -t19;
+        Phi_[307][l] = dNo53_XYR5;
+        Phi_[308][l] = dNo53_XZ5;
+        Phi_[309][l] = dNo53_YZ5;
+        Phi_[310][l] = WP53;
+        Phi_[311][l] = VP52;
+        Phi_[312][l] = -VP51;
+        Phi_[313][l] = dGAM5_FS5;
+        Phi_[314][l] = qd_[4][l];
+        Phi_[315][l] = dN53_XXR7;
+        Phi_[316][l] = dN53_XY7;
+        Phi_[317][l] = dN53_XZ7;
+        Phi_[318][l] = dN53_YZ7;
+        Phi_[319][l] = dN53_ZZR7;
+        Phi_[320][l] = dN53_MX7;
+        Phi_[321][l] = dN53_MYR7;
+        Phi_[322][l] = 0;
+        Phi_[323][l] = 0;
+        Phi_[324][l] = 0;
+        Phi_[325][l] = dN53_XXR8;
+        Phi_[326][l] = dN53_XY8;
+        Phi_[327][l] = dN53_XZ8;
+        Phi_[328][l] = dN53_YZ8;
+        Phi_[329][l] = dN53_ZZR8;
+        Phi_[330][l] = dN53_MX8;
+        Phi_[331][l] = dN53_MYR8;
+        Phi_[332][l] = 0;
+        Phi_[333][l] = 0;
+        Phi_[334][l] = 0;
+        Phi_[335][l] = dN53_XXR9;
+        Phi_[336][l] = dN53_XY9;
+        Phi_[337][l] = dN53_XZ9;
+        Phi_[338][l] = dN53_YZ9;
+        Phi_[339][l] = dN53_ZZ9;
+        Phi_[340][l] = dN53_MX9;
+        Phi_[341][l] = dN53_MY9;
+        Phi_[342][l] = 0;
+        Phi_[343][l] = 0;
+        Phi_[344][l] = 0;
+        Phi_[345][l] = 0;
+        Phi_[346][l] = 0;
+        Phi_[347][l] = 0;
+        Phi_[348][l] = 0;
+        Phi_[349][l] = 0;
+        Phi_[350][l] = 0;
+        Phi_[351][l] = 0;
+        Phi_[352][l] = 0;
+        Phi_[353][l] = 0;
+        Phi_[354][l] = 0;
+        Phi_[355][l] = 0;
+        Phi_[356][l] = 0;
+        Phi_[357][l] = 0;
+        Phi_[358][l] = 0;
+        Phi_[359][l] = 0;
+        Phi_[360][l] = 0;
+        Phi_[361][l] = 0;
+        Phi_[362][l] = 0;
+        Phi_[363][l] = 0;
+        Phi_[364][l] = 0;
+        Phi_[365][l] = 0;
+        Phi_[366][l] = 0;
+        Phi_[367][l] = 0;
+        Phi_[368][l] = 0;
+        Phi_[369][l] = 0;
+        Phi_[370][l] = 0;
+        Phi_[371][l] = 0;
+        Phi_[372][l] = 0;
+        Phi_[373][l] = 0;
+        Phi_[374][l] = 0;
+        Phi_[375][l] = 0;
+        Phi_[376][l] = 0;
+        Phi_[377][l] = 0;
+        Phi_[378][l] = 0;
+        Phi_[379][l] = 0;
+        Phi_[380][l] = 0;
+        Phi_[381][l] = 0;
+        Phi_[382][l] = 0;
+        Phi_[383][l] = 0;
+        Phi_[384][l] = -t37;
+        Phi_[385][l] = dNo73_XY7;
+        Phi_[386][l] = dNo73_XZ7;
+        Phi_[387][l] = dNo73_YZ7;
+        Phi_[388][l] = WP73;
+        Phi_[389][l] = VP72;
+        Phi_[390][l] = -VP71;
+        Phi_[391][l] = qdd_[5][l];
+        Phi_[392][l] = dGAM7_FS7;
+        Phi_[393][l] = qd_[5][l];
+        Phi_[394][l] = dN73_XXR8;
+        Phi_[395][l] = dN73_XY8;
+        Phi_[396][l] = dN73_XZ8;
+        Phi_[397][l] = dN73_YZ8;
+        Phi_[398][l] = dN73_ZZR8;
+        Phi_[399][l] = dN71_MYR8;
+        Phi_[400][l] = -dN71_MX8;
+        Phi_[401][l] = 0;
+        Phi_[402][l] = 0;
+        Phi_[403][l] = 0;
+        Phi_[404][l] = dN73_XXR9;
+        Phi_[405][l] = dN73_XY9;
+        Phi_[406][l] = dN73_XZ9;
+        Phi_[407][l] = dN73_YZ9;
+        Phi_[408][l] = dN73_ZZ9;
+        Phi_[409][l] = dN73_MX9;
+        Phi_[410][l] = dN73_MY9;
+        Phi_[411][l] = 0;
+        Phi_[412][l] = 0;
+        Phi_[413][l] = 0;
+        Phi_[414][l] = 0;
+        Phi_[415][l] = 0;
+        Phi_[416][l] = 0;
+        Phi_[417][l] = 0;
+        Phi_[418][l] = 0;
+        Phi_[419][l] = 0;
+        Phi_[420][l] = 0;
+        Phi_[421][l] = 0;
+        Phi_[422][l] = 0;
+        Phi_[423][l] = 0;
+        Phi_[424][l] = 0;
+        Phi_[425][l] = 0;
+        Phi_[426][l] = 0;
+        Phi_[427][l] = 0;
+        Phi_[428][l] = 0;
+        Phi_[429][l] = 0;
+        Phi_[430][l] = 0;
+        Phi_[431][l] = 0;
+        Phi_[432][l] = 0;
+        Phi_[433][l] = 0;
+        Phi_[434][l] = 0;
+        Phi_[435][l] = 0;
+        Phi_[436][l] = 0;
+        Phi_[437][l] = 0;
+        Phi_[438][l] = 0;
+        Phi_[439][l] = 0;
+        Phi_[440][l] = 0;
+        Phi_[441][l] = 0;
+        Phi_[442][l] = 0;
+        Phi_[443][l] = 0;
+        Phi_[444][l] = 0;
+        Phi_[445][l] = 0;
+        Phi_[446][l] = 0;
+        Phi_[447][l] = 0;
+        Phi_[448][l] = 0;
+        Phi_[449][l] = 0;
+        Phi_[450][l] = 0;
+        Phi_[451][l] = 0;
+        Phi_[452][l] = 0;
+        Phi_[453][l] = 0;
+        Phi_[454][l] = 0;
+        Phi_[455][l] = 0;
+        Phi_[456][l] = 0;
+        Phi_[457][l] = 0;
+        Phi_[458][l] = 0;
+        Phi_[459][l] = 0;
+        Phi_[460][l] = 0;
+        Phi_[461][l] = 0;
+        Phi_[462][l] = 0;
+        Phi_[463][l] = -t45;
+        Phi_[464][l] = dNo83_XY8;
+        Phi_[465][l] = dNo83_XZ8;
+        Phi_[466][l] = dNo83_YZ8;
+        Phi_[467][l] = WP83;
+        Phi_[468][l] = VP82;
+        Phi_[469][l] = -VP81;
+        Phi_[470][l] = qdd_[6][l];
+        Phi_[471][l] = dGAM8_FS8;
+        Phi_[472][l] = qd_[6][l];
+        Phi_[473][l] = dN83_XXR9;
+        Phi_[474][l] = dN83_XY9;
+        Phi_[475][l] = dN83_XZ9;
+        Phi_[476][l] = dN83_YZ9;
+        Phi_[477][l] = dN83_ZZ9;
+        Phi_[478][l] = -dN81_MY9;
+        Phi_[479][l] = dN81_MX9;
+        Phi_[480][l] = 0;
+        Phi_[481][l] = 0;
+        Phi_[482][l] = 0;
+        Phi_[483][l] = 0;
+        Phi_[484][l] = 0;
+        Phi_[485][l] = 0;
+        Phi_[486][l] = 0;
+        Phi_[487][l] = 0;
+        Phi_[488][l] = 0;
+        Phi_[489][l] = 0;
+        Phi_[490][l] = 0;
+        Phi_[491][l] = 0;
+        Phi_[492][l] = 0;
+        Phi_[493][l] = 0;
+        Phi_[494][l] = 0;
+        Phi_[495][l] = 0;
+        Phi_[496][l] = 0;
+        Phi_[497][l] = 0;
+        Phi_[498][l] = 0;
+        Phi_[499][l] = 0;
+        Phi_[500][l] = 0;
+        Phi_[501][l] = 0;
+        Phi_[502][l] = 0;
+        Phi_[503][l] = 0;
+        Phi_[504][l] = 0;
+        Phi_[505][l] = 0;
+        Phi_[506][l] = 0;
+        Phi_[507][l] = 0;
+        Phi_[508][l] = 0;
+        Phi_[509][l] = 0;
+        Phi_[510][l] = 0;
+        Phi_[511][l] = 0;
+        Phi_[512][l] = 0;
+        Phi_[513][l] = 0;
+        Phi_[514][l] = 0;
+        Phi_[515][l] = 0;
+        Phi_[516][l] = 0;
+        Phi_[517][l] = 0;
+        Phi_[518][l] = 0;
+        Phi_[519][l] = 0;
+        Phi_[520][l] = 0;
+        Phi_[521][l] = 0;
+        Phi_[522][l] = 0;
+        Phi_[523][l] = 0;
+        Phi_[524][l] = 0;
+        Phi_[525][l] = 0;
+        Phi_[526][l] = 0;
+        Phi_[527][l] = 0;
+        Phi_[528][l] = 0;
+        Phi_[529][l] = 0;
+        Phi_[530][l] = 0;
+        Phi_[531][l] = 0;
+        Phi_[532][l] = 0;
+        Phi_[533][l] = 0;
+        Phi_[534][l] = 0;
+        Phi_[535][l] = 0;
+        Phi_[536][l] = 0;
+        Phi_[537][l] = 0;
+        Phi_[538][l] = 0;
+        Phi_[539][l] = 0;
+        Phi_[540][l] = 0;
+        Phi_[541][l] = 0;
+        Phi_[542][l] = -t53;
+        Phi_[543][l] = dNo93_XY9;
+        Phi_[544][l] = dNo93_XZ9;
+        Phi_[545][l] = dNo93_YZ9;
+        Phi_[546][l] = WP93;
+        Phi_[547][l] = VP92;
+        Phi_[548][l] = -VP91;
+        Phi_[549][l] = qdd_[7][l];
+        Phi_[550][l] = dGAM9_FS9;
+        Phi_[551][l] = qd_[7][l];
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 552; ++j)
+            Phi[552 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void palletizer_regressor_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double grav[1], double *PALLETIZER_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_regressor_lanes(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, grav, Phi + (long)k * 552))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_regressor(q + (long)i * 8, qd + (long)i * 8, qdd + (long)i * 8, grav, Phi + (long)i * 552);
+#endif
+    for (; k < count; ++k)
         palletizer_regressor(q + (long)k * 8, qd + (long)k * 8, qdd + (long)k * 8, grav, Phi + (long)k * 552);
 }
 
@@ -5799,10 +11951,43 @@ void palletizer_passive(const double qa[6], double qp[2])
     qp[1] = -q3;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_passive on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_passive_lanes(const double *PALLETIZER_RESTRICT qa, double *PALLETIZER_RESTRICT qp)
+{
+    double qa_[6][PALLETIZER_LANES];
+    double qp_[2][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qa_[j][l] = qa[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double q3 = -qa_[1][l] + qa_[2][l];
+        qp_[0][l] = q3;
+        qp_[1][l] = -q3;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp[2 * l + j] = qp_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_passive on count states, one after the other (row k of qa and of the outputs at k times their size). */
 void palletizer_passive_batch(int count, const double *PALLETIZER_RESTRICT qa, double *PALLETIZER_RESTRICT qp)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_passive_lanes(qa + (long)k * 6, qp + (long)k * 2))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_passive(qa + (long)i * 6, qp + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         palletizer_passive(qa + (long)k * 6, qp + (long)k * 2);
 }
 
@@ -5824,10 +12009,49 @@ void palletizer_loop_jacobian(const double qa[6], double W[12])
     W[11] = 0;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_loop_jacobian on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_loop_jacobian_lanes(const double *PALLETIZER_RESTRICT qa, double *PALLETIZER_RESTRICT W)
+{
+    (void)qa;
+    double W_[12][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        W_[0][l] = 0;
+        W_[1][l] = -1;
+        W_[2][l] = 1;
+        W_[3][l] = 0;
+        W_[4][l] = 0;
+        W_[5][l] = 0;
+        W_[6][l] = 0;
+        W_[7][l] = 1;
+        W_[8][l] = -1;
+        W_[9][l] = 0;
+        W_[10][l] = 0;
+        W_[11][l] = 0;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            W[12 * l + j] = W_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_loop_jacobian on count states, one after the other (row k of qa and of the outputs at k times their size). */
 void palletizer_loop_jacobian_batch(int count, const double *PALLETIZER_RESTRICT qa, double *PALLETIZER_RESTRICT W)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_loop_jacobian_lanes(qa + (long)k * 6, W + (long)k * 12))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_loop_jacobian(qa + (long)i * 6, W + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         palletizer_loop_jacobian(qa + (long)k * 6, W + (long)k * 12);
 }
 
@@ -5843,10 +12067,55 @@ void palletizer_loop_rates(const double qa[6], const double qda[6], const double
     qddp[1] = -qdd3;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_loop_rates on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_loop_rates_lanes(const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT qdda, double *PALLETIZER_RESTRICT qdp, double *PALLETIZER_RESTRICT qddp)
+{
+    (void)qa;
+    double qda_[6][PALLETIZER_LANES];
+    double qdda_[6][PALLETIZER_LANES];
+    double qdp_[2][PALLETIZER_LANES];
+    double qddp_[2][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qda_[j][l] = qda[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdda_[j][l] = qdda[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double qd3 = -qda_[1][l] + qda_[2][l];
+        const double qdd3 = -qdda_[1][l] + qdda_[2][l];
+        qdp_[0][l] = qd3;
+        qdp_[1][l] = -qd3;
+        qddp_[0][l] = qdd3;
+        qddp_[1][l] = -qdd3;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qdp[2 * l + j] = qdp_[j][l];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qddp[2 * l + j] = qddp_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_loop_rates on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
 void palletizer_loop_rates_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT qdda, double *PALLETIZER_RESTRICT qdp, double *PALLETIZER_RESTRICT qddp)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_loop_rates_lanes(qa + (long)k * 6, qda + (long)k * 6, qdda + (long)k * 6, qdp + (long)k * 2, qddp + (long)k * 2))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_loop_rates(qa + (long)i * 6, qda + (long)i * 6, qdda + (long)i * 6, qdp + (long)i * 2, qddp + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         palletizer_loop_rates(qa + (long)k * 6, qda + (long)k * 6, qdda + (long)k * 6, qdp + (long)k * 2, qddp + (long)k * 2);
 }
 
@@ -5890,7 +12159,11 @@ void palletizer_dgm_closed(const double qa[6], double T[16])
     const double q3 = -qa[1] + qa[2];
     const double t2 = q3 - qa[2];
     const double S45 = -sin(t2);
+    #if PALLETIZER_VECTOR_TRIG
+    const double C45 = palletizer_cos1(t2);
+    #else
     const double C45 = cos(t2);
+    #endif
     const double sx79 = C8*C9;
     const double nx79 = -C8*S9;
     const double sz79 = -C9*S8;
@@ -5935,10 +12208,118 @@ void palletizer_dgm_closed(const double qa[6], double T[16])
     T[15] = 1;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_dgm_closed on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_dgm_closed_lanes(const double *PALLETIZER_RESTRICT qa, double *PALLETIZER_RESTRICT T)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double RL7 = 1.2;
+    double qa_[6][PALLETIZER_LANES];
+    double T_[16][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qa_[j][l] = qa[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double q3 = -qa_[1][l] + qa_[2][l];
+        const double TRA0_ = qa_[0][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = qa_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = qa_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S7 = TR2_.s;
+        const double C7 = TR2_.c;
+        const double TRA3_ = qa_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S8 = TR3_.s;
+        const double C8 = TR3_.c;
+        const double TRA4_ = qa_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S9 = TR4_.s;
+        const double C9 = TR4_.c;
+        const double t2 = q3 - qa_[2][l];
+        const double S45 = -sin(t2);
+        const double TRA5_ = t2;
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C45 = TR5_.c;
+        const double sx79 = C8*C9;
+        const double nx79 = -C8*S9;
+        const double sz79 = -C9*S8;
+        const double nz79 = S8*S9;
+        const double sx59 = C7*sx79 - S7*S9;
+        const double nx59 = C7*nx79 - C9*S7;
+        const double ax59 = C7*S8;
+        const double sz59 = C7*S9 + S7*sx79;
+        const double nz59 = C7*C9 + S7*nx79;
+        const double az59 = S7*S8;
+        const double sx19 = C45*sx59 + S45*sz79;
+        const double nx19 = C45*nx59 + S45*nz79;
+        const double ax19 = C45*ax59 + C8*S45;
+        const double Px19 = C4*D5 + C45*D7 + D2 + RL7*S45;
+        const double sz19 = C45*sz79 - S45*sx59;
+        const double nz19 = C45*nz79 - S45*nx59;
+        const double az19 = C45*C8 - S45*ax59;
+        const double Pz19 = C45*RL7 - D5*S4 - D7*S45;
+        const double sx09 = C1*sx19 - S1*sz59;
+        const double nx09 = C1*nx19 - S1*nz59;
+        const double ax09 = C1*ax19 - S1*az59;
+        const double Px09 = C1*Px19;
+        const double sy09 = C1*sz59 + S1*sx19;
+        const double ny09 = C1*nz59 + S1*nx19;
+        const double ay09 = C1*az59 + S1*ax19;
+        const double Py09 = Px19*S1;
+        T_[0][l] = sx09;
+        T_[1][l] = nx09;
+        T_[2][l] = ax09;
+        T_[3][l] = Px09;
+        T_[4][l] = sy09;
+        T_[5][l] = ny09;
+        T_[6][l] = ay09;
+        T_[7][l] = Py09;
+        T_[8][l] = sz19;
+        T_[9][l] = nz19;
+        T_[10][l] = az19;
+        T_[11][l] = Pz19;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_dgm_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
 void palletizer_dgm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, double *PALLETIZER_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_dgm_closed_lanes(qa + (long)k * 6, T + (long)k * 16))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_dgm_closed(qa + (long)i * 6, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         palletizer_dgm_closed(qa + (long)k * 6, T + (long)k * 16);
 }
 
@@ -5996,8 +12377,16 @@ void palletizer_idm_closed(const double qa[6], const double qda[6], const double
     const double t4 = D2*DV133;
     const double VP21 = C2*grav[0] + S2*t4;
     const double VP22 = C2*t4 - grav[0]*S2;
+    #if PALLETIZER_VECTOR_TRIG
+    const double C3 = palletizer_cos1(q3);
+    #else
     const double C3 = cos(q3);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double S3 = palletizer_sin1(q3);
+    #else
     const double S3 = sin(q3);
+    #endif
     const double WI31 = -C3*WI22 + S3*WI21;
     const double WI32 = C3*WI21 + S3*WI22;
     const double W33 = qda[1] + qd3;
@@ -6257,10 +12646,356 @@ void palletizer_idm_closed(const double qa[6], const double qda[6], const double
     tau[5] = GAM9;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_idm_closed on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_idm_closed_lanes(const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT qdda, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double qa_[6][PALLETIZER_LANES];
+    double qda_[6][PALLETIZER_LANES];
+    double qdda_[6][PALLETIZER_LANES];
+    double tau_[6][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qa_[j][l] = qa[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qda_[j][l] = qda[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdda_[j][l] = qdda[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double q3 = -qa_[1][l] + qa_[2][l];
+        const double qd3 = -qda_[1][l] + qda_[2][l];
+        const double qdd3 = -qdda_[1][l] + qdda_[2][l];
+        const double TRA0_ = qa_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double DV133 = qda_[0][l]*qda_[0][l];
+        const double VP23 = D2*qdda_[0][l];
+        const double DV233 = qda_[1][l]*qda_[1][l];
+        const double TRA1_ = qa_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double DV433 = qda_[2][l]*qda_[2][l];
+        const double TRA2_ = qa_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S7 = TR2_.s;
+        const double C7 = TR2_.c;
+        const double TRA3_ = qa_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S8 = TR3_.s;
+        const double C8 = TR3_.c;
+        const double TRA4_ = qa_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S9 = TR4_.s;
+        const double C9 = TR4_.c;
+        const double No13 = base[0]*qdda_[0][l];
+        const double WI21 = -C2*qda_[0][l];
+        const double WI22 = S2*qda_[0][l];
+        const double WP21 = -C2*qdda_[0][l] + WI22*qda_[1][l];
+        const double t3 = WI21*qda_[1][l];
+        const double WP22 = S2*qdda_[0][l] - t3;
+        const double t4 = D2*DV133;
+        const double VP21 = C2*grav[0] + S2*t4;
+        const double VP22 = C2*t4 - grav[0]*S2;
+        const double TRA5_ = q3;
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C3 = TR5_.c;
+        const double S3 = TR5_.s;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double W33 = qda_[1][l] + qd3;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd3;
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd3;
+        const double WP33 = qdda_[1][l] + qdd3;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qda_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdda_[1][l];
+        const double U213 = WP22 + t3;
+        const double U221 = DV212 + qdda_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t3;
+        const double U232 = DV223 + WP21;
+        const double t5 = LC*U221 + VP22;
+        const double t6 = LC*U211 + VP21;
+        const double VP31 = -C3*t5 + S3*t6;
+        const double VP32 = C3*t6 + S3*t5;
+        const double VP33 = LC*U231 + VP23;
+        const double WI41 = -S4*qda_[0][l];
+        const double WI42 = -C4*qda_[0][l];
+        const double WP41 = -S4*qdda_[0][l] + WI42*qda_[2][l];
+        const double t7 = WI41*qda_[2][l];
+        const double WP42 = -C4*qdda_[0][l] - t7;
+        const double VP41 = -C4*t4 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t4;
+        const double WI51 = C3*WI41 - S3*WI42;
+        const double WI52 = C3*WI42 + S3*WI41;
+        const double W53 = -qd3 + qda_[2][l];
+        const double WP51 = C3*WP41 - S3*WP42 - WI52*qd3;
+        const double WP52 = C3*WP42 + S3*WP41 + WI51*qd3;
+        const double WP53 = -qdd3 + qdda_[2][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double DV423 = WI42*qda_[2][l];
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - qdda_[2][l];
+        const double U413 = WP42 + t7;
+        const double U421 = DV412 + qdda_[2][l];
+        const double U423 = DV423 - WP41;
+        const double U431 = -WP42 + t7;
+        const double U432 = DV423 + WP41;
+        const double t8 = D5*U411 + VP41;
+        const double t9 = D5*U421 + VP42;
+        const double VP51 = C3*t8 - S3*t9;
+        const double VP52 = C3*t9 + S3*t8;
+        const double VP53 = D5*U431 + VP23;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qda_[3][l];
+        const double WP71 = C7*WP51 + S7*WP53 + WI72*qda_[3][l];
+        const double WP72 = C7*WP53 - S7*WP51 - WI71*qda_[3][l];
+        const double WP73 = -WP52 + qdda_[3][l];
+        const double t10 = D7*U511 - RL7*U512 + VP51;
+        const double t11 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t10 + S7*t11;
+        const double VP72 = C7*t11 - S7*t10;
+        const double VP73 = -D7*U521 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qda_[4][l];
+        const double WP81 = C8*WP71 - S8*WP73 + WI82*qda_[4][l];
+        const double WP82 = -C8*WP73 - S8*WP71 - WI81*qda_[4][l];
+        const double WP83 = WP72 + qdda_[4][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double W93 = -WI82 + qda_[5][l];
+        const double WP91 = C9*WP81 + S9*WP83 + WI92*qda_[5][l];
+        const double WP92 = C9*WP83 - S9*WP81 - WI91*qda_[5][l];
+        const double WP93 = -WP82 + qdda_[5][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV223*base[7] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3];
+        const double No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t3*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdda_[1][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = base[17]*U311 + base[18]*U312;
+        const double F32 = base[17]*U321 + base[18]*U322;
+        const double F33 = base[17]*U331 + base[18]*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16];
+        const double F43 = base[26]*U431 + base[27]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[24] + DV423*base[25] + base[27]*VP23 + U421*base[23] - U431*base[22] + WP41*base[21];
+        const double No42 = DU42*base[23] - base[26]*VP23 - U412*base[24] + U432*base[22] + t7*(base[21] - base[25]);
+        const double No43 = DU43*base[22] - DV412*base[21] + base[26]*VP42 - base[27]*VP41 + U413*base[24] - U423*base[23] + base[25]*qdda_[2][l];
+        const double F51 = base[35]*U511 + base[36]*U512;
+        const double F52 = base[35]*U521 + base[36]*U522;
+        const double F53 = base[35]*U531 + base[36]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[33] + DV523*base[34] + base[36]*VP53 + U521*base[32] - U531*base[31] + WP51*base[30];
+        const double No52 = DU52*base[32] + DV513*(base[30] - base[34]) - base[35]*VP53 - U512*base[33] + U532*base[31];
+        const double No53 = DU53*base[31] - DV512*base[30] + base[35]*VP52 - base[36]*VP51 + U513*base[33] - U523*base[32] + WP53*base[34];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP73;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = base[44]*U711 + base[45]*U712;
+        const double F72 = base[44]*U721 + base[45]*U722;
+        const double F73 = base[44]*U731 + base[45]*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*base[42] + DV723*base[43] + base[45]*VP73 + U721*base[41] - U731*base[40] + WP71*base[39];
+        const double No72 = DU72*base[41] + DV713*(base[39] - base[43]) - base[44]*VP73 - U712*base[42] + U732*base[40];
+        const double No73 = DU73*base[40] - DV712*base[39] + base[44]*VP72 - base[45]*VP71 + U713*base[42] - U723*base[41] + WP73*base[43];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV813 = W83*WI81;
+        const double DV822 = WI82*WI82;
+        const double DV823 = W83*WI82;
+        const double DV833 = W83*W83;
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - WP83;
+        const double U813 = DV813 + WP82;
+        const double U821 = DV812 + WP83;
+        const double U822 = -DV811 - DV833;
+        const double U823 = DV823 - WP81;
+        const double U831 = DV813 - WP82;
+        const double U832 = DV823 + WP81;
+        const double F81 = base[54]*U811 + base[55]*U812;
+        const double F82 = base[54]*U821 + base[55]*U822;
+        const double F83 = base[54]*U831 + base[55]*U832;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = DU81*base[52] + DV823*base[53] + base[55]*VP72 + U821*base[51] - U831*base[50] + WP81*base[49];
+        const double No82 = DU82*base[51] + DV813*(base[49] - base[53]) - base[54]*VP72 - U812*base[52] + U832*base[50];
+        const double No83 = DU83*base[50] - DV812*base[49] + base[54]*VP82 - base[55]*VP81 + U813*base[52] - U823*base[51] + WP83*base[53];
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U911 = -DV922 - DV933;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U921 = DV912 + WP93;
+        const double U922 = -DV911 - DV933;
+        const double U923 = DV923 - WP91;
+        const double U931 = DV913 - WP92;
+        const double U932 = DV923 + WP91;
+        const double F91 = base[64]*U911 + base[65]*U912;
+        const double F92 = base[64]*U921 + base[65]*U922;
+        const double F93 = base[64]*U931 + base[65]*U932;
+        const double DU91 = DV922 - DV933;
+        const double DU92 = -DV911 + DV933;
+        const double DU93 = DV911 - DV922;
+        const double No91 = DU91*base[62] + DV923*base[63] - base[65]*VP82 + U921*base[61] - U931*base[60] + WP91*base[59];
+        const double No92 = DU92*base[61] + DV913*(base[59] - base[63]) + base[64]*VP82 - U912*base[62] + U932*base[60];
+        const double No93 = DU93*base[60] - DV912*base[59] + base[64]*VP92 - base[65]*VP91 + U913*base[62] - U923*base[61] + WP93*base[63];
+        const double FDI91 = C9*F91 - F92*S9;
+        const double FDI93 = C9*F92 + F91*S9;
+        const double E81 = F81 + FDI91;
+        const double E82 = F82 - F93;
+        const double E83 = F83 + FDI93;
+        const double N81 = C9*No91 + No81 - No92*S9;
+        const double N82 = No82 - No93;
+        const double N83 = C9*No92 + No83 + No91*S9;
+        const double FDI81 = C8*E81 - E82*S8;
+        const double FDI83 = -C8*E82 - E81*S8;
+        const double E71 = F71 + FDI81;
+        const double E72 = E83 + F72;
+        const double E73 = F73 + FDI83;
+        const double N71 = C8*N81 - N82*S8 + No71;
+        const double N72 = N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI71 = C7*E71 - E72*S7;
+        const double FDI73 = C7*E72 + E71*S7;
+        const double E51 = F51 + FDI71;
+        const double E52 = -E73 + F52;
+        const double E53 = F53 + FDI73;
+        const double N51 = C7*N71 - FDI73*RL7 - N72*S7 + No51;
+        const double N52 = -D7*FDI73 - N73 + No52;
+        const double N53 = C7*N72 - D7*E73 + FDI71*RL7 + N71*S7 + No53;
+        const double FDI52 = C3*E52 - E51*S3;
+        const double E43 = E53 + F43;
+        const double N41 = C3*N51 + N52*S3 + No41;
+        const double N42 = C3*N52 - D5*E53 - N51*S3 + No42;
+        const double N43 = D5*FDI52 + N53 + No43;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double E23 = F23 + F33;
+        const double N21 = C3*No32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - F33*LC + No22 + No32*S3;
+        const double N23 = FDI32*LC + No23 + No33;
+        const double N13 = -C2*N21 - C4*N42 + D2*(E23 + E43) + N22*S2 - N41*S4 + No13;
+        const double GAM1 = base[1]*(((qda_[0][l]) > 0) - ((qda_[0][l]) < 0)) + base[2]*qda_[0][l] + N13;
+        const double GAM2 = base[10]*(((qda_[1][l]) > 0) - ((qda_[1][l]) < 0)) + base[11]*qda_[1][l] + N23;
+        const double t19 = (((qd3) > 0) - ((qd3) < 0));
+        const double GAM3 = base[19]*t19 + base[20]*qd3 + No33;
+        const double GAM4 = base[28]*(((qda_[2][l]) > 0) - ((qda_[2][l]) < 0)) + base[29]*qda_[2][l] + N43;
+        const double GAM5 = -base[37]*t19 - base[38]*qd3 + N53;
+        const double GAM7 = base[47]*(((qda_[3][l]) > 0) - ((qda_[3][l]) < 0)) + base[48]*qda_[3][l] + base[46]*qdda_[3][l] + N73;
+        const double GAM8 = base[57]*(((qda_[4][l]) > 0) - ((qda_[4][l]) < 0)) + base[58]*qda_[4][l] + base[56]*qdda_[4][l] + N83;
+        const double GAM9 = base[67]*(((qda_[5][l]) > 0) - ((qda_[5][l]) < 0)) + base[68]*qda_[5][l] + base[66]*qdda_[5][l] + No93;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2 - GAM3 + GAM5;
+        tau_[2][l] = GAM3 + GAM4 - GAM5;
+        tau_[3][l] = GAM7;
+        tau_[4][l] = GAM8;
+        tau_[5][l] = GAM9;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_idm_closed on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
 void palletizer_idm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT qdda, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_idm_closed_lanes(qa + (long)k * 6, qda + (long)k * 6, qdda + (long)k * 6, base, grav, tau + (long)k * 6))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_idm_closed(qa + (long)i * 6, qda + (long)i * 6, qdda + (long)i * 6, base, grav, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         palletizer_idm_closed(qa + (long)k * 6, qda + (long)k * 6, qdda + (long)k * 6, base, grav, tau + (long)k * 6);
 }
 
@@ -6359,7 +13094,11 @@ void palletizer_inertia_closed(const double qa[6], const double base[69], double
     const double MSC5X = AS7X + base[35];
     const double MSC5Y = -AS8Z + base[36];
     const double S5 = -sin(q3);
+    #if PALLETIZER_VECTOR_TRIG
+    const double C5 = palletizer_cos1(q3);
+    #else
     const double C5 = cos(q3);
+    #endif
     const double AS5X = C5*MSC5X - MSC5Y*S5;
     const double AS5Y = C5*MSC5Y + MSC5X*S5;
     const double t28 = JC5XY*S5;
@@ -6490,10 +13229,259 @@ void palletizer_inertia_closed(const double qa[6], const double base[69], double
     A[35] = A88;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_inertia_closed on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_inertia_closed_lanes(const double *PALLETIZER_RESTRICT qa, const double base[69], double *PALLETIZER_RESTRICT A)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double qa_[6][PALLETIZER_LANES];
+    double A_[36][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qa_[j][l] = qa[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double q3 = -qa_[1][l] + qa_[2][l];
+        const double TRA0_ = qa_[5][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S9 = TR0_.s;
+        const double C9 = TR0_.c;
+        const double TRA1_ = qa_[4][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S8 = TR1_.s;
+        const double C8 = TR1_.c;
+        const double TRA2_ = qa_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S7 = TR2_.s;
+        const double C7 = TR2_.c;
+        const double TRA3_ = qa_[1][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C2 = TR3_.c;
+        const double S2 = TR3_.s;
+        const double TRA4_ = qa_[2][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S4 = TR4_.s;
+        const double C4 = TR4_.c;
+        const double A88 = base[66] + base[63];
+        const double AS9X = C9*base[64] - base[65]*S9;
+        const double AS9Z = C9*base[65] + base[64]*S9;
+        const double t1 = S9*base[60];
+        const double t2 = C9*t1;
+        const double t3 = C9*base[59] - t1;
+        const double JC8XX = C9*t3 + base[49] - t2;
+        const double t4 = S9*base[62];
+        const double t5 = C9*base[61];
+        const double JC8XY = base[50] + t4 - t5;
+        const double JC8XZ = C9*C9*base[60] + S9*t3 + base[51];
+        const double t6 = C9*base[62] + S9*base[61];
+        const double JC8YZ = base[52] - t6;
+        const double JC8ZZ = S9*(C9*base[60] + S9*base[59]) + base[53] + t2;
+        const double MSC8X = AS9X + base[54];
+        const double AS8X = C8*MSC8X - base[55]*S8;
+        const double AS8Z = -C8*base[55] - MSC8X*S8;
+        const double t7 = JC8XY*S8;
+        const double t8 = C8*JC8XX - t7;
+        const double t9 = C8*JC8XY;
+        const double t10 = S8*base[63];
+        const double t11 = -t10 + t9;
+        const double JC7XX = C8*t8 - S8*t11 + base[39];
+        const double t12 = C8*JC8XZ - JC8YZ*S8;
+        const double JC7XY = base[40] + t12;
+        const double JC7XZ = -C8*t11 - S8*t8 + base[41];
+        const double t13 = C8*JC8YZ + JC8XZ*S8;
+        const double JC7YZ = base[42] - t13;
+        const double t14 = C8*base[63];
+        const double JC7ZZ = -C8*(-t14 - t7) - S8*(-JC8XX*S8 - t9) + base[43];
+        const double MSC7X = AS8X + base[44];
+        const double MSC7Y = AS9Z + base[45];
+        const double AS7X = C7*MSC7X - MSC7Y*S7;
+        const double AS7Z = C7*MSC7Y + MSC7X*S7;
+        const double t15 = 2*AS8Z*RL7;
+        const double t16 = JC7XY*S7;
+        const double t17 = C7*JC7XX - t16;
+        const double t18 = C7*JC7XY;
+        const double t19 = JC8ZZ*S7;
+        const double t20 = t18 - t19;
+        const double JC5XX = C7*t17 - S7*t20 + base[30] + t15;
+        const double t21 = AS7X*RL7 - C7*JC7XZ + JC7YZ*S7;
+        const double JC5XY = AS8Z*D7 + base[31] + t21;
+        const double JC5XZ = -AS7Z*D7 + C7*t20 + S7*t17 + base[32];
+        const double t22 = AS7X*D7;
+        const double t23 = 2*t22;
+        const double JC5YY = JC7ZZ + t23;
+        const double t24 = AS7Z*RL7;
+        const double t25 = C7*JC7YZ;
+        const double t26 = JC7XZ*S7;
+        const double JC5YZ = base[33] + t24 - t25 - t26;
+        const double t27 = C7*JC8ZZ;
+        const double JC5ZZ = C7*(t16 + t27) + S7*(JC7XX*S7 + t18) + base[34] + t15 + t23;
+        const double MSC5X = AS7X + base[35];
+        const double MSC5Y = -AS8Z + base[36];
+        const double S5 = -sin(q3);
+        const double TRA5_ = q3;
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C5 = TR5_.c;
+        const double AS5X = C5*MSC5X - MSC5Y*S5;
+        const double AS5Y = C5*MSC5Y + MSC5X*S5;
+        const double t28 = JC5XY*S5;
+        const double t29 = C5*JC5XX - t28;
+        const double t30 = C5*JC5XY;
+        const double t31 = -JC5YY*S5 + t30;
+        const double JC4XX = C5*t29 - S5*t31 + base[21];
+        const double JC4XY = -AS5Y*D5 + C5*t31 + S5*t29 + base[22];
+        const double t32 = JC5YZ*S5;
+        const double JC4XZ = -AS7Z*D5 + C5*JC5XZ + base[23] - t32;
+        const double t33 = AS5X*D5;
+        const double t34 = 2*t33;
+        const double JC4YY = C5*(C5*JC5YY + t28) + S5*(JC5XX*S5 + t30) + t34;
+        const double t35 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = base[24] + t35;
+        const double JC4ZZ = JC5ZZ + base[25] + t34;
+        const double MSC4X = AS5X + base[26];
+        const double MSC4Y = AS5Y + base[27];
+        const double AS3X = C5*base[18] - base[17]*S5;
+        const double AS3Y = -C5*base[17] - base[18]*S5;
+        const double t36 = C5*base[13];
+        const double t37 = S5*t36;
+        const double t38 = -S5*base[12] + t36;
+        const double JC2XX = -S5*t38 + base[3] - t37;
+        const double JC2XY = -AS3Y*LC - C5*t38 + S5*S5*base[13] + base[4];
+        const double t39 = C5*base[15] - S5*base[14];
+        const double JC2XZ = base[5] + t39;
+        const double t40 = AS3X*LC;
+        const double t41 = 2*t40;
+        const double JC2YY = -C5*(-C5*base[12] - S5*base[13]) + t37 + t41;
+        const double t42 = C5*base[14] + S5*base[15];
+        const double JC2YZ = base[6] - t42;
+        const double JC2ZZ = base[16] + base[7] + t41;
+        const double MSC2X = AS3X + base[8];
+        const double MSC2Y = AS3Y + base[9];
+        const double AS2X = -C2*MSC2Y - MSC2X*S2;
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double t46 = AS2X + AS4X;
+        const double JC1ZZ = -C2*(-C2*JC2XX + JC2XY*S2) - C4*(-C4*JC4YY - JC4XY*S4) + 2*D2*t46 + S2*(-C2*JC2XY + JC2YY*S2) - S4*(-C4*JC4XY - JC4XX*S4) + base[0];
+        const double AN21Z = -C2*JC2XZ + JC2YZ*S2;
+        const double AN32Z = base[16] + t40;
+        const double AN31Z = -C2*t39 - S2*t42;
+        const double AN41Z = -C4*JC4YZ - JC4XZ*S4;
+        const double AN54X = C5*JC5XZ - t32;
+        const double AN54Z = JC5ZZ + t33;
+        const double AN51Z = -AN54X*S4 - C4*t35;
+        const double AN75Y = -JC7ZZ - t22;
+        const double AN75Z = -t24 + t25 + t26;
+        const double AF74Y = -AS7Z*S5;
+        const double AN74X = -AN75Y*S5 - C5*t21;
+        const double AN74Y = AN75Y*C5 - AS7X*D5 - S5*t21;
+        const double AN74Z = AF74Y*D5 + AN75Z;
+        const double AN71Z = -AN74X*S4 - AN74Y*C4 + AS7X*D2;
+        const double AF85X = AS8Z*C7;
+        const double AF85Z = AS8Z*S7;
+        const double AN85X = -AF85Z*RL7 + C7*t12 - t19;
+        const double AN85Y = -AF85Z*D7 + t13;
+        const double AN85Z = AF85X*RL7 + AS8X*D7 + S7*t12 + t27;
+        const double AF84Y = AF85X*S5 + AS8X*C5;
+        const double AN84X = AN85X*C5 - AN85Y*S5;
+        const double AN84Y = -AF85Z*D5 + AN85X*S5 + AN85Y*C5;
+        const double AN84Z = AF84Y*D5 + AN85Z;
+        const double AN81Z = AF85Z*D2 - AN84X*S4 - AN84Y*C4;
+        const double AN98X = -t4 + t5;
+        const double AF97X = -AS9Z*C8;
+        const double AF97Z = AS9Z*S8;
+        const double AN97X = AN98X*C8 + t10;
+        const double AN97Z = -AN98X*S8 + t14;
+        const double AF95X = AF97X*C7 - AS9X*S7;
+        const double AF95Z = AF97X*S7 + AS9X*C7;
+        const double AN95X = -AF95Z*RL7 + AN97X*C7 - S7*t6;
+        const double AN95Y = -AF95Z*D7 - AN97Z;
+        const double AN95Z = AF95X*RL7 - AF97Z*D7 + AN97X*S7 + C7*t6;
+        const double AF94Y = AF95X*S5 - AF97Z*C5;
+        const double AN94X = AN95X*C5 - AN95Y*S5;
+        const double AN94Y = -AF95Z*D5 + AN95X*S5 + AN95Y*C5;
+        const double AN94Z = AF94Y*D5 + AN95Z;
+        const double AN91Z = AF95Z*D2 - AN94X*S4 - AN94Y*C4;
+        const double A66 = base[46] + JC7ZZ;
+        const double A77 = base[56] + JC8ZZ;
+        const double AG12 = AN21Z - AN31Z + AN51Z;
+        const double AG13 = AN31Z + AN41Z - AN51Z;
+        const double AG22 = -AN32Z + JC2ZZ;
+        const double t44 = AN32Z - base[16];
+        const double AG43 = -AN54Z + JC4ZZ;
+        const double AG53 = AN54Z - JC5ZZ;
+        const double AG63 = AN74Z - AN75Z;
+        const double AG73 = AN84Z - AN85Z;
+        const double AG83 = AN94Z - AN95Z;
+        const double AA22 = AG22 + JC5ZZ - t44;
+        const double AA23 = AG53 + t44;
+        const double AA33 = AG43 - AG53 + base[16];
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = AG12;
+        A_[2][l] = AG13;
+        A_[3][l] = AN71Z;
+        A_[4][l] = AN81Z;
+        A_[5][l] = AN91Z;
+        A_[6][l] = AG12;
+        A_[7][l] = AA22;
+        A_[8][l] = AA23;
+        A_[9][l] = AN75Z;
+        A_[10][l] = AN85Z;
+        A_[11][l] = AN95Z;
+        A_[12][l] = AG13;
+        A_[13][l] = AA23;
+        A_[14][l] = AA33;
+        A_[15][l] = AG63;
+        A_[16][l] = AG73;
+        A_[17][l] = AG83;
+        A_[18][l] = AN71Z;
+        A_[19][l] = AN75Z;
+        A_[20][l] = AG63;
+        A_[21][l] = A66;
+        A_[22][l] = -t13;
+        A_[23][l] = AN97Z;
+        A_[24][l] = AN81Z;
+        A_[25][l] = AN85Z;
+        A_[26][l] = AG73;
+        A_[27][l] = -t13;
+        A_[28][l] = A77;
+        A_[29][l] = t6;
+        A_[30][l] = AN91Z;
+        A_[31][l] = AN95Z;
+        A_[32][l] = AG83;
+        A_[33][l] = AN97Z;
+        A_[34][l] = t6;
+        A_[35][l] = A88;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            A[36 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_inertia_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
 void palletizer_inertia_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double base[69], double *PALLETIZER_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_inertia_closed_lanes(qa + (long)k * 6, base, A + (long)k * 36))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_inertia_closed(qa + (long)i * 6, base, A + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         palletizer_inertia_closed(qa + (long)k * 6, base, A + (long)k * 36);
 }
 
@@ -6533,8 +13521,16 @@ void palletizer_gravity_closed(const double qa[6], const double base[69], const 
     const double q3 = -qa[1] + qa[2];
     const double VP21 = C2*grav[0];
     const double VP22 = -grav[0]*S2;
+    #if PALLETIZER_VECTOR_TRIG
+    const double C3 = palletizer_cos1(q3);
+    #else
     const double C3 = cos(q3);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double S3 = palletizer_sin1(q3);
+    #else
     const double S3 = sin(q3);
+    #endif
     const double VP31 = -C3*VP22 + S3*VP21;
     const double VP32 = C3*VP21 + S3*VP22;
     const double VP41 = grav[0]*S4;
@@ -6581,10 +13577,117 @@ void palletizer_gravity_closed(const double qa[6], const double base[69], const 
     Q[5] = No93;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_gravity_closed on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_gravity_closed_lanes(const double *PALLETIZER_RESTRICT qa, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT Q)
+{
+    double qa_[6][PALLETIZER_LANES];
+    double Q_[6][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qa_[j][l] = qa[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double q3 = -qa_[1][l] + qa_[2][l];
+        const double TRA0_ = qa_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double TRA1_ = qa_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = qa_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S7 = TR2_.s;
+        const double C7 = TR2_.c;
+        const double TRA3_ = qa_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S8 = TR3_.s;
+        const double C8 = TR3_.c;
+        const double TRA4_ = qa_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S9 = TR4_.s;
+        const double C9 = TR4_.c;
+        const double VP21 = C2*grav[0];
+        const double VP22 = -grav[0]*S2;
+        const double TRA5_ = q3;
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C3 = TR5_.c;
+        const double S3 = TR5_.s;
+        const double VP31 = -C3*VP22 + S3*VP21;
+        const double VP32 = C3*VP21 + S3*VP22;
+        const double VP41 = grav[0]*S4;
+        const double VP42 = C4*grav[0];
+        const double VP51 = C3*VP41 - S3*VP42;
+        const double VP52 = C3*VP42 + S3*VP41;
+        const double VP71 = C7*VP51;
+        const double VP72 = -S7*VP51;
+        const double VP81 = C8*VP71 + S8*VP52;
+        const double VP82 = C8*VP52 - S8*VP71;
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double No23 = base[8]*VP22 - base[9]*VP21;
+        const double No33 = base[17]*VP32 - base[18]*VP31;
+        const double No43 = base[26]*VP42 - base[27]*VP41;
+        const double No53 = base[35]*VP52 - base[36]*VP51;
+        const double No71 = -base[45]*VP52;
+        const double No72 = base[44]*VP52;
+        const double No73 = base[44]*VP72 - base[45]*VP71;
+        const double No81 = base[55]*VP72;
+        const double No82 = -base[54]*VP72;
+        const double No83 = base[54]*VP82 - base[55]*VP81;
+        const double No91 = -base[65]*VP82;
+        const double No92 = base[64]*VP82;
+        const double No93 = base[64]*VP92 - base[65]*VP91;
+        const double N81 = C9*No91 + No81 - No92*S9;
+        const double N82 = No82 - No93;
+        const double N83 = C9*No92 + No83 + No91*S9;
+        const double N71 = C8*N81 - N82*S8 + No71;
+        const double N72 = N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double N51 = C7*N71 - N72*S7;
+        const double N53 = C7*N72 + N71*S7 + No53;
+        const double N41 = C3*N51 - N73*S3;
+        const double N42 = -C3*N73 - N51*S3;
+        const double N43 = N53 + No43;
+        const double N23 = No23 + No33;
+        const double N13 = -C4*N42 - N41*S4;
+        Q_[0][l] = N13;
+        Q_[1][l] = N23 + N53 - No33;
+        Q_[2][l] = N43 - N53 + No33;
+        Q_[3][l] = N73;
+        Q_[4][l] = N83;
+        Q_[5][l] = No93;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Q[6 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_gravity_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
 void palletizer_gravity_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_gravity_closed_lanes(qa + (long)k * 6, base, grav, Q + (long)k * 6))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_gravity_closed(qa + (long)i * 6, base, grav, Q + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         palletizer_gravity_closed(qa + (long)k * 6, base, grav, Q + (long)k * 6);
 }
 
@@ -6639,8 +13742,16 @@ int palletizer_ddm_closed(const double qa[6], const double qda[6], const double 
     const double t2 = D2*DV133;
     const double VP21 = C2*grav[0] + S2*t2;
     const double VP22 = C2*t2 - grav[0]*S2;
+    #if PALLETIZER_VECTOR_TRIG
+    const double C3 = palletizer_cos1(q3);
+    #else
     const double C3 = cos(q3);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double S3 = palletizer_sin1(q3);
+    #else
     const double S3 = sin(q3);
+    #endif
     const double WI31 = -C3*WI22 + S3*WI21;
     const double WI32 = C3*WI21 + S3*WI22;
     const double W33 = qda[1] + qd3;
@@ -7081,11 +14192,533 @@ int palletizer_ddm_closed(const double qa[6], const double qda[6], const double 
     return 0;
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_ddm_closed on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_ddm_closed_lanes(const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT tau, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT qdda)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double qa_[6][PALLETIZER_LANES];
+    double qda_[6][PALLETIZER_LANES];
+    double tau_[6][PALLETIZER_LANES];
+    double qdda_[6][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qa_[j][l] = qa[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qda_[j][l] = qda[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau_[j][l] = tau[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double q3 = -qa_[1][l] + qa_[2][l];
+        const double qd3 = -qda_[1][l] + qda_[2][l];
+        const double TRA0_ = qa_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double DV133 = qda_[0][l]*qda_[0][l];
+        const double DV233 = qda_[1][l]*qda_[1][l];
+        const double TRA1_ = qa_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double DV433 = qda_[2][l]*qda_[2][l];
+        const double TRA2_ = qa_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S7 = TR2_.s;
+        const double C7 = TR2_.c;
+        const double TRA3_ = qa_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S8 = TR3_.s;
+        const double C8 = TR3_.c;
+        const double TRA4_ = qa_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S9 = TR4_.s;
+        const double C9 = TR4_.c;
+        const double A88 = base[66] + base[63];
+        const double WI21 = -C2*qda_[0][l];
+        const double WI22 = S2*qda_[0][l];
+        const double WP21 = WI22*qda_[1][l];
+        const double WP22 = -WI21*qda_[1][l];
+        const double t2 = D2*DV133;
+        const double VP21 = C2*grav[0] + S2*t2;
+        const double VP22 = C2*t2 - grav[0]*S2;
+        const double TRA5_ = q3;
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C3 = TR5_.c;
+        const double S3 = TR5_.s;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double W33 = qda_[1][l] + qd3;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd3;
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd3;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double t3 = DV212*LC + VP22;
+        const double t4 = LC*U211 + VP21;
+        const double VP31 = -C3*t3 + S3*t4;
+        const double VP32 = C3*t4 + S3*t3;
+        const double VP33 = LC*U231;
+        const double WI41 = -S4*qda_[0][l];
+        const double WI42 = -C4*qda_[0][l];
+        const double WP41 = WI42*qda_[2][l];
+        const double WP42 = -WI41*qda_[2][l];
+        const double VP41 = -C4*t2 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t2;
+        const double WI51 = C3*WI41 - S3*WI42;
+        const double WI52 = C3*WI42 + S3*WI41;
+        const double W53 = -qd3 + qda_[2][l];
+        const double WP51 = C3*WP41 - S3*WP42 - WI52*qd3;
+        const double WP52 = C3*WP42 + S3*WP41 + WI51*qd3;
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double U411 = -DV422 - DV433;
+        const double U431 = -2*WP42;
+        const double U432 = 2*WP41;
+        const double t5 = D5*U411 + VP41;
+        const double t6 = D5*DV412 + VP42;
+        const double VP51 = C3*t5 - S3*t6;
+        const double VP52 = C3*t6 + S3*t5;
+        const double VP53 = D5*U431;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U513 = DV513 + WP52;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qda_[3][l];
+        const double WP71 = C7*WP51 + WI72*qda_[3][l];
+        const double WP72 = -S7*WP51 - WI71*qda_[3][l];
+        const double t8 = D7*U511 - DV512*RL7 + VP51;
+        const double t9 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t8 + S7*t9;
+        const double VP72 = C7*t9 - S7*t8;
+        const double VP73 = -D7*DV512 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qda_[4][l];
+        const double WP81 = C8*WP71 + S8*WP52 + WI82*qda_[4][l];
+        const double WP82 = C8*WP52 - S8*WP71 - WI81*qda_[4][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double W93 = -WI82 + qda_[5][l];
+        const double WP91 = C9*WP81 + S9*WP72 + WI92*qda_[5][l];
+        const double WP92 = C9*WP72 - S9*WP81 - WI91*qda_[5][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
+        const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double F31 = DV312*base[18] + base[17]*U311;
+        const double F32 = DV312*base[17] + base[18]*U322;
+        const double F33 = base[17]*U331 + base[18]*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV312*base[14] + DV323*base[16] + base[18]*VP33 - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] - DV312*base[15] + DV313*(base[12] - base[16]) - base[17]*VP33 + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14];
+        const double F43 = base[26]*U431 + base[27]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[24] + DV412*base[23] - U431*base[22] + WP41*(base[21] + base[25]);
+        const double No42 = DU42*base[23] - DV412*base[24] + U432*base[22] - WP42*(base[21] - base[25]);
+        const double No43 = DU43*base[22] - DV412*base[21] + base[26]*VP42 - base[27]*VP41;
+        const double F51 = DV512*base[36] + base[35]*U511;
+        const double F52 = DV512*base[35] + base[36]*U522;
+        const double F53 = base[35]*U531 + base[36]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[33] + DV512*base[32] + DV523*base[34] + base[36]*VP53 - U531*base[31] + WP51*base[30];
+        const double No52 = DU52*base[32] - DV512*base[33] + DV513*(base[30] - base[34]) - base[35]*VP53 + U532*base[31];
+        const double No53 = DU53*base[31] - DV512*base[30] + base[35]*VP52 - base[36]*VP51 + U513*base[33] - U523*base[32];
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 + WP52;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 - WP52;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = base[44]*U711 + base[45]*U712;
+        const double F72 = base[44]*U721 + base[45]*U722;
+        const double F73 = base[44]*U731 + base[45]*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = DU71*base[42] + DV723*base[43] + base[45]*VP73 + U721*base[41] - U731*base[40] + WP71*base[39];
+        const double No72 = DU72*base[41] + DV713*(base[39] - base[43]) - base[44]*VP73 - U712*base[42] + U732*base[40];
+        const double No73 = DU73*base[40] - DV712*base[39] + base[44]*VP72 - base[45]*VP71 + U713*base[42] - U723*base[41] - WP52*base[43];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV813 = W83*WI81;
+        const double DV822 = WI82*WI82;
+        const double DV823 = W83*WI82;
+        const double DV833 = W83*W83;
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - WP72;
+        const double U813 = DV813 + WP82;
+        const double U821 = DV812 + WP72;
+        const double U822 = -DV811 - DV833;
+        const double U823 = DV823 - WP81;
+        const double U831 = DV813 - WP82;
+        const double U832 = DV823 + WP81;
+        const double F81 = base[54]*U811 + base[55]*U812;
+        const double F82 = base[54]*U821 + base[55]*U822;
+        const double F83 = base[54]*U831 + base[55]*U832;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = DU81*base[52] + DV823*base[53] + base[55]*VP72 + U821*base[51] - U831*base[50] + WP81*base[49];
+        const double No82 = DU82*base[51] + DV813*(base[49] - base[53]) - base[54]*VP72 - U812*base[52] + U832*base[50];
+        const double No83 = DU83*base[50] - DV812*base[49] + base[54]*VP82 - base[55]*VP81 + U813*base[52] - U823*base[51] + WP72*base[53];
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U911 = -DV922 - DV933;
+        const double U912 = DV912 + WP82;
+        const double U913 = DV913 + WP92;
+        const double U921 = DV912 - WP82;
+        const double U922 = -DV911 - DV933;
+        const double U923 = DV923 - WP91;
+        const double U931 = DV913 - WP92;
+        const double U932 = DV923 + WP91;
+        const double F91 = base[64]*U911 + base[65]*U912;
+        const double F92 = base[64]*U921 + base[65]*U922;
+        const double F93 = base[64]*U931 + base[65]*U932;
+        const double DU91 = DV922 - DV933;
+        const double DU92 = -DV911 + DV933;
+        const double DU93 = DV911 - DV922;
+        const double No91 = DU91*base[62] + DV923*base[63] - base[65]*VP82 + U921*base[61] - U931*base[60] + WP91*base[59];
+        const double No92 = DU92*base[61] + DV913*(base[59] - base[63]) + base[64]*VP82 - U912*base[62] + U932*base[60];
+        const double No93 = DU93*base[60] - DV912*base[59] + base[64]*VP92 - base[65]*VP91 + U913*base[62] - U923*base[61] - WP82*base[63];
+        const double FDI91 = C9*F91 - F92*S9;
+        const double FDI93 = C9*F92 + F91*S9;
+        const double E81 = F81 + FDI91;
+        const double E82 = F82 - F93;
+        const double E83 = F83 + FDI93;
+        const double N81 = C9*No91 + No81 - No92*S9;
+        const double N82 = No82 - No93;
+        const double N83 = C9*No92 + No83 + No91*S9;
+        const double FDI81 = C8*E81 - E82*S8;
+        const double FDI83 = -C8*E82 - E81*S8;
+        const double E71 = F71 + FDI81;
+        const double E72 = E83 + F72;
+        const double E73 = F73 + FDI83;
+        const double N71 = C8*N81 - N82*S8 + No71;
+        const double N72 = N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI71 = C7*E71 - E72*S7;
+        const double FDI73 = C7*E72 + E71*S7;
+        const double E51 = F51 + FDI71;
+        const double E52 = -E73 + F52;
+        const double E53 = F53 + FDI73;
+        const double N51 = C7*N71 - FDI73*RL7 - N72*S7 + No51;
+        const double N52 = -D7*FDI73 - N73 + No52;
+        const double N53 = C7*N72 - D7*E73 + FDI71*RL7 + N71*S7 + No53;
+        const double FDI52 = C3*E52 - E51*S3;
+        const double E43 = E53 + F43;
+        const double N41 = C3*N51 + N52*S3 + No41;
+        const double N42 = C3*N52 - D5*E53 - N51*S3 + No42;
+        const double N43 = D5*FDI52 + N53 + No43;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double E23 = F23 + F33;
+        const double N21 = C3*No32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - F33*LC + No22 + No32*S3;
+        const double N23 = FDI32*LC + No23 + No33;
+        const double N13 = -C2*N21 - C4*N42 + D2*(E23 + E43) + N22*S2 - N41*S4;
+        const double GAM1 = base[1]*(((qda_[0][l]) > 0) - ((qda_[0][l]) < 0)) + base[2]*qda_[0][l] + N13;
+        const double GAM2 = base[10]*(((qda_[1][l]) > 0) - ((qda_[1][l]) < 0)) + base[11]*qda_[1][l] + N23;
+        const double t21 = (((qd3) > 0) - ((qd3) < 0));
+        const double GAM3 = base[19]*t21 + base[20]*qd3 + No33;
+        const double GAM4 = base[28]*(((qda_[2][l]) > 0) - ((qda_[2][l]) < 0)) + base[29]*qda_[2][l] + N43;
+        const double GAM5 = -base[37]*t21 - base[38]*qd3 + N53;
+        const double GAM7 = base[47]*(((qda_[3][l]) > 0) - ((qda_[3][l]) < 0)) + base[48]*qda_[3][l] + N73;
+        const double GAM8 = base[57]*(((qda_[4][l]) > 0) - ((qda_[4][l]) < 0)) + base[58]*qda_[4][l] + N83;
+        const double GAM9 = base[67]*(((qda_[5][l]) > 0) - ((qda_[5][l]) < 0)) + base[68]*qda_[5][l] + No93;
+        const double AS9X = C9*base[64] - base[65]*S9;
+        const double AS9Z = C9*base[65] + base[64]*S9;
+        const double t22 = S9*base[60];
+        const double t23 = C9*t22;
+        const double t24 = C9*base[59] - t22;
+        const double JC8XX = C9*t24 + base[49] - t23;
+        const double t25 = S9*base[62];
+        const double t26 = C9*base[61];
+        const double JC8XY = base[50] + t25 - t26;
+        const double JC8XZ = C9*C9*base[60] + S9*t24 + base[51];
+        const double t27 = C9*base[62] + S9*base[61];
+        const double JC8YZ = base[52] - t27;
+        const double JC8ZZ = S9*(C9*base[60] + S9*base[59]) + base[53] + t23;
+        const double MSC8X = AS9X + base[54];
+        const double AS8X = C8*MSC8X - base[55]*S8;
+        const double AS8Z = -C8*base[55] - MSC8X*S8;
+        const double t28 = JC8XY*S8;
+        const double t29 = C8*JC8XX - t28;
+        const double t30 = C8*JC8XY;
+        const double t31 = S8*base[63];
+        const double t32 = t30 - t31;
+        const double JC7XX = C8*t29 - S8*t32 + base[39];
+        const double t33 = C8*JC8XZ - JC8YZ*S8;
+        const double JC7XY = base[40] + t33;
+        const double JC7XZ = -C8*t32 - S8*t29 + base[41];
+        const double t34 = C8*JC8YZ + JC8XZ*S8;
+        const double JC7YZ = base[42] - t34;
+        const double t35 = C8*base[63];
+        const double JC7ZZ = -C8*(-t28 - t35) - S8*(-JC8XX*S8 - t30) + base[43];
+        const double MSC7X = AS8X + base[44];
+        const double MSC7Y = AS9Z + base[45];
+        const double AS7X = C7*MSC7X - MSC7Y*S7;
+        const double AS7Z = C7*MSC7Y + MSC7X*S7;
+        const double t36 = 2*AS8Z*RL7;
+        const double t37 = JC7XY*S7;
+        const double t38 = C7*JC7XX - t37;
+        const double t39 = C7*JC7XY;
+        const double t40 = JC8ZZ*S7;
+        const double t41 = t39 - t40;
+        const double JC5XX = C7*t38 - S7*t41 + base[30] + t36;
+        const double t42 = AS7X*RL7 - C7*JC7XZ + JC7YZ*S7;
+        const double JC5XY = AS8Z*D7 + base[31] + t42;
+        const double JC5XZ = -AS7Z*D7 + C7*t41 + S7*t38 + base[32];
+        const double t43 = AS7X*D7;
+        const double t44 = 2*t43;
+        const double JC5YY = JC7ZZ + t44;
+        const double t45 = AS7Z*RL7;
+        const double t46 = C7*JC7YZ;
+        const double t47 = JC7XZ*S7;
+        const double JC5YZ = base[33] + t45 - t46 - t47;
+        const double t48 = C7*JC8ZZ;
+        const double JC5ZZ = C7*(t37 + t48) + S7*(JC7XX*S7 + t39) + base[34] + t36 + t44;
+        const double MSC5X = AS7X + base[35];
+        const double MSC5Y = -AS8Z + base[36];
+        const double AS5X = C3*MSC5X + MSC5Y*S3;
+        const double AS5Y = C3*MSC5Y - MSC5X*S3;
+        const double t49 = JC5XY*S3;
+        const double t50 = C3*JC5XX + t49;
+        const double t51 = C3*JC5XY;
+        const double t52 = JC5YY*S3 + t51;
+        const double JC4XX = C3*t50 + S3*t52 + base[21];
+        const double JC4XY = -AS5Y*D5 + C3*t52 - S3*t50 + base[22];
+        const double t53 = C3*JC5XZ + JC5YZ*S3;
+        const double JC4XZ = -AS7Z*D5 + base[23] + t53;
+        const double t54 = AS5X*D5;
+        const double t55 = 2*t54;
+        const double JC4YY = C3*(C3*JC5YY - t49) - S3*(-JC5XX*S3 + t51) + t55;
+        const double t56 = C3*JC5YZ - JC5XZ*S3;
+        const double JC4YZ = base[24] + t56;
+        const double JC4ZZ = JC5ZZ + base[25] + t55;
+        const double MSC4X = AS5X + base[26];
+        const double MSC4Y = AS5Y + base[27];
+        const double AS3X = C3*base[18] + base[17]*S3;
+        const double AS3Y = -C3*base[17] + base[18]*S3;
+        const double t57 = C3*base[13];
+        const double t58 = S3*t57;
+        const double t59 = S3*base[12] + t57;
+        const double JC2XX = S3*t59 + base[3] + t58;
+        const double JC2XY = -AS3Y*LC - C3*t59 + S3*S3*base[13] + base[4];
+        const double t60 = C3*base[15] + S3*base[14];
+        const double JC2XZ = base[5] + t60;
+        const double JC2YY = 2*AS3X*LC - C3*(-C3*base[12] + S3*base[13]) - t58;
+        const double t61 = C3*base[14];
+        const double JC2YZ = S3*base[15] + base[6] - t61;
+        const double t62 = AS3X*LC;
+        const double JC2ZZ = base[16] + base[7] + 2*t62;
+        const double MSC2X = AS3X + base[8];
+        const double MSC2Y = AS3Y + base[9];
+        const double AS2X = -C2*MSC2Y - MSC2X*S2;
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double t75 = AS2X + AS4X;
+        const double JC1ZZ = -C2*(-C2*JC2XX + JC2XY*S2) - C4*(-C4*JC4YY - JC4XY*S4) + 2*D2*t75 + S2*(-C2*JC2XY + JC2YY*S2) - S4*(-C4*JC4XY - JC4XX*S4) + base[0];
+        bad_ |= !(fabs(JC1ZZ) > PALLETIZER_SINGULAR_EPS);
+        const double AN21Z = -C2*JC2XZ + JC2YZ*S2;
+        const double AN32Y = S3*base[15] - t61;
+        const double AN32Z = base[16] + t62;
+        const double AN31Z = AN32Y*S2 - C2*t60;
+        const double AN41Z = -C4*JC4YZ - JC4XZ*S4;
+        const double AN54Z = JC5ZZ + t54;
+        const double AN51Z = -C4*t56 - S4*t53;
+        const double AN75Y = -JC7ZZ - t43;
+        const double AN75Z = -t45 + t46 + t47;
+        const double AF74Y = AS7Z*S3;
+        const double AN74X = AN75Y*S3 - C3*t42;
+        const double AN74Y = AN75Y*C3 - AS7X*D5 + S3*t42;
+        const double AN74Z = AF74Y*D5 + AN75Z;
+        const double AN71Z = -AN74X*S4 - AN74Y*C4 + AS7X*D2;
+        const double AF85X = AS8Z*C7;
+        const double AF85Z = AS8Z*S7;
+        const double AN85X = -AF85Z*RL7 + C7*t33 - t40;
+        const double AN85Y = -AF85Z*D7 + t34;
+        const double AN85Z = AF85X*RL7 + AS8X*D7 + S7*t33 + t48;
+        const double AF84Y = -AF85X*S3 + AS8X*C3;
+        const double AN84X = AN85X*C3 + AN85Y*S3;
+        const double AN84Y = -AF85Z*D5 - AN85X*S3 + AN85Y*C3;
+        const double AN84Z = AF84Y*D5 + AN85Z;
+        const double AN81Z = AF85Z*D2 - AN84X*S4 - AN84Y*C4;
+        const double AN98X = -t25 + t26;
+        const double AF97X = -AS9Z*C8;
+        const double AF97Z = AS9Z*S8;
+        const double AN97X = AN98X*C8 + t31;
+        const double AN97Z = -AN98X*S8 + t35;
+        const double AF95X = AF97X*C7 - AS9X*S7;
+        const double AF95Z = AF97X*S7 + AS9X*C7;
+        const double AN95X = -AF95Z*RL7 + AN97X*C7 - S7*t27;
+        const double AN95Y = -AF95Z*D7 - AN97Z;
+        const double AN95Z = AF95X*RL7 - AF97Z*D7 + AN97X*S7 + C7*t27;
+        const double AF94Y = -AF95X*S3 - AF97Z*C3;
+        const double AN94X = AN95X*C3 + AN95Y*S3;
+        const double AN94Y = -AF95Z*D5 - AN95X*S3 + AN95Y*C3;
+        const double AN94Z = AF94Y*D5 + AN95Z;
+        const double AN91Z = AF95Z*D2 - AN94X*S4 - AN94Y*C4;
+        const double A66 = base[46] + JC7ZZ;
+        const double A77 = base[56] + JC8ZZ;
+        const double AG12 = AN21Z - AN31Z + AN51Z;
+        const double AG13 = AN31Z + AN41Z - AN51Z;
+        const double AG22 = -AN32Z + JC2ZZ;
+        const double t64 = AN32Z - base[16];
+        const double AG43 = -AN54Z + JC4ZZ;
+        const double AG53 = AN54Z - JC5ZZ;
+        const double AG63 = AN74Z - AN75Z;
+        const double AG73 = AN84Z - AN85Z;
+        const double AG83 = AN94Z - AN95Z;
+        const double AA22 = AG22 + JC5ZZ - t64;
+        const double AA23 = AG53 + t64;
+        const double AA33 = AG43 - AG53 + base[16];
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = AG12*DI1;
+        const double L31 = AG13*DI1;
+        const double L41 = AN71Z*DI1;
+        const double L51 = AN81Z*DI1;
+        const double L61 = AN91Z*DI1;
+        const double DL2 = AA22 - JC1ZZ*L21*L21;
+        bad_ |= !(fabs(DL2) > PALLETIZER_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double t65 = JC1ZZ*L21;
+        const double L32 = DI2*(AA23 - L31*t65);
+        const double L42 = DI2*(AN75Z - L41*t65);
+        const double L52 = DI2*(AN85Z - L51*t65);
+        const double L62 = DI2*(AN95Z - L61*t65);
+        const double DL3 = AA33 - DL2*L32*L32 - JC1ZZ*L31*L31;
+        bad_ |= !(fabs(DL3) > PALLETIZER_SINGULAR_EPS);
+        const double DI3 = 1.0/DL3;
+        const double t66 = DL2*L32;
+        const double t67 = JC1ZZ*L31;
+        const double L43 = DI3*(AG63 - L41*t67 - L42*t66);
+        const double L53 = DI3*(AG73 - L51*t67 - L52*t66);
+        const double L63 = DI3*(AG83 - L61*t67 - L62*t66);
+        const double DL4 = A66 - DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41;
+        bad_ |= !(fabs(DL4) > PALLETIZER_SINGULAR_EPS);
+        const double DI4 = 1.0/DL4;
+        const double t68 = DL2*L42;
+        const double t69 = DL3*L43;
+        const double t70 = JC1ZZ*L41;
+        const double L54 = DI4*(-L51*t70 - L52*t68 - L53*t69 - t34);
+        const double L64 = DI4*(AN97Z - L61*t70 - L62*t68 - L63*t69);
+        const double DL5 = A77 - DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51;
+        bad_ |= !(fabs(DL5) > PALLETIZER_SINGULAR_EPS);
+        const double DI5 = 1.0/DL5;
+        const double L65 = DI5*(-DL2*L52*L62 - DL3*L53*L63 - DL4*L54*L64 - JC1ZZ*L51*L61 + t27);
+        const double DL6 = A88 - DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61;
+        bad_ |= !(fabs(DL6) > PALLETIZER_SINGULAR_EPS);
+        const double DI6 = 1.0/DL6;
+        const double R1 = -GAM1 + tau_[0][l];
+        const double R2 = -GAM2 + GAM3 - GAM5 + tau_[1][l];
+        const double R3 = -GAM3 - GAM4 + GAM5 + tau_[2][l];
+        const double R4 = -GAM7 + tau_[3][l];
+        const double R5 = -GAM8 + tau_[4][l];
+        const double R6 = -GAM9 + tau_[5][l];
+        const double Y2 = -L21*R1 + R2;
+        const double Y3 = -L31*R1 - L32*Y2 + R3;
+        const double Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4;
+        const double Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5;
+        const double Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6;
+        const double QDDA6 = DI6*Y6;
+        const double QDDA5 = DI5*Y5 - L65*QDDA6;
+        const double QDDA4 = DI4*Y4 - L54*QDDA5 - L64*QDDA6;
+        const double QDDA3 = DI3*Y3 - L43*QDDA4 - L53*QDDA5 - L63*QDDA6;
+        const double QDDA2 = DI2*Y2 - L32*QDDA3 - L42*QDDA4 - L52*QDDA5 - L62*QDDA6;
+        const double QDDA1 = DI1*R1 - L21*QDDA2 - L31*QDDA3 - L41*QDDA4 - L51*QDDA5 - L61*QDDA6;
+        qdda_[0][l] = QDDA1;
+        qdda_[1][l] = QDDA2;
+        qdda_[2][l] = QDDA3;
+        qdda_[3][l] = QDDA4;
+        qdda_[4][l] = QDDA5;
+        qdda_[5][l] = QDDA6;
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdda[6 * l + j] = qdda_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_ddm_closed on count states, one after the other (row k of qa, qda, tau and of the outputs at k times their size). */
 int palletizer_ddm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT tau, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT qdda)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_ddm_closed_lanes(qa + (long)k * 6, qda + (long)k * 6, tau + (long)k * 6, base, grav, qdda + (long)k * 6))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                singular += palletizer_ddm_closed(qa + (long)i * 6, qda + (long)i * 6, tau + (long)i * 6, base, grav, qdda + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         singular += palletizer_ddm_closed(qa + (long)k * 6, qda + (long)k * 6, tau + (long)k * 6, base, grav, qdda + (long)k * 6);
     return singular;
 }
@@ -7150,8 +14783,16 @@ void palletizer_regressor_closed(const double qa[6], const double qda[6], const 
     const double t5 = D2*DV133;
     const double VP21 = C2*grav[0] + S2*t5;
     const double VP22 = C2*t5 - grav[0]*S2;
+    #if PALLETIZER_VECTOR_TRIG
+    const double C3 = palletizer_cos1(q3);
+    #else
     const double C3 = cos(q3);
+    #endif
+    #if PALLETIZER_VECTOR_TRIG
+    const double S3 = palletizer_sin1(q3);
+    #else
     const double S3 = sin(q3);
+    #endif
     const double WI31 = -C3*WI22 + S3*WI21;
     const double WI32 = C3*WI21 + S3*WI22;
     const double W33 = qda[1] + qd3;
@@ -7881,10 +15522,832 @@ void palletizer_regressor_closed(const double qa[6], const double qda[6], const 
     Phi[335] = qda[5];
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_regressor_closed on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_regressor_closed_lanes(const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT qdda, const double grav[1], double *PALLETIZER_RESTRICT Phi)
+{
+    const double D2 = 0.3;
+    const double D5 = 1.1;
+    const double D7 = 0.2;
+    const double LC = 0.3;
+    const double RL7 = 1.2;
+    double qa_[6][PALLETIZER_LANES];
+    double qda_[6][PALLETIZER_LANES];
+    double qdda_[6][PALLETIZER_LANES];
+    double Phi_[336][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qa_[j][l] = qa[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qda_[j][l] = qda[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdda_[j][l] = qdda[6 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double q3 = -qa_[1][l] + qa_[2][l];
+        const double qd3 = -qda_[1][l] + qda_[2][l];
+        const double qdd3 = -qdda_[1][l] + qdda_[2][l];
+        const double TRA0_ = qa_[1][l];
+        const palletizer_sc TR0_ = palletizer_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double S2 = TR0_.s;
+        const double DV133 = qda_[0][l]*qda_[0][l];
+        const double VP23 = D2*qdda_[0][l];
+        const double t8 = qda_[1][l]*qda_[1][l];
+        const double TRA1_ = qa_[2][l];
+        const palletizer_sc TR1_ = palletizer_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double DV433 = qda_[2][l]*qda_[2][l];
+        const double TRA2_ = qa_[3][l];
+        const palletizer_sc TR2_ = palletizer_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S7 = TR2_.s;
+        const double C7 = TR2_.c;
+        const double TRA3_ = qa_[4][l];
+        const palletizer_sc TR3_ = palletizer_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S8 = TR3_.s;
+        const double C8 = TR3_.c;
+        const double TRA4_ = qa_[5][l];
+        const palletizer_sc TR4_ = palletizer_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S9 = TR4_.s;
+        const double C9 = TR4_.c;
+        const double dGAM1_FS1 = (((qda_[0][l]) > 0) - ((qda_[0][l]) < 0));
+        const double dGAM2_FS2 = (((qda_[1][l]) > 0) - ((qda_[1][l]) < 0));
+        const double dGAM4_FS4 = (((qda_[2][l]) > 0) - ((qda_[2][l]) < 0));
+        const double dGAM7_FS7 = (((qda_[3][l]) > 0) - ((qda_[3][l]) < 0));
+        const double dGAM8_FS8 = (((qda_[4][l]) > 0) - ((qda_[4][l]) < 0));
+        const double dGAM9_FS9 = (((qda_[5][l]) > 0) - ((qda_[5][l]) < 0));
+        const double WI21 = -C2*qda_[0][l];
+        const double WI22 = S2*qda_[0][l];
+        const double t3 = WI22*qda_[1][l];
+        const double WP21 = -C2*qdda_[0][l] + t3;
+        const double t4 = WI21*qda_[1][l];
+        const double WP22 = S2*qdda_[0][l] - t4;
+        const double t5 = D2*DV133;
+        const double VP21 = C2*grav[0] + S2*t5;
+        const double VP22 = C2*t5 - grav[0]*S2;
+        const double TRA5_ = q3;
+        const palletizer_sc TR5_ = palletizer_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C3 = TR5_.c;
+        const double S3 = TR5_.s;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double W33 = qda_[1][l] + qd3;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd3;
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd3;
+        const double WP33 = qdda_[1][l] + qdd3;
+        const double t6 = WI21*WI22;
+        const double t7 = WI22*WI22;
+        const double U211 = -t7 - t8;
+        const double U221 = qdda_[1][l] + t6;
+        const double U231 = -WP22 + t4;
+        const double U232 = WP21 + t3;
+        const double t10 = LC*U221 + VP22;
+        const double t11 = LC*U211 + VP21;
+        const double VP31 = -C3*t10 + S3*t11;
+        const double VP32 = C3*t11 + S3*t10;
+        const double VP33 = LC*U231 + VP23;
+        const double WI41 = -S4*qda_[0][l];
+        const double WI42 = -C4*qda_[0][l];
+        const double WP41 = -S4*qdda_[0][l] + WI42*qda_[2][l];
+        const double t12 = WI41*qda_[2][l];
+        const double WP42 = -C4*qdda_[0][l] - t12;
+        const double VP41 = -C4*t5 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t5;
+        const double WI51 = C3*WI41 - S3*WI42;
+        const double WI52 = C3*WI42 + S3*WI41;
+        const double W53 = -qd3 + qda_[2][l];
+        const double WP51 = C3*WP41 - S3*WP42 - WI52*qd3;
+        const double WP52 = C3*WP42 + S3*WP41 + WI51*qd3;
+        const double WP53 = -qdd3 + qdda_[2][l];
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double DV423 = WI42*qda_[2][l];
+        const double U411 = -DV422 - DV433;
+        const double U421 = DV412 + qdda_[2][l];
+        const double U431 = -WP42 + t12;
+        const double U432 = DV423 + WP41;
+        const double t13 = D5*U411 + VP41;
+        const double t14 = D5*U421 + VP42;
+        const double VP51 = C3*t13 - S3*t14;
+        const double VP52 = C3*t14 + S3*t13;
+        const double VP53 = D5*U431 + VP23;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double WI71 = C7*WI51 + S7*W53;
+        const double WI72 = C7*W53 - S7*WI51;
+        const double W73 = -WI52 + qda_[3][l];
+        const double WP71 = C7*WP51 + S7*WP53 + WI72*qda_[3][l];
+        const double WP72 = C7*WP53 - S7*WP51 - WI71*qda_[3][l];
+        const double WP73 = -WP52 + qdda_[3][l];
+        const double t15 = D7*U511 - RL7*U512 + VP51;
+        const double t16 = D7*U531 - RL7*U532 + VP53;
+        const double VP71 = C7*t15 + S7*t16;
+        const double VP72 = C7*t16 - S7*t15;
+        const double VP73 = -D7*U521 + RL7*U522 - VP52;
+        const double WI81 = C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 - S8*WI71;
+        const double W83 = WI72 + qda_[4][l];
+        const double WP81 = C8*WP71 - S8*WP73 + WI82*qda_[4][l];
+        const double WP82 = -C8*WP73 - S8*WP71 - WI81*qda_[4][l];
+        const double WP83 = WP72 + qdda_[4][l];
+        const double VP81 = C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 - S8*VP71;
+        const double WI91 = C9*WI81 + S9*W83;
+        const double WI92 = C9*W83 - S9*WI81;
+        const double W93 = -WI82 + qda_[5][l];
+        const double WP91 = C9*WP81 + S9*WP83 + WI92*qda_[5][l];
+        const double WP92 = C9*WP83 - S9*WP81 - WI91*qda_[5][l];
+        const double WP93 = -WP82 + qdda_[5][l];
+        const double VP91 = C9*VP81 + S9*VP72;
+        const double VP92 = C9*VP72 - S9*VP81;
+        const double t17 = WI31*WI31;
+        const double t18 = WI31*WI32;
+        const double t19 = W33*WI31;
+        const double t20 = WI32*WI32;
+        const double t21 = W33*WI32;
+        const double t22 = W33*W33;
+        const double U311 = -t20 - t22;
+        const double U312 = -WP33 + t18;
+        const double U321 = WP33 + t18;
+        const double U322 = -t17 - t22;
+        const double U331 = -WP32 + t19;
+        const double U332 = WP31 + t21;
+        const double t25 = WI71*WI71;
+        const double t26 = WI71*WI72;
+        const double t27 = W73*WI71;
+        const double t28 = WI72*WI72;
+        const double t29 = W73*WI72;
+        const double t30 = W73*W73;
+        const double U711 = -t28 - t30;
+        const double U712 = -WP73 + t26;
+        const double U721 = WP73 + t26;
+        const double U722 = -t25 - t30;
+        const double U731 = -WP72 + t27;
+        const double U732 = WP71 + t29;
+        const double t33 = WI81*WI81;
+        const double t34 = WI81*WI82;
+        const double t35 = W83*WI81;
+        const double t36 = WI82*WI82;
+        const double t37 = W83*WI82;
+        const double t38 = W83*W83;
+        const double U811 = -t36 - t38;
+        const double U812 = -WP83 + t34;
+        const double U821 = WP83 + t34;
+        const double U822 = -t33 - t38;
+        const double U831 = -WP82 + t35;
+        const double U832 = WP81 + t37;
+        const double t41 = WI91*WI91;
+        const double t42 = WI91*WI92;
+        const double t43 = W93*WI91;
+        const double t44 = WI92*WI92;
+        const double t45 = W93*WI92;
+        const double t46 = W93*W93;
+        const double U911 = -t44 - t46;
+        const double U912 = -WP93 + t42;
+        const double U921 = WP93 + t42;
+        const double U922 = -t41 - t46;
+        const double U931 = -WP92 + t43;
+        const double U932 = WP91 + t45;
+        const double dNo21_YZ2 = t7 - t8;
+        const double t50 = WI21*WI21;
+        const double dNo22_XZR2 = -t50 + t8;
+        const double dNo22_YZ2 = qdda_[1][l] - t6;
+        const double dNo23_XY2 = t50 - t7;
+        const double dNo23_XZR2 = WP21 - t3;
+        const double dNo23_YZ2 = WP22 + t4;
+        const double dNo31_YZ3 = t20 - t22;
+        const double dNo32_XZ3 = -t17 + t22;
+        const double dNo33_XY3 = t17 - t20;
+        const double dNo33_XZ3 = WP31 - t21;
+        const double dNo33_YZ3 = WP32 + t19;
+        const double dNo71_YZ7 = t28 - t30;
+        const double dNo72_XZ7 = -t25 + t30;
+        const double dNo73_XY7 = t25 - t28;
+        const double dNo73_XZ7 = WP71 - t29;
+        const double dNo73_YZ7 = WP72 + t27;
+        const double dNo81_YZ8 = t36 - t38;
+        const double dNo82_XZ8 = -t33 + t38;
+        const double dNo83_XY8 = t33 - t36;
+        const double dNo83_XZ8 = WP81 - t37;
+        const double dNo83_YZ8 = WP82 + t35;
+        const double dNo91_YZ9 = t44 - t46;
+        const double dNo92_XZ9 = -t41 + t46;
+        const double dNo93_XY9 = t41 - t44;
+        const double dNo93_XZ9 = WP91 - t45;
+        const double dNo93_YZ9 = WP92 + t43;
+        const double dFDI91_MX9 = C9*U911 - S9*U921;
+        const double dFDI91_MY9 = C9*U912 - S9*U922;
+        const double dFDI93_MX9 = C9*U921 + S9*U911;
+        const double dFDI93_MY9 = C9*U922 + S9*U912;
+        const double t55 = S9*t43;
+        const double dN81_XXR9 = C9*WP91 - t55;
+        const double dN81_XY9 = -C9*U931 - S9*U932;
+        const double dN81_XZ9 = C9*U921 - S9*dNo92_XZ9;
+        const double dN81_YZ9 = C9*dNo91_YZ9 + S9*U912;
+        const double dN81_ZZ9 = C9*t45 + t55;
+        const double dN81_MX9 = -S9*VP82;
+        const double dN81_MY9 = -C9*VP82;
+        const double t56 = C9*t43;
+        const double dN83_XXR9 = S9*WP91 + t56;
+        const double dN83_XY9 = C9*U932 - S9*U931;
+        const double dN83_XZ9 = C9*dNo92_XZ9 + S9*U921;
+        const double dN83_YZ9 = -C9*U912 + S9*dNo91_YZ9;
+        const double dN83_ZZ9 = S9*t45 - t56;
+        const double dFDI81_MX8 = C8*U811 - S8*U821;
+        const double dFDI81_MYR8 = C8*U812 - S8*U822;
+        const double dFDI81_MX9 = C8*dFDI91_MX9 + S8*U931;
+        const double dFDI81_MY9 = C8*dFDI91_MY9 + S8*U932;
+        const double dFDI83_MX8 = -C8*U821 - S8*U811;
+        const double dFDI83_MYR8 = -C8*U822 - S8*U812;
+        const double dFDI83_MX9 = C8*U931 - S8*dFDI91_MX9;
+        const double dFDI83_MY9 = C8*U932 - S8*dFDI91_MY9;
+        const double t57 = S8*t35;
+        const double dN71_XXR8 = C8*WP81 - t57;
+        const double dN71_XY8 = -C8*U831 - S8*U832;
+        const double dN71_XZ8 = C8*U821 - S8*dNo82_XZ8;
+        const double dN71_YZ8 = C8*dNo81_YZ8 + S8*U812;
+        const double dN71_ZZR8 = C8*t37 + t57;
+        const double dN71_MX8 = S8*VP72;
+        const double dN71_MYR8 = C8*VP72;
+        const double dN71_XXR9 = C8*dN81_XXR9 - S8*t42;
+        const double dN71_XY9 = C8*dN81_XY9 + S8*dNo93_XY9;
+        const double dN71_XZ9 = C8*dN81_XZ9 + S8*dNo93_XZ9;
+        const double dN71_YZ9 = C8*dN81_YZ9 + S8*dNo93_YZ9;
+        const double dN71_ZZ9 = C8*dN81_ZZ9 + S8*WP93;
+        const double dN71_MX9 = C8*dN81_MX9 + S8*VP92;
+        const double dN71_MY9 = C8*dN81_MY9 - S8*VP91;
+        const double t58 = C8*t35;
+        const double dN73_XXR8 = -S8*WP81 - t58;
+        const double dN73_XY8 = -C8*U832 + S8*U831;
+        const double dN73_XZ8 = -C8*dNo82_XZ8 - S8*U821;
+        const double dN73_YZ8 = C8*U812 - S8*dNo81_YZ8;
+        const double dN73_ZZR8 = -S8*t37 + t58;
+        const double dN73_XXR9 = -C8*t42 - S8*dN81_XXR9;
+        const double dN73_XY9 = C8*dNo93_XY9 - S8*dN81_XY9;
+        const double dN73_XZ9 = C8*dNo93_XZ9 - S8*dN81_XZ9;
+        const double dN73_YZ9 = C8*dNo93_YZ9 - S8*dN81_YZ9;
+        const double dN73_ZZ9 = C8*WP93 - S8*dN81_ZZ9;
+        const double dN73_MX9 = C8*VP92 - S8*dN81_MX9;
+        const double dN73_MY9 = -C8*VP91 - S8*dN81_MY9;
+        const double dFDI71_MX7 = C7*U711 - S7*U721;
+        const double dFDI71_MYR7 = C7*U712 - S7*U722;
+        const double dFDI71_MX8 = C7*dFDI81_MX8 - S7*U831;
+        const double dFDI71_MYR8 = C7*dFDI81_MYR8 - S7*U832;
+        const double dFDI71_MX9 = C7*dFDI81_MX9 - S7*dFDI93_MX9;
+        const double dFDI71_MY9 = C7*dFDI81_MY9 - S7*dFDI93_MY9;
+        const double dFDI73_MX7 = C7*U721 + S7*U711;
+        const double dFDI73_MYR7 = C7*U722 + S7*U712;
+        const double dFDI73_MX8 = C7*U831 + S7*dFDI81_MX8;
+        const double dFDI73_MYR8 = C7*U832 + S7*dFDI81_MYR8;
+        const double dFDI73_MX9 = C7*dFDI93_MX9 + S7*dFDI81_MX9;
+        const double dFDI73_MY9 = C7*dFDI93_MY9 + S7*dFDI81_MY9;
+        const double t59 = S7*t27;
+        const double dN51_XXR7 = C7*WP71 - t59;
+        const double dN51_XY7 = -C7*U731 - S7*U732;
+        const double dN51_XZ7 = C7*U721 - S7*dNo72_XZ7;
+        const double dN51_YZ7 = C7*dNo71_YZ7 + S7*U712;
+        const double dN51_ZZR7 = C7*t29 + t59;
+        const double dN51_MX7 = -RL7*dFDI73_MX7 + S7*VP73;
+        const double t60 = C7*VP73;
+        const double dN51_MYR7 = -RL7*dFDI73_MYR7 + t60;
+        const double dN51_XXR8 = C7*dN71_XXR8 + S7*t34;
+        const double dN51_XY8 = C7*dN71_XY8 - S7*dNo83_XY8;
+        const double dN51_XZ8 = C7*dN71_XZ8 - S7*dNo83_XZ8;
+        const double dN51_YZ8 = C7*dN71_YZ8 - S7*dNo83_YZ8;
+        const double dN51_ZZR8 = C7*dN71_ZZR8 - S7*WP83;
+        const double dN51_MX8 = C7*dN71_MX8 - RL7*dFDI73_MX8 - S7*VP82;
+        const double dN51_MYR8 = C7*dN71_MYR8 - RL7*dFDI73_MYR8 + S7*VP81;
+        const double dN51_XXR9 = C7*dN71_XXR9 - S7*dN83_XXR9;
+        const double dN51_XY9 = C7*dN71_XY9 - S7*dN83_XY9;
+        const double dN51_XZ9 = C7*dN71_XZ9 - S7*dN83_XZ9;
+        const double dN51_YZ9 = C7*dN71_YZ9 - S7*dN83_YZ9;
+        const double dN51_ZZ9 = C7*dN71_ZZ9 - S7*dN83_ZZ9;
+        const double dN51_MX9 = C7*dN71_MX9 - RL7*dFDI73_MX9 + S7*dN81_MY9;
+        const double dN51_MY9 = C7*dN71_MY9 - RL7*dFDI73_MY9 - S7*dN81_MX9;
+        const double dN52_MX7 = -D7*dFDI73_MX7 - VP72;
+        const double dN52_MYR7 = -D7*dFDI73_MYR7 + VP71;
+        const double dN52_MX8 = -D7*dFDI73_MX8 - dN71_MYR8;
+        const double dN52_MYR8 = -D7*dFDI73_MYR8 + dN71_MX8;
+        const double dN52_MX9 = -D7*dFDI73_MX9 - dN73_MX9;
+        const double dN52_MY9 = -D7*dFDI73_MY9 - dN73_MY9;
+        const double t63 = C7*t27;
+        const double dN53_XXR7 = S7*WP71 + t63;
+        const double dN53_XY7 = C7*U732 - S7*U731;
+        const double dN53_XZ7 = C7*dNo72_XZ7 + S7*U721;
+        const double dN53_YZ7 = -C7*U712 + S7*dNo71_YZ7;
+        const double dN53_ZZR7 = S7*t29 - t63;
+        const double dN53_MX7 = -D7*U731 + RL7*dFDI71_MX7 - t60;
+        const double dN53_MYR7 = -D7*U732 + RL7*dFDI71_MYR7 + S7*VP73;
+        const double dN53_XXR8 = -C7*t34 + S7*dN71_XXR8;
+        const double dN53_XY8 = C7*dNo83_XY8 + S7*dN71_XY8;
+        const double dN53_XZ8 = C7*dNo83_XZ8 + S7*dN71_XZ8;
+        const double dN53_YZ8 = C7*dNo83_YZ8 + S7*dN71_YZ8;
+        const double dN53_ZZR8 = C7*WP83 + S7*dN71_ZZR8;
+        const double dN53_MX8 = C7*VP82 - D7*dFDI83_MX8 + RL7*dFDI71_MX8 + S7*dN71_MX8;
+        const double dN53_MYR8 = -C7*VP81 - D7*dFDI83_MYR8 + RL7*dFDI71_MYR8 + S7*dN71_MYR8;
+        const double dN53_XXR9 = C7*dN83_XXR9 + S7*dN71_XXR9;
+        const double dN53_XY9 = C7*dN83_XY9 + S7*dN71_XY9;
+        const double dN53_XZ9 = C7*dN83_XZ9 + S7*dN71_XZ9;
+        const double dN53_YZ9 = C7*dN83_YZ9 + S7*dN71_YZ9;
+        const double dN53_ZZ9 = C7*dN83_ZZ9 + S7*dN71_ZZ9;
+        const double dN53_MX9 = -C7*dN81_MY9 - D7*dFDI83_MX9 + RL7*dFDI71_MX9 + S7*dN71_MX9;
+        const double dN53_MY9 = C7*dN81_MX9 - D7*dFDI83_MY9 + RL7*dFDI71_MY9 + S7*dN71_MY9;
+        const double dFDI52_MXR5 = C3*U521 - S3*U511;
+        const double dFDI52_MX7 = -C3*U731 - S3*dFDI71_MX7;
+        const double dFDI52_MYR7 = -C3*U732 - S3*dFDI71_MYR7;
+        const double dFDI52_MX8 = -C3*dFDI83_MX8 - S3*dFDI71_MX8;
+        const double dFDI52_MYR8 = -C3*dFDI83_MYR8 - S3*dFDI71_MYR8;
+        const double dFDI52_MX9 = -C3*dFDI83_MX9 - S3*dFDI71_MX9;
+        const double dFDI52_MY9 = -C3*dFDI83_MY9 - S3*dFDI71_MY9;
+        const double dN41_MXR5 = -S3*VP53;
+        const double dN41_XXR7 = C3*dN51_XXR7 + S3*t26;
+        const double dN41_XY7 = C3*dN51_XY7 - S3*dNo73_XY7;
+        const double dN41_XZ7 = C3*dN51_XZ7 - S3*dNo73_XZ7;
+        const double dN41_YZ7 = C3*dN51_YZ7 - S3*dNo73_YZ7;
+        const double dN41_ZZR7 = C3*dN51_ZZR7 - S3*WP73;
+        const double dN41_MX7 = C3*dN51_MX7 + S3*dN52_MX7;
+        const double dN41_MYR7 = C3*dN51_MYR7 + S3*dN52_MYR7;
+        const double dN41_XXR8 = C3*dN51_XXR8 - S3*dN73_XXR8;
+        const double dN41_XY8 = C3*dN51_XY8 - S3*dN73_XY8;
+        const double dN41_XZ8 = C3*dN51_XZ8 - S3*dN73_XZ8;
+        const double dN41_YZ8 = C3*dN51_YZ8 - S3*dN73_YZ8;
+        const double dN41_ZZR8 = C3*dN51_ZZR8 - S3*dN73_ZZR8;
+        const double dN41_MX8 = C3*dN51_MX8 + S3*dN52_MX8;
+        const double dN41_MYR8 = C3*dN51_MYR8 + S3*dN52_MYR8;
+        const double dN41_XXR9 = C3*dN51_XXR9 - S3*dN73_XXR9;
+        const double dN41_XY9 = C3*dN51_XY9 - S3*dN73_XY9;
+        const double dN41_XZ9 = C3*dN51_XZ9 - S3*dN73_XZ9;
+        const double dN41_YZ9 = C3*dN51_YZ9 - S3*dN73_YZ9;
+        const double dN41_ZZ9 = C3*dN51_ZZ9 - S3*dN73_ZZ9;
+        const double dN41_MX9 = C3*dN51_MX9 + S3*dN52_MX9;
+        const double dN41_MY9 = C3*dN51_MY9 + S3*dN52_MY9;
+        const double dN42_MXR5 = -C3*VP53 - D5*U531;
+        const double dN42_XXR7 = C3*t26 - S3*dN51_XXR7;
+        const double dN42_XY7 = -C3*dNo73_XY7 - S3*dN51_XY7;
+        const double dN42_XZ7 = -C3*dNo73_XZ7 - S3*dN51_XZ7;
+        const double dN42_YZ7 = -C3*dNo73_YZ7 - S3*dN51_YZ7;
+        const double dN42_ZZR7 = -C3*WP73 - S3*dN51_ZZR7;
+        const double dN42_MX7 = C3*dN52_MX7 - D5*dFDI73_MX7 - S3*dN51_MX7;
+        const double dN42_MYR7 = C3*dN52_MYR7 - D5*dFDI73_MYR7 - S3*dN51_MYR7;
+        const double dN42_XXR8 = -C3*dN73_XXR8 - S3*dN51_XXR8;
+        const double dN42_XY8 = -C3*dN73_XY8 - S3*dN51_XY8;
+        const double dN42_XZ8 = -C3*dN73_XZ8 - S3*dN51_XZ8;
+        const double dN42_YZ8 = -C3*dN73_YZ8 - S3*dN51_YZ8;
+        const double dN42_ZZR8 = -C3*dN73_ZZR8 - S3*dN51_ZZR8;
+        const double dN42_MX8 = C3*dN52_MX8 - D5*dFDI73_MX8 - S3*dN51_MX8;
+        const double dN42_MYR8 = C3*dN52_MYR8 - D5*dFDI73_MYR8 - S3*dN51_MYR8;
+        const double dN42_XXR9 = -C3*dN73_XXR9 - S3*dN51_XXR9;
+        const double dN42_XY9 = -C3*dN73_XY9 - S3*dN51_XY9;
+        const double dN42_XZ9 = -C3*dN73_XZ9 - S3*dN51_XZ9;
+        const double dN42_YZ9 = -C3*dN73_YZ9 - S3*dN51_YZ9;
+        const double dN42_ZZ9 = -C3*dN73_ZZ9 - S3*dN51_ZZ9;
+        const double dN42_MX9 = C3*dN52_MX9 - D5*dFDI73_MX9 - S3*dN51_MX9;
+        const double dN42_MY9 = C3*dN52_MY9 - D5*dFDI73_MY9 - S3*dN51_MY9;
+        const double dN43_MXR5 = D5*dFDI52_MXR5 + VP52;
+        const double dN43_MX7 = D5*dFDI52_MX7 + dN53_MX7;
+        const double dN43_MYR7 = D5*dFDI52_MYR7 + dN53_MYR7;
+        const double dN43_MX8 = D5*dFDI52_MX8 + dN53_MX8;
+        const double dN43_MYR8 = D5*dFDI52_MYR8 + dN53_MYR8;
+        const double dN43_MX9 = D5*dFDI52_MX9 + dN53_MX9;
+        const double dN43_MY9 = D5*dFDI52_MY9 + dN53_MY9;
+        const double dFDI32_MX3 = -C3*U311 + S3*U321;
+        const double dFDI32_MY3 = -C3*U312 + S3*U322;
+        const double t64 = C3*t19;
+        const double dN21_XXR3 = S3*WP31 + t64;
+        const double dN21_XY3 = C3*U332 - S3*U331;
+        const double dN21_XZ3 = C3*dNo32_XZ3 + S3*U321;
+        const double dN21_YZ3 = -C3*U312 + S3*dNo31_YZ3;
+        const double dN21_ZZ3 = S3*t21 - t64;
+        const double t65 = C3*VP33;
+        const double t66 = S3*VP33;
+        const double t67 = S3*t19;
+        const double dN22_XXR3 = -C3*WP31 + t67;
+        const double dN22_XY3 = C3*U331 + S3*U332;
+        const double dN22_XZ3 = -C3*U321 + S3*dNo32_XZ3;
+        const double dN22_YZ3 = -C3*dNo31_YZ3 - S3*U312;
+        const double dN22_ZZ3 = -C3*t21 - t67;
+        const double dN22_MX3 = -LC*U331 - t66;
+        const double dN22_MY3 = -LC*U332 - t65;
+        const double dN23_MX3 = LC*dFDI32_MX3 + VP32;
+        const double dN23_MY3 = LC*dFDI32_MY3 - VP31;
+        const double t69 = S2*t4;
+        const double dN13_XXR2 = -C2*WP21 + t69;
+        const double dN13_XY2 = C2*U231 + S2*U232;
+        const double dN13_XZR2 = -C2*U221 + S2*dNo22_XZR2;
+        const double dN13_YZ2 = -C2*dNo21_YZ2 + S2*dNo22_YZ2;
+        const double dN13_ZZR2 = -C2*t3 - t69;
+        const double dN13_MXR2 = D2*U231 - S2*VP23;
+        const double dN13_MY2 = -C2*VP23 + D2*U232;
+        const double dN13_XXR3 = -C2*dN21_XXR3 + S2*dN22_XXR3;
+        const double dN13_XY3 = -C2*dN21_XY3 + S2*dN22_XY3;
+        const double dN13_XZ3 = -C2*dN21_XZ3 + S2*dN22_XZ3;
+        const double dN13_YZ3 = -C2*dN21_YZ3 + S2*dN22_YZ3;
+        const double dN13_ZZ3 = -C2*dN21_ZZ3 + S2*dN22_ZZ3;
+        const double dN13_MX3 = C2*t65 + D2*U331 + S2*dN22_MX3;
+        const double dN13_MY3 = -C2*t66 + D2*U332 + S2*dN22_MY3;
+        const double dN13_MXR4 = C4*VP23 + D2*U431;
+        const double dN13_MY4 = D2*U432 - S4*VP23;
+        const double dN13_MXR5 = -C4*dN42_MXR5 + D2*U531 - S4*dN41_MXR5;
+        const double dN13_XXR7 = -C4*dN42_XXR7 - S4*dN41_XXR7;
+        const double dN13_XY7 = -C4*dN42_XY7 - S4*dN41_XY7;
+        const double dN13_XZ7 = -C4*dN42_XZ7 - S4*dN41_XZ7;
+        const double dN13_YZ7 = -C4*dN42_YZ7 - S4*dN41_YZ7;
+        const double dN13_ZZR7 = -C4*dN42_ZZR7 - S4*dN41_ZZR7;
+        const double dN13_MX7 = -C4*dN42_MX7 + D2*dFDI73_MX7 - S4*dN41_MX7;
+        const double dN13_MYR7 = -C4*dN42_MYR7 + D2*dFDI73_MYR7 - S4*dN41_MYR7;
+        const double dN13_XXR8 = -C4*dN42_XXR8 - S4*dN41_XXR8;
+        const double dN13_XY8 = -C4*dN42_XY8 - S4*dN41_XY8;
+        const double dN13_XZ8 = -C4*dN42_XZ8 - S4*dN41_XZ8;
+        const double dN13_YZ8 = -C4*dN42_YZ8 - S4*dN41_YZ8;
+        const double dN13_ZZR8 = -C4*dN42_ZZR8 - S4*dN41_ZZR8;
+        const double dN13_MX8 = -C4*dN42_MX8 + D2*dFDI73_MX8 - S4*dN41_MX8;
+        const double dN13_MYR8 = -C4*dN42_MYR8 + D2*dFDI73_MYR8 - S4*dN41_MYR8;
+        const double dN13_XXR9 = -C4*dN42_XXR9 - S4*dN41_XXR9;
+        const double dN13_XY9 = -C4*dN42_XY9 - S4*dN41_XY9;
+        const double dN13_XZ9 = -C4*dN42_XZ9 - S4*dN41_XZ9;
+        const double dN13_YZ9 = -C4*dN42_YZ9 - S4*dN41_YZ9;
+        const double dN13_ZZ9 = -C4*dN42_ZZ9 - S4*dN41_ZZ9;
+        const double dN13_MX9 = -C4*dN42_MX9 + D2*dFDI73_MX9 - S4*dN41_MX9;
+        const double dN13_MY9 = -C4*dN42_MY9 + D2*dFDI73_MY9 - S4*dN41_MY9;
+        const double dGAM3_FS3 = (((qd3) > 0) - ((qd3) < 0));
+        Phi_[0][l] = qdda_[0][l];
+        Phi_[1][l] = dGAM1_FS1;
+        Phi_[2][l] = qda_[0][l];
+        Phi_[3][l] = dN13_XXR2;
+        Phi_[4][l] = dN13_XY2;
+        Phi_[5][l] = dN13_XZR2;
+        Phi_[6][l] = dN13_YZ2;
+        Phi_[7][l] = dN13_ZZR2;
+        Phi_[8][l] = dN13_MXR2;
+        Phi_[9][l] = dN13_MY2;
+        Phi_[10][l] = 0;
+        Phi_[11][l] = 0;
+        Phi_[12][l] = dN13_XXR3;
+        Phi_[13][l] = dN13_XY3;
+        Phi_[14][l] = dN13_XZ3;
+        Phi_[15][l] = dN13_YZ3;
+        Phi_[16][l] = dN13_ZZ3;
+        Phi_[17][l] = dN13_MX3;
+        Phi_[18][l] = dN13_MY3;
+        Phi_[19][l] = 0;
+        Phi_[20][l] = 0;
+        Phi_[21][l] = dN13_MXR4;
+        Phi_[22][l] = dN13_MY4;
+        Phi_[23][l] = 0;
+        Phi_[24][l] = 0;
+        Phi_[25][l] = dN13_MXR5;
+        Phi_[26][l] = dN13_XXR7;
+        Phi_[27][l] = dN13_XY7;
+        Phi_[28][l] = dN13_XZ7;
+        Phi_[29][l] = dN13_YZ7;
+        Phi_[30][l] = dN13_ZZR7;
+        Phi_[31][l] = dN13_MX7;
+        Phi_[32][l] = dN13_MYR7;
+        Phi_[33][l] = 0;
+        Phi_[34][l] = 0;
+        Phi_[35][l] = 0;
+        Phi_[36][l] = dN13_XXR8;
+        Phi_[37][l] = dN13_XY8;
+        Phi_[38][l] = dN13_XZ8;
+        Phi_[39][l] = dN13_YZ8;
+        Phi_[40][l] = dN13_ZZR8;
+        Phi_[41][l] = dN13_MX8;
+        Phi_[42][l] = dN13_MYR8;
+        Phi_[43][l] = 0;
+        Phi_[44][l] = 0;
+        Phi_[45][l] = 0;
+        Phi_[46][l] = dN13_XXR9;
+        Phi_[47][l] = dN13_XY9;
+        Phi_[48][l] = dN13_XZ9;
+        Phi_[49][l] = dN13_YZ9;
+        Phi_[50][l] = dN13_ZZ9;
+        Phi_[51][l] = dN13_MX9;
+        Phi_[52][l] = dN13_MY9;
+        Phi_[53][l] = 0;
+        Phi_[54][l] = 0;
+        Phi_[55][l] = 0;
+        Phi_[56][l] = 0;
+        Phi_[57][l] = 0;
+        Phi_[58][l] = 0;
+        Phi_[59][l] = -t6;
+        Phi_[60][l] = dNo23_XY2;
+        Phi_[61][l] = dNo23_XZR2;
+        Phi_[62][l] = dNo23_YZ2;
+        Phi_[63][l] = qdda_[1][l];
+        Phi_[64][l] = VP22;
+        Phi_[65][l] = -VP21;
+        Phi_[66][l] = dGAM2_FS2;
+        Phi_[67][l] = qda_[1][l];
+        Phi_[68][l] = 0;
+        Phi_[69][l] = 0;
+        Phi_[70][l] = 0;
+        Phi_[71][l] = 0;
+        Phi_[72][l] = 0;
+        Phi_[73][l] = -VP32 + dN23_MX3;
+        Phi_[74][l] = VP31 + dN23_MY3;
+        Phi_[75][l] = -dGAM3_FS3;
+        Phi_[76][l] = -qd3;
+        Phi_[77][l] = 0;
+        Phi_[78][l] = 0;
+        Phi_[79][l] = 0;
+        Phi_[80][l] = 0;
+        Phi_[81][l] = VP52;
+        Phi_[82][l] = dN53_XXR7;
+        Phi_[83][l] = dN53_XY7;
+        Phi_[84][l] = dN53_XZ7;
+        Phi_[85][l] = dN53_YZ7;
+        Phi_[86][l] = dN53_ZZR7;
+        Phi_[87][l] = dN53_MX7;
+        Phi_[88][l] = dN53_MYR7;
+        Phi_[89][l] = 0;
+        Phi_[90][l] = 0;
+        Phi_[91][l] = 0;
+        Phi_[92][l] = dN53_XXR8;
+        Phi_[93][l] = dN53_XY8;
+        Phi_[94][l] = dN53_XZ8;
+        Phi_[95][l] = dN53_YZ8;
+        Phi_[96][l] = dN53_ZZR8;
+        Phi_[97][l] = dN53_MX8;
+        Phi_[98][l] = dN53_MYR8;
+        Phi_[99][l] = 0;
+        Phi_[100][l] = 0;
+        Phi_[101][l] = 0;
+        Phi_[102][l] = dN53_XXR9;
+        Phi_[103][l] = dN53_XY9;
+        Phi_[104][l] = dN53_XZ9;
+        Phi_[105][l] = dN53_YZ9;
+        Phi_[106][l] = dN53_ZZ9;
+        Phi_[107][l] = dN53_MX9;
+        Phi_[108][l] = dN53_MY9;
+        Phi_[109][l] = 0;
+        Phi_[110][l] = 0;
+        Phi_[111][l] = 0;
+        Phi_[112][l] = 0;
+        Phi_[113][l] = 0;
+        Phi_[114][l] = 0;
+        Phi_[115][l] = 0;
+        Phi_[116][l] = 0;
+        Phi_[117][l] = 0;
+        Phi_[118][l] = 0;
+        Phi_[119][l] = 0;
+        Phi_[120][l] = 0;
+        Phi_[121][l] = 0;
+        Phi_[122][l] = 0;
+        Phi_[123][l] = 0;
+        Phi_[124][l] = -t18;
+        Phi_[125][l] = dNo33_XY3;
+        Phi_[126][l] = dNo33_XZ3;
+        Phi_[127][l] = dNo33_YZ3;
+        Phi_[128][l] = WP33;
+        Phi_[129][l] = VP32;
+        Phi_[130][l] = -VP31;
+        Phi_[131][l] = dGAM3_FS3;
+        Phi_[132][l] = qd3;
+        Phi_[133][l] = VP42;
+        Phi_[134][l] = -VP41;
+        Phi_[135][l] = dGAM4_FS4;
+        Phi_[136][l] = qda_[2][l];
+        Phi_[137][l] = -VP52 + dN43_MXR5;
+        Phi_[138][l] = 0;
+        Phi_[139][l] = 0;
+        Phi_[140][l] = 0;
+        Phi_[141][l] = 0;
+        Phi_[142][l] = 0;
+        Phi_[143][l] = dN43_MX7 - dN53_MX7;
+        Phi_[144][l] = dN43_MYR7 - dN53_MYR7;
+        Phi_[145][l] = 0;
+        Phi_[146][l] = 0;
+        Phi_[147][l] = 0;
+        Phi_[148][l] = 0;
+        Phi_[149][l] = 0;
+        Phi_[150][l] = 0;
+        Phi_[151][l] = 0;
+        Phi_[152][l] = 0;
+        Phi_[153][l] = dN43_MX8 - dN53_MX8;
+        Phi_[154][l] = dN43_MYR8 - dN53_MYR8;
+        Phi_[155][l] = 0;
+        Phi_[156][l] = 0;
+        Phi_[157][l] = 0;
+        Phi_[158][l] = 0;
+        Phi_[159][l] = 0;
+        Phi_[160][l] = 0;
+        Phi_[161][l] = 0;
+        Phi_[162][l] = 0;
+        Phi_[163][l] = dN43_MX9 - dN53_MX9;
+        Phi_[164][l] = dN43_MY9 - dN53_MY9;
+        Phi_[165][l] = 0;
+        Phi_[166][l] = 0;
+        Phi_[167][l] = 0;
+        Phi_[168][l] = 0;
+        Phi_[169][l] = 0;
+        Phi_[170][l] = 0;
+        Phi_[171][l] = 0;
+        Phi_[172][l] = 0;
+        Phi_[173][l] = 0;
+        Phi_[174][l] = 0;
+        Phi_[175][l] = 0;
+        Phi_[176][l] = 0;
+        Phi_[177][l] = 0;
+        Phi_[178][l] = 0;
+        Phi_[179][l] = 0;
+        Phi_[180][l] = 0;
+        Phi_[181][l] = 0;
+        Phi_[182][l] = 0;
+        Phi_[183][l] = 0;
+        Phi_[184][l] = 0;
+        Phi_[185][l] = 0;
+        Phi_[186][l] = 0;
+        Phi_[187][l] = 0;
+        Phi_[188][l] = 0;
+        Phi_[189][l] = 0;
+        Phi_[190][l] = 0;
+        Phi_[191][l] = 0;
+        Phi_[192][l] = 0;
+        Phi_[193][l] = 0;
+        Phi_[194][l] = -t26;
+        Phi_[195][l] = dNo73_XY7;
+        Phi_[196][l] = dNo73_XZ7;
+        Phi_[197][l] = dNo73_YZ7;
+        Phi_[198][l] = WP73;
+        Phi_[199][l] = VP72;
+        Phi_[200][l] = -VP71;
+        Phi_[201][l] = qdda_[3][l];
+        Phi_[202][l] = dGAM7_FS7;
+        Phi_[203][l] = qda_[3][l];
+        Phi_[204][l] = dN73_XXR8;
+        Phi_[205][l] = dN73_XY8;
+        Phi_[206][l] = dN73_XZ8;
+        Phi_[207][l] = dN73_YZ8;
+        Phi_[208][l] = dN73_ZZR8;
+        Phi_[209][l] = dN71_MYR8;
+        Phi_[210][l] = -dN71_MX8;
+        Phi_[211][l] = 0;
+        Phi_[212][l] = 0;
+        Phi_[213][l] = 0;
+        Phi_[214][l] = dN73_XXR9;
+        Phi_[215][l] = dN73_XY9;
+        Phi_[216][l] = dN73_XZ9;
+        Phi_[217][l] = dN73_YZ9;
+        Phi_[218][l] = dN73_ZZ9;
+        Phi_[219][l] = dN73_MX9;
+        Phi_[220][l] = dN73_MY9;
+        Phi_[221][l] = 0;
+        Phi_[222][l] = 0;
+        Phi_[223][l] = 0;
+        Phi_[224][l] = 0;
+        Phi_[225][l] = 0;
+        Phi_[226][l] = 0;
+        Phi_[227][l] = 0;
+        Phi_[228][l] = 0;
+        Phi_[229][l] = 0;
+        Phi_[230][l] = 0;
+        Phi_[231][l] = 0;
+        Phi_[232][l] = 0;
+        Phi_[233][l] = 0;
+        Phi_[234][l] = 0;
+        Phi_[235][l] = 0;
+        Phi_[236][l] = 0;
+        Phi_[237][l] = 0;
+        Phi_[238][l] = 0;
+        Phi_[239][l] = 0;
+        Phi_[240][l] = 0;
+        Phi_[241][l] = 0;
+        Phi_[242][l] = 0;
+        Phi_[243][l] = 0;
+        Phi_[244][l] = 0;
+        Phi_[245][l] = 0;
+        Phi_[246][l] = 0;
+        Phi_[247][l] = 0;
+        Phi_[248][l] = 0;
+        Phi_[249][l] = 0;
+        Phi_[250][l] = 0;
+        Phi_[251][l] = 0;
+        Phi_[252][l] = 0;
+        Phi_[253][l] = 0;
+        Phi_[254][l] = 0;
+        Phi_[255][l] = 0;
+        Phi_[256][l] = 0;
+        Phi_[257][l] = 0;
+        Phi_[258][l] = 0;
+        Phi_[259][l] = 0;
+        Phi_[260][l] = -t34;
+        Phi_[261][l] = dNo83_XY8;
+        Phi_[262][l] = dNo83_XZ8;
+        Phi_[263][l] = dNo83_YZ8;
+        Phi_[264][l] = WP83;
+        Phi_[265][l] = VP82;
+        Phi_[266][l] = -VP81;
+        Phi_[267][l] = qdda_[4][l];
+        Phi_[268][l] = dGAM8_FS8;
+        Phi_[269][l] = qda_[4][l];
+        Phi_[270][l] = dN83_XXR9;
+        Phi_[271][l] = dN83_XY9;
+        Phi_[272][l] = dN83_XZ9;
+        Phi_[273][l] = dN83_YZ9;
+        Phi_[274][l] = dN83_ZZ9;
+        Phi_[275][l] = -dN81_MY9;
+        Phi_[276][l] = dN81_MX9;
+        Phi_[277][l] = 0;
+        Phi_[278][l] = 0;
+        Phi_[279][l] = 0;
+        Phi_[280][l] = 0;
+        Phi_[281][l] = 0;
+        Phi_[282][l] = 0;
+        Phi_[283][l] = 0;
+        Phi_[284][l] = 0;
+        Phi_[285][l] = 0;
+        Phi_[286][l] = 0;
+        Phi_[287][l] = 0;
+        Phi_[288][l] = 0;
+        Phi_[289][l] = 0;
+        Phi_[290][l] = 0;
+        Phi_[291][l] = 0;
+        Phi_[292][l] = 0;
+        Phi_[293][l] = 0;
+        Phi_[294][l] = 0;
+        Phi_[295][l] = 0;
+        Phi_[296][l] = 0;
+        Phi_[297][l] = 0;
+        Phi_[298][l] = 0;
+        Phi_[299][l] = 0;
+        Phi_[300][l] = 0;
+        Phi_[301][l] = 0;
+        Phi_[302][l] = 0;
+        Phi_[303][l] = 0;
+        Phi_[304][l] = 0;
+        Phi_[305][l] = 0;
+        Phi_[306][l] = 0;
+        Phi_[307][l] = 0;
+        Phi_[308][l] = 0;
+        Phi_[309][l] = 0;
+        Phi_[310][l] = 0;
+        Phi_[311][l] = 0;
+        Phi_[312][l] = 0;
+        Phi_[313][l] = 0;
+        Phi_[314][l] = 0;
+        Phi_[315][l] = 0;
+        Phi_[316][l] = 0;
+        Phi_[317][l] = 0;
+        Phi_[318][l] = 0;
+        Phi_[319][l] = 0;
+        Phi_[320][l] = 0;
+        Phi_[321][l] = 0;
+        Phi_[322][l] = 0;
+        Phi_[323][l] = 0;
+        Phi_[324][l] = 0;
+        Phi_[325][l] = 0;
+        Phi_[326][l] = -t42;
+        Phi_[327][l] = dNo93_XY9;
+        Phi_[328][l] = dNo93_XZ9;
+        Phi_[329][l] = dNo93_YZ9;
+        Phi_[330][l] = WP93;
+        Phi_[331][l] = VP92;
+        Phi_[332][l] = -VP91;
+        Phi_[333][l] = qdda_[5][l];
+        Phi_[334][l] = dGAM9_FS9;
+        Phi_[335][l] = qda_[5][l];
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 336; ++j)
+            Phi[336 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_regressor_closed on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
 void palletizer_regressor_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT qdda, const double grav[1], double *PALLETIZER_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_regressor_closed_lanes(qa + (long)k * 6, qda + (long)k * 6, qdda + (long)k * 6, grav, Phi + (long)k * 336))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_regressor_closed(qa + (long)i * 6, qda + (long)i * 6, qdda + (long)i * 6, grav, Phi + (long)i * 336);
+#endif
+    for (; k < count; ++k)
         palletizer_regressor_closed(qa + (long)k * 6, qda + (long)k * 6, qdda + (long)k * 6, grav, Phi + (long)k * 336);
 }
 
@@ -7950,9 +16413,96 @@ void palletizer_base_parameters_closed(const double chi[69], double chi_closed[5
     chi_closed[55] = chi[68];
 }
 
+#if PALLETIZER_VECTOR_BATCH
+/* palletizer_base_parameters_closed on the PALLETIZER_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by palletizer_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PALLETIZER_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int palletizer_base_parameters_closed_lanes(const double *PALLETIZER_RESTRICT chi, double *PALLETIZER_RESTRICT chi_closed)
+{
+    double chi_[69][PALLETIZER_LANES];
+    double chi_closed_[56][PALLETIZER_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 69; ++j)
+            chi_[j][l] = chi[69 * l + j];
+    for (int l = 0; l < PALLETIZER_LANES; ++l) {
+        const double t1 = 3.66666666667*chi_[36][l];
+        chi_closed_[0][l] = chi_[30][l] + chi_[0][l];
+        chi_closed_[1][l] = chi_[1][l];
+        chi_closed_[2][l] = chi_[2][l];
+        chi_closed_[3][l] = chi_[3][l] - chi_[30][l];
+        chi_closed_[4][l] = chi_[4][l] - chi_[31][l];
+        chi_closed_[5][l] = chi_[5][l] + chi_[33][l];
+        chi_closed_[6][l] = -chi_[32][l] + chi_[6][l];
+        chi_closed_[7][l] = chi_[7][l] + chi_[34][l];
+        chi_closed_[8][l] = chi_[8][l] + chi_[36][l];
+        chi_closed_[9][l] = chi_[9][l];
+        chi_closed_[10][l] = chi_[10][l];
+        chi_closed_[11][l] = chi_[11][l];
+        chi_closed_[12][l] = chi_[12][l] + chi_[21][l];
+        chi_closed_[13][l] = chi_[13][l] + chi_[22][l];
+        chi_closed_[14][l] = chi_[14][l] + chi_[23][l];
+        chi_closed_[15][l] = chi_[15][l] + chi_[24][l];
+        chi_closed_[16][l] = chi_[16][l] + chi_[25][l];
+        chi_closed_[17][l] = chi_[17][l] + t1;
+        chi_closed_[18][l] = chi_[18][l];
+        chi_closed_[19][l] = chi_[19][l] + chi_[37][l];
+        chi_closed_[20][l] = chi_[20][l] + chi_[38][l];
+        chi_closed_[21][l] = chi_[26][l] - t1;
+        chi_closed_[22][l] = chi_[27][l];
+        chi_closed_[23][l] = chi_[28][l];
+        chi_closed_[24][l] = chi_[29][l];
+        chi_closed_[25][l] = chi_[35][l];
+        chi_closed_[26][l] = chi_[39][l];
+        chi_closed_[27][l] = chi_[40][l];
+        chi_closed_[28][l] = chi_[41][l];
+        chi_closed_[29][l] = chi_[42][l];
+        chi_closed_[30][l] = chi_[43][l];
+        chi_closed_[31][l] = chi_[44][l];
+        chi_closed_[32][l] = chi_[45][l];
+        chi_closed_[33][l] = chi_[46][l];
+        chi_closed_[34][l] = chi_[47][l];
+        chi_closed_[35][l] = chi_[48][l];
+        chi_closed_[36][l] = chi_[49][l];
+        chi_closed_[37][l] = chi_[50][l];
+        chi_closed_[38][l] = chi_[51][l];
+        chi_closed_[39][l] = chi_[52][l];
+        chi_closed_[40][l] = chi_[53][l];
+        chi_closed_[41][l] = chi_[54][l];
+        chi_closed_[42][l] = chi_[55][l];
+        chi_closed_[43][l] = chi_[56][l];
+        chi_closed_[44][l] = chi_[57][l];
+        chi_closed_[45][l] = chi_[58][l];
+        chi_closed_[46][l] = chi_[59][l];
+        chi_closed_[47][l] = chi_[60][l];
+        chi_closed_[48][l] = chi_[61][l];
+        chi_closed_[49][l] = chi_[62][l];
+        chi_closed_[50][l] = chi_[63][l];
+        chi_closed_[51][l] = chi_[64][l];
+        chi_closed_[52][l] = chi_[65][l];
+        chi_closed_[53][l] = chi_[66][l];
+        chi_closed_[54][l] = chi_[67][l];
+        chi_closed_[55][l] = chi_[68][l];
+    }
+    for (int l = 0; l < PALLETIZER_LANES; ++l)
+        for (int j = 0; j < 56; ++j)
+            chi_closed[56 * l + j] = chi_closed_[j][l];
+    return bad_;
+}
+#endif
+
 /* palletizer_base_parameters_closed on count states, one after the other (row k of chi and of the outputs at k times their size). */
 void palletizer_base_parameters_closed_batch(int count, const double *PALLETIZER_RESTRICT chi, double *PALLETIZER_RESTRICT chi_closed)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PALLETIZER_VECTOR_BATCH
+    for (; k + PALLETIZER_LANES <= count; k += PALLETIZER_LANES)
+        if (palletizer_base_parameters_closed_lanes(chi + (long)k * 69, chi_closed + (long)k * 56))
+            for (int i = k; i < k + PALLETIZER_LANES; ++i)
+                palletizer_base_parameters_closed(chi + (long)i * 69, chi_closed + (long)i * 56);
+#endif
+    for (; k < count; ++k)
         palletizer_base_parameters_closed(chi + (long)k * 69, chi_closed + (long)k * 56);
 }

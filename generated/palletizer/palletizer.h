@@ -24,6 +24,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of palletizer.c (all off by default, which is plain C99 calling libm):
+ *   -DPALLETIZER_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DPALLETIZER_VECTOR_BATCH=1  the _batch functions evaluate PALLETIZER_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          PALLETIZER_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef PALLETIZER_H
 #define PALLETIZER_H
@@ -136,7 +146,7 @@ extern "C" {
  */
 void palletizer_dgm(const double q[8], double T[16]);
 /** palletizer_dgm_batch: palletizer_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_dgm gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_dgm gives (see the build options above). */
 void palletizer_dgm_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT T);
 
 /**
@@ -149,7 +159,7 @@ void palletizer_dgm_batch(int count, const double *PALLETIZER_RESTRICT q, double
  */
 void palletizer_dgm_frame_3(const double q[8], double T[16]);
 /** palletizer_dgm_frame_3_batch: palletizer_dgm_frame_3 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_dgm_frame_3 gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_dgm_frame_3 gives (see the build options above). */
 void palletizer_dgm_frame_3_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT T);
 
 /**
@@ -162,7 +172,7 @@ void palletizer_dgm_frame_3_batch(int count, const double *PALLETIZER_RESTRICT q
  */
 void palletizer_dgm_frame_6(const double q[8], double T[16]);
 /** palletizer_dgm_frame_6_batch: palletizer_dgm_frame_6 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_dgm_frame_6 gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_dgm_frame_6 gives (see the build options above). */
 void palletizer_dgm_frame_6_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT T);
 
 /**
@@ -175,7 +185,7 @@ void palletizer_dgm_frame_6_batch(int count, const double *PALLETIZER_RESTRICT q
  */
 void palletizer_transforms(const double q[8], double T[144]);
 /** palletizer_transforms_batch: palletizer_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_transforms gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_transforms gives (see the build options above). */
 void palletizer_transforms_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT T);
 
 /**
@@ -188,7 +198,7 @@ void palletizer_transforms_batch(int count, const double *PALLETIZER_RESTRICT q,
  */
 void palletizer_jacobian(const double q[8], double J[48]);
 /** palletizer_jacobian_batch: palletizer_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_jacobian gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_jacobian gives (see the build options above). */
 void palletizer_jacobian_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT J);
 
 /**
@@ -201,7 +211,7 @@ void palletizer_jacobian_batch(int count, const double *PALLETIZER_RESTRICT q, d
  */
 void palletizer_jacobian_frame_3(const double q[8], double J[48]);
 /** palletizer_jacobian_frame_3_batch: palletizer_jacobian_frame_3 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_jacobian_frame_3 gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_jacobian_frame_3 gives (see the build options above). */
 void palletizer_jacobian_frame_3_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT J);
 
 /**
@@ -214,7 +224,7 @@ void palletizer_jacobian_frame_3_batch(int count, const double *PALLETIZER_RESTR
  */
 void palletizer_jacobian_frame_6(const double q[8], double J[48]);
 /** palletizer_jacobian_frame_6_batch: palletizer_jacobian_frame_6 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_jacobian_frame_6 gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_jacobian_frame_6 gives (see the build options above). */
 void palletizer_jacobian_frame_6_batch(int count, const double *PALLETIZER_RESTRICT q, double *PALLETIZER_RESTRICT J);
 
 /**
@@ -228,7 +238,7 @@ void palletizer_jacobian_frame_6_batch(int count, const double *PALLETIZER_RESTR
  */
 void palletizer_velocity(const double q[8], const double qd[8], double V[6]);
 /** palletizer_velocity_batch: palletizer_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_velocity gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_velocity gives (see the build options above). */
 void palletizer_velocity_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, double *PALLETIZER_RESTRICT V);
 
 /**
@@ -242,7 +252,7 @@ void palletizer_velocity_batch(int count, const double *PALLETIZER_RESTRICT q, c
  */
 void palletizer_jdot_qdot(const double q[8], const double qd[8], double Jdqd[6]);
 /** palletizer_jdot_qdot_batch: palletizer_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_jdot_qdot gives (see the build options above). */
 void palletizer_jdot_qdot_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, double *PALLETIZER_RESTRICT Jdqd);
 
 /**
@@ -257,7 +267,7 @@ void palletizer_jdot_qdot_batch(int count, const double *PALLETIZER_RESTRICT q, 
  */
 void palletizer_acceleration(const double q[8], const double qd[8], const double qdd[8], double A[6]);
 /** palletizer_acceleration_batch: palletizer_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_acceleration gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_acceleration gives (see the build options above). */
 void palletizer_acceleration_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, double *PALLETIZER_RESTRICT A);
 
 /**
@@ -274,7 +284,7 @@ void palletizer_acceleration_batch(int count, const double *PALLETIZER_RESTRICT 
  */
 void palletizer_idm(const double q[8], const double qd[8], const double qdd[8], const double base[69], const double grav[1], double tau[8]);
 /** palletizer_idm_batch: palletizer_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_idm gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_idm gives (see the build options above). */
 void palletizer_idm_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau);
 
 /**
@@ -291,7 +301,7 @@ void palletizer_idm_batch(int count, const double *PALLETIZER_RESTRICT q, const 
  */
 void palletizer_idm_standard(const double q[8], const double qd[8], const double qdd[8], const double std[102], const double grav[1], double tau[8]);
 /** palletizer_idm_standard_batch: palletizer_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_idm_standard gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_idm_standard gives (see the build options above). */
 void palletizer_idm_standard_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double std[102], const double grav[1], double *PALLETIZER_RESTRICT tau);
 
 /**
@@ -309,7 +319,7 @@ void palletizer_idm_standard_batch(int count, const double *PALLETIZER_RESTRICT 
  */
 void palletizer_idm_wrench(const double q[8], const double qd[8], const double qdd[8], const double fe[6], const double base[69], const double grav[1], double tau[8]);
 /** palletizer_idm_wrench_batch: palletizer_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_idm_wrench gives (see the build options above). */
 void palletizer_idm_wrench_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau);
 
 /**
@@ -327,7 +337,7 @@ void palletizer_idm_wrench_batch(int count, const double *PALLETIZER_RESTRICT q,
  */
 void palletizer_idm_wrench_frame_3(const double q[8], const double qd[8], const double qdd[8], const double fe[6], const double base[69], const double grav[1], double tau[8]);
 /** palletizer_idm_wrench_frame_3_batch: palletizer_idm_wrench_frame_3 on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_idm_wrench_frame_3 gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_idm_wrench_frame_3 gives (see the build options above). */
 void palletizer_idm_wrench_frame_3_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau);
 
 /**
@@ -345,7 +355,7 @@ void palletizer_idm_wrench_frame_3_batch(int count, const double *PALLETIZER_RES
  */
 void palletizer_idm_wrench_frame_6(const double q[8], const double qd[8], const double qdd[8], const double fe[6], const double base[69], const double grav[1], double tau[8]);
 /** palletizer_idm_wrench_frame_6_batch: palletizer_idm_wrench_frame_6 on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_idm_wrench_frame_6 gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_idm_wrench_frame_6 gives (see the build options above). */
 void palletizer_idm_wrench_frame_6_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double *PALLETIZER_RESTRICT fe, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau);
 
 /**
@@ -369,7 +379,7 @@ void palletizer_base_parameters(const double std[102], double base[69]);
  */
 void palletizer_inertia(const double q[8], const double base[69], double A[64]);
 /** palletizer_inertia_batch: palletizer_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_inertia gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_inertia gives (see the build options above). */
 void palletizer_inertia_batch(int count, const double *PALLETIZER_RESTRICT q, const double base[69], double *PALLETIZER_RESTRICT A);
 
 /**
@@ -384,7 +394,7 @@ void palletizer_inertia_batch(int count, const double *PALLETIZER_RESTRICT q, co
  */
 void palletizer_gravity(const double q[8], const double base[69], const double grav[1], double Q[8]);
 /** palletizer_gravity_batch: palletizer_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_gravity gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_gravity gives (see the build options above). */
 void palletizer_gravity_batch(int count, const double *PALLETIZER_RESTRICT q, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT Q);
 
 /**
@@ -399,7 +409,7 @@ void palletizer_gravity_batch(int count, const double *PALLETIZER_RESTRICT q, co
  */
 void palletizer_coriolis(const double q[8], const double qd[8], const double base[69], double C[64]);
 /** palletizer_coriolis_batch: palletizer_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_coriolis gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_coriolis gives (see the build options above). */
 void palletizer_coriolis_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double base[69], double *PALLETIZER_RESTRICT C);
 
 /**
@@ -415,7 +425,7 @@ void palletizer_coriolis_batch(int count, const double *PALLETIZER_RESTRICT q, c
  */
 void palletizer_h(const double q[8], const double qd[8], const double base[69], const double grav[1], double H[8]);
 /** palletizer_h_batch: palletizer_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_h gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_h gives (see the build options above). */
 void palletizer_h_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT H);
 
 /**
@@ -435,7 +445,7 @@ void palletizer_h_batch(int count, const double *PALLETIZER_RESTRICT q, const do
 int palletizer_ddm(const double q[8], const double qd[8], const double tau[8], const double base[69], const double grav[1], double qdd[8]);
 /** palletizer_ddm_batch: palletizer_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 8, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what palletizer_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what palletizer_ddm gives (see the build options above). */
 int palletizer_ddm_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT tau, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT qdd);
 
 /**
@@ -451,7 +461,7 @@ int palletizer_ddm_batch(int count, const double *PALLETIZER_RESTRICT q, const d
  */
 void palletizer_regressor(const double q[8], const double qd[8], const double qdd[8], const double grav[1], double Phi[552]);
 /** palletizer_regressor_batch: palletizer_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_regressor gives. */
+ * every output is at k times its size (q + k * 8, ...); parameters are shared. Each state gives exactly what palletizer_regressor gives (see the build options above). */
 void palletizer_regressor_batch(int count, const double *PALLETIZER_RESTRICT q, const double *PALLETIZER_RESTRICT qd, const double *PALLETIZER_RESTRICT qdd, const double grav[1], double *PALLETIZER_RESTRICT Phi);
 
 /**
@@ -464,7 +474,7 @@ void palletizer_regressor_batch(int count, const double *PALLETIZER_RESTRICT q, 
  */
 void palletizer_passive(const double qa[6], double qp[2]);
 /** palletizer_passive_batch: palletizer_passive on count states in one call. Row k of qa and of
- * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_passive gives. */
+ * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_passive gives (see the build options above). */
 void palletizer_passive_batch(int count, const double *PALLETIZER_RESTRICT qa, double *PALLETIZER_RESTRICT qp);
 
 /**
@@ -477,7 +487,7 @@ void palletizer_passive_batch(int count, const double *PALLETIZER_RESTRICT qa, d
  */
 void palletizer_loop_jacobian(const double qa[6], double W[12]);
 /** palletizer_loop_jacobian_batch: palletizer_loop_jacobian on count states in one call. Row k of qa and of
- * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_loop_jacobian gives. */
+ * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_loop_jacobian gives (see the build options above). */
 void palletizer_loop_jacobian_batch(int count, const double *PALLETIZER_RESTRICT qa, double *PALLETIZER_RESTRICT W);
 
 /**
@@ -493,7 +503,7 @@ void palletizer_loop_jacobian_batch(int count, const double *PALLETIZER_RESTRICT
  */
 void palletizer_loop_rates(const double qa[6], const double qda[6], const double qdda[6], double qdp[2], double qddp[2]);
 /** palletizer_loop_rates_batch: palletizer_loop_rates on count states in one call. Row k of qa, qda, qdda and of
- * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_loop_rates gives. */
+ * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_loop_rates gives (see the build options above). */
 void palletizer_loop_rates_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT qdda, double *PALLETIZER_RESTRICT qdp, double *PALLETIZER_RESTRICT qddp);
 
 /**
@@ -506,7 +516,7 @@ void palletizer_loop_rates_batch(int count, const double *PALLETIZER_RESTRICT qa
  */
 void palletizer_dgm_closed(const double qa[6], double T[16]);
 /** palletizer_dgm_closed_batch: palletizer_dgm_closed on count states in one call. Row k of qa and of
- * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_dgm_closed gives. */
+ * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_dgm_closed gives (see the build options above). */
 void palletizer_dgm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, double *PALLETIZER_RESTRICT T);
 
 /**
@@ -523,7 +533,7 @@ void palletizer_dgm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa
  */
 void palletizer_idm_closed(const double qa[6], const double qda[6], const double qdda[6], const double base[69], const double grav[1], double tau[6]);
 /** palletizer_idm_closed_batch: palletizer_idm_closed on count states in one call. Row k of qa, qda, qdda and of
- * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_idm_closed gives. */
+ * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_idm_closed gives (see the build options above). */
 void palletizer_idm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT qdda, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT tau);
 
 /**
@@ -537,7 +547,7 @@ void palletizer_idm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa
  */
 void palletizer_inertia_closed(const double qa[6], const double base[69], double A[36]);
 /** palletizer_inertia_closed_batch: palletizer_inertia_closed on count states in one call. Row k of qa and of
- * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_inertia_closed gives. */
+ * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_inertia_closed gives (see the build options above). */
 void palletizer_inertia_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double base[69], double *PALLETIZER_RESTRICT A);
 
 /**
@@ -552,7 +562,7 @@ void palletizer_inertia_closed_batch(int count, const double *PALLETIZER_RESTRIC
  */
 void palletizer_gravity_closed(const double qa[6], const double base[69], const double grav[1], double Q[6]);
 /** palletizer_gravity_closed_batch: palletizer_gravity_closed on count states in one call. Row k of qa and of
- * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_gravity_closed gives. */
+ * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_gravity_closed gives (see the build options above). */
 void palletizer_gravity_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT Q);
 
 /**
@@ -572,7 +582,7 @@ void palletizer_gravity_closed_batch(int count, const double *PALLETIZER_RESTRIC
 int palletizer_ddm_closed(const double qa[6], const double qda[6], const double tau[6], const double base[69], const double grav[1], double qdda[6]);
 /** palletizer_ddm_closed_batch: palletizer_ddm_closed on count states in one call. Row k of qa, qda, tau and of
  * every output is at k times its size (qa + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what palletizer_ddm_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what palletizer_ddm_closed gives (see the build options above). */
 int palletizer_ddm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT tau, const double base[69], const double grav[1], double *PALLETIZER_RESTRICT qdda);
 
 /**
@@ -588,7 +598,7 @@ int palletizer_ddm_closed_batch(int count, const double *PALLETIZER_RESTRICT qa,
  */
 void palletizer_regressor_closed(const double qa[6], const double qda[6], const double qdda[6], const double grav[1], double Phi[336]);
 /** palletizer_regressor_closed_batch: palletizer_regressor_closed on count states in one call. Row k of qa, qda, qdda and of
- * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_regressor_closed gives. */
+ * every output is at k times its size (qa + k * 6, ...); parameters are shared. Each state gives exactly what palletizer_regressor_closed gives (see the build options above). */
 void palletizer_regressor_closed_batch(int count, const double *PALLETIZER_RESTRICT qa, const double *PALLETIZER_RESTRICT qda, const double *PALLETIZER_RESTRICT qdda, const double grav[1], double *PALLETIZER_RESTRICT Phi);
 
 /**
@@ -601,7 +611,7 @@ void palletizer_regressor_closed_batch(int count, const double *PALLETIZER_RESTR
  */
 void palletizer_base_parameters_closed(const double chi[69], double chi_closed[56]);
 /** palletizer_base_parameters_closed_batch: palletizer_base_parameters_closed on count states in one call. Row k of chi and of
- * every output is at k times its size (chi + k * 69, ...); parameters are shared. Each state gives exactly what palletizer_base_parameters_closed gives. */
+ * every output is at k times its size (chi + k * 69, ...); parameters are shared. Each state gives exactly what palletizer_base_parameters_closed gives (see the build options above). */
 void palletizer_base_parameters_closed_batch(int count, const double *PALLETIZER_RESTRICT chi, double *PALLETIZER_RESTRICT chi_closed);
 
 #ifdef __cplusplus

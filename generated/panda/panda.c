@@ -6,13 +6,65 @@
 #ifndef PANDA_VECTOR_TRIG
 #define PANDA_VECTOR_TRIG 0
 #endif
+#ifndef PANDA_VECTOR_BATCH
+#define PANDA_VECTOR_BATCH 0
+#endif
+#if PANDA_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef PANDA_LANES
+#define PANDA_LANES 8
+#endif
+#endif
+#if PANDA_VECTOR_TRIG || PANDA_VECTOR_BATCH
+#if defined(__GNUC__)
+#define PANDA_INLINE static inline __attribute__((always_inline))
+#else
+#define PANDA_INLINE static inline
+#endif
+typedef struct { double s, c; } panda_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+PANDA_INLINE panda_sc panda_sincos1(double x)
+{
+    panda_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
 #if PANDA_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DPANDA_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void panda_sincos(int n, const double *PANDA_RESTRICT x,
                            double *PANDA_RESTRICT s, double *PANDA_RESTRICT c)
 {
@@ -27,32 +79,9 @@ static void panda_sincos(int n, const double *PANDA_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const panda_sc v = panda_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -174,10 +203,147 @@ void panda_dgm(const double q[7], double T[16])
     T[15] = 1;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_dgm on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_dgm_lanes(const double *PANDA_RESTRICT q, double *PANDA_RESTRICT T)
+{
+    double q_[7][PANDA_LANES];
+    double T_[16][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = q_[3][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double TRA6_ = q_[6][l];
+        const panda_sc TR6_ = panda_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S7 = TR6_.s;
+        const double C7 = TR6_.c;
+        const double sx02 = -C1*C2;
+        const double nx02 = C1*S2;
+        const double sy02 = -C2*S1;
+        const double ny02 = S1*S2;
+        const double sx03 = C3*sx02 + S1*S3;
+        const double nx03 = C3*S1 - S3*sx02;
+        const double Px03 = -0.316*nx02;
+        const double sy03 = -C1*S3 + C3*sy02;
+        const double ny03 = -C1*C3 - S3*sy02;
+        const double Py03 = -0.316*ny02;
+        const double sz03 = -C3*S2;
+        const double nz03 = S2*S3;
+        const double Pz03 = 0.316*C2;
+        const double sx04 = -C4*sx03 + S4*nx02;
+        const double nx04 = C4*nx02 + S4*sx03;
+        const double Px04 = Px03 + 0.0825*sx03;
+        const double sy04 = -C4*sy03 + S4*ny02;
+        const double ny04 = C4*ny02 + S4*sy03;
+        const double Py04 = Py03 + 0.0825*sy03;
+        const double sz04 = -C2*S4 - C4*sz03;
+        const double nz04 = -C2*C4 + S4*sz03;
+        const double Pz04 = Pz03 + 0.0825*sz03;
+        const double sx05 = -C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 + S5*sx04;
+        const double Px05 = Px04 - 0.384*nx04 + 0.0825*sx04;
+        const double sy05 = -C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 + S5*sy04;
+        const double Py05 = Py04 - 0.384*ny04 + 0.0825*sy04;
+        const double sz05 = -C5*sz04 + S5*nz03;
+        const double nz05 = C5*nz03 + S5*sz04;
+        const double Pz05 = Pz04 - 0.384*nz04 + 0.0825*sz04;
+        const double sx06 = C6*sx05 - S6*nx04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 - S6*ny04;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 - S6*nz04;
+        const double nz06 = -C6*nz04 - S6*sz05;
+        const double sx07 = C7*sx06 - S7*nx05;
+        const double nx07 = -C7*nx05 - S7*sx06;
+        const double Px07 = Px05 + 0.088*sx06;
+        const double sy07 = C7*sy06 - S7*ny05;
+        const double ny07 = -C7*ny05 - S7*sy06;
+        const double Py07 = Py05 + 0.088*sy06;
+        const double sz07 = C7*sz06 - S7*nz05;
+        const double nz07 = -C7*nz05 - S7*sz06;
+        const double Pz07 = Pz05 + 0.088*sz06;
+        const double sx07E = -0.7071067811865475*nx07 + 0.7071067811865476*sx07;
+        const double nx07E = 0.7071067811865476*nx07 + 0.7071067811865475*sx07;
+        const double Px07E = Px07 - 0.2104*nx06;
+        const double sy07E = -0.7071067811865475*ny07 + 0.7071067811865476*sy07;
+        const double ny07E = 0.7071067811865476*ny07 + 0.7071067811865475*sy07;
+        const double Py07E = Py07 - 0.2104*ny06;
+        const double sz07E = -0.7071067811865475*nz07 + 0.7071067811865476*sz07;
+        const double nz07E = 0.7071067811865476*nz07 + 0.7071067811865475*sz07;
+        const double Pz07E = Pz07 - 0.2104*nz06;
+        const double PzZ07 = Pz07E + 0.333;
+        T_[0][l] = -sx07E;
+        T_[1][l] = -nx07E;
+        T_[2][l] = nx06;
+        T_[3][l] = -Px07E;
+        T_[4][l] = -sy07E;
+        T_[5][l] = -ny07E;
+        T_[6][l] = ny06;
+        T_[7][l] = -Py07E;
+        T_[8][l] = sz07E;
+        T_[9][l] = nz07E;
+        T_[10][l] = -nz06;
+        T_[11][l] = PzZ07;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void panda_dgm_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_dgm_lanes(q + (long)k * 7, T + (long)k * 16))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_dgm(q + (long)i * 7, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         panda_dgm(q + (long)k * 7, T + (long)k * 16);
 }
 
@@ -384,10 +550,233 @@ void panda_transforms(const double q[7], double T[112])
     T[111] = 1;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_transforms on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_transforms_lanes(const double *PANDA_RESTRICT q, double *PANDA_RESTRICT T)
+{
+    double q_[7][PANDA_LANES];
+    double T_[112][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = q_[3][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double TRA6_ = q_[6][l];
+        const panda_sc TR6_ = panda_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S7 = TR6_.s;
+        const double C7 = TR6_.c;
+        const double sx02 = -C1*C2;
+        const double nx02 = C1*S2;
+        const double sy02 = -C2*S1;
+        const double ny02 = S1*S2;
+        const double sx03 = C3*sx02 + S1*S3;
+        const double nx03 = C3*S1 - S3*sx02;
+        const double Px03 = -0.316*nx02;
+        const double sy03 = -C1*S3 + C3*sy02;
+        const double ny03 = -C1*C3 - S3*sy02;
+        const double Py03 = -0.316*ny02;
+        const double sz03 = -C3*S2;
+        const double nz03 = S2*S3;
+        const double Pz03 = 0.316*C2;
+        const double sx04 = -C4*sx03 + S4*nx02;
+        const double nx04 = C4*nx02 + S4*sx03;
+        const double Px04 = Px03 + 0.0825*sx03;
+        const double sy04 = -C4*sy03 + S4*ny02;
+        const double ny04 = C4*ny02 + S4*sy03;
+        const double Py04 = Py03 + 0.0825*sy03;
+        const double sz04 = -C2*S4 - C4*sz03;
+        const double nz04 = -C2*C4 + S4*sz03;
+        const double Pz04 = Pz03 + 0.0825*sz03;
+        const double sx05 = -C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 + S5*sx04;
+        const double Px05 = Px04 - 0.384*nx04 + 0.0825*sx04;
+        const double sy05 = -C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 + S5*sy04;
+        const double Py05 = Py04 - 0.384*ny04 + 0.0825*sy04;
+        const double sz05 = -C5*sz04 + S5*nz03;
+        const double nz05 = C5*nz03 + S5*sz04;
+        const double Pz05 = Pz04 - 0.384*nz04 + 0.0825*sz04;
+        const double sx06 = C6*sx05 - S6*nx04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 - S6*ny04;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 - S6*nz04;
+        const double nz06 = -C6*nz04 - S6*sz05;
+        const double sx07 = C7*sx06 - S7*nx05;
+        const double nx07 = -C7*nx05 - S7*sx06;
+        const double Px07 = Px05 + 0.088*sx06;
+        const double sy07 = C7*sy06 - S7*ny05;
+        const double ny07 = -C7*ny05 - S7*sy06;
+        const double Py07 = Py05 + 0.088*sy06;
+        const double sz07 = C7*sz06 - S7*nz05;
+        const double nz07 = -C7*nz05 - S7*sz06;
+        const double Pz07 = Pz05 + 0.088*sz06;
+        T_[0][l] = C1;
+        T_[1][l] = -S1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = S1;
+        T_[5][l] = C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = sx02;
+        T_[17][l] = nx02;
+        T_[18][l] = S1;
+        T_[19][l] = 0;
+        T_[20][l] = sy02;
+        T_[21][l] = ny02;
+        T_[22][l] = -C1;
+        T_[23][l] = 0;
+        T_[24][l] = -S2;
+        T_[25][l] = -C2;
+        T_[26][l] = 0;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = sx03;
+        T_[33][l] = nx03;
+        T_[34][l] = -nx02;
+        T_[35][l] = Px03;
+        T_[36][l] = sy03;
+        T_[37][l] = ny03;
+        T_[38][l] = -ny02;
+        T_[39][l] = Py03;
+        T_[40][l] = sz03;
+        T_[41][l] = nz03;
+        T_[42][l] = C2;
+        T_[43][l] = Pz03;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = sx04;
+        T_[49][l] = nx04;
+        T_[50][l] = -nx03;
+        T_[51][l] = Px04;
+        T_[52][l] = sy04;
+        T_[53][l] = ny04;
+        T_[54][l] = -ny03;
+        T_[55][l] = Py04;
+        T_[56][l] = sz04;
+        T_[57][l] = nz04;
+        T_[58][l] = -nz03;
+        T_[59][l] = Pz04;
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+        T_[64][l] = sx05;
+        T_[65][l] = nx05;
+        T_[66][l] = -nx04;
+        T_[67][l] = Px05;
+        T_[68][l] = sy05;
+        T_[69][l] = ny05;
+        T_[70][l] = -ny04;
+        T_[71][l] = Py05;
+        T_[72][l] = sz05;
+        T_[73][l] = nz05;
+        T_[74][l] = -nz04;
+        T_[75][l] = Pz05;
+        T_[76][l] = 0;
+        T_[77][l] = 0;
+        T_[78][l] = 0;
+        T_[79][l] = 1;
+        T_[80][l] = sx06;
+        T_[81][l] = nx06;
+        T_[82][l] = -nx05;
+        T_[83][l] = Px05;
+        T_[84][l] = sy06;
+        T_[85][l] = ny06;
+        T_[86][l] = -ny05;
+        T_[87][l] = Py05;
+        T_[88][l] = sz06;
+        T_[89][l] = nz06;
+        T_[90][l] = -nz05;
+        T_[91][l] = Pz05;
+        T_[92][l] = 0;
+        T_[93][l] = 0;
+        T_[94][l] = 0;
+        T_[95][l] = 1;
+        T_[96][l] = sx07;
+        T_[97][l] = nx07;
+        T_[98][l] = -nx06;
+        T_[99][l] = Px07;
+        T_[100][l] = sy07;
+        T_[101][l] = ny07;
+        T_[102][l] = -ny06;
+        T_[103][l] = Py07;
+        T_[104][l] = sz07;
+        T_[105][l] = nz07;
+        T_[106][l] = -nz06;
+        T_[107][l] = Pz07;
+        T_[108][l] = 0;
+        T_[109][l] = 0;
+        T_[110][l] = 0;
+        T_[111][l] = 1;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 112; ++j)
+            T[112 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void panda_transforms_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_transforms_lanes(q + (long)k * 7, T + (long)k * 112))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_transforms(q + (long)i * 7, T + (long)i * 112);
+#endif
+    for (; k < count; ++k)
         panda_transforms(q + (long)k * 7, T + (long)k * 112);
 }
 
@@ -525,10 +914,164 @@ void panda_jacobian(const double q[7], double J[42])
     J[41] = -nz06;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_jacobian on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_jacobian_lanes(const double *PANDA_RESTRICT q, double *PANDA_RESTRICT J)
+{
+    double q_[7][PANDA_LANES];
+    double J_[42][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = q_[3][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double Px57 = 0.088*C6;
+        const double Pz57 = 0.088*S6;
+        const double Px47 = -C5*Px57 + 0.0825;
+        const double Py47 = -Pz57 - 0.384;
+        const double Pz47 = -Px57*S5;
+        const double Px37 = -C4*Px47 + Py47*S4 + 0.0825;
+        const double Pz37 = -C4*Py47 - Px47*S4;
+        const double Px27 = C3*Px37 + Pz47*S3;
+        const double Py27 = -Pz37 - 0.316;
+        const double Pz27 = -C3*Pz47 + Px37*S3;
+        const double Px17 = -C2*Px27 + Py27*S2;
+        const double sx02 = -C1*C2;
+        const double nx02 = C1*S2;
+        const double sy02 = -C2*S1;
+        const double ny02 = S1*S2;
+        const double sx03 = C3*sx02 + S1*S3;
+        const double nx03 = C3*S1 - S3*sx02;
+        const double sy03 = -C1*S3 + C3*sy02;
+        const double ny03 = -C1*C3 - S3*sy02;
+        const double sz03 = -C3*S2;
+        const double nz03 = S2*S3;
+        const double sx04 = -C4*sx03 + S4*nx02;
+        const double nx04 = C4*nx02 + S4*sx03;
+        const double sy04 = -C4*sy03 + S4*ny02;
+        const double ny04 = C4*ny02 + S4*sy03;
+        const double sz04 = -C2*S4 - C4*sz03;
+        const double nz04 = -C2*C4 + S4*sz03;
+        const double sx05 = -C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 + S5*sx04;
+        const double sy05 = -C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 + S5*sy04;
+        const double sz05 = -C5*sz04 + S5*nz03;
+        const double nz05 = C5*nz03 + S5*sz04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double nz06 = -C6*nz04 - S6*sz05;
+        const double J11 = C1*Pz27 - Px17*S1;
+        const double J12 = Px27*nx02 - Py27*sx02;
+        const double J13 = Px37*nx03 + Pz47*sx03;
+        const double J14 = Px47*nx04 - Py47*sx04;
+        const double J15 = Px57*nx05;
+        const double J16 = 0.088*nx06;
+        const double J21 = C1*Px17 + Pz27*S1;
+        const double J22 = Px27*ny02 - Py27*sy02;
+        const double J23 = Px37*ny03 + Pz47*sy03;
+        const double J24 = Px47*ny04 - Py47*sy04;
+        const double J25 = Px57*ny05;
+        const double J26 = 0.088*ny06;
+        const double J33 = Px37*nz03 + Pz47*sz03;
+        const double J34 = Px47*nz04 - Py47*sz04;
+        const double J35 = Px57*nz05;
+        const double J36 = 0.088*nz06;
+        J_[0][l] = J11;
+        J_[1][l] = J12;
+        J_[2][l] = J13;
+        J_[3][l] = J14;
+        J_[4][l] = J15;
+        J_[5][l] = J16;
+        J_[6][l] = 0;
+        J_[7][l] = J21;
+        J_[8][l] = J22;
+        J_[9][l] = J23;
+        J_[10][l] = J24;
+        J_[11][l] = J25;
+        J_[12][l] = J26;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = Px17;
+        J_[16][l] = J33;
+        J_[17][l] = J34;
+        J_[18][l] = J35;
+        J_[19][l] = J36;
+        J_[20][l] = 0;
+        J_[21][l] = 0;
+        J_[22][l] = S1;
+        J_[23][l] = -nx02;
+        J_[24][l] = -nx03;
+        J_[25][l] = -nx04;
+        J_[26][l] = -nx05;
+        J_[27][l] = -nx06;
+        J_[28][l] = 0;
+        J_[29][l] = -C1;
+        J_[30][l] = -ny02;
+        J_[31][l] = -ny03;
+        J_[32][l] = -ny04;
+        J_[33][l] = -ny05;
+        J_[34][l] = -ny06;
+        J_[35][l] = 1;
+        J_[36][l] = 0;
+        J_[37][l] = C2;
+        J_[38][l] = -nz03;
+        J_[39][l] = -nz04;
+        J_[40][l] = -nz05;
+        J_[41][l] = -nz06;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 42; ++j)
+            J[42 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void panda_jacobian_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_jacobian_lanes(q + (long)k * 7, J + (long)k * 42))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_jacobian(q + (long)i * 7, J + (long)i * 42);
+#endif
+    for (; k < count; ++k)
         panda_jacobian(q + (long)k * 7, J + (long)k * 42);
 }
 
@@ -669,10 +1212,167 @@ void panda_jacobian_tool(const double q[7], double J[42])
     J[41] = -nz06;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_jacobian_tool on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_jacobian_tool_lanes(const double *PANDA_RESTRICT q, double *PANDA_RESTRICT J)
+{
+    double q_[7][PANDA_LANES];
+    double J_[42][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = q_[3][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double Px57 = 0.088*C6;
+        const double Pz57 = 0.088*S6;
+        const double Px47 = -C5*Px57 + 0.0825;
+        const double Py47 = -Pz57 - 0.384;
+        const double Pz47 = -Px57*S5;
+        const double Px37 = -C4*Px47 + Py47*S4 + 0.0825;
+        const double Pz37 = -C4*Py47 - Px47*S4;
+        const double Px27 = C3*Px37 + Pz47*S3;
+        const double Py27 = -Pz37 - 0.316;
+        const double Pz27 = -C3*Pz47 + Px37*S3;
+        const double Px17 = -C2*Px27 + Py27*S2;
+        const double sx02 = -C1*C2;
+        const double nx02 = C1*S2;
+        const double sy02 = -C2*S1;
+        const double ny02 = S1*S2;
+        const double sx03 = C3*sx02 + S1*S3;
+        const double nx03 = C3*S1 - S3*sx02;
+        const double sy03 = -C1*S3 + C3*sy02;
+        const double ny03 = -C1*C3 - S3*sy02;
+        const double sz03 = -C3*S2;
+        const double nz03 = S2*S3;
+        const double sx04 = -C4*sx03 + S4*nx02;
+        const double nx04 = C4*nx02 + S4*sx03;
+        const double sy04 = -C4*sy03 + S4*ny02;
+        const double ny04 = C4*ny02 + S4*sy03;
+        const double sz04 = -C2*S4 - C4*sz03;
+        const double nz04 = -C2*C4 + S4*sz03;
+        const double sx05 = -C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 + S5*sx04;
+        const double sy05 = -C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 + S5*sy04;
+        const double sz05 = -C5*sz04 + S5*nz03;
+        const double nz05 = C5*nz03 + S5*sz04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double nz06 = -C6*nz04 - S6*sz05;
+        const double Jn11 = C1*Pz27 - Px17*S1;
+        const double Jn12 = Px27*nx02 - Py27*sx02;
+        const double Jn13 = Px37*nx03 + Pz47*sx03;
+        const double Jn14 = Px47*nx04 - Py47*sx04;
+        const double Jn15 = Px57*nx05;
+        const double Jn16 = 0.088*nx06;
+        const double Jn21 = C1*Px17 + Pz27*S1;
+        const double Jn22 = Px27*ny02 - Py27*sy02;
+        const double Jn23 = Px37*ny03 + Pz47*sy03;
+        const double Jn24 = Px47*ny04 - Py47*sy04;
+        const double Jn25 = Px57*ny05;
+        const double Jn26 = 0.088*ny06;
+        const double Jn33 = Px37*nz03 + Pz47*sz03;
+        const double Jn34 = Px47*nz04 - Py47*sz04;
+        const double Jn35 = Px57*nz05;
+        const double Jn36 = 0.088*nz06;
+        const double t1 = 0.2104*ny06;
+        const double t2 = 0.2104*nz06;
+        const double t3 = 0.2104*nx06;
+        J_[0][l] = Jn11 + t1;
+        J_[1][l] = C1*t2 + Jn12;
+        J_[2][l] = C2*t1 + Jn13 + ny02*t2;
+        J_[3][l] = Jn14 + ny03*t2 - nz03*t1;
+        J_[4][l] = Jn15 + ny04*t2 - nz04*t1;
+        J_[5][l] = Jn16 + ny05*t2 - nz05*t1;
+        J_[6][l] = 0;
+        J_[7][l] = Jn21 - t3;
+        J_[8][l] = Jn22 + S1*t2;
+        J_[9][l] = -C2*t3 + Jn23 - nx02*t2;
+        J_[10][l] = Jn24 - nx03*t2 + nz03*t3;
+        J_[11][l] = Jn25 - nx04*t2 + nz04*t3;
+        J_[12][l] = Jn26 - nx05*t2 + nz05*t3;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = -C1*t3 + Px17 - S1*t1;
+        J_[16][l] = Jn33 + nx02*t1 - ny02*t3;
+        J_[17][l] = Jn34 + nx03*t1 - ny03*t3;
+        J_[18][l] = Jn35 + nx04*t1 - ny04*t3;
+        J_[19][l] = Jn36 + nx05*t1 - ny05*t3;
+        J_[20][l] = 0;
+        J_[21][l] = 0;
+        J_[22][l] = S1;
+        J_[23][l] = -nx02;
+        J_[24][l] = -nx03;
+        J_[25][l] = -nx04;
+        J_[26][l] = -nx05;
+        J_[27][l] = -nx06;
+        J_[28][l] = 0;
+        J_[29][l] = -C1;
+        J_[30][l] = -ny02;
+        J_[31][l] = -ny03;
+        J_[32][l] = -ny04;
+        J_[33][l] = -ny05;
+        J_[34][l] = -ny06;
+        J_[35][l] = 1;
+        J_[36][l] = 0;
+        J_[37][l] = C2;
+        J_[38][l] = -nz03;
+        J_[39][l] = -nz04;
+        J_[40][l] = -nz05;
+        J_[41][l] = -nz06;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 42; ++j)
+            J[42 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_jacobian_tool on count states, one after the other (row k of q and of the outputs at k times their size). */
 void panda_jacobian_tool_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_jacobian_tool_lanes(q + (long)k * 7, J + (long)k * 42))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_jacobian_tool(q + (long)i * 7, J + (long)i * 42);
+#endif
+    for (; k < count; ++k)
         panda_jacobian_tool(q + (long)k * 7, J + (long)k * 42);
 }
 
@@ -768,10 +1468,126 @@ void panda_velocity(const double q[7], const double qd[7], double V[6])
     V[5] = C2*qd[2] - nz13*qd[3] - nz14*qd[4] - nz15*qd[5] - nz16*qd[6] + qd[0];
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_velocity on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_velocity_lanes(const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT V)
+{
+    double q_[7][PANDA_LANES];
+    double qd_[7][PANDA_LANES];
+    double V_[6][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[0][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S1 = TR5_.s;
+        const double C1 = TR5_.c;
+        const double Px57 = 0.088*C6;
+        const double Pz57 = 0.088*S6;
+        const double Px47 = -C5*Px57 + 0.0825;
+        const double Py47 = -Pz57 - 0.384;
+        const double Pz47 = -Px57*S5;
+        const double Px37 = -C4*Px47 + Py47*S4 + 0.0825;
+        const double Pz37 = -C4*Py47 - Px47*S4;
+        const double Px27 = C3*Px37 + Pz47*S3;
+        const double Py27 = -Pz37 - 0.316;
+        const double Pz27 = -C3*Pz47 + Px37*S3;
+        const double Px17 = -C2*Px27 + Py27*S2;
+        const double Pz17 = -C2*Py27 - Px27*S2;
+        const double sx13 = -C2*C3;
+        const double nx13 = C2*S3;
+        const double sz13 = -C3*S2;
+        const double nz13 = S2*S3;
+        const double sx14 = -C4*sx13 + S2*S4;
+        const double nx14 = C4*S2 + S4*sx13;
+        const double sy14 = C4*S3;
+        const double ny14 = -S3*S4;
+        const double sz14 = -C2*S4 - C4*sz13;
+        const double nz14 = -C2*C4 + S4*sz13;
+        const double sx15 = -C5*sx14 + S5*nx13;
+        const double nx15 = C5*nx13 + S5*sx14;
+        const double sy15 = -C3*S5 - C5*sy14;
+        const double ny15 = -C3*C5 + S5*sy14;
+        const double sz15 = -C5*sz14 + S5*nz13;
+        const double nz15 = C5*nz13 + S5*sz14;
+        const double nx16 = -C6*nx14 - S6*sx15;
+        const double ny16 = -C6*ny14 - S6*sy15;
+        const double nz16 = -C6*nz14 - S6*sz15;
+        const double Jp13 = Px37*nx13 + Pz47*sx13;
+        const double Jp14 = Px47*nx14 - Py47*sx14;
+        const double Jp15 = Px57*nx15;
+        const double Jp16 = 0.088*nx16;
+        const double Jp24 = Px47*ny14 - Py47*sy14;
+        const double Jp25 = Px57*ny15;
+        const double Jp26 = 0.088*ny16;
+        const double Jp33 = Px37*nz13 + Pz47*sz13;
+        const double Jp34 = Px47*nz14 - Py47*sz14;
+        const double Jp35 = Px57*nz15;
+        const double Jp36 = 0.088*nz16;
+        const double t1 = Jp24*qd_[3][l] + Jp25*qd_[4][l] + Jp26*qd_[5][l] + Px17*qd_[0][l] - Px27*qd_[2][l];
+        const double t2 = Jp13*qd_[2][l] + Jp14*qd_[3][l] + Jp15*qd_[4][l] + Jp16*qd_[5][l] - Pz17*qd_[1][l] + Pz27*qd_[0][l];
+        const double t3 = C3*qd_[3][l] - ny14*qd_[4][l] - ny15*qd_[5][l] - ny16*qd_[6][l] - qd_[1][l];
+        const double t4 = -S2*qd_[2][l] - nx13*qd_[3][l] - nx14*qd_[4][l] - nx15*qd_[5][l] - nx16*qd_[6][l];
+        V_[0][l] = C1*t2 - S1*t1;
+        V_[1][l] = C1*t1 + S1*t2;
+        V_[2][l] = Jp33*qd_[2][l] + Jp34*qd_[3][l] + Jp35*qd_[4][l] + Jp36*qd_[5][l] + Px17*qd_[1][l];
+        V_[3][l] = C1*t4 - S1*t3;
+        V_[4][l] = C1*t3 + S1*t4;
+        V_[5][l] = C2*qd_[2][l] - nz13*qd_[3][l] - nz14*qd_[4][l] - nz15*qd_[5][l] - nz16*qd_[6][l] + qd_[0][l];
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void panda_velocity_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_velocity_lanes(q + (long)k * 7, qd + (long)k * 7, V + (long)k * 6))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_velocity(q + (long)i * 7, qd + (long)i * 7, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         panda_velocity(q + (long)k * 7, qd + (long)k * 7, V + (long)k * 6);
 }
 
@@ -940,10 +1756,199 @@ void panda_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6])
     Jdqd[5] = WP62*nz06 + WP71*sz07 + WP72*nz07;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_jdot_qdot on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_jdot_qdot_lanes(const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT Jdqd)
+{
+    double q_[7][PANDA_LANES];
+    double qd_[7][PANDA_LANES];
+    double Jdqd_[6][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double TRA6_ = q_[6][l];
+        const panda_sc TR6_ = panda_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S7 = TR6_.s;
+        const double C7 = TR6_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double WI31 = C3*WI21 + S3*qd_[1][l];
+        const double WI32 = C3*qd_[1][l] - S3*WI21;
+        const double W33 = -WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 + WI32*qd_[2][l];
+        const double WP32 = -S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double U222 = -DV211 - DV233;
+        const double U232 = 2*WP21;
+        const double t1 = 0.316*U232;
+        const double VP31 = -0.316*C3*DV212 - S3*t1;
+        const double VP32 = -C3*t1 + 0.316*DV212*S3;
+        const double VP33 = 0.316*U222;
+        const double WI41 = -C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 + S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = -C4*WP31 + S4*WP22 + WI42*qd_[3][l];
+        const double WP42 = C4*WP22 + S4*WP31 - WI41*qd_[3][l];
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U321 = DV312 - WP22;
+        const double U331 = DV313 - WP32;
+        const double t3 = 0.0825*U311 + VP31;
+        const double t4 = 0.0825*U331 + VP33;
+        const double VP41 = -C4*t3 - S4*t4;
+        const double VP42 = -C4*t4 + S4*t3;
+        const double VP43 = -0.0825*U321 - VP32;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 + S5*WP32 + WI52*qd_[4][l];
+        const double WP52 = C5*WP32 + S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 + WP32;
+        const double U421 = DV412 - WP32;
+        const double U422 = -DV411 - DV433;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double t5 = 0.0825*U411 - 0.384*U412 + VP41;
+        const double t6 = 0.0825*U431 - 0.384*U432 + VP43;
+        const double VP51 = -C5*t5 - S5*t6;
+        const double VP52 = -C5*t6 + S5*t5;
+        const double VP53 = -0.0825*U421 + 0.384*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 - S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = -C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 + S7*W63;
+        const double WI72 = C7*W63 - S7*WI61;
+        const double WP71 = C7*WP61 - S7*WP52 + WI72*qd_[6][l];
+        const double WP72 = -C7*WP52 - S7*WP61 - WI71*qd_[6][l];
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U621 = DV612 - WP52;
+        const double U631 = DV613 - WP62;
+        const double t7 = 0.088*U611 + VP61;
+        const double t8 = 0.088*U631 - VP52;
+        const double VP71 = C7*t7 + S7*t8;
+        const double VP72 = C7*t8 - S7*t7;
+        const double VP73 = -0.088*U621 - VP62;
+        const double sx02 = -C1*C2;
+        const double nx02 = C1*S2;
+        const double sy02 = -C2*S1;
+        const double ny02 = S1*S2;
+        const double sx03 = C3*sx02 + S1*S3;
+        const double nx03 = C3*S1 - S3*sx02;
+        const double sy03 = -C1*S3 + C3*sy02;
+        const double ny03 = -C1*C3 - S3*sy02;
+        const double sz03 = -C3*S2;
+        const double nz03 = S2*S3;
+        const double sx04 = -C4*sx03 + S4*nx02;
+        const double nx04 = C4*nx02 + S4*sx03;
+        const double sy04 = -C4*sy03 + S4*ny02;
+        const double ny04 = C4*ny02 + S4*sy03;
+        const double sz04 = -C2*S4 - C4*sz03;
+        const double nz04 = -C2*C4 + S4*sz03;
+        const double sx05 = -C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 + S5*sx04;
+        const double sy05 = -C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 + S5*sy04;
+        const double sz05 = -C5*sz04 + S5*nz03;
+        const double nz05 = C5*nz03 + S5*sz04;
+        const double sx06 = C6*sx05 - S6*nx04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 - S6*ny04;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 - S6*nz04;
+        const double nz06 = -C6*nz04 - S6*sz05;
+        const double sx07 = C7*sx06 - S7*nx05;
+        const double nx07 = -C7*nx05 - S7*sx06;
+        const double sy07 = C7*sy06 - S7*ny05;
+        const double ny07 = -C7*ny05 - S7*sy06;
+        const double sz07 = C7*sz06 - S7*nz05;
+        const double nz07 = -C7*nz05 - S7*sz06;
+        Jdqd_[0][l] = VP71*sx07 + VP72*nx07 - VP73*nx06;
+        Jdqd_[1][l] = VP71*sy07 + VP72*ny07 - VP73*ny06;
+        Jdqd_[2][l] = VP71*sz07 + VP72*nz07 - VP73*nz06;
+        Jdqd_[3][l] = WP62*nx06 + WP71*sx07 + WP72*nx07;
+        Jdqd_[4][l] = WP62*ny06 + WP71*sy07 + WP72*ny07;
+        Jdqd_[5][l] = WP62*nz06 + WP71*sz07 + WP72*nz07;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void panda_jdot_qdot_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_jdot_qdot_lanes(q + (long)k * 7, qd + (long)k * 7, Jdqd + (long)k * 6))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_jdot_qdot(q + (long)i * 7, qd + (long)i * 7, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         panda_jdot_qdot(q + (long)k * 7, qd + (long)k * 7, Jdqd + (long)k * 6);
 }
 
@@ -1119,10 +2124,210 @@ void panda_acceleration(const double q[7], const double qd[7], const double qdd[
     A[5] = WP71*sz07 + WP72*nz07 - WP73*nz06;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_acceleration on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_acceleration_lanes(const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT A)
+{
+    double q_[7][PANDA_LANES];
+    double qd_[7][PANDA_LANES];
+    double qdd_[7][PANDA_LANES];
+    double A_[6][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qdd_[j][l] = qdd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double TRA6_ = q_[6][l];
+        const panda_sc TR6_ = panda_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S7 = TR6_.s;
+        const double C7 = TR6_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - WI21*qd_[1][l];
+        const double WI31 = C3*WI21 + S3*qd_[1][l];
+        const double WI32 = C3*qd_[1][l] - S3*WI21;
+        const double W33 = -WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 + S3*qdd_[1][l] + WI32*qd_[2][l];
+        const double WP32 = C3*qdd_[1][l] - S3*WP21 - WI31*qd_[2][l];
+        const double WP33 = -WP22 + qdd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U212 = DV212 - qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U232 = DV223 + WP21;
+        const double t1 = 0.316*U232;
+        const double VP31 = -0.316*C3*U212 - S3*t1;
+        const double VP32 = -C3*t1 + 0.316*S3*U212;
+        const double VP33 = 0.316*U222;
+        const double WI41 = -C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 + S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 + S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = -WP32 + qdd_[3][l];
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U321 = DV312 + WP33;
+        const double U331 = DV313 - WP32;
+        const double t2 = 0.0825*U311 + VP31;
+        const double t3 = 0.0825*U331 + VP33;
+        const double VP41 = -C4*t2 - S4*t3;
+        const double VP42 = -C4*t3 + S4*t2;
+        const double VP43 = -0.0825*U321 - VP32;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 + S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double t4 = 0.0825*U411 - 0.384*U412 + VP41;
+        const double t5 = 0.0825*U431 - 0.384*U432 + VP43;
+        const double VP51 = -C5*t4 - S5*t5;
+        const double VP52 = -C5*t5 + S5*t4;
+        const double VP53 = -0.0825*U421 + 0.384*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 + S7*W63;
+        const double WI72 = C7*W63 - S7*WI61;
+        const double WP71 = C7*WP61 + S7*WP63 + WI72*qd_[6][l];
+        const double WP72 = C7*WP63 - S7*WP61 - WI71*qd_[6][l];
+        const double WP73 = -WP62 + qdd_[6][l];
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U621 = DV612 + WP63;
+        const double U631 = DV613 - WP62;
+        const double t6 = 0.088*U611 + VP61;
+        const double t7 = 0.088*U631 - VP52;
+        const double VP71 = C7*t6 + S7*t7;
+        const double VP72 = C7*t7 - S7*t6;
+        const double VP73 = -0.088*U621 - VP62;
+        const double sx02 = -C1*C2;
+        const double nx02 = C1*S2;
+        const double sy02 = -C2*S1;
+        const double ny02 = S1*S2;
+        const double sx03 = C3*sx02 + S1*S3;
+        const double nx03 = C3*S1 - S3*sx02;
+        const double sy03 = -C1*S3 + C3*sy02;
+        const double ny03 = -C1*C3 - S3*sy02;
+        const double sz03 = -C3*S2;
+        const double nz03 = S2*S3;
+        const double sx04 = -C4*sx03 + S4*nx02;
+        const double nx04 = C4*nx02 + S4*sx03;
+        const double sy04 = -C4*sy03 + S4*ny02;
+        const double ny04 = C4*ny02 + S4*sy03;
+        const double sz04 = -C2*S4 - C4*sz03;
+        const double nz04 = -C2*C4 + S4*sz03;
+        const double sx05 = -C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 + S5*sx04;
+        const double sy05 = -C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 + S5*sy04;
+        const double sz05 = -C5*sz04 + S5*nz03;
+        const double nz05 = C5*nz03 + S5*sz04;
+        const double sx06 = C6*sx05 - S6*nx04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 - S6*ny04;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 - S6*nz04;
+        const double nz06 = -C6*nz04 - S6*sz05;
+        const double sx07 = C7*sx06 - S7*nx05;
+        const double nx07 = -C7*nx05 - S7*sx06;
+        const double sy07 = C7*sy06 - S7*ny05;
+        const double ny07 = -C7*ny05 - S7*sy06;
+        const double sz07 = C7*sz06 - S7*nz05;
+        const double nz07 = -C7*nz05 - S7*sz06;
+        A_[0][l] = VP71*sx07 + VP72*nx07 - VP73*nx06;
+        A_[1][l] = VP71*sy07 + VP72*ny07 - VP73*ny06;
+        A_[2][l] = VP71*sz07 + VP72*nz07 - VP73*nz06;
+        A_[3][l] = WP71*sx07 + WP72*nx07 - WP73*nx06;
+        A_[4][l] = WP71*sy07 + WP72*ny07 - WP73*ny06;
+        A_[5][l] = WP71*sz07 + WP72*nz07 - WP73*nz06;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void panda_acceleration_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_acceleration_lanes(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, A + (long)k * 6))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_acceleration(q + (long)i * 7, qd + (long)i * 7, qdd + (long)i * 7, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         panda_acceleration(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, A + (long)k * 6);
 }
 
@@ -1409,10 +2614,321 @@ void panda_idm(const double q[7], const double qd[7], const double qdd[7], doubl
     tau[6] = GAM7;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_idm on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_idm_lanes(const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT tau)
+{
+    double q_[7][PANDA_LANES];
+    double qd_[7][PANDA_LANES];
+    double qdd_[7][PANDA_LANES];
+    double tau_[7][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qdd_[j][l] = qdd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double No13 = 0.03733744848940618*qdd_[0][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double WI31 = C3*WI21 + S3*qd_[1][l];
+        const double WI32 = C3*qd_[1][l] - S3*WI21;
+        const double W33 = -WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 + S3*qdd_[1][l] + WI32*qd_[2][l];
+        const double WP32 = C3*qdd_[1][l] - S3*WP21 - WI31*qd_[2][l];
+        const double WP33 = -WP22 + qdd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double t2 = 0.316*U232;
+        const double t3 = -0.316*U212 + VP21;
+        const double VP31 = C3*t3 - S3*t2;
+        const double VP32 = -C3*t2 - S3*t3;
+        const double VP33 = 0.316*U222 - VP22;
+        const double WI41 = -C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 + S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 + S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = -WP32 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t4 = 0.0825*U311 + VP31;
+        const double t5 = 0.0825*U331 + VP33;
+        const double VP41 = -C4*t4 - S4*t5;
+        const double VP42 = -C4*t5 + S4*t4;
+        const double VP43 = -0.0825*U321 - VP32;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 + S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double t6 = 0.0825*U411 - 0.384*U412 + VP41;
+        const double t7 = 0.0825*U431 - 0.384*U432 + VP43;
+        const double VP51 = -C5*t6 - S5*t7;
+        const double VP52 = -C5*t7 + S5*t6;
+        const double VP53 = -0.0825*U421 + 0.384*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 + S7*W63;
+        const double WI72 = C7*W63 - S7*WI61;
+        const double W73 = -WI62 + qd_[6][l];
+        const double WP71 = C7*WP61 + S7*WP63 + WI72*qd_[6][l];
+        const double WP72 = C7*WP63 - S7*WP61 - WI71*qd_[6][l];
+        const double WP73 = -WP62 + qdd_[6][l];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP63;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double t8 = 0.088*U611 + VP61;
+        const double t9 = 0.088*U631 - VP52;
+        const double VP71 = C7*t8 + S7*t9;
+        const double VP72 = C7*t9 - S7*t8;
+        const double VP73 = -0.088*U621 - VP62;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 0.0007689361029464003*DU21 + 1.1168423647533405*DV223 + 0.01026110182100817*U221 + 0.00398335888393552*U231 + 1.070686599763477*WP21;
+        const double No22 = 0.01026110182100817*DU22 - 0.0007689361029464003*U212 - 0.00398335888393552*U232 - 0.046155764989863624*t1;
+        const double No23 = -0.00398335888393552*DU23 - 1.070686599763477*DV212 + 0.0007689361029464003*U213 - 0.01026110182100817*U223 + 3.3445000435120007*VP21 - 0.002031994566*VP22 + 1.1168423647533405*qdd_[1][l];
+        const double F31 = 0.7468579598720001*U311 + 0.02822709487799993*U312;
+        const double F32 = 0.7468579598720001*U321 + 0.02822709487799993*U322;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = -0.004377257121839584*DU31 + 0.13480070614822146*DV323 - 0.005487648106562256*U321 + 0.00012191242095073614*U331 + 0.02822709487799993*VP33 + 0.011595864095166039*WP31;
+        const double No32 = -0.005487648106562256*DU32 - 0.12320484205305542*DV313 + 0.004377257121839584*U312 - 0.00012191242095073614*U332 - 0.7468579598720001*VP33;
+        const double No33 = -0.00012191242095073614*DU33 - 0.011595864095166039*DV312 - 0.004377257121839584*U313 + 0.005487648106562256*U323 - 0.02822709487799993*VP31 + 0.7468579598720001*VP32 + 0.13480070614822146*WP33;
+        const double F41 = 0.5527802746500001*U411 - 2.012523553603*U412;
+        const double F42 = 0.5527802746500001*U421 - 2.012523553603*U422;
+        const double F43 = 0.5527802746500001*U431 - 2.012523553603*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = 0.0016444875773692792*DU41 + 0.749763367252814*DV423 - 0.0039053550262761047*U421 - 0.16284087268546088*U431 - 2.012523553603*VP43 + 0.647723094939183*WP41;
+        const double No42 = -0.0039053550262761047*DU42 - 0.102040272313631*DV413 - 0.0016444875773692792*U412 + 0.16284087268546088*U432 - 0.5527802746500001*VP43;
+        const double No43 = 0.16284087268546088*DU43 - 0.647723094939183*DV412 + 0.0016444875773692792*U413 + 0.0039053550262761047*U423 + 2.012523553603*VP41 + 0.5527802746500001*VP42 + 0.749763367252814*WP43;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = -0.014653732538*U511 + 0.067870631425*U512;
+        const double F52 = -0.014653732538*U521 + 0.067870631425*U522;
+        const double F53 = -0.014653732538*U531 + 0.067870631425*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 0.0021640520520981297*DU51 + 0.033018599263935515*DV523 - 0.004600245517563105*U521 + 0.0015152444733270301*U531 + 0.067870631425*VP53 + 0.030116287133882085*WP51;
+        const double No52 = -0.004600245517563105*DU52 - 0.0029023121300534305*DV513 - 0.0021640520520981297*U512 - 0.0015152444733270301*U532 + 0.014653732538*VP53;
+        const double No53 = -0.0015152444733270301*DU53 - 0.030116287133882085*DV512 + 0.0021640520520981297*U513 + 0.004600245517563105*U523 - 0.067870631425*VP51 - 0.014653732538*VP52 + 0.033018599263935515*WP53;
+        const double F61 = 0.23184755269500001*U611 - 0.173804705569*U612;
+        const double F62 = 0.23184755269500001*U621 - 0.173804705569*U622;
+        const double F63 = 0.23184755269500001*U631 - 0.173804705569*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = 9.3569097314605e-05*DU61 + 0.0525882820106673*DV623 - 0.00010375891721868492*U621 - 0.014748570382675314*U631 + 0.173804705569*VP52 + 0.009543771269492192*WP61;
+        const double No62 = -0.00010375891721868492*DU62 - 0.04304451074117511*DV613 - 9.3569097314605e-05*U612 + 0.014748570382675314*U632 + 0.23184755269500001*VP52;
+        const double No63 = 0.014748570382675314*DU63 - 0.009543771269492192*DV612 + 9.3569097314605e-05*U613 + 0.00010375891721868492*U623 + 0.173804705569*VP61 + 0.23184755269500001*VP62 + 0.0525882820106673*WP63;
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP73;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = 0.002573605371338202*U711 + 0.0020344399586617965*U712;
+        const double F72 = 0.002573605371338202*U721 + 0.0020344399586617965*U722;
+        const double F73 = 0.002573605371338202*U731 + 0.0020344399586617965*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = -0.001255536598272898*DU71 + 0.006684151967360948*DV723 - 0.0009653051699191118*U721 - 0.00039139128168424786*U731 + 0.0020344399586617965*VP73 + 0.002420943778521225*WP71;
+        const double No72 = -0.0009653051699191118*DU72 - 0.004263208188839723*DV713 + 0.001255536598272898*U712 + 0.00039139128168424786*U732 - 0.002573605371338202*VP73;
+        const double No73 = 0.00039139128168424786*DU73 - 0.002420943778521225*DV712 - 0.001255536598272898*U713 + 0.0009653051699191118*U723 - 0.0020344399586617965*VP71 + 0.002573605371338202*VP72 + 0.006684151967360948*WP73;
+        const double FDI71 = C7*F71 - F72*S7;
+        const double FDI73 = C7*F72 + F71*S7;
+        const double E61 = F61 + FDI71;
+        const double E62 = F62 - F73;
+        const double E63 = F63 + FDI73;
+        const double N61 = C7*No71 + No61 - No72*S7;
+        const double N62 = -0.088*FDI73 + No62 - No73;
+        const double N63 = C7*No72 - 0.088*F73 + No63 + No71*S7;
+        const double FDI61 = C6*E61 - E62*S6;
+        const double FDI63 = C6*E62 + E61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = -E63 + F52;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = -C5*E51 + E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = -C5*N51 - 0.384*FDI53 + N52*S5 + No41;
+        const double N42 = -0.0825*FDI53 - N53 + No42;
+        const double N43 = -C5*N52 - 0.0825*E53 + 0.384*FDI51 - N51*S5 + No43;
+        const double FDI41 = -C4*E41 + E42*S4;
+        const double FDI43 = -C4*E42 - E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = -E43 + F32;
+        const double N31 = -C4*N41 + N42*S4 + No31;
+        const double N32 = -0.0825*FDI43 - N43 + No32;
+        const double N33 = -C4*N42 - 0.0825*E43 - N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI33 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - 0.316*FDI33 - N32*S3 + No21;
+        const double N22 = -N33 + No22;
+        const double N23 = C3*N32 + 0.316*FDI31 + N31*S3 + No23;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        const double GAM1 = N13 + 0.003*qd_[0][l];
+        const double GAM2 = N23 + 0.003*qd_[1][l];
+        const double GAM3 = N33 + 0.003*qd_[2][l];
+        const double GAM4 = N43 + 0.003*qd_[3][l];
+        const double GAM5 = N53 + 0.003*qd_[4][l];
+        const double GAM6 = N63 + 0.003*qd_[5][l];
+        const double GAM7 = No73 + 0.003*qd_[6][l];
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+        tau_[6][l] = GAM7;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            tau[7 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void panda_idm_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_idm_lanes(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, tau + (long)k * 7))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_idm(q + (long)i * 7, qd + (long)i * 7, qdd + (long)i * 7, tau + (long)i * 7);
+#endif
+    for (; k < count; ++k)
         panda_idm(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, tau + (long)k * 7);
 }
 
@@ -1703,10 +3219,325 @@ void panda_idm_standard(const double q[7], const double qd[7], const double qdd[
     tau[6] = GAM7;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_idm_standard on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_idm_standard_lanes(const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT tau)
+{
+    double q_[7][PANDA_LANES];
+    double qd_[7][PANDA_LANES];
+    double qdd_[7][PANDA_LANES];
+    double tau_[7][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qdd_[j][l] = qdd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double No13 = 0.009213163777211224*qdd_[0][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double WI31 = C3*WI21 + S3*qd_[1][l];
+        const double WI32 = C3*qd_[1][l] - S3*WI21;
+        const double W33 = -WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 + S3*qdd_[1][l] + WI32*qd_[2][l];
+        const double WP32 = C3*qdd_[1][l] - S3*WP21 - WI31*qd_[2][l];
+        const double WP33 = -WP22 + qdd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double t2 = 0.316*U232;
+        const double t3 = -0.316*U212 + VP21;
+        const double VP31 = C3*t3 - S3*t2;
+        const double VP32 = -C3*t2 - S3*t3;
+        const double VP33 = 0.316*U222 - VP22;
+        const double WI41 = -C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 + S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 + S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = -WP32 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t4 = 0.0825*U311 + VP31;
+        const double t5 = 0.0825*U331 + VP33;
+        const double VP41 = -C4*t4 - S4*t5;
+        const double VP42 = -C4*t5 + S4*t4;
+        const double VP43 = -0.0825*U321 - VP32;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 + S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double U433 = -DV411 - DV422;
+        const double t6 = 0.0825*U411 - 0.384*U412 + VP41;
+        const double t7 = 0.0825*U431 - 0.384*U432 + VP43;
+        const double VP51 = -C5*t6 - S5*t7;
+        const double VP52 = -C5*t7 + S5*t6;
+        const double VP53 = -0.0825*U421 + 0.384*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 + S7*W63;
+        const double WI72 = C7*W63 - S7*WI61;
+        const double W73 = -WI62 + qd_[6][l];
+        const double WP71 = C7*WP61 + S7*WP63 + WI72*qd_[6][l];
+        const double WP72 = C7*WP63 - S7*WP61 - WI71*qd_[6][l];
+        const double WP73 = -WP62 + qdd_[6][l];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP63;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double U633 = -DV611 - DV622;
+        const double t8 = 0.088*U611 + VP61;
+        const double t9 = 0.088*U631 - VP52;
+        const double VP71 = C7*t8 + S7*t9;
+        const double VP72 = C7*t9 - S7*t8;
+        const double VP73 = -0.088*U621 - VP62;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 0.0007689361029464003*DU21 - 0.0015892928105047492*DV223 + 0.01026110182100817*U221 + 0.00398335888393552*U231 - 0.0022610063700000127*VP22 + 0.00850351162402155*WP21;
+        const double No22 = 0.01026110182100817*DU22 - 0.0007689361029464003*U212 - 0.00398335888393552*U232 + 0.0022610063700000127*VP21 + 0.028124284712194955*WP22 - 0.018031480277668654*t1;
+        const double No23 = -0.00398335888393552*DU23 + 0.019620773088173407*DV212 + 0.0007689361029464003*U213 - 0.01026110182100817*U223 + 0.018579714719999998*VP21 - 0.002031994566*VP22 + 0.026534991901690206*qdd_[1][l];
+        const double F31 = 0.088844724872*U311 + 0.126729164208*U312 - 0.214708623208*U313 + 3.228604*VP31;
+        const double F32 = 0.088844724872*U321 + 0.126729164208*U322 - 0.214708623208*U323 + 3.228604*VP32;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = -0.004377257121839584*DU31 - 0.034629179707086004*DV323 - 0.005487648106562256*U321 + 0.008248333140675744*U331 + 0.214708623208*VP32 + 0.126729164208*VP33 + 0.05649492601407083*WP31;
+        const double No32 = -0.005487648106562256*DU32 + 0.03824572372155072*DV313 + 0.004377257121839584*U312 - 0.008248333140675744*U332 - 0.214708623208*VP31 - 0.088844724872*VP33 + 0.052878381999606115*WP32;
+        const double No33 = -0.008248333140675744*DU33 - 0.0036165440144647135*DV312 - 0.004377257121839584*U313 + 0.005487648106562256*U323 - 0.126729164208*VP31 + 0.088844724872*VP32 + 0.01824920229252011*WP33;
+        const double F41 = 0.19076837715*U411 - 0.374644408005*U412 + 0.09850206933000008*U413 + 3.587895*VP41;
+        const double F42 = 0.19076837715*U421 - 0.374644408005*U422 + 0.09850206933000008*U423 + 3.587895*VP42;
+        const double F43 = 0.19076837715*U431 - 0.374644408005*U432 + 0.09850206933000008*U433 + 3.587895*VP43;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = 0.0016444875773692792*DU41 + 0.04518671862808828*DV423 - 0.0039053550262761047*U421 - 0.02771584317362585*U431 - 0.09850206933000008*VP42 - 0.374644408005*VP43 + 0.06767727025085993*WP41;
+        const double No42 = -0.0039053550262761047*DU42 - 0.009908878801679677*DV413 - 0.0016444875773692792*U412 + 0.02771584317362585*U432 + 0.09850206933000008*VP41 - 0.19076837715*VP43 + 0.03239943042445133*WP42;
+        const double No43 = 0.02771584317362585*DU43 - 0.0352778398264086*DV412 + 0.0016444875773692792*U413 + 0.0039053550262761047*U423 + 0.374644408005*VP41 + 0.19076837715*VP42 + 0.0775861490525396*WP43;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double F51 = -0.014653732538*U511 + 0.05034347249*U512 - 0.047121686402*U513 + 1.225946*VP51;
+        const double F52 = -0.014653732538*U521 + 0.05034347249*U522 - 0.047121686402*U523 + 1.225946*VP52;
+        const double F53 = -0.014653732538*U531 + 0.05034347249*U532 - 0.047121686402*U533 + 1.225946*VP53;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 0.0021640520520981297*DU51 - 0.020590861562431825*DV523 - 0.004600245517563105*U521 + 0.0015152444733270301*U531 + 0.047121686402*VP52 + 0.05034347249*VP53 + 0.03942757095803552*WP51;
+        const double No52 = -0.004600245517563105*DU52 + 0.028558060195206958*DV513 - 0.0021640520520981297*U512 - 0.0015152444733270301*U532 - 0.047121686402*VP51 + 0.014653732538*VP53 + 0.03146037232526039*WP52;
+        const double No53 = -0.0015152444733270301*DU53 - 0.007967198632775133*DV512 + 0.0021640520520981297*U513 + 0.004600245517563105*U523 - 0.05034347249*VP51 - 0.014653732538*VP52 + 0.010869510762828563*WP53;
+        const double F61 = 0.10024161669500001*U611 - 0.023526756935*U612 - 0.017527158935000002*U613 + 1.666555*VP61;
+        const double F62 = 0.10024161669500001*U621 - 0.023526756935*U622 - 0.017527158935000002*U623 + 1.666555*VP62;
+        const double F63 = 0.10024161669500001*U631 - 0.023526756935*U632 - 0.017527158935000002*U633 - 1.666555*VP52;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = 9.3569097314605e-05*DU61 + 0.0012267940971319984*DV623 - 0.00010375891721868492*U621 - 0.001524110902883315*U631 + 0.023526756935*VP52 + 0.017527158935000002*VP62 + 0.0024804603581707893*WP61;
+        const double No62 = -0.00010375891721868492*DU62 - 0.00931409987206816*DV613 - 9.3569097314605e-05*U612 + 0.001524110902883315*U632 + 0.10024161669500001*VP52 - 0.017527158935000002*VP61 + 0.01056776613310695*WP62;
+        const double No63 = 0.001524110902883315*DU63 + 0.00808730577493616*DV612 + 9.3569097314605e-05*U613 + 0.00010375891721868492*U623 + 0.023526756935*VP61 + 0.10024161669500001*VP62 + 0.011794560230238949*WP63;
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP73;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double U733 = -DV711 - DV722;
+        const double F71 = 0.002573605371338202*U711 + 0.0020344399586617965*U712 + 0.15027794863399999*U713 + 1.495522*VP71;
+        const double F72 = 0.002573605371338202*U721 + 0.0020344399586617965*U722 + 0.15027794863399999*U723 + 1.495522*VP72;
+        const double F73 = 0.002573605371338202*U731 + 0.0020344399586617965*U732 + 0.15027794863399999*U733 + 1.495522*VP73;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = -0.001255536598272898*DU71 - 0.022528247445067404*DV723 - 0.0009653051699191118*U721 - 0.00039139128168424786*U731 - 0.15027794863399999*VP72 + 0.0020344399586617965*VP73 + 0.03163334319094958*WP71;
+        const double No72 = -0.0009653051699191118*DU72 + 0.02494919122358863*DV713 + 0.001255536598272898*U712 + 0.00039139128168424786*U732 + 0.15027794863399999*VP71 - 0.002573605371338202*VP73 + 0.029212399412428352*WP72;
+        const double No73 = 0.00039139128168424786*DU73 - 0.002420943778521225*DV712 - 0.001255536598272898*U713 + 0.0009653051699191118*U723 - 0.0020344399586617965*VP71 + 0.002573605371338202*VP72 + 0.006684151967360948*WP73;
+        const double FDI71 = C7*F71 - F72*S7;
+        const double FDI73 = C7*F72 + F71*S7;
+        const double E61 = F61 + FDI71;
+        const double E62 = F62 - F73;
+        const double E63 = F63 + FDI73;
+        const double N61 = C7*No71 + No61 - No72*S7;
+        const double N62 = -0.088*FDI73 + No62 - No73;
+        const double N63 = C7*No72 - 0.088*F73 + No63 + No71*S7;
+        const double FDI61 = C6*E61 - E62*S6;
+        const double FDI63 = C6*E62 + E61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = -E63 + F52;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = -C5*E51 + E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = -C5*N51 - 0.384*FDI53 + N52*S5 + No41;
+        const double N42 = -0.0825*FDI53 - N53 + No42;
+        const double N43 = -C5*N52 - 0.0825*E53 + 0.384*FDI51 - N51*S5 + No43;
+        const double FDI41 = -C4*E41 + E42*S4;
+        const double FDI43 = -C4*E42 - E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = -E43 + F32;
+        const double N31 = -C4*N41 + N42*S4 + No31;
+        const double N32 = -0.0825*FDI43 - N43 + No32;
+        const double N33 = -C4*N42 - 0.0825*E43 - N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI33 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - 0.316*FDI33 - N32*S3 + No21;
+        const double N22 = -N33 + No22;
+        const double N23 = C3*N32 + 0.316*FDI31 + N31*S3 + No23;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        const double GAM1 = N13 + 0.003*qd_[0][l];
+        const double GAM2 = N23 + 0.003*qd_[1][l];
+        const double GAM3 = N33 + 0.003*qd_[2][l];
+        const double GAM4 = N43 + 0.003*qd_[3][l];
+        const double GAM5 = N53 + 0.003*qd_[4][l];
+        const double GAM6 = N63 + 0.003*qd_[5][l];
+        const double GAM7 = No73 + 0.003*qd_[6][l];
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+        tau_[6][l] = GAM7;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            tau[7 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void panda_idm_standard_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_idm_standard_lanes(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, tau + (long)k * 7))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_idm_standard(q + (long)i * 7, qd + (long)i * 7, qdd + (long)i * 7, tau + (long)i * 7);
+#endif
+    for (; k < count; ++k)
         panda_idm_standard(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, tau + (long)k * 7);
 }
 
@@ -1999,10 +3830,331 @@ void panda_idm_wrench(const double q[7], const double qd[7], const double qdd[7]
     tau[6] = GAM7;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_idm_wrench on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_idm_wrench_lanes(const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, const double *PANDA_RESTRICT fe, double *PANDA_RESTRICT tau)
+{
+    double q_[7][PANDA_LANES];
+    double qd_[7][PANDA_LANES];
+    double qdd_[7][PANDA_LANES];
+    double fe_[6][PANDA_LANES];
+    double tau_[7][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qdd_[j][l] = qdd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double No13 = 0.03733744848940618*qdd_[0][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double WI31 = C3*WI21 + S3*qd_[1][l];
+        const double WI32 = C3*qd_[1][l] - S3*WI21;
+        const double W33 = -WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 + S3*qdd_[1][l] + WI32*qd_[2][l];
+        const double WP32 = C3*qdd_[1][l] - S3*WP21 - WI31*qd_[2][l];
+        const double WP33 = -WP22 + qdd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double t2 = 0.316*U232;
+        const double t3 = -0.316*U212 + VP21;
+        const double VP31 = C3*t3 - S3*t2;
+        const double VP32 = -C3*t2 - S3*t3;
+        const double VP33 = 0.316*U222 - VP22;
+        const double WI41 = -C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 + S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 + S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = -WP32 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t4 = 0.0825*U311 + VP31;
+        const double t5 = 0.0825*U331 + VP33;
+        const double VP41 = -C4*t4 - S4*t5;
+        const double VP42 = -C4*t5 + S4*t4;
+        const double VP43 = -0.0825*U321 - VP32;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 + S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double t6 = 0.0825*U411 - 0.384*U412 + VP41;
+        const double t7 = 0.0825*U431 - 0.384*U432 + VP43;
+        const double VP51 = -C5*t6 - S5*t7;
+        const double VP52 = -C5*t7 + S5*t6;
+        const double VP53 = -0.0825*U421 + 0.384*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 + S7*W63;
+        const double WI72 = C7*W63 - S7*WI61;
+        const double W73 = -WI62 + qd_[6][l];
+        const double WP71 = C7*WP61 + S7*WP63 + WI72*qd_[6][l];
+        const double WP72 = C7*WP63 - S7*WP61 - WI71*qd_[6][l];
+        const double WP73 = -WP62 + qdd_[6][l];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP63;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double t8 = 0.088*U611 + VP61;
+        const double t9 = 0.088*U631 - VP52;
+        const double VP71 = C7*t8 + S7*t9;
+        const double VP72 = C7*t9 - S7*t8;
+        const double VP73 = -0.088*U621 - VP62;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 0.0007689361029464003*DU21 + 1.1168423647533405*DV223 + 0.01026110182100817*U221 + 0.00398335888393552*U231 + 1.070686599763477*WP21;
+        const double No22 = 0.01026110182100817*DU22 - 0.0007689361029464003*U212 - 0.00398335888393552*U232 - 0.046155764989863624*t1;
+        const double No23 = -0.00398335888393552*DU23 - 1.070686599763477*DV212 + 0.0007689361029464003*U213 - 0.01026110182100817*U223 + 3.3445000435120007*VP21 - 0.002031994566*VP22 + 1.1168423647533405*qdd_[1][l];
+        const double F31 = 0.7468579598720001*U311 + 0.02822709487799993*U312;
+        const double F32 = 0.7468579598720001*U321 + 0.02822709487799993*U322;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = -0.004377257121839584*DU31 + 0.13480070614822146*DV323 - 0.005487648106562256*U321 + 0.00012191242095073614*U331 + 0.02822709487799993*VP33 + 0.011595864095166039*WP31;
+        const double No32 = -0.005487648106562256*DU32 - 0.12320484205305542*DV313 + 0.004377257121839584*U312 - 0.00012191242095073614*U332 - 0.7468579598720001*VP33;
+        const double No33 = -0.00012191242095073614*DU33 - 0.011595864095166039*DV312 - 0.004377257121839584*U313 + 0.005487648106562256*U323 - 0.02822709487799993*VP31 + 0.7468579598720001*VP32 + 0.13480070614822146*WP33;
+        const double F41 = 0.5527802746500001*U411 - 2.012523553603*U412;
+        const double F42 = 0.5527802746500001*U421 - 2.012523553603*U422;
+        const double F43 = 0.5527802746500001*U431 - 2.012523553603*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = 0.0016444875773692792*DU41 + 0.749763367252814*DV423 - 0.0039053550262761047*U421 - 0.16284087268546088*U431 - 2.012523553603*VP43 + 0.647723094939183*WP41;
+        const double No42 = -0.0039053550262761047*DU42 - 0.102040272313631*DV413 - 0.0016444875773692792*U412 + 0.16284087268546088*U432 - 0.5527802746500001*VP43;
+        const double No43 = 0.16284087268546088*DU43 - 0.647723094939183*DV412 + 0.0016444875773692792*U413 + 0.0039053550262761047*U423 + 2.012523553603*VP41 + 0.5527802746500001*VP42 + 0.749763367252814*WP43;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = -0.014653732538*U511 + 0.067870631425*U512;
+        const double F52 = -0.014653732538*U521 + 0.067870631425*U522;
+        const double F53 = -0.014653732538*U531 + 0.067870631425*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 0.0021640520520981297*DU51 + 0.033018599263935515*DV523 - 0.004600245517563105*U521 + 0.0015152444733270301*U531 + 0.067870631425*VP53 + 0.030116287133882085*WP51;
+        const double No52 = -0.004600245517563105*DU52 - 0.0029023121300534305*DV513 - 0.0021640520520981297*U512 - 0.0015152444733270301*U532 + 0.014653732538*VP53;
+        const double No53 = -0.0015152444733270301*DU53 - 0.030116287133882085*DV512 + 0.0021640520520981297*U513 + 0.004600245517563105*U523 - 0.067870631425*VP51 - 0.014653732538*VP52 + 0.033018599263935515*WP53;
+        const double F61 = 0.23184755269500001*U611 - 0.173804705569*U612;
+        const double F62 = 0.23184755269500001*U621 - 0.173804705569*U622;
+        const double F63 = 0.23184755269500001*U631 - 0.173804705569*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = 9.3569097314605e-05*DU61 + 0.0525882820106673*DV623 - 0.00010375891721868492*U621 - 0.014748570382675314*U631 + 0.173804705569*VP52 + 0.009543771269492192*WP61;
+        const double No62 = -0.00010375891721868492*DU62 - 0.04304451074117511*DV613 - 9.3569097314605e-05*U612 + 0.014748570382675314*U632 + 0.23184755269500001*VP52;
+        const double No63 = 0.014748570382675314*DU63 - 0.009543771269492192*DV612 + 9.3569097314605e-05*U613 + 0.00010375891721868492*U623 + 0.173804705569*VP61 + 0.23184755269500001*VP62 + 0.0525882820106673*WP63;
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 + WP73;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = 0.002573605371338202*U711 + 0.0020344399586617965*U712;
+        const double F72 = 0.002573605371338202*U721 + 0.0020344399586617965*U722;
+        const double F73 = 0.002573605371338202*U731 + 0.0020344399586617965*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = -0.001255536598272898*DU71 + 0.006684151967360948*DV723 - 0.0009653051699191118*U721 - 0.00039139128168424786*U731 + 0.0020344399586617965*VP73 + 0.002420943778521225*WP71;
+        const double No72 = -0.0009653051699191118*DU72 - 0.004263208188839723*DV713 + 0.001255536598272898*U712 + 0.00039139128168424786*U732 - 0.002573605371338202*VP73;
+        const double No73 = 0.00039139128168424786*DU73 - 0.002420943778521225*DV712 - 0.001255536598272898*U713 + 0.0009653051699191118*U723 - 0.0020344399586617965*VP71 + 0.002573605371338202*VP72 + 0.006684151967360948*WP73;
+        const double E71 = F71 + fe_[0][l];
+        const double E72 = F72 + fe_[1][l];
+        const double E73 = F73 + fe_[2][l];
+        const double N71 = fe_[3][l] + No71;
+        const double N72 = fe_[4][l] + No72;
+        const double N73 = fe_[5][l] + No73;
+        const double FDI71 = C7*E71 - E72*S7;
+        const double FDI73 = C7*E72 + E71*S7;
+        const double E61 = F61 + FDI71;
+        const double E62 = -E73 + F62;
+        const double E63 = F63 + FDI73;
+        const double N61 = C7*N71 - N72*S7 + No61;
+        const double N62 = -0.088*FDI73 - N73 + No62;
+        const double N63 = C7*N72 - 0.088*E73 + N71*S7 + No63;
+        const double FDI61 = C6*E61 - E62*S6;
+        const double FDI63 = C6*E62 + E61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = -E63 + F52;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = -C5*E51 + E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = -C5*N51 - 0.384*FDI53 + N52*S5 + No41;
+        const double N42 = -0.0825*FDI53 - N53 + No42;
+        const double N43 = -C5*N52 - 0.0825*E53 + 0.384*FDI51 - N51*S5 + No43;
+        const double FDI41 = -C4*E41 + E42*S4;
+        const double FDI43 = -C4*E42 - E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = -E43 + F32;
+        const double N31 = -C4*N41 + N42*S4 + No31;
+        const double N32 = -0.0825*FDI43 - N43 + No32;
+        const double N33 = -C4*N42 - 0.0825*E43 - N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI33 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - 0.316*FDI33 - N32*S3 + No21;
+        const double N22 = -N33 + No22;
+        const double N23 = C3*N32 + 0.316*FDI31 + N31*S3 + No23;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        const double GAM1 = N13 + 0.003*qd_[0][l];
+        const double GAM2 = N23 + 0.003*qd_[1][l];
+        const double GAM3 = N33 + 0.003*qd_[2][l];
+        const double GAM4 = N43 + 0.003*qd_[3][l];
+        const double GAM5 = N53 + 0.003*qd_[4][l];
+        const double GAM6 = N63 + 0.003*qd_[5][l];
+        const double GAM7 = N73 + 0.003*qd_[6][l];
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+        tau_[6][l] = GAM7;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            tau[7 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void panda_idm_wrench_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, const double *PANDA_RESTRICT fe, double *PANDA_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_idm_wrench_lanes(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, fe + (long)k * 6, tau + (long)k * 7))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_idm_wrench(q + (long)i * 7, qd + (long)i * 7, qdd + (long)i * 7, fe + (long)i * 6, tau + (long)i * 7);
+#endif
+    for (; k < count; ++k)
         panda_idm_wrench(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, fe + (long)k * 6, tau + (long)k * 7);
 }
 
@@ -2239,10 +4391,263 @@ void panda_inertia(const double q[7], double A[49])
     A[48] = 0.006684151967360948;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_inertia on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_inertia_lanes(const double *PANDA_RESTRICT q, double *PANDA_RESTRICT A)
+{
+    double q_[7][PANDA_LANES];
+    double A_[49][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[6][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S7 = TR0_.s;
+        const double C7 = TR0_.c;
+        const double TRA1_ = q_[5][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[3][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[2][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S3 = TR4_.s;
+        const double C3 = TR4_.c;
+        const double TRA5_ = q_[1][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S2 = TR5_.s;
+        const double C2 = TR5_.c;
+        const double AS7X = 0.002573605371338202*C7 - 0.0020344399586617965*S7;
+        const double AS7Z = 0.0020344399586617965*C7 + 0.002573605371338202*S7;
+        const double t1 = 0.00039139128168424786*S7;
+        const double t2 = C7*t1;
+        const double t3 = 0.002420943778521225*C7 - t1;
+        const double JC6XX = C7*t3 - t2 + 0.009543771269492192;
+        const double t4 = 0.0009653051699191118*C7 - 0.001255536598272898*S7;
+        const double JC6XY = t4 + 0.014748570382675314;
+        const double JC6XZ = -0.088*AS7Z + 0.00039139128168424786*C7*C7 + S7*t3 - 0.00010375891721868492;
+        const double t5 = 0.176*AS7X;
+        const double JC6YY = t5 + 0.006684151967360948;
+        const double t6 = 0.001255536598272898*C7 + 0.0009653051699191118*S7;
+        const double JC6YZ = t6 + 9.3569097314605e-05;
+        const double JC6ZZ = S7*(0.00039139128168424786*C7 + 0.002420943778521225*S7) + t2 + t5 + 0.0525882820106673;
+        const double MSC6X = AS7X + 0.23184755269500001;
+        const double AS6X = C6*MSC6X + 0.173804705569*S6;
+        const double AS6Z = -0.173804705569*C6 + MSC6X*S6;
+        const double t7 = JC6XY*S6;
+        const double t8 = C6*JC6XX - t7;
+        const double t9 = C6*JC6XY;
+        const double t10 = -JC6YY*S6 + t9;
+        const double JC5XX = C6*t8 - S6*t10 + 0.030116287133882085;
+        const double t11 = C6*JC6XZ - JC6YZ*S6;
+        const double JC5XY = -t11 - 0.0015152444733270301;
+        const double JC5XZ = C6*t10 + S6*t8 - 0.004600245517563105;
+        const double t12 = C6*JC6YZ + JC6XZ*S6;
+        const double JC5YZ = 0.0021640520520981297 - t12;
+        const double JC5ZZ = C6*(C6*JC6YY + t7) + S6*(JC6XX*S6 + t9) + 0.033018599263935515;
+        const double MSC5X = AS6X - 0.014653732538;
+        const double MSC5Y = 0.067870631425 - AS7Z;
+        const double AS5X = -C5*MSC5X + MSC5Y*S5;
+        const double AS5Z = -C5*MSC5Y - MSC5X*S5;
+        const double t13 = 0.768*AS6Z;
+        const double t14 = C5*JC5XY;
+        const double t15 = JC6ZZ*S5;
+        const double t16 = -t14 + t15;
+        const double t17 = JC5XY*S5;
+        const double t18 = -C5*JC5XX + t17;
+        const double JC4XX = -C5*t18 + S5*t16 + t13 + 0.647723094939183;
+        const double t19 = 0.384*AS5X + C5*JC5XZ - JC5YZ*S5;
+        const double JC4XY = 0.0825*AS6Z + t19 + 0.16284087268546088;
+        const double t20 = 0.0825*AS5Z;
+        const double JC4XZ = -C5*t16 - S5*t18 - t20 - 0.0039053550262761047;
+        const double t21 = 0.165*AS5X;
+        const double JC4YY = JC5ZZ + t21;
+        const double t22 = 0.384*AS5Z + C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = t22 + 0.0016444875773692792;
+        const double t23 = C5*JC6ZZ;
+        const double JC4ZZ = -C5*(-t17 - t23) - S5*(-JC5XX*S5 - t14) + t13 + t21 + 0.749763367252814;
+        const double MSC4X = AS5X + 0.5527802746500001;
+        const double MSC4Y = -AS6Z - 2.012523553603;
+        const double AS4X = -C4*MSC4X + MSC4Y*S4;
+        const double AS4Z = -C4*MSC4Y - MSC4X*S4;
+        const double t24 = C4*JC4XY;
+        const double t25 = JC4YY*S4 - t24;
+        const double t26 = JC4XY*S4;
+        const double t27 = -C4*JC4XX + t26;
+        const double JC3XX = -C4*t27 + S4*t25 + 0.011595864095166039;
+        const double t28 = C4*JC4XZ - JC4YZ*S4;
+        const double JC3XY = t20 + t28 - 0.00012191242095073614;
+        const double JC3XZ = -0.0825*AS4Z - C4*t25 - S4*t27 - 0.005487648106562256;
+        const double t29 = 0.165*AS4X;
+        const double JC3YY = JC4ZZ + t29;
+        const double t30 = C4*JC4YZ + JC4XZ*S4;
+        const double JC3YZ = t30 - 0.004377257121839584;
+        const double JC3ZZ = -C4*(-C4*JC4YY - t26) - S4*(-JC4XX*S4 - t24) + t29 + 0.13480070614822146;
+        const double MSC3X = AS4X + 0.7468579598720001;
+        const double MSC3Y = 0.02822709487799993 - AS5Z;
+        const double AS3X = C3*MSC3X - MSC3Y*S3;
+        const double AS3Z = C3*MSC3Y + MSC3X*S3;
+        const double t31 = 0.632*AS4Z;
+        const double t32 = JC3XY*S3;
+        const double t33 = C3*JC3XX - t32;
+        const double t34 = C3*JC3XY;
+        const double t35 = -JC3YY*S3 + t34;
+        const double JC2XX = C3*t33 - S3*t35 + t31 + 1.070686599763477;
+        const double t36 = 0.316*AS3X - C3*JC3XZ + JC3YZ*S3;
+        const double JC2XY = t36 - 0.00398335888393552;
+        const double JC2XZ = C3*t35 + S3*t33 + 0.01026110182100817;
+        const double t37 = 0.316*AS3Z;
+        const double t38 = C3*JC3YZ;
+        const double t39 = JC3XZ*S3;
+        const double JC2YZ = t37 - t38 - t39 + 0.0007689361029464003;
+        const double JC2ZZ = C3*(C3*JC3YY + t32) + S3*(JC3XX*S3 + t34) + t31 + 1.1168423647533405;
+        const double JC1YZ = C2*JC2YZ + JC2XZ*S2;
+        const double t40 = C2*JC3ZZ;
+        const double JC1ZZ = -C2*(-JC2XY*S2 - t40) - S2*(-C2*JC2XY - JC2XX*S2) + 0.03733744848940618;
+        const double AN32Z = -t37 + t38 + t39;
+        const double AN31Z = S2*t36 + t40;
+        const double AN43Y = -0.0825*AS4X - JC4ZZ;
+        const double AF42X = -AS4Z*C3;
+        const double AF42Z = -AS4Z*S3;
+        const double AN42X = -0.316*AF42Z - AN43Y*S3 - C3*t28;
+        const double AN42Z = 0.316*AF42X + AN43Y*C3 - S3*t28;
+        const double AN41Z = -AN42X*S2 - C2*t30;
+        const double t41 = 0.0825*AS5X;
+        const double AN54Y = -JC5ZZ - t41;
+        const double AF53X = AS5Z*C4;
+        const double AF53Z = AS5Z*S4;
+        const double AN53X = AN54Y*S4 + C4*t19;
+        const double AN53Y = -0.0825*AF53Z + t22;
+        const double AN53Z = -AN54Y*C4 + S4*t19 - t41;
+        const double AF52X = AF53X*C3 + AS5X*S3;
+        const double AF52Z = AF53X*S3 - AS5X*C3;
+        const double AN52X = -0.316*AF52Z + AN53X*C3 - AN53Y*S3;
+        const double AN52Z = 0.316*AF52X + AN53X*S3 + AN53Y*C3;
+        const double AN51Z = -AN52X*S2 + AN53Z*C2;
+        const double AF64X = AS6Z*C5;
+        const double AF64Z = AS6Z*S5;
+        const double AN64X = -0.384*AF64Z - C5*t11 - t15;
+        const double t42 = 0.0825*AF64Z;
+        const double AN64Y = -t12 - t42;
+        const double AN64Z = 0.384*AF64X - 0.0825*AS6X - S5*t11 + t23;
+        const double AF63X = -AF64X*C4 - AS6X*S4;
+        const double AF63Z = -AF64X*S4 + AS6X*C4;
+        const double AN63X = -AN64X*C4 + AN64Y*S4;
+        const double AN63Y = -0.0825*AF63Z - AN64Z;
+        const double AN63Z = -AN64X*S4 - AN64Y*C4 - t42;
+        const double AF62X = AF63X*C3 + AF64Z*S3;
+        const double AF62Z = AF63X*S3 - AF64Z*C3;
+        const double AN62X = -0.316*AF62Z + AN63X*C3 - AN63Y*S3;
+        const double AN62Z = 0.316*AF62X + AN63X*S3 + AN63Y*C3;
+        const double AN61Z = -AN62X*S2 + AN63Z*C2;
+        const double AN76Y = -0.088*AS7X - 0.006684151967360948;
+        const double AF75X = -AS7Z*C6;
+        const double AF75Z = -AS7Z*S6;
+        const double AN75X = -AN76Y*S6 - C6*t4;
+        const double AN75Z = AN76Y*C6 - S6*t4;
+        const double AF74X = -AF75X*C5 - AS7X*S5;
+        const double AF74Z = -AF75X*S5 + AS7X*C5;
+        const double AN74X = -0.384*AF74Z - AN75X*C5 + S5*t6;
+        const double t43 = 0.0825*AF74Z;
+        const double AN74Y = -AN75Z - t43;
+        const double AN74Z = 0.384*AF74X - 0.0825*AF75Z - AN75X*S5 - C5*t6;
+        const double AF73X = -AF74X*C4 - AF75Z*S4;
+        const double AF73Z = -AF74X*S4 + AF75Z*C4;
+        const double AN73X = -AN74X*C4 + AN74Y*S4;
+        const double AN73Y = -0.0825*AF73Z - AN74Z;
+        const double AN73Z = -AN74X*S4 - AN74Y*C4 - t43;
+        const double AF72X = AF73X*C3 + AF74Z*S3;
+        const double AF72Z = AF73X*S3 - AF74Z*C3;
+        const double AN72X = -0.316*AF72Z + AN73X*C3 - AN73Y*S3;
+        const double AN72Z = 0.316*AF72X + AN73X*S3 + AN73Y*C3;
+        const double AN71Z = -AN72X*S2 + AN73Z*C2;
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = -JC1YZ;
+        A_[2][l] = AN31Z;
+        A_[3][l] = AN41Z;
+        A_[4][l] = AN51Z;
+        A_[5][l] = AN61Z;
+        A_[6][l] = AN71Z;
+        A_[7][l] = -JC1YZ;
+        A_[8][l] = JC2ZZ;
+        A_[9][l] = AN32Z;
+        A_[10][l] = AN42Z;
+        A_[11][l] = AN52Z;
+        A_[12][l] = AN62Z;
+        A_[13][l] = AN72Z;
+        A_[14][l] = AN31Z;
+        A_[15][l] = AN32Z;
+        A_[16][l] = JC3ZZ;
+        A_[17][l] = -t30;
+        A_[18][l] = AN53Z;
+        A_[19][l] = AN63Z;
+        A_[20][l] = AN73Z;
+        A_[21][l] = AN41Z;
+        A_[22][l] = AN42Z;
+        A_[23][l] = -t30;
+        A_[24][l] = JC4ZZ;
+        A_[25][l] = -t22;
+        A_[26][l] = AN64Z;
+        A_[27][l] = AN74Z;
+        A_[28][l] = AN51Z;
+        A_[29][l] = AN52Z;
+        A_[30][l] = AN53Z;
+        A_[31][l] = -t22;
+        A_[32][l] = JC5ZZ;
+        A_[33][l] = t12;
+        A_[34][l] = AN75Z;
+        A_[35][l] = AN61Z;
+        A_[36][l] = AN62Z;
+        A_[37][l] = AN63Z;
+        A_[38][l] = AN64Z;
+        A_[39][l] = t12;
+        A_[40][l] = JC6ZZ;
+        A_[41][l] = -t6;
+        A_[42][l] = AN71Z;
+        A_[43][l] = AN72Z;
+        A_[44][l] = AN73Z;
+        A_[45][l] = AN74Z;
+        A_[46][l] = AN75Z;
+        A_[47][l] = -t6;
+        A_[48][l] = 0.006684151967360948;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 49; ++j)
+            A[49 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void panda_inertia_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_inertia_lanes(q + (long)k * 7, A + (long)k * 49))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_inertia(q + (long)i * 7, A + (long)i * 49);
+#endif
+    for (; k < count; ++k)
         panda_inertia(q + (long)k * 7, A + (long)k * 49);
 }
 
@@ -2336,10 +4741,120 @@ void panda_gravity(const double q[7], double Q[7])
     Q[6] = No73;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_gravity on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_gravity_lanes(const double *PANDA_RESTRICT q, double *PANDA_RESTRICT Q)
+{
+    double q_[7][PANDA_LANES];
+    double Q_[7][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double VP31 = C3*VP21;
+        const double VP32 = -S3*VP21;
+        const double VP41 = -C4*VP31 + S4*VP22;
+        const double VP42 = C4*VP22 + S4*VP31;
+        const double VP51 = -C5*VP41 + S5*VP32;
+        const double VP52 = C5*VP32 + S5*VP41;
+        const double VP61 = C6*VP51 - S6*VP42;
+        const double VP62 = -C6*VP42 - S6*VP51;
+        const double VP71 = C7*VP61 - S7*VP52;
+        const double VP72 = -C7*VP52 - S7*VP61;
+        const double No23 = 3.3445000435120007*VP21 - 0.002031994566*VP22;
+        const double No31 = -0.02822709487799993*VP22;
+        const double No32 = 0.7468579598720001*VP22;
+        const double No33 = -0.02822709487799993*VP31 + 0.7468579598720001*VP32;
+        const double No41 = 2.012523553603*VP32;
+        const double No42 = 0.5527802746500001*VP32;
+        const double No43 = 2.012523553603*VP41 + 0.5527802746500001*VP42;
+        const double No51 = -0.067870631425*VP42;
+        const double No52 = -0.014653732538*VP42;
+        const double No53 = -0.067870631425*VP51 - 0.014653732538*VP52;
+        const double No61 = 0.173804705569*VP52;
+        const double No62 = 0.23184755269500001*VP52;
+        const double No63 = 0.173804705569*VP61 + 0.23184755269500001*VP62;
+        const double No71 = -0.0020344399586617965*VP62;
+        const double No72 = 0.002573605371338202*VP62;
+        const double No73 = -0.0020344399586617965*VP71 + 0.002573605371338202*VP72;
+        const double N61 = C7*No71 + No61 - No72*S7;
+        const double N62 = No62 - No73;
+        const double N63 = C7*No72 + No63 + No71*S7;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double N41 = -C5*N51 + N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double N31 = -C4*N41 + N42*S4 + No31;
+        const double N32 = -N43 + No32;
+        const double N33 = -C4*N42 - N41*S4 + No33;
+        const double N21 = C3*N31 - N32*S3;
+        const double N23 = C3*N32 + N31*S3 + No23;
+        const double N13 = C2*N33 - N21*S2;
+        Q_[0][l] = N13;
+        Q_[1][l] = N23;
+        Q_[2][l] = N33;
+        Q_[3][l] = N43;
+        Q_[4][l] = N53;
+        Q_[5][l] = N63;
+        Q_[6][l] = No73;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            Q[7 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void panda_gravity_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_gravity_lanes(q + (long)k * 7, Q + (long)k * 7))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_gravity(q + (long)i * 7, Q + (long)i * 7);
+#endif
+    for (; k < count; ++k)
         panda_gravity(q + (long)k * 7, Q + (long)k * 7);
 }
 
@@ -3086,10 +5601,777 @@ void panda_coriolis(const double q[7], const double qd[7], double C[49])
     C[48] = 0;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_coriolis on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_coriolis_lanes(const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT C)
+{
+    double q_[7][PANDA_LANES];
+    double qd_[7][PANDA_LANES];
+    double C_[49][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[6][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S7 = TR0_.s;
+        const double C7 = TR0_.c;
+        const double TRA1_ = q_[5][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[3][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[2][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S3 = TR4_.s;
+        const double C3 = TR4_.c;
+        const double TRA5_ = q_[1][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S2 = TR5_.s;
+        const double C2 = TR5_.c;
+        const double t193 = (0.5)*qd_[2][l];
+        const double t194 = (0.5)*qd_[3][l];
+        const double t195 = (0.5)*qd_[4][l];
+        const double t196 = (0.5)*qd_[5][l];
+        const double t197 = (0.5)*qd_[6][l];
+        const double t204 = (0.5)*qd_[0][l];
+        const double t210 = (0.5)*qd_[1][l];
+        const double AS7X = 0.002573605371338202*C7 - 0.0020344399586617965*S7;
+        const double AS7Z = 0.0020344399586617965*C7 + 0.002573605371338202*S7;
+        const double t1 = 0.00039139128168424786*S7;
+        const double t2 = C7*t1;
+        const double t3 = 0.002420943778521225*C7;
+        const double t4 = -t1 + t3;
+        const double JC6XX = C7*t4 - t2 + 0.009543771269492192;
+        const double t5 = 0.0009653051699191118*C7 - 0.001255536598272898*S7;
+        const double JC6XY = t5 + 0.014748570382675314;
+        const double t6 = 0.088*AS7Z;
+        const double t7 = C7*C7;
+        const double JC6XZ = S7*t4 - t6 + 0.00039139128168424786*t7 - 0.00010375891721868492;
+        const double t8 = 0.176*AS7X;
+        const double JC6YY = t8 + 0.006684151967360948;
+        const double t9 = 0.001255536598272898*C7 + 0.0009653051699191118*S7;
+        const double JC6YZ = t9 + 9.3569097314605e-05;
+        const double t10 = 0.002420943778521225*S7;
+        const double JC6ZZ = S7*(0.00039139128168424786*C7 + t10) + t2 + t8 + 0.0525882820106673;
+        const double MSC6X = AS7X + 0.23184755269500001;
+        const double AS6X = C6*MSC6X + 0.173804705569*S6;
+        const double AS6Z = -0.173804705569*C6 + MSC6X*S6;
+        const double t11 = C6*JC6XX;
+        const double t12 = JC6XY*S6;
+        const double t13 = t11 - t12;
+        const double t14 = C6*JC6XY;
+        const double t15 = -JC6YY*S6;
+        const double t16 = t14 + t15;
+        const double JC5XX = C6*t13 - S6*t16 + 0.030116287133882085;
+        const double t17 = C6*JC6XZ - JC6YZ*S6;
+        const double JC5XY = -t17 - 0.0015152444733270301;
+        const double JC5XZ = C6*t16 + S6*t13 - 0.004600245517563105;
+        const double t18 = C6*JC6YZ + JC6XZ*S6;
+        const double JC5YZ = 0.0021640520520981297 - t18;
+        const double t19 = C6*JC6YY;
+        const double t20 = JC6XX*S6;
+        const double JC5ZZ = C6*(t12 + t19) + S6*(t14 + t20) + 0.033018599263935515;
+        const double MSC5X = AS6X - 0.014653732538;
+        const double MSC5Y = 0.067870631425 - AS7Z;
+        const double AS5X = -C5*MSC5X + MSC5Y*S5;
+        const double AS5Z = -C5*MSC5Y - MSC5X*S5;
+        const double t21 = 0.768*AS6Z;
+        const double t22 = C5*JC5XY;
+        const double t23 = JC6ZZ*S5;
+        const double t25 = -t22 + t23;
+        const double t26 = C5*JC5XX;
+        const double t27 = JC5XY*S5;
+        const double t28 = -t26 + t27;
+        const double JC4XX = -C5*t28 + S5*t25 + t21 + 0.647723094939183;
+        const double t29 = 0.0825*AS6Z;
+        const double t30 = 0.384*AS5X + C5*JC5XZ - JC5YZ*S5;
+        const double JC4XY = t29 + t30 + 0.16284087268546088;
+        const double t31 = 0.0825*AS5Z;
+        const double JC4XZ = -C5*t25 - S5*t28 - t31 - 0.0039053550262761047;
+        const double t32 = 0.165*AS5X;
+        const double JC4YY = JC5ZZ + t32;
+        const double t33 = 0.384*AS5Z + C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = t33 + 0.0016444875773692792;
+        const double t34 = C5*JC6ZZ;
+        const double t35 = JC5XX*S5;
+        const double JC4ZZ = -C5*(-t27 - t34) - S5*(-t22 - t35) + t21 + t32 + 0.749763367252814;
+        const double MSC4X = AS5X + 0.5527802746500001;
+        const double MSC4Y = -AS6Z - 2.012523553603;
+        const double AS4X = -C4*MSC4X + MSC4Y*S4;
+        const double AS4Z = -C4*MSC4Y - MSC4X*S4;
+        const double t36 = C4*JC4XY;
+        const double t37 = -JC4YY*S4;
+        const double t38 = -t36 - t37;
+        const double t39 = C4*JC4XX;
+        const double t40 = JC4XY*S4;
+        const double t41 = -t39 + t40;
+        const double JC3XX = -C4*t41 + S4*t38 + 0.011595864095166039;
+        const double t42 = C4*JC4XZ - JC4YZ*S4;
+        const double JC3XY = t31 + t42 - 0.00012191242095073614;
+        const double t43 = 0.0825*AS4Z;
+        const double JC3XZ = -C4*t38 - S4*t41 - t43 - 0.005487648106562256;
+        const double t44 = 0.165*AS4X;
+        const double JC3YY = JC4ZZ + t44;
+        const double t45 = C4*JC4YZ + JC4XZ*S4;
+        const double JC3YZ = t45 - 0.004377257121839584;
+        const double t46 = C4*JC4YY;
+        const double t47 = JC4XX*S4;
+        const double JC3ZZ = -C4*(-t40 - t46) - S4*(-t36 - t47) + t44 + 0.13480070614822146;
+        const double MSC3X = AS4X + 0.7468579598720001;
+        const double MSC3Y = 0.02822709487799993 - AS5Z;
+        const double AS3X = C3*MSC3X - MSC3Y*S3;
+        const double AS3Z = C3*MSC3Y + MSC3X*S3;
+        const double t48 = C3*JC3XX;
+        const double t49 = JC3XY*S3;
+        const double t50 = t48 - t49;
+        const double t51 = C3*JC3XY;
+        const double t52 = -JC3YY*S3;
+        const double t53 = t51 + t52;
+        const double JC2XX = 0.632*AS4Z + C3*t50 - S3*t53 + 1.070686599763477;
+        const double t54 = 0.316*AS3X - C3*JC3XZ + JC3YZ*S3;
+        const double JC2XY = t54 - 0.00398335888393552;
+        const double JC2XZ = C3*t53 + S3*t50 + 0.01026110182100817;
+        const double t55 = 0.316*AS3Z;
+        const double t56 = C3*JC3YZ;
+        const double t57 = JC3XZ*S3;
+        const double JC2YZ = t55 - t56 - t57 + 0.0007689361029464003;
+        const double JC1XY = C2*JC2XZ - JC2YZ*S2;
+        const double AN32Z = -t55 + t56 + t57;
+        const double t58 = -C2*t54;
+        const double AN31X = -JC3ZZ*S2 - t58;
+        const double t59 = 0.0825*AS4X;
+        const double AN43Y = -JC4ZZ - t59;
+        const double AF42X = -AS4Z*C3;
+        const double AF42Z = -AS4Z*S3;
+        const double t60 = 0.316*AF42Z;
+        const double AN42X = -AN43Y*S3 - C3*t42 - t60;
+        const double t61 = -S3*t42;
+        const double AN42Z = 0.316*AF42X + AN43Y*C3 + t61;
+        const double AN41X = -AN42X*C2 + S2*t45;
+        const double t62 = 0.0825*AS5X;
+        const double AN54Y = -JC5ZZ - t62;
+        const double AF53X = AS5Z*C4;
+        const double AF53Z = AS5Z*S4;
+        const double t63 = -C4*t30;
+        const double AN53X = AN54Y*S4 - t63;
+        const double t64 = 0.0825*AF53Z;
+        const double AN53Y = t33 - t64;
+        const double t65 = -S4*t30;
+        const double t66 = AN54Y*C4 + t65;
+        const double AN53Z = -t62 - t66;
+        const double AF52X = AF53X*C3 + AS5X*S3;
+        const double AF52Z = AF53X*S3 - AS5X*C3;
+        const double t67 = 0.316*AF52Z;
+        const double AN52X = AN53X*C3 - AN53Y*S3 - t67;
+        const double t68 = 0.316*AF52X;
+        const double AN52Z = AN53X*S3 + AN53Y*C3 + t68;
+        const double AN51X = -AN52X*C2 - AN53Z*S2;
+        const double AF64X = AS6Z*C5;
+        const double AF64Z = AS6Z*S5;
+        const double t69 = 0.384*AF64Z;
+        const double t70 = C5*t17;
+        const double AN64X = -t23 - t69 - t70;
+        const double t71 = 0.0825*AF64Z;
+        const double AN64Y = -t18 - t71;
+        const double t72 = 0.0825*AS6X;
+        const double t73 = 0.384*AF64X;
+        const double t74 = S5*t17;
+        const double t75 = t34 + t73 - t74;
+        const double AN64Z = -t72 + t75;
+        const double AF63X = -AF64X*C4 - AS6X*S4;
+        const double AF63Z = -AF64X*S4 + AS6X*C4;
+        const double AN63X = -AN64X*C4 + AN64Y*S4;
+        const double t76 = 0.0825*AF63Z;
+        const double AN63Y = -AN64Z - t76;
+        const double t77 = AN64X*S4 + AN64Y*C4;
+        const double AN63Z = -t71 - t77;
+        const double AF62X = AF63X*C3 + AF64Z*S3;
+        const double AF62Z = AF63X*S3 - AF64Z*C3;
+        const double t78 = 0.316*AF62Z;
+        const double AN62X = AN63X*C3 - AN63Y*S3 - t78;
+        const double t79 = 0.316*AF62X;
+        const double AN62Z = AN63X*S3 + AN63Y*C3 + t79;
+        const double AN61X = -AN62X*C2 - AN63Z*S2;
+        const double t80 = 0.088*AS7X;
+        const double AN76Y = -t80 - 0.006684151967360948;
+        const double AF75X = -AS7Z*C6;
+        const double AF75Z = -AS7Z*S6;
+        const double t81 = -C6*t5;
+        const double AN75X = -AN76Y*S6 + t81;
+        const double t82 = -S6*t5;
+        const double AN75Z = AN76Y*C6 + t82;
+        const double AF74X = -AF75X*C5 - AS7X*S5;
+        const double AF74Z = -AF75X*S5 + AS7X*C5;
+        const double t83 = 0.384*AF74Z;
+        const double AN74X = -AN75X*C5 + S5*t9 - t83;
+        const double t84 = 0.0825*AF74Z;
+        const double AN74Y = -AN75Z - t84;
+        const double t85 = 0.0825*AF75Z;
+        const double t86 = 0.384*AF74X;
+        const double t87 = -AN75X*S5 - C5*t9 + t86;
+        const double AN74Z = -t85 + t87;
+        const double AF73X = -AF74X*C4 - AF75Z*S4;
+        const double AF73Z = -AF74X*S4 + AF75Z*C4;
+        const double AN73X = -AN74X*C4 + AN74Y*S4;
+        const double t88 = 0.0825*AF73Z;
+        const double AN73Y = -AN74Z - t88;
+        const double t89 = AN74X*S4 + AN74Y*C4;
+        const double AN73Z = -t84 - t89;
+        const double AF72X = AF73X*C3 + AF74Z*S3;
+        const double AF72Z = AF73X*S3 - AF74Z*C3;
+        const double t90 = 0.316*AF72Z;
+        const double AN72X = AN73X*C3 - AN73Y*S3 - t90;
+        const double t91 = 0.316*AF72X;
+        const double AN72Z = AN73X*S3 + AN73Y*C3 + t91;
+        const double AN71X = -AN72X*C2 - AN73Z*S2;
+        const double t92 = -0.0007827825633684957*S7;
+        const double dJC6XX_7 = -S7*(0.00484188755704245*C7 + t92) - 0.0007827825633684957*t7;
+        const double t93 = 0.0007827825633684957*C7;
+        const double dJC6XZ_7 = C7*(t3 + t92) - S7*(t10 + t93) - t80;
+        const double t94 = 0.176*AS7Z;
+        const double dJC6ZZ_7 = C7*(0.00484188755704245*S7 + t93) - 0.0007827825633684957*S7*S7 - t94;
+        const double t95 = 2*t14;
+        const double t96 = 2*t12;
+        const double dJC5XX_6 = C6*(2*JC6YY*S6 - t95) - S6*(2*t11 - t96);
+        const double t97 = C6*C6;
+        const double t98 = S6*S6;
+        const double t99 = -C6*t9;
+        const double t100 = 2*S6*t99;
+        const double dJC5XX_7 = dJC6XX_7*t97 - t100 - t94*t98;
+        const double dJC5XY_7 = -C6*dJC6XZ_7 - t82;
+        const double dJC5XZ_6 = C6*(C6*JC6XX - t19 - t96) - S6*(t15 + t20 + t95);
+        const double dJC5XZ_7 = C6*S6*(dJC6XX_7 + t94) - t9*(t97 - t98);
+        const double dJC5YZ_7 = -S6*dJC6XZ_7 + t81;
+        const double dJC5ZZ_6 = C6*(2*t20 + t95) - S6*(2*t19 + t96);
+        const double dJC5ZZ_7 = dJC6XX_7*t98 + t100 - t94*t97;
+        const double t102 = 2*t22;
+        const double t103 = 2*t27;
+        const double dJC4XX_5 = C5*(2*JC6ZZ*S5 - t102) - S5*(-t103 + 2*t26);
+        const double t104 = 0.768*AS6X;
+        const double t105 = C5*C5;
+        const double t106 = C5*t18;
+        const double t107 = 2*S5;
+        const double t108 = t106*t107;
+        const double dJC4XX_6 = dJC5XX_6*t105 + t104 - t108;
+        const double t109 = 0.768*AF75Z;
+        const double t110 = S5*S5;
+        const double t111 = C5*dJC5XY_7*t107;
+        const double dJC4XX_7 = dJC5XX_7*t105 + dJC6ZZ_7*t110 + t109 - t111;
+        const double t112 = C5*dJC5XZ_6 + t73 + t74;
+        const double dJC4XY_6 = t112 + t72;
+        const double t113 = C5*dJC5XZ_7 - S5*dJC5YZ_7 + t86;
+        const double dJC4XY_7 = t113 + t85;
+        const double dJC4XZ_5 = C5*(-t103 + t26 - t34) - S5*(t102 - t23 + t35) - t62;
+        const double t114 = t105 - t110;
+        const double dJC4XZ_6 = C5*S5*dJC5XX_6 + t114*t18 - t71;
+        const double t115 = S5*dJC6ZZ_7;
+        const double dJC4XZ_7 = C5*(S5*dJC5XX_7 - t115) + dJC5XY_7*t114 - t84;
+        const double t116 = 0.165*AS5Z;
+        const double t117 = 0.165*AF64X;
+        const double dJC4YY_6 = dJC5ZZ_6 + t117;
+        const double t118 = 0.165*AF74X;
+        const double dJC4YY_7 = dJC5ZZ_7 + t118;
+        const double dJC4YZ_6 = S5*dJC5XZ_6 + t69 - t70;
+        const double dJC4YZ_7 = C5*dJC5YZ_7 + S5*dJC5XZ_7 + t83;
+        const double dJC4ZZ_5 = C5*(t102 + 2*t35) - S5*(t103 + 2*t34) - t116;
+        const double dJC4ZZ_6 = dJC5XX_6*t110 + t104 + t108 + t117;
+        const double dJC4ZZ_7 = dJC5XX_7*t110 + dJC6ZZ_7*t105 + t109 + t111 + t118;
+        const double t119 = 2*t36;
+        const double t120 = 2*t40;
+        const double dJC3XX_4 = C4*(2*JC4YY*S4 - t119) - S4*(-t120 + 2*t39);
+        const double t121 = C4*C4;
+        const double t122 = S4*S4;
+        const double t123 = -C4*t33;
+        const double t124 = 2*S4*t123;
+        const double dJC3XX_5 = dJC4XX_5*t121 - t116*t122 - t124;
+        const double t125 = C4*S4;
+        const double t126 = 2*t125;
+        const double t127 = dJC4XY_6*t126;
+        const double dJC3XX_6 = dJC4XX_6*t121 + dJC4YY_6*t122 - t127;
+        const double t128 = dJC4XY_7*t126;
+        const double dJC3XX_7 = dJC4XX_7*t121 + dJC4YY_7*t122 - t128;
+        const double t129 = C4*dJC4XZ_5 + t65;
+        const double dJC3XY_5 = t129 + t62;
+        const double t130 = C4*dJC4XZ_6 - S4*dJC4YZ_6;
+        const double dJC3XY_6 = t130 + t71;
+        const double t131 = C4*dJC4XZ_7 - S4*dJC4YZ_7;
+        const double dJC3XY_7 = t131 + t84;
+        const double dJC3XZ_4 = C4*(-t120 + t39 - t46) - S4*(t119 + t37 + t47) - t59;
+        const double t132 = t121 - t122;
+        const double dJC3XZ_5 = C4*S4*dJC4XX_5 + t116*t125 - t132*t33 - t64;
+        const double dJC3XZ_6 = C4*S4*dJC4XX_6 + dJC4XY_6*t132 - dJC4YY_6*t125 - t76;
+        const double dJC3XZ_7 = C4*S4*dJC4XX_7 + dJC4XY_7*t132 - dJC4YY_7*t125 - t88;
+        const double t133 = 0.165*AS4Z;
+        const double t134 = 0.165*AF53X;
+        const double dJC3YY_5 = dJC4ZZ_5 + t134;
+        const double t135 = 0.165*AF63X;
+        const double dJC3YY_6 = dJC4ZZ_6 + t135;
+        const double t136 = 0.165*AF73X;
+        const double dJC3YY_7 = dJC4ZZ_7 + t136;
+        const double dJC3YZ_5 = S4*dJC4XZ_5 - t63;
+        const double dJC3YZ_6 = C4*dJC4YZ_6 + S4*dJC4XZ_6;
+        const double dJC3YZ_7 = C4*dJC4YZ_7 + S4*dJC4XZ_7;
+        const double dJC3ZZ_4 = C4*(t119 + 2*t47) - S4*(t120 + 2*t46) - t133;
+        const double dJC3ZZ_5 = dJC4XX_5*t122 - t116*t121 + t124 + t134;
+        const double dJC3ZZ_6 = dJC4XX_6*t122 + dJC4YY_6*t121 + t127 + t135;
+        const double dJC3ZZ_7 = dJC4XX_7*t122 + dJC4YY_7*t121 + t128 + t136;
+        const double t137 = 2*t51;
+        const double t138 = 2*t49;
+        const double dJC2XX_3 = C3*(2*JC3YY*S3 - t137) - S3*(-t138 + 2*t48);
+        const double t139 = 0.632*AS4X;
+        const double t140 = C3*C3;
+        const double t141 = S3*S3;
+        const double t142 = -C3*t45;
+        const double t143 = 2*S3*t142;
+        const double dJC2XX_4 = dJC3XX_4*t140 - t133*t141 + t139 - t143;
+        const double t144 = 0.632*AF53Z;
+        const double t145 = C3*S3;
+        const double t146 = 2*t145;
+        const double t147 = dJC3XY_5*t146;
+        const double dJC2XX_5 = dJC3XX_5*t140 + dJC3YY_5*t141 + t144 - t147;
+        const double t148 = 0.632*AF63Z;
+        const double t149 = dJC3XY_6*t146;
+        const double dJC2XX_6 = dJC3XX_6*t140 + dJC3YY_6*t141 + t148 - t149;
+        const double t150 = 0.632*AF73Z;
+        const double t151 = dJC3XY_7*t146;
+        const double dJC2XX_7 = dJC3XX_7*t140 + dJC3YY_7*t141 + t150 - t151;
+        const double dJC2XY_4 = 0.316*AF42X - C3*dJC3XZ_4 - t61;
+        const double dJC2XY_5 = -C3*dJC3XZ_5 + S3*dJC3YZ_5 + t68;
+        const double dJC2XY_6 = -C3*dJC3XZ_6 + S3*dJC3YZ_6 + t79;
+        const double dJC2XY_7 = -C3*dJC3XZ_7 + S3*dJC3YZ_7 + t91;
+        const double t152 = C3*JC3YY;
+        const double t153 = JC3XX*S3;
+        const double dJC2XZ_3 = C3*(C3*JC3XX - t138 - t152) - S3*(t137 + t153 + t52);
+        const double t154 = t140 - t141;
+        const double dJC2XZ_4 = t145*(dJC3XX_4 + t133) - t154*t45;
+        const double dJC2XZ_5 = dJC3XY_5*t154 + t145*(dJC3XX_5 - dJC3YY_5);
+        const double dJC2XZ_6 = dJC3XY_6*t154 + t145*(dJC3XX_6 - dJC3YY_6);
+        const double dJC2XZ_7 = dJC3XY_7*t154 + t145*(dJC3XX_7 - dJC3YY_7);
+        const double dJC2YZ_4 = -C3*t42 - S3*dJC3XZ_4 + t60;
+        const double dJC2YZ_5 = -C3*dJC3YZ_5 - S3*dJC3XZ_5 + t67;
+        const double dJC2YZ_6 = -C3*dJC3YZ_6 - S3*dJC3XZ_6 + t78;
+        const double dJC2YZ_7 = -C3*dJC3YZ_7 - S3*dJC3XZ_7 + t90;
+        const double dJC2ZZ_3 = C3*(t137 + 2*t153) - S3*(t138 + 2*t152);
+        const double dJC2ZZ_4 = dJC3XX_4*t141 - t133*t140 + t139 + t143;
+        const double dJC2ZZ_5 = dJC3XX_5*t141 + dJC3YY_5*t140 + t144 + t147;
+        const double dJC2ZZ_6 = dJC3XX_6*t141 + dJC3YY_6*t140 + t148 + t149;
+        const double dJC2ZZ_7 = dJC3XX_7*t141 + dJC3YY_7*t140 + t150 + t151;
+        const double dJC1YZ_3 = S2*dJC2XZ_3 - t58;
+        const double dJC1YZ_4 = C2*dJC2YZ_4 + S2*dJC2XZ_4;
+        const double dJC1YZ_5 = C2*dJC2YZ_5 + S2*dJC2XZ_5;
+        const double dJC1YZ_6 = C2*dJC2YZ_6 + S2*dJC2XZ_6;
+        const double dJC1YZ_7 = C2*dJC2YZ_7 + S2*dJC2XZ_7;
+        const double t155 = 2*C2;
+        const double dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t155) - S2*(2*JC2XY*S2 + JC3ZZ*t155);
+        const double t157 = S2*S2;
+        const double t158 = AN32Z*S2;
+        const double dJC1ZZ_3 = dJC2XX_3*t157 + t155*t158;
+        const double t159 = C2*C2;
+        const double t160 = S2*dJC2XY_4;
+        const double dJC1ZZ_4 = dJC2XX_4*t157 + dJC3ZZ_4*t159 + t155*t160;
+        const double t161 = S2*dJC2XY_5;
+        const double dJC1ZZ_5 = dJC2XX_5*t157 + dJC3ZZ_5*t159 + t155*t161;
+        const double t162 = S2*dJC2XY_6;
+        const double dJC1ZZ_6 = dJC2XX_6*t157 + dJC3ZZ_6*t159 + t155*t162;
+        const double t163 = S2*dJC2XY_7;
+        const double dJC1ZZ_7 = dJC2XX_7*t157 + dJC3ZZ_7*t159 + t155*t163;
+        const double dAN31Z_4 = C2*dJC3ZZ_4 + t160;
+        const double dAN31Z_5 = C2*dJC3ZZ_5 + t161;
+        const double dAN31Z_6 = C2*dJC3ZZ_6 + t162;
+        const double dAN31Z_7 = C2*dJC3ZZ_7 + t163;
+        const double t164 = 0.0825*AF53X;
+        const double dAN43Y_5 = -dJC4ZZ_5 - t164;
+        const double t165 = 0.0825*AF63X;
+        const double dAN43Y_6 = -dJC4ZZ_6 - t165;
+        const double t166 = 0.0825*AF73X;
+        const double dAN43Y_7 = -dJC4ZZ_7 - t166;
+        const double dAF42X_4 = -AS4X*C3;
+        const double dAF42X_5 = -AF53Z*C3;
+        const double dAF42X_6 = -AF63Z*C3;
+        const double dAF42X_7 = -AF73Z*C3;
+        const double dAF42Z_4 = -AS4X*S3;
+        const double dAF42Z_5 = -AF53Z*S3;
+        const double dAF42Z_6 = -AF63Z*S3;
+        const double dAF42Z_7 = -AF73Z*S3;
+        const double dAN42X_4 = -S3*t43 - 0.316*dAF42Z_4 - t142;
+        const double t167 = 0.316*dAF42Z_5;
+        const double dAN42X_5 = -C3*t129 - S3*dAN43Y_5 - t167;
+        const double t168 = 0.316*dAF42Z_6;
+        const double dAN42X_6 = -C3*t130 - S3*dAN43Y_6 - t168;
+        const double t169 = 0.316*dAF42Z_7;
+        const double dAN42X_7 = -C3*t131 - S3*dAN43Y_7 - t169;
+        const double dAN42Z_4 = C3*t43 + S3*t45 + 0.316*dAF42X_4;
+        const double t170 = 0.316*dAF42X_5;
+        const double dAN42Z_5 = C3*dAN43Y_5 - S3*t129 + t170;
+        const double t171 = 0.316*dAF42X_6;
+        const double dAN42Z_6 = C3*dAN43Y_6 - S3*t130 + t171;
+        const double t172 = 0.316*dAF42X_7;
+        const double dAN42Z_7 = C3*dAN43Y_7 - S3*t131 + t172;
+        const double dAN41Z_3 = AN42Z*S2;
+        const double dAN41Z_4 = -C2*t42 - S2*dAN42X_4;
+        const double dAN41Z_5 = -C2*dJC3YZ_5 - S2*dAN42X_5;
+        const double dAN41Z_6 = -C2*dJC3YZ_6 - S2*dAN42X_6;
+        const double dAN41Z_7 = -C2*dJC3YZ_7 - S2*dAN42X_7;
+        const double t173 = 0.0825*AF64X;
+        const double dAN54Y_6 = -dJC5ZZ_6 - t173;
+        const double t174 = 0.0825*AF74X;
+        const double dAN54Y_7 = -dJC5ZZ_7 - t174;
+        const double dAF53X_5 = AS5X*C4;
+        const double dAF53X_6 = AF64Z*C4;
+        const double dAF53X_7 = AF74Z*C4;
+        const double dAF53Z_5 = AS5X*S4;
+        const double dAF53Z_6 = AF64Z*S4;
+        const double dAF53Z_7 = AF74Z*S4;
+        const double dAN53X_5 = S4*t31 + t123;
+        const double dAN53X_6 = C4*t112 + S4*dAN54Y_6;
+        const double dAN53X_7 = C4*t113 + S4*dAN54Y_7;
+        const double dAN53Y_5 = -0.0825*dAF53Z_5 + t30;
+        const double t175 = 0.0825*dAF53Z_6;
+        const double dAN53Y_6 = dJC4YZ_6 - t175;
+        const double t177 = 0.0825*dAF53Z_7;
+        const double dAN53Y_7 = dJC4YZ_7 - t177;
+        const double dAN53Z_5 = -C4*t31 - S4*t33 + t31;
+        const double dAN53Z_6 = -C4*dAN54Y_6 + S4*t112 - t173;
+        const double dAN53Z_7 = -C4*dAN54Y_7 + S4*t113 - t174;
+        const double dAF52X_5 = -AS5Z*S3 + C3*dAF53X_5;
+        const double dAF52X_6 = AF64X*S3 + C3*dAF53X_6;
+        const double dAF52X_7 = AF74X*S3 + C3*dAF53X_7;
+        const double dAF52Z_5 = AS5Z*C3 + S3*dAF53X_5;
+        const double dAF52Z_6 = -AF64X*C3 + S3*dAF53X_6;
+        const double dAF52Z_7 = -AF74X*C3 + S3*dAF53X_7;
+        const double dAN52X_4 = C3*t66 + S3*t164 - t167;
+        const double dAN52X_5 = C3*dAN53X_5 - S3*dAN53Y_5 - 0.316*dAF52Z_5;
+        const double t179 = 0.316*dAF52Z_6;
+        const double dAN52X_6 = C3*dAN53X_6 - S3*dAN53Y_6 - t179;
+        const double t180 = 0.316*dAF52Z_7;
+        const double dAN52X_7 = C3*dAN53X_7 - S3*dAN53Y_7 - t180;
+        const double dAN52Z_4 = -C3*t164 + S3*t66 + t170;
+        const double dAN52Z_5 = C3*dAN53Y_5 + S3*dAN53X_5 + 0.316*dAF52X_5;
+        const double t181 = 0.316*dAF52X_6;
+        const double dAN52Z_6 = C3*dAN53Y_6 + S3*dAN53X_6 + t181;
+        const double t182 = 0.316*dAF52X_7;
+        const double dAN52Z_7 = C3*dAN53Y_7 + S3*dAN53X_7 + t182;
+        const double dAN51Z_3 = AN52Z*S2;
+        const double dAN51Z_4 = AN53X*C2 - S2*dAN52X_4;
+        const double dAN51Z_5 = C2*dAN53Z_5 - S2*dAN52X_5;
+        const double dAN51Z_6 = C2*dAN53Z_6 - S2*dAN52X_6;
+        const double dAN51Z_7 = C2*dAN53Z_7 - S2*dAN52X_7;
+        const double dAF64X_6 = AS6X*C5;
+        const double dAF64X_7 = AF75Z*C5;
+        const double dAF64Z_6 = AS6X*S5;
+        const double dAF64Z_7 = AF75Z*S5;
+        const double dAN64X_6 = -0.384*dAF64Z_6 + t106;
+        const double t183 = 0.384*dAF64Z_7;
+        const double dAN64X_7 = C5*dJC5XY_7 - t115 - t183;
+        const double t184 = 0.0825*dAF64Z_6;
+        const double dAN64Y_6 = -t17 - t184;
+        const double t185 = 0.0825*dAF64Z_7;
+        const double dAN64Y_7 = dJC5YZ_7 - t185;
+        const double dAN64Z_6 = S5*t18 + 0.384*dAF64X_6 + t29;
+        const double t187 = -0.0825*AF75X + 0.384*dAF64X_7;
+        const double dAN64Z_7 = C5*dJC6ZZ_7 + S5*dJC5XY_7 + t187;
+        const double dAF63X_6 = AS6Z*S4 - C4*dAF64X_6;
+        const double dAF63X_7 = -AF75X*S4 - C4*dAF64X_7;
+        const double dAF63Z_6 = -AS6Z*C4 - S4*dAF64X_6;
+        const double dAF63Z_7 = AF75X*C4 - S4*dAF64X_7;
+        const double dAN63X_5 = C4*t75 - S4*t173;
+        const double dAN63X_6 = -C4*dAN64X_6 + S4*dAN64Y_6;
+        const double dAN63X_7 = -C4*dAN64X_7 + S4*dAN64Y_7;
+        const double dAN63Y_5 = -AN64X - t175;
+        const double dAN63Y_6 = -0.0825*dAF63Z_6 - dAN64Z_6;
+        const double t188 = 0.0825*dAF63Z_7;
+        const double dAN63Y_7 = -dAN64Z_7 - t188;
+        const double dAN63Z_5 = C4*t173 + S4*t75 - t173;
+        const double dAN63Z_6 = -C4*dAN64Y_6 - S4*dAN64X_6 - t184;
+        const double dAN63Z_7 = -C4*dAN64Y_7 - S4*dAN64X_7 - t185;
+        const double dAF62X_6 = C3*dAF63X_6 + S3*dAF64Z_6;
+        const double dAF62X_7 = C3*dAF63X_7 + S3*dAF64Z_7;
+        const double dAF62Z_6 = -C3*dAF64Z_6 + S3*dAF63X_6;
+        const double dAF62Z_7 = -C3*dAF64Z_7 + S3*dAF63X_7;
+        const double dAN62X_4 = C3*t77 + S3*t165 - t168;
+        const double dAN62X_5 = C3*dAN63X_5 - S3*dAN63Y_5 - t179;
+        const double dAN62X_6 = C3*dAN63X_6 - S3*dAN63Y_6 - 0.316*dAF62Z_6;
+        const double t189 = 0.316*dAF62Z_7;
+        const double dAN62X_7 = C3*dAN63X_7 - S3*dAN63Y_7 - t189;
+        const double dAN62Z_4 = -C3*t165 + S3*t77 + t171;
+        const double dAN62Z_5 = C3*dAN63Y_5 + S3*dAN63X_5 + t181;
+        const double dAN62Z_6 = C3*dAN63Y_6 + S3*dAN63X_6 + 0.316*dAF62X_6;
+        const double t190 = 0.316*dAF62X_7;
+        const double dAN62Z_7 = C3*dAN63Y_7 + S3*dAN63X_7 + t190;
+        const double dAN61Z_3 = AN62Z*S2;
+        const double dAN61Z_4 = AN63X*C2 - S2*dAN62X_4;
+        const double dAN61Z_5 = C2*dAN63Z_5 - S2*dAN62X_5;
+        const double dAN61Z_6 = C2*dAN63Z_6 - S2*dAN62X_6;
+        const double dAN61Z_7 = C2*dAN63Z_7 - S2*dAN62X_7;
+        const double dAF75X_7 = -AS7X*C6;
+        const double dAF75Z_7 = -AS7X*S6;
+        const double dAN75X_7 = -S6*t6 - t99;
+        const double dAN75Z_7 = C6*t6 + S6*t9;
+        const double dAF74X_7 = AS7Z*S5 - C5*dAF75X_7;
+        const double dAF74Z_7 = -AS7Z*C5 - S5*dAF75X_7;
+        const double dAN74X_6 = AN75Z*C5 - t183;
+        const double dAN74X_7 = -C5*dAN75X_7 + S5*t5 - 0.384*dAF74Z_7;
+        const double dAN74Y_6 = -AN75X - t185;
+        const double t191 = 0.0825*dAF74Z_7;
+        const double dAN74Y_7 = -dAN75Z_7 - t191;
+        const double dAN74Z_6 = AN75Z*S5 + t187;
+        const double dAN74Z_7 = -C5*t5 - S5*dAN75X_7 + 0.384*dAF74X_7 - 0.0825*dAF75Z_7;
+        const double dAF73X_7 = -C4*dAF74X_7 - S4*dAF75Z_7;
+        const double dAF73Z_7 = C4*dAF75Z_7 - S4*dAF74X_7;
+        const double dAN73X_5 = C4*t87 - S4*t174;
+        const double dAN73X_6 = -C4*dAN74X_6 + S4*dAN74Y_6;
+        const double dAN73X_7 = -C4*dAN74X_7 + S4*dAN74Y_7;
+        const double dAN73Y_5 = -AN74X - t177;
+        const double dAN73Y_6 = -dAN74Z_6 - t188;
+        const double dAN73Y_7 = -0.0825*dAF73Z_7 - dAN74Z_7;
+        const double dAN73Z_5 = C4*t174 + S4*t87 - t174;
+        const double dAN73Z_6 = -C4*dAN74Y_6 - S4*dAN74X_6 - t185;
+        const double dAN73Z_7 = -C4*dAN74Y_7 - S4*dAN74X_7 - t191;
+        const double dAF72X_7 = C3*dAF73X_7 + S3*dAF74Z_7;
+        const double dAF72Z_7 = -C3*dAF74Z_7 + S3*dAF73X_7;
+        const double dAN72X_4 = C3*t89 + S3*t166 - t169;
+        const double dAN72X_5 = C3*dAN73X_5 - S3*dAN73Y_5 - t180;
+        const double dAN72X_6 = C3*dAN73X_6 - S3*dAN73Y_6 - t189;
+        const double dAN72X_7 = C3*dAN73X_7 - S3*dAN73Y_7 - 0.316*dAF72Z_7;
+        const double dAN72Z_4 = -C3*t166 + S3*t89 + t172;
+        const double dAN72Z_5 = C3*dAN73Y_5 + S3*dAN73X_5 + t182;
+        const double dAN72Z_6 = C3*dAN73Y_6 + S3*dAN73X_6 + t190;
+        const double dAN72Z_7 = C3*dAN73Y_7 + S3*dAN73X_7 + 0.316*dAF72X_7;
+        const double dAN71Z_3 = AN72Z*S2;
+        const double dAN71Z_4 = AN73X*C2 - S2*dAN72X_4;
+        const double dAN71Z_5 = C2*dAN73Z_5 - S2*dAN72X_5;
+        const double dAN71Z_6 = C2*dAN73Z_6 - S2*dAN72X_6;
+        const double dAN71Z_7 = C2*dAN73Z_7 - S2*dAN72X_7;
+        const double t192 = (0.5)*dJC1ZZ_2;
+        const double CC11 = dJC1ZZ_3*t193 + dJC1ZZ_4*t194 + dJC1ZZ_5*t195 + dJC1ZZ_6*t196 + dJC1ZZ_7*t197 + qd_[1][l]*t192;
+        const double t198 = qd_[0][l]*t192;
+        const double t199 = AN31X - dJC1YZ_3;
+        const double t200 = AN41X - dJC1YZ_4;
+        const double t201 = AN51X - dJC1YZ_5;
+        const double t202 = AN61X - dJC1YZ_6;
+        const double t203 = AN71X - dJC1YZ_7;
+        const double CC12 = -JC1XY*qd_[1][l] + t193*t199 + t194*t200 + t195*t201 + t196*t202 + t197*t203 + t198;
+        const double t205 = dJC1ZZ_3*t204;
+        const double t206 = dAN31Z_4 + dAN41Z_3;
+        const double t207 = dAN31Z_5 + dAN51Z_3;
+        const double t208 = dAN31Z_6 + dAN61Z_3;
+        const double t209 = dAN31Z_7 + dAN71Z_3;
+        const double CC13 = qd_[2][l]*t158 + t194*t206 + t195*t207 + t196*t208 + t197*t209 + t199*t210 + t205;
+        const double t211 = dJC1ZZ_4*t204;
+        const double t212 = dAN41Z_5 + dAN51Z_4;
+        const double t213 = dAN41Z_6 + dAN61Z_4;
+        const double t214 = dAN41Z_7 + dAN71Z_4;
+        const double CC14 = dAN41Z_4*qd_[3][l] + t193*t206 + t195*t212 + t196*t213 + t197*t214 + t200*t210 + t211;
+        const double t215 = dJC1ZZ_5*t204;
+        const double t216 = dAN51Z_6 + dAN61Z_5;
+        const double t217 = dAN51Z_7 + dAN71Z_5;
+        const double CC15 = dAN51Z_5*qd_[4][l] + t193*t207 + t194*t212 + t196*t216 + t197*t217 + t201*t210 + t215;
+        const double t218 = dJC1ZZ_6*t204;
+        const double t219 = dAN61Z_7 + dAN71Z_6;
+        const double CC16 = dAN61Z_6*qd_[5][l] + t193*t208 + t194*t213 + t195*t216 + t197*t219 + t202*t210 + t218;
+        const double t220 = dJC1ZZ_7*t204;
+        const double CC17 = dAN71Z_7*qd_[6][l] + t193*t209 + t194*t214 + t195*t217 + t196*t219 + t203*t210 + t220;
+        const double t221 = AN31X + dJC1YZ_3;
+        const double t223 = AN41X + dJC1YZ_4;
+        const double t225 = AN51X + dJC1YZ_5;
+        const double t227 = AN61X + dJC1YZ_6;
+        const double t229 = AN71X + dJC1YZ_7;
+        const double CC21 = -t193*t221 - t194*t223 - t195*t225 - t196*t227 - t197*t229 - t198;
+        const double CC22 = dJC2ZZ_3*t193 + dJC2ZZ_4*t194 + dJC2ZZ_5*t195 + dJC2ZZ_6*t196 + dJC2ZZ_7*t197;
+        const double t231 = dJC2ZZ_3*t210;
+        const double t232 = AN42X - dJC2YZ_4;
+        const double t233 = AN52X - dJC2YZ_5;
+        const double t234 = AN62X - dJC2YZ_6;
+        const double t235 = AN72X - dJC2YZ_7;
+        const double CC23 = -qd_[2][l]*t54 + t194*t232 + t195*t233 + t196*t234 + t197*t235 - t204*t221 + t231;
+        const double t236 = dJC2ZZ_4*t210;
+        const double t237 = dAN42Z_5 + dAN52Z_4;
+        const double t238 = dAN42Z_6 + dAN62Z_4;
+        const double t239 = dAN42Z_7 + dAN72Z_4;
+        const double CC24 = dAN42Z_4*qd_[3][l] + t193*t232 + t195*t237 + t196*t238 + t197*t239 - t204*t223 + t236;
+        const double t240 = dJC2ZZ_5*t210;
+        const double t241 = dAN52Z_6 + dAN62Z_5;
+        const double t242 = dAN52Z_7 + dAN72Z_5;
+        const double CC25 = dAN52Z_5*qd_[4][l] + t193*t233 + t194*t237 + t196*t241 + t197*t242 - t204*t225 + t240;
+        const double t243 = dJC2ZZ_6*t210;
+        const double t244 = dAN62Z_7 + dAN72Z_6;
+        const double CC26 = dAN62Z_6*qd_[5][l] + t193*t234 + t194*t238 + t195*t241 + t197*t244 - t204*t227 + t243;
+        const double t245 = dJC2ZZ_7*t210;
+        const double CC27 = dAN72Z_7*qd_[6][l] + t193*t235 + t194*t239 + t195*t242 + t196*t244 - t204*t229 + t245;
+        const double t246 = dAN31Z_4 - dAN41Z_3;
+        const double t247 = dAN31Z_5 - dAN51Z_3;
+        const double t248 = dAN31Z_6 - dAN61Z_3;
+        const double t249 = dAN31Z_7 - dAN71Z_3;
+        const double CC31 = t194*t246 + t195*t247 + t196*t248 + t197*t249 - t205 + t210*t221;
+        const double t250 = AN42X + dJC2YZ_4;
+        const double t252 = AN52X + dJC2YZ_5;
+        const double t254 = AN62X + dJC2YZ_6;
+        const double t256 = AN72X + dJC2YZ_7;
+        const double CC32 = -t194*t250 - t195*t252 - t196*t254 - t197*t256 + t204*t221 - t231;
+        const double CC33 = dJC3ZZ_4*t194 + dJC3ZZ_5*t195 + dJC3ZZ_6*t196 + dJC3ZZ_7*t197;
+        const double t258 = dJC3ZZ_4*t193;
+        const double t259 = AN53X - dJC3YZ_5;
+        const double t260 = AN63X - dJC3YZ_6;
+        const double t261 = AN73X - dJC3YZ_7;
+        const double CC34 = -qd_[3][l]*t42 + t195*t259 + t196*t260 + t197*t261 + t204*t246 - t210*t250 + t258;
+        const double t262 = dJC3ZZ_5*t193;
+        const double t263 = dAN53Z_6 + dAN63Z_5;
+        const double t264 = dAN53Z_7 + dAN73Z_5;
+        const double CC35 = dAN53Z_5*qd_[4][l] + t194*t259 + t196*t263 + t197*t264 + t204*t247 - t210*t252 + t262;
+        const double t265 = dJC3ZZ_6*t193;
+        const double t266 = dAN63Z_7 + dAN73Z_6;
+        const double CC36 = dAN63Z_6*qd_[5][l] + t194*t260 + t195*t263 + t197*t266 + t204*t248 - t210*t254 + t265;
+        const double t267 = dJC3ZZ_7*t193;
+        const double CC37 = dAN73Z_7*qd_[6][l] + t194*t261 + t195*t264 + t196*t266 + t204*t249 - t210*t256 + t267;
+        const double t269 = dAN41Z_5 - dAN51Z_4;
+        const double t270 = dAN41Z_6 - dAN61Z_4;
+        const double t271 = dAN41Z_7 - dAN71Z_4;
+        const double CC41 = -t193*t246 + t195*t269 + t196*t270 + t197*t271 + t210*t223 - t211;
+        const double t272 = dAN42Z_5 - dAN52Z_4;
+        const double t273 = dAN42Z_6 - dAN62Z_4;
+        const double t274 = dAN42Z_7 - dAN72Z_4;
+        const double CC42 = t193*t250 + t195*t272 + t196*t273 + t197*t274 + t204*t223 - t236;
+        const double t275 = AN53X + dJC3YZ_5;
+        const double t277 = AN63X + dJC3YZ_6;
+        const double t279 = AN73X + dJC3YZ_7;
+        const double CC43 = -t195*t275 - t196*t277 - t197*t279 - t204*t246 + t210*t250 - t258;
+        const double CC44 = dJC4ZZ_5*t195 + dJC4ZZ_6*t196 + dJC4ZZ_7*t197;
+        const double t281 = dJC4ZZ_5*t194;
+        const double t282 = AN64X - dJC4YZ_6;
+        const double t283 = AN74X - dJC4YZ_7;
+        const double CC45 = -qd_[4][l]*t30 - t193*t275 + t196*t282 + t197*t283 + t204*t269 + t210*t272 + t281;
+        const double t284 = dJC4ZZ_6*t194;
+        const double t285 = dAN64Z_7 + dAN74Z_6;
+        const double CC46 = dAN64Z_6*qd_[5][l] - t193*t277 + t195*t282 + t197*t285 + t204*t270 + t210*t273 + t284;
+        const double t286 = dJC4ZZ_7*t194;
+        const double CC47 = dAN74Z_7*qd_[6][l] - t193*t279 + t195*t283 + t196*t285 + t204*t271 + t210*t274 + t286;
+        const double t289 = dAN51Z_6 - dAN61Z_5;
+        const double t290 = dAN51Z_7 - dAN71Z_5;
+        const double CC51 = -t193*t247 - t194*t269 + t196*t289 + t197*t290 + t210*t225 - t215;
+        const double t292 = dAN52Z_6 - dAN62Z_5;
+        const double t293 = dAN52Z_7 - dAN72Z_5;
+        const double CC52 = t193*t252 - t194*t272 + t196*t292 + t197*t293 + t204*t225 - t240;
+        const double t294 = dAN53Z_6 - dAN63Z_5;
+        const double t295 = dAN53Z_7 - dAN73Z_5;
+        const double CC53 = t194*t275 + t196*t294 + t197*t295 - t204*t247 + t210*t252 - t262;
+        const double t296 = AN64X + dJC4YZ_6;
+        const double t298 = AN74X + dJC4YZ_7;
+        const double CC54 = t193*t275 - t196*t296 - t197*t298 - t204*t269 - t210*t272 - t281;
+        const double CC55 = dJC5ZZ_6*t196 + dJC5ZZ_7*t197;
+        const double t300 = dJC5ZZ_6*t195;
+        const double t301 = AN75X - dJC5YZ_7;
+        const double CC56 = qd_[5][l]*t17 + t193*t294 - t194*t296 + t197*t301 + t204*t289 + t210*t292 + t300;
+        const double t302 = dJC5ZZ_7*t195;
+        const double CC57 = dAN75Z_7*qd_[6][l] + t193*t295 - t194*t298 + t196*t301 + t204*t290 + t210*t293 + t302;
+        const double t306 = dAN61Z_7 - dAN71Z_6;
+        const double CC61 = -t193*t248 - t194*t270 - t195*t289 + t197*t306 + t210*t227 - t218;
+        const double t309 = dAN62Z_7 - dAN72Z_6;
+        const double CC62 = t193*t254 - t194*t273 - t195*t292 + t197*t309 + t204*t227 - t243;
+        const double t311 = dAN63Z_7 - dAN73Z_6;
+        const double CC63 = t194*t277 - t195*t294 + t197*t311 - t204*t248 + t210*t254 - t265;
+        const double t312 = dAN64Z_7 - dAN74Z_6;
+        const double CC64 = t193*t277 + t195*t296 + t197*t312 - t204*t270 - t210*t273 - t284;
+        const double t313 = AN75X + dJC5YZ_7;
+        const double CC65 = -t193*t294 + t194*t296 - t197*t313 - t204*t289 - t210*t292 - t300;
+        const double CC66 = dJC6ZZ_7*t197;
+        const double t315 = dJC6ZZ_7*t196;
+        const double CC67 = -qd_[6][l]*t5 + t193*t311 + t194*t312 - t195*t313 + t204*t306 + t210*t309 + t315;
+        const double CC71 = -t193*t249 - t194*t271 - t195*t290 - t196*t306 + t210*t229 - t220;
+        const double CC72 = t193*t256 - t194*t274 - t195*t293 - t196*t309 + t204*t229 - t245;
+        const double CC73 = t194*t279 - t195*t295 - t196*t311 - t204*t249 + t210*t256 - t267;
+        const double CC74 = t193*t279 + t195*t298 - t196*t312 - t204*t271 - t210*t274 - t286;
+        const double CC75 = -t193*t295 + t194*t298 + t196*t313 - t204*t290 - t210*t293 - t302;
+        const double CC76 = -t193*t311 - t194*t312 + t195*t313 - t204*t306 - t210*t309 - t315;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = CC13;
+        C_[3][l] = CC14;
+        C_[4][l] = CC15;
+        C_[5][l] = CC16;
+        C_[6][l] = CC17;
+        C_[7][l] = CC21;
+        C_[8][l] = CC22;
+        C_[9][l] = CC23;
+        C_[10][l] = CC24;
+        C_[11][l] = CC25;
+        C_[12][l] = CC26;
+        C_[13][l] = CC27;
+        C_[14][l] = CC31;
+        C_[15][l] = CC32;
+        C_[16][l] = CC33;
+        C_[17][l] = CC34;
+        C_[18][l] = CC35;
+        C_[19][l] = CC36;
+        C_[20][l] = CC37;
+        C_[21][l] = CC41;
+        C_[22][l] = CC42;
+        C_[23][l] = CC43;
+        C_[24][l] = CC44;
+        C_[25][l] = CC45;
+        C_[26][l] = CC46;
+        C_[27][l] = CC47;
+        C_[28][l] = CC51;
+        C_[29][l] = CC52;
+        C_[30][l] = CC53;
+        C_[31][l] = CC54;
+        C_[32][l] = CC55;
+        C_[33][l] = CC56;
+        C_[34][l] = CC57;
+        C_[35][l] = CC61;
+        C_[36][l] = CC62;
+        C_[37][l] = CC63;
+        C_[38][l] = CC64;
+        C_[39][l] = CC65;
+        C_[40][l] = CC66;
+        C_[41][l] = CC67;
+        C_[42][l] = CC71;
+        C_[43][l] = CC72;
+        C_[44][l] = CC73;
+        C_[45][l] = CC74;
+        C_[46][l] = CC75;
+        C_[47][l] = CC76;
+        C_[48][l] = 0;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 49; ++j)
+            C[49 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void panda_coriolis_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_coriolis_lanes(q + (long)k * 7, qd + (long)k * 7, C + (long)k * 49))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_coriolis(q + (long)i * 7, qd + (long)i * 7, C + (long)i * 49);
+#endif
+    for (; k < count; ++k)
         panda_coriolis(q + (long)k * 7, qd + (long)k * 7, C + (long)k * 49);
 }
 
@@ -3364,10 +6646,305 @@ void panda_h(const double q[7], const double qd[7], double H[7])
     H[6] = GAM7;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_h on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_h_lanes(const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT H)
+{
+    double q_[7][PANDA_LANES];
+    double qd_[7][PANDA_LANES];
+    double H_[7][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double WI31 = C3*WI21 + S3*qd_[1][l];
+        const double WI32 = C3*qd_[1][l] - S3*WI21;
+        const double W33 = -WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 + WI32*qd_[2][l];
+        const double WP32 = -S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U222 = -DV211 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double t1 = 0.316*U232;
+        const double t2 = -0.316*DV212 + VP21;
+        const double VP31 = C3*t2 - S3*t1;
+        const double VP32 = -C3*t1 - S3*t2;
+        const double VP33 = 0.316*U222 - VP22;
+        const double WI41 = -C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 + S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = -C4*WP31 + S4*WP22 + WI42*qd_[3][l];
+        const double WP42 = C4*WP22 + S4*WP31 - WI41*qd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 + WP22;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 - WP22;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t4 = 0.0825*U311 + VP31;
+        const double t5 = 0.0825*U331 + VP33;
+        const double VP41 = -C4*t4 - S4*t5;
+        const double VP42 = -C4*t5 + S4*t4;
+        const double VP43 = -0.0825*U321 - VP32;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 + S5*WP32 + WI52*qd_[4][l];
+        const double WP52 = C5*WP32 + S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 + WP32;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 - WP32;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double t7 = 0.0825*U411 - 0.384*U412 + VP41;
+        const double t8 = 0.0825*U431 - 0.384*U432 + VP43;
+        const double VP51 = -C5*t7 - S5*t8;
+        const double VP52 = -C5*t8 + S5*t7;
+        const double VP53 = -0.0825*U421 + 0.384*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 - S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = -C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 + S7*W63;
+        const double WI72 = C7*W63 - S7*WI61;
+        const double W73 = -WI62 + qd_[6][l];
+        const double WP71 = C7*WP61 - S7*WP52 + WI72*qd_[6][l];
+        const double WP72 = -C7*WP52 - S7*WP61 - WI71*qd_[6][l];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 + WP52;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 - WP52;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double t11 = 0.088*U611 + VP61;
+        const double t12 = 0.088*U631 - VP52;
+        const double VP71 = C7*t11 + S7*t12;
+        const double VP72 = C7*t12 - S7*t11;
+        const double VP73 = -0.088*U621 - VP62;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 0.0007689361029464003*DU21 + 0.01026110182100817*DV212 + 0.00398335888393552*U231 + 2.1875289645168174*WP21;
+        const double No22 = 0.01026110182100817*DU22 - 0.0007689361029464003*DV212 - 0.00398335888393552*U232 + 0.046155764989863624*WP22;
+        const double No23 = -0.00398335888393552*DU23 - 1.070686599763477*DV212 + 3.3445000435120007*VP21 - 0.002031994566*VP22;
+        const double F31 = 0.7468579598720001*U311 + 0.02822709487799993*U312;
+        const double F32 = 0.7468579598720001*U321 + 0.02822709487799993*U322;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = -0.004377257121839584*DU31 + 0.13480070614822146*DV323 - 0.005487648106562256*U321 + 0.00012191242095073614*U331 + 0.02822709487799993*VP33 + 0.011595864095166039*WP31;
+        const double No32 = -0.005487648106562256*DU32 - 0.12320484205305542*DV313 + 0.004377257121839584*U312 - 0.00012191242095073614*U332 - 0.7468579598720001*VP33;
+        const double No33 = -0.00012191242095073614*DU33 - 0.011595864095166039*DV312 - 0.004377257121839584*U313 + 0.005487648106562256*U323 - 0.02822709487799993*VP31 + 0.7468579598720001*VP32 - 0.13480070614822146*WP22;
+        const double F41 = 0.5527802746500001*U411 - 2.012523553603*U412;
+        const double F42 = 0.5527802746500001*U421 - 2.012523553603*U422;
+        const double F43 = 0.5527802746500001*U431 - 2.012523553603*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = 0.0016444875773692792*DU41 + 0.749763367252814*DV423 - 0.0039053550262761047*U421 - 0.16284087268546088*U431 - 2.012523553603*VP43 + 0.647723094939183*WP41;
+        const double No42 = -0.0039053550262761047*DU42 - 0.102040272313631*DV413 - 0.0016444875773692792*U412 + 0.16284087268546088*U432 - 0.5527802746500001*VP43;
+        const double No43 = 0.16284087268546088*DU43 - 0.647723094939183*DV412 + 0.0016444875773692792*U413 + 0.0039053550262761047*U423 + 2.012523553603*VP41 + 0.5527802746500001*VP42 - 0.749763367252814*WP32;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 + WP42;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 - WP42;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = -0.014653732538*U511 + 0.067870631425*U512;
+        const double F52 = -0.014653732538*U521 + 0.067870631425*U522;
+        const double F53 = -0.014653732538*U531 + 0.067870631425*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 0.0021640520520981297*DU51 + 0.033018599263935515*DV523 - 0.004600245517563105*U521 + 0.0015152444733270301*U531 + 0.067870631425*VP53 + 0.030116287133882085*WP51;
+        const double No52 = -0.004600245517563105*DU52 - 0.0029023121300534305*DV513 - 0.0021640520520981297*U512 - 0.0015152444733270301*U532 + 0.014653732538*VP53;
+        const double No53 = -0.0015152444733270301*DU53 - 0.030116287133882085*DV512 + 0.0021640520520981297*U513 + 0.004600245517563105*U523 - 0.067870631425*VP51 - 0.014653732538*VP52 - 0.033018599263935515*WP42;
+        const double F61 = 0.23184755269500001*U611 - 0.173804705569*U612;
+        const double F62 = 0.23184755269500001*U621 - 0.173804705569*U622;
+        const double F63 = 0.23184755269500001*U631 - 0.173804705569*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = 9.3569097314605e-05*DU61 + 0.0525882820106673*DV623 - 0.00010375891721868492*U621 - 0.014748570382675314*U631 + 0.173804705569*VP52 + 0.009543771269492192*WP61;
+        const double No62 = -0.00010375891721868492*DU62 - 0.04304451074117511*DV613 - 9.3569097314605e-05*U612 + 0.014748570382675314*U632 + 0.23184755269500001*VP52;
+        const double No63 = 0.014748570382675314*DU63 - 0.009543771269492192*DV612 + 9.3569097314605e-05*U613 + 0.00010375891721868492*U623 + 0.173804705569*VP61 + 0.23184755269500001*VP62 - 0.0525882820106673*WP52;
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 + WP62;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 - WP62;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = 0.002573605371338202*U711 + 0.0020344399586617965*U712;
+        const double F72 = 0.002573605371338202*U721 + 0.0020344399586617965*U722;
+        const double F73 = 0.002573605371338202*U731 + 0.0020344399586617965*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = -0.001255536598272898*DU71 + 0.006684151967360948*DV723 - 0.0009653051699191118*U721 - 0.00039139128168424786*U731 + 0.0020344399586617965*VP73 + 0.002420943778521225*WP71;
+        const double No72 = -0.0009653051699191118*DU72 - 0.004263208188839723*DV713 + 0.001255536598272898*U712 + 0.00039139128168424786*U732 - 0.002573605371338202*VP73;
+        const double No73 = 0.00039139128168424786*DU73 - 0.002420943778521225*DV712 - 0.001255536598272898*U713 + 0.0009653051699191118*U723 - 0.0020344399586617965*VP71 + 0.002573605371338202*VP72 - 0.006684151967360948*WP62;
+        const double FDI71 = C7*F71 - F72*S7;
+        const double FDI73 = C7*F72 + F71*S7;
+        const double E61 = F61 + FDI71;
+        const double E62 = F62 - F73;
+        const double E63 = F63 + FDI73;
+        const double N61 = C7*No71 + No61 - No72*S7;
+        const double N62 = -0.088*FDI73 + No62 - No73;
+        const double N63 = C7*No72 - 0.088*F73 + No63 + No71*S7;
+        const double FDI61 = C6*E61 - E62*S6;
+        const double FDI63 = C6*E62 + E61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = -E63 + F52;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = -C5*E51 + E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = -C5*N51 - 0.384*FDI53 + N52*S5 + No41;
+        const double N42 = -0.0825*FDI53 - N53 + No42;
+        const double N43 = -C5*N52 - 0.0825*E53 + 0.384*FDI51 - N51*S5 + No43;
+        const double FDI41 = -C4*E41 + E42*S4;
+        const double FDI43 = -C4*E42 - E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = -E43 + F32;
+        const double N31 = -C4*N41 + N42*S4 + No31;
+        const double N32 = -0.0825*FDI43 - N43 + No32;
+        const double N33 = -C4*N42 - 0.0825*E43 - N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI33 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - 0.316*FDI33 - N32*S3 + No21;
+        const double N22 = -N33 + No22;
+        const double N23 = C3*N32 + 0.316*FDI31 + N31*S3 + No23;
+        const double N13 = -C2*N22 - N21*S2;
+        const double GAM1 = N13 + 0.003*qd_[0][l];
+        const double GAM2 = N23 + 0.003*qd_[1][l];
+        const double GAM3 = N33 + 0.003*qd_[2][l];
+        const double GAM4 = N43 + 0.003*qd_[3][l];
+        const double GAM5 = N53 + 0.003*qd_[4][l];
+        const double GAM6 = N63 + 0.003*qd_[5][l];
+        const double GAM7 = No73 + 0.003*qd_[6][l];
+        H_[0][l] = GAM1;
+        H_[1][l] = GAM2;
+        H_[2][l] = GAM3;
+        H_[3][l] = GAM4;
+        H_[4][l] = GAM5;
+        H_[5][l] = GAM6;
+        H_[6][l] = GAM7;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            H[7 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void panda_h_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_h_lanes(q + (long)k * 7, qd + (long)k * 7, H + (long)k * 7))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_h(q + (long)i * 7, qd + (long)i * 7, H + (long)i * 7);
+#endif
+    for (; k < count; ++k)
         panda_h(q + (long)k * 7, qd + (long)k * 7, H + (long)k * 7);
 }
 
@@ -3858,11 +7435,524 @@ int panda_ddm(const double q[7], const double qd[7], const double tau[7], double
     return 0;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_ddm on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_ddm_lanes(const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT tau, double *PANDA_RESTRICT qdd)
+{
+    double q_[7][PANDA_LANES];
+    double qd_[7][PANDA_LANES];
+    double tau_[7][PANDA_LANES];
+    double qdd_[7][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            tau_[j][l] = tau[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double WI31 = C3*WI21 + S3*qd_[1][l];
+        const double WI32 = C3*qd_[1][l] - S3*WI21;
+        const double W33 = -WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 + WI32*qd_[2][l];
+        const double WP32 = -S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U222 = -DV211 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double t1 = 0.316*U232;
+        const double t2 = -0.316*DV212 + VP21;
+        const double VP31 = C3*t2 - S3*t1;
+        const double VP32 = -C3*t1 - S3*t2;
+        const double VP33 = 0.316*U222 - VP22;
+        const double WI41 = -C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 + S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = -C4*WP31 + S4*WP22 + WI42*qd_[3][l];
+        const double WP42 = C4*WP22 + S4*WP31 - WI41*qd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 + WP22;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 - WP22;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t4 = 0.0825*U311 + VP31;
+        const double t5 = 0.0825*U331 + VP33;
+        const double VP41 = -C4*t4 - S4*t5;
+        const double VP42 = -C4*t5 + S4*t4;
+        const double VP43 = -0.0825*U321 - VP32;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 + S5*WP32 + WI52*qd_[4][l];
+        const double WP52 = C5*WP32 + S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 + WP32;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 - WP32;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double t7 = 0.0825*U411 - 0.384*U412 + VP41;
+        const double t8 = 0.0825*U431 - 0.384*U432 + VP43;
+        const double VP51 = -C5*t7 - S5*t8;
+        const double VP52 = -C5*t8 + S5*t7;
+        const double VP53 = -0.0825*U421 + 0.384*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 - S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = -C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 + S7*W63;
+        const double WI72 = C7*W63 - S7*WI61;
+        const double W73 = -WI62 + qd_[6][l];
+        const double WP71 = C7*WP61 - S7*WP52 + WI72*qd_[6][l];
+        const double WP72 = -C7*WP52 - S7*WP61 - WI71*qd_[6][l];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 + WP52;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 - WP52;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double t11 = 0.088*U611 + VP61;
+        const double t12 = 0.088*U631 - VP52;
+        const double VP71 = C7*t11 + S7*t12;
+        const double VP72 = C7*t12 - S7*t11;
+        const double VP73 = -0.088*U621 - VP62;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 0.0007689361029464003*DU21 + 0.01026110182100817*DV212 + 0.00398335888393552*U231 + 2.1875289645168174*WP21;
+        const double No22 = 0.01026110182100817*DU22 - 0.0007689361029464003*DV212 - 0.00398335888393552*U232 + 0.046155764989863624*WP22;
+        const double No23 = -0.00398335888393552*DU23 - 1.070686599763477*DV212 + 3.3445000435120007*VP21 - 0.002031994566*VP22;
+        const double F31 = 0.7468579598720001*U311 + 0.02822709487799993*U312;
+        const double F32 = 0.7468579598720001*U321 + 0.02822709487799993*U322;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = -0.004377257121839584*DU31 + 0.13480070614822146*DV323 - 0.005487648106562256*U321 + 0.00012191242095073614*U331 + 0.02822709487799993*VP33 + 0.011595864095166039*WP31;
+        const double No32 = -0.005487648106562256*DU32 - 0.12320484205305542*DV313 + 0.004377257121839584*U312 - 0.00012191242095073614*U332 - 0.7468579598720001*VP33;
+        const double No33 = -0.00012191242095073614*DU33 - 0.011595864095166039*DV312 - 0.004377257121839584*U313 + 0.005487648106562256*U323 - 0.02822709487799993*VP31 + 0.7468579598720001*VP32 - 0.13480070614822146*WP22;
+        const double F41 = 0.5527802746500001*U411 - 2.012523553603*U412;
+        const double F42 = 0.5527802746500001*U421 - 2.012523553603*U422;
+        const double F43 = 0.5527802746500001*U431 - 2.012523553603*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = 0.0016444875773692792*DU41 + 0.749763367252814*DV423 - 0.0039053550262761047*U421 - 0.16284087268546088*U431 - 2.012523553603*VP43 + 0.647723094939183*WP41;
+        const double No42 = -0.0039053550262761047*DU42 - 0.102040272313631*DV413 - 0.0016444875773692792*U412 + 0.16284087268546088*U432 - 0.5527802746500001*VP43;
+        const double No43 = 0.16284087268546088*DU43 - 0.647723094939183*DV412 + 0.0016444875773692792*U413 + 0.0039053550262761047*U423 + 2.012523553603*VP41 + 0.5527802746500001*VP42 - 0.749763367252814*WP32;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 + WP42;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 - WP42;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = -0.014653732538*U511 + 0.067870631425*U512;
+        const double F52 = -0.014653732538*U521 + 0.067870631425*U522;
+        const double F53 = -0.014653732538*U531 + 0.067870631425*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 0.0021640520520981297*DU51 + 0.033018599263935515*DV523 - 0.004600245517563105*U521 + 0.0015152444733270301*U531 + 0.067870631425*VP53 + 0.030116287133882085*WP51;
+        const double No52 = -0.004600245517563105*DU52 - 0.0029023121300534305*DV513 - 0.0021640520520981297*U512 - 0.0015152444733270301*U532 + 0.014653732538*VP53;
+        const double No53 = -0.0015152444733270301*DU53 - 0.030116287133882085*DV512 + 0.0021640520520981297*U513 + 0.004600245517563105*U523 - 0.067870631425*VP51 - 0.014653732538*VP52 - 0.033018599263935515*WP42;
+        const double F61 = 0.23184755269500001*U611 - 0.173804705569*U612;
+        const double F62 = 0.23184755269500001*U621 - 0.173804705569*U622;
+        const double F63 = 0.23184755269500001*U631 - 0.173804705569*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = 9.3569097314605e-05*DU61 + 0.0525882820106673*DV623 - 0.00010375891721868492*U621 - 0.014748570382675314*U631 + 0.173804705569*VP52 + 0.009543771269492192*WP61;
+        const double No62 = -0.00010375891721868492*DU62 - 0.04304451074117511*DV613 - 9.3569097314605e-05*U612 + 0.014748570382675314*U632 + 0.23184755269500001*VP52;
+        const double No63 = 0.014748570382675314*DU63 - 0.009543771269492192*DV612 + 9.3569097314605e-05*U613 + 0.00010375891721868492*U623 + 0.173804705569*VP61 + 0.23184755269500001*VP62 - 0.0525882820106673*WP52;
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U711 = -DV722 - DV733;
+        const double U712 = DV712 + WP62;
+        const double U713 = DV713 + WP72;
+        const double U721 = DV712 - WP62;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U731 = DV713 - WP72;
+        const double U732 = DV723 + WP71;
+        const double F71 = 0.002573605371338202*U711 + 0.0020344399586617965*U712;
+        const double F72 = 0.002573605371338202*U721 + 0.0020344399586617965*U722;
+        const double F73 = 0.002573605371338202*U731 + 0.0020344399586617965*U732;
+        const double DU71 = DV722 - DV733;
+        const double DU72 = -DV711 + DV733;
+        const double DU73 = DV711 - DV722;
+        const double No71 = -0.001255536598272898*DU71 + 0.006684151967360948*DV723 - 0.0009653051699191118*U721 - 0.00039139128168424786*U731 + 0.0020344399586617965*VP73 + 0.002420943778521225*WP71;
+        const double No72 = -0.0009653051699191118*DU72 - 0.004263208188839723*DV713 + 0.001255536598272898*U712 + 0.00039139128168424786*U732 - 0.002573605371338202*VP73;
+        const double No73 = 0.00039139128168424786*DU73 - 0.002420943778521225*DV712 - 0.001255536598272898*U713 + 0.0009653051699191118*U723 - 0.0020344399586617965*VP71 + 0.002573605371338202*VP72 - 0.006684151967360948*WP62;
+        const double FDI71 = C7*F71 - F72*S7;
+        const double FDI73 = C7*F72 + F71*S7;
+        const double E61 = F61 + FDI71;
+        const double E62 = F62 - F73;
+        const double E63 = F63 + FDI73;
+        const double N61 = C7*No71 + No61 - No72*S7;
+        const double N62 = -0.088*FDI73 + No62 - No73;
+        const double N63 = C7*No72 - 0.088*F73 + No63 + No71*S7;
+        const double FDI61 = C6*E61 - E62*S6;
+        const double FDI63 = C6*E62 + E61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = -E63 + F52;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = -C5*E51 + E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = -C5*N51 - 0.384*FDI53 + N52*S5 + No41;
+        const double N42 = -0.0825*FDI53 - N53 + No42;
+        const double N43 = -C5*N52 - 0.0825*E53 + 0.384*FDI51 - N51*S5 + No43;
+        const double FDI41 = -C4*E41 + E42*S4;
+        const double FDI43 = -C4*E42 - E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = -E43 + F32;
+        const double N31 = -C4*N41 + N42*S4 + No31;
+        const double N32 = -0.0825*FDI43 - N43 + No32;
+        const double N33 = -C4*N42 - 0.0825*E43 - N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI33 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - 0.316*FDI33 - N32*S3 + No21;
+        const double N22 = -N33 + No22;
+        const double N23 = C3*N32 + 0.316*FDI31 + N31*S3 + No23;
+        const double N13 = -C2*N22 - N21*S2;
+        const double GAM1 = N13 + 0.003*qd_[0][l];
+        const double GAM2 = N23 + 0.003*qd_[1][l];
+        const double GAM3 = N33 + 0.003*qd_[2][l];
+        const double GAM4 = N43 + 0.003*qd_[3][l];
+        const double GAM5 = N53 + 0.003*qd_[4][l];
+        const double GAM6 = N63 + 0.003*qd_[5][l];
+        const double GAM7 = No73 + 0.003*qd_[6][l];
+        const double AS7X = 0.002573605371338202*C7 - 0.0020344399586617965*S7;
+        const double AS7Z = 0.0020344399586617965*C7 + 0.002573605371338202*S7;
+        const double t19 = 0.00039139128168424786*S7;
+        const double t20 = C7*t19;
+        const double t21 = 0.002420943778521225*C7 - t19;
+        const double JC6XX = C7*t21 - t20 + 0.009543771269492192;
+        const double t22 = 0.0009653051699191118*C7 - 0.001255536598272898*S7;
+        const double JC6XY = t22 + 0.014748570382675314;
+        const double JC6XZ = -0.088*AS7Z + 0.00039139128168424786*C7*C7 + S7*t21 - 0.00010375891721868492;
+        const double t23 = 0.176*AS7X;
+        const double JC6YY = t23 + 0.006684151967360948;
+        const double t24 = 0.001255536598272898*C7 + 0.0009653051699191118*S7;
+        const double JC6YZ = t24 + 9.3569097314605e-05;
+        const double JC6ZZ = S7*(0.00039139128168424786*C7 + 0.002420943778521225*S7) + t20 + t23 + 0.0525882820106673;
+        const double MSC6X = AS7X + 0.23184755269500001;
+        const double AS6X = C6*MSC6X + 0.173804705569*S6;
+        const double AS6Z = -0.173804705569*C6 + MSC6X*S6;
+        const double t25 = JC6XY*S6;
+        const double t26 = C6*JC6XX - t25;
+        const double t27 = C6*JC6XY;
+        const double t28 = -JC6YY*S6 + t27;
+        const double JC5XX = C6*t26 - S6*t28 + 0.030116287133882085;
+        const double t29 = C6*JC6XZ - JC6YZ*S6;
+        const double JC5XY = -t29 - 0.0015152444733270301;
+        const double JC5XZ = C6*t28 + S6*t26 - 0.004600245517563105;
+        const double t30 = C6*JC6YZ + JC6XZ*S6;
+        const double JC5YZ = 0.0021640520520981297 - t30;
+        const double JC5ZZ = C6*(C6*JC6YY + t25) + S6*(JC6XX*S6 + t27) + 0.033018599263935515;
+        const double MSC5X = AS6X - 0.014653732538;
+        const double MSC5Y = 0.067870631425 - AS7Z;
+        const double AS5X = -C5*MSC5X + MSC5Y*S5;
+        const double AS5Z = -C5*MSC5Y - MSC5X*S5;
+        const double t31 = 0.768*AS6Z;
+        const double t32 = C5*JC5XY;
+        const double t33 = JC6ZZ*S5;
+        const double t34 = -t32 + t33;
+        const double t35 = JC5XY*S5;
+        const double t36 = -C5*JC5XX + t35;
+        const double JC4XX = -C5*t36 + S5*t34 + t31 + 0.647723094939183;
+        const double t37 = 0.384*AS5X + C5*JC5XZ - JC5YZ*S5;
+        const double JC4XY = 0.0825*AS6Z + t37 + 0.16284087268546088;
+        const double t38 = 0.0825*AS5Z;
+        const double JC4XZ = -C5*t34 - S5*t36 - t38 - 0.0039053550262761047;
+        const double t39 = 0.165*AS5X;
+        const double JC4YY = JC5ZZ + t39;
+        const double t40 = 0.384*AS5Z + C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = t40 + 0.0016444875773692792;
+        const double t41 = C5*JC6ZZ;
+        const double JC4ZZ = -C5*(-t35 - t41) - S5*(-JC5XX*S5 - t32) + t31 + t39 + 0.749763367252814;
+        const double MSC4X = AS5X + 0.5527802746500001;
+        const double MSC4Y = -AS6Z - 2.012523553603;
+        const double AS4X = -C4*MSC4X + MSC4Y*S4;
+        const double AS4Z = -C4*MSC4Y - MSC4X*S4;
+        const double t42 = C4*JC4XY;
+        const double t43 = JC4YY*S4 - t42;
+        const double t44 = JC4XY*S4;
+        const double t45 = -C4*JC4XX + t44;
+        const double JC3XX = -C4*t45 + S4*t43 + 0.011595864095166039;
+        const double t46 = C4*JC4XZ - JC4YZ*S4;
+        const double JC3XY = t38 + t46 - 0.00012191242095073614;
+        const double JC3XZ = -0.0825*AS4Z - C4*t43 - S4*t45 - 0.005487648106562256;
+        const double t47 = 0.165*AS4X;
+        const double JC3YY = JC4ZZ + t47;
+        const double t48 = C4*JC4YZ + JC4XZ*S4;
+        const double JC3YZ = t48 - 0.004377257121839584;
+        const double JC3ZZ = -C4*(-C4*JC4YY - t44) - S4*(-JC4XX*S4 - t42) + t47 + 0.13480070614822146;
+        const double MSC3X = AS4X + 0.7468579598720001;
+        const double MSC3Y = 0.02822709487799993 - AS5Z;
+        const double AS3X = C3*MSC3X - MSC3Y*S3;
+        const double AS3Z = C3*MSC3Y + MSC3X*S3;
+        const double t49 = 0.632*AS4Z;
+        const double t50 = JC3XY*S3;
+        const double t51 = C3*JC3XX - t50;
+        const double t52 = C3*JC3XY;
+        const double t53 = -JC3YY*S3 + t52;
+        const double JC2XX = C3*t51 - S3*t53 + t49 + 1.070686599763477;
+        const double t54 = 0.316*AS3X - C3*JC3XZ + JC3YZ*S3;
+        const double JC2XY = t54 - 0.00398335888393552;
+        const double JC2XZ = C3*t53 + S3*t51 + 0.01026110182100817;
+        const double t55 = 0.316*AS3Z;
+        const double t56 = C3*JC3YZ;
+        const double t57 = JC3XZ*S3;
+        const double JC2YZ = t55 - t56 - t57 + 0.0007689361029464003;
+        const double JC2ZZ = C3*(C3*JC3YY + t50) + S3*(JC3XX*S3 + t52) + t49 + 1.1168423647533405;
+        const double JC1YZ = C2*JC2YZ + JC2XZ*S2;
+        const double t58 = C2*JC3ZZ;
+        const double JC1ZZ = -C2*(-JC2XY*S2 - t58) - S2*(-C2*JC2XY - JC2XX*S2) + 0.03733744848940618;
+        bad_ |= !(fabs(JC1ZZ) > PANDA_SINGULAR_EPS);
+        const double AN32Z = -t55 + t56 + t57;
+        const double AN31Z = S2*t54 + t58;
+        const double AN43Y = -0.0825*AS4X - JC4ZZ;
+        const double AF42X = -AS4Z*C3;
+        const double AF42Z = -AS4Z*S3;
+        const double AN42X = -0.316*AF42Z - AN43Y*S3 - C3*t46;
+        const double AN42Z = 0.316*AF42X + AN43Y*C3 - S3*t46;
+        const double AN41Z = -AN42X*S2 - C2*t48;
+        const double t59 = 0.0825*AS5X;
+        const double AN54Y = -JC5ZZ - t59;
+        const double AF53X = AS5Z*C4;
+        const double AF53Z = AS5Z*S4;
+        const double AN53X = AN54Y*S4 + C4*t37;
+        const double AN53Y = -0.0825*AF53Z + t40;
+        const double AN53Z = -AN54Y*C4 + S4*t37 - t59;
+        const double AF52X = AF53X*C3 + AS5X*S3;
+        const double AF52Z = AF53X*S3 - AS5X*C3;
+        const double AN52X = -0.316*AF52Z + AN53X*C3 - AN53Y*S3;
+        const double AN52Z = 0.316*AF52X + AN53X*S3 + AN53Y*C3;
+        const double AN51Z = -AN52X*S2 + AN53Z*C2;
+        const double AF64X = AS6Z*C5;
+        const double AF64Z = AS6Z*S5;
+        const double AN64X = -0.384*AF64Z - C5*t29 - t33;
+        const double t60 = 0.0825*AF64Z;
+        const double AN64Y = -t30 - t60;
+        const double AN64Z = 0.384*AF64X - 0.0825*AS6X - S5*t29 + t41;
+        const double AF63X = -AF64X*C4 - AS6X*S4;
+        const double AF63Z = -AF64X*S4 + AS6X*C4;
+        const double AN63X = -AN64X*C4 + AN64Y*S4;
+        const double AN63Y = -0.0825*AF63Z - AN64Z;
+        const double AN63Z = -AN64X*S4 - AN64Y*C4 - t60;
+        const double AF62X = AF63X*C3 + AF64Z*S3;
+        const double AF62Z = AF63X*S3 - AF64Z*C3;
+        const double AN62X = -0.316*AF62Z + AN63X*C3 - AN63Y*S3;
+        const double AN62Z = 0.316*AF62X + AN63X*S3 + AN63Y*C3;
+        const double AN61Z = -AN62X*S2 + AN63Z*C2;
+        const double AN76Y = -0.088*AS7X - 0.006684151967360948;
+        const double AF75X = -AS7Z*C6;
+        const double AF75Z = -AS7Z*S6;
+        const double AN75X = -AN76Y*S6 - C6*t22;
+        const double AN75Z = AN76Y*C6 - S6*t22;
+        const double AF74X = -AF75X*C5 - AS7X*S5;
+        const double AF74Z = -AF75X*S5 + AS7X*C5;
+        const double AN74X = -0.384*AF74Z - AN75X*C5 + S5*t24;
+        const double t61 = 0.0825*AF74Z;
+        const double AN74Y = -AN75Z - t61;
+        const double AN74Z = 0.384*AF74X - 0.0825*AF75Z - AN75X*S5 - C5*t24;
+        const double AF73X = -AF74X*C4 - AF75Z*S4;
+        const double AF73Z = -AF74X*S4 + AF75Z*C4;
+        const double AN73X = -AN74X*C4 + AN74Y*S4;
+        const double AN73Y = -0.0825*AF73Z - AN74Z;
+        const double AN73Z = -AN74X*S4 - AN74Y*C4 - t61;
+        const double AF72X = AF73X*C3 + AF74Z*S3;
+        const double AF72Z = AF73X*S3 - AF74Z*C3;
+        const double AN72X = -0.316*AF72Z + AN73X*C3 - AN73Y*S3;
+        const double AN72Z = 0.316*AF72X + AN73X*S3 + AN73Y*C3;
+        const double AN71Z = -AN72X*S2 + AN73Z*C2;
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = -DI1*JC1YZ;
+        const double L31 = AN31Z*DI1;
+        const double L41 = AN41Z*DI1;
+        const double L51 = AN51Z*DI1;
+        const double L61 = AN61Z*DI1;
+        const double L71 = AN71Z*DI1;
+        const double DL2 = -JC1ZZ*L21*L21 + JC2ZZ;
+        bad_ |= !(fabs(DL2) > PANDA_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double t62 = JC1ZZ*L21;
+        const double L32 = DI2*(AN32Z - L31*t62);
+        const double L42 = DI2*(AN42Z - L41*t62);
+        const double L52 = DI2*(AN52Z - L51*t62);
+        const double L62 = DI2*(AN62Z - L61*t62);
+        const double L72 = DI2*(AN72Z - L71*t62);
+        const double DL3 = -DL2*L32*L32 - JC1ZZ*L31*L31 + JC3ZZ;
+        bad_ |= !(fabs(DL3) > PANDA_SINGULAR_EPS);
+        const double DI3 = 1.0/DL3;
+        const double t63 = DL2*L32;
+        const double t64 = JC1ZZ*L31;
+        const double L43 = DI3*(-L41*t64 - L42*t63 - t48);
+        const double L53 = DI3*(AN53Z - L51*t64 - L52*t63);
+        const double L63 = DI3*(AN63Z - L61*t64 - L62*t63);
+        const double L73 = DI3*(AN73Z - L71*t64 - L72*t63);
+        const double DL4 = -DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41 + JC4ZZ;
+        bad_ |= !(fabs(DL4) > PANDA_SINGULAR_EPS);
+        const double DI4 = 1.0/DL4;
+        const double t65 = DL2*L42;
+        const double t66 = DL3*L43;
+        const double t67 = JC1ZZ*L41;
+        const double L54 = DI4*(-L51*t67 - L52*t65 - L53*t66 - t40);
+        const double L64 = DI4*(AN64Z - L61*t67 - L62*t65 - L63*t66);
+        const double L74 = DI4*(AN74Z - L71*t67 - L72*t65 - L73*t66);
+        const double DL5 = -DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51 + JC5ZZ;
+        bad_ |= !(fabs(DL5) > PANDA_SINGULAR_EPS);
+        const double DI5 = 1.0/DL5;
+        const double t68 = DL2*L52;
+        const double t69 = DL3*L53;
+        const double t70 = DL4*L54;
+        const double t71 = JC1ZZ*L51;
+        const double L65 = DI5*(-L61*t71 - L62*t68 - L63*t69 - L64*t70 + t30);
+        const double L75 = DI5*(AN75Z - L71*t71 - L72*t68 - L73*t69 - L74*t70);
+        const double DL6 = -DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61 + JC6ZZ;
+        bad_ |= !(fabs(DL6) > PANDA_SINGULAR_EPS);
+        const double DI6 = 1.0/DL6;
+        const double L76 = DI6*(-DL2*L62*L72 - DL3*L63*L73 - DL4*L64*L74 - DL5*L65*L75 - JC1ZZ*L61*L71 - t24);
+        const double DL7 = -DL2*L72*L72 - DL3*L73*L73 - DL4*L74*L74 - DL5*L75*L75 - DL6*L76*L76 - JC1ZZ*L71*L71 + 0.006684151967360948;
+        bad_ |= !(fabs(DL7) > PANDA_SINGULAR_EPS);
+        const double DI7 = 1.0/DL7;
+        const double R1 = -GAM1 + tau_[0][l];
+        const double R2 = -GAM2 + tau_[1][l];
+        const double R3 = -GAM3 + tau_[2][l];
+        const double R4 = -GAM4 + tau_[3][l];
+        const double R5 = -GAM5 + tau_[4][l];
+        const double R6 = -GAM6 + tau_[5][l];
+        const double R7 = -GAM7 + tau_[6][l];
+        const double Y2 = -L21*R1 + R2;
+        const double Y3 = -L31*R1 - L32*Y2 + R3;
+        const double Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4;
+        const double Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5;
+        const double Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6;
+        const double Y7 = -L71*R1 - L72*Y2 - L73*Y3 - L74*Y4 - L75*Y5 - L76*Y6 + R7;
+        const double QDD7 = DI7*Y7;
+        const double QDD6 = DI6*Y6 - L76*QDD7;
+        const double QDD5 = DI5*Y5 - L65*QDD6 - L75*QDD7;
+        const double QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6 - L74*QDD7;
+        const double QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6 - L73*QDD7;
+        const double QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6 - L72*QDD7;
+        const double QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6 - L71*QDD7;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+        qdd_[3][l] = QDD4;
+        qdd_[4][l] = QDD5;
+        qdd_[5][l] = QDD6;
+        qdd_[6][l] = QDD7;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qdd[7 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int panda_ddm_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT tau, double *PANDA_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_ddm_lanes(q + (long)k * 7, qd + (long)k * 7, tau + (long)k * 7, qdd + (long)k * 7))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                singular += panda_ddm(q + (long)i * 7, qd + (long)i * 7, tau + (long)i * 7, qdd + (long)i * 7);
+#endif
+    for (; k < count; ++k)
         singular += panda_ddm(q + (long)k * 7, qd + (long)k * 7, tau + (long)k * 7, qdd + (long)k * 7);
     return singular;
 }
@@ -4762,10 +8852,933 @@ void panda_regressor(const double q[7], const double qd[7], const double qdd[7],
     Phi[349] = qd[6];
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_regressor on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_regressor_lanes(const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT Phi)
+{
+    double q_[7][PANDA_LANES];
+    double qd_[7][PANDA_LANES];
+    double qdd_[7][PANDA_LANES];
+    double Phi_[350][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            q_[j][l] = q[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qd_[j][l] = qd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 7; ++j)
+            qdd_[j][l] = qdd[7 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const panda_sc TR0_ = panda_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const panda_sc TR1_ = panda_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double t5 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const panda_sc TR2_ = panda_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const panda_sc TR3_ = panda_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const panda_sc TR4_ = panda_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = q_[6][l];
+        const panda_sc TR5_ = panda_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S7 = TR5_.s;
+        const double C7 = TR5_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = -S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t2;
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double WI31 = C3*WI21 + S3*qd_[1][l];
+        const double WI32 = C3*qd_[1][l] - S3*WI21;
+        const double W33 = -WI22 + qd_[2][l];
+        const double WP31 = C3*WP21 + S3*qdd_[1][l] + WI32*qd_[2][l];
+        const double WP32 = C3*qdd_[1][l] - S3*WP21 - WI31*qd_[2][l];
+        const double WP33 = -WP22 + qdd_[2][l];
+        const double t3 = WI21*WI21;
+        const double t4 = WI21*WI22;
+        const double U212 = -qdd_[1][l] + t4;
+        const double U222 = -t3 - t5;
+        const double U232 = WP21 + t1;
+        const double t7 = 0.316*U232;
+        const double t9 = -0.316*U212 + VP21;
+        const double VP31 = C3*t9 - S3*t7;
+        const double VP32 = -C3*t7 - S3*t9;
+        const double VP33 = 0.316*U222 - VP22;
+        const double WI41 = -C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 + S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 + S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = -WP32 + qdd_[3][l];
+        const double t10 = WI31*WI31;
+        const double t11 = WI31*WI32;
+        const double t12 = W33*WI31;
+        const double t13 = WI32*WI32;
+        const double t14 = W33*WI32;
+        const double t15 = W33*W33;
+        const double U311 = -t13 - t15;
+        const double U312 = -WP33 + t11;
+        const double U321 = WP33 + t11;
+        const double U322 = -t10 - t15;
+        const double U331 = -WP32 + t12;
+        const double t18 = 0.0825*U311 + VP31;
+        const double t19 = 0.0825*U331 + VP33;
+        const double VP41 = -C4*t18 - S4*t19;
+        const double VP42 = -C4*t19 + S4*t18;
+        const double VP43 = -0.0825*U321 - VP32;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 + S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double t20 = WI41*WI41;
+        const double t21 = WI41*WI42;
+        const double t22 = W43*WI41;
+        const double t23 = WI42*WI42;
+        const double t24 = W43*WI42;
+        const double t25 = W43*W43;
+        const double U411 = -t23 - t25;
+        const double U412 = -WP43 + t21;
+        const double U421 = WP43 + t21;
+        const double U422 = -t20 - t25;
+        const double U431 = -WP42 + t22;
+        const double U432 = WP41 + t24;
+        const double t28 = 0.0825*U411 - 0.384*U412 + VP41;
+        const double t29 = 0.0825*U431;
+        const double t30 = -0.384*U432 + VP43 + t29;
+        const double VP51 = -C5*t28 - S5*t30;
+        const double VP52 = -C5*t30 + S5*t28;
+        const double VP53 = -0.0825*U421 + 0.384*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double WI71 = C7*WI61 + S7*W63;
+        const double WI72 = C7*W63 - S7*WI61;
+        const double W73 = -WI62 + qd_[6][l];
+        const double WP71 = C7*WP61 + S7*WP63 + WI72*qd_[6][l];
+        const double WP72 = C7*WP63 - S7*WP61 - WI71*qd_[6][l];
+        const double WP73 = -WP62 + qdd_[6][l];
+        const double t31 = WI61*WI61;
+        const double t32 = WI61*WI62;
+        const double t33 = W63*WI61;
+        const double t34 = WI62*WI62;
+        const double t35 = W63*WI62;
+        const double t36 = W63*W63;
+        const double U611 = -t34 - t36;
+        const double U612 = -WP63 + t32;
+        const double U621 = WP63 + t32;
+        const double U622 = -t31 - t36;
+        const double U631 = -WP62 + t33;
+        const double U632 = WP61 + t35;
+        const double t39 = 0.088*U611 + VP61;
+        const double t40 = 0.088*U631 - VP52;
+        const double VP71 = C7*t39 + S7*t40;
+        const double VP72 = C7*t40 - S7*t39;
+        const double VP73 = -0.088*U621 - VP62;
+        const double t41 = WI51*WI51;
+        const double t42 = WI51*WI52;
+        const double t43 = W53*WI51;
+        const double t44 = WI52*WI52;
+        const double t45 = W53*WI52;
+        const double t46 = W53*W53;
+        const double U511 = -t44 - t46;
+        const double U512 = -WP53 + t42;
+        const double U521 = WP53 + t42;
+        const double U522 = -t41 - t46;
+        const double U531 = -WP52 + t43;
+        const double U532 = WP51 + t45;
+        const double t49 = WI71*WI71;
+        const double t50 = WI71*WI72;
+        const double t51 = W73*WI71;
+        const double t52 = WI72*WI72;
+        const double t53 = W73*WI72;
+        const double t54 = W73*W73;
+        const double U711 = -t52 - t54;
+        const double U712 = -WP73 + t50;
+        const double U721 = WP73 + t50;
+        const double U722 = -t49 - t54;
+        const double U731 = -WP72 + t51;
+        const double U732 = WP71 + t53;
+        const double dNo21_XY2 = WP22 - t2;
+        const double dNo21_XZ2 = qdd_[1][l] + t4;
+        const double t57 = WI22*WI22;
+        const double dNo21_YZ2 = -t5 + t57;
+        const double dNo22_XZ2 = -t3 + t5;
+        const double dNo23_XY2 = t3 - t57;
+        const double dNo23_XZ2 = WP21 - t1;
+        const double dNo23_YZ2 = WP22 + t2;
+        const double dNo31_YZ3 = t13 - t15;
+        const double dNo32_XYR3 = WP31 + t14;
+        const double dNo32_XZ3 = -t10 + t15;
+        const double dNo33_XYR3 = t10 - t13;
+        const double dNo33_XZ3 = WP31 - t14;
+        const double dNo33_YZ3 = WP32 + t12;
+        const double dNo41_YZ4 = t23 - t25;
+        const double dNo42_XZ4 = -t20 + t25;
+        const double dNo43_XYR4 = t20 - t23;
+        const double dNo43_XZ4 = WP41 - t24;
+        const double dNo43_YZ4 = WP42 + t22;
+        const double dNo51_YZ5 = t44 - t46;
+        const double dNo52_XZ5 = -t41 + t46;
+        const double dNo53_XY5 = t41 - t44;
+        const double dNo53_XZ5 = WP51 - t45;
+        const double dNo53_YZ5 = WP52 + t43;
+        const double dNo61_YZ6 = t34 - t36;
+        const double dNo62_XZ6 = -t31 + t36;
+        const double dNo63_XYR6 = t31 - t34;
+        const double dNo63_XZ6 = WP61 - t35;
+        const double dNo63_YZ6 = WP62 + t33;
+        const double dNo71_YZ7 = t52 - t54;
+        const double dNo72_XZ7 = -t49 + t54;
+        const double dNo73_XY7 = t49 - t52;
+        const double dNo73_XZ7 = WP71 - t53;
+        const double dNo73_YZ7 = WP72 + t51;
+        const double dFDI71_MX7 = C7*U711 - S7*U721;
+        const double dFDI71_MY7 = C7*U712 - S7*U722;
+        const double dFDI73_MX7 = C7*U721 + S7*U711;
+        const double dFDI73_MY7 = C7*U722 + S7*U712;
+        const double t64 = S7*t51;
+        const double dN61_XXR7 = C7*WP71 - t64;
+        const double dN61_XY7 = -C7*U731 - S7*U732;
+        const double dN61_XZ7 = C7*U721 - S7*dNo72_XZ7;
+        const double dN61_YZ7 = C7*dNo71_YZ7 + S7*U712;
+        const double dN61_ZZ7 = C7*t53 + t64;
+        const double t65 = S7*VP73;
+        const double t66 = C7*VP73;
+        const double dN62_MX7 = -VP72 - 0.088*dFDI73_MX7;
+        const double dN62_MY7 = VP71 - 0.088*dFDI73_MY7;
+        const double t67 = C7*t51;
+        const double dN63_XXR7 = S7*WP71 + t67;
+        const double dN63_XY7 = C7*U732 - S7*U731;
+        const double dN63_XZ7 = C7*dNo72_XZ7 + S7*U721;
+        const double dN63_YZ7 = -C7*U712 + S7*dNo71_YZ7;
+        const double dN63_ZZ7 = S7*t53 - t67;
+        const double dN63_MX7 = -0.088*U731 - t66;
+        const double dN63_MY7 = -0.088*U732 + t65;
+        const double dFDI61_MXR6 = C6*U611 - S6*U621;
+        const double dFDI61_MYR6 = C6*U612 - S6*U622;
+        const double dFDI61_MX7 = C6*dFDI71_MX7 + S6*U731;
+        const double dFDI61_MY7 = C6*dFDI71_MY7 + S6*U732;
+        const double dFDI63_MXR6 = C6*U621 + S6*U611;
+        const double dFDI63_MYR6 = C6*U622 + S6*U612;
+        const double dFDI63_MX7 = -C6*U731 + S6*dFDI71_MX7;
+        const double dFDI63_MY7 = -C6*U732 + S6*dFDI71_MY7;
+        const double t68 = S6*t33;
+        const double dN51_XXR6 = C6*WP61 - t68;
+        const double dN51_XYR6 = -C6*U631 - S6*U632;
+        const double dN51_XZ6 = C6*U621 - S6*dNo62_XZ6;
+        const double dN51_YZ6 = C6*dNo61_YZ6 + S6*U612;
+        const double dN51_ZZR6 = C6*t35 + t68;
+        const double dN51_MXR6 = -S6*VP52;
+        const double dN51_MYR6 = -C6*VP52;
+        const double dN51_XXR7 = C6*dN61_XXR7 - S6*t50;
+        const double dN51_XY7 = C6*dN61_XY7 + S6*dNo73_XY7;
+        const double dN51_XZ7 = C6*dN61_XZ7 + S6*dNo73_XZ7;
+        const double dN51_YZ7 = C6*dN61_YZ7 + S6*dNo73_YZ7;
+        const double dN51_ZZ7 = C6*dN61_ZZ7 + S6*WP73;
+        const double dN51_MX7 = C6*t65 - S6*dN62_MX7;
+        const double dN51_MY7 = C6*t66 - S6*dN62_MY7;
+        const double t69 = C6*t33;
+        const double dN53_XXR6 = S6*WP61 + t69;
+        const double dN53_XYR6 = C6*U632 - S6*U631;
+        const double dN53_XZ6 = C6*dNo62_XZ6 + S6*U621;
+        const double dN53_YZ6 = -C6*U612 + S6*dNo61_YZ6;
+        const double dN53_ZZR6 = S6*t35 - t69;
+        const double dN53_XXR7 = C6*t50 + S6*dN61_XXR7;
+        const double dN53_XY7 = -C6*dNo73_XY7 + S6*dN61_XY7;
+        const double dN53_XZ7 = -C6*dNo73_XZ7 + S6*dN61_XZ7;
+        const double dN53_YZ7 = -C6*dNo73_YZ7 + S6*dN61_YZ7;
+        const double dN53_ZZ7 = -C6*WP73 + S6*dN61_ZZ7;
+        const double dN53_MX7 = C6*dN62_MX7 + S6*t65;
+        const double dN53_MY7 = C6*dN62_MY7 + S6*t66;
+        const double dFDI51_MX5 = -C5*U511 + S5*U521;
+        const double dFDI51_MYR5 = -C5*U512 + S5*U522;
+        const double dFDI51_MXR6 = -C5*dFDI61_MXR6 - S5*U631;
+        const double dFDI51_MYR6 = -C5*dFDI61_MYR6 - S5*U632;
+        const double dFDI51_MX7 = -C5*dFDI61_MX7 - S5*dFDI73_MX7;
+        const double dFDI51_MY7 = -C5*dFDI61_MY7 - S5*dFDI73_MY7;
+        const double dFDI53_MX5 = -C5*U521 - S5*U511;
+        const double dFDI53_MYR5 = -C5*U522 - S5*U512;
+        const double dFDI53_MXR6 = C5*U631 - S5*dFDI61_MXR6;
+        const double dFDI53_MYR6 = C5*U632 - S5*dFDI61_MYR6;
+        const double dFDI53_MX7 = C5*dFDI73_MX7 - S5*dFDI61_MX7;
+        const double dFDI53_MY7 = C5*dFDI73_MY7 - S5*dFDI61_MY7;
+        const double t70 = S5*t43;
+        const double dN41_XXR5 = -C5*WP51 + t70;
+        const double dN41_XY5 = C5*U531 + S5*U532;
+        const double dN41_XZ5 = -C5*U521 + S5*dNo52_XZ5;
+        const double dN41_YZ5 = -C5*dNo51_YZ5 - S5*U512;
+        const double dN41_ZZR5 = -C5*t45 - t70;
+        const double t71 = S5*VP53;
+        const double dN41_MX5 = -0.384*dFDI53_MX5 - t71;
+        const double t72 = C5*VP53;
+        const double dN41_MYR5 = -0.384*dFDI53_MYR5 - t72;
+        const double dN41_XXR6 = -C5*dN51_XXR6 + S5*t32;
+        const double dN41_XYR6 = -C5*dN51_XYR6 - S5*dNo63_XYR6;
+        const double dN41_XZ6 = -C5*dN51_XZ6 - S5*dNo63_XZ6;
+        const double dN41_YZ6 = -C5*dN51_YZ6 - S5*dNo63_YZ6;
+        const double dN41_ZZR6 = -C5*dN51_ZZR6 - S5*WP63;
+        const double dN41_MXR6 = -C5*dN51_MXR6 - S5*VP62 - 0.384*dFDI53_MXR6;
+        const double dN41_MYR6 = -C5*dN51_MYR6 + S5*VP61 - 0.384*dFDI53_MYR6;
+        const double dN41_XXR7 = -C5*dN51_XXR7 - S5*dN63_XXR7;
+        const double dN41_XY7 = -C5*dN51_XY7 - S5*dN63_XY7;
+        const double dN41_XZ7 = -C5*dN51_XZ7 - S5*dN63_XZ7;
+        const double dN41_YZ7 = -C5*dN51_YZ7 - S5*dN63_YZ7;
+        const double dN41_ZZ7 = -C5*dN51_ZZ7 - S5*dN63_ZZ7;
+        const double dN41_MX7 = -C5*dN51_MX7 - S5*dN63_MX7 - 0.384*dFDI53_MX7;
+        const double dN41_MY7 = -C5*dN51_MY7 - S5*dN63_MY7 - 0.384*dFDI53_MY7;
+        const double t73 = 0.0825*dFDI53_MX5;
+        const double dN42_MX5 = -VP52 - t73;
+        const double t74 = 0.0825*dFDI53_MYR5;
+        const double dN42_MYR5 = VP51 - t74;
+        const double t75 = 0.0825*dFDI53_MXR6;
+        const double dN42_MXR6 = dN51_MYR6 - t75;
+        const double t77 = 0.0825*dFDI53_MYR6;
+        const double dN42_MYR6 = -dN51_MXR6 - t77;
+        const double t78 = 0.0825*dFDI53_MX7;
+        const double dN42_MX7 = -dN53_MX7 - t78;
+        const double t79 = 0.0825*dFDI53_MY7;
+        const double dN42_MY7 = -dN53_MY7 - t79;
+        const double t80 = C5*t43;
+        const double dN43_XXR5 = -S5*WP51 - t80;
+        const double dN43_XY5 = -C5*U532 + S5*U531;
+        const double dN43_XZ5 = -C5*dNo52_XZ5 - S5*U521;
+        const double dN43_YZ5 = C5*U512 - S5*dNo51_YZ5;
+        const double dN43_ZZR5 = -S5*t45 + t80;
+        const double dN43_MX5 = -0.0825*U531 + 0.384*dFDI51_MX5 + t72;
+        const double dN43_MYR5 = -0.0825*U532 + 0.384*dFDI51_MYR5 - t71;
+        const double dN43_XXR6 = -C5*t32 - S5*dN51_XXR6;
+        const double dN43_XYR6 = C5*dNo63_XYR6 - S5*dN51_XYR6;
+        const double dN43_XZ6 = C5*dNo63_XZ6 - S5*dN51_XZ6;
+        const double dN43_YZ6 = C5*dNo63_YZ6 - S5*dN51_YZ6;
+        const double dN43_ZZR6 = C5*WP63 - S5*dN51_ZZR6;
+        const double dN43_MXR6 = C5*VP62 - S5*dN51_MXR6 + 0.384*dFDI51_MXR6 - 0.0825*dFDI63_MXR6;
+        const double dN43_MYR6 = -C5*VP61 - S5*dN51_MYR6 + 0.384*dFDI51_MYR6 - 0.0825*dFDI63_MYR6;
+        const double dN43_XXR7 = C5*dN63_XXR7 - S5*dN51_XXR7;
+        const double dN43_XY7 = C5*dN63_XY7 - S5*dN51_XY7;
+        const double dN43_XZ7 = C5*dN63_XZ7 - S5*dN51_XZ7;
+        const double dN43_YZ7 = C5*dN63_YZ7 - S5*dN51_YZ7;
+        const double dN43_ZZ7 = C5*dN63_ZZ7 - S5*dN51_ZZ7;
+        const double dN43_MX7 = C5*dN63_MX7 - S5*dN51_MX7 + 0.384*dFDI51_MX7 - 0.0825*dFDI63_MX7;
+        const double dN43_MY7 = C5*dN63_MY7 - S5*dN51_MY7 + 0.384*dFDI51_MY7 - 0.0825*dFDI63_MY7;
+        const double dFDI41_MXR4 = -C4*U411 + S4*U421;
+        const double dFDI41_MYR4 = -C4*U412 + S4*U422;
+        const double dFDI41_MX5 = -C4*dFDI51_MX5 - S4*U531;
+        const double dFDI41_MYR5 = -C4*dFDI51_MYR5 - S4*U532;
+        const double dFDI41_MXR6 = -C4*dFDI51_MXR6 - S4*dFDI63_MXR6;
+        const double dFDI41_MYR6 = -C4*dFDI51_MYR6 - S4*dFDI63_MYR6;
+        const double dFDI41_MX7 = -C4*dFDI51_MX7 - S4*dFDI63_MX7;
+        const double dFDI41_MY7 = -C4*dFDI51_MY7 - S4*dFDI63_MY7;
+        const double dFDI43_MXR4 = -C4*U421 - S4*U411;
+        const double dFDI43_MYR4 = -C4*U422 - S4*U412;
+        const double dFDI43_MX5 = C4*U531 - S4*dFDI51_MX5;
+        const double dFDI43_MYR5 = C4*U532 - S4*dFDI51_MYR5;
+        const double dFDI43_MXR6 = C4*dFDI63_MXR6 - S4*dFDI51_MXR6;
+        const double dFDI43_MYR6 = C4*dFDI63_MYR6 - S4*dFDI51_MYR6;
+        const double dFDI43_MX7 = C4*dFDI63_MX7 - S4*dFDI51_MX7;
+        const double dFDI43_MY7 = C4*dFDI63_MY7 - S4*dFDI51_MY7;
+        const double t81 = S4*t22;
+        const double dN31_XXR4 = -C4*WP41 + t81;
+        const double dN31_XYR4 = C4*U431 + S4*U432;
+        const double dN31_XZ4 = -C4*U421 + S4*dNo42_XZ4;
+        const double dN31_YZ4 = -C4*dNo41_YZ4 - S4*U412;
+        const double dN31_ZZR4 = -C4*t24 - t81;
+        const double t82 = S4*VP43;
+        const double t83 = C4*VP43;
+        const double dN31_XXR5 = -C4*dN41_XXR5 + S4*t42;
+        const double dN31_XY5 = -C4*dN41_XY5 - S4*dNo53_XY5;
+        const double dN31_XZ5 = -C4*dN41_XZ5 - S4*dNo53_XZ5;
+        const double dN31_YZ5 = -C4*dN41_YZ5 - S4*dNo53_YZ5;
+        const double dN31_ZZR5 = -C4*dN41_ZZR5 - S4*WP53;
+        const double dN31_MX5 = -C4*dN41_MX5 + S4*dN42_MX5;
+        const double dN31_MYR5 = -C4*dN41_MYR5 + S4*dN42_MYR5;
+        const double dN31_XXR6 = -C4*dN41_XXR6 - S4*dN53_XXR6;
+        const double dN31_XYR6 = -C4*dN41_XYR6 - S4*dN53_XYR6;
+        const double dN31_XZ6 = -C4*dN41_XZ6 - S4*dN53_XZ6;
+        const double dN31_YZ6 = -C4*dN41_YZ6 - S4*dN53_YZ6;
+        const double dN31_ZZR6 = -C4*dN41_ZZR6 - S4*dN53_ZZR6;
+        const double dN31_MXR6 = -C4*dN41_MXR6 + S4*dN42_MXR6;
+        const double dN31_MYR6 = -C4*dN41_MYR6 + S4*dN42_MYR6;
+        const double dN31_XXR7 = -C4*dN41_XXR7 - S4*dN53_XXR7;
+        const double dN31_XY7 = -C4*dN41_XY7 - S4*dN53_XY7;
+        const double dN31_XZ7 = -C4*dN41_XZ7 - S4*dN53_XZ7;
+        const double dN31_YZ7 = -C4*dN41_YZ7 - S4*dN53_YZ7;
+        const double dN31_ZZ7 = -C4*dN41_ZZ7 - S4*dN53_ZZ7;
+        const double dN31_MX7 = -C4*dN41_MX7 + S4*dN42_MX7;
+        const double dN31_MY7 = -C4*dN41_MY7 + S4*dN42_MY7;
+        const double dN32_MXR4 = -VP42 - 0.0825*dFDI43_MXR4;
+        const double dN32_MYR4 = VP41 - 0.0825*dFDI43_MYR4;
+        const double dN32_MX5 = -0.0825*dFDI43_MX5 - dN43_MX5;
+        const double dN32_MYR5 = -0.0825*dFDI43_MYR5 - dN43_MYR5;
+        const double dN32_MXR6 = -0.0825*dFDI43_MXR6 - dN43_MXR6;
+        const double dN32_MYR6 = -0.0825*dFDI43_MYR6 - dN43_MYR6;
+        const double dN32_MX7 = -0.0825*dFDI43_MX7 - dN43_MX7;
+        const double dN32_MY7 = -0.0825*dFDI43_MY7 - dN43_MY7;
+        const double t84 = C4*t22;
+        const double dN33_XXR4 = -S4*WP41 - t84;
+        const double dN33_XYR4 = -C4*U432 + S4*U431;
+        const double dN33_XZ4 = -C4*dNo42_XZ4 - S4*U421;
+        const double dN33_YZ4 = C4*U412 - S4*dNo41_YZ4;
+        const double dN33_ZZR4 = -S4*t24 + t84;
+        const double dN33_MXR4 = -t29 + t83;
+        const double dN33_MYR4 = -0.0825*U432 - t82;
+        const double dN33_XXR5 = -C4*t42 - S4*dN41_XXR5;
+        const double dN33_XY5 = C4*dNo53_XY5 - S4*dN41_XY5;
+        const double dN33_XZ5 = C4*dNo53_XZ5 - S4*dN41_XZ5;
+        const double dN33_YZ5 = C4*dNo53_YZ5 - S4*dN41_YZ5;
+        const double dN33_ZZR5 = C4*WP53 - S4*dN41_ZZR5;
+        const double dN33_MX5 = -C4*dN42_MX5 - S4*dN41_MX5 - t73;
+        const double dN33_MYR5 = -C4*dN42_MYR5 - S4*dN41_MYR5 - t74;
+        const double dN33_XXR6 = C4*dN53_XXR6 - S4*dN41_XXR6;
+        const double dN33_XYR6 = C4*dN53_XYR6 - S4*dN41_XYR6;
+        const double dN33_XZ6 = C4*dN53_XZ6 - S4*dN41_XZ6;
+        const double dN33_YZ6 = C4*dN53_YZ6 - S4*dN41_YZ6;
+        const double dN33_ZZR6 = C4*dN53_ZZR6 - S4*dN41_ZZR6;
+        const double dN33_MXR6 = -C4*dN42_MXR6 - S4*dN41_MXR6 - t75;
+        const double dN33_MYR6 = -C4*dN42_MYR6 - S4*dN41_MYR6 - t77;
+        const double dN33_XXR7 = C4*dN53_XXR7 - S4*dN41_XXR7;
+        const double dN33_XY7 = C4*dN53_XY7 - S4*dN41_XY7;
+        const double dN33_XZ7 = C4*dN53_XZ7 - S4*dN41_XZ7;
+        const double dN33_YZ7 = C4*dN53_YZ7 - S4*dN41_YZ7;
+        const double dN33_ZZ7 = C4*dN53_ZZ7 - S4*dN41_ZZ7;
+        const double dN33_MX7 = -C4*dN42_MX7 - S4*dN41_MX7 - t78;
+        const double dN33_MY7 = -C4*dN42_MY7 - S4*dN41_MY7 - t79;
+        const double dFDI31_MXR3 = C3*U311 - S3*U321;
+        const double dFDI31_MYR3 = C3*U312 - S3*U322;
+        const double dFDI31_MXR4 = C3*dFDI41_MXR4 + S3*U431;
+        const double dFDI31_MYR4 = C3*dFDI41_MYR4 + S3*U432;
+        const double dFDI31_MX5 = C3*dFDI41_MX5 + S3*dFDI53_MX5;
+        const double dFDI31_MYR5 = C3*dFDI41_MYR5 + S3*dFDI53_MYR5;
+        const double dFDI31_MXR6 = C3*dFDI41_MXR6 + S3*dFDI53_MXR6;
+        const double dFDI31_MYR6 = C3*dFDI41_MYR6 + S3*dFDI53_MYR6;
+        const double dFDI31_MX7 = C3*dFDI41_MX7 + S3*dFDI53_MX7;
+        const double dFDI31_MY7 = C3*dFDI41_MY7 + S3*dFDI53_MY7;
+        const double dFDI33_MXR3 = C3*U321 + S3*U311;
+        const double dFDI33_MYR3 = C3*U322 + S3*U312;
+        const double dFDI33_MXR4 = -C3*U431 + S3*dFDI41_MXR4;
+        const double dFDI33_MYR4 = -C3*U432 + S3*dFDI41_MYR4;
+        const double dFDI33_MX5 = -C3*dFDI53_MX5 + S3*dFDI41_MX5;
+        const double dFDI33_MYR5 = -C3*dFDI53_MYR5 + S3*dFDI41_MYR5;
+        const double dFDI33_MXR6 = -C3*dFDI53_MXR6 + S3*dFDI41_MXR6;
+        const double dFDI33_MYR6 = -C3*dFDI53_MYR6 + S3*dFDI41_MYR6;
+        const double dFDI33_MX7 = -C3*dFDI53_MX7 + S3*dFDI41_MX7;
+        const double dFDI33_MY7 = -C3*dFDI53_MY7 + S3*dFDI41_MY7;
+        const double t85 = S3*t12;
+        const double dN21_XXR3 = C3*WP31 - t85;
+        const double dN21_XYR3 = -C3*U331 - S3*dNo32_XYR3;
+        const double dN21_XZ3 = C3*U321 - S3*dNo32_XZ3;
+        const double dN21_YZ3 = C3*dNo31_YZ3 + S3*U312;
+        const double dN21_ZZR3 = C3*t14 + t85;
+        const double t86 = S3*VP33;
+        const double dN21_MXR3 = -0.316*dFDI33_MXR3 + t86;
+        const double t87 = C3*VP33;
+        const double dN21_MYR3 = -0.316*dFDI33_MYR3 + t87;
+        const double dN21_XXR4 = C3*dN31_XXR4 - S3*t21;
+        const double dN21_XYR4 = C3*dN31_XYR4 + S3*dNo43_XYR4;
+        const double dN21_XZ4 = C3*dN31_XZ4 + S3*dNo43_XZ4;
+        const double dN21_YZ4 = C3*dN31_YZ4 + S3*dNo43_YZ4;
+        const double dN21_ZZR4 = C3*dN31_ZZR4 + S3*WP43;
+        const double dN21_MXR4 = -C3*t82 - S3*dN32_MXR4 - 0.316*dFDI33_MXR4;
+        const double dN21_MYR4 = -C3*t83 - S3*dN32_MYR4 - 0.316*dFDI33_MYR4;
+        const double dN21_XXR5 = C3*dN31_XXR5 + S3*dN43_XXR5;
+        const double dN21_XY5 = C3*dN31_XY5 + S3*dN43_XY5;
+        const double dN21_XZ5 = C3*dN31_XZ5 + S3*dN43_XZ5;
+        const double dN21_YZ5 = C3*dN31_YZ5 + S3*dN43_YZ5;
+        const double dN21_ZZR5 = C3*dN31_ZZR5 + S3*dN43_ZZR5;
+        const double dN21_MX5 = C3*dN31_MX5 - S3*dN32_MX5 - 0.316*dFDI33_MX5;
+        const double dN21_MYR5 = C3*dN31_MYR5 - S3*dN32_MYR5 - 0.316*dFDI33_MYR5;
+        const double dN21_XXR6 = C3*dN31_XXR6 + S3*dN43_XXR6;
+        const double dN21_XYR6 = C3*dN31_XYR6 + S3*dN43_XYR6;
+        const double dN21_XZ6 = C3*dN31_XZ6 + S3*dN43_XZ6;
+        const double dN21_YZ6 = C3*dN31_YZ6 + S3*dN43_YZ6;
+        const double dN21_ZZR6 = C3*dN31_ZZR6 + S3*dN43_ZZR6;
+        const double dN21_MXR6 = C3*dN31_MXR6 - S3*dN32_MXR6 - 0.316*dFDI33_MXR6;
+        const double dN21_MYR6 = C3*dN31_MYR6 - S3*dN32_MYR6 - 0.316*dFDI33_MYR6;
+        const double dN21_XXR7 = C3*dN31_XXR7 + S3*dN43_XXR7;
+        const double dN21_XY7 = C3*dN31_XY7 + S3*dN43_XY7;
+        const double dN21_XZ7 = C3*dN31_XZ7 + S3*dN43_XZ7;
+        const double dN21_YZ7 = C3*dN31_YZ7 + S3*dN43_YZ7;
+        const double dN21_ZZ7 = C3*dN31_ZZ7 + S3*dN43_ZZ7;
+        const double dN21_MX7 = C3*dN31_MX7 - S3*dN32_MX7 - 0.316*dFDI33_MX7;
+        const double dN21_MY7 = C3*dN31_MY7 - S3*dN32_MY7 - 0.316*dFDI33_MY7;
+        const double t88 = C3*t12;
+        const double dN23_XXR3 = S3*WP31 + t88;
+        const double dN23_XYR3 = C3*dNo32_XYR3 - S3*U331;
+        const double dN23_XZ3 = C3*dNo32_XZ3 + S3*U321;
+        const double dN23_YZ3 = -C3*U312 + S3*dNo31_YZ3;
+        const double dN23_ZZR3 = S3*t14 - t88;
+        const double dN23_MXR3 = 0.316*dFDI31_MXR3 - t87;
+        const double dN23_MYR3 = 0.316*dFDI31_MYR3 + t86;
+        const double dN23_XXR4 = C3*t21 + S3*dN31_XXR4;
+        const double dN23_XYR4 = -C3*dNo43_XYR4 + S3*dN31_XYR4;
+        const double dN23_XZ4 = -C3*dNo43_XZ4 + S3*dN31_XZ4;
+        const double dN23_YZ4 = -C3*dNo43_YZ4 + S3*dN31_YZ4;
+        const double dN23_ZZR4 = -C3*WP43 + S3*dN31_ZZR4;
+        const double dN23_MXR4 = C3*dN32_MXR4 - S3*t82 + 0.316*dFDI31_MXR4;
+        const double dN23_MYR4 = C3*dN32_MYR4 - S3*t83 + 0.316*dFDI31_MYR4;
+        const double dN23_XXR5 = -C3*dN43_XXR5 + S3*dN31_XXR5;
+        const double dN23_XY5 = -C3*dN43_XY5 + S3*dN31_XY5;
+        const double dN23_XZ5 = -C3*dN43_XZ5 + S3*dN31_XZ5;
+        const double dN23_YZ5 = -C3*dN43_YZ5 + S3*dN31_YZ5;
+        const double dN23_ZZR5 = -C3*dN43_ZZR5 + S3*dN31_ZZR5;
+        const double dN23_MX5 = C3*dN32_MX5 + S3*dN31_MX5 + 0.316*dFDI31_MX5;
+        const double dN23_MYR5 = C3*dN32_MYR5 + S3*dN31_MYR5 + 0.316*dFDI31_MYR5;
+        const double dN23_XXR6 = -C3*dN43_XXR6 + S3*dN31_XXR6;
+        const double dN23_XYR6 = -C3*dN43_XYR6 + S3*dN31_XYR6;
+        const double dN23_XZ6 = -C3*dN43_XZ6 + S3*dN31_XZ6;
+        const double dN23_YZ6 = -C3*dN43_YZ6 + S3*dN31_YZ6;
+        const double dN23_ZZR6 = -C3*dN43_ZZR6 + S3*dN31_ZZR6;
+        const double dN23_MXR6 = C3*dN32_MXR6 + S3*dN31_MXR6 + 0.316*dFDI31_MXR6;
+        const double dN23_MYR6 = C3*dN32_MYR6 + S3*dN31_MYR6 + 0.316*dFDI31_MYR6;
+        const double dN23_XXR7 = -C3*dN43_XXR7 + S3*dN31_XXR7;
+        const double dN23_XY7 = -C3*dN43_XY7 + S3*dN31_XY7;
+        const double dN23_XZ7 = -C3*dN43_XZ7 + S3*dN31_XZ7;
+        const double dN23_YZ7 = -C3*dN43_YZ7 + S3*dN31_YZ7;
+        const double dN23_ZZ7 = -C3*dN43_ZZ7 + S3*dN31_ZZ7;
+        const double dN23_MX7 = C3*dN32_MX7 + S3*dN31_MX7 + 0.316*dFDI31_MX7;
+        const double dN23_MY7 = C3*dN32_MY7 + S3*dN31_MY7 + 0.316*dFDI31_MY7;
+        const double t89 = C2*t2;
+        const double dN13_XXR2 = -S2*WP21 - t89;
+        const double dN13_XY2 = -C2*U232 - S2*dNo21_XY2;
+        const double dN13_XZ2 = -C2*dNo22_XZ2 - S2*dNo21_XZ2;
+        const double dN13_YZ2 = C2*U212 - S2*dNo21_YZ2;
+        const double dN13_ZZR2 = -S2*t1 + t89;
+        const double dN13_XXR3 = -C2*t11 - S2*dN21_XXR3;
+        const double dN13_XYR3 = C2*dNo33_XYR3 - S2*dN21_XYR3;
+        const double dN13_XZ3 = C2*dNo33_XZ3 - S2*dN21_XZ3;
+        const double dN13_YZ3 = C2*dNo33_YZ3 - S2*dN21_YZ3;
+        const double dN13_ZZR3 = C2*WP33 - S2*dN21_ZZR3;
+        const double dN13_MXR3 = C2*VP32 - S2*dN21_MXR3;
+        const double dN13_MYR3 = -C2*VP31 - S2*dN21_MYR3;
+        const double dN13_XXR4 = C2*dN33_XXR4 - S2*dN21_XXR4;
+        const double dN13_XYR4 = C2*dN33_XYR4 - S2*dN21_XYR4;
+        const double dN13_XZ4 = C2*dN33_XZ4 - S2*dN21_XZ4;
+        const double dN13_YZ4 = C2*dN33_YZ4 - S2*dN21_YZ4;
+        const double dN13_ZZR4 = C2*dN33_ZZR4 - S2*dN21_ZZR4;
+        const double dN13_MXR4 = C2*dN33_MXR4 - S2*dN21_MXR4;
+        const double dN13_MYR4 = C2*dN33_MYR4 - S2*dN21_MYR4;
+        const double dN13_XXR5 = C2*dN33_XXR5 - S2*dN21_XXR5;
+        const double dN13_XY5 = C2*dN33_XY5 - S2*dN21_XY5;
+        const double dN13_XZ5 = C2*dN33_XZ5 - S2*dN21_XZ5;
+        const double dN13_YZ5 = C2*dN33_YZ5 - S2*dN21_YZ5;
+        const double dN13_ZZR5 = C2*dN33_ZZR5 - S2*dN21_ZZR5;
+        const double dN13_MX5 = C2*dN33_MX5 - S2*dN21_MX5;
+        const double dN13_MYR5 = C2*dN33_MYR5 - S2*dN21_MYR5;
+        const double dN13_XXR6 = C2*dN33_XXR6 - S2*dN21_XXR6;
+        const double dN13_XYR6 = C2*dN33_XYR6 - S2*dN21_XYR6;
+        const double dN13_XZ6 = C2*dN33_XZ6 - S2*dN21_XZ6;
+        const double dN13_YZ6 = C2*dN33_YZ6 - S2*dN21_YZ6;
+        const double dN13_ZZR6 = C2*dN33_ZZR6 - S2*dN21_ZZR6;
+        const double dN13_MXR6 = C2*dN33_MXR6 - S2*dN21_MXR6;
+        const double dN13_MYR6 = C2*dN33_MYR6 - S2*dN21_MYR6;
+        const double dN13_XXR7 = C2*dN33_XXR7 - S2*dN21_XXR7;
+        const double dN13_XY7 = C2*dN33_XY7 - S2*dN21_XY7;
+        const double dN13_XZ7 = C2*dN33_XZ7 - S2*dN21_XZ7;
+        const double dN13_YZ7 = C2*dN33_YZ7 - S2*dN21_YZ7;
+        const double dN13_ZZ7 = C2*dN33_ZZ7 - S2*dN21_ZZ7;
+        const double dN13_MX7 = C2*dN33_MX7 - S2*dN21_MX7;
+        const double dN13_MY7 = C2*dN33_MY7 - S2*dN21_MY7;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = qd_[0][l];
+        Phi_[2][l] = dN13_XXR2;
+        Phi_[3][l] = dN13_XY2;
+        Phi_[4][l] = dN13_XZ2;
+        Phi_[5][l] = dN13_YZ2;
+        Phi_[6][l] = dN13_ZZR2;
+        Phi_[7][l] = 0;
+        Phi_[8][l] = 0;
+        Phi_[9][l] = 0;
+        Phi_[10][l] = dN13_XXR3;
+        Phi_[11][l] = dN13_XYR3;
+        Phi_[12][l] = dN13_XZ3;
+        Phi_[13][l] = dN13_YZ3;
+        Phi_[14][l] = dN13_ZZR3;
+        Phi_[15][l] = dN13_MXR3;
+        Phi_[16][l] = dN13_MYR3;
+        Phi_[17][l] = 0;
+        Phi_[18][l] = dN13_XXR4;
+        Phi_[19][l] = dN13_XYR4;
+        Phi_[20][l] = dN13_XZ4;
+        Phi_[21][l] = dN13_YZ4;
+        Phi_[22][l] = dN13_ZZR4;
+        Phi_[23][l] = dN13_MXR4;
+        Phi_[24][l] = dN13_MYR4;
+        Phi_[25][l] = 0;
+        Phi_[26][l] = dN13_XXR5;
+        Phi_[27][l] = dN13_XY5;
+        Phi_[28][l] = dN13_XZ5;
+        Phi_[29][l] = dN13_YZ5;
+        Phi_[30][l] = dN13_ZZR5;
+        Phi_[31][l] = dN13_MX5;
+        Phi_[32][l] = dN13_MYR5;
+        Phi_[33][l] = 0;
+        Phi_[34][l] = dN13_XXR6;
+        Phi_[35][l] = dN13_XYR6;
+        Phi_[36][l] = dN13_XZ6;
+        Phi_[37][l] = dN13_YZ6;
+        Phi_[38][l] = dN13_ZZR6;
+        Phi_[39][l] = dN13_MXR6;
+        Phi_[40][l] = dN13_MYR6;
+        Phi_[41][l] = 0;
+        Phi_[42][l] = dN13_XXR7;
+        Phi_[43][l] = dN13_XY7;
+        Phi_[44][l] = dN13_XZ7;
+        Phi_[45][l] = dN13_YZ7;
+        Phi_[46][l] = dN13_ZZ7;
+        Phi_[47][l] = dN13_MX7;
+        Phi_[48][l] = dN13_MY7;
+        Phi_[49][l] = 0;
+        Phi_[50][l] = 0;
+        Phi_[51][l] = 0;
+        Phi_[52][l] = -t4;
+        Phi_[53][l] = dNo23_XY2;
+        Phi_[54][l] = dNo23_XZ2;
+        Phi_[55][l] = dNo23_YZ2;
+        Phi_[56][l] = qdd_[1][l];
+        Phi_[57][l] = VP22;
+        Phi_[58][l] = -VP21;
+        Phi_[59][l] = qd_[1][l];
+        Phi_[60][l] = dN23_XXR3;
+        Phi_[61][l] = dN23_XYR3;
+        Phi_[62][l] = dN23_XZ3;
+        Phi_[63][l] = dN23_YZ3;
+        Phi_[64][l] = dN23_ZZR3;
+        Phi_[65][l] = dN23_MXR3;
+        Phi_[66][l] = dN23_MYR3;
+        Phi_[67][l] = 0;
+        Phi_[68][l] = dN23_XXR4;
+        Phi_[69][l] = dN23_XYR4;
+        Phi_[70][l] = dN23_XZ4;
+        Phi_[71][l] = dN23_YZ4;
+        Phi_[72][l] = dN23_ZZR4;
+        Phi_[73][l] = dN23_MXR4;
+        Phi_[74][l] = dN23_MYR4;
+        Phi_[75][l] = 0;
+        Phi_[76][l] = dN23_XXR5;
+        Phi_[77][l] = dN23_XY5;
+        Phi_[78][l] = dN23_XZ5;
+        Phi_[79][l] = dN23_YZ5;
+        Phi_[80][l] = dN23_ZZR5;
+        Phi_[81][l] = dN23_MX5;
+        Phi_[82][l] = dN23_MYR5;
+        Phi_[83][l] = 0;
+        Phi_[84][l] = dN23_XXR6;
+        Phi_[85][l] = dN23_XYR6;
+        Phi_[86][l] = dN23_XZ6;
+        Phi_[87][l] = dN23_YZ6;
+        Phi_[88][l] = dN23_ZZR6;
+        Phi_[89][l] = dN23_MXR6;
+        Phi_[90][l] = dN23_MYR6;
+        Phi_[91][l] = 0;
+        Phi_[92][l] = dN23_XXR7;
+        Phi_[93][l] = dN23_XY7;
+        Phi_[94][l] = dN23_XZ7;
+        Phi_[95][l] = dN23_YZ7;
+        Phi_[96][l] = dN23_ZZ7;
+        Phi_[97][l] = dN23_MX7;
+        Phi_[98][l] = dN23_MY7;
+        Phi_[99][l] = 0;
+        Phi_[100][l] = 0;
+        Phi_[101][l] = 0;
+        Phi_[102][l] = 0;
+        Phi_[103][l] = 0;
+        Phi_[104][l] = 0;
+        Phi_[105][l] = 0;
+        Phi_[106][l] = 0;
+        Phi_[107][l] = 0;
+        Phi_[108][l] = 0;
+        Phi_[109][l] = 0;
+        Phi_[110][l] = -t11;
+        Phi_[111][l] = dNo33_XYR3;
+        Phi_[112][l] = dNo33_XZ3;
+        Phi_[113][l] = dNo33_YZ3;
+        Phi_[114][l] = WP33;
+        Phi_[115][l] = VP32;
+        Phi_[116][l] = -VP31;
+        Phi_[117][l] = qd_[2][l];
+        Phi_[118][l] = dN33_XXR4;
+        Phi_[119][l] = dN33_XYR4;
+        Phi_[120][l] = dN33_XZ4;
+        Phi_[121][l] = dN33_YZ4;
+        Phi_[122][l] = dN33_ZZR4;
+        Phi_[123][l] = dN33_MXR4;
+        Phi_[124][l] = dN33_MYR4;
+        Phi_[125][l] = 0;
+        Phi_[126][l] = dN33_XXR5;
+        Phi_[127][l] = dN33_XY5;
+        Phi_[128][l] = dN33_XZ5;
+        Phi_[129][l] = dN33_YZ5;
+        Phi_[130][l] = dN33_ZZR5;
+        Phi_[131][l] = dN33_MX5;
+        Phi_[132][l] = dN33_MYR5;
+        Phi_[133][l] = 0;
+        Phi_[134][l] = dN33_XXR6;
+        Phi_[135][l] = dN33_XYR6;
+        Phi_[136][l] = dN33_XZ6;
+        Phi_[137][l] = dN33_YZ6;
+        Phi_[138][l] = dN33_ZZR6;
+        Phi_[139][l] = dN33_MXR6;
+        Phi_[140][l] = dN33_MYR6;
+        Phi_[141][l] = 0;
+        Phi_[142][l] = dN33_XXR7;
+        Phi_[143][l] = dN33_XY7;
+        Phi_[144][l] = dN33_XZ7;
+        Phi_[145][l] = dN33_YZ7;
+        Phi_[146][l] = dN33_ZZ7;
+        Phi_[147][l] = dN33_MX7;
+        Phi_[148][l] = dN33_MY7;
+        Phi_[149][l] = 0;
+        Phi_[150][l] = 0;
+        Phi_[151][l] = 0;
+        Phi_[152][l] = 0;
+        Phi_[153][l] = 0;
+        Phi_[154][l] = 0;
+        Phi_[155][l] = 0;
+        Phi_[156][l] = 0;
+        Phi_[157][l] = 0;
+        Phi_[158][l] = 0;
+        Phi_[159][l] = 0;
+        Phi_[160][l] = 0;
+        Phi_[161][l] = 0;
+        Phi_[162][l] = 0;
+        Phi_[163][l] = 0;
+        Phi_[164][l] = 0;
+        Phi_[165][l] = 0;
+        Phi_[166][l] = 0;
+        Phi_[167][l] = 0;
+        Phi_[168][l] = -t21;
+        Phi_[169][l] = dNo43_XYR4;
+        Phi_[170][l] = dNo43_XZ4;
+        Phi_[171][l] = dNo43_YZ4;
+        Phi_[172][l] = WP43;
+        Phi_[173][l] = VP42;
+        Phi_[174][l] = -VP41;
+        Phi_[175][l] = qd_[3][l];
+        Phi_[176][l] = dN43_XXR5;
+        Phi_[177][l] = dN43_XY5;
+        Phi_[178][l] = dN43_XZ5;
+        Phi_[179][l] = dN43_YZ5;
+        Phi_[180][l] = dN43_ZZR5;
+        Phi_[181][l] = dN43_MX5;
+        Phi_[182][l] = dN43_MYR5;
+        Phi_[183][l] = 0;
+        Phi_[184][l] = dN43_XXR6;
+        Phi_[185][l] = dN43_XYR6;
+        Phi_[186][l] = dN43_XZ6;
+        Phi_[187][l] = dN43_YZ6;
+        Phi_[188][l] = dN43_ZZR6;
+        Phi_[189][l] = dN43_MXR6;
+        Phi_[190][l] = dN43_MYR6;
+        Phi_[191][l] = 0;
+        Phi_[192][l] = dN43_XXR7;
+        Phi_[193][l] = dN43_XY7;
+        Phi_[194][l] = dN43_XZ7;
+        Phi_[195][l] = dN43_YZ7;
+        Phi_[196][l] = dN43_ZZ7;
+        Phi_[197][l] = dN43_MX7;
+        Phi_[198][l] = dN43_MY7;
+        Phi_[199][l] = 0;
+        Phi_[200][l] = 0;
+        Phi_[201][l] = 0;
+        Phi_[202][l] = 0;
+        Phi_[203][l] = 0;
+        Phi_[204][l] = 0;
+        Phi_[205][l] = 0;
+        Phi_[206][l] = 0;
+        Phi_[207][l] = 0;
+        Phi_[208][l] = 0;
+        Phi_[209][l] = 0;
+        Phi_[210][l] = 0;
+        Phi_[211][l] = 0;
+        Phi_[212][l] = 0;
+        Phi_[213][l] = 0;
+        Phi_[214][l] = 0;
+        Phi_[215][l] = 0;
+        Phi_[216][l] = 0;
+        Phi_[217][l] = 0;
+        Phi_[218][l] = 0;
+        Phi_[219][l] = 0;
+        Phi_[220][l] = 0;
+        Phi_[221][l] = 0;
+        Phi_[222][l] = 0;
+        Phi_[223][l] = 0;
+        Phi_[224][l] = 0;
+        Phi_[225][l] = 0;
+        Phi_[226][l] = -t42;
+        Phi_[227][l] = dNo53_XY5;
+        Phi_[228][l] = dNo53_XZ5;
+        Phi_[229][l] = dNo53_YZ5;
+        Phi_[230][l] = WP53;
+        Phi_[231][l] = VP52;
+        Phi_[232][l] = -VP51;
+        Phi_[233][l] = qd_[4][l];
+        Phi_[234][l] = dN53_XXR6;
+        Phi_[235][l] = dN53_XYR6;
+        Phi_[236][l] = dN53_XZ6;
+        Phi_[237][l] = dN53_YZ6;
+        Phi_[238][l] = dN53_ZZR6;
+        Phi_[239][l] = -dN51_MYR6;
+        Phi_[240][l] = dN51_MXR6;
+        Phi_[241][l] = 0;
+        Phi_[242][l] = dN53_XXR7;
+        Phi_[243][l] = dN53_XY7;
+        Phi_[244][l] = dN53_XZ7;
+        Phi_[245][l] = dN53_YZ7;
+        Phi_[246][l] = dN53_ZZ7;
+        Phi_[247][l] = dN53_MX7;
+        Phi_[248][l] = dN53_MY7;
+        Phi_[249][l] = 0;
+        Phi_[250][l] = 0;
+        Phi_[251][l] = 0;
+        Phi_[252][l] = 0;
+        Phi_[253][l] = 0;
+        Phi_[254][l] = 0;
+        Phi_[255][l] = 0;
+        Phi_[256][l] = 0;
+        Phi_[257][l] = 0;
+        Phi_[258][l] = 0;
+        Phi_[259][l] = 0;
+        Phi_[260][l] = 0;
+        Phi_[261][l] = 0;
+        Phi_[262][l] = 0;
+        Phi_[263][l] = 0;
+        Phi_[264][l] = 0;
+        Phi_[265][l] = 0;
+        Phi_[266][l] = 0;
+        Phi_[267][l] = 0;
+        Phi_[268][l] = 0;
+        Phi_[269][l] = 0;
+        Phi_[270][l] = 0;
+        Phi_[271][l] = 0;
+        Phi_[272][l] = 0;
+        Phi_[273][l] = 0;
+        Phi_[274][l] = 0;
+        Phi_[275][l] = 0;
+        Phi_[276][l] = 0;
+        Phi_[277][l] = 0;
+        Phi_[278][l] = 0;
+        Phi_[279][l] = 0;
+        Phi_[280][l] = 0;
+        Phi_[281][l] = 0;
+        Phi_[282][l] = 0;
+        Phi_[283][l] = 0;
+        Phi_[284][l] = -t32;
+        Phi_[285][l] = dNo63_XYR6;
+        Phi_[286][l] = dNo63_XZ6;
+        Phi_[287][l] = dNo63_YZ6;
+        Phi_[288][l] = WP63;
+        Phi_[289][l] = VP62;
+        Phi_[290][l] = -VP61;
+        Phi_[291][l] = qd_[5][l];
+        Phi_[292][l] = dN63_XXR7;
+        Phi_[293][l] = dN63_XY7;
+        Phi_[294][l] = dN63_XZ7;
+        Phi_[295][l] = dN63_YZ7;
+        Phi_[296][l] = dN63_ZZ7;
+        Phi_[297][l] = dN63_MX7;
+        Phi_[298][l] = dN63_MY7;
+        Phi_[299][l] = 0;
+        Phi_[300][l] = 0;
+        Phi_[301][l] = 0;
+        Phi_[302][l] = 0;
+        Phi_[303][l] = 0;
+        Phi_[304][l] = 0;
+        Phi_[305][l] = 0;
+        Phi_[306][l] = 0;
+        Phi_[307][l] = 0;
+        Phi_[308][l] = 0;
+        Phi_[309][l] = 0;
+        Phi_[310][l] = 0;
+        Phi_[311][l] = 0;
+        Phi_[312][l] = 0;
+        Phi_[313][l] = 0;
+        Phi_[314][l] = 0;
+        Phi_[315][l] = 0;
+        Phi_[316][l] = 0;
+        Phi_[317][l] = 0;
+        Phi_[318][l] = 0;
+        Phi_[319][l] = 0;
+        Phi_[320][l] = 0;
+        Phi_[321][l] = 0;
+        Phi_[322][l] = 0;
+        Phi_[323][l] = 0;
+        Phi_[324][l] = 0;
+        Phi_[325][l] = 0;
+        Phi_[326][l] = 0;
+        Phi_[327][l] = 0;
+        Phi_[328][l] = 0;
+        Phi_[329][l] = 0;
+        Phi_[330][l] = 0;
+        Phi_[331][l] = 0;
+        Phi_[332][l] = 0;
+        Phi_[333][l] = 0;
+        Phi_[334][l] = 0;
+        Phi_[335][l] = 0;
+        Phi_[336][l] = 0;
+        Phi_[337][l] = 0;
+        Phi_[338][l] = 0;
+        Phi_[339][l] = 0;
+        Phi_[340][l] = 0;
+        Phi_[341][l] = 0;
+        Phi_[342][l] = -t50;
+        Phi_[343][l] = dNo73_XY7;
+        Phi_[344][l] = dNo73_XZ7;
+        Phi_[345][l] = dNo73_YZ7;
+        Phi_[346][l] = WP73;
+        Phi_[347][l] = VP72;
+        Phi_[348][l] = -VP71;
+        Phi_[349][l] = qd_[6][l];
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 350; ++j)
+            Phi[350 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void panda_regressor_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_regressor_lanes(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, Phi + (long)k * 350))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_regressor(q + (long)i * 7, qd + (long)i * 7, qdd + (long)i * 7, Phi + (long)i * 350);
+#endif
+    for (; k < count; ++k)
         panda_regressor(q + (long)k * 7, qd + (long)k * 7, qdd + (long)k * 7, Phi + (long)k * 350);
 }
 
@@ -4790,10 +9803,56 @@ void panda_igm_pose(const double T[16], double U[16])
     U[15] = 1;
 }
 
+#if PANDA_VECTOR_BATCH
+/* panda_igm_pose on the PANDA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by panda_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PANDA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int panda_igm_pose_lanes(const double *PANDA_RESTRICT T, double *PANDA_RESTRICT U)
+{
+    double T_[16][PANDA_LANES];
+    double U_[16][PANDA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T_[j][l] = T[16 * l + j];
+    for (int l = 0; l < PANDA_LANES; ++l) {
+        U_[0][l] = -0.7071067811865476*T_[0][l] - 0.7071067811865475*T_[1][l];
+        U_[1][l] = 0.7071067811865475*T_[0][l] - 0.7071067811865476*T_[1][l];
+        U_[2][l] = -T_[2][l];
+        U_[3][l] = 0.2104*T_[2][l] - T_[3][l];
+        U_[4][l] = -0.7071067811865476*T_[4][l] - 0.7071067811865475*T_[5][l];
+        U_[5][l] = 0.7071067811865475*T_[4][l] - 0.7071067811865476*T_[5][l];
+        U_[6][l] = -T_[6][l];
+        U_[7][l] = 0.2104*T_[6][l] - T_[7][l];
+        U_[8][l] = 0.7071067811865476*T_[8][l] + 0.7071067811865475*T_[9][l];
+        U_[9][l] = -0.7071067811865475*T_[8][l] + 0.7071067811865476*T_[9][l];
+        U_[10][l] = T_[10][l];
+        U_[11][l] = -0.2104*T_[10][l] + T_[11][l] - 0.333;
+        U_[12][l] = 0;
+        U_[13][l] = 0;
+        U_[14][l] = 0;
+        U_[15][l] = 1;
+    }
+    for (int l = 0; l < PANDA_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            U[16 * l + j] = U_[j][l];
+    return bad_;
+}
+#endif
+
 /* panda_igm_pose on count states, one after the other (row k of T and of the outputs at k times their size). */
 void panda_igm_pose_batch(int count, const double *PANDA_RESTRICT T, double *PANDA_RESTRICT U)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PANDA_VECTOR_BATCH
+    for (; k + PANDA_LANES <= count; k += PANDA_LANES)
+        if (panda_igm_pose_lanes(T + (long)k * 16, U + (long)k * 16))
+            for (int i = k; i < k + PANDA_LANES; ++i)
+                panda_igm_pose(T + (long)i * 16, U + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         panda_igm_pose(T + (long)k * 16, U + (long)k * 16);
 }
 

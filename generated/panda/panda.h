@@ -19,6 +19,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of panda.c (all off by default, which is plain C99 calling libm):
+ *   -DPANDA_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DPANDA_VECTOR_BATCH=1  the _batch functions evaluate PANDA_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          PANDA_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef PANDA_H
 #define PANDA_H
@@ -124,7 +134,7 @@ extern "C" {
  */
 void panda_dgm(const double q[7], double T[16]);
 /** panda_dgm_batch: panda_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_dgm gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_dgm gives (see the build options above). */
 void panda_dgm_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT T);
 
 /**
@@ -137,7 +147,7 @@ void panda_dgm_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RE
  */
 void panda_transforms(const double q[7], double T[112]);
 /** panda_transforms_batch: panda_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_transforms gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_transforms gives (see the build options above). */
 void panda_transforms_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT T);
 
 /**
@@ -150,7 +160,7 @@ void panda_transforms_batch(int count, const double *PANDA_RESTRICT q, double *P
  */
 void panda_jacobian(const double q[7], double J[42]);
 /** panda_jacobian_batch: panda_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_jacobian gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_jacobian gives (see the build options above). */
 void panda_jacobian_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT J);
 
 /**
@@ -163,7 +173,7 @@ void panda_jacobian_batch(int count, const double *PANDA_RESTRICT q, double *PAN
  */
 void panda_jacobian_tool(const double q[7], double J[42]);
 /** panda_jacobian_tool_batch: panda_jacobian_tool on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_jacobian_tool gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_jacobian_tool gives (see the build options above). */
 void panda_jacobian_tool_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT J);
 
 /**
@@ -177,7 +187,7 @@ void panda_jacobian_tool_batch(int count, const double *PANDA_RESTRICT q, double
  */
 void panda_velocity(const double q[7], const double qd[7], double V[6]);
 /** panda_velocity_batch: panda_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_velocity gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_velocity gives (see the build options above). */
 void panda_velocity_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT V);
 
 /**
@@ -191,7 +201,7 @@ void panda_velocity_batch(int count, const double *PANDA_RESTRICT q, const doubl
  */
 void panda_jdot_qdot(const double q[7], const double qd[7], double Jdqd[6]);
 /** panda_jdot_qdot_batch: panda_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_jdot_qdot gives (see the build options above). */
 void panda_jdot_qdot_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT Jdqd);
 
 /**
@@ -206,7 +216,7 @@ void panda_jdot_qdot_batch(int count, const double *PANDA_RESTRICT q, const doub
  */
 void panda_acceleration(const double q[7], const double qd[7], const double qdd[7], double A[6]);
 /** panda_acceleration_batch: panda_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_acceleration gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_acceleration gives (see the build options above). */
 void panda_acceleration_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT A);
 
 /**
@@ -221,7 +231,7 @@ void panda_acceleration_batch(int count, const double *PANDA_RESTRICT q, const d
  */
 void panda_idm(const double q[7], const double qd[7], const double qdd[7], double tau[7]);
 /** panda_idm_batch: panda_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_idm gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_idm gives (see the build options above). */
 void panda_idm_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT tau);
 
 /**
@@ -236,7 +246,7 @@ void panda_idm_batch(int count, const double *PANDA_RESTRICT q, const double *PA
  */
 void panda_idm_standard(const double q[7], const double qd[7], const double qdd[7], double tau[7]);
 /** panda_idm_standard_batch: panda_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_idm_standard gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_idm_standard gives (see the build options above). */
 void panda_idm_standard_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT tau);
 
 /**
@@ -252,7 +262,7 @@ void panda_idm_standard_batch(int count, const double *PANDA_RESTRICT q, const d
  */
 void panda_idm_wrench(const double q[7], const double qd[7], const double qdd[7], const double fe[6], double tau[7]);
 /** panda_idm_wrench_batch: panda_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what panda_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what panda_idm_wrench gives (see the build options above). */
 void panda_idm_wrench_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, const double *PANDA_RESTRICT fe, double *PANDA_RESTRICT tau);
 
 /**
@@ -265,7 +275,7 @@ void panda_idm_wrench_batch(int count, const double *PANDA_RESTRICT q, const dou
  */
 void panda_inertia(const double q[7], double A[49]);
 /** panda_inertia_batch: panda_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_inertia gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_inertia gives (see the build options above). */
 void panda_inertia_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT A);
 
 /**
@@ -278,7 +288,7 @@ void panda_inertia_batch(int count, const double *PANDA_RESTRICT q, double *PAND
  */
 void panda_gravity(const double q[7], double Q[7]);
 /** panda_gravity_batch: panda_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_gravity gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_gravity gives (see the build options above). */
 void panda_gravity_batch(int count, const double *PANDA_RESTRICT q, double *PANDA_RESTRICT Q);
 
 /**
@@ -292,7 +302,7 @@ void panda_gravity_batch(int count, const double *PANDA_RESTRICT q, double *PAND
  */
 void panda_coriolis(const double q[7], const double qd[7], double C[49]);
 /** panda_coriolis_batch: panda_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_coriolis gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_coriolis gives (see the build options above). */
 void panda_coriolis_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT C);
 
 /**
@@ -306,7 +316,7 @@ void panda_coriolis_batch(int count, const double *PANDA_RESTRICT q, const doubl
  */
 void panda_h(const double q[7], const double qd[7], double H[7]);
 /** panda_h_batch: panda_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_h gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_h gives (see the build options above). */
 void panda_h_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, double *PANDA_RESTRICT H);
 
 /**
@@ -324,7 +334,7 @@ void panda_h_batch(int count, const double *PANDA_RESTRICT q, const double *PAND
 int panda_ddm(const double q[7], const double qd[7], const double tau[7], double qdd[7]);
 /** panda_ddm_batch: panda_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 7, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what panda_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what panda_ddm gives (see the build options above). */
 int panda_ddm_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT tau, double *PANDA_RESTRICT qdd);
 
 /**
@@ -339,7 +349,7 @@ int panda_ddm_batch(int count, const double *PANDA_RESTRICT q, const double *PAN
  */
 void panda_regressor(const double q[7], const double qd[7], const double qdd[7], double Phi[350]);
 /** panda_regressor_batch: panda_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_regressor gives. */
+ * every output is at k times its size (q + k * 7, ...); parameters are shared. Each state gives exactly what panda_regressor gives (see the build options above). */
 void panda_regressor_batch(int count, const double *PANDA_RESTRICT q, const double *PANDA_RESTRICT qd, const double *PANDA_RESTRICT qdd, double *PANDA_RESTRICT Phi);
 
 /**
@@ -352,7 +362,7 @@ void panda_regressor_batch(int count, const double *PANDA_RESTRICT q, const doub
  */
 void panda_igm_pose(const double T[16], double U[16]);
 /** panda_igm_pose_batch: panda_igm_pose on count states in one call. Row k of T and of
- * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what panda_igm_pose gives. */
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what panda_igm_pose gives (see the build options above). */
 void panda_igm_pose_batch(int count, const double *PANDA_RESTRICT T, double *PANDA_RESTRICT U);
 
 /**

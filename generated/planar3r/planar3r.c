@@ -6,13 +6,77 @@
 #ifndef PLANAR3R_VECTOR_TRIG
 #define PLANAR3R_VECTOR_TRIG 0
 #endif
+#ifndef PLANAR3R_VECTOR_BATCH
+#define PLANAR3R_VECTOR_BATCH 0
+#endif
+#if PLANAR3R_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef PLANAR3R_LANES
+#define PLANAR3R_LANES 8
+#endif
+#endif
+#if PLANAR3R_VECTOR_TRIG || PLANAR3R_VECTOR_BATCH
+#if defined(__GNUC__)
+#define PLANAR3R_INLINE static inline __attribute__((always_inline))
+#else
+#define PLANAR3R_INLINE static inline
+#endif
+typedef struct { double s, c; } planar3r_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+PLANAR3R_INLINE planar3r_sc planar3r_sincos1(double x)
+{
+    planar3r_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
+#if PLANAR3R_VECTOR_TRIG
+/* One cosine by the kernel (cos beyond |x| = 1000 or for a non-finite angle). */
+PLANAR3R_INLINE double planar3r_cos1(double x)
+{
+    return fabs(x) <= 1000.0 ? planar3r_sincos1(x).c : cos(x);
+}
+/* One sine by the kernel (sin beyond |x| = 1000 or for a non-finite angle). */
+PLANAR3R_INLINE double planar3r_sin1(double x)
+{
+    return fabs(x) <= 1000.0 ? planar3r_sincos1(x).s : sin(x);
+}
+#endif
 #if PLANAR3R_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DPLANAR3R_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void planar3r_sincos(int n, const double *PLANAR3R_RESTRICT x,
                            double *PLANAR3R_RESTRICT s, double *PLANAR3R_RESTRICT c)
 {
@@ -27,32 +91,9 @@ static void planar3r_sincos(int n, const double *PLANAR3R_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const planar3r_sc v = planar3r_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -71,11 +112,27 @@ void planar3r_dgm(const double q[3], const double geom[3], double T[16])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[0] + q[1];
+    #if PLANAR3R_VECTOR_TRIG
+    const double S12 = planar3r_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if PLANAR3R_VECTOR_TRIG
+    const double C12 = planar3r_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double t2 = q[2] + t1;
+    #if PLANAR3R_VECTOR_TRIG
+    const double S123 = planar3r_sin1(t2);
+    #else
     const double S123 = sin(t2);
+    #endif
+    #if PLANAR3R_VECTOR_TRIG
+    const double C123 = planar3r_cos1(t2);
+    #else
     const double C123 = cos(t2);
+    #endif
     const double Px03 = C1*geom[0] + C12*geom[1];
     const double Py03 = geom[0]*S1 + geom[1]*S12;
     const double Px03E = C123*geom[2] + Px03;
@@ -98,10 +155,77 @@ void planar3r_dgm(const double q[3], const double geom[3], double T[16])
     T[15] = 1;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_dgm on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_dgm_lanes(const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT T)
+{
+    double q_[3][PLANAR3R_LANES];
+    double T_[16][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[0][l] + q_[1][l];
+        const double TRA1_ = t1;
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S12 = TR1_.s;
+        const double C12 = TR1_.c;
+        const double t2 = q_[2][l] + t1;
+        const double TRA2_ = t2;
+        const planar3r_sc TR2_ = planar3r_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S123 = TR2_.s;
+        const double C123 = TR2_.c;
+        const double Px03 = C1*geom[0] + C12*geom[1];
+        const double Py03 = geom[0]*S1 + geom[1]*S12;
+        const double Px03E = C123*geom[2] + Px03;
+        const double Py03E = geom[2]*S123 + Py03;
+        T_[0][l] = C123;
+        T_[1][l] = -S123;
+        T_[2][l] = 0;
+        T_[3][l] = Px03E;
+        T_[4][l] = S123;
+        T_[5][l] = C123;
+        T_[6][l] = 0;
+        T_[7][l] = Py03E;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void planar3r_dgm_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_dgm_lanes(q + (long)k * 3, geom, T + (long)k * 16))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_dgm(q + (long)i * 3, geom, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         planar3r_dgm(q + (long)k * 3, geom, T + (long)k * 16);
 }
 
@@ -119,13 +243,29 @@ void planar3r_transforms(const double q[3], const double geom[3], double T[48])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[0] + q[1];
+    #if PLANAR3R_VECTOR_TRIG
+    const double S12 = planar3r_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if PLANAR3R_VECTOR_TRIG
+    const double C12 = planar3r_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double t2 = C1*geom[0];
     const double t3 = geom[0]*S1;
     const double t4 = q[2] + t1;
+    #if PLANAR3R_VECTOR_TRIG
+    const double S123 = planar3r_sin1(t4);
+    #else
     const double S123 = sin(t4);
+    #endif
+    #if PLANAR3R_VECTOR_TRIG
+    const double C123 = planar3r_cos1(t4);
+    #else
     const double C123 = cos(t4);
+    #endif
     const double Px03 = C12*geom[1] + t2;
     const double Py03 = geom[1]*S12 + t3;
     T[0] = C1;
@@ -178,10 +318,109 @@ void planar3r_transforms(const double q[3], const double geom[3], double T[48])
     T[47] = 1;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_transforms on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_transforms_lanes(const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT T)
+{
+    double q_[3][PLANAR3R_LANES];
+    double T_[48][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[0][l] + q_[1][l];
+        const double TRA1_ = t1;
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S12 = TR1_.s;
+        const double C12 = TR1_.c;
+        const double t2 = C1*geom[0];
+        const double t3 = geom[0]*S1;
+        const double t4 = q_[2][l] + t1;
+        const double TRA2_ = t4;
+        const planar3r_sc TR2_ = planar3r_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S123 = TR2_.s;
+        const double C123 = TR2_.c;
+        const double Px03 = C12*geom[1] + t2;
+        const double Py03 = geom[1]*S12 + t3;
+        T_[0][l] = C1;
+        T_[1][l] = -S1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = S1;
+        T_[5][l] = C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = C12;
+        T_[17][l] = -S12;
+        T_[18][l] = 0;
+        T_[19][l] = t2;
+        T_[20][l] = S12;
+        T_[21][l] = C12;
+        T_[22][l] = 0;
+        T_[23][l] = t3;
+        T_[24][l] = 0;
+        T_[25][l] = 0;
+        T_[26][l] = 1;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = C123;
+        T_[33][l] = -S123;
+        T_[34][l] = 0;
+        T_[35][l] = Px03;
+        T_[36][l] = S123;
+        T_[37][l] = C123;
+        T_[38][l] = 0;
+        T_[39][l] = Py03;
+        T_[40][l] = 0;
+        T_[41][l] = 0;
+        T_[42][l] = 1;
+        T_[43][l] = 0;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 48; ++j)
+            T[48 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void planar3r_transforms_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_transforms_lanes(q + (long)k * 3, geom, T + (long)k * 48))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_transforms(q + (long)i * 3, geom, T + (long)i * 48);
+#endif
+    for (; k < count; ++k)
         planar3r_transforms(q + (long)k * 3, geom, T + (long)k * 48);
 }
 
@@ -202,8 +441,16 @@ void planar3r_jacobian(const double q[3], const double geom[3], double J[18])
     const double Px21 = -C2*geom[0];
     const double Py21 = geom[0]*S2;
     const double Jp21 = geom[1] - Px21;
+    #if PLANAR3R_VECTOR_TRIG
+    const double S12 = planar3r_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if PLANAR3R_VECTOR_TRIG
+    const double C12 = planar3r_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double J11 = C12*Py21 - Jp21*S12;
     const double J12 = -geom[1]*S12;
     const double J21 = C12*Jp21 + Py21*S12;
@@ -228,10 +475,76 @@ void planar3r_jacobian(const double q[3], const double geom[3], double J[18])
     J[17] = 1;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_jacobian on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_jacobian_lanes(const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT J)
+{
+    double q_[3][PLANAR3R_LANES];
+    double J_[18][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double t1 = q_[0][l] + q_[1][l];
+        const double Px21 = -C2*geom[0];
+        const double Py21 = geom[0]*S2;
+        const double Jp21 = geom[1] - Px21;
+        const double TRA1_ = t1;
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S12 = TR1_.s;
+        const double C12 = TR1_.c;
+        const double J11 = C12*Py21 - Jp21*S12;
+        const double J12 = -geom[1]*S12;
+        const double J21 = C12*Jp21 + Py21*S12;
+        const double J22 = C12*geom[1];
+        J_[0][l] = J11;
+        J_[1][l] = J12;
+        J_[2][l] = 0;
+        J_[3][l] = J21;
+        J_[4][l] = J22;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 1;
+        J_[16][l] = 1;
+        J_[17][l] = 1;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 18; ++j)
+            J[18 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void planar3r_jacobian_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_jacobian_lanes(q + (long)k * 3, geom, J + (long)k * 18))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_jacobian(q + (long)i * 3, geom, J + (long)i * 18);
+#endif
+    for (; k < count; ++k)
         planar3r_jacobian(q + (long)k * 3, geom, J + (long)k * 18);
 }
 
@@ -256,11 +569,27 @@ void planar3r_jacobian_tool(const double q[3], const double geom[3], double J[18
     const double t1 = q[0] + q[1];
     const double Px13 = C2*geom[1] + geom[0];
     const double Py13 = geom[1]*S2;
+    #if PLANAR3R_VECTOR_TRIG
+    const double S12 = planar3r_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if PLANAR3R_VECTOR_TRIG
+    const double C12 = planar3r_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double t2 = q[2] + t1;
+    #if PLANAR3R_VECTOR_TRIG
+    const double S123 = planar3r_sin1(t2);
+    #else
     const double S123 = sin(t2);
+    #endif
+    #if PLANAR3R_VECTOR_TRIG
+    const double C123 = planar3r_cos1(t2);
+    #else
     const double C123 = cos(t2);
+    #endif
     const double Jn11 = -C1*Py13 - Px13*S1;
     const double Jn12 = -geom[1]*S12;
     const double Jn21 = C1*Px13 - Py13*S1;
@@ -287,10 +616,88 @@ void planar3r_jacobian_tool(const double q[3], const double geom[3], double J[18
     J[17] = 1;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_jacobian_tool on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_jacobian_tool_lanes(const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT J)
+{
+    double q_[3][PLANAR3R_LANES];
+    double J_[18][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t1 = q_[0][l] + q_[1][l];
+        const double Px13 = C2*geom[1] + geom[0];
+        const double Py13 = geom[1]*S2;
+        const double TRA2_ = t1;
+        const planar3r_sc TR2_ = planar3r_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S12 = TR2_.s;
+        const double C12 = TR2_.c;
+        const double t2 = q_[2][l] + t1;
+        const double TRA3_ = t2;
+        const planar3r_sc TR3_ = planar3r_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S123 = TR3_.s;
+        const double C123 = TR3_.c;
+        const double Jn11 = -C1*Py13 - Px13*S1;
+        const double Jn12 = -geom[1]*S12;
+        const double Jn21 = C1*Px13 - Py13*S1;
+        const double Jn22 = C12*geom[1];
+        const double t3 = -geom[2]*S123;
+        const double t4 = C123*geom[2];
+        J_[0][l] = Jn11 + t3;
+        J_[1][l] = Jn12 + t3;
+        J_[2][l] = t3;
+        J_[3][l] = Jn21 + t4;
+        J_[4][l] = Jn22 + t4;
+        J_[5][l] = t4;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 1;
+        J_[16][l] = 1;
+        J_[17][l] = 1;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 18; ++j)
+            J[18 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_jacobian_tool on count states, one after the other (row k of q and of the outputs at k times their size). */
 void planar3r_jacobian_tool_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_jacobian_tool_lanes(q + (long)k * 3, geom, J + (long)k * 18))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_jacobian_tool(q + (long)i * 3, geom, J + (long)i * 18);
+#endif
+    for (; k < count; ++k)
         planar3r_jacobian_tool(q + (long)k * 3, geom, J + (long)k * 18);
 }
 
@@ -311,8 +718,16 @@ void planar3r_velocity(const double q[3], const double qd[3], const double geom[
     const double Px21 = -C2*geom[0];
     const double Py21 = geom[0]*S2;
     const double Jp21 = geom[1] - Px21;
+    #if PLANAR3R_VECTOR_TRIG
+    const double S12 = planar3r_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if PLANAR3R_VECTOR_TRIG
+    const double C12 = planar3r_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double t2 = Py21*qd[0];
     const double t3 = Jp21*qd[0] + geom[1]*qd[1];
     V[0] = C12*t2 - S12*t3;
@@ -323,10 +738,66 @@ void planar3r_velocity(const double q[3], const double qd[3], const double geom[
     V[5] = qd[0] + qd[1] + qd[2];
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_velocity on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_velocity_lanes(const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], double *PLANAR3R_RESTRICT V)
+{
+    double q_[3][PLANAR3R_LANES];
+    double qd_[3][PLANAR3R_LANES];
+    double V_[6][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double t1 = q_[0][l] + q_[1][l];
+        const double Px21 = -C2*geom[0];
+        const double Py21 = geom[0]*S2;
+        const double Jp21 = geom[1] - Px21;
+        const double TRA1_ = t1;
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S12 = TR1_.s;
+        const double C12 = TR1_.c;
+        const double t2 = Py21*qd_[0][l];
+        const double t3 = Jp21*qd_[0][l] + geom[1]*qd_[1][l];
+        V_[0][l] = C12*t2 - S12*t3;
+        V_[1][l] = C12*t3 + S12*t2;
+        V_[2][l] = 0;
+        V_[3][l] = 0;
+        V_[4][l] = 0;
+        V_[5][l] = qd_[0][l] + qd_[1][l] + qd_[2][l];
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void planar3r_velocity_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], double *PLANAR3R_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_velocity_lanes(q + (long)k * 3, qd + (long)k * 3, geom, V + (long)k * 6))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_velocity(q + (long)i * 3, qd + (long)i * 3, geom, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         planar3r_velocity(q + (long)k * 3, qd + (long)k * 3, geom, V + (long)k * 6);
 }
 
@@ -358,8 +829,16 @@ void planar3r_jdot_qdot(const double q[3], const double qd[3], const double geom
     const double t2 = -DV233*geom[1] + VP21;
     const double VP31 = C3*t2 + S3*VP22;
     const double VP32 = C3*VP22 - S3*t2;
+    #if PLANAR3R_VECTOR_TRIG
+    const double S123 = planar3r_sin1(t3);
+    #else
     const double S123 = sin(t3);
+    #endif
+    #if PLANAR3R_VECTOR_TRIG
+    const double C123 = planar3r_cos1(t3);
+    #else
     const double C123 = cos(t3);
+    #endif
     Jdqd[0] = C123*VP31 - S123*VP32;
     Jdqd[1] = C123*VP32 + S123*VP31;
     Jdqd[2] = 0;
@@ -368,10 +847,75 @@ void planar3r_jdot_qdot(const double q[3], const double qd[3], const double geom
     Jdqd[5] = 0;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_jdot_qdot on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_jdot_qdot_lanes(const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], double *PLANAR3R_RESTRICT Jdqd)
+{
+    double q_[3][PLANAR3R_LANES];
+    double qd_[3][PLANAR3R_LANES];
+    double Jdqd_[6][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double t3 = q_[0][l] + q_[1][l] + q_[2][l];
+        const double t1 = DV133*geom[0];
+        const double VP21 = -C2*t1;
+        const double VP22 = S2*t1;
+        const double DV233 = W23*W23;
+        const double t2 = -DV233*geom[1] + VP21;
+        const double VP31 = C3*t2 + S3*VP22;
+        const double VP32 = C3*VP22 - S3*t2;
+        const double TRA2_ = t3;
+        const planar3r_sc TR2_ = planar3r_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S123 = TR2_.s;
+        const double C123 = TR2_.c;
+        Jdqd_[0][l] = C123*VP31 - S123*VP32;
+        Jdqd_[1][l] = C123*VP32 + S123*VP31;
+        Jdqd_[2][l] = 0;
+        Jdqd_[3][l] = 0;
+        Jdqd_[4][l] = 0;
+        Jdqd_[5][l] = 0;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void planar3r_jdot_qdot_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], double *PLANAR3R_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_jdot_qdot_lanes(q + (long)k * 3, qd + (long)k * 3, geom, Jdqd + (long)k * 6))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_jdot_qdot(q + (long)i * 3, qd + (long)i * 3, geom, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         planar3r_jdot_qdot(q + (long)k * 3, qd + (long)k * 3, geom, Jdqd + (long)k * 6);
 }
 
@@ -406,8 +950,16 @@ void planar3r_acceleration(const double q[3], const double qd[3], const double q
     const double t3 = -DV233*geom[1] + VP21;
     const double VP31 = C3*t3 + S3*t2;
     const double VP32 = C3*t2 - S3*t3;
+    #if PLANAR3R_VECTOR_TRIG
+    const double S123 = planar3r_sin1(t4);
+    #else
     const double S123 = sin(t4);
+    #endif
+    #if PLANAR3R_VECTOR_TRIG
+    const double C123 = planar3r_cos1(t4);
+    #else
     const double C123 = cos(t4);
+    #endif
     A[0] = C123*VP31 - S123*VP32;
     A[1] = C123*VP32 + S123*VP31;
     A[2] = 0;
@@ -416,10 +968,82 @@ void planar3r_acceleration(const double q[3], const double qd[3], const double q
     A[5] = WP33;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_acceleration on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_acceleration_lanes(const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], double *PLANAR3R_RESTRICT A)
+{
+    double q_[3][PLANAR3R_LANES];
+    double qd_[3][PLANAR3R_LANES];
+    double qdd_[3][PLANAR3R_LANES];
+    double A_[6][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double t4 = q_[0][l] + q_[1][l] + q_[2][l];
+        const double t1 = DV133*geom[0];
+        const double VP21 = -C2*t1 + geom[0]*S2*qdd_[0][l];
+        const double VP22 = C2*geom[0]*qdd_[0][l] + S2*t1;
+        const double WP33 = WP23 + qdd_[2][l];
+        const double DV233 = W23*W23;
+        const double t2 = geom[1]*WP23 + VP22;
+        const double t3 = -DV233*geom[1] + VP21;
+        const double VP31 = C3*t3 + S3*t2;
+        const double VP32 = C3*t2 - S3*t3;
+        const double TRA2_ = t4;
+        const planar3r_sc TR2_ = planar3r_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S123 = TR2_.s;
+        const double C123 = TR2_.c;
+        A_[0][l] = C123*VP31 - S123*VP32;
+        A_[1][l] = C123*VP32 + S123*VP31;
+        A_[2][l] = 0;
+        A_[3][l] = 0;
+        A_[4][l] = 0;
+        A_[5][l] = WP33;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void planar3r_acceleration_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], double *PLANAR3R_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_acceleration_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, geom, A + (long)k * 6))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_acceleration(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, geom, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         planar3r_acceleration(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, geom, A + (long)k * 6);
 }
 
@@ -478,10 +1102,93 @@ void planar3r_idm(const double q[3], const double qd[3], const double qdd[3], co
     tau[2] = GAM3;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_idm on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_idm_lanes(const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT tau)
+{
+    (void)grav;
+    double q_[3][PLANAR3R_LANES];
+    double qd_[3][PLANAR3R_LANES];
+    double qdd_[3][PLANAR3R_LANES];
+    double tau_[3][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double t1 = DV133*geom[0];
+        const double VP21 = -C2*t1 + geom[0]*S2*qdd_[0][l];
+        const double VP22 = C2*geom[0]*qdd_[0][l] + S2*t1;
+        const double W33 = W23 + qd_[2][l];
+        const double WP33 = WP23 + qdd_[2][l];
+        const double DV233 = W23*W23;
+        const double t2 = geom[1]*WP23 + VP22;
+        const double t3 = -DV233*geom[1] + VP21;
+        const double VP31 = C3*t3 + S3*t2;
+        const double VP32 = C3*t2 - S3*t3;
+        const double F21 = -DV233*base[4] - base[5]*WP23;
+        const double F22 = -DV233*base[5] + base[4]*WP23;
+        const double No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3];
+        const double DV333 = W33*W33;
+        const double F31 = -DV333*base[10] - base[11]*WP33;
+        const double F32 = -DV333*base[11] + base[10]*WP33;
+        const double No33 = base[10]*VP32 - base[11]*VP31 + WP33*base[9];
+        const double FDI31 = C3*F31 - F32*S3;
+        const double FDI32 = C3*F32 + F31*S3;
+        const double E21 = F21 + FDI31;
+        const double E22 = F22 + FDI32;
+        const double N23 = FDI32*geom[1] + No23 + No33;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = FDI22*geom[0] + N23 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[7]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[8]*qd_[1][l] + base[6]*qdd_[1][l] + N23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + base[12]*qdd_[2][l] + No33;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau[3 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void planar3r_idm_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_idm_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, geom, base, grav, tau + (long)k * 3))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_idm(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, geom, base, grav, tau + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         planar3r_idm(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, geom, base, grav, tau + (long)k * 3);
 }
 
@@ -540,10 +1247,93 @@ void planar3r_idm_standard(const double q[3], const double qd[3], const double q
     tau[2] = GAM3;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_idm_standard on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_idm_standard_lanes(const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double std[39], const double grav[1], double *PLANAR3R_RESTRICT tau)
+{
+    (void)grav;
+    double q_[3][PLANAR3R_LANES];
+    double qd_[3][PLANAR3R_LANES];
+    double qdd_[3][PLANAR3R_LANES];
+    double tau_[3][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double No13 = std[5]*qdd_[0][l];
+        const double t1 = DV133*geom[0];
+        const double VP21 = -C2*t1 + geom[0]*S2*qdd_[0][l];
+        const double VP22 = C2*geom[0]*qdd_[0][l] + S2*t1;
+        const double W33 = W23 + qd_[2][l];
+        const double WP33 = WP23 + qdd_[2][l];
+        const double DV233 = W23*W23;
+        const double t2 = geom[1]*WP23 + VP22;
+        const double t3 = -DV233*geom[1] + VP21;
+        const double VP31 = C3*t3 + S3*t2;
+        const double VP32 = C3*t2 - S3*t3;
+        const double F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23;
+        const double F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23;
+        const double No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18];
+        const double DV333 = W33*W33;
+        const double F31 = -DV333*std[32] + std[35]*VP31 - std[33]*WP33;
+        const double F32 = -DV333*std[33] + std[35]*VP32 + std[32]*WP33;
+        const double No33 = std[32]*VP32 - std[33]*VP31 + WP33*std[31];
+        const double FDI31 = C3*F31 - F32*S3;
+        const double FDI32 = C3*F32 + F31*S3;
+        const double E21 = F21 + FDI31;
+        const double E22 = F22 + FDI32;
+        const double N23 = FDI32*geom[1] + No23 + No33;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = FDI22*geom[0] + N23 + No13;
+        const double GAM1 = std[11]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + std[12]*qd_[0][l] + std[10]*qdd_[0][l] + N13;
+        const double GAM2 = std[24]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + std[25]*qd_[1][l] + std[23]*qdd_[1][l] + N23;
+        const double GAM3 = std[37]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + std[38]*qd_[2][l] + std[36]*qdd_[2][l] + No33;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau[3 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void planar3r_idm_standard_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double std[39], const double grav[1], double *PLANAR3R_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_idm_standard_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, geom, std, grav, tau + (long)k * 3))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_idm_standard(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, geom, std, grav, tau + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         planar3r_idm_standard(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, geom, std, grav, tau + (long)k * 3);
 }
 
@@ -605,10 +1395,100 @@ void planar3r_idm_wrench(const double q[3], const double qd[3], const double qdd
     tau[2] = GAM3;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_idm_wrench on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_idm_wrench_lanes(const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double *PLANAR3R_RESTRICT fe, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT tau)
+{
+    (void)grav;
+    double q_[3][PLANAR3R_LANES];
+    double qd_[3][PLANAR3R_LANES];
+    double qdd_[3][PLANAR3R_LANES];
+    double fe_[6][PLANAR3R_LANES];
+    double tau_[3][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double t1 = DV133*geom[0];
+        const double VP21 = -C2*t1 + geom[0]*S2*qdd_[0][l];
+        const double VP22 = C2*geom[0]*qdd_[0][l] + S2*t1;
+        const double W33 = W23 + qd_[2][l];
+        const double WP33 = WP23 + qdd_[2][l];
+        const double DV233 = W23*W23;
+        const double t2 = geom[1]*WP23 + VP22;
+        const double t3 = -DV233*geom[1] + VP21;
+        const double VP31 = C3*t3 + S3*t2;
+        const double VP32 = C3*t2 - S3*t3;
+        const double F21 = -DV233*base[4] - base[5]*WP23;
+        const double F22 = -DV233*base[5] + base[4]*WP23;
+        const double No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3];
+        const double DV333 = W33*W33;
+        const double F31 = -DV333*base[10] - base[11]*WP33;
+        const double F32 = -DV333*base[11] + base[10]*WP33;
+        const double No33 = base[10]*VP32 - base[11]*VP31 + WP33*base[9];
+        const double E31 = F31 + fe_[0][l];
+        const double E32 = F32 + fe_[1][l];
+        const double N33 = fe_[5][l] + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double E21 = F21 + FDI31;
+        const double E22 = F22 + FDI32;
+        const double N23 = FDI32*geom[1] + N33 + No23;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = FDI22*geom[0] + N23 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[7]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[8]*qd_[1][l] + base[6]*qdd_[1][l] + N23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + base[12]*qdd_[2][l] + N33;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau[3 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void planar3r_idm_wrench_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double *PLANAR3R_RESTRICT fe, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_idm_wrench_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, geom, base, grav, tau + (long)k * 3))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_idm_wrench(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, fe + (long)i * 6, geom, base, grav, tau + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         planar3r_idm_wrench(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, geom, base, grav, tau + (long)k * 3);
 }
 
@@ -676,10 +1556,74 @@ void planar3r_inertia(const double q[3], const double geom[3], const double base
     A[8] = A33;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_inertia on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_inertia_lanes(const double *PLANAR3R_RESTRICT q, const double geom[3], const double base[15], double *PLANAR3R_RESTRICT A)
+{
+    double q_[3][PLANAR3R_LANES];
+    double A_[9][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[2][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S3 = TR0_.s;
+        const double C3 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double A33 = base[12] + base[9];
+        const double AS3X = C3*base[10] - base[11]*S3;
+        const double AS3Y = C3*base[11] + base[10]*S3;
+        const double t1 = AS3X*geom[1];
+        const double JC2ZZ = base[9] + base[3] + 2*t1;
+        const double MSC2X = AS3X + base[4];
+        const double MSC2Y = AS3Y + base[5];
+        const double AS2X = C2*MSC2X - MSC2Y*S2;
+        const double t2 = AS2X*geom[0];
+        const double JC1ZZ = JC2ZZ + base[0] + 2*t2;
+        const double AN21Z = JC2ZZ + t2;
+        const double AN32Z = base[9] + t1;
+        const double AF31Y = AS3X*C2 - AS3Y*S2;
+        const double AN31Z = AF31Y*geom[0] + AN32Z;
+        const double A22 = base[6] + JC2ZZ;
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = AN21Z;
+        A_[2][l] = AN31Z;
+        A_[3][l] = AN21Z;
+        A_[4][l] = A22;
+        A_[5][l] = AN32Z;
+        A_[6][l] = AN31Z;
+        A_[7][l] = AN32Z;
+        A_[8][l] = A33;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 9; ++j)
+            A[9 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void planar3r_inertia_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], const double base[15], double *PLANAR3R_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_inertia_lanes(q + (long)k * 3, geom, base, A + (long)k * 9))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_inertia(q + (long)i * 3, geom, base, A + (long)i * 9);
+#endif
+    for (; k < count; ++k)
         planar3r_inertia(q + (long)k * 3, geom, base, A + (long)k * 9);
 }
 
@@ -695,10 +1639,43 @@ void planar3r_gravity(const double q[3], const double geom[3], const double base
     Q[2] = 0;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_gravity on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_gravity_lanes(const double *PLANAR3R_RESTRICT q, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT Q)
+{
+    (void)q;
+    (void)geom;
+    (void)base;
+    (void)grav;
+    double Q_[3][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        Q_[0][l] = 0;
+        Q_[1][l] = 0;
+        Q_[2][l] = 0;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            Q[3 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void planar3r_gravity_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_gravity_lanes(q + (long)k * 3, geom, base, grav, Q + (long)k * 3))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_gravity(q + (long)i * 3, geom, base, grav, Q + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         planar3r_gravity(q + (long)k * 3, geom, base, grav, Q + (long)k * 3);
 }
 
@@ -762,10 +1739,94 @@ void planar3r_coriolis(const double q[3], const double qd[3], const double geom[
     C[8] = 0;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_coriolis on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_coriolis_lanes(const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], const double base[15], double *PLANAR3R_RESTRICT C)
+{
+    double q_[3][PLANAR3R_LANES];
+    double qd_[3][PLANAR3R_LANES];
+    double C_[9][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[2][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S3 = TR0_.s;
+        const double C3 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t5 = (0.5)*qd_[2][l];
+        const double t8 = (0.5)*qd_[0][l];
+        const double t10 = (0.5)*qd_[1][l];
+        const double AS3X = C3*base[10] - base[11]*S3;
+        const double AS3Y = C3*base[11] + base[10]*S3;
+        const double t1 = AS3Y*geom[1];
+        const double MSC2X = AS3X + base[4];
+        const double MSC2Y = AS3Y + base[5];
+        const double AS2Y = C2*MSC2Y + MSC2X*S2;
+        const double AF31X = -AS3X*S2 - AS3Y*C2;
+        const double dJC2YY_3 = -2*t1;
+        const double t2 = AS2Y*geom[0];
+        const double dJC1ZZ_2 = -2*t2;
+        const double t3 = AF31X*geom[0];
+        const double dJC1ZZ_3 = dJC2YY_3 + 2*t3;
+        const double dAN21Z_3 = dJC2YY_3 + t3;
+        const double dAN31Z_3 = -t1 + t3;
+        const double t4 = (0.5)*dJC1ZZ_2;
+        const double CC11 = dJC1ZZ_3*t5 + qd_[1][l]*t4;
+        const double t6 = qd_[0][l]*t4;
+        const double t7 = dAN21Z_3 + t3;
+        const double CC12 = -qd_[1][l]*t2 + t5*t7 + t6;
+        const double t9 = dJC1ZZ_3*t8;
+        const double CC13 = dAN31Z_3*qd_[2][l] + t10*t7 + t9;
+        const double t11 = dAN21Z_3 - t3;
+        const double CC21 = (0.5)*qd_[2][l]*t11 - t6;
+        const double CC22 = dJC2YY_3*t5;
+        const double t12 = dJC2YY_3*t10;
+        const double CC23 = -qd_[2][l]*t1 + t11*t8 + t12;
+        const double CC31 = -0.5*qd_[1][l]*t11 - t9;
+        const double CC32 = -0.5*qd_[0][l]*t11 - t12;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = CC13;
+        C_[3][l] = CC21;
+        C_[4][l] = CC22;
+        C_[5][l] = CC23;
+        C_[6][l] = CC31;
+        C_[7][l] = CC32;
+        C_[8][l] = 0;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 9; ++j)
+            C[9 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void planar3r_coriolis_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], const double base[15], double *PLANAR3R_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_coriolis_lanes(q + (long)k * 3, qd + (long)k * 3, geom, base, C + (long)k * 9))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_coriolis(q + (long)i * 3, qd + (long)i * 3, geom, base, C + (long)i * 9);
+#endif
+    for (; k < count; ++k)
         planar3r_coriolis(q + (long)k * 3, qd + (long)k * 3, geom, base, C + (long)k * 9);
 }
 
@@ -820,10 +1881,85 @@ void planar3r_h(const double q[3], const double qd[3], const double geom[3], con
     H[2] = GAM3;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_h on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_h_lanes(const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT H)
+{
+    (void)grav;
+    double q_[3][PLANAR3R_LANES];
+    double qd_[3][PLANAR3R_LANES];
+    double H_[3][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double t1 = DV133*geom[0];
+        const double VP21 = -C2*t1;
+        const double VP22 = S2*t1;
+        const double W33 = W23 + qd_[2][l];
+        const double DV233 = W23*W23;
+        const double t2 = -DV233*geom[1] + VP21;
+        const double VP31 = C3*t2 + S3*VP22;
+        const double VP32 = C3*VP22 - S3*t2;
+        const double F21 = -DV233*base[4];
+        const double F22 = -DV233*base[5];
+        const double No23 = base[4]*VP22 - base[5]*VP21;
+        const double DV333 = W33*W33;
+        const double F31 = -DV333*base[10];
+        const double F32 = -DV333*base[11];
+        const double No33 = base[10]*VP32 - base[11]*VP31;
+        const double FDI31 = C3*F31 - F32*S3;
+        const double FDI32 = C3*F32 + F31*S3;
+        const double E21 = F21 + FDI31;
+        const double E22 = F22 + FDI32;
+        const double N23 = FDI32*geom[1] + No23 + No33;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = FDI22*geom[0] + N23;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[7]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[8]*qd_[1][l] + N23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + No33;
+        H_[0][l] = GAM1;
+        H_[1][l] = GAM2;
+        H_[2][l] = GAM3;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            H[3 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void planar3r_h_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_h_lanes(q + (long)k * 3, qd + (long)k * 3, geom, base, grav, H + (long)k * 3))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_h(q + (long)i * 3, qd + (long)i * 3, geom, base, grav, H + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         planar3r_h(q + (long)k * 3, qd + (long)k * 3, geom, base, grav, H + (long)k * 3);
 }
 
@@ -913,11 +2049,123 @@ int planar3r_ddm(const double q[3], const double qd[3], const double tau[3], con
     return 0;
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_ddm on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_ddm_lanes(const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT tau, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT qdd)
+{
+    (void)grav;
+    double q_[3][PLANAR3R_LANES];
+    double qd_[3][PLANAR3R_LANES];
+    double tau_[3][PLANAR3R_LANES];
+    double qdd_[3][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau_[j][l] = tau[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double A33 = base[12] + base[9];
+        const double t1 = DV133*geom[0];
+        const double VP21 = -C2*t1;
+        const double VP22 = S2*t1;
+        const double W33 = W23 + qd_[2][l];
+        const double DV233 = W23*W23;
+        const double t2 = -DV233*geom[1] + VP21;
+        const double VP31 = C3*t2 + S3*VP22;
+        const double VP32 = C3*VP22 - S3*t2;
+        const double F21 = -DV233*base[4];
+        const double F22 = -DV233*base[5];
+        const double No23 = base[4]*VP22 - base[5]*VP21;
+        const double DV333 = W33*W33;
+        const double F31 = -DV333*base[10];
+        const double F32 = -DV333*base[11];
+        const double No33 = base[10]*VP32 - base[11]*VP31;
+        const double FDI31 = C3*F31 - F32*S3;
+        const double FDI32 = C3*F32 + F31*S3;
+        const double E21 = F21 + FDI31;
+        const double E22 = F22 + FDI32;
+        const double N23 = FDI32*geom[1] + No23 + No33;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = FDI22*geom[0] + N23;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[7]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[8]*qd_[1][l] + N23;
+        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + No33;
+        const double AS3X = C3*base[10] - base[11]*S3;
+        const double AS3Y = C3*base[11] + base[10]*S3;
+        const double t3 = AS3X*geom[1];
+        const double JC2ZZ = base[9] + base[3] + 2*t3;
+        const double MSC2X = AS3X + base[4];
+        const double MSC2Y = AS3Y + base[5];
+        const double AS2X = C2*MSC2X - MSC2Y*S2;
+        const double t4 = AS2X*geom[0];
+        const double JC1ZZ = JC2ZZ + base[0] + 2*t4;
+        bad_ |= !(fabs(JC1ZZ) > PLANAR3R_SINGULAR_EPS);
+        const double AN21Z = JC2ZZ + t4;
+        const double AN32Z = base[9] + t3;
+        const double AF31Y = AS3X*C2 - AS3Y*S2;
+        const double AN31Z = AF31Y*geom[0] + AN32Z;
+        const double A22 = base[6] + JC2ZZ;
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = AN21Z*DI1;
+        const double L31 = AN31Z*DI1;
+        const double DL2 = A22 - JC1ZZ*L21*L21;
+        bad_ |= !(fabs(DL2) > PLANAR3R_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double L32 = DI2*(AN32Z - JC1ZZ*L21*L31);
+        const double DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31;
+        bad_ |= !(fabs(DL3) > PLANAR3R_SINGULAR_EPS);
+        const double DI3 = 1.0/DL3;
+        const double R1 = -GAM1 + tau_[0][l];
+        const double R2 = -GAM2 + tau_[1][l];
+        const double R3 = -GAM3 + tau_[2][l];
+        const double Y2 = -L21*R1 + R2;
+        const double Y3 = -L31*R1 - L32*Y2 + R3;
+        const double QDD3 = DI3*Y3;
+        const double QDD2 = DI2*Y2 - L32*QDD3;
+        const double QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd[3 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int planar3r_ddm_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT tau, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_ddm_lanes(q + (long)k * 3, qd + (long)k * 3, tau + (long)k * 3, geom, base, grav, qdd + (long)k * 3))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                singular += planar3r_ddm(q + (long)i * 3, qd + (long)i * 3, tau + (long)i * 3, geom, base, grav, qdd + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         singular += planar3r_ddm(q + (long)k * 3, qd + (long)k * 3, tau + (long)k * 3, geom, base, grav, qdd + (long)k * 3);
     return singular;
 }
@@ -1017,10 +2265,133 @@ void planar3r_regressor(const double q[3], const double qd[3], const double qdd[
     Phi[44] = qd[2];
 }
 
+#if PLANAR3R_VECTOR_BATCH
+/* planar3r_regressor on the PLANAR3R_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by planar3r_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PLANAR3R_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int planar3r_regressor_lanes(const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double grav[1], double *PLANAR3R_RESTRICT Phi)
+{
+    (void)grav;
+    double q_[3][PLANAR3R_LANES];
+    double qd_[3][PLANAR3R_LANES];
+    double qdd_[3][PLANAR3R_LANES];
+    double Phi_[45][PLANAR3R_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < PLANAR3R_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const planar3r_sc TR0_ = planar3r_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const planar3r_sc TR1_ = planar3r_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double dGAM1_FS1 = (((qd_[0][l]) > 0) - ((qd_[0][l]) < 0));
+        const double dGAM2_FS2 = (((qd_[1][l]) > 0) - ((qd_[1][l]) < 0));
+        const double dGAM3_FS3 = (((qd_[2][l]) > 0) - ((qd_[2][l]) < 0));
+        const double t1 = DV133*geom[0];
+        const double VP21 = -C2*t1 + geom[0]*S2*qdd_[0][l];
+        const double VP22 = C2*geom[0]*qdd_[0][l] + S2*t1;
+        const double W33 = W23 + qd_[2][l];
+        const double WP33 = WP23 + qdd_[2][l];
+        const double DV233 = W23*W23;
+        const double t2 = geom[1]*WP23 + VP22;
+        const double t4 = -DV233*geom[1] + VP21;
+        const double VP31 = C3*t4 + S3*t2;
+        const double VP32 = C3*t2 - S3*t4;
+        const double DV333 = W33*W33;
+        const double dFDI31_MX3 = -C3*DV333 - S3*WP33;
+        const double dFDI31_MY3 = -C3*WP33 + DV333*S3;
+        const double dN23_MX3 = -geom[1]*dFDI31_MY3 + VP32;
+        const double dN23_MY3 = geom[1]*dFDI31_MX3 - VP31;
+        const double dFDI21_MXR2 = -C2*DV233 - S2*WP23;
+        const double dFDI21_MY2 = -C2*WP23 + DV233*S2;
+        const double dFDI21_MX3 = C2*dFDI31_MX3 + S2*dFDI31_MY3;
+        const double dFDI21_MY3 = C2*dFDI31_MY3 - S2*dFDI31_MX3;
+        const double dN13_MXR2 = -geom[0]*dFDI21_MY2 + VP22;
+        const double dN13_MY2 = geom[0]*dFDI21_MXR2 - VP21;
+        const double dN13_MX3 = -geom[0]*dFDI21_MY3 + dN23_MX3;
+        const double dN13_MY3 = geom[0]*dFDI21_MX3 + dN23_MY3;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = dGAM1_FS1;
+        Phi_[2][l] = qd_[0][l];
+        Phi_[3][l] = WP23;
+        Phi_[4][l] = dN13_MXR2;
+        Phi_[5][l] = dN13_MY2;
+        Phi_[6][l] = 0;
+        Phi_[7][l] = 0;
+        Phi_[8][l] = 0;
+        Phi_[9][l] = WP33;
+        Phi_[10][l] = dN13_MX3;
+        Phi_[11][l] = dN13_MY3;
+        Phi_[12][l] = 0;
+        Phi_[13][l] = 0;
+        Phi_[14][l] = 0;
+        Phi_[15][l] = 0;
+        Phi_[16][l] = 0;
+        Phi_[17][l] = 0;
+        Phi_[18][l] = WP23;
+        Phi_[19][l] = VP22;
+        Phi_[20][l] = -VP21;
+        Phi_[21][l] = qdd_[1][l];
+        Phi_[22][l] = dGAM2_FS2;
+        Phi_[23][l] = qd_[1][l];
+        Phi_[24][l] = WP33;
+        Phi_[25][l] = dN23_MX3;
+        Phi_[26][l] = dN23_MY3;
+        Phi_[27][l] = 0;
+        Phi_[28][l] = 0;
+        Phi_[29][l] = 0;
+        Phi_[30][l] = 0;
+        Phi_[31][l] = 0;
+        Phi_[32][l] = 0;
+        Phi_[33][l] = 0;
+        Phi_[34][l] = 0;
+        Phi_[35][l] = 0;
+        Phi_[36][l] = 0;
+        Phi_[37][l] = 0;
+        Phi_[38][l] = 0;
+        Phi_[39][l] = WP33;
+        Phi_[40][l] = VP32;
+        Phi_[41][l] = -VP31;
+        Phi_[42][l] = qdd_[2][l];
+        Phi_[43][l] = dGAM3_FS3;
+        Phi_[44][l] = qd_[2][l];
+    }
+    for (int l = 0; l < PLANAR3R_LANES; ++l)
+        for (int j = 0; j < 45; ++j)
+            Phi[45 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* planar3r_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void planar3r_regressor_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double grav[1], double *PLANAR3R_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PLANAR3R_VECTOR_BATCH
+    for (; k + PLANAR3R_LANES <= count; k += PLANAR3R_LANES)
+        if (planar3r_regressor_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, geom, grav, Phi + (long)k * 45))
+            for (int i = k; i < k + PLANAR3R_LANES; ++i)
+                planar3r_regressor(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, geom, grav, Phi + (long)i * 45);
+#endif
+    for (; k < count; ++k)
         planar3r_regressor(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, geom, grav, Phi + (long)k * 45);
 }
 

@@ -15,6 +15,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of planar3r.c (all off by default, which is plain C99 calling libm):
+ *   -DPLANAR3R_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DPLANAR3R_VECTOR_BATCH=1  the _batch functions evaluate PLANAR3R_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          PLANAR3R_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef PLANAR3R_H
 #define PLANAR3R_H
@@ -89,7 +99,7 @@ extern "C" {
  */
 void planar3r_dgm(const double q[3], const double geom[3], double T[16]);
 /** planar3r_dgm_batch: planar3r_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_dgm gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_dgm gives (see the build options above). */
 void planar3r_dgm_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT T);
 
 /**
@@ -103,7 +113,7 @@ void planar3r_dgm_batch(int count, const double *PLANAR3R_RESTRICT q, const doub
  */
 void planar3r_transforms(const double q[3], const double geom[3], double T[48]);
 /** planar3r_transforms_batch: planar3r_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_transforms gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_transforms gives (see the build options above). */
 void planar3r_transforms_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT T);
 
 /**
@@ -117,7 +127,7 @@ void planar3r_transforms_batch(int count, const double *PLANAR3R_RESTRICT q, con
  */
 void planar3r_jacobian(const double q[3], const double geom[3], double J[18]);
 /** planar3r_jacobian_batch: planar3r_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_jacobian gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_jacobian gives (see the build options above). */
 void planar3r_jacobian_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT J);
 
 /**
@@ -131,7 +141,7 @@ void planar3r_jacobian_batch(int count, const double *PLANAR3R_RESTRICT q, const
  */
 void planar3r_jacobian_tool(const double q[3], const double geom[3], double J[18]);
 /** planar3r_jacobian_tool_batch: planar3r_jacobian_tool on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_jacobian_tool gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_jacobian_tool gives (see the build options above). */
 void planar3r_jacobian_tool_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], double *PLANAR3R_RESTRICT J);
 
 /**
@@ -146,7 +156,7 @@ void planar3r_jacobian_tool_batch(int count, const double *PLANAR3R_RESTRICT q, 
  */
 void planar3r_velocity(const double q[3], const double qd[3], const double geom[3], double V[6]);
 /** planar3r_velocity_batch: planar3r_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_velocity gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_velocity gives (see the build options above). */
 void planar3r_velocity_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], double *PLANAR3R_RESTRICT V);
 
 /**
@@ -161,7 +171,7 @@ void planar3r_velocity_batch(int count, const double *PLANAR3R_RESTRICT q, const
  */
 void planar3r_jdot_qdot(const double q[3], const double qd[3], const double geom[3], double Jdqd[6]);
 /** planar3r_jdot_qdot_batch: planar3r_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_jdot_qdot gives (see the build options above). */
 void planar3r_jdot_qdot_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], double *PLANAR3R_RESTRICT Jdqd);
 
 /**
@@ -177,7 +187,7 @@ void planar3r_jdot_qdot_batch(int count, const double *PLANAR3R_RESTRICT q, cons
  */
 void planar3r_acceleration(const double q[3], const double qd[3], const double qdd[3], const double geom[3], double A[6]);
 /** planar3r_acceleration_batch: planar3r_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_acceleration gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_acceleration gives (see the build options above). */
 void planar3r_acceleration_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], double *PLANAR3R_RESTRICT A);
 
 /**
@@ -195,7 +205,7 @@ void planar3r_acceleration_batch(int count, const double *PLANAR3R_RESTRICT q, c
  */
 void planar3r_idm(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double base[15], const double grav[1], double tau[3]);
 /** planar3r_idm_batch: planar3r_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_idm gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_idm gives (see the build options above). */
 void planar3r_idm_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT tau);
 
 /**
@@ -213,7 +223,7 @@ void planar3r_idm_batch(int count, const double *PLANAR3R_RESTRICT q, const doub
  */
 void planar3r_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double std[39], const double grav[1], double tau[3]);
 /** planar3r_idm_standard_batch: planar3r_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_idm_standard gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_idm_standard gives (see the build options above). */
 void planar3r_idm_standard_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double std[39], const double grav[1], double *PLANAR3R_RESTRICT tau);
 
 /**
@@ -232,7 +242,7 @@ void planar3r_idm_standard_batch(int count, const double *PLANAR3R_RESTRICT q, c
  */
 void planar3r_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double geom[3], const double base[15], const double grav[1], double tau[3]);
 /** planar3r_idm_wrench_batch: planar3r_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what planar3r_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what planar3r_idm_wrench gives (see the build options above). */
 void planar3r_idm_wrench_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double *PLANAR3R_RESTRICT fe, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT tau);
 
 /**
@@ -258,7 +268,7 @@ void planar3r_base_parameters(const double geom[3], const double std[39], double
  */
 void planar3r_inertia(const double q[3], const double geom[3], const double base[15], double A[9]);
 /** planar3r_inertia_batch: planar3r_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_inertia gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_inertia gives (see the build options above). */
 void planar3r_inertia_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], const double base[15], double *PLANAR3R_RESTRICT A);
 
 /**
@@ -274,7 +284,7 @@ void planar3r_inertia_batch(int count, const double *PLANAR3R_RESTRICT q, const 
  */
 void planar3r_gravity(const double q[3], const double geom[3], const double base[15], const double grav[1], double Q[3]);
 /** planar3r_gravity_batch: planar3r_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_gravity gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_gravity gives (see the build options above). */
 void planar3r_gravity_batch(int count, const double *PLANAR3R_RESTRICT q, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT Q);
 
 /**
@@ -290,7 +300,7 @@ void planar3r_gravity_batch(int count, const double *PLANAR3R_RESTRICT q, const 
  */
 void planar3r_coriolis(const double q[3], const double qd[3], const double geom[3], const double base[15], double C[9]);
 /** planar3r_coriolis_batch: planar3r_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_coriolis gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_coriolis gives (see the build options above). */
 void planar3r_coriolis_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], const double base[15], double *PLANAR3R_RESTRICT C);
 
 /**
@@ -307,7 +317,7 @@ void planar3r_coriolis_batch(int count, const double *PLANAR3R_RESTRICT q, const
  */
 void planar3r_h(const double q[3], const double qd[3], const double geom[3], const double base[15], const double grav[1], double H[3]);
 /** planar3r_h_batch: planar3r_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_h gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_h gives (see the build options above). */
 void planar3r_h_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT H);
 
 /**
@@ -328,7 +338,7 @@ void planar3r_h_batch(int count, const double *PLANAR3R_RESTRICT q, const double
 int planar3r_ddm(const double q[3], const double qd[3], const double tau[3], const double geom[3], const double base[15], const double grav[1], double qdd[3]);
 /** planar3r_ddm_batch: planar3r_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what planar3r_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what planar3r_ddm gives (see the build options above). */
 int planar3r_ddm_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT tau, const double geom[3], const double base[15], const double grav[1], double *PLANAR3R_RESTRICT qdd);
 
 /**
@@ -345,7 +355,7 @@ int planar3r_ddm_batch(int count, const double *PLANAR3R_RESTRICT q, const doubl
  */
 void planar3r_regressor(const double q[3], const double qd[3], const double qdd[3], const double geom[3], const double grav[1], double Phi[45]);
 /** planar3r_regressor_batch: planar3r_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_regressor gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what planar3r_regressor gives (see the build options above). */
 void planar3r_regressor_batch(int count, const double *PLANAR3R_RESTRICT q, const double *PLANAR3R_RESTRICT qd, const double *PLANAR3R_RESTRICT qdd, const double geom[3], const double grav[1], double *PLANAR3R_RESTRICT Phi);
 
 /**

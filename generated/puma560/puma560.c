@@ -6,13 +6,77 @@
 #ifndef PUMA560_VECTOR_TRIG
 #define PUMA560_VECTOR_TRIG 0
 #endif
+#ifndef PUMA560_VECTOR_BATCH
+#define PUMA560_VECTOR_BATCH 0
+#endif
+#if PUMA560_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef PUMA560_LANES
+#define PUMA560_LANES 8
+#endif
+#endif
+#if PUMA560_VECTOR_TRIG || PUMA560_VECTOR_BATCH
+#if defined(__GNUC__)
+#define PUMA560_INLINE static inline __attribute__((always_inline))
+#else
+#define PUMA560_INLINE static inline
+#endif
+typedef struct { double s, c; } puma560_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+PUMA560_INLINE puma560_sc puma560_sincos1(double x)
+{
+    puma560_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
+#if PUMA560_VECTOR_TRIG
+/* One cosine by the kernel (cos beyond |x| = 1000 or for a non-finite angle). */
+PUMA560_INLINE double puma560_cos1(double x)
+{
+    return fabs(x) <= 1000.0 ? puma560_sincos1(x).c : cos(x);
+}
+/* One sine by the kernel (sin beyond |x| = 1000 or for a non-finite angle). */
+PUMA560_INLINE double puma560_sin1(double x)
+{
+    return fabs(x) <= 1000.0 ? puma560_sincos1(x).s : sin(x);
+}
+#endif
 #if PUMA560_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DPUMA560_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void puma560_sincos(int n, const double *PUMA560_RESTRICT x,
                            double *PUMA560_RESTRICT s, double *PUMA560_RESTRICT c)
 {
@@ -27,32 +91,9 @@ static void puma560_sincos(int n, const double *PUMA560_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const puma560_sc v = puma560_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -91,8 +132,16 @@ void puma560_dgm(const double q[6], double T[16])
     const double C6 = cos(q[5]);
     #endif
     const double t1 = q[1] + q[2];
+    #if PUMA560_VECTOR_TRIG
+    const double S23 = puma560_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if PUMA560_VECTOR_TRIG
+    const double C23 = puma560_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double sx46 = C5*C6;
     const double nx46 = -C5*S6;
     const double sz46 = -C6*S5;
@@ -137,10 +186,113 @@ void puma560_dgm(const double q[6], double T[16])
     T[15] = 1;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_dgm on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_dgm_lanes(const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT T)
+{
+    double q_[6][PUMA560_LANES];
+    double T_[16][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA2_ = q_[3][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = t1;
+        const puma560_sc TR5_ = puma560_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S23 = TR5_.s;
+        const double C23 = TR5_.c;
+        const double sx46 = C5*C6;
+        const double nx46 = -C5*S6;
+        const double sz46 = -C6*S5;
+        const double nz46 = S5*S6;
+        const double sx36 = C4*sx46 - S4*S6;
+        const double nx36 = C4*nx46 - C6*S4;
+        const double ax36 = C4*S5;
+        const double sz36 = C4*S6 + S4*sx46;
+        const double nz36 = C4*C6 + S4*nx46;
+        const double az36 = S4*S5;
+        const double sx16 = C23*sx36 + S23*sz46;
+        const double nx16 = C23*nx36 + S23*nz46;
+        const double ax16 = C23*ax36 + C5*S23;
+        const double Px16 = 0.4318*C2 - 0.0203*C23 + 0.4331*S23;
+        const double sz16 = C23*sz46 - S23*sx36;
+        const double nz16 = C23*nz46 - S23*nx36;
+        const double az16 = C23*C5 - S23*ax36;
+        const double Pz16 = 0.4331*C23 - 0.4318*S2 + 0.0203*S23;
+        const double sx06 = C1*sx16 - S1*sz36;
+        const double nx06 = C1*nx16 - S1*nz36;
+        const double ax06 = C1*ax16 - S1*az36;
+        const double Px06 = C1*Px16 - 0.1501*S1;
+        const double sy06 = C1*sz36 + S1*sx16;
+        const double ny06 = C1*nz36 + S1*nx16;
+        const double ay06 = C1*az36 + S1*ax16;
+        const double Py06 = 0.1501*C1 + Px16*S1;
+        T_[0][l] = sx06;
+        T_[1][l] = nx06;
+        T_[2][l] = ax06;
+        T_[3][l] = Px06;
+        T_[4][l] = sy06;
+        T_[5][l] = ny06;
+        T_[6][l] = ay06;
+        T_[7][l] = Py06;
+        T_[8][l] = sz16;
+        T_[9][l] = nz16;
+        T_[10][l] = az16;
+        T_[11][l] = Pz16;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void puma560_dgm_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_dgm_lanes(q + (long)k * 6, T + (long)k * 16))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_dgm(q + (long)i * 6, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         puma560_dgm(q + (long)k * 6, T + (long)k * 16);
 }
 
@@ -184,8 +336,16 @@ void puma560_transforms(const double q[6], double T[96])
     const double t2 = C2*S1;
     const double ny02 = -S1*S2;
     const double Py02 = 0.2435*C1;
+    #if PUMA560_VECTOR_TRIG
+    const double S23 = puma560_sin1(t3);
+    #else
     const double S23 = sin(t3);
+    #endif
+    #if PUMA560_VECTOR_TRIG
+    const double C23 = puma560_cos1(t3);
+    #else
     const double C23 = cos(t3);
+    #endif
     const double sx03 = C1*C23;
     const double nx03 = -C1*S23;
     const double Px03 = -0.1501*S1 + 0.4318*t1;
@@ -312,10 +472,201 @@ void puma560_transforms(const double q[6], double T[96])
     T[95] = 1;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_transforms on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_transforms_lanes(const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT T)
+{
+    double q_[6][PUMA560_LANES];
+    double T_[96][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t3 = q_[1][l] + q_[2][l];
+        const double TRA2_ = q_[3][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double t1 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double Px02 = -0.2435*S1;
+        const double t2 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double Py02 = 0.2435*C1;
+        const double TRA5_ = t3;
+        const puma560_sc TR5_ = puma560_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S23 = TR5_.s;
+        const double C23 = TR5_.c;
+        const double sx03 = C1*C23;
+        const double nx03 = -C1*S23;
+        const double Px03 = -0.1501*S1 + 0.4318*t1;
+        const double sy03 = C23*S1;
+        const double ny03 = -S1*S23;
+        const double Py03 = 0.1501*C1 + 0.4318*t2;
+        const double Pz03 = -0.4318*S2;
+        const double sx04 = C4*sx03 - S1*S4;
+        const double nx04 = -C4*S1 - S4*sx03;
+        const double Px04 = Px03 - 0.4331*nx03 - 0.0203*sx03;
+        const double sy04 = C1*S4 + C4*sy03;
+        const double ny04 = C1*C4 - S4*sy03;
+        const double Py04 = Py03 - 0.4331*ny03 - 0.0203*sy03;
+        const double sz04 = -C4*S23;
+        const double nz04 = S23*S4;
+        const double Pz04 = 0.4331*C23 + Pz03 + 0.0203*S23;
+        const double sx05 = C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 - S5*sy04;
+        const double sz05 = -C23*S5 + C5*sz04;
+        const double nz05 = -C23*C5 - S5*sz04;
+        const double sx06 = C6*sx05 + S6*nx04;
+        const double nx06 = C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 + S6*ny04;
+        const double ny06 = C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 + S6*nz04;
+        const double nz06 = C6*nz04 - S6*sz05;
+        T_[0][l] = C1;
+        T_[1][l] = -S1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = S1;
+        T_[5][l] = C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = t1;
+        T_[17][l] = nx02;
+        T_[18][l] = -S1;
+        T_[19][l] = Px02;
+        T_[20][l] = t2;
+        T_[21][l] = ny02;
+        T_[22][l] = C1;
+        T_[23][l] = Py02;
+        T_[24][l] = -S2;
+        T_[25][l] = -C2;
+        T_[26][l] = 0;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = sx03;
+        T_[33][l] = nx03;
+        T_[34][l] = -S1;
+        T_[35][l] = Px03;
+        T_[36][l] = sy03;
+        T_[37][l] = ny03;
+        T_[38][l] = C1;
+        T_[39][l] = Py03;
+        T_[40][l] = -S23;
+        T_[41][l] = -C23;
+        T_[42][l] = 0;
+        T_[43][l] = Pz03;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = sx04;
+        T_[49][l] = nx04;
+        T_[50][l] = -nx03;
+        T_[51][l] = Px04;
+        T_[52][l] = sy04;
+        T_[53][l] = ny04;
+        T_[54][l] = -ny03;
+        T_[55][l] = Py04;
+        T_[56][l] = sz04;
+        T_[57][l] = nz04;
+        T_[58][l] = C23;
+        T_[59][l] = Pz04;
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+        T_[64][l] = sx05;
+        T_[65][l] = nx05;
+        T_[66][l] = nx04;
+        T_[67][l] = Px04;
+        T_[68][l] = sy05;
+        T_[69][l] = ny05;
+        T_[70][l] = ny04;
+        T_[71][l] = Py04;
+        T_[72][l] = sz05;
+        T_[73][l] = nz05;
+        T_[74][l] = nz04;
+        T_[75][l] = Pz04;
+        T_[76][l] = 0;
+        T_[77][l] = 0;
+        T_[78][l] = 0;
+        T_[79][l] = 1;
+        T_[80][l] = sx06;
+        T_[81][l] = nx06;
+        T_[82][l] = -nx05;
+        T_[83][l] = Px04;
+        T_[84][l] = sy06;
+        T_[85][l] = ny06;
+        T_[86][l] = -ny05;
+        T_[87][l] = Py04;
+        T_[88][l] = sz06;
+        T_[89][l] = nz06;
+        T_[90][l] = -nz05;
+        T_[91][l] = Pz04;
+        T_[92][l] = 0;
+        T_[93][l] = 0;
+        T_[94][l] = 0;
+        T_[95][l] = 1;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 96; ++j)
+            T[96 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void puma560_transforms_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_transforms_lanes(q + (long)k * 6, T + (long)k * 96))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_transforms(q + (long)i * 6, T + (long)i * 96);
+#endif
+    for (; k < count; ++k)
         puma560_transforms(q + (long)k * 6, T + (long)k * 96);
 }
 
@@ -353,8 +704,16 @@ void puma560_jacobian(const double q[6], double J[36])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[1] + q[2];
+    #if PUMA560_VECTOR_TRIG
+    const double S23 = puma560_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if PUMA560_VECTOR_TRIG
+    const double C23 = puma560_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double az36 = S4*S5;
     const double t2 = 0.0203*C23;
     const double t3 = 0.4331*S23;
@@ -421,10 +780,135 @@ void puma560_jacobian(const double q[6], double J[36])
     J[35] = -nz15;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_jacobian on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_jacobian_lanes(const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT J)
+{
+    double q_[6][PUMA560_LANES];
+    double J_[36][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA1_ = q_[3][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[2][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S3 = TR3_.s;
+        const double C3 = TR3_.c;
+        const double TRA4_ = q_[0][l];
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S1 = TR4_.s;
+        const double C1 = TR4_.c;
+        const double TRA5_ = t1;
+        const puma560_sc TR5_ = puma560_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S23 = TR5_.s;
+        const double C23 = TR5_.c;
+        const double az36 = S4*S5;
+        const double t2 = 0.0203*C23;
+        const double t3 = 0.4331*S23;
+        const double Px16 = 0.4318*C2 - t2 + t3;
+        const double Px26 = -0.0203*C3 + 0.4331*S3 + 0.4318;
+        const double Py26 = -0.4331*C3 - 0.0203*S3;
+        const double sx14 = C23*C4;
+        const double nx14 = -C23*S4;
+        const double sz14 = -C4*S23;
+        const double nz14 = S23*S4;
+        const double nx15 = -C5*S23 - S5*sx14;
+        const double nz15 = -C23*C5 - S5*sz14;
+        const double Jp12 = -C2*Py26 - Px26*S2;
+        const double Jp13 = 0.4331*C23 + 0.0203*S23;
+        const double Jp32 = -C2*Px26 + Py26*S2;
+        const double Jp33 = t2 - t3;
+        const double J11 = -0.1501*C1 - Px16*S1;
+        const double J12 = C1*Jp12;
+        const double J13 = C1*Jp13;
+        const double J21 = C1*Px16 - 0.1501*S1;
+        const double J22 = Jp12*S1;
+        const double J23 = Jp13*S1;
+        const double J44 = C1*S23;
+        const double J45 = C1*nx14 - C4*S1;
+        const double J46 = -C1*nx15 - S1*az36;
+        const double J54 = S1*S23;
+        const double J55 = C1*C4 + S1*nx14;
+        const double J56 = C1*az36 - S1*nx15;
+        J_[0][l] = J11;
+        J_[1][l] = J12;
+        J_[2][l] = J13;
+        J_[3][l] = 0;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = J21;
+        J_[7][l] = J22;
+        J_[8][l] = J23;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = Jp32;
+        J_[14][l] = Jp33;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = -S1;
+        J_[20][l] = -S1;
+        J_[21][l] = J44;
+        J_[22][l] = J45;
+        J_[23][l] = J46;
+        J_[24][l] = 0;
+        J_[25][l] = C1;
+        J_[26][l] = C1;
+        J_[27][l] = J54;
+        J_[28][l] = J55;
+        J_[29][l] = J56;
+        J_[30][l] = 1;
+        J_[31][l] = 0;
+        J_[32][l] = 0;
+        J_[33][l] = C23;
+        J_[34][l] = nz14;
+        J_[35][l] = -nz15;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            J[36 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void puma560_jacobian_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_jacobian_lanes(q + (long)k * 6, J + (long)k * 36))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_jacobian(q + (long)i * 6, J + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         puma560_jacobian(q + (long)k * 6, J + (long)k * 36);
 }
 
@@ -462,8 +946,16 @@ void puma560_velocity(const double q[6], const double qd[6], double V[6])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[1] + q[2];
+    #if PUMA560_VECTOR_TRIG
+    const double S23 = puma560_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if PUMA560_VECTOR_TRIG
+    const double C23 = puma560_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double az36 = S4*S5;
     const double t2 = 0.0203*C23;
     const double t3 = 0.4331*S23;
@@ -492,10 +984,101 @@ void puma560_velocity(const double q[6], const double qd[6], double V[6])
     V[5] = C23*qd[3] + nz14*qd[4] - nz15*qd[5] + qd[0];
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_velocity on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_velocity_lanes(const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT V)
+{
+    double q_[6][PUMA560_LANES];
+    double qd_[6][PUMA560_LANES];
+    double V_[6][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA1_ = q_[3][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[2][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S3 = TR3_.s;
+        const double C3 = TR3_.c;
+        const double TRA4_ = q_[0][l];
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S1 = TR4_.s;
+        const double C1 = TR4_.c;
+        const double TRA5_ = t1;
+        const puma560_sc TR5_ = puma560_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S23 = TR5_.s;
+        const double C23 = TR5_.c;
+        const double az36 = S4*S5;
+        const double t2 = 0.0203*C23;
+        const double t3 = 0.4331*S23;
+        const double Px16 = 0.4318*C2 - t2 + t3;
+        const double Px26 = -0.0203*C3 + 0.4331*S3 + 0.4318;
+        const double Py26 = -0.4331*C3 - 0.0203*S3;
+        const double sx14 = C23*C4;
+        const double nx14 = -C23*S4;
+        const double sz14 = -C4*S23;
+        const double nz14 = S23*S4;
+        const double nx15 = -C5*S23 - S5*sx14;
+        const double nz15 = -C23*C5 - S5*sz14;
+        const double Jp12 = -C2*Py26 - Px26*S2;
+        const double Jp13 = 0.4331*C23 + 0.0203*S23;
+        const double Jp32 = -C2*Px26 + Py26*S2;
+        const double Jp33 = t2 - t3;
+        const double t4 = Px16*qd_[0][l];
+        const double t5 = Jp12*qd_[1][l] + Jp13*qd_[2][l] - 0.1501*qd_[0][l];
+        const double t6 = C4*qd_[4][l] + az36*qd_[5][l] + qd_[1][l] + qd_[2][l];
+        const double t7 = S23*qd_[3][l] + nx14*qd_[4][l] - nx15*qd_[5][l];
+        V_[0][l] = C1*t5 - S1*t4;
+        V_[1][l] = C1*t4 + S1*t5;
+        V_[2][l] = Jp32*qd_[1][l] + Jp33*qd_[2][l];
+        V_[3][l] = C1*t7 - S1*t6;
+        V_[4][l] = C1*t6 + S1*t7;
+        V_[5][l] = C23*qd_[3][l] + nz14*qd_[4][l] - nz15*qd_[5][l] + qd_[0][l];
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void puma560_velocity_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_velocity_lanes(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_velocity(q + (long)i * 6, qd + (long)i * 6, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         puma560_velocity(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6);
 }
 
@@ -594,8 +1177,16 @@ void puma560_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
     const double WP62 = C6*WP42 - S6*WP51 - WI61*qd[5];
     const double VP61 = C6*VP51 + S6*VP42;
     const double VP62 = C6*VP42 - S6*VP51;
+    #if PUMA560_VECTOR_TRIG
+    const double S23 = puma560_sin1(t5);
+    #else
     const double S23 = sin(t5);
+    #endif
+    #if PUMA560_VECTOR_TRIG
+    const double C23 = puma560_cos1(t5);
+    #else
     const double C23 = cos(t5);
+    #endif
     const double sx03 = C1*C23;
     const double nx03 = -C1*S23;
     const double sy03 = C23*S1;
@@ -626,10 +1217,164 @@ void puma560_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
     Jdqd[5] = WP52*nz05 + WP61*sz06 + WP62*nz06;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_jdot_qdot on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_jdot_qdot_lanes(const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT Jdqd)
+{
+    double q_[6][PUMA560_LANES];
+    double qd_[6][PUMA560_LANES];
+    double Jdqd_[6][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA2_ = q_[2][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const puma560_sc TR5_ = puma560_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double t5 = q_[1][l] + q_[2][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP23 = -0.2435*DV133;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U231 = -2*WP22;
+        const double U233 = -DV211 - DV222;
+        const double t1 = 0.4318*C3;
+        const double t2 = 0.4318*S3;
+        const double VP31 = DV212*t2 + U211*t1;
+        const double VP32 = DV212*t1 - U211*t2;
+        const double VP33 = 0.4318*U231 - 0.0934*U233 + VP23;
+        const double WI41 = C4*WI31 + S4*W33;
+        const double WI42 = C4*W33 - S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 + WI42*qd_[3][l];
+        const double WP42 = -S4*WP31 - WI41*qd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U322 = -DV311 - DV333;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t3 = -0.4331*DV312 - 0.0203*U311 + VP31;
+        const double t4 = -0.0203*U331 - 0.4331*U332 + VP33;
+        const double VP41 = C4*t3 + S4*t4;
+        const double VP42 = C4*t4 - S4*t3;
+        const double VP43 = 0.0203*DV312 + 0.4331*U322 - VP32;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP32 + WI52*qd_[4][l];
+        const double WP52 = C5*WP32 - S5*WP41 - WI51*qd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP43;
+        const double VP52 = -C5*VP43 - S5*VP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double WP61 = C6*WP51 + S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double TRA6_ = t5;
+        const puma560_sc TR6_ = puma560_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S23 = TR6_.s;
+        const double C23 = TR6_.c;
+        const double sx03 = C1*C23;
+        const double nx03 = -C1*S23;
+        const double sy03 = C23*S1;
+        const double ny03 = -S1*S23;
+        const double sx04 = C4*sx03 - S1*S4;
+        const double nx04 = -C4*S1 - S4*sx03;
+        const double sy04 = C1*S4 + C4*sy03;
+        const double ny04 = C1*C4 - S4*sy03;
+        const double sz04 = -C4*S23;
+        const double nz04 = S23*S4;
+        const double sx05 = C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 - S5*sy04;
+        const double sz05 = -C23*S5 + C5*sz04;
+        const double nz05 = -C23*C5 - S5*sz04;
+        const double sx06 = C6*sx05 + S6*nx04;
+        const double nx06 = C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 + S6*ny04;
+        const double ny06 = C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 + S6*nz04;
+        const double nz06 = C6*nz04 - S6*sz05;
+        Jdqd_[0][l] = VP52*nx05 + VP61*sx06 + VP62*nx06;
+        Jdqd_[1][l] = VP52*ny05 + VP61*sy06 + VP62*ny06;
+        Jdqd_[2][l] = VP52*nz05 + VP61*sz06 + VP62*nz06;
+        Jdqd_[3][l] = WP52*nx05 + WP61*sx06 + WP62*nx06;
+        Jdqd_[4][l] = WP52*ny05 + WP61*sy06 + WP62*ny06;
+        Jdqd_[5][l] = WP52*nz05 + WP61*sz06 + WP62*nz06;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void puma560_jdot_qdot_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_jdot_qdot_lanes(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_jdot_qdot(q + (long)i * 6, qd + (long)i * 6, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         puma560_jdot_qdot(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6);
 }
 
@@ -743,8 +1488,16 @@ void puma560_acceleration(const double q[6], const double qd[6], const double qd
     const double WP63 = -WP52 + qdd[5];
     const double VP61 = C6*VP51 + S6*VP42;
     const double VP62 = C6*VP42 - S6*VP51;
+    #if PUMA560_VECTOR_TRIG
+    const double S23 = puma560_sin1(t8);
+    #else
     const double S23 = sin(t8);
+    #endif
+    #if PUMA560_VECTOR_TRIG
+    const double C23 = puma560_cos1(t8);
+    #else
     const double C23 = cos(t8);
+    #endif
     const double sx03 = C1*C23;
     const double nx03 = -C1*S23;
     const double sy03 = C23*S1;
@@ -775,10 +1528,183 @@ void puma560_acceleration(const double q[6], const double qd[6], const double qd
     A[5] = WP61*sz06 + WP62*nz06 - WP63*nz05;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_acceleration on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_acceleration_lanes(const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT A)
+{
+    double q_[6][PUMA560_LANES];
+    double qd_[6][PUMA560_LANES];
+    double qdd_[6][PUMA560_LANES];
+    double A_[6][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA2_ = q_[2][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const puma560_sc TR5_ = puma560_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double t8 = q_[1][l] + q_[2][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double t1 = S2*qdd_[0][l];
+        const double WP21 = WI22*qd_[1][l] - t1;
+        const double t2 = C2*qdd_[0][l];
+        const double t3 = WI21*qd_[1][l];
+        const double WP22 = -t2 - t3;
+        const double VP21 = -0.2435*t2;
+        const double VP22 = 0.2435*t1;
+        const double VP23 = -0.2435*DV133;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U213 = WP22 + t3;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t3;
+        const double U233 = -DV211 - DV222;
+        const double t4 = 0.4318*U211 - 0.0934*U213 + VP21;
+        const double t5 = 0.4318*U221 - 0.0934*U223 + VP22;
+        const double VP31 = C3*t4 + S3*t5;
+        const double VP32 = C3*t5 - S3*t4;
+        const double VP33 = 0.4318*U231 - 0.0934*U233 + VP23;
+        const double WI41 = C4*WI31 + S4*W33;
+        const double WI42 = C4*W33 - S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 + S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = -WP32 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t6 = -0.0203*U311 - 0.4331*U312 + VP31;
+        const double t7 = -0.0203*U331 - 0.4331*U332 + VP33;
+        const double VP41 = C4*t6 + S4*t7;
+        const double VP42 = C4*t7 - S4*t6;
+        const double VP43 = 0.0203*U321 + 0.4331*U322 - VP32;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP43;
+        const double VP52 = -C5*VP43 - S5*VP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double TRA6_ = t8;
+        const puma560_sc TR6_ = puma560_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S23 = TR6_.s;
+        const double C23 = TR6_.c;
+        const double sx03 = C1*C23;
+        const double nx03 = -C1*S23;
+        const double sy03 = C23*S1;
+        const double ny03 = -S1*S23;
+        const double sx04 = C4*sx03 - S1*S4;
+        const double nx04 = -C4*S1 - S4*sx03;
+        const double sy04 = C1*S4 + C4*sy03;
+        const double ny04 = C1*C4 - S4*sy03;
+        const double sz04 = -C4*S23;
+        const double nz04 = S23*S4;
+        const double sx05 = C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 - S5*sy04;
+        const double sz05 = -C23*S5 + C5*sz04;
+        const double nz05 = -C23*C5 - S5*sz04;
+        const double sx06 = C6*sx05 + S6*nx04;
+        const double nx06 = C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 + S6*ny04;
+        const double ny06 = C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 + S6*nz04;
+        const double nz06 = C6*nz04 - S6*sz05;
+        A_[0][l] = VP52*nx05 + VP61*sx06 + VP62*nx06;
+        A_[1][l] = VP52*ny05 + VP61*sy06 + VP62*ny06;
+        A_[2][l] = VP52*nz05 + VP61*sz06 + VP62*nz06;
+        A_[3][l] = WP61*sx06 + WP62*nx06 - WP63*nx05;
+        A_[4][l] = WP61*sy06 + WP62*ny06 - WP63*ny05;
+        A_[5][l] = WP61*sz06 + WP62*nz06 - WP63*nz05;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void puma560_acceleration_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_acceleration_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_acceleration(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         puma560_acceleration(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6);
 }
 
@@ -811,8 +1737,16 @@ int puma560_ijacobian(const double q[6], double Jinv[36])
     const double t1 = q[1] + q[2];
     const double S5 = sin(q[4]);
     if (!(fabs(S5) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
+    #if PUMA560_VECTOR_TRIG
+    const double S23 = puma560_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if PUMA560_VECTOR_TRIG
+    const double C23 = puma560_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double t3 = C23*C3;
     const double t5 = S23*S3;
     const double t6 = S3*t3;
@@ -897,11 +1831,148 @@ int puma560_ijacobian(const double q[6], double Jinv[36])
     return 0;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_ijacobian on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_ijacobian_lanes(const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Jinv)
+{
+    double q_[6][PUMA560_LANES];
+    double Jinv_[36][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA0_ = q_[3][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double S5 = sin(q_[4][l]);
+        bad_ |= !(fabs(S5) > PUMA560_SINGULAR_EPS);
+        const double TRA1_ = q_[4][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = q_[0][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S1 = TR3_.s;
+        const double C1 = TR3_.c;
+        const double TRA4_ = t1;
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S23 = TR4_.s;
+        const double C23 = TR4_.c;
+        const double t3 = C23*C3;
+        const double t5 = S23*S3;
+        const double t6 = S3*t3;
+        const double t7 = S3*S3;
+        const double t8 = S23*t7;
+        const double t27 = t6 + t8;
+        const double DJ1 = C23*(-0.002196927415030131*S3 - 0.9969983837450938*t7 + 0.9969983837450938) + C3*S23*(0.9969983837450938*S3 + 1.0) + 0.04673070235517294*t27 - 0.046871392288155164*t3 + 0.04687139228815517*t5;
+        bad_ |= !(fabs(DJ1) > PUMA560_SINGULAR_EPS);
+        const double V1 = 1.0/DJ1;
+        const double t9 = 2.3089355806972987*C3;
+        const double t10 = 0.10822302537094242*S3;
+        const double AI13 = V1*(t10 + t9);
+        const double t28 = t3 + t5;
+        const double AI21 = V1*(-0.00508783560683217*C23 + 0.1085488473556164*S23 + 0.10822302537094243*t28);
+        const double t11 = C23*t9 + 2.3158869847151458*S23;
+        const double AI22 = V1*(-0.10854884735561642*C23 + t11 + 2.3089355806972987*t5);
+        const double t12 = 0.03761990761504969*C23;
+        const double t13 = 0.8026198023683754*S23;
+        const double AI23 = V1*(t12 - t13);
+        const double AI31 = V1*(C23*(2.307092877733578 - 2.302005042126746*t7) + S23*(C3*(2.302005042126746*S3 + 2.3089355806972987) - t10 - 0.10854884735561639) - 0.21644605074188483*t3);
+        const double AI32 = V1*(C23*(0.10822302537094242*S3 + 0.10854884735561639) - t11 - 2.302005042126746*t27 - 4.617871161394597*t5);
+        const double AI33 = V1*(-t12 + t13 + 0.8002106457230769*t28);
+        const double V2 = 1.0/S5;
+        const double t14 = C4*V2;
+        const double CI11 = -C5*t14;
+        const double t15 = S4*V2;
+        const double CI13 = -C5*t15;
+        const double t24 = -AI21 - AI31;
+        const double BI11 = CI13*t24;
+        const double t25 = -AI22 - AI32;
+        const double BI12 = CI13*t25;
+        const double t16 = C23 - CI11*S23;
+        const double t26 = -AI23 - AI33;
+        const double BI13 = -AI13*t16 + CI13*t26;
+        const double BI21 = C4*t24;
+        const double BI22 = C4*t25;
+        const double t17 = S23*S4;
+        const double BI23 = -AI13*t17 + C4*t26;
+        const double BI31 = t15*t24;
+        const double BI32 = t15*t25;
+        const double BI33 = AI13*S23*t14 + t15*t26;
+        const double sx03 = C1*C23;
+        const double nx03 = -C1*S23;
+        const double sy03 = C23*S1;
+        const double ny03 = -S1*S23;
+        Jinv_[0][l] = -AI13*S1;
+        Jinv_[1][l] = AI13*C1;
+        Jinv_[2][l] = 0;
+        Jinv_[3][l] = 0;
+        Jinv_[4][l] = 0;
+        Jinv_[5][l] = 0;
+        Jinv_[6][l] = AI21*sx03 + AI22*nx03 - AI23*S1;
+        Jinv_[7][l] = AI21*sy03 + AI22*ny03 + AI23*C1;
+        Jinv_[8][l] = -AI21*S23 - AI22*C23;
+        Jinv_[9][l] = 0;
+        Jinv_[10][l] = 0;
+        Jinv_[11][l] = 0;
+        Jinv_[12][l] = AI31*sx03 + AI32*nx03 - AI33*S1;
+        Jinv_[13][l] = AI31*sy03 + AI32*ny03 + AI33*C1;
+        Jinv_[14][l] = -AI31*S23 - AI32*C23;
+        Jinv_[15][l] = 0;
+        Jinv_[16][l] = 0;
+        Jinv_[17][l] = 0;
+        Jinv_[18][l] = BI11*sx03 + BI12*nx03 - BI13*S1;
+        Jinv_[19][l] = BI11*sy03 + BI12*ny03 + BI13*C1;
+        Jinv_[20][l] = -BI11*S23 - BI12*C23;
+        Jinv_[21][l] = CI11*sx03 - CI13*S1 - nx03;
+        Jinv_[22][l] = C1*CI13 + CI11*sy03 - ny03;
+        Jinv_[23][l] = t16;
+        Jinv_[24][l] = BI21*sx03 + BI22*nx03 - BI23*S1;
+        Jinv_[25][l] = BI21*sy03 + BI22*ny03 + BI23*C1;
+        Jinv_[26][l] = -BI21*S23 - BI22*C23;
+        Jinv_[27][l] = -C4*S1 - S4*sx03;
+        Jinv_[28][l] = C1*C4 - S4*sy03;
+        Jinv_[29][l] = t17;
+        Jinv_[30][l] = BI31*sx03 + BI32*nx03 - BI33*S1;
+        Jinv_[31][l] = BI31*sy03 + BI32*ny03 + BI33*C1;
+        Jinv_[32][l] = -BI31*S23 - BI32*C23;
+        Jinv_[33][l] = -S1*t15 + sx03*t14;
+        Jinv_[34][l] = C1*t15 + sy03*t14;
+        Jinv_[35][l] = -S23*t14;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            Jinv[36 * l + j] = Jinv_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_ijacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 int puma560_ijacobian_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Jinv)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_ijacobian_lanes(q + (long)k * 6, Jinv + (long)k * 36))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                singular += puma560_ijacobian(q + (long)i * 6, Jinv + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         singular += puma560_ijacobian(q + (long)k * 6, Jinv + (long)k * 36);
     return singular;
 }
@@ -930,8 +2001,16 @@ int puma560_ijacobian_3(const double q[6], double Jinv[36])
     const double t1 = q[1] + q[2];
     const double S5 = sin(q[4]);
     if (!(fabs(S5) > PUMA560_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
+    #if PUMA560_VECTOR_TRIG
+    const double S23 = puma560_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if PUMA560_VECTOR_TRIG
+    const double C23 = puma560_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double t3 = C23*C3;
     const double t5 = S23*S3;
     const double t6 = S3*t3;
@@ -1010,11 +2089,137 @@ int puma560_ijacobian_3(const double q[6], double Jinv[36])
     return 0;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_ijacobian_3 on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_ijacobian_3_lanes(const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Jinv)
+{
+    double q_[6][PUMA560_LANES];
+    double Jinv_[36][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA0_ = q_[3][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double S5 = sin(q_[4][l]);
+        bad_ |= !(fabs(S5) > PUMA560_SINGULAR_EPS);
+        const double TRA1_ = q_[4][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = t1;
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S23 = TR3_.s;
+        const double C23 = TR3_.c;
+        const double t3 = C23*C3;
+        const double t5 = S23*S3;
+        const double t6 = S3*t3;
+        const double t7 = S3*S3;
+        const double t8 = S23*t7;
+        const double t25 = t6 + t8;
+        const double DJ1 = C23*(-0.002196927415030131*S3 - 0.9969983837450938*t7 + 0.9969983837450938) + C3*S23*(0.9969983837450938*S3 + 1.0) + 0.04673070235517294*t25 - 0.046871392288155164*t3 + 0.04687139228815517*t5;
+        bad_ |= !(fabs(DJ1) > PUMA560_SINGULAR_EPS);
+        const double V1 = 1.0/DJ1;
+        const double t9 = 2.3089355806972987*C3;
+        const double t10 = 0.10822302537094242*S3;
+        const double AI13 = V1*(t10 + t9);
+        const double t26 = t3 + t5;
+        const double AI21 = V1*(-0.00508783560683217*C23 + 0.1085488473556164*S23 + 0.10822302537094243*t26);
+        const double t11 = C23*t9 + 2.3158869847151458*S23;
+        const double AI22 = V1*(-0.10854884735561642*C23 + t11 + 2.3089355806972987*t5);
+        const double t12 = 0.03761990761504969*C23;
+        const double t13 = 0.8026198023683754*S23;
+        const double AI23 = V1*(t12 - t13);
+        const double AI31 = V1*(C23*(2.307092877733578 - 2.302005042126746*t7) + S23*(C3*(2.302005042126746*S3 + 2.3089355806972987) - t10 - 0.10854884735561639) - 0.21644605074188483*t3);
+        const double AI32 = V1*(C23*(0.10822302537094242*S3 + 0.10854884735561639) - t11 - 2.302005042126746*t25 - 4.617871161394597*t5);
+        const double AI33 = V1*(-t12 + t13 + 0.8002106457230769*t26);
+        const double V2 = 1.0/S5;
+        const double t14 = C4*V2;
+        const double CI11 = -C5*t14;
+        const double t15 = S4*V2;
+        const double CI13 = -C5*t15;
+        const double t22 = -AI21 - AI31;
+        const double BI11 = CI13*t22;
+        const double t23 = -AI22 - AI32;
+        const double BI12 = CI13*t23;
+        const double t24 = -AI23 - AI33;
+        const double BI13 = AI13*(-C23 + CI11*S23) + CI13*t24;
+        const double BI21 = C4*t22;
+        const double BI22 = C4*t23;
+        const double BI23 = -AI13*S23*S4 + C4*t24;
+        const double BI31 = t15*t22;
+        const double BI32 = t15*t23;
+        const double BI33 = AI13*S23*t14 + t15*t24;
+        Jinv_[0][l] = 0;
+        Jinv_[1][l] = 0;
+        Jinv_[2][l] = AI13;
+        Jinv_[3][l] = 0;
+        Jinv_[4][l] = 0;
+        Jinv_[5][l] = 0;
+        Jinv_[6][l] = AI21;
+        Jinv_[7][l] = AI22;
+        Jinv_[8][l] = AI23;
+        Jinv_[9][l] = 0;
+        Jinv_[10][l] = 0;
+        Jinv_[11][l] = 0;
+        Jinv_[12][l] = AI31;
+        Jinv_[13][l] = AI32;
+        Jinv_[14][l] = AI33;
+        Jinv_[15][l] = 0;
+        Jinv_[16][l] = 0;
+        Jinv_[17][l] = 0;
+        Jinv_[18][l] = BI11;
+        Jinv_[19][l] = BI12;
+        Jinv_[20][l] = BI13;
+        Jinv_[21][l] = CI11;
+        Jinv_[22][l] = -1;
+        Jinv_[23][l] = CI13;
+        Jinv_[24][l] = BI21;
+        Jinv_[25][l] = BI22;
+        Jinv_[26][l] = BI23;
+        Jinv_[27][l] = -S4;
+        Jinv_[28][l] = 0;
+        Jinv_[29][l] = C4;
+        Jinv_[30][l] = BI31;
+        Jinv_[31][l] = BI32;
+        Jinv_[32][l] = BI33;
+        Jinv_[33][l] = t14;
+        Jinv_[34][l] = 0;
+        Jinv_[35][l] = t15;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            Jinv[36 * l + j] = Jinv_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_ijacobian_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
 int puma560_ijacobian_3_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Jinv)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_ijacobian_3_lanes(q + (long)k * 6, Jinv + (long)k * 36))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                singular += puma560_ijacobian_3(q + (long)i * 6, Jinv + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         singular += puma560_ijacobian_3(q + (long)k * 6, Jinv + (long)k * 36);
     return singular;
 }
@@ -1201,10 +2406,220 @@ void puma560_idm(const double q[6], const double qd[6], const double qdd[6], dou
     tau[5] = GAM6;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_idm on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_idm_lanes(const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT tau)
+{
+    double q_[6][PUMA560_LANES];
+    double qd_[6][PUMA560_LANES];
+    double qdd_[6][PUMA560_LANES];
+    double tau_[6][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double No13 = 4.29424586937*qdd_[0][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = C2*qdd_[0][l];
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = -t1 - t2;
+        const double VP21 = -9.81*S2 - 0.2435*t1;
+        const double VP22 = -9.81*C2 + 0.2435*S2*qdd_[0][l];
+        const double VP23 = -0.2435*DV133;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t2;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double t3 = 0.4318*U211 - 0.0934*U213 + VP21;
+        const double t4 = 0.4318*U221 - 0.0934*U223 + VP22;
+        const double VP31 = C3*t3 + S3*t4;
+        const double VP32 = C3*t4 - S3*t3;
+        const double VP33 = 0.4318*U231 - 0.0934*U233 + VP23;
+        const double WI41 = C4*WI31 + S4*W33;
+        const double WI42 = C4*W33 - S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 + S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = -WP32 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t5 = -0.0203*U311 - 0.4331*U312 + VP31;
+        const double t6 = -0.0203*U331 - 0.4331*U332 + VP33;
+        const double VP41 = C4*t5 + S4*t6;
+        const double VP42 = C4*t6 - S4*t5;
+        const double VP43 = 0.0203*U321 + 0.4331*U322 - VP32;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP43;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double F21 = 3.79559*U211 + 0.1044*U212;
+        const double F22 = 3.79559*U221 + 0.1044*U222;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 0.0016704*DU21 + 6.50236036003*DV223 + 0.23391146599999998*U221 + 0.0070992*U231 + 0.1044*VP23 - 1.601861202*WP21;
+        const double No22 = 0.23391146599999998*DU22 - 0.0016704*U212 - 0.0070992*U232 - 3.79559*VP23 - 8.10422156203*t2;
+        const double No23 = -0.0070992*DU23 + 1.601861202*DV212 + 0.0016704*U213 - 0.23391146599999998*U223 - 0.1044*VP21 + 3.79559*VP22 + 6.50236036003*qdd_[1][l];
+        const double F31 = -0.025374999999999998*U311 - 0.8617949999999999*U312;
+        const double F32 = -0.025374999999999998*U321 - 0.8617949999999999*U322;
+        const double F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = 0.004704*DU31 + 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31;
+        const double No32 = -0.013530225000000007*DV313 - 0.004704*U312 - 0.010673638499999997*U332 + 0.025374999999999998*VP33;
+        const double No33 = -0.010673638499999997*DU33 - 0.29957502399999997*DV312 + 0.004704*U313 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.313105249*WP33;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV423 = W43*WI42;
+        const double No41 = 0.0015999999999999999*DV423 + 0.0002999999999999999*WP41;
+        const double No42 = -0.0013*DV413;
+        const double No43 = -0.0002999999999999999*DV412 + 0.0015999999999999999*WP43;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U512 = DV512 - WP53;
+        const double U522 = -DV511 - DV533;
+        const double U532 = DV523 + WP51;
+        const double F51 = -0.00288*U512;
+        const double F52 = -0.00288*U522;
+        const double F53 = -0.00288*U532;
+        const double No51 = 0.00064216*DV523 - 0.00288*VP42 + 0.00024216*WP51;
+        const double No52 = -0.0004*DV513;
+        const double No53 = -0.00024216*DV512 + 0.00288*VP51 + 0.00064216*WP53;
+        const double DV613 = W63*WI61;
+        const double DV623 = W63*WI62;
+        const double No61 = 4e-05*DV623;
+        const double No62 = -4e-05*DV613;
+        const double No63 = 4e-05*WP63;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double FDI51 = C5*F51 - F52*S5;
+        const double FDI53 = -C5*F52 - F51*S5;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = C4*FDI51 - F53*S4;
+        const double FDI43 = C4*F53 + FDI51*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 - FDI53;
+        const double E33 = F33 + FDI43;
+        const double N31 = C4*N41 - 0.4331*FDI43 - N42*S4 + No31;
+        const double N32 = 0.0203*FDI43 - N43 + No32;
+        const double N33 = C4*N42 + 0.4331*FDI41 + 0.0203*FDI53 + N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double E21 = F21 + FDI31;
+        const double E22 = F22 + FDI32;
+        const double N21 = C3*N31 + 0.0934*FDI32 - N32*S3 + No21;
+        const double N22 = C3*N32 - 0.4318*E33 - 0.0934*FDI31 + N31*S3 + No22;
+        const double N23 = 0.4318*FDI32 + N33 + No23;
+        const double FDI21 = C2*E21 - E22*S2;
+        const double N13 = -C2*N22 - 0.2435*FDI21 - N21*S2 + No13;
+        const double GAM3 = N33 + 0.862425631247*qdd_[2][l];
+        const double GAM4 = N43 + 0.202353694374*qdd_[3][l];
+        const double GAM5 = N53 + 0.181052127515*qdd_[4][l];
+        const double GAM6 = No63 + 0.20582599086*qdd_[5][l];
+        tau_[0][l] = N13;
+        tau_[1][l] = N23;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void puma560_idm_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_idm_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, tau + (long)k * 6))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_idm(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         puma560_idm(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, tau + (long)k * 6);
 }
 
@@ -1415,10 +2830,245 @@ void puma560_idm_standard(const double q[6], const double qd[6], const double qd
     tau[5] = GAM6;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_idm_standard on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_idm_standard_lanes(const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT tau)
+{
+    double q_[6][PUMA560_LANES];
+    double qd_[6][PUMA560_LANES];
+    double qdd_[6][PUMA560_LANES];
+    double tau_[6][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double No13 = 0.35*qdd_[0][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = C2*qdd_[0][l];
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = -t1 - t2;
+        const double VP21 = -9.81*S2 - 0.2435*t1;
+        const double VP22 = -9.81*C2 + 0.2435*S2*qdd_[0][l];
+        const double VP23 = -0.2435*DV133;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t2;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double t3 = 0.4318*U211 - 0.0934*U213 + VP21;
+        const double t4 = 0.4318*U221 - 0.0934*U223 + VP22;
+        const double VP31 = C3*t3 + S3*t4;
+        const double VP32 = C3*t4 - S3*t3;
+        const double VP33 = 0.4318*U231 - 0.0934*U233 + VP23;
+        const double WI41 = C4*WI31 + S4*W33;
+        const double WI42 = C4*W33 - S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 + S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = -WP32 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double U333 = -DV311 - DV322;
+        const double t5 = -0.0203*U311 - 0.4331*U312 + VP31;
+        const double t6 = -0.0203*U331 - 0.4331*U332 + VP33;
+        const double VP41 = C4*t5 + S4*t6;
+        const double VP42 = C4*t6 - S4*t5;
+        const double VP43 = 0.0203*U321 + 0.4331*U322 - VP32;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP43;
+        const double VP52 = -C5*VP43 - S5*VP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double F21 = 1.1832*U211 + 0.1044*U212 - 0.2784*U213 + 17.4*VP21;
+        const double F22 = 1.1832*U221 + 0.1044*U222 - 0.2784*U223 + 17.4*VP22;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 0.0016704*DU21 + 0.01117199999999996*DV223 + 0.0189312*U221 + 0.0070992*U231 + 0.2784*VP22 + 0.1044*VP23 + 0.1350808*WP21;
+        const double No22 = 0.0189312*DU22 - 0.0016704*U212 - 0.0070992*U232 - 0.2784*VP21 - 1.1832*VP23 + 0.608912*WP22 - 0.48500319999999997*t2;
+        const double No23 = -0.0070992*DU23 + 0.4738312*DV212 + 0.0016704*U213 - 0.0189312*U223 - 0.1044*VP21 + 1.1832*VP22 + 0.620084*qdd_[1][l];
+        const double F31 = -0.336*U312 + 0.0672*U313 + 4.8*VP31;
+        const double F32 = -0.336*U322 + 0.0672*U323 + 4.8*VP32;
+        const double F33 = -0.336*U332 + 0.0672*U333 + 4.8*VP33;
+        const double DU31 = DV322 - DV333;
+        const double No31 = 0.004704*DU31 + 0.0760792*DV323 - 0.0672*VP32 - 0.336*VP33 + 0.0904608*WP31;
+        const double No32 = 0.0009407999999999916*DV313 - 0.004704*U312 + 0.0672*VP31 + 0.0134408*WP32;
+        const double No33 = -0.07701999999999999*DV312 + 0.004704*U313 + 0.336*VP31 + 0.08952*WP33;
+        const double DV411 = WI41*WI41;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double U413 = DV413 + WP42;
+        const double U423 = DV423 - WP41;
+        const double U433 = -DV411 - DV422;
+        const double F41 = -0.01558*U413 + 0.82*VP41;
+        const double F42 = -0.01558*U423 + 0.82*VP42;
+        const double F43 = -0.01558*U433 + 0.82*VP43;
+        const double No41 = -0.0007960200000000001*DV423 + 0.01558*VP42 + 0.00209602*WP41;
+        const double No42 = 0.0007960200000000001*DV413 - 0.01558*VP41 + 0.00209602*WP42;
+        const double No43 = 0.0013*WP43;
+        const double F51 = 0.34*VP51;
+        const double F52 = 0.34*VP52;
+        const double F53 = 0.34*VP42;
+        const double DV513 = W53*WI51;
+        const double DV523 = W53*WI52;
+        const double No51 = 0.00010000000000000005*DV523 + 0.0003*WP51;
+        const double No52 = -0.00010000000000000005*DV513 + 0.0003*WP52;
+        const double No53 = 0.0004*WP53;
+        const double DV611 = WI61*WI61;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double U613 = DV613 + WP62;
+        const double U623 = DV623 - WP61;
+        const double U633 = -DV611 - DV622;
+        const double F61 = 0.00288*U613 + 0.09*VP61;
+        const double F62 = 0.00288*U623 + 0.09*VP62;
+        const double F63 = 0.00288*U633 - 0.09*VP52;
+        const double No61 = -0.00020216*DV623 - 0.00288*VP62 + 0.00024216*WP61;
+        const double No62 = 0.00020216*DV613 + 0.00288*VP61 + 0.00024216*WP62;
+        const double No63 = 4e-05*WP63;
+        const double FDI61 = C6*F61 - F62*S6;
+        const double FDI63 = C6*F62 + F61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 - F63;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double FDI43 = C4*E42 + E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = -E43 + F32;
+        const double E33 = F33 + FDI43;
+        const double N31 = C4*N41 - 0.4331*FDI43 - N42*S4 + No31;
+        const double N32 = 0.0203*FDI43 - N43 + No32;
+        const double N33 = C4*N42 + 0.0203*E43 + 0.4331*FDI41 + N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double E21 = F21 + FDI31;
+        const double E22 = F22 + FDI32;
+        const double N21 = C3*N31 + 0.0934*FDI32 - N32*S3 + No21;
+        const double N22 = C3*N32 - 0.4318*E33 - 0.0934*FDI31 + N31*S3 + No22;
+        const double N23 = 0.4318*FDI32 + N33 + No23;
+        const double FDI21 = C2*E21 - E22*S2;
+        const double N13 = -C2*N22 - 0.2435*FDI21 - N21*S2 + No13;
+        const double GAM1 = N13 + 1.14076360437*qdd_[0][l];
+        const double GAM2 = N23 + 4.75424635803*qdd_[1][l];
+        const double GAM3 = N33 + 0.862425631247*qdd_[2][l];
+        const double GAM4 = N43 + 0.202353694374*qdd_[3][l];
+        const double GAM5 = N53 + 0.181052127515*qdd_[4][l];
+        const double GAM6 = No63 + 0.20582599086*qdd_[5][l];
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void puma560_idm_standard_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_idm_standard_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, tau + (long)k * 6))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_idm_standard(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         puma560_idm_standard(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, tau + (long)k * 6);
 }
 
@@ -1612,10 +3262,232 @@ void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[
     tau[5] = GAM6;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_idm_wrench on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_idm_wrench_lanes(const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, const double *PUMA560_RESTRICT fe, double *PUMA560_RESTRICT tau)
+{
+    double q_[6][PUMA560_LANES];
+    double qd_[6][PUMA560_LANES];
+    double qdd_[6][PUMA560_LANES];
+    double fe_[6][PUMA560_LANES];
+    double tau_[6][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double No13 = 4.29424586937*qdd_[0][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = C2*qdd_[0][l];
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = -t1 - t2;
+        const double VP21 = -9.81*S2 - 0.2435*t1;
+        const double VP22 = -9.81*C2 + 0.2435*S2*qdd_[0][l];
+        const double VP23 = -0.2435*DV133;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t2;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double t3 = 0.4318*U211 - 0.0934*U213 + VP21;
+        const double t4 = 0.4318*U221 - 0.0934*U223 + VP22;
+        const double VP31 = C3*t3 + S3*t4;
+        const double VP32 = C3*t4 - S3*t3;
+        const double VP33 = 0.4318*U231 - 0.0934*U233 + VP23;
+        const double WI41 = C4*WI31 + S4*W33;
+        const double WI42 = C4*W33 - S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 + S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = -WP32 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t5 = -0.0203*U311 - 0.4331*U312 + VP31;
+        const double t6 = -0.0203*U331 - 0.4331*U332 + VP33;
+        const double VP41 = C4*t5 + S4*t6;
+        const double VP42 = C4*t6 - S4*t5;
+        const double VP43 = 0.0203*U321 + 0.4331*U322 - VP32;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP43;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double F21 = 3.79559*U211 + 0.1044*U212;
+        const double F22 = 3.79559*U221 + 0.1044*U222;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 0.0016704*DU21 + 6.50236036003*DV223 + 0.23391146599999998*U221 + 0.0070992*U231 + 0.1044*VP23 - 1.601861202*WP21;
+        const double No22 = 0.23391146599999998*DU22 - 0.0016704*U212 - 0.0070992*U232 - 3.79559*VP23 - 8.10422156203*t2;
+        const double No23 = -0.0070992*DU23 + 1.601861202*DV212 + 0.0016704*U213 - 0.23391146599999998*U223 - 0.1044*VP21 + 3.79559*VP22 + 6.50236036003*qdd_[1][l];
+        const double F31 = -0.025374999999999998*U311 - 0.8617949999999999*U312;
+        const double F32 = -0.025374999999999998*U321 - 0.8617949999999999*U322;
+        const double F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = 0.004704*DU31 + 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31;
+        const double No32 = -0.013530225000000007*DV313 - 0.004704*U312 - 0.010673638499999997*U332 + 0.025374999999999998*VP33;
+        const double No33 = -0.010673638499999997*DU33 - 0.29957502399999997*DV312 + 0.004704*U313 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32 + 0.313105249*WP33;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV423 = W43*WI42;
+        const double No41 = 0.0015999999999999999*DV423 + 0.0002999999999999999*WP41;
+        const double No42 = -0.0013*DV413;
+        const double No43 = -0.0002999999999999999*DV412 + 0.0015999999999999999*WP43;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U512 = DV512 - WP53;
+        const double U522 = -DV511 - DV533;
+        const double U532 = DV523 + WP51;
+        const double F51 = -0.00288*U512;
+        const double F52 = -0.00288*U522;
+        const double F53 = -0.00288*U532;
+        const double No51 = 0.00064216*DV523 - 0.00288*VP42 + 0.00024216*WP51;
+        const double No52 = -0.0004*DV513;
+        const double No53 = -0.00024216*DV512 + 0.00288*VP51 + 0.00064216*WP53;
+        const double DV613 = W63*WI61;
+        const double DV623 = W63*WI62;
+        const double No61 = 4e-05*DV623;
+        const double No62 = -4e-05*DV613;
+        const double No63 = 4e-05*WP63;
+        const double N61 = fe_[3][l] + No61;
+        const double N62 = fe_[4][l] + No62;
+        const double N63 = fe_[5][l] + No63;
+        const double FDI61 = C6*fe_[0][l] - fe_[1][l]*S6;
+        const double FDI63 = C6*fe_[1][l] + fe_[0][l]*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 - fe_[2][l];
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = C4*FDI51 - E53*S4;
+        const double FDI43 = C4*E53 + FDI51*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 - FDI53;
+        const double E33 = F33 + FDI43;
+        const double N31 = C4*N41 - 0.4331*FDI43 - N42*S4 + No31;
+        const double N32 = 0.0203*FDI43 - N43 + No32;
+        const double N33 = C4*N42 + 0.4331*FDI41 + 0.0203*FDI53 + N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double E21 = F21 + FDI31;
+        const double E22 = F22 + FDI32;
+        const double N21 = C3*N31 + 0.0934*FDI32 - N32*S3 + No21;
+        const double N22 = C3*N32 - 0.4318*E33 - 0.0934*FDI31 + N31*S3 + No22;
+        const double N23 = 0.4318*FDI32 + N33 + No23;
+        const double FDI21 = C2*E21 - E22*S2;
+        const double N13 = -C2*N22 - 0.2435*FDI21 - N21*S2 + No13;
+        const double GAM3 = N33 + 0.862425631247*qdd_[2][l];
+        const double GAM4 = N43 + 0.202353694374*qdd_[3][l];
+        const double GAM5 = N53 + 0.181052127515*qdd_[4][l];
+        const double GAM6 = N63 + 0.20582599086*qdd_[5][l];
+        tau_[0][l] = N13;
+        tau_[1][l] = N23;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void puma560_idm_wrench_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, const double *PUMA560_RESTRICT fe, double *PUMA560_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_idm_wrench_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, tau + (long)k * 6))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_idm_wrench(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, fe + (long)i * 6, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         puma560_idm_wrench(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, tau + (long)k * 6);
 }
 
@@ -1764,10 +3636,175 @@ void puma560_inertia(const double q[6], double A[36])
     A[35] = 0.20586599086000001;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_inertia on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_inertia_lanes(const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT A)
+{
+    double q_[6][PUMA560_LANES];
+    double A_[36][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[4][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S5 = TR0_.s;
+        const double C5 = TR0_.c;
+        const double TRA1_ = q_[3][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = q_[1][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S2 = TR3_.s;
+        const double C2 = TR3_.c;
+        const double AS5X = 0.00288*S5;
+        const double AS5Z = 0.00288*C5;
+        const double t1 = C5*C5;
+        const double t2 = S5*S5;
+        const double JC4XX = 0.00024216*t1 + 4e-05*t2 + 0.0002999999999999999;
+        const double JC4XZ = -0.00020216*C5*S5;
+        const double JC4ZZ = 4e-05*t1 + 0.00024216*t2 + 0.0015999999999999999;
+        const double AS4X = AS5X*C4;
+        const double AS4Z = AS5X*S4;
+        const double t3 = 0.8662*AS5Z;
+        const double t4 = S4*S4;
+        const double t5 = C4*C4;
+        const double JC3XX = JC4XX*t5 + t3 + 0.00064216*t4 + 0.29957502399999997;
+        const double t6 = 0.4331*AS4X;
+        const double t7 = C4*JC4XZ;
+        const double JC3XY = -0.0203*AS5Z + t6 - t7 - 0.010673638499999997;
+        const double t8 = 0.00064216*S4;
+        const double JC3XZ = 0.0203*AS4Z + C4*(JC4XX*S4 - t8);
+        const double t9 = 0.0406*AS4X;
+        const double JC3YY = JC4ZZ - t9;
+        const double t11 = 0.4331*AS4Z - JC4XZ*S4;
+        const double JC3YZ = t11 + 0.004704;
+        const double JC3ZZ = JC4XX*t4 + t3 + 0.00064216*t5 - t9 + 0.313105249;
+        const double MSC3X = AS4X - 0.025374999999999998;
+        const double MSC3Y = -AS5Z - 0.8617949999999999;
+        const double AS3X = C3*MSC3X - MSC3Y*S3;
+        const double AS3Y = C3*MSC3Y + MSC3X*S3;
+        const double t12 = 0.1868*AS4Z;
+        const double t13 = C3*JC3XY;
+        const double t14 = -JC3YY*S3 + t13;
+        const double t15 = JC3XY*S3;
+        const double t16 = C3*JC3XX - t15;
+        const double JC2XX = C3*t16 - S3*t14 - t12 - 1.601861202;
+        const double JC2XY = -0.4318*AS3Y + C3*t14 + S3*t16 - 0.0070992;
+        const double t17 = 0.0934*AS3X + C3*JC3XZ - JC3YZ*S3;
+        const double JC2XZ = -0.4318*AS4Z + t17 + 0.23391146599999998;
+        const double t18 = 0.8636*AS3X;
+        const double JC2YY = C3*(C3*JC3YY + t15) + S3*(JC3XX*S3 + t13) - t12 + t18;
+        const double t19 = 0.0934*AS3Y + C3*JC3YZ + JC3XZ*S3;
+        const double JC2YZ = t19 + 0.0016704;
+        const double JC2ZZ = JC3ZZ + t18 + 6.50236036003;
+        const double MSC2X = AS3X + 3.79559;
+        const double MSC2Y = AS3Y + 0.1044;
+        const double AS2Z = -C2*MSC2Y - MSC2X*S2;
+        const double JC1YZ = -0.2435*AS2Z - C2*JC2YZ - JC2XZ*S2;
+        const double JC1ZZ = 0.487*AS4Z - C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 4.29424586937;
+        const double AN32Z = 0.4318*AS3X + JC3ZZ;
+        const double AF31X = -AS3X*S2 - AS3Y*C2;
+        const double AN31Z = -0.2435*AF31X - C2*t19 - S2*t17;
+        const double AN43X = -t6 + t7;
+        const double AN43Y = 0.0203*AS4X - JC4ZZ;
+        const double AF42X = -AS4Z*C3;
+        const double AF42Y = -AS4Z*S3;
+        const double AN42X = 0.0934*AF42Y + AN43X*C3 - AN43Y*S3;
+        const double AN42Y = -0.0934*AF42X + AN43X*S3 + AN43Y*C3 - 0.4318*AS4X;
+        const double AN42Z = 0.4318*AF42Y - t11;
+        const double AF41X = AF42X*C2 - AF42Y*S2;
+        const double AN41Z = -0.2435*AF41X - AN42X*S2 - AN42Y*C2;
+        const double AF53X = AS5Z*C4;
+        const double AF53Z = AS5Z*S4;
+        const double AN53X = -0.4331*AF53Z - t8;
+        const double AN53Y = 0.0203*AF53Z;
+        const double AN53Z = 0.4331*AF53X - 0.0203*AS5X + 0.00064216*C4;
+        const double AF52X = AF53X*C3 - AS5X*S3;
+        const double AF52Y = AF53X*S3 + AS5X*C3;
+        const double AN52X = 0.0934*AF52Y + AN53X*C3 - AN53Y*S3;
+        const double AN52Y = -0.0934*AF52X - 0.4318*AF53Z + AN53X*S3 + AN53Y*C3;
+        const double AN52Z = 0.4318*AF52Y + AN53Z;
+        const double AF51X = AF52X*C2 - AF52Y*S2;
+        const double AN51Z = -0.2435*AF51X - AN52X*S2 - AN52Y*C2;
+        const double AN64X = 4e-05*S5;
+        const double AN64Z = 4e-05*C5;
+        const double AN63X = AN64X*C4;
+        const double AN63Z = AN64X*S4;
+        const double AN62X = AN63X*C3 + AN64Z*S3;
+        const double AN62Y = AN63X*S3 - AN64Z*C3;
+        const double AN61Z = -AN62X*S2 - AN62Y*C2;
+        const double A33 = JC3ZZ + 0.862425631247;
+        const double A44 = JC4ZZ + 0.202353694374;
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = JC1YZ;
+        A_[2][l] = AN31Z;
+        A_[3][l] = AN41Z;
+        A_[4][l] = AN51Z;
+        A_[5][l] = AN61Z;
+        A_[6][l] = JC1YZ;
+        A_[7][l] = JC2ZZ;
+        A_[8][l] = AN32Z;
+        A_[9][l] = AN42Z;
+        A_[10][l] = AN52Z;
+        A_[11][l] = AN63Z;
+        A_[12][l] = AN31Z;
+        A_[13][l] = AN32Z;
+        A_[14][l] = A33;
+        A_[15][l] = -t11;
+        A_[16][l] = AN53Z;
+        A_[17][l] = AN63Z;
+        A_[18][l] = AN41Z;
+        A_[19][l] = AN42Z;
+        A_[20][l] = -t11;
+        A_[21][l] = A44;
+        A_[22][l] = 0;
+        A_[23][l] = AN64Z;
+        A_[24][l] = AN51Z;
+        A_[25][l] = AN52Z;
+        A_[26][l] = AN53Z;
+        A_[27][l] = 0;
+        A_[28][l] = 0.181694287515;
+        A_[29][l] = 0;
+        A_[30][l] = AN61Z;
+        A_[31][l] = AN63Z;
+        A_[32][l] = AN63Z;
+        A_[33][l] = AN64Z;
+        A_[34][l] = 0;
+        A_[35][l] = 0.20586599086000001;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            A[36 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void puma560_inertia_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_inertia_lanes(q + (long)k * 6, A + (long)k * 36))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_inertia(q + (long)i * 6, A + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         puma560_inertia(q + (long)k * 6, A + (long)k * 36);
 }
 
@@ -1826,10 +3863,85 @@ void puma560_gravity(const double q[6], double Q[6])
     Q[5] = 0;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_gravity on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_gravity_lanes(const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Q)
+{
+    double q_[6][PUMA560_LANES];
+    double Q_[6][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double VP31 = C3*VP21 + S3*VP22;
+        const double VP32 = C3*VP22 - S3*VP21;
+        const double VP41 = C4*VP31;
+        const double VP42 = -S4*VP31;
+        const double VP51 = C5*VP41 + S5*VP32;
+        const double No23 = -0.1044*VP21 + 3.79559*VP22;
+        const double No33 = 0.8617949999999999*VP31 - 0.025374999999999998*VP32;
+        const double No51 = -0.00288*VP42;
+        const double No53 = 0.00288*VP51;
+        const double N41 = C5*No51;
+        const double N43 = -No51*S5;
+        const double N31 = C4*N41 - No53*S4;
+        const double N33 = C4*No53 + N41*S4 + No33;
+        const double N21 = C3*N31 + N43*S3;
+        const double N22 = -C3*N43 + N31*S3;
+        const double N23 = N33 + No23;
+        const double N13 = -C2*N22 - N21*S2;
+        Q_[0][l] = N13;
+        Q_[1][l] = N23;
+        Q_[2][l] = N33;
+        Q_[3][l] = N43;
+        Q_[4][l] = No53;
+        Q_[5][l] = 0;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Q[6 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void puma560_gravity_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_gravity_lanes(q + (long)k * 6, Q + (long)k * 6))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_gravity(q + (long)i * 6, Q + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         puma560_gravity(q + (long)k * 6, Q + (long)k * 6);
 }
 
@@ -2189,10 +4301,390 @@ void puma560_coriolis(const double q[6], const double qd[6], double C[36])
     C[35] = 0;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_coriolis on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_coriolis_lanes(const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT C)
+{
+    double q_[6][PUMA560_LANES];
+    double qd_[6][PUMA560_LANES];
+    double C_[36][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[4][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S5 = TR0_.s;
+        const double C5 = TR0_.c;
+        const double TRA1_ = q_[3][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = q_[1][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S2 = TR3_.s;
+        const double C2 = TR3_.c;
+        const double t92 = (0.5)*qd_[3][l];
+        const double t93 = (0.5)*qd_[4][l];
+        const double t97 = (0.5)*qd_[5][l];
+        const double t104 = (0.5)*qd_[0][l];
+        const double t106 = (0.5)*qd_[2][l];
+        const double t108 = (0.5)*qd_[1][l];
+        const double AS5X = 0.00288*S5;
+        const double AS5Z = 0.00288*C5;
+        const double t1 = C5*C5;
+        const double t2 = S5*S5;
+        const double JC4XX = 0.00024216*t1 + 4e-05*t2 + 0.0002999999999999999;
+        const double t3 = C5*S5;
+        const double JC4XZ = -0.00020216*t3;
+        const double JC4ZZ = 4e-05*t1 + 0.00024216*t2 + 0.0015999999999999999;
+        const double AS4X = AS5X*C4;
+        const double AS4Z = AS5X*S4;
+        const double t4 = S4*S4;
+        const double t5 = C4*C4;
+        const double JC3XX = 0.8662*AS5Z + JC4XX*t5 + 0.00064216*t4 + 0.29957502399999997;
+        const double t6 = 0.4331*AS4X;
+        const double t7 = 0.0203*AS5Z;
+        const double t8 = C4*JC4XZ;
+        const double JC3XY = t6 - t7 - t8 - 0.010673638499999997;
+        const double t9 = 0.0203*AS4Z;
+        const double t10 = 0.00064216*S4;
+        const double t11 = C4*JC4XX;
+        const double t12 = S4*t11;
+        const double JC3XZ = -C4*t10 + t12 + t9;
+        const double JC3YY = -0.0406*AS4X + JC4ZZ;
+        const double t14 = 0.4331*AS4Z;
+        const double t15 = -JC4XZ*S4 + t14;
+        const double JC3YZ = t15 + 0.004704;
+        const double MSC3X = AS4X - 0.025374999999999998;
+        const double MSC3Y = -AS5Z - 0.8617949999999999;
+        const double AS3X = C3*MSC3X - MSC3Y*S3;
+        const double AS3Y = C3*MSC3Y + MSC3X*S3;
+        const double t16 = 0.1868*AS4Z;
+        const double t17 = C3*JC3XY;
+        const double t18 = -JC3YY*S3;
+        const double t19 = t17 + t18;
+        const double t20 = C3*JC3XX;
+        const double t21 = JC3XY*S3;
+        const double t22 = t20 - t21;
+        const double JC2XX = C3*t22 - S3*t19 - t16 - 1.601861202;
+        const double t23 = 0.4318*AS3Y;
+        const double JC2XY = C3*t19 + S3*t22 - t23 - 0.0070992;
+        const double t24 = 0.4318*AS4Z;
+        const double t26 = 0.0934*AS3X + C3*JC3XZ - JC3YZ*S3;
+        const double JC2XZ = -t24 + t26 + 0.23391146599999998;
+        const double t27 = C3*JC3YY;
+        const double t28 = JC3XX*S3;
+        const double JC2YY = 0.8636*AS3X + C3*(t21 + t27) + S3*(t17 + t28) - t16;
+        const double t29 = 0.0934*AS3Y + C3*JC3YZ + JC3XZ*S3;
+        const double JC2YZ = t29 + 0.0016704;
+        const double MSC2X = AS3X + 3.79559;
+        const double MSC2Y = AS3Y + 0.1044;
+        const double AS2X = C2*MSC2X - MSC2Y*S2;
+        const double JC1XY = -0.2435*AS2X + C2*JC2XZ - JC2YZ*S2;
+        const double AF31Z = -AS3X*C2 + AS3Y*S2;
+        const double AN31X = 0.2435*AF31Z + C2*t26 - S2*t29;
+        const double AN43X = -t6 + t8;
+        const double t30 = 0.0203*AS4X;
+        const double AN43Y = -JC4ZZ + t30;
+        const double AF42X = -AS4Z*C3;
+        const double AF42Y = -AS4Z*S3;
+        const double t31 = 0.0934*AF42Y;
+        const double t32 = AN43X*C3;
+        const double AN42X = -AN43Y*S3 + t31 + t32;
+        const double t33 = 0.0934*AF42X;
+        const double t34 = 0.4318*AS4X;
+        const double t35 = AN43X*S3;
+        const double t36 = AN43Y*C3;
+        const double AN42Y = -t33 - t34 + t35 + t36;
+        const double AF41Z = -AF42X*S2 - AF42Y*C2;
+        const double t37 = 0.2435*AF41Z;
+        const double t38 = AN42X*C2 + t37;
+        const double AN41X = -AN42Y*S2 + t38;
+        const double AF53X = AS5Z*C4;
+        const double AF53Z = AS5Z*S4;
+        const double t39 = 0.4331*AF53Z;
+        const double AN53X = -t10 - t39;
+        const double t40 = 0.0203*AF53Z;
+        const double AF52X = AF53X*C3 - AS5X*S3;
+        const double AF52Y = AF53X*S3 + AS5X*C3;
+        const double t41 = 0.0934*AF52Y;
+        const double AN52X = AN53X*C3 - S3*t40 + t41;
+        const double t42 = 0.0934*AF52X;
+        const double t43 = 0.4318*AF53Z;
+        const double t44 = AN53X*S3;
+        const double t45 = C3*t40;
+        const double AN52Y = -t42 - t43 + t44 + t45;
+        const double AF51Z = -AF52X*S2 - AF52Y*C2;
+        const double t46 = 0.2435*AF51Z;
+        const double t47 = AN52X*C2 + t46;
+        const double AN51X = -AN52Y*S2 + t47;
+        const double AN64X = 4e-05*S5;
+        const double AN64Z = 4e-05*C5;
+        const double AN63X = AN64X*C4;
+        const double AN63Z = AN64X*S4;
+        const double AN62X = AN63X*C3 + AN64Z*S3;
+        const double AN62Y = AN63X*S3 - AN64Z*C3;
+        const double AN61X = AN62X*C2 - AN62Y*S2;
+        const double dJC4XX_5 = -0.00040432*t3;
+        const double t149 = t1 - t2;
+        const double dJC4XZ_5 = -0.00020216*t149;
+        const double t48 = C4*S4;
+        const double t49 = 2*t12 - 0.00128432*t48;
+        const double t50 = 0.8662*AS5X;
+        const double dJC3XX_5 = dJC4XX_5*t5 - t50;
+        const double t51 = 0.4331*AF53X;
+        const double t52 = -C4*dJC4XZ_5 + t51;
+        const double dJC3XY_5 = 0.0203*AS5X + t52;
+        const double t53 = 0.00064216*C4;
+        const double dJC3XZ_4 = C4*(t11 - t53) - S4*(JC4XX*S4 - t10) + t30;
+        const double dJC3XZ_5 = dJC4XX_5*t48 + t40;
+        const double t54 = 0.0406*AS4Z;
+        const double t55 = 0.0406*AF53X;
+        const double dJC3YY_5 = -dJC4XX_5 - t55;
+        const double dJC3YZ_5 = -S4*dJC4XZ_5 + t39;
+        const double dJC3ZZ_4 = t49 + t54;
+        const double dJC3ZZ_5 = dJC4XX_5*t4 - t50 - t55;
+        const double t56 = 2*t17;
+        const double t57 = 2*t21;
+        const double dJC2XX_3 = C3*(2*JC3YY*S3 - t56) - S3*(2*t20 - t57);
+        const double t58 = 0.1868*AS4X;
+        const double t59 = -C3*t15;
+        const double t60 = 2*S3*t59;
+        const double t61 = C3*C3;
+        const double t62 = S3*S3;
+        const double dJC2XX_4 = -t49*t61 + t54*t62 - t58 - t60;
+        const double t63 = 0.1868*AF53Z;
+        const double t64 = C3*S3;
+        const double t65 = 2*dJC3XY_5*t64;
+        const double dJC2XX_5 = dJC3XX_5*t61 + dJC3YY_5*t62 - t63 - t65;
+        const double dJC2XY_3 = -0.4318*AS3X + C3*(C3*JC3XX - t27 - t57) - S3*(t18 + t28 + t56);
+        const double t66 = t61 - t62;
+        const double dJC2XY_4 = -0.4318*AF42Y - C3*S3*t49 - t15*t66 - t54*t64;
+        const double dJC2XY_5 = -0.4318*AF52Y + C3*S3*dJC3XX_5 + dJC3XY_5*t66 - dJC3YY_5*t64;
+        const double t67 = C3*dJC3XZ_4 + t33 + t35;
+        const double dJC2XZ_4 = -t34 + t67;
+        const double t68 = C3*dJC3XZ_5 - S3*dJC3YZ_5 + t42;
+        const double dJC2XZ_5 = -t43 + t68;
+        const double t69 = 0.8636*AS3Y;
+        const double dJC2YY_3 = C3*(2*t28 + t56) - S3*(2*t27 + t57) - t69;
+        const double t70 = 0.8636*AF42X;
+        const double dJC2YY_4 = -t49*t62 + t54*t61 - t58 + t60 + t70;
+        const double t71 = 0.8636*AF52X;
+        const double dJC2YY_5 = dJC3XX_5*t62 + dJC3YY_5*t61 - t63 + t65 + t71;
+        const double dJC2YZ_4 = S3*dJC3XZ_4 + t31 - t32;
+        const double dJC2YZ_5 = C3*dJC3YZ_5 + S3*dJC3XZ_5 + t41;
+        const double dJC2ZZ_4 = dJC3ZZ_4 + t70;
+        const double dJC2ZZ_5 = dJC3ZZ_5 + t71;
+        const double t72 = C2*dJC2YZ_4 + t37;
+        const double dJC1YZ_4 = -S2*dJC2XZ_4 - t72;
+        const double t73 = C2*dJC2YZ_5 + t46;
+        const double dJC1YZ_5 = -S2*dJC2XZ_5 - t73;
+        const double t74 = 2*C2;
+        const double dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t74) - S2*(2*JC2XY*S2 + JC2YY*t74);
+        const double t76 = C2*C2;
+        const double t77 = S2*S2;
+        const double t78 = S2*t74;
+        const double dJC1ZZ_3 = dJC2XX_3*t77 + dJC2XY_3*t78 + dJC2YY_3*t76;
+        const double dJC1ZZ_4 = 0.487*AS4X + dJC2XX_4*t77 + dJC2XY_4*t78 + dJC2YY_4*t76;
+        const double dJC1ZZ_5 = 0.487*AF53Z + dJC2XX_5*t77 + dJC2XY_5*t78 + dJC2YY_5*t76;
+        const double t79 = 0.4318*AF42X;
+        const double dAN32Z_4 = dJC3ZZ_4 + t79;
+        const double t80 = 0.4318*AF52X;
+        const double dAN32Z_5 = dJC3ZZ_5 + t80;
+        const double dAN31Z_4 = -S2*t67 - t72;
+        const double dAN31Z_5 = -S2*t68 - t73;
+        const double t81 = 0.0203*AF53X;
+        const double dAN43Y_5 = dJC4XX_5 + t81;
+        const double t82 = AS4X*C3;
+        const double dAF42X_5 = -AF53Z*C3;
+        const double t83 = AS4X*S3;
+        const double dAF42Y_5 = -AF53Z*S3;
+        const double dAN42X_3 = t33 - t35 - t36;
+        const double t84 = -S3*t9;
+        const double dAN42X_4 = -t59 - 0.0934*t83 - t84;
+        const double t85 = 0.0934*dAF42Y_5;
+        const double dAN42X_5 = -C3*t52 - S3*dAN43Y_5 + t85;
+        const double dAN42Y_4 = -C3*t9 + S3*t15 + t24 + 0.0934*t82;
+        const double t86 = 0.4318*AF53X + 0.0934*dAF42X_5;
+        const double dAN42Y_5 = C3*dAN43Y_5 - S3*t52 - t86;
+        const double dAN42Z_4 = AN43X - 0.4318*t83;
+        const double t87 = 0.4318*dAF42Y_5;
+        const double dAN42Z_5 = -dJC3YZ_5 + t87;
+        const double dAF41X_4 = -C2*t82 + S2*t83;
+        const double dAF41X_5 = C2*dAF42X_5 - S2*dAF42Y_5;
+        const double dAN41Z_3 = -S2*dAN42X_3 - t38;
+        const double dAN41Z_4 = -C2*dAN42Y_4 - S2*dAN42X_4 - 0.2435*dAF41X_4;
+        const double t89 = 0.2435*dAF41X_5;
+        const double dAN41Z_5 = -C2*dAN42Y_5 - S2*dAN42X_5 - t89;
+        const double dAN53X_4 = -t51 - t53;
+        const double dAN53Z_5 = -t6 - t7;
+        const double dAF52X_5 = -AS5Z*S3 - t82;
+        const double dAF52Y_5 = AS5Z*C3 - t83;
+        const double dAN52X_3 = t42 - t44 - t45;
+        const double dAN52X_4 = C3*dAN53X_4 - S3*t81 + t85;
+        const double dAN52X_5 = C3*t14 + 0.0934*dAF52Y_5 - t84;
+        const double dAN52Y_4 = C3*t81 + S3*dAN53X_4 - t86;
+        const double dAN52Y_5 = -C3*t9 + S3*t14 - 0.0934*dAF52X_5 + t24;
+        const double dAN52Z_4 = AN53X + t87;
+        const double dAN52Z_5 = 0.4318*dAF52Y_5 + dAN53Z_5;
+        const double dAF51X_5 = C2*dAF52X_5 - S2*dAF52Y_5;
+        const double dAN51Z_3 = -S2*dAN52X_3 - t47;
+        const double dAN51Z_4 = -C2*dAN52Y_4 - S2*dAN52X_4 - t89;
+        const double dAN51Z_5 = -C2*dAN52Y_5 - S2*dAN52X_5 - 0.2435*dAF51X_5;
+        const double dAN63X_5 = AN64Z*C4;
+        const double dAN63Z_5 = AN64Z*S4;
+        const double dAN62X_4 = -AN63Z*C3;
+        const double dAN62X_5 = -AN64X*S3 + C3*dAN63X_5;
+        const double dAN62Y_4 = -AN63Z*S3;
+        const double dAN62Y_5 = AN64X*C3 + S3*dAN63X_5;
+        const double dAN61Z_4 = -C2*dAN62Y_4 - S2*dAN62X_4;
+        const double dAN61Z_5 = -C2*dAN62Y_5 - S2*dAN62X_5;
+        const double t90 = (0.5)*dJC1ZZ_2;
+        const double t91 = (0.5)*dJC1ZZ_3;
+        const double CC11 = dJC1ZZ_4*t92 + dJC1ZZ_5*t93 + qd_[1][l]*t90 + qd_[2][l]*t91;
+        const double t94 = AN31X*qd_[2][l];
+        const double t95 = -AN41X + dJC1YZ_4;
+        const double t96 = -AN51X + dJC1YZ_5;
+        const double t98 = AN61X*t97;
+        const double t99 = -qd_[0][l]*t90 + t98;
+        const double t150 = qd_[3][l]*t95 + qd_[4][l]*t96;
+        const double CC12 = -JC1XY*qd_[1][l] + (0.5)*t150 - t94 - t99;
+        const double t100 = dAN31Z_4 + dAN41Z_3;
+        const double t101 = dAN31Z_5 + dAN51Z_3;
+        const double t102 = -qd_[0][l]*t91 + t98;
+        const double t151 = qd_[3][l]*t100 + qd_[4][l]*t101;
+        const double CC13 = -AN31X*qd_[1][l] - t102 + (0.5)*t151 - t94;
+        const double t103 = dAN61Z_4*t97;
+        const double t105 = dJC1ZZ_4*t104;
+        const double t107 = dAN41Z_5 + dAN51Z_4;
+        const double CC14 = dAN41Z_4*qd_[3][l] + t100*t106 + t103 + t105 + t107*t93 + t108*t95;
+        const double t109 = dAN61Z_5*t97;
+        const double t110 = dJC1ZZ_5*t104;
+        const double CC15 = dAN51Z_5*qd_[4][l] + t101*t106 + t107*t92 + t108*t96 + t109 + t110;
+        const double t148 = -t106 - t108;
+        const double t152 = dAN61Z_4*qd_[3][l] + dAN61Z_5*qd_[4][l];
+        const double CC16 = AN61X*t148 + (0.5)*t152;
+        const double t111 = AN41X + dJC1YZ_4;
+        const double t112 = AN51X + dJC1YZ_5;
+        const double CC21 = t111*t92 + t112*t93 + t99;
+        const double CC22 = dJC2ZZ_4*t92 + dJC2ZZ_5*t93 - t106*t69;
+        const double t113 = -t108*t69;
+        const double t114 = dAN32Z_4 + t79;
+        const double t115 = dAN32Z_5 + t80;
+        const double CC23 = -qd_[2][l]*t23 + t113 + t114*t92 + t115*t93;
+        const double t116 = AN63X*t97;
+        const double t117 = dJC2ZZ_4*t108;
+        const double t118 = dAN42Z_5 + dAN52Z_4;
+        const double CC24 = dAN42Z_4*qd_[3][l] + t104*t111 + t106*t114 + t116 + t117 + t118*t93;
+        const double t119 = dAN63Z_5*t97;
+        const double t120 = dJC2ZZ_5*t108;
+        const double CC25 = dAN52Z_5*qd_[4][l] + t104*t112 + t106*t115 + t118*t92 + t119 + t120;
+        const double t121 = AN61X*t104;
+        const double t122 = AN63X*t92 + dAN63Z_5*t93;
+        const double CC26 = t121 + t122;
+        const double t123 = dAN31Z_4 - dAN41Z_3;
+        const double t124 = dAN31Z_5 - dAN51Z_3;
+        const double CC31 = t102 + t123*t92 + t124*t93;
+        const double t125 = dAN32Z_4 - t79;
+        const double t126 = dAN32Z_5 - t80;
+        const double CC32 = -t113 + t125*t92 + t126*t93;
+        const double CC33 = dJC3ZZ_4*t92 + dJC3ZZ_5*t93;
+        const double t127 = dJC3ZZ_4*t106;
+        const double t128 = AN53X - dJC3YZ_5;
+        const double CC34 = AN43X*qd_[3][l] + t104*t123 + t108*t125 + t116 + t127 + t128*t93;
+        const double t129 = dJC3ZZ_5*t106;
+        const double CC35 = dAN53Z_5*qd_[4][l] + t104*t124 + t108*t126 + t119 + t128*t92 + t129;
+        const double t131 = dAN41Z_5 - dAN51Z_4;
+        const double CC41 = -t103 - t105 - t106*t123 - t108*t111 + t131*t93;
+        const double t135 = dAN42Z_5 - dAN52Z_4;
+        const double CC42 = -t104*t111 - t106*t125 - t116 - t117 + t135*t93;
+        const double t136 = AN53X + dJC3YZ_5;
+        const double CC43 = -t104*t123 - t108*t125 - t116 - t127 - t136*t93;
+        const double CC44 = -dJC4XX_5*t93;
+        const double t138 = AN64X*t97;
+        const double t139 = dJC4XX_5*t92;
+        const double CC45 = t104*t131 - t106*t136 + t108*t135 - t138 - t139;
+        const double t140 = AN64X*t93;
+        const double t141 = -AN63X*t148 + dAN61Z_4*t104;
+        const double CC46 = -t140 - t141;
+        const double CC51 = -t106*t124 - t108*t112 - t109 - t110 - t131*t92;
+        const double CC52 = -t104*t112 - t106*t126 - t119 - t120 - t135*t92;
+        const double CC53 = -t104*t124 - t108*t126 - t119 - t129 + t136*t92;
+        const double CC56 = (0.5)*AN64X*qd_[3][l] - dAN61Z_5*t104 + dAN63Z_5*t148;
+        const double CC62 = -t121 + t122;
+        const double CC64 = -t140 + t141;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = CC13;
+        C_[3][l] = CC14;
+        C_[4][l] = CC15;
+        C_[5][l] = CC16;
+        C_[6][l] = CC21;
+        C_[7][l] = CC22;
+        C_[8][l] = CC23;
+        C_[9][l] = CC24;
+        C_[10][l] = CC25;
+        C_[11][l] = CC26;
+        C_[12][l] = CC31;
+        C_[13][l] = CC32;
+        C_[14][l] = CC33;
+        C_[15][l] = CC34;
+        C_[16][l] = CC35;
+        C_[17][l] = CC26;
+        C_[18][l] = CC41;
+        C_[19][l] = CC42;
+        C_[20][l] = CC43;
+        C_[21][l] = CC44;
+        C_[22][l] = CC45;
+        C_[23][l] = CC46;
+        C_[24][l] = CC51;
+        C_[25][l] = CC52;
+        C_[26][l] = CC53;
+        C_[27][l] = -CC45;
+        C_[28][l] = 0;
+        C_[29][l] = CC56;
+        C_[30][l] = CC16;
+        C_[31][l] = CC62;
+        C_[32][l] = CC62;
+        C_[33][l] = CC64;
+        C_[34][l] = -CC56;
+        C_[35][l] = 0;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            C[36 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void puma560_coriolis_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_coriolis_lanes(q + (long)k * 6, qd + (long)k * 6, C + (long)k * 36))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_coriolis(q + (long)i * 6, qd + (long)i * 6, C + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         puma560_coriolis(q + (long)k * 6, qd + (long)k * 6, C + (long)k * 36);
 }
 
@@ -2360,10 +4852,198 @@ void puma560_h(const double q[6], const double qd[6], double H[6])
     H[5] = No63;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_h on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_h_lanes(const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT H)
+{
+    double q_[6][PUMA560_LANES];
+    double qd_[6][PUMA560_LANES];
+    double H_[6][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double VP23 = -0.2435*DV133;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U222 = -DV211 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double U233 = -DV211 - DV222;
+        const double t1 = 0.4318*U211 + VP21;
+        const double t2 = 0.4318*DV212 + VP22;
+        const double VP31 = C3*t1 + S3*t2;
+        const double VP32 = C3*t2 - S3*t1;
+        const double VP33 = 0.4318*U231 - 0.0934*U233 + VP23;
+        const double WI41 = C4*WI31 + S4*W33;
+        const double WI42 = C4*W33 - S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 + WI42*qd_[3][l];
+        const double WP42 = -S4*WP31 - WI41*qd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t3 = -0.4331*DV312 - 0.0203*U311 + VP31;
+        const double t4 = -0.0203*U331 - 0.4331*U332 + VP33;
+        const double VP41 = C4*t3 + S4*t4;
+        const double VP42 = C4*t4 - S4*t3;
+        const double VP43 = 0.0203*DV312 + 0.4331*U322 - VP32;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP32 + WI52*qd_[4][l];
+        const double WP52 = C5*WP32 - S5*WP41 - WI51*qd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP43;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double F21 = 0.1044*DV212 + 3.79559*U211;
+        const double F22 = 3.79559*DV212 + 0.1044*U222;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 0.0016704*DU21 + 0.23391146599999998*DV212 + 0.0070992*U231 + 0.1044*VP23 + 4.90049915803*WP21;
+        const double No22 = 0.23391146599999998*DU22 - 0.0016704*DV212 - 0.0070992*U232 - 3.79559*VP23 + 8.10422156203*WP22;
+        const double No23 = -0.0070992*DU23 + 1.601861202*DV212 - 0.1044*VP21 + 3.79559*VP22;
+        const double F31 = -0.8617949999999999*DV312 - 0.025374999999999998*U311;
+        const double F32 = -0.025374999999999998*DV312 - 0.8617949999999999*U322;
+        const double F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = 0.004704*DU31 + 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31;
+        const double No32 = -0.004704*DV312 - 0.013530225000000007*DV313 - 0.010673638499999997*U332 + 0.025374999999999998*VP33;
+        const double No33 = -0.010673638499999997*DU33 - 0.29957502399999997*DV312 + 0.004704*U313 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV423 = W43*WI42;
+        const double No41 = 0.0015999999999999999*DV423 + 0.0002999999999999999*WP41;
+        const double No42 = -0.0013*DV413;
+        const double No43 = -0.0002999999999999999*DV412 - 0.0015999999999999999*WP32;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U512 = DV512 - WP42;
+        const double U522 = -DV511 - DV533;
+        const double U532 = DV523 + WP51;
+        const double F51 = -0.00288*U512;
+        const double F52 = -0.00288*U522;
+        const double F53 = -0.00288*U532;
+        const double No51 = 0.00064216*DV523 - 0.00288*VP42 + 0.00024216*WP51;
+        const double No52 = -0.0004*DV513;
+        const double No53 = -0.00024216*DV512 + 0.00288*VP51 + 0.00064216*WP42;
+        const double DV613 = W63*WI61;
+        const double DV623 = W63*WI62;
+        const double No61 = 4e-05*DV623;
+        const double No62 = -4e-05*DV613;
+        const double No63 = -4e-05*WP52;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double FDI51 = C5*F51 - F52*S5;
+        const double FDI53 = -C5*F52 - F51*S5;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = C4*FDI51 - F53*S4;
+        const double FDI43 = C4*F53 + FDI51*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 - FDI53;
+        const double E33 = F33 + FDI43;
+        const double N31 = C4*N41 - 0.4331*FDI43 - N42*S4 + No31;
+        const double N32 = 0.0203*FDI43 - N43 + No32;
+        const double N33 = C4*N42 + 0.4331*FDI41 + 0.0203*FDI53 + N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double E21 = F21 + FDI31;
+        const double E22 = F22 + FDI32;
+        const double N21 = C3*N31 + 0.0934*FDI32 - N32*S3 + No21;
+        const double N22 = C3*N32 - 0.4318*E33 - 0.0934*FDI31 + N31*S3 + No22;
+        const double N23 = 0.4318*FDI32 + N33 + No23;
+        const double FDI21 = C2*E21 - E22*S2;
+        const double N13 = -C2*N22 - 0.2435*FDI21 - N21*S2;
+        H_[0][l] = N13;
+        H_[1][l] = N23;
+        H_[2][l] = N33;
+        H_[3][l] = N43;
+        H_[4][l] = N53;
+        H_[5][l] = No63;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            H[6 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void puma560_h_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_h_lanes(q + (long)k * 6, qd + (long)k * 6, H + (long)k * 6))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_h(q + (long)i * 6, qd + (long)i * 6, H + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         puma560_h(q + (long)k * 6, qd + (long)k * 6, H + (long)k * 6);
 }
 
@@ -2666,11 +5346,336 @@ int puma560_ddm(const double q[6], const double qd[6], const double tau[6], doub
     return 0;
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_ddm on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_ddm_lanes(const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT tau, double *PUMA560_RESTRICT qdd)
+{
+    double q_[6][PUMA560_LANES];
+    double qd_[6][PUMA560_LANES];
+    double tau_[6][PUMA560_LANES];
+    double qdd_[6][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau_[j][l] = tau[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double VP23 = -0.2435*DV133;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U222 = -DV211 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double U233 = -DV211 - DV222;
+        const double t1 = 0.4318*U211 + VP21;
+        const double t2 = 0.4318*DV212 + VP22;
+        const double VP31 = C3*t1 + S3*t2;
+        const double VP32 = C3*t2 - S3*t1;
+        const double VP33 = 0.4318*U231 - 0.0934*U233 + VP23;
+        const double WI41 = C4*WI31 + S4*W33;
+        const double WI42 = C4*W33 - S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 + WI42*qd_[3][l];
+        const double WP42 = -S4*WP31 - WI41*qd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t3 = -0.4331*DV312 - 0.0203*U311 + VP31;
+        const double t4 = -0.0203*U331 - 0.4331*U332 + VP33;
+        const double VP41 = C4*t3 + S4*t4;
+        const double VP42 = C4*t4 - S4*t3;
+        const double VP43 = 0.0203*DV312 + 0.4331*U322 - VP32;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP32 + WI52*qd_[4][l];
+        const double WP52 = C5*WP32 - S5*WP41 - WI51*qd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP43;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double F21 = 0.1044*DV212 + 3.79559*U211;
+        const double F22 = 3.79559*DV212 + 0.1044*U222;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 0.0016704*DU21 + 0.23391146599999998*DV212 + 0.0070992*U231 + 0.1044*VP23 + 4.90049915803*WP21;
+        const double No22 = 0.23391146599999998*DU22 - 0.0016704*DV212 - 0.0070992*U232 - 3.79559*VP23 + 8.10422156203*WP22;
+        const double No23 = -0.0070992*DU23 + 1.601861202*DV212 - 0.1044*VP21 + 3.79559*VP22;
+        const double F31 = -0.8617949999999999*DV312 - 0.025374999999999998*U311;
+        const double F32 = -0.025374999999999998*DV312 - 0.8617949999999999*U322;
+        const double F33 = -0.025374999999999998*U331 - 0.8617949999999999*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = 0.004704*DU31 + 0.313105249*DV323 + 0.010673638499999997*U331 - 0.8617949999999999*VP33 + 0.29957502399999997*WP31;
+        const double No32 = -0.004704*DV312 - 0.013530225000000007*DV313 - 0.010673638499999997*U332 + 0.025374999999999998*VP33;
+        const double No33 = -0.010673638499999997*DU33 - 0.29957502399999997*DV312 + 0.004704*U313 + 0.8617949999999999*VP31 - 0.025374999999999998*VP32;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV423 = W43*WI42;
+        const double No41 = 0.0015999999999999999*DV423 + 0.0002999999999999999*WP41;
+        const double No42 = -0.0013*DV413;
+        const double No43 = -0.0002999999999999999*DV412 - 0.0015999999999999999*WP32;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U512 = DV512 - WP42;
+        const double U522 = -DV511 - DV533;
+        const double U532 = DV523 + WP51;
+        const double F51 = -0.00288*U512;
+        const double F52 = -0.00288*U522;
+        const double F53 = -0.00288*U532;
+        const double No51 = 0.00064216*DV523 - 0.00288*VP42 + 0.00024216*WP51;
+        const double No52 = -0.0004*DV513;
+        const double No53 = -0.00024216*DV512 + 0.00288*VP51 + 0.00064216*WP42;
+        const double DV613 = W63*WI61;
+        const double DV623 = W63*WI62;
+        const double No61 = 4e-05*DV623;
+        const double No62 = -4e-05*DV613;
+        const double No63 = -4e-05*WP52;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double FDI51 = C5*F51 - F52*S5;
+        const double FDI53 = -C5*F52 - F51*S5;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = C4*FDI51 - F53*S4;
+        const double FDI43 = C4*F53 + FDI51*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 - FDI53;
+        const double E33 = F33 + FDI43;
+        const double N31 = C4*N41 - 0.4331*FDI43 - N42*S4 + No31;
+        const double N32 = 0.0203*FDI43 - N43 + No32;
+        const double N33 = C4*N42 + 0.4331*FDI41 + 0.0203*FDI53 + N41*S4 + No33;
+        const double FDI31 = C3*E31 - E32*S3;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double E21 = F21 + FDI31;
+        const double E22 = F22 + FDI32;
+        const double N21 = C3*N31 + 0.0934*FDI32 - N32*S3 + No21;
+        const double N22 = C3*N32 - 0.4318*E33 - 0.0934*FDI31 + N31*S3 + No22;
+        const double N23 = 0.4318*FDI32 + N33 + No23;
+        const double FDI21 = C2*E21 - E22*S2;
+        const double N13 = -C2*N22 - 0.2435*FDI21 - N21*S2;
+        const double AS5X = 0.00288*S5;
+        const double AS5Z = 0.00288*C5;
+        const double t8 = C5*C5;
+        const double t9 = S5*S5;
+        const double JC4XX = 0.00024216*t8 + 4e-05*t9 + 0.0002999999999999999;
+        const double JC4XZ = -0.00020216*C5*S5;
+        const double JC4ZZ = 4e-05*t8 + 0.00024216*t9 + 0.0015999999999999999;
+        const double AS4X = AS5X*C4;
+        const double AS4Z = AS5X*S4;
+        const double t10 = 0.8662*AS5Z;
+        const double t11 = S4*S4;
+        const double t12 = C4*C4;
+        const double JC3XX = JC4XX*t12 + t10 + 0.00064216*t11 + 0.29957502399999997;
+        const double t13 = 0.4331*AS4X;
+        const double t14 = C4*JC4XZ;
+        const double JC3XY = -0.0203*AS5Z + t13 - t14 - 0.010673638499999997;
+        const double t15 = 0.00064216*S4;
+        const double JC3XZ = 0.0203*AS4Z + C4*(JC4XX*S4 - t15);
+        const double t16 = 0.0406*AS4X;
+        const double JC3YY = JC4ZZ - t16;
+        const double t18 = 0.4331*AS4Z - JC4XZ*S4;
+        const double JC3YZ = t18 + 0.004704;
+        const double JC3ZZ = JC4XX*t11 + t10 + 0.00064216*t12 - t16 + 0.313105249;
+        const double MSC3X = AS4X - 0.025374999999999998;
+        const double MSC3Y = -AS5Z - 0.8617949999999999;
+        const double AS3X = C3*MSC3X - MSC3Y*S3;
+        const double AS3Y = C3*MSC3Y + MSC3X*S3;
+        const double t19 = 0.1868*AS4Z;
+        const double t20 = C3*JC3XY;
+        const double t21 = -JC3YY*S3 + t20;
+        const double t22 = JC3XY*S3;
+        const double t23 = C3*JC3XX - t22;
+        const double JC2XX = C3*t23 - S3*t21 - t19 - 1.601861202;
+        const double JC2XY = -0.4318*AS3Y + C3*t21 + S3*t23 - 0.0070992;
+        const double t24 = 0.0934*AS3X + C3*JC3XZ - JC3YZ*S3;
+        const double JC2XZ = -0.4318*AS4Z + t24 + 0.23391146599999998;
+        const double t25 = 0.8636*AS3X;
+        const double JC2YY = C3*(C3*JC3YY + t22) + S3*(JC3XX*S3 + t20) - t19 + t25;
+        const double t26 = 0.0934*AS3Y + C3*JC3YZ + JC3XZ*S3;
+        const double JC2YZ = t26 + 0.0016704;
+        const double JC2ZZ = JC3ZZ + t25 + 6.50236036003;
+        const double MSC2X = AS3X + 3.79559;
+        const double MSC2Y = AS3Y + 0.1044;
+        const double AS2Z = -C2*MSC2Y - MSC2X*S2;
+        const double JC1YZ = -0.2435*AS2Z - C2*JC2YZ - JC2XZ*S2;
+        const double JC1ZZ = 0.487*AS4Z - C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 4.29424586937;
+        bad_ |= !(fabs(JC1ZZ) > PUMA560_SINGULAR_EPS);
+        const double AN32Z = 0.4318*AS3X + JC3ZZ;
+        const double AF31X = -AS3X*S2 - AS3Y*C2;
+        const double AN31Z = -0.2435*AF31X - C2*t26 - S2*t24;
+        const double AN43X = -t13 + t14;
+        const double AN43Y = 0.0203*AS4X - JC4ZZ;
+        const double AF42X = -AS4Z*C3;
+        const double AF42Y = -AS4Z*S3;
+        const double AN42X = 0.0934*AF42Y + AN43X*C3 - AN43Y*S3;
+        const double AN42Y = -0.0934*AF42X + AN43X*S3 + AN43Y*C3 - 0.4318*AS4X;
+        const double AN42Z = 0.4318*AF42Y - t18;
+        const double AF41X = AF42X*C2 - AF42Y*S2;
+        const double AN41Z = -0.2435*AF41X - AN42X*S2 - AN42Y*C2;
+        const double AF53X = AS5Z*C4;
+        const double AF53Z = AS5Z*S4;
+        const double AN53X = -0.4331*AF53Z - t15;
+        const double AN53Y = 0.0203*AF53Z;
+        const double AN53Z = 0.4331*AF53X - 0.0203*AS5X + 0.00064216*C4;
+        const double AF52X = AF53X*C3 - AS5X*S3;
+        const double AF52Y = AF53X*S3 + AS5X*C3;
+        const double AN52X = 0.0934*AF52Y + AN53X*C3 - AN53Y*S3;
+        const double AN52Y = -0.0934*AF52X - 0.4318*AF53Z + AN53X*S3 + AN53Y*C3;
+        const double AN52Z = 0.4318*AF52Y + AN53Z;
+        const double AF51X = AF52X*C2 - AF52Y*S2;
+        const double AN51Z = -0.2435*AF51X - AN52X*S2 - AN52Y*C2;
+        const double AN64X = 4e-05*S5;
+        const double AN64Z = 4e-05*C5;
+        const double AN63X = AN64X*C4;
+        const double AN63Z = AN64X*S4;
+        const double AN62X = AN63X*C3 + AN64Z*S3;
+        const double AN62Y = AN63X*S3 - AN64Z*C3;
+        const double AN61Z = -AN62X*S2 - AN62Y*C2;
+        const double A33 = JC3ZZ + 0.862425631247;
+        const double A44 = JC4ZZ + 0.202353694374;
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = DI1*JC1YZ;
+        const double L31 = AN31Z*DI1;
+        const double L41 = AN41Z*DI1;
+        const double L51 = AN51Z*DI1;
+        const double L61 = AN61Z*DI1;
+        const double DL2 = -JC1ZZ*L21*L21 + JC2ZZ;
+        bad_ |= !(fabs(DL2) > PUMA560_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double t27 = JC1ZZ*L21;
+        const double L32 = DI2*(AN32Z - L31*t27);
+        const double L42 = DI2*(AN42Z - L41*t27);
+        const double L52 = DI2*(AN52Z - L51*t27);
+        const double L62 = DI2*(AN63Z - L61*t27);
+        const double DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31;
+        bad_ |= !(fabs(DL3) > PUMA560_SINGULAR_EPS);
+        const double DI3 = 1.0/DL3;
+        const double t28 = DL2*L32;
+        const double t29 = JC1ZZ*L31;
+        const double L43 = DI3*(-L41*t29 - L42*t28 - t18);
+        const double L53 = DI3*(AN53Z - L51*t29 - L52*t28);
+        const double L63 = DI3*(AN63Z - L61*t29 - L62*t28);
+        const double DL4 = A44 - DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41;
+        bad_ |= !(fabs(DL4) > PUMA560_SINGULAR_EPS);
+        const double DI4 = 1.0/DL4;
+        const double t30 = DL2*L42;
+        const double t31 = DL3*L43;
+        const double t32 = JC1ZZ*L41;
+        const double L54 = DI4*(-L51*t32 - L52*t30 - L53*t31);
+        const double L64 = DI4*(AN64Z - L61*t32 - L62*t30 - L63*t31);
+        const double DL5 = -DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51 + 0.181694287515;
+        bad_ |= !(fabs(DL5) > PUMA560_SINGULAR_EPS);
+        const double DI5 = 1.0/DL5;
+        const double L65 = DI5*(-DL2*L52*L62 - DL3*L53*L63 - DL4*L54*L64 - JC1ZZ*L51*L61);
+        const double DL6 = -DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61 + 0.20586599086000001;
+        bad_ |= !(fabs(DL6) > PUMA560_SINGULAR_EPS);
+        const double DI6 = 1.0/DL6;
+        const double R1 = tau_[0][l] - N13;
+        const double R2 = tau_[1][l] - N23;
+        const double R3 = tau_[2][l] - N33;
+        const double R4 = tau_[3][l] - N43;
+        const double R5 = tau_[4][l] - N53;
+        const double R6 = tau_[5][l] - No63;
+        const double Y2 = -L21*R1 + R2;
+        const double Y3 = -L31*R1 - L32*Y2 + R3;
+        const double Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4;
+        const double Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5;
+        const double Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6;
+        const double QDD6 = DI6*Y6;
+        const double QDD5 = DI5*Y5 - L65*QDD6;
+        const double QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6;
+        const double QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6;
+        const double QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6;
+        const double QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+        qdd_[3][l] = QDD4;
+        qdd_[4][l] = QDD5;
+        qdd_[5][l] = QDD6;
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd[6 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int puma560_ddm_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT tau, double *PUMA560_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_ddm_lanes(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, qdd + (long)k * 6))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                singular += puma560_ddm(q + (long)i * 6, qd + (long)i * 6, tau + (long)i * 6, qdd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         singular += puma560_ddm(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, qdd + (long)k * 6);
     return singular;
 }
@@ -3034,10 +6039,397 @@ void puma560_regressor(const double q[6], const double qd[6], const double qdd[6
     Phi[143] = qdd[5];
 }
 
+#if PUMA560_VECTOR_BATCH
+/* puma560_regressor on the PUMA560_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by puma560_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below PUMA560_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int puma560_regressor_lanes(const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT Phi)
+{
+    double q_[6][PUMA560_LANES];
+    double qd_[6][PUMA560_LANES];
+    double qdd_[6][PUMA560_LANES];
+    double Phi_[144][PUMA560_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < PUMA560_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const puma560_sc TR0_ = puma560_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[2][l];
+        const puma560_sc TR1_ = puma560_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double t7 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const puma560_sc TR2_ = puma560_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const puma560_sc TR3_ = puma560_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const puma560_sc TR4_ = puma560_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = -S2*qdd_[0][l] + t1;
+        const double t2 = C2*qdd_[0][l];
+        const double t3 = WI21*qd_[1][l];
+        const double WP22 = -t2 - t3;
+        const double VP21 = -9.81*S2 - 0.2435*t2;
+        const double VP22 = -9.81*C2 + 0.2435*S2*qdd_[0][l];
+        const double VP23 = -0.2435*DV133;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double t4 = WI21*WI21;
+        const double t5 = WI21*WI22;
+        const double t6 = WI22*WI22;
+        const double U211 = -t6 - t7;
+        const double U212 = -qdd_[1][l] + t5;
+        const double U213 = WP22 + t3;
+        const double U221 = qdd_[1][l] + t5;
+        const double U222 = -t4 - t7;
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t3;
+        const double U233 = -t4 - t6;
+        const double t11 = 0.4318*U211 - 0.0934*U213 + VP21;
+        const double t12 = 0.4318*U221 - 0.0934*U223 + VP22;
+        const double VP31 = C3*t11 + S3*t12;
+        const double VP32 = C3*t12 - S3*t11;
+        const double VP33 = 0.4318*U231 - 0.0934*U233 + VP23;
+        const double WI41 = C4*WI31 + S4*W33;
+        const double WI42 = C4*W33 - S4*WI31;
+        const double W43 = -WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 + S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = -WP32 + qdd_[3][l];
+        const double t13 = WI31*WI31;
+        const double t14 = WI31*WI32;
+        const double t15 = W33*WI31;
+        const double t16 = WI32*WI32;
+        const double t17 = W33*WI32;
+        const double t18 = W33*W33;
+        const double U311 = -t16 - t18;
+        const double U312 = -WP33 + t14;
+        const double U321 = WP33 + t14;
+        const double U322 = -t13 - t18;
+        const double U331 = -WP32 + t15;
+        const double U332 = WP31 + t17;
+        const double t22 = -0.0203*U311 - 0.4331*U312 + VP31;
+        const double t23 = -0.0203*U331 - 0.4331*U332 + VP33;
+        const double VP41 = C4*t22 + S4*t23;
+        const double VP42 = C4*t23 - S4*t22;
+        const double VP43 = 0.0203*U321 + 0.4331*U322 - VP32;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP43;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U512 = DV512 - WP53;
+        const double U522 = -DV511 - DV533;
+        const double U532 = DV523 + WP51;
+        const double dNo21_YZ2 = t6 - t7;
+        const double dNo22_XY2 = WP21 + t1;
+        const double dNo22_XZR2 = -t4 + t7;
+        const double dNo23_XY2 = t4 - t6;
+        const double dNo31_YZ3 = t16 - t18;
+        const double dNo33_XYR3 = t13 - t16;
+        const double dNo33_YZ3 = WP32 + t15;
+        const double dNo41_ZZR4 = W43*WI42;
+        const double dNo42_XXR4 = W43*WI41;
+        const double dNo43_XXR4 = -WI41*WI42;
+        const double dNo61_ZZ6 = W63*WI62;
+        const double dNo62_ZZ6 = -W63*WI61;
+        const double dN51_ZZ6 = C6*dNo61_ZZ6 - S6*dNo62_ZZ6;
+        const double dN53_ZZ6 = C6*dNo62_ZZ6 + S6*dNo61_ZZ6;
+        const double dFDI51_MYR5 = C5*U512 - S5*U522;
+        const double dFDI53_MYR5 = -C5*U522 - S5*U512;
+        const double t26 = DV513*S5;
+        const double dN41_XXR5 = C5*WP51 - t26;
+        const double dN41_ZZR5 = C5*DV523 + t26;
+        const double dN41_MYR5 = C5*VP42;
+        const double dN41_ZZ6 = C5*dN51_ZZ6 + S5*WP63;
+        const double t27 = C5*DV513;
+        const double dN43_XXR5 = -S5*WP51 - t27;
+        const double dN43_ZZR5 = -DV523*S5 + t27;
+        const double dN43_MYR5 = -S5*VP42;
+        const double dN43_ZZ6 = C5*WP63 - S5*dN51_ZZ6;
+        const double dFDI41_MYR5 = C4*dFDI51_MYR5 - S4*U532;
+        const double dFDI43_MYR5 = C4*U532 + S4*dFDI51_MYR5;
+        const double t28 = S4*dNo42_XXR4;
+        const double dN31_XXR4 = C4*WP41 - t28;
+        const double dN31_ZZR4 = C4*dNo41_ZZR4 + t28;
+        const double dN31_XXR5 = C4*dN41_XXR5 + DV512*S4;
+        const double dN31_ZZR5 = C4*dN41_ZZR5 - S4*WP53;
+        const double dN31_MYR5 = C4*dN41_MYR5 + S4*VP51 - 0.4331*dFDI43_MYR5;
+        const double dN31_ZZ6 = C4*dN41_ZZ6 - S4*dN53_ZZ6;
+        const double dN32_MYR5 = 0.0203*dFDI43_MYR5 - dN43_MYR5;
+        const double t29 = C4*dNo42_XXR4;
+        const double dN33_XXR4 = S4*WP41 + t29;
+        const double dN33_ZZR4 = S4*dNo41_ZZR4 - t29;
+        const double dN33_XXR5 = -C4*DV512 + S4*dN41_XXR5;
+        const double dN33_ZZR5 = C4*WP53 + S4*dN41_ZZR5;
+        const double dN33_MYR5 = -C4*VP51 + S4*dN41_MYR5 + 0.4331*dFDI41_MYR5 + 0.0203*dFDI53_MYR5;
+        const double dN33_ZZ6 = C4*dN53_ZZ6 + S4*dN41_ZZ6;
+        const double dFDI31_MXR3 = C3*U311 - S3*U321;
+        const double dFDI31_MYR3 = C3*U312 - S3*U322;
+        const double dFDI31_MYR5 = C3*dFDI41_MYR5 + S3*dFDI53_MYR5;
+        const double dFDI32_MXR3 = C3*U321 + S3*U311;
+        const double dFDI32_MYR3 = C3*U322 + S3*U312;
+        const double dFDI32_MYR5 = -C3*dFDI53_MYR5 + S3*dFDI41_MYR5;
+        const double t30 = S3*t15;
+        const double dN21_XXR3 = C3*WP31 - t30;
+        const double dN21_XYR3 = -C3*U331 - S3*U332;
+        const double dN21_YZ3 = C3*dNo31_YZ3 + S3*U312;
+        const double dN21_ZZR3 = C3*t17 + t30;
+        const double dN21_MXR3 = S3*VP33 + 0.0934*dFDI32_MXR3;
+        const double t31 = C3*VP33;
+        const double dN21_MYR3 = 0.0934*dFDI32_MYR3 + t31;
+        const double dN21_XXR4 = C3*dN31_XXR4 + S3*dNo43_XXR4;
+        const double dN21_ZZR4 = C3*dN31_ZZR4 + S3*WP43;
+        const double dN21_XXR5 = C3*dN31_XXR5 + S3*dN43_XXR5;
+        const double dN21_ZZR5 = C3*dN31_ZZR5 + S3*dN43_ZZR5;
+        const double dN21_MYR5 = C3*dN31_MYR5 - S3*dN32_MYR5 + 0.0934*dFDI32_MYR5;
+        const double dN21_ZZ6 = C3*dN31_ZZ6 + S3*dN43_ZZ6;
+        const double t32 = C3*t15;
+        const double dN22_XXR3 = S3*WP31 + t32;
+        const double dN22_XYR3 = C3*U332 - S3*U331;
+        const double dN22_YZ3 = -C3*U312 + S3*dNo31_YZ3;
+        const double dN22_ZZR3 = S3*t17 - t32;
+        const double dN22_MXR3 = -0.4318*U331 - 0.0934*dFDI31_MXR3 - t31;
+        const double dN22_MYR3 = S3*VP33 - 0.4318*U332 - 0.0934*dFDI31_MYR3;
+        const double dN22_XXR4 = -C3*dNo43_XXR4 + S3*dN31_XXR4;
+        const double dN22_ZZR4 = -C3*WP43 + S3*dN31_ZZR4;
+        const double dN22_XXR5 = -C3*dN43_XXR5 + S3*dN31_XXR5;
+        const double dN22_ZZR5 = -C3*dN43_ZZR5 + S3*dN31_ZZR5;
+        const double dN22_MYR5 = C3*dN32_MYR5 + S3*dN31_MYR5 - 0.0934*dFDI31_MYR5 - 0.4318*dFDI43_MYR5;
+        const double dN22_ZZ6 = -C3*dN43_ZZ6 + S3*dN31_ZZ6;
+        const double dN23_MXR3 = VP32 + 0.4318*dFDI32_MXR3;
+        const double dN23_MYR3 = -VP31 + 0.4318*dFDI32_MYR3;
+        const double dN23_MYR5 = 0.4318*dFDI32_MYR5 + dN33_MYR5;
+        const double dFDI21_MXR2 = C2*U211 - S2*U221;
+        const double dFDI21_MY2 = C2*U212 - S2*U222;
+        const double dFDI21_MXR3 = C2*dFDI31_MXR3 - S2*dFDI32_MXR3;
+        const double dFDI21_MYR3 = C2*dFDI31_MYR3 - S2*dFDI32_MYR3;
+        const double dFDI21_MYR5 = C2*dFDI31_MYR5 - S2*dFDI32_MYR5;
+        const double t33 = C2*t3;
+        const double dN13_XXR2 = -S2*WP21 - t33;
+        const double dN13_XY2 = -C2*dNo22_XY2 + S2*U231;
+        const double dN13_XZR2 = -C2*dNo22_XZR2 - S2*U221;
+        const double dN13_YZ2 = C2*U212 - S2*dNo21_YZ2;
+        const double dN13_ZZR2 = -S2*t1 + t33;
+        const double dN13_MXR2 = C2*VP23 - 0.2435*dFDI21_MXR2;
+        const double dN13_MY2 = -S2*VP23 - 0.2435*dFDI21_MY2;
+        const double dN13_XXR3 = -C2*dN22_XXR3 - S2*dN21_XXR3;
+        const double dN13_XYR3 = -C2*dN22_XYR3 - S2*dN21_XYR3;
+        const double dN13_YZ3 = -C2*dN22_YZ3 - S2*dN21_YZ3;
+        const double dN13_ZZR3 = -C2*dN22_ZZR3 - S2*dN21_ZZR3;
+        const double dN13_MXR3 = -C2*dN22_MXR3 - S2*dN21_MXR3 - 0.2435*dFDI21_MXR3;
+        const double dN13_MYR3 = -C2*dN22_MYR3 - S2*dN21_MYR3 - 0.2435*dFDI21_MYR3;
+        const double dN13_XXR4 = -C2*dN22_XXR4 - S2*dN21_XXR4;
+        const double dN13_ZZR4 = -C2*dN22_ZZR4 - S2*dN21_ZZR4;
+        const double dN13_XXR5 = -C2*dN22_XXR5 - S2*dN21_XXR5;
+        const double dN13_ZZR5 = -C2*dN22_ZZR5 - S2*dN21_ZZR5;
+        const double dN13_MYR5 = -C2*dN22_MYR5 - S2*dN21_MYR5 - 0.2435*dFDI21_MYR5;
+        const double dN13_ZZ6 = -C2*dN22_ZZ6 - S2*dN21_ZZ6;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = dN13_XXR2;
+        Phi_[2][l] = dN13_XY2;
+        Phi_[3][l] = dN13_XZR2;
+        Phi_[4][l] = dN13_YZ2;
+        Phi_[5][l] = dN13_ZZR2;
+        Phi_[6][l] = dN13_MXR2;
+        Phi_[7][l] = dN13_MY2;
+        Phi_[8][l] = dN13_XXR3;
+        Phi_[9][l] = dN13_XYR3;
+        Phi_[10][l] = dN13_YZ3;
+        Phi_[11][l] = dN13_ZZR3;
+        Phi_[12][l] = dN13_MXR3;
+        Phi_[13][l] = dN13_MYR3;
+        Phi_[14][l] = 0;
+        Phi_[15][l] = dN13_XXR4;
+        Phi_[16][l] = dN13_ZZR4;
+        Phi_[17][l] = 0;
+        Phi_[18][l] = dN13_XXR5;
+        Phi_[19][l] = dN13_ZZR5;
+        Phi_[20][l] = dN13_MYR5;
+        Phi_[21][l] = 0;
+        Phi_[22][l] = dN13_ZZ6;
+        Phi_[23][l] = 0;
+        Phi_[24][l] = 0;
+        Phi_[25][l] = -t5;
+        Phi_[26][l] = dNo23_XY2;
+        Phi_[27][l] = -U223;
+        Phi_[28][l] = U213;
+        Phi_[29][l] = qdd_[1][l];
+        Phi_[30][l] = VP22;
+        Phi_[31][l] = -VP21;
+        Phi_[32][l] = -t14;
+        Phi_[33][l] = dNo33_XYR3;
+        Phi_[34][l] = dNo33_YZ3;
+        Phi_[35][l] = WP33;
+        Phi_[36][l] = dN23_MXR3;
+        Phi_[37][l] = dN23_MYR3;
+        Phi_[38][l] = 0;
+        Phi_[39][l] = dN33_XXR4;
+        Phi_[40][l] = dN33_ZZR4;
+        Phi_[41][l] = 0;
+        Phi_[42][l] = dN33_XXR5;
+        Phi_[43][l] = dN33_ZZR5;
+        Phi_[44][l] = dN23_MYR5;
+        Phi_[45][l] = 0;
+        Phi_[46][l] = dN33_ZZ6;
+        Phi_[47][l] = 0;
+        Phi_[48][l] = 0;
+        Phi_[49][l] = 0;
+        Phi_[50][l] = 0;
+        Phi_[51][l] = 0;
+        Phi_[52][l] = 0;
+        Phi_[53][l] = 0;
+        Phi_[54][l] = 0;
+        Phi_[55][l] = 0;
+        Phi_[56][l] = -t14;
+        Phi_[57][l] = dNo33_XYR3;
+        Phi_[58][l] = dNo33_YZ3;
+        Phi_[59][l] = WP33;
+        Phi_[60][l] = VP32;
+        Phi_[61][l] = -VP31;
+        Phi_[62][l] = qdd_[2][l];
+        Phi_[63][l] = dN33_XXR4;
+        Phi_[64][l] = dN33_ZZR4;
+        Phi_[65][l] = 0;
+        Phi_[66][l] = dN33_XXR5;
+        Phi_[67][l] = dN33_ZZR5;
+        Phi_[68][l] = dN33_MYR5;
+        Phi_[69][l] = 0;
+        Phi_[70][l] = dN33_ZZ6;
+        Phi_[71][l] = 0;
+        Phi_[72][l] = 0;
+        Phi_[73][l] = 0;
+        Phi_[74][l] = 0;
+        Phi_[75][l] = 0;
+        Phi_[76][l] = 0;
+        Phi_[77][l] = 0;
+        Phi_[78][l] = 0;
+        Phi_[79][l] = 0;
+        Phi_[80][l] = 0;
+        Phi_[81][l] = 0;
+        Phi_[82][l] = 0;
+        Phi_[83][l] = 0;
+        Phi_[84][l] = 0;
+        Phi_[85][l] = 0;
+        Phi_[86][l] = 0;
+        Phi_[87][l] = dNo43_XXR4;
+        Phi_[88][l] = WP43;
+        Phi_[89][l] = qdd_[3][l];
+        Phi_[90][l] = dN43_XXR5;
+        Phi_[91][l] = dN43_ZZR5;
+        Phi_[92][l] = dN43_MYR5;
+        Phi_[93][l] = 0;
+        Phi_[94][l] = dN43_ZZ6;
+        Phi_[95][l] = 0;
+        Phi_[96][l] = 0;
+        Phi_[97][l] = 0;
+        Phi_[98][l] = 0;
+        Phi_[99][l] = 0;
+        Phi_[100][l] = 0;
+        Phi_[101][l] = 0;
+        Phi_[102][l] = 0;
+        Phi_[103][l] = 0;
+        Phi_[104][l] = 0;
+        Phi_[105][l] = 0;
+        Phi_[106][l] = 0;
+        Phi_[107][l] = 0;
+        Phi_[108][l] = 0;
+        Phi_[109][l] = 0;
+        Phi_[110][l] = 0;
+        Phi_[111][l] = 0;
+        Phi_[112][l] = 0;
+        Phi_[113][l] = 0;
+        Phi_[114][l] = -DV512;
+        Phi_[115][l] = WP53;
+        Phi_[116][l] = -VP51;
+        Phi_[117][l] = qdd_[4][l];
+        Phi_[118][l] = dN53_ZZ6;
+        Phi_[119][l] = 0;
+        Phi_[120][l] = 0;
+        Phi_[121][l] = 0;
+        Phi_[122][l] = 0;
+        Phi_[123][l] = 0;
+        Phi_[124][l] = 0;
+        Phi_[125][l] = 0;
+        Phi_[126][l] = 0;
+        Phi_[127][l] = 0;
+        Phi_[128][l] = 0;
+        Phi_[129][l] = 0;
+        Phi_[130][l] = 0;
+        Phi_[131][l] = 0;
+        Phi_[132][l] = 0;
+        Phi_[133][l] = 0;
+        Phi_[134][l] = 0;
+        Phi_[135][l] = 0;
+        Phi_[136][l] = 0;
+        Phi_[137][l] = 0;
+        Phi_[138][l] = 0;
+        Phi_[139][l] = 0;
+        Phi_[140][l] = 0;
+        Phi_[141][l] = 0;
+        Phi_[142][l] = WP63;
+        Phi_[143][l] = qdd_[5][l];
+    }
+    for (int l = 0; l < PUMA560_LANES; ++l)
+        for (int j = 0; j < 144; ++j)
+            Phi[144 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* puma560_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void puma560_regressor_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if PUMA560_VECTOR_BATCH
+    for (; k + PUMA560_LANES <= count; k += PUMA560_LANES)
+        if (puma560_regressor_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, Phi + (long)k * 144))
+            for (int i = k; i < k + PUMA560_LANES; ++i)
+                puma560_regressor(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, Phi + (long)i * 144);
+#endif
+    for (; k < count; ++k)
         puma560_regressor(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, Phi + (long)k * 144);
 }
 

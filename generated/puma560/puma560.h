@@ -18,6 +18,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of puma560.c (all off by default, which is plain C99 calling libm):
+ *   -DPUMA560_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DPUMA560_VECTOR_BATCH=1  the _batch functions evaluate PUMA560_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          PUMA560_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef PUMA560_H
 #define PUMA560_H
@@ -97,7 +107,7 @@ extern "C" {
  */
 void puma560_dgm(const double q[6], double T[16]);
 /** puma560_dgm_batch: puma560_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_dgm gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_dgm gives (see the build options above). */
 void puma560_dgm_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT T);
 
 /**
@@ -110,7 +120,7 @@ void puma560_dgm_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA
  */
 void puma560_transforms(const double q[6], double T[96]);
 /** puma560_transforms_batch: puma560_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_transforms gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_transforms gives (see the build options above). */
 void puma560_transforms_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT T);
 
 /**
@@ -123,7 +133,7 @@ void puma560_transforms_batch(int count, const double *PUMA560_RESTRICT q, doubl
  */
 void puma560_jacobian(const double q[6], double J[36]);
 /** puma560_jacobian_batch: puma560_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_jacobian gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_jacobian gives (see the build options above). */
 void puma560_jacobian_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT J);
 
 /**
@@ -137,7 +147,7 @@ void puma560_jacobian_batch(int count, const double *PUMA560_RESTRICT q, double 
  */
 void puma560_velocity(const double q[6], const double qd[6], double V[6]);
 /** puma560_velocity_batch: puma560_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_velocity gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_velocity gives (see the build options above). */
 void puma560_velocity_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT V);
 
 /**
@@ -151,7 +161,7 @@ void puma560_velocity_batch(int count, const double *PUMA560_RESTRICT q, const d
  */
 void puma560_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
 /** puma560_jdot_qdot_batch: puma560_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_jdot_qdot gives (see the build options above). */
 void puma560_jdot_qdot_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT Jdqd);
 
 /**
@@ -166,7 +176,7 @@ void puma560_jdot_qdot_batch(int count, const double *PUMA560_RESTRICT q, const 
  */
 void puma560_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6]);
 /** puma560_acceleration_batch: puma560_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_acceleration gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_acceleration gives (see the build options above). */
 void puma560_acceleration_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT A);
 
 /**
@@ -182,7 +192,7 @@ void puma560_acceleration_batch(int count, const double *PUMA560_RESTRICT q, con
 int puma560_ijacobian(const double q[6], double Jinv[36]);
 /** puma560_ijacobian_batch: puma560_ijacobian on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what puma560_ijacobian gives. */
+ * of singular states (their outputs zero). Each state gives exactly what puma560_ijacobian gives (see the build options above). */
 int puma560_ijacobian_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Jinv);
 
 /**
@@ -198,7 +208,7 @@ int puma560_ijacobian_batch(int count, const double *PUMA560_RESTRICT q, double 
 int puma560_ijacobian_3(const double q[6], double Jinv[36]);
 /** puma560_ijacobian_3_batch: puma560_ijacobian_3 on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what puma560_ijacobian_3 gives. */
+ * of singular states (their outputs zero). Each state gives exactly what puma560_ijacobian_3 gives (see the build options above). */
 int puma560_ijacobian_3_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Jinv);
 
 /**
@@ -213,7 +223,7 @@ int puma560_ijacobian_3_batch(int count, const double *PUMA560_RESTRICT q, doubl
  */
 void puma560_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 /** puma560_idm_batch: puma560_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_idm gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_idm gives (see the build options above). */
 void puma560_idm_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT tau);
 
 /**
@@ -228,7 +238,7 @@ void puma560_idm_batch(int count, const double *PUMA560_RESTRICT q, const double
  */
 void puma560_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 /** puma560_idm_standard_batch: puma560_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_idm_standard gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_idm_standard gives (see the build options above). */
 void puma560_idm_standard_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT tau);
 
 /**
@@ -244,7 +254,7 @@ void puma560_idm_standard_batch(int count, const double *PUMA560_RESTRICT q, con
  */
 void puma560_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6]);
 /** puma560_idm_wrench_batch: puma560_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what puma560_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what puma560_idm_wrench gives (see the build options above). */
 void puma560_idm_wrench_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, const double *PUMA560_RESTRICT fe, double *PUMA560_RESTRICT tau);
 
 /**
@@ -257,7 +267,7 @@ void puma560_idm_wrench_batch(int count, const double *PUMA560_RESTRICT q, const
  */
 void puma560_inertia(const double q[6], double A[36]);
 /** puma560_inertia_batch: puma560_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_inertia gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_inertia gives (see the build options above). */
 void puma560_inertia_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT A);
 
 /**
@@ -270,7 +280,7 @@ void puma560_inertia_batch(int count, const double *PUMA560_RESTRICT q, double *
  */
 void puma560_gravity(const double q[6], double Q[6]);
 /** puma560_gravity_batch: puma560_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_gravity gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_gravity gives (see the build options above). */
 void puma560_gravity_batch(int count, const double *PUMA560_RESTRICT q, double *PUMA560_RESTRICT Q);
 
 /**
@@ -284,7 +294,7 @@ void puma560_gravity_batch(int count, const double *PUMA560_RESTRICT q, double *
  */
 void puma560_coriolis(const double q[6], const double qd[6], double C[36]);
 /** puma560_coriolis_batch: puma560_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_coriolis gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_coriolis gives (see the build options above). */
 void puma560_coriolis_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT C);
 
 /**
@@ -298,7 +308,7 @@ void puma560_coriolis_batch(int count, const double *PUMA560_RESTRICT q, const d
  */
 void puma560_h(const double q[6], const double qd[6], double H[6]);
 /** puma560_h_batch: puma560_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_h gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_h gives (see the build options above). */
 void puma560_h_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, double *PUMA560_RESTRICT H);
 
 /**
@@ -316,7 +326,7 @@ void puma560_h_batch(int count, const double *PUMA560_RESTRICT q, const double *
 int puma560_ddm(const double q[6], const double qd[6], const double tau[6], double qdd[6]);
 /** puma560_ddm_batch: puma560_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what puma560_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what puma560_ddm gives (see the build options above). */
 int puma560_ddm_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT tau, double *PUMA560_RESTRICT qdd);
 
 /**
@@ -331,7 +341,7 @@ int puma560_ddm_batch(int count, const double *PUMA560_RESTRICT q, const double 
  */
 void puma560_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[144]);
 /** puma560_regressor_batch: puma560_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_regressor gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what puma560_regressor gives (see the build options above). */
 void puma560_regressor_batch(int count, const double *PUMA560_RESTRICT q, const double *PUMA560_RESTRICT qd, const double *PUMA560_RESTRICT qdd, double *PUMA560_RESTRICT Phi);
 
 /**

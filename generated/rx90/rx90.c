@@ -6,13 +6,77 @@
 #ifndef RX90_VECTOR_TRIG
 #define RX90_VECTOR_TRIG 0
 #endif
+#ifndef RX90_VECTOR_BATCH
+#define RX90_VECTOR_BATCH 0
+#endif
+#if RX90_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef RX90_LANES
+#define RX90_LANES 8
+#endif
+#endif
+#if RX90_VECTOR_TRIG || RX90_VECTOR_BATCH
+#if defined(__GNUC__)
+#define RX90_INLINE static inline __attribute__((always_inline))
+#else
+#define RX90_INLINE static inline
+#endif
+typedef struct { double s, c; } rx90_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+RX90_INLINE rx90_sc rx90_sincos1(double x)
+{
+    rx90_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
+#if RX90_VECTOR_TRIG
+/* One cosine by the kernel (cos beyond |x| = 1000 or for a non-finite angle). */
+RX90_INLINE double rx90_cos1(double x)
+{
+    return fabs(x) <= 1000.0 ? rx90_sincos1(x).c : cos(x);
+}
+/* One sine by the kernel (sin beyond |x| = 1000 or for a non-finite angle). */
+RX90_INLINE double rx90_sin1(double x)
+{
+    return fabs(x) <= 1000.0 ? rx90_sincos1(x).s : sin(x);
+}
+#endif
 #if RX90_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DRX90_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void rx90_sincos(int n, const double *RX90_RESTRICT x,
                            double *RX90_RESTRICT s, double *RX90_RESTRICT c)
 {
@@ -27,32 +91,9 @@ static void rx90_sincos(int n, const double *RX90_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const rx90_sc v = rx90_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -93,8 +134,16 @@ void rx90_dgm(const double q[6], double T[16])
     const double C6 = cos(q[5]);
     #endif
     const double t1 = q[1] + q[2];
+    #if RX90_VECTOR_TRIG
+    const double S23 = rx90_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if RX90_VECTOR_TRIG
+    const double C23 = rx90_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double sx46 = C5*C6;
     const double nx46 = -C5*S6;
     const double sz46 = C6*S5;
@@ -139,10 +188,115 @@ void rx90_dgm(const double q[6], double T[16])
     T[15] = 1;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_dgm on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_dgm_lanes(const double *RX90_RESTRICT q, double *RX90_RESTRICT T)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double T_[16][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA2_ = q_[3][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double TRA5_ = t1;
+        const rx90_sc TR5_ = rx90_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S23 = TR5_.s;
+        const double C23 = TR5_.c;
+        const double sx46 = C5*C6;
+        const double nx46 = -C5*S6;
+        const double sz46 = C6*S5;
+        const double nz46 = -S5*S6;
+        const double sx36 = C4*sx46 - S4*S6;
+        const double nx36 = C4*nx46 - C6*S4;
+        const double ax36 = -C4*S5;
+        const double sz36 = -C4*S6 - S4*sx46;
+        const double nz36 = -C4*C6 - S4*nx46;
+        const double az36 = S4*S5;
+        const double sx16 = C23*sx36 - S23*sz46;
+        const double nx16 = C23*nx36 - S23*nz46;
+        const double ax16 = C23*ax36 - C5*S23;
+        const double Px16 = C2*D3 - RL4*S23;
+        const double sz16 = C23*sz46 + S23*sx36;
+        const double nz16 = C23*nz46 + S23*nx36;
+        const double az16 = C23*C5 + S23*ax36;
+        const double Pz16 = C23*RL4 + D3*S2;
+        const double sx06 = C1*sx16 + S1*sz36;
+        const double nx06 = C1*nx16 + S1*nz36;
+        const double ax06 = C1*ax16 + S1*az36;
+        const double Px06 = C1*Px16;
+        const double sy06 = -C1*sz36 + S1*sx16;
+        const double ny06 = -C1*nz36 + S1*nx16;
+        const double ay06 = -C1*az36 + S1*ax16;
+        const double Py06 = Px16*S1;
+        T_[0][l] = sx06;
+        T_[1][l] = nx06;
+        T_[2][l] = ax06;
+        T_[3][l] = Px06;
+        T_[4][l] = sy06;
+        T_[5][l] = ny06;
+        T_[6][l] = ay06;
+        T_[7][l] = Py06;
+        T_[8][l] = sz16;
+        T_[9][l] = nz16;
+        T_[10][l] = az16;
+        T_[11][l] = Pz16;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void rx90_dgm_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_dgm_lanes(q + (long)k * 6, T + (long)k * 16))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_dgm(q + (long)i * 6, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         rx90_dgm(q + (long)k * 6, T + (long)k * 16);
 }
 
@@ -186,8 +340,16 @@ void rx90_transforms(const double q[6], double T[96])
     const double nx02 = -C1*S2;
     const double t2 = C2*S1;
     const double ny02 = -S1*S2;
+    #if RX90_VECTOR_TRIG
+    const double S23 = rx90_sin1(t3);
+    #else
     const double S23 = sin(t3);
+    #endif
+    #if RX90_VECTOR_TRIG
+    const double C23 = rx90_cos1(t3);
+    #else
     const double C23 = cos(t3);
+    #endif
     const double sx03 = C1*C23;
     const double nx03 = -C1*S23;
     const double Px03 = D3*t1;
@@ -314,10 +476,201 @@ void rx90_transforms(const double q[6], double T[96])
     T[95] = 1;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_transforms on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_transforms_lanes(const double *RX90_RESTRICT q, double *RX90_RESTRICT T)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double T_[96][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t3 = q_[1][l] + q_[2][l];
+        const double TRA2_ = q_[3][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double t1 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double t2 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double TRA5_ = t3;
+        const rx90_sc TR5_ = rx90_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S23 = TR5_.s;
+        const double C23 = TR5_.c;
+        const double sx03 = C1*C23;
+        const double nx03 = -C1*S23;
+        const double Px03 = D3*t1;
+        const double sy03 = C23*S1;
+        const double ny03 = -S1*S23;
+        const double Py03 = D3*t2;
+        const double Pz03 = D3*S2;
+        const double sx04 = C4*sx03 - S1*S4;
+        const double nx04 = -C4*S1 - S4*sx03;
+        const double Px04 = Px03 + RL4*nx03;
+        const double sy04 = C1*S4 + C4*sy03;
+        const double ny04 = C1*C4 - S4*sy03;
+        const double Py04 = Py03 + RL4*ny03;
+        const double sz04 = C4*S23;
+        const double nz04 = -S23*S4;
+        const double Pz04 = C23*RL4 + Pz03;
+        const double sx05 = C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 - S5*sy04;
+        const double sz05 = C23*S5 + C5*sz04;
+        const double nz05 = C23*C5 - S5*sz04;
+        const double sx06 = C6*sx05 + S6*nx04;
+        const double nx06 = C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 + S6*ny04;
+        const double ny06 = C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 + S6*nz04;
+        const double nz06 = C6*nz04 - S6*sz05;
+        T_[0][l] = C1;
+        T_[1][l] = -S1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = S1;
+        T_[5][l] = C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = t1;
+        T_[17][l] = nx02;
+        T_[18][l] = S1;
+        T_[19][l] = 0;
+        T_[20][l] = t2;
+        T_[21][l] = ny02;
+        T_[22][l] = -C1;
+        T_[23][l] = 0;
+        T_[24][l] = S2;
+        T_[25][l] = C2;
+        T_[26][l] = 0;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = sx03;
+        T_[33][l] = nx03;
+        T_[34][l] = S1;
+        T_[35][l] = Px03;
+        T_[36][l] = sy03;
+        T_[37][l] = ny03;
+        T_[38][l] = -C1;
+        T_[39][l] = Py03;
+        T_[40][l] = S23;
+        T_[41][l] = C23;
+        T_[42][l] = 0;
+        T_[43][l] = Pz03;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = sx04;
+        T_[49][l] = nx04;
+        T_[50][l] = nx03;
+        T_[51][l] = Px04;
+        T_[52][l] = sy04;
+        T_[53][l] = ny04;
+        T_[54][l] = ny03;
+        T_[55][l] = Py04;
+        T_[56][l] = sz04;
+        T_[57][l] = nz04;
+        T_[58][l] = C23;
+        T_[59][l] = Pz04;
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+        T_[64][l] = sx05;
+        T_[65][l] = nx05;
+        T_[66][l] = -nx04;
+        T_[67][l] = Px04;
+        T_[68][l] = sy05;
+        T_[69][l] = ny05;
+        T_[70][l] = -ny04;
+        T_[71][l] = Py04;
+        T_[72][l] = sz05;
+        T_[73][l] = nz05;
+        T_[74][l] = -nz04;
+        T_[75][l] = Pz04;
+        T_[76][l] = 0;
+        T_[77][l] = 0;
+        T_[78][l] = 0;
+        T_[79][l] = 1;
+        T_[80][l] = sx06;
+        T_[81][l] = nx06;
+        T_[82][l] = nx05;
+        T_[83][l] = Px04;
+        T_[84][l] = sy06;
+        T_[85][l] = ny06;
+        T_[86][l] = ny05;
+        T_[87][l] = Py04;
+        T_[88][l] = sz06;
+        T_[89][l] = nz06;
+        T_[90][l] = nz05;
+        T_[91][l] = Pz04;
+        T_[92][l] = 0;
+        T_[93][l] = 0;
+        T_[94][l] = 0;
+        T_[95][l] = 1;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 96; ++j)
+            T[96 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void rx90_transforms_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_transforms_lanes(q + (long)k * 6, T + (long)k * 96))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_transforms(q + (long)i * 6, T + (long)i * 96);
+#endif
+    for (; k < count; ++k)
         rx90_transforms(q + (long)k * 6, T + (long)k * 96);
 }
 
@@ -357,8 +710,16 @@ void rx90_jacobian(const double q[6], double J[36])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[1] + q[2];
+    #if RX90_VECTOR_TRIG
+    const double S23 = rx90_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if RX90_VECTOR_TRIG
+    const double C23 = rx90_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double az36 = S4*S5;
     const double t2 = -RL4*S23;
     const double Px16 = C2*D3 + t2;
@@ -423,10 +784,135 @@ void rx90_jacobian(const double q[6], double J[36])
     J[35] = nz15;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_jacobian on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_jacobian_lanes(const double *RX90_RESTRICT q, double *RX90_RESTRICT J)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double J_[36][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA1_ = q_[3][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[2][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S3 = TR3_.s;
+        const double C3 = TR3_.c;
+        const double TRA4_ = q_[0][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S1 = TR4_.s;
+        const double C1 = TR4_.c;
+        const double TRA5_ = t1;
+        const rx90_sc TR5_ = rx90_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S23 = TR5_.s;
+        const double C23 = TR5_.c;
+        const double az36 = S4*S5;
+        const double t2 = -RL4*S23;
+        const double Px16 = C2*D3 + t2;
+        const double Px26 = D3 - RL4*S3;
+        const double Py26 = C3*RL4;
+        const double sx14 = C23*C4;
+        const double nx14 = -C23*S4;
+        const double sz14 = C4*S23;
+        const double nz14 = -S23*S4;
+        const double nx15 = -C5*S23 - S5*sx14;
+        const double nz15 = C23*C5 - S5*sz14;
+        const double Jp12 = -C2*Py26 - Px26*S2;
+        const double Jp13 = -C23*RL4;
+        const double Jp32 = C2*Px26 - Py26*S2;
+        const double J11 = -Px16*S1;
+        const double J12 = C1*Jp12;
+        const double J13 = C1*Jp13;
+        const double J21 = C1*Px16;
+        const double J22 = Jp12*S1;
+        const double J23 = Jp13*S1;
+        const double J44 = -C1*S23;
+        const double J45 = -C1*nx14 + C4*S1;
+        const double J46 = C1*nx15 + S1*az36;
+        const double J54 = -S1*S23;
+        const double J55 = -C1*C4 - S1*nx14;
+        const double J56 = -C1*az36 + S1*nx15;
+        J_[0][l] = J11;
+        J_[1][l] = J12;
+        J_[2][l] = J13;
+        J_[3][l] = 0;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = J21;
+        J_[7][l] = J22;
+        J_[8][l] = J23;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = Jp32;
+        J_[14][l] = t2;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = S1;
+        J_[20][l] = S1;
+        J_[21][l] = J44;
+        J_[22][l] = J45;
+        J_[23][l] = J46;
+        J_[24][l] = 0;
+        J_[25][l] = -C1;
+        J_[26][l] = -C1;
+        J_[27][l] = J54;
+        J_[28][l] = J55;
+        J_[29][l] = J56;
+        J_[30][l] = 1;
+        J_[31][l] = 0;
+        J_[32][l] = 0;
+        J_[33][l] = C23;
+        J_[34][l] = -nz14;
+        J_[35][l] = nz15;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            J[36 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void rx90_jacobian_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_jacobian_lanes(q + (long)k * 6, J + (long)k * 36))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_jacobian(q + (long)i * 6, J + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         rx90_jacobian(q + (long)k * 6, J + (long)k * 36);
 }
 
@@ -456,8 +942,16 @@ void rx90_jacobian_3(const double q[6], double J[36])
     const double C3 = cos(q[2]);
     #endif
     const double t1 = q[1] + q[2];
+    #if RX90_VECTOR_TRIG
+    const double S23 = rx90_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if RX90_VECTOR_TRIG
+    const double C23 = rx90_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double ax36 = -C4*S5;
     const double az36 = S4*S5;
     const double Px31 = -C3*D3;
@@ -502,10 +996,105 @@ void rx90_jacobian_3(const double q[6], double J[36])
     J[35] = az36;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_jacobian_3 on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_jacobian_3_lanes(const double *RX90_RESTRICT q, double *RX90_RESTRICT J)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double J_[36][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA0_ = q_[3][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double TRA1_ = q_[4][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S5 = TR1_.s;
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = t1;
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S23 = TR3_.s;
+        const double C23 = TR3_.c;
+        const double ax36 = -C4*S5;
+        const double az36 = S4*S5;
+        const double Px31 = -C3*D3;
+        const double Py31 = D3*S3;
+        const double t3 = Py31 - RL4;
+        const double J31 = C23*Px31 - S23*t3;
+        J_[0][l] = 0;
+        J_[1][l] = t3;
+        J_[2][l] = -RL4;
+        J_[3][l] = 0;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = -Px31;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = J31;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = S23;
+        J_[19][l] = 0;
+        J_[20][l] = 0;
+        J_[21][l] = 0;
+        J_[22][l] = S4;
+        J_[23][l] = ax36;
+        J_[24][l] = C23;
+        J_[25][l] = 0;
+        J_[26][l] = 0;
+        J_[27][l] = 1;
+        J_[28][l] = 0;
+        J_[29][l] = C5;
+        J_[30][l] = 0;
+        J_[31][l] = 1;
+        J_[32][l] = 1;
+        J_[33][l] = 0;
+        J_[34][l] = C4;
+        J_[35][l] = az36;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            J[36 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_jacobian_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void rx90_jacobian_3_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_jacobian_3_lanes(q + (long)k * 6, J + (long)k * 36))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_jacobian_3(q + (long)i * 6, J + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         rx90_jacobian_3(q + (long)k * 6, J + (long)k * 36);
 }
 
@@ -540,8 +1129,16 @@ void rx90_velocity(const double q[6], const double qd[6], double V[6])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[1] + q[2];
+    #if RX90_VECTOR_TRIG
+    const double S23 = rx90_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if RX90_VECTOR_TRIG
+    const double C23 = rx90_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double ax36 = -C4*S5;
     const double az36 = S4*S5;
     const double Px31 = -C3*D3;
@@ -567,10 +1164,95 @@ void rx90_velocity(const double q[6], const double qd[6], double V[6])
     V[5] = C23*t7 + S23*t9;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_velocity on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_velocity_lanes(const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, double *RX90_RESTRICT V)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double qd_[6][RX90_LANES];
+    double V_[6][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA0_ = q_[3][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double TRA1_ = q_[4][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S5 = TR1_.s;
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double TRA3_ = q_[0][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S1 = TR3_.s;
+        const double C1 = TR3_.c;
+        const double TRA4_ = t1;
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S23 = TR4_.s;
+        const double C23 = TR4_.c;
+        const double ax36 = -C4*S5;
+        const double az36 = S4*S5;
+        const double Px31 = -C3*D3;
+        const double Py31 = D3*S3;
+        const double t2 = Py31 - RL4;
+        const double t3 = C23*Px31;
+        const double Jp31 = -S23*t2 + t3;
+        const double sx03 = C1*C23;
+        const double nx03 = -C1*S23;
+        const double sy03 = C23*S1;
+        const double ny03 = -S1*S23;
+        const double t4 = Jp31*qd_[0][l];
+        const double t5 = Px31*qd_[1][l];
+        const double t6 = -RL4*qd_[2][l] + qd_[1][l]*t2;
+        const double t7 = C23*qd_[0][l] + C5*qd_[5][l] + qd_[3][l];
+        const double t8 = C4*qd_[4][l] + az36*qd_[5][l] + qd_[1][l] + qd_[2][l];
+        const double t9 = S23*qd_[0][l] + S4*qd_[4][l] + ax36*qd_[5][l];
+        V_[0][l] = S1*t4 - nx03*t5 + sx03*t6;
+        V_[1][l] = -C1*t4 - ny03*t5 + sy03*t6;
+        V_[2][l] = S23*t6 - qd_[1][l]*t3;
+        V_[3][l] = S1*t8 + nx03*t7 + sx03*t9;
+        V_[4][l] = -C1*t8 + ny03*t7 + sy03*t9;
+        V_[5][l] = C23*t7 + S23*t9;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void rx90_velocity_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, double *RX90_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_velocity_lanes(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_velocity(q + (long)i * 6, qd + (long)i * 6, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         rx90_velocity(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6);
 }
 
@@ -663,8 +1345,16 @@ void rx90_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
     const double WP62 = C6*WP42 - S6*WP51 - WI61*qd[5];
     const double VP61 = C6*VP51 + S6*VP42;
     const double VP62 = C6*VP42 - S6*VP51;
+    #if RX90_VECTOR_TRIG
+    const double S23 = rx90_sin1(t5);
+    #else
     const double S23 = sin(t5);
+    #endif
+    #if RX90_VECTOR_TRIG
+    const double C23 = rx90_cos1(t5);
+    #else
     const double C23 = cos(t5);
+    #endif
     const double sx03 = C1*C23;
     const double nx03 = -C1*S23;
     const double sy03 = C23*S1;
@@ -695,10 +1385,158 @@ void rx90_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
     Jdqd[5] = WP52*nz05 + WP61*sz06 + WP62*nz06;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_jdot_qdot on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_jdot_qdot_lanes(const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, double *RX90_RESTRICT Jdqd)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double qd_[6][RX90_LANES];
+    double Jdqd_[6][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const rx90_sc TR5_ = rx90_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double t5 = q_[1][l] + q_[2][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U231 = -2*WP22;
+        const double t1 = C3*D3;
+        const double t2 = D3*S3;
+        const double VP31 = DV212*t2 + U211*t1;
+        const double VP32 = DV212*t1 - U211*t2;
+        const double VP33 = D3*U231;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 + WI42*qd_[3][l];
+        const double WP42 = -S4*WP31 - WI41*qd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U322 = -DV311 - DV333;
+        const double U332 = DV323 + WP31;
+        const double t3 = DV312*RL4 + VP31;
+        const double t4 = RL4*U332 + VP33;
+        const double VP41 = C4*t3 - S4*t4;
+        const double VP42 = -C4*t4 - S4*t3;
+        const double VP43 = RL4*U322 + VP32;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP32 + WI52*qd_[4][l];
+        const double WP52 = C5*WP32 - S5*WP41 - WI51*qd_[4][l];
+        const double VP51 = C5*VP41 + S5*VP43;
+        const double VP52 = C5*VP43 - S5*VP41;
+        const double WI61 = C6*WI51 - S6*W53;
+        const double WI62 = -C6*W53 - S6*WI51;
+        const double WP61 = C6*WP51 + S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double TRA6_ = t5;
+        const rx90_sc TR6_ = rx90_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S23 = TR6_.s;
+        const double C23 = TR6_.c;
+        const double sx03 = C1*C23;
+        const double nx03 = -C1*S23;
+        const double sy03 = C23*S1;
+        const double ny03 = -S1*S23;
+        const double sx04 = C4*sx03 - S1*S4;
+        const double nx04 = -C4*S1 - S4*sx03;
+        const double sy04 = C1*S4 + C4*sy03;
+        const double ny04 = C1*C4 - S4*sy03;
+        const double sz04 = C4*S23;
+        const double nz04 = -S23*S4;
+        const double sx05 = C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 - S5*sy04;
+        const double sz05 = C23*S5 + C5*sz04;
+        const double nz05 = C23*C5 - S5*sz04;
+        const double sx06 = C6*sx05 + S6*nx04;
+        const double nx06 = C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 + S6*ny04;
+        const double ny06 = C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 + S6*nz04;
+        const double nz06 = C6*nz04 - S6*sz05;
+        Jdqd_[0][l] = VP52*nx05 + VP61*sx06 + VP62*nx06;
+        Jdqd_[1][l] = VP52*ny05 + VP61*sy06 + VP62*ny06;
+        Jdqd_[2][l] = VP52*nz05 + VP61*sz06 + VP62*nz06;
+        Jdqd_[3][l] = WP52*nx05 + WP61*sx06 + WP62*nx06;
+        Jdqd_[4][l] = WP52*ny05 + WP61*sy06 + WP62*ny06;
+        Jdqd_[5][l] = WP52*nz05 + WP61*sz06 + WP62*nz06;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void rx90_jdot_qdot_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, double *RX90_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_jdot_qdot_lanes(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_jdot_qdot(q + (long)i * 6, qd + (long)i * 6, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         rx90_jdot_qdot(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6);
 }
 
@@ -798,8 +1636,16 @@ void rx90_acceleration(const double q[6], const double qd[6], const double qdd[6
     const double WP63 = WP52 + qdd[5];
     const double VP61 = C6*VP51 + S6*VP42;
     const double VP62 = C6*VP42 - S6*VP51;
+    #if RX90_VECTOR_TRIG
+    const double S23 = rx90_sin1(t6);
+    #else
     const double S23 = sin(t6);
+    #endif
+    #if RX90_VECTOR_TRIG
+    const double C23 = rx90_cos1(t6);
+    #else
     const double C23 = cos(t6);
+    #endif
     const double sx03 = C1*C23;
     const double nx03 = -C1*S23;
     const double sy03 = C23*S1;
@@ -830,10 +1676,169 @@ void rx90_acceleration(const double q[6], const double qd[6], const double qdd[6
     A[5] = WP61*sz06 + WP62*nz06 + WP63*nz05;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_acceleration on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_acceleration_lanes(const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, double *RX90_RESTRICT A)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double qd_[6][RX90_LANES];
+    double qdd_[6][RX90_LANES];
+    double A_[6][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const rx90_sc TR5_ = rx90_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double t6 = q_[1][l] + q_[2][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double WP21 = S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t1;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U231 = -WP22 + t1;
+        const double t2 = C3*D3;
+        const double t3 = D3*S3;
+        const double VP31 = U211*t2 + U221*t3;
+        const double VP32 = -U211*t3 + U221*t2;
+        const double VP33 = D3*U231;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP32 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U312 = DV312 - WP33;
+        const double U322 = -DV311 - DV333;
+        const double U332 = DV323 + WP31;
+        const double t4 = RL4*U312 + VP31;
+        const double t5 = RL4*U332 + VP33;
+        const double VP41 = C4*t4 - S4*t5;
+        const double VP42 = -C4*t5 - S4*t4;
+        const double VP43 = RL4*U322 + VP32;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 + S5*VP43;
+        const double VP52 = C5*VP43 - S5*VP41;
+        const double WI61 = C6*WI51 - S6*W53;
+        const double WI62 = -C6*W53 - S6*WI51;
+        const double WP61 = C6*WP51 - S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = -C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double TRA6_ = t6;
+        const rx90_sc TR6_ = rx90_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S23 = TR6_.s;
+        const double C23 = TR6_.c;
+        const double sx03 = C1*C23;
+        const double nx03 = -C1*S23;
+        const double sy03 = C23*S1;
+        const double ny03 = -S1*S23;
+        const double sx04 = C4*sx03 - S1*S4;
+        const double nx04 = -C4*S1 - S4*sx03;
+        const double sy04 = C1*S4 + C4*sy03;
+        const double ny04 = C1*C4 - S4*sy03;
+        const double sz04 = C4*S23;
+        const double nz04 = -S23*S4;
+        const double sx05 = C5*sx04 + S5*nx03;
+        const double nx05 = C5*nx03 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny03;
+        const double ny05 = C5*ny03 - S5*sy04;
+        const double sz05 = C23*S5 + C5*sz04;
+        const double nz05 = C23*C5 - S5*sz04;
+        const double sx06 = C6*sx05 + S6*nx04;
+        const double nx06 = C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 + S6*ny04;
+        const double ny06 = C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 + S6*nz04;
+        const double nz06 = C6*nz04 - S6*sz05;
+        A_[0][l] = VP52*nx05 + VP61*sx06 + VP62*nx06;
+        A_[1][l] = VP52*ny05 + VP61*sy06 + VP62*ny06;
+        A_[2][l] = VP52*nz05 + VP61*sz06 + VP62*nz06;
+        A_[3][l] = WP61*sx06 + WP62*nx06 + WP63*nx05;
+        A_[4][l] = WP61*sy06 + WP62*ny06 + WP63*ny05;
+        A_[5][l] = WP61*sz06 + WP62*nz06 + WP63*nz05;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void rx90_acceleration_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, double *RX90_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_acceleration_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_acceleration(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         rx90_acceleration(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6);
 }
 
@@ -870,8 +1875,16 @@ int rx90_ijacobian(const double q[6], double Jinv[36])
     if (!(fabs(C3) > RX90_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double V3 = 1.0/D3;
     const double V4 = 1.0/RL4;
+    #if RX90_VECTOR_TRIG
+    const double S23 = rx90_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if RX90_VECTOR_TRIG
+    const double C23 = rx90_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double t2 = D3*S3;
     const double DJ1 = C23*C3*D3 + S23*(-RL4 + t2);
     if (!(fabs(DJ1) > RX90_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
@@ -940,11 +1953,137 @@ int rx90_ijacobian(const double q[6], double Jinv[36])
     return 0;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_ijacobian on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_ijacobian_lanes(const double *RX90_RESTRICT q, double *RX90_RESTRICT Jinv)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double Jinv_[36][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA0_ = q_[3][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double S5 = sin(q_[4][l]);
+        bad_ |= !(fabs(S5) > RX90_SINGULAR_EPS);
+        const double TRA1_ = q_[4][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = cos(q_[2][l]);
+        bad_ |= !(fabs(C3) > RX90_SINGULAR_EPS);
+        const double V3 = 1.0/D3;
+        const double V4 = 1.0/RL4;
+        const double TRA3_ = q_[0][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S1 = TR3_.s;
+        const double C1 = TR3_.c;
+        const double TRA4_ = t1;
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S23 = TR4_.s;
+        const double C23 = TR4_.c;
+        const double t2 = D3*S3;
+        const double DJ1 = C23*C3*D3 + S23*(-RL4 + t2);
+        bad_ |= !(fabs(DJ1) > RX90_SINGULAR_EPS);
+        const double V1 = 1.0/DJ1;
+        const double V2 = 1.0/C3;
+        const double t3 = V2*V3;
+        const double AI32 = V4*t3*(-RL4 + t2);
+        const double V5 = 1.0/S5;
+        const double t4 = C4*V5;
+        const double CI11 = C5*t4;
+        const double t5 = S4*V5;
+        const double CI13 = -C5*t5;
+        const double BI11 = CI13*V4;
+        const double t10 = -AI32 - t3;
+        const double BI12 = CI13*t10;
+        const double t6 = C23 + CI11*S23;
+        const double BI13 = V1*t6;
+        const double BI21 = C4*V4;
+        const double BI22 = C4*t10;
+        const double t7 = S23*S4;
+        const double BI23 = V1*t7;
+        const double BI31 = V4*t5;
+        const double BI32 = t10*t5;
+        const double t8 = -S23*t4;
+        const double BI33 = V1*t8;
+        const double sx03 = C1*C23;
+        const double nx03 = -C1*S23;
+        const double sy03 = C23*S1;
+        const double ny03 = -S1*S23;
+        Jinv_[0][l] = -S1*V1;
+        Jinv_[1][l] = C1*V1;
+        Jinv_[2][l] = 0;
+        Jinv_[3][l] = 0;
+        Jinv_[4][l] = 0;
+        Jinv_[5][l] = 0;
+        Jinv_[6][l] = nx03*t3;
+        Jinv_[7][l] = ny03*t3;
+        Jinv_[8][l] = C23*t3;
+        Jinv_[9][l] = 0;
+        Jinv_[10][l] = 0;
+        Jinv_[11][l] = 0;
+        Jinv_[12][l] = AI32*nx03 - V4*sx03;
+        Jinv_[13][l] = AI32*ny03 - V4*sy03;
+        Jinv_[14][l] = AI32*C23 - S23*V4;
+        Jinv_[15][l] = 0;
+        Jinv_[16][l] = 0;
+        Jinv_[17][l] = 0;
+        Jinv_[18][l] = BI11*sx03 + BI12*nx03 + BI13*S1;
+        Jinv_[19][l] = BI11*sy03 + BI12*ny03 - BI13*C1;
+        Jinv_[20][l] = BI11*S23 + BI12*C23;
+        Jinv_[21][l] = CI11*sx03 + CI13*S1 + nx03;
+        Jinv_[22][l] = -C1*CI13 + CI11*sy03 + ny03;
+        Jinv_[23][l] = t6;
+        Jinv_[24][l] = BI21*sx03 + BI22*nx03 + BI23*S1;
+        Jinv_[25][l] = BI21*sy03 + BI22*ny03 - BI23*C1;
+        Jinv_[26][l] = BI21*S23 + BI22*C23;
+        Jinv_[27][l] = C4*S1 + S4*sx03;
+        Jinv_[28][l] = -C1*C4 + S4*sy03;
+        Jinv_[29][l] = t7;
+        Jinv_[30][l] = BI31*sx03 + BI32*nx03 + BI33*S1;
+        Jinv_[31][l] = BI31*sy03 + BI32*ny03 - BI33*C1;
+        Jinv_[32][l] = BI31*S23 + BI32*C23;
+        Jinv_[33][l] = S1*t5 - sx03*t4;
+        Jinv_[34][l] = -C1*t5 - sy03*t4;
+        Jinv_[35][l] = t8;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            Jinv[36 * l + j] = Jinv_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_ijacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 int rx90_ijacobian_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT Jinv)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_ijacobian_lanes(q + (long)k * 6, Jinv + (long)k * 36))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                singular += rx90_ijacobian(q + (long)i * 6, Jinv + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         singular += rx90_ijacobian(q + (long)k * 6, Jinv + (long)k * 36);
     return singular;
 }
@@ -977,8 +2116,16 @@ int rx90_ijacobian_3(const double q[6], double Jinv[36])
     if (!(fabs(C3) > RX90_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
     const double V3 = 1.0/D3;
     const double V4 = 1.0/RL4;
+    #if RX90_VECTOR_TRIG
+    const double S23 = rx90_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if RX90_VECTOR_TRIG
+    const double C23 = rx90_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double t2 = D3*S3;
     const double DJ1 = C23*C3*D3 + S23*(-RL4 + t2);
     if (!(fabs(DJ1) > RX90_SINGULAR_EPS)) { for (int k = 0; k < 36; ++k) Jinv[k] = 0; return 1; }
@@ -1041,11 +2188,126 @@ int rx90_ijacobian_3(const double q[6], double Jinv[36])
     return 0;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_ijacobian_3 on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_ijacobian_3_lanes(const double *RX90_RESTRICT q, double *RX90_RESTRICT Jinv)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double Jinv_[36][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA0_ = q_[3][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double S5 = sin(q_[4][l]);
+        bad_ |= !(fabs(S5) > RX90_SINGULAR_EPS);
+        const double TRA1_ = q_[4][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = cos(q_[2][l]);
+        bad_ |= !(fabs(C3) > RX90_SINGULAR_EPS);
+        const double V3 = 1.0/D3;
+        const double V4 = 1.0/RL4;
+        const double TRA3_ = t1;
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S23 = TR3_.s;
+        const double C23 = TR3_.c;
+        const double t2 = D3*S3;
+        const double DJ1 = C23*C3*D3 + S23*(-RL4 + t2);
+        bad_ |= !(fabs(DJ1) > RX90_SINGULAR_EPS);
+        const double V1 = 1.0/DJ1;
+        const double V2 = 1.0/C3;
+        const double t3 = V2*V3;
+        const double AI32 = V4*t3*(-RL4 + t2);
+        const double V5 = 1.0/S5;
+        const double t4 = C4*V5;
+        const double CI11 = C5*t4;
+        const double t5 = S4*V5;
+        const double CI13 = -C5*t5;
+        const double BI11 = CI13*V4;
+        const double t8 = -AI32 - t3;
+        const double BI12 = CI13*t8;
+        const double BI13 = -V1*(-C23 - CI11*S23);
+        const double BI21 = C4*V4;
+        const double BI22 = C4*t8;
+        const double t6 = S23*V1;
+        const double BI23 = S4*t6;
+        const double BI31 = V4*t5;
+        const double BI32 = t5*t8;
+        const double BI33 = -t4*t6;
+        Jinv_[0][l] = 0;
+        Jinv_[1][l] = 0;
+        Jinv_[2][l] = -V1;
+        Jinv_[3][l] = 0;
+        Jinv_[4][l] = 0;
+        Jinv_[5][l] = 0;
+        Jinv_[6][l] = 0;
+        Jinv_[7][l] = t3;
+        Jinv_[8][l] = 0;
+        Jinv_[9][l] = 0;
+        Jinv_[10][l] = 0;
+        Jinv_[11][l] = 0;
+        Jinv_[12][l] = -V4;
+        Jinv_[13][l] = AI32;
+        Jinv_[14][l] = 0;
+        Jinv_[15][l] = 0;
+        Jinv_[16][l] = 0;
+        Jinv_[17][l] = 0;
+        Jinv_[18][l] = BI11;
+        Jinv_[19][l] = BI12;
+        Jinv_[20][l] = BI13;
+        Jinv_[21][l] = CI11;
+        Jinv_[22][l] = 1;
+        Jinv_[23][l] = CI13;
+        Jinv_[24][l] = BI21;
+        Jinv_[25][l] = BI22;
+        Jinv_[26][l] = BI23;
+        Jinv_[27][l] = S4;
+        Jinv_[28][l] = 0;
+        Jinv_[29][l] = C4;
+        Jinv_[30][l] = BI31;
+        Jinv_[31][l] = BI32;
+        Jinv_[32][l] = BI33;
+        Jinv_[33][l] = -t4;
+        Jinv_[34][l] = 0;
+        Jinv_[35][l] = t5;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            Jinv[36 * l + j] = Jinv_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_ijacobian_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
 int rx90_ijacobian_3_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT Jinv)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_ijacobian_3_lanes(q + (long)k * 6, Jinv + (long)k * 36))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                singular += rx90_ijacobian_3(q + (long)i * 6, Jinv + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         singular += rx90_ijacobian_3(q + (long)k * 6, Jinv + (long)k * 36);
     return singular;
 }
@@ -1284,10 +2546,272 @@ void rx90_idm(const double q[6], const double qd[6], const double qdd[6], const 
     tau[5] = GAM6;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_idm on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_idm_lanes(const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double base[52], const double grav[1], double *RX90_RESTRICT tau)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double qd_[6][RX90_LANES];
+    double qdd_[6][RX90_LANES];
+    double tau_[6][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t2;
+        const double U232 = WP21 + t1;
+        const double t3 = D3*U211 + VP21;
+        const double t4 = D3*U221 + VP22;
+        const double VP31 = C3*t3 + S3*t4;
+        const double VP32 = C3*t4 - S3*t3;
+        const double VP33 = D3*U231;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP32 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t5 = RL4*U312 + VP31;
+        const double t6 = RL4*U332 + VP33;
+        const double VP41 = C4*t5 - S4*t6;
+        const double VP42 = -C4*t6 - S4*t5;
+        const double VP43 = RL4*U322 + VP32;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 + S5*VP43;
+        const double VP52 = C5*VP43 - S5*VP41;
+        const double WI61 = C6*WI51 - S6*W53;
+        const double WI62 = -C6*W53 - S6*WI51;
+        const double W63 = WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 - S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = -C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1;
+        const double No22 = DU22*base[5] - U212*base[6] + U232*base[4] + t2*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double F31 = base[17]*U311 + base[18]*U312;
+        const double F32 = base[17]*U321 + base[18]*U322;
+        const double F33 = base[17]*U331 + base[18]*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double F41 = base[27]*U411 + base[28]*U412;
+        const double F42 = base[27]*U421 + base[28]*U422;
+        const double F43 = base[27]*U431 + base[28]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[25] + DV423*base[26] + base[28]*VP43 + U421*base[24] - U431*base[23] + WP41*base[22];
+        const double No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP43 - U412*base[25] + U432*base[23];
+        const double No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP43*base[26];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = base[37]*U511 + base[38]*U512;
+        const double F52 = base[37]*U521 + base[38]*U522;
+        const double F53 = base[37]*U531 + base[38]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[35] + DV523*base[36] - base[38]*VP42 + U521*base[34] - U531*base[33] + WP51*base[32];
+        const double No52 = DU52*base[34] + DV513*(base[32] - base[36]) + base[37]*VP42 - U512*base[35] + U532*base[33];
+        const double No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] + WP53*base[36];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP63;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double F61 = base[47]*U611 + base[48]*U612;
+        const double F62 = base[47]*U621 + base[48]*U622;
+        const double F63 = base[47]*U631 + base[48]*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*base[45] + DV623*base[46] + base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42];
+        const double No62 = DU62*base[44] + DV613*(base[42] - base[46]) - base[47]*VP52 - U612*base[45] + U632*base[43];
+        const double No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] + WP63*base[46];
+        const double FDI61 = C6*F61 - F62*S6;
+        const double FDI63 = -C6*F62 - F61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 + F63;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 + No63;
+        const double N53 = -C6*No62 + No53 - No61*S6;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = C5*E52 + E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = C5*N52 + N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double FDI43 = -C4*E42 - E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = E43 + F32;
+        const double E33 = F33 + FDI43;
+        const double N31 = C4*N41 + FDI43*RL4 - N42*S4 + No31;
+        const double N32 = N43 + No32;
+        const double N33 = -C4*N42 - FDI41*RL4 - N41*S4 + No33;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - N32*S3 + No21;
+        const double N22 = C3*N32 - D3*E33 + N31*S3 + No22;
+        const double N23 = D3*FDI32 + N33 + No23;
+        const double N13 = C2*N22 + N21*S2 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[20]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[21]*qd_[2][l] + base[19]*qdd_[2][l] + N33;
+        const double GAM4 = base[30]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[31]*qd_[3][l] + base[29]*qdd_[3][l] + N43;
+        const double GAM5 = base[40]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[41]*qd_[4][l] + base[39]*qdd_[4][l] + N53;
+        const double GAM6 = base[50]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[51]*qd_[5][l] + base[49]*qdd_[5][l] + No63;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void rx90_idm_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double base[52], const double grav[1], double *RX90_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_idm_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, base, grav, tau + (long)k * 6))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_idm(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, base, grav, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         rx90_idm(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, base, grav, tau + (long)k * 6);
 }
 
@@ -1529,10 +3053,276 @@ void rx90_idm_standard(const double q[6], const double qd[6], const double qdd[6
     tau[5] = GAM6;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_idm_standard on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_idm_standard_lanes(const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double std[78], const double grav[1], double *RX90_RESTRICT tau)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double qd_[6][RX90_LANES];
+    double qdd_[6][RX90_LANES];
+    double tau_[6][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double No13 = std[5]*qdd_[0][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t2;
+        const double U232 = WP21 + t1;
+        const double t3 = D3*U211 + VP21;
+        const double t4 = D3*U221 + VP22;
+        const double VP31 = C3*t3 + S3*t4;
+        const double VP32 = C3*t4 - S3*t3;
+        const double VP33 = D3*U231;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP32 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double U333 = -DV311 - DV322;
+        const double t5 = RL4*U312 + VP31;
+        const double t6 = RL4*U332 + VP33;
+        const double VP41 = C4*t5 - S4*t6;
+        const double VP42 = -C4*t6 - S4*t5;
+        const double VP43 = RL4*U322 + VP32;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 + S5*VP43;
+        const double VP52 = C5*VP43 - S5*VP41;
+        const double WI61 = C6*WI51 - S6*W53;
+        const double WI62 = -C6*W53 - S6*WI51;
+        const double W63 = WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 - S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = -C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*std[17] - std[21]*VP22 + U221*std[15] - U231*std[14] + WP21*std[13] + t1*(-std[16] + std[18]);
+        const double No22 = DU22*std[15] + std[21]*VP21 - U212*std[17] + U232*std[14] + WP22*std[16] + t2*(std[13] - std[18]);
+        const double No23 = DU23*std[14] + DV212*(-std[13] + std[16]) + std[19]*VP22 - std[20]*VP21 + U213*std[17] - U223*std[15] + std[18]*qdd_[1][l];
+        const double F31 = std[35]*VP31 + std[32]*U311 + std[33]*U312 + std[34]*U313;
+        const double F32 = std[35]*VP32 + std[32]*U321 + std[33]*U322 + std[34]*U323;
+        const double F33 = std[35]*VP33 + std[32]*U331 + std[33]*U332 + std[34]*U333;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*std[30] + DV323*(-std[29] + std[31]) + std[33]*VP33 - std[34]*VP32 + U321*std[28] - U331*std[27] + WP31*std[26];
+        const double No32 = DU32*std[28] + DV313*(std[26] - std[31]) - std[32]*VP33 + std[34]*VP31 - U312*std[30] + U332*std[27] + WP32*std[29];
+        const double No33 = DU33*std[27] + DV312*(-std[26] + std[29]) + std[32]*VP32 - std[33]*VP31 + U313*std[30] - U323*std[28] + WP33*std[31];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double U433 = -DV411 - DV422;
+        const double F41 = std[48]*VP41 + std[45]*U411 + std[46]*U412 + std[47]*U413;
+        const double F42 = std[48]*VP42 + std[45]*U421 + std[46]*U422 + std[47]*U423;
+        const double F43 = std[48]*VP43 + std[45]*U431 + std[46]*U432 + std[47]*U433;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*std[43] + DV423*(-std[42] + std[44]) + std[46]*VP43 - std[47]*VP42 + U421*std[41] - U431*std[40] + WP41*std[39];
+        const double No42 = DU42*std[41] + DV413*(std[39] - std[44]) - std[45]*VP43 + std[47]*VP41 - U412*std[43] + U432*std[40] + WP42*std[42];
+        const double No43 = DU43*std[40] + DV412*(-std[39] + std[42]) + std[45]*VP42 - std[46]*VP41 + U413*std[43] - U423*std[41] + WP43*std[44];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double F51 = std[61]*VP51 + std[58]*U511 + std[59]*U512 + std[60]*U513;
+        const double F52 = std[61]*VP52 + std[58]*U521 + std[59]*U522 + std[60]*U523;
+        const double F53 = -std[61]*VP42 + std[58]*U531 + std[59]*U532 + std[60]*U533;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*std[56] + DV523*(-std[55] + std[57]) - std[59]*VP42 - std[60]*VP52 + U521*std[54] - U531*std[53] + WP51*std[52];
+        const double No52 = DU52*std[54] + DV513*(std[52] - std[57]) + std[58]*VP42 + std[60]*VP51 - U512*std[56] + U532*std[53] + WP52*std[55];
+        const double No53 = DU53*std[53] + DV512*(-std[52] + std[55]) + std[58]*VP52 - std[59]*VP51 + U513*std[56] - U523*std[54] + WP53*std[57];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP63;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double U633 = -DV611 - DV622;
+        const double F61 = std[74]*VP61 + std[71]*U611 + std[72]*U612 + std[73]*U613;
+        const double F62 = std[74]*VP62 + std[71]*U621 + std[72]*U622 + std[73]*U623;
+        const double F63 = std[74]*VP52 + std[71]*U631 + std[72]*U632 + std[73]*U633;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*std[69] + DV623*(-std[68] + std[70]) + std[72]*VP52 - std[73]*VP62 + U621*std[67] - U631*std[66] + WP61*std[65];
+        const double No62 = DU62*std[67] + DV613*(std[65] - std[70]) - std[71]*VP52 + std[73]*VP61 - U612*std[69] + U632*std[66] + WP62*std[68];
+        const double No63 = DU63*std[66] + DV612*(-std[65] + std[68]) + std[71]*VP62 - std[72]*VP61 + U613*std[69] - U623*std[67] + WP63*std[70];
+        const double FDI61 = C6*F61 - F62*S6;
+        const double FDI63 = -C6*F62 - F61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 + F63;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 + No63;
+        const double N53 = -C6*No62 + No53 - No61*S6;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = C5*E52 + E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = C5*N52 + N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double FDI43 = -C4*E42 - E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = E43 + F32;
+        const double E33 = F33 + FDI43;
+        const double N31 = C4*N41 + FDI43*RL4 - N42*S4 + No31;
+        const double N32 = N43 + No32;
+        const double N33 = -C4*N42 - FDI41*RL4 - N41*S4 + No33;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - N32*S3 + No21;
+        const double N22 = C3*N32 - D3*E33 + N31*S3 + No22;
+        const double N23 = D3*FDI32 + N33 + No23;
+        const double N13 = C2*N22 + N21*S2 + No13;
+        const double GAM1 = std[11]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + std[12]*qd_[0][l] + std[10]*qdd_[0][l] + N13;
+        const double GAM2 = std[24]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + std[25]*qd_[1][l] + std[23]*qdd_[1][l] + N23;
+        const double GAM3 = std[37]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + std[38]*qd_[2][l] + std[36]*qdd_[2][l] + N33;
+        const double GAM4 = std[50]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + std[51]*qd_[3][l] + std[49]*qdd_[3][l] + N43;
+        const double GAM5 = std[63]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + std[64]*qd_[4][l] + std[62]*qdd_[4][l] + N53;
+        const double GAM6 = std[76]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + std[77]*qd_[5][l] + std[75]*qdd_[5][l] + No63;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void rx90_idm_standard_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double std[78], const double grav[1], double *RX90_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_idm_standard_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, std, grav, tau + (long)k * 6))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_idm_standard(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, std, grav, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         rx90_idm_standard(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, std, grav, tau + (long)k * 6);
 }
 
@@ -1776,10 +3566,282 @@ void rx90_idm_wrench(const double q[6], const double qd[6], const double qdd[6],
     tau[5] = GAM6;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_idm_wrench on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_idm_wrench_lanes(const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double *RX90_RESTRICT fe, const double base[52], const double grav[1], double *RX90_RESTRICT tau)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double qd_[6][RX90_LANES];
+    double qdd_[6][RX90_LANES];
+    double fe_[6][RX90_LANES];
+    double tau_[6][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t2;
+        const double U232 = WP21 + t1;
+        const double t3 = D3*U211 + VP21;
+        const double t4 = D3*U221 + VP22;
+        const double VP31 = C3*t3 + S3*t4;
+        const double VP32 = C3*t4 - S3*t3;
+        const double VP33 = D3*U231;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP32 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t5 = RL4*U312 + VP31;
+        const double t6 = RL4*U332 + VP33;
+        const double VP41 = C4*t5 - S4*t6;
+        const double VP42 = -C4*t6 - S4*t5;
+        const double VP43 = RL4*U322 + VP32;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 + S5*VP43;
+        const double VP52 = C5*VP43 - S5*VP41;
+        const double WI61 = C6*WI51 - S6*W53;
+        const double WI62 = -C6*W53 - S6*WI51;
+        const double W63 = WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 - S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = -C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1;
+        const double No22 = DU22*base[5] - U212*base[6] + U232*base[4] + t2*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double F31 = base[17]*U311 + base[18]*U312;
+        const double F32 = base[17]*U321 + base[18]*U322;
+        const double F33 = base[17]*U331 + base[18]*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV323*base[16] + base[18]*VP33 + U321*base[14] - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] + DV313*(base[12] - base[16]) - base[17]*VP33 - U312*base[15] + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14] + WP33*base[16];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double F41 = base[27]*U411 + base[28]*U412;
+        const double F42 = base[27]*U421 + base[28]*U422;
+        const double F43 = base[27]*U431 + base[28]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[25] + DV423*base[26] + base[28]*VP43 + U421*base[24] - U431*base[23] + WP41*base[22];
+        const double No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP43 - U412*base[25] + U432*base[23];
+        const double No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP43*base[26];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = base[37]*U511 + base[38]*U512;
+        const double F52 = base[37]*U521 + base[38]*U522;
+        const double F53 = base[37]*U531 + base[38]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[35] + DV523*base[36] - base[38]*VP42 + U521*base[34] - U531*base[33] + WP51*base[32];
+        const double No52 = DU52*base[34] + DV513*(base[32] - base[36]) + base[37]*VP42 - U512*base[35] + U532*base[33];
+        const double No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] + WP53*base[36];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP63;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double F61 = base[47]*U611 + base[48]*U612;
+        const double F62 = base[47]*U621 + base[48]*U622;
+        const double F63 = base[47]*U631 + base[48]*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*base[45] + DV623*base[46] + base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42];
+        const double No62 = DU62*base[44] + DV613*(base[42] - base[46]) - base[47]*VP52 - U612*base[45] + U632*base[43];
+        const double No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] + WP63*base[46];
+        const double E61 = F61 + fe_[0][l];
+        const double E62 = F62 + fe_[1][l];
+        const double E63 = F63 + fe_[2][l];
+        const double N61 = fe_[3][l] + No61;
+        const double N62 = fe_[4][l] + No62;
+        const double N63 = fe_[5][l] + No63;
+        const double FDI61 = C6*E61 - E62*S6;
+        const double FDI63 = -C6*E62 - E61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = E63 + F52;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = N63 + No52;
+        const double N53 = -C6*N62 - N61*S6 + No53;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = C5*E52 + E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = C5*N52 + N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double FDI43 = -C4*E42 - E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = E43 + F32;
+        const double E33 = F33 + FDI43;
+        const double N31 = C4*N41 + FDI43*RL4 - N42*S4 + No31;
+        const double N32 = N43 + No32;
+        const double N33 = -C4*N42 - FDI41*RL4 - N41*S4 + No33;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - N32*S3 + No21;
+        const double N22 = C3*N32 - D3*E33 + N31*S3 + No22;
+        const double N23 = D3*FDI32 + N33 + No23;
+        const double N13 = C2*N22 + N21*S2 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[20]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[21]*qd_[2][l] + base[19]*qdd_[2][l] + N33;
+        const double GAM4 = base[30]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[31]*qd_[3][l] + base[29]*qdd_[3][l] + N43;
+        const double GAM5 = base[40]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[41]*qd_[4][l] + base[39]*qdd_[4][l] + N53;
+        const double GAM6 = base[50]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[51]*qd_[5][l] + base[49]*qdd_[5][l] + N63;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void rx90_idm_wrench_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double *RX90_RESTRICT fe, const double base[52], const double grav[1], double *RX90_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_idm_wrench_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, base, grav, tau + (long)k * 6))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_idm_wrench(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, fe + (long)i * 6, base, grav, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         rx90_idm_wrench(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, base, grav, tau + (long)k * 6);
 }
 
@@ -2024,10 +4086,207 @@ void rx90_inertia(const double q[6], const double base[52], double A[36])
     A[35] = A66;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_inertia on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_inertia_lanes(const double *RX90_RESTRICT q, const double base[52], double *RX90_RESTRICT A)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double A_[36][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[5][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S6 = TR0_.s;
+        const double C6 = TR0_.c;
+        const double TRA1_ = q_[4][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S5 = TR1_.s;
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[2][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S3 = TR3_.s;
+        const double C3 = TR3_.c;
+        const double TRA4_ = q_[1][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S2 = TR4_.s;
+        const double C2 = TR4_.c;
+        const double A66 = base[49] + base[46];
+        const double AS6X = C6*base[47] - base[48]*S6;
+        const double AS6Z = -C6*base[48] - base[47]*S6;
+        const double t1 = S6*base[43];
+        const double t2 = C6*t1;
+        const double t3 = C6*base[42] - t1;
+        const double JC5XX = C6*t3 + base[32] - t2;
+        const double t4 = C6*base[44] - S6*base[45];
+        const double JC5XY = base[33] + t4;
+        const double JC5XZ = -C6*C6*base[43] - S6*t3 + base[34];
+        const double t5 = C6*base[45] + S6*base[44];
+        const double JC5YZ = base[35] - t5;
+        const double JC5ZZ = -S6*(-C6*base[43] - S6*base[42]) + base[36] + t2;
+        const double MSC5X = AS6X + base[37];
+        const double AS5X = C5*MSC5X - base[38]*S5;
+        const double AS5Z = C5*base[38] + MSC5X*S5;
+        const double t6 = JC5XY*S5;
+        const double t7 = C5*JC5XX - t6;
+        const double t8 = C5*JC5XY;
+        const double t9 = -S5*base[46];
+        const double t10 = t8 + t9;
+        const double JC4XX = C5*t7 - S5*t10 + base[22];
+        const double t11 = JC5YZ*S5;
+        const double t12 = C5*JC5XZ;
+        const double JC4XY = base[23] + t11 - t12;
+        const double JC4XZ = C5*t10 + S5*t7 + base[24];
+        const double t13 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = base[25] - t13;
+        const double t14 = C5*base[46];
+        const double JC4ZZ = C5*(t14 + t6) + S5*(JC5XX*S5 + t8) + base[26];
+        const double MSC4X = AS5X + base[27];
+        const double MSC4Y = -AS6Z + base[28];
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double AS4Z = -C4*MSC4Y - MSC4X*S4;
+        const double t15 = 2*AS5Z*RL4;
+        const double t16 = JC4XY*S4;
+        const double t17 = C4*JC4XX - t16;
+        const double t18 = C4*JC4XY;
+        const double t19 = JC5ZZ*S4;
+        const double t20 = t18 - t19;
+        const double JC3XX = C4*t17 - S4*t20 + base[12] + t15;
+        const double t21 = AS4X*RL4 - C4*JC4XZ + JC4YZ*S4;
+        const double JC3XY = base[13] - t21;
+        const double JC3XZ = -C4*t20 - S4*t17 + base[14];
+        const double t22 = AS4Z*RL4 + C4*JC4YZ + JC4XZ*S4;
+        const double JC3YZ = base[15] - t22;
+        const double t23 = C4*JC5ZZ;
+        const double JC3ZZ = -C4*(-t16 - t23) - S4*(-JC4XX*S4 - t18) + base[16] + t15;
+        const double MSC3X = AS4X + base[17];
+        const double MSC3Y = AS5Z + base[18];
+        const double AS3X = C3*MSC3X - MSC3Y*S3;
+        const double AS3Y = C3*MSC3Y + MSC3X*S3;
+        const double t24 = JC3XY*S3;
+        const double t25 = C3*JC3XX - t24;
+        const double t26 = C3*JC3XY;
+        const double t27 = -JC4ZZ*S3;
+        const double t28 = t26 + t27;
+        const double JC2XX = C3*t25 - S3*t28 + base[3];
+        const double JC2XY = -AS3Y*D3 + C3*t28 + S3*t25 + base[4];
+        const double t29 = JC3YZ*S3;
+        const double JC2XZ = -AS4Z*D3 + C3*JC3XZ + base[5] - t29;
+        const double t30 = AS3X*D3;
+        const double t31 = 2*t30;
+        const double t32 = C3*JC4ZZ;
+        const double JC2YY = C3*(t24 + t32) + S3*(JC3XX*S3 + t26) + t31;
+        const double t33 = C3*JC3YZ + JC3XZ*S3;
+        const double JC2YZ = base[6] + t33;
+        const double JC2ZZ = JC3ZZ + base[7] + t31;
+        const double JC1YZ = -C2*JC2YZ - JC2XZ*S2;
+        const double JC1ZZ = C2*(C2*JC2YY + JC2XY*S2) + S2*(C2*JC2XY + JC2XX*S2) + base[0];
+        const double AN32X = C3*JC3XZ - t29;
+        const double AN32Z = JC3ZZ + t30;
+        const double AN31Z = AN32X*S2 + C2*t33;
+        const double AF42Y = AS4Z*S3;
+        const double AN42X = -C3*t21 + t27;
+        const double AN42Y = AS4X*D3 - S3*t21 + t32;
+        const double AN42Z = AF42Y*D3 - t22;
+        const double AN41Z = AN42X*S2 + AN42Y*C2;
+        const double AN54X = -t11 + t12;
+        const double AF53X = -AS5Z*C4;
+        const double AF53Z = AS5Z*S4;
+        const double AN53X = AF53Z*RL4 + AN54X*C4 + t19;
+        const double AN53Z = -AF53X*RL4 - AN54X*S4 + t23;
+        const double AF52Y = AF53X*S3 + AS5X*C3;
+        const double AN52X = AN53X*C3 - S3*t13;
+        const double AN52Y = -AF53Z*D3 + AN53X*S3 + C3*t13;
+        const double AN52Z = AF52Y*D3 + AN53Z;
+        const double AN51Z = AN52X*S2 + AN52Y*C2;
+        const double AF64X = AS6Z*C5;
+        const double AF64Z = AS6Z*S5;
+        const double AN64X = C5*t4 + t9;
+        const double AN64Z = S5*t4 + t14;
+        const double AF63X = AF64X*C4 - AS6X*S4;
+        const double AF63Z = -AF64X*S4 - AS6X*C4;
+        const double AN63X = AF63Z*RL4 + AN64X*C4 - S4*t5;
+        const double AN63Z = -AF63X*RL4 - AN64X*S4 - C4*t5;
+        const double AF62Y = AF63X*S3 + AF64Z*C3;
+        const double AN62X = AN63X*C3 - AN64Z*S3;
+        const double AN62Y = -AF63Z*D3 + AN63X*S3 + AN64Z*C3;
+        const double AN62Z = AF62Y*D3 + AN63Z;
+        const double AN61Z = AN62X*S2 + AN62Y*C2;
+        const double A33 = base[19] + JC3ZZ;
+        const double A44 = base[29] + JC4ZZ;
+        const double A55 = base[39] + JC5ZZ;
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = -JC1YZ;
+        A_[2][l] = AN31Z;
+        A_[3][l] = AN41Z;
+        A_[4][l] = AN51Z;
+        A_[5][l] = AN61Z;
+        A_[6][l] = -JC1YZ;
+        A_[7][l] = JC2ZZ;
+        A_[8][l] = AN32Z;
+        A_[9][l] = AN42Z;
+        A_[10][l] = AN52Z;
+        A_[11][l] = AN62Z;
+        A_[12][l] = AN31Z;
+        A_[13][l] = AN32Z;
+        A_[14][l] = A33;
+        A_[15][l] = -t22;
+        A_[16][l] = AN53Z;
+        A_[17][l] = AN63Z;
+        A_[18][l] = AN41Z;
+        A_[19][l] = AN42Z;
+        A_[20][l] = -t22;
+        A_[21][l] = A44;
+        A_[22][l] = t13;
+        A_[23][l] = AN64Z;
+        A_[24][l] = AN51Z;
+        A_[25][l] = AN52Z;
+        A_[26][l] = AN53Z;
+        A_[27][l] = t13;
+        A_[28][l] = A55;
+        A_[29][l] = -t5;
+        A_[30][l] = AN61Z;
+        A_[31][l] = AN62Z;
+        A_[32][l] = AN63Z;
+        A_[33][l] = AN64Z;
+        A_[34][l] = -t5;
+        A_[35][l] = A66;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            A[36 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void rx90_inertia_batch(int count, const double *RX90_RESTRICT q, const double base[52], double *RX90_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_inertia_lanes(q + (long)k * 6, base, A + (long)k * 36))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_inertia(q + (long)i * 6, base, A + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         rx90_inertia(q + (long)k * 6, base, A + (long)k * 36);
 }
 
@@ -2105,10 +4364,104 @@ void rx90_gravity(const double q[6], const double base[52], const double grav[1]
     Q[5] = No63;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_gravity on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_gravity_lanes(const double *RX90_RESTRICT q, const double base[52], const double grav[1], double *RX90_RESTRICT Q)
+{
+    double q_[6][RX90_LANES];
+    double Q_[6][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double VP31 = C3*VP21 + S3*VP22;
+        const double VP32 = C3*VP22 - S3*VP21;
+        const double VP41 = C4*VP31;
+        const double VP42 = -S4*VP31;
+        const double VP51 = C5*VP41 + S5*VP32;
+        const double VP52 = C5*VP32 - S5*VP41;
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double No23 = base[8]*VP22 - base[9]*VP21;
+        const double No33 = base[17]*VP32 - base[18]*VP31;
+        const double No41 = base[28]*VP32;
+        const double No42 = -base[27]*VP32;
+        const double No43 = base[27]*VP42 - base[28]*VP41;
+        const double No51 = -base[38]*VP42;
+        const double No52 = base[37]*VP42;
+        const double No53 = base[37]*VP52 - base[38]*VP51;
+        const double No61 = base[48]*VP52;
+        const double No62 = -base[47]*VP52;
+        const double No63 = base[47]*VP62 - base[48]*VP61;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 + No63;
+        const double N53 = -C6*No62 + No53 - No61*S6;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = C5*N52 + N51*S5 + No43;
+        const double N31 = C4*N41 - N42*S4;
+        const double N33 = -C4*N42 - N41*S4 + No33;
+        const double N21 = C3*N31 - N43*S3;
+        const double N22 = C3*N43 + N31*S3;
+        const double N23 = N33 + No23;
+        const double N13 = C2*N22 + N21*S2;
+        Q_[0][l] = N13;
+        Q_[1][l] = N23;
+        Q_[2][l] = N33;
+        Q_[3][l] = N43;
+        Q_[4][l] = N53;
+        Q_[5][l] = No63;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Q[6 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void rx90_gravity_batch(int count, const double *RX90_RESTRICT q, const double base[52], const double grav[1], double *RX90_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_gravity_lanes(q + (long)k * 6, base, grav, Q + (long)k * 6))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_gravity(q + (long)i * 6, base, grav, Q + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         rx90_gravity(q + (long)k * 6, base, grav, Q + (long)k * 6);
 }
 
@@ -2587,10 +4940,509 @@ void rx90_coriolis(const double q[6], const double qd[6], const double base[52],
     C[35] = 0;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_coriolis on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_coriolis_lanes(const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double base[52], double *RX90_RESTRICT C)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double qd_[6][RX90_LANES];
+    double C_[36][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[5][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S6 = TR0_.s;
+        const double C6 = TR0_.c;
+        const double TRA1_ = q_[4][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S5 = TR1_.s;
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double t21 = 2*RL4;
+        const double TRA3_ = q_[2][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S3 = TR3_.s;
+        const double C3 = TR3_.c;
+        const double TRA4_ = q_[1][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S2 = TR4_.s;
+        const double C2 = TR4_.c;
+        const double t126 = (0.5)*qd_[3][l];
+        const double t127 = (0.5)*qd_[4][l];
+        const double t128 = (0.5)*qd_[5][l];
+        const double t138 = (0.5)*qd_[0][l];
+        const double t140 = (0.5)*qd_[2][l];
+        const double t143 = (0.5)*qd_[1][l];
+        const double AS6X = C6*base[47] - base[48]*S6;
+        const double AS6Z = -C6*base[48] - base[47]*S6;
+        const double t1 = S6*base[43];
+        const double t2 = C6*t1;
+        const double t3 = C6*base[42];
+        const double t4 = -t1 + t3;
+        const double JC5XX = C6*t4 + base[32] - t2;
+        const double t5 = C6*base[44] - S6*base[45];
+        const double JC5XY = base[33] + t5;
+        const double t6 = C6*C6*base[43];
+        const double JC5XZ = -S6*t4 + base[34] - t6;
+        const double t7 = C6*base[45] + S6*base[44];
+        const double JC5YZ = base[35] - t7;
+        const double t8 = C6*base[43];
+        const double t9 = S6*base[42];
+        const double JC5ZZ = -S6*(-t8 - t9) + base[36] + t2;
+        const double MSC5X = AS6X + base[37];
+        const double AS5X = C5*MSC5X - base[38]*S5;
+        const double AS5Z = C5*base[38] + MSC5X*S5;
+        const double t10 = C5*JC5XX;
+        const double t11 = JC5XY*S5;
+        const double t12 = t10 - t11;
+        const double t13 = C5*JC5XY;
+        const double t14 = -S5*base[46];
+        const double t15 = t13 + t14;
+        const double JC4XX = C5*t12 - S5*t15 + base[22];
+        const double t16 = JC5YZ*S5;
+        const double t17 = C5*JC5XZ;
+        const double JC4XY = base[23] + t16 - t17;
+        const double JC4XZ = C5*t15 + S5*t12 + base[24];
+        const double t18 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = base[25] - t18;
+        const double t19 = C5*base[46];
+        const double t20 = JC5XX*S5;
+        const double JC4ZZ = C5*(t11 + t19) + S5*(t13 + t20) + base[26];
+        const double MSC4X = AS5X + base[27];
+        const double MSC4Y = -AS6Z + base[28];
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double AS4Z = -C4*MSC4Y - MSC4X*S4;
+        const double t22 = C4*JC4XX;
+        const double t23 = JC4XY*S4;
+        const double t24 = t22 - t23;
+        const double t25 = C4*JC4XY;
+        const double t26 = JC5ZZ*S4;
+        const double t28 = t25 - t26;
+        const double JC3XX = AS5Z*t21 + C4*t24 - S4*t28 + base[12];
+        const double t29 = AS4X*RL4 - C4*JC4XZ + JC4YZ*S4;
+        const double JC3XY = base[13] - t29;
+        const double JC3XZ = -C4*t28 - S4*t24 + base[14];
+        const double t30 = AS4Z*RL4 + C4*JC4YZ + JC4XZ*S4;
+        const double JC3YZ = base[15] - t30;
+        const double MSC3X = AS4X + base[17];
+        const double MSC3Y = AS5Z + base[18];
+        const double AS3X = C3*MSC3X - MSC3Y*S3;
+        const double AS3Y = C3*MSC3Y + MSC3X*S3;
+        const double t31 = C3*JC3XX;
+        const double t32 = JC3XY*S3;
+        const double t33 = t31 - t32;
+        const double t34 = C3*JC3XY;
+        const double t35 = -JC4ZZ*S3;
+        const double t36 = t34 + t35;
+        const double JC2XX = C3*t33 - S3*t36 + base[3];
+        const double t37 = AS3Y*D3;
+        const double JC2XY = C3*t36 + S3*t33 + base[4] - t37;
+        const double t39 = AS4Z*D3;
+        const double t40 = JC3YZ*S3;
+        const double JC2XZ = C3*JC3XZ + base[5] - t39 - t40;
+        const double t41 = AS3X*D3;
+        const double t42 = C3*JC4ZZ;
+        const double t43 = JC3XX*S3;
+        const double JC2YY = C3*(t32 + t42) + S3*(t34 + t43) + 2*t41;
+        const double t44 = C3*JC3YZ + JC3XZ*S3;
+        const double JC2YZ = base[6] + t44;
+        const double JC1XY = -C2*JC2XZ + JC2YZ*S2;
+        const double AN32X = C3*JC3XZ - t40;
+        const double AN31X = AN32X*C2 - S2*t44;
+        const double AF42X = AS4Z*C3;
+        const double AF42Y = AS4Z*S3;
+        const double t45 = -C3*t29;
+        const double AN42X = t35 + t45;
+        const double t46 = AS4X*D3;
+        const double t47 = -S3*t29;
+        const double t48 = t42 + t47;
+        const double AN42Y = t46 + t48;
+        const double t49 = AN42X*C2;
+        const double AN41X = -AN42Y*S2 + t49;
+        const double AN54X = -t16 + t17;
+        const double AF53X = -AS5Z*C4;
+        const double AF53Z = AS5Z*S4;
+        const double t50 = AF53Z*RL4;
+        const double AN53X = AN54X*C4 + t26 + t50;
+        const double t51 = AF53X*RL4;
+        const double t52 = AN54X*S4;
+        const double AN53Z = C4*JC5ZZ - t51 - t52;
+        const double AF52X = AF53X*C3 - AS5X*S3;
+        const double AF52Y = AF53X*S3 + AS5X*C3;
+        const double AN52X = AN53X*C3 - S3*t18;
+        const double t53 = AF53Z*D3;
+        const double t54 = AN53X*S3 + C3*t18;
+        const double AN52Y = -t53 + t54;
+        const double t55 = AN52X*C2;
+        const double AN51X = -AN52Y*S2 + t55;
+        const double AF64X = AS6Z*C5;
+        const double AF64Z = AS6Z*S5;
+        const double t56 = C5*t5;
+        const double AN64X = t14 + t56;
+        const double t57 = S5*t5;
+        const double AN64Z = t19 + t57;
+        const double AF63X = AF64X*C4 - AS6X*S4;
+        const double AF63Z = -AF64X*S4 - AS6X*C4;
+        const double t58 = AF63Z*RL4;
+        const double AN63X = AN64X*C4 - S4*t7 + t58;
+        const double t59 = AF63X*RL4;
+        const double AN63Z = -AN64X*S4 - C4*t7 - t59;
+        const double AF62X = AF63X*C3 - AF64Z*S3;
+        const double AF62Y = AF63X*S3 + AF64Z*C3;
+        const double AN62X = AN63X*C3 - AN64Z*S3;
+        const double t60 = AF63Z*D3;
+        const double t61 = AN63X*S3 + AN64Z*C3;
+        const double AN62Y = -t60 + t61;
+        const double t62 = AN62X*C2;
+        const double AN61X = -AN62Y*S2 + t62;
+        const double t63 = -2*t1;
+        const double dJC5XX_6 = -S6*(2*t3 + t63) - 2*t6;
+        const double t64 = 2*t8;
+        const double dJC5XZ_6 = C6*(-t3 - t63) - S6*(-t64 - t9);
+        const double dJC5ZZ_6 = C6*(t64 + 2*t9) - 2*S6*S6*base[43];
+        const double t65 = 2*t13;
+        const double t66 = 2*t11;
+        const double dJC4XX_5 = C5*(2*S5*base[46] - t65) - S5*(2*t10 - t66);
+        const double t67 = -C5*t7;
+        const double t68 = 2*S5*t67;
+        const double t69 = C5*C5;
+        const double dJC4XX_6 = dJC5XX_6*t69 - t68;
+        const double dJC4XY_6 = -C5*dJC5XZ_6 - t57;
+        const double dJC4XZ_5 = C5*(C5*JC5XX - t19 - t66) - S5*(t14 + t20 + t65);
+        const double t70 = S5*S5;
+        const double dJC4XZ_6 = C5*S5*dJC5XX_6 - t7*(t69 - t70);
+        const double dJC4YZ_6 = -S5*dJC5XZ_6 + t56;
+        const double dJC4ZZ_5 = C5*(2*t20 + t65) - S5*(2*t19 + t66);
+        const double dJC4ZZ_6 = dJC5XX_6*t70 + t68;
+        const double t71 = 2*t25;
+        const double t72 = 2*t23;
+        const double dJC3XX_4 = C4*(2*JC5ZZ*S4 - t71) - S4*(2*t22 - t72);
+        const double t73 = AS5X*t21;
+        const double t74 = C4*C4;
+        const double t75 = C4*t18;
+        const double t76 = 2*S4;
+        const double t77 = t75*t76;
+        const double dJC3XX_5 = dJC4XX_5*t74 + t73 - t77;
+        const double t78 = AF64Z*t21;
+        const double t79 = S4*S4;
+        const double t80 = C4*dJC4XY_6;
+        const double t81 = t76*t80;
+        const double dJC3XX_6 = dJC4XX_6*t74 + dJC5ZZ_6*t79 + t78 - t81;
+        const double dJC3XY_5 = C4*dJC4XZ_5 - t51 + t52;
+        const double dJC3XY_6 = C4*dJC4XZ_6 - S4*dJC4YZ_6 - t59;
+        const double t82 = C4*JC5ZZ;
+        const double t83 = JC4XX*S4;
+        const double dJC3XZ_4 = C4*(-t22 + t72 + t82) - S4*(t26 - t71 - t83);
+        const double t84 = C4*S4;
+        const double t85 = -t74 + t79;
+        const double dJC3XZ_5 = -dJC4XX_5*t84 + t18*t85;
+        const double t86 = S4*dJC5ZZ_6;
+        const double dJC3XZ_6 = C4*t86 - dJC4XX_6*t84 + dJC4XY_6*t85;
+        const double dJC3YZ_5 = AN54X*C4 - S4*dJC4XZ_5 - t50;
+        const double dJC3YZ_6 = -C4*dJC4YZ_6 - S4*dJC4XZ_6 - t58;
+        const double dJC3ZZ_4 = C4*(t71 + 2*t83) - S4*(t72 + 2*t82);
+        const double dJC3ZZ_5 = dJC4XX_5*t79 + t73 + t77;
+        const double dJC3ZZ_6 = dJC4XX_6*t79 + dJC5ZZ_6*t74 + t78 + t81;
+        const double t87 = 2*t34;
+        const double t88 = 2*t32;
+        const double dJC2XX_3 = C3*(2*JC4ZZ*S3 - t87) - S3*(2*t31 - t88);
+        const double t89 = -C3*t30;
+        const double t90 = 2*S3;
+        const double t91 = t89*t90;
+        const double t92 = C3*C3;
+        const double dJC2XX_4 = dJC3XX_4*t92 - t91;
+        const double t93 = S3*S3;
+        const double t94 = C3*dJC3XY_5;
+        const double t95 = t90*t94;
+        const double dJC2XX_5 = dJC3XX_5*t92 + dJC4ZZ_5*t93 - t95;
+        const double t96 = C3*dJC3XY_6;
+        const double t97 = t90*t96;
+        const double dJC2XX_6 = dJC3XX_6*t92 + dJC4ZZ_6*t93 - t97;
+        const double dJC2XY_3 = C3*(C3*JC3XX - t42 - t88) - S3*(t35 + t43 + t87) - t41;
+        const double t98 = t92 - t93;
+        const double dJC2XY_4 = -AF42Y*D3 + C3*S3*dJC3XX_4 - t30*t98;
+        const double t99 = S3*dJC4ZZ_5;
+        const double dJC2XY_5 = -AF52Y*D3 + C3*(S3*dJC3XX_5 - t99) + dJC3XY_5*t98;
+        const double t100 = S3*dJC4ZZ_6;
+        const double dJC2XY_6 = -AF62Y*D3 + C3*(S3*dJC3XX_6 - t100) + dJC3XY_6*t98;
+        const double t101 = C3*dJC3XZ_4 + t47;
+        const double dJC2XZ_4 = t101 + t46;
+        const double t102 = S3*dJC3YZ_5;
+        const double dJC2XZ_5 = C3*dJC3XZ_5 - t102 - t53;
+        const double t103 = S3*dJC3YZ_6;
+        const double dJC2XZ_6 = C3*dJC3XZ_6 - t103 - t60;
+        const double t104 = 2*t37;
+        const double dJC2YY_3 = C3*(2*t43 + t87) - S3*(2*t42 + t88) - t104;
+        const double t105 = AF42X*D3;
+        const double t106 = 2*t105;
+        const double dJC2YY_4 = dJC3XX_4*t93 + t106 + t91;
+        const double t107 = AF52X*D3;
+        const double t108 = 2*t107;
+        const double dJC2YY_5 = dJC3XX_5*t93 + dJC4ZZ_5*t92 + t108 + t95;
+        const double t109 = AF62X*D3;
+        const double t110 = 2*t109;
+        const double dJC2YY_6 = dJC3XX_6*t93 + dJC4ZZ_6*t92 + t110 + t97;
+        const double dJC2YZ_4 = S3*dJC3XZ_4 - t45;
+        const double dJC2YZ_5 = C3*dJC3YZ_5 + S3*dJC3XZ_5;
+        const double dJC2YZ_6 = C3*dJC3YZ_6 + S3*dJC3XZ_6;
+        const double dJC2ZZ_4 = dJC3ZZ_4 + t106;
+        const double dJC2ZZ_5 = dJC3ZZ_5 + t108;
+        const double dJC2ZZ_6 = dJC3ZZ_6 + t110;
+        const double t111 = C2*dJC2YZ_4;
+        const double dJC1YZ_4 = -S2*dJC2XZ_4 - t111;
+        const double t112 = C2*dJC2YZ_5;
+        const double dJC1YZ_5 = -S2*dJC2XZ_5 - t112;
+        const double t113 = C2*dJC2YZ_6;
+        const double dJC1YZ_6 = -S2*dJC2XZ_6 - t113;
+        const double t114 = 2*C2;
+        const double dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t114) - S2*(2*JC2XY*S2 + JC2YY*t114);
+        const double t116 = C2*C2;
+        const double t117 = S2*S2;
+        const double t118 = S2*t114;
+        const double dJC1ZZ_3 = dJC2XX_3*t117 + dJC2XY_3*t118 + dJC2YY_3*t116;
+        const double dJC1ZZ_4 = dJC2XX_4*t117 + dJC2XY_4*t118 + dJC2YY_4*t116;
+        const double dJC1ZZ_5 = dJC2XX_5*t117 + dJC2XY_5*t118 + dJC2YY_5*t116;
+        const double dJC1ZZ_6 = dJC2XX_6*t117 + dJC2XY_6*t118 + dJC2YY_6*t116;
+        const double dAN32X_5 = C3*dJC3XZ_5 - t102;
+        const double dAN32X_6 = C3*dJC3XZ_6 - t103;
+        const double dAN32Z_4 = dJC3ZZ_4 + t105;
+        const double dAN32Z_5 = dJC3ZZ_5 + t107;
+        const double dAN32Z_6 = dJC3ZZ_6 + t109;
+        const double dAN31Z_4 = S2*t101 + t111;
+        const double dAN31Z_5 = S2*dAN32X_5 + t112;
+        const double dAN31Z_6 = S2*dAN32X_6 + t113;
+        const double dAF42Y_4 = -AS4X*S3;
+        const double dAF42Y_5 = AF53Z*S3;
+        const double dAF42Y_6 = AF63Z*S3;
+        const double dAN42X_5 = t94 - t99;
+        const double dAN42X_6 = -t100 + t96;
+        const double dAN42Y_4 = -S3*t30 + t39;
+        const double t119 = AF53X*D3;
+        const double dAN42Y_5 = C3*dJC4ZZ_5 + S3*dJC3XY_5 + t119;
+        const double t120 = AF63X*D3;
+        const double dAN42Y_6 = C3*dJC4ZZ_6 + S3*dJC3XY_6 + t120;
+        const double dAN42Z_4 = D3*dAF42Y_4 + t29;
+        const double dAN42Z_5 = D3*dAF42Y_5 + dJC3YZ_5;
+        const double dAN42Z_6 = D3*dAF42Y_6 + dJC3YZ_6;
+        const double dAN41Z_3 = -S2*t48 + t49;
+        const double dAN41Z_4 = C2*dAN42Y_4 + S2*t89;
+        const double dAN41Z_5 = C2*dAN42Y_5 + S2*dAN42X_5;
+        const double dAN41Z_6 = C2*dAN42Y_6 + S2*dAN42X_6;
+        const double dAF53X_5 = -AS5X*C4;
+        const double dAF53X_6 = -AF64Z*C4;
+        const double dAF53Z_5 = AS5X*S4;
+        const double dAF53Z_6 = AF64Z*S4;
+        const double dAN53X_5 = RL4*dAF53Z_5 - t75;
+        const double dAN53X_6 = RL4*dAF53Z_6 - t80 + t86;
+        const double dAN53Z_5 = -RL4*dAF53X_5 + S4*t18;
+        const double t121 = -RL4*dAF53X_6;
+        const double dAN53Z_6 = C4*dJC5ZZ_6 + S4*dJC4XY_6 + t121;
+        const double dAF52Y_5 = -AS5Z*C3 + S3*dAF53X_5;
+        const double dAF52Y_6 = AF64X*C3 + S3*dAF53X_6;
+        const double dAN52X_4 = AN53Z*C3;
+        const double dAN52X_5 = -AN54X*S3 + C3*dAN53X_5;
+        const double dAN52X_6 = C3*dAN53X_6 + S3*dJC4YZ_6;
+        const double dAN52Y_4 = AN53Z*S3 + t119;
+        const double dAN52Y_5 = AN54X*C3 - D3*dAF53Z_5 + S3*dAN53X_5;
+        const double t122 = D3*dAF53Z_6;
+        const double dAN52Y_6 = -C3*dJC4YZ_6 + S3*dAN53X_6 - t122;
+        const double dAN52Z_4 = -AN53X + D3*dAF42Y_5;
+        const double dAN52Z_5 = D3*dAF52Y_5 + dAN53Z_5;
+        const double t123 = D3*dAF52Y_6;
+        const double dAN52Z_6 = dAN53Z_6 + t123;
+        const double dAN51Z_3 = -S2*t54 + t55;
+        const double dAN51Z_4 = C2*dAN52Y_4 + S2*dAN52X_4;
+        const double dAN51Z_5 = C2*dAN52Y_5 + S2*dAN52X_5;
+        const double dAN51Z_6 = C2*dAN52Y_6 + S2*dAN52X_6;
+        const double dAF64X_6 = -AS6X*C5;
+        const double dAF64Z_6 = -AS6X*S5;
+        const double dAN64Z_6 = -S5*t7;
+        const double dAF63X_6 = -AS6Z*S4 + C4*dAF64X_6;
+        const double dAF63Z_6 = -AS6Z*C4 - S4*dAF64X_6;
+        const double dAN63X_5 = -AN64Z*C4 + RL4*dAF53Z_6;
+        const double dAN63X_6 = C4*t67 + RL4*dAF63Z_6 - S4*t5;
+        const double dAN63Z_5 = AN64Z*S4 + t121;
+        const double dAN63Z_6 = -C4*t5 - RL4*dAF63X_6 - S4*t67;
+        const double dAF62Y_6 = C3*dAF64Z_6 + S3*dAF63X_6;
+        const double dAN62X_4 = AN63Z*C3;
+        const double dAN62X_5 = -AN64X*S3 + C3*dAN63X_5;
+        const double dAN62X_6 = C3*dAN63X_6 - S3*dAN64Z_6;
+        const double dAN62Y_4 = AN63Z*S3 + t120;
+        const double dAN62Y_5 = AN64X*C3 + S3*dAN63X_5 - t122;
+        const double dAN62Y_6 = C3*dAN64Z_6 - D3*dAF63Z_6 + S3*dAN63X_6;
+        const double dAN62Z_4 = -AN63X + D3*dAF42Y_6;
+        const double dAN62Z_5 = dAN63Z_5 + t123;
+        const double dAN62Z_6 = D3*dAF62Y_6 + dAN63Z_6;
+        const double dAN61Z_3 = -S2*t61 + t62;
+        const double dAN61Z_4 = C2*dAN62Y_4 + S2*dAN62X_4;
+        const double dAN61Z_5 = C2*dAN62Y_5 + S2*dAN62X_5;
+        const double dAN61Z_6 = C2*dAN62Y_6 + S2*dAN62X_6;
+        const double t124 = (0.5)*dJC1ZZ_2;
+        const double t125 = (0.5)*dJC1ZZ_3;
+        const double CC11 = dJC1ZZ_4*t126 + dJC1ZZ_5*t127 + dJC1ZZ_6*t128 + qd_[1][l]*t124 + qd_[2][l]*t125;
+        const double t129 = AN31X*qd_[2][l];
+        const double t130 = qd_[0][l]*t124;
+        const double t131 = AN41X - dJC1YZ_4;
+        const double t132 = AN51X - dJC1YZ_5;
+        const double t133 = AN61X - dJC1YZ_6;
+        const double CC12 = -JC1XY*qd_[1][l] + t126*t131 + t127*t132 + t128*t133 + t129 + t130;
+        const double t134 = qd_[0][l]*t125;
+        const double t135 = dAN31Z_4 + dAN41Z_3;
+        const double t136 = dAN31Z_5 + dAN51Z_3;
+        const double t137 = dAN31Z_6 + dAN61Z_3;
+        const double CC13 = AN31X*qd_[1][l] + t126*t135 + t127*t136 + t128*t137 + t129 + t134;
+        const double t139 = dJC1ZZ_4*t138;
+        const double t141 = dAN41Z_5 + dAN51Z_4;
+        const double t142 = dAN41Z_6 + dAN61Z_4;
+        const double CC14 = dAN41Z_4*qd_[3][l] + t127*t141 + t128*t142 + t131*t143 + t135*t140 + t139;
+        const double t144 = dJC1ZZ_5*t138;
+        const double t145 = dAN51Z_6 + dAN61Z_5;
+        const double CC15 = dAN51Z_5*qd_[4][l] + t126*t141 + t128*t145 + t132*t143 + t136*t140 + t144;
+        const double t146 = dJC1ZZ_6*t138;
+        const double CC16 = dAN61Z_6*qd_[5][l] + t126*t142 + t127*t145 + t133*t143 + t137*t140 + t146;
+        const double t147 = AN41X + dJC1YZ_4;
+        const double t149 = AN51X + dJC1YZ_5;
+        const double t151 = AN61X + dJC1YZ_6;
+        const double CC21 = -t126*t147 - t127*t149 - t128*t151 - t130;
+        const double CC22 = dJC2ZZ_4*t126 + dJC2ZZ_5*t127 + dJC2ZZ_6*t128 - t104*t140;
+        const double t153 = -t104*t143;
+        const double t154 = dAN32Z_4 + t105;
+        const double t155 = dAN32Z_5 + t107;
+        const double t156 = dAN32Z_6 + t109;
+        const double CC23 = -qd_[2][l]*t37 + t126*t154 + t127*t155 + t128*t156 + t153;
+        const double t157 = dJC2ZZ_4*t143;
+        const double t158 = dAN42Z_5 + dAN52Z_4;
+        const double t159 = dAN42Z_6 + dAN62Z_4;
+        const double CC24 = dAN42Z_4*qd_[3][l] + t127*t158 + t128*t159 - t138*t147 + t140*t154 + t157;
+        const double t160 = dJC2ZZ_5*t143;
+        const double t161 = dAN52Z_6 + dAN62Z_5;
+        const double CC25 = dAN52Z_5*qd_[4][l] + t126*t158 + t128*t161 - t138*t149 + t140*t155 + t160;
+        const double t162 = dJC2ZZ_6*t143;
+        const double CC26 = dAN62Z_6*qd_[5][l] + t126*t159 + t127*t161 - t138*t151 + t140*t156 + t162;
+        const double t163 = dAN31Z_4 - dAN41Z_3;
+        const double t164 = dAN31Z_5 - dAN51Z_3;
+        const double t165 = dAN31Z_6 - dAN61Z_3;
+        const double CC31 = t126*t163 + t127*t164 + t128*t165 - t134;
+        const double t166 = dAN32Z_4 - t105;
+        const double t167 = dAN32Z_5 - t107;
+        const double t168 = dAN32Z_6 - t109;
+        const double CC32 = t126*t166 + t127*t167 + t128*t168 - t153;
+        const double CC33 = dJC3ZZ_4*t126 + dJC3ZZ_5*t127 + dJC3ZZ_6*t128;
+        const double t169 = dJC3ZZ_4*t140;
+        const double t170 = -AN53X + dJC3YZ_5;
+        const double t171 = -AN63X + dJC3YZ_6;
+        const double CC34 = qd_[3][l]*t29 + t127*t170 + t128*t171 + t138*t163 + t143*t166 + t169;
+        const double t172 = dJC3ZZ_5*t140;
+        const double t173 = dAN53Z_6 + dAN63Z_5;
+        const double CC35 = dAN53Z_5*qd_[4][l] + t126*t170 + t128*t173 + t138*t164 + t143*t167 + t172;
+        const double t174 = dJC3ZZ_6*t140;
+        const double CC36 = dAN63Z_6*qd_[5][l] + t126*t171 + t127*t173 + t138*t165 + t143*t168 + t174;
+        const double t176 = dAN41Z_5 - dAN51Z_4;
+        const double t177 = dAN41Z_6 - dAN61Z_4;
+        const double CC41 = t127*t176 + t128*t177 - t139 - t140*t163 + t143*t147;
+        const double t179 = dAN42Z_5 - dAN52Z_4;
+        const double t180 = dAN42Z_6 - dAN62Z_4;
+        const double CC42 = t127*t179 + t128*t180 + t138*t147 - t140*t166 - t157;
+        const double t181 = AN53X + dJC3YZ_5;
+        const double t182 = AN63X + dJC3YZ_6;
+        const double CC43 = t127*t181 + t128*t182 - t138*t163 - t143*t166 - t169;
+        const double CC44 = dJC4ZZ_5*t127 + dJC4ZZ_6*t128;
+        const double t183 = dJC4ZZ_5*t126;
+        const double t184 = AN64X - dJC4YZ_6;
+        const double CC45 = AN54X*qd_[4][l] + t128*t184 + t138*t176 + t140*t181 + t143*t179 + t183;
+        const double t185 = dJC4ZZ_6*t126;
+        const double CC46 = dAN64Z_6*qd_[5][l] + t127*t184 + t138*t177 + t140*t182 + t143*t180 + t185;
+        const double t188 = dAN51Z_6 - dAN61Z_5;
+        const double CC51 = -t126*t176 + t128*t188 - t140*t164 + t143*t149 - t144;
+        const double t191 = dAN52Z_6 - dAN62Z_5;
+        const double CC52 = -t126*t179 + t128*t191 + t138*t149 - t140*t167 - t160;
+        const double t192 = dAN53Z_6 - dAN63Z_5;
+        const double CC53 = -t126*t181 + t128*t192 - t138*t164 - t143*t167 - t172;
+        const double t194 = AN64X + dJC4YZ_6;
+        const double CC54 = -t128*t194 - t138*t176 - t140*t181 - t143*t179 - t183;
+        const double CC55 = dJC5ZZ_6*t128;
+        const double t196 = dJC5ZZ_6*t127;
+        const double CC56 = -qd_[5][l]*t5 - t126*t194 + t138*t188 + t140*t192 + t143*t191 + t196;
+        const double CC61 = -t126*t177 - t127*t188 - t140*t165 + t143*t151 - t146;
+        const double CC62 = -t126*t180 - t127*t191 + t138*t151 - t140*t168 - t162;
+        const double CC63 = -t126*t182 - t127*t192 - t138*t165 - t143*t168 - t174;
+        const double CC64 = t127*t194 - t138*t177 - t140*t182 - t143*t180 - t185;
+        const double CC65 = t126*t194 - t138*t188 - t140*t192 - t143*t191 - t196;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = CC13;
+        C_[3][l] = CC14;
+        C_[4][l] = CC15;
+        C_[5][l] = CC16;
+        C_[6][l] = CC21;
+        C_[7][l] = CC22;
+        C_[8][l] = CC23;
+        C_[9][l] = CC24;
+        C_[10][l] = CC25;
+        C_[11][l] = CC26;
+        C_[12][l] = CC31;
+        C_[13][l] = CC32;
+        C_[14][l] = CC33;
+        C_[15][l] = CC34;
+        C_[16][l] = CC35;
+        C_[17][l] = CC36;
+        C_[18][l] = CC41;
+        C_[19][l] = CC42;
+        C_[20][l] = CC43;
+        C_[21][l] = CC44;
+        C_[22][l] = CC45;
+        C_[23][l] = CC46;
+        C_[24][l] = CC51;
+        C_[25][l] = CC52;
+        C_[26][l] = CC53;
+        C_[27][l] = CC54;
+        C_[28][l] = CC55;
+        C_[29][l] = CC56;
+        C_[30][l] = CC61;
+        C_[31][l] = CC62;
+        C_[32][l] = CC63;
+        C_[33][l] = CC64;
+        C_[34][l] = CC65;
+        C_[35][l] = 0;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            C[36 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void rx90_coriolis_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double base[52], double *RX90_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_coriolis_lanes(q + (long)k * 6, qd + (long)k * 6, base, C + (long)k * 36))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_coriolis(q + (long)i * 6, qd + (long)i * 6, base, C + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         rx90_coriolis(q + (long)k * 6, qd + (long)k * 6, base, C + (long)k * 36);
 }
 
@@ -2815,10 +5667,255 @@ void rx90_h(const double q[6], const double qd[6], const double base[52], const 
     H[5] = GAM6;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_h on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_h_lanes(const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double base[52], const double grav[1], double *RX90_RESTRICT H)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double qd_[6][RX90_LANES];
+    double H_[6][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double t1 = D3*U211 + VP21;
+        const double t2 = D3*DV212 + VP22;
+        const double VP31 = C3*t1 + S3*t2;
+        const double VP32 = C3*t2 - S3*t1;
+        const double VP33 = D3*U231;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 + WI42*qd_[3][l];
+        const double WP42 = -S4*WP31 - WI41*qd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t4 = DV312*RL4 + VP31;
+        const double t5 = RL4*U332 + VP33;
+        const double VP41 = C4*t4 - S4*t5;
+        const double VP42 = -C4*t5 - S4*t4;
+        const double VP43 = RL4*U322 + VP32;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP32 + WI52*qd_[4][l];
+        const double WP52 = C5*WP32 - S5*WP41 - WI51*qd_[4][l];
+        const double VP51 = C5*VP41 + S5*VP43;
+        const double VP52 = C5*VP43 - S5*VP41;
+        const double WI61 = C6*WI51 - S6*W53;
+        const double WI62 = -C6*W53 - S6*WI51;
+        const double W63 = WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
+        const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
+        const double F31 = DV312*base[18] + base[17]*U311;
+        const double F32 = DV312*base[17] + base[18]*U322;
+        const double F33 = base[17]*U331 + base[18]*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV312*base[14] + DV323*base[16] + base[18]*VP33 - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] - DV312*base[15] + DV313*(base[12] - base[16]) - base[17]*VP33 + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP32;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP32;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double F41 = base[27]*U411 + base[28]*U412;
+        const double F42 = base[27]*U421 + base[28]*U422;
+        const double F43 = base[27]*U431 + base[28]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[25] + DV423*base[26] + base[28]*VP43 + U421*base[24] - U431*base[23] + WP41*base[22];
+        const double No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP43 - U412*base[25] + U432*base[23];
+        const double No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP32*base[26];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 + WP42;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 - WP42;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = base[37]*U511 + base[38]*U512;
+        const double F52 = base[37]*U521 + base[38]*U522;
+        const double F53 = base[37]*U531 + base[38]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[35] + DV523*base[36] - base[38]*VP42 + U521*base[34] - U531*base[33] + WP51*base[32];
+        const double No52 = DU52*base[34] + DV513*(base[32] - base[36]) + base[37]*VP42 - U512*base[35] + U532*base[33];
+        const double No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] - WP42*base[36];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP52;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP52;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double F61 = base[47]*U611 + base[48]*U612;
+        const double F62 = base[47]*U621 + base[48]*U622;
+        const double F63 = base[47]*U631 + base[48]*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*base[45] + DV623*base[46] + base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42];
+        const double No62 = DU62*base[44] + DV613*(base[42] - base[46]) - base[47]*VP52 - U612*base[45] + U632*base[43];
+        const double No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] + WP52*base[46];
+        const double FDI61 = C6*F61 - F62*S6;
+        const double FDI63 = -C6*F62 - F61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 + F63;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 + No63;
+        const double N53 = -C6*No62 + No53 - No61*S6;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = C5*E52 + E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = C5*N52 + N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double FDI43 = -C4*E42 - E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = E43 + F32;
+        const double E33 = F33 + FDI43;
+        const double N31 = C4*N41 + FDI43*RL4 - N42*S4 + No31;
+        const double N32 = N43 + No32;
+        const double N33 = -C4*N42 - FDI41*RL4 - N41*S4 + No33;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - N32*S3 + No21;
+        const double N22 = C3*N32 - D3*E33 + N31*S3 + No22;
+        const double N23 = D3*FDI32 + N33 + No23;
+        const double N13 = C2*N22 + N21*S2;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[20]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[21]*qd_[2][l] + N33;
+        const double GAM4 = base[30]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[31]*qd_[3][l] + N43;
+        const double GAM5 = base[40]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[41]*qd_[4][l] + N53;
+        const double GAM6 = base[50]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[51]*qd_[5][l] + No63;
+        H_[0][l] = GAM1;
+        H_[1][l] = GAM2;
+        H_[2][l] = GAM3;
+        H_[3][l] = GAM4;
+        H_[4][l] = GAM5;
+        H_[5][l] = GAM6;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            H[6 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void rx90_h_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double base[52], const double grav[1], double *RX90_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_h_lanes(q + (long)k * 6, qd + (long)k * 6, base, grav, H + (long)k * 6))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_h(q + (long)i * 6, qd + (long)i * 6, base, grav, H + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         rx90_h(q + (long)k * 6, qd + (long)k * 6, base, grav, H + (long)k * 6);
 }
 
@@ -3203,11 +6300,418 @@ int rx90_ddm(const double q[6], const double qd[6], const double tau[6], const d
     return 0;
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_ddm on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_ddm_lanes(const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT tau, const double base[52], const double grav[1], double *RX90_RESTRICT qdd)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double qd_[6][RX90_LANES];
+    double tau_[6][RX90_LANES];
+    double qdd_[6][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau_[j][l] = tau[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double A66 = base[49] + base[46];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double t1 = D3*U211 + VP21;
+        const double t2 = D3*DV212 + VP22;
+        const double VP31 = C3*t1 + S3*t2;
+        const double VP32 = C3*t2 - S3*t1;
+        const double VP33 = D3*U231;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 + WI42*qd_[3][l];
+        const double WP42 = -S4*WP31 - WI41*qd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U332 = DV323 + WP31;
+        const double t4 = DV312*RL4 + VP31;
+        const double t5 = RL4*U332 + VP33;
+        const double VP41 = C4*t4 - S4*t5;
+        const double VP42 = -C4*t5 - S4*t4;
+        const double VP43 = RL4*U322 + VP32;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP32 + WI52*qd_[4][l];
+        const double WP52 = C5*WP32 - S5*WP41 - WI51*qd_[4][l];
+        const double VP51 = C5*VP41 + S5*VP43;
+        const double VP52 = C5*VP43 - S5*VP41;
+        const double WI61 = C6*WI51 - S6*W53;
+        const double WI62 = -C6*W53 - S6*WI51;
+        const double W63 = WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
+        const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
+        const double F31 = DV312*base[18] + base[17]*U311;
+        const double F32 = DV312*base[17] + base[18]*U322;
+        const double F33 = base[17]*U331 + base[18]*U332;
+        const double DU31 = DV322 - DV333;
+        const double DU32 = -DV311 + DV333;
+        const double DU33 = DV311 - DV322;
+        const double No31 = DU31*base[15] + DV312*base[14] + DV323*base[16] + base[18]*VP33 - U331*base[13] + WP31*base[12];
+        const double No32 = DU32*base[14] - DV312*base[15] + DV313*(base[12] - base[16]) - base[17]*VP33 + U332*base[13];
+        const double No33 = DU33*base[13] - DV312*base[12] + base[17]*VP32 - base[18]*VP31 + U313*base[15] - U323*base[14];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP32;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP32;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double F41 = base[27]*U411 + base[28]*U412;
+        const double F42 = base[27]*U421 + base[28]*U422;
+        const double F43 = base[27]*U431 + base[28]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[25] + DV423*base[26] + base[28]*VP43 + U421*base[24] - U431*base[23] + WP41*base[22];
+        const double No42 = DU42*base[24] + DV413*(base[22] - base[26]) - base[27]*VP43 - U412*base[25] + U432*base[23];
+        const double No43 = DU43*base[23] - DV412*base[22] + base[27]*VP42 - base[28]*VP41 + U413*base[25] - U423*base[24] + WP32*base[26];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 + WP42;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 - WP42;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = base[37]*U511 + base[38]*U512;
+        const double F52 = base[37]*U521 + base[38]*U522;
+        const double F53 = base[37]*U531 + base[38]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[35] + DV523*base[36] - base[38]*VP42 + U521*base[34] - U531*base[33] + WP51*base[32];
+        const double No52 = DU52*base[34] + DV513*(base[32] - base[36]) + base[37]*VP42 - U512*base[35] + U532*base[33];
+        const double No53 = DU53*base[33] - DV512*base[32] + base[37]*VP52 - base[38]*VP51 + U513*base[35] - U523*base[34] - WP42*base[36];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP52;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP52;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double F61 = base[47]*U611 + base[48]*U612;
+        const double F62 = base[47]*U621 + base[48]*U622;
+        const double F63 = base[47]*U631 + base[48]*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*base[45] + DV623*base[46] + base[48]*VP52 + U621*base[44] - U631*base[43] + WP61*base[42];
+        const double No62 = DU62*base[44] + DV613*(base[42] - base[46]) - base[47]*VP52 - U612*base[45] + U632*base[43];
+        const double No63 = DU63*base[43] - DV612*base[42] + base[47]*VP62 - base[48]*VP61 + U613*base[45] - U623*base[44] + WP52*base[46];
+        const double FDI61 = C6*F61 - F62*S6;
+        const double FDI63 = -C6*F62 - F61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 + F63;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 + No63;
+        const double N53 = -C6*No62 + No53 - No61*S6;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = C5*E52 + E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = C5*N52 + N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double FDI43 = -C4*E42 - E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = E43 + F32;
+        const double E33 = F33 + FDI43;
+        const double N31 = C4*N41 + FDI43*RL4 - N42*S4 + No31;
+        const double N32 = N43 + No32;
+        const double N33 = -C4*N42 - FDI41*RL4 - N41*S4 + No33;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - N32*S3 + No21;
+        const double N22 = C3*N32 - D3*E33 + N31*S3 + No22;
+        const double N23 = D3*FDI32 + N33 + No23;
+        const double N13 = C2*N22 + N21*S2;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = base[20]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[21]*qd_[2][l] + N33;
+        const double GAM4 = base[30]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[31]*qd_[3][l] + N43;
+        const double GAM5 = base[40]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[41]*qd_[4][l] + N53;
+        const double GAM6 = base[50]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[51]*qd_[5][l] + No63;
+        const double AS6X = C6*base[47] - base[48]*S6;
+        const double AS6Z = -C6*base[48] - base[47]*S6;
+        const double t13 = S6*base[43];
+        const double t14 = C6*t13;
+        const double t15 = C6*base[42] - t13;
+        const double JC5XX = C6*t15 + base[32] - t14;
+        const double t16 = C6*base[44] - S6*base[45];
+        const double JC5XY = base[33] + t16;
+        const double JC5XZ = -C6*C6*base[43] - S6*t15 + base[34];
+        const double t17 = C6*base[45] + S6*base[44];
+        const double JC5YZ = base[35] - t17;
+        const double JC5ZZ = -S6*(-C6*base[43] - S6*base[42]) + base[36] + t14;
+        const double MSC5X = AS6X + base[37];
+        const double AS5X = C5*MSC5X - base[38]*S5;
+        const double AS5Z = C5*base[38] + MSC5X*S5;
+        const double t18 = JC5XY*S5;
+        const double t19 = C5*JC5XX - t18;
+        const double t20 = C5*JC5XY;
+        const double t21 = -S5*base[46];
+        const double t22 = t20 + t21;
+        const double JC4XX = C5*t19 - S5*t22 + base[22];
+        const double t23 = JC5YZ*S5;
+        const double t24 = C5*JC5XZ;
+        const double JC4XY = base[23] + t23 - t24;
+        const double JC4XZ = C5*t22 + S5*t19 + base[24];
+        const double t25 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = base[25] - t25;
+        const double t26 = C5*base[46];
+        const double JC4ZZ = C5*(t18 + t26) + S5*(JC5XX*S5 + t20) + base[26];
+        const double MSC4X = AS5X + base[27];
+        const double MSC4Y = -AS6Z + base[28];
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double AS4Z = -C4*MSC4Y - MSC4X*S4;
+        const double t27 = 2*AS5Z*RL4;
+        const double t28 = JC4XY*S4;
+        const double t29 = C4*JC4XX - t28;
+        const double t30 = C4*JC4XY;
+        const double t31 = JC5ZZ*S4;
+        const double t32 = t30 - t31;
+        const double JC3XX = C4*t29 - S4*t32 + base[12] + t27;
+        const double t33 = AS4X*RL4 - C4*JC4XZ + JC4YZ*S4;
+        const double JC3XY = base[13] - t33;
+        const double JC3XZ = -C4*t32 - S4*t29 + base[14];
+        const double t34 = AS4Z*RL4 + C4*JC4YZ + JC4XZ*S4;
+        const double JC3YZ = base[15] - t34;
+        const double t35 = C4*JC5ZZ;
+        const double JC3ZZ = -C4*(-t28 - t35) - S4*(-JC4XX*S4 - t30) + base[16] + t27;
+        const double MSC3X = AS4X + base[17];
+        const double MSC3Y = AS5Z + base[18];
+        const double AS3X = C3*MSC3X - MSC3Y*S3;
+        const double AS3Y = C3*MSC3Y + MSC3X*S3;
+        const double t36 = JC3XY*S3;
+        const double t37 = C3*JC3XX - t36;
+        const double t38 = C3*JC3XY;
+        const double t39 = -JC4ZZ*S3;
+        const double t40 = t38 + t39;
+        const double JC2XX = C3*t37 - S3*t40 + base[3];
+        const double JC2XY = -AS3Y*D3 + C3*t40 + S3*t37 + base[4];
+        const double t41 = JC3YZ*S3;
+        const double JC2XZ = -AS4Z*D3 + C3*JC3XZ + base[5] - t41;
+        const double t42 = AS3X*D3;
+        const double t43 = 2*t42;
+        const double t44 = C3*JC4ZZ;
+        const double JC2YY = C3*(t36 + t44) + S3*(JC3XX*S3 + t38) + t43;
+        const double t45 = C3*JC3YZ + JC3XZ*S3;
+        const double JC2YZ = base[6] + t45;
+        const double JC2ZZ = JC3ZZ + base[7] + t43;
+        const double JC1YZ = -C2*JC2YZ - JC2XZ*S2;
+        const double JC1ZZ = C2*(C2*JC2YY + JC2XY*S2) + S2*(C2*JC2XY + JC2XX*S2) + base[0];
+        bad_ |= !(fabs(JC1ZZ) > RX90_SINGULAR_EPS);
+        const double AN32X = C3*JC3XZ - t41;
+        const double AN32Z = JC3ZZ + t42;
+        const double AN31Z = AN32X*S2 + C2*t45;
+        const double AF42Y = AS4Z*S3;
+        const double AN42X = -C3*t33 + t39;
+        const double AN42Y = AS4X*D3 - S3*t33 + t44;
+        const double AN42Z = AF42Y*D3 - t34;
+        const double AN41Z = AN42X*S2 + AN42Y*C2;
+        const double AN54X = -t23 + t24;
+        const double AF53X = -AS5Z*C4;
+        const double AF53Z = AS5Z*S4;
+        const double AN53X = AF53Z*RL4 + AN54X*C4 + t31;
+        const double AN53Z = -AF53X*RL4 - AN54X*S4 + t35;
+        const double AF52Y = AF53X*S3 + AS5X*C3;
+        const double AN52X = AN53X*C3 - S3*t25;
+        const double AN52Y = -AF53Z*D3 + AN53X*S3 + C3*t25;
+        const double AN52Z = AF52Y*D3 + AN53Z;
+        const double AN51Z = AN52X*S2 + AN52Y*C2;
+        const double AF64X = AS6Z*C5;
+        const double AF64Z = AS6Z*S5;
+        const double AN64X = C5*t16 + t21;
+        const double AN64Z = S5*t16 + t26;
+        const double AF63X = AF64X*C4 - AS6X*S4;
+        const double AF63Z = -AF64X*S4 - AS6X*C4;
+        const double AN63X = AF63Z*RL4 + AN64X*C4 - S4*t17;
+        const double AN63Z = -AF63X*RL4 - AN64X*S4 - C4*t17;
+        const double AF62Y = AF63X*S3 + AF64Z*C3;
+        const double AN62X = AN63X*C3 - AN64Z*S3;
+        const double AN62Y = -AF63Z*D3 + AN63X*S3 + AN64Z*C3;
+        const double AN62Z = AF62Y*D3 + AN63Z;
+        const double AN61Z = AN62X*S2 + AN62Y*C2;
+        const double A33 = base[19] + JC3ZZ;
+        const double A44 = base[29] + JC4ZZ;
+        const double A55 = base[39] + JC5ZZ;
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = -DI1*JC1YZ;
+        const double L31 = AN31Z*DI1;
+        const double L41 = AN41Z*DI1;
+        const double L51 = AN51Z*DI1;
+        const double L61 = AN61Z*DI1;
+        const double DL2 = -JC1ZZ*L21*L21 + JC2ZZ;
+        bad_ |= !(fabs(DL2) > RX90_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double t46 = JC1ZZ*L21;
+        const double L32 = DI2*(AN32Z - L31*t46);
+        const double L42 = DI2*(AN42Z - L41*t46);
+        const double L52 = DI2*(AN52Z - L51*t46);
+        const double L62 = DI2*(AN62Z - L61*t46);
+        const double DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31;
+        bad_ |= !(fabs(DL3) > RX90_SINGULAR_EPS);
+        const double DI3 = 1.0/DL3;
+        const double t47 = DL2*L32;
+        const double t48 = JC1ZZ*L31;
+        const double L43 = DI3*(-L41*t48 - L42*t47 - t34);
+        const double L53 = DI3*(AN53Z - L51*t48 - L52*t47);
+        const double L63 = DI3*(AN63Z - L61*t48 - L62*t47);
+        const double DL4 = A44 - DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41;
+        bad_ |= !(fabs(DL4) > RX90_SINGULAR_EPS);
+        const double DI4 = 1.0/DL4;
+        const double t49 = DL2*L42;
+        const double t50 = DL3*L43;
+        const double t51 = JC1ZZ*L41;
+        const double L54 = DI4*(-L51*t51 - L52*t49 - L53*t50 + t25);
+        const double L64 = DI4*(AN64Z - L61*t51 - L62*t49 - L63*t50);
+        const double DL5 = A55 - DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51;
+        bad_ |= !(fabs(DL5) > RX90_SINGULAR_EPS);
+        const double DI5 = 1.0/DL5;
+        const double L65 = DI5*(-DL2*L52*L62 - DL3*L53*L63 - DL4*L54*L64 - JC1ZZ*L51*L61 - t17);
+        const double DL6 = A66 - DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61;
+        bad_ |= !(fabs(DL6) > RX90_SINGULAR_EPS);
+        const double DI6 = 1.0/DL6;
+        const double R1 = -GAM1 + tau_[0][l];
+        const double R2 = -GAM2 + tau_[1][l];
+        const double R3 = -GAM3 + tau_[2][l];
+        const double R4 = -GAM4 + tau_[3][l];
+        const double R5 = -GAM5 + tau_[4][l];
+        const double R6 = -GAM6 + tau_[5][l];
+        const double Y2 = -L21*R1 + R2;
+        const double Y3 = -L31*R1 - L32*Y2 + R3;
+        const double Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4;
+        const double Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5;
+        const double Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6;
+        const double QDD6 = DI6*Y6;
+        const double QDD5 = DI5*Y5 - L65*QDD6;
+        const double QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6;
+        const double QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6;
+        const double QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6;
+        const double QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+        qdd_[3][l] = QDD4;
+        qdd_[4][l] = QDD5;
+        qdd_[5][l] = QDD6;
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd[6 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int rx90_ddm_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT tau, const double base[52], const double grav[1], double *RX90_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_ddm_lanes(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, base, grav, qdd + (long)k * 6))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                singular += rx90_ddm(q + (long)i * 6, qd + (long)i * 6, tau + (long)i * 6, base, grav, qdd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         singular += rx90_ddm(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, base, grav, qdd + (long)k * 6);
     return singular;
 }
@@ -3915,10 +7419,741 @@ void rx90_regressor(const double q[6], const double qd[6], const double qdd[6], 
     Phi[311] = qd[5];
 }
 
+#if RX90_VECTOR_BATCH
+/* rx90_regressor on the RX90_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by rx90_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below RX90_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int rx90_regressor_lanes(const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double grav[1], double *RX90_RESTRICT Phi)
+{
+    const double D3 = 0.45;
+    const double RL4 = 0.45;
+    double q_[6][RX90_LANES];
+    double qd_[6][RX90_LANES];
+    double qdd_[6][RX90_LANES];
+    double Phi_[312][RX90_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < RX90_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const rx90_sc TR0_ = rx90_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const rx90_sc TR1_ = rx90_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double t5 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const rx90_sc TR2_ = rx90_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const rx90_sc TR3_ = rx90_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const rx90_sc TR4_ = rx90_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double dGAM1_FS1 = (((qd_[0][l]) > 0) - ((qd_[0][l]) < 0));
+        const double dGAM2_FS2 = (((qd_[1][l]) > 0) - ((qd_[1][l]) < 0));
+        const double dGAM3_FS3 = (((qd_[2][l]) > 0) - ((qd_[2][l]) < 0));
+        const double dGAM4_FS4 = (((qd_[3][l]) > 0) - ((qd_[3][l]) < 0));
+        const double dGAM5_FS5 = (((qd_[4][l]) > 0) - ((qd_[4][l]) < 0));
+        const double dGAM6_FS6 = (((qd_[5][l]) > 0) - ((qd_[5][l]) < 0));
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double t3 = WI21*WI22;
+        const double t4 = WI22*WI22;
+        const double U211 = -t4 - t5;
+        const double U221 = qdd_[1][l] + t3;
+        const double U231 = -WP22 + t2;
+        const double t7 = D3*U211 + VP21;
+        const double t8 = D3*U221 + VP22;
+        const double VP31 = C3*t7 + S3*t8;
+        const double VP32 = C3*t8 - S3*t7;
+        const double VP33 = D3*U231;
+        const double WI41 = C4*WI31 - S4*W33;
+        const double WI42 = -C4*W33 - S4*WI31;
+        const double W43 = WI32 + qd_[3][l];
+        const double WP41 = C4*WP31 - S4*WP33 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP33 - S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP32 + qdd_[3][l];
+        const double t9 = WI31*WI31;
+        const double t10 = WI31*WI32;
+        const double t11 = W33*WI31;
+        const double t12 = WI32*WI32;
+        const double t13 = W33*WI32;
+        const double t14 = W33*W33;
+        const double U311 = -t12 - t14;
+        const double U312 = -WP33 + t10;
+        const double U321 = WP33 + t10;
+        const double U322 = -t14 - t9;
+        const double U331 = -WP32 + t11;
+        const double U332 = WP31 + t13;
+        const double t17 = RL4*U312 + VP31;
+        const double t18 = RL4*U332 + VP33;
+        const double VP41 = C4*t17 - S4*t18;
+        const double VP42 = -C4*t18 - S4*t17;
+        const double VP43 = RL4*U322 + VP32;
+        const double WI51 = C5*WI41 + S5*W43;
+        const double WI52 = C5*W43 - S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 + S5*VP43;
+        const double VP52 = C5*VP43 - S5*VP41;
+        const double WI61 = C6*WI51 - S6*W53;
+        const double WI62 = -C6*W53 - S6*WI51;
+        const double W63 = WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 - S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = -C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double t19 = WI41*WI41;
+        const double t20 = WI41*WI42;
+        const double t21 = W43*WI41;
+        const double t22 = WI42*WI42;
+        const double t23 = W43*WI42;
+        const double t24 = W43*W43;
+        const double U411 = -t22 - t24;
+        const double U412 = -WP43 + t20;
+        const double U421 = WP43 + t20;
+        const double U422 = -t19 - t24;
+        const double U431 = -WP42 + t21;
+        const double U432 = WP41 + t23;
+        const double t27 = WI51*WI51;
+        const double t28 = WI51*WI52;
+        const double t29 = W53*WI51;
+        const double t30 = WI52*WI52;
+        const double t31 = W53*WI52;
+        const double t32 = W53*W53;
+        const double U511 = -t30 - t32;
+        const double U512 = -WP53 + t28;
+        const double U521 = WP53 + t28;
+        const double U522 = -t27 - t32;
+        const double U531 = -WP52 + t29;
+        const double U532 = WP51 + t31;
+        const double t35 = WI61*WI61;
+        const double t36 = WI61*WI62;
+        const double t37 = W63*WI61;
+        const double t38 = WI62*WI62;
+        const double t39 = W63*WI62;
+        const double t40 = W63*W63;
+        const double U611 = -t38 - t40;
+        const double U612 = -WP63 + t36;
+        const double U621 = WP63 + t36;
+        const double U622 = -t35 - t40;
+        const double U631 = -WP62 + t37;
+        const double U632 = WP61 + t39;
+        const double dNo21_YZ2 = t4 - t5;
+        const double dNo22_XY2 = WP21 + t1;
+        const double t44 = WI21*WI21;
+        const double dNo22_XZR2 = -t44 + t5;
+        const double dNo22_YZ2 = qdd_[1][l] - t3;
+        const double dNo23_XY2 = -t4 + t44;
+        const double dNo23_XZR2 = WP21 - t1;
+        const double dNo23_YZ2 = WP22 + t2;
+        const double dNo31_YZ3 = t12 - t14;
+        const double dNo32_XZ3 = t14 - t9;
+        const double dNo33_XY3 = -t12 + t9;
+        const double dNo33_XZ3 = WP31 - t13;
+        const double dNo33_YZ3 = WP32 + t11;
+        const double dNo41_YZ4 = t22 - t24;
+        const double dNo42_XZ4 = -t19 + t24;
+        const double dNo43_XY4 = t19 - t22;
+        const double dNo43_XZ4 = WP41 - t23;
+        const double dNo43_YZ4 = WP42 + t21;
+        const double dNo51_YZ5 = t30 - t32;
+        const double dNo52_XZ5 = -t27 + t32;
+        const double dNo53_XY5 = t27 - t30;
+        const double dNo53_XZ5 = WP51 - t31;
+        const double dNo53_YZ5 = WP52 + t29;
+        const double dNo61_YZ6 = t38 - t40;
+        const double dNo62_XZ6 = -t35 + t40;
+        const double dNo63_XY6 = t35 - t38;
+        const double dNo63_XZ6 = WP61 - t39;
+        const double dNo63_YZ6 = WP62 + t37;
+        const double dFDI61_MX6 = C6*U611 - S6*U621;
+        const double dFDI61_MY6 = C6*U612 - S6*U622;
+        const double dFDI63_MX6 = -C6*U621 - S6*U611;
+        const double dFDI63_MY6 = -C6*U622 - S6*U612;
+        const double t49 = S6*t37;
+        const double dN51_XXR6 = C6*WP61 - t49;
+        const double dN51_XY6 = -C6*U631 - S6*U632;
+        const double dN51_XZ6 = C6*U621 - S6*dNo62_XZ6;
+        const double dN51_YZ6 = C6*dNo61_YZ6 + S6*U612;
+        const double dN51_ZZ6 = C6*t39 + t49;
+        const double dN51_MX6 = S6*VP52;
+        const double dN51_MY6 = C6*VP52;
+        const double t50 = C6*t37;
+        const double dN53_XXR6 = -S6*WP61 - t50;
+        const double dN53_XY6 = -C6*U632 + S6*U631;
+        const double dN53_XZ6 = -C6*dNo62_XZ6 - S6*U621;
+        const double dN53_YZ6 = C6*U612 - S6*dNo61_YZ6;
+        const double dN53_ZZ6 = -S6*t39 + t50;
+        const double dFDI51_MX5 = C5*U511 - S5*U521;
+        const double dFDI51_MYR5 = C5*U512 - S5*U522;
+        const double dFDI51_MX6 = C5*dFDI61_MX6 - S5*U631;
+        const double dFDI51_MY6 = C5*dFDI61_MY6 - S5*U632;
+        const double dFDI53_MX5 = C5*U521 + S5*U511;
+        const double dFDI53_MYR5 = C5*U522 + S5*U512;
+        const double dFDI53_MX6 = C5*U631 + S5*dFDI61_MX6;
+        const double dFDI53_MY6 = C5*U632 + S5*dFDI61_MY6;
+        const double t51 = S5*t29;
+        const double dN41_XXR5 = C5*WP51 - t51;
+        const double dN41_XY5 = -C5*U531 - S5*U532;
+        const double dN41_XZ5 = C5*U521 - S5*dNo52_XZ5;
+        const double dN41_YZ5 = C5*dNo51_YZ5 + S5*U512;
+        const double dN41_ZZR5 = C5*t31 + t51;
+        const double dN41_MX5 = -S5*VP42;
+        const double dN41_MYR5 = -C5*VP42;
+        const double dN41_XXR6 = C5*dN51_XXR6 + S5*t36;
+        const double dN41_XY6 = C5*dN51_XY6 - S5*dNo63_XY6;
+        const double dN41_XZ6 = C5*dN51_XZ6 - S5*dNo63_XZ6;
+        const double dN41_YZ6 = C5*dN51_YZ6 - S5*dNo63_YZ6;
+        const double dN41_ZZ6 = C5*dN51_ZZ6 - S5*WP63;
+        const double dN41_MX6 = C5*dN51_MX6 - S5*VP62;
+        const double dN41_MY6 = C5*dN51_MY6 + S5*VP61;
+        const double t52 = C5*t29;
+        const double dN43_XXR5 = S5*WP51 + t52;
+        const double dN43_XY5 = C5*U532 - S5*U531;
+        const double dN43_XZ5 = C5*dNo52_XZ5 + S5*U521;
+        const double dN43_YZ5 = -C5*U512 + S5*dNo51_YZ5;
+        const double dN43_ZZR5 = S5*t31 - t52;
+        const double dN43_XXR6 = -C5*t36 + S5*dN51_XXR6;
+        const double dN43_XY6 = C5*dNo63_XY6 + S5*dN51_XY6;
+        const double dN43_XZ6 = C5*dNo63_XZ6 + S5*dN51_XZ6;
+        const double dN43_YZ6 = C5*dNo63_YZ6 + S5*dN51_YZ6;
+        const double dN43_ZZ6 = C5*WP63 + S5*dN51_ZZ6;
+        const double dN43_MX6 = C5*VP62 + S5*dN51_MX6;
+        const double dN43_MY6 = -C5*VP61 + S5*dN51_MY6;
+        const double dFDI41_MX4 = C4*U411 - S4*U421;
+        const double dFDI41_MYR4 = C4*U412 - S4*U422;
+        const double dFDI41_MX5 = C4*dFDI51_MX5 + S4*U531;
+        const double dFDI41_MYR5 = C4*dFDI51_MYR5 + S4*U532;
+        const double dFDI41_MX6 = C4*dFDI51_MX6 + S4*dFDI63_MX6;
+        const double dFDI41_MY6 = C4*dFDI51_MY6 + S4*dFDI63_MY6;
+        const double dFDI43_MX4 = -C4*U421 - S4*U411;
+        const double dFDI43_MYR4 = -C4*U422 - S4*U412;
+        const double dFDI43_MX5 = C4*U531 - S4*dFDI51_MX5;
+        const double dFDI43_MYR5 = C4*U532 - S4*dFDI51_MYR5;
+        const double dFDI43_MX6 = C4*dFDI63_MX6 - S4*dFDI51_MX6;
+        const double dFDI43_MY6 = C4*dFDI63_MY6 - S4*dFDI51_MY6;
+        const double t53 = S4*t21;
+        const double dN31_XXR4 = C4*WP41 - t53;
+        const double dN31_XY4 = -C4*U431 - S4*U432;
+        const double dN31_XZ4 = C4*U421 - S4*dNo42_XZ4;
+        const double dN31_YZ4 = C4*dNo41_YZ4 + S4*U412;
+        const double dN31_ZZR4 = C4*t23 + t53;
+        const double t54 = S4*VP43;
+        const double dN31_MX4 = RL4*dFDI43_MX4 + t54;
+        const double t55 = C4*VP43;
+        const double dN31_MYR4 = RL4*dFDI43_MYR4 + t55;
+        const double dN31_XXR5 = C4*dN41_XXR5 - S4*t28;
+        const double dN31_XY5 = C4*dN41_XY5 + S4*dNo53_XY5;
+        const double dN31_XZ5 = C4*dN41_XZ5 + S4*dNo53_XZ5;
+        const double dN31_YZ5 = C4*dN41_YZ5 + S4*dNo53_YZ5;
+        const double dN31_ZZR5 = C4*dN41_ZZR5 + S4*WP53;
+        const double dN31_MX5 = C4*dN41_MX5 + RL4*dFDI43_MX5 + S4*VP52;
+        const double dN31_MYR5 = C4*dN41_MYR5 + RL4*dFDI43_MYR5 - S4*VP51;
+        const double dN31_XXR6 = C4*dN41_XXR6 + S4*dN53_XXR6;
+        const double dN31_XY6 = C4*dN41_XY6 + S4*dN53_XY6;
+        const double dN31_XZ6 = C4*dN41_XZ6 + S4*dN53_XZ6;
+        const double dN31_YZ6 = C4*dN41_YZ6 + S4*dN53_YZ6;
+        const double dN31_ZZ6 = C4*dN41_ZZ6 + S4*dN53_ZZ6;
+        const double dN31_MX6 = C4*dN41_MX6 + RL4*dFDI43_MX6 + S4*dN51_MY6;
+        const double dN31_MY6 = C4*dN41_MY6 + RL4*dFDI43_MY6 - S4*dN51_MX6;
+        const double t56 = C4*t21;
+        const double dN33_XXR4 = -S4*WP41 - t56;
+        const double dN33_XY4 = -C4*U432 + S4*U431;
+        const double dN33_XZ4 = -C4*dNo42_XZ4 - S4*U421;
+        const double dN33_YZ4 = C4*U412 - S4*dNo41_YZ4;
+        const double dN33_ZZR4 = -S4*t23 + t56;
+        const double dN33_MX4 = -RL4*dFDI41_MX4 + t55;
+        const double dN33_MYR4 = -RL4*dFDI41_MYR4 - t54;
+        const double dN33_XXR5 = -C4*t28 - S4*dN41_XXR5;
+        const double dN33_XY5 = C4*dNo53_XY5 - S4*dN41_XY5;
+        const double dN33_XZ5 = C4*dNo53_XZ5 - S4*dN41_XZ5;
+        const double dN33_YZ5 = C4*dNo53_YZ5 - S4*dN41_YZ5;
+        const double dN33_ZZR5 = C4*WP53 - S4*dN41_ZZR5;
+        const double dN33_MX5 = C4*VP52 - RL4*dFDI41_MX5 - S4*dN41_MX5;
+        const double dN33_MYR5 = -C4*VP51 - RL4*dFDI41_MYR5 - S4*dN41_MYR5;
+        const double dN33_XXR6 = C4*dN53_XXR6 - S4*dN41_XXR6;
+        const double dN33_XY6 = C4*dN53_XY6 - S4*dN41_XY6;
+        const double dN33_XZ6 = C4*dN53_XZ6 - S4*dN41_XZ6;
+        const double dN33_YZ6 = C4*dN53_YZ6 - S4*dN41_YZ6;
+        const double dN33_ZZ6 = C4*dN53_ZZ6 - S4*dN41_ZZ6;
+        const double dN33_MX6 = C4*dN51_MY6 - RL4*dFDI41_MX6 - S4*dN41_MX6;
+        const double dN33_MY6 = -C4*dN51_MX6 - RL4*dFDI41_MY6 - S4*dN41_MY6;
+        const double dFDI32_MX3 = C3*U321 + S3*U311;
+        const double dFDI32_MYR3 = C3*U322 + S3*U312;
+        const double dFDI32_MX4 = C3*U431 + S3*dFDI41_MX4;
+        const double dFDI32_MYR4 = C3*U432 + S3*dFDI41_MYR4;
+        const double dFDI32_MX5 = C3*dFDI53_MX5 + S3*dFDI41_MX5;
+        const double dFDI32_MYR5 = C3*dFDI53_MYR5 + S3*dFDI41_MYR5;
+        const double dFDI32_MX6 = C3*dFDI53_MX6 + S3*dFDI41_MX6;
+        const double dFDI32_MY6 = C3*dFDI53_MY6 + S3*dFDI41_MY6;
+        const double t57 = S3*t11;
+        const double dN21_XXR3 = C3*WP31 - t57;
+        const double dN21_XY3 = -C3*U331 - S3*U332;
+        const double dN21_XZ3 = C3*U321 - S3*dNo32_XZ3;
+        const double dN21_YZ3 = C3*dNo31_YZ3 + S3*U312;
+        const double dN21_ZZR3 = C3*t13 + t57;
+        const double dN21_MX3 = S3*VP33;
+        const double t58 = C3*VP33;
+        const double dN21_XXR4 = C3*dN31_XXR4 + S3*t20;
+        const double dN21_XY4 = C3*dN31_XY4 - S3*dNo43_XY4;
+        const double dN21_XZ4 = C3*dN31_XZ4 - S3*dNo43_XZ4;
+        const double dN21_YZ4 = C3*dN31_YZ4 - S3*dNo43_YZ4;
+        const double dN21_ZZR4 = C3*dN31_ZZR4 - S3*WP43;
+        const double dN21_MX4 = C3*dN31_MX4 - S3*VP42;
+        const double dN21_MYR4 = C3*dN31_MYR4 + S3*VP41;
+        const double dN21_XXR5 = C3*dN31_XXR5 - S3*dN43_XXR5;
+        const double dN21_XY5 = C3*dN31_XY5 - S3*dN43_XY5;
+        const double dN21_XZ5 = C3*dN31_XZ5 - S3*dN43_XZ5;
+        const double dN21_YZ5 = C3*dN31_YZ5 - S3*dN43_YZ5;
+        const double dN21_ZZR5 = C3*dN31_ZZR5 - S3*dN43_ZZR5;
+        const double dN21_MX5 = C3*dN31_MX5 + S3*dN41_MYR5;
+        const double dN21_MYR5 = C3*dN31_MYR5 - S3*dN41_MX5;
+        const double dN21_XXR6 = C3*dN31_XXR6 - S3*dN43_XXR6;
+        const double dN21_XY6 = C3*dN31_XY6 - S3*dN43_XY6;
+        const double dN21_XZ6 = C3*dN31_XZ6 - S3*dN43_XZ6;
+        const double dN21_YZ6 = C3*dN31_YZ6 - S3*dN43_YZ6;
+        const double dN21_ZZ6 = C3*dN31_ZZ6 - S3*dN43_ZZ6;
+        const double dN21_MX6 = C3*dN31_MX6 - S3*dN43_MX6;
+        const double dN21_MY6 = C3*dN31_MY6 - S3*dN43_MY6;
+        const double t59 = C3*t11;
+        const double dN22_XXR3 = S3*WP31 + t59;
+        const double dN22_XY3 = C3*U332 - S3*U331;
+        const double dN22_XZ3 = C3*dNo32_XZ3 + S3*U321;
+        const double dN22_YZ3 = -C3*U312 + S3*dNo31_YZ3;
+        const double dN22_ZZR3 = S3*t13 - t59;
+        const double dN22_MX3 = -D3*U331 - t58;
+        const double dN22_MYR3 = -D3*U332 + S3*VP33;
+        const double dN22_XXR4 = -C3*t20 + S3*dN31_XXR4;
+        const double dN22_XY4 = C3*dNo43_XY4 + S3*dN31_XY4;
+        const double dN22_XZ4 = C3*dNo43_XZ4 + S3*dN31_XZ4;
+        const double dN22_YZ4 = C3*dNo43_YZ4 + S3*dN31_YZ4;
+        const double dN22_ZZR4 = C3*WP43 + S3*dN31_ZZR4;
+        const double dN22_MX4 = C3*VP42 - D3*dFDI43_MX4 + S3*dN31_MX4;
+        const double dN22_MYR4 = -C3*VP41 - D3*dFDI43_MYR4 + S3*dN31_MYR4;
+        const double dN22_XXR5 = C3*dN43_XXR5 + S3*dN31_XXR5;
+        const double dN22_XY5 = C3*dN43_XY5 + S3*dN31_XY5;
+        const double dN22_XZ5 = C3*dN43_XZ5 + S3*dN31_XZ5;
+        const double dN22_YZ5 = C3*dN43_YZ5 + S3*dN31_YZ5;
+        const double dN22_ZZR5 = C3*dN43_ZZR5 + S3*dN31_ZZR5;
+        const double dN22_MX5 = -C3*dN41_MYR5 - D3*dFDI43_MX5 + S3*dN31_MX5;
+        const double dN22_MYR5 = C3*dN41_MX5 - D3*dFDI43_MYR5 + S3*dN31_MYR5;
+        const double dN22_XXR6 = C3*dN43_XXR6 + S3*dN31_XXR6;
+        const double dN22_XY6 = C3*dN43_XY6 + S3*dN31_XY6;
+        const double dN22_XZ6 = C3*dN43_XZ6 + S3*dN31_XZ6;
+        const double dN22_YZ6 = C3*dN43_YZ6 + S3*dN31_YZ6;
+        const double dN22_ZZ6 = C3*dN43_ZZ6 + S3*dN31_ZZ6;
+        const double dN22_MX6 = C3*dN43_MX6 - D3*dFDI43_MX6 + S3*dN31_MX6;
+        const double dN22_MY6 = C3*dN43_MY6 - D3*dFDI43_MY6 + S3*dN31_MY6;
+        const double dN23_MX3 = D3*dFDI32_MX3 + VP32;
+        const double dN23_MYR3 = D3*dFDI32_MYR3 - VP31;
+        const double dN23_MX4 = D3*dFDI32_MX4 + dN33_MX4;
+        const double dN23_MYR4 = D3*dFDI32_MYR4 + dN33_MYR4;
+        const double dN23_MX5 = D3*dFDI32_MX5 + dN33_MX5;
+        const double dN23_MYR5 = D3*dFDI32_MYR5 + dN33_MYR5;
+        const double dN23_MX6 = D3*dFDI32_MX6 + dN33_MX6;
+        const double dN23_MY6 = D3*dFDI32_MY6 + dN33_MY6;
+        const double t61 = C2*t2;
+        const double dN13_XXR2 = S2*WP21 + t61;
+        const double dN13_XY2 = C2*dNo22_XY2 - S2*U231;
+        const double dN13_XZR2 = C2*dNo22_XZR2 + S2*U221;
+        const double dN13_YZ2 = C2*dNo22_YZ2 + S2*dNo21_YZ2;
+        const double dN13_ZZR2 = S2*t1 - t61;
+        const double dN13_XXR3 = C2*dN22_XXR3 + S2*dN21_XXR3;
+        const double dN13_XY3 = C2*dN22_XY3 + S2*dN21_XY3;
+        const double dN13_XZ3 = C2*dN22_XZ3 + S2*dN21_XZ3;
+        const double dN13_YZ3 = C2*dN22_YZ3 + S2*dN21_YZ3;
+        const double dN13_ZZR3 = C2*dN22_ZZR3 + S2*dN21_ZZR3;
+        const double dN13_MX3 = C2*dN22_MX3 + S2*dN21_MX3;
+        const double dN13_MYR3 = C2*dN22_MYR3 + S2*t58;
+        const double dN13_XXR4 = C2*dN22_XXR4 + S2*dN21_XXR4;
+        const double dN13_XY4 = C2*dN22_XY4 + S2*dN21_XY4;
+        const double dN13_XZ4 = C2*dN22_XZ4 + S2*dN21_XZ4;
+        const double dN13_YZ4 = C2*dN22_YZ4 + S2*dN21_YZ4;
+        const double dN13_ZZR4 = C2*dN22_ZZR4 + S2*dN21_ZZR4;
+        const double dN13_MX4 = C2*dN22_MX4 + S2*dN21_MX4;
+        const double dN13_MYR4 = C2*dN22_MYR4 + S2*dN21_MYR4;
+        const double dN13_XXR5 = C2*dN22_XXR5 + S2*dN21_XXR5;
+        const double dN13_XY5 = C2*dN22_XY5 + S2*dN21_XY5;
+        const double dN13_XZ5 = C2*dN22_XZ5 + S2*dN21_XZ5;
+        const double dN13_YZ5 = C2*dN22_YZ5 + S2*dN21_YZ5;
+        const double dN13_ZZR5 = C2*dN22_ZZR5 + S2*dN21_ZZR5;
+        const double dN13_MX5 = C2*dN22_MX5 + S2*dN21_MX5;
+        const double dN13_MYR5 = C2*dN22_MYR5 + S2*dN21_MYR5;
+        const double dN13_XXR6 = C2*dN22_XXR6 + S2*dN21_XXR6;
+        const double dN13_XY6 = C2*dN22_XY6 + S2*dN21_XY6;
+        const double dN13_XZ6 = C2*dN22_XZ6 + S2*dN21_XZ6;
+        const double dN13_YZ6 = C2*dN22_YZ6 + S2*dN21_YZ6;
+        const double dN13_ZZ6 = C2*dN22_ZZ6 + S2*dN21_ZZ6;
+        const double dN13_MX6 = C2*dN22_MX6 + S2*dN21_MX6;
+        const double dN13_MY6 = C2*dN22_MY6 + S2*dN21_MY6;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = dGAM1_FS1;
+        Phi_[2][l] = qd_[0][l];
+        Phi_[3][l] = dN13_XXR2;
+        Phi_[4][l] = dN13_XY2;
+        Phi_[5][l] = dN13_XZR2;
+        Phi_[6][l] = dN13_YZ2;
+        Phi_[7][l] = dN13_ZZR2;
+        Phi_[8][l] = 0;
+        Phi_[9][l] = 0;
+        Phi_[10][l] = 0;
+        Phi_[11][l] = 0;
+        Phi_[12][l] = dN13_XXR3;
+        Phi_[13][l] = dN13_XY3;
+        Phi_[14][l] = dN13_XZ3;
+        Phi_[15][l] = dN13_YZ3;
+        Phi_[16][l] = dN13_ZZR3;
+        Phi_[17][l] = dN13_MX3;
+        Phi_[18][l] = dN13_MYR3;
+        Phi_[19][l] = 0;
+        Phi_[20][l] = 0;
+        Phi_[21][l] = 0;
+        Phi_[22][l] = dN13_XXR4;
+        Phi_[23][l] = dN13_XY4;
+        Phi_[24][l] = dN13_XZ4;
+        Phi_[25][l] = dN13_YZ4;
+        Phi_[26][l] = dN13_ZZR4;
+        Phi_[27][l] = dN13_MX4;
+        Phi_[28][l] = dN13_MYR4;
+        Phi_[29][l] = 0;
+        Phi_[30][l] = 0;
+        Phi_[31][l] = 0;
+        Phi_[32][l] = dN13_XXR5;
+        Phi_[33][l] = dN13_XY5;
+        Phi_[34][l] = dN13_XZ5;
+        Phi_[35][l] = dN13_YZ5;
+        Phi_[36][l] = dN13_ZZR5;
+        Phi_[37][l] = dN13_MX5;
+        Phi_[38][l] = dN13_MYR5;
+        Phi_[39][l] = 0;
+        Phi_[40][l] = 0;
+        Phi_[41][l] = 0;
+        Phi_[42][l] = dN13_XXR6;
+        Phi_[43][l] = dN13_XY6;
+        Phi_[44][l] = dN13_XZ6;
+        Phi_[45][l] = dN13_YZ6;
+        Phi_[46][l] = dN13_ZZ6;
+        Phi_[47][l] = dN13_MX6;
+        Phi_[48][l] = dN13_MY6;
+        Phi_[49][l] = 0;
+        Phi_[50][l] = 0;
+        Phi_[51][l] = 0;
+        Phi_[52][l] = 0;
+        Phi_[53][l] = 0;
+        Phi_[54][l] = 0;
+        Phi_[55][l] = -t3;
+        Phi_[56][l] = dNo23_XY2;
+        Phi_[57][l] = dNo23_XZR2;
+        Phi_[58][l] = dNo23_YZ2;
+        Phi_[59][l] = qdd_[1][l];
+        Phi_[60][l] = VP22;
+        Phi_[61][l] = -VP21;
+        Phi_[62][l] = dGAM2_FS2;
+        Phi_[63][l] = qd_[1][l];
+        Phi_[64][l] = -t10;
+        Phi_[65][l] = dNo33_XY3;
+        Phi_[66][l] = dNo33_XZ3;
+        Phi_[67][l] = dNo33_YZ3;
+        Phi_[68][l] = WP33;
+        Phi_[69][l] = dN23_MX3;
+        Phi_[70][l] = dN23_MYR3;
+        Phi_[71][l] = 0;
+        Phi_[72][l] = 0;
+        Phi_[73][l] = 0;
+        Phi_[74][l] = dN33_XXR4;
+        Phi_[75][l] = dN33_XY4;
+        Phi_[76][l] = dN33_XZ4;
+        Phi_[77][l] = dN33_YZ4;
+        Phi_[78][l] = dN33_ZZR4;
+        Phi_[79][l] = dN23_MX4;
+        Phi_[80][l] = dN23_MYR4;
+        Phi_[81][l] = 0;
+        Phi_[82][l] = 0;
+        Phi_[83][l] = 0;
+        Phi_[84][l] = dN33_XXR5;
+        Phi_[85][l] = dN33_XY5;
+        Phi_[86][l] = dN33_XZ5;
+        Phi_[87][l] = dN33_YZ5;
+        Phi_[88][l] = dN33_ZZR5;
+        Phi_[89][l] = dN23_MX5;
+        Phi_[90][l] = dN23_MYR5;
+        Phi_[91][l] = 0;
+        Phi_[92][l] = 0;
+        Phi_[93][l] = 0;
+        Phi_[94][l] = dN33_XXR6;
+        Phi_[95][l] = dN33_XY6;
+        Phi_[96][l] = dN33_XZ6;
+        Phi_[97][l] = dN33_YZ6;
+        Phi_[98][l] = dN33_ZZ6;
+        Phi_[99][l] = dN23_MX6;
+        Phi_[100][l] = dN23_MY6;
+        Phi_[101][l] = 0;
+        Phi_[102][l] = 0;
+        Phi_[103][l] = 0;
+        Phi_[104][l] = 0;
+        Phi_[105][l] = 0;
+        Phi_[106][l] = 0;
+        Phi_[107][l] = 0;
+        Phi_[108][l] = 0;
+        Phi_[109][l] = 0;
+        Phi_[110][l] = 0;
+        Phi_[111][l] = 0;
+        Phi_[112][l] = 0;
+        Phi_[113][l] = 0;
+        Phi_[114][l] = 0;
+        Phi_[115][l] = 0;
+        Phi_[116][l] = -t10;
+        Phi_[117][l] = dNo33_XY3;
+        Phi_[118][l] = dNo33_XZ3;
+        Phi_[119][l] = dNo33_YZ3;
+        Phi_[120][l] = WP33;
+        Phi_[121][l] = VP32;
+        Phi_[122][l] = -VP31;
+        Phi_[123][l] = qdd_[2][l];
+        Phi_[124][l] = dGAM3_FS3;
+        Phi_[125][l] = qd_[2][l];
+        Phi_[126][l] = dN33_XXR4;
+        Phi_[127][l] = dN33_XY4;
+        Phi_[128][l] = dN33_XZ4;
+        Phi_[129][l] = dN33_YZ4;
+        Phi_[130][l] = dN33_ZZR4;
+        Phi_[131][l] = dN33_MX4;
+        Phi_[132][l] = dN33_MYR4;
+        Phi_[133][l] = 0;
+        Phi_[134][l] = 0;
+        Phi_[135][l] = 0;
+        Phi_[136][l] = dN33_XXR5;
+        Phi_[137][l] = dN33_XY5;
+        Phi_[138][l] = dN33_XZ5;
+        Phi_[139][l] = dN33_YZ5;
+        Phi_[140][l] = dN33_ZZR5;
+        Phi_[141][l] = dN33_MX5;
+        Phi_[142][l] = dN33_MYR5;
+        Phi_[143][l] = 0;
+        Phi_[144][l] = 0;
+        Phi_[145][l] = 0;
+        Phi_[146][l] = dN33_XXR6;
+        Phi_[147][l] = dN33_XY6;
+        Phi_[148][l] = dN33_XZ6;
+        Phi_[149][l] = dN33_YZ6;
+        Phi_[150][l] = dN33_ZZ6;
+        Phi_[151][l] = dN33_MX6;
+        Phi_[152][l] = dN33_MY6;
+        Phi_[153][l] = 0;
+        Phi_[154][l] = 0;
+        Phi_[155][l] = 0;
+        Phi_[156][l] = 0;
+        Phi_[157][l] = 0;
+        Phi_[158][l] = 0;
+        Phi_[159][l] = 0;
+        Phi_[160][l] = 0;
+        Phi_[161][l] = 0;
+        Phi_[162][l] = 0;
+        Phi_[163][l] = 0;
+        Phi_[164][l] = 0;
+        Phi_[165][l] = 0;
+        Phi_[166][l] = 0;
+        Phi_[167][l] = 0;
+        Phi_[168][l] = 0;
+        Phi_[169][l] = 0;
+        Phi_[170][l] = 0;
+        Phi_[171][l] = 0;
+        Phi_[172][l] = 0;
+        Phi_[173][l] = 0;
+        Phi_[174][l] = 0;
+        Phi_[175][l] = 0;
+        Phi_[176][l] = 0;
+        Phi_[177][l] = 0;
+        Phi_[178][l] = -t20;
+        Phi_[179][l] = dNo43_XY4;
+        Phi_[180][l] = dNo43_XZ4;
+        Phi_[181][l] = dNo43_YZ4;
+        Phi_[182][l] = WP43;
+        Phi_[183][l] = VP42;
+        Phi_[184][l] = -VP41;
+        Phi_[185][l] = qdd_[3][l];
+        Phi_[186][l] = dGAM4_FS4;
+        Phi_[187][l] = qd_[3][l];
+        Phi_[188][l] = dN43_XXR5;
+        Phi_[189][l] = dN43_XY5;
+        Phi_[190][l] = dN43_XZ5;
+        Phi_[191][l] = dN43_YZ5;
+        Phi_[192][l] = dN43_ZZR5;
+        Phi_[193][l] = -dN41_MYR5;
+        Phi_[194][l] = dN41_MX5;
+        Phi_[195][l] = 0;
+        Phi_[196][l] = 0;
+        Phi_[197][l] = 0;
+        Phi_[198][l] = dN43_XXR6;
+        Phi_[199][l] = dN43_XY6;
+        Phi_[200][l] = dN43_XZ6;
+        Phi_[201][l] = dN43_YZ6;
+        Phi_[202][l] = dN43_ZZ6;
+        Phi_[203][l] = dN43_MX6;
+        Phi_[204][l] = dN43_MY6;
+        Phi_[205][l] = 0;
+        Phi_[206][l] = 0;
+        Phi_[207][l] = 0;
+        Phi_[208][l] = 0;
+        Phi_[209][l] = 0;
+        Phi_[210][l] = 0;
+        Phi_[211][l] = 0;
+        Phi_[212][l] = 0;
+        Phi_[213][l] = 0;
+        Phi_[214][l] = 0;
+        Phi_[215][l] = 0;
+        Phi_[216][l] = 0;
+        Phi_[217][l] = 0;
+        Phi_[218][l] = 0;
+        Phi_[219][l] = 0;
+        Phi_[220][l] = 0;
+        Phi_[221][l] = 0;
+        Phi_[222][l] = 0;
+        Phi_[223][l] = 0;
+        Phi_[224][l] = 0;
+        Phi_[225][l] = 0;
+        Phi_[226][l] = 0;
+        Phi_[227][l] = 0;
+        Phi_[228][l] = 0;
+        Phi_[229][l] = 0;
+        Phi_[230][l] = 0;
+        Phi_[231][l] = 0;
+        Phi_[232][l] = 0;
+        Phi_[233][l] = 0;
+        Phi_[234][l] = 0;
+        Phi_[235][l] = 0;
+        Phi_[236][l] = 0;
+        Phi_[237][l] = 0;
+        Phi_[238][l] = 0;
+        Phi_[239][l] = 0;
+        Phi_[240][l] = -t28;
+        Phi_[241][l] = dNo53_XY5;
+        Phi_[242][l] = dNo53_XZ5;
+        Phi_[243][l] = dNo53_YZ5;
+        Phi_[244][l] = WP53;
+        Phi_[245][l] = VP52;
+        Phi_[246][l] = -VP51;
+        Phi_[247][l] = qdd_[4][l];
+        Phi_[248][l] = dGAM5_FS5;
+        Phi_[249][l] = qd_[4][l];
+        Phi_[250][l] = dN53_XXR6;
+        Phi_[251][l] = dN53_XY6;
+        Phi_[252][l] = dN53_XZ6;
+        Phi_[253][l] = dN53_YZ6;
+        Phi_[254][l] = dN53_ZZ6;
+        Phi_[255][l] = dN51_MY6;
+        Phi_[256][l] = -dN51_MX6;
+        Phi_[257][l] = 0;
+        Phi_[258][l] = 0;
+        Phi_[259][l] = 0;
+        Phi_[260][l] = 0;
+        Phi_[261][l] = 0;
+        Phi_[262][l] = 0;
+        Phi_[263][l] = 0;
+        Phi_[264][l] = 0;
+        Phi_[265][l] = 0;
+        Phi_[266][l] = 0;
+        Phi_[267][l] = 0;
+        Phi_[268][l] = 0;
+        Phi_[269][l] = 0;
+        Phi_[270][l] = 0;
+        Phi_[271][l] = 0;
+        Phi_[272][l] = 0;
+        Phi_[273][l] = 0;
+        Phi_[274][l] = 0;
+        Phi_[275][l] = 0;
+        Phi_[276][l] = 0;
+        Phi_[277][l] = 0;
+        Phi_[278][l] = 0;
+        Phi_[279][l] = 0;
+        Phi_[280][l] = 0;
+        Phi_[281][l] = 0;
+        Phi_[282][l] = 0;
+        Phi_[283][l] = 0;
+        Phi_[284][l] = 0;
+        Phi_[285][l] = 0;
+        Phi_[286][l] = 0;
+        Phi_[287][l] = 0;
+        Phi_[288][l] = 0;
+        Phi_[289][l] = 0;
+        Phi_[290][l] = 0;
+        Phi_[291][l] = 0;
+        Phi_[292][l] = 0;
+        Phi_[293][l] = 0;
+        Phi_[294][l] = 0;
+        Phi_[295][l] = 0;
+        Phi_[296][l] = 0;
+        Phi_[297][l] = 0;
+        Phi_[298][l] = 0;
+        Phi_[299][l] = 0;
+        Phi_[300][l] = 0;
+        Phi_[301][l] = 0;
+        Phi_[302][l] = -t36;
+        Phi_[303][l] = dNo63_XY6;
+        Phi_[304][l] = dNo63_XZ6;
+        Phi_[305][l] = dNo63_YZ6;
+        Phi_[306][l] = WP63;
+        Phi_[307][l] = VP62;
+        Phi_[308][l] = -VP61;
+        Phi_[309][l] = qdd_[5][l];
+        Phi_[310][l] = dGAM6_FS6;
+        Phi_[311][l] = qd_[5][l];
+    }
+    for (int l = 0; l < RX90_LANES; ++l)
+        for (int j = 0; j < 312; ++j)
+            Phi[312 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* rx90_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void rx90_regressor_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double grav[1], double *RX90_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if RX90_VECTOR_BATCH
+    for (; k + RX90_LANES <= count; k += RX90_LANES)
+        if (rx90_regressor_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, grav, Phi + (long)k * 312))
+            for (int i = k; i < k + RX90_LANES; ++i)
+                rx90_regressor(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, grav, Phi + (long)i * 312);
+#endif
+    for (; k < count; ++k)
         rx90_regressor(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, grav, Phi + (long)k * 312);
 }
 

@@ -20,6 +20,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of rx90.c (all off by default, which is plain C99 calling libm):
+ *   -DRX90_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DRX90_VECTOR_BATCH=1  the _batch functions evaluate RX90_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          RX90_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef RX90_H
 #define RX90_H
@@ -124,7 +134,7 @@ extern "C" {
  */
 void rx90_dgm(const double q[6], double T[16]);
 /** rx90_dgm_batch: rx90_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_dgm gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_dgm gives (see the build options above). */
 void rx90_dgm_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT T);
 
 /**
@@ -137,7 +147,7 @@ void rx90_dgm_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTR
  */
 void rx90_transforms(const double q[6], double T[96]);
 /** rx90_transforms_batch: rx90_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_transforms gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_transforms gives (see the build options above). */
 void rx90_transforms_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT T);
 
 /**
@@ -150,7 +160,7 @@ void rx90_transforms_batch(int count, const double *RX90_RESTRICT q, double *RX9
  */
 void rx90_jacobian(const double q[6], double J[36]);
 /** rx90_jacobian_batch: rx90_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_jacobian gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_jacobian gives (see the build options above). */
 void rx90_jacobian_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT J);
 
 /**
@@ -163,7 +173,7 @@ void rx90_jacobian_batch(int count, const double *RX90_RESTRICT q, double *RX90_
  */
 void rx90_jacobian_3(const double q[6], double J[36]);
 /** rx90_jacobian_3_batch: rx90_jacobian_3 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_jacobian_3 gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_jacobian_3 gives (see the build options above). */
 void rx90_jacobian_3_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT J);
 
 /**
@@ -177,7 +187,7 @@ void rx90_jacobian_3_batch(int count, const double *RX90_RESTRICT q, double *RX9
  */
 void rx90_velocity(const double q[6], const double qd[6], double V[6]);
 /** rx90_velocity_batch: rx90_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_velocity gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_velocity gives (see the build options above). */
 void rx90_velocity_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, double *RX90_RESTRICT V);
 
 /**
@@ -191,7 +201,7 @@ void rx90_velocity_batch(int count, const double *RX90_RESTRICT q, const double 
  */
 void rx90_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
 /** rx90_jdot_qdot_batch: rx90_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_jdot_qdot gives (see the build options above). */
 void rx90_jdot_qdot_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, double *RX90_RESTRICT Jdqd);
 
 /**
@@ -206,7 +216,7 @@ void rx90_jdot_qdot_batch(int count, const double *RX90_RESTRICT q, const double
  */
 void rx90_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6]);
 /** rx90_acceleration_batch: rx90_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_acceleration gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_acceleration gives (see the build options above). */
 void rx90_acceleration_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, double *RX90_RESTRICT A);
 
 /**
@@ -222,7 +232,7 @@ void rx90_acceleration_batch(int count, const double *RX90_RESTRICT q, const dou
 int rx90_ijacobian(const double q[6], double Jinv[36]);
 /** rx90_ijacobian_batch: rx90_ijacobian on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what rx90_ijacobian gives. */
+ * of singular states (their outputs zero). Each state gives exactly what rx90_ijacobian gives (see the build options above). */
 int rx90_ijacobian_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT Jinv);
 
 /**
@@ -238,7 +248,7 @@ int rx90_ijacobian_batch(int count, const double *RX90_RESTRICT q, double *RX90_
 int rx90_ijacobian_3(const double q[6], double Jinv[36]);
 /** rx90_ijacobian_3_batch: rx90_ijacobian_3 on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what rx90_ijacobian_3 gives. */
+ * of singular states (their outputs zero). Each state gives exactly what rx90_ijacobian_3 gives (see the build options above). */
 int rx90_ijacobian_3_batch(int count, const double *RX90_RESTRICT q, double *RX90_RESTRICT Jinv);
 
 /**
@@ -255,7 +265,7 @@ int rx90_ijacobian_3_batch(int count, const double *RX90_RESTRICT q, double *RX9
  */
 void rx90_idm(const double q[6], const double qd[6], const double qdd[6], const double base[52], const double grav[1], double tau[6]);
 /** rx90_idm_batch: rx90_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_idm gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_idm gives (see the build options above). */
 void rx90_idm_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double base[52], const double grav[1], double *RX90_RESTRICT tau);
 
 /**
@@ -272,7 +282,7 @@ void rx90_idm_batch(int count, const double *RX90_RESTRICT q, const double *RX90
  */
 void rx90_idm_standard(const double q[6], const double qd[6], const double qdd[6], const double std[78], const double grav[1], double tau[6]);
 /** rx90_idm_standard_batch: rx90_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_idm_standard gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_idm_standard gives (see the build options above). */
 void rx90_idm_standard_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double std[78], const double grav[1], double *RX90_RESTRICT tau);
 
 /**
@@ -290,7 +300,7 @@ void rx90_idm_standard_batch(int count, const double *RX90_RESTRICT q, const dou
  */
 void rx90_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[52], const double grav[1], double tau[6]);
 /** rx90_idm_wrench_batch: rx90_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what rx90_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what rx90_idm_wrench gives (see the build options above). */
 void rx90_idm_wrench_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double *RX90_RESTRICT fe, const double base[52], const double grav[1], double *RX90_RESTRICT tau);
 
 /**
@@ -314,7 +324,7 @@ void rx90_base_parameters(const double std[78], double base[52]);
  */
 void rx90_inertia(const double q[6], const double base[52], double A[36]);
 /** rx90_inertia_batch: rx90_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_inertia gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_inertia gives (see the build options above). */
 void rx90_inertia_batch(int count, const double *RX90_RESTRICT q, const double base[52], double *RX90_RESTRICT A);
 
 /**
@@ -329,7 +339,7 @@ void rx90_inertia_batch(int count, const double *RX90_RESTRICT q, const double b
  */
 void rx90_gravity(const double q[6], const double base[52], const double grav[1], double Q[6]);
 /** rx90_gravity_batch: rx90_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_gravity gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_gravity gives (see the build options above). */
 void rx90_gravity_batch(int count, const double *RX90_RESTRICT q, const double base[52], const double grav[1], double *RX90_RESTRICT Q);
 
 /**
@@ -344,7 +354,7 @@ void rx90_gravity_batch(int count, const double *RX90_RESTRICT q, const double b
  */
 void rx90_coriolis(const double q[6], const double qd[6], const double base[52], double C[36]);
 /** rx90_coriolis_batch: rx90_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_coriolis gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_coriolis gives (see the build options above). */
 void rx90_coriolis_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double base[52], double *RX90_RESTRICT C);
 
 /**
@@ -360,7 +370,7 @@ void rx90_coriolis_batch(int count, const double *RX90_RESTRICT q, const double 
  */
 void rx90_h(const double q[6], const double qd[6], const double base[52], const double grav[1], double H[6]);
 /** rx90_h_batch: rx90_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_h gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_h gives (see the build options above). */
 void rx90_h_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double base[52], const double grav[1], double *RX90_RESTRICT H);
 
 /**
@@ -380,7 +390,7 @@ void rx90_h_batch(int count, const double *RX90_RESTRICT q, const double *RX90_R
 int rx90_ddm(const double q[6], const double qd[6], const double tau[6], const double base[52], const double grav[1], double qdd[6]);
 /** rx90_ddm_batch: rx90_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what rx90_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what rx90_ddm gives (see the build options above). */
 int rx90_ddm_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT tau, const double base[52], const double grav[1], double *RX90_RESTRICT qdd);
 
 /**
@@ -396,7 +406,7 @@ int rx90_ddm_batch(int count, const double *RX90_RESTRICT q, const double *RX90_
  */
 void rx90_regressor(const double q[6], const double qd[6], const double qdd[6], const double grav[1], double Phi[312]);
 /** rx90_regressor_batch: rx90_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_regressor gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what rx90_regressor gives (see the build options above). */
 void rx90_regressor_batch(int count, const double *RX90_RESTRICT q, const double *RX90_RESTRICT qd, const double *RX90_RESTRICT qdd, const double grav[1], double *RX90_RESTRICT Phi);
 
 /**

@@ -6,13 +6,77 @@
 #ifndef SCARA_VECTOR_TRIG
 #define SCARA_VECTOR_TRIG 0
 #endif
+#ifndef SCARA_VECTOR_BATCH
+#define SCARA_VECTOR_BATCH 0
+#endif
+#if SCARA_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef SCARA_LANES
+#define SCARA_LANES 8
+#endif
+#endif
+#if SCARA_VECTOR_TRIG || SCARA_VECTOR_BATCH
+#if defined(__GNUC__)
+#define SCARA_INLINE static inline __attribute__((always_inline))
+#else
+#define SCARA_INLINE static inline
+#endif
+typedef struct { double s, c; } scara_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+SCARA_INLINE scara_sc scara_sincos1(double x)
+{
+    scara_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
+#if SCARA_VECTOR_TRIG
+/* One cosine by the kernel (cos beyond |x| = 1000 or for a non-finite angle). */
+SCARA_INLINE double scara_cos1(double x)
+{
+    return fabs(x) <= 1000.0 ? scara_sincos1(x).c : cos(x);
+}
+/* One sine by the kernel (sin beyond |x| = 1000 or for a non-finite angle). */
+SCARA_INLINE double scara_sin1(double x)
+{
+    return fabs(x) <= 1000.0 ? scara_sincos1(x).s : sin(x);
+}
+#endif
 #if SCARA_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DSCARA_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void scara_sincos(int n, const double *SCARA_RESTRICT x,
                            double *SCARA_RESTRICT s, double *SCARA_RESTRICT c)
 {
@@ -27,32 +91,9 @@ static void scara_sincos(int n, const double *SCARA_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const scara_sc v = scara_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -73,11 +114,27 @@ void scara_dgm(const double q[4], double T[16])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[0] + q[1];
+    #if SCARA_VECTOR_TRIG
+    const double S12 = scara_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if SCARA_VECTOR_TRIG
+    const double C12 = scara_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double t2 = q[3] + t1;
+    #if SCARA_VECTOR_TRIG
+    const double S124 = scara_sin1(t2);
+    #else
     const double S124 = sin(t2);
+    #endif
+    #if SCARA_VECTOR_TRIG
+    const double C124 = scara_cos1(t2);
+    #else
     const double C124 = cos(t2);
+    #endif
     const double Px04 = C1*D2 + C12*D3;
     const double Py04 = D2*S1 + D3*S12;
     T[0] = C124;
@@ -98,10 +155,77 @@ void scara_dgm(const double q[4], double T[16])
     T[15] = 1;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_dgm on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_dgm_lanes(const double *SCARA_RESTRICT q, double *SCARA_RESTRICT T)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double T_[16][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[0][l] + q_[1][l];
+        const double TRA1_ = t1;
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S12 = TR1_.s;
+        const double C12 = TR1_.c;
+        const double t2 = q_[3][l] + t1;
+        const double TRA2_ = t2;
+        const scara_sc TR2_ = scara_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S124 = TR2_.s;
+        const double C124 = TR2_.c;
+        const double Px04 = C1*D2 + C12*D3;
+        const double Py04 = D2*S1 + D3*S12;
+        T_[0][l] = C124;
+        T_[1][l] = -S124;
+        T_[2][l] = 0;
+        T_[3][l] = Px04;
+        T_[4][l] = S124;
+        T_[5][l] = C124;
+        T_[6][l] = 0;
+        T_[7][l] = Py04;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = q_[2][l];
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void scara_dgm_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_dgm_lanes(q + (long)k * 4, T + (long)k * 16))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_dgm(q + (long)i * 4, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         scara_dgm(q + (long)k * 4, T + (long)k * 16);
 }
 
@@ -121,15 +245,31 @@ void scara_transforms(const double q[4], double T[64])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[0] + q[1];
+    #if SCARA_VECTOR_TRIG
+    const double S12 = scara_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if SCARA_VECTOR_TRIG
+    const double C12 = scara_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double t2 = C1*D2;
     const double t3 = D2*S1;
     const double Px03 = C12*D3 + t2;
     const double Py03 = D3*S12 + t3;
     const double t4 = q[3] + t1;
+    #if SCARA_VECTOR_TRIG
+    const double S124 = scara_sin1(t4);
+    #else
     const double S124 = sin(t4);
+    #endif
+    #if SCARA_VECTOR_TRIG
+    const double C124 = scara_cos1(t4);
+    #else
     const double C124 = cos(t4);
+    #endif
     T[0] = C1;
     T[1] = -S1;
     T[2] = 0;
@@ -196,10 +336,127 @@ void scara_transforms(const double q[4], double T[64])
     T[63] = 1;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_transforms on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_transforms_lanes(const double *SCARA_RESTRICT q, double *SCARA_RESTRICT T)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double T_[64][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[0][l] + q_[1][l];
+        const double TRA1_ = t1;
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S12 = TR1_.s;
+        const double C12 = TR1_.c;
+        const double t2 = C1*D2;
+        const double t3 = D2*S1;
+        const double Px03 = C12*D3 + t2;
+        const double Py03 = D3*S12 + t3;
+        const double t4 = q_[3][l] + t1;
+        const double TRA2_ = t4;
+        const scara_sc TR2_ = scara_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S124 = TR2_.s;
+        const double C124 = TR2_.c;
+        T_[0][l] = C1;
+        T_[1][l] = -S1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = S1;
+        T_[5][l] = C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = C12;
+        T_[17][l] = -S12;
+        T_[18][l] = 0;
+        T_[19][l] = t2;
+        T_[20][l] = S12;
+        T_[21][l] = C12;
+        T_[22][l] = 0;
+        T_[23][l] = t3;
+        T_[24][l] = 0;
+        T_[25][l] = 0;
+        T_[26][l] = 1;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = C12;
+        T_[33][l] = -S12;
+        T_[34][l] = 0;
+        T_[35][l] = Px03;
+        T_[36][l] = S12;
+        T_[37][l] = C12;
+        T_[38][l] = 0;
+        T_[39][l] = Py03;
+        T_[40][l] = 0;
+        T_[41][l] = 0;
+        T_[42][l] = 1;
+        T_[43][l] = q_[2][l];
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = C124;
+        T_[49][l] = -S124;
+        T_[50][l] = 0;
+        T_[51][l] = Px03;
+        T_[52][l] = S124;
+        T_[53][l] = C124;
+        T_[54][l] = 0;
+        T_[55][l] = Py03;
+        T_[56][l] = 0;
+        T_[57][l] = 0;
+        T_[58][l] = 1;
+        T_[59][l] = q_[2][l];
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 64; ++j)
+            T[64 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void scara_transforms_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_transforms_lanes(q + (long)k * 4, T + (long)k * 64))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_transforms(q + (long)i * 4, T + (long)i * 64);
+#endif
+    for (; k < count; ++k)
         scara_transforms(q + (long)k * 4, T + (long)k * 64);
 }
 
@@ -222,8 +479,16 @@ void scara_jacobian(const double q[4], double J[24])
     const double Px21 = -C2*D2;
     const double Py21 = D2*S2;
     const double Jp21 = D3 - Px21;
+    #if SCARA_VECTOR_TRIG
+    const double S12 = scara_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if SCARA_VECTOR_TRIG
+    const double C12 = scara_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double J11 = C12*Py21 - Jp21*S12;
     const double J12 = -D3*S12;
     const double J21 = C12*Jp21 + Py21*S12;
@@ -254,10 +519,84 @@ void scara_jacobian(const double q[4], double J[24])
     J[23] = 1;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_jacobian on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_jacobian_lanes(const double *SCARA_RESTRICT q, double *SCARA_RESTRICT J)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double J_[24][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double t1 = q_[0][l] + q_[1][l];
+        const double Px21 = -C2*D2;
+        const double Py21 = D2*S2;
+        const double Jp21 = D3 - Px21;
+        const double TRA1_ = t1;
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S12 = TR1_.s;
+        const double C12 = TR1_.c;
+        const double J11 = C12*Py21 - Jp21*S12;
+        const double J12 = -D3*S12;
+        const double J21 = C12*Jp21 + Py21*S12;
+        const double J22 = C12*D3;
+        J_[0][l] = J11;
+        J_[1][l] = J12;
+        J_[2][l] = 0;
+        J_[3][l] = 0;
+        J_[4][l] = J21;
+        J_[5][l] = J22;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 1;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = 0;
+        J_[20][l] = 1;
+        J_[21][l] = 1;
+        J_[22][l] = 0;
+        J_[23][l] = 1;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 24; ++j)
+            J[24 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void scara_jacobian_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_jacobian_lanes(q + (long)k * 4, J + (long)k * 24))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_jacobian(q + (long)i * 4, J + (long)i * 24);
+#endif
+    for (; k < count; ++k)
         scara_jacobian(q + (long)k * 4, J + (long)k * 24);
 }
 
@@ -280,8 +619,16 @@ void scara_velocity(const double q[4], const double qd[4], double V[6])
     const double Px21 = -C2*D2;
     const double Py21 = D2*S2;
     const double Jp21 = D3 - Px21;
+    #if SCARA_VECTOR_TRIG
+    const double S12 = scara_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if SCARA_VECTOR_TRIG
+    const double C12 = scara_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double t2 = Py21*qd[0];
     const double t3 = D3*qd[1] + Jp21*qd[0];
     V[0] = C12*t2 - S12*t3;
@@ -292,10 +639,68 @@ void scara_velocity(const double q[4], const double qd[4], double V[6])
     V[5] = qd[0] + qd[1] + qd[3];
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_velocity on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_velocity_lanes(const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, double *SCARA_RESTRICT V)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double qd_[4][SCARA_LANES];
+    double V_[6][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double t1 = q_[0][l] + q_[1][l];
+        const double Px21 = -C2*D2;
+        const double Py21 = D2*S2;
+        const double Jp21 = D3 - Px21;
+        const double TRA1_ = t1;
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S12 = TR1_.s;
+        const double C12 = TR1_.c;
+        const double t2 = Py21*qd_[0][l];
+        const double t3 = D3*qd_[1][l] + Jp21*qd_[0][l];
+        V_[0][l] = C12*t2 - S12*t3;
+        V_[1][l] = C12*t3 + S12*t2;
+        V_[2][l] = qd_[2][l];
+        V_[3][l] = 0;
+        V_[4][l] = 0;
+        V_[5][l] = qd_[0][l] + qd_[1][l] + qd_[3][l];
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void scara_velocity_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, double *SCARA_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_velocity_lanes(q + (long)k * 4, qd + (long)k * 4, V + (long)k * 6))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_velocity(q + (long)i * 4, qd + (long)i * 4, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         scara_velocity(q + (long)k * 4, qd + (long)k * 4, V + (long)k * 6);
 }
 
@@ -329,8 +734,16 @@ void scara_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6])
     const double VP31 = -D3*DV233 + VP21;
     const double VP41 = C4*VP31 + S4*VP22;
     const double VP42 = C4*VP22 - S4*VP31;
+    #if SCARA_VECTOR_TRIG
+    const double S124 = scara_sin1(t2);
+    #else
     const double S124 = sin(t2);
+    #endif
+    #if SCARA_VECTOR_TRIG
+    const double C124 = scara_cos1(t2);
+    #else
     const double C124 = cos(t2);
+    #endif
     Jdqd[0] = C124*VP41 - S124*VP42;
     Jdqd[1] = C124*VP42 + S124*VP41;
     Jdqd[2] = 0;
@@ -339,10 +752,77 @@ void scara_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6])
     Jdqd[5] = 0;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_jdot_qdot on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_jdot_qdot_lanes(const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, double *SCARA_RESTRICT Jdqd)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double qd_[4][SCARA_LANES];
+    double Jdqd_[6][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[3][l];
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double t2 = q_[0][l] + q_[1][l] + q_[3][l];
+        const double t1 = D2*DV133;
+        const double VP21 = -C2*t1;
+        const double VP22 = S2*t1;
+        const double DV233 = W23*W23;
+        const double VP31 = -D3*DV233 + VP21;
+        const double VP41 = C4*VP31 + S4*VP22;
+        const double VP42 = C4*VP22 - S4*VP31;
+        const double TRA2_ = t2;
+        const scara_sc TR2_ = scara_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S124 = TR2_.s;
+        const double C124 = TR2_.c;
+        Jdqd_[0][l] = C124*VP41 - S124*VP42;
+        Jdqd_[1][l] = C124*VP42 + S124*VP41;
+        Jdqd_[2][l] = 0;
+        Jdqd_[3][l] = 0;
+        Jdqd_[4][l] = 0;
+        Jdqd_[5][l] = 0;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void scara_jdot_qdot_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, double *SCARA_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_jdot_qdot_lanes(q + (long)k * 4, qd + (long)k * 4, Jdqd + (long)k * 6))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_jdot_qdot(q + (long)i * 4, qd + (long)i * 4, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         scara_jdot_qdot(q + (long)k * 4, qd + (long)k * 4, Jdqd + (long)k * 6);
 }
 
@@ -379,8 +859,16 @@ void scara_acceleration(const double q[4], const double qd[4], const double qdd[
     const double WP43 = WP23 + qdd[3];
     const double VP41 = C4*VP31 + S4*VP32;
     const double VP42 = C4*VP32 - S4*VP31;
+    #if SCARA_VECTOR_TRIG
+    const double S124 = scara_sin1(t2);
+    #else
     const double S124 = sin(t2);
+    #endif
+    #if SCARA_VECTOR_TRIG
+    const double C124 = scara_cos1(t2);
+    #else
     const double C124 = cos(t2);
+    #endif
     A[0] = C124*VP41 - S124*VP42;
     A[1] = C124*VP42 + S124*VP41;
     A[2] = qdd[2];
@@ -389,10 +877,84 @@ void scara_acceleration(const double q[4], const double qd[4], const double qdd[
     A[5] = WP43;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_acceleration on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_acceleration_lanes(const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, double *SCARA_RESTRICT A)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double qd_[4][SCARA_LANES];
+    double qdd_[4][SCARA_LANES];
+    double A_[6][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd_[j][l] = qdd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[3][l];
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double t2 = q_[0][l] + q_[1][l] + q_[3][l];
+        const double t1 = D2*DV133;
+        const double VP21 = -C2*t1 + D2*S2*qdd_[0][l];
+        const double VP22 = C2*D2*qdd_[0][l] + S2*t1;
+        const double DV233 = W23*W23;
+        const double VP31 = -D3*DV233 + VP21;
+        const double VP32 = D3*WP23 + VP22;
+        const double WP43 = WP23 + qdd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double TRA2_ = t2;
+        const scara_sc TR2_ = scara_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S124 = TR2_.s;
+        const double C124 = TR2_.c;
+        A_[0][l] = C124*VP41 - S124*VP42;
+        A_[1][l] = C124*VP42 + S124*VP41;
+        A_[2][l] = qdd_[2][l];
+        A_[3][l] = 0;
+        A_[4][l] = 0;
+        A_[5][l] = WP43;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void scara_acceleration_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, double *SCARA_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_acceleration_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, A + (long)k * 6))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_acceleration(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         scara_acceleration(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, A + (long)k * 6);
 }
 
@@ -460,10 +1022,102 @@ void scara_idm(const double q[4], const double qd[4], const double qdd[4], const
     tau[3] = GAM4;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_idm on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_idm_lanes(const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double base[19], const double grav[1], double *SCARA_RESTRICT tau)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double qd_[4][SCARA_LANES];
+    double qdd_[4][SCARA_LANES];
+    double tau_[4][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd_[j][l] = qdd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP33 = -grav[0] + qdd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double t1 = D2*DV133;
+        const double VP21 = -C2*t1 + D2*S2*qdd_[0][l];
+        const double VP22 = C2*D2*qdd_[0][l] + S2*t1;
+        const double DV233 = W23*W23;
+        const double VP31 = -D3*DV233 + VP21;
+        const double VP32 = D3*WP23 + VP22;
+        const double W43 = W23 + qd_[3][l];
+        const double WP43 = WP23 + qdd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double F21 = -DV233*base[4] - base[5]*WP23;
+        const double F22 = -DV233*base[5] + base[4]*WP23;
+        const double No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3];
+        const double F31 = base[9]*VP31;
+        const double F32 = base[9]*VP32;
+        const double F33 = base[9]*VP33;
+        const double DV433 = W43*W43;
+        const double F41 = -DV433*base[14] - base[15]*WP43;
+        const double F42 = -DV433*base[15] + base[14]*WP43;
+        const double No43 = base[14]*VP42 - base[15]*VP41 + WP43*base[13];
+        const double FDI41 = C4*F41 - F42*S4;
+        const double FDI42 = C4*F42 + F41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E21 = E31 + F21;
+        const double E22 = E32 + F22;
+        const double N23 = D3*E32 + No23 + No43;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = D2*FDI22 + N23 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[7]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[8]*qd_[1][l] + base[6]*qdd_[1][l] + N23;
+        const double GAM3 = F33 + base[11]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[12]*qd_[2][l] + base[10]*qdd_[2][l];
+        const double GAM4 = base[17]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[18]*qd_[3][l] + base[16]*qdd_[3][l] + No43;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            tau[4 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void scara_idm_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double base[19], const double grav[1], double *SCARA_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_idm_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, base, grav, tau + (long)k * 4))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_idm(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, base, grav, tau + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         scara_idm(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, base, grav, tau + (long)k * 4);
 }
 
@@ -535,10 +1189,106 @@ void scara_idm_standard(const double q[4], const double qd[4], const double qdd[
     tau[3] = GAM4;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_idm_standard on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_idm_standard_lanes(const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double std[52], const double grav[1], double *SCARA_RESTRICT tau)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double qd_[4][SCARA_LANES];
+    double qdd_[4][SCARA_LANES];
+    double tau_[4][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd_[j][l] = qdd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP33 = -grav[0] + qdd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double No13 = std[5]*qdd_[0][l];
+        const double t1 = D2*DV133;
+        const double VP21 = -C2*t1 + D2*S2*qdd_[0][l];
+        const double VP22 = C2*D2*qdd_[0][l] + S2*t1;
+        const double DV233 = W23*W23;
+        const double VP31 = -D3*DV233 + VP21;
+        const double VP32 = D3*WP23 + VP22;
+        const double W43 = W23 + qd_[3][l];
+        const double WP43 = WP23 + qdd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23;
+        const double F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23;
+        const double No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18];
+        const double F31 = -DV233*std[32] + std[35]*VP31 - std[33]*WP23;
+        const double F32 = -DV233*std[33] + std[35]*VP32 + std[32]*WP23;
+        const double F33 = std[35]*VP33;
+        const double No33 = std[32]*VP32 - std[33]*VP31 + WP23*std[31];
+        const double DV433 = W43*W43;
+        const double F41 = -DV433*std[45] + std[48]*VP41 - std[46]*WP43;
+        const double F42 = -DV433*std[46] + std[48]*VP42 + std[45]*WP43;
+        const double F43 = std[48]*VP33;
+        const double No43 = std[45]*VP42 - std[46]*VP41 + WP43*std[44];
+        const double FDI41 = C4*F41 - F42*S4;
+        const double FDI42 = C4*F42 + F41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E33 = F33 + F43;
+        const double N33 = No33 + No43;
+        const double E21 = E31 + F21;
+        const double E22 = E32 + F22;
+        const double N23 = D3*E32 + N33 + No23;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = D2*FDI22 + N23 + No13;
+        const double GAM1 = std[11]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + std[12]*qd_[0][l] + std[10]*qdd_[0][l] + N13;
+        const double GAM2 = std[24]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + std[25]*qd_[1][l] + std[23]*qdd_[1][l] + N23;
+        const double GAM3 = E33 + std[37]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + std[38]*qd_[2][l] + std[36]*qdd_[2][l];
+        const double GAM4 = std[50]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + std[51]*qd_[3][l] + std[49]*qdd_[3][l] + No43;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            tau[4 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void scara_idm_standard_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double std[52], const double grav[1], double *SCARA_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_idm_standard_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, std, grav, tau + (long)k * 4))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_idm_standard(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, std, grav, tau + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         scara_idm_standard(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, std, grav, tau + (long)k * 4);
 }
 
@@ -610,10 +1360,110 @@ void scara_idm_wrench(const double q[4], const double qd[4], const double qdd[4]
     tau[3] = GAM4;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_idm_wrench on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_idm_wrench_lanes(const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double *SCARA_RESTRICT fe, const double base[19], const double grav[1], double *SCARA_RESTRICT tau)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double qd_[4][SCARA_LANES];
+    double qdd_[4][SCARA_LANES];
+    double fe_[6][SCARA_LANES];
+    double tau_[4][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd_[j][l] = qdd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP33 = -grav[0] + qdd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double t1 = D2*DV133;
+        const double VP21 = -C2*t1 + D2*S2*qdd_[0][l];
+        const double VP22 = C2*D2*qdd_[0][l] + S2*t1;
+        const double DV233 = W23*W23;
+        const double VP31 = -D3*DV233 + VP21;
+        const double VP32 = D3*WP23 + VP22;
+        const double W43 = W23 + qd_[3][l];
+        const double WP43 = WP23 + qdd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double F21 = -DV233*base[4] - base[5]*WP23;
+        const double F22 = -DV233*base[5] + base[4]*WP23;
+        const double No23 = base[4]*VP22 - base[5]*VP21 + WP23*base[3];
+        const double F31 = base[9]*VP31;
+        const double F32 = base[9]*VP32;
+        const double F33 = base[9]*VP33;
+        const double DV433 = W43*W43;
+        const double F41 = -DV433*base[14] - base[15]*WP43;
+        const double F42 = -DV433*base[15] + base[14]*WP43;
+        const double No43 = base[14]*VP42 - base[15]*VP41 + WP43*base[13];
+        const double E41 = F41 + fe_[0][l];
+        const double E42 = F42 + fe_[1][l];
+        const double N43 = fe_[5][l] + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double FDI42 = C4*E42 + E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E33 = F33 + fe_[2][l];
+        const double E21 = E31 + F21;
+        const double E22 = E32 + F22;
+        const double N23 = D3*E32 + N43 + No23;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = D2*FDI22 + N23 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[7]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[8]*qd_[1][l] + base[6]*qdd_[1][l] + N23;
+        const double GAM3 = E33 + base[11]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[12]*qd_[2][l] + base[10]*qdd_[2][l];
+        const double GAM4 = base[17]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[18]*qd_[3][l] + base[16]*qdd_[3][l] + N43;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            tau[4 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void scara_idm_wrench_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double *SCARA_RESTRICT fe, const double base[19], const double grav[1], double *SCARA_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_idm_wrench_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, grav, tau + (long)k * 4))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_idm_wrench(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, fe + (long)i * 6, base, grav, tau + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         scara_idm_wrench(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, grav, tau + (long)k * 4);
 }
 
@@ -696,10 +1546,84 @@ void scara_inertia(const double q[4], const double base[19], double A[16])
     A[15] = A44;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_inertia on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_inertia_lanes(const double *SCARA_RESTRICT q, const double base[19], double *SCARA_RESTRICT A)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double A_[16][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[3][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double A33 = base[10] + base[9];
+        const double A44 = base[16] + base[13];
+        const double AS4X = C4*base[14] - base[15]*S4;
+        const double AS4Y = C4*base[15] + base[14]*S4;
+        const double t1 = AS4X*D3;
+        const double JC2ZZ = D3*D3*base[9] + base[13] + base[3] + 2*t1;
+        const double MSC2X = AS4X + D3*base[9] + base[4];
+        const double MSC2Y = AS4Y + base[5];
+        const double AS2X = C2*MSC2X - MSC2Y*S2;
+        const double t2 = AS2X*D2;
+        const double JC1ZZ = D2*D2*base[9] + JC2ZZ + base[0] + 2*t2;
+        const double AN21Z = JC2ZZ + t2;
+        const double AN42Z = base[13] + t1;
+        const double AF41Y = AS4X*C2 - AS4Y*S2;
+        const double AN41Z = AF41Y*D2 + AN42Z;
+        const double A22 = base[6] + JC2ZZ;
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = AN21Z;
+        A_[2][l] = 0;
+        A_[3][l] = AN41Z;
+        A_[4][l] = AN21Z;
+        A_[5][l] = A22;
+        A_[6][l] = 0;
+        A_[7][l] = AN42Z;
+        A_[8][l] = 0;
+        A_[9][l] = 0;
+        A_[10][l] = A33;
+        A_[11][l] = 0;
+        A_[12][l] = AN41Z;
+        A_[13][l] = AN42Z;
+        A_[14][l] = 0;
+        A_[15][l] = A44;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            A[16 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void scara_inertia_batch(int count, const double *SCARA_RESTRICT q, const double base[19], double *SCARA_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_inertia_lanes(q + (long)k * 4, base, A + (long)k * 16))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_inertia(q + (long)i * 4, base, A + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         scara_inertia(q + (long)k * 4, base, A + (long)k * 16);
 }
 
@@ -714,10 +1638,42 @@ void scara_gravity(const double q[4], const double base[19], const double grav[1
     Q[3] = 0;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_gravity on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_gravity_lanes(const double *SCARA_RESTRICT q, const double base[19], const double grav[1], double *SCARA_RESTRICT Q)
+{
+    (void)q;
+    double Q_[4][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double F33 = -grav[0]*base[9];
+        Q_[0][l] = 0;
+        Q_[1][l] = 0;
+        Q_[2][l] = F33;
+        Q_[3][l] = 0;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            Q[4 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void scara_gravity_batch(int count, const double *SCARA_RESTRICT q, const double base[19], const double grav[1], double *SCARA_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_gravity_lanes(q + (long)k * 4, base, grav, Q + (long)k * 4))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_gravity(q + (long)i * 4, base, grav, Q + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         scara_gravity(q + (long)k * 4, base, grav, Q + (long)k * 4);
 }
 
@@ -790,10 +1746,103 @@ void scara_coriolis(const double q[4], const double qd[4], const double base[19]
     C[15] = 0;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_coriolis on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_coriolis_lanes(const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double base[19], double *SCARA_RESTRICT C)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double qd_[4][SCARA_LANES];
+    double C_[16][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[3][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t5 = (0.5)*qd_[3][l];
+        const double t8 = (0.5)*qd_[0][l];
+        const double t10 = (0.5)*qd_[1][l];
+        const double AS4X = C4*base[14] - base[15]*S4;
+        const double AS4Y = C4*base[15] + base[14]*S4;
+        const double t1 = AS4Y*D3;
+        const double MSC2X = AS4X + D3*base[9] + base[4];
+        const double MSC2Y = AS4Y + base[5];
+        const double AS2Y = C2*MSC2Y + MSC2X*S2;
+        const double AF41X = -AS4X*S2 - AS4Y*C2;
+        const double dJC2YY_4 = -2*t1;
+        const double t2 = AS2Y*D2;
+        const double dJC1ZZ_2 = -2*t2;
+        const double t3 = AF41X*D2;
+        const double dJC1ZZ_4 = dJC2YY_4 + 2*t3;
+        const double dAN21Z_4 = dJC2YY_4 + t3;
+        const double dAN41Z_4 = -t1 + t3;
+        const double t4 = (0.5)*dJC1ZZ_2;
+        const double CC11 = dJC1ZZ_4*t5 + qd_[1][l]*t4;
+        const double t6 = qd_[0][l]*t4;
+        const double t7 = dAN21Z_4 + t3;
+        const double CC12 = -qd_[1][l]*t2 + t5*t7 + t6;
+        const double t9 = dJC1ZZ_4*t8;
+        const double CC14 = dAN41Z_4*qd_[3][l] + t10*t7 + t9;
+        const double t11 = dAN21Z_4 - t3;
+        const double CC21 = (0.5)*qd_[3][l]*t11 - t6;
+        const double CC22 = dJC2YY_4*t5;
+        const double t12 = dJC2YY_4*t10;
+        const double CC24 = -qd_[3][l]*t1 + t11*t8 + t12;
+        const double CC41 = -0.5*qd_[1][l]*t11 - t9;
+        const double CC42 = -0.5*qd_[0][l]*t11 - t12;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = 0;
+        C_[3][l] = CC14;
+        C_[4][l] = CC21;
+        C_[5][l] = CC22;
+        C_[6][l] = 0;
+        C_[7][l] = CC24;
+        C_[8][l] = 0;
+        C_[9][l] = 0;
+        C_[10][l] = 0;
+        C_[11][l] = 0;
+        C_[12][l] = CC41;
+        C_[13][l] = CC42;
+        C_[14][l] = 0;
+        C_[15][l] = 0;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            C[16 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void scara_coriolis_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double base[19], double *SCARA_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_coriolis_lanes(q + (long)k * 4, qd + (long)k * 4, base, C + (long)k * 16))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_coriolis(q + (long)i * 4, qd + (long)i * 4, base, C + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         scara_coriolis(q + (long)k * 4, qd + (long)k * 4, base, C + (long)k * 16);
 }
 
@@ -856,10 +1905,93 @@ void scara_h(const double q[4], const double qd[4], const double base[19], const
     H[3] = GAM4;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_h on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_h_lanes(const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double base[19], const double grav[1], double *SCARA_RESTRICT H)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double qd_[4][SCARA_LANES];
+    double H_[4][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[3][l];
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double F33 = -grav[0]*base[9];
+        const double t1 = D2*DV133;
+        const double VP21 = -C2*t1;
+        const double VP22 = S2*t1;
+        const double DV233 = W23*W23;
+        const double VP31 = -D3*DV233 + VP21;
+        const double W43 = W23 + qd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP22;
+        const double VP42 = C4*VP22 - S4*VP31;
+        const double F21 = -DV233*base[4];
+        const double F22 = -DV233*base[5];
+        const double No23 = base[4]*VP22 - base[5]*VP21;
+        const double F31 = base[9]*VP31;
+        const double F32 = base[9]*VP22;
+        const double DV433 = W43*W43;
+        const double F41 = -DV433*base[14];
+        const double F42 = -DV433*base[15];
+        const double No43 = base[14]*VP42 - base[15]*VP41;
+        const double FDI41 = C4*F41 - F42*S4;
+        const double FDI42 = C4*F42 + F41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E21 = E31 + F21;
+        const double E22 = E32 + F22;
+        const double N23 = D3*E32 + No23 + No43;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = D2*FDI22 + N23;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[7]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[8]*qd_[1][l] + N23;
+        const double GAM3 = F33 + base[11]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[12]*qd_[2][l];
+        const double GAM4 = base[17]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[18]*qd_[3][l] + No43;
+        H_[0][l] = GAM1;
+        H_[1][l] = GAM2;
+        H_[2][l] = GAM3;
+        H_[3][l] = GAM4;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            H[4 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void scara_h_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double base[19], const double grav[1], double *SCARA_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_h_lanes(q + (long)k * 4, qd + (long)k * 4, base, grav, H + (long)k * 4))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_h(q + (long)i * 4, qd + (long)i * 4, base, grav, H + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         scara_h(q + (long)k * 4, qd + (long)k * 4, base, grav, H + (long)k * 4);
 }
 
@@ -962,11 +2094,136 @@ int scara_ddm(const double q[4], const double qd[4], const double tau[4], const 
     return 0;
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_ddm on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_ddm_lanes(const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT tau, const double base[19], const double grav[1], double *SCARA_RESTRICT qdd)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double qd_[4][SCARA_LANES];
+    double tau_[4][SCARA_LANES];
+    double qdd_[4][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            tau_[j][l] = tau[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[3][l];
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double F33 = -grav[0]*base[9];
+        const double A33 = base[10] + base[9];
+        bad_ |= !(fabs(A33) > SCARA_SINGULAR_EPS);
+        const double A44 = base[16] + base[13];
+        const double t1 = D2*DV133;
+        const double VP21 = -C2*t1;
+        const double VP22 = S2*t1;
+        const double DV233 = W23*W23;
+        const double VP31 = -D3*DV233 + VP21;
+        const double W43 = W23 + qd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP22;
+        const double VP42 = C4*VP22 - S4*VP31;
+        const double F21 = -DV233*base[4];
+        const double F22 = -DV233*base[5];
+        const double No23 = base[4]*VP22 - base[5]*VP21;
+        const double F31 = base[9]*VP31;
+        const double F32 = base[9]*VP22;
+        const double DV433 = W43*W43;
+        const double F41 = -DV433*base[14];
+        const double F42 = -DV433*base[15];
+        const double No43 = base[14]*VP42 - base[15]*VP41;
+        const double FDI41 = C4*F41 - F42*S4;
+        const double FDI42 = C4*F42 + F41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E21 = E31 + F21;
+        const double E22 = E32 + F22;
+        const double N23 = D3*E32 + No23 + No43;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = D2*FDI22 + N23;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[7]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[8]*qd_[1][l] + N23;
+        const double GAM3 = F33 + base[11]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[12]*qd_[2][l];
+        const double GAM4 = base[17]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[18]*qd_[3][l] + No43;
+        const double AS4X = C4*base[14] - base[15]*S4;
+        const double AS4Y = C4*base[15] + base[14]*S4;
+        const double t2 = AS4X*D3;
+        const double JC2ZZ = D3*D3*base[9] + base[13] + base[3] + 2*t2;
+        const double MSC2X = AS4X + D3*base[9] + base[4];
+        const double MSC2Y = AS4Y + base[5];
+        const double AS2X = C2*MSC2X - MSC2Y*S2;
+        const double t3 = AS2X*D2;
+        const double JC1ZZ = D2*D2*base[9] + JC2ZZ + base[0] + 2*t3;
+        bad_ |= !(fabs(JC1ZZ) > SCARA_SINGULAR_EPS);
+        const double AN21Z = JC2ZZ + t3;
+        const double AN42Z = base[13] + t2;
+        const double AF41Y = AS4X*C2 - AS4Y*S2;
+        const double AN41Z = AF41Y*D2 + AN42Z;
+        const double A22 = base[6] + JC2ZZ;
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = AN21Z*DI1;
+        const double L41 = AN41Z*DI1;
+        const double DL2 = A22 - JC1ZZ*L21*L21;
+        bad_ |= !(fabs(DL2) > SCARA_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double L42 = DI2*(AN42Z - JC1ZZ*L21*L41);
+        const double DI3 = 1.0/A33;
+        const double DL4 = A44 - DL2*L42*L42 - JC1ZZ*L41*L41;
+        bad_ |= !(fabs(DL4) > SCARA_SINGULAR_EPS);
+        const double DI4 = 1.0/DL4;
+        const double R1 = -GAM1 + tau_[0][l];
+        const double R2 = -GAM2 + tau_[1][l];
+        const double R3 = -GAM3 + tau_[2][l];
+        const double R4 = -GAM4 + tau_[3][l];
+        const double Y2 = -L21*R1 + R2;
+        const double Y4 = -L41*R1 - L42*Y2 + R4;
+        const double QDD4 = DI4*Y4;
+        const double QDD3 = DI3*R3;
+        const double QDD2 = DI2*Y2 - L42*QDD4;
+        const double QDD1 = DI1*R1 - L21*QDD2 - L41*QDD4;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+        qdd_[3][l] = QDD4;
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd[4 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int scara_ddm_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT tau, const double base[19], const double grav[1], double *SCARA_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_ddm_lanes(q + (long)k * 4, qd + (long)k * 4, tau + (long)k * 4, base, grav, qdd + (long)k * 4))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                singular += scara_ddm(q + (long)i * 4, qd + (long)i * 4, tau + (long)i * 4, base, grav, qdd + (long)i * 4);
+#endif
+    for (; k < count; ++k)
         singular += scara_ddm(q + (long)k * 4, qd + (long)k * 4, tau + (long)k * 4, base, grav, qdd + (long)k * 4);
     return singular;
 }
@@ -1103,10 +2360,170 @@ void scara_regressor(const double q[4], const double qd[4], const double qdd[4],
     Phi[75] = qd[3];
 }
 
+#if SCARA_VECTOR_BATCH
+/* scara_regressor on the SCARA_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by scara_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SCARA_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int scara_regressor_lanes(const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double grav[1], double *SCARA_RESTRICT Phi)
+{
+    const double D2 = 0.4;
+    const double D3 = 0.3;
+    double q_[4][SCARA_LANES];
+    double qd_[4][SCARA_LANES];
+    double qdd_[4][SCARA_LANES];
+    double Phi_[76][SCARA_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            q_[j][l] = q[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qd_[j][l] = qd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            qdd_[j][l] = qdd[4 * l + j];
+    for (int l = 0; l < SCARA_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const scara_sc TR0_ = scara_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP33 = -grav[0] + qdd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const scara_sc TR1_ = scara_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double dGAM1_FS1 = (((qd_[0][l]) > 0) - ((qd_[0][l]) < 0));
+        const double dGAM2_FS2 = (((qd_[1][l]) > 0) - ((qd_[1][l]) < 0));
+        const double dGAM3_FS3 = (((qd_[2][l]) > 0) - ((qd_[2][l]) < 0));
+        const double dGAM4_FS4 = (((qd_[3][l]) > 0) - ((qd_[3][l]) < 0));
+        const double t1 = D2*DV133;
+        const double VP21 = -C2*t1 + D2*S2*qdd_[0][l];
+        const double VP22 = C2*D2*qdd_[0][l] + S2*t1;
+        const double DV233 = W23*W23;
+        const double VP31 = -D3*DV233 + VP21;
+        const double VP32 = D3*WP23 + VP22;
+        const double W43 = W23 + qd_[3][l];
+        const double WP43 = WP23 + qdd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double DV433 = W43*W43;
+        const double dFDI41_MX4 = -C4*DV433 - S4*WP43;
+        const double dFDI41_MY4 = -C4*WP43 + DV433*S4;
+        const double dN23_MR3 = D3*VP32;
+        const double dN23_MX4 = -D3*dFDI41_MY4 + VP42;
+        const double dN23_MY4 = D3*dFDI41_MX4 - VP41;
+        const double dFDI21_MXR2 = -C2*DV233 - S2*WP23;
+        const double dFDI21_MYR2 = -C2*WP23 + DV233*S2;
+        const double dFDI21_MX4 = C2*dFDI41_MX4 + S2*dFDI41_MY4;
+        const double dFDI21_MY4 = C2*dFDI41_MY4 - S2*dFDI41_MX4;
+        const double dFDI22_MR3 = C2*VP32 + S2*VP31;
+        const double dN13_MXR2 = -D2*dFDI21_MYR2 + VP22;
+        const double dN13_MYR2 = D2*dFDI21_MXR2 - VP21;
+        const double dN13_MR3 = D2*dFDI22_MR3 + dN23_MR3;
+        const double dN13_MX4 = -D2*dFDI21_MY4 + dN23_MX4;
+        const double dN13_MY4 = D2*dFDI21_MX4 + dN23_MY4;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = dGAM1_FS1;
+        Phi_[2][l] = qd_[0][l];
+        Phi_[3][l] = WP23;
+        Phi_[4][l] = dN13_MXR2;
+        Phi_[5][l] = dN13_MYR2;
+        Phi_[6][l] = 0;
+        Phi_[7][l] = 0;
+        Phi_[8][l] = 0;
+        Phi_[9][l] = dN13_MR3;
+        Phi_[10][l] = 0;
+        Phi_[11][l] = 0;
+        Phi_[12][l] = 0;
+        Phi_[13][l] = WP43;
+        Phi_[14][l] = dN13_MX4;
+        Phi_[15][l] = dN13_MY4;
+        Phi_[16][l] = 0;
+        Phi_[17][l] = 0;
+        Phi_[18][l] = 0;
+        Phi_[19][l] = 0;
+        Phi_[20][l] = 0;
+        Phi_[21][l] = 0;
+        Phi_[22][l] = WP23;
+        Phi_[23][l] = VP22;
+        Phi_[24][l] = -VP21;
+        Phi_[25][l] = qdd_[1][l];
+        Phi_[26][l] = dGAM2_FS2;
+        Phi_[27][l] = qd_[1][l];
+        Phi_[28][l] = dN23_MR3;
+        Phi_[29][l] = 0;
+        Phi_[30][l] = 0;
+        Phi_[31][l] = 0;
+        Phi_[32][l] = WP43;
+        Phi_[33][l] = dN23_MX4;
+        Phi_[34][l] = dN23_MY4;
+        Phi_[35][l] = 0;
+        Phi_[36][l] = 0;
+        Phi_[37][l] = 0;
+        Phi_[38][l] = 0;
+        Phi_[39][l] = 0;
+        Phi_[40][l] = 0;
+        Phi_[41][l] = 0;
+        Phi_[42][l] = 0;
+        Phi_[43][l] = 0;
+        Phi_[44][l] = 0;
+        Phi_[45][l] = 0;
+        Phi_[46][l] = 0;
+        Phi_[47][l] = VP33;
+        Phi_[48][l] = qdd_[2][l];
+        Phi_[49][l] = dGAM3_FS3;
+        Phi_[50][l] = qd_[2][l];
+        Phi_[51][l] = 0;
+        Phi_[52][l] = 0;
+        Phi_[53][l] = 0;
+        Phi_[54][l] = 0;
+        Phi_[55][l] = 0;
+        Phi_[56][l] = 0;
+        Phi_[57][l] = 0;
+        Phi_[58][l] = 0;
+        Phi_[59][l] = 0;
+        Phi_[60][l] = 0;
+        Phi_[61][l] = 0;
+        Phi_[62][l] = 0;
+        Phi_[63][l] = 0;
+        Phi_[64][l] = 0;
+        Phi_[65][l] = 0;
+        Phi_[66][l] = 0;
+        Phi_[67][l] = 0;
+        Phi_[68][l] = 0;
+        Phi_[69][l] = 0;
+        Phi_[70][l] = WP43;
+        Phi_[71][l] = VP42;
+        Phi_[72][l] = -VP41;
+        Phi_[73][l] = qdd_[3][l];
+        Phi_[74][l] = dGAM4_FS4;
+        Phi_[75][l] = qd_[3][l];
+    }
+    for (int l = 0; l < SCARA_LANES; ++l)
+        for (int j = 0; j < 76; ++j)
+            Phi[76 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* scara_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void scara_regressor_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double grav[1], double *SCARA_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SCARA_VECTOR_BATCH
+    for (; k + SCARA_LANES <= count; k += SCARA_LANES)
+        if (scara_regressor_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, grav, Phi + (long)k * 76))
+            for (int i = k; i < k + SCARA_LANES; ++i)
+                scara_regressor(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, grav, Phi + (long)i * 76);
+#endif
+    for (; k < count; ++k)
         scara_regressor(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, grav, Phi + (long)k * 76);
 }
 

@@ -18,6 +18,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of scara.c (all off by default, which is plain C99 calling libm):
+ *   -DSCARA_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DSCARA_VECTOR_BATCH=1  the _batch functions evaluate SCARA_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          SCARA_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef SCARA_H
 #define SCARA_H
@@ -89,7 +99,7 @@ extern "C" {
  */
 void scara_dgm(const double q[4], double T[16]);
 /** scara_dgm_batch: scara_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_dgm gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_dgm gives (see the build options above). */
 void scara_dgm_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RESTRICT T);
 
 /**
@@ -102,7 +112,7 @@ void scara_dgm_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RE
  */
 void scara_transforms(const double q[4], double T[64]);
 /** scara_transforms_batch: scara_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_transforms gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_transforms gives (see the build options above). */
 void scara_transforms_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RESTRICT T);
 
 /**
@@ -115,7 +125,7 @@ void scara_transforms_batch(int count, const double *SCARA_RESTRICT q, double *S
  */
 void scara_jacobian(const double q[4], double J[24]);
 /** scara_jacobian_batch: scara_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_jacobian gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_jacobian gives (see the build options above). */
 void scara_jacobian_batch(int count, const double *SCARA_RESTRICT q, double *SCARA_RESTRICT J);
 
 /**
@@ -129,7 +139,7 @@ void scara_jacobian_batch(int count, const double *SCARA_RESTRICT q, double *SCA
  */
 void scara_velocity(const double q[4], const double qd[4], double V[6]);
 /** scara_velocity_batch: scara_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_velocity gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_velocity gives (see the build options above). */
 void scara_velocity_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, double *SCARA_RESTRICT V);
 
 /**
@@ -143,7 +153,7 @@ void scara_velocity_batch(int count, const double *SCARA_RESTRICT q, const doubl
  */
 void scara_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6]);
 /** scara_jdot_qdot_batch: scara_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_jdot_qdot gives (see the build options above). */
 void scara_jdot_qdot_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, double *SCARA_RESTRICT Jdqd);
 
 /**
@@ -158,7 +168,7 @@ void scara_jdot_qdot_batch(int count, const double *SCARA_RESTRICT q, const doub
  */
 void scara_acceleration(const double q[4], const double qd[4], const double qdd[4], double A[6]);
 /** scara_acceleration_batch: scara_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_acceleration gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_acceleration gives (see the build options above). */
 void scara_acceleration_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, double *SCARA_RESTRICT A);
 
 /**
@@ -175,7 +185,7 @@ void scara_acceleration_batch(int count, const double *SCARA_RESTRICT q, const d
  */
 void scara_idm(const double q[4], const double qd[4], const double qdd[4], const double base[19], const double grav[1], double tau[4]);
 /** scara_idm_batch: scara_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_idm gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_idm gives (see the build options above). */
 void scara_idm_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double base[19], const double grav[1], double *SCARA_RESTRICT tau);
 
 /**
@@ -192,7 +202,7 @@ void scara_idm_batch(int count, const double *SCARA_RESTRICT q, const double *SC
  */
 void scara_idm_standard(const double q[4], const double qd[4], const double qdd[4], const double std[52], const double grav[1], double tau[4]);
 /** scara_idm_standard_batch: scara_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_idm_standard gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_idm_standard gives (see the build options above). */
 void scara_idm_standard_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double std[52], const double grav[1], double *SCARA_RESTRICT tau);
 
 /**
@@ -210,7 +220,7 @@ void scara_idm_standard_batch(int count, const double *SCARA_RESTRICT q, const d
  */
 void scara_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[19], const double grav[1], double tau[4]);
 /** scara_idm_wrench_batch: scara_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what scara_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what scara_idm_wrench gives (see the build options above). */
 void scara_idm_wrench_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double *SCARA_RESTRICT fe, const double base[19], const double grav[1], double *SCARA_RESTRICT tau);
 
 /**
@@ -234,7 +244,7 @@ void scara_base_parameters(const double std[52], double base[19]);
  */
 void scara_inertia(const double q[4], const double base[19], double A[16]);
 /** scara_inertia_batch: scara_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_inertia gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_inertia gives (see the build options above). */
 void scara_inertia_batch(int count, const double *SCARA_RESTRICT q, const double base[19], double *SCARA_RESTRICT A);
 
 /**
@@ -249,7 +259,7 @@ void scara_inertia_batch(int count, const double *SCARA_RESTRICT q, const double
  */
 void scara_gravity(const double q[4], const double base[19], const double grav[1], double Q[4]);
 /** scara_gravity_batch: scara_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_gravity gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_gravity gives (see the build options above). */
 void scara_gravity_batch(int count, const double *SCARA_RESTRICT q, const double base[19], const double grav[1], double *SCARA_RESTRICT Q);
 
 /**
@@ -264,7 +274,7 @@ void scara_gravity_batch(int count, const double *SCARA_RESTRICT q, const double
  */
 void scara_coriolis(const double q[4], const double qd[4], const double base[19], double C[16]);
 /** scara_coriolis_batch: scara_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_coriolis gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_coriolis gives (see the build options above). */
 void scara_coriolis_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double base[19], double *SCARA_RESTRICT C);
 
 /**
@@ -280,7 +290,7 @@ void scara_coriolis_batch(int count, const double *SCARA_RESTRICT q, const doubl
  */
 void scara_h(const double q[4], const double qd[4], const double base[19], const double grav[1], double H[4]);
 /** scara_h_batch: scara_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_h gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_h gives (see the build options above). */
 void scara_h_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double base[19], const double grav[1], double *SCARA_RESTRICT H);
 
 /**
@@ -300,7 +310,7 @@ void scara_h_batch(int count, const double *SCARA_RESTRICT q, const double *SCAR
 int scara_ddm(const double q[4], const double qd[4], const double tau[4], const double base[19], const double grav[1], double qdd[4]);
 /** scara_ddm_batch: scara_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 4, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what scara_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what scara_ddm gives (see the build options above). */
 int scara_ddm_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT tau, const double base[19], const double grav[1], double *SCARA_RESTRICT qdd);
 
 /**
@@ -316,7 +326,7 @@ int scara_ddm_batch(int count, const double *SCARA_RESTRICT q, const double *SCA
  */
 void scara_regressor(const double q[4], const double qd[4], const double qdd[4], const double grav[1], double Phi[76]);
 /** scara_regressor_batch: scara_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_regressor gives. */
+ * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what scara_regressor gives (see the build options above). */
 void scara_regressor_batch(int count, const double *SCARA_RESTRICT q, const double *SCARA_RESTRICT qd, const double *SCARA_RESTRICT qdd, const double grav[1], double *SCARA_RESTRICT Phi);
 
 /**

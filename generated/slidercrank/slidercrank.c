@@ -6,13 +6,77 @@
 #ifndef SLIDERCRANK_VECTOR_TRIG
 #define SLIDERCRANK_VECTOR_TRIG 0
 #endif
+#ifndef SLIDERCRANK_VECTOR_BATCH
+#define SLIDERCRANK_VECTOR_BATCH 0
+#endif
+#if SLIDERCRANK_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef SLIDERCRANK_LANES
+#define SLIDERCRANK_LANES 8
+#endif
+#endif
+#if SLIDERCRANK_VECTOR_TRIG || SLIDERCRANK_VECTOR_BATCH
+#if defined(__GNUC__)
+#define SLIDERCRANK_INLINE static inline __attribute__((always_inline))
+#else
+#define SLIDERCRANK_INLINE static inline
+#endif
+typedef struct { double s, c; } slidercrank_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+SLIDERCRANK_INLINE slidercrank_sc slidercrank_sincos1(double x)
+{
+    slidercrank_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
+#if SLIDERCRANK_VECTOR_TRIG
+/* One cosine by the kernel (cos beyond |x| = 1000 or for a non-finite angle). */
+SLIDERCRANK_INLINE double slidercrank_cos1(double x)
+{
+    return fabs(x) <= 1000.0 ? slidercrank_sincos1(x).c : cos(x);
+}
+/* One sine by the kernel (sin beyond |x| = 1000 or for a non-finite angle). */
+SLIDERCRANK_INLINE double slidercrank_sin1(double x)
+{
+    return fabs(x) <= 1000.0 ? slidercrank_sincos1(x).s : sin(x);
+}
+#endif
 #if SLIDERCRANK_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DSLIDERCRANK_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void slidercrank_sincos(int n, const double *SLIDERCRANK_RESTRICT x,
                            double *SLIDERCRANK_RESTRICT s, double *SLIDERCRANK_RESTRICT c)
 {
@@ -27,32 +91,9 @@ static void slidercrank_sincos(int n, const double *SLIDERCRANK_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const slidercrank_sc v = slidercrank_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -79,10 +120,57 @@ void slidercrank_dgm(const double q[3], double T[16])
     T[15] = 1;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_dgm on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_dgm_lanes(const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT T)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double T_[16][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double Px04 = q_[2][l] + 0.25;
+        T_[0][l] = 0;
+        T_[1][l] = -1;
+        T_[2][l] = 0;
+        T_[3][l] = Px04;
+        T_[4][l] = 1;
+        T_[5][l] = 0;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void slidercrank_dgm_batch(int count, const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_dgm_lanes(q + (long)k * 3, T + (long)k * 16))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_dgm(q + (long)i * 3, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         slidercrank_dgm(q + (long)k * 3, T + (long)k * 16);
 }
 
@@ -100,8 +188,16 @@ void slidercrank_dgm_frame_2(const double q[3], double T[16])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[0] + q[1];
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double S12 = slidercrank_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double C12 = slidercrank_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double Px02 = 0.05*C1;
     const double Py02 = 0.05*S1;
     T[0] = C12;
@@ -122,10 +218,69 @@ void slidercrank_dgm_frame_2(const double q[3], double T[16])
     T[15] = 1;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_dgm_frame_2 on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_dgm_frame_2_lanes(const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT T)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double T_[16][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[0][l] + q_[1][l];
+        const double TRA1_ = t1;
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S12 = TR1_.s;
+        const double C12 = TR1_.c;
+        const double Px02 = 0.05*C1;
+        const double Py02 = 0.05*S1;
+        T_[0][l] = C12;
+        T_[1][l] = -S12;
+        T_[2][l] = 0;
+        T_[3][l] = Px02;
+        T_[4][l] = S12;
+        T_[5][l] = C12;
+        T_[6][l] = 0;
+        T_[7][l] = Py02;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_dgm_frame_2 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void slidercrank_dgm_frame_2_batch(int count, const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_dgm_frame_2_lanes(q + (long)k * 3, T + (long)k * 16))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_dgm_frame_2(q + (long)i * 3, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         slidercrank_dgm_frame_2(q + (long)k * 3, T + (long)k * 16);
 }
 
@@ -144,8 +299,16 @@ void slidercrank_transforms(const double q[3], double T[64])
     #endif
     const double t1 = q[0] + q[1];
     const double Px03 = q[2] + 0.25;
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double S12 = slidercrank_sin1(t1);
+    #else
     const double S12 = sin(t1);
+    #endif
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double C12 = slidercrank_cos1(t1);
+    #else
     const double C12 = cos(t1);
+    #endif
     const double Px02 = 0.05*C1;
     const double Py02 = 0.05*S1;
     T[0] = C1;
@@ -214,10 +377,118 @@ void slidercrank_transforms(const double q[3], double T[64])
     T[63] = 1;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_transforms on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_transforms_lanes(const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT T)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double T_[64][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double t1 = q_[0][l] + q_[1][l];
+        const double Px03 = q_[2][l] + 0.25;
+        const double TRA1_ = t1;
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S12 = TR1_.s;
+        const double C12 = TR1_.c;
+        const double Px02 = 0.05*C1;
+        const double Py02 = 0.05*S1;
+        T_[0][l] = C1;
+        T_[1][l] = -S1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = S1;
+        T_[5][l] = C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = C12;
+        T_[17][l] = -S12;
+        T_[18][l] = 0;
+        T_[19][l] = Px02;
+        T_[20][l] = S12;
+        T_[21][l] = C12;
+        T_[22][l] = 0;
+        T_[23][l] = Py02;
+        T_[24][l] = 0;
+        T_[25][l] = 0;
+        T_[26][l] = 1;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = 0;
+        T_[33][l] = 0;
+        T_[34][l] = 1;
+        T_[35][l] = Px03;
+        T_[36][l] = 1;
+        T_[37][l] = 0;
+        T_[38][l] = 0;
+        T_[39][l] = 0;
+        T_[40][l] = 0;
+        T_[41][l] = 1;
+        T_[42][l] = 0;
+        T_[43][l] = 0;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = 0;
+        T_[49][l] = -1;
+        T_[50][l] = 0;
+        T_[51][l] = Px03;
+        T_[52][l] = 1;
+        T_[53][l] = 0;
+        T_[54][l] = 0;
+        T_[55][l] = 0;
+        T_[56][l] = 0;
+        T_[57][l] = 0;
+        T_[58][l] = 1;
+        T_[59][l] = 0;
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 64; ++j)
+            T[64 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void slidercrank_transforms_batch(int count, const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_transforms_lanes(q + (long)k * 3, T + (long)k * 64))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_transforms(q + (long)i * 3, T + (long)i * 64);
+#endif
+    for (; k < count; ++k)
         slidercrank_transforms(q + (long)k * 3, T + (long)k * 64);
 }
 
@@ -245,10 +516,55 @@ void slidercrank_jacobian(const double q[3], double J[18])
     J[17] = 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_jacobian on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_jacobian_lanes(const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT J)
+{
+    (void)q;
+    double J_[18][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        J_[0][l] = 0;
+        J_[1][l] = 0;
+        J_[2][l] = 1;
+        J_[3][l] = 0;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 18; ++j)
+            J[18 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void slidercrank_jacobian_batch(int count, const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_jacobian_lanes(q + (long)k * 3, J + (long)k * 18))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_jacobian(q + (long)i * 3, J + (long)i * 18);
+#endif
+    for (; k < count; ++k)
         slidercrank_jacobian(q + (long)k * 3, J + (long)k * 18);
 }
 
@@ -287,10 +603,65 @@ void slidercrank_jacobian_frame_2(const double q[3], double J[18])
     J[17] = 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_jacobian_frame_2 on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_jacobian_frame_2_lanes(const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT J)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double J_[18][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double Px02 = 0.05*C1;
+        const double Py02 = 0.05*S1;
+        J_[0][l] = -Py02;
+        J_[1][l] = 0;
+        J_[2][l] = 0;
+        J_[3][l] = Px02;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 1;
+        J_[16][l] = 1;
+        J_[17][l] = 0;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 18; ++j)
+            J[18 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_jacobian_frame_2 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void slidercrank_jacobian_frame_2_batch(int count, const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_jacobian_frame_2_lanes(q + (long)k * 3, J + (long)k * 18))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_jacobian_frame_2(q + (long)i * 3, J + (long)i * 18);
+#endif
+    for (; k < count; ++k)
         slidercrank_jacobian_frame_2(q + (long)k * 3, J + (long)k * 18);
 }
 
@@ -306,10 +677,47 @@ void slidercrank_velocity(const double q[3], const double qd[3], double V[6])
     V[5] = 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_velocity on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_velocity_lanes(const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, double *SLIDERCRANK_RESTRICT V)
+{
+    (void)q;
+    double qd_[3][SLIDERCRANK_LANES];
+    double V_[6][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        V_[0][l] = qd_[2][l];
+        V_[1][l] = 0;
+        V_[2][l] = 0;
+        V_[3][l] = 0;
+        V_[4][l] = 0;
+        V_[5][l] = 0;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void slidercrank_velocity_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, double *SLIDERCRANK_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_velocity_lanes(q + (long)k * 3, qd + (long)k * 3, V + (long)k * 6))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_velocity(q + (long)i * 3, qd + (long)i * 3, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         slidercrank_velocity(q + (long)k * 3, qd + (long)k * 3, V + (long)k * 6);
 }
 
@@ -326,10 +734,44 @@ void slidercrank_jdot_qdot(const double q[3], const double qd[3], double Jdqd[6]
     Jdqd[5] = 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_jdot_qdot on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_jdot_qdot_lanes(const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, double *SLIDERCRANK_RESTRICT Jdqd)
+{
+    (void)q;
+    (void)qd;
+    double Jdqd_[6][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        Jdqd_[0][l] = 0;
+        Jdqd_[1][l] = 0;
+        Jdqd_[2][l] = 0;
+        Jdqd_[3][l] = 0;
+        Jdqd_[4][l] = 0;
+        Jdqd_[5][l] = 0;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void slidercrank_jdot_qdot_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, double *SLIDERCRANK_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_jdot_qdot_lanes(q + (long)k * 3, qd + (long)k * 3, Jdqd + (long)k * 6))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_jdot_qdot(q + (long)i * 3, qd + (long)i * 3, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         slidercrank_jdot_qdot(q + (long)k * 3, qd + (long)k * 3, Jdqd + (long)k * 6);
 }
 
@@ -346,10 +788,48 @@ void slidercrank_acceleration(const double q[3], const double qd[3], const doubl
     A[5] = 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_acceleration on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_acceleration_lanes(const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, double *SLIDERCRANK_RESTRICT A)
+{
+    (void)q;
+    (void)qd;
+    double qdd_[3][SLIDERCRANK_LANES];
+    double A_[6][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        A_[0][l] = qdd_[2][l];
+        A_[1][l] = 0;
+        A_[2][l] = 0;
+        A_[3][l] = 0;
+        A_[4][l] = 0;
+        A_[5][l] = 0;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void slidercrank_acceleration_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, double *SLIDERCRANK_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_acceleration_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, A + (long)k * 6))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_acceleration(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         slidercrank_acceleration(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, A + (long)k * 6);
 }
 
@@ -396,10 +876,81 @@ void slidercrank_idm(const double q[3], const double qd[3], const double qdd[3],
     tau[2] = GAM3;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_idm on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_idm_lanes(const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double base[13], double *SLIDERCRANK_RESTRICT tau)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double qd_[3][SLIDERCRANK_LANES];
+    double qdd_[3][SLIDERCRANK_LANES];
+    double tau_[3][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double F33 = base[10]*qdd_[2][l];
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double t1 = -0.05*DV133 + VP11;
+        const double t2 = VP12 + 0.05*qdd_[0][l];
+        const double VP21 = C2*t1 + S2*t2;
+        const double VP22 = C2*t2 - S2*t1;
+        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd_[0][l];
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6] - base[7]*WP23;
+        const double F22 = -DV233*base[7] + base[6]*WP23;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.05*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
+        const double GAM3 = F33 + base[11]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[12]*qd_[2][l];
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau[3 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void slidercrank_idm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double base[13], double *SLIDERCRANK_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_idm_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, base, tau + (long)k * 3))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_idm(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, base, tau + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         slidercrank_idm(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, base, tau + (long)k * 3);
 }
 
@@ -446,10 +997,81 @@ void slidercrank_idm_standard(const double q[3], const double qd[3], const doubl
     tau[2] = GAM3;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_idm_standard on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_idm_standard_lanes(const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double std[37], double *SLIDERCRANK_RESTRICT tau)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double qd_[3][SLIDERCRANK_LANES];
+    double qdd_[3][SLIDERCRANK_LANES];
+    double tau_[3][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double F33 = std[34]*qdd_[2][l];
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double t1 = -0.05*DV133 + VP11;
+        const double t2 = VP12 + 0.05*qdd_[0][l];
+        const double VP21 = C2*t1 + S2*t2;
+        const double VP22 = C2*t2 - S2*t1;
+        const double No13 = std[6]*VP12 - std[7]*VP11 + std[5]*qdd_[0][l];
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23;
+        const double F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23;
+        const double No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18];
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.05*FDI22 + No13 + No23;
+        const double GAM1 = std[11]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + std[12]*qd_[0][l] + std[10]*qdd_[0][l] + N13;
+        const double GAM2 = std[23]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + std[24]*qd_[1][l] + No23;
+        const double GAM3 = F33 + std[35]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + std[36]*qd_[2][l];
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau[3 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void slidercrank_idm_standard_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double std[37], double *SLIDERCRANK_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_idm_standard_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, std, tau + (long)k * 3))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_idm_standard(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, std, tau + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         slidercrank_idm_standard(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, std, tau + (long)k * 3);
 }
 
@@ -497,10 +1119,86 @@ void slidercrank_idm_wrench(const double q[3], const double qd[3], const double 
     tau[2] = GAM3;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_idm_wrench on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_idm_wrench_lanes(const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[13], double *SLIDERCRANK_RESTRICT tau)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double qd_[3][SLIDERCRANK_LANES];
+    double qdd_[3][SLIDERCRANK_LANES];
+    double fe_[6][SLIDERCRANK_LANES];
+    double tau_[3][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double F33 = base[10]*qdd_[2][l];
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double t1 = -0.05*DV133 + VP11;
+        const double t2 = VP12 + 0.05*qdd_[0][l];
+        const double VP21 = C2*t1 + S2*t2;
+        const double VP22 = C2*t2 - S2*t1;
+        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd_[0][l];
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6] - base[7]*WP23;
+        const double F22 = -DV233*base[7] + base[6]*WP23;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
+        const double E33 = F33 - fe_[1][l];
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.05*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
+        const double GAM3 = E33 + base[11]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[12]*qd_[2][l];
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau[3 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void slidercrank_idm_wrench_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[13], double *SLIDERCRANK_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_idm_wrench_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, base, tau + (long)k * 3))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_idm_wrench(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, fe + (long)i * 6, base, tau + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         slidercrank_idm_wrench(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, base, tau + (long)k * 3);
 }
 
@@ -550,10 +1248,88 @@ void slidercrank_idm_wrench_frame_2(const double q[3], const double qd[3], const
     tau[2] = GAM3;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_idm_wrench_frame_2 on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_idm_wrench_frame_2_lanes(const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[13], double *SLIDERCRANK_RESTRICT tau)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double qd_[3][SLIDERCRANK_LANES];
+    double qdd_[3][SLIDERCRANK_LANES];
+    double fe_[6][SLIDERCRANK_LANES];
+    double tau_[3][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double F33 = base[10]*qdd_[2][l];
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double t1 = -0.05*DV133 + VP11;
+        const double t2 = VP12 + 0.05*qdd_[0][l];
+        const double VP21 = C2*t1 + S2*t2;
+        const double VP22 = C2*t2 - S2*t1;
+        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd_[0][l];
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6] - base[7]*WP23;
+        const double F22 = -DV233*base[7] + base[6]*WP23;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
+        const double E21 = F21 + fe_[0][l];
+        const double E22 = F22 + fe_[1][l];
+        const double N23 = fe_[5][l] + No23;
+        const double FDI22 = C2*E22 + E21*S2;
+        const double N13 = 0.05*FDI22 + N23 + No13;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + N23;
+        const double GAM3 = F33 + base[11]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[12]*qd_[2][l];
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau[3 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_idm_wrench_frame_2 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void slidercrank_idm_wrench_frame_2_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[13], double *SLIDERCRANK_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_idm_wrench_frame_2_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, base, tau + (long)k * 3))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_idm_wrench_frame_2(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, fe + (long)i * 6, base, tau + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         slidercrank_idm_wrench_frame_2(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, fe + (long)k * 6, base, tau + (long)k * 3);
 }
 
@@ -602,10 +1378,57 @@ void slidercrank_inertia(const double q[3], const double base[13], double A[9])
     A[8] = base[10];
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_inertia on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_inertia_lanes(const double *SLIDERCRANK_RESTRICT q, const double base[13], double *SLIDERCRANK_RESTRICT A)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double A_[9][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double AS2X = C2*base[6] - base[7]*S2;
+        const double JC1ZZ = 0.1*AS2X + base[5] + base[0];
+        const double AN21Z = 0.05*AS2X + base[5];
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = AN21Z;
+        A_[2][l] = 0;
+        A_[3][l] = AN21Z;
+        A_[4][l] = base[5];
+        A_[5][l] = 0;
+        A_[6][l] = 0;
+        A_[7][l] = 0;
+        A_[8][l] = base[10];
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 9; ++j)
+            A[9 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void slidercrank_inertia_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double base[13], double *SLIDERCRANK_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_inertia_lanes(q + (long)k * 3, base, A + (long)k * 9))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_inertia(q + (long)i * 3, base, A + (long)i * 9);
+#endif
+    for (; k < count; ++k)
         slidercrank_inertia(q + (long)k * 3, base, A + (long)k * 9);
 }
 
@@ -639,10 +1462,60 @@ void slidercrank_gravity(const double q[3], const double base[13], double Q[3])
     Q[2] = 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_gravity on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_gravity_lanes(const double *SLIDERCRANK_RESTRICT q, const double base[13], double *SLIDERCRANK_RESTRICT Q)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double Q_[3][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double VP21 = C2*VP11 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*VP11;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double No23 = base[6]*VP22 - base[7]*VP21;
+        const double N13 = No13 + No23;
+        Q_[0][l] = N13;
+        Q_[1][l] = No23;
+        Q_[2][l] = 0;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            Q[3 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void slidercrank_gravity_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double base[13], double *SLIDERCRANK_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_gravity_lanes(q + (long)k * 3, base, Q + (long)k * 3))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_gravity(q + (long)i * 3, base, Q + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         slidercrank_gravity(q + (long)k * 3, base, Q + (long)k * 3);
 }
 
@@ -677,10 +1550,65 @@ void slidercrank_coriolis(const double q[3], const double qd[3], const double ba
     C[8] = 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_coriolis on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_coriolis_lanes(const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[13], double *SLIDERCRANK_RESTRICT C)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double qd_[3][SLIDERCRANK_LANES];
+    double C_[9][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double AS2Y = C2*base[7] + base[6]*S2;
+        const double JC1XY = -0.05*AS2Y;
+        const double dJC1YY_2 = -0.1*AS2Y;
+        const double t1 = (0.5)*dJC1YY_2;
+        const double CC11 = qd_[1][l]*t1;
+        const double t2 = qd_[0][l]*t1;
+        const double CC12 = JC1XY*qd_[1][l] + t2;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = 0;
+        C_[3][l] = -t2;
+        C_[4][l] = 0;
+        C_[5][l] = 0;
+        C_[6][l] = 0;
+        C_[7][l] = 0;
+        C_[8][l] = 0;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 9; ++j)
+            C[9 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void slidercrank_coriolis_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[13], double *SLIDERCRANK_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_coriolis_lanes(q + (long)k * 3, qd + (long)k * 3, base, C + (long)k * 9))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_coriolis(q + (long)i * 3, qd + (long)i * 3, base, C + (long)i * 9);
+#endif
+    for (; k < count; ++k)
         slidercrank_coriolis(q + (long)k * 3, qd + (long)k * 3, base, C + (long)k * 9);
 }
 
@@ -724,10 +1652,74 @@ void slidercrank_h(const double q[3], const double qd[3], const double base[13],
     H[2] = GAM3;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_h on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_h_lanes(const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[13], double *SLIDERCRANK_RESTRICT H)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double qd_[3][SLIDERCRANK_LANES];
+    double H_[3][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double GAM3 = base[11]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[12]*qd_[2][l];
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double t1 = -0.05*DV133 + VP11;
+        const double VP21 = C2*t1 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*t1;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6];
+        const double F22 = -DV233*base[7];
+        const double No23 = base[6]*VP22 - base[7]*VP21;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.05*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
+        H_[0][l] = GAM1;
+        H_[1][l] = GAM2;
+        H_[2][l] = GAM3;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            H[3 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void slidercrank_h_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[13], double *SLIDERCRANK_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_h_lanes(q + (long)k * 3, qd + (long)k * 3, base, H + (long)k * 3))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_h(q + (long)i * 3, qd + (long)i * 3, base, H + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         slidercrank_h(q + (long)k * 3, qd + (long)k * 3, base, H + (long)k * 3);
 }
 
@@ -789,11 +1781,95 @@ int slidercrank_ddm(const double q[3], const double qd[3], const double tau[3], 
     return 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_ddm on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_ddm_lanes(const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT tau, const double base[13], double *SLIDERCRANK_RESTRICT qdd)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double qd_[3][SLIDERCRANK_LANES];
+    double tau_[3][SLIDERCRANK_LANES];
+    double qdd_[3][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            tau_[j][l] = tau[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double GAM3 = base[11]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[12]*qd_[2][l];
+        const double DI3 = 1.0/base[10];
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double t1 = -0.05*DV133 + VP11;
+        const double VP21 = C2*t1 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*t1;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double DV233 = W23*W23;
+        const double F21 = -DV233*base[6];
+        const double F22 = -DV233*base[7];
+        const double No23 = base[6]*VP22 - base[7]*VP21;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.05*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
+        const double AS2X = C2*base[6] - base[7]*S2;
+        const double JC1ZZ = 0.1*AS2X + base[5] + base[0];
+        bad_ |= !(fabs(JC1ZZ) > SLIDERCRANK_SINGULAR_EPS);
+        const double AN21Z = 0.05*AS2X + base[5];
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = AN21Z*DI1;
+        const double DL2 = -JC1ZZ*L21*L21 + base[5];
+        bad_ |= !(fabs(DL2) > SLIDERCRANK_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double R1 = -GAM1 + tau_[0][l];
+        const double R2 = -GAM2 + tau_[1][l];
+        const double R3 = -GAM3 + tau_[2][l];
+        const double Y2 = -L21*R1 + R2;
+        const double QDD3 = DI3*R3;
+        const double QDD2 = DI2*Y2;
+        const double QDD1 = DI1*R1 - L21*QDD2;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd[3 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int slidercrank_ddm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT tau, const double base[13], double *SLIDERCRANK_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_ddm_lanes(q + (long)k * 3, qd + (long)k * 3, tau + (long)k * 3, base, qdd + (long)k * 3))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                singular += slidercrank_ddm(q + (long)i * 3, qd + (long)i * 3, tau + (long)i * 3, base, qdd + (long)i * 3);
+#endif
+    for (; k < count; ++k)
         singular += slidercrank_ddm(q + (long)k * 3, qd + (long)k * 3, tau + (long)k * 3, base, qdd + (long)k * 3);
     return singular;
 }
@@ -874,10 +1950,114 @@ void slidercrank_regressor(const double q[3], const double qd[3], const double q
     Phi[38] = qd[2];
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_regressor on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_regressor_lanes(const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, double *SLIDERCRANK_RESTRICT Phi)
+{
+    double q_[3][SLIDERCRANK_LANES];
+    double qd_[3][SLIDERCRANK_LANES];
+    double qdd_[3][SLIDERCRANK_LANES];
+    double Phi_[39][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            q_[j][l] = q[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qd_[j][l] = qd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            qdd_[j][l] = qdd[3 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double W23 = qd_[0][l] + qd_[1][l];
+        const double WP23 = qdd_[0][l] + qdd_[1][l];
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double dGAM1_FS1 = (((qd_[0][l]) > 0) - ((qd_[0][l]) < 0));
+        const double dGAM2_FS2 = (((qd_[1][l]) > 0) - ((qd_[1][l]) < 0));
+        const double dGAM3_FS3 = (((qd_[2][l]) > 0) - ((qd_[2][l]) < 0));
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double t2 = -0.05*DV133 + VP11;
+        const double t3 = VP12 + 0.05*qdd_[0][l];
+        const double VP21 = C2*t2 + S2*t3;
+        const double VP22 = C2*t3 - S2*t2;
+        const double DV233 = W23*W23;
+        const double dFDI21_MX2 = -C2*DV233 - S2*WP23;
+        const double dFDI21_MY2 = -C2*WP23 + DV233*S2;
+        const double dN13_MX2 = VP22 - 0.05*dFDI21_MY2;
+        const double dN13_MY2 = -VP21 + 0.05*dFDI21_MX2;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = VP12;
+        Phi_[2][l] = -VP11;
+        Phi_[3][l] = dGAM1_FS1;
+        Phi_[4][l] = qd_[0][l];
+        Phi_[5][l] = WP23;
+        Phi_[6][l] = dN13_MX2;
+        Phi_[7][l] = dN13_MY2;
+        Phi_[8][l] = 0;
+        Phi_[9][l] = 0;
+        Phi_[10][l] = 0;
+        Phi_[11][l] = 0;
+        Phi_[12][l] = 0;
+        Phi_[13][l] = 0;
+        Phi_[14][l] = 0;
+        Phi_[15][l] = 0;
+        Phi_[16][l] = 0;
+        Phi_[17][l] = 0;
+        Phi_[18][l] = WP23;
+        Phi_[19][l] = VP22;
+        Phi_[20][l] = -VP21;
+        Phi_[21][l] = dGAM2_FS2;
+        Phi_[22][l] = qd_[1][l];
+        Phi_[23][l] = 0;
+        Phi_[24][l] = 0;
+        Phi_[25][l] = 0;
+        Phi_[26][l] = 0;
+        Phi_[27][l] = 0;
+        Phi_[28][l] = 0;
+        Phi_[29][l] = 0;
+        Phi_[30][l] = 0;
+        Phi_[31][l] = 0;
+        Phi_[32][l] = 0;
+        Phi_[33][l] = 0;
+        Phi_[34][l] = 0;
+        Phi_[35][l] = 0;
+        Phi_[36][l] = qdd_[2][l];
+        Phi_[37][l] = dGAM3_FS3;
+        Phi_[38][l] = qd_[2][l];
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 39; ++j)
+            Phi[39 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void slidercrank_regressor_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, double *SLIDERCRANK_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_regressor_lanes(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, Phi + (long)k * 39))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_regressor(q + (long)i * 3, qd + (long)i * 3, qdd + (long)i * 3, Phi + (long)i * 39);
+#endif
+    for (; k < count; ++k)
         slidercrank_regressor(q + (long)k * 3, qd + (long)k * 3, qdd + (long)k * 3, Phi + (long)k * 39);
 }
 
@@ -912,8 +2092,16 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t7 = 1.0/JN121;
     const double Q2_1 = -EN12*t7 + qp0[0];
     const double Q3_1 = qp0[1] - t7*(-EN11*JN121 - EN12*t6);
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double SQ2_1 = slidercrank_sin1(Q2_1);
+    #else
     const double SQ2_1 = sin(Q2_1);
+    #endif
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double CQ2_1 = slidercrank_cos1(Q2_1);
+    #else
     const double CQ2_1 = cos(Q2_1);
+    #endif
     const double t8 = SQ2_1*t1;
     const double EN21 = 0.2*C1*CQ2_1 - Q3_1 - t3 - t8;
     const double t9 = CQ2_1*t1 + SQ2_1*t5;
@@ -923,8 +2111,16 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t10 = 1.0/JN221;
     const double Q2_2 = -EN22*t10 + Q2_1;
     const double Q3_2 = Q3_1 - t10*(-EN21*JN221 - EN22*t9);
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double SQ2_2 = slidercrank_sin1(Q2_2);
+    #else
     const double SQ2_2 = sin(Q2_2);
+    #endif
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double CQ2_2 = slidercrank_cos1(Q2_2);
+    #else
     const double CQ2_2 = cos(Q2_2);
+    #endif
     const double t11 = SQ2_2*t1;
     const double EN31 = 0.2*C1*CQ2_2 - Q3_2 - t11 - t3;
     const double t12 = CQ2_2*t1 + SQ2_2*t5;
@@ -934,8 +2130,16 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t13 = 1.0/JN321;
     const double Q2_3 = -EN32*t13 + Q2_2;
     const double Q3_3 = Q3_2 - t13*(-EN31*JN321 - EN32*t12);
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double SQ2_3 = slidercrank_sin1(Q2_3);
+    #else
     const double SQ2_3 = sin(Q2_3);
+    #endif
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double CQ2_3 = slidercrank_cos1(Q2_3);
+    #else
     const double CQ2_3 = cos(Q2_3);
+    #endif
     const double t14 = SQ2_3*t1;
     const double EN41 = 0.2*C1*CQ2_3 - Q3_3 - t14 - t3;
     const double t15 = CQ2_3*t1 + SQ2_3*t5;
@@ -945,8 +2149,16 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t16 = 1.0/JN421;
     const double Q2_4 = -EN42*t16 + Q2_3;
     const double Q3_4 = Q3_3 - t16*(-EN41*JN421 - EN42*t15);
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double SQ2_4 = slidercrank_sin1(Q2_4);
+    #else
     const double SQ2_4 = sin(Q2_4);
+    #endif
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double CQ2_4 = slidercrank_cos1(Q2_4);
+    #else
     const double CQ2_4 = cos(Q2_4);
+    #endif
     const double t17 = SQ2_4*t1;
     const double EN51 = 0.2*C1*CQ2_4 - Q3_4 - t17 - t3;
     const double t18 = CQ2_4*t1 + SQ2_4*t5;
@@ -956,8 +2168,16 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t19 = 1.0/JN521;
     const double Q2_5 = -EN52*t19 + Q2_4;
     const double Q3_5 = Q3_4 - t19*(-EN51*JN521 - EN52*t18);
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double SQ2_5 = slidercrank_sin1(Q2_5);
+    #else
     const double SQ2_5 = sin(Q2_5);
+    #endif
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double CQ2_5 = slidercrank_cos1(Q2_5);
+    #else
     const double CQ2_5 = cos(Q2_5);
+    #endif
     const double t20 = SQ2_5*t1;
     const double EN61 = 0.2*C1*CQ2_5 - Q3_5 - t20 - t3;
     const double t21 = CQ2_5*t1 + SQ2_5*t5;
@@ -967,8 +2187,16 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     const double t22 = 1.0/JN621;
     const double Q2_6 = -EN62*t22 + Q2_5;
     const double Q3_6 = Q3_5 - t22*(-EN61*JN621 - EN62*t21);
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double SQ2_6 = slidercrank_sin1(Q2_6);
+    #else
     const double SQ2_6 = sin(Q2_6);
+    #endif
+    #if SLIDERCRANK_VECTOR_TRIG
+    const double CQ2_6 = slidercrank_cos1(Q2_6);
+    #else
     const double CQ2_6 = cos(Q2_6);
+    #endif
     const double NEWTON_OK = fmax(0, -9.999999999999998e+19*(CQ2_6*t1 + SQ2_6*t5 + t4)*(CQ2_6*t1 + SQ2_6*t5 + t4) - 9.999999999999998e+19*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3)*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3) + 1);
     if (!(fabs(NEWTON_OK) > SLIDERCRANK_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qp[k] = 0; return 1; }
     qp[0] = Q2_6;
@@ -976,11 +2204,146 @@ int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2])
     return 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_passive on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_passive_lanes(const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp0, double *SLIDERCRANK_RESTRICT qp)
+{
+    double qa_[1][SLIDERCRANK_LANES];
+    double qp0_[2][SLIDERCRANK_LANES];
+    double qp_[2][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp0_[j][l] = qp0[2 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = qp0_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double SQS2 = TR0_.s;
+        const double TRA1_ = qa_[0][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S1 = TR1_.s;
+        const double CQS2 = TR0_.c;
+        const double C1 = TR1_.c;
+        const double t1 = 0.2*S1;
+        const double t2 = SQS2*t1;
+        const double t3 = 0.25 - 0.05*C1;
+        const double EN11 = 0.2*C1*CQS2 - qp0_[1][l] - t2 - t3;
+        const double t4 = 0.05*S1;
+        const double t5 = 0.2*C1;
+        const double t6 = CQS2*t1 + SQS2*t5;
+        const double EN12 = t4 + t6;
+        const double JN121 = CQS2*t5 - t2;
+        bad_ |= !(fabs(JN121) > SLIDERCRANK_SINGULAR_EPS);
+        const double t7 = 1.0/JN121;
+        const double Q2_1 = -EN12*t7 + qp0_[0][l];
+        const double Q3_1 = qp0_[1][l] - t7*(-EN11*JN121 - EN12*t6);
+        const double TRA2_ = Q2_1;
+        const slidercrank_sc TR2_ = slidercrank_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double SQ2_1 = TR2_.s;
+        const double CQ2_1 = TR2_.c;
+        const double t8 = SQ2_1*t1;
+        const double EN21 = 0.2*C1*CQ2_1 - Q3_1 - t3 - t8;
+        const double t9 = CQ2_1*t1 + SQ2_1*t5;
+        const double EN22 = t4 + t9;
+        const double JN221 = CQ2_1*t5 - t8;
+        bad_ |= !(fabs(JN221) > SLIDERCRANK_SINGULAR_EPS);
+        const double t10 = 1.0/JN221;
+        const double Q2_2 = -EN22*t10 + Q2_1;
+        const double Q3_2 = Q3_1 - t10*(-EN21*JN221 - EN22*t9);
+        const double TRA3_ = Q2_2;
+        const slidercrank_sc TR3_ = slidercrank_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double SQ2_2 = TR3_.s;
+        const double CQ2_2 = TR3_.c;
+        const double t11 = SQ2_2*t1;
+        const double EN31 = 0.2*C1*CQ2_2 - Q3_2 - t11 - t3;
+        const double t12 = CQ2_2*t1 + SQ2_2*t5;
+        const double EN32 = t12 + t4;
+        const double JN321 = CQ2_2*t5 - t11;
+        bad_ |= !(fabs(JN321) > SLIDERCRANK_SINGULAR_EPS);
+        const double t13 = 1.0/JN321;
+        const double Q2_3 = -EN32*t13 + Q2_2;
+        const double Q3_3 = Q3_2 - t13*(-EN31*JN321 - EN32*t12);
+        const double TRA4_ = Q2_3;
+        const slidercrank_sc TR4_ = slidercrank_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double SQ2_3 = TR4_.s;
+        const double CQ2_3 = TR4_.c;
+        const double t14 = SQ2_3*t1;
+        const double EN41 = 0.2*C1*CQ2_3 - Q3_3 - t14 - t3;
+        const double t15 = CQ2_3*t1 + SQ2_3*t5;
+        const double EN42 = t15 + t4;
+        const double JN421 = CQ2_3*t5 - t14;
+        bad_ |= !(fabs(JN421) > SLIDERCRANK_SINGULAR_EPS);
+        const double t16 = 1.0/JN421;
+        const double Q2_4 = -EN42*t16 + Q2_3;
+        const double Q3_4 = Q3_3 - t16*(-EN41*JN421 - EN42*t15);
+        const double TRA5_ = Q2_4;
+        const slidercrank_sc TR5_ = slidercrank_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double SQ2_4 = TR5_.s;
+        const double CQ2_4 = TR5_.c;
+        const double t17 = SQ2_4*t1;
+        const double EN51 = 0.2*C1*CQ2_4 - Q3_4 - t17 - t3;
+        const double t18 = CQ2_4*t1 + SQ2_4*t5;
+        const double EN52 = t18 + t4;
+        const double JN521 = CQ2_4*t5 - t17;
+        bad_ |= !(fabs(JN521) > SLIDERCRANK_SINGULAR_EPS);
+        const double t19 = 1.0/JN521;
+        const double Q2_5 = -EN52*t19 + Q2_4;
+        const double Q3_5 = Q3_4 - t19*(-EN51*JN521 - EN52*t18);
+        const double TRA6_ = Q2_5;
+        const slidercrank_sc TR6_ = slidercrank_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double SQ2_5 = TR6_.s;
+        const double CQ2_5 = TR6_.c;
+        const double t20 = SQ2_5*t1;
+        const double EN61 = 0.2*C1*CQ2_5 - Q3_5 - t20 - t3;
+        const double t21 = CQ2_5*t1 + SQ2_5*t5;
+        const double EN62 = t21 + t4;
+        const double JN621 = CQ2_5*t5 - t20;
+        bad_ |= !(fabs(JN621) > SLIDERCRANK_SINGULAR_EPS);
+        const double t22 = 1.0/JN621;
+        const double Q2_6 = -EN62*t22 + Q2_5;
+        const double Q3_6 = Q3_5 - t22*(-EN61*JN621 - EN62*t21);
+        const double TRA7_ = Q2_6;
+        const slidercrank_sc TR7_ = slidercrank_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double SQ2_6 = TR7_.s;
+        const double CQ2_6 = TR7_.c;
+        const double NEWTON_OK = fmax(0, -9.999999999999998e+19*(CQ2_6*t1 + SQ2_6*t5 + t4)*(CQ2_6*t1 + SQ2_6*t5 + t4) - 9.999999999999998e+19*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3)*(0.2*C1*CQ2_6 - Q3_6 - SQ2_6*t1 - t3) + 1);
+        bad_ |= !(fabs(NEWTON_OK) > SLIDERCRANK_SINGULAR_EPS);
+        qp_[0][l] = Q2_6;
+        qp_[1][l] = Q3_6;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp[2 * l + j] = qp_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_passive on count states, one after the other (row k of qa, qp0 and of the outputs at k times their size). */
 int slidercrank_passive_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp0, double *SLIDERCRANK_RESTRICT qp)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_passive_lanes(qa + (long)k * 1, qp0 + (long)k * 2, qp + (long)k * 2))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                singular += slidercrank_passive(qa + (long)i * 1, qp0 + (long)i * 2, qp + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         singular += slidercrank_passive(qa + (long)k * 1, qp0 + (long)k * 2, qp + (long)k * 2);
     return singular;
 }
@@ -1021,11 +2384,69 @@ int slidercrank_loop_jacobian(const double qa[1], const double qp[2], double W[2
     return 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_loop_jacobian on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_loop_jacobian_lanes(const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, double *SLIDERCRANK_RESTRICT W)
+{
+    double qa_[1][SLIDERCRANK_LANES];
+    double qp_[2][SLIDERCRANK_LANES];
+    double W_[2][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp_[j][l] = qp[2 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double TRA1_ = qp_[0][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C1 = TR0_.c;
+        const double C2 = TR1_.c;
+        const double t1 = 0.2*C1;
+        const double t2 = 0.2*S1;
+        const double t3 = C2*t2 + S2*t1;
+        const double JL111 = -0.05*S1 - t3;
+        const double t4 = C2*t1 - S2*t2;
+        const double JL121 = 0.05*C1 + t4;
+        const double JL122 = t4;
+        bad_ |= !(fabs(JL122) > SLIDERCRANK_SINGULAR_EPS);
+        const double IJ1 = 1.0/JL122;
+        const double MI121 = -IJ1*JL122;
+        const double MI122 = -IJ1*t3;
+        const double W21 = -IJ1*JL121;
+        const double W31 = -JL111*MI121 - JL121*MI122;
+        W_[0][l] = W21;
+        W_[1][l] = W31;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            W[2 * l + j] = W_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_loop_jacobian on count states, one after the other (row k of qa, qp and of the outputs at k times their size). */
 int slidercrank_loop_jacobian_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, double *SLIDERCRANK_RESTRICT W)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_loop_jacobian_lanes(qa + (long)k * 1, qp + (long)k * 2, W + (long)k * 2))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                singular += slidercrank_loop_jacobian(qa + (long)i * 1, qp + (long)i * 2, W + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         singular += slidercrank_loop_jacobian(qa + (long)k * 1, qp + (long)k * 2, W + (long)k * 2);
     return singular;
 }
@@ -1077,11 +2498,92 @@ int slidercrank_loop_rates(const double qa[1], const double qp[2], const double 
     return 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_loop_rates on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_loop_rates_lanes(const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, double *SLIDERCRANK_RESTRICT qdp, double *SLIDERCRANK_RESTRICT qddp)
+{
+    double qa_[1][SLIDERCRANK_LANES];
+    double qp_[2][SLIDERCRANK_LANES];
+    double qda_[1][SLIDERCRANK_LANES];
+    double qdda_[1][SLIDERCRANK_LANES];
+    double qdp_[2][SLIDERCRANK_LANES];
+    double qddp_[2][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp_[j][l] = qp[2 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qda_[j][l] = qda[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qdda_[j][l] = qdda[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double TRA1_ = qp_[0][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C1 = TR0_.c;
+        const double C2 = TR1_.c;
+        const double t1 = 0.2*C1;
+        const double t2 = 0.2*S1;
+        const double t3 = C2*t2 + S2*t1;
+        const double t4 = -0.05*S1 - t3;
+        const double t6 = C2*t1 - S2*t2;
+        const double t7 = 0.05*C1 + t6;
+        const double JL122 = t6;
+        bad_ |= !(fabs(JL122) > SLIDERCRANK_SINGULAR_EPS);
+        const double IJ1 = 1.0/JL122;
+        const double MI121 = -IJ1*JL122;
+        const double MI122 = -IJ1*t3;
+        const double W21 = -IJ1*t7;
+        const double W31 = -MI121*t4 - MI122*t7;
+        const double qd2 = W21*qda_[0][l];
+        const double qd3 = W31*qda_[0][l];
+        const double t11 = qda_[0][l] + qd2;
+        const double GL11 = qda_[0][l]*(-qda_[0][l]*t7 - qd2*t6) - qd2*t11*t6;
+        const double GL12 = qda_[0][l]*(qda_[0][l]*t4 - qd2*t3) - qd2*t11*t3;
+        const double WD2 = -GL12*IJ1;
+        const double WD3 = -GL11*MI121 - GL12*MI122;
+        const double qdd2 = W21*qdda_[0][l] + WD2;
+        const double qdd3 = W31*qdda_[0][l] + WD3;
+        qdp_[0][l] = qd2;
+        qdp_[1][l] = qd3;
+        qddp_[0][l] = qdd2;
+        qddp_[1][l] = qdd3;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qdp[2 * l + j] = qdp_[j][l];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qddp[2 * l + j] = qddp_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_loop_rates on count states, one after the other (row k of qa, qda, qdda, qp and of the outputs at k times their size). */
 int slidercrank_loop_rates_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, double *SLIDERCRANK_RESTRICT qdp, double *SLIDERCRANK_RESTRICT qddp)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_loop_rates_lanes(qa + (long)k * 1, qp + (long)k * 2, qda + (long)k * 1, qdda + (long)k * 1, qdp + (long)k * 2, qddp + (long)k * 2))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                singular += slidercrank_loop_rates(qa + (long)i * 1, qp + (long)i * 2, qda + (long)i * 1, qdda + (long)i * 1, qdp + (long)i * 2, qddp + (long)i * 2);
+#endif
+    for (; k < count; ++k)
         singular += slidercrank_loop_rates(qa + (long)k * 1, qp + (long)k * 2, qda + (long)k * 1, qdda + (long)k * 1, qdp + (long)k * 2, qddp + (long)k * 2);
     return singular;
 }
@@ -1109,10 +2611,58 @@ void slidercrank_dgm_closed(const double qa[1], const double qp[2], double T[16]
     T[15] = 1;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_dgm_closed on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_dgm_closed_lanes(const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, double *SLIDERCRANK_RESTRICT T)
+{
+    (void)qa;
+    double qp_[2][SLIDERCRANK_LANES];
+    double T_[16][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp_[j][l] = qp[2 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double Px04 = qp_[1][l] + 0.25;
+        T_[0][l] = 0;
+        T_[1][l] = -1;
+        T_[2][l] = 0;
+        T_[3][l] = Px04;
+        T_[4][l] = 1;
+        T_[5][l] = 0;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_dgm_closed on count states, one after the other (row k of qa, qp and of the outputs at k times their size). */
 void slidercrank_dgm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, double *SLIDERCRANK_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_dgm_closed_lanes(qa + (long)k * 1, qp + (long)k * 2, T + (long)k * 16))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_dgm_closed(qa + (long)i * 1, qp + (long)i * 2, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         slidercrank_dgm_closed(qa + (long)k * 1, qp + (long)k * 2, T + (long)k * 16);
 }
 
@@ -1179,11 +2729,104 @@ int slidercrank_idm_closed(const double qa[1], const double qp[2], const double 
     return 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_idm_closed on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_idm_closed_lanes(const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, const double base[13], double *SLIDERCRANK_RESTRICT tau)
+{
+    double qa_[1][SLIDERCRANK_LANES];
+    double qp_[2][SLIDERCRANK_LANES];
+    double qda_[1][SLIDERCRANK_LANES];
+    double qdda_[1][SLIDERCRANK_LANES];
+    double tau_[1][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp_[j][l] = qp[2 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qda_[j][l] = qda[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qdda_[j][l] = qdda[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double TRA1_ = qp_[0][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C1 = TR0_.c;
+        const double C2 = TR1_.c;
+        const double DV133 = qda_[0][l]*qda_[0][l];
+        const double t1 = 0.2*C1;
+        const double t2 = 0.2*S1;
+        const double t3 = C2*t2 + S2*t1;
+        const double t4 = -0.05*S1 - t3;
+        const double t6 = C2*t1 - S2*t2;
+        const double t7 = 0.05*C1 + t6;
+        const double JL122 = t6;
+        bad_ |= !(fabs(JL122) > SLIDERCRANK_SINGULAR_EPS);
+        const double IJ1 = 1.0/JL122;
+        const double MI121 = -IJ1*JL122;
+        const double MI122 = -IJ1*t3;
+        const double W21 = -IJ1*t7;
+        const double W31 = -MI121*t4 - MI122*t7;
+        const double qd2 = W21*qda_[0][l];
+        const double qd3 = W31*qda_[0][l];
+        const double t13 = qda_[0][l] + qd2;
+        const double GL11 = qda_[0][l]*(-qda_[0][l]*t7 - qd2*t6) - qd2*t13*t6;
+        const double GL12 = qda_[0][l]*(qda_[0][l]*t4 - qd2*t3) - qd2*t13*t3;
+        const double WD2 = -GL12*IJ1;
+        const double WD3 = -GL11*MI121 - GL12*MI122;
+        const double qdd2 = W21*qdda_[0][l] + WD2;
+        const double qdd3 = W31*qdda_[0][l] + WD3;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double WP23 = qdda_[0][l] + qdd2;
+        const double t11 = -0.05*DV133 + VP11;
+        const double t12 = VP12 + 0.05*qdda_[0][l];
+        const double VP21 = C2*t11 + S2*t12;
+        const double VP22 = C2*t12 - S2*t11;
+        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdda_[0][l];
+        const double DV233 = t13*t13;
+        const double F21 = -DV233*base[6] - base[7]*WP23;
+        const double F22 = -DV233*base[7] + base[6]*WP23;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
+        const double F33 = base[10]*qdd3;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.05*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qda_[0][l]) > 0) - ((qda_[0][l]) < 0)) + base[4]*qda_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
+        const double GAM3 = F33 + base[11]*(((qd3) > 0) - ((qd3) < 0)) + base[12]*qd3;
+        tau_[0][l] = GAM1 + GAM2*W21 + GAM3*W31;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            tau[1 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_idm_closed on count states, one after the other (row k of qa, qda, qdda, qp and of the outputs at k times their size). */
 int slidercrank_idm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, const double base[13], double *SLIDERCRANK_RESTRICT tau)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_idm_closed_lanes(qa + (long)k * 1, qp + (long)k * 2, qda + (long)k * 1, qdda + (long)k * 1, base, tau + (long)k * 1))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                singular += slidercrank_idm_closed(qa + (long)i * 1, qp + (long)i * 2, qda + (long)i * 1, qdda + (long)i * 1, base, tau + (long)i * 1);
+#endif
+    for (; k < count; ++k)
         singular += slidercrank_idm_closed(qa + (long)k * 1, qp + (long)k * 2, qda + (long)k * 1, qdda + (long)k * 1, base, tau + (long)k * 1);
     return singular;
 }
@@ -1230,11 +2873,75 @@ int slidercrank_inertia_closed(const double qa[1], const double qp[2], const dou
     return 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_inertia_closed on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_inertia_closed_lanes(const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[13], double *SLIDERCRANK_RESTRICT A)
+{
+    double qa_[1][SLIDERCRANK_LANES];
+    double qp_[2][SLIDERCRANK_LANES];
+    double A_[1][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp_[j][l] = qp[2 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double TRA1_ = qp_[0][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C1 = TR0_.c;
+        const double C2 = TR1_.c;
+        const double t1 = 0.2*C1;
+        const double t2 = 0.2*S1;
+        const double t3 = C2*t2 + S2*t1;
+        const double JL111 = -0.05*S1 - t3;
+        const double t4 = C2*t1 - S2*t2;
+        const double JL121 = 0.05*C1 + t4;
+        const double JL122 = t4;
+        bad_ |= !(fabs(JL122) > SLIDERCRANK_SINGULAR_EPS);
+        const double IJ1 = 1.0/JL122;
+        const double MI121 = -IJ1*JL122;
+        const double MI122 = -IJ1*t3;
+        const double W21 = -IJ1*JL121;
+        const double W31 = -JL111*MI121 - JL121*MI122;
+        const double AS2X = C2*base[6] - base[7]*S2;
+        const double JC1ZZ = 0.1*AS2X + base[5] + base[0];
+        const double AN21Z = 0.05*AS2X + base[5];
+        const double AG11 = AN21Z*W21 + JC1ZZ;
+        const double AG21 = AN21Z + W21*base[5];
+        const double AG31 = base[10]*W31;
+        const double AA11 = AG11 + AG21*W21 + AG31*W31;
+        A_[0][l] = AA11;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            A[1 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_inertia_closed on count states, one after the other (row k of qa, qp and of the outputs at k times their size). */
 int slidercrank_inertia_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[13], double *SLIDERCRANK_RESTRICT A)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_inertia_closed_lanes(qa + (long)k * 1, qp + (long)k * 2, base, A + (long)k * 1))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                singular += slidercrank_inertia_closed(qa + (long)i * 1, qp + (long)i * 2, base, A + (long)i * 1);
+#endif
+    for (; k < count; ++k)
         singular += slidercrank_inertia_closed(qa + (long)k * 1, qp + (long)k * 2, base, A + (long)k * 1);
     return singular;
 }
@@ -1275,11 +2982,69 @@ int slidercrank_gravity_closed(const double qa[1], const double qp[2], const dou
     return 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_gravity_closed on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_gravity_closed_lanes(const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[13], double *SLIDERCRANK_RESTRICT Q)
+{
+    double qa_[1][SLIDERCRANK_LANES];
+    double qp_[2][SLIDERCRANK_LANES];
+    double Q_[1][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp_[j][l] = qp[2 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double TRA1_ = qp_[0][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C1 = TR0_.c;
+        const double C2 = TR1_.c;
+        const double t2 = C1*C2 - S1*S2;
+        const double t1 = 0.2*t2;
+        const double JL121 = 0.05*C1 + t1;
+        const double JL122 = t1;
+        bad_ |= !(fabs(JL122) > SLIDERCRANK_SINGULAR_EPS);
+        const double IJ1 = 1.0/JL122;
+        const double W21 = -IJ1*JL121;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double VP21 = C2*VP11 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*VP11;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double No23 = base[6]*VP22 - base[7]*VP21;
+        const double N13 = No13 + No23;
+        Q_[0][l] = N13 + No23*W21;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            Q[1 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_gravity_closed on count states, one after the other (row k of qa, qp and of the outputs at k times their size). */
 int slidercrank_gravity_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[13], double *SLIDERCRANK_RESTRICT Q)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_gravity_closed_lanes(qa + (long)k * 1, qp + (long)k * 2, base, Q + (long)k * 1))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                singular += slidercrank_gravity_closed(qa + (long)i * 1, qp + (long)i * 2, base, Q + (long)i * 1);
+#endif
+    for (; k < count; ++k)
         singular += slidercrank_gravity_closed(qa + (long)k * 1, qp + (long)k * 2, base, Q + (long)k * 1);
     return singular;
 }
@@ -1354,11 +3119,111 @@ int slidercrank_ddm_closed(const double qa[1], const double qp[2], const double 
     return 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_ddm_closed on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_ddm_closed_lanes(const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT tau, const double base[13], double *SLIDERCRANK_RESTRICT qdda)
+{
+    double qa_[1][SLIDERCRANK_LANES];
+    double qp_[2][SLIDERCRANK_LANES];
+    double qda_[1][SLIDERCRANK_LANES];
+    double tau_[1][SLIDERCRANK_LANES];
+    double qdda_[1][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp_[j][l] = qp[2 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qda_[j][l] = qda[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            tau_[j][l] = tau[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double TRA1_ = qp_[0][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C1 = TR0_.c;
+        const double C2 = TR1_.c;
+        const double DV133 = qda_[0][l]*qda_[0][l];
+        const double t1 = 0.2*C1;
+        const double t2 = 0.2*S1;
+        const double t3 = C2*t2 + S2*t1;
+        const double t4 = -0.05*S1 - t3;
+        const double t6 = C2*t1 - S2*t2;
+        const double t7 = 0.05*C1 + t6;
+        const double JL122 = t6;
+        bad_ |= !(fabs(JL122) > SLIDERCRANK_SINGULAR_EPS);
+        const double IJ1 = 1.0/JL122;
+        const double MI121 = -IJ1*JL122;
+        const double MI122 = -IJ1*t3;
+        const double W21 = -IJ1*t7;
+        const double W31 = -MI121*t4 - MI122*t7;
+        const double qd2 = W21*qda_[0][l];
+        const double qd3 = W31*qda_[0][l];
+        const double t12 = qda_[0][l] + qd2;
+        const double GL11 = qda_[0][l]*(-qda_[0][l]*t7 - qd2*t6) - qd2*t12*t6;
+        const double GL12 = qda_[0][l]*(qda_[0][l]*t4 - qd2*t3) - qd2*t12*t3;
+        const double WD2 = -GL12*IJ1;
+        const double WD3 = -GL11*MI121 - GL12*MI122;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double t11 = -0.05*DV133 + VP11;
+        const double VP21 = C2*t11 + S2*VP12;
+        const double VP22 = C2*VP12 - S2*t11;
+        const double No13 = base[1]*VP12 - base[2]*VP11;
+        const double DV233 = t12*t12;
+        const double F21 = -DV233*base[6] - base[7]*WD2;
+        const double F22 = -DV233*base[7] + base[6]*WD2;
+        const double No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5];
+        const double F33 = base[10]*WD3;
+        const double FDI22 = C2*F22 + F21*S2;
+        const double N13 = 0.05*FDI22 + No13 + No23;
+        const double GAM1 = base[3]*(((qda_[0][l]) > 0) - ((qda_[0][l]) < 0)) + base[4]*qda_[0][l] + N13;
+        const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
+        const double GAM3 = F33 + base[11]*(((qd3) > 0) - ((qd3) < 0)) + base[12]*qd3;
+        const double AS2X = C2*base[6] - base[7]*S2;
+        const double JC1ZZ = 0.1*AS2X + base[5] + base[0];
+        const double AN21Z = 0.05*AS2X + base[5];
+        const double AG11 = AN21Z*W21 + JC1ZZ;
+        const double AG21 = AN21Z + W21*base[5];
+        const double AG31 = base[10]*W31;
+        const double AA11 = AG11 + AG21*W21 + AG31*W31;
+        bad_ |= !(fabs(AA11) > SLIDERCRANK_SINGULAR_EPS);
+        const double DI1 = 1.0/AA11;
+        const double R1 = -GAM1 - GAM2*W21 - GAM3*W31 + tau_[0][l];
+        const double QDDA1 = DI1*R1;
+        qdda_[0][l] = QDDA1;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qdda[1 * l + j] = qdda_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_ddm_closed on count states, one after the other (row k of qa, qda, qp, tau and of the outputs at k times their size). */
 int slidercrank_ddm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT tau, const double base[13], double *SLIDERCRANK_RESTRICT qdda)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_ddm_closed_lanes(qa + (long)k * 1, qp + (long)k * 2, qda + (long)k * 1, tau + (long)k * 1, base, qdda + (long)k * 1))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                singular += slidercrank_ddm_closed(qa + (long)i * 1, qp + (long)i * 2, qda + (long)i * 1, tau + (long)i * 1, base, qdda + (long)i * 1);
+#endif
+    for (; k < count; ++k)
         singular += slidercrank_ddm_closed(qa + (long)k * 1, qp + (long)k * 2, qda + (long)k * 1, tau + (long)k * 1, base, qdda + (long)k * 1);
     return singular;
 }
@@ -1431,11 +3296,109 @@ int slidercrank_regressor_closed(const double qa[1], const double qp[2], const d
     return 0;
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_regressor_closed on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_regressor_closed_lanes(const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, double *SLIDERCRANK_RESTRICT Phi)
+{
+    double qa_[1][SLIDERCRANK_LANES];
+    double qp_[2][SLIDERCRANK_LANES];
+    double qda_[1][SLIDERCRANK_LANES];
+    double qdda_[1][SLIDERCRANK_LANES];
+    double Phi_[12][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qa_[j][l] = qa[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qp_[j][l] = qp[2 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qda_[j][l] = qda[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            qdda_[j][l] = qdda[1 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const slidercrank_sc TR0_ = slidercrank_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double TRA1_ = qp_[0][l];
+        const slidercrank_sc TR1_ = slidercrank_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C1 = TR0_.c;
+        const double C2 = TR1_.c;
+        const double DV133 = qda_[0][l]*qda_[0][l];
+        const double dGAM1_FS1 = (((qda_[0][l]) > 0) - ((qda_[0][l]) < 0));
+        const double t1 = 0.2*C1;
+        const double t2 = 0.2*S1;
+        const double t3 = C2*t2 + S2*t1;
+        const double t4 = -0.05*S1 - t3;
+        const double t6 = C2*t1 - S2*t2;
+        const double JL121 = 0.05*C1 + t6;
+        const double JL122 = t6;
+        bad_ |= !(fabs(JL122) > SLIDERCRANK_SINGULAR_EPS);
+        const double IJ1 = 1.0/JL122;
+        const double MI121 = -IJ1*JL122;
+        const double MI122 = -IJ1*t3;
+        const double W21 = -IJ1*JL121;
+        const double W31 = -JL121*MI122 - MI121*t4;
+        const double qd2 = W21*qda_[0][l];
+        const double qd3 = W31*qda_[0][l];
+        const double GL12 = qda_[0][l]*(qda_[0][l]*t4 - qd2*t3) - qd2*t3*(qda_[0][l] + qd2);
+        const double WD2 = -GL12*IJ1;
+        const double qdd2 = W21*qdda_[0][l] + WD2;
+        const double VP11 = 9.81*S1;
+        const double VP12 = 9.81*C1;
+        const double W23 = qda_[0][l] + qd2;
+        const double WP23 = qdda_[0][l] + qdd2;
+        const double t9 = -0.05*DV133 + VP11;
+        const double t10 = VP12 + 0.05*qdda_[0][l];
+        const double VP21 = C2*t9 + S2*t10;
+        const double VP22 = C2*t10 - S2*t9;
+        const double DV233 = W23*W23;
+        const double dFDI21_MX2 = -C2*DV233 - S2*WP23;
+        const double dFDI21_MY2 = -C2*WP23 + DV233*S2;
+        const double dN13_MX2 = VP22 - 0.05*dFDI21_MY2;
+        const double dN13_MY2 = -VP21 + 0.05*dFDI21_MX2;
+        const double dGAM2_FS2 = (((qd2) > 0) - ((qd2) < 0));
+        const double dGAM3_FS3 = (((qd3) > 0) - ((qd3) < 0));
+        Phi_[0][l] = qdda_[0][l];
+        Phi_[1][l] = VP12;
+        Phi_[2][l] = -VP11;
+        Phi_[3][l] = dGAM1_FS1;
+        Phi_[4][l] = qda_[0][l];
+        Phi_[5][l] = W21*WP23 + WP23;
+        Phi_[6][l] = VP22*W21 + dN13_MX2;
+        Phi_[7][l] = -VP21*W21 + dN13_MY2;
+        Phi_[8][l] = W21*dGAM2_FS2;
+        Phi_[9][l] = W21*qd2;
+        Phi_[10][l] = W31*dGAM3_FS3;
+        Phi_[11][l] = W31*qd3;
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            Phi[12 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_regressor_closed on count states, one after the other (row k of qa, qda, qdda, qp and of the outputs at k times their size). */
 int slidercrank_regressor_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, double *SLIDERCRANK_RESTRICT Phi)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_regressor_closed_lanes(qa + (long)k * 1, qp + (long)k * 2, qda + (long)k * 1, qdda + (long)k * 1, Phi + (long)k * 12))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                singular += slidercrank_regressor_closed(qa + (long)i * 1, qp + (long)i * 2, qda + (long)i * 1, qdda + (long)i * 1, Phi + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         singular += slidercrank_regressor_closed(qa + (long)k * 1, qp + (long)k * 2, qda + (long)k * 1, qdda + (long)k * 1, Phi + (long)k * 12);
     return singular;
 }
@@ -1457,9 +3420,51 @@ void slidercrank_base_parameters_closed(const double chi[13], double chi_closed[
     chi_closed[11] = chi[12];
 }
 
+#if SLIDERCRANK_VECTOR_BATCH
+/* slidercrank_base_parameters_closed on the SLIDERCRANK_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by slidercrank_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SLIDERCRANK_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int slidercrank_base_parameters_closed_lanes(const double *SLIDERCRANK_RESTRICT chi, double *SLIDERCRANK_RESTRICT chi_closed)
+{
+    double chi_[13][SLIDERCRANK_LANES];
+    double chi_closed_[12][SLIDERCRANK_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 13; ++j)
+            chi_[j][l] = chi[13 * l + j];
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l) {
+        chi_closed_[0][l] = 0.0025*chi_[10][l] + chi_[0][l];
+        chi_closed_[1][l] = 0.05*chi_[10][l] + chi_[1][l];
+        chi_closed_[2][l] = chi_[2][l];
+        chi_closed_[3][l] = chi_[3][l];
+        chi_closed_[4][l] = chi_[4][l];
+        chi_closed_[5][l] = 0.04*chi_[10][l] + chi_[5][l];
+        chi_closed_[6][l] = 0.2*chi_[10][l] + chi_[6][l];
+        chi_closed_[7][l] = chi_[7][l];
+        chi_closed_[8][l] = chi_[8][l];
+        chi_closed_[9][l] = chi_[9][l];
+        chi_closed_[10][l] = chi_[11][l];
+        chi_closed_[11][l] = chi_[12][l];
+    }
+    for (int l = 0; l < SLIDERCRANK_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            chi_closed[12 * l + j] = chi_closed_[j][l];
+    return bad_;
+}
+#endif
+
 /* slidercrank_base_parameters_closed on count states, one after the other (row k of chi and of the outputs at k times their size). */
 void slidercrank_base_parameters_closed_batch(int count, const double *SLIDERCRANK_RESTRICT chi, double *SLIDERCRANK_RESTRICT chi_closed)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SLIDERCRANK_VECTOR_BATCH
+    for (; k + SLIDERCRANK_LANES <= count; k += SLIDERCRANK_LANES)
+        if (slidercrank_base_parameters_closed_lanes(chi + (long)k * 13, chi_closed + (long)k * 12))
+            for (int i = k; i < k + SLIDERCRANK_LANES; ++i)
+                slidercrank_base_parameters_closed(chi + (long)i * 13, chi_closed + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         slidercrank_base_parameters_closed(chi + (long)k * 13, chi_closed + (long)k * 12);
 }

@@ -17,6 +17,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of slidercrank.c (all off by default, which is plain C99 calling libm):
+ *   -DSLIDERCRANK_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DSLIDERCRANK_VECTOR_BATCH=1  the _batch functions evaluate SLIDERCRANK_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          SLIDERCRANK_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef SLIDERCRANK_H
 #define SLIDERCRANK_H
@@ -73,7 +83,7 @@ extern "C" {
  */
 void slidercrank_dgm(const double q[3], double T[16]);
 /** slidercrank_dgm_batch: slidercrank_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_dgm gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_dgm gives (see the build options above). */
 void slidercrank_dgm_batch(int count, const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT T);
 
 /**
@@ -86,7 +96,7 @@ void slidercrank_dgm_batch(int count, const double *SLIDERCRANK_RESTRICT q, doub
  */
 void slidercrank_dgm_frame_2(const double q[3], double T[16]);
 /** slidercrank_dgm_frame_2_batch: slidercrank_dgm_frame_2 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_dgm_frame_2 gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_dgm_frame_2 gives (see the build options above). */
 void slidercrank_dgm_frame_2_batch(int count, const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT T);
 
 /**
@@ -99,7 +109,7 @@ void slidercrank_dgm_frame_2_batch(int count, const double *SLIDERCRANK_RESTRICT
  */
 void slidercrank_transforms(const double q[3], double T[64]);
 /** slidercrank_transforms_batch: slidercrank_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_transforms gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_transforms gives (see the build options above). */
 void slidercrank_transforms_batch(int count, const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT T);
 
 /**
@@ -112,7 +122,7 @@ void slidercrank_transforms_batch(int count, const double *SLIDERCRANK_RESTRICT 
  */
 void slidercrank_jacobian(const double q[3], double J[18]);
 /** slidercrank_jacobian_batch: slidercrank_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_jacobian gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_jacobian gives (see the build options above). */
 void slidercrank_jacobian_batch(int count, const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT J);
 
 /**
@@ -125,7 +135,7 @@ void slidercrank_jacobian_batch(int count, const double *SLIDERCRANK_RESTRICT q,
  */
 void slidercrank_jacobian_frame_2(const double q[3], double J[18]);
 /** slidercrank_jacobian_frame_2_batch: slidercrank_jacobian_frame_2 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_jacobian_frame_2 gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_jacobian_frame_2 gives (see the build options above). */
 void slidercrank_jacobian_frame_2_batch(int count, const double *SLIDERCRANK_RESTRICT q, double *SLIDERCRANK_RESTRICT J);
 
 /**
@@ -139,7 +149,7 @@ void slidercrank_jacobian_frame_2_batch(int count, const double *SLIDERCRANK_RES
  */
 void slidercrank_velocity(const double q[3], const double qd[3], double V[6]);
 /** slidercrank_velocity_batch: slidercrank_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_velocity gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_velocity gives (see the build options above). */
 void slidercrank_velocity_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, double *SLIDERCRANK_RESTRICT V);
 
 /**
@@ -153,7 +163,7 @@ void slidercrank_velocity_batch(int count, const double *SLIDERCRANK_RESTRICT q,
  */
 void slidercrank_jdot_qdot(const double q[3], const double qd[3], double Jdqd[6]);
 /** slidercrank_jdot_qdot_batch: slidercrank_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_jdot_qdot gives (see the build options above). */
 void slidercrank_jdot_qdot_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, double *SLIDERCRANK_RESTRICT Jdqd);
 
 /**
@@ -168,7 +178,7 @@ void slidercrank_jdot_qdot_batch(int count, const double *SLIDERCRANK_RESTRICT q
  */
 void slidercrank_acceleration(const double q[3], const double qd[3], const double qdd[3], double A[6]);
 /** slidercrank_acceleration_batch: slidercrank_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_acceleration gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_acceleration gives (see the build options above). */
 void slidercrank_acceleration_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, double *SLIDERCRANK_RESTRICT A);
 
 /**
@@ -184,7 +194,7 @@ void slidercrank_acceleration_batch(int count, const double *SLIDERCRANK_RESTRIC
  */
 void slidercrank_idm(const double q[3], const double qd[3], const double qdd[3], const double base[13], double tau[3]);
 /** slidercrank_idm_batch: slidercrank_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_idm gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_idm gives (see the build options above). */
 void slidercrank_idm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double base[13], double *SLIDERCRANK_RESTRICT tau);
 
 /**
@@ -200,7 +210,7 @@ void slidercrank_idm_batch(int count, const double *SLIDERCRANK_RESTRICT q, cons
  */
 void slidercrank_idm_standard(const double q[3], const double qd[3], const double qdd[3], const double std[37], double tau[3]);
 /** slidercrank_idm_standard_batch: slidercrank_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_idm_standard gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_idm_standard gives (see the build options above). */
 void slidercrank_idm_standard_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double std[37], double *SLIDERCRANK_RESTRICT tau);
 
 /**
@@ -217,7 +227,7 @@ void slidercrank_idm_standard_batch(int count, const double *SLIDERCRANK_RESTRIC
  */
 void slidercrank_idm_wrench(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[13], double tau[3]);
 /** slidercrank_idm_wrench_batch: slidercrank_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what slidercrank_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what slidercrank_idm_wrench gives (see the build options above). */
 void slidercrank_idm_wrench_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[13], double *SLIDERCRANK_RESTRICT tau);
 
 /**
@@ -234,7 +244,7 @@ void slidercrank_idm_wrench_batch(int count, const double *SLIDERCRANK_RESTRICT 
  */
 void slidercrank_idm_wrench_frame_2(const double q[3], const double qd[3], const double qdd[3], const double fe[6], const double base[13], double tau[3]);
 /** slidercrank_idm_wrench_frame_2_batch: slidercrank_idm_wrench_frame_2 on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what slidercrank_idm_wrench_frame_2 gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what slidercrank_idm_wrench_frame_2 gives (see the build options above). */
 void slidercrank_idm_wrench_frame_2_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, const double *SLIDERCRANK_RESTRICT fe, const double base[13], double *SLIDERCRANK_RESTRICT tau);
 
 /**
@@ -258,7 +268,7 @@ void slidercrank_base_parameters(const double std[37], double base[13]);
  */
 void slidercrank_inertia(const double q[3], const double base[13], double A[9]);
 /** slidercrank_inertia_batch: slidercrank_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_inertia gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_inertia gives (see the build options above). */
 void slidercrank_inertia_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double base[13], double *SLIDERCRANK_RESTRICT A);
 
 /**
@@ -272,7 +282,7 @@ void slidercrank_inertia_batch(int count, const double *SLIDERCRANK_RESTRICT q, 
  */
 void slidercrank_gravity(const double q[3], const double base[13], double Q[3]);
 /** slidercrank_gravity_batch: slidercrank_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_gravity gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_gravity gives (see the build options above). */
 void slidercrank_gravity_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double base[13], double *SLIDERCRANK_RESTRICT Q);
 
 /**
@@ -287,7 +297,7 @@ void slidercrank_gravity_batch(int count, const double *SLIDERCRANK_RESTRICT q, 
  */
 void slidercrank_coriolis(const double q[3], const double qd[3], const double base[13], double C[9]);
 /** slidercrank_coriolis_batch: slidercrank_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_coriolis gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_coriolis gives (see the build options above). */
 void slidercrank_coriolis_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[13], double *SLIDERCRANK_RESTRICT C);
 
 /**
@@ -302,7 +312,7 @@ void slidercrank_coriolis_batch(int count, const double *SLIDERCRANK_RESTRICT q,
  */
 void slidercrank_h(const double q[3], const double qd[3], const double base[13], double H[3]);
 /** slidercrank_h_batch: slidercrank_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_h gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_h gives (see the build options above). */
 void slidercrank_h_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double base[13], double *SLIDERCRANK_RESTRICT H);
 
 /**
@@ -321,7 +331,7 @@ void slidercrank_h_batch(int count, const double *SLIDERCRANK_RESTRICT q, const 
 int slidercrank_ddm(const double q[3], const double qd[3], const double tau[3], const double base[13], double qdd[3]);
 /** slidercrank_ddm_batch: slidercrank_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 3, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what slidercrank_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what slidercrank_ddm gives (see the build options above). */
 int slidercrank_ddm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT tau, const double base[13], double *SLIDERCRANK_RESTRICT qdd);
 
 /**
@@ -336,7 +346,7 @@ int slidercrank_ddm_batch(int count, const double *SLIDERCRANK_RESTRICT q, const
  */
 void slidercrank_regressor(const double q[3], const double qd[3], const double qdd[3], double Phi[39]);
 /** slidercrank_regressor_batch: slidercrank_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_regressor gives. */
+ * every output is at k times its size (q + k * 3, ...); parameters are shared. Each state gives exactly what slidercrank_regressor gives (see the build options above). */
 void slidercrank_regressor_batch(int count, const double *SLIDERCRANK_RESTRICT q, const double *SLIDERCRANK_RESTRICT qd, const double *SLIDERCRANK_RESTRICT qdd, double *SLIDERCRANK_RESTRICT Phi);
 
 /**
@@ -353,7 +363,7 @@ void slidercrank_regressor_batch(int count, const double *SLIDERCRANK_RESTRICT q
 int slidercrank_passive(const double qa[1], const double qp0[2], double qp[2]);
 /** slidercrank_passive_batch: slidercrank_passive on count states in one call. Row k of qa, qp0 and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what slidercrank_passive gives. */
+ * of singular states (their outputs zero). Each state gives exactly what slidercrank_passive gives (see the build options above). */
 int slidercrank_passive_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp0, double *SLIDERCRANK_RESTRICT qp);
 
 /**
@@ -370,7 +380,7 @@ int slidercrank_passive_batch(int count, const double *SLIDERCRANK_RESTRICT qa, 
 int slidercrank_loop_jacobian(const double qa[1], const double qp[2], double W[2]);
 /** slidercrank_loop_jacobian_batch: slidercrank_loop_jacobian on count states in one call. Row k of qa, qp and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what slidercrank_loop_jacobian gives. */
+ * of singular states (their outputs zero). Each state gives exactly what slidercrank_loop_jacobian gives (see the build options above). */
 int slidercrank_loop_jacobian_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, double *SLIDERCRANK_RESTRICT W);
 
 /**
@@ -390,7 +400,7 @@ int slidercrank_loop_jacobian_batch(int count, const double *SLIDERCRANK_RESTRIC
 int slidercrank_loop_rates(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], double qdp[2], double qddp[2]);
 /** slidercrank_loop_rates_batch: slidercrank_loop_rates on count states in one call. Row k of qa, qda, qdda, qp and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what slidercrank_loop_rates gives. */
+ * of singular states (their outputs zero). Each state gives exactly what slidercrank_loop_rates gives (see the build options above). */
 int slidercrank_loop_rates_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, double *SLIDERCRANK_RESTRICT qdp, double *SLIDERCRANK_RESTRICT qddp);
 
 /**
@@ -404,7 +414,7 @@ int slidercrank_loop_rates_batch(int count, const double *SLIDERCRANK_RESTRICT q
  */
 void slidercrank_dgm_closed(const double qa[1], const double qp[2], double T[16]);
 /** slidercrank_dgm_closed_batch: slidercrank_dgm_closed on count states in one call. Row k of qa, qp and of
- * every output is at k times its size (qa + k * 1, ...); parameters are shared. Each state gives exactly what slidercrank_dgm_closed gives. */
+ * every output is at k times its size (qa + k * 1, ...); parameters are shared. Each state gives exactly what slidercrank_dgm_closed gives (see the build options above). */
 void slidercrank_dgm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, double *SLIDERCRANK_RESTRICT T);
 
 /**
@@ -424,7 +434,7 @@ void slidercrank_dgm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT 
 int slidercrank_idm_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], const double base[13], double tau[1]);
 /** slidercrank_idm_closed_batch: slidercrank_idm_closed on count states in one call. Row k of qa, qda, qdda, qp and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what slidercrank_idm_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what slidercrank_idm_closed gives (see the build options above). */
 int slidercrank_idm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, const double base[13], double *SLIDERCRANK_RESTRICT tau);
 
 /**
@@ -442,7 +452,7 @@ int slidercrank_idm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT q
 int slidercrank_inertia_closed(const double qa[1], const double qp[2], const double base[13], double A[1]);
 /** slidercrank_inertia_closed_batch: slidercrank_inertia_closed on count states in one call. Row k of qa, qp and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what slidercrank_inertia_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what slidercrank_inertia_closed gives (see the build options above). */
 int slidercrank_inertia_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[13], double *SLIDERCRANK_RESTRICT A);
 
 /**
@@ -460,7 +470,7 @@ int slidercrank_inertia_closed_batch(int count, const double *SLIDERCRANK_RESTRI
 int slidercrank_gravity_closed(const double qa[1], const double qp[2], const double base[13], double Q[1]);
 /** slidercrank_gravity_closed_batch: slidercrank_gravity_closed on count states in one call. Row k of qa, qp and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what slidercrank_gravity_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what slidercrank_gravity_closed gives (see the build options above). */
 int slidercrank_gravity_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double base[13], double *SLIDERCRANK_RESTRICT Q);
 
 /**
@@ -480,7 +490,7 @@ int slidercrank_gravity_closed_batch(int count, const double *SLIDERCRANK_RESTRI
 int slidercrank_ddm_closed(const double qa[1], const double qp[2], const double qda[1], const double tau[1], const double base[13], double qdda[1]);
 /** slidercrank_ddm_closed_batch: slidercrank_ddm_closed on count states in one call. Row k of qa, qda, qp, tau and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what slidercrank_ddm_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what slidercrank_ddm_closed gives (see the build options above). */
 int slidercrank_ddm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT tau, const double base[13], double *SLIDERCRANK_RESTRICT qdda);
 
 /**
@@ -499,7 +509,7 @@ int slidercrank_ddm_closed_batch(int count, const double *SLIDERCRANK_RESTRICT q
 int slidercrank_regressor_closed(const double qa[1], const double qp[2], const double qda[1], const double qdda[1], double Phi[12]);
 /** slidercrank_regressor_closed_batch: slidercrank_regressor_closed on count states in one call. Row k of qa, qda, qdda, qp and of
  * every output is at k times its size (qa + k * 1, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what slidercrank_regressor_closed gives. */
+ * of singular states (their outputs zero). Each state gives exactly what slidercrank_regressor_closed gives (see the build options above). */
 int slidercrank_regressor_closed_batch(int count, const double *SLIDERCRANK_RESTRICT qa, const double *SLIDERCRANK_RESTRICT qp, const double *SLIDERCRANK_RESTRICT qda, const double *SLIDERCRANK_RESTRICT qdda, double *SLIDERCRANK_RESTRICT Phi);
 
 /**
@@ -512,7 +522,7 @@ int slidercrank_regressor_closed_batch(int count, const double *SLIDERCRANK_REST
  */
 void slidercrank_base_parameters_closed(const double chi[13], double chi_closed[12]);
 /** slidercrank_base_parameters_closed_batch: slidercrank_base_parameters_closed on count states in one call. Row k of chi and of
- * every output is at k times its size (chi + k * 13, ...); parameters are shared. Each state gives exactly what slidercrank_base_parameters_closed gives. */
+ * every output is at k times its size (chi + k * 13, ...); parameters are shared. Each state gives exactly what slidercrank_base_parameters_closed gives (see the build options above). */
 void slidercrank_base_parameters_closed_batch(int count, const double *SLIDERCRANK_RESTRICT chi, double *SLIDERCRANK_RESTRICT chi_closed);
 
 #ifdef __cplusplus

@@ -6,13 +6,77 @@
 #ifndef SOLO12_VECTOR_TRIG
 #define SOLO12_VECTOR_TRIG 0
 #endif
+#ifndef SOLO12_VECTOR_BATCH
+#define SOLO12_VECTOR_BATCH 0
+#endif
+#if SOLO12_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef SOLO12_LANES
+#define SOLO12_LANES 8
+#endif
+#endif
+#if SOLO12_VECTOR_TRIG || SOLO12_VECTOR_BATCH
+#if defined(__GNUC__)
+#define SOLO12_INLINE static inline __attribute__((always_inline))
+#else
+#define SOLO12_INLINE static inline
+#endif
+typedef struct { double s, c; } solo12_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+SOLO12_INLINE solo12_sc solo12_sincos1(double x)
+{
+    solo12_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
+#if SOLO12_VECTOR_TRIG
+/* One cosine by the kernel (cos beyond |x| = 1000 or for a non-finite angle). */
+SOLO12_INLINE double solo12_cos1(double x)
+{
+    return fabs(x) <= 1000.0 ? solo12_sincos1(x).c : cos(x);
+}
+/* One sine by the kernel (sin beyond |x| = 1000 or for a non-finite angle). */
+SOLO12_INLINE double solo12_sin1(double x)
+{
+    return fabs(x) <= 1000.0 ? solo12_sincos1(x).s : sin(x);
+}
+#endif
 #if SOLO12_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DSOLO12_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void solo12_sincos(int n, const double *SOLO12_RESTRICT x,
                            double *SOLO12_RESTRICT s, double *SOLO12_RESTRICT c)
 {
@@ -27,32 +91,9 @@ static void solo12_sincos(int n, const double *SOLO12_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const solo12_sc v = solo12_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -76,8 +117,16 @@ void solo12_dgm(const double q[12], double T[16])
     const double C11 = cos(q[10]);
     #endif
     const double t1 = q[10] + q[11];
+    #if SOLO12_VECTOR_TRIG
+    const double C11_12 = solo12_cos1(t1);
+    #else
     const double C11_12 = cos(t1);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S11_12 = solo12_sin1(t1);
+    #else
     const double S11_12 = sin(t1);
+    #endif
     const double t2 = C11 + C11_12;
     const double Px10_16 = -0.16*t2;
     const double t3 = S11 + S11_12;
@@ -107,10 +156,83 @@ void solo12_dgm(const double q[12], double T[16])
     T[15] = 1;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_dgm on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_dgm_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
+{
+    double q_[12][SOLO12_LANES];
+    double T_[16][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[9][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C10 = TR0_.c;
+        const double S10 = TR0_.s;
+        const double TRA1_ = q_[10][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S11 = TR1_.s;
+        const double C11 = TR1_.c;
+        const double t1 = q_[10][l] + q_[11][l];
+        const double TRA2_ = t1;
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C11_12 = TR2_.c;
+        const double S11_12 = TR2_.s;
+        const double t2 = C11 + C11_12;
+        const double Px10_16 = -0.16*t2;
+        const double t3 = S11 + S11_12;
+        const double Pz10_16 = -0.16*t3;
+        const double Px0_16 = Pz10_16 - 0.1946;
+        const double sy0_16 = S10*S11_12;
+        const double ay0_16 = -C11_12*S10;
+        const double Py0_16 = -0.05945*C10 - Px10_16*S10 - 0.0875;
+        const double sz0_16 = -C10*S11_12;
+        const double az0_16 = C10*C11_12;
+        const double Pz0_16 = C10*Px10_16 - 0.05945*S10;
+        T_[0][l] = C11_12;
+        T_[1][l] = 0;
+        T_[2][l] = S11_12;
+        T_[3][l] = Px0_16;
+        T_[4][l] = sy0_16;
+        T_[5][l] = C10;
+        T_[6][l] = ay0_16;
+        T_[7][l] = Py0_16;
+        T_[8][l] = sz0_16;
+        T_[9][l] = S10;
+        T_[10][l] = az0_16;
+        T_[11][l] = Pz0_16;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void solo12_dgm_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_dgm_lanes(q + (long)k * 12, T + (long)k * 16))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_dgm(q + (long)i * 12, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         solo12_dgm(q + (long)k * 12, T + (long)k * 16);
 }
 
@@ -133,8 +255,16 @@ void solo12_dgm_frame_13(const double q[12], double T[16])
     const double C2 = cos(q[1]);
     #endif
     const double t1 = q[1] + q[2];
+    #if SOLO12_VECTOR_TRIG
+    const double C23 = solo12_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S23 = solo12_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
     const double t2 = C2 + C23;
     const double Px1_13 = -0.16*t2;
     const double t3 = S2 + S23;
@@ -164,10 +294,83 @@ void solo12_dgm_frame_13(const double q[12], double T[16])
     T[15] = 1;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_dgm_frame_13 on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_dgm_frame_13_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
+{
+    double q_[12][SOLO12_LANES];
+    double T_[16][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA2_ = t1;
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C23 = TR2_.c;
+        const double S23 = TR2_.s;
+        const double t2 = C2 + C23;
+        const double Px1_13 = -0.16*t2;
+        const double t3 = S2 + S23;
+        const double Pz1_13 = -0.16*t3;
+        const double Px0_13 = Pz1_13 + 0.1946;
+        const double sy0_13 = S1*S23;
+        const double ay0_13 = -C23*S1;
+        const double Py0_13 = 0.05945*C1 - Px1_13*S1 + 0.0875;
+        const double sz0_13 = -C1*S23;
+        const double az0_13 = C1*C23;
+        const double Pz0_13 = C1*Px1_13 + 0.05945*S1;
+        T_[0][l] = C23;
+        T_[1][l] = 0;
+        T_[2][l] = S23;
+        T_[3][l] = Px0_13;
+        T_[4][l] = sy0_13;
+        T_[5][l] = C1;
+        T_[6][l] = ay0_13;
+        T_[7][l] = Py0_13;
+        T_[8][l] = sz0_13;
+        T_[9][l] = S1;
+        T_[10][l] = az0_13;
+        T_[11][l] = Pz0_13;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_dgm_frame_13 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void solo12_dgm_frame_13_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_dgm_frame_13_lanes(q + (long)k * 12, T + (long)k * 16))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_dgm_frame_13(q + (long)i * 12, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         solo12_dgm_frame_13(q + (long)k * 12, T + (long)k * 16);
 }
 
@@ -190,8 +393,16 @@ void solo12_dgm_frame_14(const double q[12], double T[16])
     const double C5 = cos(q[4]);
     #endif
     const double t1 = q[4] + q[5];
+    #if SOLO12_VECTOR_TRIG
+    const double C56 = solo12_cos1(t1);
+    #else
     const double C56 = cos(t1);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S56 = solo12_sin1(t1);
+    #else
     const double S56 = sin(t1);
+    #endif
     const double t2 = C5 + C56;
     const double Px4_14 = -0.16*t2;
     const double t3 = S5 + S56;
@@ -221,10 +432,83 @@ void solo12_dgm_frame_14(const double q[12], double T[16])
     T[15] = 1;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_dgm_frame_14 on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_dgm_frame_14_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
+{
+    double q_[12][SOLO12_LANES];
+    double T_[16][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[3][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double TRA1_ = q_[4][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S5 = TR1_.s;
+        const double C5 = TR1_.c;
+        const double t1 = q_[4][l] + q_[5][l];
+        const double TRA2_ = t1;
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C56 = TR2_.c;
+        const double S56 = TR2_.s;
+        const double t2 = C5 + C56;
+        const double Px4_14 = -0.16*t2;
+        const double t3 = S5 + S56;
+        const double Pz4_14 = -0.16*t3;
+        const double Px0_14 = Pz4_14 + 0.1946;
+        const double sy0_14 = S4*S56;
+        const double ay0_14 = -C56*S4;
+        const double Py0_14 = -0.05945*C4 - Px4_14*S4 - 0.0875;
+        const double sz0_14 = -C4*S56;
+        const double az0_14 = C4*C56;
+        const double Pz0_14 = C4*Px4_14 - 0.05945*S4;
+        T_[0][l] = C56;
+        T_[1][l] = 0;
+        T_[2][l] = S56;
+        T_[3][l] = Px0_14;
+        T_[4][l] = sy0_14;
+        T_[5][l] = C4;
+        T_[6][l] = ay0_14;
+        T_[7][l] = Py0_14;
+        T_[8][l] = sz0_14;
+        T_[9][l] = S4;
+        T_[10][l] = az0_14;
+        T_[11][l] = Pz0_14;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_dgm_frame_14 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void solo12_dgm_frame_14_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_dgm_frame_14_lanes(q + (long)k * 12, T + (long)k * 16))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_dgm_frame_14(q + (long)i * 12, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         solo12_dgm_frame_14(q + (long)k * 12, T + (long)k * 16);
 }
 
@@ -247,8 +531,16 @@ void solo12_dgm_frame_15(const double q[12], double T[16])
     const double C8 = cos(q[7]);
     #endif
     const double t1 = q[7] + q[8];
+    #if SOLO12_VECTOR_TRIG
+    const double C89 = solo12_cos1(t1);
+    #else
     const double C89 = cos(t1);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S89 = solo12_sin1(t1);
+    #else
     const double S89 = sin(t1);
+    #endif
     const double t2 = C8 + C89;
     const double Px7_15 = -0.16*t2;
     const double t3 = S8 + S89;
@@ -278,10 +570,83 @@ void solo12_dgm_frame_15(const double q[12], double T[16])
     T[15] = 1;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_dgm_frame_15 on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_dgm_frame_15_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
+{
+    double q_[12][SOLO12_LANES];
+    double T_[16][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[6][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C7 = TR0_.c;
+        const double S7 = TR0_.s;
+        const double TRA1_ = q_[7][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S8 = TR1_.s;
+        const double C8 = TR1_.c;
+        const double t1 = q_[7][l] + q_[8][l];
+        const double TRA2_ = t1;
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C89 = TR2_.c;
+        const double S89 = TR2_.s;
+        const double t2 = C8 + C89;
+        const double Px7_15 = -0.16*t2;
+        const double t3 = S8 + S89;
+        const double Pz7_15 = -0.16*t3;
+        const double Px0_15 = Pz7_15 - 0.1946;
+        const double sy0_15 = S7*S89;
+        const double ay0_15 = -C89*S7;
+        const double Py0_15 = 0.05945*C7 - Px7_15*S7 + 0.0875;
+        const double sz0_15 = -C7*S89;
+        const double az0_15 = C7*C89;
+        const double Pz0_15 = C7*Px7_15 + 0.05945*S7;
+        T_[0][l] = C89;
+        T_[1][l] = 0;
+        T_[2][l] = S89;
+        T_[3][l] = Px0_15;
+        T_[4][l] = sy0_15;
+        T_[5][l] = C7;
+        T_[6][l] = ay0_15;
+        T_[7][l] = Py0_15;
+        T_[8][l] = sz0_15;
+        T_[9][l] = S7;
+        T_[10][l] = az0_15;
+        T_[11][l] = Pz0_15;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_dgm_frame_15 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void solo12_dgm_frame_15_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_dgm_frame_15_lanes(q + (long)k * 12, T + (long)k * 16))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_dgm_frame_15(q + (long)i * 12, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         solo12_dgm_frame_15(q + (long)k * 12, T + (long)k * 16);
 }
 
@@ -341,8 +706,16 @@ void solo12_transforms(const double q[12], double T[256])
     const double ny02 = -S1*S2;
     const double t2 = C1*C2;
     const double nz02 = C1*S2;
+    #if SOLO12_VECTOR_TRIG
+    const double C23 = solo12_cos1(t3);
+    #else
     const double C23 = cos(t3);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S23 = solo12_sin1(t3);
+    #else
     const double S23 = sin(t3);
+    #endif
     const double Px03 = 0.1946 - 0.16*S2;
     const double sy03 = S1*S23;
     const double ny03 = C23*S1;
@@ -354,8 +727,16 @@ void solo12_transforms(const double q[12], double T[256])
     const double ny05 = -S4*S5;
     const double t4 = C4*C5;
     const double nz05 = C4*S5;
+    #if SOLO12_VECTOR_TRIG
+    const double C56 = solo12_cos1(t5);
+    #else
     const double C56 = cos(t5);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S56 = solo12_sin1(t5);
+    #else
     const double S56 = sin(t5);
+    #endif
     const double Px06 = 0.1946 - 0.16*S5;
     const double sy06 = S4*S56;
     const double ny06 = C56*S4;
@@ -367,8 +748,16 @@ void solo12_transforms(const double q[12], double T[256])
     const double ny08 = -S7*S8;
     const double t7 = C7*C8;
     const double nz08 = C7*S8;
+    #if SOLO12_VECTOR_TRIG
+    const double C89 = solo12_cos1(t8);
+    #else
     const double C89 = cos(t8);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S89 = solo12_sin1(t8);
+    #else
     const double S89 = sin(t8);
+    #endif
     const double Px09 = -0.16*S8 - 0.1946;
     const double sy09 = S7*S89;
     const double ny09 = C89*S7;
@@ -380,8 +769,16 @@ void solo12_transforms(const double q[12], double T[256])
     const double ny0_11 = -S10*S11;
     const double t9 = C10*C11;
     const double nz0_11 = C10*S11;
+    #if SOLO12_VECTOR_TRIG
+    const double C11_12 = solo12_cos1(t10);
+    #else
     const double C11_12 = cos(t10);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S11_12 = solo12_sin1(t10);
+    #else
     const double S11_12 = sin(t10);
+    #endif
     const double Px0_12 = -0.16*S11 - 0.1946;
     const double sy0_12 = S10*S11_12;
     const double ny0_12 = C11_12*S10;
@@ -659,10 +1056,416 @@ void solo12_transforms(const double q[12], double T[256])
     T[255] = 1;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_transforms on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_transforms_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
+{
+    double q_[12][SOLO12_LANES];
+    double T_[256][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t3 = q_[1][l] + q_[2][l];
+        const double TRA2_ = q_[3][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C4 = TR2_.c;
+        const double S4 = TR2_.s;
+        const double TRA3_ = q_[4][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double t5 = q_[4][l] + q_[5][l];
+        const double TRA4_ = q_[6][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double C7 = TR4_.c;
+        const double S7 = TR4_.s;
+        const double TRA5_ = q_[7][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S8 = TR5_.s;
+        const double C8 = TR5_.c;
+        const double t8 = q_[7][l] + q_[8][l];
+        const double TRA6_ = q_[9][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C10 = TR6_.c;
+        const double S10 = TR6_.s;
+        const double TRA7_ = q_[10][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S11 = TR7_.s;
+        const double C11 = TR7_.c;
+        const double t10 = q_[10][l] + q_[11][l];
+        const double t1 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double t2 = C1*C2;
+        const double nz02 = C1*S2;
+        const double TRA8_ = t3;
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C23 = TR8_.c;
+        const double S23 = TR8_.s;
+        const double Px03 = 0.1946 - 0.16*S2;
+        const double sy03 = S1*S23;
+        const double ny03 = C23*S1;
+        const double Py03 = 0.05945*C1 + 0.16*t1 + 0.0875;
+        const double sz03 = -C1*S23;
+        const double nz03 = -C1*C23;
+        const double Pz03 = 0.05945*S1 - 0.16*t2;
+        const double sy05 = C5*S4;
+        const double ny05 = -S4*S5;
+        const double t4 = C4*C5;
+        const double nz05 = C4*S5;
+        const double TRA9_ = t5;
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C56 = TR9_.c;
+        const double S56 = TR9_.s;
+        const double Px06 = 0.1946 - 0.16*S5;
+        const double sy06 = S4*S56;
+        const double ny06 = C56*S4;
+        const double Py06 = -0.05945*C4 + 0.16*C5*S4 - 0.0875;
+        const double sz06 = -C4*S56;
+        const double nz06 = -C4*C56;
+        const double Pz06 = -0.05945*S4 - 0.16*t4;
+        const double t6 = C8*S7;
+        const double ny08 = -S7*S8;
+        const double t7 = C7*C8;
+        const double nz08 = C7*S8;
+        const double TRA10_ = t8;
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double C89 = TR10_.c;
+        const double S89 = TR10_.s;
+        const double Px09 = -0.16*S8 - 0.1946;
+        const double sy09 = S7*S89;
+        const double ny09 = C89*S7;
+        const double Py09 = 0.05945*C7 + 0.16*t6 + 0.0875;
+        const double sz09 = -C7*S89;
+        const double nz09 = -C7*C89;
+        const double Pz09 = 0.05945*S7 - 0.16*t7;
+        const double sy0_11 = C11*S10;
+        const double ny0_11 = -S10*S11;
+        const double t9 = C10*C11;
+        const double nz0_11 = C10*S11;
+        const double TRA11_ = t10;
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C11_12 = TR11_.c;
+        const double S11_12 = TR11_.s;
+        const double Px0_12 = -0.16*S11 - 0.1946;
+        const double sy0_12 = S10*S11_12;
+        const double ny0_12 = C11_12*S10;
+        const double Py0_12 = -0.05945*C10 + 0.16*C11*S10 - 0.0875;
+        const double sz0_12 = -C10*S11_12;
+        const double nz0_12 = -C10*C11_12;
+        const double Pz0_12 = -0.05945*S10 - 0.16*t9;
+        const double Px0_13 = Px03 - 0.16*S23;
+        const double Py0_13 = Py03 + 0.16*ny03;
+        const double Pz0_13 = Pz03 + 0.16*nz03;
+        const double Px0_14 = Px06 - 0.16*S56;
+        const double Py0_14 = Py06 + 0.16*ny06;
+        const double Pz0_14 = Pz06 + 0.16*nz06;
+        const double Px0_15 = Px09 - 0.16*S89;
+        const double Py0_15 = Py09 + 0.16*ny09;
+        const double Pz0_15 = Pz09 + 0.16*nz09;
+        const double Px0_16 = Px0_12 - 0.16*S11_12;
+        const double Py0_16 = Py0_12 + 0.16*ny0_12;
+        const double Pz0_16 = Pz0_12 + 0.16*nz0_12;
+        T_[0][l] = 0;
+        T_[1][l] = 0;
+        T_[2][l] = 1;
+        T_[3][l] = 0.1946;
+        T_[4][l] = -S1;
+        T_[5][l] = -C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0.0875;
+        T_[8][l] = C1;
+        T_[9][l] = -S1;
+        T_[10][l] = 0;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = -S2;
+        T_[17][l] = -C2;
+        T_[18][l] = 0;
+        T_[19][l] = 0.1946;
+        T_[20][l] = t1;
+        T_[21][l] = ny02;
+        T_[22][l] = C1;
+        T_[23][l] = 0.0875;
+        T_[24][l] = -t2;
+        T_[25][l] = nz02;
+        T_[26][l] = S1;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = C23;
+        T_[33][l] = -S23;
+        T_[34][l] = 0;
+        T_[35][l] = Px03;
+        T_[36][l] = sy03;
+        T_[37][l] = ny03;
+        T_[38][l] = C1;
+        T_[39][l] = Py03;
+        T_[40][l] = sz03;
+        T_[41][l] = nz03;
+        T_[42][l] = S1;
+        T_[43][l] = Pz03;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = 0;
+        T_[49][l] = 0;
+        T_[50][l] = 1;
+        T_[51][l] = 0.1946;
+        T_[52][l] = -S4;
+        T_[53][l] = -C4;
+        T_[54][l] = 0;
+        T_[55][l] = -0.0875;
+        T_[56][l] = C4;
+        T_[57][l] = -S4;
+        T_[58][l] = 0;
+        T_[59][l] = 0;
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+        T_[64][l] = -S5;
+        T_[65][l] = -C5;
+        T_[66][l] = 0;
+        T_[67][l] = 0.1946;
+        T_[68][l] = sy05;
+        T_[69][l] = ny05;
+        T_[70][l] = C4;
+        T_[71][l] = -0.0875;
+        T_[72][l] = -t4;
+        T_[73][l] = nz05;
+        T_[74][l] = S4;
+        T_[75][l] = 0;
+        T_[76][l] = 0;
+        T_[77][l] = 0;
+        T_[78][l] = 0;
+        T_[79][l] = 1;
+        T_[80][l] = C56;
+        T_[81][l] = -S56;
+        T_[82][l] = 0;
+        T_[83][l] = Px06;
+        T_[84][l] = sy06;
+        T_[85][l] = ny06;
+        T_[86][l] = C4;
+        T_[87][l] = Py06;
+        T_[88][l] = sz06;
+        T_[89][l] = nz06;
+        T_[90][l] = S4;
+        T_[91][l] = Pz06;
+        T_[92][l] = 0;
+        T_[93][l] = 0;
+        T_[94][l] = 0;
+        T_[95][l] = 1;
+        T_[96][l] = 0;
+        T_[97][l] = 0;
+        T_[98][l] = 1;
+        T_[99][l] = -0.1946;
+        T_[100][l] = -S7;
+        T_[101][l] = -C7;
+        T_[102][l] = 0;
+        T_[103][l] = 0.0875;
+        T_[104][l] = C7;
+        T_[105][l] = -S7;
+        T_[106][l] = 0;
+        T_[107][l] = 0;
+        T_[108][l] = 0;
+        T_[109][l] = 0;
+        T_[110][l] = 0;
+        T_[111][l] = 1;
+        T_[112][l] = -S8;
+        T_[113][l] = -C8;
+        T_[114][l] = 0;
+        T_[115][l] = -0.1946;
+        T_[116][l] = t6;
+        T_[117][l] = ny08;
+        T_[118][l] = C7;
+        T_[119][l] = 0.0875;
+        T_[120][l] = -t7;
+        T_[121][l] = nz08;
+        T_[122][l] = S7;
+        T_[123][l] = 0;
+        T_[124][l] = 0;
+        T_[125][l] = 0;
+        T_[126][l] = 0;
+        T_[127][l] = 1;
+        T_[128][l] = C89;
+        T_[129][l] = -S89;
+        T_[130][l] = 0;
+        T_[131][l] = Px09;
+        T_[132][l] = sy09;
+        T_[133][l] = ny09;
+        T_[134][l] = C7;
+        T_[135][l] = Py09;
+        T_[136][l] = sz09;
+        T_[137][l] = nz09;
+        T_[138][l] = S7;
+        T_[139][l] = Pz09;
+        T_[140][l] = 0;
+        T_[141][l] = 0;
+        T_[142][l] = 0;
+        T_[143][l] = 1;
+        T_[144][l] = 0;
+        T_[145][l] = 0;
+        T_[146][l] = 1;
+        T_[147][l] = -0.1946;
+        T_[148][l] = -S10;
+        T_[149][l] = -C10;
+        T_[150][l] = 0;
+        T_[151][l] = -0.0875;
+        T_[152][l] = C10;
+        T_[153][l] = -S10;
+        T_[154][l] = 0;
+        T_[155][l] = 0;
+        T_[156][l] = 0;
+        T_[157][l] = 0;
+        T_[158][l] = 0;
+        T_[159][l] = 1;
+        T_[160][l] = -S11;
+        T_[161][l] = -C11;
+        T_[162][l] = 0;
+        T_[163][l] = -0.1946;
+        T_[164][l] = sy0_11;
+        T_[165][l] = ny0_11;
+        T_[166][l] = C10;
+        T_[167][l] = -0.0875;
+        T_[168][l] = -t9;
+        T_[169][l] = nz0_11;
+        T_[170][l] = S10;
+        T_[171][l] = 0;
+        T_[172][l] = 0;
+        T_[173][l] = 0;
+        T_[174][l] = 0;
+        T_[175][l] = 1;
+        T_[176][l] = C11_12;
+        T_[177][l] = -S11_12;
+        T_[178][l] = 0;
+        T_[179][l] = Px0_12;
+        T_[180][l] = sy0_12;
+        T_[181][l] = ny0_12;
+        T_[182][l] = C10;
+        T_[183][l] = Py0_12;
+        T_[184][l] = sz0_12;
+        T_[185][l] = nz0_12;
+        T_[186][l] = S10;
+        T_[187][l] = Pz0_12;
+        T_[188][l] = 0;
+        T_[189][l] = 0;
+        T_[190][l] = 0;
+        T_[191][l] = 1;
+        T_[192][l] = C23;
+        T_[193][l] = 0;
+        T_[194][l] = S23;
+        T_[195][l] = Px0_13;
+        T_[196][l] = sy03;
+        T_[197][l] = C1;
+        T_[198][l] = -ny03;
+        T_[199][l] = Py0_13;
+        T_[200][l] = sz03;
+        T_[201][l] = S1;
+        T_[202][l] = -nz03;
+        T_[203][l] = Pz0_13;
+        T_[204][l] = 0;
+        T_[205][l] = 0;
+        T_[206][l] = 0;
+        T_[207][l] = 1;
+        T_[208][l] = C56;
+        T_[209][l] = 0;
+        T_[210][l] = S56;
+        T_[211][l] = Px0_14;
+        T_[212][l] = sy06;
+        T_[213][l] = C4;
+        T_[214][l] = -ny06;
+        T_[215][l] = Py0_14;
+        T_[216][l] = sz06;
+        T_[217][l] = S4;
+        T_[218][l] = -nz06;
+        T_[219][l] = Pz0_14;
+        T_[220][l] = 0;
+        T_[221][l] = 0;
+        T_[222][l] = 0;
+        T_[223][l] = 1;
+        T_[224][l] = C89;
+        T_[225][l] = 0;
+        T_[226][l] = S89;
+        T_[227][l] = Px0_15;
+        T_[228][l] = sy09;
+        T_[229][l] = C7;
+        T_[230][l] = -ny09;
+        T_[231][l] = Py0_15;
+        T_[232][l] = sz09;
+        T_[233][l] = S7;
+        T_[234][l] = -nz09;
+        T_[235][l] = Pz0_15;
+        T_[236][l] = 0;
+        T_[237][l] = 0;
+        T_[238][l] = 0;
+        T_[239][l] = 1;
+        T_[240][l] = C11_12;
+        T_[241][l] = 0;
+        T_[242][l] = S11_12;
+        T_[243][l] = Px0_16;
+        T_[244][l] = sy0_12;
+        T_[245][l] = C10;
+        T_[246][l] = -ny0_12;
+        T_[247][l] = Py0_16;
+        T_[248][l] = sz0_12;
+        T_[249][l] = S10;
+        T_[250][l] = -nz0_12;
+        T_[251][l] = Pz0_16;
+        T_[252][l] = 0;
+        T_[253][l] = 0;
+        T_[254][l] = 0;
+        T_[255][l] = 1;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 256; ++j)
+            T[256 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void solo12_transforms_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_transforms_lanes(q + (long)k * 12, T + (long)k * 256))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_transforms(q + (long)i * 12, T + (long)i * 256);
+#endif
+    for (; k < count; ++k)
         solo12_transforms(q + (long)k * 12, T + (long)k * 256);
 }
 
@@ -690,8 +1493,16 @@ void solo12_jacobian(const double q[12], double J[72])
     const double S10 = sin(q[9]);
     #endif
     const double t1 = q[10] + q[11];
+    #if SOLO12_VECTOR_TRIG
+    const double C11_12 = solo12_cos1(t1);
+    #else
     const double C11_12 = cos(t1);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S11_12 = solo12_sin1(t1);
+    #else
     const double S11_12 = sin(t1);
+    #endif
     const double t2 = 0.16*C11_12;
     const double Px10_16 = -0.16*C11 - t2;
     const double Px11_16 = 0.16*C12 + 0.16;
@@ -779,10 +1590,146 @@ void solo12_jacobian(const double q[12], double J[72])
     J[71] = S10;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_jacobian on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_jacobian_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J)
+{
+    double q_[12][SOLO12_LANES];
+    double J_[72][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[10][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S11 = TR0_.s;
+        const double C11 = TR0_.c;
+        const double t1 = q_[10][l] + q_[11][l];
+        const double TRA1_ = q_[11][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C12 = TR1_.c;
+        const double S12 = TR1_.s;
+        const double TRA2_ = q_[9][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C10 = TR2_.c;
+        const double S10 = TR2_.s;
+        const double TRA3_ = t1;
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C11_12 = TR3_.c;
+        const double S11_12 = TR3_.s;
+        const double t2 = 0.16*C11_12;
+        const double Px10_16 = -0.16*C11 - t2;
+        const double Px11_16 = 0.16*C12 + 0.16;
+        const double Py11_16 = 0.16*S12;
+        const double Jp1_11 = C11*Py11_16 + Px11_16*S11;
+        const double Jp1_12 = 0.16*S11_12;
+        const double Jp3_11 = -C11*Px11_16 + Py11_16*S11;
+        const double J2_10 = -C10*Px10_16 + 0.05945*S10;
+        const double J2_11 = -Jp1_11*S10;
+        const double J2_12 = -Jp1_12*S10;
+        const double J3_10 = -0.05945*C10 - Px10_16*S10;
+        const double J3_11 = C10*Jp1_11;
+        const double J3_12 = C10*Jp1_12;
+        J_[0][l] = 0;
+        J_[1][l] = 0;
+        J_[2][l] = 0;
+        J_[3][l] = 0;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = Jp3_11;
+        J_[11][l] = -t2;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = 0;
+        J_[20][l] = 0;
+        J_[21][l] = J2_10;
+        J_[22][l] = J2_11;
+        J_[23][l] = J2_12;
+        J_[24][l] = 0;
+        J_[25][l] = 0;
+        J_[26][l] = 0;
+        J_[27][l] = 0;
+        J_[28][l] = 0;
+        J_[29][l] = 0;
+        J_[30][l] = 0;
+        J_[31][l] = 0;
+        J_[32][l] = 0;
+        J_[33][l] = J3_10;
+        J_[34][l] = J3_11;
+        J_[35][l] = J3_12;
+        J_[36][l] = 0;
+        J_[37][l] = 0;
+        J_[38][l] = 0;
+        J_[39][l] = 0;
+        J_[40][l] = 0;
+        J_[41][l] = 0;
+        J_[42][l] = 0;
+        J_[43][l] = 0;
+        J_[44][l] = 0;
+        J_[45][l] = 1;
+        J_[46][l] = 0;
+        J_[47][l] = 0;
+        J_[48][l] = 0;
+        J_[49][l] = 0;
+        J_[50][l] = 0;
+        J_[51][l] = 0;
+        J_[52][l] = 0;
+        J_[53][l] = 0;
+        J_[54][l] = 0;
+        J_[55][l] = 0;
+        J_[56][l] = 0;
+        J_[57][l] = 0;
+        J_[58][l] = C10;
+        J_[59][l] = C10;
+        J_[60][l] = 0;
+        J_[61][l] = 0;
+        J_[62][l] = 0;
+        J_[63][l] = 0;
+        J_[64][l] = 0;
+        J_[65][l] = 0;
+        J_[66][l] = 0;
+        J_[67][l] = 0;
+        J_[68][l] = 0;
+        J_[69][l] = 0;
+        J_[70][l] = S10;
+        J_[71][l] = S10;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 72; ++j)
+            J[72 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void solo12_jacobian_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_jacobian_lanes(q + (long)k * 12, J + (long)k * 72))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_jacobian(q + (long)i * 12, J + (long)i * 72);
+#endif
+    for (; k < count; ++k)
         solo12_jacobian(q + (long)k * 12, J + (long)k * 72);
 }
 
@@ -810,8 +1757,16 @@ void solo12_jacobian_frame_13(const double q[12], double J[72])
     const double S1 = sin(q[0]);
     #endif
     const double t1 = q[1] + q[2];
+    #if SOLO12_VECTOR_TRIG
+    const double C23 = solo12_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S23 = solo12_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
     const double t2 = 0.16*C23;
     const double Px1_13 = -0.16*C2 - t2;
     const double Px2_13 = 0.16*C3 + 0.16;
@@ -899,10 +1854,146 @@ void solo12_jacobian_frame_13(const double q[12], double J[72])
     J[71] = 0;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_jacobian_frame_13 on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_jacobian_frame_13_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J)
+{
+    double q_[12][SOLO12_LANES];
+    double J_[72][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA1_ = q_[2][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double TRA2_ = q_[0][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C1 = TR2_.c;
+        const double S1 = TR2_.s;
+        const double TRA3_ = t1;
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C23 = TR3_.c;
+        const double S23 = TR3_.s;
+        const double t2 = 0.16*C23;
+        const double Px1_13 = -0.16*C2 - t2;
+        const double Px2_13 = 0.16*C3 + 0.16;
+        const double Py2_13 = 0.16*S3;
+        const double Jp1_2 = C2*Py2_13 + Px2_13*S2;
+        const double Jp1_3 = 0.16*S23;
+        const double Jp3_2 = -C2*Px2_13 + Py2_13*S2;
+        const double J2_1 = -C1*Px1_13 - 0.05945*S1;
+        const double J2_2 = -Jp1_2*S1;
+        const double J2_3 = -Jp1_3*S1;
+        const double J3_1 = 0.05945*C1 - Px1_13*S1;
+        const double J3_2 = C1*Jp1_2;
+        const double J3_3 = C1*Jp1_3;
+        J_[0][l] = 0;
+        J_[1][l] = Jp3_2;
+        J_[2][l] = -t2;
+        J_[3][l] = 0;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = J2_1;
+        J_[13][l] = J2_2;
+        J_[14][l] = J2_3;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = 0;
+        J_[20][l] = 0;
+        J_[21][l] = 0;
+        J_[22][l] = 0;
+        J_[23][l] = 0;
+        J_[24][l] = J3_1;
+        J_[25][l] = J3_2;
+        J_[26][l] = J3_3;
+        J_[27][l] = 0;
+        J_[28][l] = 0;
+        J_[29][l] = 0;
+        J_[30][l] = 0;
+        J_[31][l] = 0;
+        J_[32][l] = 0;
+        J_[33][l] = 0;
+        J_[34][l] = 0;
+        J_[35][l] = 0;
+        J_[36][l] = 1;
+        J_[37][l] = 0;
+        J_[38][l] = 0;
+        J_[39][l] = 0;
+        J_[40][l] = 0;
+        J_[41][l] = 0;
+        J_[42][l] = 0;
+        J_[43][l] = 0;
+        J_[44][l] = 0;
+        J_[45][l] = 0;
+        J_[46][l] = 0;
+        J_[47][l] = 0;
+        J_[48][l] = 0;
+        J_[49][l] = C1;
+        J_[50][l] = C1;
+        J_[51][l] = 0;
+        J_[52][l] = 0;
+        J_[53][l] = 0;
+        J_[54][l] = 0;
+        J_[55][l] = 0;
+        J_[56][l] = 0;
+        J_[57][l] = 0;
+        J_[58][l] = 0;
+        J_[59][l] = 0;
+        J_[60][l] = 0;
+        J_[61][l] = S1;
+        J_[62][l] = S1;
+        J_[63][l] = 0;
+        J_[64][l] = 0;
+        J_[65][l] = 0;
+        J_[66][l] = 0;
+        J_[67][l] = 0;
+        J_[68][l] = 0;
+        J_[69][l] = 0;
+        J_[70][l] = 0;
+        J_[71][l] = 0;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 72; ++j)
+            J[72 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_jacobian_frame_13 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void solo12_jacobian_frame_13_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_jacobian_frame_13_lanes(q + (long)k * 12, J + (long)k * 72))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_jacobian_frame_13(q + (long)i * 12, J + (long)i * 72);
+#endif
+    for (; k < count; ++k)
         solo12_jacobian_frame_13(q + (long)k * 12, J + (long)k * 72);
 }
 
@@ -930,8 +2021,16 @@ void solo12_jacobian_frame_14(const double q[12], double J[72])
     const double S4 = sin(q[3]);
     #endif
     const double t1 = q[4] + q[5];
+    #if SOLO12_VECTOR_TRIG
+    const double C56 = solo12_cos1(t1);
+    #else
     const double C56 = cos(t1);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S56 = solo12_sin1(t1);
+    #else
     const double S56 = sin(t1);
+    #endif
     const double t2 = 0.16*C56;
     const double Px4_14 = -0.16*C5 - t2;
     const double Px5_14 = 0.16*C6 + 0.16;
@@ -1019,10 +2118,146 @@ void solo12_jacobian_frame_14(const double q[12], double J[72])
     J[71] = 0;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_jacobian_frame_14 on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_jacobian_frame_14_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J)
+{
+    double q_[12][SOLO12_LANES];
+    double J_[72][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[4][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S5 = TR0_.s;
+        const double C5 = TR0_.c;
+        const double t1 = q_[4][l] + q_[5][l];
+        const double TRA1_ = q_[5][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C6 = TR1_.c;
+        const double S6 = TR1_.s;
+        const double TRA2_ = q_[3][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C4 = TR2_.c;
+        const double S4 = TR2_.s;
+        const double TRA3_ = t1;
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C56 = TR3_.c;
+        const double S56 = TR3_.s;
+        const double t2 = 0.16*C56;
+        const double Px4_14 = -0.16*C5 - t2;
+        const double Px5_14 = 0.16*C6 + 0.16;
+        const double Py5_14 = 0.16*S6;
+        const double Jp1_5 = C5*Py5_14 + Px5_14*S5;
+        const double Jp1_6 = 0.16*S56;
+        const double Jp3_5 = -C5*Px5_14 + Py5_14*S5;
+        const double J2_4 = -C4*Px4_14 + 0.05945*S4;
+        const double J2_5 = -Jp1_5*S4;
+        const double J2_6 = -Jp1_6*S4;
+        const double J3_4 = -0.05945*C4 - Px4_14*S4;
+        const double J3_5 = C4*Jp1_5;
+        const double J3_6 = C4*Jp1_6;
+        J_[0][l] = 0;
+        J_[1][l] = 0;
+        J_[2][l] = 0;
+        J_[3][l] = 0;
+        J_[4][l] = Jp3_5;
+        J_[5][l] = -t2;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = J2_4;
+        J_[16][l] = J2_5;
+        J_[17][l] = J2_6;
+        J_[18][l] = 0;
+        J_[19][l] = 0;
+        J_[20][l] = 0;
+        J_[21][l] = 0;
+        J_[22][l] = 0;
+        J_[23][l] = 0;
+        J_[24][l] = 0;
+        J_[25][l] = 0;
+        J_[26][l] = 0;
+        J_[27][l] = J3_4;
+        J_[28][l] = J3_5;
+        J_[29][l] = J3_6;
+        J_[30][l] = 0;
+        J_[31][l] = 0;
+        J_[32][l] = 0;
+        J_[33][l] = 0;
+        J_[34][l] = 0;
+        J_[35][l] = 0;
+        J_[36][l] = 0;
+        J_[37][l] = 0;
+        J_[38][l] = 0;
+        J_[39][l] = 1;
+        J_[40][l] = 0;
+        J_[41][l] = 0;
+        J_[42][l] = 0;
+        J_[43][l] = 0;
+        J_[44][l] = 0;
+        J_[45][l] = 0;
+        J_[46][l] = 0;
+        J_[47][l] = 0;
+        J_[48][l] = 0;
+        J_[49][l] = 0;
+        J_[50][l] = 0;
+        J_[51][l] = 0;
+        J_[52][l] = C4;
+        J_[53][l] = C4;
+        J_[54][l] = 0;
+        J_[55][l] = 0;
+        J_[56][l] = 0;
+        J_[57][l] = 0;
+        J_[58][l] = 0;
+        J_[59][l] = 0;
+        J_[60][l] = 0;
+        J_[61][l] = 0;
+        J_[62][l] = 0;
+        J_[63][l] = 0;
+        J_[64][l] = S4;
+        J_[65][l] = S4;
+        J_[66][l] = 0;
+        J_[67][l] = 0;
+        J_[68][l] = 0;
+        J_[69][l] = 0;
+        J_[70][l] = 0;
+        J_[71][l] = 0;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 72; ++j)
+            J[72 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_jacobian_frame_14 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void solo12_jacobian_frame_14_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_jacobian_frame_14_lanes(q + (long)k * 12, J + (long)k * 72))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_jacobian_frame_14(q + (long)i * 12, J + (long)i * 72);
+#endif
+    for (; k < count; ++k)
         solo12_jacobian_frame_14(q + (long)k * 12, J + (long)k * 72);
 }
 
@@ -1050,8 +2285,16 @@ void solo12_jacobian_frame_15(const double q[12], double J[72])
     const double S7 = sin(q[6]);
     #endif
     const double t1 = q[7] + q[8];
+    #if SOLO12_VECTOR_TRIG
+    const double C89 = solo12_cos1(t1);
+    #else
     const double C89 = cos(t1);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S89 = solo12_sin1(t1);
+    #else
     const double S89 = sin(t1);
+    #endif
     const double t2 = 0.16*C89;
     const double Px7_15 = -0.16*C8 - t2;
     const double Px8_15 = 0.16*C9 + 0.16;
@@ -1139,10 +2382,146 @@ void solo12_jacobian_frame_15(const double q[12], double J[72])
     J[71] = 0;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_jacobian_frame_15 on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_jacobian_frame_15_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J)
+{
+    double q_[12][SOLO12_LANES];
+    double J_[72][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[7][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S8 = TR0_.s;
+        const double C8 = TR0_.c;
+        const double t1 = q_[7][l] + q_[8][l];
+        const double TRA1_ = q_[8][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C9 = TR1_.c;
+        const double S9 = TR1_.s;
+        const double TRA2_ = q_[6][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C7 = TR2_.c;
+        const double S7 = TR2_.s;
+        const double TRA3_ = t1;
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C89 = TR3_.c;
+        const double S89 = TR3_.s;
+        const double t2 = 0.16*C89;
+        const double Px7_15 = -0.16*C8 - t2;
+        const double Px8_15 = 0.16*C9 + 0.16;
+        const double Py8_15 = 0.16*S9;
+        const double Jp1_8 = C8*Py8_15 + Px8_15*S8;
+        const double Jp1_9 = 0.16*S89;
+        const double Jp3_8 = -C8*Px8_15 + Py8_15*S8;
+        const double J2_7 = -C7*Px7_15 - 0.05945*S7;
+        const double J2_8 = -Jp1_8*S7;
+        const double J2_9 = -Jp1_9*S7;
+        const double J3_7 = 0.05945*C7 - Px7_15*S7;
+        const double J3_8 = C7*Jp1_8;
+        const double J3_9 = C7*Jp1_9;
+        J_[0][l] = 0;
+        J_[1][l] = 0;
+        J_[2][l] = 0;
+        J_[3][l] = 0;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = Jp3_8;
+        J_[8][l] = -t2;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = J2_7;
+        J_[19][l] = J2_8;
+        J_[20][l] = J2_9;
+        J_[21][l] = 0;
+        J_[22][l] = 0;
+        J_[23][l] = 0;
+        J_[24][l] = 0;
+        J_[25][l] = 0;
+        J_[26][l] = 0;
+        J_[27][l] = 0;
+        J_[28][l] = 0;
+        J_[29][l] = 0;
+        J_[30][l] = J3_7;
+        J_[31][l] = J3_8;
+        J_[32][l] = J3_9;
+        J_[33][l] = 0;
+        J_[34][l] = 0;
+        J_[35][l] = 0;
+        J_[36][l] = 0;
+        J_[37][l] = 0;
+        J_[38][l] = 0;
+        J_[39][l] = 0;
+        J_[40][l] = 0;
+        J_[41][l] = 0;
+        J_[42][l] = 1;
+        J_[43][l] = 0;
+        J_[44][l] = 0;
+        J_[45][l] = 0;
+        J_[46][l] = 0;
+        J_[47][l] = 0;
+        J_[48][l] = 0;
+        J_[49][l] = 0;
+        J_[50][l] = 0;
+        J_[51][l] = 0;
+        J_[52][l] = 0;
+        J_[53][l] = 0;
+        J_[54][l] = 0;
+        J_[55][l] = C7;
+        J_[56][l] = C7;
+        J_[57][l] = 0;
+        J_[58][l] = 0;
+        J_[59][l] = 0;
+        J_[60][l] = 0;
+        J_[61][l] = 0;
+        J_[62][l] = 0;
+        J_[63][l] = 0;
+        J_[64][l] = 0;
+        J_[65][l] = 0;
+        J_[66][l] = 0;
+        J_[67][l] = S7;
+        J_[68][l] = S7;
+        J_[69][l] = 0;
+        J_[70][l] = 0;
+        J_[71][l] = 0;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 72; ++j)
+            J[72 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_jacobian_frame_15 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void solo12_jacobian_frame_15_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_jacobian_frame_15_lanes(q + (long)k * 12, J + (long)k * 72))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_jacobian_frame_15(q + (long)i * 12, J + (long)i * 72);
+#endif
+    for (; k < count; ++k)
         solo12_jacobian_frame_15(q + (long)k * 12, J + (long)k * 72);
 }
 
@@ -1171,8 +2550,16 @@ void solo12_velocity(const double q[12], const double qd[12], double V[6])
     #endif
     const double t1 = q[10] + q[11];
     const double t5 = -qd[10] - qd[11];
+    #if SOLO12_VECTOR_TRIG
+    const double C11_12 = solo12_cos1(t1);
+    #else
     const double C11_12 = cos(t1);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S11_12 = solo12_sin1(t1);
+    #else
     const double S11_12 = sin(t1);
+    #endif
     const double t2 = 0.16*C11_12;
     const double Px10_16 = -0.16*C11 - t2;
     const double Px11_16 = 0.16*C12 + 0.16;
@@ -1190,10 +2577,81 @@ void solo12_velocity(const double q[12], const double qd[12], double V[6])
     V[5] = -S10*t5;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_velocity on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_velocity_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT V)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double V_[6][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[10][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S11 = TR0_.s;
+        const double C11 = TR0_.c;
+        const double t1 = q_[10][l] + q_[11][l];
+        const double TRA1_ = q_[11][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C12 = TR1_.c;
+        const double S12 = TR1_.s;
+        const double TRA2_ = q_[9][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C10 = TR2_.c;
+        const double S10 = TR2_.s;
+        const double t5 = -qd_[10][l] - qd_[11][l];
+        const double TRA3_ = t1;
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C11_12 = TR3_.c;
+        const double S11_12 = TR3_.s;
+        const double t2 = 0.16*C11_12;
+        const double Px10_16 = -0.16*C11 - t2;
+        const double Px11_16 = 0.16*C12 + 0.16;
+        const double Py11_16 = 0.16*S12;
+        const double Jp1_11 = C11*Py11_16 + Px11_16*S11;
+        const double Jp1_12 = 0.16*S11_12;
+        const double Jp3_11 = -C11*Px11_16 + Py11_16*S11;
+        const double t3 = Px10_16*qd_[9][l];
+        const double t4 = Jp1_11*qd_[10][l] + Jp1_12*qd_[11][l] - 0.05945*qd_[9][l];
+        V_[0][l] = Jp3_11*qd_[10][l] - qd_[11][l]*t2;
+        V_[1][l] = -C10*t3 - S10*t4;
+        V_[2][l] = C10*t4 - S10*t3;
+        V_[3][l] = qd_[9][l];
+        V_[4][l] = -C10*t5;
+        V_[5][l] = -S10*t5;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void solo12_velocity_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_velocity_lanes(q + (long)k * 12, qd + (long)k * 12, V + (long)k * 6))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_velocity(q + (long)i * 12, qd + (long)i * 12, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         solo12_velocity(q + (long)k * 12, qd + (long)k * 12, V + (long)k * 6);
 }
 
@@ -1250,8 +2708,16 @@ void solo12_jdot_qdot(const double q[12], const double qd[12], double Jdqd[6])
     const double VP16_1 = 0.16*DV12_1_2 + VP12_1;
     const double VP16_2 = 0.16*U12_3_2 + VP12_3;
     const double VP16_3 = -0.16*U12_2_2 - VP12_2;
+    #if SOLO12_VECTOR_TRIG
+    const double C11_12 = solo12_cos1(t2);
+    #else
     const double C11_12 = cos(t2);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S11_12 = solo12_sin1(t2);
+    #else
     const double S11_12 = sin(t2);
+    #endif
     const double sy0_12 = S10*S11_12;
     const double ny0_12 = C11_12*S10;
     const double sz0_12 = -C10*S11_12;
@@ -1264,10 +2730,104 @@ void solo12_jdot_qdot(const double q[12], const double qd[12], double Jdqd[6])
     Jdqd[5] = WP12_1*sz0_12 + WP12_2*nz0_12;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_jdot_qdot on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_jdot_qdot_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT Jdqd)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double Jdqd_[6][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[9][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C10 = TR0_.c;
+        const double S10 = TR0_.s;
+        const double TRA1_ = q_[10][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S11 = TR1_.s;
+        const double C11 = TR1_.c;
+        const double TRA2_ = q_[11][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C12 = TR2_.c;
+        const double S12 = TR2_.s;
+        const double W12_3 = qd_[10][l] + qd_[11][l];
+        const double DV11_3_3 = qd_[10][l]*qd_[10][l];
+        const double t2 = q_[10][l] + q_[11][l];
+        const double WI11_1 = -S11*qd_[9][l];
+        const double WI11_2 = -C11*qd_[9][l];
+        const double WP11_1 = WI11_2*qd_[10][l];
+        const double WP11_2 = -WI11_1*qd_[10][l];
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double DV11_1_1 = WI11_1*WI11_1;
+        const double DV11_1_2 = WI11_1*WI11_2;
+        const double DV11_2_2 = WI11_2*WI11_2;
+        const double U11_1_1 = -DV11_2_2 - DV11_3_3;
+        const double U11_3_1 = -2*WP11_2;
+        const double U11_3_3 = -DV11_1_1 - DV11_2_2;
+        const double t1 = 0.16*DV11_1_2;
+        const double VP12_1 = -C12*t1 + 0.16*S12*U11_1_1;
+        const double VP12_2 = 0.16*C12*U11_1_1 + S12*t1;
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double DV12_1_2 = WI12_1*WI12_2;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double DV12_3_3 = W12_3*W12_3;
+        const double U12_2_2 = -DV12_1_1 - DV12_3_3;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double VP16_1 = 0.16*DV12_1_2 + VP12_1;
+        const double VP16_2 = 0.16*U12_3_2 + VP12_3;
+        const double VP16_3 = -0.16*U12_2_2 - VP12_2;
+        const double TRA3_ = t2;
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C11_12 = TR3_.c;
+        const double S11_12 = TR3_.s;
+        const double sy0_12 = S10*S11_12;
+        const double ny0_12 = C11_12*S10;
+        const double sz0_12 = -C10*S11_12;
+        const double nz0_12 = -C10*C11_12;
+        Jdqd_[0][l] = C11_12*VP16_1 + S11_12*VP16_3;
+        Jdqd_[1][l] = C10*VP16_2 + VP16_1*sy0_12 - VP16_3*ny0_12;
+        Jdqd_[2][l] = S10*VP16_2 + VP16_1*sz0_12 - VP16_3*nz0_12;
+        Jdqd_[3][l] = C11_12*WP12_1 - S11_12*WP12_2;
+        Jdqd_[4][l] = WP12_1*sy0_12 + WP12_2*ny0_12;
+        Jdqd_[5][l] = WP12_1*sz0_12 + WP12_2*nz0_12;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void solo12_jdot_qdot_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_jdot_qdot_lanes(q + (long)k * 12, qd + (long)k * 12, Jdqd + (long)k * 6))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_jdot_qdot(q + (long)i * 12, qd + (long)i * 12, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         solo12_jdot_qdot(q + (long)k * 12, qd + (long)k * 12, Jdqd + (long)k * 6);
 }
 
@@ -1332,8 +2892,16 @@ void solo12_acceleration(const double q[12], const double qd[12], const double q
     const double VP16_1 = 0.16*U12_1_2 + VP12_1;
     const double VP16_2 = 0.16*U12_3_2 + VP12_3;
     const double VP16_3 = -0.16*U12_2_2 - VP12_2;
+    #if SOLO12_VECTOR_TRIG
+    const double C11_12 = solo12_cos1(t4);
+    #else
     const double C11_12 = cos(t4);
+    #endif
+    #if SOLO12_VECTOR_TRIG
+    const double S11_12 = solo12_sin1(t4);
+    #else
     const double S11_12 = sin(t4);
+    #endif
     const double sy0_12 = S10*S11_12;
     const double ny0_12 = C11_12*S10;
     const double sz0_12 = -C10*S11_12;
@@ -1346,10 +2914,116 @@ void solo12_acceleration(const double q[12], const double qd[12], const double q
     A[5] = S10*WP12_3 + WP12_1*sz0_12 + WP12_2*nz0_12;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_acceleration on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_acceleration_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT A)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double qdd_[12][SOLO12_LANES];
+    double A_[6][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qdd_[j][l] = qdd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[9][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C10 = TR0_.c;
+        const double S10 = TR0_.s;
+        const double TRA1_ = q_[10][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S11 = TR1_.s;
+        const double C11 = TR1_.c;
+        const double TRA2_ = q_[11][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C12 = TR2_.c;
+        const double S12 = TR2_.s;
+        const double W12_3 = qd_[10][l] + qd_[11][l];
+        const double WP12_3 = qdd_[10][l] + qdd_[11][l];
+        const double DV11_3_3 = qd_[10][l]*qd_[10][l];
+        const double t4 = q_[10][l] + q_[11][l];
+        const double WI11_1 = -S11*qd_[9][l];
+        const double WI11_2 = -C11*qd_[9][l];
+        const double WP11_1 = -S11*qdd_[9][l] + WI11_2*qd_[10][l];
+        const double t1 = WI11_1*qd_[10][l];
+        const double WP11_2 = -C11*qdd_[9][l] - t1;
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double DV11_1_1 = WI11_1*WI11_1;
+        const double DV11_1_2 = WI11_1*WI11_2;
+        const double DV11_2_2 = WI11_2*WI11_2;
+        const double DV11_2_3 = WI11_2*qd_[10][l];
+        const double U11_1_1 = -DV11_2_2 - DV11_3_3;
+        const double U11_1_3 = WP11_2 + t1;
+        const double U11_2_1 = DV11_1_2 + qdd_[10][l];
+        const double U11_2_3 = DV11_2_3 - WP11_1;
+        const double U11_3_1 = -WP11_2 + t1;
+        const double U11_3_3 = -DV11_1_1 - DV11_2_2;
+        const double t2 = 0.16*U11_2_1 - 0.05945*U11_2_3;
+        const double t3 = 0.16*U11_1_1 - 0.05945*U11_1_3;
+        const double VP12_1 = -C12*t2 + S12*t3;
+        const double VP12_2 = C12*t3 + S12*t2;
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double DV12_1_2 = WI12_1*WI12_2;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double DV12_3_3 = W12_3*W12_3;
+        const double U12_1_2 = DV12_1_2 - WP12_3;
+        const double U12_2_2 = -DV12_1_1 - DV12_3_3;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double VP16_1 = 0.16*U12_1_2 + VP12_1;
+        const double VP16_2 = 0.16*U12_3_2 + VP12_3;
+        const double VP16_3 = -0.16*U12_2_2 - VP12_2;
+        const double TRA3_ = t4;
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C11_12 = TR3_.c;
+        const double S11_12 = TR3_.s;
+        const double sy0_12 = S10*S11_12;
+        const double ny0_12 = C11_12*S10;
+        const double sz0_12 = -C10*S11_12;
+        const double nz0_12 = -C10*C11_12;
+        A_[0][l] = C11_12*VP16_1 + S11_12*VP16_3;
+        A_[1][l] = C10*VP16_2 + VP16_1*sy0_12 - VP16_3*ny0_12;
+        A_[2][l] = S10*VP16_2 + VP16_1*sz0_12 - VP16_3*nz0_12;
+        A_[3][l] = C11_12*WP12_1 - S11_12*WP12_2;
+        A_[4][l] = C10*WP12_3 + WP12_1*sy0_12 + WP12_2*ny0_12;
+        A_[5][l] = S10*WP12_3 + WP12_1*sz0_12 + WP12_2*nz0_12;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void solo12_acceleration_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_acceleration_lanes(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, A + (long)k * 6))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_acceleration(q + (long)i * 12, qd + (long)i * 12, qdd + (long)i * 12, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         solo12_acceleration(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, A + (long)k * 6);
 }
 
@@ -1675,10 +3349,360 @@ void solo12_idm(const double q[12], const double qd[12], const double qdd[12], d
     tau[11] = No12_3;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_idm on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_idm_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT tau)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double qdd_[12][SOLO12_LANES];
+    double tau_[12][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qdd_[j][l] = qdd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C3 = TR2_.c;
+        const double S3 = TR2_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C4 = TR3_.c;
+        const double S4 = TR3_.s;
+        const double TRA4_ = q_[4][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C6 = TR5_.c;
+        const double S6 = TR5_.s;
+        const double W63 = qd_[4][l] + qd_[5][l];
+        const double WP63 = qdd_[4][l] + qdd_[5][l];
+        const double DV533 = qd_[4][l]*qd_[4][l];
+        const double TRA6_ = q_[6][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C7 = TR6_.c;
+        const double S7 = TR6_.s;
+        const double TRA7_ = q_[7][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S8 = TR7_.s;
+        const double C8 = TR7_.c;
+        const double TRA8_ = q_[8][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C9 = TR8_.c;
+        const double S9 = TR8_.s;
+        const double W93 = qd_[7][l] + qd_[8][l];
+        const double WP93 = qdd_[7][l] + qdd_[8][l];
+        const double DV833 = qd_[7][l]*qd_[7][l];
+        const double TRA9_ = q_[9][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C10 = TR9_.c;
+        const double S10 = TR9_.s;
+        const double TRA10_ = q_[10][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double S11 = TR10_.s;
+        const double C11 = TR10_.c;
+        const double TRA11_ = q_[11][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C12 = TR11_.c;
+        const double S12 = TR11_.s;
+        const double W12_3 = qd_[10][l] + qd_[11][l];
+        const double WP12_3 = qdd_[10][l] + qdd_[11][l];
+        const double DV11_3_3 = qd_[10][l]*qd_[10][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double VP21 = -C2*VP11;
+        const double VP22 = S2*VP11;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = -C3*(0.16*U221 + 0.05945*U223 + VP22) + S3*(0.16*U211 + 0.05945*U213 + VP21);
+        const double VP33 = 0.16*U231 + 0.05945*U233 - VP12;
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
+        const double WI51 = -S5*qd_[3][l];
+        const double WI52 = -C5*qd_[3][l];
+        const double WP51 = -S5*qdd_[3][l] + WI52*qd_[4][l];
+        const double t2 = WI51*qd_[4][l];
+        const double WP52 = -C5*qdd_[3][l] - t2;
+        const double VP51 = -C5*VP41;
+        const double VP52 = S5*VP41;
+        const double WI61 = -C6*WI52 + S6*WI51;
+        const double WI62 = C6*WI51 + S6*WI52;
+        const double WP61 = -C6*WP52 + S6*WP51 + WI62*qd_[5][l];
+        const double WP62 = C6*WP51 + S6*WP52 - WI61*qd_[5][l];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV522 = WI52*WI52;
+        const double DV523 = WI52*qd_[4][l];
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - qdd_[4][l];
+        const double U513 = WP52 + t2;
+        const double U521 = DV512 + qdd_[4][l];
+        const double U523 = DV523 - WP51;
+        const double U531 = -WP52 + t2;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double VP61 = -C6*(0.16*U521 - 0.05945*U523 + VP52) + S6*(0.16*U511 - 0.05945*U513 + VP51);
+        const double VP63 = 0.16*U531 - 0.05945*U533 - VP42;
+        const double VP71 = 9.81*C7;
+        const double VP72 = -9.81*S7;
+        const double WI81 = -S8*qd_[6][l];
+        const double WI82 = -C8*qd_[6][l];
+        const double WP81 = -S8*qdd_[6][l] + WI82*qd_[7][l];
+        const double t3 = WI81*qd_[7][l];
+        const double WP82 = -C8*qdd_[6][l] - t3;
+        const double VP81 = -C8*VP71;
+        const double VP82 = S8*VP71;
+        const double WI91 = -C9*WI82 + S9*WI81;
+        const double WI92 = C9*WI81 + S9*WI82;
+        const double WP91 = -C9*WP82 + S9*WP81 + WI92*qd_[8][l];
+        const double WP92 = C9*WP81 + S9*WP82 - WI91*qd_[8][l];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV822 = WI82*WI82;
+        const double DV823 = WI82*qd_[7][l];
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - qdd_[7][l];
+        const double U813 = WP82 + t3;
+        const double U821 = DV812 + qdd_[7][l];
+        const double U823 = DV823 - WP81;
+        const double U831 = -WP82 + t3;
+        const double U832 = DV823 + WP81;
+        const double U833 = -DV811 - DV822;
+        const double VP91 = -C9*(0.16*U821 + 0.05945*U823 + VP82) + S9*(0.16*U811 + 0.05945*U813 + VP81);
+        const double VP93 = 0.16*U831 + 0.05945*U833 - VP72;
+        const double VP10_1 = 9.81*C10;
+        const double VP10_2 = -9.81*S10;
+        const double WI11_1 = -S11*qd_[9][l];
+        const double WI11_2 = -C11*qd_[9][l];
+        const double WP11_1 = -S11*qdd_[9][l] + WI11_2*qd_[10][l];
+        const double t4 = WI11_1*qd_[10][l];
+        const double WP11_2 = -C11*qdd_[9][l] - t4;
+        const double VP11_1 = -C11*VP10_1;
+        const double VP11_2 = S11*VP10_1;
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double DV11_1_1 = WI11_1*WI11_1;
+        const double DV11_1_2 = WI11_1*WI11_2;
+        const double DV11_2_2 = WI11_2*WI11_2;
+        const double DV11_2_3 = WI11_2*qd_[10][l];
+        const double U11_1_1 = -DV11_2_2 - DV11_3_3;
+        const double U11_1_2 = DV11_1_2 - qdd_[10][l];
+        const double U11_1_3 = WP11_2 + t4;
+        const double U11_2_1 = DV11_1_2 + qdd_[10][l];
+        const double U11_2_3 = DV11_2_3 - WP11_1;
+        const double U11_3_1 = -WP11_2 + t4;
+        const double U11_3_2 = DV11_2_3 + WP11_1;
+        const double U11_3_3 = -DV11_1_1 - DV11_2_2;
+        const double VP12_1 = -C12*(0.16*U11_2_1 - 0.05945*U11_2_3 + VP11_2) + S12*(0.16*U11_1_1 - 0.05945*U11_1_3 + VP11_1);
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3 - VP10_2;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U332 = DV323 + WP31;
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U622 = -DV611 - DV633;
+        const double U632 = DV623 + WP61;
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U922 = -DV911 - DV933;
+        const double U932 = DV923 + WP91;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double DV12_1_2 = WI12_1*WI12_2;
+        const double DV12_1_3 = W12_3*WI12_1;
+        const double DV12_2_2 = WI12_2*WI12_2;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double DV12_3_3 = W12_3*W12_3;
+        const double U12_1_2 = DV12_1_2 - WP12_3;
+        const double U12_1_3 = DV12_1_3 + WP12_2;
+        const double U12_2_2 = -DV12_1_1 - DV12_3_3;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double No13 = 0.008674079908742898*VP11 + 0.0026403610468604503*qdd_[0][l];
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 6.823068516838894e-08*DU21 + 0.0022955781994879005*DV223 - 0.0007940924716883452*U221 - 1.609852873477455e-07*U231 + 2.0453744564999998e-06*VP12 - 0.0022644781431582876*WP21;
+        const double No22 = -0.0007940924716883452*DU22 - 6.823068516838894e-08*U212 + 1.609852873477455e-07*U232 + 0.01771278698415*VP12 - 0.004560056342646188*t1;
+        const double No23 = 1.609852873477455e-07*DU23 + 0.0022644781431582876*DV212 + 6.823068516838894e-08*U213 + 0.0007940924716883452*U223 + 2.0453744564999998e-06*VP21 + 0.01771278698415*VP22 + 0.0022955781994879005*qdd_[1][l];
+        const double F31 = 0.0038482516772413004*U312;
+        const double F32 = 0.0038482516772413004*U322;
+        const double F33 = 0.0038482516772413004*U332;
+        const double DU31 = DV322 - DV333;
+        const double No31 = -2.7113266243451564e-06*DU31 + 0.0005426192213171668*DV323 + 0.0038482516772413004*VP33 + 0.0005396092213171668*WP31;
+        const double No32 = -3.0100000000000135e-06*DV313 + 2.7113266243451564e-06*U312;
+        const double No33 = -0.0005396092213171668*DV312 - 2.7113266243451564e-06*U313 - 0.0038482516772413004*VP31 + 0.0005426192213171668*WP33;
+        const double No43 = -0.008674079908742898*VP41 + 0.0026403610468604503*qdd_[3][l];
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 6.823068516838894e-08*DU51 + 0.0022955781994879005*DV523 + 0.0007940924716883452*U521 + 1.609852873477455e-07*U531 - 2.0453744564999998e-06*VP42 - 0.0022644781431582876*WP51;
+        const double No52 = 0.0007940924716883452*DU52 - 6.823068516838894e-08*U512 - 1.609852873477455e-07*U532 + 0.01771278698415*VP42 - 0.004560056342646188*t2;
+        const double No53 = -1.609852873477455e-07*DU53 + 0.0022644781431582876*DV512 + 6.823068516838894e-08*U513 - 0.0007940924716883452*U523 - 2.0453744564999998e-06*VP51 + 0.01771278698415*VP52 + 0.0022955781994879005*qdd_[4][l];
+        const double F61 = 0.0038482516772413004*U612;
+        const double F62 = 0.0038482516772413004*U622;
+        const double F63 = 0.0038482516772413004*U632;
+        const double DU61 = DV622 - DV633;
+        const double No61 = 2.7113266243451564e-06*DU61 + 0.0005426192213171668*DV623 + 0.0038482516772413004*VP63 + 0.0005396092213171668*WP61;
+        const double No62 = -3.0100000000000135e-06*DV613 - 2.7113266243451564e-06*U612;
+        const double No63 = -0.0005396092213171668*DV612 + 2.7113266243451564e-06*U613 - 0.0038482516772413004*VP61 + 0.0005426192213171668*WP63;
+        const double No73 = 0.008674079908742898*VP71 + 0.0026403610468604503*qdd_[6][l];
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = 6.823068516838894e-08*DU81 + 0.0022955781994879005*DV823 - 0.0007940924716883452*U821 - 1.609852873477455e-07*U831 + 2.0453744564999998e-06*VP72 - 0.0022644781431582876*WP81;
+        const double No82 = -0.0007940924716883452*DU82 - 6.823068516838894e-08*U812 + 1.609852873477455e-07*U832 + 0.01771278698415*VP72 - 0.004560056342646188*t3;
+        const double No83 = 1.609852873477455e-07*DU83 + 0.0022644781431582876*DV812 + 6.823068516838894e-08*U813 + 0.0007940924716883452*U823 + 2.0453744564999998e-06*VP81 + 0.01771278698415*VP82 + 0.0022955781994879005*qdd_[7][l];
+        const double F91 = 0.0038482516772413004*U912;
+        const double F92 = 0.0038482516772413004*U922;
+        const double F93 = 0.0038482516772413004*U932;
+        const double DU91 = DV922 - DV933;
+        const double No91 = -2.7113266243451564e-06*DU91 + 0.0005426192213171668*DV923 + 0.0038482516772413004*VP93 + 0.0005396092213171668*WP91;
+        const double No92 = -3.0100000000000135e-06*DV913 + 2.7113266243451564e-06*U912;
+        const double No93 = -0.0005396092213171668*DV912 - 2.7113266243451564e-06*U913 - 0.0038482516772413004*VP91 + 0.0005426192213171668*WP93;
+        const double No10_3 = -0.008674079908742898*VP10_1 + 0.0026403610468604503*qdd_[9][l];
+        const double DU11_1 = DV11_2_2 - DV11_3_3;
+        const double DU11_2 = -DV11_1_1 + DV11_3_3;
+        const double DU11_3 = DV11_1_1 - DV11_2_2;
+        const double No11_1 = 6.823068516838894e-08*DU11_1 + 0.0022955781994879005*DV11_2_3 + 0.0007940924716883452*U11_2_1 + 1.609852873477455e-07*U11_3_1 - 2.0453744564999998e-06*VP10_2 - 0.0022644781431582876*WP11_1;
+        const double No11_2 = 0.0007940924716883452*DU11_2 - 6.823068516838894e-08*U11_1_2 - 1.609852873477455e-07*U11_3_2 + 0.01771278698415*VP10_2 - 0.004560056342646188*t4;
+        const double No11_3 = -1.609852873477455e-07*DU11_3 + 0.0022644781431582876*DV11_1_2 + 6.823068516838894e-08*U11_1_3 - 0.0007940924716883452*U11_2_3 - 2.0453744564999998e-06*VP11_1 + 0.01771278698415*VP11_2 + 0.0022955781994879005*qdd_[10][l];
+        const double F12_1 = 0.0038482516772413004*U12_1_2;
+        const double F12_2 = 0.0038482516772413004*U12_2_2;
+        const double F12_3 = 0.0038482516772413004*U12_3_2;
+        const double DU12_1 = DV12_2_2 - DV12_3_3;
+        const double No12_1 = 2.7113266243451564e-06*DU12_1 + 0.0005426192213171668*DV12_2_3 + 0.0038482516772413004*VP12_3 + 0.0005396092213171668*WP12_1;
+        const double No12_2 = -3.0100000000000135e-06*DV12_1_3 - 2.7113266243451564e-06*U12_1_2;
+        const double No12_3 = -0.0005396092213171668*DV12_1_2 + 2.7113266243451564e-06*U12_1_3 - 0.0038482516772413004*VP12_1 + 0.0005426192213171668*WP12_3;
+        const double FDI12_1 = C12*F12_2 + F12_1*S12;
+        const double FDI12_2 = -C12*F12_1 + F12_2*S12;
+        const double N11_1 = C12*No12_2 + 0.05945*FDI12_2 + No11_1 + No12_1*S12;
+        const double N11_2 = -C12*No12_1 - 0.16*F12_3 - 0.05945*FDI12_1 + No11_2 + No12_2*S12;
+        const double N11_3 = 0.16*FDI12_2 + No11_3 + No12_3;
+        const double N10_3 = -C11*N11_2 - N11_1*S11 + No10_3;
+        const double FDI91 = C9*F92 + F91*S9;
+        const double FDI92 = -C9*F91 + F92*S9;
+        const double N81 = C9*No92 - 0.05945*FDI92 + No81 + No91*S9;
+        const double N82 = -C9*No91 - 0.16*F93 + 0.05945*FDI91 + No82 + No92*S9;
+        const double N83 = 0.16*FDI92 + No83 + No93;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI61 = C6*F62 + F61*S6;
+        const double FDI62 = -C6*F61 + F62*S6;
+        const double N51 = C6*No62 + 0.05945*FDI62 + No51 + No61*S6;
+        const double N52 = -C6*No61 - 0.16*F63 - 0.05945*FDI61 + No52 + No62*S6;
+        const double N53 = 0.16*FDI62 + No53 + No63;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI31 = C3*F32 + F31*S3;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double N21 = C3*No32 - 0.05945*FDI32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - 0.16*F33 + 0.05945*FDI31 + No22 + No32*S3;
+        const double N23 = 0.16*FDI32 + No23 + No33;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        tau_[0][l] = N13;
+        tau_[1][l] = N23;
+        tau_[2][l] = No33;
+        tau_[3][l] = N43;
+        tau_[4][l] = N53;
+        tau_[5][l] = No63;
+        tau_[6][l] = N73;
+        tau_[7][l] = N83;
+        tau_[8][l] = No93;
+        tau_[9][l] = N10_3;
+        tau_[10][l] = N11_3;
+        tau_[11][l] = No12_3;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            tau[12 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void solo12_idm_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_idm_lanes(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, tau + (long)k * 12))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_idm(q + (long)i * 12, qd + (long)i * 12, qdd + (long)i * 12, tau + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         solo12_idm(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, tau + (long)k * 12);
 }
 
@@ -2024,10 +4048,380 @@ void solo12_idm_standard(const double q[12], const double qd[12], const double q
     tau[11] = No12_3;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_idm_standard on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_idm_standard_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT tau)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double qdd_[12][SOLO12_LANES];
+    double tau_[12][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qdd_[j][l] = qdd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C3 = TR2_.c;
+        const double S3 = TR2_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C4 = TR3_.c;
+        const double S4 = TR3_.s;
+        const double TRA4_ = q_[4][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C6 = TR5_.c;
+        const double S6 = TR5_.s;
+        const double W63 = qd_[4][l] + qd_[5][l];
+        const double WP63 = qdd_[4][l] + qdd_[5][l];
+        const double DV533 = qd_[4][l]*qd_[4][l];
+        const double TRA6_ = q_[6][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C7 = TR6_.c;
+        const double S7 = TR6_.s;
+        const double TRA7_ = q_[7][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S8 = TR7_.s;
+        const double C8 = TR7_.c;
+        const double TRA8_ = q_[8][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C9 = TR8_.c;
+        const double S9 = TR8_.s;
+        const double W93 = qd_[7][l] + qd_[8][l];
+        const double WP93 = qdd_[7][l] + qdd_[8][l];
+        const double DV833 = qd_[7][l]*qd_[7][l];
+        const double TRA9_ = q_[9][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C10 = TR9_.c;
+        const double S10 = TR9_.s;
+        const double TRA10_ = q_[10][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double S11 = TR10_.s;
+        const double C11 = TR10_.c;
+        const double TRA11_ = q_[11][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C12 = TR11_.c;
+        const double S12 = TR11_.s;
+        const double W12_3 = qd_[10][l] + qd_[11][l];
+        const double WP12_3 = qdd_[10][l] + qdd_[11][l];
+        const double DV11_3_3 = qd_[10][l]*qd_[10][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double VP21 = -C2*VP11;
+        const double VP22 = S2*VP11;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double t2 = 0.16*U221 + 0.05945*U223 + VP22;
+        const double t3 = 0.16*U211 + 0.05945*U213 + VP21;
+        const double VP31 = -C3*t2 + S3*t3;
+        const double VP32 = C3*t3 + S3*t2;
+        const double VP33 = 0.16*U231 + 0.05945*U233 - VP12;
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
+        const double WI51 = -S5*qd_[3][l];
+        const double WI52 = -C5*qd_[3][l];
+        const double WP51 = -S5*qdd_[3][l] + WI52*qd_[4][l];
+        const double t4 = WI51*qd_[4][l];
+        const double WP52 = -C5*qdd_[3][l] - t4;
+        const double VP51 = -C5*VP41;
+        const double VP52 = S5*VP41;
+        const double WI61 = -C6*WI52 + S6*WI51;
+        const double WI62 = C6*WI51 + S6*WI52;
+        const double WP61 = -C6*WP52 + S6*WP51 + WI62*qd_[5][l];
+        const double WP62 = C6*WP51 + S6*WP52 - WI61*qd_[5][l];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV522 = WI52*WI52;
+        const double DV523 = WI52*qd_[4][l];
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - qdd_[4][l];
+        const double U513 = WP52 + t4;
+        const double U521 = DV512 + qdd_[4][l];
+        const double U523 = DV523 - WP51;
+        const double U531 = -WP52 + t4;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double t5 = 0.16*U521 - 0.05945*U523 + VP52;
+        const double t6 = 0.16*U511 - 0.05945*U513 + VP51;
+        const double VP61 = -C6*t5 + S6*t6;
+        const double VP62 = C6*t6 + S6*t5;
+        const double VP63 = 0.16*U531 - 0.05945*U533 - VP42;
+        const double VP71 = 9.81*C7;
+        const double VP72 = -9.81*S7;
+        const double WI81 = -S8*qd_[6][l];
+        const double WI82 = -C8*qd_[6][l];
+        const double WP81 = -S8*qdd_[6][l] + WI82*qd_[7][l];
+        const double t7 = WI81*qd_[7][l];
+        const double WP82 = -C8*qdd_[6][l] - t7;
+        const double VP81 = -C8*VP71;
+        const double VP82 = S8*VP71;
+        const double WI91 = -C9*WI82 + S9*WI81;
+        const double WI92 = C9*WI81 + S9*WI82;
+        const double WP91 = -C9*WP82 + S9*WP81 + WI92*qd_[8][l];
+        const double WP92 = C9*WP81 + S9*WP82 - WI91*qd_[8][l];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV822 = WI82*WI82;
+        const double DV823 = WI82*qd_[7][l];
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - qdd_[7][l];
+        const double U813 = WP82 + t7;
+        const double U821 = DV812 + qdd_[7][l];
+        const double U823 = DV823 - WP81;
+        const double U831 = -WP82 + t7;
+        const double U832 = DV823 + WP81;
+        const double U833 = -DV811 - DV822;
+        const double t8 = 0.16*U821 + 0.05945*U823 + VP82;
+        const double t9 = 0.16*U811 + 0.05945*U813 + VP81;
+        const double VP91 = -C9*t8 + S9*t9;
+        const double VP92 = C9*t9 + S9*t8;
+        const double VP93 = 0.16*U831 + 0.05945*U833 - VP72;
+        const double VP10_1 = 9.81*C10;
+        const double VP10_2 = -9.81*S10;
+        const double WI11_1 = -S11*qd_[9][l];
+        const double WI11_2 = -C11*qd_[9][l];
+        const double WP11_1 = -S11*qdd_[9][l] + WI11_2*qd_[10][l];
+        const double t10 = WI11_1*qd_[10][l];
+        const double WP11_2 = -C11*qdd_[9][l] - t10;
+        const double VP11_1 = -C11*VP10_1;
+        const double VP11_2 = S11*VP10_1;
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double DV11_1_1 = WI11_1*WI11_1;
+        const double DV11_1_2 = WI11_1*WI11_2;
+        const double DV11_2_2 = WI11_2*WI11_2;
+        const double DV11_2_3 = WI11_2*qd_[10][l];
+        const double U11_1_1 = -DV11_2_2 - DV11_3_3;
+        const double U11_1_2 = DV11_1_2 - qdd_[10][l];
+        const double U11_1_3 = WP11_2 + t10;
+        const double U11_2_1 = DV11_1_2 + qdd_[10][l];
+        const double U11_2_3 = DV11_2_3 - WP11_1;
+        const double U11_3_1 = -WP11_2 + t10;
+        const double U11_3_2 = DV11_2_3 + WP11_1;
+        const double U11_3_3 = -DV11_1_1 - DV11_2_2;
+        const double t11 = 0.16*U11_2_1 - 0.05945*U11_2_3 + VP11_2;
+        const double t12 = 0.16*U11_1_1 - 0.05945*U11_1_3 + VP11_1;
+        const double VP12_1 = -C12*t11 + S12*t12;
+        const double VP12_2 = C12*t12 + S12*t11;
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3 - VP10_2;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U332 = DV323 + WP31;
+        const double U333 = -DV311 - DV322;
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U632 = DV623 + WP61;
+        const double U633 = -DV611 - DV622;
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U922 = -DV911 - DV933;
+        const double U923 = DV923 - WP91;
+        const double U932 = DV923 + WP91;
+        const double U933 = -DV911 - DV922;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double DV12_1_2 = WI12_1*WI12_2;
+        const double DV12_1_3 = W12_3*WI12_1;
+        const double DV12_2_2 = WI12_2*WI12_2;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double DV12_3_3 = W12_3*W12_3;
+        const double U12_1_2 = DV12_1_2 - WP12_3;
+        const double U12_1_3 = DV12_1_3 + WP12_2;
+        const double U12_2_2 = -DV12_1_1 - DV12_3_3;
+        const double U12_2_3 = DV12_2_3 - WP12_1;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double U12_3_3 = -DV12_1_1 - DV12_2_2;
+        const double No13 = 0.0014853845*VP11 + 4.5093845000000035e-05*qdd_[0][l];
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 6.823068516838894e-08*DU21 - 0.00016443229994777576*DV223 - 0.0004367051007660412*U221 - 1.609852873477455e-07*U231 + 2.0453744564999998e-06*VP12 - 0.004955024340478499*VP22 + 0.00019553235627738856*WP21;
+        const double No22 = -0.0004367051007660412*DU22 - 6.823068516838894e-08*U212 + 1.609852873477455e-07*U232 + 0.01169101578415*VP12 + 0.004955024340478499*VP21 + 0.0014965271074356761*WP22 - 0.001136562451210512*t1;
+        const double No23 = 1.609852873477455e-07*DU23 + 0.0013009947511582877*DV212 + 6.823068516838894e-08*U213 + 0.0004367051007660412*U223 + 2.0453744564999998e-06*VP21 + 0.01169101578415*VP22 + 0.0013320948074879004*qdd_[1][l];
+        const double F31 = 0.0038482516772413004*U312 - 3.7932932356002125e-06*U313 + 0.03763607*VP31;
+        const double F32 = 0.0038482516772413004*U322 - 3.7932932356002125e-06*U323 + 0.03763607*VP32;
+        const double F33 = 0.0038482516772413004*U332 - 3.7932932356002125e-06*U333 + 0.03763607*VP33;
+        const double DU31 = DV322 - DV333;
+        const double No31 = -2.7113266243451564e-06*DU31 + 0.0005399287526178546*DV323 + 3.7932932356002125e-06*VP32 + 0.0038482516772413004*VP33 + 0.000542299690016479*WP31;
+        const double No32 = -3.1953130068783364e-07*DV313 + 2.7113266243451564e-06*U312 - 3.7932932356002125e-06*VP31 + 2.6904686993121947e-06*WP32;
+        const double No33 = -0.0005396092213171668*DV312 - 2.7113266243451564e-06*U313 - 0.0038482516772413004*VP31 + 0.0005426192213171668*WP33;
+        const double No43 = -0.0014853845*VP41 + 4.5093845000000035e-05*qdd_[3][l];
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 6.823068516838894e-08*DU51 - 0.00016443229994777576*DV523 + 0.0004367051007660412*U521 + 1.609852873477455e-07*U531 - 2.0453744564999998e-06*VP42 + 0.004955024340478499*VP52 + 0.00019553235627738856*WP51;
+        const double No52 = 0.0004367051007660412*DU52 - 6.823068516838894e-08*U512 - 1.609852873477455e-07*U532 + 0.01169101578415*VP42 - 0.004955024340478499*VP51 + 0.0014965271074356761*WP52 - 0.001136562451210512*t4;
+        const double No53 = -1.609852873477455e-07*DU53 + 0.0013009947511582877*DV512 + 6.823068516838894e-08*U513 - 0.0004367051007660412*U523 - 2.0453744564999998e-06*VP51 + 0.01169101578415*VP52 + 0.0013320948074879004*qdd_[4][l];
+        const double F61 = 0.0038482516772413004*U612 + 3.7932932356002125e-06*U613 + 0.03763607*VP61;
+        const double F62 = 0.0038482516772413004*U622 + 3.7932932356002125e-06*U623 + 0.03763607*VP62;
+        const double F63 = 0.0038482516772413004*U632 + 3.7932932356002125e-06*U633 + 0.03763607*VP63;
+        const double DU61 = DV622 - DV633;
+        const double No61 = 2.7113266243451564e-06*DU61 + 0.0005399287526178546*DV623 - 3.7932932356002125e-06*VP62 + 0.0038482516772413004*VP63 + 0.000542299690016479*WP61;
+        const double No62 = -3.1953130068783364e-07*DV613 - 2.7113266243451564e-06*U612 + 3.7932932356002125e-06*VP61 + 2.6904686993121947e-06*WP62;
+        const double No63 = -0.0005396092213171668*DV612 + 2.7113266243451564e-06*U613 - 0.0038482516772413004*VP61 + 0.0005426192213171668*WP63;
+        const double No73 = 0.0014853845*VP71 + 4.5093845000000035e-05*qdd_[6][l];
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = 6.823068516838894e-08*DU81 - 0.00016443229994777576*DV823 - 0.0004367051007660412*U821 - 1.609852873477455e-07*U831 + 2.0453744564999998e-06*VP72 - 0.004955024340478499*VP82 + 0.00019553235627738856*WP81;
+        const double No82 = -0.0004367051007660412*DU82 - 6.823068516838894e-08*U812 + 1.609852873477455e-07*U832 + 0.01169101578415*VP72 + 0.004955024340478499*VP81 + 0.0014965271074356761*WP82 - 0.001136562451210512*t7;
+        const double No83 = 1.609852873477455e-07*DU83 + 0.0013009947511582877*DV812 + 6.823068516838894e-08*U813 + 0.0004367051007660412*U823 + 2.0453744564999998e-06*VP81 + 0.01169101578415*VP82 + 0.0013320948074879004*qdd_[7][l];
+        const double F91 = 0.0038482516772413004*U912 - 3.7932932356002125e-06*U913 + 0.03763607*VP91;
+        const double F92 = 0.0038482516772413004*U922 - 3.7932932356002125e-06*U923 + 0.03763607*VP92;
+        const double F93 = 0.0038482516772413004*U932 - 3.7932932356002125e-06*U933 + 0.03763607*VP93;
+        const double DU91 = DV922 - DV933;
+        const double No91 = -2.7113266243451564e-06*DU91 + 0.0005399287526178546*DV923 + 3.7932932356002125e-06*VP92 + 0.0038482516772413004*VP93 + 0.000542299690016479*WP91;
+        const double No92 = -3.1953130068783364e-07*DV913 + 2.7113266243451564e-06*U912 - 3.7932932356002125e-06*VP91 + 2.6904686993121947e-06*WP92;
+        const double No93 = -0.0005396092213171668*DV912 - 2.7113266243451564e-06*U913 - 0.0038482516772413004*VP91 + 0.0005426192213171668*WP93;
+        const double No10_3 = -0.0014853845*VP10_1 + 4.5093845000000035e-05*qdd_[9][l];
+        const double DU11_1 = DV11_2_2 - DV11_3_3;
+        const double DU11_2 = -DV11_1_1 + DV11_3_3;
+        const double DU11_3 = DV11_1_1 - DV11_2_2;
+        const double No11_1 = 6.823068516838894e-08*DU11_1 - 0.00016443229994777576*DV11_2_3 + 0.0004367051007660412*U11_2_1 + 1.609852873477455e-07*U11_3_1 - 2.0453744564999998e-06*VP10_2 + 0.004955024340478499*VP11_2 + 0.00019553235627738856*WP11_1;
+        const double No11_2 = 0.0004367051007660412*DU11_2 - 6.823068516838894e-08*U11_1_2 - 1.609852873477455e-07*U11_3_2 + 0.01169101578415*VP10_2 - 0.004955024340478499*VP11_1 + 0.0014965271074356761*WP11_2 - 0.001136562451210512*t10;
+        const double No11_3 = -1.609852873477455e-07*DU11_3 + 0.0013009947511582877*DV11_1_2 + 6.823068516838894e-08*U11_1_3 - 0.0004367051007660412*U11_2_3 - 2.0453744564999998e-06*VP11_1 + 0.01169101578415*VP11_2 + 0.0013320948074879004*qdd_[10][l];
+        const double F12_1 = 0.0038482516772413004*U12_1_2 + 3.7932932356002125e-06*U12_1_3 + 0.03763607*VP12_1;
+        const double F12_2 = 0.0038482516772413004*U12_2_2 + 3.7932932356002125e-06*U12_2_3 + 0.03763607*VP12_2;
+        const double F12_3 = 0.0038482516772413004*U12_3_2 + 3.7932932356002125e-06*U12_3_3 + 0.03763607*VP12_3;
+        const double DU12_1 = DV12_2_2 - DV12_3_3;
+        const double No12_1 = 2.7113266243451564e-06*DU12_1 + 0.0005399287526178546*DV12_2_3 - 3.7932932356002125e-06*VP12_2 + 0.0038482516772413004*VP12_3 + 0.000542299690016479*WP12_1;
+        const double No12_2 = -3.1953130068783364e-07*DV12_1_3 - 2.7113266243451564e-06*U12_1_2 + 3.7932932356002125e-06*VP12_1 + 2.6904686993121947e-06*WP12_2;
+        const double No12_3 = -0.0005396092213171668*DV12_1_2 + 2.7113266243451564e-06*U12_1_3 - 0.0038482516772413004*VP12_1 + 0.0005426192213171668*WP12_3;
+        const double FDI12_1 = C12*F12_2 + F12_1*S12;
+        const double FDI12_2 = -C12*F12_1 + F12_2*S12;
+        const double N11_1 = C12*No12_2 + 0.05945*FDI12_2 + No11_1 + No12_1*S12;
+        const double N11_2 = -C12*No12_1 - 0.16*F12_3 - 0.05945*FDI12_1 + No11_2 + No12_2*S12;
+        const double N11_3 = 0.16*FDI12_2 + No11_3 + No12_3;
+        const double N10_3 = -C11*N11_2 - N11_1*S11 + No10_3;
+        const double FDI91 = C9*F92 + F91*S9;
+        const double FDI92 = -C9*F91 + F92*S9;
+        const double N81 = C9*No92 - 0.05945*FDI92 + No81 + No91*S9;
+        const double N82 = -C9*No91 - 0.16*F93 + 0.05945*FDI91 + No82 + No92*S9;
+        const double N83 = 0.16*FDI92 + No83 + No93;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI61 = C6*F62 + F61*S6;
+        const double FDI62 = -C6*F61 + F62*S6;
+        const double N51 = C6*No62 + 0.05945*FDI62 + No51 + No61*S6;
+        const double N52 = -C6*No61 - 0.16*F63 - 0.05945*FDI61 + No52 + No62*S6;
+        const double N53 = 0.16*FDI62 + No53 + No63;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI31 = C3*F32 + F31*S3;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double N21 = C3*No32 - 0.05945*FDI32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - 0.16*F33 + 0.05945*FDI31 + No22 + No32*S3;
+        const double N23 = 0.16*FDI32 + No23 + No33;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        tau_[0][l] = N13;
+        tau_[1][l] = N23;
+        tau_[2][l] = No33;
+        tau_[3][l] = N43;
+        tau_[4][l] = N53;
+        tau_[5][l] = No63;
+        tau_[6][l] = N73;
+        tau_[7][l] = N83;
+        tau_[8][l] = No93;
+        tau_[9][l] = N10_3;
+        tau_[10][l] = N11_3;
+        tau_[11][l] = No12_3;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            tau[12 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void solo12_idm_standard_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_idm_standard_lanes(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, tau + (long)k * 12))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_idm_standard(q + (long)i * 12, qd + (long)i * 12, qdd + (long)i * 12, tau + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         solo12_idm_standard(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, tau + (long)k * 12);
 }
 
@@ -2359,10 +4753,370 @@ void solo12_idm_wrench(const double q[12], const double qd[12], const double qdd
     tau[11] = N12_3;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_idm_wrench on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_idm_wrench_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double qdd_[12][SOLO12_LANES];
+    double fe_[6][SOLO12_LANES];
+    double tau_[12][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qdd_[j][l] = qdd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C3 = TR2_.c;
+        const double S3 = TR2_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C4 = TR3_.c;
+        const double S4 = TR3_.s;
+        const double TRA4_ = q_[4][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C6 = TR5_.c;
+        const double S6 = TR5_.s;
+        const double W63 = qd_[4][l] + qd_[5][l];
+        const double WP63 = qdd_[4][l] + qdd_[5][l];
+        const double DV533 = qd_[4][l]*qd_[4][l];
+        const double TRA6_ = q_[6][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C7 = TR6_.c;
+        const double S7 = TR6_.s;
+        const double TRA7_ = q_[7][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S8 = TR7_.s;
+        const double C8 = TR7_.c;
+        const double TRA8_ = q_[8][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C9 = TR8_.c;
+        const double S9 = TR8_.s;
+        const double W93 = qd_[7][l] + qd_[8][l];
+        const double WP93 = qdd_[7][l] + qdd_[8][l];
+        const double DV833 = qd_[7][l]*qd_[7][l];
+        const double TRA9_ = q_[9][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C10 = TR9_.c;
+        const double S10 = TR9_.s;
+        const double TRA10_ = q_[10][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double S11 = TR10_.s;
+        const double C11 = TR10_.c;
+        const double TRA11_ = q_[11][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C12 = TR11_.c;
+        const double S12 = TR11_.s;
+        const double W12_3 = qd_[10][l] + qd_[11][l];
+        const double WP12_3 = qdd_[10][l] + qdd_[11][l];
+        const double DV11_3_3 = qd_[10][l]*qd_[10][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double VP21 = -C2*VP11;
+        const double VP22 = S2*VP11;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = -C3*(0.16*U221 + 0.05945*U223 + VP22) + S3*(0.16*U211 + 0.05945*U213 + VP21);
+        const double VP33 = 0.16*U231 + 0.05945*U233 - VP12;
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
+        const double WI51 = -S5*qd_[3][l];
+        const double WI52 = -C5*qd_[3][l];
+        const double WP51 = -S5*qdd_[3][l] + WI52*qd_[4][l];
+        const double t2 = WI51*qd_[4][l];
+        const double WP52 = -C5*qdd_[3][l] - t2;
+        const double VP51 = -C5*VP41;
+        const double VP52 = S5*VP41;
+        const double WI61 = -C6*WI52 + S6*WI51;
+        const double WI62 = C6*WI51 + S6*WI52;
+        const double WP61 = -C6*WP52 + S6*WP51 + WI62*qd_[5][l];
+        const double WP62 = C6*WP51 + S6*WP52 - WI61*qd_[5][l];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV522 = WI52*WI52;
+        const double DV523 = WI52*qd_[4][l];
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - qdd_[4][l];
+        const double U513 = WP52 + t2;
+        const double U521 = DV512 + qdd_[4][l];
+        const double U523 = DV523 - WP51;
+        const double U531 = -WP52 + t2;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double VP61 = -C6*(0.16*U521 - 0.05945*U523 + VP52) + S6*(0.16*U511 - 0.05945*U513 + VP51);
+        const double VP63 = 0.16*U531 - 0.05945*U533 - VP42;
+        const double VP71 = 9.81*C7;
+        const double VP72 = -9.81*S7;
+        const double WI81 = -S8*qd_[6][l];
+        const double WI82 = -C8*qd_[6][l];
+        const double WP81 = -S8*qdd_[6][l] + WI82*qd_[7][l];
+        const double t3 = WI81*qd_[7][l];
+        const double WP82 = -C8*qdd_[6][l] - t3;
+        const double VP81 = -C8*VP71;
+        const double VP82 = S8*VP71;
+        const double WI91 = -C9*WI82 + S9*WI81;
+        const double WI92 = C9*WI81 + S9*WI82;
+        const double WP91 = -C9*WP82 + S9*WP81 + WI92*qd_[8][l];
+        const double WP92 = C9*WP81 + S9*WP82 - WI91*qd_[8][l];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV822 = WI82*WI82;
+        const double DV823 = WI82*qd_[7][l];
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - qdd_[7][l];
+        const double U813 = WP82 + t3;
+        const double U821 = DV812 + qdd_[7][l];
+        const double U823 = DV823 - WP81;
+        const double U831 = -WP82 + t3;
+        const double U832 = DV823 + WP81;
+        const double U833 = -DV811 - DV822;
+        const double VP91 = -C9*(0.16*U821 + 0.05945*U823 + VP82) + S9*(0.16*U811 + 0.05945*U813 + VP81);
+        const double VP93 = 0.16*U831 + 0.05945*U833 - VP72;
+        const double VP10_1 = 9.81*C10;
+        const double VP10_2 = -9.81*S10;
+        const double WI11_1 = -S11*qd_[9][l];
+        const double WI11_2 = -C11*qd_[9][l];
+        const double WP11_1 = -S11*qdd_[9][l] + WI11_2*qd_[10][l];
+        const double t4 = WI11_1*qd_[10][l];
+        const double WP11_2 = -C11*qdd_[9][l] - t4;
+        const double VP11_1 = -C11*VP10_1;
+        const double VP11_2 = S11*VP10_1;
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double DV11_1_1 = WI11_1*WI11_1;
+        const double DV11_1_2 = WI11_1*WI11_2;
+        const double DV11_2_2 = WI11_2*WI11_2;
+        const double DV11_2_3 = WI11_2*qd_[10][l];
+        const double U11_1_1 = -DV11_2_2 - DV11_3_3;
+        const double U11_1_2 = DV11_1_2 - qdd_[10][l];
+        const double U11_1_3 = WP11_2 + t4;
+        const double U11_2_1 = DV11_1_2 + qdd_[10][l];
+        const double U11_2_3 = DV11_2_3 - WP11_1;
+        const double U11_3_1 = -WP11_2 + t4;
+        const double U11_3_2 = DV11_2_3 + WP11_1;
+        const double U11_3_3 = -DV11_1_1 - DV11_2_2;
+        const double VP12_1 = -C12*(0.16*U11_2_1 - 0.05945*U11_2_3 + VP11_2) + S12*(0.16*U11_1_1 - 0.05945*U11_1_3 + VP11_1);
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3 - VP10_2;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U332 = DV323 + WP31;
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U622 = -DV611 - DV633;
+        const double U632 = DV623 + WP61;
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U922 = -DV911 - DV933;
+        const double U932 = DV923 + WP91;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double DV12_1_2 = WI12_1*WI12_2;
+        const double DV12_1_3 = W12_3*WI12_1;
+        const double DV12_2_2 = WI12_2*WI12_2;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double DV12_3_3 = W12_3*W12_3;
+        const double U12_1_2 = DV12_1_2 - WP12_3;
+        const double U12_1_3 = DV12_1_3 + WP12_2;
+        const double U12_2_2 = -DV12_1_1 - DV12_3_3;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double No13 = 0.008674079908742898*VP11 + 0.0026403610468604503*qdd_[0][l];
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 6.823068516838894e-08*DU21 + 0.0022955781994879005*DV223 - 0.0007940924716883452*U221 - 1.609852873477455e-07*U231 + 2.0453744564999998e-06*VP12 - 0.0022644781431582876*WP21;
+        const double No22 = -0.0007940924716883452*DU22 - 6.823068516838894e-08*U212 + 1.609852873477455e-07*U232 + 0.01771278698415*VP12 - 0.004560056342646188*t1;
+        const double No23 = 1.609852873477455e-07*DU23 + 0.0022644781431582876*DV212 + 6.823068516838894e-08*U213 + 0.0007940924716883452*U223 + 2.0453744564999998e-06*VP21 + 0.01771278698415*VP22 + 0.0022955781994879005*qdd_[1][l];
+        const double F31 = 0.0038482516772413004*U312;
+        const double F32 = 0.0038482516772413004*U322;
+        const double F33 = 0.0038482516772413004*U332;
+        const double DU31 = DV322 - DV333;
+        const double No31 = -2.7113266243451564e-06*DU31 + 0.0005426192213171668*DV323 + 0.0038482516772413004*VP33 + 0.0005396092213171668*WP31;
+        const double No32 = -3.0100000000000135e-06*DV313 + 2.7113266243451564e-06*U312;
+        const double No33 = -0.0005396092213171668*DV312 - 2.7113266243451564e-06*U313 - 0.0038482516772413004*VP31 + 0.0005426192213171668*WP33;
+        const double No43 = -0.008674079908742898*VP41 + 0.0026403610468604503*qdd_[3][l];
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 6.823068516838894e-08*DU51 + 0.0022955781994879005*DV523 + 0.0007940924716883452*U521 + 1.609852873477455e-07*U531 - 2.0453744564999998e-06*VP42 - 0.0022644781431582876*WP51;
+        const double No52 = 0.0007940924716883452*DU52 - 6.823068516838894e-08*U512 - 1.609852873477455e-07*U532 + 0.01771278698415*VP42 - 0.004560056342646188*t2;
+        const double No53 = -1.609852873477455e-07*DU53 + 0.0022644781431582876*DV512 + 6.823068516838894e-08*U513 - 0.0007940924716883452*U523 - 2.0453744564999998e-06*VP51 + 0.01771278698415*VP52 + 0.0022955781994879005*qdd_[4][l];
+        const double F61 = 0.0038482516772413004*U612;
+        const double F62 = 0.0038482516772413004*U622;
+        const double F63 = 0.0038482516772413004*U632;
+        const double DU61 = DV622 - DV633;
+        const double No61 = 2.7113266243451564e-06*DU61 + 0.0005426192213171668*DV623 + 0.0038482516772413004*VP63 + 0.0005396092213171668*WP61;
+        const double No62 = -3.0100000000000135e-06*DV613 - 2.7113266243451564e-06*U612;
+        const double No63 = -0.0005396092213171668*DV612 + 2.7113266243451564e-06*U613 - 0.0038482516772413004*VP61 + 0.0005426192213171668*WP63;
+        const double No73 = 0.008674079908742898*VP71 + 0.0026403610468604503*qdd_[6][l];
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = 6.823068516838894e-08*DU81 + 0.0022955781994879005*DV823 - 0.0007940924716883452*U821 - 1.609852873477455e-07*U831 + 2.0453744564999998e-06*VP72 - 0.0022644781431582876*WP81;
+        const double No82 = -0.0007940924716883452*DU82 - 6.823068516838894e-08*U812 + 1.609852873477455e-07*U832 + 0.01771278698415*VP72 - 0.004560056342646188*t3;
+        const double No83 = 1.609852873477455e-07*DU83 + 0.0022644781431582876*DV812 + 6.823068516838894e-08*U813 + 0.0007940924716883452*U823 + 2.0453744564999998e-06*VP81 + 0.01771278698415*VP82 + 0.0022955781994879005*qdd_[7][l];
+        const double F91 = 0.0038482516772413004*U912;
+        const double F92 = 0.0038482516772413004*U922;
+        const double F93 = 0.0038482516772413004*U932;
+        const double DU91 = DV922 - DV933;
+        const double No91 = -2.7113266243451564e-06*DU91 + 0.0005426192213171668*DV923 + 0.0038482516772413004*VP93 + 0.0005396092213171668*WP91;
+        const double No92 = -3.0100000000000135e-06*DV913 + 2.7113266243451564e-06*U912;
+        const double No93 = -0.0005396092213171668*DV912 - 2.7113266243451564e-06*U913 - 0.0038482516772413004*VP91 + 0.0005426192213171668*WP93;
+        const double No10_3 = -0.008674079908742898*VP10_1 + 0.0026403610468604503*qdd_[9][l];
+        const double DU11_1 = DV11_2_2 - DV11_3_3;
+        const double DU11_2 = -DV11_1_1 + DV11_3_3;
+        const double DU11_3 = DV11_1_1 - DV11_2_2;
+        const double No11_1 = 6.823068516838894e-08*DU11_1 + 0.0022955781994879005*DV11_2_3 + 0.0007940924716883452*U11_2_1 + 1.609852873477455e-07*U11_3_1 - 2.0453744564999998e-06*VP10_2 - 0.0022644781431582876*WP11_1;
+        const double No11_2 = 0.0007940924716883452*DU11_2 - 6.823068516838894e-08*U11_1_2 - 1.609852873477455e-07*U11_3_2 + 0.01771278698415*VP10_2 - 0.004560056342646188*t4;
+        const double No11_3 = -1.609852873477455e-07*DU11_3 + 0.0022644781431582876*DV11_1_2 + 6.823068516838894e-08*U11_1_3 - 0.0007940924716883452*U11_2_3 - 2.0453744564999998e-06*VP11_1 + 0.01771278698415*VP11_2 + 0.0022955781994879005*qdd_[10][l];
+        const double F12_1 = 0.0038482516772413004*U12_1_2;
+        const double F12_2 = 0.0038482516772413004*U12_2_2;
+        const double F12_3 = 0.0038482516772413004*U12_3_2;
+        const double DU12_1 = DV12_2_2 - DV12_3_3;
+        const double No12_1 = 2.7113266243451564e-06*DU12_1 + 0.0005426192213171668*DV12_2_3 + 0.0038482516772413004*VP12_3 + 0.0005396092213171668*WP12_1;
+        const double No12_2 = -3.0100000000000135e-06*DV12_1_3 - 2.7113266243451564e-06*U12_1_2;
+        const double No12_3 = -0.0005396092213171668*DV12_1_2 + 2.7113266243451564e-06*U12_1_3 - 0.0038482516772413004*VP12_1 + 0.0005426192213171668*WP12_3;
+        const double E12_1 = F12_1 + fe_[0][l];
+        const double E12_2 = F12_2 - fe_[2][l];
+        const double E12_3 = F12_3 + fe_[1][l];
+        const double N12_1 = 0.16*fe_[1][l] + fe_[3][l] + No12_1;
+        const double N12_2 = -fe_[5][l] + No12_2;
+        const double N12_3 = -0.16*fe_[0][l] + fe_[4][l] + No12_3;
+        const double FDI12_1 = C12*E12_2 + E12_1*S12;
+        const double FDI12_2 = -C12*E12_1 + E12_2*S12;
+        const double N11_1 = C12*N12_2 + 0.05945*FDI12_2 + N12_1*S12 + No11_1;
+        const double N11_2 = -C12*N12_1 - 0.16*E12_3 - 0.05945*FDI12_1 + N12_2*S12 + No11_2;
+        const double N11_3 = 0.16*FDI12_2 + N12_3 + No11_3;
+        const double N10_3 = -C11*N11_2 - N11_1*S11 + No10_3;
+        const double FDI91 = C9*F92 + F91*S9;
+        const double FDI92 = -C9*F91 + F92*S9;
+        const double N81 = C9*No92 - 0.05945*FDI92 + No81 + No91*S9;
+        const double N82 = -C9*No91 - 0.16*F93 + 0.05945*FDI91 + No82 + No92*S9;
+        const double N83 = 0.16*FDI92 + No83 + No93;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI61 = C6*F62 + F61*S6;
+        const double FDI62 = -C6*F61 + F62*S6;
+        const double N51 = C6*No62 + 0.05945*FDI62 + No51 + No61*S6;
+        const double N52 = -C6*No61 - 0.16*F63 - 0.05945*FDI61 + No52 + No62*S6;
+        const double N53 = 0.16*FDI62 + No53 + No63;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI31 = C3*F32 + F31*S3;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double N21 = C3*No32 - 0.05945*FDI32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - 0.16*F33 + 0.05945*FDI31 + No22 + No32*S3;
+        const double N23 = 0.16*FDI32 + No23 + No33;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        tau_[0][l] = N13;
+        tau_[1][l] = N23;
+        tau_[2][l] = No33;
+        tau_[3][l] = N43;
+        tau_[4][l] = N53;
+        tau_[5][l] = No63;
+        tau_[6][l] = N73;
+        tau_[7][l] = N83;
+        tau_[8][l] = No93;
+        tau_[9][l] = N10_3;
+        tau_[10][l] = N11_3;
+        tau_[11][l] = N12_3;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            tau[12 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void solo12_idm_wrench_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_idm_wrench_lanes(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, fe + (long)k * 6, tau + (long)k * 12))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_idm_wrench(q + (long)i * 12, qd + (long)i * 12, qdd + (long)i * 12, fe + (long)i * 6, tau + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         solo12_idm_wrench(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, fe + (long)k * 6, tau + (long)k * 12);
 }
 
@@ -2694,10 +5448,370 @@ void solo12_idm_wrench_frame_13(const double q[12], const double qd[12], const d
     tau[11] = No12_3;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_idm_wrench_frame_13 on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_idm_wrench_frame_13_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double qdd_[12][SOLO12_LANES];
+    double fe_[6][SOLO12_LANES];
+    double tau_[12][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qdd_[j][l] = qdd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C3 = TR2_.c;
+        const double S3 = TR2_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C4 = TR3_.c;
+        const double S4 = TR3_.s;
+        const double TRA4_ = q_[4][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C6 = TR5_.c;
+        const double S6 = TR5_.s;
+        const double W63 = qd_[4][l] + qd_[5][l];
+        const double WP63 = qdd_[4][l] + qdd_[5][l];
+        const double DV533 = qd_[4][l]*qd_[4][l];
+        const double TRA6_ = q_[6][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C7 = TR6_.c;
+        const double S7 = TR6_.s;
+        const double TRA7_ = q_[7][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S8 = TR7_.s;
+        const double C8 = TR7_.c;
+        const double TRA8_ = q_[8][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C9 = TR8_.c;
+        const double S9 = TR8_.s;
+        const double W93 = qd_[7][l] + qd_[8][l];
+        const double WP93 = qdd_[7][l] + qdd_[8][l];
+        const double DV833 = qd_[7][l]*qd_[7][l];
+        const double TRA9_ = q_[9][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C10 = TR9_.c;
+        const double S10 = TR9_.s;
+        const double TRA10_ = q_[10][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double S11 = TR10_.s;
+        const double C11 = TR10_.c;
+        const double TRA11_ = q_[11][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C12 = TR11_.c;
+        const double S12 = TR11_.s;
+        const double W12_3 = qd_[10][l] + qd_[11][l];
+        const double WP12_3 = qdd_[10][l] + qdd_[11][l];
+        const double DV11_3_3 = qd_[10][l]*qd_[10][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double VP21 = -C2*VP11;
+        const double VP22 = S2*VP11;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = -C3*(0.16*U221 + 0.05945*U223 + VP22) + S3*(0.16*U211 + 0.05945*U213 + VP21);
+        const double VP33 = 0.16*U231 + 0.05945*U233 - VP12;
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
+        const double WI51 = -S5*qd_[3][l];
+        const double WI52 = -C5*qd_[3][l];
+        const double WP51 = -S5*qdd_[3][l] + WI52*qd_[4][l];
+        const double t2 = WI51*qd_[4][l];
+        const double WP52 = -C5*qdd_[3][l] - t2;
+        const double VP51 = -C5*VP41;
+        const double VP52 = S5*VP41;
+        const double WI61 = -C6*WI52 + S6*WI51;
+        const double WI62 = C6*WI51 + S6*WI52;
+        const double WP61 = -C6*WP52 + S6*WP51 + WI62*qd_[5][l];
+        const double WP62 = C6*WP51 + S6*WP52 - WI61*qd_[5][l];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV522 = WI52*WI52;
+        const double DV523 = WI52*qd_[4][l];
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - qdd_[4][l];
+        const double U513 = WP52 + t2;
+        const double U521 = DV512 + qdd_[4][l];
+        const double U523 = DV523 - WP51;
+        const double U531 = -WP52 + t2;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double VP61 = -C6*(0.16*U521 - 0.05945*U523 + VP52) + S6*(0.16*U511 - 0.05945*U513 + VP51);
+        const double VP63 = 0.16*U531 - 0.05945*U533 - VP42;
+        const double VP71 = 9.81*C7;
+        const double VP72 = -9.81*S7;
+        const double WI81 = -S8*qd_[6][l];
+        const double WI82 = -C8*qd_[6][l];
+        const double WP81 = -S8*qdd_[6][l] + WI82*qd_[7][l];
+        const double t3 = WI81*qd_[7][l];
+        const double WP82 = -C8*qdd_[6][l] - t3;
+        const double VP81 = -C8*VP71;
+        const double VP82 = S8*VP71;
+        const double WI91 = -C9*WI82 + S9*WI81;
+        const double WI92 = C9*WI81 + S9*WI82;
+        const double WP91 = -C9*WP82 + S9*WP81 + WI92*qd_[8][l];
+        const double WP92 = C9*WP81 + S9*WP82 - WI91*qd_[8][l];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV822 = WI82*WI82;
+        const double DV823 = WI82*qd_[7][l];
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - qdd_[7][l];
+        const double U813 = WP82 + t3;
+        const double U821 = DV812 + qdd_[7][l];
+        const double U823 = DV823 - WP81;
+        const double U831 = -WP82 + t3;
+        const double U832 = DV823 + WP81;
+        const double U833 = -DV811 - DV822;
+        const double VP91 = -C9*(0.16*U821 + 0.05945*U823 + VP82) + S9*(0.16*U811 + 0.05945*U813 + VP81);
+        const double VP93 = 0.16*U831 + 0.05945*U833 - VP72;
+        const double VP10_1 = 9.81*C10;
+        const double VP10_2 = -9.81*S10;
+        const double WI11_1 = -S11*qd_[9][l];
+        const double WI11_2 = -C11*qd_[9][l];
+        const double WP11_1 = -S11*qdd_[9][l] + WI11_2*qd_[10][l];
+        const double t4 = WI11_1*qd_[10][l];
+        const double WP11_2 = -C11*qdd_[9][l] - t4;
+        const double VP11_1 = -C11*VP10_1;
+        const double VP11_2 = S11*VP10_1;
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double DV11_1_1 = WI11_1*WI11_1;
+        const double DV11_1_2 = WI11_1*WI11_2;
+        const double DV11_2_2 = WI11_2*WI11_2;
+        const double DV11_2_3 = WI11_2*qd_[10][l];
+        const double U11_1_1 = -DV11_2_2 - DV11_3_3;
+        const double U11_1_2 = DV11_1_2 - qdd_[10][l];
+        const double U11_1_3 = WP11_2 + t4;
+        const double U11_2_1 = DV11_1_2 + qdd_[10][l];
+        const double U11_2_3 = DV11_2_3 - WP11_1;
+        const double U11_3_1 = -WP11_2 + t4;
+        const double U11_3_2 = DV11_2_3 + WP11_1;
+        const double U11_3_3 = -DV11_1_1 - DV11_2_2;
+        const double VP12_1 = -C12*(0.16*U11_2_1 - 0.05945*U11_2_3 + VP11_2) + S12*(0.16*U11_1_1 - 0.05945*U11_1_3 + VP11_1);
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3 - VP10_2;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U332 = DV323 + WP31;
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U622 = -DV611 - DV633;
+        const double U632 = DV623 + WP61;
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U922 = -DV911 - DV933;
+        const double U932 = DV923 + WP91;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double DV12_1_2 = WI12_1*WI12_2;
+        const double DV12_1_3 = W12_3*WI12_1;
+        const double DV12_2_2 = WI12_2*WI12_2;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double DV12_3_3 = W12_3*W12_3;
+        const double U12_1_2 = DV12_1_2 - WP12_3;
+        const double U12_1_3 = DV12_1_3 + WP12_2;
+        const double U12_2_2 = -DV12_1_1 - DV12_3_3;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double No13 = 0.008674079908742898*VP11 + 0.0026403610468604503*qdd_[0][l];
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 6.823068516838894e-08*DU21 + 0.0022955781994879005*DV223 - 0.0007940924716883452*U221 - 1.609852873477455e-07*U231 + 2.0453744564999998e-06*VP12 - 0.0022644781431582876*WP21;
+        const double No22 = -0.0007940924716883452*DU22 - 6.823068516838894e-08*U212 + 1.609852873477455e-07*U232 + 0.01771278698415*VP12 - 0.004560056342646188*t1;
+        const double No23 = 1.609852873477455e-07*DU23 + 0.0022644781431582876*DV212 + 6.823068516838894e-08*U213 + 0.0007940924716883452*U223 + 2.0453744564999998e-06*VP21 + 0.01771278698415*VP22 + 0.0022955781994879005*qdd_[1][l];
+        const double F31 = 0.0038482516772413004*U312;
+        const double F32 = 0.0038482516772413004*U322;
+        const double F33 = 0.0038482516772413004*U332;
+        const double DU31 = DV322 - DV333;
+        const double No31 = -2.7113266243451564e-06*DU31 + 0.0005426192213171668*DV323 + 0.0038482516772413004*VP33 + 0.0005396092213171668*WP31;
+        const double No32 = -3.0100000000000135e-06*DV313 + 2.7113266243451564e-06*U312;
+        const double No33 = -0.0005396092213171668*DV312 - 2.7113266243451564e-06*U313 - 0.0038482516772413004*VP31 + 0.0005426192213171668*WP33;
+        const double No43 = -0.008674079908742898*VP41 + 0.0026403610468604503*qdd_[3][l];
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 6.823068516838894e-08*DU51 + 0.0022955781994879005*DV523 + 0.0007940924716883452*U521 + 1.609852873477455e-07*U531 - 2.0453744564999998e-06*VP42 - 0.0022644781431582876*WP51;
+        const double No52 = 0.0007940924716883452*DU52 - 6.823068516838894e-08*U512 - 1.609852873477455e-07*U532 + 0.01771278698415*VP42 - 0.004560056342646188*t2;
+        const double No53 = -1.609852873477455e-07*DU53 + 0.0022644781431582876*DV512 + 6.823068516838894e-08*U513 - 0.0007940924716883452*U523 - 2.0453744564999998e-06*VP51 + 0.01771278698415*VP52 + 0.0022955781994879005*qdd_[4][l];
+        const double F61 = 0.0038482516772413004*U612;
+        const double F62 = 0.0038482516772413004*U622;
+        const double F63 = 0.0038482516772413004*U632;
+        const double DU61 = DV622 - DV633;
+        const double No61 = 2.7113266243451564e-06*DU61 + 0.0005426192213171668*DV623 + 0.0038482516772413004*VP63 + 0.0005396092213171668*WP61;
+        const double No62 = -3.0100000000000135e-06*DV613 - 2.7113266243451564e-06*U612;
+        const double No63 = -0.0005396092213171668*DV612 + 2.7113266243451564e-06*U613 - 0.0038482516772413004*VP61 + 0.0005426192213171668*WP63;
+        const double No73 = 0.008674079908742898*VP71 + 0.0026403610468604503*qdd_[6][l];
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = 6.823068516838894e-08*DU81 + 0.0022955781994879005*DV823 - 0.0007940924716883452*U821 - 1.609852873477455e-07*U831 + 2.0453744564999998e-06*VP72 - 0.0022644781431582876*WP81;
+        const double No82 = -0.0007940924716883452*DU82 - 6.823068516838894e-08*U812 + 1.609852873477455e-07*U832 + 0.01771278698415*VP72 - 0.004560056342646188*t3;
+        const double No83 = 1.609852873477455e-07*DU83 + 0.0022644781431582876*DV812 + 6.823068516838894e-08*U813 + 0.0007940924716883452*U823 + 2.0453744564999998e-06*VP81 + 0.01771278698415*VP82 + 0.0022955781994879005*qdd_[7][l];
+        const double F91 = 0.0038482516772413004*U912;
+        const double F92 = 0.0038482516772413004*U922;
+        const double F93 = 0.0038482516772413004*U932;
+        const double DU91 = DV922 - DV933;
+        const double No91 = -2.7113266243451564e-06*DU91 + 0.0005426192213171668*DV923 + 0.0038482516772413004*VP93 + 0.0005396092213171668*WP91;
+        const double No92 = -3.0100000000000135e-06*DV913 + 2.7113266243451564e-06*U912;
+        const double No93 = -0.0005396092213171668*DV912 - 2.7113266243451564e-06*U913 - 0.0038482516772413004*VP91 + 0.0005426192213171668*WP93;
+        const double No10_3 = -0.008674079908742898*VP10_1 + 0.0026403610468604503*qdd_[9][l];
+        const double DU11_1 = DV11_2_2 - DV11_3_3;
+        const double DU11_2 = -DV11_1_1 + DV11_3_3;
+        const double DU11_3 = DV11_1_1 - DV11_2_2;
+        const double No11_1 = 6.823068516838894e-08*DU11_1 + 0.0022955781994879005*DV11_2_3 + 0.0007940924716883452*U11_2_1 + 1.609852873477455e-07*U11_3_1 - 2.0453744564999998e-06*VP10_2 - 0.0022644781431582876*WP11_1;
+        const double No11_2 = 0.0007940924716883452*DU11_2 - 6.823068516838894e-08*U11_1_2 - 1.609852873477455e-07*U11_3_2 + 0.01771278698415*VP10_2 - 0.004560056342646188*t4;
+        const double No11_3 = -1.609852873477455e-07*DU11_3 + 0.0022644781431582876*DV11_1_2 + 6.823068516838894e-08*U11_1_3 - 0.0007940924716883452*U11_2_3 - 2.0453744564999998e-06*VP11_1 + 0.01771278698415*VP11_2 + 0.0022955781994879005*qdd_[10][l];
+        const double F12_1 = 0.0038482516772413004*U12_1_2;
+        const double F12_2 = 0.0038482516772413004*U12_2_2;
+        const double F12_3 = 0.0038482516772413004*U12_3_2;
+        const double DU12_1 = DV12_2_2 - DV12_3_3;
+        const double No12_1 = 2.7113266243451564e-06*DU12_1 + 0.0005426192213171668*DV12_2_3 + 0.0038482516772413004*VP12_3 + 0.0005396092213171668*WP12_1;
+        const double No12_2 = -3.0100000000000135e-06*DV12_1_3 - 2.7113266243451564e-06*U12_1_2;
+        const double No12_3 = -0.0005396092213171668*DV12_1_2 + 2.7113266243451564e-06*U12_1_3 - 0.0038482516772413004*VP12_1 + 0.0005426192213171668*WP12_3;
+        const double FDI12_1 = C12*F12_2 + F12_1*S12;
+        const double FDI12_2 = -C12*F12_1 + F12_2*S12;
+        const double N11_1 = C12*No12_2 + 0.05945*FDI12_2 + No11_1 + No12_1*S12;
+        const double N11_2 = -C12*No12_1 - 0.16*F12_3 - 0.05945*FDI12_1 + No11_2 + No12_2*S12;
+        const double N11_3 = 0.16*FDI12_2 + No11_3 + No12_3;
+        const double N10_3 = -C11*N11_2 - N11_1*S11 + No10_3;
+        const double FDI91 = C9*F92 + F91*S9;
+        const double FDI92 = -C9*F91 + F92*S9;
+        const double N81 = C9*No92 - 0.05945*FDI92 + No81 + No91*S9;
+        const double N82 = -C9*No91 - 0.16*F93 + 0.05945*FDI91 + No82 + No92*S9;
+        const double N83 = 0.16*FDI92 + No83 + No93;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI61 = C6*F62 + F61*S6;
+        const double FDI62 = -C6*F61 + F62*S6;
+        const double N51 = C6*No62 + 0.05945*FDI62 + No51 + No61*S6;
+        const double N52 = -C6*No61 - 0.16*F63 - 0.05945*FDI61 + No52 + No62*S6;
+        const double N53 = 0.16*FDI62 + No53 + No63;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double E31 = F31 + fe_[0][l];
+        const double E32 = F32 - fe_[2][l];
+        const double E33 = F33 + fe_[1][l];
+        const double N31 = 0.16*fe_[1][l] + fe_[3][l] + No31;
+        const double N32 = -fe_[5][l] + No32;
+        const double N33 = -0.16*fe_[0][l] + fe_[4][l] + No33;
+        const double FDI31 = C3*E32 + E31*S3;
+        const double FDI32 = -C3*E31 + E32*S3;
+        const double N21 = C3*N32 - 0.05945*FDI32 + N31*S3 + No21;
+        const double N22 = -C3*N31 - 0.16*E33 + 0.05945*FDI31 + N32*S3 + No22;
+        const double N23 = 0.16*FDI32 + N33 + No23;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        tau_[0][l] = N13;
+        tau_[1][l] = N23;
+        tau_[2][l] = N33;
+        tau_[3][l] = N43;
+        tau_[4][l] = N53;
+        tau_[5][l] = No63;
+        tau_[6][l] = N73;
+        tau_[7][l] = N83;
+        tau_[8][l] = No93;
+        tau_[9][l] = N10_3;
+        tau_[10][l] = N11_3;
+        tau_[11][l] = No12_3;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            tau[12 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_idm_wrench_frame_13 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void solo12_idm_wrench_frame_13_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_idm_wrench_frame_13_lanes(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, fe + (long)k * 6, tau + (long)k * 12))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_idm_wrench_frame_13(q + (long)i * 12, qd + (long)i * 12, qdd + (long)i * 12, fe + (long)i * 6, tau + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         solo12_idm_wrench_frame_13(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, fe + (long)k * 6, tau + (long)k * 12);
 }
 
@@ -3029,10 +6143,370 @@ void solo12_idm_wrench_frame_14(const double q[12], const double qd[12], const d
     tau[11] = No12_3;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_idm_wrench_frame_14 on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_idm_wrench_frame_14_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double qdd_[12][SOLO12_LANES];
+    double fe_[6][SOLO12_LANES];
+    double tau_[12][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qdd_[j][l] = qdd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C3 = TR2_.c;
+        const double S3 = TR2_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C4 = TR3_.c;
+        const double S4 = TR3_.s;
+        const double TRA4_ = q_[4][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C6 = TR5_.c;
+        const double S6 = TR5_.s;
+        const double W63 = qd_[4][l] + qd_[5][l];
+        const double WP63 = qdd_[4][l] + qdd_[5][l];
+        const double DV533 = qd_[4][l]*qd_[4][l];
+        const double TRA6_ = q_[6][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C7 = TR6_.c;
+        const double S7 = TR6_.s;
+        const double TRA7_ = q_[7][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S8 = TR7_.s;
+        const double C8 = TR7_.c;
+        const double TRA8_ = q_[8][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C9 = TR8_.c;
+        const double S9 = TR8_.s;
+        const double W93 = qd_[7][l] + qd_[8][l];
+        const double WP93 = qdd_[7][l] + qdd_[8][l];
+        const double DV833 = qd_[7][l]*qd_[7][l];
+        const double TRA9_ = q_[9][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C10 = TR9_.c;
+        const double S10 = TR9_.s;
+        const double TRA10_ = q_[10][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double S11 = TR10_.s;
+        const double C11 = TR10_.c;
+        const double TRA11_ = q_[11][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C12 = TR11_.c;
+        const double S12 = TR11_.s;
+        const double W12_3 = qd_[10][l] + qd_[11][l];
+        const double WP12_3 = qdd_[10][l] + qdd_[11][l];
+        const double DV11_3_3 = qd_[10][l]*qd_[10][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double VP21 = -C2*VP11;
+        const double VP22 = S2*VP11;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = -C3*(0.16*U221 + 0.05945*U223 + VP22) + S3*(0.16*U211 + 0.05945*U213 + VP21);
+        const double VP33 = 0.16*U231 + 0.05945*U233 - VP12;
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
+        const double WI51 = -S5*qd_[3][l];
+        const double WI52 = -C5*qd_[3][l];
+        const double WP51 = -S5*qdd_[3][l] + WI52*qd_[4][l];
+        const double t2 = WI51*qd_[4][l];
+        const double WP52 = -C5*qdd_[3][l] - t2;
+        const double VP51 = -C5*VP41;
+        const double VP52 = S5*VP41;
+        const double WI61 = -C6*WI52 + S6*WI51;
+        const double WI62 = C6*WI51 + S6*WI52;
+        const double WP61 = -C6*WP52 + S6*WP51 + WI62*qd_[5][l];
+        const double WP62 = C6*WP51 + S6*WP52 - WI61*qd_[5][l];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV522 = WI52*WI52;
+        const double DV523 = WI52*qd_[4][l];
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - qdd_[4][l];
+        const double U513 = WP52 + t2;
+        const double U521 = DV512 + qdd_[4][l];
+        const double U523 = DV523 - WP51;
+        const double U531 = -WP52 + t2;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double VP61 = -C6*(0.16*U521 - 0.05945*U523 + VP52) + S6*(0.16*U511 - 0.05945*U513 + VP51);
+        const double VP63 = 0.16*U531 - 0.05945*U533 - VP42;
+        const double VP71 = 9.81*C7;
+        const double VP72 = -9.81*S7;
+        const double WI81 = -S8*qd_[6][l];
+        const double WI82 = -C8*qd_[6][l];
+        const double WP81 = -S8*qdd_[6][l] + WI82*qd_[7][l];
+        const double t3 = WI81*qd_[7][l];
+        const double WP82 = -C8*qdd_[6][l] - t3;
+        const double VP81 = -C8*VP71;
+        const double VP82 = S8*VP71;
+        const double WI91 = -C9*WI82 + S9*WI81;
+        const double WI92 = C9*WI81 + S9*WI82;
+        const double WP91 = -C9*WP82 + S9*WP81 + WI92*qd_[8][l];
+        const double WP92 = C9*WP81 + S9*WP82 - WI91*qd_[8][l];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV822 = WI82*WI82;
+        const double DV823 = WI82*qd_[7][l];
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - qdd_[7][l];
+        const double U813 = WP82 + t3;
+        const double U821 = DV812 + qdd_[7][l];
+        const double U823 = DV823 - WP81;
+        const double U831 = -WP82 + t3;
+        const double U832 = DV823 + WP81;
+        const double U833 = -DV811 - DV822;
+        const double VP91 = -C9*(0.16*U821 + 0.05945*U823 + VP82) + S9*(0.16*U811 + 0.05945*U813 + VP81);
+        const double VP93 = 0.16*U831 + 0.05945*U833 - VP72;
+        const double VP10_1 = 9.81*C10;
+        const double VP10_2 = -9.81*S10;
+        const double WI11_1 = -S11*qd_[9][l];
+        const double WI11_2 = -C11*qd_[9][l];
+        const double WP11_1 = -S11*qdd_[9][l] + WI11_2*qd_[10][l];
+        const double t4 = WI11_1*qd_[10][l];
+        const double WP11_2 = -C11*qdd_[9][l] - t4;
+        const double VP11_1 = -C11*VP10_1;
+        const double VP11_2 = S11*VP10_1;
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double DV11_1_1 = WI11_1*WI11_1;
+        const double DV11_1_2 = WI11_1*WI11_2;
+        const double DV11_2_2 = WI11_2*WI11_2;
+        const double DV11_2_3 = WI11_2*qd_[10][l];
+        const double U11_1_1 = -DV11_2_2 - DV11_3_3;
+        const double U11_1_2 = DV11_1_2 - qdd_[10][l];
+        const double U11_1_3 = WP11_2 + t4;
+        const double U11_2_1 = DV11_1_2 + qdd_[10][l];
+        const double U11_2_3 = DV11_2_3 - WP11_1;
+        const double U11_3_1 = -WP11_2 + t4;
+        const double U11_3_2 = DV11_2_3 + WP11_1;
+        const double U11_3_3 = -DV11_1_1 - DV11_2_2;
+        const double VP12_1 = -C12*(0.16*U11_2_1 - 0.05945*U11_2_3 + VP11_2) + S12*(0.16*U11_1_1 - 0.05945*U11_1_3 + VP11_1);
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3 - VP10_2;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U332 = DV323 + WP31;
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U622 = -DV611 - DV633;
+        const double U632 = DV623 + WP61;
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U922 = -DV911 - DV933;
+        const double U932 = DV923 + WP91;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double DV12_1_2 = WI12_1*WI12_2;
+        const double DV12_1_3 = W12_3*WI12_1;
+        const double DV12_2_2 = WI12_2*WI12_2;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double DV12_3_3 = W12_3*W12_3;
+        const double U12_1_2 = DV12_1_2 - WP12_3;
+        const double U12_1_3 = DV12_1_3 + WP12_2;
+        const double U12_2_2 = -DV12_1_1 - DV12_3_3;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double No13 = 0.008674079908742898*VP11 + 0.0026403610468604503*qdd_[0][l];
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 6.823068516838894e-08*DU21 + 0.0022955781994879005*DV223 - 0.0007940924716883452*U221 - 1.609852873477455e-07*U231 + 2.0453744564999998e-06*VP12 - 0.0022644781431582876*WP21;
+        const double No22 = -0.0007940924716883452*DU22 - 6.823068516838894e-08*U212 + 1.609852873477455e-07*U232 + 0.01771278698415*VP12 - 0.004560056342646188*t1;
+        const double No23 = 1.609852873477455e-07*DU23 + 0.0022644781431582876*DV212 + 6.823068516838894e-08*U213 + 0.0007940924716883452*U223 + 2.0453744564999998e-06*VP21 + 0.01771278698415*VP22 + 0.0022955781994879005*qdd_[1][l];
+        const double F31 = 0.0038482516772413004*U312;
+        const double F32 = 0.0038482516772413004*U322;
+        const double F33 = 0.0038482516772413004*U332;
+        const double DU31 = DV322 - DV333;
+        const double No31 = -2.7113266243451564e-06*DU31 + 0.0005426192213171668*DV323 + 0.0038482516772413004*VP33 + 0.0005396092213171668*WP31;
+        const double No32 = -3.0100000000000135e-06*DV313 + 2.7113266243451564e-06*U312;
+        const double No33 = -0.0005396092213171668*DV312 - 2.7113266243451564e-06*U313 - 0.0038482516772413004*VP31 + 0.0005426192213171668*WP33;
+        const double No43 = -0.008674079908742898*VP41 + 0.0026403610468604503*qdd_[3][l];
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 6.823068516838894e-08*DU51 + 0.0022955781994879005*DV523 + 0.0007940924716883452*U521 + 1.609852873477455e-07*U531 - 2.0453744564999998e-06*VP42 - 0.0022644781431582876*WP51;
+        const double No52 = 0.0007940924716883452*DU52 - 6.823068516838894e-08*U512 - 1.609852873477455e-07*U532 + 0.01771278698415*VP42 - 0.004560056342646188*t2;
+        const double No53 = -1.609852873477455e-07*DU53 + 0.0022644781431582876*DV512 + 6.823068516838894e-08*U513 - 0.0007940924716883452*U523 - 2.0453744564999998e-06*VP51 + 0.01771278698415*VP52 + 0.0022955781994879005*qdd_[4][l];
+        const double F61 = 0.0038482516772413004*U612;
+        const double F62 = 0.0038482516772413004*U622;
+        const double F63 = 0.0038482516772413004*U632;
+        const double DU61 = DV622 - DV633;
+        const double No61 = 2.7113266243451564e-06*DU61 + 0.0005426192213171668*DV623 + 0.0038482516772413004*VP63 + 0.0005396092213171668*WP61;
+        const double No62 = -3.0100000000000135e-06*DV613 - 2.7113266243451564e-06*U612;
+        const double No63 = -0.0005396092213171668*DV612 + 2.7113266243451564e-06*U613 - 0.0038482516772413004*VP61 + 0.0005426192213171668*WP63;
+        const double No73 = 0.008674079908742898*VP71 + 0.0026403610468604503*qdd_[6][l];
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = 6.823068516838894e-08*DU81 + 0.0022955781994879005*DV823 - 0.0007940924716883452*U821 - 1.609852873477455e-07*U831 + 2.0453744564999998e-06*VP72 - 0.0022644781431582876*WP81;
+        const double No82 = -0.0007940924716883452*DU82 - 6.823068516838894e-08*U812 + 1.609852873477455e-07*U832 + 0.01771278698415*VP72 - 0.004560056342646188*t3;
+        const double No83 = 1.609852873477455e-07*DU83 + 0.0022644781431582876*DV812 + 6.823068516838894e-08*U813 + 0.0007940924716883452*U823 + 2.0453744564999998e-06*VP81 + 0.01771278698415*VP82 + 0.0022955781994879005*qdd_[7][l];
+        const double F91 = 0.0038482516772413004*U912;
+        const double F92 = 0.0038482516772413004*U922;
+        const double F93 = 0.0038482516772413004*U932;
+        const double DU91 = DV922 - DV933;
+        const double No91 = -2.7113266243451564e-06*DU91 + 0.0005426192213171668*DV923 + 0.0038482516772413004*VP93 + 0.0005396092213171668*WP91;
+        const double No92 = -3.0100000000000135e-06*DV913 + 2.7113266243451564e-06*U912;
+        const double No93 = -0.0005396092213171668*DV912 - 2.7113266243451564e-06*U913 - 0.0038482516772413004*VP91 + 0.0005426192213171668*WP93;
+        const double No10_3 = -0.008674079908742898*VP10_1 + 0.0026403610468604503*qdd_[9][l];
+        const double DU11_1 = DV11_2_2 - DV11_3_3;
+        const double DU11_2 = -DV11_1_1 + DV11_3_3;
+        const double DU11_3 = DV11_1_1 - DV11_2_2;
+        const double No11_1 = 6.823068516838894e-08*DU11_1 + 0.0022955781994879005*DV11_2_3 + 0.0007940924716883452*U11_2_1 + 1.609852873477455e-07*U11_3_1 - 2.0453744564999998e-06*VP10_2 - 0.0022644781431582876*WP11_1;
+        const double No11_2 = 0.0007940924716883452*DU11_2 - 6.823068516838894e-08*U11_1_2 - 1.609852873477455e-07*U11_3_2 + 0.01771278698415*VP10_2 - 0.004560056342646188*t4;
+        const double No11_3 = -1.609852873477455e-07*DU11_3 + 0.0022644781431582876*DV11_1_2 + 6.823068516838894e-08*U11_1_3 - 0.0007940924716883452*U11_2_3 - 2.0453744564999998e-06*VP11_1 + 0.01771278698415*VP11_2 + 0.0022955781994879005*qdd_[10][l];
+        const double F12_1 = 0.0038482516772413004*U12_1_2;
+        const double F12_2 = 0.0038482516772413004*U12_2_2;
+        const double F12_3 = 0.0038482516772413004*U12_3_2;
+        const double DU12_1 = DV12_2_2 - DV12_3_3;
+        const double No12_1 = 2.7113266243451564e-06*DU12_1 + 0.0005426192213171668*DV12_2_3 + 0.0038482516772413004*VP12_3 + 0.0005396092213171668*WP12_1;
+        const double No12_2 = -3.0100000000000135e-06*DV12_1_3 - 2.7113266243451564e-06*U12_1_2;
+        const double No12_3 = -0.0005396092213171668*DV12_1_2 + 2.7113266243451564e-06*U12_1_3 - 0.0038482516772413004*VP12_1 + 0.0005426192213171668*WP12_3;
+        const double FDI12_1 = C12*F12_2 + F12_1*S12;
+        const double FDI12_2 = -C12*F12_1 + F12_2*S12;
+        const double N11_1 = C12*No12_2 + 0.05945*FDI12_2 + No11_1 + No12_1*S12;
+        const double N11_2 = -C12*No12_1 - 0.16*F12_3 - 0.05945*FDI12_1 + No11_2 + No12_2*S12;
+        const double N11_3 = 0.16*FDI12_2 + No11_3 + No12_3;
+        const double N10_3 = -C11*N11_2 - N11_1*S11 + No10_3;
+        const double FDI91 = C9*F92 + F91*S9;
+        const double FDI92 = -C9*F91 + F92*S9;
+        const double N81 = C9*No92 - 0.05945*FDI92 + No81 + No91*S9;
+        const double N82 = -C9*No91 - 0.16*F93 + 0.05945*FDI91 + No82 + No92*S9;
+        const double N83 = 0.16*FDI92 + No83 + No93;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double E61 = F61 + fe_[0][l];
+        const double E62 = F62 - fe_[2][l];
+        const double E63 = F63 + fe_[1][l];
+        const double N61 = 0.16*fe_[1][l] + fe_[3][l] + No61;
+        const double N62 = -fe_[5][l] + No62;
+        const double N63 = -0.16*fe_[0][l] + fe_[4][l] + No63;
+        const double FDI61 = C6*E62 + E61*S6;
+        const double FDI62 = -C6*E61 + E62*S6;
+        const double N51 = C6*N62 + 0.05945*FDI62 + N61*S6 + No51;
+        const double N52 = -C6*N61 - 0.16*E63 - 0.05945*FDI61 + N62*S6 + No52;
+        const double N53 = 0.16*FDI62 + N63 + No53;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI31 = C3*F32 + F31*S3;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double N21 = C3*No32 - 0.05945*FDI32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - 0.16*F33 + 0.05945*FDI31 + No22 + No32*S3;
+        const double N23 = 0.16*FDI32 + No23 + No33;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        tau_[0][l] = N13;
+        tau_[1][l] = N23;
+        tau_[2][l] = No33;
+        tau_[3][l] = N43;
+        tau_[4][l] = N53;
+        tau_[5][l] = N63;
+        tau_[6][l] = N73;
+        tau_[7][l] = N83;
+        tau_[8][l] = No93;
+        tau_[9][l] = N10_3;
+        tau_[10][l] = N11_3;
+        tau_[11][l] = No12_3;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            tau[12 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_idm_wrench_frame_14 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void solo12_idm_wrench_frame_14_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_idm_wrench_frame_14_lanes(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, fe + (long)k * 6, tau + (long)k * 12))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_idm_wrench_frame_14(q + (long)i * 12, qd + (long)i * 12, qdd + (long)i * 12, fe + (long)i * 6, tau + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         solo12_idm_wrench_frame_14(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, fe + (long)k * 6, tau + (long)k * 12);
 }
 
@@ -3364,10 +6838,370 @@ void solo12_idm_wrench_frame_15(const double q[12], const double qd[12], const d
     tau[11] = No12_3;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_idm_wrench_frame_15 on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_idm_wrench_frame_15_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double qdd_[12][SOLO12_LANES];
+    double fe_[6][SOLO12_LANES];
+    double tau_[12][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qdd_[j][l] = qdd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C3 = TR2_.c;
+        const double S3 = TR2_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C4 = TR3_.c;
+        const double S4 = TR3_.s;
+        const double TRA4_ = q_[4][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C6 = TR5_.c;
+        const double S6 = TR5_.s;
+        const double W63 = qd_[4][l] + qd_[5][l];
+        const double WP63 = qdd_[4][l] + qdd_[5][l];
+        const double DV533 = qd_[4][l]*qd_[4][l];
+        const double TRA6_ = q_[6][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C7 = TR6_.c;
+        const double S7 = TR6_.s;
+        const double TRA7_ = q_[7][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S8 = TR7_.s;
+        const double C8 = TR7_.c;
+        const double TRA8_ = q_[8][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C9 = TR8_.c;
+        const double S9 = TR8_.s;
+        const double W93 = qd_[7][l] + qd_[8][l];
+        const double WP93 = qdd_[7][l] + qdd_[8][l];
+        const double DV833 = qd_[7][l]*qd_[7][l];
+        const double TRA9_ = q_[9][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C10 = TR9_.c;
+        const double S10 = TR9_.s;
+        const double TRA10_ = q_[10][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double S11 = TR10_.s;
+        const double C11 = TR10_.c;
+        const double TRA11_ = q_[11][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C12 = TR11_.c;
+        const double S12 = TR11_.s;
+        const double W12_3 = qd_[10][l] + qd_[11][l];
+        const double WP12_3 = qdd_[10][l] + qdd_[11][l];
+        const double DV11_3_3 = qd_[10][l]*qd_[10][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double VP21 = -C2*VP11;
+        const double VP22 = S2*VP11;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t1;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = -C3*(0.16*U221 + 0.05945*U223 + VP22) + S3*(0.16*U211 + 0.05945*U213 + VP21);
+        const double VP33 = 0.16*U231 + 0.05945*U233 - VP12;
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
+        const double WI51 = -S5*qd_[3][l];
+        const double WI52 = -C5*qd_[3][l];
+        const double WP51 = -S5*qdd_[3][l] + WI52*qd_[4][l];
+        const double t2 = WI51*qd_[4][l];
+        const double WP52 = -C5*qdd_[3][l] - t2;
+        const double VP51 = -C5*VP41;
+        const double VP52 = S5*VP41;
+        const double WI61 = -C6*WI52 + S6*WI51;
+        const double WI62 = C6*WI51 + S6*WI52;
+        const double WP61 = -C6*WP52 + S6*WP51 + WI62*qd_[5][l];
+        const double WP62 = C6*WP51 + S6*WP52 - WI61*qd_[5][l];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV522 = WI52*WI52;
+        const double DV523 = WI52*qd_[4][l];
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - qdd_[4][l];
+        const double U513 = WP52 + t2;
+        const double U521 = DV512 + qdd_[4][l];
+        const double U523 = DV523 - WP51;
+        const double U531 = -WP52 + t2;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double VP61 = -C6*(0.16*U521 - 0.05945*U523 + VP52) + S6*(0.16*U511 - 0.05945*U513 + VP51);
+        const double VP63 = 0.16*U531 - 0.05945*U533 - VP42;
+        const double VP71 = 9.81*C7;
+        const double VP72 = -9.81*S7;
+        const double WI81 = -S8*qd_[6][l];
+        const double WI82 = -C8*qd_[6][l];
+        const double WP81 = -S8*qdd_[6][l] + WI82*qd_[7][l];
+        const double t3 = WI81*qd_[7][l];
+        const double WP82 = -C8*qdd_[6][l] - t3;
+        const double VP81 = -C8*VP71;
+        const double VP82 = S8*VP71;
+        const double WI91 = -C9*WI82 + S9*WI81;
+        const double WI92 = C9*WI81 + S9*WI82;
+        const double WP91 = -C9*WP82 + S9*WP81 + WI92*qd_[8][l];
+        const double WP92 = C9*WP81 + S9*WP82 - WI91*qd_[8][l];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV822 = WI82*WI82;
+        const double DV823 = WI82*qd_[7][l];
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - qdd_[7][l];
+        const double U813 = WP82 + t3;
+        const double U821 = DV812 + qdd_[7][l];
+        const double U823 = DV823 - WP81;
+        const double U831 = -WP82 + t3;
+        const double U832 = DV823 + WP81;
+        const double U833 = -DV811 - DV822;
+        const double VP91 = -C9*(0.16*U821 + 0.05945*U823 + VP82) + S9*(0.16*U811 + 0.05945*U813 + VP81);
+        const double VP93 = 0.16*U831 + 0.05945*U833 - VP72;
+        const double VP10_1 = 9.81*C10;
+        const double VP10_2 = -9.81*S10;
+        const double WI11_1 = -S11*qd_[9][l];
+        const double WI11_2 = -C11*qd_[9][l];
+        const double WP11_1 = -S11*qdd_[9][l] + WI11_2*qd_[10][l];
+        const double t4 = WI11_1*qd_[10][l];
+        const double WP11_2 = -C11*qdd_[9][l] - t4;
+        const double VP11_1 = -C11*VP10_1;
+        const double VP11_2 = S11*VP10_1;
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double DV11_1_1 = WI11_1*WI11_1;
+        const double DV11_1_2 = WI11_1*WI11_2;
+        const double DV11_2_2 = WI11_2*WI11_2;
+        const double DV11_2_3 = WI11_2*qd_[10][l];
+        const double U11_1_1 = -DV11_2_2 - DV11_3_3;
+        const double U11_1_2 = DV11_1_2 - qdd_[10][l];
+        const double U11_1_3 = WP11_2 + t4;
+        const double U11_2_1 = DV11_1_2 + qdd_[10][l];
+        const double U11_2_3 = DV11_2_3 - WP11_1;
+        const double U11_3_1 = -WP11_2 + t4;
+        const double U11_3_2 = DV11_2_3 + WP11_1;
+        const double U11_3_3 = -DV11_1_1 - DV11_2_2;
+        const double VP12_1 = -C12*(0.16*U11_2_1 - 0.05945*U11_2_3 + VP11_2) + S12*(0.16*U11_1_1 - 0.05945*U11_1_3 + VP11_1);
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3 - VP10_2;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U332 = DV323 + WP31;
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U622 = -DV611 - DV633;
+        const double U632 = DV623 + WP61;
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U922 = -DV911 - DV933;
+        const double U932 = DV923 + WP91;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double DV12_1_2 = WI12_1*WI12_2;
+        const double DV12_1_3 = W12_3*WI12_1;
+        const double DV12_2_2 = WI12_2*WI12_2;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double DV12_3_3 = W12_3*W12_3;
+        const double U12_1_2 = DV12_1_2 - WP12_3;
+        const double U12_1_3 = DV12_1_3 + WP12_2;
+        const double U12_2_2 = -DV12_1_1 - DV12_3_3;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double No13 = 0.008674079908742898*VP11 + 0.0026403610468604503*qdd_[0][l];
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 6.823068516838894e-08*DU21 + 0.0022955781994879005*DV223 - 0.0007940924716883452*U221 - 1.609852873477455e-07*U231 + 2.0453744564999998e-06*VP12 - 0.0022644781431582876*WP21;
+        const double No22 = -0.0007940924716883452*DU22 - 6.823068516838894e-08*U212 + 1.609852873477455e-07*U232 + 0.01771278698415*VP12 - 0.004560056342646188*t1;
+        const double No23 = 1.609852873477455e-07*DU23 + 0.0022644781431582876*DV212 + 6.823068516838894e-08*U213 + 0.0007940924716883452*U223 + 2.0453744564999998e-06*VP21 + 0.01771278698415*VP22 + 0.0022955781994879005*qdd_[1][l];
+        const double F31 = 0.0038482516772413004*U312;
+        const double F32 = 0.0038482516772413004*U322;
+        const double F33 = 0.0038482516772413004*U332;
+        const double DU31 = DV322 - DV333;
+        const double No31 = -2.7113266243451564e-06*DU31 + 0.0005426192213171668*DV323 + 0.0038482516772413004*VP33 + 0.0005396092213171668*WP31;
+        const double No32 = -3.0100000000000135e-06*DV313 + 2.7113266243451564e-06*U312;
+        const double No33 = -0.0005396092213171668*DV312 - 2.7113266243451564e-06*U313 - 0.0038482516772413004*VP31 + 0.0005426192213171668*WP33;
+        const double No43 = -0.008674079908742898*VP41 + 0.0026403610468604503*qdd_[3][l];
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 6.823068516838894e-08*DU51 + 0.0022955781994879005*DV523 + 0.0007940924716883452*U521 + 1.609852873477455e-07*U531 - 2.0453744564999998e-06*VP42 - 0.0022644781431582876*WP51;
+        const double No52 = 0.0007940924716883452*DU52 - 6.823068516838894e-08*U512 - 1.609852873477455e-07*U532 + 0.01771278698415*VP42 - 0.004560056342646188*t2;
+        const double No53 = -1.609852873477455e-07*DU53 + 0.0022644781431582876*DV512 + 6.823068516838894e-08*U513 - 0.0007940924716883452*U523 - 2.0453744564999998e-06*VP51 + 0.01771278698415*VP52 + 0.0022955781994879005*qdd_[4][l];
+        const double F61 = 0.0038482516772413004*U612;
+        const double F62 = 0.0038482516772413004*U622;
+        const double F63 = 0.0038482516772413004*U632;
+        const double DU61 = DV622 - DV633;
+        const double No61 = 2.7113266243451564e-06*DU61 + 0.0005426192213171668*DV623 + 0.0038482516772413004*VP63 + 0.0005396092213171668*WP61;
+        const double No62 = -3.0100000000000135e-06*DV613 - 2.7113266243451564e-06*U612;
+        const double No63 = -0.0005396092213171668*DV612 + 2.7113266243451564e-06*U613 - 0.0038482516772413004*VP61 + 0.0005426192213171668*WP63;
+        const double No73 = 0.008674079908742898*VP71 + 0.0026403610468604503*qdd_[6][l];
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = 6.823068516838894e-08*DU81 + 0.0022955781994879005*DV823 - 0.0007940924716883452*U821 - 1.609852873477455e-07*U831 + 2.0453744564999998e-06*VP72 - 0.0022644781431582876*WP81;
+        const double No82 = -0.0007940924716883452*DU82 - 6.823068516838894e-08*U812 + 1.609852873477455e-07*U832 + 0.01771278698415*VP72 - 0.004560056342646188*t3;
+        const double No83 = 1.609852873477455e-07*DU83 + 0.0022644781431582876*DV812 + 6.823068516838894e-08*U813 + 0.0007940924716883452*U823 + 2.0453744564999998e-06*VP81 + 0.01771278698415*VP82 + 0.0022955781994879005*qdd_[7][l];
+        const double F91 = 0.0038482516772413004*U912;
+        const double F92 = 0.0038482516772413004*U922;
+        const double F93 = 0.0038482516772413004*U932;
+        const double DU91 = DV922 - DV933;
+        const double No91 = -2.7113266243451564e-06*DU91 + 0.0005426192213171668*DV923 + 0.0038482516772413004*VP93 + 0.0005396092213171668*WP91;
+        const double No92 = -3.0100000000000135e-06*DV913 + 2.7113266243451564e-06*U912;
+        const double No93 = -0.0005396092213171668*DV912 - 2.7113266243451564e-06*U913 - 0.0038482516772413004*VP91 + 0.0005426192213171668*WP93;
+        const double No10_3 = -0.008674079908742898*VP10_1 + 0.0026403610468604503*qdd_[9][l];
+        const double DU11_1 = DV11_2_2 - DV11_3_3;
+        const double DU11_2 = -DV11_1_1 + DV11_3_3;
+        const double DU11_3 = DV11_1_1 - DV11_2_2;
+        const double No11_1 = 6.823068516838894e-08*DU11_1 + 0.0022955781994879005*DV11_2_3 + 0.0007940924716883452*U11_2_1 + 1.609852873477455e-07*U11_3_1 - 2.0453744564999998e-06*VP10_2 - 0.0022644781431582876*WP11_1;
+        const double No11_2 = 0.0007940924716883452*DU11_2 - 6.823068516838894e-08*U11_1_2 - 1.609852873477455e-07*U11_3_2 + 0.01771278698415*VP10_2 - 0.004560056342646188*t4;
+        const double No11_3 = -1.609852873477455e-07*DU11_3 + 0.0022644781431582876*DV11_1_2 + 6.823068516838894e-08*U11_1_3 - 0.0007940924716883452*U11_2_3 - 2.0453744564999998e-06*VP11_1 + 0.01771278698415*VP11_2 + 0.0022955781994879005*qdd_[10][l];
+        const double F12_1 = 0.0038482516772413004*U12_1_2;
+        const double F12_2 = 0.0038482516772413004*U12_2_2;
+        const double F12_3 = 0.0038482516772413004*U12_3_2;
+        const double DU12_1 = DV12_2_2 - DV12_3_3;
+        const double No12_1 = 2.7113266243451564e-06*DU12_1 + 0.0005426192213171668*DV12_2_3 + 0.0038482516772413004*VP12_3 + 0.0005396092213171668*WP12_1;
+        const double No12_2 = -3.0100000000000135e-06*DV12_1_3 - 2.7113266243451564e-06*U12_1_2;
+        const double No12_3 = -0.0005396092213171668*DV12_1_2 + 2.7113266243451564e-06*U12_1_3 - 0.0038482516772413004*VP12_1 + 0.0005426192213171668*WP12_3;
+        const double FDI12_1 = C12*F12_2 + F12_1*S12;
+        const double FDI12_2 = -C12*F12_1 + F12_2*S12;
+        const double N11_1 = C12*No12_2 + 0.05945*FDI12_2 + No11_1 + No12_1*S12;
+        const double N11_2 = -C12*No12_1 - 0.16*F12_3 - 0.05945*FDI12_1 + No11_2 + No12_2*S12;
+        const double N11_3 = 0.16*FDI12_2 + No11_3 + No12_3;
+        const double N10_3 = -C11*N11_2 - N11_1*S11 + No10_3;
+        const double E91 = F91 + fe_[0][l];
+        const double E92 = F92 - fe_[2][l];
+        const double E93 = F93 + fe_[1][l];
+        const double N91 = 0.16*fe_[1][l] + fe_[3][l] + No91;
+        const double N92 = -fe_[5][l] + No92;
+        const double N93 = -0.16*fe_[0][l] + fe_[4][l] + No93;
+        const double FDI91 = C9*E92 + E91*S9;
+        const double FDI92 = -C9*E91 + E92*S9;
+        const double N81 = C9*N92 - 0.05945*FDI92 + N91*S9 + No81;
+        const double N82 = -C9*N91 - 0.16*E93 + 0.05945*FDI91 + N92*S9 + No82;
+        const double N83 = 0.16*FDI92 + N93 + No83;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI61 = C6*F62 + F61*S6;
+        const double FDI62 = -C6*F61 + F62*S6;
+        const double N51 = C6*No62 + 0.05945*FDI62 + No51 + No61*S6;
+        const double N52 = -C6*No61 - 0.16*F63 - 0.05945*FDI61 + No52 + No62*S6;
+        const double N53 = 0.16*FDI62 + No53 + No63;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI31 = C3*F32 + F31*S3;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double N21 = C3*No32 - 0.05945*FDI32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - 0.16*F33 + 0.05945*FDI31 + No22 + No32*S3;
+        const double N23 = 0.16*FDI32 + No23 + No33;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        tau_[0][l] = N13;
+        tau_[1][l] = N23;
+        tau_[2][l] = No33;
+        tau_[3][l] = N43;
+        tau_[4][l] = N53;
+        tau_[5][l] = No63;
+        tau_[6][l] = N73;
+        tau_[7][l] = N83;
+        tau_[8][l] = N93;
+        tau_[9][l] = N10_3;
+        tau_[10][l] = N11_3;
+        tau_[11][l] = No12_3;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            tau[12 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_idm_wrench_frame_15 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void solo12_idm_wrench_frame_15_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_idm_wrench_frame_15_lanes(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, fe + (long)k * 6, tau + (long)k * 12))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_idm_wrench_frame_15(q + (long)i * 12, qd + (long)i * 12, qdd + (long)i * 12, fe + (long)i * 6, tau + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         solo12_idm_wrench_frame_15(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, fe + (long)k * 6, tau + (long)k * 12);
 }
 
@@ -3625,10 +7459,284 @@ void solo12_inertia(const double q[12], double A[144])
     A[143] = 0.0005426192213171668;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_inertia on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_inertia_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT A)
+{
+    double q_[12][SOLO12_LANES];
+    double A_[144][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[11][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C12 = TR0_.c;
+        const double S12 = TR0_.s;
+        const double TRA1_ = q_[10][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S11 = TR1_.s;
+        const double C11 = TR1_.c;
+        const double TRA2_ = q_[8][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C9 = TR2_.c;
+        const double S9 = TR2_.s;
+        const double TRA3_ = q_[7][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S8 = TR3_.s;
+        const double C8 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double C6 = TR4_.c;
+        const double S6 = TR4_.s;
+        const double TRA5_ = q_[4][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S5 = TR5_.s;
+        const double C5 = TR5_.c;
+        const double TRA6_ = q_[2][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C3 = TR6_.c;
+        const double S3 = TR6_.s;
+        const double TRA7_ = q_[1][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S2 = TR7_.s;
+        const double C2 = TR7_.c;
+        const double AS12X = 0.0038482516772413004*C12;
+        const double AS12Y = 0.0038482516772413004*S12;
+        const double JC11XX = 0.0005396092213171668*S12*S12 - 0.0022644781431582876;
+        const double JC11XY = -0.16*AS12Y - 0.0005396092213171668*C12*S12 - 1.609852873477455e-07;
+        const double t1 = 0.05945*AS12X + 2.7113266243451564e-06*C12;
+        const double JC11XZ = t1 + 0.0007940924716883452;
+        const double t2 = 0.32*AS12X;
+        const double JC11YY = 0.0005396092213171668*C12*C12 + t2;
+        const double t3 = 0.05945*AS12Y + 2.7113266243451564e-06*S12;
+        const double JC11YZ = t3 + 6.823068516838894e-08;
+        const double JC11ZZ = t2 + 0.002838197420805067;
+        const double JC10YZ = C11*JC11YZ + JC11XZ*S11;
+        const double JC10ZZ = -C11*(-C11*JC11YY - JC11XY*S11) - S11*(-C11*JC11XY - JC11XX*S11) + 0.0026403610468604503;
+        const double AS9X = 0.0038482516772413004*C9;
+        const double AS9Y = 0.0038482516772413004*S9;
+        const double JC8XX = 0.0005396092213171668*S9*S9 - 0.0022644781431582876;
+        const double JC8XY = -0.16*AS9Y - 0.0005396092213171668*C9*S9 + 1.609852873477455e-07;
+        const double t4 = 0.05945*AS9X + 2.7113266243451564e-06*C9;
+        const double JC8XZ = -t4 - 0.0007940924716883452;
+        const double t5 = 0.32*AS9X;
+        const double JC8YY = 0.0005396092213171668*C9*C9 + t5;
+        const double t6 = 0.05945*AS9Y + 2.7113266243451564e-06*S9;
+        const double JC8YZ = 6.823068516838894e-08 - t6;
+        const double JC8ZZ = t5 + 0.002838197420805067;
+        const double JC7YZ = C8*JC8YZ + JC8XZ*S8;
+        const double JC7ZZ = -C8*(-C8*JC8YY - JC8XY*S8) - S8*(-C8*JC8XY - JC8XX*S8) + 0.0026403610468604503;
+        const double AS6X = 0.0038482516772413004*C6;
+        const double AS6Y = 0.0038482516772413004*S6;
+        const double JC5XX = 0.0005396092213171668*S6*S6 - 0.0022644781431582876;
+        const double JC5XY = -0.16*AS6Y - 0.0005396092213171668*C6*S6 - 1.609852873477455e-07;
+        const double t7 = 0.05945*AS6X + 2.7113266243451564e-06*C6;
+        const double JC5XZ = t7 + 0.0007940924716883452;
+        const double t8 = 0.32*AS6X;
+        const double JC5YY = 0.0005396092213171668*C6*C6 + t8;
+        const double t9 = 0.05945*AS6Y + 2.7113266243451564e-06*S6;
+        const double JC5YZ = t9 + 6.823068516838894e-08;
+        const double JC5ZZ = t8 + 0.002838197420805067;
+        const double JC4YZ = C5*JC5YZ + JC5XZ*S5;
+        const double JC4ZZ = -C5*(-C5*JC5YY - JC5XY*S5) - S5*(-C5*JC5XY - JC5XX*S5) + 0.0026403610468604503;
+        const double AS3X = 0.0038482516772413004*C3;
+        const double AS3Y = 0.0038482516772413004*S3;
+        const double JC2XX = 0.0005396092213171668*S3*S3 - 0.0022644781431582876;
+        const double JC2XY = -0.16*AS3Y - 0.0005396092213171668*C3*S3 + 1.609852873477455e-07;
+        const double t10 = 0.05945*AS3X + 2.7113266243451564e-06*C3;
+        const double JC2XZ = -t10 - 0.0007940924716883452;
+        const double t11 = 0.32*AS3X;
+        const double JC2YY = 0.0005396092213171668*C3*C3 + t11;
+        const double t12 = 0.05945*AS3Y + 2.7113266243451564e-06*S3;
+        const double JC2YZ = 6.823068516838894e-08 - t12;
+        const double JC2ZZ = t11 + 0.002838197420805067;
+        const double JC1YZ = C2*JC2YZ + JC2XZ*S2;
+        const double JC1ZZ = -C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 0.0026403610468604503;
+        const double AN32Z = 0.16*AS3X + 0.0005426192213171668;
+        const double AN31Z = C2*t12 + S2*t10;
+        const double AN65Z = 0.16*AS6X + 0.0005426192213171668;
+        const double AN64Z = -C5*t9 - S5*t7;
+        const double AN98Z = 0.16*AS9X + 0.0005426192213171668;
+        const double AN97Z = C8*t6 + S8*t4;
+        const double AN12_11Z = 0.16*AS12X + 0.0005426192213171668;
+        const double AN12_10Z = -C11*t3 - S11*t1;
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = -JC1YZ;
+        A_[2][l] = AN31Z;
+        A_[3][l] = 0;
+        A_[4][l] = 0;
+        A_[5][l] = 0;
+        A_[6][l] = 0;
+        A_[7][l] = 0;
+        A_[8][l] = 0;
+        A_[9][l] = 0;
+        A_[10][l] = 0;
+        A_[11][l] = 0;
+        A_[12][l] = -JC1YZ;
+        A_[13][l] = JC2ZZ;
+        A_[14][l] = AN32Z;
+        A_[15][l] = 0;
+        A_[16][l] = 0;
+        A_[17][l] = 0;
+        A_[18][l] = 0;
+        A_[19][l] = 0;
+        A_[20][l] = 0;
+        A_[21][l] = 0;
+        A_[22][l] = 0;
+        A_[23][l] = 0;
+        A_[24][l] = AN31Z;
+        A_[25][l] = AN32Z;
+        A_[26][l] = 0.0005426192213171668;
+        A_[27][l] = 0;
+        A_[28][l] = 0;
+        A_[29][l] = 0;
+        A_[30][l] = 0;
+        A_[31][l] = 0;
+        A_[32][l] = 0;
+        A_[33][l] = 0;
+        A_[34][l] = 0;
+        A_[35][l] = 0;
+        A_[36][l] = 0;
+        A_[37][l] = 0;
+        A_[38][l] = 0;
+        A_[39][l] = JC4ZZ;
+        A_[40][l] = -JC4YZ;
+        A_[41][l] = AN64Z;
+        A_[42][l] = 0;
+        A_[43][l] = 0;
+        A_[44][l] = 0;
+        A_[45][l] = 0;
+        A_[46][l] = 0;
+        A_[47][l] = 0;
+        A_[48][l] = 0;
+        A_[49][l] = 0;
+        A_[50][l] = 0;
+        A_[51][l] = -JC4YZ;
+        A_[52][l] = JC5ZZ;
+        A_[53][l] = AN65Z;
+        A_[54][l] = 0;
+        A_[55][l] = 0;
+        A_[56][l] = 0;
+        A_[57][l] = 0;
+        A_[58][l] = 0;
+        A_[59][l] = 0;
+        A_[60][l] = 0;
+        A_[61][l] = 0;
+        A_[62][l] = 0;
+        A_[63][l] = AN64Z;
+        A_[64][l] = AN65Z;
+        A_[65][l] = 0.0005426192213171668;
+        A_[66][l] = 0;
+        A_[67][l] = 0;
+        A_[68][l] = 0;
+        A_[69][l] = 0;
+        A_[70][l] = 0;
+        A_[71][l] = 0;
+        A_[72][l] = 0;
+        A_[73][l] = 0;
+        A_[74][l] = 0;
+        A_[75][l] = 0;
+        A_[76][l] = 0;
+        A_[77][l] = 0;
+        A_[78][l] = JC7ZZ;
+        A_[79][l] = -JC7YZ;
+        A_[80][l] = AN97Z;
+        A_[81][l] = 0;
+        A_[82][l] = 0;
+        A_[83][l] = 0;
+        A_[84][l] = 0;
+        A_[85][l] = 0;
+        A_[86][l] = 0;
+        A_[87][l] = 0;
+        A_[88][l] = 0;
+        A_[89][l] = 0;
+        A_[90][l] = -JC7YZ;
+        A_[91][l] = JC8ZZ;
+        A_[92][l] = AN98Z;
+        A_[93][l] = 0;
+        A_[94][l] = 0;
+        A_[95][l] = 0;
+        A_[96][l] = 0;
+        A_[97][l] = 0;
+        A_[98][l] = 0;
+        A_[99][l] = 0;
+        A_[100][l] = 0;
+        A_[101][l] = 0;
+        A_[102][l] = AN97Z;
+        A_[103][l] = AN98Z;
+        A_[104][l] = 0.0005426192213171668;
+        A_[105][l] = 0;
+        A_[106][l] = 0;
+        A_[107][l] = 0;
+        A_[108][l] = 0;
+        A_[109][l] = 0;
+        A_[110][l] = 0;
+        A_[111][l] = 0;
+        A_[112][l] = 0;
+        A_[113][l] = 0;
+        A_[114][l] = 0;
+        A_[115][l] = 0;
+        A_[116][l] = 0;
+        A_[117][l] = JC10ZZ;
+        A_[118][l] = -JC10YZ;
+        A_[119][l] = AN12_10Z;
+        A_[120][l] = 0;
+        A_[121][l] = 0;
+        A_[122][l] = 0;
+        A_[123][l] = 0;
+        A_[124][l] = 0;
+        A_[125][l] = 0;
+        A_[126][l] = 0;
+        A_[127][l] = 0;
+        A_[128][l] = 0;
+        A_[129][l] = -JC10YZ;
+        A_[130][l] = JC11ZZ;
+        A_[131][l] = AN12_11Z;
+        A_[132][l] = 0;
+        A_[133][l] = 0;
+        A_[134][l] = 0;
+        A_[135][l] = 0;
+        A_[136][l] = 0;
+        A_[137][l] = 0;
+        A_[138][l] = 0;
+        A_[139][l] = 0;
+        A_[140][l] = 0;
+        A_[141][l] = AN12_10Z;
+        A_[142][l] = AN12_11Z;
+        A_[143][l] = 0.0005426192213171668;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 144; ++j)
+            A[144 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void solo12_inertia_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_inertia_lanes(q + (long)k * 12, A + (long)k * 144))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_inertia(q + (long)i * 12, A + (long)i * 144);
+#endif
+    for (; k < count; ++k)
         solo12_inertia(q + (long)k * 12, A + (long)k * 144);
 }
 
@@ -3774,10 +7882,172 @@ void solo12_gravity(const double q[12], double Q[12])
     Q[11] = No12_3;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_gravity on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_gravity_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT Q)
+{
+    double q_[12][SOLO12_LANES];
+    double Q_[12][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C3 = TR2_.c;
+        const double S3 = TR2_.s;
+        const double TRA3_ = q_[3][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C4 = TR3_.c;
+        const double S4 = TR3_.s;
+        const double TRA4_ = q_[4][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C6 = TR5_.c;
+        const double S6 = TR5_.s;
+        const double TRA6_ = q_[6][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C7 = TR6_.c;
+        const double S7 = TR6_.s;
+        const double TRA7_ = q_[7][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S8 = TR7_.s;
+        const double C8 = TR7_.c;
+        const double TRA8_ = q_[8][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C9 = TR8_.c;
+        const double S9 = TR8_.s;
+        const double TRA9_ = q_[9][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C10 = TR9_.c;
+        const double S10 = TR9_.s;
+        const double TRA10_ = q_[10][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double S11 = TR10_.s;
+        const double C11 = TR10_.c;
+        const double TRA11_ = q_[11][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C12 = TR11_.c;
+        const double S12 = TR11_.s;
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double VP21 = -C2*VP11;
+        const double VP22 = S2*VP11;
+        const double VP31 = -C3*VP22 + S3*VP21;
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
+        const double VP51 = -C5*VP41;
+        const double VP52 = S5*VP41;
+        const double VP61 = -C6*VP52 + S6*VP51;
+        const double VP71 = 9.81*C7;
+        const double VP72 = -9.81*S7;
+        const double VP81 = -C8*VP71;
+        const double VP82 = S8*VP71;
+        const double VP91 = -C9*VP82 + S9*VP81;
+        const double VP10_1 = 9.81*C10;
+        const double VP10_2 = -9.81*S10;
+        const double VP11_1 = -C11*VP10_1;
+        const double VP11_2 = S11*VP10_1;
+        const double VP12_1 = -C12*VP11_2 + S12*VP11_1;
+        const double No13 = 0.008674079908742898*VP11;
+        const double No21 = 2.0453744564999998e-06*VP12;
+        const double No22 = 0.01771278698415*VP12;
+        const double No23 = 2.0453744564999998e-06*VP21 + 0.01771278698415*VP22;
+        const double No31 = -0.0038482516772413004*VP12;
+        const double No33 = -0.0038482516772413004*VP31;
+        const double No43 = -0.008674079908742898*VP41;
+        const double No51 = -2.0453744564999998e-06*VP42;
+        const double No52 = 0.01771278698415*VP42;
+        const double No53 = -2.0453744564999998e-06*VP51 + 0.01771278698415*VP52;
+        const double No61 = -0.0038482516772413004*VP42;
+        const double No63 = -0.0038482516772413004*VP61;
+        const double No73 = 0.008674079908742898*VP71;
+        const double No81 = 2.0453744564999998e-06*VP72;
+        const double No82 = 0.01771278698415*VP72;
+        const double No83 = 2.0453744564999998e-06*VP81 + 0.01771278698415*VP82;
+        const double No91 = -0.0038482516772413004*VP72;
+        const double No93 = -0.0038482516772413004*VP91;
+        const double No10_3 = -0.008674079908742898*VP10_1;
+        const double No11_1 = -2.0453744564999998e-06*VP10_2;
+        const double No11_2 = 0.01771278698415*VP10_2;
+        const double No11_3 = -2.0453744564999998e-06*VP11_1 + 0.01771278698415*VP11_2;
+        const double No12_1 = -0.0038482516772413004*VP10_2;
+        const double No12_3 = -0.0038482516772413004*VP12_1;
+        const double N11_1 = No11_1 + No12_1*S12;
+        const double N11_2 = -C12*No12_1 + No11_2;
+        const double N11_3 = No11_3 + No12_3;
+        const double N10_3 = -C11*N11_2 - N11_1*S11 + No10_3;
+        const double N81 = No81 + No91*S9;
+        const double N82 = -C9*No91 + No82;
+        const double N83 = No83 + No93;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double N51 = No51 + No61*S6;
+        const double N52 = -C6*No61 + No52;
+        const double N53 = No53 + No63;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double N21 = No21 + No31*S3;
+        const double N22 = -C3*No31 + No22;
+        const double N23 = No23 + No33;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        Q_[0][l] = N13;
+        Q_[1][l] = N23;
+        Q_[2][l] = No33;
+        Q_[3][l] = N43;
+        Q_[4][l] = N53;
+        Q_[5][l] = No63;
+        Q_[6][l] = N73;
+        Q_[7][l] = N83;
+        Q_[8][l] = No93;
+        Q_[9][l] = N10_3;
+        Q_[10][l] = N11_3;
+        Q_[11][l] = No12_3;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            Q[12 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void solo12_gravity_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_gravity_lanes(q + (long)k * 12, Q + (long)k * 12))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_gravity(q + (long)i * 12, Q + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         solo12_gravity(q + (long)k * 12, Q + (long)k * 12);
 }
 
@@ -4287,10 +8557,540 @@ void solo12_coriolis(const double q[12], const double qd[12], double C[144])
     C[143] = 0;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_coriolis on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_coriolis_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT C)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double C_[144][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C3 = TR1_.c;
+        const double S3 = TR1_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double TRA2_ = q_[4][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[5][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C6 = TR3_.c;
+        const double S6 = TR3_.s;
+        const double W63 = qd_[4][l] + qd_[5][l];
+        const double TRA4_ = q_[7][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S8 = TR4_.s;
+        const double C8 = TR4_.c;
+        const double TRA5_ = q_[8][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C9 = TR5_.c;
+        const double S9 = TR5_.s;
+        const double W93 = qd_[7][l] + qd_[8][l];
+        const double TRA6_ = q_[10][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S11 = TR6_.s;
+        const double C11 = TR6_.c;
+        const double TRA7_ = q_[11][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double C12 = TR7_.c;
+        const double S12 = TR7_.s;
+        const double W12_3 = qd_[10][l] + qd_[11][l];
+        const double dDV233_qd2 = 2*qd_[1][l];
+        const double dDV533_qd5 = 2*qd_[4][l];
+        const double dDV833_qd8 = 2*qd_[7][l];
+        const double dDV11_3_3_qd11 = 2*qd_[10][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WI51 = -S5*qd_[3][l];
+        const double WI52 = -C5*qd_[3][l];
+        const double WI61 = -C6*WI52 + S6*WI51;
+        const double WI62 = C6*WI51 + S6*WI52;
+        const double WI81 = -S8*qd_[6][l];
+        const double WI82 = -C8*qd_[6][l];
+        const double WI91 = -C9*WI82 + S9*WI81;
+        const double WI92 = C9*WI81 + S9*WI82;
+        const double WI11_1 = -S11*qd_[9][l];
+        const double WI11_2 = -C11*qd_[9][l];
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double dWP21_qd1 = -C2*qd_[1][l];
+        const double dWP22_qd1 = S2*qd_[1][l];
+        const double dWI31_qd1 = C2*C3 - S2*S3;
+        const double dWI32_qd1 = -C2*S3 - C3*S2;
+        const double dWP31_qd1 = -C3*dWP22_qd1 + S3*dWP21_qd1 + dWI32_qd1*qd_[2][l];
+        const double dWP32_qd1 = C3*dWP21_qd1 + S3*dWP22_qd1 - dWI31_qd1*qd_[2][l];
+        const double t1 = 2*WI21;
+        const double dDV211_qd1 = -S2*t1;
+        const double dDV212_qd1 = -C2*WI21 - S2*WI22;
+        const double t2 = 2*WI22;
+        const double dDV222_qd1 = -C2*t2;
+        const double dU231_qd1 = -2*dWP22_qd1;
+        const double dU232_qd1 = 2*dWP21_qd1;
+        const double dU233_qd1 = -dDV211_qd1 - dDV222_qd1;
+        const double t3 = 0.16*S3;
+        const double dVP31_qd1 = -0.16*C3*dDV212_qd1 - dDV222_qd1*t3;
+        const double dVP31_qd2 = -dDV233_qd2*t3;
+        const double dVP33_qd1 = 0.16*dU231_qd1 + 0.05945*dU233_qd1;
+        const double dVP33_qd2 = 0.16*t1;
+        const double dWP51_qd4 = -C5*qd_[4][l];
+        const double dWP52_qd4 = S5*qd_[4][l];
+        const double dWI61_qd4 = C5*C6 - S5*S6;
+        const double dWI62_qd4 = -C5*S6 - C6*S5;
+        const double dWP61_qd4 = -C6*dWP52_qd4 + S6*dWP51_qd4 + dWI62_qd4*qd_[5][l];
+        const double dWP62_qd4 = C6*dWP51_qd4 + S6*dWP52_qd4 - dWI61_qd4*qd_[5][l];
+        const double t4 = 2*WI51;
+        const double dDV511_qd4 = -S5*t4;
+        const double dDV512_qd4 = -C5*WI51 - S5*WI52;
+        const double t5 = 2*WI52;
+        const double dDV522_qd4 = -C5*t5;
+        const double dU531_qd4 = -2*dWP52_qd4;
+        const double dU532_qd4 = 2*dWP51_qd4;
+        const double dU533_qd4 = -dDV511_qd4 - dDV522_qd4;
+        const double t6 = 0.16*S6;
+        const double dVP61_qd4 = -0.16*C6*dDV512_qd4 - dDV522_qd4*t6;
+        const double dVP61_qd5 = -dDV533_qd5*t6;
+        const double dVP63_qd4 = 0.16*dU531_qd4 - 0.05945*dU533_qd4;
+        const double dVP63_qd5 = 0.16*t4;
+        const double dWP81_qd7 = -C8*qd_[7][l];
+        const double dWP82_qd7 = S8*qd_[7][l];
+        const double dWI91_qd7 = C8*C9 - S8*S9;
+        const double dWI92_qd7 = -C8*S9 - C9*S8;
+        const double dWP91_qd7 = -C9*dWP82_qd7 + S9*dWP81_qd7 + dWI92_qd7*qd_[8][l];
+        const double dWP92_qd7 = C9*dWP81_qd7 + S9*dWP82_qd7 - dWI91_qd7*qd_[8][l];
+        const double t7 = 2*WI81;
+        const double dDV811_qd7 = -S8*t7;
+        const double dDV812_qd7 = -C8*WI81 - S8*WI82;
+        const double t8 = 2*WI82;
+        const double dDV822_qd7 = -C8*t8;
+        const double dU831_qd7 = -2*dWP82_qd7;
+        const double dU832_qd7 = 2*dWP81_qd7;
+        const double dU833_qd7 = -dDV811_qd7 - dDV822_qd7;
+        const double t9 = 0.16*S9;
+        const double dVP91_qd7 = -0.16*C9*dDV812_qd7 - dDV822_qd7*t9;
+        const double dVP91_qd8 = -dDV833_qd8*t9;
+        const double dVP93_qd7 = 0.16*dU831_qd7 + 0.05945*dU833_qd7;
+        const double dVP93_qd8 = 0.16*t7;
+        const double dWP11_1_qd10 = -C11*qd_[10][l];
+        const double dWP11_2_qd10 = S11*qd_[10][l];
+        const double dWI12_1_qd10 = C11*C12 - S11*S12;
+        const double dWI12_2_qd10 = -C11*S12 - C12*S11;
+        const double dWP12_1_qd10 = -C12*dWP11_2_qd10 + S12*dWP11_1_qd10 + dWI12_2_qd10*qd_[11][l];
+        const double dWP12_2_qd10 = C12*dWP11_1_qd10 + S12*dWP11_2_qd10 - dWI12_1_qd10*qd_[11][l];
+        const double t10 = 2*WI11_1;
+        const double dDV11_1_1_qd10 = -S11*t10;
+        const double dDV11_1_2_qd10 = -C11*WI11_1 - S11*WI11_2;
+        const double t11 = 2*WI11_2;
+        const double dDV11_2_2_qd10 = -C11*t11;
+        const double dU11_3_1_qd10 = -2*dWP11_2_qd10;
+        const double dU11_3_2_qd10 = 2*dWP11_1_qd10;
+        const double dU11_3_3_qd10 = -dDV11_1_1_qd10 - dDV11_2_2_qd10;
+        const double t12 = 0.16*S12;
+        const double dVP12_1_qd10 = -0.16*C12*dDV11_1_2_qd10 - dDV11_2_2_qd10*t12;
+        const double dVP12_1_qd11 = -dDV11_3_3_qd11*t12;
+        const double dVP12_3_qd10 = 0.16*dU11_3_1_qd10 - 0.05945*dU11_3_3_qd10;
+        const double dVP12_3_qd11 = 0.16*t10;
+        const double dDV311_qd1 = 2*WI31*dWI31_qd1;
+        const double dDV312_qd1 = WI31*dWI32_qd1 + WI32*dWI31_qd1;
+        const double dDV313_qd1 = W33*dWI31_qd1;
+        const double t13 = 2*WI32;
+        const double dDV322_qd1 = dWI32_qd1*t13;
+        const double dDV323_qd1 = W33*dWI32_qd1;
+        const double dDV333_qd2 = 2*W33;
+        const double dU313_qd1 = dDV313_qd1 + dWP32_qd1;
+        const double dU332_qd1 = dDV323_qd1 + dWP31_qd1;
+        const double dDV611_qd4 = 2*WI61*dWI61_qd4;
+        const double dDV612_qd4 = WI61*dWI62_qd4 + WI62*dWI61_qd4;
+        const double dDV613_qd4 = W63*dWI61_qd4;
+        const double t14 = 2*WI62;
+        const double dDV622_qd4 = dWI62_qd4*t14;
+        const double dDV623_qd4 = W63*dWI62_qd4;
+        const double dDV633_qd5 = 2*W63;
+        const double dU613_qd4 = dDV613_qd4 + dWP62_qd4;
+        const double dU632_qd4 = dDV623_qd4 + dWP61_qd4;
+        const double dDV911_qd7 = 2*WI91*dWI91_qd7;
+        const double dDV912_qd7 = WI91*dWI92_qd7 + WI92*dWI91_qd7;
+        const double dDV913_qd7 = W93*dWI91_qd7;
+        const double t15 = 2*WI92;
+        const double dDV922_qd7 = dWI92_qd7*t15;
+        const double dDV923_qd7 = W93*dWI92_qd7;
+        const double dDV933_qd8 = 2*W93;
+        const double dU913_qd7 = dDV913_qd7 + dWP92_qd7;
+        const double dU932_qd7 = dDV923_qd7 + dWP91_qd7;
+        const double dDV12_1_1_qd10 = 2*WI12_1*dWI12_1_qd10;
+        const double dDV12_1_2_qd10 = WI12_1*dWI12_2_qd10 + WI12_2*dWI12_1_qd10;
+        const double dDV12_1_3_qd10 = W12_3*dWI12_1_qd10;
+        const double t16 = 2*WI12_2;
+        const double dDV12_2_2_qd10 = dWI12_2_qd10*t16;
+        const double dDV12_2_3_qd10 = W12_3*dWI12_2_qd10;
+        const double dDV12_3_3_qd11 = 2*W12_3;
+        const double dU12_1_3_qd10 = dDV12_1_3_qd10 + dWP12_2_qd10;
+        const double dU12_3_2_qd10 = dDV12_2_3_qd10 + dWP12_1_qd10;
+        const double dDU23_qd1 = dDV211_qd1 - dDV222_qd1;
+        const double dNo21_qd1 = -0.0007940924716883452*dDV212_qd1 + 6.823068516838894e-08*dDV222_qd1 - 1.609852873477455e-07*dU231_qd1 + 3.11000563296129e-05*dWP21_qd1;
+        const double dNo21_qd2 = 3.11000563296129e-05*WI22 - 6.823068516838894e-08*dDV233_qd2 - 1.609852873477455e-07*t1;
+        const double dNo22_qd1 = 0.0007940924716883452*dDV211_qd1 - 6.823068516838894e-08*dDV212_qd1 + 1.609852873477455e-07*dU232_qd1 + 0.004560056342646188*dWP22_qd1;
+        const double dNo22_qd2 = -0.004560056342646188*WI21 - 0.0007940924716883452*dDV233_qd2 + 1.609852873477455e-07*t2;
+        const double dNo23_qd1 = 1.609852873477455e-07*dDU23_qd1 + 0.0022644781431582876*dDV212_qd1;
+        const double dF31_qd1 = 0.0038482516772413004*dDV312_qd1;
+        const double dF32_qd1 = -0.0038482516772413004*dDV311_qd1;
+        const double dF32_qd2 = -0.0038482516772413004*dDV333_qd2;
+        const double dF33_qd1 = 0.0038482516772413004*dU332_qd1;
+        const double dF33_qd2 = 0.0038482516772413004*t13;
+        const double dNo31_qd1 = -2.7113266243451564e-06*dDV322_qd1 + 0.0005426192213171668*dDV323_qd1 + 0.0038482516772413004*dVP33_qd1 + 0.0005396092213171668*dWP31_qd1;
+        const double t17 = 0.0010822284426343334*WI32 + 2.7113266243451564e-06*dDV333_qd2;
+        const double dNo31_qd2 = 0.0038482516772413004*dVP33_qd2 + t17;
+        const double dNo32_qd1 = 2.7113266243451564e-06*dDV312_qd1 - 3.0100000000000135e-06*dDV313_qd1;
+        const double dNo32_qd2 = -3.0100000000000135e-06*WI31;
+        const double dNo33_qd1 = -0.0005396092213171668*dDV312_qd1 - 2.7113266243451564e-06*dU313_qd1 - 0.0038482516772413004*dVP31_qd1;
+        const double dNo33_qd2 = -0.0038482516772413004*dVP31_qd2;
+        const double dDU53_qd4 = dDV511_qd4 - dDV522_qd4;
+        const double dNo51_qd4 = 0.0007940924716883452*dDV512_qd4 + 6.823068516838894e-08*dDV522_qd4 + 1.609852873477455e-07*dU531_qd4 + 3.11000563296129e-05*dWP51_qd4;
+        const double dNo51_qd5 = 3.11000563296129e-05*WI52 - 6.823068516838894e-08*dDV533_qd5 + 1.609852873477455e-07*t4;
+        const double dNo52_qd4 = -0.0007940924716883452*dDV511_qd4 - 6.823068516838894e-08*dDV512_qd4 - 1.609852873477455e-07*dU532_qd4 + 0.004560056342646188*dWP52_qd4;
+        const double dNo52_qd5 = -0.004560056342646188*WI51 + 0.0007940924716883452*dDV533_qd5 - 1.609852873477455e-07*t5;
+        const double dNo53_qd4 = -1.609852873477455e-07*dDU53_qd4 + 0.0022644781431582876*dDV512_qd4;
+        const double dF61_qd4 = 0.0038482516772413004*dDV612_qd4;
+        const double dF62_qd4 = -0.0038482516772413004*dDV611_qd4;
+        const double dF62_qd5 = -0.0038482516772413004*dDV633_qd5;
+        const double dF63_qd4 = 0.0038482516772413004*dU632_qd4;
+        const double dF63_qd5 = 0.0038482516772413004*t14;
+        const double dNo61_qd4 = 2.7113266243451564e-06*dDV622_qd4 + 0.0005426192213171668*dDV623_qd4 + 0.0038482516772413004*dVP63_qd4 + 0.0005396092213171668*dWP61_qd4;
+        const double t18 = 0.0010822284426343334*WI62 - 2.7113266243451564e-06*dDV633_qd5;
+        const double dNo61_qd5 = 0.0038482516772413004*dVP63_qd5 + t18;
+        const double dNo62_qd4 = -2.7113266243451564e-06*dDV612_qd4 - 3.0100000000000135e-06*dDV613_qd4;
+        const double dNo62_qd5 = -3.0100000000000135e-06*WI61;
+        const double dNo63_qd4 = -0.0005396092213171668*dDV612_qd4 + 2.7113266243451564e-06*dU613_qd4 - 0.0038482516772413004*dVP61_qd4;
+        const double dNo63_qd5 = -0.0038482516772413004*dVP61_qd5;
+        const double dDU83_qd7 = dDV811_qd7 - dDV822_qd7;
+        const double dNo81_qd7 = -0.0007940924716883452*dDV812_qd7 + 6.823068516838894e-08*dDV822_qd7 - 1.609852873477455e-07*dU831_qd7 + 3.11000563296129e-05*dWP81_qd7;
+        const double dNo81_qd8 = 3.11000563296129e-05*WI82 - 6.823068516838894e-08*dDV833_qd8 - 1.609852873477455e-07*t7;
+        const double dNo82_qd7 = 0.0007940924716883452*dDV811_qd7 - 6.823068516838894e-08*dDV812_qd7 + 1.609852873477455e-07*dU832_qd7 + 0.004560056342646188*dWP82_qd7;
+        const double dNo82_qd8 = -0.004560056342646188*WI81 - 0.0007940924716883452*dDV833_qd8 + 1.609852873477455e-07*t8;
+        const double dNo83_qd7 = 1.609852873477455e-07*dDU83_qd7 + 0.0022644781431582876*dDV812_qd7;
+        const double dF91_qd7 = 0.0038482516772413004*dDV912_qd7;
+        const double dF92_qd7 = -0.0038482516772413004*dDV911_qd7;
+        const double dF92_qd8 = -0.0038482516772413004*dDV933_qd8;
+        const double dF93_qd7 = 0.0038482516772413004*dU932_qd7;
+        const double dF93_qd8 = 0.0038482516772413004*t15;
+        const double dNo91_qd7 = -2.7113266243451564e-06*dDV922_qd7 + 0.0005426192213171668*dDV923_qd7 + 0.0038482516772413004*dVP93_qd7 + 0.0005396092213171668*dWP91_qd7;
+        const double t19 = 0.0010822284426343334*WI92 + 2.7113266243451564e-06*dDV933_qd8;
+        const double dNo91_qd8 = 0.0038482516772413004*dVP93_qd8 + t19;
+        const double dNo92_qd7 = 2.7113266243451564e-06*dDV912_qd7 - 3.0100000000000135e-06*dDV913_qd7;
+        const double dNo92_qd8 = -3.0100000000000135e-06*WI91;
+        const double dNo93_qd7 = -0.0005396092213171668*dDV912_qd7 - 2.7113266243451564e-06*dU913_qd7 - 0.0038482516772413004*dVP91_qd7;
+        const double dNo93_qd8 = -0.0038482516772413004*dVP91_qd8;
+        const double dDU11_3_qd10 = dDV11_1_1_qd10 - dDV11_2_2_qd10;
+        const double dNo11_1_qd10 = 0.0007940924716883452*dDV11_1_2_qd10 + 6.823068516838894e-08*dDV11_2_2_qd10 + 1.609852873477455e-07*dU11_3_1_qd10 + 3.11000563296129e-05*dWP11_1_qd10;
+        const double dNo11_1_qd11 = 3.11000563296129e-05*WI11_2 - 6.823068516838894e-08*dDV11_3_3_qd11 + 1.609852873477455e-07*t10;
+        const double dNo11_2_qd10 = -0.0007940924716883452*dDV11_1_1_qd10 - 6.823068516838894e-08*dDV11_1_2_qd10 - 1.609852873477455e-07*dU11_3_2_qd10 + 0.004560056342646188*dWP11_2_qd10;
+        const double dNo11_2_qd11 = -0.004560056342646188*WI11_1 + 0.0007940924716883452*dDV11_3_3_qd11 - 1.609852873477455e-07*t11;
+        const double dNo11_3_qd10 = -1.609852873477455e-07*dDU11_3_qd10 + 0.0022644781431582876*dDV11_1_2_qd10;
+        const double dF12_1_qd10 = 0.0038482516772413004*dDV12_1_2_qd10;
+        const double dF12_2_qd10 = -0.0038482516772413004*dDV12_1_1_qd10;
+        const double dF12_2_qd11 = -0.0038482516772413004*dDV12_3_3_qd11;
+        const double dF12_3_qd10 = 0.0038482516772413004*dU12_3_2_qd10;
+        const double dF12_3_qd11 = 0.0038482516772413004*t16;
+        const double dNo12_1_qd10 = 2.7113266243451564e-06*dDV12_2_2_qd10 + 0.0005426192213171668*dDV12_2_3_qd10 + 0.0038482516772413004*dVP12_3_qd10 + 0.0005396092213171668*dWP12_1_qd10;
+        const double t20 = 0.0010822284426343334*WI12_2 - 2.7113266243451564e-06*dDV12_3_3_qd11;
+        const double dNo12_1_qd11 = 0.0038482516772413004*dVP12_3_qd11 + t20;
+        const double dNo12_2_qd10 = -2.7113266243451564e-06*dDV12_1_2_qd10 - 3.0100000000000135e-06*dDV12_1_3_qd10;
+        const double dNo12_2_qd11 = -3.0100000000000135e-06*WI12_1;
+        const double dNo12_3_qd10 = -0.0005396092213171668*dDV12_1_2_qd10 + 2.7113266243451564e-06*dU12_1_3_qd10 - 0.0038482516772413004*dVP12_1_qd10;
+        const double dNo12_3_qd11 = -0.0038482516772413004*dVP12_1_qd11;
+        const double dFDI12_1_qd10 = C12*dF12_2_qd10 + S12*dF12_1_qd10;
+        const double dFDI12_1_qd11 = C12*dF12_2_qd11;
+        const double dFDI12_2_qd10 = -C12*dF12_1_qd10 + S12*dF12_2_qd10;
+        const double dFDI12_2_qd11 = S12*dF12_2_qd11;
+        const double dN11_1_qd10 = C12*dNo12_2_qd10 + S12*dNo12_1_qd10 + 0.05945*dFDI12_2_qd10 + dNo11_1_qd10;
+        const double t21 = C12*dNo12_2_qd11 + 0.05945*dFDI12_2_qd11;
+        const double dN11_1_qd11 = S12*dNo12_1_qd11 + dNo11_1_qd11 + t21;
+        const double dN11_1_qd12 = S12*t20 + t21;
+        const double dN11_2_qd10 = -C12*dNo12_1_qd10 + S12*dNo12_2_qd10 - 0.16*dF12_3_qd10 - 0.05945*dFDI12_1_qd10 + dNo11_2_qd10;
+        const double t22 = -S12*dNo12_2_qd11 + 0.16*dF12_3_qd11 + 0.05945*dFDI12_1_qd11;
+        const double dN11_2_qd11 = -C12*dNo12_1_qd11 + dNo11_2_qd11 - t22;
+        const double dN11_2_qd12 = -C12*t20 - t22;
+        const double dN11_3_qd10 = 0.16*dFDI12_2_qd10 + dNo11_3_qd10 + dNo12_3_qd10;
+        const double t23 = 0.16*dFDI12_2_qd11;
+        const double dN11_3_qd11 = dNo12_3_qd11 + t23;
+        const double dN10_3_qd10 = -C11*dN11_2_qd10 - S11*dN11_1_qd10;
+        const double dN10_3_qd11 = -C11*dN11_2_qd11 - S11*dN11_1_qd11;
+        const double dN10_3_qd12 = -C11*dN11_2_qd12 - S11*dN11_1_qd12;
+        const double dFDI91_qd7 = C9*dF92_qd7 + S9*dF91_qd7;
+        const double dFDI91_qd8 = C9*dF92_qd8;
+        const double dFDI92_qd7 = -C9*dF91_qd7 + S9*dF92_qd7;
+        const double dFDI92_qd8 = S9*dF92_qd8;
+        const double dN81_qd7 = C9*dNo92_qd7 + S9*dNo91_qd7 - 0.05945*dFDI92_qd7 + dNo81_qd7;
+        const double t24 = C9*dNo92_qd8 - 0.05945*dFDI92_qd8;
+        const double dN81_qd8 = S9*dNo91_qd8 + dNo81_qd8 + t24;
+        const double dN81_qd9 = S9*t19 + t24;
+        const double dN82_qd7 = -C9*dNo91_qd7 + S9*dNo92_qd7 - 0.16*dF93_qd7 + 0.05945*dFDI91_qd7 + dNo82_qd7;
+        const double t25 = 0.16*dF93_qd8;
+        const double dN82_qd8 = -C9*dNo91_qd8 + S9*dNo92_qd8 + 0.05945*dFDI91_qd8 + dNo82_qd8 - t25;
+        const double dN82_qd9 = -C9*t19 + S9*dNo92_qd8 + 0.05945*dFDI91_qd8 - t25;
+        const double dN83_qd7 = 0.16*dFDI92_qd7 + dNo83_qd7 + dNo93_qd7;
+        const double t26 = 0.16*dFDI92_qd8;
+        const double dN83_qd8 = dNo93_qd8 + t26;
+        const double dN73_qd7 = -C8*dN82_qd7 - S8*dN81_qd7;
+        const double dN73_qd8 = -C8*dN82_qd8 - S8*dN81_qd8;
+        const double dN73_qd9 = -C8*dN82_qd9 - S8*dN81_qd9;
+        const double dFDI61_qd4 = C6*dF62_qd4 + S6*dF61_qd4;
+        const double dFDI61_qd5 = C6*dF62_qd5;
+        const double dFDI62_qd4 = -C6*dF61_qd4 + S6*dF62_qd4;
+        const double dFDI62_qd5 = S6*dF62_qd5;
+        const double dN51_qd4 = C6*dNo62_qd4 + S6*dNo61_qd4 + 0.05945*dFDI62_qd4 + dNo51_qd4;
+        const double t27 = C6*dNo62_qd5 + 0.05945*dFDI62_qd5;
+        const double dN51_qd5 = S6*dNo61_qd5 + dNo51_qd5 + t27;
+        const double dN51_qd6 = S6*t18 + t27;
+        const double dN52_qd4 = -C6*dNo61_qd4 + S6*dNo62_qd4 - 0.16*dF63_qd4 - 0.05945*dFDI61_qd4 + dNo52_qd4;
+        const double t28 = -S6*dNo62_qd5 + 0.16*dF63_qd5 + 0.05945*dFDI61_qd5;
+        const double dN52_qd5 = -C6*dNo61_qd5 + dNo52_qd5 - t28;
+        const double dN52_qd6 = -C6*t18 - t28;
+        const double dN53_qd4 = 0.16*dFDI62_qd4 + dNo53_qd4 + dNo63_qd4;
+        const double t29 = 0.16*dFDI62_qd5;
+        const double dN53_qd5 = dNo63_qd5 + t29;
+        const double dN43_qd4 = -C5*dN52_qd4 - S5*dN51_qd4;
+        const double dN43_qd5 = -C5*dN52_qd5 - S5*dN51_qd5;
+        const double dN43_qd6 = -C5*dN52_qd6 - S5*dN51_qd6;
+        const double dFDI31_qd1 = C3*dF32_qd1 + S3*dF31_qd1;
+        const double dFDI31_qd2 = C3*dF32_qd2;
+        const double dFDI32_qd1 = -C3*dF31_qd1 + S3*dF32_qd1;
+        const double dFDI32_qd2 = S3*dF32_qd2;
+        const double dN21_qd1 = C3*dNo32_qd1 + S3*dNo31_qd1 - 0.05945*dFDI32_qd1 + dNo21_qd1;
+        const double t30 = C3*dNo32_qd2 - 0.05945*dFDI32_qd2;
+        const double dN21_qd2 = S3*dNo31_qd2 + dNo21_qd2 + t30;
+        const double dN21_qd3 = S3*t17 + t30;
+        const double dN22_qd1 = -C3*dNo31_qd1 + S3*dNo32_qd1 - 0.16*dF33_qd1 + 0.05945*dFDI31_qd1 + dNo22_qd1;
+        const double t31 = 0.16*dF33_qd2;
+        const double dN22_qd2 = -C3*dNo31_qd2 + S3*dNo32_qd2 + 0.05945*dFDI31_qd2 + dNo22_qd2 - t31;
+        const double dN22_qd3 = -C3*t17 + S3*dNo32_qd2 + 0.05945*dFDI31_qd2 - t31;
+        const double dN23_qd1 = 0.16*dFDI32_qd1 + dNo23_qd1 + dNo33_qd1;
+        const double t32 = 0.16*dFDI32_qd2;
+        const double dN23_qd2 = dNo33_qd2 + t32;
+        const double dN13_qd1 = -C2*dN22_qd1 - S2*dN21_qd1;
+        const double dN13_qd2 = -C2*dN22_qd2 - S2*dN21_qd2;
+        const double dN13_qd3 = -C2*dN22_qd3 - S2*dN21_qd3;
+        const double CC11 = (0.5)*dN13_qd1;
+        const double CC12 = (0.5)*dN13_qd2;
+        const double CC13 = (0.5)*dN13_qd3;
+        const double CC21 = (0.5)*dN23_qd1;
+        const double CC22 = (0.5)*dN23_qd2;
+        const double CC23 = (0.5)*t32;
+        const double CC31 = (0.5)*dNo33_qd1;
+        const double CC32 = (0.5)*dNo33_qd2;
+        const double CC44 = (0.5)*dN43_qd4;
+        const double CC45 = (0.5)*dN43_qd5;
+        const double CC46 = (0.5)*dN43_qd6;
+        const double CC54 = (0.5)*dN53_qd4;
+        const double CC55 = (0.5)*dN53_qd5;
+        const double CC56 = (0.5)*t29;
+        const double CC64 = (0.5)*dNo63_qd4;
+        const double CC65 = (0.5)*dNo63_qd5;
+        const double CC77 = (0.5)*dN73_qd7;
+        const double CC78 = (0.5)*dN73_qd8;
+        const double CC79 = (0.5)*dN73_qd9;
+        const double CC87 = (0.5)*dN83_qd7;
+        const double CC88 = (0.5)*dN83_qd8;
+        const double CC89 = (0.5)*t26;
+        const double CC97 = (0.5)*dNo93_qd7;
+        const double CC98 = (0.5)*dNo93_qd8;
+        const double CC10_10 = (0.5)*dN10_3_qd10;
+        const double CC10_11 = (0.5)*dN10_3_qd11;
+        const double CC10_12 = (0.5)*dN10_3_qd12;
+        const double CC11_10 = (0.5)*dN11_3_qd10;
+        const double CC11_11 = (0.5)*dN11_3_qd11;
+        const double CC11_12 = (0.5)*t23;
+        const double CC12_10 = (0.5)*dNo12_3_qd10;
+        const double CC12_11 = (0.5)*dNo12_3_qd11;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = CC13;
+        C_[3][l] = 0;
+        C_[4][l] = 0;
+        C_[5][l] = 0;
+        C_[6][l] = 0;
+        C_[7][l] = 0;
+        C_[8][l] = 0;
+        C_[9][l] = 0;
+        C_[10][l] = 0;
+        C_[11][l] = 0;
+        C_[12][l] = CC21;
+        C_[13][l] = CC22;
+        C_[14][l] = CC23;
+        C_[15][l] = 0;
+        C_[16][l] = 0;
+        C_[17][l] = 0;
+        C_[18][l] = 0;
+        C_[19][l] = 0;
+        C_[20][l] = 0;
+        C_[21][l] = 0;
+        C_[22][l] = 0;
+        C_[23][l] = 0;
+        C_[24][l] = CC31;
+        C_[25][l] = CC32;
+        C_[26][l] = 0;
+        C_[27][l] = 0;
+        C_[28][l] = 0;
+        C_[29][l] = 0;
+        C_[30][l] = 0;
+        C_[31][l] = 0;
+        C_[32][l] = 0;
+        C_[33][l] = 0;
+        C_[34][l] = 0;
+        C_[35][l] = 0;
+        C_[36][l] = 0;
+        C_[37][l] = 0;
+        C_[38][l] = 0;
+        C_[39][l] = CC44;
+        C_[40][l] = CC45;
+        C_[41][l] = CC46;
+        C_[42][l] = 0;
+        C_[43][l] = 0;
+        C_[44][l] = 0;
+        C_[45][l] = 0;
+        C_[46][l] = 0;
+        C_[47][l] = 0;
+        C_[48][l] = 0;
+        C_[49][l] = 0;
+        C_[50][l] = 0;
+        C_[51][l] = CC54;
+        C_[52][l] = CC55;
+        C_[53][l] = CC56;
+        C_[54][l] = 0;
+        C_[55][l] = 0;
+        C_[56][l] = 0;
+        C_[57][l] = 0;
+        C_[58][l] = 0;
+        C_[59][l] = 0;
+        C_[60][l] = 0;
+        C_[61][l] = 0;
+        C_[62][l] = 0;
+        C_[63][l] = CC64;
+        C_[64][l] = CC65;
+        C_[65][l] = 0;
+        C_[66][l] = 0;
+        C_[67][l] = 0;
+        C_[68][l] = 0;
+        C_[69][l] = 0;
+        C_[70][l] = 0;
+        C_[71][l] = 0;
+        C_[72][l] = 0;
+        C_[73][l] = 0;
+        C_[74][l] = 0;
+        C_[75][l] = 0;
+        C_[76][l] = 0;
+        C_[77][l] = 0;
+        C_[78][l] = CC77;
+        C_[79][l] = CC78;
+        C_[80][l] = CC79;
+        C_[81][l] = 0;
+        C_[82][l] = 0;
+        C_[83][l] = 0;
+        C_[84][l] = 0;
+        C_[85][l] = 0;
+        C_[86][l] = 0;
+        C_[87][l] = 0;
+        C_[88][l] = 0;
+        C_[89][l] = 0;
+        C_[90][l] = CC87;
+        C_[91][l] = CC88;
+        C_[92][l] = CC89;
+        C_[93][l] = 0;
+        C_[94][l] = 0;
+        C_[95][l] = 0;
+        C_[96][l] = 0;
+        C_[97][l] = 0;
+        C_[98][l] = 0;
+        C_[99][l] = 0;
+        C_[100][l] = 0;
+        C_[101][l] = 0;
+        C_[102][l] = CC97;
+        C_[103][l] = CC98;
+        C_[104][l] = 0;
+        C_[105][l] = 0;
+        C_[106][l] = 0;
+        C_[107][l] = 0;
+        C_[108][l] = 0;
+        C_[109][l] = 0;
+        C_[110][l] = 0;
+        C_[111][l] = 0;
+        C_[112][l] = 0;
+        C_[113][l] = 0;
+        C_[114][l] = 0;
+        C_[115][l] = 0;
+        C_[116][l] = 0;
+        C_[117][l] = CC10_10;
+        C_[118][l] = CC10_11;
+        C_[119][l] = CC10_12;
+        C_[120][l] = 0;
+        C_[121][l] = 0;
+        C_[122][l] = 0;
+        C_[123][l] = 0;
+        C_[124][l] = 0;
+        C_[125][l] = 0;
+        C_[126][l] = 0;
+        C_[127][l] = 0;
+        C_[128][l] = 0;
+        C_[129][l] = CC11_10;
+        C_[130][l] = CC11_11;
+        C_[131][l] = CC11_12;
+        C_[132][l] = 0;
+        C_[133][l] = 0;
+        C_[134][l] = 0;
+        C_[135][l] = 0;
+        C_[136][l] = 0;
+        C_[137][l] = 0;
+        C_[138][l] = 0;
+        C_[139][l] = 0;
+        C_[140][l] = 0;
+        C_[141][l] = CC12_10;
+        C_[142][l] = CC12_11;
+        C_[143][l] = 0;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 144; ++j)
+            C[144 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void solo12_coriolis_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_coriolis_lanes(q + (long)k * 12, qd + (long)k * 12, C + (long)k * 144))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_coriolis(q + (long)i * 12, qd + (long)i * 12, C + (long)i * 144);
+#endif
+    for (; k < count; ++k)
         solo12_coriolis(q + (long)k * 12, qd + (long)k * 12, C + (long)k * 144);
 }
 
@@ -4584,10 +9384,324 @@ void solo12_h(const double q[12], const double qd[12], double H[12])
     H[11] = No12_3;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_h on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_h_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT H)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double H_[12][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C3 = TR2_.c;
+        const double S3 = TR2_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C4 = TR3_.c;
+        const double S4 = TR3_.s;
+        const double TRA4_ = q_[4][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C6 = TR5_.c;
+        const double S6 = TR5_.s;
+        const double W63 = qd_[4][l] + qd_[5][l];
+        const double DV533 = qd_[4][l]*qd_[4][l];
+        const double TRA6_ = q_[6][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C7 = TR6_.c;
+        const double S7 = TR6_.s;
+        const double TRA7_ = q_[7][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S8 = TR7_.s;
+        const double C8 = TR7_.c;
+        const double TRA8_ = q_[8][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C9 = TR8_.c;
+        const double S9 = TR8_.s;
+        const double W93 = qd_[7][l] + qd_[8][l];
+        const double DV833 = qd_[7][l]*qd_[7][l];
+        const double TRA9_ = q_[9][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C10 = TR9_.c;
+        const double S10 = TR9_.s;
+        const double TRA10_ = q_[10][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double S11 = TR10_.s;
+        const double C11 = TR10_.c;
+        const double TRA11_ = q_[11][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C12 = TR11_.c;
+        const double S12 = TR11_.s;
+        const double W12_3 = qd_[10][l] + qd_[11][l];
+        const double DV11_3_3 = qd_[10][l]*qd_[10][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = -C2*VP11;
+        const double VP22 = S2*VP11;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = -C3*(0.16*DV212 + VP22) + S3*(0.16*U211 + VP21);
+        const double VP33 = 0.16*U231 + 0.05945*U233 - VP12;
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
+        const double WI51 = -S5*qd_[3][l];
+        const double WI52 = -C5*qd_[3][l];
+        const double WP51 = WI52*qd_[4][l];
+        const double WP52 = -WI51*qd_[4][l];
+        const double VP51 = -C5*VP41;
+        const double VP52 = S5*VP41;
+        const double WI61 = -C6*WI52 + S6*WI51;
+        const double WI62 = C6*WI51 + S6*WI52;
+        const double WP61 = -C6*WP52 + S6*WP51 + WI62*qd_[5][l];
+        const double WP62 = C6*WP51 + S6*WP52 - WI61*qd_[5][l];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV522 = WI52*WI52;
+        const double U511 = -DV522 - DV533;
+        const double U531 = -2*WP52;
+        const double U532 = 2*WP51;
+        const double U533 = -DV511 - DV522;
+        const double VP61 = -C6*(0.16*DV512 + VP52) + S6*(0.16*U511 + VP51);
+        const double VP63 = 0.16*U531 - 0.05945*U533 - VP42;
+        const double VP71 = 9.81*C7;
+        const double VP72 = -9.81*S7;
+        const double WI81 = -S8*qd_[6][l];
+        const double WI82 = -C8*qd_[6][l];
+        const double WP81 = WI82*qd_[7][l];
+        const double WP82 = -WI81*qd_[7][l];
+        const double VP81 = -C8*VP71;
+        const double VP82 = S8*VP71;
+        const double WI91 = -C9*WI82 + S9*WI81;
+        const double WI92 = C9*WI81 + S9*WI82;
+        const double WP91 = -C9*WP82 + S9*WP81 + WI92*qd_[8][l];
+        const double WP92 = C9*WP81 + S9*WP82 - WI91*qd_[8][l];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV822 = WI82*WI82;
+        const double U811 = -DV822 - DV833;
+        const double U831 = -2*WP82;
+        const double U832 = 2*WP81;
+        const double U833 = -DV811 - DV822;
+        const double VP91 = -C9*(0.16*DV812 + VP82) + S9*(0.16*U811 + VP81);
+        const double VP93 = 0.16*U831 + 0.05945*U833 - VP72;
+        const double VP10_1 = 9.81*C10;
+        const double VP10_2 = -9.81*S10;
+        const double WI11_1 = -S11*qd_[9][l];
+        const double WI11_2 = -C11*qd_[9][l];
+        const double WP11_1 = WI11_2*qd_[10][l];
+        const double WP11_2 = -WI11_1*qd_[10][l];
+        const double VP11_1 = -C11*VP10_1;
+        const double VP11_2 = S11*VP10_1;
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double DV11_1_1 = WI11_1*WI11_1;
+        const double DV11_1_2 = WI11_1*WI11_2;
+        const double DV11_2_2 = WI11_2*WI11_2;
+        const double U11_1_1 = -DV11_2_2 - DV11_3_3;
+        const double U11_3_1 = -2*WP11_2;
+        const double U11_3_2 = 2*WP11_1;
+        const double U11_3_3 = -DV11_1_1 - DV11_2_2;
+        const double VP12_1 = -C12*(0.16*DV11_1_2 + VP11_2) + S12*(0.16*U11_1_1 + VP11_1);
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3 - VP10_2;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U332 = DV323 + WP31;
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U613 = DV613 + WP62;
+        const double U622 = -DV611 - DV633;
+        const double U632 = DV623 + WP61;
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U913 = DV913 + WP92;
+        const double U922 = -DV911 - DV933;
+        const double U932 = DV923 + WP91;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double DV12_1_2 = WI12_1*WI12_2;
+        const double DV12_1_3 = W12_3*WI12_1;
+        const double DV12_2_2 = WI12_2*WI12_2;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double DV12_3_3 = W12_3*W12_3;
+        const double U12_1_3 = DV12_1_3 + WP12_2;
+        const double U12_2_2 = -DV12_1_1 - DV12_3_3;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double No13 = 0.008674079908742898*VP11;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 6.823068516838894e-08*DU21 - 0.0007940924716883452*DV212 - 1.609852873477455e-07*U231 + 2.0453744564999998e-06*VP12 + 3.11000563296129e-05*WP21;
+        const double No22 = -0.0007940924716883452*DU22 - 6.823068516838894e-08*DV212 + 1.609852873477455e-07*U232 + 0.01771278698415*VP12 + 0.004560056342646188*WP22;
+        const double No23 = 1.609852873477455e-07*DU23 + 0.0022644781431582876*DV212 + 2.0453744564999998e-06*VP21 + 0.01771278698415*VP22;
+        const double F31 = 0.0038482516772413004*DV312;
+        const double F32 = 0.0038482516772413004*U322;
+        const double F33 = 0.0038482516772413004*U332;
+        const double DU31 = DV322 - DV333;
+        const double No31 = -2.7113266243451564e-06*DU31 + 0.0005426192213171668*DV323 + 0.0038482516772413004*VP33 + 0.0005396092213171668*WP31;
+        const double No32 = 2.7113266243451564e-06*DV312 - 3.0100000000000135e-06*DV313;
+        const double No33 = -0.0005396092213171668*DV312 - 2.7113266243451564e-06*U313 - 0.0038482516772413004*VP31;
+        const double No43 = -0.008674079908742898*VP41;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 6.823068516838894e-08*DU51 + 0.0007940924716883452*DV512 + 1.609852873477455e-07*U531 - 2.0453744564999998e-06*VP42 + 3.11000563296129e-05*WP51;
+        const double No52 = 0.0007940924716883452*DU52 - 6.823068516838894e-08*DV512 - 1.609852873477455e-07*U532 + 0.01771278698415*VP42 + 0.004560056342646188*WP52;
+        const double No53 = -1.609852873477455e-07*DU53 + 0.0022644781431582876*DV512 - 2.0453744564999998e-06*VP51 + 0.01771278698415*VP52;
+        const double F61 = 0.0038482516772413004*DV612;
+        const double F62 = 0.0038482516772413004*U622;
+        const double F63 = 0.0038482516772413004*U632;
+        const double DU61 = DV622 - DV633;
+        const double No61 = 2.7113266243451564e-06*DU61 + 0.0005426192213171668*DV623 + 0.0038482516772413004*VP63 + 0.0005396092213171668*WP61;
+        const double No62 = -2.7113266243451564e-06*DV612 - 3.0100000000000135e-06*DV613;
+        const double No63 = -0.0005396092213171668*DV612 + 2.7113266243451564e-06*U613 - 0.0038482516772413004*VP61;
+        const double No73 = 0.008674079908742898*VP71;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = 6.823068516838894e-08*DU81 - 0.0007940924716883452*DV812 - 1.609852873477455e-07*U831 + 2.0453744564999998e-06*VP72 + 3.11000563296129e-05*WP81;
+        const double No82 = -0.0007940924716883452*DU82 - 6.823068516838894e-08*DV812 + 1.609852873477455e-07*U832 + 0.01771278698415*VP72 + 0.004560056342646188*WP82;
+        const double No83 = 1.609852873477455e-07*DU83 + 0.0022644781431582876*DV812 + 2.0453744564999998e-06*VP81 + 0.01771278698415*VP82;
+        const double F91 = 0.0038482516772413004*DV912;
+        const double F92 = 0.0038482516772413004*U922;
+        const double F93 = 0.0038482516772413004*U932;
+        const double DU91 = DV922 - DV933;
+        const double No91 = -2.7113266243451564e-06*DU91 + 0.0005426192213171668*DV923 + 0.0038482516772413004*VP93 + 0.0005396092213171668*WP91;
+        const double No92 = 2.7113266243451564e-06*DV912 - 3.0100000000000135e-06*DV913;
+        const double No93 = -0.0005396092213171668*DV912 - 2.7113266243451564e-06*U913 - 0.0038482516772413004*VP91;
+        const double No10_3 = -0.008674079908742898*VP10_1;
+        const double DU11_1 = DV11_2_2 - DV11_3_3;
+        const double DU11_2 = -DV11_1_1 + DV11_3_3;
+        const double DU11_3 = DV11_1_1 - DV11_2_2;
+        const double No11_1 = 6.823068516838894e-08*DU11_1 + 0.0007940924716883452*DV11_1_2 + 1.609852873477455e-07*U11_3_1 - 2.0453744564999998e-06*VP10_2 + 3.11000563296129e-05*WP11_1;
+        const double No11_2 = 0.0007940924716883452*DU11_2 - 6.823068516838894e-08*DV11_1_2 - 1.609852873477455e-07*U11_3_2 + 0.01771278698415*VP10_2 + 0.004560056342646188*WP11_2;
+        const double No11_3 = -1.609852873477455e-07*DU11_3 + 0.0022644781431582876*DV11_1_2 - 2.0453744564999998e-06*VP11_1 + 0.01771278698415*VP11_2;
+        const double F12_1 = 0.0038482516772413004*DV12_1_2;
+        const double F12_2 = 0.0038482516772413004*U12_2_2;
+        const double F12_3 = 0.0038482516772413004*U12_3_2;
+        const double DU12_1 = DV12_2_2 - DV12_3_3;
+        const double No12_1 = 2.7113266243451564e-06*DU12_1 + 0.0005426192213171668*DV12_2_3 + 0.0038482516772413004*VP12_3 + 0.0005396092213171668*WP12_1;
+        const double No12_2 = -2.7113266243451564e-06*DV12_1_2 - 3.0100000000000135e-06*DV12_1_3;
+        const double No12_3 = -0.0005396092213171668*DV12_1_2 + 2.7113266243451564e-06*U12_1_3 - 0.0038482516772413004*VP12_1;
+        const double FDI12_1 = C12*F12_2 + F12_1*S12;
+        const double FDI12_2 = -C12*F12_1 + F12_2*S12;
+        const double N11_1 = C12*No12_2 + 0.05945*FDI12_2 + No11_1 + No12_1*S12;
+        const double N11_2 = -C12*No12_1 - 0.16*F12_3 - 0.05945*FDI12_1 + No11_2 + No12_2*S12;
+        const double N11_3 = 0.16*FDI12_2 + No11_3 + No12_3;
+        const double N10_3 = -C11*N11_2 - N11_1*S11 + No10_3;
+        const double FDI91 = C9*F92 + F91*S9;
+        const double FDI92 = -C9*F91 + F92*S9;
+        const double N81 = C9*No92 - 0.05945*FDI92 + No81 + No91*S9;
+        const double N82 = -C9*No91 - 0.16*F93 + 0.05945*FDI91 + No82 + No92*S9;
+        const double N83 = 0.16*FDI92 + No83 + No93;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI61 = C6*F62 + F61*S6;
+        const double FDI62 = -C6*F61 + F62*S6;
+        const double N51 = C6*No62 + 0.05945*FDI62 + No51 + No61*S6;
+        const double N52 = -C6*No61 - 0.16*F63 - 0.05945*FDI61 + No52 + No62*S6;
+        const double N53 = 0.16*FDI62 + No53 + No63;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI31 = C3*F32 + F31*S3;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double N21 = C3*No32 - 0.05945*FDI32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - 0.16*F33 + 0.05945*FDI31 + No22 + No32*S3;
+        const double N23 = 0.16*FDI32 + No23 + No33;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        H_[0][l] = N13;
+        H_[1][l] = N23;
+        H_[2][l] = No33;
+        H_[3][l] = N43;
+        H_[4][l] = N53;
+        H_[5][l] = No63;
+        H_[6][l] = N73;
+        H_[7][l] = N83;
+        H_[8][l] = No93;
+        H_[9][l] = N10_3;
+        H_[10][l] = N11_3;
+        H_[11][l] = No12_3;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            H[12 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void solo12_h_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_h_lanes(q + (long)k * 12, qd + (long)k * 12, H + (long)k * 12))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_h(q + (long)i * 12, qd + (long)i * 12, H + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         solo12_h(q + (long)k * 12, qd + (long)k * 12, H + (long)k * 12);
 }
 
@@ -5018,11 +10132,464 @@ int solo12_ddm(const double q[12], const double qd[12], const double tau[12], do
     return 0;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_ddm on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_ddm_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT tau, double *SOLO12_RESTRICT qdd)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double tau_[12][SOLO12_LANES];
+    double qdd_[12][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            tau_[j][l] = tau[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C3 = TR2_.c;
+        const double S3 = TR2_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C4 = TR3_.c;
+        const double S4 = TR3_.s;
+        const double TRA4_ = q_[4][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C6 = TR5_.c;
+        const double S6 = TR5_.s;
+        const double W63 = qd_[4][l] + qd_[5][l];
+        const double DV533 = qd_[4][l]*qd_[4][l];
+        const double TRA6_ = q_[6][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C7 = TR6_.c;
+        const double S7 = TR6_.s;
+        const double TRA7_ = q_[7][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S8 = TR7_.s;
+        const double C8 = TR7_.c;
+        const double TRA8_ = q_[8][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C9 = TR8_.c;
+        const double S9 = TR8_.s;
+        const double W93 = qd_[7][l] + qd_[8][l];
+        const double DV833 = qd_[7][l]*qd_[7][l];
+        const double TRA9_ = q_[9][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C10 = TR9_.c;
+        const double S10 = TR9_.s;
+        const double TRA10_ = q_[10][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double S11 = TR10_.s;
+        const double C11 = TR10_.c;
+        const double TRA11_ = q_[11][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C12 = TR11_.c;
+        const double S12 = TR11_.s;
+        const double W12_3 = qd_[10][l] + qd_[11][l];
+        const double DV11_3_3 = qd_[10][l]*qd_[10][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = -C2*VP11;
+        const double VP22 = S2*VP11;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = -C3*(0.16*DV212 + VP22) + S3*(0.16*U211 + VP21);
+        const double VP33 = 0.16*U231 + 0.05945*U233 - VP12;
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
+        const double WI51 = -S5*qd_[3][l];
+        const double WI52 = -C5*qd_[3][l];
+        const double WP51 = WI52*qd_[4][l];
+        const double WP52 = -WI51*qd_[4][l];
+        const double VP51 = -C5*VP41;
+        const double VP52 = S5*VP41;
+        const double WI61 = -C6*WI52 + S6*WI51;
+        const double WI62 = C6*WI51 + S6*WI52;
+        const double WP61 = -C6*WP52 + S6*WP51 + WI62*qd_[5][l];
+        const double WP62 = C6*WP51 + S6*WP52 - WI61*qd_[5][l];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV522 = WI52*WI52;
+        const double U511 = -DV522 - DV533;
+        const double U531 = -2*WP52;
+        const double U532 = 2*WP51;
+        const double U533 = -DV511 - DV522;
+        const double VP61 = -C6*(0.16*DV512 + VP52) + S6*(0.16*U511 + VP51);
+        const double VP63 = 0.16*U531 - 0.05945*U533 - VP42;
+        const double VP71 = 9.81*C7;
+        const double VP72 = -9.81*S7;
+        const double WI81 = -S8*qd_[6][l];
+        const double WI82 = -C8*qd_[6][l];
+        const double WP81 = WI82*qd_[7][l];
+        const double WP82 = -WI81*qd_[7][l];
+        const double VP81 = -C8*VP71;
+        const double VP82 = S8*VP71;
+        const double WI91 = -C9*WI82 + S9*WI81;
+        const double WI92 = C9*WI81 + S9*WI82;
+        const double WP91 = -C9*WP82 + S9*WP81 + WI92*qd_[8][l];
+        const double WP92 = C9*WP81 + S9*WP82 - WI91*qd_[8][l];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV822 = WI82*WI82;
+        const double U811 = -DV822 - DV833;
+        const double U831 = -2*WP82;
+        const double U832 = 2*WP81;
+        const double U833 = -DV811 - DV822;
+        const double VP91 = -C9*(0.16*DV812 + VP82) + S9*(0.16*U811 + VP81);
+        const double VP93 = 0.16*U831 + 0.05945*U833 - VP72;
+        const double VP10_1 = 9.81*C10;
+        const double VP10_2 = -9.81*S10;
+        const double WI11_1 = -S11*qd_[9][l];
+        const double WI11_2 = -C11*qd_[9][l];
+        const double WP11_1 = WI11_2*qd_[10][l];
+        const double WP11_2 = -WI11_1*qd_[10][l];
+        const double VP11_1 = -C11*VP10_1;
+        const double VP11_2 = S11*VP10_1;
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double DV11_1_1 = WI11_1*WI11_1;
+        const double DV11_1_2 = WI11_1*WI11_2;
+        const double DV11_2_2 = WI11_2*WI11_2;
+        const double U11_1_1 = -DV11_2_2 - DV11_3_3;
+        const double U11_3_1 = -2*WP11_2;
+        const double U11_3_2 = 2*WP11_1;
+        const double U11_3_3 = -DV11_1_1 - DV11_2_2;
+        const double VP12_1 = -C12*(0.16*DV11_1_2 + VP11_2) + S12*(0.16*U11_1_1 + VP11_1);
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3 - VP10_2;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U332 = DV323 + WP31;
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U613 = DV613 + WP62;
+        const double U622 = -DV611 - DV633;
+        const double U632 = DV623 + WP61;
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U913 = DV913 + WP92;
+        const double U922 = -DV911 - DV933;
+        const double U932 = DV923 + WP91;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double DV12_1_2 = WI12_1*WI12_2;
+        const double DV12_1_3 = W12_3*WI12_1;
+        const double DV12_2_2 = WI12_2*WI12_2;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double DV12_3_3 = W12_3*W12_3;
+        const double U12_1_3 = DV12_1_3 + WP12_2;
+        const double U12_2_2 = -DV12_1_1 - DV12_3_3;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double No13 = 0.008674079908742898*VP11;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 6.823068516838894e-08*DU21 - 0.0007940924716883452*DV212 - 1.609852873477455e-07*U231 + 2.0453744564999998e-06*VP12 + 3.11000563296129e-05*WP21;
+        const double No22 = -0.0007940924716883452*DU22 - 6.823068516838894e-08*DV212 + 1.609852873477455e-07*U232 + 0.01771278698415*VP12 + 0.004560056342646188*WP22;
+        const double No23 = 1.609852873477455e-07*DU23 + 0.0022644781431582876*DV212 + 2.0453744564999998e-06*VP21 + 0.01771278698415*VP22;
+        const double F31 = 0.0038482516772413004*DV312;
+        const double F32 = 0.0038482516772413004*U322;
+        const double F33 = 0.0038482516772413004*U332;
+        const double DU31 = DV322 - DV333;
+        const double No31 = -2.7113266243451564e-06*DU31 + 0.0005426192213171668*DV323 + 0.0038482516772413004*VP33 + 0.0005396092213171668*WP31;
+        const double No32 = 2.7113266243451564e-06*DV312 - 3.0100000000000135e-06*DV313;
+        const double No33 = -0.0005396092213171668*DV312 - 2.7113266243451564e-06*U313 - 0.0038482516772413004*VP31;
+        const double No43 = -0.008674079908742898*VP41;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 6.823068516838894e-08*DU51 + 0.0007940924716883452*DV512 + 1.609852873477455e-07*U531 - 2.0453744564999998e-06*VP42 + 3.11000563296129e-05*WP51;
+        const double No52 = 0.0007940924716883452*DU52 - 6.823068516838894e-08*DV512 - 1.609852873477455e-07*U532 + 0.01771278698415*VP42 + 0.004560056342646188*WP52;
+        const double No53 = -1.609852873477455e-07*DU53 + 0.0022644781431582876*DV512 - 2.0453744564999998e-06*VP51 + 0.01771278698415*VP52;
+        const double F61 = 0.0038482516772413004*DV612;
+        const double F62 = 0.0038482516772413004*U622;
+        const double F63 = 0.0038482516772413004*U632;
+        const double DU61 = DV622 - DV633;
+        const double No61 = 2.7113266243451564e-06*DU61 + 0.0005426192213171668*DV623 + 0.0038482516772413004*VP63 + 0.0005396092213171668*WP61;
+        const double No62 = -2.7113266243451564e-06*DV612 - 3.0100000000000135e-06*DV613;
+        const double No63 = -0.0005396092213171668*DV612 + 2.7113266243451564e-06*U613 - 0.0038482516772413004*VP61;
+        const double No73 = 0.008674079908742898*VP71;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = 6.823068516838894e-08*DU81 - 0.0007940924716883452*DV812 - 1.609852873477455e-07*U831 + 2.0453744564999998e-06*VP72 + 3.11000563296129e-05*WP81;
+        const double No82 = -0.0007940924716883452*DU82 - 6.823068516838894e-08*DV812 + 1.609852873477455e-07*U832 + 0.01771278698415*VP72 + 0.004560056342646188*WP82;
+        const double No83 = 1.609852873477455e-07*DU83 + 0.0022644781431582876*DV812 + 2.0453744564999998e-06*VP81 + 0.01771278698415*VP82;
+        const double F91 = 0.0038482516772413004*DV912;
+        const double F92 = 0.0038482516772413004*U922;
+        const double F93 = 0.0038482516772413004*U932;
+        const double DU91 = DV922 - DV933;
+        const double No91 = -2.7113266243451564e-06*DU91 + 0.0005426192213171668*DV923 + 0.0038482516772413004*VP93 + 0.0005396092213171668*WP91;
+        const double No92 = 2.7113266243451564e-06*DV912 - 3.0100000000000135e-06*DV913;
+        const double No93 = -0.0005396092213171668*DV912 - 2.7113266243451564e-06*U913 - 0.0038482516772413004*VP91;
+        const double No10_3 = -0.008674079908742898*VP10_1;
+        const double DU11_1 = DV11_2_2 - DV11_3_3;
+        const double DU11_2 = -DV11_1_1 + DV11_3_3;
+        const double DU11_3 = DV11_1_1 - DV11_2_2;
+        const double No11_1 = 6.823068516838894e-08*DU11_1 + 0.0007940924716883452*DV11_1_2 + 1.609852873477455e-07*U11_3_1 - 2.0453744564999998e-06*VP10_2 + 3.11000563296129e-05*WP11_1;
+        const double No11_2 = 0.0007940924716883452*DU11_2 - 6.823068516838894e-08*DV11_1_2 - 1.609852873477455e-07*U11_3_2 + 0.01771278698415*VP10_2 + 0.004560056342646188*WP11_2;
+        const double No11_3 = -1.609852873477455e-07*DU11_3 + 0.0022644781431582876*DV11_1_2 - 2.0453744564999998e-06*VP11_1 + 0.01771278698415*VP11_2;
+        const double F12_1 = 0.0038482516772413004*DV12_1_2;
+        const double F12_2 = 0.0038482516772413004*U12_2_2;
+        const double F12_3 = 0.0038482516772413004*U12_3_2;
+        const double DU12_1 = DV12_2_2 - DV12_3_3;
+        const double No12_1 = 2.7113266243451564e-06*DU12_1 + 0.0005426192213171668*DV12_2_3 + 0.0038482516772413004*VP12_3 + 0.0005396092213171668*WP12_1;
+        const double No12_2 = -2.7113266243451564e-06*DV12_1_2 - 3.0100000000000135e-06*DV12_1_3;
+        const double No12_3 = -0.0005396092213171668*DV12_1_2 + 2.7113266243451564e-06*U12_1_3 - 0.0038482516772413004*VP12_1;
+        const double FDI12_1 = C12*F12_2 + F12_1*S12;
+        const double FDI12_2 = -C12*F12_1 + F12_2*S12;
+        const double N11_1 = C12*No12_2 + 0.05945*FDI12_2 + No11_1 + No12_1*S12;
+        const double N11_2 = -C12*No12_1 - 0.16*F12_3 - 0.05945*FDI12_1 + No11_2 + No12_2*S12;
+        const double N11_3 = 0.16*FDI12_2 + No11_3 + No12_3;
+        const double N10_3 = -C11*N11_2 - N11_1*S11 + No10_3;
+        const double FDI91 = C9*F92 + F91*S9;
+        const double FDI92 = -C9*F91 + F92*S9;
+        const double N81 = C9*No92 - 0.05945*FDI92 + No81 + No91*S9;
+        const double N82 = -C9*No91 - 0.16*F93 + 0.05945*FDI91 + No82 + No92*S9;
+        const double N83 = 0.16*FDI92 + No83 + No93;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI61 = C6*F62 + F61*S6;
+        const double FDI62 = -C6*F61 + F62*S6;
+        const double N51 = C6*No62 + 0.05945*FDI62 + No51 + No61*S6;
+        const double N52 = -C6*No61 - 0.16*F63 - 0.05945*FDI61 + No52 + No62*S6;
+        const double N53 = 0.16*FDI62 + No53 + No63;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI31 = C3*F32 + F31*S3;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double N21 = C3*No32 - 0.05945*FDI32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - 0.16*F33 + 0.05945*FDI31 + No22 + No32*S3;
+        const double N23 = 0.16*FDI32 + No23 + No33;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        const double AS12X = 0.0038482516772413004*C12;
+        const double AS12Y = 0.0038482516772413004*S12;
+        const double JC11XX = 0.0005396092213171668*S12*S12 - 0.0022644781431582876;
+        const double JC11XY = -0.16*AS12Y - 0.0005396092213171668*C12*S12 - 1.609852873477455e-07;
+        const double t5 = 0.05945*AS12X + 2.7113266243451564e-06*C12;
+        const double JC11XZ = t5 + 0.0007940924716883452;
+        const double t6 = 0.32*AS12X;
+        const double JC11YY = 0.0005396092213171668*C12*C12 + t6;
+        const double t7 = 0.05945*AS12Y + 2.7113266243451564e-06*S12;
+        const double JC11YZ = t7 + 6.823068516838894e-08;
+        const double JC11ZZ = t6 + 0.002838197420805067;
+        const double JC10YZ = C11*JC11YZ + JC11XZ*S11;
+        const double JC10ZZ = -C11*(-C11*JC11YY - JC11XY*S11) - S11*(-C11*JC11XY - JC11XX*S11) + 0.0026403610468604503;
+        bad_ |= !(fabs(JC10ZZ) > SOLO12_SINGULAR_EPS);
+        const double AS9X = 0.0038482516772413004*C9;
+        const double AS9Y = 0.0038482516772413004*S9;
+        const double JC8XX = 0.0005396092213171668*S9*S9 - 0.0022644781431582876;
+        const double JC8XY = -0.16*AS9Y - 0.0005396092213171668*C9*S9 + 1.609852873477455e-07;
+        const double t8 = 0.05945*AS9X + 2.7113266243451564e-06*C9;
+        const double JC8XZ = -t8 - 0.0007940924716883452;
+        const double t9 = 0.32*AS9X;
+        const double JC8YY = 0.0005396092213171668*C9*C9 + t9;
+        const double t10 = 0.05945*AS9Y + 2.7113266243451564e-06*S9;
+        const double JC8YZ = 6.823068516838894e-08 - t10;
+        const double JC8ZZ = t9 + 0.002838197420805067;
+        const double JC7YZ = C8*JC8YZ + JC8XZ*S8;
+        const double JC7ZZ = -C8*(-C8*JC8YY - JC8XY*S8) - S8*(-C8*JC8XY - JC8XX*S8) + 0.0026403610468604503;
+        bad_ |= !(fabs(JC7ZZ) > SOLO12_SINGULAR_EPS);
+        const double AS6X = 0.0038482516772413004*C6;
+        const double AS6Y = 0.0038482516772413004*S6;
+        const double JC5XX = 0.0005396092213171668*S6*S6 - 0.0022644781431582876;
+        const double JC5XY = -0.16*AS6Y - 0.0005396092213171668*C6*S6 - 1.609852873477455e-07;
+        const double t11 = 0.05945*AS6X + 2.7113266243451564e-06*C6;
+        const double JC5XZ = t11 + 0.0007940924716883452;
+        const double t12 = 0.32*AS6X;
+        const double JC5YY = 0.0005396092213171668*C6*C6 + t12;
+        const double t13 = 0.05945*AS6Y + 2.7113266243451564e-06*S6;
+        const double JC5YZ = t13 + 6.823068516838894e-08;
+        const double JC5ZZ = t12 + 0.002838197420805067;
+        const double JC4YZ = C5*JC5YZ + JC5XZ*S5;
+        const double JC4ZZ = -C5*(-C5*JC5YY - JC5XY*S5) - S5*(-C5*JC5XY - JC5XX*S5) + 0.0026403610468604503;
+        bad_ |= !(fabs(JC4ZZ) > SOLO12_SINGULAR_EPS);
+        const double AS3X = 0.0038482516772413004*C3;
+        const double AS3Y = 0.0038482516772413004*S3;
+        const double JC2XX = 0.0005396092213171668*S3*S3 - 0.0022644781431582876;
+        const double JC2XY = -0.16*AS3Y - 0.0005396092213171668*C3*S3 + 1.609852873477455e-07;
+        const double t14 = 0.05945*AS3X + 2.7113266243451564e-06*C3;
+        const double JC2XZ = -t14 - 0.0007940924716883452;
+        const double t15 = 0.32*AS3X;
+        const double JC2YY = 0.0005396092213171668*C3*C3 + t15;
+        const double t16 = 0.05945*AS3Y + 2.7113266243451564e-06*S3;
+        const double JC2YZ = 6.823068516838894e-08 - t16;
+        const double JC2ZZ = t15 + 0.002838197420805067;
+        const double JC1YZ = C2*JC2YZ + JC2XZ*S2;
+        const double JC1ZZ = -C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 0.0026403610468604503;
+        bad_ |= !(fabs(JC1ZZ) > SOLO12_SINGULAR_EPS);
+        const double AN32Z = 0.16*AS3X + 0.0005426192213171668;
+        const double AN31Z = C2*t16 + S2*t14;
+        const double AN65Z = 0.16*AS6X + 0.0005426192213171668;
+        const double AN64Z = -C5*t13 - S5*t11;
+        const double AN98Z = 0.16*AS9X + 0.0005426192213171668;
+        const double AN97Z = C8*t10 + S8*t8;
+        const double AN12_11Z = 0.16*AS12X + 0.0005426192213171668;
+        const double AN12_10Z = -C11*t7 - S11*t5;
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = -DI1*JC1YZ;
+        const double L31 = AN31Z*DI1;
+        const double DL2 = -JC1ZZ*L21*L21 + JC2ZZ;
+        bad_ |= !(fabs(DL2) > SOLO12_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double L32 = DI2*(AN32Z - JC1ZZ*L21*L31);
+        const double DL3 = -DL2*L32*L32 - JC1ZZ*L31*L31 + 0.0005426192213171668;
+        bad_ |= !(fabs(DL3) > SOLO12_SINGULAR_EPS);
+        const double DI3 = 1.0/DL3;
+        const double DI4 = 1.0/JC4ZZ;
+        const double L54 = -DI4*JC4YZ;
+        const double L64 = AN64Z*DI4;
+        const double DL5 = -JC4ZZ*L54*L54 + JC5ZZ;
+        bad_ |= !(fabs(DL5) > SOLO12_SINGULAR_EPS);
+        const double DI5 = 1.0/DL5;
+        const double L65 = DI5*(AN65Z - JC4ZZ*L54*L64);
+        const double DL6 = -DL5*L65*L65 - JC4ZZ*L64*L64 + 0.0005426192213171668;
+        bad_ |= !(fabs(DL6) > SOLO12_SINGULAR_EPS);
+        const double DI6 = 1.0/DL6;
+        const double DI7 = 1.0/JC7ZZ;
+        const double L87 = -DI7*JC7YZ;
+        const double L97 = AN97Z*DI7;
+        const double DL8 = -JC7ZZ*L87*L87 + JC8ZZ;
+        bad_ |= !(fabs(DL8) > SOLO12_SINGULAR_EPS);
+        const double DI8 = 1.0/DL8;
+        const double L98 = DI8*(AN98Z - JC7ZZ*L87*L97);
+        const double DL9 = -DL8*L98*L98 - JC7ZZ*L97*L97 + 0.0005426192213171668;
+        bad_ |= !(fabs(DL9) > SOLO12_SINGULAR_EPS);
+        const double DI9 = 1.0/DL9;
+        const double DI10 = 1.0/JC10ZZ;
+        const double L11_10 = -DI10*JC10YZ;
+        const double L12_10 = AN12_10Z*DI10;
+        const double DL11 = -JC10ZZ*L11_10*L11_10 + JC11ZZ;
+        bad_ |= !(fabs(DL11) > SOLO12_SINGULAR_EPS);
+        const double DI11 = 1.0/DL11;
+        const double L12_11 = DI11*(AN12_11Z - JC10ZZ*L11_10*L12_10);
+        const double DL12 = -DL11*L12_11*L12_11 - JC10ZZ*L12_10*L12_10 + 0.0005426192213171668;
+        bad_ |= !(fabs(DL12) > SOLO12_SINGULAR_EPS);
+        const double DI12 = 1.0/DL12;
+        const double R1 = tau_[0][l] - N13;
+        const double R2 = tau_[1][l] - N23;
+        const double R3 = tau_[2][l] - No33;
+        const double R4 = tau_[3][l] - N43;
+        const double R5 = tau_[4][l] - N53;
+        const double R6 = tau_[5][l] - No63;
+        const double R7 = tau_[6][l] - N73;
+        const double R8 = tau_[7][l] - N83;
+        const double R9 = tau_[8][l] - No93;
+        const double R10 = tau_[9][l] - N10_3;
+        const double R11 = tau_[10][l] - N11_3;
+        const double R12 = tau_[11][l] - No12_3;
+        const double Y2 = -L21*R1 + R2;
+        const double Y3 = -L31*R1 - L32*Y2 + R3;
+        const double Y5 = -L54*R4 + R5;
+        const double Y6 = -L64*R4 - L65*Y5 + R6;
+        const double Y8 = -L87*R7 + R8;
+        const double Y9 = -L97*R7 - L98*Y8 + R9;
+        const double Y11 = -L11_10*R10 + R11;
+        const double Y12 = -L12_10*R10 - L12_11*Y11 + R12;
+        const double QDD12 = DI12*Y12;
+        const double QDD11 = DI11*Y11 - L12_11*QDD12;
+        const double QDD10 = DI10*R10 - L11_10*QDD11 - L12_10*QDD12;
+        const double QDD9 = DI9*Y9;
+        const double QDD8 = DI8*Y8 - L98*QDD9;
+        const double QDD7 = DI7*R7 - L87*QDD8 - L97*QDD9;
+        const double QDD6 = DI6*Y6;
+        const double QDD5 = DI5*Y5 - L65*QDD6;
+        const double QDD4 = DI4*R4 - L54*QDD5 - L64*QDD6;
+        const double QDD3 = DI3*Y3;
+        const double QDD2 = DI2*Y2 - L32*QDD3;
+        const double QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+        qdd_[3][l] = QDD4;
+        qdd_[4][l] = QDD5;
+        qdd_[5][l] = QDD6;
+        qdd_[6][l] = QDD7;
+        qdd_[7][l] = QDD8;
+        qdd_[8][l] = QDD9;
+        qdd_[9][l] = QDD10;
+        qdd_[10][l] = QDD11;
+        qdd_[11][l] = QDD12;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qdd[12 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int solo12_ddm_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT tau, double *SOLO12_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_ddm_lanes(q + (long)k * 12, qd + (long)k * 12, tau + (long)k * 12, qdd + (long)k * 12))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                singular += solo12_ddm(q + (long)i * 12, qd + (long)i * 12, tau + (long)i * 12, qdd + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         singular += solo12_ddm(q + (long)k * 12, qd + (long)k * 12, tau + (long)k * 12, qdd + (long)k * 12);
     return singular;
 }
@@ -5993,10 +11560,1004 @@ void solo12_regressor(const double q[12], const double qd[12], const double qdd[
     Phi[623] = -VP12_1;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_regressor on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_regressor_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT Phi)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double qdd_[12][SOLO12_LANES];
+    double Phi_[624][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qdd_[j][l] = qdd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C3 = TR2_.c;
+        const double S3 = TR2_.s;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double t6 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C4 = TR3_.c;
+        const double S4 = TR3_.s;
+        const double TRA4_ = q_[4][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C6 = TR5_.c;
+        const double S6 = TR5_.s;
+        const double W63 = qd_[4][l] + qd_[5][l];
+        const double WP63 = qdd_[4][l] + qdd_[5][l];
+        const double t14 = qd_[4][l]*qd_[4][l];
+        const double TRA6_ = q_[6][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C7 = TR6_.c;
+        const double S7 = TR6_.s;
+        const double TRA7_ = q_[7][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S8 = TR7_.s;
+        const double C8 = TR7_.c;
+        const double TRA8_ = q_[8][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C9 = TR8_.c;
+        const double S9 = TR8_.s;
+        const double W93 = qd_[7][l] + qd_[8][l];
+        const double WP93 = qdd_[7][l] + qdd_[8][l];
+        const double t22 = qd_[7][l]*qd_[7][l];
+        const double TRA9_ = q_[9][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C10 = TR9_.c;
+        const double S10 = TR9_.s;
+        const double TRA10_ = q_[10][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double S11 = TR10_.s;
+        const double C11 = TR10_.c;
+        const double TRA11_ = q_[11][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C12 = TR11_.c;
+        const double S12 = TR11_.s;
+        const double W12_3 = qd_[10][l] + qd_[11][l];
+        const double WP12_3 = qdd_[10][l] + qdd_[11][l];
+        const double t30 = qd_[10][l]*qd_[10][l];
+        const double VP11 = 9.81*C1;
+        const double VP12 = -9.81*S1;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = -S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t2;
+        const double VP21 = -C2*VP11;
+        const double VP22 = S2*VP11;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double t3 = WI21*WI21;
+        const double t4 = WI21*WI22;
+        const double t5 = WI22*WI22;
+        const double U211 = -t5 - t6;
+        const double U213 = WP22 + t2;
+        const double U221 = qdd_[1][l] + t4;
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t2;
+        const double U233 = -t3 - t5;
+        const double VP31 = -C3*(0.16*U221 + 0.05945*U223 + VP22) + S3*(0.16*U211 + 0.05945*U213 + VP21);
+        const double VP33 = 0.16*U231 + 0.05945*U233 - VP12;
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
+        const double WI51 = -S5*qd_[3][l];
+        const double WI52 = -C5*qd_[3][l];
+        const double t9 = WI52*qd_[4][l];
+        const double WP51 = -S5*qdd_[3][l] + t9;
+        const double t10 = WI51*qd_[4][l];
+        const double WP52 = -C5*qdd_[3][l] - t10;
+        const double VP51 = -C5*VP41;
+        const double VP52 = S5*VP41;
+        const double WI61 = -C6*WI52 + S6*WI51;
+        const double WI62 = C6*WI51 + S6*WI52;
+        const double WP61 = -C6*WP52 + S6*WP51 + WI62*qd_[5][l];
+        const double WP62 = C6*WP51 + S6*WP52 - WI61*qd_[5][l];
+        const double t11 = WI51*WI51;
+        const double t12 = WI51*WI52;
+        const double t13 = WI52*WI52;
+        const double U511 = -t13 - t14;
+        const double U513 = WP52 + t10;
+        const double U521 = qdd_[4][l] + t12;
+        const double U523 = -WP51 + t9;
+        const double U531 = -WP52 + t10;
+        const double U533 = -t11 - t13;
+        const double VP61 = -C6*(0.16*U521 - 0.05945*U523 + VP52) + S6*(0.16*U511 - 0.05945*U513 + VP51);
+        const double VP63 = 0.16*U531 - 0.05945*U533 - VP42;
+        const double VP71 = 9.81*C7;
+        const double VP72 = -9.81*S7;
+        const double WI81 = -S8*qd_[6][l];
+        const double WI82 = -C8*qd_[6][l];
+        const double t17 = WI82*qd_[7][l];
+        const double WP81 = -S8*qdd_[6][l] + t17;
+        const double t18 = WI81*qd_[7][l];
+        const double WP82 = -C8*qdd_[6][l] - t18;
+        const double VP81 = -C8*VP71;
+        const double VP82 = S8*VP71;
+        const double WI91 = -C9*WI82 + S9*WI81;
+        const double WI92 = C9*WI81 + S9*WI82;
+        const double WP91 = -C9*WP82 + S9*WP81 + WI92*qd_[8][l];
+        const double WP92 = C9*WP81 + S9*WP82 - WI91*qd_[8][l];
+        const double t19 = WI81*WI81;
+        const double t20 = WI81*WI82;
+        const double t21 = WI82*WI82;
+        const double U811 = -t21 - t22;
+        const double U813 = WP82 + t18;
+        const double U821 = qdd_[7][l] + t20;
+        const double U823 = -WP81 + t17;
+        const double U831 = -WP82 + t18;
+        const double U833 = -t19 - t21;
+        const double VP91 = -C9*(0.16*U821 + 0.05945*U823 + VP82) + S9*(0.16*U811 + 0.05945*U813 + VP81);
+        const double VP93 = 0.16*U831 + 0.05945*U833 - VP72;
+        const double VP10_1 = 9.81*C10;
+        const double VP10_2 = -9.81*S10;
+        const double WI11_1 = -S11*qd_[9][l];
+        const double WI11_2 = -C11*qd_[9][l];
+        const double t25 = WI11_2*qd_[10][l];
+        const double WP11_1 = -S11*qdd_[9][l] + t25;
+        const double t26 = WI11_1*qd_[10][l];
+        const double WP11_2 = -C11*qdd_[9][l] - t26;
+        const double VP11_1 = -C11*VP10_1;
+        const double VP11_2 = S11*VP10_1;
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double t27 = WI11_1*WI11_1;
+        const double t28 = WI11_1*WI11_2;
+        const double t29 = WI11_2*WI11_2;
+        const double U11_1_1 = -t29 - t30;
+        const double U11_1_3 = WP11_2 + t26;
+        const double U11_2_1 = qdd_[10][l] + t28;
+        const double U11_2_3 = -WP11_1 + t25;
+        const double U11_3_1 = -WP11_2 + t26;
+        const double U11_3_3 = -t27 - t29;
+        const double VP12_1 = -C12*(0.16*U11_2_1 - 0.05945*U11_2_3 + VP11_2) + S12*(0.16*U11_1_1 - 0.05945*U11_1_3 + VP11_1);
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3 - VP10_2;
+        const double DV311 = WI31*WI31;
+        const double t33 = WI31*WI32;
+        const double t34 = W33*WI31;
+        const double DV323 = W33*WI32;
+        const double t35 = W33*W33;
+        const double U312 = -WP33 + t33;
+        const double U322 = -DV311 - t35;
+        const double U332 = DV323 + WP31;
+        const double DV611 = WI61*WI61;
+        const double t37 = WI61*WI62;
+        const double t38 = W63*WI61;
+        const double DV623 = W63*WI62;
+        const double t39 = W63*W63;
+        const double U612 = -WP63 + t37;
+        const double U622 = -DV611 - t39;
+        const double U632 = DV623 + WP61;
+        const double DV911 = WI91*WI91;
+        const double t41 = WI91*WI92;
+        const double t42 = W93*WI91;
+        const double DV923 = W93*WI92;
+        const double t43 = W93*W93;
+        const double U912 = -WP93 + t41;
+        const double U922 = -DV911 - t43;
+        const double U932 = DV923 + WP91;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double t45 = WI12_1*WI12_2;
+        const double t46 = W12_3*WI12_1;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double t47 = W12_3*W12_3;
+        const double U12_1_2 = -WP12_3 + t45;
+        const double U12_2_2 = -DV12_1_1 - t47;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double dNo21_YZ2 = t5 - t6;
+        const double dNo22_XY2 = WP21 + t1;
+        const double dNo22_XZR2 = -t3 + t6;
+        const double dNo22_YZ2 = qdd_[1][l] - t4;
+        const double dNo23_XY2 = t3 - t5;
+        const double dNo31_YZ3 = WI32*WI32 - t35;
+        const double dNo33_YZ3 = WP32 + t34;
+        const double dNo51_YZ5 = t13 - t14;
+        const double dNo52_XY5 = WP51 + t9;
+        const double dNo52_XZR5 = -t11 + t14;
+        const double dNo52_YZ5 = qdd_[4][l] - t12;
+        const double dNo53_XY5 = t11 - t13;
+        const double dNo61_YZ6 = WI62*WI62 - t39;
+        const double dNo63_YZ6 = WP62 + t38;
+        const double dNo81_YZ8 = t21 - t22;
+        const double dNo82_XY8 = WP81 + t17;
+        const double dNo82_XZR8 = -t19 + t22;
+        const double dNo82_YZ8 = qdd_[7][l] - t20;
+        const double dNo83_XY8 = t19 - t21;
+        const double dNo91_YZ9 = WI92*WI92 - t43;
+        const double dNo93_YZ9 = WP92 + t42;
+        const double dNo11_1_YZ11 = t29 - t30;
+        const double dNo11_2_XY11 = WP11_1 + t25;
+        const double dNo11_2_XZR11 = -t27 + t30;
+        const double dNo11_2_YZ11 = qdd_[10][l] - t28;
+        const double dNo11_3_XY11 = t27 - t29;
+        const double dNo12_1_YZ12 = WI12_2*WI12_2 - t47;
+        const double dNo12_3_YZ12 = WP12_2 + t46;
+        const double dFDI12_1_MY12 = C12*U12_2_2 + S12*U12_1_2;
+        const double dFDI12_2_MY12 = -C12*U12_1_2 + S12*U12_2_2;
+        const double t53 = C12*t46;
+        const double dN11_1_XXR12 = S12*WP12_1 + t53;
+        const double dN11_1_YZ12 = -C12*U12_1_2 + S12*dNo12_1_YZ12;
+        const double dN11_1_ZZ12 = DV12_2_3*S12 - t53;
+        const double dN11_1_MY12 = S12*VP12_3 + 0.05945*dFDI12_2_MY12;
+        const double t54 = S12*t46;
+        const double dN11_2_XXR12 = -C12*WP12_1 + t54;
+        const double dN11_2_YZ12 = -C12*dNo12_1_YZ12 - S12*U12_1_2;
+        const double dN11_2_ZZ12 = -C12*DV12_2_3 - t54;
+        const double dN11_2_MY12 = -C12*VP12_3 - 0.16*U12_3_2 - 0.05945*dFDI12_1_MY12;
+        const double dN11_3_MY12 = -VP12_1 + 0.16*dFDI12_2_MY12;
+        const double dN10_1_MXR11 = S11*VP10_2;
+        const double dN10_1_MY11 = C11*VP10_2;
+        const double t55 = C11*t26;
+        const double dN10_3_XXR11 = -S11*WP11_1 - t55;
+        const double dN10_3_XY11 = -C11*dNo11_2_XY11 + S11*U11_3_1;
+        const double dN10_3_XZR11 = -C11*dNo11_2_XZR11 - S11*U11_2_1;
+        const double dN10_3_YZ11 = -C11*dNo11_2_YZ11 - S11*dNo11_1_YZ11;
+        const double dN10_3_ZZR11 = -S11*t25 + t55;
+        const double dN10_3_XXR12 = -C11*dN11_2_XXR12 - S11*dN11_1_XXR12;
+        const double dN10_3_YZ12 = -C11*dN11_2_YZ12 - S11*dN11_1_YZ12;
+        const double dN10_3_ZZ12 = -C11*dN11_2_ZZ12 - S11*dN11_1_ZZ12;
+        const double dN10_3_MY12 = -C11*dN11_2_MY12 - S11*dN11_1_MY12;
+        const double dFDI91_MY9 = C9*U922 + S9*U912;
+        const double dFDI92_MY9 = -C9*U912 + S9*U922;
+        const double t56 = C9*t42;
+        const double dN81_XXR9 = S9*WP91 + t56;
+        const double dN81_YZ9 = -C9*U912 + S9*dNo91_YZ9;
+        const double dN81_ZZ9 = DV923*S9 - t56;
+        const double dN81_MY9 = S9*VP93 - 0.05945*dFDI92_MY9;
+        const double t57 = S9*t42;
+        const double dN82_XXR9 = -C9*WP91 + t57;
+        const double dN82_YZ9 = -C9*dNo91_YZ9 - S9*U912;
+        const double dN82_ZZ9 = -C9*DV923 - t57;
+        const double dN82_MY9 = -C9*VP93 - 0.16*U932 + 0.05945*dFDI91_MY9;
+        const double dN83_MY9 = -VP91 + 0.16*dFDI92_MY9;
+        const double dN71_MXR8 = S8*VP72;
+        const double dN71_MY8 = C8*VP72;
+        const double t58 = C8*t18;
+        const double dN73_XXR8 = -S8*WP81 - t58;
+        const double dN73_XY8 = -C8*dNo82_XY8 + S8*U831;
+        const double dN73_XZR8 = -C8*dNo82_XZR8 - S8*U821;
+        const double dN73_YZ8 = -C8*dNo82_YZ8 - S8*dNo81_YZ8;
+        const double dN73_ZZR8 = -S8*t17 + t58;
+        const double dN73_XXR9 = -C8*dN82_XXR9 - S8*dN81_XXR9;
+        const double dN73_YZ9 = -C8*dN82_YZ9 - S8*dN81_YZ9;
+        const double dN73_ZZ9 = -C8*dN82_ZZ9 - S8*dN81_ZZ9;
+        const double dN73_MY9 = -C8*dN82_MY9 - S8*dN81_MY9;
+        const double dFDI61_MY6 = C6*U622 + S6*U612;
+        const double dFDI62_MY6 = -C6*U612 + S6*U622;
+        const double t59 = C6*t38;
+        const double dN51_XXR6 = S6*WP61 + t59;
+        const double dN51_YZ6 = -C6*U612 + S6*dNo61_YZ6;
+        const double dN51_ZZ6 = DV623*S6 - t59;
+        const double dN51_MY6 = S6*VP63 + 0.05945*dFDI62_MY6;
+        const double t60 = S6*t38;
+        const double dN52_XXR6 = -C6*WP61 + t60;
+        const double dN52_YZ6 = -C6*dNo61_YZ6 - S6*U612;
+        const double dN52_ZZ6 = -C6*DV623 - t60;
+        const double dN52_MY6 = -C6*VP63 - 0.16*U632 - 0.05945*dFDI61_MY6;
+        const double dN53_MY6 = -VP61 + 0.16*dFDI62_MY6;
+        const double dN41_MXR5 = S5*VP42;
+        const double dN41_MY5 = C5*VP42;
+        const double t61 = C5*t10;
+        const double dN43_XXR5 = -S5*WP51 - t61;
+        const double dN43_XY5 = -C5*dNo52_XY5 + S5*U531;
+        const double dN43_XZR5 = -C5*dNo52_XZR5 - S5*U521;
+        const double dN43_YZ5 = -C5*dNo52_YZ5 - S5*dNo51_YZ5;
+        const double dN43_ZZR5 = -S5*t9 + t61;
+        const double dN43_XXR6 = -C5*dN52_XXR6 - S5*dN51_XXR6;
+        const double dN43_YZ6 = -C5*dN52_YZ6 - S5*dN51_YZ6;
+        const double dN43_ZZ6 = -C5*dN52_ZZ6 - S5*dN51_ZZ6;
+        const double dN43_MY6 = -C5*dN52_MY6 - S5*dN51_MY6;
+        const double dFDI31_MY3 = C3*U322 + S3*U312;
+        const double dFDI32_MY3 = -C3*U312 + S3*U322;
+        const double t62 = C3*t34;
+        const double dN21_XXR3 = S3*WP31 + t62;
+        const double dN21_YZ3 = -C3*U312 + S3*dNo31_YZ3;
+        const double dN21_ZZ3 = DV323*S3 - t62;
+        const double dN21_MY3 = S3*VP33 - 0.05945*dFDI32_MY3;
+        const double t63 = S3*t34;
+        const double dN22_XXR3 = -C3*WP31 + t63;
+        const double dN22_YZ3 = -C3*dNo31_YZ3 - S3*U312;
+        const double dN22_ZZ3 = -C3*DV323 - t63;
+        const double dN22_MY3 = -C3*VP33 - 0.16*U332 + 0.05945*dFDI31_MY3;
+        const double dN23_MY3 = -VP31 + 0.16*dFDI32_MY3;
+        const double dN11_MXR2 = S2*VP12;
+        const double dN11_MY2 = C2*VP12;
+        const double t64 = C2*t2;
+        const double dN13_XXR2 = -S2*WP21 - t64;
+        const double dN13_XY2 = -C2*dNo22_XY2 + S2*U231;
+        const double dN13_XZR2 = -C2*dNo22_XZR2 - S2*U221;
+        const double dN13_YZ2 = -C2*dNo22_YZ2 - S2*dNo21_YZ2;
+        const double dN13_ZZR2 = -S2*t1 + t64;
+        const double dN13_XXR3 = -C2*dN22_XXR3 - S2*dN21_XXR3;
+        const double dN13_YZ3 = -C2*dN22_YZ3 - S2*dN21_YZ3;
+        const double dN13_ZZ3 = -C2*dN22_ZZ3 - S2*dN21_ZZ3;
+        const double dN13_MY3 = -C2*dN22_MY3 - S2*dN21_MY3;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = -VP11;
+        Phi_[2][l] = dN13_XXR2;
+        Phi_[3][l] = dN13_XY2;
+        Phi_[4][l] = dN13_XZR2;
+        Phi_[5][l] = dN13_YZ2;
+        Phi_[6][l] = dN13_ZZR2;
+        Phi_[7][l] = -dN11_MY2;
+        Phi_[8][l] = dN11_MXR2;
+        Phi_[9][l] = dN13_XXR3;
+        Phi_[10][l] = dN13_YZ3;
+        Phi_[11][l] = dN13_ZZ3;
+        Phi_[12][l] = dN13_MY3;
+        Phi_[13][l] = 0;
+        Phi_[14][l] = 0;
+        Phi_[15][l] = 0;
+        Phi_[16][l] = 0;
+        Phi_[17][l] = 0;
+        Phi_[18][l] = 0;
+        Phi_[19][l] = 0;
+        Phi_[20][l] = 0;
+        Phi_[21][l] = 0;
+        Phi_[22][l] = 0;
+        Phi_[23][l] = 0;
+        Phi_[24][l] = 0;
+        Phi_[25][l] = 0;
+        Phi_[26][l] = 0;
+        Phi_[27][l] = 0;
+        Phi_[28][l] = 0;
+        Phi_[29][l] = 0;
+        Phi_[30][l] = 0;
+        Phi_[31][l] = 0;
+        Phi_[32][l] = 0;
+        Phi_[33][l] = 0;
+        Phi_[34][l] = 0;
+        Phi_[35][l] = 0;
+        Phi_[36][l] = 0;
+        Phi_[37][l] = 0;
+        Phi_[38][l] = 0;
+        Phi_[39][l] = 0;
+        Phi_[40][l] = 0;
+        Phi_[41][l] = 0;
+        Phi_[42][l] = 0;
+        Phi_[43][l] = 0;
+        Phi_[44][l] = 0;
+        Phi_[45][l] = 0;
+        Phi_[46][l] = 0;
+        Phi_[47][l] = 0;
+        Phi_[48][l] = 0;
+        Phi_[49][l] = 0;
+        Phi_[50][l] = 0;
+        Phi_[51][l] = 0;
+        Phi_[52][l] = 0;
+        Phi_[53][l] = 0;
+        Phi_[54][l] = -t4;
+        Phi_[55][l] = dNo23_XY2;
+        Phi_[56][l] = -U223;
+        Phi_[57][l] = U213;
+        Phi_[58][l] = qdd_[1][l];
+        Phi_[59][l] = VP22;
+        Phi_[60][l] = -VP21;
+        Phi_[61][l] = -t33;
+        Phi_[62][l] = dNo33_YZ3;
+        Phi_[63][l] = WP33;
+        Phi_[64][l] = dN23_MY3;
+        Phi_[65][l] = 0;
+        Phi_[66][l] = 0;
+        Phi_[67][l] = 0;
+        Phi_[68][l] = 0;
+        Phi_[69][l] = 0;
+        Phi_[70][l] = 0;
+        Phi_[71][l] = 0;
+        Phi_[72][l] = 0;
+        Phi_[73][l] = 0;
+        Phi_[74][l] = 0;
+        Phi_[75][l] = 0;
+        Phi_[76][l] = 0;
+        Phi_[77][l] = 0;
+        Phi_[78][l] = 0;
+        Phi_[79][l] = 0;
+        Phi_[80][l] = 0;
+        Phi_[81][l] = 0;
+        Phi_[82][l] = 0;
+        Phi_[83][l] = 0;
+        Phi_[84][l] = 0;
+        Phi_[85][l] = 0;
+        Phi_[86][l] = 0;
+        Phi_[87][l] = 0;
+        Phi_[88][l] = 0;
+        Phi_[89][l] = 0;
+        Phi_[90][l] = 0;
+        Phi_[91][l] = 0;
+        Phi_[92][l] = 0;
+        Phi_[93][l] = 0;
+        Phi_[94][l] = 0;
+        Phi_[95][l] = 0;
+        Phi_[96][l] = 0;
+        Phi_[97][l] = 0;
+        Phi_[98][l] = 0;
+        Phi_[99][l] = 0;
+        Phi_[100][l] = 0;
+        Phi_[101][l] = 0;
+        Phi_[102][l] = 0;
+        Phi_[103][l] = 0;
+        Phi_[104][l] = 0;
+        Phi_[105][l] = 0;
+        Phi_[106][l] = 0;
+        Phi_[107][l] = 0;
+        Phi_[108][l] = 0;
+        Phi_[109][l] = 0;
+        Phi_[110][l] = 0;
+        Phi_[111][l] = 0;
+        Phi_[112][l] = 0;
+        Phi_[113][l] = -t33;
+        Phi_[114][l] = dNo33_YZ3;
+        Phi_[115][l] = WP33;
+        Phi_[116][l] = -VP31;
+        Phi_[117][l] = 0;
+        Phi_[118][l] = 0;
+        Phi_[119][l] = 0;
+        Phi_[120][l] = 0;
+        Phi_[121][l] = 0;
+        Phi_[122][l] = 0;
+        Phi_[123][l] = 0;
+        Phi_[124][l] = 0;
+        Phi_[125][l] = 0;
+        Phi_[126][l] = 0;
+        Phi_[127][l] = 0;
+        Phi_[128][l] = 0;
+        Phi_[129][l] = 0;
+        Phi_[130][l] = 0;
+        Phi_[131][l] = 0;
+        Phi_[132][l] = 0;
+        Phi_[133][l] = 0;
+        Phi_[134][l] = 0;
+        Phi_[135][l] = 0;
+        Phi_[136][l] = 0;
+        Phi_[137][l] = 0;
+        Phi_[138][l] = 0;
+        Phi_[139][l] = 0;
+        Phi_[140][l] = 0;
+        Phi_[141][l] = 0;
+        Phi_[142][l] = 0;
+        Phi_[143][l] = 0;
+        Phi_[144][l] = 0;
+        Phi_[145][l] = 0;
+        Phi_[146][l] = 0;
+        Phi_[147][l] = 0;
+        Phi_[148][l] = 0;
+        Phi_[149][l] = 0;
+        Phi_[150][l] = 0;
+        Phi_[151][l] = 0;
+        Phi_[152][l] = 0;
+        Phi_[153][l] = 0;
+        Phi_[154][l] = 0;
+        Phi_[155][l] = 0;
+        Phi_[156][l] = 0;
+        Phi_[157][l] = 0;
+        Phi_[158][l] = 0;
+        Phi_[159][l] = 0;
+        Phi_[160][l] = 0;
+        Phi_[161][l] = 0;
+        Phi_[162][l] = 0;
+        Phi_[163][l] = 0;
+        Phi_[164][l] = 0;
+        Phi_[165][l] = 0;
+        Phi_[166][l] = 0;
+        Phi_[167][l] = 0;
+        Phi_[168][l] = 0;
+        Phi_[169][l] = qdd_[3][l];
+        Phi_[170][l] = -VP41;
+        Phi_[171][l] = dN43_XXR5;
+        Phi_[172][l] = dN43_XY5;
+        Phi_[173][l] = dN43_XZR5;
+        Phi_[174][l] = dN43_YZ5;
+        Phi_[175][l] = dN43_ZZR5;
+        Phi_[176][l] = -dN41_MY5;
+        Phi_[177][l] = dN41_MXR5;
+        Phi_[178][l] = dN43_XXR6;
+        Phi_[179][l] = dN43_YZ6;
+        Phi_[180][l] = dN43_ZZ6;
+        Phi_[181][l] = dN43_MY6;
+        Phi_[182][l] = 0;
+        Phi_[183][l] = 0;
+        Phi_[184][l] = 0;
+        Phi_[185][l] = 0;
+        Phi_[186][l] = 0;
+        Phi_[187][l] = 0;
+        Phi_[188][l] = 0;
+        Phi_[189][l] = 0;
+        Phi_[190][l] = 0;
+        Phi_[191][l] = 0;
+        Phi_[192][l] = 0;
+        Phi_[193][l] = 0;
+        Phi_[194][l] = 0;
+        Phi_[195][l] = 0;
+        Phi_[196][l] = 0;
+        Phi_[197][l] = 0;
+        Phi_[198][l] = 0;
+        Phi_[199][l] = 0;
+        Phi_[200][l] = 0;
+        Phi_[201][l] = 0;
+        Phi_[202][l] = 0;
+        Phi_[203][l] = 0;
+        Phi_[204][l] = 0;
+        Phi_[205][l] = 0;
+        Phi_[206][l] = 0;
+        Phi_[207][l] = 0;
+        Phi_[208][l] = 0;
+        Phi_[209][l] = 0;
+        Phi_[210][l] = 0;
+        Phi_[211][l] = 0;
+        Phi_[212][l] = 0;
+        Phi_[213][l] = 0;
+        Phi_[214][l] = 0;
+        Phi_[215][l] = 0;
+        Phi_[216][l] = 0;
+        Phi_[217][l] = 0;
+        Phi_[218][l] = 0;
+        Phi_[219][l] = 0;
+        Phi_[220][l] = 0;
+        Phi_[221][l] = 0;
+        Phi_[222][l] = 0;
+        Phi_[223][l] = -t12;
+        Phi_[224][l] = dNo53_XY5;
+        Phi_[225][l] = -U523;
+        Phi_[226][l] = U513;
+        Phi_[227][l] = qdd_[4][l];
+        Phi_[228][l] = VP52;
+        Phi_[229][l] = -VP51;
+        Phi_[230][l] = -t37;
+        Phi_[231][l] = dNo63_YZ6;
+        Phi_[232][l] = WP63;
+        Phi_[233][l] = dN53_MY6;
+        Phi_[234][l] = 0;
+        Phi_[235][l] = 0;
+        Phi_[236][l] = 0;
+        Phi_[237][l] = 0;
+        Phi_[238][l] = 0;
+        Phi_[239][l] = 0;
+        Phi_[240][l] = 0;
+        Phi_[241][l] = 0;
+        Phi_[242][l] = 0;
+        Phi_[243][l] = 0;
+        Phi_[244][l] = 0;
+        Phi_[245][l] = 0;
+        Phi_[246][l] = 0;
+        Phi_[247][l] = 0;
+        Phi_[248][l] = 0;
+        Phi_[249][l] = 0;
+        Phi_[250][l] = 0;
+        Phi_[251][l] = 0;
+        Phi_[252][l] = 0;
+        Phi_[253][l] = 0;
+        Phi_[254][l] = 0;
+        Phi_[255][l] = 0;
+        Phi_[256][l] = 0;
+        Phi_[257][l] = 0;
+        Phi_[258][l] = 0;
+        Phi_[259][l] = 0;
+        Phi_[260][l] = 0;
+        Phi_[261][l] = 0;
+        Phi_[262][l] = 0;
+        Phi_[263][l] = 0;
+        Phi_[264][l] = 0;
+        Phi_[265][l] = 0;
+        Phi_[266][l] = 0;
+        Phi_[267][l] = 0;
+        Phi_[268][l] = 0;
+        Phi_[269][l] = 0;
+        Phi_[270][l] = 0;
+        Phi_[271][l] = 0;
+        Phi_[272][l] = 0;
+        Phi_[273][l] = 0;
+        Phi_[274][l] = 0;
+        Phi_[275][l] = 0;
+        Phi_[276][l] = 0;
+        Phi_[277][l] = 0;
+        Phi_[278][l] = 0;
+        Phi_[279][l] = 0;
+        Phi_[280][l] = 0;
+        Phi_[281][l] = 0;
+        Phi_[282][l] = -t37;
+        Phi_[283][l] = dNo63_YZ6;
+        Phi_[284][l] = WP63;
+        Phi_[285][l] = -VP61;
+        Phi_[286][l] = 0;
+        Phi_[287][l] = 0;
+        Phi_[288][l] = 0;
+        Phi_[289][l] = 0;
+        Phi_[290][l] = 0;
+        Phi_[291][l] = 0;
+        Phi_[292][l] = 0;
+        Phi_[293][l] = 0;
+        Phi_[294][l] = 0;
+        Phi_[295][l] = 0;
+        Phi_[296][l] = 0;
+        Phi_[297][l] = 0;
+        Phi_[298][l] = 0;
+        Phi_[299][l] = 0;
+        Phi_[300][l] = 0;
+        Phi_[301][l] = 0;
+        Phi_[302][l] = 0;
+        Phi_[303][l] = 0;
+        Phi_[304][l] = 0;
+        Phi_[305][l] = 0;
+        Phi_[306][l] = 0;
+        Phi_[307][l] = 0;
+        Phi_[308][l] = 0;
+        Phi_[309][l] = 0;
+        Phi_[310][l] = 0;
+        Phi_[311][l] = 0;
+        Phi_[312][l] = 0;
+        Phi_[313][l] = 0;
+        Phi_[314][l] = 0;
+        Phi_[315][l] = 0;
+        Phi_[316][l] = 0;
+        Phi_[317][l] = 0;
+        Phi_[318][l] = 0;
+        Phi_[319][l] = 0;
+        Phi_[320][l] = 0;
+        Phi_[321][l] = 0;
+        Phi_[322][l] = 0;
+        Phi_[323][l] = 0;
+        Phi_[324][l] = 0;
+        Phi_[325][l] = 0;
+        Phi_[326][l] = 0;
+        Phi_[327][l] = 0;
+        Phi_[328][l] = 0;
+        Phi_[329][l] = 0;
+        Phi_[330][l] = 0;
+        Phi_[331][l] = 0;
+        Phi_[332][l] = 0;
+        Phi_[333][l] = 0;
+        Phi_[334][l] = 0;
+        Phi_[335][l] = 0;
+        Phi_[336][l] = 0;
+        Phi_[337][l] = 0;
+        Phi_[338][l] = qdd_[6][l];
+        Phi_[339][l] = -VP71;
+        Phi_[340][l] = dN73_XXR8;
+        Phi_[341][l] = dN73_XY8;
+        Phi_[342][l] = dN73_XZR8;
+        Phi_[343][l] = dN73_YZ8;
+        Phi_[344][l] = dN73_ZZR8;
+        Phi_[345][l] = -dN71_MY8;
+        Phi_[346][l] = dN71_MXR8;
+        Phi_[347][l] = dN73_XXR9;
+        Phi_[348][l] = dN73_YZ9;
+        Phi_[349][l] = dN73_ZZ9;
+        Phi_[350][l] = dN73_MY9;
+        Phi_[351][l] = 0;
+        Phi_[352][l] = 0;
+        Phi_[353][l] = 0;
+        Phi_[354][l] = 0;
+        Phi_[355][l] = 0;
+        Phi_[356][l] = 0;
+        Phi_[357][l] = 0;
+        Phi_[358][l] = 0;
+        Phi_[359][l] = 0;
+        Phi_[360][l] = 0;
+        Phi_[361][l] = 0;
+        Phi_[362][l] = 0;
+        Phi_[363][l] = 0;
+        Phi_[364][l] = 0;
+        Phi_[365][l] = 0;
+        Phi_[366][l] = 0;
+        Phi_[367][l] = 0;
+        Phi_[368][l] = 0;
+        Phi_[369][l] = 0;
+        Phi_[370][l] = 0;
+        Phi_[371][l] = 0;
+        Phi_[372][l] = 0;
+        Phi_[373][l] = 0;
+        Phi_[374][l] = 0;
+        Phi_[375][l] = 0;
+        Phi_[376][l] = 0;
+        Phi_[377][l] = 0;
+        Phi_[378][l] = 0;
+        Phi_[379][l] = 0;
+        Phi_[380][l] = 0;
+        Phi_[381][l] = 0;
+        Phi_[382][l] = 0;
+        Phi_[383][l] = 0;
+        Phi_[384][l] = 0;
+        Phi_[385][l] = 0;
+        Phi_[386][l] = 0;
+        Phi_[387][l] = 0;
+        Phi_[388][l] = 0;
+        Phi_[389][l] = 0;
+        Phi_[390][l] = 0;
+        Phi_[391][l] = 0;
+        Phi_[392][l] = -t20;
+        Phi_[393][l] = dNo83_XY8;
+        Phi_[394][l] = -U823;
+        Phi_[395][l] = U813;
+        Phi_[396][l] = qdd_[7][l];
+        Phi_[397][l] = VP82;
+        Phi_[398][l] = -VP81;
+        Phi_[399][l] = -t41;
+        Phi_[400][l] = dNo93_YZ9;
+        Phi_[401][l] = WP93;
+        Phi_[402][l] = dN83_MY9;
+        Phi_[403][l] = 0;
+        Phi_[404][l] = 0;
+        Phi_[405][l] = 0;
+        Phi_[406][l] = 0;
+        Phi_[407][l] = 0;
+        Phi_[408][l] = 0;
+        Phi_[409][l] = 0;
+        Phi_[410][l] = 0;
+        Phi_[411][l] = 0;
+        Phi_[412][l] = 0;
+        Phi_[413][l] = 0;
+        Phi_[414][l] = 0;
+        Phi_[415][l] = 0;
+        Phi_[416][l] = 0;
+        Phi_[417][l] = 0;
+        Phi_[418][l] = 0;
+        Phi_[419][l] = 0;
+        Phi_[420][l] = 0;
+        Phi_[421][l] = 0;
+        Phi_[422][l] = 0;
+        Phi_[423][l] = 0;
+        Phi_[424][l] = 0;
+        Phi_[425][l] = 0;
+        Phi_[426][l] = 0;
+        Phi_[427][l] = 0;
+        Phi_[428][l] = 0;
+        Phi_[429][l] = 0;
+        Phi_[430][l] = 0;
+        Phi_[431][l] = 0;
+        Phi_[432][l] = 0;
+        Phi_[433][l] = 0;
+        Phi_[434][l] = 0;
+        Phi_[435][l] = 0;
+        Phi_[436][l] = 0;
+        Phi_[437][l] = 0;
+        Phi_[438][l] = 0;
+        Phi_[439][l] = 0;
+        Phi_[440][l] = 0;
+        Phi_[441][l] = 0;
+        Phi_[442][l] = 0;
+        Phi_[443][l] = 0;
+        Phi_[444][l] = 0;
+        Phi_[445][l] = 0;
+        Phi_[446][l] = 0;
+        Phi_[447][l] = 0;
+        Phi_[448][l] = 0;
+        Phi_[449][l] = 0;
+        Phi_[450][l] = 0;
+        Phi_[451][l] = -t41;
+        Phi_[452][l] = dNo93_YZ9;
+        Phi_[453][l] = WP93;
+        Phi_[454][l] = -VP91;
+        Phi_[455][l] = 0;
+        Phi_[456][l] = 0;
+        Phi_[457][l] = 0;
+        Phi_[458][l] = 0;
+        Phi_[459][l] = 0;
+        Phi_[460][l] = 0;
+        Phi_[461][l] = 0;
+        Phi_[462][l] = 0;
+        Phi_[463][l] = 0;
+        Phi_[464][l] = 0;
+        Phi_[465][l] = 0;
+        Phi_[466][l] = 0;
+        Phi_[467][l] = 0;
+        Phi_[468][l] = 0;
+        Phi_[469][l] = 0;
+        Phi_[470][l] = 0;
+        Phi_[471][l] = 0;
+        Phi_[472][l] = 0;
+        Phi_[473][l] = 0;
+        Phi_[474][l] = 0;
+        Phi_[475][l] = 0;
+        Phi_[476][l] = 0;
+        Phi_[477][l] = 0;
+        Phi_[478][l] = 0;
+        Phi_[479][l] = 0;
+        Phi_[480][l] = 0;
+        Phi_[481][l] = 0;
+        Phi_[482][l] = 0;
+        Phi_[483][l] = 0;
+        Phi_[484][l] = 0;
+        Phi_[485][l] = 0;
+        Phi_[486][l] = 0;
+        Phi_[487][l] = 0;
+        Phi_[488][l] = 0;
+        Phi_[489][l] = 0;
+        Phi_[490][l] = 0;
+        Phi_[491][l] = 0;
+        Phi_[492][l] = 0;
+        Phi_[493][l] = 0;
+        Phi_[494][l] = 0;
+        Phi_[495][l] = 0;
+        Phi_[496][l] = 0;
+        Phi_[497][l] = 0;
+        Phi_[498][l] = 0;
+        Phi_[499][l] = 0;
+        Phi_[500][l] = 0;
+        Phi_[501][l] = 0;
+        Phi_[502][l] = 0;
+        Phi_[503][l] = 0;
+        Phi_[504][l] = 0;
+        Phi_[505][l] = 0;
+        Phi_[506][l] = 0;
+        Phi_[507][l] = qdd_[9][l];
+        Phi_[508][l] = -VP10_1;
+        Phi_[509][l] = dN10_3_XXR11;
+        Phi_[510][l] = dN10_3_XY11;
+        Phi_[511][l] = dN10_3_XZR11;
+        Phi_[512][l] = dN10_3_YZ11;
+        Phi_[513][l] = dN10_3_ZZR11;
+        Phi_[514][l] = -dN10_1_MY11;
+        Phi_[515][l] = dN10_1_MXR11;
+        Phi_[516][l] = dN10_3_XXR12;
+        Phi_[517][l] = dN10_3_YZ12;
+        Phi_[518][l] = dN10_3_ZZ12;
+        Phi_[519][l] = dN10_3_MY12;
+        Phi_[520][l] = 0;
+        Phi_[521][l] = 0;
+        Phi_[522][l] = 0;
+        Phi_[523][l] = 0;
+        Phi_[524][l] = 0;
+        Phi_[525][l] = 0;
+        Phi_[526][l] = 0;
+        Phi_[527][l] = 0;
+        Phi_[528][l] = 0;
+        Phi_[529][l] = 0;
+        Phi_[530][l] = 0;
+        Phi_[531][l] = 0;
+        Phi_[532][l] = 0;
+        Phi_[533][l] = 0;
+        Phi_[534][l] = 0;
+        Phi_[535][l] = 0;
+        Phi_[536][l] = 0;
+        Phi_[537][l] = 0;
+        Phi_[538][l] = 0;
+        Phi_[539][l] = 0;
+        Phi_[540][l] = 0;
+        Phi_[541][l] = 0;
+        Phi_[542][l] = 0;
+        Phi_[543][l] = 0;
+        Phi_[544][l] = 0;
+        Phi_[545][l] = 0;
+        Phi_[546][l] = 0;
+        Phi_[547][l] = 0;
+        Phi_[548][l] = 0;
+        Phi_[549][l] = 0;
+        Phi_[550][l] = 0;
+        Phi_[551][l] = 0;
+        Phi_[552][l] = 0;
+        Phi_[553][l] = 0;
+        Phi_[554][l] = 0;
+        Phi_[555][l] = 0;
+        Phi_[556][l] = 0;
+        Phi_[557][l] = 0;
+        Phi_[558][l] = 0;
+        Phi_[559][l] = 0;
+        Phi_[560][l] = 0;
+        Phi_[561][l] = -t28;
+        Phi_[562][l] = dNo11_3_XY11;
+        Phi_[563][l] = -U11_2_3;
+        Phi_[564][l] = U11_1_3;
+        Phi_[565][l] = qdd_[10][l];
+        Phi_[566][l] = VP11_2;
+        Phi_[567][l] = -VP11_1;
+        Phi_[568][l] = -t45;
+        Phi_[569][l] = dNo12_3_YZ12;
+        Phi_[570][l] = WP12_3;
+        Phi_[571][l] = dN11_3_MY12;
+        Phi_[572][l] = 0;
+        Phi_[573][l] = 0;
+        Phi_[574][l] = 0;
+        Phi_[575][l] = 0;
+        Phi_[576][l] = 0;
+        Phi_[577][l] = 0;
+        Phi_[578][l] = 0;
+        Phi_[579][l] = 0;
+        Phi_[580][l] = 0;
+        Phi_[581][l] = 0;
+        Phi_[582][l] = 0;
+        Phi_[583][l] = 0;
+        Phi_[584][l] = 0;
+        Phi_[585][l] = 0;
+        Phi_[586][l] = 0;
+        Phi_[587][l] = 0;
+        Phi_[588][l] = 0;
+        Phi_[589][l] = 0;
+        Phi_[590][l] = 0;
+        Phi_[591][l] = 0;
+        Phi_[592][l] = 0;
+        Phi_[593][l] = 0;
+        Phi_[594][l] = 0;
+        Phi_[595][l] = 0;
+        Phi_[596][l] = 0;
+        Phi_[597][l] = 0;
+        Phi_[598][l] = 0;
+        Phi_[599][l] = 0;
+        Phi_[600][l] = 0;
+        Phi_[601][l] = 0;
+        Phi_[602][l] = 0;
+        Phi_[603][l] = 0;
+        Phi_[604][l] = 0;
+        Phi_[605][l] = 0;
+        Phi_[606][l] = 0;
+        Phi_[607][l] = 0;
+        Phi_[608][l] = 0;
+        Phi_[609][l] = 0;
+        Phi_[610][l] = 0;
+        Phi_[611][l] = 0;
+        Phi_[612][l] = 0;
+        Phi_[613][l] = 0;
+        Phi_[614][l] = 0;
+        Phi_[615][l] = 0;
+        Phi_[616][l] = 0;
+        Phi_[617][l] = 0;
+        Phi_[618][l] = 0;
+        Phi_[619][l] = 0;
+        Phi_[620][l] = -t45;
+        Phi_[621][l] = dNo12_3_YZ12;
+        Phi_[622][l] = WP12_3;
+        Phi_[623][l] = -VP12_1;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 624; ++j)
+            Phi[624 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void solo12_regressor_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_regressor_lanes(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, Phi + (long)k * 624))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_regressor(q + (long)i * 12, qd + (long)i * 12, qdd + (long)i * 12, Phi + (long)i * 624);
+#endif
+    for (; k < count; ++k)
         solo12_regressor(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, Phi + (long)k * 624);
 }
 
@@ -6577,10 +13138,631 @@ void solo12_idm_floating(const double q[12], const double qd[12], const double q
     tau[11] = No12_3;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_idm_floating on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_idm_floating_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT V0, const double *SOLO12_RESTRICT dV0, const double *SOLO12_RESTRICT R0, double *SOLO12_RESTRICT F0, double *SOLO12_RESTRICT tau)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double qdd_[12][SOLO12_LANES];
+    double V0_[6][SOLO12_LANES];
+    double dV0_[6][SOLO12_LANES];
+    double R0_[9][SOLO12_LANES];
+    double F0_[6][SOLO12_LANES];
+    double tau_[12][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qdd_[j][l] = qdd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V0_[j][l] = V0[6 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            dV0_[j][l] = dV0[6 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 9; ++j)
+            R0_[j][l] = R0[9 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double GV01 = -9.81*R0_[6][l];
+        const double GV02 = -9.81*R0_[7][l];
+        const double GV03 = -9.81*R0_[8][l];
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double W13 = V0_[3][l] + qd_[0][l];
+        const double WP13 = dV0_[3][l] + qdd_[0][l];
+        const double DV011 = V0_[3][l]*V0_[3][l];
+        const double DV012 = V0_[3][l]*V0_[4][l];
+        const double DV013 = V0_[3][l]*V0_[5][l];
+        const double DV022 = V0_[4][l]*V0_[4][l];
+        const double DV023 = V0_[4][l]*V0_[5][l];
+        const double DV033 = V0_[5][l]*V0_[5][l];
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C3 = TR2_.c;
+        const double S3 = TR2_.s;
+        const double TRA3_ = q_[3][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C4 = TR3_.c;
+        const double S4 = TR3_.s;
+        const double W43 = V0_[3][l] + qd_[3][l];
+        const double WP43 = dV0_[3][l] + qdd_[3][l];
+        const double TRA4_ = q_[4][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C6 = TR5_.c;
+        const double S6 = TR5_.s;
+        const double TRA6_ = q_[6][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C7 = TR6_.c;
+        const double S7 = TR6_.s;
+        const double W73 = V0_[3][l] + qd_[6][l];
+        const double WP73 = dV0_[3][l] + qdd_[6][l];
+        const double TRA7_ = q_[7][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S8 = TR7_.s;
+        const double C8 = TR7_.c;
+        const double TRA8_ = q_[8][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C9 = TR8_.c;
+        const double S9 = TR8_.s;
+        const double TRA9_ = q_[9][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C10 = TR9_.c;
+        const double S10 = TR9_.s;
+        const double W10_3 = V0_[3][l] + qd_[9][l];
+        const double WP10_3 = dV0_[3][l] + qdd_[9][l];
+        const double TRA10_ = q_[10][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double S11 = TR10_.s;
+        const double C11 = TR10_.c;
+        const double TRA11_ = q_[11][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C12 = TR11_.c;
+        const double S12 = TR11_.s;
+        const double VP01 = dV0_[0][l] - GV01;
+        const double VP02 = dV0_[1][l] - GV02;
+        const double VP03 = dV0_[2][l] - GV03;
+        const double WI11 = C1*V0_[5][l] - S1*V0_[4][l];
+        const double WI12 = -C1*V0_[4][l] - S1*V0_[5][l];
+        const double WP11 = C1*dV0_[5][l] - S1*dV0_[4][l] + WI12*qd_[0][l];
+        const double WP12 = -C1*dV0_[4][l] - S1*dV0_[5][l] - WI11*qd_[0][l];
+        const double U011 = -DV022 - DV033;
+        const double U012 = DV012 - dV0_[5][l];
+        const double U021 = DV012 + dV0_[5][l];
+        const double U022 = -DV011 - DV033;
+        const double U031 = DV013 - dV0_[4][l];
+        const double U032 = DV023 + dV0_[3][l];
+        const double t1 = 0.0875*U032;
+        const double t2 = 0.1946*U031;
+        const double t3 = VP03 + t2;
+        const double t4 = t1 + t3;
+        const double t5 = 0.0875*U022;
+        const double t6 = 0.1946*U021;
+        const double t7 = VP02 + t6;
+        const double t8 = t5 + t7;
+        const double VP11 = C1*t4 - S1*t8;
+        const double VP12 = -C1*t8 - S1*t4;
+        const double t9 = 0.0875*U012;
+        const double t10 = 0.1946*U011;
+        const double t11 = VP01 + t10;
+        const double VP13 = t11 + t9;
+        const double WI21 = -C2*WI11 - S2*W13;
+        const double WI22 = -C2*W13 + S2*WI11;
+        const double W23 = -WI12 + qd_[1][l];
+        const double WP21 = -C2*WP11 - S2*WP13 + WI22*qd_[1][l];
+        const double WP22 = -C2*WP13 + S2*WP11 - WI21*qd_[1][l];
+        const double WP23 = -WP12 + qdd_[1][l];
+        const double VP21 = -C2*VP11 - S2*VP13;
+        const double VP22 = -C2*VP13 + S2*VP11;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double W33 = W23 + qd_[2][l];
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double WP33 = WP23 + qdd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV213 = W23*WI21;
+        const double DV222 = WI22*WI22;
+        const double DV223 = W23*WI22;
+        const double DV233 = W23*W23;
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - WP23;
+        const double U213 = DV213 + WP22;
+        const double U221 = DV212 + WP23;
+        const double U222 = -DV211 - DV233;
+        const double U223 = DV223 - WP21;
+        const double U231 = DV213 - WP22;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double t12 = 0.16*U221 + 0.05945*U223 + VP22;
+        const double t13 = 0.16*U211 + 0.05945*U213 + VP21;
+        const double VP31 = -C3*t12 + S3*t13;
+        const double VP32 = C3*t13 + S3*t12;
+        const double VP33 = 0.16*U231 + 0.05945*U233 - VP12;
+        const double WI41 = C4*V0_[5][l] - S4*V0_[4][l];
+        const double WI42 = -C4*V0_[4][l] - S4*V0_[5][l];
+        const double WP41 = C4*dV0_[5][l] - S4*dV0_[4][l] + WI42*qd_[3][l];
+        const double WP42 = -C4*dV0_[4][l] - S4*dV0_[5][l] - WI41*qd_[3][l];
+        const double t14 = -t1 + t3;
+        const double t15 = -t5 + t7;
+        const double VP41 = C4*t14 - S4*t15;
+        const double VP42 = -C4*t15 - S4*t14;
+        const double VP43 = t11 - t9;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 + S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double VP51 = -C5*VP41 - S5*VP43;
+        const double VP52 = -C5*VP43 + S5*VP41;
+        const double WI61 = -C6*WI52 + S6*WI51;
+        const double WI62 = C6*WI51 + S6*WI52;
+        const double W63 = W53 + qd_[5][l];
+        const double WP61 = -C6*WP52 + S6*WP51 + WI62*qd_[5][l];
+        const double WP62 = C6*WP51 + S6*WP52 - WI61*qd_[5][l];
+        const double WP63 = WP53 + qdd_[5][l];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double t16 = 0.16*U521 - 0.05945*U523 + VP52;
+        const double t17 = 0.16*U511 - 0.05945*U513 + VP51;
+        const double VP61 = -C6*t16 + S6*t17;
+        const double VP62 = C6*t17 + S6*t16;
+        const double VP63 = 0.16*U531 - 0.05945*U533 - VP42;
+        const double WI71 = C7*V0_[5][l] - S7*V0_[4][l];
+        const double WI72 = -C7*V0_[4][l] - S7*V0_[5][l];
+        const double WP71 = C7*dV0_[5][l] - S7*dV0_[4][l] + WI72*qd_[6][l];
+        const double WP72 = -C7*dV0_[4][l] - S7*dV0_[5][l] - WI71*qd_[6][l];
+        const double t18 = VP03 + t1 - t2;
+        const double t19 = VP02 + t5 - t6;
+        const double VP71 = C7*t18 - S7*t19;
+        const double VP72 = -C7*t19 - S7*t18;
+        const double VP73 = VP01 - t10 + t9;
+        const double WI81 = -C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 + S8*WI71;
+        const double W83 = -WI72 + qd_[7][l];
+        const double WP81 = -C8*WP71 - S8*WP73 + WI82*qd_[7][l];
+        const double WP82 = -C8*WP73 + S8*WP71 - WI81*qd_[7][l];
+        const double WP83 = -WP72 + qdd_[7][l];
+        const double VP81 = -C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 + S8*VP71;
+        const double WI91 = -C9*WI82 + S9*WI81;
+        const double WI92 = C9*WI81 + S9*WI82;
+        const double W93 = W83 + qd_[8][l];
+        const double WP91 = -C9*WP82 + S9*WP81 + WI92*qd_[8][l];
+        const double WP92 = C9*WP81 + S9*WP82 - WI91*qd_[8][l];
+        const double WP93 = WP83 + qdd_[8][l];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV813 = W83*WI81;
+        const double DV822 = WI82*WI82;
+        const double DV823 = W83*WI82;
+        const double DV833 = W83*W83;
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 - WP83;
+        const double U813 = DV813 + WP82;
+        const double U821 = DV812 + WP83;
+        const double U822 = -DV811 - DV833;
+        const double U823 = DV823 - WP81;
+        const double U831 = DV813 - WP82;
+        const double U832 = DV823 + WP81;
+        const double U833 = -DV811 - DV822;
+        const double t20 = 0.16*U821 + 0.05945*U823 + VP82;
+        const double t21 = 0.16*U811 + 0.05945*U813 + VP81;
+        const double VP91 = -C9*t20 + S9*t21;
+        const double VP92 = C9*t21 + S9*t20;
+        const double VP93 = 0.16*U831 + 0.05945*U833 - VP72;
+        const double WI10_1 = C10*V0_[5][l] - S10*V0_[4][l];
+        const double WI10_2 = -C10*V0_[4][l] - S10*V0_[5][l];
+        const double WP10_1 = C10*dV0_[5][l] - S10*dV0_[4][l] + WI10_2*qd_[9][l];
+        const double WP10_2 = -C10*dV0_[4][l] - S10*dV0_[5][l] - WI10_1*qd_[9][l];
+        const double t22 = VP03 - t1 - t2;
+        const double t23 = VP02 - t5 - t6;
+        const double VP10_1 = C10*t22 - S10*t23;
+        const double VP10_2 = -C10*t23 - S10*t22;
+        const double VP10_3 = VP01 - t10 - t9;
+        const double WI11_1 = -C11*WI10_1 - S11*W10_3;
+        const double WI11_2 = -C11*W10_3 + S11*WI10_1;
+        const double W11_3 = -WI10_2 + qd_[10][l];
+        const double WP11_1 = -C11*WP10_1 - S11*WP10_3 + WI11_2*qd_[10][l];
+        const double WP11_2 = -C11*WP10_3 + S11*WP10_1 - WI11_1*qd_[10][l];
+        const double WP11_3 = -WP10_2 + qdd_[10][l];
+        const double VP11_1 = -C11*VP10_1 - S11*VP10_3;
+        const double VP11_2 = -C11*VP10_3 + S11*VP10_1;
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double W12_3 = W11_3 + qd_[11][l];
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double WP12_3 = WP11_3 + qdd_[11][l];
+        const double DV11_1_1 = WI11_1*WI11_1;
+        const double DV11_1_2 = WI11_1*WI11_2;
+        const double DV11_1_3 = W11_3*WI11_1;
+        const double DV11_2_2 = WI11_2*WI11_2;
+        const double DV11_2_3 = W11_3*WI11_2;
+        const double DV11_3_3 = W11_3*W11_3;
+        const double U11_1_1 = -DV11_2_2 - DV11_3_3;
+        const double U11_1_2 = DV11_1_2 - WP11_3;
+        const double U11_1_3 = DV11_1_3 + WP11_2;
+        const double U11_2_1 = DV11_1_2 + WP11_3;
+        const double U11_2_2 = -DV11_1_1 - DV11_3_3;
+        const double U11_2_3 = DV11_2_3 - WP11_1;
+        const double U11_3_1 = DV11_1_3 - WP11_2;
+        const double U11_3_2 = DV11_2_3 + WP11_1;
+        const double U11_3_3 = -DV11_1_1 - DV11_2_2;
+        const double t24 = 0.16*U11_2_1 - 0.05945*U11_2_3 + VP11_2;
+        const double t25 = 0.16*U11_1_1 - 0.05945*U11_1_3 + VP11_1;
+        const double VP12_1 = -C12*t24 + S12*t25;
+        const double VP12_2 = C12*t25 + S12*t24;
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3 - VP10_2;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U312 = DV312 - WP33;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U332 = DV323 + WP31;
+        const double U333 = -DV311 - DV322;
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U632 = DV623 + WP61;
+        const double U633 = -DV611 - DV622;
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U912 = DV912 - WP93;
+        const double U913 = DV913 + WP92;
+        const double U922 = -DV911 - DV933;
+        const double U923 = DV923 - WP91;
+        const double U932 = DV923 + WP91;
+        const double U933 = -DV911 - DV922;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double DV12_1_2 = WI12_1*WI12_2;
+        const double DV12_1_3 = W12_3*WI12_1;
+        const double DV12_2_2 = WI12_2*WI12_2;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double DV12_3_3 = W12_3*W12_3;
+        const double U12_1_2 = DV12_1_2 - WP12_3;
+        const double U12_1_3 = DV12_1_3 + WP12_2;
+        const double U12_2_2 = -DV12_1_1 - DV12_3_3;
+        const double U12_2_3 = DV12_2_3 - WP12_1;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double U12_3_3 = -DV12_1_1 - DV12_2_2;
+        const double DV111 = WI11*WI11;
+        const double DV112 = WI11*WI12;
+        const double DV113 = W13*WI11;
+        const double DV122 = WI12*WI12;
+        const double DV123 = W13*WI12;
+        const double DV133 = W13*W13;
+        const double U112 = DV112 - WP13;
+        const double U113 = DV113 + WP12;
+        const double U122 = -DV111 - DV133;
+        const double U123 = DV123 - WP11;
+        const double U132 = DV123 + WP11;
+        const double U133 = -DV111 - DV122;
+        const double F11 = -0.0014853845*U112 - 0.01169101578415*U113 + 0.14853845*VP11;
+        const double t26 = -0.14853845*VP12;
+        const double F12 = -0.0014853845*U122 - 0.01169101578415*U123 - t26;
+        const double F13 = -0.0014853845*U132 - 0.01169101578415*U133 + 0.14853845*VP13;
+        const double DU11 = DV122 - DV133;
+        const double No11 = -0.00016362015784149997*DU11 - 0.0012870009343230939*DV123 + 0.01169101578415*VP12 - 0.0014853845*VP13 + 0.001346088624323094*WP11;
+        const double No12 = 0.0013009947793230939*DV113 + 0.00016362015784149997*U112 - 0.01169101578415*VP11 + 0.001332094779323094*WP12;
+        const double No13 = -1.3993844999999998e-05*DV112 - 0.00016362015784149997*U113 + 0.0014853845*VP11 + 4.5093845000000035e-05*WP13;
+        const double F21 = 0.01169101578415*U211 - 2.0453744564999998e-06*U212 + 0.004955024340478499*U213 + 0.14853845*VP21;
+        const double F22 = 0.01169101578415*U221 - 2.0453744564999998e-06*U222 + 0.004955024340478499*U223 + 0.14853845*VP22;
+        const double F23 = 0.01169101578415*U231 - 2.0453744564999998e-06*U232 + 0.004955024340478499*U233 + t26;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 6.823068516838894e-08*DU21 - 0.00016443229994777576*DV223 - 0.0004367051007660412*U221 - 1.609852873477455e-07*U231 + 2.0453744564999998e-06*VP12 - 0.004955024340478499*VP22 + 0.00019553235627738856*WP21;
+        const double No22 = -0.0004367051007660412*DU22 - 0.001136562451210512*DV213 - 6.823068516838894e-08*U212 + 1.609852873477455e-07*U232 + 0.01169101578415*VP12 + 0.004955024340478499*VP21 + 0.0014965271074356761*WP22;
+        const double No23 = 1.609852873477455e-07*DU23 + 0.0013009947511582877*DV212 + 6.823068516838894e-08*U213 + 0.0004367051007660412*U223 + 2.0453744564999998e-06*VP21 + 0.01169101578415*VP22 + 0.0013320948074879004*WP23;
+        const double F31 = 0.0038482516772413004*U312 - 3.7932932356002125e-06*U313 + 0.03763607*VP31;
+        const double F32 = 0.0038482516772413004*U322 - 3.7932932356002125e-06*U323 + 0.03763607*VP32;
+        const double F33 = 0.0038482516772413004*U332 - 3.7932932356002125e-06*U333 + 0.03763607*VP33;
+        const double DU31 = DV322 - DV333;
+        const double No31 = -2.7113266243451564e-06*DU31 + 0.0005399287526178546*DV323 + 3.7932932356002125e-06*VP32 + 0.0038482516772413004*VP33 + 0.000542299690016479*WP31;
+        const double No32 = -3.1953130068783364e-07*DV313 + 2.7113266243451564e-06*U312 - 3.7932932356002125e-06*VP31 + 2.6904686993121947e-06*WP32;
+        const double No33 = -0.0005396092213171668*DV312 - 2.7113266243451564e-06*U313 - 0.0038482516772413004*VP31 + 0.0005426192213171668*WP33;
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U432 = DV423 + WP41;
+        const double U433 = -DV411 - DV422;
+        const double F41 = 0.0014853845*U412 - 0.01169101578415*U413 + 0.14853845*VP41;
+        const double t28 = 0.14853845*VP42;
+        const double F42 = 0.0014853845*U422 - 0.01169101578415*U423 + t28;
+        const double F43 = 0.0014853845*U432 - 0.01169101578415*U433 + 0.14853845*VP43;
+        const double DU41 = DV422 - DV433;
+        const double No41 = 0.00016362015784149997*DU41 - 0.0012870009343230939*DV423 + 0.01169101578415*VP42 + 0.0014853845*VP43 + 0.001346088624323094*WP41;
+        const double No42 = 0.0013009947793230939*DV413 - 0.00016362015784149997*U412 - 0.01169101578415*VP41 + 0.001332094779323094*WP42;
+        const double No43 = -1.3993844999999998e-05*DV412 + 0.00016362015784149997*U413 - 0.0014853845*VP41 + 4.5093845000000035e-05*WP43;
+        const double F51 = 0.01169101578415*U511 + 2.0453744564999998e-06*U512 - 0.004955024340478499*U513 + 0.14853845*VP51;
+        const double F52 = 0.01169101578415*U521 + 2.0453744564999998e-06*U522 - 0.004955024340478499*U523 + 0.14853845*VP52;
+        const double F53 = 0.01169101578415*U531 + 2.0453744564999998e-06*U532 - 0.004955024340478499*U533 - t28;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 6.823068516838894e-08*DU51 - 0.00016443229994777576*DV523 + 0.0004367051007660412*U521 + 1.609852873477455e-07*U531 - 2.0453744564999998e-06*VP42 + 0.004955024340478499*VP52 + 0.00019553235627738856*WP51;
+        const double No52 = 0.0004367051007660412*DU52 - 0.001136562451210512*DV513 - 6.823068516838894e-08*U512 - 1.609852873477455e-07*U532 + 0.01169101578415*VP42 - 0.004955024340478499*VP51 + 0.0014965271074356761*WP52;
+        const double No53 = -1.609852873477455e-07*DU53 + 0.0013009947511582877*DV512 + 6.823068516838894e-08*U513 - 0.0004367051007660412*U523 - 2.0453744564999998e-06*VP51 + 0.01169101578415*VP52 + 0.0013320948074879004*WP53;
+        const double F61 = 0.0038482516772413004*U612 + 3.7932932356002125e-06*U613 + 0.03763607*VP61;
+        const double F62 = 0.0038482516772413004*U622 + 3.7932932356002125e-06*U623 + 0.03763607*VP62;
+        const double F63 = 0.0038482516772413004*U632 + 3.7932932356002125e-06*U633 + 0.03763607*VP63;
+        const double DU61 = DV622 - DV633;
+        const double No61 = 2.7113266243451564e-06*DU61 + 0.0005399287526178546*DV623 - 3.7932932356002125e-06*VP62 + 0.0038482516772413004*VP63 + 0.000542299690016479*WP61;
+        const double No62 = -3.1953130068783364e-07*DV613 - 2.7113266243451564e-06*U612 + 3.7932932356002125e-06*VP61 + 2.6904686993121947e-06*WP62;
+        const double No63 = -0.0005396092213171668*DV612 + 2.7113266243451564e-06*U613 - 0.0038482516772413004*VP61 + 0.0005426192213171668*WP63;
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U712 = DV712 - WP73;
+        const double U713 = DV713 + WP72;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U732 = DV723 + WP71;
+        const double U733 = -DV711 - DV722;
+        const double F71 = -0.0014853845*U712 + 0.01169101578415*U713 + 0.14853845*VP71;
+        const double t30 = 0.14853845*VP72;
+        const double F72 = -0.0014853845*U722 + 0.01169101578415*U723 + t30;
+        const double F73 = -0.0014853845*U732 + 0.01169101578415*U733 + 0.14853845*VP73;
+        const double DU71 = DV722 - DV733;
+        const double t31 = 0.01169101578415*VP72;
+        const double No71 = 7.020015784149999e-05*DU71 - 0.0012870009343230939*DV723 - 0.0014853845*VP73 + 0.001346088624323094*WP71 - t31;
+        const double No72 = 0.0013009947793230939*DV713 - 7.020015784149999e-05*U712 + 0.01169101578415*VP71 + 0.001332094779323094*WP72;
+        const double No73 = -1.3993844999999998e-05*DV712 + 7.020015784149999e-05*U713 + 0.0014853845*VP71 + 4.5093845000000035e-05*WP73;
+        const double F81 = 0.01169101578415*U811 - 2.0453744564999998e-06*U812 + 0.004955024340478499*U813 + 0.14853845*VP81;
+        const double F82 = 0.01169101578415*U821 - 2.0453744564999998e-06*U822 + 0.004955024340478499*U823 + 0.14853845*VP82;
+        const double F83 = 0.01169101578415*U831 - 2.0453744564999998e-06*U832 + 0.004955024340478499*U833 - t30;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = 6.823068516838894e-08*DU81 - 0.00016443229994777576*DV823 - 0.0004367051007660412*U821 - 1.609852873477455e-07*U831 + 2.0453744564999998e-06*VP72 - 0.004955024340478499*VP82 + 0.00019553235627738856*WP81;
+        const double No82 = -0.0004367051007660412*DU82 - 0.001136562451210512*DV813 - 6.823068516838894e-08*U812 + 1.609852873477455e-07*U832 + 0.004955024340478499*VP81 + 0.0014965271074356761*WP82 + t31;
+        const double No83 = 1.609852873477455e-07*DU83 + 0.0013009947511582877*DV812 + 6.823068516838894e-08*U813 + 0.0004367051007660412*U823 + 2.0453744564999998e-06*VP81 + 0.01169101578415*VP82 + 0.0013320948074879004*WP83;
+        const double F91 = 0.0038482516772413004*U912 - 3.7932932356002125e-06*U913 + 0.03763607*VP91;
+        const double F92 = 0.0038482516772413004*U922 - 3.7932932356002125e-06*U923 + 0.03763607*VP92;
+        const double F93 = 0.0038482516772413004*U932 - 3.7932932356002125e-06*U933 + 0.03763607*VP93;
+        const double DU91 = DV922 - DV933;
+        const double No91 = -2.7113266243451564e-06*DU91 + 0.0005399287526178546*DV923 + 3.7932932356002125e-06*VP92 + 0.0038482516772413004*VP93 + 0.000542299690016479*WP91;
+        const double No92 = -3.1953130068783364e-07*DV913 + 2.7113266243451564e-06*U912 - 3.7932932356002125e-06*VP91 + 2.6904686993121947e-06*WP92;
+        const double No93 = -0.0005396092213171668*DV912 - 2.7113266243451564e-06*U913 - 0.0038482516772413004*VP91 + 0.0005426192213171668*WP93;
+        const double DV10_1_1 = WI10_1*WI10_1;
+        const double DV10_1_2 = WI10_1*WI10_2;
+        const double DV10_1_3 = W10_3*WI10_1;
+        const double DV10_2_2 = WI10_2*WI10_2;
+        const double DV10_2_3 = W10_3*WI10_2;
+        const double DV10_3_3 = W10_3*W10_3;
+        const double U10_1_2 = DV10_1_2 - WP10_3;
+        const double U10_1_3 = DV10_1_3 + WP10_2;
+        const double U10_2_2 = -DV10_1_1 - DV10_3_3;
+        const double U10_2_3 = DV10_2_3 - WP10_1;
+        const double U10_3_2 = DV10_2_3 + WP10_1;
+        const double U10_3_3 = -DV10_1_1 - DV10_2_2;
+        const double F10_1 = 0.0014853845*U10_1_2 + 0.01169101578415*U10_1_3 + 0.14853845*VP10_1;
+        const double t33 = 0.14853845*VP10_2;
+        const double F10_2 = 0.0014853845*U10_2_2 + 0.01169101578415*U10_2_3 + t33;
+        const double F10_3 = 0.0014853845*U10_3_2 + 0.01169101578415*U10_3_3 + 0.14853845*VP10_3;
+        const double DU10_1 = DV10_2_2 - DV10_3_3;
+        const double t34 = 0.01169101578415*VP10_2;
+        const double No10_1 = -7.020015784149999e-05*DU10_1 - 0.0012870009343230939*DV10_2_3 + 0.0014853845*VP10_3 + 0.001346088624323094*WP10_1 - t34;
+        const double No10_2 = 0.0013009947793230939*DV10_1_3 + 7.020015784149999e-05*U10_1_2 + 0.01169101578415*VP10_1 + 0.001332094779323094*WP10_2;
+        const double No10_3 = -1.3993844999999998e-05*DV10_1_2 - 7.020015784149999e-05*U10_1_3 - 0.0014853845*VP10_1 + 4.5093845000000035e-05*WP10_3;
+        const double F11_1 = 0.01169101578415*U11_1_1 + 2.0453744564999998e-06*U11_1_2 - 0.004955024340478499*U11_1_3 + 0.14853845*VP11_1;
+        const double F11_2 = 0.01169101578415*U11_2_1 + 2.0453744564999998e-06*U11_2_2 - 0.004955024340478499*U11_2_3 + 0.14853845*VP11_2;
+        const double F11_3 = 0.01169101578415*U11_3_1 + 2.0453744564999998e-06*U11_3_2 - 0.004955024340478499*U11_3_3 - t33;
+        const double DU11_1 = DV11_2_2 - DV11_3_3;
+        const double DU11_2 = -DV11_1_1 + DV11_3_3;
+        const double DU11_3 = DV11_1_1 - DV11_2_2;
+        const double No11_1 = 6.823068516838894e-08*DU11_1 - 0.00016443229994777576*DV11_2_3 + 0.0004367051007660412*U11_2_1 + 1.609852873477455e-07*U11_3_1 - 2.0453744564999998e-06*VP10_2 + 0.004955024340478499*VP11_2 + 0.00019553235627738856*WP11_1;
+        const double No11_2 = 0.0004367051007660412*DU11_2 - 0.001136562451210512*DV11_1_3 - 6.823068516838894e-08*U11_1_2 - 1.609852873477455e-07*U11_3_2 - 0.004955024340478499*VP11_1 + 0.0014965271074356761*WP11_2 + t34;
+        const double No11_3 = -1.609852873477455e-07*DU11_3 + 0.0013009947511582877*DV11_1_2 + 6.823068516838894e-08*U11_1_3 - 0.0004367051007660412*U11_2_3 - 2.0453744564999998e-06*VP11_1 + 0.01169101578415*VP11_2 + 0.0013320948074879004*WP11_3;
+        const double F12_1 = 0.0038482516772413004*U12_1_2 + 3.7932932356002125e-06*U12_1_3 + 0.03763607*VP12_1;
+        const double F12_2 = 0.0038482516772413004*U12_2_2 + 3.7932932356002125e-06*U12_2_3 + 0.03763607*VP12_2;
+        const double F12_3 = 0.0038482516772413004*U12_3_2 + 3.7932932356002125e-06*U12_3_3 + 0.03763607*VP12_3;
+        const double DU12_1 = DV12_2_2 - DV12_3_3;
+        const double No12_1 = 2.7113266243451564e-06*DU12_1 + 0.0005399287526178546*DV12_2_3 - 3.7932932356002125e-06*VP12_2 + 0.0038482516772413004*VP12_3 + 0.000542299690016479*WP12_1;
+        const double No12_2 = -3.1953130068783364e-07*DV12_1_3 - 2.7113266243451564e-06*U12_1_2 + 3.7932932356002125e-06*VP12_1 + 2.6904686993121947e-06*WP12_2;
+        const double No12_3 = -0.0005396092213171668*DV12_1_2 + 2.7113266243451564e-06*U12_1_3 - 0.0038482516772413004*VP12_1 + 0.0005426192213171668*WP12_3;
+        const double FDI12_1 = C12*F12_2 + F12_1*S12;
+        const double FDI12_2 = -C12*F12_1 + F12_2*S12;
+        const double E11_1 = F11_1 + FDI12_1;
+        const double E11_2 = F11_2 + FDI12_2;
+        const double E11_3 = F11_3 + F12_3;
+        const double N11_1 = C12*No12_2 + 0.05945*FDI12_2 + No11_1 + No12_1*S12;
+        const double N11_2 = -C12*No12_1 - 0.16*F12_3 - 0.05945*FDI12_1 + No11_2 + No12_2*S12;
+        const double N11_3 = 0.16*FDI12_2 + No11_3 + No12_3;
+        const double FDI11_1 = -C11*E11_1 + E11_2*S11;
+        const double FDI11_3 = -C11*E11_2 - E11_1*S11;
+        const double E10_1 = F10_1 + FDI11_1;
+        const double E10_2 = -E11_3 + F10_2;
+        const double E10_3 = F10_3 + FDI11_3;
+        const double N10_1 = -C11*N11_1 + N11_2*S11 + No10_1;
+        const double N10_2 = -N11_3 + No10_2;
+        const double N10_3 = -C11*N11_2 - N11_1*S11 + No10_3;
+        const double FDI91 = C9*F92 + F91*S9;
+        const double FDI92 = -C9*F91 + F92*S9;
+        const double E81 = F81 + FDI91;
+        const double E82 = F82 + FDI92;
+        const double E83 = F83 + F93;
+        const double N81 = C9*No92 - 0.05945*FDI92 + No81 + No91*S9;
+        const double N82 = -C9*No91 - 0.16*F93 + 0.05945*FDI91 + No82 + No92*S9;
+        const double N83 = 0.16*FDI92 + No83 + No93;
+        const double FDI81 = -C8*E81 + E82*S8;
+        const double FDI83 = -C8*E82 - E81*S8;
+        const double E71 = F71 + FDI81;
+        const double E72 = -E83 + F72;
+        const double E73 = F73 + FDI83;
+        const double N71 = -C8*N81 + N82*S8 + No71;
+        const double N72 = -N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI61 = C6*F62 + F61*S6;
+        const double FDI62 = -C6*F61 + F62*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 + FDI62;
+        const double E53 = F53 + F63;
+        const double N51 = C6*No62 + 0.05945*FDI62 + No51 + No61*S6;
+        const double N52 = -C6*No61 - 0.16*F63 - 0.05945*FDI61 + No52 + No62*S6;
+        const double N53 = 0.16*FDI62 + No53 + No63;
+        const double FDI51 = -C5*E51 + E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = -C5*N51 + N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI31 = C3*F32 + F31*S3;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double E21 = F21 + FDI31;
+        const double E22 = F22 + FDI32;
+        const double E23 = F23 + F33;
+        const double N21 = C3*No32 - 0.05945*FDI32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - 0.16*F33 + 0.05945*FDI31 + No22 + No32*S3;
+        const double N23 = 0.16*FDI32 + No23 + No33;
+        const double FDI21 = -C2*E21 + E22*S2;
+        const double FDI23 = -C2*E22 - E21*S2;
+        const double E11 = F11 + FDI21;
+        const double E12 = -E23 + F12;
+        const double E13 = F13 + FDI23;
+        const double N11 = -C2*N21 + N22*S2 + No11;
+        const double N12 = -N23 + No12;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        const double F01 = 1.16115091*VP01;
+        const double F02 = 1.16115091*VP02;
+        const double F03 = 1.16115091*VP03;
+        const double No01 = 0.005380160000000002*DV023 + 0.00578574*dV0_[3][l];
+        const double No02 = -0.0189755*DV013 + 0.01938108*dV0_[4][l];
+        const double No03 = 0.013595339999999997*DV012 + 0.02476124*dV0_[5][l];
+        const double FDI12 = -C1*E12 - E11*S1;
+        const double FDI13 = C1*E11 - E12*S1;
+        const double FDI42 = -C4*E42 - E41*S4;
+        const double FDI43 = C4*E41 - E42*S4;
+        const double FDI72 = -C7*E72 - E71*S7;
+        const double FDI73 = C7*E71 - E72*S7;
+        const double FDI10_2 = -C10*E10_2 - E10_1*S10;
+        const double FDI10_3 = C10*E10_1 - E10_2*S10;
+        const double E01 = E10_3 + E13 + E43 + E73 + F01;
+        const double E02 = F02 + FDI10_2 + FDI12 + FDI42 + FDI72;
+        const double E03 = F03 + FDI10_3 + FDI13 + FDI43 + FDI73;
+        const double t36 = FDI10_3 - FDI13 + FDI43 - FDI73;
+        const double N01 = N10_3 + N13 + N43 + N73 + No01 - 0.0875*t36;
+        const double t37 = FDI10_3 - FDI13 - FDI43 + FDI73;
+        const double N02 = -C1*N12 - C10*N10_2 - C4*N42 - C7*N72 - N10_1*S10 - N11*S1 - N41*S4 - N71*S7 + No02 + 0.1946*t37;
+        const double t38 = E10_3 - E13 + E43 - E73;
+        const double t39 = FDI10_2 - FDI12 - FDI42 + FDI72;
+        const double N03 = C1*N11 + C10*N10_1 + C4*N41 + C7*N71 - N10_2*S10 - N12*S1 - N42*S4 - N72*S7 + No03 + 0.0875*t38 - 0.1946*t39;
+        F0_[0][l] = E01;
+        F0_[1][l] = E02;
+        F0_[2][l] = E03;
+        F0_[3][l] = N01;
+        F0_[4][l] = N02;
+        F0_[5][l] = N03;
+        tau_[0][l] = N13;
+        tau_[1][l] = N23;
+        tau_[2][l] = No33;
+        tau_[3][l] = N43;
+        tau_[4][l] = N53;
+        tau_[5][l] = No63;
+        tau_[6][l] = N73;
+        tau_[7][l] = N83;
+        tau_[8][l] = No93;
+        tau_[9][l] = N10_3;
+        tau_[10][l] = N11_3;
+        tau_[11][l] = No12_3;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            F0[6 * l + j] = F0_[j][l];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            tau[12 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_idm_floating on count states, one after the other (row k of R0, V0, dV0, q, qd, qdd and of the outputs at k times their size). */
 void solo12_idm_floating_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT V0, const double *SOLO12_RESTRICT dV0, const double *SOLO12_RESTRICT R0, double *SOLO12_RESTRICT F0, double *SOLO12_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_idm_floating_lanes(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, V0 + (long)k * 6, dV0 + (long)k * 6, R0 + (long)k * 9, F0 + (long)k * 6, tau + (long)k * 12))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_idm_floating(q + (long)i * 12, qd + (long)i * 12, qdd + (long)i * 12, V0 + (long)i * 6, dV0 + (long)i * 6, R0 + (long)i * 9, F0 + (long)i * 6, tau + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         solo12_idm_floating(q + (long)k * 12, qd + (long)k * 12, qdd + (long)k * 12, V0 + (long)k * 6, dV0 + (long)k * 6, R0 + (long)k * 9, F0 + (long)k * 6, tau + (long)k * 12);
 }
 
@@ -7210,10 +14392,656 @@ void solo12_inertia_floating(const double q[12], double A[324])
     A[323] = 0.0005426192213171668;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_inertia_floating on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_inertia_floating_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT A)
+{
+    double q_[12][SOLO12_LANES];
+    double A_[324][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[11][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C12 = TR0_.c;
+        const double S12 = TR0_.s;
+        const double TRA1_ = q_[10][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S11 = TR1_.s;
+        const double C11 = TR1_.c;
+        const double TRA2_ = q_[8][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C9 = TR2_.c;
+        const double S9 = TR2_.s;
+        const double TRA3_ = q_[7][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S8 = TR3_.s;
+        const double C8 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double C6 = TR4_.c;
+        const double S6 = TR4_.s;
+        const double TRA5_ = q_[4][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S5 = TR5_.s;
+        const double C5 = TR5_.c;
+        const double TRA6_ = q_[2][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C3 = TR6_.c;
+        const double S3 = TR6_.s;
+        const double TRA7_ = q_[1][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S2 = TR7_.s;
+        const double C2 = TR7_.c;
+        const double TRA8_ = q_[0][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C1 = TR8_.c;
+        const double S1 = TR8_.s;
+        const double TRA9_ = q_[3][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C4 = TR9_.c;
+        const double S4 = TR9_.s;
+        const double TRA10_ = q_[6][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double C7 = TR10_.c;
+        const double S7 = TR10_.s;
+        const double TRA11_ = q_[9][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C10 = TR11_.c;
+        const double S10 = TR11_.s;
+        const double AS12X = 0.0038482516772413004*C12;
+        const double AS12Y = 0.0038482516772413004*S12;
+        const double t1 = C12*C12;
+        const double t2 = S12*S12;
+        const double JC11XX = 2.6904686993121947e-06*t1 + 0.000542299690016479*t2 + 0.0003280985900028507;
+        const double JC11XY = -0.16*AS12Y - 0.0005396092213171668*C12*S12 - 1.609852873477455e-07;
+        const double t3 = 0.05945*AS12X + 2.7113266243451564e-06*C12;
+        const double JC11XZ = t3 + 0.0007940924716883452;
+        const double t4 = 0.32*AS12X;
+        const double JC11YY = 0.000542299690016479*t1 + 2.6904686993121947e-06*t2 + t4 + 0.0025925767331611387;
+        const double t5 = 0.05945*AS12Y + 2.7113266243451564e-06*S12;
+        const double JC11YZ = t5 + 6.823068516838894e-08;
+        const double JC11ZZ = t4 + 0.002838197420805067;
+        const double MSC11X = AS12X + 0.01771278698415;
+        const double MSC11Y = AS12Y + 2.0453744564999998e-06;
+        const double AS11X = -C11*MSC11X + MSC11Y*S11;
+        const double AS11Z = -C11*MSC11Y - MSC11X*S11;
+        const double t6 = C11*JC11XY;
+        const double t7 = JC11YY*S11 - t6;
+        const double t8 = JC11XY*S11;
+        const double t9 = -C11*JC11XX + t8;
+        const double JC10XX = -C11*t9 + S11*t7 + 0.001346088624323094;
+        const double JC10XY = C11*JC11XZ - JC11YZ*S11;
+        const double JC10XZ = -C11*t7 - S11*t9;
+        const double JC10YY = JC11ZZ + 0.001332094779323094;
+        const double t10 = C11*JC11YZ + JC11XZ*S11;
+        const double JC10YZ = t10 - 7.020015784149999e-05;
+        const double JC10ZZ = -C11*(-C11*JC11YY - t8) - S11*(-JC11XX*S11 - t6) + 4.5093845000000035e-05;
+        const double MSC10Z = AS11Z + 0.01169101578415;
+        const double AS9X = 0.0038482516772413004*C9;
+        const double AS9Y = 0.0038482516772413004*S9;
+        const double t11 = C9*C9;
+        const double t12 = S9*S9;
+        const double JC8XX = 2.6904686993121947e-06*t11 + 0.000542299690016479*t12 + 0.0003280985900028507;
+        const double JC8XY = -0.16*AS9Y - 0.0005396092213171668*C9*S9 + 1.609852873477455e-07;
+        const double t13 = 0.05945*AS9X + 2.7113266243451564e-06*C9;
+        const double JC8XZ = -t13 - 0.0007940924716883452;
+        const double t14 = 0.32*AS9X;
+        const double JC8YY = 0.000542299690016479*t11 + 2.6904686993121947e-06*t12 + t14 + 0.0025925767331611387;
+        const double t15 = 0.05945*AS9Y + 2.7113266243451564e-06*S9;
+        const double JC8YZ = 6.823068516838894e-08 - t15;
+        const double JC8ZZ = t14 + 0.002838197420805067;
+        const double MSC8X = AS9X + 0.01771278698415;
+        const double MSC8Y = AS9Y - 2.0453744564999998e-06;
+        const double AS8X = -C8*MSC8X + MSC8Y*S8;
+        const double AS8Z = -C8*MSC8Y - MSC8X*S8;
+        const double t16 = C8*JC8XY;
+        const double t17 = JC8YY*S8 - t16;
+        const double t18 = JC8XY*S8;
+        const double t19 = -C8*JC8XX + t18;
+        const double JC7XX = -C8*t19 + S8*t17 + 0.001346088624323094;
+        const double JC7XY = C8*JC8XZ - JC8YZ*S8;
+        const double JC7XZ = -C8*t17 - S8*t19;
+        const double JC7YY = JC8ZZ + 0.001332094779323094;
+        const double t20 = C8*JC8YZ + JC8XZ*S8;
+        const double JC7YZ = t20 + 7.020015784149999e-05;
+        const double JC7ZZ = -C8*(-C8*JC8YY - t18) - S8*(-JC8XX*S8 - t16) + 4.5093845000000035e-05;
+        const double MSC7Z = AS8Z + 0.01169101578415;
+        const double AS6X = 0.0038482516772413004*C6;
+        const double AS6Y = 0.0038482516772413004*S6;
+        const double t21 = C6*C6;
+        const double t22 = S6*S6;
+        const double JC5XX = 2.6904686993121947e-06*t21 + 0.000542299690016479*t22 + 0.0003280985900028507;
+        const double JC5XY = -0.16*AS6Y - 0.0005396092213171668*C6*S6 - 1.609852873477455e-07;
+        const double t23 = 0.05945*AS6X + 2.7113266243451564e-06*C6;
+        const double JC5XZ = t23 + 0.0007940924716883452;
+        const double t24 = 0.32*AS6X;
+        const double JC5YY = 0.000542299690016479*t21 + 2.6904686993121947e-06*t22 + t24 + 0.0025925767331611387;
+        const double t25 = 0.05945*AS6Y + 2.7113266243451564e-06*S6;
+        const double JC5YZ = t25 + 6.823068516838894e-08;
+        const double JC5ZZ = t24 + 0.002838197420805067;
+        const double MSC5X = AS6X + 0.01771278698415;
+        const double MSC5Y = AS6Y + 2.0453744564999998e-06;
+        const double AS5X = -C5*MSC5X + MSC5Y*S5;
+        const double AS5Z = -C5*MSC5Y - MSC5X*S5;
+        const double t26 = C5*JC5XY;
+        const double t27 = JC5YY*S5 - t26;
+        const double t28 = JC5XY*S5;
+        const double t29 = -C5*JC5XX + t28;
+        const double JC4XX = -C5*t29 + S5*t27 + 0.001346088624323094;
+        const double JC4XY = C5*JC5XZ - JC5YZ*S5;
+        const double JC4XZ = -C5*t27 - S5*t29;
+        const double JC4YY = JC5ZZ + 0.001332094779323094;
+        const double t30 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = t30 + 0.00016362015784149997;
+        const double JC4ZZ = -C5*(-C5*JC5YY - t28) - S5*(-JC5XX*S5 - t26) + 4.5093845000000035e-05;
+        const double MSC4Z = AS5Z - 0.01169101578415;
+        const double AS3X = 0.0038482516772413004*C3;
+        const double AS3Y = 0.0038482516772413004*S3;
+        const double t31 = C3*C3;
+        const double t32 = S3*S3;
+        const double JC2XX = 2.6904686993121947e-06*t31 + 0.000542299690016479*t32 + 0.0003280985900028507;
+        const double JC2XY = -0.16*AS3Y - 0.0005396092213171668*C3*S3 + 1.609852873477455e-07;
+        const double t33 = 0.05945*AS3X + 2.7113266243451564e-06*C3;
+        const double JC2XZ = -t33 - 0.0007940924716883452;
+        const double t34 = 0.32*AS3X;
+        const double JC2YY = 0.000542299690016479*t31 + 2.6904686993121947e-06*t32 + t34 + 0.0025925767331611387;
+        const double t35 = 0.05945*AS3Y + 2.7113266243451564e-06*S3;
+        const double JC2YZ = 6.823068516838894e-08 - t35;
+        const double JC2ZZ = t34 + 0.002838197420805067;
+        const double MSC2X = AS3X + 0.01771278698415;
+        const double MSC2Y = AS3Y - 2.0453744564999998e-06;
+        const double AS2X = -C2*MSC2X + MSC2Y*S2;
+        const double AS2Z = -C2*MSC2Y - MSC2X*S2;
+        const double t36 = C2*JC2XY;
+        const double t37 = JC2YY*S2 - t36;
+        const double t38 = JC2XY*S2;
+        const double t39 = -C2*JC2XX + t38;
+        const double JC1XX = -C2*t39 + S2*t37 + 0.001346088624323094;
+        const double JC1XY = C2*JC2XZ - JC2YZ*S2;
+        const double JC1XZ = -C2*t37 - S2*t39;
+        const double JC1YY = JC2ZZ + 0.001332094779323094;
+        const double t40 = C2*JC2YZ + JC2XZ*S2;
+        const double JC1YZ = t40 - 0.00016362015784149997;
+        const double JC1ZZ = -C2*(-C2*JC2YY - t38) - S2*(-JC2XX*S2 - t36) + 4.5093845000000035e-05;
+        const double MSC1Z = AS2Z - 0.01169101578415;
+        const double AS1Y = -AS2X*S1 + 0.008674079908742898*C1;
+        const double AS1Z = AS2X*C1 + 0.008674079908742898*S1;
+        const double AS4Y = -AS5X*S4 - 0.008674079908742898*C4;
+        const double AS4Z = AS5X*C4 - 0.008674079908742898*S4;
+        const double AS7Y = -AS8X*S7 + 0.008674079908742898*C7;
+        const double AS7Z = AS8X*C7 + 0.008674079908742898*S7;
+        const double AS10Y = -AS11X*S10 - 0.008674079908742898*C10;
+        const double AS10Z = AS11X*C10 - 0.008674079908742898*S10;
+        const double t77 = AS10Y - AS1Y + AS4Y - AS7Y;
+        const double t41 = -0.175*t77;
+        const double JC0XX = JC10ZZ + JC1ZZ + JC4ZZ + JC7ZZ + t41 + 0.016036324706249997;
+        const double t42 = 0.1946*AS1Y + C1*JC1YZ + JC1XZ*S1;
+        const double t43 = 0.1946*AS4Y + C4*JC4YZ + JC4XZ*S4;
+        const double t44 = -0.1946*AS7Y + C7*JC7YZ + JC7XZ*S7;
+        const double t45 = -0.1946*AS10Y + C10*JC10YZ + JC10XZ*S10;
+        const double t78 = MSC10Z - MSC1Z + MSC4Z - MSC7Z;
+        const double JC0XY = -t42 - t43 - t44 - t45 + 0.0875*t78;
+        const double t46 = 0.1946*AS1Z;
+        const double t47 = 0.1946*AS4Z;
+        const double t48 = JC1YZ*S1;
+        const double t49 = JC4YZ*S4;
+        const double t50 = 0.1946*AS7Z + C7*JC7XZ - JC7YZ*S7;
+        const double t51 = 0.1946*AS10Z + C10*JC10XZ - JC10YZ*S10;
+        const double JC0XZ = C1*JC1XZ + C4*JC4XZ - t46 - t47 - t48 - t49 + t50 + t51;
+        const double t52 = 0.3892*MSC10Z;
+        const double t53 = 0.3892*MSC7Z;
+        const double t54 = JC1XY*S1;
+        const double t55 = -C1*JC1YY - t54;
+        const double t56 = JC10XY*S10;
+        const double t57 = -C10*JC10YY - t56;
+        const double t58 = JC4XY*S4;
+        const double t59 = -C4*JC4YY - t58;
+        const double t60 = JC7XY*S7;
+        const double t61 = -C7*JC7YY - t60;
+        const double t62 = C1*JC1XY;
+        const double t63 = -JC1XX*S1 - t62;
+        const double t64 = C10*JC10XY;
+        const double t65 = -JC10XX*S10 - t64;
+        const double t66 = C4*JC4XY;
+        const double t67 = -JC4XX*S4 - t66;
+        const double t68 = C7*JC7XY;
+        const double t69 = -JC7XX*S7 - t68;
+        const double t79 = MSC1Z + MSC4Z;
+        const double JC0YY = -C1*t55 - C10*t57 - C4*t59 - C7*t61 - S1*t63 - S10*t65 - S4*t67 - S7*t69 - t52 - t53 + 0.3892*t79 + 0.07008227606002079;
+        const double t80 = AS10Z - AS1Z + AS4Z - AS7Z;
+        const double JC0YZ = C1*t63 + C10*t65 + C4*t67 + C7*t69 - S1*t55 - S10*t57 - S4*t59 - S7*t61 + 0.0875*t80;
+        const double JC0ZZ = C1*(C1*JC1XX - t54) + C10*(C10*JC10XX - t56) + C4*(C4*JC4XX - t58) + C7*(C7*JC7XX - t60) - S1*(-JC1YY*S1 + t62) - S10*(-JC10YY*S10 + t64) - S4*(-JC4YY*S4 + t66) - S7*(-JC7YY*S7 + t68) + t41 - t52 - t53 + 0.3892*t79 + 0.08571302076627078;
+        const double MSC0X = MSC10Z + MSC1Z + MSC4Z + MSC7Z;
+        const double MSC0Y = AS10Y + AS1Y + AS4Y + AS7Y;
+        const double MSC0Z = AS10Z + AS1Z + AS4Z + AS7Z;
+        const double AN10X = 0.0875*AS1Y + JC1ZZ;
+        const double AN10Z = C1*JC1XZ - t46 - t48;
+        const double AF20Y = AS2Z*S1;
+        const double AF20Z = -AS2Z*C1;
+        const double AN20X = 0.0875*AF20Z - t40;
+        const double AN20Y = -0.1946*AF20Z + C1*JC2ZZ + t54;
+        const double AN20Z = 0.1946*AF20Y - 0.0875*AS2X + JC2ZZ*S1 - t62;
+        const double AN32Z = 0.16*AS3X + 0.0005426192213171668;
+        const double AF31X = AS3X*S2 + AS3Y*C2;
+        const double AF31Z = -AS3X*C2 + AS3Y*S2;
+        const double AN31X = C2*t33 - S2*t35;
+        const double AN31Z = C2*t35 + S2*t33;
+        const double AF30Y = -AF31X*S1;
+        const double AF30Z = AF31X*C1;
+        const double AN30X = 0.0875*AF30Z + AN31Z;
+        const double AN30Y = -0.1946*AF30Z - AN31X*S1 + AN32Z*C1;
+        const double AN30Z = 0.1946*AF30Y - 0.0875*AF31Z + AN31X*C1 + AN32Z*S1;
+        const double AN40X = -0.0875*AS4Y + JC4ZZ;
+        const double AN40Z = C4*JC4XZ - t47 - t49;
+        const double AF50Y = AS5Z*S4;
+        const double AF50Z = -AS5Z*C4;
+        const double AN50X = -0.0875*AF50Z - t30;
+        const double AN50Y = -0.1946*AF50Z + C4*JC5ZZ + t58;
+        const double AN50Z = 0.1946*AF50Y + 0.0875*AS5X + JC5ZZ*S4 - t66;
+        const double AN65Z = 0.16*AS6X + 0.0005426192213171668;
+        const double AF64X = AS6X*S5 + AS6Y*C5;
+        const double AF64Z = -AS6X*C5 + AS6Y*S5;
+        const double AN64X = -C5*t23 + S5*t25;
+        const double AN64Z = -C5*t25 - S5*t23;
+        const double AF60Y = -AF64X*S4;
+        const double AF60Z = AF64X*C4;
+        const double AN60X = -0.0875*AF60Z + AN64Z;
+        const double AN60Y = -0.1946*AF60Z - AN64X*S4 + AN65Z*C4;
+        const double AN60Z = 0.1946*AF60Y + 0.0875*AF64Z + AN64X*C4 + AN65Z*S4;
+        const double AN70X = 0.0875*AS7Y + JC7ZZ;
+        const double AF80Y = AS8Z*S7;
+        const double AF80Z = -AS8Z*C7;
+        const double AN80X = 0.0875*AF80Z - t20;
+        const double AN80Y = 0.1946*AF80Z + C7*JC8ZZ + t60;
+        const double AN80Z = -0.1946*AF80Y - 0.0875*AS8X + JC8ZZ*S7 - t68;
+        const double AN98Z = 0.16*AS9X + 0.0005426192213171668;
+        const double AF97X = AS9X*S8 + AS9Y*C8;
+        const double AF97Z = -AS9X*C8 + AS9Y*S8;
+        const double AN97X = C8*t13 - S8*t15;
+        const double AN97Z = C8*t15 + S8*t13;
+        const double AF90Y = -AF97X*S7;
+        const double AF90Z = AF97X*C7;
+        const double AN90X = 0.0875*AF90Z + AN97Z;
+        const double AN90Y = 0.1946*AF90Z - AN97X*S7 + AN98Z*C7;
+        const double AN90Z = -0.1946*AF90Y - 0.0875*AF97Z + AN97X*C7 + AN98Z*S7;
+        const double AN10_0X = -0.0875*AS10Y + JC10ZZ;
+        const double AF11_0Y = AS11Z*S10;
+        const double AF11_0Z = -AS11Z*C10;
+        const double AN11_0X = -0.0875*AF11_0Z - t10;
+        const double AN11_0Y = 0.1946*AF11_0Z + C10*JC11ZZ + t56;
+        const double AN11_0Z = -0.1946*AF11_0Y + 0.0875*AS11X + JC11ZZ*S10 - t64;
+        const double AN12_11Z = 0.16*AS12X + 0.0005426192213171668;
+        const double AF12_10X = AS12X*S11 + AS12Y*C11;
+        const double AF12_10Z = -AS12X*C11 + AS12Y*S11;
+        const double AN12_10X = -C11*t3 + S11*t5;
+        const double AN12_10Z = -C11*t5 - S11*t3;
+        const double AF12_0Y = -AF12_10X*S10;
+        const double AF12_0Z = AF12_10X*C10;
+        const double AN12_0X = -0.0875*AF12_0Z + AN12_10Z;
+        const double AN12_0Y = 0.1946*AF12_0Z - AN12_10X*S10 + AN12_11Z*C10;
+        const double AN12_0Z = -0.1946*AF12_0Y + 0.0875*AF12_10Z + AN12_10X*C10 + AN12_11Z*S10;
+        A_[0][l] = 2.50000279;
+        A_[1][l] = 0;
+        A_[2][l] = 0;
+        A_[3][l] = 0;
+        A_[4][l] = MSC0Z;
+        A_[5][l] = -MSC0Y;
+        A_[6][l] = 0;
+        A_[7][l] = AS2X;
+        A_[8][l] = AF31Z;
+        A_[9][l] = 0;
+        A_[10][l] = AS5X;
+        A_[11][l] = AF64Z;
+        A_[12][l] = 0;
+        A_[13][l] = AS8X;
+        A_[14][l] = AF97Z;
+        A_[15][l] = 0;
+        A_[16][l] = AS11X;
+        A_[17][l] = AF12_10Z;
+        A_[18][l] = 0;
+        A_[19][l] = 2.50000279;
+        A_[20][l] = 0;
+        A_[21][l] = -MSC0Z;
+        A_[22][l] = 0;
+        A_[23][l] = MSC0X;
+        A_[24][l] = -AS1Z;
+        A_[25][l] = AF20Y;
+        A_[26][l] = AF30Y;
+        A_[27][l] = -AS4Z;
+        A_[28][l] = AF50Y;
+        A_[29][l] = AF60Y;
+        A_[30][l] = -AS7Z;
+        A_[31][l] = AF80Y;
+        A_[32][l] = AF90Y;
+        A_[33][l] = -AS10Z;
+        A_[34][l] = AF11_0Y;
+        A_[35][l] = AF12_0Y;
+        A_[36][l] = 0;
+        A_[37][l] = 0;
+        A_[38][l] = 2.50000279;
+        A_[39][l] = MSC0Y;
+        A_[40][l] = -MSC0X;
+        A_[41][l] = 0;
+        A_[42][l] = AS1Y;
+        A_[43][l] = AF20Z;
+        A_[44][l] = AF30Z;
+        A_[45][l] = AS4Y;
+        A_[46][l] = AF50Z;
+        A_[47][l] = AF60Z;
+        A_[48][l] = AS7Y;
+        A_[49][l] = AF80Z;
+        A_[50][l] = AF90Z;
+        A_[51][l] = AS10Y;
+        A_[52][l] = AF11_0Z;
+        A_[53][l] = AF12_0Z;
+        A_[54][l] = 0;
+        A_[55][l] = -MSC0Z;
+        A_[56][l] = MSC0Y;
+        A_[57][l] = JC0XX;
+        A_[58][l] = JC0XY;
+        A_[59][l] = JC0XZ;
+        A_[60][l] = AN10X;
+        A_[61][l] = AN20X;
+        A_[62][l] = AN30X;
+        A_[63][l] = AN40X;
+        A_[64][l] = AN50X;
+        A_[65][l] = AN60X;
+        A_[66][l] = AN70X;
+        A_[67][l] = AN80X;
+        A_[68][l] = AN90X;
+        A_[69][l] = AN10_0X;
+        A_[70][l] = AN11_0X;
+        A_[71][l] = AN12_0X;
+        A_[72][l] = MSC0Z;
+        A_[73][l] = 0;
+        A_[74][l] = -MSC0X;
+        A_[75][l] = JC0XY;
+        A_[76][l] = JC0YY;
+        A_[77][l] = JC0YZ;
+        A_[78][l] = -t42;
+        A_[79][l] = AN20Y;
+        A_[80][l] = AN30Y;
+        A_[81][l] = -t43;
+        A_[82][l] = AN50Y;
+        A_[83][l] = AN60Y;
+        A_[84][l] = -t44;
+        A_[85][l] = AN80Y;
+        A_[86][l] = AN90Y;
+        A_[87][l] = -t45;
+        A_[88][l] = AN11_0Y;
+        A_[89][l] = AN12_0Y;
+        A_[90][l] = -MSC0Y;
+        A_[91][l] = MSC0X;
+        A_[92][l] = 0;
+        A_[93][l] = JC0XZ;
+        A_[94][l] = JC0YZ;
+        A_[95][l] = JC0ZZ;
+        A_[96][l] = AN10Z;
+        A_[97][l] = AN20Z;
+        A_[98][l] = AN30Z;
+        A_[99][l] = AN40Z;
+        A_[100][l] = AN50Z;
+        A_[101][l] = AN60Z;
+        A_[102][l] = t50;
+        A_[103][l] = AN80Z;
+        A_[104][l] = AN90Z;
+        A_[105][l] = t51;
+        A_[106][l] = AN11_0Z;
+        A_[107][l] = AN12_0Z;
+        A_[108][l] = 0;
+        A_[109][l] = -AS1Z;
+        A_[110][l] = AS1Y;
+        A_[111][l] = AN10X;
+        A_[112][l] = -t42;
+        A_[113][l] = AN10Z;
+        A_[114][l] = JC1ZZ;
+        A_[115][l] = -t40;
+        A_[116][l] = AN31Z;
+        A_[117][l] = 0;
+        A_[118][l] = 0;
+        A_[119][l] = 0;
+        A_[120][l] = 0;
+        A_[121][l] = 0;
+        A_[122][l] = 0;
+        A_[123][l] = 0;
+        A_[124][l] = 0;
+        A_[125][l] = 0;
+        A_[126][l] = AS2X;
+        A_[127][l] = AF20Y;
+        A_[128][l] = AF20Z;
+        A_[129][l] = AN20X;
+        A_[130][l] = AN20Y;
+        A_[131][l] = AN20Z;
+        A_[132][l] = -t40;
+        A_[133][l] = JC2ZZ;
+        A_[134][l] = AN32Z;
+        A_[135][l] = 0;
+        A_[136][l] = 0;
+        A_[137][l] = 0;
+        A_[138][l] = 0;
+        A_[139][l] = 0;
+        A_[140][l] = 0;
+        A_[141][l] = 0;
+        A_[142][l] = 0;
+        A_[143][l] = 0;
+        A_[144][l] = AF31Z;
+        A_[145][l] = AF30Y;
+        A_[146][l] = AF30Z;
+        A_[147][l] = AN30X;
+        A_[148][l] = AN30Y;
+        A_[149][l] = AN30Z;
+        A_[150][l] = AN31Z;
+        A_[151][l] = AN32Z;
+        A_[152][l] = 0.0005426192213171668;
+        A_[153][l] = 0;
+        A_[154][l] = 0;
+        A_[155][l] = 0;
+        A_[156][l] = 0;
+        A_[157][l] = 0;
+        A_[158][l] = 0;
+        A_[159][l] = 0;
+        A_[160][l] = 0;
+        A_[161][l] = 0;
+        A_[162][l] = 0;
+        A_[163][l] = -AS4Z;
+        A_[164][l] = AS4Y;
+        A_[165][l] = AN40X;
+        A_[166][l] = -t43;
+        A_[167][l] = AN40Z;
+        A_[168][l] = 0;
+        A_[169][l] = 0;
+        A_[170][l] = 0;
+        A_[171][l] = JC4ZZ;
+        A_[172][l] = -t30;
+        A_[173][l] = AN64Z;
+        A_[174][l] = 0;
+        A_[175][l] = 0;
+        A_[176][l] = 0;
+        A_[177][l] = 0;
+        A_[178][l] = 0;
+        A_[179][l] = 0;
+        A_[180][l] = AS5X;
+        A_[181][l] = AF50Y;
+        A_[182][l] = AF50Z;
+        A_[183][l] = AN50X;
+        A_[184][l] = AN50Y;
+        A_[185][l] = AN50Z;
+        A_[186][l] = 0;
+        A_[187][l] = 0;
+        A_[188][l] = 0;
+        A_[189][l] = -t30;
+        A_[190][l] = JC5ZZ;
+        A_[191][l] = AN65Z;
+        A_[192][l] = 0;
+        A_[193][l] = 0;
+        A_[194][l] = 0;
+        A_[195][l] = 0;
+        A_[196][l] = 0;
+        A_[197][l] = 0;
+        A_[198][l] = AF64Z;
+        A_[199][l] = AF60Y;
+        A_[200][l] = AF60Z;
+        A_[201][l] = AN60X;
+        A_[202][l] = AN60Y;
+        A_[203][l] = AN60Z;
+        A_[204][l] = 0;
+        A_[205][l] = 0;
+        A_[206][l] = 0;
+        A_[207][l] = AN64Z;
+        A_[208][l] = AN65Z;
+        A_[209][l] = 0.0005426192213171668;
+        A_[210][l] = 0;
+        A_[211][l] = 0;
+        A_[212][l] = 0;
+        A_[213][l] = 0;
+        A_[214][l] = 0;
+        A_[215][l] = 0;
+        A_[216][l] = 0;
+        A_[217][l] = -AS7Z;
+        A_[218][l] = AS7Y;
+        A_[219][l] = AN70X;
+        A_[220][l] = -t44;
+        A_[221][l] = t50;
+        A_[222][l] = 0;
+        A_[223][l] = 0;
+        A_[224][l] = 0;
+        A_[225][l] = 0;
+        A_[226][l] = 0;
+        A_[227][l] = 0;
+        A_[228][l] = JC7ZZ;
+        A_[229][l] = -t20;
+        A_[230][l] = AN97Z;
+        A_[231][l] = 0;
+        A_[232][l] = 0;
+        A_[233][l] = 0;
+        A_[234][l] = AS8X;
+        A_[235][l] = AF80Y;
+        A_[236][l] = AF80Z;
+        A_[237][l] = AN80X;
+        A_[238][l] = AN80Y;
+        A_[239][l] = AN80Z;
+        A_[240][l] = 0;
+        A_[241][l] = 0;
+        A_[242][l] = 0;
+        A_[243][l] = 0;
+        A_[244][l] = 0;
+        A_[245][l] = 0;
+        A_[246][l] = -t20;
+        A_[247][l] = JC8ZZ;
+        A_[248][l] = AN98Z;
+        A_[249][l] = 0;
+        A_[250][l] = 0;
+        A_[251][l] = 0;
+        A_[252][l] = AF97Z;
+        A_[253][l] = AF90Y;
+        A_[254][l] = AF90Z;
+        A_[255][l] = AN90X;
+        A_[256][l] = AN90Y;
+        A_[257][l] = AN90Z;
+        A_[258][l] = 0;
+        A_[259][l] = 0;
+        A_[260][l] = 0;
+        A_[261][l] = 0;
+        A_[262][l] = 0;
+        A_[263][l] = 0;
+        A_[264][l] = AN97Z;
+        A_[265][l] = AN98Z;
+        A_[266][l] = 0.0005426192213171668;
+        A_[267][l] = 0;
+        A_[268][l] = 0;
+        A_[269][l] = 0;
+        A_[270][l] = 0;
+        A_[271][l] = -AS10Z;
+        A_[272][l] = AS10Y;
+        A_[273][l] = AN10_0X;
+        A_[274][l] = -t45;
+        A_[275][l] = t51;
+        A_[276][l] = 0;
+        A_[277][l] = 0;
+        A_[278][l] = 0;
+        A_[279][l] = 0;
+        A_[280][l] = 0;
+        A_[281][l] = 0;
+        A_[282][l] = 0;
+        A_[283][l] = 0;
+        A_[284][l] = 0;
+        A_[285][l] = JC10ZZ;
+        A_[286][l] = -t10;
+        A_[287][l] = AN12_10Z;
+        A_[288][l] = AS11X;
+        A_[289][l] = AF11_0Y;
+        A_[290][l] = AF11_0Z;
+        A_[291][l] = AN11_0X;
+        A_[292][l] = AN11_0Y;
+        A_[293][l] = AN11_0Z;
+        A_[294][l] = 0;
+        A_[295][l] = 0;
+        A_[296][l] = 0;
+        A_[297][l] = 0;
+        A_[298][l] = 0;
+        A_[299][l] = 0;
+        A_[300][l] = 0;
+        A_[301][l] = 0;
+        A_[302][l] = 0;
+        A_[303][l] = -t10;
+        A_[304][l] = JC11ZZ;
+        A_[305][l] = AN12_11Z;
+        A_[306][l] = AF12_10Z;
+        A_[307][l] = AF12_0Y;
+        A_[308][l] = AF12_0Z;
+        A_[309][l] = AN12_0X;
+        A_[310][l] = AN12_0Y;
+        A_[311][l] = AN12_0Z;
+        A_[312][l] = 0;
+        A_[313][l] = 0;
+        A_[314][l] = 0;
+        A_[315][l] = 0;
+        A_[316][l] = 0;
+        A_[317][l] = 0;
+        A_[318][l] = 0;
+        A_[319][l] = 0;
+        A_[320][l] = 0;
+        A_[321][l] = AN12_10Z;
+        A_[322][l] = AN12_11Z;
+        A_[323][l] = 0.0005426192213171668;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 324; ++j)
+            A[324 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_inertia_floating on count states, one after the other (row k of q and of the outputs at k times their size). */
 void solo12_inertia_floating_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_inertia_floating_lanes(q + (long)k * 12, A + (long)k * 324))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_inertia_floating(q + (long)i * 12, A + (long)i * 324);
+#endif
+    for (; k < count; ++k)
         solo12_inertia_floating(q + (long)k * 12, A + (long)k * 324);
 }
 
@@ -8362,11 +16190,1198 @@ int solo12_ddm_floating(const double q[12], const double qd[12], const double V0
     return 0;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_ddm_floating on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_ddm_floating_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT V0, const double *SOLO12_RESTRICT R0, const double *SOLO12_RESTRICT tau, const double *SOLO12_RESTRICT F0, double *SOLO12_RESTRICT dV0, double *SOLO12_RESTRICT qdd)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double V0_[6][SOLO12_LANES];
+    double R0_[9][SOLO12_LANES];
+    double tau_[12][SOLO12_LANES];
+    double F0_[6][SOLO12_LANES];
+    double dV0_[6][SOLO12_LANES];
+    double qdd_[12][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V0_[j][l] = V0[6 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 9; ++j)
+            R0_[j][l] = R0[9 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            tau_[j][l] = tau[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            F0_[j][l] = F0[6 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double GV01 = -9.81*R0_[6][l];
+        const double GV02 = -9.81*R0_[7][l];
+        const double GV03 = -9.81*R0_[8][l];
+        const double TRA0_ = q_[0][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C1 = TR0_.c;
+        const double S1 = TR0_.s;
+        const double W13 = V0_[3][l] + qd_[0][l];
+        const double DV011 = V0_[3][l]*V0_[3][l];
+        const double DV012 = V0_[3][l]*V0_[4][l];
+        const double DV013 = V0_[3][l]*V0_[5][l];
+        const double DV022 = V0_[4][l]*V0_[4][l];
+        const double DV023 = V0_[4][l]*V0_[5][l];
+        const double DV033 = V0_[5][l]*V0_[5][l];
+        const double TRA1_ = q_[1][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C3 = TR2_.c;
+        const double S3 = TR2_.s;
+        const double TRA3_ = q_[3][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C4 = TR3_.c;
+        const double S4 = TR3_.s;
+        const double W43 = V0_[3][l] + qd_[3][l];
+        const double TRA4_ = q_[4][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C6 = TR5_.c;
+        const double S6 = TR5_.s;
+        const double TRA6_ = q_[6][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C7 = TR6_.c;
+        const double S7 = TR6_.s;
+        const double W73 = V0_[3][l] + qd_[6][l];
+        const double TRA7_ = q_[7][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S8 = TR7_.s;
+        const double C8 = TR7_.c;
+        const double TRA8_ = q_[8][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C9 = TR8_.c;
+        const double S9 = TR8_.s;
+        const double TRA9_ = q_[9][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C10 = TR9_.c;
+        const double S10 = TR9_.s;
+        const double W10_3 = V0_[3][l] + qd_[9][l];
+        const double TRA10_ = q_[10][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double S11 = TR10_.s;
+        const double C11 = TR10_.c;
+        const double TRA11_ = q_[11][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C12 = TR11_.c;
+        const double S12 = TR11_.s;
+        const double DL1 = 2.50000279;
+        bad_ |= !(fabs(DL1) > SOLO12_SINGULAR_EPS);
+        const double DL2 = 2.50000279;
+        bad_ |= !(fabs(DL2) > SOLO12_SINGULAR_EPS);
+        const double DL3 = 2.50000279;
+        bad_ |= !(fabs(DL3) > SOLO12_SINGULAR_EPS);
+        const double WI11 = C1*V0_[5][l] - S1*V0_[4][l];
+        const double WI12 = -C1*V0_[4][l] - S1*V0_[5][l];
+        const double WP11 = WI12*qd_[0][l];
+        const double WP12 = -WI11*qd_[0][l];
+        const double U011 = -DV022 - DV033;
+        const double U022 = -DV011 - DV033;
+        const double t1 = 0.1946*DV013;
+        const double t2 = 0.0875*DV023;
+        const double t3 = t1 + t2;
+        const double t4 = -GV03 + t3;
+        const double t5 = 0.1946*DV012;
+        const double t6 = 0.0875*U022;
+        const double t7 = t5 + t6;
+        const double t8 = -GV02 + t7;
+        const double VP11 = C1*t4 - S1*t8;
+        const double VP12 = -C1*t8 - S1*t4;
+        const double t9 = 0.1946*U011;
+        const double t10 = 0.0875*DV012;
+        const double t11 = t10 + t9;
+        const double VP13 = -GV01 + t11;
+        const double WI21 = -C2*WI11 - S2*W13;
+        const double WI22 = -C2*W13 + S2*WI11;
+        const double W23 = -WI12 + qd_[1][l];
+        const double WP21 = -C2*WP11 + WI22*qd_[1][l];
+        const double WP22 = S2*WP11 - WI21*qd_[1][l];
+        const double VP21 = -C2*VP11 - S2*VP13;
+        const double VP22 = -C2*VP13 + S2*VP11;
+        const double WI31 = -C3*WI22 + S3*WI21;
+        const double WI32 = C3*WI21 + S3*WI22;
+        const double W33 = W23 + qd_[2][l];
+        const double WP31 = -C3*WP22 + S3*WP21 + WI32*qd_[2][l];
+        const double WP32 = C3*WP21 + S3*WP22 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV213 = W23*WI21;
+        const double DV222 = WI22*WI22;
+        const double DV223 = W23*WI22;
+        const double DV233 = W23*W23;
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 + WP12;
+        const double U213 = DV213 + WP22;
+        const double U221 = DV212 - WP12;
+        const double U222 = -DV211 - DV233;
+        const double U223 = DV223 - WP21;
+        const double U231 = DV213 - WP22;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double t12 = 0.16*U221 + 0.05945*U223 + VP22;
+        const double t13 = 0.16*U211 + 0.05945*U213 + VP21;
+        const double VP31 = -C3*t12 + S3*t13;
+        const double VP32 = C3*t13 + S3*t12;
+        const double VP33 = 0.16*U231 + 0.05945*U233 - VP12;
+        const double WI41 = C4*V0_[5][l] - S4*V0_[4][l];
+        const double WI42 = -C4*V0_[4][l] - S4*V0_[5][l];
+        const double WP41 = WI42*qd_[3][l];
+        const double WP42 = -WI41*qd_[3][l];
+        const double t14 = -GV03 + t1 - t2;
+        const double t15 = -GV02 + t5 - t6;
+        const double VP41 = C4*t14 - S4*t15;
+        const double VP42 = -C4*t15 - S4*t14;
+        const double VP43 = -GV01 - t10 + t9;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 + WI52*qd_[4][l];
+        const double WP52 = S5*WP41 - WI51*qd_[4][l];
+        const double VP51 = -C5*VP41 - S5*VP43;
+        const double VP52 = -C5*VP43 + S5*VP41;
+        const double WI61 = -C6*WI52 + S6*WI51;
+        const double WI62 = C6*WI51 + S6*WI52;
+        const double W63 = W53 + qd_[5][l];
+        const double WP61 = -C6*WP52 + S6*WP51 + WI62*qd_[5][l];
+        const double WP62 = C6*WP51 + S6*WP52 - WI61*qd_[5][l];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 + WP42;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 - WP42;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double t16 = 0.16*U521 - 0.05945*U523 + VP52;
+        const double t17 = 0.16*U511 - 0.05945*U513 + VP51;
+        const double VP61 = -C6*t16 + S6*t17;
+        const double VP62 = C6*t17 + S6*t16;
+        const double VP63 = 0.16*U531 - 0.05945*U533 - VP42;
+        const double WI71 = C7*V0_[5][l] - S7*V0_[4][l];
+        const double WI72 = -C7*V0_[4][l] - S7*V0_[5][l];
+        const double WP71 = WI72*qd_[6][l];
+        const double WP72 = -WI71*qd_[6][l];
+        const double t18 = -GV03 - t1 + t2;
+        const double t19 = -GV02 - t5 + t6;
+        const double VP71 = C7*t18 - S7*t19;
+        const double VP72 = -C7*t19 - S7*t18;
+        const double VP73 = -GV01 + t10 - t9;
+        const double WI81 = -C8*WI71 - S8*W73;
+        const double WI82 = -C8*W73 + S8*WI71;
+        const double W83 = -WI72 + qd_[7][l];
+        const double WP81 = -C8*WP71 + WI82*qd_[7][l];
+        const double WP82 = S8*WP71 - WI81*qd_[7][l];
+        const double VP81 = -C8*VP71 - S8*VP73;
+        const double VP82 = -C8*VP73 + S8*VP71;
+        const double WI91 = -C9*WI82 + S9*WI81;
+        const double WI92 = C9*WI81 + S9*WI82;
+        const double W93 = W83 + qd_[8][l];
+        const double WP91 = -C9*WP82 + S9*WP81 + WI92*qd_[8][l];
+        const double WP92 = C9*WP81 + S9*WP82 - WI91*qd_[8][l];
+        const double DV811 = WI81*WI81;
+        const double DV812 = WI81*WI82;
+        const double DV813 = W83*WI81;
+        const double DV822 = WI82*WI82;
+        const double DV823 = W83*WI82;
+        const double DV833 = W83*W83;
+        const double U811 = -DV822 - DV833;
+        const double U812 = DV812 + WP72;
+        const double U813 = DV813 + WP82;
+        const double U821 = DV812 - WP72;
+        const double U822 = -DV811 - DV833;
+        const double U823 = DV823 - WP81;
+        const double U831 = DV813 - WP82;
+        const double U832 = DV823 + WP81;
+        const double U833 = -DV811 - DV822;
+        const double t20 = 0.16*U821 + 0.05945*U823 + VP82;
+        const double t21 = 0.16*U811 + 0.05945*U813 + VP81;
+        const double VP91 = -C9*t20 + S9*t21;
+        const double VP92 = C9*t21 + S9*t20;
+        const double VP93 = 0.16*U831 + 0.05945*U833 - VP72;
+        const double WI10_1 = C10*V0_[5][l] - S10*V0_[4][l];
+        const double WI10_2 = -C10*V0_[4][l] - S10*V0_[5][l];
+        const double WP10_1 = WI10_2*qd_[9][l];
+        const double WP10_2 = -WI10_1*qd_[9][l];
+        const double t22 = -GV03 - t3;
+        const double t23 = -GV02 - t7;
+        const double VP10_1 = C10*t22 - S10*t23;
+        const double VP10_2 = -C10*t23 - S10*t22;
+        const double VP10_3 = -GV01 - t11;
+        const double WI11_1 = -C11*WI10_1 - S11*W10_3;
+        const double WI11_2 = -C11*W10_3 + S11*WI10_1;
+        const double W11_3 = -WI10_2 + qd_[10][l];
+        const double WP11_1 = -C11*WP10_1 + WI11_2*qd_[10][l];
+        const double WP11_2 = S11*WP10_1 - WI11_1*qd_[10][l];
+        const double VP11_1 = -C11*VP10_1 - S11*VP10_3;
+        const double VP11_2 = -C11*VP10_3 + S11*VP10_1;
+        const double WI12_1 = -C12*WI11_2 + S12*WI11_1;
+        const double WI12_2 = C12*WI11_1 + S12*WI11_2;
+        const double W12_3 = W11_3 + qd_[11][l];
+        const double WP12_1 = -C12*WP11_2 + S12*WP11_1 + WI12_2*qd_[11][l];
+        const double WP12_2 = C12*WP11_1 + S12*WP11_2 - WI12_1*qd_[11][l];
+        const double DV11_1_1 = WI11_1*WI11_1;
+        const double DV11_1_2 = WI11_1*WI11_2;
+        const double DV11_1_3 = W11_3*WI11_1;
+        const double DV11_2_2 = WI11_2*WI11_2;
+        const double DV11_2_3 = W11_3*WI11_2;
+        const double DV11_3_3 = W11_3*W11_3;
+        const double U11_1_1 = -DV11_2_2 - DV11_3_3;
+        const double U11_1_2 = DV11_1_2 + WP10_2;
+        const double U11_1_3 = DV11_1_3 + WP11_2;
+        const double U11_2_1 = DV11_1_2 - WP10_2;
+        const double U11_2_2 = -DV11_1_1 - DV11_3_3;
+        const double U11_2_3 = DV11_2_3 - WP11_1;
+        const double U11_3_1 = DV11_1_3 - WP11_2;
+        const double U11_3_2 = DV11_2_3 + WP11_1;
+        const double U11_3_3 = -DV11_1_1 - DV11_2_2;
+        const double t24 = 0.16*U11_2_1 - 0.05945*U11_2_3 + VP11_2;
+        const double t25 = 0.16*U11_1_1 - 0.05945*U11_1_3 + VP11_1;
+        const double VP12_1 = -C12*t24 + S12*t25;
+        const double VP12_2 = C12*t25 + S12*t24;
+        const double VP12_3 = 0.16*U11_3_1 - 0.05945*U11_3_3 - VP10_2;
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U312 = DV312 + WP12;
+        const double U313 = DV313 + WP32;
+        const double U322 = -DV311 - DV333;
+        const double U323 = DV323 - WP31;
+        const double U332 = DV323 + WP31;
+        const double U333 = -DV311 - DV322;
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U612 = DV612 + WP42;
+        const double U613 = DV613 + WP62;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U632 = DV623 + WP61;
+        const double U633 = -DV611 - DV622;
+        const double DV911 = WI91*WI91;
+        const double DV912 = WI91*WI92;
+        const double DV913 = W93*WI91;
+        const double DV922 = WI92*WI92;
+        const double DV923 = W93*WI92;
+        const double DV933 = W93*W93;
+        const double U912 = DV912 + WP72;
+        const double U913 = DV913 + WP92;
+        const double U922 = -DV911 - DV933;
+        const double U923 = DV923 - WP91;
+        const double U932 = DV923 + WP91;
+        const double U933 = -DV911 - DV922;
+        const double DV12_1_1 = WI12_1*WI12_1;
+        const double DV12_1_2 = WI12_1*WI12_2;
+        const double DV12_1_3 = W12_3*WI12_1;
+        const double DV12_2_2 = WI12_2*WI12_2;
+        const double DV12_2_3 = W12_3*WI12_2;
+        const double DV12_3_3 = W12_3*W12_3;
+        const double U12_1_2 = DV12_1_2 + WP10_2;
+        const double U12_1_3 = DV12_1_3 + WP12_2;
+        const double U12_2_2 = -DV12_1_1 - DV12_3_3;
+        const double U12_2_3 = DV12_2_3 - WP12_1;
+        const double U12_3_2 = DV12_2_3 + WP12_1;
+        const double U12_3_3 = -DV12_1_1 - DV12_2_2;
+        const double DV111 = WI11*WI11;
+        const double DV112 = WI11*WI12;
+        const double DV113 = W13*WI11;
+        const double DV122 = WI12*WI12;
+        const double DV123 = W13*WI12;
+        const double DV133 = W13*W13;
+        const double U113 = DV113 + WP12;
+        const double U122 = -DV111 - DV133;
+        const double U123 = DV123 - WP11;
+        const double U132 = DV123 + WP11;
+        const double U133 = -DV111 - DV122;
+        const double F11 = -0.0014853845*DV112 - 0.01169101578415*U113 + 0.14853845*VP11;
+        const double t26 = -0.14853845*VP12;
+        const double F12 = -0.0014853845*U122 - 0.01169101578415*U123 - t26;
+        const double F13 = -0.0014853845*U132 - 0.01169101578415*U133 + 0.14853845*VP13;
+        const double DU11 = DV122 - DV133;
+        const double No11 = -0.00016362015784149997*DU11 - 0.0012870009343230939*DV123 + 0.01169101578415*VP12 - 0.0014853845*VP13 + 0.001346088624323094*WP11;
+        const double No12 = 0.00016362015784149997*DV112 + 0.0013009947793230939*DV113 - 0.01169101578415*VP11 + 0.001332094779323094*WP12;
+        const double No13 = -1.3993844999999998e-05*DV112 - 0.00016362015784149997*U113 + 0.0014853845*VP11;
+        const double F21 = 0.01169101578415*U211 - 2.0453744564999998e-06*U212 + 0.004955024340478499*U213 + 0.14853845*VP21;
+        const double F22 = 0.01169101578415*U221 - 2.0453744564999998e-06*U222 + 0.004955024340478499*U223 + 0.14853845*VP22;
+        const double F23 = 0.01169101578415*U231 - 2.0453744564999998e-06*U232 + 0.004955024340478499*U233 + t26;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = 6.823068516838894e-08*DU21 - 0.00016443229994777576*DV223 - 0.0004367051007660412*U221 - 1.609852873477455e-07*U231 + 2.0453744564999998e-06*VP12 - 0.004955024340478499*VP22 + 0.00019553235627738856*WP21;
+        const double No22 = -0.0004367051007660412*DU22 - 0.001136562451210512*DV213 - 6.823068516838894e-08*U212 + 1.609852873477455e-07*U232 + 0.01169101578415*VP12 + 0.004955024340478499*VP21 + 0.0014965271074356761*WP22;
+        const double No23 = 1.609852873477455e-07*DU23 + 0.0013009947511582877*DV212 + 6.823068516838894e-08*U213 + 0.0004367051007660412*U223 + 2.0453744564999998e-06*VP21 + 0.01169101578415*VP22 - 0.0013320948074879004*WP12;
+        const double F31 = 0.0038482516772413004*U312 - 3.7932932356002125e-06*U313 + 0.03763607*VP31;
+        const double F32 = 0.0038482516772413004*U322 - 3.7932932356002125e-06*U323 + 0.03763607*VP32;
+        const double F33 = 0.0038482516772413004*U332 - 3.7932932356002125e-06*U333 + 0.03763607*VP33;
+        const double DU31 = DV322 - DV333;
+        const double No31 = -2.7113266243451564e-06*DU31 + 0.0005399287526178546*DV323 + 3.7932932356002125e-06*VP32 + 0.0038482516772413004*VP33 + 0.000542299690016479*WP31;
+        const double No32 = -3.1953130068783364e-07*DV313 + 2.7113266243451564e-06*U312 - 3.7932932356002125e-06*VP31 + 2.6904686993121947e-06*WP32;
+        const double No33 = -0.0005396092213171668*DV312 - 2.7113266243451564e-06*U313 - 0.0038482516772413004*VP31 - 0.0005426192213171668*WP12;
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U413 = DV413 + WP42;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U432 = DV423 + WP41;
+        const double U433 = -DV411 - DV422;
+        const double F41 = 0.0014853845*DV412 - 0.01169101578415*U413 + 0.14853845*VP41;
+        const double t28 = 0.14853845*VP42;
+        const double F42 = 0.0014853845*U422 - 0.01169101578415*U423 + t28;
+        const double F43 = 0.0014853845*U432 - 0.01169101578415*U433 + 0.14853845*VP43;
+        const double DU41 = DV422 - DV433;
+        const double No41 = 0.00016362015784149997*DU41 - 0.0012870009343230939*DV423 + 0.01169101578415*VP42 + 0.0014853845*VP43 + 0.001346088624323094*WP41;
+        const double No42 = -0.00016362015784149997*DV412 + 0.0013009947793230939*DV413 - 0.01169101578415*VP41 + 0.001332094779323094*WP42;
+        const double No43 = -1.3993844999999998e-05*DV412 + 0.00016362015784149997*U413 - 0.0014853845*VP41;
+        const double F51 = 0.01169101578415*U511 + 2.0453744564999998e-06*U512 - 0.004955024340478499*U513 + 0.14853845*VP51;
+        const double F52 = 0.01169101578415*U521 + 2.0453744564999998e-06*U522 - 0.004955024340478499*U523 + 0.14853845*VP52;
+        const double F53 = 0.01169101578415*U531 + 2.0453744564999998e-06*U532 - 0.004955024340478499*U533 - t28;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = 6.823068516838894e-08*DU51 - 0.00016443229994777576*DV523 + 0.0004367051007660412*U521 + 1.609852873477455e-07*U531 - 2.0453744564999998e-06*VP42 + 0.004955024340478499*VP52 + 0.00019553235627738856*WP51;
+        const double No52 = 0.0004367051007660412*DU52 - 0.001136562451210512*DV513 - 6.823068516838894e-08*U512 - 1.609852873477455e-07*U532 + 0.01169101578415*VP42 - 0.004955024340478499*VP51 + 0.0014965271074356761*WP52;
+        const double No53 = -1.609852873477455e-07*DU53 + 0.0013009947511582877*DV512 + 6.823068516838894e-08*U513 - 0.0004367051007660412*U523 - 2.0453744564999998e-06*VP51 + 0.01169101578415*VP52 - 0.0013320948074879004*WP42;
+        const double F61 = 0.0038482516772413004*U612 + 3.7932932356002125e-06*U613 + 0.03763607*VP61;
+        const double F62 = 0.0038482516772413004*U622 + 3.7932932356002125e-06*U623 + 0.03763607*VP62;
+        const double F63 = 0.0038482516772413004*U632 + 3.7932932356002125e-06*U633 + 0.03763607*VP63;
+        const double DU61 = DV622 - DV633;
+        const double No61 = 2.7113266243451564e-06*DU61 + 0.0005399287526178546*DV623 - 3.7932932356002125e-06*VP62 + 0.0038482516772413004*VP63 + 0.000542299690016479*WP61;
+        const double No62 = -3.1953130068783364e-07*DV613 - 2.7113266243451564e-06*U612 + 3.7932932356002125e-06*VP61 + 2.6904686993121947e-06*WP62;
+        const double No63 = -0.0005396092213171668*DV612 + 2.7113266243451564e-06*U613 - 0.0038482516772413004*VP61 - 0.0005426192213171668*WP42;
+        const double DV711 = WI71*WI71;
+        const double DV712 = WI71*WI72;
+        const double DV713 = W73*WI71;
+        const double DV722 = WI72*WI72;
+        const double DV723 = W73*WI72;
+        const double DV733 = W73*W73;
+        const double U713 = DV713 + WP72;
+        const double U722 = -DV711 - DV733;
+        const double U723 = DV723 - WP71;
+        const double U732 = DV723 + WP71;
+        const double U733 = -DV711 - DV722;
+        const double F71 = -0.0014853845*DV712 + 0.01169101578415*U713 + 0.14853845*VP71;
+        const double t30 = 0.14853845*VP72;
+        const double F72 = -0.0014853845*U722 + 0.01169101578415*U723 + t30;
+        const double F73 = -0.0014853845*U732 + 0.01169101578415*U733 + 0.14853845*VP73;
+        const double DU71 = DV722 - DV733;
+        const double t31 = 0.01169101578415*VP72;
+        const double No71 = 7.020015784149999e-05*DU71 - 0.0012870009343230939*DV723 - 0.0014853845*VP73 + 0.001346088624323094*WP71 - t31;
+        const double No72 = -7.020015784149999e-05*DV712 + 0.0013009947793230939*DV713 + 0.01169101578415*VP71 + 0.001332094779323094*WP72;
+        const double No73 = -1.3993844999999998e-05*DV712 + 7.020015784149999e-05*U713 + 0.0014853845*VP71;
+        const double F81 = 0.01169101578415*U811 - 2.0453744564999998e-06*U812 + 0.004955024340478499*U813 + 0.14853845*VP81;
+        const double F82 = 0.01169101578415*U821 - 2.0453744564999998e-06*U822 + 0.004955024340478499*U823 + 0.14853845*VP82;
+        const double F83 = 0.01169101578415*U831 - 2.0453744564999998e-06*U832 + 0.004955024340478499*U833 - t30;
+        const double DU81 = DV822 - DV833;
+        const double DU82 = -DV811 + DV833;
+        const double DU83 = DV811 - DV822;
+        const double No81 = 6.823068516838894e-08*DU81 - 0.00016443229994777576*DV823 - 0.0004367051007660412*U821 - 1.609852873477455e-07*U831 + 2.0453744564999998e-06*VP72 - 0.004955024340478499*VP82 + 0.00019553235627738856*WP81;
+        const double No82 = -0.0004367051007660412*DU82 - 0.001136562451210512*DV813 - 6.823068516838894e-08*U812 + 1.609852873477455e-07*U832 + 0.004955024340478499*VP81 + 0.0014965271074356761*WP82 + t31;
+        const double No83 = 1.609852873477455e-07*DU83 + 0.0013009947511582877*DV812 + 6.823068516838894e-08*U813 + 0.0004367051007660412*U823 + 2.0453744564999998e-06*VP81 + 0.01169101578415*VP82 - 0.0013320948074879004*WP72;
+        const double F91 = 0.0038482516772413004*U912 - 3.7932932356002125e-06*U913 + 0.03763607*VP91;
+        const double F92 = 0.0038482516772413004*U922 - 3.7932932356002125e-06*U923 + 0.03763607*VP92;
+        const double F93 = 0.0038482516772413004*U932 - 3.7932932356002125e-06*U933 + 0.03763607*VP93;
+        const double DU91 = DV922 - DV933;
+        const double No91 = -2.7113266243451564e-06*DU91 + 0.0005399287526178546*DV923 + 3.7932932356002125e-06*VP92 + 0.0038482516772413004*VP93 + 0.000542299690016479*WP91;
+        const double No92 = -3.1953130068783364e-07*DV913 + 2.7113266243451564e-06*U912 - 3.7932932356002125e-06*VP91 + 2.6904686993121947e-06*WP92;
+        const double No93 = -0.0005396092213171668*DV912 - 2.7113266243451564e-06*U913 - 0.0038482516772413004*VP91 - 0.0005426192213171668*WP72;
+        const double DV10_1_1 = WI10_1*WI10_1;
+        const double DV10_1_2 = WI10_1*WI10_2;
+        const double DV10_1_3 = W10_3*WI10_1;
+        const double DV10_2_2 = WI10_2*WI10_2;
+        const double DV10_2_3 = W10_3*WI10_2;
+        const double DV10_3_3 = W10_3*W10_3;
+        const double U10_1_3 = DV10_1_3 + WP10_2;
+        const double U10_2_2 = -DV10_1_1 - DV10_3_3;
+        const double U10_2_3 = DV10_2_3 - WP10_1;
+        const double U10_3_2 = DV10_2_3 + WP10_1;
+        const double U10_3_3 = -DV10_1_1 - DV10_2_2;
+        const double F10_1 = 0.0014853845*DV10_1_2 + 0.01169101578415*U10_1_3 + 0.14853845*VP10_1;
+        const double t33 = 0.14853845*VP10_2;
+        const double F10_2 = 0.0014853845*U10_2_2 + 0.01169101578415*U10_2_3 + t33;
+        const double F10_3 = 0.0014853845*U10_3_2 + 0.01169101578415*U10_3_3 + 0.14853845*VP10_3;
+        const double DU10_1 = DV10_2_2 - DV10_3_3;
+        const double t34 = 0.01169101578415*VP10_2;
+        const double No10_1 = -7.020015784149999e-05*DU10_1 - 0.0012870009343230939*DV10_2_3 + 0.0014853845*VP10_3 + 0.001346088624323094*WP10_1 - t34;
+        const double No10_2 = 7.020015784149999e-05*DV10_1_2 + 0.0013009947793230939*DV10_1_3 + 0.01169101578415*VP10_1 + 0.001332094779323094*WP10_2;
+        const double No10_3 = -1.3993844999999998e-05*DV10_1_2 - 7.020015784149999e-05*U10_1_3 - 0.0014853845*VP10_1;
+        const double F11_1 = 0.01169101578415*U11_1_1 + 2.0453744564999998e-06*U11_1_2 - 0.004955024340478499*U11_1_3 + 0.14853845*VP11_1;
+        const double F11_2 = 0.01169101578415*U11_2_1 + 2.0453744564999998e-06*U11_2_2 - 0.004955024340478499*U11_2_3 + 0.14853845*VP11_2;
+        const double F11_3 = 0.01169101578415*U11_3_1 + 2.0453744564999998e-06*U11_3_2 - 0.004955024340478499*U11_3_3 - t33;
+        const double DU11_1 = DV11_2_2 - DV11_3_3;
+        const double DU11_2 = -DV11_1_1 + DV11_3_3;
+        const double DU11_3 = DV11_1_1 - DV11_2_2;
+        const double No11_1 = 6.823068516838894e-08*DU11_1 - 0.00016443229994777576*DV11_2_3 + 0.0004367051007660412*U11_2_1 + 1.609852873477455e-07*U11_3_1 - 2.0453744564999998e-06*VP10_2 + 0.004955024340478499*VP11_2 + 0.00019553235627738856*WP11_1;
+        const double No11_2 = 0.0004367051007660412*DU11_2 - 0.001136562451210512*DV11_1_3 - 6.823068516838894e-08*U11_1_2 - 1.609852873477455e-07*U11_3_2 - 0.004955024340478499*VP11_1 + 0.0014965271074356761*WP11_2 + t34;
+        const double No11_3 = -1.609852873477455e-07*DU11_3 + 0.0013009947511582877*DV11_1_2 + 6.823068516838894e-08*U11_1_3 - 0.0004367051007660412*U11_2_3 - 2.0453744564999998e-06*VP11_1 + 0.01169101578415*VP11_2 - 0.0013320948074879004*WP10_2;
+        const double F12_1 = 0.0038482516772413004*U12_1_2 + 3.7932932356002125e-06*U12_1_3 + 0.03763607*VP12_1;
+        const double F12_2 = 0.0038482516772413004*U12_2_2 + 3.7932932356002125e-06*U12_2_3 + 0.03763607*VP12_2;
+        const double F12_3 = 0.0038482516772413004*U12_3_2 + 3.7932932356002125e-06*U12_3_3 + 0.03763607*VP12_3;
+        const double DU12_1 = DV12_2_2 - DV12_3_3;
+        const double No12_1 = 2.7113266243451564e-06*DU12_1 + 0.0005399287526178546*DV12_2_3 - 3.7932932356002125e-06*VP12_2 + 0.0038482516772413004*VP12_3 + 0.000542299690016479*WP12_1;
+        const double No12_2 = -3.1953130068783364e-07*DV12_1_3 - 2.7113266243451564e-06*U12_1_2 + 3.7932932356002125e-06*VP12_1 + 2.6904686993121947e-06*WP12_2;
+        const double No12_3 = -0.0005396092213171668*DV12_1_2 + 2.7113266243451564e-06*U12_1_3 - 0.0038482516772413004*VP12_1 - 0.0005426192213171668*WP10_2;
+        const double FDI12_1 = C12*F12_2 + F12_1*S12;
+        const double FDI12_2 = -C12*F12_1 + F12_2*S12;
+        const double E11_1 = F11_1 + FDI12_1;
+        const double E11_2 = F11_2 + FDI12_2;
+        const double E11_3 = F11_3 + F12_3;
+        const double N11_1 = C12*No12_2 + 0.05945*FDI12_2 + No11_1 + No12_1*S12;
+        const double N11_2 = -C12*No12_1 - 0.16*F12_3 - 0.05945*FDI12_1 + No11_2 + No12_2*S12;
+        const double N11_3 = 0.16*FDI12_2 + No11_3 + No12_3;
+        const double FDI11_1 = -C11*E11_1 + E11_2*S11;
+        const double FDI11_3 = -C11*E11_2 - E11_1*S11;
+        const double E10_1 = F10_1 + FDI11_1;
+        const double E10_2 = -E11_3 + F10_2;
+        const double E10_3 = F10_3 + FDI11_3;
+        const double N10_1 = -C11*N11_1 + N11_2*S11 + No10_1;
+        const double N10_2 = -N11_3 + No10_2;
+        const double N10_3 = -C11*N11_2 - N11_1*S11 + No10_3;
+        const double FDI91 = C9*F92 + F91*S9;
+        const double FDI92 = -C9*F91 + F92*S9;
+        const double E81 = F81 + FDI91;
+        const double E82 = F82 + FDI92;
+        const double E83 = F83 + F93;
+        const double N81 = C9*No92 - 0.05945*FDI92 + No81 + No91*S9;
+        const double N82 = -C9*No91 - 0.16*F93 + 0.05945*FDI91 + No82 + No92*S9;
+        const double N83 = 0.16*FDI92 + No83 + No93;
+        const double FDI81 = -C8*E81 + E82*S8;
+        const double FDI83 = -C8*E82 - E81*S8;
+        const double E71 = F71 + FDI81;
+        const double E72 = -E83 + F72;
+        const double E73 = F73 + FDI83;
+        const double N71 = -C8*N81 + N82*S8 + No71;
+        const double N72 = -N83 + No72;
+        const double N73 = -C8*N82 - N81*S8 + No73;
+        const double FDI61 = C6*F62 + F61*S6;
+        const double FDI62 = -C6*F61 + F62*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 + FDI62;
+        const double E53 = F53 + F63;
+        const double N51 = C6*No62 + 0.05945*FDI62 + No51 + No61*S6;
+        const double N52 = -C6*No61 - 0.16*F63 - 0.05945*FDI61 + No52 + No62*S6;
+        const double N53 = 0.16*FDI62 + No53 + No63;
+        const double FDI51 = -C5*E51 + E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = -C5*N51 + N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI31 = C3*F32 + F31*S3;
+        const double FDI32 = -C3*F31 + F32*S3;
+        const double E21 = F21 + FDI31;
+        const double E22 = F22 + FDI32;
+        const double E23 = F23 + F33;
+        const double N21 = C3*No32 - 0.05945*FDI32 + No21 + No31*S3;
+        const double N22 = -C3*No31 - 0.16*F33 + 0.05945*FDI31 + No22 + No32*S3;
+        const double N23 = 0.16*FDI32 + No23 + No33;
+        const double FDI21 = -C2*E21 + E22*S2;
+        const double FDI23 = -C2*E22 - E21*S2;
+        const double E11 = F11 + FDI21;
+        const double E12 = -E23 + F12;
+        const double E13 = F13 + FDI23;
+        const double N11 = -C2*N21 + N22*S2 + No11;
+        const double N12 = -N23 + No12;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        const double F01 = -1.16115091*GV01;
+        const double F02 = -1.16115091*GV02;
+        const double F03 = -1.16115091*GV03;
+        const double No01 = 0.005380160000000002*DV023;
+        const double No02 = -0.0189755*DV013;
+        const double No03 = 0.013595339999999997*DV012;
+        const double FDI12 = -C1*E12 - E11*S1;
+        const double FDI13 = C1*E11 - E12*S1;
+        const double FDI42 = -C4*E42 - E41*S4;
+        const double FDI43 = C4*E41 - E42*S4;
+        const double FDI72 = -C7*E72 - E71*S7;
+        const double FDI73 = C7*E71 - E72*S7;
+        const double FDI10_2 = -C10*E10_2 - E10_1*S10;
+        const double FDI10_3 = C10*E10_1 - E10_2*S10;
+        const double E01 = E10_3 + E13 + E43 + E73 + F01;
+        const double E02 = F02 + FDI10_2 + FDI12 + FDI42 + FDI72;
+        const double E03 = F03 + FDI10_3 + FDI13 + FDI43 + FDI73;
+        const double t221 = FDI10_3 - FDI13 + FDI43 - FDI73;
+        const double N01 = N10_3 + N13 + N43 + N73 + No01 - 0.0875*t221;
+        const double t222 = FDI10_3 - FDI13 - FDI43 + FDI73;
+        const double N02 = -C1*N12 - C10*N10_2 - C4*N42 - C7*N72 - N10_1*S10 - N11*S1 - N41*S4 - N71*S7 + No02 + 0.1946*t222;
+        const double t223 = E10_3 - E13 + E43 - E73;
+        const double t224 = FDI10_2 - FDI12 - FDI42 + FDI72;
+        const double N03 = C1*N11 + C10*N10_1 + C4*N41 + C7*N71 - N10_2*S10 - N12*S1 - N42*S4 - N72*S7 + No03 + 0.0875*t223 - 0.1946*t224;
+        const double AS12X = 0.0038482516772413004*C12;
+        const double AS12Y = 0.0038482516772413004*S12;
+        const double t36 = C12*C12;
+        const double t37 = S12*S12;
+        const double JC11XX = 2.6904686993121947e-06*t36 + 0.000542299690016479*t37 + 0.0003280985900028507;
+        const double JC11XY = -0.16*AS12Y - 0.0005396092213171668*C12*S12 - 1.609852873477455e-07;
+        const double t38 = 0.05945*AS12X + 2.7113266243451564e-06*C12;
+        const double JC11XZ = t38 + 0.0007940924716883452;
+        const double t39 = 0.32*AS12X;
+        const double JC11YY = 0.000542299690016479*t36 + 2.6904686993121947e-06*t37 + t39 + 0.0025925767331611387;
+        const double t40 = 0.05945*AS12Y + 2.7113266243451564e-06*S12;
+        const double JC11YZ = t40 + 6.823068516838894e-08;
+        const double JC11ZZ = t39 + 0.002838197420805067;
+        const double MSC11X = AS12X + 0.01771278698415;
+        const double MSC11Y = AS12Y + 2.0453744564999998e-06;
+        const double AS11X = -C11*MSC11X + MSC11Y*S11;
+        const double AS11Z = -C11*MSC11Y - MSC11X*S11;
+        const double t41 = C11*JC11XY;
+        const double t42 = JC11YY*S11 - t41;
+        const double t43 = JC11XY*S11;
+        const double t44 = -C11*JC11XX + t43;
+        const double JC10XX = -C11*t44 + S11*t42 + 0.001346088624323094;
+        const double JC10XY = C11*JC11XZ - JC11YZ*S11;
+        const double JC10XZ = -C11*t42 - S11*t44;
+        const double JC10YY = JC11ZZ + 0.001332094779323094;
+        const double t45 = C11*JC11YZ + JC11XZ*S11;
+        const double JC10YZ = t45 - 7.020015784149999e-05;
+        const double JC10ZZ = -C11*(-C11*JC11YY - t43) - S11*(-JC11XX*S11 - t41) + 4.5093845000000035e-05;
+        const double MSC10Z = AS11Z + 0.01169101578415;
+        const double AS9X = 0.0038482516772413004*C9;
+        const double AS9Y = 0.0038482516772413004*S9;
+        const double t46 = C9*C9;
+        const double t47 = S9*S9;
+        const double JC8XX = 2.6904686993121947e-06*t46 + 0.000542299690016479*t47 + 0.0003280985900028507;
+        const double JC8XY = -0.16*AS9Y - 0.0005396092213171668*C9*S9 + 1.609852873477455e-07;
+        const double t48 = 0.05945*AS9X + 2.7113266243451564e-06*C9;
+        const double JC8XZ = -t48 - 0.0007940924716883452;
+        const double t49 = 0.32*AS9X;
+        const double JC8YY = 0.000542299690016479*t46 + 2.6904686993121947e-06*t47 + t49 + 0.0025925767331611387;
+        const double t50 = 0.05945*AS9Y + 2.7113266243451564e-06*S9;
+        const double JC8YZ = 6.823068516838894e-08 - t50;
+        const double JC8ZZ = t49 + 0.002838197420805067;
+        const double MSC8X = AS9X + 0.01771278698415;
+        const double MSC8Y = AS9Y - 2.0453744564999998e-06;
+        const double AS8X = -C8*MSC8X + MSC8Y*S8;
+        const double AS8Z = -C8*MSC8Y - MSC8X*S8;
+        const double t51 = C8*JC8XY;
+        const double t52 = JC8YY*S8 - t51;
+        const double t53 = JC8XY*S8;
+        const double t54 = -C8*JC8XX + t53;
+        const double JC7XX = -C8*t54 + S8*t52 + 0.001346088624323094;
+        const double JC7XY = C8*JC8XZ - JC8YZ*S8;
+        const double JC7XZ = -C8*t52 - S8*t54;
+        const double JC7YY = JC8ZZ + 0.001332094779323094;
+        const double t55 = C8*JC8YZ + JC8XZ*S8;
+        const double JC7YZ = t55 + 7.020015784149999e-05;
+        const double JC7ZZ = -C8*(-C8*JC8YY - t53) - S8*(-JC8XX*S8 - t51) + 4.5093845000000035e-05;
+        const double MSC7Z = AS8Z + 0.01169101578415;
+        const double AS6X = 0.0038482516772413004*C6;
+        const double AS6Y = 0.0038482516772413004*S6;
+        const double t56 = C6*C6;
+        const double t57 = S6*S6;
+        const double JC5XX = 2.6904686993121947e-06*t56 + 0.000542299690016479*t57 + 0.0003280985900028507;
+        const double JC5XY = -0.16*AS6Y - 0.0005396092213171668*C6*S6 - 1.609852873477455e-07;
+        const double t58 = 0.05945*AS6X + 2.7113266243451564e-06*C6;
+        const double JC5XZ = t58 + 0.0007940924716883452;
+        const double t59 = 0.32*AS6X;
+        const double JC5YY = 0.000542299690016479*t56 + 2.6904686993121947e-06*t57 + t59 + 0.0025925767331611387;
+        const double t60 = 0.05945*AS6Y + 2.7113266243451564e-06*S6;
+        const double JC5YZ = t60 + 6.823068516838894e-08;
+        const double JC5ZZ = t59 + 0.002838197420805067;
+        const double MSC5X = AS6X + 0.01771278698415;
+        const double MSC5Y = AS6Y + 2.0453744564999998e-06;
+        const double AS5X = -C5*MSC5X + MSC5Y*S5;
+        const double AS5Z = -C5*MSC5Y - MSC5X*S5;
+        const double t61 = C5*JC5XY;
+        const double t62 = JC5YY*S5 - t61;
+        const double t63 = JC5XY*S5;
+        const double t64 = -C5*JC5XX + t63;
+        const double JC4XX = -C5*t64 + S5*t62 + 0.001346088624323094;
+        const double JC4XY = C5*JC5XZ - JC5YZ*S5;
+        const double JC4XZ = -C5*t62 - S5*t64;
+        const double JC4YY = JC5ZZ + 0.001332094779323094;
+        const double t65 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = t65 + 0.00016362015784149997;
+        const double JC4ZZ = -C5*(-C5*JC5YY - t63) - S5*(-JC5XX*S5 - t61) + 4.5093845000000035e-05;
+        const double MSC4Z = AS5Z - 0.01169101578415;
+        const double AS3X = 0.0038482516772413004*C3;
+        const double AS3Y = 0.0038482516772413004*S3;
+        const double t66 = C3*C3;
+        const double t67 = S3*S3;
+        const double JC2XX = 2.6904686993121947e-06*t66 + 0.000542299690016479*t67 + 0.0003280985900028507;
+        const double JC2XY = -0.16*AS3Y - 0.0005396092213171668*C3*S3 + 1.609852873477455e-07;
+        const double t68 = 0.05945*AS3X + 2.7113266243451564e-06*C3;
+        const double JC2XZ = -t68 - 0.0007940924716883452;
+        const double t69 = 0.32*AS3X;
+        const double JC2YY = 0.000542299690016479*t66 + 2.6904686993121947e-06*t67 + t69 + 0.0025925767331611387;
+        const double t70 = 0.05945*AS3Y + 2.7113266243451564e-06*S3;
+        const double JC2YZ = 6.823068516838894e-08 - t70;
+        const double JC2ZZ = t69 + 0.002838197420805067;
+        const double MSC2X = AS3X + 0.01771278698415;
+        const double MSC2Y = AS3Y - 2.0453744564999998e-06;
+        const double AS2X = -C2*MSC2X + MSC2Y*S2;
+        const double AS2Z = -C2*MSC2Y - MSC2X*S2;
+        const double t71 = C2*JC2XY;
+        const double t72 = JC2YY*S2 - t71;
+        const double t73 = JC2XY*S2;
+        const double t74 = -C2*JC2XX + t73;
+        const double JC1XX = -C2*t74 + S2*t72 + 0.001346088624323094;
+        const double JC1XY = C2*JC2XZ - JC2YZ*S2;
+        const double JC1XZ = -C2*t72 - S2*t74;
+        const double JC1YY = JC2ZZ + 0.001332094779323094;
+        const double t75 = C2*JC2YZ + JC2XZ*S2;
+        const double JC1YZ = t75 - 0.00016362015784149997;
+        const double JC1ZZ = -C2*(-C2*JC2YY - t73) - S2*(-JC2XX*S2 - t71) + 4.5093845000000035e-05;
+        const double MSC1Z = AS2Z - 0.01169101578415;
+        const double AS1Y = -AS2X*S1 + 0.008674079908742898*C1;
+        const double AS1Z = AS2X*C1 + 0.008674079908742898*S1;
+        const double AS4Y = -AS5X*S4 - 0.008674079908742898*C4;
+        const double AS4Z = AS5X*C4 - 0.008674079908742898*S4;
+        const double AS7Y = -AS8X*S7 + 0.008674079908742898*C7;
+        const double AS7Z = AS8X*C7 + 0.008674079908742898*S7;
+        const double AS10Y = -AS11X*S10 - 0.008674079908742898*C10;
+        const double AS10Z = AS11X*C10 - 0.008674079908742898*S10;
+        const double t225 = AS10Y - AS1Y + AS4Y - AS7Y;
+        const double t76 = -0.175*t225;
+        const double JC0XX = JC10ZZ + JC1ZZ + JC4ZZ + JC7ZZ + t76 + 0.016036324706249997;
+        const double t77 = 0.1946*AS1Y + C1*JC1YZ + JC1XZ*S1;
+        const double t78 = 0.1946*AS4Y + C4*JC4YZ + JC4XZ*S4;
+        const double t79 = -0.1946*AS7Y + C7*JC7YZ + JC7XZ*S7;
+        const double t80 = -0.1946*AS10Y + C10*JC10YZ + JC10XZ*S10;
+        const double t226 = MSC10Z - MSC1Z + MSC4Z - MSC7Z;
+        const double JC0XY = 0.0875*t226 - t77 - t78 - t79 - t80;
+        const double t81 = 0.1946*AS1Z;
+        const double t82 = 0.1946*AS4Z;
+        const double t83 = JC1YZ*S1;
+        const double t84 = JC4YZ*S4;
+        const double t85 = 0.1946*AS7Z + C7*JC7XZ - JC7YZ*S7;
+        const double t86 = 0.1946*AS10Z + C10*JC10XZ - JC10YZ*S10;
+        const double JC0XZ = C1*JC1XZ + C4*JC4XZ - t81 - t82 - t83 - t84 + t85 + t86;
+        const double t87 = 0.3892*MSC10Z;
+        const double t88 = 0.3892*MSC7Z;
+        const double t89 = JC1XY*S1;
+        const double t90 = -C1*JC1YY - t89;
+        const double t91 = JC10XY*S10;
+        const double t92 = -C10*JC10YY - t91;
+        const double t93 = JC4XY*S4;
+        const double t94 = -C4*JC4YY - t93;
+        const double t95 = JC7XY*S7;
+        const double t96 = -C7*JC7YY - t95;
+        const double t97 = C1*JC1XY;
+        const double t98 = -JC1XX*S1 - t97;
+        const double t99 = C10*JC10XY;
+        const double t100 = -JC10XX*S10 - t99;
+        const double t101 = C4*JC4XY;
+        const double t102 = -JC4XX*S4 - t101;
+        const double t103 = C7*JC7XY;
+        const double t104 = -JC7XX*S7 - t103;
+        const double t227 = MSC1Z + MSC4Z;
+        const double JC0YY = -C1*t90 - C10*t92 - C4*t94 - C7*t96 - S1*t98 - S10*t100 - S4*t102 - S7*t104 + 0.3892*t227 - t87 - t88 + 0.07008227606002079;
+        const double t228 = AS10Z - AS1Z + AS4Z - AS7Z;
+        const double JC0YZ = C1*t98 + C10*t100 + C4*t102 + C7*t104 - S1*t90 - S10*t92 - S4*t94 - S7*t96 + 0.0875*t228;
+        const double JC0ZZ = C1*(C1*JC1XX - t89) + C10*(C10*JC10XX - t91) + C4*(C4*JC4XX - t93) + C7*(C7*JC7XX - t95) - S1*(-JC1YY*S1 + t97) - S10*(-JC10YY*S10 + t99) - S4*(-JC4YY*S4 + t101) - S7*(-JC7YY*S7 + t103) + 0.3892*t227 + t76 - t87 - t88 + 0.08571302076627078;
+        const double MSC0X = MSC10Z + MSC1Z + MSC4Z + MSC7Z;
+        const double MSC0Y = AS10Y + AS1Y + AS4Y + AS7Y;
+        const double MSC0Z = AS10Z + AS1Z + AS4Z + AS7Z;
+        const double AN10X = 0.0875*AS1Y + JC1ZZ;
+        const double AN10Z = C1*JC1XZ - t81 - t83;
+        const double AF20Y = AS2Z*S1;
+        const double AF20Z = -AS2Z*C1;
+        const double AN20X = 0.0875*AF20Z - t75;
+        const double AN20Y = -0.1946*AF20Z + C1*JC2ZZ + t89;
+        const double AN20Z = 0.1946*AF20Y - 0.0875*AS2X + JC2ZZ*S1 - t97;
+        const double AN32Z = 0.16*AS3X + 0.0005426192213171668;
+        const double AF31X = AS3X*S2 + AS3Y*C2;
+        const double AF31Z = -AS3X*C2 + AS3Y*S2;
+        const double AN31X = C2*t68 - S2*t70;
+        const double AN31Z = C2*t70 + S2*t68;
+        const double AF30Y = -AF31X*S1;
+        const double AF30Z = AF31X*C1;
+        const double AN30X = 0.0875*AF30Z + AN31Z;
+        const double AN30Y = -0.1946*AF30Z - AN31X*S1 + AN32Z*C1;
+        const double AN30Z = 0.1946*AF30Y - 0.0875*AF31Z + AN31X*C1 + AN32Z*S1;
+        const double AN40X = -0.0875*AS4Y + JC4ZZ;
+        const double AN40Z = C4*JC4XZ - t82 - t84;
+        const double AF50Y = AS5Z*S4;
+        const double AF50Z = -AS5Z*C4;
+        const double AN50X = -0.0875*AF50Z - t65;
+        const double AN50Y = -0.1946*AF50Z + C4*JC5ZZ + t93;
+        const double AN50Z = 0.1946*AF50Y + 0.0875*AS5X + JC5ZZ*S4 - t101;
+        const double AN65Z = 0.16*AS6X + 0.0005426192213171668;
+        const double AF64X = AS6X*S5 + AS6Y*C5;
+        const double AF64Z = -AS6X*C5 + AS6Y*S5;
+        const double AN64X = -C5*t58 + S5*t60;
+        const double AN64Z = -C5*t60 - S5*t58;
+        const double AF60Y = -AF64X*S4;
+        const double AF60Z = AF64X*C4;
+        const double AN60X = -0.0875*AF60Z + AN64Z;
+        const double AN60Y = -0.1946*AF60Z - AN64X*S4 + AN65Z*C4;
+        const double AN60Z = 0.1946*AF60Y + 0.0875*AF64Z + AN64X*C4 + AN65Z*S4;
+        const double AN70X = 0.0875*AS7Y + JC7ZZ;
+        const double AF80Y = AS8Z*S7;
+        const double AF80Z = -AS8Z*C7;
+        const double AN80X = 0.0875*AF80Z - t55;
+        const double AN80Y = 0.1946*AF80Z + C7*JC8ZZ + t95;
+        const double AN80Z = -0.1946*AF80Y - 0.0875*AS8X + JC8ZZ*S7 - t103;
+        const double AN98Z = 0.16*AS9X + 0.0005426192213171668;
+        const double AF97X = AS9X*S8 + AS9Y*C8;
+        const double AF97Z = -AS9X*C8 + AS9Y*S8;
+        const double AN97X = C8*t48 - S8*t50;
+        const double AN97Z = C8*t50 + S8*t48;
+        const double AF90Y = -AF97X*S7;
+        const double AF90Z = AF97X*C7;
+        const double AN90X = 0.0875*AF90Z + AN97Z;
+        const double AN90Y = 0.1946*AF90Z - AN97X*S7 + AN98Z*C7;
+        const double AN90Z = -0.1946*AF90Y - 0.0875*AF97Z + AN97X*C7 + AN98Z*S7;
+        const double AN10_0X = -0.0875*AS10Y + JC10ZZ;
+        const double AF11_0Y = AS11Z*S10;
+        const double AF11_0Z = -AS11Z*C10;
+        const double AN11_0X = -0.0875*AF11_0Z - t45;
+        const double AN11_0Y = 0.1946*AF11_0Z + C10*JC11ZZ + t91;
+        const double AN11_0Z = -0.1946*AF11_0Y + 0.0875*AS11X + JC11ZZ*S10 - t99;
+        const double AN12_11Z = 0.16*AS12X + 0.0005426192213171668;
+        const double AF12_10X = AS12X*S11 + AS12Y*C11;
+        const double AF12_10Z = -AS12X*C11 + AS12Y*S11;
+        const double AN12_10X = -C11*t38 + S11*t40;
+        const double AN12_10Z = -C11*t40 - S11*t38;
+        const double AF12_0Y = -AF12_10X*S10;
+        const double AF12_0Z = AF12_10X*C10;
+        const double AN12_0X = -0.0875*AF12_0Z + AN12_10Z;
+        const double AN12_0Y = 0.1946*AF12_0Z - AN12_10X*S10 + AN12_11Z*C10;
+        const double AN12_0Z = -0.1946*AF12_0Y + 0.0875*AF12_10Z + AN12_10X*C10 + AN12_11Z*S10;
+        const double DI1 = 1.0/DL1;
+        const double L51 = DI1*MSC0Z;
+        const double L61 = -DI1*MSC0Y;
+        const double L81 = AS2X*DI1;
+        const double L91 = AF31Z*DI1;
+        const double L11_1 = AS5X*DI1;
+        const double L12_1 = AF64Z*DI1;
+        const double L14_1 = AS8X*DI1;
+        const double L15_1 = AF97Z*DI1;
+        const double L17_1 = AS11X*DI1;
+        const double L18_1 = AF12_10Z*DI1;
+        const double DI2 = 1.0/DL2;
+        const double L42 = -DI2*MSC0Z;
+        const double L62 = DI2*MSC0X;
+        const double L72 = -AS1Z*DI2;
+        const double L82 = AF20Y*DI2;
+        const double L92 = AF30Y*DI2;
+        const double L10_2 = -AS4Z*DI2;
+        const double L11_2 = AF50Y*DI2;
+        const double L12_2 = AF60Y*DI2;
+        const double L13_2 = -AS7Z*DI2;
+        const double L14_2 = AF80Y*DI2;
+        const double L15_2 = AF90Y*DI2;
+        const double L16_2 = -AS10Z*DI2;
+        const double L17_2 = AF11_0Y*DI2;
+        const double L18_2 = AF12_0Y*DI2;
+        const double DI3 = 1.0/DL3;
+        const double L43 = DI3*MSC0Y;
+        const double L53 = -DI3*MSC0X;
+        const double L73 = AS1Y*DI3;
+        const double L83 = AF20Z*DI3;
+        const double L93 = AF30Z*DI3;
+        const double L10_3 = AS4Y*DI3;
+        const double L11_3 = AF50Z*DI3;
+        const double L12_3 = AF60Z*DI3;
+        const double L13_3 = AS7Y*DI3;
+        const double L14_3 = AF80Z*DI3;
+        const double L15_3 = AF90Z*DI3;
+        const double L16_3 = AS10Y*DI3;
+        const double L17_3 = AF11_0Z*DI3;
+        const double L18_3 = AF12_0Z*DI3;
+        const double DL4 = -DL2*L42*L42 - DL3*L43*L43 + JC0XX;
+        bad_ |= !(fabs(DL4) > SOLO12_SINGULAR_EPS);
+        const double DI4 = 1.0/DL4;
+        const double t111 = DL3*L43;
+        const double L54 = DI4*(JC0XY - L53*t111);
+        const double t112 = DL2*L42;
+        const double L64 = DI4*(JC0XZ - L62*t112);
+        const double L74 = DI4*(AN10X - L72*t112 - L73*t111);
+        const double L84 = DI4*(AN20X - L82*t112 - L83*t111);
+        const double L94 = DI4*(AN30X - L92*t112 - L93*t111);
+        const double L10_4 = DI4*(AN40X - L10_2*t112 - L10_3*t111);
+        const double L11_4 = DI4*(AN50X - L11_2*t112 - L11_3*t111);
+        const double L12_4 = DI4*(AN60X - L12_2*t112 - L12_3*t111);
+        const double L13_4 = DI4*(AN70X - L13_2*t112 - L13_3*t111);
+        const double L14_4 = DI4*(AN80X - L14_2*t112 - L14_3*t111);
+        const double L15_4 = DI4*(AN90X - L15_2*t112 - L15_3*t111);
+        const double L16_4 = DI4*(AN10_0X - L16_2*t112 - L16_3*t111);
+        const double L17_4 = DI4*(AN11_0X - L17_2*t112 - L17_3*t111);
+        const double L18_4 = DI4*(AN12_0X - L18_2*t112 - L18_3*t111);
+        const double DL5 = -DL1*L51*L51 - DL3*L53*L53 - DL4*L54*L54 + JC0YY;
+        bad_ |= !(fabs(DL5) > SOLO12_SINGULAR_EPS);
+        const double DI5 = 1.0/DL5;
+        const double t113 = DL1*L51;
+        const double t114 = DL4*L54;
+        const double L65 = DI5*(JC0YZ - L61*t113 - L64*t114);
+        const double t115 = DL3*L53;
+        const double L75 = DI5*(-L73*t115 - L74*t114 - t77);
+        const double L85 = DI5*(AN20Y - L81*t113 - L83*t115 - L84*t114);
+        const double L95 = DI5*(AN30Y - L91*t113 - L93*t115 - L94*t114);
+        const double L10_5 = DI5*(-L10_3*t115 - L10_4*t114 - t78);
+        const double L11_5 = DI5*(AN50Y - L11_1*t113 - L11_3*t115 - L11_4*t114);
+        const double L12_5 = DI5*(AN60Y - L12_1*t113 - L12_3*t115 - L12_4*t114);
+        const double L13_5 = DI5*(-L13_3*t115 - L13_4*t114 - t79);
+        const double L14_5 = DI5*(AN80Y - L14_1*t113 - L14_3*t115 - L14_4*t114);
+        const double L15_5 = DI5*(AN90Y - L15_1*t113 - L15_3*t115 - L15_4*t114);
+        const double L16_5 = DI5*(-L16_3*t115 - L16_4*t114 - t80);
+        const double L17_5 = DI5*(AN11_0Y - L17_1*t113 - L17_3*t115 - L17_4*t114);
+        const double L18_5 = DI5*(AN12_0Y - L18_1*t113 - L18_3*t115 - L18_4*t114);
+        const double DL6 = -DL1*L61*L61 - DL2*L62*L62 - DL4*L64*L64 - DL5*L65*L65 + JC0ZZ;
+        bad_ |= !(fabs(DL6) > SOLO12_SINGULAR_EPS);
+        const double DI6 = 1.0/DL6;
+        const double t116 = DL2*L62;
+        const double t117 = DL4*L64;
+        const double t118 = DL5*L65;
+        const double L76 = DI6*(AN10Z - L72*t116 - L74*t117 - L75*t118);
+        const double t119 = DL1*L61;
+        const double L86 = DI6*(AN20Z - L81*t119 - L82*t116 - L84*t117 - L85*t118);
+        const double L96 = DI6*(AN30Z - L91*t119 - L92*t116 - L94*t117 - L95*t118);
+        const double L10_6 = DI6*(AN40Z - L10_2*t116 - L10_4*t117 - L10_5*t118);
+        const double L11_6 = DI6*(AN50Z - L11_1*t119 - L11_2*t116 - L11_4*t117 - L11_5*t118);
+        const double L12_6 = DI6*(AN60Z - L12_1*t119 - L12_2*t116 - L12_4*t117 - L12_5*t118);
+        const double L13_6 = DI6*(-L13_2*t116 - L13_4*t117 - L13_5*t118 + t85);
+        const double L14_6 = DI6*(AN80Z - L14_1*t119 - L14_2*t116 - L14_4*t117 - L14_5*t118);
+        const double L15_6 = DI6*(AN90Z - L15_1*t119 - L15_2*t116 - L15_4*t117 - L15_5*t118);
+        const double L16_6 = DI6*(-L16_2*t116 - L16_4*t117 - L16_5*t118 + t86);
+        const double L17_6 = DI6*(AN11_0Z - L17_1*t119 - L17_2*t116 - L17_4*t117 - L17_5*t118);
+        const double L18_6 = DI6*(AN12_0Z - L18_1*t119 - L18_2*t116 - L18_4*t117 - L18_5*t118);
+        const double DL7 = -DL2*L72*L72 - DL3*L73*L73 - DL4*L74*L74 - DL5*L75*L75 - DL6*L76*L76 + JC1ZZ;
+        bad_ |= !(fabs(DL7) > SOLO12_SINGULAR_EPS);
+        const double DI7 = 1.0/DL7;
+        const double t120 = DL2*L72;
+        const double t121 = DL3*L73;
+        const double t122 = DL4*L74;
+        const double t123 = DL5*L75;
+        const double t124 = DL6*L76;
+        const double L87 = DI7*(-L82*t120 - L83*t121 - L84*t122 - L85*t123 - L86*t124 - t75);
+        const double L97 = DI7*(AN31Z - L92*t120 - L93*t121 - L94*t122 - L95*t123 - L96*t124);
+        const double L10_7 = DI7*(-L10_2*t120 - L10_3*t121 - L10_4*t122 - L10_5*t123 - L10_6*t124);
+        const double L11_7 = DI7*(-L11_2*t120 - L11_3*t121 - L11_4*t122 - L11_5*t123 - L11_6*t124);
+        const double L12_7 = DI7*(-L12_2*t120 - L12_3*t121 - L12_4*t122 - L12_5*t123 - L12_6*t124);
+        const double L13_7 = DI7*(-L13_2*t120 - L13_3*t121 - L13_4*t122 - L13_5*t123 - L13_6*t124);
+        const double L14_7 = DI7*(-L14_2*t120 - L14_3*t121 - L14_4*t122 - L14_5*t123 - L14_6*t124);
+        const double L15_7 = DI7*(-L15_2*t120 - L15_3*t121 - L15_4*t122 - L15_5*t123 - L15_6*t124);
+        const double L16_7 = DI7*(-L16_2*t120 - L16_3*t121 - L16_4*t122 - L16_5*t123 - L16_6*t124);
+        const double L17_7 = DI7*(-L17_2*t120 - L17_3*t121 - L17_4*t122 - L17_5*t123 - L17_6*t124);
+        const double L18_7 = DI7*(-L18_2*t120 - L18_3*t121 - L18_4*t122 - L18_5*t123 - L18_6*t124);
+        const double DL8 = -DL1*L81*L81 - DL2*L82*L82 - DL3*L83*L83 - DL4*L84*L84 - DL5*L85*L85 - DL6*L86*L86 - DL7*L87*L87 + JC2ZZ;
+        bad_ |= !(fabs(DL8) > SOLO12_SINGULAR_EPS);
+        const double DI8 = 1.0/DL8;
+        const double t125 = DL1*L81;
+        const double t126 = DL2*L82;
+        const double t127 = DL3*L83;
+        const double t128 = DL4*L84;
+        const double t129 = DL5*L85;
+        const double t130 = DL6*L86;
+        const double t131 = DL7*L87;
+        const double L98 = DI8*(AN32Z - L91*t125 - L92*t126 - L93*t127 - L94*t128 - L95*t129 - L96*t130 - L97*t131);
+        const double L10_8 = DI8*(-L10_2*t126 - L10_3*t127 - L10_4*t128 - L10_5*t129 - L10_6*t130 - L10_7*t131);
+        const double L11_8 = DI8*(-L11_1*t125 - L11_2*t126 - L11_3*t127 - L11_4*t128 - L11_5*t129 - L11_6*t130 - L11_7*t131);
+        const double L12_8 = DI8*(-L12_1*t125 - L12_2*t126 - L12_3*t127 - L12_4*t128 - L12_5*t129 - L12_6*t130 - L12_7*t131);
+        const double L13_8 = DI8*(-L13_2*t126 - L13_3*t127 - L13_4*t128 - L13_5*t129 - L13_6*t130 - L13_7*t131);
+        const double L14_8 = DI8*(-L14_1*t125 - L14_2*t126 - L14_3*t127 - L14_4*t128 - L14_5*t129 - L14_6*t130 - L14_7*t131);
+        const double L15_8 = DI8*(-L15_1*t125 - L15_2*t126 - L15_3*t127 - L15_4*t128 - L15_5*t129 - L15_6*t130 - L15_7*t131);
+        const double L16_8 = DI8*(-L16_2*t126 - L16_3*t127 - L16_4*t128 - L16_5*t129 - L16_6*t130 - L16_7*t131);
+        const double L17_8 = DI8*(-L17_1*t125 - L17_2*t126 - L17_3*t127 - L17_4*t128 - L17_5*t129 - L17_6*t130 - L17_7*t131);
+        const double L18_8 = DI8*(-L18_1*t125 - L18_2*t126 - L18_3*t127 - L18_4*t128 - L18_5*t129 - L18_6*t130 - L18_7*t131);
+        const double DL9 = -DL1*L91*L91 - DL2*L92*L92 - DL3*L93*L93 - DL4*L94*L94 - DL5*L95*L95 - DL6*L96*L96 - DL7*L97*L97 - DL8*L98*L98 + 0.0005426192213171668;
+        bad_ |= !(fabs(DL9) > SOLO12_SINGULAR_EPS);
+        const double DI9 = 1.0/DL9;
+        const double t132 = DL2*L92;
+        const double t133 = DL3*L93;
+        const double t134 = DL4*L94;
+        const double t135 = DL5*L95;
+        const double t136 = DL6*L96;
+        const double t137 = DL7*L97;
+        const double t138 = DL8*L98;
+        const double L10_9 = DI9*(-L10_2*t132 - L10_3*t133 - L10_4*t134 - L10_5*t135 - L10_6*t136 - L10_7*t137 - L10_8*t138);
+        const double t139 = DL1*L91;
+        const double L11_9 = DI9*(-L11_1*t139 - L11_2*t132 - L11_3*t133 - L11_4*t134 - L11_5*t135 - L11_6*t136 - L11_7*t137 - L11_8*t138);
+        const double L12_9 = DI9*(-L12_1*t139 - L12_2*t132 - L12_3*t133 - L12_4*t134 - L12_5*t135 - L12_6*t136 - L12_7*t137 - L12_8*t138);
+        const double L13_9 = DI9*(-L13_2*t132 - L13_3*t133 - L13_4*t134 - L13_5*t135 - L13_6*t136 - L13_7*t137 - L13_8*t138);
+        const double L14_9 = DI9*(-L14_1*t139 - L14_2*t132 - L14_3*t133 - L14_4*t134 - L14_5*t135 - L14_6*t136 - L14_7*t137 - L14_8*t138);
+        const double L15_9 = DI9*(-L15_1*t139 - L15_2*t132 - L15_3*t133 - L15_4*t134 - L15_5*t135 - L15_6*t136 - L15_7*t137 - L15_8*t138);
+        const double L16_9 = DI9*(-L16_2*t132 - L16_3*t133 - L16_4*t134 - L16_5*t135 - L16_6*t136 - L16_7*t137 - L16_8*t138);
+        const double L17_9 = DI9*(-L17_1*t139 - L17_2*t132 - L17_3*t133 - L17_4*t134 - L17_5*t135 - L17_6*t136 - L17_7*t137 - L17_8*t138);
+        const double L18_9 = DI9*(-L18_1*t139 - L18_2*t132 - L18_3*t133 - L18_4*t134 - L18_5*t135 - L18_6*t136 - L18_7*t137 - L18_8*t138);
+        const double DL10 = -DL2*L10_2*L10_2 - DL3*L10_3*L10_3 - DL4*L10_4*L10_4 - DL5*L10_5*L10_5 - DL6*L10_6*L10_6 - DL7*L10_7*L10_7 - DL8*L10_8*L10_8 - DL9*L10_9*L10_9 + JC4ZZ;
+        bad_ |= !(fabs(DL10) > SOLO12_SINGULAR_EPS);
+        const double DI10 = 1.0/DL10;
+        const double t140 = DL2*L10_2;
+        const double t141 = DL3*L10_3;
+        const double t142 = DL4*L10_4;
+        const double t143 = DL5*L10_5;
+        const double t144 = DL6*L10_6;
+        const double t145 = DL7*L10_7;
+        const double t146 = DL8*L10_8;
+        const double t147 = DL9*L10_9;
+        const double L11_10 = DI10*(-L11_2*t140 - L11_3*t141 - L11_4*t142 - L11_5*t143 - L11_6*t144 - L11_7*t145 - L11_8*t146 - L11_9*t147 - t65);
+        const double L12_10 = DI10*(AN64Z - L12_2*t140 - L12_3*t141 - L12_4*t142 - L12_5*t143 - L12_6*t144 - L12_7*t145 - L12_8*t146 - L12_9*t147);
+        const double L13_10 = DI10*(-L13_2*t140 - L13_3*t141 - L13_4*t142 - L13_5*t143 - L13_6*t144 - L13_7*t145 - L13_8*t146 - L13_9*t147);
+        const double L14_10 = DI10*(-L14_2*t140 - L14_3*t141 - L14_4*t142 - L14_5*t143 - L14_6*t144 - L14_7*t145 - L14_8*t146 - L14_9*t147);
+        const double L15_10 = DI10*(-L15_2*t140 - L15_3*t141 - L15_4*t142 - L15_5*t143 - L15_6*t144 - L15_7*t145 - L15_8*t146 - L15_9*t147);
+        const double L16_10 = DI10*(-L16_2*t140 - L16_3*t141 - L16_4*t142 - L16_5*t143 - L16_6*t144 - L16_7*t145 - L16_8*t146 - L16_9*t147);
+        const double L17_10 = DI10*(-L17_2*t140 - L17_3*t141 - L17_4*t142 - L17_5*t143 - L17_6*t144 - L17_7*t145 - L17_8*t146 - L17_9*t147);
+        const double L18_10 = DI10*(-L18_2*t140 - L18_3*t141 - L18_4*t142 - L18_5*t143 - L18_6*t144 - L18_7*t145 - L18_8*t146 - L18_9*t147);
+        const double DL11 = -DL1*L11_1*L11_1 - DL10*L11_10*L11_10 - DL2*L11_2*L11_2 - DL3*L11_3*L11_3 - DL4*L11_4*L11_4 - DL5*L11_5*L11_5 - DL6*L11_6*L11_6 - DL7*L11_7*L11_7 - DL8*L11_8*L11_8 - DL9*L11_9*L11_9 + JC5ZZ;
+        bad_ |= !(fabs(DL11) > SOLO12_SINGULAR_EPS);
+        const double DI11 = 1.0/DL11;
+        const double t148 = DL1*L11_1;
+        const double t149 = DL10*L11_10;
+        const double t150 = DL2*L11_2;
+        const double t151 = DL3*L11_3;
+        const double t152 = DL4*L11_4;
+        const double t153 = DL5*L11_5;
+        const double t154 = DL6*L11_6;
+        const double t155 = DL7*L11_7;
+        const double t156 = DL8*L11_8;
+        const double t157 = DL9*L11_9;
+        const double L12_11 = DI11*(AN65Z - L12_1*t148 - L12_10*t149 - L12_2*t150 - L12_3*t151 - L12_4*t152 - L12_5*t153 - L12_6*t154 - L12_7*t155 - L12_8*t156 - L12_9*t157);
+        const double L13_11 = DI11*(-L13_10*t149 - L13_2*t150 - L13_3*t151 - L13_4*t152 - L13_5*t153 - L13_6*t154 - L13_7*t155 - L13_8*t156 - L13_9*t157);
+        const double L14_11 = DI11*(-L14_1*t148 - L14_10*t149 - L14_2*t150 - L14_3*t151 - L14_4*t152 - L14_5*t153 - L14_6*t154 - L14_7*t155 - L14_8*t156 - L14_9*t157);
+        const double L15_11 = DI11*(-L15_1*t148 - L15_10*t149 - L15_2*t150 - L15_3*t151 - L15_4*t152 - L15_5*t153 - L15_6*t154 - L15_7*t155 - L15_8*t156 - L15_9*t157);
+        const double L16_11 = DI11*(-L16_10*t149 - L16_2*t150 - L16_3*t151 - L16_4*t152 - L16_5*t153 - L16_6*t154 - L16_7*t155 - L16_8*t156 - L16_9*t157);
+        const double L17_11 = DI11*(-L17_1*t148 - L17_10*t149 - L17_2*t150 - L17_3*t151 - L17_4*t152 - L17_5*t153 - L17_6*t154 - L17_7*t155 - L17_8*t156 - L17_9*t157);
+        const double L18_11 = DI11*(-L18_1*t148 - L18_10*t149 - L18_2*t150 - L18_3*t151 - L18_4*t152 - L18_5*t153 - L18_6*t154 - L18_7*t155 - L18_8*t156 - L18_9*t157);
+        const double DL12 = -DL1*L12_1*L12_1 - DL10*L12_10*L12_10 - DL11*L12_11*L12_11 - DL2*L12_2*L12_2 - DL3*L12_3*L12_3 - DL4*L12_4*L12_4 - DL5*L12_5*L12_5 - DL6*L12_6*L12_6 - DL7*L12_7*L12_7 - DL8*L12_8*L12_8 - DL9*L12_9*L12_9 + 0.0005426192213171668;
+        bad_ |= !(fabs(DL12) > SOLO12_SINGULAR_EPS);
+        const double DI12 = 1.0/DL12;
+        const double t158 = DL10*L12_10;
+        const double t159 = DL11*L12_11;
+        const double t160 = DL2*L12_2;
+        const double t161 = DL3*L12_3;
+        const double t162 = DL4*L12_4;
+        const double t163 = DL5*L12_5;
+        const double t164 = DL6*L12_6;
+        const double t165 = DL7*L12_7;
+        const double t166 = DL8*L12_8;
+        const double t167 = DL9*L12_9;
+        const double L13_12 = DI12*(-L13_10*t158 - L13_11*t159 - L13_2*t160 - L13_3*t161 - L13_4*t162 - L13_5*t163 - L13_6*t164 - L13_7*t165 - L13_8*t166 - L13_9*t167);
+        const double t168 = DL1*L12_1;
+        const double L14_12 = DI12*(-L14_1*t168 - L14_10*t158 - L14_11*t159 - L14_2*t160 - L14_3*t161 - L14_4*t162 - L14_5*t163 - L14_6*t164 - L14_7*t165 - L14_8*t166 - L14_9*t167);
+        const double L15_12 = DI12*(-L15_1*t168 - L15_10*t158 - L15_11*t159 - L15_2*t160 - L15_3*t161 - L15_4*t162 - L15_5*t163 - L15_6*t164 - L15_7*t165 - L15_8*t166 - L15_9*t167);
+        const double L16_12 = DI12*(-L16_10*t158 - L16_11*t159 - L16_2*t160 - L16_3*t161 - L16_4*t162 - L16_5*t163 - L16_6*t164 - L16_7*t165 - L16_8*t166 - L16_9*t167);
+        const double L17_12 = DI12*(-L17_1*t168 - L17_10*t158 - L17_11*t159 - L17_2*t160 - L17_3*t161 - L17_4*t162 - L17_5*t163 - L17_6*t164 - L17_7*t165 - L17_8*t166 - L17_9*t167);
+        const double L18_12 = DI12*(-L18_1*t168 - L18_10*t158 - L18_11*t159 - L18_2*t160 - L18_3*t161 - L18_4*t162 - L18_5*t163 - L18_6*t164 - L18_7*t165 - L18_8*t166 - L18_9*t167);
+        const double DL13 = -DL10*L13_10*L13_10 - DL11*L13_11*L13_11 - DL12*L13_12*L13_12 - DL2*L13_2*L13_2 - DL3*L13_3*L13_3 - DL4*L13_4*L13_4 - DL5*L13_5*L13_5 - DL6*L13_6*L13_6 - DL7*L13_7*L13_7 - DL8*L13_8*L13_8 - DL9*L13_9*L13_9 + JC7ZZ;
+        bad_ |= !(fabs(DL13) > SOLO12_SINGULAR_EPS);
+        const double DI13 = 1.0/DL13;
+        const double t169 = DL10*L13_10;
+        const double t170 = DL11*L13_11;
+        const double t171 = DL12*L13_12;
+        const double t172 = DL2*L13_2;
+        const double t173 = DL3*L13_3;
+        const double t174 = DL4*L13_4;
+        const double t175 = DL5*L13_5;
+        const double t176 = DL6*L13_6;
+        const double t177 = DL7*L13_7;
+        const double t178 = DL8*L13_8;
+        const double t179 = DL9*L13_9;
+        const double L14_13 = DI13*(-L14_10*t169 - L14_11*t170 - L14_12*t171 - L14_2*t172 - L14_3*t173 - L14_4*t174 - L14_5*t175 - L14_6*t176 - L14_7*t177 - L14_8*t178 - L14_9*t179 - t55);
+        const double L15_13 = DI13*(AN97Z - L15_10*t169 - L15_11*t170 - L15_12*t171 - L15_2*t172 - L15_3*t173 - L15_4*t174 - L15_5*t175 - L15_6*t176 - L15_7*t177 - L15_8*t178 - L15_9*t179);
+        const double L16_13 = DI13*(-L16_10*t169 - L16_11*t170 - L16_12*t171 - L16_2*t172 - L16_3*t173 - L16_4*t174 - L16_5*t175 - L16_6*t176 - L16_7*t177 - L16_8*t178 - L16_9*t179);
+        const double L17_13 = DI13*(-L17_10*t169 - L17_11*t170 - L17_12*t171 - L17_2*t172 - L17_3*t173 - L17_4*t174 - L17_5*t175 - L17_6*t176 - L17_7*t177 - L17_8*t178 - L17_9*t179);
+        const double L18_13 = DI13*(-L18_10*t169 - L18_11*t170 - L18_12*t171 - L18_2*t172 - L18_3*t173 - L18_4*t174 - L18_5*t175 - L18_6*t176 - L18_7*t177 - L18_8*t178 - L18_9*t179);
+        const double DL14 = -DL1*L14_1*L14_1 - DL10*L14_10*L14_10 - DL11*L14_11*L14_11 - DL12*L14_12*L14_12 - DL13*L14_13*L14_13 - DL2*L14_2*L14_2 - DL3*L14_3*L14_3 - DL4*L14_4*L14_4 - DL5*L14_5*L14_5 - DL6*L14_6*L14_6 - DL7*L14_7*L14_7 - DL8*L14_8*L14_8 - DL9*L14_9*L14_9 + JC8ZZ;
+        bad_ |= !(fabs(DL14) > SOLO12_SINGULAR_EPS);
+        const double DI14 = 1.0/DL14;
+        const double t180 = DL1*L14_1;
+        const double t181 = DL10*L14_10;
+        const double t182 = DL11*L14_11;
+        const double t183 = DL12*L14_12;
+        const double t184 = DL13*L14_13;
+        const double t185 = DL2*L14_2;
+        const double t186 = DL3*L14_3;
+        const double t187 = DL4*L14_4;
+        const double t188 = DL5*L14_5;
+        const double t189 = DL6*L14_6;
+        const double t190 = DL7*L14_7;
+        const double t191 = DL8*L14_8;
+        const double t192 = DL9*L14_9;
+        const double L15_14 = DI14*(AN98Z - L15_1*t180 - L15_10*t181 - L15_11*t182 - L15_12*t183 - L15_13*t184 - L15_2*t185 - L15_3*t186 - L15_4*t187 - L15_5*t188 - L15_6*t189 - L15_7*t190 - L15_8*t191 - L15_9*t192);
+        const double L16_14 = DI14*(-L16_10*t181 - L16_11*t182 - L16_12*t183 - L16_13*t184 - L16_2*t185 - L16_3*t186 - L16_4*t187 - L16_5*t188 - L16_6*t189 - L16_7*t190 - L16_8*t191 - L16_9*t192);
+        const double L17_14 = DI14*(-L17_1*t180 - L17_10*t181 - L17_11*t182 - L17_12*t183 - L17_13*t184 - L17_2*t185 - L17_3*t186 - L17_4*t187 - L17_5*t188 - L17_6*t189 - L17_7*t190 - L17_8*t191 - L17_9*t192);
+        const double L18_14 = DI14*(-L18_1*t180 - L18_10*t181 - L18_11*t182 - L18_12*t183 - L18_13*t184 - L18_2*t185 - L18_3*t186 - L18_4*t187 - L18_5*t188 - L18_6*t189 - L18_7*t190 - L18_8*t191 - L18_9*t192);
+        const double DL15 = -DL1*L15_1*L15_1 - DL10*L15_10*L15_10 - DL11*L15_11*L15_11 - DL12*L15_12*L15_12 - DL13*L15_13*L15_13 - DL14*L15_14*L15_14 - DL2*L15_2*L15_2 - DL3*L15_3*L15_3 - DL4*L15_4*L15_4 - DL5*L15_5*L15_5 - DL6*L15_6*L15_6 - DL7*L15_7*L15_7 - DL8*L15_8*L15_8 - DL9*L15_9*L15_9 + 0.0005426192213171668;
+        bad_ |= !(fabs(DL15) > SOLO12_SINGULAR_EPS);
+        const double DI15 = 1.0/DL15;
+        const double t193 = DL10*L15_10;
+        const double t194 = DL11*L15_11;
+        const double t195 = DL12*L15_12;
+        const double t196 = DL13*L15_13;
+        const double t197 = DL14*L15_14;
+        const double t198 = DL2*L15_2;
+        const double t199 = DL3*L15_3;
+        const double t200 = DL4*L15_4;
+        const double t201 = DL5*L15_5;
+        const double t202 = DL6*L15_6;
+        const double t203 = DL7*L15_7;
+        const double t204 = DL8*L15_8;
+        const double t205 = DL9*L15_9;
+        const double L16_15 = DI15*(-L16_10*t193 - L16_11*t194 - L16_12*t195 - L16_13*t196 - L16_14*t197 - L16_2*t198 - L16_3*t199 - L16_4*t200 - L16_5*t201 - L16_6*t202 - L16_7*t203 - L16_8*t204 - L16_9*t205);
+        const double t206 = DL1*L15_1;
+        const double L17_15 = DI15*(-L17_1*t206 - L17_10*t193 - L17_11*t194 - L17_12*t195 - L17_13*t196 - L17_14*t197 - L17_2*t198 - L17_3*t199 - L17_4*t200 - L17_5*t201 - L17_6*t202 - L17_7*t203 - L17_8*t204 - L17_9*t205);
+        const double L18_15 = DI15*(-L18_1*t206 - L18_10*t193 - L18_11*t194 - L18_12*t195 - L18_13*t196 - L18_14*t197 - L18_2*t198 - L18_3*t199 - L18_4*t200 - L18_5*t201 - L18_6*t202 - L18_7*t203 - L18_8*t204 - L18_9*t205);
+        const double DL16 = -DL10*L16_10*L16_10 - DL11*L16_11*L16_11 - DL12*L16_12*L16_12 - DL13*L16_13*L16_13 - DL14*L16_14*L16_14 - DL15*L16_15*L16_15 - DL2*L16_2*L16_2 - DL3*L16_3*L16_3 - DL4*L16_4*L16_4 - DL5*L16_5*L16_5 - DL6*L16_6*L16_6 - DL7*L16_7*L16_7 - DL8*L16_8*L16_8 - DL9*L16_9*L16_9 + JC10ZZ;
+        bad_ |= !(fabs(DL16) > SOLO12_SINGULAR_EPS);
+        const double DI16 = 1.0/DL16;
+        const double t207 = DL10*L16_10;
+        const double t208 = DL11*L16_11;
+        const double t209 = DL12*L16_12;
+        const double t210 = DL13*L16_13;
+        const double t211 = DL14*L16_14;
+        const double t212 = DL15*L16_15;
+        const double t213 = DL2*L16_2;
+        const double t214 = DL3*L16_3;
+        const double t215 = DL4*L16_4;
+        const double t216 = DL5*L16_5;
+        const double t217 = DL6*L16_6;
+        const double t218 = DL7*L16_7;
+        const double t219 = DL8*L16_8;
+        const double t220 = DL9*L16_9;
+        const double L17_16 = DI16*(-L17_10*t207 - L17_11*t208 - L17_12*t209 - L17_13*t210 - L17_14*t211 - L17_15*t212 - L17_2*t213 - L17_3*t214 - L17_4*t215 - L17_5*t216 - L17_6*t217 - L17_7*t218 - L17_8*t219 - L17_9*t220 - t45);
+        const double L18_16 = DI16*(AN12_10Z - L18_10*t207 - L18_11*t208 - L18_12*t209 - L18_13*t210 - L18_14*t211 - L18_15*t212 - L18_2*t213 - L18_3*t214 - L18_4*t215 - L18_5*t216 - L18_6*t217 - L18_7*t218 - L18_8*t219 - L18_9*t220);
+        const double DL17 = -DL1*L17_1*L17_1 - DL10*L17_10*L17_10 - DL11*L17_11*L17_11 - DL12*L17_12*L17_12 - DL13*L17_13*L17_13 - DL14*L17_14*L17_14 - DL15*L17_15*L17_15 - DL16*L17_16*L17_16 - DL2*L17_2*L17_2 - DL3*L17_3*L17_3 - DL4*L17_4*L17_4 - DL5*L17_5*L17_5 - DL6*L17_6*L17_6 - DL7*L17_7*L17_7 - DL8*L17_8*L17_8 - DL9*L17_9*L17_9 + JC11ZZ;
+        bad_ |= !(fabs(DL17) > SOLO12_SINGULAR_EPS);
+        const double DI17 = 1.0/DL17;
+        const double L18_17 = DI17*(AN12_11Z - DL1*L17_1*L18_1 - DL10*L17_10*L18_10 - DL11*L17_11*L18_11 - DL12*L17_12*L18_12 - DL13*L17_13*L18_13 - DL14*L17_14*L18_14 - DL15*L17_15*L18_15 - DL16*L17_16*L18_16 - DL2*L17_2*L18_2 - DL3*L17_3*L18_3 - DL4*L17_4*L18_4 - DL5*L17_5*L18_5 - DL6*L17_6*L18_6 - DL7*L17_7*L18_7 - DL8*L17_8*L18_8 - DL9*L17_9*L18_9);
+        const double DL18 = -DL1*L18_1*L18_1 - DL10*L18_10*L18_10 - DL11*L18_11*L18_11 - DL12*L18_12*L18_12 - DL13*L18_13*L18_13 - DL14*L18_14*L18_14 - DL15*L18_15*L18_15 - DL16*L18_16*L18_16 - DL17*L18_17*L18_17 - DL2*L18_2*L18_2 - DL3*L18_3*L18_3 - DL4*L18_4*L18_4 - DL5*L18_5*L18_5 - DL6*L18_6*L18_6 - DL7*L18_7*L18_7 - DL8*L18_8*L18_8 - DL9*L18_9*L18_9 + 0.0005426192213171668;
+        bad_ |= !(fabs(DL18) > SOLO12_SINGULAR_EPS);
+        const double DI18 = 1.0/DL18;
+        const double R1 = -E01 + F0_[0][l];
+        const double R2 = -E02 + F0_[1][l];
+        const double R3 = -E03 + F0_[2][l];
+        const double R4 = F0_[3][l] - N01;
+        const double R5 = F0_[4][l] - N02;
+        const double R6 = F0_[5][l] - N03;
+        const double R7 = tau_[0][l] - N13;
+        const double R8 = tau_[1][l] - N23;
+        const double R9 = tau_[2][l] - No33;
+        const double R10 = tau_[3][l] - N43;
+        const double R11 = tau_[4][l] - N53;
+        const double R12 = tau_[5][l] - No63;
+        const double R13 = tau_[6][l] - N73;
+        const double R14 = tau_[7][l] - N83;
+        const double R15 = tau_[8][l] - No93;
+        const double R16 = tau_[9][l] - N10_3;
+        const double R17 = tau_[10][l] - N11_3;
+        const double R18 = tau_[11][l] - No12_3;
+        const double Y4 = -L42*R2 - L43*R3 + R4;
+        const double Y5 = -L51*R1 - L53*R3 - L54*Y4 + R5;
+        const double Y6 = -L61*R1 - L62*R2 - L64*Y4 - L65*Y5 + R6;
+        const double Y7 = -L72*R2 - L73*R3 - L74*Y4 - L75*Y5 - L76*Y6 + R7;
+        const double Y8 = -L81*R1 - L82*R2 - L83*R3 - L84*Y4 - L85*Y5 - L86*Y6 - L87*Y7 + R8;
+        const double Y9 = -L91*R1 - L92*R2 - L93*R3 - L94*Y4 - L95*Y5 - L96*Y6 - L97*Y7 - L98*Y8 + R9;
+        const double Y10 = -L10_2*R2 - L10_3*R3 - L10_4*Y4 - L10_5*Y5 - L10_6*Y6 - L10_7*Y7 - L10_8*Y8 - L10_9*Y9 + R10;
+        const double Y11 = -L11_1*R1 - L11_10*Y10 - L11_2*R2 - L11_3*R3 - L11_4*Y4 - L11_5*Y5 - L11_6*Y6 - L11_7*Y7 - L11_8*Y8 - L11_9*Y9 + R11;
+        const double Y12 = -L12_1*R1 - L12_10*Y10 - L12_11*Y11 - L12_2*R2 - L12_3*R3 - L12_4*Y4 - L12_5*Y5 - L12_6*Y6 - L12_7*Y7 - L12_8*Y8 - L12_9*Y9 + R12;
+        const double Y13 = -L13_10*Y10 - L13_11*Y11 - L13_12*Y12 - L13_2*R2 - L13_3*R3 - L13_4*Y4 - L13_5*Y5 - L13_6*Y6 - L13_7*Y7 - L13_8*Y8 - L13_9*Y9 + R13;
+        const double Y14 = -L14_1*R1 - L14_10*Y10 - L14_11*Y11 - L14_12*Y12 - L14_13*Y13 - L14_2*R2 - L14_3*R3 - L14_4*Y4 - L14_5*Y5 - L14_6*Y6 - L14_7*Y7 - L14_8*Y8 - L14_9*Y9 + R14;
+        const double Y15 = -L15_1*R1 - L15_10*Y10 - L15_11*Y11 - L15_12*Y12 - L15_13*Y13 - L15_14*Y14 - L15_2*R2 - L15_3*R3 - L15_4*Y4 - L15_5*Y5 - L15_6*Y6 - L15_7*Y7 - L15_8*Y8 - L15_9*Y9 + R15;
+        const double Y16 = -L16_10*Y10 - L16_11*Y11 - L16_12*Y12 - L16_13*Y13 - L16_14*Y14 - L16_15*Y15 - L16_2*R2 - L16_3*R3 - L16_4*Y4 - L16_5*Y5 - L16_6*Y6 - L16_7*Y7 - L16_8*Y8 - L16_9*Y9 + R16;
+        const double Y17 = -L17_1*R1 - L17_10*Y10 - L17_11*Y11 - L17_12*Y12 - L17_13*Y13 - L17_14*Y14 - L17_15*Y15 - L17_16*Y16 - L17_2*R2 - L17_3*R3 - L17_4*Y4 - L17_5*Y5 - L17_6*Y6 - L17_7*Y7 - L17_8*Y8 - L17_9*Y9 + R17;
+        const double Y18 = -L18_1*R1 - L18_10*Y10 - L18_11*Y11 - L18_12*Y12 - L18_13*Y13 - L18_14*Y14 - L18_15*Y15 - L18_16*Y16 - L18_17*Y17 - L18_2*R2 - L18_3*R3 - L18_4*Y4 - L18_5*Y5 - L18_6*Y6 - L18_7*Y7 - L18_8*Y8 - L18_9*Y9 + R18;
+        const double QDD12 = DI18*Y18;
+        const double QDD11 = DI17*Y17 - L18_17*QDD12;
+        const double QDD10 = DI16*Y16 - L17_16*QDD11 - L18_16*QDD12;
+        const double QDD9 = DI15*Y15 - L16_15*QDD10 - L17_15*QDD11 - L18_15*QDD12;
+        const double QDD8 = DI14*Y14 - L15_14*QDD9 - L16_14*QDD10 - L17_14*QDD11 - L18_14*QDD12;
+        const double QDD7 = DI13*Y13 - L14_13*QDD8 - L15_13*QDD9 - L16_13*QDD10 - L17_13*QDD11 - L18_13*QDD12;
+        const double QDD6 = DI12*Y12 - L13_12*QDD7 - L14_12*QDD8 - L15_12*QDD9 - L16_12*QDD10 - L17_12*QDD11 - L18_12*QDD12;
+        const double QDD5 = DI11*Y11 - L12_11*QDD6 - L13_11*QDD7 - L14_11*QDD8 - L15_11*QDD9 - L16_11*QDD10 - L17_11*QDD11 - L18_11*QDD12;
+        const double QDD4 = DI10*Y10 - L11_10*QDD5 - L12_10*QDD6 - L13_10*QDD7 - L14_10*QDD8 - L15_10*QDD9 - L16_10*QDD10 - L17_10*QDD11 - L18_10*QDD12;
+        const double QDD3 = DI9*Y9 - L10_9*QDD4 - L11_9*QDD5 - L12_9*QDD6 - L13_9*QDD7 - L14_9*QDD8 - L15_9*QDD9 - L16_9*QDD10 - L17_9*QDD11 - L18_9*QDD12;
+        const double QDD2 = DI8*Y8 - L10_8*QDD4 - L11_8*QDD5 - L12_8*QDD6 - L13_8*QDD7 - L14_8*QDD8 - L15_8*QDD9 - L16_8*QDD10 - L17_8*QDD11 - L18_8*QDD12 - L98*QDD3;
+        const double QDD1 = DI7*Y7 - L10_7*QDD4 - L11_7*QDD5 - L12_7*QDD6 - L13_7*QDD7 - L14_7*QDD8 - L15_7*QDD9 - L16_7*QDD10 - L17_7*QDD11 - L18_7*QDD12 - L87*QDD2 - L97*QDD3;
+        const double DVB6 = DI6*Y6 - L10_6*QDD4 - L11_6*QDD5 - L12_6*QDD6 - L13_6*QDD7 - L14_6*QDD8 - L15_6*QDD9 - L16_6*QDD10 - L17_6*QDD11 - L18_6*QDD12 - L76*QDD1 - L86*QDD2 - L96*QDD3;
+        const double DVB5 = DI5*Y5 - DVB6*L65 - L10_5*QDD4 - L11_5*QDD5 - L12_5*QDD6 - L13_5*QDD7 - L14_5*QDD8 - L15_5*QDD9 - L16_5*QDD10 - L17_5*QDD11 - L18_5*QDD12 - L75*QDD1 - L85*QDD2 - L95*QDD3;
+        const double DVB4 = DI4*Y4 - DVB5*L54 - DVB6*L64 - L10_4*QDD4 - L11_4*QDD5 - L12_4*QDD6 - L13_4*QDD7 - L14_4*QDD8 - L15_4*QDD9 - L16_4*QDD10 - L17_4*QDD11 - L18_4*QDD12 - L74*QDD1 - L84*QDD2 - L94*QDD3;
+        const double DVB3 = DI3*R3 - DVB4*L43 - DVB5*L53 - L10_3*QDD4 - L11_3*QDD5 - L12_3*QDD6 - L13_3*QDD7 - L14_3*QDD8 - L15_3*QDD9 - L16_3*QDD10 - L17_3*QDD11 - L18_3*QDD12 - L73*QDD1 - L83*QDD2 - L93*QDD3;
+        const double DVB2 = DI2*R2 - DVB4*L42 - DVB6*L62 - L10_2*QDD4 - L11_2*QDD5 - L12_2*QDD6 - L13_2*QDD7 - L14_2*QDD8 - L15_2*QDD9 - L16_2*QDD10 - L17_2*QDD11 - L18_2*QDD12 - L72*QDD1 - L82*QDD2 - L92*QDD3;
+        const double DVB1 = DI1*R1 - DVB5*L51 - DVB6*L61 - L11_1*QDD5 - L12_1*QDD6 - L14_1*QDD8 - L15_1*QDD9 - L17_1*QDD11 - L18_1*QDD12 - L81*QDD2 - L91*QDD3;
+        dV0_[0][l] = DVB1;
+        dV0_[1][l] = DVB2;
+        dV0_[2][l] = DVB3;
+        dV0_[3][l] = DVB4;
+        dV0_[4][l] = DVB5;
+        dV0_[5][l] = DVB6;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+        qdd_[3][l] = QDD4;
+        qdd_[4][l] = QDD5;
+        qdd_[5][l] = QDD6;
+        qdd_[6][l] = QDD7;
+        qdd_[7][l] = QDD8;
+        qdd_[8][l] = QDD9;
+        qdd_[9][l] = QDD10;
+        qdd_[10][l] = QDD11;
+        qdd_[11][l] = QDD12;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            dV0[6 * l + j] = dV0_[j][l];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qdd[12 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_ddm_floating on count states, one after the other (row k of F0, R0, V0, q, qd, tau and of the outputs at k times their size). */
 int solo12_ddm_floating_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT V0, const double *SOLO12_RESTRICT R0, const double *SOLO12_RESTRICT tau, const double *SOLO12_RESTRICT F0, double *SOLO12_RESTRICT dV0, double *SOLO12_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_ddm_floating_lanes(q + (long)k * 12, qd + (long)k * 12, V0 + (long)k * 6, R0 + (long)k * 9, tau + (long)k * 12, F0 + (long)k * 6, dV0 + (long)k * 6, qdd + (long)k * 12))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                singular += solo12_ddm_floating(q + (long)i * 12, qd + (long)i * 12, V0 + (long)i * 6, R0 + (long)i * 9, tau + (long)i * 12, F0 + (long)i * 6, dV0 + (long)i * 6, qdd + (long)i * 12);
+#endif
+    for (; k < count; ++k)
         singular += solo12_ddm_floating(q + (long)k * 12, qd + (long)k * 12, V0 + (long)k * 6, R0 + (long)k * 9, tau + (long)k * 12, F0 + (long)k * 6, dV0 + (long)k * 6, qdd + (long)k * 12);
     return singular;
 }
@@ -8570,11 +17585,236 @@ int solo12_com_floating(const double q[12], double mass[1], double c[3], double 
     return 0;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_com_floating on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_com_floating_lanes(const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT mass, double *SOLO12_RESTRICT c, double *SOLO12_RESTRICT Jcom)
+{
+    double q_[12][SOLO12_LANES];
+    double mass_[1][SOLO12_LANES];
+    double c_[3][SOLO12_LANES];
+    double Jcom_[54][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[11][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C12 = TR0_.c;
+        const double S12 = TR0_.s;
+        const double TRA1_ = q_[10][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S11 = TR1_.s;
+        const double C11 = TR1_.c;
+        const double TRA2_ = q_[8][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C9 = TR2_.c;
+        const double S9 = TR2_.s;
+        const double TRA3_ = q_[7][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S8 = TR3_.s;
+        const double C8 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double C6 = TR4_.c;
+        const double S6 = TR4_.s;
+        const double TRA5_ = q_[4][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S5 = TR5_.s;
+        const double C5 = TR5_.c;
+        const double TRA6_ = q_[2][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C3 = TR6_.c;
+        const double S3 = TR6_.s;
+        const double TRA7_ = q_[1][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S2 = TR7_.s;
+        const double C2 = TR7_.c;
+        const double TRA8_ = q_[0][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C1 = TR8_.c;
+        const double S1 = TR8_.s;
+        const double TRA9_ = q_[3][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C4 = TR9_.c;
+        const double S4 = TR9_.s;
+        const double TRA10_ = q_[6][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double C7 = TR10_.c;
+        const double S7 = TR10_.s;
+        const double TRA11_ = q_[9][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C10 = TR11_.c;
+        const double S10 = TR11_.s;
+        const double MTOT = 2.50000279;
+        bad_ |= !(fabs(MTOT) > SOLO12_SINGULAR_EPS);
+        const double AS12X = 0.0038482516772413004*C12;
+        const double AS12Y = 0.0038482516772413004*S12;
+        const double MSC11X = AS12X + 0.01771278698415;
+        const double MSC11Y = AS12Y + 2.0453744564999998e-06;
+        const double AS11X = -C11*MSC11X + MSC11Y*S11;
+        const double AS11Z = -C11*MSC11Y - MSC11X*S11;
+        const double MSC10Z = AS11Z + 0.01169101578415;
+        const double AS9X = 0.0038482516772413004*C9;
+        const double AS9Y = 0.0038482516772413004*S9;
+        const double MSC8X = AS9X + 0.01771278698415;
+        const double MSC8Y = AS9Y - 2.0453744564999998e-06;
+        const double AS8X = -C8*MSC8X + MSC8Y*S8;
+        const double AS8Z = -C8*MSC8Y - MSC8X*S8;
+        const double MSC7Z = AS8Z + 0.01169101578415;
+        const double AS6X = 0.0038482516772413004*C6;
+        const double AS6Y = 0.0038482516772413004*S6;
+        const double MSC5X = AS6X + 0.01771278698415;
+        const double MSC5Y = AS6Y + 2.0453744564999998e-06;
+        const double AS5X = -C5*MSC5X + MSC5Y*S5;
+        const double AS5Z = -C5*MSC5Y - MSC5X*S5;
+        const double MSC4Z = AS5Z - 0.01169101578415;
+        const double AS3X = 0.0038482516772413004*C3;
+        const double AS3Y = 0.0038482516772413004*S3;
+        const double MSC2X = AS3X + 0.01771278698415;
+        const double MSC2Y = AS3Y - 2.0453744564999998e-06;
+        const double AS2X = -C2*MSC2X + MSC2Y*S2;
+        const double AS2Z = -C2*MSC2Y - MSC2X*S2;
+        const double MSC1Z = AS2Z - 0.01169101578415;
+        const double AS1Y = -AS2X*S1 + 0.008674079908742898*C1;
+        const double AS1Z = AS2X*C1 + 0.008674079908742898*S1;
+        const double AS4Y = -AS5X*S4 - 0.008674079908742898*C4;
+        const double AS4Z = AS5X*C4 - 0.008674079908742898*S4;
+        const double AS7Y = -AS8X*S7 + 0.008674079908742898*C7;
+        const double AS7Z = AS8X*C7 + 0.008674079908742898*S7;
+        const double AS10Y = -AS11X*S10 - 0.008674079908742898*C10;
+        const double AS10Z = AS11X*C10 - 0.008674079908742898*S10;
+        const double MSC0X = MSC10Z + MSC1Z + MSC4Z + MSC7Z;
+        const double MSC0Y = AS10Y + AS1Y + AS4Y + AS7Y;
+        const double MSC0Z = AS10Z + AS1Z + AS4Z + AS7Z;
+        const double AF20Y = AS2Z*S1;
+        const double AF20Z = -AS2Z*C1;
+        const double AF31X = AS3X*S2 + AS3Y*C2;
+        const double AF31Z = -AS3X*C2 + AS3Y*S2;
+        const double AF30Y = -AF31X*S1;
+        const double AF30Z = AF31X*C1;
+        const double AF50Y = AS5Z*S4;
+        const double AF50Z = -AS5Z*C4;
+        const double AF64X = AS6X*S5 + AS6Y*C5;
+        const double AF64Z = -AS6X*C5 + AS6Y*S5;
+        const double AF60Y = -AF64X*S4;
+        const double AF60Z = AF64X*C4;
+        const double AF80Y = AS8Z*S7;
+        const double AF80Z = -AS8Z*C7;
+        const double AF97X = AS9X*S8 + AS9Y*C8;
+        const double AF97Z = -AS9X*C8 + AS9Y*S8;
+        const double AF90Y = -AF97X*S7;
+        const double AF90Z = AF97X*C7;
+        const double AF11_0Y = AS11Z*S10;
+        const double AF11_0Z = -AS11Z*C10;
+        const double AF12_10X = AS12X*S11 + AS12Y*C11;
+        const double AF12_10Z = -AS12X*C11 + AS12Y*S11;
+        const double AF12_0Y = -AF12_10X*S10;
+        const double AF12_0Z = AF12_10X*C10;
+        const double IMTOT = 1.0/MTOT;
+        const double t1 = IMTOT*MSC0X;
+        const double t2 = IMTOT*MSC0Y;
+        const double t3 = IMTOT*MSC0Z;
+        const double t4 = 2.50000279*IMTOT;
+        mass_[0][l] = 2.50000279;
+        c_[0][l] = t1;
+        c_[1][l] = t2;
+        c_[2][l] = t3;
+        Jcom_[0][l] = t4;
+        Jcom_[1][l] = 0;
+        Jcom_[2][l] = 0;
+        Jcom_[3][l] = 0;
+        Jcom_[4][l] = t3;
+        Jcom_[5][l] = -t2;
+        Jcom_[6][l] = 0;
+        Jcom_[7][l] = AS2X*IMTOT;
+        Jcom_[8][l] = AF31Z*IMTOT;
+        Jcom_[9][l] = 0;
+        Jcom_[10][l] = AS5X*IMTOT;
+        Jcom_[11][l] = AF64Z*IMTOT;
+        Jcom_[12][l] = 0;
+        Jcom_[13][l] = AS8X*IMTOT;
+        Jcom_[14][l] = AF97Z*IMTOT;
+        Jcom_[15][l] = 0;
+        Jcom_[16][l] = AS11X*IMTOT;
+        Jcom_[17][l] = AF12_10Z*IMTOT;
+        Jcom_[18][l] = 0;
+        Jcom_[19][l] = t4;
+        Jcom_[20][l] = 0;
+        Jcom_[21][l] = -t3;
+        Jcom_[22][l] = 0;
+        Jcom_[23][l] = t1;
+        Jcom_[24][l] = -AS1Z*IMTOT;
+        Jcom_[25][l] = AF20Y*IMTOT;
+        Jcom_[26][l] = AF30Y*IMTOT;
+        Jcom_[27][l] = -AS4Z*IMTOT;
+        Jcom_[28][l] = AF50Y*IMTOT;
+        Jcom_[29][l] = AF60Y*IMTOT;
+        Jcom_[30][l] = -AS7Z*IMTOT;
+        Jcom_[31][l] = AF80Y*IMTOT;
+        Jcom_[32][l] = AF90Y*IMTOT;
+        Jcom_[33][l] = -AS10Z*IMTOT;
+        Jcom_[34][l] = AF11_0Y*IMTOT;
+        Jcom_[35][l] = AF12_0Y*IMTOT;
+        Jcom_[36][l] = 0;
+        Jcom_[37][l] = 0;
+        Jcom_[38][l] = t4;
+        Jcom_[39][l] = t2;
+        Jcom_[40][l] = -t1;
+        Jcom_[41][l] = 0;
+        Jcom_[42][l] = AS1Y*IMTOT;
+        Jcom_[43][l] = AF20Z*IMTOT;
+        Jcom_[44][l] = AF30Z*IMTOT;
+        Jcom_[45][l] = AS4Y*IMTOT;
+        Jcom_[46][l] = AF50Z*IMTOT;
+        Jcom_[47][l] = AF60Z*IMTOT;
+        Jcom_[48][l] = AS7Y*IMTOT;
+        Jcom_[49][l] = AF80Z*IMTOT;
+        Jcom_[50][l] = AF90Z*IMTOT;
+        Jcom_[51][l] = AS10Y*IMTOT;
+        Jcom_[52][l] = AF11_0Z*IMTOT;
+        Jcom_[53][l] = AF12_0Z*IMTOT;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 1; ++j)
+            mass[1 * l + j] = mass_[j][l];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 3; ++j)
+            c[3 * l + j] = c_[j][l];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 54; ++j)
+            Jcom[54 * l + j] = Jcom_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_com_floating on count states, one after the other (row k of q and of the outputs at k times their size). */
 int solo12_com_floating_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT mass, double *SOLO12_RESTRICT c, double *SOLO12_RESTRICT Jcom)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_com_floating_lanes(q + (long)k * 12, mass + (long)k * 1, c + (long)k * 3, Jcom + (long)k * 54))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                singular += solo12_com_floating(q + (long)i * 12, mass + (long)i * 1, c + (long)i * 3, Jcom + (long)i * 54);
+#endif
+    for (; k < count; ++k)
         singular += solo12_com_floating(q + (long)k * 12, mass + (long)k * 1, c + (long)k * 3, Jcom + (long)k * 54);
     return singular;
 }
@@ -8900,11 +18140,358 @@ int solo12_momentum_floating(const double q[12], const double qd[12], const doub
     return 0;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_momentum_floating on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_momentum_floating_lanes(const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT V0, double *SOLO12_RESTRICT h)
+{
+    double q_[12][SOLO12_LANES];
+    double qd_[12][SOLO12_LANES];
+    double V0_[6][SOLO12_LANES];
+    double h_[6][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            q_[j][l] = q[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 12; ++j)
+            qd_[j][l] = qd[12 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V0_[j][l] = V0[6 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        const double TRA0_ = q_[11][l];
+        const solo12_sc TR0_ = solo12_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C12 = TR0_.c;
+        const double S12 = TR0_.s;
+        const double TRA1_ = q_[10][l];
+        const solo12_sc TR1_ = solo12_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S11 = TR1_.s;
+        const double C11 = TR1_.c;
+        const double TRA2_ = q_[8][l];
+        const solo12_sc TR2_ = solo12_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C9 = TR2_.c;
+        const double S9 = TR2_.s;
+        const double TRA3_ = q_[7][l];
+        const solo12_sc TR3_ = solo12_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S8 = TR3_.s;
+        const double C8 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const solo12_sc TR4_ = solo12_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double C6 = TR4_.c;
+        const double S6 = TR4_.s;
+        const double TRA5_ = q_[4][l];
+        const solo12_sc TR5_ = solo12_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S5 = TR5_.s;
+        const double C5 = TR5_.c;
+        const double TRA6_ = q_[2][l];
+        const solo12_sc TR6_ = solo12_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double C3 = TR6_.c;
+        const double S3 = TR6_.s;
+        const double TRA7_ = q_[1][l];
+        const solo12_sc TR7_ = solo12_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S2 = TR7_.s;
+        const double C2 = TR7_.c;
+        const double TRA8_ = q_[0][l];
+        const solo12_sc TR8_ = solo12_sincos1(TRA8_);
+        bad_ |= !(fabs(TRA8_) <= 1000.0);
+        const double C1 = TR8_.c;
+        const double S1 = TR8_.s;
+        const double TRA9_ = q_[3][l];
+        const solo12_sc TR9_ = solo12_sincos1(TRA9_);
+        bad_ |= !(fabs(TRA9_) <= 1000.0);
+        const double C4 = TR9_.c;
+        const double S4 = TR9_.s;
+        const double TRA10_ = q_[6][l];
+        const solo12_sc TR10_ = solo12_sincos1(TRA10_);
+        bad_ |= !(fabs(TRA10_) <= 1000.0);
+        const double C7 = TR10_.c;
+        const double S7 = TR10_.s;
+        const double TRA11_ = q_[9][l];
+        const solo12_sc TR11_ = solo12_sincos1(TRA11_);
+        bad_ |= !(fabs(TRA11_) <= 1000.0);
+        const double C10 = TR11_.c;
+        const double S10 = TR11_.s;
+        const double MTOT = 2.50000279;
+        bad_ |= !(fabs(MTOT) > SOLO12_SINGULAR_EPS);
+        const double AS12X = 0.0038482516772413004*C12;
+        const double AS12Y = 0.0038482516772413004*S12;
+        const double t1 = C12*C12;
+        const double t2 = S12*S12;
+        const double JC11XX = 2.6904686993121947e-06*t1 + 0.000542299690016479*t2 + 0.0003280985900028507;
+        const double JC11XY = -0.16*AS12Y - 0.0005396092213171668*C12*S12 - 1.609852873477455e-07;
+        const double t3 = 0.05945*AS12X + 2.7113266243451564e-06*C12;
+        const double JC11XZ = t3 + 0.0007940924716883452;
+        const double t4 = 0.32*AS12X;
+        const double JC11YY = 0.000542299690016479*t1 + 2.6904686993121947e-06*t2 + t4 + 0.0025925767331611387;
+        const double t5 = 0.05945*AS12Y + 2.7113266243451564e-06*S12;
+        const double JC11YZ = t5 + 6.823068516838894e-08;
+        const double JC11ZZ = t4 + 0.002838197420805067;
+        const double MSC11X = AS12X + 0.01771278698415;
+        const double MSC11Y = AS12Y + 2.0453744564999998e-06;
+        const double AS11X = -C11*MSC11X + MSC11Y*S11;
+        const double AS11Z = -C11*MSC11Y - MSC11X*S11;
+        const double t6 = C11*JC11XY;
+        const double t7 = JC11YY*S11 - t6;
+        const double t8 = JC11XY*S11;
+        const double t9 = -C11*JC11XX + t8;
+        const double JC10XX = -C11*t9 + S11*t7 + 0.001346088624323094;
+        const double JC10XY = C11*JC11XZ - JC11YZ*S11;
+        const double JC10XZ = -C11*t7 - S11*t9;
+        const double JC10YY = JC11ZZ + 0.001332094779323094;
+        const double t10 = C11*JC11YZ + JC11XZ*S11;
+        const double JC10YZ = t10 - 7.020015784149999e-05;
+        const double JC10ZZ = -C11*(-C11*JC11YY - t8) - S11*(-JC11XX*S11 - t6) + 4.5093845000000035e-05;
+        const double MSC10Z = AS11Z + 0.01169101578415;
+        const double AS9X = 0.0038482516772413004*C9;
+        const double AS9Y = 0.0038482516772413004*S9;
+        const double t11 = C9*C9;
+        const double t12 = S9*S9;
+        const double JC8XX = 2.6904686993121947e-06*t11 + 0.000542299690016479*t12 + 0.0003280985900028507;
+        const double JC8XY = -0.16*AS9Y - 0.0005396092213171668*C9*S9 + 1.609852873477455e-07;
+        const double t13 = 0.05945*AS9X + 2.7113266243451564e-06*C9;
+        const double JC8XZ = -t13 - 0.0007940924716883452;
+        const double t14 = 0.32*AS9X;
+        const double JC8YY = 0.000542299690016479*t11 + 2.6904686993121947e-06*t12 + t14 + 0.0025925767331611387;
+        const double t15 = 0.05945*AS9Y + 2.7113266243451564e-06*S9;
+        const double JC8YZ = 6.823068516838894e-08 - t15;
+        const double JC8ZZ = t14 + 0.002838197420805067;
+        const double MSC8X = AS9X + 0.01771278698415;
+        const double MSC8Y = AS9Y - 2.0453744564999998e-06;
+        const double AS8X = -C8*MSC8X + MSC8Y*S8;
+        const double AS8Z = -C8*MSC8Y - MSC8X*S8;
+        const double t16 = C8*JC8XY;
+        const double t17 = JC8YY*S8 - t16;
+        const double t18 = JC8XY*S8;
+        const double t19 = -C8*JC8XX + t18;
+        const double JC7XX = -C8*t19 + S8*t17 + 0.001346088624323094;
+        const double JC7XY = C8*JC8XZ - JC8YZ*S8;
+        const double JC7XZ = -C8*t17 - S8*t19;
+        const double JC7YY = JC8ZZ + 0.001332094779323094;
+        const double t20 = C8*JC8YZ + JC8XZ*S8;
+        const double JC7YZ = t20 + 7.020015784149999e-05;
+        const double JC7ZZ = -C8*(-C8*JC8YY - t18) - S8*(-JC8XX*S8 - t16) + 4.5093845000000035e-05;
+        const double MSC7Z = AS8Z + 0.01169101578415;
+        const double AS6X = 0.0038482516772413004*C6;
+        const double AS6Y = 0.0038482516772413004*S6;
+        const double t21 = C6*C6;
+        const double t22 = S6*S6;
+        const double JC5XX = 2.6904686993121947e-06*t21 + 0.000542299690016479*t22 + 0.0003280985900028507;
+        const double JC5XY = -0.16*AS6Y - 0.0005396092213171668*C6*S6 - 1.609852873477455e-07;
+        const double t23 = 0.05945*AS6X + 2.7113266243451564e-06*C6;
+        const double JC5XZ = t23 + 0.0007940924716883452;
+        const double t24 = 0.32*AS6X;
+        const double JC5YY = 0.000542299690016479*t21 + 2.6904686993121947e-06*t22 + t24 + 0.0025925767331611387;
+        const double t25 = 0.05945*AS6Y + 2.7113266243451564e-06*S6;
+        const double JC5YZ = t25 + 6.823068516838894e-08;
+        const double JC5ZZ = t24 + 0.002838197420805067;
+        const double MSC5X = AS6X + 0.01771278698415;
+        const double MSC5Y = AS6Y + 2.0453744564999998e-06;
+        const double AS5X = -C5*MSC5X + MSC5Y*S5;
+        const double AS5Z = -C5*MSC5Y - MSC5X*S5;
+        const double t26 = C5*JC5XY;
+        const double t27 = JC5YY*S5 - t26;
+        const double t28 = JC5XY*S5;
+        const double t29 = -C5*JC5XX + t28;
+        const double JC4XX = -C5*t29 + S5*t27 + 0.001346088624323094;
+        const double JC4XY = C5*JC5XZ - JC5YZ*S5;
+        const double JC4XZ = -C5*t27 - S5*t29;
+        const double JC4YY = JC5ZZ + 0.001332094779323094;
+        const double t30 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = t30 + 0.00016362015784149997;
+        const double JC4ZZ = -C5*(-C5*JC5YY - t28) - S5*(-JC5XX*S5 - t26) + 4.5093845000000035e-05;
+        const double MSC4Z = AS5Z - 0.01169101578415;
+        const double AS3X = 0.0038482516772413004*C3;
+        const double AS3Y = 0.0038482516772413004*S3;
+        const double t31 = C3*C3;
+        const double t32 = S3*S3;
+        const double JC2XX = 2.6904686993121947e-06*t31 + 0.000542299690016479*t32 + 0.0003280985900028507;
+        const double JC2XY = -0.16*AS3Y - 0.0005396092213171668*C3*S3 + 1.609852873477455e-07;
+        const double t33 = 0.05945*AS3X + 2.7113266243451564e-06*C3;
+        const double JC2XZ = -t33 - 0.0007940924716883452;
+        const double t34 = 0.32*AS3X;
+        const double JC2YY = 0.000542299690016479*t31 + 2.6904686993121947e-06*t32 + t34 + 0.0025925767331611387;
+        const double t35 = 0.05945*AS3Y + 2.7113266243451564e-06*S3;
+        const double JC2YZ = 6.823068516838894e-08 - t35;
+        const double JC2ZZ = t34 + 0.002838197420805067;
+        const double MSC2X = AS3X + 0.01771278698415;
+        const double MSC2Y = AS3Y - 2.0453744564999998e-06;
+        const double AS2X = -C2*MSC2X + MSC2Y*S2;
+        const double AS2Z = -C2*MSC2Y - MSC2X*S2;
+        const double t36 = C2*JC2XY;
+        const double t37 = JC2YY*S2 - t36;
+        const double t38 = JC2XY*S2;
+        const double t39 = -C2*JC2XX + t38;
+        const double JC1XX = -C2*t39 + S2*t37 + 0.001346088624323094;
+        const double JC1XY = C2*JC2XZ - JC2YZ*S2;
+        const double JC1XZ = -C2*t37 - S2*t39;
+        const double JC1YY = JC2ZZ + 0.001332094779323094;
+        const double t40 = C2*JC2YZ + JC2XZ*S2;
+        const double JC1YZ = t40 - 0.00016362015784149997;
+        const double JC1ZZ = -C2*(-C2*JC2YY - t38) - S2*(-JC2XX*S2 - t36) + 4.5093845000000035e-05;
+        const double MSC1Z = AS2Z - 0.01169101578415;
+        const double AS1Y = -AS2X*S1 + 0.008674079908742898*C1;
+        const double AS1Z = AS2X*C1 + 0.008674079908742898*S1;
+        const double AS4Y = -AS5X*S4 - 0.008674079908742898*C4;
+        const double AS4Z = AS5X*C4 - 0.008674079908742898*S4;
+        const double AS7Y = -AS8X*S7 + 0.008674079908742898*C7;
+        const double AS7Z = AS8X*C7 + 0.008674079908742898*S7;
+        const double AS10Y = -AS11X*S10 - 0.008674079908742898*C10;
+        const double AS10Z = AS11X*C10 - 0.008674079908742898*S10;
+        const double t70 = AS10Y - AS1Y + AS4Y - AS7Y;
+        const double t41 = -0.175*t70;
+        const double JC0XX = JC10ZZ + JC1ZZ + JC4ZZ + JC7ZZ + t41 + 0.016036324706249997;
+        const double t42 = 0.1946*AS1Y + C1*JC1YZ + JC1XZ*S1;
+        const double t43 = 0.1946*AS4Y + C4*JC4YZ + JC4XZ*S4;
+        const double t44 = -0.1946*AS7Y + C7*JC7YZ + JC7XZ*S7;
+        const double t45 = -0.1946*AS10Y + C10*JC10YZ + JC10XZ*S10;
+        const double t71 = MSC10Z - MSC1Z + MSC4Z - MSC7Z;
+        const double JC0XY = -t42 - t43 - t44 - t45 + 0.0875*t71;
+        const double t46 = 0.1946*AS1Z;
+        const double t47 = 0.1946*AS4Z;
+        const double t48 = JC1YZ*S1;
+        const double t49 = JC4YZ*S4;
+        const double t50 = 0.1946*AS7Z + C7*JC7XZ - JC7YZ*S7;
+        const double t51 = 0.1946*AS10Z + C10*JC10XZ - JC10YZ*S10;
+        const double JC0XZ = C1*JC1XZ + C4*JC4XZ - t46 - t47 - t48 - t49 + t50 + t51;
+        const double t52 = 0.3892*MSC10Z;
+        const double t53 = 0.3892*MSC7Z;
+        const double t54 = JC1XY*S1;
+        const double t55 = -C1*JC1YY - t54;
+        const double t56 = JC10XY*S10;
+        const double t57 = -C10*JC10YY - t56;
+        const double t58 = JC4XY*S4;
+        const double t59 = -C4*JC4YY - t58;
+        const double t60 = JC7XY*S7;
+        const double t61 = -C7*JC7YY - t60;
+        const double t62 = C1*JC1XY;
+        const double t63 = -JC1XX*S1 - t62;
+        const double t64 = C10*JC10XY;
+        const double t65 = -JC10XX*S10 - t64;
+        const double t66 = C4*JC4XY;
+        const double t67 = -JC4XX*S4 - t66;
+        const double t68 = C7*JC7XY;
+        const double t69 = -JC7XX*S7 - t68;
+        const double t72 = MSC1Z + MSC4Z;
+        const double JC0YY = -C1*t55 - C10*t57 - C4*t59 - C7*t61 - S1*t63 - S10*t65 - S4*t67 - S7*t69 - t52 - t53 + 0.3892*t72 + 0.07008227606002079;
+        const double t73 = AS10Z - AS1Z + AS4Z - AS7Z;
+        const double JC0YZ = C1*t63 + C10*t65 + C4*t67 + C7*t69 - S1*t55 - S10*t57 - S4*t59 - S7*t61 + 0.0875*t73;
+        const double JC0ZZ = C1*(C1*JC1XX - t54) + C10*(C10*JC10XX - t56) + C4*(C4*JC4XX - t58) + C7*(C7*JC7XX - t60) - S1*(-JC1YY*S1 + t62) - S10*(-JC10YY*S10 + t64) - S4*(-JC4YY*S4 + t66) - S7*(-JC7YY*S7 + t68) + t41 - t52 - t53 + 0.3892*t72 + 0.08571302076627078;
+        const double MSC0X = MSC10Z + MSC1Z + MSC4Z + MSC7Z;
+        const double MSC0Y = AS10Y + AS1Y + AS4Y + AS7Y;
+        const double MSC0Z = AS10Z + AS1Z + AS4Z + AS7Z;
+        const double AN10X = 0.0875*AS1Y + JC1ZZ;
+        const double AN10Z = C1*JC1XZ - t46 - t48;
+        const double AF20Y = AS2Z*S1;
+        const double AF20Z = -AS2Z*C1;
+        const double AN20X = 0.0875*AF20Z - t40;
+        const double AN20Y = -0.1946*AF20Z + C1*JC2ZZ + t54;
+        const double AN20Z = 0.1946*AF20Y - 0.0875*AS2X + JC2ZZ*S1 - t62;
+        const double AN32Z = 0.16*AS3X + 0.0005426192213171668;
+        const double AF31X = AS3X*S2 + AS3Y*C2;
+        const double AF31Z = -AS3X*C2 + AS3Y*S2;
+        const double AN31X = C2*t33 - S2*t35;
+        const double AN31Z = C2*t35 + S2*t33;
+        const double AF30Y = -AF31X*S1;
+        const double AF30Z = AF31X*C1;
+        const double AN30X = 0.0875*AF30Z + AN31Z;
+        const double AN30Y = -0.1946*AF30Z - AN31X*S1 + AN32Z*C1;
+        const double AN30Z = 0.1946*AF30Y - 0.0875*AF31Z + AN31X*C1 + AN32Z*S1;
+        const double AN40X = -0.0875*AS4Y + JC4ZZ;
+        const double AN40Z = C4*JC4XZ - t47 - t49;
+        const double AF50Y = AS5Z*S4;
+        const double AF50Z = -AS5Z*C4;
+        const double AN50X = -0.0875*AF50Z - t30;
+        const double AN50Y = -0.1946*AF50Z + C4*JC5ZZ + t58;
+        const double AN50Z = 0.1946*AF50Y + 0.0875*AS5X + JC5ZZ*S4 - t66;
+        const double AN65Z = 0.16*AS6X + 0.0005426192213171668;
+        const double AF64X = AS6X*S5 + AS6Y*C5;
+        const double AF64Z = -AS6X*C5 + AS6Y*S5;
+        const double AN64X = -C5*t23 + S5*t25;
+        const double AN64Z = -C5*t25 - S5*t23;
+        const double AF60Y = -AF64X*S4;
+        const double AF60Z = AF64X*C4;
+        const double AN60X = -0.0875*AF60Z + AN64Z;
+        const double AN60Y = -0.1946*AF60Z - AN64X*S4 + AN65Z*C4;
+        const double AN60Z = 0.1946*AF60Y + 0.0875*AF64Z + AN64X*C4 + AN65Z*S4;
+        const double AN70X = 0.0875*AS7Y + JC7ZZ;
+        const double AF80Y = AS8Z*S7;
+        const double AF80Z = -AS8Z*C7;
+        const double AN80X = 0.0875*AF80Z - t20;
+        const double AN80Y = 0.1946*AF80Z + C7*JC8ZZ + t60;
+        const double AN80Z = -0.1946*AF80Y - 0.0875*AS8X + JC8ZZ*S7 - t68;
+        const double AN98Z = 0.16*AS9X + 0.0005426192213171668;
+        const double AF97X = AS9X*S8 + AS9Y*C8;
+        const double AF97Z = -AS9X*C8 + AS9Y*S8;
+        const double AN97X = C8*t13 - S8*t15;
+        const double AN97Z = C8*t15 + S8*t13;
+        const double AF90Y = -AF97X*S7;
+        const double AF90Z = AF97X*C7;
+        const double AN90X = 0.0875*AF90Z + AN97Z;
+        const double AN90Y = 0.1946*AF90Z - AN97X*S7 + AN98Z*C7;
+        const double AN90Z = -0.1946*AF90Y - 0.0875*AF97Z + AN97X*C7 + AN98Z*S7;
+        const double AN10_0X = -0.0875*AS10Y + JC10ZZ;
+        const double AF11_0Y = AS11Z*S10;
+        const double AF11_0Z = -AS11Z*C10;
+        const double AN11_0X = -0.0875*AF11_0Z - t10;
+        const double AN11_0Y = 0.1946*AF11_0Z + C10*JC11ZZ + t56;
+        const double AN11_0Z = -0.1946*AF11_0Y + 0.0875*AS11X + JC11ZZ*S10 - t64;
+        const double AN12_11Z = 0.16*AS12X + 0.0005426192213171668;
+        const double AF12_10X = AS12X*S11 + AS12Y*C11;
+        const double AF12_10Z = -AS12X*C11 + AS12Y*S11;
+        const double AN12_10X = -C11*t3 + S11*t5;
+        const double AN12_10Z = -C11*t5 - S11*t3;
+        const double AF12_0Y = -AF12_10X*S10;
+        const double AF12_0Z = AF12_10X*C10;
+        const double AN12_0X = -0.0875*AF12_0Z + AN12_10Z;
+        const double AN12_0Y = 0.1946*AF12_0Z - AN12_10X*S10 + AN12_11Z*C10;
+        const double AN12_0Z = -0.1946*AF12_0Y + 0.0875*AF12_10Z + AN12_10X*C10 + AN12_11Z*S10;
+        const double HM1 = AF12_10Z*qd_[11][l] + AF31Z*qd_[2][l] + AF64Z*qd_[5][l] + AF97Z*qd_[8][l] + AS11X*qd_[10][l] + AS2X*qd_[1][l] + AS5X*qd_[4][l] + AS8X*qd_[7][l] - MSC0Y*V0_[5][l] + MSC0Z*V0_[4][l] + 2.50000279*V0_[0][l];
+        const double HM2 = AF11_0Y*qd_[10][l] + AF12_0Y*qd_[11][l] + AF20Y*qd_[1][l] + AF30Y*qd_[2][l] + AF50Y*qd_[4][l] + AF60Y*qd_[5][l] + AF80Y*qd_[7][l] + AF90Y*qd_[8][l] - AS10Z*qd_[9][l] - AS1Z*qd_[0][l] - AS4Z*qd_[3][l] - AS7Z*qd_[6][l] + MSC0X*V0_[5][l] - MSC0Z*V0_[3][l] + 2.50000279*V0_[1][l];
+        const double HM3 = AF11_0Z*qd_[10][l] + AF12_0Z*qd_[11][l] + AF20Z*qd_[1][l] + AF30Z*qd_[2][l] + AF50Z*qd_[4][l] + AF60Z*qd_[5][l] + AF80Z*qd_[7][l] + AF90Z*qd_[8][l] + AS10Y*qd_[9][l] + AS1Y*qd_[0][l] + AS4Y*qd_[3][l] + AS7Y*qd_[6][l] - MSC0X*V0_[4][l] + MSC0Y*V0_[3][l] + 2.50000279*V0_[2][l];
+        const double HM4 = AN10X*qd_[0][l] + AN10_0X*qd_[9][l] + AN11_0X*qd_[10][l] + AN12_0X*qd_[11][l] + AN20X*qd_[1][l] + AN30X*qd_[2][l] + AN40X*qd_[3][l] + AN50X*qd_[4][l] + AN60X*qd_[5][l] + AN70X*qd_[6][l] + AN80X*qd_[7][l] + AN90X*qd_[8][l] + JC0XX*V0_[3][l] + JC0XY*V0_[4][l] + JC0XZ*V0_[5][l] + MSC0Y*V0_[2][l] - MSC0Z*V0_[1][l];
+        const double HM5 = AN11_0Y*qd_[10][l] + AN12_0Y*qd_[11][l] + AN20Y*qd_[1][l] + AN30Y*qd_[2][l] + AN50Y*qd_[4][l] + AN60Y*qd_[5][l] + AN80Y*qd_[7][l] + AN90Y*qd_[8][l] + JC0XY*V0_[3][l] + JC0YY*V0_[4][l] + JC0YZ*V0_[5][l] - MSC0X*V0_[2][l] + MSC0Z*V0_[0][l] - qd_[0][l]*t42 - qd_[9][l]*t45 - qd_[3][l]*t43 - qd_[6][l]*t44;
+        const double HM6 = AN10Z*qd_[0][l] + AN11_0Z*qd_[10][l] + AN12_0Z*qd_[11][l] + AN20Z*qd_[1][l] + AN30Z*qd_[2][l] + AN40Z*qd_[3][l] + AN50Z*qd_[4][l] + AN60Z*qd_[5][l] + AN80Z*qd_[7][l] + AN90Z*qd_[8][l] + JC0XZ*V0_[3][l] + JC0YZ*V0_[4][l] + JC0ZZ*V0_[5][l] + MSC0X*V0_[1][l] - MSC0Y*V0_[0][l] + qd_[9][l]*t51 + qd_[6][l]*t50;
+        const double IMTOT = 1.0/MTOT;
+        const double COMX = IMTOT*MSC0X;
+        const double COMY = IMTOT*MSC0Y;
+        const double COMZ = IMTOT*MSC0Z;
+        h_[0][l] = HM1;
+        h_[1][l] = HM2;
+        h_[2][l] = HM3;
+        h_[3][l] = -COMY*HM3 + COMZ*HM2 + HM4;
+        h_[4][l] = COMX*HM3 - COMZ*HM1 + HM5;
+        h_[5][l] = -COMX*HM2 + COMY*HM1 + HM6;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            h[6 * l + j] = h_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_momentum_floating on count states, one after the other (row k of V0, q, qd and of the outputs at k times their size). */
 int solo12_momentum_floating_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT V0, double *SOLO12_RESTRICT h)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_momentum_floating_lanes(q + (long)k * 12, qd + (long)k * 12, V0 + (long)k * 6, h + (long)k * 6))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                singular += solo12_momentum_floating(q + (long)i * 12, qd + (long)i * 12, V0 + (long)i * 6, h + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         singular += solo12_momentum_floating(q + (long)k * 12, qd + (long)k * 12, V0 + (long)k * 6, h + (long)k * 6);
     return singular;
 }
@@ -8930,10 +18517,56 @@ void solo12_igm_pose(const double T[16], double U[16])
     U[15] = 1;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_igm_pose on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_igm_pose_lanes(const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U)
+{
+    double T_[16][SOLO12_LANES];
+    double U_[16][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T_[j][l] = T[16 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        U_[0][l] = T_[0][l];
+        U_[1][l] = T_[1][l];
+        U_[2][l] = T_[2][l];
+        U_[3][l] = T_[3][l];
+        U_[4][l] = T_[4][l];
+        U_[5][l] = T_[5][l];
+        U_[6][l] = T_[6][l];
+        U_[7][l] = T_[7][l];
+        U_[8][l] = T_[8][l];
+        U_[9][l] = T_[9][l];
+        U_[10][l] = T_[10][l];
+        U_[11][l] = T_[11][l];
+        U_[12][l] = 0;
+        U_[13][l] = 0;
+        U_[14][l] = 0;
+        U_[15][l] = 1;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            U[16 * l + j] = U_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_igm_pose on count states, one after the other (row k of T and of the outputs at k times their size). */
 void solo12_igm_pose_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_igm_pose_lanes(T + (long)k * 16, U + (long)k * 16))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_igm_pose(T + (long)i * 16, U + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         solo12_igm_pose(T + (long)k * 16, U + (long)k * 16);
 }
 
@@ -8958,10 +18591,56 @@ void solo12_igm_pose_frame_13(const double T[16], double U[16])
     U[15] = 1;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_igm_pose_frame_13 on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_igm_pose_frame_13_lanes(const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U)
+{
+    double T_[16][SOLO12_LANES];
+    double U_[16][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T_[j][l] = T[16 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        U_[0][l] = T_[0][l];
+        U_[1][l] = T_[1][l];
+        U_[2][l] = T_[2][l];
+        U_[3][l] = T_[3][l];
+        U_[4][l] = T_[4][l];
+        U_[5][l] = T_[5][l];
+        U_[6][l] = T_[6][l];
+        U_[7][l] = T_[7][l];
+        U_[8][l] = T_[8][l];
+        U_[9][l] = T_[9][l];
+        U_[10][l] = T_[10][l];
+        U_[11][l] = T_[11][l];
+        U_[12][l] = 0;
+        U_[13][l] = 0;
+        U_[14][l] = 0;
+        U_[15][l] = 1;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            U[16 * l + j] = U_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_igm_pose_frame_13 on count states, one after the other (row k of T and of the outputs at k times their size). */
 void solo12_igm_pose_frame_13_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_igm_pose_frame_13_lanes(T + (long)k * 16, U + (long)k * 16))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_igm_pose_frame_13(T + (long)i * 16, U + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         solo12_igm_pose_frame_13(T + (long)k * 16, U + (long)k * 16);
 }
 
@@ -8986,10 +18665,56 @@ void solo12_igm_pose_frame_14(const double T[16], double U[16])
     U[15] = 1;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_igm_pose_frame_14 on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_igm_pose_frame_14_lanes(const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U)
+{
+    double T_[16][SOLO12_LANES];
+    double U_[16][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T_[j][l] = T[16 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        U_[0][l] = T_[0][l];
+        U_[1][l] = T_[1][l];
+        U_[2][l] = T_[2][l];
+        U_[3][l] = T_[3][l];
+        U_[4][l] = T_[4][l];
+        U_[5][l] = T_[5][l];
+        U_[6][l] = T_[6][l];
+        U_[7][l] = T_[7][l];
+        U_[8][l] = T_[8][l];
+        U_[9][l] = T_[9][l];
+        U_[10][l] = T_[10][l];
+        U_[11][l] = T_[11][l];
+        U_[12][l] = 0;
+        U_[13][l] = 0;
+        U_[14][l] = 0;
+        U_[15][l] = 1;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            U[16 * l + j] = U_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_igm_pose_frame_14 on count states, one after the other (row k of T and of the outputs at k times their size). */
 void solo12_igm_pose_frame_14_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_igm_pose_frame_14_lanes(T + (long)k * 16, U + (long)k * 16))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_igm_pose_frame_14(T + (long)i * 16, U + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         solo12_igm_pose_frame_14(T + (long)k * 16, U + (long)k * 16);
 }
 
@@ -9014,10 +18739,56 @@ void solo12_igm_pose_frame_15(const double T[16], double U[16])
     U[15] = 1;
 }
 
+#if SOLO12_VECTOR_BATCH
+/* solo12_igm_pose_frame_15 on the SOLO12_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by solo12_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below SOLO12_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int solo12_igm_pose_frame_15_lanes(const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U)
+{
+    double T_[16][SOLO12_LANES];
+    double U_[16][SOLO12_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T_[j][l] = T[16 * l + j];
+    for (int l = 0; l < SOLO12_LANES; ++l) {
+        U_[0][l] = T_[0][l];
+        U_[1][l] = T_[1][l];
+        U_[2][l] = T_[2][l];
+        U_[3][l] = T_[3][l];
+        U_[4][l] = T_[4][l];
+        U_[5][l] = T_[5][l];
+        U_[6][l] = T_[6][l];
+        U_[7][l] = T_[7][l];
+        U_[8][l] = T_[8][l];
+        U_[9][l] = T_[9][l];
+        U_[10][l] = T_[10][l];
+        U_[11][l] = T_[11][l];
+        U_[12][l] = 0;
+        U_[13][l] = 0;
+        U_[14][l] = 0;
+        U_[15][l] = 1;
+    }
+    for (int l = 0; l < SOLO12_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            U[16 * l + j] = U_[j][l];
+    return bad_;
+}
+#endif
+
 /* solo12_igm_pose_frame_15 on count states, one after the other (row k of T and of the outputs at k times their size). */
 void solo12_igm_pose_frame_15_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if SOLO12_VECTOR_BATCH
+    for (; k + SOLO12_LANES <= count; k += SOLO12_LANES)
+        if (solo12_igm_pose_frame_15_lanes(T + (long)k * 16, U + (long)k * 16))
+            for (int i = k; i < k + SOLO12_LANES; ++i)
+                solo12_igm_pose_frame_15(T + (long)i * 16, U + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         solo12_igm_pose_frame_15(T + (long)k * 16, U + (long)k * 16);
 }
 

@@ -28,6 +28,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of solo12.c (all off by default, which is plain C99 calling libm):
+ *   -DSOLO12_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DSOLO12_VECTOR_BATCH=1  the _batch functions evaluate SOLO12_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          SOLO12_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef SOLO12_H
 #define SOLO12_H
@@ -135,7 +145,7 @@ extern "C" {
  */
 void solo12_dgm(const double q[12], double T[16]);
 /** solo12_dgm_batch: solo12_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_dgm gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_dgm gives (see the build options above). */
 void solo12_dgm_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T);
 
 /**
@@ -148,7 +158,7 @@ void solo12_dgm_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12
  */
 void solo12_dgm_frame_13(const double q[12], double T[16]);
 /** solo12_dgm_frame_13_batch: solo12_dgm_frame_13 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_dgm_frame_13 gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_dgm_frame_13 gives (see the build options above). */
 void solo12_dgm_frame_13_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T);
 
 /**
@@ -161,7 +171,7 @@ void solo12_dgm_frame_13_batch(int count, const double *SOLO12_RESTRICT q, doubl
  */
 void solo12_dgm_frame_14(const double q[12], double T[16]);
 /** solo12_dgm_frame_14_batch: solo12_dgm_frame_14 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_dgm_frame_14 gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_dgm_frame_14 gives (see the build options above). */
 void solo12_dgm_frame_14_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T);
 
 /**
@@ -174,7 +184,7 @@ void solo12_dgm_frame_14_batch(int count, const double *SOLO12_RESTRICT q, doubl
  */
 void solo12_dgm_frame_15(const double q[12], double T[16]);
 /** solo12_dgm_frame_15_batch: solo12_dgm_frame_15 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_dgm_frame_15 gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_dgm_frame_15 gives (see the build options above). */
 void solo12_dgm_frame_15_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T);
 
 /**
@@ -187,7 +197,7 @@ void solo12_dgm_frame_15_batch(int count, const double *SOLO12_RESTRICT q, doubl
  */
 void solo12_transforms(const double q[12], double T[256]);
 /** solo12_transforms_batch: solo12_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_transforms gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_transforms gives (see the build options above). */
 void solo12_transforms_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT T);
 
 /**
@@ -200,7 +210,7 @@ void solo12_transforms_batch(int count, const double *SOLO12_RESTRICT q, double 
  */
 void solo12_jacobian(const double q[12], double J[72]);
 /** solo12_jacobian_batch: solo12_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jacobian gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jacobian gives (see the build options above). */
 void solo12_jacobian_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J);
 
 /**
@@ -213,7 +223,7 @@ void solo12_jacobian_batch(int count, const double *SOLO12_RESTRICT q, double *S
  */
 void solo12_jacobian_frame_13(const double q[12], double J[72]);
 /** solo12_jacobian_frame_13_batch: solo12_jacobian_frame_13 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jacobian_frame_13 gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jacobian_frame_13 gives (see the build options above). */
 void solo12_jacobian_frame_13_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J);
 
 /**
@@ -226,7 +236,7 @@ void solo12_jacobian_frame_13_batch(int count, const double *SOLO12_RESTRICT q, 
  */
 void solo12_jacobian_frame_14(const double q[12], double J[72]);
 /** solo12_jacobian_frame_14_batch: solo12_jacobian_frame_14 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jacobian_frame_14 gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jacobian_frame_14 gives (see the build options above). */
 void solo12_jacobian_frame_14_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J);
 
 /**
@@ -239,7 +249,7 @@ void solo12_jacobian_frame_14_batch(int count, const double *SOLO12_RESTRICT q, 
  */
 void solo12_jacobian_frame_15(const double q[12], double J[72]);
 /** solo12_jacobian_frame_15_batch: solo12_jacobian_frame_15 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jacobian_frame_15 gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jacobian_frame_15 gives (see the build options above). */
 void solo12_jacobian_frame_15_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT J);
 
 /**
@@ -253,7 +263,7 @@ void solo12_jacobian_frame_15_batch(int count, const double *SOLO12_RESTRICT q, 
  */
 void solo12_velocity(const double q[12], const double qd[12], double V[6]);
 /** solo12_velocity_batch: solo12_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_velocity gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_velocity gives (see the build options above). */
 void solo12_velocity_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT V);
 
 /**
@@ -267,7 +277,7 @@ void solo12_velocity_batch(int count, const double *SOLO12_RESTRICT q, const dou
  */
 void solo12_jdot_qdot(const double q[12], const double qd[12], double Jdqd[6]);
 /** solo12_jdot_qdot_batch: solo12_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_jdot_qdot gives (see the build options above). */
 void solo12_jdot_qdot_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT Jdqd);
 
 /**
@@ -282,7 +292,7 @@ void solo12_jdot_qdot_batch(int count, const double *SOLO12_RESTRICT q, const do
  */
 void solo12_acceleration(const double q[12], const double qd[12], const double qdd[12], double A[6]);
 /** solo12_acceleration_batch: solo12_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_acceleration gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_acceleration gives (see the build options above). */
 void solo12_acceleration_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT A);
 
 /**
@@ -297,7 +307,7 @@ void solo12_acceleration_batch(int count, const double *SOLO12_RESTRICT q, const
  */
 void solo12_idm(const double q[12], const double qd[12], const double qdd[12], double tau[12]);
 /** solo12_idm_batch: solo12_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_idm gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_idm gives (see the build options above). */
 void solo12_idm_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT tau);
 
 /**
@@ -312,7 +322,7 @@ void solo12_idm_batch(int count, const double *SOLO12_RESTRICT q, const double *
  */
 void solo12_idm_standard(const double q[12], const double qd[12], const double qdd[12], double tau[12]);
 /** solo12_idm_standard_batch: solo12_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_idm_standard gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_idm_standard gives (see the build options above). */
 void solo12_idm_standard_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT tau);
 
 /**
@@ -328,7 +338,7 @@ void solo12_idm_standard_batch(int count, const double *SOLO12_RESTRICT q, const
  */
 void solo12_idm_wrench(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12]);
 /** solo12_idm_wrench_batch: solo12_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what solo12_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what solo12_idm_wrench gives (see the build options above). */
 void solo12_idm_wrench_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau);
 
 /**
@@ -344,7 +354,7 @@ void solo12_idm_wrench_batch(int count, const double *SOLO12_RESTRICT q, const d
  */
 void solo12_idm_wrench_frame_13(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12]);
 /** solo12_idm_wrench_frame_13_batch: solo12_idm_wrench_frame_13 on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what solo12_idm_wrench_frame_13 gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what solo12_idm_wrench_frame_13 gives (see the build options above). */
 void solo12_idm_wrench_frame_13_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau);
 
 /**
@@ -360,7 +370,7 @@ void solo12_idm_wrench_frame_13_batch(int count, const double *SOLO12_RESTRICT q
  */
 void solo12_idm_wrench_frame_14(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12]);
 /** solo12_idm_wrench_frame_14_batch: solo12_idm_wrench_frame_14 on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what solo12_idm_wrench_frame_14 gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what solo12_idm_wrench_frame_14 gives (see the build options above). */
 void solo12_idm_wrench_frame_14_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau);
 
 /**
@@ -376,7 +386,7 @@ void solo12_idm_wrench_frame_14_batch(int count, const double *SOLO12_RESTRICT q
  */
 void solo12_idm_wrench_frame_15(const double q[12], const double qd[12], const double qdd[12], const double fe[6], double tau[12]);
 /** solo12_idm_wrench_frame_15_batch: solo12_idm_wrench_frame_15 on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what solo12_idm_wrench_frame_15 gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what solo12_idm_wrench_frame_15 gives (see the build options above). */
 void solo12_idm_wrench_frame_15_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT fe, double *SOLO12_RESTRICT tau);
 
 /**
@@ -389,7 +399,7 @@ void solo12_idm_wrench_frame_15_batch(int count, const double *SOLO12_RESTRICT q
  */
 void solo12_inertia(const double q[12], double A[144]);
 /** solo12_inertia_batch: solo12_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_inertia gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_inertia gives (see the build options above). */
 void solo12_inertia_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT A);
 
 /**
@@ -402,7 +412,7 @@ void solo12_inertia_batch(int count, const double *SOLO12_RESTRICT q, double *SO
  */
 void solo12_gravity(const double q[12], double Q[12]);
 /** solo12_gravity_batch: solo12_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_gravity gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_gravity gives (see the build options above). */
 void solo12_gravity_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT Q);
 
 /**
@@ -416,7 +426,7 @@ void solo12_gravity_batch(int count, const double *SOLO12_RESTRICT q, double *SO
  */
 void solo12_coriolis(const double q[12], const double qd[12], double C[144]);
 /** solo12_coriolis_batch: solo12_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_coriolis gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_coriolis gives (see the build options above). */
 void solo12_coriolis_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT C);
 
 /**
@@ -430,7 +440,7 @@ void solo12_coriolis_batch(int count, const double *SOLO12_RESTRICT q, const dou
  */
 void solo12_h(const double q[12], const double qd[12], double H[12]);
 /** solo12_h_batch: solo12_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_h gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_h gives (see the build options above). */
 void solo12_h_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, double *SOLO12_RESTRICT H);
 
 /**
@@ -448,7 +458,7 @@ void solo12_h_batch(int count, const double *SOLO12_RESTRICT q, const double *SO
 int solo12_ddm(const double q[12], const double qd[12], const double tau[12], double qdd[12]);
 /** solo12_ddm_batch: solo12_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 12, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what solo12_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what solo12_ddm gives (see the build options above). */
 int solo12_ddm_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT tau, double *SOLO12_RESTRICT qdd);
 
 /**
@@ -463,7 +473,7 @@ int solo12_ddm_batch(int count, const double *SOLO12_RESTRICT q, const double *S
  */
 void solo12_regressor(const double q[12], const double qd[12], const double qdd[12], double Phi[624]);
 /** solo12_regressor_batch: solo12_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_regressor gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_regressor gives (see the build options above). */
 void solo12_regressor_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, double *SOLO12_RESTRICT Phi);
 
 /**
@@ -482,7 +492,7 @@ void solo12_regressor_batch(int count, const double *SOLO12_RESTRICT q, const do
  */
 void solo12_idm_floating(const double q[12], const double qd[12], const double qdd[12], const double V0[6], const double dV0[6], const double R0[9], double F0[6], double tau[12]);
 /** solo12_idm_floating_batch: solo12_idm_floating on count states in one call. Row k of R0, V0, dV0, q, qd, qdd and of
- * every output is at k times its size (R0 + k * 9, ...); parameters are shared. Each state gives exactly what solo12_idm_floating gives. */
+ * every output is at k times its size (R0 + k * 9, ...); parameters are shared. Each state gives exactly what solo12_idm_floating gives (see the build options above). */
 void solo12_idm_floating_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT qdd, const double *SOLO12_RESTRICT V0, const double *SOLO12_RESTRICT dV0, const double *SOLO12_RESTRICT R0, double *SOLO12_RESTRICT F0, double *SOLO12_RESTRICT tau);
 
 /**
@@ -495,7 +505,7 @@ void solo12_idm_floating_batch(int count, const double *SOLO12_RESTRICT q, const
  */
 void solo12_inertia_floating(const double q[12], double A[324]);
 /** solo12_inertia_floating_batch: solo12_inertia_floating on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_inertia_floating gives. */
+ * every output is at k times its size (q + k * 12, ...); parameters are shared. Each state gives exactly what solo12_inertia_floating gives (see the build options above). */
 void solo12_inertia_floating_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT A);
 
 /**
@@ -517,7 +527,7 @@ void solo12_inertia_floating_batch(int count, const double *SOLO12_RESTRICT q, d
 int solo12_ddm_floating(const double q[12], const double qd[12], const double V0[6], const double R0[9], const double tau[12], const double F0[6], double dV0[6], double qdd[12]);
 /** solo12_ddm_floating_batch: solo12_ddm_floating on count states in one call. Row k of F0, R0, V0, q, qd, tau and of
  * every output is at k times its size (F0 + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what solo12_ddm_floating gives. */
+ * of singular states (their outputs zero). Each state gives exactly what solo12_ddm_floating gives (see the build options above). */
 int solo12_ddm_floating_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT V0, const double *SOLO12_RESTRICT R0, const double *SOLO12_RESTRICT tau, const double *SOLO12_RESTRICT F0, double *SOLO12_RESTRICT dV0, double *SOLO12_RESTRICT qdd);
 
 /**
@@ -535,7 +545,7 @@ int solo12_ddm_floating_batch(int count, const double *SOLO12_RESTRICT q, const 
 int solo12_com_floating(const double q[12], double mass[1], double c[3], double Jcom[54]);
 /** solo12_com_floating_batch: solo12_com_floating on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 12, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what solo12_com_floating gives. */
+ * of singular states (their outputs zero). Each state gives exactly what solo12_com_floating gives (see the build options above). */
 int solo12_com_floating_batch(int count, const double *SOLO12_RESTRICT q, double *SOLO12_RESTRICT mass, double *SOLO12_RESTRICT c, double *SOLO12_RESTRICT Jcom);
 
 /**
@@ -553,7 +563,7 @@ int solo12_com_floating_batch(int count, const double *SOLO12_RESTRICT q, double
 int solo12_momentum_floating(const double q[12], const double qd[12], const double V0[6], double h[6]);
 /** solo12_momentum_floating_batch: solo12_momentum_floating on count states in one call. Row k of V0, q, qd and of
  * every output is at k times its size (V0 + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what solo12_momentum_floating gives. */
+ * of singular states (their outputs zero). Each state gives exactly what solo12_momentum_floating gives (see the build options above). */
 int solo12_momentum_floating_batch(int count, const double *SOLO12_RESTRICT q, const double *SOLO12_RESTRICT qd, const double *SOLO12_RESTRICT V0, double *SOLO12_RESTRICT h);
 
 /**
@@ -566,7 +576,7 @@ int solo12_momentum_floating_batch(int count, const double *SOLO12_RESTRICT q, c
  */
 void solo12_igm_pose(const double T[16], double U[16]);
 /** solo12_igm_pose_batch: solo12_igm_pose on count states in one call. Row k of T and of
- * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what solo12_igm_pose gives. */
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what solo12_igm_pose gives (see the build options above). */
 void solo12_igm_pose_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U);
 
 /**
@@ -579,7 +589,7 @@ void solo12_igm_pose_batch(int count, const double *SOLO12_RESTRICT T, double *S
  */
 void solo12_igm_pose_frame_13(const double T[16], double U[16]);
 /** solo12_igm_pose_frame_13_batch: solo12_igm_pose_frame_13 on count states in one call. Row k of T and of
- * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what solo12_igm_pose_frame_13 gives. */
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what solo12_igm_pose_frame_13 gives (see the build options above). */
 void solo12_igm_pose_frame_13_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U);
 
 /**
@@ -592,7 +602,7 @@ void solo12_igm_pose_frame_13_batch(int count, const double *SOLO12_RESTRICT T, 
  */
 void solo12_igm_pose_frame_14(const double T[16], double U[16]);
 /** solo12_igm_pose_frame_14_batch: solo12_igm_pose_frame_14 on count states in one call. Row k of T and of
- * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what solo12_igm_pose_frame_14 gives. */
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what solo12_igm_pose_frame_14 gives (see the build options above). */
 void solo12_igm_pose_frame_14_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U);
 
 /**
@@ -605,7 +615,7 @@ void solo12_igm_pose_frame_14_batch(int count, const double *SOLO12_RESTRICT T, 
  */
 void solo12_igm_pose_frame_15(const double T[16], double U[16]);
 /** solo12_igm_pose_frame_15_batch: solo12_igm_pose_frame_15 on count states in one call. Row k of T and of
- * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what solo12_igm_pose_frame_15 gives. */
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what solo12_igm_pose_frame_15 gives (see the build options above). */
 void solo12_igm_pose_frame_15_batch(int count, const double *SOLO12_RESTRICT T, double *SOLO12_RESTRICT U);
 
 /**

@@ -6,13 +6,65 @@
 #ifndef STANFORD_VECTOR_TRIG
 #define STANFORD_VECTOR_TRIG 0
 #endif
+#ifndef STANFORD_VECTOR_BATCH
+#define STANFORD_VECTOR_BATCH 0
+#endif
+#if STANFORD_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef STANFORD_LANES
+#define STANFORD_LANES 8
+#endif
+#endif
+#if STANFORD_VECTOR_TRIG || STANFORD_VECTOR_BATCH
+#if defined(__GNUC__)
+#define STANFORD_INLINE static inline __attribute__((always_inline))
+#else
+#define STANFORD_INLINE static inline
+#endif
+typedef struct { double s, c; } stanford_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+STANFORD_INLINE stanford_sc stanford_sincos1(double x)
+{
+    stanford_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
 #if STANFORD_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DSTANFORD_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void stanford_sincos(int n, const double *STANFORD_RESTRICT x,
                            double *STANFORD_RESTRICT s, double *STANFORD_RESTRICT c)
 {
@@ -27,32 +79,9 @@ static void stanford_sincos(int n, const double *STANFORD_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const stanford_sc v = stanford_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -136,10 +165,109 @@ void stanford_dgm(const double q[6], double T[16])
     T[15] = 1;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_dgm on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_dgm_lanes(const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT T)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double T_[16][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const stanford_sc TR4_ = stanford_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double sx02 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double Px02 = -RL2*S1;
+        const double sy02 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double Py02 = C1*RL2;
+        const double Px03 = Px02 - nx02*q_[2][l];
+        const double Py03 = Py02 - ny02*q_[2][l];
+        const double Pz03 = C2*q_[2][l];
+        const double sx04 = C4*sx02 - S1*S4;
+        const double nx04 = -C4*S1 - S4*sx02;
+        const double sy04 = C1*S4 + C4*sy02;
+        const double ny04 = C1*C4 - S4*sy02;
+        const double sz04 = -C4*S2;
+        const double nz04 = S2*S4;
+        const double sx05 = C5*sx04 + S5*nx02;
+        const double nx05 = C5*nx02 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny02;
+        const double ny05 = C5*ny02 - S5*sy04;
+        const double sz05 = -C2*S5 + C5*sz04;
+        const double nz05 = -C2*C5 - S5*sz04;
+        const double sx06 = C6*sx05 + S6*nx04;
+        const double nx06 = C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 + S6*ny04;
+        const double ny06 = C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 + S6*nz04;
+        const double nz06 = C6*nz04 - S6*sz05;
+        T_[0][l] = sx06;
+        T_[1][l] = nx06;
+        T_[2][l] = -nx05;
+        T_[3][l] = Px03;
+        T_[4][l] = sy06;
+        T_[5][l] = ny06;
+        T_[6][l] = -ny05;
+        T_[7][l] = Py03;
+        T_[8][l] = sz06;
+        T_[9][l] = nz06;
+        T_[10][l] = -nz05;
+        T_[11][l] = Pz03;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void stanford_dgm_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_dgm_lanes(q + (long)k * 6, T + (long)k * 16))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_dgm(q + (long)i * 6, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         stanford_dgm(q + (long)k * 6, T + (long)k * 16);
 }
 
@@ -302,10 +430,189 @@ void stanford_transforms(const double q[6], double T[96])
     T[95] = 1;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_transforms on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_transforms_lanes(const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT T)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double T_[96][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const stanford_sc TR4_ = stanford_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double sx02 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double Px02 = -RL2*S1;
+        const double sy02 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double Py02 = C1*RL2;
+        const double Px03 = Px02 - nx02*q_[2][l];
+        const double Py03 = Py02 - ny02*q_[2][l];
+        const double Pz03 = C2*q_[2][l];
+        const double sx04 = C4*sx02 - S1*S4;
+        const double nx04 = -C4*S1 - S4*sx02;
+        const double sy04 = C1*S4 + C4*sy02;
+        const double ny04 = C1*C4 - S4*sy02;
+        const double sz04 = -C4*S2;
+        const double nz04 = S2*S4;
+        const double sx05 = C5*sx04 + S5*nx02;
+        const double nx05 = C5*nx02 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny02;
+        const double ny05 = C5*ny02 - S5*sy04;
+        const double sz05 = -C2*S5 + C5*sz04;
+        const double nz05 = -C2*C5 - S5*sz04;
+        const double sx06 = C6*sx05 + S6*nx04;
+        const double nx06 = C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 + S6*ny04;
+        const double ny06 = C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 + S6*nz04;
+        const double nz06 = C6*nz04 - S6*sz05;
+        T_[0][l] = C1;
+        T_[1][l] = -S1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = S1;
+        T_[5][l] = C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = sx02;
+        T_[17][l] = nx02;
+        T_[18][l] = -S1;
+        T_[19][l] = Px02;
+        T_[20][l] = sy02;
+        T_[21][l] = ny02;
+        T_[22][l] = C1;
+        T_[23][l] = Py02;
+        T_[24][l] = -S2;
+        T_[25][l] = -C2;
+        T_[26][l] = 0;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = sx02;
+        T_[33][l] = -S1;
+        T_[34][l] = -nx02;
+        T_[35][l] = Px03;
+        T_[36][l] = sy02;
+        T_[37][l] = C1;
+        T_[38][l] = -ny02;
+        T_[39][l] = Py03;
+        T_[40][l] = -S2;
+        T_[41][l] = 0;
+        T_[42][l] = C2;
+        T_[43][l] = Pz03;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = sx04;
+        T_[49][l] = nx04;
+        T_[50][l] = -nx02;
+        T_[51][l] = Px03;
+        T_[52][l] = sy04;
+        T_[53][l] = ny04;
+        T_[54][l] = -ny02;
+        T_[55][l] = Py03;
+        T_[56][l] = sz04;
+        T_[57][l] = nz04;
+        T_[58][l] = C2;
+        T_[59][l] = Pz03;
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+        T_[64][l] = sx05;
+        T_[65][l] = nx05;
+        T_[66][l] = nx04;
+        T_[67][l] = Px03;
+        T_[68][l] = sy05;
+        T_[69][l] = ny05;
+        T_[70][l] = ny04;
+        T_[71][l] = Py03;
+        T_[72][l] = sz05;
+        T_[73][l] = nz05;
+        T_[74][l] = nz04;
+        T_[75][l] = Pz03;
+        T_[76][l] = 0;
+        T_[77][l] = 0;
+        T_[78][l] = 0;
+        T_[79][l] = 1;
+        T_[80][l] = sx06;
+        T_[81][l] = nx06;
+        T_[82][l] = -nx05;
+        T_[83][l] = Px03;
+        T_[84][l] = sy06;
+        T_[85][l] = ny06;
+        T_[86][l] = -ny05;
+        T_[87][l] = Py03;
+        T_[88][l] = sz06;
+        T_[89][l] = nz06;
+        T_[90][l] = -nz05;
+        T_[91][l] = Pz03;
+        T_[92][l] = 0;
+        T_[93][l] = 0;
+        T_[94][l] = 0;
+        T_[95][l] = 1;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 96; ++j)
+            T[96 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void stanford_transforms_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_transforms_lanes(q + (long)k * 6, T + (long)k * 96))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_transforms(q + (long)i * 6, T + (long)i * 96);
+#endif
+    for (; k < count; ++k)
         stanford_transforms(q + (long)k * 6, T + (long)k * 96);
 }
 
@@ -395,10 +702,116 @@ void stanford_jacobian(const double q[6], double J[36])
     J[35] = -nz15;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_jacobian on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_jacobian_lanes(const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT J)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double J_[36][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[3][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[0][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S1 = TR3_.s;
+        const double C1 = TR3_.c;
+        const double az26 = S4*S5;
+        const double Px16 = S2*q_[2][l];
+        const double Pz16 = C2*q_[2][l];
+        const double sx14 = C2*C4;
+        const double nx14 = -C2*S4;
+        const double sz14 = -C4*S2;
+        const double nz14 = S2*S4;
+        const double nx15 = -C5*S2 - S5*sx14;
+        const double nz15 = -C2*C5 - S5*sz14;
+        const double J11 = -C1*RL2 - Px16*S1;
+        const double J12 = C1*Pz16;
+        const double J13 = C1*S2;
+        const double J21 = C1*Px16 - RL2*S1;
+        const double J22 = Pz16*S1;
+        const double J23 = S1*S2;
+        const double J45 = C1*nx14 - C4*S1;
+        const double J46 = -C1*nx15 - S1*az26;
+        const double J55 = C1*C4 + S1*nx14;
+        const double J56 = C1*az26 - S1*nx15;
+        J_[0][l] = J11;
+        J_[1][l] = J12;
+        J_[2][l] = J13;
+        J_[3][l] = 0;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = J21;
+        J_[7][l] = J22;
+        J_[8][l] = J23;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = -Px16;
+        J_[14][l] = C2;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = -S1;
+        J_[20][l] = 0;
+        J_[21][l] = J13;
+        J_[22][l] = J45;
+        J_[23][l] = J46;
+        J_[24][l] = 0;
+        J_[25][l] = C1;
+        J_[26][l] = 0;
+        J_[27][l] = J23;
+        J_[28][l] = J55;
+        J_[29][l] = J56;
+        J_[30][l] = 1;
+        J_[31][l] = 0;
+        J_[32][l] = 0;
+        J_[33][l] = C2;
+        J_[34][l] = nz14;
+        J_[35][l] = -nz15;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            J[36 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void stanford_jacobian_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_jacobian_lanes(q + (long)k * 6, J + (long)k * 36))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_jacobian(q + (long)i * 6, J + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         stanford_jacobian(q + (long)k * 6, J + (long)k * 36);
 }
 
@@ -452,10 +865,84 @@ void stanford_velocity(const double q[6], const double qd[6], double V[6])
     V[5] = C2*qd[3] + nz14*qd[4] - nz15*qd[5] + qd[0];
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_velocity on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_velocity_lanes(const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, double *STANFORD_RESTRICT V)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double qd_[6][STANFORD_LANES];
+    double V_[6][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[3][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[0][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S1 = TR3_.s;
+        const double C1 = TR3_.c;
+        const double az26 = S4*S5;
+        const double Px16 = S2*q_[2][l];
+        const double Pz16 = C2*q_[2][l];
+        const double sx14 = C2*C4;
+        const double nx14 = -C2*S4;
+        const double sz14 = -C4*S2;
+        const double nz14 = S2*S4;
+        const double nx15 = -C5*S2 - S5*sx14;
+        const double nz15 = -C2*C5 - S5*sz14;
+        const double t1 = Px16*qd_[0][l];
+        const double t2 = Pz16*qd_[1][l] - RL2*qd_[0][l] + S2*qd_[2][l];
+        const double t3 = C4*qd_[4][l] + az26*qd_[5][l] + qd_[1][l];
+        const double t4 = S2*qd_[3][l] + nx14*qd_[4][l] - nx15*qd_[5][l];
+        V_[0][l] = C1*t2 - S1*t1;
+        V_[1][l] = C1*t1 + S1*t2;
+        V_[2][l] = C2*qd_[2][l] - Px16*qd_[1][l];
+        V_[3][l] = C1*t4 - S1*t3;
+        V_[4][l] = C1*t3 + S1*t4;
+        V_[5][l] = C2*qd_[3][l] + nz14*qd_[4][l] - nz15*qd_[5][l] + qd_[0][l];
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void stanford_velocity_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, double *STANFORD_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_velocity_lanes(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_velocity(q + (long)i * 6, qd + (long)i * 6, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         stanford_velocity(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6);
 }
 
@@ -557,10 +1044,132 @@ void stanford_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
     Jdqd[5] = WP52*nz05 + WP61*sz06 + WP62*nz06;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_jdot_qdot on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_jdot_qdot_lanes(const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, double *STANFORD_RESTRICT Jdqd)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double qd_[6][STANFORD_LANES];
+    double Jdqd_[6][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const stanford_sc TR4_ = stanford_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP23 = -DV133*RL2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double U222 = -DV211 - DV233;
+        const double U232 = 2*WP21;
+        const double VP31 = -DV212*q_[2][l] + 2*qd_[1][l]*qd_[2][l];
+        const double VP32 = -U232*q_[2][l] + VP23 - 2*WI21*qd_[2][l];
+        const double VP33 = U222*q_[2][l];
+        const double WI41 = C4*WI21 + S4*qd_[1][l];
+        const double WI42 = C4*qd_[1][l] - S4*WI21;
+        const double W43 = -WI22 + qd_[3][l];
+        const double WP41 = C4*WP21 + WI42*qd_[3][l];
+        const double WP42 = -S4*WP21 - WI41*qd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP22 + WI52*qd_[4][l];
+        const double WP52 = C5*WP22 - S5*WP41 - WI51*qd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP33;
+        const double VP52 = -C5*VP33 - S5*VP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double WP61 = C6*WP51 + S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double sx02 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double sy02 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double sx04 = C4*sx02 - S1*S4;
+        const double nx04 = -C4*S1 - S4*sx02;
+        const double sy04 = C1*S4 + C4*sy02;
+        const double ny04 = C1*C4 - S4*sy02;
+        const double sz04 = -C4*S2;
+        const double nz04 = S2*S4;
+        const double sx05 = C5*sx04 + S5*nx02;
+        const double nx05 = C5*nx02 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny02;
+        const double ny05 = C5*ny02 - S5*sy04;
+        const double sz05 = -C2*S5 + C5*sz04;
+        const double nz05 = -C2*C5 - S5*sz04;
+        const double sx06 = C6*sx05 + S6*nx04;
+        const double nx06 = C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 + S6*ny04;
+        const double ny06 = C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 + S6*nz04;
+        const double nz06 = C6*nz04 - S6*sz05;
+        Jdqd_[0][l] = VP52*nx05 + VP61*sx06 + VP62*nx06;
+        Jdqd_[1][l] = VP52*ny05 + VP61*sy06 + VP62*ny06;
+        Jdqd_[2][l] = VP52*nz05 + VP61*sz06 + VP62*nz06;
+        Jdqd_[3][l] = WP52*nx05 + WP61*sx06 + WP62*nx06;
+        Jdqd_[4][l] = WP52*ny05 + WP61*sy06 + WP62*ny06;
+        Jdqd_[5][l] = WP52*nz05 + WP61*sz06 + WP62*nz06;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void stanford_jdot_qdot_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, double *STANFORD_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_jdot_qdot_lanes(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_jdot_qdot(q + (long)i * 6, qd + (long)i * 6, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         stanford_jdot_qdot(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6);
 }
 
@@ -672,10 +1281,146 @@ void stanford_acceleration(const double q[6], const double qd[6], const double q
     A[5] = WP61*sz06 + WP62*nz06 - WP63*nz05;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_acceleration on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_acceleration_lanes(const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, double *STANFORD_RESTRICT A)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double qd_[6][STANFORD_LANES];
+    double qdd_[6][STANFORD_LANES];
+    double A_[6][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double t3 = 2*qd_[2][l];
+        const double TRA2_ = q_[3][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const stanford_sc TR4_ = stanford_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double t1 = S2*qdd_[0][l];
+        const double WP21 = WI22*qd_[1][l] - t1;
+        const double t2 = C2*qdd_[0][l];
+        const double WP22 = -WI21*qd_[1][l] - t2;
+        const double VP21 = -RL2*t2;
+        const double VP22 = RL2*t1;
+        const double VP23 = -DV133*RL2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U212 = DV212 - qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U232 = DV223 + WP21;
+        const double VP31 = -U212*q_[2][l] + VP21 + qd_[1][l]*t3;
+        const double VP32 = -U232*q_[2][l] + VP23 - WI21*t3;
+        const double VP33 = U222*q_[2][l] - VP22 + qdd_[2][l];
+        const double WI41 = C4*WI21 + S4*qd_[1][l];
+        const double WI42 = C4*qd_[1][l] - S4*WI21;
+        const double W43 = -WI22 + qd_[3][l];
+        const double WP41 = C4*WP21 + S4*qdd_[1][l] + WI42*qd_[3][l];
+        const double WP42 = C4*qdd_[1][l] - S4*WP21 - WI41*qd_[3][l];
+        const double WP43 = -WP22 + qdd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP33;
+        const double VP52 = -C5*VP33 - S5*VP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double sx02 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double sy02 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double sx04 = C4*sx02 - S1*S4;
+        const double nx04 = -C4*S1 - S4*sx02;
+        const double sy04 = C1*S4 + C4*sy02;
+        const double ny04 = C1*C4 - S4*sy02;
+        const double sz04 = -C4*S2;
+        const double nz04 = S2*S4;
+        const double sx05 = C5*sx04 + S5*nx02;
+        const double nx05 = C5*nx02 - S5*sx04;
+        const double sy05 = C5*sy04 + S5*ny02;
+        const double ny05 = C5*ny02 - S5*sy04;
+        const double sz05 = -C2*S5 + C5*sz04;
+        const double nz05 = -C2*C5 - S5*sz04;
+        const double sx06 = C6*sx05 + S6*nx04;
+        const double nx06 = C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 + S6*ny04;
+        const double ny06 = C6*ny04 - S6*sy05;
+        const double sz06 = C6*sz05 + S6*nz04;
+        const double nz06 = C6*nz04 - S6*sz05;
+        A_[0][l] = VP52*nx05 + VP61*sx06 + VP62*nx06;
+        A_[1][l] = VP52*ny05 + VP61*sy06 + VP62*ny06;
+        A_[2][l] = VP52*nz05 + VP61*sz06 + VP62*nz06;
+        A_[3][l] = WP61*sx06 + WP62*nx06 - WP63*nx05;
+        A_[4][l] = WP61*sy06 + WP62*ny06 - WP63*ny05;
+        A_[5][l] = WP61*sz06 + WP62*nz06 - WP63*nz05;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void stanford_acceleration_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, double *STANFORD_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_acceleration_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_acceleration(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         stanford_acceleration(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6);
 }
 
@@ -770,11 +1515,122 @@ int stanford_ijacobian(const double q[6], double Jinv[36])
     return 0;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_ijacobian on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_ijacobian_lanes(const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT Jinv)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double Jinv_[36][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double S2 = sin(q_[1][l]);
+        bad_ |= !(fabs(S2) > STANFORD_SINGULAR_EPS);
+        const double TRA0_ = q_[1][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[3][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double S5 = sin(q_[4][l]);
+        bad_ |= !(fabs(S5) > STANFORD_SINGULAR_EPS);
+        const double TRA2_ = q_[4][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double V2 = 1.0/q_[2][l];
+        const double TRA3_ = q_[0][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S1 = TR3_.s;
+        const double C1 = TR3_.c;
+        const double V1 = 1.0/S2;
+        const double AI12 = V1*V2;
+        const double AI22 = C2*RL2*V1*V2*V2;
+        const double AI32 = RL2*V2;
+        const double V3 = 1.0/S5;
+        const double t1 = C4*V3;
+        const double CI11 = -C5*t1;
+        const double t2 = S4*V3;
+        const double CI12 = -C5*t2;
+        const double BI11 = -CI12*V2;
+        const double t3 = C2 - CI11*S2;
+        const double BI12 = -AI12*t3 - AI22*CI12;
+        const double BI21 = -C4*V2;
+        const double t4 = S2*S4;
+        const double BI22 = -AI12*t4 - AI22*C4;
+        const double BI31 = -V2*t2;
+        const double t5 = S2*t1;
+        const double BI32 = AI12*t5 - AI22*t2;
+        const double sx02 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double sy02 = C2*S1;
+        const double ny02 = -S1*S2;
+        Jinv_[0][l] = -AI12*S1;
+        Jinv_[1][l] = AI12*C1;
+        Jinv_[2][l] = 0;
+        Jinv_[3][l] = 0;
+        Jinv_[4][l] = 0;
+        Jinv_[5][l] = 0;
+        Jinv_[6][l] = -AI22*S1 + V2*sx02;
+        Jinv_[7][l] = AI22*C1 + V2*sy02;
+        Jinv_[8][l] = -S2*V2;
+        Jinv_[9][l] = 0;
+        Jinv_[10][l] = 0;
+        Jinv_[11][l] = 0;
+        Jinv_[12][l] = -AI32*S1 - nx02;
+        Jinv_[13][l] = AI32*C1 - ny02;
+        Jinv_[14][l] = C2;
+        Jinv_[15][l] = 0;
+        Jinv_[16][l] = 0;
+        Jinv_[17][l] = 0;
+        Jinv_[18][l] = BI11*sx02 - BI12*S1;
+        Jinv_[19][l] = BI11*sy02 + BI12*C1;
+        Jinv_[20][l] = -BI11*S2;
+        Jinv_[21][l] = CI11*sx02 - CI12*S1 - nx02;
+        Jinv_[22][l] = C1*CI12 + CI11*sy02 - ny02;
+        Jinv_[23][l] = t3;
+        Jinv_[24][l] = BI21*sx02 - BI22*S1;
+        Jinv_[25][l] = BI21*sy02 + BI22*C1;
+        Jinv_[26][l] = -BI21*S2;
+        Jinv_[27][l] = -C4*S1 - S4*sx02;
+        Jinv_[28][l] = C1*C4 - S4*sy02;
+        Jinv_[29][l] = t4;
+        Jinv_[30][l] = BI31*sx02 - BI32*S1;
+        Jinv_[31][l] = BI31*sy02 + BI32*C1;
+        Jinv_[32][l] = -BI31*S2;
+        Jinv_[33][l] = -S1*t2 + sx02*t1;
+        Jinv_[34][l] = C1*t2 + sy02*t1;
+        Jinv_[35][l] = -t5;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            Jinv[36 * l + j] = Jinv_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_ijacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 int stanford_ijacobian_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT Jinv)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_ijacobian_lanes(q + (long)k * 6, Jinv + (long)k * 36))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                singular += stanford_ijacobian(q + (long)i * 6, Jinv + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         singular += stanford_ijacobian(q + (long)k * 6, Jinv + (long)k * 36);
     return singular;
 }
@@ -859,11 +1715,111 @@ int stanford_ijacobian_3(const double q[6], double Jinv[36])
     return 0;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_ijacobian_3 on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_ijacobian_3_lanes(const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT Jinv)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double Jinv_[36][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double S2 = sin(q_[1][l]);
+        bad_ |= !(fabs(S2) > STANFORD_SINGULAR_EPS);
+        const double TRA0_ = q_[1][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[3][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double S5 = sin(q_[4][l]);
+        bad_ |= !(fabs(S5) > STANFORD_SINGULAR_EPS);
+        const double TRA2_ = q_[4][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double V2 = 1.0/q_[2][l];
+        const double V1 = 1.0/S2;
+        const double AI12 = V1*V2;
+        const double AI22 = C2*RL2*V1*V2*V2;
+        const double AI32 = RL2*V2;
+        const double V3 = 1.0/S5;
+        const double t1 = C4*V3;
+        const double CI11 = -C5*t1;
+        const double t2 = S4*V3;
+        const double CI12 = -C5*t2;
+        const double BI11 = -CI12*V2;
+        const double BI12 = AI12*(-C2 + CI11*S2) - AI22*CI12;
+        const double BI21 = -C4*V2;
+        const double t3 = AI12*S2;
+        const double BI22 = -AI22*C4 - S4*t3;
+        const double BI31 = -V2*t2;
+        const double BI32 = -AI22*t2 + t1*t3;
+        Jinv_[0][l] = 0;
+        Jinv_[1][l] = AI12;
+        Jinv_[2][l] = 0;
+        Jinv_[3][l] = 0;
+        Jinv_[4][l] = 0;
+        Jinv_[5][l] = 0;
+        Jinv_[6][l] = V2;
+        Jinv_[7][l] = AI22;
+        Jinv_[8][l] = 0;
+        Jinv_[9][l] = 0;
+        Jinv_[10][l] = 0;
+        Jinv_[11][l] = 0;
+        Jinv_[12][l] = 0;
+        Jinv_[13][l] = AI32;
+        Jinv_[14][l] = 1;
+        Jinv_[15][l] = 0;
+        Jinv_[16][l] = 0;
+        Jinv_[17][l] = 0;
+        Jinv_[18][l] = BI11;
+        Jinv_[19][l] = BI12;
+        Jinv_[20][l] = 0;
+        Jinv_[21][l] = CI11;
+        Jinv_[22][l] = CI12;
+        Jinv_[23][l] = 1;
+        Jinv_[24][l] = BI21;
+        Jinv_[25][l] = BI22;
+        Jinv_[26][l] = 0;
+        Jinv_[27][l] = -S4;
+        Jinv_[28][l] = C4;
+        Jinv_[29][l] = 0;
+        Jinv_[30][l] = BI31;
+        Jinv_[31][l] = BI32;
+        Jinv_[32][l] = 0;
+        Jinv_[33][l] = t1;
+        Jinv_[34][l] = t2;
+        Jinv_[35][l] = 0;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            Jinv[36 * l + j] = Jinv_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_ijacobian_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
 int stanford_ijacobian_3_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT Jinv)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_ijacobian_3_lanes(q + (long)k * 6, Jinv + (long)k * 36))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                singular += stanford_ijacobian_3(q + (long)i * 6, Jinv + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         singular += stanford_ijacobian_3(q + (long)k * 6, Jinv + (long)k * 36);
     return singular;
 }
@@ -1079,10 +2035,249 @@ void stanford_idm(const double q[6], const double qd[6], const double qdd[6], co
     tau[5] = GAM6;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_idm on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_idm_lanes(const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double base[49], const double grav[1], double *STANFORD_RESTRICT tau)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double qd_[6][STANFORD_LANES];
+    double qdd_[6][STANFORD_LANES];
+    double tau_[6][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double t4 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[5][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S6 = TR3_.s;
+        const double C6 = TR3_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double t1 = S2*qdd_[0][l];
+        const double WP21 = WI22*qd_[1][l] - t1;
+        const double t2 = C2*qdd_[0][l];
+        const double t3 = WI21*qd_[1][l];
+        const double WP22 = -t2 - t3;
+        const double VP21 = grav[0]*S2 - RL2*t2;
+        const double VP22 = C2*grav[0] + RL2*t1;
+        const double VP23 = -DV133*RL2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t3;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t3;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = -U212*q_[2][l] + VP21 + qd_[1][l]*t4;
+        const double VP32 = -U232*q_[2][l] + VP23 - WI21*t4;
+        const double VP33 = U222*q_[2][l] - VP22 + qdd_[2][l];
+        const double WI41 = C4*WI21 + S4*qd_[1][l];
+        const double WI42 = C4*qd_[1][l] - S4*WI21;
+        const double W43 = -WI22 + qd_[3][l];
+        const double WP41 = C4*WP21 + S4*qdd_[1][l] + WI42*qd_[3][l];
+        const double WP42 = C4*qdd_[1][l] - S4*WP21 - WI41*qd_[3][l];
+        const double WP43 = -WP22 + qdd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP33;
+        const double VP52 = -C5*VP33 - S5*VP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double F21 = base[8]*U211 + base[9]*U212;
+        const double F22 = base[8]*U221 + base[9]*U222;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV223*base[7] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3];
+        const double No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t3*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double F31 = base[15]*VP31 + base[12]*U211 + base[13]*U213 - base[14]*U212;
+        const double F32 = base[15]*VP32 + base[12]*U231 + base[13]*U233 - base[14]*U232;
+        const double F33 = base[15]*VP33 - base[12]*U221 - base[13]*U223 + base[14]*U222;
+        const double No31 = base[13]*VP33 - base[14]*VP32;
+        const double No32 = -base[12]*VP33 + base[14]*VP31;
+        const double No33 = base[12]*VP32 - base[13]*VP31;
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double F41 = base[24]*U411 + base[25]*U412;
+        const double F42 = base[24]*U421 + base[25]*U422;
+        const double F43 = base[24]*U431 + base[25]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[22] + DV423*base[23] + base[25]*VP33 + U421*base[21] - U431*base[20] + WP41*base[19];
+        const double No42 = DU42*base[21] + DV413*(base[19] - base[23]) - base[24]*VP33 - U412*base[22] + U432*base[20];
+        const double No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] + WP43*base[23];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = base[34]*U511 + base[35]*U512;
+        const double F52 = base[34]*U521 + base[35]*U522;
+        const double F53 = base[34]*U531 + base[35]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[32] + DV523*base[33] + base[35]*VP42 + U521*base[31] - U531*base[30] + WP51*base[29];
+        const double No52 = DU52*base[31] + DV513*(base[29] - base[33]) - base[34]*VP42 - U512*base[32] + U532*base[30];
+        const double No53 = DU53*base[30] - DV512*base[29] + base[34]*VP52 - base[35]*VP51 + U513*base[32] - U523*base[31] + WP53*base[33];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP63;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double F61 = base[44]*U611 + base[45]*U612;
+        const double F62 = base[44]*U621 + base[45]*U622;
+        const double F63 = base[44]*U631 + base[45]*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*base[42] + DV623*base[43] - base[45]*VP52 + U621*base[41] - U631*base[40] + WP61*base[39];
+        const double No62 = DU62*base[41] + DV613*(base[39] - base[43]) + base[44]*VP52 - U612*base[42] + U632*base[40];
+        const double No63 = DU63*base[40] - DV612*base[39] + base[44]*VP62 - base[45]*VP61 + U613*base[42] - U623*base[41] + WP63*base[43];
+        const double FDI61 = C6*F61 - F62*S6;
+        const double FDI63 = C6*F62 + F61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 - F63;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double FDI42 = C4*E42 + E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E33 = E43 + F33;
+        const double N31 = C4*N41 - N42*S4 + No31;
+        const double N32 = C4*N42 + N41*S4 + No32;
+        const double N33 = N43 + No33;
+        const double E21 = E31 + F21;
+        const double E22 = -E33 + F22;
+        const double N21 = -E32*q_[2][l] + N31 + No21;
+        const double N22 = -N33 + No22;
+        const double N23 = E31*q_[2][l] + N32 + No23;
+        const double FDI21 = C2*E21 - E22*S2;
+        const double N13 = -C2*N22 - FDI21*RL2 - N21*S2 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = E33 + base[17]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[18]*qd_[2][l] + base[16]*qdd_[2][l];
+        const double GAM4 = base[27]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[28]*qd_[3][l] + base[26]*qdd_[3][l] + N43;
+        const double GAM5 = base[37]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[38]*qd_[4][l] + base[36]*qdd_[4][l] + N53;
+        const double GAM6 = base[47]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[48]*qd_[5][l] + base[46]*qdd_[5][l] + No63;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void stanford_idm_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double base[49], const double grav[1], double *STANFORD_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_idm_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, base, grav, tau + (long)k * 6))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_idm(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, base, grav, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         stanford_idm(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, base, grav, tau + (long)k * 6);
 }
 
@@ -1300,10 +2495,252 @@ void stanford_idm_standard(const double q[6], const double qd[6], const double q
     tau[5] = GAM6;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_idm_standard on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_idm_standard_lanes(const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double std[78], const double grav[1], double *STANFORD_RESTRICT tau)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double qd_[6][STANFORD_LANES];
+    double qdd_[6][STANFORD_LANES];
+    double tau_[6][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double t4 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[5][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S6 = TR3_.s;
+        const double C6 = TR3_.c;
+        const double No13 = std[5]*qdd_[0][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double t1 = S2*qdd_[0][l];
+        const double WP21 = WI22*qd_[1][l] - t1;
+        const double t2 = C2*qdd_[0][l];
+        const double t3 = WI21*qd_[1][l];
+        const double WP22 = -t2 - t3;
+        const double VP21 = grav[0]*S2 - RL2*t2;
+        const double VP22 = C2*grav[0] + RL2*t1;
+        const double VP23 = -DV133*RL2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t3;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t3;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = -U212*q_[2][l] + VP21 + qd_[1][l]*t4;
+        const double VP32 = -U232*q_[2][l] + VP23 - WI21*t4;
+        const double VP33 = U222*q_[2][l] - VP22 + qdd_[2][l];
+        const double WI41 = C4*WI21 + S4*qd_[1][l];
+        const double WI42 = C4*qd_[1][l] - S4*WI21;
+        const double W43 = -WI22 + qd_[3][l];
+        const double WP41 = C4*WP21 + S4*qdd_[1][l] + WI42*qd_[3][l];
+        const double WP42 = C4*qdd_[1][l] - S4*WP21 - WI41*qd_[3][l];
+        const double WP43 = -WP22 + qdd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP33;
+        const double VP52 = -C5*VP33 - S5*VP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double F21 = std[22]*VP21 + std[19]*U211 + std[20]*U212 + std[21]*U213;
+        const double F22 = std[22]*VP22 + std[19]*U221 + std[20]*U222 + std[21]*U223;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*std[17] + DV223*(-std[16] + std[18]) + std[20]*VP23 - std[21]*VP22 + U221*std[15] - U231*std[14] + WP21*std[13];
+        const double No22 = DU22*std[15] - std[19]*VP23 + std[21]*VP21 - U212*std[17] + U232*std[14] + WP22*std[16] + t3*(std[13] - std[18]);
+        const double No23 = DU23*std[14] + DV212*(-std[13] + std[16]) + std[19]*VP22 - std[20]*VP21 + U213*std[17] - U223*std[15] + std[18]*qdd_[1][l];
+        const double F31 = std[35]*VP31 + std[32]*U211 + std[33]*U213 - std[34]*U212;
+        const double F32 = std[35]*VP32 + std[32]*U231 + std[33]*U233 - std[34]*U232;
+        const double F33 = std[35]*VP33 - std[32]*U221 - std[33]*U223 + std[34]*U222;
+        const double No31 = -DU21*std[30] - DV223*(-std[29] + std[31]) + std[33]*VP33 - std[34]*VP32 + U221*std[27] + U231*std[28] + WP21*std[26];
+        const double No32 = -DU23*std[28] - DV212*(std[26] - std[31]) - std[32]*VP33 + std[34]*VP31 - U213*std[30] - U223*std[27] + std[29]*qdd_[1][l];
+        const double No33 = -DU22*std[27] + std[32]*VP32 - std[33]*VP31 - U212*std[30] + U232*std[28] - WP22*std[31] + t3*(-std[26] + std[29]);
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double U433 = -DV411 - DV422;
+        const double F41 = std[48]*VP41 + std[45]*U411 + std[46]*U412 + std[47]*U413;
+        const double F42 = std[48]*VP42 + std[45]*U421 + std[46]*U422 + std[47]*U423;
+        const double F43 = std[48]*VP33 + std[45]*U431 + std[46]*U432 + std[47]*U433;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*std[43] + DV423*(-std[42] + std[44]) + std[46]*VP33 - std[47]*VP42 + U421*std[41] - U431*std[40] + WP41*std[39];
+        const double No42 = DU42*std[41] + DV413*(std[39] - std[44]) - std[45]*VP33 + std[47]*VP41 - U412*std[43] + U432*std[40] + WP42*std[42];
+        const double No43 = DU43*std[40] + DV412*(-std[39] + std[42]) + std[45]*VP42 - std[46]*VP41 + U413*std[43] - U423*std[41] + WP43*std[44];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double F51 = std[61]*VP51 + std[58]*U511 + std[59]*U512 + std[60]*U513;
+        const double F52 = std[61]*VP52 + std[58]*U521 + std[59]*U522 + std[60]*U523;
+        const double F53 = std[61]*VP42 + std[58]*U531 + std[59]*U532 + std[60]*U533;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*std[56] + DV523*(-std[55] + std[57]) + std[59]*VP42 - std[60]*VP52 + U521*std[54] - U531*std[53] + WP51*std[52];
+        const double No52 = DU52*std[54] + DV513*(std[52] - std[57]) - std[58]*VP42 + std[60]*VP51 - U512*std[56] + U532*std[53] + WP52*std[55];
+        const double No53 = DU53*std[53] + DV512*(-std[52] + std[55]) + std[58]*VP52 - std[59]*VP51 + U513*std[56] - U523*std[54] + WP53*std[57];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP63;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double U633 = -DV611 - DV622;
+        const double F61 = std[74]*VP61 + std[71]*U611 + std[72]*U612 + std[73]*U613;
+        const double F62 = std[74]*VP62 + std[71]*U621 + std[72]*U622 + std[73]*U623;
+        const double F63 = -std[74]*VP52 + std[71]*U631 + std[72]*U632 + std[73]*U633;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*std[69] + DV623*(-std[68] + std[70]) - std[72]*VP52 - std[73]*VP62 + U621*std[67] - U631*std[66] + WP61*std[65];
+        const double No62 = DU62*std[67] + DV613*(std[65] - std[70]) + std[71]*VP52 + std[73]*VP61 - U612*std[69] + U632*std[66] + WP62*std[68];
+        const double No63 = DU63*std[66] + DV612*(-std[65] + std[68]) + std[71]*VP62 - std[72]*VP61 + U613*std[69] - U623*std[67] + WP63*std[70];
+        const double FDI61 = C6*F61 - F62*S6;
+        const double FDI63 = C6*F62 + F61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 - F63;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double FDI42 = C4*E42 + E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E33 = E43 + F33;
+        const double N31 = C4*N41 - N42*S4 + No31;
+        const double N32 = C4*N42 + N41*S4 + No32;
+        const double N33 = N43 + No33;
+        const double E21 = E31 + F21;
+        const double E22 = -E33 + F22;
+        const double N21 = -E32*q_[2][l] + N31 + No21;
+        const double N22 = -N33 + No22;
+        const double N23 = E31*q_[2][l] + N32 + No23;
+        const double FDI21 = C2*E21 - E22*S2;
+        const double N13 = -C2*N22 - FDI21*RL2 - N21*S2 + No13;
+        const double GAM1 = std[11]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + std[12]*qd_[0][l] + std[10]*qdd_[0][l] + N13;
+        const double GAM2 = std[24]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + std[25]*qd_[1][l] + std[23]*qdd_[1][l] + N23;
+        const double GAM3 = E33 + std[37]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + std[38]*qd_[2][l] + std[36]*qdd_[2][l];
+        const double GAM4 = std[50]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + std[51]*qd_[3][l] + std[49]*qdd_[3][l] + N43;
+        const double GAM5 = std[63]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + std[64]*qd_[4][l] + std[62]*qdd_[4][l] + N53;
+        const double GAM6 = std[76]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + std[77]*qd_[5][l] + std[75]*qdd_[5][l] + No63;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void stanford_idm_standard_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double std[78], const double grav[1], double *STANFORD_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_idm_standard_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, std, grav, tau + (long)k * 6))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_idm_standard(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, std, grav, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         stanford_idm_standard(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, std, grav, tau + (long)k * 6);
 }
 
@@ -1524,10 +2961,259 @@ void stanford_idm_wrench(const double q[6], const double qd[6], const double qdd
     tau[5] = GAM6;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_idm_wrench on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_idm_wrench_lanes(const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double *STANFORD_RESTRICT fe, const double base[49], const double grav[1], double *STANFORD_RESTRICT tau)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double qd_[6][STANFORD_LANES];
+    double qdd_[6][STANFORD_LANES];
+    double fe_[6][STANFORD_LANES];
+    double tau_[6][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double t4 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[5][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S6 = TR3_.s;
+        const double C6 = TR3_.c;
+        const double No13 = base[0]*qdd_[0][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double t1 = S2*qdd_[0][l];
+        const double WP21 = WI22*qd_[1][l] - t1;
+        const double t2 = C2*qdd_[0][l];
+        const double t3 = WI21*qd_[1][l];
+        const double WP22 = -t2 - t3;
+        const double VP21 = grav[0]*S2 - RL2*t2;
+        const double VP22 = C2*grav[0] + RL2*t1;
+        const double VP23 = -DV133*RL2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t3;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t3;
+        const double U232 = DV223 + WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = -U212*q_[2][l] + VP21 + qd_[1][l]*t4;
+        const double VP32 = -U232*q_[2][l] + VP23 - WI21*t4;
+        const double VP33 = U222*q_[2][l] - VP22 + qdd_[2][l];
+        const double WI41 = C4*WI21 + S4*qd_[1][l];
+        const double WI42 = C4*qd_[1][l] - S4*WI21;
+        const double W43 = -WI22 + qd_[3][l];
+        const double WP41 = C4*WP21 + S4*qdd_[1][l] + WI42*qd_[3][l];
+        const double WP42 = C4*qdd_[1][l] - S4*WP21 - WI41*qd_[3][l];
+        const double WP43 = -WP22 + qdd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP33;
+        const double VP52 = -C5*VP33 - S5*VP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double F21 = base[8]*U211 + base[9]*U212;
+        const double F22 = base[8]*U221 + base[9]*U222;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV223*base[7] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3];
+        const double No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t3*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double F31 = base[15]*VP31 + base[12]*U211 + base[13]*U213 - base[14]*U212;
+        const double F32 = base[15]*VP32 + base[12]*U231 + base[13]*U233 - base[14]*U232;
+        const double F33 = base[15]*VP33 - base[12]*U221 - base[13]*U223 + base[14]*U222;
+        const double No31 = base[13]*VP33 - base[14]*VP32;
+        const double No32 = -base[12]*VP33 + base[14]*VP31;
+        const double No33 = base[12]*VP32 - base[13]*VP31;
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 + WP43;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double F41 = base[24]*U411 + base[25]*U412;
+        const double F42 = base[24]*U421 + base[25]*U422;
+        const double F43 = base[24]*U431 + base[25]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[22] + DV423*base[23] + base[25]*VP33 + U421*base[21] - U431*base[20] + WP41*base[19];
+        const double No42 = DU42*base[21] + DV413*(base[19] - base[23]) - base[24]*VP33 - U412*base[22] + U432*base[20];
+        const double No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] + WP43*base[23];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = base[34]*U511 + base[35]*U512;
+        const double F52 = base[34]*U521 + base[35]*U522;
+        const double F53 = base[34]*U531 + base[35]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[32] + DV523*base[33] + base[35]*VP42 + U521*base[31] - U531*base[30] + WP51*base[29];
+        const double No52 = DU52*base[31] + DV513*(base[29] - base[33]) - base[34]*VP42 - U512*base[32] + U532*base[30];
+        const double No53 = DU53*base[30] - DV512*base[29] + base[34]*VP52 - base[35]*VP51 + U513*base[32] - U523*base[31] + WP53*base[33];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 - WP63;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP63;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double F61 = base[44]*U611 + base[45]*U612;
+        const double F62 = base[44]*U621 + base[45]*U622;
+        const double F63 = base[44]*U631 + base[45]*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*base[42] + DV623*base[43] - base[45]*VP52 + U621*base[41] - U631*base[40] + WP61*base[39];
+        const double No62 = DU62*base[41] + DV613*(base[39] - base[43]) + base[44]*VP52 - U612*base[42] + U632*base[40];
+        const double No63 = DU63*base[40] - DV612*base[39] + base[44]*VP62 - base[45]*VP61 + U613*base[42] - U623*base[41] + WP63*base[43];
+        const double E61 = F61 + fe_[0][l];
+        const double E62 = F62 + fe_[1][l];
+        const double E63 = F63 + fe_[2][l];
+        const double N61 = fe_[3][l] + No61;
+        const double N62 = fe_[4][l] + No62;
+        const double N63 = fe_[5][l] + No63;
+        const double FDI61 = C6*E61 - E62*S6;
+        const double FDI63 = C6*E62 + E61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = -E63 + F52;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double FDI42 = C4*E42 + E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E33 = E43 + F33;
+        const double N31 = C4*N41 - N42*S4 + No31;
+        const double N32 = C4*N42 + N41*S4 + No32;
+        const double N33 = N43 + No33;
+        const double E21 = E31 + F21;
+        const double E22 = -E33 + F22;
+        const double N21 = -E32*q_[2][l] + N31 + No21;
+        const double N22 = -N33 + No22;
+        const double N23 = E31*q_[2][l] + N32 + No23;
+        const double FDI21 = C2*E21 - E22*S2;
+        const double N13 = -C2*N22 - FDI21*RL2 - N21*S2 + No13;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = E33 + base[17]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[18]*qd_[2][l] + base[16]*qdd_[2][l];
+        const double GAM4 = base[27]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[28]*qd_[3][l] + base[26]*qdd_[3][l] + N43;
+        const double GAM5 = base[37]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[38]*qd_[4][l] + base[36]*qdd_[4][l] + N53;
+        const double GAM6 = base[47]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[48]*qd_[5][l] + base[46]*qdd_[5][l] + N63;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+        tau_[5][l] = GAM6;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void stanford_idm_wrench_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double *STANFORD_RESTRICT fe, const double base[49], const double grav[1], double *STANFORD_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_idm_wrench_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, base, grav, tau + (long)k * 6))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_idm_wrench(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, fe + (long)i * 6, base, grav, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         stanford_idm_wrench(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, base, grav, tau + (long)k * 6);
 }
 
@@ -1743,10 +3429,187 @@ void stanford_inertia(const double q[6], const double base[49], double A[36])
     A[35] = A66;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_inertia on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_inertia_lanes(const double *STANFORD_RESTRICT q, const double base[49], double *STANFORD_RESTRICT A)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double A_[36][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[5][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S6 = TR0_.s;
+        const double C6 = TR0_.c;
+        const double TRA1_ = q_[4][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S5 = TR1_.s;
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[1][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S2 = TR3_.s;
+        const double C2 = TR3_.c;
+        const double A33 = base[16] + base[15];
+        const double A66 = base[46] + base[43];
+        const double AS6X = C6*base[44] - base[45]*S6;
+        const double AS6Z = C6*base[45] + base[44]*S6;
+        const double t1 = S6*base[40];
+        const double t2 = C6*t1;
+        const double t3 = C6*base[39] - t1;
+        const double JC5XX = C6*t3 + base[29] - t2;
+        const double t4 = S6*base[42];
+        const double t5 = C6*base[41];
+        const double JC5XY = base[30] + t4 - t5;
+        const double JC5XZ = C6*C6*base[40] + S6*t3 + base[31];
+        const double t6 = C6*base[42] + S6*base[41];
+        const double JC5YZ = base[32] - t6;
+        const double JC5ZZ = S6*(C6*base[40] + S6*base[39]) + base[33] + t2;
+        const double MSC5X = AS6X + base[34];
+        const double AS5X = C5*MSC5X - base[35]*S5;
+        const double AS5Z = -C5*base[35] - MSC5X*S5;
+        const double t7 = JC5XY*S5;
+        const double t8 = C5*JC5XX - t7;
+        const double t9 = C5*JC5XY;
+        const double t10 = S5*base[43];
+        const double t11 = -t10 + t9;
+        const double JC4XX = C5*t8 - S5*t11 + base[19];
+        const double t12 = C5*JC5XZ - JC5YZ*S5;
+        const double JC4XY = base[20] + t12;
+        const double JC4XZ = -C5*t11 - S5*t8 + base[21];
+        const double t13 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = base[22] - t13;
+        const double t14 = C5*base[43];
+        const double JC4ZZ = -C5*(-t14 - t7) - S5*(-JC5XX*S5 - t9) + base[23];
+        const double MSC4X = AS5X + base[24];
+        const double MSC4Y = AS6Z + base[25];
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double AS4Y = C4*MSC4Y + MSC4X*S4;
+        const double t15 = JC4XY*S4;
+        const double t16 = C4*JC4XX - t15;
+        const double t17 = C4*JC4XY;
+        const double t18 = -JC5ZZ*S4;
+        const double t19 = t17 + t18;
+        const double JC3XX = C4*t16 - S4*t19;
+        const double JC3XY = C4*t19 + S4*t16;
+        const double JC3XZ = C4*JC4XZ - JC4YZ*S4;
+        const double t20 = C4*JC5ZZ;
+        const double JC3YY = C4*(t15 + t20) + S4*(JC4XX*S4 + t17);
+        const double JC3YZ = C4*JC4YZ + JC4XZ*S4;
+        const double MSC3X = AS4X + base[12];
+        const double MSC3Y = AS4Y + base[13];
+        const double MSC3Z = AS5Z + base[14];
+        const double t21 = base[15]*q_[2][l]*q_[2][l] + 2*MSC3Z*q_[2][l];
+        const double JC2XX = JC3XX + base[3] + t21;
+        const double JC2XY = -JC3XZ + MSC3X*q_[2][l] + base[4];
+        const double JC2XZ = JC3XY + base[5];
+        const double JC2YZ = -JC3YZ + MSC3Y*q_[2][l] + base[6];
+        const double JC2ZZ = JC3YY + base[7] + t21;
+        const double MSC2X = MSC3X + base[8];
+        const double MSC2Y = -base[15]*q_[2][l] - MSC3Z + base[9];
+        const double AS2Z = -C2*MSC2Y - MSC2X*S2;
+        const double JC1YZ = -AS2Z*RL2 - C2*JC2YZ - JC2XZ*S2;
+        const double t24 = C2*JC4ZZ;
+        const double JC1ZZ = -C2*(-JC2XY*S2 - t24) + base[15]*RL2*RL2 + 2*MSC3Y*RL2 - S2*(-C2*JC2XY - JC2XX*S2) + base[0];
+        const double AF31X = base[15]*S2;
+        const double AN31Z = -AF31X*RL2 - MSC3Y*S2;
+        const double AN42X = -AS4X*q_[2][l] + JC3XZ;
+        const double AN42Z = -AS4Y*q_[2][l] + JC3YZ;
+        const double AF41X = -AS4Y*C2;
+        const double AN41Z = -AF41X*RL2 - AN42X*S2 + t24;
+        const double AF53X = AS5Z*C4;
+        const double AF53Y = AS5Z*S4;
+        const double AN53X = C4*t12 + t18;
+        const double AN53Y = S4*t12 + t20;
+        const double AN52X = -AF53Y*q_[2][l] + AN53X;
+        const double AN52Z = AF53X*q_[2][l] + AN53Y;
+        const double AF51X = AF53X*C2 - AS5X*S2;
+        const double AN51Z = -AF51X*RL2 - AN52X*S2 - C2*t13;
+        const double AN65X = -t4 + t5;
+        const double AF64X = -AS6Z*C5;
+        const double AF64Z = AS6Z*S5;
+        const double AN64X = AN65X*C5 + t10;
+        const double AN64Z = -AN65X*S5 + t14;
+        const double AF63X = AF64X*C4 - AS6X*S4;
+        const double AF63Y = AF64X*S4 + AS6X*C4;
+        const double AN63X = AN64X*C4 - S4*t6;
+        const double AN63Y = AN64X*S4 + C4*t6;
+        const double AN62X = -AF63Y*q_[2][l] + AN63X;
+        const double AN62Z = AF63X*q_[2][l] + AN63Y;
+        const double AF61X = AF63X*C2 + AF64Z*S2;
+        const double AN61Z = -AF61X*RL2 - AN62X*S2 + AN64Z*C2;
+        const double A44 = base[26] + JC4ZZ;
+        const double A55 = base[36] + JC5ZZ;
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = JC1YZ;
+        A_[2][l] = AN31Z;
+        A_[3][l] = AN41Z;
+        A_[4][l] = AN51Z;
+        A_[5][l] = AN61Z;
+        A_[6][l] = JC1YZ;
+        A_[7][l] = JC2ZZ;
+        A_[8][l] = -MSC3X;
+        A_[9][l] = AN42Z;
+        A_[10][l] = AN52Z;
+        A_[11][l] = AN62Z;
+        A_[12][l] = AN31Z;
+        A_[13][l] = -MSC3X;
+        A_[14][l] = A33;
+        A_[15][l] = 0;
+        A_[16][l] = -AS5X;
+        A_[17][l] = AF64Z;
+        A_[18][l] = AN41Z;
+        A_[19][l] = AN42Z;
+        A_[20][l] = 0;
+        A_[21][l] = A44;
+        A_[22][l] = -t13;
+        A_[23][l] = AN64Z;
+        A_[24][l] = AN51Z;
+        A_[25][l] = AN52Z;
+        A_[26][l] = -AS5X;
+        A_[27][l] = -t13;
+        A_[28][l] = A55;
+        A_[29][l] = t6;
+        A_[30][l] = AN61Z;
+        A_[31][l] = AN62Z;
+        A_[32][l] = AF64Z;
+        A_[33][l] = AN64Z;
+        A_[34][l] = t6;
+        A_[35][l] = A66;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            A[36 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void stanford_inertia_batch(int count, const double *STANFORD_RESTRICT q, const double base[49], double *STANFORD_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_inertia_lanes(q + (long)k * 6, base, A + (long)k * 36))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_inertia(q + (long)i * 6, base, A + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         stanford_inertia(q + (long)k * 6, base, A + (long)k * 36);
 }
 
@@ -1822,10 +3685,102 @@ void stanford_gravity(const double q[6], const double base[49], const double gra
     Q[5] = No63;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_gravity on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_gravity_lanes(const double *STANFORD_RESTRICT q, const double base[49], const double grav[1], double *STANFORD_RESTRICT Q)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double Q_[6][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[3][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[5][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S6 = TR3_.s;
+        const double C6 = TR3_.c;
+        const double VP21 = grav[0]*S2;
+        const double VP22 = C2*grav[0];
+        const double VP41 = C4*VP21;
+        const double VP42 = -S4*VP21;
+        const double VP51 = C5*VP41 + S5*VP22;
+        const double VP52 = C5*VP22 - S5*VP41;
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double No23 = base[8]*VP22 - base[9]*VP21;
+        const double F31 = base[15]*VP21;
+        const double F33 = -base[15]*VP22;
+        const double No31 = -base[13]*VP22;
+        const double No32 = base[12]*VP22 + base[14]*VP21;
+        const double No33 = -base[13]*VP21;
+        const double No41 = -base[25]*VP22;
+        const double No42 = base[24]*VP22;
+        const double No43 = base[24]*VP42 - base[25]*VP41;
+        const double No51 = base[35]*VP42;
+        const double No52 = -base[34]*VP42;
+        const double No53 = base[34]*VP52 - base[35]*VP51;
+        const double No61 = -base[45]*VP52;
+        const double No62 = base[44]*VP52;
+        const double No63 = base[44]*VP62 - base[45]*VP61;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double N31 = C4*N41 - N42*S4 + No31;
+        const double N32 = C4*N42 + N41*S4 + No32;
+        const double N33 = N43 + No33;
+        const double N23 = F31*q_[2][l] + N32 + No23;
+        const double FDI21 = C2*F31 + F33*S2;
+        const double N13 = C2*N33 - FDI21*RL2 - N31*S2;
+        Q_[0][l] = N13;
+        Q_[1][l] = N23;
+        Q_[2][l] = F33;
+        Q_[3][l] = N43;
+        Q_[4][l] = N53;
+        Q_[5][l] = No63;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Q[6 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void stanford_gravity_batch(int count, const double *STANFORD_RESTRICT q, const double base[49], const double grav[1], double *STANFORD_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_gravity_lanes(q + (long)k * 6, base, grav, Q + (long)k * 6))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_gravity(q + (long)i * 6, base, grav, Q + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         stanford_gravity(q + (long)k * 6, base, grav, Q + (long)k * 6);
 }
 
@@ -2187,10 +4142,392 @@ void stanford_coriolis(const double q[6], const double qd[6], const double base[
     C[35] = 0;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_coriolis on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_coriolis_lanes(const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double base[49], double *STANFORD_RESTRICT C)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double qd_[6][STANFORD_LANES];
+    double C_[36][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[5][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S6 = TR0_.s;
+        const double C6 = TR0_.c;
+        const double TRA1_ = q_[4][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S5 = TR1_.s;
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double t31 = base[15]*q_[2][l];
+        const double TRA3_ = q_[1][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S2 = TR3_.s;
+        const double C2 = TR3_.c;
+        const double t65 = 2*q_[2][l];
+        const double t71 = 2*RL2;
+        const double t83 = (0.5)*qd_[3][l];
+        const double t84 = (0.5)*qd_[4][l];
+        const double t85 = (0.5)*qd_[5][l];
+        const double t91 = (0.5)*qd_[0][l];
+        const double t95 = (0.5)*qd_[1][l];
+        const double AS6X = C6*base[44] - base[45]*S6;
+        const double AS6Z = C6*base[45] + base[44]*S6;
+        const double t1 = S6*base[40];
+        const double t2 = C6*t1;
+        const double t3 = C6*base[39];
+        const double t4 = -t1 + t3;
+        const double JC5XX = C6*t4 + base[29] - t2;
+        const double t5 = S6*base[42];
+        const double t6 = C6*base[41];
+        const double JC5XY = base[30] + t5 - t6;
+        const double t7 = C6*C6*base[40];
+        const double JC5XZ = S6*t4 + base[31] + t7;
+        const double t8 = C6*base[42] + S6*base[41];
+        const double JC5YZ = base[32] - t8;
+        const double t9 = C6*base[40];
+        const double t10 = S6*base[39];
+        const double JC5ZZ = S6*(t10 + t9) + base[33] + t2;
+        const double MSC5X = AS6X + base[34];
+        const double AS5X = C5*MSC5X - base[35]*S5;
+        const double AS5Z = -C5*base[35] - MSC5X*S5;
+        const double t11 = C5*JC5XX;
+        const double t12 = JC5XY*S5;
+        const double t13 = t11 - t12;
+        const double t14 = C5*JC5XY;
+        const double t15 = S5*base[43];
+        const double t17 = t14 - t15;
+        const double JC4XX = C5*t13 - S5*t17 + base[19];
+        const double t18 = C5*JC5XZ - JC5YZ*S5;
+        const double JC4XY = base[20] + t18;
+        const double JC4XZ = -C5*t17 - S5*t13 + base[21];
+        const double t19 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = base[22] - t19;
+        const double t20 = C5*base[43];
+        const double t21 = JC5XX*S5;
+        const double JC4ZZ = -C5*(-t12 - t20) - S5*(-t14 - t21) + base[23];
+        const double MSC4X = AS5X + base[24];
+        const double MSC4Y = AS6Z + base[25];
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double AS4Y = C4*MSC4Y + MSC4X*S4;
+        const double t22 = C4*JC4XX;
+        const double t23 = JC4XY*S4;
+        const double t24 = t22 - t23;
+        const double t25 = C4*JC4XY;
+        const double t26 = -JC5ZZ*S4;
+        const double t27 = t25 + t26;
+        const double JC3XX = C4*t24 - S4*t27;
+        const double JC3XY = C4*t27 + S4*t24;
+        const double JC3XZ = C4*JC4XZ - JC4YZ*S4;
+        const double JC3YZ = C4*JC4YZ + JC4XZ*S4;
+        const double MSC3X = AS4X + base[12];
+        const double MSC3Y = AS4Y + base[13];
+        const double MSC3Z = AS5Z + base[14];
+        const double t28 = 2*MSC3Z;
+        const double JC2XX = JC3XX + base[15]*q_[2][l]*q_[2][l] + base[3] + q_[2][l]*t28;
+        const double JC2XY = -JC3XZ + MSC3X*q_[2][l] + base[4];
+        const double JC2XZ = JC3XY + base[5];
+        const double JC2YZ = -JC3YZ + MSC3Y*q_[2][l] + base[6];
+        const double MSC2X = MSC3X + base[8];
+        const double MSC2Y = -MSC3Z + base[9] - t31;
+        const double AS2X = C2*MSC2X - MSC2Y*S2;
+        const double JC1XY = -AS2X*RL2 + C2*JC2XZ - JC2YZ*S2;
+        const double AF31Z = C2*base[15];
+        const double AN31X = AF31Z*RL2 + C2*MSC3Y;
+        const double AN42X = -AS4X*q_[2][l] + JC3XZ;
+        const double AN42Z = -AS4Y*q_[2][l] + JC3YZ;
+        const double AF41Z = AS4Y*S2;
+        const double t32 = AF41Z*RL2;
+        const double AN41X = AN42X*C2 + JC4ZZ*S2 + t32;
+        const double AF53X = AS5Z*C4;
+        const double AF53Y = AS5Z*S4;
+        const double t33 = C4*t18;
+        const double AN53X = t26 + t33;
+        const double t34 = S4*t18;
+        const double t35 = C4*JC5ZZ;
+        const double AN53Y = t34 + t35;
+        const double t36 = AF53Y*q_[2][l];
+        const double AN52X = AN53X - t36;
+        const double t37 = AF53X*q_[2][l];
+        const double AN52Z = AN53Y + t37;
+        const double AF51Z = -AF53X*S2 - AS5X*C2;
+        const double t38 = AF51Z*RL2;
+        const double AN51X = AN52X*C2 - S2*t19 + t38;
+        const double AN65X = -t5 + t6;
+        const double AF64X = -AS6Z*C5;
+        const double AF64Z = AS6Z*S5;
+        const double t39 = AN65X*C5;
+        const double AN64X = t15 + t39;
+        const double t40 = AN65X*S5;
+        const double AN64Z = t20 - t40;
+        const double AF63X = AF64X*C4 - AS6X*S4;
+        const double AF63Y = AF64X*S4 + AS6X*C4;
+        const double AN63X = AN64X*C4 - S4*t8;
+        const double AN63Y = AN64X*S4 + C4*t8;
+        const double t41 = AF63Y*q_[2][l];
+        const double AN62X = AN63X - t41;
+        const double t42 = AF63X*q_[2][l];
+        const double AN62Z = AN63Y + t42;
+        const double AF61Z = -AF63X*S2 + AF64Z*C2;
+        const double t43 = AF61Z*RL2;
+        const double AN61X = AN62X*C2 + AN64Z*S2 + t43;
+        const double t44 = -2*t1;
+        const double dJC5XX_6 = -S6*(2*t3 + t44) - 2*t7;
+        const double t45 = 2*t9;
+        const double dJC5XZ_6 = C6*(t3 + t44) - S6*(t10 + t45);
+        const double dJC5ZZ_6 = C6*(2*t10 + t45) - 2*S6*S6*base[40];
+        const double t46 = 2*t14;
+        const double t47 = 2*t12;
+        const double dJC4XX_5 = C5*(2*S5*base[43] - t46) - S5*(2*t11 - t47);
+        const double t48 = C5*t8;
+        const double t49 = 2*S5*t48;
+        const double t50 = C5*C5;
+        const double dJC4XX_6 = dJC5XX_6*t50 - t49;
+        const double dJC4XY_6 = C5*dJC5XZ_6 + t40;
+        const double dJC4XZ_5 = C5*(-t11 + t20 + t47) - S5*(t15 - t21 - t46);
+        const double t51 = S5*S5;
+        const double dJC4XZ_6 = -C5*S5*dJC5XX_6 + t8*(-t50 + t51);
+        const double dJC4YZ_6 = -S5*dJC5XZ_6 + t39;
+        const double dJC4ZZ_5 = C5*(2*t21 + t46) - S5*(2*t20 + t47);
+        const double dJC4ZZ_6 = dJC5XX_6*t51 + t49;
+        const double t52 = 2*t25;
+        const double t53 = 2*t23;
+        const double dJC3XX_4 = C4*(2*JC5ZZ*S4 - t52) - S4*(2*t22 - t53);
+        const double t54 = -C4*t19;
+        const double t55 = 2*S4;
+        const double t56 = t54*t55;
+        const double t57 = C4*C4;
+        const double dJC3XX_5 = dJC4XX_5*t57 - t56;
+        const double t58 = S4*S4;
+        const double t59 = C4*dJC4XY_6;
+        const double t60 = t55*t59;
+        const double dJC3XX_6 = dJC4XX_6*t57 + dJC5ZZ_6*t58 - t60;
+        const double t61 = JC4XX*S4;
+        const double dJC3XY_4 = C4*(C4*JC4XX - t35 - t53) - S4*(t26 + t52 + t61);
+        const double t62 = C4*S4;
+        const double t63 = t57 - t58;
+        const double dJC3XY_5 = dJC4XX_5*t62 - t19*t63;
+        const double t64 = S4*dJC5ZZ_6;
+        const double dJC3XY_6 = -C4*t64 + dJC4XX_6*t62 + dJC4XY_6*t63;
+        const double dJC3XZ_5 = C4*dJC4XZ_5 + t34;
+        const double dJC3XZ_6 = C4*dJC4XZ_6 - S4*dJC4YZ_6;
+        const double dJC3YY_4 = C4*(t52 + 2*t61) - S4*(2*t35 + t53);
+        const double dJC3YY_5 = dJC4XX_5*t58 + t56;
+        const double dJC3YY_6 = dJC4XX_6*t58 + dJC5ZZ_6*t57 + t60;
+        const double dJC3YZ_5 = S4*dJC4XZ_5 - t33;
+        const double dJC3YZ_6 = C4*dJC4YZ_6 + S4*dJC4XZ_6;
+        const double dJC2XX_3 = t28 + 2*t31;
+        const double t66 = AS5X*t65;
+        const double dJC2XX_5 = dJC3XX_5 - t66;
+        const double t67 = AF64Z*t65;
+        const double dJC2XX_6 = dJC3XX_6 + t67;
+        const double dJC2XY_5 = -dJC3XZ_5 + t37;
+        const double dJC2XY_6 = -dJC3XZ_6 + t42;
+        const double dJC2YZ_5 = -dJC3YZ_5 + t36;
+        const double dJC2YZ_6 = -dJC3YZ_6 + t41;
+        const double dJC2ZZ_5 = dJC3YY_5 - t66;
+        const double dJC2ZZ_6 = dJC3YY_6 + t67;
+        const double dJC1YZ_4 = AN42X*C2 - S2*dJC3XY_4 - t32;
+        const double dJC1YZ_5 = -C2*dJC2YZ_5 - S2*dJC3XY_5 - t38;
+        const double dJC1YZ_6 = -C2*dJC2YZ_6 - S2*dJC3XY_6 - t43;
+        const double t68 = 2*C2;
+        const double dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t68) - S2*(2*JC2XY*S2 + JC4ZZ*t68);
+        const double t70 = S2*S2;
+        const double dJC1ZZ_3 = MSC3X*S2*t68 + dJC2XX_3*t70;
+        const double t72 = AN42Z*S2;
+        const double dJC1ZZ_4 = AS4X*t71 + dJC3XX_4*t70 + t68*t72;
+        const double t73 = C2*C2;
+        const double t74 = S2*dJC2XY_5;
+        const double dJC1ZZ_5 = AF53Y*t71 + dJC2XX_5*t70 + dJC4ZZ_5*t73 + t68*t74;
+        const double t75 = S2*dJC2XY_6;
+        const double dJC1ZZ_6 = AF63Y*t71 + dJC2XX_6*t70 + dJC4ZZ_6*t73 + t68*t75;
+        const double dAN31X_4 = AS4X*C2;
+        const double dAN31X_5 = AF53Y*C2;
+        const double dAN31X_6 = AF63Y*C2;
+        const double dAN31Z_4 = -AS4X*S2;
+        const double dAN31Z_5 = -AF53Y*S2;
+        const double dAN31Z_6 = -AF63Y*S2;
+        const double dAN41Z_4 = RL2*dAN31X_4 + t72;
+        const double t76 = RL2*dAN31X_5;
+        const double dAN41Z_5 = C2*dJC4ZZ_5 + t74 + t76;
+        const double t77 = RL2*dAN31X_6;
+        const double dAN41Z_6 = C2*dJC4ZZ_6 + t75 + t77;
+        const double dAF53X_5 = -AS5X*C4;
+        const double dAF53X_6 = AF64Z*C4;
+        const double dAF53Y_5 = -AS5X*S4;
+        const double dAF53Y_6 = AF64Z*S4;
+        const double dAN53X_6 = t59 - t64;
+        const double dAN53Y_5 = -S4*t19;
+        const double dAN53Y_6 = C4*dJC5ZZ_6 + S4*dJC4XY_6;
+        const double dAN52X_5 = -dAF53Y_5*q_[2][l] + t54;
+        const double t78 = dAF53Y_6*q_[2][l];
+        const double dAN52X_6 = dAN53X_6 - t78;
+        const double dAN52Z_5 = dAF53X_5*q_[2][l] + dAN53Y_5;
+        const double t79 = dAF53X_6*q_[2][l];
+        const double dAN52Z_6 = dAN53Y_6 + t79;
+        const double dAF51X_5 = -AS5Z*S2 + C2*dAF53X_5;
+        const double dAF51X_6 = -AF64X*S2 + C2*dAF53X_6;
+        const double dAN51Z_4 = AN52Z*S2 + t76;
+        const double dAN51Z_5 = -C2*t18 - RL2*dAF51X_5 - S2*dAN52X_5;
+        const double t80 = RL2*dAF51X_6;
+        const double dAN51Z_6 = C2*dJC4YZ_6 - S2*dAN52X_6 - t80;
+        const double dAF64X_6 = -AS6X*C5;
+        const double dAF64Z_6 = AS6X*S5;
+        const double dAN64Z_6 = S5*t8;
+        const double dAF63X_6 = AS6Z*S4 + C4*dAF64X_6;
+        const double dAF63Y_6 = -AS6Z*C4 + S4*dAF64X_6;
+        const double dAN63X_5 = AN64Z*C4;
+        const double dAN63X_6 = -AN65X*S4 - C4*t48;
+        const double dAN63Y_5 = AN64Z*S4;
+        const double dAN63Y_6 = AN65X*C4 - S4*t48;
+        const double dAN62X_5 = dAN63X_5 - t78;
+        const double dAN62X_6 = -dAF63Y_6*q_[2][l] + dAN63X_6;
+        const double dAN62Z_5 = dAN63Y_5 + t79;
+        const double dAN62Z_6 = dAF63X_6*q_[2][l] + dAN63Y_6;
+        const double dAF61X_6 = C2*dAF63X_6 + S2*dAF64Z_6;
+        const double dAN61Z_4 = AN62Z*S2 + t77;
+        const double dAN61Z_5 = -AN64X*C2 - S2*dAN62X_5 - t80;
+        const double dAN61Z_6 = C2*dAN64Z_6 - RL2*dAF61X_6 - S2*dAN62X_6;
+        const double t81 = (0.5)*dJC1ZZ_2;
+        const double t82 = (0.5)*dJC1ZZ_3;
+        const double CC11 = dJC1ZZ_4*t83 + dJC1ZZ_5*t84 + dJC1ZZ_6*t85 + qd_[1][l]*t81 + qd_[2][l]*t82;
+        const double t86 = qd_[0][l]*t81;
+        const double t87 = -AN41X + dJC1YZ_4;
+        const double t88 = -AN51X + dJC1YZ_5;
+        const double t89 = -AN61X + dJC1YZ_6;
+        const double CC12 = -AN31X*qd_[2][l] - JC1XY*qd_[1][l] + t83*t87 + t84*t88 + t85*t89 + t86;
+        const double t90 = -qd_[0][l]*t82;
+        const double CC13 = -AN31X*qd_[1][l] - t90;
+        const double t92 = dJC1ZZ_4*t91;
+        const double t93 = dAN41Z_5 + dAN51Z_4;
+        const double t94 = dAN41Z_6 + dAN61Z_4;
+        const double CC14 = dAN41Z_4*qd_[3][l] + t84*t93 + t85*t94 + t87*t95 + t92;
+        const double t96 = dJC1ZZ_5*t91;
+        const double t97 = dAN51Z_6 + dAN61Z_5;
+        const double CC15 = dAN51Z_5*qd_[4][l] + t83*t93 + t85*t97 + t88*t95 + t96;
+        const double t98 = dJC1ZZ_6*t91;
+        const double CC16 = dAN61Z_6*qd_[5][l] + t83*t94 + t84*t97 + t89*t95 + t98;
+        const double t99 = AN41X + dJC1YZ_4;
+        const double t100 = AN51X + dJC1YZ_5;
+        const double t101 = AN61X + dJC1YZ_6;
+        const double CC21 = t100*t84 + t101*t85 + t83*t99 - t86;
+        const double CC22 = (0.5)*dJC2XX_3*qd_[2][l] + dJC2ZZ_5*t84 + dJC2ZZ_6*t85 + dJC3YY_4*t83;
+        const double t102 = dJC2XX_3*t95;
+        const double t103 = dJC3YY_4*t95;
+        const double t104 = AN52X - dJC2YZ_5;
+        const double t105 = AN62X - dJC2YZ_6;
+        const double CC24 = AN42X*qd_[3][l] + t103 + t104*t84 + t105*t85 + t91*t99;
+        const double t106 = dJC2ZZ_5*t95;
+        const double t107 = dAN52Z_6 + dAN62Z_5;
+        const double CC25 = dAN52Z_5*qd_[4][l] + t100*t91 + t104*t83 + t106 + t107*t85;
+        const double t108 = dJC2ZZ_6*t95;
+        const double CC26 = dAN62Z_6*qd_[5][l] + t101*t91 + t105*t83 + t107*t84 + t108;
+        const double CC31 = dAN31Z_4*qd_[3][l] + dAN31Z_5*qd_[4][l] + dAN31Z_6*qd_[5][l] + t90;
+        const double CC32 = -AF53X*qd_[4][l] - AF63X*qd_[5][l] + AS4Y*qd_[3][l] - t102;
+        const double CC34 = AS4Y*qd_[1][l] + dAN31Z_4*qd_[0][l];
+        const double t109 = AF53X*qd_[1][l] - dAN31Z_5*qd_[0][l];
+        const double CC35 = -AF64X*qd_[5][l] - AS5Z*qd_[4][l] - t109;
+        const double t110 = AF63X*qd_[1][l] - dAN31Z_6*qd_[0][l];
+        const double CC36 = -AF64X*qd_[4][l] + dAF64Z_6*qd_[5][l] - t110;
+        const double t111 = dAN41Z_5 - dAN51Z_4;
+        const double t112 = dAN41Z_6 - dAN61Z_4;
+        const double CC41 = -dAN31Z_4*qd_[2][l] + t111*t84 + t112*t85 - t92 - t95*t99;
+        const double t114 = AN52X + dJC2YZ_5;
+        const double t116 = AN62X + dJC2YZ_6;
+        const double CC42 = -AS4Y*qd_[2][l] - t103 - t114*t84 - t116*t85 - t91*t99;
+        const double CC44 = dJC4ZZ_5*t84 + dJC4ZZ_6*t85;
+        const double t118 = dJC4ZZ_5*t83;
+        const double t119 = -AN64X + dJC4YZ_6;
+        const double CC45 = -qd_[4][l]*t18 + t111*t91 - t114*t95 + t118 + t119*t85;
+        const double t120 = dJC4ZZ_6*t83;
+        const double CC46 = dAN64Z_6*qd_[5][l] + t112*t91 - t116*t95 + t119*t84 + t120;
+        const double t122 = dAN51Z_6 - dAN61Z_5;
+        const double CC51 = -dAN31Z_5*qd_[2][l] - t100*t95 - t111*t83 + t122*t85 - t96;
+        const double t124 = dAN52Z_6 - dAN62Z_5;
+        const double CC52 = AF53X*qd_[2][l] - t100*t91 - t106 + t114*t83 + t124*t85;
+        const double t125 = AN64X + dJC4YZ_6;
+        const double CC54 = -t111*t91 + t114*t95 - t118 + t125*t85;
+        const double CC55 = dJC5ZZ_6*t85;
+        const double t126 = dJC5ZZ_6*t84;
+        const double CC56 = AN65X*qd_[5][l] + t122*t91 + t124*t95 + t125*t83 + t126;
+        const double CC61 = -dAN31Z_6*qd_[2][l] - t101*t95 - t112*t83 - t122*t84 - t98;
+        const double CC62 = AF63X*qd_[2][l] - t101*t91 - t108 + t116*t83 - t124*t84;
+        const double CC64 = -t112*t91 + t116*t95 - t120 - t125*t84;
+        const double CC65 = -t122*t91 - t124*t95 - t125*t83 - t126;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = CC13;
+        C_[3][l] = CC14;
+        C_[4][l] = CC15;
+        C_[5][l] = CC16;
+        C_[6][l] = CC21;
+        C_[7][l] = CC22;
+        C_[8][l] = t102;
+        C_[9][l] = CC24;
+        C_[10][l] = CC25;
+        C_[11][l] = CC26;
+        C_[12][l] = CC31;
+        C_[13][l] = CC32;
+        C_[14][l] = 0;
+        C_[15][l] = CC34;
+        C_[16][l] = CC35;
+        C_[17][l] = CC36;
+        C_[18][l] = CC41;
+        C_[19][l] = CC42;
+        C_[20][l] = -CC34;
+        C_[21][l] = CC44;
+        C_[22][l] = CC45;
+        C_[23][l] = CC46;
+        C_[24][l] = CC51;
+        C_[25][l] = CC52;
+        C_[26][l] = t109;
+        C_[27][l] = CC54;
+        C_[28][l] = CC55;
+        C_[29][l] = CC56;
+        C_[30][l] = CC61;
+        C_[31][l] = CC62;
+        C_[32][l] = t110;
+        C_[33][l] = CC64;
+        C_[34][l] = CC65;
+        C_[35][l] = 0;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            C[36 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void stanford_coriolis_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double base[49], double *STANFORD_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_coriolis_lanes(q + (long)k * 6, qd + (long)k * 6, base, C + (long)k * 36))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_coriolis(q + (long)i * 6, qd + (long)i * 6, base, C + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         stanford_coriolis(q + (long)k * 6, qd + (long)k * 6, base, C + (long)k * 36);
 }
 
@@ -2393,10 +4730,233 @@ void stanford_h(const double q[6], const double qd[6], const double base[49], co
     H[5] = GAM6;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_h on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_h_lanes(const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double base[49], const double grav[1], double *STANFORD_RESTRICT H)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double qd_[6][STANFORD_LANES];
+    double H_[6][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double t1 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[5][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S6 = TR3_.s;
+        const double C6 = TR3_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = grav[0]*S2;
+        const double VP22 = C2*grav[0];
+        const double VP23 = -DV133*RL2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U222 = -DV211 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = -DV212*q_[2][l] + VP21 + qd_[1][l]*t1;
+        const double VP32 = -U232*q_[2][l] + VP23 - WI21*t1;
+        const double VP33 = U222*q_[2][l] - VP22;
+        const double WI41 = C4*WI21 + S4*qd_[1][l];
+        const double WI42 = C4*qd_[1][l] - S4*WI21;
+        const double W43 = -WI22 + qd_[3][l];
+        const double WP41 = C4*WP21 + WI42*qd_[3][l];
+        const double WP42 = -S4*WP21 - WI41*qd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP22 + WI52*qd_[4][l];
+        const double WP52 = C5*WP22 - S5*WP41 - WI51*qd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP33;
+        const double VP52 = -C5*VP33 - S5*VP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double F21 = DV212*base[9] + base[8]*U211;
+        const double F22 = DV212*base[8] + base[9]*U222;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV212*base[5] + base[9]*VP23 - U231*base[4] + WP21*(base[3] + base[7]);
+        const double No22 = DU22*base[5] - DV212*base[6] - base[8]*VP23 + U232*base[4] - WP22*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
+        const double F31 = -DV212*base[14] + base[15]*VP31 + base[12]*U211;
+        const double F32 = base[15]*VP32 + base[12]*U231 + base[13]*U233 - base[14]*U232;
+        const double F33 = -DV212*base[12] + base[15]*VP33 + base[14]*U222;
+        const double No31 = base[13]*VP33 - base[14]*VP32;
+        const double No32 = -base[12]*VP33 + base[14]*VP31;
+        const double No33 = base[12]*VP32 - base[13]*VP31;
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 + WP22;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 - WP22;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double F41 = base[24]*U411 + base[25]*U412;
+        const double F42 = base[24]*U421 + base[25]*U422;
+        const double F43 = base[24]*U431 + base[25]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[22] + DV423*base[23] + base[25]*VP33 + U421*base[21] - U431*base[20] + WP41*base[19];
+        const double No42 = DU42*base[21] + DV413*(base[19] - base[23]) - base[24]*VP33 - U412*base[22] + U432*base[20];
+        const double No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] - WP22*base[23];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP42;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP42;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = base[34]*U511 + base[35]*U512;
+        const double F52 = base[34]*U521 + base[35]*U522;
+        const double F53 = base[34]*U531 + base[35]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[32] + DV523*base[33] + base[35]*VP42 + U521*base[31] - U531*base[30] + WP51*base[29];
+        const double No52 = DU52*base[31] + DV513*(base[29] - base[33]) - base[34]*VP42 - U512*base[32] + U532*base[30];
+        const double No53 = DU53*base[30] - DV512*base[29] + base[34]*VP52 - base[35]*VP51 + U513*base[32] - U523*base[31] + WP42*base[33];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 + WP52;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 - WP52;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double F61 = base[44]*U611 + base[45]*U612;
+        const double F62 = base[44]*U621 + base[45]*U622;
+        const double F63 = base[44]*U631 + base[45]*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*base[42] + DV623*base[43] - base[45]*VP52 + U621*base[41] - U631*base[40] + WP61*base[39];
+        const double No62 = DU62*base[41] + DV613*(base[39] - base[43]) + base[44]*VP52 - U612*base[42] + U632*base[40];
+        const double No63 = DU63*base[40] - DV612*base[39] + base[44]*VP62 - base[45]*VP61 + U613*base[42] - U623*base[41] - WP52*base[43];
+        const double FDI61 = C6*F61 - F62*S6;
+        const double FDI63 = C6*F62 + F61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 - F63;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double FDI42 = C4*E42 + E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E33 = E43 + F33;
+        const double N31 = C4*N41 - N42*S4 + No31;
+        const double N32 = C4*N42 + N41*S4 + No32;
+        const double N33 = N43 + No33;
+        const double E21 = E31 + F21;
+        const double E22 = -E33 + F22;
+        const double N21 = -E32*q_[2][l] + N31 + No21;
+        const double N22 = -N33 + No22;
+        const double N23 = E31*q_[2][l] + N32 + No23;
+        const double FDI21 = C2*E21 - E22*S2;
+        const double N13 = -C2*N22 - FDI21*RL2 - N21*S2;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = E33 + base[17]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[18]*qd_[2][l];
+        const double GAM4 = base[27]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[28]*qd_[3][l] + N43;
+        const double GAM5 = base[37]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[38]*qd_[4][l] + N53;
+        const double GAM6 = base[47]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[48]*qd_[5][l] + No63;
+        H_[0][l] = GAM1;
+        H_[1][l] = GAM2;
+        H_[2][l] = GAM3;
+        H_[3][l] = GAM4;
+        H_[4][l] = GAM5;
+        H_[5][l] = GAM6;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            H[6 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void stanford_h_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double base[49], const double grav[1], double *STANFORD_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_h_lanes(q + (long)k * 6, qd + (long)k * 6, base, grav, H + (long)k * 6))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_h(q + (long)i * 6, qd + (long)i * 6, base, grav, H + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         stanford_h(q + (long)k * 6, qd + (long)k * 6, base, grav, H + (long)k * 6);
 }
 
@@ -2745,11 +5305,382 @@ int stanford_ddm(const double q[6], const double qd[6], const double tau[6], con
     return 0;
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_ddm on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_ddm_lanes(const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT tau, const double base[49], const double grav[1], double *STANFORD_RESTRICT qdd)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double qd_[6][STANFORD_LANES];
+    double tau_[6][STANFORD_LANES];
+    double qdd_[6][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau_[j][l] = tau[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double t1 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[5][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S6 = TR3_.s;
+        const double C6 = TR3_.c;
+        const double A33 = base[16] + base[15];
+        const double A66 = base[46] + base[43];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = grav[0]*S2;
+        const double VP22 = C2*grav[0];
+        const double VP23 = -DV133*RL2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U222 = -DV211 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = -DV212*q_[2][l] + VP21 + qd_[1][l]*t1;
+        const double VP32 = -U232*q_[2][l] + VP23 - WI21*t1;
+        const double VP33 = U222*q_[2][l] - VP22;
+        const double WI41 = C4*WI21 + S4*qd_[1][l];
+        const double WI42 = C4*qd_[1][l] - S4*WI21;
+        const double W43 = -WI22 + qd_[3][l];
+        const double WP41 = C4*WP21 + WI42*qd_[3][l];
+        const double WP42 = -S4*WP21 - WI41*qd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 + S5*WP22 + WI52*qd_[4][l];
+        const double WP52 = C5*WP22 - S5*WP41 - WI51*qd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP33;
+        const double VP52 = -C5*VP33 - S5*VP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double F21 = DV212*base[9] + base[8]*U211;
+        const double F22 = DV212*base[8] + base[9]*U222;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV212*base[5] + base[9]*VP23 - U231*base[4] + WP21*(base[3] + base[7]);
+        const double No22 = DU22*base[5] - DV212*base[6] - base[8]*VP23 + U232*base[4] - WP22*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
+        const double F31 = -DV212*base[14] + base[15]*VP31 + base[12]*U211;
+        const double F32 = base[15]*VP32 + base[12]*U231 + base[13]*U233 - base[14]*U232;
+        const double F33 = -DV212*base[12] + base[15]*VP33 + base[14]*U222;
+        const double No31 = base[13]*VP33 - base[14]*VP32;
+        const double No32 = -base[12]*VP33 + base[14]*VP31;
+        const double No33 = base[12]*VP32 - base[13]*VP31;
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 + WP22;
+        const double U413 = DV413 + WP42;
+        const double U421 = DV412 - WP22;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = DV413 - WP42;
+        const double U432 = DV423 + WP41;
+        const double F41 = base[24]*U411 + base[25]*U412;
+        const double F42 = base[24]*U421 + base[25]*U422;
+        const double F43 = base[24]*U431 + base[25]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[22] + DV423*base[23] + base[25]*VP33 + U421*base[21] - U431*base[20] + WP41*base[19];
+        const double No42 = DU42*base[21] + DV413*(base[19] - base[23]) - base[24]*VP33 - U412*base[22] + U432*base[20];
+        const double No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] - WP22*base[23];
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP42;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP42;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F51 = base[34]*U511 + base[35]*U512;
+        const double F52 = base[34]*U521 + base[35]*U522;
+        const double F53 = base[34]*U531 + base[35]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[32] + DV523*base[33] + base[35]*VP42 + U521*base[31] - U531*base[30] + WP51*base[29];
+        const double No52 = DU52*base[31] + DV513*(base[29] - base[33]) - base[34]*VP42 - U512*base[32] + U532*base[30];
+        const double No53 = DU53*base[30] - DV512*base[29] + base[34]*VP52 - base[35]*VP51 + U513*base[32] - U523*base[31] + WP42*base[33];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W63*WI62;
+        const double DV633 = W63*W63;
+        const double U611 = -DV622 - DV633;
+        const double U612 = DV612 + WP52;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 - WP52;
+        const double U622 = -DV611 - DV633;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double F61 = base[44]*U611 + base[45]*U612;
+        const double F62 = base[44]*U621 + base[45]*U622;
+        const double F63 = base[44]*U631 + base[45]*U632;
+        const double DU61 = DV622 - DV633;
+        const double DU62 = -DV611 + DV633;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*base[42] + DV623*base[43] - base[45]*VP52 + U621*base[41] - U631*base[40] + WP61*base[39];
+        const double No62 = DU62*base[41] + DV613*(base[39] - base[43]) + base[44]*VP52 - U612*base[42] + U632*base[40];
+        const double No63 = DU63*base[40] - DV612*base[39] + base[44]*VP62 - base[45]*VP61 + U613*base[42] - U623*base[41] - WP52*base[43];
+        const double FDI61 = C6*F61 - F62*S6;
+        const double FDI63 = C6*F62 + F61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 - F63;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double FDI51 = C5*E51 - E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N51 - N52*S5 + No41;
+        const double N42 = N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = C4*E41 - E42*S4;
+        const double FDI42 = C4*E42 + E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E33 = E43 + F33;
+        const double N31 = C4*N41 - N42*S4 + No31;
+        const double N32 = C4*N42 + N41*S4 + No32;
+        const double N33 = N43 + No33;
+        const double E21 = E31 + F21;
+        const double E22 = -E33 + F22;
+        const double N21 = -E32*q_[2][l] + N31 + No21;
+        const double N22 = -N33 + No22;
+        const double N23 = E31*q_[2][l] + N32 + No23;
+        const double FDI21 = C2*E21 - E22*S2;
+        const double N13 = -C2*N22 - FDI21*RL2 - N21*S2;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = E33 + base[17]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[18]*qd_[2][l];
+        const double GAM4 = base[27]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[28]*qd_[3][l] + N43;
+        const double GAM5 = base[37]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[38]*qd_[4][l] + N53;
+        const double GAM6 = base[47]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[48]*qd_[5][l] + No63;
+        const double AS6X = C6*base[44] - base[45]*S6;
+        const double AS6Z = C6*base[45] + base[44]*S6;
+        const double t9 = S6*base[40];
+        const double t10 = C6*t9;
+        const double t11 = C6*base[39] - t9;
+        const double JC5XX = C6*t11 + base[29] - t10;
+        const double t12 = S6*base[42];
+        const double t13 = C6*base[41];
+        const double JC5XY = base[30] + t12 - t13;
+        const double JC5XZ = C6*C6*base[40] + S6*t11 + base[31];
+        const double t14 = C6*base[42] + S6*base[41];
+        const double JC5YZ = base[32] - t14;
+        const double JC5ZZ = S6*(C6*base[40] + S6*base[39]) + base[33] + t10;
+        const double MSC5X = AS6X + base[34];
+        const double AS5X = C5*MSC5X - base[35]*S5;
+        const double AS5Z = -C5*base[35] - MSC5X*S5;
+        const double t15 = JC5XY*S5;
+        const double t16 = C5*JC5XX - t15;
+        const double t17 = C5*JC5XY;
+        const double t18 = S5*base[43];
+        const double t19 = t17 - t18;
+        const double JC4XX = C5*t16 - S5*t19 + base[19];
+        const double t20 = C5*JC5XZ - JC5YZ*S5;
+        const double JC4XY = base[20] + t20;
+        const double JC4XZ = -C5*t19 - S5*t16 + base[21];
+        const double t21 = C5*JC5YZ + JC5XZ*S5;
+        const double JC4YZ = base[22] - t21;
+        const double t22 = C5*base[43];
+        const double JC4ZZ = -C5*(-t15 - t22) - S5*(-JC5XX*S5 - t17) + base[23];
+        const double MSC4X = AS5X + base[24];
+        const double MSC4Y = AS6Z + base[25];
+        const double AS4X = C4*MSC4X - MSC4Y*S4;
+        const double AS4Y = C4*MSC4Y + MSC4X*S4;
+        const double t23 = JC4XY*S4;
+        const double t24 = C4*JC4XX - t23;
+        const double t25 = C4*JC4XY;
+        const double t26 = -JC5ZZ*S4;
+        const double t27 = t25 + t26;
+        const double JC3XX = C4*t24 - S4*t27;
+        const double JC3XY = C4*t27 + S4*t24;
+        const double JC3XZ = C4*JC4XZ - JC4YZ*S4;
+        const double t28 = C4*JC5ZZ;
+        const double JC3YY = C4*(t23 + t28) + S4*(JC4XX*S4 + t25);
+        const double JC3YZ = C4*JC4YZ + JC4XZ*S4;
+        const double MSC3X = AS4X + base[12];
+        const double MSC3Y = AS4Y + base[13];
+        const double MSC3Z = AS5Z + base[14];
+        const double t29 = base[15]*q_[2][l]*q_[2][l] + 2*MSC3Z*q_[2][l];
+        const double JC2XX = JC3XX + base[3] + t29;
+        const double JC2XY = -JC3XZ + MSC3X*q_[2][l] + base[4];
+        const double JC2XZ = JC3XY + base[5];
+        const double JC2YZ = -JC3YZ + MSC3Y*q_[2][l] + base[6];
+        const double JC2ZZ = JC3YY + base[7] + t29;
+        const double MSC2X = MSC3X + base[8];
+        const double MSC2Y = -base[15]*q_[2][l] - MSC3Z + base[9];
+        const double AS2Z = -C2*MSC2Y - MSC2X*S2;
+        const double JC1YZ = -AS2Z*RL2 - C2*JC2YZ - JC2XZ*S2;
+        const double t32 = C2*JC4ZZ;
+        const double JC1ZZ = -C2*(-JC2XY*S2 - t32) + base[15]*RL2*RL2 + 2*MSC3Y*RL2 - S2*(-C2*JC2XY - JC2XX*S2) + base[0];
+        bad_ |= !(fabs(JC1ZZ) > STANFORD_SINGULAR_EPS);
+        const double AF31X = base[15]*S2;
+        const double AN31Z = -AF31X*RL2 - MSC3Y*S2;
+        const double AN42X = -AS4X*q_[2][l] + JC3XZ;
+        const double AN42Z = -AS4Y*q_[2][l] + JC3YZ;
+        const double AF41X = -AS4Y*C2;
+        const double AN41Z = -AF41X*RL2 - AN42X*S2 + t32;
+        const double AF53X = AS5Z*C4;
+        const double AF53Y = AS5Z*S4;
+        const double AN53X = C4*t20 + t26;
+        const double AN53Y = S4*t20 + t28;
+        const double AN52X = -AF53Y*q_[2][l] + AN53X;
+        const double AN52Z = AF53X*q_[2][l] + AN53Y;
+        const double AF51X = AF53X*C2 - AS5X*S2;
+        const double AN51Z = -AF51X*RL2 - AN52X*S2 - C2*t21;
+        const double AN65X = -t12 + t13;
+        const double AF64X = -AS6Z*C5;
+        const double AF64Z = AS6Z*S5;
+        const double AN64X = AN65X*C5 + t18;
+        const double AN64Z = -AN65X*S5 + t22;
+        const double AF63X = AF64X*C4 - AS6X*S4;
+        const double AF63Y = AF64X*S4 + AS6X*C4;
+        const double AN63X = AN64X*C4 - S4*t14;
+        const double AN63Y = AN64X*S4 + C4*t14;
+        const double AN62X = -AF63Y*q_[2][l] + AN63X;
+        const double AN62Z = AF63X*q_[2][l] + AN63Y;
+        const double AF61X = AF63X*C2 + AF64Z*S2;
+        const double AN61Z = -AF61X*RL2 - AN62X*S2 + AN64Z*C2;
+        const double A44 = base[26] + JC4ZZ;
+        const double A55 = base[36] + JC5ZZ;
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = DI1*JC1YZ;
+        const double L31 = AN31Z*DI1;
+        const double L41 = AN41Z*DI1;
+        const double L51 = AN51Z*DI1;
+        const double L61 = AN61Z*DI1;
+        const double DL2 = -JC1ZZ*L21*L21 + JC2ZZ;
+        bad_ |= !(fabs(DL2) > STANFORD_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double t33 = JC1ZZ*L21;
+        const double L32 = DI2*(-L31*t33 - MSC3X);
+        const double L42 = DI2*(AN42Z - L41*t33);
+        const double L52 = DI2*(AN52Z - L51*t33);
+        const double L62 = DI2*(AN62Z - L61*t33);
+        const double DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31;
+        bad_ |= !(fabs(DL3) > STANFORD_SINGULAR_EPS);
+        const double DI3 = 1.0/DL3;
+        const double t34 = DL2*L32;
+        const double t35 = JC1ZZ*L31;
+        const double L43 = DI3*(-L41*t35 - L42*t34);
+        const double L53 = DI3*(-AS5X - L51*t35 - L52*t34);
+        const double L63 = DI3*(AF64Z - L61*t35 - L62*t34);
+        const double DL4 = A44 - DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41;
+        bad_ |= !(fabs(DL4) > STANFORD_SINGULAR_EPS);
+        const double DI4 = 1.0/DL4;
+        const double t36 = DL2*L42;
+        const double t37 = DL3*L43;
+        const double t38 = JC1ZZ*L41;
+        const double L54 = DI4*(-L51*t38 - L52*t36 - L53*t37 - t21);
+        const double L64 = DI4*(AN64Z - L61*t38 - L62*t36 - L63*t37);
+        const double DL5 = A55 - DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51;
+        bad_ |= !(fabs(DL5) > STANFORD_SINGULAR_EPS);
+        const double DI5 = 1.0/DL5;
+        const double L65 = DI5*(-DL2*L52*L62 - DL3*L53*L63 - DL4*L54*L64 - JC1ZZ*L51*L61 + t14);
+        const double DL6 = A66 - DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61;
+        bad_ |= !(fabs(DL6) > STANFORD_SINGULAR_EPS);
+        const double DI6 = 1.0/DL6;
+        const double R1 = -GAM1 + tau_[0][l];
+        const double R2 = -GAM2 + tau_[1][l];
+        const double R3 = -GAM3 + tau_[2][l];
+        const double R4 = -GAM4 + tau_[3][l];
+        const double R5 = -GAM5 + tau_[4][l];
+        const double R6 = -GAM6 + tau_[5][l];
+        const double Y2 = -L21*R1 + R2;
+        const double Y3 = -L31*R1 - L32*Y2 + R3;
+        const double Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4;
+        const double Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5;
+        const double Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6;
+        const double QDD6 = DI6*Y6;
+        const double QDD5 = DI5*Y5 - L65*QDD6;
+        const double QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6;
+        const double QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6;
+        const double QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6;
+        const double QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+        qdd_[3][l] = QDD4;
+        qdd_[4][l] = QDD5;
+        qdd_[5][l] = QDD6;
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd[6 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int stanford_ddm_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT tau, const double base[49], const double grav[1], double *STANFORD_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_ddm_lanes(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, base, grav, qdd + (long)k * 6))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                singular += stanford_ddm(q + (long)i * 6, qd + (long)i * 6, tau + (long)i * 6, base, grav, qdd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         singular += stanford_ddm(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, base, grav, qdd + (long)k * 6);
     return singular;
 }
@@ -3368,10 +6299,652 @@ void stanford_regressor(const double q[6], const double qd[6], const double qdd[
     Phi[293] = qd[5];
 }
 
+#if STANFORD_VECTOR_BATCH
+/* stanford_regressor on the STANFORD_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by stanford_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below STANFORD_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int stanford_regressor_lanes(const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double grav[1], double *STANFORD_RESTRICT Phi)
+{
+    const double RL2 = 0.1;
+    double q_[6][STANFORD_LANES];
+    double qd_[6][STANFORD_LANES];
+    double qdd_[6][STANFORD_LANES];
+    double Phi_[294][STANFORD_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < STANFORD_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const stanford_sc TR0_ = stanford_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double t8 = qd_[1][l]*qd_[1][l];
+        const double t13 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const stanford_sc TR1_ = stanford_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const stanford_sc TR2_ = stanford_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[5][l];
+        const stanford_sc TR3_ = stanford_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S6 = TR3_.s;
+        const double C6 = TR3_.c;
+        const double dGAM1_FS1 = (((qd_[0][l]) > 0) - ((qd_[0][l]) < 0));
+        const double dGAM2_FS2 = (((qd_[1][l]) > 0) - ((qd_[1][l]) < 0));
+        const double dGAM3_FS3 = (((qd_[2][l]) > 0) - ((qd_[2][l]) < 0));
+        const double dGAM4_FS4 = (((qd_[3][l]) > 0) - ((qd_[3][l]) < 0));
+        const double dGAM5_FS5 = (((qd_[4][l]) > 0) - ((qd_[4][l]) < 0));
+        const double dGAM6_FS6 = (((qd_[5][l]) > 0) - ((qd_[5][l]) < 0));
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double t1 = S2*qdd_[0][l];
+        const double t2 = WI22*qd_[1][l];
+        const double WP21 = -t1 + t2;
+        const double t3 = C2*qdd_[0][l];
+        const double t4 = WI21*qd_[1][l];
+        const double WP22 = -t3 - t4;
+        const double VP21 = grav[0]*S2 - RL2*t3;
+        const double VP22 = C2*grav[0] + RL2*t1;
+        const double VP23 = -DV133*RL2;
+        const double t5 = WI21*WI21;
+        const double t6 = WI21*WI22;
+        const double t7 = WI22*WI22;
+        const double U211 = -t7 - t8;
+        const double U212 = -qdd_[1][l] + t6;
+        const double U213 = WP22 + t4;
+        const double U221 = qdd_[1][l] + t6;
+        const double U222 = -t5 - t8;
+        const double U223 = -WP21 + t2;
+        const double U231 = -WP22 + t4;
+        const double U232 = WP21 + t2;
+        const double U233 = -t5 - t7;
+        const double t12 = U212*q_[2][l];
+        const double VP31 = VP21 + qd_[1][l]*t13 - t12;
+        const double t14 = U232*q_[2][l];
+        const double VP32 = VP23 - WI21*t13 - t14;
+        const double VP33 = U222*q_[2][l] - VP22 + qdd_[2][l];
+        const double WI41 = C4*WI21 + S4*qd_[1][l];
+        const double WI42 = C4*qd_[1][l] - S4*WI21;
+        const double W43 = -WI22 + qd_[3][l];
+        const double WP41 = C4*WP21 + S4*qdd_[1][l] + WI42*qd_[3][l];
+        const double WP42 = C4*qdd_[1][l] - S4*WP21 - WI41*qd_[3][l];
+        const double WP43 = -WP22 + qdd_[3][l];
+        const double VP41 = C4*VP31 + S4*VP32;
+        const double VP42 = C4*VP32 - S4*VP31;
+        const double WI51 = C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 - S5*WI41;
+        const double W53 = WI42 + qd_[4][l];
+        const double WP51 = C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 - S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = WP42 + qdd_[4][l];
+        const double VP51 = C5*VP41 - S5*VP33;
+        const double VP52 = -C5*VP33 - S5*VP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP42;
+        const double VP62 = C6*VP42 - S6*VP51;
+        const double t15 = WI41*WI41;
+        const double t16 = WI41*WI42;
+        const double t17 = W43*WI41;
+        const double t18 = WI42*WI42;
+        const double t19 = W43*WI42;
+        const double t20 = W43*W43;
+        const double U411 = -t18 - t20;
+        const double U412 = -WP43 + t16;
+        const double U421 = WP43 + t16;
+        const double U422 = -t15 - t20;
+        const double U431 = -WP42 + t17;
+        const double U432 = WP41 + t19;
+        const double t23 = WI51*WI51;
+        const double t24 = WI51*WI52;
+        const double t25 = W53*WI51;
+        const double t26 = WI52*WI52;
+        const double t27 = W53*WI52;
+        const double t28 = W53*W53;
+        const double U511 = -t26 - t28;
+        const double U512 = -WP53 + t24;
+        const double U521 = WP53 + t24;
+        const double U522 = -t23 - t28;
+        const double U531 = -WP52 + t25;
+        const double U532 = WP51 + t27;
+        const double t31 = WI61*WI61;
+        const double t32 = WI61*WI62;
+        const double t33 = W63*WI61;
+        const double t34 = WI62*WI62;
+        const double t35 = W63*WI62;
+        const double t36 = W63*W63;
+        const double U611 = -t34 - t36;
+        const double U612 = -WP63 + t32;
+        const double U621 = WP63 + t32;
+        const double U622 = -t31 - t36;
+        const double U631 = -WP62 + t33;
+        const double U632 = WP61 + t35;
+        const double dNo21_YZR2 = t7 - t8;
+        const double dNo22_XZR2 = -t5 + t8;
+        const double dNo23_XYR2 = t5 - t7;
+        const double dNo41_YZ4 = t18 - t20;
+        const double dNo42_XZ4 = -t15 + t20;
+        const double dNo43_XY4 = t15 - t18;
+        const double dNo43_XZ4 = WP41 - t19;
+        const double dNo43_YZ4 = WP42 + t17;
+        const double dNo51_YZ5 = t26 - t28;
+        const double dNo52_XZ5 = -t23 + t28;
+        const double dNo53_XY5 = t23 - t26;
+        const double dNo53_XZ5 = WP51 - t27;
+        const double dNo53_YZ5 = WP52 + t25;
+        const double dNo61_YZ6 = t34 - t36;
+        const double dNo62_XZ6 = -t31 + t36;
+        const double dNo63_XY6 = t31 - t34;
+        const double dNo63_XZ6 = WP61 - t35;
+        const double dNo63_YZ6 = WP62 + t33;
+        const double dFDI61_MX6 = C6*U611 - S6*U621;
+        const double dFDI61_MY6 = C6*U612 - S6*U622;
+        const double dFDI63_MX6 = C6*U621 + S6*U611;
+        const double dFDI63_MY6 = C6*U622 + S6*U612;
+        const double t43 = S6*t33;
+        const double dN51_XXR6 = C6*WP61 - t43;
+        const double dN51_XY6 = -C6*U631 - S6*U632;
+        const double dN51_XZ6 = C6*U621 - S6*dNo62_XZ6;
+        const double dN51_YZ6 = C6*dNo61_YZ6 + S6*U612;
+        const double dN51_ZZ6 = C6*t35 + t43;
+        const double dN51_MX6 = -S6*VP52;
+        const double dN51_MY6 = -C6*VP52;
+        const double t44 = C6*t33;
+        const double dN53_XXR6 = S6*WP61 + t44;
+        const double dN53_XY6 = C6*U632 - S6*U631;
+        const double dN53_XZ6 = C6*dNo62_XZ6 + S6*U621;
+        const double dN53_YZ6 = -C6*U612 + S6*dNo61_YZ6;
+        const double dN53_ZZ6 = S6*t35 - t44;
+        const double dFDI51_MX5 = C5*U511 - S5*U521;
+        const double dFDI51_MYR5 = C5*U512 - S5*U522;
+        const double dFDI51_MX6 = C5*dFDI61_MX6 + S5*U631;
+        const double dFDI51_MY6 = C5*dFDI61_MY6 + S5*U632;
+        const double dFDI53_MX5 = -C5*U521 - S5*U511;
+        const double dFDI53_MYR5 = -C5*U522 - S5*U512;
+        const double dFDI53_MX6 = C5*U631 - S5*dFDI61_MX6;
+        const double dFDI53_MY6 = C5*U632 - S5*dFDI61_MY6;
+        const double t45 = S5*t25;
+        const double dN41_XXR5 = C5*WP51 - t45;
+        const double dN41_XY5 = -C5*U531 - S5*U532;
+        const double dN41_XZ5 = C5*U521 - S5*dNo52_XZ5;
+        const double dN41_YZ5 = C5*dNo51_YZ5 + S5*U512;
+        const double dN41_ZZR5 = C5*t27 + t45;
+        const double dN41_MX5 = S5*VP42;
+        const double dN41_MYR5 = C5*VP42;
+        const double dN41_XXR6 = C5*dN51_XXR6 - S5*t32;
+        const double dN41_XY6 = C5*dN51_XY6 + S5*dNo63_XY6;
+        const double dN41_XZ6 = C5*dN51_XZ6 + S5*dNo63_XZ6;
+        const double dN41_YZ6 = C5*dN51_YZ6 + S5*dNo63_YZ6;
+        const double dN41_ZZ6 = C5*dN51_ZZ6 + S5*WP63;
+        const double dN41_MX6 = C5*dN51_MX6 + S5*VP62;
+        const double dN41_MY6 = C5*dN51_MY6 - S5*VP61;
+        const double t46 = C5*t25;
+        const double dN43_XXR5 = -S5*WP51 - t46;
+        const double dN43_XY5 = -C5*U532 + S5*U531;
+        const double dN43_XZ5 = -C5*dNo52_XZ5 - S5*U521;
+        const double dN43_YZ5 = C5*U512 - S5*dNo51_YZ5;
+        const double dN43_ZZR5 = -S5*t27 + t46;
+        const double dN43_XXR6 = -C5*t32 - S5*dN51_XXR6;
+        const double dN43_XY6 = C5*dNo63_XY6 - S5*dN51_XY6;
+        const double dN43_XZ6 = C5*dNo63_XZ6 - S5*dN51_XZ6;
+        const double dN43_YZ6 = C5*dNo63_YZ6 - S5*dN51_YZ6;
+        const double dN43_ZZ6 = C5*WP63 - S5*dN51_ZZ6;
+        const double dN43_MX6 = C5*VP62 - S5*dN51_MX6;
+        const double dN43_MY6 = -C5*VP61 - S5*dN51_MY6;
+        const double dFDI41_MX4 = C4*U411 - S4*U421;
+        const double dFDI41_MYR4 = C4*U412 - S4*U422;
+        const double dFDI41_MX5 = C4*dFDI51_MX5 - S4*U531;
+        const double dFDI41_MYR5 = C4*dFDI51_MYR5 - S4*U532;
+        const double dFDI41_MX6 = C4*dFDI51_MX6 - S4*dFDI63_MX6;
+        const double dFDI41_MY6 = C4*dFDI51_MY6 - S4*dFDI63_MY6;
+        const double dFDI42_MX4 = C4*U421 + S4*U411;
+        const double dFDI42_MYR4 = C4*U422 + S4*U412;
+        const double dFDI42_MX5 = C4*U531 + S4*dFDI51_MX5;
+        const double dFDI42_MYR5 = C4*U532 + S4*dFDI51_MYR5;
+        const double dFDI42_MX6 = C4*dFDI63_MX6 + S4*dFDI51_MX6;
+        const double dFDI42_MY6 = C4*dFDI63_MY6 + S4*dFDI51_MY6;
+        const double t47 = S4*t17;
+        const double dN31_XXR4 = C4*WP41 - t47;
+        const double dN31_XY4 = -C4*U431 - S4*U432;
+        const double dN31_XZ4 = C4*U421 - S4*dNo42_XZ4;
+        const double dN31_YZ4 = C4*dNo41_YZ4 + S4*U412;
+        const double dN31_ZZR4 = C4*t19 + t47;
+        const double dN31_MX4 = S4*VP33;
+        const double dN31_MYR4 = C4*VP33;
+        const double dN31_XXR5 = C4*dN41_XXR5 + S4*t24;
+        const double dN31_XY5 = C4*dN41_XY5 - S4*dNo53_XY5;
+        const double dN31_XZ5 = C4*dN41_XZ5 - S4*dNo53_XZ5;
+        const double dN31_YZ5 = C4*dN41_YZ5 - S4*dNo53_YZ5;
+        const double dN31_ZZR5 = C4*dN41_ZZR5 - S4*WP53;
+        const double dN31_MX5 = C4*dN41_MX5 - S4*VP52;
+        const double dN31_MYR5 = C4*dN41_MYR5 + S4*VP51;
+        const double dN31_XXR6 = C4*dN41_XXR6 - S4*dN53_XXR6;
+        const double dN31_XY6 = C4*dN41_XY6 - S4*dN53_XY6;
+        const double dN31_XZ6 = C4*dN41_XZ6 - S4*dN53_XZ6;
+        const double dN31_YZ6 = C4*dN41_YZ6 - S4*dN53_YZ6;
+        const double dN31_ZZ6 = C4*dN41_ZZ6 - S4*dN53_ZZ6;
+        const double dN31_MX6 = C4*dN41_MX6 + S4*dN51_MY6;
+        const double dN31_MY6 = C4*dN41_MY6 - S4*dN51_MX6;
+        const double t48 = C4*t17;
+        const double dN32_XXR4 = S4*WP41 + t48;
+        const double dN32_XY4 = C4*U432 - S4*U431;
+        const double dN32_XZ4 = C4*dNo42_XZ4 + S4*U421;
+        const double dN32_YZ4 = -C4*U412 + S4*dNo41_YZ4;
+        const double dN32_ZZR4 = S4*t19 - t48;
+        const double dN32_XXR5 = -C4*t24 + S4*dN41_XXR5;
+        const double dN32_XY5 = C4*dNo53_XY5 + S4*dN41_XY5;
+        const double dN32_XZ5 = C4*dNo53_XZ5 + S4*dN41_XZ5;
+        const double dN32_YZ5 = C4*dNo53_YZ5 + S4*dN41_YZ5;
+        const double dN32_ZZR5 = C4*WP53 + S4*dN41_ZZR5;
+        const double dN32_MX5 = C4*VP52 + S4*dN41_MX5;
+        const double dN32_MYR5 = -C4*VP51 + S4*dN41_MYR5;
+        const double dN32_XXR6 = C4*dN53_XXR6 + S4*dN41_XXR6;
+        const double dN32_XY6 = C4*dN53_XY6 + S4*dN41_XY6;
+        const double dN32_XZ6 = C4*dN53_XZ6 + S4*dN41_XZ6;
+        const double dN32_YZ6 = C4*dN53_YZ6 + S4*dN41_YZ6;
+        const double dN32_ZZ6 = C4*dN53_ZZ6 + S4*dN41_ZZ6;
+        const double dN32_MX6 = -C4*dN51_MY6 + S4*dN41_MX6;
+        const double dN32_MY6 = C4*dN51_MX6 + S4*dN41_MY6;
+        const double dN21_MX3 = -U231*q_[2][l];
+        const double dN21_MY3 = -U233*q_[2][l] + VP33;
+        const double dN21_MZR3 = -VP32 + t14;
+        const double dN21_MR3 = -VP32*q_[2][l];
+        const double dN21_MX4 = -dFDI42_MX4*q_[2][l] + dN31_MX4;
+        const double dN21_MYR4 = -dFDI42_MYR4*q_[2][l] + dN31_MYR4;
+        const double dN21_MX5 = -dFDI42_MX5*q_[2][l] + dN31_MX5;
+        const double dN21_MYR5 = -dFDI42_MYR5*q_[2][l] + dN31_MYR5;
+        const double dN21_MX6 = -dFDI42_MX6*q_[2][l] + dN31_MX6;
+        const double dN21_MY6 = -dFDI42_MY6*q_[2][l] + dN31_MY6;
+        const double dN23_MX3 = U211*q_[2][l] - VP33;
+        const double dN23_MY3 = U213*q_[2][l];
+        const double dN23_MZR3 = VP31 - t12;
+        const double dN23_MR3 = VP31*q_[2][l];
+        const double dN23_MX4 = dFDI41_MX4*q_[2][l] - dN31_MYR4;
+        const double dN23_MYR4 = dFDI41_MYR4*q_[2][l] + dN31_MX4;
+        const double dN23_MX5 = dFDI41_MX5*q_[2][l] + dN32_MX5;
+        const double dN23_MYR5 = dFDI41_MYR5*q_[2][l] + dN32_MYR5;
+        const double dN23_MX6 = dFDI41_MX6*q_[2][l] + dN32_MX6;
+        const double dN23_MY6 = dFDI41_MY6*q_[2][l] + dN32_MY6;
+        const double dFDI21_MX2 = C2*U211 - S2*U221;
+        const double dFDI21_MY2 = C2*U212 - S2*U222;
+        const double dFDI21_MY3 = C2*U213 - S2*U223;
+        const double t51 = C2*VP31;
+        const double dFDI21_MR3 = S2*VP33 + t51;
+        const double dFDI21_MX4 = C2*dFDI41_MX4 + S2*U431;
+        const double dFDI21_MYR4 = C2*dFDI41_MYR4 + S2*U432;
+        const double dFDI21_MX5 = C2*dFDI41_MX5 + S2*dFDI53_MX5;
+        const double dFDI21_MYR5 = C2*dFDI41_MYR5 + S2*dFDI53_MYR5;
+        const double dFDI21_MX6 = C2*dFDI41_MX6 + S2*dFDI53_MX6;
+        const double dFDI21_MY6 = C2*dFDI41_MY6 + S2*dFDI53_MY6;
+        const double t52 = C2*t4;
+        const double dN13_XXR2 = -S2*WP21 - t52;
+        const double dN13_XYR2 = -C2*U232 + S2*U231;
+        const double dN13_XZR2 = -C2*dNo22_XZR2 - S2*U221;
+        const double dN13_YZR2 = C2*U212 - S2*dNo21_YZR2;
+        const double dN13_ZZR2 = -S2*t2 + t52;
+        const double t53 = RL2*dFDI21_MX2;
+        const double dN13_MX2 = C2*VP23 - t53;
+        const double t54 = RL2*dFDI21_MY2;
+        const double dN13_MY2 = -S2*VP23 - t54;
+        const double dN13_MX3 = C2*VP32 - S2*dN21_MX3 - t53;
+        const double dN13_MY3 = -RL2*dFDI21_MY3 - S2*dN21_MY3 - t51;
+        const double dN13_MZR3 = -S2*dN21_MZR3 + t54;
+        const double dN13_MR3 = -RL2*dFDI21_MR3 - S2*dN21_MR3;
+        const double dN13_XXR4 = -C2*t16 - S2*dN31_XXR4;
+        const double dN13_XY4 = C2*dNo43_XY4 - S2*dN31_XY4;
+        const double dN13_XZ4 = C2*dNo43_XZ4 - S2*dN31_XZ4;
+        const double dN13_YZ4 = C2*dNo43_YZ4 - S2*dN31_YZ4;
+        const double dN13_ZZR4 = C2*WP43 - S2*dN31_ZZR4;
+        const double dN13_MX4 = C2*VP42 - RL2*dFDI21_MX4 - S2*dN21_MX4;
+        const double dN13_MYR4 = -C2*VP41 - RL2*dFDI21_MYR4 - S2*dN21_MYR4;
+        const double dN13_XXR5 = C2*dN43_XXR5 - S2*dN31_XXR5;
+        const double dN13_XY5 = C2*dN43_XY5 - S2*dN31_XY5;
+        const double dN13_XZ5 = C2*dN43_XZ5 - S2*dN31_XZ5;
+        const double dN13_YZ5 = C2*dN43_YZ5 - S2*dN31_YZ5;
+        const double dN13_ZZR5 = C2*dN43_ZZR5 - S2*dN31_ZZR5;
+        const double dN13_MX5 = C2*dN41_MYR5 - RL2*dFDI21_MX5 - S2*dN21_MX5;
+        const double dN13_MYR5 = -C2*dN41_MX5 - RL2*dFDI21_MYR5 - S2*dN21_MYR5;
+        const double dN13_XXR6 = C2*dN43_XXR6 - S2*dN31_XXR6;
+        const double dN13_XY6 = C2*dN43_XY6 - S2*dN31_XY6;
+        const double dN13_XZ6 = C2*dN43_XZ6 - S2*dN31_XZ6;
+        const double dN13_YZ6 = C2*dN43_YZ6 - S2*dN31_YZ6;
+        const double dN13_ZZ6 = C2*dN43_ZZ6 - S2*dN31_ZZ6;
+        const double dN13_MX6 = C2*dN43_MX6 - RL2*dFDI21_MX6 - S2*dN21_MX6;
+        const double dN13_MY6 = C2*dN43_MY6 - RL2*dFDI21_MY6 - S2*dN21_MY6;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = dGAM1_FS1;
+        Phi_[2][l] = qd_[0][l];
+        Phi_[3][l] = dN13_XXR2;
+        Phi_[4][l] = dN13_XYR2;
+        Phi_[5][l] = dN13_XZR2;
+        Phi_[6][l] = dN13_YZR2;
+        Phi_[7][l] = dN13_ZZR2;
+        Phi_[8][l] = dN13_MX2;
+        Phi_[9][l] = dN13_MY2;
+        Phi_[10][l] = 0;
+        Phi_[11][l] = 0;
+        Phi_[12][l] = dN13_MX3;
+        Phi_[13][l] = dN13_MY3;
+        Phi_[14][l] = dN13_MZR3;
+        Phi_[15][l] = dN13_MR3;
+        Phi_[16][l] = 0;
+        Phi_[17][l] = 0;
+        Phi_[18][l] = 0;
+        Phi_[19][l] = dN13_XXR4;
+        Phi_[20][l] = dN13_XY4;
+        Phi_[21][l] = dN13_XZ4;
+        Phi_[22][l] = dN13_YZ4;
+        Phi_[23][l] = dN13_ZZR4;
+        Phi_[24][l] = dN13_MX4;
+        Phi_[25][l] = dN13_MYR4;
+        Phi_[26][l] = 0;
+        Phi_[27][l] = 0;
+        Phi_[28][l] = 0;
+        Phi_[29][l] = dN13_XXR5;
+        Phi_[30][l] = dN13_XY5;
+        Phi_[31][l] = dN13_XZ5;
+        Phi_[32][l] = dN13_YZ5;
+        Phi_[33][l] = dN13_ZZR5;
+        Phi_[34][l] = dN13_MX5;
+        Phi_[35][l] = dN13_MYR5;
+        Phi_[36][l] = 0;
+        Phi_[37][l] = 0;
+        Phi_[38][l] = 0;
+        Phi_[39][l] = dN13_XXR6;
+        Phi_[40][l] = dN13_XY6;
+        Phi_[41][l] = dN13_XZ6;
+        Phi_[42][l] = dN13_YZ6;
+        Phi_[43][l] = dN13_ZZ6;
+        Phi_[44][l] = dN13_MX6;
+        Phi_[45][l] = dN13_MY6;
+        Phi_[46][l] = 0;
+        Phi_[47][l] = 0;
+        Phi_[48][l] = 0;
+        Phi_[49][l] = 0;
+        Phi_[50][l] = 0;
+        Phi_[51][l] = 0;
+        Phi_[52][l] = -t6;
+        Phi_[53][l] = dNo23_XYR2;
+        Phi_[54][l] = -U223;
+        Phi_[55][l] = U213;
+        Phi_[56][l] = qdd_[1][l];
+        Phi_[57][l] = VP22;
+        Phi_[58][l] = -VP21;
+        Phi_[59][l] = dGAM2_FS2;
+        Phi_[60][l] = qd_[1][l];
+        Phi_[61][l] = dN23_MX3;
+        Phi_[62][l] = dN23_MY3;
+        Phi_[63][l] = dN23_MZR3;
+        Phi_[64][l] = dN23_MR3;
+        Phi_[65][l] = 0;
+        Phi_[66][l] = 0;
+        Phi_[67][l] = 0;
+        Phi_[68][l] = dN32_XXR4;
+        Phi_[69][l] = dN32_XY4;
+        Phi_[70][l] = dN32_XZ4;
+        Phi_[71][l] = dN32_YZ4;
+        Phi_[72][l] = dN32_ZZR4;
+        Phi_[73][l] = dN23_MX4;
+        Phi_[74][l] = dN23_MYR4;
+        Phi_[75][l] = 0;
+        Phi_[76][l] = 0;
+        Phi_[77][l] = 0;
+        Phi_[78][l] = dN32_XXR5;
+        Phi_[79][l] = dN32_XY5;
+        Phi_[80][l] = dN32_XZ5;
+        Phi_[81][l] = dN32_YZ5;
+        Phi_[82][l] = dN32_ZZR5;
+        Phi_[83][l] = dN23_MX5;
+        Phi_[84][l] = dN23_MYR5;
+        Phi_[85][l] = 0;
+        Phi_[86][l] = 0;
+        Phi_[87][l] = 0;
+        Phi_[88][l] = dN32_XXR6;
+        Phi_[89][l] = dN32_XY6;
+        Phi_[90][l] = dN32_XZ6;
+        Phi_[91][l] = dN32_YZ6;
+        Phi_[92][l] = dN32_ZZ6;
+        Phi_[93][l] = dN23_MX6;
+        Phi_[94][l] = dN23_MY6;
+        Phi_[95][l] = 0;
+        Phi_[96][l] = 0;
+        Phi_[97][l] = 0;
+        Phi_[98][l] = 0;
+        Phi_[99][l] = 0;
+        Phi_[100][l] = 0;
+        Phi_[101][l] = 0;
+        Phi_[102][l] = 0;
+        Phi_[103][l] = 0;
+        Phi_[104][l] = 0;
+        Phi_[105][l] = 0;
+        Phi_[106][l] = 0;
+        Phi_[107][l] = 0;
+        Phi_[108][l] = 0;
+        Phi_[109][l] = 0;
+        Phi_[110][l] = -U221;
+        Phi_[111][l] = -U223;
+        Phi_[112][l] = U222;
+        Phi_[113][l] = VP33;
+        Phi_[114][l] = qdd_[2][l];
+        Phi_[115][l] = dGAM3_FS3;
+        Phi_[116][l] = qd_[2][l];
+        Phi_[117][l] = 0;
+        Phi_[118][l] = 0;
+        Phi_[119][l] = 0;
+        Phi_[120][l] = 0;
+        Phi_[121][l] = 0;
+        Phi_[122][l] = U431;
+        Phi_[123][l] = U432;
+        Phi_[124][l] = 0;
+        Phi_[125][l] = 0;
+        Phi_[126][l] = 0;
+        Phi_[127][l] = 0;
+        Phi_[128][l] = 0;
+        Phi_[129][l] = 0;
+        Phi_[130][l] = 0;
+        Phi_[131][l] = 0;
+        Phi_[132][l] = dFDI53_MX5;
+        Phi_[133][l] = dFDI53_MYR5;
+        Phi_[134][l] = 0;
+        Phi_[135][l] = 0;
+        Phi_[136][l] = 0;
+        Phi_[137][l] = 0;
+        Phi_[138][l] = 0;
+        Phi_[139][l] = 0;
+        Phi_[140][l] = 0;
+        Phi_[141][l] = 0;
+        Phi_[142][l] = dFDI53_MX6;
+        Phi_[143][l] = dFDI53_MY6;
+        Phi_[144][l] = 0;
+        Phi_[145][l] = 0;
+        Phi_[146][l] = 0;
+        Phi_[147][l] = 0;
+        Phi_[148][l] = 0;
+        Phi_[149][l] = 0;
+        Phi_[150][l] = 0;
+        Phi_[151][l] = 0;
+        Phi_[152][l] = 0;
+        Phi_[153][l] = 0;
+        Phi_[154][l] = 0;
+        Phi_[155][l] = 0;
+        Phi_[156][l] = 0;
+        Phi_[157][l] = 0;
+        Phi_[158][l] = 0;
+        Phi_[159][l] = 0;
+        Phi_[160][l] = 0;
+        Phi_[161][l] = 0;
+        Phi_[162][l] = 0;
+        Phi_[163][l] = 0;
+        Phi_[164][l] = 0;
+        Phi_[165][l] = 0;
+        Phi_[166][l] = -t16;
+        Phi_[167][l] = dNo43_XY4;
+        Phi_[168][l] = dNo43_XZ4;
+        Phi_[169][l] = dNo43_YZ4;
+        Phi_[170][l] = WP43;
+        Phi_[171][l] = VP42;
+        Phi_[172][l] = -VP41;
+        Phi_[173][l] = qdd_[3][l];
+        Phi_[174][l] = dGAM4_FS4;
+        Phi_[175][l] = qd_[3][l];
+        Phi_[176][l] = dN43_XXR5;
+        Phi_[177][l] = dN43_XY5;
+        Phi_[178][l] = dN43_XZ5;
+        Phi_[179][l] = dN43_YZ5;
+        Phi_[180][l] = dN43_ZZR5;
+        Phi_[181][l] = dN41_MYR5;
+        Phi_[182][l] = -dN41_MX5;
+        Phi_[183][l] = 0;
+        Phi_[184][l] = 0;
+        Phi_[185][l] = 0;
+        Phi_[186][l] = dN43_XXR6;
+        Phi_[187][l] = dN43_XY6;
+        Phi_[188][l] = dN43_XZ6;
+        Phi_[189][l] = dN43_YZ6;
+        Phi_[190][l] = dN43_ZZ6;
+        Phi_[191][l] = dN43_MX6;
+        Phi_[192][l] = dN43_MY6;
+        Phi_[193][l] = 0;
+        Phi_[194][l] = 0;
+        Phi_[195][l] = 0;
+        Phi_[196][l] = 0;
+        Phi_[197][l] = 0;
+        Phi_[198][l] = 0;
+        Phi_[199][l] = 0;
+        Phi_[200][l] = 0;
+        Phi_[201][l] = 0;
+        Phi_[202][l] = 0;
+        Phi_[203][l] = 0;
+        Phi_[204][l] = 0;
+        Phi_[205][l] = 0;
+        Phi_[206][l] = 0;
+        Phi_[207][l] = 0;
+        Phi_[208][l] = 0;
+        Phi_[209][l] = 0;
+        Phi_[210][l] = 0;
+        Phi_[211][l] = 0;
+        Phi_[212][l] = 0;
+        Phi_[213][l] = 0;
+        Phi_[214][l] = 0;
+        Phi_[215][l] = 0;
+        Phi_[216][l] = 0;
+        Phi_[217][l] = 0;
+        Phi_[218][l] = 0;
+        Phi_[219][l] = 0;
+        Phi_[220][l] = 0;
+        Phi_[221][l] = 0;
+        Phi_[222][l] = 0;
+        Phi_[223][l] = 0;
+        Phi_[224][l] = 0;
+        Phi_[225][l] = -t24;
+        Phi_[226][l] = dNo53_XY5;
+        Phi_[227][l] = dNo53_XZ5;
+        Phi_[228][l] = dNo53_YZ5;
+        Phi_[229][l] = WP53;
+        Phi_[230][l] = VP52;
+        Phi_[231][l] = -VP51;
+        Phi_[232][l] = qdd_[4][l];
+        Phi_[233][l] = dGAM5_FS5;
+        Phi_[234][l] = qd_[4][l];
+        Phi_[235][l] = dN53_XXR6;
+        Phi_[236][l] = dN53_XY6;
+        Phi_[237][l] = dN53_XZ6;
+        Phi_[238][l] = dN53_YZ6;
+        Phi_[239][l] = dN53_ZZ6;
+        Phi_[240][l] = -dN51_MY6;
+        Phi_[241][l] = dN51_MX6;
+        Phi_[242][l] = 0;
+        Phi_[243][l] = 0;
+        Phi_[244][l] = 0;
+        Phi_[245][l] = 0;
+        Phi_[246][l] = 0;
+        Phi_[247][l] = 0;
+        Phi_[248][l] = 0;
+        Phi_[249][l] = 0;
+        Phi_[250][l] = 0;
+        Phi_[251][l] = 0;
+        Phi_[252][l] = 0;
+        Phi_[253][l] = 0;
+        Phi_[254][l] = 0;
+        Phi_[255][l] = 0;
+        Phi_[256][l] = 0;
+        Phi_[257][l] = 0;
+        Phi_[258][l] = 0;
+        Phi_[259][l] = 0;
+        Phi_[260][l] = 0;
+        Phi_[261][l] = 0;
+        Phi_[262][l] = 0;
+        Phi_[263][l] = 0;
+        Phi_[264][l] = 0;
+        Phi_[265][l] = 0;
+        Phi_[266][l] = 0;
+        Phi_[267][l] = 0;
+        Phi_[268][l] = 0;
+        Phi_[269][l] = 0;
+        Phi_[270][l] = 0;
+        Phi_[271][l] = 0;
+        Phi_[272][l] = 0;
+        Phi_[273][l] = 0;
+        Phi_[274][l] = 0;
+        Phi_[275][l] = 0;
+        Phi_[276][l] = 0;
+        Phi_[277][l] = 0;
+        Phi_[278][l] = 0;
+        Phi_[279][l] = 0;
+        Phi_[280][l] = 0;
+        Phi_[281][l] = 0;
+        Phi_[282][l] = 0;
+        Phi_[283][l] = 0;
+        Phi_[284][l] = -t32;
+        Phi_[285][l] = dNo63_XY6;
+        Phi_[286][l] = dNo63_XZ6;
+        Phi_[287][l] = dNo63_YZ6;
+        Phi_[288][l] = WP63;
+        Phi_[289][l] = VP62;
+        Phi_[290][l] = -VP61;
+        Phi_[291][l] = qdd_[5][l];
+        Phi_[292][l] = dGAM6_FS6;
+        Phi_[293][l] = qd_[5][l];
+    }
+    for (int l = 0; l < STANFORD_LANES; ++l)
+        for (int j = 0; j < 294; ++j)
+            Phi[294 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* stanford_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void stanford_regressor_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double grav[1], double *STANFORD_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if STANFORD_VECTOR_BATCH
+    for (; k + STANFORD_LANES <= count; k += STANFORD_LANES)
+        if (stanford_regressor_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, grav, Phi + (long)k * 294))
+            for (int i = k; i < k + STANFORD_LANES; ++i)
+                stanford_regressor(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, grav, Phi + (long)i * 294);
+#endif
+    for (; k < count; ++k)
         stanford_regressor(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, grav, Phi + (long)k * 294);
 }
 

@@ -20,6 +20,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of stanford.c (all off by default, which is plain C99 calling libm):
+ *   -DSTANFORD_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DSTANFORD_VECTOR_BATCH=1  the _batch functions evaluate STANFORD_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          STANFORD_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef STANFORD_H
 #define STANFORD_H
@@ -121,7 +131,7 @@ extern "C" {
  */
 void stanford_dgm(const double q[6], double T[16]);
 /** stanford_dgm_batch: stanford_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_dgm gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_dgm gives (see the build options above). */
 void stanford_dgm_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT T);
 
 /**
@@ -134,7 +144,7 @@ void stanford_dgm_batch(int count, const double *STANFORD_RESTRICT q, double *ST
  */
 void stanford_transforms(const double q[6], double T[96]);
 /** stanford_transforms_batch: stanford_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_transforms gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_transforms gives (see the build options above). */
 void stanford_transforms_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT T);
 
 /**
@@ -147,7 +157,7 @@ void stanford_transforms_batch(int count, const double *STANFORD_RESTRICT q, dou
  */
 void stanford_jacobian(const double q[6], double J[36]);
 /** stanford_jacobian_batch: stanford_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_jacobian gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_jacobian gives (see the build options above). */
 void stanford_jacobian_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT J);
 
 /**
@@ -161,7 +171,7 @@ void stanford_jacobian_batch(int count, const double *STANFORD_RESTRICT q, doubl
  */
 void stanford_velocity(const double q[6], const double qd[6], double V[6]);
 /** stanford_velocity_batch: stanford_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_velocity gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_velocity gives (see the build options above). */
 void stanford_velocity_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, double *STANFORD_RESTRICT V);
 
 /**
@@ -175,7 +185,7 @@ void stanford_velocity_batch(int count, const double *STANFORD_RESTRICT q, const
  */
 void stanford_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
 /** stanford_jdot_qdot_batch: stanford_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_jdot_qdot gives (see the build options above). */
 void stanford_jdot_qdot_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, double *STANFORD_RESTRICT Jdqd);
 
 /**
@@ -190,7 +200,7 @@ void stanford_jdot_qdot_batch(int count, const double *STANFORD_RESTRICT q, cons
  */
 void stanford_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6]);
 /** stanford_acceleration_batch: stanford_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_acceleration gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_acceleration gives (see the build options above). */
 void stanford_acceleration_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, double *STANFORD_RESTRICT A);
 
 /**
@@ -206,7 +216,7 @@ void stanford_acceleration_batch(int count, const double *STANFORD_RESTRICT q, c
 int stanford_ijacobian(const double q[6], double Jinv[36]);
 /** stanford_ijacobian_batch: stanford_ijacobian on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what stanford_ijacobian gives. */
+ * of singular states (their outputs zero). Each state gives exactly what stanford_ijacobian gives (see the build options above). */
 int stanford_ijacobian_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT Jinv);
 
 /**
@@ -222,7 +232,7 @@ int stanford_ijacobian_batch(int count, const double *STANFORD_RESTRICT q, doubl
 int stanford_ijacobian_3(const double q[6], double Jinv[36]);
 /** stanford_ijacobian_3_batch: stanford_ijacobian_3 on count states in one call. Row k of q and of
  * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what stanford_ijacobian_3 gives. */
+ * of singular states (their outputs zero). Each state gives exactly what stanford_ijacobian_3 gives (see the build options above). */
 int stanford_ijacobian_3_batch(int count, const double *STANFORD_RESTRICT q, double *STANFORD_RESTRICT Jinv);
 
 /**
@@ -239,7 +249,7 @@ int stanford_ijacobian_3_batch(int count, const double *STANFORD_RESTRICT q, dou
  */
 void stanford_idm(const double q[6], const double qd[6], const double qdd[6], const double base[49], const double grav[1], double tau[6]);
 /** stanford_idm_batch: stanford_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_idm gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_idm gives (see the build options above). */
 void stanford_idm_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double base[49], const double grav[1], double *STANFORD_RESTRICT tau);
 
 /**
@@ -256,7 +266,7 @@ void stanford_idm_batch(int count, const double *STANFORD_RESTRICT q, const doub
  */
 void stanford_idm_standard(const double q[6], const double qd[6], const double qdd[6], const double std[78], const double grav[1], double tau[6]);
 /** stanford_idm_standard_batch: stanford_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_idm_standard gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_idm_standard gives (see the build options above). */
 void stanford_idm_standard_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double std[78], const double grav[1], double *STANFORD_RESTRICT tau);
 
 /**
@@ -274,7 +284,7 @@ void stanford_idm_standard_batch(int count, const double *STANFORD_RESTRICT q, c
  */
 void stanford_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[49], const double grav[1], double tau[6]);
 /** stanford_idm_wrench_batch: stanford_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what stanford_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what stanford_idm_wrench gives (see the build options above). */
 void stanford_idm_wrench_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double *STANFORD_RESTRICT fe, const double base[49], const double grav[1], double *STANFORD_RESTRICT tau);
 
 /**
@@ -298,7 +308,7 @@ void stanford_base_parameters(const double std[78], double base[49]);
  */
 void stanford_inertia(const double q[6], const double base[49], double A[36]);
 /** stanford_inertia_batch: stanford_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_inertia gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_inertia gives (see the build options above). */
 void stanford_inertia_batch(int count, const double *STANFORD_RESTRICT q, const double base[49], double *STANFORD_RESTRICT A);
 
 /**
@@ -313,7 +323,7 @@ void stanford_inertia_batch(int count, const double *STANFORD_RESTRICT q, const 
  */
 void stanford_gravity(const double q[6], const double base[49], const double grav[1], double Q[6]);
 /** stanford_gravity_batch: stanford_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_gravity gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_gravity gives (see the build options above). */
 void stanford_gravity_batch(int count, const double *STANFORD_RESTRICT q, const double base[49], const double grav[1], double *STANFORD_RESTRICT Q);
 
 /**
@@ -328,7 +338,7 @@ void stanford_gravity_batch(int count, const double *STANFORD_RESTRICT q, const 
  */
 void stanford_coriolis(const double q[6], const double qd[6], const double base[49], double C[36]);
 /** stanford_coriolis_batch: stanford_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_coriolis gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_coriolis gives (see the build options above). */
 void stanford_coriolis_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double base[49], double *STANFORD_RESTRICT C);
 
 /**
@@ -344,7 +354,7 @@ void stanford_coriolis_batch(int count, const double *STANFORD_RESTRICT q, const
  */
 void stanford_h(const double q[6], const double qd[6], const double base[49], const double grav[1], double H[6]);
 /** stanford_h_batch: stanford_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_h gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_h gives (see the build options above). */
 void stanford_h_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double base[49], const double grav[1], double *STANFORD_RESTRICT H);
 
 /**
@@ -364,7 +374,7 @@ void stanford_h_batch(int count, const double *STANFORD_RESTRICT q, const double
 int stanford_ddm(const double q[6], const double qd[6], const double tau[6], const double base[49], const double grav[1], double qdd[6]);
 /** stanford_ddm_batch: stanford_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what stanford_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what stanford_ddm gives (see the build options above). */
 int stanford_ddm_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT tau, const double base[49], const double grav[1], double *STANFORD_RESTRICT qdd);
 
 /**
@@ -380,7 +390,7 @@ int stanford_ddm_batch(int count, const double *STANFORD_RESTRICT q, const doubl
  */
 void stanford_regressor(const double q[6], const double qd[6], const double qdd[6], const double grav[1], double Phi[294]);
 /** stanford_regressor_batch: stanford_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_regressor gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what stanford_regressor gives (see the build options above). */
 void stanford_regressor_batch(int count, const double *STANFORD_RESTRICT q, const double *STANFORD_RESTRICT qd, const double *STANFORD_RESTRICT qdd, const double grav[1], double *STANFORD_RESTRICT Phi);
 
 /**

@@ -6,13 +6,77 @@
 #ifndef TREE5_VECTOR_TRIG
 #define TREE5_VECTOR_TRIG 0
 #endif
+#ifndef TREE5_VECTOR_BATCH
+#define TREE5_VECTOR_BATCH 0
+#endif
+#if TREE5_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef TREE5_LANES
+#define TREE5_LANES 8
+#endif
+#endif
+#if TREE5_VECTOR_TRIG || TREE5_VECTOR_BATCH
+#if defined(__GNUC__)
+#define TREE5_INLINE static inline __attribute__((always_inline))
+#else
+#define TREE5_INLINE static inline
+#endif
+typedef struct { double s, c; } tree5_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+TREE5_INLINE tree5_sc tree5_sincos1(double x)
+{
+    tree5_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
+#if TREE5_VECTOR_TRIG
+/* One cosine by the kernel (cos beyond |x| = 1000 or for a non-finite angle). */
+TREE5_INLINE double tree5_cos1(double x)
+{
+    return fabs(x) <= 1000.0 ? tree5_sincos1(x).c : cos(x);
+}
+/* One sine by the kernel (sin beyond |x| = 1000 or for a non-finite angle). */
+TREE5_INLINE double tree5_sin1(double x)
+{
+    return fabs(x) <= 1000.0 ? tree5_sincos1(x).s : sin(x);
+}
+#endif
 #if TREE5_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DTREE5_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void tree5_sincos(int n, const double *TREE5_RESTRICT x,
                            double *TREE5_RESTRICT s, double *TREE5_RESTRICT c)
 {
@@ -27,32 +91,9 @@ static void tree5_sincos(int n, const double *TREE5_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const tree5_sc v = tree5_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -78,10 +119,26 @@ void tree5_dgm(const double q[5], double T[16])
     #endif
     const double t1 = q[4] + 0.3;
     const double t2 = q[4] + 0.5;
+    #if TREE5_VECTOR_TRIG
+    const double C5 = tree5_cos1(t1);
+    #else
     const double C5 = cos(t1);
+    #endif
+    #if TREE5_VECTOR_TRIG
+    const double S5 = tree5_sin1(t1);
+    #else
     const double S5 = sin(t1);
+    #endif
+    #if TREE5_VECTOR_TRIG
+    const double C5_2 = tree5_cos1(t2);
+    #else
     const double C5_2 = cos(t2);
+    #endif
+    #if TREE5_VECTOR_TRIG
+    const double S5_2 = tree5_sin1(t2);
+    #else
     const double S5_2 = sin(t2);
+    #endif
     const double Px46 = L2 + 0.1*S5;
     const double Pz46 = -0.1*C5;
     const double sy16 = C4*S5_2;
@@ -117,10 +174,96 @@ void tree5_dgm(const double q[5], double T[16])
     T[15] = 1;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_dgm on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_dgm_lanes(const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T)
+{
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double T_[16][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[3][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double t1 = q_[4][l] + 0.3;
+        const double t2 = q_[4][l] + 0.5;
+        const double TRA2_ = t1;
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double S5 = TR2_.s;
+        const double TRA3_ = t2;
+        const tree5_sc TR3_ = tree5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C5_2 = TR3_.c;
+        const double S5_2 = TR3_.s;
+        const double Px46 = L2 + 0.1*S5;
+        const double Pz46 = -0.1*C5;
+        const double sy16 = C4*S5_2;
+        const double ny16 = C4*C5_2;
+        const double Py16 = C4*Px46 + 0.12000000000000001*S4 + 0.1;
+        const double sz16 = -S4*S5_2;
+        const double nz16 = -C5_2*S4;
+        const double Pz16 = 0.12000000000000001*C4 - Px46*S4 + 0.15;
+        const double sx06 = C1*C5_2 - S1*sy16;
+        const double nx06 = -C1*S5_2 - S1*ny16;
+        const double ax06 = -S1*S4;
+        const double Px06 = -C1*Pz46 - Py16*S1;
+        const double sy06 = C1*sy16 + C5_2*S1;
+        const double ny06 = C1*ny16 - S1*S5_2;
+        const double ay06 = C1*S4;
+        const double Py06 = C1*Py16 - Pz46*S1;
+        const double Pz06 = Pz16 + 0.2;
+        T_[0][l] = sx06;
+        T_[1][l] = nx06;
+        T_[2][l] = ax06;
+        T_[3][l] = Px06;
+        T_[4][l] = sy06;
+        T_[5][l] = ny06;
+        T_[6][l] = ay06;
+        T_[7][l] = Py06;
+        T_[8][l] = sz16;
+        T_[9][l] = nz16;
+        T_[10][l] = C4;
+        T_[11][l] = Pz06;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void tree5_dgm_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_dgm_lanes(q + (long)k * 5, T + (long)k * 16))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_dgm(q + (long)i * 5, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         tree5_dgm(q + (long)k * 5, T + (long)k * 16);
 }
 
@@ -171,10 +314,77 @@ void tree5_dgm_frame_3(const double q[5], double T[16])
     T[15] = 1;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_dgm_frame_3 on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_dgm_frame_3_lanes(const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T)
+{
+    const double L1 = 0.3;
+    double q_[5][TREE5_LANES];
+    double T_[16][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double Py23 = -q_[2][l] - 0.05;
+        const double Px13 = C2*L1 - Py23*S2 + 0.1;
+        const double Pz13 = C2*Py23 + L1*S2;
+        const double nx03 = -C1*C2;
+        const double ax03 = C1*S2;
+        const double Px03 = C1*Px13;
+        const double ny03 = -C2*S1;
+        const double ay03 = S1*S2;
+        const double Py03 = Px13*S1;
+        const double Pz03 = Pz13 + 0.2;
+        T_[0][l] = S1;
+        T_[1][l] = nx03;
+        T_[2][l] = ax03;
+        T_[3][l] = Px03;
+        T_[4][l] = -C1;
+        T_[5][l] = ny03;
+        T_[6][l] = ay03;
+        T_[7][l] = Py03;
+        T_[8][l] = 0;
+        T_[9][l] = -S2;
+        T_[10][l] = -C2;
+        T_[11][l] = Pz03;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_dgm_frame_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void tree5_dgm_frame_3_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_dgm_frame_3_lanes(q + (long)k * 5, T + (long)k * 16))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_dgm_frame_3(q + (long)i * 5, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         tree5_dgm_frame_3(q + (long)k * 5, T + (long)k * 16);
 }
 
@@ -233,10 +443,26 @@ void tree5_transforms(const double q[5], double T[96])
     const double sz05 = -S4*S5;
     const double nz05 = -C5*S4;
     const double Pz05 = 0.05*C4 - L2*S4 + 0.35;
+    #if TREE5_VECTOR_TRIG
+    const double C5_2 = tree5_cos1(t4);
+    #else
     const double C5_2 = cos(t4);
+    #endif
+    #if TREE5_VECTOR_TRIG
+    const double S5_2 = tree5_sin1(t4);
+    #else
     const double S5_2 = sin(t4);
+    #endif
+    #if TREE5_VECTOR_TRIG
+    const double C5_3 = tree5_cos1(t5);
+    #else
     const double C5_3 = cos(t5);
+    #endif
+    #if TREE5_VECTOR_TRIG
+    const double S5_3 = tree5_sin1(t5);
+    #else
     const double S5_3 = sin(t5);
+    #endif
     const double sx06 = C1*C5_3 + S5_3*sx04;
     const double nx06 = -C1*S5_3 + C5_3*sx04;
     const double t7 = L2 + 0.1*S5_2;
@@ -345,10 +571,203 @@ void tree5_transforms(const double q[5], double T[96])
     T[95] = 1;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_transforms on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_transforms_lanes(const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T)
+{
+    const double L1 = 0.3;
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double T_[96][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t3 = -q_[2][l] - 0.05;
+        const double TRA2_ = q_[3][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const tree5_sc TR3_ = tree5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C5 = TR3_.c;
+        const double S5 = TR3_.s;
+        const double t4 = q_[4][l] + 0.3;
+        const double t5 = q_[4][l] + 0.5;
+        const double sx02 = C1*C2;
+        const double nx02 = -C1*S2;
+        const double t1 = 0.1*C1;
+        const double sy02 = C2*S1;
+        const double ny02 = -S1*S2;
+        const double t2 = 0.1*S1;
+        const double Px03 = L1*sx02 + nx02*t3 + t1;
+        const double Py03 = L1*sy02 + ny02*t3 + t2;
+        const double Pz03 = C2*t3 + L1*S2 + 0.2;
+        const double sx04 = -C4*S1;
+        const double nx04 = S1*S4;
+        const double sy04 = C1*C4;
+        const double ny04 = -C1*S4;
+        const double sx05 = C1*C5 + S5*sx04;
+        const double nx05 = -C1*S5 + C5*sx04;
+        const double Px05 = L2*sx04 - 0.05*nx04 - t2;
+        const double sy05 = C5*S1 + S5*sy04;
+        const double ny05 = C5*sy04 - S1*S5;
+        const double Py05 = L2*sy04 - 0.05*ny04 + t1;
+        const double sz05 = -S4*S5;
+        const double nz05 = -C5*S4;
+        const double Pz05 = 0.05*C4 - L2*S4 + 0.35;
+        const double TRA4_ = t4;
+        const tree5_sc TR4_ = tree5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double C5_2 = TR4_.c;
+        const double S5_2 = TR4_.s;
+        const double TRA5_ = t5;
+        const tree5_sc TR5_ = tree5_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double C5_3 = TR5_.c;
+        const double S5_3 = TR5_.s;
+        const double sx06 = C1*C5_3 + S5_3*sx04;
+        const double nx06 = -C1*S5_3 + C5_3*sx04;
+        const double t7 = L2 + 0.1*S5_2;
+        const double Px06 = C5_2*t1 - 0.12000000000000001*nx04 + sx04*t7 - t2;
+        const double sy06 = C5_3*S1 + S5_3*sy04;
+        const double ny06 = C5_3*sy04 - S1*S5_3;
+        const double Py06 = C5_2*t2 - 0.12000000000000001*ny04 + sy04*t7 + t1;
+        const double sz06 = -S4*S5_3;
+        const double nz06 = -C5_3*S4;
+        const double Pz06 = 0.12000000000000001*C4 - S4*t7 + 0.35;
+        T_[0][l] = C1;
+        T_[1][l] = -S1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = S1;
+        T_[5][l] = C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0.2;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = sx02;
+        T_[17][l] = nx02;
+        T_[18][l] = S1;
+        T_[19][l] = t1;
+        T_[20][l] = sy02;
+        T_[21][l] = ny02;
+        T_[22][l] = -C1;
+        T_[23][l] = t2;
+        T_[24][l] = S2;
+        T_[25][l] = C2;
+        T_[26][l] = 0;
+        T_[27][l] = 0.2;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = S1;
+        T_[33][l] = -sx02;
+        T_[34][l] = -nx02;
+        T_[35][l] = Px03;
+        T_[36][l] = -C1;
+        T_[37][l] = -sy02;
+        T_[38][l] = -ny02;
+        T_[39][l] = Py03;
+        T_[40][l] = 0;
+        T_[41][l] = -S2;
+        T_[42][l] = -C2;
+        T_[43][l] = Pz03;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = sx04;
+        T_[49][l] = nx04;
+        T_[50][l] = -C1;
+        T_[51][l] = -t2;
+        T_[52][l] = sy04;
+        T_[53][l] = ny04;
+        T_[54][l] = -S1;
+        T_[55][l] = t1;
+        T_[56][l] = -S4;
+        T_[57][l] = -C4;
+        T_[58][l] = 0;
+        T_[59][l] = 0.35;
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+        T_[64][l] = sx05;
+        T_[65][l] = nx05;
+        T_[66][l] = -nx04;
+        T_[67][l] = Px05;
+        T_[68][l] = sy05;
+        T_[69][l] = ny05;
+        T_[70][l] = -ny04;
+        T_[71][l] = Py05;
+        T_[72][l] = sz05;
+        T_[73][l] = nz05;
+        T_[74][l] = C4;
+        T_[75][l] = Pz05;
+        T_[76][l] = 0;
+        T_[77][l] = 0;
+        T_[78][l] = 0;
+        T_[79][l] = 1;
+        T_[80][l] = sx06;
+        T_[81][l] = nx06;
+        T_[82][l] = -nx04;
+        T_[83][l] = Px06;
+        T_[84][l] = sy06;
+        T_[85][l] = ny06;
+        T_[86][l] = -ny04;
+        T_[87][l] = Py06;
+        T_[88][l] = sz06;
+        T_[89][l] = nz06;
+        T_[90][l] = C4;
+        T_[91][l] = Pz06;
+        T_[92][l] = 0;
+        T_[93][l] = 0;
+        T_[94][l] = 0;
+        T_[95][l] = 1;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 96; ++j)
+            T[96 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void tree5_transforms_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_transforms_lanes(q + (long)k * 5, T + (long)k * 96))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_transforms(q + (long)i * 5, T + (long)i * 96);
+#endif
+    for (; k < count; ++k)
         tree5_transforms(q + (long)k * 5, T + (long)k * 96);
 }
 
@@ -377,8 +796,16 @@ void tree5_jacobian(const double q[5], double J[30])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[4] + 0.3;
+    #if TREE5_VECTOR_TRIG
+    const double C5 = tree5_cos1(t1);
+    #else
     const double C5 = cos(t1);
+    #endif
+    #if TREE5_VECTOR_TRIG
+    const double S5 = tree5_sin1(t1);
+    #else
     const double S5 = sin(t1);
+    #endif
     const double Px46 = L2 + 0.1*S5;
     const double Pz46 = -0.1*C5;
     const double t2 = C4*Px46 + 0.12000000000000001*S4;
@@ -431,10 +858,112 @@ void tree5_jacobian(const double q[5], double J[30])
     J[29] = C4;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_jacobian on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_jacobian_lanes(const double *TREE5_RESTRICT q, double *TREE5_RESTRICT J)
+{
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double J_[30][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[3][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double t1 = q_[4][l] + 0.3;
+        const double TRA1_ = q_[4][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C5_3 = TR1_.c;
+        const double S5_3 = TR1_.s;
+        const double TRA2_ = q_[0][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S1 = TR2_.s;
+        const double C1 = TR2_.c;
+        const double TRA3_ = t1;
+        const tree5_sc TR3_ = tree5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C5 = TR3_.c;
+        const double S5 = TR3_.s;
+        const double Px46 = L2 + 0.1*S5;
+        const double Pz46 = -0.1*C5;
+        const double t2 = C4*Px46 + 0.12000000000000001*S4;
+        const double Py16 = t2 + 0.1;
+        const double sy15 = C4*S5_3;
+        const double ny15 = C4*C5_3;
+        const double sz15 = -S4*S5_3;
+        const double nz15 = -C5_3*S4;
+        const double Jp15 = -0.029552020666133955*C5_3 - 0.09553364891256061*S5_3;
+        const double Jp24 = 0.12000000000000001*C4 - Px46*S4;
+        const double Jp25 = 0.09553364891256061*ny15 - 0.029552020666133955*sy15;
+        const double Jp35 = 0.09553364891256061*nz15 - 0.029552020666133955*sz15;
+        const double J11 = -C1*Py16 + Pz46*S1;
+        const double J14 = -Jp24*S1;
+        const double J15 = C1*Jp15 - Jp25*S1;
+        const double J21 = -C1*Pz46 - Py16*S1;
+        const double J24 = C1*Jp24;
+        const double J25 = C1*Jp25 + Jp15*S1;
+        const double J45 = -S1*S4;
+        const double J55 = C1*S4;
+        J_[0][l] = J11;
+        J_[1][l] = 0;
+        J_[2][l] = 0;
+        J_[3][l] = J14;
+        J_[4][l] = J15;
+        J_[5][l] = J21;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = J24;
+        J_[9][l] = J25;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = -t2;
+        J_[14][l] = Jp35;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = -C1;
+        J_[19][l] = J45;
+        J_[20][l] = 0;
+        J_[21][l] = 0;
+        J_[22][l] = 0;
+        J_[23][l] = -S1;
+        J_[24][l] = J55;
+        J_[25][l] = 1;
+        J_[26][l] = 0;
+        J_[27][l] = 0;
+        J_[28][l] = 0;
+        J_[29][l] = C4;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 30; ++j)
+            J[30 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void tree5_jacobian_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_jacobian_lanes(q + (long)k * 5, J + (long)k * 30))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_jacobian(q + (long)i * 5, J + (long)i * 30);
+#endif
+    for (; k < count; ++k)
         tree5_jacobian(q + (long)k * 5, J + (long)k * 30);
 }
 
@@ -499,10 +1028,91 @@ void tree5_jacobian_frame_3(const double q[5], double J[30])
     J[29] = 0;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_jacobian_frame_3 on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_jacobian_frame_3_lanes(const double *TREE5_RESTRICT q, double *TREE5_RESTRICT J)
+{
+    const double L1 = 0.3;
+    double q_[5][TREE5_LANES];
+    double J_[30][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double Py23 = -q_[2][l] - 0.05;
+        const double TRA1_ = q_[0][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S1 = TR1_.s;
+        const double C1 = TR1_.c;
+        const double t1 = C2*L1 - Py23*S2;
+        const double Px13 = t1 + 0.1;
+        const double Pz13 = C2*Py23 + L1*S2;
+        const double J11 = -Px13*S1;
+        const double J12 = -C1*Pz13;
+        const double J13 = C1*S2;
+        const double J21 = C1*Px13;
+        const double J22 = -Pz13*S1;
+        const double J23 = S1*S2;
+        J_[0][l] = J11;
+        J_[1][l] = J12;
+        J_[2][l] = J13;
+        J_[3][l] = 0;
+        J_[4][l] = 0;
+        J_[5][l] = J21;
+        J_[6][l] = J22;
+        J_[7][l] = J23;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = 0;
+        J_[11][l] = t1;
+        J_[12][l] = -C2;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = S1;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = 0;
+        J_[20][l] = 0;
+        J_[21][l] = -C1;
+        J_[22][l] = 0;
+        J_[23][l] = 0;
+        J_[24][l] = 0;
+        J_[25][l] = 1;
+        J_[26][l] = 0;
+        J_[27][l] = 0;
+        J_[28][l] = 0;
+        J_[29][l] = 0;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 30; ++j)
+            J[30 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_jacobian_frame_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
 void tree5_jacobian_frame_3_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_jacobian_frame_3_lanes(q + (long)k * 5, J + (long)k * 30))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_jacobian_frame_3(q + (long)i * 5, J + (long)i * 30);
+#endif
+    for (; k < count; ++k)
         tree5_jacobian_frame_3(q + (long)k * 5, J + (long)k * 30);
 }
 
@@ -531,8 +1141,16 @@ void tree5_velocity(const double q[5], const double qd[5], double V[6])
     const double C1 = cos(q[0]);
     #endif
     const double t1 = q[4] + 0.3;
+    #if TREE5_VECTOR_TRIG
+    const double C5 = tree5_cos1(t1);
+    #else
     const double C5 = cos(t1);
+    #endif
+    #if TREE5_VECTOR_TRIG
+    const double S5 = tree5_sin1(t1);
+    #else
     const double S5 = sin(t1);
+    #endif
     const double Px46 = L2 + 0.1*S5;
     const double Pz46 = -0.1*C5;
     const double t2 = C4*Px46 + 0.12000000000000001*S4;
@@ -556,10 +1174,87 @@ void tree5_velocity(const double q[5], const double qd[5], double V[6])
     V[5] = C4*qd[4] + qd[0];
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_velocity on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_velocity_lanes(const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, double *TREE5_RESTRICT V)
+{
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double qd_[5][TREE5_LANES];
+    double V_[6][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qd_[j][l] = qd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[3][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double t1 = q_[4][l] + 0.3;
+        const double TRA1_ = q_[4][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C5_3 = TR1_.c;
+        const double S5_3 = TR1_.s;
+        const double TRA2_ = q_[0][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S1 = TR2_.s;
+        const double C1 = TR2_.c;
+        const double TRA3_ = t1;
+        const tree5_sc TR3_ = tree5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C5 = TR3_.c;
+        const double S5 = TR3_.s;
+        const double Px46 = L2 + 0.1*S5;
+        const double Pz46 = -0.1*C5;
+        const double t2 = C4*Px46 + 0.12000000000000001*S4;
+        const double Py16 = t2 + 0.1;
+        const double sy15 = C4*S5_3;
+        const double ny15 = C4*C5_3;
+        const double sz15 = -S4*S5_3;
+        const double nz15 = -C5_3*S4;
+        const double Jp15 = -0.029552020666133955*C5_3 - 0.09553364891256061*S5_3;
+        const double Jp24 = 0.12000000000000001*C4 - Px46*S4;
+        const double Jp25 = 0.09553364891256061*ny15 - 0.029552020666133955*sy15;
+        const double Jp35 = 0.09553364891256061*nz15 - 0.029552020666133955*sz15;
+        const double t3 = Jp15*qd_[4][l] - Py16*qd_[0][l];
+        const double t4 = Jp24*qd_[3][l] + Jp25*qd_[4][l] - Pz46*qd_[0][l];
+        const double t5 = S4*qd_[4][l];
+        V_[0][l] = C1*t3 - S1*t4;
+        V_[1][l] = C1*t4 + S1*t3;
+        V_[2][l] = Jp35*qd_[4][l] - qd_[3][l]*t2;
+        V_[3][l] = -C1*qd_[3][l] - S1*t5;
+        V_[4][l] = C1*t5 - S1*qd_[3][l];
+        V_[5][l] = C4*qd_[4][l] + qd_[0][l];
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void tree5_velocity_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, double *TREE5_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_velocity_lanes(q + (long)k * 5, qd + (long)k * 5, V + (long)k * 6))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_velocity(q + (long)i * 5, qd + (long)i * 5, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         tree5_velocity(q + (long)k * 5, qd + (long)k * 5, V + (long)k * 6);
 }
 
@@ -634,8 +1329,16 @@ void tree5_jdot_qdot(const double q[5], const double qd[5], double Jdqd[6])
     const double VP61 = 0.08383866435942036*U511 + 0.025934338005223077*U512 + 0.0614307793323261*U513 + 0.0458012710847292*U521 + 0.014167993424703809*U522 + 0.033559787702294216*U523 + 0.8775825618903728*VP51 + 0.479425538604203*VP52;
     const double VP62 = -0.0458012710847292*U511 - 0.014167993424703809*U512 - 0.033559787702294216*U513 + 0.08383866435942036*U521 + 0.025934338005223077*U522 + 0.0614307793323261*U523 - 0.479425538604203*VP51 + 0.8775825618903728*VP52;
     const double VP63 = 0.09553364891256061*U531 + 0.029552020666133955*U532 + 0.07*U533 + VP53;
+    #if TREE5_VECTOR_TRIG
+    const double C5_3 = tree5_cos1(t4);
+    #else
     const double C5_3 = cos(t4);
+    #endif
+    #if TREE5_VECTOR_TRIG
+    const double S5_3 = tree5_sin1(t4);
+    #else
     const double S5_3 = sin(t4);
+    #endif
     const double sx04 = -C4*S1;
     const double nx04 = S1*S4;
     const double sy04 = C1*C4;
@@ -654,10 +1357,128 @@ void tree5_jdot_qdot(const double q[5], const double qd[5], double Jdqd[6])
     Jdqd[5] = -C4*WP42 + WP61*sz06 + WP62*nz06;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_jdot_qdot on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_jdot_qdot_lanes(const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, double *TREE5_RESTRICT Jdqd)
+{
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double qd_[5][TREE5_LANES];
+    double Jdqd_[6][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qd_[j][l] = qd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double TRA1_ = q_[3][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double S5 = TR2_.s;
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double t4 = q_[4][l] + 0.5;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = WI42*qd_[3][l];
+        const double WP42 = -WI41*qd_[3][l];
+        const double t1 = 0.1*DV133;
+        const double VP41 = -C4*t1;
+        const double VP42 = S4*t1;
+        const double WI51 = -C5*qd_[3][l] + S5*WI41;
+        const double WI52 = C5*WI41 + S5*qd_[3][l];
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = S5*WP41 + WI52*qd_[4][l];
+        const double WP52 = C5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double U411 = -DV422 - DV433;
+        const double U422 = -DV411 - DV433;
+        const double U431 = -2*WP42;
+        const double U432 = 2*WP41;
+        const double t2 = L2*U431 - 0.05*U432;
+        const double t3 = -0.05*DV412 + L2*U411 + VP41;
+        const double VP51 = -C5*t2 + S5*t3;
+        const double VP52 = C5*t3 + S5*t2;
+        const double VP53 = -DV412*L2 + 0.05*U422 - VP42;
+        const double WP61 = 0.8775825618903728*WP51 + 0.479425538604203*WP52;
+        const double WP62 = -0.479425538604203*WP51 + 0.8775825618903728*WP52;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 + WP42;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 - WP42;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double VP61 = 0.08383866435942036*U511 + 0.025934338005223077*U512 + 0.0614307793323261*U513 + 0.0458012710847292*U521 + 0.014167993424703809*U522 + 0.033559787702294216*U523 + 0.8775825618903728*VP51 + 0.479425538604203*VP52;
+        const double VP62 = -0.0458012710847292*U511 - 0.014167993424703809*U512 - 0.033559787702294216*U513 + 0.08383866435942036*U521 + 0.025934338005223077*U522 + 0.0614307793323261*U523 - 0.479425538604203*VP51 + 0.8775825618903728*VP52;
+        const double VP63 = 0.09553364891256061*U531 + 0.029552020666133955*U532 + 0.07*U533 + VP53;
+        const double TRA3_ = t4;
+        const tree5_sc TR3_ = tree5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C5_3 = TR3_.c;
+        const double S5_3 = TR3_.s;
+        const double sx04 = -C4*S1;
+        const double nx04 = S1*S4;
+        const double sy04 = C1*C4;
+        const double ny04 = -C1*S4;
+        const double sx06 = C1*C5_3 + S5_3*sx04;
+        const double nx06 = -C1*S5_3 + C5_3*sx04;
+        const double sy06 = C5_3*S1 + S5_3*sy04;
+        const double ny06 = C5_3*sy04 - S1*S5_3;
+        const double sz06 = -S4*S5_3;
+        const double nz06 = -C5_3*S4;
+        Jdqd_[0][l] = VP61*sx06 + VP62*nx06 - VP63*nx04;
+        Jdqd_[1][l] = VP61*sy06 + VP62*ny06 - VP63*ny04;
+        Jdqd_[2][l] = C4*VP63 + VP61*sz06 + VP62*nz06;
+        Jdqd_[3][l] = WP42*nx04 + WP61*sx06 + WP62*nx06;
+        Jdqd_[4][l] = WP42*ny04 + WP61*sy06 + WP62*ny06;
+        Jdqd_[5][l] = -C4*WP42 + WP61*sz06 + WP62*nz06;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void tree5_jdot_qdot_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, double *TREE5_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_jdot_qdot_lanes(q + (long)k * 5, qd + (long)k * 5, Jdqd + (long)k * 6))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_jdot_qdot(q + (long)i * 5, qd + (long)i * 5, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         tree5_jdot_qdot(q + (long)k * 5, qd + (long)k * 5, Jdqd + (long)k * 6);
 }
 
@@ -738,8 +1559,16 @@ void tree5_acceleration(const double q[5], const double qd[5], const double qdd[
     const double VP61 = 0.08383866435942036*U511 + 0.025934338005223077*U512 + 0.0614307793323261*U513 + 0.0458012710847292*U521 + 0.014167993424703809*U522 + 0.033559787702294216*U523 + 0.8775825618903728*VP51 + 0.479425538604203*VP52;
     const double VP62 = -0.0458012710847292*U511 - 0.014167993424703809*U512 - 0.033559787702294216*U513 + 0.08383866435942036*U521 + 0.025934338005223077*U522 + 0.0614307793323261*U523 - 0.479425538604203*VP51 + 0.8775825618903728*VP52;
     const double VP63 = 0.09553364891256061*U531 + 0.029552020666133955*U532 + 0.07*U533 + VP53;
+    #if TREE5_VECTOR_TRIG
+    const double C5_3 = tree5_cos1(t5);
+    #else
     const double C5_3 = cos(t5);
+    #endif
+    #if TREE5_VECTOR_TRIG
+    const double S5_3 = tree5_sin1(t5);
+    #else
     const double S5_3 = sin(t5);
+    #endif
     const double sx04 = -C4*S1;
     const double nx04 = S1*S4;
     const double sy04 = C1*C4;
@@ -758,10 +1587,138 @@ void tree5_acceleration(const double q[5], const double qd[5], const double qdd[
     A[5] = C4*WP53 + WP61*sz06 + WP62*nz06;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_acceleration on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_acceleration_lanes(const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, double *TREE5_RESTRICT A)
+{
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double qd_[5][TREE5_LANES];
+    double qdd_[5][TREE5_LANES];
+    double A_[6][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qd_[j][l] = qd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qdd_[j][l] = qdd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = -0.1*qdd_[0][l];
+        const double TRA1_ = q_[3][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double S5 = TR2_.s;
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double t5 = q_[4][l] + 0.5;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = -S4*qdd_[0][l] + WI42*qd_[3][l];
+        const double t1 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t1;
+        const double t2 = 0.1*DV133;
+        const double VP41 = -C4*t2;
+        const double VP42 = S4*t2;
+        const double WI51 = -C5*qd_[3][l] + S5*WI41;
+        const double WI52 = C5*WI41 + S5*qd_[3][l];
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*qdd_[3][l] + S5*WP41 + WI52*qd_[4][l];
+        const double WP52 = C5*WP41 + S5*qdd_[3][l] - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double DV423 = WI42*qd_[3][l];
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - qdd_[3][l];
+        const double U421 = DV412 + qdd_[3][l];
+        const double U422 = -DV411 - DV433;
+        const double U431 = -WP42 + t1;
+        const double U432 = DV423 + WP41;
+        const double t3 = L2*U411 - 0.05*U412 + VP41;
+        const double t4 = L2*U431 - 0.05*U432 - VP23;
+        const double VP51 = -C5*t4 + S5*t3;
+        const double VP52 = C5*t3 + S5*t4;
+        const double VP53 = -L2*U421 + 0.05*U422 - VP42;
+        const double WP61 = 0.8775825618903728*WP51 + 0.479425538604203*WP52;
+        const double WP62 = -0.479425538604203*WP51 + 0.8775825618903728*WP52;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double VP61 = 0.08383866435942036*U511 + 0.025934338005223077*U512 + 0.0614307793323261*U513 + 0.0458012710847292*U521 + 0.014167993424703809*U522 + 0.033559787702294216*U523 + 0.8775825618903728*VP51 + 0.479425538604203*VP52;
+        const double VP62 = -0.0458012710847292*U511 - 0.014167993424703809*U512 - 0.033559787702294216*U513 + 0.08383866435942036*U521 + 0.025934338005223077*U522 + 0.0614307793323261*U523 - 0.479425538604203*VP51 + 0.8775825618903728*VP52;
+        const double VP63 = 0.09553364891256061*U531 + 0.029552020666133955*U532 + 0.07*U533 + VP53;
+        const double TRA3_ = t5;
+        const tree5_sc TR3_ = tree5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double C5_3 = TR3_.c;
+        const double S5_3 = TR3_.s;
+        const double sx04 = -C4*S1;
+        const double nx04 = S1*S4;
+        const double sy04 = C1*C4;
+        const double ny04 = -C1*S4;
+        const double sx06 = C1*C5_3 + S5_3*sx04;
+        const double nx06 = -C1*S5_3 + C5_3*sx04;
+        const double sy06 = C5_3*S1 + S5_3*sy04;
+        const double ny06 = C5_3*sy04 - S1*S5_3;
+        const double sz06 = -S4*S5_3;
+        const double nz06 = -C5_3*S4;
+        A_[0][l] = VP61*sx06 + VP62*nx06 - VP63*nx04;
+        A_[1][l] = VP61*sy06 + VP62*ny06 - VP63*ny04;
+        A_[2][l] = C4*VP63 + VP61*sz06 + VP62*nz06;
+        A_[3][l] = -WP53*nx04 + WP61*sx06 + WP62*nx06;
+        A_[4][l] = -WP53*ny04 + WP61*sy06 + WP62*ny06;
+        A_[5][l] = C4*WP53 + WP61*sz06 + WP62*nz06;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void tree5_acceleration_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, double *TREE5_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_acceleration_lanes(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, A + (long)k * 6))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_acceleration(q + (long)i * 5, qd + (long)i * 5, qdd + (long)i * 5, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         tree5_acceleration(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, A + (long)k * 6);
 }
 
@@ -918,10 +1875,191 @@ void tree5_idm(const double q[5], const double qd[5], const double qdd[5], const
     tau[4] = GAM5;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_idm on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_idm_lanes(const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double base[38], const double grav[1], double *TREE5_RESTRICT tau)
+{
+    const double L1 = 0.3;
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double qd_[5][TREE5_LANES];
+    double qdd_[5][TREE5_LANES];
+    double tau_[5][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qd_[j][l] = qd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qdd_[j][l] = qdd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = -0.1*qdd_[0][l];
+        const double Py23 = -q_[2][l] - 0.05;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double t4 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double S5 = TR2_.s;
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double No13 = base[0]*qdd_[0][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double t3 = 0.1*DV133;
+        const double VP21 = -C2*t3 - grav[0]*S2;
+        const double VP22 = -C2*grav[0] + 0.1*DV133*S2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t2;
+        const double U232 = WP21 + t1;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = L1*U231 + Py23*U232 + VP23 - WI21*t4;
+        const double VP32 = -L1*U211 - Py23*U212 - VP21 - qd_[1][l]*t4;
+        const double VP33 = -L1*U221 - Py23*U222 - VP22 + qdd_[2][l];
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = -S4*qdd_[0][l] + WI42*qd_[3][l];
+        const double t5 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t5;
+        const double VP41 = -C4*t3 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t3;
+        const double WI51 = -C5*qd_[3][l] + S5*WI41;
+        const double WI52 = C5*WI41 + S5*qd_[3][l];
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*qdd_[3][l] + S5*WP41 + WI52*qd_[4][l];
+        const double WP52 = C5*WP41 + S5*qdd_[3][l] - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double DV423 = WI42*qd_[3][l];
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - qdd_[3][l];
+        const double U413 = WP42 + t5;
+        const double U421 = DV412 + qdd_[3][l];
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = -WP42 + t5;
+        const double U432 = DV423 + WP41;
+        const double t6 = L2*U411 - 0.05*U412 + VP41;
+        const double t7 = L2*U431 - 0.05*U432 - VP23;
+        const double VP51 = -C5*t7 + S5*t6;
+        const double VP52 = C5*t6 + S5*t7;
+        const double VP53 = -L2*U421 + 0.05*U422 - VP42;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1;
+        const double No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t2*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double F31 = base[15]*VP31 + base[12]*U233 - base[13]*U231 - base[14]*U232;
+        const double F32 = base[15]*VP32 - base[12]*U213 + base[13]*U211 + base[14]*U212;
+        const double F33 = base[15]*VP33 - base[12]*U223 + base[13]*U221 + base[14]*U222;
+        const double No31 = base[13]*VP33 - base[14]*VP32;
+        const double No32 = -base[12]*VP33 + base[14]*VP31;
+        const double No33 = base[12]*VP32 - base[13]*VP31;
+        const double F43 = base[24]*U431 + base[25]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[22] + DV423*base[23] - base[25]*VP23 + U421*base[21] - U431*base[20] + WP41*base[19];
+        const double No42 = DU42*base[21] + base[24]*VP23 - U412*base[22] + U432*base[20] + t5*(base[19] - base[23]);
+        const double No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] + base[23]*qdd_[3][l];
+        const double F51 = base[33]*U511 + base[34]*U512;
+        const double F52 = base[33]*U521 + base[34]*U522;
+        const double F53 = base[33]*U531 + base[34]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[31] + DV523*base[32] + base[34]*VP53 + U521*base[30] - U531*base[29] + WP51*base[28];
+        const double No52 = DU52*base[30] + DV513*(base[28] - base[32]) - base[33]*VP53 - U512*base[31] + U532*base[29];
+        const double No53 = DU53*base[29] - DV512*base[28] + base[33]*VP52 - base[34]*VP51 + U513*base[31] - U523*base[30] + WP53*base[32];
+        const double FDI51 = C5*F52 + F51*S5;
+        const double FDI53 = -C5*F51 + F52*S5;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*No52 - 0.05*FDI53 + No41 + No51*S5;
+        const double N42 = -FDI53*L2 + No42 - No53;
+        const double N43 = -C5*No51 - F53*L2 + 0.05*FDI51 + No43 + No52*S5;
+        const double E23 = F23 + F31;
+        const double N21 = F31*Py23 + No21 - No32;
+        const double N22 = -F31*L1 + No22 - No33;
+        const double N23 = F32*Py23 - F33*L1 + No23 + No31;
+        const double t11 = E23 - E43;
+        const double N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 + No13 - 0.1*t11;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = F33 + base[17]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[18]*qd_[2][l] + base[16]*qdd_[2][l];
+        const double GAM4 = base[26]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[27]*qd_[3][l] + N43;
+        const double GAM5 = base[36]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[37]*qd_[4][l] + base[35]*qdd_[4][l] + No53;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            tau[5 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void tree5_idm_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double base[38], const double grav[1], double *TREE5_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_idm_lanes(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, base, grav, tau + (long)k * 5))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_idm(q + (long)i * 5, qd + (long)i * 5, qdd + (long)i * 5, base, grav, tau + (long)i * 5);
+#endif
+    for (; k < count; ++k)
         tree5_idm(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, base, grav, tau + (long)k * 5);
 }
 
@@ -1118,10 +2256,231 @@ void tree5_idm_standard(const double q[5], const double qd[5], const double qdd[
     tau[4] = GAM5;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_idm_standard on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_idm_standard_lanes(const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double std[75], const double grav[1], double *TREE5_RESTRICT tau)
+{
+    const double L1 = 0.3;
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double qd_[5][TREE5_LANES];
+    double qdd_[5][TREE5_LANES];
+    double tau_[5][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qd_[j][l] = qd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qdd_[j][l] = qdd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = -0.1*qdd_[0][l];
+        const double Py23 = -q_[2][l] - 0.05;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double t4 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double S5 = TR2_.s;
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double No13 = std[5]*qdd_[0][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double t3 = 0.1*DV133;
+        const double VP21 = -C2*t3 - grav[0]*S2;
+        const double VP22 = -C2*grav[0] + 0.1*DV133*S2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t2;
+        const double U232 = WP21 + t1;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = L1*U231 + Py23*U232 + VP23 - WI21*t4;
+        const double VP32 = -L1*U211 - Py23*U212 - VP21 - qd_[1][l]*t4;
+        const double VP33 = -L1*U221 - Py23*U222 - VP22 + qdd_[2][l];
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = -S4*qdd_[0][l] + WI42*qd_[3][l];
+        const double t5 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t5;
+        const double VP41 = -C4*t3 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t3;
+        const double WI51 = -C5*qd_[3][l] + S5*WI41;
+        const double WI52 = C5*WI41 + S5*qd_[3][l];
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*qdd_[3][l] + S5*WP41 + WI52*qd_[4][l];
+        const double WP52 = C5*WP41 + S5*qdd_[3][l] - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double DV423 = WI42*qd_[3][l];
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - qdd_[3][l];
+        const double U413 = WP42 + t5;
+        const double U421 = DV412 + qdd_[3][l];
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = -WP42 + t5;
+        const double U432 = DV423 + WP41;
+        const double U433 = -DV411 - DV422;
+        const double t6 = L2*U411 - 0.05*U412 + VP41;
+        const double t7 = L2*U431 - 0.05*U432 - VP23;
+        const double VP51 = -C5*t7 + S5*t6;
+        const double VP52 = C5*t6 + S5*t7;
+        const double VP53 = -L2*U421 + 0.05*U422 - VP42;
+        const double WI61 = 0.8775825618903728*WI51 + 0.479425538604203*WI52;
+        const double WI62 = -0.479425538604203*WI51 + 0.8775825618903728*WI52;
+        const double WP61 = 0.8775825618903728*WP51 + 0.479425538604203*WP52;
+        const double WP62 = -0.479425538604203*WP51 + 0.8775825618903728*WP52;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double U533 = -DV511 - DV522;
+        const double VP61 = 0.08383866435942036*U511 + 0.025934338005223077*U512 + 0.0614307793323261*U513 + 0.0458012710847292*U521 + 0.014167993424703809*U522 + 0.033559787702294216*U523 + 0.8775825618903728*VP51 + 0.479425538604203*VP52;
+        const double VP62 = -0.0458012710847292*U511 - 0.014167993424703809*U512 - 0.033559787702294216*U513 + 0.08383866435942036*U521 + 0.025934338005223077*U522 + 0.0614307793323261*U523 - 0.479425538604203*VP51 + 0.8775825618903728*VP52;
+        const double VP63 = 0.09553364891256061*U531 + 0.029552020666133955*U532 + 0.07*U533 + VP53;
+        const double F23 = std[22]*VP23 + std[19]*U231 + std[20]*U232 + std[21]*U233;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*std[17] + std[20]*VP23 - std[21]*VP22 + U221*std[15] - U231*std[14] + WP21*std[13] + t1*(-std[16] + std[18]);
+        const double No22 = DU22*std[15] - std[19]*VP23 + std[21]*VP21 - U212*std[17] + U232*std[14] + WP22*std[16] + t2*(std[13] - std[18]);
+        const double No23 = DU23*std[14] + DV212*(-std[13] + std[16]) + std[19]*VP22 - std[20]*VP21 + U213*std[17] - U223*std[15] + std[18]*qdd_[1][l];
+        const double F31 = std[35]*VP31 + std[32]*U233 - std[33]*U231 - std[34]*U232;
+        const double F32 = std[35]*VP32 - std[32]*U213 + std[33]*U211 + std[34]*U212;
+        const double F33 = std[35]*VP33 - std[32]*U223 + std[33]*U221 + std[34]*U222;
+        const double No31 = DU23*std[30] + DV212*(-std[29] + std[31]) + std[33]*VP33 - std[34]*VP32 - U213*std[28] + U223*std[27] + std[26]*qdd_[1][l];
+        const double No32 = DU21*std[28] - std[32]*VP33 + std[34]*VP31 + U221*std[27] + U231*std[30] - WP21*std[29] - t1*(std[26] - std[31]);
+        const double No33 = DU22*std[27] + std[32]*VP32 - std[33]*VP31 - U212*std[28] - U232*std[30] - WP22*std[31] - t2*(-std[26] + std[29]);
+        const double F43 = -std[48]*VP23 + std[45]*U431 + std[46]*U432 + std[47]*U433;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*std[43] + DV423*(-std[42] + std[44]) - std[46]*VP23 - std[47]*VP42 + U421*std[41] - U431*std[40] + WP41*std[39];
+        const double No42 = DU42*std[41] + std[45]*VP23 + std[47]*VP41 - U412*std[43] + U432*std[40] + WP42*std[42] + t5*(std[39] - std[44]);
+        const double No43 = DU43*std[40] + DV412*(-std[39] + std[42]) + std[45]*VP42 - std[46]*VP41 + U413*std[43] - U423*std[41] + std[44]*qdd_[3][l];
+        const double F51 = std[61]*VP51 + std[58]*U511 + std[59]*U512 + std[60]*U513;
+        const double F52 = std[61]*VP52 + std[58]*U521 + std[59]*U522 + std[60]*U523;
+        const double F53 = std[61]*VP53 + std[58]*U531 + std[59]*U532 + std[60]*U533;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*std[56] + DV523*(-std[55] + std[57]) + std[59]*VP53 - std[60]*VP52 + U521*std[54] - U531*std[53] + WP51*std[52];
+        const double No52 = DU52*std[54] + DV513*(std[52] - std[57]) - std[58]*VP53 + std[60]*VP51 - U512*std[56] + U532*std[53] + WP52*std[55];
+        const double No53 = DU53*std[53] + DV512*(-std[52] + std[55]) + std[58]*VP52 - std[59]*VP51 + U513*std[56] - U523*std[54] + WP53*std[57];
+        const double DV611 = WI61*WI61;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W53*WI61;
+        const double DV622 = WI62*WI62;
+        const double DV623 = W53*WI62;
+        const double U611 = -DV533 - DV622;
+        const double U612 = DV612 - WP53;
+        const double U613 = DV613 + WP62;
+        const double U621 = DV612 + WP53;
+        const double U622 = -DV533 - DV611;
+        const double U623 = DV623 - WP61;
+        const double U631 = DV613 - WP62;
+        const double U632 = DV623 + WP61;
+        const double U633 = -DV611 - DV622;
+        const double F61 = std[74]*VP61 + std[71]*U611 + std[72]*U612 + std[73]*U613;
+        const double F62 = std[74]*VP62 + std[71]*U621 + std[72]*U622 + std[73]*U623;
+        const double F63 = std[74]*VP63 + std[71]*U631 + std[72]*U632 + std[73]*U633;
+        const double DU61 = -DV533 + DV622;
+        const double DU62 = DV533 - DV611;
+        const double DU63 = DV611 - DV622;
+        const double No61 = DU61*std[69] + DV623*(-std[68] + std[70]) + std[72]*VP63 - std[73]*VP62 + U621*std[67] - U631*std[66] + WP61*std[65];
+        const double No62 = DU62*std[67] + DV613*(std[65] - std[70]) - std[71]*VP63 + std[73]*VP61 - U612*std[69] + U632*std[66] + WP62*std[68];
+        const double No63 = DU63*std[66] + DV612*(-std[65] + std[68]) + std[71]*VP62 - std[72]*VP61 + U613*std[69] - U623*std[67] + WP53*std[70];
+        const double FDI61 = 0.8775825618903728*F61 - 0.479425538604203*F62;
+        const double FDI62 = 0.479425538604203*F61 + 0.8775825618903728*F62;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 + FDI62;
+        const double E53 = F53 + F63;
+        const double N51 = 0.029552020666133955*F63 - 0.07*FDI62 + No51 + 0.8775825618903728*No61 - 0.479425538604203*No62;
+        const double N52 = -0.09553364891256061*F63 + 0.07*FDI61 + No52 + 0.479425538604203*No61 + 0.8775825618903728*No62;
+        const double N53 = -0.029552020666133955*FDI61 + 0.09553364891256061*FDI62 + No53 + No63;
+        const double FDI51 = C5*E52 + E51*S5;
+        const double FDI53 = -C5*E51 + E52*S5;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N52 - 0.05*FDI53 + N51*S5 + No41;
+        const double N42 = -FDI53*L2 - N53 + No42;
+        const double N43 = -C5*N51 - E53*L2 + 0.05*FDI51 + N52*S5 + No43;
+        const double E23 = F23 + F31;
+        const double N21 = F31*Py23 + No21 - No32;
+        const double N22 = -F31*L1 + No22 - No33;
+        const double N23 = F32*Py23 - F33*L1 + No23 + No31;
+        const double t18 = E23 - E43;
+        const double N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 + No13 - 0.1*t18;
+        const double GAM1 = std[11]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + std[12]*qd_[0][l] + std[10]*qdd_[0][l] + N13;
+        const double GAM2 = std[24]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + std[25]*qd_[1][l] + std[23]*qdd_[1][l] + N23;
+        const double GAM3 = F33 + std[37]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + std[38]*qd_[2][l] + std[36]*qdd_[2][l];
+        const double GAM4 = std[50]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + std[51]*qd_[3][l] + std[49]*qdd_[3][l] + N43;
+        const double GAM5 = std[63]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + std[64]*qd_[4][l] + std[62]*qdd_[4][l] + N53;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            tau[5 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void tree5_idm_standard_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double std[75], const double grav[1], double *TREE5_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_idm_standard_lanes(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, std, grav, tau + (long)k * 5))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_idm_standard(q + (long)i * 5, qd + (long)i * 5, qdd + (long)i * 5, std, grav, tau + (long)i * 5);
+#endif
+    for (; k < count; ++k)
         tree5_idm_standard(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, std, grav, tau + (long)k * 5);
 }
 
@@ -1286,10 +2645,203 @@ void tree5_idm_wrench(const double q[5], const double qd[5], const double qdd[5]
     tau[4] = GAM5;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_idm_wrench on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_idm_wrench_lanes(const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double *TREE5_RESTRICT fe, const double base[38], const double grav[1], double *TREE5_RESTRICT tau)
+{
+    const double L1 = 0.3;
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double qd_[5][TREE5_LANES];
+    double qdd_[5][TREE5_LANES];
+    double fe_[6][TREE5_LANES];
+    double tau_[5][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qd_[j][l] = qd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qdd_[j][l] = qdd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = -0.1*qdd_[0][l];
+        const double Py23 = -q_[2][l] - 0.05;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double t4 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double S5 = TR2_.s;
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double No13 = base[0]*qdd_[0][l];
+        const double FDI61 = 0.8775825618903728*fe_[0][l] - 0.479425538604203*fe_[1][l];
+        const double FDI62 = 0.479425538604203*fe_[0][l] + 0.8775825618903728*fe_[1][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double t3 = 0.1*DV133;
+        const double VP21 = -C2*t3 - grav[0]*S2;
+        const double VP22 = -C2*grav[0] + 0.1*DV133*S2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t2;
+        const double U232 = WP21 + t1;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = L1*U231 + Py23*U232 + VP23 - WI21*t4;
+        const double VP32 = -L1*U211 - Py23*U212 - VP21 - qd_[1][l]*t4;
+        const double VP33 = -L1*U221 - Py23*U222 - VP22 + qdd_[2][l];
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = -S4*qdd_[0][l] + WI42*qd_[3][l];
+        const double t5 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t5;
+        const double VP41 = -C4*t3 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t3;
+        const double WI51 = -C5*qd_[3][l] + S5*WI41;
+        const double WI52 = C5*WI41 + S5*qd_[3][l];
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*qdd_[3][l] + S5*WP41 + WI52*qd_[4][l];
+        const double WP52 = C5*WP41 + S5*qdd_[3][l] - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double DV423 = WI42*qd_[3][l];
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - qdd_[3][l];
+        const double U413 = WP42 + t5;
+        const double U421 = DV412 + qdd_[3][l];
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = -WP42 + t5;
+        const double U432 = DV423 + WP41;
+        const double t6 = L2*U411 - 0.05*U412 + VP41;
+        const double t7 = L2*U431 - 0.05*U432 - VP23;
+        const double VP51 = -C5*t7 + S5*t6;
+        const double VP52 = C5*t6 + S5*t7;
+        const double VP53 = -L2*U421 + 0.05*U422 - VP42;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1;
+        const double No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t2*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double F31 = base[15]*VP31 + base[12]*U233 - base[13]*U231 - base[14]*U232;
+        const double F32 = base[15]*VP32 - base[12]*U213 + base[13]*U211 + base[14]*U212;
+        const double F33 = base[15]*VP33 - base[12]*U223 + base[13]*U221 + base[14]*U222;
+        const double No31 = base[13]*VP33 - base[14]*VP32;
+        const double No32 = -base[12]*VP33 + base[14]*VP31;
+        const double No33 = base[12]*VP32 - base[13]*VP31;
+        const double F43 = base[24]*U431 + base[25]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[22] + DV423*base[23] - base[25]*VP23 + U421*base[21] - U431*base[20] + WP41*base[19];
+        const double No42 = DU42*base[21] + base[24]*VP23 - U412*base[22] + U432*base[20] + t5*(base[19] - base[23]);
+        const double No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] + base[23]*qdd_[3][l];
+        const double F51 = base[33]*U511 + base[34]*U512;
+        const double F52 = base[33]*U521 + base[34]*U522;
+        const double F53 = base[33]*U531 + base[34]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[31] + DV523*base[32] + base[34]*VP53 + U521*base[30] - U531*base[29] + WP51*base[28];
+        const double No52 = DU52*base[30] + DV513*(base[28] - base[32]) - base[33]*VP53 - U512*base[31] + U532*base[29];
+        const double No53 = DU53*base[29] - DV512*base[28] + base[33]*VP52 - base[34]*VP51 + U513*base[31] - U523*base[30] + WP53*base[32];
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 + FDI62;
+        const double E53 = F53 + fe_[2][l];
+        const double N51 = -0.07*FDI62 + 0.029552020666133955*fe_[2][l] + 0.8775825618903728*fe_[3][l] - 0.479425538604203*fe_[4][l] + No51;
+        const double N52 = 0.07*FDI61 - 0.09553364891256061*fe_[2][l] + 0.479425538604203*fe_[3][l] + 0.8775825618903728*fe_[4][l] + No52;
+        const double N53 = -0.029552020666133955*FDI61 + 0.09553364891256061*FDI62 + fe_[5][l] + No53;
+        const double FDI51 = C5*E52 + E51*S5;
+        const double FDI53 = -C5*E51 + E52*S5;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*N52 - 0.05*FDI53 + N51*S5 + No41;
+        const double N42 = -FDI53*L2 - N53 + No42;
+        const double N43 = -C5*N51 - E53*L2 + 0.05*FDI51 + N52*S5 + No43;
+        const double E23 = F23 + F31;
+        const double N21 = F31*Py23 + No21 - No32;
+        const double N22 = -F31*L1 + No22 - No33;
+        const double N23 = F32*Py23 - F33*L1 + No23 + No31;
+        const double t11 = E23 - E43;
+        const double N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 + No13 - 0.1*t11;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = F33 + base[17]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[18]*qd_[2][l] + base[16]*qdd_[2][l];
+        const double GAM4 = base[26]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[27]*qd_[3][l] + N43;
+        const double GAM5 = base[36]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[37]*qd_[4][l] + base[35]*qdd_[4][l] + N53;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            tau[5 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void tree5_idm_wrench_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double *TREE5_RESTRICT fe, const double base[38], const double grav[1], double *TREE5_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_idm_wrench_lanes(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, fe + (long)k * 6, base, grav, tau + (long)k * 5))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_idm_wrench(q + (long)i * 5, qd + (long)i * 5, qdd + (long)i * 5, fe + (long)i * 6, base, grav, tau + (long)i * 5);
+#endif
+    for (; k < count; ++k)
         tree5_idm_wrench(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, fe + (long)k * 6, base, grav, tau + (long)k * 5);
 }
 
@@ -1452,10 +3004,201 @@ void tree5_idm_wrench_frame_3(const double q[5], const double qd[5], const doubl
     tau[4] = GAM5;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_idm_wrench_frame_3 on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_idm_wrench_frame_3_lanes(const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double *TREE5_RESTRICT fe, const double base[38], const double grav[1], double *TREE5_RESTRICT tau)
+{
+    const double L1 = 0.3;
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double qd_[5][TREE5_LANES];
+    double qdd_[5][TREE5_LANES];
+    double fe_[6][TREE5_LANES];
+    double tau_[5][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qd_[j][l] = qd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qdd_[j][l] = qdd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = -0.1*qdd_[0][l];
+        const double Py23 = -q_[2][l] - 0.05;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double t4 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double S5 = TR2_.s;
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double No13 = base[0]*qdd_[0][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double t3 = 0.1*DV133;
+        const double VP21 = -C2*t3 - grav[0]*S2;
+        const double VP22 = -C2*grav[0] + 0.1*DV133*S2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U212 = DV212 - qdd_[1][l];
+        const double U213 = WP22 + t2;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U222 = -DV211 - DV233;
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t2;
+        const double U232 = WP21 + t1;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = L1*U231 + Py23*U232 + VP23 - WI21*t4;
+        const double VP32 = -L1*U211 - Py23*U212 - VP21 - qd_[1][l]*t4;
+        const double VP33 = -L1*U221 - Py23*U222 - VP22 + qdd_[2][l];
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = -S4*qdd_[0][l] + WI42*qd_[3][l];
+        const double t5 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t5;
+        const double VP41 = -C4*t3 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t3;
+        const double WI51 = -C5*qd_[3][l] + S5*WI41;
+        const double WI52 = C5*WI41 + S5*qd_[3][l];
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*qdd_[3][l] + S5*WP41 + WI52*qd_[4][l];
+        const double WP52 = C5*WP41 + S5*qdd_[3][l] - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double DV423 = WI42*qd_[3][l];
+        const double U411 = -DV422 - DV433;
+        const double U412 = DV412 - qdd_[3][l];
+        const double U413 = WP42 + t5;
+        const double U421 = DV412 + qdd_[3][l];
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U431 = -WP42 + t5;
+        const double U432 = DV423 + WP41;
+        const double t6 = L2*U411 - 0.05*U412 + VP41;
+        const double t7 = L2*U431 - 0.05*U432 - VP23;
+        const double VP51 = -C5*t7 + S5*t6;
+        const double VP52 = C5*t6 + S5*t7;
+        const double VP53 = -L2*U421 + 0.05*U422 - VP42;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 - WP53;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 + WP53;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + base[9]*VP23 + U221*base[5] - U231*base[4] + WP21*base[3] + base[7]*t1;
+        const double No22 = DU22*base[5] - base[8]*VP23 - U212*base[6] + U232*base[4] + t2*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21 + U213*base[6] - U223*base[5] + base[7]*qdd_[1][l];
+        const double F31 = base[15]*VP31 + base[12]*U233 - base[13]*U231 - base[14]*U232;
+        const double F32 = base[15]*VP32 - base[12]*U213 + base[13]*U211 + base[14]*U212;
+        const double F33 = base[15]*VP33 - base[12]*U223 + base[13]*U221 + base[14]*U222;
+        const double No31 = base[13]*VP33 - base[14]*VP32;
+        const double No32 = -base[12]*VP33 + base[14]*VP31;
+        const double No33 = base[12]*VP32 - base[13]*VP31;
+        const double F43 = base[24]*U431 + base[25]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[22] + DV423*base[23] - base[25]*VP23 + U421*base[21] - U431*base[20] + WP41*base[19];
+        const double No42 = DU42*base[21] + base[24]*VP23 - U412*base[22] + U432*base[20] + t5*(base[19] - base[23]);
+        const double No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41 + U413*base[22] - U423*base[21] + base[23]*qdd_[3][l];
+        const double F51 = base[33]*U511 + base[34]*U512;
+        const double F52 = base[33]*U521 + base[34]*U522;
+        const double F53 = base[33]*U531 + base[34]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[31] + DV523*base[32] + base[34]*VP53 + U521*base[30] - U531*base[29] + WP51*base[28];
+        const double No52 = DU52*base[30] + DV513*(base[28] - base[32]) - base[33]*VP53 - U512*base[31] + U532*base[29];
+        const double No53 = DU53*base[29] - DV512*base[28] + base[33]*VP52 - base[34]*VP51 + U513*base[31] - U523*base[30] + WP53*base[32];
+        const double FDI51 = C5*F52 + F51*S5;
+        const double FDI53 = -C5*F51 + F52*S5;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*No52 - 0.05*FDI53 + No41 + No51*S5;
+        const double N42 = -FDI53*L2 + No42 - No53;
+        const double N43 = -C5*No51 - F53*L2 + 0.05*FDI51 + No43 + No52*S5;
+        const double E31 = F31 + fe_[0][l];
+        const double E32 = F32 + fe_[1][l];
+        const double E33 = F33 + fe_[2][l];
+        const double N31 = fe_[3][l] + No31;
+        const double N32 = fe_[4][l] + No32;
+        const double N33 = fe_[5][l] + No33;
+        const double E23 = E31 + F23;
+        const double N21 = E31*Py23 - N32 + No21;
+        const double N22 = -E31*L1 - N33 + No22;
+        const double N23 = E32*Py23 - E33*L1 + N31 + No23;
+        const double t11 = E23 - E43;
+        const double N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 + No13 - 0.1*t11;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = E33 + base[17]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[18]*qd_[2][l] + base[16]*qdd_[2][l];
+        const double GAM4 = base[26]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[27]*qd_[3][l] + N43;
+        const double GAM5 = base[36]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[37]*qd_[4][l] + base[35]*qdd_[4][l] + No53;
+        tau_[0][l] = GAM1;
+        tau_[1][l] = GAM2;
+        tau_[2][l] = GAM3;
+        tau_[3][l] = GAM4;
+        tau_[4][l] = GAM5;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            tau[5 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_idm_wrench_frame_3 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void tree5_idm_wrench_frame_3_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double *TREE5_RESTRICT fe, const double base[38], const double grav[1], double *TREE5_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_idm_wrench_frame_3_lanes(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, fe + (long)k * 6, base, grav, tau + (long)k * 5))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_idm_wrench_frame_3(q + (long)i * 5, qd + (long)i * 5, qdd + (long)i * 5, fe + (long)i * 6, base, grav, tau + (long)i * 5);
+#endif
+    for (; k < count; ++k)
         tree5_idm_wrench_frame_3(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, fe + (long)k * 6, base, grav, tau + (long)k * 5);
 }
 
@@ -1607,10 +3350,124 @@ void tree5_inertia(const double q[5], const double base[38], double A[25])
     A[24] = A55;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_inertia on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_inertia_lanes(const double *TREE5_RESTRICT q, const double base[38], double *TREE5_RESTRICT A)
+{
+    const double L1 = 0.3;
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double A_[25][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[4][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C5 = TR0_.c;
+        const double S5 = TR0_.s;
+        const double Py23 = -q_[2][l] - 0.05;
+        const double t11 = L1*base[15];
+        const double JC2XZ = -L1*base[12] + base[5];
+        const double t12 = L1*L1*base[15] - 2*L1*base[13];
+        const double TRA1_ = q_[1][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double A33 = base[16] + base[15];
+        const double A55 = base[35] + base[32];
+        const double AS5X = C5*base[34] + base[33]*S5;
+        const double AS5Z = -C5*base[33] + base[34]*S5;
+        const double t1 = C5*base[29];
+        const double t2 = S5*t1;
+        const double t3 = S5*base[28] + t1;
+        const double JC4XX = S5*t3 + base[19] + t2;
+        const double t4 = 0.05*AS5X;
+        const double t5 = C5*base[31];
+        const double t6 = S5*base[30];
+        const double JC4XY = base[20] + t4 - t5 - t6;
+        const double JC4XZ = -AS5Z*L2 - C5*t3 + S5*S5*base[29] + base[21];
+        const double t7 = AS5X*L2;
+        const double t8 = 2*t7;
+        const double JC4YY = base[32] + t8;
+        const double t9 = 0.05*AS5Z + C5*base[30] - S5*base[31];
+        const double JC4YZ = base[22] + t9;
+        const double JC4ZZ = -C5*(-C5*base[28] + S5*base[29]) + base[23] - t2 + t8;
+        const double MSC4X = AS5X + base[24];
+        const double t10 = base[15]*Py23*Py23 - 2*base[14]*Py23;
+        const double JC2XX = base[3] + t10;
+        const double JC2XY = L1*base[14] + Py23*(base[13] - t11) + base[4];
+        const double JC2YZ = -base[12]*Py23 + base[6];
+        const double JC2ZZ = base[7] + t10 + t12;
+        const double t13 = -base[13] + t11;
+        const double MSC2X = base[8] + t13;
+        const double MSC2Y = base[15]*Py23 + base[9] - base[14];
+        const double AS2X = C2*MSC2X - MSC2Y*S2;
+        const double AS4Y = C4*MSC4X - base[25]*S4;
+        const double t15 = AS2X + AS4Y;
+        const double JC1ZZ = C2*(C2*t12 + JC2XY*S2) - C4*(-C4*JC4YY - JC4XY*S4) + 0.010000000000000002*base[15] + S2*(C2*JC2XY + JC2XX*S2) - S4*(-C4*JC4XY - JC4XX*S4) + base[0] + 0.2*t15;
+        const double AN21Z = C2*JC2YZ + JC2XZ*S2;
+        const double AN31Z = base[12]*S2;
+        const double AN41Z = -C4*JC4YZ - JC4XZ*S4;
+        const double AN54X = -t4 + t5 + t6;
+        const double AN54Y = -base[32] - t7;
+        const double AN51Z = -AN54X*S4 - AN54Y*C4 + 0.1*AS5X;
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = AN21Z;
+        A_[2][l] = AN31Z;
+        A_[3][l] = AN41Z;
+        A_[4][l] = AN51Z;
+        A_[5][l] = AN21Z;
+        A_[6][l] = JC2ZZ;
+        A_[7][l] = -t13;
+        A_[8][l] = 0;
+        A_[9][l] = 0;
+        A_[10][l] = AN31Z;
+        A_[11][l] = -t13;
+        A_[12][l] = A33;
+        A_[13][l] = 0;
+        A_[14][l] = 0;
+        A_[15][l] = AN41Z;
+        A_[16][l] = 0;
+        A_[17][l] = 0;
+        A_[18][l] = JC4ZZ;
+        A_[19][l] = -t9;
+        A_[20][l] = AN51Z;
+        A_[21][l] = 0;
+        A_[22][l] = 0;
+        A_[23][l] = -t9;
+        A_[24][l] = A55;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 25; ++j)
+            A[25 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void tree5_inertia_batch(int count, const double *TREE5_RESTRICT q, const double base[38], double *TREE5_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_inertia_lanes(q + (long)k * 5, base, A + (long)k * 25))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_inertia(q + (long)i * 5, base, A + (long)i * 25);
+#endif
+    for (; k < count; ++k)
         tree5_inertia(q + (long)k * 5, base, A + (long)k * 25);
 }
 
@@ -1666,10 +3523,82 @@ void tree5_gravity(const double q[5], const double base[38], const double grav[1
     Q[4] = No53;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_gravity on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_gravity_lanes(const double *TREE5_RESTRICT q, const double base[38], const double grav[1], double *TREE5_RESTRICT Q)
+{
+    const double L1 = 0.3;
+    double q_[5][TREE5_LANES];
+    double Q_[5][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double Py23 = -q_[2][l] - 0.05;
+        const double TRA1_ = q_[3][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double S5 = TR2_.s;
+        const double VP21 = -grav[0]*S2;
+        const double VP22 = -C2*grav[0];
+        const double VP41 = grav[0]*S4;
+        const double VP42 = C4*grav[0];
+        const double VP51 = S5*VP41;
+        const double VP52 = C5*VP41;
+        const double No23 = base[8]*VP22 - base[9]*VP21;
+        const double F32 = -base[15]*VP21;
+        const double F33 = -base[15]*VP22;
+        const double No31 = -base[13]*VP22 + base[14]*VP21;
+        const double No32 = base[12]*VP22;
+        const double No33 = -base[12]*VP21;
+        const double No43 = base[24]*VP42 - base[25]*VP41;
+        const double No51 = -base[34]*VP42;
+        const double No52 = base[33]*VP42;
+        const double No53 = base[33]*VP52 - base[34]*VP51;
+        const double N41 = C5*No52 + No51*S5;
+        const double N43 = -C5*No51 + No43 + No52*S5;
+        const double N23 = F32*Py23 - F33*L1 + No23 + No31;
+        const double N13 = -C2*No33 + C4*No53 - N41*S4 - No32*S2;
+        Q_[0][l] = N13;
+        Q_[1][l] = N23;
+        Q_[2][l] = F33;
+        Q_[3][l] = N43;
+        Q_[4][l] = No53;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            Q[5 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void tree5_gravity_batch(int count, const double *TREE5_RESTRICT q, const double base[38], const double grav[1], double *TREE5_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_gravity_lanes(q + (long)k * 5, base, grav, Q + (long)k * 5))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_gravity(q + (long)i * 5, base, grav, Q + (long)i * 5);
+#endif
+    for (; k < count; ++k)
         tree5_gravity(q + (long)k * 5, base, grav, Q + (long)k * 5);
 }
 
@@ -1809,10 +3738,170 @@ void tree5_coriolis(const double q[5], const double qd[5], const double base[38]
     C[24] = 0;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_coriolis on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_coriolis_lanes(const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double base[38], double *TREE5_RESTRICT C)
+{
+    const double L1 = 0.3;
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double qd_[5][TREE5_LANES];
+    double C_[25][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qd_[j][l] = qd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[4][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C5 = TR0_.c;
+        const double S5 = TR0_.s;
+        const double Py23 = -q_[2][l] - 0.05;
+        const double t11 = L1*base[15];
+        const double JC2XZ = -L1*base[12] + base[5];
+        const double JC2YY = L1*L1*base[15] - 2*L1*base[13];
+        const double TRA1_ = q_[1][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double t16 = 2*base[29];
+        const double t27 = (0.5)*qd_[4][l];
+        const double t32 = (0.5)*qd_[0][l];
+        const double t34 = (0.5)*qd_[3][l];
+        const double AS5X = C5*base[34] + base[33]*S5;
+        const double AS5Z = -C5*base[33] + base[34]*S5;
+        const double t1 = C5*base[29];
+        const double t2 = S5*base[28];
+        const double t3 = t1 + t2;
+        const double JC4XX = S5*(t1 + t3) + base[19];
+        const double t4 = 0.05*AS5X;
+        const double t5 = C5*base[31];
+        const double t6 = S5*base[30];
+        const double JC4XY = base[20] + t4 - t5 - t6;
+        const double t7 = AS5Z*L2;
+        const double t8 = S5*S5;
+        const double JC4XZ = -C5*t3 + base[29]*t8 + base[21] - t7;
+        const double t9 = AS5X*L2;
+        const double JC4YY = base[32] + 2*t9;
+        const double t10 = 0.05*AS5Z + C5*base[30] - S5*base[31];
+        const double JC4YZ = base[22] + t10;
+        const double MSC4X = AS5X + base[24];
+        const double JC2XX = base[15]*Py23*Py23 - 2*base[14]*Py23 + base[3];
+        const double JC2XY = L1*base[14] + Py23*(base[13] - t11) + base[4];
+        const double JC2YZ = -base[12]*Py23 + base[6];
+        const double t12 = -base[13] + t11;
+        const double MSC2X = base[8] + t12;
+        const double t13 = base[15]*Py23;
+        const double MSC2Y = base[9] - base[14] + t13;
+        const double AS2Z = C2*MSC2Y + MSC2X*S2;
+        const double AS4Z = -C4*base[25] - MSC4X*S4;
+        const double AN21X = C2*JC2XZ - JC2YZ*S2;
+        const double AF31X = base[15]*S2;
+        const double AN31X = C2*base[12];
+        const double AN41Y = C4*JC4XZ - JC4YZ*S4;
+        const double AN54X = -t4 + t5 + t6;
+        const double AN54Y = -base[32] - t9;
+        const double AF51Y = -AS5Z*C4;
+        const double t14 = 2*t1;
+        const double dJC4XX_5 = C5*(t14 + 2*t2) - 2*base[29]*t8;
+        const double t15 = C5*base[28];
+        const double t17 = -S5*t16;
+        const double dJC4XZ_5 = C5*(-t15 - t17) - S5*(-t14 - t2) - t9;
+        const double t18 = 2*t7;
+        const double dJC4ZZ_5 = -C5*C5*t16 - S5*(2*t15 + t17) - t18;
+        const double t41 = base[14] - t13;
+        const double dJC2XX_3 = 2*t41;
+        const double t19 = 2*C2;
+        const double dJC1ZZ_2 = -0.2*AS2Z + C2*(2*JC2XX*S2 + JC2XY*t19) - S2*(2*JC2XY*S2 + JC2YY*t19);
+        const double dJC1ZZ_3 = 0.2*AF31X + S2*S2*dJC2XX_3 + S2*t12*t19;
+        const double t21 = 2*C4;
+        const double dJC1ZZ_4 = 0.2*AS4Z + C4*(2*JC4XX*S4 + JC4XY*t21) - S4*(2*JC4XY*S4 + JC4YY*t21);
+        const double dJC1ZZ_5 = 0.2*AF51Y - C4*C4*t18 + S4*S4*dJC4XX_5 - S4*t10*t21;
+        const double t23 = AN54X*C4;
+        const double dAN41Z_5 = -S4*dJC4XZ_5 + t23;
+        const double dAN51Z_4 = AN54Y*S4 - t23;
+        const double dAN51Z_5 = -0.1*AS5Z - C4*t7 - S4*t10;
+        const double t24 = (0.5)*dJC1ZZ_2;
+        const double t25 = (0.5)*dJC1ZZ_3;
+        const double t26 = (0.5)*dJC1ZZ_4;
+        const double CC11 = dJC1ZZ_5*t27 + qd_[1][l]*t24 + qd_[2][l]*t25 + qd_[3][l]*t26;
+        const double t28 = qd_[0][l]*t24;
+        const double CC12 = AN21X*qd_[1][l] + AN31X*qd_[2][l] + t28;
+        const double t29 = qd_[0][l]*t25;
+        const double CC13 = AN31X*qd_[1][l] + t29;
+        const double t30 = qd_[0][l]*t26;
+        const double t31 = dAN41Z_5 + dAN51Z_4;
+        const double CC14 = -AN41Y*qd_[3][l] + t27*t31 + t30;
+        const double t33 = dJC1ZZ_5*t32;
+        const double CC15 = dAN51Z_5*qd_[4][l] + t31*t34 + t33;
+        const double t35 = (0.5)*dJC2XX_3;
+        const double CC22 = qd_[2][l]*t35;
+        const double CC23 = qd_[1][l]*t35;
+        const double t36 = dAN41Z_5 - dAN51Z_4;
+        const double CC41 = (0.5)*qd_[4][l]*t36 - t30;
+        const double CC44 = dJC4ZZ_5*t27;
+        const double t37 = dJC4ZZ_5*t34;
+        const double CC45 = AN54X*qd_[4][l] + t32*t36 + t37;
+        const double CC51 = -0.5*qd_[3][l]*t36 - t33;
+        const double CC54 = -0.5*qd_[0][l]*t36 - t37;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = CC13;
+        C_[3][l] = CC14;
+        C_[4][l] = CC15;
+        C_[5][l] = -t28;
+        C_[6][l] = CC22;
+        C_[7][l] = CC23;
+        C_[8][l] = 0;
+        C_[9][l] = 0;
+        C_[10][l] = -t29;
+        C_[11][l] = -CC23;
+        C_[12][l] = 0;
+        C_[13][l] = 0;
+        C_[14][l] = 0;
+        C_[15][l] = CC41;
+        C_[16][l] = 0;
+        C_[17][l] = 0;
+        C_[18][l] = CC44;
+        C_[19][l] = CC45;
+        C_[20][l] = CC51;
+        C_[21][l] = 0;
+        C_[22][l] = 0;
+        C_[23][l] = CC54;
+        C_[24][l] = 0;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 25; ++j)
+            C[25 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void tree5_coriolis_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double base[38], double *TREE5_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_coriolis_lanes(q + (long)k * 5, qd + (long)k * 5, base, C + (long)k * 25))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_coriolis(q + (long)i * 5, qd + (long)i * 5, base, C + (long)i * 25);
+#endif
+    for (; k < count; ++k)
         tree5_coriolis(q + (long)k * 5, qd + (long)k * 5, base, C + (long)k * 25);
 }
 
@@ -1954,10 +4043,172 @@ void tree5_h(const double q[5], const double qd[5], const double base[38], const
     H[4] = GAM5;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_h on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_h_lanes(const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double base[38], const double grav[1], double *TREE5_RESTRICT H)
+{
+    const double L1 = 0.3;
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double qd_[5][TREE5_LANES];
+    double H_[5][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qd_[j][l] = qd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double Py23 = -q_[2][l] - 0.05;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double t2 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double S5 = TR2_.s;
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double t1 = 0.1*DV133;
+        const double VP21 = -C2*t1 - grav[0]*S2;
+        const double VP22 = -C2*grav[0] + 0.1*DV133*S2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U222 = -DV211 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = L1*U231 + Py23*U232 - WI21*t2;
+        const double VP32 = -DV212*Py23 - L1*U211 - VP21 - qd_[1][l]*t2;
+        const double VP33 = -DV212*L1 - Py23*U222 - VP22;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = WI42*qd_[3][l];
+        const double WP42 = -WI41*qd_[3][l];
+        const double VP41 = -C4*t1 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t1;
+        const double WI51 = -C5*qd_[3][l] + S5*WI41;
+        const double WI52 = C5*WI41 + S5*qd_[3][l];
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = S5*WP41 + WI52*qd_[4][l];
+        const double WP52 = C5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double U411 = -DV422 - DV433;
+        const double U422 = -DV411 - DV433;
+        const double U431 = -2*WP42;
+        const double U432 = 2*WP41;
+        const double t3 = L2*U431 - 0.05*U432;
+        const double t4 = -0.05*DV412 + L2*U411 + VP41;
+        const double VP51 = -C5*t3 + S5*t4;
+        const double VP52 = C5*t4 + S5*t3;
+        const double VP53 = -DV412*L2 + 0.05*U422 - VP42;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 + WP42;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 - WP42;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
+        const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
+        const double F31 = base[15]*VP31 + base[12]*U233 - base[13]*U231 - base[14]*U232;
+        const double F32 = DV212*base[14] + base[15]*VP32 + base[13]*U211;
+        const double F33 = DV212*base[13] + base[15]*VP33 + base[14]*U222;
+        const double No31 = base[13]*VP33 - base[14]*VP32;
+        const double No32 = -base[12]*VP33 + base[14]*VP31;
+        const double No33 = base[12]*VP32 - base[13]*VP31;
+        const double F43 = base[24]*U431 + base[25]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[22] + DV412*base[21] - U431*base[20] + WP41*(base[19] + base[23]);
+        const double No42 = DU42*base[21] - DV412*base[22] + U432*base[20] - WP42*(base[19] - base[23]);
+        const double No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41;
+        const double F51 = base[33]*U511 + base[34]*U512;
+        const double F52 = base[33]*U521 + base[34]*U522;
+        const double F53 = base[33]*U531 + base[34]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[31] + DV523*base[32] + base[34]*VP53 + U521*base[30] - U531*base[29] + WP51*base[28];
+        const double No52 = DU52*base[30] + DV513*(base[28] - base[32]) - base[33]*VP53 - U512*base[31] + U532*base[29];
+        const double No53 = DU53*base[29] - DV512*base[28] + base[33]*VP52 - base[34]*VP51 + U513*base[31] - U523*base[30] - WP42*base[32];
+        const double FDI51 = C5*F52 + F51*S5;
+        const double FDI53 = -C5*F51 + F52*S5;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*No52 - 0.05*FDI53 + No41 + No51*S5;
+        const double N42 = -FDI53*L2 + No42 - No53;
+        const double N43 = -C5*No51 - F53*L2 + 0.05*FDI51 + No43 + No52*S5;
+        const double E23 = F23 + F31;
+        const double N21 = F31*Py23 + No21 - No32;
+        const double N22 = -F31*L1 + No22 - No33;
+        const double N23 = F32*Py23 - F33*L1 + No23 + No31;
+        const double t10 = E23 - E43;
+        const double N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 - 0.1*t10;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = F33 + base[17]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[18]*qd_[2][l];
+        const double GAM4 = base[26]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[27]*qd_[3][l] + N43;
+        const double GAM5 = base[36]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[37]*qd_[4][l] + No53;
+        H_[0][l] = GAM1;
+        H_[1][l] = GAM2;
+        H_[2][l] = GAM3;
+        H_[3][l] = GAM4;
+        H_[4][l] = GAM5;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            H[5 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void tree5_h_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double base[38], const double grav[1], double *TREE5_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_h_lanes(q + (long)k * 5, qd + (long)k * 5, base, grav, H + (long)k * 5))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_h(q + (long)i * 5, qd + (long)i * 5, base, grav, H + (long)i * 5);
+#endif
+    for (; k < count; ++k)
         tree5_h(q + (long)k * 5, qd + (long)k * 5, base, grav, H + (long)k * 5);
 }
 
@@ -2183,11 +4434,259 @@ int tree5_ddm(const double q[5], const double qd[5], const double tau[5], const 
     return 0;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_ddm on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_ddm_lanes(const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT tau, const double base[38], const double grav[1], double *TREE5_RESTRICT qdd)
+{
+    const double L1 = 0.3;
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double qd_[5][TREE5_LANES];
+    double tau_[5][TREE5_LANES];
+    double qdd_[5][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qd_[j][l] = qd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            tau_[j][l] = tau[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double Py23 = -q_[2][l] - 0.05;
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double t2 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double S5 = TR2_.s;
+        const double DV433 = qd_[3][l]*qd_[3][l];
+        const double t18 = L1*base[15];
+        const double JC2XZ = -L1*base[12] + base[5];
+        const double t19 = L1*L1*base[15] - 2*L1*base[13];
+        const double A33 = base[16] + base[15];
+        const double A55 = base[35] + base[32];
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double t1 = 0.1*DV133;
+        const double VP21 = -C2*t1 - grav[0]*S2;
+        const double VP22 = -C2*grav[0] + 0.1*DV133*S2;
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U222 = -DV211 - DV233;
+        const double U231 = -2*WP22;
+        const double U232 = 2*WP21;
+        const double U233 = -DV211 - DV222;
+        const double VP31 = L1*U231 + Py23*U232 - WI21*t2;
+        const double VP32 = -DV212*Py23 - L1*U211 - VP21 - qd_[1][l]*t2;
+        const double VP33 = -DV212*L1 - Py23*U222 - VP22;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double WP41 = WI42*qd_[3][l];
+        const double WP42 = -WI41*qd_[3][l];
+        const double VP41 = -C4*t1 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t1;
+        const double WI51 = -C5*qd_[3][l] + S5*WI41;
+        const double WI52 = C5*WI41 + S5*qd_[3][l];
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = S5*WP41 + WI52*qd_[4][l];
+        const double WP52 = C5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV422 = WI42*WI42;
+        const double U411 = -DV422 - DV433;
+        const double U422 = -DV411 - DV433;
+        const double U431 = -2*WP42;
+        const double U432 = 2*WP41;
+        const double t3 = L2*U431 - 0.05*U432;
+        const double t4 = -0.05*DV412 + L2*U411 + VP41;
+        const double VP51 = -C5*t3 + S5*t4;
+        const double VP52 = C5*t4 + S5*t3;
+        const double VP53 = -DV412*L2 + 0.05*U422 - VP42;
+        const double DV511 = WI51*WI51;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double DV533 = W53*W53;
+        const double U511 = -DV522 - DV533;
+        const double U512 = DV512 + WP42;
+        const double U513 = DV513 + WP52;
+        const double U521 = DV512 - WP42;
+        const double U522 = -DV511 - DV533;
+        const double U523 = DV523 - WP51;
+        const double U531 = DV513 - WP52;
+        const double U532 = DV523 + WP51;
+        const double F23 = base[8]*U231 + base[9]*U232;
+        const double DU21 = DV222 - DV233;
+        const double DU22 = -DV211 + DV233;
+        const double DU23 = DV211 - DV222;
+        const double No21 = DU21*base[6] + DV212*base[5] - U231*base[4] + WP21*(base[3] + base[7]);
+        const double No22 = DU22*base[5] - DV212*base[6] + U232*base[4] - WP22*(base[3] - base[7]);
+        const double No23 = DU23*base[4] - DV212*base[3] + base[8]*VP22 - base[9]*VP21;
+        const double F31 = base[15]*VP31 + base[12]*U233 - base[13]*U231 - base[14]*U232;
+        const double F32 = DV212*base[14] + base[15]*VP32 + base[13]*U211;
+        const double F33 = DV212*base[13] + base[15]*VP33 + base[14]*U222;
+        const double No31 = base[13]*VP33 - base[14]*VP32;
+        const double No32 = -base[12]*VP33 + base[14]*VP31;
+        const double No33 = base[12]*VP32 - base[13]*VP31;
+        const double F43 = base[24]*U431 + base[25]*U432;
+        const double DU41 = DV422 - DV433;
+        const double DU42 = -DV411 + DV433;
+        const double DU43 = DV411 - DV422;
+        const double No41 = DU41*base[22] + DV412*base[21] - U431*base[20] + WP41*(base[19] + base[23]);
+        const double No42 = DU42*base[21] - DV412*base[22] + U432*base[20] - WP42*(base[19] - base[23]);
+        const double No43 = DU43*base[20] - DV412*base[19] + base[24]*VP42 - base[25]*VP41;
+        const double F51 = base[33]*U511 + base[34]*U512;
+        const double F52 = base[33]*U521 + base[34]*U522;
+        const double F53 = base[33]*U531 + base[34]*U532;
+        const double DU51 = DV522 - DV533;
+        const double DU52 = -DV511 + DV533;
+        const double DU53 = DV511 - DV522;
+        const double No51 = DU51*base[31] + DV523*base[32] + base[34]*VP53 + U521*base[30] - U531*base[29] + WP51*base[28];
+        const double No52 = DU52*base[30] + DV513*(base[28] - base[32]) - base[33]*VP53 - U512*base[31] + U532*base[29];
+        const double No53 = DU53*base[29] - DV512*base[28] + base[33]*VP52 - base[34]*VP51 + U513*base[31] - U523*base[30] - WP42*base[32];
+        const double FDI51 = C5*F52 + F51*S5;
+        const double FDI53 = -C5*F51 + F52*S5;
+        const double E43 = F43 + FDI53;
+        const double N41 = C5*No52 - 0.05*FDI53 + No41 + No51*S5;
+        const double N42 = -FDI53*L2 + No42 - No53;
+        const double N43 = -C5*No51 - F53*L2 + 0.05*FDI51 + No43 + No52*S5;
+        const double E23 = F23 + F31;
+        const double N21 = F31*Py23 + No21 - No32;
+        const double N22 = -F31*L1 + No22 - No33;
+        const double N23 = F32*Py23 - F33*L1 + No23 + No31;
+        const double t28 = E23 - E43;
+        const double N13 = C2*N22 - C4*N42 + N21*S2 - N41*S4 - 0.1*t28;
+        const double GAM1 = base[1]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[2]*qd_[0][l] + N13;
+        const double GAM2 = base[10]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[11]*qd_[1][l] + N23;
+        const double GAM3 = F33 + base[17]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[18]*qd_[2][l];
+        const double GAM4 = base[26]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[27]*qd_[3][l] + N43;
+        const double GAM5 = base[36]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[37]*qd_[4][l] + No53;
+        const double AS5X = C5*base[34] + base[33]*S5;
+        const double AS5Z = -C5*base[33] + base[34]*S5;
+        const double t8 = C5*base[29];
+        const double t9 = S5*t8;
+        const double t10 = S5*base[28] + t8;
+        const double JC4XX = S5*t10 + base[19] + t9;
+        const double t11 = 0.05*AS5X;
+        const double t12 = C5*base[31];
+        const double t13 = S5*base[30];
+        const double JC4XY = base[20] + t11 - t12 - t13;
+        const double JC4XZ = -AS5Z*L2 - C5*t10 + S5*S5*base[29] + base[21];
+        const double t14 = AS5X*L2;
+        const double t15 = 2*t14;
+        const double JC4YY = base[32] + t15;
+        const double t16 = 0.05*AS5Z + C5*base[30] - S5*base[31];
+        const double JC4YZ = base[22] + t16;
+        const double JC4ZZ = -C5*(-C5*base[28] + S5*base[29]) + base[23] + t15 - t9;
+        const double MSC4X = AS5X + base[24];
+        const double t17 = base[15]*Py23*Py23 - 2*base[14]*Py23;
+        const double JC2XX = base[3] + t17;
+        const double JC2XY = L1*base[14] + Py23*(base[13] - t18) + base[4];
+        const double JC2YZ = -base[12]*Py23 + base[6];
+        const double JC2ZZ = base[7] + t17 + t19;
+        const double t20 = -base[13] + t18;
+        const double MSC2X = base[8] + t20;
+        const double MSC2Y = base[15]*Py23 + base[9] - base[14];
+        const double AS2X = C2*MSC2X - MSC2Y*S2;
+        const double AS4Y = C4*MSC4X - base[25]*S4;
+        const double t29 = AS2X + AS4Y;
+        const double JC1ZZ = C2*(C2*t19 + JC2XY*S2) - C4*(-C4*JC4YY - JC4XY*S4) + 0.010000000000000002*base[15] + S2*(C2*JC2XY + JC2XX*S2) - S4*(-C4*JC4XY - JC4XX*S4) + base[0] + 0.2*t29;
+        bad_ |= !(fabs(JC1ZZ) > TREE5_SINGULAR_EPS);
+        const double AN21Z = C2*JC2YZ + JC2XZ*S2;
+        const double AN31Z = base[12]*S2;
+        const double AN41Z = -C4*JC4YZ - JC4XZ*S4;
+        const double AN54X = -t11 + t12 + t13;
+        const double AN54Y = -base[32] - t14;
+        const double AN51Z = -AN54X*S4 - AN54Y*C4 + 0.1*AS5X;
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = AN21Z*DI1;
+        const double L31 = AN31Z*DI1;
+        const double L41 = AN41Z*DI1;
+        const double L51 = AN51Z*DI1;
+        const double DL2 = -JC1ZZ*L21*L21 + JC2ZZ;
+        bad_ |= !(fabs(DL2) > TREE5_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double t21 = JC1ZZ*L31;
+        const double L32 = DI2*(-L21*t21 - t20);
+        const double t22 = JC1ZZ*L41;
+        const double t23 = DI2*L21;
+        const double L42 = -t22*t23;
+        const double L52 = -JC1ZZ*L51*t23;
+        const double DL3 = A33 - DL2*L32*L32 - JC1ZZ*L31*L31;
+        bad_ |= !(fabs(DL3) > TREE5_SINGULAR_EPS);
+        const double DI3 = 1.0/DL3;
+        const double t24 = DL2*L32;
+        const double L43 = DI3*(-L41*t21 - L42*t24);
+        const double L53 = DI3*(-L51*t21 - L52*t24);
+        const double DL4 = -DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41 + JC4ZZ;
+        bad_ |= !(fabs(DL4) > TREE5_SINGULAR_EPS);
+        const double DI4 = 1.0/DL4;
+        const double L54 = DI4*(-DL2*L42*L52 - DL3*L43*L53 - L51*t22 - t16);
+        const double DL5 = A55 - DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51;
+        bad_ |= !(fabs(DL5) > TREE5_SINGULAR_EPS);
+        const double DI5 = 1.0/DL5;
+        const double R1 = -GAM1 + tau_[0][l];
+        const double R2 = -GAM2 + tau_[1][l];
+        const double R3 = -GAM3 + tau_[2][l];
+        const double R4 = -GAM4 + tau_[3][l];
+        const double R5 = -GAM5 + tau_[4][l];
+        const double Y2 = -L21*R1 + R2;
+        const double Y3 = -L31*R1 - L32*Y2 + R3;
+        const double Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4;
+        const double Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5;
+        const double QDD5 = DI5*Y5;
+        const double QDD4 = DI4*Y4 - L54*QDD5;
+        const double QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5;
+        const double QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5;
+        const double QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+        qdd_[3][l] = QDD4;
+        qdd_[4][l] = QDD5;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qdd[5 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int tree5_ddm_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT tau, const double base[38], const double grav[1], double *TREE5_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_ddm_lanes(q + (long)k * 5, qd + (long)k * 5, tau + (long)k * 5, base, grav, qdd + (long)k * 5))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                singular += tree5_ddm(q + (long)i * 5, qd + (long)i * 5, tau + (long)i * 5, base, grav, qdd + (long)i * 5);
+#endif
+    for (; k < count; ++k)
         singular += tree5_ddm(q + (long)k * 5, qd + (long)k * 5, tau + (long)k * 5, base, grav, qdd + (long)k * 5);
     return singular;
 }
@@ -2566,10 +5065,412 @@ void tree5_regressor(const double q[5], const double qd[5], const double qdd[5],
     Phi[189] = qd[4];
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_regressor on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_regressor_lanes(const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double grav[1], double *TREE5_RESTRICT Phi)
+{
+    const double L1 = 0.3;
+    const double L2 = 0.25;
+    double q_[5][TREE5_LANES];
+    double qd_[5][TREE5_LANES];
+    double qdd_[5][TREE5_LANES];
+    double Phi_[190][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            q_[j][l] = q[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qd_[j][l] = qd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 5; ++j)
+            qdd_[j][l] = qdd[5 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const tree5_sc TR0_ = tree5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double DV133 = qd_[0][l]*qd_[0][l];
+        const double VP23 = -0.1*qdd_[0][l];
+        const double Py23 = -q_[2][l] - 0.05;
+        const double t7 = qd_[1][l]*qd_[1][l];
+        const double t13 = 2*qd_[2][l];
+        const double TRA1_ = q_[3][l];
+        const tree5_sc TR1_ = tree5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[4][l];
+        const tree5_sc TR2_ = tree5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double C5 = TR2_.c;
+        const double S5 = TR2_.s;
+        const double t21 = qd_[3][l]*qd_[3][l];
+        const double dGAM1_FS1 = (((qd_[0][l]) > 0) - ((qd_[0][l]) < 0));
+        const double dGAM2_FS2 = (((qd_[1][l]) > 0) - ((qd_[1][l]) < 0));
+        const double dGAM3_FS3 = (((qd_[2][l]) > 0) - ((qd_[2][l]) < 0));
+        const double dGAM4_FS4 = (((qd_[3][l]) > 0) - ((qd_[3][l]) < 0));
+        const double dGAM5_FS5 = (((qd_[4][l]) > 0) - ((qd_[4][l]) < 0));
+        const double WI21 = S2*qd_[0][l];
+        const double WI22 = C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = C2*qdd_[0][l] - t2;
+        const double t3 = 0.1*DV133;
+        const double VP21 = -C2*t3 - grav[0]*S2;
+        const double VP22 = -C2*grav[0] + 0.1*DV133*S2;
+        const double t4 = WI21*WI21;
+        const double t5 = WI21*WI22;
+        const double t6 = WI22*WI22;
+        const double U211 = -t6 - t7;
+        const double U212 = -qdd_[1][l] + t5;
+        const double U213 = WP22 + t2;
+        const double U221 = qdd_[1][l] + t5;
+        const double U222 = -t4 - t7;
+        const double U223 = -WP21 + t1;
+        const double U231 = -WP22 + t2;
+        const double U232 = WP21 + t1;
+        const double U233 = -t4 - t6;
+        const double t11 = L1*U231;
+        const double t12 = Py23*U232;
+        const double VP31 = VP23 - WI21*t13 + t11 + t12;
+        const double t14 = Py23*U212;
+        const double VP32 = -L1*U211 - VP21 - qd_[1][l]*t13 - t14;
+        const double t15 = L1*U221;
+        const double VP33 = -Py23*U222 - VP22 + qdd_[2][l] - t15;
+        const double WI41 = -S4*qd_[0][l];
+        const double WI42 = -C4*qd_[0][l];
+        const double t16 = WI42*qd_[3][l];
+        const double WP41 = -S4*qdd_[0][l] + t16;
+        const double t17 = WI41*qd_[3][l];
+        const double WP42 = -C4*qdd_[0][l] - t17;
+        const double VP41 = -C4*t3 + grav[0]*S4;
+        const double VP42 = C4*grav[0] + S4*t3;
+        const double WI51 = -C5*qd_[3][l] + S5*WI41;
+        const double WI52 = C5*WI41 + S5*qd_[3][l];
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*qdd_[3][l] + S5*WP41 + WI52*qd_[4][l];
+        const double WP52 = C5*WP41 + S5*qdd_[3][l] - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double t18 = WI41*WI41;
+        const double t19 = WI41*WI42;
+        const double t20 = WI42*WI42;
+        const double U411 = -t20 - t21;
+        const double U412 = -qdd_[3][l] + t19;
+        const double U421 = qdd_[3][l] + t19;
+        const double U422 = -t18 - t21;
+        const double U431 = -WP42 + t17;
+        const double U432 = WP41 + t16;
+        const double t24 = L2*U411 - 0.05*U412 + VP41;
+        const double t25 = L2*U431 - 0.05*U432 - VP23;
+        const double VP51 = -C5*t25 + S5*t24;
+        const double VP52 = C5*t24 + S5*t25;
+        const double VP53 = -L2*U421 + 0.05*U422 - VP42;
+        const double t26 = WI51*WI51;
+        const double t27 = WI51*WI52;
+        const double t28 = W53*WI51;
+        const double t29 = WI52*WI52;
+        const double t30 = W53*WI52;
+        const double t31 = W53*W53;
+        const double U511 = -t29 - t31;
+        const double U512 = -WP53 + t27;
+        const double U521 = WP53 + t27;
+        const double U522 = -t26 - t31;
+        const double U531 = -WP52 + t28;
+        const double U532 = WP51 + t30;
+        const double dNo21_YZR2 = t6 - t7;
+        const double dNo22_XZR2 = -t4 + t7;
+        const double dNo23_XYR2 = t4 - t6;
+        const double dNo41_YZ4 = t20 - t21;
+        const double dNo42_XZ4 = -t18 + t21;
+        const double dNo43_XYR4 = t18 - t20;
+        const double dNo43_XZ4 = WP41 - t16;
+        const double dNo43_YZ4 = WP42 + t17;
+        const double dNo51_YZR5 = t29 - t31;
+        const double dNo52_XZR5 = -t26 + t31;
+        const double dNo53_XYR5 = t26 - t29;
+        const double dNo53_XZR5 = WP51 - t30;
+        const double dNo53_YZR5 = WP52 + t28;
+        const double dFDI51_MXR5 = C5*U521 + S5*U511;
+        const double dFDI51_MYR5 = C5*U522 + S5*U512;
+        const double dFDI53_MXR5 = -C5*U511 + S5*U521;
+        const double dFDI53_MYR5 = -C5*U512 + S5*U522;
+        const double t37 = C5*t28;
+        const double dN41_XXR5 = S5*WP51 + t37;
+        const double dN41_XYR5 = C5*U532 - S5*U531;
+        const double dN41_XZR5 = C5*dNo52_XZR5 + S5*U521;
+        const double dN41_YZR5 = -C5*U512 + S5*dNo51_YZR5;
+        const double dN41_ZZR5 = S5*t30 - t37;
+        const double t38 = C5*VP53;
+        const double dN41_MXR5 = -0.05*dFDI53_MXR5 - t38;
+        const double t39 = S5*VP53;
+        const double dN41_MYR5 = -0.05*dFDI53_MYR5 + t39;
+        const double dN42_MXR5 = -L2*dFDI53_MXR5 - VP52;
+        const double dN42_MYR5 = -L2*dFDI53_MYR5 + VP51;
+        const double t41 = S5*t28;
+        const double dN43_XXR5 = -C5*WP51 + t41;
+        const double dN43_XYR5 = C5*U531 + S5*U532;
+        const double dN43_XZR5 = -C5*U521 + S5*dNo52_XZR5;
+        const double dN43_YZR5 = -C5*dNo51_YZR5 - S5*U512;
+        const double dN43_ZZR5 = -C5*t30 - t41;
+        const double dN43_MXR5 = -L2*U531 + 0.05*dFDI51_MXR5 - t39;
+        const double dN43_MYR5 = -L2*U532 + 0.05*dFDI51_MYR5 - t38;
+        const double dN21_MX3 = Py23*U233 + VP33;
+        const double dN21_MY3 = -Py23*U231;
+        const double dN21_MZ3 = -VP31 - t12;
+        const double dN21_M3 = Py23*VP31;
+        const double dN22_MX3 = -L1*U233 - VP32;
+        const double dN22_MY3 = VP31 + t11;
+        const double dN22_MZ3 = L1*U232;
+        const double dN22_M3 = -L1*VP31;
+        const double dN23_MX3 = L1*U223 - Py23*U213;
+        const double dN23_MY3 = Py23*U211 + VP33 - t15;
+        const double dN23_MZ3 = -L1*U222 - VP32 + t14;
+        const double dN23_M3 = -L1*VP33 + Py23*VP32;
+        const double t42 = C2*t2;
+        const double dN13_XXR2 = S2*WP21 + t42;
+        const double dN13_XYR2 = C2*U232 - S2*U231;
+        const double dN13_XZR2 = C2*dNo22_XZR2 + S2*U221;
+        const double dN13_YZR2 = -C2*U212 + S2*dNo21_YZR2;
+        const double dN13_ZZR2 = S2*t1 - t42;
+        const double t43 = 0.1*U231;
+        const double dN13_MX2 = -C2*VP23 - t43;
+        const double t44 = 0.1*U232;
+        const double dN13_MY2 = S2*VP23 - t44;
+        const double dN13_MX3 = C2*dN22_MX3 + S2*dN21_MX3 - 0.1*U233;
+        const double dN13_MY3 = C2*dN22_MY3 + S2*dN21_MY3 + t43;
+        const double dN13_MZ3 = C2*dN22_MZ3 + S2*dN21_MZ3 + t44;
+        const double dN13_M3 = C2*dN22_M3 + S2*dN21_M3 - 0.1*VP31;
+        const double t45 = C4*t17;
+        const double dN13_XXR4 = -S4*WP41 - t45;
+        const double dN13_XYR4 = -C4*U432 + S4*U431;
+        const double dN13_XZ4 = -C4*dNo42_XZ4 - S4*U421;
+        const double dN13_YZ4 = C4*U412 - S4*dNo41_YZ4;
+        const double dN13_ZZR4 = -S4*t16 + t45;
+        const double dN13_MXR4 = -C4*VP23 + 0.1*U431;
+        const double dN13_MYR4 = S4*VP23 + 0.1*U432;
+        const double dN13_XXR5 = -C4*t27 - S4*dN41_XXR5;
+        const double dN13_XYR5 = C4*dNo53_XYR5 - S4*dN41_XYR5;
+        const double dN13_XZR5 = C4*dNo53_XZR5 - S4*dN41_XZR5;
+        const double dN13_YZR5 = C4*dNo53_YZR5 - S4*dN41_YZR5;
+        const double dN13_ZZR5 = C4*WP53 - S4*dN41_ZZR5;
+        const double dN13_MXR5 = -C4*dN42_MXR5 - S4*dN41_MXR5 + 0.1*dFDI53_MXR5;
+        const double dN13_MYR5 = -C4*dN42_MYR5 - S4*dN41_MYR5 + 0.1*dFDI53_MYR5;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = dGAM1_FS1;
+        Phi_[2][l] = qd_[0][l];
+        Phi_[3][l] = dN13_XXR2;
+        Phi_[4][l] = dN13_XYR2;
+        Phi_[5][l] = dN13_XZR2;
+        Phi_[6][l] = dN13_YZR2;
+        Phi_[7][l] = dN13_ZZR2;
+        Phi_[8][l] = dN13_MX2;
+        Phi_[9][l] = dN13_MY2;
+        Phi_[10][l] = 0;
+        Phi_[11][l] = 0;
+        Phi_[12][l] = dN13_MX3;
+        Phi_[13][l] = dN13_MY3;
+        Phi_[14][l] = dN13_MZ3;
+        Phi_[15][l] = dN13_M3;
+        Phi_[16][l] = 0;
+        Phi_[17][l] = 0;
+        Phi_[18][l] = 0;
+        Phi_[19][l] = dN13_XXR4;
+        Phi_[20][l] = dN13_XYR4;
+        Phi_[21][l] = dN13_XZ4;
+        Phi_[22][l] = dN13_YZ4;
+        Phi_[23][l] = dN13_ZZR4;
+        Phi_[24][l] = dN13_MXR4;
+        Phi_[25][l] = dN13_MYR4;
+        Phi_[26][l] = 0;
+        Phi_[27][l] = 0;
+        Phi_[28][l] = dN13_XXR5;
+        Phi_[29][l] = dN13_XYR5;
+        Phi_[30][l] = dN13_XZR5;
+        Phi_[31][l] = dN13_YZR5;
+        Phi_[32][l] = dN13_ZZR5;
+        Phi_[33][l] = dN13_MXR5;
+        Phi_[34][l] = dN13_MYR5;
+        Phi_[35][l] = 0;
+        Phi_[36][l] = 0;
+        Phi_[37][l] = 0;
+        Phi_[38][l] = 0;
+        Phi_[39][l] = 0;
+        Phi_[40][l] = 0;
+        Phi_[41][l] = -t5;
+        Phi_[42][l] = dNo23_XYR2;
+        Phi_[43][l] = -U223;
+        Phi_[44][l] = U213;
+        Phi_[45][l] = qdd_[1][l];
+        Phi_[46][l] = VP22;
+        Phi_[47][l] = -VP21;
+        Phi_[48][l] = dGAM2_FS2;
+        Phi_[49][l] = qd_[1][l];
+        Phi_[50][l] = dN23_MX3;
+        Phi_[51][l] = dN23_MY3;
+        Phi_[52][l] = dN23_MZ3;
+        Phi_[53][l] = dN23_M3;
+        Phi_[54][l] = 0;
+        Phi_[55][l] = 0;
+        Phi_[56][l] = 0;
+        Phi_[57][l] = 0;
+        Phi_[58][l] = 0;
+        Phi_[59][l] = 0;
+        Phi_[60][l] = 0;
+        Phi_[61][l] = 0;
+        Phi_[62][l] = 0;
+        Phi_[63][l] = 0;
+        Phi_[64][l] = 0;
+        Phi_[65][l] = 0;
+        Phi_[66][l] = 0;
+        Phi_[67][l] = 0;
+        Phi_[68][l] = 0;
+        Phi_[69][l] = 0;
+        Phi_[70][l] = 0;
+        Phi_[71][l] = 0;
+        Phi_[72][l] = 0;
+        Phi_[73][l] = 0;
+        Phi_[74][l] = 0;
+        Phi_[75][l] = 0;
+        Phi_[76][l] = 0;
+        Phi_[77][l] = 0;
+        Phi_[78][l] = 0;
+        Phi_[79][l] = 0;
+        Phi_[80][l] = 0;
+        Phi_[81][l] = 0;
+        Phi_[82][l] = 0;
+        Phi_[83][l] = 0;
+        Phi_[84][l] = 0;
+        Phi_[85][l] = 0;
+        Phi_[86][l] = 0;
+        Phi_[87][l] = 0;
+        Phi_[88][l] = -U223;
+        Phi_[89][l] = U221;
+        Phi_[90][l] = U222;
+        Phi_[91][l] = VP33;
+        Phi_[92][l] = qdd_[2][l];
+        Phi_[93][l] = dGAM3_FS3;
+        Phi_[94][l] = qd_[2][l];
+        Phi_[95][l] = 0;
+        Phi_[96][l] = 0;
+        Phi_[97][l] = 0;
+        Phi_[98][l] = 0;
+        Phi_[99][l] = 0;
+        Phi_[100][l] = 0;
+        Phi_[101][l] = 0;
+        Phi_[102][l] = 0;
+        Phi_[103][l] = 0;
+        Phi_[104][l] = 0;
+        Phi_[105][l] = 0;
+        Phi_[106][l] = 0;
+        Phi_[107][l] = 0;
+        Phi_[108][l] = 0;
+        Phi_[109][l] = 0;
+        Phi_[110][l] = 0;
+        Phi_[111][l] = 0;
+        Phi_[112][l] = 0;
+        Phi_[113][l] = 0;
+        Phi_[114][l] = 0;
+        Phi_[115][l] = 0;
+        Phi_[116][l] = 0;
+        Phi_[117][l] = 0;
+        Phi_[118][l] = 0;
+        Phi_[119][l] = 0;
+        Phi_[120][l] = 0;
+        Phi_[121][l] = 0;
+        Phi_[122][l] = 0;
+        Phi_[123][l] = 0;
+        Phi_[124][l] = 0;
+        Phi_[125][l] = 0;
+        Phi_[126][l] = 0;
+        Phi_[127][l] = 0;
+        Phi_[128][l] = 0;
+        Phi_[129][l] = 0;
+        Phi_[130][l] = 0;
+        Phi_[131][l] = 0;
+        Phi_[132][l] = 0;
+        Phi_[133][l] = -t19;
+        Phi_[134][l] = dNo43_XYR4;
+        Phi_[135][l] = dNo43_XZ4;
+        Phi_[136][l] = dNo43_YZ4;
+        Phi_[137][l] = qdd_[3][l];
+        Phi_[138][l] = VP42;
+        Phi_[139][l] = -VP41;
+        Phi_[140][l] = dGAM4_FS4;
+        Phi_[141][l] = qd_[3][l];
+        Phi_[142][l] = dN43_XXR5;
+        Phi_[143][l] = dN43_XYR5;
+        Phi_[144][l] = dN43_XZR5;
+        Phi_[145][l] = dN43_YZR5;
+        Phi_[146][l] = dN43_ZZR5;
+        Phi_[147][l] = dN43_MXR5;
+        Phi_[148][l] = dN43_MYR5;
+        Phi_[149][l] = 0;
+        Phi_[150][l] = 0;
+        Phi_[151][l] = 0;
+        Phi_[152][l] = 0;
+        Phi_[153][l] = 0;
+        Phi_[154][l] = 0;
+        Phi_[155][l] = 0;
+        Phi_[156][l] = 0;
+        Phi_[157][l] = 0;
+        Phi_[158][l] = 0;
+        Phi_[159][l] = 0;
+        Phi_[160][l] = 0;
+        Phi_[161][l] = 0;
+        Phi_[162][l] = 0;
+        Phi_[163][l] = 0;
+        Phi_[164][l] = 0;
+        Phi_[165][l] = 0;
+        Phi_[166][l] = 0;
+        Phi_[167][l] = 0;
+        Phi_[168][l] = 0;
+        Phi_[169][l] = 0;
+        Phi_[170][l] = 0;
+        Phi_[171][l] = 0;
+        Phi_[172][l] = 0;
+        Phi_[173][l] = 0;
+        Phi_[174][l] = 0;
+        Phi_[175][l] = 0;
+        Phi_[176][l] = 0;
+        Phi_[177][l] = 0;
+        Phi_[178][l] = 0;
+        Phi_[179][l] = 0;
+        Phi_[180][l] = -t27;
+        Phi_[181][l] = dNo53_XYR5;
+        Phi_[182][l] = dNo53_XZR5;
+        Phi_[183][l] = dNo53_YZR5;
+        Phi_[184][l] = WP53;
+        Phi_[185][l] = VP52;
+        Phi_[186][l] = -VP51;
+        Phi_[187][l] = qdd_[4][l];
+        Phi_[188][l] = dGAM5_FS5;
+        Phi_[189][l] = qd_[4][l];
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 190; ++j)
+            Phi[190 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void tree5_regressor_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double grav[1], double *TREE5_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_regressor_lanes(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, grav, Phi + (long)k * 190))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_regressor(q + (long)i * 5, qd + (long)i * 5, qdd + (long)i * 5, grav, Phi + (long)i * 190);
+#endif
+    for (; k < count; ++k)
         tree5_regressor(q + (long)k * 5, qd + (long)k * 5, qdd + (long)k * 5, grav, Phi + (long)k * 190);
 }
 
@@ -2594,10 +5495,56 @@ void tree5_igm_pose(const double T[16], double U[16])
     U[15] = 1;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_igm_pose on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_igm_pose_lanes(const double *TREE5_RESTRICT T, double *TREE5_RESTRICT U)
+{
+    double T_[16][TREE5_LANES];
+    double U_[16][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T_[j][l] = T[16 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        U_[0][l] = T_[0][l];
+        U_[1][l] = T_[1][l];
+        U_[2][l] = T_[2][l];
+        U_[3][l] = T_[3][l];
+        U_[4][l] = T_[4][l];
+        U_[5][l] = T_[5][l];
+        U_[6][l] = T_[6][l];
+        U_[7][l] = T_[7][l];
+        U_[8][l] = T_[8][l];
+        U_[9][l] = T_[9][l];
+        U_[10][l] = T_[10][l];
+        U_[11][l] = T_[11][l];
+        U_[12][l] = 0;
+        U_[13][l] = 0;
+        U_[14][l] = 0;
+        U_[15][l] = 1;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            U[16 * l + j] = U_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_igm_pose on count states, one after the other (row k of T and of the outputs at k times their size). */
 void tree5_igm_pose_batch(int count, const double *TREE5_RESTRICT T, double *TREE5_RESTRICT U)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_igm_pose_lanes(T + (long)k * 16, U + (long)k * 16))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_igm_pose(T + (long)i * 16, U + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         tree5_igm_pose(T + (long)k * 16, U + (long)k * 16);
 }
 
@@ -2622,10 +5569,56 @@ void tree5_igm_pose_frame_3(const double T[16], double U[16])
     U[15] = 1;
 }
 
+#if TREE5_VECTOR_BATCH
+/* tree5_igm_pose_frame_3 on the TREE5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by tree5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below TREE5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int tree5_igm_pose_frame_3_lanes(const double *TREE5_RESTRICT T, double *TREE5_RESTRICT U)
+{
+    double T_[16][TREE5_LANES];
+    double U_[16][TREE5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T_[j][l] = T[16 * l + j];
+    for (int l = 0; l < TREE5_LANES; ++l) {
+        U_[0][l] = T_[0][l];
+        U_[1][l] = T_[1][l];
+        U_[2][l] = T_[2][l];
+        U_[3][l] = T_[3][l];
+        U_[4][l] = T_[4][l];
+        U_[5][l] = T_[5][l];
+        U_[6][l] = T_[6][l];
+        U_[7][l] = T_[7][l];
+        U_[8][l] = T_[8][l];
+        U_[9][l] = T_[9][l];
+        U_[10][l] = T_[10][l];
+        U_[11][l] = T_[11][l];
+        U_[12][l] = 0;
+        U_[13][l] = 0;
+        U_[14][l] = 0;
+        U_[15][l] = 1;
+    }
+    for (int l = 0; l < TREE5_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            U[16 * l + j] = U_[j][l];
+    return bad_;
+}
+#endif
+
 /* tree5_igm_pose_frame_3 on count states, one after the other (row k of T and of the outputs at k times their size). */
 void tree5_igm_pose_frame_3_batch(int count, const double *TREE5_RESTRICT T, double *TREE5_RESTRICT U)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if TREE5_VECTOR_BATCH
+    for (; k + TREE5_LANES <= count; k += TREE5_LANES)
+        if (tree5_igm_pose_frame_3_lanes(T + (long)k * 16, U + (long)k * 16))
+            for (int i = k; i < k + TREE5_LANES; ++i)
+                tree5_igm_pose_frame_3(T + (long)i * 16, U + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         tree5_igm_pose_frame_3(T + (long)k * 16, U + (long)k * 16);
 }
 

@@ -20,6 +20,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of tree5.c (all off by default, which is plain C99 calling libm):
+ *   -DTREE5_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DTREE5_VECTOR_BATCH=1  the _batch functions evaluate TREE5_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          TREE5_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef TREE5_H
 #define TREE5_H
@@ -110,7 +120,7 @@ extern "C" {
  */
 void tree5_dgm(const double q[5], double T[16]);
 /** tree5_dgm_batch: tree5_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_dgm gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_dgm gives (see the build options above). */
 void tree5_dgm_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T);
 
 /**
@@ -123,7 +133,7 @@ void tree5_dgm_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RE
  */
 void tree5_dgm_frame_3(const double q[5], double T[16]);
 /** tree5_dgm_frame_3_batch: tree5_dgm_frame_3 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_dgm_frame_3 gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_dgm_frame_3 gives (see the build options above). */
 void tree5_dgm_frame_3_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T);
 
 /**
@@ -136,7 +146,7 @@ void tree5_dgm_frame_3_batch(int count, const double *TREE5_RESTRICT q, double *
  */
 void tree5_transforms(const double q[5], double T[96]);
 /** tree5_transforms_batch: tree5_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_transforms gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_transforms gives (see the build options above). */
 void tree5_transforms_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT T);
 
 /**
@@ -149,7 +159,7 @@ void tree5_transforms_batch(int count, const double *TREE5_RESTRICT q, double *T
  */
 void tree5_jacobian(const double q[5], double J[30]);
 /** tree5_jacobian_batch: tree5_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_jacobian gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_jacobian gives (see the build options above). */
 void tree5_jacobian_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT J);
 
 /**
@@ -162,7 +172,7 @@ void tree5_jacobian_batch(int count, const double *TREE5_RESTRICT q, double *TRE
  */
 void tree5_jacobian_frame_3(const double q[5], double J[30]);
 /** tree5_jacobian_frame_3_batch: tree5_jacobian_frame_3 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_jacobian_frame_3 gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_jacobian_frame_3 gives (see the build options above). */
 void tree5_jacobian_frame_3_batch(int count, const double *TREE5_RESTRICT q, double *TREE5_RESTRICT J);
 
 /**
@@ -176,7 +186,7 @@ void tree5_jacobian_frame_3_batch(int count, const double *TREE5_RESTRICT q, dou
  */
 void tree5_velocity(const double q[5], const double qd[5], double V[6]);
 /** tree5_velocity_batch: tree5_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_velocity gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_velocity gives (see the build options above). */
 void tree5_velocity_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, double *TREE5_RESTRICT V);
 
 /**
@@ -190,7 +200,7 @@ void tree5_velocity_batch(int count, const double *TREE5_RESTRICT q, const doubl
  */
 void tree5_jdot_qdot(const double q[5], const double qd[5], double Jdqd[6]);
 /** tree5_jdot_qdot_batch: tree5_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_jdot_qdot gives (see the build options above). */
 void tree5_jdot_qdot_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, double *TREE5_RESTRICT Jdqd);
 
 /**
@@ -205,7 +215,7 @@ void tree5_jdot_qdot_batch(int count, const double *TREE5_RESTRICT q, const doub
  */
 void tree5_acceleration(const double q[5], const double qd[5], const double qdd[5], double A[6]);
 /** tree5_acceleration_batch: tree5_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_acceleration gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_acceleration gives (see the build options above). */
 void tree5_acceleration_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, double *TREE5_RESTRICT A);
 
 /**
@@ -222,7 +232,7 @@ void tree5_acceleration_batch(int count, const double *TREE5_RESTRICT q, const d
  */
 void tree5_idm(const double q[5], const double qd[5], const double qdd[5], const double base[38], const double grav[1], double tau[5]);
 /** tree5_idm_batch: tree5_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_idm gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_idm gives (see the build options above). */
 void tree5_idm_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double base[38], const double grav[1], double *TREE5_RESTRICT tau);
 
 /**
@@ -239,7 +249,7 @@ void tree5_idm_batch(int count, const double *TREE5_RESTRICT q, const double *TR
  */
 void tree5_idm_standard(const double q[5], const double qd[5], const double qdd[5], const double std[75], const double grav[1], double tau[5]);
 /** tree5_idm_standard_batch: tree5_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_idm_standard gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_idm_standard gives (see the build options above). */
 void tree5_idm_standard_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double std[75], const double grav[1], double *TREE5_RESTRICT tau);
 
 /**
@@ -257,7 +267,7 @@ void tree5_idm_standard_batch(int count, const double *TREE5_RESTRICT q, const d
  */
 void tree5_idm_wrench(const double q[5], const double qd[5], const double qdd[5], const double fe[6], const double base[38], const double grav[1], double tau[5]);
 /** tree5_idm_wrench_batch: tree5_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what tree5_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what tree5_idm_wrench gives (see the build options above). */
 void tree5_idm_wrench_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double *TREE5_RESTRICT fe, const double base[38], const double grav[1], double *TREE5_RESTRICT tau);
 
 /**
@@ -275,7 +285,7 @@ void tree5_idm_wrench_batch(int count, const double *TREE5_RESTRICT q, const dou
  */
 void tree5_idm_wrench_frame_3(const double q[5], const double qd[5], const double qdd[5], const double fe[6], const double base[38], const double grav[1], double tau[5]);
 /** tree5_idm_wrench_frame_3_batch: tree5_idm_wrench_frame_3 on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what tree5_idm_wrench_frame_3 gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what tree5_idm_wrench_frame_3 gives (see the build options above). */
 void tree5_idm_wrench_frame_3_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double *TREE5_RESTRICT fe, const double base[38], const double grav[1], double *TREE5_RESTRICT tau);
 
 /**
@@ -299,7 +309,7 @@ void tree5_base_parameters(const double std[75], double base[38]);
  */
 void tree5_inertia(const double q[5], const double base[38], double A[25]);
 /** tree5_inertia_batch: tree5_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_inertia gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_inertia gives (see the build options above). */
 void tree5_inertia_batch(int count, const double *TREE5_RESTRICT q, const double base[38], double *TREE5_RESTRICT A);
 
 /**
@@ -314,7 +324,7 @@ void tree5_inertia_batch(int count, const double *TREE5_RESTRICT q, const double
  */
 void tree5_gravity(const double q[5], const double base[38], const double grav[1], double Q[5]);
 /** tree5_gravity_batch: tree5_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_gravity gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_gravity gives (see the build options above). */
 void tree5_gravity_batch(int count, const double *TREE5_RESTRICT q, const double base[38], const double grav[1], double *TREE5_RESTRICT Q);
 
 /**
@@ -329,7 +339,7 @@ void tree5_gravity_batch(int count, const double *TREE5_RESTRICT q, const double
  */
 void tree5_coriolis(const double q[5], const double qd[5], const double base[38], double C[25]);
 /** tree5_coriolis_batch: tree5_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_coriolis gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_coriolis gives (see the build options above). */
 void tree5_coriolis_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double base[38], double *TREE5_RESTRICT C);
 
 /**
@@ -345,7 +355,7 @@ void tree5_coriolis_batch(int count, const double *TREE5_RESTRICT q, const doubl
  */
 void tree5_h(const double q[5], const double qd[5], const double base[38], const double grav[1], double H[5]);
 /** tree5_h_batch: tree5_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_h gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_h gives (see the build options above). */
 void tree5_h_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double base[38], const double grav[1], double *TREE5_RESTRICT H);
 
 /**
@@ -365,7 +375,7 @@ void tree5_h_batch(int count, const double *TREE5_RESTRICT q, const double *TREE
 int tree5_ddm(const double q[5], const double qd[5], const double tau[5], const double base[38], const double grav[1], double qdd[5]);
 /** tree5_ddm_batch: tree5_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 5, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what tree5_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what tree5_ddm gives (see the build options above). */
 int tree5_ddm_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT tau, const double base[38], const double grav[1], double *TREE5_RESTRICT qdd);
 
 /**
@@ -381,7 +391,7 @@ int tree5_ddm_batch(int count, const double *TREE5_RESTRICT q, const double *TRE
  */
 void tree5_regressor(const double q[5], const double qd[5], const double qdd[5], const double grav[1], double Phi[190]);
 /** tree5_regressor_batch: tree5_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_regressor gives. */
+ * every output is at k times its size (q + k * 5, ...); parameters are shared. Each state gives exactly what tree5_regressor gives (see the build options above). */
 void tree5_regressor_batch(int count, const double *TREE5_RESTRICT q, const double *TREE5_RESTRICT qd, const double *TREE5_RESTRICT qdd, const double grav[1], double *TREE5_RESTRICT Phi);
 
 /**
@@ -394,7 +404,7 @@ void tree5_regressor_batch(int count, const double *TREE5_RESTRICT q, const doub
  */
 void tree5_igm_pose(const double T[16], double U[16]);
 /** tree5_igm_pose_batch: tree5_igm_pose on count states in one call. Row k of T and of
- * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what tree5_igm_pose gives. */
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what tree5_igm_pose gives (see the build options above). */
 void tree5_igm_pose_batch(int count, const double *TREE5_RESTRICT T, double *TREE5_RESTRICT U);
 
 /**
@@ -407,7 +417,7 @@ void tree5_igm_pose_batch(int count, const double *TREE5_RESTRICT T, double *TRE
  */
 void tree5_igm_pose_frame_3(const double T[16], double U[16]);
 /** tree5_igm_pose_frame_3_batch: tree5_igm_pose_frame_3 on count states in one call. Row k of T and of
- * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what tree5_igm_pose_frame_3 gives. */
+ * every output is at k times its size (T + k * 16, ...); parameters are shared. Each state gives exactly what tree5_igm_pose_frame_3 gives (see the build options above). */
 void tree5_igm_pose_frame_3_batch(int count, const double *TREE5_RESTRICT T, double *TREE5_RESTRICT U);
 
 /**

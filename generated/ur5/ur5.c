@@ -6,13 +6,77 @@
 #ifndef UR5_VECTOR_TRIG
 #define UR5_VECTOR_TRIG 0
 #endif
+#ifndef UR5_VECTOR_BATCH
+#define UR5_VECTOR_BATCH 0
+#endif
+#if UR5_VECTOR_BATCH
+/* States per block of the vectorized _batch functions. 8 measured fastest with AVX2 and
+   AVX-512 (two or one registers of doubles per intermediate; with 4, gcc chose 2-wide
+   vectors); define before compiling to change it. */
+#ifndef UR5_LANES
+#define UR5_LANES 8
+#endif
+#endif
+#if UR5_VECTOR_TRIG || UR5_VECTOR_BATCH
+#if defined(__GNUC__)
+#define UR5_INLINE static inline __attribute__((always_inline))
+#else
+#define UR5_INLINE static inline
+#endif
+typedef struct { double s, c; } ur5_sc;
+
+/* The sine and cosine of one angle without calls or branches, for |x| <= 1000 (its
+   callers use libm beyond): x = m pi/2 + r, |r| <= pi/4, m rounded to nearest by the
+   1.5 * 2^52 trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor
+   polynomials of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs
+   them. Within 1 ulp of libm. */
+UR5_INLINE ur5_sc ur5_sincos1(double x)
+{
+    ur5_sc out;
+    const double m = (x * 0.63661977236758134308 + 6755399441055744.0) - 6755399441055744.0;
+    /* x - m pi/2 as r + e (double-double): the first product and difference are exact,
+       the second difference's rounding error is recovered */
+    const double t = x - m * 1.57079632673412561417e+00;
+    const double w = m * 6.07710050630396597660e-11;
+    const double r = t - w;
+    const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
+                                      + m * 8.47842766036889956997e-32);
+    const double z = r * r;
+    const double hz = 0.5 * z;
+    const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
+        + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
+        + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
+        + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
+    const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
+    const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
+        + z * (-0.001388888888888889 + z * (2.48015873015873e-05
+        + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
+        + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
+        + z * -1.5619206968586225e-16))))))) - r * e));
+    const int quadrant = (int)m & 3;
+    const double a = (quadrant & 1) ? pc : ps;
+    const double b = (quadrant & 1) ? ps : pc;
+    out.s = (quadrant & 2) ? -a : a;
+    out.c = ((quadrant + 1) & 2) ? -b : b;
+    return out;
+}
+#endif
+#if UR5_VECTOR_TRIG
+/* One cosine by the kernel (cos beyond |x| = 1000 or for a non-finite angle). */
+UR5_INLINE double ur5_cos1(double x)
+{
+    return fabs(x) <= 1000.0 ? ur5_sincos1(x).c : cos(x);
+}
+/* One sine by the kernel (sin beyond |x| = 1000 or for a non-finite angle). */
+UR5_INLINE double ur5_sin1(double x)
+{
+    return fabs(x) <= 1000.0 ? ur5_sincos1(x).s : sin(x);
+}
+#endif
 #if UR5_VECTOR_TRIG
 /* The sines and cosines of n angles in one loop without calls or branches, which the
    compiler can vectorize (compile with -DUR5_VECTOR_TRIG=1; the default calls
-   sin and cos). x = m pi/2 + r, |r| <= pi/4: m rounded to nearest by the 1.5 * 2^52
-   trick, r by a four-part Cody-Waite reduction kept as a double-double; Taylor polynomials
-   of degree 17 (sin) and 18 (cos) in r; the quadrant m mod 4 picks and signs them. Within 1 ulp of libm for
-   |x| <= 1000; beyond, or for a non-finite angle, sin and cos are called. */
+   sin and cos); sin and cos when some angle is beyond |x| = 1000 or not finite. */
 static void ur5_sincos(int n, const double *UR5_RESTRICT x,
                            double *UR5_RESTRICT s, double *UR5_RESTRICT c)
 {
@@ -27,32 +91,9 @@ static void ur5_sincos(int n, const double *UR5_RESTRICT x,
         return;
     }
     for (int k = 0; k < n; ++k) {
-        const double m = (x[k] * 0.63661977236758134308 + 6755399441055744.0)
-                         - 6755399441055744.0;
-        /* x - m pi/2 as r + e (double-double): the first product and difference are
-           exact, the second difference's rounding error is recovered */
-        const double t = x[k] - m * 1.57079632673412561417e+00;
-        const double w = m * 6.07710050630396597660e-11;
-        const double r = t - w;
-        const double e = ((t - r) - w) - (m * 2.02226624871116645580e-21
-                                          + m * 8.47842766036889956997e-32);
-        const double z = r * r;
-        const double hz = 0.5 * z;
-        const double ps = r + (r * z * (-0.16666666666666666 + z * (0.008333333333333333
-            + z * (-0.0001984126984126984 + z * (2.7557319223985893e-06
-            + z * (-2.505210838544172e-08 + z * (1.6059043836821613e-10
-            + z * (-7.647163731819816e-13 + z * 2.8114572543455206e-15))))))) + e * (1.0 - hz));
-        const double one = 1.0 - hz;  /* with the rounding error of 1 - z/2 added back */
-        const double pc = one + (((1.0 - one) - hz) + (z * z * (0.041666666666666664
-            + z * (-0.001388888888888889 + z * (2.48015873015873e-05
-            + z * (-2.755731922398589e-07 + z * (2.08767569878681e-09
-            + z * (-1.1470745597729725e-11 + z * (4.779477332387385e-14
-            + z * -1.5619206968586225e-16))))))) - r * e));
-        const int quadrant = (int)m & 3;
-        const double a = (quadrant & 1) ? pc : ps;
-        const double b = (quadrant & 1) ? ps : pc;
-        s[k] = (quadrant & 2) ? -a : a;
-        c[k] = ((quadrant + 1) & 2) ? -b : b;
+        const ur5_sc v = ur5_sincos1(x[k]);
+        s[k] = v.s;
+        c[k] = v.c;
     }
 }
 #endif
@@ -86,11 +127,27 @@ void ur5_dgm(const double q[6], double T[16])
     const double C6 = cos(q[5]);
     #endif
     const double t1 = q[1] + q[2];
+    #if UR5_VECTOR_TRIG
+    const double S23 = ur5_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C23 = ur5_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double t2 = q[3] + t1;
+    #if UR5_VECTOR_TRIG
+    const double S234 = ur5_sin1(t2);
+    #else
     const double S234 = sin(t2);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C234 = ur5_cos1(t2);
+    #else
     const double C234 = cos(t2);
+    #endif
     const double sx46 = -C5*C6;
     const double nx46 = C5*S6;
     const double sz46 = -C6*S5;
@@ -133,10 +190,112 @@ void ur5_dgm(const double q[6], double T[16])
     T[15] = 1;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_dgm on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_dgm_lanes(const double *UR5_RESTRICT q, double *UR5_RESTRICT T)
+{
+    double q_[6][UR5_LANES];
+    double T_[16][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA2_ = q_[4][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[5][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S6 = TR3_.s;
+        const double C6 = TR3_.c;
+        const double TRA4_ = t1;
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S23 = TR4_.s;
+        const double C23 = TR4_.c;
+        const double t2 = q_[3][l] + t1;
+        const double TRA5_ = t2;
+        const ur5_sc TR5_ = ur5_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S234 = TR5_.s;
+        const double C234 = TR5_.c;
+        const double sx46 = -C5*C6;
+        const double nx46 = C5*S6;
+        const double sz46 = -C6*S5;
+        const double nz46 = S5*S6;
+        const double sx16 = C234*sx46 + S234*S6;
+        const double nx16 = C234*nx46 + C6*S234;
+        const double ax16 = -C234*S5;
+        const double Px16 = -0.425*C2 - 0.39225*C23 + 0.09465*S234;
+        const double sz16 = -C234*S6 + S234*sx46;
+        const double nz16 = -C234*C6 + S234*nx46;
+        const double az16 = -S234*S5;
+        const double Pz16 = -0.09465*C234 - 0.425*S2 - 0.39225*S23;
+        const double sx06 = C1*sx16 + S1*sz46;
+        const double nx06 = C1*nx16 + S1*nz46;
+        const double ax06 = C1*ax16 + C5*S1;
+        const double Px06 = C1*Px16 + 0.10915*S1;
+        const double sy06 = -C1*sz46 + S1*sx16;
+        const double ny06 = -C1*nz46 + S1*nx16;
+        const double ay06 = -C1*C5 + S1*ax16;
+        const double Py06 = -0.10915*C1 + Px16*S1;
+        const double Px06E = Px06 + 0.0823*ax06;
+        const double Py06E = Py06 + 0.0823*ay06;
+        const double Pz06E = Pz16 + 0.0823*az16;
+        const double PzZ06 = Pz06E + 0.089159;
+        T_[0][l] = sx06;
+        T_[1][l] = nx06;
+        T_[2][l] = -ax06;
+        T_[3][l] = -Px06E;
+        T_[4][l] = sy06;
+        T_[5][l] = ny06;
+        T_[6][l] = -ay06;
+        T_[7][l] = -Py06E;
+        T_[8][l] = -sz16;
+        T_[9][l] = -nz16;
+        T_[10][l] = az16;
+        T_[11][l] = PzZ06;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_dgm on count states, one after the other (row k of q and of the outputs at k times their size). */
 void ur5_dgm_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_dgm_lanes(q + (long)k * 6, T + (long)k * 16))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_dgm(q + (long)i * 6, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
         ur5_dgm(q + (long)k * 6, T + (long)k * 16);
 }
 
@@ -173,8 +332,16 @@ void ur5_transforms(const double q[6], double T[96])
     const double nx02 = C1*S2;
     const double t2 = C2*S1;
     const double ny02 = S1*S2;
+    #if UR5_VECTOR_TRIG
+    const double S23 = ur5_sin1(t3);
+    #else
     const double S23 = sin(t3);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C23 = ur5_cos1(t3);
+    #else
     const double C23 = cos(t3);
+    #endif
     const double sx03 = -C1*C23;
     const double nx03 = C1*S23;
     const double Px03 = -0.425*t1;
@@ -183,8 +350,16 @@ void ur5_transforms(const double q[6], double T[96])
     const double Py03 = -0.425*t2;
     const double t4 = 0.425*S2;
     const double t5 = q[3] + t3;
+    #if UR5_VECTOR_TRIG
+    const double S234 = ur5_sin1(t5);
+    #else
     const double S234 = sin(t5);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C234 = ur5_cos1(t5);
+    #else
     const double C234 = cos(t5);
+    #endif
     const double sx04 = C1*C234;
     const double nx04 = -C1*S234;
     const double t6 = -0.425*C2 - 0.39225*C23;
@@ -306,10 +481,202 @@ void ur5_transforms(const double q[6], double T[96])
     T[95] = 1;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_transforms on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_transforms_lanes(const double *UR5_RESTRICT q, double *UR5_RESTRICT T)
+{
+    double q_[6][UR5_LANES];
+    double T_[96][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t3 = q_[1][l] + q_[2][l];
+        const double TRA2_ = q_[4][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[5][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S6 = TR3_.s;
+        const double C6 = TR3_.c;
+        const double t1 = C1*C2;
+        const double nx02 = C1*S2;
+        const double t2 = C2*S1;
+        const double ny02 = S1*S2;
+        const double TRA4_ = t3;
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S23 = TR4_.s;
+        const double C23 = TR4_.c;
+        const double sx03 = -C1*C23;
+        const double nx03 = C1*S23;
+        const double Px03 = -0.425*t1;
+        const double sy03 = -C23*S1;
+        const double ny03 = S1*S23;
+        const double Py03 = -0.425*t2;
+        const double t4 = 0.425*S2;
+        const double t5 = q_[3][l] + t3;
+        const double TRA5_ = t5;
+        const ur5_sc TR5_ = ur5_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S234 = TR5_.s;
+        const double C234 = TR5_.c;
+        const double sx04 = C1*C234;
+        const double nx04 = -C1*S234;
+        const double t6 = -0.425*C2 - 0.39225*C23;
+        const double Px04 = C1*t6 + 0.10915*S1;
+        const double sy04 = C234*S1;
+        const double ny04 = -S1*S234;
+        const double Py04 = -0.10915*C1 + S1*t6;
+        const double Pz04 = -0.39225*S23 - t4;
+        const double sx05 = -C5*sx04 - S1*S5;
+        const double nx05 = -C5*S1 + S5*sx04;
+        const double Px05 = Px04 - 0.09465*nx04;
+        const double sy05 = C1*S5 - C5*sy04;
+        const double ny05 = C1*C5 + S5*sy04;
+        const double Py05 = Py04 - 0.09465*ny04;
+        const double sz05 = -C5*S234;
+        const double nz05 = S234*S5;
+        const double Pz05 = -0.09465*C234 + Pz04;
+        const double sx06 = C6*sx05 - S6*nx04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 - S6*ny04;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double sz06 = -C234*S6 + C6*sz05;
+        const double nz06 = -C234*C6 - S6*sz05;
+        T_[0][l] = C1;
+        T_[1][l] = -S1;
+        T_[2][l] = 0;
+        T_[3][l] = 0;
+        T_[4][l] = S1;
+        T_[5][l] = C1;
+        T_[6][l] = 0;
+        T_[7][l] = 0;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+        T_[16][l] = -t1;
+        T_[17][l] = nx02;
+        T_[18][l] = S1;
+        T_[19][l] = 0;
+        T_[20][l] = -t2;
+        T_[21][l] = ny02;
+        T_[22][l] = -C1;
+        T_[23][l] = 0;
+        T_[24][l] = -S2;
+        T_[25][l] = -C2;
+        T_[26][l] = 0;
+        T_[27][l] = 0;
+        T_[28][l] = 0;
+        T_[29][l] = 0;
+        T_[30][l] = 0;
+        T_[31][l] = 1;
+        T_[32][l] = sx03;
+        T_[33][l] = nx03;
+        T_[34][l] = S1;
+        T_[35][l] = Px03;
+        T_[36][l] = sy03;
+        T_[37][l] = ny03;
+        T_[38][l] = -C1;
+        T_[39][l] = Py03;
+        T_[40][l] = -S23;
+        T_[41][l] = -C23;
+        T_[42][l] = 0;
+        T_[43][l] = -t4;
+        T_[44][l] = 0;
+        T_[45][l] = 0;
+        T_[46][l] = 0;
+        T_[47][l] = 1;
+        T_[48][l] = sx04;
+        T_[49][l] = nx04;
+        T_[50][l] = S1;
+        T_[51][l] = Px04;
+        T_[52][l] = sy04;
+        T_[53][l] = ny04;
+        T_[54][l] = -C1;
+        T_[55][l] = Py04;
+        T_[56][l] = S234;
+        T_[57][l] = C234;
+        T_[58][l] = 0;
+        T_[59][l] = Pz04;
+        T_[60][l] = 0;
+        T_[61][l] = 0;
+        T_[62][l] = 0;
+        T_[63][l] = 1;
+        T_[64][l] = sx05;
+        T_[65][l] = nx05;
+        T_[66][l] = -nx04;
+        T_[67][l] = Px05;
+        T_[68][l] = sy05;
+        T_[69][l] = ny05;
+        T_[70][l] = -ny04;
+        T_[71][l] = Py05;
+        T_[72][l] = sz05;
+        T_[73][l] = nz05;
+        T_[74][l] = -C234;
+        T_[75][l] = Pz05;
+        T_[76][l] = 0;
+        T_[77][l] = 0;
+        T_[78][l] = 0;
+        T_[79][l] = 1;
+        T_[80][l] = sx06;
+        T_[81][l] = nx06;
+        T_[82][l] = -nx05;
+        T_[83][l] = Px05;
+        T_[84][l] = sy06;
+        T_[85][l] = ny06;
+        T_[86][l] = -ny05;
+        T_[87][l] = Py05;
+        T_[88][l] = sz06;
+        T_[89][l] = nz06;
+        T_[90][l] = -nz05;
+        T_[91][l] = Pz05;
+        T_[92][l] = 0;
+        T_[93][l] = 0;
+        T_[94][l] = 0;
+        T_[95][l] = 1;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 96; ++j)
+            T[96 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_transforms on count states, one after the other (row k of q and of the outputs at k times their size). */
 void ur5_transforms_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT T)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_transforms_lanes(q + (long)k * 6, T + (long)k * 96))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_transforms(q + (long)i * 6, T + (long)i * 96);
+#endif
+    for (; k < count; ++k)
         ur5_transforms(q + (long)k * 6, T + (long)k * 96);
 }
 
@@ -348,16 +715,40 @@ void ur5_jacobian(const double q[6], double J[36])
     #endif
     const double t1 = q[1] + q[2];
     const double t3 = q[2] + q[3];
+    #if UR5_VECTOR_TRIG
+    const double S23 = ur5_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C23 = ur5_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double t2 = q[3] + t1;
+    #if UR5_VECTOR_TRIG
+    const double S234 = ur5_sin1(t2);
+    #else
     const double S234 = sin(t2);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C234 = ur5_cos1(t2);
+    #else
     const double C234 = cos(t2);
+    #endif
     const double ax16 = -C234*S5;
     const double Px16 = -0.425*C2 - 0.39225*C23 + 0.09465*S234;
     const double az16 = -S234*S5;
+    #if UR5_VECTOR_TRIG
+    const double S34 = ur5_sin1(t3);
+    #else
     const double S34 = sin(t3);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C34 = ur5_cos1(t3);
+    #else
     const double C34 = cos(t3);
+    #endif
     const double Px26 = 0.39225*C3 - 0.09465*S34 + 0.425;
     const double Py26 = 0.09465*C34 + 0.39225*S3;
     const double Px36 = 0.39225 - 0.09465*S4;
@@ -418,10 +809,144 @@ void ur5_jacobian(const double q[6], double J[36])
     J[35] = az16;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_jacobian on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_jacobian_lanes(const double *UR5_RESTRICT q, double *UR5_RESTRICT J)
+{
+    double q_[6][UR5_LANES];
+    double J_[36][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA1_ = q_[4][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S5 = TR1_.s;
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double t3 = q_[2][l] + q_[3][l];
+        const double TRA3_ = q_[3][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[0][l];
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S1 = TR4_.s;
+        const double C1 = TR4_.c;
+        const double TRA5_ = t1;
+        const ur5_sc TR5_ = ur5_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S23 = TR5_.s;
+        const double C23 = TR5_.c;
+        const double t2 = q_[3][l] + t1;
+        const double TRA6_ = t2;
+        const ur5_sc TR6_ = ur5_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S234 = TR6_.s;
+        const double C234 = TR6_.c;
+        const double ax16 = -C234*S5;
+        const double Px16 = -0.425*C2 - 0.39225*C23 + 0.09465*S234;
+        const double az16 = -S234*S5;
+        const double TRA7_ = t3;
+        const ur5_sc TR7_ = ur5_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S34 = TR7_.s;
+        const double C34 = TR7_.c;
+        const double Px26 = 0.39225*C3 - 0.09465*S34 + 0.425;
+        const double Py26 = 0.09465*C34 + 0.39225*S3;
+        const double Px36 = 0.39225 - 0.09465*S4;
+        const double Py36 = 0.09465*C4;
+        const double Jp12 = C2*Py26 + Px26*S2;
+        const double Jp13 = C23*Py36 + Px36*S23;
+        const double Jp14 = 0.09465*C234;
+        const double Jp32 = -C2*Px26 + Py26*S2;
+        const double Jp33 = -C23*Px36 + Py36*S23;
+        const double Jp34 = 0.09465*S234;
+        const double J11 = 0.10915*C1 - Px16*S1;
+        const double J12 = C1*Jp12;
+        const double J13 = C1*Jp13;
+        const double J14 = C1*Jp14;
+        const double J21 = C1*Px16 + 0.10915*S1;
+        const double J22 = Jp12*S1;
+        const double J23 = Jp13*S1;
+        const double J24 = Jp14*S1;
+        const double J45 = C1*S234;
+        const double J46 = C1*ax16 + C5*S1;
+        const double J55 = S1*S234;
+        const double J56 = -C1*C5 + S1*ax16;
+        J_[0][l] = J11;
+        J_[1][l] = J12;
+        J_[2][l] = J13;
+        J_[3][l] = J14;
+        J_[4][l] = 0;
+        J_[5][l] = 0;
+        J_[6][l] = J21;
+        J_[7][l] = J22;
+        J_[8][l] = J23;
+        J_[9][l] = J24;
+        J_[10][l] = 0;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = Jp32;
+        J_[14][l] = Jp33;
+        J_[15][l] = Jp34;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = S1;
+        J_[20][l] = S1;
+        J_[21][l] = S1;
+        J_[22][l] = J45;
+        J_[23][l] = J46;
+        J_[24][l] = 0;
+        J_[25][l] = -C1;
+        J_[26][l] = -C1;
+        J_[27][l] = -C1;
+        J_[28][l] = J55;
+        J_[29][l] = J56;
+        J_[30][l] = 1;
+        J_[31][l] = 0;
+        J_[32][l] = 0;
+        J_[33][l] = 0;
+        J_[34][l] = -C234;
+        J_[35][l] = az16;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            J[36 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
 void ur5_jacobian_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_jacobian_lanes(q + (long)k * 6, J + (long)k * 36))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_jacobian(q + (long)i * 6, J + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         ur5_jacobian(q + (long)k * 6, J + (long)k * 36);
 }
 
@@ -460,19 +985,43 @@ void ur5_jacobian_tool(const double q[6], double J[36])
     #endif
     const double t1 = q[1] + q[2];
     const double t3 = q[2] + q[3];
+    #if UR5_VECTOR_TRIG
+    const double S23 = ur5_sin1(t1);
+    #else
     const double S23 = sin(t1);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C23 = ur5_cos1(t1);
+    #else
     const double C23 = cos(t1);
+    #endif
     const double t2 = q[3] + t1;
+    #if UR5_VECTOR_TRIG
+    const double S234 = ur5_sin1(t2);
+    #else
     const double S234 = sin(t2);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C234 = ur5_cos1(t2);
+    #else
     const double C234 = cos(t2);
+    #endif
     const double Px16 = -0.425*C2 - 0.39225*C23 + 0.09465*S234;
     const double az16 = -S234*S5;
     const double sx02 = -C1*C2;
     const double nx02 = C1*S2;
     const double sy02 = -C2*S1;
     const double ny02 = S1*S2;
+    #if UR5_VECTOR_TRIG
+    const double S34 = ur5_sin1(t3);
+    #else
     const double S34 = sin(t3);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C34 = ur5_cos1(t3);
+    #else
     const double C34 = cos(t3);
+    #endif
     const double Px26 = 0.39225*C3 - 0.09465*S34 + 0.425;
     const double Py26 = 0.09465*C34 + 0.39225*S3;
     const double sx03 = -C1*C23;
@@ -542,10 +1091,156 @@ void ur5_jacobian_tool(const double q[6], double J[36])
     J[35] = az16;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_jacobian_tool on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_jacobian_tool_lanes(const double *UR5_RESTRICT q, double *UR5_RESTRICT J)
+{
+    double q_[6][UR5_LANES];
+    double J_[36][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double t1 = q_[1][l] + q_[2][l];
+        const double TRA2_ = q_[4][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double TRA3_ = q_[2][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S3 = TR3_.s;
+        const double C3 = TR3_.c;
+        const double t3 = q_[2][l] + q_[3][l];
+        const double TRA4_ = q_[3][l];
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S4 = TR4_.s;
+        const double C4 = TR4_.c;
+        const double TRA5_ = t1;
+        const ur5_sc TR5_ = ur5_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S23 = TR5_.s;
+        const double C23 = TR5_.c;
+        const double t2 = q_[3][l] + t1;
+        const double TRA6_ = t2;
+        const ur5_sc TR6_ = ur5_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S234 = TR6_.s;
+        const double C234 = TR6_.c;
+        const double Px16 = -0.425*C2 - 0.39225*C23 + 0.09465*S234;
+        const double az16 = -S234*S5;
+        const double sx02 = -C1*C2;
+        const double nx02 = C1*S2;
+        const double sy02 = -C2*S1;
+        const double ny02 = S1*S2;
+        const double TRA7_ = t3;
+        const ur5_sc TR7_ = ur5_sincos1(TRA7_);
+        bad_ |= !(fabs(TRA7_) <= 1000.0);
+        const double S34 = TR7_.s;
+        const double C34 = TR7_.c;
+        const double Px26 = 0.39225*C3 - 0.09465*S34 + 0.425;
+        const double Py26 = 0.09465*C34 + 0.39225*S3;
+        const double sx03 = -C1*C23;
+        const double nx03 = C1*S23;
+        const double sy03 = -C23*S1;
+        const double ny03 = S1*S23;
+        const double Px36 = 0.39225 - 0.09465*S4;
+        const double Py36 = 0.09465*C4;
+        const double sx04 = C1*C234;
+        const double nx04 = -C1*S234;
+        const double sy04 = C234*S1;
+        const double ny04 = -S1*S234;
+        const double nx05 = -C5*S1 + S5*sx04;
+        const double ny05 = C1*C5 + S5*sy04;
+        const double Jn11 = 0.10915*C1 - Px16*S1;
+        const double Jn12 = Px26*nx02 - Py26*sx02;
+        const double Jn13 = Px36*nx03 - Py36*sx03;
+        const double Jn14 = 0.09465*sx04;
+        const double Jn21 = C1*Px16 + 0.10915*S1;
+        const double Jn22 = Px26*ny02 - Py26*sy02;
+        const double Jn23 = Px36*ny03 - Py36*sy03;
+        const double Jn24 = 0.09465*sy04;
+        const double Jn32 = -C2*Px26 + Py26*S2;
+        const double Jn33 = -C23*Px36 + Py36*S23;
+        const double Jn34 = 0.09465*S234;
+        const double t4 = 0.0823*ny05;
+        const double t5 = 0.0823*az16;
+        const double t6 = C1*t5;
+        const double t7 = 0.0823*nx05;
+        const double t8 = -S1*t5;
+        const double t9 = C1*t7 + S1*t4;
+        J_[0][l] = Jn11 + t4;
+        J_[1][l] = Jn12 - t6;
+        J_[2][l] = Jn13 - t6;
+        J_[3][l] = Jn14 - t6;
+        J_[4][l] = -C234*t4 - ny04*t5;
+        J_[5][l] = 0;
+        J_[6][l] = Jn21 - t7;
+        J_[7][l] = Jn22 + t8;
+        J_[8][l] = Jn23 + t8;
+        J_[9][l] = Jn24 + t8;
+        J_[10][l] = C234*t7 + nx04*t5;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = Jn32 - t9;
+        J_[14][l] = Jn33 - t9;
+        J_[15][l] = Jn34 - t9;
+        J_[16][l] = nx04*t4 - ny04*t7;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = S1;
+        J_[20][l] = S1;
+        J_[21][l] = S1;
+        J_[22][l] = -nx04;
+        J_[23][l] = -nx05;
+        J_[24][l] = 0;
+        J_[25][l] = -C1;
+        J_[26][l] = -C1;
+        J_[27][l] = -C1;
+        J_[28][l] = -ny04;
+        J_[29][l] = -ny05;
+        J_[30][l] = 1;
+        J_[31][l] = 0;
+        J_[32][l] = 0;
+        J_[33][l] = 0;
+        J_[34][l] = -C234;
+        J_[35][l] = az16;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            J[36 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_jacobian_tool on count states, one after the other (row k of q and of the outputs at k times their size). */
 void ur5_jacobian_tool_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT J)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_jacobian_tool_lanes(q + (long)k * 6, J + (long)k * 36))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_jacobian_tool(q + (long)i * 6, J + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         ur5_jacobian_tool(q + (long)k * 6, J + (long)k * 36);
 }
 
@@ -574,10 +1269,26 @@ void ur5_velocity(const double q[6], const double qd[6], double V[6])
     #endif
     const double t1 = q[2] + q[3];
     const double t2 = q[1] + t1;
+    #if UR5_VECTOR_TRIG
+    const double S234 = ur5_sin1(t2);
+    #else
     const double S234 = sin(t2);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C234 = ur5_cos1(t2);
+    #else
     const double C234 = cos(t2);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double S34 = ur5_sin1(t1);
+    #else
     const double S34 = sin(t1);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C34 = ur5_cos1(t1);
+    #else
     const double C34 = cos(t1);
+    #endif
     const double t3 = 0.39225*C4;
     const double Px41 = 0.425*C34 + t3;
     const double t4 = 0.39225*S4;
@@ -605,10 +1316,96 @@ void ur5_velocity(const double q[6], const double qd[6], double V[6])
     V[5] = C234*t10 + S234*t11;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_velocity on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_velocity_lanes(const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT V)
+{
+    double q_[6][UR5_LANES];
+    double qd_[6][UR5_LANES];
+    double V_[6][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double t1 = q_[2][l] + q_[3][l];
+        const double TRA0_ = q_[4][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S5 = TR0_.s;
+        const double C5 = TR0_.c;
+        const double TRA1_ = q_[3][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S4 = TR1_.s;
+        const double C4 = TR1_.c;
+        const double TRA2_ = q_[0][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S1 = TR2_.s;
+        const double C1 = TR2_.c;
+        const double t2 = q_[1][l] + t1;
+        const double TRA3_ = t2;
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S234 = TR3_.s;
+        const double C234 = TR3_.c;
+        const double TRA4_ = t1;
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S34 = TR4_.s;
+        const double C34 = TR4_.c;
+        const double t3 = 0.39225*C4;
+        const double Px41 = 0.425*C34 + t3;
+        const double t4 = 0.39225*S4;
+        const double Py41 = -0.425*S34 - t4;
+        const double Jp11 = 0.10915*C234;
+        const double t5 = Py41 + 0.09465;
+        const double Jp13 = 0.09465 - t4;
+        const double Jp21 = -0.10915*S234;
+        const double Jp31 = C234*Px41 - S234*t5;
+        const double sx04 = C1*C234;
+        const double nx04 = -C1*S234;
+        const double sy04 = C234*S1;
+        const double ny04 = -S1*S234;
+        const double t6 = Jp31*qd_[0][l];
+        const double t7 = Jp21*qd_[0][l] - Px41*qd_[1][l] - qd_[2][l]*t3;
+        const double t8 = Jp11*qd_[0][l] + Jp13*qd_[2][l] + qd_[1][l]*t5 + 0.09465*qd_[3][l];
+        const double t9 = C5*qd_[5][l] + qd_[1][l] + qd_[2][l] + qd_[3][l];
+        const double t10 = C234*qd_[0][l] - qd_[4][l];
+        const double t11 = S234*qd_[0][l] - S5*qd_[5][l];
+        V_[0][l] = S1*t6 + nx04*t7 + sx04*t8;
+        V_[1][l] = -C1*t6 + ny04*t7 + sy04*t8;
+        V_[2][l] = C234*t7 + S234*t8;
+        V_[3][l] = S1*t9 + nx04*t10 + sx04*t11;
+        V_[4][l] = -C1*t9 + ny04*t10 + sy04*t11;
+        V_[5][l] = C234*t10 + S234*t11;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            V[6 * l + j] = V_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_velocity on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void ur5_velocity_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT V)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_velocity_lanes(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_velocity(q + (long)i * 6, qd + (long)i * 6, V + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         ur5_velocity(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6);
 }
 
@@ -713,8 +1510,16 @@ void ur5_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
     const double WP62 = -C6*WP42 - S6*WP51 - WI61*qd[5];
     const double VP61 = C6*VP51 + S6*VP53;
     const double VP62 = C6*VP53 - S6*VP51;
+    #if UR5_VECTOR_TRIG
+    const double S234 = ur5_sin1(t7);
+    #else
     const double S234 = sin(t7);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C234 = ur5_cos1(t7);
+    #else
     const double C234 = cos(t7);
+    #endif
     const double sx04 = C1*C234;
     const double nx04 = -C1*S234;
     const double sy04 = C234*S1;
@@ -739,10 +1544,164 @@ void ur5_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
     Jdqd[5] = WP52*nz05 + WP61*sz06 + WP62*nz06;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_jdot_qdot on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_jdot_qdot_lanes(const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT Jdqd)
+{
+    double q_[6][UR5_LANES];
+    double qd_[6][UR5_LANES];
+    double Jdqd_[6][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const ur5_sc TR5_ = ur5_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double t7 = q_[1][l] + q_[2][l] + q_[3][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U231 = -2*WP22;
+        const double t1 = 0.425*C3;
+        const double t2 = 0.425*S3;
+        const double VP31 = DV212*t2 + U211*t1;
+        const double VP32 = DV212*t1 - U211*t2;
+        const double VP33 = 0.425*U231;
+        const double WI41 = -C4*WI31 - S4*WI32;
+        const double WI42 = -C4*WI32 + S4*WI31;
+        const double W43 = W33 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP32 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP32 + S4*WP31 - WI41*qd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U333 = -DV311 - DV322;
+        const double t3 = 0.39225*U311 + 0.10915*U313 + VP31;
+        const double t4 = 0.39225*DV312 + 0.10915*U323 + VP32;
+        const double VP41 = -C4*t3 - S4*t4;
+        const double VP42 = -C4*t4 + S4*t3;
+        const double VP43 = 0.39225*U331 + 0.10915*U333 + VP33;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 + WI52*qd_[4][l];
+        const double WP52 = S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U422 = -DV411 - DV433;
+        const double U432 = DV423 + WP41;
+        const double t5 = -0.09465*DV412 + VP41;
+        const double t6 = -0.09465*U432 + VP43;
+        const double VP51 = -C5*t5 - S5*t6;
+        const double VP52 = -C5*t6 + S5*t5;
+        const double VP53 = 0.09465*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double WP61 = C6*WP51 - S6*WP42 + WI62*qd_[5][l];
+        const double WP62 = -C6*WP42 - S6*WP51 - WI61*qd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double TRA6_ = t7;
+        const ur5_sc TR6_ = ur5_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S234 = TR6_.s;
+        const double C234 = TR6_.c;
+        const double sx04 = C1*C234;
+        const double nx04 = -C1*S234;
+        const double sy04 = C234*S1;
+        const double ny04 = -S1*S234;
+        const double sx05 = -C5*sx04 - S1*S5;
+        const double nx05 = -C5*S1 + S5*sx04;
+        const double sy05 = C1*S5 - C5*sy04;
+        const double ny05 = C1*C5 + S5*sy04;
+        const double sz05 = -C5*S234;
+        const double nz05 = S234*S5;
+        const double sx06 = C6*sx05 - S6*nx04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 - S6*ny04;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double sz06 = -C234*S6 + C6*sz05;
+        const double nz06 = -C234*C6 - S6*sz05;
+        Jdqd_[0][l] = VP52*nx05 + VP61*sx06 + VP62*nx06;
+        Jdqd_[1][l] = VP52*ny05 + VP61*sy06 + VP62*ny06;
+        Jdqd_[2][l] = VP52*nz05 + VP61*sz06 + VP62*nz06;
+        Jdqd_[3][l] = WP52*nx05 + WP61*sx06 + WP62*nx06;
+        Jdqd_[4][l] = WP52*ny05 + WP61*sy06 + WP62*ny06;
+        Jdqd_[5][l] = WP52*nz05 + WP61*sz06 + WP62*nz06;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Jdqd[6 * l + j] = Jdqd_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_jdot_qdot on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void ur5_jdot_qdot_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT Jdqd)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_jdot_qdot_lanes(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_jdot_qdot(q + (long)i * 6, qd + (long)i * 6, Jdqd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         ur5_jdot_qdot(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6);
 }
 
@@ -855,8 +1814,16 @@ void ur5_acceleration(const double q[6], const double qd[6], const double qdd[6]
     const double WP63 = -WP52 + qdd[5];
     const double VP61 = C6*VP51 + S6*VP53;
     const double VP62 = C6*VP53 - S6*VP51;
+    #if UR5_VECTOR_TRIG
+    const double S234 = ur5_sin1(t8);
+    #else
     const double S234 = sin(t8);
+    #endif
+    #if UR5_VECTOR_TRIG
+    const double C234 = ur5_cos1(t8);
+    #else
     const double C234 = cos(t8);
+    #endif
     const double sx04 = C1*C234;
     const double nx04 = -C1*S234;
     const double sy04 = C234*S1;
@@ -881,10 +1848,176 @@ void ur5_acceleration(const double q[6], const double qd[6], const double qdd[6]
     A[5] = WP61*sz06 + WP62*nz06 - WP63*nz05;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_acceleration on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_acceleration_lanes(const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT A)
+{
+    double q_[6][UR5_LANES];
+    double qd_[6][UR5_LANES];
+    double qdd_[6][UR5_LANES];
+    double A_[6][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[0][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S1 = TR0_.s;
+        const double C1 = TR0_.c;
+        const double TRA1_ = q_[1][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S2 = TR1_.s;
+        const double C2 = TR1_.c;
+        const double TRA2_ = q_[2][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S3 = TR2_.s;
+        const double C3 = TR2_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA3_ = q_[3][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S4 = TR3_.s;
+        const double C4 = TR3_.c;
+        const double TRA4_ = q_[4][l];
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S5 = TR4_.s;
+        const double C5 = TR4_.c;
+        const double TRA5_ = q_[5][l];
+        const ur5_sc TR5_ = ur5_sincos1(TRA5_);
+        bad_ |= !(fabs(TRA5_) <= 1000.0);
+        const double S6 = TR5_.s;
+        const double C6 = TR5_.c;
+        const double t8 = q_[1][l] + q_[2][l] + q_[3][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U231 = -WP22 + t1;
+        const double t2 = 0.425*C3;
+        const double t3 = 0.425*S3;
+        const double VP31 = U211*t2 + U221*t3;
+        const double VP32 = -U211*t3 + U221*t2;
+        const double VP33 = 0.425*U231;
+        const double WI41 = -C4*WI31 - S4*WI32;
+        const double WI42 = -C4*WI32 + S4*WI31;
+        const double W43 = W33 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP32 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP32 + S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP33 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U333 = -DV311 - DV322;
+        const double t4 = 0.39225*U311 + 0.10915*U313 + VP31;
+        const double t5 = 0.39225*U321 + 0.10915*U323 + VP32;
+        const double VP41 = -C4*t4 - S4*t5;
+        const double VP42 = -C4*t5 + S4*t4;
+        const double VP43 = 0.39225*U331 + 0.10915*U333 + VP33;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 + S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U412 = DV412 - WP43;
+        const double U422 = -DV411 - DV433;
+        const double U432 = DV423 + WP41;
+        const double t6 = -0.09465*U412 + VP41;
+        const double t7 = -0.09465*U432 + VP43;
+        const double VP51 = -C5*t6 - S5*t7;
+        const double VP52 = -C5*t7 + S5*t6;
+        const double VP53 = 0.09465*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double TRA6_ = t8;
+        const ur5_sc TR6_ = ur5_sincos1(TRA6_);
+        bad_ |= !(fabs(TRA6_) <= 1000.0);
+        const double S234 = TR6_.s;
+        const double C234 = TR6_.c;
+        const double sx04 = C1*C234;
+        const double nx04 = -C1*S234;
+        const double sy04 = C234*S1;
+        const double ny04 = -S1*S234;
+        const double sx05 = -C5*sx04 - S1*S5;
+        const double nx05 = -C5*S1 + S5*sx04;
+        const double sy05 = C1*S5 - C5*sy04;
+        const double ny05 = C1*C5 + S5*sy04;
+        const double sz05 = -C5*S234;
+        const double nz05 = S234*S5;
+        const double sx06 = C6*sx05 - S6*nx04;
+        const double nx06 = -C6*nx04 - S6*sx05;
+        const double sy06 = C6*sy05 - S6*ny04;
+        const double ny06 = -C6*ny04 - S6*sy05;
+        const double sz06 = -C234*S6 + C6*sz05;
+        const double nz06 = -C234*C6 - S6*sz05;
+        A_[0][l] = VP52*nx05 + VP61*sx06 + VP62*nx06;
+        A_[1][l] = VP52*ny05 + VP61*sy06 + VP62*ny06;
+        A_[2][l] = VP52*nz05 + VP61*sz06 + VP62*nz06;
+        A_[3][l] = WP61*sx06 + WP62*nx06 - WP63*nx05;
+        A_[4][l] = WP61*sy06 + WP62*ny06 - WP63*ny05;
+        A_[5][l] = WP61*sz06 + WP62*nz06 - WP63*nz05;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            A[6 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_acceleration on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void ur5_acceleration_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_acceleration_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_acceleration(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, A + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         ur5_acceleration(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6);
 }
 
@@ -1044,10 +2177,194 @@ void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double 
     tau[5] = No63;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_idm on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_idm_lanes(const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT tau)
+{
+    double q_[6][UR5_LANES];
+    double qd_[6][UR5_LANES];
+    double qdd_[6][UR5_LANES];
+    double tau_[6][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double No13 = 2.7644263025275*qdd_[0][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double t2 = 0.425*U211 + VP21;
+        const double t3 = 0.425*U221 + VP22;
+        const double VP31 = C3*t2 + S3*t3;
+        const double VP32 = C3*t3 - S3*t2;
+        const double VP33 = 0.425*U231;
+        const double WI41 = -C4*WI31 - S4*WI32;
+        const double WI42 = -C4*WI32 + S4*WI31;
+        const double W43 = W33 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP32 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP32 + S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP33 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U333 = -DV311 - DV322;
+        const double VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*U321 + 0.10915*U323 + VP32);
+        const double VP43 = 0.39225*U331 + 0.10915*U333 + VP33;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 + S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U412 = DV412 - WP43;
+        const double U422 = -DV411 - DV433;
+        const double U432 = DV423 + WP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double DU22 = -DV211 + DV233;
+        const double No21 = 1.7701269384099998*DV223 - 0.408499208875*U221 - 1.75501953841*WP21;
+        const double No22 = -0.408499208875*DU22 - 3.52514647682*t1;
+        const double No23 = 1.75501953841*DV212 + 0.408499208875*U223 + 4.4329225*VP22 + 1.7701269384099998*qdd_[1][l];
+        const double F31 = 1.598759275*U311;
+        const double F32 = 1.598759275*U321;
+        const double F33 = 1.598759275*U331;
+        const double DU32 = -DV311 + DV333;
+        const double No31 = 0.59565195167475*DV323 - 0.07714261911624999*U321 - 0.5915569516747501*WP31;
+        const double No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33;
+        const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32 + 0.59565195167475*WP33;
+        const double F41 = -0.01778473500000001*U412;
+        const double F42 = -0.01778473500000001*U422;
+        const double F43 = -0.01778473500000001*U432;
+        const double No41 = 0.22402883622975*DV423 - 0.01778473500000001*VP43 + 0.004608836229749974*WP41;
+        const double No42 = -0.21942000000000003*DV413;
+        const double No43 = -0.004608836229749974*DV412 + 0.01778473500000001*VP41 + 0.22402883622975*WP43;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV523 = W53*WI52;
+        const double No51 = 0.253242*DV523 + 0.033822000000000005*WP51;
+        const double No52 = -0.21942*DV513;
+        const double No53 = -0.033822000000000005*DV512 + 0.253242*WP53;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV623 = W63*WI62;
+        const double No61 = 0.0171364731454*DV623 - 0.016685526854599998*WP61;
+        const double No62 = -0.033822*DV613;
+        const double No63 = 0.016685526854599998*DV612 + 0.0171364731454*WP63;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double N41 = -C5*N51 + N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = -C4*F41 + F42*S4;
+        const double FDI42 = -C4*F42 - F41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E33 = F33 + F43;
+        const double N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31;
+        const double N32 = -C4*N42 - 0.39225*F43 + 0.10915*FDI41 - N41*S4 + No32;
+        const double N33 = 0.39225*FDI42 + N43 + No33;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - N32*S3 + No21;
+        const double N22 = C3*N32 - 0.425*E33 + N31*S3 + No22;
+        const double N23 = 0.425*FDI32 + N33 + No23;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        tau_[0][l] = N13;
+        tau_[1][l] = N23;
+        tau_[2][l] = N33;
+        tau_[3][l] = N43;
+        tau_[4][l] = N53;
+        tau_[5][l] = No63;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void ur5_idm_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_idm_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, tau + (long)k * 6))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_idm(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         ur5_idm(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, tau + (long)k * 6);
 }
 
@@ -1241,10 +2558,228 @@ void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6]
     tau[5] = No63;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_idm_standard on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_idm_standard_lanes(const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT tau)
+{
+    double q_[6][UR5_LANES];
+    double qd_[6][UR5_LANES];
+    double qdd_[6][UR5_LANES];
+    double tau_[6][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double No13 = 0.00666*qdd_[0][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double t2 = 0.425*U211 + VP21;
+        const double t3 = 0.425*U221 + VP22;
+        const double VP31 = C3*t2 + S3*t3;
+        const double VP32 = C3*t3 - S3*t2;
+        const double VP33 = 0.425*U231;
+        const double WI41 = -C4*WI31 - S4*WI32;
+        const double WI42 = -C4*WI32 + S4*WI31;
+        const double W43 = W33 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP32 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP32 + S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP33 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U333 = -DV311 - DV322;
+        const double t4 = 0.39225*U311 + 0.10915*U313 + VP31;
+        const double t5 = 0.39225*U321 + 0.10915*U323 + VP32;
+        const double VP41 = -C4*t4 - S4*t5;
+        const double VP42 = -C4*t5 + S4*t4;
+        const double VP43 = 0.39225*U331 + 0.10915*U333 + VP33;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 + S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV422 = WI42*WI42;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U412 = DV412 - WP43;
+        const double U413 = DV413 + WP42;
+        const double U422 = -DV411 - DV433;
+        const double U423 = DV423 - WP41;
+        const double U432 = DV423 + WP41;
+        const double U433 = -DV411 - DV422;
+        const double t6 = -0.09465*U412 + VP41;
+        const double t7 = -0.09465*U432 + VP43;
+        const double VP51 = -C5*t6 - S5*t7;
+        const double VP52 = -C5*t7 + S5*t6;
+        const double VP53 = 0.09465*U422 - VP42;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP62 = C6*WP53 - S6*WP51 - WI61*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double VP61 = C6*VP51 + S6*VP53;
+        const double VP62 = C6*VP53 - S6*VP51;
+        const double DU22 = -DV211 + DV233;
+        const double No21 = -0.15489468244250015*DV223 - 0.31925293400000004*U221 - 1.14018905*VP22 + 0.17000208244249995*WP21;
+        const double No22 = -0.31925293400000004*DU22 + 1.14018905*VP21 + 1.0397965583525002*WP22 - 0.7148997934675001*t1;
+        const double No23 = 0.8697944759100003*DV212 + 0.31925293400000004*U223 + 2.3500400000000004*VP22 + 0.88490187591*qdd_[1][l];
+        const double F31 = 0.56875*U311 + 0.036741249999999996*U313 + 2.275*VP31;
+        const double F32 = 0.56875*U321 + 0.036741249999999996*U323 + 2.275*VP32;
+        const double F33 = 0.56875*U331 + 0.036741249999999996*U333 + 2.275*VP33;
+        const double DU32 = -DV311 + DV333;
+        const double No31 = -0.0005933711875000247*DV323 - 0.009185312499999999*U321 - 0.036741249999999996*VP32 + 0.004688371187499985*WP31;
+        const double No32 = -0.009185312499999999*DU32 - 0.1869424423685*DV313 + 0.036741249999999996*VP31 - 0.56875*VP33 + 0.1922241847435*WP32;
+        const double No33 = 0.18753581355600002*DV312 + 0.009185312499999999*U323 + 0.56875*VP32 + 0.19163081355599998*WP33;
+        const double F41 = -0.11336700000000001*U413 + 1.219*VP41;
+        const double F42 = -0.11336700000000001*U423 + 1.219*VP42;
+        const double F43 = -0.11336700000000001*U433 + 1.219*VP43;
+        const double No41 = -0.11879037546900001*DV423 + 0.11336700000000001*VP42 + 0.121715886531*WP41;
+        const double No42 = 0.010543130999999997*DV413 - 0.11336700000000001*VP41 + 0.22996313100000002*WP42;
+        const double No43 = 0.10824724446900001*DV412 + 0.111172755531*WP43;
+        const double DV511 = WI51*WI51;
+        const double DV513 = W53*WI51;
+        const double DV522 = WI52*WI52;
+        const double DV523 = W53*WI52;
+        const double U513 = DV513 + WP52;
+        const double U523 = DV523 - WP51;
+        const double U533 = -DV511 - DV522;
+        const double F51 = -0.11537835*U513 + 1.219*VP51;
+        const double F52 = -0.11537835*U523 + 1.219*VP52;
+        const double F53 = -0.11537835*U533 + 1.219*VP53;
+        const double No51 = 0.0973266836415*DV523 + 0.11537835*VP52 + 0.1220933163585*WP51;
+        const double No52 = -0.0973266836415*DV513 - 0.11537835*VP51 + 0.1220933163585*WP52;
+        const double No53 = 0.21942*WP53;
+        const double F61 = 0.1879*VP61;
+        const double F62 = 0.1879*VP62;
+        const double F63 = -0.1879*VP52;
+        const double DV612 = WI61*WI62;
+        const double DV623 = W63*WI62;
+        const double No61 = -0.016685526854599998*DV623 + 0.0171364731454*WP61;
+        const double No62 = 0.033822*WP62;
+        const double No63 = 0.016685526854599998*DV612 + 0.0171364731454*WP63;
+        const double FDI61 = C6*F61 - F62*S6;
+        const double FDI63 = C6*F62 + F61*S6;
+        const double E51 = F51 + FDI61;
+        const double E52 = F52 - F63;
+        const double E53 = F53 + FDI63;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double FDI51 = -C5*E51 + E52*S5;
+        const double FDI53 = -C5*E52 - E51*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = -E53 + F42;
+        const double E43 = F43 + FDI53;
+        const double N41 = -C5*N51 - 0.09465*FDI53 + N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = -C5*N52 + 0.09465*FDI51 - N51*S5 + No43;
+        const double FDI41 = -C4*E41 + E42*S4;
+        const double FDI42 = -C4*E42 - E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E33 = E43 + F33;
+        const double N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31;
+        const double N32 = -C4*N42 - 0.39225*E43 + 0.10915*FDI41 - N41*S4 + No32;
+        const double N33 = 0.39225*FDI42 + N43 + No33;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - N32*S3 + No21;
+        const double N22 = C3*N32 - 0.425*E33 + N31*S3 + No22;
+        const double N23 = 0.425*FDI32 + N33 + No23;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        tau_[0][l] = N13;
+        tau_[1][l] = N23;
+        tau_[2][l] = N33;
+        tau_[3][l] = N43;
+        tau_[4][l] = N53;
+        tau_[5][l] = No63;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void ur5_idm_standard_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_idm_standard_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, tau + (long)k * 6))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_idm_standard(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         ur5_idm_standard(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, tau + (long)k * 6);
 }
 
@@ -1414,10 +2949,208 @@ void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], 
     tau[5] = N63;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_idm_wrench on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_idm_wrench_lanes(const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, const double *UR5_RESTRICT fe, double *UR5_RESTRICT tau)
+{
+    double q_[6][UR5_LANES];
+    double qd_[6][UR5_LANES];
+    double qdd_[6][UR5_LANES];
+    double fe_[6][UR5_LANES];
+    double tau_[6][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double No13 = 2.7644263025275*qdd_[0][l];
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = -S2*qdd_[0][l] + WI22*qd_[1][l];
+        const double t1 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t1;
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double DV223 = WI22*qd_[1][l];
+        const double U211 = -DV222 - DV233;
+        const double U221 = DV212 + qdd_[1][l];
+        const double U223 = DV223 - WP21;
+        const double U231 = -WP22 + t1;
+        const double t2 = 0.425*U211 + VP21;
+        const double t3 = 0.425*U221 + VP22;
+        const double VP31 = C3*t2 + S3*t3;
+        const double VP32 = C3*t3 - S3*t2;
+        const double VP33 = 0.425*U231;
+        const double WI41 = -C4*WI31 - S4*WI32;
+        const double WI42 = -C4*WI32 + S4*WI31;
+        const double W43 = W33 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP32 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP32 + S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP33 + qdd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U321 = DV312 + WP33;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U333 = -DV311 - DV322;
+        const double VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*U321 + 0.10915*U323 + VP32);
+        const double VP43 = 0.39225*U331 + 0.10915*U333 + VP33;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 + S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U412 = DV412 - WP43;
+        const double U422 = -DV411 - DV433;
+        const double U432 = DV423 + WP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double DU22 = -DV211 + DV233;
+        const double No21 = 1.7701269384099998*DV223 - 0.408499208875*U221 - 1.75501953841*WP21;
+        const double No22 = -0.408499208875*DU22 - 3.52514647682*t1;
+        const double No23 = 1.75501953841*DV212 + 0.408499208875*U223 + 4.4329225*VP22 + 1.7701269384099998*qdd_[1][l];
+        const double F31 = 1.598759275*U311;
+        const double F32 = 1.598759275*U321;
+        const double F33 = 1.598759275*U331;
+        const double DU32 = -DV311 + DV333;
+        const double No31 = 0.59565195167475*DV323 - 0.07714261911624999*U321 - 0.5915569516747501*WP31;
+        const double No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33;
+        const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32 + 0.59565195167475*WP33;
+        const double F41 = -0.01778473500000001*U412;
+        const double F42 = -0.01778473500000001*U422;
+        const double F43 = -0.01778473500000001*U432;
+        const double No41 = 0.22402883622975*DV423 - 0.01778473500000001*VP43 + 0.004608836229749974*WP41;
+        const double No42 = -0.21942000000000003*DV413;
+        const double No43 = -0.004608836229749974*DV412 + 0.01778473500000001*VP41 + 0.22402883622975*WP43;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV523 = W53*WI52;
+        const double No51 = 0.253242*DV523 + 0.033822000000000005*WP51;
+        const double No52 = -0.21942*DV513;
+        const double No53 = -0.033822000000000005*DV512 + 0.253242*WP53;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV623 = W63*WI62;
+        const double No61 = 0.0171364731454*DV623 - 0.016685526854599998*WP61;
+        const double No62 = -0.033822*DV613;
+        const double No63 = 0.016685526854599998*DV612 + 0.0171364731454*WP63;
+        const double N61 = fe_[3][l] + No61;
+        const double N62 = fe_[4][l] + No62;
+        const double N63 = fe_[5][l] + No63;
+        const double FDI61 = C6*fe_[0][l] - fe_[1][l]*S6;
+        const double FDI63 = C6*fe_[1][l] + fe_[0][l]*S6;
+        const double N51 = C6*N61 - N62*S6 + No51;
+        const double N52 = -N63 + No52;
+        const double N53 = C6*N62 + N61*S6 + No53;
+        const double FDI51 = -C5*FDI61 - fe_[2][l]*S5;
+        const double FDI53 = C5*fe_[2][l] - FDI61*S5;
+        const double E41 = F41 + FDI51;
+        const double E42 = F42 - FDI63;
+        const double E43 = F43 + FDI53;
+        const double N41 = -C5*N51 - 0.09465*FDI53 + N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = -C5*N52 + 0.09465*FDI51 - N51*S5 + No43;
+        const double FDI41 = -C4*E41 + E42*S4;
+        const double FDI42 = -C4*E42 - E41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E33 = E43 + F33;
+        const double N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31;
+        const double N32 = -C4*N42 - 0.39225*E43 + 0.10915*FDI41 - N41*S4 + No32;
+        const double N33 = 0.39225*FDI42 + N43 + No33;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - N32*S3 + No21;
+        const double N22 = C3*N32 - 0.425*E33 + N31*S3 + No22;
+        const double N23 = 0.425*FDI32 + N33 + No23;
+        const double N13 = -C2*N22 - N21*S2 + No13;
+        tau_[0][l] = N13;
+        tau_[1][l] = N23;
+        tau_[2][l] = N33;
+        tau_[3][l] = N43;
+        tau_[4][l] = N53;
+        tau_[5][l] = N63;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
 void ur5_idm_wrench_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, const double *UR5_RESTRICT fe, double *UR5_RESTRICT tau)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_idm_wrench_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, tau + (long)k * 6))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_idm_wrench(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, fe + (long)i * 6, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         ur5_idm_wrench(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, tau + (long)k * 6);
 }
 
@@ -1555,10 +3288,164 @@ void ur5_inertia(const double q[6], double A[36])
     A[35] = 0.0171364731454;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_inertia on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_inertia_lanes(const double *UR5_RESTRICT q, double *UR5_RESTRICT A)
+{
+    double q_[6][UR5_LANES];
+    double A_[36][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[5][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S6 = TR0_.s;
+        const double C6 = TR0_.c;
+        const double TRA1_ = q_[4][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S5 = TR1_.s;
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[2][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S3 = TR3_.s;
+        const double C3 = TR3_.c;
+        const double TRA4_ = q_[1][l];
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S2 = TR4_.s;
+        const double C2 = TR4_.c;
+        const double JC5XX = 0.033822000000000005 - 0.016685526854599998*C6*C6;
+        const double JC5XZ = -0.016685526854599998*C6*S6;
+        const double JC5ZZ = 0.253242 - 0.016685526854599998*S6*S6;
+        const double t1 = S5*S5;
+        const double t2 = C5*C5;
+        const double JC4XX = JC5XX*t2 + 0.0171364731454*t1 + 0.004608836229749974;
+        const double JC4XY = C5*JC5XZ;
+        const double t3 = 0.0171364731454*S5;
+        const double JC4XZ = C5*(JC5XX*S5 - t3);
+        const double JC4YZ = JC5XZ*S5;
+        const double JC4ZZ = JC5XX*t1 + 0.0171364731454*t2 + 0.22402883622975;
+        const double AS4X = -0.01778473500000001*S4;
+        const double AS4Y = 0.01778473500000001*C4;
+        const double t4 = JC4XY*S4;
+        const double t5 = -C4*JC4XX + t4;
+        const double t6 = C4*JC4XY;
+        const double t7 = -JC5ZZ*S4 + t6;
+        const double JC3XX = -C4*t5 - S4*t7 - 0.5915569516747501;
+        const double JC3XY = -0.39225*AS4Y + C4*t7 - S4*t5;
+        const double t9 = 0.10915*AS4X + C4*JC4XZ - JC4YZ*S4;
+        const double JC3XZ = -t9 - 0.07714261911624999;
+        const double t10 = C4*JC5ZZ + t4;
+        const double JC3YY = 0.7845*AS4X + C4*t10 - S4*(-JC4XX*S4 - t6);
+        const double JC3YZ = -0.10915*AS4Y - C4*JC4YZ - JC4XZ*S4;
+        const double JC3ZZ = 0.7845*AS4X + JC4ZZ + 0.59565195167475;
+        const double MSC3X = AS4X + 1.598759275;
+        const double t11 = AS4Y*S3;
+        const double AS3X = C3*MSC3X - t11;
+        const double AS3Y = AS4Y*C3 + MSC3X*S3;
+        const double t12 = C3*JC3XY;
+        const double t13 = -JC3YY*S3 + t12;
+        const double t14 = JC3XY*S3;
+        const double t15 = C3*JC3XX - t14;
+        const double JC2XX = C3*t15 - S3*t13 - 1.75501953841;
+        const double JC2XY = -0.425*AS3Y + C3*t13 + S3*t15;
+        const double t16 = JC3YZ*S3;
+        const double JC2XZ = C3*JC3XZ - t16 - 0.408499208875;
+        const double t17 = 0.85*AS3X;
+        const double JC2YY = C3*(C3*JC3YY + t14) + S3*(JC3XX*S3 + t12) + t17;
+        const double t18 = C3*JC3YZ;
+        const double JC2YZ = JC3XZ*S3 + t18;
+        const double JC2ZZ = JC3ZZ + t17 + 1.7701269384099998;
+        const double t19 = C2*JC2YZ;
+        const double JC1YZ = JC2XZ*S2 + t19;
+        const double JC1ZZ = -C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 2.7644263025275;
+        const double AN32X = C3*JC3XZ - t16;
+        const double AN32Z = 0.425*AS3X + JC3ZZ;
+        const double AN31Z = -AN32X*S2 - t19;
+        const double AN43Z = 0.39225*AS4X + JC4ZZ;
+        const double AF42Y = AS4X*C3 - t11;
+        const double AN42X = -C3*t9 - t16;
+        const double AN42Y = -S3*t9 + t18;
+        const double AN42Z = 0.425*AF42Y + AN43Z;
+        const double AN41Z = -AN42X*S2 - AN42Y*C2;
+        const double AN52X = C3*t7 - S3*t10;
+        const double AN52Y = C3*t10 + S3*t7;
+        const double AN51Z = -AN52X*S2 - AN52Y*C2;
+        const double AN64Z = 0.0171364731454*C5;
+        const double AN63X = C4*t3;
+        const double AN63Y = S4*t3;
+        const double AN62X = AN63X*C3 - AN63Y*S3;
+        const double AN62Y = AN63X*S3 + AN63Y*C3;
+        const double AN61Z = -AN62X*S2 - AN62Y*C2;
+        A_[0][l] = JC1ZZ;
+        A_[1][l] = -JC1YZ;
+        A_[2][l] = AN31Z;
+        A_[3][l] = AN41Z;
+        A_[4][l] = AN51Z;
+        A_[5][l] = AN61Z;
+        A_[6][l] = -JC1YZ;
+        A_[7][l] = JC2ZZ;
+        A_[8][l] = AN32Z;
+        A_[9][l] = AN42Z;
+        A_[10][l] = -JC4YZ;
+        A_[11][l] = AN64Z;
+        A_[12][l] = AN31Z;
+        A_[13][l] = AN32Z;
+        A_[14][l] = JC3ZZ;
+        A_[15][l] = AN43Z;
+        A_[16][l] = -JC4YZ;
+        A_[17][l] = AN64Z;
+        A_[18][l] = AN41Z;
+        A_[19][l] = AN42Z;
+        A_[20][l] = AN43Z;
+        A_[21][l] = JC4ZZ;
+        A_[22][l] = -JC4YZ;
+        A_[23][l] = AN64Z;
+        A_[24][l] = AN51Z;
+        A_[25][l] = -JC4YZ;
+        A_[26][l] = -JC4YZ;
+        A_[27][l] = -JC4YZ;
+        A_[28][l] = JC5ZZ;
+        A_[29][l] = 0;
+        A_[30][l] = AN61Z;
+        A_[31][l] = AN64Z;
+        A_[32][l] = AN64Z;
+        A_[33][l] = AN64Z;
+        A_[34][l] = 0;
+        A_[35][l] = 0.0171364731454;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            A[36 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
 void ur5_inertia_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT A)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_inertia_lanes(q + (long)k * 6, A + (long)k * 36))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_inertia(q + (long)i * 6, A + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         ur5_inertia(q + (long)k * 6, A + (long)k * 36);
 }
 
@@ -1603,10 +3490,71 @@ void ur5_gravity(const double q[6], double Q[6])
     Q[5] = 0;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_gravity on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_gravity_lanes(const double *UR5_RESTRICT q, double *UR5_RESTRICT Q)
+{
+    double q_[6][UR5_LANES];
+    double Q_[6][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double VP31 = C3*VP21 + S3*VP22;
+        const double VP32 = C3*VP22 - S3*VP21;
+        const double VP41 = -C4*VP31 - S4*VP32;
+        const double No23 = 4.4329225*VP22;
+        const double No33 = 1.598759275*VP32;
+        const double No43 = 0.01778473500000001*VP41;
+        const double N33 = No33 + No43;
+        const double N23 = N33 + No23;
+        Q_[0][l] = 0;
+        Q_[1][l] = N23;
+        Q_[2][l] = N33;
+        Q_[3][l] = No43;
+        Q_[4][l] = 0;
+        Q_[5][l] = 0;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            Q[6 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
 void ur5_gravity_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT Q)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_gravity_lanes(q + (long)k * 6, Q + (long)k * 6))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_gravity(q + (long)i * 6, Q + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         ur5_gravity(q + (long)k * 6, Q + (long)k * 6);
 }
 
@@ -1911,10 +3859,335 @@ void ur5_coriolis(const double q[6], const double qd[6], double C[36])
     C[35] = 0;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_coriolis on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_coriolis_lanes(const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT C)
+{
+    double q_[6][UR5_LANES];
+    double qd_[6][UR5_LANES];
+    double C_[36][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[5][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S6 = TR0_.s;
+        const double C6 = TR0_.c;
+        const double TRA1_ = q_[4][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S5 = TR1_.s;
+        const double C5 = TR1_.c;
+        const double TRA2_ = q_[3][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[2][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S3 = TR3_.s;
+        const double C3 = TR3_.c;
+        const double TRA4_ = q_[1][l];
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S2 = TR4_.s;
+        const double C2 = TR4_.c;
+        const double t74 = (0.5)*qd_[4][l];
+        const double t75 = (0.5)*qd_[5][l];
+        const double t83 = (0.5)*qd_[0][l];
+        const double t120 = qd_[1][l] + qd_[2][l] + qd_[3][l];
+        const double t95 = (0.5)*qd_[3][l];
+        const double t100 = (0.5)*qd_[1][l];
+        const double t102 = (0.5)*qd_[2][l];
+        const double t1 = 0.016685526854599998*C6*C6;
+        const double JC5XX = 0.033822000000000005 - t1;
+        const double t2 = C6*S6;
+        const double JC5XZ = -0.016685526854599998*t2;
+        const double t3 = 0.016685526854599998*S6*S6;
+        const double JC5ZZ = 0.253242 - t3;
+        const double t4 = S5*S5;
+        const double t5 = C5*C5;
+        const double JC4XX = JC5XX*t5 + 0.0171364731454*t4 + 0.004608836229749974;
+        const double JC4XY = C5*JC5XZ;
+        const double t6 = 0.0171364731454*S5;
+        const double t7 = C5*JC5XX;
+        const double t8 = S5*t7;
+        const double JC4XZ = -C5*t6 + t8;
+        const double JC4YZ = JC5XZ*S5;
+        const double AS4X = -0.01778473500000001*S4;
+        const double AS4Y = 0.01778473500000001*C4;
+        const double t9 = C4*JC4XX;
+        const double t10 = JC4XY*S4;
+        const double t12 = t10 - t9;
+        const double t13 = C4*JC4XY;
+        const double t14 = -JC5ZZ*S4;
+        const double t15 = t13 + t14;
+        const double JC3XX = -C4*t12 - S4*t15 - 0.5915569516747501;
+        const double t17 = 0.39225*AS4Y;
+        const double JC3XY = C4*t15 - S4*t12 - t17;
+        const double t18 = JC4YZ*S4;
+        const double t20 = 0.10915*AS4X + C4*JC4XZ - t18;
+        const double JC3XZ = -t20 - 0.07714261911624999;
+        const double t21 = C4*JC5ZZ;
+        const double t22 = t10 + t21;
+        const double t23 = JC4XX*S4;
+        const double JC3YY = 0.7845*AS4X + C4*t22 - S4*(-t13 - t23);
+        const double t24 = C4*JC4YZ;
+        const double JC3YZ = -0.10915*AS4Y - JC4XZ*S4 - t24;
+        const double MSC3X = AS4X + 1.598759275;
+        const double t25 = AS4Y*S3;
+        const double AS3X = C3*MSC3X - t25;
+        const double t26 = AS4Y*C3;
+        const double AS3Y = MSC3X*S3 + t26;
+        const double t27 = C3*JC3XY;
+        const double t28 = -JC3YY*S3;
+        const double t29 = t27 + t28;
+        const double t30 = C3*JC3XX;
+        const double t31 = JC3XY*S3;
+        const double t32 = t30 - t31;
+        const double JC2XX = C3*t32 - S3*t29 - 1.75501953841;
+        const double t33 = -0.425*AS3Y;
+        const double JC2XY = C3*t29 + S3*t32 + t33;
+        const double t34 = JC3YZ*S3;
+        const double JC2XZ = C3*JC3XZ - t34 - 0.408499208875;
+        const double t35 = C3*JC3YY;
+        const double t36 = JC3XX*S3;
+        const double JC2YY = 0.85*AS3X + C3*(t31 + t35) + S3*(t27 + t36);
+        const double t37 = C3*JC3YZ;
+        const double JC2YZ = JC3XZ*S3 + t37;
+        const double t38 = -JC2YZ*S2;
+        const double JC1XY = C2*JC2XZ + t38;
+        const double AN32X = C3*JC3XZ - t34;
+        const double AN31X = -AN32X*C2 - t38;
+        const double AF42X = -AS4X*S3 - t26;
+        const double AF42Y = AS4X*C3 - t25;
+        const double AN42X = -C3*t20 - t34;
+        const double AN42Y = -S3*t20 + t37;
+        const double AN41X = -AN42X*C2 + AN42Y*S2;
+        const double AN52X = C3*t15 - S3*t22;
+        const double AN52Y = C3*t22 + S3*t15;
+        const double AN51X = -AN52X*C2 + AN52Y*S2;
+        const double t41 = 0.0171364731454*C5;
+        const double AN63X = C4*t6;
+        const double AN63Y = S4*t6;
+        const double AN62X = AN63X*C3 - AN63Y*S3;
+        const double AN62Y = AN63X*S3 + AN63Y*C3;
+        const double AN61X = -AN62X*C2 + AN62Y*S2;
+        const double dJC5XX_6 = 0.033371053709199995*t2;
+        const double dJC5XZ_6 = -t1 + t3;
+        const double dJC4XX_5 = 0.0342729462908*C5*S5 - 2*t8;
+        const double dJC4XX_6 = dJC5XX_6*t5;
+        const double dJC4XY_6 = C5*dJC5XZ_6;
+        const double dJC4XZ_5 = C5*(-t41 + t7) - S5*(JC5XX*S5 - t6);
+        const double dJC4XZ_6 = C5*S5*dJC5XX_6;
+        const double dJC4YZ_6 = S5*dJC5XZ_6;
+        const double dJC4ZZ_6 = dJC5XX_6*t4;
+        const double t42 = 2*t13;
+        const double t43 = 2*t10;
+        const double dJC3XX_4 = C4*(2*JC5ZZ*S4 - t42) - S4*(-t43 + 2*t9);
+        const double t44 = C4*C4;
+        const double t45 = 2*C4*t18;
+        const double dJC3XX_5 = dJC4XX_5*t44 + t45;
+        const double t46 = S4*S4;
+        const double t47 = C4*dJC4XY_6;
+        const double t48 = 2*S4*t47;
+        const double dJC3XX_6 = dJC4XX_6*t44 - dJC5XX_6*t46 - t48;
+        const double dJC3XY_4 = -0.39225*AS4X + C4*(-t21 - t43 + t9) - S4*(t14 + t23 + t42);
+        const double t49 = C4*S4;
+        const double t50 = t44 - t46;
+        const double dJC3XY_5 = -JC4YZ*t50 + dJC4XX_5*t49;
+        const double t51 = S4*dJC5XX_6;
+        const double dJC3XY_6 = C4*t51 + dJC4XX_6*t49 + dJC4XY_6*t50;
+        const double dJC3XZ_5 = -C4*dJC4XZ_5 + t10;
+        const double dJC3XZ_6 = -C4*dJC4XZ_6 + S4*dJC4YZ_6;
+        const double t52 = 0.7845*AS4Y;
+        const double dJC3YY_4 = C4*(2*t23 + t42) - S4*(2*t21 + t43) - t52;
+        const double dJC3YY_5 = dJC4XX_5*t46 - t45;
+        const double dJC3YY_6 = dJC4XX_6*t46 - dJC5XX_6*t44 + t48;
+        const double dJC3YZ_5 = -S4*dJC4XZ_5 - t13;
+        const double dJC3YZ_6 = -C4*dJC4YZ_6 - S4*dJC4XZ_6;
+        const double t53 = 2*t27;
+        const double t54 = 2*t31;
+        const double dJC2XX_3 = C3*(2*JC3YY*S3 - t53) - S3*(2*t30 - t54);
+        const double t55 = C3*C3;
+        const double t56 = S3*S3;
+        const double t57 = C3*S3;
+        const double t58 = 2*t57;
+        const double t59 = dJC3XY_4*t58;
+        const double dJC2XX_4 = dJC3XX_4*t55 + dJC3YY_4*t56 - t59;
+        const double t60 = dJC3XY_5*t58;
+        const double dJC2XX_5 = dJC3XX_5*t55 + dJC3YY_5*t56 - t60;
+        const double t61 = dJC3XY_6*t58;
+        const double dJC2XX_6 = dJC3XX_6*t55 + dJC3YY_6*t56 - t61;
+        const double dJC2XY_3 = -0.425*AS3X + C3*(C3*JC3XX - t35 - t54) - S3*(t28 + t36 + t53);
+        const double t62 = t55 - t56;
+        const double dJC2XY_4 = -0.425*AF42Y + C3*S3*dJC3XX_4 + dJC3XY_4*t62 - dJC3YY_4*t57;
+        const double dJC2XY_5 = dJC3XY_5*t62 + t57*(dJC3XX_5 - dJC3YY_5);
+        const double dJC2XY_6 = dJC3XY_6*t62 + t57*(dJC3XX_6 - dJC3YY_6);
+        const double dJC2XZ_5 = C3*dJC3XZ_5 - S3*dJC3YZ_5;
+        const double dJC2XZ_6 = C3*dJC3XZ_6 - S3*dJC3YZ_6;
+        const double t63 = 0.85*AS3Y;
+        const double dJC2YY_3 = C3*(2*t36 + t53) - S3*(2*t35 + t54) - t63;
+        const double t64 = 0.85*AF42X;
+        const double dJC2YY_4 = dJC3XX_4*t56 + dJC3YY_4*t55 + t59 + t64;
+        const double dJC2YY_5 = dJC3XX_5*t56 + dJC3YY_5*t55 + t60;
+        const double dJC2YY_6 = dJC3XX_6*t56 + dJC3YY_6*t55 + t61;
+        const double dJC2YZ_5 = C3*dJC3YZ_5 + S3*dJC3XZ_5;
+        const double dJC2YZ_6 = C3*dJC3YZ_6 + S3*dJC3XZ_6;
+        const double dJC2ZZ_4 = -t52 + t64;
+        const double dJC1YZ_5 = C2*dJC2YZ_5 + S2*dJC2XZ_5;
+        const double dJC1YZ_6 = C2*dJC2YZ_6 + S2*dJC2XZ_6;
+        const double t65 = 2*C2;
+        const double dJC1ZZ_2 = C2*(2*JC2XX*S2 + JC2XY*t65) - S2*(2*JC2XY*S2 + JC2YY*t65);
+        const double t67 = C2*C2;
+        const double t68 = S2*S2;
+        const double t69 = S2*t65;
+        const double dJC1ZZ_3 = dJC2XX_3*t68 + dJC2XY_3*t69 + dJC2YY_3*t67;
+        const double dJC1ZZ_4 = dJC2XX_4*t68 + dJC2XY_4*t69 + dJC2YY_4*t67;
+        const double dJC1ZZ_5 = dJC2XX_5*t68 + dJC2XY_5*t69 + dJC2YY_5*t67;
+        const double dJC1ZZ_6 = dJC2XX_6*t68 + dJC2XY_6*t69 + dJC2YY_6*t67;
+        const double t70 = 0.425*AF42X;
+        const double dAN32Z_4 = -t52 + t70;
+        const double dAN42Z_4 = -t17 + t70;
+        const double dAN53X_6 = t47 + t51;
+        const double dAN53Y_6 = -C4*dJC5XX_6 + S4*dJC4XY_6;
+        const double dAN52X_5 = -C3*t24 + S3*t18;
+        const double dAN52X_6 = C3*dAN53X_6 - S3*dAN53Y_6;
+        const double dAN52Y_5 = -C3*t18 - S3*t24;
+        const double dAN52Y_6 = C3*dAN53Y_6 + S3*dAN53X_6;
+        const double dAN51Z_5 = -C2*dAN52Y_5 - S2*dAN52X_5;
+        const double dAN51Z_6 = -C2*dAN52Y_6 - S2*dAN52X_6;
+        const double dAN63X_5 = C4*t41;
+        const double dAN63Y_5 = S4*t41;
+        const double dAN62X_5 = C3*dAN63X_5 - S3*dAN63Y_5;
+        const double dAN62Y_5 = C3*dAN63Y_5 + S3*dAN63X_5;
+        const double dAN61Z_5 = -C2*dAN62Y_5 - S2*dAN62X_5;
+        const double t71 = (0.5)*dJC1ZZ_2;
+        const double t72 = (0.5)*dJC1ZZ_3;
+        const double t73 = (0.5)*dJC1ZZ_4;
+        const double CC11 = dJC1ZZ_5*t74 + dJC1ZZ_6*t75 + qd_[1][l]*t71 + qd_[2][l]*t72 + qd_[3][l]*t73;
+        const double t76 = qd_[0][l]*t71;
+        const double t77 = AN51X - dJC1YZ_5;
+        const double t78 = AN61X - dJC1YZ_6;
+        const double t79 = AN41X*qd_[3][l] + t74*t77 + t75*t78;
+        const double t80 = AN31X*qd_[2][l] + t79;
+        const double CC12 = -JC1XY*qd_[1][l] + t76 + t80;
+        const double t81 = qd_[0][l]*t72;
+        const double CC13 = AN31X*qd_[1][l] + t80 + t81;
+        const double t82 = qd_[0][l]*t73;
+        const double CC14 = AN41X*(qd_[1][l] + qd_[2][l]) + t79 + t82;
+        const double t84 = dJC1ZZ_5*t83;
+        const double t85 = dAN51Z_6 + dAN61Z_5;
+        const double t118 = (0.5)*t120;
+        const double CC15 = dAN51Z_5*qd_[4][l] + t118*t77 + t75*t85 + t84;
+        const double t87 = dJC1ZZ_6*t83;
+        const double CC16 = t118*t78 + t74*t85 + t87;
+        const double t89 = AN51X + dJC1YZ_5;
+        const double t91 = AN61X + dJC1YZ_6;
+        const double t93 = -t74*t89 - t75*t91;
+        const double CC21 = -t76 + t93;
+        const double t94 = -0.5*t63;
+        const double t96 = dJC4XX_5*t74;
+        const double t97 = dJC4ZZ_6*t75 - t96;
+        const double CC22 = dJC2ZZ_4*t95 + qd_[2][l]*t94 + t97;
+        const double t98 = qd_[1][l]*t94;
+        const double t99 = dAN32Z_4 + t70;
+        const double CC23 = qd_[2][l]*t33 + t95*t99 + t97 + t98;
+        const double t101 = dJC2ZZ_4*t100;
+        const double CC24 = dAN42Z_4*qd_[3][l] + t101 + t102*t99 + t97;
+        const double t103 = -dJC4YZ_6 - t6;
+        const double t119 = t100 + t102 + t95;
+        const double t104 = dJC4XX_5*t119;
+        const double t121 = -qd_[0][l]*t89 + qd_[5][l]*t103;
+        const double CC25 = -JC4XY*qd_[4][l] - t104 + (0.5)*t121;
+        const double t105 = dJC4ZZ_6*t119;
+        const double CC26 = t103*t74 + t105 - t83*t91;
+        const double CC31 = -t81 + t93;
+        const double t106 = dAN32Z_4 - t70;
+        const double t107 = -0.5*dJC4ZZ_6*qd_[5][l] + t96;
+        const double CC32 = (0.5)*qd_[3][l]*t106 - t107 - t98;
+        const double CC33 = -t52*t95 + t97;
+        const double t108 = -t102*t52;
+        const double CC34 = -qd_[3][l]*t17 + t100*t106 + t108 + t97;
+        const double CC41 = -t82 + t93;
+        const double CC42 = -0.5*qd_[2][l]*t106 - t101 - t107;
+        const double CC43 = -0.5*qd_[1][l]*t106 - t107 - t108;
+        const double t110 = dAN51Z_6 - dAN61Z_5;
+        const double CC51 = t110*t75 + t119*t89 - t84;
+        const double t111 = dJC4YZ_6 - t6;
+        const double CC52 = t104 - t111*t75 + t83*t89;
+        const double CC55 = -dJC5XX_6*t75;
+        const double t113 = dJC5XX_6*t74;
+        const double CC56 = t110*t83 - t111*t119 - t113;
+        const double CC61 = -t110*t74 + t119*t91 - t87;
+        const double t122 = qd_[0][l]*t91 + qd_[4][l]*t111;
+        const double CC62 = -t105 + (0.5)*t122;
+        C_[0][l] = CC11;
+        C_[1][l] = CC12;
+        C_[2][l] = CC13;
+        C_[3][l] = CC14;
+        C_[4][l] = CC15;
+        C_[5][l] = CC16;
+        C_[6][l] = CC21;
+        C_[7][l] = CC22;
+        C_[8][l] = CC23;
+        C_[9][l] = CC24;
+        C_[10][l] = CC25;
+        C_[11][l] = CC26;
+        C_[12][l] = CC31;
+        C_[13][l] = CC32;
+        C_[14][l] = CC33;
+        C_[15][l] = CC34;
+        C_[16][l] = CC25;
+        C_[17][l] = CC26;
+        C_[18][l] = CC41;
+        C_[19][l] = CC42;
+        C_[20][l] = CC43;
+        C_[21][l] = -t107;
+        C_[22][l] = CC25;
+        C_[23][l] = CC26;
+        C_[24][l] = CC51;
+        C_[25][l] = CC52;
+        C_[26][l] = CC52;
+        C_[27][l] = CC52;
+        C_[28][l] = CC55;
+        C_[29][l] = CC56;
+        C_[30][l] = CC61;
+        C_[31][l] = CC62;
+        C_[32][l] = CC62;
+        C_[33][l] = CC62;
+        C_[34][l] = -CC56;
+        C_[35][l] = 0;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            C[36 * l + j] = C_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void ur5_coriolis_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT C)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_coriolis_lanes(q + (long)k * 6, qd + (long)k * 6, C + (long)k * 36))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_coriolis(q + (long)i * 6, qd + (long)i * 6, C + (long)i * 36);
+#endif
+    for (; k < count; ++k)
         ur5_coriolis(q + (long)k * 6, qd + (long)k * 6, C + (long)k * 36);
 }
 
@@ -2063,10 +4336,179 @@ void ur5_h(const double q[6], const double qd[6], double H[6])
     H[5] = No63;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_h on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_h_lanes(const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT H)
+{
+    double q_[6][UR5_LANES];
+    double qd_[6][UR5_LANES];
+    double H_[6][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U231 = -2*WP22;
+        const double t1 = 0.425*U211 + VP21;
+        const double t2 = 0.425*DV212 + VP22;
+        const double VP31 = C3*t1 + S3*t2;
+        const double VP32 = C3*t2 - S3*t1;
+        const double VP33 = 0.425*U231;
+        const double WI41 = -C4*WI31 - S4*WI32;
+        const double WI42 = -C4*WI32 + S4*WI31;
+        const double W43 = W33 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP32 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP32 + S4*WP31 - WI41*qd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U333 = -DV311 - DV322;
+        const double VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*DV312 + 0.10915*U323 + VP32);
+        const double VP43 = 0.39225*U331 + 0.10915*U333 + VP33;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 + WI52*qd_[4][l];
+        const double WP52 = S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U422 = -DV411 - DV433;
+        const double U432 = DV423 + WP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 - S6*WP42 + WI62*qd_[5][l];
+        const double DU22 = -DV211 + DV233;
+        const double No21 = -0.408499208875*DV212 + 0.015107399999999771*WP21;
+        const double No22 = -0.408499208875*DU22 + 3.52514647682*WP22;
+        const double No23 = 1.75501953841*DV212 + 4.4329225*VP22;
+        const double F31 = 1.598759275*U311;
+        const double F32 = 1.598759275*DV312;
+        const double F33 = 1.598759275*U331;
+        const double DU32 = -DV311 + DV333;
+        const double No31 = -0.07714261911624999*DV312 + 0.59565195167475*DV323 - 0.5915569516747501*WP31;
+        const double No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33;
+        const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32;
+        const double F41 = -0.01778473500000001*DV412;
+        const double F42 = -0.01778473500000001*U422;
+        const double F43 = -0.01778473500000001*U432;
+        const double No41 = 0.22402883622975*DV423 - 0.01778473500000001*VP43 + 0.004608836229749974*WP41;
+        const double No42 = -0.21942000000000003*DV413;
+        const double No43 = -0.004608836229749974*DV412 + 0.01778473500000001*VP41;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV523 = W53*WI52;
+        const double No51 = 0.253242*DV523 + 0.033822000000000005*WP51;
+        const double No52 = -0.21942*DV513;
+        const double No53 = -0.033822000000000005*DV512 - 0.253242*WP42;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV623 = W63*WI62;
+        const double No61 = 0.0171364731454*DV623 - 0.016685526854599998*WP61;
+        const double No62 = -0.033822*DV613;
+        const double No63 = 0.016685526854599998*DV612 - 0.0171364731454*WP52;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double N41 = -C5*N51 + N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = -C4*F41 + F42*S4;
+        const double FDI42 = -C4*F42 - F41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E33 = F33 + F43;
+        const double N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31;
+        const double N32 = -C4*N42 - 0.39225*F43 + 0.10915*FDI41 - N41*S4 + No32;
+        const double N33 = 0.39225*FDI42 + N43 + No33;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - N32*S3 + No21;
+        const double N22 = C3*N32 - 0.425*E33 + N31*S3 + No22;
+        const double N23 = 0.425*FDI32 + N33 + No23;
+        const double N13 = -C2*N22 - N21*S2;
+        H_[0][l] = N13;
+        H_[1][l] = N23;
+        H_[2][l] = N33;
+        H_[3][l] = N43;
+        H_[4][l] = N53;
+        H_[5][l] = No63;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            H[6 * l + j] = H_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
 void ur5_h_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT H)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_h_lanes(q + (long)k * 6, qd + (long)k * 6, H + (long)k * 6))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_h(q + (long)i * 6, qd + (long)i * 6, H + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         ur5_h(q + (long)k * 6, qd + (long)k * 6, H + (long)k * 6);
 }
 
@@ -2334,11 +4776,301 @@ int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double q
     return 0;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_ddm on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_ddm_lanes(const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT tau, double *UR5_RESTRICT qdd)
+{
+    double q_[6][UR5_LANES];
+    double qd_[6][UR5_LANES];
+    double tau_[6][UR5_LANES];
+    double qdd_[6][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau_[j][l] = tau[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double DV233 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double WP21 = WI22*qd_[1][l];
+        const double WP22 = -WI21*qd_[1][l];
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double DV211 = WI21*WI21;
+        const double DV212 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - DV233;
+        const double U231 = -2*WP22;
+        const double t1 = 0.425*U211 + VP21;
+        const double t2 = 0.425*DV212 + VP22;
+        const double VP31 = C3*t1 + S3*t2;
+        const double VP32 = C3*t2 - S3*t1;
+        const double VP33 = 0.425*U231;
+        const double WI41 = -C4*WI31 - S4*WI32;
+        const double WI42 = -C4*WI32 + S4*WI31;
+        const double W43 = W33 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP32 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP32 + S4*WP31 - WI41*qd_[3][l];
+        const double DV311 = WI31*WI31;
+        const double DV312 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double DV323 = W33*WI32;
+        const double DV333 = W33*W33;
+        const double U311 = -DV322 - DV333;
+        const double U313 = DV313 + WP32;
+        const double U323 = DV323 - WP31;
+        const double U331 = DV313 - WP32;
+        const double U333 = -DV311 - DV322;
+        const double VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*DV312 + 0.10915*U323 + VP32);
+        const double VP43 = 0.39225*U331 + 0.10915*U333 + VP33;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 + WI52*qd_[4][l];
+        const double WP52 = S5*WP41 - WI51*qd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U422 = -DV411 - DV433;
+        const double U432 = DV423 + WP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 - S6*WP42 + WI62*qd_[5][l];
+        const double DU22 = -DV211 + DV233;
+        const double No21 = -0.408499208875*DV212 + 0.015107399999999771*WP21;
+        const double No22 = -0.408499208875*DU22 + 3.52514647682*WP22;
+        const double No23 = 1.75501953841*DV212 + 4.4329225*VP22;
+        const double F31 = 1.598759275*U311;
+        const double F32 = 1.598759275*DV312;
+        const double F33 = 1.598759275*U331;
+        const double DU32 = -DV311 + DV333;
+        const double No31 = -0.07714261911624999*DV312 + 0.59565195167475*DV323 - 0.5915569516747501*WP31;
+        const double No32 = -0.07714261911624999*DU32 - 1.1872089033495001*DV313 - 1.598759275*VP33;
+        const double No33 = 0.5915569516747501*DV312 + 0.07714261911624999*U323 + 1.598759275*VP32;
+        const double F41 = -0.01778473500000001*DV412;
+        const double F42 = -0.01778473500000001*U422;
+        const double F43 = -0.01778473500000001*U432;
+        const double No41 = 0.22402883622975*DV423 - 0.01778473500000001*VP43 + 0.004608836229749974*WP41;
+        const double No42 = -0.21942000000000003*DV413;
+        const double No43 = -0.004608836229749974*DV412 + 0.01778473500000001*VP41;
+        const double DV512 = WI51*WI52;
+        const double DV513 = W53*WI51;
+        const double DV523 = W53*WI52;
+        const double No51 = 0.253242*DV523 + 0.033822000000000005*WP51;
+        const double No52 = -0.21942*DV513;
+        const double No53 = -0.033822000000000005*DV512 - 0.253242*WP42;
+        const double DV612 = WI61*WI62;
+        const double DV613 = W63*WI61;
+        const double DV623 = W63*WI62;
+        const double No61 = 0.0171364731454*DV623 - 0.016685526854599998*WP61;
+        const double No62 = -0.033822*DV613;
+        const double No63 = 0.016685526854599998*DV612 - 0.0171364731454*WP52;
+        const double N51 = C6*No61 + No51 - No62*S6;
+        const double N52 = No52 - No63;
+        const double N53 = C6*No62 + No53 + No61*S6;
+        const double N41 = -C5*N51 + N52*S5 + No41;
+        const double N42 = -N53 + No42;
+        const double N43 = -C5*N52 - N51*S5 + No43;
+        const double FDI41 = -C4*F41 + F42*S4;
+        const double FDI42 = -C4*F42 - F41*S4;
+        const double E31 = F31 + FDI41;
+        const double E32 = F32 + FDI42;
+        const double E33 = F33 + F43;
+        const double N31 = -C4*N41 - 0.10915*FDI42 + N42*S4 + No31;
+        const double N32 = -C4*N42 - 0.39225*F43 + 0.10915*FDI41 - N41*S4 + No32;
+        const double N33 = 0.39225*FDI42 + N43 + No33;
+        const double FDI32 = C3*E32 + E31*S3;
+        const double N21 = C3*N31 - N32*S3 + No21;
+        const double N22 = C3*N32 - 0.425*E33 + N31*S3 + No22;
+        const double N23 = 0.425*FDI32 + N33 + No23;
+        const double N13 = -C2*N22 - N21*S2;
+        const double JC5XX = 0.033822000000000005 - 0.016685526854599998*C6*C6;
+        const double JC5XZ = -0.016685526854599998*C6*S6;
+        const double JC5ZZ = 0.253242 - 0.016685526854599998*S6*S6;
+        const double t4 = S5*S5;
+        const double t5 = C5*C5;
+        const double JC4XX = JC5XX*t5 + 0.0171364731454*t4 + 0.004608836229749974;
+        const double JC4XY = C5*JC5XZ;
+        const double t6 = 0.0171364731454*S5;
+        const double JC4XZ = C5*(JC5XX*S5 - t6);
+        const double JC4YZ = JC5XZ*S5;
+        const double JC4ZZ = JC5XX*t4 + 0.0171364731454*t5 + 0.22402883622975;
+        const double AS4X = -0.01778473500000001*S4;
+        const double AS4Y = 0.01778473500000001*C4;
+        const double t7 = JC4XY*S4;
+        const double t8 = -C4*JC4XX + t7;
+        const double t9 = C4*JC4XY;
+        const double t10 = -JC5ZZ*S4 + t9;
+        const double JC3XX = -C4*t8 - S4*t10 - 0.5915569516747501;
+        const double JC3XY = -0.39225*AS4Y + C4*t10 - S4*t8;
+        const double t12 = 0.10915*AS4X + C4*JC4XZ - JC4YZ*S4;
+        const double JC3XZ = -t12 - 0.07714261911624999;
+        const double t13 = C4*JC5ZZ + t7;
+        const double JC3YY = 0.7845*AS4X + C4*t13 - S4*(-JC4XX*S4 - t9);
+        const double JC3YZ = -0.10915*AS4Y - C4*JC4YZ - JC4XZ*S4;
+        const double JC3ZZ = 0.7845*AS4X + JC4ZZ + 0.59565195167475;
+        const double MSC3X = AS4X + 1.598759275;
+        const double t14 = AS4Y*S3;
+        const double AS3X = C3*MSC3X - t14;
+        const double AS3Y = AS4Y*C3 + MSC3X*S3;
+        const double t15 = C3*JC3XY;
+        const double t16 = -JC3YY*S3 + t15;
+        const double t17 = JC3XY*S3;
+        const double t18 = C3*JC3XX - t17;
+        const double JC2XX = C3*t18 - S3*t16 - 1.75501953841;
+        const double JC2XY = -0.425*AS3Y + C3*t16 + S3*t18;
+        const double t19 = JC3YZ*S3;
+        const double JC2XZ = C3*JC3XZ - t19 - 0.408499208875;
+        const double t20 = 0.85*AS3X;
+        const double JC2YY = C3*(C3*JC3YY + t17) + S3*(JC3XX*S3 + t15) + t20;
+        const double t21 = C3*JC3YZ;
+        const double JC2YZ = JC3XZ*S3 + t21;
+        const double JC2ZZ = JC3ZZ + t20 + 1.7701269384099998;
+        const double t22 = C2*JC2YZ;
+        const double JC1YZ = JC2XZ*S2 + t22;
+        const double JC1ZZ = -C2*(-C2*JC2YY - JC2XY*S2) - S2*(-C2*JC2XY - JC2XX*S2) + 2.7644263025275;
+        bad_ |= !(fabs(JC1ZZ) > UR5_SINGULAR_EPS);
+        const double AN32X = C3*JC3XZ - t19;
+        const double AN32Z = 0.425*AS3X + JC3ZZ;
+        const double AN31Z = -AN32X*S2 - t22;
+        const double AN43Z = 0.39225*AS4X + JC4ZZ;
+        const double AF42Y = AS4X*C3 - t14;
+        const double AN42X = -C3*t12 - t19;
+        const double AN42Y = -S3*t12 + t21;
+        const double AN42Z = 0.425*AF42Y + AN43Z;
+        const double AN41Z = -AN42X*S2 - AN42Y*C2;
+        const double AN52X = C3*t10 - S3*t13;
+        const double AN52Y = C3*t13 + S3*t10;
+        const double AN51Z = -AN52X*S2 - AN52Y*C2;
+        const double AN64Z = 0.0171364731454*C5;
+        const double AN63X = C4*t6;
+        const double AN63Y = S4*t6;
+        const double AN62X = AN63X*C3 - AN63Y*S3;
+        const double AN62Y = AN63X*S3 + AN63Y*C3;
+        const double AN61Z = -AN62X*S2 - AN62Y*C2;
+        const double DI1 = 1.0/JC1ZZ;
+        const double L21 = -DI1*JC1YZ;
+        const double L31 = AN31Z*DI1;
+        const double L41 = AN41Z*DI1;
+        const double L51 = AN51Z*DI1;
+        const double L61 = AN61Z*DI1;
+        const double DL2 = -JC1ZZ*L21*L21 + JC2ZZ;
+        bad_ |= !(fabs(DL2) > UR5_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double t24 = JC1ZZ*L21;
+        const double L32 = DI2*(AN32Z - L31*t24);
+        const double L42 = DI2*(AN42Z - L41*t24);
+        const double L52 = DI2*(-JC4YZ - L51*t24);
+        const double L62 = DI2*(AN64Z - L61*t24);
+        const double DL3 = -DL2*L32*L32 - JC1ZZ*L31*L31 + JC3ZZ;
+        bad_ |= !(fabs(DL3) > UR5_SINGULAR_EPS);
+        const double DI3 = 1.0/DL3;
+        const double t25 = DL2*L32;
+        const double t26 = JC1ZZ*L31;
+        const double L43 = DI3*(AN43Z - L41*t26 - L42*t25);
+        const double L53 = DI3*(-JC4YZ - L51*t26 - L52*t25);
+        const double L63 = DI3*(AN64Z - L61*t26 - L62*t25);
+        const double DL4 = -DL2*L42*L42 - DL3*L43*L43 - JC1ZZ*L41*L41 + JC4ZZ;
+        bad_ |= !(fabs(DL4) > UR5_SINGULAR_EPS);
+        const double DI4 = 1.0/DL4;
+        const double t28 = DL2*L42;
+        const double t29 = DL3*L43;
+        const double t30 = JC1ZZ*L41;
+        const double L54 = DI4*(-JC4YZ - L51*t30 - L52*t28 - L53*t29);
+        const double L64 = DI4*(AN64Z - L61*t30 - L62*t28 - L63*t29);
+        const double DL5 = -DL2*L52*L52 - DL3*L53*L53 - DL4*L54*L54 - JC1ZZ*L51*L51 + JC5ZZ;
+        bad_ |= !(fabs(DL5) > UR5_SINGULAR_EPS);
+        const double DI5 = 1.0/DL5;
+        const double L65 = DI5*(-DL2*L52*L62 - DL3*L53*L63 - DL4*L54*L64 - JC1ZZ*L51*L61);
+        const double DL6 = -DL2*L62*L62 - DL3*L63*L63 - DL4*L64*L64 - DL5*L65*L65 - JC1ZZ*L61*L61 + 0.0171364731454;
+        bad_ |= !(fabs(DL6) > UR5_SINGULAR_EPS);
+        const double DI6 = 1.0/DL6;
+        const double R1 = tau_[0][l] - N13;
+        const double R2 = tau_[1][l] - N23;
+        const double R3 = tau_[2][l] - N33;
+        const double R4 = tau_[3][l] - N43;
+        const double R5 = tau_[4][l] - N53;
+        const double R6 = tau_[5][l] - No63;
+        const double Y2 = -L21*R1 + R2;
+        const double Y3 = -L31*R1 - L32*Y2 + R3;
+        const double Y4 = -L41*R1 - L42*Y2 - L43*Y3 + R4;
+        const double Y5 = -L51*R1 - L52*Y2 - L53*Y3 - L54*Y4 + R5;
+        const double Y6 = -L61*R1 - L62*Y2 - L63*Y3 - L64*Y4 - L65*Y5 + R6;
+        const double QDD6 = DI6*Y6;
+        const double QDD5 = DI5*Y5 - L65*QDD6;
+        const double QDD4 = DI4*Y4 - L54*QDD5 - L64*QDD6;
+        const double QDD3 = DI3*Y3 - L43*QDD4 - L53*QDD5 - L63*QDD6;
+        const double QDD2 = DI2*Y2 - L32*QDD3 - L42*QDD4 - L52*QDD5 - L62*QDD6;
+        const double QDD1 = DI1*R1 - L21*QDD2 - L31*QDD3 - L41*QDD4 - L51*QDD5 - L61*QDD6;
+        qdd_[0][l] = QDD1;
+        qdd_[1][l] = QDD2;
+        qdd_[2][l] = QDD3;
+        qdd_[3][l] = QDD4;
+        qdd_[4][l] = QDD5;
+        qdd_[5][l] = QDD6;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd[6 * l + j] = qdd_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
 int ur5_ddm_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT tau, double *UR5_RESTRICT qdd)
 {
-    int singular = 0;
-    for (int k = 0; k < count; ++k)
+    int k = 0, singular = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_ddm_lanes(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, qdd + (long)k * 6))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                singular += ur5_ddm(q + (long)i * 6, qd + (long)i * 6, tau + (long)i * 6, qdd + (long)i * 6);
+#endif
+    for (; k < count; ++k)
         singular += ur5_ddm(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, qdd + (long)k * 6);
     return singular;
 }
@@ -2625,10 +5357,320 @@ void ur5_regressor(const double q[6], const double qd[6], const double qdd[6], d
     Phi[95] = WP63;
 }
 
+#if UR5_VECTOR_BATCH
+/* ur5_regressor on the UR5_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by ur5_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below UR5_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int ur5_regressor_lanes(const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT Phi)
+{
+    double q_[6][UR5_LANES];
+    double qd_[6][UR5_LANES];
+    double qdd_[6][UR5_LANES];
+    double Phi_[96][UR5_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < UR5_LANES; ++l) {
+        const double TRA0_ = q_[1][l];
+        const ur5_sc TR0_ = ur5_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S2 = TR0_.s;
+        const double C2 = TR0_.c;
+        const double TRA1_ = q_[2][l];
+        const ur5_sc TR1_ = ur5_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S3 = TR1_.s;
+        const double C3 = TR1_.c;
+        const double W33 = qd_[1][l] + qd_[2][l];
+        const double WP33 = qdd_[1][l] + qdd_[2][l];
+        const double t4 = qd_[1][l]*qd_[1][l];
+        const double TRA2_ = q_[3][l];
+        const ur5_sc TR2_ = ur5_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S4 = TR2_.s;
+        const double C4 = TR2_.c;
+        const double TRA3_ = q_[4][l];
+        const ur5_sc TR3_ = ur5_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double TRA4_ = q_[5][l];
+        const ur5_sc TR4_ = ur5_sincos1(TRA4_);
+        bad_ |= !(fabs(TRA4_) <= 1000.0);
+        const double S6 = TR4_.s;
+        const double C6 = TR4_.c;
+        const double WI21 = -S2*qd_[0][l];
+        const double WI22 = -C2*qd_[0][l];
+        const double t1 = WI22*qd_[1][l];
+        const double WP21 = -S2*qdd_[0][l] + t1;
+        const double t2 = WI21*qd_[1][l];
+        const double WP22 = -C2*qdd_[0][l] - t2;
+        const double VP21 = -9.81*S2;
+        const double VP22 = -9.81*C2;
+        const double WI31 = C3*WI21 + S3*WI22;
+        const double WI32 = C3*WI22 - S3*WI21;
+        const double WP31 = C3*WP21 + S3*WP22 + WI32*qd_[2][l];
+        const double WP32 = C3*WP22 - S3*WP21 - WI31*qd_[2][l];
+        const double t3 = WI21*WI22;
+        const double DV222 = WI22*WI22;
+        const double U211 = -DV222 - t4;
+        const double U221 = qdd_[1][l] + t3;
+        const double U231 = -WP22 + t2;
+        const double t5 = 0.425*U211 + VP21;
+        const double t6 = 0.425*U221 + VP22;
+        const double VP31 = C3*t5 + S3*t6;
+        const double VP32 = C3*t6 - S3*t5;
+        const double VP33 = 0.425*U231;
+        const double WI41 = -C4*WI31 - S4*WI32;
+        const double WI42 = -C4*WI32 + S4*WI31;
+        const double W43 = W33 + qd_[3][l];
+        const double WP41 = -C4*WP31 - S4*WP32 + WI42*qd_[3][l];
+        const double WP42 = -C4*WP32 + S4*WP31 - WI41*qd_[3][l];
+        const double WP43 = WP33 + qdd_[3][l];
+        const double t7 = WI31*WI31;
+        const double t8 = WI31*WI32;
+        const double DV313 = W33*WI31;
+        const double DV322 = WI32*WI32;
+        const double t9 = W33*WI32;
+        const double t10 = W33*W33;
+        const double U311 = -DV322 - t10;
+        const double U313 = DV313 + WP32;
+        const double U321 = WP33 + t8;
+        const double U323 = -WP31 + t9;
+        const double U331 = DV313 - WP32;
+        const double U333 = -DV322 - t7;
+        const double VP41 = -C4*(0.39225*U311 + 0.10915*U313 + VP31) - S4*(0.39225*U321 + 0.10915*U323 + VP32);
+        const double VP43 = 0.39225*U331 + 0.10915*U333 + VP33;
+        const double WI51 = -C5*WI41 - S5*W43;
+        const double WI52 = -C5*W43 + S5*WI41;
+        const double W53 = -WI42 + qd_[4][l];
+        const double WP51 = -C5*WP41 - S5*WP43 + WI52*qd_[4][l];
+        const double WP52 = -C5*WP43 + S5*WP41 - WI51*qd_[4][l];
+        const double WP53 = -WP42 + qdd_[4][l];
+        const double DV411 = WI41*WI41;
+        const double DV412 = WI41*WI42;
+        const double DV413 = W43*WI41;
+        const double DV423 = W43*WI42;
+        const double DV433 = W43*W43;
+        const double U412 = DV412 - WP43;
+        const double U422 = -DV411 - DV433;
+        const double U432 = DV423 + WP41;
+        const double WI61 = C6*WI51 + S6*W53;
+        const double WI62 = C6*W53 - S6*WI51;
+        const double W63 = -WI52 + qd_[5][l];
+        const double WP61 = C6*WP51 + S6*WP53 + WI62*qd_[5][l];
+        const double WP63 = -WP52 + qdd_[5][l];
+        const double dNo22_XZR2 = -WI21*WI21 + t4;
+        const double dNo23_XZR2 = WP21 - t1;
+        const double dNo32_XZR3 = t10 - t7;
+        const double dNo51_ZZR5 = W53*WI52;
+        const double dNo52_XXR5 = W53*WI51;
+        const double dNo53_XXR5 = -WI51*WI52;
+        const double dNo61_ZZ6 = W63*WI62;
+        const double dNo62_XXR6 = W63*WI61;
+        const double dNo63_XXR6 = -WI61*WI62;
+        const double t12 = S6*dNo62_XXR6;
+        const double dN51_XXR6 = C6*WP61 - t12;
+        const double dN51_ZZ6 = C6*dNo61_ZZ6 + t12;
+        const double t13 = C6*dNo62_XXR6;
+        const double dN53_XXR6 = S6*WP61 + t13;
+        const double dN53_ZZ6 = S6*dNo61_ZZ6 - t13;
+        const double t14 = S5*dNo52_XXR5;
+        const double dN41_XXR5 = -C5*WP51 + t14;
+        const double dN41_ZZR5 = -C5*dNo51_ZZR5 - t14;
+        const double dN41_XXR6 = -C5*dN51_XXR6 - S5*dNo63_XXR6;
+        const double dN41_ZZ6 = -C5*dN51_ZZ6 - S5*WP63;
+        const double t15 = C5*dNo52_XXR5;
+        const double dN43_XXR5 = -S5*WP51 - t15;
+        const double dN43_ZZR5 = -S5*dNo51_ZZR5 + t15;
+        const double dN43_XXR6 = C5*dNo63_XXR6 - S5*dN51_XXR6;
+        const double dN43_ZZ6 = C5*WP63 - S5*dN51_ZZ6;
+        const double dFDI41_MYR4 = -C4*U412 + S4*U422;
+        const double dFDI42_MYR4 = -C4*U422 - S4*U412;
+        const double t16 = DV413*S4;
+        const double dN31_XXR4 = -C4*WP41 + t16;
+        const double dN31_ZZR4 = -C4*DV423 - t16;
+        const double dN31_MYR4 = -C4*VP43 - 0.10915*dFDI42_MYR4;
+        const double dN31_XXR5 = -C4*dN41_XXR5 - S4*dNo53_XXR5;
+        const double dN31_ZZR5 = -C4*dN41_ZZR5 - S4*WP53;
+        const double dN31_XXR6 = -C4*dN41_XXR6 - S4*dN53_XXR6;
+        const double dN31_ZZ6 = -C4*dN41_ZZ6 - S4*dN53_ZZ6;
+        const double t17 = C4*DV413;
+        const double dN32_XXR4 = -S4*WP41 - t17;
+        const double dN32_ZZR4 = -DV423*S4 + t17;
+        const double dN32_MYR4 = -S4*VP43 - 0.39225*U432 + 0.10915*dFDI41_MYR4;
+        const double dN32_XXR5 = C4*dNo53_XXR5 - S4*dN41_XXR5;
+        const double dN32_ZZR5 = C4*WP53 - S4*dN41_ZZR5;
+        const double dN32_XXR6 = C4*dN53_XXR6 - S4*dN41_XXR6;
+        const double dN32_ZZ6 = C4*dN53_ZZ6 - S4*dN41_ZZ6;
+        const double dN33_MYR4 = -VP41 + 0.39225*dFDI42_MYR4;
+        const double dFDI32_MXR3 = C3*U321 + S3*U311;
+        const double dFDI32_MYR4 = C3*dFDI42_MYR4 + S3*dFDI41_MYR4;
+        const double t18 = DV313*S3;
+        const double dN21_XXR3 = C3*WP31 - t18;
+        const double dN21_XZR3 = C3*U321 - S3*dNo32_XZR3;
+        const double dN21_ZZR3 = C3*t9 + t18;
+        const double dN21_MXR3 = S3*VP33;
+        const double dN21_XXR4 = C3*dN31_XXR4 - S3*dN32_XXR4;
+        const double dN21_ZZR4 = C3*dN31_ZZR4 - S3*dN32_ZZR4;
+        const double dN21_MYR4 = C3*dN31_MYR4 - S3*dN32_MYR4;
+        const double dN21_XXR5 = C3*dN31_XXR5 - S3*dN32_XXR5;
+        const double dN21_ZZR5 = C3*dN31_ZZR5 - S3*dN32_ZZR5;
+        const double dN21_XXR6 = C3*dN31_XXR6 - S3*dN32_XXR6;
+        const double dN21_ZZ6 = C3*dN31_ZZ6 - S3*dN32_ZZ6;
+        const double t19 = C3*DV313;
+        const double dN22_XXR3 = S3*WP31 + t19;
+        const double dN22_XZR3 = C3*dNo32_XZR3 + S3*U321;
+        const double dN22_ZZR3 = S3*t9 - t19;
+        const double dN22_MXR3 = -C3*VP33 - 0.425*U331;
+        const double dN22_XXR4 = C3*dN32_XXR4 + S3*dN31_XXR4;
+        const double dN22_ZZR4 = C3*dN32_ZZR4 + S3*dN31_ZZR4;
+        const double dN22_MYR4 = C3*dN32_MYR4 + S3*dN31_MYR4 - 0.425*U432;
+        const double dN22_XXR5 = C3*dN32_XXR5 + S3*dN31_XXR5;
+        const double dN22_ZZR5 = C3*dN32_ZZR5 + S3*dN31_ZZR5;
+        const double dN22_XXR6 = C3*dN32_XXR6 + S3*dN31_XXR6;
+        const double dN22_ZZ6 = C3*dN32_ZZ6 + S3*dN31_ZZ6;
+        const double dN23_MXR3 = VP32 + 0.425*dFDI32_MXR3;
+        const double dN23_MYR4 = 0.425*dFDI32_MYR4 + dN33_MYR4;
+        const double t20 = C2*t2;
+        const double dN13_XXR2 = -S2*WP21 - t20;
+        const double dN13_XZR2 = -C2*dNo22_XZR2 - S2*U221;
+        const double dN13_ZZR2 = -S2*t1 + t20;
+        const double dN13_XXR3 = -C2*dN22_XXR3 - S2*dN21_XXR3;
+        const double dN13_XZR3 = -C2*dN22_XZR3 - S2*dN21_XZR3;
+        const double dN13_ZZR3 = -C2*dN22_ZZR3 - S2*dN21_ZZR3;
+        const double dN13_MXR3 = -C2*dN22_MXR3 - S2*dN21_MXR3;
+        const double dN13_XXR4 = -C2*dN22_XXR4 - S2*dN21_XXR4;
+        const double dN13_ZZR4 = -C2*dN22_ZZR4 - S2*dN21_ZZR4;
+        const double dN13_MYR4 = -C2*dN22_MYR4 - S2*dN21_MYR4;
+        const double dN13_XXR5 = -C2*dN22_XXR5 - S2*dN21_XXR5;
+        const double dN13_ZZR5 = -C2*dN22_ZZR5 - S2*dN21_ZZR5;
+        const double dN13_XXR6 = -C2*dN22_XXR6 - S2*dN21_XXR6;
+        const double dN13_ZZ6 = -C2*dN22_ZZ6 - S2*dN21_ZZ6;
+        Phi_[0][l] = qdd_[0][l];
+        Phi_[1][l] = dN13_XXR2;
+        Phi_[2][l] = dN13_XZR2;
+        Phi_[3][l] = dN13_ZZR2;
+        Phi_[4][l] = 0;
+        Phi_[5][l] = dN13_XXR3;
+        Phi_[6][l] = dN13_XZR3;
+        Phi_[7][l] = dN13_ZZR3;
+        Phi_[8][l] = dN13_MXR3;
+        Phi_[9][l] = dN13_XXR4;
+        Phi_[10][l] = dN13_ZZR4;
+        Phi_[11][l] = dN13_MYR4;
+        Phi_[12][l] = dN13_XXR5;
+        Phi_[13][l] = dN13_ZZR5;
+        Phi_[14][l] = dN13_XXR6;
+        Phi_[15][l] = dN13_ZZ6;
+        Phi_[16][l] = 0;
+        Phi_[17][l] = -t3;
+        Phi_[18][l] = dNo23_XZR2;
+        Phi_[19][l] = qdd_[1][l];
+        Phi_[20][l] = VP22;
+        Phi_[21][l] = -t8;
+        Phi_[22][l] = -U323;
+        Phi_[23][l] = WP33;
+        Phi_[24][l] = dN23_MXR3;
+        Phi_[25][l] = -DV412;
+        Phi_[26][l] = WP43;
+        Phi_[27][l] = dN23_MYR4;
+        Phi_[28][l] = dN43_XXR5;
+        Phi_[29][l] = dN43_ZZR5;
+        Phi_[30][l] = dN43_XXR6;
+        Phi_[31][l] = dN43_ZZ6;
+        Phi_[32][l] = 0;
+        Phi_[33][l] = 0;
+        Phi_[34][l] = 0;
+        Phi_[35][l] = 0;
+        Phi_[36][l] = 0;
+        Phi_[37][l] = -t8;
+        Phi_[38][l] = -U323;
+        Phi_[39][l] = WP33;
+        Phi_[40][l] = VP32;
+        Phi_[41][l] = -DV412;
+        Phi_[42][l] = WP43;
+        Phi_[43][l] = dN33_MYR4;
+        Phi_[44][l] = dN43_XXR5;
+        Phi_[45][l] = dN43_ZZR5;
+        Phi_[46][l] = dN43_XXR6;
+        Phi_[47][l] = dN43_ZZ6;
+        Phi_[48][l] = 0;
+        Phi_[49][l] = 0;
+        Phi_[50][l] = 0;
+        Phi_[51][l] = 0;
+        Phi_[52][l] = 0;
+        Phi_[53][l] = 0;
+        Phi_[54][l] = 0;
+        Phi_[55][l] = 0;
+        Phi_[56][l] = 0;
+        Phi_[57][l] = -DV412;
+        Phi_[58][l] = WP43;
+        Phi_[59][l] = -VP41;
+        Phi_[60][l] = dN43_XXR5;
+        Phi_[61][l] = dN43_ZZR5;
+        Phi_[62][l] = dN43_XXR6;
+        Phi_[63][l] = dN43_ZZ6;
+        Phi_[64][l] = 0;
+        Phi_[65][l] = 0;
+        Phi_[66][l] = 0;
+        Phi_[67][l] = 0;
+        Phi_[68][l] = 0;
+        Phi_[69][l] = 0;
+        Phi_[70][l] = 0;
+        Phi_[71][l] = 0;
+        Phi_[72][l] = 0;
+        Phi_[73][l] = 0;
+        Phi_[74][l] = 0;
+        Phi_[75][l] = 0;
+        Phi_[76][l] = dNo53_XXR5;
+        Phi_[77][l] = WP53;
+        Phi_[78][l] = dN53_XXR6;
+        Phi_[79][l] = dN53_ZZ6;
+        Phi_[80][l] = 0;
+        Phi_[81][l] = 0;
+        Phi_[82][l] = 0;
+        Phi_[83][l] = 0;
+        Phi_[84][l] = 0;
+        Phi_[85][l] = 0;
+        Phi_[86][l] = 0;
+        Phi_[87][l] = 0;
+        Phi_[88][l] = 0;
+        Phi_[89][l] = 0;
+        Phi_[90][l] = 0;
+        Phi_[91][l] = 0;
+        Phi_[92][l] = 0;
+        Phi_[93][l] = 0;
+        Phi_[94][l] = dNo63_XXR6;
+        Phi_[95][l] = WP63;
+    }
+    for (int l = 0; l < UR5_LANES; ++l)
+        for (int j = 0; j < 96; ++j)
+            Phi[96 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
 /* ur5_regressor on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
 void ur5_regressor_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT Phi)
 {
-    for (int k = 0; k < count; ++k)
+    int k = 0;
+#if UR5_VECTOR_BATCH
+    for (; k + UR5_LANES <= count; k += UR5_LANES)
+        if (ur5_regressor_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, Phi + (long)k * 96))
+            for (int i = k; i < k + UR5_LANES; ++i)
+                ur5_regressor(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, Phi + (long)i * 96);
+#endif
+    for (; k < count; ++k)
         ur5_regressor(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, Phi + (long)k * 96);
 }
 

@@ -18,6 +18,16 @@
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
  * Scalar type: double.
+ *
+ * Build options of ur5.c (all off by default, which is plain C99 calling libm):
+ *   -DUR5_VECTOR_TRIG=1   each function's sines and cosines together through a
+ *                          branch-free polynomial kernel (within 1 ulp of libm);
+ *   -DUR5_VECTOR_BATCH=1  the _batch functions evaluate UR5_LANES (8) states at
+ *                          once in a loop the compiler vectorizes across states, with that
+ *                          kernel: worth it with -O3 and AVX2 or AVX-512 (-march=x86-64-v3
+ *                          or native), slower without vector instructions. Each state then
+ *                          gives bit for bit what the scalar function gives when built with
+ *                          UR5_VECTOR_TRIG (and within 1e-13 of the default build).
  */
 #ifndef UR5_H
 #define UR5_H
@@ -89,7 +99,7 @@ extern "C" {
  */
 void ur5_dgm(const double q[6], double T[16]);
 /** ur5_dgm_batch: ur5_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_dgm gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_dgm gives (see the build options above). */
 void ur5_dgm_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT T);
 
 /**
@@ -102,7 +112,7 @@ void ur5_dgm_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT
  */
 void ur5_transforms(const double q[6], double T[96]);
 /** ur5_transforms_batch: ur5_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_transforms gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_transforms gives (see the build options above). */
 void ur5_transforms_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT T);
 
 /**
@@ -115,7 +125,7 @@ void ur5_transforms_batch(int count, const double *UR5_RESTRICT q, double *UR5_R
  */
 void ur5_jacobian(const double q[6], double J[36]);
 /** ur5_jacobian_batch: ur5_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_jacobian gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_jacobian gives (see the build options above). */
 void ur5_jacobian_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT J);
 
 /**
@@ -128,7 +138,7 @@ void ur5_jacobian_batch(int count, const double *UR5_RESTRICT q, double *UR5_RES
  */
 void ur5_jacobian_tool(const double q[6], double J[36]);
 /** ur5_jacobian_tool_batch: ur5_jacobian_tool on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_jacobian_tool gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_jacobian_tool gives (see the build options above). */
 void ur5_jacobian_tool_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT J);
 
 /**
@@ -142,7 +152,7 @@ void ur5_jacobian_tool_batch(int count, const double *UR5_RESTRICT q, double *UR
  */
 void ur5_velocity(const double q[6], const double qd[6], double V[6]);
 /** ur5_velocity_batch: ur5_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_velocity gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_velocity gives (see the build options above). */
 void ur5_velocity_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT V);
 
 /**
@@ -156,7 +166,7 @@ void ur5_velocity_batch(int count, const double *UR5_RESTRICT q, const double *U
  */
 void ur5_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
 /** ur5_jdot_qdot_batch: ur5_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_jdot_qdot gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_jdot_qdot gives (see the build options above). */
 void ur5_jdot_qdot_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT Jdqd);
 
 /**
@@ -171,7 +181,7 @@ void ur5_jdot_qdot_batch(int count, const double *UR5_RESTRICT q, const double *
  */
 void ur5_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6]);
 /** ur5_acceleration_batch: ur5_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_acceleration gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_acceleration gives (see the build options above). */
 void ur5_acceleration_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT A);
 
 /**
@@ -186,7 +196,7 @@ void ur5_acceleration_batch(int count, const double *UR5_RESTRICT q, const doubl
  */
 void ur5_idm(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 /** ur5_idm_batch: ur5_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_idm gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_idm gives (see the build options above). */
 void ur5_idm_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT tau);
 
 /**
@@ -201,7 +211,7 @@ void ur5_idm_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RE
  */
 void ur5_idm_standard(const double q[6], const double qd[6], const double qdd[6], double tau[6]);
 /** ur5_idm_standard_batch: ur5_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_idm_standard gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_idm_standard gives (see the build options above). */
 void ur5_idm_standard_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT tau);
 
 /**
@@ -217,7 +227,7 @@ void ur5_idm_standard_batch(int count, const double *UR5_RESTRICT q, const doubl
  */
 void ur5_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], double tau[6]);
 /** ur5_idm_wrench_batch: ur5_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what ur5_idm_wrench gives. */
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what ur5_idm_wrench gives (see the build options above). */
 void ur5_idm_wrench_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, const double *UR5_RESTRICT fe, double *UR5_RESTRICT tau);
 
 /**
@@ -230,7 +240,7 @@ void ur5_idm_wrench_batch(int count, const double *UR5_RESTRICT q, const double 
  */
 void ur5_inertia(const double q[6], double A[36]);
 /** ur5_inertia_batch: ur5_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_inertia gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_inertia gives (see the build options above). */
 void ur5_inertia_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT A);
 
 /**
@@ -243,7 +253,7 @@ void ur5_inertia_batch(int count, const double *UR5_RESTRICT q, double *UR5_REST
  */
 void ur5_gravity(const double q[6], double Q[6]);
 /** ur5_gravity_batch: ur5_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_gravity gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_gravity gives (see the build options above). */
 void ur5_gravity_batch(int count, const double *UR5_RESTRICT q, double *UR5_RESTRICT Q);
 
 /**
@@ -257,7 +267,7 @@ void ur5_gravity_batch(int count, const double *UR5_RESTRICT q, double *UR5_REST
  */
 void ur5_coriolis(const double q[6], const double qd[6], double C[36]);
 /** ur5_coriolis_batch: ur5_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_coriolis gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_coriolis gives (see the build options above). */
 void ur5_coriolis_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT C);
 
 /**
@@ -271,7 +281,7 @@ void ur5_coriolis_batch(int count, const double *UR5_RESTRICT q, const double *U
  */
 void ur5_h(const double q[6], const double qd[6], double H[6]);
 /** ur5_h_batch: ur5_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_h gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_h gives (see the build options above). */
 void ur5_h_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, double *UR5_RESTRICT H);
 
 /**
@@ -289,7 +299,7 @@ void ur5_h_batch(int count, const double *UR5_RESTRICT q, const double *UR5_REST
 int ur5_ddm(const double q[6], const double qd[6], const double tau[6], double qdd[6]);
 /** ur5_ddm_batch: ur5_ddm on count states in one call. Row k of q, qd, tau and of
  * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what ur5_ddm gives. */
+ * of singular states (their outputs zero). Each state gives exactly what ur5_ddm gives (see the build options above). */
 int ur5_ddm_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT tau, double *UR5_RESTRICT qdd);
 
 /**
@@ -304,7 +314,7 @@ int ur5_ddm_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RES
  */
 void ur5_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[96]);
 /** ur5_regressor_batch: ur5_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_regressor gives. */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what ur5_regressor gives (see the build options above). */
 void ur5_regressor_batch(int count, const double *UR5_RESTRICT q, const double *UR5_RESTRICT qd, const double *UR5_RESTRICT qdd, double *UR5_RESTRICT Phi);
 
 /**

@@ -44,38 +44,47 @@ def _igm(data: dict | None, robot) -> dict | None:
     return {**data, "function": printer.print_igm(data["program"], robot.name)}
 
 
-def _batch(prog, f, scalar: str, guard: str) -> dict | None:
+def _batch(prog, f, scalar: str, robot_name: str) -> dict | None:
     """``<name>_<model>_batch(count, ...)``: the function on ``count`` states, each state
     input and output holding ``count`` rows of its size one after the other, parameters
     shared; None for a function without a state input."""
     states = {i.name for i in prog.inputs if not i.parameter}
     if not states:
         return None
-    decls, call = ["int count"], []
+    decls, guard = ["int count"], robot_name.upper()
     restrict = f"{guard}_RESTRICT"  # restrict in C99, nothing for a C++ includer
     for a in f.args:
         if a.is_output:
             decls.append(f"{scalar} *{restrict} {a.name}")
-            call.append(f"{a.name} + (long)k * {a.size}")
         elif a.name in states:
             decls.append(f"const {scalar} *{restrict} {a.name}")
-            call.append(f"{a.name} + (long)k * {a.size}")
         else:
             decls.append(a.decl)
-            call.append(a.name)
-    return dict(decl=", ".join(decls), call=", ".join(call), states=sorted(states))
+
+    def call(k: str) -> str:
+        """The arguments of state ``k``: its rows of the state inputs and outputs."""
+        return ", ".join(f"{a.name} + (long){k} * {a.size}"
+                         if a.is_output or a.name in states else a.name for a in f.args)
+
+    return dict(decl=", ".join(decls), call=call("k"), call_i=call("i"),
+                states=sorted(states), lanes=printer.print_lanes(prog, robot_name, scalar))
 
 
 def render(inp: RenderInput) -> dict[str, str]:
     robot, scalar = inp.robot, inp.scalar
     env = environment(Path(__file__).parent)
     functions = [printer.print_function(b.program, robot.name, scalar) for b in inp.built]
-    batches = {f.name: _batch(b.program, f, scalar, robot.name.upper())
+    batches = {f.name: _batch(b.program, f, scalar, robot.name)
                for b, f in zip(inp.built, functions)}
     double = scalar == "double"  # the numeric solvers are written in double
     # the vectorizable sin/cos kernel, for the functions that use it (-D<NAME>_VECTOR_TRIG=1)
     vector_trig = any(f"{robot.name}_sincos(" in line for f in functions for line in f.body)
+    single_trig = sorted({kind for f in functions for line in f.body for kind in ("sin", "cos")
+                          if f"{robot.name}_{kind}1(" in line})
+    # the per-lane kernel, for the across-state batches that use it (-D<NAME>_VECTOR_BATCH=1)
+    lane_kernel = any(b and b["lanes"]["kernel"] for b in batches.values())
     ctx = dict(inp.common, functions=functions, batches=batches, vector_trig=vector_trig,
+               lane_kernel=lane_kernel, single_trig=single_trig,
                ikm=_ikm(inp.ikm) if double else None,
                igm=_igm(inp.igm, robot) if double else None, ctc=_ctc(inp.ctc, scalar))
     return {f"{robot.name}.h": env.get_template("header.h.j2").render(**ctx),

@@ -120,8 +120,17 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
     if trig:
         body += _trig_block(trig, pr, robot_name, scalar)
     done = {t[0] for t in trig}
+    guard = robot_name.upper()
     for sym, e in prog.assignments:
         if sym in done:
+            continue
+        if isinstance(e, (sp.sin, sp.cos)) and sym not in guards:
+            # a sine or cosine outside the block: the kernel one at a time, as the
+            # across-state batches compute it
+            kind = "sin" if isinstance(e, sp.sin) else "cos"
+            body += [f"#if {guard}_VECTOR_TRIG",
+                     f"const {scalar} {sym.name} = {robot_name}_{kind}1({pr.doprint(e.args[0])});",
+                     "#else", f"const {scalar} {sym.name} = {pr.doprint(e)};", "#endif"]
             continue
         body.append(f"const {scalar} {sym.name} = {pr.doprint(e)};")
         if sym in guards:
@@ -138,6 +147,69 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
         ops=str(count_program(prog)),
         status=bool(prog.guards),
     )
+
+
+def print_lanes(prog: Program, robot_name: str, scalar: str = "double") -> dict:
+    """The body of ``<name>_<model>_lanes``: the function on <NAME>_LANES states at once, one
+    loop over the lanes whose body is the scalar body, written so that the compiler
+    vectorizes it across states. State inputs and outputs sit in lane-minor local arrays
+    (``q_[j][l]``), parameters are shared; every sine and cosine goes through the inline
+    kernel ``<name>_sincos1`` instead of libm, and a guard or an angle beyond the kernel's
+    range sets ``bad_`` instead of branching (the batch then evaluates that block with the
+    scalar function)."""
+    guard = robot_name.upper()
+    lanes = f"{guard}_LANES"
+    states = [i for i in prog.inputs if not i.parameter]
+    symbol_map: dict[sp.Symbol, str] = {}
+    for inp in prog.inputs:
+        for k, s in enumerate(inp.symbols):
+            symbol_map[s] = f"{inp.name}_[{k}][l]" if not inp.parameter else f"{inp.name}[{k}]"
+    pr = CExprPrinter(symbol_map, scalar)
+    used = used_symbols(prog)
+    head: list[str] = []
+    for c, v in sorted(prog.constants.items(), key=lambda kv: kv[0].name):
+        if c in used:
+            head.append(f"const {scalar} {c.name} = {_float_literal(v, pr._suffix)};")
+    loads: list[tuple[str, int]] = []
+    for inp in prog.inputs:
+        if not any(s in used for s in inp.symbols):
+            head.append(f"(void){inp.name};")
+        elif not inp.parameter:
+            loads.append((inp.name, len(inp.symbols)))
+    fabs = "fabsf" if scalar == "float" else "fabs"
+    limit = _float_literal(1000.0, pr._suffix)
+    eps = f"{guard}_SINGULAR_EPS"
+    guards = set(prog.guards)
+    body: list[str] = []
+    angles: list[sp.Expr] = []
+    for sym, e in prog.assignments:
+        if isinstance(e, (sp.sin, sp.cos)) and sym not in guards:  # as print_function does
+            a = e.args[0]
+            if a not in angles:
+                angles.append(a)
+                i = len(angles) - 1
+                body.append(f"const {scalar} TRA{i}_ = {pr.doprint(a)};")
+                body.append(f"const {robot_name}_sc TR{i}_ = {robot_name}_sincos1(TRA{i}_);")
+                body.append(f"bad_ |= !({fabs}(TRA{i}_) <= {limit});")
+            part = "s" if isinstance(e, sp.sin) else "c"
+            body.append(f"const {scalar} {sym.name} = TR{angles.index(a)}_.{part};")
+        else:
+            body.append(f"const {scalar} {sym.name} = {pr.doprint(e)};")
+        if sym in guards:
+            body.append(f"bad_ |= !({fabs}({sym.name}) > {eps});")
+    for o in prog.outputs:
+        for k, e in enumerate(o.exprs):
+            body.append(f"{o.name}_[{k}][l] = {pr.doprint(e)};")
+    stores = [(o.name, o.size) for o in prog.outputs]
+    return dict(head=head, body=body, loads=loads, stores=stores, lanes=lanes,
+                kernel=bool(angles),
+                decl=", ".join([*(f"const {scalar} *{guard}_RESTRICT {i.name}"
+                                  if not i.parameter else
+                                  f"const {scalar} {i.name}[{len(i.symbols)}]"
+                                  for i in prog.inputs),
+                                *(f"{scalar} *{guard}_RESTRICT {o.name}"
+                                  for o in prog.outputs)]),
+                states=[i.name for i in states])
 
 
 def _vector_trig(prog: Program) -> list[tuple]:
