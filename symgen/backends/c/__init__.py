@@ -67,7 +67,7 @@ def _batch(prog, f, scalar: str, robot_name: str) -> dict | None:
                          if a.is_output or a.name in states else a.name for a in f.args)
 
     return dict(decl=", ".join(decls), call=call("k"), call_i=call("i"),
-                states=sorted(states), lanes=printer.print_lanes(prog, robot_name, scalar))
+                states=sorted(states), lanes=f.extra["lanes"])
 
 
 def render(inp: RenderInput) -> dict[str, str]:

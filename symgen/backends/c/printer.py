@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 
 import sympy as sp
 from sympy.codegen.ast import float32, float64, real
@@ -121,6 +122,7 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
         body += _trig_block(trig, pr, robot_name, scalar)
     done = {t[0] for t in trig}
     guard = robot_name.upper()
+    printed: dict[sp.Symbol, str] = {}  # every other assignment's expression, for the lanes
     for sym, e in prog.assignments:
         if sym in done:
             continue
@@ -132,13 +134,18 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
                      f"const {scalar} {sym.name} = {robot_name}_{kind}1({pr.doprint(e.args[0])});",
                      "#else", f"const {scalar} {sym.name} = {pr.doprint(e)};", "#endif"]
             continue
-        body.append(f"const {scalar} {sym.name} = {pr.doprint(e)};")
+        printed[sym] = pr.doprint(e)
+        body.append(f"const {scalar} {sym.name} = {printed[sym]};")
         if sym in guards:
             fabs = "fabsf" if scalar == "float" else "fabs"
             body.append(f"if (!({fabs}({sym.name}) > {eps})) {{ {zero_outputs} return 1; }}")
+    outputs = []
     for o in prog.outputs:
-        for k, e in enumerate(o.exprs):
-            body.append(f"{o.name}[{k}] = {pr.doprint(e)};")
+        outputs.append([pr.doprint(e) for e in o.exprs])
+        body += [f"{o.name}[{k}] = {text};" for k, text in enumerate(outputs[-1])]
+    lanes = None
+    if any(not i.parameter for i in prog.inputs):
+        lanes = print_lanes(prog, robot_name, scalar, printed, outputs)
     return Function(
         name=f"{robot_name}_{prog.name}",
         doc=prog.doc,
@@ -146,20 +153,33 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
         body=tuple(body),
         ops=str(count_program(prog)),
         status=bool(prog.guards),
+        extra={"lanes": lanes},
     )
 
 
-def print_lanes(prog: Program, robot_name: str, scalar: str = "double") -> dict:
+def _lane_text(text: str, states: list[str]) -> str:
+    """A printed scalar expression on the lanes: q[3] -> q_[3][l] for the state inputs
+    (no local of the function bears an input's name, which C would refuse)."""
+    for name in states:
+        text = re.sub(rf"(?<![\w.]){name}\[(\d+)\]", rf"{name}_[\1][l]", text)
+    return text
+
+
+def print_lanes(prog: Program, robot_name: str, scalar: str, printed: dict[sp.Symbol, str],
+                outputs: list[list[str]]) -> dict:
     """The body of ``<name>_<model>_lanes``: the function on <NAME>_LANES states at once, one
     loop over the lanes whose body is the scalar body, written so that the compiler
     vectorizes it across states. State inputs and outputs sit in lane-minor local arrays
     (``q_[j][l]``), parameters are shared; every sine and cosine goes through the inline
     kernel ``<name>_sincos1`` instead of libm, and a guard or an angle beyond the kernel's
     range sets ``bad_`` instead of branching (the batch then evaluates that block with the
-    scalar function)."""
+    scalar function). ``printed`` and ``outputs`` hold the scalar function's printed
+    expressions (every assignment but its sines and cosines, and the outputs), translated
+    here instead of printed again."""
     guard = robot_name.upper()
     lanes = f"{guard}_LANES"
     states = [i for i in prog.inputs if not i.parameter]
+    names = [i.name for i in states]
     symbol_map: dict[sp.Symbol, str] = {}
     for inp in prog.inputs:
         for k, s in enumerate(inp.symbols):
@@ -194,12 +214,12 @@ def print_lanes(prog: Program, robot_name: str, scalar: str = "double") -> dict:
             part = "s" if isinstance(e, sp.sin) else "c"
             body.append(f"const {scalar} {sym.name} = TR{angles.index(a)}_.{part};")
         else:
-            body.append(f"const {scalar} {sym.name} = {pr.doprint(e)};")
+            text = printed[sym] if sym in printed else pr.doprint(e)  # (a sin/cos guard)
+            body.append(f"const {scalar} {sym.name} = {_lane_text(text, names)};")
         if sym in guards:
             body.append(f"bad_ |= !({fabs}({sym.name}) > {eps});")
-    for o in prog.outputs:
-        for k, e in enumerate(o.exprs):
-            body.append(f"{o.name}_[{k}][l] = {pr.doprint(e)};")
+    for o, texts in zip(prog.outputs, outputs):
+        body += [f"{o.name}_[{k}][l] = {_lane_text(t, names)};" for k, t in enumerate(texts)]
     stores = [(o.name, o.size) for o in prog.outputs]
     return dict(head=head, body=body, loads=loads, stores=stores, lanes=lanes,
                 kernel=bool(angles),
