@@ -157,7 +157,7 @@ def _build_one(item):
             click.echo(f"  {robot.name}: {model} built in {seconds:.2f} s", err=True)
 
     built = codegen.build_models(robot, models, progress, jobs=jobs)
-    files = codegen.render(robot, built, languages, scalar, models)
+    files = codegen.render(robot, built, languages, scalar, models, jobs=jobs)
     return robot, built, files, time.perf_counter() - t0
 
 

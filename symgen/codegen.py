@@ -280,10 +280,19 @@ def ctc_data(robot: Robot, built: list[BuiltModel]) -> dict | None:
     return dict(n=n, params=state + params + out, idm_params=[a.name for a in params])
 
 
+_RENDER: dict = {}  # the render input, read by the forked processes of a parallel render
+
+
+def _render_language(lang: str) -> dict[str, str]:
+    return backends.get(lang).render(_RENDER["input"])
+
+
 def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
-           scalar: str = "double", models=DEFAULT_MODELS) -> dict[str, str]:
+           scalar: str = "double", models=DEFAULT_MODELS, jobs: int = 1) -> dict[str, str]:
     """File name (relative to the robot's output folder) -> text, for every language asked
-    (``symgen.backends``)."""
+    (``symgen.backends``). With ``jobs`` > 1, the languages are printed at the same time:
+    this process prints the first, forked processes the others (they inherit the built
+    programs, and send back text only). The files are the same either way."""
     source = Path(robot.path).name if robot.path else "<string>"
     common = dict(
         version=__version__,
@@ -304,8 +313,25 @@ def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
         ikm=ikm_data(robot, built) if "ikm" in applicable(robot, resolve(models)) else None,
         ctc=ctc_data(robot, built) if "ctc" in applicable(robot, models) else None,
         igm=igm_data(robot, getattr(built, "igm", None)))
+    langs = [lang for lang in backends.NAMES if lang in languages]
+    out: dict[str, dict[str, str]] = {}
+    if jobs > 1 and len(langs) > 1:
+        import concurrent.futures
+        import multiprocessing
+
+        _RENDER["input"] = inp
+        try:
+            with concurrent.futures.ProcessPoolExecutor(
+                    min(jobs - 1, len(langs) - 1),
+                    mp_context=multiprocessing.get_context("fork")) as pool:
+                futures = {lang: pool.submit(_render_language, lang) for lang in langs[1:]}
+                out[langs[0]] = backends.get(langs[0]).render(inp)
+                out.update((lang, f.result()) for lang, f in futures.items())
+        finally:
+            _RENDER.clear()
+    else:
+        out = {lang: backends.get(lang).render(inp) for lang in langs}
     files: dict[str, str] = {}
-    for lang in backends.NAMES:
-        if lang in languages:
-            files.update(backends.get(lang).render(inp))
+    for lang in langs:
+        files.update(out[lang])
     return files

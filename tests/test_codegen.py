@@ -150,7 +150,9 @@ def test_output_is_byte_identical_across_hash_seeds(tmp_path):
 
 def test_generated_folder_is_up_to_date():
     """What is committed in generated/ is what symgen produces now, for the RX-90 (CI runs
-    ``symgen build --check robots/*.yaml`` for every robot)."""
+    ``symgen build --check robots/*.yaml`` for every robot). One table: its models are
+    built and its languages printed in parallel processes, where ``build robots/*.yaml``
+    gives each table one process: the files must not depend on it."""
     proc = subprocess.run([sys.executable, "-m", "symgen.cli", "build", "--check", "-q",
                            "-o", str(ROOT / "generated"), str(ROOT / "robots" / "rx90.yaml")],
                           capture_output=True, text=True)
