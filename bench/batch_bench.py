@@ -15,22 +15,18 @@ Numeric inertia (seed 0), no friction, gravity -9.81 along z0 where symbolic."""
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
-import sympy as sp
-
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
-from builds import compile_renamed  # noqa: E402
-from pinocchio_bench import numeric_without_friction  # noqa: E402
+from builds import TIMING_C, compile_renamed, numeric_robot  # noqa: E402
 
-from symgen import codegen, table  # noqa: E402
+from symgen import codegen  # noqa: E402
 
 MODELS = ("dgm", "idm", "inertia")
 BUILDS = {"default, -O2": ["-O2"],
@@ -44,16 +40,7 @@ HARNESS = r"""
 #include <stdlib.h>
 #include <time.h>
 %(protos)s
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec * 1e9 + t.tv_nsec;
-}
-static int cmp(const void *a, const void *b) {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-#define N 4096
+%(timing)s#define N 4096
 #define REPS %(reps)d
 #define NJ %(n)d
 #define NV %(nv)d
@@ -119,9 +106,7 @@ void %(v)s_%(p)s_inertia_batch(int, const double *, double *);
 
 
 def run(path: Path, reps: int):
-    robot = numeric_without_friction(table.load(path))
-    robot = dataclasses.replace(robot, gravity=tuple(
-        sp.Float(-9.81) if not sp.sympify(x).is_number else x for x in robot.gravity))
+    robot = numeric_robot(path)
     built = codegen.build_models(robot, MODELS, jobs=2)
     p, guard = robot.name, robot.name.upper()
     with tempfile.TemporaryDirectory() as tmp:
@@ -136,7 +121,7 @@ def run(path: Path, reps: int):
         src = HARNESS % dict(
             protos="".join(PROTOS % d for d in names), loops="".join(LOOP % d for d in names),
             checks="".join(CHECK % d for d in names), reps=reps, n=robot.dof,
-            nv=len(BUILDS), p=p)
+            nv=len(BUILDS), p=p, timing=TIMING_C)
         (tmp / "h.c").write_text(src)
         subprocess.run(["gcc", "-std=c99", "-O2", "h.c", *objects, "-o", "h", "-lm"],
                        cwd=tmp, check=True)

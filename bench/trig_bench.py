@@ -12,22 +12,18 @@ with the kernel. Numeric inertia (seed 0), no friction, gravity -9.81 along z0 w
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
-import sympy as sp
-
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
-from builds import compile_renamed  # noqa: E402
-from pinocchio_bench import numeric_without_friction  # noqa: E402
+from builds import TIMING_C, compile_renamed, numeric_robot  # noqa: E402
 
-from symgen import codegen, table  # noqa: E402
+from symgen import codegen  # noqa: E402
 
 MODELS = ("dgm", "idm", "inertia")
 
@@ -38,16 +34,7 @@ HARNESS = r"""
 #include <stdlib.h>
 #include <time.h>
 %(protos)s
-static double now(void) {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec * 1e9 + t.tv_nsec;
-}
-static int cmp(const void *a, const void *b) {
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-#define N 4096
+%(timing)s#define N 4096
 #define REPS %(reps)d
 #define NJ %(n)d
 #define NV %(nv)d
@@ -119,9 +106,7 @@ def _angles(prog) -> list[str]:
 
 
 def run(path: Path, reps: int):
-    robot = numeric_without_friction(table.load(path))
-    robot = dataclasses.replace(robot, gravity=tuple(
-        sp.Float(-9.81) if not sp.sympify(x).is_number else x for x in robot.gravity))
+    robot = numeric_robot(path)
     built = codegen.build_models(robot, MODELS, jobs=2)
     idm = next(b.program for b in built if b.program.name == "idm")
     angles = _angles(idm)
@@ -145,7 +130,7 @@ def run(path: Path, reps: int):
                                      c3=4 * k + 3))
             protos.append(PROTOS % dict(v=v, p=p))
         src = HARNESS % dict(
-            protos="".join(protos), loops="".join(loops), reps=reps, n=robot.dof,
+            protos="".join(protos), loops="".join(loops), reps=reps, n=robot.dof, timing=TIMING_C,
             nv=len(builds), nout=max(16, robot.dof ** 2), nang=len(angles),
             angles="\n".join(f"        ang[i][{k}] = {a};" for k, a in enumerate(angles)))
         (tmp / "h.c").write_text(src)

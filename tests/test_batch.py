@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers.generated import check_c_batches
 
 
 def test_batch_equals_scalar_calls(generated):
@@ -61,42 +62,12 @@ def test_c_batch_equals_scalar_calls_bit_for_bit(generated):
     """<name>_<model>_batch(count, ...) gives, state by state, exactly the scalar C
     function's output (the same code in a loop), for gcc and clang; a function that
     divides returns the number of singular states."""
-    import ctypes
-
     g = generated
     rng = np.random.default_rng(83)
-    N = 9
-    dbl = ctypes.POINTER(ctypes.c_double)
-    checked = 0
+
+    def states(prog):
+        return {i.name: rng.uniform(-1.2, 1.2, (9, len(i.symbols))) for i in prog.inputs
+                if not i.parameter}
+
     for lib in [g.c, *g.c_other.values()]:
-        for name, prog in g.programs.items():
-            states = [i for i in prog.inputs if not i.parameter]
-            if not states:
-                continue
-            fn = lib.functions[name]
-            batch = {i.name: rng.uniform(-1.2, 1.2, (N, len(i.symbols))) for i in states}
-            params = {i.name: rng.uniform(0.2, 0.8, len(i.symbols)) for i in prog.inputs
-                      if i.parameter}
-            outs = {a.name: np.zeros((N, a.size)) for a in fn.args if a.is_output}
-            bufs = []
-            for a in fn.args:
-                arr = outs[a.name] if a.is_output else (
-                    batch[a.name] if a.name in batch else params[a.name])
-                bufs.append(np.ascontiguousarray(arr, dtype=float))
-            c_fn = getattr(lib.lib, f"{g.robot.name}_{name}_batch")
-            c_fn.restype = ctypes.c_int if fn.status else None
-            status = c_fn(ctypes.c_int(N), *[b.ctypes.data_as(dbl) for b in bufs])
-            got = {a.name: b for a, b in zip(fn.args, bufs) if a.is_output}
-            singular = 0
-            for k in range(N):
-                one = [batch[i.name][k] if i.name in batch else params[i.name]
-                       for i in prog.inputs]
-                st, ref = lib.call_status(name, *one)
-                singular += bool(st)
-                ref = ref if isinstance(ref, list) else [ref]
-                for a, r in zip([a for a in fn.args if a.is_output], ref):
-                    assert np.array_equal(got[a.name][k], r), (name, k)
-            if fn.status:
-                assert status == singular
-            checked += 1
-    assert checked >= 5
+        assert check_c_batches(lib, g.programs, states, rng) >= 5

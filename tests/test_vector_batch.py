@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from helpers.dynamics import Setup, friction
-from helpers.generated import CFLAGS, CLibrary, compilers
+from helpers.generated import CFLAGS, CLibrary, check_c_batches, compilers, render_float
 from helpers.khalil import random_state
 
 VECTOR = ("rx90", "panda", "tree5", "fourbar", "slidercrank", "floating_tree")
@@ -86,42 +86,8 @@ def _states(prog, rng, dtype):
 
 
 def _check_batches(lib: CLibrary, programs, rng, dtype, tol: float = 0.0) -> int:
-    """Every batch function of ``lib`` against its scalar function, state by state: equal,
-    or within ``tol`` times the largest magnitude of the output."""
-    ptr = ctypes.POINTER(ctypes.c_float if dtype == np.float32 else ctypes.c_double)
-    checked = 0
-    for name, prog in programs.items():
-        if not any(not i.parameter for i in prog.inputs) or name not in lib.functions:
-            continue
-        fn = lib.functions[name]
-        batch = _states(prog, rng, dtype)
-        params = {i.name: rng.uniform(0.2, 0.8, len(i.symbols)).astype(dtype)
-                  for i in prog.inputs if i.parameter}
-        bufs = []
-        for a in fn.args:
-            arr = (np.full((N, a.size), np.nan, dtype=dtype) if a.is_output else
-                   batch[a.name] if a.name in batch else params[a.name])
-            bufs.append(np.ascontiguousarray(arr, dtype=dtype))
-        c_fn = getattr(lib.lib, f"{lib.prefix}_{name}_batch")
-        c_fn.restype = ctypes.c_int if fn.status else None
-        status = c_fn(ctypes.c_int(N), *[b.ctypes.data_as(ptr) for b in bufs])
-        outs = [b for a, b in zip(fn.args, bufs) if a.is_output]
-        singular = 0
-        for k in range(N):
-            one = [batch[i.name][k] if i.name in batch else params[i.name]
-                   for i in prog.inputs]
-            st, ref = lib.call_status(name, *one)
-            singular += bool(st)
-            for got, r in zip(outs, ref if isinstance(ref, list) else [ref]):
-                if tol:
-                    np.testing.assert_allclose(got[k], r, rtol=0, atol=tol * max(
-                        1.0, np.abs(r).max()), err_msg=f"{name} {k}")
-                else:
-                    assert np.array_equal(got[k].astype(float), r, equal_nan=True), (name, k)
-        if fn.status:
-            assert status == singular, name
-        checked += 1
-    return checked
+    return check_c_batches(lib, programs, lambda prog: _states(prog, rng, dtype), rng,
+                           dtype, tol)
 
 
 def test_vector_batch_equals_the_scalar_function_bit_for_bit(generated, tmp_path):
@@ -161,12 +127,7 @@ def test_float_vector_batch_equals_the_scalar_function(generated, tmp_path):
     g = generated
     if g.robot.name != "rx90":
         pytest.skip("RX-90 only")
-    from symgen import codegen
-
-    folder = tmp_path / "float"
-    folder.mkdir()
-    for fname, text in codegen.render(g.robot, g.built, ("c",), "float").items():
-        (folder / fname).write_text(text)
+    folder = render_float(g, tmp_path / "float")
     functions = list(g.c.functions.values())  # the same arrays, of float
     for cc in compilers():
         for k, flags in enumerate(_fastest(_builds())):

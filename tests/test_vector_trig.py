@@ -9,7 +9,7 @@ import ctypes
 
 import numpy as np
 import pytest
-from helpers.generated import CFLAGS, CLibrary, compilers
+from helpers.generated import CFLAGS, CLibrary, compilers, render_float
 
 VECTOR = ("rx90", "panda", "tree5", "fourbar", "slidercrank")
 
@@ -94,12 +94,7 @@ def test_float_kernel_accuracy(generated, tmp_path):
     g = generated
     if g.robot.name != "rx90":
         pytest.skip("RX-90 only")
-    from symgen import codegen
-
-    folder = tmp_path / "float"
-    folder.mkdir()
-    for fname, text in codegen.render(g.robot, g.built, ("c",), "float").items():
-        (folder / fname).write_text(text)
+    folder = render_float(g, tmp_path / "float")
     src = tmp_path / "k.c"
     src.write_text(f'#include "{folder}/rx90.c"\n'
                    "void test_sincos(int n, const float *x, float *s, float *c)"

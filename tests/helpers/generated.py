@@ -141,3 +141,58 @@ def generate(table_path: Path, root: Path) -> GeneratedRobot:
         igm=built.igm,
         built=built,
     )
+
+
+def render_float(g: GeneratedRobot, folder: Path) -> Path:
+    """The robot's C in float (``--float``), rendered from its built models into
+    ``folder``; the folder."""
+    from symgen import codegen
+
+    folder.mkdir(parents=True, exist_ok=True)
+    for fname, text in codegen.render(g.robot, g.built, ("c",), "float").items():
+        (folder / fname).write_text(text)
+    return folder
+
+
+def check_c_batches(lib: CLibrary, programs, states, rng, dtype=np.float64,
+                    tol: float = 0.0) -> int:
+    """Every ``<name>_<model>_batch`` of ``lib`` against its scalar function, state by
+    state: equal bit for bit, or within ``tol`` times the largest magnitude of the output;
+    the returned count of singular states too. ``states(prog)`` gives the batch's state
+    inputs (name -> array of shape (count, size)); parameters are drawn from ``rng``.
+    Returns the number of functions checked."""
+    ptr = ctypes.POINTER(ctypes.c_float if dtype == np.float32 else ctypes.c_double)
+    checked = 0
+    for name, prog in programs.items():
+        if not any(not i.parameter for i in prog.inputs) or name not in lib.functions:
+            continue
+        fn = lib.functions[name]
+        batch = states(prog)
+        count = len(next(iter(batch.values())))
+        params = {i.name: rng.uniform(0.2, 0.8, len(i.symbols)).astype(dtype)
+                  for i in prog.inputs if i.parameter}
+        bufs = []
+        for a in fn.args:
+            arr = (np.full((count, a.size), np.nan, dtype=dtype) if a.is_output else
+                   batch[a.name] if a.name in batch else params[a.name])
+            bufs.append(np.ascontiguousarray(arr, dtype=dtype))
+        c_fn = getattr(lib.lib, f"{lib.prefix}_{name}_batch")
+        c_fn.restype = ctypes.c_int if fn.status else None
+        status = c_fn(ctypes.c_int(count), *[b.ctypes.data_as(ptr) for b in bufs])
+        outs = [b for a, b in zip(fn.args, bufs) if a.is_output]
+        singular = 0
+        for k in range(count):
+            one = [batch[i.name][k] if i.name in batch else params[i.name]
+                   for i in prog.inputs]
+            st, ref = lib.call_status(name, *one)
+            singular += bool(st)
+            for got, r in zip(outs, ref if isinstance(ref, list) else [ref]):
+                if tol:
+                    np.testing.assert_allclose(got[k], r, rtol=0, atol=tol * max(
+                        1.0, np.abs(r).max()), err_msg=f"{name} {k}")
+                else:
+                    assert np.array_equal(got[k].astype(float), r, equal_nan=True), (name, k)
+        if fn.status:
+            assert status == singular, name
+        checked += 1
+    return checked
