@@ -98,7 +98,7 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
     same either way."""
     keys = applicable(robot, resolve(models))
     built = BuiltSet()
-    data = RobotData(robot)
+    data = RobotData(robot, evaluate=python_functions)
     built.data = data
     results: dict[str, tuple] = {}
     if jobs > 1 and len(keys) > 1:
@@ -278,6 +278,17 @@ def ctc_data(robot: Robot, built: list[BuiltModel]) -> dict | None:
               if i.parameter]
     out = [Arg("tau", "", "joint torques for this control period", n, True)]
     return dict(n=n, params=state + params + out, idm_params=[a.name for a in params])
+
+
+def python_functions(robot: Robot, programs) -> dict:
+    """The programs' generated Python module (the Python backend's own), executed here: a
+    namespace holding one function per program and ``Singular`` (for the numerical base
+    parameters, ``RobotData.evaluate``)."""
+    built = [BuiltModel(p, count_program(p), 0.0) for p in programs]
+    text = render(robot, built, ("python",), models=())[f"{robot.name}.py"]
+    ns: dict = {}
+    exec(compile(text, f"<symgen: generated Python of {robot.name}>", "exec"), ns)
+    return ns
 
 
 _RENDER: dict = {}  # the render input, read by the forked processes of a parallel render

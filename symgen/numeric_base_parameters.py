@@ -8,7 +8,8 @@ ch. 12), where the symbolic regrouping of ``base_parameters`` does not apply:
 - a floating-base tree (``floating``): [F0; tau] = Phi_f chi_std, the base link a body of
   its own whose six degrees of freedom are not actuated.
 
-The regressor is evaluated on random states (its generated Python, compiled in memory),
+The regressor is evaluated on random states (its generated Python, compiled in memory by
+the caller: ``RobotData.evaluate``),
 its columns scaled to unit norm and kept in order when they raise the rank (so that, as in
 the tree's regrouping, a parameter of an earlier link absorbs those of later ones); each
 dropped column is the kept ones times K (least squares, checked to 1e-9), so that
@@ -59,11 +60,11 @@ def _clean(x: float) -> float:
     return 0.0 if abs(x) < 1e-12 else float(f"{x:.12g}")
 
 
-def closed(cl, programs, base) -> NumericBase:
-    """A closed structure's base parameters. ``programs``: its optimized loop_rates and
-    regressor_closed (a column per tree base parameter); ``base``: the tree's."""
+def closed(cl, ns: dict, base) -> NumericBase:
+    """A closed structure's base parameters. ``ns``: its loop_rates and regressor_closed
+    (a column per tree base parameter) as generated Python functions, with ``Singular``;
+    ``base``: the tree's."""
     robot = cl.robot
-    ns = _compiled(robot, programs)
     rng = np.random.default_rng(7)
     an = cl.an
     lims = [f.limits or (-np.pi, np.pi) for f in robot.actuated]
@@ -90,10 +91,9 @@ def closed(cl, programs, base) -> NumericBase:
     return from_samples(np.vstack(rows), [s.name for s in base.symbols], robot.name)
 
 
-def floating(robot, program, names) -> NumericBase:
-    """A floating-base tree's base parameters: ``program`` the optimized
-    regressor_floating (a column per symbolic standard parameter, ``names``)."""
-    ns = _compiled(robot, [program])
+def floating(robot, ns: dict, names) -> NumericBase:
+    """A floating-base tree's base parameters: ``ns["regressor_floating"]`` its regressor
+    as a generated Python function (a column per symbolic standard parameter, ``names``)."""
     fn = ns["regressor_floating"]
     rng = np.random.default_rng(8)
     n = robot.dof
@@ -133,18 +133,6 @@ def from_samples(W: np.ndarray, names: list[str], what: str) -> NumericBase:
                                f"combination of the kept ones ({err:.2g})")
         K = np.vectorize(_clean)(K)
     return NumericBase(list(names), kept, K, dropped)
-
-
-def _compiled(robot, programs) -> dict:
-    """The programs' generated Python module (the Python backend's own), executed here."""
-    from . import codegen
-    from .opcount import count_program
-
-    built = [codegen.BuiltModel(p, count_program(p), 0.0) for p in programs]
-    text = codegen.render(robot, built, ("python",), models=())[f"{robot.name}.py"]
-    ns: dict = {}
-    exec(compile(text, f"<symgen numeric base parameters of {robot.name}>", "exec"), ns)
-    return ns
 
 
 def _arg_names(fn) -> list[str]:

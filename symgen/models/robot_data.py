@@ -8,10 +8,13 @@ model builders explicitly (as Pinocchio keeps a model's derived quantities in it
   (``dynamics.best_gyro``), used by every Newton-Euler based model.
 
 Each is computed on first use; a parallel build computes them in the parent process and
-sends the filled object to its workers."""
+sends the filled object to its workers. The numerical base parameters evaluate generated
+code: ``evaluate(robot, programs)`` returns the programs as Python functions; the caller
+(``codegen``) supplies it, since models do not print."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from ..base_parameters import BaseParameters
@@ -22,6 +25,7 @@ from ..robot import Robot
 @dataclass
 class RobotData:
     robot: Robot
+    evaluate: Callable | None = None  # (robot, programs) -> their generated Python functions
     _base: BaseParameters | None = None
     _gyro: str | None = None
     _closure: object | None = None
@@ -61,8 +65,8 @@ class RobotData:
             from ..numeric_base_parameters import closed
             from ..passes import optimize
 
-            self._closed_base = closed(self.closure, [optimize(rates), optimize(regressor)],
-                                       self.base)
+            ns = self._evaluate([optimize(rates), optimize(regressor)])
+            self._closed_base = closed(self.closure, ns, self.base)
         return self._closed_base
 
     def floating_base(self, regressor):
@@ -75,5 +79,12 @@ class RobotData:
             from .floating import standard_symbols
 
             names = [s.name for s in standard_symbols(unknown_inertia(self.robot))]
-            self._floating_base = floating(self.robot, optimize(regressor), names)
+            self._floating_base = floating(self.robot, self._evaluate([optimize(regressor)]),
+                                           names)
         return self._floating_base
+
+    def _evaluate(self, programs) -> dict:
+        if self.evaluate is None:
+            raise RuntimeError("the numerical base parameters need RobotData.evaluate "
+                               "(codegen.build_models supplies it)")
+        return self.evaluate(self.robot, programs)
