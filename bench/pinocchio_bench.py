@@ -108,6 +108,12 @@ BLOCK = r"""
 """
 
 
+# g++ flags of a harness that includes Pinocchio's headers
+PINOCCHIO_FLAGS = ["-O3", "-std=c++17", "-DNDEBUG", "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
+                   "-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
+                   "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]
+
+
 def include_dirs() -> list[str]:
     for base in site.getsitepackages():
         prefix = Path(base) / "cmeel.prefix" / "include"
@@ -210,11 +216,8 @@ def compile_and_time(tmp: Path, name: str, pairs: dict) -> list[tuple[str, str, 
     run it, and read its lines ``fn t_pinocchio t_generated``: (generated function,
     Pinocchio label, generated ns, Pinocchio ns) for every ``fn`` in ``pairs``."""
     inc = [f"-I{d}" for d in include_dirs()]
-    subprocess.run(["g++", "-O3", "-std=c++17", "-DNDEBUG",
-                    "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS",
-                    "-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
-                    "-DBOOST_FUSION_INVOKE_MAX_ARITY=12",
-                    *inc, "h.cpp", "gen.o", "-o", "h"], cwd=tmp, check=True)
+    subprocess.run(["g++", *PINOCCHIO_FLAGS, *inc, "h.cpp", "gen.o", "-o", "h"], cwd=tmp,
+                   check=True)
     res = subprocess.run([str(tmp / "h")], capture_output=True, text=True, check=True)
     rows = []
     for line in res.stdout.splitlines():
