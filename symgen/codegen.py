@@ -294,16 +294,52 @@ def python_functions(robot: Robot, programs) -> dict:
 _RENDER: dict = {}  # the render input, read by the forked processes of a parallel render
 
 
-def _render_language(lang: str) -> dict[str, str]:
-    return backends.get(lang).render(_RENDER["input"])
+def _print_group(tasks: list[tuple[str, int]]) -> list[tuple[tuple[str, str], object]]:
+    """One process's share of a parallel render: (language, program index) -> printed."""
+    inp = _RENDER["input"]
+    out = []
+    for lang, i in tasks:
+        prog = inp.built[i].program
+        out.append(((lang, prog.name),
+                    backends.get(lang).print_program(prog, inp.robot, inp.scalar)))
+    return out
+
+
+def _print_ahead(inp, langs: list[str], jobs: int) -> None:
+    """Print every (language, program) in ``jobs`` processes (this one and forked ones,
+    which inherit the programs and send back text), the largest programs first, each with
+    all its languages to the least loaded process; ``inp.printed`` receives them."""
+    import concurrent.futures
+    import multiprocessing
+
+    printing = [lang for lang in langs if backends.get(lang).print_program]
+    # a program's languages in one process, where they share the order of its sums
+    weight = [len(b.program.assignments) + sum(o.size for o in b.program.outputs)
+              for b in inp.built]
+    groups: list[list[tuple[str, int]]] = [[] for _ in range(jobs)]
+    load = [0] * jobs
+    for i in sorted(range(len(inp.built)), key=lambda i: (-weight[i], i)):
+        k = load.index(min(load))
+        groups[k] += [(lang, i) for lang in printing]
+        load[k] += weight[i]
+    _RENDER["input"] = inp
+    try:
+        with concurrent.futures.ProcessPoolExecutor(
+                jobs - 1, mp_context=multiprocessing.get_context("fork")) as pool:
+            futures = [pool.submit(_print_group, g) for g in groups[1:] if g]
+            inp.printed.update(_print_group(groups[0]))
+            for f in futures:
+                inp.printed.update(f.result())
+    finally:
+        _RENDER.clear()
 
 
 def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
            scalar: str = "double", models=DEFAULT_MODELS, jobs: int = 1) -> dict[str, str]:
     """File name (relative to the robot's output folder) -> text, for every language asked
-    (``symgen.backends``). With ``jobs`` > 1, the languages are printed at the same time:
-    this process prints the first, forked processes the others (they inherit the built
-    programs, and send back text only). The files are the same either way."""
+    (``symgen.backends``). With ``jobs`` > 1, the programs are printed in that many
+    processes first (``_print_ahead``), the templates then filled here. The files are the
+    same either way."""
     source = Path(robot.path).name if robot.path else "<string>"
     common = dict(
         version=__version__,
@@ -325,24 +361,9 @@ def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
         ctc=ctc_data(robot, built) if "ctc" in applicable(robot, models) else None,
         igm=igm_data(robot, getattr(built, "igm", None)))
     langs = [lang for lang in backends.NAMES if lang in languages]
-    out: dict[str, dict[str, str]] = {}
-    if jobs > 1 and len(langs) > 1:
-        import concurrent.futures
-        import multiprocessing
-
-        _RENDER["input"] = inp
-        try:
-            with concurrent.futures.ProcessPoolExecutor(
-                    min(jobs - 1, len(langs) - 1),
-                    mp_context=multiprocessing.get_context("fork")) as pool:
-                futures = {lang: pool.submit(_render_language, lang) for lang in langs[1:]}
-                out[langs[0]] = backends.get(langs[0]).render(inp)
-                out.update((lang, f.result()) for lang, f in futures.items())
-        finally:
-            _RENDER.clear()
-    else:
-        out = {lang: backends.get(lang).render(inp) for lang in langs}
+    if jobs > 1 and len(inp.built) > 1:
+        _print_ahead(inp, langs, jobs)
     files: dict[str, str] = {}
     for lang in langs:
-        files.update(out[lang])
+        files.update(backends.get(lang).render(inp))
     return files

@@ -20,7 +20,7 @@ from helpers.generated import CFLAGS, CLibrary, check_c_batches, compilers, rend
 from helpers.khalil import random_state
 
 VECTOR = ("rx90", "panda", "tree5", "fourbar", "slidercrank", "floating_tree")
-N = 21  # two blocks of 8 and a tail of 5
+N = 29  # three blocks of 8 and a tail of 5
 
 
 def _avx2() -> bool:
@@ -74,7 +74,8 @@ def _library(folder: Path, name: str, cc: str, flags, tmp_path, tag: str) -> Pat
 
 def _states(prog, rng, dtype):
     """N random states, with an angle beyond the kernel's range in the first block and an
-    all-zero state (singular for most functions that divide) in the second."""
+    all-zero state (singular for most functions that divide) in the second: both blocks go
+    back to the scalar function; the third block is the lanes' own, for every function."""
     states = [i for i in prog.inputs if not i.parameter]
     batch = {i.name: rng.uniform(-1.2, 1.2, (N, len(i.symbols))).astype(dtype)
              for i in states}

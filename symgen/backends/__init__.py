@@ -39,6 +39,14 @@ class RenderInput:
     ctc: dict | None = None  # symgen.codegen.ctc_data
     igm: object = None  # symgen.codegen.BuiltIgm
     extra: dict = field(default_factory=dict)
+    # (language, program name) -> that backend's printed function, printed ahead of the
+    # render (codegen.render prints in several processes when asked to)
+    printed: dict = field(default_factory=dict)
+
+    def function(self, backend: Backend, program):
+        """``program`` printed by ``backend``: ahead of time, or now."""
+        f = self.printed.get((backend.name, program.name))
+        return f if f is not None else backend.print_program(program, self.robot, self.scalar)
 
 
 @dataclass(frozen=True)
@@ -48,6 +56,9 @@ class Backend:
     render: Callable[[RenderInput], dict[str, str]]  # file name -> text
     reserved: frozenset[str] = frozenset()  # a robot's name must not be one of these
     scalars: tuple[str, ...] = ("double",)  # --float is "float" where supported
+    # (program, robot, scalar) -> the printed function ``render`` places; each program is
+    # printed on its own, so that a build can print them in several processes
+    print_program: Callable | None = None
 
 
 def get(name: str) -> Backend:

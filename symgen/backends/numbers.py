@@ -2,9 +2,29 @@
 
 from __future__ import annotations
 
+import functools
 import math
 
 import sympy as sp
+
+
+@functools.lru_cache(maxsize=1 << 16)
+def _ordered_terms(expr: sp.Expr, order) -> tuple:
+    return tuple(expr.as_ordered_terms(order=order))
+
+
+class CachedTermOrder:
+    """Printer mixin: the canonical order of a sum's terms (sympy's ``as_ordered_terms``,
+    most of a printer's time) computed once per sum and shared by every printer of the
+    process, so that printing a program in C and in Python orders each sum once. The
+    order is sympy's own, unchanged. (Keyed by sympy's equality, under which, since sympy
+    1.13, a Float never equals an Integer or a Rational: x + 1.0 and x + 1 stay apart.)"""
+
+    def _as_ordered_terms(self, expr, order=None):
+        order = order or self.order
+        if order in ("old", "none"):
+            return super()._as_ordered_terms(expr, order)
+        return list(_ordered_terms(expr, order))
 
 
 class ExactNumbers:

@@ -73,7 +73,7 @@ def _batch(prog, f, scalar: str, robot_name: str) -> dict | None:
 def render(inp: RenderInput) -> dict[str, str]:
     robot, scalar = inp.robot, inp.scalar
     env = environment(Path(__file__).parent)
-    functions = [printer.print_function(b.program, robot.name, scalar) for b in inp.built]
+    functions = [inp.function(BACKEND, b.program) for b in inp.built]
     batches = {f.name: _batch(b.program, f, scalar, robot.name)
                for b, f in zip(inp.built, functions)}
     double = scalar == "double"  # the numeric solvers are written in double
@@ -91,4 +91,9 @@ def render(inp: RenderInput) -> dict[str, str]:
             f"{robot.name}.c": env.get_template("source.c.j2").render(**ctx)}
 
 
-BACKEND = Backend("c", "C (C99 header and source)", render, KEYWORDS, ("double", "float"))
+def print_program(prog, robot, scalar: str):
+    return printer.print_function(prog, robot.name, scalar)
+
+
+BACKEND = Backend("c", "C (C99 header and source)", render, KEYWORDS, ("double", "float"),
+                  print_program)

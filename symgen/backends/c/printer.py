@@ -12,7 +12,7 @@ from sympy.printing.c import C99CodePrinter
 from ...opcount import count_assignments, count_program
 from ...program import Program
 from ..function import Arg, Function, signature, used_symbols
-from ..numbers import small_power
+from ..numbers import CachedTermOrder, small_power
 
 
 def _float_literal(value: float, suffix: str) -> str:
@@ -22,7 +22,7 @@ def _float_literal(value: float, suffix: str) -> str:
     return text + suffix
 
 
-class CExprPrinter(C99CodePrinter):
+class CExprPrinter(CachedTermOrder, C99CodePrinter):
     """Expressions to C: arrays for inputs, small powers as products, exact doubles."""
 
     def __init__(self, symbol_map: dict[sp.Symbol, str], scalar: str = "double"):

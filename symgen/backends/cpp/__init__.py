@@ -20,9 +20,14 @@ KEYWORDS = C_KEYWORDS | frozenset(
 
 def render(inp: RenderInput) -> dict[str, str]:
     env = environment(Path(__file__).parent)
-    functions = [printer.print_function(b.program) for b in inp.built]
+    functions = [inp.function(BACKEND, b.program) for b in inp.built]
     return {f"{inp.robot.name}.hpp": env.get_template("header.hpp.j2").render(
         **inp.common, functions=functions)}
 
 
-BACKEND = Backend("cpp", "C++17 header-only, templated on the scalar type", render, KEYWORDS)
+def print_program(prog, robot, scalar: str):
+    return printer.print_function(prog)
+
+
+BACKEND = Backend("cpp", "C++17 header-only, templated on the scalar type", render, KEYWORDS,
+                  print_program=print_program)

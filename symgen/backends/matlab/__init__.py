@@ -17,9 +17,14 @@ def render(inp: RenderInput) -> dict[str, str]:
     template = env.get_template("function.m.j2")
     out = {}
     for b in inp.built:
-        f = printer.print_function(b.program, inp.robot.name)
+        f = inp.function(BACKEND, b.program)
         out[f"{f.name}.m"] = template.render(**inp.common, f=f)
     return out
 
 
-BACKEND = Backend("matlab", "MATLAB/Octave function files", render, KEYWORDS)
+def print_program(prog, robot, scalar: str):
+    return printer.print_function(prog, robot.name)
+
+
+BACKEND = Backend("matlab", "MATLAB/Octave function files", render, KEYWORDS,
+                  print_program=print_program)

@@ -12,14 +12,14 @@ from sympy.printing.octave import OctaveCodePrinter
 from ...opcount import count_program
 from ...program import Program
 from ..function import Function, signature, used_symbols
-from ..numbers import ExactNumbers, small_power
+from ..numbers import CachedTermOrder, ExactNumbers, small_power
 
 
 def _literal(value: float) -> str:
     return repr(float(value))
 
 
-class MatlabExprPrinter(ExactNumbers, OctaveCodePrinter):
+class MatlabExprPrinter(CachedTermOrder, ExactNumbers, OctaveCodePrinter):
     def __init__(self, symbol_map: dict[sp.Symbol, str]):
         super().__init__({"inline": True})
         self._map = symbol_map

@@ -34,10 +34,15 @@ def _igm(data: dict | None) -> dict | None:
 def render(inp: RenderInput) -> dict[str, str]:
     robot = inp.robot
     env = environment(Path(__file__).parent)
-    functions = [printer.print_function(b.program) for b in inp.built]
+    functions = [inp.function(BACKEND, b.program) for b in inp.built]
     ctx = dict(inp.common, functions=functions, math_functions=printer.MATH_FUNCTIONS,
                ikm=_ikm(inp.ikm), igm=_igm(inp.igm), ctc=_ctc(inp.ctc))
     return {f"{robot.name}.py": env.get_template("module.py.j2").render(**ctx)}
 
 
-BACKEND = Backend("python", "Python module (NumPy)", render, frozenset(keyword.kwlist))
+def print_program(prog, robot, scalar: str):
+    return printer.print_function(prog)
+
+
+BACKEND = Backend("python", "Python module (NumPy)", render, frozenset(keyword.kwlist),
+                  print_program=print_program)

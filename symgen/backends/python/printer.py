@@ -10,12 +10,12 @@ from sympy.printing.pycode import PythonCodePrinter
 from ...opcount import count_assignments, count_program
 from ...program import Program
 from ..function import Arg, Function, signature
-from ..numbers import ExactNumbers, small_power
+from ..numbers import CachedTermOrder, ExactNumbers, small_power
 
 MATH_FUNCTIONS = ("sin", "cos", "sqrt", "atan2", "copysign")
 
 
-class PyExprPrinter(ExactNumbers, PythonCodePrinter):
+class PyExprPrinter(CachedTermOrder, ExactNumbers, PythonCodePrinter):
     def __init__(self, symbol_map: dict[sp.Symbol, str]):
         super().__init__({"fully_qualified_modules": False, "standard": "python3"})
         self._map = symbol_map
