@@ -115,6 +115,68 @@ def test_imported_arm_matches_pinocchio(arm, tmp_path):
     _compare(urdf, tip, robot, py, tmp_path)
 
 
+@pytest.mark.skipif(ERD is None, reason="example-robot-data is not installed")
+def test_vector_batches_of_an_imported_arm_match_pinocchio(tmp_path):
+    """The C batches vectorized across states (-D<NAME>_VECTOR_BATCH=1, AVX2 where the
+    machine has it) of the UR5 imported from its URDF, gcc and clang, on 29 states (three
+    blocks and a tail): each state bit for bit the scalar function (no multiply-add fused,
+    as in test_vector_batch), and idm (with the URDF's damping and friction) and inertia
+    against Pinocchio on the URDF as read (its author-rounded angles exact, as the table
+    has them, ``urdf.as_read``; on the literal file, scalar and batch alike are 1.7e-11 off
+    on this inertia matrix, within the import's 1e-10)."""
+    import ctypes
+    import subprocess
+
+    import pinocchio as pin
+    from helpers.generated import CFLAGS, compilers
+
+    from symgen import urdf as urdf_mod
+
+    rel, base, tip = ARMS["ur5"]
+    urdf = ERD / rel
+    robot = _import(urdf, base, tip, "ur5", tmp_path / "ur5.yaml")
+    models = ("idm", "inertia")
+    built = codegen.build_models(robot, models)
+    assert all(not i.parameter for b in built for i in b.program.inputs)
+    write_folder(tmp_path / "c", codegen.render(robot, built, ("c",), models=models))
+    as_read = tmp_path / "as_read.urdf"
+    as_read.write_text(urdf_mod.as_read(urdf))
+    model = pin.buildModelFromUrdf(str(as_read))
+    assert [model.names[i] for i in range(1, model.njoints)] == [f.label for f in robot.frames]
+    data = model.createData()
+    fv = np.array([float(f.inertia["FV"]) for f in robot.frames])
+    fs = np.array([float(f.inertia["FS"]) for f in robot.frames])
+    n, N = robot.dof, 29
+    rng = np.random.default_rng(31)
+    q, qd, qdd = (np.ascontiguousarray(rng.uniform(-lim, lim, (N, n))) for lim in (3, 2, 3))
+    avx2 = " avx2" in Path("/proc/cpuinfo").read_text() if Path("/proc/cpuinfo").exists() \
+        else False
+    dbl = ctypes.POINTER(ctypes.c_double)
+    for cc in compilers():
+        so = tmp_path / f"libur5_{cc}.so"
+        subprocess.run([cc, *CFLAGS, "-O3", "-ffp-contract=off", "-fno-tree-slp-vectorize",
+                        *(["-march=x86-64-v3"] if avx2 else []),
+                        "-DUR5_VECTOR_BATCH=1", "-DUR5_VECTOR_TRIG=1", "-shared", "-fPIC",
+                        "-o", str(so), str(tmp_path / "c" / "ur5.c"), "-lm"],
+                       check=True, capture_output=True, text=True)
+        lib = ctypes.CDLL(str(so))
+        tau, A = np.zeros((N, n)), np.zeros((N, n * n))
+        lib.ur5_idm_batch(ctypes.c_int(N), *[a.ctypes.data_as(dbl) for a in (q, qd, qdd, tau)])
+        lib.ur5_inertia_batch(ctypes.c_int(N), q.ctypes.data_as(dbl), A.ctypes.data_as(dbl))
+        for k in range(N):
+            one_tau, one_A = np.zeros(n), np.zeros(n * n)
+            lib.ur5_idm(*[a.ctypes.data_as(dbl) for a in (q[k], qd[k], qdd[k], one_tau)])
+            lib.ur5_inertia(q[k].ctypes.data_as(dbl), one_A.ctypes.data_as(dbl))
+            assert np.array_equal(tau[k], one_tau) and np.array_equal(A[k], one_A), (cc, k)
+            ref = pin.rnea(model, data, q[k], qd[k], qdd[k]) + fv * qd[k] + fs * np.sign(qd[k])
+            np.testing.assert_allclose(tau[k], ref, rtol=0,
+                                       atol=1e-12 * max(1, np.abs(ref).max()))
+            M = pin.crba(model, data, q[k])
+            M = np.triu(M) + np.triu(M, 1).T
+            np.testing.assert_allclose(A[k].reshape(n, n), M, rtol=0,
+                                       atol=1e-12 * max(1, np.abs(M).max()))
+
+
 def test_prismatic_chain_round_trip(tmp_path):
     """A table with a prismatic joint (Stanford arm, numeric inertia) exported to URDF and
     imported back gives the same tool pose, Jacobian, IDM and inertia as Pinocchio on that
