@@ -3,8 +3,9 @@
 - ``printer.py``: expressions and whole functions of that language (no algebra: programs
   come optimized);
 - ``templates/``: the jinja2 templates of its files (they only place printed strings);
-- ``__init__.py``: ``BACKEND``, a :class:`Backend` saying which files it writes and the
-  words a robot's name must not be.
+- ``__init__.py``: ``BACKEND``, a :class:`Backend` saying which files it writes, how it
+  prints one program (``print_program``, which a build may call in several processes
+  before ``render``) and the words a robot's name must not be.
 
 Adding a language: create the folder with those three, add its name to ``NAMES`` below,
 its templates to ``[tool.setuptools.package-data]`` in pyproject.toml, and a test that

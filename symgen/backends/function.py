@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 
 
@@ -49,3 +50,14 @@ def used_symbols(prog) -> set:
         for e in o.exprs:
             used |= e.free_symbols
     return used
+
+
+def rename_elements(text: str, arrays: list[str], form: str) -> str:
+    """A printed expression with the elements ``name[k]`` of the given input arrays
+    written as ``form.format(name=name, k=k)`` (``q[3]`` -> ``q[:, 3]`` for the Python batch
+    form, ``q_[3][l]`` for the C lanes): the same operations in the same order. No local
+    of a generated function bears an input's name, which every target language refuses."""
+    for name in arrays:
+        text = re.sub(rf"(?<![\w.]){name}\[(\d+)\]",
+                      lambda m, name=name: form.format(name=name, k=m.group(1)), text)
+    return text

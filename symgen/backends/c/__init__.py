@@ -78,9 +78,8 @@ def render(inp: RenderInput) -> dict[str, str]:
                for b, f in zip(inp.built, functions)}
     double = scalar == "double"  # the numeric solvers are written in double
     # the vectorizable sin/cos kernel, for the functions that use it (-D<NAME>_VECTOR_TRIG=1)
-    vector_trig = any(f"{robot.name}_sincos(" in line for f in functions for line in f.body)
-    single_trig = sorted({kind for f in functions for line in f.body for kind in ("sin", "cos")
-                          if f"{robot.name}_{kind}1(" in line})
+    vector_trig = any(f.extra["trig_block"] for f in functions)
+    single_trig = sorted({kind for f in functions for kind in f.extra["trig_single"]})
     # the per-lane kernel, for the across-state batches that use it (-D<NAME>_VECTOR_BATCH=1)
     lane_kernel = any(b and b["lanes"]["kernel"] for b in batches.values())
     ctx = dict(inp.common, functions=functions, batches=batches, vector_trig=vector_trig,

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import re
 
 import sympy as sp
 from sympy.codegen.ast import float32, float64, real
@@ -11,7 +10,7 @@ from sympy.printing.c import C99CodePrinter
 
 from ...opcount import count_assignments, count_program
 from ...program import Program
-from ..function import Arg, Function, signature, used_symbols
+from ..function import Arg, Function, rename_elements, signature, used_symbols
 from ..numbers import CachedTermOrder, small_power
 
 
@@ -123,6 +122,7 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
     done = {t[0] for t in trig}
     guard = robot_name.upper()
     printed: dict[sp.Symbol, str] = {}  # every other assignment's expression, for the lanes
+    single: set[str] = set()
     for sym, e in prog.assignments:
         if sym in done:
             continue
@@ -130,6 +130,7 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
             # a sine or cosine outside the block: the kernel one at a time, as the
             # across-state batches compute it
             kind = "sin" if isinstance(e, sp.sin) else "cos"
+            single.add(kind)
             body += [f"#if {guard}_VECTOR_TRIG",
                      f"const {scalar} {sym.name} = {robot_name}_{kind}1({pr.doprint(e.args[0])});",
                      "#else", f"const {scalar} {sym.name} = {pr.doprint(e)};", "#endif"]
@@ -153,16 +154,13 @@ def print_function(prog: Program, robot_name: str, scalar: str = "double") -> Fu
         body=tuple(body),
         ops=str(count_program(prog)),
         status=bool(prog.guards),
-        extra={"lanes": lanes},
+        # which kernels the vector-trig path calls: the block of the inputs' angles, and
+        # the lone sines and cosines
+        extra={"lanes": lanes, "trig_block": bool(trig), "trig_single": tuple(sorted(single))},
     )
 
 
-def _lane_text(text: str, states: list[str]) -> str:
-    """A printed scalar expression on the lanes: q[3] -> q_[3][l] for the state inputs
-    (no local of the function bears an input's name, which C would refuse)."""
-    for name in states:
-        text = re.sub(rf"(?<![\w.]){name}\[(\d+)\]", rf"{name}_[\1][l]", text)
-    return text
+LANE = "{name}_[{k}][l]"  # element k of a state input, in the lanes' local arrays
 
 
 def print_lanes(prog: Program, robot_name: str, scalar: str, printed: dict[sp.Symbol, str],
@@ -215,11 +213,12 @@ def print_lanes(prog: Program, robot_name: str, scalar: str, printed: dict[sp.Sy
             body.append(f"const {scalar} {sym.name} = TR{angles.index(a)}_.{part};")
         else:
             text = printed[sym] if sym in printed else pr.doprint(e)  # (a sin/cos guard)
-            body.append(f"const {scalar} {sym.name} = {_lane_text(text, names)};")
+            body.append(f"const {scalar} {sym.name} = {rename_elements(text, names, LANE)};")
         if sym in guards:
             body.append(f"bad_ |= !({fabs}({sym.name}) > {eps});")
     for o, texts in zip(prog.outputs, outputs):
-        body += [f"{o.name}_[{k}][l] = {_lane_text(t, names)};" for k, t in enumerate(texts)]
+        body += [f"{o.name}_[{k}][l] = {rename_elements(t, names, LANE)};"
+                 for k, t in enumerate(texts)]
     stores = [(o.name, o.size) for o in prog.outputs]
     return dict(head=head, body=body, loads=loads, stores=stores, lanes=lanes,
                 kernel=bool(angles),

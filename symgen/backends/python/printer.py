@@ -9,7 +9,7 @@ from sympy.printing.pycode import PythonCodePrinter
 
 from ...opcount import count_assignments, count_program
 from ...program import Program
-from ..function import Arg, Function, signature
+from ..function import Arg, Function, rename_elements, signature
 from ..numbers import CachedTermOrder, ExactNumbers, small_power
 
 MATH_FUNCTIONS = ("sin", "cos", "sqrt", "atan2", "copysign")
@@ -51,8 +51,7 @@ _CALL = re.compile(r"(?<![\w.])(" + "|".join(_NUMPY) + r")\(")
 def _batch_text(text: str, states: list[str]) -> str:
     """The printed scalar expression on columns of state arrays: q[3] -> q[:, 3] for the
     state inputs, sin( -> np.sin( ... (the same operations, in the same order)."""
-    for name in states:
-        text = re.sub(rf"(?<![\w.]){name}\[(\d+)\]", rf"{name}[:, \1]", text)
+    text = rename_elements(text, states, "{name}[:, {k}]")
     return _CALL.sub(lambda m: _NUMPY[m.group(1)] + "(", text)
 
 
