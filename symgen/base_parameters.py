@@ -54,7 +54,7 @@ class BaseParameters:
 
     def is_fixed(self, value: sp.Expr) -> bool:
         """A value known at generation time: numbers and the table's constants only."""
-        return value.free_symbols <= set(self.robot.constant_symbols)
+        return value.free_symbols <= self.robot.constant_symbols.keys()
 
     @property
     def inputs(self) -> list[str]:

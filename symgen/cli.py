@@ -156,7 +156,8 @@ def _build_one(item):
         if not quiet:
             click.echo(f"  {robot.name}: {model} built in {seconds:.2f} s", err=True)
 
-    built = codegen.build_models(robot, models, progress, jobs=jobs)
+    built = codegen.build_models(robot, models, progress, jobs=jobs,
+                                 printing=(languages, scalar))
     files = codegen.render(robot, built, languages, scalar, models, jobs=jobs)
     return robot, built, files, time.perf_counter() - t0
 

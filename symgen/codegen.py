@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -13,7 +14,7 @@ from .models.inverse_geometry import BuiltIgm, build_igm  # noqa: F401 (part of 
 from .models.registry import DEFAULT_MODELS, MODELS, REQUIRES, applicable
 from .models.robot_data import RobotData
 from .opcount import OpCount, count_program
-from .program import Program
+from .program import Optimized, Program
 from .robot import Robot
 from .version import __version__
 
@@ -45,6 +46,12 @@ class BuiltSet(list):
     igm: BuiltIgm | None = None
     data: RobotData | None = None
 
+    def __init__(self, *args):
+        super().__init__(*args)
+        # (language, program name) -> printed function, when the build printed them
+        self.printed: dict = {}
+        self.printed_scalar: str | None = None
+
 
 DYNAMIC = tuple(k for k, m in MODELS.items() if m.dynamic)
 NEEDS_GYRO = tuple(k for k, m in MODELS.items() if m.gyro)
@@ -70,7 +77,7 @@ def _build_one(data: RobotData, key: str):
 
             alternatives = sorted(alternatives, key=rough)[:2]
         for prog in alternatives:
-            opt = passes.optimize(prog)
+            opt = prog.program if isinstance(prog, Optimized) else passes.optimize(prog)
             ops = count_program(opt)
             if best is None or (ops.total, ops.mul) < (best[1].total, best[1].mul):
                 best = (opt, ops)
@@ -78,53 +85,85 @@ def _build_one(data: RobotData, key: str):
     return out
 
 
-def _choose_gyro(data: RobotData) -> str:
-    return data.gyro
-
-
-def _worker(args):
-    """A process of a parallel build: the per-robot results come from the parent."""
-    data, key = args
+def _task(data: RobotData, key: str, printing):
+    """One task of a parallel build, in a worker process: the base parameters, the
+    gyroscopic form (with its optimized IDM), or a registry entry's programs, each printed
+    there in every language of ``printing`` = (languages, scalar) when given, so that the
+    printing of one model overlaps the building of the next."""
     t0 = time.perf_counter()
-    return key, _build_one(data, key), time.perf_counter() - t0
+    if key == "base":
+        return data.base, time.perf_counter() - t0, {}
+    if key == "gyro":
+        return (data.gyro, data.idm), time.perf_counter() - t0, {}
+    value = _build_one(data, key)
+    seconds = time.perf_counter() - t0
+    printed = {}
+    if printing is not None and MODELS[key].kind == "programs":
+        languages, scalar = printing
+        for lang in (lang for lang in backends.NAMES if lang in languages):
+            backend = backends.get(lang)
+            if backend.print_program:
+                for b in value:
+                    printed[(lang, b.program.name)] = backend.print_program(
+                        b.program, data.robot, scalar)
+        # printed here in every language: the parent needs the signatures only
+        value = [dataclasses.replace(b, program=b.program.signature()) for b in value]
+    return value, seconds, printed
+
+
+def _graph(robot: Robot, keys) -> dict[str, tuple[str, ...]]:
+    """The tasks of a parallel build and what each waits for: the dynamic models wait for
+    the base parameters, the Newton-Euler based ones for the gyroscopic form too. Entries
+    that build nothing for this robot are left to the parent."""
+    keys = [k for k in keys if MODELS[k].builds_for(robot)]
+    graph: dict[str, tuple[str, ...]] = {}
+    if any(k in DYNAMIC for k in keys):
+        graph["base"] = ()
+        if any(k in NEEDS_GYRO for k in keys):
+            graph["gyro"] = ("base",)
+    for k in keys:
+        graph[k] = (("base", "gyro") if k in NEEDS_GYRO else ("base",)
+                    if k in DYNAMIC else ())
+    return graph
 
 
 def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
-                 jobs: int = 1) -> BuiltSet:
+                 jobs: int = 1, printing=None) -> BuiltSet:
     """The requested models (and what they need), in registry order. The per-robot results
     every dynamic model uses (``RobotData``: base parameters, the form of the gyroscopic
-    term) are computed once and passed to every builder; ``jobs`` > 1 builds the models in
-    that many processes, the parent computing those results first. The programs are the
-    same either way."""
+    term) are computed once and passed to every builder. ``jobs`` > 1 builds in that many
+    processes (``symgen.scheduler``): those results are tasks of their own, the models that
+    do not need them start at once, and with ``printing`` = (languages, scalar) each
+    worker prints the programs it built (``built.printed``, for ``render``) and sends back
+    their signatures only (``Program.signature``). The programs are the same either way."""
     keys = applicable(robot, resolve(models))
     built = BuiltSet()
     data = RobotData(robot, evaluate=python_functions)
     built.data = data
     results: dict[str, tuple] = {}
     if jobs > 1 and len(keys) > 1:
-        import concurrent.futures
-        import multiprocessing
+        from . import scheduler
 
-        if any(k in DYNAMIC for k in keys):
-            data.base  # noqa: B018 (computed here once, sent to every worker)
-        # the form of the gyroscopic term is chosen by building the IDM three ways: a task
-        # of its own, run while the models that do not need it are built
-        gyro_needed = [k for k in keys if k in NEEDS_GYRO]
-        first = sorted((k for k in keys if k not in NEEDS_GYRO),
-                       key=lambda k: -_EXPECTED_COST.get(k, 1))
-        ctx = multiprocessing.get_context("fork")
-        with concurrent.futures.ProcessPoolExecutor(jobs, mp_context=ctx) as pool:
-            gyro_future = pool.submit(_choose_gyro, data) if gyro_needed else None
-            futures = [pool.submit(_worker, (data, k)) for k in first]
-            if gyro_future is not None:
-                data._gyro = gyro_future.result()
-                futures += [pool.submit(_worker, (data, k)) for k in
-                            sorted(gyro_needed, key=lambda k: -_EXPECTED_COST.get(k, 1))]
-            for fut in concurrent.futures.as_completed(futures):
-                key, value, seconds = fut.result()
+        def args(key):
+            # the chosen IDM goes to the task that takes it only
+            return (data if key == "idm" else dataclasses.replace(data, _idm=None), key,
+                    printing)
+
+        def on_result(key, result):
+            value, seconds, printed = result
+            if key == "base":
+                data._base = value
+            elif key == "gyro":
+                data._gyro, data._idm = value
+            else:
                 results[key] = (value, seconds)
+                built.printed.update(printed)
                 if progress:
                     progress(key, seconds)
+
+        scheduler.run(_graph(robot, keys), _expected_cost(robot), args, _task, jobs, on_result)
+        if printing is not None:
+            built.printed_scalar = printing[1]
     for key in keys:
         if key in results:
             value, seconds = results[key]
@@ -148,9 +187,21 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
     return built
 
 
-# relative build times of the models on a 7-joint arm, to schedule the longest first
-_EXPECTED_COST = {"coriolis": 8, "idm": 6, "inertia": 5, "regressor": 5, "ddm": 4,
-                  "jacobian": 4, "velocity": 4, "h": 2}
+# relative build times (with printing) of the models, measured on a 6-joint arm (the RX-90)
+# and on the 24-joint synthetic chain of bench/scaling.py, to start the longest chains of
+# work first; a robot in between takes the nearer of the two
+_COST_SMALL = {"base": 2, "gyro": 4, "idm": 4, "inertia": 4, "coriolis": 6, "regressor": 5,
+               "ddm": 3, "h": 1.5, "jacobian": 4, "velocity": 2.5, "ijacobian": 5, "igm": 7,
+               "dgm": 0.5, "transforms": 0.3, "jdot_qdot": 0.6, "acceleration": 0.5,
+               "gravity": 0.5}
+_COST_LARGE = {"base": 7, "gyro": 4, "idm": 6, "inertia": 11, "coriolis": 26,
+               "regressor": 16, "ddm": 8, "h": 2, "jacobian": 17, "velocity": 16,
+               "dgm": 1, "transforms": 0.5, "jdot_qdot": 1.2, "acceleration": 1.3,
+               "gravity": 0.5}
+
+
+def _expected_cost(robot: Robot) -> dict[str, float]:
+    return _COST_LARGE if robot.dof > 12 else _COST_SMALL
 
 
 def cost_summary(robot: Robot, built: BuiltSet, languages=LANGUAGES,
@@ -361,7 +412,9 @@ def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
         ctc=ctc_data(robot, built) if "ctc" in applicable(robot, models) else None,
         igm=igm_data(robot, getattr(built, "igm", None)))
     langs = [lang for lang in backends.NAMES if lang in languages]
-    if jobs > 1 and len(inp.built) > 1:
+    if getattr(built, "printed_scalar", None) == scalar:
+        inp.printed.update(built.printed)  # printed by the build's workers
+    elif jobs > 1 and len(inp.built) > 1:
         _print_ahead(inp, langs, jobs)
     files: dict[str, str] = {}
     for lang in langs:

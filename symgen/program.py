@@ -124,6 +124,23 @@ class Program:
             _names=set(self._names),
         )
 
+    def signature(self) -> Program:
+        """The program without its body: name, documentation, inputs, output names and
+        shapes, constants and the names of its guards, with ``assignments`` and every
+        output's ``exprs`` set to None (reading them fails). What a render needs of a
+        program printed elsewhere (``codegen.build_models`` with ``printing``), and cheap
+        to send between processes, where a body of 15 000 assignments takes seconds to
+        unpickle."""
+        return Program(
+            name=self.name,
+            doc=self.doc,
+            inputs=list(self.inputs),
+            outputs=[Output(o.name, o.shape, None, o.doc) for o in self.outputs],
+            assignments=None,
+            constants=dict(self.constants),
+            guards=list(self.guards),
+        )
+
     # -- evaluation (tests, diff) --------------------------------------------------------------
     def expand_outputs(self, numeric_constants: bool = False) -> list[list[sp.Expr]]:
         """Outputs as expressions of the inputs only (substituting every intermediate).
@@ -135,6 +152,14 @@ class Program:
         for sym, expr in self.assignments:
             values[sym] = expr.xreplace(values)
         return [[e.xreplace(values) for e in o.exprs] for o in self.outputs]
+
+
+@dataclass(frozen=True)
+class Optimized:
+    """A model builder's program that is already through the optimization passes (kept
+    from a choice that optimized it): the build takes it as it is."""
+
+    program: Program
 
 
 def is_trivial(expr: sp.Expr) -> bool:

@@ -8,6 +8,7 @@ fixed (sigma = 2, no joint variable).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import sympy as sp
@@ -137,8 +138,10 @@ class Robot:
         ants = {f.ant for f in self.frames}
         return [f.j for f in self.frames if f.j not in ants]
 
-    @property
+    @functools.cached_property
     def constant_symbols(self) -> dict[sp.Symbol, float]:
+        """The table's named constants as symbols (computed once: the robot is frozen;
+        callers must not modify the returned dict)."""
         return {symbol(k): v for k, v in sorted(self.constants.items())}
 
 

@@ -95,19 +95,27 @@ def idm(robot: Robot, standard: bool = False, gyro: str = "jw",
 GYRO = ("jw", "grouped", "dv")
 
 
-def best_gyro(robot: Robot, base: bp.BaseParameters | None = None) -> str:
-    """The form of J wd + w x (J w) that makes this robot's IDM cheapest (after the full
-    optimization); a build chooses it once (``RobotData.gyro``) for every Newton-Euler
-    based model."""
+def best_idm(robot: Robot, base: bp.BaseParameters | None = None) -> tuple[str, Program]:
+    """The form of J wd + w x (J w) that makes this robot's IDM cheapest after the full
+    optimization, and that IDM, optimized: a build chooses the form once
+    (``RobotData.gyro``) for every Newton-Euler based model and keeps the winner as its
+    ``idm`` (building it again would give the same program)."""
     from ..opcount import count_program
     from ..passes import optimize
 
     base = base_of(robot, base)
     costs = []
-    for g in GYRO:
-        ops = count_program(optimize(idm(robot, gyro=g, base=base)))
-        costs.append(((ops.total, ops.mul), GYRO.index(g), g))
-    return min(costs)[2]
+    for k, g in enumerate(GYRO):
+        opt = optimize(idm(robot, gyro=g, base=base))
+        ops = count_program(opt)
+        costs.append(((ops.total, ops.mul), k, g, opt))
+    best = min(costs, key=lambda c: c[:2])
+    return best[2], best[3]
+
+
+def best_gyro(robot: Robot, base: bp.BaseParameters | None = None) -> str:
+    """The cheapest form of the gyroscopic term for this robot (``best_idm``)."""
+    return best_idm(robot, base)[0]
 
 
 def idm_alternatives(robot: Robot, standard: bool = False,
@@ -151,7 +159,8 @@ def _base_order(base) -> str:
 def base_parameters_program(robot: Robot,
                             base: bp.BaseParameters | None = None) -> Program | None:
     base = base_of(robot, base)
-    sym = [(n, v) for n, v in zip(base.names, base.values) if n in base.inputs]
+    symbolic = set(base.inputs)
+    sym = [(n, v) for n, v in zip(base.names, base.values) if n in symbolic]
     if not sym:
         return None
     prog = new_program(robot, "base_parameters",
@@ -247,9 +256,18 @@ def fused_dynamics(robot: Robot, gyro: str = "jw", method: str = "composite",
     return prog
 
 
+# A(q) column by column (n IDM passes) is tried against the composite links up to this many
+# joints. It never won on a table of robots/ or on the synthetic chains, and its code grows
+# faster with n: 2.0x the composite form's operations at n = 4, 2.6x at 8, 2.9x at 12, 3.4x
+# at 24, where building and optimizing it took 60 % of the inertia model's generation time.
+COLUMNS_UP_TO = 8
+
+
 def inertia_alternatives(robot: Robot, base: bp.BaseParameters | None = None
                          ) -> list[Program]:
     base = base_of(robot, base)
+    if robot.dof > COLUMNS_UP_TO:
+        return [inertia(robot, "composite", base)]
     return [inertia(robot, "composite", base), inertia(robot, "columns", base)]
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from ..program import Program
+from ..program import Optimized, Program
 from . import (
     closed_loop,
     closed_models,
@@ -43,11 +43,20 @@ class Model:
     gyro: bool = False  # built around the Newton-Euler IDM (RobotData.gyro)
     optional: bool = False  # generated when asked for, not by default
     open_only: bool = False  # meaningless for a closed structure's equivalent tree
+    # "floating" or "closed": builds nothing for a robot without a floating base or loops
+    only: str | None = None
+
+    def builds_for(self, robot) -> bool:
+        """Whether ``build`` has something to build for ``robot`` (a solver has not)."""
+        if self.kind == "solver":
+            return False
+        return self.only is None or bool(getattr(robot, self.only))
 
 
 def _idm(d: RobotData) -> list[list[Program]]:
     r, g, b = d.robot, d.gyro, d.base
-    return ([[dynamics.idm(r, gyro=g, base=b)], [dynamics.idm(r, True, g, base=b)],
+    # the IDM itself was built and optimized when its gyroscopic form was chosen
+    return ([[Optimized(d.idm)], [dynamics.idm(r, True, g, base=b)],
              [dynamics.idm_wrench(r, g, base=b)]]
             + [[dynamics.idm_wrench(r, g, k, base=b)] for k in geometry.other_leaves(r)]
             + ([[p]] if (p := dynamics.base_parameters_program(r, b)) is not None else []))
@@ -140,10 +149,11 @@ MODELS: dict[str, Model] = {
     # a floating base (table: base: floating): F0 and tau, the (6+n)^2 inertia matrix, the
     # base and joint accelerations, the centre of mass and its Jacobian, the centroidal
     # momentum; nothing for a fixed base
-    "floating": Model(_floating, "floating-base dynamics", dynamic=True, gyro=True),
+    "floating": Model(_floating, "floating-base dynamics", dynamic=True, gyro=True,
+                      only="floating"),
     "floating_regressor": Model(_floating_identification, "floating-base identification "
                                 "model on its base parameters (numerical)", dynamic=True,
-                                gyro=True, optional=True),
+                                gyro=True, optional=True, only="floating"),
     # the iterative fallback of the IGM runs on transforms, the Jacobian and ikm's solver
     "igm": Model(lambda d: inverse_geometry.build_igm(d.robot),
                  "inverse geometric model by Paul's method", kind="igm",
@@ -154,7 +164,7 @@ MODELS: dict[str, Model] = {
     # a closed structure (cut frames in the table): passive joints, W, the rates, and the
     # DGM, IDM, inertia, gravity, DDM and regressor in the actuated joints
     "closed": Model(_closed, "closed-loop models in the actuated joints", dynamic=True,
-                    gyro=True),
+                    gyro=True, only="closed"),
     "dynamics": Model(lambda d: [[dynamics.fused_dynamics(d.robot, d.gyro, m, d.base)
                                   for m in ("composite", "columns")]],
                       "tau, A and Q of one state in one call, sharing intermediates",

@@ -5,7 +5,8 @@ model builders explicitly (as Pinocchio keeps a model's derived quantities in it
 - ``closure``: a closed structure's loops (``symgen.loops``) and their solution, and
   ``closed_base``: its base parameters;
 - ``gyro``: the form of the gyroscopic term w x (J w) that makes this robot's IDM cheapest
-  (``dynamics.best_gyro``), used by every Newton-Euler based model.
+  (``dynamics.best_idm``), used by every Newton-Euler based model, and ``idm``: that IDM,
+  already optimized, which the ``idm`` model takes as it is.
 
 Each is computed on first use; a parallel build computes them in the parent process and
 sends the filled object to its workers. The numerical base parameters evaluate generated
@@ -28,6 +29,7 @@ class RobotData:
     evaluate: Callable | None = None  # (robot, programs) -> their generated Python functions
     _base: BaseParameters | None = None
     _gyro: str | None = None
+    _idm: object | None = None  # the optimized IDM of the chosen form (a Program)
     _closure: object | None = None
     _closed_base: object | None = None
     _floating_base: object | None = None
@@ -41,10 +43,17 @@ class RobotData:
     @property
     def gyro(self) -> str:
         if self._gyro is None:
-            from .dynamics import best_gyro
+            from .dynamics import best_idm
 
-            self._gyro = best_gyro(self.robot, self.base)
+            self._gyro, self._idm = best_idm(self.robot, self.base)
         return self._gyro
+
+    @property
+    def idm(self):
+        """The optimized IDM in the base parameters, in the chosen form (``gyro``)."""
+        if self._idm is None:
+            self.gyro  # noqa: B018 (chooses the form and keeps its IDM)
+        return self._idm
 
     @property
     def closure(self):

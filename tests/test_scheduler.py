@@ -1,0 +1,96 @@
+"""The parallel build's task scheduler (symgen.scheduler) and what the build sends between
+processes: dependencies respected, longest chains first, errors raised in the parent, and
+the same files with the printing done in the workers."""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import pytest
+
+from symgen import codegen, scheduler, table
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _stamp(key: str, seconds: float):
+    t0 = time.time()
+    time.sleep(seconds)
+    return key, os.getpid(), t0, time.time()
+
+
+def _fail(key: str):
+    if key == "b":
+        raise RuntimeError(f"task {key} failed")
+    return key
+
+
+def test_critical_path_adds_the_longest_chain_after_each_task():
+    graph = {"a": (), "b": ("a",), "c": ("a",), "d": ("b", "c"), "e": ()}
+    cost = {"a": 1, "b": 5, "c": 2, "d": 1, "e": 3}
+    assert scheduler.critical_path(graph, cost) == {"a": 7, "b": 6, "c": 3, "d": 1, "e": 3}
+
+
+def test_tasks_start_after_their_dependencies_in_two_processes():
+    graph = {"base": (), "gyro": ("base",), "idm": ("base", "gyro"), "dgm": (), "jac": ()}
+    cost = {"base": 3, "gyro": 3, "idm": 3, "dgm": 1, "jac": 1}
+    seen: dict[str, tuple] = {}
+    order: list[str] = []
+
+    def on_result(key, result):
+        assert result[0] == key
+        order.append(key)
+        seen[key] = result
+
+    scheduler.run(graph, cost, lambda k: (k, 0.2), _stamp, 2, on_result)
+    assert sorted(seen) == sorted(graph)
+    for key, needs in graph.items():
+        for d in needs:  # started after what it needs ended
+            assert seen[key][2] >= seen[d][3]
+    # the longest chain (base -> gyro -> idm) went first, and two processes shared the work
+    assert order.index("base") < order.index("gyro") < order.index("idm")
+    assert len({r[1] for r in seen.values()}) == 2
+
+
+def test_a_failing_task_raises_in_the_parent():
+    with pytest.raises(RuntimeError, match="task b failed"):
+        scheduler.run({"a": (), "b": ("a",)}, {}, lambda k: (k,), _fail, 2,
+                      lambda k, r: None)
+
+
+def test_a_cycle_or_an_unknown_dependency_is_refused():
+    with pytest.raises(ValueError, match="wait on each other"):
+        scheduler.run({"a": ("b",), "b": ("a",)}, {}, lambda k: (k,), _fail, 2,
+                      lambda k, r: None)
+    with pytest.raises(ValueError, match="unknown tasks"):
+        scheduler.run({"a": ("z",)}, {}, lambda k: (k,), _fail, 2, lambda k, r: None)
+
+
+def test_a_signature_has_no_body():
+    robot = table.load(ROOT / "robots" / "scara.yaml")
+    (b,) = [b for b in codegen.build_models(robot, ("dgm",)) if b.program.name == "dgm"]
+    sig = b.program.signature()
+    assert [i.name for i in sig.inputs] == [i.name for i in b.program.inputs]
+    assert [(o.name, o.shape) for o in sig.outputs] == [(o.name, o.shape)
+                                                        for o in b.program.outputs]
+    with pytest.raises(TypeError):
+        list(sig.assignments)
+    with pytest.raises(TypeError):
+        list(sig.outputs[0].exprs)
+
+
+@pytest.mark.parametrize("name", ["rx90", "fourbar", "tree5"])
+def test_printing_in_the_workers_gives_the_same_files(name):
+    """The build's workers print what they build and send back signatures: the files equal
+    those of a one-process build printed by the render (an open chain, a closed loop and
+    a tree)."""
+    robot = table.load(ROOT / "robots" / f"{name}.yaml")
+    langs = ("c", "python")
+    serial = codegen.render(robot, codegen.build_models(robot), langs)
+    built = codegen.build_models(robot, jobs=2, printing=(langs, "double"))
+    assert built.printed and built.printed_scalar == "double"
+    assert all(b.program.assignments is None for b in built
+               if ("c", b.program.name) in built.printed)
+    assert codegen.render(robot, built, langs, jobs=2) == serial
