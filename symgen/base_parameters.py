@@ -116,12 +116,14 @@ def regroup(robot: Robot) -> dict[int, dict[str, sp.Expr]]:
         Jnew = R * Jm * R.T - (_hat(s) * _hat(pos) + _hat(pos) * _hat(s)) \
             - Mm * _hat(pos) * _hat(pos)
         q = P[f.ant]
+        # q[k] is expanded already: adding the expanded new part keeps it so (expanding
+        # the whole sum again made the regrouping quadratic in the number of frames)
         for (r, c), k in zip(((0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)), INERTIA_KEYS):
-            q[k] = sp.expand(q[k] + Jnew[r, c])
+            q[k] = q[k] + sp.expand(Jnew[r, c])
         ms = s + Mm * pos
         for k, key in enumerate(("MX", "MY", "MZ")):
-            q[key] = sp.expand(q[key] + ms[k])
-        q["M"] = sp.expand(q["M"] + Mm)
+            q[key] = q[key] + sp.expand(ms[k])
+        q["M"] = q["M"] + sp.expand(Mm)
     return P
 
 
@@ -141,6 +143,28 @@ def _stacked(robot: Robot, values, rng, samples: int) -> np.ndarray:
                       for q, qd, qdd in sample_states(robot, samples, rng)])
 
 
+class _Span:
+    """An orthonormal basis of the kept columns of one draw, grown one column at a time
+    (classical Gram-Schmidt applied twice, which keeps the basis orthogonal to working
+    precision): the rest of a column outside the span costs O(rows x kept), where a least
+    squares fit on every candidate made the search cubic in the number of parameters."""
+
+    def __init__(self, rows: int, columns: int):
+        self.Q = np.empty((rows, columns))
+        self.k = 0
+
+    def rest(self, col: np.ndarray) -> np.ndarray:
+        Q = self.Q[:, :self.k]
+        v = col - Q @ (Q.T @ col)
+        return v - Q @ (Q.T @ v)
+
+    def add(self, rest: np.ndarray) -> None:
+        norm = np.linalg.norm(rest)
+        if norm > 0:
+            self.Q[:, self.k] = rest / norm
+            self.k += 1
+
+
 def compute(robot: Robot, samples: int = 25, seed: int = 20240) -> BaseParameters:
     P = regroup(robot)
     cands = [(f.j, k) for f in robot.frames for k in INERTIAL_KEYS if P[f.j][k] != 0]
@@ -154,13 +178,21 @@ def compute(robot: Robot, samples: int = 25, seed: int = 20240) -> BaseParameter
     value = {c: P[c[0]][c[1]] for c in cands}
     kept: list[int] = []
     eliminated = []
+    spans = [_Span(W.shape[0], len(cands)) for W in draws]
     for k, c in enumerate(cands):
         cols = [W[:, k] for W in draws]
         if all(np.linalg.norm(col) <= 1e-11 * top for col in cols):
             eliminated.append(c)  # no effect at all (e.g. MX1 with z1 along gravity)
             continue
-        if not kept:
+        # the part of the column outside the span of the kept ones, in each draw: far from
+        # zero in both, the column is independent, as the least squares below would find;
+        # only the others (the dependent ones and any doubtful case) are fitted
+        rests = [S.rest(col) for S, col in zip(spans, cols)]
+        if not kept or min(np.linalg.norm(r) / np.linalg.norm(col)
+                           for r, col in zip(rests, cols)) > 1e-4:
             kept.append(k)
+            for S, r in zip(spans, rests):
+                S.add(r)
             continue
         fits = []
         for W, col in zip(draws, cols):
@@ -170,6 +202,8 @@ def compute(robot: Robot, samples: int = 25, seed: int = 20240) -> BaseParameter
         dependent = [r < 1e-8 for _, r in fits]
         if not any(dependent):
             kept.append(k)
+            for S, r in zip(spans, rests):
+                S.add(r)
             continue
         if not all(dependent) or not np.allclose(fits[0][0], fits[1][0], rtol=1e-7,
                                                  atol=1e-9):

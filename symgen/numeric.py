@@ -80,14 +80,14 @@ class NumericRobot:
             if f.sigma == 0:
                 k = jidx[f.j]
                 w[f.j] = wi + qd[k] * z
-                wd[f.j] = At @ wd[i] + qdd[k] * z + np.cross(wi, qd[k] * z)
+                wd[f.j] = At @ wd[i] + qdd[k] * z + _cross(wi, qd[k] * z)
             else:
                 w[f.j] = wi
                 wd[f.j] = At @ wd[i]
             v = At @ (vd[i] + U[i] @ p)
             if f.sigma == 1:
                 k = jidx[f.j]
-                v = v + qdd[k] * z + 2 * np.cross(wi, qd[k] * z)
+                v = v + qdd[k] * z + 2 * _cross(wi, qd[k] * z)
             vd[f.j] = v
             U[f.j] = _hat(wd[f.j]) + _hat(w[f.j]) @ _hat(w[f.j])
         n = robot.dof
@@ -101,12 +101,12 @@ class NumericRobot:
             j = f.j
             K = np.zeros((6, 10))  # wrench (F; M) at O_j in frame j per unit parameter
             for k, E in enumerate(basis):
-                K[3:, k] = E @ wd[j] + np.cross(w[j], E @ w[j])
+                K[3:, k] = E @ wd[j] + _cross(w[j], E @ w[j])
             for k in range(3):
                 e = np.zeros(3)
                 e[k] = 1.0
                 K[:3, 6 + k] = U[j] @ e
-                K[3:, 6 + k] = np.cross(e, vd[j])
+                K[3:, 6 + k] = _cross(e, vd[j])
             K[:3, 9] = vd[j]
             # carry the wrench down to the base, projecting on each joint axis on the way
             fw, mw = K[:3], K[3:]
@@ -117,7 +117,7 @@ class NumericRobot:
                     Phi[jidx[node], 13 * c: 13 * c + 10] += fw[2] if fr.sigma == 1 else mw[2]
                 A, p = pl[node - 1]
                 fw2 = A @ fw
-                mw = A @ mw + np.cross(p, fw2.T).T
+                mw = A @ mw + _cross(p, fw2)
                 fw = fw2
                 node = fr.ant
             if f.is_joint:
@@ -173,3 +173,11 @@ def with_numeric_inertia(robot: Robot, rng: np.random.Generator, friction: bool 
     gravity = tuple(sp.Float(-9.81) if not sp.sympify(g).is_number else g
                     for g in robot.gravity)
     return dataclasses.replace(robot, frames=tuple(frames), gravity=gravity)
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a x b for a 3-vector a and a 3-vector or 3 x m matrix b (column by column): the
+    operations of numpy.cross, without its axis handling, which cost more than the
+    products on vectors this small."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
