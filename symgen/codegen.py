@@ -71,11 +71,7 @@ def _build_one(data: RobotData, key: str):
         best = None
         if len(alternatives) > 2:
             # rank by the cost before CSE (cheap), optimize fully the two best only
-            def rough(p):
-                ops = count_program(passes.dead_code(passes.propagate(p)))
-                return (ops.total, ops.mul)
-
-            alternatives = sorted(alternatives, key=rough)[:2]
+            alternatives = sorted(alternatives, key=passes.rough_cost)[:2]
         for prog in alternatives:
             opt = prog.program if isinstance(prog, Optimized) else passes.optimize(prog)
             ops = count_program(opt)
@@ -145,9 +141,13 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
         from . import scheduler
 
         def args(key):
-            # the chosen IDM goes to the task that takes it only
-            return (data if key == "idm" else dataclasses.replace(data, _idm=None), key,
-                    printing)
+            # a task gets what it uses only (at n = 24 the base parameters take 0.2 s to
+            # unpickle, the chosen IDM 0.2 s more)
+            if key == "idm":
+                return data, key, printing
+            if key in DYNAMIC or key == "gyro":
+                return dataclasses.replace(data, _idm=None), key, printing
+            return dataclasses.replace(data, _base=None, _gyro=None, _idm=None), key, printing
 
         def on_result(key, result):
             value, seconds, printed = result

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .opcount import count_expr
+from .opcount import count_expr, count_program
 from .program import Program, is_trivial
 
 
@@ -72,11 +72,12 @@ def cse(prog: Program, prefix: str = "t") -> Program:
     replacements, reduced = sp.cse(exprs, symbols=_numbered(out, prefix), order="canonical")
     temps = dict(replacements)
     order = [s for s, _ in replacements]
+    position = {s: k for k, s in enumerate(order)}
     emitted: set[sp.Symbol] = set()
     assignments = []
 
     def emit_deps(e: sp.Expr) -> None:
-        for s in sorted(e.free_symbols & temps.keys() - emitted, key=order.index):
+        for s in sorted(e.free_symbols & temps.keys() - emitted, key=position.__getitem__):
             if s in emitted:
                 continue
             emit_deps(temps[s])
@@ -283,6 +284,15 @@ def hoist(prog: Program) -> Program:
 # the top, in the course's order.
 PIPELINE = (propagate, dead_code, cse, factor_common, factor_numbers, propagate, dead_code,
             hoist)
+
+
+def rough_cost(prog: Program) -> tuple[int, int]:
+    """(total, mul) operations after propagation and dead-code removal only: a cheap
+    ranking of alternative formulations, of which the two best are then optimized fully
+    (measured: the best before CSE was the best after it on every table of robots/ and
+    every synthetic chain of 4 to 12 joints)."""
+    ops = count_program(dead_code(propagate(prog)))
+    return ops.total, ops.mul
 
 
 def optimize(prog: Program, pipeline=PIPELINE) -> Program:
