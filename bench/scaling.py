@@ -3,6 +3,7 @@
     python bench/scaling.py                 # n = 2..12 and 24
     python bench/scaling.py 2 4 8           # chosen sizes
     python bench/scaling.py --plot docs/scaling.png
+    python bench/scaling.py --build 4 8 12 16 24   # the whole `symgen build`, against n
 
 Every link has a twist (alpha cycling through pi/2, -pi/3, pi/4), a length d and an offset
 r (named constants), so that no structural zero helps. Prints, for each n, the op counts and
@@ -56,8 +57,6 @@ def generation_times(sizes, timeout: float) -> None:
     """Every model of the chain, one at a time (single process), its generation time per n,
     and the growth exponent p of t ~ n^p fitted on the sizes measured (log-log slope). A
     model that passes ``timeout`` seconds at some n is not tried at larger n."""
-    import math
-
     from symgen.models.registry import DEFAULT_MODELS
 
     models = [m for m in codegen.resolve(DEFAULT_MODELS)]
@@ -79,14 +78,59 @@ def generation_times(sizes, timeout: float) -> None:
             t = next((t for nn, t in pts if nn == n), None)
             cells.append(f"{t:>9.2f}" if t is not None else f"{'-':>9}")
             total[k] += t or 0.0
-        big = [(math.log(n), math.log(t)) for n, t in pts if t > 0.05]
-        if len(big) >= 2:
-            mx = sum(a for a, _ in big) / len(big)
-            my = sum(b for _, b in big) / len(big)
-            p = sum((a - mx) * (b - my) for a, b in big) / sum((a - mx) ** 2 for a, _ in big)
+        p = _slope(pts)
+        if p is not None:
             cells.append(f"   {p:.1f}")
         print(f"{m:<14}" + "".join(cells), flush=True)
     print(f"{'all (1 core)':<14}" + "".join(f"{t:>9.2f}" for t in total))
+
+
+def _slope(points) -> float | None:
+    """The exponent p of t ~ n^p: the least-squares slope of log t against log n."""
+    import math
+
+    big = [(math.log(n), math.log(t)) for n, t in points if t > 0.05]
+    if len(big) < 2:
+        return None
+    mx = sum(a for a, _ in big) / len(big)
+    my = sum(b for _, b in big) / len(big)
+    return sum((a - mx) * (b - my) for a, b in big) / sum((a - mx) ** 2 for a, _ in big)
+
+
+def build_times(sizes, repeat: int, robots=()) -> None:
+    """The whole `symgen build` of the chain (every model, C and Python, the default -j of
+    one process per core), as a user runs it: a fresh process each time, Python's start
+    and the imports included; the best and the median of ``repeat`` runs per n, then the
+    growth exponent of the best. ``robots`` adds tables of robots/ (by name) the same way."""
+    import statistics
+    import subprocess
+    import tempfile
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        cases = []
+        for n in sizes:
+            path = Path(tmp) / f"chain{n}.yaml"
+            path.write_text(chain(n))
+            cases.append((f"chain n = {n}", n, path))
+        cases += [(name, None, ROOT / "robots" / f"{name}.yaml") for name in robots]
+        print(f"{'table':<14} {'best s':>8} {'median s':>9}  runs")
+        for label, n, path in cases:
+            runs = []
+            for _ in range(repeat):
+                t0 = time.perf_counter()
+                subprocess.run([sys.executable, "-m", "symgen.cli", "build", "-q", "-o",
+                                str(Path(tmp) / "out"), str(path)], check=True, cwd=ROOT,
+                               stderr=subprocess.DEVNULL)
+                runs.append(time.perf_counter() - t0)
+            best = min(runs)
+            print(f"{label:<14} {best:>8.2f} {statistics.median(runs):>9.2f}  "
+                  + " ".join(f"{t:.2f}" for t in runs), flush=True)
+            if n is not None:
+                rows.append((n, best))
+    p = _slope(rows)
+    if p is not None:
+        print(f"growth exponent of the best times (t ~ n^p): p = {p:.2f}")
 
 
 def main() -> None:
@@ -97,8 +141,16 @@ def main() -> None:
                     help="generation time of every model against n, with growth exponents")
     ap.add_argument("--timeout", type=float, default=120.0,
                     help="with --all-models: stop growing n for a model past this (s)")
+    ap.add_argument("--build", action="store_true",
+                    help="time the whole `symgen build` of each chain (fresh processes)")
+    ap.add_argument("--repeat", type=int, default=3, help="with --build: runs per table")
+    ap.add_argument("--robots", default="",
+                    help="with --build: comma-separated tables of robots/ to time too")
     args = ap.parse_args()
     sizes = args.sizes or [*range(2, 13), 24]
+    if args.build:
+        build_times(args.sizes, args.repeat, [r for r in args.robots.split(",") if r])
+        return
     if args.all_models:
         generation_times(sizes, args.timeout)
         return
