@@ -98,9 +98,11 @@ class _Inverter:
         return out
 
 
-def ijacobian(robot: Robot, s: int | None = 0) -> Program | None:
-    """(sJn)^-1 in closed form; s = None inverts the block-form projection itself."""
-    cands = block_form_candidates(robot)
+def ijacobian(robot: Robot, s: int | None = 0,
+              cands: list[tuple[int, int]] | None = None) -> Program | None:
+    """(sJn)^-1 in closed form; s = None inverts the block-form projection itself.
+    ``cands``: the robot's ``block_form_candidates``, when the caller has them."""
+    cands = block_form_candidates(robot) if cands is None else cands
     if not cands:
         return None
     i, j = cands[0]
@@ -138,9 +140,9 @@ def ijacobian_models(robot: Robot) -> list[list[Program]]:
     if not cands:
         return []
     try:
-        out = [[ijacobian(robot, 0)]]
+        out = [[ijacobian(robot, 0, cands)]]
         if cands[0][0] != 0:
-            out.append([ijacobian(robot, None)])
+            out.append([ijacobian(robot, None, cands)])
     except ValueError:
         return []
     return out
