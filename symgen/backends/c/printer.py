@@ -34,7 +34,8 @@ class CExprPrinter(CachedTermOrder, C99CodePrinter):
 
     def _irrational(self, expr) -> str | None:
         """A number that is not a rational (pi/2, sqrt(2), 3*sqrt(3)/2): its double literal."""
-        if isinstance(expr, sp.Expr) and not expr.free_symbols and expr.is_number \
+        # is_number first: it stops at the first symbol, where free_symbols walks the tree
+        if isinstance(expr, sp.Expr) and expr.is_number and not expr.free_symbols \
                 and not expr.is_Rational and not expr.is_Float:
             try:
                 return _float_literal(float(expr), self._suffix)
@@ -43,9 +44,12 @@ class CExprPrinter(CachedTermOrder, C99CodePrinter):
         return None
 
     def _print_Mul(self, expr):
-        num, rest = expr.as_independent(*expr.free_symbols, as_Add=False)
-        if rest != 1 and self._irrational(num) is not None:
-            return f"{self._irrational(num)}*{self.parenthesize(rest, 50, strict=True)}"
+        # an irrational factor (sqrt(2), pi) is written as one literal before the rest;
+        # without one (the usual product of a rational or float and symbols), sympy's own
+        if any(a.is_number and not a.is_Rational and not a.is_Float for a in expr.args):
+            num, rest = expr.as_independent(*expr.free_symbols, as_Add=False)
+            if rest != 1 and self._irrational(num) is not None:
+                return f"{self._irrational(num)}*{self.parenthesize(rest, 50, strict=True)}"
         return self._irrational(expr) or super()._print_Mul(expr)
 
     def _print_Add(self, expr, order=None):
