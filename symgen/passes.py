@@ -137,6 +137,15 @@ def _numbered(prog: Program, prefix: str):
         yield sp.Symbol(name, real=True)
 
 
+def _rebuilt(e: sp.Expr, args: list) -> sp.Expr:
+    """``e`` with its arguments replaced by ``args``: ``e`` itself when none changed (sympy
+    guarantees e.func(*e.args) == e, and building it again flattens and sorts for nothing:
+    most of the factoring passes' time on large programs)."""
+    if all(a is b for a, b in zip(args, e.args)):
+        return e
+    return e.func(*args)
+
+
 def _rewrite(prog: Program, walk, emitted: list) -> None:
     """Apply ``walk`` to every assignment and output of ``prog`` in place; the temporaries
     that ``walk`` appends to ``emitted`` are placed just before the assignment that uses
@@ -168,7 +177,7 @@ def factor_numbers(prog: Program, prefix: str = "t") -> Program:
             return e
         args = [walk(a) for a in e.args]
         if not e.is_Add:
-            return e.func(*args)
+            return _rebuilt(e, args)
         groups: dict[sp.Number, list[sp.Expr]] = {}
         rest = []
         for a in args:
@@ -178,7 +187,7 @@ def factor_numbers(prog: Program, prefix: str = "t") -> Program:
             else:
                 rest.append(a)
         if all(len(g) < 2 for g in groups.values()):
-            return e.func(*args)
+            return _rebuilt(e, args)
         for c in sorted(groups, key=sp.default_sort_key):
             terms = groups[c]
             if len(terms) < 2:
@@ -254,7 +263,7 @@ def factor_common(prog: Program, prefix: str = "t") -> Program:
     def walk(e: sp.Expr) -> sp.Expr:
         if not (e.is_Add or e.is_Mul or e.is_Pow):
             return e
-        e2 = e.func(*[walk(a) for a in e.args])
+        e2 = _rebuilt(e, [walk(a) for a in e.args])
         if not e2.is_Add:
             return e2
         made: list[sp.Expr] = []
