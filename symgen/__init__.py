@@ -1,6 +1,7 @@
 """symgen: symbolic models of robots in the Khalil-Kleinfinger notation, generated as C99
 and Python (see :mod:`symgen.api` for the Python API)."""
 
+from . import _sympy_cache  # noqa: F401 (first: sets sympy's cache size before sympy loads)
 from .api import build, generated_module, load, loads, programs, render, write
 from .errors import Problem, TableError
 from .program import Program
