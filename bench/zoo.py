@@ -119,8 +119,8 @@ def check(name: str, erd: Path, samples: int, work: Path) -> dict:
                              [re.search(r"literal numbers by up to ([0-9.e+-]+) m", w)] if m),
                             0.0)
     t0 = time.perf_counter()
-    jobs = os.cpu_count() or 1  # as symgen build does
-    built = codegen.build_models(robot, jobs=jobs)
+    jobs = os.cpu_count() or 1  # as symgen build does: printed in the build's workers
+    built = codegen.build_models(robot, jobs=jobs, printing=(codegen.LANGUAGES, "double"))
     files = codegen.render(robot, built, jobs=jobs)
     row["build_s"] = time.perf_counter() - t0
     folder = work / name

@@ -94,3 +94,19 @@ def test_printing_in_the_workers_gives_the_same_files(name):
     assert all(b.program.assignments is None for b in built
                if ("c", b.program.name) in built.printed)
     assert codegen.render(robot, built, langs, jobs=2) == serial
+
+
+def test_sympy_cache_size_is_set_before_sympy_loads_unless_the_user_chose():
+    """symgen sets sympy's cache to 100 000 entries (symgen/_sympy_cache.py) when it is
+    imported first; a SYMPY_CACHE_SIZE the user set is kept."""
+    import subprocess
+    import sys
+
+    code = "import symgen, sympy.core.cache as c; print(c.SYMPY_CACHE_SIZE)"
+    env = {k: v for k, v in os.environ.items() if k != "SYMPY_CACHE_SIZE"}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                         text=True, check=True).stdout.split()
+    assert out == ["100000"]
+    out = subprocess.run([sys.executable, "-c", code], env={**env, "SYMPY_CACHE_SIZE": "5000"},
+                         capture_output=True, text=True, check=True).stdout.split()
+    assert out == ["5000"]
