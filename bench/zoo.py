@@ -121,7 +121,7 @@ def check(name: str, erd: Path, samples: int, work: Path) -> dict:
     t0 = time.perf_counter()
     jobs = os.cpu_count() or 1  # as symgen build does: printed in the build's workers
     built = codegen.build_models(robot, jobs=jobs, printing=(codegen.LANGUAGES, "double"))
-    files = codegen.render(robot, built, jobs=jobs)
+    files = codegen.render(robot, built)
     row["build_s"] = time.perf_counter() - t0
     folder = work / name
     folder.mkdir(parents=True)

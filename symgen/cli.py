@@ -158,7 +158,7 @@ def _build_one(item):
 
     built = codegen.build_models(robot, models, progress, jobs=jobs,
                                  printing=(languages, scalar))
-    files = codegen.render(robot, built, languages, scalar, models, jobs=jobs)
+    files = codegen.render(robot, built, languages, scalar, models)
     return robot, built, files, time.perf_counter() - t0
 
 

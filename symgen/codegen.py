@@ -189,7 +189,7 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
 
 # relative build times (with printing) of the models, measured on a 6-joint arm (the RX-90)
 # and on the 24-joint synthetic chain of bench/scaling.py, to start the longest chains of
-# work first; a robot in between takes the nearer of the two
+# work first; a robot of more than 12 joints takes the second
 _COST_SMALL = {"base": 2, "gyro": 4, "idm": 4, "inertia": 4, "coriolis": 6, "regressor": 5,
                "ddm": 3, "h": 1.5, "jacobian": 4, "velocity": 2.5, "ijacobian": 5, "igm": 7,
                "dgm": 0.5, "transforms": 0.3, "jdot_qdot": 0.6, "acceleration": 0.5,
@@ -342,55 +342,12 @@ def python_functions(robot: Robot, programs) -> dict:
     return ns
 
 
-_RENDER: dict = {}  # the render input, read by the forked processes of a parallel render
-
-
-def _print_group(tasks: list[tuple[str, int]]) -> list[tuple[tuple[str, str], object]]:
-    """One process's share of a parallel render: (language, program index) -> printed."""
-    inp = _RENDER["input"]
-    out = []
-    for lang, i in tasks:
-        prog = inp.built[i].program
-        out.append(((lang, prog.name),
-                    backends.get(lang).print_program(prog, inp.robot, inp.scalar)))
-    return out
-
-
-def _print_ahead(inp, langs: list[str], jobs: int) -> None:
-    """Print every (language, program) in ``jobs`` processes (this one and forked ones,
-    which inherit the programs and send back text), the largest programs first, each with
-    all its languages to the least loaded process; ``inp.printed`` receives them."""
-    import concurrent.futures
-    import multiprocessing
-
-    printing = [lang for lang in langs if backends.get(lang).print_program]
-    # a program's languages in one process, where they share the order of its sums
-    weight = [len(b.program.assignments) + sum(o.size for o in b.program.outputs)
-              for b in inp.built]
-    groups: list[list[tuple[str, int]]] = [[] for _ in range(jobs)]
-    load = [0] * jobs
-    for i in sorted(range(len(inp.built)), key=lambda i: (-weight[i], i)):
-        k = load.index(min(load))
-        groups[k] += [(lang, i) for lang in printing]
-        load[k] += weight[i]
-    _RENDER["input"] = inp
-    try:
-        with concurrent.futures.ProcessPoolExecutor(
-                jobs - 1, mp_context=multiprocessing.get_context("fork")) as pool:
-            futures = [pool.submit(_print_group, g) for g in groups[1:] if g]
-            inp.printed.update(_print_group(groups[0]))
-            for f in futures:
-                inp.printed.update(f.result())
-    finally:
-        _RENDER.clear()
-
-
 def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
-           scalar: str = "double", models=DEFAULT_MODELS, jobs: int = 1) -> dict[str, str]:
+           scalar: str = "double", models=DEFAULT_MODELS) -> dict[str, str]:
     """File name (relative to the robot's output folder) -> text, for every language asked
-    (``symgen.backends``). With ``jobs`` > 1, the programs are printed in that many
-    processes first (``_print_ahead``), the templates then filled here. The files are the
-    same either way."""
+    (``symgen.backends``). The functions that a parallel build printed in its workers
+    (``build_models`` with ``printing``) are placed as they are, the others printed here.
+    The files are the same either way."""
     source = Path(robot.path).name if robot.path else "<string>"
     common = dict(
         version=__version__,
@@ -414,8 +371,6 @@ def render(robot: Robot, built: list[BuiltModel], languages=LANGUAGES,
     langs = [lang for lang in backends.NAMES if lang in languages]
     if getattr(built, "printed_scalar", None) == scalar:
         inp.printed.update(built.printed)  # printed by the build's workers
-    elif jobs > 1 and len(inp.built) > 1:
-        _print_ahead(inp, langs, jobs)
     files: dict[str, str] = {}
     for lang in langs:
         files.update(backends.get(lang).render(inp))

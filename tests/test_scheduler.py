@@ -93,7 +93,7 @@ def test_printing_in_the_workers_gives_the_same_files(name):
     assert built.printed and built.printed_scalar == "double"
     assert all(b.program.assignments is None for b in built
                if ("c", b.program.name) in built.printed)
-    assert codegen.render(robot, built, langs, jobs=2) == serial
+    assert codegen.render(robot, built, langs) == serial
 
 
 def test_sympy_cache_size_is_set_before_sympy_loads_unless_the_user_chose():

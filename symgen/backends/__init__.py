@@ -41,7 +41,7 @@ class RenderInput:
     igm: object = None  # symgen.codegen.BuiltIgm
     extra: dict = field(default_factory=dict)
     # (language, program name) -> that backend's printed function, printed ahead of the
-    # render (codegen.render prints in several processes when asked to)
+    # render (by the workers of a parallel build, codegen.build_models with printing)
     printed: dict = field(default_factory=dict)
 
     def function(self, backend: Backend, program):

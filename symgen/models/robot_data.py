@@ -8,8 +8,9 @@ model builders explicitly (as Pinocchio keeps a model's derived quantities in it
   (``dynamics.best_idm``), used by every Newton-Euler based model, and ``idm``: that IDM,
   already optimized, which the ``idm`` model takes as it is.
 
-Each is computed on first use; a parallel build computes them in the parent process and
-sends the filled object to its workers. The numerical base parameters evaluate generated
+Each is computed on first use; a parallel build computes the base parameters and the
+gyroscopic choice as tasks of their own (``codegen.build_models``), fills them in here and
+sends each later task what it uses. The numerical base parameters evaluate generated
 code: ``evaluate(robot, programs)`` returns the programs as Python functions; the caller
 (``codegen``) supplies it, since models do not print."""
 
