@@ -64,6 +64,28 @@ def test_inertia_gravity_h_against_pinocchio(generated, setups):
         _close(s.call("h", q=q, qd=qd), h_ref)
 
 
+def test_inertia_by_columns_against_pinocchio_crba(generated, setups):
+    """A(q) by n Newton-Euler passes (qd = 0, g = 0, qdd = e_k), the form the build does not
+    choose (never the cheaper), is still right: the same inputs as the generated inertia."""
+    import pinocchio as pin
+
+    from symgen import codegen, passes
+    from symgen.models import dynamics
+
+    s = _setup(generated, setups)
+    robot = s.g.robot
+    prog = passes.optimize(dynamics.inertia(robot, "columns", s.g.built.data.base))
+    assert [i.name for i in prog.inputs] == [i.name for i in s.g.programs["inertia"].inputs]
+    columns = codegen.python_functions(robot, [prog])["inertia"]
+    n = robot.dof
+    rng = np.random.default_rng(23)
+    for _ in range(20):
+        q, _, _ = random_state(robot, rng)
+        M = pin.crba(s.model, s.data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        _close(np.reshape(columns(*s.args("inertia", q=q)), (n, n)), M)
+
+
 def test_ddm_against_pinocchio_aba(generated, setups):
     import pinocchio as pin
 

@@ -259,19 +259,17 @@ def fused_dynamics(robot: Robot, gyro: str = "jw", method: str = "composite",
     return prog
 
 
-# A(q) column by column (n IDM passes) is tried against the composite links up to this many
-# joints. It never won on a table of robots/ or on the synthetic chains, and its code grows
-# faster with n: 2.0x the composite form's operations at n = 4, 2.6x at 8, 2.9x at 12, 3.4x
-# at 24, where building and optimizing it took 60 % of the inertia model's generation time.
-COLUMNS_UP_TO = 8
+# A(q) column by column (n IDM passes) is not among the inertia model's alternatives: it
+# never came out cheaper than the composite links, on any table of robots/, any chain of
+# bench/zoo.py (28 real robots, 2 to 7 joints: 1.2x the composite form's operations for the
+# UR arms, 3.2x for the Panda) or the synthetic chains (2.0x at n = 4, 2.9x at 12, 3.4x at 24),
+# and building and optimizing it took 60 % of the inertia model's generation time. It stays
+# as ``inertia(robot, "columns")``, a second way to the same matrix.
 
 
 def inertia_alternatives(robot: Robot, base: bp.BaseParameters | None = None
                          ) -> list[Program]:
-    base = base_of(robot, base)
-    if robot.dof > COLUMNS_UP_TO:
-        return [inertia(robot, "composite", base)]
-    return [inertia(robot, "composite", base), inertia(robot, "columns", base)]
+    return [inertia(robot, "composite", base_of(robot, base))]
 
 
 def coriolis(robot: Robot, base: bp.BaseParameters | None = None) -> Program:

@@ -219,6 +219,7 @@ class _Solver:
         self.deps: dict[sp.Symbol, frozenset[sp.Symbol]] = {s: frozenset([s]) for s in ALL_U}
         self._rhs: dict[int, sp.Matrix] = {}
         self._lin: dict = {}
+        self._expanded: dict = {}  # (stage, left member) -> its equations, expanded
         # named left members whose value is known once the joints are: U1_24 = 0 for the RX-90
         self.subs: dict[sp.Symbol, sp.Expr] = {}
         self.pairs = [(j.S, j.C) for j in self.joints if j.revolute]
@@ -278,10 +279,11 @@ class _Solver:
     # inverse of known links at the tip (Paul's method from both ends).
     def rhs(self, stage: tuple[int, int]) -> sp.Matrix:
         if stage not in self._rhs:
-            m = sp.eye(4)
-            for a in self.mats[stage[0]:stage[1]]:
-                m = (m * a).applyfunc(sp.expand)
-            self._rhs[stage] = m
+            j, k = stage
+            # L(j+1) times the stage's next one: the products share their tails (expanded
+            # polynomials, so the grouping does not show in the result)
+            self._rhs[stage] = (sp.eye(4) if j == k else
+                                (self.mats[j] * self.rhs((j + 1, k))).applyfunc(sp.expand))
         return self._rhs[stage]
 
     def stage_name(self, stage: tuple[int, int]) -> str:
@@ -376,11 +378,18 @@ class _Solver:
             L = L.xreplace(self.subs)
             R = self.rhs(stage)
             name = self.stage_name(stage)
+            # a stage's equations are the same until a solved joint changes its left member:
+            # expanded once, not at every step of the search
+            key = (stage, tuple(L))
+            if key not in self._expanded:
+                self._expanded[key] = [sp.expand(L[i, k] - R[i, k]) if self._allowed(L[i, k])
+                                       else None for i in range(3) for k in range(4)]
+            expanded = self._expanded[key]
             for i in range(3):
                 for k in range(4):
-                    if not self._allowed(L[i, k]):
+                    e = expanded[4 * i + k]
+                    if e is None:
                         continue
-                    e = sp.expand(L[i, k] - R[i, k])
                     u = self._unknowns(e)
                     if u and len(u) <= 2:
                         eqs.append(_Eq(e, f"{name}, element ({i + 1},{k + 1})", u, stage,
@@ -388,7 +397,10 @@ class _Solver:
                     elif not u and L[i, k].is_Symbol and pt.is_constant(R[i, k], self.state):
                         self.subs[L[i, k]] = R[i, k]  # an identity once the joints are known
             if self._allowed(L[:, 3]):
-                e = reduce_trig(sum(L[i, 3] ** 2 - R[i, 3] ** 2 for i in range(3)), self.pairs)
+                if (key, "norm") not in self._expanded:
+                    self._expanded[key, "norm"] = reduce_trig(
+                        sum(L[i, 3] ** 2 - R[i, 3] ** 2 for i in range(3)), self.pairs)
+                e = self._expanded[key, "norm"]
                 u = self._unknowns(e)
                 if u and len(u) <= 2:
                     eqs.append(_Eq(e, f"{name}, squared norm of the position", u, stage,

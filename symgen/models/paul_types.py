@@ -63,8 +63,39 @@ def _fmt(e) -> str:
     return text(e)
 
 
+def _expanded_linear(e: sp.Expr, S: sp.Symbol, C: sp.Symbol):
+    """linear_coeffs read off the terms of an expanded sum (what Paul's equations are), with
+    no polynomial ring: (X, Y, Z), None when e is not affine, or NotImplemented when a term
+    is not a plain product (a sum or a power of a sum inside it), left to ``sp.Poly``."""
+    X, Y, Z = [], [], []
+    SC = {S, C}
+    for t in sp.Add.make_args(e):
+        which = None
+        rest = []
+        for f in sp.Mul.make_args(t):
+            if f is S or f is C:
+                if which is not None:
+                    return None  # S C
+                which = f
+            elif f.is_Add or (f.is_Pow and f.base.is_Add):
+                return NotImplemented
+            elif f.free_symbols & SC:
+                if f.is_Pow and f.base in SC and f.exp.is_Integer and f.exp > 1:
+                    return None
+                return NotImplemented
+            else:
+                rest.append(f)
+        (Z if which is None else X if which is S else Y).append(sp.Mul(*rest))
+    return sp.Add(*X), sp.Add(*Y), -sp.Add(*Z)
+
+
 def linear_coeffs(e: sp.Expr, S: sp.Symbol, C: sp.Symbol):
     """``e = X S + Y C - Z``: (X, Y, Z) when e is affine in S and C, else None."""
+    got = _expanded_linear(e, S, C)
+    if got is not NotImplemented:
+        if got is None or (got[0] == 0 and got[1] == 0):
+            return None
+        return got
     p = sp.Poly(e, S, C)
     if p.total_degree() > 1:
         return None
