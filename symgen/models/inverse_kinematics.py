@@ -12,6 +12,8 @@ function returns "singular" instead of dividing by zero.
 
 from __future__ import annotations
 
+import functools
+
 import sympy as sp
 
 from ..program import Program
@@ -30,10 +32,12 @@ def block_form_candidates(robot: Robot) -> list[tuple[int, int]]:
     n = terminal(robot)
     frames = [0, *robot.chain(n)]
     found = []
+    # one throw-away program for every probe: its chain computes each transform once
+    prog = new_program(robot, "probe", "")
+    chain = Chain(prog, robot)
     for j in reversed(robot.chain(n)):
         for i in frames:
-            prog = new_program(robot, "probe", "")
-            J = projected_jacobian(prog, Chain(prog, robot), robot, i, j, n)
+            J = projected_jacobian(prog, chain, robot, i, j, n)
             if all(x == 0 for x in J[:3, 3:]):
                 found.append((i, j))
         if found:
@@ -62,40 +66,52 @@ class _Inverter:
             self.factors[factor] = self.prog.assign(f"V{self.k}", 1 / d)
         return self.factors[factor]
 
-    def _factored_det(self, Mt: sp.Matrix):
-        """det as coeff * prod(f^e): factor first, then reduce each factor modulo
-        S^2 + C^2 = 1 (reducing first would destroy factors such as C3 of the RX-90)."""
-        raw = sp.expand(Mt.det(method="berkowitz"))
-        if raw == 0:
-            raise ValueError("block is singular everywhere")
-        coeff, fl = sp.factor_list(raw)
-        factors = []
-        for f, e in fl:
-            fr = reduce(f, self.pairs)
-            c2, fl2 = sp.factor_list(fr)
-            coeff *= c2**e
-            factors += [(g, e * e2) for g, e2 in fl2]
-        return coeff, factors
-
     def inverse(self, M: sp.Matrix, block: str) -> sp.Matrix:
-        Mt = M.applyfunc(lambda e: to_trig_level(self.prog, e))
-        coeff, factors = self._factored_det(Mt)
-        det = coeff * sp.Mul(*(f**e for f, e in factors))
+        Mt = sp.ImmutableMatrix(M.applyfunc(lambda e: to_trig_level(self.prog, e)))
         out = sp.zeros(3, 3)
-        for r in range(3):
-            for c in range(3):
-                cof = sp.expand(Mt.cofactor(c, r))
-                if cof == 0:
-                    continue
-                num, den = sp.fraction(sp.cancel(cof / det))
-                num = reduce(num, self.pairs)
-                num, den2 = sp.fraction(sp.cancel(num / den))
-                dcoeff, dfactors = sp.factor_list(den2)
-                e = sp.factor(num) / dcoeff
-                for f, p in dfactors:
-                    e = e * self.reciprocal(f) ** p
-                out[r, c] = self.prog.assign(f"{block}{r + 1}{c + 1}", e)
+        for r, c, e, dfactors in _inverse_pieces(Mt, tuple(self.pairs)):
+            for f, p in dfactors:
+                e = e * self.reciprocal(f) ** p
+            out[r, c] = self.prog.assign(f"{block}{r + 1}{c + 1}", e)
         return out
+
+
+def _factored_det(Mt: sp.Matrix, pairs):
+    """det as coeff * prod(f^e): factor first, then reduce each factor modulo
+    S^2 + C^2 = 1 (reducing first would destroy factors such as C3 of the RX-90)."""
+    raw = sp.expand(Mt.det(method="berkowitz"))
+    if raw == 0:
+        raise ValueError("block is singular everywhere")
+    coeff, fl = sp.factor_list(raw)
+    factors = []
+    for f, e in fl:
+        fr = reduce(f, pairs)
+        c2, fl2 = sp.factor_list(fr)
+        coeff *= c2**e
+        factors += [(g, e * e2) for g, e2 in fl2]
+    return coeff, factors
+
+
+@functools.lru_cache(maxsize=16)
+def _inverse_pieces(Mt: sp.ImmutableMatrix, pairs: tuple) -> tuple:
+    """The algebra of a 3x3 block's inverse, which depends on the block alone: for each
+    element that does not vanish, (row, column, the factored numerator over the
+    denominator's coefficient, the denominator's factors and powers). The two inverse
+    Jacobians of a robot invert the same block: once."""
+    coeff, factors = _factored_det(Mt, pairs)
+    det = coeff * sp.Mul(*(f**e for f, e in factors))
+    out = []
+    for r in range(3):
+        for c in range(3):
+            cof = sp.expand(Mt.cofactor(c, r))
+            if cof == 0:
+                continue
+            num, den = sp.fraction(sp.cancel(cof / det))
+            num = reduce(num, pairs)
+            num, den2 = sp.fraction(sp.cancel(num / den))
+            dcoeff, dfactors = sp.factor_list(den2)
+            out.append((r, c, sp.factor(num) / dcoeff, tuple(dfactors)))
+    return tuple(out)
 
 
 def ijacobian(robot: Robot, s: int | None = 0,
