@@ -7,6 +7,7 @@ minus and a multiplication by -1 are free, ``a/b`` is one division.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import sympy as sp
@@ -49,6 +50,8 @@ def _pow_ops(exp: sp.Expr) -> OpCount:
     return OpCount(fn=1)
 
 
+# a program is counted when it is chosen among its alternatives and again when printed
+@functools.lru_cache(maxsize=1 << 16)
 def count_expr(e: sp.Expr) -> OpCount:
     if e.is_Atom:
         return ZERO

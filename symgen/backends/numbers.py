@@ -18,7 +18,13 @@ class CachedTermOrder:
     most of a printer's time) computed once per sum and shared by every printer of the
     process, so that printing a program in C and in Python orders each sum once. The
     order is sympy's own, unchanged. (Keyed by sympy's equality, under which, since sympy
-    1.13, a Float never equals an Integer or a Rational: x + 1.0 and x + 1 stay apart.)"""
+    1.13, a Float never equals an Integer or a Rational: x + 1.0 and x + 1 stay apart.)
+    Also: an expression without re() goes to the printer as it is."""
+
+    def _handle_UnevaluatedExpr(self, expr):
+        # sympy's code printers rebuild every expression to take re() off UnevaluatedExpr
+        # (a seventh of the printing time); a program's expressions hold no re() node
+        return super()._handle_UnevaluatedExpr(expr) if expr.has(sp.re) else expr
 
     def _as_ordered_terms(self, expr, order=None):
         order = order or self.order
