@@ -7,7 +7,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import backends, passes
+from . import backends, passes, scheduler
 from .backends.function import Arg
 from .describe import parameter_table
 from .models.inverse_geometry import BuiltIgm, build_igm  # noqa: F401 (part of the API)
@@ -90,7 +90,8 @@ def _task(data: RobotData, key: str, printing):
     if key == "base":
         return data.base, time.perf_counter() - t0, {}
     if key == "gyro":
-        return (data.gyro, data.idm), time.perf_counter() - t0, {}
+        # the parent hands the IDM on to the idm task only: packed
+        return (data.gyro, scheduler.Packed(data.idm)), time.perf_counter() - t0, {}
     value = _build_one(data, key)
     seconds = time.perf_counter() - t0
     printed = {}
@@ -138,8 +139,6 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
     built.data = data
     results: dict[str, tuple] = {}
     if jobs > 1 and len(keys) > 1:
-        from . import scheduler
-
         def args(key):
             # a task gets what it uses only (at n = 24 the base parameters take 0.2 s to
             # unpickle, the chosen IDM 0.2 s more)

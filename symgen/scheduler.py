@@ -13,7 +13,21 @@ from __future__ import annotations
 
 import concurrent.futures
 import multiprocessing
+import pickle
 from collections.abc import Callable, Mapping
+
+
+class Packed:
+    """An object carried as its pickle: a task's result that the parent only hands on to
+    a later task. The parent never rebuilds it (unpickling sympy expressions in a process
+    whose cache lacks them took the parent 30-100 ms for the RX-90's IDM, with a worker
+    idle meanwhile); ``unpack`` rebuilds it where it is used."""
+
+    def __init__(self, obj):
+        self.data = pickle.dumps(obj, protocol=pickle.HIGHEST_PROTOCOL)
+
+    def unpack(self):
+        return pickle.loads(self.data)
 
 
 def critical_path(graph: Mapping[str, tuple[str, ...]], cost: Mapping[str, float]

@@ -96,6 +96,22 @@ def test_printing_in_the_workers_gives_the_same_files(name):
     assert codegen.render(robot, built, langs) == serial
 
 
+def test_the_chosen_idm_reaches_the_idm_task_packed():
+    """The gyroscopic task's IDM goes through the parent as its pickle (scheduler.Packed):
+    the idm model built from it is the one-process build's, and the parent's RobotData
+    still gives the program when asked."""
+    robot = table.load(ROOT / "robots" / "rx90.yaml")
+    serial = codegen.build_models(robot, ("idm",))
+    built = codegen.build_models(robot, ("idm", "dgm"), jobs=2)
+    assert isinstance(built.data._idm, scheduler.Packed)
+    assert built.data.idm.assignments == serial.data.idm.assignments
+    by_name = {b.program.name: b.program for b in built}
+    for b in serial:
+        assert by_name[b.program.name].assignments == b.program.assignments
+    packed = scheduler.Packed([1, "a"])
+    assert isinstance(packed.data, bytes) and packed.unpack() == [1, "a"]
+
+
 def test_sympy_cache_size_is_set_before_sympy_loads_unless_the_user_chose():
     """symgen sets sympy's cache to 100 000 entries (symgen/_sympy_cache.py) when it is
     imported first; a SYMPY_CACHE_SIZE the user set is kept."""

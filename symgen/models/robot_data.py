@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from ..base_parameters import BaseParameters
 from ..base_parameters import compute as compute_base
 from ..robot import Robot
+from ..scheduler import Packed
 
 
 @dataclass
@@ -30,7 +31,8 @@ class RobotData:
     evaluate: Callable | None = None  # (robot, programs) -> their generated Python functions
     _base: BaseParameters | None = None
     _gyro: str | None = None
-    _idm: object | None = None  # the optimized IDM of the chosen form (a Program)
+    # the optimized IDM of the chosen form: a Program, or a Packed one (a parallel build)
+    _idm: object | None = None
     _closure: object | None = None
     _closed_base: object | None = None
     _floating_base: object | None = None
@@ -54,6 +56,8 @@ class RobotData:
         """The optimized IDM in the base parameters, in the chosen form (``gyro``)."""
         if self._idm is None:
             self.gyro  # noqa: B018 (chooses the form and keeps its IDM)
+        if isinstance(self._idm, Packed):
+            self._idm = self._idm.unpack()
         return self._idm
 
     @property
