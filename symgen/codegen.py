@@ -189,10 +189,10 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
 # relative build times (with printing) of the models, measured on a 6-joint arm (the RX-90)
 # and on the 24-joint synthetic chain of bench/scaling.py, to start the longest chains of
 # work first; a robot of more than 12 joints takes the second
-_COST_SMALL = {"base": 2, "gyro": 4, "idm": 4, "inertia": 4, "coriolis": 6, "regressor": 5,
-               "ddm": 3, "h": 1.5, "jacobian": 4, "velocity": 2.5, "ijacobian": 5, "igm": 7,
-               "dgm": 0.5, "transforms": 0.3, "jdot_qdot": 0.6, "acceleration": 0.5,
-               "gravity": 0.5}
+_COST_SMALL = {"base": 2, "gyro": 4, "idm": 6.5, "inertia": 2.5, "coriolis": 9, "regressor": 6,
+               "ddm": 4, "h": 1.5, "jacobian": 5, "velocity": 4, "ijacobian": 5, "igm": 11,
+               "dgm": 0.6, "transforms": 0.4, "jdot_qdot": 1, "acceleration": 1,
+               "gravity": 1}
 _COST_LARGE = {"base": 7, "gyro": 4, "idm": 6, "inertia": 11, "coriolis": 26,
                "regressor": 16, "ddm": 8, "h": 2, "jacobian": 17, "velocity": 16,
                "dgm": 1, "transforms": 0.5, "jdot_qdot": 1.2, "acceleration": 1.3,
