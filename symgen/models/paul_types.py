@@ -119,9 +119,15 @@ def common_factor(exprs, state) -> sp.Expr:
     return abs(g) if g.is_number else g
 
 
+def _divided(v: sp.Expr, g: sp.Expr) -> sp.Expr:
+    """v / g expanded, g a common factor of v; no cancellation to do when g is 1 (most
+    equations: the expanded polynomial is the same)."""
+    return sp.expand(v) if g == 1 else sp.expand(sp.cancel(v / g))
+
+
 def type2(name: str, S: sp.Symbol, C: sp.Symbol, X, Y, Z, state=frozenset()) -> Solution:
     g = common_factor([X, Y, Z], state)  # scaling the equation changes nothing
-    X, Y, Z = (sp.expand(sp.cancel(v / g)) for v in (X, Y, Z))
+    X, Y, Z = (_divided(v, g) for v in (X, Y, Z))
     eps = sp.Symbol(f"{EPS_PREFIX}{name}", real=True)
     sX, sY, sZ = (sp.Symbol(f"{v}{name}", real=True) for v in "XYZ")
     text = [f"X{name}*{S} + Y{name}*{C} = Z{name}   (type 2)",
@@ -163,7 +169,7 @@ def type3(name: str, S, C, eq1, eq2, state, sign_of) -> Solution | None:
         gs = sign_of(g) if g != 1 else 1
         if gs is None:
             g, gs = sp.Integer(1), 1
-        y, x = (sp.expand(sp.cancel(sign * gs * v / g)) for v in (ys, xs))
+        y, x = (_divided(sign * gs * v, g) for v in (ys, xs))
         text.append(f"q{name} = atan2({_fmt(y)}, {_fmt(x)})")
     else:
         # atan2 of numerators times the determinant: same angle, no division
@@ -191,7 +197,7 @@ def quadratic(name: str, r, a, b, c, state=frozenset()) -> Solution:
     R = sp.Symbol(f"RD{name}", real=True)
     sa, sb = sp.Symbol(f"X{name}", real=True), sp.Symbol(f"Y{name}", real=True)
     g = common_factor([a, b, c], state)
-    a, b, c = (sp.expand(sp.cancel(v / g)) for v in (a, b, c))
+    a, b, c = (_divided(v, g) for v in (a, b, c))
     sol = Solution("quadratic", 2, eps=eps, pre=[(sa, a), (sb, b), (D, b**2 - 4 * a * c)],
                    radicands=[D])
     sol.inner = [(R, eps * root(D))]
