@@ -89,6 +89,8 @@ def _task(data: RobotData, key: str, printing):
     t0 = time.perf_counter()
     if key == "base":
         return data.base, time.perf_counter() - t0, {}
+    if key == "templates":
+        return backends.compile_templates(printing[0]), time.perf_counter() - t0, {}
     if key == "gyro":
         # the parent hands the IDM on to the idm task only: packed
         return (data.gyro, scheduler.Packed(data.idm)), time.perf_counter() - t0, {}
@@ -154,13 +156,18 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
                 data._base = value
             elif key == "gyro":
                 data._gyro, data._idm = value
+            elif key == "templates":
+                backends.TEMPLATE_CODE.code.update(value)
             else:
                 results[key] = (value, seconds)
                 built.printed.update(printed)
                 if progress:
                     progress(key, seconds)
 
-        scheduler.run(_graph(robot, keys), _expected_cost(robot), args, _task, jobs, on_result)
+        graph = _graph(robot, keys)
+        if printing is not None:
+            graph["templates"] = ()  # compiled in a worker, for the render
+        scheduler.run(graph, _expected_cost(robot), args, _task, jobs, on_result)
         if printing is not None:
             built.printed_scalar = printing[1]
     for key in keys:
@@ -192,11 +199,11 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
 _COST_SMALL = {"base": 2, "gyro": 4, "idm": 6.5, "inertia": 2.5, "coriolis": 9, "regressor": 6,
                "ddm": 4, "h": 1.5, "jacobian": 5, "velocity": 4, "ijacobian": 5, "igm": 11,
                "dgm": 0.6, "transforms": 0.4, "jdot_qdot": 1, "acceleration": 1,
-               "gravity": 1}
+               "gravity": 1, "templates": 4}
 _COST_LARGE = {"base": 7, "gyro": 4, "idm": 6, "inertia": 11, "coriolis": 26,
                "regressor": 16, "ddm": 8, "h": 2, "jacobian": 17, "velocity": 16,
                "dgm": 1, "transforms": 0.5, "jdot_qdot": 1.2, "acceleration": 1.3,
-               "gravity": 0.5}
+               "gravity": 0.5, "templates": 0.2}
 
 
 def _expected_cost(robot: Robot) -> dict[str, float]:

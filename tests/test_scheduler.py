@@ -112,6 +112,35 @@ def test_the_chosen_idm_reaches_the_idm_task_packed():
     assert isinstance(packed.data, bytes) and packed.unpack() == [1, "a"]
 
 
+def test_templates_compiled_elsewhere_render_the_same(tmp_path):
+    """The templates' code compiled in another process (what a parallel build's worker
+    sends) renders what the templates themselves do, and code for another source is not
+    used: jinja2 checks it against the template's checksum."""
+    import multiprocessing
+
+    import jinja2
+
+    from symgen import backends
+
+    robot = table.load(ROOT / "robots" / "planar3r.yaml")
+    built = codegen.build_models(robot)
+    backends.TEMPLATE_CODE.code.clear()
+    fresh = codegen.render(robot, built, ("c", "python"))
+    with multiprocessing.get_context("fork").Pool(1) as pool:
+        code = pool.apply(backends.compile_templates, (("c", "python"),))
+    assert code and all(isinstance(v, bytes) for v in code.values())
+    backends.TEMPLATE_CODE.code.clear()
+    backends.TEMPLATE_CODE.code.update(code)
+    assert codegen.render(robot, built, ("c", "python")) == fresh
+    (tmp_path / "templates").mkdir()
+    (tmp_path / "templates" / "t.j2").write_text("one {{ x }}")
+    assert backends.environment(tmp_path).get_template("t.j2").render(x=1) == "one 1"
+    (tmp_path / "templates" / "t.j2").write_text("two {{ x }}")
+    env = backends.environment(tmp_path)
+    assert isinstance(env.bytecode_cache, jinja2.BytecodeCache)
+    assert env.get_template("t.j2").render(x=1) == "two 1"
+
+
 def test_sympy_cache_size_is_set_before_sympy_loads_unless_the_user_chose():
     """symgen sets sympy's cache to 100 000 entries (symgen/_sympy_cache.py) when it is
     imported first; a SYMPY_CACHE_SIZE the user set is kept."""

@@ -76,10 +76,43 @@ def reserved_names() -> frozenset[str]:
     return out
 
 
+class _CompiledTemplates(jinja2.BytecodeCache):
+    """The compiled templates of this process, in memory and shared by every backend's
+    environment, so that a template is parsed and compiled once (that was 0.2 s of every
+    render, most of the time ``symgen build`` spent after the models): a parallel build
+    compiles them in a worker while the models are built (``compile_templates``) and
+    hands the code to the parent. jinja2 checks each against its template's source."""
+
+    def __init__(self):
+        self.code: dict[str, bytes] = {}
+
+    def load_bytecode(self, bucket):
+        data = self.code.get(bucket.key)
+        if data is not None:
+            bucket.bytecode_from_string(data)
+
+    def dump_bytecode(self, bucket):
+        self.code[bucket.key] = bucket.bytecode_to_string()
+
+
+TEMPLATE_CODE = _CompiledTemplates()
+
+
+def compile_templates(languages) -> dict[str, bytes]:
+    """Every template of the given languages compiled (in ``TEMPLATE_CODE``): the code of
+    each, to ``TEMPLATE_CODE.code.update`` in another process."""
+    for name in (n for n in NAMES if n in languages):
+        env = environment(Path(importlib.import_module(f"{__name__}.{name}").__file__).parent)
+        for template in env.list_templates():
+            env.get_template(template)
+    return dict(TEMPLATE_CODE.code)
+
+
 def environment(folder: Path) -> jinja2.Environment:
     """The jinja2 environment of one backend's ``templates/`` folder."""
     return jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(Path(folder) / "templates")),
+        bytecode_cache=TEMPLATE_CODE,
         keep_trailing_newline=True,
         trim_blocks=True,
         lstrip_blocks=True,
