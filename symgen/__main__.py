@@ -1,6 +1,6 @@
 """``python -m symgen``: the command line, as the ``symgen`` script."""
 
-from .cli import main
+from .cli import run
 
 if __name__ == "__main__":  # pragma: no cover
-    main(prog_name="symgen")
+    run()

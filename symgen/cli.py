@@ -555,5 +555,19 @@ def excite(table_path, harmonics, period, samples, iterations, output, values_pa
                f"and {Path(output).with_suffix('.csv')}")
 
 
+def run() -> None:
+    """The ``symgen`` program: ``main``, then the end of the process without the
+    interpreter's last garbage collections over sympy's objects (0.1 s of every command):
+    whatever is alive when the command ends is frozen (``gc.freeze``), so that those
+    collections skip it. ``main`` itself leaves the garbage collector as it found it, for
+    callers that run commands in a longer process."""
+    import gc
+
+    try:
+        main(prog_name="symgen")
+    finally:
+        gc.freeze()
+
+
 if __name__ == "__main__":  # pragma: no cover
-    main()
+    run()

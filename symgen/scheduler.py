@@ -12,6 +12,7 @@ parent in the order tasks finish; what is done with them must not depend on that
 from __future__ import annotations
 
 import concurrent.futures
+import gc
 import multiprocessing
 import pickle
 from collections.abc import Callable, Mapping
@@ -70,6 +71,10 @@ def run(graph: Mapping[str, tuple[str, ...]], cost: Mapping[str, float],
         raise ValueError(f"tasks depend on unknown tasks: {sorted(unknown)}")
     rank = critical_path(graph, cost)
     ctx = multiprocessing.get_context("fork")
+    # the objects alive now (sympy's modules and caches, the robot) are frozen for the
+    # workers' garbage collector: each of its full collections walked them all again, a
+    # tenth of a small robot's build time; the parent unfreezes them at the end
+    gc.freeze()
     workers = [concurrent.futures.ProcessPoolExecutor(1, mp_context=ctx)
                for _ in range(max(1, jobs))]
     free = list(range(len(workers)))
@@ -98,3 +103,4 @@ def run(graph: Mapping[str, tuple[str, ...]], cost: Mapping[str, float],
     finally:
         for pool in workers:
             pool.shutdown(wait=True, cancel_futures=True)
+        gc.unfreeze()

@@ -54,6 +54,34 @@ def test_tasks_start_after_their_dependencies_in_two_processes():
     assert len({r[1] for r in seen.values()}) == 2
 
 
+def test_the_parent_unfreezes_what_it_froze_for_the_workers():
+    """run freezes the parent's objects for the workers' garbage collector and unfreezes
+    them at the end, also after a failure: a longer process (the tests, a caller of the
+    API) keeps collecting its garbage."""
+    import gc
+
+    before = gc.get_freeze_count()
+    scheduler.run({"a": (), "b": ()}, {}, lambda k: (k, 0.0), _stamp, 2, lambda k, r: None)
+    assert gc.get_freeze_count() == before
+    with pytest.raises(RuntimeError):
+        scheduler.run({"a": (), "b": ()}, {}, lambda k: (k,), _fail, 2, lambda k, r: None)
+    assert gc.get_freeze_count() == before
+
+
+def test_the_program_ends_with_its_command_s_exit_code(tmp_path):
+    """``symgen`` (cli.run, which freezes what is alive at the end instead of collecting
+    it) exits with the command's code: 0, or 2 on bad input."""
+    import subprocess
+    import sys
+
+    ok = subprocess.run([sys.executable, "-m", "symgen", "build", "-q", "-o", str(tmp_path),
+                         str(ROOT / "robots" / "planar3r.yaml")], capture_output=True)
+    assert ok.returncode == 0 and (tmp_path / "planar3r" / "planar3r.c").exists()
+    bad = subprocess.run([sys.executable, "-m", "symgen", "build", str(tmp_path / "no.yaml")],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "no.yaml" in bad.stderr
+
+
 def test_a_failing_task_raises_in_the_parent():
     with pytest.raises(RuntimeError, match="task b failed"):
         scheduler.run({"a": (), "b": ("a",)}, {}, lambda k: (k,), _fail, 2,
