@@ -73,8 +73,13 @@ def run(graph: Mapping[str, tuple[str, ...]], cost: Mapping[str, float],
     ctx = multiprocessing.get_context("fork")
     # the objects alive now (sympy's modules and caches, the robot) are frozen for the
     # workers' garbage collector: each of its full collections walked them all again, a
-    # tenth of a small robot's build time; the parent unfreezes them at the end
+    # tenth of a small robot's build time. And the workers collect less often: sympy's
+    # garbage is freed by reference counting, hardly ever in cycles (a 12-joint chain's
+    # Coriolis matrix, Jacobian and regressor: 1467 collections, 0.77 of 7.9 s, against
+    # 17, 0.14 s, with 4 MB more). The parent restores both at the end.
+    threshold = gc.get_threshold()
     gc.freeze()
+    gc.set_threshold(50_000, 20, 20)
     workers = [concurrent.futures.ProcessPoolExecutor(1, mp_context=ctx)
                for _ in range(max(1, jobs))]
     free = list(range(len(workers)))
@@ -103,4 +108,5 @@ def run(graph: Mapping[str, tuple[str, ...]], cost: Mapping[str, float],
     finally:
         for pool in workers:
             pool.shutdown(wait=True, cancel_futures=True)
+        gc.set_threshold(*threshold)
         gc.unfreeze()

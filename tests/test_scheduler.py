@@ -55,17 +55,17 @@ def test_tasks_start_after_their_dependencies_in_two_processes():
 
 
 def test_the_parent_unfreezes_what_it_froze_for_the_workers():
-    """run freezes the parent's objects for the workers' garbage collector and unfreezes
-    them at the end, also after a failure: a longer process (the tests, a caller of the
-    API) keeps collecting its garbage."""
+    """run freezes the parent's objects for the workers' garbage collector (and makes it
+    collect less often) and undoes both at the end, also after a failure: a longer
+    process (the tests, a caller of the API) keeps collecting its garbage."""
     import gc
 
-    before = gc.get_freeze_count()
+    before = gc.get_freeze_count(), gc.get_threshold()
     scheduler.run({"a": (), "b": ()}, {}, lambda k: (k, 0.0), _stamp, 2, lambda k, r: None)
-    assert gc.get_freeze_count() == before
+    assert (gc.get_freeze_count(), gc.get_threshold()) == before
     with pytest.raises(RuntimeError):
         scheduler.run({"a": (), "b": ()}, {}, lambda k: (k,), _fail, 2, lambda k, r: None)
-    assert gc.get_freeze_count() == before
+    assert (gc.get_freeze_count(), gc.get_threshold()) == before
 
 
 def test_the_program_ends_with_its_command_s_exit_code(tmp_path):
