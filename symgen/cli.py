@@ -422,10 +422,13 @@ def report(table_path, output, formats, force):
     """Write TABLE's models as a person reads them: the parameter table, the DGM in the
     course's nested form, the simplest Jacobian and its determinant, the IGM equations, the
     base parameters with their relations, the IDM's intermediate equations, op counts."""
+    import os
+
     from . import report as report_mod
 
     (robot,) = _load_all([table_path])
-    built = codegen.build_models(robot)
+    # in one process per core, as build does (the report reads the programs themselves)
+    built = codegen.build_models(robot, jobs=os.cpu_count() or 1)
     sections = report_mod.build_report(robot, built)
     files = {f"{robot.name}.{fmt}": report_mod.render(robot, sections, fmt) for fmt in formats}
     folder = Path(output) / robot.name

@@ -93,9 +93,11 @@ def summary(robot: Robot) -> str:
     return "\n".join(out)
 
 
-def igm_report(robot, built) -> str:
+def igm_report(robot, built, seconds: bool = True) -> str:
     """The inverse geometric model as the course writes eq. [18]: per joint, the equation
-    type, the equations it comes from and the solution; then the named elements used."""
+    type, the equations it comes from and the solution; then the named elements used.
+    ``seconds``: say how long the solution took (the console does; a report file, which
+    must be the same for the same table, does not)."""
     import sympy as sp
 
     lines = [f"Inverse geometric model of {robot.title or robot.name} "
@@ -109,7 +111,8 @@ def igm_report(robot, built) -> str:
     lines.append(f"U0 = the pose of frame {robot.frames[-1].j} "
                  + ("(T with Z and E removed)" if robot.Z is not None or robot.E is not None
                     else "(T)")
-                 + f"; {sol.n_solutions} branches; solved in {built.seconds:.2f} s.")
+                 + f"; {sol.n_solutions} branches"
+                 + (f"; solved in {built.seconds:.2f} s." if seconds else "."))
     if sol.fixed:
         lines.append("Fixed (inputs, from q_current): "
                      + ", ".join(f"q{j.label}" for j in sol.fixed))

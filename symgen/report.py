@@ -126,7 +126,8 @@ def igm_section(robot: Robot, built) -> Section | None:
         return None
     from .describe import igm_report
 
-    return Section("Inverse geometric model", [Block("pre", text=igm_report(robot, igm))])
+    return Section("Inverse geometric model",
+                   [Block("pre", text=igm_report(robot, igm, seconds=False))])
 
 
 def base_section(robot: Robot, built) -> Section | None:

@@ -47,6 +47,18 @@ def test_markdown_reads_like_the_course(report):
         assert f"| {name} | {o.mul} | {o.add} | {o.div} | {o.fn} |" in md, name
 
 
+def test_the_same_table_gives_the_same_report(report, tmp_path):
+    """A report is the same file for the same table: no timing in it (the IGM's solve
+    time varies from run to run)."""
+    again = CliRunner().invoke(main, ["report", str(ROOT / "robots" / "rx90.yaml"), "-o",
+                                      str(tmp_path)], catch_exceptions=False)
+    assert again.exit_code == 0, again.output
+    for fmt in ("md", "tex", "html"):
+        assert (tmp_path / "rx90" / f"rx90.{fmt}").read_bytes() == \
+            (report / f"rx90.{fmt}").read_bytes()
+    assert "solved in" not in (report / "rx90.md").read_text()
+
+
 def test_latex_is_a_document(report):
     tex = (report / "rx90.tex").read_text()
     assert tex.startswith(r"\documentclass") and tex.rstrip().endswith(r"\end{document}")
