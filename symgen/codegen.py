@@ -14,7 +14,7 @@ from .models.inverse_geometry import BuiltIgm, build_igm  # noqa: F401 (part of 
 from .models.registry import DEFAULT_MODELS, MODELS, REQUIRES, applicable
 from .models.robot_data import RobotData
 from .opcount import OpCount, count_program
-from .program import Optimized, Program
+from .program import Program
 from .robot import Robot
 from .version import __version__
 
@@ -68,16 +68,8 @@ def _build_one(data: RobotData, key: str):
     t0 = time.perf_counter()
     out = []
     for alternatives in model.build(data):
-        best = None
-        if len(alternatives) > 2:
-            # rank by the cost before CSE (cheap), optimize fully the two best only
-            alternatives = sorted(alternatives, key=passes.rough_cost)[:2]
-        for prog in alternatives:
-            opt = prog.program if isinstance(prog, Optimized) else passes.optimize(prog)
-            ops = count_program(opt)
-            if best is None or (ops.total, ops.mul) < (best[1].total, best[1].mul):
-                best = (opt, ops)
-        out.append(BuiltModel(best[0], best[1], time.perf_counter() - t0))
+        _, opt, ops = passes.cheapest(alternatives)
+        out.append(BuiltModel(opt, ops, time.perf_counter() - t0))
     return out
 
 

@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .opcount import count_expr, count_program
-from .program import Program, is_trivial
+from .opcount import OpCount, count_expr, count_program
+from .program import Optimized, Program, is_trivial
 
 
 def propagate(prog: Program) -> Program:
@@ -302,6 +302,24 @@ def rough_cost(prog: Program) -> tuple[int, int]:
     every synthetic chain of 4 to 12 joints)."""
     ops = count_program(dead_code(propagate(prog)))
     return ops.total, ops.mul
+
+
+def cheapest(alternatives) -> tuple[int, Program, OpCount]:
+    """Of alternative formulations of one program, the one whose optimized code costs
+    least (total operations, then multiplications; the earlier on a tie): its index, its
+    optimized program and its count. More than two are ranked by ``rough_cost`` and the two
+    best only are optimized; an ``Optimized`` alternative is taken as it is."""
+    order = list(range(len(alternatives)))
+    if len(alternatives) > 2:
+        order = sorted(order, key=lambda k: rough_cost(alternatives[k]))[:2]
+    best = None
+    for k in order:
+        prog = alternatives[k]
+        opt = prog.program if isinstance(prog, Optimized) else optimize(prog)
+        ops = count_program(opt)
+        if best is None or (ops.total, ops.mul) < (best[2].total, best[2].mul):
+            best = (k, opt, ops)
+    return best
 
 
 def optimize(prog: Program, pipeline=PIPELINE) -> Program:

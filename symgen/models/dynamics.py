@@ -100,20 +100,12 @@ def best_idm(robot: Robot, base: bp.BaseParameters | None = None) -> tuple[str, 
     optimization, and that IDM, optimized: a build chooses the form once
     (``RobotData.gyro``) for every Newton-Euler based model and keeps the winner as its
     ``idm`` (building it again would give the same program)."""
-    from ..opcount import count_program
-    from ..passes import optimize, rough_cost
+    from ..passes import cheapest
 
     base = base_of(robot, base)
-    progs = [idm(robot, gyro=g, base=base) for g in GYRO]
-    # as for every model's alternatives: the two cheapest before CSE, optimized fully
-    ranked = sorted(range(len(GYRO)), key=lambda k: (rough_cost(progs[k]), k))[:2]
-    costs = []
-    for k in ranked:
-        opt = optimize(progs[k])
-        ops = count_program(opt)
-        costs.append(((ops.total, ops.mul), k, GYRO[k], opt))
-    best = min(costs, key=lambda c: c[:2])
-    return best[2], best[3]
+    # as every model's alternatives are chosen
+    k, opt, _ = cheapest([idm(robot, gyro=g, base=base) for g in GYRO])
+    return GYRO[k], opt
 
 
 def best_gyro(robot: Robot, base: bp.BaseParameters | None = None) -> str:

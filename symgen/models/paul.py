@@ -219,7 +219,9 @@ class _Solver:
         self.deps: dict[sp.Symbol, frozenset[sp.Symbol]] = {s: frozenset([s]) for s in ALL_U}
         self._rhs: dict[int, sp.Matrix] = {}
         self._lin: dict = {}
-        self._expanded: dict = {}  # (stage, left member) -> its equations, expanded
+        # (stage, left member) -> its 12 equations expanded (None where not allowed) and
+        # that of the position's squared norm (None when not allowed)
+        self._expanded: dict = {}
         # named left members whose value is known once the joints are: U1_24 = 0 for the RX-90
         self.subs: dict[sp.Symbol, sp.Expr] = {}
         self.pairs = [(j.S, j.C) for j in self.joints if j.revolute]
@@ -382,9 +384,12 @@ class _Solver:
             # expanded once, not at every step of the search
             key = (stage, tuple(L))
             if key not in self._expanded:
-                self._expanded[key] = [sp.expand(L[i, k] - R[i, k]) if self._allowed(L[i, k])
-                                       else None for i in range(3) for k in range(4)]
-            expanded = self._expanded[key]
+                self._expanded[key] = (
+                    [sp.expand(L[i, k] - R[i, k]) if self._allowed(L[i, k]) else None
+                     for i in range(3) for k in range(4)],
+                    reduce_trig(sum(L[i, 3] ** 2 - R[i, 3] ** 2 for i in range(3)),
+                                self.pairs) if self._allowed(L[:, 3]) else None)
+            expanded, norm = self._expanded[key]
             for i in range(3):
                 for k in range(4):
                     e = expanded[4 * i + k]
@@ -396,14 +401,10 @@ class _Solver:
                                        len(eqs)))
                     elif not u and L[i, k].is_Symbol and pt.is_constant(R[i, k], self.state):
                         self.subs[L[i, k]] = R[i, k]  # an identity once the joints are known
-            if self._allowed(L[:, 3]):
-                if (key, "norm") not in self._expanded:
-                    self._expanded[key, "norm"] = reduce_trig(
-                        sum(L[i, 3] ** 2 - R[i, 3] ** 2 for i in range(3)), self.pairs)
-                e = self._expanded[key, "norm"]
-                u = self._unknowns(e)
+            if norm is not None:
+                u = self._unknowns(norm)
                 if u and len(u) <= 2:
-                    eqs.append(_Eq(e, f"{name}, squared norm of the position", u, stage,
+                    eqs.append(_Eq(norm, f"{name}, squared norm of the position", u, stage,
                                    len(eqs)))
         return eqs
 
