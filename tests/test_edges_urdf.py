@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import re
 import shutil
-import site
 from pathlib import Path
 
 import numpy as np
@@ -29,22 +28,11 @@ from helpers.edges import (
     symgen_cli,
     table_poses_match_urdf,
 )
+from helpers.erd import ERD, needs_erd
 
 import symgen
 
 pin = pytest.importorskip("pinocchio")
-
-
-def _erd() -> Path | None:
-    for base in site.getsitepackages():
-        p = Path(base) / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
-        if p.is_dir():
-            return p
-    return None
-
-
-ERD = _erd()
-needs_erd = pytest.mark.skipif(ERD is None, reason="example-robot-data is not installed")
 
 
 def _here(tmp_path: Path, case: str) -> str:

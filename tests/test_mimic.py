@@ -24,6 +24,7 @@ import numpy as np
 import pytest
 import sympy as sp
 from helpers.edges import CASES, ROOT, assert_clean_refusal, symgen_cli
+from helpers.erd import ERD, needs_erd
 from helpers.generated import CLibrary, compile_shared, compilers, generate
 
 import symgen
@@ -33,20 +34,6 @@ pin = pytest.importorskip("pinocchio")
 
 GRIPPER = CASES / "robotiq_2f85_like.urdf"
 TABLE = ROOT / "tests" / "tables_mimic" / "coupled_tree.yaml"
-
-
-def _erd() -> Path | None:
-    import site
-
-    for base in site.getsitepackages():
-        p = Path(base) / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
-        if p.is_dir():
-            return p
-    return None
-
-
-ERD = _erd()
-needs_erd = pytest.mark.skipif(ERD is None, reason="example-robot-data is not installed")
 
 
 # --- generated code, Python and C ---------------------------------------------------------

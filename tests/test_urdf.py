@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import re
-import site
 from pathlib import Path
 
 import numpy as np
 import pytest
 import sympy as sp
 from click.testing import CliRunner
+from helpers.erd import ERD, needs_erd
 from helpers.generated import import_module
 
 from symgen.cli import main
@@ -21,15 +21,6 @@ ROOT = Path(__file__).resolve().parent.parent
 MODELS = ("dgm", "jacobian", "idm", "inertia")
 
 
-def _erd() -> Path | None:
-    for base in site.getsitepackages():
-        p = Path(base) / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
-        if p.is_dir():
-            return p
-    return None
-
-
-ERD = _erd()
 ARMS = {
     # name: (urdf relative to the robots folder, base, tip)
     "panda": ("panda_description/urdf/panda.urdf", None, "panda_hand_tcp"),
@@ -228,10 +219,6 @@ def test_import_errors(tmp_path):
 
 
 # --- real descriptions: regressions found on example-robot-data ---
-
-needs_erd = pytest.mark.skipif(ERD is None and not __import__("os").environ.get("CI"),
-                               reason="example-robot-data is not installed")
-
 
 @needs_erd
 def test_tilted_base_link_gets_gravity_from_the_root(tmp_path):

@@ -20,6 +20,7 @@ import sympy as sp
 import yaml
 from helpers import khalil
 from helpers.edges import CASES, ROOT, symgen_cli
+from helpers.erd import ERD
 
 import symgen
 from symgen.formats.urdf import URDFError, as_read, export, frames, parse
@@ -320,18 +321,6 @@ def test_export_is_a_urdf_pinocchio_reads(table_name, tmp_path):
 
 # --- a held-out URDF: Romeo's right arm, its vendor inertias --------------------------------
 
-def _erd() -> Path | None:
-    import site
-
-    for base in site.getsitepackages():
-        p = Path(base) / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
-        if p.is_dir():
-            return p
-    return None
-
-
-ERD = _erd()
-
 
 @pytest.mark.skipif(ERD is None, reason="example-robot-data is not installed")
 def test_romeo_right_arm_with_its_vendor_inertias_against_pinocchio(tmp_path):
@@ -437,7 +426,7 @@ def test_axes_nearly_parallel_meeting_too_far_away_are_read_as_parallel(tmp_path
     table_poses_match_urdf(robot, path, "tool", atol=5e-9)
 
 
-@pytest.mark.skipif(_erd() is None, reason="example-robot-data is not installed")
+@pytest.mark.skipif(ERD is None, reason="example-robot-data is not installed")
 def test_romeo_tree_with_nearly_parallel_finger_axes(tmp_path):
     """romeo.urdf (no test used it; the import failed with 'reproduce its poses only to
     2.0e-08: internal error'): finger axes 1.3e-13 rad from parallel, read as parallel
@@ -450,7 +439,7 @@ def test_romeo_tree_with_nearly_parallel_finger_axes(tmp_path):
     from symgen.formats.urdf import import_tree
     from symgen.formats.urdf.chain import to_yaml
 
-    urdf = _erd() / "romeo_description/urdf/romeo.urdf"
+    urdf = ERD / "romeo_description/urdf/romeo.urdf"
     data, warnings = import_tree(urdf, None, None)
     assert any("axes 1.3e-13 rad from parallel read as parallel" in w for w in warnings)
     assert any(w.startswith("joint LFinger21: placed from frame") and "m away (b)" in w
