@@ -143,8 +143,8 @@ def test_floating_table_errors(tmp_path):
 def _imported(urdf: str, root):
     """(robot, Python module, C libraries, Pinocchio free-flyer model of the URDF) of the
     floating-base models only."""
+    from helpers.erd import ERD
     from helpers.generated import CLibrary, compile_shared, compilers, import_module
-    from test_urdf import ERD
 
     from symgen.backends.c.printer import print_function
     from symgen.codegen import build as codegen
@@ -363,10 +363,12 @@ def test_floating_base_parameters_against_pinocchio(tmp_path):
     _check_base_parameters(robot, std, model, iq, iv, tmp_path)
 
 
+@pytest.mark.slow
 def test_solo12_base_parameters_against_pinocchio_from_the_urdf(tmp_path):
     """Solo 12 imported with --floating, its URDF's own inertia: Phi_f chi_f against
-    pin.buildModelFromUrdf with a free flyer, joints matched by their URDF names."""
-    from test_urdf import ERD
+    pin.buildModelFromUrdf with a free flyer, joints matched by their URDF names (90 s: the
+    default run checks the floating base parameters on the bundled tables above)."""
+    from helpers.erd import ERD
 
     from symgen.description import table
     from symgen.formats.urdf import tree as urdf_tree
