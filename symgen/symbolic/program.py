@@ -57,6 +57,17 @@ class Program:
     _by_expr: dict[sp.Expr, sp.Symbol] = field(default_factory=dict, repr=False)
     _names: set[str] = field(default_factory=set, repr=False)
 
+    def __setattr__(self, name, value):
+        # ``assign`` reuses the name of an equal expression from ``_by_expr``, which holds
+        # the expressions the program's builder assigned. A pass that replaces the
+        # assignments (dead code, propagation, CSE, inlining) may drop or merge names that
+        # it still lists: from then on the cache is checked against the assignments before
+        # it is used (``_index``), so that differentiating or extending an optimized
+        # program never hands back a name the program no longer defines.
+        object.__setattr__(self, name, value)
+        if name == "assignments":
+            object.__setattr__(self, "_stale", True)
+
     # -- naming ------------------------------------------------------------------------------
     def reserve(self, *names: str) -> None:
         self._names.update(names)
@@ -75,16 +86,37 @@ class Program:
         expr = sp.sympify(expr)
         if is_trivial(expr):
             return expr
-        hit = self._by_expr.get(expr)
+        index = self._index()
+        hit = index.get(expr)
         if hit is not None:
             return hit
-        hit = self._by_expr.get(-expr)
+        hit = index.get(-expr)
         if hit is not None:
             return -hit
         sym = self.fresh(base)
         self.assignments.append((sym, expr))
         self._by_expr[expr] = sym
         return sym
+
+    def _index(self) -> dict[sp.Expr, sp.Symbol]:
+        """The expression -> name cache, restricted to names the assignments define once
+        (a name assigned twice, a closed loop's Newton iteration, holds no single value),
+        with every such assignment's own expression added; rebuilt after the assignments
+        were replaced. Passes never change the value of a name they keep, so a kept
+        entry still holds."""
+        if self._stale:
+            count: dict[sp.Symbol, int] = {}
+            for s, _ in self.assignments:
+                count[s] = count.get(s, 0) + 1
+            inputs = self.input_symbols()
+            alive = {s for s, k in count.items() if k == 1 and s not in inputs}
+            index = {e: s for e, s in self._by_expr.items() if s in alive}
+            for s, e in self.assignments:
+                if s in alive:
+                    index.setdefault(e, s)
+            object.__setattr__(self, "_by_expr", index)
+            object.__setattr__(self, "_stale", False)
+        return self._by_expr
 
     def guard(self, base: str, expr: sp.Expr) -> sp.Symbol:
         """Name ``expr`` as a denominator that the generated code checks against zero."""
