@@ -65,7 +65,7 @@ def _build_one(data: RobotData, key: str):
     model = MODELS[key]
     if model.kind == "igm":
         return model.build(data)
-    if model.kind == "solver":
+    if model.kind in ("solver", "group"):
         return []
     t0 = time.perf_counter()
     out = []
@@ -193,11 +193,15 @@ def build_models(robot: Robot, models=DEFAULT_MODELS, progress=None,
 _COST_SMALL = {"base": 2, "gyro": 4, "idm": 6.5, "inertia": 2.5, "coriolis": 9, "regressor": 6,
                "ddm": 4, "h": 1.5, "jacobian": 5, "velocity": 4, "ijacobian": 5, "igm": 11,
                "dgm": 0.6, "transforms": 0.4, "jdot_qdot": 1, "acceleration": 1,
-               "gravity": 1, "templates": 4}
+               "gravity": 1, "templates": 4, "idm_derivatives": 60, "ddm_derivatives": 100,
+               "gravity_derivatives": 8, "idm_floating_derivatives": 60,
+               "ddm_floating_derivatives": 120}
 _COST_LARGE = {"base": 7, "gyro": 4, "idm": 6, "inertia": 11, "coriolis": 26,
                "regressor": 16, "ddm": 8, "h": 2, "jacobian": 17, "velocity": 16,
                "dgm": 1, "transforms": 0.5, "jdot_qdot": 1.2, "acceleration": 1.3,
-               "gravity": 0.5, "templates": 0.2}
+               "gravity": 0.5, "templates": 0.2, "idm_derivatives": 60,
+               "ddm_derivatives": 100, "gravity_derivatives": 8,
+               "idm_floating_derivatives": 60, "ddm_floating_derivatives": 120}
 
 
 def _expected_cost(robot: Robot) -> dict[str, float]:

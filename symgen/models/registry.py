@@ -10,6 +10,7 @@ from . import (
     closed_loop,
     closed_models,
     coupled,
+    derivatives,
     dynamics,
     floating,
     fused,
@@ -33,7 +34,8 @@ class Model:
     - "igm": the inverse geometric model by Paul's method (``BuiltIgm``: nested branches,
       not a straight-line program), or why there is none;
     - "solver": nothing to build: a numeric solver that each backend writes around the
-      models it ``requires`` (``build`` is None).
+      models it ``requires`` (``build`` is None);
+    - "group": nothing to build: a name for the models it ``requires``.
     """
 
     build: Callable[[RobotData], object] | None
@@ -51,7 +53,7 @@ class Model:
 
     def builds_for(self, robot) -> bool:
         """Whether ``build`` has something to build for ``robot`` (a solver has not)."""
-        if self.kind == "solver":
+        if self.kind in ("solver", "group"):
             return False
         return self.only is None or bool(getattr(robot, self.only))
 
@@ -119,6 +121,28 @@ def _ddm(d: RobotData) -> list[list[Program]]:
     if d.robot.coupled:  # the projected system's own LDL' (coupled)
         return [[coupled.ddm(d.robot, d.gyro, d.base)]]
     return [[dynamics.ddm(d.robot, d.gyro, d.base)]]
+
+
+def _derivatives(which: str):
+    """The derivative models (``derivatives``): the differentiated recursion and forward
+    mode over the Newton-Euler program where both apply, the cheaper kept."""
+    D = derivatives
+
+    def build(d: RobotData) -> list[list[Program]]:
+        r, g, b = d.robot, d.gyro, d.base
+        if which == "idm":
+            return [[D.idm_derivatives(r, m, g, b) for m in D.METHODS]]
+        if which == "ddm":
+            return [[D.ddm_derivatives(r, m, g, b) for m in D.METHODS]]
+        if which == "gravity":
+            return [[D.gravity_derivatives(r, m, b) for m in D.METHODS]]
+        if not r.floating:
+            return []
+        if which == "idm_floating":
+            return [[D.idm_floating_derivatives(r, g)]]
+        return [[D.ddm_floating_derivatives(r, g)]]
+
+    return build
 
 
 def _regressor(d: RobotData) -> list[list[Program]]:
@@ -190,6 +214,27 @@ MODELS: dict[str, Model] = {
                                   for m in ("composite", "columns")]],
                       "tau, A and Q of one state in one call, sharing intermediates",
                       dynamic=True, gyro=True, optional=True),
+    # derivatives for optimal control (``derivatives`` asks for all of them): dtau/dq and
+    # dtau/dqd; the DDM with dqdd/dq, dqdd/dqd and A^-1; dQ/dq; a floating base's IDM and
+    # DDM derivatives in Pinocchio's free-flyer convention
+    "idm_derivatives": Model(_derivatives("idm"), "dtau/dq and dtau/dqd of the IDM",
+                             dynamic=True, gyro=True, optional=True, open_only=True,
+                             uncoupled_only=True),
+    "ddm_derivatives": Model(_derivatives("ddm"), "the DDM with dqdd/dq, dqdd/dqd and "
+                             "A^-1", dynamic=True, gyro=True, optional=True, open_only=True,
+                             uncoupled_only=True),
+    "gravity_derivatives": Model(_derivatives("gravity"), "dQ/dq", dynamic=True,
+                                 optional=True, open_only=True, uncoupled_only=True),
+    "idm_floating_derivatives": Model(_derivatives("idm_floating"), "derivatives of "
+                                      "idm_floating (free-flyer convention)", dynamic=True,
+                                      gyro=True, optional=True, only="floating"),
+    "ddm_floating_derivatives": Model(_derivatives("ddm_floating"), "ddm_floating and its "
+                                      "derivatives (free-flyer convention)", dynamic=True,
+                                      gyro=True, optional=True, only="floating"),
+    "derivatives": Model(None, "every derivative model that applies", kind="group",
+                         requires=("idm_derivatives", "ddm_derivatives", "gravity_derivatives",
+                                   "idm_floating_derivatives", "ddm_floating_derivatives"),
+                         optional=True),
     "kinematics": Model(lambda d: [fused.kinematics_alternatives(d.robot)],
                         "T, J and J'qd of one state in one call, sharing intermediates",
                         optional=True),
