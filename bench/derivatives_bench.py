@@ -282,19 +282,116 @@ extern "C" void vdual_ddm_floating_derivatives(const double* q, const double* qd
 }
 """
 
-HARNESS = r"""
+# Pinocchio's side, a translation unit of its own that does not read symgen's header: its
+# object (minutes to compile at -O3) is reused while symgen's code changes. It draws the
+# inputs of both sides, fills the reference outputs and holds the timed Pinocchio calls.
+PIN = r"""
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/aba-derivatives.hpp>
+#include <cstdio>
+#include <random>
+#include <vector>
+#include "sizes.h"
+double Q[NS][N], QD[NS][N], QDD[NS][N], TAU[NS][N], V0[NS][6], DV0[NS][6], R0[NS][9],
+    F0[NS][6];
+static pinocchio::Model model;
+static pinocchio::Data* pdata;
+static std::vector<Eigen::VectorXd> qs, vs, as, us;
+static Eigen::MatrixXd G;
+extern "C" void pin_init(void) {
+%(model)s
+    pdata = new pinocchio::Data(model);
+    std::mt19937 gen(1);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    qs.assign(NS, Eigen::VectorXd(model.nq));
+    vs.assign(NS, Eigen::VectorXd(NV));
+    as = vs;
+    us = vs;
+    G = Eigen::MatrixXd::Zero(NV, NV);
+    for (int i = 0; i < NS; ++i) {
+%(inputs)s
+    }
+}
+// the reference outputs for state i, row-major, M and Minv symmetric from their upper
+// triangle; the first state is printed (the Python side checks it against the tests'
+// independent reference)
+extern "C" void pin_reference(int i, double* r_dq, double* r_dv, double* r_qdd, double* r_adq,
+                              double* r_adv, double* r_minv, double* r_dg) {
+    pinocchio::Data& data = *pdata;
+    pinocchio::computeRNEADerivatives(model, data, qs[i], vs[i], as[i]);
+    for (int a = 0; a < NV; ++a) for (int b = 0; b < NV; ++b) {
+        r_dq[NV * a + b] = data.dtau_dq(a, b); r_dv[NV * a + b] = data.dtau_dv(a, b); }
+    pinocchio::computeABADerivatives(model, data, qs[i], vs[i], us[i]);
+    for (int a = 0; a < NV; ++a) {
+        r_qdd[a] = data.ddq[a];
+        for (int b = 0; b < NV; ++b) {
+            r_adq[NV * a + b] = data.ddq_dq(a, b); r_adv[NV * a + b] = data.ddq_dv(a, b);
+            r_minv[NV * a + b] = a <= b ? data.Minv(a, b) : data.Minv(b, a); } }
+    pinocchio::computeGeneralizedGravityDerivatives(model, data, qs[i], G);
+    for (int a = 0; a < NV; ++a) for (int b = 0; b < NV; ++b) r_dg[NV * a + b] = G(a, b);
+    if (i == 0) {
+        std::printf("state");
+        for (int k = 0; k < model.nq; ++k) std::printf(" %%.17g", qs[0][k]);
+        for (int k = 0; k < NV; ++k) std::printf(" %%.17g", vs[0][k]);
+        for (int k = 0; k < NV; ++k) std::printf(" %%.17g", as[0][k]);
+        for (int k = 0; k < NV; ++k) std::printf(" %%.17g", us[0][k]);
+        std::printf("\n");
+        const double* refs[6] = {r_dq, r_dv, r_adq, r_adv, r_minv, r_dg};
+        const char* names[6] = {"dtau_dq", "dtau_dv", "ddq_dq", "ddq_dv", "Minv", "dg_dq"};
+        for (int m = 0; m < 6; ++m) {
+            std::printf("ref %%s", names[m]);
+            for (int k = 0; k < NV * NV; ++k) std::printf(" %%.17g", refs[m][k]);
+            std::printf("\n"); }
+    }
+}
+// the timed calls: each returns a value of its output for the sink
+extern "C" double pin_rnea(int i) {
+    pinocchio::rnea(model, *pdata, qs[i], vs[i], as[i]); return pdata->tau[0]; }
+extern "C" double pin_rnea_derivatives(int i) {
+    pinocchio::computeRNEADerivatives(model, *pdata, qs[i], vs[i], as[i]);
+    return pdata->dtau_dq(1, 0); }
+extern "C" double pin_aba(int i) {
+    pinocchio::aba(model, *pdata, qs[i], vs[i], us[i]); return pdata->ddq[0]; }
+extern "C" double pin_aba_derivatives(int i) {
+    pinocchio::computeABADerivatives(model, *pdata, qs[i], vs[i], us[i]);
+    return pdata->ddq_dq(1, 0); }
+extern "C" double pin_gravity(int i) {
+    pinocchio::computeGeneralizedGravity(model, *pdata, qs[i]); return pdata->g[0]; }
+extern "C" double pin_gravity_derivatives(int i) {
+    pinocchio::computeGeneralizedGravityDerivatives(model, *pdata, qs[i], G);
+    return G(1, 0); }
+"""
+
+SIZES = r"""
+#pragma once
+enum { N = %(n)d, NV = %(nv)d, NS = %(nstates)d, NCHECK = %(ncheck)d, BLK = 32 };
+#ifdef __cplusplus
+extern "C" {
+#endif
+extern double Q[NS][N], QD[NS][N], QDD[NS][N], TAU[NS][N], V0[NS][6], DV0[NS][6], R0[NS][9],
+    F0[NS][6];
+void pin_init(void);
+void pin_reference(int, double*, double*, double*, double*, double*, double*, double*);
+double pin_rnea(int), pin_rnea_derivatives(int), pin_aba(int), pin_aba_derivatives(int),
+    pin_gravity(int), pin_gravity_derivatives(int);
+#ifdef __cplusplus
+}
+#endif
+"""
+
+# the harness: symgen's C, CasADi's C and the dual numbers against Pinocchio's references,
+# then the timed loops (every implementation of a family alternated loop by loop)
+HARNESS = r"""
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <random>
 #include <vector>
+#include "sizes.h"
 extern "C" {
 #include "%(name)s.h"
 %(casadi_include)s
@@ -310,10 +407,6 @@ static double median(std::vector<double> v) {
 }
 // timed loops of BLK states (a few hundred µs): a loop that a time slice of another
 // process interrupts is an outlier of the median, not the norm, on a loaded machine
-static const int N = %(n)d, NV = %(nv)d, NS = %(nstates)d, NCHECK = %(ncheck)d, BLK = 32;
-// inputs: symgen's (Q = joint variables) and Pinocchio's (qs, vs, as, us)
-static double Q[NS][N], QD[NS][N], QDD[NS][N], TAU[NS][N], V0[NS][6], DV0[NS][6], R0[NS][9],
-    F0[NS][6];
 static double o0[NV * NV], o1[NV * NV], o2[NV * NV], o3[NV * NV];
 static double r_dq[NV * NV], r_dv[NV * NV], r_qdd[NV], r_adq[NV * NV], r_adv[NV * NV],
     r_minv[NV * NV], r_dg[NV * NV];
@@ -324,47 +417,11 @@ static void worst(double* err, const double* x, const double* ref, int size) {
 }
 int main(int argc, char** argv) {
     const int REPS = argc > 1 ? std::atoi(argv[1]) : 21;
-    pinocchio::Model model;
-%(model)s
-    pinocchio::Data data(model);
-    std::mt19937 gen(1);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    std::vector<Eigen::VectorXd> qs(NS, Eigen::VectorXd(model.nq)), vs(NS, Eigen::VectorXd(NV)),
-        as = vs, us = vs;
-    Eigen::MatrixXd G(NV, NV);
-    G.setZero();
-    for (int i = 0; i < NS; ++i) {
-%(inputs)s
-    }
+    pin_init();
     double sink = 0;
 %(casadi_work)s
-    // the reference: Pinocchio, row-major, Minv and M symmetric from their upper triangle
     for (int i = 0; i < NCHECK; ++i) {
-        pinocchio::computeRNEADerivatives(model, data, qs[i], vs[i], as[i]);
-        for (int a = 0; a < NV; ++a) for (int b = 0; b < NV; ++b) {
-            r_dq[NV * a + b] = data.dtau_dq(a, b); r_dv[NV * a + b] = data.dtau_dv(a, b); }
-        pinocchio::computeABADerivatives(model, data, qs[i], vs[i], us[i]);
-        for (int a = 0; a < NV; ++a) {
-            r_qdd[a] = data.ddq[a];
-            for (int b = 0; b < NV; ++b) {
-                r_adq[NV * a + b] = data.ddq_dq(a, b); r_adv[NV * a + b] = data.ddq_dv(a, b);
-                r_minv[NV * a + b] = a <= b ? data.Minv(a, b) : data.Minv(b, a); } }
-        pinocchio::computeGeneralizedGravityDerivatives(model, data, qs[i], G);
-        for (int a = 0; a < NV; ++a) for (int b = 0; b < NV; ++b) r_dg[NV * a + b] = G(a, b);
-        if (i == 0) {
-            std::printf("state");
-            for (int k = 0; k < model.nq; ++k) std::printf(" %%.17g", qs[0][k]);
-            for (int k = 0; k < NV; ++k) std::printf(" %%.17g", vs[0][k]);
-            for (int k = 0; k < NV; ++k) std::printf(" %%.17g", as[0][k]);
-            for (int k = 0; k < NV; ++k) std::printf(" %%.17g", us[0][k]);
-            std::printf("\n");
-            const double* refs[6] = {r_dq, r_dv, r_adq, r_adv, r_minv, r_dg};
-            const char* names[6] = {"dtau_dq", "dtau_dv", "ddq_dq", "ddq_dv", "Minv", "dg_dq"};
-            for (int m = 0; m < 6; ++m) {
-                std::printf("ref %%s", names[m]);
-                for (int k = 0; k < NV * NV; ++k) std::printf(" %%.17g", refs[m][k]);
-                std::printf("\n"); }
-        }
+        pin_reference(i, r_dq, r_dv, r_qdd, r_adq, r_adv, r_minv, r_dg);
 %(checks)s
     }
 %(errors)s
@@ -460,14 +517,17 @@ def declared(header: str, prefix: str, table: dict):
     number of arguments; the others are reported."""
     found = []
     for fn, (family, nargs, call, outs) in table.items():
-        m = re.search(rf"\b{prefix}_{fn}\(([^)]*)\);", header)
-        if not m:
-            continue
-        if len(m.group(1).split(",")) != nargs:
-            print(f"  {prefix}_{fn}: {len(m.group(1).split(','))} arguments, the harness "
-                  f"calls it with {nargs}: left out (update SYMGEN_* in this script)")
-            continue
-        found.append((fn, family, call.format(p=prefix), outs))
+        for variant in (fn, f"proto_{fn}"):  # ``--prototype``'s forward mode too
+            m = re.search(rf"\b{prefix}_{variant}\(([^)]*)\);", header)
+            if not m:
+                continue
+            if len(m.group(1).split(",")) != nargs:
+                print(f"  {prefix}_{variant}: {len(m.group(1).split(','))} arguments, the "
+                      f"harness calls it with {nargs}: left out (update SYMGEN_* in this "
+                      "script)")
+                continue
+            found.append((variant, family, call.format(p=prefix).replace(
+                f"{prefix}_{fn}(", f"{prefix}_{variant}("), outs))
     return found
 
 
@@ -475,17 +535,13 @@ def implementations(robot, header: str, casadi: bool):
     p, n = robot.name, robot.dof
     nv = n + 6 if robot.floating else n
     sq = nv * nv
-    pin_rnea = "pinocchio::rnea(model, data, qs[i], vs[i], as[i]); sink += data.tau[0];"
-    pin_aba = "pinocchio::aba(model, data, qs[i], vs[i], us[i]); sink += data.ddq[0];"
     impls = [
-        Impl("idm", "pinocchio rnea", pin_rnea, "0", []),
-        Impl("idm", "pinocchio computeRNEADerivatives",
-             "pinocchio::computeRNEADerivatives(model, data, qs[i], vs[i], as[i]);",
-             "data.dtau_dq(1, 0)", []),
-        Impl("ddm", "pinocchio aba", pin_aba, "0", []),
-        Impl("ddm", "pinocchio computeABADerivatives",
-             "pinocchio::computeABADerivatives(model, data, qs[i], vs[i], us[i]);",
-             "data.ddq_dq(1, 0)", []),
+        Impl("idm", "pinocchio rnea", "sink += pin_rnea(i)", "0", []),
+        Impl("idm", "pinocchio computeRNEADerivatives", "sink += pin_rnea_derivatives(i)",
+             "0", []),
+        Impl("ddm", "pinocchio aba", "sink += pin_aba(i)", "0", []),
+        Impl("ddm", "pinocchio computeABADerivatives", "sink += pin_aba_derivatives(i)", "0",
+             []),
     ]
     if robot.floating:
         impls += [
@@ -511,11 +567,10 @@ def implementations(robot, header: str, casadi: bool):
         impls += [
             Impl("idm", f"symgen {p}_idm", f"{p}_idm(Q[i], QD[i], QDD[i], o0)", "o0[0]", []),
             Impl("ddm", f"symgen {p}_ddm", f"{p}_ddm(Q[i], QD[i], TAU[i], o0)", "o0[0]", []),
-            Impl("gravity", "pinocchio computeGeneralizedGravity",
-                 "pinocchio::computeGeneralizedGravity(model, data, qs[i]);", "data.g[0]", []),
+            Impl("gravity", "pinocchio computeGeneralizedGravity", "sink += pin_gravity(i)",
+                 "0", []),
             Impl("gravity", "pinocchio computeGeneralizedGravityDerivatives",
-                 "pinocchio::computeGeneralizedGravityDerivatives(model, data, qs[i], G);",
-                 "G(1, 0)", []),
+                 "sink += pin_gravity_derivatives(i)", "0", []),
             Impl("gravity", f"symgen {p}_gravity", f"{p}_gravity(Q[i], o0)", "o0[0]", []),
             Impl("idm", "dual idm, 2n passes",
                  "dual_idm_derivatives(Q[i], QD[i], QDD[i], o0, o1)", "o0[1]",
@@ -550,7 +605,8 @@ def implementations(robot, header: str, casadi: bool):
     return impls
 
 
-def harness(robot, impls, casadi_sizes) -> tuple[str, str]:
+def harness(robot, impls, casadi_sizes) -> tuple[str, str, str, str]:
+    """(h.cpp, pin.cpp, sizes.h, dual.cpp)."""
     n = robot.dof
     nv = n + 6 if robot.floating else n
     checks, errors = [], []
@@ -608,15 +664,16 @@ def harness(robot, impls, casadi_sizes) -> tuple[str, str]:
                  "double*, double*, double*, double*);\n"
                  "void vdual_gravity_derivatives(const double*, double*);")
         dual = DUAL_FIXED
-    src = HARNESS % dict(name=robot.name, n=n, nv=nv, nstates=NSTATES, ncheck=NCHECK,
-                         model=model, inputs=inputs, casadi_include=cas_inc,
+    src = HARNESS % dict(name=robot.name, casadi_include=cas_inc,
                          casadi_work=cas_work + "\n" + err_decl, dual_decls=decls,
                          checks="\n".join(checks), errors="\n".join(errors),
                          blocks="\n".join(blocks))
+    pin_src = PIN % dict(model=model, inputs=inputs)
+    sizes = SIZES % dict(n=n, nv=nv, nstates=NSTATES, ncheck=NCHECK)
     dual_src = (f'#include "{robot.name}.hpp"\n' + DUAL
                 + f"static const int N = {n};\n"
                 + dual.replace("NAME::", f"{robot.name}::"))
-    return src, dual_src
+    return src, pin_src, sizes, dual_src
 
 
 def check_reference(robot, lines: dict) -> float:
@@ -662,13 +719,13 @@ def _skew_cols(d_a, w):
 
 def prototype_models(robot, built) -> list:
     """``--prototype``: forward mode over symgen's optimized programs (symgen.differentiate's
-    derivatives, then passes.optimize), written with the names and signatures the harness
-    calls: a baseline for issue 31's generator, not the generator. A free flyer's
+    derivatives, then passes.optimize) with the signatures the harness calls, named
+    ``proto_<model>``: the baseline the generator's methods were chosen against (forward
+    mode through the DDM's LDL' program, and over idm_floating in symgen's variables). A free
+    flyer's
     derivatives are taken in symgen's variables (qj, q̇, V0, a0, R0) and put in Pinocchio's
     convention by the formulas of tests/helpers/derivatives_reference.py (∂/∂δθ_e =
     Σ ∂/∂R0 ∘ R0 [e]×; ∂/∂v0 += ∂/∂a0 [ω0]×, ∂/∂ω0 -= ∂/∂a0 [v0]×)."""
-    import copy
-
     from symgen.codegen import build as codegen
     from symgen.symbolic import passes
     from symgen.symbolic.differentiate import derivatives
@@ -681,17 +738,12 @@ def prototype_models(robot, built) -> list:
         prog.outputs = []
         for oname, shape, exprs, doc in outputs:
             prog.add_output(oname, shape, exprs, doc)
-        prog.name = name
+        prog.name = "proto_" + name
         opt = passes.optimize(prog)
         made.append(codegen.BuiltModel(opt, codegen.count_program(opt), 0.0))
 
     def fresh(prog):
-        """A copy whose expression -> name cache is that of its assignments: an optimized
-        program keeps the cache of its build, whose names the passes may have removed
-        (assign would hand back such a name)."""
-        prog = copy.deepcopy(prog)
-        prog._by_expr = {e: s for s, e in prog.assignments}
-        return prog
+        return prog.copy()
 
     def mat(d, cols):
         return [d[r][c] for r in range(len(d)) for c in cols]
@@ -700,26 +752,23 @@ def prototype_models(robot, built) -> list:
         return {i.name: list(i.symbols) for i in prog.inputs}
 
     if not robot.floating:
-        if "idm_derivatives" not in progs:
-            prog = fresh(progs["idm"])
-            x = inputs(prog)
-            (d,) = derivatives(prog, x["q"] + x["qd"])
-            finish(prog, "idm_derivatives", [
-                ("dtau_dq", (n, n), mat(d, range(n)), "dtau/dq"),
-                ("dtau_dqd", (n, n), mat(d, range(n, 2 * n)), "dtau/dqd")])
-        if "gravity_derivatives" not in progs:
-            prog = fresh(progs["gravity"])
-            (d,) = derivatives(prog, inputs(prog)["q"])
-            finish(prog, "gravity_derivatives", [("dQ_dq", (n, n), mat(d, range(n)), "")])
-        if "ddm_derivatives" not in progs:
-            prog = fresh(progs["ddm"])
-            x = inputs(prog)
-            qdd = list(prog.outputs[0].exprs)
-            (d,) = derivatives(prog, x["q"] + x["qd"] + x["tau"])
-            finish(prog, "ddm_derivatives", [
-                ("qdd", (n,), qdd, ""), ("dqdd_dq", (n, n), mat(d, range(n)), ""),
-                ("dqdd_dqd", (n, n), mat(d, range(n, 2 * n)), ""),
-                ("Minv", (n, n), mat(d, range(2 * n, 3 * n)), "")])
+        prog = fresh(progs["idm"])
+        x = inputs(prog)
+        (d,) = derivatives(prog, x["q"] + x["qd"])
+        finish(prog, "idm_derivatives", [
+            ("dtau_dq", (n, n), mat(d, range(n)), "dtau/dq"),
+            ("dtau_dqd", (n, n), mat(d, range(n, 2 * n)), "dtau/dqd")])
+        prog = fresh(progs["gravity"])
+        (d,) = derivatives(prog, inputs(prog)["q"])
+        finish(prog, "gravity_derivatives", [("dQ_dq", (n, n), mat(d, range(n)), "")])
+        prog = fresh(progs["ddm"])
+        x = inputs(prog)
+        qdd = list(prog.outputs[0].exprs)
+        (d,) = derivatives(prog, x["q"] + x["qd"] + x["tau"])
+        finish(prog, "ddm_derivatives", [
+            ("qdd", (n,), qdd, ""), ("dqdd_dq", (n, n), mat(d, range(n)), ""),
+            ("dqdd_dqd", (n, n), mat(d, range(n, 2 * n)), ""),
+            ("Minv", (n, n), mat(d, range(2 * n, 3 * n)), "")])
         return made
     nv = n + 6
 
@@ -735,7 +784,7 @@ def prototype_models(robot, built) -> list:
                              for b in range(3)) for r in range(len(d))])
         return cols
 
-    if "idm_floating_derivatives" not in progs and "idm_floating" in progs:
+    if "idm_floating" in progs:
         prog = fresh(progs["idm_floating"])
         x = inputs(prog)
         V, A0, R = x["V0"], x["dV0"][:3], x["R0"]
@@ -794,8 +843,10 @@ def run(path: Path, reps: int, runs: int, symgen_dir: Path | None, casadi: bool,
         nw, niw, cas_ops = casadi_code(robot, folder)
         cas_sizes = (nw, niw)
     impls = implementations(robot, header, cas_sizes is not None)
-    src, dual_src = harness(robot, impls, cas_sizes)
+    src, pin_src, sizes, dual_src = harness(robot, impls, cas_sizes)
     (folder / "h.cpp").write_text(src)
+    (folder / "pin.cpp").write_text(pin_src)
+    (folder / "sizes.h").write_text(sizes)
     (folder / "dual.cpp").write_text(dual_src)
     inc = [f"-I{d}" for d in include_dirs()]
     objs = []
@@ -805,8 +856,10 @@ def run(path: Path, reps: int, runs: int, symgen_dir: Path | None, casadi: bool,
                              c[:-2] + ".o"))
     objs.append(_compile(folder, ["g++", "-O3", "-std=c++17", "-c", "dual.cpp"],
                          ["dual.cpp", *headers], "dual.o"))
-    objs.append(_compile(folder, ["g++", *PINOCCHIO_FLAGS, *inc, "-c", "h.cpp"],
-                         ["h.cpp", *headers], "h.o"))
+    objs.append(_compile(folder, ["g++", *PINOCCHIO_FLAGS, *inc, "-c", "pin.cpp"],
+                         ["pin.cpp", "sizes.h"], "pin.o"))
+    objs.append(_compile(folder, ["g++", "-O3", "-std=c++17", "-c", "h.cpp"],
+                         ["h.cpp", "sizes.h", *headers], "h.o"))
     subprocess.run(["g++", *objs, "-o", "h"], cwd=folder, check=True)
     best: dict = {}
     for _ in range(runs):  # the least median of several runs: the machine is shared

@@ -342,8 +342,8 @@ def forward_derivatives(prog: Program, robot: Robot, slots, qd, qdd, gravity,
     fixed, as partial derivatives want) and inlined into ``prog``."""
     sub = Program(name="_derivatives", doc="", constants=dict(prog.constants))
     sub.reserve(*prog._names)
-    taus = inverse_dynamics(sub, robot, slots, qd, qdd, gravity, friction=friction,
-                            gyro=gyro)
+    # without friction: FS sign(qd) is flat (no DiracDelta), FV is added on the diagonal
+    taus = inverse_dynamics(sub, robot, slots, qd, qdd, gravity, friction=False, gyro=gyro)
     n = robot.dof
     sub.add_output("_tau", (n,), taus, "")
     variables = list(robot.q) + (list(qd) if with_qd else [])
@@ -356,6 +356,9 @@ def forward_derivatives(prog: Program, robot: Robot, slots, qd, qdd, gravity,
             out[("q", i, k)] = flat[i * width + k]
             if with_qd:
                 out[("qd", i, k)] = flat[i * width + n + k]
+    if friction and with_qd:
+        for k, fr in enumerate(robot.joints):
+            out[("qd", k, k)] = out[("qd", k, k)] + slots[fr.j]["FV"]
     return out
 
 
