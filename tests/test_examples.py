@@ -58,3 +58,18 @@ def test_package_ships_py_typed():
     text = (ROOT / "pyproject.toml").read_text()
     assert '"symgen" = ["py.typed"]' in text
     assert (ROOT / "symgen" / "py.typed").is_file()
+
+
+def test_ilqr_reaching_example(tmp_path):
+    """examples/ilqr_reaching.py, small: its models generated into tmp_path, a horizon of
+    30 steps and 4 iterations, no plot; every accepted iteration lowers the cost."""
+    sys.path.insert(0, str(ROOT / "examples"))
+    try:
+        import ilqr_reaching
+    finally:
+        sys.path.pop(0)
+    costs = ilqr_reaching.main(["--iterations", "4", "--horizon", "30", "--out",
+                                str(tmp_path)])
+    assert len(costs) >= 3
+    assert np.all(np.diff(costs) < 0)
+    assert costs[-1] < 0.2 * costs[0]
