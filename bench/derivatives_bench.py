@@ -38,8 +38,9 @@ registry has; ``--symgen DIR`` takes ``DIR/<name>.c`` and ``DIR/<name>.h`` inste
 from the same numeric table: ``bench_robot`` below). Outputs are row-major; a free flyer's
 derivatives are in Pinocchio's convention (tests/helpers/derivatives_reference.py): rows
 [F0; τ] (IDM) or v̇ = [a0 - ω0 × v0; ω̇0; q̈] (DDM), columns δ = [δp; δθ; δqj] (∂/∂q) and
-[v0; ω0; q̇] (∂/∂v). The generated C is compiled with gcc -O2, the C++ of the dual numbers
-and the harness with g++ -O3. The C++ harness is written into bench/out/derivatives/."""
+[v0; ω0; q̇] (∂/∂v). The generated C (symgen's and CasADi's) is compiled with gcc -O2
+(``--cflags`` to change it, e.g. ``--cflags=-Os``), the C++ of the dual numbers and the
+harness with g++ -O3. The C++ harness is written into bench/out/derivatives/."""
 
 from __future__ import annotations
 
@@ -822,7 +823,7 @@ def _compile(folder: Path, cmd: list[str], inputs: list[str], out: str) -> str:
 
 
 def run(path: Path, reps: int, runs: int, symgen_dir: Path | None, casadi: bool,
-        prototype: bool = False):
+        prototype: bool = False, cflags: tuple[str, ...] = ("-O2",)):
     robot = bench_robot(path)
     name = robot.name
     folder = OUT / name
@@ -852,7 +853,7 @@ def run(path: Path, reps: int, runs: int, symgen_dir: Path | None, casadi: bool,
     objs = []
     headers = [f"{name}.h", f"{name}.hpp"] + (["cas.h"] if cas_sizes else [])
     for c in [f"{name}.c"] + (["cas.c"] if cas_sizes else []):
-        objs.append(_compile(folder, ["gcc", "-std=c99", "-O2", "-c", c], [c, *headers],
+        objs.append(_compile(folder, ["gcc", "-std=c99", *cflags, "-c", c], [c, *headers],
                              c[:-2] + ".o"))
     objs.append(_compile(folder, ["g++", "-O3", "-std=c++17", "-c", "dual.cpp"],
                          ["dual.cpp", *headers], "dual.o"))
@@ -892,6 +893,21 @@ def run(path: Path, reps: int, runs: int, symgen_dir: Path | None, casadi: bool,
     return robot, times, errs, ref_err, cas_ops, built
 
 
+def code_sizes(folder: Path, name: str) -> dict:
+    """Bytes of machine code of symgen's dynamic models in ``name.o`` (``nm -S``): a
+    function larger than the L1 instruction cache (``getconf LEVEL1_ICACHE_SIZE``) runs
+    from L2."""
+    out = subprocess.run(["nm", "-S", f"{name}.o"], cwd=folder, capture_output=True,
+                         text=True).stdout
+    sizes = {}
+    for line in out.split("\n"):
+        parts = line.split()
+        if len(parts) == 4 and parts[3].startswith(name + "_") and not parts[3].endswith(
+                "_batch") and any(k in parts[3] for k in ("idm", "ddm", "gravity")):
+            sizes[parts[3][len(name) + 1:]] = int(parts[1], 16)
+    return sizes
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("robots", nargs="*")
@@ -901,6 +917,8 @@ def main() -> None:
     ap.add_argument("--symgen", type=Path, default=None,
                     help="folder with <name>.c and <name>.h of the numeric robots to time")
     ap.add_argument("--no-casadi", action="store_true")
+    ap.add_argument("--cflags", default="-O2", help="gcc flags of the generated C (symgen's "
+                    "and CasADi's), space-separated; default -O2")
     ap.add_argument("--prototype", action="store_true",
                     help="time forward mode over symgen's optimized programs where symgen has "
                     "no derivative model (prototype_models)")
@@ -916,11 +934,13 @@ def main() -> None:
             casadi = False
     for path in paths:
         robot, times, errs, ref_err, cas_ops, built = run(path, args.reps, args.runs,
-                                                          args.symgen, casadi, args.prototype)
+                                                          args.symgen, casadi, args.prototype,
+                                                          tuple(args.cflags.split()))
         ops = {b.program.name: b.ops for b in built}
         n = robot.dof
         base = "free flyer" if robot.floating else "fixed base"
-        print(f"\n{robot.name} ({n} joints, {base}); Pinocchio's model = the tests' reference "
+        print(f"\n{robot.name} ({n} joints, {base}; generated C at gcc {args.cflags}); "
+              f"Pinocchio's model = the tests' reference "
               f"to {ref_err:.1e}; outputs equal to Pinocchio's to "
               f"{max(errs.values()):.1e} before timing")
         for fam in ("idm", "ddm", "gravity"):
@@ -933,6 +953,9 @@ def main() -> None:
                 print(f"       {label:<52} {t:>9.1f} {t / pin_d:>17.2f}")
         for fn, count in cas_ops.items():
             print(f"  CasADi {fn}: {count} instructions")
+        print("  machine code (nm -S): " + ", ".join(
+            f"{fn} {size / 1024:.1f} KiB" for fn, size in code_sizes(OUT / robot.name,
+                                                                      robot.name).items()))
         for key in ("idm", "ddm", "gravity", "idm_floating", "ddm_floating",
                     *SYMGEN_FIXED, *SYMGEN_FLOATING):
             if key in ops:
