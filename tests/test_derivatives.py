@@ -45,8 +45,11 @@ from symgen.models.registry import applicable
 pin = pytest.importorskip("pinocchio")
 
 RTOL = 1e-9
-FAST = ["rx90", "tree5", "planar3r", "floating_tree"]  # the floating tree has a prismatic joint
-SLOW = ["stanford", "puma560", "scara", "lwr4", "ur5", "panda", "solo12"]
+# the default run: a fixed-base chain (rx90), a planar one and a branching floating tree with
+# a prismatic joint (its fixed-base models too); the fixed-base tree5 and the larger arms
+# are in the slow run (python -m pytest -m slow tests/test_derivatives.py)
+FAST = ["rx90", "planar3r", "floating_tree"]
+SLOW = ["tree5", "stanford", "puma560", "scara", "lwr4", "ur5", "panda", "solo12"]
 ROBOTS = FAST + [pytest.param(r, marks=pytest.mark.slow) for r in SLOW]
 FLOATING = ["floating_tree", pytest.param("solo12", marks=pytest.mark.slow)]
 MODELS = ("idm", "ddm", "gravity", "derivatives")
