@@ -1,14 +1,17 @@
 """URDF -> Khalil-Kleinfinger table: the serial chain of movable joints between two links.
 
-At q = 0 every joint axis is a line in the base link's frame; frame j is placed with z_j on
-axis j and x_j along the common perpendicular of axes j and j+1 (course section 1.2.1):
-through the intersection point for intersecting axes (x_j = z_j x z_j+1), with r_j = 0 for
-parallel axes, x_n = x_n-1 for the last frame, frame 0 = frame 1 at q = 0. The base link ->
-frame 0 placement becomes Z, frame n -> tip link becomes E. Links rigidly attached (fixed
-joints, and branches whose joints are locked at 0) are merged into the link they ride on;
-their inertia is moved to Khalil's parameters (about O_j, in frame j, first moments
-MS = M S_j). Numbers within 1e-12 of 0, +-pi/2, +-pi are written exactly. Trees are in
-``tree.py``, the reading of the file in ``read.py``, the export in ``write.py``.
+At q = 0 every joint axis is a line in the base link's frame; frame j has z_j on axis j and
+x_j on the common perpendicular of axes j and j+1 (course section 1.2.1), the valid frame
+closest to the URDF link frame joint j moves (``frames.py``: the sign of x_j nearest the
+link's x, the free origin and x_j of parallel axes and of the last frame the link's); frame
+0 is the link carrying joint 1 when valid, else frame 1 at q = 0. The base link -> frame 0
+placement becomes Z, frame n -> tip link becomes E. Links rigidly attached (fixed joints,
+and branches whose joints are locked at 0) are merged into the link they ride on; their
+inertia is moved to Khalil's parameters (about O_j, in frame j, first moments MS = M S_j),
+and checked there (``vendor_inertias``). Numbers within 1e-13 of 0, +-pi/2, +-pi are
+written exactly. A table is written only when its DGM reproduces the chain (``_self_check``).
+Trees are in ``tree.py``, the reading of the file in ``read.py``, the export in
+``write.py``.
 """
 
 from __future__ import annotations
@@ -19,45 +22,15 @@ from pathlib import Path
 import numpy as np
 
 from ...numerics.numeric_robot import kk
+from . import frames
 from . import mimic as coupling
-from .read import SNAP_LENGTH, Joint, Snaps, _err, parse
+from .read import SNAP_LENGTH, Joint, Snaps, _err, as_read, parse
 
 MOVABLE = {"revolute": 0, "continuous": 0, "prismatic": 1}
+__all__ = ["import_chain", "as_read", "to_yaml"]
 
 
-def _closest(p1, u1, p2, u2):
-    """Closest points of two lines; (None, None) if parallel."""
-    w = p1 - p2
-    b = u1 @ u2
-    den = 1 - b * b
-    if den < 1e-12:
-        return None, None
-    d, e = u1 @ w, u2 @ w
-    s = (b * e - d) / den
-    t = (e - b * d) / den
-    return p1 + s * u1, p2 + t * u2
 
-
-def common_normal(p1, z1, p2, z2):
-    """(foot on line 1, unit x, foot on line 2) of the common perpendicular of two lines,
-    or None when they are parallel. x is exactly +-z1 x z2, well conditioned however close
-    the lines pass; the feet give only its sign (towards line 2), and none when the lines
-    (nearly) meet."""
-    a, b = _closest(p1, z1, p2, z2)
-    if a is None:
-        return None
-    c = np.cross(z1, z2)
-    x = c / np.linalg.norm(c)
-    if (b - a) @ x < -SNAP_LENGTH:
-        x = -x
-    return a, x, b
-
-
-def _frame(origin, z, x):
-    y = np.cross(z, x)
-    T = np.eye(4)
-    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = x, y, z, origin
-    return T
 
 
 _EXACT = ((0.0, 0), (math.pi / 2, "pi/2"), (-math.pi / 2, "-pi/2"), (math.pi, "pi"),
@@ -120,9 +93,10 @@ def _chain_pose(chain: list[Joint], q: np.ndarray) -> np.ndarray:
 
 
 def import_chain(path, base: str | None = None, tip: str | None = None,
-                 name: str | None = None, gravity=None, literal_angles: bool = False
-                 ) -> tuple[dict, list[str]]:
-    """The table (as plain data for YAML) and warnings.
+                 name: str | None = None, gravity=None, literal_angles: bool = False,
+                 strict: bool = False) -> tuple[dict, list[str]]:
+    """The table (as plain data for YAML) and warnings. ``strict``: a link's inertia
+    outside the triangle inequality is refused (see :func:`vendor_inertias`).
 
     ``gravity``: the gravity vector in the URDF's root link (the world), default
     (0, 0, -9.81); the table gets it in frame 0 (Khalil: Vdot0 = -g)."""
@@ -136,7 +110,8 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
     roots = [n for n in links if n not in by_child]
     if base is None:
         if len(roots) != 1:
-            raise _err(path, "urdf", f"several root links {roots}: choose one with --base")
+            raise _err(path, "urdf", f"several root links {roots}: choose one with --base"
+                       if roots else "no root link: every link is a joint's child")
         base = roots[0]
     if base not in links:
         raise _err(path, "--base", f"no link named {base!r}")
@@ -160,7 +135,7 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
         if j.type not in (*MOVABLE, "fixed"):
             raise _err(path, f"joint {j.name}", f"type {j.type!r} on the chain from {base} "
                        f"to {tip} cannot be modelled (symgen handles revolute, continuous, "
-                       "prismatic and fixed joints)")
+                       "prismatic and fixed joints)", j.where.get("joint"))
     chain_links = [base] + [j.child for j in path_joints]
     chain_names = {j.name for j in path_joints if j.type in MOVABLE}
     cps = coupling.couplings(path, joints, warnings)  # mimic joints: the mimic key
@@ -176,7 +151,7 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
         from .tree import import_tree
 
         table, warnings = import_tree(path, base, extra + [tip], name, gravity,
-                                      literal_angles)
+                                      literal_angles, strict=strict)
         followers = sorted(n for n, c in cps.items() if c.master in chain_names
                            and n not in chain_names)
         warnings.insert(0, f"mimic joints {', '.join(followers)} follow joints of the chain: "
@@ -209,54 +184,48 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
     for j in movable:
         if links[j.child].mass is None:
             raise _err(path, f"link {j.child}", "no <inertial>: the dynamic model needs the "
-                       "mass and inertia of every link moved by a joint")
-    # axis lines at q = 0
+                       "mass and inertia of every link moved by a joint",
+                       links[j.child].where.get("link"))
+    defects = link_defects(links, owner)
+    # the frames: on the axis lines at q = 0, closest to the URDF's link frames
     P = [W[j.child][:3, 3] for j in movable]
-    U = []
-    for j in movable:
-        a = j.axis / np.linalg.norm(j.axis)
-        U.append(W[j.child][:3, :3] @ a)
+    U = [W[j.child][:3, :3] @ (j.axis / np.linalg.norm(j.axis)) for j in movable]
     n = len(movable)
+    size = max(1e-3, max(float(np.linalg.norm(p)) for p in P))  # the robot's, from the base
+    for i in range(1, n):  # nearly parallel axes whose exact frame would be less accurate
+        U[i] = frames.snap_parallel(P[i - 1], U[i - 1], P[i], U[i], size, snaps)
     F = []
-    x_prev = None
-    for i in range(n):
-        z = U[i]
-        if i + 1 < n:
-            normal = common_normal(P[i], z, P[i + 1], U[i + 1])
-            if normal is None:  # parallel: O_i at the foot of x_(i-1), r_i = 0
-                o = P[i] if i == 0 else _foot(F[i - 1], P[i], z)
-                v = (P[i + 1] - o) - ((P[i + 1] - o) @ z) * z
-                x = v / np.linalg.norm(v) if np.linalg.norm(v) > SNAP_LENGTH else \
-                    (x_prev if x_prev is not None else _any_perp(z))
-            else:
-                o, x, _ = normal
-        else:
-            o = _foot(F[i - 1], P[i], z) if i > 0 else P[i]
-            x = x_prev if x_prev is not None else _any_perp(z)
-            x = x - (x @ z) * z
-            x = x / np.linalg.norm(x)
-        F.append(_frame(o, z, x))
-        x_prev = x
-    frames = []
+    for i, j in enumerate(movable):
+        succ = [(P[i + 1], U[i + 1])] if i + 1 < n else []
+        F.append(frames.place_joint(W[j.child], P[i], U[i], succ,
+                                    F[i - 1][:3, 0] if i else None))
+    carrier = movable[0].parent  # the link joint 1 is mounted on, then the base link
+    F0 = frames.place_base([W[carrier], W[base]] if carrier != base else [W[base]],
+                           [(P[0], U[0])], F[0])
+    far_frames(path, movable, F, P, U, warnings)
+    F = [F0, *F]
+    entries = []
     geometry = []  # the numbers written, for the self-check
     for i, j in enumerate(movable):
         sigma = MOVABLE[j.type]
-        if i == 0:
-            alpha = d = theta0 = r0 = 0.0
-        else:
-            M = np.linalg.inv(F[i - 1]) @ F[i]
-            alpha = _snap(math.atan2(-M[1, 2], M[2, 2]), "angle", snaps)
-            theta0 = _snap(math.atan2(-M[0, 1], M[0, 0]), "angle", snaps)
-            d = _snap(M[0, 3], "length", snaps)
-            r0 = _snap(-M[1, 3] * math.sin(alpha) + M[2, 3] * math.cos(alpha), "length", snaps)
+        gamma, b, alpha, d, theta0, r0 = frames.decompose(F[i], F[i + 1], None, size, snaps)
+        if abs(gamma) > 1e-9 or abs(b) > 1e-9 + 1e-13 * float(np.abs(F[i][:3, 3]).max()):
+            # frame i's x axis was built on axis i + 1: only rounding is left
+            raise _err(path, f"joint {j.name}", f"frame {i} needs branch parameters "
+                       f"(gamma {gamma:.3g}, b {b:.3g}) in a chain: internal error, please "
+                       "report it", j.where.get("joint"))
+        alpha, theta0 = (_snap(v, "angle", snaps) for v in (alpha, theta0))
+        d, r0 = (_snap(v, "length", snaps) for v in (d, r0))
         geometry.append((sigma, alpha, d, theta0, r0))
-        frames.append(joint_entry({"j": i + 1}, j, sigma, (alpha, d, theta0, r0),
-                                  _inertia(i + 1, F[i], links, owner, W, j)))
+        entries.append(joint_entry({"j": i + 1}, j, sigma, (alpha, d, theta0, r0),
+                                   _inertia(i + 1, F[i + 1], links, owner, W, j)))
         if j.name in cps:
-            frames[-1]["mimic"] = coupling.table_key(cps[j.name], {m.name: k + 1 for k, m in
-                                                             enumerate(movable)})
+            entries[-1]["mimic"] = coupling.table_key(cps[j.name], {m.name: k + 1 for k, m in
+                                                              enumerate(movable)})
+    vendor_inertias(path, links, defects, entries, strict, warnings)
+    frames_out = entries
     Z = _snap_matrix(F[0], snaps)
-    E = _snap_matrix(np.linalg.inv(F[-1]) @ W[tip], snaps)
+    E = _snap_matrix(frames.rigid_inverse(F[-1]) @ W[tip], snaps)
     _self_check(path, path_joints, geometry, Z, E, snaps)
     if snaps.rounded:  # what the author-rounded angles read exactly change in the poses
         _, _, literal = parse(path)
@@ -270,11 +239,42 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
         "title": f"{robot_name} (imported from URDF, {base} to {tip})",
         "source": f"symgen import-urdf {Path(path).name} --base {base} --tip {tip}",
         "gravity": g0,
-        "frames": frames,
+        "frames": frames_out,
         "Z": [[_exact(v) for v in row] for row in Z[:3]] + [[0, 0, 0, 1]],
         "E": [[_exact(v) for v in row] for row in E[:3]] + [[0, 0, 0, 1]],
     }
     return table, warnings
+
+
+# A frame this many times the robot's size from its joint is noted: the table then carries
+# lengths that large (frames.read_as_parallel has found the exact frame the more accurate).
+FAR = 100.0
+
+
+def far_frames(path, joints: list[Joint], F, P, U, warnings: list[str],
+               partners: list[int | None] | None = None) -> None:
+    """Frames whose origin is far from their joint's origin in the URDF: nearly parallel
+    axes meet far away, and a Khalil-Kleinfinger frame must be on the common perpendicular,
+    there. The frames are exact (frames.py) and the table well defined, but its lengths
+    are large: a note per such joint. ``partners[i]``: the index of the joint whose axis
+    placed frame i (default: the next, as in a chain)."""
+    size = max(1e-3, max(float(np.linalg.norm(p)) for p in P))
+    for i, j in enumerate(joints):
+        dist = float(np.linalg.norm(F[i][:3, 3] - P[i]))
+        if dist <= FAR * size:
+            continue
+        k = partners[i] if partners is not None else (i + 1 if i + 1 < len(joints) else None)
+        if k is not None:  # the successor whose common perpendicular placed the frame
+            angle = math.asin(min(1.0, float(np.linalg.norm(np.cross(U[i], U[k])))))
+            why = (f"its axis and that of joint {joints[k].name} are {angle:.2g} rad from "
+                   f"parallel and meet {dist:.3g} m away (the robot spans {size:.3g} m), "
+                   "where its Khalil-Kleinfinger frame must be")
+        else:
+            why = f"its frame is {dist:.3g} m away (the robot spans {size:.3g} m)"
+        warnings.append(f"joint {j.name}: {why}; the table is exact but carries lengths of "
+                        f"{dist:.3g} m, so its rounding errors are about 1e-15 of that; if "
+                        "the axes are meant to be parallel, write the angle exactly in the "
+                        "URDF (pi/2 as 1.5707963267948966)")
 
 
 def link_poses(base: str, children: dict) -> tuple[dict[str, np.ndarray], list[str]]:
@@ -306,8 +306,10 @@ def joint_entry(head: dict, joint: Joint, sigma: int, kk_params, inertia: dict) 
     if joint.type != "continuous" and joint.lower is not None and joint.upper is not None \
             and joint.lower < joint.upper:
         entry["limits"] = [float(joint.lower), float(joint.upper)]
-    if joint.velocity:
+    if joint.velocity:  # 0: no limit (what export-urdf writes when the table has none)
         entry["kv"] = float(joint.velocity)
+    if joint.ka:
+        entry["ka"] = float(joint.ka)
     return entry
 
 
@@ -360,13 +362,17 @@ def _pose_change(chain, geometry, Z, E) -> float:
 
 def _self_check(path, chain, geometry, Z, E, snaps: Snaps) -> None:
     """The table's DGM, from the numbers written, against the URDF's chain (as read) at
-    random q: a table is written only when they agree to 1e-13 (plus the lengths dropped as
-    noise)."""
+    random q: a table is written only when they agree to 1e-13 times the sum of the lengths
+    the table multiplies (plus 1), plus the lengths dropped as noise. That is the rounding
+    of either product of transforms (each factor adds a few 1e-16 of the lengths carried
+    through it, 2e-14 for 50 factors), so that a failure is a construction error: relative
+    to the robot's size for every robot, to the table's larger lengths where nearly
+    parallel axes put a frame far away (``far_frames``)."""
     rng = np.random.default_rng(0)
     n = len(geometry)
     reach = 1.0 + sum(abs(g[2]) + abs(g[4]) for g in geometry) + np.abs(Z[:3, 3]).sum() \
         + np.abs(E[:3, 3]).sum()
-    tol = 1e-13 * reach + 4 * n * snaps.length
+    tol = 1e-13 * reach + 4 * n * (snaps.length + snaps.parallel * reach)
     worst = 0.0
     for _ in range(20):
         q = rng.uniform(-math.pi, math.pi, n)
@@ -396,20 +402,8 @@ def _offset(q: str, x: float) -> str:
     return f"{q} - {text[1:]}" if text.startswith("-") else f"{q} + {text}"
 
 
-def _foot(Fprev, p, z):
-    """Where x of the previous frame meets the line (p, z)."""
-    o, x = Fprev[:3, 3], Fprev[:3, 0]
-    a, b = _closest(o, x, p, z)
-    if a is None:
-        return p
-    return b
 
 
-def _any_perp(z):
-    v = np.cross(z, [1.0, 0, 0])
-    if np.linalg.norm(v) < 1e-6:
-        v = np.cross(z, [0, 1.0, 0])
-    return v / np.linalg.norm(v)
 
 
 def _c_name(text: str) -> str:
@@ -433,6 +427,79 @@ def joints_on(tip, base, by_child) -> list[Joint]:
         out.append(by_child[n])
         n = by_child[n].parent
     return out[::-1] if n == base else []
+
+
+def link_defects(links, owner: dict[str, int], base_counts: bool = False
+                 ) -> dict[int, list[tuple[str, str, list[float]]]]:
+    """The links the table uses (``owner``: link -> frame) whose inertia about their centre
+    of mass is unphysical (symgen.description.physical.inertia_defect: not positive
+    semidefinite, or outside the triangle inequality), by frame: [(link, kind, principal
+    moments)]. The links of frame 0 count only when the base floats (``base_counts``: the
+    table then has their inertia)."""
+    from ...description.physical import inertia_defect
+
+    out: dict[int, list] = {}
+    for name, k in sorted(owner.items(), key=lambda item: links[item[0]].where["link"]):
+        link = links[name]
+        if not link.mass or (k == 0 and not base_counts):
+            continue
+        defect = inertia_defect(link.inertia, max(1.0, float(np.abs(link.inertia).max())))
+        if defect is not None:
+            out.setdefault(k, []).append((name, *defect))
+    return out
+
+
+def vendor_inertias(path, links, defects: dict, entries: list[dict], strict: bool,
+                    warnings: list[str]) -> None:
+    """Vendors' inertias that are not physical (Pinocchio reads them: a public xArm6's
+    link3, the Mini Cheetah's thighs, the Allegro hand's links), checked where a table's
+    are, on the frames they go into (``entries``, with {"j": 0, "inertia": ...} for a
+    floating base), and named at their URDF line. A frame outside the triangle inequality
+    is kept with ``inertia_check: warn`` (``base_inertia_check`` for the base) and a
+    warning, or refused with ``strict`` (import-urdf --strict), as a table is; a frame not
+    positive semidefinite is refused (the mass matrix needs it); a link whose frame is
+    physical once merged with the others is a warning."""
+    from ...description.errors import Problem
+    from ...description.physical import body_defect
+    from .read import URDFError
+
+    problems = []
+    for entry in entries:
+        bad = defects.get(entry["j"])
+        if not bad:
+            continue
+        frame_defect = body_defect(entry["inertia"])
+        for name, kind, lam in bad:
+            line, col = links[name].where.get("inertia", links[name].where["link"])
+            text = ", ".join(f"{x:.6g}" for x in lam)
+            what = (f"inertial inertia: principal moments {text} (kg m^2) violate the "
+                    "triangle inequality (the largest exceeds the sum of the other two)"
+                    if kind == "triangle" else f"inertial inertia: not positive semidefinite "
+                    f"(principal moments {text} kg m^2)")
+            where = f"frame {entry['j']}" if entry["j"] else "the base"
+            if frame_defect is None:
+                warnings.append(f"{path}:{line}:{col}: link {name}: warning: {what}; merged "
+                                f"into {where}, whose inertia is physical")
+            elif frame_defect[0] == "triangle" and not strict:
+                warnings.append(f"{path}:{line}:{col}: link {name}: warning: {what}; imported "
+                                f"as the URDF gives it (Pinocchio reads it), {where} marked "
+                                "inertia_check: warn (import-urdf --strict refuses it)")
+            elif frame_defect[0] == "triangle":
+                problems.append(Problem(str(path), line, col, f"link {name}", f"{what}; "
+                                        "import-urdf without --strict imports it with a "
+                                        "warning"))
+            else:
+                problems.append(Problem(str(path), line, col, f"link {name}", f"{what}: "
+                                        f"{where}, which holds it, is not positive "
+                                        "semidefinite either, and the mass matrix needs it"))
+        if frame_defect is not None and frame_defect[0] == "triangle" and not strict \
+                and entry["j"]:
+            items = list(entry.items())
+            at = [k for k, _ in items].index("inertia") + 1
+            entry.clear()
+            entry.update(items[:at] + [("inertia_check", "warn")] + items[at:])
+    if problems:
+        raise URDFError(problems)
 
 
 def _inertia(k, Fk, links, owner, W, joint) -> dict:
