@@ -162,10 +162,25 @@ def _build_one(item):
         if not quiet:
             click.echo(f"  {robot.name}: {model} built in {seconds:.2f} s", err=True)
 
+    if not quiet:
+        left = left_out(robot, models)
+        if left:
+            why = "a closed structure" if robot.closed else "a robot with mimic joints"
+            click.echo(f"{robot.path}: not generated for {why}: {', '.join(left)}", err=True)
     built = codegen.build_models(robot, models, progress, jobs=jobs,
                                  printing=(languages, scalar))
     files = codegen.render(robot, built, languages, scalar, models)
     return robot, built, files, time.perf_counter() - t0
+
+
+def left_out(robot, models) -> list[str]:
+    """The optional models asked for (directly or through a group) that ``applicable``
+    leaves out for this robot: a closed structure's or a coupled robot's derivatives."""
+    from .models.registry import applicable
+
+    keys = codegen.resolve(models)
+    kept = set(applicable(robot, keys))
+    return [k for k in keys if k not in kept and MODELS[k].optional]
 
 
 @main.command()

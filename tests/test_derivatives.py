@@ -22,6 +22,7 @@ from __future__ import annotations
 import dataclasses
 import shutil
 import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -481,3 +482,25 @@ def test_no_derivative_models_for_closed_structures():
         assert robot.closed
         assert not {"idm_derivatives", "ddm_derivatives", "gravity_derivatives"} & set(
             applicable(robot, ("idm_derivatives", "ddm_derivatives", "gravity_derivatives")))
+
+
+def test_no_derivative_models_for_mimic_joints(tmp_path):
+    """A fixed base with mimic joints: the derivatives would be G' dtau/dq G (not written
+    yet), so they are left out, and ``symgen build`` says so (README "Derivatives"); mimic
+    joints on a floating base are refused by the table reader."""
+    from helpers.edges import symgen_cli
+
+    from symgen.cli import left_out
+
+    path = Path(__file__).resolve().parent / "tables_mimic" / "coupled_tree.yaml"
+    robot = table.load(path)
+    assert robot.coupled and not robot.floating
+    wanted = ("idm_derivatives", "ddm_derivatives", "gravity_derivatives")
+    assert not set(wanted) & set(applicable(robot, wanted))
+    assert left_out(robot, ("idm", "derivatives")) == list(wanted)
+    assert left_out(table.load(TABLE_PATHS["rx90"]), ("idm", "derivatives")) == []
+    res = symgen_cli("build", "--force", "-o", tmp_path, "--models", "derivatives", path)
+    assert res.rc == 0, res.text
+    assert ("not generated for a robot with mimic joints: idm_derivatives, "
+            "ddm_derivatives, gravity_derivatives") in res.err
+    assert "derivatives(" not in (tmp_path / "coupled_tree" / "coupled_tree.h").read_text()
