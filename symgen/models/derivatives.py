@@ -51,7 +51,7 @@ every link after it), F_j = [E_j; N_j] the wrench joint j transmits, tau_j = S_j
    turning the wrench it transmits).
 
 Per pair of joints this costs a few wrench transports and dot products, the composite
-quantities O(n): the Panda's dtau/dq and dtau/dqd take 3055 operations against 5299 by
+quantities O(n): the Panda's dtau/dq and dtau/dqd take 3060 operations against 5293 by
 forward mode (README "Derivatives"). A floating base is the root of every subtree: its
 velocity columns are the same formulas seeded at frame 0 (dv_0 = e_m, alpha_0 =
 v_0 x e_m, the spatial acceleration held), its orientation columns move gravity
