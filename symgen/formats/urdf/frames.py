@@ -87,7 +87,8 @@ def common_perpendicular(p1, u1, p2, u2):
 ROUNDING = 1e-15
 
 
-def read_as_parallel(p1, u1, p2, u2, size: float) -> tuple[float, float] | None:
+def read_as_parallel(p1, u1, p2, u2, size: float, inertia: bool = False
+                     ) -> tuple[float, float] | None:
     """(angle, distance of the meeting point) of the axis lines (p1, u1) and (p2, u2)
     when they are to be read as parallel, else None. Nearly parallel axes meet far away,
     D from p1, where the common perpendicular, and so a Khalil-Kleinfinger frame, must be:
@@ -95,13 +96,22 @@ def read_as_parallel(p1, u1, p2, u2, size: float) -> tuple[float, float] | None:
     parallel moves the robot by at most the angle times its size. The more accurate of the
     two is taken: parallel when angle * size < ROUNDING * D (1.3e-13 rad between Romeo's
     finger axes, whose exact frame would be 8e10 m away), exact otherwise (4.6e-5 rad,
-    2.5 km away: rounding 2.5e-12 m)."""
+    2.5 km away: rounding 2.5e-12 m).
+
+    ``inertia``: the dynamics count too. A link's inertia about a frame D away is written
+    as numbers of size M D^2 and loses ROUNDING M D^2 of them, while the link's own inertia
+    is about M size^2: a relative error of ROUNDING (D / size)^2, against the angle for the
+    parallel reading. Parallel then also when angle < ROUNDING (D / size)^2 (Cassie's heel
+    spring and achilles rod axes, 5.4e-7 rad apart in its SDF, meet 2e5 m away: the exact
+    frame's inertia of 5e9 kg m^2 about it loses 2 % of the mass matrix)."""
     n = exact_cross(u1, u2)
     angle = float(np.linalg.norm(n))
     if angle <= PARALLEL:
         return angle, math.inf
     normal = common_perpendicular(p1, u1, p2, u2)
     dist = float(np.linalg.norm(normal[0] - p1))
+    if inertia and angle < ROUNDING * (dist / size) ** 2:
+        return angle, dist
     return (angle, dist) if angle * size < ROUNDING * dist else None
 
 
@@ -109,7 +119,7 @@ def snap_parallel(p1, u1, p2, u2, size: float, snaps) -> np.ndarray:
     """u2, or +-u1 when the two axes are read as parallel (:func:`read_as_parallel`),
     the change recorded in ``snaps`` (read.Snaps: the note, and the self-check's
     tolerance)."""
-    par = read_as_parallel(p1, u1, p2, u2, size)
+    par = read_as_parallel(p1, u1, p2, u2, size, getattr(snaps, "inertia", False))
     if par is None or par[0] == 0:
         return u2
     if par[0] > 1e-15:

@@ -73,14 +73,16 @@ class Snaps:
     pose: float = 0.0  # measured effect of the rounded ones on the tool pose (m)
     parallel: float = 0.0  # largest angle between axes read as parallel (frames.py)
     far: float = 0.0  # where their exact common perpendicular would have been (m)
+    inertia: bool = False  # the parallel reading weighs the inertias' rounding too
 
     def note(self) -> str | None:
         parts = ([f"angles moved by at most {self.angle:.1e} rad (to multiples of pi/2)"]
                  if self.angle else [])
         parts += [f"lengths by at most {self.length:.1e} m (to 0)"] if self.length else []
         parts += [f"axes {self.parallel:.1e} rad from parallel read as parallel (their exact "
-                  f"Khalil-Kleinfinger frame would be {self.far:.1e} m away, its rounding "
-                  "larger than the change)"] if self.parallel > 1e-15 else []
+                  f"Khalil-Kleinfinger frame would be {self.far:.1e} m away, its rounding"
+                  + (" (of the poses, or of the inertias about it)" if self.inertia else "")
+                  + " larger than the change)"] if self.parallel > 1e-15 else []
         out = "numbers read as exact: " + ", ".join(parts) if parts else ""
         if self.rounded:
             out += ("; " if out else "") + (
@@ -137,6 +139,8 @@ class Joint:
     lower: float | None = None
     upper: float | None = None
     velocity: float | None = None
+    effort: float | None = None  # <limit effort>: the import of closed loops prefers
+    # joints with an effort limit as the actuated ones (formats/cuts.py)
     damping: float = 0.0
     friction: float = 0.0
     mimic: str | None = None  # the joint this one follows (q = k q_master + c)
@@ -153,13 +157,17 @@ class Joint:
 
 class _Element:
     """An XML element as urdfdom sees it: its name as written (prefix included), its
-    attributes, children, and the line and column of its start tag."""
+    attributes, children, and the line and column of its start tag; its text (the
+    character data directly inside it, which SDF uses for values) and where that text's
+    first non-blank character is."""
 
-    __slots__ = ("tag", "attrib", "children", "line", "col")
+    __slots__ = ("tag", "attrib", "children", "line", "col", "text", "text_at")
 
     def __init__(self, tag: str, attrib: dict, line: int, col: int):
         self.tag, self.attrib, self.children = tag, attrib, []
         self.line, self.col = line, col
+        self.text = ""
+        self.text_at: tuple[int, int] | None = None
 
     def get(self, key: str, default=None):
         return self.attrib.get(key, default)
@@ -227,8 +235,24 @@ def _read_xml(path) -> tuple[_Element, _Source]:
     def end(tag):
         stack.pop()
 
+    def text(chunk):
+        if not stack:
+            return
+        el = stack[-1]
+        if el.text_at is None and chunk.strip():
+            lead = chunk[:len(chunk) - len(chunk.lstrip())]
+            line, col = parser.CurrentLineNumber, parser.CurrentColumnNumber + 1
+            if "\n" in lead:
+                line += lead.count("\n")
+                col = len(lead) - lead.rfind("\n")
+            else:
+                col += len(lead)
+            el.text_at = (line, col)
+        el.text += chunk
+
     parser.StartElementHandler = start
     parser.EndElementHandler = end
+    parser.CharacterDataHandler = text
     try:
         parser.Parse(data, True)
     except expat.ExpatError as exc:  # expat's column is 0-based
@@ -459,7 +483,7 @@ def _joint(rd: _Reader, el: _Element, links: dict, joints: dict, snaps) -> Joint
         j.lower = rd.number(limit, "lower", None, owner, "limit lower", optional=True)
         j.upper = rd.number(limit, "upper", None, owner, "limit upper", optional=True)
         j.velocity = rd.number(limit, "velocity", None, owner, "limit velocity", optional=True)
-        rd.number(limit, "effort", None, owner, "limit effort", optional=True)
+        j.effort = rd.number(limit, "effort", None, owner, "limit effort", optional=True)
     dyn = el.find("dynamics")
     if dyn is not None:
         j.damping = rd.number(dyn, "damping", "0", owner, "dynamics damping") or 0.0

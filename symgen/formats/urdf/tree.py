@@ -41,15 +41,28 @@ def _snapped(params, snaps: R.Snaps) -> tuple[float, ...]:
 
 def import_tree(path, base: str | None, tips: list[str] | None, name: str | None = None,
                 gravity=None, literal_angles: bool = False, floating: bool = False,
-                strict: bool = False) -> tuple[dict, list[str]]:
+                strict: bool = False, reader=None, internals: dict | None = None,
+                inertia_parallel: bool = False) -> tuple[dict, list[str]]:
     """The table of the subtree spanned by ``tips`` (None: every movable joint below the
     base) and warnings. ``floating``: the base link floats (``base: floating``); frame 0 is
     then the base link's own frame (no Z: the base's velocity is given in it), every frame
     on the base is placed from it with gamma and b, the base link's inertia (and that of the
     links fixed to it) is ``base_inertia``, and gravity is the world's. ``strict``: a link's
-    inertia outside the triangle inequality is refused (``chain.vendor_inertias``)."""
-    snaps = R.Snaps(literal=literal_angles)
-    robot_name, links, joints = R.parse(path, snaps)
+    inertia outside the triangle inequality is refused (``chain.vendor_inertias``).
+
+    ``reader(snaps)``: the (name, links, joints) of another description read into URDF's
+    terms (an SDF file, ``formats/sdf``), instead of parsing ``path`` as a URDF; called
+    with None for the literal numbers. ``internals``: filled with what a caller adding
+    frames needs (``formats/cuts.py``): the frames at q = 0 in the base link's frame
+    (``F``, by frame number), the link frames (``W``), the frame each link rides on
+    (``owner``), each joint's frame number (``number``), the numbers written
+    (``geometry``: frame -> (ant, sigma, gamma, b, alpha, d, theta, r)), Z, the robot's
+    size and the ``snaps``. ``inertia_parallel``: nearly parallel axes are read as
+    parallel also where their exact frame's inertias would lose more to rounding than the
+    change (``frames.read_as_parallel``)."""
+    snaps = R.Snaps(literal=literal_angles, inertia=inertia_parallel)
+    read = reader or (lambda s: R.parse(path, s))
+    robot_name, links, joints = read(snaps)
     warnings: list[str] = []
     by_child = {j.child: j for j in joints.values()}
     children: dict[str, list] = {}
@@ -89,7 +102,8 @@ def import_tree(path, base: str | None, tips: list[str] | None, name: str | None
             raise R._err(path, "--tips", f"link {t!r} is not below {base!r}")
     # mimic joints: those off the tips' paths that follow a joint on them are modelled
     # with the links they carry, as branches to the leaves below them (``mimic``)
-    cps = M.couplings(path, joints, warnings)
+    cps = (M.couplings(path, joints, warnings)  # read from the URDF file itself
+           if reader is None or any(j.mimic for j in joints.values()) else {})
     tips = M.extra_tips(base, tips, joints, by_child, children, cps, U._ancestors,
                         U.joints_on) + tips
     paths = {t: U.joints_on(t, base, by_child) for t in tips}
@@ -247,7 +261,7 @@ def import_tree(path, base: str | None, tips: list[str] | None, name: str | None
     Z = U._snap_matrix(F[0], snaps)
     _self_check_tree(path, tips, paths, geometry, Z, tip_frame, snaps)
     if snaps.rounded:  # what the author-rounded angles read exactly change in the poses
-        _, _, literal = R.parse(path)
+        _, _, literal = read(None)
         snaps.pose = _self_check_tree(path, tips, {t: [literal[j.name] for j in paths[t]]
                                                    for t in tips}, geometry, Z, tip_frame,
                                       snaps, check=False)
@@ -256,6 +270,10 @@ def import_tree(path, base: str | None, tips: list[str] | None, name: str | None
                                              else (0.0, 0.0, -9.81))]
     else:
         g0 = U.gravity_in_frame0(base, by_child, Z, gravity, warnings)
+    if internals is not None:
+        internals.update(F=F, W=W, owner=owner, number=number, geometry=geometry, Z=Z,
+                         size=size, snaps=snaps, links=links, joints=joints, tips=tips,
+                         tip_frame=tip_frame)
     note = snaps.note()
     if note:
         warnings.append(note)
