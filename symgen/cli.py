@@ -307,28 +307,53 @@ def _read_values(path: str, robot) -> dict[str, float]:
 @click.option("--strict", is_flag=True,
               help="refuse link inertias outside the triangle inequality, as for a table "
                    "(default: imported with a warning, inertia_check: warn)")
+@click.option("--loops", "loops_path", default=None, type=click.Path(dir_okay=False),
+              help="a loop list (YAML) naming the joints that close loops: imports the "
+                   "closed structure (the whole tree below the base and one cut frame per "
+                   "loop)")
+@click.option("--actuated", default=None, metavar="J1,J2,...",
+              help="with --loops: the independent joints; the loops' other joints are "
+                   "passive (default: chosen, see the note)")
+@click.option("--passive", default=None, metavar="J1,J2,...",
+              help="with --loops: the joints the loops determine")
 @click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
               help="table to write, e.g. robots/panda.yaml")
 @click.option("--force", is_flag=True,
               help="replace OUTPUT even when it is a file symgen did not write")
 def import_urdf(urdf, base, tip, tips, whole_tree, name, gravity, floating, literal_angles,
-                strict, output, force):
+                strict, loops_path, actuated, passive, output, force):
     """Turn the serial chain of URDF between two links into a robot table."""
     from .formats.urdf import chain as urdf_mod
 
-    g = None
-    if gravity is not None:
-        try:
-            g = [float(v) for v in gravity.split(",")]
-        except ValueError:
-            g = []
-        if len(g) != 3 or not all(np.isfinite(g)):
-            _fail([f"--gravity: expected three numbers gx,gy,gz, got {gravity!r}"])
+    g = _gravity_option(gravity)
     tip_list = [t.strip() for t in tips.split(",") if t.strip()] if tips else None
     if sum(x is not None and x is not False for x in (tip, tip_list, whole_tree or None)) > 1:
         _fail(["give one of --tip, --tips and --tree"])
+    if loops_path is None and (actuated or passive):
+        _fail(["--actuated and --passive choose the joints of closed loops: give --loops"])
+    if loops_path is not None and (tip or tip_list or whole_tree or floating):
+        _fail(["--loops imports the closed structure below the base (every movable joint): "
+               "no --tip, --tips, --tree" + ("; closed loops on a floating base are not "
+                                            "supported" if floating else "")])
     try:
-        if whole_tree or (tip_list and len(tip_list) > 1) or floating:
+        if loops_path is not None:
+            from .formats import cuts as cuts_mod
+            from .formats.urdf import loops as loops_mod
+
+            run = loops_mod.read_all(urdf, loops_path)
+            _robot, links, _joints, _cuts = run(None)
+            if base is None:
+                roots = [n for n in links if n not in {j.child for j in _joints.values()}]
+                base = roots[0] if len(roots) == 1 else None
+                if base is None:
+                    _fail([f"{urdf}: several root links {roots}: choose one with --base"])
+            act = _names(actuated) if actuated else run.actuated
+            data, warnings = cuts_mod.import_closed(urdf, run, base, name, g, literal_angles,
+                                                    strict, act, _names(passive),
+                                                    run.hints, kind="urdf")
+            data["source"] = (f"symgen import-urdf {Path(urdf).name} --loops "
+                              f"{Path(loops_path).name} --base {base}")
+        elif whole_tree or (tip_list and len(tip_list) > 1) or floating:
             from .formats.urdf import tree as urdf_tree
 
             if floating and tip is not None:
@@ -345,12 +370,87 @@ def import_urdf(urdf, base, tip, tips, whole_tree, name, gravity, floating, lite
     for w in warnings:  # a warning at a line of the URDF starts with its path already
         click.echo(w if w.startswith(f"{urdf}:") else f"note: {w}", err=True)
     write_files({Path(output): text}, force=force)
-    joints = sum(f["sigma"] != 2 for f in data["frames"])
+    _report_written(output, data)
+
+
+def _gravity_option(gravity):
+    g = None
+    if gravity is not None:
+        try:
+            g = [float(v) for v in gravity.split(",")]
+        except ValueError:
+            g = []
+        if len(g) != 3 or not all(np.isfinite(g)):
+            _fail([f"--gravity: expected three numbers gx,gy,gz, got {gravity!r}"])
+    return g
+
+
+def _names(text):
+    return [t.strip() for t in text.split(",") if t.strip()] if text else None
+
+
+@main.command("import-sdf")
+@click.argument("sdf", type=click.Path(dir_okay=False))
+@click.option("--base", help="the base link (default: the model's root link, or world when "
+                             "a joint attaches the model to it)")
+@click.option("--model", "model_name", default=None,
+              help="the model to import when the file's world holds several")
+@click.option("--name", help="robot name (default: the model's)")
+@click.option("--gravity", default=None, metavar="GX,GY,GZ",
+              help="gravity in the model frame [default: 0,0,-9.81]")
+@click.option("--floating", is_flag=True,
+              help="the base link floats (a free 6-DOF base): floating-base models; "
+                   "not with closed loops")
+@click.option("--actuated", default=None, metavar="J1,J2,...",
+              help="the independent joints of the loops; the loops' other joints are "
+                   "passive (default: chosen, see the note)")
+@click.option("--passive", default=None, metavar="J1,J2,...",
+              help="the joints the loops determine")
+@click.option("--cut", "cut_joints", default=None, metavar="J1,J2,...",
+              help="the joints that close the loops (default: for a link that several "
+                   "joints move, every one but the first in the file)")
+@click.option("--literal-angles", is_flag=True,
+              help="keep angles the SDF rounds (1.5708) as written instead of reading "
+                   "them as multiples of pi/2")
+@click.option("--strict", is_flag=True,
+              help="refuse link inertias outside the triangle inequality")
+@click.option("-o", "--output", required=True, type=click.Path(dir_okay=False),
+              help="table to write, e.g. robots/cassie.yaml")
+@click.option("--force", is_flag=True,
+              help="replace OUTPUT even when it is a file symgen did not write")
+def import_sdf(sdf, base, model_name, name, gravity, floating, actuated, passive, cut_joints,
+               literal_angles, strict, output, force):
+    """Turn an SDF model into a robot table: its tree, and one cut frame per closed loop."""
+    from .formats.sdf import importer
+    from .formats.urdf import chain as urdf_mod
+
+    g = _gravity_option(gravity)
+    try:
+        data, warnings = importer.import_sdf(sdf, base, name, g, literal_angles, floating,
+                                             strict, _names(actuated), _names(passive),
+                                             _names(cut_joints), model_name)
+        text = urdf_mod.to_yaml(data, warnings).replace(
+            "# Imported by symgen from a URDF", "# Imported by symgen from an SDF model")
+        table.loads(text, output)  # what we write must be a valid table
+    except TableError as exc:
+        _fail(exc.problems)
+    for w in warnings:
+        click.echo(w if w.startswith(f"{sdf}:") else f"note: {w}", err=True)
+    write_files({Path(output): text}, force=force)
+    _report_written(output, data)
+
+
+def _report_written(output, data) -> None:
+    joints = sum(f["sigma"] != 2 and "closes" not in f for f in data["frames"])
     mimics = sum("mimic" in f for f in data["frames"])
-    fixed = len(data["frames"]) - joints
+    cuts = sum("closes" in f for f in data["frames"])
+    fixed = sum(f["sigma"] == 2 for f in data["frames"])
+    passive = sum(f.get("mu") == 0 and "closes" not in f for f in data["frames"])
     click.echo(f"wrote {output}: {joints} joints"
                + (f" ({mimics} of them mimic joints)" if mimics else "")
-               + (f", {fixed} fixed frame{'s' * (fixed > 1)}" if fixed else ""))
+               + (f" ({passive} of them passive)" if passive else "")
+               + (f", {fixed} fixed frame{'s' * (fixed > 1)}" if fixed else "")
+               + (f", {cuts} cut frame{'s' * (cuts > 1)} (closed loops)" if cuts else ""))
 
 
 @main.command("export-urdf")
