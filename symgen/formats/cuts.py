@@ -41,7 +41,7 @@ from ..description.errors import Problem
 from .urdf import chain as U
 from .urdf import frames
 from .urdf import read as R
-from .urdf.tree import _snapped, import_tree
+from .urdf.tree import _snapped, _tree_pose, import_tree
 
 CUT_TYPES = ("revolute", "prismatic", "spherical", "universal")
 RANK_TOL = 1e-8  # relative to the largest entry of the closure Jacobian (and to 1)
@@ -104,6 +104,29 @@ def add_sub_joints(links: dict, joints: dict, cuts: list[CutJoint]) -> dict[str,
     return out
 
 
+def _oriented(links: dict, joints: dict, cuts: list[CutJoint]) -> list[CutJoint]:
+    """The cuts, each spherical one's frame turned to its child link's frame at q = 0 (a
+    ball's axes are free: its cut frame then closes on a frame of the child's by a
+    translation, whatever the file's orientation of the joint)."""
+    if not any(c.type == "spherical" for c in cuts):
+        return cuts
+    children: dict[str, list] = {}
+    for j in joints.values():
+        children.setdefault(j.parent, []).append(j)
+    W: dict = {}
+    for root in [n for n in links if n not in {j.child for j in joints.values()}]:
+        W.update(U.link_poses(root, children)[0])
+    out = []
+    for c in cuts:
+        if c.type == "spherical" and c.parent in W and c.child in W:
+            X = W[c.parent] @ c.origin
+            X[:3, :3] = W[c.child][:3, :3]
+            c = CutJoint(c.name, c.type, c.parent, c.child,
+                         frames.rigid_inverse(W[c.parent]) @ X, c.axes, c.where)
+        out.append(c)
+    return out
+
+
 def import_closed(path, read_all, base: str, name: str | None = None, gravity=None,
                   literal_angles: bool = False, strict: bool = False,
                   actuated: list[str] | None = None, passive: list[str] | None = None,
@@ -117,6 +140,7 @@ def import_closed(path, read_all, base: str, name: str | None = None, gravity=No
     def reader(snaps):
         robot, links, joints, cuts = read_all(snaps)
         links, joints = dict(links), dict(joints)
+        cuts = _oriented(links, joints, cuts)
         carriers = add_sub_joints(links, joints, cuts)
         if snaps is not None or not state:
             state.update(cuts=cuts, carriers=carriers)
@@ -144,43 +168,62 @@ def import_closed(path, read_all, base: str, name: str | None = None, gravity=No
             n = j.parent
         return 0
 
-    problems = []
+    problems, outside = [], []
     for c in cuts:
-        for end in (c.parent, c.child):
-            if end not in W:
-                problems.append(c.problem(f"link {end} is not below the base {base}: the "
-                                          "loop closes outside the imported tree"))
+        ends = [e for e in (c.parent, c.child) if e not in W]
+        if len(ends) == 2:
+            outside.append(c.name)
+        elif ends:
+            problems.append(c.problem(f"link {ends[0]} is not below the base {base}, link "
+                                      f"{({c.parent, c.child} - set(ends)).pop()} is: the loop "
+                                      "closes through links outside the imported tree"))
     if problems:
         raise R.URDFError(problems)
+    if outside:
+        warnings.append(f"joints {', '.join(outside)} close loops outside the tree below "
+                        f"{base}: left out")
+        cuts = [c for c in cuts if c.name not in outside]
+        if not cuts:
+            return table, warnings
     sub = {n for c in cuts for n, _ in _sub_joints(c)}
     entries = table["frames"]
     n_joints = len(number)
     joint_entries = entries[:n_joints]
     tips = [e for e in entries[n_joints:] if e.get("label") not in sub]
+    # the table's own frames at q = 0 (the numbers written): where axes were read as
+    # parallel they differ from F by the change the note gives; each cut joint is placed
+    # on its carrier's table frame, and the frame it closes on at that same place, so that
+    # every loop closes at q = 0 in the table
+    Z = inner["Z"]
+    T0 = {0: Z}
+    for k in sorted(geometry):
+        T0[k] = _tree_pose(geometry, Z, {}, k)
     closes_entries, cut_entries, loops = [], [], []
     for k, c in enumerate(cuts):
         carrier, origin = carriers[c.name]
-        X = W[carrier] @ origin
-        z = frames.unit(X[:3, :3] @ cut_axis(c))
-        x = X[:3, 0] - float(X[:3, 0] @ z) * z
-        x = frames.unit(x) if np.linalg.norm(x) > 1e-6 else frames.any_perpendicular(z)
-        Xc = frames.frame(X[:3, 3], z, x)
         a_cut, a_close = moving(carrier), moving(c.child)
+        X = T0[a_cut] @ frames.rigid_inverse(F[a_cut]) @ W[carrier] @ origin
+        if c.type == "spherical":  # its axes are free: the cut axis along the table frame
+            z, x = T0[a_close][:3, 2], T0[a_close][:3, 0]  # it closes on (a translation)
+        else:
+            z = frames.unit(X[:3, :3] @ cut_axis(c))
+            x = X[:3, 0] - float(X[:3, 0] @ z) * z
+            x = frames.unit(x) if np.linalg.norm(x) > 1e-6 else frames.any_perpendicular(z)
+        Xc = frames.frame(X[:3, 3], z, x)
         if a_cut == a_close:
             raise R.URDFError([c.problem(
                 f"links {c.parent} and {c.child} ride on the same frame ({a_cut}) of the "
                 "tree: no joint between them moves, the loop encloses nothing")])
         j_close = n_joints + k + 1
-        gamma, b, alpha, d, theta, r = _snapped(frames.decompose(F[a_close], Xc, None, size,
-                                                                 snaps), snaps)
+        # placed exactly (no axes read as parallel): the loop must close at q = 0
+        gamma, b, alpha, d, theta, r = _snapped(frames.decompose(T0[a_close], Xc), snaps)
         e = {"j": j_close, "ant": a_close, "label": f"{c.name}@{c.child}", "sigma": 2}
         if gamma or b:
             e.update(gamma=U._exact(gamma), b=U._exact(b))
         e.update(alpha=U._exact(alpha), d=U._exact(d), theta=U._exact(theta), r=U._exact(r),
                  inertia=dict(ZERO_INERTIA))
         closes_entries.append(e)
-        gamma, b, alpha, d, theta, r = _snapped(frames.decompose(F[a_cut], Xc, None, size,
-                                                                 snaps), snaps)
+        gamma, b, alpha, d, theta, r = _snapped(frames.decompose(T0[a_cut], Xc), snaps)
         sigma = 1 if c.type == "prismatic" else 0
         loops.append((c, a_cut, a_close, Xc, sigma))
         cut_entries.append({"ant": a_cut, "label": c.name, "sigma": sigma, "mu": 0,
@@ -202,7 +245,7 @@ def import_closed(path, read_all, base: str, name: str | None = None, gravity=No
         out.append({"j": j, **e, **geo, "closes": closes})
     # which joints the loops determine
     names = {v: k for k, v in number.items()}
-    mu = choose_passive(F, geometry, names, loops, sub, actuated, passive, hints or {},
+    mu = choose_passive(T0, geometry, names, loops, sub, actuated, passive, hints or {},
                         cuts, kind)
     for e in out[:n_joints]:
         if e.get("label") in mu["passive"]:
