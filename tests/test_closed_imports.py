@@ -386,6 +386,10 @@ def test_cassie_imports_and_agrees_with_pinocchio_s_sdf_model(tmp_path):
         "frames (closed loops)" in output
     assert "the structure has 12 degrees of freedom" in output
     assert "axes 5.4e-07 rad from parallel read as parallel" in output
+    # the knee and heel springs: left out, said at their lines
+    assert f"{CASSIE / 'cassie_v2.sdf'}:310:9: joint left-knee-shin-joint: spring_stiffness " \
+        "1500 left out: a table has no joint springs" in output
+    assert output.count("spring_stiffness") == 4
     for cut in ("left-pitch-rod-joint", "left-plantar-foot-joint", "right-pitch-rod-joint",
                 "right-plantar-foot-joint"):
         assert f"{cut} (spherical" in output

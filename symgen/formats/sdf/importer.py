@@ -52,6 +52,12 @@ def import_sdf(path, base: str | None = None, name: str | None = None, gravity=N
     if np.abs(sdf.pose - np.eye(4)).max() > 0:
         notes.append(f"the model's <pose> (line {sdf.where[0]}) places it in a world; the "
                      "table is in the model frame, gravity along -z of it unless --gravity")
+    for j in sdf.joints.values():  # what a table cannot hold, said at the file's line
+        if j.stiffness:
+            at = j.where.get("dynamics", j.where["joint"])
+            notes.append(f"{path}:{at[0]}:{at[1]}: joint {j.name}: spring_stiffness "
+                         f"{j.stiffness:g} left out: a table has no joint springs (the joint "
+                         "is free in the models; add the spring's torque to its input)")
     if cut_joints and floating:
         c = cut_joints[0]
         raise S.SDFError([c.problem("closes a loop: closed loops on a floating base are not "
