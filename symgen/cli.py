@@ -350,7 +350,9 @@ def import_urdf(urdf, base, tip, tips, whole_tree, name, gravity, floating, lite
             act = _names(actuated) if actuated else run.actuated
             data, warnings = cuts_mod.import_closed(urdf, run, base, name, g, literal_angles,
                                                     strict, act, _names(passive),
-                                                    run.hints, kind="urdf")
+                                                    run.hints, kind="urdf",
+                                                    choice_at=None if actuated
+                                                    else run.actuated_at)
             data["source"] = (f"symgen import-urdf {Path(urdf).name} --loops "
                               f"{Path(loops_path).name} --base {base}")
         elif whole_tree or (tip_list and len(tip_list) > 1) or floating:

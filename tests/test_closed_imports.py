@@ -225,6 +225,9 @@ def _loops_variant(tmp_path, source: str, old: str, new: str) -> Path:
     ("palletizer_loops.yaml", "    axis:", "    axes:", 10, "loops[0].axes: unknown key"),
     ("rusr_loops.yaml", "actuated: [crank]", "actuated: [crankk]", 10,
      "actuated: 'crankk' is not a <joint> of"),
+    ("rusr_loops.yaml", "actuated: [crank]", "actuated: [u1]", 10,
+     "actuated: the loops determine 4 of the 5 passive joints (ball/y, ball/x, crank, u2, "
+     "rocker): 1 more must be actuated"),
 ])
 def test_bad_loop_list_is_refused_at_its_line(source, old, new, line, fragment, tmp_path):
     urdf = FIX / ("palletizer_tree.urdf" if source.startswith("pal") else "rusr_tree.urdf")
@@ -474,25 +477,33 @@ def test_cassie_with_gearboxes_is_refused_at_their_lines(tmp_path):
 @needs_erd
 @pytest.mark.slow
 def test_cassie_generated_closed_model_closes_its_loops(tmp_path):
-    """symgen's generated Python closed model of Cassie (about a minute to build): its
-    passive joints close every loop of the reference at the actuated values."""
+    """symgen's generated Python closed model of Cassie (minutes to build): from a seed
+    near the closed configuration, its ``passive`` finds the reference's passive joints and
+    every loop closes."""
     from helpers.generated import import_module
 
     import symgen
 
-    out, _output, _tree, loops = _cassie(tmp_path)
+    out, _output, _tree, _loops = _cassie(tmp_path)
     robot = symgen.load(out)
     built = symgen.build(robot, ["closed"])
     files = symgen.render(robot, built, ["python"], models=["closed"])
     symgen.write(tmp_path / "gen", files, force=True)
     py = import_module(tmp_path / "gen" / f"{robot.name}.py", robot.name)
     ref = LoopReference.from_table(out)
-    rng = np.random.default_rng(4)
-    for _ in range(3):
-        qa = rng.uniform(-0.3, 0.3, len(ref.actuated))
-        sol = ref.solve(qa)
-        assert sol.converged
-        res = py.passive(qa, sol.q[ref.passive] + 1e-3)
-        qp = res[0] if isinstance(res, tuple) else res
-        q = ref.full(qa, np.asarray(qp, float).ravel()[:len(ref.passive)])
-        assert ref.closure_error(q) < 1e-10
+    for q, qp in _generated_passive(py, ref, out):
+        np.testing.assert_allclose(qp, q[ref.passive], atol=1e-9)
+        assert ref.closure_error(ref.full(q[ref.actuated], qp)) < 1e-10
+
+
+def _generated_passive(py, ref, out):
+    """(closed configuration, the generated passive joints from a seed 1e-3 rad off: its
+    solver takes 6 Gauss-Newton steps from the previous solution, and from 1e-2 rad off it
+    may not reach 1e-10 on Cassie: Singular)"""
+    joint_names = [labels(out)[j] for j in ref.joint_frames]
+    in_loops = ("knee-op", "knee-shin-joint", "foot-op")
+    spread = np.array([0.05 if joint_names[k].endswith(in_loops) else 0.5
+                       for k in ref.actuated])
+    for q in closed_configurations(ref, np.random.default_rng(4), 3, spread):
+        qp = py.passive(q[ref.actuated], q[ref.passive] + 1e-3)
+        yield q, np.asarray(qp[-1] if isinstance(qp, tuple) else qp, float).ravel()

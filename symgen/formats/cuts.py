@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..description.errors import Problem
+from ..description.errors import Problem as _Problem
 from .urdf import chain as U
 from .urdf import frames
 from .urdf import read as R
@@ -130,11 +131,14 @@ def _oriented(links: dict, joints: dict, cuts: list[CutJoint]) -> list[CutJoint]
 def import_closed(path, read_all, base: str, name: str | None = None, gravity=None,
                   literal_angles: bool = False, strict: bool = False,
                   actuated: list[str] | None = None, passive: list[str] | None = None,
-                  hints: dict[str, str] | None = None, kind: str = "urdf"
+                  hints: dict[str, str] | None = None, kind: str = "urdf",
+                  choice_at: tuple[str, int, int, str] | None = None
                   ) -> tuple[dict, list[str]]:
     """The closed structure's table and notes. ``read_all(snaps)`` gives (robot name,
     links, joints, cut joints) in URDF's terms (``snaps`` None: the file's literal
-    numbers); ``kind`` names the description in the notes."""
+    numbers); ``kind`` names the description in the notes; ``choice_at`` (file, line,
+    column, field) is where ``actuated`` was written when a file gave it (the refusals of
+    the choice are said there; else at the command line's option)."""
     state: dict = {}
 
     def reader(snaps):
@@ -246,7 +250,7 @@ def import_closed(path, read_all, base: str, name: str | None = None, gravity=No
     # which joints the loops determine
     names = {v: k for k, v in number.items()}
     mu = choose_passive(T0, geometry, names, loops, sub, actuated, passive, hints or {},
-                        cuts, kind)
+                        cuts, kind, choice_at)
     for e in out[:n_joints]:
         if e.get("label") in mu["passive"]:
             items = list(e.items())
@@ -314,7 +318,7 @@ def _loop_order(geometry, loops, members) -> list[int]:
 
 
 def choose_passive(F, geometry, names, loops, sub, actuated, passive, hints, cuts,
-                   kind) -> dict:
+                   kind, at=None) -> dict:
     """The passive joints (labels) and the note that says them (see the module)."""
     J, cols, members = closure_jacobian(F, geometry, loops)
     index = {k: i for i, k in enumerate(cols)}
@@ -329,6 +333,11 @@ def choose_passive(F, geometry, names, loops, sub, actuated, passive, hints, cut
     label = {k: names[k] for k in cols}
     number = {v: k for k, v in label.items()}
     where = cuts[0].where
+
+    def Problem(_file, _line, _col, opt, message):  # noqa: N802 (the option's place)
+        if at is not None and opt == "--actuated":
+            return _Problem(at[0], at[1], at[2], at[3], message)
+        return _Problem(_file, _line, _col, opt, message)
     total = rank(cols)
     problems = []
     for opt, given in (("--actuated", actuated), ("--passive", passive)):

@@ -59,9 +59,10 @@ class LoopsError(R.URDFError):
 
 
 def read_loops(path, urdf_path, links: dict, joints: dict, snaps=None
-               ) -> tuple[list[CutJoint], list[str] | None]:
+               ) -> tuple[list[CutJoint], list[str] | None, tuple | None]:
     """The cut joints of the loop list ``path`` for the URDF's ``links`` and ``joints``
-    (``read.parse``'s), and its ``actuated`` list (None when absent). Raises
+    (``read.parse``'s), its ``actuated`` list (None when absent) and where that list is
+    (file, line, column, field; None when absent). Raises
     :class:`LoopsError` with every problem, each at its line."""
     path = str(path)
     problems: list[Problem] = []
@@ -203,9 +204,10 @@ def read_loops(path, urdf_path, links: dict, joints: dict, snaps=None
                     "two, or correct them)")
                 continue
         cuts.append(CutJoint(name, kind, P, C, origin, axes, (path, item.line, item.col)))
-    actuated = None
+    actuated, actuated_at = None, None
     if "actuated" in top.value:
         node = top.value["actuated"]
+        actuated_at = (path, node.line, node.col, "actuated")
         if not node.is_list() or not all(isinstance(v.value, str) for v in node.value):
             err(node, "actuated", "expected a list of joint names")
         else:
@@ -217,7 +219,7 @@ def read_loops(path, urdf_path, links: dict, joints: dict, snaps=None
                     actuated.append(v.value)
     if problems:
         raise LoopsError(problems)
-    return cuts, actuated
+    return cuts, actuated, actuated_at
 
 
 def _mismatch(kind: str, A: np.ndarray, B: np.ndarray, axes) -> tuple[float, float, str]:
@@ -279,8 +281,9 @@ def read_all(urdf_path, loops_path):
 
     def run(snaps):
         name, links, joints = R.parse(urdf_path, snaps)
-        cuts, actuated = read_loops(loops_path, urdf_path, links, joints, snaps)
-        run.actuated = actuated
+        cuts, actuated, actuated_at = read_loops(loops_path, urdf_path, links, joints,
+                                                 snaps)
+        run.actuated, run.actuated_at = actuated, actuated_at
         run.hints = {j.name: "an effort limit" for j in joints.values()
                      if j.effort and j.type in ("revolute", "continuous", "prismatic")}
         return name, links, joints, cuts
