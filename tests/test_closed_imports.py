@@ -31,7 +31,7 @@ import numpy as np
 import pytest
 import yaml
 from click.testing import CliRunner
-from helpers.loop_reference import LoopReference, PinocchioClosed
+from helpers.loop_reference import LoopReference, PinocchioClosed, wrap
 
 from symgen.cli import main
 
@@ -327,6 +327,32 @@ def test_sdf_four_bar_closes_at_its_cut_joint(tmp_path):
         # the loop's link copy (rocker on coupler_rocker) at the cut joint's angle closes
         pq[pin_ref.q_index("coupler_rocker")] = ref.cut_joint(q)[0]
         assert pin_ref.constraint_residual(pq) < 1e-12
+
+
+def test_sdf_cut_option_chooses_the_cut_joint(tmp_path):
+    """--cut rocker_joint: the ground-rocker joint closes the loop instead, the tree goes
+    through the coupler to the rocker; the same mechanism, so at every crank angle the
+    coupler's angle on the crank (crank_coupler, in both trees) is the same."""
+    sdf = tmp_path / "four_bar.sdf"
+    sdf.write_text(FOUR_BAR)
+    first, _ = imported(tmp_path, "import-sdf", sdf, out="first.yaml")
+    cut, output = imported(tmp_path, "import-sdf", sdf, "--cut", "rocker_joint",
+                           out="cut.yaml")
+    assert "1 loop closed by cut joints rocker_joint (revolute)" in output
+    assert [f["label"] for f in yaml.safe_load(cut.read_text())["frames"]
+            if "closes" in f] == ["rocker_joint"]
+    a, b = LoopReference.from_table(first), LoopReference.from_table(cut)
+    ia = [labels(first)[j] for j in a.joint_frames].index("crank_coupler")
+    ib = [labels(cut)[j] for j in b.joint_frames].index("crank_coupler")
+    for crank in np.linspace(-1.5, 1.5, 7):
+        sa, sb = a.solve([crank]), b.solve([crank])
+        assert sa.converged and sb.converged
+        assert abs(wrap(sa.q[ia] - sb.q[ib])) < 1e-10
+    refused(run("import-sdf", sdf, "--cut", "nope", "-o", tmp_path / "o.yaml"),
+            f"{sdf}:1:1: --cut: no joint named 'nope'")
+    refused(run("import-sdf", sdf, "--cut", "crank_coupler", "-o", tmp_path / "o.yaml"),
+            f"{sdf}:13:5: joint crank_coupler: link coupler: every joint that moves it is "
+            "given as a cut (--cut): one must stay in the tree")
 
 
 @pytest.mark.parametrize("old, new, line, fragment", [
