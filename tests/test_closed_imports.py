@@ -24,13 +24,13 @@ generated closed models of Cassie are checked under ``-m slow``.
 
 from __future__ import annotations
 
-import site
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
 from click.testing import CliRunner
+from helpers.erd import ERD, needs_erd
 from helpers.loop_reference import LoopReference, PinocchioClosed, wrap
 
 from symgen.cli import main
@@ -40,17 +40,7 @@ FIX = HERE / "closed_imports"
 ROOT = HERE.parent
 
 
-def _erd() -> Path | None:
-    for base in site.getsitepackages():
-        p = Path(base) / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
-        if p.is_dir():
-            return p
-    return None
-
-
-ERD = _erd()
 CASSIE = ERD / "cassie_description" / "robots" if ERD else None
-needs_erd = pytest.mark.skipif(ERD is None, reason="example-robot-data is not installed")
 # cassie_v2.sdf: the axes of the tarsus and achilles springs are 5.4e-7 rad from parallel
 # and the import reads them as parallel (its note says so); the reference takes them so
 PARALLEL = [("left-tarsus-spring-joint", "left-achilles-spring-joint"),

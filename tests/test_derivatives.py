@@ -334,7 +334,7 @@ def _floating_differences_trial(fgen, qj, qd, qdd, V0, R0, a_s, wd0):
 # --- real URDFs ------------------------------------------------------------------------
 
 def _erd():
-    from test_urdf import ERD
+    from helpers.erd import ERD
 
     if ERD is None:
         pytest.skip("example-robot-data is not installed")
