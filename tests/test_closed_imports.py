@@ -101,7 +101,7 @@ def test_urdf_plus_loops_imports_its_tree_and_closes_its_loop(name, tmp_path):
     urdf, loops, extra, dof, passive = FIXTURES[name]
     out, output = imported(tmp_path, "import-urdf", FIX / urdf, "--loops", FIX / loops, *extra)
     assert "1 cut frame (closed loops)" in output
-    assert f"the structure has {dof} degrees of freedom" in output
+    assert f"the structure has {dof} degree{'s' * (dof != 1)} of freedom" in output
     data = yaml.safe_load(out.read_text())
     frames = data["frames"]
     assert {f["label"] for f in frames if f.get("mu") == 0 and "closes" not in f} == passive
@@ -300,7 +300,7 @@ def test_sdf_four_bar_closes_at_its_cut_joint(tmp_path):
     sdf = tmp_path / "four_bar.sdf"
     sdf.write_text(FOUR_BAR)
     out, output = imported(tmp_path, "import-sdf", sdf)
-    assert "the structure has 1 degrees of freedom" in output
+    assert "the structure has 1 degree of freedom" in output
     assert "coupler_rocker (revolute)" in output
     data = yaml.safe_load(out.read_text())
     assert {f["label"] for f in data["frames"] if f.get("mu") == 0

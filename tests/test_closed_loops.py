@@ -406,7 +406,7 @@ frames:
      "configuration \\(every q = 0\\): frame 5 is 0.0\\d+ m from frame 4"),
     (("closes: 4", "closes: 9"), "8:48", "closes: must name a frame of the tree \\(1..4\\)"),
     (("{j: 2, ant: 1, mu: 0", "{j: 2, ant: 1, mu: 1"), "5:", "the loops constrain the "
-     "actuated joints: the structure has 1 degrees of freedom, 2 joints are actuated; 1 "
+     "actuated joints: the structure has 1 degree of freedom, 2 joints are actuated; 1 "
      "must be passive"),
     (("{j: 1, mu: 1", "{j: 1, mu: 0"), "6:", "the loops determine 2 of the 3 passive "
      "joints: 1 more must be actuated"),

@@ -39,6 +39,7 @@ import numpy as np
 
 from ..description.errors import Problem
 from ..description.errors import Problem as _Problem
+from ..multibody.loops import freedom
 from .urdf import chain as U
 from .urdf import frames
 from .urdf import read as R
@@ -370,11 +371,11 @@ def choose_passive(F, geometry, names, loops, sub, actuated, passive, hints, cut
             raise R.URDFError([Problem(where[0], 1, 1, opt, (
                 f"the loops determine {r} of the {len(chosen)} passive joints ("
                 + ", ".join(label[k] for k in chosen) + f"): {len(chosen) - r} more must be "
-                "actuated; the structure has " f"{len(cols) - total} degrees of freedom"))])
+                "actuated; the structure has " f"{freedom(len(cols) - total)}"))])
         if r < total:
             raise R.URDFError([Problem(where[0], 1, 1, opt, (
                 f"the loops also constrain the actuated joints: {total - r} more must be "
-                f"passive (the structure has {len(cols) - total} degrees of freedom; the "
+                f"passive (the structure has {freedom(len(cols) - total)}; the "
                 "loops' joints: " + ", ".join(label[k] for k in order) + ")"))])
         how = f"as given ({opt})"
     else:
@@ -398,8 +399,8 @@ def choose_passive(F, geometry, names, loops, sub, actuated, passive, hints, cut
         n for n, _ in _sub_joints(c)) + " of the tree and the cut frame"
         if _sub_joints(c) else "") + ")" for c in cuts]
     note = (f"{len(cuts)} loop{'s' * (len(cuts) > 1)} closed by cut joints "
-            + "; ".join(kinds) + f"; the structure has {len(cols) - total} degrees of "
-            f"freedom; passive joints (determined by the loops) {how}: "
+            + "; ".join(kinds) + f"; the structure has {freedom(len(cols) - total)}; "
+            f"passive joints (determined by the loops) {how}: "
             + ", ".join(chosen_names) + "; the loops' other joints actuated: "
             + (", ".join(act_loops) or "none"))
     return {"passive": set(chosen_names), "note": note}

@@ -86,6 +86,11 @@ class Loop:
         return tuple(j for j in self.side_a + self.side_b if robot.frame(j).is_joint)
 
 
+
+def freedom(n: int) -> str:
+    """'1 degree of freedom', 'n degrees of freedom' (the messages about mobility)."""
+    return f"{n} degree of freedom" if n == 1 else f"{n} degrees of freedom"
+
 def _product(robot: Robot, frames) -> sp.Matrix:
     T = sp.eye(4)
     for j in frames:
@@ -448,12 +453,12 @@ def analyze(robot: Robot) -> LoopAnalysis:
         first = joints[p[-1]].j
         raise LoopError(f"the loops determine {rank_p} of the {len(p)} passive joints: "
                         f"{free} more must be actuated (mu: 1) for a structure with "
-                        f"{dof} degrees of freedom", first, "mu")
+                        f"{freedom(dof)}", first, "mu")
     if rank_all > rank_p:
         extra = rank_all - rank_p
         first = joints[an.actuated[-1]].j
         raise LoopError(f"the loops constrain the actuated joints: the structure has "
-                        f"{dof} degrees of freedom, {len(an.actuated)} joints "
+                        f"{freedom(dof)}, {len(an.actuated)} joints "
                         f"are actuated; {extra} must be passive (mu: 0)", first, "mu")
     if p and rank(J0[:, p]) < len(p):
         sv = np.linalg.svd(J0[:, p], compute_uv=False)
