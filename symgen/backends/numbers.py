@@ -26,6 +26,19 @@ class CachedTermOrder:
         # (a seventh of the printing time); a program's expressions hold no re() node
         return super()._handle_UnevaluatedExpr(expr) if expr.has(sp.re) else expr
 
+    def _print_Mul(self, expr):
+        # sympy prints a product's denominator factors with Mul's precedence: x / y**2
+        # becomes "x/" + the power, which small_power prints as a product: "x/y*y", that is
+        # x. Inside a product with such a divisor, small powers get their parentheses.
+        if any(a.is_Pow and a.exp.is_Integer and -8 <= a.exp <= -2 for a in expr.args):
+            old = getattr(self, "_divisor", False)
+            self._divisor = True
+            try:
+                return super()._print_Mul(expr)
+            finally:
+                self._divisor = old
+        return super()._print_Mul(expr)
+
     def _as_ordered_terms(self, expr, order=None):
         order = order or self.order
         if order in ("old", "none"):
@@ -53,7 +66,9 @@ def small_power(printer, base: sp.Expr, exp: sp.Expr, one: str = "1.0") -> str |
     if exp.is_Integer and 2 <= abs(int(exp)) <= 8:
         b = printer.parenthesize(base, 100)  # atoms print bare, anything else in parentheses
         prod = "*".join([b] * abs(int(exp)))
-        return prod if exp > 0 else f"{one}/({prod})"
+        if exp > 0:  # parenthesized where it may be a divisor (CachedTermOrder._print_Mul)
+            return f"({prod})" if getattr(printer, "_divisor", False) else prod
+        return f"{one}/({prod})"
     if exp == -1:
         return f"{one}/{printer.parenthesize(base, 100)}"
     return None

@@ -19,7 +19,7 @@ from .physical import check_physical
 from .yamlnodes import DuplicateKeyError, Located, YamlSyntaxError, load_located
 
 TOP_KEYS = ("name", "title", "source", "constants", "parameters", "gravity", "base",
-            "base_inertia", "frames", "Z", "E", "kinematics", "igm")
+            "base_inertia", "frames", "Z", "E", "kinematics", "igm", "parallel")
 BASE_BODY_KEYS = INERTIAL_KEYS[:10]
 KINEMATICS_KEYS = ("projections", "frames")
 IGM_KEYS = ("fixed", "task")
@@ -188,6 +188,7 @@ def _build(ck: Checker, root: Located) -> Robot | None:
 
     kin = _kinematics(ck, top.get("kinematics"), len(frames)) if "kinematics" in top else {}
     igm = _igm(ck, top["igm"], frames) if "igm" in top else {}
+    parallel = _parallel(ck, top["parallel"], frames, cuts) if "parallel" in top else {}
 
     if ck.problems or name is None:
         return None
@@ -208,12 +209,15 @@ def _build(ck: Checker, root: Located) -> Robot | None:
         floating=floating,
         base_inertia=base_inertia,
         cuts=cuts,
+        parallel=parallel,
     )
     if cuts and floating:
         ck.error(top["base"], "base", "closed loops on a floating base are not supported: "
                  "model the loops on a fixed base")
     elif cuts or robot.passive:
         _check_loops(ck, top["frames"].value, robot)
+    if parallel and not ck.problems:
+        _check_parallel(ck, top, robot)
     return robot
 
 
@@ -277,6 +281,70 @@ def _check_loops(ck: Checker, fnodes: list[Located], robot: Robot) -> None:
             node = node.value[exc.key]
         field = f"frames[{exc.frame}]" + (f".{exc.key}" if exc.key else "") if exc.frame \
             else "frames"
+        ck.error(node, field, exc.message)
+
+
+def _parallel(ck: Checker, node: Located, frames, cuts) -> dict:
+    """``parallel: {platform: P, coordinates: [j, ...]}``: a parallel robot in symgen's
+    table form (the platform P at the end of a chain of virtual joints whose coordinates
+    are the platform's; every leg a branch from the base cut on the platform), checked
+    further by ``symgen.multibody.parallel`` once the loops are."""
+    pmap = ck.mapping(node, "parallel", ("platform", "coordinates"))
+    if pmap is None:
+        return {}
+    out: dict = {}
+    for key in ("platform", "coordinates"):
+        if key not in pmap:
+            ck.error(node, f"parallel.{key}", "missing (parallel: {platform: P, "
+                     "coordinates: [frames of the virtual joints, in the order of x]})")
+    if not cuts:
+        ck.error(node, "parallel", "a parallel robot has loops: every leg ends with a cut "
+                 "frame (closes) on the platform")
+    n = len(frames)
+    if "platform" in pmap:
+        p = ck.integer(pmap["platform"], "parallel.platform")
+        if p is not None and not 1 <= p <= n:
+            ck.error(pmap["platform"], "parallel.platform", f"frame {p} is not a frame of the "
+                     f"tree (1..{n})")
+        elif p is not None:
+            out["platform"] = p
+
+    def frame(item, fld):
+        v = ck.integer(item, fld)
+        if v is not None and not 1 <= v <= n:
+            ck.error(item, fld, f"frame {v} is not a frame of the tree (1..{n})")
+            return None
+        return v
+
+    if "coordinates" in pmap:
+        vals = unique_list(ck, pmap["coordinates"], "parallel.coordinates",
+                           "a list of frame numbers", frame,
+                           lambda v: f"frame {v} is listed twice")
+        if vals is not None:
+            out["coordinates"] = tuple(vals)
+    return out if len(out) == 2 else {}
+
+
+def _check_parallel(ck: Checker, top: dict, robot: Robot) -> None:
+    """A parallel robot's structure (``symgen.multibody.parallel``): virtual joints, the
+    platform, the legs and how each is solved; a problem is located on the frame (or the
+    ``parallel`` key) it concerns."""
+    from ..multibody.parallel import ParallelError, analyze
+
+    try:
+        analyze(robot)
+    except ParallelError as exc:
+        fnodes = top["frames"].value
+        node = top["parallel"]
+        field = "parallel" + (f".{exc.key}" if exc.key else "")
+        if exc.frame and exc.frame <= len(fnodes):
+            node = fnodes[exc.frame - 1]
+            field = f"frames[{exc.frame}]"
+            if exc.key and node.is_map() and exc.key in node.value:
+                node = node.value[exc.key]
+                field += f".{exc.key}"
+        elif exc.key and top["parallel"].is_map() and exc.key in top["parallel"].value:
+            node = top["parallel"].value[exc.key]
         ck.error(node, field, exc.message)
 
 

@@ -16,6 +16,11 @@ from . import (
     inverse_geometry,
     inverse_kinematics,
     kinematics,
+    parallel_closure,
+    parallel_dgm,
+    parallel_dynamics,
+    parallel_igm,
+    parallel_jacobians,
 )
 from .robot_data import RobotData
 
@@ -43,7 +48,8 @@ class Model:
     gyro: bool = False  # built around the Newton-Euler IDM (RobotData.gyro)
     optional: bool = False  # generated when asked for, not by default
     open_only: bool = False  # meaningless for a closed structure's equivalent tree
-    # "floating" or "closed": builds nothing for a robot without a floating base or loops
+    # "floating", "closed" or "parallel": builds nothing for a robot without a floating
+    # base, loops, or a parallel table
     only: str | None = None
 
     def builds_for(self, robot) -> bool:
@@ -98,6 +104,8 @@ def _closed(d: RobotData) -> list[list[Program]]:
     r = d.robot
     if not r.closed:
         return []
+    if r.parallel:
+        return _parallel_closed(d)
     cl, g, b = d.closure, d.gyro, d.base
     c = closed_models
     regressor = c.regressor_closed(cl, dynamics.regressor(r, b))
@@ -110,6 +118,41 @@ def _closed(d: RobotData) -> list[list[Program]]:
             [c.gravity_closed(cl, dynamics.gravity(r, b))],
             [c.ddm_closed(cl, dynamics.fused_dynamics(r, g, "composite", b))],
             [c.restrict_regressor(regressor, cb)], [c.base_parameters_closed(cl, cb, b)]]
+
+
+def _parallel_closed(d: RobotData) -> list[list[Program]]:
+    """A parallel robot's closed-structure models in its actuated joints, its loops solved
+    through the platform (``parallel_closure``), and its dynamics in platform coordinates
+    (``parallel_dynamics``), which share the closed structure's base parameters (found on
+    the regressor in platform coordinates)."""
+    r, st = d.robot, d.parallel
+    cl, g, b = d.closure, d.gyro, d.base
+    c, pd = closed_models, parallel_dynamics
+    full = pd.regressor_parallel_full(st, b)
+    cb = d.parallel_base(full)
+    return [[parallel_closure.passive(cl)], [parallel_closure.loop_jacobian(cl)],
+            [parallel_closure.loop_rates(cl)],
+            [c.dgm_closed(cl, geometry.dgm(r, o)) for o in ("backward", "forward")],
+            [c.idm_closed(cl, dynamics.idm(r, gyro=g, base=b))],
+            [c.inertia_closed(cl, dynamics.inertia(r, "composite", b))],
+            [c.gravity_closed(cl, dynamics.gravity(r, b))],
+            [c.ddm_closed(cl, dynamics.fused_dynamics(r, g, "composite", b))],
+            [c.restrict_regressor(c.regressor_closed(cl, dynamics.regressor(r, b)), cb)],
+            [c.base_parameters_closed(cl, cb, b)],
+            [pd.idm_parallel(st, g, b)], [pd.inertia_parallel(st, b)],
+            [pd.ddm_parallel(st, g, b)], [pd.restrict(full, cb, r)]]
+
+
+def _parallel(d: RobotData) -> list[list[Program]]:
+    """A parallel robot's geometric and kinematic models in its platform coordinates;
+    nothing for another robot."""
+    if not d.robot.parallel:
+        return []
+    st = d.parallel
+    j = parallel_jacobians
+    return [[parallel_igm.igm_parallel(st)], [parallel_dgm.dgm_parallel(st)],
+            [j.jacobians_parallel(st)], [j.ikm_parallel(st)], [j.dkm_parallel(st)],
+            [j.singularity_parallel(st)]]
 
 
 MODELS: dict[str, Model] = {
@@ -165,6 +208,11 @@ MODELS: dict[str, Model] = {
     # DGM, IDM, inertia, gravity, DDM and regressor in the actuated joints
     "closed": Model(_closed, "closed-loop models in the actuated joints", dynamic=True,
                     gyro=True, only="closed"),
+    # a parallel robot (table key parallel): IGM leg by leg, DGM, Gosselin-Angeles
+    # Jacobians, IKM, DKM, singularity tests in the platform coordinates (its dynamics in
+    # them come with the closed models, which share their base parameters)
+    "parallel": Model(_parallel, "parallel-robot models in the platform coordinates",
+                      only="parallel"),
     "dynamics": Model(lambda d: [[dynamics.fused_dynamics(d.robot, d.gyro, m, d.base)
                                   for m in ("composite", "columns")]],
                       "tau, A and Q of one state in one call, sharing intermediates",

@@ -36,6 +36,7 @@ class RobotData:
     _closure: object | None = None
     _closed_base: object | None = None
     _floating_base: object | None = None
+    _parallel: object | None = None
 
     @property
     def base(self) -> BaseParameters:
@@ -61,9 +62,23 @@ class RobotData:
         return self._idm
 
     @property
+    def parallel(self):
+        """A parallel robot's structure (``symgen.multibody.parallel``)."""
+        if self._parallel is None:
+            from ..multibody.parallel import analyze
+
+            self._parallel = analyze(self.robot)
+        return self._parallel
+
+    @property
     def closure(self):
         """A closed structure's loops and their closed-form solution
-        (``closed_loop.Closure``)."""
+        (``closed_loop.Closure``; a parallel robot's through its platform,
+        ``parallel_closure.ParallelClosure``)."""
+        if self._closure is None and self.robot.parallel:
+            from .parallel_closure import ParallelClosure
+
+            self._closure = ParallelClosure(self.parallel)
         if self._closure is None:
             from ..multibody.loops import analyze
             from .closed_loop import Closure
@@ -81,6 +96,18 @@ class RobotData:
 
             ns = self._evaluate([optimize(rates), optimize(regressor)])
             self._closed_base = closed(self.closure, ns, self.base)
+        return self._closed_base
+
+    def parallel_base(self, regressor):
+        """A parallel robot's closed-structure base parameters (``numeric_base_parameters``),
+        from its regressor in platform coordinates with a column per tree base parameter
+        (unoptimized, optimized here once), on poses around the reference."""
+        if self._closed_base is None:
+            from ..numerics.base_parameters import parallel
+            from ..symbolic.passes import optimize
+
+            ns = self._evaluate([optimize(regressor)])
+            self._closed_base = parallel(self.parallel, ns, self.base)
         return self._closed_base
 
     def floating_base(self, regressor):

@@ -81,6 +81,9 @@ class Robot:
     # the cut joints of a closed structure (frames n+1..n+B of the table); frames 1..n are
     # its equivalent tree, on which every tree model is built
     cuts: tuple[Cut, ...] = ()
+    # a parallel robot (table key ``parallel``): {"platform": P, "coordinates": (frame j of
+    # each virtual joint, in the order of the platform coordinates x)}; empty otherwise
+    parallel: dict = field(default_factory=dict)
 
     @property
     def closed(self) -> bool:

@@ -91,6 +91,28 @@ def closed(cl, ns: dict, base) -> NumericBase:
     return from_samples(np.vstack(rows), [s.name for s in base.symbols], robot.name)
 
 
+def parallel(st, ns: dict, base) -> NumericBase:
+    """A parallel robot's base parameters as a closed structure's: ``ns["regressor_parallel"]``
+    (Gamma_a = Phi_x chi, a column per tree base parameter) on platform poses around the
+    reference configuration (``ParallelStructure.sample_poses``) and random rates."""
+    robot = st.robot
+    rng = np.random.default_rng(7)
+    fn = ns["regressor_parallel"]
+    grav = np.array([-9.81 for g in robot.gravity if not sp.sympify(g).is_number])
+    rows = []
+    for x in st.sample_poses(SAMPLES, rng, spread=3.0):
+        args = {"x": x, "xd": rng.normal(size=st.m), "xdd": rng.normal(size=st.m),
+                "grav": grav}
+        try:
+            rows.append(np.asarray(fn(*[args[a] for a in _arg_names(fn)]),
+                                   dtype=float).reshape(st.m, -1))
+        except ns["Singular"]:
+            continue
+    if len(rows) < SAMPLES // 2:
+        raise RuntimeError(f"{robot.name}: too few platform poses for the base parameters")
+    return from_samples(np.vstack(rows), [s.name for s in base.symbols], robot.name)
+
+
 def floating(robot, ns: dict, names) -> NumericBase:
     """A floating-base tree's base parameters: ``ns["regressor_floating"]`` its regressor
     as a generated Python function (a column per symbolic standard parameter, ``names``)."""

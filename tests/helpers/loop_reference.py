@@ -267,7 +267,7 @@ class LoopReference:
         for f in self.frames:
             self.chain[f.j] = self.chain[f.ant] + ([f.index] if f.index is not None else [])
         # inertial parameters: the table's numbers, a random consistent body otherwise
-        from symgen.numeric import random_body
+        from symgen.numerics.numeric_robot import random_body
 
         rng = rng or np.random.default_rng(0)
         self.inertia = {}
