@@ -324,16 +324,21 @@ def test_closed_dynamics_against_pinocchio(closed):
 
 def test_closed_base_parameters_are_the_rank_of_pinocchio_closed_regressor(closed):
     """As many closed-structure base parameters (rotor inertia and friction apart) as the
-    rank of G' Y, Y Pinocchio's joint torque regressor, stacked over closed states; fewer
-    than the tree's whenever a loop links its bodies' motions."""
+    rank of G' Y, Y Pinocchio's joint torque regressor on the parameters the table leaves
+    unknown, stacked over closed states; fewer than the tree's whenever a loop links its
+    bodies' motions."""
     g, ref, params = closed
     rng = np.random.default_rng(9)
     rows = []
+    # the columns of the parameters the table leaves unknown: a body it fixes at 0 (the
+    # five-bar's massless virtual joints) has none
+    live = np.concatenate([np.abs(ref.model.inertias[j].toDynamicParameters()) > 0
+                           for j in range(1, ref.model.njoints)])
     for qa in _random_qa(g, rng, 12 * g.robot.dof):
         q, qd, qdd, *_ = _closed_state(g, ref, rng, qa)
         Y = pin.computeJointTorqueRegressor(ref.model, ref.data, ref.pin_q(q), ref.vec(qd),
                                             ref.vec(qdd))
-        rows.append(ref.G(q).T @ Y[ref.v])
+        rows.append(ref.G(q).T @ Y[ref.v][:, live])
     sv = np.linalg.svd(np.vstack(rows), compute_uv=False)
     rank = int((sv > 1e-9 * sv[0]).sum())
     names = g.py.BASE_NAMES

@@ -81,9 +81,10 @@ class ParallelClosure:
         totals = parallel_igm.assign_virtual(prog, st, x)
         alg = pl.Sym(prog)
         poses = pl.platform_pose(alg, self.robot, st.coordinates, st.platform, totals)
-        parallel_igm.write_legs(prog, st, totals, known=True, poses=poses)
+        legs = parallel_igm.write_legs(prog, st, totals, known=True, poses=poses)
         self._state[id(prog)] = {"x": x, "totals": totals, "poses": poses, "start": start,
-                                 "pos_end": len(prog.assignments)}
+                                 "pos_end": len(prog.assignments),
+                                 "rules": parallel_igm.rate_rules(st, legs)}
 
     # -- kinematic constraints ------------------------------------------------------------------
     def write_w(self, prog: Program) -> ParallelKinematics:
@@ -105,7 +106,7 @@ class ParallelClosure:
             first = {xk: J[k][a] for k, xk in enumerate(x)}
             first.update({f.q: (1 if f is fa else 0) for f in act})
             d1, _ = forward(prog, start, first, label=f"_{index_label(fa.j)}",
-                            stop=state["pos_end"])
+                            stop=state["pos_end"], rules=state["rules"])
             for k in self.an.passive:
                 q = robot.joints[k].q
                 W[k, index[fa.j]] = d1.get(q, sp.Integer(0))
@@ -123,20 +124,23 @@ class ParallelClosure:
         first = {xk: v for xk, v in zip(kin.x, xd)}
         first.update({f.q: v for f, v in zip(act, qda)})
         if qdda is None:
-            d1, _ = forward(prog, kin.start, first, label="_t", stop=state["pos_end"])
+            d1, _ = forward(prog, kin.start, first, label="_t", stop=state["pos_end"],
+                            rules=state["rules"])
             for k in self.an.passive:
                 f = robot.joints[k]
                 prog.assignments.append((symbol(f"qd{f.j}"), d1.get(f.q, sp.Integer(0))))
             return
         # the constraints' drift F'' (zero accelerations), then xdd = A^-1 (B qdda - F'')
         zero = {s: 0 for s in first}
-        _, d2 = forward(prog, kin.start, first, zero, label="_z", stop=state["end"])
+        # over the constraints only (and the platform's pose they read), not the legs
+        _, d2 = forward(prog, state["pos_end"], first, zero, label="_z", stop=state["end"])
         c = kin.constraints
         rhs = [c.B[i, i] * qdda[i] - d2.get(c.F[i], 0) for i in range(m)]
         (xdd,) = solve(prog, c.A, [rhs], "XA")
         second = {xk: v for xk, v in zip(kin.x, xdd)}
         second.update({f.q: v for f, v in zip(act, qdda)})
-        d1, d2 = forward(prog, kin.start, first, second, label="_t", stop=state["pos_end"])
+        d1, d2 = forward(prog, kin.start, first, second, label="_t", stop=state["pos_end"],
+                         rules=state["rules"])
         for k in self.an.passive:
             f = robot.joints[k]
             prog.assignments.append((symbol(f"qd{f.j}"), d1.get(f.q, sp.Integer(0))))

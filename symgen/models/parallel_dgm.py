@@ -128,7 +128,7 @@ def _circles(alg, st, at, offs, eps):
 def _plane_offset(st, lp, off, nrm):
     """h_i = (W_i - S_i) . n at the reference (constant: the leg moves in the plane)."""
     totals = st.solve(st.x_ref)
-    alg = pl.Num(st.values)
+    alg = st.num
     f = st.robot.frame(lp.actuated)
     S, _, _, _ = pl.distance_terms(alg, st.robot, lp, st.geometry[lp.index], totals[f.j])
     W = st.targets(st.x_ref)[lp.target][1]
@@ -150,7 +150,7 @@ def _to_coordinates(alg, st, P, p0, M, planar=False):
 
 def _mode(st, offs, p0, M):
     """The root of the reference configuration (+1 or -1)."""
-    alg = pl.Num(st.values)
+    alg = st.num
     at = []
     for j in st.actuated_legs():
         f = st.robot.frame(j)

@@ -58,7 +58,8 @@ class PlatformState:
         if xd is not None:
             first = dict(zip(xs, xd))
             second = dict(zip(xs, xdd)) if xdd is not None else None
-            d1, d2 = forward(prog, start, first, second, label="_t", stop=stop)
+            d1, d2 = forward(prog, start, first, second, label="_t", stop=stop,
+                             rules=igm.rate_rules(st, self.legs))
             for f in robot.joints:
                 prog.assignments.append((symbol(f"qd{f.j}"), d1.get(f.q, sp.Integer(0))))
             if second is not None:
@@ -69,7 +70,8 @@ class PlatformState:
             K = [[sp.Integer(0)] * st.m for _ in robot.joints]
             for k in range(st.m):
                 first = {x: (1 if m == k else 0) for m, x in enumerate(xs)}
-                d1, _ = forward(prog, start, first, label=f"_x{k + 1}", stop=stop)
+                d1, _ = forward(prog, start, first, label=f"_x{k + 1}", stop=stop,
+                                rules=igm.rate_rules(st, self.legs))
                 for r, f in enumerate(robot.joints):
                     K[r][k] = d1.get(f.q, sp.Integer(0))
             self.K = K

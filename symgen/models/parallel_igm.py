@@ -80,6 +80,52 @@ def write_legs(prog: Program, st: ParallelStructure, totals, known: bool = False
     return out
 
 
+def rate_rules(st: ParallelStructure, totals: dict) -> dict:
+    """Rules for ``symbolic.rates.forward`` over the legs written by ``write_legs``: a
+    revolute joint's q from its total's (cos, sin): q' = c s' - s c', q'' = c s'' - s c''
+    (no atan2 differentiated); an angle solving X sin + Y cos = Z (type 2): implicitly,
+    t' (X c - Y s) = Z' - X' s - Y' c with X c - Y s = -eps R, and
+    t'' (X c - Y s) = Z'' - X'' s - Y'' c - 2 t' (X' c - Y' s) + t'^2 Z; then c' = -s t',
+    s' = c t', c'' = -c t'^2 - s t'', s'' = -s t'^2 + c t''."""
+    rules = {}
+    for j, tot in totals.items():
+        f = st.robot.frame(j)
+        if f.sigma != 0 or not isinstance(tot, pl.Angle):
+            continue
+        c, s = tot.c, tot.s
+
+        def angle(r1, r2, memo, c=c, s=s):
+            return c * r1(s) - s * r1(c), (c * r2(s) - s * r2(c) if r2 else 0)
+
+        rules[f.q] = angle
+        if tot.eq is None or not (isinstance(c, sp.Symbol) and isinstance(s, sp.Symbol)):
+            continue
+        X, Y, Z, R, eps = tot.eq
+
+        def theta(r1, r2, memo, X=X, Y=Y, Z=Z, R=R, eps=eps, c=c, s=s, j=j):
+            def make():
+                k = -eps / R
+                t1 = (r1(Z) - r1(X) * s - r1(Y) * c) * k
+                if r2 is None:
+                    return [t1]
+                t2 = (r2(Z) - r2(X) * s - r2(Y) * c
+                      - 2 * t1 * (r1(X) * c - r1(Y) * s) + t1 * t1 * Z) * k
+                return [t1, t2]
+
+            return memo((f"TH{j}_", j), make)
+
+        def cos_rule(r1, r2, memo, theta=theta, c=c, s=s):
+            t = theta(r1, r2, memo)
+            return -s * t[0], (-c * t[0] ** 2 - s * t[1] if r2 else 0)
+
+        def sin_rule(r1, r2, memo, theta=theta, c=c, s=s):
+            t = theta(r1, r2, memo)
+            return c * t[0], (-s * t[0] ** 2 + c * t[1] if r2 else 0)
+
+        rules[c], rules[s] = cos_rule, sin_rule
+    return rules
+
+
 def igm_parallel(st: ParallelStructure) -> Program:
     robot = st.robot
     prog = new_program(robot, "igm_parallel", "Inverse geometric model of the parallel "
@@ -87,9 +133,13 @@ def igm_parallel(st: ParallelStructure) -> Program:
                        "passive) from the platform coordinates x, in closed form leg by leg "
                        "(a distance: the type-2 equation; a pointing; a wrist orientation), "
                        "on the branches of the reference configuration; returns 1 where a "
-                       "leg cannot reach the pose.")
+                       "leg cannot reach the pose or a joint would be beyond its limits.")
     xs = add_coordinates(prog, st)
     write_legs(prog, st, assign_virtual(prog, st, xs))
+    for f in robot.joints:  # the table's joint limits: a pose beyond them is refused too
+        if f.limits is not None:
+            lo, hi = (sp.Float(v) for v in f.limits)
+            prog.guard(f"LIM{f.j}", sp.Max(0, f.q - lo) * sp.Max(0, hi - f.q))
     prog.add_output("q", (robot.dof,), [f.q for f in robot.joints],
                     "every tree joint variable [" + ", ".join(f"q{f.j}" for f in robot.joints)
                     + "]")

@@ -138,9 +138,19 @@ def _parallel_closed(d: RobotData) -> list[list[Program]]:
             [c.gravity_closed(cl, dynamics.gravity(r, b))],
             [c.ddm_closed(cl, dynamics.fused_dynamics(r, g, "composite", b))],
             [c.restrict_regressor(c.regressor_closed(cl, dynamics.regressor(r, b)), cb)],
-            [c.base_parameters_closed(cl, cb, b)],
-            [pd.idm_parallel(st, g, b)], [pd.inertia_parallel(st, b)],
-            [pd.ddm_parallel(st, g, b)], [pd.restrict(full, cb, r)]]
+            [c.base_parameters_closed(cl, cb, b)], [pd.restrict(full, cb, r)]]
+
+
+def _parallel_dynamics(d: RobotData) -> list[list[Program]]:
+    """A parallel robot's dynamics in its platform coordinates (Khalil-Ibrahim's
+    projection, ``parallel_dynamics``; the regressor comes with the closed models, whose
+    base parameters it gives); nothing for another robot."""
+    if not d.robot.parallel:
+        return []
+    st, g, b = d.parallel, d.gyro, d.base
+    pd = parallel_dynamics
+    return [[pd.idm_parallel(st, g, b)], [pd.inertia_parallel(st, b)],
+            [pd.ddm_parallel(st, g, b)]]
 
 
 def _parallel(d: RobotData) -> list[list[Program]]:
@@ -209,10 +219,13 @@ MODELS: dict[str, Model] = {
     "closed": Model(_closed, "closed-loop models in the actuated joints", dynamic=True,
                     gyro=True, only="closed"),
     # a parallel robot (table key parallel): IGM leg by leg, DGM, Gosselin-Angeles
-    # Jacobians, IKM, DKM, singularity tests in the platform coordinates (its dynamics in
-    # them come with the closed models, which share their base parameters)
+    # Jacobians, IKM, DKM, singularity tests in the platform coordinates, and the dynamics
+    # in them (the regressor in them comes with the closed models: it gives their base
+    # parameters)
     "parallel": Model(_parallel, "parallel-robot models in the platform coordinates",
                       only="parallel"),
+    "parallel_dynamics": Model(_parallel_dynamics, "parallel-robot dynamics in the platform "
+                               "coordinates", dynamic=True, gyro=True, only="parallel"),
     "dynamics": Model(lambda d: [[dynamics.fused_dynamics(d.robot, d.gyro, m, d.base)
                                   for m in ("composite", "columns")]],
                       "tau, A and Q of one state in one call, sharing intermediates",

@@ -59,6 +59,14 @@ class ParallelStructure:
     x_ref: np.ndarray  # the platform coordinates at the reference configuration
     values: dict = field(default_factory=dict)  # constant symbol -> value
     plane: tuple | None = None  # circles: (e1, e2, n) in frame 0
+    _num: object = field(default=None, repr=False)
+
+    @property
+    def num(self) -> pl.Num:
+        """Floats, the constant parts of the frames computed once."""
+        if self._num is None:
+            self._num = pl.Num(self.values)
+        return self._num
 
     @property
     def m(self) -> int:
@@ -77,13 +85,13 @@ class ParallelStructure:
 
     # -- numbers ---------------------------------------------------------------------------
     def targets(self, x) -> dict:
-        alg = pl.Num(self.values)
+        alg = self.num
         return pl.platform_pose(alg, self.robot, self.coordinates, self.platform, list(x))
 
     def solve(self, x, branches=None) -> dict[int, object]:
         """Totals of every leg joint at platform coordinates x (numbers); raises
         ``parallel_legs.Unreachable``."""
-        alg = pl.Num(self.values)
+        alg = self.num
         T = self.targets(x)
         out = {}
         for lp in self.legs:
@@ -94,7 +102,7 @@ class ParallelStructure:
     def tree_q(self, x) -> np.ndarray:
         """Every tree joint (table order) at platform coordinates x."""
         totals = self.solve(x)
-        alg = pl.Num(self.values)
+        alg = self.num
         coord = dict(zip(self.coordinates, x))
         q = []
         for f in self.robot.joints:
@@ -106,7 +114,7 @@ class ParallelStructure:
 
     def closure_error(self, x, totals) -> float:
         """The largest closure error of the legs (origins in m, z axes as |z_c x z_K|)."""
-        alg = pl.Num(self.values)
+        alg = self.num
         T = self.targets(x)
         worst = 0.0
         for lp in self.legs:
@@ -140,17 +148,34 @@ class ParallelStructure:
 def _numeric_frames(robot: Robot, q, values):
     """0T (4x4 numpy) of every tree frame at joint values q (table order), and of every
     cut frame with its cut joint at 0."""
-    from .transforms import frame_matrix
-
-    subs = dict(values)
-    subs.update(dict(zip(robot.q, q)))
+    params = _frame_numbers(robot, values)
+    qv = dict(zip((f.j for f in robot.joints), q))
     T = {0: np.eye(4)}
-    for f in robot.frames:
-        T[f.j] = T[f.ant] @ np.array(frame_matrix(f).xreplace(subs), dtype=float)
-    for c in robot.cuts:
-        f = c.frame
-        T[f.j] = T[f.ant] @ np.array(frame_matrix(f).xreplace({**subs, f.q: 0}), dtype=float)
+    for f in list(robot.frames) + [c.frame for c in robot.cuts]:
+        g, b, a, d, th, r = params[f.j]
+        v = qv.get(f.j, 0.0)
+        T[f.j] = T[f.ant] @ _kk(g, b, a, d, th + v if f.sigma == 0 else th,
+                                r + v if f.sigma == 1 else r)
     return T
+
+
+def _frame_numbers(robot: Robot, values) -> dict:
+    """gamma b alpha d theta r of every frame (tree and cut) with its joint at 0."""
+    out = {}
+    for f in list(robot.frames) + [c.frame for c in robot.cuts]:
+        zero = {f.q: sp.Integer(0)} if f.q is not None else {}
+        out[f.j] = tuple(float(sp.sympify(getattr(f, k)).xreplace(zero).xreplace(values))
+                         for k in ("gamma", "b", "alpha", "d", "theta", "r"))
+    return out
+
+
+def _kk(g, b, a, d, th, r) -> np.ndarray:
+    cg, sg, ca, sa, ct, st = (math.cos(g), math.sin(g), math.cos(a), math.sin(a),
+                              math.cos(th), math.sin(th))
+    Rz_g = np.array([[cg, -sg, 0, 0], [sg, cg, 0, 0], [0, 0, 1, b], [0, 0, 0, 1.0]])
+    Rx_a = np.array([[1, 0, 0, d], [0, ca, -sa, 0], [0, sa, ca, 0], [0, 0, 0, 1.0]])
+    Rz_t = np.array([[ct, -st, 0, 0], [st, ct, 0, 0], [0, 0, 1, r], [0, 0, 0, 1.0]])
+    return Rz_g @ Rx_a @ Rz_t
 
 
 def _line_distance(point, origin, axis) -> float:
@@ -357,7 +382,7 @@ def _branches(st: ParallelStructure) -> dict[int, int]:
     """Every two-root equation's root at the reference configuration (every q = 0), chosen
     step by step: the root whose joint value is 0 there."""
     robot = st.robot
-    alg = pl.Num(st.values)
+    alg = st.num
     T = st.targets(st.x_ref)
     out: dict[int, int] = {}
     for lp in st.legs:
@@ -445,7 +470,7 @@ def _dgm_kind(st: ParallelStructure):
     e1 = axes[0] / np.linalg.norm(axes[0])
     e2 = np.cross(nrm, e1)
     for x in st.sample_poses(6, rng):
-        alg = pl.Num(st.values)
+        alg = st.num
         totals = st.solve(x)
         for lp in st.legs:
             S = _centre(st, lp, totals)
@@ -460,7 +485,7 @@ def _dgm_kind(st: ParallelStructure):
 
 def _centre(st: ParallelStructure, lp: pl.LegPlan, totals) -> np.ndarray:
     """S (frame 0) of a leg from its totals."""
-    alg = pl.Num(st.values)
+    alg = st.num
     T = pl.identity(alg)
     for j in lp.chain:
         T = pl.mul(T, pl.frame_at(alg, st.robot.frame(j), totals.get(j)))

@@ -98,9 +98,15 @@ class Num:
 
     def __init__(self, values: dict):
         self.values = values
+        self.cache: dict = {}  # the frames' constant parts, as numbers, computed once
 
     def const(self, e):
-        return float(sp.sympify(e).xreplace(self.values))
+        if isinstance(e, (float, int)):
+            return float(e)
+        got = self.cache.get(e)
+        if got is None:
+            got = self.cache[e] = float(sp.sympify(e).xreplace(self.values))
+        return got
 
     def name(self, label, e):
         return float(e)
@@ -173,19 +179,33 @@ def identity(alg):
 
 @dataclass
 class Angle:
-    """A revolute joint's total angle theta (offset included) as its cosine and sine."""
+    """A revolute joint's total angle theta (offset included) as its cosine and sine; ``eq``
+    = (X, Y, Z, R, eps) when it solves X sin + Y cos = Z, R = sqrt(X^2 + Y^2 - Z^2) (its
+    rates follow by implicit differentiation: ``symgen.models.parallel_igm.rate_rules``)."""
 
     c: object
     s: object
+    eq: tuple | None = None
 
     def rot(self, alg):
         z, o = alg.const(0), alg.const(1)
         return [[self.c, -self.s, z], [self.s, self.c, z], [z, z, o]]
 
 
+def _cached(alg, key, make):
+    """Constant transforms as numbers once per ``Num`` (sympy's matrices are slow)."""
+    if alg.symbolic:
+        return make()
+    got = alg.cache.get(key)
+    if got is None:
+        got = alg.cache[key] = make()
+    return got
+
+
 def pre(alg, f: Frame):
     """Rz(gamma) Tz(b) Rx(alpha) Tx(d): the frame's constant part before its joint."""
-    return _mat(alg, kk_matrix(f.gamma, f.b, f.alpha, f.d, 0, 0))
+    return _cached(alg, ("pre", f.j),
+                   lambda: _mat(alg, kk_matrix(f.gamma, f.b, f.alpha, f.d, 0, 0)))
 
 
 def offset(f: Frame) -> sp.Expr:
@@ -197,11 +217,13 @@ def post(alg, f: Frame, total):
     """Rz(theta) Tz(r) with the joint's total value: an Angle (revolute) or r (prismatic);
     a fixed frame's own."""
     if f.sigma == 2:
-        return _mat(alg, kk_matrix(0, 0, 0, 0, f.theta, f.r))
+        return _cached(alg, ("post", f.j),
+                       lambda: _mat(alg, kk_matrix(0, 0, 0, 0, f.theta, f.r)))
     if f.sigma == 0:
         rz = (total.rot(alg), [alg.const(0)] * 3)
-        return mul(rz, _mat(alg, kk_matrix(0, 0, 0, 0, 0, f.r)))
-    return mul(_mat(alg, kk_matrix(0, 0, 0, 0, f.theta, 0)),
+        return mul(rz, _cached(alg, ("tz", f.j),
+                               lambda: _mat(alg, kk_matrix(0, 0, 0, 0, 0, f.r))))
+    return mul(_cached(alg, ("rz", f.j), lambda: _mat(alg, kk_matrix(0, 0, 0, 0, f.theta, 0))),
                (identity(alg)[0], [alg.const(0), alg.const(0), total]))
 
 
@@ -211,6 +233,10 @@ def frame_at(alg, f: Frame, total):
 
 def fixed_path(alg, robot: Robot, frames) -> tuple:
     """Product of frames (joints at q = 0) as constants."""
+    return _cached(alg, ("path", tuple(frames)), lambda: _fixed_path(alg, robot, frames))
+
+
+def _fixed_path(alg, robot: Robot, frames) -> tuple:
     T = identity(alg)
     for j in frames:
         f = robot.frame(j)
@@ -284,11 +310,12 @@ def _after(plan: LegPlan, a: int) -> list[int]:
 def _type2(alg, label, X, Y, Z, eps):
     """(cos t, sin t) with X sin t + Y cos t = Z (course: equation of type 2), the root
     ``eps``; guarded: no real root (|Z| > sqrt(X^2 + Y^2)), or X = Y = 0."""
+    X, Y, Z = (alg.name(f"{k}T{label}", v) for k, v in (("X", X), ("Y", Y), ("Z", Z)))
     rho2 = alg.den(f"RH{label}", X * X + Y * Y)
     D = alg.root(f"D{label}", rho2 - Z * Z)
     c = alg.name(f"CT{label}", (Y * Z - eps * X * D) / rho2)
     s = alg.name(f"ST{label}", (X * Z + eps * Y * D) / rho2)
-    return Angle(c, s)
+    return Angle(c, s, (X, Y, Z, D, eps))
 
 
 def _turn(alg, label, v, u, norm=None):

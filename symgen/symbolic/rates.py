@@ -21,11 +21,18 @@ from .program import Program
 
 
 def forward(prog: Program, start: int, first: dict, second: dict | None = None,
-            label: str = "", stop: int | None = None) -> tuple[dict, dict]:
+            label: str = "", stop: int | None = None,
+            rules: dict | None = None) -> tuple[dict, dict]:
     """(first rates, second rates) of the symbols assigned in
     ``prog.assignments[start:stop]``, of the earlier ones they read, and of the given ones,
     each named in ``prog`` after its symbol (``dq9``/``ddq9`` plus ``label``). ``second``
-    None: first order only."""
+    None: first order only. ``rules``: symbol -> rule(rate1, rate2, memo) returning its
+    (first, second) rates from the rates of others (``rate1(e)``, ``rate2(e)`` of an
+    expression), instead of the derivatives of its expression (an atan2 by its cosine and
+    sine, an implicit function by its equation); ``memo`` is shared by the rules of one
+    pass."""
+    rules = rules or {}
+    memo: dict = {}
     d1 = {s: sp.sympify(v) for s, v in first.items()}
     d2 = None if second is None else {s: sp.sympify(v) for s, v in second.items()}
     if d2 is not None:
@@ -50,6 +57,19 @@ def forward(prog: Program, start: int, first: dict, second: dict | None = None,
                     key=lambda s: s.name)
         if not ys:
             continue
+        if sym in rules:
+            def r1(x):
+                return _rate1(x, d1)
+
+            def r2(x):
+                return _rate2(x, d1, d2)
+
+            v1, v2 = rules[sym](r1, r2 if d2 is not None else None,
+                                lambda key, make: _memo(prog, memo, key, make, label))
+            d1[sym] = prog.assign(f"d{sym.name}{label}", v1) if v1 != 0 else sp.Integer(0)
+            if d2 is not None:
+                d2[sym] = prog.assign(f"dd{sym.name}{label}", v2) if v2 != 0 else sp.Integer(0)
+            continue
         de = {y: sp.diff(e, y) for y in ys}
         v1 = sp.Add(*[de[y] * d1.get(y, 0) for y in ys])
         if v1 != 0:
@@ -73,7 +93,25 @@ def forward(prog: Program, start: int, first: dict, second: dict | None = None,
     return d1, (d2 if d2 is not None else {})
 
 
-def rate_of(rates: dict, e: sp.Expr) -> sp.Expr:
-    """The first-order rate of an expression of symbols whose rates are ``rates``."""
+def _rate1(e, d1) -> sp.Expr:
     e = sp.sympify(e)
-    return sp.Add(*[sp.diff(e, y) * rates[y] for y in e.free_symbols if y in rates])
+    return sp.Add(*[sp.diff(e, y) * d1[y] for y in e.free_symbols if d1.get(y, 0) != 0])
+
+
+def _rate2(e, d1, d2) -> sp.Expr:
+    e = sp.sympify(e)
+    ys = [y for y in e.free_symbols if d1.get(y, 0) != 0 or d2.get(y, 0) != 0]
+    terms = [sp.diff(e, y) * d2.get(y, 0) for y in ys]
+    for y in ys:
+        dy = sp.diff(e, y)
+        for z in ys:
+            if d1.get(y, 0) != 0 and d1.get(z, 0) != 0:
+                terms.append(sp.diff(dy, z) * d1[y] * d1[z])
+    return sp.Add(*terms)
+
+
+def _memo(prog, memo, key, make, label):
+    """A value shared by several rules of one pass (named once)."""
+    if key not in memo:
+        memo[key] = [prog.assign(f"{key[0]}{label}", v) if v != 0 else v for v in make()]
+    return memo[key]

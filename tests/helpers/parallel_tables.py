@@ -28,6 +28,8 @@ from .loop_reference import clean, fmt, kk_of
 from .parallel_reference import PI, ZERO, Delta, GoughStewart, Planar3RRR
 
 XYZ = [dict(sigma=1, gamma=PI / 2, alpha=PI / 2)] * 3  # prismatic along x0, y0, z0
+# the hexapod's actuators: a stroke of 0.25 m either way of the home length
+LIMITS = {("hexapod", 1, 1): (-0.25, 0.25)}
 
 
 def _virtual(kind: str) -> list[dict]:
@@ -105,7 +107,8 @@ def build(rob) -> dict:
         for s in specs:
             kw = dict(ant=prev, sigma=s.sigma, mu=s.mu, gamma=s.gamma, b=s.b, alpha=s.alpha,
                       d=s.d, theta=s.theta, r=s.r, offset=s.theta if s.sigma == 0 else s.r,
-                      inertia=dict(s.inertia, FS=0.0, FV=0.0), label=s.label)
+                      inertia=dict(s.inertia, FS=0.0, FV=0.0), label=s.label,
+                      limits=LIMITS.get((kind, s.sigma, s.mu)))
             j = add(**kw)
             ids[s.j] = j
             T0[j] = T0[prev] @ kk(s.gamma, s.b, s.alpha, s.d, s.theta, s.r)
@@ -171,6 +174,8 @@ def text(rob, header: str) -> str:
                     items.append(f"r: {fmt(clean(f['r']))}")
             else:
                 items.append(f"r: q{f['j']}{plus(f['r'])}")
+            if f.get("limits"):
+                items.append(f"limits: [{fmt(f['limits'][0])}, {fmt(f['limits'][1])}]")
             items.append("inertia: " + _body(f["inertia"], True))
         lines.append("  - {" + ", ".join(items) + "}  # " + f["label"])
     return "\n".join(lines) + "\n"
@@ -213,13 +218,14 @@ source: Gosselin and Angeles 1990; geometry and masses of tests/helpers/parallel
     "hexapod": """\
 # 6-UPS Gough-Stewart platform, symgen's parallel form (README "Parallel robots"). Six legs,
 # each a universal joint on the base (radius 0.6 m at -12, 12, 108, 132, 228, 252 degrees),
-# an actuated prismatic joint along the leg and a spherical joint on the platform (radius
-# 0.35 m at -48, 48, 72, 168, 192, 288 degrees). Frames 1-6: massless virtual joints,
-# prismatic along x0, y0, z0 then revolute about z, y, x: x = (px, py, pz, psi, theta, phi),
-# the platform centre and R = Rz(psi) Ry(theta) Rx(phi); frame 7: the platform P (15 kg
-# disc); frames 8-13: K_i on P at the spherical joints; frames 14-43: the legs (cylinder
-# 2 kg on the universal joint's second link, rod 1 kg on the prismatic joint, the zero-length
-# links massless), the spherical joint's first two axes in the leg; frames 44-49: its third
+# an actuated prismatic joint along the leg (a stroke of +-0.25 m about its home length,
+# 0.84 m) and a spherical joint on the platform (radius 0.35 m at -48, 48, 72, 168, 192, 288
+# degrees). Frames 1-6: massless virtual joints, prismatic along x0, y0, z0 then revolute
+# about z, y, x: x = (px, py, pz, psi, theta, phi), the platform centre and
+# R = Rz(psi) Ry(theta) Rx(phi); frame 7: the platform P (15 kg disc); frames 8-13: K_i on P
+# at the spherical joints; frames 14-43: the legs (cylinder 2 kg on the universal joint's
+# second link, rod 1 kg on the prismatic joint, the zero-length links massless), the
+# spherical joint's first two axes in the leg; frames 44-49: its third
 # axis, the cut joint, closing on K_i. Every q = 0: p = (0, 0, 0.75), R = I.
 # Written from tests/helpers/parallel_reference.py's GoughStewart by
 # tests/helpers/parallel_tables.py.
