@@ -209,13 +209,14 @@ def run(path: Path, reps: int):
     robot = numeric_without_friction(robot)
     robot = dataclasses.replace(robot, gravity=tuple(
         sp.Float(-9.81) if not sp.sympify(x).is_number else x for x in robot.gravity))
-    built = codegen.build_models(robot, ("closed",), jobs=2)
+    built = codegen.build_models(robot, ("closed", "closed_dynamics"), jobs=2)
     act = [k for k, f in enumerate(robot.joints) if f.mu == 1]
     pas = [k for k, f in enumerate(robot.joints) if f.mu == 0]
     lims = [f.limits or (-np.pi, np.pi) for f in robot.actuated]
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        for name, text in codegen.render(robot, built, ("c",), models=("closed",)).items():
+        for name, text in codegen.render(robot, built, ("c",),
+                                         models=("closed", "closed_dynamics")).items():
             (tmp / name).write_text(text)
         subprocess.run(["gcc", "-std=c99", "-O2", "-c", f"{robot.name}.c", "-o", "gen.o"],
                        cwd=tmp, check=True)

@@ -49,8 +49,11 @@ def test_idm_against_pinocchio_rnea(generated, setups):
 def test_inertia_gravity_h_against_pinocchio(generated, setups):
     import pinocchio as pin
 
+    from symgen.models.registry import massless_joints
+
     s = _setup(generated, setups)
     n = s.g.robot.dof
+    massless = bool(massless_joints(s.g.robot))
     rng = np.random.default_rng(22)
     for _ in range(N):
         q, qd, _ = random_state(s.g.robot, rng)
@@ -58,7 +61,10 @@ def test_inertia_gravity_h_against_pinocchio(generated, setups):
         M = np.triu(M) + np.triu(M, 1).T
         A = s.call("inertia", q=q).reshape(n, n)
         _close(A, M)
-        assert np.allclose(A, A.T) and np.linalg.eigvalsh(A).min() > 0
+        # positive definite, or semidefinite where a joint carries no mass at all (a
+        # parallel robot's tree: the zero-length links of its universal and spherical joints)
+        floor = -1e-12 if massless else 0.0
+        assert np.allclose(A, A.T) and np.linalg.eigvalsh(A).min() > floor
         _close(s.call("gravity", q=q), pin.computeGeneralizedGravity(s.model, s.data, q))
         h_ref = pin.rnea(s.model, s.data, q, qd, np.zeros(n)) + friction(s.g.robot, s.std, qd)
         _close(s.call("h", q=q, qd=qd), h_ref)
@@ -90,6 +96,8 @@ def test_inertia_by_columns_against_pinocchio_crba(generated, setups):
 def test_ddm_against_pinocchio_aba(generated, setups):
     import pinocchio as pin
 
+    if "ddm" not in generated.programs:
+        pytest.skip("trees whose every joint carries mass only")
     s = _setup(generated, setups)
     rng = np.random.default_rng(23)
     for _ in range(N):

@@ -558,7 +558,8 @@ def test_regressor_and_base_parameters(refpar):
     """Gamma_a = Phi_x chi_closed (regressor_parallel) and Phi_a chi_closed
     (regressor_closed) equal the reference's inverse dynamics, chi_closed from
     base_parameters_closed of the tree's base parameters; as many closed-structure base
-    parameters as the rank of G' Y over platform motions (Y Pinocchio's joint torque
+    parameters as the rank of G' Y over platform motions, up to the tree's own excess
+    (below) (Y Pinocchio's joint torque
     regressor of symgen's tree on the parameters the table does not fix at 0 (the nonzero
     ones of each joint's body in Pinocchio, fixed frames' merged in), G = dq/dq_a of its
     loops by the numpy reference)."""
@@ -611,7 +612,20 @@ def test_regressor_and_base_parameters(refpar):
         rows.append(G.T @ Y)
     sv = np.linalg.svd(np.vstack(rows), compute_uv=False)
     rank = int((sv > 1e-9 * sv[0]).sum())
-    assert len(chi_c) == rank
+    # the tree's own count against Pinocchio's rank on open-tree states: where a massless
+    # virtual joint carries regrouped parameters of the platform (the hexapod's Euler
+    # chain: XXR5 and ZZR5 both reduce to frame 6's YY when frames 4 and 5 are given as
+    # 0), the tree's base parameters count a known-zero combination twice; the closed
+    # structure must then count the same excess, and no more
+    open_rows = []
+    for _ in range(3 * len(chi)):
+        pq, pv, pa = (np.zeros(model.nq) for _ in range(3))
+        pq[v_of], pv[v_of], pa[v_of] = (rng.uniform(-1, 1, robot.dof) for _ in range(3))
+        open_rows.append(pin.computeJointTorqueRegressor(model, data, pq, pv, pa)[v_of][:, live])
+    sv = np.linalg.svd(np.vstack(open_rows), compute_uv=False)
+    rank_tree = int((sv > 1e-9 * sv[0]).sum())
+    assert len(chi_c) - rank == len(chi) - rank_tree
+    assert len(chi) - rank_tree == (2 if isinstance(ref, GoughStewart) else 0)
     assert len(chi_c) < len(chi)
 
 

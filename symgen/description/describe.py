@@ -56,6 +56,12 @@ def summary(robot: Robot) -> str:
         out.append(f"closed: {len(robot.cuts)} loop{'s' if len(robot.cuts) > 1 else ''} "
                    f"(cut frames {', '.join(str(c.frame.j) for c in robot.cuts)}), "
                    f"{len(robot.actuated)} actuated joints ({act})")
+    if robot.parallel:
+        coords = robot.parallel["coordinates"]
+        names = ", ".join(("theta" if robot.frame(j).sigma == 0 else "r") + str(j)
+                          for j in coords)
+        out.append(f"parallel: platform frame {robot.parallel['platform']}, coordinates "
+                   f"x = ({names}) of the virtual joints {', '.join(map(str, coords))}")
     out.append("")
     out.append(parameter_table(robot))
     if robot.constants:

@@ -122,23 +122,35 @@ def _closed(d: RobotData) -> list[list[Program]]:
 
 def _parallel_closed(d: RobotData) -> list[list[Program]]:
     """A parallel robot's closed-structure models in its actuated joints, its loops solved
-    through the platform (``parallel_closure``), and its dynamics in platform coordinates
-    (``parallel_dynamics``), which share the closed structure's base parameters (found on
-    the regressor in platform coordinates)."""
+    through the platform (``parallel_closure``): the passive joints, W, the rates, the
+    DGM, and the identification models, the closed structure's base parameters found on
+    the regressor in platform coordinates (``parallel_dynamics``) which comes with them;
+    the dynamic models are ``closed_dynamics`` (another task of a parallel build)."""
     r, st = d.robot, d.parallel
-    cl, g, b = d.closure, d.gyro, d.base
+    cl, b = d.closure, d.base
     c, pd = closed_models, parallel_dynamics
     full = pd.regressor_parallel_full(st, b)
     cb = d.parallel_base(full)
     return [[parallel_closure.passive(cl)], [parallel_closure.loop_jacobian(cl)],
             [parallel_closure.loop_rates(cl)],
             [c.dgm_closed(cl, geometry.dgm(r, o)) for o in ("backward", "forward")],
-            [c.idm_closed(cl, dynamics.idm(r, gyro=g, base=b))],
-            [c.inertia_closed(cl, dynamics.inertia(r, "composite", b))],
-            [c.gravity_closed(cl, dynamics.gravity(r, b))],
-            [c.ddm_closed(cl, dynamics.fused_dynamics(r, g, "composite", b))],
             [c.restrict_regressor(c.regressor_closed(cl, dynamics.regressor(r, b)), cb)],
             [c.base_parameters_closed(cl, cb, b)], [pd.restrict(full, cb, r)]]
+
+
+def _parallel_closed_dynamics(d: RobotData) -> list[list[Program]]:
+    """A parallel robot's closed-structure dynamics in its actuated joints (the closed
+    models' IDM, inertia matrix, gravity and DDM, through the platform); nothing for another
+    robot (their closed dynamics come with ``closed``)."""
+    r = d.robot
+    if not r.parallel:
+        return []
+    cl, g, b = d.closure, d.gyro, d.base
+    c = closed_models
+    return [[c.idm_closed(cl, dynamics.idm(r, gyro=g, base=b))],
+            [c.inertia_closed(cl, dynamics.inertia(r, "composite", b))],
+            [c.gravity_closed(cl, dynamics.gravity(r, b))],
+            [c.ddm_closed(cl, dynamics.fused_dynamics(r, g, "composite", b))]]
 
 
 def _parallel_dynamics(d: RobotData) -> list[list[Program]]:
@@ -218,6 +230,11 @@ MODELS: dict[str, Model] = {
     # DGM, IDM, inertia, gravity, DDM and regressor in the actuated joints
     "closed": Model(_closed, "closed-loop models in the actuated joints", dynamic=True,
                     gyro=True, only="closed"),
+    # a parallel robot's closed dynamics (IDM, inertia, gravity, DDM in the actuated
+    # joints), apart from its other closed models so that a build makes them in parallel
+    "closed_dynamics": Model(_parallel_closed_dynamics, "a parallel robot's closed-loop "
+                             "dynamics in the actuated joints", dynamic=True, gyro=True,
+                             only="parallel"),
     # a parallel robot (table key parallel): IGM leg by leg, DGM, Gosselin-Angeles
     # Jacobians, IKM, DKM, singularity tests in the platform coordinates, and the dynamics
     # in them (the regressor in them comes with the closed models: it gives their base
@@ -235,9 +252,30 @@ MODELS: dict[str, Model] = {
                         optional=True),
 }
 
+def massless_joints(robot) -> list[int]:
+    """Joints whose whole subtree carries no body and no rotor (every inertial parameter
+    given as 0: a parallel robot's zero-length links of universal and spherical joints at
+    the end of a leg): the tree's inertia matrix has a zero row for each, so it has no
+    direct dynamic model."""
+    import sympy as sp
+
+    def empty(f):
+        return all(sp.sympify(v) == 0 for k, v in f.inertia.items() if k not in ("FS", "FV"))
+
+    carries = {f.j: not empty(f) for f in robot.frames}
+    for f in reversed(robot.frames):
+        if carries[f.j] and f.ant:
+            carries[f.ant] = True
+    return [f.j for f in robot.joints if not carries[f.j]]
+
+
 def applicable(robot, keys) -> tuple[str, ...]:
-    """``keys`` without the models a closed structure's equivalent tree has no use for."""
-    return tuple(k for k in keys if not (robot.closed and MODELS[k].open_only))
+    """``keys`` without the models a closed structure's equivalent tree has no use for, and
+    without the tree's direct dynamics when a joint carries no mass (``massless_joints``:
+    its inertia matrix is singular; the closed structure's is not: ``ddm_closed``)."""
+    singular = "ddm" in keys and bool(massless_joints(robot))
+    return tuple(k for k in keys if not (robot.closed and MODELS[k].open_only)
+                 and not (singular and k == "ddm"))
 
 
 OPTIONAL = tuple(k for k, m in MODELS.items() if m.optional)
