@@ -179,6 +179,11 @@ def model_code(robot) -> tuple[str, str]:
         M = in_joint[f.ant] @ kk(*_numbers(f, values))
         if not f.is_joint:
             joint_of[f.j], in_joint[f.j] = joint_of[f.ant], M
+            if float(f.inertia["M"]) or any(float(f.inertia[k]) for k in ("XX", "YY", "ZZ")):
+                # a fixed frame's body (the five-bar's pin C) rides on its joint
+                lines.append(f"    {{ pinocchio::Inertia body; "
+                             f"{inertia_cpp('body', f.inertia)} "
+                             f"model.appendBodyToJoint({joint_of[f.ant]}, body, {_se3(M)}); }}")
             continue
         pid += 1
         joint = "JointModelRZ" if f.sigma == 0 else "JointModelPZ"
