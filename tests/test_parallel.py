@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import sympy as sp
 from helpers.generated import generate
 from helpers.loop_reference import LoopReference, _log3
 from helpers.parallel_reference import Delta, GoughStewart, Planar3RRR, rpy
@@ -367,8 +368,9 @@ def test_dgm_branch_continuous(par):
                                0.1 * np.sin(t), 0.12 * np.cos(t) - 0.12, 0.1 * np.sin(3 * t)])
         elif isinstance(ref, Delta):
             x = x0 + np.array([0.12 * np.sin(t), 0.1 * np.sin(2 * t), 0.08 * np.cos(t)])
-        elif ref is None:  # below C's reference height: above it the legs stretch out
-            x = x0 + np.array([0.05 * np.sin(t), -0.06 + 0.04 * np.cos(2 * t)])
+        elif ref is None:  # below C's reference height (above it the legs stretch out),
+            # within the joints' limits
+            x = x0 + np.array([0.04 * np.sin(t), -0.05 + 0.03 * np.cos(2 * t)])
         else:
             x = np.array([0.04 * np.sin(t), 0.03 * np.sin(2 * t), 0.25 * np.cos(t)])
         qa = ref_igm(g, ref, loops, x, None if prev is x0 else ok(g, "igm_parallel", prev)[
@@ -660,3 +662,46 @@ def test_parallel_table_errors(tmp_path, edit, where, message):
     bad.write_text(text)
     with pytest.raises(symgen.TableError, match=f"bad.yaml:{where}.*{message}"):
         symgen.load(bad)
+
+
+# -- other leg kinds ----------------------------------------------------------------------------
+EXTRA = Path(__file__).resolve().parent / "tables_parallel"
+
+
+@pytest.mark.parametrize("name", ["prr2"])
+def test_other_leg_kinds(name, generated_root):
+    """A planar 2-PRR (an actuated prismatic joint that moves each leg's centre S: the
+    distance equation's quadratic; the DGM, two circles): on 200 random actuated values
+    within the limits the DGM and the IGM are each other's inverse, close every loop of the
+    table's tree to 1e-12 (numpy forward kinematics), and A xd = B qd_a holds along the
+    DGM's central differences."""
+    g = generate(EXTRA / f"{name}.yaml", generated_root)
+    loops = LoopReference.from_table(EXTRA / f"{name}.yaml")
+    act = actuated(g)
+    lims = [f.limits for f in g.robot.actuated]
+    rng = np.random.default_rng(10)
+    worst = worst_id = worst_j = 0.0
+    h = 1e-6
+    virtual = [k for k, f in enumerate(g.robot.joints)
+               if f.j in g.robot.parallel["coordinates"]]
+    values = dict(g.robot.constant_symbols)
+    offsets = np.array([float(sp.expand(g.robot.joints[k].r - g.robot.joints[k].q)
+                              .xreplace(values)) for k in virtual])  # prismatic: r - q
+
+    def c_ok(name, *args):  # the C alone after the first 20 samples (Python agrees there)
+        status, out = g.c.call_status(name, *args)
+        assert not status, (name, args)
+        return out
+
+    for k in range(200):
+        qa = np.array([rng.uniform(lo, hi) for lo, hi in lims])
+        x, _ = ok(g, "dgm_parallel", qa) if k < 20 else c_ok("dgm_parallel", qa)
+        q = ok(g, "igm_parallel", x) if k < 20 else c_ok("igm_parallel", x)
+        worst = max(worst, loops.closure_error(q))
+        worst_id = max(worst_id, np.abs(q[act] - qa).max(), np.abs(q[virtual] + offsets - x).max())
+        qd = rng.normal(size=len(qa))
+        xd = (g.c.call("dgm_parallel", qa + h * qd)[0]
+              - g.c.call("dgm_parallel", qa - h * qd)[0]) / (2 * h)
+        A, B = (M.reshape(len(qa), len(qa)) for M in ok(g, "jacobians_parallel", x, qa))
+        worst_j = max(worst_j, np.abs(A @ xd - B @ qd).max())
+    assert worst < 1e-12 and worst_id < 1e-12 and worst_j < 1e-7

@@ -492,11 +492,3 @@ def _centre(st: ParallelStructure, lp: pl.LegPlan, totals) -> np.ndarray:
         if j == lp.centre:
             break
     return np.array(T[1])
-
-
-def numeric_offset(f, values) -> float:
-    return float(pl.offset(f).xreplace(values))
-
-
-def wrap(x):
-    return math.remainder(x, 2 * math.pi)

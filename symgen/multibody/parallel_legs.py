@@ -34,7 +34,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
 import sympy as sp
 
 from ..symbolic.names import index_label
@@ -302,11 +301,6 @@ def _between(plan: LegPlan, a: int | None, b: int) -> list[int]:
     return chain[start:chain.index(b)]
 
 
-def _after(plan: LegPlan, a: int) -> list[int]:
-    chain = list(plan.chain)
-    return chain[chain.index(a) + 1:]
-
-
 def _type2(alg, label, X, Y, Z, eps):
     """(cos t, sin t) with X sin t + Y cos t = Z (course: equation of type 2), the root
     ``eps``; guarded: no real root (|Z| > sqrt(X^2 + Y^2)), or X = Y = 0."""
@@ -325,10 +319,6 @@ def _turn(alg, label, v, u, norm=None):
     c = alg.name(f"CT{label}", (v[0] * u[0] + v[1] * u[1]) / n)
     s = alg.name(f"ST{label}", (v[0] * u[1] - v[1] * u[0]) / n)
     return Angle(c, s)
-
-
-def _rot_only(T):
-    return T[0]
 
 
 def _rot_between(alg, robot, plan, a, b):
@@ -546,7 +536,7 @@ def _rmul(A, B):
     return [[sum(A[i][k] * B[k][c] for k in range(3)) for c in range(3)] for i in range(3)]
 
 
-def joint_value(alg, f: Frame, total, name=None):
+def joint_value(alg, f: Frame, total):
     """q of the joint from its total: a prismatic joint's r minus its offset; a revolute
     joint's angle from (cos, sin) turned back by the offset (q = atan2(sin(t - o),
     cos(t - o)), near 0 at the reference: no jump at the offset's +-pi)."""
@@ -566,13 +556,3 @@ def leg_frames(alg, robot: Robot, plan: LegPlan, totals: dict):
         T = mul(T, frame_at(alg, f, totals.get(j)))
     c = robot.cuts[[cu.frame.j for cu in robot.cuts].index(plan.cut)].frame
     return mul(T, pre(alg, c))
-
-
-def numeric_totals(robot: Robot, q: np.ndarray) -> dict:
-    """Totals (Angle or r) of every tree joint at joint values q (table order)."""
-    out = {}
-    values = dict(robot.constant_symbols)
-    for f, v in zip(robot.joints, q):
-        off = float(offset(f).xreplace(values))
-        out[f.j] = Angle(math.cos(v + off), math.sin(v + off)) if f.sigma == 0 else v + off
-    return out
