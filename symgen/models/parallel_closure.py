@@ -59,6 +59,12 @@ class ParallelClosure:
         self.iterative = st.dgm == "newton"
         self._state: dict[int, dict] = {}
 
+    def __getstate__(self) -> dict:
+        """Picklable (a build's results go back from a worker process with their
+        ``RobotData``): without the per-program scratch of the programs being written (their
+        rate rules are local functions), which no finished program needs."""
+        return {**self.__dict__, "_state": {}}
+
     # -- geometry -------------------------------------------------------------------------------
     def write_positions(self, prog: Program) -> None:
         """q_p: the virtual joints from x (the closed-form DGM, or the input x of an
