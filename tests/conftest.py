@@ -72,3 +72,26 @@ def pytest_sessionfinish(session, exitstatus):
         for nodeid, reason in bad:
             print(f"  {nodeid}: {reason}")
         session.exitstatus = 1
+
+
+# The per-robot checks that are long on the 36-joint equivalent tree of the hexapod
+# (robots/hexapod.yaml), run with -m slow; every model of the hexapod keeps a check in the
+# default run (its tree's dgm, jacobian, idm, inertia, gravity, h, regressor against
+# Pinocchio in test_geometry, test_kinematics, test_dynamics, test_independent; its C
+# compiled strictly in double by gcc and clang; its parallel and closed models in
+# test_parallel). Measured on the shared 2-core machine (2026-12-18, loaded): 127 s, 119 s,
+# 56 s and 42 s.
+SLOW_PER_ROBOT = {
+    ("test_every_function_equals_the_c_and_its_batch_the_scalar_calls", "hexapod"),
+    ("test_c_compiles_strict", "hexapod-gcc-float"),
+    ("test_c_compiles_strict", "hexapod-clang-float"),
+    ("test_pinocchio_conversion_matches_plain_product", "hexapod"),
+}
+
+
+@pytest.hookimpl(tryfirst=True)  # before -m 'not slow' deselects
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        spec = getattr(item, "callspec", None)
+        if spec is not None and (item.originalname, spec.id) in SLOW_PER_ROBOT:
+            item.add_marker(pytest.mark.slow)

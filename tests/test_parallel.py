@@ -216,7 +216,10 @@ def ref_igm(g, ref, loops, x, near=None):
 def _fivebar_igm(g, loops, x, near=None):
     """Each proximal angle with |C - B_i(q_a)| = 0.3 (the distal length), B_i from the
     table's frames (numpy): the roots by a scan and bisection (and Newton from the limits
-    and their middle), the one nearest ``near`` (else within the joint's limits)."""
+    and their middle), the one nearest ``near`` (else within the joint's limits). With
+    ``near`` (a trajectory's previous step, a difference's centre), Newton from it first:
+    a root within 0.02 rad of it is the nearest one (the two roots of a leg meet only where
+    it stretches out, which the callers' poses avoid); otherwise the scan."""
     act = actuated(g)
     elbows = [f.j for f in g.robot.joints if f.mu == 0 and f.j not in
               g.robot.parallel["coordinates"]]
@@ -228,6 +231,19 @@ def _fivebar_igm(g, loops, x, near=None):
             B = loops.transforms(q)[j][:3, 3]
             return (B[0] - x[0]) ** 2 + (B[1] - x[1]) ** 2 - 0.09
 
+        if near is not None:
+            v = near[i]
+            for _ in range(30):
+                d = (F(v + 1e-7) - F(v - 1e-7)) / 2e-7
+                if not d:
+                    break
+                step = F(v) / d
+                v -= step
+                if abs(step) < 1e-15:
+                    break
+            if abs(F(v)) < 1e-14 and abs(v - near[i]) < 0.02:
+                qa[i] = v
+                continue
         grid = np.linspace(-np.pi, np.pi, 721)
         vals = [F(v) for v in grid]
         roots = []
@@ -556,7 +572,8 @@ def test_inertia_matrices(refpar):
         assert np.linalg.eigvalsh(L).min() > 0 and np.linalg.eigvalsh(Aa).min() > 0
 
 
-def test_regressor_and_base_parameters(refpar):
+@pytest.mark.parametrize("oversampling", [2, pytest.param(6, marks=pytest.mark.slow)])
+def test_regressor_and_base_parameters(refpar, oversampling):
     """Gamma_a = Phi_x chi_closed (regressor_parallel) and Phi_a chi_closed
     (regressor_closed) equal the reference's inverse dynamics, chi_closed from
     base_parameters_closed of the tree's base parameters; as many closed-structure base
@@ -564,7 +581,9 @@ def test_regressor_and_base_parameters(refpar):
     (below) (Y Pinocchio's joint torque
     regressor of symgen's tree on the parameters the table does not fix at 0 (the nonzero
     ones of each joint's body in Pinocchio, fixed frames' merged in), G = dq/dq_a of its
-    loops by the numpy reference)."""
+    loops by the numpy reference). The rank over ``oversampling`` times as many random
+    platform motions as there are closed base parameters (m rows each: 2 m rows per
+    closed base parameter), 6 times in the slow run."""
     from helpers.dynamics import gravity_values, pinocchio_dynamics, standard_values
 
     from symgen.models.dynamics import base_of
@@ -572,8 +591,6 @@ def test_regressor_and_base_parameters(refpar):
     pin = pytest.importorskip("pinocchio")
     g, ref, loops = refpar
     robot = g.robot
-    import sympy as sp
-
     base = base_of(robot)
     std = standard_values(robot, np.random.default_rng(0))
     values = {sp.Symbol(f"{k}{f.j}", real=True): std[f.j][k] for f in robot.frames
@@ -586,7 +603,7 @@ def test_regressor_and_base_parameters(refpar):
     live = np.concatenate([np.abs(model.inertias[j].toDynamicParameters()) > 1e-12
                            for j in range(1, model.njoints)])
     rows = []
-    for x in poses(g, ref, rng, 6 * len(chi_c)):
+    for x in poses(g, ref, rng, oversampling * len(chi_c)):
         m = len(x)
         xd, xdd = 0.5 * rng.normal(size=m), rng.normal(size=m)
         Phi = ok(g, "regressor_parallel", x, xd, xdd).reshape(m, -1)
@@ -705,3 +722,139 @@ def test_other_leg_kinds(name, generated_root):
         A, B = (M.reshape(len(qa), len(qa)) for M in ok(g, "jacobians_parallel", x, qa))
         worst_j = max(worst_j, np.abs(A @ xd - B @ qd).max())
     assert worst < 1e-12 and worst_id < 1e-12 and worst_j < 1e-7
+
+
+# -- the other languages ------------------------------------------------------------------------
+def _parallel_functions(g) -> list[str]:
+    """The parallel robot's own models and the closed structure's (not the tree's)."""
+    return [n for n in g.programs if n.endswith(("_parallel", "_closed"))
+            or n in ("passive", "loop_jacobian", "loop_rates")]
+
+
+def _valid_inputs(g, ref, loops, rng, fname):
+    """Inputs of ``fname`` at an assembled state: x a pose of the working volume, q_a its
+    IGM, rates, torques and parameters random."""
+    x = poses(g, ref, rng, 1)[0]
+    qa = ref_igm(g, ref, loops, x)
+    out = []
+    for i in g.programs[fname].inputs:
+        n = len(i.symbols)
+        if i.parameter or i.name == "chi":
+            out.append(rng.uniform(0.2, 0.8, n))
+        elif i.name in ("x", "x0"):
+            out.append(np.asarray(x, dtype=float))
+        elif i.name == "qa":
+            out.append(np.asarray(qa, dtype=float))
+        elif i.name == "tau":
+            out.append(5.0 * rng.normal(size=n))
+        else:
+            out.append(0.5 * rng.normal(size=n))
+    return out
+
+
+def test_parallel_models_in_cpp_and_matlab(generated_root, tmp_path):
+    """The Delta's parallel and closed models in C++17 (g++ and clang++, -Wall -Wextra
+    -Wpedantic -Werror, instantiated with double) equal the C, and in MATLAB/Octave (GNU
+    Octave) equal the Python module, at assembled states (every function returns status 0
+    there)."""
+    import shutil
+    import subprocess
+
+    from helpers.generated import CLibrary
+
+    from symgen.backends.c.printer import print_function
+    from symgen.codegen import build as codegen
+
+    g, ref, loops = _par("delta", generated_root)
+    name = g.robot.name
+    fnames = _parallel_functions(g)
+    assert {"igm_parallel", "dgm_parallel", "idm_parallel", "ddm_parallel",
+            "ddm_closed"} <= set(fnames)
+    built = [codegen.BuiltModel(p, codegen.count_program(p), 0.0) for p in g.programs.values()]
+    rng = np.random.default_rng(12)
+    cases = [(f, _valid_inputs(g, ref, loops, rng, f)) for f in fnames]
+
+    # C++: extern "C" wrappers instantiating the templates with double, against the C
+    files = codegen.render(g.robot, built, ("cpp",))
+    (tmp_path / f"{name}.hpp").write_text(files[f"{name}.hpp"])
+    functions = {}
+    for f in (print_function(g.programs[n], name) for n in fnames):
+        object.__setattr__(f, "name", f.name[len(name) + 1:])
+        functions[f.name] = f
+    wrap = [f'#include "{name}.hpp"', 'extern "C" {']
+    for f in functions.values():
+        decl = ", ".join(f"{'double' if a.is_output else 'const double'}* {a.name}"
+                         for a in f.args)
+        wrap.append(f"{'int' if f.status else 'void'} {name}cpp_{f.name}({decl}) {{ return "
+                    f"{name}::{f.name}<double>({', '.join(a.name for a in f.args)}); }}")
+    (tmp_path / "wrap.cpp").write_text("\n".join(wrap + ["}"]) + "\n")
+    compilers = [c for c in ("g++", "clang++") if shutil.which(c)]
+    assert compilers, "no C++ compiler"
+    for cxx in compilers:
+        so = tmp_path / f"lib_{cxx.replace('+', 'x')}.so"
+        res = subprocess.run([cxx, "-std=c++17", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
+                              "-O1", "-shared", "-fPIC", "-o", str(so),
+                              str(tmp_path / "wrap.cpp")], capture_output=True, text=True)
+        assert res.returncode == 0, res.stderr[-3000:]
+        lib = CLibrary(so, f"{name}cpp", list(functions.values()))
+        for fname, inputs in cases:
+            a, b = lib.call_status(fname, *inputs), g.c.call_status(fname, *inputs)
+            assert a[0] == b[0] and not b[0], fname
+            for u, v in zip(a[1] if isinstance(a[1], list) else [a[1]],
+                            b[1] if isinstance(b[1], list) else [b[1]]):
+                np.testing.assert_allclose(u, v, rtol=0, atol=1e-13 * (1 + np.abs(v).max()),
+                                           err_msg=fname)
+
+    # MATLAB/Octave: one function file per model, against the Python module
+    octave = shutil.which("octave-cli") or shutil.which("octave")
+    if octave is None:
+        pytest.skip("GNU Octave is not installed (the C++ was checked)")
+    for fname, text in codegen.render(g.robot, built, ("matlab",)).items():
+        (tmp_path / fname).write_text(text)
+    script = [f"addpath('{tmp_path}');"]
+    for k, (fname, inputs) in enumerate(cases):
+        prog = g.programs[fname]
+        outs = [f"o{k}_{j}" for j in range(len(prog.outputs))]
+        flag = [f"s{k}"] if prog.guards else []
+        args = ", ".join("[" + "; ".join(repr(float(v)) for v in x) + "]" for x in inputs)
+        script.append(f"[{', '.join(outs + flag)}] = {name}_{fname}({args});")
+        if flag:
+            script.append(f"fprintf('singular %s %d\\n', '{fname}', s{k});")
+        for j in range(len(outs)):
+            script.append(f"fprintf('%s %d %s\\n', '{fname}', {j}, "
+                          f"sprintf('%.17g ', o{k}_{j}));")
+    (tmp_path / "run.m").write_text("\n".join(script) + "\n")
+    res = subprocess.run([octave, "--no-gui", "--quiet", "--no-window-system",
+                          str(tmp_path / "run.m")], capture_output=True, text=True,
+                         timeout=300)
+    assert res.returncode == 0, res.stderr[-3000:]
+    got, singular = {}, {}
+    for line in res.stdout.splitlines():
+        parts = line.split()
+        if parts and parts[0] == "singular":
+            singular[parts[1]] = float(parts[2])
+        elif len(parts) >= 2 and parts[0] in g.programs:
+            got[(parts[0], int(parts[1]))] = np.array([float(v) for v in parts[2:]])
+    for fname, inputs in cases:
+        assert singular.get(fname, 0.0) == 0.0, fname
+        py = getattr(g.py, fname)(*inputs)
+        for j, r in enumerate(py if isinstance(py, tuple) else (py,)):
+            r = np.ravel(r)
+            np.testing.assert_allclose(got[(fname, j)], r, rtol=0,
+                                       atol=1e-12 * (1 + np.abs(r).max()), err_msg=fname)
+
+
+def test_closure_pickles_after_building():
+    """A build of several tables sends each robot's results back from a worker process
+    (``symgen build robots/*.yaml``): a parallel robot's closure pickles once it has
+    written its programs (its per-program scratch holds local functions)."""
+    import pickle
+
+    from symgen.models import parallel_closure
+    from symgen.models.robot_data import RobotData
+
+    d = RobotData(symgen.load(TABLE_PATHS["fivebar"]))
+    prog = parallel_closure.passive(d.closure)
+    assert prog.outputs
+    back = pickle.loads(pickle.dumps(d))
+    assert back.closure.st.platform == d.closure.st.platform
