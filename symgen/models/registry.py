@@ -9,6 +9,7 @@ from ..symbolic.program import Optimized, Program
 from . import (
     closed_loop,
     closed_models,
+    coupled,
     dynamics,
     floating,
     fused,
@@ -48,6 +49,8 @@ class Model:
     gyro: bool = False  # built around the Newton-Euler IDM (RobotData.gyro)
     optional: bool = False  # generated when asked for, not by default
     open_only: bool = False  # meaningless for a closed structure's equivalent tree
+    # not generated for a robot with mimic joints (the tree's closed forms do not apply)
+    uncoupled_only: bool = False
     # "floating", "closed" or "parallel": builds nothing for a robot without a floating
     # base, loops, or a parallel table
     only: str | None = None
@@ -177,6 +180,23 @@ def _parallel(d: RobotData) -> list[list[Program]]:
             [j.singularity_parallel(st)]]
 
 
+def _ddm(d: RobotData) -> list[list[Program]]:
+    if d.robot.coupled:  # the projected system's own LDL' (coupled)
+        return [[coupled.ddm(d.robot, d.gyro, d.base)]]
+    return [[dynamics.ddm(d.robot, d.gyro, d.base)]]
+
+
+def _regressor(d: RobotData) -> list[list[Program]]:
+    """The regressor on the base parameters; with mimic joints, G' Phi on the coupled
+    robot's base parameters (found numerically) and their relation to the tree's."""
+    if not d.robot.coupled:
+        return [[dynamics.regressor(d.robot, d.base)]]
+    full = coupled.regressor_full(d.robot, d.base)
+    nb = d.coupled_base(full)
+    return [[coupled.restrict_regressor(d.robot, full, nb)],
+            [coupled.base_parameters_mimic(d.robot, nb, d.base)]]
+
+
 MODELS: dict[str, Model] = {
     # a tree's other leaves get dgm_frame_<k> (and jacobian_frame_<k>) too
     "dgm": Model(lambda d: [[geometry.dgm(d.robot, "backward", k),
@@ -194,7 +214,8 @@ MODELS: dict[str, Model] = {
     "acceleration": Model(lambda d: [[kinematics.acceleration(d.robot)]],
                           "operational acceleration"),
     "ijacobian": Model(lambda d: inverse_kinematics.ijacobian_models(d.robot),
-                       "inverse Jacobians in closed form (eq. [37])", open_only=True),
+                       "inverse Jacobians in closed form (eq. [37])", open_only=True,
+                       uncoupled_only=True),
     "ikm": Model(None, "inverse kinematic model: LU or damped least squares on the "
                  "generated Jacobian, written by each backend", kind="solver",
                  requires=("jacobian",), open_only=True),
@@ -207,9 +228,9 @@ MODELS: dict[str, Model] = {
     "coriolis": Model(_coriolis, "Coriolis matrix C(q, qd)", dynamic=True, gyro=True),
     "h": Model(lambda d: [[dynamics.h_vector(d.robot, d.gyro, d.base)]], "H = C qd + Q + "
                "friction", dynamic=True, gyro=True),
-    "ddm": Model(lambda d: [[dynamics.ddm(d.robot, d.gyro, d.base)]], "direct dynamics",
+    "ddm": Model(_ddm, "direct dynamics",
                  dynamic=True, gyro=True),
-    "regressor": Model(lambda d: [[dynamics.regressor(d.robot, d.base)]],
+    "regressor": Model(_regressor,
                        "identification model Phi (eq. [140])", dynamic=True),
     # a floating base (table: base: floating): F0 and tau, the (6+n)^2 inertia matrix, the
     # base and joint accelerations, the centre of mass and its Jacobian, the centroidal
@@ -252,6 +273,24 @@ MODELS: dict[str, Model] = {
                         optional=True),
 }
 
+
+def _in_independent_joints(build):
+    """``build`` whose every program, for a robot with mimic joints, is reduced to the
+    independent joints (``coupled.reduce``: the tree's program with the mimic variables
+    assigned first and its joint-space outputs projected by G)."""
+    def run(d: RobotData):
+        out = build(d)
+        if not d.robot.coupled:
+            return out
+        return [[coupled.reduce(d.robot, p) for p in alternatives] for alternatives in out]
+
+    return run
+
+
+MODELS = {k: (Model(**{**m.__dict__, "build": _in_independent_joints(m.build)})
+              if m.kind == "programs" else m) for k, m in MODELS.items()}
+
+
 def massless_joints(robot) -> list[int]:
     """Joints whose whole subtree carries no body and no rotor (every inertial parameter
     given as 0: a parallel robot's zero-length links of universal and spherical joints at
@@ -270,11 +309,13 @@ def massless_joints(robot) -> list[int]:
 
 
 def applicable(robot, keys) -> tuple[str, ...]:
-    """``keys`` without the models a closed structure's equivalent tree has no use for, and
-    without the tree's direct dynamics when a joint carries no mass (``massless_joints``:
-    its inertia matrix is singular; the closed structure's is not: ``ddm_closed``)."""
+    """``keys`` without the models a closed structure's equivalent tree, or a robot with
+    mimic joints, has no use for, and without the tree's direct dynamics when a joint
+    carries no mass (``massless_joints``: its inertia matrix is singular; the closed
+    structure's is not: ``ddm_closed``)."""
     singular = "ddm" in keys and bool(massless_joints(robot))
     return tuple(k for k in keys if not (robot.closed and MODELS[k].open_only)
+                 and not (robot.coupled and MODELS[k].uncoupled_only)
                  and not (singular and k == "ddm"))
 
 
