@@ -98,40 +98,40 @@ static void fivebar_sincos(int n, const double *FIVEBAR_RESTRICT x,
 }
 #endif
 
-/* Direct geometric model: the pose 0T5 of frame 5 in frame 0. Cost: 4 mul, 5 add, 0 div, 4 fn. */
-void fivebar_dgm(const double q[4], double T[16])
+/* Direct geometric model: the pose 0T7 of frame 7 in frame 0. Cost: 2 mul, 3 add, 0 div, 4 fn. */
+void fivebar_dgm(const double q[6], double T[16])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[1], TRS_[1], TRC_[1];
-    TRA_[0] = q[2];
+    TRA_[0] = q[4];
     fivebar_sincos(1, TRA_, TRS_, TRC_);
-    const double C3 = TRC_[0];
-    const double S3 = TRS_[0];
+    const double C6 = TRC_[0];
+    const double S6 = TRS_[0];
     #else
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
     #endif
-    const double t1 = q[2] + q[3] + 0.339836909454122;
+    const double t1 = q[4] + q[5] + 0.339836909454122;
     #if FIVEBAR_VECTOR_TRIG
-    const double C34 = fivebar_cos1(t1);
+    const double C67 = fivebar_cos1(t1);
     #else
-    const double C34 = cos(t1);
+    const double C67 = cos(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double S34 = fivebar_sin1(t1);
+    const double S67 = fivebar_sin1(t1);
     #else
-    const double S34 = sin(t1);
+    const double S67 = sin(t1);
     #endif
-    const double Px05 = -0.25*S3 - 0.3*S34 + 0.2;
-    const double Py05 = 0.25*C3 + 0.3*C34;
-    T[0] = -S34;
-    T[1] = -C34;
+    const double Px07 = 0.2 - 0.25*S6;
+    const double Py07 = 0.25*C6;
+    T[0] = -S67;
+    T[1] = -C67;
     T[2] = 0;
-    T[3] = Px05;
-    T[4] = C34;
-    T[5] = -S34;
+    T[3] = Px07;
+    T[4] = C67;
+    T[5] = -S67;
     T[6] = 0;
-    T[7] = Py05;
+    T[7] = Py07;
     T[8] = 0;
     T[9] = 0;
     T[10] = 1;
@@ -150,34 +150,34 @@ void fivebar_dgm(const double q[4], double T[16])
    an angle beyond the kernel's range). */
 static int fivebar_dgm_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
 {
-    double q_[4][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
     double T_[16][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = q_[2][l];
+        const double TRA0_ = q_[4][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double C3 = TR0_.c;
-        const double S3 = TR0_.s;
-        const double t1 = q_[2][l] + q_[3][l] + 0.339836909454122;
+        const double C6 = TR0_.c;
+        const double S6 = TR0_.s;
+        const double t1 = q_[4][l] + q_[5][l] + 0.339836909454122;
         const double TRA1_ = t1;
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C34 = TR1_.c;
-        const double S34 = TR1_.s;
-        const double Px05 = -0.25*S3 - 0.3*S34 + 0.2;
-        const double Py05 = 0.25*C3 + 0.3*C34;
-        T_[0][l] = -S34;
-        T_[1][l] = -C34;
+        const double C67 = TR1_.c;
+        const double S67 = TR1_.s;
+        const double Px07 = 0.2 - 0.25*S6;
+        const double Py07 = 0.25*C6;
+        T_[0][l] = -S67;
+        T_[1][l] = -C67;
         T_[2][l] = 0;
-        T_[3][l] = Px05;
-        T_[4][l] = C34;
-        T_[5][l] = -S34;
+        T_[3][l] = Px07;
+        T_[4][l] = C67;
+        T_[5][l] = -S67;
         T_[6][l] = 0;
-        T_[7][l] = Py05;
+        T_[7][l] = Py07;
         T_[8][l] = 0;
         T_[9][l] = 0;
         T_[10][l] = 1;
@@ -200,48 +200,27 @@ void fivebar_dgm_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVE
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_dgm_lanes(q + (long)k * 4, T + (long)k * 16))
+        if (fivebar_dgm_lanes(q + (long)k * 6, T + (long)k * 16))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_dgm(q + (long)i * 4, T + (long)i * 16);
+                fivebar_dgm(q + (long)i * 6, T + (long)i * 16);
 #endif
     for (; k < count; ++k)
-        fivebar_dgm(q + (long)k * 4, T + (long)k * 16);
+        fivebar_dgm(q + (long)k * 6, T + (long)k * 16);
 }
 
-/* Direct geometric model: the pose 0T2 of frame 2 in frame 0. Cost: 2 mul, 2 add, 0 div, 4 fn. */
-void fivebar_dgm_frame_2(const double q[4], double T[16])
+/* Direct geometric model: the pose 0T3 of frame 3 in frame 0. Cost: 1 mul, 3 add, 0 div, 1 fn. */
+void fivebar_dgm_frame_3(const double q[6], double T[16])
 {
-    #if FIVEBAR_VECTOR_TRIG
-    double TRA_[1], TRS_[1], TRC_[1];
-    TRA_[0] = q[0];
-    fivebar_sincos(1, TRA_, TRS_, TRC_);
-    const double C1 = TRC_[0];
-    const double S1 = TRS_[0];
-    #else
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    #endif
-    const double t1 = q[0] + q[1] - 0.3398369094541218;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C12 = fivebar_cos1(t1);
-    #else
-    const double C12 = cos(t1);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S12 = fivebar_sin1(t1);
-    #else
-    const double S12 = sin(t1);
-    #endif
-    const double Px02 = -0.25*S1;
-    const double Py02 = 0.25*C1;
-    T[0] = -S12;
-    T[1] = -C12;
+    const double Px13 = q[1] + 0.25 + 0.282842712474619;
+    const double Px03 = q[0] + 0.1;
+    T[0] = 1;
+    T[1] = 0;
     T[2] = 0;
-    T[3] = Px02;
-    T[4] = C12;
-    T[5] = -S12;
+    T[3] = Px03;
+    T[4] = 0;
+    T[5] = 1;
     T[6] = 0;
-    T[7] = Py02;
+    T[7] = Px13;
     T[8] = 0;
     T[9] = 0;
     T[10] = 1;
@@ -253,41 +232,30 @@ void fivebar_dgm_frame_2(const double q[4], double T[16])
 }
 
 #if FIVEBAR_VECTOR_BATCH
-/* fivebar_dgm_frame_2 on the FIVEBAR_LANES states of a block at once: the scalar body in one
+/* fivebar_dgm_frame_3 on the FIVEBAR_LANES states of a block at once: the scalar body in one
    loop over the states that the compiler vectorizes (inputs and outputs transposed to
    lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
    when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
    an angle beyond the kernel's range). */
-static int fivebar_dgm_frame_2_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
+static int fivebar_dgm_frame_3_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
 {
-    double q_[4][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
     double T_[16][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = q_[0][l];
-        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
-        bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double C1 = TR0_.c;
-        const double S1 = TR0_.s;
-        const double t1 = q_[0][l] + q_[1][l] - 0.3398369094541218;
-        const double TRA1_ = t1;
-        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
-        bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C12 = TR1_.c;
-        const double S12 = TR1_.s;
-        const double Px02 = -0.25*S1;
-        const double Py02 = 0.25*C1;
-        T_[0][l] = -S12;
-        T_[1][l] = -C12;
+        const double Px13 = q_[1][l] + 0.25 + 0.282842712474619;
+        const double Px03 = q_[0][l] + 0.1;
+        T_[0][l] = 1;
+        T_[1][l] = 0;
         T_[2][l] = 0;
-        T_[3][l] = Px02;
-        T_[4][l] = C12;
-        T_[5][l] = -S12;
+        T_[3][l] = Px03;
+        T_[4][l] = 0;
+        T_[5][l] = 1;
         T_[6][l] = 0;
-        T_[7][l] = Py02;
+        T_[7][l] = Px13;
         T_[8][l] = 0;
         T_[9][l] = 0;
         T_[10][l] = 1;
@@ -304,74 +272,54 @@ static int fivebar_dgm_frame_2_lanes(const double *FIVEBAR_RESTRICT q, double *F
 }
 #endif
 
-/* fivebar_dgm_frame_2 on count states, one after the other (row k of q and of the outputs at k times their size). */
-void fivebar_dgm_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
+/* fivebar_dgm_frame_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void fivebar_dgm_frame_3_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
 {
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_dgm_frame_2_lanes(q + (long)k * 4, T + (long)k * 16))
+        if (fivebar_dgm_frame_3_lanes(q + (long)k * 6, T + (long)k * 16))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_dgm_frame_2(q + (long)i * 4, T + (long)i * 16);
+                fivebar_dgm_frame_3(q + (long)i * 6, T + (long)i * 16);
 #endif
     for (; k < count; ++k)
-        fivebar_dgm_frame_2(q + (long)k * 4, T + (long)k * 16);
+        fivebar_dgm_frame_3(q + (long)k * 6, T + (long)k * 16);
 }
 
-/* Pose 0Tj of every frame j = 1..5 in frame 0 (without Z and E). Cost: 6 mul, 7 add, 0 div, 8 fn. */
-void fivebar_transforms(const double q[4], double T[80])
+/* Direct geometric model: the pose 0T5 of frame 5 in frame 0. Cost: 2 mul, 2 add, 0 div, 4 fn. */
+void fivebar_dgm_frame_5(const double q[6], double T[16])
 {
     #if FIVEBAR_VECTOR_TRIG
-    double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = q[0];
-    TRA_[1] = q[2];
-    fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double C1 = TRC_[0];
-    const double S1 = TRS_[0];
-    const double C3 = TRC_[1];
-    const double S3 = TRS_[1];
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[2];
+    fivebar_sincos(1, TRA_, TRS_, TRC_);
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
     #else
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
+    const double C4 = cos(q[2]);
+    const double S4 = sin(q[2]);
     #endif
-    const double t1 = q[0] + q[1] - 0.3398369094541218;
-    const double t2 = q[2] + q[3] + 0.339836909454122;
+    const double t1 = q[2] + q[3] - 0.3398369094541218;
     #if FIVEBAR_VECTOR_TRIG
-    const double C12 = fivebar_cos1(t1);
+    const double C45 = fivebar_cos1(t1);
     #else
-    const double C12 = cos(t1);
+    const double C45 = cos(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double S12 = fivebar_sin1(t1);
+    const double S45 = fivebar_sin1(t1);
     #else
-    const double S12 = sin(t1);
+    const double S45 = sin(t1);
     #endif
-    const double Px02 = -0.25*S1;
-    const double Py02 = 0.25*C1;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C34 = fivebar_cos1(t2);
-    #else
-    const double C34 = cos(t2);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S34 = fivebar_sin1(t2);
-    #else
-    const double S34 = sin(t2);
-    #endif
-    const double t3 = 0.25*S3 - 0.2;
-    const double t4 = 0.25*C3;
-    const double Px05 = -0.3*S34 - t3;
-    const double Py05 = 0.3*C34 + t4;
-    T[0] = -S1;
-    T[1] = -C1;
+    const double Px05 = -0.25*S4;
+    const double Py05 = 0.25*C4;
+    T[0] = -S45;
+    T[1] = -C45;
     T[2] = 0;
-    T[3] = 0;
-    T[4] = C1;
-    T[5] = -S1;
+    T[3] = Px05;
+    T[4] = C45;
+    T[5] = -S45;
     T[6] = 0;
-    T[7] = 0;
+    T[7] = Py05;
     T[8] = 0;
     T[9] = 0;
     T[10] = 1;
@@ -380,30 +328,160 @@ void fivebar_transforms(const double q[4], double T[80])
     T[13] = 0;
     T[14] = 0;
     T[15] = 1;
-    T[16] = -S12;
-    T[17] = -C12;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_dgm_frame_5 on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_dgm_frame_5_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
+{
+    double q_[6][FIVEBAR_LANES];
+    double T_[16][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[2][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double t1 = q_[2][l] + q_[3][l] - 0.3398369094541218;
+        const double TRA1_ = t1;
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C45 = TR1_.c;
+        const double S45 = TR1_.s;
+        const double Px05 = -0.25*S4;
+        const double Py05 = 0.25*C4;
+        T_[0][l] = -S45;
+        T_[1][l] = -C45;
+        T_[2][l] = 0;
+        T_[3][l] = Px05;
+        T_[4][l] = C45;
+        T_[5][l] = -S45;
+        T_[6][l] = 0;
+        T_[7][l] = Py05;
+        T_[8][l] = 0;
+        T_[9][l] = 0;
+        T_[10][l] = 1;
+        T_[11][l] = 0;
+        T_[12][l] = 0;
+        T_[13][l] = 0;
+        T_[14][l] = 0;
+        T_[15][l] = 1;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 16; ++j)
+            T[16 * l + j] = T_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_dgm_frame_5 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void fivebar_dgm_frame_5_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
+{
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_dgm_frame_5_lanes(q + (long)k * 6, T + (long)k * 16))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_dgm_frame_5(q + (long)i * 6, T + (long)i * 16);
+#endif
+    for (; k < count; ++k)
+        fivebar_dgm_frame_5(q + (long)k * 6, T + (long)k * 16);
+}
+
+/* Pose 0Tj of every frame j = 1..7 in frame 0 (without Z and E). Cost: 5 mul, 8 add, 0 div, 9 fn. */
+void fivebar_transforms(const double q[6], double T[112])
+{
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[2];
+    TRA_[1] = q[4];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
+    const double C6 = TRC_[1];
+    const double S6 = TRS_[1];
+    #else
+    const double C4 = cos(q[2]);
+    const double S4 = sin(q[2]);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
+    #endif
+    const double Px01 = q[0] + 0.1;
+    const double Py02 = q[1] + 0.25 + 0.282842712474619;
+    const double t1 = q[2] + q[3] - 0.3398369094541218;
+    const double t2 = q[4] + q[5] + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double C45 = fivebar_cos1(t1);
+    #else
+    const double C45 = cos(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double S45 = fivebar_sin1(t1);
+    #else
+    const double S45 = sin(t1);
+    #endif
+    const double Px05 = -0.25*S4;
+    const double Py05 = 0.25*C4;
+    #if FIVEBAR_VECTOR_TRIG
+    const double C67 = fivebar_cos1(t2);
+    #else
+    const double C67 = cos(t2);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double S67 = fivebar_sin1(t2);
+    #else
+    const double S67 = sin(t2);
+    #endif
+    const double Px07 = 0.2 - 0.25*S6;
+    const double Py07 = 0.25*C6;
+    T[0] = 0;
+    T[1] = 0;
+    T[2] = 1;
+    T[3] = Px01;
+    T[4] = 1;
+    T[5] = 0;
+    T[6] = 0;
+    T[7] = 0;
+    T[8] = 0;
+    T[9] = 1;
+    T[10] = 0;
+    T[11] = 0;
+    T[12] = 0;
+    T[13] = 0;
+    T[14] = 0;
+    T[15] = 1;
+    T[16] = 0;
+    T[17] = 1;
     T[18] = 0;
-    T[19] = Px02;
-    T[20] = C12;
-    T[21] = -S12;
-    T[22] = 0;
+    T[19] = Px01;
+    T[20] = 0;
+    T[21] = 0;
+    T[22] = 1;
     T[23] = Py02;
-    T[24] = 0;
+    T[24] = 1;
     T[25] = 0;
-    T[26] = 1;
+    T[26] = 0;
     T[27] = 0;
     T[28] = 0;
     T[29] = 0;
     T[30] = 0;
     T[31] = 1;
-    T[32] = -S3;
-    T[33] = -C3;
+    T[32] = 1;
+    T[33] = 0;
     T[34] = 0;
-    T[35] = 0.2;
-    T[36] = C3;
-    T[37] = -S3;
+    T[35] = Px01;
+    T[36] = 0;
+    T[37] = 1;
     T[38] = 0;
-    T[39] = 0;
+    T[39] = Py02;
     T[40] = 0;
     T[41] = 0;
     T[42] = 1;
@@ -412,14 +490,14 @@ void fivebar_transforms(const double q[4], double T[80])
     T[45] = 0;
     T[46] = 0;
     T[47] = 1;
-    T[48] = -S34;
-    T[49] = -C34;
+    T[48] = -S4;
+    T[49] = -C4;
     T[50] = 0;
-    T[51] = -t3;
-    T[52] = C34;
-    T[53] = -S34;
+    T[51] = 0;
+    T[52] = C4;
+    T[53] = -S4;
     T[54] = 0;
-    T[55] = t4;
+    T[55] = 0;
     T[56] = 0;
     T[57] = 0;
     T[58] = 1;
@@ -428,12 +506,12 @@ void fivebar_transforms(const double q[4], double T[80])
     T[61] = 0;
     T[62] = 0;
     T[63] = 1;
-    T[64] = -S34;
-    T[65] = -C34;
+    T[64] = -S45;
+    T[65] = -C45;
     T[66] = 0;
     T[67] = Px05;
-    T[68] = C34;
-    T[69] = -S34;
+    T[68] = C45;
+    T[69] = -S45;
     T[70] = 0;
     T[71] = Py05;
     T[72] = 0;
@@ -444,6 +522,38 @@ void fivebar_transforms(const double q[4], double T[80])
     T[77] = 0;
     T[78] = 0;
     T[79] = 1;
+    T[80] = -S6;
+    T[81] = -C6;
+    T[82] = 0;
+    T[83] = 0.2;
+    T[84] = C6;
+    T[85] = -S6;
+    T[86] = 0;
+    T[87] = 0;
+    T[88] = 0;
+    T[89] = 0;
+    T[90] = 1;
+    T[91] = 0;
+    T[92] = 0;
+    T[93] = 0;
+    T[94] = 0;
+    T[95] = 1;
+    T[96] = -S67;
+    T[97] = -C67;
+    T[98] = 0;
+    T[99] = Px07;
+    T[100] = C67;
+    T[101] = -S67;
+    T[102] = 0;
+    T[103] = Py07;
+    T[104] = 0;
+    T[105] = 0;
+    T[106] = 1;
+    T[107] = 0;
+    T[108] = 0;
+    T[109] = 0;
+    T[110] = 0;
+    T[111] = 1;
 }
 
 #if FIVEBAR_VECTOR_BATCH
@@ -454,81 +564,81 @@ void fivebar_transforms(const double q[4], double T[80])
    an angle beyond the kernel's range). */
 static int fivebar_transforms_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T)
 {
-    double q_[4][FIVEBAR_LANES];
-    double T_[80][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double T_[112][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = q_[0][l];
+        const double Px01 = q_[0][l] + 0.1;
+        const double Py02 = q_[1][l] + 0.25 + 0.282842712474619;
+        const double TRA0_ = q_[2][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double C1 = TR0_.c;
-        const double S1 = TR0_.s;
-        const double t1 = q_[0][l] + q_[1][l] - 0.3398369094541218;
-        const double TRA1_ = q_[2][l];
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double t1 = q_[2][l] + q_[3][l] - 0.3398369094541218;
+        const double TRA1_ = q_[4][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C3 = TR1_.c;
-        const double S3 = TR1_.s;
-        const double t2 = q_[2][l] + q_[3][l] + 0.339836909454122;
+        const double C6 = TR1_.c;
+        const double S6 = TR1_.s;
+        const double t2 = q_[4][l] + q_[5][l] + 0.339836909454122;
         const double TRA2_ = t1;
         const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
         bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double C12 = TR2_.c;
-        const double S12 = TR2_.s;
-        const double Px02 = -0.25*S1;
-        const double Py02 = 0.25*C1;
+        const double C45 = TR2_.c;
+        const double S45 = TR2_.s;
+        const double Px05 = -0.25*S4;
+        const double Py05 = 0.25*C4;
         const double TRA3_ = t2;
         const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
         bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double C34 = TR3_.c;
-        const double S34 = TR3_.s;
-        const double t3 = 0.25*S3 - 0.2;
-        const double t4 = 0.25*C3;
-        const double Px05 = -0.3*S34 - t3;
-        const double Py05 = 0.3*C34 + t4;
-        T_[0][l] = -S1;
-        T_[1][l] = -C1;
-        T_[2][l] = 0;
-        T_[3][l] = 0;
-        T_[4][l] = C1;
-        T_[5][l] = -S1;
+        const double C67 = TR3_.c;
+        const double S67 = TR3_.s;
+        const double Px07 = 0.2 - 0.25*S6;
+        const double Py07 = 0.25*C6;
+        T_[0][l] = 0;
+        T_[1][l] = 0;
+        T_[2][l] = 1;
+        T_[3][l] = Px01;
+        T_[4][l] = 1;
+        T_[5][l] = 0;
         T_[6][l] = 0;
         T_[7][l] = 0;
         T_[8][l] = 0;
-        T_[9][l] = 0;
-        T_[10][l] = 1;
+        T_[9][l] = 1;
+        T_[10][l] = 0;
         T_[11][l] = 0;
         T_[12][l] = 0;
         T_[13][l] = 0;
         T_[14][l] = 0;
         T_[15][l] = 1;
-        T_[16][l] = -S12;
-        T_[17][l] = -C12;
+        T_[16][l] = 0;
+        T_[17][l] = 1;
         T_[18][l] = 0;
-        T_[19][l] = Px02;
-        T_[20][l] = C12;
-        T_[21][l] = -S12;
-        T_[22][l] = 0;
+        T_[19][l] = Px01;
+        T_[20][l] = 0;
+        T_[21][l] = 0;
+        T_[22][l] = 1;
         T_[23][l] = Py02;
-        T_[24][l] = 0;
+        T_[24][l] = 1;
         T_[25][l] = 0;
-        T_[26][l] = 1;
+        T_[26][l] = 0;
         T_[27][l] = 0;
         T_[28][l] = 0;
         T_[29][l] = 0;
         T_[30][l] = 0;
         T_[31][l] = 1;
-        T_[32][l] = -S3;
-        T_[33][l] = -C3;
+        T_[32][l] = 1;
+        T_[33][l] = 0;
         T_[34][l] = 0;
-        T_[35][l] = 0.2;
-        T_[36][l] = C3;
-        T_[37][l] = -S3;
+        T_[35][l] = Px01;
+        T_[36][l] = 0;
+        T_[37][l] = 1;
         T_[38][l] = 0;
-        T_[39][l] = 0;
+        T_[39][l] = Py02;
         T_[40][l] = 0;
         T_[41][l] = 0;
         T_[42][l] = 1;
@@ -537,14 +647,14 @@ static int fivebar_transforms_lanes(const double *FIVEBAR_RESTRICT q, double *FI
         T_[45][l] = 0;
         T_[46][l] = 0;
         T_[47][l] = 1;
-        T_[48][l] = -S34;
-        T_[49][l] = -C34;
+        T_[48][l] = -S4;
+        T_[49][l] = -C4;
         T_[50][l] = 0;
-        T_[51][l] = -t3;
-        T_[52][l] = C34;
-        T_[53][l] = -S34;
+        T_[51][l] = 0;
+        T_[52][l] = C4;
+        T_[53][l] = -S4;
         T_[54][l] = 0;
-        T_[55][l] = t4;
+        T_[55][l] = 0;
         T_[56][l] = 0;
         T_[57][l] = 0;
         T_[58][l] = 1;
@@ -553,12 +663,12 @@ static int fivebar_transforms_lanes(const double *FIVEBAR_RESTRICT q, double *FI
         T_[61][l] = 0;
         T_[62][l] = 0;
         T_[63][l] = 1;
-        T_[64][l] = -S34;
-        T_[65][l] = -C34;
+        T_[64][l] = -S45;
+        T_[65][l] = -C45;
         T_[66][l] = 0;
         T_[67][l] = Px05;
-        T_[68][l] = C34;
-        T_[69][l] = -S34;
+        T_[68][l] = C45;
+        T_[69][l] = -S45;
         T_[70][l] = 0;
         T_[71][l] = Py05;
         T_[72][l] = 0;
@@ -569,10 +679,42 @@ static int fivebar_transforms_lanes(const double *FIVEBAR_RESTRICT q, double *FI
         T_[77][l] = 0;
         T_[78][l] = 0;
         T_[79][l] = 1;
+        T_[80][l] = -S6;
+        T_[81][l] = -C6;
+        T_[82][l] = 0;
+        T_[83][l] = 0.2;
+        T_[84][l] = C6;
+        T_[85][l] = -S6;
+        T_[86][l] = 0;
+        T_[87][l] = 0;
+        T_[88][l] = 0;
+        T_[89][l] = 0;
+        T_[90][l] = 1;
+        T_[91][l] = 0;
+        T_[92][l] = 0;
+        T_[93][l] = 0;
+        T_[94][l] = 0;
+        T_[95][l] = 1;
+        T_[96][l] = -S67;
+        T_[97][l] = -C67;
+        T_[98][l] = 0;
+        T_[99][l] = Px07;
+        T_[100][l] = C67;
+        T_[101][l] = -S67;
+        T_[102][l] = 0;
+        T_[103][l] = Py07;
+        T_[104][l] = 0;
+        T_[105][l] = 0;
+        T_[106][l] = 1;
+        T_[107][l] = 0;
+        T_[108][l] = 0;
+        T_[109][l] = 0;
+        T_[110][l] = 0;
+        T_[111][l] = 1;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 80; ++j)
-            T[80 * l + j] = T_[j][l];
+        for (int j = 0; j < 112; ++j)
+            T[112 * l + j] = T_[j][l];
     return bad_;
 }
 #endif
@@ -583,54 +725,159 @@ void fivebar_transforms_batch(int count, const double *FIVEBAR_RESTRICT q, doubl
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_transforms_lanes(q + (long)k * 4, T + (long)k * 80))
+        if (fivebar_transforms_lanes(q + (long)k * 6, T + (long)k * 112))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_transforms(q + (long)i * 4, T + (long)i * 80);
+                fivebar_transforms(q + (long)i * 6, T + (long)i * 112);
 #endif
     for (; k < count; ++k)
-        fivebar_transforms(q + (long)k * 4, T + (long)k * 80);
+        fivebar_transforms(q + (long)k * 6, T + (long)k * 112);
 }
 
-/* Kinematic Jacobian 0J5: [v; w] of frame 5 (linear velocity of O5, angular velocity) projected in frame 0, = 0J5 qd (eq. [22]). Cost: 8 mul, 5 add, 0 div, 4 fn. */
-void fivebar_jacobian(const double q[4], double J[24])
+/* Kinematic Jacobian 0J7: [v; w] of frame 7 (linear velocity of O7, angular velocity) projected in frame 0, = 0J7 qd (eq. [22]). Cost: 2 mul, 0 add, 0 div, 2 fn. */
+void fivebar_jacobian(const double q[6], double J[36])
 {
-    const double t1 = q[3] + 0.339836909454122;
     #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t1);
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[4];
+    fivebar_sincos(1, TRA_, TRS_, TRC_);
+    const double C6 = TRC_[0];
+    const double S6 = TRS_[0];
     #else
-    const double S4 = sin(t1);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
     #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t1);
-    #else
-    const double C4 = cos(t1);
-    #endif
-    const double Px43 = -0.25*C4;
-    const double Py43 = 0.25*S4;
-    const double Jp23 = 0.3 - Px43;
-    const double t2 = q[2] + t1;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C34 = fivebar_cos1(t2);
-    #else
-    const double C34 = cos(t2);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S34 = fivebar_sin1(t2);
-    #else
-    const double S34 = sin(t2);
-    #endif
-    const double J13 = -C34*Jp23 - Py43*S34;
-    const double J14 = -0.3*C34;
-    const double J23 = C34*Py43 - Jp23*S34;
-    const double J24 = -0.3*S34;
+    const double Py07 = 0.25*C6;
+    const double J25 = -0.25*S6;
     J[0] = 0;
     J[1] = 0;
-    J[2] = J13;
-    J[3] = J14;
+    J[2] = 0;
+    J[3] = 0;
+    J[4] = -Py07;
+    J[5] = 0;
+    J[6] = 0;
+    J[7] = 0;
+    J[8] = 0;
+    J[9] = 0;
+    J[10] = J25;
+    J[11] = 0;
+    J[12] = 0;
+    J[13] = 0;
+    J[14] = 0;
+    J[15] = 0;
+    J[16] = 0;
+    J[17] = 0;
+    J[18] = 0;
+    J[19] = 0;
+    J[20] = 0;
+    J[21] = 0;
+    J[22] = 0;
+    J[23] = 0;
+    J[24] = 0;
+    J[25] = 0;
+    J[26] = 0;
+    J[27] = 0;
+    J[28] = 0;
+    J[29] = 0;
+    J[30] = 0;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = 0;
+    J[34] = 1;
+    J[35] = 1;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_jacobian on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_jacobian_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
+{
+    double q_[6][FIVEBAR_LANES];
+    double J_[36][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = q_[4][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C6 = TR0_.c;
+        const double S6 = TR0_.s;
+        const double Py07 = 0.25*C6;
+        const double J25 = -0.25*S6;
+        J_[0][l] = 0;
+        J_[1][l] = 0;
+        J_[2][l] = 0;
+        J_[3][l] = 0;
+        J_[4][l] = -Py07;
+        J_[5][l] = 0;
+        J_[6][l] = 0;
+        J_[7][l] = 0;
+        J_[8][l] = 0;
+        J_[9][l] = 0;
+        J_[10][l] = J25;
+        J_[11][l] = 0;
+        J_[12][l] = 0;
+        J_[13][l] = 0;
+        J_[14][l] = 0;
+        J_[15][l] = 0;
+        J_[16][l] = 0;
+        J_[17][l] = 0;
+        J_[18][l] = 0;
+        J_[19][l] = 0;
+        J_[20][l] = 0;
+        J_[21][l] = 0;
+        J_[22][l] = 0;
+        J_[23][l] = 0;
+        J_[24][l] = 0;
+        J_[25][l] = 0;
+        J_[26][l] = 0;
+        J_[27][l] = 0;
+        J_[28][l] = 0;
+        J_[29][l] = 0;
+        J_[30][l] = 0;
+        J_[31][l] = 0;
+        J_[32][l] = 0;
+        J_[33][l] = 0;
+        J_[34][l] = 1;
+        J_[35][l] = 1;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 36; ++j)
+            J[36 * l + j] = J_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
+void fivebar_jacobian_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
+{
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_jacobian_lanes(q + (long)k * 6, J + (long)k * 36))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_jacobian(q + (long)i * 6, J + (long)i * 36);
+#endif
+    for (; k < count; ++k)
+        fivebar_jacobian(q + (long)k * 6, J + (long)k * 36);
+}
+
+/* Jacobian of the intermediate frame 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]). Cost: 0 mul, 0 add, 0 div, 0 fn. */
+void fivebar_jacobian_frame_3(const double q[6], double J[36])
+{
+    (void)q;
+    J[0] = 1;
+    J[1] = 0;
+    J[2] = 0;
+    J[3] = 0;
     J[4] = 0;
     J[5] = 0;
-    J[6] = J23;
-    J[7] = J24;
+    J[6] = 0;
+    J[7] = 1;
     J[8] = 0;
     J[9] = 0;
     J[10] = 0;
@@ -645,52 +892,42 @@ void fivebar_jacobian(const double q[4], double J[24])
     J[19] = 0;
     J[20] = 0;
     J[21] = 0;
-    J[22] = 1;
-    J[23] = 1;
+    J[22] = 0;
+    J[23] = 0;
+    J[24] = 0;
+    J[25] = 0;
+    J[26] = 0;
+    J[27] = 0;
+    J[28] = 0;
+    J[29] = 0;
+    J[30] = 0;
+    J[31] = 0;
+    J[32] = 0;
+    J[33] = 0;
+    J[34] = 0;
+    J[35] = 0;
 }
 
 #if FIVEBAR_VECTOR_BATCH
-/* fivebar_jacobian on the FIVEBAR_LANES states of a block at once: the scalar body in one
+/* fivebar_jacobian_frame_3 on the FIVEBAR_LANES states of a block at once: the scalar body in one
    loop over the states that the compiler vectorizes (inputs and outputs transposed to
    lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
    when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
    an angle beyond the kernel's range). */
-static int fivebar_jacobian_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
+static int fivebar_jacobian_frame_3_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
 {
-    double q_[4][FIVEBAR_LANES];
-    double J_[24][FIVEBAR_LANES];
+    (void)q;
+    double J_[36][FIVEBAR_LANES];
     int bad_ = 0;
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double t1 = q_[3][l] + 0.339836909454122;
-        const double TRA0_ = t1;
-        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
-        bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S4 = TR0_.s;
-        const double C4 = TR0_.c;
-        const double Px43 = -0.25*C4;
-        const double Py43 = 0.25*S4;
-        const double Jp23 = 0.3 - Px43;
-        const double t2 = q_[2][l] + t1;
-        const double TRA1_ = t2;
-        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
-        bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C34 = TR1_.c;
-        const double S34 = TR1_.s;
-        const double J13 = -C34*Jp23 - Py43*S34;
-        const double J14 = -0.3*C34;
-        const double J23 = C34*Py43 - Jp23*S34;
-        const double J24 = -0.3*S34;
-        J_[0][l] = 0;
+        J_[0][l] = 1;
         J_[1][l] = 0;
-        J_[2][l] = J13;
-        J_[3][l] = J14;
+        J_[2][l] = 0;
+        J_[3][l] = 0;
         J_[4][l] = 0;
         J_[5][l] = 0;
-        J_[6][l] = J23;
-        J_[7][l] = J24;
+        J_[6][l] = 0;
+        J_[7][l] = 1;
         J_[8][l] = 0;
         J_[9][l] = 0;
         J_[10][l] = 0;
@@ -705,54 +942,66 @@ static int fivebar_jacobian_lanes(const double *FIVEBAR_RESTRICT q, double *FIVE
         J_[19][l] = 0;
         J_[20][l] = 0;
         J_[21][l] = 0;
-        J_[22][l] = 1;
-        J_[23][l] = 1;
+        J_[22][l] = 0;
+        J_[23][l] = 0;
+        J_[24][l] = 0;
+        J_[25][l] = 0;
+        J_[26][l] = 0;
+        J_[27][l] = 0;
+        J_[28][l] = 0;
+        J_[29][l] = 0;
+        J_[30][l] = 0;
+        J_[31][l] = 0;
+        J_[32][l] = 0;
+        J_[33][l] = 0;
+        J_[34][l] = 0;
+        J_[35][l] = 0;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 24; ++j)
-            J[24 * l + j] = J_[j][l];
+        for (int j = 0; j < 36; ++j)
+            J[36 * l + j] = J_[j][l];
     return bad_;
 }
 #endif
 
-/* fivebar_jacobian on count states, one after the other (row k of q and of the outputs at k times their size). */
-void fivebar_jacobian_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
+/* fivebar_jacobian_frame_3 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void fivebar_jacobian_frame_3_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
 {
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_jacobian_lanes(q + (long)k * 4, J + (long)k * 24))
+        if (fivebar_jacobian_frame_3_lanes(q + (long)k * 6, J + (long)k * 36))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_jacobian(q + (long)i * 4, J + (long)i * 24);
+                fivebar_jacobian_frame_3(q + (long)i * 6, J + (long)i * 36);
 #endif
     for (; k < count; ++k)
-        fivebar_jacobian(q + (long)k * 4, J + (long)k * 24);
+        fivebar_jacobian_frame_3(q + (long)k * 6, J + (long)k * 36);
 }
 
-/* Jacobian of the intermediate frame 0J2: [v; w] of frame 2 (linear velocity of O2, angular velocity) projected in frame 0, = 0J2 qd (eq. [22]). Cost: 2 mul, 0 add, 0 div, 2 fn. */
-void fivebar_jacobian_frame_2(const double q[4], double J[24])
+/* Jacobian of the intermediate frame 0J5: [v; w] of frame 5 (linear velocity of O5, angular velocity) projected in frame 0, = 0J5 qd (eq. [22]). Cost: 2 mul, 0 add, 0 div, 2 fn. */
+void fivebar_jacobian_frame_5(const double q[6], double J[36])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[1], TRS_[1], TRC_[1];
-    TRA_[0] = q[0];
+    TRA_[0] = q[2];
     fivebar_sincos(1, TRA_, TRS_, TRC_);
-    const double C1 = TRC_[0];
-    const double S1 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
     #else
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
+    const double C4 = cos(q[2]);
+    const double S4 = sin(q[2]);
     #endif
-    const double Px02 = -0.25*S1;
-    const double Py02 = 0.25*C1;
-    J[0] = -Py02;
+    const double Px05 = -0.25*S4;
+    const double Py05 = 0.25*C4;
+    J[0] = 0;
     J[1] = 0;
-    J[2] = 0;
+    J[2] = -Py05;
     J[3] = 0;
-    J[4] = Px02;
+    J[4] = 0;
     J[5] = 0;
     J[6] = 0;
     J[7] = 0;
-    J[8] = 0;
+    J[8] = Px05;
     J[9] = 0;
     J[10] = 0;
     J[11] = 0;
@@ -764,43 +1013,55 @@ void fivebar_jacobian_frame_2(const double q[4], double J[24])
     J[17] = 0;
     J[18] = 0;
     J[19] = 0;
-    J[20] = 1;
-    J[21] = 1;
+    J[20] = 0;
+    J[21] = 0;
     J[22] = 0;
     J[23] = 0;
+    J[24] = 0;
+    J[25] = 0;
+    J[26] = 0;
+    J[27] = 0;
+    J[28] = 0;
+    J[29] = 0;
+    J[30] = 0;
+    J[31] = 0;
+    J[32] = 1;
+    J[33] = 1;
+    J[34] = 0;
+    J[35] = 0;
 }
 
 #if FIVEBAR_VECTOR_BATCH
-/* fivebar_jacobian_frame_2 on the FIVEBAR_LANES states of a block at once: the scalar body in one
+/* fivebar_jacobian_frame_5 on the FIVEBAR_LANES states of a block at once: the scalar body in one
    loop over the states that the compiler vectorizes (inputs and outputs transposed to
    lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
    when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
    an angle beyond the kernel's range). */
-static int fivebar_jacobian_frame_2_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
+static int fivebar_jacobian_frame_5_lanes(const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
 {
-    double q_[4][FIVEBAR_LANES];
-    double J_[24][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double J_[36][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = q_[0][l];
+        const double TRA0_ = q_[2][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double C1 = TR0_.c;
-        const double S1 = TR0_.s;
-        const double Px02 = -0.25*S1;
-        const double Py02 = 0.25*C1;
-        J_[0][l] = -Py02;
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double Px05 = -0.25*S4;
+        const double Py05 = 0.25*C4;
+        J_[0][l] = 0;
         J_[1][l] = 0;
-        J_[2][l] = 0;
+        J_[2][l] = -Py05;
         J_[3][l] = 0;
-        J_[4][l] = Px02;
+        J_[4][l] = 0;
         J_[5][l] = 0;
         J_[6][l] = 0;
         J_[7][l] = 0;
-        J_[8][l] = 0;
+        J_[8][l] = Px05;
         J_[9][l] = 0;
         J_[10][l] = 0;
         J_[11][l] = 0;
@@ -812,68 +1073,64 @@ static int fivebar_jacobian_frame_2_lanes(const double *FIVEBAR_RESTRICT q, doub
         J_[17][l] = 0;
         J_[18][l] = 0;
         J_[19][l] = 0;
-        J_[20][l] = 1;
-        J_[21][l] = 1;
+        J_[20][l] = 0;
+        J_[21][l] = 0;
         J_[22][l] = 0;
         J_[23][l] = 0;
+        J_[24][l] = 0;
+        J_[25][l] = 0;
+        J_[26][l] = 0;
+        J_[27][l] = 0;
+        J_[28][l] = 0;
+        J_[29][l] = 0;
+        J_[30][l] = 0;
+        J_[31][l] = 0;
+        J_[32][l] = 1;
+        J_[33][l] = 1;
+        J_[34][l] = 0;
+        J_[35][l] = 0;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 24; ++j)
-            J[24 * l + j] = J_[j][l];
+        for (int j = 0; j < 36; ++j)
+            J[36 * l + j] = J_[j][l];
     return bad_;
 }
 #endif
 
-/* fivebar_jacobian_frame_2 on count states, one after the other (row k of q and of the outputs at k times their size). */
-void fivebar_jacobian_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
+/* fivebar_jacobian_frame_5 on count states, one after the other (row k of q and of the outputs at k times their size). */
+void fivebar_jacobian_frame_5_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J)
 {
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_jacobian_frame_2_lanes(q + (long)k * 4, J + (long)k * 24))
+        if (fivebar_jacobian_frame_5_lanes(q + (long)k * 6, J + (long)k * 36))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_jacobian_frame_2(q + (long)i * 4, J + (long)i * 24);
+                fivebar_jacobian_frame_5(q + (long)i * 6, J + (long)i * 36);
 #endif
     for (; k < count; ++k)
-        fivebar_jacobian_frame_2(q + (long)k * 4, J + (long)k * 24);
+        fivebar_jacobian_frame_5(q + (long)k * 6, J + (long)k * 36);
 }
 
-/* Velocity of frame 5 in frame 0: [V; w] = 0J5 qd (linear velocity of O5, angular velocity). Cost: 8 mul, 6 add, 0 div, 4 fn. */
-void fivebar_velocity(const double q[4], const double qd[4], double V[6])
+/* Velocity of frame 7 in frame 0: [V; w] = 0J7 qd (linear velocity of O7, angular velocity). Cost: 3 mul, 1 add, 0 div, 2 fn. */
+void fivebar_velocity(const double q[6], const double qd[6], double V[6])
 {
-    const double t1 = q[3] + 0.339836909454122;
-    const double W43 = qd[2] + qd[3];
-    const double t2 = 0.25*qd[2];
     #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t1);
+    double TRA_[1], TRS_[1], TRC_[1];
+    TRA_[0] = q[4];
+    fivebar_sincos(1, TRA_, TRS_, TRC_);
+    const double C6 = TRC_[0];
+    const double S6 = TRS_[0];
     #else
-    const double S4 = sin(t1);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
     #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t1);
-    #else
-    const double C4 = cos(t1);
-    #endif
-    const double V41 = S4*t2;
-    const double V42 = C4*t2;
-    const double V52 = V42 + 0.3*W43;
-    const double t3 = q[2] + t1;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C34 = fivebar_cos1(t3);
-    #else
-    const double C34 = cos(t3);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S34 = fivebar_sin1(t3);
-    #else
-    const double S34 = sin(t3);
-    #endif
-    V[0] = -C34*V52 - S34*V41;
-    V[1] = C34*V41 - S34*V52;
+    const double t1 = 0.25*qd[4];
+    V[0] = -C6*t1;
+    V[1] = -S6*t1;
     V[2] = 0;
     V[3] = 0;
     V[4] = 0;
-    V[5] = W43;
+    V[5] = qd[4] + qd[5];
 }
 
 #if FIVEBAR_VECTOR_BATCH
@@ -884,40 +1141,29 @@ void fivebar_velocity(const double q[4], const double qd[4], double V[6])
    an angle beyond the kernel's range). */
 static int fivebar_velocity_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, double *FIVEBAR_RESTRICT V)
 {
-    double q_[4][FIVEBAR_LANES];
-    double qd_[4][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double qd_[6][FIVEBAR_LANES];
     double V_[6][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qd_[j][l] = qd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double t1 = q_[3][l] + 0.339836909454122;
-        const double W43 = qd_[2][l] + qd_[3][l];
-        const double t2 = 0.25*qd_[2][l];
-        const double TRA0_ = t1;
+        const double TRA0_ = q_[4][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S4 = TR0_.s;
-        const double C4 = TR0_.c;
-        const double V41 = S4*t2;
-        const double V42 = C4*t2;
-        const double V52 = V42 + 0.3*W43;
-        const double t3 = q_[2][l] + t1;
-        const double TRA1_ = t3;
-        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
-        bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C34 = TR1_.c;
-        const double S34 = TR1_.s;
-        V_[0][l] = -C34*V52 - S34*V41;
-        V_[1][l] = C34*V41 - S34*V52;
+        const double C6 = TR0_.c;
+        const double S6 = TR0_.s;
+        const double t1 = 0.25*qd_[4][l];
+        V_[0][l] = -C6*t1;
+        V_[1][l] = -S6*t1;
         V_[2][l] = 0;
         V_[3][l] = 0;
         V_[4][l] = 0;
-        V_[5][l] = W43;
+        V_[5][l] = qd_[4][l] + qd_[5][l];
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
         for (int j = 0; j < 6; ++j)
@@ -932,48 +1178,45 @@ void fivebar_velocity_batch(int count, const double *FIVEBAR_RESTRICT q, const d
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_velocity_lanes(q + (long)k * 4, qd + (long)k * 4, V + (long)k * 6))
+        if (fivebar_velocity_lanes(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_velocity(q + (long)i * 4, qd + (long)i * 4, V + (long)i * 6);
+                fivebar_velocity(q + (long)i * 6, qd + (long)i * 6, V + (long)i * 6);
 #endif
     for (; k < count; ++k)
-        fivebar_velocity(q + (long)k * 4, qd + (long)k * 4, V + (long)k * 6);
+        fivebar_velocity(q + (long)k * 6, qd + (long)k * 6, V + (long)k * 6);
 }
 
-/* Second-order term J'qd of frame 5 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O5 when qdd = 0. Cost: 10 mul, 6 add, 0 div, 4 fn. */
-void fivebar_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6])
+/* Second-order term J'qd of frame 7 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O7 when qdd = 0. Cost: 8 mul, 4 add, 0 div, 4 fn. */
+void fivebar_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6])
 {
-    const double t1 = q[3] + 0.339836909454122;
-    const double W43 = qd[2] + qd[3];
-    const double DV333 = qd[2]*qd[2];
+    const double t1 = q[5] + 0.339836909454122;
+    const double DV633 = qd[4]*qd[4];
     #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t1);
+    const double S7 = fivebar_sin1(t1);
     #else
-    const double S4 = sin(t1);
+    const double S7 = sin(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t1);
+    const double C7 = fivebar_cos1(t1);
     #else
-    const double C4 = cos(t1);
+    const double C7 = cos(t1);
     #endif
-    const double t2 = 0.25*DV333;
-    const double VP41 = -C4*t2;
-    const double VP42 = S4*t2;
-    const double DV433 = W43*W43;
-    const double VP51 = -0.3*DV433 + VP41;
-    const double t3 = q[2] + t1;
+    const double t2 = 0.25*DV633;
+    const double VP71 = -C7*t2;
+    const double VP72 = S7*t2;
+    const double t3 = q[4] + t1;
     #if FIVEBAR_VECTOR_TRIG
-    const double C34 = fivebar_cos1(t3);
+    const double C67 = fivebar_cos1(t3);
     #else
-    const double C34 = cos(t3);
+    const double C67 = cos(t3);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double S34 = fivebar_sin1(t3);
+    const double S67 = fivebar_sin1(t3);
     #else
-    const double S34 = sin(t3);
+    const double S67 = sin(t3);
     #endif
-    Jdqd[0] = -C34*VP42 - S34*VP51;
-    Jdqd[1] = C34*VP51 - S34*VP42;
+    Jdqd[0] = -C67*VP72 - S67*VP71;
+    Jdqd[1] = C67*VP71 - S67*VP72;
     Jdqd[2] = 0;
     Jdqd[3] = 0;
     Jdqd[4] = 0;
@@ -988,38 +1231,35 @@ void fivebar_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6])
    an angle beyond the kernel's range). */
 static int fivebar_jdot_qdot_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, double *FIVEBAR_RESTRICT Jdqd)
 {
-    double q_[4][FIVEBAR_LANES];
-    double qd_[4][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double qd_[6][FIVEBAR_LANES];
     double Jdqd_[6][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qd_[j][l] = qd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double t1 = q_[3][l] + 0.339836909454122;
-        const double W43 = qd_[2][l] + qd_[3][l];
-        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double t1 = q_[5][l] + 0.339836909454122;
+        const double DV633 = qd_[4][l]*qd_[4][l];
         const double TRA0_ = t1;
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S4 = TR0_.s;
-        const double C4 = TR0_.c;
-        const double t2 = 0.25*DV333;
-        const double VP41 = -C4*t2;
-        const double VP42 = S4*t2;
-        const double DV433 = W43*W43;
-        const double VP51 = -0.3*DV433 + VP41;
-        const double t3 = q_[2][l] + t1;
+        const double S7 = TR0_.s;
+        const double C7 = TR0_.c;
+        const double t2 = 0.25*DV633;
+        const double VP71 = -C7*t2;
+        const double VP72 = S7*t2;
+        const double t3 = q_[4][l] + t1;
         const double TRA1_ = t3;
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C34 = TR1_.c;
-        const double S34 = TR1_.s;
-        Jdqd_[0][l] = -C34*VP42 - S34*VP51;
-        Jdqd_[1][l] = C34*VP51 - S34*VP42;
+        const double C67 = TR1_.c;
+        const double S67 = TR1_.s;
+        Jdqd_[0][l] = -C67*VP72 - S67*VP71;
+        Jdqd_[1][l] = C67*VP71 - S67*VP72;
         Jdqd_[2][l] = 0;
         Jdqd_[3][l] = 0;
         Jdqd_[4][l] = 0;
@@ -1038,54 +1278,50 @@ void fivebar_jdot_qdot_batch(int count, const double *FIVEBAR_RESTRICT q, const 
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_jdot_qdot_lanes(q + (long)k * 4, qd + (long)k * 4, Jdqd + (long)k * 6))
+        if (fivebar_jdot_qdot_lanes(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_jdot_qdot(q + (long)i * 4, qd + (long)i * 4, Jdqd + (long)i * 6);
+                fivebar_jdot_qdot(q + (long)i * 6, qd + (long)i * 6, Jdqd + (long)i * 6);
 #endif
     for (; k < count; ++k)
-        fivebar_jdot_qdot(q + (long)k * 4, qd + (long)k * 4, Jdqd + (long)k * 6);
+        fivebar_jdot_qdot(q + (long)k * 6, qd + (long)k * 6, Jdqd + (long)k * 6);
 }
 
-/* Operational acceleration of frame 5 in frame 0: [dV/dt; dw/dt] = 0J5 qdd + J'qd (acceleration of O5, angular acceleration). Cost: 15 mul, 10 add, 0 div, 4 fn. */
-void fivebar_acceleration(const double q[4], const double qd[4], const double qdd[4], double A[6])
+/* Operational acceleration of frame 7 in frame 0: [dV/dt; dw/dt] = 0J7 qdd + J'qd (acceleration of O7, angular acceleration). Cost: 12 mul, 7 add, 0 div, 4 fn. */
+void fivebar_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6])
 {
-    const double t1 = q[3] + 0.339836909454122;
-    const double W43 = qd[2] + qd[3];
-    const double WP43 = qdd[2] + qdd[3];
-    const double DV333 = qd[2]*qd[2];
+    const double t1 = q[5] + 0.339836909454122;
+    const double WP73 = qdd[4] + qdd[5];
+    const double DV633 = qd[4]*qd[4];
     #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t1);
+    const double S7 = fivebar_sin1(t1);
     #else
-    const double S4 = sin(t1);
+    const double S7 = sin(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t1);
+    const double C7 = fivebar_cos1(t1);
     #else
-    const double C4 = cos(t1);
+    const double C7 = cos(t1);
     #endif
-    const double t2 = 0.25*DV333;
-    const double VP41 = -C4*t2 + 0.25*S4*qdd[2];
-    const double VP42 = 0.25*C4*qdd[2] + S4*t2;
-    const double DV433 = W43*W43;
-    const double VP51 = -0.3*DV433 + VP41;
-    const double VP52 = VP42 + 0.3*WP43;
-    const double t3 = q[2] + t1;
+    const double t2 = 0.25*DV633;
+    const double VP71 = -C7*t2 + 0.25*S7*qdd[4];
+    const double VP72 = 0.25*C7*qdd[4] + S7*t2;
+    const double t3 = q[4] + t1;
     #if FIVEBAR_VECTOR_TRIG
-    const double C34 = fivebar_cos1(t3);
+    const double C67 = fivebar_cos1(t3);
     #else
-    const double C34 = cos(t3);
+    const double C67 = cos(t3);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double S34 = fivebar_sin1(t3);
+    const double S67 = fivebar_sin1(t3);
     #else
-    const double S34 = sin(t3);
+    const double S67 = sin(t3);
     #endif
-    A[0] = -C34*VP52 - S34*VP51;
-    A[1] = C34*VP51 - S34*VP52;
+    A[0] = -C67*VP72 - S67*VP71;
+    A[1] = C67*VP71 - S67*VP72;
     A[2] = 0;
     A[3] = 0;
     A[4] = 0;
-    A[5] = WP43;
+    A[5] = WP73;
 }
 
 #if FIVEBAR_VECTOR_BATCH
@@ -1096,48 +1332,44 @@ void fivebar_acceleration(const double q[4], const double qd[4], const double qd
    an angle beyond the kernel's range). */
 static int fivebar_acceleration_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, double *FIVEBAR_RESTRICT A)
 {
-    double q_[4][FIVEBAR_LANES];
-    double qd_[4][FIVEBAR_LANES];
-    double qdd_[4][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double qd_[6][FIVEBAR_LANES];
+    double qdd_[6][FIVEBAR_LANES];
     double A_[6][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qd_[j][l] = qd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qdd_[j][l] = qdd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double t1 = q_[3][l] + 0.339836909454122;
-        const double W43 = qd_[2][l] + qd_[3][l];
-        const double WP43 = qdd_[2][l] + qdd_[3][l];
-        const double DV333 = qd_[2][l]*qd_[2][l];
+        const double t1 = q_[5][l] + 0.339836909454122;
+        const double WP73 = qdd_[4][l] + qdd_[5][l];
+        const double DV633 = qd_[4][l]*qd_[4][l];
         const double TRA0_ = t1;
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S4 = TR0_.s;
-        const double C4 = TR0_.c;
-        const double t2 = 0.25*DV333;
-        const double VP41 = -C4*t2 + 0.25*S4*qdd_[2][l];
-        const double VP42 = 0.25*C4*qdd_[2][l] + S4*t2;
-        const double DV433 = W43*W43;
-        const double VP51 = -0.3*DV433 + VP41;
-        const double VP52 = VP42 + 0.3*WP43;
-        const double t3 = q_[2][l] + t1;
+        const double S7 = TR0_.s;
+        const double C7 = TR0_.c;
+        const double t2 = 0.25*DV633;
+        const double VP71 = -C7*t2 + 0.25*S7*qdd_[4][l];
+        const double VP72 = 0.25*C7*qdd_[4][l] + S7*t2;
+        const double t3 = q_[4][l] + t1;
         const double TRA1_ = t3;
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C34 = TR1_.c;
-        const double S34 = TR1_.s;
-        A_[0][l] = -C34*VP52 - S34*VP51;
-        A_[1][l] = C34*VP51 - S34*VP52;
+        const double C67 = TR1_.c;
+        const double S67 = TR1_.s;
+        A_[0][l] = -C67*VP72 - S67*VP71;
+        A_[1][l] = C67*VP71 - S67*VP72;
         A_[2][l] = 0;
         A_[3][l] = 0;
         A_[4][l] = 0;
-        A_[5][l] = WP43;
+        A_[5][l] = WP73;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
         for (int j = 0; j < 6; ++j)
@@ -1152,94 +1384,99 @@ void fivebar_acceleration_batch(int count, const double *FIVEBAR_RESTRICT q, con
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_acceleration_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, A + (long)k * 6))
+        if (fivebar_acceleration_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_acceleration(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, A + (long)i * 6);
+                fivebar_acceleration(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, A + (long)i * 6);
 #endif
     for (; k < count; ++k)
-        fivebar_acceleration(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, A + (long)k * 6);
+        fivebar_acceleration(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, A + (long)k * 6);
 }
 
-/* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 54 mul, 40 add, 0 div, 12 fn. */
-void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], const double base[20], double tau[4])
+/* Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 56 mul, 41 add, 0 div, 12 fn. */
+void fivebar_idm(const double q[6], const double qd[6], const double qdd[6], const double base[21], double tau[6])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = q[0];
-    TRA_[1] = q[2];
+    TRA_[0] = q[2];
+    TRA_[1] = q[4];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double C1 = TRC_[0];
-    const double S1 = TRS_[0];
-    const double C3 = TRC_[1];
-    const double S3 = TRS_[1];
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
+    const double C6 = TRC_[1];
+    const double S6 = TRS_[1];
     #else
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
+    const double C4 = cos(q[2]);
+    const double S4 = sin(q[2]);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
     #endif
-    const double t1 = q[1] - 0.3398369094541218;
-    const double W23 = qd[0] + qd[1];
-    const double WP23 = qdd[0] + qdd[1];
-    const double DV133 = qd[0]*qd[0];
-    const double t4 = q[3] + 0.339836909454122;
-    const double W43 = qd[2] + qd[3];
-    const double WP43 = qdd[2] + qdd[3];
-    const double DV333 = qd[2]*qd[2];
-    const double VP11 = 9.81*C1;
-    const double VP12 = -9.81*S1;
+    const double VP23 = qdd[1] + 9.81;
+    const double t1 = q[3] - 0.3398369094541218;
+    const double W53 = qd[2] + qd[3];
+    const double WP53 = qdd[2] + qdd[3];
+    const double DV433 = qd[2]*qd[2];
+    const double t4 = q[5] + 0.339836909454122;
+    const double W73 = qd[4] + qd[5];
+    const double WP73 = qdd[4] + qdd[5];
+    const double DV633 = qd[4]*qd[4];
+    const double F22 = base[0]*qdd[0];
+    const double VP41 = 9.81*C4;
+    const double VP42 = -9.81*S4;
     #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t1);
+    const double S5 = fivebar_sin1(t1);
     #else
-    const double S2 = sin(t1);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t1);
-    #else
-    const double C2 = cos(t1);
-    #endif
-    const double t2 = -0.25*DV133 + VP11;
-    const double t3 = VP12 + 0.25*qdd[0];
-    const double VP21 = C2*t2 + S2*t3;
-    const double VP22 = C2*t3 - S2*t2;
-    const double VP31 = 9.81*C3;
-    const double VP32 = -9.81*S3;
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t4);
-    #else
-    const double S4 = sin(t4);
+    const double S5 = sin(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t4);
+    const double C5 = fivebar_cos1(t1);
     #else
-    const double C4 = cos(t4);
+    const double C5 = cos(t1);
     #endif
-    const double t5 = -0.25*DV333 + VP31;
-    const double t6 = VP32 + 0.25*qdd[2];
-    const double VP41 = C4*t5 + S4*t6;
-    const double VP42 = C4*t6 - S4*t5;
-    const double DV433 = W43*W43;
-    const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd[0];
-    const double DV233 = W23*W23;
-    const double F21 = -DV233*base[6] - base[7]*WP23;
-    const double F22 = -DV233*base[7] + base[6]*WP23;
-    const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2];
-    const double F41 = -DV433*base[16] - base[17]*WP43;
-    const double F42 = -DV433*base[17] + base[16]*WP43;
-    const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
-    const double FDI42 = C4*F42 + F41*S4;
-    const double N33 = 0.25*FDI42 + No33 + No43;
-    const double FDI22 = C2*F22 + F21*S2;
-    const double N13 = 0.25*FDI22 + No13 + No23;
-    const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
-    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + N33;
-    const double GAM4 = base[18]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[19]*qd[3] + No43;
-    tau[0] = GAM1;
-    tau[1] = GAM2;
-    tau[2] = GAM3;
-    tau[3] = GAM4;
+    const double t2 = -0.25*DV433 + VP41;
+    const double t3 = VP42 + 0.25*qdd[2];
+    const double VP51 = C5*t2 + S5*t3;
+    const double VP52 = C5*t3 - S5*t2;
+    const double VP61 = 9.81*C6;
+    const double VP62 = -9.81*S6;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t4);
+    #else
+    const double S7 = sin(t4);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t4);
+    #else
+    const double C7 = cos(t4);
+    #endif
+    const double t5 = -0.25*DV633 + VP61;
+    const double t6 = VP62 + 0.25*qdd[4];
+    const double VP71 = C7*t5 + S7*t6;
+    const double VP72 = C7*t6 - S7*t5;
+    const double F23 = base[0]*VP23;
+    const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd[2];
+    const double DV533 = W53*W53;
+    const double F51 = -DV533*base[7] - base[8]*WP53;
+    const double F52 = -DV533*base[8] + base[7]*WP53;
+    const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+    const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd[4];
+    const double DV733 = W73*W73;
+    const double F71 = -DV733*base[17] - base[18]*WP73;
+    const double F72 = -DV733*base[18] + base[17]*WP73;
+    const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+    const double FDI72 = C7*F72 + F71*S7;
+    const double N63 = 0.25*FDI72 + No63 + No73;
+    const double FDI52 = C5*F52 + F51*S5;
+    const double N43 = 0.25*FDI52 + No43 + No53;
+    const double GAM4 = base[4]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[5]*qd[2] + N43;
+    const double GAM5 = base[9]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[10]*qd[3] + No53;
+    const double GAM6 = base[14]*(((qd[4]) > 0) - ((qd[4]) < 0)) + base[15]*qd[4] + N63;
+    const double GAM7 = base[19]*(((qd[5]) > 0) - ((qd[5]) < 0)) + base[20]*qd[5] + No73;
+    tau[0] = F22;
+    tau[1] = F23;
+    tau[2] = GAM4;
+    tau[3] = GAM5;
+    tau[4] = GAM6;
+    tau[5] = GAM7;
 }
 
 #if FIVEBAR_VECTOR_BATCH
@@ -1248,187 +1485,197 @@ void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], con
    lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
    when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
    an angle beyond the kernel's range). */
-static int fivebar_idm_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[20], double *FIVEBAR_RESTRICT tau)
+static int fivebar_idm_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[21], double *FIVEBAR_RESTRICT tau)
 {
-    double q_[4][FIVEBAR_LANES];
-    double qd_[4][FIVEBAR_LANES];
-    double qdd_[4][FIVEBAR_LANES];
-    double tau_[4][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double qd_[6][FIVEBAR_LANES];
+    double qdd_[6][FIVEBAR_LANES];
+    double tau_[6][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qd_[j][l] = qd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qdd_[j][l] = qdd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = q_[0][l];
+        const double VP23 = qdd_[1][l] + 9.81;
+        const double TRA0_ = q_[2][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double C1 = TR0_.c;
-        const double S1 = TR0_.s;
-        const double t1 = q_[1][l] - 0.3398369094541218;
-        const double W23 = qd_[0][l] + qd_[1][l];
-        const double WP23 = qdd_[0][l] + qdd_[1][l];
-        const double DV133 = qd_[0][l]*qd_[0][l];
-        const double TRA1_ = q_[2][l];
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double t1 = q_[3][l] - 0.3398369094541218;
+        const double W53 = qd_[2][l] + qd_[3][l];
+        const double WP53 = qdd_[2][l] + qdd_[3][l];
+        const double DV433 = qd_[2][l]*qd_[2][l];
+        const double TRA1_ = q_[4][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C3 = TR1_.c;
-        const double S3 = TR1_.s;
-        const double t4 = q_[3][l] + 0.339836909454122;
-        const double W43 = qd_[2][l] + qd_[3][l];
-        const double WP43 = qdd_[2][l] + qdd_[3][l];
-        const double DV333 = qd_[2][l]*qd_[2][l];
-        const double VP11 = 9.81*C1;
-        const double VP12 = -9.81*S1;
+        const double C6 = TR1_.c;
+        const double S6 = TR1_.s;
+        const double t4 = q_[5][l] + 0.339836909454122;
+        const double W73 = qd_[4][l] + qd_[5][l];
+        const double WP73 = qdd_[4][l] + qdd_[5][l];
+        const double DV633 = qd_[4][l]*qd_[4][l];
+        const double F22 = base[0]*qdd_[0][l];
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
         const double TRA2_ = t1;
         const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
         bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double S2 = TR2_.s;
-        const double C2 = TR2_.c;
-        const double t2 = -0.25*DV133 + VP11;
-        const double t3 = VP12 + 0.25*qdd_[0][l];
-        const double VP21 = C2*t2 + S2*t3;
-        const double VP22 = C2*t3 - S2*t2;
-        const double VP31 = 9.81*C3;
-        const double VP32 = -9.81*S3;
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double t2 = -0.25*DV433 + VP41;
+        const double t3 = VP42 + 0.25*qdd_[2][l];
+        const double VP51 = C5*t2 + S5*t3;
+        const double VP52 = C5*t3 - S5*t2;
+        const double VP61 = 9.81*C6;
+        const double VP62 = -9.81*S6;
         const double TRA3_ = t4;
         const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
         bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double S4 = TR3_.s;
-        const double C4 = TR3_.c;
-        const double t5 = -0.25*DV333 + VP31;
-        const double t6 = VP32 + 0.25*qdd_[2][l];
-        const double VP41 = C4*t5 + S4*t6;
-        const double VP42 = C4*t6 - S4*t5;
-        const double DV433 = W43*W43;
-        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd_[0][l];
-        const double DV233 = W23*W23;
-        const double F21 = -DV233*base[6] - base[7]*WP23;
-        const double F22 = -DV233*base[7] + base[6]*WP23;
-        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-        const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd_[2][l];
-        const double F41 = -DV433*base[16] - base[17]*WP43;
-        const double F42 = -DV433*base[17] + base[16]*WP43;
-        const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
-        const double FDI42 = C4*F42 + F41*S4;
-        const double N33 = 0.25*FDI42 + No33 + No43;
-        const double FDI22 = C2*F22 + F21*S2;
-        const double N13 = 0.25*FDI22 + No13 + No23;
-        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
-        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
-        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + N33;
-        const double GAM4 = base[18]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[19]*qd_[3][l] + No43;
-        tau_[0][l] = GAM1;
-        tau_[1][l] = GAM2;
-        tau_[2][l] = GAM3;
-        tau_[3][l] = GAM4;
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double t5 = -0.25*DV633 + VP61;
+        const double t6 = VP62 + 0.25*qdd_[4][l];
+        const double VP71 = C7*t5 + S7*t6;
+        const double VP72 = C7*t6 - S7*t5;
+        const double F23 = base[0]*VP23;
+        const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd_[2][l];
+        const double DV533 = W53*W53;
+        const double F51 = -DV533*base[7] - base[8]*WP53;
+        const double F52 = -DV533*base[8] + base[7]*WP53;
+        const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+        const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd_[4][l];
+        const double DV733 = W73*W73;
+        const double F71 = -DV733*base[17] - base[18]*WP73;
+        const double F72 = -DV733*base[18] + base[17]*WP73;
+        const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+        const double FDI72 = C7*F72 + F71*S7;
+        const double N63 = 0.25*FDI72 + No63 + No73;
+        const double FDI52 = C5*F52 + F51*S5;
+        const double N43 = 0.25*FDI52 + No43 + No53;
+        const double GAM4 = base[4]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[5]*qd_[2][l] + N43;
+        const double GAM5 = base[9]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[10]*qd_[3][l] + No53;
+        const double GAM6 = base[14]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[15]*qd_[4][l] + N63;
+        const double GAM7 = base[19]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[20]*qd_[5][l] + No73;
+        tau_[0][l] = F22;
+        tau_[1][l] = F23;
+        tau_[2][l] = GAM4;
+        tau_[3][l] = GAM5;
+        tau_[4][l] = GAM6;
+        tau_[5][l] = GAM7;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            tau[4 * l + j] = tau_[j][l];
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
     return bad_;
 }
 #endif
 
 /* fivebar_idm on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
-void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[20], double *FIVEBAR_RESTRICT tau)
+void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[21], double *FIVEBAR_RESTRICT tau)
 {
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_idm_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, base, tau + (long)k * 4))
+        if (fivebar_idm_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, base, tau + (long)k * 6))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_idm(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, base, tau + (long)i * 4);
+                fivebar_idm(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, base, tau + (long)i * 6);
 #endif
     for (; k < count; ++k)
-        fivebar_idm(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, base, tau + (long)k * 4);
+        fivebar_idm(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, base, tau + (long)k * 6);
 }
 
-/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 60 mul, 46 add, 0 div, 12 fn. */
-void fivebar_idm_standard(const double q[4], const double qd[4], const double qdd[4], const double std[50], double tau[4])
+/* Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd). Cost: 62 mul, 47 add, 0 div, 12 fn. */
+void fivebar_idm_standard(const double q[6], const double qd[6], const double qdd[6], const double std[60], double tau[6])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = q[0];
-    TRA_[1] = q[2];
+    TRA_[0] = q[2];
+    TRA_[1] = q[4];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double C1 = TRC_[0];
-    const double S1 = TRS_[0];
-    const double C3 = TRC_[1];
-    const double S3 = TRS_[1];
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
+    const double C6 = TRC_[1];
+    const double S6 = TRS_[1];
     #else
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
+    const double C4 = cos(q[2]);
+    const double S4 = sin(q[2]);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
     #endif
-    const double t1 = q[1] - 0.3398369094541218;
-    const double W23 = qd[0] + qd[1];
-    const double WP23 = qdd[0] + qdd[1];
-    const double DV133 = qd[0]*qd[0];
-    const double t4 = q[3] + 0.339836909454122;
-    const double W43 = qd[2] + qd[3];
-    const double WP43 = qdd[2] + qdd[3];
-    const double DV333 = qd[2]*qd[2];
-    const double VP11 = 9.81*C1;
-    const double VP12 = -9.81*S1;
+    const double VP23 = qdd[1] + 9.81;
+    const double t1 = q[3] - 0.3398369094541218;
+    const double W53 = qd[2] + qd[3];
+    const double WP53 = qdd[2] + qdd[3];
+    const double DV433 = qd[2]*qd[2];
+    const double t4 = q[5] + 0.339836909454122;
+    const double W73 = qd[4] + qd[5];
+    const double WP73 = qdd[4] + qdd[5];
+    const double DV633 = qd[4]*qd[4];
+    const double F31 = std[9]*qdd[0];
+    const double VP41 = 9.81*C4;
+    const double VP42 = -9.81*S4;
     #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t1);
+    const double S5 = fivebar_sin1(t1);
     #else
-    const double S2 = sin(t1);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t1);
-    #else
-    const double C2 = cos(t1);
-    #endif
-    const double t2 = -0.25*DV133 + VP11;
-    const double t3 = VP12 + 0.25*qdd[0];
-    const double VP21 = C2*t2 + S2*t3;
-    const double VP22 = C2*t3 - S2*t2;
-    const double VP31 = 9.81*C3;
-    const double VP32 = -9.81*S3;
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t4);
-    #else
-    const double S4 = sin(t4);
+    const double S5 = sin(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t4);
+    const double C5 = fivebar_cos1(t1);
     #else
-    const double C4 = cos(t4);
+    const double C5 = cos(t1);
     #endif
-    const double t5 = -0.25*DV333 + VP31;
-    const double t6 = VP32 + 0.25*qdd[2];
-    const double VP41 = C4*t5 + S4*t6;
-    const double VP42 = C4*t6 - S4*t5;
-    const double DV433 = W43*W43;
-    const double No13 = std[6]*VP12 - std[7]*VP11 + std[5]*qdd[0];
-    const double DV233 = W23*W23;
-    const double F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23;
-    const double F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23;
-    const double No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18];
-    const double No33 = std[31]*VP32 - std[32]*VP31 + std[30]*qdd[2];
-    const double F41 = -DV433*std[44] + std[47]*VP41 - std[45]*WP43;
-    const double F42 = -DV433*std[45] + std[47]*VP42 + std[44]*WP43;
-    const double No43 = std[44]*VP42 - std[45]*VP41 + WP43*std[43];
-    const double FDI42 = C4*F42 + F41*S4;
-    const double N33 = 0.25*FDI42 + No33 + No43;
-    const double FDI22 = C2*F22 + F21*S2;
-    const double N13 = 0.25*FDI22 + No13 + No23;
-    const double GAM1 = std[11]*(((qd[0]) > 0) - ((qd[0]) < 0)) + std[12]*qd[0] + std[10]*qdd[0] + N13;
-    const double GAM2 = std[23]*(((qd[1]) > 0) - ((qd[1]) < 0)) + std[24]*qd[1] + No23;
-    const double GAM3 = std[36]*(((qd[2]) > 0) - ((qd[2]) < 0)) + std[37]*qd[2] + std[35]*qdd[2] + N33;
-    const double GAM4 = std[48]*(((qd[3]) > 0) - ((qd[3]) < 0)) + std[49]*qd[3] + No43;
-    tau[0] = GAM1;
-    tau[1] = GAM2;
-    tau[2] = GAM3;
-    tau[3] = GAM4;
+    const double t2 = -0.25*DV433 + VP41;
+    const double t3 = VP42 + 0.25*qdd[2];
+    const double VP51 = C5*t2 + S5*t3;
+    const double VP52 = C5*t3 - S5*t2;
+    const double VP61 = 9.81*C6;
+    const double VP62 = -9.81*S6;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t4);
+    #else
+    const double S7 = sin(t4);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t4);
+    #else
+    const double C7 = cos(t4);
+    #endif
+    const double t5 = -0.25*DV633 + VP61;
+    const double t6 = VP62 + 0.25*qdd[4];
+    const double VP71 = C7*t5 + S7*t6;
+    const double VP72 = C7*t6 - S7*t5;
+    const double F32 = std[9]*VP23;
+    const double No43 = std[16]*VP42 - std[17]*VP41 + std[15]*qdd[2];
+    const double DV533 = W53*W53;
+    const double F51 = -DV533*std[29] + std[32]*VP51 - std[30]*WP53;
+    const double F52 = -DV533*std[30] + std[32]*VP52 + std[29]*WP53;
+    const double No53 = std[29]*VP52 - std[30]*VP51 + WP53*std[28];
+    const double No63 = std[41]*VP62 - std[42]*VP61 + std[40]*qdd[4];
+    const double DV733 = W73*W73;
+    const double F71 = -DV733*std[54] + std[57]*VP71 - std[55]*WP73;
+    const double F72 = -DV733*std[55] + std[57]*VP72 + std[54]*WP73;
+    const double No73 = std[54]*VP72 - std[55]*VP71 + WP73*std[53];
+    const double FDI72 = C7*F72 + F71*S7;
+    const double N63 = 0.25*FDI72 + No63 + No73;
+    const double FDI52 = C5*F52 + F51*S5;
+    const double N43 = 0.25*FDI52 + No43 + No53;
+    const double GAM4 = std[21]*(((qd[2]) > 0) - ((qd[2]) < 0)) + std[22]*qd[2] + std[20]*qdd[2] + N43;
+    const double GAM5 = std[33]*(((qd[3]) > 0) - ((qd[3]) < 0)) + std[34]*qd[3] + No53;
+    const double GAM6 = std[46]*(((qd[4]) > 0) - ((qd[4]) < 0)) + std[47]*qd[4] + std[45]*qdd[4] + N63;
+    const double GAM7 = std[58]*(((qd[5]) > 0) - ((qd[5]) < 0)) + std[59]*qd[5] + No73;
+    tau[0] = F31;
+    tau[1] = F32;
+    tau[2] = GAM4;
+    tau[3] = GAM5;
+    tau[4] = GAM6;
+    tau[5] = GAM7;
 }
 
 #if FIVEBAR_VECTOR_BATCH
@@ -1437,190 +1684,200 @@ void fivebar_idm_standard(const double q[4], const double qd[4], const double qd
    lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
    when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
    an angle beyond the kernel's range). */
-static int fivebar_idm_standard_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[50], double *FIVEBAR_RESTRICT tau)
+static int fivebar_idm_standard_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[60], double *FIVEBAR_RESTRICT tau)
 {
-    double q_[4][FIVEBAR_LANES];
-    double qd_[4][FIVEBAR_LANES];
-    double qdd_[4][FIVEBAR_LANES];
-    double tau_[4][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double qd_[6][FIVEBAR_LANES];
+    double qdd_[6][FIVEBAR_LANES];
+    double tau_[6][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qd_[j][l] = qd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qdd_[j][l] = qdd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = q_[0][l];
+        const double VP23 = qdd_[1][l] + 9.81;
+        const double TRA0_ = q_[2][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double C1 = TR0_.c;
-        const double S1 = TR0_.s;
-        const double t1 = q_[1][l] - 0.3398369094541218;
-        const double W23 = qd_[0][l] + qd_[1][l];
-        const double WP23 = qdd_[0][l] + qdd_[1][l];
-        const double DV133 = qd_[0][l]*qd_[0][l];
-        const double TRA1_ = q_[2][l];
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double t1 = q_[3][l] - 0.3398369094541218;
+        const double W53 = qd_[2][l] + qd_[3][l];
+        const double WP53 = qdd_[2][l] + qdd_[3][l];
+        const double DV433 = qd_[2][l]*qd_[2][l];
+        const double TRA1_ = q_[4][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C3 = TR1_.c;
-        const double S3 = TR1_.s;
-        const double t4 = q_[3][l] + 0.339836909454122;
-        const double W43 = qd_[2][l] + qd_[3][l];
-        const double WP43 = qdd_[2][l] + qdd_[3][l];
-        const double DV333 = qd_[2][l]*qd_[2][l];
-        const double VP11 = 9.81*C1;
-        const double VP12 = -9.81*S1;
+        const double C6 = TR1_.c;
+        const double S6 = TR1_.s;
+        const double t4 = q_[5][l] + 0.339836909454122;
+        const double W73 = qd_[4][l] + qd_[5][l];
+        const double WP73 = qdd_[4][l] + qdd_[5][l];
+        const double DV633 = qd_[4][l]*qd_[4][l];
+        const double F31 = std[9]*qdd_[0][l];
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
         const double TRA2_ = t1;
         const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
         bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double S2 = TR2_.s;
-        const double C2 = TR2_.c;
-        const double t2 = -0.25*DV133 + VP11;
-        const double t3 = VP12 + 0.25*qdd_[0][l];
-        const double VP21 = C2*t2 + S2*t3;
-        const double VP22 = C2*t3 - S2*t2;
-        const double VP31 = 9.81*C3;
-        const double VP32 = -9.81*S3;
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double t2 = -0.25*DV433 + VP41;
+        const double t3 = VP42 + 0.25*qdd_[2][l];
+        const double VP51 = C5*t2 + S5*t3;
+        const double VP52 = C5*t3 - S5*t2;
+        const double VP61 = 9.81*C6;
+        const double VP62 = -9.81*S6;
         const double TRA3_ = t4;
         const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
         bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double S4 = TR3_.s;
-        const double C4 = TR3_.c;
-        const double t5 = -0.25*DV333 + VP31;
-        const double t6 = VP32 + 0.25*qdd_[2][l];
-        const double VP41 = C4*t5 + S4*t6;
-        const double VP42 = C4*t6 - S4*t5;
-        const double DV433 = W43*W43;
-        const double No13 = std[6]*VP12 - std[7]*VP11 + std[5]*qdd_[0][l];
-        const double DV233 = W23*W23;
-        const double F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23;
-        const double F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23;
-        const double No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18];
-        const double No33 = std[31]*VP32 - std[32]*VP31 + std[30]*qdd_[2][l];
-        const double F41 = -DV433*std[44] + std[47]*VP41 - std[45]*WP43;
-        const double F42 = -DV433*std[45] + std[47]*VP42 + std[44]*WP43;
-        const double No43 = std[44]*VP42 - std[45]*VP41 + WP43*std[43];
-        const double FDI42 = C4*F42 + F41*S4;
-        const double N33 = 0.25*FDI42 + No33 + No43;
-        const double FDI22 = C2*F22 + F21*S2;
-        const double N13 = 0.25*FDI22 + No13 + No23;
-        const double GAM1 = std[11]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + std[12]*qd_[0][l] + std[10]*qdd_[0][l] + N13;
-        const double GAM2 = std[23]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + std[24]*qd_[1][l] + No23;
-        const double GAM3 = std[36]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + std[37]*qd_[2][l] + std[35]*qdd_[2][l] + N33;
-        const double GAM4 = std[48]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + std[49]*qd_[3][l] + No43;
-        tau_[0][l] = GAM1;
-        tau_[1][l] = GAM2;
-        tau_[2][l] = GAM3;
-        tau_[3][l] = GAM4;
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double t5 = -0.25*DV633 + VP61;
+        const double t6 = VP62 + 0.25*qdd_[4][l];
+        const double VP71 = C7*t5 + S7*t6;
+        const double VP72 = C7*t6 - S7*t5;
+        const double F32 = std[9]*VP23;
+        const double No43 = std[16]*VP42 - std[17]*VP41 + std[15]*qdd_[2][l];
+        const double DV533 = W53*W53;
+        const double F51 = -DV533*std[29] + std[32]*VP51 - std[30]*WP53;
+        const double F52 = -DV533*std[30] + std[32]*VP52 + std[29]*WP53;
+        const double No53 = std[29]*VP52 - std[30]*VP51 + WP53*std[28];
+        const double No63 = std[41]*VP62 - std[42]*VP61 + std[40]*qdd_[4][l];
+        const double DV733 = W73*W73;
+        const double F71 = -DV733*std[54] + std[57]*VP71 - std[55]*WP73;
+        const double F72 = -DV733*std[55] + std[57]*VP72 + std[54]*WP73;
+        const double No73 = std[54]*VP72 - std[55]*VP71 + WP73*std[53];
+        const double FDI72 = C7*F72 + F71*S7;
+        const double N63 = 0.25*FDI72 + No63 + No73;
+        const double FDI52 = C5*F52 + F51*S5;
+        const double N43 = 0.25*FDI52 + No43 + No53;
+        const double GAM4 = std[21]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + std[22]*qd_[2][l] + std[20]*qdd_[2][l] + N43;
+        const double GAM5 = std[33]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + std[34]*qd_[3][l] + No53;
+        const double GAM6 = std[46]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + std[47]*qd_[4][l] + std[45]*qdd_[4][l] + N63;
+        const double GAM7 = std[58]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + std[59]*qd_[5][l] + No73;
+        tau_[0][l] = F31;
+        tau_[1][l] = F32;
+        tau_[2][l] = GAM4;
+        tau_[3][l] = GAM5;
+        tau_[4][l] = GAM6;
+        tau_[5][l] = GAM7;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            tau[4 * l + j] = tau_[j][l];
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
     return bad_;
 }
 #endif
 
 /* fivebar_idm_standard on count states, one after the other (row k of q, qd, qdd and of the outputs at k times their size). */
-void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[50], double *FIVEBAR_RESTRICT tau)
+void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[60], double *FIVEBAR_RESTRICT tau)
 {
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_idm_standard_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, std, tau + (long)k * 4))
+        if (fivebar_idm_standard_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, std, tau + (long)k * 6))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_idm_standard(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, std, tau + (long)i * 4);
+                fivebar_idm_standard(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, std, tau + (long)i * 6);
 #endif
     for (; k < count; ++k)
-        fivebar_idm_standard(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, std, tau + (long)k * 4);
+        fivebar_idm_standard(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, std, tau + (long)k * 6);
 }
 
-/* Inverse dynamic model with an external wrench: the terminal link 5 exerts fe = [f; m] on the environment (in frame 5, at O5). Cost: 55 mul, 44 add, 0 div, 12 fn. */
-void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[20], double tau[4])
+/* Inverse dynamic model with an external wrench: the terminal link 7 exerts fe = [f; m] on the environment (in frame 7, at O7). Cost: 56 mul, 44 add, 0 div, 12 fn. */
+void fivebar_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[21], double tau[6])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = q[0];
-    TRA_[1] = q[2];
+    TRA_[0] = q[2];
+    TRA_[1] = q[4];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double C1 = TRC_[0];
-    const double S1 = TRS_[0];
-    const double C3 = TRC_[1];
-    const double S3 = TRS_[1];
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
+    const double C6 = TRC_[1];
+    const double S6 = TRS_[1];
     #else
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
+    const double C4 = cos(q[2]);
+    const double S4 = sin(q[2]);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
     #endif
-    const double t1 = q[1] - 0.3398369094541218;
-    const double W23 = qd[0] + qd[1];
-    const double WP23 = qdd[0] + qdd[1];
-    const double DV133 = qd[0]*qd[0];
-    const double t4 = q[3] + 0.339836909454122;
-    const double W43 = qd[2] + qd[3];
-    const double WP43 = qdd[2] + qdd[3];
-    const double DV333 = qd[2]*qd[2];
-    const double VP11 = 9.81*C1;
-    const double VP12 = -9.81*S1;
+    const double VP23 = qdd[1] + 9.81;
+    const double t1 = q[3] - 0.3398369094541218;
+    const double W53 = qd[2] + qd[3];
+    const double WP53 = qdd[2] + qdd[3];
+    const double DV433 = qd[2]*qd[2];
+    const double t4 = q[5] + 0.339836909454122;
+    const double W73 = qd[4] + qd[5];
+    const double WP73 = qdd[4] + qdd[5];
+    const double DV633 = qd[4]*qd[4];
+    const double F22 = base[0]*qdd[0];
+    const double VP41 = 9.81*C4;
+    const double VP42 = -9.81*S4;
     #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t1);
+    const double S5 = fivebar_sin1(t1);
     #else
-    const double S2 = sin(t1);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t1);
-    #else
-    const double C2 = cos(t1);
-    #endif
-    const double t2 = -0.25*DV133 + VP11;
-    const double t3 = VP12 + 0.25*qdd[0];
-    const double VP21 = C2*t2 + S2*t3;
-    const double VP22 = C2*t3 - S2*t2;
-    const double VP31 = 9.81*C3;
-    const double VP32 = -9.81*S3;
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t4);
-    #else
-    const double S4 = sin(t4);
+    const double S5 = sin(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t4);
+    const double C5 = fivebar_cos1(t1);
     #else
-    const double C4 = cos(t4);
+    const double C5 = cos(t1);
     #endif
-    const double t5 = -0.25*DV333 + VP31;
-    const double t6 = VP32 + 0.25*qdd[2];
-    const double VP41 = C4*t5 + S4*t6;
-    const double VP42 = C4*t6 - S4*t5;
-    const double DV433 = W43*W43;
-    const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd[0];
-    const double DV233 = W23*W23;
-    const double F21 = -DV233*base[6] - base[7]*WP23;
-    const double F22 = -DV233*base[7] + base[6]*WP23;
-    const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2];
-    const double F41 = -DV433*base[16] - base[17]*WP43;
-    const double F42 = -DV433*base[17] + base[16]*WP43;
-    const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
-    const double E41 = F41 + fe[0];
-    const double E42 = F42 + fe[1];
-    const double N43 = 0.3*fe[1] + fe[5] + No43;
-    const double FDI42 = C4*E42 + E41*S4;
-    const double N33 = 0.25*FDI42 + N43 + No33;
-    const double FDI22 = C2*F22 + F21*S2;
-    const double N13 = 0.25*FDI22 + No13 + No23;
-    const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
-    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + N33;
-    const double GAM4 = base[18]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[19]*qd[3] + N43;
-    tau[0] = GAM1;
-    tau[1] = GAM2;
-    tau[2] = GAM3;
-    tau[3] = GAM4;
+    const double t2 = -0.25*DV433 + VP41;
+    const double t3 = VP42 + 0.25*qdd[2];
+    const double VP51 = C5*t2 + S5*t3;
+    const double VP52 = C5*t3 - S5*t2;
+    const double VP61 = 9.81*C6;
+    const double VP62 = -9.81*S6;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t4);
+    #else
+    const double S7 = sin(t4);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t4);
+    #else
+    const double C7 = cos(t4);
+    #endif
+    const double t5 = -0.25*DV633 + VP61;
+    const double t6 = VP62 + 0.25*qdd[4];
+    const double VP71 = C7*t5 + S7*t6;
+    const double VP72 = C7*t6 - S7*t5;
+    const double F23 = base[0]*VP23;
+    const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd[2];
+    const double DV533 = W53*W53;
+    const double F51 = -DV533*base[7] - base[8]*WP53;
+    const double F52 = -DV533*base[8] + base[7]*WP53;
+    const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+    const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd[4];
+    const double DV733 = W73*W73;
+    const double F71 = -DV733*base[17] - base[18]*WP73;
+    const double F72 = -DV733*base[18] + base[17]*WP73;
+    const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+    const double E71 = F71 + fe[0];
+    const double E72 = F72 + fe[1];
+    const double N73 = fe[5] + No73;
+    const double FDI72 = C7*E72 + E71*S7;
+    const double N63 = 0.25*FDI72 + N73 + No63;
+    const double FDI52 = C5*F52 + F51*S5;
+    const double N43 = 0.25*FDI52 + No43 + No53;
+    const double GAM4 = base[4]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[5]*qd[2] + N43;
+    const double GAM5 = base[9]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[10]*qd[3] + No53;
+    const double GAM6 = base[14]*(((qd[4]) > 0) - ((qd[4]) < 0)) + base[15]*qd[4] + N63;
+    const double GAM7 = base[19]*(((qd[5]) > 0) - ((qd[5]) < 0)) + base[20]*qd[5] + N73;
+    tau[0] = F22;
+    tau[1] = F23;
+    tau[2] = GAM4;
+    tau[3] = GAM5;
+    tau[4] = GAM6;
+    tau[5] = GAM7;
 }
 
 #if FIVEBAR_VECTOR_BATCH
@@ -1629,385 +1886,628 @@ void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[
    lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
    when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
    an angle beyond the kernel's range). */
-static int fivebar_idm_wrench_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau)
+static int fivebar_idm_wrench_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[21], double *FIVEBAR_RESTRICT tau)
 {
-    double q_[4][FIVEBAR_LANES];
-    double qd_[4][FIVEBAR_LANES];
-    double qdd_[4][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double qd_[6][FIVEBAR_LANES];
+    double qdd_[6][FIVEBAR_LANES];
     double fe_[6][FIVEBAR_LANES];
-    double tau_[4][FIVEBAR_LANES];
+    double tau_[6][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qd_[j][l] = qd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qdd_[j][l] = qdd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
         for (int j = 0; j < 6; ++j)
             fe_[j][l] = fe[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = q_[0][l];
+        const double VP23 = qdd_[1][l] + 9.81;
+        const double TRA0_ = q_[2][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double C1 = TR0_.c;
-        const double S1 = TR0_.s;
-        const double t1 = q_[1][l] - 0.3398369094541218;
-        const double W23 = qd_[0][l] + qd_[1][l];
-        const double WP23 = qdd_[0][l] + qdd_[1][l];
-        const double DV133 = qd_[0][l]*qd_[0][l];
-        const double TRA1_ = q_[2][l];
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double t1 = q_[3][l] - 0.3398369094541218;
+        const double W53 = qd_[2][l] + qd_[3][l];
+        const double WP53 = qdd_[2][l] + qdd_[3][l];
+        const double DV433 = qd_[2][l]*qd_[2][l];
+        const double TRA1_ = q_[4][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C3 = TR1_.c;
-        const double S3 = TR1_.s;
-        const double t4 = q_[3][l] + 0.339836909454122;
-        const double W43 = qd_[2][l] + qd_[3][l];
-        const double WP43 = qdd_[2][l] + qdd_[3][l];
-        const double DV333 = qd_[2][l]*qd_[2][l];
-        const double VP11 = 9.81*C1;
-        const double VP12 = -9.81*S1;
+        const double C6 = TR1_.c;
+        const double S6 = TR1_.s;
+        const double t4 = q_[5][l] + 0.339836909454122;
+        const double W73 = qd_[4][l] + qd_[5][l];
+        const double WP73 = qdd_[4][l] + qdd_[5][l];
+        const double DV633 = qd_[4][l]*qd_[4][l];
+        const double F22 = base[0]*qdd_[0][l];
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
         const double TRA2_ = t1;
         const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
         bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double S2 = TR2_.s;
-        const double C2 = TR2_.c;
-        const double t2 = -0.25*DV133 + VP11;
-        const double t3 = VP12 + 0.25*qdd_[0][l];
-        const double VP21 = C2*t2 + S2*t3;
-        const double VP22 = C2*t3 - S2*t2;
-        const double VP31 = 9.81*C3;
-        const double VP32 = -9.81*S3;
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double t2 = -0.25*DV433 + VP41;
+        const double t3 = VP42 + 0.25*qdd_[2][l];
+        const double VP51 = C5*t2 + S5*t3;
+        const double VP52 = C5*t3 - S5*t2;
+        const double VP61 = 9.81*C6;
+        const double VP62 = -9.81*S6;
         const double TRA3_ = t4;
         const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
         bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double S4 = TR3_.s;
-        const double C4 = TR3_.c;
-        const double t5 = -0.25*DV333 + VP31;
-        const double t6 = VP32 + 0.25*qdd_[2][l];
-        const double VP41 = C4*t5 + S4*t6;
-        const double VP42 = C4*t6 - S4*t5;
-        const double DV433 = W43*W43;
-        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd_[0][l];
-        const double DV233 = W23*W23;
-        const double F21 = -DV233*base[6] - base[7]*WP23;
-        const double F22 = -DV233*base[7] + base[6]*WP23;
-        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-        const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd_[2][l];
-        const double F41 = -DV433*base[16] - base[17]*WP43;
-        const double F42 = -DV433*base[17] + base[16]*WP43;
-        const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
-        const double E41 = F41 + fe_[0][l];
-        const double E42 = F42 + fe_[1][l];
-        const double N43 = 0.3*fe_[1][l] + fe_[5][l] + No43;
-        const double FDI42 = C4*E42 + E41*S4;
-        const double N33 = 0.25*FDI42 + N43 + No33;
-        const double FDI22 = C2*F22 + F21*S2;
-        const double N13 = 0.25*FDI22 + No13 + No23;
-        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
-        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
-        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + N33;
-        const double GAM4 = base[18]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[19]*qd_[3][l] + N43;
-        tau_[0][l] = GAM1;
-        tau_[1][l] = GAM2;
-        tau_[2][l] = GAM3;
-        tau_[3][l] = GAM4;
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double t5 = -0.25*DV633 + VP61;
+        const double t6 = VP62 + 0.25*qdd_[4][l];
+        const double VP71 = C7*t5 + S7*t6;
+        const double VP72 = C7*t6 - S7*t5;
+        const double F23 = base[0]*VP23;
+        const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd_[2][l];
+        const double DV533 = W53*W53;
+        const double F51 = -DV533*base[7] - base[8]*WP53;
+        const double F52 = -DV533*base[8] + base[7]*WP53;
+        const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+        const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd_[4][l];
+        const double DV733 = W73*W73;
+        const double F71 = -DV733*base[17] - base[18]*WP73;
+        const double F72 = -DV733*base[18] + base[17]*WP73;
+        const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+        const double E71 = F71 + fe_[0][l];
+        const double E72 = F72 + fe_[1][l];
+        const double N73 = fe_[5][l] + No73;
+        const double FDI72 = C7*E72 + E71*S7;
+        const double N63 = 0.25*FDI72 + N73 + No63;
+        const double FDI52 = C5*F52 + F51*S5;
+        const double N43 = 0.25*FDI52 + No43 + No53;
+        const double GAM4 = base[4]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[5]*qd_[2][l] + N43;
+        const double GAM5 = base[9]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[10]*qd_[3][l] + No53;
+        const double GAM6 = base[14]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[15]*qd_[4][l] + N63;
+        const double GAM7 = base[19]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[20]*qd_[5][l] + N73;
+        tau_[0][l] = F22;
+        tau_[1][l] = F23;
+        tau_[2][l] = GAM4;
+        tau_[3][l] = GAM5;
+        tau_[4][l] = GAM6;
+        tau_[5][l] = GAM7;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            tau[4 * l + j] = tau_[j][l];
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
     return bad_;
 }
 #endif
 
 /* fivebar_idm_wrench on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
-void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau)
+void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[21], double *FIVEBAR_RESTRICT tau)
 {
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_idm_wrench_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, tau + (long)k * 4))
+        if (fivebar_idm_wrench_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, base, tau + (long)k * 6))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_idm_wrench(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, fe + (long)i * 6, base, tau + (long)i * 4);
+                fivebar_idm_wrench(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, fe + (long)i * 6, base, tau + (long)i * 6);
 #endif
     for (; k < count; ++k)
-        fivebar_idm_wrench(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, tau + (long)k * 4);
+        fivebar_idm_wrench(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, base, tau + (long)k * 6);
 }
 
-/* Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2). Cost: 54 mul, 43 add, 0 div, 12 fn. */
-void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[20], double tau[4])
+/* Inverse dynamic model with an external wrench: the link 3 exerts fe = [f; m] on the environment (in frame 3, at O3). Cost: 56 mul, 43 add, 0 div, 12 fn. */
+void fivebar_idm_wrench_frame_3(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[21], double tau[6])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = q[0];
-    TRA_[1] = q[2];
+    TRA_[0] = q[2];
+    TRA_[1] = q[4];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double C1 = TRC_[0];
-    const double S1 = TRS_[0];
-    const double C3 = TRC_[1];
-    const double S3 = TRS_[1];
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
+    const double C6 = TRC_[1];
+    const double S6 = TRS_[1];
     #else
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
+    const double C4 = cos(q[2]);
+    const double S4 = sin(q[2]);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
     #endif
-    const double t1 = q[1] - 0.3398369094541218;
-    const double W23 = qd[0] + qd[1];
-    const double WP23 = qdd[0] + qdd[1];
-    const double DV133 = qd[0]*qd[0];
-    const double t4 = q[3] + 0.339836909454122;
-    const double W43 = qd[2] + qd[3];
-    const double WP43 = qdd[2] + qdd[3];
-    const double DV333 = qd[2]*qd[2];
-    const double VP11 = 9.81*C1;
-    const double VP12 = -9.81*S1;
+    const double VP23 = qdd[1] + 9.81;
+    const double t1 = q[3] - 0.3398369094541218;
+    const double W53 = qd[2] + qd[3];
+    const double WP53 = qdd[2] + qdd[3];
+    const double DV433 = qd[2]*qd[2];
+    const double t4 = q[5] + 0.339836909454122;
+    const double W73 = qd[4] + qd[5];
+    const double WP73 = qdd[4] + qdd[5];
+    const double DV633 = qd[4]*qd[4];
+    const double F22 = base[0]*qdd[0];
+    const double VP41 = 9.81*C4;
+    const double VP42 = -9.81*S4;
     #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t1);
+    const double S5 = fivebar_sin1(t1);
     #else
-    const double S2 = sin(t1);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t1);
-    #else
-    const double C2 = cos(t1);
-    #endif
-    const double t2 = -0.25*DV133 + VP11;
-    const double t3 = VP12 + 0.25*qdd[0];
-    const double VP21 = C2*t2 + S2*t3;
-    const double VP22 = C2*t3 - S2*t2;
-    const double VP31 = 9.81*C3;
-    const double VP32 = -9.81*S3;
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t4);
-    #else
-    const double S4 = sin(t4);
+    const double S5 = sin(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t4);
+    const double C5 = fivebar_cos1(t1);
     #else
-    const double C4 = cos(t4);
+    const double C5 = cos(t1);
     #endif
-    const double t5 = -0.25*DV333 + VP31;
-    const double t6 = VP32 + 0.25*qdd[2];
-    const double VP41 = C4*t5 + S4*t6;
-    const double VP42 = C4*t6 - S4*t5;
-    const double DV433 = W43*W43;
-    const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd[0];
-    const double DV233 = W23*W23;
-    const double F21 = -DV233*base[6] - base[7]*WP23;
-    const double F22 = -DV233*base[7] + base[6]*WP23;
-    const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2];
-    const double F41 = -DV433*base[16] - base[17]*WP43;
-    const double F42 = -DV433*base[17] + base[16]*WP43;
-    const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
-    const double FDI42 = C4*F42 + F41*S4;
-    const double N33 = 0.25*FDI42 + No33 + No43;
-    const double E21 = F21 + fe[0];
-    const double E22 = F22 + fe[1];
-    const double N23 = fe[5] + No23;
-    const double FDI22 = C2*E22 + E21*S2;
-    const double N13 = 0.25*FDI22 + N23 + No13;
-    const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + N23;
-    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + N33;
-    const double GAM4 = base[18]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[19]*qd[3] + No43;
-    tau[0] = GAM1;
-    tau[1] = GAM2;
-    tau[2] = GAM3;
-    tau[3] = GAM4;
+    const double t2 = -0.25*DV433 + VP41;
+    const double t3 = VP42 + 0.25*qdd[2];
+    const double VP51 = C5*t2 + S5*t3;
+    const double VP52 = C5*t3 - S5*t2;
+    const double VP61 = 9.81*C6;
+    const double VP62 = -9.81*S6;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t4);
+    #else
+    const double S7 = sin(t4);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t4);
+    #else
+    const double C7 = cos(t4);
+    #endif
+    const double t5 = -0.25*DV633 + VP61;
+    const double t6 = VP62 + 0.25*qdd[4];
+    const double VP71 = C7*t5 + S7*t6;
+    const double VP72 = C7*t6 - S7*t5;
+    const double F23 = base[0]*VP23;
+    const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd[2];
+    const double DV533 = W53*W53;
+    const double F51 = -DV533*base[7] - base[8]*WP53;
+    const double F52 = -DV533*base[8] + base[7]*WP53;
+    const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+    const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd[4];
+    const double DV733 = W73*W73;
+    const double F71 = -DV733*base[17] - base[18]*WP73;
+    const double F72 = -DV733*base[18] + base[17]*WP73;
+    const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+    const double FDI72 = C7*F72 + F71*S7;
+    const double N63 = 0.25*FDI72 + No63 + No73;
+    const double FDI52 = C5*F52 + F51*S5;
+    const double N43 = 0.25*FDI52 + No43 + No53;
+    const double E22 = F22 + fe[0];
+    const double E23 = F23 + fe[1];
+    const double GAM4 = base[4]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[5]*qd[2] + N43;
+    const double GAM5 = base[9]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[10]*qd[3] + No53;
+    const double GAM6 = base[14]*(((qd[4]) > 0) - ((qd[4]) < 0)) + base[15]*qd[4] + N63;
+    const double GAM7 = base[19]*(((qd[5]) > 0) - ((qd[5]) < 0)) + base[20]*qd[5] + No73;
+    tau[0] = E22;
+    tau[1] = E23;
+    tau[2] = GAM4;
+    tau[3] = GAM5;
+    tau[4] = GAM6;
+    tau[5] = GAM7;
 }
 
 #if FIVEBAR_VECTOR_BATCH
-/* fivebar_idm_wrench_frame_2 on the FIVEBAR_LANES states of a block at once: the scalar body in one
+/* fivebar_idm_wrench_frame_3 on the FIVEBAR_LANES states of a block at once: the scalar body in one
    loop over the states that the compiler vectorizes (inputs and outputs transposed to
    lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
    when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
    an angle beyond the kernel's range). */
-static int fivebar_idm_wrench_frame_2_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau)
+static int fivebar_idm_wrench_frame_3_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[21], double *FIVEBAR_RESTRICT tau)
 {
-    double q_[4][FIVEBAR_LANES];
-    double qd_[4][FIVEBAR_LANES];
-    double qdd_[4][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double qd_[6][FIVEBAR_LANES];
+    double qdd_[6][FIVEBAR_LANES];
     double fe_[6][FIVEBAR_LANES];
-    double tau_[4][FIVEBAR_LANES];
+    double tau_[6][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qd_[j][l] = qd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qdd_[j][l] = qdd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
         for (int j = 0; j < 6; ++j)
             fe_[j][l] = fe[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = q_[0][l];
+        const double VP23 = qdd_[1][l] + 9.81;
+        const double TRA0_ = q_[2][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double C1 = TR0_.c;
-        const double S1 = TR0_.s;
-        const double t1 = q_[1][l] - 0.3398369094541218;
-        const double W23 = qd_[0][l] + qd_[1][l];
-        const double WP23 = qdd_[0][l] + qdd_[1][l];
-        const double DV133 = qd_[0][l]*qd_[0][l];
-        const double TRA1_ = q_[2][l];
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double t1 = q_[3][l] - 0.3398369094541218;
+        const double W53 = qd_[2][l] + qd_[3][l];
+        const double WP53 = qdd_[2][l] + qdd_[3][l];
+        const double DV433 = qd_[2][l]*qd_[2][l];
+        const double TRA1_ = q_[4][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C3 = TR1_.c;
-        const double S3 = TR1_.s;
-        const double t4 = q_[3][l] + 0.339836909454122;
-        const double W43 = qd_[2][l] + qd_[3][l];
-        const double WP43 = qdd_[2][l] + qdd_[3][l];
-        const double DV333 = qd_[2][l]*qd_[2][l];
-        const double VP11 = 9.81*C1;
-        const double VP12 = -9.81*S1;
+        const double C6 = TR1_.c;
+        const double S6 = TR1_.s;
+        const double t4 = q_[5][l] + 0.339836909454122;
+        const double W73 = qd_[4][l] + qd_[5][l];
+        const double WP73 = qdd_[4][l] + qdd_[5][l];
+        const double DV633 = qd_[4][l]*qd_[4][l];
+        const double F22 = base[0]*qdd_[0][l];
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
         const double TRA2_ = t1;
         const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
         bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double S2 = TR2_.s;
-        const double C2 = TR2_.c;
-        const double t2 = -0.25*DV133 + VP11;
-        const double t3 = VP12 + 0.25*qdd_[0][l];
-        const double VP21 = C2*t2 + S2*t3;
-        const double VP22 = C2*t3 - S2*t2;
-        const double VP31 = 9.81*C3;
-        const double VP32 = -9.81*S3;
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double t2 = -0.25*DV433 + VP41;
+        const double t3 = VP42 + 0.25*qdd_[2][l];
+        const double VP51 = C5*t2 + S5*t3;
+        const double VP52 = C5*t3 - S5*t2;
+        const double VP61 = 9.81*C6;
+        const double VP62 = -9.81*S6;
         const double TRA3_ = t4;
         const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
         bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double S4 = TR3_.s;
-        const double C4 = TR3_.c;
-        const double t5 = -0.25*DV333 + VP31;
-        const double t6 = VP32 + 0.25*qdd_[2][l];
-        const double VP41 = C4*t5 + S4*t6;
-        const double VP42 = C4*t6 - S4*t5;
-        const double DV433 = W43*W43;
-        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd_[0][l];
-        const double DV233 = W23*W23;
-        const double F21 = -DV233*base[6] - base[7]*WP23;
-        const double F22 = -DV233*base[7] + base[6]*WP23;
-        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-        const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd_[2][l];
-        const double F41 = -DV433*base[16] - base[17]*WP43;
-        const double F42 = -DV433*base[17] + base[16]*WP43;
-        const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
-        const double FDI42 = C4*F42 + F41*S4;
-        const double N33 = 0.25*FDI42 + No33 + No43;
-        const double E21 = F21 + fe_[0][l];
-        const double E22 = F22 + fe_[1][l];
-        const double N23 = fe_[5][l] + No23;
-        const double FDI22 = C2*E22 + E21*S2;
-        const double N13 = 0.25*FDI22 + N23 + No13;
-        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
-        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + N23;
-        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + N33;
-        const double GAM4 = base[18]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[19]*qd_[3][l] + No43;
-        tau_[0][l] = GAM1;
-        tau_[1][l] = GAM2;
-        tau_[2][l] = GAM3;
-        tau_[3][l] = GAM4;
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double t5 = -0.25*DV633 + VP61;
+        const double t6 = VP62 + 0.25*qdd_[4][l];
+        const double VP71 = C7*t5 + S7*t6;
+        const double VP72 = C7*t6 - S7*t5;
+        const double F23 = base[0]*VP23;
+        const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd_[2][l];
+        const double DV533 = W53*W53;
+        const double F51 = -DV533*base[7] - base[8]*WP53;
+        const double F52 = -DV533*base[8] + base[7]*WP53;
+        const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+        const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd_[4][l];
+        const double DV733 = W73*W73;
+        const double F71 = -DV733*base[17] - base[18]*WP73;
+        const double F72 = -DV733*base[18] + base[17]*WP73;
+        const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+        const double FDI72 = C7*F72 + F71*S7;
+        const double N63 = 0.25*FDI72 + No63 + No73;
+        const double FDI52 = C5*F52 + F51*S5;
+        const double N43 = 0.25*FDI52 + No43 + No53;
+        const double E22 = F22 + fe_[0][l];
+        const double E23 = F23 + fe_[1][l];
+        const double GAM4 = base[4]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[5]*qd_[2][l] + N43;
+        const double GAM5 = base[9]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[10]*qd_[3][l] + No53;
+        const double GAM6 = base[14]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[15]*qd_[4][l] + N63;
+        const double GAM7 = base[19]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[20]*qd_[5][l] + No73;
+        tau_[0][l] = E22;
+        tau_[1][l] = E23;
+        tau_[2][l] = GAM4;
+        tau_[3][l] = GAM5;
+        tau_[4][l] = GAM6;
+        tau_[5][l] = GAM7;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            tau[4 * l + j] = tau_[j][l];
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
     return bad_;
 }
 #endif
 
-/* fivebar_idm_wrench_frame_2 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
-void fivebar_idm_wrench_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau)
+/* fivebar_idm_wrench_frame_3 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void fivebar_idm_wrench_frame_3_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[21], double *FIVEBAR_RESTRICT tau)
 {
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_idm_wrench_frame_2_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, tau + (long)k * 4))
+        if (fivebar_idm_wrench_frame_3_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, base, tau + (long)k * 6))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_idm_wrench_frame_2(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, fe + (long)i * 6, base, tau + (long)i * 4);
+                fivebar_idm_wrench_frame_3(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, fe + (long)i * 6, base, tau + (long)i * 6);
 #endif
     for (; k < count; ++k)
-        fivebar_idm_wrench_frame_2(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, fe + (long)k * 6, base, tau + (long)k * 4);
+        fivebar_idm_wrench_frame_3(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, base, tau + (long)k * 6);
+}
+
+/* Inverse dynamic model with an external wrench: the link 5 exerts fe = [f; m] on the environment (in frame 5, at O5). Cost: 56 mul, 44 add, 0 div, 12 fn. */
+void fivebar_idm_wrench_frame_5(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[21], double tau[6])
+{
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = q[2];
+    TRA_[1] = q[4];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
+    const double C6 = TRC_[1];
+    const double S6 = TRS_[1];
+    #else
+    const double C4 = cos(q[2]);
+    const double S4 = sin(q[2]);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
+    #endif
+    const double VP23 = qdd[1] + 9.81;
+    const double t1 = q[3] - 0.3398369094541218;
+    const double W53 = qd[2] + qd[3];
+    const double WP53 = qdd[2] + qdd[3];
+    const double DV433 = qd[2]*qd[2];
+    const double t4 = q[5] + 0.339836909454122;
+    const double W73 = qd[4] + qd[5];
+    const double WP73 = qdd[4] + qdd[5];
+    const double DV633 = qd[4]*qd[4];
+    const double F22 = base[0]*qdd[0];
+    const double VP41 = 9.81*C4;
+    const double VP42 = -9.81*S4;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S5 = fivebar_sin1(t1);
+    #else
+    const double S5 = sin(t1);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C5 = fivebar_cos1(t1);
+    #else
+    const double C5 = cos(t1);
+    #endif
+    const double t2 = -0.25*DV433 + VP41;
+    const double t3 = VP42 + 0.25*qdd[2];
+    const double VP51 = C5*t2 + S5*t3;
+    const double VP52 = C5*t3 - S5*t2;
+    const double VP61 = 9.81*C6;
+    const double VP62 = -9.81*S6;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t4);
+    #else
+    const double S7 = sin(t4);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t4);
+    #else
+    const double C7 = cos(t4);
+    #endif
+    const double t5 = -0.25*DV633 + VP61;
+    const double t6 = VP62 + 0.25*qdd[4];
+    const double VP71 = C7*t5 + S7*t6;
+    const double VP72 = C7*t6 - S7*t5;
+    const double F23 = base[0]*VP23;
+    const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd[2];
+    const double DV533 = W53*W53;
+    const double F51 = -DV533*base[7] - base[8]*WP53;
+    const double F52 = -DV533*base[8] + base[7]*WP53;
+    const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+    const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd[4];
+    const double DV733 = W73*W73;
+    const double F71 = -DV733*base[17] - base[18]*WP73;
+    const double F72 = -DV733*base[18] + base[17]*WP73;
+    const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+    const double FDI72 = C7*F72 + F71*S7;
+    const double N63 = 0.25*FDI72 + No63 + No73;
+    const double E51 = F51 + fe[0];
+    const double E52 = F52 + fe[1];
+    const double N53 = fe[5] + No53;
+    const double FDI52 = C5*E52 + E51*S5;
+    const double N43 = 0.25*FDI52 + N53 + No43;
+    const double GAM4 = base[4]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[5]*qd[2] + N43;
+    const double GAM5 = base[9]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[10]*qd[3] + N53;
+    const double GAM6 = base[14]*(((qd[4]) > 0) - ((qd[4]) < 0)) + base[15]*qd[4] + N63;
+    const double GAM7 = base[19]*(((qd[5]) > 0) - ((qd[5]) < 0)) + base[20]*qd[5] + No73;
+    tau[0] = F22;
+    tau[1] = F23;
+    tau[2] = GAM4;
+    tau[3] = GAM5;
+    tau[4] = GAM6;
+    tau[5] = GAM7;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_idm_wrench_frame_5 on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_idm_wrench_frame_5_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[21], double *FIVEBAR_RESTRICT tau)
+{
+    double q_[6][FIVEBAR_LANES];
+    double qd_[6][FIVEBAR_LANES];
+    double qdd_[6][FIVEBAR_LANES];
+    double fe_[6][FIVEBAR_LANES];
+    double tau_[6][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            fe_[j][l] = fe[6 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double VP23 = qdd_[1][l] + 9.81;
+        const double TRA0_ = q_[2][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double t1 = q_[3][l] - 0.3398369094541218;
+        const double W53 = qd_[2][l] + qd_[3][l];
+        const double WP53 = qdd_[2][l] + qdd_[3][l];
+        const double DV433 = qd_[2][l]*qd_[2][l];
+        const double TRA1_ = q_[4][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double C6 = TR1_.c;
+        const double S6 = TR1_.s;
+        const double t4 = q_[5][l] + 0.339836909454122;
+        const double W73 = qd_[4][l] + qd_[5][l];
+        const double WP73 = qdd_[4][l] + qdd_[5][l];
+        const double DV633 = qd_[4][l]*qd_[4][l];
+        const double F22 = base[0]*qdd_[0][l];
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
+        const double TRA2_ = t1;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double t2 = -0.25*DV433 + VP41;
+        const double t3 = VP42 + 0.25*qdd_[2][l];
+        const double VP51 = C5*t2 + S5*t3;
+        const double VP52 = C5*t3 - S5*t2;
+        const double VP61 = 9.81*C6;
+        const double VP62 = -9.81*S6;
+        const double TRA3_ = t4;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double t5 = -0.25*DV633 + VP61;
+        const double t6 = VP62 + 0.25*qdd_[4][l];
+        const double VP71 = C7*t5 + S7*t6;
+        const double VP72 = C7*t6 - S7*t5;
+        const double F23 = base[0]*VP23;
+        const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd_[2][l];
+        const double DV533 = W53*W53;
+        const double F51 = -DV533*base[7] - base[8]*WP53;
+        const double F52 = -DV533*base[8] + base[7]*WP53;
+        const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+        const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd_[4][l];
+        const double DV733 = W73*W73;
+        const double F71 = -DV733*base[17] - base[18]*WP73;
+        const double F72 = -DV733*base[18] + base[17]*WP73;
+        const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+        const double FDI72 = C7*F72 + F71*S7;
+        const double N63 = 0.25*FDI72 + No63 + No73;
+        const double E51 = F51 + fe_[0][l];
+        const double E52 = F52 + fe_[1][l];
+        const double N53 = fe_[5][l] + No53;
+        const double FDI52 = C5*E52 + E51*S5;
+        const double N43 = 0.25*FDI52 + N53 + No43;
+        const double GAM4 = base[4]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[5]*qd_[2][l] + N43;
+        const double GAM5 = base[9]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[10]*qd_[3][l] + N53;
+        const double GAM6 = base[14]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[15]*qd_[4][l] + N63;
+        const double GAM7 = base[19]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[20]*qd_[5][l] + No73;
+        tau_[0][l] = F22;
+        tau_[1][l] = F23;
+        tau_[2][l] = GAM4;
+        tau_[3][l] = GAM5;
+        tau_[4][l] = GAM6;
+        tau_[5][l] = GAM7;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            tau[6 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_idm_wrench_frame_5 on count states, one after the other (row k of fe, q, qd, qdd and of the outputs at k times their size). */
+void fivebar_idm_wrench_frame_5_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[21], double *FIVEBAR_RESTRICT tau)
+{
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_idm_wrench_frame_5_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, base, tau + (long)k * 6))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_idm_wrench_frame_5(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, fe + (long)i * 6, base, tau + (long)i * 6);
+#endif
+    for (; k < count; ++k)
+        fivebar_idm_wrench_frame_5(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, fe + (long)k * 6, base, tau + (long)k * 6);
 }
 
 /* Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules). Cost: 4 mul, 6 add, 0 div, 0 fn. */
-void fivebar_base_parameters(const double std[50], double base[20])
+void fivebar_base_parameters(const double std[60], double base[21])
 {
-    base[0] = std[10] + 0.0625*std[22] + std[5];
-    base[1] = 0.25*std[22] + std[6];
-    base[2] = std[7];
-    base[3] = std[11];
-    base[4] = std[12];
-    base[5] = std[18];
-    base[6] = std[19];
-    base[7] = std[20];
-    base[8] = std[23];
-    base[9] = std[24];
-    base[10] = std[35] + 0.0625*std[47] + std[30];
-    base[11] = 0.25*std[47] + std[31];
-    base[12] = std[32];
-    base[13] = std[36];
-    base[14] = std[37];
-    base[15] = std[43];
-    base[16] = std[44];
-    base[17] = std[45];
-    base[18] = std[48];
-    base[19] = std[49];
+    base[0] = std[9];
+    base[1] = std[20] + 0.0625*std[32] + std[15];
+    base[2] = 0.25*std[32] + std[16];
+    base[3] = std[17];
+    base[4] = std[21];
+    base[5] = std[22];
+    base[6] = std[28];
+    base[7] = std[29];
+    base[8] = std[30];
+    base[9] = std[33];
+    base[10] = std[34];
+    base[11] = std[45] + 0.0625*std[57] + std[40];
+    base[12] = 0.25*std[57] + std[41];
+    base[13] = std[42];
+    base[14] = std[46];
+    base[15] = std[47];
+    base[16] = std[53];
+    base[17] = std[54];
+    base[18] = std[55];
+    base[19] = std[58];
+    base[20] = std[59];
 }
 
 /* Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]). Cost: 8 mul, 10 add, 0 div, 4 fn. */
-void fivebar_inertia(const double q[4], const double base[20], double A[16])
+void fivebar_inertia(const double q[6], const double base[21], double A[36])
 {
-    const double t1 = q[3] + 0.339836909454122;
-    const double t2 = q[1] - 0.3398369094541218;
+    const double t1 = q[5] + 0.339836909454122;
+    const double t2 = q[3] - 0.3398369094541218;
     #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t1);
+    const double S7 = fivebar_sin1(t1);
     #else
-    const double S4 = sin(t1);
+    const double S7 = sin(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t1);
+    const double C7 = fivebar_cos1(t1);
     #else
-    const double C4 = cos(t1);
+    const double C7 = cos(t1);
     #endif
-    const double AS4X = C4*base[16] - base[17]*S4;
-    const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
+    const double AS7X = C7*base[17] - base[18]*S7;
+    const double JC6ZZ = 0.5*AS7X + base[16] + base[11];
     #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t2);
+    const double S5 = fivebar_sin1(t2);
     #else
-    const double S2 = sin(t2);
+    const double S5 = sin(t2);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t2);
+    const double C5 = fivebar_cos1(t2);
     #else
-    const double C2 = cos(t2);
+    const double C5 = cos(t2);
     #endif
-    const double AS2X = C2*base[6] - base[7]*S2;
-    const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
-    const double AN21Z = 0.25*AS2X + base[5];
-    const double AN43Z = 0.25*AS4X + base[15];
-    A[0] = JC1ZZ;
-    A[1] = AN21Z;
+    const double AS5X = C5*base[7] - base[8]*S5;
+    const double JC4ZZ = 0.5*AS5X + base[6] + base[1];
+    const double AN54Z = 0.25*AS5X + base[6];
+    const double AN76Z = 0.25*AS7X + base[16];
+    A[0] = base[0];
+    A[1] = 0;
     A[2] = 0;
     A[3] = 0;
-    A[4] = AN21Z;
-    A[5] = base[5];
+    A[4] = 0;
+    A[5] = 0;
     A[6] = 0;
-    A[7] = 0;
+    A[7] = base[0];
     A[8] = 0;
     A[9] = 0;
-    A[10] = JC3ZZ;
-    A[11] = AN43Z;
+    A[10] = 0;
+    A[11] = 0;
     A[12] = 0;
     A[13] = 0;
-    A[14] = AN43Z;
-    A[15] = base[15];
+    A[14] = JC4ZZ;
+    A[15] = AN54Z;
+    A[16] = 0;
+    A[17] = 0;
+    A[18] = 0;
+    A[19] = 0;
+    A[20] = AN54Z;
+    A[21] = base[6];
+    A[22] = 0;
+    A[23] = 0;
+    A[24] = 0;
+    A[25] = 0;
+    A[26] = 0;
+    A[27] = 0;
+    A[28] = JC6ZZ;
+    A[29] = AN76Z;
+    A[30] = 0;
+    A[31] = 0;
+    A[32] = 0;
+    A[33] = 0;
+    A[34] = AN76Z;
+    A[35] = base[16];
 }
 
 #if FIVEBAR_VECTOR_BATCH
@@ -2016,129 +2516,152 @@ void fivebar_inertia(const double q[4], const double base[20], double A[16])
    lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
    when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
    an angle beyond the kernel's range). */
-static int fivebar_inertia_lanes(const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT A)
+static int fivebar_inertia_lanes(const double *FIVEBAR_RESTRICT q, const double base[21], double *FIVEBAR_RESTRICT A)
 {
-    double q_[4][FIVEBAR_LANES];
-    double A_[16][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double A_[36][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double t1 = q_[3][l] + 0.339836909454122;
-        const double t2 = q_[1][l] - 0.3398369094541218;
+        const double t1 = q_[5][l] + 0.339836909454122;
+        const double t2 = q_[3][l] - 0.3398369094541218;
         const double TRA0_ = t1;
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S4 = TR0_.s;
-        const double C4 = TR0_.c;
-        const double AS4X = C4*base[16] - base[17]*S4;
-        const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
+        const double S7 = TR0_.s;
+        const double C7 = TR0_.c;
+        const double AS7X = C7*base[17] - base[18]*S7;
+        const double JC6ZZ = 0.5*AS7X + base[16] + base[11];
         const double TRA1_ = t2;
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double S2 = TR1_.s;
-        const double C2 = TR1_.c;
-        const double AS2X = C2*base[6] - base[7]*S2;
-        const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
-        const double AN21Z = 0.25*AS2X + base[5];
-        const double AN43Z = 0.25*AS4X + base[15];
-        A_[0][l] = JC1ZZ;
-        A_[1][l] = AN21Z;
+        const double S5 = TR1_.s;
+        const double C5 = TR1_.c;
+        const double AS5X = C5*base[7] - base[8]*S5;
+        const double JC4ZZ = 0.5*AS5X + base[6] + base[1];
+        const double AN54Z = 0.25*AS5X + base[6];
+        const double AN76Z = 0.25*AS7X + base[16];
+        A_[0][l] = base[0];
+        A_[1][l] = 0;
         A_[2][l] = 0;
         A_[3][l] = 0;
-        A_[4][l] = AN21Z;
-        A_[5][l] = base[5];
+        A_[4][l] = 0;
+        A_[5][l] = 0;
         A_[6][l] = 0;
-        A_[7][l] = 0;
+        A_[7][l] = base[0];
         A_[8][l] = 0;
         A_[9][l] = 0;
-        A_[10][l] = JC3ZZ;
-        A_[11][l] = AN43Z;
+        A_[10][l] = 0;
+        A_[11][l] = 0;
         A_[12][l] = 0;
         A_[13][l] = 0;
-        A_[14][l] = AN43Z;
-        A_[15][l] = base[15];
+        A_[14][l] = JC4ZZ;
+        A_[15][l] = AN54Z;
+        A_[16][l] = 0;
+        A_[17][l] = 0;
+        A_[18][l] = 0;
+        A_[19][l] = 0;
+        A_[20][l] = AN54Z;
+        A_[21][l] = base[6];
+        A_[22][l] = 0;
+        A_[23][l] = 0;
+        A_[24][l] = 0;
+        A_[25][l] = 0;
+        A_[26][l] = 0;
+        A_[27][l] = 0;
+        A_[28][l] = JC6ZZ;
+        A_[29][l] = AN76Z;
+        A_[30][l] = 0;
+        A_[31][l] = 0;
+        A_[32][l] = 0;
+        A_[33][l] = 0;
+        A_[34][l] = AN76Z;
+        A_[35][l] = base[16];
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 16; ++j)
-            A[16 * l + j] = A_[j][l];
+        for (int j = 0; j < 36; ++j)
+            A[36 * l + j] = A_[j][l];
     return bad_;
 }
 #endif
 
 /* fivebar_inertia on count states, one after the other (row k of q and of the outputs at k times their size). */
-void fivebar_inertia_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT A)
+void fivebar_inertia_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[21], double *FIVEBAR_RESTRICT A)
 {
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_inertia_lanes(q + (long)k * 4, base, A + (long)k * 16))
+        if (fivebar_inertia_lanes(q + (long)k * 6, base, A + (long)k * 36))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_inertia(q + (long)i * 4, base, A + (long)i * 16);
+                fivebar_inertia(q + (long)i * 6, base, A + (long)i * 36);
 #endif
     for (; k < count; ++k)
-        fivebar_inertia(q + (long)k * 4, base, A + (long)k * 16);
+        fivebar_inertia(q + (long)k * 6, base, A + (long)k * 36);
 }
 
-/* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 20 mul, 12 add, 0 div, 8 fn. */
-void fivebar_gravity(const double q[4], const double base[20], double Q[4])
+/* Gravity torques Q(q) (the IDM with qd = qdd = 0). Cost: 21 mul, 12 add, 0 div, 8 fn. */
+void fivebar_gravity(const double q[6], const double base[21], double Q[6])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = q[0];
-    TRA_[1] = q[2];
+    TRA_[0] = q[2];
+    TRA_[1] = q[4];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double C1 = TRC_[0];
-    const double S1 = TRS_[0];
-    const double C3 = TRC_[1];
-    const double S3 = TRS_[1];
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
+    const double C6 = TRC_[1];
+    const double S6 = TRS_[1];
     #else
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
+    const double C4 = cos(q[2]);
+    const double S4 = sin(q[2]);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
     #endif
-    const double t1 = q[1] - 0.3398369094541218;
-    const double t2 = q[3] + 0.339836909454122;
-    const double VP11 = 9.81*C1;
-    const double VP12 = -9.81*S1;
+    const double t1 = q[3] - 0.3398369094541218;
+    const double t2 = q[5] + 0.339836909454122;
+    const double F23 = 9.81*base[0];
+    const double VP41 = 9.81*C4;
+    const double VP42 = -9.81*S4;
     #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t1);
+    const double S5 = fivebar_sin1(t1);
     #else
-    const double S2 = sin(t1);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t1);
-    #else
-    const double C2 = cos(t1);
-    #endif
-    const double VP21 = C2*VP11 + S2*VP12;
-    const double VP22 = C2*VP12 - S2*VP11;
-    const double VP31 = 9.81*C3;
-    const double VP32 = -9.81*S3;
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t2);
-    #else
-    const double S4 = sin(t2);
+    const double S5 = sin(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t2);
+    const double C5 = fivebar_cos1(t1);
     #else
-    const double C4 = cos(t2);
+    const double C5 = cos(t1);
     #endif
-    const double VP41 = C4*VP31 + S4*VP32;
-    const double VP42 = C4*VP32 - S4*VP31;
-    const double No13 = base[1]*VP12 - base[2]*VP11;
-    const double No23 = base[6]*VP22 - base[7]*VP21;
-    const double No33 = base[11]*VP32 - base[12]*VP31;
-    const double No43 = base[16]*VP42 - base[17]*VP41;
-    const double N33 = No33 + No43;
-    const double N13 = No13 + No23;
-    Q[0] = N13;
-    Q[1] = No23;
-    Q[2] = N33;
-    Q[3] = No43;
+    const double VP51 = C5*VP41 + S5*VP42;
+    const double VP52 = C5*VP42 - S5*VP41;
+    const double VP61 = 9.81*C6;
+    const double VP62 = -9.81*S6;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t2);
+    #else
+    const double S7 = sin(t2);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t2);
+    #else
+    const double C7 = cos(t2);
+    #endif
+    const double VP71 = C7*VP61 + S7*VP62;
+    const double VP72 = C7*VP62 - S7*VP61;
+    const double No43 = base[2]*VP42 - base[3]*VP41;
+    const double No53 = base[7]*VP52 - base[8]*VP51;
+    const double No63 = base[12]*VP62 - base[13]*VP61;
+    const double No73 = base[17]*VP72 - base[18]*VP71;
+    const double N63 = No63 + No73;
+    const double N43 = No43 + No53;
+    Q[0] = 0;
+    Q[1] = F23;
+    Q[2] = N43;
+    Q[3] = No53;
+    Q[4] = N63;
+    Q[5] = No73;
 }
 
 #if FIVEBAR_VECTOR_BATCH
@@ -2147,132 +2670,155 @@ void fivebar_gravity(const double q[4], const double base[20], double Q[4])
    lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
    when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
    an angle beyond the kernel's range). */
-static int fivebar_gravity_lanes(const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT Q)
+static int fivebar_gravity_lanes(const double *FIVEBAR_RESTRICT q, const double base[21], double *FIVEBAR_RESTRICT Q)
 {
-    double q_[4][FIVEBAR_LANES];
-    double Q_[4][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double Q_[6][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = q_[0][l];
+        const double TRA0_ = q_[2][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double C1 = TR0_.c;
-        const double S1 = TR0_.s;
-        const double t1 = q_[1][l] - 0.3398369094541218;
-        const double TRA1_ = q_[2][l];
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double t1 = q_[3][l] - 0.3398369094541218;
+        const double TRA1_ = q_[4][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C3 = TR1_.c;
-        const double S3 = TR1_.s;
-        const double t2 = q_[3][l] + 0.339836909454122;
-        const double VP11 = 9.81*C1;
-        const double VP12 = -9.81*S1;
+        const double C6 = TR1_.c;
+        const double S6 = TR1_.s;
+        const double t2 = q_[5][l] + 0.339836909454122;
+        const double F23 = 9.81*base[0];
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
         const double TRA2_ = t1;
         const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
         bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double S2 = TR2_.s;
-        const double C2 = TR2_.c;
-        const double VP21 = C2*VP11 + S2*VP12;
-        const double VP22 = C2*VP12 - S2*VP11;
-        const double VP31 = 9.81*C3;
-        const double VP32 = -9.81*S3;
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double VP51 = C5*VP41 + S5*VP42;
+        const double VP52 = C5*VP42 - S5*VP41;
+        const double VP61 = 9.81*C6;
+        const double VP62 = -9.81*S6;
         const double TRA3_ = t2;
         const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
         bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double S4 = TR3_.s;
-        const double C4 = TR3_.c;
-        const double VP41 = C4*VP31 + S4*VP32;
-        const double VP42 = C4*VP32 - S4*VP31;
-        const double No13 = base[1]*VP12 - base[2]*VP11;
-        const double No23 = base[6]*VP22 - base[7]*VP21;
-        const double No33 = base[11]*VP32 - base[12]*VP31;
-        const double No43 = base[16]*VP42 - base[17]*VP41;
-        const double N33 = No33 + No43;
-        const double N13 = No13 + No23;
-        Q_[0][l] = N13;
-        Q_[1][l] = No23;
-        Q_[2][l] = N33;
-        Q_[3][l] = No43;
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double VP71 = C7*VP61 + S7*VP62;
+        const double VP72 = C7*VP62 - S7*VP61;
+        const double No43 = base[2]*VP42 - base[3]*VP41;
+        const double No53 = base[7]*VP52 - base[8]*VP51;
+        const double No63 = base[12]*VP62 - base[13]*VP61;
+        const double No73 = base[17]*VP72 - base[18]*VP71;
+        const double N63 = No63 + No73;
+        const double N43 = No43 + No53;
+        Q_[0][l] = 0;
+        Q_[1][l] = F23;
+        Q_[2][l] = N43;
+        Q_[3][l] = No53;
+        Q_[4][l] = N63;
+        Q_[5][l] = No73;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            Q[4 * l + j] = Q_[j][l];
+        for (int j = 0; j < 6; ++j)
+            Q[6 * l + j] = Q_[j][l];
     return bad_;
 }
 #endif
 
 /* fivebar_gravity on count states, one after the other (row k of q and of the outputs at k times their size). */
-void fivebar_gravity_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT Q)
+void fivebar_gravity_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[21], double *FIVEBAR_RESTRICT Q)
 {
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_gravity_lanes(q + (long)k * 4, base, Q + (long)k * 4))
+        if (fivebar_gravity_lanes(q + (long)k * 6, base, Q + (long)k * 6))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_gravity(q + (long)i * 4, base, Q + (long)i * 4);
+                fivebar_gravity(q + (long)i * 6, base, Q + (long)i * 6);
 #endif
     for (; k < count; ++k)
-        fivebar_gravity(q + (long)k * 4, base, Q + (long)k * 4);
+        fivebar_gravity(q + (long)k * 6, base, Q + (long)k * 6);
 }
 
 /* Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric. Cost: 16 mul, 6 add, 0 div, 4 fn. */
-void fivebar_coriolis(const double q[4], const double qd[4], const double base[20], double C[16])
+void fivebar_coriolis(const double q[6], const double qd[6], const double base[21], double C[36])
 {
-    const double t1 = q[3] + 0.339836909454122;
-    const double t2 = q[1] - 0.3398369094541218;
+    const double t1 = q[5] + 0.339836909454122;
+    const double t2 = q[3] - 0.3398369094541218;
     #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t1);
+    const double S7 = fivebar_sin1(t1);
     #else
-    const double S4 = sin(t1);
+    const double S7 = sin(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t1);
+    const double C7 = fivebar_cos1(t1);
     #else
-    const double C4 = cos(t1);
+    const double C7 = cos(t1);
     #endif
-    const double AS4Y = C4*base[17] + base[16]*S4;
-    const double JC3XY = -0.25*AS4Y;
+    const double AS7Y = C7*base[18] + base[17]*S7;
+    const double JC6XY = -0.25*AS7Y;
     #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t2);
+    const double S5 = fivebar_sin1(t2);
     #else
-    const double S2 = sin(t2);
+    const double S5 = sin(t2);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t2);
+    const double C5 = fivebar_cos1(t2);
     #else
-    const double C2 = cos(t2);
+    const double C5 = cos(t2);
     #endif
-    const double AS2Y = C2*base[7] + base[6]*S2;
-    const double JC1XY = -0.25*AS2Y;
-    const double dJC3YY_4 = -0.5*AS4Y;
-    const double dJC1YY_2 = -0.5*AS2Y;
-    const double t3 = (0.5)*dJC1YY_2;
-    const double CC11 = qd[1]*t3;
-    const double t4 = qd[0]*t3;
-    const double CC12 = JC1XY*qd[1] + t4;
-    const double t5 = (0.5)*dJC3YY_4;
-    const double CC33 = qd[3]*t5;
-    const double t6 = qd[2]*t5;
-    const double CC34 = JC3XY*qd[3] + t6;
-    C[0] = CC11;
-    C[1] = CC12;
+    const double AS5Y = C5*base[8] + base[7]*S5;
+    const double JC4XY = -0.25*AS5Y;
+    const double dJC6YY_7 = -0.5*AS7Y;
+    const double dJC4YY_5 = -0.5*AS5Y;
+    const double t3 = (0.5)*dJC4YY_5;
+    const double CC33 = qd[3]*t3;
+    const double t4 = qd[2]*t3;
+    const double CC34 = JC4XY*qd[3] + t4;
+    const double t5 = (0.5)*dJC6YY_7;
+    const double CC55 = qd[5]*t5;
+    const double t6 = qd[4]*t5;
+    const double CC56 = JC6XY*qd[5] + t6;
+    C[0] = 0;
+    C[1] = 0;
     C[2] = 0;
     C[3] = 0;
-    C[4] = -t4;
+    C[4] = 0;
     C[5] = 0;
     C[6] = 0;
     C[7] = 0;
     C[8] = 0;
     C[9] = 0;
-    C[10] = CC33;
-    C[11] = CC34;
+    C[10] = 0;
+    C[11] = 0;
     C[12] = 0;
     C[13] = 0;
-    C[14] = -t6;
-    C[15] = 0;
+    C[14] = CC33;
+    C[15] = CC34;
+    C[16] = 0;
+    C[17] = 0;
+    C[18] = 0;
+    C[19] = 0;
+    C[20] = -t4;
+    C[21] = 0;
+    C[22] = 0;
+    C[23] = 0;
+    C[24] = 0;
+    C[25] = 0;
+    C[26] = 0;
+    C[27] = 0;
+    C[28] = CC55;
+    C[29] = CC56;
+    C[30] = 0;
+    C[31] = 0;
+    C[32] = 0;
+    C[33] = 0;
+    C[34] = -t6;
+    C[35] = 0;
 }
 
 #if FIVEBAR_VECTOR_BATCH
@@ -2281,159 +2827,182 @@ void fivebar_coriolis(const double q[4], const double qd[4], const double base[2
    lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
    when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
    an angle beyond the kernel's range). */
-static int fivebar_coriolis_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT C)
+static int fivebar_coriolis_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[21], double *FIVEBAR_RESTRICT C)
 {
-    double q_[4][FIVEBAR_LANES];
-    double qd_[4][FIVEBAR_LANES];
-    double C_[16][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double qd_[6][FIVEBAR_LANES];
+    double C_[36][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qd_[j][l] = qd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double t1 = q_[3][l] + 0.339836909454122;
-        const double t2 = q_[1][l] - 0.3398369094541218;
+        const double t1 = q_[5][l] + 0.339836909454122;
+        const double t2 = q_[3][l] - 0.3398369094541218;
         const double TRA0_ = t1;
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S4 = TR0_.s;
-        const double C4 = TR0_.c;
-        const double AS4Y = C4*base[17] + base[16]*S4;
-        const double JC3XY = -0.25*AS4Y;
+        const double S7 = TR0_.s;
+        const double C7 = TR0_.c;
+        const double AS7Y = C7*base[18] + base[17]*S7;
+        const double JC6XY = -0.25*AS7Y;
         const double TRA1_ = t2;
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double S2 = TR1_.s;
-        const double C2 = TR1_.c;
-        const double AS2Y = C2*base[7] + base[6]*S2;
-        const double JC1XY = -0.25*AS2Y;
-        const double dJC3YY_4 = -0.5*AS4Y;
-        const double dJC1YY_2 = -0.5*AS2Y;
-        const double t3 = (0.5)*dJC1YY_2;
-        const double CC11 = qd_[1][l]*t3;
-        const double t4 = qd_[0][l]*t3;
-        const double CC12 = JC1XY*qd_[1][l] + t4;
-        const double t5 = (0.5)*dJC3YY_4;
-        const double CC33 = qd_[3][l]*t5;
-        const double t6 = qd_[2][l]*t5;
-        const double CC34 = JC3XY*qd_[3][l] + t6;
-        C_[0][l] = CC11;
-        C_[1][l] = CC12;
+        const double S5 = TR1_.s;
+        const double C5 = TR1_.c;
+        const double AS5Y = C5*base[8] + base[7]*S5;
+        const double JC4XY = -0.25*AS5Y;
+        const double dJC6YY_7 = -0.5*AS7Y;
+        const double dJC4YY_5 = -0.5*AS5Y;
+        const double t3 = (0.5)*dJC4YY_5;
+        const double CC33 = qd_[3][l]*t3;
+        const double t4 = qd_[2][l]*t3;
+        const double CC34 = JC4XY*qd_[3][l] + t4;
+        const double t5 = (0.5)*dJC6YY_7;
+        const double CC55 = qd_[5][l]*t5;
+        const double t6 = qd_[4][l]*t5;
+        const double CC56 = JC6XY*qd_[5][l] + t6;
+        C_[0][l] = 0;
+        C_[1][l] = 0;
         C_[2][l] = 0;
         C_[3][l] = 0;
-        C_[4][l] = -t4;
+        C_[4][l] = 0;
         C_[5][l] = 0;
         C_[6][l] = 0;
         C_[7][l] = 0;
         C_[8][l] = 0;
         C_[9][l] = 0;
-        C_[10][l] = CC33;
-        C_[11][l] = CC34;
+        C_[10][l] = 0;
+        C_[11][l] = 0;
         C_[12][l] = 0;
         C_[13][l] = 0;
-        C_[14][l] = -t6;
-        C_[15][l] = 0;
+        C_[14][l] = CC33;
+        C_[15][l] = CC34;
+        C_[16][l] = 0;
+        C_[17][l] = 0;
+        C_[18][l] = 0;
+        C_[19][l] = 0;
+        C_[20][l] = -t4;
+        C_[21][l] = 0;
+        C_[22][l] = 0;
+        C_[23][l] = 0;
+        C_[24][l] = 0;
+        C_[25][l] = 0;
+        C_[26][l] = 0;
+        C_[27][l] = 0;
+        C_[28][l] = CC55;
+        C_[29][l] = CC56;
+        C_[30][l] = 0;
+        C_[31][l] = 0;
+        C_[32][l] = 0;
+        C_[33][l] = 0;
+        C_[34][l] = -t6;
+        C_[35][l] = 0;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 16; ++j)
-            C[16 * l + j] = C_[j][l];
+        for (int j = 0; j < 36; ++j)
+            C[36 * l + j] = C_[j][l];
     return bad_;
 }
 #endif
 
 /* fivebar_coriolis on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
-void fivebar_coriolis_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT C)
+void fivebar_coriolis_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[21], double *FIVEBAR_RESTRICT C)
 {
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_coriolis_lanes(q + (long)k * 4, qd + (long)k * 4, base, C + (long)k * 16))
+        if (fivebar_coriolis_lanes(q + (long)k * 6, qd + (long)k * 6, base, C + (long)k * 36))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_coriolis(q + (long)i * 4, qd + (long)i * 4, base, C + (long)i * 16);
+                fivebar_coriolis(q + (long)i * 6, qd + (long)i * 6, base, C + (long)i * 36);
 #endif
     for (; k < count; ++k)
-        fivebar_coriolis(q + (long)k * 4, qd + (long)k * 4, base, C + (long)k * 16);
+        fivebar_coriolis(q + (long)k * 6, qd + (long)k * 6, base, C + (long)k * 36);
 }
 
-/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 44 mul, 28 add, 0 div, 12 fn. */
-void fivebar_h(const double q[4], const double qd[4], const double base[20], double H[4])
+/* H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]). Cost: 45 mul, 28 add, 0 div, 12 fn. */
+void fivebar_h(const double q[6], const double qd[6], const double base[21], double H[6])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = q[0];
-    TRA_[1] = q[2];
+    TRA_[0] = q[2];
+    TRA_[1] = q[4];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double C1 = TRC_[0];
-    const double S1 = TRS_[0];
-    const double C3 = TRC_[1];
-    const double S3 = TRS_[1];
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
+    const double C6 = TRC_[1];
+    const double S6 = TRS_[1];
     #else
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
+    const double C4 = cos(q[2]);
+    const double S4 = sin(q[2]);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
     #endif
-    const double t1 = q[1] - 0.3398369094541218;
-    const double W23 = qd[0] + qd[1];
-    const double DV133 = qd[0]*qd[0];
-    const double t3 = q[3] + 0.339836909454122;
-    const double W43 = qd[2] + qd[3];
-    const double DV333 = qd[2]*qd[2];
-    const double VP11 = 9.81*C1;
-    const double VP12 = -9.81*S1;
+    const double t1 = q[3] - 0.3398369094541218;
+    const double W53 = qd[2] + qd[3];
+    const double DV433 = qd[2]*qd[2];
+    const double t3 = q[5] + 0.339836909454122;
+    const double W73 = qd[4] + qd[5];
+    const double DV633 = qd[4]*qd[4];
+    const double F23 = 9.81*base[0];
+    const double VP41 = 9.81*C4;
+    const double VP42 = -9.81*S4;
     #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t1);
+    const double S5 = fivebar_sin1(t1);
     #else
-    const double S2 = sin(t1);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t1);
-    #else
-    const double C2 = cos(t1);
-    #endif
-    const double t2 = -0.25*DV133 + VP11;
-    const double VP21 = C2*t2 + S2*VP12;
-    const double VP22 = C2*VP12 - S2*t2;
-    const double VP31 = 9.81*C3;
-    const double VP32 = -9.81*S3;
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t3);
-    #else
-    const double S4 = sin(t3);
+    const double S5 = sin(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t3);
+    const double C5 = fivebar_cos1(t1);
     #else
-    const double C4 = cos(t3);
+    const double C5 = cos(t1);
     #endif
-    const double t4 = -0.25*DV333 + VP31;
-    const double VP41 = C4*t4 + S4*VP32;
-    const double VP42 = C4*VP32 - S4*t4;
-    const double DV433 = W43*W43;
-    const double No13 = base[1]*VP12 - base[2]*VP11;
-    const double DV233 = W23*W23;
-    const double F21 = -DV233*base[6];
-    const double F22 = -DV233*base[7];
-    const double No23 = base[6]*VP22 - base[7]*VP21;
-    const double No33 = base[11]*VP32 - base[12]*VP31;
-    const double F41 = -DV433*base[16];
-    const double F42 = -DV433*base[17];
-    const double No43 = base[16]*VP42 - base[17]*VP41;
-    const double FDI42 = C4*F42 + F41*S4;
-    const double N33 = 0.25*FDI42 + No33 + No43;
-    const double FDI22 = C2*F22 + F21*S2;
-    const double N13 = 0.25*FDI22 + No13 + No23;
-    const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
-    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + N33;
-    const double GAM4 = base[18]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[19]*qd[3] + No43;
-    H[0] = GAM1;
-    H[1] = GAM2;
-    H[2] = GAM3;
-    H[3] = GAM4;
+    const double t2 = -0.25*DV433 + VP41;
+    const double VP51 = C5*t2 + S5*VP42;
+    const double VP52 = C5*VP42 - S5*t2;
+    const double VP61 = 9.81*C6;
+    const double VP62 = -9.81*S6;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t3);
+    #else
+    const double S7 = sin(t3);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t3);
+    #else
+    const double C7 = cos(t3);
+    #endif
+    const double t4 = -0.25*DV633 + VP61;
+    const double VP71 = C7*t4 + S7*VP62;
+    const double VP72 = C7*VP62 - S7*t4;
+    const double No43 = base[2]*VP42 - base[3]*VP41;
+    const double DV533 = W53*W53;
+    const double F51 = -DV533*base[7];
+    const double F52 = -DV533*base[8];
+    const double No53 = base[7]*VP52 - base[8]*VP51;
+    const double No63 = base[12]*VP62 - base[13]*VP61;
+    const double DV733 = W73*W73;
+    const double F71 = -DV733*base[17];
+    const double F72 = -DV733*base[18];
+    const double No73 = base[17]*VP72 - base[18]*VP71;
+    const double FDI72 = C7*F72 + F71*S7;
+    const double N63 = 0.25*FDI72 + No63 + No73;
+    const double FDI52 = C5*F52 + F51*S5;
+    const double N43 = 0.25*FDI52 + No43 + No53;
+    const double GAM4 = base[4]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[5]*qd[2] + N43;
+    const double GAM5 = base[9]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[10]*qd[3] + No53;
+    const double GAM6 = base[14]*(((qd[4]) > 0) - ((qd[4]) < 0)) + base[15]*qd[4] + N63;
+    const double GAM7 = base[19]*(((qd[5]) > 0) - ((qd[5]) < 0)) + base[20]*qd[5] + No73;
+    H[0] = 0;
+    H[1] = F23;
+    H[2] = GAM4;
+    H[3] = GAM5;
+    H[4] = GAM6;
+    H[5] = GAM7;
 }
 
 #if FIVEBAR_VECTOR_BATCH
@@ -2442,203 +3011,213 @@ void fivebar_h(const double q[4], const double qd[4], const double base[20], dou
    lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
    when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
    an angle beyond the kernel's range). */
-static int fivebar_h_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT H)
+static int fivebar_h_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[21], double *FIVEBAR_RESTRICT H)
 {
-    double q_[4][FIVEBAR_LANES];
-    double qd_[4][FIVEBAR_LANES];
-    double H_[4][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double qd_[6][FIVEBAR_LANES];
+    double H_[6][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qd_[j][l] = qd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = q_[0][l];
+        const double TRA0_ = q_[2][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double C1 = TR0_.c;
-        const double S1 = TR0_.s;
-        const double t1 = q_[1][l] - 0.3398369094541218;
-        const double W23 = qd_[0][l] + qd_[1][l];
-        const double DV133 = qd_[0][l]*qd_[0][l];
-        const double TRA1_ = q_[2][l];
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double t1 = q_[3][l] - 0.3398369094541218;
+        const double W53 = qd_[2][l] + qd_[3][l];
+        const double DV433 = qd_[2][l]*qd_[2][l];
+        const double TRA1_ = q_[4][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C3 = TR1_.c;
-        const double S3 = TR1_.s;
-        const double t3 = q_[3][l] + 0.339836909454122;
-        const double W43 = qd_[2][l] + qd_[3][l];
-        const double DV333 = qd_[2][l]*qd_[2][l];
-        const double VP11 = 9.81*C1;
-        const double VP12 = -9.81*S1;
+        const double C6 = TR1_.c;
+        const double S6 = TR1_.s;
+        const double t3 = q_[5][l] + 0.339836909454122;
+        const double W73 = qd_[4][l] + qd_[5][l];
+        const double DV633 = qd_[4][l]*qd_[4][l];
+        const double F23 = 9.81*base[0];
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
         const double TRA2_ = t1;
         const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
         bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double S2 = TR2_.s;
-        const double C2 = TR2_.c;
-        const double t2 = -0.25*DV133 + VP11;
-        const double VP21 = C2*t2 + S2*VP12;
-        const double VP22 = C2*VP12 - S2*t2;
-        const double VP31 = 9.81*C3;
-        const double VP32 = -9.81*S3;
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double t2 = -0.25*DV433 + VP41;
+        const double VP51 = C5*t2 + S5*VP42;
+        const double VP52 = C5*VP42 - S5*t2;
+        const double VP61 = 9.81*C6;
+        const double VP62 = -9.81*S6;
         const double TRA3_ = t3;
         const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
         bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double S4 = TR3_.s;
-        const double C4 = TR3_.c;
-        const double t4 = -0.25*DV333 + VP31;
-        const double VP41 = C4*t4 + S4*VP32;
-        const double VP42 = C4*VP32 - S4*t4;
-        const double DV433 = W43*W43;
-        const double No13 = base[1]*VP12 - base[2]*VP11;
-        const double DV233 = W23*W23;
-        const double F21 = -DV233*base[6];
-        const double F22 = -DV233*base[7];
-        const double No23 = base[6]*VP22 - base[7]*VP21;
-        const double No33 = base[11]*VP32 - base[12]*VP31;
-        const double F41 = -DV433*base[16];
-        const double F42 = -DV433*base[17];
-        const double No43 = base[16]*VP42 - base[17]*VP41;
-        const double FDI42 = C4*F42 + F41*S4;
-        const double N33 = 0.25*FDI42 + No33 + No43;
-        const double FDI22 = C2*F22 + F21*S2;
-        const double N13 = 0.25*FDI22 + No13 + No23;
-        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
-        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
-        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + N33;
-        const double GAM4 = base[18]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[19]*qd_[3][l] + No43;
-        H_[0][l] = GAM1;
-        H_[1][l] = GAM2;
-        H_[2][l] = GAM3;
-        H_[3][l] = GAM4;
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double t4 = -0.25*DV633 + VP61;
+        const double VP71 = C7*t4 + S7*VP62;
+        const double VP72 = C7*VP62 - S7*t4;
+        const double No43 = base[2]*VP42 - base[3]*VP41;
+        const double DV533 = W53*W53;
+        const double F51 = -DV533*base[7];
+        const double F52 = -DV533*base[8];
+        const double No53 = base[7]*VP52 - base[8]*VP51;
+        const double No63 = base[12]*VP62 - base[13]*VP61;
+        const double DV733 = W73*W73;
+        const double F71 = -DV733*base[17];
+        const double F72 = -DV733*base[18];
+        const double No73 = base[17]*VP72 - base[18]*VP71;
+        const double FDI72 = C7*F72 + F71*S7;
+        const double N63 = 0.25*FDI72 + No63 + No73;
+        const double FDI52 = C5*F52 + F51*S5;
+        const double N43 = 0.25*FDI52 + No43 + No53;
+        const double GAM4 = base[4]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[5]*qd_[2][l] + N43;
+        const double GAM5 = base[9]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[10]*qd_[3][l] + No53;
+        const double GAM6 = base[14]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[15]*qd_[4][l] + N63;
+        const double GAM7 = base[19]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[20]*qd_[5][l] + No73;
+        H_[0][l] = 0;
+        H_[1][l] = F23;
+        H_[2][l] = GAM4;
+        H_[3][l] = GAM5;
+        H_[4][l] = GAM6;
+        H_[5][l] = GAM7;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            H[4 * l + j] = H_[j][l];
+        for (int j = 0; j < 6; ++j)
+            H[6 * l + j] = H_[j][l];
     return bad_;
 }
 #endif
 
 /* fivebar_h on count states, one after the other (row k of q, qd and of the outputs at k times their size). */
-void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT H)
+void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[21], double *FIVEBAR_RESTRICT H)
 {
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_h_lanes(q + (long)k * 4, qd + (long)k * 4, base, H + (long)k * 4))
+        if (fivebar_h_lanes(q + (long)k * 6, qd + (long)k * 6, base, H + (long)k * 6))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_h(q + (long)i * 4, qd + (long)i * 4, base, H + (long)i * 4);
+                fivebar_h(q + (long)i * 6, qd + (long)i * 6, base, H + (long)i * 6);
 #endif
     for (; k < count; ++k)
-        fivebar_h(q + (long)k * 4, qd + (long)k * 4, base, H + (long)k * 4);
+        fivebar_h(q + (long)k * 6, qd + (long)k * 6, base, H + (long)k * 6);
 }
 
-/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 66 mul, 46 add, 4 div, 12 fn. */
-int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], const double base[20], double qdd[4])
+/* Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed). Cost: 69 mul, 47 add, 5 div, 12 fn. */
+int fivebar_ddm(const double q[6], const double qd[6], const double tau[6], const double base[21], double qdd[6])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = q[0];
-    TRA_[1] = q[2];
+    TRA_[0] = q[2];
+    TRA_[1] = q[4];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double C1 = TRC_[0];
-    const double S1 = TRS_[0];
-    const double C3 = TRC_[1];
-    const double S3 = TRS_[1];
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
+    const double C6 = TRC_[1];
+    const double S6 = TRS_[1];
     #else
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
+    const double C4 = cos(q[2]);
+    const double S4 = sin(q[2]);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
     #endif
-    const double t1 = q[1] - 0.3398369094541218;
-    const double W23 = qd[0] + qd[1];
-    const double DV133 = qd[0]*qd[0];
-    const double t3 = q[3] + 0.339836909454122;
-    const double W43 = qd[2] + qd[3];
-    const double DV333 = qd[2]*qd[2];
-    const double VP11 = 9.81*C1;
-    const double VP12 = -9.81*S1;
+    const double t1 = q[3] - 0.3398369094541218;
+    const double W53 = qd[2] + qd[3];
+    const double DV433 = qd[2]*qd[2];
+    const double t3 = q[5] + 0.339836909454122;
+    const double W73 = qd[4] + qd[5];
+    const double DV633 = qd[4]*qd[4];
+    const double F23 = 9.81*base[0];
+    const double DI1 = 1.0/base[0];
+    const double VP41 = 9.81*C4;
+    const double VP42 = -9.81*S4;
     #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t1);
+    const double S5 = fivebar_sin1(t1);
     #else
-    const double S2 = sin(t1);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t1);
-    #else
-    const double C2 = cos(t1);
-    #endif
-    const double t2 = -0.25*DV133 + VP11;
-    const double VP21 = C2*t2 + S2*VP12;
-    const double VP22 = C2*VP12 - S2*t2;
-    const double VP31 = 9.81*C3;
-    const double VP32 = -9.81*S3;
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t3);
-    #else
-    const double S4 = sin(t3);
+    const double S5 = sin(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t3);
+    const double C5 = fivebar_cos1(t1);
     #else
-    const double C4 = cos(t3);
+    const double C5 = cos(t1);
     #endif
-    const double t4 = -0.25*DV333 + VP31;
-    const double VP41 = C4*t4 + S4*VP32;
-    const double VP42 = C4*VP32 - S4*t4;
-    const double DV433 = W43*W43;
-    const double No13 = base[1]*VP12 - base[2]*VP11;
-    const double DV233 = W23*W23;
-    const double F21 = -DV233*base[6];
-    const double F22 = -DV233*base[7];
-    const double No23 = base[6]*VP22 - base[7]*VP21;
-    const double No33 = base[11]*VP32 - base[12]*VP31;
-    const double F41 = -DV433*base[16];
-    const double F42 = -DV433*base[17];
-    const double No43 = base[16]*VP42 - base[17]*VP41;
-    const double FDI42 = C4*F42 + F41*S4;
-    const double N33 = 0.25*FDI42 + No33 + No43;
-    const double FDI22 = C2*F22 + F21*S2;
-    const double N13 = 0.25*FDI22 + No13 + No23;
-    const double GAM1 = base[3]*(((qd[0]) > 0) - ((qd[0]) < 0)) + base[4]*qd[0] + N13;
-    const double GAM2 = base[8]*(((qd[1]) > 0) - ((qd[1]) < 0)) + base[9]*qd[1] + No23;
-    const double GAM3 = base[13]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[14]*qd[2] + N33;
-    const double GAM4 = base[18]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[19]*qd[3] + No43;
-    const double AS4X = C4*base[16] - base[17]*S4;
-    const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
-    if (!(fabs(JC3ZZ) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
-    const double AS2X = C2*base[6] - base[7]*S2;
-    const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
-    if (!(fabs(JC1ZZ) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
-    const double AN21Z = 0.25*AS2X + base[5];
-    const double AN43Z = 0.25*AS4X + base[15];
-    const double DI1 = 1.0/JC1ZZ;
-    const double L21 = AN21Z*DI1;
-    const double DL2 = -JC1ZZ*L21*L21 + base[5];
-    if (!(fabs(DL2) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
-    const double DI2 = 1.0/DL2;
-    const double DI3 = 1.0/JC3ZZ;
-    const double L43 = AN43Z*DI3;
-    const double DL4 = -JC3ZZ*L43*L43 + base[15];
-    if (!(fabs(DL4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdd[k] = 0; return 1; }
+    const double t2 = -0.25*DV433 + VP41;
+    const double VP51 = C5*t2 + S5*VP42;
+    const double VP52 = C5*VP42 - S5*t2;
+    const double VP61 = 9.81*C6;
+    const double VP62 = -9.81*S6;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t3);
+    #else
+    const double S7 = sin(t3);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t3);
+    #else
+    const double C7 = cos(t3);
+    #endif
+    const double t4 = -0.25*DV633 + VP61;
+    const double VP71 = C7*t4 + S7*VP62;
+    const double VP72 = C7*VP62 - S7*t4;
+    const double No43 = base[2]*VP42 - base[3]*VP41;
+    const double DV533 = W53*W53;
+    const double F51 = -DV533*base[7];
+    const double F52 = -DV533*base[8];
+    const double No53 = base[7]*VP52 - base[8]*VP51;
+    const double No63 = base[12]*VP62 - base[13]*VP61;
+    const double DV733 = W73*W73;
+    const double F71 = -DV733*base[17];
+    const double F72 = -DV733*base[18];
+    const double No73 = base[17]*VP72 - base[18]*VP71;
+    const double FDI72 = C7*F72 + F71*S7;
+    const double N63 = 0.25*FDI72 + No63 + No73;
+    const double FDI52 = C5*F52 + F51*S5;
+    const double N43 = 0.25*FDI52 + No43 + No53;
+    const double GAM4 = base[4]*(((qd[2]) > 0) - ((qd[2]) < 0)) + base[5]*qd[2] + N43;
+    const double GAM5 = base[9]*(((qd[3]) > 0) - ((qd[3]) < 0)) + base[10]*qd[3] + No53;
+    const double GAM6 = base[14]*(((qd[4]) > 0) - ((qd[4]) < 0)) + base[15]*qd[4] + N63;
+    const double GAM7 = base[19]*(((qd[5]) > 0) - ((qd[5]) < 0)) + base[20]*qd[5] + No73;
+    const double AS7X = C7*base[17] - base[18]*S7;
+    const double JC6ZZ = 0.5*AS7X + base[16] + base[11];
+    if (!(fabs(JC6ZZ) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) qdd[k] = 0; return 1; }
+    const double AS5X = C5*base[7] - base[8]*S5;
+    const double JC4ZZ = 0.5*AS5X + base[6] + base[1];
+    if (!(fabs(JC4ZZ) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) qdd[k] = 0; return 1; }
+    const double AN54Z = 0.25*AS5X + base[6];
+    const double AN76Z = 0.25*AS7X + base[16];
+    const double DI3 = 1.0/JC4ZZ;
+    const double L43 = AN54Z*DI3;
+    const double DL4 = -JC4ZZ*L43*L43 + base[6];
+    if (!(fabs(DL4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) qdd[k] = 0; return 1; }
     const double DI4 = 1.0/DL4;
-    const double R1 = -GAM1 + tau[0];
-    const double R2 = -GAM2 + tau[1];
-    const double R3 = -GAM3 + tau[2];
-    const double R4 = -GAM4 + tau[3];
-    const double Y2 = -L21*R1 + R2;
+    const double DI5 = 1.0/JC6ZZ;
+    const double L65 = AN76Z*DI5;
+    const double DL6 = -JC6ZZ*L65*L65 + base[16];
+    if (!(fabs(DL6) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) qdd[k] = 0; return 1; }
+    const double DI6 = 1.0/DL6;
+    const double R2 = -F23 + tau[1];
+    const double R3 = -GAM4 + tau[2];
+    const double R4 = -GAM5 + tau[3];
+    const double R5 = -GAM6 + tau[4];
+    const double R6 = -GAM7 + tau[5];
     const double Y4 = -L43*R3 + R4;
+    const double Y6 = -L65*R5 + R6;
+    const double QDD6 = DI6*Y6;
+    const double QDD5 = DI5*R5 - L65*QDD6;
     const double QDD4 = DI4*Y4;
     const double QDD3 = DI3*R3 - L43*QDD4;
-    const double QDD2 = DI2*Y2;
-    const double QDD1 = DI1*R1 - L21*QDD2;
+    const double QDD2 = DI1*R2;
+    const double QDD1 = DI1*tau[0];
     qdd[0] = QDD1;
     qdd[1] = QDD2;
     qdd[2] = QDD3;
     qdd[3] = QDD4;
+    qdd[4] = QDD5;
+    qdd[5] = QDD6;
     return 0;
 }
 
@@ -2648,212 +3227,220 @@ int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], cons
    lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
    when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
    an angle beyond the kernel's range). */
-static int fivebar_ddm_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdd)
+static int fivebar_ddm_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[21], double *FIVEBAR_RESTRICT qdd)
 {
-    double q_[4][FIVEBAR_LANES];
-    double qd_[4][FIVEBAR_LANES];
-    double tau_[4][FIVEBAR_LANES];
-    double qdd_[4][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double qd_[6][FIVEBAR_LANES];
+    double tau_[6][FIVEBAR_LANES];
+    double qdd_[6][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qd_[j][l] = qd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            tau_[j][l] = tau[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            tau_[j][l] = tau[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = q_[0][l];
+        const double TRA0_ = q_[2][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double C1 = TR0_.c;
-        const double S1 = TR0_.s;
-        const double t1 = q_[1][l] - 0.3398369094541218;
-        const double W23 = qd_[0][l] + qd_[1][l];
-        const double DV133 = qd_[0][l]*qd_[0][l];
-        const double TRA1_ = q_[2][l];
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double t1 = q_[3][l] - 0.3398369094541218;
+        const double W53 = qd_[2][l] + qd_[3][l];
+        const double DV433 = qd_[2][l]*qd_[2][l];
+        const double TRA1_ = q_[4][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C3 = TR1_.c;
-        const double S3 = TR1_.s;
-        const double t3 = q_[3][l] + 0.339836909454122;
-        const double W43 = qd_[2][l] + qd_[3][l];
-        const double DV333 = qd_[2][l]*qd_[2][l];
-        const double VP11 = 9.81*C1;
-        const double VP12 = -9.81*S1;
+        const double C6 = TR1_.c;
+        const double S6 = TR1_.s;
+        const double t3 = q_[5][l] + 0.339836909454122;
+        const double W73 = qd_[4][l] + qd_[5][l];
+        const double DV633 = qd_[4][l]*qd_[4][l];
+        const double F23 = 9.81*base[0];
+        const double DI1 = 1.0/base[0];
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
         const double TRA2_ = t1;
         const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
         bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double S2 = TR2_.s;
-        const double C2 = TR2_.c;
-        const double t2 = -0.25*DV133 + VP11;
-        const double VP21 = C2*t2 + S2*VP12;
-        const double VP22 = C2*VP12 - S2*t2;
-        const double VP31 = 9.81*C3;
-        const double VP32 = -9.81*S3;
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double t2 = -0.25*DV433 + VP41;
+        const double VP51 = C5*t2 + S5*VP42;
+        const double VP52 = C5*VP42 - S5*t2;
+        const double VP61 = 9.81*C6;
+        const double VP62 = -9.81*S6;
         const double TRA3_ = t3;
         const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
         bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double S4 = TR3_.s;
-        const double C4 = TR3_.c;
-        const double t4 = -0.25*DV333 + VP31;
-        const double VP41 = C4*t4 + S4*VP32;
-        const double VP42 = C4*VP32 - S4*t4;
-        const double DV433 = W43*W43;
-        const double No13 = base[1]*VP12 - base[2]*VP11;
-        const double DV233 = W23*W23;
-        const double F21 = -DV233*base[6];
-        const double F22 = -DV233*base[7];
-        const double No23 = base[6]*VP22 - base[7]*VP21;
-        const double No33 = base[11]*VP32 - base[12]*VP31;
-        const double F41 = -DV433*base[16];
-        const double F42 = -DV433*base[17];
-        const double No43 = base[16]*VP42 - base[17]*VP41;
-        const double FDI42 = C4*F42 + F41*S4;
-        const double N33 = 0.25*FDI42 + No33 + No43;
-        const double FDI22 = C2*F22 + F21*S2;
-        const double N13 = 0.25*FDI22 + No13 + No23;
-        const double GAM1 = base[3]*(((qd_[0][l]) > 0) - ((qd_[0][l]) < 0)) + base[4]*qd_[0][l] + N13;
-        const double GAM2 = base[8]*(((qd_[1][l]) > 0) - ((qd_[1][l]) < 0)) + base[9]*qd_[1][l] + No23;
-        const double GAM3 = base[13]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[14]*qd_[2][l] + N33;
-        const double GAM4 = base[18]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[19]*qd_[3][l] + No43;
-        const double AS4X = C4*base[16] - base[17]*S4;
-        const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
-        bad_ |= !(fabs(JC3ZZ) > FIVEBAR_SINGULAR_EPS);
-        const double AS2X = C2*base[6] - base[7]*S2;
-        const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
-        bad_ |= !(fabs(JC1ZZ) > FIVEBAR_SINGULAR_EPS);
-        const double AN21Z = 0.25*AS2X + base[5];
-        const double AN43Z = 0.25*AS4X + base[15];
-        const double DI1 = 1.0/JC1ZZ;
-        const double L21 = AN21Z*DI1;
-        const double DL2 = -JC1ZZ*L21*L21 + base[5];
-        bad_ |= !(fabs(DL2) > FIVEBAR_SINGULAR_EPS);
-        const double DI2 = 1.0/DL2;
-        const double DI3 = 1.0/JC3ZZ;
-        const double L43 = AN43Z*DI3;
-        const double DL4 = -JC3ZZ*L43*L43 + base[15];
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double t4 = -0.25*DV633 + VP61;
+        const double VP71 = C7*t4 + S7*VP62;
+        const double VP72 = C7*VP62 - S7*t4;
+        const double No43 = base[2]*VP42 - base[3]*VP41;
+        const double DV533 = W53*W53;
+        const double F51 = -DV533*base[7];
+        const double F52 = -DV533*base[8];
+        const double No53 = base[7]*VP52 - base[8]*VP51;
+        const double No63 = base[12]*VP62 - base[13]*VP61;
+        const double DV733 = W73*W73;
+        const double F71 = -DV733*base[17];
+        const double F72 = -DV733*base[18];
+        const double No73 = base[17]*VP72 - base[18]*VP71;
+        const double FDI72 = C7*F72 + F71*S7;
+        const double N63 = 0.25*FDI72 + No63 + No73;
+        const double FDI52 = C5*F52 + F51*S5;
+        const double N43 = 0.25*FDI52 + No43 + No53;
+        const double GAM4 = base[4]*(((qd_[2][l]) > 0) - ((qd_[2][l]) < 0)) + base[5]*qd_[2][l] + N43;
+        const double GAM5 = base[9]*(((qd_[3][l]) > 0) - ((qd_[3][l]) < 0)) + base[10]*qd_[3][l] + No53;
+        const double GAM6 = base[14]*(((qd_[4][l]) > 0) - ((qd_[4][l]) < 0)) + base[15]*qd_[4][l] + N63;
+        const double GAM7 = base[19]*(((qd_[5][l]) > 0) - ((qd_[5][l]) < 0)) + base[20]*qd_[5][l] + No73;
+        const double AS7X = C7*base[17] - base[18]*S7;
+        const double JC6ZZ = 0.5*AS7X + base[16] + base[11];
+        bad_ |= !(fabs(JC6ZZ) > FIVEBAR_SINGULAR_EPS);
+        const double AS5X = C5*base[7] - base[8]*S5;
+        const double JC4ZZ = 0.5*AS5X + base[6] + base[1];
+        bad_ |= !(fabs(JC4ZZ) > FIVEBAR_SINGULAR_EPS);
+        const double AN54Z = 0.25*AS5X + base[6];
+        const double AN76Z = 0.25*AS7X + base[16];
+        const double DI3 = 1.0/JC4ZZ;
+        const double L43 = AN54Z*DI3;
+        const double DL4 = -JC4ZZ*L43*L43 + base[6];
         bad_ |= !(fabs(DL4) > FIVEBAR_SINGULAR_EPS);
         const double DI4 = 1.0/DL4;
-        const double R1 = -GAM1 + tau_[0][l];
-        const double R2 = -GAM2 + tau_[1][l];
-        const double R3 = -GAM3 + tau_[2][l];
-        const double R4 = -GAM4 + tau_[3][l];
-        const double Y2 = -L21*R1 + R2;
+        const double DI5 = 1.0/JC6ZZ;
+        const double L65 = AN76Z*DI5;
+        const double DL6 = -JC6ZZ*L65*L65 + base[16];
+        bad_ |= !(fabs(DL6) > FIVEBAR_SINGULAR_EPS);
+        const double DI6 = 1.0/DL6;
+        const double R2 = -F23 + tau_[1][l];
+        const double R3 = -GAM4 + tau_[2][l];
+        const double R4 = -GAM5 + tau_[3][l];
+        const double R5 = -GAM6 + tau_[4][l];
+        const double R6 = -GAM7 + tau_[5][l];
         const double Y4 = -L43*R3 + R4;
+        const double Y6 = -L65*R5 + R6;
+        const double QDD6 = DI6*Y6;
+        const double QDD5 = DI5*R5 - L65*QDD6;
         const double QDD4 = DI4*Y4;
         const double QDD3 = DI3*R3 - L43*QDD4;
-        const double QDD2 = DI2*Y2;
-        const double QDD1 = DI1*R1 - L21*QDD2;
+        const double QDD2 = DI1*R2;
+        const double QDD1 = DI1*tau_[0][l];
         qdd_[0][l] = QDD1;
         qdd_[1][l] = QDD2;
         qdd_[2][l] = QDD3;
         qdd_[3][l] = QDD4;
+        qdd_[4][l] = QDD5;
+        qdd_[5][l] = QDD6;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qdd[4 * l + j] = qdd_[j][l];
+        for (int j = 0; j < 6; ++j)
+            qdd[6 * l + j] = qdd_[j][l];
     return bad_;
 }
 #endif
 
 /* fivebar_ddm on count states, one after the other (row k of q, qd, tau and of the outputs at k times their size). */
-int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdd)
+int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[21], double *FIVEBAR_RESTRICT qdd)
 {
     int k = 0, singular = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_ddm_lanes(q + (long)k * 4, qd + (long)k * 4, tau + (long)k * 4, base, qdd + (long)k * 4))
+        if (fivebar_ddm_lanes(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, base, qdd + (long)k * 6))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                singular += fivebar_ddm(q + (long)i * 4, qd + (long)i * 4, tau + (long)i * 4, base, qdd + (long)i * 4);
+                singular += fivebar_ddm(q + (long)i * 6, qd + (long)i * 6, tau + (long)i * 6, base, qdd + (long)i * 6);
 #endif
     for (; k < count; ++k)
-        singular += fivebar_ddm(q + (long)k * 4, qd + (long)k * 4, tau + (long)k * 4, base, qdd + (long)k * 4);
+        singular += fivebar_ddm(q + (long)k * 6, qd + (long)k * 6, tau + (long)k * 6, base, qdd + (long)k * 6);
     return singular;
 }
 
-/* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of FIVEBAR_BASE_NAMES. Cost: 32 mul, 22 add, 0 div, 12 fn. */
-void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4], double Phi[80])
+/* Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of FIVEBAR_BASE_NAMES. Cost: 32 mul, 23 add, 0 div, 12 fn. */
+void fivebar_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[126])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = q[0];
-    TRA_[1] = q[2];
+    TRA_[0] = q[2];
+    TRA_[1] = q[4];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double C1 = TRC_[0];
-    const double S1 = TRS_[0];
-    const double C3 = TRC_[1];
-    const double S3 = TRS_[1];
+    const double C4 = TRC_[0];
+    const double S4 = TRS_[0];
+    const double C6 = TRC_[1];
+    const double S6 = TRS_[1];
     #else
-    const double C1 = cos(q[0]);
-    const double S1 = sin(q[0]);
-    const double C3 = cos(q[2]);
-    const double S3 = sin(q[2]);
+    const double C4 = cos(q[2]);
+    const double S4 = sin(q[2]);
+    const double C6 = cos(q[4]);
+    const double S6 = sin(q[4]);
     #endif
-    const double t1 = q[1] - 0.3398369094541218;
-    const double W23 = qd[0] + qd[1];
-    const double WP23 = qdd[0] + qdd[1];
-    const double DV133 = qd[0]*qd[0];
-    const double t5 = q[3] + 0.339836909454122;
-    const double W43 = qd[2] + qd[3];
-    const double WP43 = qdd[2] + qdd[3];
-    const double DV333 = qd[2]*qd[2];
-    const double dGAM1_FS1 = (((qd[0]) > 0) - ((qd[0]) < 0));
-    const double dGAM2_FS2 = (((qd[1]) > 0) - ((qd[1]) < 0));
-    const double dGAM3_FS3 = (((qd[2]) > 0) - ((qd[2]) < 0));
-    const double dGAM4_FS4 = (((qd[3]) > 0) - ((qd[3]) < 0));
-    const double VP11 = 9.81*C1;
-    const double VP12 = -9.81*S1;
+    const double VP23 = qdd[1] + 9.81;
+    const double t1 = q[3] - 0.3398369094541218;
+    const double W53 = qd[2] + qd[3];
+    const double WP53 = qdd[2] + qdd[3];
+    const double DV433 = qd[2]*qd[2];
+    const double t5 = q[5] + 0.339836909454122;
+    const double W73 = qd[4] + qd[5];
+    const double WP73 = qdd[4] + qdd[5];
+    const double DV633 = qd[4]*qd[4];
+    const double dGAM4_FS4 = (((qd[2]) > 0) - ((qd[2]) < 0));
+    const double dGAM5_FS5 = (((qd[3]) > 0) - ((qd[3]) < 0));
+    const double dGAM6_FS6 = (((qd[4]) > 0) - ((qd[4]) < 0));
+    const double dGAM7_FS7 = (((qd[5]) > 0) - ((qd[5]) < 0));
+    const double VP41 = 9.81*C4;
+    const double VP42 = -9.81*S4;
     #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t1);
+    const double S5 = fivebar_sin1(t1);
     #else
-    const double S2 = sin(t1);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t1);
-    #else
-    const double C2 = cos(t1);
-    #endif
-    const double t3 = -0.25*DV133 + VP11;
-    const double t4 = VP12 + 0.25*qdd[0];
-    const double VP21 = C2*t3 + S2*t4;
-    const double VP22 = C2*t4 - S2*t3;
-    const double VP31 = 9.81*C3;
-    const double VP32 = -9.81*S3;
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t5);
-    #else
-    const double S4 = sin(t5);
+    const double S5 = sin(t1);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t5);
+    const double C5 = fivebar_cos1(t1);
     #else
-    const double C4 = cos(t5);
+    const double C5 = cos(t1);
     #endif
-    const double t7 = -0.25*DV333 + VP31;
-    const double t8 = VP32 + 0.25*qdd[2];
-    const double VP41 = C4*t7 + S4*t8;
-    const double VP42 = C4*t8 - S4*t7;
-    const double DV433 = W43*W43;
-    const double DV233 = W23*W23;
-    const double dFDI41_MX4 = -C4*DV433 - S4*WP43;
-    const double dFDI41_MY4 = -C4*WP43 + DV433*S4;
-    const double dN33_MX4 = VP42 - 0.25*dFDI41_MY4;
-    const double dN33_MY4 = -VP41 + 0.25*dFDI41_MX4;
-    const double dFDI21_MX2 = -C2*DV233 - S2*WP23;
-    const double dFDI21_MY2 = -C2*WP23 + DV233*S2;
-    const double dN13_MX2 = VP22 - 0.25*dFDI21_MY2;
-    const double dN13_MY2 = -VP21 + 0.25*dFDI21_MX2;
+    const double t3 = -0.25*DV433 + VP41;
+    const double t4 = VP42 + 0.25*qdd[2];
+    const double VP51 = C5*t3 + S5*t4;
+    const double VP52 = C5*t4 - S5*t3;
+    const double VP61 = 9.81*C6;
+    const double VP62 = -9.81*S6;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t5);
+    #else
+    const double S7 = sin(t5);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t5);
+    #else
+    const double C7 = cos(t5);
+    #endif
+    const double t7 = -0.25*DV633 + VP61;
+    const double t8 = VP62 + 0.25*qdd[4];
+    const double VP71 = C7*t7 + S7*t8;
+    const double VP72 = C7*t8 - S7*t7;
+    const double DV533 = W53*W53;
+    const double DV733 = W73*W73;
+    const double dFDI71_MX7 = -C7*DV733 - S7*WP73;
+    const double dFDI71_MY7 = -C7*WP73 + DV733*S7;
+    const double dN63_MX7 = VP72 - 0.25*dFDI71_MY7;
+    const double dN63_MY7 = -VP71 + 0.25*dFDI71_MX7;
+    const double dFDI51_MX5 = -C5*DV533 - S5*WP53;
+    const double dFDI51_MY5 = -C5*WP53 + DV533*S5;
+    const double dN43_MX5 = VP52 - 0.25*dFDI51_MY5;
+    const double dN43_MY5 = -VP51 + 0.25*dFDI51_MX5;
     Phi[0] = qdd[0];
-    Phi[1] = VP12;
-    Phi[2] = -VP11;
-    Phi[3] = dGAM1_FS1;
-    Phi[4] = qd[0];
-    Phi[5] = WP23;
-    Phi[6] = dN13_MX2;
-    Phi[7] = dN13_MY2;
+    Phi[1] = 0;
+    Phi[2] = 0;
+    Phi[3] = 0;
+    Phi[4] = 0;
+    Phi[5] = 0;
+    Phi[6] = 0;
+    Phi[7] = 0;
     Phi[8] = 0;
     Phi[9] = 0;
     Phi[10] = 0;
@@ -2867,15 +3454,15 @@ void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4
     Phi[18] = 0;
     Phi[19] = 0;
     Phi[20] = 0;
-    Phi[21] = 0;
+    Phi[21] = VP23;
     Phi[22] = 0;
     Phi[23] = 0;
     Phi[24] = 0;
-    Phi[25] = WP23;
-    Phi[26] = VP22;
-    Phi[27] = -VP21;
-    Phi[28] = dGAM2_FS2;
-    Phi[29] = qd[1];
+    Phi[25] = 0;
+    Phi[26] = 0;
+    Phi[27] = 0;
+    Phi[28] = 0;
+    Phi[29] = 0;
     Phi[30] = 0;
     Phi[31] = 0;
     Phi[32] = 0;
@@ -2889,21 +3476,21 @@ void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4
     Phi[40] = 0;
     Phi[41] = 0;
     Phi[42] = 0;
-    Phi[43] = 0;
-    Phi[44] = 0;
-    Phi[45] = 0;
-    Phi[46] = 0;
-    Phi[47] = 0;
-    Phi[48] = 0;
-    Phi[49] = 0;
-    Phi[50] = qdd[2];
-    Phi[51] = VP32;
-    Phi[52] = -VP31;
-    Phi[53] = dGAM3_FS3;
-    Phi[54] = qd[2];
-    Phi[55] = WP43;
-    Phi[56] = dN33_MX4;
-    Phi[57] = dN33_MY4;
+    Phi[43] = qdd[2];
+    Phi[44] = VP42;
+    Phi[45] = -VP41;
+    Phi[46] = dGAM4_FS4;
+    Phi[47] = qd[2];
+    Phi[48] = WP53;
+    Phi[49] = dN43_MX5;
+    Phi[50] = dN43_MY5;
+    Phi[51] = 0;
+    Phi[52] = 0;
+    Phi[53] = 0;
+    Phi[54] = 0;
+    Phi[55] = 0;
+    Phi[56] = 0;
+    Phi[57] = 0;
     Phi[58] = 0;
     Phi[59] = 0;
     Phi[60] = 0;
@@ -2915,17 +3502,63 @@ void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4
     Phi[66] = 0;
     Phi[67] = 0;
     Phi[68] = 0;
-    Phi[69] = 0;
-    Phi[70] = 0;
-    Phi[71] = 0;
-    Phi[72] = 0;
-    Phi[73] = 0;
+    Phi[69] = WP53;
+    Phi[70] = VP52;
+    Phi[71] = -VP51;
+    Phi[72] = dGAM5_FS5;
+    Phi[73] = qd[3];
     Phi[74] = 0;
-    Phi[75] = WP43;
-    Phi[76] = VP42;
-    Phi[77] = -VP41;
-    Phi[78] = dGAM4_FS4;
-    Phi[79] = qd[3];
+    Phi[75] = 0;
+    Phi[76] = 0;
+    Phi[77] = 0;
+    Phi[78] = 0;
+    Phi[79] = 0;
+    Phi[80] = 0;
+    Phi[81] = 0;
+    Phi[82] = 0;
+    Phi[83] = 0;
+    Phi[84] = 0;
+    Phi[85] = 0;
+    Phi[86] = 0;
+    Phi[87] = 0;
+    Phi[88] = 0;
+    Phi[89] = 0;
+    Phi[90] = 0;
+    Phi[91] = 0;
+    Phi[92] = 0;
+    Phi[93] = 0;
+    Phi[94] = 0;
+    Phi[95] = qdd[4];
+    Phi[96] = VP62;
+    Phi[97] = -VP61;
+    Phi[98] = dGAM6_FS6;
+    Phi[99] = qd[4];
+    Phi[100] = WP73;
+    Phi[101] = dN63_MX7;
+    Phi[102] = dN63_MY7;
+    Phi[103] = 0;
+    Phi[104] = 0;
+    Phi[105] = 0;
+    Phi[106] = 0;
+    Phi[107] = 0;
+    Phi[108] = 0;
+    Phi[109] = 0;
+    Phi[110] = 0;
+    Phi[111] = 0;
+    Phi[112] = 0;
+    Phi[113] = 0;
+    Phi[114] = 0;
+    Phi[115] = 0;
+    Phi[116] = 0;
+    Phi[117] = 0;
+    Phi[118] = 0;
+    Phi[119] = 0;
+    Phi[120] = 0;
+    Phi[121] = WP73;
+    Phi[122] = VP72;
+    Phi[123] = -VP71;
+    Phi[124] = dGAM7_FS7;
+    Phi[125] = qd[5];
 }
 
 #if FIVEBAR_VECTOR_BATCH
@@ -2936,83 +3569,84 @@ void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4
    an angle beyond the kernel's range). */
 static int fivebar_regressor_lanes(const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, double *FIVEBAR_RESTRICT Phi)
 {
-    double q_[4][FIVEBAR_LANES];
-    double qd_[4][FIVEBAR_LANES];
-    double qdd_[4][FIVEBAR_LANES];
-    double Phi_[80][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    double qd_[6][FIVEBAR_LANES];
+    double qdd_[6][FIVEBAR_LANES];
+    double Phi_[126][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            q_[j][l] = q[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            q_[j][l] = q[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qd_[j][l] = qd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qd_[j][l] = qd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            qdd_[j][l] = qdd[4 * l + j];
+        for (int j = 0; j < 6; ++j)
+            qdd_[j][l] = qdd[6 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = q_[0][l];
+        const double VP23 = qdd_[1][l] + 9.81;
+        const double TRA0_ = q_[2][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double C1 = TR0_.c;
-        const double S1 = TR0_.s;
-        const double t1 = q_[1][l] - 0.3398369094541218;
-        const double W23 = qd_[0][l] + qd_[1][l];
-        const double WP23 = qdd_[0][l] + qdd_[1][l];
-        const double DV133 = qd_[0][l]*qd_[0][l];
-        const double TRA1_ = q_[2][l];
+        const double C4 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double t1 = q_[3][l] - 0.3398369094541218;
+        const double W53 = qd_[2][l] + qd_[3][l];
+        const double WP53 = qdd_[2][l] + qdd_[3][l];
+        const double DV433 = qd_[2][l]*qd_[2][l];
+        const double TRA1_ = q_[4][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double C3 = TR1_.c;
-        const double S3 = TR1_.s;
-        const double t5 = q_[3][l] + 0.339836909454122;
-        const double W43 = qd_[2][l] + qd_[3][l];
-        const double WP43 = qdd_[2][l] + qdd_[3][l];
-        const double DV333 = qd_[2][l]*qd_[2][l];
-        const double dGAM1_FS1 = (((qd_[0][l]) > 0) - ((qd_[0][l]) < 0));
-        const double dGAM2_FS2 = (((qd_[1][l]) > 0) - ((qd_[1][l]) < 0));
-        const double dGAM3_FS3 = (((qd_[2][l]) > 0) - ((qd_[2][l]) < 0));
-        const double dGAM4_FS4 = (((qd_[3][l]) > 0) - ((qd_[3][l]) < 0));
-        const double VP11 = 9.81*C1;
-        const double VP12 = -9.81*S1;
+        const double C6 = TR1_.c;
+        const double S6 = TR1_.s;
+        const double t5 = q_[5][l] + 0.339836909454122;
+        const double W73 = qd_[4][l] + qd_[5][l];
+        const double WP73 = qdd_[4][l] + qdd_[5][l];
+        const double DV633 = qd_[4][l]*qd_[4][l];
+        const double dGAM4_FS4 = (((qd_[2][l]) > 0) - ((qd_[2][l]) < 0));
+        const double dGAM5_FS5 = (((qd_[3][l]) > 0) - ((qd_[3][l]) < 0));
+        const double dGAM6_FS6 = (((qd_[4][l]) > 0) - ((qd_[4][l]) < 0));
+        const double dGAM7_FS7 = (((qd_[5][l]) > 0) - ((qd_[5][l]) < 0));
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
         const double TRA2_ = t1;
         const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
         bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double S2 = TR2_.s;
-        const double C2 = TR2_.c;
-        const double t3 = -0.25*DV133 + VP11;
-        const double t4 = VP12 + 0.25*qdd_[0][l];
-        const double VP21 = C2*t3 + S2*t4;
-        const double VP22 = C2*t4 - S2*t3;
-        const double VP31 = 9.81*C3;
-        const double VP32 = -9.81*S3;
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double t3 = -0.25*DV433 + VP41;
+        const double t4 = VP42 + 0.25*qdd_[2][l];
+        const double VP51 = C5*t3 + S5*t4;
+        const double VP52 = C5*t4 - S5*t3;
+        const double VP61 = 9.81*C6;
+        const double VP62 = -9.81*S6;
         const double TRA3_ = t5;
         const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
         bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double S4 = TR3_.s;
-        const double C4 = TR3_.c;
-        const double t7 = -0.25*DV333 + VP31;
-        const double t8 = VP32 + 0.25*qdd_[2][l];
-        const double VP41 = C4*t7 + S4*t8;
-        const double VP42 = C4*t8 - S4*t7;
-        const double DV433 = W43*W43;
-        const double DV233 = W23*W23;
-        const double dFDI41_MX4 = -C4*DV433 - S4*WP43;
-        const double dFDI41_MY4 = -C4*WP43 + DV433*S4;
-        const double dN33_MX4 = VP42 - 0.25*dFDI41_MY4;
-        const double dN33_MY4 = -VP41 + 0.25*dFDI41_MX4;
-        const double dFDI21_MX2 = -C2*DV233 - S2*WP23;
-        const double dFDI21_MY2 = -C2*WP23 + DV233*S2;
-        const double dN13_MX2 = VP22 - 0.25*dFDI21_MY2;
-        const double dN13_MY2 = -VP21 + 0.25*dFDI21_MX2;
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double t7 = -0.25*DV633 + VP61;
+        const double t8 = VP62 + 0.25*qdd_[4][l];
+        const double VP71 = C7*t7 + S7*t8;
+        const double VP72 = C7*t8 - S7*t7;
+        const double DV533 = W53*W53;
+        const double DV733 = W73*W73;
+        const double dFDI71_MX7 = -C7*DV733 - S7*WP73;
+        const double dFDI71_MY7 = -C7*WP73 + DV733*S7;
+        const double dN63_MX7 = VP72 - 0.25*dFDI71_MY7;
+        const double dN63_MY7 = -VP71 + 0.25*dFDI71_MX7;
+        const double dFDI51_MX5 = -C5*DV533 - S5*WP53;
+        const double dFDI51_MY5 = -C5*WP53 + DV533*S5;
+        const double dN43_MX5 = VP52 - 0.25*dFDI51_MY5;
+        const double dN43_MY5 = -VP51 + 0.25*dFDI51_MX5;
         Phi_[0][l] = qdd_[0][l];
-        Phi_[1][l] = VP12;
-        Phi_[2][l] = -VP11;
-        Phi_[3][l] = dGAM1_FS1;
-        Phi_[4][l] = qd_[0][l];
-        Phi_[5][l] = WP23;
-        Phi_[6][l] = dN13_MX2;
-        Phi_[7][l] = dN13_MY2;
+        Phi_[1][l] = 0;
+        Phi_[2][l] = 0;
+        Phi_[3][l] = 0;
+        Phi_[4][l] = 0;
+        Phi_[5][l] = 0;
+        Phi_[6][l] = 0;
+        Phi_[7][l] = 0;
         Phi_[8][l] = 0;
         Phi_[9][l] = 0;
         Phi_[10][l] = 0;
@@ -3026,15 +3660,15 @@ static int fivebar_regressor_lanes(const double *FIVEBAR_RESTRICT q, const doubl
         Phi_[18][l] = 0;
         Phi_[19][l] = 0;
         Phi_[20][l] = 0;
-        Phi_[21][l] = 0;
+        Phi_[21][l] = VP23;
         Phi_[22][l] = 0;
         Phi_[23][l] = 0;
         Phi_[24][l] = 0;
-        Phi_[25][l] = WP23;
-        Phi_[26][l] = VP22;
-        Phi_[27][l] = -VP21;
-        Phi_[28][l] = dGAM2_FS2;
-        Phi_[29][l] = qd_[1][l];
+        Phi_[25][l] = 0;
+        Phi_[26][l] = 0;
+        Phi_[27][l] = 0;
+        Phi_[28][l] = 0;
+        Phi_[29][l] = 0;
         Phi_[30][l] = 0;
         Phi_[31][l] = 0;
         Phi_[32][l] = 0;
@@ -3048,21 +3682,21 @@ static int fivebar_regressor_lanes(const double *FIVEBAR_RESTRICT q, const doubl
         Phi_[40][l] = 0;
         Phi_[41][l] = 0;
         Phi_[42][l] = 0;
-        Phi_[43][l] = 0;
-        Phi_[44][l] = 0;
-        Phi_[45][l] = 0;
-        Phi_[46][l] = 0;
-        Phi_[47][l] = 0;
-        Phi_[48][l] = 0;
-        Phi_[49][l] = 0;
-        Phi_[50][l] = qdd_[2][l];
-        Phi_[51][l] = VP32;
-        Phi_[52][l] = -VP31;
-        Phi_[53][l] = dGAM3_FS3;
-        Phi_[54][l] = qd_[2][l];
-        Phi_[55][l] = WP43;
-        Phi_[56][l] = dN33_MX4;
-        Phi_[57][l] = dN33_MY4;
+        Phi_[43][l] = qdd_[2][l];
+        Phi_[44][l] = VP42;
+        Phi_[45][l] = -VP41;
+        Phi_[46][l] = dGAM4_FS4;
+        Phi_[47][l] = qd_[2][l];
+        Phi_[48][l] = WP53;
+        Phi_[49][l] = dN43_MX5;
+        Phi_[50][l] = dN43_MY5;
+        Phi_[51][l] = 0;
+        Phi_[52][l] = 0;
+        Phi_[53][l] = 0;
+        Phi_[54][l] = 0;
+        Phi_[55][l] = 0;
+        Phi_[56][l] = 0;
+        Phi_[57][l] = 0;
         Phi_[58][l] = 0;
         Phi_[59][l] = 0;
         Phi_[60][l] = 0;
@@ -3074,21 +3708,67 @@ static int fivebar_regressor_lanes(const double *FIVEBAR_RESTRICT q, const doubl
         Phi_[66][l] = 0;
         Phi_[67][l] = 0;
         Phi_[68][l] = 0;
-        Phi_[69][l] = 0;
-        Phi_[70][l] = 0;
-        Phi_[71][l] = 0;
-        Phi_[72][l] = 0;
-        Phi_[73][l] = 0;
+        Phi_[69][l] = WP53;
+        Phi_[70][l] = VP52;
+        Phi_[71][l] = -VP51;
+        Phi_[72][l] = dGAM5_FS5;
+        Phi_[73][l] = qd_[3][l];
         Phi_[74][l] = 0;
-        Phi_[75][l] = WP43;
-        Phi_[76][l] = VP42;
-        Phi_[77][l] = -VP41;
-        Phi_[78][l] = dGAM4_FS4;
-        Phi_[79][l] = qd_[3][l];
+        Phi_[75][l] = 0;
+        Phi_[76][l] = 0;
+        Phi_[77][l] = 0;
+        Phi_[78][l] = 0;
+        Phi_[79][l] = 0;
+        Phi_[80][l] = 0;
+        Phi_[81][l] = 0;
+        Phi_[82][l] = 0;
+        Phi_[83][l] = 0;
+        Phi_[84][l] = 0;
+        Phi_[85][l] = 0;
+        Phi_[86][l] = 0;
+        Phi_[87][l] = 0;
+        Phi_[88][l] = 0;
+        Phi_[89][l] = 0;
+        Phi_[90][l] = 0;
+        Phi_[91][l] = 0;
+        Phi_[92][l] = 0;
+        Phi_[93][l] = 0;
+        Phi_[94][l] = 0;
+        Phi_[95][l] = qdd_[4][l];
+        Phi_[96][l] = VP62;
+        Phi_[97][l] = -VP61;
+        Phi_[98][l] = dGAM6_FS6;
+        Phi_[99][l] = qd_[4][l];
+        Phi_[100][l] = WP73;
+        Phi_[101][l] = dN63_MX7;
+        Phi_[102][l] = dN63_MY7;
+        Phi_[103][l] = 0;
+        Phi_[104][l] = 0;
+        Phi_[105][l] = 0;
+        Phi_[106][l] = 0;
+        Phi_[107][l] = 0;
+        Phi_[108][l] = 0;
+        Phi_[109][l] = 0;
+        Phi_[110][l] = 0;
+        Phi_[111][l] = 0;
+        Phi_[112][l] = 0;
+        Phi_[113][l] = 0;
+        Phi_[114][l] = 0;
+        Phi_[115][l] = 0;
+        Phi_[116][l] = 0;
+        Phi_[117][l] = 0;
+        Phi_[118][l] = 0;
+        Phi_[119][l] = 0;
+        Phi_[120][l] = 0;
+        Phi_[121][l] = WP73;
+        Phi_[122][l] = VP72;
+        Phi_[123][l] = -VP71;
+        Phi_[124][l] = dGAM7_FS7;
+        Phi_[125][l] = qd_[5][l];
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 80; ++j)
-            Phi[80 * l + j] = Phi_[j][l];
+        for (int j = 0; j < 126; ++j)
+            Phi[126 * l + j] = Phi_[j][l];
     return bad_;
 }
 #endif
@@ -3099,58 +3779,78 @@ void fivebar_regressor_batch(int count, const double *FIVEBAR_RESTRICT q, const 
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_regressor_lanes(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, Phi + (long)k * 80))
+        if (fivebar_regressor_lanes(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, Phi + (long)k * 126))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_regressor(q + (long)i * 4, qd + (long)i * 4, qdd + (long)i * 4, Phi + (long)i * 80);
+                fivebar_regressor(q + (long)i * 6, qd + (long)i * 6, qdd + (long)i * 6, Phi + (long)i * 126);
 #endif
     for (; k < count; ++k)
-        fivebar_regressor(q + (long)k * 4, qd + (long)k * 4, qdd + (long)k * 4, Phi + (long)k * 80);
+        fivebar_regressor(q + (long)k * 6, qd + (long)k * 6, qdd + (long)k * 6, Phi + (long)k * 126);
 }
 
-/* Geometric constraints: the passive joints q_p(q_a) of the closed loops, in closed form (returns 1 where a loop cannot be assembled). Cost: 26 mul, 22 add, 1 div, 8 fn. */
-int fivebar_passive(const double qa[2], double qp[2])
+/* Geometric constraints: the passive joints q_p(q_a) (the virtual ones, whose values are the platform's coordinates, and the legs' passive joints) in closed form: the direct geometric model, then leg by leg (returns 1 where a loop cannot be assembled). Cost: 42 mul, 27 add, 1 div, 9 fn. */
+int fivebar_passive(const double qa[2], double qp[4])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[2], TRS_[2], TRC_[2];
     TRA_[0] = qa[0];
     TRA_[1] = qa[1];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double S1 = TRS_[0];
-    const double C1 = TRC_[0];
-    const double S3 = TRS_[1];
-    const double C3 = TRC_[1];
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
     #else
-    const double S1 = sin(qa[0]);
-    const double C1 = cos(qa[0]);
-    const double S3 = sin(qa[1]);
-    const double C3 = cos(qa[1]);
+    const double S4 = sin(qa[0]);
+    const double C4 = cos(qa[0]);
+    const double S6 = sin(qa[1]);
+    const double C6 = cos(qa[1]);
     #endif
-    const double t1 = 0.25*S1;
-    const double t2 = 0.25*C1;
-    const double t3 = 0.25*S3 - 0.2;
-    const double t4 = 0.25*C3;
-    const double DL11 = t1 - t3;
-    const double DL12 = -t2 + t4;
-    const double DD1 = DL11*DL11 + DL12*DL12;
-    if (!(fabs(DD1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qp[k] = 0; return 1; }
-    const double HL1 = -0.25 + (0.09)/DD1;
-    const double AL1 = HL1 + fabs(HL1);
-    if (!(fabs(AL1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qp[k] = 0; return 1; }
-    const double KL12 = sqrt(HL1);
-    const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-    const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-    const double t6 = PL122 - t2;
-    const double t7 = PL121 + t1;
-    const double XL2 = C1*t6 - S1*t7;
-    const double YL2 = -C1*t7 - S1*t6;
-    const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-    const double t8 = PL122 - t4;
-    const double t9 = PL121 + t3;
-    const double XL4 = C3*t8 - S3*t9;
-    const double YL4 = -C3*t9 - S3*t8;
-    const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-    qp[0] = q2;
-    qp[1] = q4;
+    const double t2 = 0.532842712474619;
+    const double CS1_1 = -0.25*S4;
+    const double CS1_2 = 0.25*C4;
+    const double CS2_1 = 0.2 - 0.25*S6;
+    const double CS2_2 = 0.25*C6;
+    const double CP11 = 1.0*CS1_1;
+    const double CP12 = 1.0*CS1_2;
+    const double CP21 = 1.0*CS2_1;
+    const double CP22 = 1.0*CS2_2;
+    const double DXC = -CP11 + CP21;
+    const double DYC = -CP12 + CP22;
+    const double DDC = DXC*DXC + DYC*DYC;
+    if (!(fabs(DDC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qp[k] = 0; return 1; }
+    const double HC = -0.25 + 0.09/DDC;
+    const double AC = HC + fabs(HC);
+    if (!(fabs(AC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qp[k] = 0; return 1; }
+    const double RC = sqrt(HC);
+    const double t1 = 1.0*RC;
+    const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t1;
+    const double XP2 = 1.0*CP12 + DXC*t1 + 0.5*DYC;
+    const double q1 = XP1 - 0.1;
+    const double q2 = XP2 - t2;
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t2;
+    const double DW5_1 = -CS1_1 + PP1_1;
+    const double DW5_2 = -CS1_2 + PP2_2;
+    const double t5 = 3.3333333333333335*C4;
+    const double t6 = 3.3333333333333335*S4;
+    const double UL5_1 = -DW5_1*t6 + DW5_2*t5;
+    const double UL5_2 = -DW5_1*t5 - DW5_2*t6;
+    const double CT5 = 1.0*UL5_1;
+    const double ST5 = 1.0*UL5_2;
+    const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+    const double DW7_1 = -CS2_1 + PP1_1;
+    const double DW7_2 = -CS2_2 + PP2_2;
+    const double t7 = 3.3333333333333335*C6;
+    const double t8 = 3.3333333333333335*S6;
+    const double UL7_1 = -DW7_1*t8 + DW7_2*t7;
+    const double UL7_2 = -DW7_1*t7 - DW7_2*t8;
+    const double CT7 = 1.0*UL7_1;
+    const double ST7 = 1.0*UL7_2;
+    const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+    qp[0] = q1;
+    qp[1] = q2;
+    qp[2] = q5;
+    qp[3] = q7;
     return 0;
 }
 
@@ -3163,7 +3863,7 @@ int fivebar_passive(const double qa[2], double qp[2])
 static int fivebar_passive_lanes(const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT qp)
 {
     double qa_[2][FIVEBAR_LANES];
-    double qp_[2][FIVEBAR_LANES];
+    double qp_[4][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
         for (int j = 0; j < 2; ++j)
@@ -3172,43 +3872,63 @@ static int fivebar_passive_lanes(const double *FIVEBAR_RESTRICT qa, double *FIVE
         const double TRA0_ = qa_[0][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S1 = TR0_.s;
-        const double C1 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
         const double TRA1_ = qa_[1][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double S3 = TR1_.s;
-        const double C3 = TR1_.c;
-        const double t1 = 0.25*S1;
-        const double t2 = 0.25*C1;
-        const double t3 = 0.25*S3 - 0.2;
-        const double t4 = 0.25*C3;
-        const double DL11 = t1 - t3;
-        const double DL12 = -t2 + t4;
-        const double DD1 = DL11*DL11 + DL12*DL12;
-        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
-        const double HL1 = -0.25 + (0.09)/DD1;
-        const double AL1 = HL1 + fabs(HL1);
-        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
-        const double KL12 = sqrt(HL1);
-        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-        const double t6 = PL122 - t2;
-        const double t7 = PL121 + t1;
-        const double XL2 = C1*t6 - S1*t7;
-        const double YL2 = -C1*t7 - S1*t6;
-        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-        const double t8 = PL122 - t4;
-        const double t9 = PL121 + t3;
-        const double XL4 = C3*t8 - S3*t9;
-        const double YL4 = -C3*t9 - S3*t8;
-        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-        qp_[0][l] = q2;
-        qp_[1][l] = q4;
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double t2 = 0.532842712474619;
+        const double CS1_1 = -0.25*S4;
+        const double CS1_2 = 0.25*C4;
+        const double CS2_1 = 0.2 - 0.25*S6;
+        const double CS2_2 = 0.25*C6;
+        const double CP11 = 1.0*CS1_1;
+        const double CP12 = 1.0*CS1_2;
+        const double CP21 = 1.0*CS2_1;
+        const double CP22 = 1.0*CS2_2;
+        const double DXC = -CP11 + CP21;
+        const double DYC = -CP12 + CP22;
+        const double DDC = DXC*DXC + DYC*DYC;
+        bad_ |= !(fabs(DDC) > FIVEBAR_SINGULAR_EPS);
+        const double HC = -0.25 + 0.09/DDC;
+        const double AC = HC + fabs(HC);
+        bad_ |= !(fabs(AC) > FIVEBAR_SINGULAR_EPS);
+        const double RC = sqrt(HC);
+        const double t1 = 1.0*RC;
+        const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t1;
+        const double XP2 = 1.0*CP12 + DXC*t1 + 0.5*DYC;
+        const double q1 = XP1 - 0.1;
+        const double q2 = XP2 - t2;
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t2;
+        const double DW5_1 = -CS1_1 + PP1_1;
+        const double DW5_2 = -CS1_2 + PP2_2;
+        const double t5 = 3.3333333333333335*C4;
+        const double t6 = 3.3333333333333335*S4;
+        const double UL5_1 = -DW5_1*t6 + DW5_2*t5;
+        const double UL5_2 = -DW5_1*t5 - DW5_2*t6;
+        const double CT5 = 1.0*UL5_1;
+        const double ST5 = 1.0*UL5_2;
+        const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+        const double DW7_1 = -CS2_1 + PP1_1;
+        const double DW7_2 = -CS2_2 + PP2_2;
+        const double t7 = 3.3333333333333335*C6;
+        const double t8 = 3.3333333333333335*S6;
+        const double UL7_1 = -DW7_1*t8 + DW7_2*t7;
+        const double UL7_2 = -DW7_1*t7 - DW7_2*t8;
+        const double CT7 = 1.0*UL7_1;
+        const double ST7 = 1.0*UL7_2;
+        const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+        qp_[0][l] = q1;
+        qp_[1][l] = q2;
+        qp_[2][l] = q5;
+        qp_[3][l] = q7;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            qp[2 * l + j] = qp_[j][l];
+        for (int j = 0; j < 4; ++j)
+            qp[4 * l + j] = qp_[j][l];
     return bad_;
 }
 #endif
@@ -3219,108 +3939,123 @@ int fivebar_passive_batch(int count, const double *FIVEBAR_RESTRICT qa, double *
     int k = 0, singular = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_passive_lanes(qa + (long)k * 2, qp + (long)k * 2))
+        if (fivebar_passive_lanes(qa + (long)k * 2, qp + (long)k * 4))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                singular += fivebar_passive(qa + (long)i * 2, qp + (long)i * 2);
+                singular += fivebar_passive(qa + (long)i * 2, qp + (long)i * 4);
 #endif
     for (; k < count; ++k)
-        singular += fivebar_passive(qa + (long)k * 2, qp + (long)k * 2);
+        singular += fivebar_passive(qa + (long)k * 2, qp + (long)k * 4);
     return singular;
 }
 
-/* Kinematic constraints: qd_p = W qd_a, W = -Jp^+ Ja from the Jacobian of all closure equations (returns 1 where Jp loses column rank). Cost: 53 mul, 42 add, 2 div, 12 fn. */
-int fivebar_loop_jacobian(const double qa[2], double W[4])
+/* Kinematic constraints: qd_p = W qd_a, W = dq_p/dq_a through the platform: dx/dq_a = A^-1 B (Gosselin-Angeles), then the legs' solution differentiated. Cost: 86 mul, 46 add, 2 div, 7 fn. */
+int fivebar_loop_jacobian(const double qa[2], double W[8])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[2], TRS_[2], TRC_[2];
     TRA_[0] = qa[0];
     TRA_[1] = qa[1];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double S1 = TRS_[0];
-    const double C1 = TRC_[0];
-    const double S3 = TRS_[1];
-    const double C3 = TRC_[1];
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
     #else
-    const double S1 = sin(qa[0]);
-    const double C1 = cos(qa[0]);
-    const double S3 = sin(qa[1]);
-    const double C3 = cos(qa[1]);
+    const double S4 = sin(qa[0]);
+    const double C4 = cos(qa[0]);
+    const double S6 = sin(qa[1]);
+    const double C6 = cos(qa[1]);
     #endif
-    const double t1 = 0.25*S1;
-    const double t2 = 0.25*C1;
-    const double t3 = 0.25*S3 - 0.2;
-    const double t4 = 0.25*C3;
-    const double DL11 = t1 - t3;
-    const double DL12 = -t2 + t4;
-    const double DD1 = DL11*DL11 + DL12*DL12;
-    if (!(fabs(DD1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) W[k] = 0; return 1; }
-    const double HL1 = -0.25 + (0.09)/DD1;
-    const double AL1 = HL1 + fabs(HL1);
-    if (!(fabs(AL1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) W[k] = 0; return 1; }
-    const double KL12 = sqrt(HL1);
-    const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-    const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-    const double t6 = PL122 - t2;
-    const double t7 = PL121 + t1;
-    const double XL2 = C1*t6 - S1*t7;
-    const double YL2 = -C1*t7 - S1*t6;
-    const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-    const double t8 = PL122 - t4;
-    const double t9 = PL121 + t3;
-    const double XL4 = C3*t8 - S3*t9;
-    const double YL4 = -C3*t9 - S3*t8;
-    const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-    const double t10 = q2 - 0.3398369094541218;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t10);
-    #else
-    const double C2 = cos(t10);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t10);
-    #else
-    const double S2 = sin(t10);
-    #endif
-    const double sx02 = -C1*S2 - C2*S1;
-    const double nx02 = -C1*C2 + S1*S2;
-    const double Px06 = 0.3*sx02 - t1;
-    const double Py06 = -0.3*nx02 + t2;
-    const double t11 = q4 + 0.339836909454122;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t11);
-    #else
-    const double C4 = cos(t11);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t11);
-    #else
-    const double S4 = sin(t11);
-    #endif
-    const double sx04 = -C3*S4 - C4*S3;
-    const double nx04 = -C3*C4 + S3*S4;
-    const double Px05 = 0.3*sx04 - t3;
-    const double Py05 = -0.3*nx04 + t4;
-    const double JX1_2 = -Py06 + t2;
-    const double JY1_2 = Px06 + t1;
-    const double JY1_3 = 0.2 - Px05;
-    const double JX1_4 = Py05 - t4;
-    const double JY1_4 = -Px05 - t3;
-    const double t12 = JX1_2*JY1_4 - JX1_4*JY1_2;
-    const double DJ1 = 11.11111111111111*t12;
-    if (!(fabs(DJ1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) W[k] = 0; return 1; }
-    const double IJ1 = 11.11111111111111/DJ1;
-    const double MI111 = IJ1*JY1_4;
-    const double MI112 = -IJ1*JX1_4;
-    const double MI121 = -IJ1*JY1_2;
-    const double MI122 = IJ1*JX1_2;
-    const double W21 = MI111*Py06 - MI112*Px06;
-    const double W41 = MI121*Py06 - MI122*Px06;
-    const double W23 = -JY1_3*MI112 - MI111*Py05;
-    const double W43 = -JY1_3*MI122 - MI121*Py05;
-    W[0] = W21;
-    W[1] = W23;
-    W[2] = W41;
-    W[3] = W43;
+    const double t3 = 0.532842712474619;
+    const double CS1_1 = -0.25*S4;
+    const double CS1_2 = 0.25*C4;
+    const double t1 = 0.25*S6;
+    const double CS2_1 = 0.2 - t1;
+    const double CS2_2 = 0.25*C6;
+    const double CP11 = 1.0*CS1_1;
+    const double CP12 = 1.0*CS1_2;
+    const double CP21 = 1.0*CS2_1;
+    const double CP22 = 1.0*CS2_2;
+    const double DXC = -CP11 + CP21;
+    const double DYC = -CP12 + CP22;
+    const double DDC = DXC*DXC + DYC*DYC;
+    if (!(fabs(DDC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 8; ++k) W[k] = 0; return 1; }
+    const double HC = -0.25 + 0.09/DDC;
+    const double AC = HC + fabs(HC);
+    if (!(fabs(AC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 8; ++k) W[k] = 0; return 1; }
+    const double RC = sqrt(HC);
+    const double t2 = 1.0*RC;
+    const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t2;
+    const double XP2 = 1.0*CP12 + DXC*t2 + 0.5*DYC;
+    const double q1 = XP1 - 0.1;
+    const double q2 = XP2 - t3;
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t3;
+    const double DW5_1 = -CS1_1 + PP1_1;
+    const double DW5_2 = -CS1_2 + PP2_2;
+    const double t6 = 3.3333333333333335*C4;
+    const double t7 = 3.3333333333333335*S4;
+    const double t8 = -DW5_1*t7 + DW5_2*t6;
+    const double t9 = DW5_1*t6 + DW5_2*t7;
+    const double CT5 = 1.0*t8;
+    const double ST5 = -1.0*t9;
+    const double DW7_1 = -CS2_1 + PP1_1;
+    const double DW7_2 = -CS2_2 + PP2_2;
+    const double t10 = 3.3333333333333335*C6;
+    const double t11 = 3.3333333333333335*S6;
+    const double t12 = -DW7_1*t11 + DW7_2*t10;
+    const double t13 = DW7_1*t10 + DW7_2*t11;
+    const double CT7 = 1.0*t12;
+    const double ST7 = -1.0*t13;
+    const double AJ11 = 2*DW5_1;
+    const double AJ12 = 2*DW5_2;
+    const double t16 = C4*DW5_1 + DW5_2*S4;
+    const double BJ1 = -0.5*t16;
+    const double AJ21 = 2*DW7_1;
+    const double AJ22 = 2*DW7_2;
+    const double t17 = C6*DW7_1 + DW7_2*S6;
+    const double BJ2 = -0.5*t17;
+    const double JXDET = AJ11*AJ22 - AJ12*AJ21;
+    if (!(fabs(JXDET) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 8; ++k) W[k] = 0; return 1; }
+    const double JXID = 1.0/JXDET;
+    const double t14 = BJ1*JXID;
+    const double JXS11 = AJ22*t14;
+    const double JXS12 = -AJ21*t14;
+    const double t15 = BJ2*JXID;
+    const double JXS21 = -AJ12*t15;
+    const double JXS22 = AJ11*t15;
+    const double dDW5_1_4 = CS1_2 + JXS11;
+    const double dDW5_2_4 = -CS1_1 + JXS12;
+    const double dUL5_1_4 = 3.3333333333333335*C4*dDW5_2_4 - dDW5_1_4*t7 - t9;
+    const double dUL5_2_4 = -dDW5_1_4*t6 - dDW5_2_4*t7 - t8;
+    const double dCT5_4 = 1.0*dUL5_1_4;
+    const double dST5_4 = 1.0*dUL5_2_4;
+    const double dq5_4 = CT5*dST5_4 - ST5*dCT5_4;
+    const double dUL7_1_4 = -JXS11*t11 + JXS12*t10;
+    const double dUL7_2_4 = -JXS11*t10 - JXS12*t11;
+    const double dCT7_4 = 1.0*dUL7_1_4;
+    const double dST7_4 = 1.0*dUL7_2_4;
+    const double dq7_4 = CT7*dST7_4 - ST7*dCT7_4;
+    const double dUL5_1_6 = -JXS21*t7 + JXS22*t6;
+    const double dUL5_2_6 = -JXS21*t6 - JXS22*t7;
+    const double dCT5_6 = 1.0*dUL5_1_6;
+    const double dST5_6 = 1.0*dUL5_2_6;
+    const double dq5_6 = CT5*dST5_6 - ST5*dCT5_6;
+    const double dDW7_1_6 = CS2_2 + JXS21;
+    const double dDW7_2_6 = JXS22 + t1;
+    const double dUL7_1_6 = 3.3333333333333335*C6*dDW7_2_6 - dDW7_1_6*t11 - t13;
+    const double dUL7_2_6 = -dDW7_1_6*t10 - dDW7_2_6*t11 - t12;
+    const double dCT7_6 = 1.0*dUL7_1_6;
+    const double dST7_6 = 1.0*dUL7_2_6;
+    const double dq7_6 = CT7*dST7_6 - ST7*dCT7_6;
+    W[0] = JXS11;
+    W[1] = JXS21;
+    W[2] = JXS12;
+    W[3] = JXS22;
+    W[4] = dq5_4;
+    W[5] = dq5_6;
+    W[6] = dq7_4;
+    W[7] = dq7_6;
     return 0;
 }
 
@@ -3333,7 +4068,7 @@ int fivebar_loop_jacobian(const double qa[2], double W[4])
 static int fivebar_loop_jacobian_lanes(const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT W)
 {
     double qa_[2][FIVEBAR_LANES];
-    double W_[4][FIVEBAR_LANES];
+    double W_[8][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
         for (int j = 0; j < 2; ++j)
@@ -3342,82 +4077,107 @@ static int fivebar_loop_jacobian_lanes(const double *FIVEBAR_RESTRICT qa, double
         const double TRA0_ = qa_[0][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S1 = TR0_.s;
-        const double C1 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
         const double TRA1_ = qa_[1][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double S3 = TR1_.s;
-        const double C3 = TR1_.c;
-        const double t1 = 0.25*S1;
-        const double t2 = 0.25*C1;
-        const double t3 = 0.25*S3 - 0.2;
-        const double t4 = 0.25*C3;
-        const double DL11 = t1 - t3;
-        const double DL12 = -t2 + t4;
-        const double DD1 = DL11*DL11 + DL12*DL12;
-        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
-        const double HL1 = -0.25 + (0.09)/DD1;
-        const double AL1 = HL1 + fabs(HL1);
-        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
-        const double KL12 = sqrt(HL1);
-        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-        const double t6 = PL122 - t2;
-        const double t7 = PL121 + t1;
-        const double XL2 = C1*t6 - S1*t7;
-        const double YL2 = -C1*t7 - S1*t6;
-        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-        const double t8 = PL122 - t4;
-        const double t9 = PL121 + t3;
-        const double XL4 = C3*t8 - S3*t9;
-        const double YL4 = -C3*t9 - S3*t8;
-        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-        const double t10 = q2 - 0.3398369094541218;
-        const double TRA2_ = t10;
-        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
-        bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double C2 = TR2_.c;
-        const double S2 = TR2_.s;
-        const double sx02 = -C1*S2 - C2*S1;
-        const double nx02 = -C1*C2 + S1*S2;
-        const double Px06 = 0.3*sx02 - t1;
-        const double Py06 = -0.3*nx02 + t2;
-        const double t11 = q4 + 0.339836909454122;
-        const double TRA3_ = t11;
-        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
-        bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double C4 = TR3_.c;
-        const double S4 = TR3_.s;
-        const double sx04 = -C3*S4 - C4*S3;
-        const double nx04 = -C3*C4 + S3*S4;
-        const double Px05 = 0.3*sx04 - t3;
-        const double Py05 = -0.3*nx04 + t4;
-        const double JX1_2 = -Py06 + t2;
-        const double JY1_2 = Px06 + t1;
-        const double JY1_3 = 0.2 - Px05;
-        const double JX1_4 = Py05 - t4;
-        const double JY1_4 = -Px05 - t3;
-        const double t12 = JX1_2*JY1_4 - JX1_4*JY1_2;
-        const double DJ1 = 11.11111111111111*t12;
-        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
-        const double IJ1 = 11.11111111111111/DJ1;
-        const double MI111 = IJ1*JY1_4;
-        const double MI112 = -IJ1*JX1_4;
-        const double MI121 = -IJ1*JY1_2;
-        const double MI122 = IJ1*JX1_2;
-        const double W21 = MI111*Py06 - MI112*Px06;
-        const double W41 = MI121*Py06 - MI122*Px06;
-        const double W23 = -JY1_3*MI112 - MI111*Py05;
-        const double W43 = -JY1_3*MI122 - MI121*Py05;
-        W_[0][l] = W21;
-        W_[1][l] = W23;
-        W_[2][l] = W41;
-        W_[3][l] = W43;
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double t3 = 0.532842712474619;
+        const double CS1_1 = -0.25*S4;
+        const double CS1_2 = 0.25*C4;
+        const double t1 = 0.25*S6;
+        const double CS2_1 = 0.2 - t1;
+        const double CS2_2 = 0.25*C6;
+        const double CP11 = 1.0*CS1_1;
+        const double CP12 = 1.0*CS1_2;
+        const double CP21 = 1.0*CS2_1;
+        const double CP22 = 1.0*CS2_2;
+        const double DXC = -CP11 + CP21;
+        const double DYC = -CP12 + CP22;
+        const double DDC = DXC*DXC + DYC*DYC;
+        bad_ |= !(fabs(DDC) > FIVEBAR_SINGULAR_EPS);
+        const double HC = -0.25 + 0.09/DDC;
+        const double AC = HC + fabs(HC);
+        bad_ |= !(fabs(AC) > FIVEBAR_SINGULAR_EPS);
+        const double RC = sqrt(HC);
+        const double t2 = 1.0*RC;
+        const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t2;
+        const double XP2 = 1.0*CP12 + DXC*t2 + 0.5*DYC;
+        const double q1 = XP1 - 0.1;
+        const double q2 = XP2 - t3;
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t3;
+        const double DW5_1 = -CS1_1 + PP1_1;
+        const double DW5_2 = -CS1_2 + PP2_2;
+        const double t6 = 3.3333333333333335*C4;
+        const double t7 = 3.3333333333333335*S4;
+        const double t8 = -DW5_1*t7 + DW5_2*t6;
+        const double t9 = DW5_1*t6 + DW5_2*t7;
+        const double CT5 = 1.0*t8;
+        const double ST5 = -1.0*t9;
+        const double DW7_1 = -CS2_1 + PP1_1;
+        const double DW7_2 = -CS2_2 + PP2_2;
+        const double t10 = 3.3333333333333335*C6;
+        const double t11 = 3.3333333333333335*S6;
+        const double t12 = -DW7_1*t11 + DW7_2*t10;
+        const double t13 = DW7_1*t10 + DW7_2*t11;
+        const double CT7 = 1.0*t12;
+        const double ST7 = -1.0*t13;
+        const double AJ11 = 2*DW5_1;
+        const double AJ12 = 2*DW5_2;
+        const double t16 = C4*DW5_1 + DW5_2*S4;
+        const double BJ1 = -0.5*t16;
+        const double AJ21 = 2*DW7_1;
+        const double AJ22 = 2*DW7_2;
+        const double t17 = C6*DW7_1 + DW7_2*S6;
+        const double BJ2 = -0.5*t17;
+        const double JXDET = AJ11*AJ22 - AJ12*AJ21;
+        bad_ |= !(fabs(JXDET) > FIVEBAR_SINGULAR_EPS);
+        const double JXID = 1.0/JXDET;
+        const double t14 = BJ1*JXID;
+        const double JXS11 = AJ22*t14;
+        const double JXS12 = -AJ21*t14;
+        const double t15 = BJ2*JXID;
+        const double JXS21 = -AJ12*t15;
+        const double JXS22 = AJ11*t15;
+        const double dDW5_1_4 = CS1_2 + JXS11;
+        const double dDW5_2_4 = -CS1_1 + JXS12;
+        const double dUL5_1_4 = 3.3333333333333335*C4*dDW5_2_4 - dDW5_1_4*t7 - t9;
+        const double dUL5_2_4 = -dDW5_1_4*t6 - dDW5_2_4*t7 - t8;
+        const double dCT5_4 = 1.0*dUL5_1_4;
+        const double dST5_4 = 1.0*dUL5_2_4;
+        const double dq5_4 = CT5*dST5_4 - ST5*dCT5_4;
+        const double dUL7_1_4 = -JXS11*t11 + JXS12*t10;
+        const double dUL7_2_4 = -JXS11*t10 - JXS12*t11;
+        const double dCT7_4 = 1.0*dUL7_1_4;
+        const double dST7_4 = 1.0*dUL7_2_4;
+        const double dq7_4 = CT7*dST7_4 - ST7*dCT7_4;
+        const double dUL5_1_6 = -JXS21*t7 + JXS22*t6;
+        const double dUL5_2_6 = -JXS21*t6 - JXS22*t7;
+        const double dCT5_6 = 1.0*dUL5_1_6;
+        const double dST5_6 = 1.0*dUL5_2_6;
+        const double dq5_6 = CT5*dST5_6 - ST5*dCT5_6;
+        const double dDW7_1_6 = CS2_2 + JXS21;
+        const double dDW7_2_6 = JXS22 + t1;
+        const double dUL7_1_6 = 3.3333333333333335*C6*dDW7_2_6 - dDW7_1_6*t11 - t13;
+        const double dUL7_2_6 = -dDW7_1_6*t10 - dDW7_2_6*t11 - t12;
+        const double dCT7_6 = 1.0*dUL7_1_6;
+        const double dST7_6 = 1.0*dUL7_2_6;
+        const double dq7_6 = CT7*dST7_6 - ST7*dCT7_6;
+        W_[0][l] = JXS11;
+        W_[1][l] = JXS21;
+        W_[2][l] = JXS12;
+        W_[3][l] = JXS22;
+        W_[4][l] = dq5_4;
+        W_[5][l] = dq5_6;
+        W_[6][l] = dq7_4;
+        W_[7][l] = dq7_6;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            W[4 * l + j] = W_[j][l];
+        for (int j = 0; j < 8; ++j)
+            W[8 * l + j] = W_[j][l];
     return bad_;
 }
 #endif
@@ -3428,128 +4188,170 @@ int fivebar_loop_jacobian_batch(int count, const double *FIVEBAR_RESTRICT qa, do
     int k = 0, singular = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_loop_jacobian_lanes(qa + (long)k * 2, W + (long)k * 4))
+        if (fivebar_loop_jacobian_lanes(qa + (long)k * 2, W + (long)k * 8))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                singular += fivebar_loop_jacobian(qa + (long)i * 2, W + (long)i * 4);
+                singular += fivebar_loop_jacobian(qa + (long)i * 2, W + (long)i * 8);
 #endif
     for (; k < count; ++k)
-        singular += fivebar_loop_jacobian(qa + (long)k * 2, W + (long)k * 4);
+        singular += fivebar_loop_jacobian(qa + (long)k * 2, W + (long)k * 8);
     return singular;
 }
 
-/* Passive joint velocities and accelerations: qd_p = W qd_a, qdd_p = W qdd_a + w (w = -Jp^+ dJc/dt qd). Cost: 77 mul, 59 add, 2 div, 12 fn. */
-int fivebar_loop_rates(const double qa[2], const double qda[2], const double qdda[2], double qdp[2], double qddp[2])
+/* Passive joint velocities and accelerations: qd_p = W qd_a, qdd_p = W qdd_a + w (the platform's xdd = A^-1 (B qdd_a - F''), then the legs). Cost: 164 mul, 86 add, 2 div, 7 fn. */
+int fivebar_loop_rates(const double qa[2], const double qda[2], const double qdda[2], double qdp[4], double qddp[4])
 {
     #if FIVEBAR_VECTOR_TRIG
     double TRA_[2], TRS_[2], TRC_[2];
     TRA_[0] = qa[0];
     TRA_[1] = qa[1];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double S1 = TRS_[0];
-    const double C1 = TRC_[0];
-    const double S3 = TRS_[1];
-    const double C3 = TRC_[1];
+    const double t1 = TRS_[0];
+    const double t2 = TRC_[0];
+    const double t3 = TRS_[1];
+    const double t4 = TRC_[1];
     #else
-    const double S1 = sin(qa[0]);
-    const double C1 = cos(qa[0]);
-    const double S3 = sin(qa[1]);
-    const double C3 = cos(qa[1]);
+    const double t1 = sin(qa[0]);
+    const double t2 = cos(qa[0]);
+    const double t3 = sin(qa[1]);
+    const double t4 = cos(qa[1]);
     #endif
-    const double t16 = qda[0]*qda[0];
-    const double t17 = qda[1]*qda[1];
-    const double t1 = 0.25*S1;
-    const double t2 = 0.25*C1;
-    const double t3 = 0.25*S3 - 0.2;
-    const double t4 = 0.25*C3;
-    const double DL11 = t1 - t3;
-    const double DL12 = -t2 + t4;
-    const double DD1 = DL11*DL11 + DL12*DL12;
-    if (!(fabs(DD1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdp[k] = 0; for (int k = 0; k < 2; ++k) qddp[k] = 0; return 1; }
-    const double HL1 = -0.25 + (0.09)/DD1;
-    const double AL1 = HL1 + fabs(HL1);
-    if (!(fabs(AL1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdp[k] = 0; for (int k = 0; k < 2; ++k) qddp[k] = 0; return 1; }
-    const double KL12 = sqrt(HL1);
-    const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-    const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-    const double t6 = PL122 - t2;
-    const double t7 = PL121 + t1;
-    const double XL2 = C1*t6 - S1*t7;
-    const double YL2 = -C1*t7 - S1*t6;
-    const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-    const double t8 = PL122 - t4;
-    const double t9 = PL121 + t3;
-    const double XL4 = C3*t8 - S3*t9;
-    const double YL4 = -C3*t9 - S3*t8;
-    const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-    const double t10 = q2 - 0.3398369094541218;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t10);
-    #else
-    const double C2 = cos(t10);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t10);
-    #else
-    const double S2 = sin(t10);
-    #endif
-    const double sx02 = -C1*S2 - C2*S1;
-    const double nx02 = -C1*C2 + S1*S2;
-    const double Px06 = 0.3*sx02 - t1;
-    const double Py06 = -0.3*nx02 + t2;
-    const double t11 = q4 + 0.339836909454122;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t11);
-    #else
-    const double C4 = cos(t11);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t11);
-    #else
-    const double S4 = sin(t11);
-    #endif
-    const double sx04 = -C3*S4 - C4*S3;
-    const double nx04 = -C3*C4 + S3*S4;
-    const double Px05 = 0.3*sx04 - t3;
-    const double Py05 = -0.3*nx04 + t4;
-    const double t12 = -Py06 + t2;
-    const double t13 = Px06 + t1;
-    const double JY1_3 = 0.2 - Px05;
-    const double t14 = Py05 - t4;
-    const double t15 = -Px05 - t3;
-    const double t20 = t12*t15 - t13*t14;
-    const double DJ1 = 11.11111111111111*t20;
-    if (!(fabs(DJ1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdp[k] = 0; for (int k = 0; k < 2; ++k) qddp[k] = 0; return 1; }
-    const double IJ1 = 11.11111111111111/DJ1;
-    const double MI111 = IJ1*t15;
-    const double MI112 = -IJ1*t14;
-    const double MI121 = -IJ1*t13;
-    const double MI122 = IJ1*t12;
-    const double W21 = MI111*Py06 - MI112*Px06;
-    const double W41 = MI121*Py06 - MI122*Px06;
-    const double W23 = -JY1_3*MI112 - MI111*Py05;
-    const double W43 = -JY1_3*MI122 - MI121*Py05;
-    const double qd2 = W21*qda[0] + W23*qda[1];
-    const double qd4 = W41*qda[0] + W43*qda[1];
-    const double WL1a_2z = qda[0] + qd2;
-    const double AL1a_2x = t1*t16;
-    const double AL1a_2y = -t16*t2;
-    const double WL1b_4z = qda[1] + qd4;
-    const double AL1b_4x = -t17*(-t3 - 0.2);
-    const double AL1b_4y = -t17*t4;
-    const double t18 = WL1b_4z*WL1b_4z;
-    const double AL1b_5x = AL1b_4x + t15*t18;
-    const double AL1b_5y = AL1b_4y - t14*t18;
-    const double t19 = WL1a_2z*WL1a_2z;
-    const double GX1 = AL1a_2x - AL1b_5x - t13*t19;
-    const double GY1 = AL1a_2y - AL1b_5y + t12*t19;
-    const double WD2 = -GX1*MI111 - GY1*MI112;
-    const double WD4 = -GX1*MI121 - GY1*MI122;
-    const double qdd2 = W21*qdda[0] + W23*qdda[1] + WD2;
-    const double qdd4 = W41*qdda[0] + W43*qdda[1] + WD4;
-    qdp[0] = qd2;
-    qdp[1] = qd4;
-    qddp[0] = qdd2;
-    qddp[1] = qdd4;
+    const double t6 = 0.532842712474619;
+    const double t19 = qda[0]*qda[0];
+    const double t22 = qda[1]*qda[1];
+    const double CS1_1 = -0.25*t1;
+    const double CS1_2 = 0.25*t2;
+    const double CS2_1 = 0.2 - 0.25*t3;
+    const double CS2_2 = 0.25*t4;
+    const double CP11 = 1.0*CS1_1;
+    const double CP12 = 1.0*CS1_2;
+    const double CP21 = 1.0*CS2_1;
+    const double CP22 = 1.0*CS2_2;
+    const double DXC = -CP11 + CP21;
+    const double DYC = -CP12 + CP22;
+    const double DDC = DXC*DXC + DYC*DYC;
+    if (!(fabs(DDC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdp[k] = 0; for (int k = 0; k < 4; ++k) qddp[k] = 0; return 1; }
+    const double HC = -0.25 + 0.09/DDC;
+    const double AC = HC + fabs(HC);
+    if (!(fabs(AC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdp[k] = 0; for (int k = 0; k < 4; ++k) qddp[k] = 0; return 1; }
+    const double RC = sqrt(HC);
+    const double t5 = 1.0*RC;
+    const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t5;
+    const double XP2 = 1.0*CP12 + DXC*t5 + 0.5*DYC;
+    const double q1 = XP1 - 0.1;
+    const double q2 = XP2 - t6;
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t6;
+    const double DW5_1 = -CS1_1 + PP1_1;
+    const double DW5_2 = -CS1_2 + PP2_2;
+    const double t9 = 3.3333333333333335*t2;
+    const double t10 = 3.3333333333333335*t1;
+    const double UL5_1 = -DW5_1*t10 + DW5_2*t9;
+    const double UL5_2 = -DW5_1*t9 - DW5_2*t10;
+    const double CT5 = 1.0*UL5_1;
+    const double ST5 = 1.0*UL5_2;
+    const double DW7_1 = -CS2_1 + PP1_1;
+    const double DW7_2 = -CS2_2 + PP2_2;
+    const double t11 = 3.3333333333333335*t4;
+    const double t12 = 3.3333333333333335*t3;
+    const double UL7_1 = -DW7_1*t12 + DW7_2*t11;
+    const double UL7_2 = -DW7_1*t11 - DW7_2*t12;
+    const double CT7 = 1.0*UL7_1;
+    const double ST7 = 1.0*UL7_2;
+    const double t13 = 2*DW5_1;
+    const double t14 = 2*DW5_2;
+    const double t35 = DW5_1*t2 + DW5_2*t1;
+    const double BJ1 = -0.5*t35;
+    const double t15 = 2*DW7_1;
+    const double t16 = 2*DW7_2;
+    const double t36 = DW7_1*t4 + DW7_2*t3;
+    const double BJ2 = -0.5*t36;
+    const double JXDET = t13*t16 - t14*t15;
+    if (!(fabs(JXDET) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) qdp[k] = 0; for (int k = 0; k < 4; ++k) qddp[k] = 0; return 1; }
+    const double JXID = 1.0/JXDET;
+    const double t17 = BJ1*JXID;
+    const double JXS11 = t16*t17;
+    const double JXS12 = -t15*t17;
+    const double t18 = BJ2*JXID;
+    const double JXS21 = -t14*t18;
+    const double JXS22 = t13*t18;
+    const double XD1 = JXS11*qda[0] + JXS21*qda[1];
+    const double XD2 = JXS12*qda[0] + JXS22*qda[1];
+    const double dS4_z = qda[0]*t2;
+    const double t20 = t1*t19;
+    const double dC4_z = -qda[0]*t1;
+    const double t21 = t19*t2;
+    const double dS6_z = qda[1]*t4;
+    const double t23 = t22*t3;
+    const double dC6_z = -qda[1]*t3;
+    const double t24 = t22*t4;
+    const double dCS1_1_z = -0.25*dS4_z;
+    const double ddCS1_1_z = 0.25*t20;
+    const double dCS1_2_z = 0.25*dC4_z;
+    const double ddCS1_2_z = -0.25*t21;
+    const double dCS2_1_z = -0.25*dS6_z;
+    const double ddCS2_1_z = 0.25*t23;
+    const double dCS2_2_z = 0.25*dC6_z;
+    const double ddCS2_2_z = -0.25*t24;
+    const double dDW5_1_z = XD1 - dCS1_1_z;
+    const double dDW5_2_z = XD2 - dCS1_2_z;
+    const double dDW7_1_z = XD1 - dCS2_1_z;
+    const double dDW7_2_z = XD2 - dCS2_2_z;
+    const double t37 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z;
+    const double ddFC1_z = -ddCS1_1_z*t13 - ddCS1_2_z*t14 + 2*t37;
+    const double t38 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z;
+    const double ddFC2_z = -ddCS2_1_z*t15 - ddCS2_2_z*t16 + 2*t38;
+    const double t25 = BJ2*qdda[1] - ddFC2_z;
+    const double t26 = BJ1*qdda[0] - ddFC1_z;
+    const double XAS11 = JXID*(-t14*t25 + t16*t26);
+    const double XAS12 = JXID*(t13*t25 - t15*t26);
+    const double ddS4_t = qdda[0]*t2 - t20;
+    const double ddC4_t = -qdda[0]*t1 - t21;
+    const double ddS6_t = qdda[1]*t4 - t23;
+    const double ddC6_t = -qdda[1]*t3 - t24;
+    const double ddCS1_1_t = -0.25*ddS4_t;
+    const double ddCS1_2_t = 0.25*ddC4_t;
+    const double ddCS2_1_t = -0.25*ddS6_t;
+    const double ddCS2_2_t = 0.25*ddC6_t;
+    const double ddDW5_1_t = XAS11 - ddCS1_1_t;
+    const double ddDW5_2_t = XAS12 - ddCS1_2_t;
+    const double t27 = 3.3333333333333335*DW5_1;
+    const double t28 = 3.3333333333333335*DW5_2;
+    const double dUL5_1_t = dC4_z*t28 - dDW5_1_z*t10 + dDW5_2_z*t9 - dS4_z*t27;
+    const double t29 = 6.666666666666667*dC4_z;
+    const double t30 = 6.666666666666667*dS4_z;
+    const double ddUL5_1_t = -dDW5_1_z*t30 + dDW5_2_z*t29 + ddC4_t*t28 - ddDW5_1_t*t10 + ddDW5_2_t*t9 - ddS4_t*t27;
+    const double dUL5_2_t = -dC4_z*t27 - dDW5_1_z*t9 - dDW5_2_z*t10 - dS4_z*t28;
+    const double ddUL5_2_t = -dDW5_1_z*t29 - dDW5_2_z*t30 - ddC4_t*t27 - ddDW5_1_t*t9 - ddDW5_2_t*t10 - ddS4_t*t28;
+    const double dCT5_t = 1.0*dUL5_1_t;
+    const double ddCT5_t = 1.0*ddUL5_1_t;
+    const double dST5_t = 1.0*dUL5_2_t;
+    const double ddST5_t = 1.0*ddUL5_2_t;
+    const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+    const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+    const double ddDW7_1_t = XAS11 - ddCS2_1_t;
+    const double ddDW7_2_t = XAS12 - ddCS2_2_t;
+    const double t31 = 3.3333333333333335*DW7_1;
+    const double t32 = 3.3333333333333335*DW7_2;
+    const double dUL7_1_t = dC6_z*t32 - dDW7_1_z*t12 + dDW7_2_z*t11 - dS6_z*t31;
+    const double t33 = 6.666666666666667*dC6_z;
+    const double t34 = 6.666666666666667*dS6_z;
+    const double ddUL7_1_t = -dDW7_1_z*t34 + dDW7_2_z*t33 + ddC6_t*t32 - ddDW7_1_t*t12 + ddDW7_2_t*t11 - ddS6_t*t31;
+    const double dUL7_2_t = -dC6_z*t31 - dDW7_1_z*t11 - dDW7_2_z*t12 - dS6_z*t32;
+    const double ddUL7_2_t = -dDW7_1_z*t33 - dDW7_2_z*t34 - ddC6_t*t31 - ddDW7_1_t*t11 - ddDW7_2_t*t12 - ddS6_t*t32;
+    const double dCT7_t = 1.0*dUL7_1_t;
+    const double ddCT7_t = 1.0*ddUL7_1_t;
+    const double dST7_t = 1.0*dUL7_2_t;
+    const double ddST7_t = 1.0*ddUL7_2_t;
+    const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+    const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+    qdp[0] = XD1;
+    qdp[1] = XD2;
+    qdp[2] = dq5_t;
+    qdp[3] = dq7_t;
+    qddp[0] = XAS11;
+    qddp[1] = XAS12;
+    qddp[2] = ddq5_t;
+    qddp[3] = ddq7_t;
     return 0;
 }
 
@@ -3564,8 +4366,8 @@ static int fivebar_loop_rates_lanes(const double *FIVEBAR_RESTRICT qa, const dou
     double qa_[2][FIVEBAR_LANES];
     double qda_[2][FIVEBAR_LANES];
     double qdda_[2][FIVEBAR_LANES];
-    double qdp_[2][FIVEBAR_LANES];
-    double qddp_[2][FIVEBAR_LANES];
+    double qdp_[4][FIVEBAR_LANES];
+    double qddp_[4][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
         for (int j = 0; j < 2; ++j)
@@ -3580,105 +4382,157 @@ static int fivebar_loop_rates_lanes(const double *FIVEBAR_RESTRICT qa, const dou
         const double TRA0_ = qa_[0][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S1 = TR0_.s;
-        const double C1 = TR0_.c;
+        const double t1 = TR0_.s;
+        const double t2 = TR0_.c;
         const double TRA1_ = qa_[1][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double S3 = TR1_.s;
-        const double C3 = TR1_.c;
-        const double t16 = qda_[0][l]*qda_[0][l];
-        const double t17 = qda_[1][l]*qda_[1][l];
-        const double t1 = 0.25*S1;
-        const double t2 = 0.25*C1;
-        const double t3 = 0.25*S3 - 0.2;
-        const double t4 = 0.25*C3;
-        const double DL11 = t1 - t3;
-        const double DL12 = -t2 + t4;
-        const double DD1 = DL11*DL11 + DL12*DL12;
-        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
-        const double HL1 = -0.25 + (0.09)/DD1;
-        const double AL1 = HL1 + fabs(HL1);
-        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
-        const double KL12 = sqrt(HL1);
-        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-        const double t6 = PL122 - t2;
-        const double t7 = PL121 + t1;
-        const double XL2 = C1*t6 - S1*t7;
-        const double YL2 = -C1*t7 - S1*t6;
-        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-        const double t8 = PL122 - t4;
-        const double t9 = PL121 + t3;
-        const double XL4 = C3*t8 - S3*t9;
-        const double YL4 = -C3*t9 - S3*t8;
-        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-        const double t10 = q2 - 0.3398369094541218;
-        const double TRA2_ = t10;
-        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
-        bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double C2 = TR2_.c;
-        const double S2 = TR2_.s;
-        const double sx02 = -C1*S2 - C2*S1;
-        const double nx02 = -C1*C2 + S1*S2;
-        const double Px06 = 0.3*sx02 - t1;
-        const double Py06 = -0.3*nx02 + t2;
-        const double t11 = q4 + 0.339836909454122;
-        const double TRA3_ = t11;
-        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
-        bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double C4 = TR3_.c;
-        const double S4 = TR3_.s;
-        const double sx04 = -C3*S4 - C4*S3;
-        const double nx04 = -C3*C4 + S3*S4;
-        const double Px05 = 0.3*sx04 - t3;
-        const double Py05 = -0.3*nx04 + t4;
-        const double t12 = -Py06 + t2;
-        const double t13 = Px06 + t1;
-        const double JY1_3 = 0.2 - Px05;
-        const double t14 = Py05 - t4;
-        const double t15 = -Px05 - t3;
-        const double t20 = t12*t15 - t13*t14;
-        const double DJ1 = 11.11111111111111*t20;
-        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
-        const double IJ1 = 11.11111111111111/DJ1;
-        const double MI111 = IJ1*t15;
-        const double MI112 = -IJ1*t14;
-        const double MI121 = -IJ1*t13;
-        const double MI122 = IJ1*t12;
-        const double W21 = MI111*Py06 - MI112*Px06;
-        const double W41 = MI121*Py06 - MI122*Px06;
-        const double W23 = -JY1_3*MI112 - MI111*Py05;
-        const double W43 = -JY1_3*MI122 - MI121*Py05;
-        const double qd2 = W21*qda_[0][l] + W23*qda_[1][l];
-        const double qd4 = W41*qda_[0][l] + W43*qda_[1][l];
-        const double WL1a_2z = qda_[0][l] + qd2;
-        const double AL1a_2x = t1*t16;
-        const double AL1a_2y = -t16*t2;
-        const double WL1b_4z = qda_[1][l] + qd4;
-        const double AL1b_4x = -t17*(-t3 - 0.2);
-        const double AL1b_4y = -t17*t4;
-        const double t18 = WL1b_4z*WL1b_4z;
-        const double AL1b_5x = AL1b_4x + t15*t18;
-        const double AL1b_5y = AL1b_4y - t14*t18;
-        const double t19 = WL1a_2z*WL1a_2z;
-        const double GX1 = AL1a_2x - AL1b_5x - t13*t19;
-        const double GY1 = AL1a_2y - AL1b_5y + t12*t19;
-        const double WD2 = -GX1*MI111 - GY1*MI112;
-        const double WD4 = -GX1*MI121 - GY1*MI122;
-        const double qdd2 = W21*qdda_[0][l] + W23*qdda_[1][l] + WD2;
-        const double qdd4 = W41*qdda_[0][l] + W43*qdda_[1][l] + WD4;
-        qdp_[0][l] = qd2;
-        qdp_[1][l] = qd4;
-        qddp_[0][l] = qdd2;
-        qddp_[1][l] = qdd4;
+        const double t3 = TR1_.s;
+        const double t4 = TR1_.c;
+        const double t6 = 0.532842712474619;
+        const double t19 = qda_[0][l]*qda_[0][l];
+        const double t22 = qda_[1][l]*qda_[1][l];
+        const double CS1_1 = -0.25*t1;
+        const double CS1_2 = 0.25*t2;
+        const double CS2_1 = 0.2 - 0.25*t3;
+        const double CS2_2 = 0.25*t4;
+        const double CP11 = 1.0*CS1_1;
+        const double CP12 = 1.0*CS1_2;
+        const double CP21 = 1.0*CS2_1;
+        const double CP22 = 1.0*CS2_2;
+        const double DXC = -CP11 + CP21;
+        const double DYC = -CP12 + CP22;
+        const double DDC = DXC*DXC + DYC*DYC;
+        bad_ |= !(fabs(DDC) > FIVEBAR_SINGULAR_EPS);
+        const double HC = -0.25 + 0.09/DDC;
+        const double AC = HC + fabs(HC);
+        bad_ |= !(fabs(AC) > FIVEBAR_SINGULAR_EPS);
+        const double RC = sqrt(HC);
+        const double t5 = 1.0*RC;
+        const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t5;
+        const double XP2 = 1.0*CP12 + DXC*t5 + 0.5*DYC;
+        const double q1 = XP1 - 0.1;
+        const double q2 = XP2 - t6;
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t6;
+        const double DW5_1 = -CS1_1 + PP1_1;
+        const double DW5_2 = -CS1_2 + PP2_2;
+        const double t9 = 3.3333333333333335*t2;
+        const double t10 = 3.3333333333333335*t1;
+        const double UL5_1 = -DW5_1*t10 + DW5_2*t9;
+        const double UL5_2 = -DW5_1*t9 - DW5_2*t10;
+        const double CT5 = 1.0*UL5_1;
+        const double ST5 = 1.0*UL5_2;
+        const double DW7_1 = -CS2_1 + PP1_1;
+        const double DW7_2 = -CS2_2 + PP2_2;
+        const double t11 = 3.3333333333333335*t4;
+        const double t12 = 3.3333333333333335*t3;
+        const double UL7_1 = -DW7_1*t12 + DW7_2*t11;
+        const double UL7_2 = -DW7_1*t11 - DW7_2*t12;
+        const double CT7 = 1.0*UL7_1;
+        const double ST7 = 1.0*UL7_2;
+        const double t13 = 2*DW5_1;
+        const double t14 = 2*DW5_2;
+        const double t35 = DW5_1*t2 + DW5_2*t1;
+        const double BJ1 = -0.5*t35;
+        const double t15 = 2*DW7_1;
+        const double t16 = 2*DW7_2;
+        const double t36 = DW7_1*t4 + DW7_2*t3;
+        const double BJ2 = -0.5*t36;
+        const double JXDET = t13*t16 - t14*t15;
+        bad_ |= !(fabs(JXDET) > FIVEBAR_SINGULAR_EPS);
+        const double JXID = 1.0/JXDET;
+        const double t17 = BJ1*JXID;
+        const double JXS11 = t16*t17;
+        const double JXS12 = -t15*t17;
+        const double t18 = BJ2*JXID;
+        const double JXS21 = -t14*t18;
+        const double JXS22 = t13*t18;
+        const double XD1 = JXS11*qda_[0][l] + JXS21*qda_[1][l];
+        const double XD2 = JXS12*qda_[0][l] + JXS22*qda_[1][l];
+        const double dS4_z = qda_[0][l]*t2;
+        const double t20 = t1*t19;
+        const double dC4_z = -qda_[0][l]*t1;
+        const double t21 = t19*t2;
+        const double dS6_z = qda_[1][l]*t4;
+        const double t23 = t22*t3;
+        const double dC6_z = -qda_[1][l]*t3;
+        const double t24 = t22*t4;
+        const double dCS1_1_z = -0.25*dS4_z;
+        const double ddCS1_1_z = 0.25*t20;
+        const double dCS1_2_z = 0.25*dC4_z;
+        const double ddCS1_2_z = -0.25*t21;
+        const double dCS2_1_z = -0.25*dS6_z;
+        const double ddCS2_1_z = 0.25*t23;
+        const double dCS2_2_z = 0.25*dC6_z;
+        const double ddCS2_2_z = -0.25*t24;
+        const double dDW5_1_z = XD1 - dCS1_1_z;
+        const double dDW5_2_z = XD2 - dCS1_2_z;
+        const double dDW7_1_z = XD1 - dCS2_1_z;
+        const double dDW7_2_z = XD2 - dCS2_2_z;
+        const double t37 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z;
+        const double ddFC1_z = -ddCS1_1_z*t13 - ddCS1_2_z*t14 + 2*t37;
+        const double t38 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z;
+        const double ddFC2_z = -ddCS2_1_z*t15 - ddCS2_2_z*t16 + 2*t38;
+        const double t25 = BJ2*qdda_[1][l] - ddFC2_z;
+        const double t26 = BJ1*qdda_[0][l] - ddFC1_z;
+        const double XAS11 = JXID*(-t14*t25 + t16*t26);
+        const double XAS12 = JXID*(t13*t25 - t15*t26);
+        const double ddS4_t = qdda_[0][l]*t2 - t20;
+        const double ddC4_t = -qdda_[0][l]*t1 - t21;
+        const double ddS6_t = qdda_[1][l]*t4 - t23;
+        const double ddC6_t = -qdda_[1][l]*t3 - t24;
+        const double ddCS1_1_t = -0.25*ddS4_t;
+        const double ddCS1_2_t = 0.25*ddC4_t;
+        const double ddCS2_1_t = -0.25*ddS6_t;
+        const double ddCS2_2_t = 0.25*ddC6_t;
+        const double ddDW5_1_t = XAS11 - ddCS1_1_t;
+        const double ddDW5_2_t = XAS12 - ddCS1_2_t;
+        const double t27 = 3.3333333333333335*DW5_1;
+        const double t28 = 3.3333333333333335*DW5_2;
+        const double dUL5_1_t = dC4_z*t28 - dDW5_1_z*t10 + dDW5_2_z*t9 - dS4_z*t27;
+        const double t29 = 6.666666666666667*dC4_z;
+        const double t30 = 6.666666666666667*dS4_z;
+        const double ddUL5_1_t = -dDW5_1_z*t30 + dDW5_2_z*t29 + ddC4_t*t28 - ddDW5_1_t*t10 + ddDW5_2_t*t9 - ddS4_t*t27;
+        const double dUL5_2_t = -dC4_z*t27 - dDW5_1_z*t9 - dDW5_2_z*t10 - dS4_z*t28;
+        const double ddUL5_2_t = -dDW5_1_z*t29 - dDW5_2_z*t30 - ddC4_t*t27 - ddDW5_1_t*t9 - ddDW5_2_t*t10 - ddS4_t*t28;
+        const double dCT5_t = 1.0*dUL5_1_t;
+        const double ddCT5_t = 1.0*ddUL5_1_t;
+        const double dST5_t = 1.0*dUL5_2_t;
+        const double ddST5_t = 1.0*ddUL5_2_t;
+        const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+        const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+        const double ddDW7_1_t = XAS11 - ddCS2_1_t;
+        const double ddDW7_2_t = XAS12 - ddCS2_2_t;
+        const double t31 = 3.3333333333333335*DW7_1;
+        const double t32 = 3.3333333333333335*DW7_2;
+        const double dUL7_1_t = dC6_z*t32 - dDW7_1_z*t12 + dDW7_2_z*t11 - dS6_z*t31;
+        const double t33 = 6.666666666666667*dC6_z;
+        const double t34 = 6.666666666666667*dS6_z;
+        const double ddUL7_1_t = -dDW7_1_z*t34 + dDW7_2_z*t33 + ddC6_t*t32 - ddDW7_1_t*t12 + ddDW7_2_t*t11 - ddS6_t*t31;
+        const double dUL7_2_t = -dC6_z*t31 - dDW7_1_z*t11 - dDW7_2_z*t12 - dS6_z*t32;
+        const double ddUL7_2_t = -dDW7_1_z*t33 - dDW7_2_z*t34 - ddC6_t*t31 - ddDW7_1_t*t11 - ddDW7_2_t*t12 - ddS6_t*t32;
+        const double dCT7_t = 1.0*dUL7_1_t;
+        const double ddCT7_t = 1.0*ddUL7_1_t;
+        const double dST7_t = 1.0*dUL7_2_t;
+        const double ddST7_t = 1.0*ddUL7_2_t;
+        const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+        const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+        qdp_[0][l] = XD1;
+        qdp_[1][l] = XD2;
+        qdp_[2][l] = dq5_t;
+        qdp_[3][l] = dq7_t;
+        qddp_[0][l] = XAS11;
+        qddp_[1][l] = XAS12;
+        qddp_[2][l] = ddq5_t;
+        qddp_[3][l] = ddq7_t;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            qdp[2 * l + j] = qdp_[j][l];
+        for (int j = 0; j < 4; ++j)
+            qdp[4 * l + j] = qdp_[j][l];
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            qddp[2 * l + j] = qddp_[j][l];
+        for (int j = 0; j < 4; ++j)
+            qddp[4 * l + j] = qddp_[j][l];
     return bad_;
 }
 #endif
@@ -3689,16 +4543,16 @@ int fivebar_loop_rates_batch(int count, const double *FIVEBAR_RESTRICT qa, const
     int k = 0, singular = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_loop_rates_lanes(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, qdp + (long)k * 2, qddp + (long)k * 2))
+        if (fivebar_loop_rates_lanes(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, qdp + (long)k * 4, qddp + (long)k * 4))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                singular += fivebar_loop_rates(qa + (long)i * 2, qda + (long)i * 2, qdda + (long)i * 2, qdp + (long)i * 2, qddp + (long)i * 2);
+                singular += fivebar_loop_rates(qa + (long)i * 2, qda + (long)i * 2, qdda + (long)i * 2, qdp + (long)i * 4, qddp + (long)i * 4);
 #endif
     for (; k < count; ++k)
-        singular += fivebar_loop_rates(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, qdp + (long)k * 2, qddp + (long)k * 2);
+        singular += fivebar_loop_rates(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, qdp + (long)k * 4, qddp + (long)k * 4);
     return singular;
 }
 
-/* Direct geometric model of the closed structure in its actuated joints: the tree's DGM at q = (q_a, q_p(q_a)). Cost: 20 mul, 20 add, 1 div, 9 fn. */
+/* Direct geometric model of the closed structure in its actuated joints: the tree's DGM at q = (q_a, q_p(q_a)). Cost: 30 mul, 23 add, 1 div, 10 fn. */
 int fivebar_dgm_closed(const double qa[2], double T[16])
 {
     #if FIVEBAR_VECTOR_TRIG
@@ -3706,56 +4560,68 @@ int fivebar_dgm_closed(const double qa[2], double T[16])
     TRA_[0] = qa[0];
     TRA_[1] = qa[1];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double S1 = TRS_[0];
-    const double C1 = TRC_[0];
-    const double S3 = TRS_[1];
-    const double C3 = TRC_[1];
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
     #else
-    const double S1 = sin(qa[0]);
-    const double C1 = cos(qa[0]);
-    const double S3 = sin(qa[1]);
-    const double C3 = cos(qa[1]);
+    const double S4 = sin(qa[0]);
+    const double C4 = cos(qa[0]);
+    const double S6 = sin(qa[1]);
+    const double C6 = cos(qa[1]);
     #endif
-    const double PL111 = -0.25*S1;
-    const double PL112 = 0.25*C1;
-    const double t1 = 0.25*S3 - 0.2;
-    const double t2 = 0.25*C3;
-    const double DL11 = -PL111 - t1;
-    const double DL12 = -PL112 + t2;
-    const double DD1 = DL11*DL11 + DL12*DL12;
-    if (!(fabs(DD1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 16; ++k) T[k] = 0; return 1; }
-    const double HL1 = -0.25 + (0.09)/DD1;
-    const double AL1 = HL1 + fabs(HL1);
-    if (!(fabs(AL1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 16; ++k) T[k] = 0; return 1; }
-    const double KL12 = sqrt(HL1);
-    const double PL121 = (0.5)*DL11 - DL12*KL12 + PL111;
-    const double PL122 = DL11*KL12 + (0.5)*DL12 + PL112;
-    const double t3 = PL122 - t2;
-    const double t4 = PL121 + t1;
-    const double XL4 = C3*t3 - S3*t4;
-    const double YL4 = -C3*t4 - S3*t3;
-    const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-    const double t5 = qa[1] + q4 + 0.339836909454122;
+    const double t2 = 0.532842712474619;
+    const double CS1_1 = -0.25*S4;
+    const double CS1_2 = 0.25*C4;
+    const double CS2_1 = 0.2 - 0.25*S6;
+    const double CS2_2 = 0.25*C6;
+    const double CP11 = 1.0*CS1_1;
+    const double CP12 = 1.0*CS1_2;
+    const double CP21 = 1.0*CS2_1;
+    const double CP22 = 1.0*CS2_2;
+    const double DXC = -CP11 + CP21;
+    const double DYC = -CP12 + CP22;
+    const double DDC = DXC*DXC + DYC*DYC;
+    if (!(fabs(DDC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 16; ++k) T[k] = 0; return 1; }
+    const double HC = -0.25 + 0.09/DDC;
+    const double AC = HC + fabs(HC);
+    if (!(fabs(AC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 16; ++k) T[k] = 0; return 1; }
+    const double RC = sqrt(HC);
+    const double t1 = 1.0*RC;
+    const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t1;
+    const double XP2 = 1.0*CP12 + DXC*t1 + 0.5*DYC;
+    const double q1 = XP1 - 0.1;
+    const double q2 = XP2 - t2;
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t2;
+    const double DW7_1 = -CS2_1 + PP1_1;
+    const double DW7_2 = -CS2_2 + PP2_2;
+    const double t3 = 3.3333333333333335*C6;
+    const double t4 = 3.3333333333333335*S6;
+    const double UL7_1 = -DW7_1*t4 + DW7_2*t3;
+    const double UL7_2 = -DW7_1*t3 - DW7_2*t4;
+    const double CT7 = 1.0*UL7_1;
+    const double ST7 = 1.0*UL7_2;
+    const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+    const double t5 = qa[1] + q7 + 0.339836909454122;
     #if FIVEBAR_VECTOR_TRIG
-    const double C34 = fivebar_cos1(t5);
+    const double C67 = fivebar_cos1(t5);
     #else
-    const double C34 = cos(t5);
+    const double C67 = cos(t5);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double S34 = fivebar_sin1(t5);
+    const double S67 = fivebar_sin1(t5);
     #else
-    const double S34 = sin(t5);
+    const double S67 = sin(t5);
     #endif
-    const double Px05 = -0.3*S34 - t1;
-    const double Py05 = 0.3*C34 + t2;
-    T[0] = -S34;
-    T[1] = -C34;
+    T[0] = -S67;
+    T[1] = -C67;
     T[2] = 0;
-    T[3] = Px05;
-    T[4] = C34;
-    T[5] = -S34;
+    T[3] = CS2_1;
+    T[4] = C67;
+    T[5] = -S67;
     T[6] = 0;
-    T[7] = Py05;
+    T[7] = CS2_2;
     T[8] = 0;
     T[9] = 0;
     T[10] = 1;
@@ -3785,48 +4651,60 @@ static int fivebar_dgm_closed_lanes(const double *FIVEBAR_RESTRICT qa, double *F
         const double TRA0_ = qa_[0][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S1 = TR0_.s;
-        const double C1 = TR0_.c;
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
         const double TRA1_ = qa_[1][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double S3 = TR1_.s;
-        const double C3 = TR1_.c;
-        const double PL111 = -0.25*S1;
-        const double PL112 = 0.25*C1;
-        const double t1 = 0.25*S3 - 0.2;
-        const double t2 = 0.25*C3;
-        const double DL11 = -PL111 - t1;
-        const double DL12 = -PL112 + t2;
-        const double DD1 = DL11*DL11 + DL12*DL12;
-        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
-        const double HL1 = -0.25 + (0.09)/DD1;
-        const double AL1 = HL1 + fabs(HL1);
-        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
-        const double KL12 = sqrt(HL1);
-        const double PL121 = (0.5)*DL11 - DL12*KL12 + PL111;
-        const double PL122 = DL11*KL12 + (0.5)*DL12 + PL112;
-        const double t3 = PL122 - t2;
-        const double t4 = PL121 + t1;
-        const double XL4 = C3*t3 - S3*t4;
-        const double YL4 = -C3*t4 - S3*t3;
-        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-        const double t5 = qa_[1][l] + q4 + 0.339836909454122;
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double t2 = 0.532842712474619;
+        const double CS1_1 = -0.25*S4;
+        const double CS1_2 = 0.25*C4;
+        const double CS2_1 = 0.2 - 0.25*S6;
+        const double CS2_2 = 0.25*C6;
+        const double CP11 = 1.0*CS1_1;
+        const double CP12 = 1.0*CS1_2;
+        const double CP21 = 1.0*CS2_1;
+        const double CP22 = 1.0*CS2_2;
+        const double DXC = -CP11 + CP21;
+        const double DYC = -CP12 + CP22;
+        const double DDC = DXC*DXC + DYC*DYC;
+        bad_ |= !(fabs(DDC) > FIVEBAR_SINGULAR_EPS);
+        const double HC = -0.25 + 0.09/DDC;
+        const double AC = HC + fabs(HC);
+        bad_ |= !(fabs(AC) > FIVEBAR_SINGULAR_EPS);
+        const double RC = sqrt(HC);
+        const double t1 = 1.0*RC;
+        const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t1;
+        const double XP2 = 1.0*CP12 + DXC*t1 + 0.5*DYC;
+        const double q1 = XP1 - 0.1;
+        const double q2 = XP2 - t2;
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t2;
+        const double DW7_1 = -CS2_1 + PP1_1;
+        const double DW7_2 = -CS2_2 + PP2_2;
+        const double t3 = 3.3333333333333335*C6;
+        const double t4 = 3.3333333333333335*S6;
+        const double UL7_1 = -DW7_1*t4 + DW7_2*t3;
+        const double UL7_2 = -DW7_1*t3 - DW7_2*t4;
+        const double CT7 = 1.0*UL7_1;
+        const double ST7 = 1.0*UL7_2;
+        const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+        const double t5 = qa_[1][l] + q7 + 0.339836909454122;
         const double TRA2_ = t5;
         const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
         bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double C34 = TR2_.c;
-        const double S34 = TR2_.s;
-        const double Px05 = -0.3*S34 - t1;
-        const double Py05 = 0.3*C34 + t2;
-        T_[0][l] = -S34;
-        T_[1][l] = -C34;
+        const double C67 = TR2_.c;
+        const double S67 = TR2_.s;
+        T_[0][l] = -S67;
+        T_[1][l] = -C67;
         T_[2][l] = 0;
-        T_[3][l] = Px05;
-        T_[4][l] = C34;
-        T_[5][l] = -S34;
+        T_[3][l] = CS2_1;
+        T_[4][l] = C67;
+        T_[5][l] = -S67;
         T_[6][l] = 0;
-        T_[7][l] = Py05;
+        T_[7][l] = CS2_2;
         T_[8][l] = 0;
         T_[9][l] = 0;
         T_[10][l] = 1;
@@ -3858,1149 +4736,7 @@ int fivebar_dgm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, doubl
     return singular;
 }
 
-/* Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters. Cost: 131 mul, 99 add, 2 div, 16 fn. */
-int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdda[2], const double base[20], double tau[2])
-{
-    #if FIVEBAR_VECTOR_TRIG
-    double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = qa[0];
-    TRA_[1] = qa[1];
-    fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double S1 = TRS_[0];
-    const double C1 = TRC_[0];
-    const double S3 = TRS_[1];
-    const double C3 = TRC_[1];
-    #else
-    const double S1 = sin(qa[0]);
-    const double C1 = cos(qa[0]);
-    const double S3 = sin(qa[1]);
-    const double C3 = cos(qa[1]);
-    #endif
-    const double t16 = qda[0]*qda[0];
-    const double t17 = qda[1]*qda[1];
-    const double t1 = 0.25*S1;
-    const double t2 = 0.25*C1;
-    const double t3 = 0.25*S3 - 0.2;
-    const double t4 = 0.25*C3;
-    const double DL11 = t1 - t3;
-    const double DL12 = -t2 + t4;
-    const double DD1 = DL11*DL11 + DL12*DL12;
-    if (!(fabs(DD1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) tau[k] = 0; return 1; }
-    const double HL1 = -0.25 + (0.09)/DD1;
-    const double AL1 = HL1 + fabs(HL1);
-    if (!(fabs(AL1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) tau[k] = 0; return 1; }
-    const double KL12 = sqrt(HL1);
-    const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-    const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-    const double t6 = PL122 - t2;
-    const double t7 = PL121 + t1;
-    const double XL2 = C1*t6 - S1*t7;
-    const double YL2 = -C1*t7 - S1*t6;
-    const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-    const double t8 = PL122 - t4;
-    const double t9 = PL121 + t3;
-    const double XL4 = C3*t8 - S3*t9;
-    const double YL4 = -C3*t9 - S3*t8;
-    const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-    const double t10 = q2 - 0.3398369094541218;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t10);
-    #else
-    const double C2 = cos(t10);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t10);
-    #else
-    const double S2 = sin(t10);
-    #endif
-    const double sx02 = -C1*S2 - C2*S1;
-    const double nx02 = -C1*C2 + S1*S2;
-    const double Px06 = 0.3*sx02 - t1;
-    const double Py06 = -0.3*nx02 + t2;
-    const double t11 = q4 + 0.339836909454122;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t11);
-    #else
-    const double C4 = cos(t11);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t11);
-    #else
-    const double S4 = sin(t11);
-    #endif
-    const double sx04 = -C3*S4 - C4*S3;
-    const double nx04 = -C3*C4 + S3*S4;
-    const double Px05 = 0.3*sx04 - t3;
-    const double Py05 = -0.3*nx04 + t4;
-    const double t12 = -Py06 + t2;
-    const double t13 = Px06 + t1;
-    const double JY1_3 = 0.2 - Px05;
-    const double t14 = Py05 - t4;
-    const double t15 = -Px05 - t3;
-    const double t24 = t12*t15 - t13*t14;
-    const double DJ1 = 11.11111111111111*t24;
-    if (!(fabs(DJ1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) tau[k] = 0; return 1; }
-    const double IJ1 = 11.11111111111111/DJ1;
-    const double MI111 = IJ1*t15;
-    const double MI112 = -IJ1*t14;
-    const double MI121 = -IJ1*t13;
-    const double MI122 = IJ1*t12;
-    const double W21 = MI111*Py06 - MI112*Px06;
-    const double W41 = MI121*Py06 - MI122*Px06;
-    const double W23_2 = -JY1_3*MI112 - MI111*Py05;
-    const double W43_2 = -JY1_3*MI122 - MI121*Py05;
-    const double qd2 = W21*qda[0] + W23_2*qda[1];
-    const double qd4 = W41*qda[0] + W43_2*qda[1];
-    const double WL1a_2z = qda[0] + qd2;
-    const double AL1a_2x = t1*t16;
-    const double AL1a_2y = -t16*t2;
-    const double WL1b_4z = qda[1] + qd4;
-    const double AL1b_4x = -t17*(-t3 - 0.2);
-    const double AL1b_4y = -t17*t4;
-    const double t18 = WL1b_4z*WL1b_4z;
-    const double AL1b_5x = AL1b_4x + t15*t18;
-    const double AL1b_5y = AL1b_4y - t14*t18;
-    const double t19 = WL1a_2z*WL1a_2z;
-    const double GX1 = AL1a_2x - AL1b_5x - t13*t19;
-    const double GY1 = AL1a_2y - AL1b_5y + t12*t19;
-    const double WD2 = -GX1*MI111 - GY1*MI112;
-    const double WD4 = -GX1*MI121 - GY1*MI122;
-    const double qdd2 = W21*qdda[0] + W23_2*qdda[1] + WD2;
-    const double qdd4 = W41*qdda[0] + W43_2*qdda[1] + WD4;
-    const double VP11 = 9.81*C1;
-    const double VP12 = -9.81*S1;
-    const double WP23 = qdda[0] + qdd2;
-    const double t20 = VP11 - 0.25*t16;
-    const double t21 = VP12 + 0.25*qdda[0];
-    const double VP21 = C2*t20 + S2*t21;
-    const double VP22 = C2*t21 - S2*t20;
-    const double VP31 = 9.81*C3;
-    const double VP32 = -9.81*S3;
-    const double WP43 = qdda[1] + qdd4;
-    const double t22 = VP31 - 0.25*t17;
-    const double t23 = VP32 + 0.25*qdda[1];
-    const double VP41 = C4*t22 + S4*t23;
-    const double VP42 = C4*t23 - S4*t22;
-    const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdda[0];
-    const double F21 = -base[6]*t19 - base[7]*WP23;
-    const double F22 = base[6]*WP23 - base[7]*t19;
-    const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-    const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdda[1];
-    const double F41 = -base[16]*t18 - base[17]*WP43;
-    const double F42 = base[16]*WP43 - base[17]*t18;
-    const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
-    const double FDI42 = C4*F42 + F41*S4;
-    const double N33 = 0.25*FDI42 + No33 + No43;
-    const double FDI22 = C2*F22 + F21*S2;
-    const double N13 = 0.25*FDI22 + No13 + No23;
-    const double GAM1 = base[3]*(((qda[0]) > 0) - ((qda[0]) < 0)) + base[4]*qda[0] + N13;
-    const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
-    const double GAM3 = base[13]*(((qda[1]) > 0) - ((qda[1]) < 0)) + base[14]*qda[1] + N33;
-    const double GAM4 = base[18]*(((qd4) > 0) - ((qd4) < 0)) + base[19]*qd4 + No43;
-    tau[0] = GAM1 + GAM2*W21 + GAM4*W41;
-    tau[1] = GAM2*W23_2 + GAM3 + GAM4*W43_2;
-    return 0;
-}
-
-#if FIVEBAR_VECTOR_BATCH
-/* fivebar_idm_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
-   loop over the states that the compiler vectorizes (inputs and outputs transposed to
-   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
-   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
-   an angle beyond the kernel's range). */
-static int fivebar_idm_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[20], double *FIVEBAR_RESTRICT tau)
-{
-    double qa_[2][FIVEBAR_LANES];
-    double qda_[2][FIVEBAR_LANES];
-    double qdda_[2][FIVEBAR_LANES];
-    double tau_[2][FIVEBAR_LANES];
-    int bad_ = 0;
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            qa_[j][l] = qa[2 * l + j];
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            qda_[j][l] = qda[2 * l + j];
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            qdda_[j][l] = qdda[2 * l + j];
-    for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = qa_[0][l];
-        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
-        bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S1 = TR0_.s;
-        const double C1 = TR0_.c;
-        const double TRA1_ = qa_[1][l];
-        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
-        bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double S3 = TR1_.s;
-        const double C3 = TR1_.c;
-        const double t16 = qda_[0][l]*qda_[0][l];
-        const double t17 = qda_[1][l]*qda_[1][l];
-        const double t1 = 0.25*S1;
-        const double t2 = 0.25*C1;
-        const double t3 = 0.25*S3 - 0.2;
-        const double t4 = 0.25*C3;
-        const double DL11 = t1 - t3;
-        const double DL12 = -t2 + t4;
-        const double DD1 = DL11*DL11 + DL12*DL12;
-        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
-        const double HL1 = -0.25 + (0.09)/DD1;
-        const double AL1 = HL1 + fabs(HL1);
-        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
-        const double KL12 = sqrt(HL1);
-        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-        const double t6 = PL122 - t2;
-        const double t7 = PL121 + t1;
-        const double XL2 = C1*t6 - S1*t7;
-        const double YL2 = -C1*t7 - S1*t6;
-        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-        const double t8 = PL122 - t4;
-        const double t9 = PL121 + t3;
-        const double XL4 = C3*t8 - S3*t9;
-        const double YL4 = -C3*t9 - S3*t8;
-        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-        const double t10 = q2 - 0.3398369094541218;
-        const double TRA2_ = t10;
-        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
-        bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double C2 = TR2_.c;
-        const double S2 = TR2_.s;
-        const double sx02 = -C1*S2 - C2*S1;
-        const double nx02 = -C1*C2 + S1*S2;
-        const double Px06 = 0.3*sx02 - t1;
-        const double Py06 = -0.3*nx02 + t2;
-        const double t11 = q4 + 0.339836909454122;
-        const double TRA3_ = t11;
-        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
-        bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double C4 = TR3_.c;
-        const double S4 = TR3_.s;
-        const double sx04 = -C3*S4 - C4*S3;
-        const double nx04 = -C3*C4 + S3*S4;
-        const double Px05 = 0.3*sx04 - t3;
-        const double Py05 = -0.3*nx04 + t4;
-        const double t12 = -Py06 + t2;
-        const double t13 = Px06 + t1;
-        const double JY1_3 = 0.2 - Px05;
-        const double t14 = Py05 - t4;
-        const double t15 = -Px05 - t3;
-        const double t24 = t12*t15 - t13*t14;
-        const double DJ1 = 11.11111111111111*t24;
-        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
-        const double IJ1 = 11.11111111111111/DJ1;
-        const double MI111 = IJ1*t15;
-        const double MI112 = -IJ1*t14;
-        const double MI121 = -IJ1*t13;
-        const double MI122 = IJ1*t12;
-        const double W21 = MI111*Py06 - MI112*Px06;
-        const double W41 = MI121*Py06 - MI122*Px06;
-        const double W23_2 = -JY1_3*MI112 - MI111*Py05;
-        const double W43_2 = -JY1_3*MI122 - MI121*Py05;
-        const double qd2 = W21*qda_[0][l] + W23_2*qda_[1][l];
-        const double qd4 = W41*qda_[0][l] + W43_2*qda_[1][l];
-        const double WL1a_2z = qda_[0][l] + qd2;
-        const double AL1a_2x = t1*t16;
-        const double AL1a_2y = -t16*t2;
-        const double WL1b_4z = qda_[1][l] + qd4;
-        const double AL1b_4x = -t17*(-t3 - 0.2);
-        const double AL1b_4y = -t17*t4;
-        const double t18 = WL1b_4z*WL1b_4z;
-        const double AL1b_5x = AL1b_4x + t15*t18;
-        const double AL1b_5y = AL1b_4y - t14*t18;
-        const double t19 = WL1a_2z*WL1a_2z;
-        const double GX1 = AL1a_2x - AL1b_5x - t13*t19;
-        const double GY1 = AL1a_2y - AL1b_5y + t12*t19;
-        const double WD2 = -GX1*MI111 - GY1*MI112;
-        const double WD4 = -GX1*MI121 - GY1*MI122;
-        const double qdd2 = W21*qdda_[0][l] + W23_2*qdda_[1][l] + WD2;
-        const double qdd4 = W41*qdda_[0][l] + W43_2*qdda_[1][l] + WD4;
-        const double VP11 = 9.81*C1;
-        const double VP12 = -9.81*S1;
-        const double WP23 = qdda_[0][l] + qdd2;
-        const double t20 = VP11 - 0.25*t16;
-        const double t21 = VP12 + 0.25*qdda_[0][l];
-        const double VP21 = C2*t20 + S2*t21;
-        const double VP22 = C2*t21 - S2*t20;
-        const double VP31 = 9.81*C3;
-        const double VP32 = -9.81*S3;
-        const double WP43 = qdda_[1][l] + qdd4;
-        const double t22 = VP31 - 0.25*t17;
-        const double t23 = VP32 + 0.25*qdda_[1][l];
-        const double VP41 = C4*t22 + S4*t23;
-        const double VP42 = C4*t23 - S4*t22;
-        const double No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdda_[0][l];
-        const double F21 = -base[6]*t19 - base[7]*WP23;
-        const double F22 = base[6]*WP23 - base[7]*t19;
-        const double No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5];
-        const double No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdda_[1][l];
-        const double F41 = -base[16]*t18 - base[17]*WP43;
-        const double F42 = base[16]*WP43 - base[17]*t18;
-        const double No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15];
-        const double FDI42 = C4*F42 + F41*S4;
-        const double N33 = 0.25*FDI42 + No33 + No43;
-        const double FDI22 = C2*F22 + F21*S2;
-        const double N13 = 0.25*FDI22 + No13 + No23;
-        const double GAM1 = base[3]*(((qda_[0][l]) > 0) - ((qda_[0][l]) < 0)) + base[4]*qda_[0][l] + N13;
-        const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
-        const double GAM3 = base[13]*(((qda_[1][l]) > 0) - ((qda_[1][l]) < 0)) + base[14]*qda_[1][l] + N33;
-        const double GAM4 = base[18]*(((qd4) > 0) - ((qd4) < 0)) + base[19]*qd4 + No43;
-        tau_[0][l] = GAM1 + GAM2*W21 + GAM4*W41;
-        tau_[1][l] = GAM2*W23_2 + GAM3 + GAM4*W43_2;
-    }
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            tau[2 * l + j] = tau_[j][l];
-    return bad_;
-}
-#endif
-
-/* fivebar_idm_closed on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
-int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[20], double *FIVEBAR_RESTRICT tau)
-{
-    int k = 0, singular = 0;
-#if FIVEBAR_VECTOR_BATCH
-    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_idm_closed_lanes(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, base, tau + (long)k * 2))
-            for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                singular += fivebar_idm_closed(qa + (long)i * 2, qda + (long)i * 2, qdda + (long)i * 2, base, tau + (long)i * 2);
-#endif
-    for (; k < count; ++k)
-        singular += fivebar_idm_closed(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, base, tau + (long)k * 2);
-    return singular;
-}
-
-/* Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite. Cost: 74 mul, 60 add, 2 div, 12 fn. */
-int fivebar_inertia_closed(const double qa[2], const double base[20], double A[4])
-{
-    #if FIVEBAR_VECTOR_TRIG
-    double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = qa[0];
-    TRA_[1] = qa[1];
-    fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double S1 = TRS_[0];
-    const double C1 = TRC_[0];
-    const double S3 = TRS_[1];
-    const double C3 = TRC_[1];
-    #else
-    const double S1 = sin(qa[0]);
-    const double C1 = cos(qa[0]);
-    const double S3 = sin(qa[1]);
-    const double C3 = cos(qa[1]);
-    #endif
-    const double t1 = 0.25*S1;
-    const double t2 = 0.25*C1;
-    const double t3 = 0.25*S3 - 0.2;
-    const double t4 = 0.25*C3;
-    const double DL11 = t1 - t3;
-    const double DL12 = -t2 + t4;
-    const double DD1 = DL11*DL11 + DL12*DL12;
-    if (!(fabs(DD1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) A[k] = 0; return 1; }
-    const double HL1 = -0.25 + (0.09)/DD1;
-    const double AL1 = HL1 + fabs(HL1);
-    if (!(fabs(AL1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) A[k] = 0; return 1; }
-    const double KL12 = sqrt(HL1);
-    const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-    const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-    const double t6 = PL122 - t2;
-    const double t7 = PL121 + t1;
-    const double XL2 = C1*t6 - S1*t7;
-    const double YL2 = -C1*t7 - S1*t6;
-    const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-    const double t8 = PL122 - t4;
-    const double t9 = PL121 + t3;
-    const double XL4 = C3*t8 - S3*t9;
-    const double YL4 = -C3*t9 - S3*t8;
-    const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-    const double t10 = q2 - 0.3398369094541218;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t10);
-    #else
-    const double C2 = cos(t10);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t10);
-    #else
-    const double S2 = sin(t10);
-    #endif
-    const double sx02 = -C1*S2 - C2*S1;
-    const double nx02 = -C1*C2 + S1*S2;
-    const double Px06 = 0.3*sx02 - t1;
-    const double Py06 = -0.3*nx02 + t2;
-    const double t11 = q4 + 0.339836909454122;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t11);
-    #else
-    const double C4 = cos(t11);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t11);
-    #else
-    const double S4 = sin(t11);
-    #endif
-    const double sx04 = -C3*S4 - C4*S3;
-    const double nx04 = -C3*C4 + S3*S4;
-    const double Px05 = 0.3*sx04 - t3;
-    const double Py05 = -0.3*nx04 + t4;
-    const double JX1_2 = -Py06 + t2;
-    const double JY1_2 = Px06 + t1;
-    const double JY1_3 = 0.2 - Px05;
-    const double JX1_4 = Py05 - t4;
-    const double JY1_4 = -Px05 - t3;
-    const double t12 = JX1_2*JY1_4 - JX1_4*JY1_2;
-    const double DJ1 = 11.11111111111111*t12;
-    if (!(fabs(DJ1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) A[k] = 0; return 1; }
-    const double IJ1 = 11.11111111111111/DJ1;
-    const double MI111 = IJ1*JY1_4;
-    const double MI112 = -IJ1*JX1_4;
-    const double MI121 = -IJ1*JY1_2;
-    const double MI122 = IJ1*JX1_2;
-    const double W21 = MI111*Py06 - MI112*Px06;
-    const double W41 = MI121*Py06 - MI122*Px06;
-    const double W23 = -JY1_3*MI112 - MI111*Py05;
-    const double W43 = -JY1_3*MI122 - MI121*Py05;
-    const double AS4X = C4*base[16] - base[17]*S4;
-    const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
-    const double AS2X = C2*base[6] - base[7]*S2;
-    const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
-    const double AN21Z = 0.25*AS2X + base[5];
-    const double AN43Z = 0.25*AS4X + base[15];
-    const double AG11 = AN21Z*W21 + JC1ZZ;
-    const double AG12 = AN21Z*W23;
-    const double AG21 = AN21Z + W21*base[5];
-    const double AG22 = W23*base[5];
-    const double AG32 = AN43Z*W43 + JC3ZZ;
-    const double AG41 = W41*base[15];
-    const double AG42 = AN43Z + W43*base[15];
-    const double AA11 = AG11 + AG21*W21 + AG41*W41;
-    const double AA12 = AG12 + AG22*W21 + AG42*W41;
-    const double AA22 = AG22*W23 + AG32 + AG42*W43;
-    A[0] = AA11;
-    A[1] = AA12;
-    A[2] = AA12;
-    A[3] = AA22;
-    return 0;
-}
-
-#if FIVEBAR_VECTOR_BATCH
-/* fivebar_inertia_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
-   loop over the states that the compiler vectorizes (inputs and outputs transposed to
-   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
-   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
-   an angle beyond the kernel's range). */
-static int fivebar_inertia_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT A)
-{
-    double qa_[2][FIVEBAR_LANES];
-    double A_[4][FIVEBAR_LANES];
-    int bad_ = 0;
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            qa_[j][l] = qa[2 * l + j];
-    for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = qa_[0][l];
-        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
-        bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S1 = TR0_.s;
-        const double C1 = TR0_.c;
-        const double TRA1_ = qa_[1][l];
-        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
-        bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double S3 = TR1_.s;
-        const double C3 = TR1_.c;
-        const double t1 = 0.25*S1;
-        const double t2 = 0.25*C1;
-        const double t3 = 0.25*S3 - 0.2;
-        const double t4 = 0.25*C3;
-        const double DL11 = t1 - t3;
-        const double DL12 = -t2 + t4;
-        const double DD1 = DL11*DL11 + DL12*DL12;
-        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
-        const double HL1 = -0.25 + (0.09)/DD1;
-        const double AL1 = HL1 + fabs(HL1);
-        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
-        const double KL12 = sqrt(HL1);
-        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-        const double t6 = PL122 - t2;
-        const double t7 = PL121 + t1;
-        const double XL2 = C1*t6 - S1*t7;
-        const double YL2 = -C1*t7 - S1*t6;
-        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-        const double t8 = PL122 - t4;
-        const double t9 = PL121 + t3;
-        const double XL4 = C3*t8 - S3*t9;
-        const double YL4 = -C3*t9 - S3*t8;
-        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-        const double t10 = q2 - 0.3398369094541218;
-        const double TRA2_ = t10;
-        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
-        bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double C2 = TR2_.c;
-        const double S2 = TR2_.s;
-        const double sx02 = -C1*S2 - C2*S1;
-        const double nx02 = -C1*C2 + S1*S2;
-        const double Px06 = 0.3*sx02 - t1;
-        const double Py06 = -0.3*nx02 + t2;
-        const double t11 = q4 + 0.339836909454122;
-        const double TRA3_ = t11;
-        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
-        bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double C4 = TR3_.c;
-        const double S4 = TR3_.s;
-        const double sx04 = -C3*S4 - C4*S3;
-        const double nx04 = -C3*C4 + S3*S4;
-        const double Px05 = 0.3*sx04 - t3;
-        const double Py05 = -0.3*nx04 + t4;
-        const double JX1_2 = -Py06 + t2;
-        const double JY1_2 = Px06 + t1;
-        const double JY1_3 = 0.2 - Px05;
-        const double JX1_4 = Py05 - t4;
-        const double JY1_4 = -Px05 - t3;
-        const double t12 = JX1_2*JY1_4 - JX1_4*JY1_2;
-        const double DJ1 = 11.11111111111111*t12;
-        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
-        const double IJ1 = 11.11111111111111/DJ1;
-        const double MI111 = IJ1*JY1_4;
-        const double MI112 = -IJ1*JX1_4;
-        const double MI121 = -IJ1*JY1_2;
-        const double MI122 = IJ1*JX1_2;
-        const double W21 = MI111*Py06 - MI112*Px06;
-        const double W41 = MI121*Py06 - MI122*Px06;
-        const double W23 = -JY1_3*MI112 - MI111*Py05;
-        const double W43 = -JY1_3*MI122 - MI121*Py05;
-        const double AS4X = C4*base[16] - base[17]*S4;
-        const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
-        const double AS2X = C2*base[6] - base[7]*S2;
-        const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
-        const double AN21Z = 0.25*AS2X + base[5];
-        const double AN43Z = 0.25*AS4X + base[15];
-        const double AG11 = AN21Z*W21 + JC1ZZ;
-        const double AG12 = AN21Z*W23;
-        const double AG21 = AN21Z + W21*base[5];
-        const double AG22 = W23*base[5];
-        const double AG32 = AN43Z*W43 + JC3ZZ;
-        const double AG41 = W41*base[15];
-        const double AG42 = AN43Z + W43*base[15];
-        const double AA11 = AG11 + AG21*W21 + AG41*W41;
-        const double AA12 = AG12 + AG22*W21 + AG42*W41;
-        const double AA22 = AG22*W23 + AG32 + AG42*W43;
-        A_[0][l] = AA11;
-        A_[1][l] = AA12;
-        A_[2][l] = AA12;
-        A_[3][l] = AA22;
-    }
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 4; ++j)
-            A[4 * l + j] = A_[j][l];
-    return bad_;
-}
-#endif
-
-/* fivebar_inertia_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
-int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT A)
-{
-    int k = 0, singular = 0;
-#if FIVEBAR_VECTOR_BATCH
-    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_inertia_closed_lanes(qa + (long)k * 2, base, A + (long)k * 4))
-            for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                singular += fivebar_inertia_closed(qa + (long)i * 2, base, A + (long)i * 4);
-#endif
-    for (; k < count; ++k)
-        singular += fivebar_inertia_closed(qa + (long)k * 2, base, A + (long)k * 4);
-    return singular;
-}
-
-/* Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q). Cost: 77 mul, 56 add, 2 div, 12 fn. */
-int fivebar_gravity_closed(const double qa[2], const double base[20], double Q[2])
-{
-    #if FIVEBAR_VECTOR_TRIG
-    double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = qa[0];
-    TRA_[1] = qa[1];
-    fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double S1 = TRS_[0];
-    const double C1 = TRC_[0];
-    const double S3 = TRS_[1];
-    const double C3 = TRC_[1];
-    #else
-    const double S1 = sin(qa[0]);
-    const double C1 = cos(qa[0]);
-    const double S3 = sin(qa[1]);
-    const double C3 = cos(qa[1]);
-    #endif
-    const double t1 = 0.25*S1;
-    const double t2 = 0.25*C1;
-    const double t3 = 0.25*S3 - 0.2;
-    const double t4 = 0.25*C3;
-    const double DL11 = t1 - t3;
-    const double DL12 = -t2 + t4;
-    const double DD1 = DL11*DL11 + DL12*DL12;
-    if (!(fabs(DD1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) Q[k] = 0; return 1; }
-    const double HL1 = -0.25 + (0.09)/DD1;
-    const double AL1 = HL1 + fabs(HL1);
-    if (!(fabs(AL1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) Q[k] = 0; return 1; }
-    const double KL12 = sqrt(HL1);
-    const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-    const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-    const double t6 = PL122 - t2;
-    const double t7 = PL121 + t1;
-    const double XL2 = C1*t6 - S1*t7;
-    const double YL2 = -C1*t7 - S1*t6;
-    const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-    const double t8 = PL122 - t4;
-    const double t9 = PL121 + t3;
-    const double XL4 = C3*t8 - S3*t9;
-    const double YL4 = -C3*t9 - S3*t8;
-    const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-    const double t10 = q2 - 0.3398369094541218;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t10);
-    #else
-    const double C2 = cos(t10);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t10);
-    #else
-    const double S2 = sin(t10);
-    #endif
-    const double sx02 = -C1*S2 - C2*S1;
-    const double nx02 = -C1*C2 + S1*S2;
-    const double Px06 = 0.3*sx02 - t1;
-    const double Py06 = -0.3*nx02 + t2;
-    const double t11 = q4 + 0.339836909454122;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t11);
-    #else
-    const double C4 = cos(t11);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t11);
-    #else
-    const double S4 = sin(t11);
-    #endif
-    const double sx04 = -C3*S4 - C4*S3;
-    const double nx04 = -C3*C4 + S3*S4;
-    const double Px05 = 0.3*sx04 - t3;
-    const double Py05 = -0.3*nx04 + t4;
-    const double JX1_2 = -Py06 + t2;
-    const double JY1_2 = Px06 + t1;
-    const double JY1_3 = 0.2 - Px05;
-    const double JX1_4 = Py05 - t4;
-    const double JY1_4 = -Px05 - t3;
-    const double t12 = JX1_2*JY1_4 - JX1_4*JY1_2;
-    const double DJ1 = 11.11111111111111*t12;
-    if (!(fabs(DJ1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) Q[k] = 0; return 1; }
-    const double IJ1 = 11.11111111111111/DJ1;
-    const double MI111 = IJ1*JY1_4;
-    const double MI112 = -IJ1*JX1_4;
-    const double MI121 = -IJ1*JY1_2;
-    const double MI122 = IJ1*JX1_2;
-    const double W21 = MI111*Py06 - MI112*Px06;
-    const double W41 = MI121*Py06 - MI122*Px06;
-    const double W23 = -JY1_3*MI112 - MI111*Py05;
-    const double W43 = -JY1_3*MI122 - MI121*Py05;
-    const double VP11 = 9.81*C1;
-    const double VP12 = -9.81*S1;
-    const double VP21 = C2*VP11 + S2*VP12;
-    const double VP22 = C2*VP12 - S2*VP11;
-    const double VP31 = 9.81*C3;
-    const double VP32 = -9.81*S3;
-    const double VP41 = C4*VP31 + S4*VP32;
-    const double VP42 = C4*VP32 - S4*VP31;
-    const double No13 = base[1]*VP12 - base[2]*VP11;
-    const double No23 = base[6]*VP22 - base[7]*VP21;
-    const double No33 = base[11]*VP32 - base[12]*VP31;
-    const double No43 = base[16]*VP42 - base[17]*VP41;
-    const double N33 = No33 + No43;
-    const double N13 = No13 + No23;
-    Q[0] = N13 + No23*W21 + No43*W41;
-    Q[1] = N33 + No23*W23 + No43*W43;
-    return 0;
-}
-
-#if FIVEBAR_VECTOR_BATCH
-/* fivebar_gravity_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
-   loop over the states that the compiler vectorizes (inputs and outputs transposed to
-   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
-   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
-   an angle beyond the kernel's range). */
-static int fivebar_gravity_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT Q)
-{
-    double qa_[2][FIVEBAR_LANES];
-    double Q_[2][FIVEBAR_LANES];
-    int bad_ = 0;
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            qa_[j][l] = qa[2 * l + j];
-    for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = qa_[0][l];
-        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
-        bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S1 = TR0_.s;
-        const double C1 = TR0_.c;
-        const double TRA1_ = qa_[1][l];
-        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
-        bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double S3 = TR1_.s;
-        const double C3 = TR1_.c;
-        const double t1 = 0.25*S1;
-        const double t2 = 0.25*C1;
-        const double t3 = 0.25*S3 - 0.2;
-        const double t4 = 0.25*C3;
-        const double DL11 = t1 - t3;
-        const double DL12 = -t2 + t4;
-        const double DD1 = DL11*DL11 + DL12*DL12;
-        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
-        const double HL1 = -0.25 + (0.09)/DD1;
-        const double AL1 = HL1 + fabs(HL1);
-        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
-        const double KL12 = sqrt(HL1);
-        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-        const double t6 = PL122 - t2;
-        const double t7 = PL121 + t1;
-        const double XL2 = C1*t6 - S1*t7;
-        const double YL2 = -C1*t7 - S1*t6;
-        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-        const double t8 = PL122 - t4;
-        const double t9 = PL121 + t3;
-        const double XL4 = C3*t8 - S3*t9;
-        const double YL4 = -C3*t9 - S3*t8;
-        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-        const double t10 = q2 - 0.3398369094541218;
-        const double TRA2_ = t10;
-        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
-        bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double C2 = TR2_.c;
-        const double S2 = TR2_.s;
-        const double sx02 = -C1*S2 - C2*S1;
-        const double nx02 = -C1*C2 + S1*S2;
-        const double Px06 = 0.3*sx02 - t1;
-        const double Py06 = -0.3*nx02 + t2;
-        const double t11 = q4 + 0.339836909454122;
-        const double TRA3_ = t11;
-        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
-        bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double C4 = TR3_.c;
-        const double S4 = TR3_.s;
-        const double sx04 = -C3*S4 - C4*S3;
-        const double nx04 = -C3*C4 + S3*S4;
-        const double Px05 = 0.3*sx04 - t3;
-        const double Py05 = -0.3*nx04 + t4;
-        const double JX1_2 = -Py06 + t2;
-        const double JY1_2 = Px06 + t1;
-        const double JY1_3 = 0.2 - Px05;
-        const double JX1_4 = Py05 - t4;
-        const double JY1_4 = -Px05 - t3;
-        const double t12 = JX1_2*JY1_4 - JX1_4*JY1_2;
-        const double DJ1 = 11.11111111111111*t12;
-        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
-        const double IJ1 = 11.11111111111111/DJ1;
-        const double MI111 = IJ1*JY1_4;
-        const double MI112 = -IJ1*JX1_4;
-        const double MI121 = -IJ1*JY1_2;
-        const double MI122 = IJ1*JX1_2;
-        const double W21 = MI111*Py06 - MI112*Px06;
-        const double W41 = MI121*Py06 - MI122*Px06;
-        const double W23 = -JY1_3*MI112 - MI111*Py05;
-        const double W43 = -JY1_3*MI122 - MI121*Py05;
-        const double VP11 = 9.81*C1;
-        const double VP12 = -9.81*S1;
-        const double VP21 = C2*VP11 + S2*VP12;
-        const double VP22 = C2*VP12 - S2*VP11;
-        const double VP31 = 9.81*C3;
-        const double VP32 = -9.81*S3;
-        const double VP41 = C4*VP31 + S4*VP32;
-        const double VP42 = C4*VP32 - S4*VP31;
-        const double No13 = base[1]*VP12 - base[2]*VP11;
-        const double No23 = base[6]*VP22 - base[7]*VP21;
-        const double No33 = base[11]*VP32 - base[12]*VP31;
-        const double No43 = base[16]*VP42 - base[17]*VP41;
-        const double N33 = No33 + No43;
-        const double N13 = No13 + No23;
-        Q_[0][l] = N13 + No23*W21 + No43*W41;
-        Q_[1][l] = N33 + No23*W23 + No43*W43;
-    }
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            Q[2 * l + j] = Q_[j][l];
-    return bad_;
-}
-#endif
-
-/* fivebar_gravity_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
-int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT Q)
-{
-    int k = 0, singular = 0;
-#if FIVEBAR_VECTOR_BATCH
-    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_gravity_closed_lanes(qa + (long)k * 2, base, Q + (long)k * 2))
-            for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                singular += fivebar_gravity_closed(qa + (long)i * 2, base, Q + (long)i * 2);
-#endif
-    for (; k < count; ++k)
-        singular += fivebar_gravity_closed(qa + (long)k * 2, base, Q + (long)k * 2);
-    return singular;
-}
-
-/* Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed). Cost: 151 mul, 112 add, 4 div, 16 fn. */
-int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau[2], const double base[20], double qdda[2])
-{
-    #if FIVEBAR_VECTOR_TRIG
-    double TRA_[2], TRS_[2], TRC_[2];
-    TRA_[0] = qa[0];
-    TRA_[1] = qa[1];
-    fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double S1 = TRS_[0];
-    const double C1 = TRC_[0];
-    const double S3 = TRS_[1];
-    const double C3 = TRC_[1];
-    #else
-    const double S1 = sin(qa[0]);
-    const double C1 = cos(qa[0]);
-    const double S3 = sin(qa[1]);
-    const double C3 = cos(qa[1]);
-    #endif
-    const double t16 = qda[0]*qda[0];
-    const double t17 = qda[1]*qda[1];
-    const double t1 = 0.25*S1;
-    const double t2 = 0.25*C1;
-    const double t3 = 0.25*S3 - 0.2;
-    const double t4 = 0.25*C3;
-    const double DL11 = t1 - t3;
-    const double DL12 = -t2 + t4;
-    const double DD1 = DL11*DL11 + DL12*DL12;
-    if (!(fabs(DD1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdda[k] = 0; return 1; }
-    const double HL1 = -0.25 + (0.09)/DD1;
-    const double AL1 = HL1 + fabs(HL1);
-    if (!(fabs(AL1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdda[k] = 0; return 1; }
-    const double KL12 = sqrt(HL1);
-    const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-    const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-    const double t6 = PL122 - t2;
-    const double t7 = PL121 + t1;
-    const double XL2 = C1*t6 - S1*t7;
-    const double YL2 = -C1*t7 - S1*t6;
-    const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-    const double t8 = PL122 - t4;
-    const double t9 = PL121 + t3;
-    const double XL4 = C3*t8 - S3*t9;
-    const double YL4 = -C3*t9 - S3*t8;
-    const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-    const double t10 = q2 - 0.3398369094541218;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t10);
-    #else
-    const double C2 = cos(t10);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t10);
-    #else
-    const double S2 = sin(t10);
-    #endif
-    const double sx02 = -C1*S2 - C2*S1;
-    const double nx02 = -C1*C2 + S1*S2;
-    const double Px06 = 0.3*sx02 - t1;
-    const double Py06 = -0.3*nx02 + t2;
-    const double t11 = q4 + 0.339836909454122;
-    #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t11);
-    #else
-    const double C4 = cos(t11);
-    #endif
-    #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t11);
-    #else
-    const double S4 = sin(t11);
-    #endif
-    const double sx04 = -C3*S4 - C4*S3;
-    const double nx04 = -C3*C4 + S3*S4;
-    const double Px05 = 0.3*sx04 - t3;
-    const double Py05 = -0.3*nx04 + t4;
-    const double t12 = -Py06 + t2;
-    const double t13 = Px06 + t1;
-    const double JY1_3 = 0.2 - Px05;
-    const double t14 = Py05 - t4;
-    const double t15 = -Px05 - t3;
-    const double t22 = t12*t15 - t13*t14;
-    const double DJ1 = 11.11111111111111*t22;
-    if (!(fabs(DJ1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdda[k] = 0; return 1; }
-    const double IJ1 = 11.11111111111111/DJ1;
-    const double MI111 = IJ1*t15;
-    const double MI112 = -IJ1*t14;
-    const double MI121 = -IJ1*t13;
-    const double MI122 = IJ1*t12;
-    const double W21 = MI111*Py06 - MI112*Px06;
-    const double W41 = MI121*Py06 - MI122*Px06;
-    const double W23_2 = -JY1_3*MI112 - MI111*Py05;
-    const double W43_2 = -JY1_3*MI122 - MI121*Py05;
-    const double qd2 = W21*qda[0] + W23_2*qda[1];
-    const double qd4 = W41*qda[0] + W43_2*qda[1];
-    const double WL1a_2z = qda[0] + qd2;
-    const double AL1a_2x = t1*t16;
-    const double AL1a_2y = -t16*t2;
-    const double WL1b_4z = qda[1] + qd4;
-    const double AL1b_4x = -t17*(-t3 - 0.2);
-    const double AL1b_4y = -t17*t4;
-    const double t18 = WL1b_4z*WL1b_4z;
-    const double AL1b_5x = AL1b_4x + t15*t18;
-    const double AL1b_5y = AL1b_4y - t14*t18;
-    const double t19 = WL1a_2z*WL1a_2z;
-    const double GX1 = AL1a_2x - AL1b_5x - t13*t19;
-    const double GY1 = AL1a_2y - AL1b_5y + t12*t19;
-    const double WD2 = -GX1*MI111 - GY1*MI112;
-    const double WD4 = -GX1*MI121 - GY1*MI122;
-    const double VP11 = 9.81*C1;
-    const double VP12 = -9.81*S1;
-    const double t20 = VP11 - 0.25*t16;
-    const double VP21 = C2*t20 + S2*VP12;
-    const double VP22 = C2*VP12 - S2*t20;
-    const double VP31 = 9.81*C3;
-    const double VP32 = -9.81*S3;
-    const double t21 = VP31 - 0.25*t17;
-    const double VP41 = C4*t21 + S4*VP32;
-    const double VP42 = C4*VP32 - S4*t21;
-    const double No13 = base[1]*VP12 - base[2]*VP11;
-    const double F21 = -base[6]*t19 - base[7]*WD2;
-    const double F22 = base[6]*WD2 - base[7]*t19;
-    const double No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5];
-    const double No33 = base[11]*VP32 - base[12]*VP31;
-    const double F41 = -base[16]*t18 - base[17]*WD4;
-    const double F42 = base[16]*WD4 - base[17]*t18;
-    const double No43 = base[16]*VP42 - base[17]*VP41 + WD4*base[15];
-    const double FDI42 = C4*F42 + F41*S4;
-    const double N33 = 0.25*FDI42 + No33 + No43;
-    const double FDI22 = C2*F22 + F21*S2;
-    const double N13 = 0.25*FDI22 + No13 + No23;
-    const double GAM1 = base[3]*(((qda[0]) > 0) - ((qda[0]) < 0)) + base[4]*qda[0] + N13;
-    const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
-    const double GAM3 = base[13]*(((qda[1]) > 0) - ((qda[1]) < 0)) + base[14]*qda[1] + N33;
-    const double GAM4 = base[18]*(((qd4) > 0) - ((qd4) < 0)) + base[19]*qd4 + No43;
-    const double AS4X = C4*base[16] - base[17]*S4;
-    const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
-    const double AS2X = C2*base[6] - base[7]*S2;
-    const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
-    const double AN21Z = 0.25*AS2X + base[5];
-    const double AN43Z = 0.25*AS4X + base[15];
-    const double AG11 = AN21Z*W21 + JC1ZZ;
-    const double AG12 = AN21Z*W23_2;
-    const double AG21 = AN21Z + W21*base[5];
-    const double AG22 = W23_2*base[5];
-    const double AG32 = AN43Z*W43_2 + JC3ZZ;
-    const double AG41 = W41*base[15];
-    const double AG42 = AN43Z + W43_2*base[15];
-    const double AA11 = AG11 + AG21*W21 + AG41*W41;
-    if (!(fabs(AA11) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdda[k] = 0; return 1; }
-    const double AA12 = AG12 + AG22*W21 + AG42*W41;
-    const double AA22 = AG22*W23_2 + AG32 + AG42*W43_2;
-    const double DI1 = 1.0/AA11;
-    const double L21 = AA12*DI1;
-    const double DL2 = -AA11*L21*L21 + AA22;
-    if (!(fabs(DL2) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdda[k] = 0; return 1; }
-    const double DI2 = 1.0/DL2;
-    const double R1 = -GAM1 - GAM2*W21 - GAM4*W41 + tau[0];
-    const double R2 = -GAM2*W23_2 - GAM3 - GAM4*W43_2 + tau[1];
-    const double Y2 = -L21*R1 + R2;
-    const double QDDA2 = DI2*Y2;
-    const double QDDA1 = DI1*R1 - L21*QDDA2;
-    qdda[0] = QDDA1;
-    qdda[1] = QDDA2;
-    return 0;
-}
-
-#if FIVEBAR_VECTOR_BATCH
-/* fivebar_ddm_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
-   loop over the states that the compiler vectorizes (inputs and outputs transposed to
-   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
-   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
-   an angle beyond the kernel's range). */
-static int fivebar_ddm_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdda)
-{
-    double qa_[2][FIVEBAR_LANES];
-    double qda_[2][FIVEBAR_LANES];
-    double tau_[2][FIVEBAR_LANES];
-    double qdda_[2][FIVEBAR_LANES];
-    int bad_ = 0;
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            qa_[j][l] = qa[2 * l + j];
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            qda_[j][l] = qda[2 * l + j];
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            tau_[j][l] = tau[2 * l + j];
-    for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double TRA0_ = qa_[0][l];
-        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
-        bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S1 = TR0_.s;
-        const double C1 = TR0_.c;
-        const double TRA1_ = qa_[1][l];
-        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
-        bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double S3 = TR1_.s;
-        const double C3 = TR1_.c;
-        const double t16 = qda_[0][l]*qda_[0][l];
-        const double t17 = qda_[1][l]*qda_[1][l];
-        const double t1 = 0.25*S1;
-        const double t2 = 0.25*C1;
-        const double t3 = 0.25*S3 - 0.2;
-        const double t4 = 0.25*C3;
-        const double DL11 = t1 - t3;
-        const double DL12 = -t2 + t4;
-        const double DD1 = DL11*DL11 + DL12*DL12;
-        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
-        const double HL1 = -0.25 + (0.09)/DD1;
-        const double AL1 = HL1 + fabs(HL1);
-        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
-        const double KL12 = sqrt(HL1);
-        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-        const double t6 = PL122 - t2;
-        const double t7 = PL121 + t1;
-        const double XL2 = C1*t6 - S1*t7;
-        const double YL2 = -C1*t7 - S1*t6;
-        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-        const double t8 = PL122 - t4;
-        const double t9 = PL121 + t3;
-        const double XL4 = C3*t8 - S3*t9;
-        const double YL4 = -C3*t9 - S3*t8;
-        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-        const double t10 = q2 - 0.3398369094541218;
-        const double TRA2_ = t10;
-        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
-        bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double C2 = TR2_.c;
-        const double S2 = TR2_.s;
-        const double sx02 = -C1*S2 - C2*S1;
-        const double nx02 = -C1*C2 + S1*S2;
-        const double Px06 = 0.3*sx02 - t1;
-        const double Py06 = -0.3*nx02 + t2;
-        const double t11 = q4 + 0.339836909454122;
-        const double TRA3_ = t11;
-        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
-        bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double C4 = TR3_.c;
-        const double S4 = TR3_.s;
-        const double sx04 = -C3*S4 - C4*S3;
-        const double nx04 = -C3*C4 + S3*S4;
-        const double Px05 = 0.3*sx04 - t3;
-        const double Py05 = -0.3*nx04 + t4;
-        const double t12 = -Py06 + t2;
-        const double t13 = Px06 + t1;
-        const double JY1_3 = 0.2 - Px05;
-        const double t14 = Py05 - t4;
-        const double t15 = -Px05 - t3;
-        const double t22 = t12*t15 - t13*t14;
-        const double DJ1 = 11.11111111111111*t22;
-        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
-        const double IJ1 = 11.11111111111111/DJ1;
-        const double MI111 = IJ1*t15;
-        const double MI112 = -IJ1*t14;
-        const double MI121 = -IJ1*t13;
-        const double MI122 = IJ1*t12;
-        const double W21 = MI111*Py06 - MI112*Px06;
-        const double W41 = MI121*Py06 - MI122*Px06;
-        const double W23_2 = -JY1_3*MI112 - MI111*Py05;
-        const double W43_2 = -JY1_3*MI122 - MI121*Py05;
-        const double qd2 = W21*qda_[0][l] + W23_2*qda_[1][l];
-        const double qd4 = W41*qda_[0][l] + W43_2*qda_[1][l];
-        const double WL1a_2z = qda_[0][l] + qd2;
-        const double AL1a_2x = t1*t16;
-        const double AL1a_2y = -t16*t2;
-        const double WL1b_4z = qda_[1][l] + qd4;
-        const double AL1b_4x = -t17*(-t3 - 0.2);
-        const double AL1b_4y = -t17*t4;
-        const double t18 = WL1b_4z*WL1b_4z;
-        const double AL1b_5x = AL1b_4x + t15*t18;
-        const double AL1b_5y = AL1b_4y - t14*t18;
-        const double t19 = WL1a_2z*WL1a_2z;
-        const double GX1 = AL1a_2x - AL1b_5x - t13*t19;
-        const double GY1 = AL1a_2y - AL1b_5y + t12*t19;
-        const double WD2 = -GX1*MI111 - GY1*MI112;
-        const double WD4 = -GX1*MI121 - GY1*MI122;
-        const double VP11 = 9.81*C1;
-        const double VP12 = -9.81*S1;
-        const double t20 = VP11 - 0.25*t16;
-        const double VP21 = C2*t20 + S2*VP12;
-        const double VP22 = C2*VP12 - S2*t20;
-        const double VP31 = 9.81*C3;
-        const double VP32 = -9.81*S3;
-        const double t21 = VP31 - 0.25*t17;
-        const double VP41 = C4*t21 + S4*VP32;
-        const double VP42 = C4*VP32 - S4*t21;
-        const double No13 = base[1]*VP12 - base[2]*VP11;
-        const double F21 = -base[6]*t19 - base[7]*WD2;
-        const double F22 = base[6]*WD2 - base[7]*t19;
-        const double No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5];
-        const double No33 = base[11]*VP32 - base[12]*VP31;
-        const double F41 = -base[16]*t18 - base[17]*WD4;
-        const double F42 = base[16]*WD4 - base[17]*t18;
-        const double No43 = base[16]*VP42 - base[17]*VP41 + WD4*base[15];
-        const double FDI42 = C4*F42 + F41*S4;
-        const double N33 = 0.25*FDI42 + No33 + No43;
-        const double FDI22 = C2*F22 + F21*S2;
-        const double N13 = 0.25*FDI22 + No13 + No23;
-        const double GAM1 = base[3]*(((qda_[0][l]) > 0) - ((qda_[0][l]) < 0)) + base[4]*qda_[0][l] + N13;
-        const double GAM2 = base[8]*(((qd2) > 0) - ((qd2) < 0)) + base[9]*qd2 + No23;
-        const double GAM3 = base[13]*(((qda_[1][l]) > 0) - ((qda_[1][l]) < 0)) + base[14]*qda_[1][l] + N33;
-        const double GAM4 = base[18]*(((qd4) > 0) - ((qd4) < 0)) + base[19]*qd4 + No43;
-        const double AS4X = C4*base[16] - base[17]*S4;
-        const double JC3ZZ = 0.5*AS4X + base[15] + base[10];
-        const double AS2X = C2*base[6] - base[7]*S2;
-        const double JC1ZZ = 0.5*AS2X + base[5] + base[0];
-        const double AN21Z = 0.25*AS2X + base[5];
-        const double AN43Z = 0.25*AS4X + base[15];
-        const double AG11 = AN21Z*W21 + JC1ZZ;
-        const double AG12 = AN21Z*W23_2;
-        const double AG21 = AN21Z + W21*base[5];
-        const double AG22 = W23_2*base[5];
-        const double AG32 = AN43Z*W43_2 + JC3ZZ;
-        const double AG41 = W41*base[15];
-        const double AG42 = AN43Z + W43_2*base[15];
-        const double AA11 = AG11 + AG21*W21 + AG41*W41;
-        bad_ |= !(fabs(AA11) > FIVEBAR_SINGULAR_EPS);
-        const double AA12 = AG12 + AG22*W21 + AG42*W41;
-        const double AA22 = AG22*W23_2 + AG32 + AG42*W43_2;
-        const double DI1 = 1.0/AA11;
-        const double L21 = AA12*DI1;
-        const double DL2 = -AA11*L21*L21 + AA22;
-        bad_ |= !(fabs(DL2) > FIVEBAR_SINGULAR_EPS);
-        const double DI2 = 1.0/DL2;
-        const double R1 = -GAM1 - GAM2*W21 - GAM4*W41 + tau_[0][l];
-        const double R2 = -GAM2*W23_2 - GAM3 - GAM4*W43_2 + tau_[1][l];
-        const double Y2 = -L21*R1 + R2;
-        const double QDDA2 = DI2*Y2;
-        const double QDDA1 = DI1*R1 - L21*QDDA2;
-        qdda_[0][l] = QDDA1;
-        qdda_[1][l] = QDDA2;
-    }
-    for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 2; ++j)
-            qdda[2 * l + j] = qdda_[j][l];
-    return bad_;
-}
-#endif
-
-/* fivebar_ddm_closed on count states, one after the other (row k of qa, qda, tau and of the outputs at k times their size). */
-int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdda)
-{
-    int k = 0, singular = 0;
-#if FIVEBAR_VECTOR_BATCH
-    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_ddm_closed_lanes(qa + (long)k * 2, qda + (long)k * 2, tau + (long)k * 2, base, qdda + (long)k * 2))
-            for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                singular += fivebar_ddm_closed(qa + (long)i * 2, qda + (long)i * 2, tau + (long)i * 2, base, qdda + (long)i * 2);
-#endif
-    for (; k < count; ++k)
-        singular += fivebar_ddm_closed(qa + (long)k * 2, qda + (long)k * 2, tau + (long)k * 2, base, qdda + (long)k * 2);
-    return singular;
-}
-
-/* Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method). Cost: 118 mul, 79 add, 2 div, 16 fn. */
+/* Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method). Cost: 246 mul, 133 add, 2 div, 17 fn. */
 int fivebar_regressor_closed(const double qa[2], const double qda[2], const double qdda[2], double Phi[38])
 {
     #if FIVEBAR_VECTOR_TRIG
@@ -5008,166 +4744,253 @@ int fivebar_regressor_closed(const double qa[2], const double qda[2], const doub
     TRA_[0] = qa[0];
     TRA_[1] = qa[1];
     fivebar_sincos(2, TRA_, TRS_, TRC_);
-    const double S1 = TRS_[0];
-    const double C1 = TRC_[0];
-    const double S3 = TRS_[1];
-    const double C3 = TRC_[1];
+    const double t1 = TRS_[0];
+    const double t2 = TRC_[0];
+    const double t3 = TRS_[1];
+    const double t4 = TRC_[1];
     #else
-    const double S1 = sin(qa[0]);
-    const double C1 = cos(qa[0]);
-    const double S3 = sin(qa[1]);
-    const double C3 = cos(qa[1]);
+    const double t1 = sin(qa[0]);
+    const double t2 = cos(qa[0]);
+    const double t3 = sin(qa[1]);
+    const double t4 = cos(qa[1]);
     #endif
-    const double t16 = qda[0]*qda[0];
-    const double t17 = qda[1]*qda[1];
-    const double dGAM1_FS1 = (((qda[0]) > 0) - ((qda[0]) < 0));
-    const double dGAM3_FS3 = (((qda[1]) > 0) - ((qda[1]) < 0));
-    const double t1 = 0.25*S1;
-    const double t2 = 0.25*C1;
-    const double t3 = 0.25*S3 - 0.2;
-    const double t4 = 0.25*C3;
-    const double DL11 = t1 - t3;
-    const double DL12 = -t2 + t4;
-    const double DD1 = DL11*DL11 + DL12*DL12;
-    if (!(fabs(DD1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
-    const double HL1 = -0.25 + (0.09)/DD1;
-    const double AL1 = HL1 + fabs(HL1);
-    if (!(fabs(AL1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
-    const double KL12 = sqrt(HL1);
-    const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-    const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-    const double t6 = PL122 - t2;
-    const double t7 = PL121 + t1;
-    const double XL2 = C1*t6 - S1*t7;
-    const double YL2 = -C1*t7 - S1*t6;
-    const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-    const double t8 = PL122 - t4;
-    const double t9 = PL121 + t3;
-    const double XL4 = C3*t8 - S3*t9;
-    const double YL4 = -C3*t9 - S3*t8;
-    const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-    const double t10 = q2 - 0.3398369094541218;
+    const double t7 = 0.532842712474619;
+    const double t24 = qda[0]*qda[0];
+    const double t27 = qda[1]*qda[1];
+    const double dGAM4_FS4 = (((qda[0]) > 0) - ((qda[0]) < 0));
+    const double dGAM6_FS6 = (((qda[1]) > 0) - ((qda[1]) < 0));
+    const double CS1_1 = -0.25*t1;
+    const double CS1_2 = 0.25*t2;
+    const double t5 = 0.25*t3;
+    const double CS2_1 = 0.2 - t5;
+    const double CS2_2 = 0.25*t4;
+    const double CP11 = 1.0*CS1_1;
+    const double CP12 = 1.0*CS1_2;
+    const double CP21 = 1.0*CS2_1;
+    const double CP22 = 1.0*CS2_2;
+    const double DXC = -CP11 + CP21;
+    const double DYC = -CP12 + CP22;
+    const double DDC = DXC*DXC + DYC*DYC;
+    if (!(fabs(DDC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
+    const double HC = -0.25 + 0.09/DDC;
+    const double AC = HC + fabs(HC);
+    if (!(fabs(AC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
+    const double RC = sqrt(HC);
+    const double t6 = 1.0*RC;
+    const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t6;
+    const double XP2 = 1.0*CP12 + DXC*t6 + 0.5*DYC;
+    const double q1 = XP1 - 0.1;
+    const double q2 = XP2 - t7;
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t7;
+    const double DW5_1 = -CS1_1 + PP1_1;
+    const double DW5_2 = -CS1_2 + PP2_2;
+    const double t10 = 3.3333333333333335*t2;
+    const double t11 = 3.3333333333333335*t1;
+    const double t12 = -DW5_1*t11 + DW5_2*t10;
+    const double t13 = DW5_1*t10 + DW5_2*t11;
+    const double CT5 = 1.0*t12;
+    const double ST5 = -1.0*t13;
+    const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+    const double DW7_1 = -CS2_1 + PP1_1;
+    const double DW7_2 = -CS2_2 + PP2_2;
+    const double t14 = 3.3333333333333335*t4;
+    const double t15 = 3.3333333333333335*t3;
+    const double t16 = -DW7_1*t15 + DW7_2*t14;
+    const double t17 = DW7_1*t14 + DW7_2*t15;
+    const double CT7 = 1.0*t16;
+    const double ST7 = -1.0*t17;
+    const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+    const double t18 = 2*DW5_1;
+    const double t19 = 2*DW5_2;
+    const double t44 = DW5_1*t2 + DW5_2*t1;
+    const double BJ1 = -0.5*t44;
+    const double t20 = 2*DW7_1;
+    const double t21 = 2*DW7_2;
+    const double t45 = DW7_1*t4 + DW7_2*t3;
+    const double BJ2 = -0.5*t45;
+    const double JXDET = t18*t21 - t19*t20;
+    if (!(fabs(JXDET) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
+    const double JXID = 1.0/JXDET;
+    const double t22 = BJ1*JXID;
+    const double JXS11 = t21*t22;
+    const double JXS12 = -t20*t22;
+    const double t23 = BJ2*JXID;
+    const double JXS21 = -t19*t23;
+    const double JXS22 = t18*t23;
+    const double dDW5_1_4 = CS1_2 + JXS11;
+    const double dDW5_2_4 = -CS1_1 + JXS12;
+    const double dUL5_1_4 = -dDW5_1_4*t11 + 3.3333333333333335*dDW5_2_4*t2 - t13;
+    const double dUL5_2_4 = -dDW5_1_4*t10 - dDW5_2_4*t11 - t12;
+    const double dCT5_4 = 1.0*dUL5_1_4;
+    const double dST5_4 = 1.0*dUL5_2_4;
+    const double dq5_4 = CT5*dST5_4 - ST5*dCT5_4;
+    const double dUL7_1_4 = -JXS11*t15 + JXS12*t14;
+    const double dUL7_2_4 = -JXS11*t14 - JXS12*t15;
+    const double dCT7_4 = 1.0*dUL7_1_4;
+    const double dST7_4 = 1.0*dUL7_2_4;
+    const double dq7_4 = CT7*dST7_4 - ST7*dCT7_4;
+    const double dUL5_1_6 = -JXS21*t11 + JXS22*t10;
+    const double dUL5_2_6 = -JXS21*t10 - JXS22*t11;
+    const double dCT5_6 = 1.0*dUL5_1_6;
+    const double dST5_6 = 1.0*dUL5_2_6;
+    const double dq5_6 = CT5*dST5_6 - ST5*dCT5_6;
+    const double dDW7_1_6 = CS2_2 + JXS21;
+    const double dDW7_2_6 = JXS22 + t5;
+    const double dUL7_1_6 = -dDW7_1_6*t15 + 3.3333333333333335*dDW7_2_6*t4 - t17;
+    const double dUL7_2_6 = -dDW7_1_6*t14 - dDW7_2_6*t15 - t16;
+    const double dCT7_6 = 1.0*dUL7_1_6;
+    const double dST7_6 = 1.0*dUL7_2_6;
+    const double dq7_6 = CT7*dST7_6 - ST7*dCT7_6;
+    const double XD1 = JXS11*qda[0] + JXS21*qda[1];
+    const double XD2 = JXS12*qda[0] + JXS22*qda[1];
+    const double dS4_z = qda[0]*t2;
+    const double t25 = t1*t24;
+    const double dC4_z = -qda[0]*t1;
+    const double t26 = t2*t24;
+    const double dS6_z = qda[1]*t4;
+    const double t28 = t27*t3;
+    const double dC6_z = -qda[1]*t3;
+    const double t29 = t27*t4;
+    const double dCS1_1_z = -0.25*dS4_z;
+    const double ddCS1_1_z = 0.25*t25;
+    const double dCS1_2_z = 0.25*dC4_z;
+    const double ddCS1_2_z = -0.25*t26;
+    const double dCS2_1_z = -0.25*dS6_z;
+    const double ddCS2_1_z = 0.25*t28;
+    const double dCS2_2_z = 0.25*dC6_z;
+    const double ddCS2_2_z = -0.25*t29;
+    const double dDW5_1_z = XD1 - dCS1_1_z;
+    const double dDW5_2_z = XD2 - dCS1_2_z;
+    const double dDW7_1_z = XD1 - dCS2_1_z;
+    const double dDW7_2_z = XD2 - dCS2_2_z;
+    const double t46 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z;
+    const double ddFC1_z = -ddCS1_1_z*t18 - ddCS1_2_z*t19 + 2*t46;
+    const double t47 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z;
+    const double ddFC2_z = -ddCS2_1_z*t20 - ddCS2_2_z*t21 + 2*t47;
+    const double t30 = BJ2*qdda[1] - ddFC2_z;
+    const double t31 = BJ1*qdda[0] - ddFC1_z;
+    const double XAS11 = JXID*(-t19*t30 + t21*t31);
+    const double XAS12 = JXID*(t18*t30 - t20*t31);
+    const double ddS4_t = qdda[0]*t2 - t25;
+    const double ddC4_t = -qdda[0]*t1 - t26;
+    const double ddS6_t = qdda[1]*t4 - t28;
+    const double ddC6_t = -qdda[1]*t3 - t29;
+    const double ddCS1_1_t = -0.25*ddS4_t;
+    const double ddCS1_2_t = 0.25*ddC4_t;
+    const double ddCS2_1_t = -0.25*ddS6_t;
+    const double ddCS2_2_t = 0.25*ddC6_t;
+    const double ddDW5_1_t = XAS11 - ddCS1_1_t;
+    const double ddDW5_2_t = XAS12 - ddCS1_2_t;
+    const double t32 = 3.3333333333333335*DW5_1;
+    const double t33 = 3.3333333333333335*DW5_2;
+    const double dUL5_1_t = dC4_z*t33 - dDW5_1_z*t11 + dDW5_2_z*t10 - dS4_z*t32;
+    const double t34 = 6.666666666666667*dC4_z;
+    const double t35 = 6.666666666666667*dS4_z;
+    const double ddUL5_1_t = -dDW5_1_z*t35 + dDW5_2_z*t34 + ddC4_t*t33 - ddDW5_1_t*t11 + ddDW5_2_t*t10 - ddS4_t*t32;
+    const double dUL5_2_t = -dC4_z*t32 - dDW5_1_z*t10 - dDW5_2_z*t11 - dS4_z*t33;
+    const double ddUL5_2_t = -dDW5_1_z*t34 - dDW5_2_z*t35 - ddC4_t*t32 - ddDW5_1_t*t10 - ddDW5_2_t*t11 - ddS4_t*t33;
+    const double dCT5_t = 1.0*dUL5_1_t;
+    const double ddCT5_t = 1.0*ddUL5_1_t;
+    const double dST5_t = 1.0*dUL5_2_t;
+    const double ddST5_t = 1.0*ddUL5_2_t;
+    const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+    const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+    const double ddDW7_1_t = XAS11 - ddCS2_1_t;
+    const double ddDW7_2_t = XAS12 - ddCS2_2_t;
+    const double t36 = 3.3333333333333335*DW7_1;
+    const double t37 = 3.3333333333333335*DW7_2;
+    const double dUL7_1_t = dC6_z*t37 - dDW7_1_z*t15 + dDW7_2_z*t14 - dS6_z*t36;
+    const double t38 = 6.666666666666667*dC6_z;
+    const double t39 = 6.666666666666667*dS6_z;
+    const double ddUL7_1_t = -dDW7_1_z*t39 + dDW7_2_z*t38 + ddC6_t*t37 - ddDW7_1_t*t15 + ddDW7_2_t*t14 - ddS6_t*t36;
+    const double dUL7_2_t = -dC6_z*t36 - dDW7_1_z*t14 - dDW7_2_z*t15 - dS6_z*t37;
+    const double ddUL7_2_t = -dDW7_1_z*t38 - dDW7_2_z*t39 - ddC6_t*t36 - ddDW7_1_t*t14 - ddDW7_2_t*t15 - ddS6_t*t37;
+    const double dCT7_t = 1.0*dUL7_1_t;
+    const double ddCT7_t = 1.0*ddUL7_1_t;
+    const double dST7_t = 1.0*dUL7_2_t;
+    const double ddST7_t = 1.0*ddUL7_2_t;
+    const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+    const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+    const double VP23 = XAS12 + 9.81;
+    const double VP41 = 9.81*t2;
+    const double VP42 = -9.81*t1;
+    const double t40 = q5 - 0.3398369094541218;
     #if FIVEBAR_VECTOR_TRIG
-    const double C2 = fivebar_cos1(t10);
+    const double S5 = fivebar_sin1(t40);
     #else
-    const double C2 = cos(t10);
+    const double S5 = sin(t40);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double S2 = fivebar_sin1(t10);
+    const double C5 = fivebar_cos1(t40);
     #else
-    const double S2 = sin(t10);
+    const double C5 = cos(t40);
     #endif
-    const double sx02 = -C1*S2 - C2*S1;
-    const double nx02 = -C1*C2 + S1*S2;
-    const double Px06 = 0.3*sx02 - t1;
-    const double Py06 = -0.3*nx02 + t2;
-    const double t11 = q4 + 0.339836909454122;
+    const double W53 = dq5_t + qda[0];
+    const double WP53 = ddq5_t + qdda[0];
+    const double VP51 = C5*(VP41 - 0.25*t24) + S5*(VP42 + 0.25*qdda[0]);
+    const double VP61 = 9.81*t4;
+    const double VP62 = -9.81*t3;
+    const double t42 = q7 + 0.339836909454122;
     #if FIVEBAR_VECTOR_TRIG
-    const double C4 = fivebar_cos1(t11);
+    const double S7 = fivebar_sin1(t42);
     #else
-    const double C4 = cos(t11);
+    const double S7 = sin(t42);
     #endif
     #if FIVEBAR_VECTOR_TRIG
-    const double S4 = fivebar_sin1(t11);
+    const double C7 = fivebar_cos1(t42);
     #else
-    const double S4 = sin(t11);
+    const double C7 = cos(t42);
     #endif
-    const double sx04 = -C3*S4 - C4*S3;
-    const double nx04 = -C3*C4 + S3*S4;
-    const double Px05 = 0.3*sx04 - t3;
-    const double Py05 = -0.3*nx04 + t4;
-    const double t12 = -Py06 + t2;
-    const double t13 = Px06 + t1;
-    const double JY1_3 = 0.2 - Px05;
-    const double t14 = Py05 - t4;
-    const double t15 = -Px05 - t3;
-    const double t24 = t12*t15 - t13*t14;
-    const double DJ1 = 11.11111111111111*t24;
-    if (!(fabs(DJ1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
-    const double IJ1 = 11.11111111111111/DJ1;
-    const double MI111 = IJ1*t15;
-    const double MI112 = -IJ1*t14;
-    const double MI121 = -IJ1*t13;
-    const double MI122 = IJ1*t12;
-    const double W21 = MI111*Py06 - MI112*Px06;
-    const double W41 = MI121*Py06 - MI122*Px06;
-    const double W23_2 = -JY1_3*MI112 - MI111*Py05;
-    const double W43_2 = -JY1_3*MI122 - MI121*Py05;
-    const double qd2 = W21*qda[0] + W23_2*qda[1];
-    const double qd4 = W41*qda[0] + W43_2*qda[1];
-    const double WL1a_2z = qda[0] + qd2;
-    const double AL1a_2x = t1*t16;
-    const double AL1a_2y = -t16*t2;
-    const double WL1b_4z = qda[1] + qd4;
-    const double AL1b_4x = -t17*(-t3 - 0.2);
-    const double AL1b_4y = -t17*t4;
-    const double t18 = WL1b_4z*WL1b_4z;
-    const double AL1b_5x = AL1b_4x + t15*t18;
-    const double AL1b_5y = AL1b_4y - t14*t18;
-    const double t19 = WL1a_2z*WL1a_2z;
-    const double GX1 = AL1a_2x - AL1b_5x - t13*t19;
-    const double GY1 = AL1a_2y - AL1b_5y + t12*t19;
-    const double WD2 = -GX1*MI111 - GY1*MI112;
-    const double WD4 = -GX1*MI121 - GY1*MI122;
-    const double qdd2 = W21*qdda[0] + W23_2*qdda[1] + WD2;
-    const double qdd4 = W41*qdda[0] + W43_2*qdda[1] + WD4;
-    const double VP11 = 9.81*C1;
-    const double VP12 = -9.81*S1;
-    const double WP23 = qdda[0] + qdd2;
-    const double t21 = VP11 - 0.25*t16;
-    const double t22 = VP12 + 0.25*qdda[0];
-    const double VP21 = C2*t21 + S2*t22;
-    const double VP22 = C2*t22 - S2*t21;
-    const double VP31 = 9.81*C3;
-    const double VP32 = -9.81*S3;
-    const double WP43 = qdda[1] + qdd4;
-    const double VP41 = C4*(VP31 - 0.25*t17) + S4*(VP32 + 0.25*qdda[1]);
-    const double dFDI41_MX4 = -C4*t18 - S4*WP43;
-    const double dN33_MY4 = -VP41 + 0.25*dFDI41_MX4;
-    const double dFDI21_MX2 = -C2*t19 - S2*WP23;
-    const double dFDI21_MY2 = -C2*WP23 + S2*t19;
-    const double dN13_MX2 = VP22 - 0.25*dFDI21_MY2;
-    const double dN13_MY2 = -VP21 + 0.25*dFDI21_MX2;
-    const double dGAM2_FS2 = (((qd2) > 0) - ((qd2) < 0));
-    const double dGAM4_FS4 = (((qd4) > 0) - ((qd4) < 0));
-    Phi[0] = qdda[0];
-    Phi[1] = VP12;
-    Phi[2] = -VP11;
-    Phi[3] = dGAM1_FS1;
-    Phi[4] = qda[0];
-    Phi[5] = W21*WP23 + WP23;
-    Phi[6] = VP22*W21 + dN13_MX2;
-    Phi[7] = -VP21*W21 + dN13_MY2;
-    Phi[8] = W21*dGAM2_FS2;
-    Phi[9] = W21*qd2;
+    const double W73 = dq7_t + qda[1];
+    const double WP73 = ddq7_t + qdda[1];
+    const double VP71 = C7*(VP61 - 0.25*t27) + S7*(VP62 + 0.25*qdda[1]);
+    const double DV533 = W53*W53;
+    const double DV733 = W73*W73;
+    const double dFDI71_MX7 = -C7*DV733 - S7*WP73;
+    const double dN63_MY7 = -VP71 + 0.25*dFDI71_MX7;
+    const double dFDI51_MX5 = -C5*DV533 - S5*WP53;
+    const double dN43_MY5 = -VP51 + 0.25*dFDI51_MX5;
+    const double dGAM5_FS5 = (((dq5_t) > 0) - ((dq5_t) < 0));
+    const double dGAM7_FS7 = (((dq7_t) > 0) - ((dq7_t) < 0));
+    Phi[0] = JXS11*XAS11 + JXS12*VP23;
+    Phi[1] = qdda[0];
+    Phi[2] = VP42;
+    Phi[3] = -VP41;
+    Phi[4] = dGAM4_FS4;
+    Phi[5] = qda[0];
+    Phi[6] = WP53*dq5_4 + WP53;
+    Phi[7] = -VP51*dq5_4 + dN43_MY5;
+    Phi[8] = dGAM5_FS5*dq5_4;
+    Phi[9] = dq5_4*dq5_t;
     Phi[10] = 0;
     Phi[11] = 0;
     Phi[12] = 0;
     Phi[13] = 0;
     Phi[14] = 0;
-    Phi[15] = W41*WP43;
-    Phi[16] = -VP41*W41;
-    Phi[17] = W41*dGAM4_FS4;
-    Phi[18] = W41*qd4;
-    Phi[19] = 0;
+    Phi[15] = WP73*dq7_4;
+    Phi[16] = -VP71*dq7_4;
+    Phi[17] = dGAM7_FS7*dq7_4;
+    Phi[18] = dq7_4*dq7_t;
+    Phi[19] = JXS21*XAS11 + JXS22*VP23;
     Phi[20] = 0;
     Phi[21] = 0;
     Phi[22] = 0;
     Phi[23] = 0;
-    Phi[24] = W23_2*WP23;
-    Phi[25] = VP22*W23_2;
-    Phi[26] = -VP21*W23_2;
-    Phi[27] = W23_2*dGAM2_FS2;
-    Phi[28] = W23_2*qd2;
+    Phi[24] = 0;
+    Phi[25] = WP53*dq5_6;
+    Phi[26] = -VP51*dq5_6;
+    Phi[27] = dGAM5_FS5*dq5_6;
+    Phi[28] = dq5_6*dq5_t;
     Phi[29] = qdda[1];
-    Phi[30] = VP32;
-    Phi[31] = -VP31;
-    Phi[32] = dGAM3_FS3;
+    Phi[30] = VP62;
+    Phi[31] = -VP61;
+    Phi[32] = dGAM6_FS6;
     Phi[33] = qda[1];
-    Phi[34] = W43_2*WP43 + WP43;
-    Phi[35] = -VP41*W43_2 + dN33_MY4;
-    Phi[36] = W43_2*dGAM4_FS4;
-    Phi[37] = W43_2*qd4;
+    Phi[34] = WP73*dq7_6 + WP73;
+    Phi[35] = -VP71*dq7_6 + dN63_MY7;
+    Phi[36] = dGAM7_FS7*dq7_6;
+    Phi[37] = dq7_6*dq7_t;
     return 0;
 }
 
@@ -5197,153 +5020,240 @@ static int fivebar_regressor_closed_lanes(const double *FIVEBAR_RESTRICT qa, con
         const double TRA0_ = qa_[0][l];
         const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
         bad_ |= !(fabs(TRA0_) <= 1000.0);
-        const double S1 = TR0_.s;
-        const double C1 = TR0_.c;
+        const double t1 = TR0_.s;
+        const double t2 = TR0_.c;
         const double TRA1_ = qa_[1][l];
         const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
         bad_ |= !(fabs(TRA1_) <= 1000.0);
-        const double S3 = TR1_.s;
-        const double C3 = TR1_.c;
-        const double t16 = qda_[0][l]*qda_[0][l];
-        const double t17 = qda_[1][l]*qda_[1][l];
-        const double dGAM1_FS1 = (((qda_[0][l]) > 0) - ((qda_[0][l]) < 0));
-        const double dGAM3_FS3 = (((qda_[1][l]) > 0) - ((qda_[1][l]) < 0));
-        const double t1 = 0.25*S1;
-        const double t2 = 0.25*C1;
-        const double t3 = 0.25*S3 - 0.2;
-        const double t4 = 0.25*C3;
-        const double DL11 = t1 - t3;
-        const double DL12 = -t2 + t4;
-        const double DD1 = DL11*DL11 + DL12*DL12;
-        bad_ |= !(fabs(DD1) > FIVEBAR_SINGULAR_EPS);
-        const double HL1 = -0.25 + (0.09)/DD1;
-        const double AL1 = HL1 + fabs(HL1);
-        bad_ |= !(fabs(AL1) > FIVEBAR_SINGULAR_EPS);
-        const double KL12 = sqrt(HL1);
-        const double PL121 = (0.5)*DL11 - DL12*KL12 - t1;
-        const double PL122 = DL11*KL12 + (0.5)*DL12 + t2;
-        const double t6 = PL122 - t2;
-        const double t7 = PL121 + t1;
-        const double XL2 = C1*t6 - S1*t7;
-        const double YL2 = -C1*t7 - S1*t6;
-        const double q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2);
-        const double t8 = PL122 - t4;
-        const double t9 = PL121 + t3;
-        const double XL4 = C3*t8 - S3*t9;
-        const double YL4 = -C3*t9 - S3*t8;
-        const double q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4);
-        const double t10 = q2 - 0.3398369094541218;
-        const double TRA2_ = t10;
+        const double t3 = TR1_.s;
+        const double t4 = TR1_.c;
+        const double t7 = 0.532842712474619;
+        const double t24 = qda_[0][l]*qda_[0][l];
+        const double t27 = qda_[1][l]*qda_[1][l];
+        const double dGAM4_FS4 = (((qda_[0][l]) > 0) - ((qda_[0][l]) < 0));
+        const double dGAM6_FS6 = (((qda_[1][l]) > 0) - ((qda_[1][l]) < 0));
+        const double CS1_1 = -0.25*t1;
+        const double CS1_2 = 0.25*t2;
+        const double t5 = 0.25*t3;
+        const double CS2_1 = 0.2 - t5;
+        const double CS2_2 = 0.25*t4;
+        const double CP11 = 1.0*CS1_1;
+        const double CP12 = 1.0*CS1_2;
+        const double CP21 = 1.0*CS2_1;
+        const double CP22 = 1.0*CS2_2;
+        const double DXC = -CP11 + CP21;
+        const double DYC = -CP12 + CP22;
+        const double DDC = DXC*DXC + DYC*DYC;
+        bad_ |= !(fabs(DDC) > FIVEBAR_SINGULAR_EPS);
+        const double HC = -0.25 + 0.09/DDC;
+        const double AC = HC + fabs(HC);
+        bad_ |= !(fabs(AC) > FIVEBAR_SINGULAR_EPS);
+        const double RC = sqrt(HC);
+        const double t6 = 1.0*RC;
+        const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t6;
+        const double XP2 = 1.0*CP12 + DXC*t6 + 0.5*DYC;
+        const double q1 = XP1 - 0.1;
+        const double q2 = XP2 - t7;
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t7;
+        const double DW5_1 = -CS1_1 + PP1_1;
+        const double DW5_2 = -CS1_2 + PP2_2;
+        const double t10 = 3.3333333333333335*t2;
+        const double t11 = 3.3333333333333335*t1;
+        const double t12 = -DW5_1*t11 + DW5_2*t10;
+        const double t13 = DW5_1*t10 + DW5_2*t11;
+        const double CT5 = 1.0*t12;
+        const double ST5 = -1.0*t13;
+        const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+        const double DW7_1 = -CS2_1 + PP1_1;
+        const double DW7_2 = -CS2_2 + PP2_2;
+        const double t14 = 3.3333333333333335*t4;
+        const double t15 = 3.3333333333333335*t3;
+        const double t16 = -DW7_1*t15 + DW7_2*t14;
+        const double t17 = DW7_1*t14 + DW7_2*t15;
+        const double CT7 = 1.0*t16;
+        const double ST7 = -1.0*t17;
+        const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+        const double t18 = 2*DW5_1;
+        const double t19 = 2*DW5_2;
+        const double t44 = DW5_1*t2 + DW5_2*t1;
+        const double BJ1 = -0.5*t44;
+        const double t20 = 2*DW7_1;
+        const double t21 = 2*DW7_2;
+        const double t45 = DW7_1*t4 + DW7_2*t3;
+        const double BJ2 = -0.5*t45;
+        const double JXDET = t18*t21 - t19*t20;
+        bad_ |= !(fabs(JXDET) > FIVEBAR_SINGULAR_EPS);
+        const double JXID = 1.0/JXDET;
+        const double t22 = BJ1*JXID;
+        const double JXS11 = t21*t22;
+        const double JXS12 = -t20*t22;
+        const double t23 = BJ2*JXID;
+        const double JXS21 = -t19*t23;
+        const double JXS22 = t18*t23;
+        const double dDW5_1_4 = CS1_2 + JXS11;
+        const double dDW5_2_4 = -CS1_1 + JXS12;
+        const double dUL5_1_4 = -dDW5_1_4*t11 + 3.3333333333333335*dDW5_2_4*t2 - t13;
+        const double dUL5_2_4 = -dDW5_1_4*t10 - dDW5_2_4*t11 - t12;
+        const double dCT5_4 = 1.0*dUL5_1_4;
+        const double dST5_4 = 1.0*dUL5_2_4;
+        const double dq5_4 = CT5*dST5_4 - ST5*dCT5_4;
+        const double dUL7_1_4 = -JXS11*t15 + JXS12*t14;
+        const double dUL7_2_4 = -JXS11*t14 - JXS12*t15;
+        const double dCT7_4 = 1.0*dUL7_1_4;
+        const double dST7_4 = 1.0*dUL7_2_4;
+        const double dq7_4 = CT7*dST7_4 - ST7*dCT7_4;
+        const double dUL5_1_6 = -JXS21*t11 + JXS22*t10;
+        const double dUL5_2_6 = -JXS21*t10 - JXS22*t11;
+        const double dCT5_6 = 1.0*dUL5_1_6;
+        const double dST5_6 = 1.0*dUL5_2_6;
+        const double dq5_6 = CT5*dST5_6 - ST5*dCT5_6;
+        const double dDW7_1_6 = CS2_2 + JXS21;
+        const double dDW7_2_6 = JXS22 + t5;
+        const double dUL7_1_6 = -dDW7_1_6*t15 + 3.3333333333333335*dDW7_2_6*t4 - t17;
+        const double dUL7_2_6 = -dDW7_1_6*t14 - dDW7_2_6*t15 - t16;
+        const double dCT7_6 = 1.0*dUL7_1_6;
+        const double dST7_6 = 1.0*dUL7_2_6;
+        const double dq7_6 = CT7*dST7_6 - ST7*dCT7_6;
+        const double XD1 = JXS11*qda_[0][l] + JXS21*qda_[1][l];
+        const double XD2 = JXS12*qda_[0][l] + JXS22*qda_[1][l];
+        const double dS4_z = qda_[0][l]*t2;
+        const double t25 = t1*t24;
+        const double dC4_z = -qda_[0][l]*t1;
+        const double t26 = t2*t24;
+        const double dS6_z = qda_[1][l]*t4;
+        const double t28 = t27*t3;
+        const double dC6_z = -qda_[1][l]*t3;
+        const double t29 = t27*t4;
+        const double dCS1_1_z = -0.25*dS4_z;
+        const double ddCS1_1_z = 0.25*t25;
+        const double dCS1_2_z = 0.25*dC4_z;
+        const double ddCS1_2_z = -0.25*t26;
+        const double dCS2_1_z = -0.25*dS6_z;
+        const double ddCS2_1_z = 0.25*t28;
+        const double dCS2_2_z = 0.25*dC6_z;
+        const double ddCS2_2_z = -0.25*t29;
+        const double dDW5_1_z = XD1 - dCS1_1_z;
+        const double dDW5_2_z = XD2 - dCS1_2_z;
+        const double dDW7_1_z = XD1 - dCS2_1_z;
+        const double dDW7_2_z = XD2 - dCS2_2_z;
+        const double t46 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z;
+        const double ddFC1_z = -ddCS1_1_z*t18 - ddCS1_2_z*t19 + 2*t46;
+        const double t47 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z;
+        const double ddFC2_z = -ddCS2_1_z*t20 - ddCS2_2_z*t21 + 2*t47;
+        const double t30 = BJ2*qdda_[1][l] - ddFC2_z;
+        const double t31 = BJ1*qdda_[0][l] - ddFC1_z;
+        const double XAS11 = JXID*(-t19*t30 + t21*t31);
+        const double XAS12 = JXID*(t18*t30 - t20*t31);
+        const double ddS4_t = qdda_[0][l]*t2 - t25;
+        const double ddC4_t = -qdda_[0][l]*t1 - t26;
+        const double ddS6_t = qdda_[1][l]*t4 - t28;
+        const double ddC6_t = -qdda_[1][l]*t3 - t29;
+        const double ddCS1_1_t = -0.25*ddS4_t;
+        const double ddCS1_2_t = 0.25*ddC4_t;
+        const double ddCS2_1_t = -0.25*ddS6_t;
+        const double ddCS2_2_t = 0.25*ddC6_t;
+        const double ddDW5_1_t = XAS11 - ddCS1_1_t;
+        const double ddDW5_2_t = XAS12 - ddCS1_2_t;
+        const double t32 = 3.3333333333333335*DW5_1;
+        const double t33 = 3.3333333333333335*DW5_2;
+        const double dUL5_1_t = dC4_z*t33 - dDW5_1_z*t11 + dDW5_2_z*t10 - dS4_z*t32;
+        const double t34 = 6.666666666666667*dC4_z;
+        const double t35 = 6.666666666666667*dS4_z;
+        const double ddUL5_1_t = -dDW5_1_z*t35 + dDW5_2_z*t34 + ddC4_t*t33 - ddDW5_1_t*t11 + ddDW5_2_t*t10 - ddS4_t*t32;
+        const double dUL5_2_t = -dC4_z*t32 - dDW5_1_z*t10 - dDW5_2_z*t11 - dS4_z*t33;
+        const double ddUL5_2_t = -dDW5_1_z*t34 - dDW5_2_z*t35 - ddC4_t*t32 - ddDW5_1_t*t10 - ddDW5_2_t*t11 - ddS4_t*t33;
+        const double dCT5_t = 1.0*dUL5_1_t;
+        const double ddCT5_t = 1.0*ddUL5_1_t;
+        const double dST5_t = 1.0*dUL5_2_t;
+        const double ddST5_t = 1.0*ddUL5_2_t;
+        const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+        const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+        const double ddDW7_1_t = XAS11 - ddCS2_1_t;
+        const double ddDW7_2_t = XAS12 - ddCS2_2_t;
+        const double t36 = 3.3333333333333335*DW7_1;
+        const double t37 = 3.3333333333333335*DW7_2;
+        const double dUL7_1_t = dC6_z*t37 - dDW7_1_z*t15 + dDW7_2_z*t14 - dS6_z*t36;
+        const double t38 = 6.666666666666667*dC6_z;
+        const double t39 = 6.666666666666667*dS6_z;
+        const double ddUL7_1_t = -dDW7_1_z*t39 + dDW7_2_z*t38 + ddC6_t*t37 - ddDW7_1_t*t15 + ddDW7_2_t*t14 - ddS6_t*t36;
+        const double dUL7_2_t = -dC6_z*t36 - dDW7_1_z*t14 - dDW7_2_z*t15 - dS6_z*t37;
+        const double ddUL7_2_t = -dDW7_1_z*t38 - dDW7_2_z*t39 - ddC6_t*t36 - ddDW7_1_t*t14 - ddDW7_2_t*t15 - ddS6_t*t37;
+        const double dCT7_t = 1.0*dUL7_1_t;
+        const double ddCT7_t = 1.0*ddUL7_1_t;
+        const double dST7_t = 1.0*dUL7_2_t;
+        const double ddST7_t = 1.0*ddUL7_2_t;
+        const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+        const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+        const double VP23 = XAS12 + 9.81;
+        const double VP41 = 9.81*t2;
+        const double VP42 = -9.81*t1;
+        const double t40 = q5 - 0.3398369094541218;
+        const double TRA2_ = t40;
         const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
         bad_ |= !(fabs(TRA2_) <= 1000.0);
-        const double C2 = TR2_.c;
-        const double S2 = TR2_.s;
-        const double sx02 = -C1*S2 - C2*S1;
-        const double nx02 = -C1*C2 + S1*S2;
-        const double Px06 = 0.3*sx02 - t1;
-        const double Py06 = -0.3*nx02 + t2;
-        const double t11 = q4 + 0.339836909454122;
-        const double TRA3_ = t11;
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double W53 = dq5_t + qda_[0][l];
+        const double WP53 = ddq5_t + qdda_[0][l];
+        const double VP51 = C5*(VP41 - 0.25*t24) + S5*(VP42 + 0.25*qdda_[0][l]);
+        const double VP61 = 9.81*t4;
+        const double VP62 = -9.81*t3;
+        const double t42 = q7 + 0.339836909454122;
+        const double TRA3_ = t42;
         const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
         bad_ |= !(fabs(TRA3_) <= 1000.0);
-        const double C4 = TR3_.c;
-        const double S4 = TR3_.s;
-        const double sx04 = -C3*S4 - C4*S3;
-        const double nx04 = -C3*C4 + S3*S4;
-        const double Px05 = 0.3*sx04 - t3;
-        const double Py05 = -0.3*nx04 + t4;
-        const double t12 = -Py06 + t2;
-        const double t13 = Px06 + t1;
-        const double JY1_3 = 0.2 - Px05;
-        const double t14 = Py05 - t4;
-        const double t15 = -Px05 - t3;
-        const double t24 = t12*t15 - t13*t14;
-        const double DJ1 = 11.11111111111111*t24;
-        bad_ |= !(fabs(DJ1) > FIVEBAR_SINGULAR_EPS);
-        const double IJ1 = 11.11111111111111/DJ1;
-        const double MI111 = IJ1*t15;
-        const double MI112 = -IJ1*t14;
-        const double MI121 = -IJ1*t13;
-        const double MI122 = IJ1*t12;
-        const double W21 = MI111*Py06 - MI112*Px06;
-        const double W41 = MI121*Py06 - MI122*Px06;
-        const double W23_2 = -JY1_3*MI112 - MI111*Py05;
-        const double W43_2 = -JY1_3*MI122 - MI121*Py05;
-        const double qd2 = W21*qda_[0][l] + W23_2*qda_[1][l];
-        const double qd4 = W41*qda_[0][l] + W43_2*qda_[1][l];
-        const double WL1a_2z = qda_[0][l] + qd2;
-        const double AL1a_2x = t1*t16;
-        const double AL1a_2y = -t16*t2;
-        const double WL1b_4z = qda_[1][l] + qd4;
-        const double AL1b_4x = -t17*(-t3 - 0.2);
-        const double AL1b_4y = -t17*t4;
-        const double t18 = WL1b_4z*WL1b_4z;
-        const double AL1b_5x = AL1b_4x + t15*t18;
-        const double AL1b_5y = AL1b_4y - t14*t18;
-        const double t19 = WL1a_2z*WL1a_2z;
-        const double GX1 = AL1a_2x - AL1b_5x - t13*t19;
-        const double GY1 = AL1a_2y - AL1b_5y + t12*t19;
-        const double WD2 = -GX1*MI111 - GY1*MI112;
-        const double WD4 = -GX1*MI121 - GY1*MI122;
-        const double qdd2 = W21*qdda_[0][l] + W23_2*qdda_[1][l] + WD2;
-        const double qdd4 = W41*qdda_[0][l] + W43_2*qdda_[1][l] + WD4;
-        const double VP11 = 9.81*C1;
-        const double VP12 = -9.81*S1;
-        const double WP23 = qdda_[0][l] + qdd2;
-        const double t21 = VP11 - 0.25*t16;
-        const double t22 = VP12 + 0.25*qdda_[0][l];
-        const double VP21 = C2*t21 + S2*t22;
-        const double VP22 = C2*t22 - S2*t21;
-        const double VP31 = 9.81*C3;
-        const double VP32 = -9.81*S3;
-        const double WP43 = qdda_[1][l] + qdd4;
-        const double VP41 = C4*(VP31 - 0.25*t17) + S4*(VP32 + 0.25*qdda_[1][l]);
-        const double dFDI41_MX4 = -C4*t18 - S4*WP43;
-        const double dN33_MY4 = -VP41 + 0.25*dFDI41_MX4;
-        const double dFDI21_MX2 = -C2*t19 - S2*WP23;
-        const double dFDI21_MY2 = -C2*WP23 + S2*t19;
-        const double dN13_MX2 = VP22 - 0.25*dFDI21_MY2;
-        const double dN13_MY2 = -VP21 + 0.25*dFDI21_MX2;
-        const double dGAM2_FS2 = (((qd2) > 0) - ((qd2) < 0));
-        const double dGAM4_FS4 = (((qd4) > 0) - ((qd4) < 0));
-        Phi_[0][l] = qdda_[0][l];
-        Phi_[1][l] = VP12;
-        Phi_[2][l] = -VP11;
-        Phi_[3][l] = dGAM1_FS1;
-        Phi_[4][l] = qda_[0][l];
-        Phi_[5][l] = W21*WP23 + WP23;
-        Phi_[6][l] = VP22*W21 + dN13_MX2;
-        Phi_[7][l] = -VP21*W21 + dN13_MY2;
-        Phi_[8][l] = W21*dGAM2_FS2;
-        Phi_[9][l] = W21*qd2;
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double W73 = dq7_t + qda_[1][l];
+        const double WP73 = ddq7_t + qdda_[1][l];
+        const double VP71 = C7*(VP61 - 0.25*t27) + S7*(VP62 + 0.25*qdda_[1][l]);
+        const double DV533 = W53*W53;
+        const double DV733 = W73*W73;
+        const double dFDI71_MX7 = -C7*DV733 - S7*WP73;
+        const double dN63_MY7 = -VP71 + 0.25*dFDI71_MX7;
+        const double dFDI51_MX5 = -C5*DV533 - S5*WP53;
+        const double dN43_MY5 = -VP51 + 0.25*dFDI51_MX5;
+        const double dGAM5_FS5 = (((dq5_t) > 0) - ((dq5_t) < 0));
+        const double dGAM7_FS7 = (((dq7_t) > 0) - ((dq7_t) < 0));
+        Phi_[0][l] = JXS11*XAS11 + JXS12*VP23;
+        Phi_[1][l] = qdda_[0][l];
+        Phi_[2][l] = VP42;
+        Phi_[3][l] = -VP41;
+        Phi_[4][l] = dGAM4_FS4;
+        Phi_[5][l] = qda_[0][l];
+        Phi_[6][l] = WP53*dq5_4 + WP53;
+        Phi_[7][l] = -VP51*dq5_4 + dN43_MY5;
+        Phi_[8][l] = dGAM5_FS5*dq5_4;
+        Phi_[9][l] = dq5_4*dq5_t;
         Phi_[10][l] = 0;
         Phi_[11][l] = 0;
         Phi_[12][l] = 0;
         Phi_[13][l] = 0;
         Phi_[14][l] = 0;
-        Phi_[15][l] = W41*WP43;
-        Phi_[16][l] = -VP41*W41;
-        Phi_[17][l] = W41*dGAM4_FS4;
-        Phi_[18][l] = W41*qd4;
-        Phi_[19][l] = 0;
+        Phi_[15][l] = WP73*dq7_4;
+        Phi_[16][l] = -VP71*dq7_4;
+        Phi_[17][l] = dGAM7_FS7*dq7_4;
+        Phi_[18][l] = dq7_4*dq7_t;
+        Phi_[19][l] = JXS21*XAS11 + JXS22*VP23;
         Phi_[20][l] = 0;
         Phi_[21][l] = 0;
         Phi_[22][l] = 0;
         Phi_[23][l] = 0;
-        Phi_[24][l] = W23_2*WP23;
-        Phi_[25][l] = VP22*W23_2;
-        Phi_[26][l] = -VP21*W23_2;
-        Phi_[27][l] = W23_2*dGAM2_FS2;
-        Phi_[28][l] = W23_2*qd2;
+        Phi_[24][l] = 0;
+        Phi_[25][l] = WP53*dq5_6;
+        Phi_[26][l] = -VP51*dq5_6;
+        Phi_[27][l] = dGAM5_FS5*dq5_6;
+        Phi_[28][l] = dq5_6*dq5_t;
         Phi_[29][l] = qdda_[1][l];
-        Phi_[30][l] = VP32;
-        Phi_[31][l] = -VP31;
-        Phi_[32][l] = dGAM3_FS3;
+        Phi_[30][l] = VP62;
+        Phi_[31][l] = -VP61;
+        Phi_[32][l] = dGAM6_FS6;
         Phi_[33][l] = qda_[1][l];
-        Phi_[34][l] = W43_2*WP43 + WP43;
-        Phi_[35][l] = -VP41*W43_2 + dN33_MY4;
-        Phi_[36][l] = W43_2*dGAM4_FS4;
-        Phi_[37][l] = W43_2*qd4;
+        Phi_[34][l] = WP73*dq7_6 + WP73;
+        Phi_[35][l] = -VP71*dq7_6 + dN63_MY7;
+        Phi_[36][l] = dGAM7_FS7*dq7_6;
+        Phi_[37][l] = dq7_6*dq7_t;
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
         for (int j = 0; j < 38; ++j)
@@ -5367,31 +5277,29 @@ int fivebar_regressor_closed_batch(int count, const double *FIVEBAR_RESTRICT qa,
     return singular;
 }
 
-/* Base inertial parameters of the closed structure (19, against 20 for its equivalent tree): ZZR1 + 0.208333333333*MX4; MXR1 + 0.833333333333*MX4; MY1; FS1; FV1; ZZ2 + 0.3*MX4; MX2 + MX4; MY2; FS2; FV2; ZZR3 - 0.208333333333*MX4; MXR3 - 0.833333333333*MX4; MY3; FS3; FV3; ZZ4 - 0.3*MX4; MY4; FS4; FV4. Cost: 3 mul, 7 add, 0 div, 0 fn. */
-void fivebar_base_parameters_closed(const double chi[20], double chi_closed[19])
+/* Base inertial parameters of the closed structure (19, against 21 for its equivalent tree): MR2 + 3.33333333333*MX5 + 3.33333333333*MX7; ZZR4 - 0.208333333333*MX5; MXR4 - 0.833333333333*MX5; MY4; FS4; FV4; ZZ5 - 0.3*MX5; MY5; FS5; FV5; ZZR6 - 0.208333333333*MX7; MXR6 - 0.833333333333*MX7; MY6; FS6; FV6; ZZ7 - 0.3*MX7; MY7; FS7; FV7. Cost: 7 mul, 8 add, 0 div, 0 fn. */
+void fivebar_base_parameters_closed(const double chi[21], double chi_closed[19])
 {
-    const double t1 = 0.208333333333*chi[16];
-    const double t2 = 0.833333333333*chi[16];
-    const double t3 = 0.3*chi[16];
-    chi_closed[0] = chi[0] + t1;
-    chi_closed[1] = chi[1] + t2;
-    chi_closed[2] = chi[2];
+    const double t1 = chi[7] + chi[17];
+    chi_closed[0] = chi[0] + 3.33333333333*t1;
+    chi_closed[1] = -0.208333333333*chi[7] + chi[1];
+    chi_closed[2] = -0.833333333333*chi[7] + chi[2];
     chi_closed[3] = chi[3];
     chi_closed[4] = chi[4];
-    chi_closed[5] = chi[5] + t3;
-    chi_closed[6] = chi[6] + chi[16];
-    chi_closed[7] = chi[7];
-    chi_closed[8] = chi[8];
-    chi_closed[9] = chi[9];
-    chi_closed[10] = chi[10] - t1;
-    chi_closed[11] = chi[11] - t2;
-    chi_closed[12] = chi[12];
-    chi_closed[13] = chi[13];
-    chi_closed[14] = chi[14];
-    chi_closed[15] = chi[15] - t3;
-    chi_closed[16] = chi[17];
-    chi_closed[17] = chi[18];
-    chi_closed[18] = chi[19];
+    chi_closed[5] = chi[5];
+    chi_closed[6] = -0.3*chi[7] + chi[6];
+    chi_closed[7] = chi[8];
+    chi_closed[8] = chi[9];
+    chi_closed[9] = chi[10];
+    chi_closed[10] = -0.208333333333*chi[17] + chi[11];
+    chi_closed[11] = -0.833333333333*chi[17] + chi[12];
+    chi_closed[12] = chi[13];
+    chi_closed[13] = chi[14];
+    chi_closed[14] = chi[15];
+    chi_closed[15] = -0.3*chi[17] + chi[16];
+    chi_closed[16] = chi[18];
+    chi_closed[17] = chi[19];
+    chi_closed[18] = chi[20];
 }
 
 #if FIVEBAR_VECTOR_BATCH
@@ -5402,35 +5310,33 @@ void fivebar_base_parameters_closed(const double chi[20], double chi_closed[19])
    an angle beyond the kernel's range). */
 static int fivebar_base_parameters_closed_lanes(const double *FIVEBAR_RESTRICT chi, double *FIVEBAR_RESTRICT chi_closed)
 {
-    double chi_[20][FIVEBAR_LANES];
+    double chi_[21][FIVEBAR_LANES];
     double chi_closed_[19][FIVEBAR_LANES];
     int bad_ = 0;
     for (int l = 0; l < FIVEBAR_LANES; ++l)
-        for (int j = 0; j < 20; ++j)
-            chi_[j][l] = chi[20 * l + j];
+        for (int j = 0; j < 21; ++j)
+            chi_[j][l] = chi[21 * l + j];
     for (int l = 0; l < FIVEBAR_LANES; ++l) {
-        const double t1 = 0.208333333333*chi_[16][l];
-        const double t2 = 0.833333333333*chi_[16][l];
-        const double t3 = 0.3*chi_[16][l];
-        chi_closed_[0][l] = chi_[0][l] + t1;
-        chi_closed_[1][l] = chi_[1][l] + t2;
-        chi_closed_[2][l] = chi_[2][l];
+        const double t1 = chi_[7][l] + chi_[17][l];
+        chi_closed_[0][l] = chi_[0][l] + 3.33333333333*t1;
+        chi_closed_[1][l] = -0.208333333333*chi_[7][l] + chi_[1][l];
+        chi_closed_[2][l] = -0.833333333333*chi_[7][l] + chi_[2][l];
         chi_closed_[3][l] = chi_[3][l];
         chi_closed_[4][l] = chi_[4][l];
-        chi_closed_[5][l] = chi_[5][l] + t3;
-        chi_closed_[6][l] = chi_[6][l] + chi_[16][l];
-        chi_closed_[7][l] = chi_[7][l];
-        chi_closed_[8][l] = chi_[8][l];
-        chi_closed_[9][l] = chi_[9][l];
-        chi_closed_[10][l] = chi_[10][l] - t1;
-        chi_closed_[11][l] = chi_[11][l] - t2;
-        chi_closed_[12][l] = chi_[12][l];
-        chi_closed_[13][l] = chi_[13][l];
-        chi_closed_[14][l] = chi_[14][l];
-        chi_closed_[15][l] = chi_[15][l] - t3;
-        chi_closed_[16][l] = chi_[17][l];
-        chi_closed_[17][l] = chi_[18][l];
-        chi_closed_[18][l] = chi_[19][l];
+        chi_closed_[5][l] = chi_[5][l];
+        chi_closed_[6][l] = -0.3*chi_[7][l] + chi_[6][l];
+        chi_closed_[7][l] = chi_[8][l];
+        chi_closed_[8][l] = chi_[9][l];
+        chi_closed_[9][l] = chi_[10][l];
+        chi_closed_[10][l] = -0.208333333333*chi_[17][l] + chi_[11][l];
+        chi_closed_[11][l] = -0.833333333333*chi_[17][l] + chi_[12][l];
+        chi_closed_[12][l] = chi_[13][l];
+        chi_closed_[13][l] = chi_[14][l];
+        chi_closed_[14][l] = chi_[15][l];
+        chi_closed_[15][l] = -0.3*chi_[17][l] + chi_[16][l];
+        chi_closed_[16][l] = chi_[18][l];
+        chi_closed_[17][l] = chi_[19][l];
+        chi_closed_[18][l] = chi_[20][l];
     }
     for (int l = 0; l < FIVEBAR_LANES; ++l)
         for (int j = 0; j < 19; ++j)
@@ -5445,10 +5351,4541 @@ void fivebar_base_parameters_closed_batch(int count, const double *FIVEBAR_RESTR
     int k = 0;
 #if FIVEBAR_VECTOR_BATCH
     for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
-        if (fivebar_base_parameters_closed_lanes(chi + (long)k * 20, chi_closed + (long)k * 19))
+        if (fivebar_base_parameters_closed_lanes(chi + (long)k * 21, chi_closed + (long)k * 19))
             for (int i = k; i < k + FIVEBAR_LANES; ++i)
-                fivebar_base_parameters_closed(chi + (long)i * 20, chi_closed + (long)i * 19);
+                fivebar_base_parameters_closed(chi + (long)i * 21, chi_closed + (long)i * 19);
 #endif
     for (; k < count; ++k)
-        fivebar_base_parameters_closed(chi + (long)k * 20, chi_closed + (long)k * 19);
+        fivebar_base_parameters_closed(chi + (long)k * 21, chi_closed + (long)k * 19);
+}
+
+/* Identification model of the parallel robot in its platform coordinates: Gamma_a = Phi_x(x, xd, xdd) chi_closed = B' A^-T K' Phi_tree chi, chi_closed the closed structure's base parameters (base_parameters_closed). Cost: 483 mul, 204 add, 7 div, 9 fn. */
+int fivebar_regressor_parallel(const double x[2], const double xd[2], const double xdd[2], double Phi[38])
+{
+    const double q1 = x[0] - 0.1;
+    const double t1 = 0.532842712474619;
+    const double dXL4_t = 0.25*xd[1];
+    const double ddXL4_t = 0.25*xdd[1];
+    const double dYL4_t = 0.25*xd[0];
+    const double ddYL4_t = 0.25*xdd[0];
+    const double VP23 = xdd[1] + 9.81;
+    const double q2 = -t1 + x[1];
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t1;
+    const double XL4 = 0.25*PP2_2;
+    const double YL4 = 0.25*PP1_1;
+    const double t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998;
+    const double ZL4 = (0.5)*PP1_1*PP1_1 + t2;
+    const double t3 = XL4*XL4;
+    const double RH4 = YL4*YL4 + t3;
+    if (!(fabs(RH4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
+    const double HD4 = RH4 - ZL4*ZL4;
+    const double AD4 = HD4 + fabs(HD4);
+    if (!(fabs(AD4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
+    const double RD4 = sqrt(HD4);
+    const double t4 = 1.0/RH4;
+    const double CT4 = t4*(-RD4*XL4 + YL4*ZL4);
+    const double ST4 = t4*(RD4*YL4 + XL4*ZL4);
+    const double t5 = 0.25*CT4;
+    const double t6 = 0.25*ST4;
+    const double DW5_1 = PP1_1 - t5;
+    const double DW5_2 = PP2_2 - t6;
+    const double t7 = 3.3333333333333335*CT4;
+    const double t8 = 3.3333333333333335*ST4;
+    const double UL5_1 = DW5_1*t7 + DW5_2*t8;
+    const double UL5_2 = -DW5_1*t8 + DW5_2*t7;
+    const double CT5 = 1.0*UL5_1;
+    const double ST5 = 1.0*UL5_2;
+    const double WL6_1 = PP1_1 - 0.2;
+    const double YL6 = 0.25*WL6_1;
+    const double ZL6 = (0.5)*WL6_1*WL6_1 + t2;
+    const double RH6 = YL6*YL6 + t3;
+    if (!(fabs(RH6) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
+    const double HD6 = RH6 - ZL6*ZL6;
+    const double AD6 = HD6 + fabs(HD6);
+    if (!(fabs(AD6) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
+    const double RD6 = sqrt(HD6);
+    const double t9 = 1.0/RH6;
+    const double CT6 = t9*(RD6*XL4 + YL6*ZL6);
+    const double ST6 = t9*(-RD6*YL6 + XL4*ZL6);
+    const double t10 = 0.25*CT6;
+    const double SL7_1 = t10 + 0.2;
+    const double t11 = 0.25*ST6;
+    const double DW7_1 = PP1_1 - SL7_1;
+    const double DW7_2 = PP2_2 - t11;
+    const double t12 = 3.3333333333333335*CT6;
+    const double t13 = 3.3333333333333335*ST6;
+    const double UL7_1 = DW7_1*t12 + DW7_2*t13;
+    const double UL7_2 = -DW7_1*t13 + DW7_2*t12;
+    const double CT7 = 1.0*UL7_1;
+    const double ST7 = 1.0*UL7_2;
+    const double t14 = PP2_2*xd[1];
+    const double dZL4_t = PP1_1*xd[0] + t14;
+    const double t15 = PP2_2*xdd[1] + xd[0]*xd[0] + xd[1]*xd[1];
+    const double ddZL4_t = PP1_1*xdd[0] + t15;
+    const double t16 = 1.0/RD4;
+    const double t17 = -CT4*dYL4_t - ST4*dXL4_t + dZL4_t;
+    const double t18 = t16*t17;
+    const double TH4__t_2 = -t16*(-CT4*ddYL4_t - ST4*ddXL4_t + ddZL4_t + 2*t18*(CT4*dXL4_t - ST4*dYL4_t) + ZL4*(t17*t17)/(RD4*RD4));
+    const double dCT4_t = ST4*t18;
+    const double t19 = t18*t18;
+    const double ddCT4_t = -CT4*t19 - ST4*TH4__t_2;
+    const double dST4_t = -CT4*t18;
+    const double ddST4_t = CT4*TH4__t_2 - ST4*t19;
+    const double dSL5_1_t = 0.25*dCT4_t;
+    const double ddSL5_1_t = 0.25*ddCT4_t;
+    const double dSL5_2_t = 0.25*dST4_t;
+    const double ddSL5_2_t = 0.25*ddST4_t;
+    const double dDW5_1_t = -dSL5_1_t + xd[0];
+    const double ddDW5_1_t = -ddSL5_1_t + xdd[0];
+    const double dDW5_2_t = -dSL5_2_t + xd[1];
+    const double ddDW5_2_t = -ddSL5_2_t + xdd[1];
+    const double t24 = 3.3333333333333335*DW5_1;
+    const double t25 = 3.3333333333333335*DW5_2;
+    const double dUL5_1_t = dCT4_t*t24 + dDW5_1_t*t7 + dDW5_2_t*t8 + dST4_t*t25;
+    const double t26 = 6.666666666666667*dCT4_t;
+    const double t27 = 6.666666666666667*dST4_t;
+    const double ddUL5_1_t = dDW5_1_t*t26 + dDW5_2_t*t27 + ddCT4_t*t24 + ddDW5_1_t*t7 + ddDW5_2_t*t8 + ddST4_t*t25;
+    const double dUL5_2_t = dCT4_t*t25 - dDW5_1_t*t8 + dDW5_2_t*t7 - dST4_t*t24;
+    const double ddUL5_2_t = -dDW5_1_t*t27 + dDW5_2_t*t26 + ddCT4_t*t25 - ddDW5_1_t*t8 + ddDW5_2_t*t7 - ddST4_t*t24;
+    const double dCT5_t = 1.0*dUL5_1_t;
+    const double ddCT5_t = 1.0*ddUL5_1_t;
+    const double dST5_t = 1.0*dUL5_2_t;
+    const double ddST5_t = 1.0*ddUL5_2_t;
+    const double dq4_t = CT4*dST4_t - ST4*dCT4_t;
+    const double ddq4_t = CT4*ddST4_t - ST4*ddCT4_t;
+    const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+    const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+    const double dZL6_t = WL6_1*xd[0] + t14;
+    const double ddZL6_t = WL6_1*xdd[0] + t15;
+    const double t28 = 1.0/RD6;
+    const double t29 = -CT6*dYL4_t - ST6*dXL4_t + dZL6_t;
+    const double t30 = t28*t29;
+    const double TH6__t_2 = t28*(-CT6*ddYL4_t - ST6*ddXL4_t + ddZL6_t - 2*t30*(CT6*dXL4_t - ST6*dYL4_t) + ZL6*(t29*t29)/(RD6*RD6));
+    const double dCT6_t = -ST6*t30;
+    const double t31 = t30*t30;
+    const double ddCT6_t = -CT6*t31 - ST6*TH6__t_2;
+    const double dST6_t = CT6*t30;
+    const double ddST6_t = CT6*TH6__t_2 - ST6*t31;
+    const double dSL7_1_t = 0.25*dCT6_t;
+    const double ddSL7_1_t = 0.25*ddCT6_t;
+    const double dSL7_2_t = 0.25*dST6_t;
+    const double ddSL7_2_t = 0.25*ddST6_t;
+    const double dDW7_1_t = -dSL7_1_t + xd[0];
+    const double ddDW7_1_t = -ddSL7_1_t + xdd[0];
+    const double dDW7_2_t = -dSL7_2_t + xd[1];
+    const double ddDW7_2_t = -ddSL7_2_t + xdd[1];
+    const double t32 = 3.3333333333333335*DW7_1;
+    const double t33 = 3.3333333333333335*DW7_2;
+    const double dUL7_1_t = dCT6_t*t32 + dDW7_1_t*t12 + dDW7_2_t*t13 + dST6_t*t33;
+    const double t34 = 6.666666666666667*dCT6_t;
+    const double t35 = 6.666666666666667*dST6_t;
+    const double ddUL7_1_t = dDW7_1_t*t34 + dDW7_2_t*t35 + ddCT6_t*t32 + ddDW7_1_t*t12 + ddDW7_2_t*t13 + ddST6_t*t33;
+    const double dUL7_2_t = dCT6_t*t33 - dDW7_1_t*t13 + dDW7_2_t*t12 - dST6_t*t32;
+    const double ddUL7_2_t = -dDW7_1_t*t35 + dDW7_2_t*t34 + ddCT6_t*t33 - ddDW7_1_t*t13 + ddDW7_2_t*t12 - ddST6_t*t32;
+    const double dCT7_t = 1.0*dUL7_1_t;
+    const double ddCT7_t = 1.0*ddUL7_1_t;
+    const double dST7_t = 1.0*dUL7_2_t;
+    const double ddST7_t = 1.0*ddUL7_2_t;
+    const double dq6_t = CT6*dST6_t - ST6*dCT6_t;
+    const double ddq6_t = CT6*ddST6_t - ST6*ddCT6_t;
+    const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+    const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+    const double TH4__x1 = -t16*(PP1_1 - t5);
+    const double dCT4_x1 = -ST4*TH4__x1;
+    const double dST4_x1 = CT4*TH4__x1;
+    const double dSL5_1_x1 = 0.25*dCT4_x1;
+    const double dSL5_2_x1 = 0.25*dST4_x1;
+    const double dDW5_1_x1 = 1 - dSL5_1_x1;
+    const double dUL5_1_x1 = dCT4_x1*t24 + dDW5_1_x1*t7 - dSL5_2_x1*t8 + dST4_x1*t25;
+    const double dUL5_2_x1 = 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7 - dST4_x1*t24;
+    const double dCT5_x1 = 1.0*dUL5_1_x1;
+    const double dST5_x1 = 1.0*dUL5_2_x1;
+    const double dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1;
+    const double dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1;
+    const double TH6__x1 = t28*(WL6_1 - t10);
+    const double dCT6_x1 = -ST6*TH6__x1;
+    const double dST6_x1 = CT6*TH6__x1;
+    const double dSL7_1_x1 = 0.25*dCT6_x1;
+    const double dSL7_2_x1 = 0.25*dST6_x1;
+    const double dDW7_1_x1 = 1 - dSL7_1_x1;
+    const double dUL7_1_x1 = dCT6_x1*t32 + dDW7_1_x1*t12 - dSL7_2_x1*t13 + dST6_x1*t33;
+    const double dUL7_2_x1 = 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12 - dST6_x1*t32;
+    const double dCT7_x1 = 1.0*dUL7_1_x1;
+    const double dST7_x1 = 1.0*dUL7_2_x1;
+    const double dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1;
+    const double dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1;
+    const double TH4__x2 = -t16*(PP2_2 - t6);
+    const double dCT4_x2 = -ST4*TH4__x2;
+    const double dST4_x2 = CT4*TH4__x2;
+    const double dSL5_1_x2 = 0.25*dCT4_x2;
+    const double dSL5_2_x2 = 0.25*dST4_x2;
+    const double dDW5_2_x2 = 1 - dSL5_2_x2;
+    const double dUL5_1_x2 = dCT4_x2*t24 + dDW5_2_x2*t8 - dSL5_1_x2*t7 + dST4_x2*t25;
+    const double dUL5_2_x2 = dCT4_x2*t25 + dDW5_2_x2*t7 + dSL5_1_x2*t8 - dST4_x2*t24;
+    const double dCT5_x2 = 1.0*dUL5_1_x2;
+    const double dST5_x2 = 1.0*dUL5_2_x2;
+    const double dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2;
+    const double dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2;
+    const double TH6__x2 = t28*(PP2_2 - t11);
+    const double dCT6_x2 = -ST6*TH6__x2;
+    const double dST6_x2 = CT6*TH6__x2;
+    const double dSL7_1_x2 = 0.25*dCT6_x2;
+    const double dSL7_2_x2 = 0.25*dST6_x2;
+    const double dDW7_2_x2 = 1 - dSL7_2_x2;
+    const double dUL7_1_x2 = dCT6_x2*t32 + dDW7_2_x2*t13 - dSL7_1_x2*t12 + dST6_x2*t33;
+    const double dUL7_2_x2 = dCT6_x2*t33 + dDW7_2_x2*t12 + dSL7_1_x2*t13 - dST6_x2*t32;
+    const double dCT7_x2 = 1.0*dUL7_1_x2;
+    const double dST7_x2 = 1.0*dUL7_2_x2;
+    const double dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2;
+    const double dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2;
+    const double AJ11 = 2*DW5_1;
+    const double AJ12 = 2*DW5_2;
+    const double t40 = CT4*DW5_2 - DW5_1*ST4;
+    const double BJ1 = 0.5*t40;
+    const double AJ21 = 2*DW7_1;
+    const double AJ22 = 2*DW7_2;
+    const double t41 = CT6*DW7_2 - DW7_1*ST6;
+    const double BJ2 = 0.5*t41;
+    const double VP41 = 9.81*ST4;
+    const double VP42 = 9.81*CT4;
+    const double W53 = dq4_t + dq5_t;
+    const double WP53 = ddq4_t + ddq5_t;
+    const double DV433 = dq4_t*dq4_t;
+    const double VP51 = CT5*(-0.25*DV433 + VP41) + ST5*(VP42 + 0.25*ddq4_t);
+    const double VP61 = 9.81*ST6;
+    const double VP62 = 9.81*CT6;
+    const double W73 = dq6_t + dq7_t;
+    const double WP73 = ddq6_t + ddq7_t;
+    const double DV633 = dq6_t*dq6_t;
+    const double VP71 = CT7*(-0.25*DV633 + VP61) + ST7*(VP62 + 0.25*ddq6_t);
+    const double DV533 = W53*W53;
+    const double DV733 = W73*W73;
+    const double dFDI71_MX7 = -CT7*DV733 - ST7*WP73;
+    const double dN63_MY7 = -VP71 + 0.25*dFDI71_MX7;
+    const double dFDI51_MX5 = -CT5*DV533 - ST5*WP53;
+    const double dN43_MY5 = -VP51 + 0.25*dFDI51_MX5;
+    const double dGAM4_FS4 = (((dq4_t) > 0) - ((dq4_t) < 0));
+    const double dGAM5_FS5 = (((dq5_t) > 0) - ((dq5_t) < 0));
+    const double dGAM6_FS6 = (((dq6_t) > 0) - ((dq6_t) < 0));
+    const double dGAM7_FS7 = (((dq7_t) > 0) - ((dq7_t) < 0));
+    const double PX12 = ddq4_t*dq4_x1;
+    const double PX22 = ddq4_t*dq4_x2;
+    const double PX13 = VP42*dq4_x1;
+    const double PX23 = VP42*dq4_x2;
+    const double PX14 = -VP41*dq4_x1;
+    const double PX24 = -VP41*dq4_x2;
+    const double PX15 = dGAM4_FS4*dq4_x1;
+    const double PX25 = dGAM4_FS4*dq4_x2;
+    const double PX16 = dq4_t*dq4_x1;
+    const double PX26 = dq4_t*dq4_x2;
+    const double PX17 = WP53*(dq4_x1 + dq5_x1);
+    const double PX27 = WP53*(dq4_x2 + dq5_x2);
+    const double PX19 = -VP51*dq5_x1 + dN43_MY5*dq4_x1;
+    const double PX29 = -VP51*dq5_x2 + dN43_MY5*dq4_x2;
+    const double PX1_10 = dGAM5_FS5*dq5_x1;
+    const double PX2_10 = dGAM5_FS5*dq5_x2;
+    const double PX1_11 = dq5_t*dq5_x1;
+    const double PX2_11 = dq5_t*dq5_x2;
+    const double PX1_12 = ddq6_t*dq6_x1;
+    const double PX2_12 = ddq6_t*dq6_x2;
+    const double PX1_13 = VP62*dq6_x1;
+    const double PX2_13 = VP62*dq6_x2;
+    const double PX1_14 = -VP61*dq6_x1;
+    const double PX2_14 = -VP61*dq6_x2;
+    const double PX1_15 = dGAM6_FS6*dq6_x1;
+    const double PX2_15 = dGAM6_FS6*dq6_x2;
+    const double PX1_16 = dq6_t*dq6_x1;
+    const double PX2_16 = dq6_t*dq6_x2;
+    const double PX1_17 = WP73*(dq6_x1 + dq7_x1);
+    const double PX2_17 = WP73*(dq6_x2 + dq7_x2);
+    const double PX1_19 = -VP71*dq7_x1 + dN63_MY7*dq6_x1;
+    const double PX2_19 = -VP71*dq7_x2 + dN63_MY7*dq6_x2;
+    const double PX1_20 = dGAM7_FS7*dq7_x1;
+    const double PX2_20 = dGAM7_FS7*dq7_x2;
+    const double PX1_21 = dq7_t*dq7_x1;
+    const double PX2_21 = dq7_t*dq7_x2;
+    const double PADET = AJ11*AJ22 - AJ12*AJ21;
+    if (!(fabs(PADET) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 38; ++k) Phi[k] = 0; return 1; }
+    const double PAID = 1.0/PADET;
+    const double PAS11 = PAID*(-AJ21*VP23 + AJ22*xdd[0]);
+    const double PAS12 = PAID*(AJ11*VP23 - AJ12*xdd[0]);
+    const double PAS21 = PAID*(-AJ21*PX22 + AJ22*PX12);
+    const double PAS22 = PAID*(AJ11*PX22 - AJ12*PX12);
+    const double PAS31 = PAID*(-AJ21*PX23 + AJ22*PX13);
+    const double PAS32 = PAID*(AJ11*PX23 - AJ12*PX13);
+    const double PAS41 = PAID*(-AJ21*PX24 + AJ22*PX14);
+    const double PAS42 = PAID*(AJ11*PX24 - AJ12*PX14);
+    const double PAS51 = PAID*(-AJ21*PX25 + AJ22*PX15);
+    const double PAS52 = PAID*(AJ11*PX25 - AJ12*PX15);
+    const double PAS61 = PAID*(-AJ21*PX26 + AJ22*PX16);
+    const double PAS62 = PAID*(AJ11*PX26 - AJ12*PX16);
+    const double PAS71 = PAID*(-AJ21*PX27 + AJ22*PX17);
+    const double PAS72 = PAID*(AJ11*PX27 - AJ12*PX17);
+    const double PAS91 = PAID*(-AJ21*PX29 + AJ22*PX19);
+    const double PAS92 = PAID*(AJ11*PX29 - AJ12*PX19);
+    const double PAS10_1 = PAID*(-AJ21*PX2_10 + AJ22*PX1_10);
+    const double PAS10_2 = PAID*(AJ11*PX2_10 - AJ12*PX1_10);
+    const double PAS11_1 = PAID*(-AJ21*PX2_11 + AJ22*PX1_11);
+    const double PAS11_2 = PAID*(AJ11*PX2_11 - AJ12*PX1_11);
+    const double PAS12_1 = PAID*(-AJ21*PX2_12 + AJ22*PX1_12);
+    const double PAS12_2 = PAID*(AJ11*PX2_12 - AJ12*PX1_12);
+    const double PAS13_1 = PAID*(-AJ21*PX2_13 + AJ22*PX1_13);
+    const double PAS13_2 = PAID*(AJ11*PX2_13 - AJ12*PX1_13);
+    const double PAS14_1 = PAID*(-AJ21*PX2_14 + AJ22*PX1_14);
+    const double PAS14_2 = PAID*(AJ11*PX2_14 - AJ12*PX1_14);
+    const double PAS15_1 = PAID*(-AJ21*PX2_15 + AJ22*PX1_15);
+    const double PAS15_2 = PAID*(AJ11*PX2_15 - AJ12*PX1_15);
+    const double PAS16_1 = PAID*(-AJ21*PX2_16 + AJ22*PX1_16);
+    const double PAS16_2 = PAID*(AJ11*PX2_16 - AJ12*PX1_16);
+    const double PAS17_1 = PAID*(-AJ21*PX2_17 + AJ22*PX1_17);
+    const double PAS17_2 = PAID*(AJ11*PX2_17 - AJ12*PX1_17);
+    const double PAS19_1 = PAID*(-AJ21*PX2_19 + AJ22*PX1_19);
+    const double PAS19_2 = PAID*(AJ11*PX2_19 - AJ12*PX1_19);
+    const double PAS20_1 = PAID*(-AJ21*PX2_20 + AJ22*PX1_20);
+    const double PAS20_2 = PAID*(AJ11*PX2_20 - AJ12*PX1_20);
+    const double PAS21_1 = PAID*(-AJ21*PX2_21 + AJ22*PX1_21);
+    const double PAS21_2 = PAID*(AJ11*PX2_21 - AJ12*PX1_21);
+    Phi[0] = BJ1*PAS11;
+    Phi[1] = BJ1*PAS21;
+    Phi[2] = BJ1*PAS31;
+    Phi[3] = BJ1*PAS41;
+    Phi[4] = BJ1*PAS51;
+    Phi[5] = BJ1*PAS61;
+    Phi[6] = BJ1*PAS71;
+    Phi[7] = BJ1*PAS91;
+    Phi[8] = BJ1*PAS10_1;
+    Phi[9] = BJ1*PAS11_1;
+    Phi[10] = BJ1*PAS12_1;
+    Phi[11] = BJ1*PAS13_1;
+    Phi[12] = BJ1*PAS14_1;
+    Phi[13] = BJ1*PAS15_1;
+    Phi[14] = BJ1*PAS16_1;
+    Phi[15] = BJ1*PAS17_1;
+    Phi[16] = BJ1*PAS19_1;
+    Phi[17] = BJ1*PAS20_1;
+    Phi[18] = BJ1*PAS21_1;
+    Phi[19] = BJ2*PAS12;
+    Phi[20] = BJ2*PAS22;
+    Phi[21] = BJ2*PAS32;
+    Phi[22] = BJ2*PAS42;
+    Phi[23] = BJ2*PAS52;
+    Phi[24] = BJ2*PAS62;
+    Phi[25] = BJ2*PAS72;
+    Phi[26] = BJ2*PAS92;
+    Phi[27] = BJ2*PAS10_2;
+    Phi[28] = BJ2*PAS11_2;
+    Phi[29] = BJ2*PAS12_2;
+    Phi[30] = BJ2*PAS13_2;
+    Phi[31] = BJ2*PAS14_2;
+    Phi[32] = BJ2*PAS15_2;
+    Phi[33] = BJ2*PAS16_2;
+    Phi[34] = BJ2*PAS17_2;
+    Phi[35] = BJ2*PAS19_2;
+    Phi[36] = BJ2*PAS20_2;
+    Phi[37] = BJ2*PAS21_2;
+    return 0;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_regressor_parallel on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_regressor_parallel_lanes(const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT xd, const double *FIVEBAR_RESTRICT xdd, double *FIVEBAR_RESTRICT Phi)
+{
+    double x_[2][FIVEBAR_LANES];
+    double xd_[2][FIVEBAR_LANES];
+    double xdd_[2][FIVEBAR_LANES];
+    double Phi_[38][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            x_[j][l] = x[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            xd_[j][l] = xd[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            xdd_[j][l] = xdd[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double q1 = x_[0][l] - 0.1;
+        const double t1 = 0.532842712474619;
+        const double dXL4_t = 0.25*xd_[1][l];
+        const double ddXL4_t = 0.25*xdd_[1][l];
+        const double dYL4_t = 0.25*xd_[0][l];
+        const double ddYL4_t = 0.25*xdd_[0][l];
+        const double VP23 = xdd_[1][l] + 9.81;
+        const double q2 = -t1 + x_[1][l];
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t1;
+        const double XL4 = 0.25*PP2_2;
+        const double YL4 = 0.25*PP1_1;
+        const double t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998;
+        const double ZL4 = (0.5)*PP1_1*PP1_1 + t2;
+        const double t3 = XL4*XL4;
+        const double RH4 = YL4*YL4 + t3;
+        bad_ |= !(fabs(RH4) > FIVEBAR_SINGULAR_EPS);
+        const double HD4 = RH4 - ZL4*ZL4;
+        const double AD4 = HD4 + fabs(HD4);
+        bad_ |= !(fabs(AD4) > FIVEBAR_SINGULAR_EPS);
+        const double RD4 = sqrt(HD4);
+        const double t4 = 1.0/RH4;
+        const double CT4 = t4*(-RD4*XL4 + YL4*ZL4);
+        const double ST4 = t4*(RD4*YL4 + XL4*ZL4);
+        const double t5 = 0.25*CT4;
+        const double t6 = 0.25*ST4;
+        const double DW5_1 = PP1_1 - t5;
+        const double DW5_2 = PP2_2 - t6;
+        const double t7 = 3.3333333333333335*CT4;
+        const double t8 = 3.3333333333333335*ST4;
+        const double UL5_1 = DW5_1*t7 + DW5_2*t8;
+        const double UL5_2 = -DW5_1*t8 + DW5_2*t7;
+        const double CT5 = 1.0*UL5_1;
+        const double ST5 = 1.0*UL5_2;
+        const double WL6_1 = PP1_1 - 0.2;
+        const double YL6 = 0.25*WL6_1;
+        const double ZL6 = (0.5)*WL6_1*WL6_1 + t2;
+        const double RH6 = YL6*YL6 + t3;
+        bad_ |= !(fabs(RH6) > FIVEBAR_SINGULAR_EPS);
+        const double HD6 = RH6 - ZL6*ZL6;
+        const double AD6 = HD6 + fabs(HD6);
+        bad_ |= !(fabs(AD6) > FIVEBAR_SINGULAR_EPS);
+        const double RD6 = sqrt(HD6);
+        const double t9 = 1.0/RH6;
+        const double CT6 = t9*(RD6*XL4 + YL6*ZL6);
+        const double ST6 = t9*(-RD6*YL6 + XL4*ZL6);
+        const double t10 = 0.25*CT6;
+        const double SL7_1 = t10 + 0.2;
+        const double t11 = 0.25*ST6;
+        const double DW7_1 = PP1_1 - SL7_1;
+        const double DW7_2 = PP2_2 - t11;
+        const double t12 = 3.3333333333333335*CT6;
+        const double t13 = 3.3333333333333335*ST6;
+        const double UL7_1 = DW7_1*t12 + DW7_2*t13;
+        const double UL7_2 = -DW7_1*t13 + DW7_2*t12;
+        const double CT7 = 1.0*UL7_1;
+        const double ST7 = 1.0*UL7_2;
+        const double t14 = PP2_2*xd_[1][l];
+        const double dZL4_t = PP1_1*xd_[0][l] + t14;
+        const double t15 = PP2_2*xdd_[1][l] + xd_[0][l]*xd_[0][l] + xd_[1][l]*xd_[1][l];
+        const double ddZL4_t = PP1_1*xdd_[0][l] + t15;
+        const double t16 = 1.0/RD4;
+        const double t17 = -CT4*dYL4_t - ST4*dXL4_t + dZL4_t;
+        const double t18 = t16*t17;
+        const double TH4__t_2 = -t16*(-CT4*ddYL4_t - ST4*ddXL4_t + ddZL4_t + 2*t18*(CT4*dXL4_t - ST4*dYL4_t) + ZL4*(t17*t17)/(RD4*RD4));
+        const double dCT4_t = ST4*t18;
+        const double t19 = t18*t18;
+        const double ddCT4_t = -CT4*t19 - ST4*TH4__t_2;
+        const double dST4_t = -CT4*t18;
+        const double ddST4_t = CT4*TH4__t_2 - ST4*t19;
+        const double dSL5_1_t = 0.25*dCT4_t;
+        const double ddSL5_1_t = 0.25*ddCT4_t;
+        const double dSL5_2_t = 0.25*dST4_t;
+        const double ddSL5_2_t = 0.25*ddST4_t;
+        const double dDW5_1_t = -dSL5_1_t + xd_[0][l];
+        const double ddDW5_1_t = -ddSL5_1_t + xdd_[0][l];
+        const double dDW5_2_t = -dSL5_2_t + xd_[1][l];
+        const double ddDW5_2_t = -ddSL5_2_t + xdd_[1][l];
+        const double t24 = 3.3333333333333335*DW5_1;
+        const double t25 = 3.3333333333333335*DW5_2;
+        const double dUL5_1_t = dCT4_t*t24 + dDW5_1_t*t7 + dDW5_2_t*t8 + dST4_t*t25;
+        const double t26 = 6.666666666666667*dCT4_t;
+        const double t27 = 6.666666666666667*dST4_t;
+        const double ddUL5_1_t = dDW5_1_t*t26 + dDW5_2_t*t27 + ddCT4_t*t24 + ddDW5_1_t*t7 + ddDW5_2_t*t8 + ddST4_t*t25;
+        const double dUL5_2_t = dCT4_t*t25 - dDW5_1_t*t8 + dDW5_2_t*t7 - dST4_t*t24;
+        const double ddUL5_2_t = -dDW5_1_t*t27 + dDW5_2_t*t26 + ddCT4_t*t25 - ddDW5_1_t*t8 + ddDW5_2_t*t7 - ddST4_t*t24;
+        const double dCT5_t = 1.0*dUL5_1_t;
+        const double ddCT5_t = 1.0*ddUL5_1_t;
+        const double dST5_t = 1.0*dUL5_2_t;
+        const double ddST5_t = 1.0*ddUL5_2_t;
+        const double dq4_t = CT4*dST4_t - ST4*dCT4_t;
+        const double ddq4_t = CT4*ddST4_t - ST4*ddCT4_t;
+        const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+        const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+        const double dZL6_t = WL6_1*xd_[0][l] + t14;
+        const double ddZL6_t = WL6_1*xdd_[0][l] + t15;
+        const double t28 = 1.0/RD6;
+        const double t29 = -CT6*dYL4_t - ST6*dXL4_t + dZL6_t;
+        const double t30 = t28*t29;
+        const double TH6__t_2 = t28*(-CT6*ddYL4_t - ST6*ddXL4_t + ddZL6_t - 2*t30*(CT6*dXL4_t - ST6*dYL4_t) + ZL6*(t29*t29)/(RD6*RD6));
+        const double dCT6_t = -ST6*t30;
+        const double t31 = t30*t30;
+        const double ddCT6_t = -CT6*t31 - ST6*TH6__t_2;
+        const double dST6_t = CT6*t30;
+        const double ddST6_t = CT6*TH6__t_2 - ST6*t31;
+        const double dSL7_1_t = 0.25*dCT6_t;
+        const double ddSL7_1_t = 0.25*ddCT6_t;
+        const double dSL7_2_t = 0.25*dST6_t;
+        const double ddSL7_2_t = 0.25*ddST6_t;
+        const double dDW7_1_t = -dSL7_1_t + xd_[0][l];
+        const double ddDW7_1_t = -ddSL7_1_t + xdd_[0][l];
+        const double dDW7_2_t = -dSL7_2_t + xd_[1][l];
+        const double ddDW7_2_t = -ddSL7_2_t + xdd_[1][l];
+        const double t32 = 3.3333333333333335*DW7_1;
+        const double t33 = 3.3333333333333335*DW7_2;
+        const double dUL7_1_t = dCT6_t*t32 + dDW7_1_t*t12 + dDW7_2_t*t13 + dST6_t*t33;
+        const double t34 = 6.666666666666667*dCT6_t;
+        const double t35 = 6.666666666666667*dST6_t;
+        const double ddUL7_1_t = dDW7_1_t*t34 + dDW7_2_t*t35 + ddCT6_t*t32 + ddDW7_1_t*t12 + ddDW7_2_t*t13 + ddST6_t*t33;
+        const double dUL7_2_t = dCT6_t*t33 - dDW7_1_t*t13 + dDW7_2_t*t12 - dST6_t*t32;
+        const double ddUL7_2_t = -dDW7_1_t*t35 + dDW7_2_t*t34 + ddCT6_t*t33 - ddDW7_1_t*t13 + ddDW7_2_t*t12 - ddST6_t*t32;
+        const double dCT7_t = 1.0*dUL7_1_t;
+        const double ddCT7_t = 1.0*ddUL7_1_t;
+        const double dST7_t = 1.0*dUL7_2_t;
+        const double ddST7_t = 1.0*ddUL7_2_t;
+        const double dq6_t = CT6*dST6_t - ST6*dCT6_t;
+        const double ddq6_t = CT6*ddST6_t - ST6*ddCT6_t;
+        const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+        const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+        const double TH4__x1 = -t16*(PP1_1 - t5);
+        const double dCT4_x1 = -ST4*TH4__x1;
+        const double dST4_x1 = CT4*TH4__x1;
+        const double dSL5_1_x1 = 0.25*dCT4_x1;
+        const double dSL5_2_x1 = 0.25*dST4_x1;
+        const double dDW5_1_x1 = 1 - dSL5_1_x1;
+        const double dUL5_1_x1 = dCT4_x1*t24 + dDW5_1_x1*t7 - dSL5_2_x1*t8 + dST4_x1*t25;
+        const double dUL5_2_x1 = 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7 - dST4_x1*t24;
+        const double dCT5_x1 = 1.0*dUL5_1_x1;
+        const double dST5_x1 = 1.0*dUL5_2_x1;
+        const double dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1;
+        const double dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1;
+        const double TH6__x1 = t28*(WL6_1 - t10);
+        const double dCT6_x1 = -ST6*TH6__x1;
+        const double dST6_x1 = CT6*TH6__x1;
+        const double dSL7_1_x1 = 0.25*dCT6_x1;
+        const double dSL7_2_x1 = 0.25*dST6_x1;
+        const double dDW7_1_x1 = 1 - dSL7_1_x1;
+        const double dUL7_1_x1 = dCT6_x1*t32 + dDW7_1_x1*t12 - dSL7_2_x1*t13 + dST6_x1*t33;
+        const double dUL7_2_x1 = 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12 - dST6_x1*t32;
+        const double dCT7_x1 = 1.0*dUL7_1_x1;
+        const double dST7_x1 = 1.0*dUL7_2_x1;
+        const double dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1;
+        const double dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1;
+        const double TH4__x2 = -t16*(PP2_2 - t6);
+        const double dCT4_x2 = -ST4*TH4__x2;
+        const double dST4_x2 = CT4*TH4__x2;
+        const double dSL5_1_x2 = 0.25*dCT4_x2;
+        const double dSL5_2_x2 = 0.25*dST4_x2;
+        const double dDW5_2_x2 = 1 - dSL5_2_x2;
+        const double dUL5_1_x2 = dCT4_x2*t24 + dDW5_2_x2*t8 - dSL5_1_x2*t7 + dST4_x2*t25;
+        const double dUL5_2_x2 = dCT4_x2*t25 + dDW5_2_x2*t7 + dSL5_1_x2*t8 - dST4_x2*t24;
+        const double dCT5_x2 = 1.0*dUL5_1_x2;
+        const double dST5_x2 = 1.0*dUL5_2_x2;
+        const double dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2;
+        const double dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2;
+        const double TH6__x2 = t28*(PP2_2 - t11);
+        const double dCT6_x2 = -ST6*TH6__x2;
+        const double dST6_x2 = CT6*TH6__x2;
+        const double dSL7_1_x2 = 0.25*dCT6_x2;
+        const double dSL7_2_x2 = 0.25*dST6_x2;
+        const double dDW7_2_x2 = 1 - dSL7_2_x2;
+        const double dUL7_1_x2 = dCT6_x2*t32 + dDW7_2_x2*t13 - dSL7_1_x2*t12 + dST6_x2*t33;
+        const double dUL7_2_x2 = dCT6_x2*t33 + dDW7_2_x2*t12 + dSL7_1_x2*t13 - dST6_x2*t32;
+        const double dCT7_x2 = 1.0*dUL7_1_x2;
+        const double dST7_x2 = 1.0*dUL7_2_x2;
+        const double dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2;
+        const double dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2;
+        const double AJ11 = 2*DW5_1;
+        const double AJ12 = 2*DW5_2;
+        const double t40 = CT4*DW5_2 - DW5_1*ST4;
+        const double BJ1 = 0.5*t40;
+        const double AJ21 = 2*DW7_1;
+        const double AJ22 = 2*DW7_2;
+        const double t41 = CT6*DW7_2 - DW7_1*ST6;
+        const double BJ2 = 0.5*t41;
+        const double VP41 = 9.81*ST4;
+        const double VP42 = 9.81*CT4;
+        const double W53 = dq4_t + dq5_t;
+        const double WP53 = ddq4_t + ddq5_t;
+        const double DV433 = dq4_t*dq4_t;
+        const double VP51 = CT5*(-0.25*DV433 + VP41) + ST5*(VP42 + 0.25*ddq4_t);
+        const double VP61 = 9.81*ST6;
+        const double VP62 = 9.81*CT6;
+        const double W73 = dq6_t + dq7_t;
+        const double WP73 = ddq6_t + ddq7_t;
+        const double DV633 = dq6_t*dq6_t;
+        const double VP71 = CT7*(-0.25*DV633 + VP61) + ST7*(VP62 + 0.25*ddq6_t);
+        const double DV533 = W53*W53;
+        const double DV733 = W73*W73;
+        const double dFDI71_MX7 = -CT7*DV733 - ST7*WP73;
+        const double dN63_MY7 = -VP71 + 0.25*dFDI71_MX7;
+        const double dFDI51_MX5 = -CT5*DV533 - ST5*WP53;
+        const double dN43_MY5 = -VP51 + 0.25*dFDI51_MX5;
+        const double dGAM4_FS4 = (((dq4_t) > 0) - ((dq4_t) < 0));
+        const double dGAM5_FS5 = (((dq5_t) > 0) - ((dq5_t) < 0));
+        const double dGAM6_FS6 = (((dq6_t) > 0) - ((dq6_t) < 0));
+        const double dGAM7_FS7 = (((dq7_t) > 0) - ((dq7_t) < 0));
+        const double PX12 = ddq4_t*dq4_x1;
+        const double PX22 = ddq4_t*dq4_x2;
+        const double PX13 = VP42*dq4_x1;
+        const double PX23 = VP42*dq4_x2;
+        const double PX14 = -VP41*dq4_x1;
+        const double PX24 = -VP41*dq4_x2;
+        const double PX15 = dGAM4_FS4*dq4_x1;
+        const double PX25 = dGAM4_FS4*dq4_x2;
+        const double PX16 = dq4_t*dq4_x1;
+        const double PX26 = dq4_t*dq4_x2;
+        const double PX17 = WP53*(dq4_x1 + dq5_x1);
+        const double PX27 = WP53*(dq4_x2 + dq5_x2);
+        const double PX19 = -VP51*dq5_x1 + dN43_MY5*dq4_x1;
+        const double PX29 = -VP51*dq5_x2 + dN43_MY5*dq4_x2;
+        const double PX1_10 = dGAM5_FS5*dq5_x1;
+        const double PX2_10 = dGAM5_FS5*dq5_x2;
+        const double PX1_11 = dq5_t*dq5_x1;
+        const double PX2_11 = dq5_t*dq5_x2;
+        const double PX1_12 = ddq6_t*dq6_x1;
+        const double PX2_12 = ddq6_t*dq6_x2;
+        const double PX1_13 = VP62*dq6_x1;
+        const double PX2_13 = VP62*dq6_x2;
+        const double PX1_14 = -VP61*dq6_x1;
+        const double PX2_14 = -VP61*dq6_x2;
+        const double PX1_15 = dGAM6_FS6*dq6_x1;
+        const double PX2_15 = dGAM6_FS6*dq6_x2;
+        const double PX1_16 = dq6_t*dq6_x1;
+        const double PX2_16 = dq6_t*dq6_x2;
+        const double PX1_17 = WP73*(dq6_x1 + dq7_x1);
+        const double PX2_17 = WP73*(dq6_x2 + dq7_x2);
+        const double PX1_19 = -VP71*dq7_x1 + dN63_MY7*dq6_x1;
+        const double PX2_19 = -VP71*dq7_x2 + dN63_MY7*dq6_x2;
+        const double PX1_20 = dGAM7_FS7*dq7_x1;
+        const double PX2_20 = dGAM7_FS7*dq7_x2;
+        const double PX1_21 = dq7_t*dq7_x1;
+        const double PX2_21 = dq7_t*dq7_x2;
+        const double PADET = AJ11*AJ22 - AJ12*AJ21;
+        bad_ |= !(fabs(PADET) > FIVEBAR_SINGULAR_EPS);
+        const double PAID = 1.0/PADET;
+        const double PAS11 = PAID*(-AJ21*VP23 + AJ22*xdd_[0][l]);
+        const double PAS12 = PAID*(AJ11*VP23 - AJ12*xdd_[0][l]);
+        const double PAS21 = PAID*(-AJ21*PX22 + AJ22*PX12);
+        const double PAS22 = PAID*(AJ11*PX22 - AJ12*PX12);
+        const double PAS31 = PAID*(-AJ21*PX23 + AJ22*PX13);
+        const double PAS32 = PAID*(AJ11*PX23 - AJ12*PX13);
+        const double PAS41 = PAID*(-AJ21*PX24 + AJ22*PX14);
+        const double PAS42 = PAID*(AJ11*PX24 - AJ12*PX14);
+        const double PAS51 = PAID*(-AJ21*PX25 + AJ22*PX15);
+        const double PAS52 = PAID*(AJ11*PX25 - AJ12*PX15);
+        const double PAS61 = PAID*(-AJ21*PX26 + AJ22*PX16);
+        const double PAS62 = PAID*(AJ11*PX26 - AJ12*PX16);
+        const double PAS71 = PAID*(-AJ21*PX27 + AJ22*PX17);
+        const double PAS72 = PAID*(AJ11*PX27 - AJ12*PX17);
+        const double PAS91 = PAID*(-AJ21*PX29 + AJ22*PX19);
+        const double PAS92 = PAID*(AJ11*PX29 - AJ12*PX19);
+        const double PAS10_1 = PAID*(-AJ21*PX2_10 + AJ22*PX1_10);
+        const double PAS10_2 = PAID*(AJ11*PX2_10 - AJ12*PX1_10);
+        const double PAS11_1 = PAID*(-AJ21*PX2_11 + AJ22*PX1_11);
+        const double PAS11_2 = PAID*(AJ11*PX2_11 - AJ12*PX1_11);
+        const double PAS12_1 = PAID*(-AJ21*PX2_12 + AJ22*PX1_12);
+        const double PAS12_2 = PAID*(AJ11*PX2_12 - AJ12*PX1_12);
+        const double PAS13_1 = PAID*(-AJ21*PX2_13 + AJ22*PX1_13);
+        const double PAS13_2 = PAID*(AJ11*PX2_13 - AJ12*PX1_13);
+        const double PAS14_1 = PAID*(-AJ21*PX2_14 + AJ22*PX1_14);
+        const double PAS14_2 = PAID*(AJ11*PX2_14 - AJ12*PX1_14);
+        const double PAS15_1 = PAID*(-AJ21*PX2_15 + AJ22*PX1_15);
+        const double PAS15_2 = PAID*(AJ11*PX2_15 - AJ12*PX1_15);
+        const double PAS16_1 = PAID*(-AJ21*PX2_16 + AJ22*PX1_16);
+        const double PAS16_2 = PAID*(AJ11*PX2_16 - AJ12*PX1_16);
+        const double PAS17_1 = PAID*(-AJ21*PX2_17 + AJ22*PX1_17);
+        const double PAS17_2 = PAID*(AJ11*PX2_17 - AJ12*PX1_17);
+        const double PAS19_1 = PAID*(-AJ21*PX2_19 + AJ22*PX1_19);
+        const double PAS19_2 = PAID*(AJ11*PX2_19 - AJ12*PX1_19);
+        const double PAS20_1 = PAID*(-AJ21*PX2_20 + AJ22*PX1_20);
+        const double PAS20_2 = PAID*(AJ11*PX2_20 - AJ12*PX1_20);
+        const double PAS21_1 = PAID*(-AJ21*PX2_21 + AJ22*PX1_21);
+        const double PAS21_2 = PAID*(AJ11*PX2_21 - AJ12*PX1_21);
+        Phi_[0][l] = BJ1*PAS11;
+        Phi_[1][l] = BJ1*PAS21;
+        Phi_[2][l] = BJ1*PAS31;
+        Phi_[3][l] = BJ1*PAS41;
+        Phi_[4][l] = BJ1*PAS51;
+        Phi_[5][l] = BJ1*PAS61;
+        Phi_[6][l] = BJ1*PAS71;
+        Phi_[7][l] = BJ1*PAS91;
+        Phi_[8][l] = BJ1*PAS10_1;
+        Phi_[9][l] = BJ1*PAS11_1;
+        Phi_[10][l] = BJ1*PAS12_1;
+        Phi_[11][l] = BJ1*PAS13_1;
+        Phi_[12][l] = BJ1*PAS14_1;
+        Phi_[13][l] = BJ1*PAS15_1;
+        Phi_[14][l] = BJ1*PAS16_1;
+        Phi_[15][l] = BJ1*PAS17_1;
+        Phi_[16][l] = BJ1*PAS19_1;
+        Phi_[17][l] = BJ1*PAS20_1;
+        Phi_[18][l] = BJ1*PAS21_1;
+        Phi_[19][l] = BJ2*PAS12;
+        Phi_[20][l] = BJ2*PAS22;
+        Phi_[21][l] = BJ2*PAS32;
+        Phi_[22][l] = BJ2*PAS42;
+        Phi_[23][l] = BJ2*PAS52;
+        Phi_[24][l] = BJ2*PAS62;
+        Phi_[25][l] = BJ2*PAS72;
+        Phi_[26][l] = BJ2*PAS92;
+        Phi_[27][l] = BJ2*PAS10_2;
+        Phi_[28][l] = BJ2*PAS11_2;
+        Phi_[29][l] = BJ2*PAS12_2;
+        Phi_[30][l] = BJ2*PAS13_2;
+        Phi_[31][l] = BJ2*PAS14_2;
+        Phi_[32][l] = BJ2*PAS15_2;
+        Phi_[33][l] = BJ2*PAS16_2;
+        Phi_[34][l] = BJ2*PAS17_2;
+        Phi_[35][l] = BJ2*PAS19_2;
+        Phi_[36][l] = BJ2*PAS20_2;
+        Phi_[37][l] = BJ2*PAS21_2;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 38; ++j)
+            Phi[38 * l + j] = Phi_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_regressor_parallel on count states, one after the other (row k of x, xd, xdd and of the outputs at k times their size). */
+int fivebar_regressor_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT xd, const double *FIVEBAR_RESTRICT xdd, double *FIVEBAR_RESTRICT Phi)
+{
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_regressor_parallel_lanes(x + (long)k * 2, xd + (long)k * 2, xdd + (long)k * 2, Phi + (long)k * 38))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_regressor_parallel(x + (long)i * 2, xd + (long)i * 2, xdd + (long)i * 2, Phi + (long)i * 38);
+#endif
+    for (; k < count; ++k)
+        singular += fivebar_regressor_parallel(x + (long)k * 2, xd + (long)k * 2, xdd + (long)k * 2, Phi + (long)k * 38);
+    return singular;
+}
+
+/* Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters. Cost: 268 mul, 159 add, 2 div, 17 fn. */
+int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdda[2], const double base[21], double tau[2])
+{
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double t1 = TRS_[0];
+    const double t2 = TRC_[0];
+    const double t3 = TRS_[1];
+    const double t4 = TRC_[1];
+    #else
+    const double t1 = sin(qa[0]);
+    const double t2 = cos(qa[0]);
+    const double t3 = sin(qa[1]);
+    const double t4 = cos(qa[1]);
+    #endif
+    const double t7 = 0.532842712474619;
+    const double t24 = qda[0]*qda[0];
+    const double t27 = qda[1]*qda[1];
+    const double CS1_1 = -0.25*t1;
+    const double CS1_2 = 0.25*t2;
+    const double t5 = 0.25*t3;
+    const double CS2_1 = 0.2 - t5;
+    const double CS2_2 = 0.25*t4;
+    const double CP11 = 1.0*CS1_1;
+    const double CP12 = 1.0*CS1_2;
+    const double CP21 = 1.0*CS2_1;
+    const double CP22 = 1.0*CS2_2;
+    const double DXC = -CP11 + CP21;
+    const double DYC = -CP12 + CP22;
+    const double DDC = DXC*DXC + DYC*DYC;
+    if (!(fabs(DDC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) tau[k] = 0; return 1; }
+    const double HC = -0.25 + 0.09/DDC;
+    const double AC = HC + fabs(HC);
+    if (!(fabs(AC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) tau[k] = 0; return 1; }
+    const double RC = sqrt(HC);
+    const double t6 = 1.0*RC;
+    const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t6;
+    const double XP2 = 1.0*CP12 + DXC*t6 + 0.5*DYC;
+    const double q1 = XP1 - 0.1;
+    const double q2 = XP2 - t7;
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t7;
+    const double DW5_1 = -CS1_1 + PP1_1;
+    const double DW5_2 = -CS1_2 + PP2_2;
+    const double t10 = 3.3333333333333335*t2;
+    const double t11 = 3.3333333333333335*t1;
+    const double t12 = -DW5_1*t11 + DW5_2*t10;
+    const double t13 = DW5_1*t10 + DW5_2*t11;
+    const double CT5 = 1.0*t12;
+    const double ST5 = -1.0*t13;
+    const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+    const double DW7_1 = -CS2_1 + PP1_1;
+    const double DW7_2 = -CS2_2 + PP2_2;
+    const double t14 = 3.3333333333333335*t4;
+    const double t15 = 3.3333333333333335*t3;
+    const double t16 = -DW7_1*t15 + DW7_2*t14;
+    const double t17 = DW7_1*t14 + DW7_2*t15;
+    const double CT7 = 1.0*t16;
+    const double ST7 = -1.0*t17;
+    const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+    const double t18 = 2*DW5_1;
+    const double t19 = 2*DW5_2;
+    const double t46 = DW5_1*t2 + DW5_2*t1;
+    const double BJ1 = -0.5*t46;
+    const double t20 = 2*DW7_1;
+    const double t21 = 2*DW7_2;
+    const double t47 = DW7_1*t4 + DW7_2*t3;
+    const double BJ2 = -0.5*t47;
+    const double JXDET = t18*t21 - t19*t20;
+    if (!(fabs(JXDET) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) tau[k] = 0; return 1; }
+    const double JXID = 1.0/JXDET;
+    const double t22 = BJ1*JXID;
+    const double JXS11 = t21*t22;
+    const double JXS12 = -t20*t22;
+    const double t23 = BJ2*JXID;
+    const double JXS21 = -t19*t23;
+    const double JXS22 = t18*t23;
+    const double dDW5_1_4 = CS1_2 + JXS11;
+    const double dDW5_2_4 = -CS1_1 + JXS12;
+    const double dUL5_1_4 = -dDW5_1_4*t11 + 3.3333333333333335*dDW5_2_4*t2 - t13;
+    const double dUL5_2_4 = -dDW5_1_4*t10 - dDW5_2_4*t11 - t12;
+    const double dCT5_4 = 1.0*dUL5_1_4;
+    const double dST5_4 = 1.0*dUL5_2_4;
+    const double dq5_4 = CT5*dST5_4 - ST5*dCT5_4;
+    const double dUL7_1_4 = -JXS11*t15 + JXS12*t14;
+    const double dUL7_2_4 = -JXS11*t14 - JXS12*t15;
+    const double dCT7_4 = 1.0*dUL7_1_4;
+    const double dST7_4 = 1.0*dUL7_2_4;
+    const double dq7_4 = CT7*dST7_4 - ST7*dCT7_4;
+    const double dUL5_1_6 = -JXS21*t11 + JXS22*t10;
+    const double dUL5_2_6 = -JXS21*t10 - JXS22*t11;
+    const double dCT5_6 = 1.0*dUL5_1_6;
+    const double dST5_6 = 1.0*dUL5_2_6;
+    const double dq5_6 = CT5*dST5_6 - ST5*dCT5_6;
+    const double dDW7_1_6 = CS2_2 + JXS21;
+    const double dDW7_2_6 = JXS22 + t5;
+    const double dUL7_1_6 = -dDW7_1_6*t15 + 3.3333333333333335*dDW7_2_6*t4 - t17;
+    const double dUL7_2_6 = -dDW7_1_6*t14 - dDW7_2_6*t15 - t16;
+    const double dCT7_6 = 1.0*dUL7_1_6;
+    const double dST7_6 = 1.0*dUL7_2_6;
+    const double dq7_6 = CT7*dST7_6 - ST7*dCT7_6;
+    const double XD1 = JXS11*qda[0] + JXS21*qda[1];
+    const double XD2 = JXS12*qda[0] + JXS22*qda[1];
+    const double dS4_z = qda[0]*t2;
+    const double t25 = t1*t24;
+    const double dC4_z = -qda[0]*t1;
+    const double t26 = t2*t24;
+    const double dS6_z = qda[1]*t4;
+    const double t28 = t27*t3;
+    const double dC6_z = -qda[1]*t3;
+    const double t29 = t27*t4;
+    const double dCS1_1_z = -0.25*dS4_z;
+    const double ddCS1_1_z = 0.25*t25;
+    const double dCS1_2_z = 0.25*dC4_z;
+    const double ddCS1_2_z = -0.25*t26;
+    const double dCS2_1_z = -0.25*dS6_z;
+    const double ddCS2_1_z = 0.25*t28;
+    const double dCS2_2_z = 0.25*dC6_z;
+    const double ddCS2_2_z = -0.25*t29;
+    const double dDW5_1_z = XD1 - dCS1_1_z;
+    const double dDW5_2_z = XD2 - dCS1_2_z;
+    const double dDW7_1_z = XD1 - dCS2_1_z;
+    const double dDW7_2_z = XD2 - dCS2_2_z;
+    const double t48 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z;
+    const double ddFC1_z = -ddCS1_1_z*t18 - ddCS1_2_z*t19 + 2*t48;
+    const double t49 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z;
+    const double ddFC2_z = -ddCS2_1_z*t20 - ddCS2_2_z*t21 + 2*t49;
+    const double t30 = BJ2*qdda[1] - ddFC2_z;
+    const double t31 = BJ1*qdda[0] - ddFC1_z;
+    const double XAS11 = JXID*(-t19*t30 + t21*t31);
+    const double XAS12 = JXID*(t18*t30 - t20*t31);
+    const double ddS4_t = qdda[0]*t2 - t25;
+    const double ddC4_t = -qdda[0]*t1 - t26;
+    const double ddS6_t = qdda[1]*t4 - t28;
+    const double ddC6_t = -qdda[1]*t3 - t29;
+    const double ddCS1_1_t = -0.25*ddS4_t;
+    const double ddCS1_2_t = 0.25*ddC4_t;
+    const double ddCS2_1_t = -0.25*ddS6_t;
+    const double ddCS2_2_t = 0.25*ddC6_t;
+    const double ddDW5_1_t = XAS11 - ddCS1_1_t;
+    const double ddDW5_2_t = XAS12 - ddCS1_2_t;
+    const double t32 = 3.3333333333333335*DW5_1;
+    const double t33 = 3.3333333333333335*DW5_2;
+    const double dUL5_1_t = dC4_z*t33 - dDW5_1_z*t11 + dDW5_2_z*t10 - dS4_z*t32;
+    const double t34 = 6.666666666666667*dC4_z;
+    const double t35 = 6.666666666666667*dS4_z;
+    const double ddUL5_1_t = -dDW5_1_z*t35 + dDW5_2_z*t34 + ddC4_t*t33 - ddDW5_1_t*t11 + ddDW5_2_t*t10 - ddS4_t*t32;
+    const double dUL5_2_t = -dC4_z*t32 - dDW5_1_z*t10 - dDW5_2_z*t11 - dS4_z*t33;
+    const double ddUL5_2_t = -dDW5_1_z*t34 - dDW5_2_z*t35 - ddC4_t*t32 - ddDW5_1_t*t10 - ddDW5_2_t*t11 - ddS4_t*t33;
+    const double dCT5_t = 1.0*dUL5_1_t;
+    const double ddCT5_t = 1.0*ddUL5_1_t;
+    const double dST5_t = 1.0*dUL5_2_t;
+    const double ddST5_t = 1.0*ddUL5_2_t;
+    const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+    const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+    const double ddDW7_1_t = XAS11 - ddCS2_1_t;
+    const double ddDW7_2_t = XAS12 - ddCS2_2_t;
+    const double t36 = 3.3333333333333335*DW7_1;
+    const double t37 = 3.3333333333333335*DW7_2;
+    const double dUL7_1_t = dC6_z*t37 - dDW7_1_z*t15 + dDW7_2_z*t14 - dS6_z*t36;
+    const double t38 = 6.666666666666667*dC6_z;
+    const double t39 = 6.666666666666667*dS6_z;
+    const double ddUL7_1_t = -dDW7_1_z*t39 + dDW7_2_z*t38 + ddC6_t*t37 - ddDW7_1_t*t15 + ddDW7_2_t*t14 - ddS6_t*t36;
+    const double dUL7_2_t = -dC6_z*t36 - dDW7_1_z*t14 - dDW7_2_z*t15 - dS6_z*t37;
+    const double ddUL7_2_t = -dDW7_1_z*t38 - dDW7_2_z*t39 - ddC6_t*t36 - ddDW7_1_t*t14 - ddDW7_2_t*t15 - ddS6_t*t37;
+    const double dCT7_t = 1.0*dUL7_1_t;
+    const double ddCT7_t = 1.0*ddUL7_1_t;
+    const double dST7_t = 1.0*dUL7_2_t;
+    const double ddST7_t = 1.0*ddUL7_2_t;
+    const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+    const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+    const double VP23 = XAS12 + 9.81;
+    const double VP41 = 9.81*t2;
+    const double VP42 = -9.81*t1;
+    const double t40 = q5 - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S5 = fivebar_sin1(t40);
+    #else
+    const double S5 = sin(t40);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C5 = fivebar_cos1(t40);
+    #else
+    const double C5 = cos(t40);
+    #endif
+    const double W53 = dq5_t + qda[0];
+    const double WP53 = ddq5_t + qdda[0];
+    const double t41 = VP41 - 0.25*t24;
+    const double t42 = VP42 + 0.25*qdda[0];
+    const double VP51 = C5*t41 + S5*t42;
+    const double VP52 = C5*t42 - S5*t41;
+    const double VP61 = 9.81*t4;
+    const double VP62 = -9.81*t3;
+    const double t43 = q7 + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t43);
+    #else
+    const double S7 = sin(t43);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t43);
+    #else
+    const double C7 = cos(t43);
+    #endif
+    const double W73 = dq7_t + qda[1];
+    const double WP73 = ddq7_t + qdda[1];
+    const double t44 = VP61 - 0.25*t27;
+    const double t45 = VP62 + 0.25*qdda[1];
+    const double VP71 = C7*t44 + S7*t45;
+    const double VP72 = C7*t45 - S7*t44;
+    const double F22 = base[0]*XAS11;
+    const double F23 = base[0]*VP23;
+    const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdda[0];
+    const double DV533 = W53*W53;
+    const double F51 = -DV533*base[7] - base[8]*WP53;
+    const double F52 = -DV533*base[8] + base[7]*WP53;
+    const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+    const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdda[1];
+    const double DV733 = W73*W73;
+    const double F71 = -DV733*base[17] - base[18]*WP73;
+    const double F72 = -DV733*base[18] + base[17]*WP73;
+    const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+    const double FDI72 = C7*F72 + F71*S7;
+    const double N63 = 0.25*FDI72 + No63 + No73;
+    const double FDI52 = C5*F52 + F51*S5;
+    const double N43 = 0.25*FDI52 + No43 + No53;
+    const double GAM4 = base[4]*(((qda[0]) > 0) - ((qda[0]) < 0)) + base[5]*qda[0] + N43;
+    const double GAM5 = base[9]*(((dq5_t) > 0) - ((dq5_t) < 0)) + base[10]*dq5_t + No53;
+    const double GAM6 = base[14]*(((qda[1]) > 0) - ((qda[1]) < 0)) + base[15]*qda[1] + N63;
+    const double GAM7 = base[19]*(((dq7_t) > 0) - ((dq7_t) < 0)) + base[20]*dq7_t + No73;
+    tau[0] = F22*JXS11 + F23*JXS12 + GAM4 + GAM5*dq5_4 + GAM7*dq7_4;
+    tau[1] = F22*JXS21 + F23*JXS22 + GAM5*dq5_6 + GAM6 + GAM7*dq7_6;
+    return 0;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_idm_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_idm_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[21], double *FIVEBAR_RESTRICT tau)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double qda_[2][FIVEBAR_LANES];
+    double qdda_[2][FIVEBAR_LANES];
+    double tau_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qda_[j][l] = qda[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qdda_[j][l] = qdda[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double t1 = TR0_.s;
+        const double t2 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double t3 = TR1_.s;
+        const double t4 = TR1_.c;
+        const double t7 = 0.532842712474619;
+        const double t24 = qda_[0][l]*qda_[0][l];
+        const double t27 = qda_[1][l]*qda_[1][l];
+        const double CS1_1 = -0.25*t1;
+        const double CS1_2 = 0.25*t2;
+        const double t5 = 0.25*t3;
+        const double CS2_1 = 0.2 - t5;
+        const double CS2_2 = 0.25*t4;
+        const double CP11 = 1.0*CS1_1;
+        const double CP12 = 1.0*CS1_2;
+        const double CP21 = 1.0*CS2_1;
+        const double CP22 = 1.0*CS2_2;
+        const double DXC = -CP11 + CP21;
+        const double DYC = -CP12 + CP22;
+        const double DDC = DXC*DXC + DYC*DYC;
+        bad_ |= !(fabs(DDC) > FIVEBAR_SINGULAR_EPS);
+        const double HC = -0.25 + 0.09/DDC;
+        const double AC = HC + fabs(HC);
+        bad_ |= !(fabs(AC) > FIVEBAR_SINGULAR_EPS);
+        const double RC = sqrt(HC);
+        const double t6 = 1.0*RC;
+        const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t6;
+        const double XP2 = 1.0*CP12 + DXC*t6 + 0.5*DYC;
+        const double q1 = XP1 - 0.1;
+        const double q2 = XP2 - t7;
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t7;
+        const double DW5_1 = -CS1_1 + PP1_1;
+        const double DW5_2 = -CS1_2 + PP2_2;
+        const double t10 = 3.3333333333333335*t2;
+        const double t11 = 3.3333333333333335*t1;
+        const double t12 = -DW5_1*t11 + DW5_2*t10;
+        const double t13 = DW5_1*t10 + DW5_2*t11;
+        const double CT5 = 1.0*t12;
+        const double ST5 = -1.0*t13;
+        const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+        const double DW7_1 = -CS2_1 + PP1_1;
+        const double DW7_2 = -CS2_2 + PP2_2;
+        const double t14 = 3.3333333333333335*t4;
+        const double t15 = 3.3333333333333335*t3;
+        const double t16 = -DW7_1*t15 + DW7_2*t14;
+        const double t17 = DW7_1*t14 + DW7_2*t15;
+        const double CT7 = 1.0*t16;
+        const double ST7 = -1.0*t17;
+        const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+        const double t18 = 2*DW5_1;
+        const double t19 = 2*DW5_2;
+        const double t46 = DW5_1*t2 + DW5_2*t1;
+        const double BJ1 = -0.5*t46;
+        const double t20 = 2*DW7_1;
+        const double t21 = 2*DW7_2;
+        const double t47 = DW7_1*t4 + DW7_2*t3;
+        const double BJ2 = -0.5*t47;
+        const double JXDET = t18*t21 - t19*t20;
+        bad_ |= !(fabs(JXDET) > FIVEBAR_SINGULAR_EPS);
+        const double JXID = 1.0/JXDET;
+        const double t22 = BJ1*JXID;
+        const double JXS11 = t21*t22;
+        const double JXS12 = -t20*t22;
+        const double t23 = BJ2*JXID;
+        const double JXS21 = -t19*t23;
+        const double JXS22 = t18*t23;
+        const double dDW5_1_4 = CS1_2 + JXS11;
+        const double dDW5_2_4 = -CS1_1 + JXS12;
+        const double dUL5_1_4 = -dDW5_1_4*t11 + 3.3333333333333335*dDW5_2_4*t2 - t13;
+        const double dUL5_2_4 = -dDW5_1_4*t10 - dDW5_2_4*t11 - t12;
+        const double dCT5_4 = 1.0*dUL5_1_4;
+        const double dST5_4 = 1.0*dUL5_2_4;
+        const double dq5_4 = CT5*dST5_4 - ST5*dCT5_4;
+        const double dUL7_1_4 = -JXS11*t15 + JXS12*t14;
+        const double dUL7_2_4 = -JXS11*t14 - JXS12*t15;
+        const double dCT7_4 = 1.0*dUL7_1_4;
+        const double dST7_4 = 1.0*dUL7_2_4;
+        const double dq7_4 = CT7*dST7_4 - ST7*dCT7_4;
+        const double dUL5_1_6 = -JXS21*t11 + JXS22*t10;
+        const double dUL5_2_6 = -JXS21*t10 - JXS22*t11;
+        const double dCT5_6 = 1.0*dUL5_1_6;
+        const double dST5_6 = 1.0*dUL5_2_6;
+        const double dq5_6 = CT5*dST5_6 - ST5*dCT5_6;
+        const double dDW7_1_6 = CS2_2 + JXS21;
+        const double dDW7_2_6 = JXS22 + t5;
+        const double dUL7_1_6 = -dDW7_1_6*t15 + 3.3333333333333335*dDW7_2_6*t4 - t17;
+        const double dUL7_2_6 = -dDW7_1_6*t14 - dDW7_2_6*t15 - t16;
+        const double dCT7_6 = 1.0*dUL7_1_6;
+        const double dST7_6 = 1.0*dUL7_2_6;
+        const double dq7_6 = CT7*dST7_6 - ST7*dCT7_6;
+        const double XD1 = JXS11*qda_[0][l] + JXS21*qda_[1][l];
+        const double XD2 = JXS12*qda_[0][l] + JXS22*qda_[1][l];
+        const double dS4_z = qda_[0][l]*t2;
+        const double t25 = t1*t24;
+        const double dC4_z = -qda_[0][l]*t1;
+        const double t26 = t2*t24;
+        const double dS6_z = qda_[1][l]*t4;
+        const double t28 = t27*t3;
+        const double dC6_z = -qda_[1][l]*t3;
+        const double t29 = t27*t4;
+        const double dCS1_1_z = -0.25*dS4_z;
+        const double ddCS1_1_z = 0.25*t25;
+        const double dCS1_2_z = 0.25*dC4_z;
+        const double ddCS1_2_z = -0.25*t26;
+        const double dCS2_1_z = -0.25*dS6_z;
+        const double ddCS2_1_z = 0.25*t28;
+        const double dCS2_2_z = 0.25*dC6_z;
+        const double ddCS2_2_z = -0.25*t29;
+        const double dDW5_1_z = XD1 - dCS1_1_z;
+        const double dDW5_2_z = XD2 - dCS1_2_z;
+        const double dDW7_1_z = XD1 - dCS2_1_z;
+        const double dDW7_2_z = XD2 - dCS2_2_z;
+        const double t48 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z;
+        const double ddFC1_z = -ddCS1_1_z*t18 - ddCS1_2_z*t19 + 2*t48;
+        const double t49 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z;
+        const double ddFC2_z = -ddCS2_1_z*t20 - ddCS2_2_z*t21 + 2*t49;
+        const double t30 = BJ2*qdda_[1][l] - ddFC2_z;
+        const double t31 = BJ1*qdda_[0][l] - ddFC1_z;
+        const double XAS11 = JXID*(-t19*t30 + t21*t31);
+        const double XAS12 = JXID*(t18*t30 - t20*t31);
+        const double ddS4_t = qdda_[0][l]*t2 - t25;
+        const double ddC4_t = -qdda_[0][l]*t1 - t26;
+        const double ddS6_t = qdda_[1][l]*t4 - t28;
+        const double ddC6_t = -qdda_[1][l]*t3 - t29;
+        const double ddCS1_1_t = -0.25*ddS4_t;
+        const double ddCS1_2_t = 0.25*ddC4_t;
+        const double ddCS2_1_t = -0.25*ddS6_t;
+        const double ddCS2_2_t = 0.25*ddC6_t;
+        const double ddDW5_1_t = XAS11 - ddCS1_1_t;
+        const double ddDW5_2_t = XAS12 - ddCS1_2_t;
+        const double t32 = 3.3333333333333335*DW5_1;
+        const double t33 = 3.3333333333333335*DW5_2;
+        const double dUL5_1_t = dC4_z*t33 - dDW5_1_z*t11 + dDW5_2_z*t10 - dS4_z*t32;
+        const double t34 = 6.666666666666667*dC4_z;
+        const double t35 = 6.666666666666667*dS4_z;
+        const double ddUL5_1_t = -dDW5_1_z*t35 + dDW5_2_z*t34 + ddC4_t*t33 - ddDW5_1_t*t11 + ddDW5_2_t*t10 - ddS4_t*t32;
+        const double dUL5_2_t = -dC4_z*t32 - dDW5_1_z*t10 - dDW5_2_z*t11 - dS4_z*t33;
+        const double ddUL5_2_t = -dDW5_1_z*t34 - dDW5_2_z*t35 - ddC4_t*t32 - ddDW5_1_t*t10 - ddDW5_2_t*t11 - ddS4_t*t33;
+        const double dCT5_t = 1.0*dUL5_1_t;
+        const double ddCT5_t = 1.0*ddUL5_1_t;
+        const double dST5_t = 1.0*dUL5_2_t;
+        const double ddST5_t = 1.0*ddUL5_2_t;
+        const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+        const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+        const double ddDW7_1_t = XAS11 - ddCS2_1_t;
+        const double ddDW7_2_t = XAS12 - ddCS2_2_t;
+        const double t36 = 3.3333333333333335*DW7_1;
+        const double t37 = 3.3333333333333335*DW7_2;
+        const double dUL7_1_t = dC6_z*t37 - dDW7_1_z*t15 + dDW7_2_z*t14 - dS6_z*t36;
+        const double t38 = 6.666666666666667*dC6_z;
+        const double t39 = 6.666666666666667*dS6_z;
+        const double ddUL7_1_t = -dDW7_1_z*t39 + dDW7_2_z*t38 + ddC6_t*t37 - ddDW7_1_t*t15 + ddDW7_2_t*t14 - ddS6_t*t36;
+        const double dUL7_2_t = -dC6_z*t36 - dDW7_1_z*t14 - dDW7_2_z*t15 - dS6_z*t37;
+        const double ddUL7_2_t = -dDW7_1_z*t38 - dDW7_2_z*t39 - ddC6_t*t36 - ddDW7_1_t*t14 - ddDW7_2_t*t15 - ddS6_t*t37;
+        const double dCT7_t = 1.0*dUL7_1_t;
+        const double ddCT7_t = 1.0*ddUL7_1_t;
+        const double dST7_t = 1.0*dUL7_2_t;
+        const double ddST7_t = 1.0*ddUL7_2_t;
+        const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+        const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+        const double VP23 = XAS12 + 9.81;
+        const double VP41 = 9.81*t2;
+        const double VP42 = -9.81*t1;
+        const double t40 = q5 - 0.3398369094541218;
+        const double TRA2_ = t40;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double W53 = dq5_t + qda_[0][l];
+        const double WP53 = ddq5_t + qdda_[0][l];
+        const double t41 = VP41 - 0.25*t24;
+        const double t42 = VP42 + 0.25*qdda_[0][l];
+        const double VP51 = C5*t41 + S5*t42;
+        const double VP52 = C5*t42 - S5*t41;
+        const double VP61 = 9.81*t4;
+        const double VP62 = -9.81*t3;
+        const double t43 = q7 + 0.339836909454122;
+        const double TRA3_ = t43;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double W73 = dq7_t + qda_[1][l];
+        const double WP73 = ddq7_t + qdda_[1][l];
+        const double t44 = VP61 - 0.25*t27;
+        const double t45 = VP62 + 0.25*qdda_[1][l];
+        const double VP71 = C7*t44 + S7*t45;
+        const double VP72 = C7*t45 - S7*t44;
+        const double F22 = base[0]*XAS11;
+        const double F23 = base[0]*VP23;
+        const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdda_[0][l];
+        const double DV533 = W53*W53;
+        const double F51 = -DV533*base[7] - base[8]*WP53;
+        const double F52 = -DV533*base[8] + base[7]*WP53;
+        const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+        const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdda_[1][l];
+        const double DV733 = W73*W73;
+        const double F71 = -DV733*base[17] - base[18]*WP73;
+        const double F72 = -DV733*base[18] + base[17]*WP73;
+        const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+        const double FDI72 = C7*F72 + F71*S7;
+        const double N63 = 0.25*FDI72 + No63 + No73;
+        const double FDI52 = C5*F52 + F51*S5;
+        const double N43 = 0.25*FDI52 + No43 + No53;
+        const double GAM4 = base[4]*(((qda_[0][l]) > 0) - ((qda_[0][l]) < 0)) + base[5]*qda_[0][l] + N43;
+        const double GAM5 = base[9]*(((dq5_t) > 0) - ((dq5_t) < 0)) + base[10]*dq5_t + No53;
+        const double GAM6 = base[14]*(((qda_[1][l]) > 0) - ((qda_[1][l]) < 0)) + base[15]*qda_[1][l] + N63;
+        const double GAM7 = base[19]*(((dq7_t) > 0) - ((dq7_t) < 0)) + base[20]*dq7_t + No73;
+        tau_[0][l] = F22*JXS11 + F23*JXS12 + GAM4 + GAM5*dq5_4 + GAM7*dq7_4;
+        tau_[1][l] = F22*JXS21 + F23*JXS22 + GAM5*dq5_6 + GAM6 + GAM7*dq7_6;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            tau[2 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_idm_closed on count states, one after the other (row k of qa, qda, qdda and of the outputs at k times their size). */
+int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[21], double *FIVEBAR_RESTRICT tau)
+{
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_idm_closed_lanes(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, base, tau + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_idm_closed(qa + (long)i * 2, qda + (long)i * 2, qdda + (long)i * 2, base, tau + (long)i * 2);
+#endif
+    for (; k < count; ++k)
+        singular += fivebar_idm_closed(qa + (long)k * 2, qda + (long)k * 2, qdda + (long)k * 2, base, tau + (long)k * 2);
+    return singular;
+}
+
+/* Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite. Cost: 125 mul, 76 add, 2 div, 13 fn. */
+int fivebar_inertia_closed(const double qa[2], const double base[21], double A[4])
+{
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
+    #else
+    const double S4 = sin(qa[0]);
+    const double C4 = cos(qa[0]);
+    const double S6 = sin(qa[1]);
+    const double C6 = cos(qa[1]);
+    #endif
+    const double t3 = 0.532842712474619;
+    const double CS1_1 = -0.25*S4;
+    const double CS1_2 = 0.25*C4;
+    const double t1 = 0.25*S6;
+    const double CS2_1 = 0.2 - t1;
+    const double CS2_2 = 0.25*C6;
+    const double CP11 = 1.0*CS1_1;
+    const double CP12 = 1.0*CS1_2;
+    const double CP21 = 1.0*CS2_1;
+    const double CP22 = 1.0*CS2_2;
+    const double DXC = -CP11 + CP21;
+    const double DYC = -CP12 + CP22;
+    const double DDC = DXC*DXC + DYC*DYC;
+    if (!(fabs(DDC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) A[k] = 0; return 1; }
+    const double HC = -0.25 + 0.09/DDC;
+    const double AC = HC + fabs(HC);
+    if (!(fabs(AC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) A[k] = 0; return 1; }
+    const double RC = sqrt(HC);
+    const double t2 = 1.0*RC;
+    const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t2;
+    const double XP2 = 1.0*CP12 + DXC*t2 + 0.5*DYC;
+    const double q1 = XP1 - 0.1;
+    const double q2 = XP2 - t3;
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t3;
+    const double DW5_1 = -CS1_1 + PP1_1;
+    const double DW5_2 = -CS1_2 + PP2_2;
+    const double t6 = 3.3333333333333335*C4;
+    const double t7 = 3.3333333333333335*S4;
+    const double t8 = -DW5_1*t7 + DW5_2*t6;
+    const double t9 = DW5_1*t6 + DW5_2*t7;
+    const double CT5 = 1.0*t8;
+    const double ST5 = -1.0*t9;
+    const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+    const double DW7_1 = -CS2_1 + PP1_1;
+    const double DW7_2 = -CS2_2 + PP2_2;
+    const double t10 = 3.3333333333333335*C6;
+    const double t11 = 3.3333333333333335*S6;
+    const double t12 = -DW7_1*t11 + DW7_2*t10;
+    const double t13 = DW7_1*t10 + DW7_2*t11;
+    const double CT7 = 1.0*t12;
+    const double ST7 = -1.0*t13;
+    const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+    const double AJ11 = 2*DW5_1;
+    const double AJ12 = 2*DW5_2;
+    const double t18 = C4*DW5_1 + DW5_2*S4;
+    const double BJ1 = -0.5*t18;
+    const double AJ21 = 2*DW7_1;
+    const double AJ22 = 2*DW7_2;
+    const double t19 = C6*DW7_1 + DW7_2*S6;
+    const double BJ2 = -0.5*t19;
+    const double JXDET = AJ11*AJ22 - AJ12*AJ21;
+    if (!(fabs(JXDET) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) A[k] = 0; return 1; }
+    const double JXID = 1.0/JXDET;
+    const double t14 = BJ1*JXID;
+    const double JXS11 = AJ22*t14;
+    const double JXS12 = -AJ21*t14;
+    const double t15 = BJ2*JXID;
+    const double JXS21 = -AJ12*t15;
+    const double JXS22 = AJ11*t15;
+    const double dDW5_1_4 = CS1_2 + JXS11;
+    const double dDW5_2_4 = -CS1_1 + JXS12;
+    const double dUL5_1_4 = 3.3333333333333335*C4*dDW5_2_4 - dDW5_1_4*t7 - t9;
+    const double dUL5_2_4 = -dDW5_1_4*t6 - dDW5_2_4*t7 - t8;
+    const double dCT5_4 = 1.0*dUL5_1_4;
+    const double dST5_4 = 1.0*dUL5_2_4;
+    const double dq5_4 = CT5*dST5_4 - ST5*dCT5_4;
+    const double dUL7_1_4 = -JXS11*t11 + JXS12*t10;
+    const double dUL7_2_4 = -JXS11*t10 - JXS12*t11;
+    const double dCT7_4 = 1.0*dUL7_1_4;
+    const double dST7_4 = 1.0*dUL7_2_4;
+    const double dq7_4 = CT7*dST7_4 - ST7*dCT7_4;
+    const double dUL5_1_6 = -JXS21*t7 + JXS22*t6;
+    const double dUL5_2_6 = -JXS21*t6 - JXS22*t7;
+    const double dCT5_6 = 1.0*dUL5_1_6;
+    const double dST5_6 = 1.0*dUL5_2_6;
+    const double dq5_6 = CT5*dST5_6 - ST5*dCT5_6;
+    const double dDW7_1_6 = CS2_2 + JXS21;
+    const double dDW7_2_6 = JXS22 + t1;
+    const double dUL7_1_6 = 3.3333333333333335*C6*dDW7_2_6 - dDW7_1_6*t11 - t13;
+    const double dUL7_2_6 = -dDW7_1_6*t10 - dDW7_2_6*t11 - t12;
+    const double dCT7_6 = 1.0*dUL7_1_6;
+    const double dST7_6 = 1.0*dUL7_2_6;
+    const double dq7_6 = CT7*dST7_6 - ST7*dCT7_6;
+    const double t16 = q7 + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t16);
+    #else
+    const double S7 = sin(t16);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t16);
+    #else
+    const double C7 = cos(t16);
+    #endif
+    const double AS7X = C7*base[17] - base[18]*S7;
+    const double JC6ZZ = 0.5*AS7X + base[16] + base[11];
+    const double t17 = q5 - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S5 = fivebar_sin1(t17);
+    #else
+    const double S5 = sin(t17);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C5 = fivebar_cos1(t17);
+    #else
+    const double C5 = cos(t17);
+    #endif
+    const double AS5X = C5*base[7] - base[8]*S5;
+    const double JC4ZZ = 0.5*AS5X + base[6] + base[1];
+    const double AN54Z = 0.25*AS5X + base[6];
+    const double AN76Z = 0.25*AS7X + base[16];
+    const double AG11 = JXS11*base[0];
+    const double AG12 = JXS21*base[0];
+    const double AG21 = JXS12*base[0];
+    const double AG22 = JXS22*base[0];
+    const double AG31 = AN54Z*dq5_4 + JC4ZZ;
+    const double AG32 = AN54Z*dq5_6;
+    const double AG41 = AN54Z + base[6]*dq5_4;
+    const double AG42 = base[6]*dq5_6;
+    const double AG52 = AN76Z*dq7_6 + JC6ZZ;
+    const double AG61 = base[16]*dq7_4;
+    const double AG62 = AN76Z + base[16]*dq7_6;
+    const double AA11 = AG11*JXS11 + AG21*JXS12 + AG31 + AG41*dq5_4 + AG61*dq7_4;
+    const double AA12 = AG12*JXS11 + AG22*JXS12 + AG32 + AG42*dq5_4 + AG62*dq7_4;
+    const double AA22 = AG12*JXS21 + AG22*JXS22 + AG42*dq5_6 + AG52 + AG62*dq7_6;
+    A[0] = AA11;
+    A[1] = AA12;
+    A[2] = AA12;
+    A[3] = AA22;
+    return 0;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_inertia_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_inertia_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double base[21], double *FIVEBAR_RESTRICT A)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double A_[4][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double t3 = 0.532842712474619;
+        const double CS1_1 = -0.25*S4;
+        const double CS1_2 = 0.25*C4;
+        const double t1 = 0.25*S6;
+        const double CS2_1 = 0.2 - t1;
+        const double CS2_2 = 0.25*C6;
+        const double CP11 = 1.0*CS1_1;
+        const double CP12 = 1.0*CS1_2;
+        const double CP21 = 1.0*CS2_1;
+        const double CP22 = 1.0*CS2_2;
+        const double DXC = -CP11 + CP21;
+        const double DYC = -CP12 + CP22;
+        const double DDC = DXC*DXC + DYC*DYC;
+        bad_ |= !(fabs(DDC) > FIVEBAR_SINGULAR_EPS);
+        const double HC = -0.25 + 0.09/DDC;
+        const double AC = HC + fabs(HC);
+        bad_ |= !(fabs(AC) > FIVEBAR_SINGULAR_EPS);
+        const double RC = sqrt(HC);
+        const double t2 = 1.0*RC;
+        const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t2;
+        const double XP2 = 1.0*CP12 + DXC*t2 + 0.5*DYC;
+        const double q1 = XP1 - 0.1;
+        const double q2 = XP2 - t3;
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t3;
+        const double DW5_1 = -CS1_1 + PP1_1;
+        const double DW5_2 = -CS1_2 + PP2_2;
+        const double t6 = 3.3333333333333335*C4;
+        const double t7 = 3.3333333333333335*S4;
+        const double t8 = -DW5_1*t7 + DW5_2*t6;
+        const double t9 = DW5_1*t6 + DW5_2*t7;
+        const double CT5 = 1.0*t8;
+        const double ST5 = -1.0*t9;
+        const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+        const double DW7_1 = -CS2_1 + PP1_1;
+        const double DW7_2 = -CS2_2 + PP2_2;
+        const double t10 = 3.3333333333333335*C6;
+        const double t11 = 3.3333333333333335*S6;
+        const double t12 = -DW7_1*t11 + DW7_2*t10;
+        const double t13 = DW7_1*t10 + DW7_2*t11;
+        const double CT7 = 1.0*t12;
+        const double ST7 = -1.0*t13;
+        const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+        const double AJ11 = 2*DW5_1;
+        const double AJ12 = 2*DW5_2;
+        const double t18 = C4*DW5_1 + DW5_2*S4;
+        const double BJ1 = -0.5*t18;
+        const double AJ21 = 2*DW7_1;
+        const double AJ22 = 2*DW7_2;
+        const double t19 = C6*DW7_1 + DW7_2*S6;
+        const double BJ2 = -0.5*t19;
+        const double JXDET = AJ11*AJ22 - AJ12*AJ21;
+        bad_ |= !(fabs(JXDET) > FIVEBAR_SINGULAR_EPS);
+        const double JXID = 1.0/JXDET;
+        const double t14 = BJ1*JXID;
+        const double JXS11 = AJ22*t14;
+        const double JXS12 = -AJ21*t14;
+        const double t15 = BJ2*JXID;
+        const double JXS21 = -AJ12*t15;
+        const double JXS22 = AJ11*t15;
+        const double dDW5_1_4 = CS1_2 + JXS11;
+        const double dDW5_2_4 = -CS1_1 + JXS12;
+        const double dUL5_1_4 = 3.3333333333333335*C4*dDW5_2_4 - dDW5_1_4*t7 - t9;
+        const double dUL5_2_4 = -dDW5_1_4*t6 - dDW5_2_4*t7 - t8;
+        const double dCT5_4 = 1.0*dUL5_1_4;
+        const double dST5_4 = 1.0*dUL5_2_4;
+        const double dq5_4 = CT5*dST5_4 - ST5*dCT5_4;
+        const double dUL7_1_4 = -JXS11*t11 + JXS12*t10;
+        const double dUL7_2_4 = -JXS11*t10 - JXS12*t11;
+        const double dCT7_4 = 1.0*dUL7_1_4;
+        const double dST7_4 = 1.0*dUL7_2_4;
+        const double dq7_4 = CT7*dST7_4 - ST7*dCT7_4;
+        const double dUL5_1_6 = -JXS21*t7 + JXS22*t6;
+        const double dUL5_2_6 = -JXS21*t6 - JXS22*t7;
+        const double dCT5_6 = 1.0*dUL5_1_6;
+        const double dST5_6 = 1.0*dUL5_2_6;
+        const double dq5_6 = CT5*dST5_6 - ST5*dCT5_6;
+        const double dDW7_1_6 = CS2_2 + JXS21;
+        const double dDW7_2_6 = JXS22 + t1;
+        const double dUL7_1_6 = 3.3333333333333335*C6*dDW7_2_6 - dDW7_1_6*t11 - t13;
+        const double dUL7_2_6 = -dDW7_1_6*t10 - dDW7_2_6*t11 - t12;
+        const double dCT7_6 = 1.0*dUL7_1_6;
+        const double dST7_6 = 1.0*dUL7_2_6;
+        const double dq7_6 = CT7*dST7_6 - ST7*dCT7_6;
+        const double t16 = q7 + 0.339836909454122;
+        const double TRA2_ = t16;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S7 = TR2_.s;
+        const double C7 = TR2_.c;
+        const double AS7X = C7*base[17] - base[18]*S7;
+        const double JC6ZZ = 0.5*AS7X + base[16] + base[11];
+        const double t17 = q5 - 0.3398369094541218;
+        const double TRA3_ = t17;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S5 = TR3_.s;
+        const double C5 = TR3_.c;
+        const double AS5X = C5*base[7] - base[8]*S5;
+        const double JC4ZZ = 0.5*AS5X + base[6] + base[1];
+        const double AN54Z = 0.25*AS5X + base[6];
+        const double AN76Z = 0.25*AS7X + base[16];
+        const double AG11 = JXS11*base[0];
+        const double AG12 = JXS21*base[0];
+        const double AG21 = JXS12*base[0];
+        const double AG22 = JXS22*base[0];
+        const double AG31 = AN54Z*dq5_4 + JC4ZZ;
+        const double AG32 = AN54Z*dq5_6;
+        const double AG41 = AN54Z + base[6]*dq5_4;
+        const double AG42 = base[6]*dq5_6;
+        const double AG52 = AN76Z*dq7_6 + JC6ZZ;
+        const double AG61 = base[16]*dq7_4;
+        const double AG62 = AN76Z + base[16]*dq7_6;
+        const double AA11 = AG11*JXS11 + AG21*JXS12 + AG31 + AG41*dq5_4 + AG61*dq7_4;
+        const double AA12 = AG12*JXS11 + AG22*JXS12 + AG32 + AG42*dq5_4 + AG62*dq7_4;
+        const double AA22 = AG12*JXS21 + AG22*JXS22 + AG42*dq5_6 + AG52 + AG62*dq7_6;
+        A_[0][l] = AA11;
+        A_[1][l] = AA12;
+        A_[2][l] = AA12;
+        A_[3][l] = AA22;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            A[4 * l + j] = A_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_inertia_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
+int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[21], double *FIVEBAR_RESTRICT A)
+{
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_inertia_closed_lanes(qa + (long)k * 2, base, A + (long)k * 4))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_inertia_closed(qa + (long)i * 2, base, A + (long)i * 4);
+#endif
+    for (; k < count; ++k)
+        singular += fivebar_inertia_closed(qa + (long)k * 2, base, A + (long)k * 4);
+    return singular;
+}
+
+/* Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q). Cost: 121 mul, 68 add, 2 div, 13 fn. */
+int fivebar_gravity_closed(const double qa[2], const double base[21], double Q[2])
+{
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
+    #else
+    const double S4 = sin(qa[0]);
+    const double C4 = cos(qa[0]);
+    const double S6 = sin(qa[1]);
+    const double C6 = cos(qa[1]);
+    #endif
+    const double t3 = 0.532842712474619;
+    const double F23 = 9.81*base[0];
+    const double CS1_1 = -0.25*S4;
+    const double CS1_2 = 0.25*C4;
+    const double t1 = 0.25*S6;
+    const double CS2_1 = 0.2 - t1;
+    const double CS2_2 = 0.25*C6;
+    const double CP11 = 1.0*CS1_1;
+    const double CP12 = 1.0*CS1_2;
+    const double CP21 = 1.0*CS2_1;
+    const double CP22 = 1.0*CS2_2;
+    const double DXC = -CP11 + CP21;
+    const double DYC = -CP12 + CP22;
+    const double DDC = DXC*DXC + DYC*DYC;
+    if (!(fabs(DDC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) Q[k] = 0; return 1; }
+    const double HC = -0.25 + 0.09/DDC;
+    const double AC = HC + fabs(HC);
+    if (!(fabs(AC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) Q[k] = 0; return 1; }
+    const double RC = sqrt(HC);
+    const double t2 = 1.0*RC;
+    const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t2;
+    const double XP2 = 1.0*CP12 + DXC*t2 + 0.5*DYC;
+    const double q1 = XP1 - 0.1;
+    const double q2 = XP2 - t3;
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t3;
+    const double DW5_1 = -CS1_1 + PP1_1;
+    const double DW5_2 = -CS1_2 + PP2_2;
+    const double t6 = 3.3333333333333335*C4;
+    const double t7 = 3.3333333333333335*S4;
+    const double t8 = -DW5_1*t7 + DW5_2*t6;
+    const double t9 = DW5_1*t6 + DW5_2*t7;
+    const double CT5 = 1.0*t8;
+    const double ST5 = -1.0*t9;
+    const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+    const double DW7_1 = -CS2_1 + PP1_1;
+    const double DW7_2 = -CS2_2 + PP2_2;
+    const double t10 = 3.3333333333333335*C6;
+    const double t11 = 3.3333333333333335*S6;
+    const double t12 = -DW7_1*t11 + DW7_2*t10;
+    const double t13 = DW7_1*t10 + DW7_2*t11;
+    const double CT7 = 1.0*t12;
+    const double ST7 = -1.0*t13;
+    const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+    const double AJ11 = 2*DW5_1;
+    const double AJ12 = 2*DW5_2;
+    const double t18 = C4*DW5_1 + DW5_2*S4;
+    const double BJ1 = -0.5*t18;
+    const double AJ21 = 2*DW7_1;
+    const double AJ22 = 2*DW7_2;
+    const double t19 = C6*DW7_1 + DW7_2*S6;
+    const double BJ2 = -0.5*t19;
+    const double JXDET = AJ11*AJ22 - AJ12*AJ21;
+    if (!(fabs(JXDET) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) Q[k] = 0; return 1; }
+    const double JXID = 1.0/JXDET;
+    const double t14 = BJ1*JXID;
+    const double JXS11 = AJ22*t14;
+    const double JXS12 = -AJ21*t14;
+    const double t15 = BJ2*JXID;
+    const double JXS21 = -AJ12*t15;
+    const double JXS22 = AJ11*t15;
+    const double dDW5_1_4 = CS1_2 + JXS11;
+    const double dDW5_2_4 = -CS1_1 + JXS12;
+    const double dUL5_1_4 = 3.3333333333333335*C4*dDW5_2_4 - dDW5_1_4*t7 - t9;
+    const double dUL5_2_4 = -dDW5_1_4*t6 - dDW5_2_4*t7 - t8;
+    const double dCT5_4 = 1.0*dUL5_1_4;
+    const double dST5_4 = 1.0*dUL5_2_4;
+    const double dq5_4 = CT5*dST5_4 - ST5*dCT5_4;
+    const double dUL7_1_4 = -JXS11*t11 + JXS12*t10;
+    const double dUL7_2_4 = -JXS11*t10 - JXS12*t11;
+    const double dCT7_4 = 1.0*dUL7_1_4;
+    const double dST7_4 = 1.0*dUL7_2_4;
+    const double dq7_4 = CT7*dST7_4 - ST7*dCT7_4;
+    const double dUL5_1_6 = -JXS21*t7 + JXS22*t6;
+    const double dUL5_2_6 = -JXS21*t6 - JXS22*t7;
+    const double dCT5_6 = 1.0*dUL5_1_6;
+    const double dST5_6 = 1.0*dUL5_2_6;
+    const double dq5_6 = CT5*dST5_6 - ST5*dCT5_6;
+    const double dDW7_1_6 = CS2_2 + JXS21;
+    const double dDW7_2_6 = JXS22 + t1;
+    const double dUL7_1_6 = 3.3333333333333335*C6*dDW7_2_6 - dDW7_1_6*t11 - t13;
+    const double dUL7_2_6 = -dDW7_1_6*t10 - dDW7_2_6*t11 - t12;
+    const double dCT7_6 = 1.0*dUL7_1_6;
+    const double dST7_6 = 1.0*dUL7_2_6;
+    const double dq7_6 = CT7*dST7_6 - ST7*dCT7_6;
+    const double VP41 = 9.81*C4;
+    const double VP42 = -9.81*S4;
+    const double t16 = q5 - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S5 = fivebar_sin1(t16);
+    #else
+    const double S5 = sin(t16);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C5 = fivebar_cos1(t16);
+    #else
+    const double C5 = cos(t16);
+    #endif
+    const double VP51 = C5*VP41 + S5*VP42;
+    const double VP52 = C5*VP42 - S5*VP41;
+    const double VP61 = 9.81*C6;
+    const double VP62 = -9.81*S6;
+    const double t17 = q7 + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t17);
+    #else
+    const double S7 = sin(t17);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t17);
+    #else
+    const double C7 = cos(t17);
+    #endif
+    const double VP71 = C7*VP61 + S7*VP62;
+    const double VP72 = C7*VP62 - S7*VP61;
+    const double No43 = base[2]*VP42 - base[3]*VP41;
+    const double No53 = base[7]*VP52 - base[8]*VP51;
+    const double No63 = base[12]*VP62 - base[13]*VP61;
+    const double No73 = base[17]*VP72 - base[18]*VP71;
+    const double N63 = No63 + No73;
+    const double N43 = No43 + No53;
+    Q[0] = F23*JXS12 + N43 + No53*dq5_4 + No73*dq7_4;
+    Q[1] = F23*JXS22 + N63 + No53*dq5_6 + No73*dq7_6;
+    return 0;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_gravity_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_gravity_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double base[21], double *FIVEBAR_RESTRICT Q)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double Q_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double t3 = 0.532842712474619;
+        const double F23 = 9.81*base[0];
+        const double CS1_1 = -0.25*S4;
+        const double CS1_2 = 0.25*C4;
+        const double t1 = 0.25*S6;
+        const double CS2_1 = 0.2 - t1;
+        const double CS2_2 = 0.25*C6;
+        const double CP11 = 1.0*CS1_1;
+        const double CP12 = 1.0*CS1_2;
+        const double CP21 = 1.0*CS2_1;
+        const double CP22 = 1.0*CS2_2;
+        const double DXC = -CP11 + CP21;
+        const double DYC = -CP12 + CP22;
+        const double DDC = DXC*DXC + DYC*DYC;
+        bad_ |= !(fabs(DDC) > FIVEBAR_SINGULAR_EPS);
+        const double HC = -0.25 + 0.09/DDC;
+        const double AC = HC + fabs(HC);
+        bad_ |= !(fabs(AC) > FIVEBAR_SINGULAR_EPS);
+        const double RC = sqrt(HC);
+        const double t2 = 1.0*RC;
+        const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t2;
+        const double XP2 = 1.0*CP12 + DXC*t2 + 0.5*DYC;
+        const double q1 = XP1 - 0.1;
+        const double q2 = XP2 - t3;
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t3;
+        const double DW5_1 = -CS1_1 + PP1_1;
+        const double DW5_2 = -CS1_2 + PP2_2;
+        const double t6 = 3.3333333333333335*C4;
+        const double t7 = 3.3333333333333335*S4;
+        const double t8 = -DW5_1*t7 + DW5_2*t6;
+        const double t9 = DW5_1*t6 + DW5_2*t7;
+        const double CT5 = 1.0*t8;
+        const double ST5 = -1.0*t9;
+        const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+        const double DW7_1 = -CS2_1 + PP1_1;
+        const double DW7_2 = -CS2_2 + PP2_2;
+        const double t10 = 3.3333333333333335*C6;
+        const double t11 = 3.3333333333333335*S6;
+        const double t12 = -DW7_1*t11 + DW7_2*t10;
+        const double t13 = DW7_1*t10 + DW7_2*t11;
+        const double CT7 = 1.0*t12;
+        const double ST7 = -1.0*t13;
+        const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+        const double AJ11 = 2*DW5_1;
+        const double AJ12 = 2*DW5_2;
+        const double t18 = C4*DW5_1 + DW5_2*S4;
+        const double BJ1 = -0.5*t18;
+        const double AJ21 = 2*DW7_1;
+        const double AJ22 = 2*DW7_2;
+        const double t19 = C6*DW7_1 + DW7_2*S6;
+        const double BJ2 = -0.5*t19;
+        const double JXDET = AJ11*AJ22 - AJ12*AJ21;
+        bad_ |= !(fabs(JXDET) > FIVEBAR_SINGULAR_EPS);
+        const double JXID = 1.0/JXDET;
+        const double t14 = BJ1*JXID;
+        const double JXS11 = AJ22*t14;
+        const double JXS12 = -AJ21*t14;
+        const double t15 = BJ2*JXID;
+        const double JXS21 = -AJ12*t15;
+        const double JXS22 = AJ11*t15;
+        const double dDW5_1_4 = CS1_2 + JXS11;
+        const double dDW5_2_4 = -CS1_1 + JXS12;
+        const double dUL5_1_4 = 3.3333333333333335*C4*dDW5_2_4 - dDW5_1_4*t7 - t9;
+        const double dUL5_2_4 = -dDW5_1_4*t6 - dDW5_2_4*t7 - t8;
+        const double dCT5_4 = 1.0*dUL5_1_4;
+        const double dST5_4 = 1.0*dUL5_2_4;
+        const double dq5_4 = CT5*dST5_4 - ST5*dCT5_4;
+        const double dUL7_1_4 = -JXS11*t11 + JXS12*t10;
+        const double dUL7_2_4 = -JXS11*t10 - JXS12*t11;
+        const double dCT7_4 = 1.0*dUL7_1_4;
+        const double dST7_4 = 1.0*dUL7_2_4;
+        const double dq7_4 = CT7*dST7_4 - ST7*dCT7_4;
+        const double dUL5_1_6 = -JXS21*t7 + JXS22*t6;
+        const double dUL5_2_6 = -JXS21*t6 - JXS22*t7;
+        const double dCT5_6 = 1.0*dUL5_1_6;
+        const double dST5_6 = 1.0*dUL5_2_6;
+        const double dq5_6 = CT5*dST5_6 - ST5*dCT5_6;
+        const double dDW7_1_6 = CS2_2 + JXS21;
+        const double dDW7_2_6 = JXS22 + t1;
+        const double dUL7_1_6 = 3.3333333333333335*C6*dDW7_2_6 - dDW7_1_6*t11 - t13;
+        const double dUL7_2_6 = -dDW7_1_6*t10 - dDW7_2_6*t11 - t12;
+        const double dCT7_6 = 1.0*dUL7_1_6;
+        const double dST7_6 = 1.0*dUL7_2_6;
+        const double dq7_6 = CT7*dST7_6 - ST7*dCT7_6;
+        const double VP41 = 9.81*C4;
+        const double VP42 = -9.81*S4;
+        const double t16 = q5 - 0.3398369094541218;
+        const double TRA2_ = t16;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double VP51 = C5*VP41 + S5*VP42;
+        const double VP52 = C5*VP42 - S5*VP41;
+        const double VP61 = 9.81*C6;
+        const double VP62 = -9.81*S6;
+        const double t17 = q7 + 0.339836909454122;
+        const double TRA3_ = t17;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double VP71 = C7*VP61 + S7*VP62;
+        const double VP72 = C7*VP62 - S7*VP61;
+        const double No43 = base[2]*VP42 - base[3]*VP41;
+        const double No53 = base[7]*VP52 - base[8]*VP51;
+        const double No63 = base[12]*VP62 - base[13]*VP61;
+        const double No73 = base[17]*VP72 - base[18]*VP71;
+        const double N63 = No63 + No73;
+        const double N43 = No43 + No53;
+        Q_[0][l] = F23*JXS12 + N43 + No53*dq5_4 + No73*dq7_4;
+        Q_[1][l] = F23*JXS22 + N63 + No53*dq5_6 + No73*dq7_6;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            Q[2 * l + j] = Q_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_gravity_closed on count states, one after the other (row k of qa and of the outputs at k times their size). */
+int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[21], double *FIVEBAR_RESTRICT Q)
+{
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_gravity_closed_lanes(qa + (long)k * 2, base, Q + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_gravity_closed(qa + (long)i * 2, base, Q + (long)i * 2);
+#endif
+    for (; k < count; ++k)
+        singular += fivebar_gravity_closed(qa + (long)k * 2, base, Q + (long)k * 2);
+    return singular;
+}
+
+/* Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed). Cost: 292 mul, 176 add, 4 div, 17 fn. */
+int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau[2], const double base[21], double qdda[2])
+{
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double t1 = TRS_[0];
+    const double t2 = TRC_[0];
+    const double t3 = TRS_[1];
+    const double t4 = TRC_[1];
+    #else
+    const double t1 = sin(qa[0]);
+    const double t2 = cos(qa[0]);
+    const double t3 = sin(qa[1]);
+    const double t4 = cos(qa[1]);
+    #endif
+    const double t7 = 0.532842712474619;
+    const double t24 = qda[0]*qda[0];
+    const double t25 = qda[1]*qda[1];
+    const double CS1_1 = -0.25*t1;
+    const double CS1_2 = 0.25*t2;
+    const double t5 = 0.25*t3;
+    const double CS2_1 = 0.2 - t5;
+    const double CS2_2 = 0.25*t4;
+    const double CP11 = 1.0*CS1_1;
+    const double CP12 = 1.0*CS1_2;
+    const double CP21 = 1.0*CS2_1;
+    const double CP22 = 1.0*CS2_2;
+    const double DXC = -CP11 + CP21;
+    const double DYC = -CP12 + CP22;
+    const double DDC = DXC*DXC + DYC*DYC;
+    if (!(fabs(DDC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdda[k] = 0; return 1; }
+    const double HC = -0.25 + 0.09/DDC;
+    const double AC = HC + fabs(HC);
+    if (!(fabs(AC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdda[k] = 0; return 1; }
+    const double RC = sqrt(HC);
+    const double t6 = 1.0*RC;
+    const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t6;
+    const double XP2 = 1.0*CP12 + DXC*t6 + 0.5*DYC;
+    const double q1 = XP1 - 0.1;
+    const double q2 = XP2 - t7;
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t7;
+    const double DW5_1 = -CS1_1 + PP1_1;
+    const double DW5_2 = -CS1_2 + PP2_2;
+    const double t10 = 3.3333333333333335*t2;
+    const double t11 = 3.3333333333333335*t1;
+    const double t12 = -DW5_1*t11 + DW5_2*t10;
+    const double t13 = DW5_1*t10 + DW5_2*t11;
+    const double CT5 = 1.0*t12;
+    const double ST5 = -1.0*t13;
+    const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+    const double DW7_1 = -CS2_1 + PP1_1;
+    const double DW7_2 = -CS2_2 + PP2_2;
+    const double t14 = 3.3333333333333335*t4;
+    const double t15 = 3.3333333333333335*t3;
+    const double t16 = -DW7_1*t15 + DW7_2*t14;
+    const double t17 = DW7_1*t14 + DW7_2*t15;
+    const double CT7 = 1.0*t16;
+    const double ST7 = -1.0*t17;
+    const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+    const double t18 = 2*DW5_1;
+    const double t19 = 2*DW5_2;
+    const double t38 = DW5_1*t2 + DW5_2*t1;
+    const double BJ1 = -0.5*t38;
+    const double t20 = 2*DW7_1;
+    const double t21 = 2*DW7_2;
+    const double t39 = DW7_1*t4 + DW7_2*t3;
+    const double BJ2 = -0.5*t39;
+    const double JXDET = t18*t21 - t19*t20;
+    if (!(fabs(JXDET) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdda[k] = 0; return 1; }
+    const double JXID = 1.0/JXDET;
+    const double t22 = BJ1*JXID;
+    const double JXS11 = t21*t22;
+    const double JXS12 = -t20*t22;
+    const double t23 = BJ2*JXID;
+    const double JXS21 = -t19*t23;
+    const double JXS22 = t18*t23;
+    const double dDW5_1_4 = CS1_2 + JXS11;
+    const double dDW5_2_4 = -CS1_1 + JXS12;
+    const double dUL5_1_4 = -dDW5_1_4*t11 + 3.3333333333333335*dDW5_2_4*t2 - t13;
+    const double dUL5_2_4 = -dDW5_1_4*t10 - dDW5_2_4*t11 - t12;
+    const double dCT5_4 = 1.0*dUL5_1_4;
+    const double dST5_4 = 1.0*dUL5_2_4;
+    const double dq5_4 = CT5*dST5_4 - ST5*dCT5_4;
+    const double dUL7_1_4 = -JXS11*t15 + JXS12*t14;
+    const double dUL7_2_4 = -JXS11*t14 - JXS12*t15;
+    const double dCT7_4 = 1.0*dUL7_1_4;
+    const double dST7_4 = 1.0*dUL7_2_4;
+    const double dq7_4 = CT7*dST7_4 - ST7*dCT7_4;
+    const double dUL5_1_6 = -JXS21*t11 + JXS22*t10;
+    const double dUL5_2_6 = -JXS21*t10 - JXS22*t11;
+    const double dCT5_6 = 1.0*dUL5_1_6;
+    const double dST5_6 = 1.0*dUL5_2_6;
+    const double dq5_6 = CT5*dST5_6 - ST5*dCT5_6;
+    const double dDW7_1_6 = CS2_2 + JXS21;
+    const double dDW7_2_6 = JXS22 + t5;
+    const double dUL7_1_6 = -dDW7_1_6*t15 + 3.3333333333333335*dDW7_2_6*t4 - t17;
+    const double dUL7_2_6 = -dDW7_1_6*t14 - dDW7_2_6*t15 - t16;
+    const double dCT7_6 = 1.0*dUL7_1_6;
+    const double dST7_6 = 1.0*dUL7_2_6;
+    const double dq7_6 = CT7*dST7_6 - ST7*dCT7_6;
+    const double XD1 = JXS11*qda[0] + JXS21*qda[1];
+    const double XD2 = JXS12*qda[0] + JXS22*qda[1];
+    const double dS4_z = qda[0]*t2;
+    const double ddS4_z = -t1*t24;
+    const double dC4_z = -qda[0]*t1;
+    const double ddC4_z = -t2*t24;
+    const double dS6_z = qda[1]*t4;
+    const double ddS6_z = -t25*t3;
+    const double dC6_z = -qda[1]*t3;
+    const double ddC6_z = -t25*t4;
+    const double dCS1_1_z = -0.25*dS4_z;
+    const double ddCS1_1_z = -0.25*ddS4_z;
+    const double dCS1_2_z = 0.25*dC4_z;
+    const double ddCS1_2_z = 0.25*ddC4_z;
+    const double dCS2_1_z = -0.25*dS6_z;
+    const double ddCS2_1_z = -0.25*ddS6_z;
+    const double dCS2_2_z = 0.25*dC6_z;
+    const double ddCS2_2_z = 0.25*ddC6_z;
+    const double dDW5_1_z = XD1 - dCS1_1_z;
+    const double dDW5_2_z = XD2 - dCS1_2_z;
+    const double dDW7_1_z = XD1 - dCS2_1_z;
+    const double dDW7_2_z = XD2 - dCS2_2_z;
+    const double t40 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z;
+    const double ddFC1_z = -ddCS1_1_z*t18 - ddCS1_2_z*t19 + 2*t40;
+    const double t41 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z;
+    const double ddFC2_z = -ddCS2_1_z*t20 - ddCS2_2_z*t21 + 2*t41;
+    const double XAS11 = JXID*(-ddFC1_z*t21 + ddFC2_z*t19);
+    const double XAS12 = JXID*(ddFC1_z*t20 - ddFC2_z*t18);
+    const double ddDW5_1_t = XAS11 - ddCS1_1_z;
+    const double ddDW5_2_t = XAS12 - ddCS1_2_z;
+    const double t26 = 3.3333333333333335*DW5_1;
+    const double t27 = 3.3333333333333335*DW5_2;
+    const double dUL5_1_t = dC4_z*t27 - dDW5_1_z*t11 + dDW5_2_z*t10 - dS4_z*t26;
+    const double t28 = 6.666666666666667*dC4_z;
+    const double t29 = 6.666666666666667*dS4_z;
+    const double ddUL5_1_t = -dDW5_1_z*t29 + dDW5_2_z*t28 + ddC4_z*t27 - ddDW5_1_t*t11 + ddDW5_2_t*t10 - ddS4_z*t26;
+    const double dUL5_2_t = -dC4_z*t26 - dDW5_1_z*t10 - dDW5_2_z*t11 - dS4_z*t27;
+    const double ddUL5_2_t = -dDW5_1_z*t28 - dDW5_2_z*t29 - ddC4_z*t26 - ddDW5_1_t*t10 - ddDW5_2_t*t11 - ddS4_z*t27;
+    const double dCT5_t = 1.0*dUL5_1_t;
+    const double ddCT5_t = 1.0*ddUL5_1_t;
+    const double dST5_t = 1.0*dUL5_2_t;
+    const double ddST5_t = 1.0*ddUL5_2_t;
+    const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+    const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+    const double ddDW7_1_t = XAS11 - ddCS2_1_z;
+    const double ddDW7_2_t = XAS12 - ddCS2_2_z;
+    const double t30 = 3.3333333333333335*DW7_1;
+    const double t31 = 3.3333333333333335*DW7_2;
+    const double dUL7_1_t = dC6_z*t31 - dDW7_1_z*t15 + dDW7_2_z*t14 - dS6_z*t30;
+    const double t32 = 6.666666666666667*dC6_z;
+    const double t33 = 6.666666666666667*dS6_z;
+    const double ddUL7_1_t = -dDW7_1_z*t33 + dDW7_2_z*t32 + ddC6_z*t31 - ddDW7_1_t*t15 + ddDW7_2_t*t14 - ddS6_z*t30;
+    const double dUL7_2_t = -dC6_z*t30 - dDW7_1_z*t14 - dDW7_2_z*t15 - dS6_z*t31;
+    const double ddUL7_2_t = -dDW7_1_z*t32 - dDW7_2_z*t33 - ddC6_z*t30 - ddDW7_1_t*t14 - ddDW7_2_t*t15 - ddS6_z*t31;
+    const double dCT7_t = 1.0*dUL7_1_t;
+    const double ddCT7_t = 1.0*ddUL7_1_t;
+    const double dST7_t = 1.0*dUL7_2_t;
+    const double ddST7_t = 1.0*ddUL7_2_t;
+    const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+    const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+    const double VP23 = XAS12 + 9.81;
+    const double VP41 = 9.81*t2;
+    const double VP42 = -9.81*t1;
+    const double t34 = q5 - 0.3398369094541218;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S5 = fivebar_sin1(t34);
+    #else
+    const double S5 = sin(t34);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C5 = fivebar_cos1(t34);
+    #else
+    const double C5 = cos(t34);
+    #endif
+    const double W53 = dq5_t + qda[0];
+    const double t35 = VP41 - 0.25*t24;
+    const double VP51 = C5*t35 + S5*VP42;
+    const double VP52 = C5*VP42 - S5*t35;
+    const double VP61 = 9.81*t4;
+    const double VP62 = -9.81*t3;
+    const double t36 = q7 + 0.339836909454122;
+    #if FIVEBAR_VECTOR_TRIG
+    const double S7 = fivebar_sin1(t36);
+    #else
+    const double S7 = sin(t36);
+    #endif
+    #if FIVEBAR_VECTOR_TRIG
+    const double C7 = fivebar_cos1(t36);
+    #else
+    const double C7 = cos(t36);
+    #endif
+    const double W73 = dq7_t + qda[1];
+    const double t37 = VP61 - 0.25*t25;
+    const double VP71 = C7*t37 + S7*VP62;
+    const double VP72 = C7*VP62 - S7*t37;
+    const double F22 = base[0]*XAS11;
+    const double F23 = base[0]*VP23;
+    const double No43 = base[2]*VP42 - base[3]*VP41;
+    const double DV533 = W53*W53;
+    const double F51 = -DV533*base[7] - base[8]*ddq5_t;
+    const double F52 = -DV533*base[8] + base[7]*ddq5_t;
+    const double No53 = base[7]*VP52 - base[8]*VP51 + base[6]*ddq5_t;
+    const double No63 = base[12]*VP62 - base[13]*VP61;
+    const double DV733 = W73*W73;
+    const double F71 = -DV733*base[17] - base[18]*ddq7_t;
+    const double F72 = -DV733*base[18] + base[17]*ddq7_t;
+    const double No73 = base[17]*VP72 - base[18]*VP71 + base[16]*ddq7_t;
+    const double FDI72 = C7*F72 + F71*S7;
+    const double N63 = 0.25*FDI72 + No63 + No73;
+    const double FDI52 = C5*F52 + F51*S5;
+    const double N43 = 0.25*FDI52 + No43 + No53;
+    const double GAM4 = base[4]*(((qda[0]) > 0) - ((qda[0]) < 0)) + base[5]*qda[0] + N43;
+    const double GAM5 = base[9]*(((dq5_t) > 0) - ((dq5_t) < 0)) + base[10]*dq5_t + No53;
+    const double GAM6 = base[14]*(((qda[1]) > 0) - ((qda[1]) < 0)) + base[15]*qda[1] + N63;
+    const double GAM7 = base[19]*(((dq7_t) > 0) - ((dq7_t) < 0)) + base[20]*dq7_t + No73;
+    const double AS7X = C7*base[17] - base[18]*S7;
+    const double JC6ZZ = 0.5*AS7X + base[16] + base[11];
+    const double AS5X = C5*base[7] - base[8]*S5;
+    const double JC4ZZ = 0.5*AS5X + base[6] + base[1];
+    const double AN54Z = 0.25*AS5X + base[6];
+    const double AN76Z = 0.25*AS7X + base[16];
+    const double AG11 = JXS11*base[0];
+    const double AG12 = JXS21*base[0];
+    const double AG21 = JXS12*base[0];
+    const double AG22 = JXS22*base[0];
+    const double AG31 = AN54Z*dq5_4 + JC4ZZ;
+    const double AG32 = AN54Z*dq5_6;
+    const double AG41 = AN54Z + base[6]*dq5_4;
+    const double AG42 = base[6]*dq5_6;
+    const double AG52 = AN76Z*dq7_6 + JC6ZZ;
+    const double AG61 = base[16]*dq7_4;
+    const double AG62 = AN76Z + base[16]*dq7_6;
+    const double AA11 = AG11*JXS11 + AG21*JXS12 + AG31 + AG41*dq5_4 + AG61*dq7_4;
+    if (!(fabs(AA11) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdda[k] = 0; return 1; }
+    const double AA12 = AG12*JXS11 + AG22*JXS12 + AG32 + AG42*dq5_4 + AG62*dq7_4;
+    const double AA22 = AG12*JXS21 + AG22*JXS22 + AG42*dq5_6 + AG52 + AG62*dq7_6;
+    const double DI1 = 1.0/AA11;
+    const double L21 = AA12*DI1;
+    const double DL2 = -AA11*L21*L21 + AA22;
+    if (!(fabs(DL2) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qdda[k] = 0; return 1; }
+    const double DI2 = 1.0/DL2;
+    const double R1 = -F22*JXS11 - F23*JXS12 - GAM4 - GAM5*dq5_4 - GAM7*dq7_4 + tau[0];
+    const double R2 = -F22*JXS21 - F23*JXS22 - GAM5*dq5_6 - GAM6 - GAM7*dq7_6 + tau[1];
+    const double Y2 = -L21*R1 + R2;
+    const double QDDA2 = DI2*Y2;
+    const double QDDA1 = DI1*R1 - L21*QDDA2;
+    qdda[0] = QDDA1;
+    qdda[1] = QDDA2;
+    return 0;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_ddm_closed on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_ddm_closed_lanes(const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[21], double *FIVEBAR_RESTRICT qdda)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double qda_[2][FIVEBAR_LANES];
+    double tau_[2][FIVEBAR_LANES];
+    double qdda_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qda_[j][l] = qda[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            tau_[j][l] = tau[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double t1 = TR0_.s;
+        const double t2 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double t3 = TR1_.s;
+        const double t4 = TR1_.c;
+        const double t7 = 0.532842712474619;
+        const double t24 = qda_[0][l]*qda_[0][l];
+        const double t25 = qda_[1][l]*qda_[1][l];
+        const double CS1_1 = -0.25*t1;
+        const double CS1_2 = 0.25*t2;
+        const double t5 = 0.25*t3;
+        const double CS2_1 = 0.2 - t5;
+        const double CS2_2 = 0.25*t4;
+        const double CP11 = 1.0*CS1_1;
+        const double CP12 = 1.0*CS1_2;
+        const double CP21 = 1.0*CS2_1;
+        const double CP22 = 1.0*CS2_2;
+        const double DXC = -CP11 + CP21;
+        const double DYC = -CP12 + CP22;
+        const double DDC = DXC*DXC + DYC*DYC;
+        bad_ |= !(fabs(DDC) > FIVEBAR_SINGULAR_EPS);
+        const double HC = -0.25 + 0.09/DDC;
+        const double AC = HC + fabs(HC);
+        bad_ |= !(fabs(AC) > FIVEBAR_SINGULAR_EPS);
+        const double RC = sqrt(HC);
+        const double t6 = 1.0*RC;
+        const double XP1 = 1.0*CP11 + 0.5*DXC - DYC*t6;
+        const double XP2 = 1.0*CP12 + DXC*t6 + 0.5*DYC;
+        const double q1 = XP1 - 0.1;
+        const double q2 = XP2 - t7;
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t7;
+        const double DW5_1 = -CS1_1 + PP1_1;
+        const double DW5_2 = -CS1_2 + PP2_2;
+        const double t10 = 3.3333333333333335*t2;
+        const double t11 = 3.3333333333333335*t1;
+        const double t12 = -DW5_1*t11 + DW5_2*t10;
+        const double t13 = DW5_1*t10 + DW5_2*t11;
+        const double CT5 = 1.0*t12;
+        const double ST5 = -1.0*t13;
+        const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+        const double DW7_1 = -CS2_1 + PP1_1;
+        const double DW7_2 = -CS2_2 + PP2_2;
+        const double t14 = 3.3333333333333335*t4;
+        const double t15 = 3.3333333333333335*t3;
+        const double t16 = -DW7_1*t15 + DW7_2*t14;
+        const double t17 = DW7_1*t14 + DW7_2*t15;
+        const double CT7 = 1.0*t16;
+        const double ST7 = -1.0*t17;
+        const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+        const double t18 = 2*DW5_1;
+        const double t19 = 2*DW5_2;
+        const double t38 = DW5_1*t2 + DW5_2*t1;
+        const double BJ1 = -0.5*t38;
+        const double t20 = 2*DW7_1;
+        const double t21 = 2*DW7_2;
+        const double t39 = DW7_1*t4 + DW7_2*t3;
+        const double BJ2 = -0.5*t39;
+        const double JXDET = t18*t21 - t19*t20;
+        bad_ |= !(fabs(JXDET) > FIVEBAR_SINGULAR_EPS);
+        const double JXID = 1.0/JXDET;
+        const double t22 = BJ1*JXID;
+        const double JXS11 = t21*t22;
+        const double JXS12 = -t20*t22;
+        const double t23 = BJ2*JXID;
+        const double JXS21 = -t19*t23;
+        const double JXS22 = t18*t23;
+        const double dDW5_1_4 = CS1_2 + JXS11;
+        const double dDW5_2_4 = -CS1_1 + JXS12;
+        const double dUL5_1_4 = -dDW5_1_4*t11 + 3.3333333333333335*dDW5_2_4*t2 - t13;
+        const double dUL5_2_4 = -dDW5_1_4*t10 - dDW5_2_4*t11 - t12;
+        const double dCT5_4 = 1.0*dUL5_1_4;
+        const double dST5_4 = 1.0*dUL5_2_4;
+        const double dq5_4 = CT5*dST5_4 - ST5*dCT5_4;
+        const double dUL7_1_4 = -JXS11*t15 + JXS12*t14;
+        const double dUL7_2_4 = -JXS11*t14 - JXS12*t15;
+        const double dCT7_4 = 1.0*dUL7_1_4;
+        const double dST7_4 = 1.0*dUL7_2_4;
+        const double dq7_4 = CT7*dST7_4 - ST7*dCT7_4;
+        const double dUL5_1_6 = -JXS21*t11 + JXS22*t10;
+        const double dUL5_2_6 = -JXS21*t10 - JXS22*t11;
+        const double dCT5_6 = 1.0*dUL5_1_6;
+        const double dST5_6 = 1.0*dUL5_2_6;
+        const double dq5_6 = CT5*dST5_6 - ST5*dCT5_6;
+        const double dDW7_1_6 = CS2_2 + JXS21;
+        const double dDW7_2_6 = JXS22 + t5;
+        const double dUL7_1_6 = -dDW7_1_6*t15 + 3.3333333333333335*dDW7_2_6*t4 - t17;
+        const double dUL7_2_6 = -dDW7_1_6*t14 - dDW7_2_6*t15 - t16;
+        const double dCT7_6 = 1.0*dUL7_1_6;
+        const double dST7_6 = 1.0*dUL7_2_6;
+        const double dq7_6 = CT7*dST7_6 - ST7*dCT7_6;
+        const double XD1 = JXS11*qda_[0][l] + JXS21*qda_[1][l];
+        const double XD2 = JXS12*qda_[0][l] + JXS22*qda_[1][l];
+        const double dS4_z = qda_[0][l]*t2;
+        const double ddS4_z = -t1*t24;
+        const double dC4_z = -qda_[0][l]*t1;
+        const double ddC4_z = -t2*t24;
+        const double dS6_z = qda_[1][l]*t4;
+        const double ddS6_z = -t25*t3;
+        const double dC6_z = -qda_[1][l]*t3;
+        const double ddC6_z = -t25*t4;
+        const double dCS1_1_z = -0.25*dS4_z;
+        const double ddCS1_1_z = -0.25*ddS4_z;
+        const double dCS1_2_z = 0.25*dC4_z;
+        const double ddCS1_2_z = 0.25*ddC4_z;
+        const double dCS2_1_z = -0.25*dS6_z;
+        const double ddCS2_1_z = -0.25*ddS6_z;
+        const double dCS2_2_z = 0.25*dC6_z;
+        const double ddCS2_2_z = 0.25*ddC6_z;
+        const double dDW5_1_z = XD1 - dCS1_1_z;
+        const double dDW5_2_z = XD2 - dCS1_2_z;
+        const double dDW7_1_z = XD1 - dCS2_1_z;
+        const double dDW7_2_z = XD2 - dCS2_2_z;
+        const double t40 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z;
+        const double ddFC1_z = -ddCS1_1_z*t18 - ddCS1_2_z*t19 + 2*t40;
+        const double t41 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z;
+        const double ddFC2_z = -ddCS2_1_z*t20 - ddCS2_2_z*t21 + 2*t41;
+        const double XAS11 = JXID*(-ddFC1_z*t21 + ddFC2_z*t19);
+        const double XAS12 = JXID*(ddFC1_z*t20 - ddFC2_z*t18);
+        const double ddDW5_1_t = XAS11 - ddCS1_1_z;
+        const double ddDW5_2_t = XAS12 - ddCS1_2_z;
+        const double t26 = 3.3333333333333335*DW5_1;
+        const double t27 = 3.3333333333333335*DW5_2;
+        const double dUL5_1_t = dC4_z*t27 - dDW5_1_z*t11 + dDW5_2_z*t10 - dS4_z*t26;
+        const double t28 = 6.666666666666667*dC4_z;
+        const double t29 = 6.666666666666667*dS4_z;
+        const double ddUL5_1_t = -dDW5_1_z*t29 + dDW5_2_z*t28 + ddC4_z*t27 - ddDW5_1_t*t11 + ddDW5_2_t*t10 - ddS4_z*t26;
+        const double dUL5_2_t = -dC4_z*t26 - dDW5_1_z*t10 - dDW5_2_z*t11 - dS4_z*t27;
+        const double ddUL5_2_t = -dDW5_1_z*t28 - dDW5_2_z*t29 - ddC4_z*t26 - ddDW5_1_t*t10 - ddDW5_2_t*t11 - ddS4_z*t27;
+        const double dCT5_t = 1.0*dUL5_1_t;
+        const double ddCT5_t = 1.0*ddUL5_1_t;
+        const double dST5_t = 1.0*dUL5_2_t;
+        const double ddST5_t = 1.0*ddUL5_2_t;
+        const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+        const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+        const double ddDW7_1_t = XAS11 - ddCS2_1_z;
+        const double ddDW7_2_t = XAS12 - ddCS2_2_z;
+        const double t30 = 3.3333333333333335*DW7_1;
+        const double t31 = 3.3333333333333335*DW7_2;
+        const double dUL7_1_t = dC6_z*t31 - dDW7_1_z*t15 + dDW7_2_z*t14 - dS6_z*t30;
+        const double t32 = 6.666666666666667*dC6_z;
+        const double t33 = 6.666666666666667*dS6_z;
+        const double ddUL7_1_t = -dDW7_1_z*t33 + dDW7_2_z*t32 + ddC6_z*t31 - ddDW7_1_t*t15 + ddDW7_2_t*t14 - ddS6_z*t30;
+        const double dUL7_2_t = -dC6_z*t30 - dDW7_1_z*t14 - dDW7_2_z*t15 - dS6_z*t31;
+        const double ddUL7_2_t = -dDW7_1_z*t32 - dDW7_2_z*t33 - ddC6_z*t30 - ddDW7_1_t*t14 - ddDW7_2_t*t15 - ddS6_z*t31;
+        const double dCT7_t = 1.0*dUL7_1_t;
+        const double ddCT7_t = 1.0*ddUL7_1_t;
+        const double dST7_t = 1.0*dUL7_2_t;
+        const double ddST7_t = 1.0*ddUL7_2_t;
+        const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+        const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+        const double VP23 = XAS12 + 9.81;
+        const double VP41 = 9.81*t2;
+        const double VP42 = -9.81*t1;
+        const double t34 = q5 - 0.3398369094541218;
+        const double TRA2_ = t34;
+        const fivebar_sc TR2_ = fivebar_sincos1(TRA2_);
+        bad_ |= !(fabs(TRA2_) <= 1000.0);
+        const double S5 = TR2_.s;
+        const double C5 = TR2_.c;
+        const double W53 = dq5_t + qda_[0][l];
+        const double t35 = VP41 - 0.25*t24;
+        const double VP51 = C5*t35 + S5*VP42;
+        const double VP52 = C5*VP42 - S5*t35;
+        const double VP61 = 9.81*t4;
+        const double VP62 = -9.81*t3;
+        const double t36 = q7 + 0.339836909454122;
+        const double TRA3_ = t36;
+        const fivebar_sc TR3_ = fivebar_sincos1(TRA3_);
+        bad_ |= !(fabs(TRA3_) <= 1000.0);
+        const double S7 = TR3_.s;
+        const double C7 = TR3_.c;
+        const double W73 = dq7_t + qda_[1][l];
+        const double t37 = VP61 - 0.25*t25;
+        const double VP71 = C7*t37 + S7*VP62;
+        const double VP72 = C7*VP62 - S7*t37;
+        const double F22 = base[0]*XAS11;
+        const double F23 = base[0]*VP23;
+        const double No43 = base[2]*VP42 - base[3]*VP41;
+        const double DV533 = W53*W53;
+        const double F51 = -DV533*base[7] - base[8]*ddq5_t;
+        const double F52 = -DV533*base[8] + base[7]*ddq5_t;
+        const double No53 = base[7]*VP52 - base[8]*VP51 + base[6]*ddq5_t;
+        const double No63 = base[12]*VP62 - base[13]*VP61;
+        const double DV733 = W73*W73;
+        const double F71 = -DV733*base[17] - base[18]*ddq7_t;
+        const double F72 = -DV733*base[18] + base[17]*ddq7_t;
+        const double No73 = base[17]*VP72 - base[18]*VP71 + base[16]*ddq7_t;
+        const double FDI72 = C7*F72 + F71*S7;
+        const double N63 = 0.25*FDI72 + No63 + No73;
+        const double FDI52 = C5*F52 + F51*S5;
+        const double N43 = 0.25*FDI52 + No43 + No53;
+        const double GAM4 = base[4]*(((qda_[0][l]) > 0) - ((qda_[0][l]) < 0)) + base[5]*qda_[0][l] + N43;
+        const double GAM5 = base[9]*(((dq5_t) > 0) - ((dq5_t) < 0)) + base[10]*dq5_t + No53;
+        const double GAM6 = base[14]*(((qda_[1][l]) > 0) - ((qda_[1][l]) < 0)) + base[15]*qda_[1][l] + N63;
+        const double GAM7 = base[19]*(((dq7_t) > 0) - ((dq7_t) < 0)) + base[20]*dq7_t + No73;
+        const double AS7X = C7*base[17] - base[18]*S7;
+        const double JC6ZZ = 0.5*AS7X + base[16] + base[11];
+        const double AS5X = C5*base[7] - base[8]*S5;
+        const double JC4ZZ = 0.5*AS5X + base[6] + base[1];
+        const double AN54Z = 0.25*AS5X + base[6];
+        const double AN76Z = 0.25*AS7X + base[16];
+        const double AG11 = JXS11*base[0];
+        const double AG12 = JXS21*base[0];
+        const double AG21 = JXS12*base[0];
+        const double AG22 = JXS22*base[0];
+        const double AG31 = AN54Z*dq5_4 + JC4ZZ;
+        const double AG32 = AN54Z*dq5_6;
+        const double AG41 = AN54Z + base[6]*dq5_4;
+        const double AG42 = base[6]*dq5_6;
+        const double AG52 = AN76Z*dq7_6 + JC6ZZ;
+        const double AG61 = base[16]*dq7_4;
+        const double AG62 = AN76Z + base[16]*dq7_6;
+        const double AA11 = AG11*JXS11 + AG21*JXS12 + AG31 + AG41*dq5_4 + AG61*dq7_4;
+        bad_ |= !(fabs(AA11) > FIVEBAR_SINGULAR_EPS);
+        const double AA12 = AG12*JXS11 + AG22*JXS12 + AG32 + AG42*dq5_4 + AG62*dq7_4;
+        const double AA22 = AG12*JXS21 + AG22*JXS22 + AG42*dq5_6 + AG52 + AG62*dq7_6;
+        const double DI1 = 1.0/AA11;
+        const double L21 = AA12*DI1;
+        const double DL2 = -AA11*L21*L21 + AA22;
+        bad_ |= !(fabs(DL2) > FIVEBAR_SINGULAR_EPS);
+        const double DI2 = 1.0/DL2;
+        const double R1 = -F22*JXS11 - F23*JXS12 - GAM4 - GAM5*dq5_4 - GAM7*dq7_4 + tau_[0][l];
+        const double R2 = -F22*JXS21 - F23*JXS22 - GAM5*dq5_6 - GAM6 - GAM7*dq7_6 + tau_[1][l];
+        const double Y2 = -L21*R1 + R2;
+        const double QDDA2 = DI2*Y2;
+        const double QDDA1 = DI1*R1 - L21*QDDA2;
+        qdda_[0][l] = QDDA1;
+        qdda_[1][l] = QDDA2;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qdda[2 * l + j] = qdda_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_ddm_closed on count states, one after the other (row k of qa, qda, tau and of the outputs at k times their size). */
+int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[21], double *FIVEBAR_RESTRICT qdda)
+{
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_ddm_closed_lanes(qa + (long)k * 2, qda + (long)k * 2, tau + (long)k * 2, base, qdda + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_ddm_closed(qa + (long)i * 2, qda + (long)i * 2, tau + (long)i * 2, base, qdda + (long)i * 2);
+#endif
+    for (; k < count; ++k)
+        singular += fivebar_ddm_closed(qa + (long)k * 2, qda + (long)k * 2, tau + (long)k * 2, base, qdda + (long)k * 2);
+    return singular;
+}
+
+/* Inverse geometric model of the parallel robot: every joint of the equivalent tree (virtual, actuated, passive) from the platform coordinates x, in closed form leg by leg (a distance: the type-2 equation; a pointing; a wrist orientation), on the branches of the reference configuration; returns 1 where a leg cannot reach the pose or a joint would be beyond its limits. Cost: 57 mul, 36 add, 2 div, 13 fn. */
+int fivebar_igm_parallel(const double x[2], double q[6])
+{
+    const double q1 = x[0] - 0.1;
+    const double t1 = 0.532842712474619;
+    const double q2 = -t1 + x[1];
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t1;
+    const double XL4 = 0.25*PP2_2;
+    const double YL4 = 0.25*PP1_1;
+    const double t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998;
+    const double ZL4 = (0.5)*PP1_1*PP1_1 + t2;
+    const double t3 = XL4*XL4;
+    const double RH4 = YL4*YL4 + t3;
+    if (!(fabs(RH4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) q[k] = 0; return 1; }
+    const double HD4 = RH4 - ZL4*ZL4;
+    const double AD4 = HD4 + fabs(HD4);
+    if (!(fabs(AD4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) q[k] = 0; return 1; }
+    const double RD4 = sqrt(HD4);
+    const double t4 = 1.0/RH4;
+    const double CT4 = t4*(-RD4*XL4 + YL4*ZL4);
+    const double ST4 = t4*(RD4*YL4 + XL4*ZL4);
+    const double SL5_1 = 0.25*CT4;
+    const double SL5_2 = 0.25*ST4;
+    const double DW5_1 = PP1_1 - SL5_1;
+    const double DW5_2 = PP2_2 - SL5_2;
+    const double t5 = 3.3333333333333335*CT4;
+    const double t6 = 3.3333333333333335*ST4;
+    const double UL5_1 = DW5_1*t5 + DW5_2*t6;
+    const double UL5_2 = -DW5_1*t6 + DW5_2*t5;
+    const double CT5 = 1.0*UL5_1;
+    const double ST5 = 1.0*UL5_2;
+    const double q4 = atan2(-CT4, ST4);
+    const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+    const double WL6_1 = PP1_1 - 0.2;
+    const double YL6 = 0.25*WL6_1;
+    const double ZL6 = (0.5)*WL6_1*WL6_1 + t2;
+    const double RH6 = YL6*YL6 + t3;
+    if (!(fabs(RH6) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) q[k] = 0; return 1; }
+    const double HD6 = RH6 - ZL6*ZL6;
+    const double AD6 = HD6 + fabs(HD6);
+    if (!(fabs(AD6) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) q[k] = 0; return 1; }
+    const double RD6 = sqrt(HD6);
+    const double t7 = 1.0/RH6;
+    const double CT6 = t7*(RD6*XL4 + YL6*ZL6);
+    const double ST6 = t7*(-RD6*YL6 + XL4*ZL6);
+    const double SL7_1 = 0.25*CT6 + 0.2;
+    const double SL7_2 = 0.25*ST6;
+    const double DW7_1 = PP1_1 - SL7_1;
+    const double DW7_2 = PP2_2 - SL7_2;
+    const double t8 = 3.3333333333333335*CT6;
+    const double t9 = 3.3333333333333335*ST6;
+    const double UL7_1 = DW7_1*t8 + DW7_2*t9;
+    const double UL7_2 = -DW7_1*t9 + DW7_2*t8;
+    const double CT7 = 1.0*UL7_1;
+    const double ST7 = 1.0*UL7_2;
+    const double q6 = atan2(-CT6, ST6);
+    const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+    const double LIM4 = fmax(0, 0.6 - q4)*fmax(0, q4 + 0.3);
+    if (!(fabs(LIM4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) q[k] = 0; return 1; }
+    const double LIM6 = fmax(0, 0.3 - q6)*fmax(0, q6 + 0.6);
+    if (!(fabs(LIM6) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 6; ++k) q[k] = 0; return 1; }
+    q[0] = q1;
+    q[1] = q2;
+    q[2] = q4;
+    q[3] = q5;
+    q[4] = q6;
+    q[5] = q7;
+    return 0;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_igm_parallel on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_igm_parallel_lanes(const double *FIVEBAR_RESTRICT x, double *FIVEBAR_RESTRICT q)
+{
+    double x_[2][FIVEBAR_LANES];
+    double q_[6][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            x_[j][l] = x[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double q1 = x_[0][l] - 0.1;
+        const double t1 = 0.532842712474619;
+        const double q2 = -t1 + x_[1][l];
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t1;
+        const double XL4 = 0.25*PP2_2;
+        const double YL4 = 0.25*PP1_1;
+        const double t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998;
+        const double ZL4 = (0.5)*PP1_1*PP1_1 + t2;
+        const double t3 = XL4*XL4;
+        const double RH4 = YL4*YL4 + t3;
+        bad_ |= !(fabs(RH4) > FIVEBAR_SINGULAR_EPS);
+        const double HD4 = RH4 - ZL4*ZL4;
+        const double AD4 = HD4 + fabs(HD4);
+        bad_ |= !(fabs(AD4) > FIVEBAR_SINGULAR_EPS);
+        const double RD4 = sqrt(HD4);
+        const double t4 = 1.0/RH4;
+        const double CT4 = t4*(-RD4*XL4 + YL4*ZL4);
+        const double ST4 = t4*(RD4*YL4 + XL4*ZL4);
+        const double SL5_1 = 0.25*CT4;
+        const double SL5_2 = 0.25*ST4;
+        const double DW5_1 = PP1_1 - SL5_1;
+        const double DW5_2 = PP2_2 - SL5_2;
+        const double t5 = 3.3333333333333335*CT4;
+        const double t6 = 3.3333333333333335*ST4;
+        const double UL5_1 = DW5_1*t5 + DW5_2*t6;
+        const double UL5_2 = -DW5_1*t6 + DW5_2*t5;
+        const double CT5 = 1.0*UL5_1;
+        const double ST5 = 1.0*UL5_2;
+        const double q4 = atan2(-CT4, ST4);
+        const double q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5);
+        const double WL6_1 = PP1_1 - 0.2;
+        const double YL6 = 0.25*WL6_1;
+        const double ZL6 = (0.5)*WL6_1*WL6_1 + t2;
+        const double RH6 = YL6*YL6 + t3;
+        bad_ |= !(fabs(RH6) > FIVEBAR_SINGULAR_EPS);
+        const double HD6 = RH6 - ZL6*ZL6;
+        const double AD6 = HD6 + fabs(HD6);
+        bad_ |= !(fabs(AD6) > FIVEBAR_SINGULAR_EPS);
+        const double RD6 = sqrt(HD6);
+        const double t7 = 1.0/RH6;
+        const double CT6 = t7*(RD6*XL4 + YL6*ZL6);
+        const double ST6 = t7*(-RD6*YL6 + XL4*ZL6);
+        const double SL7_1 = 0.25*CT6 + 0.2;
+        const double SL7_2 = 0.25*ST6;
+        const double DW7_1 = PP1_1 - SL7_1;
+        const double DW7_2 = PP2_2 - SL7_2;
+        const double t8 = 3.3333333333333335*CT6;
+        const double t9 = 3.3333333333333335*ST6;
+        const double UL7_1 = DW7_1*t8 + DW7_2*t9;
+        const double UL7_2 = -DW7_1*t9 + DW7_2*t8;
+        const double CT7 = 1.0*UL7_1;
+        const double ST7 = 1.0*UL7_2;
+        const double q6 = atan2(-CT6, ST6);
+        const double q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7);
+        const double LIM4 = fmax(0, 0.6 - q4)*fmax(0, q4 + 0.3);
+        bad_ |= !(fabs(LIM4) > FIVEBAR_SINGULAR_EPS);
+        const double LIM6 = fmax(0, 0.3 - q6)*fmax(0, q6 + 0.6);
+        bad_ |= !(fabs(LIM6) > FIVEBAR_SINGULAR_EPS);
+        q_[0][l] = q1;
+        q_[1][l] = q2;
+        q_[2][l] = q4;
+        q_[3][l] = q5;
+        q_[4][l] = q6;
+        q_[5][l] = q7;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 6; ++j)
+            q[6 * l + j] = q_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_igm_parallel on count states, one after the other (row k of x and of the outputs at k times their size). */
+int fivebar_igm_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, double *FIVEBAR_RESTRICT q)
+{
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_igm_parallel_lanes(x + (long)k * 2, q + (long)k * 6))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_igm_parallel(x + (long)i * 2, q + (long)i * 6);
+#endif
+    for (; k < count; ++k)
+        singular += fivebar_igm_parallel(x + (long)k * 2, q + (long)k * 6);
+    return singular;
+}
+
+/* Direct geometric model of the parallel robot in closed form: the platform coordinates x from the actuated joints q_a, the intersection of the legs' two circles (x: the assembly mode of the reference configuration, x_other: the other one); returns 1 where they do not meet. Cost: 17 mul, 12 add, 1 div, 6 fn. */
+int fivebar_dgm_parallel(const double qa[2], double x[2], double x_other[2])
+{
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
+    #else
+    const double S4 = sin(qa[0]);
+    const double C4 = cos(qa[0]);
+    const double S6 = sin(qa[1]);
+    const double C6 = cos(qa[1]);
+    #endif
+    const double CS1_1 = -0.25*S4;
+    const double CS1_2 = 0.25*C4;
+    const double CS2_1 = 0.2 - 0.25*S6;
+    const double CS2_2 = 0.25*C6;
+    const double CP11 = 1.0*CS1_1;
+    const double CP12 = 1.0*CS1_2;
+    const double CP21 = 1.0*CS2_1;
+    const double CP22 = 1.0*CS2_2;
+    const double DXC = -CP11 + CP21;
+    const double DYC = -CP12 + CP22;
+    const double DDC = DXC*DXC + DYC*DYC;
+    if (!(fabs(DDC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) x[k] = 0; for (int k = 0; k < 2; ++k) x_other[k] = 0; return 1; }
+    const double HC = -0.25 + 0.09/DDC;
+    const double AC = HC + fabs(HC);
+    if (!(fabs(AC) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) x[k] = 0; for (int k = 0; k < 2; ++k) x_other[k] = 0; return 1; }
+    const double RC = sqrt(HC);
+    const double t1 = 1.0*RC;
+    const double t2 = DYC*t1;
+    const double t3 = 1.0*CP11 + 0.5*DXC;
+    const double t4 = DXC*t1;
+    const double t5 = 1.0*CP12 + 0.5*DYC;
+    x[0] = -t2 + t3;
+    x[1] = t4 + t5;
+    x_other[0] = t2 + t3;
+    x_other[1] = -t4 + t5;
+    return 0;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_dgm_parallel on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_dgm_parallel_lanes(const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT x, double *FIVEBAR_RESTRICT x_other)
+{
+    double qa_[2][FIVEBAR_LANES];
+    double x_[2][FIVEBAR_LANES];
+    double x_other_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double CS1_1 = -0.25*S4;
+        const double CS1_2 = 0.25*C4;
+        const double CS2_1 = 0.2 - 0.25*S6;
+        const double CS2_2 = 0.25*C6;
+        const double CP11 = 1.0*CS1_1;
+        const double CP12 = 1.0*CS1_2;
+        const double CP21 = 1.0*CS2_1;
+        const double CP22 = 1.0*CS2_2;
+        const double DXC = -CP11 + CP21;
+        const double DYC = -CP12 + CP22;
+        const double DDC = DXC*DXC + DYC*DYC;
+        bad_ |= !(fabs(DDC) > FIVEBAR_SINGULAR_EPS);
+        const double HC = -0.25 + 0.09/DDC;
+        const double AC = HC + fabs(HC);
+        bad_ |= !(fabs(AC) > FIVEBAR_SINGULAR_EPS);
+        const double RC = sqrt(HC);
+        const double t1 = 1.0*RC;
+        const double t2 = DYC*t1;
+        const double t3 = 1.0*CP11 + 0.5*DXC;
+        const double t4 = DXC*t1;
+        const double t5 = 1.0*CP12 + 0.5*DYC;
+        x_[0][l] = -t2 + t3;
+        x_[1][l] = t4 + t5;
+        x_other_[0][l] = t2 + t3;
+        x_other_[1][l] = -t4 + t5;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            x[2 * l + j] = x_[j][l];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            x_other[2 * l + j] = x_other_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_dgm_parallel on count states, one after the other (row k of qa and of the outputs at k times their size). */
+int fivebar_dgm_parallel_batch(int count, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT x, double *FIVEBAR_RESTRICT x_other)
+{
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_dgm_parallel_lanes(qa + (long)k * 2, x + (long)k * 2, x_other + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_dgm_parallel(qa + (long)i * 2, x + (long)i * 2, x_other + (long)i * 2);
+#endif
+    for (; k < count; ++k)
+        singular += fivebar_dgm_parallel(qa + (long)k * 2, x + (long)k * 2, x_other + (long)k * 2);
+    return singular;
+}
+
+/* Kinematic Jacobians of the parallel robot, A xd = B qd_a (Gosselin-Angeles): A = dF/dx, B = -dF/dq_a of the legs' constraints F_i = |W_i - S_i|^2 - l_i^2 at the platform coordinates x and the actuated joints q_a. Cost: 15 mul, 12 add, 0 div, 5 fn. */
+void fivebar_jacobians_parallel(const double x[2], const double qa[2], double A[4], double B[4])
+{
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
+    #else
+    const double S4 = sin(qa[0]);
+    const double C4 = cos(qa[0]);
+    const double S6 = sin(qa[1]);
+    const double C6 = cos(qa[1]);
+    #endif
+    const double q1 = x[0] - 0.1;
+    const double t1 = 0.532842712474619;
+    const double q2 = -t1 + x[1];
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t1;
+    const double SD1_1 = -0.25*S4;
+    const double SD1_2 = 0.25*C4;
+    const double DD1_1 = PP1_1 - SD1_1;
+    const double DD1_2 = PP2_2 - SD1_2;
+    const double AJ11 = 2*DD1_1;
+    const double AJ12 = 2*DD1_2;
+    const double t2 = C4*DD1_1 + DD1_2*S4;
+    const double BJ1 = -0.5*t2;
+    const double SD2_1 = 0.2 - 0.25*S6;
+    const double SD2_2 = 0.25*C6;
+    const double DD2_1 = PP1_1 - SD2_1;
+    const double DD2_2 = PP2_2 - SD2_2;
+    const double AJ21 = 2*DD2_1;
+    const double AJ22 = 2*DD2_2;
+    const double t3 = C6*DD2_1 + DD2_2*S6;
+    const double BJ2 = -0.5*t3;
+    A[0] = AJ11;
+    A[1] = AJ12;
+    A[2] = AJ21;
+    A[3] = AJ22;
+    B[0] = BJ1;
+    B[1] = 0;
+    B[2] = 0;
+    B[3] = BJ2;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_jacobians_parallel on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_jacobians_parallel_lanes(const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT A, double *FIVEBAR_RESTRICT B)
+{
+    double x_[2][FIVEBAR_LANES];
+    double qa_[2][FIVEBAR_LANES];
+    double A_[4][FIVEBAR_LANES];
+    double B_[4][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            x_[j][l] = x[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double q1 = x_[0][l] - 0.1;
+        const double t1 = 0.532842712474619;
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double q2 = -t1 + x_[1][l];
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t1;
+        const double SD1_1 = -0.25*S4;
+        const double SD1_2 = 0.25*C4;
+        const double DD1_1 = PP1_1 - SD1_1;
+        const double DD1_2 = PP2_2 - SD1_2;
+        const double AJ11 = 2*DD1_1;
+        const double AJ12 = 2*DD1_2;
+        const double t2 = C4*DD1_1 + DD1_2*S4;
+        const double BJ1 = -0.5*t2;
+        const double SD2_1 = 0.2 - 0.25*S6;
+        const double SD2_2 = 0.25*C6;
+        const double DD2_1 = PP1_1 - SD2_1;
+        const double DD2_2 = PP2_2 - SD2_2;
+        const double AJ21 = 2*DD2_1;
+        const double AJ22 = 2*DD2_2;
+        const double t3 = C6*DD2_1 + DD2_2*S6;
+        const double BJ2 = -0.5*t3;
+        A_[0][l] = AJ11;
+        A_[1][l] = AJ12;
+        A_[2][l] = AJ21;
+        A_[3][l] = AJ22;
+        B_[0][l] = BJ1;
+        B_[1][l] = 0;
+        B_[2][l] = 0;
+        B_[3][l] = BJ2;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            A[4 * l + j] = A_[j][l];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            B[4 * l + j] = B_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_jacobians_parallel on count states, one after the other (row k of qa, x and of the outputs at k times their size). */
+void fivebar_jacobians_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT A, double *FIVEBAR_RESTRICT B)
+{
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_jacobians_parallel_lanes(x + (long)k * 2, qa + (long)k * 2, A + (long)k * 4, B + (long)k * 4))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_jacobians_parallel(x + (long)i * 2, qa + (long)i * 2, A + (long)i * 4, B + (long)i * 4);
+#endif
+    for (; k < count; ++k)
+        fivebar_jacobians_parallel(x + (long)k * 2, qa + (long)k * 2, A + (long)k * 4, B + (long)k * 4);
+}
+
+/* Inverse kinematic model of the parallel robot: qd_a = B^-1 A xd (Gosselin-Angeles); returns 1 at a type-1 singularity (a B_ii vanishes: a leg at its workspace boundary). Cost: 19 mul, 14 add, 2 div, 5 fn. */
+int fivebar_ikm_parallel(const double x[2], const double qa[2], const double xd[2], double qda[2])
+{
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
+    #else
+    const double S4 = sin(qa[0]);
+    const double C4 = cos(qa[0]);
+    const double S6 = sin(qa[1]);
+    const double C6 = cos(qa[1]);
+    #endif
+    const double q1 = x[0] - 0.1;
+    const double t1 = 0.532842712474619;
+    const double q2 = -t1 + x[1];
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t1;
+    const double SD1_1 = -0.25*S4;
+    const double SD1_2 = 0.25*C4;
+    const double DD1_1 = PP1_1 - SD1_1;
+    const double DD1_2 = PP2_2 - SD1_2;
+    const double AJ11 = 2*DD1_1;
+    const double AJ12 = 2*DD1_2;
+    const double t2 = C4*DD1_1 + DD1_2*S4;
+    const double BJ1 = -0.5*t2;
+    if (!(fabs(BJ1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qda[k] = 0; return 1; }
+    const double SD2_1 = 0.2 - 0.25*S6;
+    const double SD2_2 = 0.25*C6;
+    const double DD2_1 = PP1_1 - SD2_1;
+    const double DD2_2 = PP2_2 - SD2_2;
+    const double AJ21 = 2*DD2_1;
+    const double AJ22 = 2*DD2_2;
+    const double t3 = C6*DD2_1 + DD2_2*S6;
+    const double BJ2 = -0.5*t3;
+    if (!(fabs(BJ2) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) qda[k] = 0; return 1; }
+    qda[0] = (AJ11*xd[0] + AJ12*xd[1])/BJ1;
+    qda[1] = (AJ21*xd[0] + AJ22*xd[1])/BJ2;
+    return 0;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_ikm_parallel on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_ikm_parallel_lanes(const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT xd, double *FIVEBAR_RESTRICT qda)
+{
+    double x_[2][FIVEBAR_LANES];
+    double qa_[2][FIVEBAR_LANES];
+    double xd_[2][FIVEBAR_LANES];
+    double qda_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            x_[j][l] = x[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            xd_[j][l] = xd[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double q1 = x_[0][l] - 0.1;
+        const double t1 = 0.532842712474619;
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double q2 = -t1 + x_[1][l];
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t1;
+        const double SD1_1 = -0.25*S4;
+        const double SD1_2 = 0.25*C4;
+        const double DD1_1 = PP1_1 - SD1_1;
+        const double DD1_2 = PP2_2 - SD1_2;
+        const double AJ11 = 2*DD1_1;
+        const double AJ12 = 2*DD1_2;
+        const double t2 = C4*DD1_1 + DD1_2*S4;
+        const double BJ1 = -0.5*t2;
+        bad_ |= !(fabs(BJ1) > FIVEBAR_SINGULAR_EPS);
+        const double SD2_1 = 0.2 - 0.25*S6;
+        const double SD2_2 = 0.25*C6;
+        const double DD2_1 = PP1_1 - SD2_1;
+        const double DD2_2 = PP2_2 - SD2_2;
+        const double AJ21 = 2*DD2_1;
+        const double AJ22 = 2*DD2_2;
+        const double t3 = C6*DD2_1 + DD2_2*S6;
+        const double BJ2 = -0.5*t3;
+        bad_ |= !(fabs(BJ2) > FIVEBAR_SINGULAR_EPS);
+        qda_[0][l] = (AJ11*xd_[0][l] + AJ12*xd_[1][l])/BJ1;
+        qda_[1][l] = (AJ21*xd_[0][l] + AJ22*xd_[1][l])/BJ2;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qda[2 * l + j] = qda_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_ikm_parallel on count states, one after the other (row k of qa, x, xd and of the outputs at k times their size). */
+int fivebar_ikm_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT xd, double *FIVEBAR_RESTRICT qda)
+{
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_ikm_parallel_lanes(x + (long)k * 2, qa + (long)k * 2, xd + (long)k * 2, qda + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_ikm_parallel(x + (long)i * 2, qa + (long)i * 2, xd + (long)i * 2, qda + (long)i * 2);
+#endif
+    for (; k < count; ++k)
+        singular += fivebar_ikm_parallel(x + (long)k * 2, qa + (long)k * 2, xd + (long)k * 2, qda + (long)k * 2);
+    return singular;
+}
+
+/* Direct kinematic model of the parallel robot: xd = A^-1 B qd_a (Gosselin-Angeles); returns 1 at a type-2 singularity (det A vanishes: the platform moves with the actuators locked). Cost: 26 mul, 15 add, 1 div, 5 fn. */
+int fivebar_dkm_parallel(const double x[2], const double qa[2], const double qda[2], double xd[2])
+{
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
+    #else
+    const double S4 = sin(qa[0]);
+    const double C4 = cos(qa[0]);
+    const double S6 = sin(qa[1]);
+    const double C6 = cos(qa[1]);
+    #endif
+    const double q1 = x[0] - 0.1;
+    const double t1 = 0.532842712474619;
+    const double q2 = -t1 + x[1];
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t1;
+    const double SD1_1 = -0.25*S4;
+    const double SD1_2 = 0.25*C4;
+    const double DD1_1 = PP1_1 - SD1_1;
+    const double DD1_2 = PP2_2 - SD1_2;
+    const double AJ11 = 2*DD1_1;
+    const double AJ12 = 2*DD1_2;
+    const double t3 = C4*DD1_1 + DD1_2*S4;
+    const double BJ1 = -0.5*t3;
+    const double SD2_1 = 0.2 - 0.25*S6;
+    const double SD2_2 = 0.25*C6;
+    const double DD2_1 = PP1_1 - SD2_1;
+    const double DD2_2 = PP2_2 - SD2_2;
+    const double AJ21 = 2*DD2_1;
+    const double AJ22 = 2*DD2_2;
+    const double t4 = C6*DD2_1 + DD2_2*S6;
+    const double BJ2 = -0.5*t4;
+    const double KADET = AJ11*AJ22 - AJ12*AJ21;
+    if (!(fabs(KADET) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) xd[k] = 0; return 1; }
+    const double KAID = 1.0/KADET;
+    const double t2 = BJ2*qda[1];
+    const double KAS11 = KAID*(-AJ12*t2 + AJ22*BJ1*qda[0]);
+    const double KAS12 = KAID*(AJ11*t2 - AJ21*BJ1*qda[0]);
+    xd[0] = KAS11;
+    xd[1] = KAS12;
+    return 0;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_dkm_parallel on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_dkm_parallel_lanes(const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, double *FIVEBAR_RESTRICT xd)
+{
+    double x_[2][FIVEBAR_LANES];
+    double qa_[2][FIVEBAR_LANES];
+    double qda_[2][FIVEBAR_LANES];
+    double xd_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            x_[j][l] = x[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qda_[j][l] = qda[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double q1 = x_[0][l] - 0.1;
+        const double t1 = 0.532842712474619;
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double q2 = -t1 + x_[1][l];
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t1;
+        const double SD1_1 = -0.25*S4;
+        const double SD1_2 = 0.25*C4;
+        const double DD1_1 = PP1_1 - SD1_1;
+        const double DD1_2 = PP2_2 - SD1_2;
+        const double AJ11 = 2*DD1_1;
+        const double AJ12 = 2*DD1_2;
+        const double t3 = C4*DD1_1 + DD1_2*S4;
+        const double BJ1 = -0.5*t3;
+        const double SD2_1 = 0.2 - 0.25*S6;
+        const double SD2_2 = 0.25*C6;
+        const double DD2_1 = PP1_1 - SD2_1;
+        const double DD2_2 = PP2_2 - SD2_2;
+        const double AJ21 = 2*DD2_1;
+        const double AJ22 = 2*DD2_2;
+        const double t4 = C6*DD2_1 + DD2_2*S6;
+        const double BJ2 = -0.5*t4;
+        const double KADET = AJ11*AJ22 - AJ12*AJ21;
+        bad_ |= !(fabs(KADET) > FIVEBAR_SINGULAR_EPS);
+        const double KAID = 1.0/KADET;
+        const double t2 = BJ2*qda_[1][l];
+        const double KAS11 = KAID*(-AJ12*t2 + AJ22*BJ1*qda_[0][l]);
+        const double KAS12 = KAID*(AJ11*t2 - AJ21*BJ1*qda_[0][l]);
+        xd_[0][l] = KAS11;
+        xd_[1][l] = KAS12;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            xd[2 * l + j] = xd_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_dkm_parallel on count states, one after the other (row k of qa, qda, x and of the outputs at k times their size). */
+int fivebar_dkm_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, double *FIVEBAR_RESTRICT xd)
+{
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_dkm_parallel_lanes(x + (long)k * 2, qa + (long)k * 2, qda + (long)k * 2, xd + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_dkm_parallel(x + (long)i * 2, qa + (long)i * 2, qda + (long)i * 2, xd + (long)i * 2);
+#endif
+    for (; k < count; ++k)
+        singular += fivebar_dkm_parallel(x + (long)k * 2, qa + (long)k * 2, qda + (long)k * 2, xd + (long)k * 2);
+    return singular;
+}
+
+/* Singularity tests of the parallel robot, in closed form: det B (type 1, serial: a leg at its workspace boundary) and det A (type 2, parallel: the platform gains a motion with the actuators locked), Gosselin-Angeles. Cost: 18 mul, 13 add, 0 div, 5 fn. */
+void fivebar_singularity_parallel(const double x[2], const double qa[2], double s[2])
+{
+    #if FIVEBAR_VECTOR_TRIG
+    double TRA_[2], TRS_[2], TRC_[2];
+    TRA_[0] = qa[0];
+    TRA_[1] = qa[1];
+    fivebar_sincos(2, TRA_, TRS_, TRC_);
+    const double S4 = TRS_[0];
+    const double C4 = TRC_[0];
+    const double S6 = TRS_[1];
+    const double C6 = TRC_[1];
+    #else
+    const double S4 = sin(qa[0]);
+    const double C4 = cos(qa[0]);
+    const double S6 = sin(qa[1]);
+    const double C6 = cos(qa[1]);
+    #endif
+    const double q1 = x[0] - 0.1;
+    const double t1 = 0.532842712474619;
+    const double q2 = -t1 + x[1];
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t1;
+    const double SD1_1 = -0.25*S4;
+    const double SD1_2 = 0.25*C4;
+    const double DD1_1 = PP1_1 - SD1_1;
+    const double DD1_2 = PP2_2 - SD1_2;
+    const double AJ11 = 2*DD1_1;
+    const double AJ12 = 2*DD1_2;
+    const double t2 = C4*DD1_1 + DD1_2*S4;
+    const double BJ1 = -0.5*t2;
+    const double SD2_1 = 0.2 - 0.25*S6;
+    const double SD2_2 = 0.25*C6;
+    const double DD2_1 = PP1_1 - SD2_1;
+    const double DD2_2 = PP2_2 - SD2_2;
+    const double AJ21 = 2*DD2_1;
+    const double AJ22 = 2*DD2_2;
+    const double t3 = C6*DD2_1 + DD2_2*S6;
+    const double BJ2 = -0.5*t3;
+    s[0] = BJ1*BJ2;
+    s[1] = AJ11*AJ22 - AJ12*AJ21;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_singularity_parallel on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_singularity_parallel_lanes(const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT s)
+{
+    double x_[2][FIVEBAR_LANES];
+    double qa_[2][FIVEBAR_LANES];
+    double s_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            x_[j][l] = x[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            qa_[j][l] = qa[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double q1 = x_[0][l] - 0.1;
+        const double t1 = 0.532842712474619;
+        const double TRA0_ = qa_[0][l];
+        const fivebar_sc TR0_ = fivebar_sincos1(TRA0_);
+        bad_ |= !(fabs(TRA0_) <= 1000.0);
+        const double S4 = TR0_.s;
+        const double C4 = TR0_.c;
+        const double TRA1_ = qa_[1][l];
+        const fivebar_sc TR1_ = fivebar_sincos1(TRA1_);
+        bad_ |= !(fabs(TRA1_) <= 1000.0);
+        const double S6 = TR1_.s;
+        const double C6 = TR1_.c;
+        const double q2 = -t1 + x_[1][l];
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t1;
+        const double SD1_1 = -0.25*S4;
+        const double SD1_2 = 0.25*C4;
+        const double DD1_1 = PP1_1 - SD1_1;
+        const double DD1_2 = PP2_2 - SD1_2;
+        const double AJ11 = 2*DD1_1;
+        const double AJ12 = 2*DD1_2;
+        const double t2 = C4*DD1_1 + DD1_2*S4;
+        const double BJ1 = -0.5*t2;
+        const double SD2_1 = 0.2 - 0.25*S6;
+        const double SD2_2 = 0.25*C6;
+        const double DD2_1 = PP1_1 - SD2_1;
+        const double DD2_2 = PP2_2 - SD2_2;
+        const double AJ21 = 2*DD2_1;
+        const double AJ22 = 2*DD2_2;
+        const double t3 = C6*DD2_1 + DD2_2*S6;
+        const double BJ2 = -0.5*t3;
+        s_[0][l] = BJ1*BJ2;
+        s_[1][l] = AJ11*AJ22 - AJ12*AJ21;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            s[2 * l + j] = s_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_singularity_parallel on count states, one after the other (row k of qa, x and of the outputs at k times their size). */
+void fivebar_singularity_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT s)
+{
+    int k = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_singularity_parallel_lanes(x + (long)k * 2, qa + (long)k * 2, s + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                fivebar_singularity_parallel(x + (long)i * 2, qa + (long)i * 2, s + (long)i * 2);
+#endif
+    for (; k < count; ++k)
+        fivebar_singularity_parallel(x + (long)k * 2, qa + (long)k * 2, s + (long)k * 2);
+}
+
+/* Inverse dynamic model of the parallel robot in its platform coordinates (Khalil-Ibrahim): the actuated torques Gamma_a = B' A^-T K' Gamma_tree(q, qd, qdd) for the platform motion x, xd, xdd (q and its rates from the legs' closed-form solution; returns 1 at a type-1 or type-2 singularity or out of reach). Cost: 341 mul, 192 add, 7 div, 9 fn. */
+int fivebar_idm_parallel(const double x[2], const double xd[2], const double xdd[2], const double base[21], double tau[2])
+{
+    const double q1 = x[0] - 0.1;
+    const double t1 = 0.532842712474619;
+    const double dXL4_t = 0.25*xd[1];
+    const double ddXL4_t = 0.25*xdd[1];
+    const double dYL4_t = 0.25*xd[0];
+    const double ddYL4_t = 0.25*xdd[0];
+    const double VP23 = xdd[1] + 9.81;
+    const double F22 = base[0]*xdd[0];
+    const double q2 = -t1 + x[1];
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t1;
+    const double XL4 = 0.25*PP2_2;
+    const double YL4 = 0.25*PP1_1;
+    const double t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998;
+    const double ZL4 = (0.5)*PP1_1*PP1_1 + t2;
+    const double t3 = XL4*XL4;
+    const double RH4 = YL4*YL4 + t3;
+    if (!(fabs(RH4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) tau[k] = 0; return 1; }
+    const double HD4 = RH4 - ZL4*ZL4;
+    const double AD4 = HD4 + fabs(HD4);
+    if (!(fabs(AD4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) tau[k] = 0; return 1; }
+    const double RD4 = sqrt(HD4);
+    const double t4 = 1.0/RH4;
+    const double CT4 = t4*(-RD4*XL4 + YL4*ZL4);
+    const double ST4 = t4*(RD4*YL4 + XL4*ZL4);
+    const double t5 = 0.25*CT4;
+    const double t6 = 0.25*ST4;
+    const double DW5_1 = PP1_1 - t5;
+    const double DW5_2 = PP2_2 - t6;
+    const double t7 = 3.3333333333333335*CT4;
+    const double t8 = 3.3333333333333335*ST4;
+    const double UL5_1 = DW5_1*t7 + DW5_2*t8;
+    const double UL5_2 = -DW5_1*t8 + DW5_2*t7;
+    const double CT5 = 1.0*UL5_1;
+    const double ST5 = 1.0*UL5_2;
+    const double WL6_1 = PP1_1 - 0.2;
+    const double YL6 = 0.25*WL6_1;
+    const double ZL6 = (0.5)*WL6_1*WL6_1 + t2;
+    const double RH6 = YL6*YL6 + t3;
+    if (!(fabs(RH6) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) tau[k] = 0; return 1; }
+    const double HD6 = RH6 - ZL6*ZL6;
+    const double AD6 = HD6 + fabs(HD6);
+    if (!(fabs(AD6) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) tau[k] = 0; return 1; }
+    const double RD6 = sqrt(HD6);
+    const double t9 = 1.0/RH6;
+    const double CT6 = t9*(RD6*XL4 + YL6*ZL6);
+    const double ST6 = t9*(-RD6*YL6 + XL4*ZL6);
+    const double t10 = 0.25*CT6;
+    const double SL7_1 = t10 + 0.2;
+    const double t11 = 0.25*ST6;
+    const double DW7_1 = PP1_1 - SL7_1;
+    const double DW7_2 = PP2_2 - t11;
+    const double t12 = 3.3333333333333335*CT6;
+    const double t13 = 3.3333333333333335*ST6;
+    const double UL7_1 = DW7_1*t12 + DW7_2*t13;
+    const double UL7_2 = -DW7_1*t13 + DW7_2*t12;
+    const double CT7 = 1.0*UL7_1;
+    const double ST7 = 1.0*UL7_2;
+    const double t14 = PP2_2*xd[1];
+    const double dZL4_t = PP1_1*xd[0] + t14;
+    const double t15 = PP2_2*xdd[1] + xd[0]*xd[0] + xd[1]*xd[1];
+    const double ddZL4_t = PP1_1*xdd[0] + t15;
+    const double t16 = 1.0/RD4;
+    const double t17 = -CT4*dYL4_t - ST4*dXL4_t + dZL4_t;
+    const double t18 = t16*t17;
+    const double TH4__t_2 = -t16*(-CT4*ddYL4_t - ST4*ddXL4_t + ddZL4_t + 2*t18*(CT4*dXL4_t - ST4*dYL4_t) + ZL4*(t17*t17)/(RD4*RD4));
+    const double dCT4_t = ST4*t18;
+    const double t19 = t18*t18;
+    const double ddCT4_t = -CT4*t19 - ST4*TH4__t_2;
+    const double dST4_t = -CT4*t18;
+    const double ddST4_t = CT4*TH4__t_2 - ST4*t19;
+    const double dSL5_1_t = 0.25*dCT4_t;
+    const double ddSL5_1_t = 0.25*ddCT4_t;
+    const double dSL5_2_t = 0.25*dST4_t;
+    const double ddSL5_2_t = 0.25*ddST4_t;
+    const double dDW5_1_t = -dSL5_1_t + xd[0];
+    const double ddDW5_1_t = -ddSL5_1_t + xdd[0];
+    const double dDW5_2_t = -dSL5_2_t + xd[1];
+    const double ddDW5_2_t = -ddSL5_2_t + xdd[1];
+    const double t24 = 3.3333333333333335*DW5_1;
+    const double t25 = 3.3333333333333335*DW5_2;
+    const double dUL5_1_t = dCT4_t*t24 + dDW5_1_t*t7 + dDW5_2_t*t8 + dST4_t*t25;
+    const double t26 = 6.666666666666667*dCT4_t;
+    const double t27 = 6.666666666666667*dST4_t;
+    const double ddUL5_1_t = dDW5_1_t*t26 + dDW5_2_t*t27 + ddCT4_t*t24 + ddDW5_1_t*t7 + ddDW5_2_t*t8 + ddST4_t*t25;
+    const double dUL5_2_t = dCT4_t*t25 - dDW5_1_t*t8 + dDW5_2_t*t7 - dST4_t*t24;
+    const double ddUL5_2_t = -dDW5_1_t*t27 + dDW5_2_t*t26 + ddCT4_t*t25 - ddDW5_1_t*t8 + ddDW5_2_t*t7 - ddST4_t*t24;
+    const double dCT5_t = 1.0*dUL5_1_t;
+    const double ddCT5_t = 1.0*ddUL5_1_t;
+    const double dST5_t = 1.0*dUL5_2_t;
+    const double ddST5_t = 1.0*ddUL5_2_t;
+    const double dq4_t = CT4*dST4_t - ST4*dCT4_t;
+    const double ddq4_t = CT4*ddST4_t - ST4*ddCT4_t;
+    const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+    const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+    const double dZL6_t = WL6_1*xd[0] + t14;
+    const double ddZL6_t = WL6_1*xdd[0] + t15;
+    const double t28 = 1.0/RD6;
+    const double t29 = -CT6*dYL4_t - ST6*dXL4_t + dZL6_t;
+    const double t30 = t28*t29;
+    const double TH6__t_2 = t28*(-CT6*ddYL4_t - ST6*ddXL4_t + ddZL6_t - 2*t30*(CT6*dXL4_t - ST6*dYL4_t) + ZL6*(t29*t29)/(RD6*RD6));
+    const double dCT6_t = -ST6*t30;
+    const double t31 = t30*t30;
+    const double ddCT6_t = -CT6*t31 - ST6*TH6__t_2;
+    const double dST6_t = CT6*t30;
+    const double ddST6_t = CT6*TH6__t_2 - ST6*t31;
+    const double dSL7_1_t = 0.25*dCT6_t;
+    const double ddSL7_1_t = 0.25*ddCT6_t;
+    const double dSL7_2_t = 0.25*dST6_t;
+    const double ddSL7_2_t = 0.25*ddST6_t;
+    const double dDW7_1_t = -dSL7_1_t + xd[0];
+    const double ddDW7_1_t = -ddSL7_1_t + xdd[0];
+    const double dDW7_2_t = -dSL7_2_t + xd[1];
+    const double ddDW7_2_t = -ddSL7_2_t + xdd[1];
+    const double t32 = 3.3333333333333335*DW7_1;
+    const double t33 = 3.3333333333333335*DW7_2;
+    const double dUL7_1_t = dCT6_t*t32 + dDW7_1_t*t12 + dDW7_2_t*t13 + dST6_t*t33;
+    const double t34 = 6.666666666666667*dCT6_t;
+    const double t35 = 6.666666666666667*dST6_t;
+    const double ddUL7_1_t = dDW7_1_t*t34 + dDW7_2_t*t35 + ddCT6_t*t32 + ddDW7_1_t*t12 + ddDW7_2_t*t13 + ddST6_t*t33;
+    const double dUL7_2_t = dCT6_t*t33 - dDW7_1_t*t13 + dDW7_2_t*t12 - dST6_t*t32;
+    const double ddUL7_2_t = -dDW7_1_t*t35 + dDW7_2_t*t34 + ddCT6_t*t33 - ddDW7_1_t*t13 + ddDW7_2_t*t12 - ddST6_t*t32;
+    const double dCT7_t = 1.0*dUL7_1_t;
+    const double ddCT7_t = 1.0*ddUL7_1_t;
+    const double dST7_t = 1.0*dUL7_2_t;
+    const double ddST7_t = 1.0*ddUL7_2_t;
+    const double dq6_t = CT6*dST6_t - ST6*dCT6_t;
+    const double ddq6_t = CT6*ddST6_t - ST6*ddCT6_t;
+    const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+    const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+    const double TH4__x1 = -t16*(PP1_1 - t5);
+    const double dCT4_x1 = -ST4*TH4__x1;
+    const double dST4_x1 = CT4*TH4__x1;
+    const double dSL5_1_x1 = 0.25*dCT4_x1;
+    const double dSL5_2_x1 = 0.25*dST4_x1;
+    const double dDW5_1_x1 = 1 - dSL5_1_x1;
+    const double dUL5_1_x1 = dCT4_x1*t24 + dDW5_1_x1*t7 - dSL5_2_x1*t8 + dST4_x1*t25;
+    const double dUL5_2_x1 = 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7 - dST4_x1*t24;
+    const double dCT5_x1 = 1.0*dUL5_1_x1;
+    const double dST5_x1 = 1.0*dUL5_2_x1;
+    const double dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1;
+    const double dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1;
+    const double TH6__x1 = t28*(WL6_1 - t10);
+    const double dCT6_x1 = -ST6*TH6__x1;
+    const double dST6_x1 = CT6*TH6__x1;
+    const double dSL7_1_x1 = 0.25*dCT6_x1;
+    const double dSL7_2_x1 = 0.25*dST6_x1;
+    const double dDW7_1_x1 = 1 - dSL7_1_x1;
+    const double dUL7_1_x1 = dCT6_x1*t32 + dDW7_1_x1*t12 - dSL7_2_x1*t13 + dST6_x1*t33;
+    const double dUL7_2_x1 = 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12 - dST6_x1*t32;
+    const double dCT7_x1 = 1.0*dUL7_1_x1;
+    const double dST7_x1 = 1.0*dUL7_2_x1;
+    const double dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1;
+    const double dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1;
+    const double TH4__x2 = -t16*(PP2_2 - t6);
+    const double dCT4_x2 = -ST4*TH4__x2;
+    const double dST4_x2 = CT4*TH4__x2;
+    const double dSL5_1_x2 = 0.25*dCT4_x2;
+    const double dSL5_2_x2 = 0.25*dST4_x2;
+    const double dDW5_2_x2 = 1 - dSL5_2_x2;
+    const double dUL5_1_x2 = dCT4_x2*t24 + dDW5_2_x2*t8 - dSL5_1_x2*t7 + dST4_x2*t25;
+    const double dUL5_2_x2 = dCT4_x2*t25 + dDW5_2_x2*t7 + dSL5_1_x2*t8 - dST4_x2*t24;
+    const double dCT5_x2 = 1.0*dUL5_1_x2;
+    const double dST5_x2 = 1.0*dUL5_2_x2;
+    const double dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2;
+    const double dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2;
+    const double TH6__x2 = t28*(PP2_2 - t11);
+    const double dCT6_x2 = -ST6*TH6__x2;
+    const double dST6_x2 = CT6*TH6__x2;
+    const double dSL7_1_x2 = 0.25*dCT6_x2;
+    const double dSL7_2_x2 = 0.25*dST6_x2;
+    const double dDW7_2_x2 = 1 - dSL7_2_x2;
+    const double dUL7_1_x2 = dCT6_x2*t32 + dDW7_2_x2*t13 - dSL7_1_x2*t12 + dST6_x2*t33;
+    const double dUL7_2_x2 = dCT6_x2*t33 + dDW7_2_x2*t12 + dSL7_1_x2*t13 - dST6_x2*t32;
+    const double dCT7_x2 = 1.0*dUL7_1_x2;
+    const double dST7_x2 = 1.0*dUL7_2_x2;
+    const double dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2;
+    const double dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2;
+    const double AJ11 = 2*DW5_1;
+    const double AJ12 = 2*DW5_2;
+    const double t40 = CT4*DW5_2 - DW5_1*ST4;
+    const double BJ1 = 0.5*t40;
+    const double AJ21 = 2*DW7_1;
+    const double AJ22 = 2*DW7_2;
+    const double t41 = CT6*DW7_2 - DW7_1*ST6;
+    const double BJ2 = 0.5*t41;
+    const double VP41 = 9.81*ST4;
+    const double VP42 = 9.81*CT4;
+    const double W53 = dq4_t + dq5_t;
+    const double WP53 = ddq4_t + ddq5_t;
+    const double DV433 = dq4_t*dq4_t;
+    const double t36 = -0.25*DV433 + VP41;
+    const double t37 = VP42 + 0.25*ddq4_t;
+    const double VP51 = CT5*t36 + ST5*t37;
+    const double VP52 = CT5*t37 - ST5*t36;
+    const double VP61 = 9.81*ST6;
+    const double VP62 = 9.81*CT6;
+    const double W73 = dq6_t + dq7_t;
+    const double WP73 = ddq6_t + ddq7_t;
+    const double DV633 = dq6_t*dq6_t;
+    const double t38 = -0.25*DV633 + VP61;
+    const double t39 = VP62 + 0.25*ddq6_t;
+    const double VP71 = CT7*t38 + ST7*t39;
+    const double VP72 = CT7*t39 - ST7*t38;
+    const double F23 = base[0]*VP23;
+    const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*ddq4_t;
+    const double DV533 = W53*W53;
+    const double F51 = -DV533*base[7] - base[8]*WP53;
+    const double F52 = -DV533*base[8] + base[7]*WP53;
+    const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+    const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*ddq6_t;
+    const double DV733 = W73*W73;
+    const double F71 = -DV733*base[17] - base[18]*WP73;
+    const double F72 = -DV733*base[18] + base[17]*WP73;
+    const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+    const double FDI72 = CT7*F72 + F71*ST7;
+    const double N63 = 0.25*FDI72 + No63 + No73;
+    const double FDI52 = CT5*F52 + F51*ST5;
+    const double N43 = 0.25*FDI52 + No43 + No53;
+    const double GAM4 = base[4]*(((dq4_t) > 0) - ((dq4_t) < 0)) + base[5]*dq4_t + N43;
+    const double GAM5 = base[9]*(((dq5_t) > 0) - ((dq5_t) < 0)) + base[10]*dq5_t + No53;
+    const double GAM6 = base[14]*(((dq6_t) > 0) - ((dq6_t) < 0)) + base[15]*dq6_t + N63;
+    const double GAM7 = base[19]*(((dq7_t) > 0) - ((dq7_t) < 0)) + base[20]*dq7_t + No73;
+    const double FX1 = F22 + GAM4*dq4_x1 + GAM5*dq5_x1 + GAM6*dq6_x1 + GAM7*dq7_x1;
+    const double FX2 = F23 + GAM4*dq4_x2 + GAM5*dq5_x2 + GAM6*dq6_x2 + GAM7*dq7_x2;
+    const double GADET = AJ11*AJ22 - AJ12*AJ21;
+    if (!(fabs(GADET) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) tau[k] = 0; return 1; }
+    const double GAID = 1.0/GADET;
+    const double GAS11 = GAID*(-AJ21*FX2 + AJ22*FX1);
+    const double GAS12 = GAID*(AJ11*FX2 - AJ12*FX1);
+    tau[0] = BJ1*GAS11;
+    tau[1] = BJ2*GAS12;
+    return 0;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_idm_parallel on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_idm_parallel_lanes(const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT xd, const double *FIVEBAR_RESTRICT xdd, const double base[21], double *FIVEBAR_RESTRICT tau)
+{
+    double x_[2][FIVEBAR_LANES];
+    double xd_[2][FIVEBAR_LANES];
+    double xdd_[2][FIVEBAR_LANES];
+    double tau_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            x_[j][l] = x[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            xd_[j][l] = xd[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            xdd_[j][l] = xdd[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double q1 = x_[0][l] - 0.1;
+        const double t1 = 0.532842712474619;
+        const double dXL4_t = 0.25*xd_[1][l];
+        const double ddXL4_t = 0.25*xdd_[1][l];
+        const double dYL4_t = 0.25*xd_[0][l];
+        const double ddYL4_t = 0.25*xdd_[0][l];
+        const double VP23 = xdd_[1][l] + 9.81;
+        const double F22 = base[0]*xdd_[0][l];
+        const double q2 = -t1 + x_[1][l];
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t1;
+        const double XL4 = 0.25*PP2_2;
+        const double YL4 = 0.25*PP1_1;
+        const double t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998;
+        const double ZL4 = (0.5)*PP1_1*PP1_1 + t2;
+        const double t3 = XL4*XL4;
+        const double RH4 = YL4*YL4 + t3;
+        bad_ |= !(fabs(RH4) > FIVEBAR_SINGULAR_EPS);
+        const double HD4 = RH4 - ZL4*ZL4;
+        const double AD4 = HD4 + fabs(HD4);
+        bad_ |= !(fabs(AD4) > FIVEBAR_SINGULAR_EPS);
+        const double RD4 = sqrt(HD4);
+        const double t4 = 1.0/RH4;
+        const double CT4 = t4*(-RD4*XL4 + YL4*ZL4);
+        const double ST4 = t4*(RD4*YL4 + XL4*ZL4);
+        const double t5 = 0.25*CT4;
+        const double t6 = 0.25*ST4;
+        const double DW5_1 = PP1_1 - t5;
+        const double DW5_2 = PP2_2 - t6;
+        const double t7 = 3.3333333333333335*CT4;
+        const double t8 = 3.3333333333333335*ST4;
+        const double UL5_1 = DW5_1*t7 + DW5_2*t8;
+        const double UL5_2 = -DW5_1*t8 + DW5_2*t7;
+        const double CT5 = 1.0*UL5_1;
+        const double ST5 = 1.0*UL5_2;
+        const double WL6_1 = PP1_1 - 0.2;
+        const double YL6 = 0.25*WL6_1;
+        const double ZL6 = (0.5)*WL6_1*WL6_1 + t2;
+        const double RH6 = YL6*YL6 + t3;
+        bad_ |= !(fabs(RH6) > FIVEBAR_SINGULAR_EPS);
+        const double HD6 = RH6 - ZL6*ZL6;
+        const double AD6 = HD6 + fabs(HD6);
+        bad_ |= !(fabs(AD6) > FIVEBAR_SINGULAR_EPS);
+        const double RD6 = sqrt(HD6);
+        const double t9 = 1.0/RH6;
+        const double CT6 = t9*(RD6*XL4 + YL6*ZL6);
+        const double ST6 = t9*(-RD6*YL6 + XL4*ZL6);
+        const double t10 = 0.25*CT6;
+        const double SL7_1 = t10 + 0.2;
+        const double t11 = 0.25*ST6;
+        const double DW7_1 = PP1_1 - SL7_1;
+        const double DW7_2 = PP2_2 - t11;
+        const double t12 = 3.3333333333333335*CT6;
+        const double t13 = 3.3333333333333335*ST6;
+        const double UL7_1 = DW7_1*t12 + DW7_2*t13;
+        const double UL7_2 = -DW7_1*t13 + DW7_2*t12;
+        const double CT7 = 1.0*UL7_1;
+        const double ST7 = 1.0*UL7_2;
+        const double t14 = PP2_2*xd_[1][l];
+        const double dZL4_t = PP1_1*xd_[0][l] + t14;
+        const double t15 = PP2_2*xdd_[1][l] + xd_[0][l]*xd_[0][l] + xd_[1][l]*xd_[1][l];
+        const double ddZL4_t = PP1_1*xdd_[0][l] + t15;
+        const double t16 = 1.0/RD4;
+        const double t17 = -CT4*dYL4_t - ST4*dXL4_t + dZL4_t;
+        const double t18 = t16*t17;
+        const double TH4__t_2 = -t16*(-CT4*ddYL4_t - ST4*ddXL4_t + ddZL4_t + 2*t18*(CT4*dXL4_t - ST4*dYL4_t) + ZL4*(t17*t17)/(RD4*RD4));
+        const double dCT4_t = ST4*t18;
+        const double t19 = t18*t18;
+        const double ddCT4_t = -CT4*t19 - ST4*TH4__t_2;
+        const double dST4_t = -CT4*t18;
+        const double ddST4_t = CT4*TH4__t_2 - ST4*t19;
+        const double dSL5_1_t = 0.25*dCT4_t;
+        const double ddSL5_1_t = 0.25*ddCT4_t;
+        const double dSL5_2_t = 0.25*dST4_t;
+        const double ddSL5_2_t = 0.25*ddST4_t;
+        const double dDW5_1_t = -dSL5_1_t + xd_[0][l];
+        const double ddDW5_1_t = -ddSL5_1_t + xdd_[0][l];
+        const double dDW5_2_t = -dSL5_2_t + xd_[1][l];
+        const double ddDW5_2_t = -ddSL5_2_t + xdd_[1][l];
+        const double t24 = 3.3333333333333335*DW5_1;
+        const double t25 = 3.3333333333333335*DW5_2;
+        const double dUL5_1_t = dCT4_t*t24 + dDW5_1_t*t7 + dDW5_2_t*t8 + dST4_t*t25;
+        const double t26 = 6.666666666666667*dCT4_t;
+        const double t27 = 6.666666666666667*dST4_t;
+        const double ddUL5_1_t = dDW5_1_t*t26 + dDW5_2_t*t27 + ddCT4_t*t24 + ddDW5_1_t*t7 + ddDW5_2_t*t8 + ddST4_t*t25;
+        const double dUL5_2_t = dCT4_t*t25 - dDW5_1_t*t8 + dDW5_2_t*t7 - dST4_t*t24;
+        const double ddUL5_2_t = -dDW5_1_t*t27 + dDW5_2_t*t26 + ddCT4_t*t25 - ddDW5_1_t*t8 + ddDW5_2_t*t7 - ddST4_t*t24;
+        const double dCT5_t = 1.0*dUL5_1_t;
+        const double ddCT5_t = 1.0*ddUL5_1_t;
+        const double dST5_t = 1.0*dUL5_2_t;
+        const double ddST5_t = 1.0*ddUL5_2_t;
+        const double dq4_t = CT4*dST4_t - ST4*dCT4_t;
+        const double ddq4_t = CT4*ddST4_t - ST4*ddCT4_t;
+        const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+        const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+        const double dZL6_t = WL6_1*xd_[0][l] + t14;
+        const double ddZL6_t = WL6_1*xdd_[0][l] + t15;
+        const double t28 = 1.0/RD6;
+        const double t29 = -CT6*dYL4_t - ST6*dXL4_t + dZL6_t;
+        const double t30 = t28*t29;
+        const double TH6__t_2 = t28*(-CT6*ddYL4_t - ST6*ddXL4_t + ddZL6_t - 2*t30*(CT6*dXL4_t - ST6*dYL4_t) + ZL6*(t29*t29)/(RD6*RD6));
+        const double dCT6_t = -ST6*t30;
+        const double t31 = t30*t30;
+        const double ddCT6_t = -CT6*t31 - ST6*TH6__t_2;
+        const double dST6_t = CT6*t30;
+        const double ddST6_t = CT6*TH6__t_2 - ST6*t31;
+        const double dSL7_1_t = 0.25*dCT6_t;
+        const double ddSL7_1_t = 0.25*ddCT6_t;
+        const double dSL7_2_t = 0.25*dST6_t;
+        const double ddSL7_2_t = 0.25*ddST6_t;
+        const double dDW7_1_t = -dSL7_1_t + xd_[0][l];
+        const double ddDW7_1_t = -ddSL7_1_t + xdd_[0][l];
+        const double dDW7_2_t = -dSL7_2_t + xd_[1][l];
+        const double ddDW7_2_t = -ddSL7_2_t + xdd_[1][l];
+        const double t32 = 3.3333333333333335*DW7_1;
+        const double t33 = 3.3333333333333335*DW7_2;
+        const double dUL7_1_t = dCT6_t*t32 + dDW7_1_t*t12 + dDW7_2_t*t13 + dST6_t*t33;
+        const double t34 = 6.666666666666667*dCT6_t;
+        const double t35 = 6.666666666666667*dST6_t;
+        const double ddUL7_1_t = dDW7_1_t*t34 + dDW7_2_t*t35 + ddCT6_t*t32 + ddDW7_1_t*t12 + ddDW7_2_t*t13 + ddST6_t*t33;
+        const double dUL7_2_t = dCT6_t*t33 - dDW7_1_t*t13 + dDW7_2_t*t12 - dST6_t*t32;
+        const double ddUL7_2_t = -dDW7_1_t*t35 + dDW7_2_t*t34 + ddCT6_t*t33 - ddDW7_1_t*t13 + ddDW7_2_t*t12 - ddST6_t*t32;
+        const double dCT7_t = 1.0*dUL7_1_t;
+        const double ddCT7_t = 1.0*ddUL7_1_t;
+        const double dST7_t = 1.0*dUL7_2_t;
+        const double ddST7_t = 1.0*ddUL7_2_t;
+        const double dq6_t = CT6*dST6_t - ST6*dCT6_t;
+        const double ddq6_t = CT6*ddST6_t - ST6*ddCT6_t;
+        const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+        const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+        const double TH4__x1 = -t16*(PP1_1 - t5);
+        const double dCT4_x1 = -ST4*TH4__x1;
+        const double dST4_x1 = CT4*TH4__x1;
+        const double dSL5_1_x1 = 0.25*dCT4_x1;
+        const double dSL5_2_x1 = 0.25*dST4_x1;
+        const double dDW5_1_x1 = 1 - dSL5_1_x1;
+        const double dUL5_1_x1 = dCT4_x1*t24 + dDW5_1_x1*t7 - dSL5_2_x1*t8 + dST4_x1*t25;
+        const double dUL5_2_x1 = 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7 - dST4_x1*t24;
+        const double dCT5_x1 = 1.0*dUL5_1_x1;
+        const double dST5_x1 = 1.0*dUL5_2_x1;
+        const double dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1;
+        const double dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1;
+        const double TH6__x1 = t28*(WL6_1 - t10);
+        const double dCT6_x1 = -ST6*TH6__x1;
+        const double dST6_x1 = CT6*TH6__x1;
+        const double dSL7_1_x1 = 0.25*dCT6_x1;
+        const double dSL7_2_x1 = 0.25*dST6_x1;
+        const double dDW7_1_x1 = 1 - dSL7_1_x1;
+        const double dUL7_1_x1 = dCT6_x1*t32 + dDW7_1_x1*t12 - dSL7_2_x1*t13 + dST6_x1*t33;
+        const double dUL7_2_x1 = 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12 - dST6_x1*t32;
+        const double dCT7_x1 = 1.0*dUL7_1_x1;
+        const double dST7_x1 = 1.0*dUL7_2_x1;
+        const double dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1;
+        const double dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1;
+        const double TH4__x2 = -t16*(PP2_2 - t6);
+        const double dCT4_x2 = -ST4*TH4__x2;
+        const double dST4_x2 = CT4*TH4__x2;
+        const double dSL5_1_x2 = 0.25*dCT4_x2;
+        const double dSL5_2_x2 = 0.25*dST4_x2;
+        const double dDW5_2_x2 = 1 - dSL5_2_x2;
+        const double dUL5_1_x2 = dCT4_x2*t24 + dDW5_2_x2*t8 - dSL5_1_x2*t7 + dST4_x2*t25;
+        const double dUL5_2_x2 = dCT4_x2*t25 + dDW5_2_x2*t7 + dSL5_1_x2*t8 - dST4_x2*t24;
+        const double dCT5_x2 = 1.0*dUL5_1_x2;
+        const double dST5_x2 = 1.0*dUL5_2_x2;
+        const double dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2;
+        const double dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2;
+        const double TH6__x2 = t28*(PP2_2 - t11);
+        const double dCT6_x2 = -ST6*TH6__x2;
+        const double dST6_x2 = CT6*TH6__x2;
+        const double dSL7_1_x2 = 0.25*dCT6_x2;
+        const double dSL7_2_x2 = 0.25*dST6_x2;
+        const double dDW7_2_x2 = 1 - dSL7_2_x2;
+        const double dUL7_1_x2 = dCT6_x2*t32 + dDW7_2_x2*t13 - dSL7_1_x2*t12 + dST6_x2*t33;
+        const double dUL7_2_x2 = dCT6_x2*t33 + dDW7_2_x2*t12 + dSL7_1_x2*t13 - dST6_x2*t32;
+        const double dCT7_x2 = 1.0*dUL7_1_x2;
+        const double dST7_x2 = 1.0*dUL7_2_x2;
+        const double dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2;
+        const double dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2;
+        const double AJ11 = 2*DW5_1;
+        const double AJ12 = 2*DW5_2;
+        const double t40 = CT4*DW5_2 - DW5_1*ST4;
+        const double BJ1 = 0.5*t40;
+        const double AJ21 = 2*DW7_1;
+        const double AJ22 = 2*DW7_2;
+        const double t41 = CT6*DW7_2 - DW7_1*ST6;
+        const double BJ2 = 0.5*t41;
+        const double VP41 = 9.81*ST4;
+        const double VP42 = 9.81*CT4;
+        const double W53 = dq4_t + dq5_t;
+        const double WP53 = ddq4_t + ddq5_t;
+        const double DV433 = dq4_t*dq4_t;
+        const double t36 = -0.25*DV433 + VP41;
+        const double t37 = VP42 + 0.25*ddq4_t;
+        const double VP51 = CT5*t36 + ST5*t37;
+        const double VP52 = CT5*t37 - ST5*t36;
+        const double VP61 = 9.81*ST6;
+        const double VP62 = 9.81*CT6;
+        const double W73 = dq6_t + dq7_t;
+        const double WP73 = ddq6_t + ddq7_t;
+        const double DV633 = dq6_t*dq6_t;
+        const double t38 = -0.25*DV633 + VP61;
+        const double t39 = VP62 + 0.25*ddq6_t;
+        const double VP71 = CT7*t38 + ST7*t39;
+        const double VP72 = CT7*t39 - ST7*t38;
+        const double F23 = base[0]*VP23;
+        const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*ddq4_t;
+        const double DV533 = W53*W53;
+        const double F51 = -DV533*base[7] - base[8]*WP53;
+        const double F52 = -DV533*base[8] + base[7]*WP53;
+        const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+        const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*ddq6_t;
+        const double DV733 = W73*W73;
+        const double F71 = -DV733*base[17] - base[18]*WP73;
+        const double F72 = -DV733*base[18] + base[17]*WP73;
+        const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+        const double FDI72 = CT7*F72 + F71*ST7;
+        const double N63 = 0.25*FDI72 + No63 + No73;
+        const double FDI52 = CT5*F52 + F51*ST5;
+        const double N43 = 0.25*FDI52 + No43 + No53;
+        const double GAM4 = base[4]*(((dq4_t) > 0) - ((dq4_t) < 0)) + base[5]*dq4_t + N43;
+        const double GAM5 = base[9]*(((dq5_t) > 0) - ((dq5_t) < 0)) + base[10]*dq5_t + No53;
+        const double GAM6 = base[14]*(((dq6_t) > 0) - ((dq6_t) < 0)) + base[15]*dq6_t + N63;
+        const double GAM7 = base[19]*(((dq7_t) > 0) - ((dq7_t) < 0)) + base[20]*dq7_t + No73;
+        const double FX1 = F22 + GAM4*dq4_x1 + GAM5*dq5_x1 + GAM6*dq6_x1 + GAM7*dq7_x1;
+        const double FX2 = F23 + GAM4*dq4_x2 + GAM5*dq5_x2 + GAM6*dq6_x2 + GAM7*dq7_x2;
+        const double GADET = AJ11*AJ22 - AJ12*AJ21;
+        bad_ |= !(fabs(GADET) > FIVEBAR_SINGULAR_EPS);
+        const double GAID = 1.0/GADET;
+        const double GAS11 = GAID*(-AJ21*FX2 + AJ22*FX1);
+        const double GAS12 = GAID*(AJ11*FX2 - AJ12*FX1);
+        tau_[0][l] = BJ1*GAS11;
+        tau_[1][l] = BJ2*GAS12;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            tau[2 * l + j] = tau_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_idm_parallel on count states, one after the other (row k of x, xd, xdd and of the outputs at k times their size). */
+int fivebar_idm_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT xd, const double *FIVEBAR_RESTRICT xdd, const double base[21], double *FIVEBAR_RESTRICT tau)
+{
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_idm_parallel_lanes(x + (long)k * 2, xd + (long)k * 2, xdd + (long)k * 2, base, tau + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_idm_parallel(x + (long)i * 2, xd + (long)i * 2, xdd + (long)i * 2, base, tau + (long)i * 2);
+#endif
+    for (; k < count; ++k)
+        singular += fivebar_idm_parallel(x + (long)k * 2, xd + (long)k * 2, xdd + (long)k * 2, base, tau + (long)k * 2);
+    return singular;
+}
+
+/* Inertia matrix of the parallel robot in its platform coordinates: Lambda(x) = K' A_tree K, K = dq/dx (kinetic energy xd' Lambda xd / 2), symmetric positive definite. Cost: 169 mul, 95 add, 4 div, 5 fn. */
+int fivebar_inertia_parallel(const double x[2], const double base[21], double Lambda[4])
+{
+    const double q1 = x[0] - 0.1;
+    const double t1 = 0.532842712474619;
+    const double q2 = -t1 + x[1];
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t1;
+    const double XL4 = 0.25*PP2_2;
+    const double YL4 = 0.25*PP1_1;
+    const double t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998;
+    const double ZL4 = (0.5)*PP1_1*PP1_1 + t2;
+    const double t3 = XL4*XL4;
+    const double RH4 = YL4*YL4 + t3;
+    if (!(fabs(RH4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) Lambda[k] = 0; return 1; }
+    const double HD4 = RH4 - ZL4*ZL4;
+    const double AD4 = HD4 + fabs(HD4);
+    if (!(fabs(AD4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) Lambda[k] = 0; return 1; }
+    const double RD4 = sqrt(HD4);
+    const double t4 = 1.0/RH4;
+    const double CT4 = t4*(-RD4*XL4 + YL4*ZL4);
+    const double ST4 = t4*(RD4*YL4 + XL4*ZL4);
+    const double t5 = 0.25*CT4;
+    const double t6 = 0.25*ST4;
+    const double DW5_1 = PP1_1 - t5;
+    const double DW5_2 = PP2_2 - t6;
+    const double t7 = 3.3333333333333335*CT4;
+    const double t8 = 3.3333333333333335*ST4;
+    const double UL5_1 = DW5_1*t7 + DW5_2*t8;
+    const double UL5_2 = -DW5_1*t8 + DW5_2*t7;
+    const double CT5 = 1.0*UL5_1;
+    const double ST5 = 1.0*UL5_2;
+    const double WL6_1 = PP1_1 - 0.2;
+    const double YL6 = 0.25*WL6_1;
+    const double ZL6 = (0.5)*WL6_1*WL6_1 + t2;
+    const double RH6 = YL6*YL6 + t3;
+    if (!(fabs(RH6) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) Lambda[k] = 0; return 1; }
+    const double HD6 = RH6 - ZL6*ZL6;
+    const double AD6 = HD6 + fabs(HD6);
+    if (!(fabs(AD6) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 4; ++k) Lambda[k] = 0; return 1; }
+    const double RD6 = sqrt(HD6);
+    const double t9 = 1.0/RH6;
+    const double CT6 = t9*(RD6*XL4 + YL6*ZL6);
+    const double ST6 = t9*(-RD6*YL6 + XL4*ZL6);
+    const double t10 = 0.25*CT6;
+    const double SL7_1 = t10 + 0.2;
+    const double t11 = 0.25*ST6;
+    const double DW7_1 = PP1_1 - SL7_1;
+    const double DW7_2 = PP2_2 - t11;
+    const double t12 = 3.3333333333333335*CT6;
+    const double t13 = 3.3333333333333335*ST6;
+    const double UL7_1 = DW7_1*t12 + DW7_2*t13;
+    const double UL7_2 = -DW7_1*t13 + DW7_2*t12;
+    const double CT7 = 1.0*UL7_1;
+    const double ST7 = 1.0*UL7_2;
+    const double t14 = 1.0/RD4;
+    const double TH4__x1 = -t14*(PP1_1 - t5);
+    const double dCT4_x1 = -ST4*TH4__x1;
+    const double dST4_x1 = CT4*TH4__x1;
+    const double dSL5_1_x1 = 0.25*dCT4_x1;
+    const double dSL5_2_x1 = 0.25*dST4_x1;
+    const double dDW5_1_x1 = 1 - dSL5_1_x1;
+    const double t15 = 3.3333333333333335*dST4_x1;
+    const double dUL5_1_x1 = 3.3333333333333335*DW5_1*dCT4_x1 + DW5_2*t15 + dDW5_1_x1*t7 - dSL5_2_x1*t8;
+    const double dUL5_2_x1 = -DW5_1*t15 + 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7;
+    const double dCT5_x1 = 1.0*dUL5_1_x1;
+    const double dST5_x1 = 1.0*dUL5_2_x1;
+    const double dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1;
+    const double dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1;
+    const double t16 = 1.0/RD6;
+    const double TH6__x1 = t16*(WL6_1 - t10);
+    const double dCT6_x1 = -ST6*TH6__x1;
+    const double dST6_x1 = CT6*TH6__x1;
+    const double dSL7_1_x1 = 0.25*dCT6_x1;
+    const double dSL7_2_x1 = 0.25*dST6_x1;
+    const double dDW7_1_x1 = 1 - dSL7_1_x1;
+    const double t17 = 3.3333333333333335*dST6_x1;
+    const double dUL7_1_x1 = 3.3333333333333335*DW7_1*dCT6_x1 + DW7_2*t17 + dDW7_1_x1*t12 - dSL7_2_x1*t13;
+    const double dUL7_2_x1 = -DW7_1*t17 + 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12;
+    const double dCT7_x1 = 1.0*dUL7_1_x1;
+    const double dST7_x1 = 1.0*dUL7_2_x1;
+    const double dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1;
+    const double dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1;
+    const double TH4__x2 = -t14*(PP2_2 - t6);
+    const double dCT4_x2 = -ST4*TH4__x2;
+    const double dST4_x2 = CT4*TH4__x2;
+    const double dSL5_1_x2 = 0.25*dCT4_x2;
+    const double dSL5_2_x2 = 0.25*dST4_x2;
+    const double dDW5_2_x2 = 1 - dSL5_2_x2;
+    const double t18 = 3.3333333333333335*dCT4_x2;
+    const double t19 = 3.3333333333333335*dST4_x2;
+    const double dUL5_1_x2 = DW5_1*t18 + DW5_2*t19 + dDW5_2_x2*t8 - dSL5_1_x2*t7;
+    const double dUL5_2_x2 = -DW5_1*t19 + DW5_2*t18 + dDW5_2_x2*t7 + dSL5_1_x2*t8;
+    const double dCT5_x2 = 1.0*dUL5_1_x2;
+    const double dST5_x2 = 1.0*dUL5_2_x2;
+    const double dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2;
+    const double dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2;
+    const double TH6__x2 = t16*(PP2_2 - t11);
+    const double dCT6_x2 = -ST6*TH6__x2;
+    const double dST6_x2 = CT6*TH6__x2;
+    const double dSL7_1_x2 = 0.25*dCT6_x2;
+    const double dSL7_2_x2 = 0.25*dST6_x2;
+    const double dDW7_2_x2 = 1 - dSL7_2_x2;
+    const double t20 = 3.3333333333333335*dCT6_x2;
+    const double t21 = 3.3333333333333335*dST6_x2;
+    const double dUL7_1_x2 = DW7_1*t20 + DW7_2*t21 + dDW7_2_x2*t13 - dSL7_1_x2*t12;
+    const double dUL7_2_x2 = -DW7_1*t21 + DW7_2*t20 + dDW7_2_x2*t12 + dSL7_1_x2*t13;
+    const double dCT7_x2 = 1.0*dUL7_1_x2;
+    const double dST7_x2 = 1.0*dUL7_2_x2;
+    const double dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2;
+    const double dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2;
+    const double AS7X = CT7*base[17] - base[18]*ST7;
+    const double JC6ZZ = 0.5*AS7X + base[16] + base[11];
+    const double AS5X = CT5*base[7] - base[8]*ST5;
+    const double JC4ZZ = 0.5*AS5X + base[6] + base[1];
+    const double AN54Z = 0.25*AS5X + base[6];
+    const double AN76Z = 0.25*AS7X + base[16];
+    const double MK31 = AN54Z*dq5_x1 + JC4ZZ*dq4_x1;
+    const double MK32 = AN54Z*dq5_x2 + JC4ZZ*dq4_x2;
+    const double MK41 = AN54Z*dq4_x1 + base[6]*dq5_x1;
+    const double MK42 = AN54Z*dq4_x2 + base[6]*dq5_x2;
+    const double MK51 = AN76Z*dq7_x1 + JC6ZZ*dq6_x1;
+    const double MK52 = AN76Z*dq7_x2 + JC6ZZ*dq6_x2;
+    const double MK61 = AN76Z*dq6_x1 + base[16]*dq7_x1;
+    const double MK62 = AN76Z*dq6_x2 + base[16]*dq7_x2;
+    const double LX11 = MK31*dq4_x1 + MK41*dq5_x1 + MK51*dq6_x1 + MK61*dq7_x1 + base[0];
+    const double LX12 = MK32*dq4_x1 + MK42*dq5_x1 + MK52*dq6_x1 + MK62*dq7_x1;
+    const double LX22 = MK32*dq4_x2 + MK42*dq5_x2 + MK52*dq6_x2 + MK62*dq7_x2 + base[0];
+    Lambda[0] = LX11;
+    Lambda[1] = LX12;
+    Lambda[2] = LX12;
+    Lambda[3] = LX22;
+    return 0;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_inertia_parallel on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_inertia_parallel_lanes(const double *FIVEBAR_RESTRICT x, const double base[21], double *FIVEBAR_RESTRICT Lambda)
+{
+    double x_[2][FIVEBAR_LANES];
+    double Lambda_[4][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            x_[j][l] = x[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double q1 = x_[0][l] - 0.1;
+        const double t1 = 0.532842712474619;
+        const double q2 = -t1 + x_[1][l];
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t1;
+        const double XL4 = 0.25*PP2_2;
+        const double YL4 = 0.25*PP1_1;
+        const double t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998;
+        const double ZL4 = (0.5)*PP1_1*PP1_1 + t2;
+        const double t3 = XL4*XL4;
+        const double RH4 = YL4*YL4 + t3;
+        bad_ |= !(fabs(RH4) > FIVEBAR_SINGULAR_EPS);
+        const double HD4 = RH4 - ZL4*ZL4;
+        const double AD4 = HD4 + fabs(HD4);
+        bad_ |= !(fabs(AD4) > FIVEBAR_SINGULAR_EPS);
+        const double RD4 = sqrt(HD4);
+        const double t4 = 1.0/RH4;
+        const double CT4 = t4*(-RD4*XL4 + YL4*ZL4);
+        const double ST4 = t4*(RD4*YL4 + XL4*ZL4);
+        const double t5 = 0.25*CT4;
+        const double t6 = 0.25*ST4;
+        const double DW5_1 = PP1_1 - t5;
+        const double DW5_2 = PP2_2 - t6;
+        const double t7 = 3.3333333333333335*CT4;
+        const double t8 = 3.3333333333333335*ST4;
+        const double UL5_1 = DW5_1*t7 + DW5_2*t8;
+        const double UL5_2 = -DW5_1*t8 + DW5_2*t7;
+        const double CT5 = 1.0*UL5_1;
+        const double ST5 = 1.0*UL5_2;
+        const double WL6_1 = PP1_1 - 0.2;
+        const double YL6 = 0.25*WL6_1;
+        const double ZL6 = (0.5)*WL6_1*WL6_1 + t2;
+        const double RH6 = YL6*YL6 + t3;
+        bad_ |= !(fabs(RH6) > FIVEBAR_SINGULAR_EPS);
+        const double HD6 = RH6 - ZL6*ZL6;
+        const double AD6 = HD6 + fabs(HD6);
+        bad_ |= !(fabs(AD6) > FIVEBAR_SINGULAR_EPS);
+        const double RD6 = sqrt(HD6);
+        const double t9 = 1.0/RH6;
+        const double CT6 = t9*(RD6*XL4 + YL6*ZL6);
+        const double ST6 = t9*(-RD6*YL6 + XL4*ZL6);
+        const double t10 = 0.25*CT6;
+        const double SL7_1 = t10 + 0.2;
+        const double t11 = 0.25*ST6;
+        const double DW7_1 = PP1_1 - SL7_1;
+        const double DW7_2 = PP2_2 - t11;
+        const double t12 = 3.3333333333333335*CT6;
+        const double t13 = 3.3333333333333335*ST6;
+        const double UL7_1 = DW7_1*t12 + DW7_2*t13;
+        const double UL7_2 = -DW7_1*t13 + DW7_2*t12;
+        const double CT7 = 1.0*UL7_1;
+        const double ST7 = 1.0*UL7_2;
+        const double t14 = 1.0/RD4;
+        const double TH4__x1 = -t14*(PP1_1 - t5);
+        const double dCT4_x1 = -ST4*TH4__x1;
+        const double dST4_x1 = CT4*TH4__x1;
+        const double dSL5_1_x1 = 0.25*dCT4_x1;
+        const double dSL5_2_x1 = 0.25*dST4_x1;
+        const double dDW5_1_x1 = 1 - dSL5_1_x1;
+        const double t15 = 3.3333333333333335*dST4_x1;
+        const double dUL5_1_x1 = 3.3333333333333335*DW5_1*dCT4_x1 + DW5_2*t15 + dDW5_1_x1*t7 - dSL5_2_x1*t8;
+        const double dUL5_2_x1 = -DW5_1*t15 + 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7;
+        const double dCT5_x1 = 1.0*dUL5_1_x1;
+        const double dST5_x1 = 1.0*dUL5_2_x1;
+        const double dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1;
+        const double dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1;
+        const double t16 = 1.0/RD6;
+        const double TH6__x1 = t16*(WL6_1 - t10);
+        const double dCT6_x1 = -ST6*TH6__x1;
+        const double dST6_x1 = CT6*TH6__x1;
+        const double dSL7_1_x1 = 0.25*dCT6_x1;
+        const double dSL7_2_x1 = 0.25*dST6_x1;
+        const double dDW7_1_x1 = 1 - dSL7_1_x1;
+        const double t17 = 3.3333333333333335*dST6_x1;
+        const double dUL7_1_x1 = 3.3333333333333335*DW7_1*dCT6_x1 + DW7_2*t17 + dDW7_1_x1*t12 - dSL7_2_x1*t13;
+        const double dUL7_2_x1 = -DW7_1*t17 + 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12;
+        const double dCT7_x1 = 1.0*dUL7_1_x1;
+        const double dST7_x1 = 1.0*dUL7_2_x1;
+        const double dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1;
+        const double dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1;
+        const double TH4__x2 = -t14*(PP2_2 - t6);
+        const double dCT4_x2 = -ST4*TH4__x2;
+        const double dST4_x2 = CT4*TH4__x2;
+        const double dSL5_1_x2 = 0.25*dCT4_x2;
+        const double dSL5_2_x2 = 0.25*dST4_x2;
+        const double dDW5_2_x2 = 1 - dSL5_2_x2;
+        const double t18 = 3.3333333333333335*dCT4_x2;
+        const double t19 = 3.3333333333333335*dST4_x2;
+        const double dUL5_1_x2 = DW5_1*t18 + DW5_2*t19 + dDW5_2_x2*t8 - dSL5_1_x2*t7;
+        const double dUL5_2_x2 = -DW5_1*t19 + DW5_2*t18 + dDW5_2_x2*t7 + dSL5_1_x2*t8;
+        const double dCT5_x2 = 1.0*dUL5_1_x2;
+        const double dST5_x2 = 1.0*dUL5_2_x2;
+        const double dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2;
+        const double dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2;
+        const double TH6__x2 = t16*(PP2_2 - t11);
+        const double dCT6_x2 = -ST6*TH6__x2;
+        const double dST6_x2 = CT6*TH6__x2;
+        const double dSL7_1_x2 = 0.25*dCT6_x2;
+        const double dSL7_2_x2 = 0.25*dST6_x2;
+        const double dDW7_2_x2 = 1 - dSL7_2_x2;
+        const double t20 = 3.3333333333333335*dCT6_x2;
+        const double t21 = 3.3333333333333335*dST6_x2;
+        const double dUL7_1_x2 = DW7_1*t20 + DW7_2*t21 + dDW7_2_x2*t13 - dSL7_1_x2*t12;
+        const double dUL7_2_x2 = -DW7_1*t21 + DW7_2*t20 + dDW7_2_x2*t12 + dSL7_1_x2*t13;
+        const double dCT7_x2 = 1.0*dUL7_1_x2;
+        const double dST7_x2 = 1.0*dUL7_2_x2;
+        const double dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2;
+        const double dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2;
+        const double AS7X = CT7*base[17] - base[18]*ST7;
+        const double JC6ZZ = 0.5*AS7X + base[16] + base[11];
+        const double AS5X = CT5*base[7] - base[8]*ST5;
+        const double JC4ZZ = 0.5*AS5X + base[6] + base[1];
+        const double AN54Z = 0.25*AS5X + base[6];
+        const double AN76Z = 0.25*AS7X + base[16];
+        const double MK31 = AN54Z*dq5_x1 + JC4ZZ*dq4_x1;
+        const double MK32 = AN54Z*dq5_x2 + JC4ZZ*dq4_x2;
+        const double MK41 = AN54Z*dq4_x1 + base[6]*dq5_x1;
+        const double MK42 = AN54Z*dq4_x2 + base[6]*dq5_x2;
+        const double MK51 = AN76Z*dq7_x1 + JC6ZZ*dq6_x1;
+        const double MK52 = AN76Z*dq7_x2 + JC6ZZ*dq6_x2;
+        const double MK61 = AN76Z*dq6_x1 + base[16]*dq7_x1;
+        const double MK62 = AN76Z*dq6_x2 + base[16]*dq7_x2;
+        const double LX11 = MK31*dq4_x1 + MK41*dq5_x1 + MK51*dq6_x1 + MK61*dq7_x1 + base[0];
+        const double LX12 = MK32*dq4_x1 + MK42*dq5_x1 + MK52*dq6_x1 + MK62*dq7_x1;
+        const double LX22 = MK32*dq4_x2 + MK42*dq5_x2 + MK52*dq6_x2 + MK62*dq7_x2 + base[0];
+        Lambda_[0][l] = LX11;
+        Lambda_[1][l] = LX12;
+        Lambda_[2][l] = LX12;
+        Lambda_[3][l] = LX22;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 4; ++j)
+            Lambda[4 * l + j] = Lambda_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_inertia_parallel on count states, one after the other (row k of x and of the outputs at k times their size). */
+int fivebar_inertia_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double base[21], double *FIVEBAR_RESTRICT Lambda)
+{
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_inertia_parallel_lanes(x + (long)k * 2, base, Lambda + (long)k * 4))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_inertia_parallel(x + (long)i * 2, base, Lambda + (long)i * 4);
+#endif
+    for (; k < count; ++k)
+        singular += fivebar_inertia_parallel(x + (long)k * 2, base, Lambda + (long)k * 4);
+    return singular;
+}
+
+/* Direct dynamic model of the parallel robot in its platform coordinates: xdd from the actuated torques, Lambda xdd = A' B^-T Gamma_a - K' Gamma_tree(q, qd, K' xd) (Khalil-Ibrahim), by LDL' (returns 1 at a singular configuration). Cost: 372 mul, 210 add, 10 div, 9 fn. */
+int fivebar_ddm_parallel(const double x[2], const double xd[2], const double tau[2], const double base[21], double xdd[2])
+{
+    const double q1 = x[0] - 0.1;
+    const double t1 = 0.532842712474619;
+    const double dXL4_t = 0.25*xd[1];
+    const double dYL4_t = 0.25*xd[0];
+    const double ddZL4_t = xd[0]*xd[0] + xd[1]*xd[1];
+    const double F23 = 9.81*base[0];
+    const double q2 = -t1 + x[1];
+    const double PP1_1 = q1 + 0.1;
+    const double PP2_2 = q2 + t1;
+    const double XL4 = 0.25*PP2_2;
+    const double YL4 = 0.25*PP1_1;
+    const double t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998;
+    const double ZL4 = (0.5)*PP1_1*PP1_1 + t2;
+    const double t3 = XL4*XL4;
+    const double RH4 = YL4*YL4 + t3;
+    if (!(fabs(RH4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) xdd[k] = 0; return 1; }
+    const double HD4 = RH4 - ZL4*ZL4;
+    const double AD4 = HD4 + fabs(HD4);
+    if (!(fabs(AD4) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) xdd[k] = 0; return 1; }
+    const double RD4 = sqrt(HD4);
+    const double t4 = 1.0/RH4;
+    const double CT4 = t4*(-RD4*XL4 + YL4*ZL4);
+    const double ST4 = t4*(RD4*YL4 + XL4*ZL4);
+    const double t5 = 0.25*CT4;
+    const double t6 = 0.25*ST4;
+    const double DW5_1 = PP1_1 - t5;
+    const double DW5_2 = PP2_2 - t6;
+    const double t7 = 3.3333333333333335*CT4;
+    const double t8 = 3.3333333333333335*ST4;
+    const double UL5_1 = DW5_1*t7 + DW5_2*t8;
+    const double UL5_2 = -DW5_1*t8 + DW5_2*t7;
+    const double CT5 = 1.0*UL5_1;
+    const double ST5 = 1.0*UL5_2;
+    const double WL6_1 = PP1_1 - 0.2;
+    const double YL6 = 0.25*WL6_1;
+    const double ZL6 = (0.5)*WL6_1*WL6_1 + t2;
+    const double RH6 = YL6*YL6 + t3;
+    if (!(fabs(RH6) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) xdd[k] = 0; return 1; }
+    const double HD6 = RH6 - ZL6*ZL6;
+    const double AD6 = HD6 + fabs(HD6);
+    if (!(fabs(AD6) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) xdd[k] = 0; return 1; }
+    const double RD6 = sqrt(HD6);
+    const double t9 = 1.0/RH6;
+    const double CT6 = t9*(RD6*XL4 + YL6*ZL6);
+    const double ST6 = t9*(-RD6*YL6 + XL4*ZL6);
+    const double t10 = 0.25*CT6;
+    const double SL7_1 = t10 + 0.2;
+    const double t11 = 0.25*ST6;
+    const double DW7_1 = PP1_1 - SL7_1;
+    const double DW7_2 = PP2_2 - t11;
+    const double t12 = 3.3333333333333335*CT6;
+    const double t13 = 3.3333333333333335*ST6;
+    const double UL7_1 = DW7_1*t12 + DW7_2*t13;
+    const double UL7_2 = -DW7_1*t13 + DW7_2*t12;
+    const double CT7 = 1.0*UL7_1;
+    const double ST7 = 1.0*UL7_2;
+    const double t14 = PP2_2*xd[1];
+    const double dZL4_t = PP1_1*xd[0] + t14;
+    const double t15 = 1.0/RD4;
+    const double t16 = -CT4*dYL4_t - ST4*dXL4_t + dZL4_t;
+    const double t17 = t15*t16;
+    const double TH4__t_2 = -t15*(ddZL4_t + 2*t17*(CT4*dXL4_t - ST4*dYL4_t) + ZL4*(t16*t16)/(RD4*RD4));
+    const double dCT4_t = ST4*t17;
+    const double t18 = t17*t17;
+    const double ddCT4_t = -CT4*t18 - ST4*TH4__t_2;
+    const double dST4_t = -CT4*t17;
+    const double ddST4_t = CT4*TH4__t_2 - ST4*t18;
+    const double dSL5_1_t = 0.25*dCT4_t;
+    const double ddSL5_1_t = 0.25*ddCT4_t;
+    const double dSL5_2_t = 0.25*dST4_t;
+    const double ddSL5_2_t = 0.25*ddST4_t;
+    const double dDW5_1_t = -dSL5_1_t + xd[0];
+    const double dDW5_2_t = -dSL5_2_t + xd[1];
+    const double t21 = 3.3333333333333335*DW5_1;
+    const double t22 = 3.3333333333333335*DW5_2;
+    const double dUL5_1_t = dCT4_t*t21 + dDW5_1_t*t7 + dDW5_2_t*t8 + dST4_t*t22;
+    const double t23 = 6.666666666666667*dST4_t;
+    const double ddUL5_1_t = 6.666666666666667*dCT4_t*dDW5_1_t + dDW5_2_t*t23 + ddCT4_t*t21 - ddSL5_1_t*t7 - ddSL5_2_t*t8 + ddST4_t*t22;
+    const double dUL5_2_t = dCT4_t*t22 - dDW5_1_t*t8 + dDW5_2_t*t7 - dST4_t*t21;
+    const double t35 = DW5_2*ddCT4_t + ST4*ddSL5_1_t;
+    const double ddUL5_2_t = 6.666666666666667*dCT4_t*dDW5_2_t - dDW5_1_t*t23 - ddSL5_2_t*t7 - ddST4_t*t21 + 3.3333333333333335*t35;
+    const double dCT5_t = 1.0*dUL5_1_t;
+    const double ddCT5_t = 1.0*ddUL5_1_t;
+    const double dST5_t = 1.0*dUL5_2_t;
+    const double ddST5_t = 1.0*ddUL5_2_t;
+    const double dq4_t = CT4*dST4_t - ST4*dCT4_t;
+    const double ddq4_t = CT4*ddST4_t - ST4*ddCT4_t;
+    const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+    const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+    const double dZL6_t = WL6_1*xd[0] + t14;
+    const double t24 = 1.0/RD6;
+    const double t25 = -CT6*dYL4_t - ST6*dXL4_t + dZL6_t;
+    const double t26 = t24*t25;
+    const double TH6__t_2 = t24*(ddZL4_t - 2*t26*(CT6*dXL4_t - ST6*dYL4_t) + ZL6*(t25*t25)/(RD6*RD6));
+    const double dCT6_t = -ST6*t26;
+    const double t27 = t26*t26;
+    const double ddCT6_t = -CT6*t27 - ST6*TH6__t_2;
+    const double dST6_t = CT6*t26;
+    const double ddST6_t = CT6*TH6__t_2 - ST6*t27;
+    const double dSL7_1_t = 0.25*dCT6_t;
+    const double ddSL7_1_t = 0.25*ddCT6_t;
+    const double dSL7_2_t = 0.25*dST6_t;
+    const double ddSL7_2_t = 0.25*ddST6_t;
+    const double dDW7_1_t = -dSL7_1_t + xd[0];
+    const double dDW7_2_t = -dSL7_2_t + xd[1];
+    const double t28 = 3.3333333333333335*DW7_1;
+    const double t29 = 3.3333333333333335*DW7_2;
+    const double dUL7_1_t = dCT6_t*t28 + dDW7_1_t*t12 + dDW7_2_t*t13 + dST6_t*t29;
+    const double t30 = 6.666666666666667*dST6_t;
+    const double ddUL7_1_t = 6.666666666666667*dCT6_t*dDW7_1_t + dDW7_2_t*t30 + ddCT6_t*t28 - ddSL7_1_t*t12 - ddSL7_2_t*t13 + ddST6_t*t29;
+    const double dUL7_2_t = dCT6_t*t29 - dDW7_1_t*t13 + dDW7_2_t*t12 - dST6_t*t28;
+    const double t36 = DW7_2*ddCT6_t + ST6*ddSL7_1_t;
+    const double ddUL7_2_t = 6.666666666666667*dCT6_t*dDW7_2_t - dDW7_1_t*t30 - ddSL7_2_t*t12 - ddST6_t*t28 + 3.3333333333333335*t36;
+    const double dCT7_t = 1.0*dUL7_1_t;
+    const double ddCT7_t = 1.0*ddUL7_1_t;
+    const double dST7_t = 1.0*dUL7_2_t;
+    const double ddST7_t = 1.0*ddUL7_2_t;
+    const double dq6_t = CT6*dST6_t - ST6*dCT6_t;
+    const double ddq6_t = CT6*ddST6_t - ST6*ddCT6_t;
+    const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+    const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+    const double TH4__x1 = -t15*(PP1_1 - t5);
+    const double dCT4_x1 = -ST4*TH4__x1;
+    const double dST4_x1 = CT4*TH4__x1;
+    const double dSL5_1_x1 = 0.25*dCT4_x1;
+    const double dSL5_2_x1 = 0.25*dST4_x1;
+    const double dDW5_1_x1 = 1 - dSL5_1_x1;
+    const double dUL5_1_x1 = dCT4_x1*t21 + dDW5_1_x1*t7 - dSL5_2_x1*t8 + dST4_x1*t22;
+    const double dUL5_2_x1 = 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7 - dST4_x1*t21;
+    const double dCT5_x1 = 1.0*dUL5_1_x1;
+    const double dST5_x1 = 1.0*dUL5_2_x1;
+    const double dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1;
+    const double dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1;
+    const double TH6__x1 = t24*(WL6_1 - t10);
+    const double dCT6_x1 = -ST6*TH6__x1;
+    const double dST6_x1 = CT6*TH6__x1;
+    const double dSL7_1_x1 = 0.25*dCT6_x1;
+    const double dSL7_2_x1 = 0.25*dST6_x1;
+    const double dDW7_1_x1 = 1 - dSL7_1_x1;
+    const double dUL7_1_x1 = dCT6_x1*t28 + dDW7_1_x1*t12 - dSL7_2_x1*t13 + dST6_x1*t29;
+    const double dUL7_2_x1 = 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12 - dST6_x1*t28;
+    const double dCT7_x1 = 1.0*dUL7_1_x1;
+    const double dST7_x1 = 1.0*dUL7_2_x1;
+    const double dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1;
+    const double dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1;
+    const double TH4__x2 = -t15*(PP2_2 - t6);
+    const double dCT4_x2 = -ST4*TH4__x2;
+    const double dST4_x2 = CT4*TH4__x2;
+    const double dSL5_1_x2 = 0.25*dCT4_x2;
+    const double dSL5_2_x2 = 0.25*dST4_x2;
+    const double dDW5_2_x2 = 1 - dSL5_2_x2;
+    const double dUL5_1_x2 = dCT4_x2*t21 + dDW5_2_x2*t8 - dSL5_1_x2*t7 + dST4_x2*t22;
+    const double dUL5_2_x2 = dCT4_x2*t22 + dDW5_2_x2*t7 + dSL5_1_x2*t8 - dST4_x2*t21;
+    const double dCT5_x2 = 1.0*dUL5_1_x2;
+    const double dST5_x2 = 1.0*dUL5_2_x2;
+    const double dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2;
+    const double dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2;
+    const double TH6__x2 = t24*(PP2_2 - t11);
+    const double dCT6_x2 = -ST6*TH6__x2;
+    const double dST6_x2 = CT6*TH6__x2;
+    const double dSL7_1_x2 = 0.25*dCT6_x2;
+    const double dSL7_2_x2 = 0.25*dST6_x2;
+    const double dDW7_2_x2 = 1 - dSL7_2_x2;
+    const double dUL7_1_x2 = dCT6_x2*t28 + dDW7_2_x2*t13 - dSL7_1_x2*t12 + dST6_x2*t29;
+    const double dUL7_2_x2 = dCT6_x2*t29 + dDW7_2_x2*t12 + dSL7_1_x2*t13 - dST6_x2*t28;
+    const double dCT7_x2 = 1.0*dUL7_1_x2;
+    const double dST7_x2 = 1.0*dUL7_2_x2;
+    const double dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2;
+    const double dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2;
+    const double AJ11 = 2*DW5_1;
+    const double AJ12 = 2*DW5_2;
+    const double t37 = CT4*DW5_2 - DW5_1*ST4;
+    const double BJ1 = 0.5*t37;
+    if (!(fabs(BJ1) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) xdd[k] = 0; return 1; }
+    const double AJ21 = 2*DW7_1;
+    const double AJ22 = 2*DW7_2;
+    const double t38 = CT6*DW7_2 - DW7_1*ST6;
+    const double BJ2 = 0.5*t38;
+    if (!(fabs(BJ2) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) xdd[k] = 0; return 1; }
+    const double VP41 = 9.81*ST4;
+    const double VP42 = 9.81*CT4;
+    const double W53 = dq4_t + dq5_t;
+    const double WP53 = ddq4_t + ddq5_t;
+    const double DV433 = dq4_t*dq4_t;
+    const double t31 = -0.25*DV433 + VP41;
+    const double t32 = VP42 + 0.25*ddq4_t;
+    const double VP51 = CT5*t31 + ST5*t32;
+    const double VP52 = CT5*t32 - ST5*t31;
+    const double VP61 = 9.81*ST6;
+    const double VP62 = 9.81*CT6;
+    const double W73 = dq6_t + dq7_t;
+    const double WP73 = ddq6_t + ddq7_t;
+    const double DV633 = dq6_t*dq6_t;
+    const double t33 = -0.25*DV633 + VP61;
+    const double t34 = VP62 + 0.25*ddq6_t;
+    const double VP71 = CT7*t33 + ST7*t34;
+    const double VP72 = CT7*t34 - ST7*t33;
+    const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*ddq4_t;
+    const double DV533 = W53*W53;
+    const double F51 = -DV533*base[7] - base[8]*WP53;
+    const double F52 = -DV533*base[8] + base[7]*WP53;
+    const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+    const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*ddq6_t;
+    const double DV733 = W73*W73;
+    const double F71 = -DV733*base[17] - base[18]*WP73;
+    const double F72 = -DV733*base[18] + base[17]*WP73;
+    const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+    const double FDI72 = CT7*F72 + F71*ST7;
+    const double N63 = 0.25*FDI72 + No63 + No73;
+    const double FDI52 = CT5*F52 + F51*ST5;
+    const double N43 = 0.25*FDI52 + No43 + No53;
+    const double GAM4 = base[4]*(((dq4_t) > 0) - ((dq4_t) < 0)) + base[5]*dq4_t + N43;
+    const double GAM5 = base[9]*(((dq5_t) > 0) - ((dq5_t) < 0)) + base[10]*dq5_t + No53;
+    const double GAM6 = base[14]*(((dq6_t) > 0) - ((dq6_t) < 0)) + base[15]*dq6_t + N63;
+    const double GAM7 = base[19]*(((dq7_t) > 0) - ((dq7_t) < 0)) + base[20]*dq7_t + No73;
+    const double AS7X = CT7*base[17] - base[18]*ST7;
+    const double JC6ZZ = 0.5*AS7X + base[16] + base[11];
+    const double AS5X = CT5*base[7] - base[8]*ST5;
+    const double JC4ZZ = 0.5*AS5X + base[6] + base[1];
+    const double AN54Z = 0.25*AS5X + base[6];
+    const double AN76Z = 0.25*AS7X + base[16];
+    const double HX1 = GAM4*dq4_x1 + GAM5*dq5_x1 + GAM6*dq6_x1 + GAM7*dq7_x1;
+    const double HX2 = F23 + GAM4*dq4_x2 + GAM5*dq5_x2 + GAM6*dq6_x2 + GAM7*dq7_x2;
+    const double GB1 = tau[0]/BJ1;
+    const double GB2 = tau[1]/BJ2;
+    const double MK31 = AN54Z*dq5_x1 + JC4ZZ*dq4_x1;
+    const double MK32 = AN54Z*dq5_x2 + JC4ZZ*dq4_x2;
+    const double MK41 = AN54Z*dq4_x1 + base[6]*dq5_x1;
+    const double MK42 = AN54Z*dq4_x2 + base[6]*dq5_x2;
+    const double MK51 = AN76Z*dq7_x1 + JC6ZZ*dq6_x1;
+    const double MK52 = AN76Z*dq7_x2 + JC6ZZ*dq6_x2;
+    const double MK61 = AN76Z*dq6_x1 + base[16]*dq7_x1;
+    const double MK62 = AN76Z*dq6_x2 + base[16]*dq7_x2;
+    const double LX11 = MK31*dq4_x1 + MK41*dq5_x1 + MK51*dq6_x1 + MK61*dq7_x1 + base[0];
+    if (!(fabs(LX11) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) xdd[k] = 0; return 1; }
+    const double LX12 = MK32*dq4_x1 + MK42*dq5_x1 + MK52*dq6_x1 + MK62*dq7_x1;
+    const double LX22 = MK32*dq4_x2 + MK42*dq5_x2 + MK52*dq6_x2 + MK62*dq7_x2 + base[0];
+    const double DXI1 = 1.0/LX11;
+    const double DXL21 = DXI1*LX12;
+    const double DXD2 = -DXL21*DXL21*LX11 + LX22;
+    if (!(fabs(DXD2) > FIVEBAR_SINGULAR_EPS)) { for (int k = 0; k < 2; ++k) xdd[k] = 0; return 1; }
+    const double DXI2 = 1.0/DXD2;
+    const double DXY1 = AJ11*GB1 + AJ21*GB2 - HX1;
+    const double DXY2 = AJ12*GB1 + AJ22*GB2 - DXL21*DXY1 - HX2;
+    const double DXX2 = DXI2*DXY2;
+    const double DXX1 = DXI1*DXY1 - DXL21*DXX2;
+    xdd[0] = DXX1;
+    xdd[1] = DXX2;
+    return 0;
+}
+
+#if FIVEBAR_VECTOR_BATCH
+/* fivebar_ddm_parallel on the FIVEBAR_LANES states of a block at once: the scalar body in one
+   loop over the states that the compiler vectorizes (inputs and outputs transposed to
+   lane-minor arrays, the sines and cosines by fivebar_sincos1, no branch). Returns nonzero
+   when some state needs the scalar function (a denominator below FIVEBAR_SINGULAR_EPS,
+   an angle beyond the kernel's range). */
+static int fivebar_ddm_parallel_lanes(const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT xd, const double *FIVEBAR_RESTRICT tau, const double base[21], double *FIVEBAR_RESTRICT xdd)
+{
+    double x_[2][FIVEBAR_LANES];
+    double xd_[2][FIVEBAR_LANES];
+    double tau_[2][FIVEBAR_LANES];
+    double xdd_[2][FIVEBAR_LANES];
+    int bad_ = 0;
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            x_[j][l] = x[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            xd_[j][l] = xd[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            tau_[j][l] = tau[2 * l + j];
+    for (int l = 0; l < FIVEBAR_LANES; ++l) {
+        const double q1 = x_[0][l] - 0.1;
+        const double t1 = 0.532842712474619;
+        const double dXL4_t = 0.25*xd_[1][l];
+        const double dYL4_t = 0.25*xd_[0][l];
+        const double ddZL4_t = xd_[0][l]*xd_[0][l] + xd_[1][l]*xd_[1][l];
+        const double F23 = 9.81*base[0];
+        const double q2 = -t1 + x_[1][l];
+        const double PP1_1 = q1 + 0.1;
+        const double PP2_2 = q2 + t1;
+        const double XL4 = 0.25*PP2_2;
+        const double YL4 = 0.25*PP1_1;
+        const double t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998;
+        const double ZL4 = (0.5)*PP1_1*PP1_1 + t2;
+        const double t3 = XL4*XL4;
+        const double RH4 = YL4*YL4 + t3;
+        bad_ |= !(fabs(RH4) > FIVEBAR_SINGULAR_EPS);
+        const double HD4 = RH4 - ZL4*ZL4;
+        const double AD4 = HD4 + fabs(HD4);
+        bad_ |= !(fabs(AD4) > FIVEBAR_SINGULAR_EPS);
+        const double RD4 = sqrt(HD4);
+        const double t4 = 1.0/RH4;
+        const double CT4 = t4*(-RD4*XL4 + YL4*ZL4);
+        const double ST4 = t4*(RD4*YL4 + XL4*ZL4);
+        const double t5 = 0.25*CT4;
+        const double t6 = 0.25*ST4;
+        const double DW5_1 = PP1_1 - t5;
+        const double DW5_2 = PP2_2 - t6;
+        const double t7 = 3.3333333333333335*CT4;
+        const double t8 = 3.3333333333333335*ST4;
+        const double UL5_1 = DW5_1*t7 + DW5_2*t8;
+        const double UL5_2 = -DW5_1*t8 + DW5_2*t7;
+        const double CT5 = 1.0*UL5_1;
+        const double ST5 = 1.0*UL5_2;
+        const double WL6_1 = PP1_1 - 0.2;
+        const double YL6 = 0.25*WL6_1;
+        const double ZL6 = (0.5)*WL6_1*WL6_1 + t2;
+        const double RH6 = YL6*YL6 + t3;
+        bad_ |= !(fabs(RH6) > FIVEBAR_SINGULAR_EPS);
+        const double HD6 = RH6 - ZL6*ZL6;
+        const double AD6 = HD6 + fabs(HD6);
+        bad_ |= !(fabs(AD6) > FIVEBAR_SINGULAR_EPS);
+        const double RD6 = sqrt(HD6);
+        const double t9 = 1.0/RH6;
+        const double CT6 = t9*(RD6*XL4 + YL6*ZL6);
+        const double ST6 = t9*(-RD6*YL6 + XL4*ZL6);
+        const double t10 = 0.25*CT6;
+        const double SL7_1 = t10 + 0.2;
+        const double t11 = 0.25*ST6;
+        const double DW7_1 = PP1_1 - SL7_1;
+        const double DW7_2 = PP2_2 - t11;
+        const double t12 = 3.3333333333333335*CT6;
+        const double t13 = 3.3333333333333335*ST6;
+        const double UL7_1 = DW7_1*t12 + DW7_2*t13;
+        const double UL7_2 = -DW7_1*t13 + DW7_2*t12;
+        const double CT7 = 1.0*UL7_1;
+        const double ST7 = 1.0*UL7_2;
+        const double t14 = PP2_2*xd_[1][l];
+        const double dZL4_t = PP1_1*xd_[0][l] + t14;
+        const double t15 = 1.0/RD4;
+        const double t16 = -CT4*dYL4_t - ST4*dXL4_t + dZL4_t;
+        const double t17 = t15*t16;
+        const double TH4__t_2 = -t15*(ddZL4_t + 2*t17*(CT4*dXL4_t - ST4*dYL4_t) + ZL4*(t16*t16)/(RD4*RD4));
+        const double dCT4_t = ST4*t17;
+        const double t18 = t17*t17;
+        const double ddCT4_t = -CT4*t18 - ST4*TH4__t_2;
+        const double dST4_t = -CT4*t17;
+        const double ddST4_t = CT4*TH4__t_2 - ST4*t18;
+        const double dSL5_1_t = 0.25*dCT4_t;
+        const double ddSL5_1_t = 0.25*ddCT4_t;
+        const double dSL5_2_t = 0.25*dST4_t;
+        const double ddSL5_2_t = 0.25*ddST4_t;
+        const double dDW5_1_t = -dSL5_1_t + xd_[0][l];
+        const double dDW5_2_t = -dSL5_2_t + xd_[1][l];
+        const double t21 = 3.3333333333333335*DW5_1;
+        const double t22 = 3.3333333333333335*DW5_2;
+        const double dUL5_1_t = dCT4_t*t21 + dDW5_1_t*t7 + dDW5_2_t*t8 + dST4_t*t22;
+        const double t23 = 6.666666666666667*dST4_t;
+        const double ddUL5_1_t = 6.666666666666667*dCT4_t*dDW5_1_t + dDW5_2_t*t23 + ddCT4_t*t21 - ddSL5_1_t*t7 - ddSL5_2_t*t8 + ddST4_t*t22;
+        const double dUL5_2_t = dCT4_t*t22 - dDW5_1_t*t8 + dDW5_2_t*t7 - dST4_t*t21;
+        const double t35 = DW5_2*ddCT4_t + ST4*ddSL5_1_t;
+        const double ddUL5_2_t = 6.666666666666667*dCT4_t*dDW5_2_t - dDW5_1_t*t23 - ddSL5_2_t*t7 - ddST4_t*t21 + 3.3333333333333335*t35;
+        const double dCT5_t = 1.0*dUL5_1_t;
+        const double ddCT5_t = 1.0*ddUL5_1_t;
+        const double dST5_t = 1.0*dUL5_2_t;
+        const double ddST5_t = 1.0*ddUL5_2_t;
+        const double dq4_t = CT4*dST4_t - ST4*dCT4_t;
+        const double ddq4_t = CT4*ddST4_t - ST4*ddCT4_t;
+        const double dq5_t = CT5*dST5_t - ST5*dCT5_t;
+        const double ddq5_t = CT5*ddST5_t - ST5*ddCT5_t;
+        const double dZL6_t = WL6_1*xd_[0][l] + t14;
+        const double t24 = 1.0/RD6;
+        const double t25 = -CT6*dYL4_t - ST6*dXL4_t + dZL6_t;
+        const double t26 = t24*t25;
+        const double TH6__t_2 = t24*(ddZL4_t - 2*t26*(CT6*dXL4_t - ST6*dYL4_t) + ZL6*(t25*t25)/(RD6*RD6));
+        const double dCT6_t = -ST6*t26;
+        const double t27 = t26*t26;
+        const double ddCT6_t = -CT6*t27 - ST6*TH6__t_2;
+        const double dST6_t = CT6*t26;
+        const double ddST6_t = CT6*TH6__t_2 - ST6*t27;
+        const double dSL7_1_t = 0.25*dCT6_t;
+        const double ddSL7_1_t = 0.25*ddCT6_t;
+        const double dSL7_2_t = 0.25*dST6_t;
+        const double ddSL7_2_t = 0.25*ddST6_t;
+        const double dDW7_1_t = -dSL7_1_t + xd_[0][l];
+        const double dDW7_2_t = -dSL7_2_t + xd_[1][l];
+        const double t28 = 3.3333333333333335*DW7_1;
+        const double t29 = 3.3333333333333335*DW7_2;
+        const double dUL7_1_t = dCT6_t*t28 + dDW7_1_t*t12 + dDW7_2_t*t13 + dST6_t*t29;
+        const double t30 = 6.666666666666667*dST6_t;
+        const double ddUL7_1_t = 6.666666666666667*dCT6_t*dDW7_1_t + dDW7_2_t*t30 + ddCT6_t*t28 - ddSL7_1_t*t12 - ddSL7_2_t*t13 + ddST6_t*t29;
+        const double dUL7_2_t = dCT6_t*t29 - dDW7_1_t*t13 + dDW7_2_t*t12 - dST6_t*t28;
+        const double t36 = DW7_2*ddCT6_t + ST6*ddSL7_1_t;
+        const double ddUL7_2_t = 6.666666666666667*dCT6_t*dDW7_2_t - dDW7_1_t*t30 - ddSL7_2_t*t12 - ddST6_t*t28 + 3.3333333333333335*t36;
+        const double dCT7_t = 1.0*dUL7_1_t;
+        const double ddCT7_t = 1.0*ddUL7_1_t;
+        const double dST7_t = 1.0*dUL7_2_t;
+        const double ddST7_t = 1.0*ddUL7_2_t;
+        const double dq6_t = CT6*dST6_t - ST6*dCT6_t;
+        const double ddq6_t = CT6*ddST6_t - ST6*ddCT6_t;
+        const double dq7_t = CT7*dST7_t - ST7*dCT7_t;
+        const double ddq7_t = CT7*ddST7_t - ST7*ddCT7_t;
+        const double TH4__x1 = -t15*(PP1_1 - t5);
+        const double dCT4_x1 = -ST4*TH4__x1;
+        const double dST4_x1 = CT4*TH4__x1;
+        const double dSL5_1_x1 = 0.25*dCT4_x1;
+        const double dSL5_2_x1 = 0.25*dST4_x1;
+        const double dDW5_1_x1 = 1 - dSL5_1_x1;
+        const double dUL5_1_x1 = dCT4_x1*t21 + dDW5_1_x1*t7 - dSL5_2_x1*t8 + dST4_x1*t22;
+        const double dUL5_2_x1 = 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7 - dST4_x1*t21;
+        const double dCT5_x1 = 1.0*dUL5_1_x1;
+        const double dST5_x1 = 1.0*dUL5_2_x1;
+        const double dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1;
+        const double dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1;
+        const double TH6__x1 = t24*(WL6_1 - t10);
+        const double dCT6_x1 = -ST6*TH6__x1;
+        const double dST6_x1 = CT6*TH6__x1;
+        const double dSL7_1_x1 = 0.25*dCT6_x1;
+        const double dSL7_2_x1 = 0.25*dST6_x1;
+        const double dDW7_1_x1 = 1 - dSL7_1_x1;
+        const double dUL7_1_x1 = dCT6_x1*t28 + dDW7_1_x1*t12 - dSL7_2_x1*t13 + dST6_x1*t29;
+        const double dUL7_2_x1 = 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12 - dST6_x1*t28;
+        const double dCT7_x1 = 1.0*dUL7_1_x1;
+        const double dST7_x1 = 1.0*dUL7_2_x1;
+        const double dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1;
+        const double dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1;
+        const double TH4__x2 = -t15*(PP2_2 - t6);
+        const double dCT4_x2 = -ST4*TH4__x2;
+        const double dST4_x2 = CT4*TH4__x2;
+        const double dSL5_1_x2 = 0.25*dCT4_x2;
+        const double dSL5_2_x2 = 0.25*dST4_x2;
+        const double dDW5_2_x2 = 1 - dSL5_2_x2;
+        const double dUL5_1_x2 = dCT4_x2*t21 + dDW5_2_x2*t8 - dSL5_1_x2*t7 + dST4_x2*t22;
+        const double dUL5_2_x2 = dCT4_x2*t22 + dDW5_2_x2*t7 + dSL5_1_x2*t8 - dST4_x2*t21;
+        const double dCT5_x2 = 1.0*dUL5_1_x2;
+        const double dST5_x2 = 1.0*dUL5_2_x2;
+        const double dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2;
+        const double dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2;
+        const double TH6__x2 = t24*(PP2_2 - t11);
+        const double dCT6_x2 = -ST6*TH6__x2;
+        const double dST6_x2 = CT6*TH6__x2;
+        const double dSL7_1_x2 = 0.25*dCT6_x2;
+        const double dSL7_2_x2 = 0.25*dST6_x2;
+        const double dDW7_2_x2 = 1 - dSL7_2_x2;
+        const double dUL7_1_x2 = dCT6_x2*t28 + dDW7_2_x2*t13 - dSL7_1_x2*t12 + dST6_x2*t29;
+        const double dUL7_2_x2 = dCT6_x2*t29 + dDW7_2_x2*t12 + dSL7_1_x2*t13 - dST6_x2*t28;
+        const double dCT7_x2 = 1.0*dUL7_1_x2;
+        const double dST7_x2 = 1.0*dUL7_2_x2;
+        const double dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2;
+        const double dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2;
+        const double AJ11 = 2*DW5_1;
+        const double AJ12 = 2*DW5_2;
+        const double t37 = CT4*DW5_2 - DW5_1*ST4;
+        const double BJ1 = 0.5*t37;
+        bad_ |= !(fabs(BJ1) > FIVEBAR_SINGULAR_EPS);
+        const double AJ21 = 2*DW7_1;
+        const double AJ22 = 2*DW7_2;
+        const double t38 = CT6*DW7_2 - DW7_1*ST6;
+        const double BJ2 = 0.5*t38;
+        bad_ |= !(fabs(BJ2) > FIVEBAR_SINGULAR_EPS);
+        const double VP41 = 9.81*ST4;
+        const double VP42 = 9.81*CT4;
+        const double W53 = dq4_t + dq5_t;
+        const double WP53 = ddq4_t + ddq5_t;
+        const double DV433 = dq4_t*dq4_t;
+        const double t31 = -0.25*DV433 + VP41;
+        const double t32 = VP42 + 0.25*ddq4_t;
+        const double VP51 = CT5*t31 + ST5*t32;
+        const double VP52 = CT5*t32 - ST5*t31;
+        const double VP61 = 9.81*ST6;
+        const double VP62 = 9.81*CT6;
+        const double W73 = dq6_t + dq7_t;
+        const double WP73 = ddq6_t + ddq7_t;
+        const double DV633 = dq6_t*dq6_t;
+        const double t33 = -0.25*DV633 + VP61;
+        const double t34 = VP62 + 0.25*ddq6_t;
+        const double VP71 = CT7*t33 + ST7*t34;
+        const double VP72 = CT7*t34 - ST7*t33;
+        const double No43 = base[2]*VP42 - base[3]*VP41 + base[1]*ddq4_t;
+        const double DV533 = W53*W53;
+        const double F51 = -DV533*base[7] - base[8]*WP53;
+        const double F52 = -DV533*base[8] + base[7]*WP53;
+        const double No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6];
+        const double No63 = base[12]*VP62 - base[13]*VP61 + base[11]*ddq6_t;
+        const double DV733 = W73*W73;
+        const double F71 = -DV733*base[17] - base[18]*WP73;
+        const double F72 = -DV733*base[18] + base[17]*WP73;
+        const double No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16];
+        const double FDI72 = CT7*F72 + F71*ST7;
+        const double N63 = 0.25*FDI72 + No63 + No73;
+        const double FDI52 = CT5*F52 + F51*ST5;
+        const double N43 = 0.25*FDI52 + No43 + No53;
+        const double GAM4 = base[4]*(((dq4_t) > 0) - ((dq4_t) < 0)) + base[5]*dq4_t + N43;
+        const double GAM5 = base[9]*(((dq5_t) > 0) - ((dq5_t) < 0)) + base[10]*dq5_t + No53;
+        const double GAM6 = base[14]*(((dq6_t) > 0) - ((dq6_t) < 0)) + base[15]*dq6_t + N63;
+        const double GAM7 = base[19]*(((dq7_t) > 0) - ((dq7_t) < 0)) + base[20]*dq7_t + No73;
+        const double AS7X = CT7*base[17] - base[18]*ST7;
+        const double JC6ZZ = 0.5*AS7X + base[16] + base[11];
+        const double AS5X = CT5*base[7] - base[8]*ST5;
+        const double JC4ZZ = 0.5*AS5X + base[6] + base[1];
+        const double AN54Z = 0.25*AS5X + base[6];
+        const double AN76Z = 0.25*AS7X + base[16];
+        const double HX1 = GAM4*dq4_x1 + GAM5*dq5_x1 + GAM6*dq6_x1 + GAM7*dq7_x1;
+        const double HX2 = F23 + GAM4*dq4_x2 + GAM5*dq5_x2 + GAM6*dq6_x2 + GAM7*dq7_x2;
+        const double GB1 = tau_[0][l]/BJ1;
+        const double GB2 = tau_[1][l]/BJ2;
+        const double MK31 = AN54Z*dq5_x1 + JC4ZZ*dq4_x1;
+        const double MK32 = AN54Z*dq5_x2 + JC4ZZ*dq4_x2;
+        const double MK41 = AN54Z*dq4_x1 + base[6]*dq5_x1;
+        const double MK42 = AN54Z*dq4_x2 + base[6]*dq5_x2;
+        const double MK51 = AN76Z*dq7_x1 + JC6ZZ*dq6_x1;
+        const double MK52 = AN76Z*dq7_x2 + JC6ZZ*dq6_x2;
+        const double MK61 = AN76Z*dq6_x1 + base[16]*dq7_x1;
+        const double MK62 = AN76Z*dq6_x2 + base[16]*dq7_x2;
+        const double LX11 = MK31*dq4_x1 + MK41*dq5_x1 + MK51*dq6_x1 + MK61*dq7_x1 + base[0];
+        bad_ |= !(fabs(LX11) > FIVEBAR_SINGULAR_EPS);
+        const double LX12 = MK32*dq4_x1 + MK42*dq5_x1 + MK52*dq6_x1 + MK62*dq7_x1;
+        const double LX22 = MK32*dq4_x2 + MK42*dq5_x2 + MK52*dq6_x2 + MK62*dq7_x2 + base[0];
+        const double DXI1 = 1.0/LX11;
+        const double DXL21 = DXI1*LX12;
+        const double DXD2 = -DXL21*DXL21*LX11 + LX22;
+        bad_ |= !(fabs(DXD2) > FIVEBAR_SINGULAR_EPS);
+        const double DXI2 = 1.0/DXD2;
+        const double DXY1 = AJ11*GB1 + AJ21*GB2 - HX1;
+        const double DXY2 = AJ12*GB1 + AJ22*GB2 - DXL21*DXY1 - HX2;
+        const double DXX2 = DXI2*DXY2;
+        const double DXX1 = DXI1*DXY1 - DXL21*DXX2;
+        xdd_[0][l] = DXX1;
+        xdd_[1][l] = DXX2;
+    }
+    for (int l = 0; l < FIVEBAR_LANES; ++l)
+        for (int j = 0; j < 2; ++j)
+            xdd[2 * l + j] = xdd_[j][l];
+    return bad_;
+}
+#endif
+
+/* fivebar_ddm_parallel on count states, one after the other (row k of tau, x, xd and of the outputs at k times their size). */
+int fivebar_ddm_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT xd, const double *FIVEBAR_RESTRICT tau, const double base[21], double *FIVEBAR_RESTRICT xdd)
+{
+    int k = 0, singular = 0;
+#if FIVEBAR_VECTOR_BATCH
+    for (; k + FIVEBAR_LANES <= count; k += FIVEBAR_LANES)
+        if (fivebar_ddm_parallel_lanes(x + (long)k * 2, xd + (long)k * 2, tau + (long)k * 2, base, xdd + (long)k * 2))
+            for (int i = k; i < k + FIVEBAR_LANES; ++i)
+                singular += fivebar_ddm_parallel(x + (long)i * 2, xd + (long)i * 2, tau + (long)i * 2, base, xdd + (long)i * 2);
+#endif
+    for (; k < count; ++k)
+        singular += fivebar_ddm_parallel(x + (long)k * 2, xd + (long)k * 2, tau + (long)k * 2, base, xdd + (long)k * 2);
+    return singular;
 }

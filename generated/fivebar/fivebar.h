@@ -6,14 +6,17 @@
  * Khalil-Kleinfinger parameters (frame j on link j,
  * ant(j)Tj = Rot(z,gamma) Trans(z,b) Rot(x,alpha) Trans(x,d) Rot(z,theta) Trans(z,r)):
  *
- *   j  ant  sigma  mu  alpha  d     theta                    r  closes
- *   -  ---  -----  --  -----  ----  -----------------------  -  ------
- *   1  0    0      1   0      0     q1 + pi/2                0
- *   2  1    0      0   0      0.25  q2 - 0.3398369094541218  0
- *   3  0    0      1   0      0.2   q3 + pi/2                0
- *   4  3    0      0   0      0.25  q4 + 0.339836909454122   0
- *   5  4    2      0   0      0.3   0                        0
- *   6  2    0      0   0      0.3   q6                       0  5
+ *   j  ant  sigma  mu  gamma  alpha  d     theta                    r                        closes
+ *   -  ---  -----  --  -----  -----  ----  -----------------------  -----------------------  ------
+ *   1  0    1      0   pi/2   pi/2   0     0                        q1 + 0.1
+ *   2  1    1      0   pi/2   pi/2   0     0                        q2 + 0.25 + 0.2*sqrt(2)
+ *   3  2    2      0   pi/2   pi/2   0     0                        0
+ *   4  0    0      1   0      0      0     q4 + pi/2                0
+ *   5  4    0      0   0      0      0.25  q5 - 0.3398369094541218  0
+ *   6  0    0      1   0      0      0.2   q6 + pi/2                0
+ *   7  6    0      0   0      0      0.25  q7 + 0.339836909454122   0
+ *   8  5    0      0   0      0      0.3   q8                       0                        3
+ *   9  7    0      0   0      0      0.3   q9                       0                        3
  *
  * Conventions: SI units (m, rad, kg); every matrix is row-major; arrays are caller-owned
  * and never allocated here; functions are reentrant (no state, no globals).
@@ -44,7 +47,7 @@ extern "C" {
 #endif
 
 /** Number of joint variables (length of q). */
-#define FIVEBAR_NQ 4
+#define FIVEBAR_NQ 6
 
 /** Threshold below which a denominator counts as zero: functions that divide return 1
  * (singular) and zero their outputs instead. Define before including to change it. */
@@ -53,356 +56,400 @@ extern "C" {
 #endif
 
 /*
- * Base inertial parameters (20: 12 inertial, 0 rotor inertias,
+ * Base inertial parameters (21: 13 inertial, 0 rotor inertias,
  * 8 friction), the columns of fivebar_regressor in this order, with their
  * grouping relations in the standard parameters:
- *   ZZR1 = IA1 + 0.0625*M2 + ZZ1
- *   MXR1 = 0.25*M2 + MX1
- *   MY1 = MY1
- *   FS1 = FS1
- *   FV1 = FV1
- *   ZZ2 = ZZ2
- *   MX2 = MX2
- *   MY2 = MY2
- *   FS2 = FS2
- *   FV2 = FV2
- *   ZZR3 = IA3 + 0.0625*M4 + ZZ3
- *   MXR3 = 0.25*M4 + MX3
- *   MY3 = MY3
- *   FS3 = FS3
- *   FV3 = FV3
- *   ZZ4 = ZZ4
- *   MX4 = MX4
+ *   MR2 = M3
+ *   ZZR4 = IA4 + 0.0625*M5 + ZZ4
+ *   MXR4 = 0.25*M5 + MX4
  *   MY4 = MY4
  *   FS4 = FS4
  *   FV4 = FV4
- * Without effect on the model (regrouped or eliminated): IA1, M1, MZ1, XX1, XY1, XZ1, YY1, YZ1, M2, MZ2, XX2, XY2, XZ2, YY2, YZ2, IA3, M3, MZ3, XX3, XY3, XZ3, YY3, YZ3, M4, MZ4, XX4, XY4, XZ4, YY4, YZ4.
+ *   ZZ5 = ZZ5
+ *   MX5 = MX5
+ *   MY5 = MY5
+ *   FS5 = FS5
+ *   FV5 = FV5
+ *   ZZR6 = IA6 + 0.0625*M7 + ZZ6
+ *   MXR6 = 0.25*M7 + MX6
+ *   MY6 = MY6
+ *   FS6 = FS6
+ *   FV6 = FV6
+ *   ZZ7 = ZZ7
+ *   MX7 = MX7
+ *   MY7 = MY7
+ *   FS7 = FS7
+ *   FV7 = FV7
+ * Without effect on the model (regrouped or eliminated): MX2, MY2, MZ2, M3, MX3, MY3, MZ3, XX3, XY3, XZ3, YY3, YZ3, ZZ3, IA4, M4, MZ4, XX4, XY4, XZ4, YY4, YZ4, M5, MZ5, XX5, XY5, XZ5, YY5, YZ5, IA6, M6, MZ6, XX6, XY6, XZ6, YY6, YZ6, M7, MZ7, XX7, XY7, XZ7, YY7, YZ7.
  */
-#define FIVEBAR_NBASE 20
-#define FIVEBAR_BASE_NAMES { "ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "FS2", "FV2", "ZZR3", "MXR3", "MY3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "FS4", "FV4" }
+#define FIVEBAR_NBASE 21
+#define FIVEBAR_BASE_NAMES { "MR2", "ZZR4", "MXR4", "MY4", "FS4", "FV4", "ZZ5", "MX5", "MY5", "FS5", "FV5", "ZZR6", "MXR6", "MY6", "FS6", "FV6", "ZZ7", "MX7", "MY7", "FS7", "FV7" }
 
 /**
- * fivebar_dgm: Direct geometric model: the pose 0T5 of frame 5 in frame 0.
+ * fivebar_dgm: Direct geometric model: the pose 0T7 of frame 7 in frame 0.
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
  * out T[16]: homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
  *
- * Cost: 4 mul, 5 add, 0 div, 4 fn.
+ * Cost: 2 mul, 3 add, 0 div, 4 fn.
  */
-void fivebar_dgm(const double q[4], double T[16]);
+void fivebar_dgm(const double q[6], double T[16]);
 /** fivebar_dgm_batch: fivebar_dgm on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_dgm gives (see the build options above). */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_dgm gives (see the build options above). */
 void fivebar_dgm_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T);
 
 /**
- * fivebar_dgm_frame_2: Direct geometric model: the pose 0T2 of frame 2 in frame 0.
+ * fivebar_dgm_frame_3: Direct geometric model: the pose 0T3 of frame 3 in frame 0.
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * out T[16]: homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
+ *
+ * Cost: 1 mul, 3 add, 0 div, 1 fn.
+ */
+void fivebar_dgm_frame_3(const double q[6], double T[16]);
+/** fivebar_dgm_frame_3_batch: fivebar_dgm_frame_3 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_dgm_frame_3 gives (see the build options above). */
+void fivebar_dgm_frame_3_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T);
+
+/**
+ * fivebar_dgm_frame_5: Direct geometric model: the pose 0T5 of frame 5 in frame 0.
+ *
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
  * out T[16]: homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
  *
  * Cost: 2 mul, 2 add, 0 div, 4 fn.
  */
-void fivebar_dgm_frame_2(const double q[4], double T[16]);
-/** fivebar_dgm_frame_2_batch: fivebar_dgm_frame_2 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_dgm_frame_2 gives (see the build options above). */
-void fivebar_dgm_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T);
+void fivebar_dgm_frame_5(const double q[6], double T[16]);
+/** fivebar_dgm_frame_5_batch: fivebar_dgm_frame_5 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_dgm_frame_5 gives (see the build options above). */
+void fivebar_dgm_frame_5_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T);
 
 /**
- * fivebar_transforms: Pose 0Tj of every frame j = 1..5 in frame 0 (without Z and E).
+ * fivebar_transforms: Pose 0Tj of every frame j = 1..7 in frame 0 (without Z and E).
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * out T[80]: T[j-1] is 0Tj, row-major 4x4; frames in table order
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * out T[112]: T[j-1] is 0Tj, row-major 4x4; frames in table order
  *
- * Cost: 6 mul, 7 add, 0 div, 8 fn.
+ * Cost: 5 mul, 8 add, 0 div, 9 fn.
  */
-void fivebar_transforms(const double q[4], double T[80]);
+void fivebar_transforms(const double q[6], double T[112]);
 /** fivebar_transforms_batch: fivebar_transforms on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_transforms gives (see the build options above). */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_transforms gives (see the build options above). */
 void fivebar_transforms_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT T);
 
 /**
- * fivebar_jacobian: Kinematic Jacobian 0J5: [v; w] of frame 5 (linear velocity of O5, angular velocity) projected in frame 0, = 0J5 qd (eq. [22]).
+ * fivebar_jacobian: Kinematic Jacobian 0J7: [v; w] of frame 7 (linear velocity of O7, angular velocity) projected in frame 0, = 0J7 qd (eq. [22]).
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * out J[24]: 0J5, 6 x 4 row-major, rows [vx vy vz wx wy wz], columns q1..qn
- *
- * Cost: 8 mul, 5 add, 0 div, 4 fn.
- */
-void fivebar_jacobian(const double q[4], double J[24]);
-/** fivebar_jacobian_batch: fivebar_jacobian on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_jacobian gives (see the build options above). */
-void fivebar_jacobian_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J);
-
-/**
- * fivebar_jacobian_frame_2: Jacobian of the intermediate frame 0J2: [v; w] of frame 2 (linear velocity of O2, angular velocity) projected in frame 0, = 0J2 qd (eq. [22]).
- *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * out J[24]: 0J2, 6 x 4 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * out J[36]: 0J7, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
  *
  * Cost: 2 mul, 0 add, 0 div, 2 fn.
  */
-void fivebar_jacobian_frame_2(const double q[4], double J[24]);
-/** fivebar_jacobian_frame_2_batch: fivebar_jacobian_frame_2 on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_jacobian_frame_2 gives (see the build options above). */
-void fivebar_jacobian_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J);
+void fivebar_jacobian(const double q[6], double J[36]);
+/** fivebar_jacobian_batch: fivebar_jacobian on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_jacobian gives (see the build options above). */
+void fivebar_jacobian_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J);
 
 /**
- * fivebar_velocity: Velocity of frame 5 in frame 0: [V; w] = 0J5 qd (linear velocity of O5, angular velocity).
+ * fivebar_jacobian_frame_3: Jacobian of the intermediate frame 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]).
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  qd[4]: joint velocities [rad/s or m/s]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * out J[36]: 0J3, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+ *
+ * Cost: 0 mul, 0 add, 0 div, 0 fn.
+ */
+void fivebar_jacobian_frame_3(const double q[6], double J[36]);
+/** fivebar_jacobian_frame_3_batch: fivebar_jacobian_frame_3 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_jacobian_frame_3 gives (see the build options above). */
+void fivebar_jacobian_frame_3_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J);
+
+/**
+ * fivebar_jacobian_frame_5: Jacobian of the intermediate frame 0J5: [v; w] of frame 5 (linear velocity of O5, angular velocity) projected in frame 0, = 0J5 qd (eq. [22]).
+ *
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * out J[36]: 0J5, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+ *
+ * Cost: 2 mul, 0 add, 0 div, 2 fn.
+ */
+void fivebar_jacobian_frame_5(const double q[6], double J[36]);
+/** fivebar_jacobian_frame_5_batch: fivebar_jacobian_frame_5 on count states in one call. Row k of q and of
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_jacobian_frame_5 gives (see the build options above). */
+void fivebar_jacobian_frame_5_batch(int count, const double *FIVEBAR_RESTRICT q, double *FIVEBAR_RESTRICT J);
+
+/**
+ * fivebar_velocity: Velocity of frame 7 in frame 0: [V; w] = 0J7 qd (linear velocity of O7, angular velocity).
+ *
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
  * out V[6]: [Vx Vy Vz wx wy wz] in frame 0
  *
- * Cost: 8 mul, 6 add, 0 div, 4 fn.
+ * Cost: 3 mul, 1 add, 0 div, 2 fn.
  */
-void fivebar_velocity(const double q[4], const double qd[4], double V[6]);
+void fivebar_velocity(const double q[6], const double qd[6], double V[6]);
 /** fivebar_velocity_batch: fivebar_velocity on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_velocity gives (see the build options above). */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_velocity gives (see the build options above). */
 void fivebar_velocity_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, double *FIVEBAR_RESTRICT V);
 
 /**
- * fivebar_jdot_qdot: Second-order term J'qd of frame 5 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O5 when qdd = 0.
+ * fivebar_jdot_qdot: Second-order term J'qd of frame 7 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O7 when qdd = 0.
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  qd[4]: joint velocities [rad/s or m/s]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
  * out Jdqd[6]: [ax ay az dwx dwy dwz] in frame 0
  *
- * Cost: 10 mul, 6 add, 0 div, 4 fn.
+ * Cost: 8 mul, 4 add, 0 div, 4 fn.
  */
-void fivebar_jdot_qdot(const double q[4], const double qd[4], double Jdqd[6]);
+void fivebar_jdot_qdot(const double q[6], const double qd[6], double Jdqd[6]);
 /** fivebar_jdot_qdot_batch: fivebar_jdot_qdot on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_jdot_qdot gives (see the build options above). */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_jdot_qdot gives (see the build options above). */
 void fivebar_jdot_qdot_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, double *FIVEBAR_RESTRICT Jdqd);
 
 /**
- * fivebar_acceleration: Operational acceleration of frame 5 in frame 0: [dV/dt; dw/dt] = 0J5 qdd + J'qd (acceleration of O5, angular acceleration).
+ * fivebar_acceleration: Operational acceleration of frame 7 in frame 0: [dV/dt; dw/dt] = 0J7 qdd + J'qd (acceleration of O7, angular acceleration).
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  qd[4]: joint velocities [rad/s or m/s]
- * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  * out A[6]: [ax ay az dwx dwy dwz] in frame 0
  *
- * Cost: 15 mul, 10 add, 0 div, 4 fn.
+ * Cost: 12 mul, 7 add, 0 div, 4 fn.
  */
-void fivebar_acceleration(const double q[4], const double qd[4], const double qdd[4], double A[6]);
+void fivebar_acceleration(const double q[6], const double qd[6], const double qdd[6], double A[6]);
 /** fivebar_acceleration_batch: fivebar_acceleration on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_acceleration gives (see the build options above). */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_acceleration gives (see the build options above). */
 void fivebar_acceleration_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, double *FIVEBAR_RESTRICT A);
 
 /**
  * fivebar_idm: Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  qd[4]: joint velocities [rad/s or m/s]
- * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
- * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
- * out tau[4]: joint torques/forces [N m or N]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 54 mul, 40 add, 0 div, 12 fn.
+ * Cost: 56 mul, 41 add, 0 div, 12 fn.
  */
-void fivebar_idm(const double q[4], const double qd[4], const double qdd[4], const double base[20], double tau[4]);
+void fivebar_idm(const double q[6], const double qd[6], const double qdd[6], const double base[21], double tau[6]);
 /** fivebar_idm_batch: fivebar_idm on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_idm gives (see the build options above). */
-void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[20], double *FIVEBAR_RESTRICT tau);
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_idm gives (see the build options above). */
+void fivebar_idm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double base[21], double *FIVEBAR_RESTRICT tau);
 
 /**
  * fivebar_idm_standard: Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  qd[4]: joint velocities [rad/s or m/s]
- * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
- * in  std[50]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
- * out tau[4]: joint torques/forces [N m or N]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  std[60]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 60 mul, 46 add, 0 div, 12 fn.
+ * Cost: 62 mul, 47 add, 0 div, 12 fn.
  */
-void fivebar_idm_standard(const double q[4], const double qd[4], const double qdd[4], const double std[50], double tau[4]);
+void fivebar_idm_standard(const double q[6], const double qd[6], const double qdd[6], const double std[60], double tau[6]);
 /** fivebar_idm_standard_batch: fivebar_idm_standard on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_idm_standard gives (see the build options above). */
-void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[50], double *FIVEBAR_RESTRICT tau);
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_idm_standard gives (see the build options above). */
+void fivebar_idm_standard_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double std[60], double *FIVEBAR_RESTRICT tau);
 
 /**
- * fivebar_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 5 exerts fe = [f; m] on the environment (in frame 5, at O5).
+ * fivebar_idm_wrench: Inverse dynamic model with an external wrench: the terminal link 7 exerts fe = [f; m] on the environment (in frame 7, at O7).
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  qd[4]: joint velocities [rad/s or m/s]
- * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
- * in  fe[6]: [fx fy fz mx my mz] exerted by link 5 on the environment, in frame 5
- * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
- * out tau[4]: joint torques/forces [N m or N]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  fe[6]: [fx fy fz mx my mz] exerted by link 7 on the environment, in frame 7
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 55 mul, 44 add, 0 div, 12 fn.
+ * Cost: 56 mul, 44 add, 0 div, 12 fn.
  */
-void fivebar_idm_wrench(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[20], double tau[4]);
+void fivebar_idm_wrench(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[21], double tau[6]);
 /** fivebar_idm_wrench_batch: fivebar_idm_wrench on count states in one call. Row k of fe, q, qd, qdd and of
  * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_idm_wrench gives (see the build options above). */
-void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau);
+void fivebar_idm_wrench_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[21], double *FIVEBAR_RESTRICT tau);
 
 /**
- * fivebar_idm_wrench_frame_2: Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2).
+ * fivebar_idm_wrench_frame_3: Inverse dynamic model with an external wrench: the link 3 exerts fe = [f; m] on the environment (in frame 3, at O3).
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  qd[4]: joint velocities [rad/s or m/s]
- * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
- * in  fe[6]: [fx fy fz mx my mz] exerted by link 2 on the environment, in frame 2
- * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
- * out tau[4]: joint torques/forces [N m or N]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  fe[6]: [fx fy fz mx my mz] exerted by link 3 on the environment, in frame 3
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out tau[6]: joint torques/forces [N m or N]
  *
- * Cost: 54 mul, 43 add, 0 div, 12 fn.
+ * Cost: 56 mul, 43 add, 0 div, 12 fn.
  */
-void fivebar_idm_wrench_frame_2(const double q[4], const double qd[4], const double qdd[4], const double fe[6], const double base[20], double tau[4]);
-/** fivebar_idm_wrench_frame_2_batch: fivebar_idm_wrench_frame_2 on count states in one call. Row k of fe, q, qd, qdd and of
- * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_idm_wrench_frame_2 gives (see the build options above). */
-void fivebar_idm_wrench_frame_2_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[20], double *FIVEBAR_RESTRICT tau);
+void fivebar_idm_wrench_frame_3(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[21], double tau[6]);
+/** fivebar_idm_wrench_frame_3_batch: fivebar_idm_wrench_frame_3 on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_idm_wrench_frame_3 gives (see the build options above). */
+void fivebar_idm_wrench_frame_3_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[21], double *FIVEBAR_RESTRICT tau);
+
+/**
+ * fivebar_idm_wrench_frame_5: Inverse dynamic model with an external wrench: the link 5 exerts fe = [f; m] on the environment (in frame 5, at O5).
+ *
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * in  fe[6]: [fx fy fz mx my mz] exerted by link 5 on the environment, in frame 5
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out tau[6]: joint torques/forces [N m or N]
+ *
+ * Cost: 56 mul, 44 add, 0 div, 12 fn.
+ */
+void fivebar_idm_wrench_frame_5(const double q[6], const double qd[6], const double qdd[6], const double fe[6], const double base[21], double tau[6]);
+/** fivebar_idm_wrench_frame_5_batch: fivebar_idm_wrench_frame_5 on count states in one call. Row k of fe, q, qd, qdd and of
+ * every output is at k times its size (fe + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_idm_wrench_frame_5 gives (see the build options above). */
+void fivebar_idm_wrench_frame_5_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, const double *FIVEBAR_RESTRICT fe, const double base[21], double *FIVEBAR_RESTRICT tau);
 
 /**
  * fivebar_base_parameters: Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
  *
- * in  std[50]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
- * out base[20]: base inertial parameters in the order of FIVEBAR_BASE_NAMES
+ * in  std[60]: standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+ * out base[21]: base inertial parameters in the order of FIVEBAR_BASE_NAMES
  *
  * Cost: 4 mul, 6 add, 0 div, 0 fn.
  */
-void fivebar_base_parameters(const double std[50], double base[20]);
+void fivebar_base_parameters(const double std[60], double base[21]);
 
 /**
  * fivebar_inertia: Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
- * out A[16]: A(q), 4 x 4 row-major
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out A[36]: A(q), 6 x 6 row-major
  *
  * Cost: 8 mul, 10 add, 0 div, 4 fn.
  */
-void fivebar_inertia(const double q[4], const double base[20], double A[16]);
+void fivebar_inertia(const double q[6], const double base[21], double A[36]);
 /** fivebar_inertia_batch: fivebar_inertia on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_inertia gives (see the build options above). */
-void fivebar_inertia_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT A);
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_inertia gives (see the build options above). */
+void fivebar_inertia_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[21], double *FIVEBAR_RESTRICT A);
 
 /**
  * fivebar_gravity: Gravity torques Q(q) (the IDM with qd = qdd = 0).
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
- * out Q[4]: gravity torques [N m or N]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out Q[6]: gravity torques [N m or N]
  *
- * Cost: 20 mul, 12 add, 0 div, 8 fn.
+ * Cost: 21 mul, 12 add, 0 div, 8 fn.
  */
-void fivebar_gravity(const double q[4], const double base[20], double Q[4]);
+void fivebar_gravity(const double q[6], const double base[21], double Q[6]);
 /** fivebar_gravity_batch: fivebar_gravity on count states in one call. Row k of q and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_gravity gives (see the build options above). */
-void fivebar_gravity_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[20], double *FIVEBAR_RESTRICT Q);
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_gravity gives (see the build options above). */
+void fivebar_gravity_batch(int count, const double *FIVEBAR_RESTRICT q, const double base[21], double *FIVEBAR_RESTRICT Q);
 
 /**
  * fivebar_coriolis: Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  qd[4]: joint velocities [rad/s or m/s]
- * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
- * out C[16]: C(q, qd), 4 x 4 row-major
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out C[36]: C(q, qd), 6 x 6 row-major
  *
  * Cost: 16 mul, 6 add, 0 div, 4 fn.
  */
-void fivebar_coriolis(const double q[4], const double qd[4], const double base[20], double C[16]);
+void fivebar_coriolis(const double q[6], const double qd[6], const double base[21], double C[36]);
 /** fivebar_coriolis_batch: fivebar_coriolis on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_coriolis gives (see the build options above). */
-void fivebar_coriolis_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT C);
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_coriolis gives (see the build options above). */
+void fivebar_coriolis_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[21], double *FIVEBAR_RESTRICT C);
 
 /**
  * fivebar_h: H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  qd[4]: joint velocities [rad/s or m/s]
- * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
- * out H[4]: H(q, qd) [N m or N]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out H[6]: H(q, qd) [N m or N]
  *
- * Cost: 44 mul, 28 add, 0 div, 12 fn.
+ * Cost: 45 mul, 28 add, 0 div, 12 fn.
  */
-void fivebar_h(const double q[4], const double qd[4], const double base[20], double H[4]);
+void fivebar_h(const double q[6], const double qd[6], const double base[21], double H[6]);
 /** fivebar_h_batch: fivebar_h on count states in one call. Row k of q, qd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_h gives (see the build options above). */
-void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[20], double *FIVEBAR_RESTRICT H);
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_h gives (see the build options above). */
+void fivebar_h_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double base[21], double *FIVEBAR_RESTRICT H);
 
 /**
  * fivebar_ddm: Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  qd[4]: joint velocities [rad/s or m/s]
- * in  tau[4]: joint torques/forces [N m or N]
- * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
- * out qdd[4]: joint accelerations [rad/s^2 or m/s^2]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  tau[6]: joint torques/forces [N m or N]
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out qdd[6]: joint accelerations [rad/s^2 or m/s^2]
  *
- * Cost: 66 mul, 46 add, 4 div, 12 fn.
+ * Cost: 69 mul, 47 add, 5 div, 12 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fivebar_ddm(const double q[4], const double qd[4], const double tau[4], const double base[20], double qdd[4]);
+int fivebar_ddm(const double q[6], const double qd[6], const double tau[6], const double base[21], double qdd[6]);
 /** fivebar_ddm_batch: fivebar_ddm on count states in one call. Row k of q, qd, tau and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Returns the number
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fivebar_ddm gives (see the build options above). */
-int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdd);
+int fivebar_ddm_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT tau, const double base[21], double *FIVEBAR_RESTRICT qdd);
 
 /**
  * fivebar_regressor: Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of FIVEBAR_BASE_NAMES.
  *
- * in  q[4]: joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
- * in  qd[4]: joint velocities [rad/s or m/s]
- * in  qdd[4]: joint accelerations [rad/s^2 or m/s^2]
- * out Phi[80]: Phi, 4 x 20 row-major; column k multiplies chi[k]
+ * in  q[6]: joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+ * in  qd[6]: joint velocities [rad/s or m/s]
+ * in  qdd[6]: joint accelerations [rad/s^2 or m/s^2]
+ * out Phi[126]: Phi, 6 x 21 row-major; column k multiplies chi[k]
  *
- * Cost: 32 mul, 22 add, 0 div, 12 fn.
+ * Cost: 32 mul, 23 add, 0 div, 12 fn.
  */
-void fivebar_regressor(const double q[4], const double qd[4], const double qdd[4], double Phi[80]);
+void fivebar_regressor(const double q[6], const double qd[6], const double qdd[6], double Phi[126]);
 /** fivebar_regressor_batch: fivebar_regressor on count states in one call. Row k of q, qd, qdd and of
- * every output is at k times its size (q + k * 4, ...); parameters are shared. Each state gives exactly what fivebar_regressor gives (see the build options above). */
+ * every output is at k times its size (q + k * 6, ...); parameters are shared. Each state gives exactly what fivebar_regressor gives (see the build options above). */
 void fivebar_regressor_batch(int count, const double *FIVEBAR_RESTRICT q, const double *FIVEBAR_RESTRICT qd, const double *FIVEBAR_RESTRICT qdd, double *FIVEBAR_RESTRICT Phi);
 
 /**
- * fivebar_passive: Geometric constraints: the passive joints q_p(q_a) of the closed loops, in closed form (returns 1 where a loop cannot be assembled).
+ * fivebar_passive: Geometric constraints: the passive joints q_p(q_a) (the virtual ones, whose values are the platform's coordinates, and the legs' passive joints) in closed form: the direct geometric model, then leg by leg (returns 1 where a loop cannot be assembled).
  *
- * in  qa[2]: actuated joint variables [q1, q3]
- * out qp[2]: passive joint variables [q2, q4]
+ * in  qa[2]: actuated joint variables [q4, q6]
+ * out qp[4]: passive joint variables [q1, q2, q5, q7]
  *
- * Cost: 26 mul, 22 add, 1 div, 8 fn.
+ * Cost: 42 mul, 27 add, 1 div, 9 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fivebar_passive(const double qa[2], double qp[2]);
+int fivebar_passive(const double qa[2], double qp[4]);
 /** fivebar_passive_batch: fivebar_passive on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fivebar_passive gives (see the build options above). */
 int fivebar_passive_batch(int count, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT qp);
 
 /**
- * fivebar_loop_jacobian: Kinematic constraints: qd_p = W qd_a, W = -Jp^+ Ja from the Jacobian of all closure equations (returns 1 where Jp loses column rank).
+ * fivebar_loop_jacobian: Kinematic constraints: qd_p = W qd_a, W = dq_p/dq_a through the platform: dx/dq_a = A^-1 B (Gosselin-Angeles), then the legs' solution differentiated.
  *
- * in  qa[2]: actuated joint variables [q1, q3]
- * out W[4]: W, 2 x 2 row-major (passive rows, actuated columns)
+ * in  qa[2]: actuated joint variables [q4, q6]
+ * out W[8]: W, 4 x 2 row-major (passive rows, actuated columns)
  *
- * Cost: 53 mul, 42 add, 2 div, 12 fn.
+ * Cost: 86 mul, 46 add, 2 div, 7 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fivebar_loop_jacobian(const double qa[2], double W[4]);
+int fivebar_loop_jacobian(const double qa[2], double W[8]);
 /** fivebar_loop_jacobian_batch: fivebar_loop_jacobian on count states in one call. Row k of qa and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fivebar_loop_jacobian gives (see the build options above). */
 int fivebar_loop_jacobian_batch(int count, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT W);
 
 /**
- * fivebar_loop_rates: Passive joint velocities and accelerations: qd_p = W qd_a, qdd_p = W qdd_a + w (w = -Jp^+ dJc/dt qd).
+ * fivebar_loop_rates: Passive joint velocities and accelerations: qd_p = W qd_a, qdd_p = W qdd_a + w (the platform's xdd = A^-1 (B qdd_a - F''), then the legs).
  *
- * in  qa[2]: actuated joint variables [q1, q3]
+ * in  qa[2]: actuated joint variables [q4, q6]
  * in  qda[2]: actuated joint velocities
  * in  qdda[2]: actuated joint accelerations
- * out qdp[2]: passive joint velocities
- * out qddp[2]: passive joint accelerations
+ * out qdp[4]: passive joint velocities
+ * out qddp[4]: passive joint accelerations
  *
- * Cost: 77 mul, 59 add, 2 div, 12 fn.
+ * Cost: 164 mul, 86 add, 2 div, 7 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
  */
-int fivebar_loop_rates(const double qa[2], const double qda[2], const double qdda[2], double qdp[2], double qddp[2]);
+int fivebar_loop_rates(const double qa[2], const double qda[2], const double qdda[2], double qdp[4], double qddp[4]);
 /** fivebar_loop_rates_batch: fivebar_loop_rates on count states in one call. Row k of qa, qda, qdda and of
  * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what fivebar_loop_rates gives (see the build options above). */
@@ -411,10 +458,10 @@ int fivebar_loop_rates_batch(int count, const double *FIVEBAR_RESTRICT qa, const
 /**
  * fivebar_dgm_closed: Direct geometric model of the closed structure in its actuated joints: the tree's DGM at q = (q_a, q_p(q_a)).
  *
- * in  qa[2]: actuated joint variables [q1, q3]
+ * in  qa[2]: actuated joint variables [q4, q6]
  * out T[16]: homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
  *
- * Cost: 20 mul, 20 add, 1 div, 9 fn.
+ * Cost: 30 mul, 23 add, 1 div, 10 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -425,86 +472,14 @@ int fivebar_dgm_closed(const double qa[2], double T[16]);
 int fivebar_dgm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT T);
 
 /**
- * fivebar_idm_closed: Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters.
- *
- * in  qa[2]: actuated joint variables [q1, q3]
- * in  qda[2]: actuated joint velocities
- * in  qdda[2]: actuated joint accelerations
- * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
- * out tau[2]: actuated joint torques/forces [2]
- *
- * Cost: 131 mul, 99 add, 2 div, 16 fn.
- * Returns 0, or 1 when the configuration is singular (a denominator is below
- * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
- */
-int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdda[2], const double base[20], double tau[2]);
-/** fivebar_idm_closed_batch: fivebar_idm_closed on count states in one call. Row k of qa, qda, qdda and of
- * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_idm_closed gives (see the build options above). */
-int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[20], double *FIVEBAR_RESTRICT tau);
-
-/**
- * fivebar_inertia_closed: Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite.
- *
- * in  qa[2]: actuated joint variables [q1, q3]
- * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
- * out A[4]: A_a, 2 x 2 row-major
- *
- * Cost: 74 mul, 60 add, 2 div, 12 fn.
- * Returns 0, or 1 when the configuration is singular (a denominator is below
- * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
- */
-int fivebar_inertia_closed(const double qa[2], const double base[20], double A[4]);
-/** fivebar_inertia_closed_batch: fivebar_inertia_closed on count states in one call. Row k of qa and of
- * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_inertia_closed gives (see the build options above). */
-int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT A);
-
-/**
- * fivebar_gravity_closed: Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q).
- *
- * in  qa[2]: actuated joint variables [q1, q3]
- * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
- * out Q[2]: actuated gravity torques
- *
- * Cost: 77 mul, 56 add, 2 div, 12 fn.
- * Returns 0, or 1 when the configuration is singular (a denominator is below
- * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
- */
-int fivebar_gravity_closed(const double qa[2], const double base[20], double Q[2]);
-/** fivebar_gravity_closed_batch: fivebar_gravity_closed on count states in one call. Row k of qa and of
- * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_gravity_closed gives (see the build options above). */
-int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[20], double *FIVEBAR_RESTRICT Q);
-
-/**
- * fivebar_ddm_closed: Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed).
- *
- * in  qa[2]: actuated joint variables [q1, q3]
- * in  qda[2]: actuated joint velocities
- * in  tau[2]: actuated joint torques/forces
- * in  base[20]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
- * out qdda[2]: actuated joint accelerations
- *
- * Cost: 151 mul, 112 add, 4 div, 16 fn.
- * Returns 0, or 1 when the configuration is singular (a denominator is below
- * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
- */
-int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau[2], const double base[20], double qdda[2]);
-/** fivebar_ddm_closed_batch: fivebar_ddm_closed on count states in one call. Row k of qa, qda, tau and of
- * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
- * of singular states (their outputs zero). Each state gives exactly what fivebar_ddm_closed gives (see the build options above). */
-int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[20], double *FIVEBAR_RESTRICT qdda);
-
-/**
  * fivebar_regressor_closed: Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method).
  *
- * in  qa[2]: actuated joint variables [q1, q3]
+ * in  qa[2]: actuated joint variables [q4, q6]
  * in  qda[2]: actuated joint velocities
  * in  qdda[2]: actuated joint accelerations
  * out Phi[38]: Phi_a, 2 x 19 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
  *
- * Cost: 118 mul, 79 add, 2 div, 16 fn.
+ * Cost: 246 mul, 133 add, 2 div, 17 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
  */
@@ -515,17 +490,260 @@ int fivebar_regressor_closed(const double qa[2], const double qda[2], const doub
 int fivebar_regressor_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, double *FIVEBAR_RESTRICT Phi);
 
 /**
- * fivebar_base_parameters_closed: Base inertial parameters of the closed structure (19, against 20 for its equivalent tree): ZZR1 + 0.208333333333*MX4; MXR1 + 0.833333333333*MX4; MY1; FS1; FV1; ZZ2 + 0.3*MX4; MX2 + MX4; MY2; FS2; FV2; ZZR3 - 0.208333333333*MX4; MXR3 - 0.833333333333*MX4; MY3; FS3; FV3; ZZ4 - 0.3*MX4; MY4; FS4; FV4.
+ * fivebar_base_parameters_closed: Base inertial parameters of the closed structure (19, against 21 for its equivalent tree): MR2 + 3.33333333333*MX5 + 3.33333333333*MX7; ZZR4 - 0.208333333333*MX5; MXR4 - 0.833333333333*MX5; MY4; FS4; FV4; ZZ5 - 0.3*MX5; MY5; FS5; FV5; ZZR6 - 0.208333333333*MX7; MXR6 - 0.833333333333*MX7; MY6; FS6; FV6; ZZ7 - 0.3*MX7; MY7; FS7; FV7.
  *
- * in  chi[20]: the equivalent tree's base parameters, in the order of FIVEBAR_BASE_NAMES
- * out chi_closed[19]: the closed structure's base parameters, named after their first term: ZZR1, MXR1, MY1, FS1, FV1, ZZ2, MX2, MY2, FS2, FV2, ZZR3, MXR3, MY3, FS3, FV3, ZZ4, MY4, FS4, FV4
+ * in  chi[21]: the equivalent tree's base parameters, in the order of FIVEBAR_BASE_NAMES
+ * out chi_closed[19]: the closed structure's base parameters, named after their first term: MR2, ZZR4, MXR4, MY4, FS4, FV4, ZZ5, MY5, FS5, FV5, ZZR6, MXR6, MY6, FS6, FV6, ZZ7, MY7, FS7, FV7
  *
- * Cost: 3 mul, 7 add, 0 div, 0 fn.
+ * Cost: 7 mul, 8 add, 0 div, 0 fn.
  */
-void fivebar_base_parameters_closed(const double chi[20], double chi_closed[19]);
+void fivebar_base_parameters_closed(const double chi[21], double chi_closed[19]);
 /** fivebar_base_parameters_closed_batch: fivebar_base_parameters_closed on count states in one call. Row k of chi and of
- * every output is at k times its size (chi + k * 20, ...); parameters are shared. Each state gives exactly what fivebar_base_parameters_closed gives (see the build options above). */
+ * every output is at k times its size (chi + k * 21, ...); parameters are shared. Each state gives exactly what fivebar_base_parameters_closed gives (see the build options above). */
 void fivebar_base_parameters_closed_batch(int count, const double *FIVEBAR_RESTRICT chi, double *FIVEBAR_RESTRICT chi_closed);
+
+/**
+ * fivebar_regressor_parallel: Identification model of the parallel robot in its platform coordinates: Gamma_a = Phi_x(x, xd, xdd) chi_closed = B' A^-T K' Phi_tree chi, chi_closed the closed structure's base parameters (base_parameters_closed).
+ *
+ * in  x[2]: platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+ * in  xd[2]: platform coordinate rates
+ * in  xdd[2]: platform coordinate accelerations
+ * out Phi[38]: Phi_x, 2 x 19 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
+ *
+ * Cost: 483 mul, 204 add, 7 div, 9 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
+ */
+int fivebar_regressor_parallel(const double x[2], const double xd[2], const double xdd[2], double Phi[38]);
+/** fivebar_regressor_parallel_batch: fivebar_regressor_parallel on count states in one call. Row k of x, xd, xdd and of
+ * every output is at k times its size (x + k * 2, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_regressor_parallel gives (see the build options above). */
+int fivebar_regressor_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT xd, const double *FIVEBAR_RESTRICT xdd, double *FIVEBAR_RESTRICT Phi);
+
+/**
+ * fivebar_idm_closed: Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters.
+ *
+ * in  qa[2]: actuated joint variables [q4, q6]
+ * in  qda[2]: actuated joint velocities
+ * in  qdda[2]: actuated joint accelerations
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out tau[2]: actuated joint torques/forces [2]
+ *
+ * Cost: 268 mul, 159 add, 2 div, 17 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
+ */
+int fivebar_idm_closed(const double qa[2], const double qda[2], const double qdda[2], const double base[21], double tau[2]);
+/** fivebar_idm_closed_batch: fivebar_idm_closed on count states in one call. Row k of qa, qda, qdda and of
+ * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_idm_closed gives (see the build options above). */
+int fivebar_idm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT qdda, const double base[21], double *FIVEBAR_RESTRICT tau);
+
+/**
+ * fivebar_inertia_closed: Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite.
+ *
+ * in  qa[2]: actuated joint variables [q4, q6]
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out A[4]: A_a, 2 x 2 row-major
+ *
+ * Cost: 125 mul, 76 add, 2 div, 13 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
+ */
+int fivebar_inertia_closed(const double qa[2], const double base[21], double A[4]);
+/** fivebar_inertia_closed_batch: fivebar_inertia_closed on count states in one call. Row k of qa and of
+ * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_inertia_closed gives (see the build options above). */
+int fivebar_inertia_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[21], double *FIVEBAR_RESTRICT A);
+
+/**
+ * fivebar_gravity_closed: Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q).
+ *
+ * in  qa[2]: actuated joint variables [q4, q6]
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out Q[2]: actuated gravity torques
+ *
+ * Cost: 121 mul, 68 add, 2 div, 13 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
+ */
+int fivebar_gravity_closed(const double qa[2], const double base[21], double Q[2]);
+/** fivebar_gravity_closed_batch: fivebar_gravity_closed on count states in one call. Row k of qa and of
+ * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_gravity_closed gives (see the build options above). */
+int fivebar_gravity_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double base[21], double *FIVEBAR_RESTRICT Q);
+
+/**
+ * fivebar_ddm_closed: Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed).
+ *
+ * in  qa[2]: actuated joint variables [q4, q6]
+ * in  qda[2]: actuated joint velocities
+ * in  tau[2]: actuated joint torques/forces
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out qdda[2]: actuated joint accelerations
+ *
+ * Cost: 292 mul, 176 add, 4 div, 17 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
+ */
+int fivebar_ddm_closed(const double qa[2], const double qda[2], const double tau[2], const double base[21], double qdda[2]);
+/** fivebar_ddm_closed_batch: fivebar_ddm_closed on count states in one call. Row k of qa, qda, tau and of
+ * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_ddm_closed gives (see the build options above). */
+int fivebar_ddm_closed_batch(int count, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, const double *FIVEBAR_RESTRICT tau, const double base[21], double *FIVEBAR_RESTRICT qdda);
+
+/**
+ * fivebar_igm_parallel: Inverse geometric model of the parallel robot: every joint of the equivalent tree (virtual, actuated, passive) from the platform coordinates x, in closed form leg by leg (a distance: the type-2 equation; a pointing; a wrist orientation), on the branches of the reference configuration; returns 1 where a leg cannot reach the pose or a joint would be beyond its limits.
+ *
+ * in  x[2]: platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+ * out q[6]: every tree joint variable [q1, q2, q4, q5, q6, q7]
+ *
+ * Cost: 57 mul, 36 add, 2 div, 13 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
+ */
+int fivebar_igm_parallel(const double x[2], double q[6]);
+/** fivebar_igm_parallel_batch: fivebar_igm_parallel on count states in one call. Row k of x and of
+ * every output is at k times its size (x + k * 2, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_igm_parallel gives (see the build options above). */
+int fivebar_igm_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, double *FIVEBAR_RESTRICT q);
+
+/**
+ * fivebar_dgm_parallel: Direct geometric model of the parallel robot in closed form: the platform coordinates x from the actuated joints q_a, the intersection of the legs' two circles (x: the assembly mode of the reference configuration, x_other: the other one); returns 1 where they do not meet.
+ *
+ * in  qa[2]: actuated joint variables [q4, q6]
+ * out x[2]: platform coordinates, the assembly mode of the reference configuration
+ * out x_other[2]: platform coordinates, the other assembly mode
+ *
+ * Cost: 17 mul, 12 add, 1 div, 6 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
+ */
+int fivebar_dgm_parallel(const double qa[2], double x[2], double x_other[2]);
+/** fivebar_dgm_parallel_batch: fivebar_dgm_parallel on count states in one call. Row k of qa and of
+ * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_dgm_parallel gives (see the build options above). */
+int fivebar_dgm_parallel_batch(int count, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT x, double *FIVEBAR_RESTRICT x_other);
+
+/**
+ * fivebar_jacobians_parallel: Kinematic Jacobians of the parallel robot, A xd = B qd_a (Gosselin-Angeles): A = dF/dx, B = -dF/dq_a of the legs' constraints F_i = |W_i - S_i|^2 - l_i^2 at the platform coordinates x and the actuated joints q_a.
+ *
+ * in  x[2]: platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+ * in  qa[2]: actuated joint variables [q4, q6]
+ * out A[4]: A, 2 x 2 row-major (legs, coordinates)
+ * out B[4]: B, 2 x 2 row-major, diagonal
+ *
+ * Cost: 15 mul, 12 add, 0 div, 5 fn.
+ */
+void fivebar_jacobians_parallel(const double x[2], const double qa[2], double A[4], double B[4]);
+/** fivebar_jacobians_parallel_batch: fivebar_jacobians_parallel on count states in one call. Row k of qa, x and of
+ * every output is at k times its size (qa + k * 2, ...); parameters are shared. Each state gives exactly what fivebar_jacobians_parallel gives (see the build options above). */
+void fivebar_jacobians_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT A, double *FIVEBAR_RESTRICT B);
+
+/**
+ * fivebar_ikm_parallel: Inverse kinematic model of the parallel robot: qd_a = B^-1 A xd (Gosselin-Angeles); returns 1 at a type-1 singularity (a B_ii vanishes: a leg at its workspace boundary).
+ *
+ * in  x[2]: platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+ * in  qa[2]: actuated joint variables [q4, q6]
+ * in  xd[2]: platform coordinate rates
+ * out qda[2]: actuated joint rates
+ *
+ * Cost: 19 mul, 14 add, 2 div, 5 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
+ */
+int fivebar_ikm_parallel(const double x[2], const double qa[2], const double xd[2], double qda[2]);
+/** fivebar_ikm_parallel_batch: fivebar_ikm_parallel on count states in one call. Row k of qa, x, xd and of
+ * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_ikm_parallel gives (see the build options above). */
+int fivebar_ikm_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT xd, double *FIVEBAR_RESTRICT qda);
+
+/**
+ * fivebar_dkm_parallel: Direct kinematic model of the parallel robot: xd = A^-1 B qd_a (Gosselin-Angeles); returns 1 at a type-2 singularity (det A vanishes: the platform moves with the actuators locked).
+ *
+ * in  x[2]: platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+ * in  qa[2]: actuated joint variables [q4, q6]
+ * in  qda[2]: actuated joint rates [qd4, qd6]
+ * out xd[2]: platform coordinate rates
+ *
+ * Cost: 26 mul, 15 add, 1 div, 5 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
+ */
+int fivebar_dkm_parallel(const double x[2], const double qa[2], const double qda[2], double xd[2]);
+/** fivebar_dkm_parallel_batch: fivebar_dkm_parallel on count states in one call. Row k of qa, qda, x and of
+ * every output is at k times its size (qa + k * 2, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_dkm_parallel gives (see the build options above). */
+int fivebar_dkm_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT qa, const double *FIVEBAR_RESTRICT qda, double *FIVEBAR_RESTRICT xd);
+
+/**
+ * fivebar_singularity_parallel: Singularity tests of the parallel robot, in closed form: det B (type 1, serial: a leg at its workspace boundary) and det A (type 2, parallel: the platform gains a motion with the actuators locked), Gosselin-Angeles.
+ *
+ * in  x[2]: platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+ * in  qa[2]: actuated joint variables [q4, q6]
+ * out s[2]: [det B, det A]
+ *
+ * Cost: 18 mul, 13 add, 0 div, 5 fn.
+ */
+void fivebar_singularity_parallel(const double x[2], const double qa[2], double s[2]);
+/** fivebar_singularity_parallel_batch: fivebar_singularity_parallel on count states in one call. Row k of qa, x and of
+ * every output is at k times its size (qa + k * 2, ...); parameters are shared. Each state gives exactly what fivebar_singularity_parallel gives (see the build options above). */
+void fivebar_singularity_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT qa, double *FIVEBAR_RESTRICT s);
+
+/**
+ * fivebar_idm_parallel: Inverse dynamic model of the parallel robot in its platform coordinates (Khalil-Ibrahim): the actuated torques Gamma_a = B' A^-T K' Gamma_tree(q, qd, qdd) for the platform motion x, xd, xdd (q and its rates from the legs' closed-form solution; returns 1 at a type-1 or type-2 singularity or out of reach).
+ *
+ * in  x[2]: platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+ * in  xd[2]: platform coordinate rates
+ * in  xdd[2]: platform coordinate accelerations
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out tau[2]: actuated joint torques/forces, in the order of q_a
+ *
+ * Cost: 341 mul, 192 add, 7 div, 9 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
+ */
+int fivebar_idm_parallel(const double x[2], const double xd[2], const double xdd[2], const double base[21], double tau[2]);
+/** fivebar_idm_parallel_batch: fivebar_idm_parallel on count states in one call. Row k of x, xd, xdd and of
+ * every output is at k times its size (x + k * 2, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_idm_parallel gives (see the build options above). */
+int fivebar_idm_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT xd, const double *FIVEBAR_RESTRICT xdd, const double base[21], double *FIVEBAR_RESTRICT tau);
+
+/**
+ * fivebar_inertia_parallel: Inertia matrix of the parallel robot in its platform coordinates: Lambda(x) = K' A_tree K, K = dq/dx (kinetic energy xd' Lambda xd / 2), symmetric positive definite.
+ *
+ * in  x[2]: platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out Lambda[4]: Lambda, 2 x 2 row-major
+ *
+ * Cost: 169 mul, 95 add, 4 div, 5 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
+ */
+int fivebar_inertia_parallel(const double x[2], const double base[21], double Lambda[4]);
+/** fivebar_inertia_parallel_batch: fivebar_inertia_parallel on count states in one call. Row k of x and of
+ * every output is at k times its size (x + k * 2, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_inertia_parallel gives (see the build options above). */
+int fivebar_inertia_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double base[21], double *FIVEBAR_RESTRICT Lambda);
+
+/**
+ * fivebar_ddm_parallel: Direct dynamic model of the parallel robot in its platform coordinates: xdd from the actuated torques, Lambda xdd = A' B^-T Gamma_a - K' Gamma_tree(q, qd, K' xd) (Khalil-Ibrahim), by LDL' (returns 1 at a singular configuration).
+ *
+ * in  x[2]: platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+ * in  xd[2]: platform coordinate rates
+ * in  tau[2]: actuated joint torques/forces, in the order of q_a
+ * in  base[21]: base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+ * out xdd[2]: platform coordinate accelerations
+ *
+ * Cost: 372 mul, 210 add, 10 div, 9 fn.
+ * Returns 0, or 1 when the configuration is singular (a denominator is below
+ * FIVEBAR_SINGULAR_EPS); the outputs are then all zero.
+ */
+int fivebar_ddm_parallel(const double x[2], const double xd[2], const double tau[2], const double base[21], double xdd[2]);
+/** fivebar_ddm_parallel_batch: fivebar_ddm_parallel on count states in one call. Row k of tau, x, xd and of
+ * every output is at k times its size (tau + k * 2, ...); parameters are shared. Returns the number
+ * of singular states (their outputs zero). Each state gives exactly what fivebar_ddm_parallel gives (see the build options above). */
+int fivebar_ddm_parallel_batch(int count, const double *FIVEBAR_RESTRICT x, const double *FIVEBAR_RESTRICT xd, const double *FIVEBAR_RESTRICT tau, const double base[21], double *FIVEBAR_RESTRICT xdd);
 
 #ifdef __cplusplus
 }

@@ -5,14 +5,17 @@ Planar five-bar linkage (two actuated joints) (Khalil & Dombre, closed chains (e
 Khalil-Kleinfinger parameters (frame j on link j,
 ant(j)Tj = Rot(z,gamma) Trans(z,b) Rot(x,alpha) Trans(x,d) Rot(z,theta) Trans(z,r)):
 
-    j  ant  sigma  mu  alpha  d     theta                    r  closes
-    -  ---  -----  --  -----  ----  -----------------------  -  ------
-    1  0    0      1   0      0     q1 + pi/2                0
-    2  1    0      0   0      0.25  q2 - 0.3398369094541218  0
-    3  0    0      1   0      0.2   q3 + pi/2                0
-    4  3    0      0   0      0.25  q4 + 0.339836909454122   0
-    5  4    2      0   0      0.3   0                        0
-    6  2    0      0   0      0.3   q6                       0  5
+    j  ant  sigma  mu  gamma  alpha  d     theta                    r                        closes
+    -  ---  -----  --  -----  -----  ----  -----------------------  -----------------------  ------
+    1  0    1      0   pi/2   pi/2   0     0                        q1 + 0.1
+    2  1    1      0   pi/2   pi/2   0     0                        q2 + 0.25 + 0.2*sqrt(2)
+    3  2    2      0   pi/2   pi/2   0     0                        0
+    4  0    0      1   0      0      0     q4 + pi/2                0
+    5  4    0      0   0      0      0.25  q5 - 0.3398369094541218  0
+    6  0    0      1   0      0      0.2   q6 + pi/2                0
+    7  6    0      0   0      0      0.25  q7 + 0.339836909454122   0
+    8  5    0      0   0      0      0.3   q8                       0                        3
+    9  7    0      0   0      0      0.3   q9                       0                        3
 
 Conventions: SI units (m, rad, kg); matrices are numpy arrays; inputs are sequences of floats
 indexed like the C arrays. Needs only numpy.
@@ -22,7 +25,7 @@ from math import sin, cos, sqrt, atan2, copysign  # noqa: F401
 
 import numpy as np
 
-NQ = 4
+NQ = 6
 SINGULAR_EPS = 1e-12  # a denominator below this raises Singular
 
 
@@ -40,53 +43,54 @@ def _columns(n, items):
                     axis=-1)
 
 # base inertial parameters: the columns of regressor(), and their grouping relations
-BASE_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "FS2", "FV2", "ZZR3", "MXR3", "MY3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "FS4", "FV4", )
-BASE_INPUT_NAMES = ("ZZR1", "MXR1", "MY1", "FS1", "FV1", "ZZ2", "MX2", "MY2", "FS2", "FV2", "ZZR3", "MXR3", "MY3", "FS3", "FV3", "ZZ4", "MX4", "MY4", "FS4", "FV4", )
+BASE_NAMES = ("MR2", "ZZR4", "MXR4", "MY4", "FS4", "FV4", "ZZ5", "MX5", "MY5", "FS5", "FV5", "ZZR6", "MXR6", "MY6", "FS6", "FV6", "ZZ7", "MX7", "MY7", "FS7", "FV7", )
+BASE_INPUT_NAMES = ("MR2", "ZZR4", "MXR4", "MY4", "FS4", "FV4", "ZZ5", "MX5", "MY5", "FS5", "FV5", "ZZR6", "MXR6", "MY6", "FS6", "FV6", "ZZ7", "MX7", "MY7", "FS7", "FV7", )
 BASE_RELATIONS = (
-    "ZZR1 = IA1 + 0.0625*M2 + ZZ1",
-    "MXR1 = 0.25*M2 + MX1",
-    "MY1 = MY1",
-    "FS1 = FS1",
-    "FV1 = FV1",
-    "ZZ2 = ZZ2",
-    "MX2 = MX2",
-    "MY2 = MY2",
-    "FS2 = FS2",
-    "FV2 = FV2",
-    "ZZR3 = IA3 + 0.0625*M4 + ZZ3",
-    "MXR3 = 0.25*M4 + MX3",
-    "MY3 = MY3",
-    "FS3 = FS3",
-    "FV3 = FV3",
-    "ZZ4 = ZZ4",
-    "MX4 = MX4",
+    "MR2 = M3",
+    "ZZR4 = IA4 + 0.0625*M5 + ZZ4",
+    "MXR4 = 0.25*M5 + MX4",
     "MY4 = MY4",
     "FS4 = FS4",
     "FV4 = FV4",
+    "ZZ5 = ZZ5",
+    "MX5 = MX5",
+    "MY5 = MY5",
+    "FS5 = FS5",
+    "FV5 = FV5",
+    "ZZR6 = IA6 + 0.0625*M7 + ZZ6",
+    "MXR6 = 0.25*M7 + MX6",
+    "MY6 = MY6",
+    "FS6 = FS6",
+    "FV6 = FV6",
+    "ZZ7 = ZZ7",
+    "MX7 = MX7",
+    "MY7 = MY7",
+    "FS7 = FS7",
+    "FV7 = FV7",
 )
 
 
 def dgm(q):
-    """Direct geometric model: the pose 0T5 of frame 5 in frame 0.
+    """Direct geometric model: the pose 0T7 of frame 7 in frame 0.
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
-    Cost: 4 mul, 5 add, 0 div, 4 fn.
+    Cost: 2 mul, 3 add, 0 div, 4 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_dgm(q)
-    C3 = cos(q[2])
-    S3 = sin(q[2])
-    t1 = q[2] + q[3] + 0.339836909454122
-    C34 = cos(t1)
-    S34 = sin(t1)
-    Px05 = -0.25*S3 - 0.3*S34 + 0.2
-    Py05 = 0.25*C3 + 0.3*C34
-    T = np.array([-S34, -C34, 0, Px05, C34, -S34, 0, Py05, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(4, 4)
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    t1 = q[4] + q[5] + 0.339836909454122
+    C67 = cos(t1)
+    S67 = sin(t1)
+    Px07 = 0.2 - 0.25*S6
+    Py07 = 0.25*C6
+    T = np.array([-S67, -C67, 0, Px07, C67, -S67, 0, Py07, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(4, 4)
     return T
 
 
@@ -94,86 +98,115 @@ def _batch_dgm(q):
     """dgm on N states (NumPy arrays, leading axis N)."""
     q = np.asarray(q, dtype=float)
     N = q.shape[0]
-    C3 = np.cos(q[:, 2])
-    S3 = np.sin(q[:, 2])
-    t1 = q[:, 2] + q[:, 3] + 0.339836909454122
-    C34 = np.cos(t1)
-    S34 = np.sin(t1)
-    Px05 = -0.25*S3 - 0.3*S34 + 0.2
-    Py05 = 0.25*C3 + 0.3*C34
-    T = _columns(N, [-S34, -C34, 0, Px05, C34, -S34, 0, Py05, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(N, 4, 4)
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    t1 = q[:, 4] + q[:, 5] + 0.339836909454122
+    C67 = np.cos(t1)
+    S67 = np.sin(t1)
+    Px07 = 0.2 - 0.25*S6
+    Py07 = 0.25*C6
+    T = _columns(N, [-S67, -C67, 0, Px07, C67, -S67, 0, Py07, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(N, 4, 4)
     return T
 
 
-def dgm_frame_2(q):
-    """Direct geometric model: the pose 0T2 of frame 2 in frame 0.
+def dgm_frame_3(q):
+    """Direct geometric model: the pose 0T3 of frame 3 in frame 0.
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
+
+    Cost: 1 mul, 3 add, 0 div, 1 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(q) > 1:
+        return _batch_dgm_frame_3(q)
+    Px13 = q[1] + 0.25 + 0.2*sqrt(2)
+    Px03 = q[0] + 0.1
+    T = np.array([1, 0, 0, Px03, 0, 1, 0, Px13, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(4, 4)
+    return T
+
+
+def _batch_dgm_frame_3(q):
+    """dgm_frame_3 on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    Px13 = q[:, 1] + 0.25 + 0.2*np.sqrt(2)
+    Px03 = q[:, 0] + 0.1
+    T = _columns(N, [1, 0, 0, Px03, 0, 1, 0, Px13, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(N, 4, 4)
+    return T
+
+
+def dgm_frame_5(q):
+    """Direct geometric model: the pose 0T5 of frame 5 in frame 0.
+
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
     Cost: 2 mul, 2 add, 0 div, 4 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
-        return _batch_dgm_frame_2(q)
-    C1 = cos(q[0])
-    S1 = sin(q[0])
-    t1 = q[0] + q[1] - 0.3398369094541218
-    C12 = cos(t1)
-    S12 = sin(t1)
-    Px02 = -0.25*S1
-    Py02 = 0.25*C1
-    T = np.array([-S12, -C12, 0, Px02, C12, -S12, 0, Py02, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(4, 4)
+        return _batch_dgm_frame_5(q)
+    C4 = cos(q[2])
+    S4 = sin(q[2])
+    t1 = q[2] + q[3] - 0.3398369094541218
+    C45 = cos(t1)
+    S45 = sin(t1)
+    Px05 = -0.25*S4
+    Py05 = 0.25*C4
+    T = np.array([-S45, -C45, 0, Px05, C45, -S45, 0, Py05, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(4, 4)
     return T
 
 
-def _batch_dgm_frame_2(q):
-    """dgm_frame_2 on N states (NumPy arrays, leading axis N)."""
+def _batch_dgm_frame_5(q):
+    """dgm_frame_5 on N states (NumPy arrays, leading axis N)."""
     q = np.asarray(q, dtype=float)
     N = q.shape[0]
-    C1 = np.cos(q[:, 0])
-    S1 = np.sin(q[:, 0])
-    t1 = q[:, 0] + q[:, 1] - 0.3398369094541218
-    C12 = np.cos(t1)
-    S12 = np.sin(t1)
-    Px02 = -0.25*S1
-    Py02 = 0.25*C1
-    T = _columns(N, [-S12, -C12, 0, Px02, C12, -S12, 0, Py02, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(N, 4, 4)
+    C4 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 2])
+    t1 = q[:, 2] + q[:, 3] - 0.3398369094541218
+    C45 = np.cos(t1)
+    S45 = np.sin(t1)
+    Px05 = -0.25*S4
+    Py05 = 0.25*C4
+    T = _columns(N, [-S45, -C45, 0, Px05, C45, -S45, 0, Py05, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(N, 4, 4)
     return T
 
 
 def transforms(q):
-    """Pose 0Tj of every frame j = 1..5 in frame 0 (without Z and E).
+    """Pose 0Tj of every frame j = 1..7 in frame 0 (without Z and E).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Returns T (80 values): T[j-1] is 0Tj, row-major 4x4; frames in table order
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Returns T (112 values): T[j-1] is 0Tj, row-major 4x4; frames in table order
 
-    Cost: 6 mul, 7 add, 0 div, 8 fn.
+    Cost: 5 mul, 8 add, 0 div, 9 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_transforms(q)
-    C1 = cos(q[0])
-    S1 = sin(q[0])
-    t1 = q[0] + q[1] - 0.3398369094541218
-    C3 = cos(q[2])
-    S3 = sin(q[2])
-    t2 = q[2] + q[3] + 0.339836909454122
-    C12 = cos(t1)
-    S12 = sin(t1)
-    Px02 = -0.25*S1
-    Py02 = 0.25*C1
-    C34 = cos(t2)
-    S34 = sin(t2)
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    Px05 = -0.3*S34 - t3
-    Py05 = 0.3*C34 + t4
-    T = np.array([-S1, -C1, 0, 0, C1, -S1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, -S12, -C12, 0, Px02, C12, -S12, 0, Py02, 0, 0, 1, 0, 0, 0, 0, 1, -S3, -C3, 0, 0.2, C3, -S3, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, -S34, -C34, 0, -t3, C34, -S34, 0, t4, 0, 0, 1, 0, 0, 0, 0, 1, -S34, -C34, 0, Px05, C34, -S34, 0, Py05, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(5, 4, 4)
+    Px01 = q[0] + 0.1
+    Py02 = q[1] + 0.25 + 0.2*sqrt(2)
+    C4 = cos(q[2])
+    S4 = sin(q[2])
+    t1 = q[2] + q[3] - 0.3398369094541218
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    t2 = q[4] + q[5] + 0.339836909454122
+    C45 = cos(t1)
+    S45 = sin(t1)
+    Px05 = -0.25*S4
+    Py05 = 0.25*C4
+    C67 = cos(t2)
+    S67 = sin(t2)
+    Px07 = 0.2 - 0.25*S6
+    Py07 = 0.25*C6
+    T = np.array([0, 0, 1, Px01, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 1, 0, Px01, 0, 0, 1, Py02, 1, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0, Px01, 0, 1, 0, Py02, 0, 0, 1, 0, 0, 0, 0, 1, -S4, -C4, 0, 0, C4, -S4, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, -S45, -C45, 0, Px05, C45, -S45, 0, Py05, 0, 0, 1, 0, 0, 0, 0, 1, -S6, -C6, 0, 0.2, C6, -S6, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, -S67, -C67, 0, Px07, C67, -S67, 0, Py07, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(7, 4, 4)
     return T
 
 
@@ -181,53 +214,44 @@ def _batch_transforms(q):
     """transforms on N states (NumPy arrays, leading axis N)."""
     q = np.asarray(q, dtype=float)
     N = q.shape[0]
-    C1 = np.cos(q[:, 0])
-    S1 = np.sin(q[:, 0])
-    t1 = q[:, 0] + q[:, 1] - 0.3398369094541218
-    C3 = np.cos(q[:, 2])
-    S3 = np.sin(q[:, 2])
-    t2 = q[:, 2] + q[:, 3] + 0.339836909454122
-    C12 = np.cos(t1)
-    S12 = np.sin(t1)
-    Px02 = -0.25*S1
-    Py02 = 0.25*C1
-    C34 = np.cos(t2)
-    S34 = np.sin(t2)
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    Px05 = -0.3*S34 - t3
-    Py05 = 0.3*C34 + t4
-    T = _columns(N, [-S1, -C1, 0, 0, C1, -S1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, -S12, -C12, 0, Px02, C12, -S12, 0, Py02, 0, 0, 1, 0, 0, 0, 0, 1, -S3, -C3, 0, 0.2, C3, -S3, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, -S34, -C34, 0, -t3, C34, -S34, 0, t4, 0, 0, 1, 0, 0, 0, 0, 1, -S34, -C34, 0, Px05, C34, -S34, 0, Py05, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(N, 5, 4, 4)
+    Px01 = q[:, 0] + 0.1
+    Py02 = q[:, 1] + 0.25 + 0.2*np.sqrt(2)
+    C4 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 2])
+    t1 = q[:, 2] + q[:, 3] - 0.3398369094541218
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    t2 = q[:, 4] + q[:, 5] + 0.339836909454122
+    C45 = np.cos(t1)
+    S45 = np.sin(t1)
+    Px05 = -0.25*S4
+    Py05 = 0.25*C4
+    C67 = np.cos(t2)
+    S67 = np.sin(t2)
+    Px07 = 0.2 - 0.25*S6
+    Py07 = 0.25*C6
+    T = _columns(N, [0, 0, 1, Px01, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 1, 0, Px01, 0, 0, 1, Py02, 1, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0, Px01, 0, 1, 0, Py02, 0, 0, 1, 0, 0, 0, 0, 1, -S4, -C4, 0, 0, C4, -S4, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, -S45, -C45, 0, Px05, C45, -S45, 0, Py05, 0, 0, 1, 0, 0, 0, 0, 1, -S6, -C6, 0, 0.2, C6, -S6, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, -S67, -C67, 0, Px07, C67, -S67, 0, Py07, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(N, 7, 4, 4)
     return T
 
 
 def jacobian(q):
-    """Kinematic Jacobian 0J5: [v; w] of frame 5 (linear velocity of O5, angular velocity) projected in frame 0, = 0J5 qd (eq. [22]).
+    """Kinematic Jacobian 0J7: [v; w] of frame 7 (linear velocity of O7, angular velocity) projected in frame 0, = 0J7 qd (eq. [22]).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Returns J (24 values): 0J5, 6 x 4 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Returns J (36 values): 0J7, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
-    Cost: 8 mul, 5 add, 0 div, 4 fn.
+    Cost: 2 mul, 0 add, 0 div, 2 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_jacobian(q)
-    t1 = q[3] + 0.339836909454122
-    S4 = sin(t1)
-    C4 = cos(t1)
-    Px43 = -0.25*C4
-    Py43 = 0.25*S4
-    Jp23 = 0.3 - Px43
-    t2 = q[2] + t1
-    C34 = cos(t2)
-    S34 = sin(t2)
-    J13 = -C34*Jp23 - Py43*S34
-    J14 = -0.3*C34
-    J23 = C34*Py43 - Jp23*S34
-    J24 = -0.3*S34
-    J = np.array([0, 0, J13, J14, 0, 0, J23, J24, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1]).reshape(6, 4)
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    Py07 = 0.25*C6
+    J25 = -0.25*S6
+    J = np.array([0, 0, 0, 0, -Py07, 0, 0, 0, 0, 0, J25, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1]).reshape(6, 6)
     return J
 
 
@@ -235,82 +259,90 @@ def _batch_jacobian(q):
     """jacobian on N states (NumPy arrays, leading axis N)."""
     q = np.asarray(q, dtype=float)
     N = q.shape[0]
-    t1 = q[:, 3] + 0.339836909454122
-    S4 = np.sin(t1)
-    C4 = np.cos(t1)
-    Px43 = -0.25*C4
-    Py43 = 0.25*S4
-    Jp23 = 0.3 - Px43
-    t2 = q[:, 2] + t1
-    C34 = np.cos(t2)
-    S34 = np.sin(t2)
-    J13 = -C34*Jp23 - Py43*S34
-    J14 = -0.3*C34
-    J23 = C34*Py43 - Jp23*S34
-    J24 = -0.3*S34
-    J = _columns(N, [0, 0, J13, J14, 0, 0, J23, J24, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1]).reshape(N, 6, 4)
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    Py07 = 0.25*C6
+    J25 = -0.25*S6
+    J = _columns(N, [0, 0, 0, 0, -Py07, 0, 0, 0, 0, 0, J25, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1]).reshape(N, 6, 6)
     return J
 
 
-def jacobian_frame_2(q):
-    """Jacobian of the intermediate frame 0J2: [v; w] of frame 2 (linear velocity of O2, angular velocity) projected in frame 0, = 0J2 qd (eq. [22]).
+def jacobian_frame_3(q):
+    """Jacobian of the intermediate frame 0J3: [v; w] of frame 3 (linear velocity of O3, angular velocity) projected in frame 0, = 0J3 qd (eq. [22]).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Returns J (24 values): 0J2, 6 x 4 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Returns J (36 values): 0J3, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
 
-    Cost: 2 mul, 0 add, 0 div, 2 fn.
+    Cost: 0 mul, 0 add, 0 div, 0 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
-        return _batch_jacobian_frame_2(q)
-    C1 = cos(q[0])
-    S1 = sin(q[0])
-    Px02 = -0.25*S1
-    Py02 = 0.25*C1
-    J = np.array([-Py02, 0, 0, 0, Px02, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0]).reshape(6, 4)
+        return _batch_jacobian_frame_3(q)
+    J = np.array([1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]).reshape(6, 6)
     return J
 
 
-def _batch_jacobian_frame_2(q):
-    """jacobian_frame_2 on N states (NumPy arrays, leading axis N)."""
+def _batch_jacobian_frame_3(q):
+    """jacobian_frame_3 on N states (NumPy arrays, leading axis N)."""
     q = np.asarray(q, dtype=float)
     N = q.shape[0]
-    C1 = np.cos(q[:, 0])
-    S1 = np.sin(q[:, 0])
-    Px02 = -0.25*S1
-    Py02 = 0.25*C1
-    J = _columns(N, [-Py02, 0, 0, 0, Px02, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0]).reshape(N, 6, 4)
+    J = _columns(N, [1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]).reshape(N, 6, 6)
+    return J
+
+
+def jacobian_frame_5(q):
+    """Jacobian of the intermediate frame 0J5: [v; w] of frame 5 (linear velocity of O5, angular velocity) projected in frame 0, = 0J5 qd (eq. [22]).
+
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Returns J (36 values): 0J5, 6 x 6 row-major, rows [vx vy vz wx wy wz], columns q1..qn
+
+    Cost: 2 mul, 0 add, 0 div, 2 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(q) > 1:
+        return _batch_jacobian_frame_5(q)
+    C4 = cos(q[2])
+    S4 = sin(q[2])
+    Px05 = -0.25*S4
+    Py05 = 0.25*C4
+    J = np.array([0, 0, -Py05, 0, 0, 0, 0, 0, Px05, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0]).reshape(6, 6)
+    return J
+
+
+def _batch_jacobian_frame_5(q):
+    """jacobian_frame_5 on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    N = q.shape[0]
+    C4 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 2])
+    Px05 = -0.25*S4
+    Py05 = 0.25*C4
+    J = _columns(N, [0, 0, -Py05, 0, 0, 0, 0, 0, Px05, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 0, 0]).reshape(N, 6, 6)
     return J
 
 
 def velocity(q, qd):
-    """Velocity of frame 5 in frame 0: [V; w] = 0J5 qd (linear velocity of O5, angular velocity).
+    """Velocity of frame 7 in frame 0: [V; w] = 0J7 qd (linear velocity of O7, angular velocity).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input qd (4 values): joint velocities [rad/s or m/s]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
     Returns V (6 values): [Vx Vy Vz wx wy wz] in frame 0
 
-    Cost: 8 mul, 6 add, 0 div, 4 fn.
+    Cost: 3 mul, 1 add, 0 div, 2 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_velocity(q, qd)
-    t1 = q[3] + 0.339836909454122
-    W43 = qd[2] + qd[3]
-    t2 = 0.25*qd[2]
-    S4 = sin(t1)
-    C4 = cos(t1)
-    V41 = S4*t2
-    V42 = C4*t2
-    V52 = V42 + 0.3*W43
-    t3 = q[2] + t1
-    C34 = cos(t3)
-    S34 = sin(t3)
-    V = np.array([-C34*V52 - S34*V41, C34*V41 - S34*V52, 0, 0, 0, W43]).reshape(6)
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    t1 = 0.25*qd[4]
+    V = np.array([-C6*t1, -S6*t1, 0, 0, 0, qd[4] + qd[5]]).reshape(6)
     return V
 
 
@@ -319,49 +351,38 @@ def _batch_velocity(q, qd):
     q = np.asarray(q, dtype=float)
     qd = np.asarray(qd, dtype=float)
     N = q.shape[0]
-    t1 = q[:, 3] + 0.339836909454122
-    W43 = qd[:, 2] + qd[:, 3]
-    t2 = 0.25*qd[:, 2]
-    S4 = np.sin(t1)
-    C4 = np.cos(t1)
-    V41 = S4*t2
-    V42 = C4*t2
-    V52 = V42 + 0.3*W43
-    t3 = q[:, 2] + t1
-    C34 = np.cos(t3)
-    S34 = np.sin(t3)
-    V = _columns(N, [-C34*V52 - S34*V41, C34*V41 - S34*V52, 0, 0, 0, W43]).reshape(N, 6)
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    t1 = 0.25*qd[:, 4]
+    V = _columns(N, [-C6*t1, -S6*t1, 0, 0, 0, qd[:, 4] + qd[:, 5]]).reshape(N, 6)
     return V
 
 
 def jdot_qdot(q, qd):
-    """Second-order term J'qd of frame 5 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O5 when qdd = 0.
+    """Second-order term J'qd of frame 7 in frame 0 (eq. [157]): the acceleration [dV/dt; dw/dt] of O7 when qdd = 0.
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input qd (4 values): joint velocities [rad/s or m/s]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
     Returns Jdqd (6 values): [ax ay az dwx dwy dwz] in frame 0
 
-    Cost: 10 mul, 6 add, 0 div, 4 fn.
+    Cost: 8 mul, 4 add, 0 div, 4 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_jdot_qdot(q, qd)
-    t1 = q[3] + 0.339836909454122
-    W43 = qd[2] + qd[3]
-    DV333 = qd[2]*qd[2]
-    S4 = sin(t1)
-    C4 = cos(t1)
-    t2 = 0.25*DV333
-    VP41 = -C4*t2
-    VP42 = S4*t2
-    DV433 = W43*W43
-    VP51 = -0.3*DV433 + VP41
-    t3 = q[2] + t1
-    C34 = cos(t3)
-    S34 = sin(t3)
-    Jdqd = np.array([-C34*VP42 - S34*VP51, C34*VP51 - S34*VP42, 0, 0, 0, 0]).reshape(6)
+    t1 = q[5] + 0.339836909454122
+    DV633 = qd[4]*qd[4]
+    S7 = sin(t1)
+    C7 = cos(t1)
+    t2 = 0.25*DV633
+    VP71 = -C7*t2
+    VP72 = S7*t2
+    t3 = q[4] + t1
+    C67 = cos(t3)
+    S67 = sin(t3)
+    Jdqd = np.array([-C67*VP72 - S67*VP71, C67*VP71 - S67*VP72, 0, 0, 0, 0]).reshape(6)
     return Jdqd
 
 
@@ -370,54 +391,47 @@ def _batch_jdot_qdot(q, qd):
     q = np.asarray(q, dtype=float)
     qd = np.asarray(qd, dtype=float)
     N = q.shape[0]
-    t1 = q[:, 3] + 0.339836909454122
-    W43 = qd[:, 2] + qd[:, 3]
-    DV333 = qd[:, 2]*qd[:, 2]
-    S4 = np.sin(t1)
-    C4 = np.cos(t1)
-    t2 = 0.25*DV333
-    VP41 = -C4*t2
-    VP42 = S4*t2
-    DV433 = W43*W43
-    VP51 = -0.3*DV433 + VP41
-    t3 = q[:, 2] + t1
-    C34 = np.cos(t3)
-    S34 = np.sin(t3)
-    Jdqd = _columns(N, [-C34*VP42 - S34*VP51, C34*VP51 - S34*VP42, 0, 0, 0, 0]).reshape(N, 6)
+    t1 = q[:, 5] + 0.339836909454122
+    DV633 = qd[:, 4]*qd[:, 4]
+    S7 = np.sin(t1)
+    C7 = np.cos(t1)
+    t2 = 0.25*DV633
+    VP71 = -C7*t2
+    VP72 = S7*t2
+    t3 = q[:, 4] + t1
+    C67 = np.cos(t3)
+    S67 = np.sin(t3)
+    Jdqd = _columns(N, [-C67*VP72 - S67*VP71, C67*VP71 - S67*VP72, 0, 0, 0, 0]).reshape(N, 6)
     return Jdqd
 
 
 def acceleration(q, qd, qdd):
-    """Operational acceleration of frame 5 in frame 0: [dV/dt; dw/dt] = 0J5 qdd + J'qd (acceleration of O5, angular acceleration).
+    """Operational acceleration of frame 7 in frame 0: [dV/dt; dw/dt] = 0J7 qdd + J'qd (acceleration of O7, angular acceleration).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input qd (4 values): joint velocities [rad/s or m/s]
-    Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
     Returns A (6 values): [ax ay az dwx dwy dwz] in frame 0
 
-    Cost: 15 mul, 10 add, 0 div, 4 fn.
+    Cost: 12 mul, 7 add, 0 div, 4 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_acceleration(q, qd, qdd)
-    t1 = q[3] + 0.339836909454122
-    W43 = qd[2] + qd[3]
-    WP43 = qdd[2] + qdd[3]
-    DV333 = qd[2]*qd[2]
-    S4 = sin(t1)
-    C4 = cos(t1)
-    t2 = 0.25*DV333
-    VP41 = -C4*t2 + 0.25*S4*qdd[2]
-    VP42 = 0.25*C4*qdd[2] + S4*t2
-    DV433 = W43*W43
-    VP51 = -0.3*DV433 + VP41
-    VP52 = VP42 + 0.3*WP43
-    t3 = q[2] + t1
-    C34 = cos(t3)
-    S34 = sin(t3)
-    A = np.array([-C34*VP52 - S34*VP51, C34*VP51 - S34*VP52, 0, 0, 0, WP43]).reshape(6)
+    t1 = q[5] + 0.339836909454122
+    WP73 = qdd[4] + qdd[5]
+    DV633 = qd[4]*qd[4]
+    S7 = sin(t1)
+    C7 = cos(t1)
+    t2 = 0.25*DV633
+    VP71 = -C7*t2 + 0.25*S7*qdd[4]
+    VP72 = 0.25*C7*qdd[4] + S7*t2
+    t3 = q[4] + t1
+    C67 = cos(t3)
+    S67 = sin(t3)
+    A = np.array([-C67*VP72 - S67*VP71, C67*VP71 - S67*VP72, 0, 0, 0, WP73]).reshape(6)
     return A
 
 
@@ -427,88 +441,87 @@ def _batch_acceleration(q, qd, qdd):
     qd = np.asarray(qd, dtype=float)
     qdd = np.asarray(qdd, dtype=float)
     N = q.shape[0]
-    t1 = q[:, 3] + 0.339836909454122
-    W43 = qd[:, 2] + qd[:, 3]
-    WP43 = qdd[:, 2] + qdd[:, 3]
-    DV333 = qd[:, 2]*qd[:, 2]
-    S4 = np.sin(t1)
-    C4 = np.cos(t1)
-    t2 = 0.25*DV333
-    VP41 = -C4*t2 + 0.25*S4*qdd[:, 2]
-    VP42 = 0.25*C4*qdd[:, 2] + S4*t2
-    DV433 = W43*W43
-    VP51 = -0.3*DV433 + VP41
-    VP52 = VP42 + 0.3*WP43
-    t3 = q[:, 2] + t1
-    C34 = np.cos(t3)
-    S34 = np.sin(t3)
-    A = _columns(N, [-C34*VP52 - S34*VP51, C34*VP51 - S34*VP52, 0, 0, 0, WP43]).reshape(N, 6)
+    t1 = q[:, 5] + 0.339836909454122
+    WP73 = qdd[:, 4] + qdd[:, 5]
+    DV633 = qd[:, 4]*qd[:, 4]
+    S7 = np.sin(t1)
+    C7 = np.cos(t1)
+    t2 = 0.25*DV633
+    VP71 = -C7*t2 + 0.25*S7*qdd[:, 4]
+    VP72 = 0.25*C7*qdd[:, 4] + S7*t2
+    t3 = q[:, 4] + t1
+    C67 = np.cos(t3)
+    S67 = np.sin(t3)
+    A = _columns(N, [-C67*VP72 - S67*VP71, C67*VP71 - S67*VP72, 0, 0, 0, WP73]).reshape(N, 6)
     return A
 
 
 def idm(q, qd, qdd, base):
     """Inverse dynamic model by Newton-Euler with the base inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input qd (4 values): joint velocities [rad/s or m/s]
-    Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
-    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
-    Returns tau (4 values): joint torques/forces [N m or N]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns tau (6 values): joint torques/forces [N m or N]
 
-    Cost: 54 mul, 40 add, 0 div, 12 fn.
+    Cost: 56 mul, 41 add, 0 div, 12 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_idm(q, qd, qdd, base)
-    C1 = cos(q[0])
-    S1 = sin(q[0])
-    t1 = q[1] - 0.3398369094541218
-    W23 = qd[0] + qd[1]
-    WP23 = qdd[0] + qdd[1]
-    DV133 = qd[0]*qd[0]
-    C3 = cos(q[2])
-    S3 = sin(q[2])
-    t4 = q[3] + 0.339836909454122
-    W43 = qd[2] + qd[3]
-    WP43 = qdd[2] + qdd[3]
-    DV333 = qd[2]*qd[2]
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = sin(t1)
-    C2 = cos(t1)
-    t2 = -0.25*DV133 + VP11
-    t3 = VP12 + 0.25*qdd[0]
-    VP21 = C2*t2 + S2*t3
-    VP22 = C2*t3 - S2*t2
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = sin(t4)
-    C4 = cos(t4)
-    t5 = -0.25*DV333 + VP31
-    t6 = VP32 + 0.25*qdd[2]
-    VP41 = C4*t5 + S4*t6
-    VP42 = C4*t6 - S4*t5
-    DV433 = W43*W43
-    No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd[0]
-    DV233 = W23*W23
-    F21 = -DV233*base[6] - base[7]*WP23
-    F22 = -DV233*base[7] + base[6]*WP23
-    No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2]
-    F41 = -DV433*base[16] - base[17]*WP43
-    F42 = -DV433*base[17] + base[16]*WP43
-    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
-    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + N33
-    GAM4 = base[18]*_sign(qd[3]) + base[19]*qd[3] + No43
-    tau = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
+    VP23 = qdd[1] + 9.81
+    C4 = cos(q[2])
+    S4 = sin(q[2])
+    t1 = q[3] - 0.3398369094541218
+    W53 = qd[2] + qd[3]
+    WP53 = qdd[2] + qdd[3]
+    DV433 = qd[2]*qd[2]
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    t4 = q[5] + 0.339836909454122
+    W73 = qd[4] + qd[5]
+    WP73 = qdd[4] + qdd[5]
+    DV633 = qd[4]*qd[4]
+    F22 = base[0]*qdd[0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = sin(t1)
+    C5 = cos(t1)
+    t2 = -0.25*DV433 + VP41
+    t3 = VP42 + 0.25*qdd[2]
+    VP51 = C5*t2 + S5*t3
+    VP52 = C5*t3 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = sin(t4)
+    C7 = cos(t4)
+    t5 = -0.25*DV633 + VP61
+    t6 = VP62 + 0.25*qdd[4]
+    VP71 = C7*t5 + S7*t6
+    VP72 = C7*t6 - S7*t5
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd[2]
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd[4]
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*_sign(qd[2]) + base[5]*qd[2] + N43
+    GAM5 = base[9]*_sign(qd[3]) + base[10]*qd[3] + No53
+    GAM6 = base[14]*_sign(qd[4]) + base[15]*qd[4] + N63
+    GAM7 = base[19]*_sign(qd[5]) + base[20]*qd[5] + No73
+    tau = np.array([F22, F23, GAM4, GAM5, GAM6, GAM7]).reshape(6)
     return tau
 
 
@@ -518,119 +531,125 @@ def _batch_idm(q, qd, qdd, base):
     qd = np.asarray(qd, dtype=float)
     qdd = np.asarray(qdd, dtype=float)
     N = q.shape[0]
-    C1 = np.cos(q[:, 0])
-    S1 = np.sin(q[:, 0])
-    t1 = q[:, 1] - 0.3398369094541218
-    W23 = qd[:, 0] + qd[:, 1]
-    WP23 = qdd[:, 0] + qdd[:, 1]
-    DV133 = qd[:, 0]*qd[:, 0]
-    C3 = np.cos(q[:, 2])
-    S3 = np.sin(q[:, 2])
-    t4 = q[:, 3] + 0.339836909454122
-    W43 = qd[:, 2] + qd[:, 3]
-    WP43 = qdd[:, 2] + qdd[:, 3]
-    DV333 = qd[:, 2]*qd[:, 2]
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = np.sin(t1)
-    C2 = np.cos(t1)
-    t2 = -0.25*DV133 + VP11
-    t3 = VP12 + 0.25*qdd[:, 0]
-    VP21 = C2*t2 + S2*t3
-    VP22 = C2*t3 - S2*t2
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = np.sin(t4)
-    C4 = np.cos(t4)
-    t5 = -0.25*DV333 + VP31
-    t6 = VP32 + 0.25*qdd[:, 2]
-    VP41 = C4*t5 + S4*t6
-    VP42 = C4*t6 - S4*t5
-    DV433 = W43*W43
-    No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd[:, 0]
-    DV233 = W23*W23
-    F21 = -DV233*base[6] - base[7]*WP23
-    F22 = -DV233*base[7] + base[6]*WP23
-    No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[:, 2]
-    F41 = -DV433*base[16] - base[17]*WP43
-    F42 = -DV433*base[17] + base[16]*WP43
-    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
-    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + N33
-    GAM4 = base[18]*np.sign(qd[:, 3]) + base[19]*qd[:, 3] + No43
-    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
+    VP23 = qdd[:, 1] + 9.81
+    C4 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 2])
+    t1 = q[:, 3] - 0.3398369094541218
+    W53 = qd[:, 2] + qd[:, 3]
+    WP53 = qdd[:, 2] + qdd[:, 3]
+    DV433 = qd[:, 2]*qd[:, 2]
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    t4 = q[:, 5] + 0.339836909454122
+    W73 = qd[:, 4] + qd[:, 5]
+    WP73 = qdd[:, 4] + qdd[:, 5]
+    DV633 = qd[:, 4]*qd[:, 4]
+    F22 = base[0]*qdd[:, 0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = np.sin(t1)
+    C5 = np.cos(t1)
+    t2 = -0.25*DV433 + VP41
+    t3 = VP42 + 0.25*qdd[:, 2]
+    VP51 = C5*t2 + S5*t3
+    VP52 = C5*t3 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = np.sin(t4)
+    C7 = np.cos(t4)
+    t5 = -0.25*DV633 + VP61
+    t6 = VP62 + 0.25*qdd[:, 4]
+    VP71 = C7*t5 + S7*t6
+    VP72 = C7*t6 - S7*t5
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd[:, 2]
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd[:, 4]
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*np.sign(qd[:, 2]) + base[5]*qd[:, 2] + N43
+    GAM5 = base[9]*np.sign(qd[:, 3]) + base[10]*qd[:, 3] + No53
+    GAM6 = base[14]*np.sign(qd[:, 4]) + base[15]*qd[:, 4] + N63
+    GAM7 = base[19]*np.sign(qd[:, 5]) + base[20]*qd[:, 5] + No73
+    tau = _columns(N, [F22, F23, GAM4, GAM5, GAM6, GAM7]).reshape(N, 6)
     return tau
 
 
 def idm_standard(q, qd, qdd, std):
     """Inverse dynamic model by Newton-Euler with the standard inertial parameters: joint torques for q, qd, qdd (eqs. [79]-[89], with friction FS sign(qd) + FV qd and rotor inertia IA qdd).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input qd (4 values): joint velocities [rad/s or m/s]
-    Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
-    Input std (50 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
-    Returns tau (4 values): joint torques/forces [N m or N]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
+    Input std (60 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+    Returns tau (6 values): joint torques/forces [N m or N]
 
-    Cost: 60 mul, 46 add, 0 div, 12 fn.
+    Cost: 62 mul, 47 add, 0 div, 12 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_idm_standard(q, qd, qdd, std)
-    C1 = cos(q[0])
-    S1 = sin(q[0])
-    t1 = q[1] - 0.3398369094541218
-    W23 = qd[0] + qd[1]
-    WP23 = qdd[0] + qdd[1]
-    DV133 = qd[0]*qd[0]
-    C3 = cos(q[2])
-    S3 = sin(q[2])
-    t4 = q[3] + 0.339836909454122
-    W43 = qd[2] + qd[3]
-    WP43 = qdd[2] + qdd[3]
-    DV333 = qd[2]*qd[2]
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = sin(t1)
-    C2 = cos(t1)
-    t2 = -0.25*DV133 + VP11
-    t3 = VP12 + 0.25*qdd[0]
-    VP21 = C2*t2 + S2*t3
-    VP22 = C2*t3 - S2*t2
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = sin(t4)
-    C4 = cos(t4)
-    t5 = -0.25*DV333 + VP31
-    t6 = VP32 + 0.25*qdd[2]
-    VP41 = C4*t5 + S4*t6
-    VP42 = C4*t6 - S4*t5
-    DV433 = W43*W43
-    No13 = std[6]*VP12 - std[7]*VP11 + std[5]*qdd[0]
-    DV233 = W23*W23
-    F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23
-    F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23
-    No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18]
-    No33 = std[31]*VP32 - std[32]*VP31 + std[30]*qdd[2]
-    F41 = -DV433*std[44] + std[47]*VP41 - std[45]*WP43
-    F42 = -DV433*std[45] + std[47]*VP42 + std[44]*WP43
-    No43 = std[44]*VP42 - std[45]*VP41 + WP43*std[43]
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = std[11]*_sign(qd[0]) + std[12]*qd[0] + std[10]*qdd[0] + N13
-    GAM2 = std[23]*_sign(qd[1]) + std[24]*qd[1] + No23
-    GAM3 = std[36]*_sign(qd[2]) + std[37]*qd[2] + std[35]*qdd[2] + N33
-    GAM4 = std[48]*_sign(qd[3]) + std[49]*qd[3] + No43
-    tau = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
+    VP23 = qdd[1] + 9.81
+    C4 = cos(q[2])
+    S4 = sin(q[2])
+    t1 = q[3] - 0.3398369094541218
+    W53 = qd[2] + qd[3]
+    WP53 = qdd[2] + qdd[3]
+    DV433 = qd[2]*qd[2]
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    t4 = q[5] + 0.339836909454122
+    W73 = qd[4] + qd[5]
+    WP73 = qdd[4] + qdd[5]
+    DV633 = qd[4]*qd[4]
+    F31 = std[9]*qdd[0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = sin(t1)
+    C5 = cos(t1)
+    t2 = -0.25*DV433 + VP41
+    t3 = VP42 + 0.25*qdd[2]
+    VP51 = C5*t2 + S5*t3
+    VP52 = C5*t3 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = sin(t4)
+    C7 = cos(t4)
+    t5 = -0.25*DV633 + VP61
+    t6 = VP62 + 0.25*qdd[4]
+    VP71 = C7*t5 + S7*t6
+    VP72 = C7*t6 - S7*t5
+    F32 = std[9]*VP23
+    No43 = std[16]*VP42 - std[17]*VP41 + std[15]*qdd[2]
+    DV533 = W53*W53
+    F51 = -DV533*std[29] + std[32]*VP51 - std[30]*WP53
+    F52 = -DV533*std[30] + std[32]*VP52 + std[29]*WP53
+    No53 = std[29]*VP52 - std[30]*VP51 + WP53*std[28]
+    No63 = std[41]*VP62 - std[42]*VP61 + std[40]*qdd[4]
+    DV733 = W73*W73
+    F71 = -DV733*std[54] + std[57]*VP71 - std[55]*WP73
+    F72 = -DV733*std[55] + std[57]*VP72 + std[54]*WP73
+    No73 = std[54]*VP72 - std[55]*VP71 + WP73*std[53]
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = std[21]*_sign(qd[2]) + std[22]*qd[2] + std[20]*qdd[2] + N43
+    GAM5 = std[33]*_sign(qd[3]) + std[34]*qd[3] + No53
+    GAM6 = std[46]*_sign(qd[4]) + std[47]*qd[4] + std[45]*qdd[4] + N63
+    GAM7 = std[58]*_sign(qd[5]) + std[59]*qd[5] + No73
+    tau = np.array([F31, F32, GAM4, GAM5, GAM6, GAM7]).reshape(6)
     return tau
 
 
@@ -640,123 +659,129 @@ def _batch_idm_standard(q, qd, qdd, std):
     qd = np.asarray(qd, dtype=float)
     qdd = np.asarray(qdd, dtype=float)
     N = q.shape[0]
-    C1 = np.cos(q[:, 0])
-    S1 = np.sin(q[:, 0])
-    t1 = q[:, 1] - 0.3398369094541218
-    W23 = qd[:, 0] + qd[:, 1]
-    WP23 = qdd[:, 0] + qdd[:, 1]
-    DV133 = qd[:, 0]*qd[:, 0]
-    C3 = np.cos(q[:, 2])
-    S3 = np.sin(q[:, 2])
-    t4 = q[:, 3] + 0.339836909454122
-    W43 = qd[:, 2] + qd[:, 3]
-    WP43 = qdd[:, 2] + qdd[:, 3]
-    DV333 = qd[:, 2]*qd[:, 2]
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = np.sin(t1)
-    C2 = np.cos(t1)
-    t2 = -0.25*DV133 + VP11
-    t3 = VP12 + 0.25*qdd[:, 0]
-    VP21 = C2*t2 + S2*t3
-    VP22 = C2*t3 - S2*t2
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = np.sin(t4)
-    C4 = np.cos(t4)
-    t5 = -0.25*DV333 + VP31
-    t6 = VP32 + 0.25*qdd[:, 2]
-    VP41 = C4*t5 + S4*t6
-    VP42 = C4*t6 - S4*t5
-    DV433 = W43*W43
-    No13 = std[6]*VP12 - std[7]*VP11 + std[5]*qdd[:, 0]
-    DV233 = W23*W23
-    F21 = -DV233*std[19] + std[22]*VP21 - std[20]*WP23
-    F22 = -DV233*std[20] + std[22]*VP22 + std[19]*WP23
-    No23 = std[19]*VP22 - std[20]*VP21 + WP23*std[18]
-    No33 = std[31]*VP32 - std[32]*VP31 + std[30]*qdd[:, 2]
-    F41 = -DV433*std[44] + std[47]*VP41 - std[45]*WP43
-    F42 = -DV433*std[45] + std[47]*VP42 + std[44]*WP43
-    No43 = std[44]*VP42 - std[45]*VP41 + WP43*std[43]
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = std[11]*np.sign(qd[:, 0]) + std[12]*qd[:, 0] + std[10]*qdd[:, 0] + N13
-    GAM2 = std[23]*np.sign(qd[:, 1]) + std[24]*qd[:, 1] + No23
-    GAM3 = std[36]*np.sign(qd[:, 2]) + std[37]*qd[:, 2] + std[35]*qdd[:, 2] + N33
-    GAM4 = std[48]*np.sign(qd[:, 3]) + std[49]*qd[:, 3] + No43
-    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
+    VP23 = qdd[:, 1] + 9.81
+    C4 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 2])
+    t1 = q[:, 3] - 0.3398369094541218
+    W53 = qd[:, 2] + qd[:, 3]
+    WP53 = qdd[:, 2] + qdd[:, 3]
+    DV433 = qd[:, 2]*qd[:, 2]
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    t4 = q[:, 5] + 0.339836909454122
+    W73 = qd[:, 4] + qd[:, 5]
+    WP73 = qdd[:, 4] + qdd[:, 5]
+    DV633 = qd[:, 4]*qd[:, 4]
+    F31 = std[9]*qdd[:, 0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = np.sin(t1)
+    C5 = np.cos(t1)
+    t2 = -0.25*DV433 + VP41
+    t3 = VP42 + 0.25*qdd[:, 2]
+    VP51 = C5*t2 + S5*t3
+    VP52 = C5*t3 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = np.sin(t4)
+    C7 = np.cos(t4)
+    t5 = -0.25*DV633 + VP61
+    t6 = VP62 + 0.25*qdd[:, 4]
+    VP71 = C7*t5 + S7*t6
+    VP72 = C7*t6 - S7*t5
+    F32 = std[9]*VP23
+    No43 = std[16]*VP42 - std[17]*VP41 + std[15]*qdd[:, 2]
+    DV533 = W53*W53
+    F51 = -DV533*std[29] + std[32]*VP51 - std[30]*WP53
+    F52 = -DV533*std[30] + std[32]*VP52 + std[29]*WP53
+    No53 = std[29]*VP52 - std[30]*VP51 + WP53*std[28]
+    No63 = std[41]*VP62 - std[42]*VP61 + std[40]*qdd[:, 4]
+    DV733 = W73*W73
+    F71 = -DV733*std[54] + std[57]*VP71 - std[55]*WP73
+    F72 = -DV733*std[55] + std[57]*VP72 + std[54]*WP73
+    No73 = std[54]*VP72 - std[55]*VP71 + WP73*std[53]
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = std[21]*np.sign(qd[:, 2]) + std[22]*qd[:, 2] + std[20]*qdd[:, 2] + N43
+    GAM5 = std[33]*np.sign(qd[:, 3]) + std[34]*qd[:, 3] + No53
+    GAM6 = std[46]*np.sign(qd[:, 4]) + std[47]*qd[:, 4] + std[45]*qdd[:, 4] + N63
+    GAM7 = std[58]*np.sign(qd[:, 5]) + std[59]*qd[:, 5] + No73
+    tau = _columns(N, [F31, F32, GAM4, GAM5, GAM6, GAM7]).reshape(N, 6)
     return tau
 
 
 def idm_wrench(q, qd, qdd, fe, base):
-    """Inverse dynamic model with an external wrench: the terminal link 5 exerts fe = [f; m] on the environment (in frame 5, at O5).
+    """Inverse dynamic model with an external wrench: the terminal link 7 exerts fe = [f; m] on the environment (in frame 7, at O7).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input qd (4 values): joint velocities [rad/s or m/s]
-    Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
-    Input fe (6 values): [fx fy fz mx my mz] exerted by link 5 on the environment, in frame 5
-    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
-    Returns tau (4 values): joint torques/forces [N m or N]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
+    Input fe (6 values): [fx fy fz mx my mz] exerted by link 7 on the environment, in frame 7
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns tau (6 values): joint torques/forces [N m or N]
 
-    Cost: 55 mul, 44 add, 0 div, 12 fn.
+    Cost: 56 mul, 44 add, 0 div, 12 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_idm_wrench(q, qd, qdd, fe, base)
-    C1 = cos(q[0])
-    S1 = sin(q[0])
-    t1 = q[1] - 0.3398369094541218
-    W23 = qd[0] + qd[1]
-    WP23 = qdd[0] + qdd[1]
-    DV133 = qd[0]*qd[0]
-    C3 = cos(q[2])
-    S3 = sin(q[2])
-    t4 = q[3] + 0.339836909454122
-    W43 = qd[2] + qd[3]
-    WP43 = qdd[2] + qdd[3]
-    DV333 = qd[2]*qd[2]
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = sin(t1)
-    C2 = cos(t1)
-    t2 = -0.25*DV133 + VP11
-    t3 = VP12 + 0.25*qdd[0]
-    VP21 = C2*t2 + S2*t3
-    VP22 = C2*t3 - S2*t2
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = sin(t4)
-    C4 = cos(t4)
-    t5 = -0.25*DV333 + VP31
-    t6 = VP32 + 0.25*qdd[2]
-    VP41 = C4*t5 + S4*t6
-    VP42 = C4*t6 - S4*t5
-    DV433 = W43*W43
-    No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd[0]
-    DV233 = W23*W23
-    F21 = -DV233*base[6] - base[7]*WP23
-    F22 = -DV233*base[7] + base[6]*WP23
-    No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2]
-    F41 = -DV433*base[16] - base[17]*WP43
-    F42 = -DV433*base[17] + base[16]*WP43
-    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
-    E41 = F41 + fe[0]
-    E42 = F42 + fe[1]
-    N43 = 0.3*fe[1] + fe[5] + No43
-    FDI42 = C4*E42 + E41*S4
-    N33 = 0.25*FDI42 + N43 + No33
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
-    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + N33
-    GAM4 = base[18]*_sign(qd[3]) + base[19]*qd[3] + N43
-    tau = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
+    VP23 = qdd[1] + 9.81
+    C4 = cos(q[2])
+    S4 = sin(q[2])
+    t1 = q[3] - 0.3398369094541218
+    W53 = qd[2] + qd[3]
+    WP53 = qdd[2] + qdd[3]
+    DV433 = qd[2]*qd[2]
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    t4 = q[5] + 0.339836909454122
+    W73 = qd[4] + qd[5]
+    WP73 = qdd[4] + qdd[5]
+    DV633 = qd[4]*qd[4]
+    F22 = base[0]*qdd[0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = sin(t1)
+    C5 = cos(t1)
+    t2 = -0.25*DV433 + VP41
+    t3 = VP42 + 0.25*qdd[2]
+    VP51 = C5*t2 + S5*t3
+    VP52 = C5*t3 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = sin(t4)
+    C7 = cos(t4)
+    t5 = -0.25*DV633 + VP61
+    t6 = VP62 + 0.25*qdd[4]
+    VP71 = C7*t5 + S7*t6
+    VP72 = C7*t6 - S7*t5
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd[2]
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd[4]
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    E71 = F71 + fe[0]
+    E72 = F72 + fe[1]
+    N73 = fe[5] + No73
+    FDI72 = C7*E72 + E71*S7
+    N63 = 0.25*FDI72 + N73 + No63
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*_sign(qd[2]) + base[5]*qd[2] + N43
+    GAM5 = base[9]*_sign(qd[3]) + base[10]*qd[3] + No53
+    GAM6 = base[14]*_sign(qd[4]) + base[15]*qd[4] + N63
+    GAM7 = base[19]*_sign(qd[5]) + base[20]*qd[5] + N73
+    tau = np.array([F22, F23, GAM4, GAM5, GAM6, GAM7]).reshape(6)
     return tau
 
 
@@ -767,228 +792,371 @@ def _batch_idm_wrench(q, qd, qdd, fe, base):
     qdd = np.asarray(qdd, dtype=float)
     fe = np.asarray(fe, dtype=float)
     N = q.shape[0]
-    C1 = np.cos(q[:, 0])
-    S1 = np.sin(q[:, 0])
-    t1 = q[:, 1] - 0.3398369094541218
-    W23 = qd[:, 0] + qd[:, 1]
-    WP23 = qdd[:, 0] + qdd[:, 1]
-    DV133 = qd[:, 0]*qd[:, 0]
-    C3 = np.cos(q[:, 2])
-    S3 = np.sin(q[:, 2])
-    t4 = q[:, 3] + 0.339836909454122
-    W43 = qd[:, 2] + qd[:, 3]
-    WP43 = qdd[:, 2] + qdd[:, 3]
-    DV333 = qd[:, 2]*qd[:, 2]
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = np.sin(t1)
-    C2 = np.cos(t1)
-    t2 = -0.25*DV133 + VP11
-    t3 = VP12 + 0.25*qdd[:, 0]
-    VP21 = C2*t2 + S2*t3
-    VP22 = C2*t3 - S2*t2
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = np.sin(t4)
-    C4 = np.cos(t4)
-    t5 = -0.25*DV333 + VP31
-    t6 = VP32 + 0.25*qdd[:, 2]
-    VP41 = C4*t5 + S4*t6
-    VP42 = C4*t6 - S4*t5
-    DV433 = W43*W43
-    No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd[:, 0]
-    DV233 = W23*W23
-    F21 = -DV233*base[6] - base[7]*WP23
-    F22 = -DV233*base[7] + base[6]*WP23
-    No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[:, 2]
-    F41 = -DV433*base[16] - base[17]*WP43
-    F42 = -DV433*base[17] + base[16]*WP43
-    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
-    E41 = F41 + fe[:, 0]
-    E42 = F42 + fe[:, 1]
-    N43 = 0.3*fe[:, 1] + fe[:, 5] + No43
-    FDI42 = C4*E42 + E41*S4
-    N33 = 0.25*FDI42 + N43 + No33
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
-    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + N33
-    GAM4 = base[18]*np.sign(qd[:, 3]) + base[19]*qd[:, 3] + N43
-    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
+    VP23 = qdd[:, 1] + 9.81
+    C4 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 2])
+    t1 = q[:, 3] - 0.3398369094541218
+    W53 = qd[:, 2] + qd[:, 3]
+    WP53 = qdd[:, 2] + qdd[:, 3]
+    DV433 = qd[:, 2]*qd[:, 2]
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    t4 = q[:, 5] + 0.339836909454122
+    W73 = qd[:, 4] + qd[:, 5]
+    WP73 = qdd[:, 4] + qdd[:, 5]
+    DV633 = qd[:, 4]*qd[:, 4]
+    F22 = base[0]*qdd[:, 0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = np.sin(t1)
+    C5 = np.cos(t1)
+    t2 = -0.25*DV433 + VP41
+    t3 = VP42 + 0.25*qdd[:, 2]
+    VP51 = C5*t2 + S5*t3
+    VP52 = C5*t3 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = np.sin(t4)
+    C7 = np.cos(t4)
+    t5 = -0.25*DV633 + VP61
+    t6 = VP62 + 0.25*qdd[:, 4]
+    VP71 = C7*t5 + S7*t6
+    VP72 = C7*t6 - S7*t5
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd[:, 2]
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd[:, 4]
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    E71 = F71 + fe[:, 0]
+    E72 = F72 + fe[:, 1]
+    N73 = fe[:, 5] + No73
+    FDI72 = C7*E72 + E71*S7
+    N63 = 0.25*FDI72 + N73 + No63
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*np.sign(qd[:, 2]) + base[5]*qd[:, 2] + N43
+    GAM5 = base[9]*np.sign(qd[:, 3]) + base[10]*qd[:, 3] + No53
+    GAM6 = base[14]*np.sign(qd[:, 4]) + base[15]*qd[:, 4] + N63
+    GAM7 = base[19]*np.sign(qd[:, 5]) + base[20]*qd[:, 5] + N73
+    tau = _columns(N, [F22, F23, GAM4, GAM5, GAM6, GAM7]).reshape(N, 6)
     return tau
 
 
-def idm_wrench_frame_2(q, qd, qdd, fe, base):
-    """Inverse dynamic model with an external wrench: the link 2 exerts fe = [f; m] on the environment (in frame 2, at O2).
+def idm_wrench_frame_3(q, qd, qdd, fe, base):
+    """Inverse dynamic model with an external wrench: the link 3 exerts fe = [f; m] on the environment (in frame 3, at O3).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input qd (4 values): joint velocities [rad/s or m/s]
-    Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
-    Input fe (6 values): [fx fy fz mx my mz] exerted by link 2 on the environment, in frame 2
-    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
-    Returns tau (4 values): joint torques/forces [N m or N]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
+    Input fe (6 values): [fx fy fz mx my mz] exerted by link 3 on the environment, in frame 3
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns tau (6 values): joint torques/forces [N m or N]
 
-    Cost: 54 mul, 43 add, 0 div, 12 fn.
+    Cost: 56 mul, 43 add, 0 div, 12 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
-        return _batch_idm_wrench_frame_2(q, qd, qdd, fe, base)
-    C1 = cos(q[0])
-    S1 = sin(q[0])
-    t1 = q[1] - 0.3398369094541218
-    W23 = qd[0] + qd[1]
-    WP23 = qdd[0] + qdd[1]
-    DV133 = qd[0]*qd[0]
-    C3 = cos(q[2])
-    S3 = sin(q[2])
-    t4 = q[3] + 0.339836909454122
-    W43 = qd[2] + qd[3]
-    WP43 = qdd[2] + qdd[3]
-    DV333 = qd[2]*qd[2]
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = sin(t1)
-    C2 = cos(t1)
-    t2 = -0.25*DV133 + VP11
-    t3 = VP12 + 0.25*qdd[0]
-    VP21 = C2*t2 + S2*t3
-    VP22 = C2*t3 - S2*t2
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = sin(t4)
-    C4 = cos(t4)
-    t5 = -0.25*DV333 + VP31
-    t6 = VP32 + 0.25*qdd[2]
-    VP41 = C4*t5 + S4*t6
-    VP42 = C4*t6 - S4*t5
-    DV433 = W43*W43
-    No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd[0]
-    DV233 = W23*W23
-    F21 = -DV233*base[6] - base[7]*WP23
-    F22 = -DV233*base[7] + base[6]*WP23
-    No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[2]
-    F41 = -DV433*base[16] - base[17]*WP43
-    F42 = -DV433*base[17] + base[16]*WP43
-    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    E21 = F21 + fe[0]
-    E22 = F22 + fe[1]
-    N23 = fe[5] + No23
-    FDI22 = C2*E22 + E21*S2
-    N13 = 0.25*FDI22 + N23 + No13
-    GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + N23
-    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + N33
-    GAM4 = base[18]*_sign(qd[3]) + base[19]*qd[3] + No43
-    tau = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
+        return _batch_idm_wrench_frame_3(q, qd, qdd, fe, base)
+    VP23 = qdd[1] + 9.81
+    C4 = cos(q[2])
+    S4 = sin(q[2])
+    t1 = q[3] - 0.3398369094541218
+    W53 = qd[2] + qd[3]
+    WP53 = qdd[2] + qdd[3]
+    DV433 = qd[2]*qd[2]
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    t4 = q[5] + 0.339836909454122
+    W73 = qd[4] + qd[5]
+    WP73 = qdd[4] + qdd[5]
+    DV633 = qd[4]*qd[4]
+    F22 = base[0]*qdd[0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = sin(t1)
+    C5 = cos(t1)
+    t2 = -0.25*DV433 + VP41
+    t3 = VP42 + 0.25*qdd[2]
+    VP51 = C5*t2 + S5*t3
+    VP52 = C5*t3 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = sin(t4)
+    C7 = cos(t4)
+    t5 = -0.25*DV633 + VP61
+    t6 = VP62 + 0.25*qdd[4]
+    VP71 = C7*t5 + S7*t6
+    VP72 = C7*t6 - S7*t5
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd[2]
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd[4]
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    E22 = F22 + fe[0]
+    E23 = F23 + fe[1]
+    GAM4 = base[4]*_sign(qd[2]) + base[5]*qd[2] + N43
+    GAM5 = base[9]*_sign(qd[3]) + base[10]*qd[3] + No53
+    GAM6 = base[14]*_sign(qd[4]) + base[15]*qd[4] + N63
+    GAM7 = base[19]*_sign(qd[5]) + base[20]*qd[5] + No73
+    tau = np.array([E22, E23, GAM4, GAM5, GAM6, GAM7]).reshape(6)
     return tau
 
 
-def _batch_idm_wrench_frame_2(q, qd, qdd, fe, base):
-    """idm_wrench_frame_2 on N states (NumPy arrays, leading axis N)."""
+def _batch_idm_wrench_frame_3(q, qd, qdd, fe, base):
+    """idm_wrench_frame_3 on N states (NumPy arrays, leading axis N)."""
     q = np.asarray(q, dtype=float)
     qd = np.asarray(qd, dtype=float)
     qdd = np.asarray(qdd, dtype=float)
     fe = np.asarray(fe, dtype=float)
     N = q.shape[0]
-    C1 = np.cos(q[:, 0])
-    S1 = np.sin(q[:, 0])
-    t1 = q[:, 1] - 0.3398369094541218
-    W23 = qd[:, 0] + qd[:, 1]
-    WP23 = qdd[:, 0] + qdd[:, 1]
-    DV133 = qd[:, 0]*qd[:, 0]
-    C3 = np.cos(q[:, 2])
-    S3 = np.sin(q[:, 2])
-    t4 = q[:, 3] + 0.339836909454122
-    W43 = qd[:, 2] + qd[:, 3]
-    WP43 = qdd[:, 2] + qdd[:, 3]
-    DV333 = qd[:, 2]*qd[:, 2]
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = np.sin(t1)
-    C2 = np.cos(t1)
-    t2 = -0.25*DV133 + VP11
-    t3 = VP12 + 0.25*qdd[:, 0]
-    VP21 = C2*t2 + S2*t3
-    VP22 = C2*t3 - S2*t2
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = np.sin(t4)
-    C4 = np.cos(t4)
-    t5 = -0.25*DV333 + VP31
-    t6 = VP32 + 0.25*qdd[:, 2]
-    VP41 = C4*t5 + S4*t6
-    VP42 = C4*t6 - S4*t5
-    DV433 = W43*W43
-    No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdd[:, 0]
-    DV233 = W23*W23
-    F21 = -DV233*base[6] - base[7]*WP23
-    F22 = -DV233*base[7] + base[6]*WP23
-    No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdd[:, 2]
-    F41 = -DV433*base[16] - base[17]*WP43
-    F42 = -DV433*base[17] + base[16]*WP43
-    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    E21 = F21 + fe[:, 0]
-    E22 = F22 + fe[:, 1]
-    N23 = fe[:, 5] + No23
-    FDI22 = C2*E22 + E21*S2
-    N13 = 0.25*FDI22 + N23 + No13
-    GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + N23
-    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + N33
-    GAM4 = base[18]*np.sign(qd[:, 3]) + base[19]*qd[:, 3] + No43
-    tau = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
+    VP23 = qdd[:, 1] + 9.81
+    C4 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 2])
+    t1 = q[:, 3] - 0.3398369094541218
+    W53 = qd[:, 2] + qd[:, 3]
+    WP53 = qdd[:, 2] + qdd[:, 3]
+    DV433 = qd[:, 2]*qd[:, 2]
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    t4 = q[:, 5] + 0.339836909454122
+    W73 = qd[:, 4] + qd[:, 5]
+    WP73 = qdd[:, 4] + qdd[:, 5]
+    DV633 = qd[:, 4]*qd[:, 4]
+    F22 = base[0]*qdd[:, 0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = np.sin(t1)
+    C5 = np.cos(t1)
+    t2 = -0.25*DV433 + VP41
+    t3 = VP42 + 0.25*qdd[:, 2]
+    VP51 = C5*t2 + S5*t3
+    VP52 = C5*t3 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = np.sin(t4)
+    C7 = np.cos(t4)
+    t5 = -0.25*DV633 + VP61
+    t6 = VP62 + 0.25*qdd[:, 4]
+    VP71 = C7*t5 + S7*t6
+    VP72 = C7*t6 - S7*t5
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd[:, 2]
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd[:, 4]
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    E22 = F22 + fe[:, 0]
+    E23 = F23 + fe[:, 1]
+    GAM4 = base[4]*np.sign(qd[:, 2]) + base[5]*qd[:, 2] + N43
+    GAM5 = base[9]*np.sign(qd[:, 3]) + base[10]*qd[:, 3] + No53
+    GAM6 = base[14]*np.sign(qd[:, 4]) + base[15]*qd[:, 4] + N63
+    GAM7 = base[19]*np.sign(qd[:, 5]) + base[20]*qd[:, 5] + No73
+    tau = _columns(N, [E22, E23, GAM4, GAM5, GAM6, GAM7]).reshape(N, 6)
+    return tau
+
+
+def idm_wrench_frame_5(q, qd, qdd, fe, base):
+    """Inverse dynamic model with an external wrench: the link 5 exerts fe = [f; m] on the environment (in frame 5, at O5).
+
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
+    Input fe (6 values): [fx fy fz mx my mz] exerted by link 5 on the environment, in frame 5
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns tau (6 values): joint torques/forces [N m or N]
+
+    Cost: 56 mul, 44 add, 0 div, 12 fn.
+
+    Called with q of shape (N, 6) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(q) > 1:
+        return _batch_idm_wrench_frame_5(q, qd, qdd, fe, base)
+    VP23 = qdd[1] + 9.81
+    C4 = cos(q[2])
+    S4 = sin(q[2])
+    t1 = q[3] - 0.3398369094541218
+    W53 = qd[2] + qd[3]
+    WP53 = qdd[2] + qdd[3]
+    DV433 = qd[2]*qd[2]
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    t4 = q[5] + 0.339836909454122
+    W73 = qd[4] + qd[5]
+    WP73 = qdd[4] + qdd[5]
+    DV633 = qd[4]*qd[4]
+    F22 = base[0]*qdd[0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = sin(t1)
+    C5 = cos(t1)
+    t2 = -0.25*DV433 + VP41
+    t3 = VP42 + 0.25*qdd[2]
+    VP51 = C5*t2 + S5*t3
+    VP52 = C5*t3 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = sin(t4)
+    C7 = cos(t4)
+    t5 = -0.25*DV633 + VP61
+    t6 = VP62 + 0.25*qdd[4]
+    VP71 = C7*t5 + S7*t6
+    VP72 = C7*t6 - S7*t5
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd[2]
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd[4]
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    E51 = F51 + fe[0]
+    E52 = F52 + fe[1]
+    N53 = fe[5] + No53
+    FDI52 = C5*E52 + E51*S5
+    N43 = 0.25*FDI52 + N53 + No43
+    GAM4 = base[4]*_sign(qd[2]) + base[5]*qd[2] + N43
+    GAM5 = base[9]*_sign(qd[3]) + base[10]*qd[3] + N53
+    GAM6 = base[14]*_sign(qd[4]) + base[15]*qd[4] + N63
+    GAM7 = base[19]*_sign(qd[5]) + base[20]*qd[5] + No73
+    tau = np.array([F22, F23, GAM4, GAM5, GAM6, GAM7]).reshape(6)
+    return tau
+
+
+def _batch_idm_wrench_frame_5(q, qd, qdd, fe, base):
+    """idm_wrench_frame_5 on N states (NumPy arrays, leading axis N)."""
+    q = np.asarray(q, dtype=float)
+    qd = np.asarray(qd, dtype=float)
+    qdd = np.asarray(qdd, dtype=float)
+    fe = np.asarray(fe, dtype=float)
+    N = q.shape[0]
+    VP23 = qdd[:, 1] + 9.81
+    C4 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 2])
+    t1 = q[:, 3] - 0.3398369094541218
+    W53 = qd[:, 2] + qd[:, 3]
+    WP53 = qdd[:, 2] + qdd[:, 3]
+    DV433 = qd[:, 2]*qd[:, 2]
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    t4 = q[:, 5] + 0.339836909454122
+    W73 = qd[:, 4] + qd[:, 5]
+    WP73 = qdd[:, 4] + qdd[:, 5]
+    DV633 = qd[:, 4]*qd[:, 4]
+    F22 = base[0]*qdd[:, 0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = np.sin(t1)
+    C5 = np.cos(t1)
+    t2 = -0.25*DV433 + VP41
+    t3 = VP42 + 0.25*qdd[:, 2]
+    VP51 = C5*t2 + S5*t3
+    VP52 = C5*t3 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = np.sin(t4)
+    C7 = np.cos(t4)
+    t5 = -0.25*DV633 + VP61
+    t6 = VP62 + 0.25*qdd[:, 4]
+    VP71 = C7*t5 + S7*t6
+    VP72 = C7*t6 - S7*t5
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdd[:, 2]
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdd[:, 4]
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    E51 = F51 + fe[:, 0]
+    E52 = F52 + fe[:, 1]
+    N53 = fe[:, 5] + No53
+    FDI52 = C5*E52 + E51*S5
+    N43 = 0.25*FDI52 + N53 + No43
+    GAM4 = base[4]*np.sign(qd[:, 2]) + base[5]*qd[:, 2] + N43
+    GAM5 = base[9]*np.sign(qd[:, 3]) + base[10]*qd[:, 3] + N53
+    GAM6 = base[14]*np.sign(qd[:, 4]) + base[15]*qd[:, 4] + N63
+    GAM7 = base[19]*np.sign(qd[:, 5]) + base[20]*qd[:, 5] + No73
+    tau = _columns(N, [F22, F23, GAM4, GAM5, GAM6, GAM7]).reshape(N, 6)
     return tau
 
 
 def base_parameters(std):
     """Base inertial parameters from the standard ones (grouping relations, Khalil & Bennis regrouping plus the base rules).
 
-    Input std (50 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
-    Returns base (20 values): base inertial parameters in the order of FIVEBAR_BASE_NAMES
+    Input std (60 values): standard inertial parameters XXj XYj XZj YYj YZj ZZj MXj MYj MZj Mj IAj FSj FVj, frame by frame
+    Returns base (21 values): base inertial parameters in the order of FIVEBAR_BASE_NAMES
 
     Cost: 4 mul, 6 add, 0 div, 0 fn.
     """
-    base = np.array([std[10] + 0.0625*std[22] + std[5], 0.25*std[22] + std[6], std[7], std[11], std[12], std[18], std[19], std[20], std[23], std[24], std[35] + 0.0625*std[47] + std[30], 0.25*std[47] + std[31], std[32], std[36], std[37], std[43], std[44], std[45], std[48], std[49]]).reshape(20)
+    base = np.array([std[9], std[20] + 0.0625*std[32] + std[15], 0.25*std[32] + std[16], std[17], std[21], std[22], std[28], std[29], std[30], std[33], std[34], std[45] + 0.0625*std[57] + std[40], 0.25*std[57] + std[41], std[42], std[46], std[47], std[53], std[54], std[55], std[58], std[59]]).reshape(21)
     return base
 
 
 def inertia(q, base):
     """Inertia matrix A(q), symmetric positive definite, rotor inertias IA on the diagonal (eq. [43]).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
-    Returns A (16 values): A(q), 4 x 4 row-major
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns A (36 values): A(q), 6 x 6 row-major
 
     Cost: 8 mul, 10 add, 0 div, 4 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_inertia(q, base)
-    t1 = q[3] + 0.339836909454122
-    t2 = q[1] - 0.3398369094541218
-    S4 = sin(t1)
-    C4 = cos(t1)
-    AS4X = C4*base[16] - base[17]*S4
-    JC3ZZ = 0.5*AS4X + base[15] + base[10]
-    S2 = sin(t2)
-    C2 = cos(t2)
-    AS2X = C2*base[6] - base[7]*S2
-    JC1ZZ = 0.5*AS2X + base[5] + base[0]
-    AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[15]
-    A = np.array([JC1ZZ, AN21Z, 0, 0, AN21Z, base[5], 0, 0, 0, 0, JC3ZZ, AN43Z, 0, 0, AN43Z, base[15]]).reshape(4, 4)
+    t1 = q[5] + 0.339836909454122
+    t2 = q[3] - 0.3398369094541218
+    S7 = sin(t1)
+    C7 = cos(t1)
+    AS7X = C7*base[17] - base[18]*S7
+    JC6ZZ = 0.5*AS7X + base[16] + base[11]
+    S5 = sin(t2)
+    C5 = cos(t2)
+    AS5X = C5*base[7] - base[8]*S5
+    JC4ZZ = 0.5*AS5X + base[6] + base[1]
+    AN54Z = 0.25*AS5X + base[6]
+    AN76Z = 0.25*AS7X + base[16]
+    A = np.array([base[0], 0, 0, 0, 0, 0, 0, base[0], 0, 0, 0, 0, 0, 0, JC4ZZ, AN54Z, 0, 0, 0, 0, AN54Z, base[6], 0, 0, 0, 0, 0, 0, JC6ZZ, AN76Z, 0, 0, 0, 0, AN76Z, base[16]]).reshape(6, 6)
     return A
 
 
@@ -996,61 +1164,62 @@ def _batch_inertia(q, base):
     """inertia on N states (NumPy arrays, leading axis N)."""
     q = np.asarray(q, dtype=float)
     N = q.shape[0]
-    t1 = q[:, 3] + 0.339836909454122
-    t2 = q[:, 1] - 0.3398369094541218
-    S4 = np.sin(t1)
-    C4 = np.cos(t1)
-    AS4X = C4*base[16] - base[17]*S4
-    JC3ZZ = 0.5*AS4X + base[15] + base[10]
-    S2 = np.sin(t2)
-    C2 = np.cos(t2)
-    AS2X = C2*base[6] - base[7]*S2
-    JC1ZZ = 0.5*AS2X + base[5] + base[0]
-    AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[15]
-    A = _columns(N, [JC1ZZ, AN21Z, 0, 0, AN21Z, base[5], 0, 0, 0, 0, JC3ZZ, AN43Z, 0, 0, AN43Z, base[15]]).reshape(N, 4, 4)
+    t1 = q[:, 5] + 0.339836909454122
+    t2 = q[:, 3] - 0.3398369094541218
+    S7 = np.sin(t1)
+    C7 = np.cos(t1)
+    AS7X = C7*base[17] - base[18]*S7
+    JC6ZZ = 0.5*AS7X + base[16] + base[11]
+    S5 = np.sin(t2)
+    C5 = np.cos(t2)
+    AS5X = C5*base[7] - base[8]*S5
+    JC4ZZ = 0.5*AS5X + base[6] + base[1]
+    AN54Z = 0.25*AS5X + base[6]
+    AN76Z = 0.25*AS7X + base[16]
+    A = _columns(N, [base[0], 0, 0, 0, 0, 0, 0, base[0], 0, 0, 0, 0, 0, 0, JC4ZZ, AN54Z, 0, 0, 0, 0, AN54Z, base[6], 0, 0, 0, 0, 0, 0, JC6ZZ, AN76Z, 0, 0, 0, 0, AN76Z, base[16]]).reshape(N, 6, 6)
     return A
 
 
 def gravity(q, base):
     """Gravity torques Q(q) (the IDM with qd = qdd = 0).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
-    Returns Q (4 values): gravity torques [N m or N]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns Q (6 values): gravity torques [N m or N]
 
-    Cost: 20 mul, 12 add, 0 div, 8 fn.
+    Cost: 21 mul, 12 add, 0 div, 8 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_gravity(q, base)
-    C1 = cos(q[0])
-    S1 = sin(q[0])
-    t1 = q[1] - 0.3398369094541218
-    C3 = cos(q[2])
-    S3 = sin(q[2])
-    t2 = q[3] + 0.339836909454122
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = sin(t1)
-    C2 = cos(t1)
-    VP21 = C2*VP11 + S2*VP12
-    VP22 = C2*VP12 - S2*VP11
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = sin(t2)
-    C4 = cos(t2)
-    VP41 = C4*VP31 + S4*VP32
-    VP42 = C4*VP32 - S4*VP31
-    No13 = base[1]*VP12 - base[2]*VP11
-    No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[11]*VP32 - base[12]*VP31
-    No43 = base[16]*VP42 - base[17]*VP41
-    N33 = No33 + No43
-    N13 = No13 + No23
-    Q = np.array([N13, No23, N33, No43]).reshape(4)
+    C4 = cos(q[2])
+    S4 = sin(q[2])
+    t1 = q[3] - 0.3398369094541218
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    t2 = q[5] + 0.339836909454122
+    F23 = 9.81*base[0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = sin(t1)
+    C5 = cos(t1)
+    VP51 = C5*VP41 + S5*VP42
+    VP52 = C5*VP42 - S5*VP41
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = sin(t2)
+    C7 = cos(t2)
+    VP71 = C7*VP61 + S7*VP62
+    VP72 = C7*VP62 - S7*VP61
+    No43 = base[2]*VP42 - base[3]*VP41
+    No53 = base[7]*VP52 - base[8]*VP51
+    No63 = base[12]*VP62 - base[13]*VP61
+    No73 = base[17]*VP72 - base[18]*VP71
+    N63 = No63 + No73
+    N43 = No43 + No53
+    Q = np.array([0, F23, N43, No53, N63, No73]).reshape(6)
     return Q
 
 
@@ -1058,70 +1227,71 @@ def _batch_gravity(q, base):
     """gravity on N states (NumPy arrays, leading axis N)."""
     q = np.asarray(q, dtype=float)
     N = q.shape[0]
-    C1 = np.cos(q[:, 0])
-    S1 = np.sin(q[:, 0])
-    t1 = q[:, 1] - 0.3398369094541218
-    C3 = np.cos(q[:, 2])
-    S3 = np.sin(q[:, 2])
-    t2 = q[:, 3] + 0.339836909454122
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = np.sin(t1)
-    C2 = np.cos(t1)
-    VP21 = C2*VP11 + S2*VP12
-    VP22 = C2*VP12 - S2*VP11
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = np.sin(t2)
-    C4 = np.cos(t2)
-    VP41 = C4*VP31 + S4*VP32
-    VP42 = C4*VP32 - S4*VP31
-    No13 = base[1]*VP12 - base[2]*VP11
-    No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[11]*VP32 - base[12]*VP31
-    No43 = base[16]*VP42 - base[17]*VP41
-    N33 = No33 + No43
-    N13 = No13 + No23
-    Q = _columns(N, [N13, No23, N33, No43]).reshape(N, 4)
+    C4 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 2])
+    t1 = q[:, 3] - 0.3398369094541218
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    t2 = q[:, 5] + 0.339836909454122
+    F23 = 9.81*base[0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = np.sin(t1)
+    C5 = np.cos(t1)
+    VP51 = C5*VP41 + S5*VP42
+    VP52 = C5*VP42 - S5*VP41
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = np.sin(t2)
+    C7 = np.cos(t2)
+    VP71 = C7*VP61 + S7*VP62
+    VP72 = C7*VP62 - S7*VP61
+    No43 = base[2]*VP42 - base[3]*VP41
+    No53 = base[7]*VP52 - base[8]*VP51
+    No63 = base[12]*VP62 - base[13]*VP61
+    No73 = base[17]*VP72 - base[18]*VP71
+    N63 = No63 + No73
+    N43 = No43 + No53
+    Q = _columns(N, [0, F23, N43, No53, N63, No73]).reshape(N, 6)
     return Q
 
 
 def coriolis(q, qd, base):
     """Coriolis and centrifugal matrix C(q, qd) of eq. [49] (Christoffel symbols): C qd is the Coriolis/centrifugal torque and dA/dt - 2C is skew-symmetric.
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input qd (4 values): joint velocities [rad/s or m/s]
-    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
-    Returns C (16 values): C(q, qd), 4 x 4 row-major
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns C (36 values): C(q, qd), 6 x 6 row-major
 
     Cost: 16 mul, 6 add, 0 div, 4 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_coriolis(q, qd, base)
-    t1 = q[3] + 0.339836909454122
-    t2 = q[1] - 0.3398369094541218
-    S4 = sin(t1)
-    C4 = cos(t1)
-    AS4Y = C4*base[17] + base[16]*S4
-    JC3XY = -0.25*AS4Y
-    S2 = sin(t2)
-    C2 = cos(t2)
-    AS2Y = C2*base[7] + base[6]*S2
-    JC1XY = -0.25*AS2Y
-    dJC3YY_4 = -0.5*AS4Y
-    dJC1YY_2 = -0.5*AS2Y
-    t3 = (0.5)*dJC1YY_2
-    CC11 = qd[1]*t3
-    t4 = qd[0]*t3
-    CC12 = JC1XY*qd[1] + t4
-    t5 = (0.5)*dJC3YY_4
-    CC33 = qd[3]*t5
-    t6 = qd[2]*t5
-    CC34 = JC3XY*qd[3] + t6
-    C = np.array([CC11, CC12, 0, 0, -t4, 0, 0, 0, 0, 0, CC33, CC34, 0, 0, -t6, 0]).reshape(4, 4)
+    t1 = q[5] + 0.339836909454122
+    t2 = q[3] - 0.3398369094541218
+    S7 = sin(t1)
+    C7 = cos(t1)
+    AS7Y = C7*base[18] + base[17]*S7
+    JC6XY = -0.25*AS7Y
+    S5 = sin(t2)
+    C5 = cos(t2)
+    AS5Y = C5*base[8] + base[7]*S5
+    JC4XY = -0.25*AS5Y
+    dJC6YY_7 = -0.5*AS7Y
+    dJC4YY_5 = -0.5*AS5Y
+    t3 = (0.5)*dJC4YY_5
+    CC33 = qd[3]*t3
+    t4 = qd[2]*t3
+    CC34 = JC4XY*qd[3] + t4
+    t5 = (0.5)*dJC6YY_7
+    CC55 = qd[5]*t5
+    t6 = qd[4]*t5
+    CC56 = JC6XY*qd[5] + t6
+    C = np.array([0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, CC33, CC34, 0, 0, 0, 0, -t4, 0, 0, 0, 0, 0, 0, 0, CC55, CC56, 0, 0, 0, 0, -t6, 0]).reshape(6, 6)
     return C
 
 
@@ -1130,88 +1300,89 @@ def _batch_coriolis(q, qd, base):
     q = np.asarray(q, dtype=float)
     qd = np.asarray(qd, dtype=float)
     N = q.shape[0]
-    t1 = q[:, 3] + 0.339836909454122
-    t2 = q[:, 1] - 0.3398369094541218
-    S4 = np.sin(t1)
-    C4 = np.cos(t1)
-    AS4Y = C4*base[17] + base[16]*S4
-    JC3XY = -0.25*AS4Y
-    S2 = np.sin(t2)
-    C2 = np.cos(t2)
-    AS2Y = C2*base[7] + base[6]*S2
-    JC1XY = -0.25*AS2Y
-    dJC3YY_4 = -0.5*AS4Y
-    dJC1YY_2 = -0.5*AS2Y
-    t3 = (0.5)*dJC1YY_2
-    CC11 = qd[:, 1]*t3
-    t4 = qd[:, 0]*t3
-    CC12 = JC1XY*qd[:, 1] + t4
-    t5 = (0.5)*dJC3YY_4
-    CC33 = qd[:, 3]*t5
-    t6 = qd[:, 2]*t5
-    CC34 = JC3XY*qd[:, 3] + t6
-    C = _columns(N, [CC11, CC12, 0, 0, -t4, 0, 0, 0, 0, 0, CC33, CC34, 0, 0, -t6, 0]).reshape(N, 4, 4)
+    t1 = q[:, 5] + 0.339836909454122
+    t2 = q[:, 3] - 0.3398369094541218
+    S7 = np.sin(t1)
+    C7 = np.cos(t1)
+    AS7Y = C7*base[18] + base[17]*S7
+    JC6XY = -0.25*AS7Y
+    S5 = np.sin(t2)
+    C5 = np.cos(t2)
+    AS5Y = C5*base[8] + base[7]*S5
+    JC4XY = -0.25*AS5Y
+    dJC6YY_7 = -0.5*AS7Y
+    dJC4YY_5 = -0.5*AS5Y
+    t3 = (0.5)*dJC4YY_5
+    CC33 = qd[:, 3]*t3
+    t4 = qd[:, 2]*t3
+    CC34 = JC4XY*qd[:, 3] + t4
+    t5 = (0.5)*dJC6YY_7
+    CC55 = qd[:, 5]*t5
+    t6 = qd[:, 4]*t5
+    CC56 = JC6XY*qd[:, 5] + t6
+    C = _columns(N, [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, CC33, CC34, 0, 0, 0, 0, -t4, 0, 0, 0, 0, 0, 0, 0, CC55, CC56, 0, 0, 0, 0, -t6, 0]).reshape(N, 6, 6)
     return C
 
 
 def h(q, qd, base):
     """H(q, qd) = C(q, qd) qd + Q(q) + friction: the IDM with qdd = 0, so that A(q) qdd + H = Gamma (eq. [43]).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input qd (4 values): joint velocities [rad/s or m/s]
-    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
-    Returns H (4 values): H(q, qd) [N m or N]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns H (6 values): H(q, qd) [N m or N]
 
-    Cost: 44 mul, 28 add, 0 div, 12 fn.
+    Cost: 45 mul, 28 add, 0 div, 12 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_h(q, qd, base)
-    C1 = cos(q[0])
-    S1 = sin(q[0])
-    t1 = q[1] - 0.3398369094541218
-    W23 = qd[0] + qd[1]
-    DV133 = qd[0]*qd[0]
-    C3 = cos(q[2])
-    S3 = sin(q[2])
-    t3 = q[3] + 0.339836909454122
-    W43 = qd[2] + qd[3]
-    DV333 = qd[2]*qd[2]
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = sin(t1)
-    C2 = cos(t1)
-    t2 = -0.25*DV133 + VP11
-    VP21 = C2*t2 + S2*VP12
-    VP22 = C2*VP12 - S2*t2
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = sin(t3)
-    C4 = cos(t3)
-    t4 = -0.25*DV333 + VP31
-    VP41 = C4*t4 + S4*VP32
-    VP42 = C4*VP32 - S4*t4
-    DV433 = W43*W43
-    No13 = base[1]*VP12 - base[2]*VP11
-    DV233 = W23*W23
-    F21 = -DV233*base[6]
-    F22 = -DV233*base[7]
-    No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[11]*VP32 - base[12]*VP31
-    F41 = -DV433*base[16]
-    F42 = -DV433*base[17]
-    No43 = base[16]*VP42 - base[17]*VP41
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
-    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + N33
-    GAM4 = base[18]*_sign(qd[3]) + base[19]*qd[3] + No43
-    H = np.array([GAM1, GAM2, GAM3, GAM4]).reshape(4)
+    C4 = cos(q[2])
+    S4 = sin(q[2])
+    t1 = q[3] - 0.3398369094541218
+    W53 = qd[2] + qd[3]
+    DV433 = qd[2]*qd[2]
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    t3 = q[5] + 0.339836909454122
+    W73 = qd[4] + qd[5]
+    DV633 = qd[4]*qd[4]
+    F23 = 9.81*base[0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = sin(t1)
+    C5 = cos(t1)
+    t2 = -0.25*DV433 + VP41
+    VP51 = C5*t2 + S5*VP42
+    VP52 = C5*VP42 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = sin(t3)
+    C7 = cos(t3)
+    t4 = -0.25*DV633 + VP61
+    VP71 = C7*t4 + S7*VP62
+    VP72 = C7*VP62 - S7*t4
+    No43 = base[2]*VP42 - base[3]*VP41
+    DV533 = W53*W53
+    F51 = -DV533*base[7]
+    F52 = -DV533*base[8]
+    No53 = base[7]*VP52 - base[8]*VP51
+    No63 = base[12]*VP62 - base[13]*VP61
+    DV733 = W73*W73
+    F71 = -DV733*base[17]
+    F72 = -DV733*base[18]
+    No73 = base[17]*VP72 - base[18]*VP71
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*_sign(qd[2]) + base[5]*qd[2] + N43
+    GAM5 = base[9]*_sign(qd[3]) + base[10]*qd[3] + No53
+    GAM6 = base[14]*_sign(qd[4]) + base[15]*qd[4] + N63
+    GAM7 = base[19]*_sign(qd[5]) + base[20]*qd[5] + No73
+    H = np.array([0, F23, GAM4, GAM5, GAM6, GAM7]).reshape(6)
     return H
 
 
@@ -1220,145 +1391,151 @@ def _batch_h(q, qd, base):
     q = np.asarray(q, dtype=float)
     qd = np.asarray(qd, dtype=float)
     N = q.shape[0]
-    C1 = np.cos(q[:, 0])
-    S1 = np.sin(q[:, 0])
-    t1 = q[:, 1] - 0.3398369094541218
-    W23 = qd[:, 0] + qd[:, 1]
-    DV133 = qd[:, 0]*qd[:, 0]
-    C3 = np.cos(q[:, 2])
-    S3 = np.sin(q[:, 2])
-    t3 = q[:, 3] + 0.339836909454122
-    W43 = qd[:, 2] + qd[:, 3]
-    DV333 = qd[:, 2]*qd[:, 2]
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = np.sin(t1)
-    C2 = np.cos(t1)
-    t2 = -0.25*DV133 + VP11
-    VP21 = C2*t2 + S2*VP12
-    VP22 = C2*VP12 - S2*t2
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = np.sin(t3)
-    C4 = np.cos(t3)
-    t4 = -0.25*DV333 + VP31
-    VP41 = C4*t4 + S4*VP32
-    VP42 = C4*VP32 - S4*t4
-    DV433 = W43*W43
-    No13 = base[1]*VP12 - base[2]*VP11
-    DV233 = W23*W23
-    F21 = -DV233*base[6]
-    F22 = -DV233*base[7]
-    No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[11]*VP32 - base[12]*VP31
-    F41 = -DV433*base[16]
-    F42 = -DV433*base[17]
-    No43 = base[16]*VP42 - base[17]*VP41
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
-    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + N33
-    GAM4 = base[18]*np.sign(qd[:, 3]) + base[19]*qd[:, 3] + No43
-    H = _columns(N, [GAM1, GAM2, GAM3, GAM4]).reshape(N, 4)
+    C4 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 2])
+    t1 = q[:, 3] - 0.3398369094541218
+    W53 = qd[:, 2] + qd[:, 3]
+    DV433 = qd[:, 2]*qd[:, 2]
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    t3 = q[:, 5] + 0.339836909454122
+    W73 = qd[:, 4] + qd[:, 5]
+    DV633 = qd[:, 4]*qd[:, 4]
+    F23 = 9.81*base[0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = np.sin(t1)
+    C5 = np.cos(t1)
+    t2 = -0.25*DV433 + VP41
+    VP51 = C5*t2 + S5*VP42
+    VP52 = C5*VP42 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = np.sin(t3)
+    C7 = np.cos(t3)
+    t4 = -0.25*DV633 + VP61
+    VP71 = C7*t4 + S7*VP62
+    VP72 = C7*VP62 - S7*t4
+    No43 = base[2]*VP42 - base[3]*VP41
+    DV533 = W53*W53
+    F51 = -DV533*base[7]
+    F52 = -DV533*base[8]
+    No53 = base[7]*VP52 - base[8]*VP51
+    No63 = base[12]*VP62 - base[13]*VP61
+    DV733 = W73*W73
+    F71 = -DV733*base[17]
+    F72 = -DV733*base[18]
+    No73 = base[17]*VP72 - base[18]*VP71
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*np.sign(qd[:, 2]) + base[5]*qd[:, 2] + N43
+    GAM5 = base[9]*np.sign(qd[:, 3]) + base[10]*qd[:, 3] + No53
+    GAM6 = base[14]*np.sign(qd[:, 4]) + base[15]*qd[:, 4] + N63
+    GAM7 = base[19]*np.sign(qd[:, 5]) + base[20]*qd[:, 5] + No73
+    H = _columns(N, [0, F23, GAM4, GAM5, GAM6, GAM7]).reshape(N, 6)
     return H
 
 
 def ddm(q, qd, tau, base):
     """Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) (eq. [43]), solved by an LDL' factorization of A written out (no inverse formed).
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input qd (4 values): joint velocities [rad/s or m/s]
-    Input tau (4 values): joint torques/forces [N m or N]
-    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
-    Returns qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Input tau (6 values): joint torques/forces [N m or N]
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
 
-    Cost: 66 mul, 46 add, 4 div, 12 fn.
+    Cost: 69 mul, 47 add, 5 div, 12 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_ddm(q, qd, tau, base)
-    C1 = cos(q[0])
-    S1 = sin(q[0])
-    t1 = q[1] - 0.3398369094541218
-    W23 = qd[0] + qd[1]
-    DV133 = qd[0]*qd[0]
-    C3 = cos(q[2])
-    S3 = sin(q[2])
-    t3 = q[3] + 0.339836909454122
-    W43 = qd[2] + qd[3]
-    DV333 = qd[2]*qd[2]
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = sin(t1)
-    C2 = cos(t1)
-    t2 = -0.25*DV133 + VP11
-    VP21 = C2*t2 + S2*VP12
-    VP22 = C2*VP12 - S2*t2
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = sin(t3)
-    C4 = cos(t3)
-    t4 = -0.25*DV333 + VP31
-    VP41 = C4*t4 + S4*VP32
-    VP42 = C4*VP32 - S4*t4
-    DV433 = W43*W43
-    No13 = base[1]*VP12 - base[2]*VP11
-    DV233 = W23*W23
-    F21 = -DV233*base[6]
-    F22 = -DV233*base[7]
-    No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[11]*VP32 - base[12]*VP31
-    F41 = -DV433*base[16]
-    F42 = -DV433*base[17]
-    No43 = base[16]*VP42 - base[17]*VP41
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = base[3]*_sign(qd[0]) + base[4]*qd[0] + N13
-    GAM2 = base[8]*_sign(qd[1]) + base[9]*qd[1] + No23
-    GAM3 = base[13]*_sign(qd[2]) + base[14]*qd[2] + N33
-    GAM4 = base[18]*_sign(qd[3]) + base[19]*qd[3] + No43
-    AS4X = C4*base[16] - base[17]*S4
-    JC3ZZ = 0.5*AS4X + base[15] + base[10]
-    if not abs(JC3ZZ) > SINGULAR_EPS:
-        raise Singular("ddm: JC3ZZ = 0.5*AS4X + ZZ4 + ZZR3 vanishes")
-    AS2X = C2*base[6] - base[7]*S2
-    JC1ZZ = 0.5*AS2X + base[5] + base[0]
-    if not abs(JC1ZZ) > SINGULAR_EPS:
-        raise Singular("ddm: JC1ZZ = 0.5*AS2X + ZZ2 + ZZR1 vanishes")
-    AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[15]
-    DI1 = 1.0/JC1ZZ
-    L21 = AN21Z*DI1
-    DL2 = -JC1ZZ*L21*L21 + base[5]
-    if not abs(DL2) > SINGULAR_EPS:
-        raise Singular("ddm: DL2 = -JC1ZZ*L21**2 + ZZ2 vanishes")
-    DI2 = 1.0/DL2
-    DI3 = 1.0/JC3ZZ
-    L43 = AN43Z*DI3
-    DL4 = -JC3ZZ*L43*L43 + base[15]
+    C4 = cos(q[2])
+    S4 = sin(q[2])
+    t1 = q[3] - 0.3398369094541218
+    W53 = qd[2] + qd[3]
+    DV433 = qd[2]*qd[2]
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    t3 = q[5] + 0.339836909454122
+    W73 = qd[4] + qd[5]
+    DV633 = qd[4]*qd[4]
+    F23 = 9.81*base[0]
+    DI1 = 1.0/base[0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = sin(t1)
+    C5 = cos(t1)
+    t2 = -0.25*DV433 + VP41
+    VP51 = C5*t2 + S5*VP42
+    VP52 = C5*VP42 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = sin(t3)
+    C7 = cos(t3)
+    t4 = -0.25*DV633 + VP61
+    VP71 = C7*t4 + S7*VP62
+    VP72 = C7*VP62 - S7*t4
+    No43 = base[2]*VP42 - base[3]*VP41
+    DV533 = W53*W53
+    F51 = -DV533*base[7]
+    F52 = -DV533*base[8]
+    No53 = base[7]*VP52 - base[8]*VP51
+    No63 = base[12]*VP62 - base[13]*VP61
+    DV733 = W73*W73
+    F71 = -DV733*base[17]
+    F72 = -DV733*base[18]
+    No73 = base[17]*VP72 - base[18]*VP71
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*_sign(qd[2]) + base[5]*qd[2] + N43
+    GAM5 = base[9]*_sign(qd[3]) + base[10]*qd[3] + No53
+    GAM6 = base[14]*_sign(qd[4]) + base[15]*qd[4] + N63
+    GAM7 = base[19]*_sign(qd[5]) + base[20]*qd[5] + No73
+    AS7X = C7*base[17] - base[18]*S7
+    JC6ZZ = 0.5*AS7X + base[16] + base[11]
+    if not abs(JC6ZZ) > SINGULAR_EPS:
+        raise Singular("ddm: JC6ZZ = 0.5*AS7X + ZZ7 + ZZR6 vanishes")
+    AS5X = C5*base[7] - base[8]*S5
+    JC4ZZ = 0.5*AS5X + base[6] + base[1]
+    if not abs(JC4ZZ) > SINGULAR_EPS:
+        raise Singular("ddm: JC4ZZ = 0.5*AS5X + ZZ5 + ZZR4 vanishes")
+    AN54Z = 0.25*AS5X + base[6]
+    AN76Z = 0.25*AS7X + base[16]
+    DI3 = 1.0/JC4ZZ
+    L43 = AN54Z*DI3
+    DL4 = -JC4ZZ*L43*L43 + base[6]
     if not abs(DL4) > SINGULAR_EPS:
-        raise Singular("ddm: DL4 = -JC3ZZ*L43**2 + ZZ4 vanishes")
+        raise Singular("ddm: DL4 = -JC4ZZ*L43**2 + ZZ5 vanishes")
     DI4 = 1.0/DL4
-    R1 = -GAM1 + tau[0]
-    R2 = -GAM2 + tau[1]
-    R3 = -GAM3 + tau[2]
-    R4 = -GAM4 + tau[3]
-    Y2 = -L21*R1 + R2
+    DI5 = 1.0/JC6ZZ
+    L65 = AN76Z*DI5
+    DL6 = -JC6ZZ*L65*L65 + base[16]
+    if not abs(DL6) > SINGULAR_EPS:
+        raise Singular("ddm: DL6 = -JC6ZZ*L65**2 + ZZ7 vanishes")
+    DI6 = 1.0/DL6
+    R2 = -F23 + tau[1]
+    R3 = -GAM4 + tau[2]
+    R4 = -GAM5 + tau[3]
+    R5 = -GAM6 + tau[4]
+    R6 = -GAM7 + tau[5]
     Y4 = -L43*R3 + R4
+    Y6 = -L65*R5 + R6
+    QDD6 = DI6*Y6
+    QDD5 = DI5*R5 - L65*QDD6
     QDD4 = DI4*Y4
     QDD3 = DI3*R3 - L43*QDD4
-    QDD2 = DI2*Y2
-    QDD1 = DI1*R1 - L21*QDD2
-    qdd = np.array([QDD1, QDD2, QDD3, QDD4]).reshape(4)
+    QDD2 = DI1*R2
+    QDD1 = DI1*tau[0]
+    qdd = np.array([QDD1, QDD2, QDD3, QDD4, QDD5, QDD6]).reshape(6)
     return qdd
 
 
@@ -1368,142 +1545,148 @@ def _batch_ddm(q, qd, tau, base):
     qd = np.asarray(qd, dtype=float)
     tau = np.asarray(tau, dtype=float)
     N = q.shape[0]
-    C1 = np.cos(q[:, 0])
-    S1 = np.sin(q[:, 0])
-    t1 = q[:, 1] - 0.3398369094541218
-    W23 = qd[:, 0] + qd[:, 1]
-    DV133 = qd[:, 0]*qd[:, 0]
-    C3 = np.cos(q[:, 2])
-    S3 = np.sin(q[:, 2])
-    t3 = q[:, 3] + 0.339836909454122
-    W43 = qd[:, 2] + qd[:, 3]
-    DV333 = qd[:, 2]*qd[:, 2]
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = np.sin(t1)
-    C2 = np.cos(t1)
-    t2 = -0.25*DV133 + VP11
-    VP21 = C2*t2 + S2*VP12
-    VP22 = C2*VP12 - S2*t2
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = np.sin(t3)
-    C4 = np.cos(t3)
-    t4 = -0.25*DV333 + VP31
-    VP41 = C4*t4 + S4*VP32
-    VP42 = C4*VP32 - S4*t4
-    DV433 = W43*W43
-    No13 = base[1]*VP12 - base[2]*VP11
-    DV233 = W23*W23
-    F21 = -DV233*base[6]
-    F22 = -DV233*base[7]
-    No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[11]*VP32 - base[12]*VP31
-    F41 = -DV433*base[16]
-    F42 = -DV433*base[17]
-    No43 = base[16]*VP42 - base[17]*VP41
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = base[3]*np.sign(qd[:, 0]) + base[4]*qd[:, 0] + N13
-    GAM2 = base[8]*np.sign(qd[:, 1]) + base[9]*qd[:, 1] + No23
-    GAM3 = base[13]*np.sign(qd[:, 2]) + base[14]*qd[:, 2] + N33
-    GAM4 = base[18]*np.sign(qd[:, 3]) + base[19]*qd[:, 3] + No43
-    AS4X = C4*base[16] - base[17]*S4
-    JC3ZZ = 0.5*AS4X + base[15] + base[10]
-    if not np.all(np.abs(JC3ZZ) > SINGULAR_EPS):
-        raise Singular("ddm: JC3ZZ vanishes in a state")
-    AS2X = C2*base[6] - base[7]*S2
-    JC1ZZ = 0.5*AS2X + base[5] + base[0]
-    if not np.all(np.abs(JC1ZZ) > SINGULAR_EPS):
-        raise Singular("ddm: JC1ZZ vanishes in a state")
-    AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[15]
-    DI1 = 1.0/JC1ZZ
-    L21 = AN21Z*DI1
-    DL2 = -JC1ZZ*L21*L21 + base[5]
-    if not np.all(np.abs(DL2) > SINGULAR_EPS):
-        raise Singular("ddm: DL2 vanishes in a state")
-    DI2 = 1.0/DL2
-    DI3 = 1.0/JC3ZZ
-    L43 = AN43Z*DI3
-    DL4 = -JC3ZZ*L43*L43 + base[15]
+    C4 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 2])
+    t1 = q[:, 3] - 0.3398369094541218
+    W53 = qd[:, 2] + qd[:, 3]
+    DV433 = qd[:, 2]*qd[:, 2]
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    t3 = q[:, 5] + 0.339836909454122
+    W73 = qd[:, 4] + qd[:, 5]
+    DV633 = qd[:, 4]*qd[:, 4]
+    F23 = 9.81*base[0]
+    DI1 = 1.0/base[0]
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = np.sin(t1)
+    C5 = np.cos(t1)
+    t2 = -0.25*DV433 + VP41
+    VP51 = C5*t2 + S5*VP42
+    VP52 = C5*VP42 - S5*t2
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = np.sin(t3)
+    C7 = np.cos(t3)
+    t4 = -0.25*DV633 + VP61
+    VP71 = C7*t4 + S7*VP62
+    VP72 = C7*VP62 - S7*t4
+    No43 = base[2]*VP42 - base[3]*VP41
+    DV533 = W53*W53
+    F51 = -DV533*base[7]
+    F52 = -DV533*base[8]
+    No53 = base[7]*VP52 - base[8]*VP51
+    No63 = base[12]*VP62 - base[13]*VP61
+    DV733 = W73*W73
+    F71 = -DV733*base[17]
+    F72 = -DV733*base[18]
+    No73 = base[17]*VP72 - base[18]*VP71
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*np.sign(qd[:, 2]) + base[5]*qd[:, 2] + N43
+    GAM5 = base[9]*np.sign(qd[:, 3]) + base[10]*qd[:, 3] + No53
+    GAM6 = base[14]*np.sign(qd[:, 4]) + base[15]*qd[:, 4] + N63
+    GAM7 = base[19]*np.sign(qd[:, 5]) + base[20]*qd[:, 5] + No73
+    AS7X = C7*base[17] - base[18]*S7
+    JC6ZZ = 0.5*AS7X + base[16] + base[11]
+    if not np.all(np.abs(JC6ZZ) > SINGULAR_EPS):
+        raise Singular("ddm: JC6ZZ vanishes in a state")
+    AS5X = C5*base[7] - base[8]*S5
+    JC4ZZ = 0.5*AS5X + base[6] + base[1]
+    if not np.all(np.abs(JC4ZZ) > SINGULAR_EPS):
+        raise Singular("ddm: JC4ZZ vanishes in a state")
+    AN54Z = 0.25*AS5X + base[6]
+    AN76Z = 0.25*AS7X + base[16]
+    DI3 = 1.0/JC4ZZ
+    L43 = AN54Z*DI3
+    DL4 = -JC4ZZ*L43*L43 + base[6]
     if not np.all(np.abs(DL4) > SINGULAR_EPS):
         raise Singular("ddm: DL4 vanishes in a state")
     DI4 = 1.0/DL4
-    R1 = -GAM1 + tau[:, 0]
-    R2 = -GAM2 + tau[:, 1]
-    R3 = -GAM3 + tau[:, 2]
-    R4 = -GAM4 + tau[:, 3]
-    Y2 = -L21*R1 + R2
+    DI5 = 1.0/JC6ZZ
+    L65 = AN76Z*DI5
+    DL6 = -JC6ZZ*L65*L65 + base[16]
+    if not np.all(np.abs(DL6) > SINGULAR_EPS):
+        raise Singular("ddm: DL6 vanishes in a state")
+    DI6 = 1.0/DL6
+    R2 = -F23 + tau[:, 1]
+    R3 = -GAM4 + tau[:, 2]
+    R4 = -GAM5 + tau[:, 3]
+    R5 = -GAM6 + tau[:, 4]
+    R6 = -GAM7 + tau[:, 5]
     Y4 = -L43*R3 + R4
+    Y6 = -L65*R5 + R6
+    QDD6 = DI6*Y6
+    QDD5 = DI5*R5 - L65*QDD6
     QDD4 = DI4*Y4
     QDD3 = DI3*R3 - L43*QDD4
-    QDD2 = DI2*Y2
-    QDD1 = DI1*R1 - L21*QDD2
-    qdd = _columns(N, [QDD1, QDD2, QDD3, QDD4]).reshape(N, 4)
+    QDD2 = DI1*R2
+    QDD1 = DI1*tau[:, 0]
+    qdd = _columns(N, [QDD1, QDD2, QDD3, QDD4, QDD5, QDD6]).reshape(N, 6)
     return qdd
 
 
 def regressor(q, qd, qdd):
     """Identification model: Gamma = Phi(q, qd, qdd) chi (eq. [140]), chi the base parameters in the order of FIVEBAR_BASE_NAMES.
 
-    Input q (4 values): joint variables [q1 rad, q2 rad, q3 rad, q4 rad]
-    Input qd (4 values): joint velocities [rad/s or m/s]
-    Input qdd (4 values): joint accelerations [rad/s^2 or m/s^2]
-    Returns Phi (80 values): Phi, 4 x 20 row-major; column k multiplies chi[k]
+    Input q (6 values): joint variables [q1 m, q2 m, q4 rad, q5 rad, q6 rad, q7 rad]
+    Input qd (6 values): joint velocities [rad/s or m/s]
+    Input qdd (6 values): joint accelerations [rad/s^2 or m/s^2]
+    Returns Phi (126 values): Phi, 6 x 21 row-major; column k multiplies chi[k]
 
-    Cost: 32 mul, 22 add, 0 div, 12 fn.
+    Cost: 32 mul, 23 add, 0 div, 12 fn.
 
-    Called with q of shape (N, 4) (and the other states likewise),
+    Called with q of shape (N, 6) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(q) > 1:
         return _batch_regressor(q, qd, qdd)
-    C1 = cos(q[0])
-    S1 = sin(q[0])
-    t1 = q[1] - 0.3398369094541218
-    W23 = qd[0] + qd[1]
-    WP23 = qdd[0] + qdd[1]
-    DV133 = qd[0]*qd[0]
-    C3 = cos(q[2])
-    S3 = sin(q[2])
-    t5 = q[3] + 0.339836909454122
-    W43 = qd[2] + qd[3]
-    WP43 = qdd[2] + qdd[3]
-    DV333 = qd[2]*qd[2]
-    dGAM1_FS1 = _sign(qd[0])
-    dGAM2_FS2 = _sign(qd[1])
-    dGAM3_FS3 = _sign(qd[2])
-    dGAM4_FS4 = _sign(qd[3])
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = sin(t1)
-    C2 = cos(t1)
-    t3 = -0.25*DV133 + VP11
-    t4 = VP12 + 0.25*qdd[0]
-    VP21 = C2*t3 + S2*t4
-    VP22 = C2*t4 - S2*t3
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = sin(t5)
-    C4 = cos(t5)
-    t7 = -0.25*DV333 + VP31
-    t8 = VP32 + 0.25*qdd[2]
-    VP41 = C4*t7 + S4*t8
-    VP42 = C4*t8 - S4*t7
-    DV433 = W43*W43
-    DV233 = W23*W23
-    dFDI41_MX4 = -C4*DV433 - S4*WP43
-    dFDI41_MY4 = -C4*WP43 + DV433*S4
-    dN33_MX4 = VP42 - 0.25*dFDI41_MY4
-    dN33_MY4 = -VP41 + 0.25*dFDI41_MX4
-    dFDI21_MX2 = -C2*DV233 - S2*WP23
-    dFDI21_MY2 = -C2*WP23 + DV233*S2
-    dN13_MX2 = VP22 - 0.25*dFDI21_MY2
-    dN13_MY2 = -VP21 + 0.25*dFDI21_MX2
-    Phi = np.array([qdd[0], VP12, -VP11, dGAM1_FS1, qd[0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, dGAM2_FS2, qd[1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[2], VP32, -VP31, dGAM3_FS3, qd[2], WP43, dN33_MX4, dN33_MY4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP43, VP42, -VP41, dGAM4_FS4, qd[3]]).reshape(4, 20)
+    VP23 = qdd[1] + 9.81
+    C4 = cos(q[2])
+    S4 = sin(q[2])
+    t1 = q[3] - 0.3398369094541218
+    W53 = qd[2] + qd[3]
+    WP53 = qdd[2] + qdd[3]
+    DV433 = qd[2]*qd[2]
+    C6 = cos(q[4])
+    S6 = sin(q[4])
+    t5 = q[5] + 0.339836909454122
+    W73 = qd[4] + qd[5]
+    WP73 = qdd[4] + qdd[5]
+    DV633 = qd[4]*qd[4]
+    dGAM4_FS4 = _sign(qd[2])
+    dGAM5_FS5 = _sign(qd[3])
+    dGAM6_FS6 = _sign(qd[4])
+    dGAM7_FS7 = _sign(qd[5])
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = sin(t1)
+    C5 = cos(t1)
+    t3 = -0.25*DV433 + VP41
+    t4 = VP42 + 0.25*qdd[2]
+    VP51 = C5*t3 + S5*t4
+    VP52 = C5*t4 - S5*t3
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = sin(t5)
+    C7 = cos(t5)
+    t7 = -0.25*DV633 + VP61
+    t8 = VP62 + 0.25*qdd[4]
+    VP71 = C7*t7 + S7*t8
+    VP72 = C7*t8 - S7*t7
+    DV533 = W53*W53
+    DV733 = W73*W73
+    dFDI71_MX7 = -C7*DV733 - S7*WP73
+    dFDI71_MY7 = -C7*WP73 + DV733*S7
+    dN63_MX7 = VP72 - 0.25*dFDI71_MY7
+    dN63_MY7 = -VP71 + 0.25*dFDI71_MX7
+    dFDI51_MX5 = -C5*DV533 - S5*WP53
+    dFDI51_MY5 = -C5*WP53 + DV533*S5
+    dN43_MX5 = VP52 - 0.25*dFDI51_MY5
+    dN43_MY5 = -VP51 + 0.25*dFDI51_MX5
+    Phi = np.array([qdd[0], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, VP23, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[2], VP42, -VP41, dGAM4_FS4, qd[2], WP53, dN43_MX5, dN43_MY5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP53, VP52, -VP51, dGAM5_FS5, qd[3], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[4], VP62, -VP61, dGAM6_FS6, qd[4], WP73, dN63_MX7, dN63_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP73, VP72, -VP71, dGAM7_FS7, qd[5]]).reshape(6, 21)
     return Phi
 
 
@@ -1513,59 +1696,60 @@ def _batch_regressor(q, qd, qdd):
     qd = np.asarray(qd, dtype=float)
     qdd = np.asarray(qdd, dtype=float)
     N = q.shape[0]
-    C1 = np.cos(q[:, 0])
-    S1 = np.sin(q[:, 0])
-    t1 = q[:, 1] - 0.3398369094541218
-    W23 = qd[:, 0] + qd[:, 1]
-    WP23 = qdd[:, 0] + qdd[:, 1]
-    DV133 = qd[:, 0]*qd[:, 0]
-    C3 = np.cos(q[:, 2])
-    S3 = np.sin(q[:, 2])
-    t5 = q[:, 3] + 0.339836909454122
-    W43 = qd[:, 2] + qd[:, 3]
-    WP43 = qdd[:, 2] + qdd[:, 3]
-    DV333 = qd[:, 2]*qd[:, 2]
-    dGAM1_FS1 = np.sign(qd[:, 0])
-    dGAM2_FS2 = np.sign(qd[:, 1])
-    dGAM3_FS3 = np.sign(qd[:, 2])
-    dGAM4_FS4 = np.sign(qd[:, 3])
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    S2 = np.sin(t1)
-    C2 = np.cos(t1)
-    t3 = -0.25*DV133 + VP11
-    t4 = VP12 + 0.25*qdd[:, 0]
-    VP21 = C2*t3 + S2*t4
-    VP22 = C2*t4 - S2*t3
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    S4 = np.sin(t5)
-    C4 = np.cos(t5)
-    t7 = -0.25*DV333 + VP31
-    t8 = VP32 + 0.25*qdd[:, 2]
-    VP41 = C4*t7 + S4*t8
-    VP42 = C4*t8 - S4*t7
-    DV433 = W43*W43
-    DV233 = W23*W23
-    dFDI41_MX4 = -C4*DV433 - S4*WP43
-    dFDI41_MY4 = -C4*WP43 + DV433*S4
-    dN33_MX4 = VP42 - 0.25*dFDI41_MY4
-    dN33_MY4 = -VP41 + 0.25*dFDI41_MX4
-    dFDI21_MX2 = -C2*DV233 - S2*WP23
-    dFDI21_MY2 = -C2*WP23 + DV233*S2
-    dN13_MX2 = VP22 - 0.25*dFDI21_MY2
-    dN13_MY2 = -VP21 + 0.25*dFDI21_MX2
-    Phi = _columns(N, [qdd[:, 0], VP12, -VP11, dGAM1_FS1, qd[:, 0], WP23, dN13_MX2, dN13_MY2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP23, VP22, -VP21, dGAM2_FS2, qd[:, 1], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[:, 2], VP32, -VP31, dGAM3_FS3, qd[:, 2], WP43, dN33_MX4, dN33_MY4, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP43, VP42, -VP41, dGAM4_FS4, qd[:, 3]]).reshape(N, 4, 20)
+    VP23 = qdd[:, 1] + 9.81
+    C4 = np.cos(q[:, 2])
+    S4 = np.sin(q[:, 2])
+    t1 = q[:, 3] - 0.3398369094541218
+    W53 = qd[:, 2] + qd[:, 3]
+    WP53 = qdd[:, 2] + qdd[:, 3]
+    DV433 = qd[:, 2]*qd[:, 2]
+    C6 = np.cos(q[:, 4])
+    S6 = np.sin(q[:, 4])
+    t5 = q[:, 5] + 0.339836909454122
+    W73 = qd[:, 4] + qd[:, 5]
+    WP73 = qdd[:, 4] + qdd[:, 5]
+    DV633 = qd[:, 4]*qd[:, 4]
+    dGAM4_FS4 = np.sign(qd[:, 2])
+    dGAM5_FS5 = np.sign(qd[:, 3])
+    dGAM6_FS6 = np.sign(qd[:, 4])
+    dGAM7_FS7 = np.sign(qd[:, 5])
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    S5 = np.sin(t1)
+    C5 = np.cos(t1)
+    t3 = -0.25*DV433 + VP41
+    t4 = VP42 + 0.25*qdd[:, 2]
+    VP51 = C5*t3 + S5*t4
+    VP52 = C5*t4 - S5*t3
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    S7 = np.sin(t5)
+    C7 = np.cos(t5)
+    t7 = -0.25*DV633 + VP61
+    t8 = VP62 + 0.25*qdd[:, 4]
+    VP71 = C7*t7 + S7*t8
+    VP72 = C7*t8 - S7*t7
+    DV533 = W53*W53
+    DV733 = W73*W73
+    dFDI71_MX7 = -C7*DV733 - S7*WP73
+    dFDI71_MY7 = -C7*WP73 + DV733*S7
+    dN63_MX7 = VP72 - 0.25*dFDI71_MY7
+    dN63_MY7 = -VP71 + 0.25*dFDI71_MX7
+    dFDI51_MX5 = -C5*DV533 - S5*WP53
+    dFDI51_MY5 = -C5*WP53 + DV533*S5
+    dN43_MX5 = VP52 - 0.25*dFDI51_MY5
+    dN43_MY5 = -VP51 + 0.25*dFDI51_MX5
+    Phi = _columns(N, [qdd[:, 0], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, VP23, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[:, 2], VP42, -VP41, dGAM4_FS4, qd[:, 2], WP53, dN43_MX5, dN43_MY5, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP53, VP52, -VP51, dGAM5_FS5, qd[:, 3], 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, qdd[:, 4], VP62, -VP61, dGAM6_FS6, qd[:, 4], WP73, dN63_MX7, dN63_MY7, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, WP73, VP72, -VP71, dGAM7_FS7, qd[:, 5]]).reshape(N, 6, 21)
     return Phi
 
 
 def passive(qa):
-    """Geometric constraints: the passive joints q_p(q_a) of the closed loops, in closed form (returns 1 where a loop cannot be assembled).
+    """Geometric constraints: the passive joints q_p(q_a) (the virtual ones, whose values are the platform's coordinates, and the legs' passive joints) in closed form: the direct geometric model, then leg by leg (returns 1 where a loop cannot be assembled).
 
-    Input qa (2 values): actuated joint variables [q1, q3]
-    Returns qp (2 values): passive joint variables [q2, q4]
+    Input qa (2 values): actuated joint variables [q4, q6]
+    Returns qp (4 values): passive joint variables [q1, q2, q5, q7]
 
-    Cost: 26 mul, 22 add, 1 div, 8 fn.
+    Cost: 42 mul, 27 add, 1 div, 9 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -1574,37 +1758,55 @@ def passive(qa):
     """
     if np.ndim(qa) > 1:
         return _batch_passive(qa)
-    S1 = sin(qa[0])
-    C1 = cos(qa[0])
-    S3 = sin(qa[1])
-    C3 = cos(qa[1])
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not abs(DD1) > SINGULAR_EPS:
-        raise Singular("passive: DD1 = DL11**2 + DL12**2 vanishes")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + abs(HL1)
-    if not abs(AL1) > SINGULAR_EPS:
-        raise Singular("passive: AL1 = HL1 + Abs(HL1) vanishes")
-    KL12 = sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    qp = np.array([q2, q4]).reshape(2)
+    S4 = sin(qa[0])
+    C4 = cos(qa[0])
+    S6 = sin(qa[1])
+    C6 = cos(qa[1])
+    t2 = 0.25 + 0.2*sqrt(2)
+    CS1_1 = -0.25*S4
+    CS1_2 = 0.25*C4
+    CS2_1 = 0.2 - 0.25*S6
+    CS2_2 = 0.25*C6
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not abs(DDC) > SINGULAR_EPS:
+        raise Singular("passive: DDC = DXC**2 + DYC**2 vanishes")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + abs(HC)
+    if not abs(AC) > SINGULAR_EPS:
+        raise Singular("passive: AC = HC + Abs(HC) vanishes")
+    RC = sqrt(HC)
+    t1 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t1
+    XP2 = 1.0*CP12 + DXC*t1 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t2
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t2
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t5 = 3.3333333333333335*C4
+    t6 = 3.3333333333333335*S4
+    UL5_1 = -DW5_1*t6 + DW5_2*t5
+    UL5_2 = -DW5_1*t5 - DW5_2*t6
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t7 = 3.3333333333333335*C6
+    t8 = 3.3333333333333335*S6
+    UL7_1 = -DW7_1*t8 + DW7_2*t7
+    UL7_2 = -DW7_1*t7 - DW7_2*t8
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    qp = np.array([q1, q2, q5, q7]).reshape(4)
     return qp
 
 
@@ -1612,47 +1814,65 @@ def _batch_passive(qa):
     """passive on N states (NumPy arrays, leading axis N)."""
     qa = np.asarray(qa, dtype=float)
     N = qa.shape[0]
-    S1 = np.sin(qa[:, 0])
-    C1 = np.cos(qa[:, 0])
-    S3 = np.sin(qa[:, 1])
-    C3 = np.cos(qa[:, 1])
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not np.all(np.abs(DD1) > SINGULAR_EPS):
-        raise Singular("passive: DD1 vanishes in a state")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + np.abs(HL1)
-    if not np.all(np.abs(AL1) > SINGULAR_EPS):
-        raise Singular("passive: AL1 vanishes in a state")
-    KL12 = np.sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = np.arctan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    qp = _columns(N, [q2, q4]).reshape(N, 2)
+    S4 = np.sin(qa[:, 0])
+    C4 = np.cos(qa[:, 0])
+    S6 = np.sin(qa[:, 1])
+    C6 = np.cos(qa[:, 1])
+    t2 = 0.25 + 0.2*np.sqrt(2)
+    CS1_1 = -0.25*S4
+    CS1_2 = 0.25*C4
+    CS2_1 = 0.2 - 0.25*S6
+    CS2_2 = 0.25*C6
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not np.all(np.abs(DDC) > SINGULAR_EPS):
+        raise Singular("passive: DDC vanishes in a state")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + np.abs(HC)
+    if not np.all(np.abs(AC) > SINGULAR_EPS):
+        raise Singular("passive: AC vanishes in a state")
+    RC = np.sqrt(HC)
+    t1 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t1
+    XP2 = 1.0*CP12 + DXC*t1 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t2
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t2
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t5 = 3.3333333333333335*C4
+    t6 = 3.3333333333333335*S4
+    UL5_1 = -DW5_1*t6 + DW5_2*t5
+    UL5_2 = -DW5_1*t5 - DW5_2*t6
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    q5 = np.arctan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t7 = 3.3333333333333335*C6
+    t8 = 3.3333333333333335*S6
+    UL7_1 = -DW7_1*t8 + DW7_2*t7
+    UL7_2 = -DW7_1*t7 - DW7_2*t8
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    q7 = np.arctan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    qp = _columns(N, [q1, q2, q5, q7]).reshape(N, 4)
     return qp
 
 
 def loop_jacobian(qa):
-    """Kinematic constraints: qd_p = W qd_a, W = -Jp^+ Ja from the Jacobian of all closure equations (returns 1 where Jp loses column rank).
+    """Kinematic constraints: qd_p = W qd_a, W = dq_p/dq_a through the platform: dx/dq_a = A^-1 B (Gosselin-Angeles), then the legs' solution differentiated.
 
-    Input qa (2 values): actuated joint variables [q1, q3]
-    Returns W (4 values): W, 2 x 2 row-major (passive rows, actuated columns)
+    Input qa (2 values): actuated joint variables [q4, q6]
+    Returns W (8 values): W, 4 x 2 row-major (passive rows, actuated columns)
 
-    Cost: 53 mul, 42 add, 2 div, 12 fn.
+    Cost: 86 mul, 46 add, 2 div, 7 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -1661,69 +1881,96 @@ def loop_jacobian(qa):
     """
     if np.ndim(qa) > 1:
         return _batch_loop_jacobian(qa)
-    S1 = sin(qa[0])
-    C1 = cos(qa[0])
-    S3 = sin(qa[1])
-    C3 = cos(qa[1])
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not abs(DD1) > SINGULAR_EPS:
-        raise Singular("loop_jacobian: DD1 = DL11**2 + DL12**2 vanishes")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + abs(HL1)
-    if not abs(AL1) > SINGULAR_EPS:
-        raise Singular("loop_jacobian: AL1 = HL1 + Abs(HL1) vanishes")
-    KL12 = sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = cos(t10)
-    S2 = sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = cos(t11)
-    S4 = sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    JX1_2 = -Py06 + t2
-    JY1_2 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    JX1_4 = Py05 - t4
-    JY1_4 = -Px05 - t3
-    t12 = JX1_2*JY1_4 - JX1_4*JY1_2
-    DJ1 = 11.11111111111111*t12
-    if not abs(DJ1) > SINGULAR_EPS:
-        raise Singular("loop_jacobian: DJ1 = 11.1111111111111*t12 vanishes")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*JY1_4
-    MI112 = -IJ1*JX1_4
-    MI121 = -IJ1*JY1_2
-    MI122 = IJ1*JX1_2
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23 = -JY1_3*MI112 - MI111*Py05
-    W43 = -JY1_3*MI122 - MI121*Py05
-    W = np.array([W21, W23, W41, W43]).reshape(2, 2)
+    S4 = sin(qa[0])
+    C4 = cos(qa[0])
+    S6 = sin(qa[1])
+    C6 = cos(qa[1])
+    t3 = 0.25 + 0.2*sqrt(2)
+    CS1_1 = -0.25*S4
+    CS1_2 = 0.25*C4
+    t1 = 0.25*S6
+    CS2_1 = 0.2 - t1
+    CS2_2 = 0.25*C6
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not abs(DDC) > SINGULAR_EPS:
+        raise Singular("loop_jacobian: DDC = DXC**2 + DYC**2 vanishes")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + abs(HC)
+    if not abs(AC) > SINGULAR_EPS:
+        raise Singular("loop_jacobian: AC = HC + Abs(HC) vanishes")
+    RC = sqrt(HC)
+    t2 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t2
+    XP2 = 1.0*CP12 + DXC*t2 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t3
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t3
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t6 = 3.3333333333333335*C4
+    t7 = 3.3333333333333335*S4
+    t8 = -DW5_1*t7 + DW5_2*t6
+    t9 = DW5_1*t6 + DW5_2*t7
+    CT5 = 1.0*t8
+    ST5 = -1.0*t9
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t10 = 3.3333333333333335*C6
+    t11 = 3.3333333333333335*S6
+    t12 = -DW7_1*t11 + DW7_2*t10
+    t13 = DW7_1*t10 + DW7_2*t11
+    CT7 = 1.0*t12
+    ST7 = -1.0*t13
+    AJ11 = 2*DW5_1
+    AJ12 = 2*DW5_2
+    t16 = C4*DW5_1 + DW5_2*S4
+    BJ1 = -0.5*t16
+    AJ21 = 2*DW7_1
+    AJ22 = 2*DW7_2
+    t17 = C6*DW7_1 + DW7_2*S6
+    BJ2 = -0.5*t17
+    JXDET = AJ11*AJ22 - AJ12*AJ21
+    if not abs(JXDET) > SINGULAR_EPS:
+        raise Singular("loop_jacobian: JXDET = AJ11*AJ22 - AJ12*AJ21 vanishes")
+    JXID = 1.0/JXDET
+    t14 = BJ1*JXID
+    JXS11 = AJ22*t14
+    JXS12 = -AJ21*t14
+    t15 = BJ2*JXID
+    JXS21 = -AJ12*t15
+    JXS22 = AJ11*t15
+    dDW5_1_4 = CS1_2 + JXS11
+    dDW5_2_4 = -CS1_1 + JXS12
+    dUL5_1_4 = 3.3333333333333335*C4*dDW5_2_4 - dDW5_1_4*t7 - t9
+    dUL5_2_4 = -dDW5_1_4*t6 - dDW5_2_4*t7 - t8
+    dCT5_4 = 1.0*dUL5_1_4
+    dST5_4 = 1.0*dUL5_2_4
+    dq5_4 = CT5*dST5_4 - ST5*dCT5_4
+    dUL7_1_4 = -JXS11*t11 + JXS12*t10
+    dUL7_2_4 = -JXS11*t10 - JXS12*t11
+    dCT7_4 = 1.0*dUL7_1_4
+    dST7_4 = 1.0*dUL7_2_4
+    dq7_4 = CT7*dST7_4 - ST7*dCT7_4
+    dUL5_1_6 = -JXS21*t7 + JXS22*t6
+    dUL5_2_6 = -JXS21*t6 - JXS22*t7
+    dCT5_6 = 1.0*dUL5_1_6
+    dST5_6 = 1.0*dUL5_2_6
+    dq5_6 = CT5*dST5_6 - ST5*dCT5_6
+    dDW7_1_6 = CS2_2 + JXS21
+    dDW7_2_6 = JXS22 + t1
+    dUL7_1_6 = 3.3333333333333335*C6*dDW7_2_6 - dDW7_1_6*t11 - t13
+    dUL7_2_6 = -dDW7_1_6*t10 - dDW7_2_6*t11 - t12
+    dCT7_6 = 1.0*dUL7_1_6
+    dST7_6 = 1.0*dUL7_2_6
+    dq7_6 = CT7*dST7_6 - ST7*dCT7_6
+    W = np.array([JXS11, JXS21, JXS12, JXS22, dq5_4, dq5_6, dq7_4, dq7_6]).reshape(4, 2)
     return W
 
 
@@ -1731,82 +1978,109 @@ def _batch_loop_jacobian(qa):
     """loop_jacobian on N states (NumPy arrays, leading axis N)."""
     qa = np.asarray(qa, dtype=float)
     N = qa.shape[0]
-    S1 = np.sin(qa[:, 0])
-    C1 = np.cos(qa[:, 0])
-    S3 = np.sin(qa[:, 1])
-    C3 = np.cos(qa[:, 1])
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not np.all(np.abs(DD1) > SINGULAR_EPS):
-        raise Singular("loop_jacobian: DD1 vanishes in a state")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + np.abs(HL1)
-    if not np.all(np.abs(AL1) > SINGULAR_EPS):
-        raise Singular("loop_jacobian: AL1 vanishes in a state")
-    KL12 = np.sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = np.arctan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = np.cos(t10)
-    S2 = np.sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = np.cos(t11)
-    S4 = np.sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    JX1_2 = -Py06 + t2
-    JY1_2 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    JX1_4 = Py05 - t4
-    JY1_4 = -Px05 - t3
-    t12 = JX1_2*JY1_4 - JX1_4*JY1_2
-    DJ1 = 11.11111111111111*t12
-    if not np.all(np.abs(DJ1) > SINGULAR_EPS):
-        raise Singular("loop_jacobian: DJ1 vanishes in a state")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*JY1_4
-    MI112 = -IJ1*JX1_4
-    MI121 = -IJ1*JY1_2
-    MI122 = IJ1*JX1_2
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23 = -JY1_3*MI112 - MI111*Py05
-    W43 = -JY1_3*MI122 - MI121*Py05
-    W = _columns(N, [W21, W23, W41, W43]).reshape(N, 2, 2)
+    S4 = np.sin(qa[:, 0])
+    C4 = np.cos(qa[:, 0])
+    S6 = np.sin(qa[:, 1])
+    C6 = np.cos(qa[:, 1])
+    t3 = 0.25 + 0.2*np.sqrt(2)
+    CS1_1 = -0.25*S4
+    CS1_2 = 0.25*C4
+    t1 = 0.25*S6
+    CS2_1 = 0.2 - t1
+    CS2_2 = 0.25*C6
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not np.all(np.abs(DDC) > SINGULAR_EPS):
+        raise Singular("loop_jacobian: DDC vanishes in a state")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + np.abs(HC)
+    if not np.all(np.abs(AC) > SINGULAR_EPS):
+        raise Singular("loop_jacobian: AC vanishes in a state")
+    RC = np.sqrt(HC)
+    t2 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t2
+    XP2 = 1.0*CP12 + DXC*t2 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t3
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t3
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t6 = 3.3333333333333335*C4
+    t7 = 3.3333333333333335*S4
+    t8 = -DW5_1*t7 + DW5_2*t6
+    t9 = DW5_1*t6 + DW5_2*t7
+    CT5 = 1.0*t8
+    ST5 = -1.0*t9
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t10 = 3.3333333333333335*C6
+    t11 = 3.3333333333333335*S6
+    t12 = -DW7_1*t11 + DW7_2*t10
+    t13 = DW7_1*t10 + DW7_2*t11
+    CT7 = 1.0*t12
+    ST7 = -1.0*t13
+    AJ11 = 2*DW5_1
+    AJ12 = 2*DW5_2
+    t16 = C4*DW5_1 + DW5_2*S4
+    BJ1 = -0.5*t16
+    AJ21 = 2*DW7_1
+    AJ22 = 2*DW7_2
+    t17 = C6*DW7_1 + DW7_2*S6
+    BJ2 = -0.5*t17
+    JXDET = AJ11*AJ22 - AJ12*AJ21
+    if not np.all(np.abs(JXDET) > SINGULAR_EPS):
+        raise Singular("loop_jacobian: JXDET vanishes in a state")
+    JXID = 1.0/JXDET
+    t14 = BJ1*JXID
+    JXS11 = AJ22*t14
+    JXS12 = -AJ21*t14
+    t15 = BJ2*JXID
+    JXS21 = -AJ12*t15
+    JXS22 = AJ11*t15
+    dDW5_1_4 = CS1_2 + JXS11
+    dDW5_2_4 = -CS1_1 + JXS12
+    dUL5_1_4 = 3.3333333333333335*C4*dDW5_2_4 - dDW5_1_4*t7 - t9
+    dUL5_2_4 = -dDW5_1_4*t6 - dDW5_2_4*t7 - t8
+    dCT5_4 = 1.0*dUL5_1_4
+    dST5_4 = 1.0*dUL5_2_4
+    dq5_4 = CT5*dST5_4 - ST5*dCT5_4
+    dUL7_1_4 = -JXS11*t11 + JXS12*t10
+    dUL7_2_4 = -JXS11*t10 - JXS12*t11
+    dCT7_4 = 1.0*dUL7_1_4
+    dST7_4 = 1.0*dUL7_2_4
+    dq7_4 = CT7*dST7_4 - ST7*dCT7_4
+    dUL5_1_6 = -JXS21*t7 + JXS22*t6
+    dUL5_2_6 = -JXS21*t6 - JXS22*t7
+    dCT5_6 = 1.0*dUL5_1_6
+    dST5_6 = 1.0*dUL5_2_6
+    dq5_6 = CT5*dST5_6 - ST5*dCT5_6
+    dDW7_1_6 = CS2_2 + JXS21
+    dDW7_2_6 = JXS22 + t1
+    dUL7_1_6 = 3.3333333333333335*C6*dDW7_2_6 - dDW7_1_6*t11 - t13
+    dUL7_2_6 = -dDW7_1_6*t10 - dDW7_2_6*t11 - t12
+    dCT7_6 = 1.0*dUL7_1_6
+    dST7_6 = 1.0*dUL7_2_6
+    dq7_6 = CT7*dST7_6 - ST7*dCT7_6
+    W = _columns(N, [JXS11, JXS21, JXS12, JXS22, dq5_4, dq5_6, dq7_4, dq7_6]).reshape(N, 4, 2)
     return W
 
 
 def loop_rates(qa, qda, qdda):
-    """Passive joint velocities and accelerations: qd_p = W qd_a, qdd_p = W qdd_a + w (w = -Jp^+ dJc/dt qd).
+    """Passive joint velocities and accelerations: qd_p = W qd_a, qdd_p = W qdd_a + w (the platform's xdd = A^-1 (B qdd_a - F''), then the legs).
 
-    Input qa (2 values): actuated joint variables [q1, q3]
+    Input qa (2 values): actuated joint variables [q4, q6]
     Input qda (2 values): actuated joint velocities
     Input qdda (2 values): actuated joint accelerations
-    Returns qdp (2 values): passive joint velocities
-    Returns qddp (2 values): passive joint accelerations
+    Returns qdp (4 values): passive joint velocities
+    Returns qddp (4 values): passive joint accelerations
 
-    Cost: 77 mul, 59 add, 2 div, 12 fn.
+    Cost: 164 mul, 86 add, 2 div, 7 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -1815,90 +2089,144 @@ def loop_rates(qa, qda, qdda):
     """
     if np.ndim(qa) > 1:
         return _batch_loop_rates(qa, qda, qdda)
-    S1 = sin(qa[0])
-    C1 = cos(qa[0])
-    S3 = sin(qa[1])
-    C3 = cos(qa[1])
-    t16 = qda[0]*qda[0]
-    t17 = qda[1]*qda[1]
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not abs(DD1) > SINGULAR_EPS:
-        raise Singular("loop_rates: DD1 = DL11**2 + DL12**2 vanishes")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + abs(HL1)
-    if not abs(AL1) > SINGULAR_EPS:
-        raise Singular("loop_rates: AL1 = HL1 + Abs(HL1) vanishes")
-    KL12 = sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = cos(t10)
-    S2 = sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = cos(t11)
-    S4 = sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    t12 = -Py06 + t2
-    t13 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    t14 = Py05 - t4
-    t15 = -Px05 - t3
-    t20 = t12*t15 - t13*t14
-    DJ1 = 11.11111111111111*t20
-    if not abs(DJ1) > SINGULAR_EPS:
-        raise Singular("loop_rates: DJ1 = 11.1111111111111*t20 vanishes")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*t15
-    MI112 = -IJ1*t14
-    MI121 = -IJ1*t13
-    MI122 = IJ1*t12
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23 = -JY1_3*MI112 - MI111*Py05
-    W43 = -JY1_3*MI122 - MI121*Py05
-    qd2 = W21*qda[0] + W23*qda[1]
-    qd4 = W41*qda[0] + W43*qda[1]
-    WL1a_2z = qda[0] + qd2
-    AL1a_2x = t1*t16
-    AL1a_2y = -t16*t2
-    WL1b_4z = qda[1] + qd4
-    AL1b_4x = -t17*(-t3 - 0.2)
-    AL1b_4y = -t17*t4
-    t18 = WL1b_4z*WL1b_4z
-    AL1b_5x = AL1b_4x + t15*t18
-    AL1b_5y = AL1b_4y - t14*t18
-    t19 = WL1a_2z*WL1a_2z
-    GX1 = AL1a_2x - AL1b_5x - t13*t19
-    GY1 = AL1a_2y - AL1b_5y + t12*t19
-    WD2 = -GX1*MI111 - GY1*MI112
-    WD4 = -GX1*MI121 - GY1*MI122
-    qdd2 = W21*qdda[0] + W23*qdda[1] + WD2
-    qdd4 = W41*qdda[0] + W43*qdda[1] + WD4
-    qdp = np.array([qd2, qd4]).reshape(2)
-    qddp = np.array([qdd2, qdd4]).reshape(2)
+    t1 = sin(qa[0])
+    t2 = cos(qa[0])
+    t3 = sin(qa[1])
+    t4 = cos(qa[1])
+    t6 = 0.25 + 0.2*sqrt(2)
+    t19 = qda[0]*qda[0]
+    t22 = qda[1]*qda[1]
+    CS1_1 = -0.25*t1
+    CS1_2 = 0.25*t2
+    CS2_1 = 0.2 - 0.25*t3
+    CS2_2 = 0.25*t4
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not abs(DDC) > SINGULAR_EPS:
+        raise Singular("loop_rates: DDC = DXC**2 + DYC**2 vanishes")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + abs(HC)
+    if not abs(AC) > SINGULAR_EPS:
+        raise Singular("loop_rates: AC = HC + Abs(HC) vanishes")
+    RC = sqrt(HC)
+    t5 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t5
+    XP2 = 1.0*CP12 + DXC*t5 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t6
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t6
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t9 = 3.3333333333333335*t2
+    t10 = 3.3333333333333335*t1
+    UL5_1 = -DW5_1*t10 + DW5_2*t9
+    UL5_2 = -DW5_1*t9 - DW5_2*t10
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t11 = 3.3333333333333335*t4
+    t12 = 3.3333333333333335*t3
+    UL7_1 = -DW7_1*t12 + DW7_2*t11
+    UL7_2 = -DW7_1*t11 - DW7_2*t12
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    t13 = 2*DW5_1
+    t14 = 2*DW5_2
+    t35 = DW5_1*t2 + DW5_2*t1
+    BJ1 = -0.5*t35
+    t15 = 2*DW7_1
+    t16 = 2*DW7_2
+    t36 = DW7_1*t4 + DW7_2*t3
+    BJ2 = -0.5*t36
+    JXDET = t13*t16 - t14*t15
+    if not abs(JXDET) > SINGULAR_EPS:
+        raise Singular("loop_rates: JXDET = t13*t16 - t14*t15 vanishes")
+    JXID = 1.0/JXDET
+    t17 = BJ1*JXID
+    JXS11 = t16*t17
+    JXS12 = -t15*t17
+    t18 = BJ2*JXID
+    JXS21 = -t14*t18
+    JXS22 = t13*t18
+    XD1 = JXS11*qda[0] + JXS21*qda[1]
+    XD2 = JXS12*qda[0] + JXS22*qda[1]
+    dS4_z = qda[0]*t2
+    t20 = t1*t19
+    dC4_z = -qda[0]*t1
+    t21 = t19*t2
+    dS6_z = qda[1]*t4
+    t23 = t22*t3
+    dC6_z = -qda[1]*t3
+    t24 = t22*t4
+    dCS1_1_z = -0.25*dS4_z
+    ddCS1_1_z = 0.25*t20
+    dCS1_2_z = 0.25*dC4_z
+    ddCS1_2_z = -0.25*t21
+    dCS2_1_z = -0.25*dS6_z
+    ddCS2_1_z = 0.25*t23
+    dCS2_2_z = 0.25*dC6_z
+    ddCS2_2_z = -0.25*t24
+    dDW5_1_z = XD1 - dCS1_1_z
+    dDW5_2_z = XD2 - dCS1_2_z
+    dDW7_1_z = XD1 - dCS2_1_z
+    dDW7_2_z = XD2 - dCS2_2_z
+    t37 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z
+    ddFC1_z = -ddCS1_1_z*t13 - ddCS1_2_z*t14 + 2*t37
+    t38 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z
+    ddFC2_z = -ddCS2_1_z*t15 - ddCS2_2_z*t16 + 2*t38
+    t25 = BJ2*qdda[1] - ddFC2_z
+    t26 = BJ1*qdda[0] - ddFC1_z
+    XAS11 = JXID*(-t14*t25 + t16*t26)
+    XAS12 = JXID*(t13*t25 - t15*t26)
+    ddS4_t = qdda[0]*t2 - t20
+    ddC4_t = -qdda[0]*t1 - t21
+    ddS6_t = qdda[1]*t4 - t23
+    ddC6_t = -qdda[1]*t3 - t24
+    ddCS1_1_t = -0.25*ddS4_t
+    ddCS1_2_t = 0.25*ddC4_t
+    ddCS2_1_t = -0.25*ddS6_t
+    ddCS2_2_t = 0.25*ddC6_t
+    ddDW5_1_t = XAS11 - ddCS1_1_t
+    ddDW5_2_t = XAS12 - ddCS1_2_t
+    t27 = 3.3333333333333335*DW5_1
+    t28 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dC4_z*t28 - dDW5_1_z*t10 + dDW5_2_z*t9 - dS4_z*t27
+    t29 = 6.666666666666667*dC4_z
+    t30 = 6.666666666666667*dS4_z
+    ddUL5_1_t = -dDW5_1_z*t30 + dDW5_2_z*t29 + ddC4_t*t28 - ddDW5_1_t*t10 + ddDW5_2_t*t9 - ddS4_t*t27
+    dUL5_2_t = -dC4_z*t27 - dDW5_1_z*t9 - dDW5_2_z*t10 - dS4_z*t28
+    ddUL5_2_t = -dDW5_1_z*t29 - dDW5_2_z*t30 - ddC4_t*t27 - ddDW5_1_t*t9 - ddDW5_2_t*t10 - ddS4_t*t28
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    ddDW7_1_t = XAS11 - ddCS2_1_t
+    ddDW7_2_t = XAS12 - ddCS2_2_t
+    t31 = 3.3333333333333335*DW7_1
+    t32 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dC6_z*t32 - dDW7_1_z*t12 + dDW7_2_z*t11 - dS6_z*t31
+    t33 = 6.666666666666667*dC6_z
+    t34 = 6.666666666666667*dS6_z
+    ddUL7_1_t = -dDW7_1_z*t34 + dDW7_2_z*t33 + ddC6_t*t32 - ddDW7_1_t*t12 + ddDW7_2_t*t11 - ddS6_t*t31
+    dUL7_2_t = -dC6_z*t31 - dDW7_1_z*t11 - dDW7_2_z*t12 - dS6_z*t32
+    ddUL7_2_t = -dDW7_1_z*t33 - dDW7_2_z*t34 - ddC6_t*t31 - ddDW7_1_t*t11 - ddDW7_2_t*t12 - ddS6_t*t32
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    qdp = np.array([XD1, XD2, dq5_t, dq7_t]).reshape(4)
+    qddp = np.array([XAS11, XAS12, ddq5_t, ddq7_t]).reshape(4)
     return qdp, qddp
 
 
@@ -1908,100 +2236,154 @@ def _batch_loop_rates(qa, qda, qdda):
     qda = np.asarray(qda, dtype=float)
     qdda = np.asarray(qdda, dtype=float)
     N = qa.shape[0]
-    S1 = np.sin(qa[:, 0])
-    C1 = np.cos(qa[:, 0])
-    S3 = np.sin(qa[:, 1])
-    C3 = np.cos(qa[:, 1])
-    t16 = qda[:, 0]*qda[:, 0]
-    t17 = qda[:, 1]*qda[:, 1]
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not np.all(np.abs(DD1) > SINGULAR_EPS):
-        raise Singular("loop_rates: DD1 vanishes in a state")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + np.abs(HL1)
-    if not np.all(np.abs(AL1) > SINGULAR_EPS):
-        raise Singular("loop_rates: AL1 vanishes in a state")
-    KL12 = np.sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = np.arctan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = np.cos(t10)
-    S2 = np.sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = np.cos(t11)
-    S4 = np.sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    t12 = -Py06 + t2
-    t13 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    t14 = Py05 - t4
-    t15 = -Px05 - t3
-    t20 = t12*t15 - t13*t14
-    DJ1 = 11.11111111111111*t20
-    if not np.all(np.abs(DJ1) > SINGULAR_EPS):
-        raise Singular("loop_rates: DJ1 vanishes in a state")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*t15
-    MI112 = -IJ1*t14
-    MI121 = -IJ1*t13
-    MI122 = IJ1*t12
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23 = -JY1_3*MI112 - MI111*Py05
-    W43 = -JY1_3*MI122 - MI121*Py05
-    qd2 = W21*qda[:, 0] + W23*qda[:, 1]
-    qd4 = W41*qda[:, 0] + W43*qda[:, 1]
-    WL1a_2z = qda[:, 0] + qd2
-    AL1a_2x = t1*t16
-    AL1a_2y = -t16*t2
-    WL1b_4z = qda[:, 1] + qd4
-    AL1b_4x = -t17*(-t3 - 0.2)
-    AL1b_4y = -t17*t4
-    t18 = WL1b_4z*WL1b_4z
-    AL1b_5x = AL1b_4x + t15*t18
-    AL1b_5y = AL1b_4y - t14*t18
-    t19 = WL1a_2z*WL1a_2z
-    GX1 = AL1a_2x - AL1b_5x - t13*t19
-    GY1 = AL1a_2y - AL1b_5y + t12*t19
-    WD2 = -GX1*MI111 - GY1*MI112
-    WD4 = -GX1*MI121 - GY1*MI122
-    qdd2 = W21*qdda[:, 0] + W23*qdda[:, 1] + WD2
-    qdd4 = W41*qdda[:, 0] + W43*qdda[:, 1] + WD4
-    qdp = _columns(N, [qd2, qd4]).reshape(N, 2)
-    qddp = _columns(N, [qdd2, qdd4]).reshape(N, 2)
+    t1 = np.sin(qa[:, 0])
+    t2 = np.cos(qa[:, 0])
+    t3 = np.sin(qa[:, 1])
+    t4 = np.cos(qa[:, 1])
+    t6 = 0.25 + 0.2*np.sqrt(2)
+    t19 = qda[:, 0]*qda[:, 0]
+    t22 = qda[:, 1]*qda[:, 1]
+    CS1_1 = -0.25*t1
+    CS1_2 = 0.25*t2
+    CS2_1 = 0.2 - 0.25*t3
+    CS2_2 = 0.25*t4
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not np.all(np.abs(DDC) > SINGULAR_EPS):
+        raise Singular("loop_rates: DDC vanishes in a state")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + np.abs(HC)
+    if not np.all(np.abs(AC) > SINGULAR_EPS):
+        raise Singular("loop_rates: AC vanishes in a state")
+    RC = np.sqrt(HC)
+    t5 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t5
+    XP2 = 1.0*CP12 + DXC*t5 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t6
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t6
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t9 = 3.3333333333333335*t2
+    t10 = 3.3333333333333335*t1
+    UL5_1 = -DW5_1*t10 + DW5_2*t9
+    UL5_2 = -DW5_1*t9 - DW5_2*t10
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t11 = 3.3333333333333335*t4
+    t12 = 3.3333333333333335*t3
+    UL7_1 = -DW7_1*t12 + DW7_2*t11
+    UL7_2 = -DW7_1*t11 - DW7_2*t12
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    t13 = 2*DW5_1
+    t14 = 2*DW5_2
+    t35 = DW5_1*t2 + DW5_2*t1
+    BJ1 = -0.5*t35
+    t15 = 2*DW7_1
+    t16 = 2*DW7_2
+    t36 = DW7_1*t4 + DW7_2*t3
+    BJ2 = -0.5*t36
+    JXDET = t13*t16 - t14*t15
+    if not np.all(np.abs(JXDET) > SINGULAR_EPS):
+        raise Singular("loop_rates: JXDET vanishes in a state")
+    JXID = 1.0/JXDET
+    t17 = BJ1*JXID
+    JXS11 = t16*t17
+    JXS12 = -t15*t17
+    t18 = BJ2*JXID
+    JXS21 = -t14*t18
+    JXS22 = t13*t18
+    XD1 = JXS11*qda[:, 0] + JXS21*qda[:, 1]
+    XD2 = JXS12*qda[:, 0] + JXS22*qda[:, 1]
+    dS4_z = qda[:, 0]*t2
+    t20 = t1*t19
+    dC4_z = -qda[:, 0]*t1
+    t21 = t19*t2
+    dS6_z = qda[:, 1]*t4
+    t23 = t22*t3
+    dC6_z = -qda[:, 1]*t3
+    t24 = t22*t4
+    dCS1_1_z = -0.25*dS4_z
+    ddCS1_1_z = 0.25*t20
+    dCS1_2_z = 0.25*dC4_z
+    ddCS1_2_z = -0.25*t21
+    dCS2_1_z = -0.25*dS6_z
+    ddCS2_1_z = 0.25*t23
+    dCS2_2_z = 0.25*dC6_z
+    ddCS2_2_z = -0.25*t24
+    dDW5_1_z = XD1 - dCS1_1_z
+    dDW5_2_z = XD2 - dCS1_2_z
+    dDW7_1_z = XD1 - dCS2_1_z
+    dDW7_2_z = XD2 - dCS2_2_z
+    t37 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z
+    ddFC1_z = -ddCS1_1_z*t13 - ddCS1_2_z*t14 + 2*t37
+    t38 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z
+    ddFC2_z = -ddCS2_1_z*t15 - ddCS2_2_z*t16 + 2*t38
+    t25 = BJ2*qdda[:, 1] - ddFC2_z
+    t26 = BJ1*qdda[:, 0] - ddFC1_z
+    XAS11 = JXID*(-t14*t25 + t16*t26)
+    XAS12 = JXID*(t13*t25 - t15*t26)
+    ddS4_t = qdda[:, 0]*t2 - t20
+    ddC4_t = -qdda[:, 0]*t1 - t21
+    ddS6_t = qdda[:, 1]*t4 - t23
+    ddC6_t = -qdda[:, 1]*t3 - t24
+    ddCS1_1_t = -0.25*ddS4_t
+    ddCS1_2_t = 0.25*ddC4_t
+    ddCS2_1_t = -0.25*ddS6_t
+    ddCS2_2_t = 0.25*ddC6_t
+    ddDW5_1_t = XAS11 - ddCS1_1_t
+    ddDW5_2_t = XAS12 - ddCS1_2_t
+    t27 = 3.3333333333333335*DW5_1
+    t28 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dC4_z*t28 - dDW5_1_z*t10 + dDW5_2_z*t9 - dS4_z*t27
+    t29 = 6.666666666666667*dC4_z
+    t30 = 6.666666666666667*dS4_z
+    ddUL5_1_t = -dDW5_1_z*t30 + dDW5_2_z*t29 + ddC4_t*t28 - ddDW5_1_t*t10 + ddDW5_2_t*t9 - ddS4_t*t27
+    dUL5_2_t = -dC4_z*t27 - dDW5_1_z*t9 - dDW5_2_z*t10 - dS4_z*t28
+    ddUL5_2_t = -dDW5_1_z*t29 - dDW5_2_z*t30 - ddC4_t*t27 - ddDW5_1_t*t9 - ddDW5_2_t*t10 - ddS4_t*t28
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    ddDW7_1_t = XAS11 - ddCS2_1_t
+    ddDW7_2_t = XAS12 - ddCS2_2_t
+    t31 = 3.3333333333333335*DW7_1
+    t32 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dC6_z*t32 - dDW7_1_z*t12 + dDW7_2_z*t11 - dS6_z*t31
+    t33 = 6.666666666666667*dC6_z
+    t34 = 6.666666666666667*dS6_z
+    ddUL7_1_t = -dDW7_1_z*t34 + dDW7_2_z*t33 + ddC6_t*t32 - ddDW7_1_t*t12 + ddDW7_2_t*t11 - ddS6_t*t31
+    dUL7_2_t = -dC6_z*t31 - dDW7_1_z*t11 - dDW7_2_z*t12 - dS6_z*t32
+    ddUL7_2_t = -dDW7_1_z*t33 - dDW7_2_z*t34 - ddC6_t*t31 - ddDW7_1_t*t11 - ddDW7_2_t*t12 - ddS6_t*t32
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    qdp = _columns(N, [XD1, XD2, dq5_t, dq7_t]).reshape(N, 4)
+    qddp = _columns(N, [XAS11, XAS12, ddq5_t, ddq7_t]).reshape(N, 4)
     return qdp, qddp
 
 
 def dgm_closed(qa):
     """Direct geometric model of the closed structure in its actuated joints: the tree's DGM at q = (q_a, q_p(q_a)).
 
-    Input qa (2 values): actuated joint variables [q1, q3]
+    Input qa (2 values): actuated joint variables [q4, q6]
     Returns T (16 values): homogeneous transform, row-major 4x4 [[sx nx ax Px] [sy ny ay Py] [sz nz az Pz] [0 0 0 1]]
 
-    Cost: 20 mul, 20 add, 1 div, 9 fn.
+    Cost: 30 mul, 23 add, 1 div, 10 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -2010,37 +2392,49 @@ def dgm_closed(qa):
     """
     if np.ndim(qa) > 1:
         return _batch_dgm_closed(qa)
-    S1 = sin(qa[0])
-    C1 = cos(qa[0])
-    S3 = sin(qa[1])
-    C3 = cos(qa[1])
-    PL111 = -0.25*S1
-    PL112 = 0.25*C1
-    t1 = 0.25*S3 - 0.2
-    t2 = 0.25*C3
-    DL11 = -PL111 - t1
-    DL12 = -PL112 + t2
-    DD1 = DL11*DL11 + DL12*DL12
-    if not abs(DD1) > SINGULAR_EPS:
-        raise Singular("dgm_closed: DD1 = DL11**2 + DL12**2 vanishes")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + abs(HL1)
-    if not abs(AL1) > SINGULAR_EPS:
-        raise Singular("dgm_closed: AL1 = HL1 + Abs(HL1) vanishes")
-    KL12 = sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 + PL111
-    PL122 = DL11*KL12 + (0.5)*DL12 + PL112
-    t3 = PL122 - t2
-    t4 = PL121 + t1
-    XL4 = C3*t3 - S3*t4
-    YL4 = -C3*t4 - S3*t3
-    q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t5 = qa[1] + q4 + 0.339836909454122
-    C34 = cos(t5)
-    S34 = sin(t5)
-    Px05 = -0.3*S34 - t1
-    Py05 = 0.3*C34 + t2
-    T = np.array([-S34, -C34, 0, Px05, C34, -S34, 0, Py05, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(4, 4)
+    S4 = sin(qa[0])
+    C4 = cos(qa[0])
+    S6 = sin(qa[1])
+    C6 = cos(qa[1])
+    t2 = 0.25 + 0.2*sqrt(2)
+    CS1_1 = -0.25*S4
+    CS1_2 = 0.25*C4
+    CS2_1 = 0.2 - 0.25*S6
+    CS2_2 = 0.25*C6
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not abs(DDC) > SINGULAR_EPS:
+        raise Singular("dgm_closed: DDC = DXC**2 + DYC**2 vanishes")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + abs(HC)
+    if not abs(AC) > SINGULAR_EPS:
+        raise Singular("dgm_closed: AC = HC + Abs(HC) vanishes")
+    RC = sqrt(HC)
+    t1 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t1
+    XP2 = 1.0*CP12 + DXC*t1 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t2
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t2
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t3 = 3.3333333333333335*C6
+    t4 = 3.3333333333333335*S6
+    UL7_1 = -DW7_1*t4 + DW7_2*t3
+    UL7_2 = -DW7_1*t3 - DW7_2*t4
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    t5 = qa[1] + q7 + 0.339836909454122
+    C67 = cos(t5)
+    S67 = sin(t5)
+    T = np.array([-S67, -C67, 0, CS2_1, C67, -S67, 0, CS2_2, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(4, 4)
     return T
 
 
@@ -2048,50 +2442,1109 @@ def _batch_dgm_closed(qa):
     """dgm_closed on N states (NumPy arrays, leading axis N)."""
     qa = np.asarray(qa, dtype=float)
     N = qa.shape[0]
-    S1 = np.sin(qa[:, 0])
-    C1 = np.cos(qa[:, 0])
-    S3 = np.sin(qa[:, 1])
-    C3 = np.cos(qa[:, 1])
-    PL111 = -0.25*S1
-    PL112 = 0.25*C1
-    t1 = 0.25*S3 - 0.2
-    t2 = 0.25*C3
-    DL11 = -PL111 - t1
-    DL12 = -PL112 + t2
-    DD1 = DL11*DL11 + DL12*DL12
-    if not np.all(np.abs(DD1) > SINGULAR_EPS):
-        raise Singular("dgm_closed: DD1 vanishes in a state")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + np.abs(HL1)
-    if not np.all(np.abs(AL1) > SINGULAR_EPS):
-        raise Singular("dgm_closed: AL1 vanishes in a state")
-    KL12 = np.sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 + PL111
-    PL122 = DL11*KL12 + (0.5)*DL12 + PL112
-    t3 = PL122 - t2
-    t4 = PL121 + t1
-    XL4 = C3*t3 - S3*t4
-    YL4 = -C3*t4 - S3*t3
-    q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t5 = qa[:, 1] + q4 + 0.339836909454122
-    C34 = np.cos(t5)
-    S34 = np.sin(t5)
-    Px05 = -0.3*S34 - t1
-    Py05 = 0.3*C34 + t2
-    T = _columns(N, [-S34, -C34, 0, Px05, C34, -S34, 0, Py05, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(N, 4, 4)
+    S4 = np.sin(qa[:, 0])
+    C4 = np.cos(qa[:, 0])
+    S6 = np.sin(qa[:, 1])
+    C6 = np.cos(qa[:, 1])
+    t2 = 0.25 + 0.2*np.sqrt(2)
+    CS1_1 = -0.25*S4
+    CS1_2 = 0.25*C4
+    CS2_1 = 0.2 - 0.25*S6
+    CS2_2 = 0.25*C6
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not np.all(np.abs(DDC) > SINGULAR_EPS):
+        raise Singular("dgm_closed: DDC vanishes in a state")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + np.abs(HC)
+    if not np.all(np.abs(AC) > SINGULAR_EPS):
+        raise Singular("dgm_closed: AC vanishes in a state")
+    RC = np.sqrt(HC)
+    t1 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t1
+    XP2 = 1.0*CP12 + DXC*t1 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t2
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t2
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t3 = 3.3333333333333335*C6
+    t4 = 3.3333333333333335*S6
+    UL7_1 = -DW7_1*t4 + DW7_2*t3
+    UL7_2 = -DW7_1*t3 - DW7_2*t4
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    q7 = np.arctan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    t5 = qa[:, 1] + q7 + 0.339836909454122
+    C67 = np.cos(t5)
+    S67 = np.sin(t5)
+    T = _columns(N, [-S67, -C67, 0, CS2_1, C67, -S67, 0, CS2_2, 0, 0, 1, 0, 0, 0, 0, 1]).reshape(N, 4, 4)
     return T
+
+
+def regressor_closed(qa, qda, qdda):
+    """Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method).
+
+    Input qa (2 values): actuated joint variables [q4, q6]
+    Input qda (2 values): actuated joint velocities
+    Input qdda (2 values): actuated joint accelerations
+    Returns Phi (38 values): Phi_a, 2 x 19 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
+
+    Cost: 246 mul, 133 add, 2 div, 17 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with qa of shape (N, 2) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(qa) > 1:
+        return _batch_regressor_closed(qa, qda, qdda)
+    t1 = sin(qa[0])
+    t2 = cos(qa[0])
+    t3 = sin(qa[1])
+    t4 = cos(qa[1])
+    t7 = 0.25 + 0.2*sqrt(2)
+    t24 = qda[0]*qda[0]
+    t27 = qda[1]*qda[1]
+    dGAM4_FS4 = _sign(qda[0])
+    dGAM6_FS6 = _sign(qda[1])
+    CS1_1 = -0.25*t1
+    CS1_2 = 0.25*t2
+    t5 = 0.25*t3
+    CS2_1 = 0.2 - t5
+    CS2_2 = 0.25*t4
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not abs(DDC) > SINGULAR_EPS:
+        raise Singular("regressor_closed: DDC = DXC**2 + DYC**2 vanishes")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + abs(HC)
+    if not abs(AC) > SINGULAR_EPS:
+        raise Singular("regressor_closed: AC = HC + Abs(HC) vanishes")
+    RC = sqrt(HC)
+    t6 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t6
+    XP2 = 1.0*CP12 + DXC*t6 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t7
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t7
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t10 = 3.3333333333333335*t2
+    t11 = 3.3333333333333335*t1
+    t12 = -DW5_1*t11 + DW5_2*t10
+    t13 = DW5_1*t10 + DW5_2*t11
+    CT5 = 1.0*t12
+    ST5 = -1.0*t13
+    q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t14 = 3.3333333333333335*t4
+    t15 = 3.3333333333333335*t3
+    t16 = -DW7_1*t15 + DW7_2*t14
+    t17 = DW7_1*t14 + DW7_2*t15
+    CT7 = 1.0*t16
+    ST7 = -1.0*t17
+    q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    t18 = 2*DW5_1
+    t19 = 2*DW5_2
+    t44 = DW5_1*t2 + DW5_2*t1
+    BJ1 = -0.5*t44
+    t20 = 2*DW7_1
+    t21 = 2*DW7_2
+    t45 = DW7_1*t4 + DW7_2*t3
+    BJ2 = -0.5*t45
+    JXDET = t18*t21 - t19*t20
+    if not abs(JXDET) > SINGULAR_EPS:
+        raise Singular("regressor_closed: JXDET = t18*t21 - t19*t20 vanishes")
+    JXID = 1.0/JXDET
+    t22 = BJ1*JXID
+    JXS11 = t21*t22
+    JXS12 = -t20*t22
+    t23 = BJ2*JXID
+    JXS21 = -t19*t23
+    JXS22 = t18*t23
+    dDW5_1_4 = CS1_2 + JXS11
+    dDW5_2_4 = -CS1_1 + JXS12
+    dUL5_1_4 = -dDW5_1_4*t11 + 3.3333333333333335*dDW5_2_4*t2 - t13
+    dUL5_2_4 = -dDW5_1_4*t10 - dDW5_2_4*t11 - t12
+    dCT5_4 = 1.0*dUL5_1_4
+    dST5_4 = 1.0*dUL5_2_4
+    dq5_4 = CT5*dST5_4 - ST5*dCT5_4
+    dUL7_1_4 = -JXS11*t15 + JXS12*t14
+    dUL7_2_4 = -JXS11*t14 - JXS12*t15
+    dCT7_4 = 1.0*dUL7_1_4
+    dST7_4 = 1.0*dUL7_2_4
+    dq7_4 = CT7*dST7_4 - ST7*dCT7_4
+    dUL5_1_6 = -JXS21*t11 + JXS22*t10
+    dUL5_2_6 = -JXS21*t10 - JXS22*t11
+    dCT5_6 = 1.0*dUL5_1_6
+    dST5_6 = 1.0*dUL5_2_6
+    dq5_6 = CT5*dST5_6 - ST5*dCT5_6
+    dDW7_1_6 = CS2_2 + JXS21
+    dDW7_2_6 = JXS22 + t5
+    dUL7_1_6 = -dDW7_1_6*t15 + 3.3333333333333335*dDW7_2_6*t4 - t17
+    dUL7_2_6 = -dDW7_1_6*t14 - dDW7_2_6*t15 - t16
+    dCT7_6 = 1.0*dUL7_1_6
+    dST7_6 = 1.0*dUL7_2_6
+    dq7_6 = CT7*dST7_6 - ST7*dCT7_6
+    XD1 = JXS11*qda[0] + JXS21*qda[1]
+    XD2 = JXS12*qda[0] + JXS22*qda[1]
+    dS4_z = qda[0]*t2
+    t25 = t1*t24
+    dC4_z = -qda[0]*t1
+    t26 = t2*t24
+    dS6_z = qda[1]*t4
+    t28 = t27*t3
+    dC6_z = -qda[1]*t3
+    t29 = t27*t4
+    dCS1_1_z = -0.25*dS4_z
+    ddCS1_1_z = 0.25*t25
+    dCS1_2_z = 0.25*dC4_z
+    ddCS1_2_z = -0.25*t26
+    dCS2_1_z = -0.25*dS6_z
+    ddCS2_1_z = 0.25*t28
+    dCS2_2_z = 0.25*dC6_z
+    ddCS2_2_z = -0.25*t29
+    dDW5_1_z = XD1 - dCS1_1_z
+    dDW5_2_z = XD2 - dCS1_2_z
+    dDW7_1_z = XD1 - dCS2_1_z
+    dDW7_2_z = XD2 - dCS2_2_z
+    t46 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z
+    ddFC1_z = -ddCS1_1_z*t18 - ddCS1_2_z*t19 + 2*t46
+    t47 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z
+    ddFC2_z = -ddCS2_1_z*t20 - ddCS2_2_z*t21 + 2*t47
+    t30 = BJ2*qdda[1] - ddFC2_z
+    t31 = BJ1*qdda[0] - ddFC1_z
+    XAS11 = JXID*(-t19*t30 + t21*t31)
+    XAS12 = JXID*(t18*t30 - t20*t31)
+    ddS4_t = qdda[0]*t2 - t25
+    ddC4_t = -qdda[0]*t1 - t26
+    ddS6_t = qdda[1]*t4 - t28
+    ddC6_t = -qdda[1]*t3 - t29
+    ddCS1_1_t = -0.25*ddS4_t
+    ddCS1_2_t = 0.25*ddC4_t
+    ddCS2_1_t = -0.25*ddS6_t
+    ddCS2_2_t = 0.25*ddC6_t
+    ddDW5_1_t = XAS11 - ddCS1_1_t
+    ddDW5_2_t = XAS12 - ddCS1_2_t
+    t32 = 3.3333333333333335*DW5_1
+    t33 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dC4_z*t33 - dDW5_1_z*t11 + dDW5_2_z*t10 - dS4_z*t32
+    t34 = 6.666666666666667*dC4_z
+    t35 = 6.666666666666667*dS4_z
+    ddUL5_1_t = -dDW5_1_z*t35 + dDW5_2_z*t34 + ddC4_t*t33 - ddDW5_1_t*t11 + ddDW5_2_t*t10 - ddS4_t*t32
+    dUL5_2_t = -dC4_z*t32 - dDW5_1_z*t10 - dDW5_2_z*t11 - dS4_z*t33
+    ddUL5_2_t = -dDW5_1_z*t34 - dDW5_2_z*t35 - ddC4_t*t32 - ddDW5_1_t*t10 - ddDW5_2_t*t11 - ddS4_t*t33
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    ddDW7_1_t = XAS11 - ddCS2_1_t
+    ddDW7_2_t = XAS12 - ddCS2_2_t
+    t36 = 3.3333333333333335*DW7_1
+    t37 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dC6_z*t37 - dDW7_1_z*t15 + dDW7_2_z*t14 - dS6_z*t36
+    t38 = 6.666666666666667*dC6_z
+    t39 = 6.666666666666667*dS6_z
+    ddUL7_1_t = -dDW7_1_z*t39 + dDW7_2_z*t38 + ddC6_t*t37 - ddDW7_1_t*t15 + ddDW7_2_t*t14 - ddS6_t*t36
+    dUL7_2_t = -dC6_z*t36 - dDW7_1_z*t14 - dDW7_2_z*t15 - dS6_z*t37
+    ddUL7_2_t = -dDW7_1_z*t38 - dDW7_2_z*t39 - ddC6_t*t36 - ddDW7_1_t*t14 - ddDW7_2_t*t15 - ddS6_t*t37
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    VP23 = XAS12 + 9.81
+    VP41 = 9.81*t2
+    VP42 = -9.81*t1
+    t40 = q5 - 0.3398369094541218
+    S5 = sin(t40)
+    C5 = cos(t40)
+    W53 = dq5_t + qda[0]
+    WP53 = ddq5_t + qdda[0]
+    VP51 = C5*(VP41 - 0.25*t24) + S5*(VP42 + 0.25*qdda[0])
+    VP61 = 9.81*t4
+    VP62 = -9.81*t3
+    t42 = q7 + 0.339836909454122
+    S7 = sin(t42)
+    C7 = cos(t42)
+    W73 = dq7_t + qda[1]
+    WP73 = ddq7_t + qdda[1]
+    VP71 = C7*(VP61 - 0.25*t27) + S7*(VP62 + 0.25*qdda[1])
+    DV533 = W53*W53
+    DV733 = W73*W73
+    dFDI71_MX7 = -C7*DV733 - S7*WP73
+    dN63_MY7 = -VP71 + 0.25*dFDI71_MX7
+    dFDI51_MX5 = -C5*DV533 - S5*WP53
+    dN43_MY5 = -VP51 + 0.25*dFDI51_MX5
+    dGAM5_FS5 = _sign(dq5_t)
+    dGAM7_FS7 = _sign(dq7_t)
+    Phi = np.array([JXS11*XAS11 + JXS12*VP23, qdda[0], VP42, -VP41, dGAM4_FS4, qda[0], WP53*dq5_4 + WP53, -VP51*dq5_4 + dN43_MY5, dGAM5_FS5*dq5_4, dq5_4*dq5_t, 0, 0, 0, 0, 0, WP73*dq7_4, -VP71*dq7_4, dGAM7_FS7*dq7_4, dq7_4*dq7_t, JXS21*XAS11 + JXS22*VP23, 0, 0, 0, 0, 0, WP53*dq5_6, -VP51*dq5_6, dGAM5_FS5*dq5_6, dq5_6*dq5_t, qdda[1], VP62, -VP61, dGAM6_FS6, qda[1], WP73*dq7_6 + WP73, -VP71*dq7_6 + dN63_MY7, dGAM7_FS7*dq7_6, dq7_6*dq7_t]).reshape(2, 19)
+    return Phi
+
+
+def _batch_regressor_closed(qa, qda, qdda):
+    """regressor_closed on N states (NumPy arrays, leading axis N)."""
+    qa = np.asarray(qa, dtype=float)
+    qda = np.asarray(qda, dtype=float)
+    qdda = np.asarray(qdda, dtype=float)
+    N = qa.shape[0]
+    t1 = np.sin(qa[:, 0])
+    t2 = np.cos(qa[:, 0])
+    t3 = np.sin(qa[:, 1])
+    t4 = np.cos(qa[:, 1])
+    t7 = 0.25 + 0.2*np.sqrt(2)
+    t24 = qda[:, 0]*qda[:, 0]
+    t27 = qda[:, 1]*qda[:, 1]
+    dGAM4_FS4 = np.sign(qda[:, 0])
+    dGAM6_FS6 = np.sign(qda[:, 1])
+    CS1_1 = -0.25*t1
+    CS1_2 = 0.25*t2
+    t5 = 0.25*t3
+    CS2_1 = 0.2 - t5
+    CS2_2 = 0.25*t4
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not np.all(np.abs(DDC) > SINGULAR_EPS):
+        raise Singular("regressor_closed: DDC vanishes in a state")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + np.abs(HC)
+    if not np.all(np.abs(AC) > SINGULAR_EPS):
+        raise Singular("regressor_closed: AC vanishes in a state")
+    RC = np.sqrt(HC)
+    t6 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t6
+    XP2 = 1.0*CP12 + DXC*t6 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t7
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t7
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t10 = 3.3333333333333335*t2
+    t11 = 3.3333333333333335*t1
+    t12 = -DW5_1*t11 + DW5_2*t10
+    t13 = DW5_1*t10 + DW5_2*t11
+    CT5 = 1.0*t12
+    ST5 = -1.0*t13
+    q5 = np.arctan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t14 = 3.3333333333333335*t4
+    t15 = 3.3333333333333335*t3
+    t16 = -DW7_1*t15 + DW7_2*t14
+    t17 = DW7_1*t14 + DW7_2*t15
+    CT7 = 1.0*t16
+    ST7 = -1.0*t17
+    q7 = np.arctan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    t18 = 2*DW5_1
+    t19 = 2*DW5_2
+    t44 = DW5_1*t2 + DW5_2*t1
+    BJ1 = -0.5*t44
+    t20 = 2*DW7_1
+    t21 = 2*DW7_2
+    t45 = DW7_1*t4 + DW7_2*t3
+    BJ2 = -0.5*t45
+    JXDET = t18*t21 - t19*t20
+    if not np.all(np.abs(JXDET) > SINGULAR_EPS):
+        raise Singular("regressor_closed: JXDET vanishes in a state")
+    JXID = 1.0/JXDET
+    t22 = BJ1*JXID
+    JXS11 = t21*t22
+    JXS12 = -t20*t22
+    t23 = BJ2*JXID
+    JXS21 = -t19*t23
+    JXS22 = t18*t23
+    dDW5_1_4 = CS1_2 + JXS11
+    dDW5_2_4 = -CS1_1 + JXS12
+    dUL5_1_4 = -dDW5_1_4*t11 + 3.3333333333333335*dDW5_2_4*t2 - t13
+    dUL5_2_4 = -dDW5_1_4*t10 - dDW5_2_4*t11 - t12
+    dCT5_4 = 1.0*dUL5_1_4
+    dST5_4 = 1.0*dUL5_2_4
+    dq5_4 = CT5*dST5_4 - ST5*dCT5_4
+    dUL7_1_4 = -JXS11*t15 + JXS12*t14
+    dUL7_2_4 = -JXS11*t14 - JXS12*t15
+    dCT7_4 = 1.0*dUL7_1_4
+    dST7_4 = 1.0*dUL7_2_4
+    dq7_4 = CT7*dST7_4 - ST7*dCT7_4
+    dUL5_1_6 = -JXS21*t11 + JXS22*t10
+    dUL5_2_6 = -JXS21*t10 - JXS22*t11
+    dCT5_6 = 1.0*dUL5_1_6
+    dST5_6 = 1.0*dUL5_2_6
+    dq5_6 = CT5*dST5_6 - ST5*dCT5_6
+    dDW7_1_6 = CS2_2 + JXS21
+    dDW7_2_6 = JXS22 + t5
+    dUL7_1_6 = -dDW7_1_6*t15 + 3.3333333333333335*dDW7_2_6*t4 - t17
+    dUL7_2_6 = -dDW7_1_6*t14 - dDW7_2_6*t15 - t16
+    dCT7_6 = 1.0*dUL7_1_6
+    dST7_6 = 1.0*dUL7_2_6
+    dq7_6 = CT7*dST7_6 - ST7*dCT7_6
+    XD1 = JXS11*qda[:, 0] + JXS21*qda[:, 1]
+    XD2 = JXS12*qda[:, 0] + JXS22*qda[:, 1]
+    dS4_z = qda[:, 0]*t2
+    t25 = t1*t24
+    dC4_z = -qda[:, 0]*t1
+    t26 = t2*t24
+    dS6_z = qda[:, 1]*t4
+    t28 = t27*t3
+    dC6_z = -qda[:, 1]*t3
+    t29 = t27*t4
+    dCS1_1_z = -0.25*dS4_z
+    ddCS1_1_z = 0.25*t25
+    dCS1_2_z = 0.25*dC4_z
+    ddCS1_2_z = -0.25*t26
+    dCS2_1_z = -0.25*dS6_z
+    ddCS2_1_z = 0.25*t28
+    dCS2_2_z = 0.25*dC6_z
+    ddCS2_2_z = -0.25*t29
+    dDW5_1_z = XD1 - dCS1_1_z
+    dDW5_2_z = XD2 - dCS1_2_z
+    dDW7_1_z = XD1 - dCS2_1_z
+    dDW7_2_z = XD2 - dCS2_2_z
+    t46 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z
+    ddFC1_z = -ddCS1_1_z*t18 - ddCS1_2_z*t19 + 2*t46
+    t47 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z
+    ddFC2_z = -ddCS2_1_z*t20 - ddCS2_2_z*t21 + 2*t47
+    t30 = BJ2*qdda[:, 1] - ddFC2_z
+    t31 = BJ1*qdda[:, 0] - ddFC1_z
+    XAS11 = JXID*(-t19*t30 + t21*t31)
+    XAS12 = JXID*(t18*t30 - t20*t31)
+    ddS4_t = qdda[:, 0]*t2 - t25
+    ddC4_t = -qdda[:, 0]*t1 - t26
+    ddS6_t = qdda[:, 1]*t4 - t28
+    ddC6_t = -qdda[:, 1]*t3 - t29
+    ddCS1_1_t = -0.25*ddS4_t
+    ddCS1_2_t = 0.25*ddC4_t
+    ddCS2_1_t = -0.25*ddS6_t
+    ddCS2_2_t = 0.25*ddC6_t
+    ddDW5_1_t = XAS11 - ddCS1_1_t
+    ddDW5_2_t = XAS12 - ddCS1_2_t
+    t32 = 3.3333333333333335*DW5_1
+    t33 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dC4_z*t33 - dDW5_1_z*t11 + dDW5_2_z*t10 - dS4_z*t32
+    t34 = 6.666666666666667*dC4_z
+    t35 = 6.666666666666667*dS4_z
+    ddUL5_1_t = -dDW5_1_z*t35 + dDW5_2_z*t34 + ddC4_t*t33 - ddDW5_1_t*t11 + ddDW5_2_t*t10 - ddS4_t*t32
+    dUL5_2_t = -dC4_z*t32 - dDW5_1_z*t10 - dDW5_2_z*t11 - dS4_z*t33
+    ddUL5_2_t = -dDW5_1_z*t34 - dDW5_2_z*t35 - ddC4_t*t32 - ddDW5_1_t*t10 - ddDW5_2_t*t11 - ddS4_t*t33
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    ddDW7_1_t = XAS11 - ddCS2_1_t
+    ddDW7_2_t = XAS12 - ddCS2_2_t
+    t36 = 3.3333333333333335*DW7_1
+    t37 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dC6_z*t37 - dDW7_1_z*t15 + dDW7_2_z*t14 - dS6_z*t36
+    t38 = 6.666666666666667*dC6_z
+    t39 = 6.666666666666667*dS6_z
+    ddUL7_1_t = -dDW7_1_z*t39 + dDW7_2_z*t38 + ddC6_t*t37 - ddDW7_1_t*t15 + ddDW7_2_t*t14 - ddS6_t*t36
+    dUL7_2_t = -dC6_z*t36 - dDW7_1_z*t14 - dDW7_2_z*t15 - dS6_z*t37
+    ddUL7_2_t = -dDW7_1_z*t38 - dDW7_2_z*t39 - ddC6_t*t36 - ddDW7_1_t*t14 - ddDW7_2_t*t15 - ddS6_t*t37
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    VP23 = XAS12 + 9.81
+    VP41 = 9.81*t2
+    VP42 = -9.81*t1
+    t40 = q5 - 0.3398369094541218
+    S5 = np.sin(t40)
+    C5 = np.cos(t40)
+    W53 = dq5_t + qda[:, 0]
+    WP53 = ddq5_t + qdda[:, 0]
+    VP51 = C5*(VP41 - 0.25*t24) + S5*(VP42 + 0.25*qdda[:, 0])
+    VP61 = 9.81*t4
+    VP62 = -9.81*t3
+    t42 = q7 + 0.339836909454122
+    S7 = np.sin(t42)
+    C7 = np.cos(t42)
+    W73 = dq7_t + qda[:, 1]
+    WP73 = ddq7_t + qdda[:, 1]
+    VP71 = C7*(VP61 - 0.25*t27) + S7*(VP62 + 0.25*qdda[:, 1])
+    DV533 = W53*W53
+    DV733 = W73*W73
+    dFDI71_MX7 = -C7*DV733 - S7*WP73
+    dN63_MY7 = -VP71 + 0.25*dFDI71_MX7
+    dFDI51_MX5 = -C5*DV533 - S5*WP53
+    dN43_MY5 = -VP51 + 0.25*dFDI51_MX5
+    dGAM5_FS5 = np.sign(dq5_t)
+    dGAM7_FS7 = np.sign(dq7_t)
+    Phi = _columns(N, [JXS11*XAS11 + JXS12*VP23, qdda[:, 0], VP42, -VP41, dGAM4_FS4, qda[:, 0], WP53*dq5_4 + WP53, -VP51*dq5_4 + dN43_MY5, dGAM5_FS5*dq5_4, dq5_4*dq5_t, 0, 0, 0, 0, 0, WP73*dq7_4, -VP71*dq7_4, dGAM7_FS7*dq7_4, dq7_4*dq7_t, JXS21*XAS11 + JXS22*VP23, 0, 0, 0, 0, 0, WP53*dq5_6, -VP51*dq5_6, dGAM5_FS5*dq5_6, dq5_6*dq5_t, qdda[:, 1], VP62, -VP61, dGAM6_FS6, qda[:, 1], WP73*dq7_6 + WP73, -VP71*dq7_6 + dN63_MY7, dGAM7_FS7*dq7_6, dq7_6*dq7_t]).reshape(N, 2, 19)
+    return Phi
+
+
+def base_parameters_closed(chi):
+    """Base inertial parameters of the closed structure (19, against 21 for its equivalent tree): MR2 + 3.33333333333*MX5 + 3.33333333333*MX7; ZZR4 - 0.208333333333*MX5; MXR4 - 0.833333333333*MX5; MY4; FS4; FV4; ZZ5 - 0.3*MX5; MY5; FS5; FV5; ZZR6 - 0.208333333333*MX7; MXR6 - 0.833333333333*MX7; MY6; FS6; FV6; ZZ7 - 0.3*MX7; MY7; FS7; FV7.
+
+    Input chi (21 values): the equivalent tree's base parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns chi_closed (19 values): the closed structure's base parameters, named after their first term: MR2, ZZR4, MXR4, MY4, FS4, FV4, ZZ5, MY5, FS5, FV5, ZZR6, MXR6, MY6, FS6, FV6, ZZ7, MY7, FS7, FV7
+
+    Cost: 7 mul, 8 add, 0 div, 0 fn.
+
+    Called with chi of shape (N, 21) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(chi) > 1:
+        return _batch_base_parameters_closed(chi)
+    t1 = chi[7] + chi[17]
+    chi_closed = np.array([chi[0] + 3.33333333333*t1, -0.208333333333*chi[7] + chi[1], -0.833333333333*chi[7] + chi[2], chi[3], chi[4], chi[5], -0.3*chi[7] + chi[6], chi[8], chi[9], chi[10], -0.208333333333*chi[17] + chi[11], -0.833333333333*chi[17] + chi[12], chi[13], chi[14], chi[15], -0.3*chi[17] + chi[16], chi[18], chi[19], chi[20]]).reshape(19)
+    return chi_closed
+
+
+def _batch_base_parameters_closed(chi):
+    """base_parameters_closed on N states (NumPy arrays, leading axis N)."""
+    chi = np.asarray(chi, dtype=float)
+    N = chi.shape[0]
+    t1 = chi[:, 7] + chi[:, 17]
+    chi_closed = _columns(N, [chi[:, 0] + 3.33333333333*t1, -0.208333333333*chi[:, 7] + chi[:, 1], -0.833333333333*chi[:, 7] + chi[:, 2], chi[:, 3], chi[:, 4], chi[:, 5], -0.3*chi[:, 7] + chi[:, 6], chi[:, 8], chi[:, 9], chi[:, 10], -0.208333333333*chi[:, 17] + chi[:, 11], -0.833333333333*chi[:, 17] + chi[:, 12], chi[:, 13], chi[:, 14], chi[:, 15], -0.3*chi[:, 17] + chi[:, 16], chi[:, 18], chi[:, 19], chi[:, 20]]).reshape(N, 19)
+    return chi_closed
+
+
+def regressor_parallel(x, xd, xdd):
+    """Identification model of the parallel robot in its platform coordinates: Gamma_a = Phi_x(x, xd, xdd) chi_closed = B' A^-T K' Phi_tree chi, chi_closed the closed structure's base parameters (base_parameters_closed).
+
+    Input x (2 values): platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+    Input xd (2 values): platform coordinate rates
+    Input xdd (2 values): platform coordinate accelerations
+    Returns Phi (38 values): Phi_x, 2 x 19 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
+
+    Cost: 483 mul, 204 add, 7 div, 9 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with x of shape (N, 2) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(x) > 1:
+        return _batch_regressor_parallel(x, xd, xdd)
+    q1 = x[0] - 0.1
+    t1 = 0.25 + 0.2*sqrt(2)
+    dXL4_t = 0.25*xd[1]
+    ddXL4_t = 0.25*xdd[1]
+    dYL4_t = 0.25*xd[0]
+    ddYL4_t = 0.25*xdd[0]
+    VP23 = xdd[1] + 9.81
+    q2 = -t1 + x[1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    XL4 = 0.25*PP2_2
+    YL4 = 0.25*PP1_1
+    t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998
+    ZL4 = (0.5)*PP1_1*PP1_1 + t2
+    t3 = XL4*XL4
+    RH4 = YL4*YL4 + t3
+    if not abs(RH4) > SINGULAR_EPS:
+        raise Singular("regressor_parallel: RH4 = YL4**2 + t3 vanishes")
+    HD4 = RH4 - ZL4*ZL4
+    AD4 = HD4 + abs(HD4)
+    if not abs(AD4) > SINGULAR_EPS:
+        raise Singular("regressor_parallel: AD4 = HD4 + Abs(HD4) vanishes")
+    RD4 = sqrt(HD4)
+    t4 = 1.0/RH4
+    CT4 = t4*(-RD4*XL4 + YL4*ZL4)
+    ST4 = t4*(RD4*YL4 + XL4*ZL4)
+    t5 = 0.25*CT4
+    t6 = 0.25*ST4
+    DW5_1 = PP1_1 - t5
+    DW5_2 = PP2_2 - t6
+    t7 = 3.3333333333333335*CT4
+    t8 = 3.3333333333333335*ST4
+    UL5_1 = DW5_1*t7 + DW5_2*t8
+    UL5_2 = -DW5_1*t8 + DW5_2*t7
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    WL6_1 = PP1_1 - 0.2
+    YL6 = 0.25*WL6_1
+    ZL6 = (0.5)*WL6_1*WL6_1 + t2
+    RH6 = YL6*YL6 + t3
+    if not abs(RH6) > SINGULAR_EPS:
+        raise Singular("regressor_parallel: RH6 = YL6**2 + t3 vanishes")
+    HD6 = RH6 - ZL6*ZL6
+    AD6 = HD6 + abs(HD6)
+    if not abs(AD6) > SINGULAR_EPS:
+        raise Singular("regressor_parallel: AD6 = HD6 + Abs(HD6) vanishes")
+    RD6 = sqrt(HD6)
+    t9 = 1.0/RH6
+    CT6 = t9*(RD6*XL4 + YL6*ZL6)
+    ST6 = t9*(-RD6*YL6 + XL4*ZL6)
+    t10 = 0.25*CT6
+    SL7_1 = t10 + 0.2
+    t11 = 0.25*ST6
+    DW7_1 = PP1_1 - SL7_1
+    DW7_2 = PP2_2 - t11
+    t12 = 3.3333333333333335*CT6
+    t13 = 3.3333333333333335*ST6
+    UL7_1 = DW7_1*t12 + DW7_2*t13
+    UL7_2 = -DW7_1*t13 + DW7_2*t12
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    t14 = PP2_2*xd[1]
+    dZL4_t = PP1_1*xd[0] + t14
+    t15 = PP2_2*xdd[1] + xd[0]*xd[0] + xd[1]*xd[1]
+    ddZL4_t = PP1_1*xdd[0] + t15
+    t16 = 1.0/RD4
+    t17 = -CT4*dYL4_t - ST4*dXL4_t + dZL4_t
+    t18 = t16*t17
+    TH4__t_2 = -t16*(-CT4*ddYL4_t - ST4*ddXL4_t + ddZL4_t + 2*t18*(CT4*dXL4_t - ST4*dYL4_t) + ZL4*(t17*t17)/(RD4*RD4))
+    dCT4_t = ST4*t18
+    t19 = t18*t18
+    ddCT4_t = -CT4*t19 - ST4*TH4__t_2
+    dST4_t = -CT4*t18
+    ddST4_t = CT4*TH4__t_2 - ST4*t19
+    dSL5_1_t = 0.25*dCT4_t
+    ddSL5_1_t = 0.25*ddCT4_t
+    dSL5_2_t = 0.25*dST4_t
+    ddSL5_2_t = 0.25*ddST4_t
+    dDW5_1_t = -dSL5_1_t + xd[0]
+    ddDW5_1_t = -ddSL5_1_t + xdd[0]
+    dDW5_2_t = -dSL5_2_t + xd[1]
+    ddDW5_2_t = -ddSL5_2_t + xdd[1]
+    t24 = 3.3333333333333335*DW5_1
+    t25 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dCT4_t*t24 + dDW5_1_t*t7 + dDW5_2_t*t8 + dST4_t*t25
+    t26 = 6.666666666666667*dCT4_t
+    t27 = 6.666666666666667*dST4_t
+    ddUL5_1_t = dDW5_1_t*t26 + dDW5_2_t*t27 + ddCT4_t*t24 + ddDW5_1_t*t7 + ddDW5_2_t*t8 + ddST4_t*t25
+    dUL5_2_t = dCT4_t*t25 - dDW5_1_t*t8 + dDW5_2_t*t7 - dST4_t*t24
+    ddUL5_2_t = -dDW5_1_t*t27 + dDW5_2_t*t26 + ddCT4_t*t25 - ddDW5_1_t*t8 + ddDW5_2_t*t7 - ddST4_t*t24
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq4_t = CT4*dST4_t - ST4*dCT4_t
+    ddq4_t = CT4*ddST4_t - ST4*ddCT4_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    dZL6_t = WL6_1*xd[0] + t14
+    ddZL6_t = WL6_1*xdd[0] + t15
+    t28 = 1.0/RD6
+    t29 = -CT6*dYL4_t - ST6*dXL4_t + dZL6_t
+    t30 = t28*t29
+    TH6__t_2 = t28*(-CT6*ddYL4_t - ST6*ddXL4_t + ddZL6_t - 2*t30*(CT6*dXL4_t - ST6*dYL4_t) + ZL6*(t29*t29)/(RD6*RD6))
+    dCT6_t = -ST6*t30
+    t31 = t30*t30
+    ddCT6_t = -CT6*t31 - ST6*TH6__t_2
+    dST6_t = CT6*t30
+    ddST6_t = CT6*TH6__t_2 - ST6*t31
+    dSL7_1_t = 0.25*dCT6_t
+    ddSL7_1_t = 0.25*ddCT6_t
+    dSL7_2_t = 0.25*dST6_t
+    ddSL7_2_t = 0.25*ddST6_t
+    dDW7_1_t = -dSL7_1_t + xd[0]
+    ddDW7_1_t = -ddSL7_1_t + xdd[0]
+    dDW7_2_t = -dSL7_2_t + xd[1]
+    ddDW7_2_t = -ddSL7_2_t + xdd[1]
+    t32 = 3.3333333333333335*DW7_1
+    t33 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dCT6_t*t32 + dDW7_1_t*t12 + dDW7_2_t*t13 + dST6_t*t33
+    t34 = 6.666666666666667*dCT6_t
+    t35 = 6.666666666666667*dST6_t
+    ddUL7_1_t = dDW7_1_t*t34 + dDW7_2_t*t35 + ddCT6_t*t32 + ddDW7_1_t*t12 + ddDW7_2_t*t13 + ddST6_t*t33
+    dUL7_2_t = dCT6_t*t33 - dDW7_1_t*t13 + dDW7_2_t*t12 - dST6_t*t32
+    ddUL7_2_t = -dDW7_1_t*t35 + dDW7_2_t*t34 + ddCT6_t*t33 - ddDW7_1_t*t13 + ddDW7_2_t*t12 - ddST6_t*t32
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq6_t = CT6*dST6_t - ST6*dCT6_t
+    ddq6_t = CT6*ddST6_t - ST6*ddCT6_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    TH4__x1 = -t16*(PP1_1 - t5)
+    dCT4_x1 = -ST4*TH4__x1
+    dST4_x1 = CT4*TH4__x1
+    dSL5_1_x1 = 0.25*dCT4_x1
+    dSL5_2_x1 = 0.25*dST4_x1
+    dDW5_1_x1 = 1 - dSL5_1_x1
+    dUL5_1_x1 = dCT4_x1*t24 + dDW5_1_x1*t7 - dSL5_2_x1*t8 + dST4_x1*t25
+    dUL5_2_x1 = 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7 - dST4_x1*t24
+    dCT5_x1 = 1.0*dUL5_1_x1
+    dST5_x1 = 1.0*dUL5_2_x1
+    dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1
+    dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1
+    TH6__x1 = t28*(WL6_1 - t10)
+    dCT6_x1 = -ST6*TH6__x1
+    dST6_x1 = CT6*TH6__x1
+    dSL7_1_x1 = 0.25*dCT6_x1
+    dSL7_2_x1 = 0.25*dST6_x1
+    dDW7_1_x1 = 1 - dSL7_1_x1
+    dUL7_1_x1 = dCT6_x1*t32 + dDW7_1_x1*t12 - dSL7_2_x1*t13 + dST6_x1*t33
+    dUL7_2_x1 = 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12 - dST6_x1*t32
+    dCT7_x1 = 1.0*dUL7_1_x1
+    dST7_x1 = 1.0*dUL7_2_x1
+    dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1
+    dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1
+    TH4__x2 = -t16*(PP2_2 - t6)
+    dCT4_x2 = -ST4*TH4__x2
+    dST4_x2 = CT4*TH4__x2
+    dSL5_1_x2 = 0.25*dCT4_x2
+    dSL5_2_x2 = 0.25*dST4_x2
+    dDW5_2_x2 = 1 - dSL5_2_x2
+    dUL5_1_x2 = dCT4_x2*t24 + dDW5_2_x2*t8 - dSL5_1_x2*t7 + dST4_x2*t25
+    dUL5_2_x2 = dCT4_x2*t25 + dDW5_2_x2*t7 + dSL5_1_x2*t8 - dST4_x2*t24
+    dCT5_x2 = 1.0*dUL5_1_x2
+    dST5_x2 = 1.0*dUL5_2_x2
+    dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2
+    dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2
+    TH6__x2 = t28*(PP2_2 - t11)
+    dCT6_x2 = -ST6*TH6__x2
+    dST6_x2 = CT6*TH6__x2
+    dSL7_1_x2 = 0.25*dCT6_x2
+    dSL7_2_x2 = 0.25*dST6_x2
+    dDW7_2_x2 = 1 - dSL7_2_x2
+    dUL7_1_x2 = dCT6_x2*t32 + dDW7_2_x2*t13 - dSL7_1_x2*t12 + dST6_x2*t33
+    dUL7_2_x2 = dCT6_x2*t33 + dDW7_2_x2*t12 + dSL7_1_x2*t13 - dST6_x2*t32
+    dCT7_x2 = 1.0*dUL7_1_x2
+    dST7_x2 = 1.0*dUL7_2_x2
+    dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2
+    dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2
+    AJ11 = 2*DW5_1
+    AJ12 = 2*DW5_2
+    t40 = CT4*DW5_2 - DW5_1*ST4
+    BJ1 = 0.5*t40
+    AJ21 = 2*DW7_1
+    AJ22 = 2*DW7_2
+    t41 = CT6*DW7_2 - DW7_1*ST6
+    BJ2 = 0.5*t41
+    VP41 = 9.81*ST4
+    VP42 = 9.81*CT4
+    W53 = dq4_t + dq5_t
+    WP53 = ddq4_t + ddq5_t
+    DV433 = dq4_t*dq4_t
+    VP51 = CT5*(-0.25*DV433 + VP41) + ST5*(VP42 + 0.25*ddq4_t)
+    VP61 = 9.81*ST6
+    VP62 = 9.81*CT6
+    W73 = dq6_t + dq7_t
+    WP73 = ddq6_t + ddq7_t
+    DV633 = dq6_t*dq6_t
+    VP71 = CT7*(-0.25*DV633 + VP61) + ST7*(VP62 + 0.25*ddq6_t)
+    DV533 = W53*W53
+    DV733 = W73*W73
+    dFDI71_MX7 = -CT7*DV733 - ST7*WP73
+    dN63_MY7 = -VP71 + 0.25*dFDI71_MX7
+    dFDI51_MX5 = -CT5*DV533 - ST5*WP53
+    dN43_MY5 = -VP51 + 0.25*dFDI51_MX5
+    dGAM4_FS4 = _sign(dq4_t)
+    dGAM5_FS5 = _sign(dq5_t)
+    dGAM6_FS6 = _sign(dq6_t)
+    dGAM7_FS7 = _sign(dq7_t)
+    PX12 = ddq4_t*dq4_x1
+    PX22 = ddq4_t*dq4_x2
+    PX13 = VP42*dq4_x1
+    PX23 = VP42*dq4_x2
+    PX14 = -VP41*dq4_x1
+    PX24 = -VP41*dq4_x2
+    PX15 = dGAM4_FS4*dq4_x1
+    PX25 = dGAM4_FS4*dq4_x2
+    PX16 = dq4_t*dq4_x1
+    PX26 = dq4_t*dq4_x2
+    PX17 = WP53*(dq4_x1 + dq5_x1)
+    PX27 = WP53*(dq4_x2 + dq5_x2)
+    PX19 = -VP51*dq5_x1 + dN43_MY5*dq4_x1
+    PX29 = -VP51*dq5_x2 + dN43_MY5*dq4_x2
+    PX1_10 = dGAM5_FS5*dq5_x1
+    PX2_10 = dGAM5_FS5*dq5_x2
+    PX1_11 = dq5_t*dq5_x1
+    PX2_11 = dq5_t*dq5_x2
+    PX1_12 = ddq6_t*dq6_x1
+    PX2_12 = ddq6_t*dq6_x2
+    PX1_13 = VP62*dq6_x1
+    PX2_13 = VP62*dq6_x2
+    PX1_14 = -VP61*dq6_x1
+    PX2_14 = -VP61*dq6_x2
+    PX1_15 = dGAM6_FS6*dq6_x1
+    PX2_15 = dGAM6_FS6*dq6_x2
+    PX1_16 = dq6_t*dq6_x1
+    PX2_16 = dq6_t*dq6_x2
+    PX1_17 = WP73*(dq6_x1 + dq7_x1)
+    PX2_17 = WP73*(dq6_x2 + dq7_x2)
+    PX1_19 = -VP71*dq7_x1 + dN63_MY7*dq6_x1
+    PX2_19 = -VP71*dq7_x2 + dN63_MY7*dq6_x2
+    PX1_20 = dGAM7_FS7*dq7_x1
+    PX2_20 = dGAM7_FS7*dq7_x2
+    PX1_21 = dq7_t*dq7_x1
+    PX2_21 = dq7_t*dq7_x2
+    PADET = AJ11*AJ22 - AJ12*AJ21
+    if not abs(PADET) > SINGULAR_EPS:
+        raise Singular("regressor_parallel: PADET = AJ11*AJ22 - AJ12*AJ21 vanishes")
+    PAID = 1.0/PADET
+    PAS11 = PAID*(-AJ21*VP23 + AJ22*xdd[0])
+    PAS12 = PAID*(AJ11*VP23 - AJ12*xdd[0])
+    PAS21 = PAID*(-AJ21*PX22 + AJ22*PX12)
+    PAS22 = PAID*(AJ11*PX22 - AJ12*PX12)
+    PAS31 = PAID*(-AJ21*PX23 + AJ22*PX13)
+    PAS32 = PAID*(AJ11*PX23 - AJ12*PX13)
+    PAS41 = PAID*(-AJ21*PX24 + AJ22*PX14)
+    PAS42 = PAID*(AJ11*PX24 - AJ12*PX14)
+    PAS51 = PAID*(-AJ21*PX25 + AJ22*PX15)
+    PAS52 = PAID*(AJ11*PX25 - AJ12*PX15)
+    PAS61 = PAID*(-AJ21*PX26 + AJ22*PX16)
+    PAS62 = PAID*(AJ11*PX26 - AJ12*PX16)
+    PAS71 = PAID*(-AJ21*PX27 + AJ22*PX17)
+    PAS72 = PAID*(AJ11*PX27 - AJ12*PX17)
+    PAS91 = PAID*(-AJ21*PX29 + AJ22*PX19)
+    PAS92 = PAID*(AJ11*PX29 - AJ12*PX19)
+    PAS10_1 = PAID*(-AJ21*PX2_10 + AJ22*PX1_10)
+    PAS10_2 = PAID*(AJ11*PX2_10 - AJ12*PX1_10)
+    PAS11_1 = PAID*(-AJ21*PX2_11 + AJ22*PX1_11)
+    PAS11_2 = PAID*(AJ11*PX2_11 - AJ12*PX1_11)
+    PAS12_1 = PAID*(-AJ21*PX2_12 + AJ22*PX1_12)
+    PAS12_2 = PAID*(AJ11*PX2_12 - AJ12*PX1_12)
+    PAS13_1 = PAID*(-AJ21*PX2_13 + AJ22*PX1_13)
+    PAS13_2 = PAID*(AJ11*PX2_13 - AJ12*PX1_13)
+    PAS14_1 = PAID*(-AJ21*PX2_14 + AJ22*PX1_14)
+    PAS14_2 = PAID*(AJ11*PX2_14 - AJ12*PX1_14)
+    PAS15_1 = PAID*(-AJ21*PX2_15 + AJ22*PX1_15)
+    PAS15_2 = PAID*(AJ11*PX2_15 - AJ12*PX1_15)
+    PAS16_1 = PAID*(-AJ21*PX2_16 + AJ22*PX1_16)
+    PAS16_2 = PAID*(AJ11*PX2_16 - AJ12*PX1_16)
+    PAS17_1 = PAID*(-AJ21*PX2_17 + AJ22*PX1_17)
+    PAS17_2 = PAID*(AJ11*PX2_17 - AJ12*PX1_17)
+    PAS19_1 = PAID*(-AJ21*PX2_19 + AJ22*PX1_19)
+    PAS19_2 = PAID*(AJ11*PX2_19 - AJ12*PX1_19)
+    PAS20_1 = PAID*(-AJ21*PX2_20 + AJ22*PX1_20)
+    PAS20_2 = PAID*(AJ11*PX2_20 - AJ12*PX1_20)
+    PAS21_1 = PAID*(-AJ21*PX2_21 + AJ22*PX1_21)
+    PAS21_2 = PAID*(AJ11*PX2_21 - AJ12*PX1_21)
+    Phi = np.array([BJ1*PAS11, BJ1*PAS21, BJ1*PAS31, BJ1*PAS41, BJ1*PAS51, BJ1*PAS61, BJ1*PAS71, BJ1*PAS91, BJ1*PAS10_1, BJ1*PAS11_1, BJ1*PAS12_1, BJ1*PAS13_1, BJ1*PAS14_1, BJ1*PAS15_1, BJ1*PAS16_1, BJ1*PAS17_1, BJ1*PAS19_1, BJ1*PAS20_1, BJ1*PAS21_1, BJ2*PAS12, BJ2*PAS22, BJ2*PAS32, BJ2*PAS42, BJ2*PAS52, BJ2*PAS62, BJ2*PAS72, BJ2*PAS92, BJ2*PAS10_2, BJ2*PAS11_2, BJ2*PAS12_2, BJ2*PAS13_2, BJ2*PAS14_2, BJ2*PAS15_2, BJ2*PAS16_2, BJ2*PAS17_2, BJ2*PAS19_2, BJ2*PAS20_2, BJ2*PAS21_2]).reshape(2, 19)
+    return Phi
+
+
+def _batch_regressor_parallel(x, xd, xdd):
+    """regressor_parallel on N states (NumPy arrays, leading axis N)."""
+    x = np.asarray(x, dtype=float)
+    xd = np.asarray(xd, dtype=float)
+    xdd = np.asarray(xdd, dtype=float)
+    N = x.shape[0]
+    q1 = x[:, 0] - 0.1
+    t1 = 0.25 + 0.2*np.sqrt(2)
+    dXL4_t = 0.25*xd[:, 1]
+    ddXL4_t = 0.25*xdd[:, 1]
+    dYL4_t = 0.25*xd[:, 0]
+    ddYL4_t = 0.25*xdd[:, 0]
+    VP23 = xdd[:, 1] + 9.81
+    q2 = -t1 + x[:, 1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    XL4 = 0.25*PP2_2
+    YL4 = 0.25*PP1_1
+    t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998
+    ZL4 = (0.5)*PP1_1*PP1_1 + t2
+    t3 = XL4*XL4
+    RH4 = YL4*YL4 + t3
+    if not np.all(np.abs(RH4) > SINGULAR_EPS):
+        raise Singular("regressor_parallel: RH4 vanishes in a state")
+    HD4 = RH4 - ZL4*ZL4
+    AD4 = HD4 + np.abs(HD4)
+    if not np.all(np.abs(AD4) > SINGULAR_EPS):
+        raise Singular("regressor_parallel: AD4 vanishes in a state")
+    RD4 = np.sqrt(HD4)
+    t4 = 1.0/RH4
+    CT4 = t4*(-RD4*XL4 + YL4*ZL4)
+    ST4 = t4*(RD4*YL4 + XL4*ZL4)
+    t5 = 0.25*CT4
+    t6 = 0.25*ST4
+    DW5_1 = PP1_1 - t5
+    DW5_2 = PP2_2 - t6
+    t7 = 3.3333333333333335*CT4
+    t8 = 3.3333333333333335*ST4
+    UL5_1 = DW5_1*t7 + DW5_2*t8
+    UL5_2 = -DW5_1*t8 + DW5_2*t7
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    WL6_1 = PP1_1 - 0.2
+    YL6 = 0.25*WL6_1
+    ZL6 = (0.5)*WL6_1*WL6_1 + t2
+    RH6 = YL6*YL6 + t3
+    if not np.all(np.abs(RH6) > SINGULAR_EPS):
+        raise Singular("regressor_parallel: RH6 vanishes in a state")
+    HD6 = RH6 - ZL6*ZL6
+    AD6 = HD6 + np.abs(HD6)
+    if not np.all(np.abs(AD6) > SINGULAR_EPS):
+        raise Singular("regressor_parallel: AD6 vanishes in a state")
+    RD6 = np.sqrt(HD6)
+    t9 = 1.0/RH6
+    CT6 = t9*(RD6*XL4 + YL6*ZL6)
+    ST6 = t9*(-RD6*YL6 + XL4*ZL6)
+    t10 = 0.25*CT6
+    SL7_1 = t10 + 0.2
+    t11 = 0.25*ST6
+    DW7_1 = PP1_1 - SL7_1
+    DW7_2 = PP2_2 - t11
+    t12 = 3.3333333333333335*CT6
+    t13 = 3.3333333333333335*ST6
+    UL7_1 = DW7_1*t12 + DW7_2*t13
+    UL7_2 = -DW7_1*t13 + DW7_2*t12
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    t14 = PP2_2*xd[:, 1]
+    dZL4_t = PP1_1*xd[:, 0] + t14
+    t15 = PP2_2*xdd[:, 1] + xd[:, 0]*xd[:, 0] + xd[:, 1]*xd[:, 1]
+    ddZL4_t = PP1_1*xdd[:, 0] + t15
+    t16 = 1.0/RD4
+    t17 = -CT4*dYL4_t - ST4*dXL4_t + dZL4_t
+    t18 = t16*t17
+    TH4__t_2 = -t16*(-CT4*ddYL4_t - ST4*ddXL4_t + ddZL4_t + 2*t18*(CT4*dXL4_t - ST4*dYL4_t) + ZL4*(t17*t17)/(RD4*RD4))
+    dCT4_t = ST4*t18
+    t19 = t18*t18
+    ddCT4_t = -CT4*t19 - ST4*TH4__t_2
+    dST4_t = -CT4*t18
+    ddST4_t = CT4*TH4__t_2 - ST4*t19
+    dSL5_1_t = 0.25*dCT4_t
+    ddSL5_1_t = 0.25*ddCT4_t
+    dSL5_2_t = 0.25*dST4_t
+    ddSL5_2_t = 0.25*ddST4_t
+    dDW5_1_t = -dSL5_1_t + xd[:, 0]
+    ddDW5_1_t = -ddSL5_1_t + xdd[:, 0]
+    dDW5_2_t = -dSL5_2_t + xd[:, 1]
+    ddDW5_2_t = -ddSL5_2_t + xdd[:, 1]
+    t24 = 3.3333333333333335*DW5_1
+    t25 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dCT4_t*t24 + dDW5_1_t*t7 + dDW5_2_t*t8 + dST4_t*t25
+    t26 = 6.666666666666667*dCT4_t
+    t27 = 6.666666666666667*dST4_t
+    ddUL5_1_t = dDW5_1_t*t26 + dDW5_2_t*t27 + ddCT4_t*t24 + ddDW5_1_t*t7 + ddDW5_2_t*t8 + ddST4_t*t25
+    dUL5_2_t = dCT4_t*t25 - dDW5_1_t*t8 + dDW5_2_t*t7 - dST4_t*t24
+    ddUL5_2_t = -dDW5_1_t*t27 + dDW5_2_t*t26 + ddCT4_t*t25 - ddDW5_1_t*t8 + ddDW5_2_t*t7 - ddST4_t*t24
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq4_t = CT4*dST4_t - ST4*dCT4_t
+    ddq4_t = CT4*ddST4_t - ST4*ddCT4_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    dZL6_t = WL6_1*xd[:, 0] + t14
+    ddZL6_t = WL6_1*xdd[:, 0] + t15
+    t28 = 1.0/RD6
+    t29 = -CT6*dYL4_t - ST6*dXL4_t + dZL6_t
+    t30 = t28*t29
+    TH6__t_2 = t28*(-CT6*ddYL4_t - ST6*ddXL4_t + ddZL6_t - 2*t30*(CT6*dXL4_t - ST6*dYL4_t) + ZL6*(t29*t29)/(RD6*RD6))
+    dCT6_t = -ST6*t30
+    t31 = t30*t30
+    ddCT6_t = -CT6*t31 - ST6*TH6__t_2
+    dST6_t = CT6*t30
+    ddST6_t = CT6*TH6__t_2 - ST6*t31
+    dSL7_1_t = 0.25*dCT6_t
+    ddSL7_1_t = 0.25*ddCT6_t
+    dSL7_2_t = 0.25*dST6_t
+    ddSL7_2_t = 0.25*ddST6_t
+    dDW7_1_t = -dSL7_1_t + xd[:, 0]
+    ddDW7_1_t = -ddSL7_1_t + xdd[:, 0]
+    dDW7_2_t = -dSL7_2_t + xd[:, 1]
+    ddDW7_2_t = -ddSL7_2_t + xdd[:, 1]
+    t32 = 3.3333333333333335*DW7_1
+    t33 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dCT6_t*t32 + dDW7_1_t*t12 + dDW7_2_t*t13 + dST6_t*t33
+    t34 = 6.666666666666667*dCT6_t
+    t35 = 6.666666666666667*dST6_t
+    ddUL7_1_t = dDW7_1_t*t34 + dDW7_2_t*t35 + ddCT6_t*t32 + ddDW7_1_t*t12 + ddDW7_2_t*t13 + ddST6_t*t33
+    dUL7_2_t = dCT6_t*t33 - dDW7_1_t*t13 + dDW7_2_t*t12 - dST6_t*t32
+    ddUL7_2_t = -dDW7_1_t*t35 + dDW7_2_t*t34 + ddCT6_t*t33 - ddDW7_1_t*t13 + ddDW7_2_t*t12 - ddST6_t*t32
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq6_t = CT6*dST6_t - ST6*dCT6_t
+    ddq6_t = CT6*ddST6_t - ST6*ddCT6_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    TH4__x1 = -t16*(PP1_1 - t5)
+    dCT4_x1 = -ST4*TH4__x1
+    dST4_x1 = CT4*TH4__x1
+    dSL5_1_x1 = 0.25*dCT4_x1
+    dSL5_2_x1 = 0.25*dST4_x1
+    dDW5_1_x1 = 1 - dSL5_1_x1
+    dUL5_1_x1 = dCT4_x1*t24 + dDW5_1_x1*t7 - dSL5_2_x1*t8 + dST4_x1*t25
+    dUL5_2_x1 = 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7 - dST4_x1*t24
+    dCT5_x1 = 1.0*dUL5_1_x1
+    dST5_x1 = 1.0*dUL5_2_x1
+    dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1
+    dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1
+    TH6__x1 = t28*(WL6_1 - t10)
+    dCT6_x1 = -ST6*TH6__x1
+    dST6_x1 = CT6*TH6__x1
+    dSL7_1_x1 = 0.25*dCT6_x1
+    dSL7_2_x1 = 0.25*dST6_x1
+    dDW7_1_x1 = 1 - dSL7_1_x1
+    dUL7_1_x1 = dCT6_x1*t32 + dDW7_1_x1*t12 - dSL7_2_x1*t13 + dST6_x1*t33
+    dUL7_2_x1 = 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12 - dST6_x1*t32
+    dCT7_x1 = 1.0*dUL7_1_x1
+    dST7_x1 = 1.0*dUL7_2_x1
+    dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1
+    dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1
+    TH4__x2 = -t16*(PP2_2 - t6)
+    dCT4_x2 = -ST4*TH4__x2
+    dST4_x2 = CT4*TH4__x2
+    dSL5_1_x2 = 0.25*dCT4_x2
+    dSL5_2_x2 = 0.25*dST4_x2
+    dDW5_2_x2 = 1 - dSL5_2_x2
+    dUL5_1_x2 = dCT4_x2*t24 + dDW5_2_x2*t8 - dSL5_1_x2*t7 + dST4_x2*t25
+    dUL5_2_x2 = dCT4_x2*t25 + dDW5_2_x2*t7 + dSL5_1_x2*t8 - dST4_x2*t24
+    dCT5_x2 = 1.0*dUL5_1_x2
+    dST5_x2 = 1.0*dUL5_2_x2
+    dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2
+    dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2
+    TH6__x2 = t28*(PP2_2 - t11)
+    dCT6_x2 = -ST6*TH6__x2
+    dST6_x2 = CT6*TH6__x2
+    dSL7_1_x2 = 0.25*dCT6_x2
+    dSL7_2_x2 = 0.25*dST6_x2
+    dDW7_2_x2 = 1 - dSL7_2_x2
+    dUL7_1_x2 = dCT6_x2*t32 + dDW7_2_x2*t13 - dSL7_1_x2*t12 + dST6_x2*t33
+    dUL7_2_x2 = dCT6_x2*t33 + dDW7_2_x2*t12 + dSL7_1_x2*t13 - dST6_x2*t32
+    dCT7_x2 = 1.0*dUL7_1_x2
+    dST7_x2 = 1.0*dUL7_2_x2
+    dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2
+    dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2
+    AJ11 = 2*DW5_1
+    AJ12 = 2*DW5_2
+    t40 = CT4*DW5_2 - DW5_1*ST4
+    BJ1 = 0.5*t40
+    AJ21 = 2*DW7_1
+    AJ22 = 2*DW7_2
+    t41 = CT6*DW7_2 - DW7_1*ST6
+    BJ2 = 0.5*t41
+    VP41 = 9.81*ST4
+    VP42 = 9.81*CT4
+    W53 = dq4_t + dq5_t
+    WP53 = ddq4_t + ddq5_t
+    DV433 = dq4_t*dq4_t
+    VP51 = CT5*(-0.25*DV433 + VP41) + ST5*(VP42 + 0.25*ddq4_t)
+    VP61 = 9.81*ST6
+    VP62 = 9.81*CT6
+    W73 = dq6_t + dq7_t
+    WP73 = ddq6_t + ddq7_t
+    DV633 = dq6_t*dq6_t
+    VP71 = CT7*(-0.25*DV633 + VP61) + ST7*(VP62 + 0.25*ddq6_t)
+    DV533 = W53*W53
+    DV733 = W73*W73
+    dFDI71_MX7 = -CT7*DV733 - ST7*WP73
+    dN63_MY7 = -VP71 + 0.25*dFDI71_MX7
+    dFDI51_MX5 = -CT5*DV533 - ST5*WP53
+    dN43_MY5 = -VP51 + 0.25*dFDI51_MX5
+    dGAM4_FS4 = np.sign(dq4_t)
+    dGAM5_FS5 = np.sign(dq5_t)
+    dGAM6_FS6 = np.sign(dq6_t)
+    dGAM7_FS7 = np.sign(dq7_t)
+    PX12 = ddq4_t*dq4_x1
+    PX22 = ddq4_t*dq4_x2
+    PX13 = VP42*dq4_x1
+    PX23 = VP42*dq4_x2
+    PX14 = -VP41*dq4_x1
+    PX24 = -VP41*dq4_x2
+    PX15 = dGAM4_FS4*dq4_x1
+    PX25 = dGAM4_FS4*dq4_x2
+    PX16 = dq4_t*dq4_x1
+    PX26 = dq4_t*dq4_x2
+    PX17 = WP53*(dq4_x1 + dq5_x1)
+    PX27 = WP53*(dq4_x2 + dq5_x2)
+    PX19 = -VP51*dq5_x1 + dN43_MY5*dq4_x1
+    PX29 = -VP51*dq5_x2 + dN43_MY5*dq4_x2
+    PX1_10 = dGAM5_FS5*dq5_x1
+    PX2_10 = dGAM5_FS5*dq5_x2
+    PX1_11 = dq5_t*dq5_x1
+    PX2_11 = dq5_t*dq5_x2
+    PX1_12 = ddq6_t*dq6_x1
+    PX2_12 = ddq6_t*dq6_x2
+    PX1_13 = VP62*dq6_x1
+    PX2_13 = VP62*dq6_x2
+    PX1_14 = -VP61*dq6_x1
+    PX2_14 = -VP61*dq6_x2
+    PX1_15 = dGAM6_FS6*dq6_x1
+    PX2_15 = dGAM6_FS6*dq6_x2
+    PX1_16 = dq6_t*dq6_x1
+    PX2_16 = dq6_t*dq6_x2
+    PX1_17 = WP73*(dq6_x1 + dq7_x1)
+    PX2_17 = WP73*(dq6_x2 + dq7_x2)
+    PX1_19 = -VP71*dq7_x1 + dN63_MY7*dq6_x1
+    PX2_19 = -VP71*dq7_x2 + dN63_MY7*dq6_x2
+    PX1_20 = dGAM7_FS7*dq7_x1
+    PX2_20 = dGAM7_FS7*dq7_x2
+    PX1_21 = dq7_t*dq7_x1
+    PX2_21 = dq7_t*dq7_x2
+    PADET = AJ11*AJ22 - AJ12*AJ21
+    if not np.all(np.abs(PADET) > SINGULAR_EPS):
+        raise Singular("regressor_parallel: PADET vanishes in a state")
+    PAID = 1.0/PADET
+    PAS11 = PAID*(-AJ21*VP23 + AJ22*xdd[:, 0])
+    PAS12 = PAID*(AJ11*VP23 - AJ12*xdd[:, 0])
+    PAS21 = PAID*(-AJ21*PX22 + AJ22*PX12)
+    PAS22 = PAID*(AJ11*PX22 - AJ12*PX12)
+    PAS31 = PAID*(-AJ21*PX23 + AJ22*PX13)
+    PAS32 = PAID*(AJ11*PX23 - AJ12*PX13)
+    PAS41 = PAID*(-AJ21*PX24 + AJ22*PX14)
+    PAS42 = PAID*(AJ11*PX24 - AJ12*PX14)
+    PAS51 = PAID*(-AJ21*PX25 + AJ22*PX15)
+    PAS52 = PAID*(AJ11*PX25 - AJ12*PX15)
+    PAS61 = PAID*(-AJ21*PX26 + AJ22*PX16)
+    PAS62 = PAID*(AJ11*PX26 - AJ12*PX16)
+    PAS71 = PAID*(-AJ21*PX27 + AJ22*PX17)
+    PAS72 = PAID*(AJ11*PX27 - AJ12*PX17)
+    PAS91 = PAID*(-AJ21*PX29 + AJ22*PX19)
+    PAS92 = PAID*(AJ11*PX29 - AJ12*PX19)
+    PAS10_1 = PAID*(-AJ21*PX2_10 + AJ22*PX1_10)
+    PAS10_2 = PAID*(AJ11*PX2_10 - AJ12*PX1_10)
+    PAS11_1 = PAID*(-AJ21*PX2_11 + AJ22*PX1_11)
+    PAS11_2 = PAID*(AJ11*PX2_11 - AJ12*PX1_11)
+    PAS12_1 = PAID*(-AJ21*PX2_12 + AJ22*PX1_12)
+    PAS12_2 = PAID*(AJ11*PX2_12 - AJ12*PX1_12)
+    PAS13_1 = PAID*(-AJ21*PX2_13 + AJ22*PX1_13)
+    PAS13_2 = PAID*(AJ11*PX2_13 - AJ12*PX1_13)
+    PAS14_1 = PAID*(-AJ21*PX2_14 + AJ22*PX1_14)
+    PAS14_2 = PAID*(AJ11*PX2_14 - AJ12*PX1_14)
+    PAS15_1 = PAID*(-AJ21*PX2_15 + AJ22*PX1_15)
+    PAS15_2 = PAID*(AJ11*PX2_15 - AJ12*PX1_15)
+    PAS16_1 = PAID*(-AJ21*PX2_16 + AJ22*PX1_16)
+    PAS16_2 = PAID*(AJ11*PX2_16 - AJ12*PX1_16)
+    PAS17_1 = PAID*(-AJ21*PX2_17 + AJ22*PX1_17)
+    PAS17_2 = PAID*(AJ11*PX2_17 - AJ12*PX1_17)
+    PAS19_1 = PAID*(-AJ21*PX2_19 + AJ22*PX1_19)
+    PAS19_2 = PAID*(AJ11*PX2_19 - AJ12*PX1_19)
+    PAS20_1 = PAID*(-AJ21*PX2_20 + AJ22*PX1_20)
+    PAS20_2 = PAID*(AJ11*PX2_20 - AJ12*PX1_20)
+    PAS21_1 = PAID*(-AJ21*PX2_21 + AJ22*PX1_21)
+    PAS21_2 = PAID*(AJ11*PX2_21 - AJ12*PX1_21)
+    Phi = _columns(N, [BJ1*PAS11, BJ1*PAS21, BJ1*PAS31, BJ1*PAS41, BJ1*PAS51, BJ1*PAS61, BJ1*PAS71, BJ1*PAS91, BJ1*PAS10_1, BJ1*PAS11_1, BJ1*PAS12_1, BJ1*PAS13_1, BJ1*PAS14_1, BJ1*PAS15_1, BJ1*PAS16_1, BJ1*PAS17_1, BJ1*PAS19_1, BJ1*PAS20_1, BJ1*PAS21_1, BJ2*PAS12, BJ2*PAS22, BJ2*PAS32, BJ2*PAS42, BJ2*PAS52, BJ2*PAS62, BJ2*PAS72, BJ2*PAS92, BJ2*PAS10_2, BJ2*PAS11_2, BJ2*PAS12_2, BJ2*PAS13_2, BJ2*PAS14_2, BJ2*PAS15_2, BJ2*PAS16_2, BJ2*PAS17_2, BJ2*PAS19_2, BJ2*PAS20_2, BJ2*PAS21_2]).reshape(N, 2, 19)
+    return Phi
 
 
 def idm_closed(qa, qda, qdda, base):
     """Inverse dynamic model of the closed structure: actuated torques Gamma_a = G' Gamma_tree(q, qd, qdd) (virtual work, G = [I; W]), the tree's Newton-Euler model with the base parameters.
 
-    Input qa (2 values): actuated joint variables [q1, q3]
+    Input qa (2 values): actuated joint variables [q4, q6]
     Input qda (2 values): actuated joint velocities
     Input qdda (2 values): actuated joint accelerations
-    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns tau (2 values): actuated joint torques/forces [2]
 
-    Cost: 131 mul, 99 add, 2 div, 16 fn.
+    Cost: 268 mul, 159 add, 2 div, 17 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -2100,119 +3553,213 @@ def idm_closed(qa, qda, qdda, base):
     """
     if np.ndim(qa) > 1:
         return _batch_idm_closed(qa, qda, qdda, base)
-    S1 = sin(qa[0])
-    C1 = cos(qa[0])
-    S3 = sin(qa[1])
-    C3 = cos(qa[1])
-    t16 = qda[0]*qda[0]
-    t17 = qda[1]*qda[1]
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not abs(DD1) > SINGULAR_EPS:
-        raise Singular("idm_closed: DD1 = DL11**2 + DL12**2 vanishes")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + abs(HL1)
-    if not abs(AL1) > SINGULAR_EPS:
-        raise Singular("idm_closed: AL1 = HL1 + Abs(HL1) vanishes")
-    KL12 = sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = cos(t10)
-    S2 = sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = cos(t11)
-    S4 = sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    t12 = -Py06 + t2
-    t13 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    t14 = Py05 - t4
-    t15 = -Px05 - t3
-    t24 = t12*t15 - t13*t14
-    DJ1 = 11.11111111111111*t24
-    if not abs(DJ1) > SINGULAR_EPS:
-        raise Singular("idm_closed: DJ1 = 11.1111111111111*t24 vanishes")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*t15
-    MI112 = -IJ1*t14
-    MI121 = -IJ1*t13
-    MI122 = IJ1*t12
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23_2 = -JY1_3*MI112 - MI111*Py05
-    W43_2 = -JY1_3*MI122 - MI121*Py05
-    qd2 = W21*qda[0] + W23_2*qda[1]
-    qd4 = W41*qda[0] + W43_2*qda[1]
-    WL1a_2z = qda[0] + qd2
-    AL1a_2x = t1*t16
-    AL1a_2y = -t16*t2
-    WL1b_4z = qda[1] + qd4
-    AL1b_4x = -t17*(-t3 - 0.2)
-    AL1b_4y = -t17*t4
-    t18 = WL1b_4z*WL1b_4z
-    AL1b_5x = AL1b_4x + t15*t18
-    AL1b_5y = AL1b_4y - t14*t18
-    t19 = WL1a_2z*WL1a_2z
-    GX1 = AL1a_2x - AL1b_5x - t13*t19
-    GY1 = AL1a_2y - AL1b_5y + t12*t19
-    WD2 = -GX1*MI111 - GY1*MI112
-    WD4 = -GX1*MI121 - GY1*MI122
-    qdd2 = W21*qdda[0] + W23_2*qdda[1] + WD2
-    qdd4 = W41*qdda[0] + W43_2*qdda[1] + WD4
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    WP23 = qdda[0] + qdd2
-    t20 = VP11 - 0.25*t16
-    t21 = VP12 + 0.25*qdda[0]
-    VP21 = C2*t20 + S2*t21
-    VP22 = C2*t21 - S2*t20
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    WP43 = qdda[1] + qdd4
-    t22 = VP31 - 0.25*t17
-    t23 = VP32 + 0.25*qdda[1]
-    VP41 = C4*t22 + S4*t23
-    VP42 = C4*t23 - S4*t22
-    No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdda[0]
-    F21 = -base[6]*t19 - base[7]*WP23
-    F22 = base[6]*WP23 - base[7]*t19
-    No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdda[1]
-    F41 = -base[16]*t18 - base[17]*WP43
-    F42 = base[16]*WP43 - base[17]*t18
-    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = base[3]*_sign(qda[0]) + base[4]*qda[0] + N13
-    GAM2 = base[8]*_sign(qd2) + base[9]*qd2 + No23
-    GAM3 = base[13]*_sign(qda[1]) + base[14]*qda[1] + N33
-    GAM4 = base[18]*_sign(qd4) + base[19]*qd4 + No43
-    tau = np.array([GAM1 + GAM2*W21 + GAM4*W41, GAM2*W23_2 + GAM3 + GAM4*W43_2]).reshape(2)
+    t1 = sin(qa[0])
+    t2 = cos(qa[0])
+    t3 = sin(qa[1])
+    t4 = cos(qa[1])
+    t7 = 0.25 + 0.2*sqrt(2)
+    t24 = qda[0]*qda[0]
+    t27 = qda[1]*qda[1]
+    CS1_1 = -0.25*t1
+    CS1_2 = 0.25*t2
+    t5 = 0.25*t3
+    CS2_1 = 0.2 - t5
+    CS2_2 = 0.25*t4
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not abs(DDC) > SINGULAR_EPS:
+        raise Singular("idm_closed: DDC = DXC**2 + DYC**2 vanishes")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + abs(HC)
+    if not abs(AC) > SINGULAR_EPS:
+        raise Singular("idm_closed: AC = HC + Abs(HC) vanishes")
+    RC = sqrt(HC)
+    t6 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t6
+    XP2 = 1.0*CP12 + DXC*t6 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t7
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t7
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t10 = 3.3333333333333335*t2
+    t11 = 3.3333333333333335*t1
+    t12 = -DW5_1*t11 + DW5_2*t10
+    t13 = DW5_1*t10 + DW5_2*t11
+    CT5 = 1.0*t12
+    ST5 = -1.0*t13
+    q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t14 = 3.3333333333333335*t4
+    t15 = 3.3333333333333335*t3
+    t16 = -DW7_1*t15 + DW7_2*t14
+    t17 = DW7_1*t14 + DW7_2*t15
+    CT7 = 1.0*t16
+    ST7 = -1.0*t17
+    q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    t18 = 2*DW5_1
+    t19 = 2*DW5_2
+    t46 = DW5_1*t2 + DW5_2*t1
+    BJ1 = -0.5*t46
+    t20 = 2*DW7_1
+    t21 = 2*DW7_2
+    t47 = DW7_1*t4 + DW7_2*t3
+    BJ2 = -0.5*t47
+    JXDET = t18*t21 - t19*t20
+    if not abs(JXDET) > SINGULAR_EPS:
+        raise Singular("idm_closed: JXDET = t18*t21 - t19*t20 vanishes")
+    JXID = 1.0/JXDET
+    t22 = BJ1*JXID
+    JXS11 = t21*t22
+    JXS12 = -t20*t22
+    t23 = BJ2*JXID
+    JXS21 = -t19*t23
+    JXS22 = t18*t23
+    dDW5_1_4 = CS1_2 + JXS11
+    dDW5_2_4 = -CS1_1 + JXS12
+    dUL5_1_4 = -dDW5_1_4*t11 + 3.3333333333333335*dDW5_2_4*t2 - t13
+    dUL5_2_4 = -dDW5_1_4*t10 - dDW5_2_4*t11 - t12
+    dCT5_4 = 1.0*dUL5_1_4
+    dST5_4 = 1.0*dUL5_2_4
+    dq5_4 = CT5*dST5_4 - ST5*dCT5_4
+    dUL7_1_4 = -JXS11*t15 + JXS12*t14
+    dUL7_2_4 = -JXS11*t14 - JXS12*t15
+    dCT7_4 = 1.0*dUL7_1_4
+    dST7_4 = 1.0*dUL7_2_4
+    dq7_4 = CT7*dST7_4 - ST7*dCT7_4
+    dUL5_1_6 = -JXS21*t11 + JXS22*t10
+    dUL5_2_6 = -JXS21*t10 - JXS22*t11
+    dCT5_6 = 1.0*dUL5_1_6
+    dST5_6 = 1.0*dUL5_2_6
+    dq5_6 = CT5*dST5_6 - ST5*dCT5_6
+    dDW7_1_6 = CS2_2 + JXS21
+    dDW7_2_6 = JXS22 + t5
+    dUL7_1_6 = -dDW7_1_6*t15 + 3.3333333333333335*dDW7_2_6*t4 - t17
+    dUL7_2_6 = -dDW7_1_6*t14 - dDW7_2_6*t15 - t16
+    dCT7_6 = 1.0*dUL7_1_6
+    dST7_6 = 1.0*dUL7_2_6
+    dq7_6 = CT7*dST7_6 - ST7*dCT7_6
+    XD1 = JXS11*qda[0] + JXS21*qda[1]
+    XD2 = JXS12*qda[0] + JXS22*qda[1]
+    dS4_z = qda[0]*t2
+    t25 = t1*t24
+    dC4_z = -qda[0]*t1
+    t26 = t2*t24
+    dS6_z = qda[1]*t4
+    t28 = t27*t3
+    dC6_z = -qda[1]*t3
+    t29 = t27*t4
+    dCS1_1_z = -0.25*dS4_z
+    ddCS1_1_z = 0.25*t25
+    dCS1_2_z = 0.25*dC4_z
+    ddCS1_2_z = -0.25*t26
+    dCS2_1_z = -0.25*dS6_z
+    ddCS2_1_z = 0.25*t28
+    dCS2_2_z = 0.25*dC6_z
+    ddCS2_2_z = -0.25*t29
+    dDW5_1_z = XD1 - dCS1_1_z
+    dDW5_2_z = XD2 - dCS1_2_z
+    dDW7_1_z = XD1 - dCS2_1_z
+    dDW7_2_z = XD2 - dCS2_2_z
+    t48 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z
+    ddFC1_z = -ddCS1_1_z*t18 - ddCS1_2_z*t19 + 2*t48
+    t49 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z
+    ddFC2_z = -ddCS2_1_z*t20 - ddCS2_2_z*t21 + 2*t49
+    t30 = BJ2*qdda[1] - ddFC2_z
+    t31 = BJ1*qdda[0] - ddFC1_z
+    XAS11 = JXID*(-t19*t30 + t21*t31)
+    XAS12 = JXID*(t18*t30 - t20*t31)
+    ddS4_t = qdda[0]*t2 - t25
+    ddC4_t = -qdda[0]*t1 - t26
+    ddS6_t = qdda[1]*t4 - t28
+    ddC6_t = -qdda[1]*t3 - t29
+    ddCS1_1_t = -0.25*ddS4_t
+    ddCS1_2_t = 0.25*ddC4_t
+    ddCS2_1_t = -0.25*ddS6_t
+    ddCS2_2_t = 0.25*ddC6_t
+    ddDW5_1_t = XAS11 - ddCS1_1_t
+    ddDW5_2_t = XAS12 - ddCS1_2_t
+    t32 = 3.3333333333333335*DW5_1
+    t33 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dC4_z*t33 - dDW5_1_z*t11 + dDW5_2_z*t10 - dS4_z*t32
+    t34 = 6.666666666666667*dC4_z
+    t35 = 6.666666666666667*dS4_z
+    ddUL5_1_t = -dDW5_1_z*t35 + dDW5_2_z*t34 + ddC4_t*t33 - ddDW5_1_t*t11 + ddDW5_2_t*t10 - ddS4_t*t32
+    dUL5_2_t = -dC4_z*t32 - dDW5_1_z*t10 - dDW5_2_z*t11 - dS4_z*t33
+    ddUL5_2_t = -dDW5_1_z*t34 - dDW5_2_z*t35 - ddC4_t*t32 - ddDW5_1_t*t10 - ddDW5_2_t*t11 - ddS4_t*t33
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    ddDW7_1_t = XAS11 - ddCS2_1_t
+    ddDW7_2_t = XAS12 - ddCS2_2_t
+    t36 = 3.3333333333333335*DW7_1
+    t37 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dC6_z*t37 - dDW7_1_z*t15 + dDW7_2_z*t14 - dS6_z*t36
+    t38 = 6.666666666666667*dC6_z
+    t39 = 6.666666666666667*dS6_z
+    ddUL7_1_t = -dDW7_1_z*t39 + dDW7_2_z*t38 + ddC6_t*t37 - ddDW7_1_t*t15 + ddDW7_2_t*t14 - ddS6_t*t36
+    dUL7_2_t = -dC6_z*t36 - dDW7_1_z*t14 - dDW7_2_z*t15 - dS6_z*t37
+    ddUL7_2_t = -dDW7_1_z*t38 - dDW7_2_z*t39 - ddC6_t*t36 - ddDW7_1_t*t14 - ddDW7_2_t*t15 - ddS6_t*t37
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    VP23 = XAS12 + 9.81
+    VP41 = 9.81*t2
+    VP42 = -9.81*t1
+    t40 = q5 - 0.3398369094541218
+    S5 = sin(t40)
+    C5 = cos(t40)
+    W53 = dq5_t + qda[0]
+    WP53 = ddq5_t + qdda[0]
+    t41 = VP41 - 0.25*t24
+    t42 = VP42 + 0.25*qdda[0]
+    VP51 = C5*t41 + S5*t42
+    VP52 = C5*t42 - S5*t41
+    VP61 = 9.81*t4
+    VP62 = -9.81*t3
+    t43 = q7 + 0.339836909454122
+    S7 = sin(t43)
+    C7 = cos(t43)
+    W73 = dq7_t + qda[1]
+    WP73 = ddq7_t + qdda[1]
+    t44 = VP61 - 0.25*t27
+    t45 = VP62 + 0.25*qdda[1]
+    VP71 = C7*t44 + S7*t45
+    VP72 = C7*t45 - S7*t44
+    F22 = base[0]*XAS11
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdda[0]
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdda[1]
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*_sign(qda[0]) + base[5]*qda[0] + N43
+    GAM5 = base[9]*_sign(dq5_t) + base[10]*dq5_t + No53
+    GAM6 = base[14]*_sign(qda[1]) + base[15]*qda[1] + N63
+    GAM7 = base[19]*_sign(dq7_t) + base[20]*dq7_t + No73
+    tau = np.array([F22*JXS11 + F23*JXS12 + GAM4 + GAM5*dq5_4 + GAM7*dq7_4, F22*JXS21 + F23*JXS22 + GAM5*dq5_6 + GAM6 + GAM7*dq7_6]).reshape(2)
     return tau
 
 
@@ -2222,130 +3769,224 @@ def _batch_idm_closed(qa, qda, qdda, base):
     qda = np.asarray(qda, dtype=float)
     qdda = np.asarray(qdda, dtype=float)
     N = qa.shape[0]
-    S1 = np.sin(qa[:, 0])
-    C1 = np.cos(qa[:, 0])
-    S3 = np.sin(qa[:, 1])
-    C3 = np.cos(qa[:, 1])
-    t16 = qda[:, 0]*qda[:, 0]
-    t17 = qda[:, 1]*qda[:, 1]
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not np.all(np.abs(DD1) > SINGULAR_EPS):
-        raise Singular("idm_closed: DD1 vanishes in a state")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + np.abs(HL1)
-    if not np.all(np.abs(AL1) > SINGULAR_EPS):
-        raise Singular("idm_closed: AL1 vanishes in a state")
-    KL12 = np.sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = np.arctan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = np.cos(t10)
-    S2 = np.sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = np.cos(t11)
-    S4 = np.sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    t12 = -Py06 + t2
-    t13 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    t14 = Py05 - t4
-    t15 = -Px05 - t3
-    t24 = t12*t15 - t13*t14
-    DJ1 = 11.11111111111111*t24
-    if not np.all(np.abs(DJ1) > SINGULAR_EPS):
-        raise Singular("idm_closed: DJ1 vanishes in a state")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*t15
-    MI112 = -IJ1*t14
-    MI121 = -IJ1*t13
-    MI122 = IJ1*t12
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23_2 = -JY1_3*MI112 - MI111*Py05
-    W43_2 = -JY1_3*MI122 - MI121*Py05
-    qd2 = W21*qda[:, 0] + W23_2*qda[:, 1]
-    qd4 = W41*qda[:, 0] + W43_2*qda[:, 1]
-    WL1a_2z = qda[:, 0] + qd2
-    AL1a_2x = t1*t16
-    AL1a_2y = -t16*t2
-    WL1b_4z = qda[:, 1] + qd4
-    AL1b_4x = -t17*(-t3 - 0.2)
-    AL1b_4y = -t17*t4
-    t18 = WL1b_4z*WL1b_4z
-    AL1b_5x = AL1b_4x + t15*t18
-    AL1b_5y = AL1b_4y - t14*t18
-    t19 = WL1a_2z*WL1a_2z
-    GX1 = AL1a_2x - AL1b_5x - t13*t19
-    GY1 = AL1a_2y - AL1b_5y + t12*t19
-    WD2 = -GX1*MI111 - GY1*MI112
-    WD4 = -GX1*MI121 - GY1*MI122
-    qdd2 = W21*qdda[:, 0] + W23_2*qdda[:, 1] + WD2
-    qdd4 = W41*qdda[:, 0] + W43_2*qdda[:, 1] + WD4
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    WP23 = qdda[:, 0] + qdd2
-    t20 = VP11 - 0.25*t16
-    t21 = VP12 + 0.25*qdda[:, 0]
-    VP21 = C2*t20 + S2*t21
-    VP22 = C2*t21 - S2*t20
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    WP43 = qdda[:, 1] + qdd4
-    t22 = VP31 - 0.25*t17
-    t23 = VP32 + 0.25*qdda[:, 1]
-    VP41 = C4*t22 + S4*t23
-    VP42 = C4*t23 - S4*t22
-    No13 = base[1]*VP12 - base[2]*VP11 + base[0]*qdda[:, 0]
-    F21 = -base[6]*t19 - base[7]*WP23
-    F22 = base[6]*WP23 - base[7]*t19
-    No23 = base[6]*VP22 - base[7]*VP21 + WP23*base[5]
-    No33 = base[11]*VP32 - base[12]*VP31 + base[10]*qdda[:, 1]
-    F41 = -base[16]*t18 - base[17]*WP43
-    F42 = base[16]*WP43 - base[17]*t18
-    No43 = base[16]*VP42 - base[17]*VP41 + WP43*base[15]
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = base[3]*np.sign(qda[:, 0]) + base[4]*qda[:, 0] + N13
-    GAM2 = base[8]*np.sign(qd2) + base[9]*qd2 + No23
-    GAM3 = base[13]*np.sign(qda[:, 1]) + base[14]*qda[:, 1] + N33
-    GAM4 = base[18]*np.sign(qd4) + base[19]*qd4 + No43
-    tau = _columns(N, [GAM1 + GAM2*W21 + GAM4*W41, GAM2*W23_2 + GAM3 + GAM4*W43_2]).reshape(N, 2)
+    t1 = np.sin(qa[:, 0])
+    t2 = np.cos(qa[:, 0])
+    t3 = np.sin(qa[:, 1])
+    t4 = np.cos(qa[:, 1])
+    t7 = 0.25 + 0.2*np.sqrt(2)
+    t24 = qda[:, 0]*qda[:, 0]
+    t27 = qda[:, 1]*qda[:, 1]
+    CS1_1 = -0.25*t1
+    CS1_2 = 0.25*t2
+    t5 = 0.25*t3
+    CS2_1 = 0.2 - t5
+    CS2_2 = 0.25*t4
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not np.all(np.abs(DDC) > SINGULAR_EPS):
+        raise Singular("idm_closed: DDC vanishes in a state")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + np.abs(HC)
+    if not np.all(np.abs(AC) > SINGULAR_EPS):
+        raise Singular("idm_closed: AC vanishes in a state")
+    RC = np.sqrt(HC)
+    t6 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t6
+    XP2 = 1.0*CP12 + DXC*t6 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t7
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t7
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t10 = 3.3333333333333335*t2
+    t11 = 3.3333333333333335*t1
+    t12 = -DW5_1*t11 + DW5_2*t10
+    t13 = DW5_1*t10 + DW5_2*t11
+    CT5 = 1.0*t12
+    ST5 = -1.0*t13
+    q5 = np.arctan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t14 = 3.3333333333333335*t4
+    t15 = 3.3333333333333335*t3
+    t16 = -DW7_1*t15 + DW7_2*t14
+    t17 = DW7_1*t14 + DW7_2*t15
+    CT7 = 1.0*t16
+    ST7 = -1.0*t17
+    q7 = np.arctan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    t18 = 2*DW5_1
+    t19 = 2*DW5_2
+    t46 = DW5_1*t2 + DW5_2*t1
+    BJ1 = -0.5*t46
+    t20 = 2*DW7_1
+    t21 = 2*DW7_2
+    t47 = DW7_1*t4 + DW7_2*t3
+    BJ2 = -0.5*t47
+    JXDET = t18*t21 - t19*t20
+    if not np.all(np.abs(JXDET) > SINGULAR_EPS):
+        raise Singular("idm_closed: JXDET vanishes in a state")
+    JXID = 1.0/JXDET
+    t22 = BJ1*JXID
+    JXS11 = t21*t22
+    JXS12 = -t20*t22
+    t23 = BJ2*JXID
+    JXS21 = -t19*t23
+    JXS22 = t18*t23
+    dDW5_1_4 = CS1_2 + JXS11
+    dDW5_2_4 = -CS1_1 + JXS12
+    dUL5_1_4 = -dDW5_1_4*t11 + 3.3333333333333335*dDW5_2_4*t2 - t13
+    dUL5_2_4 = -dDW5_1_4*t10 - dDW5_2_4*t11 - t12
+    dCT5_4 = 1.0*dUL5_1_4
+    dST5_4 = 1.0*dUL5_2_4
+    dq5_4 = CT5*dST5_4 - ST5*dCT5_4
+    dUL7_1_4 = -JXS11*t15 + JXS12*t14
+    dUL7_2_4 = -JXS11*t14 - JXS12*t15
+    dCT7_4 = 1.0*dUL7_1_4
+    dST7_4 = 1.0*dUL7_2_4
+    dq7_4 = CT7*dST7_4 - ST7*dCT7_4
+    dUL5_1_6 = -JXS21*t11 + JXS22*t10
+    dUL5_2_6 = -JXS21*t10 - JXS22*t11
+    dCT5_6 = 1.0*dUL5_1_6
+    dST5_6 = 1.0*dUL5_2_6
+    dq5_6 = CT5*dST5_6 - ST5*dCT5_6
+    dDW7_1_6 = CS2_2 + JXS21
+    dDW7_2_6 = JXS22 + t5
+    dUL7_1_6 = -dDW7_1_6*t15 + 3.3333333333333335*dDW7_2_6*t4 - t17
+    dUL7_2_6 = -dDW7_1_6*t14 - dDW7_2_6*t15 - t16
+    dCT7_6 = 1.0*dUL7_1_6
+    dST7_6 = 1.0*dUL7_2_6
+    dq7_6 = CT7*dST7_6 - ST7*dCT7_6
+    XD1 = JXS11*qda[:, 0] + JXS21*qda[:, 1]
+    XD2 = JXS12*qda[:, 0] + JXS22*qda[:, 1]
+    dS4_z = qda[:, 0]*t2
+    t25 = t1*t24
+    dC4_z = -qda[:, 0]*t1
+    t26 = t2*t24
+    dS6_z = qda[:, 1]*t4
+    t28 = t27*t3
+    dC6_z = -qda[:, 1]*t3
+    t29 = t27*t4
+    dCS1_1_z = -0.25*dS4_z
+    ddCS1_1_z = 0.25*t25
+    dCS1_2_z = 0.25*dC4_z
+    ddCS1_2_z = -0.25*t26
+    dCS2_1_z = -0.25*dS6_z
+    ddCS2_1_z = 0.25*t28
+    dCS2_2_z = 0.25*dC6_z
+    ddCS2_2_z = -0.25*t29
+    dDW5_1_z = XD1 - dCS1_1_z
+    dDW5_2_z = XD2 - dCS1_2_z
+    dDW7_1_z = XD1 - dCS2_1_z
+    dDW7_2_z = XD2 - dCS2_2_z
+    t48 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z
+    ddFC1_z = -ddCS1_1_z*t18 - ddCS1_2_z*t19 + 2*t48
+    t49 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z
+    ddFC2_z = -ddCS2_1_z*t20 - ddCS2_2_z*t21 + 2*t49
+    t30 = BJ2*qdda[:, 1] - ddFC2_z
+    t31 = BJ1*qdda[:, 0] - ddFC1_z
+    XAS11 = JXID*(-t19*t30 + t21*t31)
+    XAS12 = JXID*(t18*t30 - t20*t31)
+    ddS4_t = qdda[:, 0]*t2 - t25
+    ddC4_t = -qdda[:, 0]*t1 - t26
+    ddS6_t = qdda[:, 1]*t4 - t28
+    ddC6_t = -qdda[:, 1]*t3 - t29
+    ddCS1_1_t = -0.25*ddS4_t
+    ddCS1_2_t = 0.25*ddC4_t
+    ddCS2_1_t = -0.25*ddS6_t
+    ddCS2_2_t = 0.25*ddC6_t
+    ddDW5_1_t = XAS11 - ddCS1_1_t
+    ddDW5_2_t = XAS12 - ddCS1_2_t
+    t32 = 3.3333333333333335*DW5_1
+    t33 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dC4_z*t33 - dDW5_1_z*t11 + dDW5_2_z*t10 - dS4_z*t32
+    t34 = 6.666666666666667*dC4_z
+    t35 = 6.666666666666667*dS4_z
+    ddUL5_1_t = -dDW5_1_z*t35 + dDW5_2_z*t34 + ddC4_t*t33 - ddDW5_1_t*t11 + ddDW5_2_t*t10 - ddS4_t*t32
+    dUL5_2_t = -dC4_z*t32 - dDW5_1_z*t10 - dDW5_2_z*t11 - dS4_z*t33
+    ddUL5_2_t = -dDW5_1_z*t34 - dDW5_2_z*t35 - ddC4_t*t32 - ddDW5_1_t*t10 - ddDW5_2_t*t11 - ddS4_t*t33
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    ddDW7_1_t = XAS11 - ddCS2_1_t
+    ddDW7_2_t = XAS12 - ddCS2_2_t
+    t36 = 3.3333333333333335*DW7_1
+    t37 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dC6_z*t37 - dDW7_1_z*t15 + dDW7_2_z*t14 - dS6_z*t36
+    t38 = 6.666666666666667*dC6_z
+    t39 = 6.666666666666667*dS6_z
+    ddUL7_1_t = -dDW7_1_z*t39 + dDW7_2_z*t38 + ddC6_t*t37 - ddDW7_1_t*t15 + ddDW7_2_t*t14 - ddS6_t*t36
+    dUL7_2_t = -dC6_z*t36 - dDW7_1_z*t14 - dDW7_2_z*t15 - dS6_z*t37
+    ddUL7_2_t = -dDW7_1_z*t38 - dDW7_2_z*t39 - ddC6_t*t36 - ddDW7_1_t*t14 - ddDW7_2_t*t15 - ddS6_t*t37
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    VP23 = XAS12 + 9.81
+    VP41 = 9.81*t2
+    VP42 = -9.81*t1
+    t40 = q5 - 0.3398369094541218
+    S5 = np.sin(t40)
+    C5 = np.cos(t40)
+    W53 = dq5_t + qda[:, 0]
+    WP53 = ddq5_t + qdda[:, 0]
+    t41 = VP41 - 0.25*t24
+    t42 = VP42 + 0.25*qdda[:, 0]
+    VP51 = C5*t41 + S5*t42
+    VP52 = C5*t42 - S5*t41
+    VP61 = 9.81*t4
+    VP62 = -9.81*t3
+    t43 = q7 + 0.339836909454122
+    S7 = np.sin(t43)
+    C7 = np.cos(t43)
+    W73 = dq7_t + qda[:, 1]
+    WP73 = ddq7_t + qdda[:, 1]
+    t44 = VP61 - 0.25*t27
+    t45 = VP62 + 0.25*qdda[:, 1]
+    VP71 = C7*t44 + S7*t45
+    VP72 = C7*t45 - S7*t44
+    F22 = base[0]*XAS11
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*qdda[:, 0]
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*qdda[:, 1]
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*np.sign(qda[:, 0]) + base[5]*qda[:, 0] + N43
+    GAM5 = base[9]*np.sign(dq5_t) + base[10]*dq5_t + No53
+    GAM6 = base[14]*np.sign(qda[:, 1]) + base[15]*qda[:, 1] + N63
+    GAM7 = base[19]*np.sign(dq7_t) + base[20]*dq7_t + No73
+    tau = _columns(N, [F22*JXS11 + F23*JXS12 + GAM4 + GAM5*dq5_4 + GAM7*dq7_4, F22*JXS21 + F23*JXS22 + GAM5*dq5_6 + GAM6 + GAM7*dq7_6]).reshape(N, 2)
     return tau
 
 
 def inertia_closed(qa, base):
     """Inertia matrix of the closed structure in its actuated joints: A_a = G' A(q) G, symmetric positive definite.
 
-    Input qa (2 values): actuated joint variables [q1, q3]
-    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input qa (2 values): actuated joint variables [q4, q6]
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns A (4 values): A_a, 2 x 2 row-major
 
-    Cost: 74 mul, 60 add, 2 div, 12 fn.
+    Cost: 125 mul, 76 add, 2 div, 13 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -2354,84 +3995,123 @@ def inertia_closed(qa, base):
     """
     if np.ndim(qa) > 1:
         return _batch_inertia_closed(qa, base)
-    S1 = sin(qa[0])
-    C1 = cos(qa[0])
-    S3 = sin(qa[1])
-    C3 = cos(qa[1])
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not abs(DD1) > SINGULAR_EPS:
-        raise Singular("inertia_closed: DD1 = DL11**2 + DL12**2 vanishes")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + abs(HL1)
-    if not abs(AL1) > SINGULAR_EPS:
-        raise Singular("inertia_closed: AL1 = HL1 + Abs(HL1) vanishes")
-    KL12 = sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = cos(t10)
-    S2 = sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = cos(t11)
-    S4 = sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    JX1_2 = -Py06 + t2
-    JY1_2 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    JX1_4 = Py05 - t4
-    JY1_4 = -Px05 - t3
-    t12 = JX1_2*JY1_4 - JX1_4*JY1_2
-    DJ1 = 11.11111111111111*t12
-    if not abs(DJ1) > SINGULAR_EPS:
-        raise Singular("inertia_closed: DJ1 = 11.1111111111111*t12 vanishes")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*JY1_4
-    MI112 = -IJ1*JX1_4
-    MI121 = -IJ1*JY1_2
-    MI122 = IJ1*JX1_2
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23 = -JY1_3*MI112 - MI111*Py05
-    W43 = -JY1_3*MI122 - MI121*Py05
-    AS4X = C4*base[16] - base[17]*S4
-    JC3ZZ = 0.5*AS4X + base[15] + base[10]
-    AS2X = C2*base[6] - base[7]*S2
-    JC1ZZ = 0.5*AS2X + base[5] + base[0]
-    AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[15]
-    AG11 = AN21Z*W21 + JC1ZZ
-    AG12 = AN21Z*W23
-    AG21 = AN21Z + W21*base[5]
-    AG22 = W23*base[5]
-    AG32 = AN43Z*W43 + JC3ZZ
-    AG41 = W41*base[15]
-    AG42 = AN43Z + W43*base[15]
-    AA11 = AG11 + AG21*W21 + AG41*W41
-    AA12 = AG12 + AG22*W21 + AG42*W41
-    AA22 = AG22*W23 + AG32 + AG42*W43
+    S4 = sin(qa[0])
+    C4 = cos(qa[0])
+    S6 = sin(qa[1])
+    C6 = cos(qa[1])
+    t3 = 0.25 + 0.2*sqrt(2)
+    CS1_1 = -0.25*S4
+    CS1_2 = 0.25*C4
+    t1 = 0.25*S6
+    CS2_1 = 0.2 - t1
+    CS2_2 = 0.25*C6
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not abs(DDC) > SINGULAR_EPS:
+        raise Singular("inertia_closed: DDC = DXC**2 + DYC**2 vanishes")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + abs(HC)
+    if not abs(AC) > SINGULAR_EPS:
+        raise Singular("inertia_closed: AC = HC + Abs(HC) vanishes")
+    RC = sqrt(HC)
+    t2 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t2
+    XP2 = 1.0*CP12 + DXC*t2 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t3
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t3
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t6 = 3.3333333333333335*C4
+    t7 = 3.3333333333333335*S4
+    t8 = -DW5_1*t7 + DW5_2*t6
+    t9 = DW5_1*t6 + DW5_2*t7
+    CT5 = 1.0*t8
+    ST5 = -1.0*t9
+    q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t10 = 3.3333333333333335*C6
+    t11 = 3.3333333333333335*S6
+    t12 = -DW7_1*t11 + DW7_2*t10
+    t13 = DW7_1*t10 + DW7_2*t11
+    CT7 = 1.0*t12
+    ST7 = -1.0*t13
+    q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    AJ11 = 2*DW5_1
+    AJ12 = 2*DW5_2
+    t18 = C4*DW5_1 + DW5_2*S4
+    BJ1 = -0.5*t18
+    AJ21 = 2*DW7_1
+    AJ22 = 2*DW7_2
+    t19 = C6*DW7_1 + DW7_2*S6
+    BJ2 = -0.5*t19
+    JXDET = AJ11*AJ22 - AJ12*AJ21
+    if not abs(JXDET) > SINGULAR_EPS:
+        raise Singular("inertia_closed: JXDET = AJ11*AJ22 - AJ12*AJ21 vanishes")
+    JXID = 1.0/JXDET
+    t14 = BJ1*JXID
+    JXS11 = AJ22*t14
+    JXS12 = -AJ21*t14
+    t15 = BJ2*JXID
+    JXS21 = -AJ12*t15
+    JXS22 = AJ11*t15
+    dDW5_1_4 = CS1_2 + JXS11
+    dDW5_2_4 = -CS1_1 + JXS12
+    dUL5_1_4 = 3.3333333333333335*C4*dDW5_2_4 - dDW5_1_4*t7 - t9
+    dUL5_2_4 = -dDW5_1_4*t6 - dDW5_2_4*t7 - t8
+    dCT5_4 = 1.0*dUL5_1_4
+    dST5_4 = 1.0*dUL5_2_4
+    dq5_4 = CT5*dST5_4 - ST5*dCT5_4
+    dUL7_1_4 = -JXS11*t11 + JXS12*t10
+    dUL7_2_4 = -JXS11*t10 - JXS12*t11
+    dCT7_4 = 1.0*dUL7_1_4
+    dST7_4 = 1.0*dUL7_2_4
+    dq7_4 = CT7*dST7_4 - ST7*dCT7_4
+    dUL5_1_6 = -JXS21*t7 + JXS22*t6
+    dUL5_2_6 = -JXS21*t6 - JXS22*t7
+    dCT5_6 = 1.0*dUL5_1_6
+    dST5_6 = 1.0*dUL5_2_6
+    dq5_6 = CT5*dST5_6 - ST5*dCT5_6
+    dDW7_1_6 = CS2_2 + JXS21
+    dDW7_2_6 = JXS22 + t1
+    dUL7_1_6 = 3.3333333333333335*C6*dDW7_2_6 - dDW7_1_6*t11 - t13
+    dUL7_2_6 = -dDW7_1_6*t10 - dDW7_2_6*t11 - t12
+    dCT7_6 = 1.0*dUL7_1_6
+    dST7_6 = 1.0*dUL7_2_6
+    dq7_6 = CT7*dST7_6 - ST7*dCT7_6
+    t16 = q7 + 0.339836909454122
+    S7 = sin(t16)
+    C7 = cos(t16)
+    AS7X = C7*base[17] - base[18]*S7
+    JC6ZZ = 0.5*AS7X + base[16] + base[11]
+    t17 = q5 - 0.3398369094541218
+    S5 = sin(t17)
+    C5 = cos(t17)
+    AS5X = C5*base[7] - base[8]*S5
+    JC4ZZ = 0.5*AS5X + base[6] + base[1]
+    AN54Z = 0.25*AS5X + base[6]
+    AN76Z = 0.25*AS7X + base[16]
+    AG11 = JXS11*base[0]
+    AG12 = JXS21*base[0]
+    AG21 = JXS12*base[0]
+    AG22 = JXS22*base[0]
+    AG31 = AN54Z*dq5_4 + JC4ZZ
+    AG32 = AN54Z*dq5_6
+    AG41 = AN54Z + base[6]*dq5_4
+    AG42 = base[6]*dq5_6
+    AG52 = AN76Z*dq7_6 + JC6ZZ
+    AG61 = base[16]*dq7_4
+    AG62 = AN76Z + base[16]*dq7_6
+    AA11 = AG11*JXS11 + AG21*JXS12 + AG31 + AG41*dq5_4 + AG61*dq7_4
+    AA12 = AG12*JXS11 + AG22*JXS12 + AG32 + AG42*dq5_4 + AG62*dq7_4
+    AA22 = AG12*JXS21 + AG22*JXS22 + AG42*dq5_6 + AG52 + AG62*dq7_6
     A = np.array([AA11, AA12, AA12, AA22]).reshape(2, 2)
     return A
 
@@ -2440,84 +4120,123 @@ def _batch_inertia_closed(qa, base):
     """inertia_closed on N states (NumPy arrays, leading axis N)."""
     qa = np.asarray(qa, dtype=float)
     N = qa.shape[0]
-    S1 = np.sin(qa[:, 0])
-    C1 = np.cos(qa[:, 0])
-    S3 = np.sin(qa[:, 1])
-    C3 = np.cos(qa[:, 1])
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not np.all(np.abs(DD1) > SINGULAR_EPS):
-        raise Singular("inertia_closed: DD1 vanishes in a state")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + np.abs(HL1)
-    if not np.all(np.abs(AL1) > SINGULAR_EPS):
-        raise Singular("inertia_closed: AL1 vanishes in a state")
-    KL12 = np.sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = np.arctan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = np.cos(t10)
-    S2 = np.sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = np.cos(t11)
-    S4 = np.sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    JX1_2 = -Py06 + t2
-    JY1_2 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    JX1_4 = Py05 - t4
-    JY1_4 = -Px05 - t3
-    t12 = JX1_2*JY1_4 - JX1_4*JY1_2
-    DJ1 = 11.11111111111111*t12
-    if not np.all(np.abs(DJ1) > SINGULAR_EPS):
-        raise Singular("inertia_closed: DJ1 vanishes in a state")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*JY1_4
-    MI112 = -IJ1*JX1_4
-    MI121 = -IJ1*JY1_2
-    MI122 = IJ1*JX1_2
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23 = -JY1_3*MI112 - MI111*Py05
-    W43 = -JY1_3*MI122 - MI121*Py05
-    AS4X = C4*base[16] - base[17]*S4
-    JC3ZZ = 0.5*AS4X + base[15] + base[10]
-    AS2X = C2*base[6] - base[7]*S2
-    JC1ZZ = 0.5*AS2X + base[5] + base[0]
-    AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[15]
-    AG11 = AN21Z*W21 + JC1ZZ
-    AG12 = AN21Z*W23
-    AG21 = AN21Z + W21*base[5]
-    AG22 = W23*base[5]
-    AG32 = AN43Z*W43 + JC3ZZ
-    AG41 = W41*base[15]
-    AG42 = AN43Z + W43*base[15]
-    AA11 = AG11 + AG21*W21 + AG41*W41
-    AA12 = AG12 + AG22*W21 + AG42*W41
-    AA22 = AG22*W23 + AG32 + AG42*W43
+    S4 = np.sin(qa[:, 0])
+    C4 = np.cos(qa[:, 0])
+    S6 = np.sin(qa[:, 1])
+    C6 = np.cos(qa[:, 1])
+    t3 = 0.25 + 0.2*np.sqrt(2)
+    CS1_1 = -0.25*S4
+    CS1_2 = 0.25*C4
+    t1 = 0.25*S6
+    CS2_1 = 0.2 - t1
+    CS2_2 = 0.25*C6
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not np.all(np.abs(DDC) > SINGULAR_EPS):
+        raise Singular("inertia_closed: DDC vanishes in a state")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + np.abs(HC)
+    if not np.all(np.abs(AC) > SINGULAR_EPS):
+        raise Singular("inertia_closed: AC vanishes in a state")
+    RC = np.sqrt(HC)
+    t2 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t2
+    XP2 = 1.0*CP12 + DXC*t2 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t3
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t3
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t6 = 3.3333333333333335*C4
+    t7 = 3.3333333333333335*S4
+    t8 = -DW5_1*t7 + DW5_2*t6
+    t9 = DW5_1*t6 + DW5_2*t7
+    CT5 = 1.0*t8
+    ST5 = -1.0*t9
+    q5 = np.arctan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t10 = 3.3333333333333335*C6
+    t11 = 3.3333333333333335*S6
+    t12 = -DW7_1*t11 + DW7_2*t10
+    t13 = DW7_1*t10 + DW7_2*t11
+    CT7 = 1.0*t12
+    ST7 = -1.0*t13
+    q7 = np.arctan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    AJ11 = 2*DW5_1
+    AJ12 = 2*DW5_2
+    t18 = C4*DW5_1 + DW5_2*S4
+    BJ1 = -0.5*t18
+    AJ21 = 2*DW7_1
+    AJ22 = 2*DW7_2
+    t19 = C6*DW7_1 + DW7_2*S6
+    BJ2 = -0.5*t19
+    JXDET = AJ11*AJ22 - AJ12*AJ21
+    if not np.all(np.abs(JXDET) > SINGULAR_EPS):
+        raise Singular("inertia_closed: JXDET vanishes in a state")
+    JXID = 1.0/JXDET
+    t14 = BJ1*JXID
+    JXS11 = AJ22*t14
+    JXS12 = -AJ21*t14
+    t15 = BJ2*JXID
+    JXS21 = -AJ12*t15
+    JXS22 = AJ11*t15
+    dDW5_1_4 = CS1_2 + JXS11
+    dDW5_2_4 = -CS1_1 + JXS12
+    dUL5_1_4 = 3.3333333333333335*C4*dDW5_2_4 - dDW5_1_4*t7 - t9
+    dUL5_2_4 = -dDW5_1_4*t6 - dDW5_2_4*t7 - t8
+    dCT5_4 = 1.0*dUL5_1_4
+    dST5_4 = 1.0*dUL5_2_4
+    dq5_4 = CT5*dST5_4 - ST5*dCT5_4
+    dUL7_1_4 = -JXS11*t11 + JXS12*t10
+    dUL7_2_4 = -JXS11*t10 - JXS12*t11
+    dCT7_4 = 1.0*dUL7_1_4
+    dST7_4 = 1.0*dUL7_2_4
+    dq7_4 = CT7*dST7_4 - ST7*dCT7_4
+    dUL5_1_6 = -JXS21*t7 + JXS22*t6
+    dUL5_2_6 = -JXS21*t6 - JXS22*t7
+    dCT5_6 = 1.0*dUL5_1_6
+    dST5_6 = 1.0*dUL5_2_6
+    dq5_6 = CT5*dST5_6 - ST5*dCT5_6
+    dDW7_1_6 = CS2_2 + JXS21
+    dDW7_2_6 = JXS22 + t1
+    dUL7_1_6 = 3.3333333333333335*C6*dDW7_2_6 - dDW7_1_6*t11 - t13
+    dUL7_2_6 = -dDW7_1_6*t10 - dDW7_2_6*t11 - t12
+    dCT7_6 = 1.0*dUL7_1_6
+    dST7_6 = 1.0*dUL7_2_6
+    dq7_6 = CT7*dST7_6 - ST7*dCT7_6
+    t16 = q7 + 0.339836909454122
+    S7 = np.sin(t16)
+    C7 = np.cos(t16)
+    AS7X = C7*base[17] - base[18]*S7
+    JC6ZZ = 0.5*AS7X + base[16] + base[11]
+    t17 = q5 - 0.3398369094541218
+    S5 = np.sin(t17)
+    C5 = np.cos(t17)
+    AS5X = C5*base[7] - base[8]*S5
+    JC4ZZ = 0.5*AS5X + base[6] + base[1]
+    AN54Z = 0.25*AS5X + base[6]
+    AN76Z = 0.25*AS7X + base[16]
+    AG11 = JXS11*base[0]
+    AG12 = JXS21*base[0]
+    AG21 = JXS12*base[0]
+    AG22 = JXS22*base[0]
+    AG31 = AN54Z*dq5_4 + JC4ZZ
+    AG32 = AN54Z*dq5_6
+    AG41 = AN54Z + base[6]*dq5_4
+    AG42 = base[6]*dq5_6
+    AG52 = AN76Z*dq7_6 + JC6ZZ
+    AG61 = base[16]*dq7_4
+    AG62 = AN76Z + base[16]*dq7_6
+    AA11 = AG11*JXS11 + AG21*JXS12 + AG31 + AG41*dq5_4 + AG61*dq7_4
+    AA12 = AG12*JXS11 + AG22*JXS12 + AG32 + AG42*dq5_4 + AG62*dq7_4
+    AA22 = AG12*JXS21 + AG22*JXS22 + AG42*dq5_6 + AG52 + AG62*dq7_6
     A = _columns(N, [AA11, AA12, AA12, AA22]).reshape(N, 2, 2)
     return A
 
@@ -2525,11 +4244,11 @@ def _batch_inertia_closed(qa, base):
 def gravity_closed(qa, base):
     """Gravity torques of the closed structure on its actuated joints: Q_a = G' Q(q).
 
-    Input qa (2 values): actuated joint variables [q1, q3]
-    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input qa (2 values): actuated joint variables [q4, q6]
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns Q (2 values): actuated gravity torques
 
-    Cost: 77 mul, 56 add, 2 div, 12 fn.
+    Cost: 121 mul, 68 add, 2 div, 13 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -2538,83 +4257,119 @@ def gravity_closed(qa, base):
     """
     if np.ndim(qa) > 1:
         return _batch_gravity_closed(qa, base)
-    S1 = sin(qa[0])
-    C1 = cos(qa[0])
-    S3 = sin(qa[1])
-    C3 = cos(qa[1])
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not abs(DD1) > SINGULAR_EPS:
-        raise Singular("gravity_closed: DD1 = DL11**2 + DL12**2 vanishes")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + abs(HL1)
-    if not abs(AL1) > SINGULAR_EPS:
-        raise Singular("gravity_closed: AL1 = HL1 + Abs(HL1) vanishes")
-    KL12 = sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = cos(t10)
-    S2 = sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = cos(t11)
-    S4 = sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    JX1_2 = -Py06 + t2
-    JY1_2 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    JX1_4 = Py05 - t4
-    JY1_4 = -Px05 - t3
-    t12 = JX1_2*JY1_4 - JX1_4*JY1_2
-    DJ1 = 11.11111111111111*t12
-    if not abs(DJ1) > SINGULAR_EPS:
-        raise Singular("gravity_closed: DJ1 = 11.1111111111111*t12 vanishes")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*JY1_4
-    MI112 = -IJ1*JX1_4
-    MI121 = -IJ1*JY1_2
-    MI122 = IJ1*JX1_2
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23 = -JY1_3*MI112 - MI111*Py05
-    W43 = -JY1_3*MI122 - MI121*Py05
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    VP21 = C2*VP11 + S2*VP12
-    VP22 = C2*VP12 - S2*VP11
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    VP41 = C4*VP31 + S4*VP32
-    VP42 = C4*VP32 - S4*VP31
-    No13 = base[1]*VP12 - base[2]*VP11
-    No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[11]*VP32 - base[12]*VP31
-    No43 = base[16]*VP42 - base[17]*VP41
-    N33 = No33 + No43
-    N13 = No13 + No23
-    Q = np.array([N13 + No23*W21 + No43*W41, N33 + No23*W23 + No43*W43]).reshape(2)
+    S4 = sin(qa[0])
+    C4 = cos(qa[0])
+    S6 = sin(qa[1])
+    C6 = cos(qa[1])
+    t3 = 0.25 + 0.2*sqrt(2)
+    F23 = 9.81*base[0]
+    CS1_1 = -0.25*S4
+    CS1_2 = 0.25*C4
+    t1 = 0.25*S6
+    CS2_1 = 0.2 - t1
+    CS2_2 = 0.25*C6
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not abs(DDC) > SINGULAR_EPS:
+        raise Singular("gravity_closed: DDC = DXC**2 + DYC**2 vanishes")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + abs(HC)
+    if not abs(AC) > SINGULAR_EPS:
+        raise Singular("gravity_closed: AC = HC + Abs(HC) vanishes")
+    RC = sqrt(HC)
+    t2 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t2
+    XP2 = 1.0*CP12 + DXC*t2 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t3
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t3
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t6 = 3.3333333333333335*C4
+    t7 = 3.3333333333333335*S4
+    t8 = -DW5_1*t7 + DW5_2*t6
+    t9 = DW5_1*t6 + DW5_2*t7
+    CT5 = 1.0*t8
+    ST5 = -1.0*t9
+    q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t10 = 3.3333333333333335*C6
+    t11 = 3.3333333333333335*S6
+    t12 = -DW7_1*t11 + DW7_2*t10
+    t13 = DW7_1*t10 + DW7_2*t11
+    CT7 = 1.0*t12
+    ST7 = -1.0*t13
+    q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    AJ11 = 2*DW5_1
+    AJ12 = 2*DW5_2
+    t18 = C4*DW5_1 + DW5_2*S4
+    BJ1 = -0.5*t18
+    AJ21 = 2*DW7_1
+    AJ22 = 2*DW7_2
+    t19 = C6*DW7_1 + DW7_2*S6
+    BJ2 = -0.5*t19
+    JXDET = AJ11*AJ22 - AJ12*AJ21
+    if not abs(JXDET) > SINGULAR_EPS:
+        raise Singular("gravity_closed: JXDET = AJ11*AJ22 - AJ12*AJ21 vanishes")
+    JXID = 1.0/JXDET
+    t14 = BJ1*JXID
+    JXS11 = AJ22*t14
+    JXS12 = -AJ21*t14
+    t15 = BJ2*JXID
+    JXS21 = -AJ12*t15
+    JXS22 = AJ11*t15
+    dDW5_1_4 = CS1_2 + JXS11
+    dDW5_2_4 = -CS1_1 + JXS12
+    dUL5_1_4 = 3.3333333333333335*C4*dDW5_2_4 - dDW5_1_4*t7 - t9
+    dUL5_2_4 = -dDW5_1_4*t6 - dDW5_2_4*t7 - t8
+    dCT5_4 = 1.0*dUL5_1_4
+    dST5_4 = 1.0*dUL5_2_4
+    dq5_4 = CT5*dST5_4 - ST5*dCT5_4
+    dUL7_1_4 = -JXS11*t11 + JXS12*t10
+    dUL7_2_4 = -JXS11*t10 - JXS12*t11
+    dCT7_4 = 1.0*dUL7_1_4
+    dST7_4 = 1.0*dUL7_2_4
+    dq7_4 = CT7*dST7_4 - ST7*dCT7_4
+    dUL5_1_6 = -JXS21*t7 + JXS22*t6
+    dUL5_2_6 = -JXS21*t6 - JXS22*t7
+    dCT5_6 = 1.0*dUL5_1_6
+    dST5_6 = 1.0*dUL5_2_6
+    dq5_6 = CT5*dST5_6 - ST5*dCT5_6
+    dDW7_1_6 = CS2_2 + JXS21
+    dDW7_2_6 = JXS22 + t1
+    dUL7_1_6 = 3.3333333333333335*C6*dDW7_2_6 - dDW7_1_6*t11 - t13
+    dUL7_2_6 = -dDW7_1_6*t10 - dDW7_2_6*t11 - t12
+    dCT7_6 = 1.0*dUL7_1_6
+    dST7_6 = 1.0*dUL7_2_6
+    dq7_6 = CT7*dST7_6 - ST7*dCT7_6
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    t16 = q5 - 0.3398369094541218
+    S5 = sin(t16)
+    C5 = cos(t16)
+    VP51 = C5*VP41 + S5*VP42
+    VP52 = C5*VP42 - S5*VP41
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    t17 = q7 + 0.339836909454122
+    S7 = sin(t17)
+    C7 = cos(t17)
+    VP71 = C7*VP61 + S7*VP62
+    VP72 = C7*VP62 - S7*VP61
+    No43 = base[2]*VP42 - base[3]*VP41
+    No53 = base[7]*VP52 - base[8]*VP51
+    No63 = base[12]*VP62 - base[13]*VP61
+    No73 = base[17]*VP72 - base[18]*VP71
+    N63 = No63 + No73
+    N43 = No43 + No53
+    Q = np.array([F23*JXS12 + N43 + No53*dq5_4 + No73*dq7_4, F23*JXS22 + N63 + No53*dq5_6 + No73*dq7_6]).reshape(2)
     return Q
 
 
@@ -2622,96 +4377,132 @@ def _batch_gravity_closed(qa, base):
     """gravity_closed on N states (NumPy arrays, leading axis N)."""
     qa = np.asarray(qa, dtype=float)
     N = qa.shape[0]
-    S1 = np.sin(qa[:, 0])
-    C1 = np.cos(qa[:, 0])
-    S3 = np.sin(qa[:, 1])
-    C3 = np.cos(qa[:, 1])
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not np.all(np.abs(DD1) > SINGULAR_EPS):
-        raise Singular("gravity_closed: DD1 vanishes in a state")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + np.abs(HL1)
-    if not np.all(np.abs(AL1) > SINGULAR_EPS):
-        raise Singular("gravity_closed: AL1 vanishes in a state")
-    KL12 = np.sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = np.arctan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = np.cos(t10)
-    S2 = np.sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = np.cos(t11)
-    S4 = np.sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    JX1_2 = -Py06 + t2
-    JY1_2 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    JX1_4 = Py05 - t4
-    JY1_4 = -Px05 - t3
-    t12 = JX1_2*JY1_4 - JX1_4*JY1_2
-    DJ1 = 11.11111111111111*t12
-    if not np.all(np.abs(DJ1) > SINGULAR_EPS):
-        raise Singular("gravity_closed: DJ1 vanishes in a state")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*JY1_4
-    MI112 = -IJ1*JX1_4
-    MI121 = -IJ1*JY1_2
-    MI122 = IJ1*JX1_2
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23 = -JY1_3*MI112 - MI111*Py05
-    W43 = -JY1_3*MI122 - MI121*Py05
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    VP21 = C2*VP11 + S2*VP12
-    VP22 = C2*VP12 - S2*VP11
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    VP41 = C4*VP31 + S4*VP32
-    VP42 = C4*VP32 - S4*VP31
-    No13 = base[1]*VP12 - base[2]*VP11
-    No23 = base[6]*VP22 - base[7]*VP21
-    No33 = base[11]*VP32 - base[12]*VP31
-    No43 = base[16]*VP42 - base[17]*VP41
-    N33 = No33 + No43
-    N13 = No13 + No23
-    Q = _columns(N, [N13 + No23*W21 + No43*W41, N33 + No23*W23 + No43*W43]).reshape(N, 2)
+    S4 = np.sin(qa[:, 0])
+    C4 = np.cos(qa[:, 0])
+    S6 = np.sin(qa[:, 1])
+    C6 = np.cos(qa[:, 1])
+    t3 = 0.25 + 0.2*np.sqrt(2)
+    F23 = 9.81*base[0]
+    CS1_1 = -0.25*S4
+    CS1_2 = 0.25*C4
+    t1 = 0.25*S6
+    CS2_1 = 0.2 - t1
+    CS2_2 = 0.25*C6
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not np.all(np.abs(DDC) > SINGULAR_EPS):
+        raise Singular("gravity_closed: DDC vanishes in a state")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + np.abs(HC)
+    if not np.all(np.abs(AC) > SINGULAR_EPS):
+        raise Singular("gravity_closed: AC vanishes in a state")
+    RC = np.sqrt(HC)
+    t2 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t2
+    XP2 = 1.0*CP12 + DXC*t2 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t3
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t3
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t6 = 3.3333333333333335*C4
+    t7 = 3.3333333333333335*S4
+    t8 = -DW5_1*t7 + DW5_2*t6
+    t9 = DW5_1*t6 + DW5_2*t7
+    CT5 = 1.0*t8
+    ST5 = -1.0*t9
+    q5 = np.arctan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t10 = 3.3333333333333335*C6
+    t11 = 3.3333333333333335*S6
+    t12 = -DW7_1*t11 + DW7_2*t10
+    t13 = DW7_1*t10 + DW7_2*t11
+    CT7 = 1.0*t12
+    ST7 = -1.0*t13
+    q7 = np.arctan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    AJ11 = 2*DW5_1
+    AJ12 = 2*DW5_2
+    t18 = C4*DW5_1 + DW5_2*S4
+    BJ1 = -0.5*t18
+    AJ21 = 2*DW7_1
+    AJ22 = 2*DW7_2
+    t19 = C6*DW7_1 + DW7_2*S6
+    BJ2 = -0.5*t19
+    JXDET = AJ11*AJ22 - AJ12*AJ21
+    if not np.all(np.abs(JXDET) > SINGULAR_EPS):
+        raise Singular("gravity_closed: JXDET vanishes in a state")
+    JXID = 1.0/JXDET
+    t14 = BJ1*JXID
+    JXS11 = AJ22*t14
+    JXS12 = -AJ21*t14
+    t15 = BJ2*JXID
+    JXS21 = -AJ12*t15
+    JXS22 = AJ11*t15
+    dDW5_1_4 = CS1_2 + JXS11
+    dDW5_2_4 = -CS1_1 + JXS12
+    dUL5_1_4 = 3.3333333333333335*C4*dDW5_2_4 - dDW5_1_4*t7 - t9
+    dUL5_2_4 = -dDW5_1_4*t6 - dDW5_2_4*t7 - t8
+    dCT5_4 = 1.0*dUL5_1_4
+    dST5_4 = 1.0*dUL5_2_4
+    dq5_4 = CT5*dST5_4 - ST5*dCT5_4
+    dUL7_1_4 = -JXS11*t11 + JXS12*t10
+    dUL7_2_4 = -JXS11*t10 - JXS12*t11
+    dCT7_4 = 1.0*dUL7_1_4
+    dST7_4 = 1.0*dUL7_2_4
+    dq7_4 = CT7*dST7_4 - ST7*dCT7_4
+    dUL5_1_6 = -JXS21*t7 + JXS22*t6
+    dUL5_2_6 = -JXS21*t6 - JXS22*t7
+    dCT5_6 = 1.0*dUL5_1_6
+    dST5_6 = 1.0*dUL5_2_6
+    dq5_6 = CT5*dST5_6 - ST5*dCT5_6
+    dDW7_1_6 = CS2_2 + JXS21
+    dDW7_2_6 = JXS22 + t1
+    dUL7_1_6 = 3.3333333333333335*C6*dDW7_2_6 - dDW7_1_6*t11 - t13
+    dUL7_2_6 = -dDW7_1_6*t10 - dDW7_2_6*t11 - t12
+    dCT7_6 = 1.0*dUL7_1_6
+    dST7_6 = 1.0*dUL7_2_6
+    dq7_6 = CT7*dST7_6 - ST7*dCT7_6
+    VP41 = 9.81*C4
+    VP42 = -9.81*S4
+    t16 = q5 - 0.3398369094541218
+    S5 = np.sin(t16)
+    C5 = np.cos(t16)
+    VP51 = C5*VP41 + S5*VP42
+    VP52 = C5*VP42 - S5*VP41
+    VP61 = 9.81*C6
+    VP62 = -9.81*S6
+    t17 = q7 + 0.339836909454122
+    S7 = np.sin(t17)
+    C7 = np.cos(t17)
+    VP71 = C7*VP61 + S7*VP62
+    VP72 = C7*VP62 - S7*VP61
+    No43 = base[2]*VP42 - base[3]*VP41
+    No53 = base[7]*VP52 - base[8]*VP51
+    No63 = base[12]*VP62 - base[13]*VP61
+    No73 = base[17]*VP72 - base[18]*VP71
+    N63 = No63 + No73
+    N43 = No43 + No53
+    Q = _columns(N, [F23*JXS12 + N43 + No53*dq5_4 + No73*dq7_4, F23*JXS22 + N63 + No53*dq5_6 + No73*dq7_6]).reshape(N, 2)
     return Q
 
 
 def ddm_closed(qa, qda, tau, base):
     """Direct dynamic model of the closed structure: qdd_a = A_a^-1 (Gamma_a - H_a), H_a = G' Gamma_tree(q, qd, [0; w]), solved by LDL' (no inverse formed).
 
-    Input qa (2 values): actuated joint variables [q1, q3]
+    Input qa (2 values): actuated joint variables [q4, q6]
     Input qda (2 values): actuated joint velocities
     Input tau (2 values): actuated joint torques/forces
-    Input base (20 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
     Returns qdda (2 values): actuated joint accelerations
 
-    Cost: 151 mul, 112 add, 4 div, 16 fn.
+    Cost: 292 mul, 176 add, 4 div, 17 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -2720,138 +4511,228 @@ def ddm_closed(qa, qda, tau, base):
     """
     if np.ndim(qa) > 1:
         return _batch_ddm_closed(qa, qda, tau, base)
-    S1 = sin(qa[0])
-    C1 = cos(qa[0])
-    S3 = sin(qa[1])
-    C3 = cos(qa[1])
-    t16 = qda[0]*qda[0]
-    t17 = qda[1]*qda[1]
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not abs(DD1) > SINGULAR_EPS:
-        raise Singular("ddm_closed: DD1 = DL11**2 + DL12**2 vanishes")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + abs(HL1)
-    if not abs(AL1) > SINGULAR_EPS:
-        raise Singular("ddm_closed: AL1 = HL1 + Abs(HL1) vanishes")
-    KL12 = sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = cos(t10)
-    S2 = sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = cos(t11)
-    S4 = sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    t12 = -Py06 + t2
-    t13 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    t14 = Py05 - t4
-    t15 = -Px05 - t3
-    t22 = t12*t15 - t13*t14
-    DJ1 = 11.11111111111111*t22
-    if not abs(DJ1) > SINGULAR_EPS:
-        raise Singular("ddm_closed: DJ1 = 11.1111111111111*t22 vanishes")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*t15
-    MI112 = -IJ1*t14
-    MI121 = -IJ1*t13
-    MI122 = IJ1*t12
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23_2 = -JY1_3*MI112 - MI111*Py05
-    W43_2 = -JY1_3*MI122 - MI121*Py05
-    qd2 = W21*qda[0] + W23_2*qda[1]
-    qd4 = W41*qda[0] + W43_2*qda[1]
-    WL1a_2z = qda[0] + qd2
-    AL1a_2x = t1*t16
-    AL1a_2y = -t16*t2
-    WL1b_4z = qda[1] + qd4
-    AL1b_4x = -t17*(-t3 - 0.2)
-    AL1b_4y = -t17*t4
-    t18 = WL1b_4z*WL1b_4z
-    AL1b_5x = AL1b_4x + t15*t18
-    AL1b_5y = AL1b_4y - t14*t18
-    t19 = WL1a_2z*WL1a_2z
-    GX1 = AL1a_2x - AL1b_5x - t13*t19
-    GY1 = AL1a_2y - AL1b_5y + t12*t19
-    WD2 = -GX1*MI111 - GY1*MI112
-    WD4 = -GX1*MI121 - GY1*MI122
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    t20 = VP11 - 0.25*t16
-    VP21 = C2*t20 + S2*VP12
-    VP22 = C2*VP12 - S2*t20
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    t21 = VP31 - 0.25*t17
-    VP41 = C4*t21 + S4*VP32
-    VP42 = C4*VP32 - S4*t21
-    No13 = base[1]*VP12 - base[2]*VP11
-    F21 = -base[6]*t19 - base[7]*WD2
-    F22 = base[6]*WD2 - base[7]*t19
-    No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5]
-    No33 = base[11]*VP32 - base[12]*VP31
-    F41 = -base[16]*t18 - base[17]*WD4
-    F42 = base[16]*WD4 - base[17]*t18
-    No43 = base[16]*VP42 - base[17]*VP41 + WD4*base[15]
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = base[3]*_sign(qda[0]) + base[4]*qda[0] + N13
-    GAM2 = base[8]*_sign(qd2) + base[9]*qd2 + No23
-    GAM3 = base[13]*_sign(qda[1]) + base[14]*qda[1] + N33
-    GAM4 = base[18]*_sign(qd4) + base[19]*qd4 + No43
-    AS4X = C4*base[16] - base[17]*S4
-    JC3ZZ = 0.5*AS4X + base[15] + base[10]
-    AS2X = C2*base[6] - base[7]*S2
-    JC1ZZ = 0.5*AS2X + base[5] + base[0]
-    AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[15]
-    AG11 = AN21Z*W21 + JC1ZZ
-    AG12 = AN21Z*W23_2
-    AG21 = AN21Z + W21*base[5]
-    AG22 = W23_2*base[5]
-    AG32 = AN43Z*W43_2 + JC3ZZ
-    AG41 = W41*base[15]
-    AG42 = AN43Z + W43_2*base[15]
-    AA11 = AG11 + AG21*W21 + AG41*W41
+    t1 = sin(qa[0])
+    t2 = cos(qa[0])
+    t3 = sin(qa[1])
+    t4 = cos(qa[1])
+    t7 = 0.25 + 0.2*sqrt(2)
+    t24 = qda[0]*qda[0]
+    t25 = qda[1]*qda[1]
+    CS1_1 = -0.25*t1
+    CS1_2 = 0.25*t2
+    t5 = 0.25*t3
+    CS2_1 = 0.2 - t5
+    CS2_2 = 0.25*t4
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not abs(DDC) > SINGULAR_EPS:
+        raise Singular("ddm_closed: DDC = DXC**2 + DYC**2 vanishes")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + abs(HC)
+    if not abs(AC) > SINGULAR_EPS:
+        raise Singular("ddm_closed: AC = HC + Abs(HC) vanishes")
+    RC = sqrt(HC)
+    t6 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t6
+    XP2 = 1.0*CP12 + DXC*t6 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t7
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t7
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t10 = 3.3333333333333335*t2
+    t11 = 3.3333333333333335*t1
+    t12 = -DW5_1*t11 + DW5_2*t10
+    t13 = DW5_1*t10 + DW5_2*t11
+    CT5 = 1.0*t12
+    ST5 = -1.0*t13
+    q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t14 = 3.3333333333333335*t4
+    t15 = 3.3333333333333335*t3
+    t16 = -DW7_1*t15 + DW7_2*t14
+    t17 = DW7_1*t14 + DW7_2*t15
+    CT7 = 1.0*t16
+    ST7 = -1.0*t17
+    q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    t18 = 2*DW5_1
+    t19 = 2*DW5_2
+    t38 = DW5_1*t2 + DW5_2*t1
+    BJ1 = -0.5*t38
+    t20 = 2*DW7_1
+    t21 = 2*DW7_2
+    t39 = DW7_1*t4 + DW7_2*t3
+    BJ2 = -0.5*t39
+    JXDET = t18*t21 - t19*t20
+    if not abs(JXDET) > SINGULAR_EPS:
+        raise Singular("ddm_closed: JXDET = t18*t21 - t19*t20 vanishes")
+    JXID = 1.0/JXDET
+    t22 = BJ1*JXID
+    JXS11 = t21*t22
+    JXS12 = -t20*t22
+    t23 = BJ2*JXID
+    JXS21 = -t19*t23
+    JXS22 = t18*t23
+    dDW5_1_4 = CS1_2 + JXS11
+    dDW5_2_4 = -CS1_1 + JXS12
+    dUL5_1_4 = -dDW5_1_4*t11 + 3.3333333333333335*dDW5_2_4*t2 - t13
+    dUL5_2_4 = -dDW5_1_4*t10 - dDW5_2_4*t11 - t12
+    dCT5_4 = 1.0*dUL5_1_4
+    dST5_4 = 1.0*dUL5_2_4
+    dq5_4 = CT5*dST5_4 - ST5*dCT5_4
+    dUL7_1_4 = -JXS11*t15 + JXS12*t14
+    dUL7_2_4 = -JXS11*t14 - JXS12*t15
+    dCT7_4 = 1.0*dUL7_1_4
+    dST7_4 = 1.0*dUL7_2_4
+    dq7_4 = CT7*dST7_4 - ST7*dCT7_4
+    dUL5_1_6 = -JXS21*t11 + JXS22*t10
+    dUL5_2_6 = -JXS21*t10 - JXS22*t11
+    dCT5_6 = 1.0*dUL5_1_6
+    dST5_6 = 1.0*dUL5_2_6
+    dq5_6 = CT5*dST5_6 - ST5*dCT5_6
+    dDW7_1_6 = CS2_2 + JXS21
+    dDW7_2_6 = JXS22 + t5
+    dUL7_1_6 = -dDW7_1_6*t15 + 3.3333333333333335*dDW7_2_6*t4 - t17
+    dUL7_2_6 = -dDW7_1_6*t14 - dDW7_2_6*t15 - t16
+    dCT7_6 = 1.0*dUL7_1_6
+    dST7_6 = 1.0*dUL7_2_6
+    dq7_6 = CT7*dST7_6 - ST7*dCT7_6
+    XD1 = JXS11*qda[0] + JXS21*qda[1]
+    XD2 = JXS12*qda[0] + JXS22*qda[1]
+    dS4_z = qda[0]*t2
+    ddS4_z = -t1*t24
+    dC4_z = -qda[0]*t1
+    ddC4_z = -t2*t24
+    dS6_z = qda[1]*t4
+    ddS6_z = -t25*t3
+    dC6_z = -qda[1]*t3
+    ddC6_z = -t25*t4
+    dCS1_1_z = -0.25*dS4_z
+    ddCS1_1_z = -0.25*ddS4_z
+    dCS1_2_z = 0.25*dC4_z
+    ddCS1_2_z = 0.25*ddC4_z
+    dCS2_1_z = -0.25*dS6_z
+    ddCS2_1_z = -0.25*ddS6_z
+    dCS2_2_z = 0.25*dC6_z
+    ddCS2_2_z = 0.25*ddC6_z
+    dDW5_1_z = XD1 - dCS1_1_z
+    dDW5_2_z = XD2 - dCS1_2_z
+    dDW7_1_z = XD1 - dCS2_1_z
+    dDW7_2_z = XD2 - dCS2_2_z
+    t40 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z
+    ddFC1_z = -ddCS1_1_z*t18 - ddCS1_2_z*t19 + 2*t40
+    t41 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z
+    ddFC2_z = -ddCS2_1_z*t20 - ddCS2_2_z*t21 + 2*t41
+    XAS11 = JXID*(-ddFC1_z*t21 + ddFC2_z*t19)
+    XAS12 = JXID*(ddFC1_z*t20 - ddFC2_z*t18)
+    ddDW5_1_t = XAS11 - ddCS1_1_z
+    ddDW5_2_t = XAS12 - ddCS1_2_z
+    t26 = 3.3333333333333335*DW5_1
+    t27 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dC4_z*t27 - dDW5_1_z*t11 + dDW5_2_z*t10 - dS4_z*t26
+    t28 = 6.666666666666667*dC4_z
+    t29 = 6.666666666666667*dS4_z
+    ddUL5_1_t = -dDW5_1_z*t29 + dDW5_2_z*t28 + ddC4_z*t27 - ddDW5_1_t*t11 + ddDW5_2_t*t10 - ddS4_z*t26
+    dUL5_2_t = -dC4_z*t26 - dDW5_1_z*t10 - dDW5_2_z*t11 - dS4_z*t27
+    ddUL5_2_t = -dDW5_1_z*t28 - dDW5_2_z*t29 - ddC4_z*t26 - ddDW5_1_t*t10 - ddDW5_2_t*t11 - ddS4_z*t27
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    ddDW7_1_t = XAS11 - ddCS2_1_z
+    ddDW7_2_t = XAS12 - ddCS2_2_z
+    t30 = 3.3333333333333335*DW7_1
+    t31 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dC6_z*t31 - dDW7_1_z*t15 + dDW7_2_z*t14 - dS6_z*t30
+    t32 = 6.666666666666667*dC6_z
+    t33 = 6.666666666666667*dS6_z
+    ddUL7_1_t = -dDW7_1_z*t33 + dDW7_2_z*t32 + ddC6_z*t31 - ddDW7_1_t*t15 + ddDW7_2_t*t14 - ddS6_z*t30
+    dUL7_2_t = -dC6_z*t30 - dDW7_1_z*t14 - dDW7_2_z*t15 - dS6_z*t31
+    ddUL7_2_t = -dDW7_1_z*t32 - dDW7_2_z*t33 - ddC6_z*t30 - ddDW7_1_t*t14 - ddDW7_2_t*t15 - ddS6_z*t31
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    VP23 = XAS12 + 9.81
+    VP41 = 9.81*t2
+    VP42 = -9.81*t1
+    t34 = q5 - 0.3398369094541218
+    S5 = sin(t34)
+    C5 = cos(t34)
+    W53 = dq5_t + qda[0]
+    t35 = VP41 - 0.25*t24
+    VP51 = C5*t35 + S5*VP42
+    VP52 = C5*VP42 - S5*t35
+    VP61 = 9.81*t4
+    VP62 = -9.81*t3
+    t36 = q7 + 0.339836909454122
+    S7 = sin(t36)
+    C7 = cos(t36)
+    W73 = dq7_t + qda[1]
+    t37 = VP61 - 0.25*t25
+    VP71 = C7*t37 + S7*VP62
+    VP72 = C7*VP62 - S7*t37
+    F22 = base[0]*XAS11
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*ddq5_t
+    F52 = -DV533*base[8] + base[7]*ddq5_t
+    No53 = base[7]*VP52 - base[8]*VP51 + base[6]*ddq5_t
+    No63 = base[12]*VP62 - base[13]*VP61
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*ddq7_t
+    F72 = -DV733*base[18] + base[17]*ddq7_t
+    No73 = base[17]*VP72 - base[18]*VP71 + base[16]*ddq7_t
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*_sign(qda[0]) + base[5]*qda[0] + N43
+    GAM5 = base[9]*_sign(dq5_t) + base[10]*dq5_t + No53
+    GAM6 = base[14]*_sign(qda[1]) + base[15]*qda[1] + N63
+    GAM7 = base[19]*_sign(dq7_t) + base[20]*dq7_t + No73
+    AS7X = C7*base[17] - base[18]*S7
+    JC6ZZ = 0.5*AS7X + base[16] + base[11]
+    AS5X = C5*base[7] - base[8]*S5
+    JC4ZZ = 0.5*AS5X + base[6] + base[1]
+    AN54Z = 0.25*AS5X + base[6]
+    AN76Z = 0.25*AS7X + base[16]
+    AG11 = JXS11*base[0]
+    AG12 = JXS21*base[0]
+    AG21 = JXS12*base[0]
+    AG22 = JXS22*base[0]
+    AG31 = AN54Z*dq5_4 + JC4ZZ
+    AG32 = AN54Z*dq5_6
+    AG41 = AN54Z + base[6]*dq5_4
+    AG42 = base[6]*dq5_6
+    AG52 = AN76Z*dq7_6 + JC6ZZ
+    AG61 = base[16]*dq7_4
+    AG62 = AN76Z + base[16]*dq7_6
+    AA11 = AG11*JXS11 + AG21*JXS12 + AG31 + AG41*dq5_4 + AG61*dq7_4
     if not abs(AA11) > SINGULAR_EPS:
-        raise Singular("ddm_closed: AA11 = AG11 + AG21*W21 + AG41*W41 vanishes")
-    AA12 = AG12 + AG22*W21 + AG42*W41
-    AA22 = AG22*W23_2 + AG32 + AG42*W43_2
+        raise Singular("ddm_closed: AA11 = AG11*JXS11 + AG21*JXS12 + AG31 + AG41*dq5_4 + AG61*dq7_4 vanishes")
+    AA12 = AG12*JXS11 + AG22*JXS12 + AG32 + AG42*dq5_4 + AG62*dq7_4
+    AA22 = AG12*JXS21 + AG22*JXS22 + AG42*dq5_6 + AG52 + AG62*dq7_6
     DI1 = 1.0/AA11
     L21 = AA12*DI1
     DL2 = -AA11*L21*L21 + AA22
     if not abs(DL2) > SINGULAR_EPS:
         raise Singular("ddm_closed: DL2 = -AA11*L21**2 + AA22 vanishes")
     DI2 = 1.0/DL2
-    R1 = -GAM1 - GAM2*W21 - GAM4*W41 + tau[0]
-    R2 = -GAM2*W23_2 - GAM3 - GAM4*W43_2 + tau[1]
+    R1 = -F22*JXS11 - F23*JXS12 - GAM4 - GAM5*dq5_4 - GAM7*dq7_4 + tau[0]
+    R2 = -F22*JXS21 - F23*JXS22 - GAM5*dq5_6 - GAM6 - GAM7*dq7_6 + tau[1]
     Y2 = -L21*R1 + R2
     QDDA2 = DI2*Y2
     QDDA1 = DI1*R1 - L21*QDDA2
@@ -2865,138 +4746,228 @@ def _batch_ddm_closed(qa, qda, tau, base):
     qda = np.asarray(qda, dtype=float)
     tau = np.asarray(tau, dtype=float)
     N = qa.shape[0]
-    S1 = np.sin(qa[:, 0])
-    C1 = np.cos(qa[:, 0])
-    S3 = np.sin(qa[:, 1])
-    C3 = np.cos(qa[:, 1])
-    t16 = qda[:, 0]*qda[:, 0]
-    t17 = qda[:, 1]*qda[:, 1]
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not np.all(np.abs(DD1) > SINGULAR_EPS):
-        raise Singular("ddm_closed: DD1 vanishes in a state")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + np.abs(HL1)
-    if not np.all(np.abs(AL1) > SINGULAR_EPS):
-        raise Singular("ddm_closed: AL1 vanishes in a state")
-    KL12 = np.sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = np.arctan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = np.cos(t10)
-    S2 = np.sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = np.cos(t11)
-    S4 = np.sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    t12 = -Py06 + t2
-    t13 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    t14 = Py05 - t4
-    t15 = -Px05 - t3
-    t22 = t12*t15 - t13*t14
-    DJ1 = 11.11111111111111*t22
-    if not np.all(np.abs(DJ1) > SINGULAR_EPS):
-        raise Singular("ddm_closed: DJ1 vanishes in a state")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*t15
-    MI112 = -IJ1*t14
-    MI121 = -IJ1*t13
-    MI122 = IJ1*t12
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23_2 = -JY1_3*MI112 - MI111*Py05
-    W43_2 = -JY1_3*MI122 - MI121*Py05
-    qd2 = W21*qda[:, 0] + W23_2*qda[:, 1]
-    qd4 = W41*qda[:, 0] + W43_2*qda[:, 1]
-    WL1a_2z = qda[:, 0] + qd2
-    AL1a_2x = t1*t16
-    AL1a_2y = -t16*t2
-    WL1b_4z = qda[:, 1] + qd4
-    AL1b_4x = -t17*(-t3 - 0.2)
-    AL1b_4y = -t17*t4
-    t18 = WL1b_4z*WL1b_4z
-    AL1b_5x = AL1b_4x + t15*t18
-    AL1b_5y = AL1b_4y - t14*t18
-    t19 = WL1a_2z*WL1a_2z
-    GX1 = AL1a_2x - AL1b_5x - t13*t19
-    GY1 = AL1a_2y - AL1b_5y + t12*t19
-    WD2 = -GX1*MI111 - GY1*MI112
-    WD4 = -GX1*MI121 - GY1*MI122
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    t20 = VP11 - 0.25*t16
-    VP21 = C2*t20 + S2*VP12
-    VP22 = C2*VP12 - S2*t20
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    t21 = VP31 - 0.25*t17
-    VP41 = C4*t21 + S4*VP32
-    VP42 = C4*VP32 - S4*t21
-    No13 = base[1]*VP12 - base[2]*VP11
-    F21 = -base[6]*t19 - base[7]*WD2
-    F22 = base[6]*WD2 - base[7]*t19
-    No23 = base[6]*VP22 - base[7]*VP21 + WD2*base[5]
-    No33 = base[11]*VP32 - base[12]*VP31
-    F41 = -base[16]*t18 - base[17]*WD4
-    F42 = base[16]*WD4 - base[17]*t18
-    No43 = base[16]*VP42 - base[17]*VP41 + WD4*base[15]
-    FDI42 = C4*F42 + F41*S4
-    N33 = 0.25*FDI42 + No33 + No43
-    FDI22 = C2*F22 + F21*S2
-    N13 = 0.25*FDI22 + No13 + No23
-    GAM1 = base[3]*np.sign(qda[:, 0]) + base[4]*qda[:, 0] + N13
-    GAM2 = base[8]*np.sign(qd2) + base[9]*qd2 + No23
-    GAM3 = base[13]*np.sign(qda[:, 1]) + base[14]*qda[:, 1] + N33
-    GAM4 = base[18]*np.sign(qd4) + base[19]*qd4 + No43
-    AS4X = C4*base[16] - base[17]*S4
-    JC3ZZ = 0.5*AS4X + base[15] + base[10]
-    AS2X = C2*base[6] - base[7]*S2
-    JC1ZZ = 0.5*AS2X + base[5] + base[0]
-    AN21Z = 0.25*AS2X + base[5]
-    AN43Z = 0.25*AS4X + base[15]
-    AG11 = AN21Z*W21 + JC1ZZ
-    AG12 = AN21Z*W23_2
-    AG21 = AN21Z + W21*base[5]
-    AG22 = W23_2*base[5]
-    AG32 = AN43Z*W43_2 + JC3ZZ
-    AG41 = W41*base[15]
-    AG42 = AN43Z + W43_2*base[15]
-    AA11 = AG11 + AG21*W21 + AG41*W41
+    t1 = np.sin(qa[:, 0])
+    t2 = np.cos(qa[:, 0])
+    t3 = np.sin(qa[:, 1])
+    t4 = np.cos(qa[:, 1])
+    t7 = 0.25 + 0.2*np.sqrt(2)
+    t24 = qda[:, 0]*qda[:, 0]
+    t25 = qda[:, 1]*qda[:, 1]
+    CS1_1 = -0.25*t1
+    CS1_2 = 0.25*t2
+    t5 = 0.25*t3
+    CS2_1 = 0.2 - t5
+    CS2_2 = 0.25*t4
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not np.all(np.abs(DDC) > SINGULAR_EPS):
+        raise Singular("ddm_closed: DDC vanishes in a state")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + np.abs(HC)
+    if not np.all(np.abs(AC) > SINGULAR_EPS):
+        raise Singular("ddm_closed: AC vanishes in a state")
+    RC = np.sqrt(HC)
+    t6 = 1.0*RC
+    XP1 = 1.0*CP11 + 0.5*DXC - DYC*t6
+    XP2 = 1.0*CP12 + DXC*t6 + 0.5*DYC
+    q1 = XP1 - 0.1
+    q2 = XP2 - t7
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t7
+    DW5_1 = -CS1_1 + PP1_1
+    DW5_2 = -CS1_2 + PP2_2
+    t10 = 3.3333333333333335*t2
+    t11 = 3.3333333333333335*t1
+    t12 = -DW5_1*t11 + DW5_2*t10
+    t13 = DW5_1*t10 + DW5_2*t11
+    CT5 = 1.0*t12
+    ST5 = -1.0*t13
+    q5 = np.arctan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    DW7_1 = -CS2_1 + PP1_1
+    DW7_2 = -CS2_2 + PP2_2
+    t14 = 3.3333333333333335*t4
+    t15 = 3.3333333333333335*t3
+    t16 = -DW7_1*t15 + DW7_2*t14
+    t17 = DW7_1*t14 + DW7_2*t15
+    CT7 = 1.0*t16
+    ST7 = -1.0*t17
+    q7 = np.arctan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    t18 = 2*DW5_1
+    t19 = 2*DW5_2
+    t38 = DW5_1*t2 + DW5_2*t1
+    BJ1 = -0.5*t38
+    t20 = 2*DW7_1
+    t21 = 2*DW7_2
+    t39 = DW7_1*t4 + DW7_2*t3
+    BJ2 = -0.5*t39
+    JXDET = t18*t21 - t19*t20
+    if not np.all(np.abs(JXDET) > SINGULAR_EPS):
+        raise Singular("ddm_closed: JXDET vanishes in a state")
+    JXID = 1.0/JXDET
+    t22 = BJ1*JXID
+    JXS11 = t21*t22
+    JXS12 = -t20*t22
+    t23 = BJ2*JXID
+    JXS21 = -t19*t23
+    JXS22 = t18*t23
+    dDW5_1_4 = CS1_2 + JXS11
+    dDW5_2_4 = -CS1_1 + JXS12
+    dUL5_1_4 = -dDW5_1_4*t11 + 3.3333333333333335*dDW5_2_4*t2 - t13
+    dUL5_2_4 = -dDW5_1_4*t10 - dDW5_2_4*t11 - t12
+    dCT5_4 = 1.0*dUL5_1_4
+    dST5_4 = 1.0*dUL5_2_4
+    dq5_4 = CT5*dST5_4 - ST5*dCT5_4
+    dUL7_1_4 = -JXS11*t15 + JXS12*t14
+    dUL7_2_4 = -JXS11*t14 - JXS12*t15
+    dCT7_4 = 1.0*dUL7_1_4
+    dST7_4 = 1.0*dUL7_2_4
+    dq7_4 = CT7*dST7_4 - ST7*dCT7_4
+    dUL5_1_6 = -JXS21*t11 + JXS22*t10
+    dUL5_2_6 = -JXS21*t10 - JXS22*t11
+    dCT5_6 = 1.0*dUL5_1_6
+    dST5_6 = 1.0*dUL5_2_6
+    dq5_6 = CT5*dST5_6 - ST5*dCT5_6
+    dDW7_1_6 = CS2_2 + JXS21
+    dDW7_2_6 = JXS22 + t5
+    dUL7_1_6 = -dDW7_1_6*t15 + 3.3333333333333335*dDW7_2_6*t4 - t17
+    dUL7_2_6 = -dDW7_1_6*t14 - dDW7_2_6*t15 - t16
+    dCT7_6 = 1.0*dUL7_1_6
+    dST7_6 = 1.0*dUL7_2_6
+    dq7_6 = CT7*dST7_6 - ST7*dCT7_6
+    XD1 = JXS11*qda[:, 0] + JXS21*qda[:, 1]
+    XD2 = JXS12*qda[:, 0] + JXS22*qda[:, 1]
+    dS4_z = qda[:, 0]*t2
+    ddS4_z = -t1*t24
+    dC4_z = -qda[:, 0]*t1
+    ddC4_z = -t2*t24
+    dS6_z = qda[:, 1]*t4
+    ddS6_z = -t25*t3
+    dC6_z = -qda[:, 1]*t3
+    ddC6_z = -t25*t4
+    dCS1_1_z = -0.25*dS4_z
+    ddCS1_1_z = -0.25*ddS4_z
+    dCS1_2_z = 0.25*dC4_z
+    ddCS1_2_z = 0.25*ddC4_z
+    dCS2_1_z = -0.25*dS6_z
+    ddCS2_1_z = -0.25*ddS6_z
+    dCS2_2_z = 0.25*dC6_z
+    ddCS2_2_z = 0.25*ddC6_z
+    dDW5_1_z = XD1 - dCS1_1_z
+    dDW5_2_z = XD2 - dCS1_2_z
+    dDW7_1_z = XD1 - dCS2_1_z
+    dDW7_2_z = XD2 - dCS2_2_z
+    t40 = dDW5_1_z*dDW5_1_z + dDW5_2_z*dDW5_2_z
+    ddFC1_z = -ddCS1_1_z*t18 - ddCS1_2_z*t19 + 2*t40
+    t41 = dDW7_1_z*dDW7_1_z + dDW7_2_z*dDW7_2_z
+    ddFC2_z = -ddCS2_1_z*t20 - ddCS2_2_z*t21 + 2*t41
+    XAS11 = JXID*(-ddFC1_z*t21 + ddFC2_z*t19)
+    XAS12 = JXID*(ddFC1_z*t20 - ddFC2_z*t18)
+    ddDW5_1_t = XAS11 - ddCS1_1_z
+    ddDW5_2_t = XAS12 - ddCS1_2_z
+    t26 = 3.3333333333333335*DW5_1
+    t27 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dC4_z*t27 - dDW5_1_z*t11 + dDW5_2_z*t10 - dS4_z*t26
+    t28 = 6.666666666666667*dC4_z
+    t29 = 6.666666666666667*dS4_z
+    ddUL5_1_t = -dDW5_1_z*t29 + dDW5_2_z*t28 + ddC4_z*t27 - ddDW5_1_t*t11 + ddDW5_2_t*t10 - ddS4_z*t26
+    dUL5_2_t = -dC4_z*t26 - dDW5_1_z*t10 - dDW5_2_z*t11 - dS4_z*t27
+    ddUL5_2_t = -dDW5_1_z*t28 - dDW5_2_z*t29 - ddC4_z*t26 - ddDW5_1_t*t10 - ddDW5_2_t*t11 - ddS4_z*t27
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    ddDW7_1_t = XAS11 - ddCS2_1_z
+    ddDW7_2_t = XAS12 - ddCS2_2_z
+    t30 = 3.3333333333333335*DW7_1
+    t31 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dC6_z*t31 - dDW7_1_z*t15 + dDW7_2_z*t14 - dS6_z*t30
+    t32 = 6.666666666666667*dC6_z
+    t33 = 6.666666666666667*dS6_z
+    ddUL7_1_t = -dDW7_1_z*t33 + dDW7_2_z*t32 + ddC6_z*t31 - ddDW7_1_t*t15 + ddDW7_2_t*t14 - ddS6_z*t30
+    dUL7_2_t = -dC6_z*t30 - dDW7_1_z*t14 - dDW7_2_z*t15 - dS6_z*t31
+    ddUL7_2_t = -dDW7_1_z*t32 - dDW7_2_z*t33 - ddC6_z*t30 - ddDW7_1_t*t14 - ddDW7_2_t*t15 - ddS6_z*t31
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    VP23 = XAS12 + 9.81
+    VP41 = 9.81*t2
+    VP42 = -9.81*t1
+    t34 = q5 - 0.3398369094541218
+    S5 = np.sin(t34)
+    C5 = np.cos(t34)
+    W53 = dq5_t + qda[:, 0]
+    t35 = VP41 - 0.25*t24
+    VP51 = C5*t35 + S5*VP42
+    VP52 = C5*VP42 - S5*t35
+    VP61 = 9.81*t4
+    VP62 = -9.81*t3
+    t36 = q7 + 0.339836909454122
+    S7 = np.sin(t36)
+    C7 = np.cos(t36)
+    W73 = dq7_t + qda[:, 1]
+    t37 = VP61 - 0.25*t25
+    VP71 = C7*t37 + S7*VP62
+    VP72 = C7*VP62 - S7*t37
+    F22 = base[0]*XAS11
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*ddq5_t
+    F52 = -DV533*base[8] + base[7]*ddq5_t
+    No53 = base[7]*VP52 - base[8]*VP51 + base[6]*ddq5_t
+    No63 = base[12]*VP62 - base[13]*VP61
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*ddq7_t
+    F72 = -DV733*base[18] + base[17]*ddq7_t
+    No73 = base[17]*VP72 - base[18]*VP71 + base[16]*ddq7_t
+    FDI72 = C7*F72 + F71*S7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = C5*F52 + F51*S5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*np.sign(qda[:, 0]) + base[5]*qda[:, 0] + N43
+    GAM5 = base[9]*np.sign(dq5_t) + base[10]*dq5_t + No53
+    GAM6 = base[14]*np.sign(qda[:, 1]) + base[15]*qda[:, 1] + N63
+    GAM7 = base[19]*np.sign(dq7_t) + base[20]*dq7_t + No73
+    AS7X = C7*base[17] - base[18]*S7
+    JC6ZZ = 0.5*AS7X + base[16] + base[11]
+    AS5X = C5*base[7] - base[8]*S5
+    JC4ZZ = 0.5*AS5X + base[6] + base[1]
+    AN54Z = 0.25*AS5X + base[6]
+    AN76Z = 0.25*AS7X + base[16]
+    AG11 = JXS11*base[0]
+    AG12 = JXS21*base[0]
+    AG21 = JXS12*base[0]
+    AG22 = JXS22*base[0]
+    AG31 = AN54Z*dq5_4 + JC4ZZ
+    AG32 = AN54Z*dq5_6
+    AG41 = AN54Z + base[6]*dq5_4
+    AG42 = base[6]*dq5_6
+    AG52 = AN76Z*dq7_6 + JC6ZZ
+    AG61 = base[16]*dq7_4
+    AG62 = AN76Z + base[16]*dq7_6
+    AA11 = AG11*JXS11 + AG21*JXS12 + AG31 + AG41*dq5_4 + AG61*dq7_4
     if not np.all(np.abs(AA11) > SINGULAR_EPS):
         raise Singular("ddm_closed: AA11 vanishes in a state")
-    AA12 = AG12 + AG22*W21 + AG42*W41
-    AA22 = AG22*W23_2 + AG32 + AG42*W43_2
+    AA12 = AG12*JXS11 + AG22*JXS12 + AG32 + AG42*dq5_4 + AG62*dq7_4
+    AA22 = AG12*JXS21 + AG22*JXS22 + AG42*dq5_6 + AG52 + AG62*dq7_6
     DI1 = 1.0/AA11
     L21 = AA12*DI1
     DL2 = -AA11*L21*L21 + AA22
     if not np.all(np.abs(DL2) > SINGULAR_EPS):
         raise Singular("ddm_closed: DL2 vanishes in a state")
     DI2 = 1.0/DL2
-    R1 = -GAM1 - GAM2*W21 - GAM4*W41 + tau[:, 0]
-    R2 = -GAM2*W23_2 - GAM3 - GAM4*W43_2 + tau[:, 1]
+    R1 = -F22*JXS11 - F23*JXS12 - GAM4 - GAM5*dq5_4 - GAM7*dq7_4 + tau[:, 0]
+    R2 = -F22*JXS21 - F23*JXS22 - GAM5*dq5_6 - GAM6 - GAM7*dq7_6 + tau[:, 1]
     Y2 = -L21*R1 + R2
     QDDA2 = DI2*Y2
     QDDA1 = DI1*R1 - L21*QDDA2
@@ -3004,15 +4975,171 @@ def _batch_ddm_closed(qa, qda, tau, base):
     return qdda
 
 
-def regressor_closed(qa, qda, qdda):
-    """Identification model of the closed structure: Gamma_a = Phi_a(q_a, qd_a, qdd_a) chi_closed, chi_closed its base parameters (base_parameters_closed; numerical rank of G' Phi, Gautier's method).
+def igm_parallel(x):
+    """Inverse geometric model of the parallel robot: every joint of the equivalent tree (virtual, actuated, passive) from the platform coordinates x, in closed form leg by leg (a distance: the type-2 equation; a pointing; a wrist orientation), on the branches of the reference configuration; returns 1 where a leg cannot reach the pose or a joint would be beyond its limits.
 
-    Input qa (2 values): actuated joint variables [q1, q3]
-    Input qda (2 values): actuated joint velocities
-    Input qdda (2 values): actuated joint accelerations
-    Returns Phi (38 values): Phi_a, 2 x 19 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
+    Input x (2 values): platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+    Returns q (6 values): every tree joint variable [q1, q2, q4, q5, q6, q7]
 
-    Cost: 118 mul, 79 add, 2 div, 16 fn.
+    Cost: 57 mul, 36 add, 2 div, 13 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with x of shape (N, 2) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(x) > 1:
+        return _batch_igm_parallel(x)
+    q1 = x[0] - 0.1
+    t1 = 0.25 + 0.2*sqrt(2)
+    q2 = -t1 + x[1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    XL4 = 0.25*PP2_2
+    YL4 = 0.25*PP1_1
+    t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998
+    ZL4 = (0.5)*PP1_1*PP1_1 + t2
+    t3 = XL4*XL4
+    RH4 = YL4*YL4 + t3
+    if not abs(RH4) > SINGULAR_EPS:
+        raise Singular("igm_parallel: RH4 = YL4**2 + t3 vanishes")
+    HD4 = RH4 - ZL4*ZL4
+    AD4 = HD4 + abs(HD4)
+    if not abs(AD4) > SINGULAR_EPS:
+        raise Singular("igm_parallel: AD4 = HD4 + Abs(HD4) vanishes")
+    RD4 = sqrt(HD4)
+    t4 = 1.0/RH4
+    CT4 = t4*(-RD4*XL4 + YL4*ZL4)
+    ST4 = t4*(RD4*YL4 + XL4*ZL4)
+    SL5_1 = 0.25*CT4
+    SL5_2 = 0.25*ST4
+    DW5_1 = PP1_1 - SL5_1
+    DW5_2 = PP2_2 - SL5_2
+    t5 = 3.3333333333333335*CT4
+    t6 = 3.3333333333333335*ST4
+    UL5_1 = DW5_1*t5 + DW5_2*t6
+    UL5_2 = -DW5_1*t6 + DW5_2*t5
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    q4 = atan2(-CT4, ST4)
+    q5 = atan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    WL6_1 = PP1_1 - 0.2
+    YL6 = 0.25*WL6_1
+    ZL6 = (0.5)*WL6_1*WL6_1 + t2
+    RH6 = YL6*YL6 + t3
+    if not abs(RH6) > SINGULAR_EPS:
+        raise Singular("igm_parallel: RH6 = YL6**2 + t3 vanishes")
+    HD6 = RH6 - ZL6*ZL6
+    AD6 = HD6 + abs(HD6)
+    if not abs(AD6) > SINGULAR_EPS:
+        raise Singular("igm_parallel: AD6 = HD6 + Abs(HD6) vanishes")
+    RD6 = sqrt(HD6)
+    t7 = 1.0/RH6
+    CT6 = t7*(RD6*XL4 + YL6*ZL6)
+    ST6 = t7*(-RD6*YL6 + XL4*ZL6)
+    SL7_1 = 0.25*CT6 + 0.2
+    SL7_2 = 0.25*ST6
+    DW7_1 = PP1_1 - SL7_1
+    DW7_2 = PP2_2 - SL7_2
+    t8 = 3.3333333333333335*CT6
+    t9 = 3.3333333333333335*ST6
+    UL7_1 = DW7_1*t8 + DW7_2*t9
+    UL7_2 = -DW7_1*t9 + DW7_2*t8
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    q6 = atan2(-CT6, ST6)
+    q7 = atan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    LIM4 = max(0, 0.6 - q4)*max(0, q4 + 0.3)
+    if not abs(LIM4) > SINGULAR_EPS:
+        raise Singular("igm_parallel: LIM4 = Max(0, 0.6 - q4)*Max(0, q4 + 0.3) vanishes")
+    LIM6 = max(0, 0.3 - q6)*max(0, q6 + 0.6)
+    if not abs(LIM6) > SINGULAR_EPS:
+        raise Singular("igm_parallel: LIM6 = Max(0, 0.3 - q6)*Max(0, q6 + 0.6) vanishes")
+    q = np.array([q1, q2, q4, q5, q6, q7]).reshape(6)
+    return q
+
+
+def _batch_igm_parallel(x):
+    """igm_parallel on N states (NumPy arrays, leading axis N)."""
+    x = np.asarray(x, dtype=float)
+    N = x.shape[0]
+    q1 = x[:, 0] - 0.1
+    t1 = 0.25 + 0.2*np.sqrt(2)
+    q2 = -t1 + x[:, 1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    XL4 = 0.25*PP2_2
+    YL4 = 0.25*PP1_1
+    t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998
+    ZL4 = (0.5)*PP1_1*PP1_1 + t2
+    t3 = XL4*XL4
+    RH4 = YL4*YL4 + t3
+    if not np.all(np.abs(RH4) > SINGULAR_EPS):
+        raise Singular("igm_parallel: RH4 vanishes in a state")
+    HD4 = RH4 - ZL4*ZL4
+    AD4 = HD4 + np.abs(HD4)
+    if not np.all(np.abs(AD4) > SINGULAR_EPS):
+        raise Singular("igm_parallel: AD4 vanishes in a state")
+    RD4 = np.sqrt(HD4)
+    t4 = 1.0/RH4
+    CT4 = t4*(-RD4*XL4 + YL4*ZL4)
+    ST4 = t4*(RD4*YL4 + XL4*ZL4)
+    SL5_1 = 0.25*CT4
+    SL5_2 = 0.25*ST4
+    DW5_1 = PP1_1 - SL5_1
+    DW5_2 = PP2_2 - SL5_2
+    t5 = 3.3333333333333335*CT4
+    t6 = 3.3333333333333335*ST4
+    UL5_1 = DW5_1*t5 + DW5_2*t6
+    UL5_2 = -DW5_1*t6 + DW5_2*t5
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    q4 = np.arctan2(-CT4, ST4)
+    q5 = np.arctan2(0.3333333333333332*CT5 + 0.9428090415820634*ST5, 0.9428090415820634*CT5 - 0.3333333333333332*ST5)
+    WL6_1 = PP1_1 - 0.2
+    YL6 = 0.25*WL6_1
+    ZL6 = (0.5)*WL6_1*WL6_1 + t2
+    RH6 = YL6*YL6 + t3
+    if not np.all(np.abs(RH6) > SINGULAR_EPS):
+        raise Singular("igm_parallel: RH6 vanishes in a state")
+    HD6 = RH6 - ZL6*ZL6
+    AD6 = HD6 + np.abs(HD6)
+    if not np.all(np.abs(AD6) > SINGULAR_EPS):
+        raise Singular("igm_parallel: AD6 vanishes in a state")
+    RD6 = np.sqrt(HD6)
+    t7 = 1.0/RH6
+    CT6 = t7*(RD6*XL4 + YL6*ZL6)
+    ST6 = t7*(-RD6*YL6 + XL4*ZL6)
+    SL7_1 = 0.25*CT6 + 0.2
+    SL7_2 = 0.25*ST6
+    DW7_1 = PP1_1 - SL7_1
+    DW7_2 = PP2_2 - SL7_2
+    t8 = 3.3333333333333335*CT6
+    t9 = 3.3333333333333335*ST6
+    UL7_1 = DW7_1*t8 + DW7_2*t9
+    UL7_2 = -DW7_1*t9 + DW7_2*t8
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    q6 = np.arctan2(-CT6, ST6)
+    q7 = np.arctan2(-0.33333333333333337*CT7 + 0.9428090415820634*ST7, 0.9428090415820634*CT7 + 0.33333333333333337*ST7)
+    LIM4 = np.maximum(0, 0.6 - q4)*np.maximum(0, q4 + 0.3)
+    if not np.all(np.abs(LIM4) > SINGULAR_EPS):
+        raise Singular("igm_parallel: LIM4 vanishes in a state")
+    LIM6 = np.maximum(0, 0.3 - q6)*np.maximum(0, q6 + 0.6)
+    if not np.all(np.abs(LIM6) > SINGULAR_EPS):
+        raise Singular("igm_parallel: LIM6 vanishes in a state")
+    q = _columns(N, [q1, q2, q4, q5, q6, q7]).reshape(N, 6)
+    return q
+
+
+def dgm_parallel(qa):
+    """Direct geometric model of the parallel robot in closed form: the platform coordinates x from the actuated joints q_a, the intersection of the legs' two circles (x: the assembly mode of the reference configuration, x_other: the other one); returns 1 where they do not meet.
+
+    Input qa (2 values): actuated joint variables [q4, q6]
+    Returns x (2 values): platform coordinates, the assembly mode of the reference configuration
+    Returns x_other (2 values): platform coordinates, the other assembly mode
+
+    Cost: 17 mul, 12 add, 1 div, 6 fn.
 
     Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
 
@@ -3020,253 +5147,1739 @@ def regressor_closed(qa, qda, qdda):
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
     if np.ndim(qa) > 1:
-        return _batch_regressor_closed(qa, qda, qdda)
-    S1 = sin(qa[0])
-    C1 = cos(qa[0])
-    S3 = sin(qa[1])
-    C3 = cos(qa[1])
-    t16 = qda[0]*qda[0]
-    t17 = qda[1]*qda[1]
-    dGAM1_FS1 = _sign(qda[0])
-    dGAM3_FS3 = _sign(qda[1])
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not abs(DD1) > SINGULAR_EPS:
-        raise Singular("regressor_closed: DD1 = DL11**2 + DL12**2 vanishes")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + abs(HL1)
-    if not abs(AL1) > SINGULAR_EPS:
-        raise Singular("regressor_closed: AL1 = HL1 + Abs(HL1) vanishes")
-    KL12 = sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = atan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = atan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = cos(t10)
-    S2 = sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = cos(t11)
-    S4 = sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    t12 = -Py06 + t2
-    t13 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    t14 = Py05 - t4
-    t15 = -Px05 - t3
-    t24 = t12*t15 - t13*t14
-    DJ1 = 11.11111111111111*t24
-    if not abs(DJ1) > SINGULAR_EPS:
-        raise Singular("regressor_closed: DJ1 = 11.1111111111111*t24 vanishes")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*t15
-    MI112 = -IJ1*t14
-    MI121 = -IJ1*t13
-    MI122 = IJ1*t12
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23_2 = -JY1_3*MI112 - MI111*Py05
-    W43_2 = -JY1_3*MI122 - MI121*Py05
-    qd2 = W21*qda[0] + W23_2*qda[1]
-    qd4 = W41*qda[0] + W43_2*qda[1]
-    WL1a_2z = qda[0] + qd2
-    AL1a_2x = t1*t16
-    AL1a_2y = -t16*t2
-    WL1b_4z = qda[1] + qd4
-    AL1b_4x = -t17*(-t3 - 0.2)
-    AL1b_4y = -t17*t4
-    t18 = WL1b_4z*WL1b_4z
-    AL1b_5x = AL1b_4x + t15*t18
-    AL1b_5y = AL1b_4y - t14*t18
-    t19 = WL1a_2z*WL1a_2z
-    GX1 = AL1a_2x - AL1b_5x - t13*t19
-    GY1 = AL1a_2y - AL1b_5y + t12*t19
-    WD2 = -GX1*MI111 - GY1*MI112
-    WD4 = -GX1*MI121 - GY1*MI122
-    qdd2 = W21*qdda[0] + W23_2*qdda[1] + WD2
-    qdd4 = W41*qdda[0] + W43_2*qdda[1] + WD4
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    WP23 = qdda[0] + qdd2
-    t21 = VP11 - 0.25*t16
-    t22 = VP12 + 0.25*qdda[0]
-    VP21 = C2*t21 + S2*t22
-    VP22 = C2*t22 - S2*t21
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    WP43 = qdda[1] + qdd4
-    VP41 = C4*(VP31 - 0.25*t17) + S4*(VP32 + 0.25*qdda[1])
-    dFDI41_MX4 = -C4*t18 - S4*WP43
-    dN33_MY4 = -VP41 + 0.25*dFDI41_MX4
-    dFDI21_MX2 = -C2*t19 - S2*WP23
-    dFDI21_MY2 = -C2*WP23 + S2*t19
-    dN13_MX2 = VP22 - 0.25*dFDI21_MY2
-    dN13_MY2 = -VP21 + 0.25*dFDI21_MX2
-    dGAM2_FS2 = _sign(qd2)
-    dGAM4_FS4 = _sign(qd4)
-    Phi = np.array([qdda[0], VP12, -VP11, dGAM1_FS1, qda[0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*dGAM2_FS2, W21*qd2, 0, 0, 0, 0, 0, W41*WP43, -VP41*W41, W41*dGAM4_FS4, W41*qd4, 0, 0, 0, 0, 0, W23_2*WP23, VP22*W23_2, -VP21*W23_2, W23_2*dGAM2_FS2, W23_2*qd2, qdda[1], VP32, -VP31, dGAM3_FS3, qda[1], W43_2*WP43 + WP43, -VP41*W43_2 + dN33_MY4, W43_2*dGAM4_FS4, W43_2*qd4]).reshape(2, 19)
-    return Phi
+        return _batch_dgm_parallel(qa)
+    S4 = sin(qa[0])
+    C4 = cos(qa[0])
+    S6 = sin(qa[1])
+    C6 = cos(qa[1])
+    CS1_1 = -0.25*S4
+    CS1_2 = 0.25*C4
+    CS2_1 = 0.2 - 0.25*S6
+    CS2_2 = 0.25*C6
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not abs(DDC) > SINGULAR_EPS:
+        raise Singular("dgm_parallel: DDC = DXC**2 + DYC**2 vanishes")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + abs(HC)
+    if not abs(AC) > SINGULAR_EPS:
+        raise Singular("dgm_parallel: AC = HC + Abs(HC) vanishes")
+    RC = sqrt(HC)
+    t1 = 1.0*RC
+    t2 = DYC*t1
+    t3 = 1.0*CP11 + 0.5*DXC
+    t4 = DXC*t1
+    t5 = 1.0*CP12 + 0.5*DYC
+    x = np.array([-t2 + t3, t4 + t5]).reshape(2)
+    x_other = np.array([t2 + t3, -t4 + t5]).reshape(2)
+    return x, x_other
 
 
-def _batch_regressor_closed(qa, qda, qdda):
-    """regressor_closed on N states (NumPy arrays, leading axis N)."""
+def _batch_dgm_parallel(qa):
+    """dgm_parallel on N states (NumPy arrays, leading axis N)."""
     qa = np.asarray(qa, dtype=float)
-    qda = np.asarray(qda, dtype=float)
-    qdda = np.asarray(qdda, dtype=float)
     N = qa.shape[0]
-    S1 = np.sin(qa[:, 0])
-    C1 = np.cos(qa[:, 0])
-    S3 = np.sin(qa[:, 1])
-    C3 = np.cos(qa[:, 1])
-    t16 = qda[:, 0]*qda[:, 0]
-    t17 = qda[:, 1]*qda[:, 1]
-    dGAM1_FS1 = np.sign(qda[:, 0])
-    dGAM3_FS3 = np.sign(qda[:, 1])
-    t1 = 0.25*S1
-    t2 = 0.25*C1
-    t3 = 0.25*S3 - 0.2
-    t4 = 0.25*C3
-    DL11 = t1 - t3
-    DL12 = -t2 + t4
-    DD1 = DL11*DL11 + DL12*DL12
-    if not np.all(np.abs(DD1) > SINGULAR_EPS):
-        raise Singular("regressor_closed: DD1 vanishes in a state")
-    HL1 = -0.25 + (0.09)/DD1
-    AL1 = HL1 + np.abs(HL1)
-    if not np.all(np.abs(AL1) > SINGULAR_EPS):
-        raise Singular("regressor_closed: AL1 vanishes in a state")
-    KL12 = np.sqrt(HL1)
-    PL121 = (0.5)*DL11 - DL12*KL12 - t1
-    PL122 = DL11*KL12 + (0.5)*DL12 + t2
-    t6 = PL122 - t2
-    t7 = PL121 + t1
-    XL2 = C1*t6 - S1*t7
-    YL2 = -C1*t7 - S1*t6
-    q2 = np.arctan2(0.09999999999999996*XL2 + 0.282842712474619*YL2, 0.282842712474619*XL2 - 0.09999999999999996*YL2)
-    t8 = PL122 - t4
-    t9 = PL121 + t3
-    XL4 = C3*t8 - S3*t9
-    YL4 = -C3*t9 - S3*t8
-    q4 = np.arctan2(-0.1*XL4 + 0.282842712474619*YL4, 0.282842712474619*XL4 + 0.1*YL4)
-    t10 = q2 - 0.3398369094541218
-    C2 = np.cos(t10)
-    S2 = np.sin(t10)
-    sx02 = -C1*S2 - C2*S1
-    nx02 = -C1*C2 + S1*S2
-    Px06 = 0.3*sx02 - t1
-    Py06 = -0.3*nx02 + t2
-    t11 = q4 + 0.339836909454122
-    C4 = np.cos(t11)
-    S4 = np.sin(t11)
-    sx04 = -C3*S4 - C4*S3
-    nx04 = -C3*C4 + S3*S4
-    Px05 = 0.3*sx04 - t3
-    Py05 = -0.3*nx04 + t4
-    t12 = -Py06 + t2
-    t13 = Px06 + t1
-    JY1_3 = 0.2 - Px05
-    t14 = Py05 - t4
-    t15 = -Px05 - t3
-    t24 = t12*t15 - t13*t14
-    DJ1 = 11.11111111111111*t24
-    if not np.all(np.abs(DJ1) > SINGULAR_EPS):
-        raise Singular("regressor_closed: DJ1 vanishes in a state")
-    IJ1 = 11.11111111111111/DJ1
-    MI111 = IJ1*t15
-    MI112 = -IJ1*t14
-    MI121 = -IJ1*t13
-    MI122 = IJ1*t12
-    W21 = MI111*Py06 - MI112*Px06
-    W41 = MI121*Py06 - MI122*Px06
-    W23_2 = -JY1_3*MI112 - MI111*Py05
-    W43_2 = -JY1_3*MI122 - MI121*Py05
-    qd2 = W21*qda[:, 0] + W23_2*qda[:, 1]
-    qd4 = W41*qda[:, 0] + W43_2*qda[:, 1]
-    WL1a_2z = qda[:, 0] + qd2
-    AL1a_2x = t1*t16
-    AL1a_2y = -t16*t2
-    WL1b_4z = qda[:, 1] + qd4
-    AL1b_4x = -t17*(-t3 - 0.2)
-    AL1b_4y = -t17*t4
-    t18 = WL1b_4z*WL1b_4z
-    AL1b_5x = AL1b_4x + t15*t18
-    AL1b_5y = AL1b_4y - t14*t18
-    t19 = WL1a_2z*WL1a_2z
-    GX1 = AL1a_2x - AL1b_5x - t13*t19
-    GY1 = AL1a_2y - AL1b_5y + t12*t19
-    WD2 = -GX1*MI111 - GY1*MI112
-    WD4 = -GX1*MI121 - GY1*MI122
-    qdd2 = W21*qdda[:, 0] + W23_2*qdda[:, 1] + WD2
-    qdd4 = W41*qdda[:, 0] + W43_2*qdda[:, 1] + WD4
-    VP11 = 9.81*C1
-    VP12 = -9.81*S1
-    WP23 = qdda[:, 0] + qdd2
-    t21 = VP11 - 0.25*t16
-    t22 = VP12 + 0.25*qdda[:, 0]
-    VP21 = C2*t21 + S2*t22
-    VP22 = C2*t22 - S2*t21
-    VP31 = 9.81*C3
-    VP32 = -9.81*S3
-    WP43 = qdda[:, 1] + qdd4
-    VP41 = C4*(VP31 - 0.25*t17) + S4*(VP32 + 0.25*qdda[:, 1])
-    dFDI41_MX4 = -C4*t18 - S4*WP43
-    dN33_MY4 = -VP41 + 0.25*dFDI41_MX4
-    dFDI21_MX2 = -C2*t19 - S2*WP23
-    dFDI21_MY2 = -C2*WP23 + S2*t19
-    dN13_MX2 = VP22 - 0.25*dFDI21_MY2
-    dN13_MY2 = -VP21 + 0.25*dFDI21_MX2
-    dGAM2_FS2 = np.sign(qd2)
-    dGAM4_FS4 = np.sign(qd4)
-    Phi = _columns(N, [qdda[:, 0], VP12, -VP11, dGAM1_FS1, qda[:, 0], W21*WP23 + WP23, VP22*W21 + dN13_MX2, -VP21*W21 + dN13_MY2, W21*dGAM2_FS2, W21*qd2, 0, 0, 0, 0, 0, W41*WP43, -VP41*W41, W41*dGAM4_FS4, W41*qd4, 0, 0, 0, 0, 0, W23_2*WP23, VP22*W23_2, -VP21*W23_2, W23_2*dGAM2_FS2, W23_2*qd2, qdda[:, 1], VP32, -VP31, dGAM3_FS3, qda[:, 1], W43_2*WP43 + WP43, -VP41*W43_2 + dN33_MY4, W43_2*dGAM4_FS4, W43_2*qd4]).reshape(N, 2, 19)
-    return Phi
+    S4 = np.sin(qa[:, 0])
+    C4 = np.cos(qa[:, 0])
+    S6 = np.sin(qa[:, 1])
+    C6 = np.cos(qa[:, 1])
+    CS1_1 = -0.25*S4
+    CS1_2 = 0.25*C4
+    CS2_1 = 0.2 - 0.25*S6
+    CS2_2 = 0.25*C6
+    CP11 = 1.0*CS1_1
+    CP12 = 1.0*CS1_2
+    CP21 = 1.0*CS2_1
+    CP22 = 1.0*CS2_2
+    DXC = -CP11 + CP21
+    DYC = -CP12 + CP22
+    DDC = DXC*DXC + DYC*DYC
+    if not np.all(np.abs(DDC) > SINGULAR_EPS):
+        raise Singular("dgm_parallel: DDC vanishes in a state")
+    HC = -0.25 + 0.09/DDC
+    AC = HC + np.abs(HC)
+    if not np.all(np.abs(AC) > SINGULAR_EPS):
+        raise Singular("dgm_parallel: AC vanishes in a state")
+    RC = np.sqrt(HC)
+    t1 = 1.0*RC
+    t2 = DYC*t1
+    t3 = 1.0*CP11 + 0.5*DXC
+    t4 = DXC*t1
+    t5 = 1.0*CP12 + 0.5*DYC
+    x = _columns(N, [-t2 + t3, t4 + t5]).reshape(N, 2)
+    x_other = _columns(N, [t2 + t3, -t4 + t5]).reshape(N, 2)
+    return x, x_other
 
 
-def base_parameters_closed(chi):
-    """Base inertial parameters of the closed structure (19, against 20 for its equivalent tree): ZZR1 + 0.208333333333*MX4; MXR1 + 0.833333333333*MX4; MY1; FS1; FV1; ZZ2 + 0.3*MX4; MX2 + MX4; MY2; FS2; FV2; ZZR3 - 0.208333333333*MX4; MXR3 - 0.833333333333*MX4; MY3; FS3; FV3; ZZ4 - 0.3*MX4; MY4; FS4; FV4.
+def jacobians_parallel(x, qa):
+    """Kinematic Jacobians of the parallel robot, A xd = B qd_a (Gosselin-Angeles): A = dF/dx, B = -dF/dq_a of the legs' constraints F_i = |W_i - S_i|^2 - l_i^2 at the platform coordinates x and the actuated joints q_a.
 
-    Input chi (20 values): the equivalent tree's base parameters, in the order of FIVEBAR_BASE_NAMES
-    Returns chi_closed (19 values): the closed structure's base parameters, named after their first term: ZZR1, MXR1, MY1, FS1, FV1, ZZ2, MX2, MY2, FS2, FV2, ZZR3, MXR3, MY3, FS3, FV3, ZZ4, MY4, FS4, FV4
+    Input x (2 values): platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+    Input qa (2 values): actuated joint variables [q4, q6]
+    Returns A (4 values): A, 2 x 2 row-major (legs, coordinates)
+    Returns B (4 values): B, 2 x 2 row-major, diagonal
 
-    Cost: 3 mul, 7 add, 0 div, 0 fn.
+    Cost: 15 mul, 12 add, 0 div, 5 fn.
 
-    Called with chi of shape (N, 20) (and the other states likewise),
+    Called with x of shape (N, 2) (and the other states likewise),
     it evaluates N states at once with NumPy and returns arrays with a leading N axis.
     """
-    if np.ndim(chi) > 1:
-        return _batch_base_parameters_closed(chi)
-    t1 = 0.208333333333*chi[16]
-    t2 = 0.833333333333*chi[16]
-    t3 = 0.3*chi[16]
-    chi_closed = np.array([chi[0] + t1, chi[1] + t2, chi[2], chi[3], chi[4], chi[5] + t3, chi[6] + chi[16], chi[7], chi[8], chi[9], chi[10] - t1, chi[11] - t2, chi[12], chi[13], chi[14], chi[15] - t3, chi[17], chi[18], chi[19]]).reshape(19)
-    return chi_closed
+    if np.ndim(x) > 1:
+        return _batch_jacobians_parallel(x, qa)
+    q1 = x[0] - 0.1
+    t1 = 0.25 + 0.2*sqrt(2)
+    S4 = sin(qa[0])
+    C4 = cos(qa[0])
+    S6 = sin(qa[1])
+    C6 = cos(qa[1])
+    q2 = -t1 + x[1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    SD1_1 = -0.25*S4
+    SD1_2 = 0.25*C4
+    DD1_1 = PP1_1 - SD1_1
+    DD1_2 = PP2_2 - SD1_2
+    AJ11 = 2*DD1_1
+    AJ12 = 2*DD1_2
+    t2 = C4*DD1_1 + DD1_2*S4
+    BJ1 = -0.5*t2
+    SD2_1 = 0.2 - 0.25*S6
+    SD2_2 = 0.25*C6
+    DD2_1 = PP1_1 - SD2_1
+    DD2_2 = PP2_2 - SD2_2
+    AJ21 = 2*DD2_1
+    AJ22 = 2*DD2_2
+    t3 = C6*DD2_1 + DD2_2*S6
+    BJ2 = -0.5*t3
+    A = np.array([AJ11, AJ12, AJ21, AJ22]).reshape(2, 2)
+    B = np.array([BJ1, 0, 0, BJ2]).reshape(2, 2)
+    return A, B
 
 
-def _batch_base_parameters_closed(chi):
-    """base_parameters_closed on N states (NumPy arrays, leading axis N)."""
-    chi = np.asarray(chi, dtype=float)
-    N = chi.shape[0]
-    t1 = 0.208333333333*chi[:, 16]
-    t2 = 0.833333333333*chi[:, 16]
-    t3 = 0.3*chi[:, 16]
-    chi_closed = _columns(N, [chi[:, 0] + t1, chi[:, 1] + t2, chi[:, 2], chi[:, 3], chi[:, 4], chi[:, 5] + t3, chi[:, 6] + chi[:, 16], chi[:, 7], chi[:, 8], chi[:, 9], chi[:, 10] - t1, chi[:, 11] - t2, chi[:, 12], chi[:, 13], chi[:, 14], chi[:, 15] - t3, chi[:, 17], chi[:, 18], chi[:, 19]]).reshape(N, 19)
-    return chi_closed
+def _batch_jacobians_parallel(x, qa):
+    """jacobians_parallel on N states (NumPy arrays, leading axis N)."""
+    x = np.asarray(x, dtype=float)
+    qa = np.asarray(qa, dtype=float)
+    N = x.shape[0]
+    q1 = x[:, 0] - 0.1
+    t1 = 0.25 + 0.2*np.sqrt(2)
+    S4 = np.sin(qa[:, 0])
+    C4 = np.cos(qa[:, 0])
+    S6 = np.sin(qa[:, 1])
+    C6 = np.cos(qa[:, 1])
+    q2 = -t1 + x[:, 1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    SD1_1 = -0.25*S4
+    SD1_2 = 0.25*C4
+    DD1_1 = PP1_1 - SD1_1
+    DD1_2 = PP2_2 - SD1_2
+    AJ11 = 2*DD1_1
+    AJ12 = 2*DD1_2
+    t2 = C4*DD1_1 + DD1_2*S4
+    BJ1 = -0.5*t2
+    SD2_1 = 0.2 - 0.25*S6
+    SD2_2 = 0.25*C6
+    DD2_1 = PP1_1 - SD2_1
+    DD2_2 = PP2_2 - SD2_2
+    AJ21 = 2*DD2_1
+    AJ22 = 2*DD2_2
+    t3 = C6*DD2_1 + DD2_2*S6
+    BJ2 = -0.5*t3
+    A = _columns(N, [AJ11, AJ12, AJ21, AJ22]).reshape(N, 2, 2)
+    B = _columns(N, [BJ1, 0, 0, BJ2]).reshape(N, 2, 2)
+    return A, B
+
+
+def ikm_parallel(x, qa, xd):
+    """Inverse kinematic model of the parallel robot: qd_a = B^-1 A xd (Gosselin-Angeles); returns 1 at a type-1 singularity (a B_ii vanishes: a leg at its workspace boundary).
+
+    Input x (2 values): platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+    Input qa (2 values): actuated joint variables [q4, q6]
+    Input xd (2 values): platform coordinate rates
+    Returns qda (2 values): actuated joint rates
+
+    Cost: 19 mul, 14 add, 2 div, 5 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with x of shape (N, 2) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(x) > 1:
+        return _batch_ikm_parallel(x, qa, xd)
+    q1 = x[0] - 0.1
+    t1 = 0.25 + 0.2*sqrt(2)
+    S4 = sin(qa[0])
+    C4 = cos(qa[0])
+    S6 = sin(qa[1])
+    C6 = cos(qa[1])
+    q2 = -t1 + x[1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    SD1_1 = -0.25*S4
+    SD1_2 = 0.25*C4
+    DD1_1 = PP1_1 - SD1_1
+    DD1_2 = PP2_2 - SD1_2
+    AJ11 = 2*DD1_1
+    AJ12 = 2*DD1_2
+    t2 = C4*DD1_1 + DD1_2*S4
+    BJ1 = -0.5*t2
+    if not abs(BJ1) > SINGULAR_EPS:
+        raise Singular("ikm_parallel: BJ1 = -0.5*t2 vanishes")
+    SD2_1 = 0.2 - 0.25*S6
+    SD2_2 = 0.25*C6
+    DD2_1 = PP1_1 - SD2_1
+    DD2_2 = PP2_2 - SD2_2
+    AJ21 = 2*DD2_1
+    AJ22 = 2*DD2_2
+    t3 = C6*DD2_1 + DD2_2*S6
+    BJ2 = -0.5*t3
+    if not abs(BJ2) > SINGULAR_EPS:
+        raise Singular("ikm_parallel: BJ2 = -0.5*t3 vanishes")
+    qda = np.array([(AJ11*xd[0] + AJ12*xd[1])/BJ1, (AJ21*xd[0] + AJ22*xd[1])/BJ2]).reshape(2)
+    return qda
+
+
+def _batch_ikm_parallel(x, qa, xd):
+    """ikm_parallel on N states (NumPy arrays, leading axis N)."""
+    x = np.asarray(x, dtype=float)
+    qa = np.asarray(qa, dtype=float)
+    xd = np.asarray(xd, dtype=float)
+    N = x.shape[0]
+    q1 = x[:, 0] - 0.1
+    t1 = 0.25 + 0.2*np.sqrt(2)
+    S4 = np.sin(qa[:, 0])
+    C4 = np.cos(qa[:, 0])
+    S6 = np.sin(qa[:, 1])
+    C6 = np.cos(qa[:, 1])
+    q2 = -t1 + x[:, 1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    SD1_1 = -0.25*S4
+    SD1_2 = 0.25*C4
+    DD1_1 = PP1_1 - SD1_1
+    DD1_2 = PP2_2 - SD1_2
+    AJ11 = 2*DD1_1
+    AJ12 = 2*DD1_2
+    t2 = C4*DD1_1 + DD1_2*S4
+    BJ1 = -0.5*t2
+    if not np.all(np.abs(BJ1) > SINGULAR_EPS):
+        raise Singular("ikm_parallel: BJ1 vanishes in a state")
+    SD2_1 = 0.2 - 0.25*S6
+    SD2_2 = 0.25*C6
+    DD2_1 = PP1_1 - SD2_1
+    DD2_2 = PP2_2 - SD2_2
+    AJ21 = 2*DD2_1
+    AJ22 = 2*DD2_2
+    t3 = C6*DD2_1 + DD2_2*S6
+    BJ2 = -0.5*t3
+    if not np.all(np.abs(BJ2) > SINGULAR_EPS):
+        raise Singular("ikm_parallel: BJ2 vanishes in a state")
+    qda = _columns(N, [(AJ11*xd[:, 0] + AJ12*xd[:, 1])/BJ1, (AJ21*xd[:, 0] + AJ22*xd[:, 1])/BJ2]).reshape(N, 2)
+    return qda
+
+
+def dkm_parallel(x, qa, qda):
+    """Direct kinematic model of the parallel robot: xd = A^-1 B qd_a (Gosselin-Angeles); returns 1 at a type-2 singularity (det A vanishes: the platform moves with the actuators locked).
+
+    Input x (2 values): platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+    Input qa (2 values): actuated joint variables [q4, q6]
+    Input qda (2 values): actuated joint rates [qd4, qd6]
+    Returns xd (2 values): platform coordinate rates
+
+    Cost: 26 mul, 15 add, 1 div, 5 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with x of shape (N, 2) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(x) > 1:
+        return _batch_dkm_parallel(x, qa, qda)
+    q1 = x[0] - 0.1
+    t1 = 0.25 + 0.2*sqrt(2)
+    S4 = sin(qa[0])
+    C4 = cos(qa[0])
+    S6 = sin(qa[1])
+    C6 = cos(qa[1])
+    q2 = -t1 + x[1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    SD1_1 = -0.25*S4
+    SD1_2 = 0.25*C4
+    DD1_1 = PP1_1 - SD1_1
+    DD1_2 = PP2_2 - SD1_2
+    AJ11 = 2*DD1_1
+    AJ12 = 2*DD1_2
+    t3 = C4*DD1_1 + DD1_2*S4
+    BJ1 = -0.5*t3
+    SD2_1 = 0.2 - 0.25*S6
+    SD2_2 = 0.25*C6
+    DD2_1 = PP1_1 - SD2_1
+    DD2_2 = PP2_2 - SD2_2
+    AJ21 = 2*DD2_1
+    AJ22 = 2*DD2_2
+    t4 = C6*DD2_1 + DD2_2*S6
+    BJ2 = -0.5*t4
+    KADET = AJ11*AJ22 - AJ12*AJ21
+    if not abs(KADET) > SINGULAR_EPS:
+        raise Singular("dkm_parallel: KADET = AJ11*AJ22 - AJ12*AJ21 vanishes")
+    KAID = 1.0/KADET
+    t2 = BJ2*qda[1]
+    KAS11 = KAID*(-AJ12*t2 + AJ22*BJ1*qda[0])
+    KAS12 = KAID*(AJ11*t2 - AJ21*BJ1*qda[0])
+    xd = np.array([KAS11, KAS12]).reshape(2)
+    return xd
+
+
+def _batch_dkm_parallel(x, qa, qda):
+    """dkm_parallel on N states (NumPy arrays, leading axis N)."""
+    x = np.asarray(x, dtype=float)
+    qa = np.asarray(qa, dtype=float)
+    qda = np.asarray(qda, dtype=float)
+    N = x.shape[0]
+    q1 = x[:, 0] - 0.1
+    t1 = 0.25 + 0.2*np.sqrt(2)
+    S4 = np.sin(qa[:, 0])
+    C4 = np.cos(qa[:, 0])
+    S6 = np.sin(qa[:, 1])
+    C6 = np.cos(qa[:, 1])
+    q2 = -t1 + x[:, 1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    SD1_1 = -0.25*S4
+    SD1_2 = 0.25*C4
+    DD1_1 = PP1_1 - SD1_1
+    DD1_2 = PP2_2 - SD1_2
+    AJ11 = 2*DD1_1
+    AJ12 = 2*DD1_2
+    t3 = C4*DD1_1 + DD1_2*S4
+    BJ1 = -0.5*t3
+    SD2_1 = 0.2 - 0.25*S6
+    SD2_2 = 0.25*C6
+    DD2_1 = PP1_1 - SD2_1
+    DD2_2 = PP2_2 - SD2_2
+    AJ21 = 2*DD2_1
+    AJ22 = 2*DD2_2
+    t4 = C6*DD2_1 + DD2_2*S6
+    BJ2 = -0.5*t4
+    KADET = AJ11*AJ22 - AJ12*AJ21
+    if not np.all(np.abs(KADET) > SINGULAR_EPS):
+        raise Singular("dkm_parallel: KADET vanishes in a state")
+    KAID = 1.0/KADET
+    t2 = BJ2*qda[:, 1]
+    KAS11 = KAID*(-AJ12*t2 + AJ22*BJ1*qda[:, 0])
+    KAS12 = KAID*(AJ11*t2 - AJ21*BJ1*qda[:, 0])
+    xd = _columns(N, [KAS11, KAS12]).reshape(N, 2)
+    return xd
+
+
+def singularity_parallel(x, qa):
+    """Singularity tests of the parallel robot, in closed form: det B (type 1, serial: a leg at its workspace boundary) and det A (type 2, parallel: the platform gains a motion with the actuators locked), Gosselin-Angeles.
+
+    Input x (2 values): platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+    Input qa (2 values): actuated joint variables [q4, q6]
+    Returns s (2 values): [det B, det A]
+
+    Cost: 18 mul, 13 add, 0 div, 5 fn.
+
+    Called with x of shape (N, 2) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(x) > 1:
+        return _batch_singularity_parallel(x, qa)
+    q1 = x[0] - 0.1
+    t1 = 0.25 + 0.2*sqrt(2)
+    S4 = sin(qa[0])
+    C4 = cos(qa[0])
+    S6 = sin(qa[1])
+    C6 = cos(qa[1])
+    q2 = -t1 + x[1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    SD1_1 = -0.25*S4
+    SD1_2 = 0.25*C4
+    DD1_1 = PP1_1 - SD1_1
+    DD1_2 = PP2_2 - SD1_2
+    AJ11 = 2*DD1_1
+    AJ12 = 2*DD1_2
+    t2 = C4*DD1_1 + DD1_2*S4
+    BJ1 = -0.5*t2
+    SD2_1 = 0.2 - 0.25*S6
+    SD2_2 = 0.25*C6
+    DD2_1 = PP1_1 - SD2_1
+    DD2_2 = PP2_2 - SD2_2
+    AJ21 = 2*DD2_1
+    AJ22 = 2*DD2_2
+    t3 = C6*DD2_1 + DD2_2*S6
+    BJ2 = -0.5*t3
+    s = np.array([BJ1*BJ2, AJ11*AJ22 - AJ12*AJ21]).reshape(2)
+    return s
+
+
+def _batch_singularity_parallel(x, qa):
+    """singularity_parallel on N states (NumPy arrays, leading axis N)."""
+    x = np.asarray(x, dtype=float)
+    qa = np.asarray(qa, dtype=float)
+    N = x.shape[0]
+    q1 = x[:, 0] - 0.1
+    t1 = 0.25 + 0.2*np.sqrt(2)
+    S4 = np.sin(qa[:, 0])
+    C4 = np.cos(qa[:, 0])
+    S6 = np.sin(qa[:, 1])
+    C6 = np.cos(qa[:, 1])
+    q2 = -t1 + x[:, 1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    SD1_1 = -0.25*S4
+    SD1_2 = 0.25*C4
+    DD1_1 = PP1_1 - SD1_1
+    DD1_2 = PP2_2 - SD1_2
+    AJ11 = 2*DD1_1
+    AJ12 = 2*DD1_2
+    t2 = C4*DD1_1 + DD1_2*S4
+    BJ1 = -0.5*t2
+    SD2_1 = 0.2 - 0.25*S6
+    SD2_2 = 0.25*C6
+    DD2_1 = PP1_1 - SD2_1
+    DD2_2 = PP2_2 - SD2_2
+    AJ21 = 2*DD2_1
+    AJ22 = 2*DD2_2
+    t3 = C6*DD2_1 + DD2_2*S6
+    BJ2 = -0.5*t3
+    s = _columns(N, [BJ1*BJ2, AJ11*AJ22 - AJ12*AJ21]).reshape(N, 2)
+    return s
+
+
+def idm_parallel(x, xd, xdd, base):
+    """Inverse dynamic model of the parallel robot in its platform coordinates (Khalil-Ibrahim): the actuated torques Gamma_a = B' A^-T K' Gamma_tree(q, qd, qdd) for the platform motion x, xd, xdd (q and its rates from the legs' closed-form solution; returns 1 at a type-1 or type-2 singularity or out of reach).
+
+    Input x (2 values): platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+    Input xd (2 values): platform coordinate rates
+    Input xdd (2 values): platform coordinate accelerations
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns tau (2 values): actuated joint torques/forces, in the order of q_a
+
+    Cost: 341 mul, 192 add, 7 div, 9 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with x of shape (N, 2) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(x) > 1:
+        return _batch_idm_parallel(x, xd, xdd, base)
+    q1 = x[0] - 0.1
+    t1 = 0.25 + 0.2*sqrt(2)
+    dXL4_t = 0.25*xd[1]
+    ddXL4_t = 0.25*xdd[1]
+    dYL4_t = 0.25*xd[0]
+    ddYL4_t = 0.25*xdd[0]
+    VP23 = xdd[1] + 9.81
+    F22 = base[0]*xdd[0]
+    q2 = -t1 + x[1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    XL4 = 0.25*PP2_2
+    YL4 = 0.25*PP1_1
+    t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998
+    ZL4 = (0.5)*PP1_1*PP1_1 + t2
+    t3 = XL4*XL4
+    RH4 = YL4*YL4 + t3
+    if not abs(RH4) > SINGULAR_EPS:
+        raise Singular("idm_parallel: RH4 = YL4**2 + t3 vanishes")
+    HD4 = RH4 - ZL4*ZL4
+    AD4 = HD4 + abs(HD4)
+    if not abs(AD4) > SINGULAR_EPS:
+        raise Singular("idm_parallel: AD4 = HD4 + Abs(HD4) vanishes")
+    RD4 = sqrt(HD4)
+    t4 = 1.0/RH4
+    CT4 = t4*(-RD4*XL4 + YL4*ZL4)
+    ST4 = t4*(RD4*YL4 + XL4*ZL4)
+    t5 = 0.25*CT4
+    t6 = 0.25*ST4
+    DW5_1 = PP1_1 - t5
+    DW5_2 = PP2_2 - t6
+    t7 = 3.3333333333333335*CT4
+    t8 = 3.3333333333333335*ST4
+    UL5_1 = DW5_1*t7 + DW5_2*t8
+    UL5_2 = -DW5_1*t8 + DW5_2*t7
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    WL6_1 = PP1_1 - 0.2
+    YL6 = 0.25*WL6_1
+    ZL6 = (0.5)*WL6_1*WL6_1 + t2
+    RH6 = YL6*YL6 + t3
+    if not abs(RH6) > SINGULAR_EPS:
+        raise Singular("idm_parallel: RH6 = YL6**2 + t3 vanishes")
+    HD6 = RH6 - ZL6*ZL6
+    AD6 = HD6 + abs(HD6)
+    if not abs(AD6) > SINGULAR_EPS:
+        raise Singular("idm_parallel: AD6 = HD6 + Abs(HD6) vanishes")
+    RD6 = sqrt(HD6)
+    t9 = 1.0/RH6
+    CT6 = t9*(RD6*XL4 + YL6*ZL6)
+    ST6 = t9*(-RD6*YL6 + XL4*ZL6)
+    t10 = 0.25*CT6
+    SL7_1 = t10 + 0.2
+    t11 = 0.25*ST6
+    DW7_1 = PP1_1 - SL7_1
+    DW7_2 = PP2_2 - t11
+    t12 = 3.3333333333333335*CT6
+    t13 = 3.3333333333333335*ST6
+    UL7_1 = DW7_1*t12 + DW7_2*t13
+    UL7_2 = -DW7_1*t13 + DW7_2*t12
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    t14 = PP2_2*xd[1]
+    dZL4_t = PP1_1*xd[0] + t14
+    t15 = PP2_2*xdd[1] + xd[0]*xd[0] + xd[1]*xd[1]
+    ddZL4_t = PP1_1*xdd[0] + t15
+    t16 = 1.0/RD4
+    t17 = -CT4*dYL4_t - ST4*dXL4_t + dZL4_t
+    t18 = t16*t17
+    TH4__t_2 = -t16*(-CT4*ddYL4_t - ST4*ddXL4_t + ddZL4_t + 2*t18*(CT4*dXL4_t - ST4*dYL4_t) + ZL4*(t17*t17)/(RD4*RD4))
+    dCT4_t = ST4*t18
+    t19 = t18*t18
+    ddCT4_t = -CT4*t19 - ST4*TH4__t_2
+    dST4_t = -CT4*t18
+    ddST4_t = CT4*TH4__t_2 - ST4*t19
+    dSL5_1_t = 0.25*dCT4_t
+    ddSL5_1_t = 0.25*ddCT4_t
+    dSL5_2_t = 0.25*dST4_t
+    ddSL5_2_t = 0.25*ddST4_t
+    dDW5_1_t = -dSL5_1_t + xd[0]
+    ddDW5_1_t = -ddSL5_1_t + xdd[0]
+    dDW5_2_t = -dSL5_2_t + xd[1]
+    ddDW5_2_t = -ddSL5_2_t + xdd[1]
+    t24 = 3.3333333333333335*DW5_1
+    t25 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dCT4_t*t24 + dDW5_1_t*t7 + dDW5_2_t*t8 + dST4_t*t25
+    t26 = 6.666666666666667*dCT4_t
+    t27 = 6.666666666666667*dST4_t
+    ddUL5_1_t = dDW5_1_t*t26 + dDW5_2_t*t27 + ddCT4_t*t24 + ddDW5_1_t*t7 + ddDW5_2_t*t8 + ddST4_t*t25
+    dUL5_2_t = dCT4_t*t25 - dDW5_1_t*t8 + dDW5_2_t*t7 - dST4_t*t24
+    ddUL5_2_t = -dDW5_1_t*t27 + dDW5_2_t*t26 + ddCT4_t*t25 - ddDW5_1_t*t8 + ddDW5_2_t*t7 - ddST4_t*t24
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq4_t = CT4*dST4_t - ST4*dCT4_t
+    ddq4_t = CT4*ddST4_t - ST4*ddCT4_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    dZL6_t = WL6_1*xd[0] + t14
+    ddZL6_t = WL6_1*xdd[0] + t15
+    t28 = 1.0/RD6
+    t29 = -CT6*dYL4_t - ST6*dXL4_t + dZL6_t
+    t30 = t28*t29
+    TH6__t_2 = t28*(-CT6*ddYL4_t - ST6*ddXL4_t + ddZL6_t - 2*t30*(CT6*dXL4_t - ST6*dYL4_t) + ZL6*(t29*t29)/(RD6*RD6))
+    dCT6_t = -ST6*t30
+    t31 = t30*t30
+    ddCT6_t = -CT6*t31 - ST6*TH6__t_2
+    dST6_t = CT6*t30
+    ddST6_t = CT6*TH6__t_2 - ST6*t31
+    dSL7_1_t = 0.25*dCT6_t
+    ddSL7_1_t = 0.25*ddCT6_t
+    dSL7_2_t = 0.25*dST6_t
+    ddSL7_2_t = 0.25*ddST6_t
+    dDW7_1_t = -dSL7_1_t + xd[0]
+    ddDW7_1_t = -ddSL7_1_t + xdd[0]
+    dDW7_2_t = -dSL7_2_t + xd[1]
+    ddDW7_2_t = -ddSL7_2_t + xdd[1]
+    t32 = 3.3333333333333335*DW7_1
+    t33 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dCT6_t*t32 + dDW7_1_t*t12 + dDW7_2_t*t13 + dST6_t*t33
+    t34 = 6.666666666666667*dCT6_t
+    t35 = 6.666666666666667*dST6_t
+    ddUL7_1_t = dDW7_1_t*t34 + dDW7_2_t*t35 + ddCT6_t*t32 + ddDW7_1_t*t12 + ddDW7_2_t*t13 + ddST6_t*t33
+    dUL7_2_t = dCT6_t*t33 - dDW7_1_t*t13 + dDW7_2_t*t12 - dST6_t*t32
+    ddUL7_2_t = -dDW7_1_t*t35 + dDW7_2_t*t34 + ddCT6_t*t33 - ddDW7_1_t*t13 + ddDW7_2_t*t12 - ddST6_t*t32
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq6_t = CT6*dST6_t - ST6*dCT6_t
+    ddq6_t = CT6*ddST6_t - ST6*ddCT6_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    TH4__x1 = -t16*(PP1_1 - t5)
+    dCT4_x1 = -ST4*TH4__x1
+    dST4_x1 = CT4*TH4__x1
+    dSL5_1_x1 = 0.25*dCT4_x1
+    dSL5_2_x1 = 0.25*dST4_x1
+    dDW5_1_x1 = 1 - dSL5_1_x1
+    dUL5_1_x1 = dCT4_x1*t24 + dDW5_1_x1*t7 - dSL5_2_x1*t8 + dST4_x1*t25
+    dUL5_2_x1 = 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7 - dST4_x1*t24
+    dCT5_x1 = 1.0*dUL5_1_x1
+    dST5_x1 = 1.0*dUL5_2_x1
+    dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1
+    dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1
+    TH6__x1 = t28*(WL6_1 - t10)
+    dCT6_x1 = -ST6*TH6__x1
+    dST6_x1 = CT6*TH6__x1
+    dSL7_1_x1 = 0.25*dCT6_x1
+    dSL7_2_x1 = 0.25*dST6_x1
+    dDW7_1_x1 = 1 - dSL7_1_x1
+    dUL7_1_x1 = dCT6_x1*t32 + dDW7_1_x1*t12 - dSL7_2_x1*t13 + dST6_x1*t33
+    dUL7_2_x1 = 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12 - dST6_x1*t32
+    dCT7_x1 = 1.0*dUL7_1_x1
+    dST7_x1 = 1.0*dUL7_2_x1
+    dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1
+    dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1
+    TH4__x2 = -t16*(PP2_2 - t6)
+    dCT4_x2 = -ST4*TH4__x2
+    dST4_x2 = CT4*TH4__x2
+    dSL5_1_x2 = 0.25*dCT4_x2
+    dSL5_2_x2 = 0.25*dST4_x2
+    dDW5_2_x2 = 1 - dSL5_2_x2
+    dUL5_1_x2 = dCT4_x2*t24 + dDW5_2_x2*t8 - dSL5_1_x2*t7 + dST4_x2*t25
+    dUL5_2_x2 = dCT4_x2*t25 + dDW5_2_x2*t7 + dSL5_1_x2*t8 - dST4_x2*t24
+    dCT5_x2 = 1.0*dUL5_1_x2
+    dST5_x2 = 1.0*dUL5_2_x2
+    dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2
+    dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2
+    TH6__x2 = t28*(PP2_2 - t11)
+    dCT6_x2 = -ST6*TH6__x2
+    dST6_x2 = CT6*TH6__x2
+    dSL7_1_x2 = 0.25*dCT6_x2
+    dSL7_2_x2 = 0.25*dST6_x2
+    dDW7_2_x2 = 1 - dSL7_2_x2
+    dUL7_1_x2 = dCT6_x2*t32 + dDW7_2_x2*t13 - dSL7_1_x2*t12 + dST6_x2*t33
+    dUL7_2_x2 = dCT6_x2*t33 + dDW7_2_x2*t12 + dSL7_1_x2*t13 - dST6_x2*t32
+    dCT7_x2 = 1.0*dUL7_1_x2
+    dST7_x2 = 1.0*dUL7_2_x2
+    dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2
+    dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2
+    AJ11 = 2*DW5_1
+    AJ12 = 2*DW5_2
+    t40 = CT4*DW5_2 - DW5_1*ST4
+    BJ1 = 0.5*t40
+    AJ21 = 2*DW7_1
+    AJ22 = 2*DW7_2
+    t41 = CT6*DW7_2 - DW7_1*ST6
+    BJ2 = 0.5*t41
+    VP41 = 9.81*ST4
+    VP42 = 9.81*CT4
+    W53 = dq4_t + dq5_t
+    WP53 = ddq4_t + ddq5_t
+    DV433 = dq4_t*dq4_t
+    t36 = -0.25*DV433 + VP41
+    t37 = VP42 + 0.25*ddq4_t
+    VP51 = CT5*t36 + ST5*t37
+    VP52 = CT5*t37 - ST5*t36
+    VP61 = 9.81*ST6
+    VP62 = 9.81*CT6
+    W73 = dq6_t + dq7_t
+    WP73 = ddq6_t + ddq7_t
+    DV633 = dq6_t*dq6_t
+    t38 = -0.25*DV633 + VP61
+    t39 = VP62 + 0.25*ddq6_t
+    VP71 = CT7*t38 + ST7*t39
+    VP72 = CT7*t39 - ST7*t38
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*ddq4_t
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*ddq6_t
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    FDI72 = CT7*F72 + F71*ST7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = CT5*F52 + F51*ST5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*_sign(dq4_t) + base[5]*dq4_t + N43
+    GAM5 = base[9]*_sign(dq5_t) + base[10]*dq5_t + No53
+    GAM6 = base[14]*_sign(dq6_t) + base[15]*dq6_t + N63
+    GAM7 = base[19]*_sign(dq7_t) + base[20]*dq7_t + No73
+    FX1 = F22 + GAM4*dq4_x1 + GAM5*dq5_x1 + GAM6*dq6_x1 + GAM7*dq7_x1
+    FX2 = F23 + GAM4*dq4_x2 + GAM5*dq5_x2 + GAM6*dq6_x2 + GAM7*dq7_x2
+    GADET = AJ11*AJ22 - AJ12*AJ21
+    if not abs(GADET) > SINGULAR_EPS:
+        raise Singular("idm_parallel: GADET = AJ11*AJ22 - AJ12*AJ21 vanishes")
+    GAID = 1.0/GADET
+    GAS11 = GAID*(-AJ21*FX2 + AJ22*FX1)
+    GAS12 = GAID*(AJ11*FX2 - AJ12*FX1)
+    tau = np.array([BJ1*GAS11, BJ2*GAS12]).reshape(2)
+    return tau
+
+
+def _batch_idm_parallel(x, xd, xdd, base):
+    """idm_parallel on N states (NumPy arrays, leading axis N)."""
+    x = np.asarray(x, dtype=float)
+    xd = np.asarray(xd, dtype=float)
+    xdd = np.asarray(xdd, dtype=float)
+    N = x.shape[0]
+    q1 = x[:, 0] - 0.1
+    t1 = 0.25 + 0.2*np.sqrt(2)
+    dXL4_t = 0.25*xd[:, 1]
+    ddXL4_t = 0.25*xdd[:, 1]
+    dYL4_t = 0.25*xd[:, 0]
+    ddYL4_t = 0.25*xdd[:, 0]
+    VP23 = xdd[:, 1] + 9.81
+    F22 = base[0]*xdd[:, 0]
+    q2 = -t1 + x[:, 1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    XL4 = 0.25*PP2_2
+    YL4 = 0.25*PP1_1
+    t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998
+    ZL4 = (0.5)*PP1_1*PP1_1 + t2
+    t3 = XL4*XL4
+    RH4 = YL4*YL4 + t3
+    if not np.all(np.abs(RH4) > SINGULAR_EPS):
+        raise Singular("idm_parallel: RH4 vanishes in a state")
+    HD4 = RH4 - ZL4*ZL4
+    AD4 = HD4 + np.abs(HD4)
+    if not np.all(np.abs(AD4) > SINGULAR_EPS):
+        raise Singular("idm_parallel: AD4 vanishes in a state")
+    RD4 = np.sqrt(HD4)
+    t4 = 1.0/RH4
+    CT4 = t4*(-RD4*XL4 + YL4*ZL4)
+    ST4 = t4*(RD4*YL4 + XL4*ZL4)
+    t5 = 0.25*CT4
+    t6 = 0.25*ST4
+    DW5_1 = PP1_1 - t5
+    DW5_2 = PP2_2 - t6
+    t7 = 3.3333333333333335*CT4
+    t8 = 3.3333333333333335*ST4
+    UL5_1 = DW5_1*t7 + DW5_2*t8
+    UL5_2 = -DW5_1*t8 + DW5_2*t7
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    WL6_1 = PP1_1 - 0.2
+    YL6 = 0.25*WL6_1
+    ZL6 = (0.5)*WL6_1*WL6_1 + t2
+    RH6 = YL6*YL6 + t3
+    if not np.all(np.abs(RH6) > SINGULAR_EPS):
+        raise Singular("idm_parallel: RH6 vanishes in a state")
+    HD6 = RH6 - ZL6*ZL6
+    AD6 = HD6 + np.abs(HD6)
+    if not np.all(np.abs(AD6) > SINGULAR_EPS):
+        raise Singular("idm_parallel: AD6 vanishes in a state")
+    RD6 = np.sqrt(HD6)
+    t9 = 1.0/RH6
+    CT6 = t9*(RD6*XL4 + YL6*ZL6)
+    ST6 = t9*(-RD6*YL6 + XL4*ZL6)
+    t10 = 0.25*CT6
+    SL7_1 = t10 + 0.2
+    t11 = 0.25*ST6
+    DW7_1 = PP1_1 - SL7_1
+    DW7_2 = PP2_2 - t11
+    t12 = 3.3333333333333335*CT6
+    t13 = 3.3333333333333335*ST6
+    UL7_1 = DW7_1*t12 + DW7_2*t13
+    UL7_2 = -DW7_1*t13 + DW7_2*t12
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    t14 = PP2_2*xd[:, 1]
+    dZL4_t = PP1_1*xd[:, 0] + t14
+    t15 = PP2_2*xdd[:, 1] + xd[:, 0]*xd[:, 0] + xd[:, 1]*xd[:, 1]
+    ddZL4_t = PP1_1*xdd[:, 0] + t15
+    t16 = 1.0/RD4
+    t17 = -CT4*dYL4_t - ST4*dXL4_t + dZL4_t
+    t18 = t16*t17
+    TH4__t_2 = -t16*(-CT4*ddYL4_t - ST4*ddXL4_t + ddZL4_t + 2*t18*(CT4*dXL4_t - ST4*dYL4_t) + ZL4*(t17*t17)/(RD4*RD4))
+    dCT4_t = ST4*t18
+    t19 = t18*t18
+    ddCT4_t = -CT4*t19 - ST4*TH4__t_2
+    dST4_t = -CT4*t18
+    ddST4_t = CT4*TH4__t_2 - ST4*t19
+    dSL5_1_t = 0.25*dCT4_t
+    ddSL5_1_t = 0.25*ddCT4_t
+    dSL5_2_t = 0.25*dST4_t
+    ddSL5_2_t = 0.25*ddST4_t
+    dDW5_1_t = -dSL5_1_t + xd[:, 0]
+    ddDW5_1_t = -ddSL5_1_t + xdd[:, 0]
+    dDW5_2_t = -dSL5_2_t + xd[:, 1]
+    ddDW5_2_t = -ddSL5_2_t + xdd[:, 1]
+    t24 = 3.3333333333333335*DW5_1
+    t25 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dCT4_t*t24 + dDW5_1_t*t7 + dDW5_2_t*t8 + dST4_t*t25
+    t26 = 6.666666666666667*dCT4_t
+    t27 = 6.666666666666667*dST4_t
+    ddUL5_1_t = dDW5_1_t*t26 + dDW5_2_t*t27 + ddCT4_t*t24 + ddDW5_1_t*t7 + ddDW5_2_t*t8 + ddST4_t*t25
+    dUL5_2_t = dCT4_t*t25 - dDW5_1_t*t8 + dDW5_2_t*t7 - dST4_t*t24
+    ddUL5_2_t = -dDW5_1_t*t27 + dDW5_2_t*t26 + ddCT4_t*t25 - ddDW5_1_t*t8 + ddDW5_2_t*t7 - ddST4_t*t24
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq4_t = CT4*dST4_t - ST4*dCT4_t
+    ddq4_t = CT4*ddST4_t - ST4*ddCT4_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    dZL6_t = WL6_1*xd[:, 0] + t14
+    ddZL6_t = WL6_1*xdd[:, 0] + t15
+    t28 = 1.0/RD6
+    t29 = -CT6*dYL4_t - ST6*dXL4_t + dZL6_t
+    t30 = t28*t29
+    TH6__t_2 = t28*(-CT6*ddYL4_t - ST6*ddXL4_t + ddZL6_t - 2*t30*(CT6*dXL4_t - ST6*dYL4_t) + ZL6*(t29*t29)/(RD6*RD6))
+    dCT6_t = -ST6*t30
+    t31 = t30*t30
+    ddCT6_t = -CT6*t31 - ST6*TH6__t_2
+    dST6_t = CT6*t30
+    ddST6_t = CT6*TH6__t_2 - ST6*t31
+    dSL7_1_t = 0.25*dCT6_t
+    ddSL7_1_t = 0.25*ddCT6_t
+    dSL7_2_t = 0.25*dST6_t
+    ddSL7_2_t = 0.25*ddST6_t
+    dDW7_1_t = -dSL7_1_t + xd[:, 0]
+    ddDW7_1_t = -ddSL7_1_t + xdd[:, 0]
+    dDW7_2_t = -dSL7_2_t + xd[:, 1]
+    ddDW7_2_t = -ddSL7_2_t + xdd[:, 1]
+    t32 = 3.3333333333333335*DW7_1
+    t33 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dCT6_t*t32 + dDW7_1_t*t12 + dDW7_2_t*t13 + dST6_t*t33
+    t34 = 6.666666666666667*dCT6_t
+    t35 = 6.666666666666667*dST6_t
+    ddUL7_1_t = dDW7_1_t*t34 + dDW7_2_t*t35 + ddCT6_t*t32 + ddDW7_1_t*t12 + ddDW7_2_t*t13 + ddST6_t*t33
+    dUL7_2_t = dCT6_t*t33 - dDW7_1_t*t13 + dDW7_2_t*t12 - dST6_t*t32
+    ddUL7_2_t = -dDW7_1_t*t35 + dDW7_2_t*t34 + ddCT6_t*t33 - ddDW7_1_t*t13 + ddDW7_2_t*t12 - ddST6_t*t32
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq6_t = CT6*dST6_t - ST6*dCT6_t
+    ddq6_t = CT6*ddST6_t - ST6*ddCT6_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    TH4__x1 = -t16*(PP1_1 - t5)
+    dCT4_x1 = -ST4*TH4__x1
+    dST4_x1 = CT4*TH4__x1
+    dSL5_1_x1 = 0.25*dCT4_x1
+    dSL5_2_x1 = 0.25*dST4_x1
+    dDW5_1_x1 = 1 - dSL5_1_x1
+    dUL5_1_x1 = dCT4_x1*t24 + dDW5_1_x1*t7 - dSL5_2_x1*t8 + dST4_x1*t25
+    dUL5_2_x1 = 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7 - dST4_x1*t24
+    dCT5_x1 = 1.0*dUL5_1_x1
+    dST5_x1 = 1.0*dUL5_2_x1
+    dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1
+    dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1
+    TH6__x1 = t28*(WL6_1 - t10)
+    dCT6_x1 = -ST6*TH6__x1
+    dST6_x1 = CT6*TH6__x1
+    dSL7_1_x1 = 0.25*dCT6_x1
+    dSL7_2_x1 = 0.25*dST6_x1
+    dDW7_1_x1 = 1 - dSL7_1_x1
+    dUL7_1_x1 = dCT6_x1*t32 + dDW7_1_x1*t12 - dSL7_2_x1*t13 + dST6_x1*t33
+    dUL7_2_x1 = 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12 - dST6_x1*t32
+    dCT7_x1 = 1.0*dUL7_1_x1
+    dST7_x1 = 1.0*dUL7_2_x1
+    dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1
+    dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1
+    TH4__x2 = -t16*(PP2_2 - t6)
+    dCT4_x2 = -ST4*TH4__x2
+    dST4_x2 = CT4*TH4__x2
+    dSL5_1_x2 = 0.25*dCT4_x2
+    dSL5_2_x2 = 0.25*dST4_x2
+    dDW5_2_x2 = 1 - dSL5_2_x2
+    dUL5_1_x2 = dCT4_x2*t24 + dDW5_2_x2*t8 - dSL5_1_x2*t7 + dST4_x2*t25
+    dUL5_2_x2 = dCT4_x2*t25 + dDW5_2_x2*t7 + dSL5_1_x2*t8 - dST4_x2*t24
+    dCT5_x2 = 1.0*dUL5_1_x2
+    dST5_x2 = 1.0*dUL5_2_x2
+    dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2
+    dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2
+    TH6__x2 = t28*(PP2_2 - t11)
+    dCT6_x2 = -ST6*TH6__x2
+    dST6_x2 = CT6*TH6__x2
+    dSL7_1_x2 = 0.25*dCT6_x2
+    dSL7_2_x2 = 0.25*dST6_x2
+    dDW7_2_x2 = 1 - dSL7_2_x2
+    dUL7_1_x2 = dCT6_x2*t32 + dDW7_2_x2*t13 - dSL7_1_x2*t12 + dST6_x2*t33
+    dUL7_2_x2 = dCT6_x2*t33 + dDW7_2_x2*t12 + dSL7_1_x2*t13 - dST6_x2*t32
+    dCT7_x2 = 1.0*dUL7_1_x2
+    dST7_x2 = 1.0*dUL7_2_x2
+    dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2
+    dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2
+    AJ11 = 2*DW5_1
+    AJ12 = 2*DW5_2
+    t40 = CT4*DW5_2 - DW5_1*ST4
+    BJ1 = 0.5*t40
+    AJ21 = 2*DW7_1
+    AJ22 = 2*DW7_2
+    t41 = CT6*DW7_2 - DW7_1*ST6
+    BJ2 = 0.5*t41
+    VP41 = 9.81*ST4
+    VP42 = 9.81*CT4
+    W53 = dq4_t + dq5_t
+    WP53 = ddq4_t + ddq5_t
+    DV433 = dq4_t*dq4_t
+    t36 = -0.25*DV433 + VP41
+    t37 = VP42 + 0.25*ddq4_t
+    VP51 = CT5*t36 + ST5*t37
+    VP52 = CT5*t37 - ST5*t36
+    VP61 = 9.81*ST6
+    VP62 = 9.81*CT6
+    W73 = dq6_t + dq7_t
+    WP73 = ddq6_t + ddq7_t
+    DV633 = dq6_t*dq6_t
+    t38 = -0.25*DV633 + VP61
+    t39 = VP62 + 0.25*ddq6_t
+    VP71 = CT7*t38 + ST7*t39
+    VP72 = CT7*t39 - ST7*t38
+    F23 = base[0]*VP23
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*ddq4_t
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*ddq6_t
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    FDI72 = CT7*F72 + F71*ST7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = CT5*F52 + F51*ST5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*np.sign(dq4_t) + base[5]*dq4_t + N43
+    GAM5 = base[9]*np.sign(dq5_t) + base[10]*dq5_t + No53
+    GAM6 = base[14]*np.sign(dq6_t) + base[15]*dq6_t + N63
+    GAM7 = base[19]*np.sign(dq7_t) + base[20]*dq7_t + No73
+    FX1 = F22 + GAM4*dq4_x1 + GAM5*dq5_x1 + GAM6*dq6_x1 + GAM7*dq7_x1
+    FX2 = F23 + GAM4*dq4_x2 + GAM5*dq5_x2 + GAM6*dq6_x2 + GAM7*dq7_x2
+    GADET = AJ11*AJ22 - AJ12*AJ21
+    if not np.all(np.abs(GADET) > SINGULAR_EPS):
+        raise Singular("idm_parallel: GADET vanishes in a state")
+    GAID = 1.0/GADET
+    GAS11 = GAID*(-AJ21*FX2 + AJ22*FX1)
+    GAS12 = GAID*(AJ11*FX2 - AJ12*FX1)
+    tau = _columns(N, [BJ1*GAS11, BJ2*GAS12]).reshape(N, 2)
+    return tau
+
+
+def inertia_parallel(x, base):
+    """Inertia matrix of the parallel robot in its platform coordinates: Lambda(x) = K' A_tree K, K = dq/dx (kinetic energy xd' Lambda xd / 2), symmetric positive definite.
+
+    Input x (2 values): platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns Lambda (4 values): Lambda, 2 x 2 row-major
+
+    Cost: 169 mul, 95 add, 4 div, 5 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with x of shape (N, 2) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(x) > 1:
+        return _batch_inertia_parallel(x, base)
+    q1 = x[0] - 0.1
+    t1 = 0.25 + 0.2*sqrt(2)
+    q2 = -t1 + x[1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    XL4 = 0.25*PP2_2
+    YL4 = 0.25*PP1_1
+    t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998
+    ZL4 = (0.5)*PP1_1*PP1_1 + t2
+    t3 = XL4*XL4
+    RH4 = YL4*YL4 + t3
+    if not abs(RH4) > SINGULAR_EPS:
+        raise Singular("inertia_parallel: RH4 = YL4**2 + t3 vanishes")
+    HD4 = RH4 - ZL4*ZL4
+    AD4 = HD4 + abs(HD4)
+    if not abs(AD4) > SINGULAR_EPS:
+        raise Singular("inertia_parallel: AD4 = HD4 + Abs(HD4) vanishes")
+    RD4 = sqrt(HD4)
+    t4 = 1.0/RH4
+    CT4 = t4*(-RD4*XL4 + YL4*ZL4)
+    ST4 = t4*(RD4*YL4 + XL4*ZL4)
+    t5 = 0.25*CT4
+    t6 = 0.25*ST4
+    DW5_1 = PP1_1 - t5
+    DW5_2 = PP2_2 - t6
+    t7 = 3.3333333333333335*CT4
+    t8 = 3.3333333333333335*ST4
+    UL5_1 = DW5_1*t7 + DW5_2*t8
+    UL5_2 = -DW5_1*t8 + DW5_2*t7
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    WL6_1 = PP1_1 - 0.2
+    YL6 = 0.25*WL6_1
+    ZL6 = (0.5)*WL6_1*WL6_1 + t2
+    RH6 = YL6*YL6 + t3
+    if not abs(RH6) > SINGULAR_EPS:
+        raise Singular("inertia_parallel: RH6 = YL6**2 + t3 vanishes")
+    HD6 = RH6 - ZL6*ZL6
+    AD6 = HD6 + abs(HD6)
+    if not abs(AD6) > SINGULAR_EPS:
+        raise Singular("inertia_parallel: AD6 = HD6 + Abs(HD6) vanishes")
+    RD6 = sqrt(HD6)
+    t9 = 1.0/RH6
+    CT6 = t9*(RD6*XL4 + YL6*ZL6)
+    ST6 = t9*(-RD6*YL6 + XL4*ZL6)
+    t10 = 0.25*CT6
+    SL7_1 = t10 + 0.2
+    t11 = 0.25*ST6
+    DW7_1 = PP1_1 - SL7_1
+    DW7_2 = PP2_2 - t11
+    t12 = 3.3333333333333335*CT6
+    t13 = 3.3333333333333335*ST6
+    UL7_1 = DW7_1*t12 + DW7_2*t13
+    UL7_2 = -DW7_1*t13 + DW7_2*t12
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    t14 = 1.0/RD4
+    TH4__x1 = -t14*(PP1_1 - t5)
+    dCT4_x1 = -ST4*TH4__x1
+    dST4_x1 = CT4*TH4__x1
+    dSL5_1_x1 = 0.25*dCT4_x1
+    dSL5_2_x1 = 0.25*dST4_x1
+    dDW5_1_x1 = 1 - dSL5_1_x1
+    t15 = 3.3333333333333335*dST4_x1
+    dUL5_1_x1 = 3.3333333333333335*DW5_1*dCT4_x1 + DW5_2*t15 + dDW5_1_x1*t7 - dSL5_2_x1*t8
+    dUL5_2_x1 = -DW5_1*t15 + 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7
+    dCT5_x1 = 1.0*dUL5_1_x1
+    dST5_x1 = 1.0*dUL5_2_x1
+    dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1
+    dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1
+    t16 = 1.0/RD6
+    TH6__x1 = t16*(WL6_1 - t10)
+    dCT6_x1 = -ST6*TH6__x1
+    dST6_x1 = CT6*TH6__x1
+    dSL7_1_x1 = 0.25*dCT6_x1
+    dSL7_2_x1 = 0.25*dST6_x1
+    dDW7_1_x1 = 1 - dSL7_1_x1
+    t17 = 3.3333333333333335*dST6_x1
+    dUL7_1_x1 = 3.3333333333333335*DW7_1*dCT6_x1 + DW7_2*t17 + dDW7_1_x1*t12 - dSL7_2_x1*t13
+    dUL7_2_x1 = -DW7_1*t17 + 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12
+    dCT7_x1 = 1.0*dUL7_1_x1
+    dST7_x1 = 1.0*dUL7_2_x1
+    dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1
+    dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1
+    TH4__x2 = -t14*(PP2_2 - t6)
+    dCT4_x2 = -ST4*TH4__x2
+    dST4_x2 = CT4*TH4__x2
+    dSL5_1_x2 = 0.25*dCT4_x2
+    dSL5_2_x2 = 0.25*dST4_x2
+    dDW5_2_x2 = 1 - dSL5_2_x2
+    t18 = 3.3333333333333335*dCT4_x2
+    t19 = 3.3333333333333335*dST4_x2
+    dUL5_1_x2 = DW5_1*t18 + DW5_2*t19 + dDW5_2_x2*t8 - dSL5_1_x2*t7
+    dUL5_2_x2 = -DW5_1*t19 + DW5_2*t18 + dDW5_2_x2*t7 + dSL5_1_x2*t8
+    dCT5_x2 = 1.0*dUL5_1_x2
+    dST5_x2 = 1.0*dUL5_2_x2
+    dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2
+    dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2
+    TH6__x2 = t16*(PP2_2 - t11)
+    dCT6_x2 = -ST6*TH6__x2
+    dST6_x2 = CT6*TH6__x2
+    dSL7_1_x2 = 0.25*dCT6_x2
+    dSL7_2_x2 = 0.25*dST6_x2
+    dDW7_2_x2 = 1 - dSL7_2_x2
+    t20 = 3.3333333333333335*dCT6_x2
+    t21 = 3.3333333333333335*dST6_x2
+    dUL7_1_x2 = DW7_1*t20 + DW7_2*t21 + dDW7_2_x2*t13 - dSL7_1_x2*t12
+    dUL7_2_x2 = -DW7_1*t21 + DW7_2*t20 + dDW7_2_x2*t12 + dSL7_1_x2*t13
+    dCT7_x2 = 1.0*dUL7_1_x2
+    dST7_x2 = 1.0*dUL7_2_x2
+    dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2
+    dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2
+    AS7X = CT7*base[17] - base[18]*ST7
+    JC6ZZ = 0.5*AS7X + base[16] + base[11]
+    AS5X = CT5*base[7] - base[8]*ST5
+    JC4ZZ = 0.5*AS5X + base[6] + base[1]
+    AN54Z = 0.25*AS5X + base[6]
+    AN76Z = 0.25*AS7X + base[16]
+    MK31 = AN54Z*dq5_x1 + JC4ZZ*dq4_x1
+    MK32 = AN54Z*dq5_x2 + JC4ZZ*dq4_x2
+    MK41 = AN54Z*dq4_x1 + base[6]*dq5_x1
+    MK42 = AN54Z*dq4_x2 + base[6]*dq5_x2
+    MK51 = AN76Z*dq7_x1 + JC6ZZ*dq6_x1
+    MK52 = AN76Z*dq7_x2 + JC6ZZ*dq6_x2
+    MK61 = AN76Z*dq6_x1 + base[16]*dq7_x1
+    MK62 = AN76Z*dq6_x2 + base[16]*dq7_x2
+    LX11 = MK31*dq4_x1 + MK41*dq5_x1 + MK51*dq6_x1 + MK61*dq7_x1 + base[0]
+    LX12 = MK32*dq4_x1 + MK42*dq5_x1 + MK52*dq6_x1 + MK62*dq7_x1
+    LX22 = MK32*dq4_x2 + MK42*dq5_x2 + MK52*dq6_x2 + MK62*dq7_x2 + base[0]
+    Lambda = np.array([LX11, LX12, LX12, LX22]).reshape(2, 2)
+    return Lambda
+
+
+def _batch_inertia_parallel(x, base):
+    """inertia_parallel on N states (NumPy arrays, leading axis N)."""
+    x = np.asarray(x, dtype=float)
+    N = x.shape[0]
+    q1 = x[:, 0] - 0.1
+    t1 = 0.25 + 0.2*np.sqrt(2)
+    q2 = -t1 + x[:, 1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    XL4 = 0.25*PP2_2
+    YL4 = 0.25*PP1_1
+    t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998
+    ZL4 = (0.5)*PP1_1*PP1_1 + t2
+    t3 = XL4*XL4
+    RH4 = YL4*YL4 + t3
+    if not np.all(np.abs(RH4) > SINGULAR_EPS):
+        raise Singular("inertia_parallel: RH4 vanishes in a state")
+    HD4 = RH4 - ZL4*ZL4
+    AD4 = HD4 + np.abs(HD4)
+    if not np.all(np.abs(AD4) > SINGULAR_EPS):
+        raise Singular("inertia_parallel: AD4 vanishes in a state")
+    RD4 = np.sqrt(HD4)
+    t4 = 1.0/RH4
+    CT4 = t4*(-RD4*XL4 + YL4*ZL4)
+    ST4 = t4*(RD4*YL4 + XL4*ZL4)
+    t5 = 0.25*CT4
+    t6 = 0.25*ST4
+    DW5_1 = PP1_1 - t5
+    DW5_2 = PP2_2 - t6
+    t7 = 3.3333333333333335*CT4
+    t8 = 3.3333333333333335*ST4
+    UL5_1 = DW5_1*t7 + DW5_2*t8
+    UL5_2 = -DW5_1*t8 + DW5_2*t7
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    WL6_1 = PP1_1 - 0.2
+    YL6 = 0.25*WL6_1
+    ZL6 = (0.5)*WL6_1*WL6_1 + t2
+    RH6 = YL6*YL6 + t3
+    if not np.all(np.abs(RH6) > SINGULAR_EPS):
+        raise Singular("inertia_parallel: RH6 vanishes in a state")
+    HD6 = RH6 - ZL6*ZL6
+    AD6 = HD6 + np.abs(HD6)
+    if not np.all(np.abs(AD6) > SINGULAR_EPS):
+        raise Singular("inertia_parallel: AD6 vanishes in a state")
+    RD6 = np.sqrt(HD6)
+    t9 = 1.0/RH6
+    CT6 = t9*(RD6*XL4 + YL6*ZL6)
+    ST6 = t9*(-RD6*YL6 + XL4*ZL6)
+    t10 = 0.25*CT6
+    SL7_1 = t10 + 0.2
+    t11 = 0.25*ST6
+    DW7_1 = PP1_1 - SL7_1
+    DW7_2 = PP2_2 - t11
+    t12 = 3.3333333333333335*CT6
+    t13 = 3.3333333333333335*ST6
+    UL7_1 = DW7_1*t12 + DW7_2*t13
+    UL7_2 = -DW7_1*t13 + DW7_2*t12
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    t14 = 1.0/RD4
+    TH4__x1 = -t14*(PP1_1 - t5)
+    dCT4_x1 = -ST4*TH4__x1
+    dST4_x1 = CT4*TH4__x1
+    dSL5_1_x1 = 0.25*dCT4_x1
+    dSL5_2_x1 = 0.25*dST4_x1
+    dDW5_1_x1 = 1 - dSL5_1_x1
+    t15 = 3.3333333333333335*dST4_x1
+    dUL5_1_x1 = 3.3333333333333335*DW5_1*dCT4_x1 + DW5_2*t15 + dDW5_1_x1*t7 - dSL5_2_x1*t8
+    dUL5_2_x1 = -DW5_1*t15 + 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7
+    dCT5_x1 = 1.0*dUL5_1_x1
+    dST5_x1 = 1.0*dUL5_2_x1
+    dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1
+    dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1
+    t16 = 1.0/RD6
+    TH6__x1 = t16*(WL6_1 - t10)
+    dCT6_x1 = -ST6*TH6__x1
+    dST6_x1 = CT6*TH6__x1
+    dSL7_1_x1 = 0.25*dCT6_x1
+    dSL7_2_x1 = 0.25*dST6_x1
+    dDW7_1_x1 = 1 - dSL7_1_x1
+    t17 = 3.3333333333333335*dST6_x1
+    dUL7_1_x1 = 3.3333333333333335*DW7_1*dCT6_x1 + DW7_2*t17 + dDW7_1_x1*t12 - dSL7_2_x1*t13
+    dUL7_2_x1 = -DW7_1*t17 + 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12
+    dCT7_x1 = 1.0*dUL7_1_x1
+    dST7_x1 = 1.0*dUL7_2_x1
+    dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1
+    dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1
+    TH4__x2 = -t14*(PP2_2 - t6)
+    dCT4_x2 = -ST4*TH4__x2
+    dST4_x2 = CT4*TH4__x2
+    dSL5_1_x2 = 0.25*dCT4_x2
+    dSL5_2_x2 = 0.25*dST4_x2
+    dDW5_2_x2 = 1 - dSL5_2_x2
+    t18 = 3.3333333333333335*dCT4_x2
+    t19 = 3.3333333333333335*dST4_x2
+    dUL5_1_x2 = DW5_1*t18 + DW5_2*t19 + dDW5_2_x2*t8 - dSL5_1_x2*t7
+    dUL5_2_x2 = -DW5_1*t19 + DW5_2*t18 + dDW5_2_x2*t7 + dSL5_1_x2*t8
+    dCT5_x2 = 1.0*dUL5_1_x2
+    dST5_x2 = 1.0*dUL5_2_x2
+    dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2
+    dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2
+    TH6__x2 = t16*(PP2_2 - t11)
+    dCT6_x2 = -ST6*TH6__x2
+    dST6_x2 = CT6*TH6__x2
+    dSL7_1_x2 = 0.25*dCT6_x2
+    dSL7_2_x2 = 0.25*dST6_x2
+    dDW7_2_x2 = 1 - dSL7_2_x2
+    t20 = 3.3333333333333335*dCT6_x2
+    t21 = 3.3333333333333335*dST6_x2
+    dUL7_1_x2 = DW7_1*t20 + DW7_2*t21 + dDW7_2_x2*t13 - dSL7_1_x2*t12
+    dUL7_2_x2 = -DW7_1*t21 + DW7_2*t20 + dDW7_2_x2*t12 + dSL7_1_x2*t13
+    dCT7_x2 = 1.0*dUL7_1_x2
+    dST7_x2 = 1.0*dUL7_2_x2
+    dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2
+    dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2
+    AS7X = CT7*base[17] - base[18]*ST7
+    JC6ZZ = 0.5*AS7X + base[16] + base[11]
+    AS5X = CT5*base[7] - base[8]*ST5
+    JC4ZZ = 0.5*AS5X + base[6] + base[1]
+    AN54Z = 0.25*AS5X + base[6]
+    AN76Z = 0.25*AS7X + base[16]
+    MK31 = AN54Z*dq5_x1 + JC4ZZ*dq4_x1
+    MK32 = AN54Z*dq5_x2 + JC4ZZ*dq4_x2
+    MK41 = AN54Z*dq4_x1 + base[6]*dq5_x1
+    MK42 = AN54Z*dq4_x2 + base[6]*dq5_x2
+    MK51 = AN76Z*dq7_x1 + JC6ZZ*dq6_x1
+    MK52 = AN76Z*dq7_x2 + JC6ZZ*dq6_x2
+    MK61 = AN76Z*dq6_x1 + base[16]*dq7_x1
+    MK62 = AN76Z*dq6_x2 + base[16]*dq7_x2
+    LX11 = MK31*dq4_x1 + MK41*dq5_x1 + MK51*dq6_x1 + MK61*dq7_x1 + base[0]
+    LX12 = MK32*dq4_x1 + MK42*dq5_x1 + MK52*dq6_x1 + MK62*dq7_x1
+    LX22 = MK32*dq4_x2 + MK42*dq5_x2 + MK52*dq6_x2 + MK62*dq7_x2 + base[0]
+    Lambda = _columns(N, [LX11, LX12, LX12, LX22]).reshape(N, 2, 2)
+    return Lambda
+
+
+def ddm_parallel(x, xd, tau, base):
+    """Direct dynamic model of the parallel robot in its platform coordinates: xdd from the actuated torques, Lambda xdd = A' B^-T Gamma_a - K' Gamma_tree(q, qd, K' xd) (Khalil-Ibrahim), by LDL' (returns 1 at a singular configuration).
+
+    Input x (2 values): platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2)
+    Input xd (2 values): platform coordinate rates
+    Input tau (2 values): actuated joint torques/forces, in the order of q_a
+    Input base (21 values): base inertial parameters, in the order of FIVEBAR_BASE_NAMES
+    Returns xdd (2 values): platform coordinate accelerations
+
+    Cost: 372 mul, 210 add, 10 div, 9 fn.
+
+    Raises Singular when a denominator vanishes (|d| <= SINGULAR_EPS).
+
+    Called with x of shape (N, 2) (and the other states likewise),
+    it evaluates N states at once with NumPy and returns arrays with a leading N axis.
+    """
+    if np.ndim(x) > 1:
+        return _batch_ddm_parallel(x, xd, tau, base)
+    q1 = x[0] - 0.1
+    t1 = 0.25 + 0.2*sqrt(2)
+    dXL4_t = 0.25*xd[1]
+    dYL4_t = 0.25*xd[0]
+    ddZL4_t = xd[0]*xd[0] + xd[1]*xd[1]
+    F23 = 9.81*base[0]
+    q2 = -t1 + x[1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    XL4 = 0.25*PP2_2
+    YL4 = 0.25*PP1_1
+    t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998
+    ZL4 = (0.5)*PP1_1*PP1_1 + t2
+    t3 = XL4*XL4
+    RH4 = YL4*YL4 + t3
+    if not abs(RH4) > SINGULAR_EPS:
+        raise Singular("ddm_parallel: RH4 = YL4**2 + t3 vanishes")
+    HD4 = RH4 - ZL4*ZL4
+    AD4 = HD4 + abs(HD4)
+    if not abs(AD4) > SINGULAR_EPS:
+        raise Singular("ddm_parallel: AD4 = HD4 + Abs(HD4) vanishes")
+    RD4 = sqrt(HD4)
+    t4 = 1.0/RH4
+    CT4 = t4*(-RD4*XL4 + YL4*ZL4)
+    ST4 = t4*(RD4*YL4 + XL4*ZL4)
+    t5 = 0.25*CT4
+    t6 = 0.25*ST4
+    DW5_1 = PP1_1 - t5
+    DW5_2 = PP2_2 - t6
+    t7 = 3.3333333333333335*CT4
+    t8 = 3.3333333333333335*ST4
+    UL5_1 = DW5_1*t7 + DW5_2*t8
+    UL5_2 = -DW5_1*t8 + DW5_2*t7
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    WL6_1 = PP1_1 - 0.2
+    YL6 = 0.25*WL6_1
+    ZL6 = (0.5)*WL6_1*WL6_1 + t2
+    RH6 = YL6*YL6 + t3
+    if not abs(RH6) > SINGULAR_EPS:
+        raise Singular("ddm_parallel: RH6 = YL6**2 + t3 vanishes")
+    HD6 = RH6 - ZL6*ZL6
+    AD6 = HD6 + abs(HD6)
+    if not abs(AD6) > SINGULAR_EPS:
+        raise Singular("ddm_parallel: AD6 = HD6 + Abs(HD6) vanishes")
+    RD6 = sqrt(HD6)
+    t9 = 1.0/RH6
+    CT6 = t9*(RD6*XL4 + YL6*ZL6)
+    ST6 = t9*(-RD6*YL6 + XL4*ZL6)
+    t10 = 0.25*CT6
+    SL7_1 = t10 + 0.2
+    t11 = 0.25*ST6
+    DW7_1 = PP1_1 - SL7_1
+    DW7_2 = PP2_2 - t11
+    t12 = 3.3333333333333335*CT6
+    t13 = 3.3333333333333335*ST6
+    UL7_1 = DW7_1*t12 + DW7_2*t13
+    UL7_2 = -DW7_1*t13 + DW7_2*t12
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    t14 = PP2_2*xd[1]
+    dZL4_t = PP1_1*xd[0] + t14
+    t15 = 1.0/RD4
+    t16 = -CT4*dYL4_t - ST4*dXL4_t + dZL4_t
+    t17 = t15*t16
+    TH4__t_2 = -t15*(ddZL4_t + 2*t17*(CT4*dXL4_t - ST4*dYL4_t) + ZL4*(t16*t16)/(RD4*RD4))
+    dCT4_t = ST4*t17
+    t18 = t17*t17
+    ddCT4_t = -CT4*t18 - ST4*TH4__t_2
+    dST4_t = -CT4*t17
+    ddST4_t = CT4*TH4__t_2 - ST4*t18
+    dSL5_1_t = 0.25*dCT4_t
+    ddSL5_1_t = 0.25*ddCT4_t
+    dSL5_2_t = 0.25*dST4_t
+    ddSL5_2_t = 0.25*ddST4_t
+    dDW5_1_t = -dSL5_1_t + xd[0]
+    dDW5_2_t = -dSL5_2_t + xd[1]
+    t21 = 3.3333333333333335*DW5_1
+    t22 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dCT4_t*t21 + dDW5_1_t*t7 + dDW5_2_t*t8 + dST4_t*t22
+    t23 = 6.666666666666667*dST4_t
+    ddUL5_1_t = 6.666666666666667*dCT4_t*dDW5_1_t + dDW5_2_t*t23 + ddCT4_t*t21 - ddSL5_1_t*t7 - ddSL5_2_t*t8 + ddST4_t*t22
+    dUL5_2_t = dCT4_t*t22 - dDW5_1_t*t8 + dDW5_2_t*t7 - dST4_t*t21
+    t35 = DW5_2*ddCT4_t + ST4*ddSL5_1_t
+    ddUL5_2_t = 6.666666666666667*dCT4_t*dDW5_2_t - dDW5_1_t*t23 - ddSL5_2_t*t7 - ddST4_t*t21 + 3.3333333333333335*t35
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq4_t = CT4*dST4_t - ST4*dCT4_t
+    ddq4_t = CT4*ddST4_t - ST4*ddCT4_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    dZL6_t = WL6_1*xd[0] + t14
+    t24 = 1.0/RD6
+    t25 = -CT6*dYL4_t - ST6*dXL4_t + dZL6_t
+    t26 = t24*t25
+    TH6__t_2 = t24*(ddZL4_t - 2*t26*(CT6*dXL4_t - ST6*dYL4_t) + ZL6*(t25*t25)/(RD6*RD6))
+    dCT6_t = -ST6*t26
+    t27 = t26*t26
+    ddCT6_t = -CT6*t27 - ST6*TH6__t_2
+    dST6_t = CT6*t26
+    ddST6_t = CT6*TH6__t_2 - ST6*t27
+    dSL7_1_t = 0.25*dCT6_t
+    ddSL7_1_t = 0.25*ddCT6_t
+    dSL7_2_t = 0.25*dST6_t
+    ddSL7_2_t = 0.25*ddST6_t
+    dDW7_1_t = -dSL7_1_t + xd[0]
+    dDW7_2_t = -dSL7_2_t + xd[1]
+    t28 = 3.3333333333333335*DW7_1
+    t29 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dCT6_t*t28 + dDW7_1_t*t12 + dDW7_2_t*t13 + dST6_t*t29
+    t30 = 6.666666666666667*dST6_t
+    ddUL7_1_t = 6.666666666666667*dCT6_t*dDW7_1_t + dDW7_2_t*t30 + ddCT6_t*t28 - ddSL7_1_t*t12 - ddSL7_2_t*t13 + ddST6_t*t29
+    dUL7_2_t = dCT6_t*t29 - dDW7_1_t*t13 + dDW7_2_t*t12 - dST6_t*t28
+    t36 = DW7_2*ddCT6_t + ST6*ddSL7_1_t
+    ddUL7_2_t = 6.666666666666667*dCT6_t*dDW7_2_t - dDW7_1_t*t30 - ddSL7_2_t*t12 - ddST6_t*t28 + 3.3333333333333335*t36
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq6_t = CT6*dST6_t - ST6*dCT6_t
+    ddq6_t = CT6*ddST6_t - ST6*ddCT6_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    TH4__x1 = -t15*(PP1_1 - t5)
+    dCT4_x1 = -ST4*TH4__x1
+    dST4_x1 = CT4*TH4__x1
+    dSL5_1_x1 = 0.25*dCT4_x1
+    dSL5_2_x1 = 0.25*dST4_x1
+    dDW5_1_x1 = 1 - dSL5_1_x1
+    dUL5_1_x1 = dCT4_x1*t21 + dDW5_1_x1*t7 - dSL5_2_x1*t8 + dST4_x1*t22
+    dUL5_2_x1 = 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7 - dST4_x1*t21
+    dCT5_x1 = 1.0*dUL5_1_x1
+    dST5_x1 = 1.0*dUL5_2_x1
+    dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1
+    dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1
+    TH6__x1 = t24*(WL6_1 - t10)
+    dCT6_x1 = -ST6*TH6__x1
+    dST6_x1 = CT6*TH6__x1
+    dSL7_1_x1 = 0.25*dCT6_x1
+    dSL7_2_x1 = 0.25*dST6_x1
+    dDW7_1_x1 = 1 - dSL7_1_x1
+    dUL7_1_x1 = dCT6_x1*t28 + dDW7_1_x1*t12 - dSL7_2_x1*t13 + dST6_x1*t29
+    dUL7_2_x1 = 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12 - dST6_x1*t28
+    dCT7_x1 = 1.0*dUL7_1_x1
+    dST7_x1 = 1.0*dUL7_2_x1
+    dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1
+    dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1
+    TH4__x2 = -t15*(PP2_2 - t6)
+    dCT4_x2 = -ST4*TH4__x2
+    dST4_x2 = CT4*TH4__x2
+    dSL5_1_x2 = 0.25*dCT4_x2
+    dSL5_2_x2 = 0.25*dST4_x2
+    dDW5_2_x2 = 1 - dSL5_2_x2
+    dUL5_1_x2 = dCT4_x2*t21 + dDW5_2_x2*t8 - dSL5_1_x2*t7 + dST4_x2*t22
+    dUL5_2_x2 = dCT4_x2*t22 + dDW5_2_x2*t7 + dSL5_1_x2*t8 - dST4_x2*t21
+    dCT5_x2 = 1.0*dUL5_1_x2
+    dST5_x2 = 1.0*dUL5_2_x2
+    dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2
+    dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2
+    TH6__x2 = t24*(PP2_2 - t11)
+    dCT6_x2 = -ST6*TH6__x2
+    dST6_x2 = CT6*TH6__x2
+    dSL7_1_x2 = 0.25*dCT6_x2
+    dSL7_2_x2 = 0.25*dST6_x2
+    dDW7_2_x2 = 1 - dSL7_2_x2
+    dUL7_1_x2 = dCT6_x2*t28 + dDW7_2_x2*t13 - dSL7_1_x2*t12 + dST6_x2*t29
+    dUL7_2_x2 = dCT6_x2*t29 + dDW7_2_x2*t12 + dSL7_1_x2*t13 - dST6_x2*t28
+    dCT7_x2 = 1.0*dUL7_1_x2
+    dST7_x2 = 1.0*dUL7_2_x2
+    dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2
+    dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2
+    AJ11 = 2*DW5_1
+    AJ12 = 2*DW5_2
+    t37 = CT4*DW5_2 - DW5_1*ST4
+    BJ1 = 0.5*t37
+    if not abs(BJ1) > SINGULAR_EPS:
+        raise Singular("ddm_parallel: BJ1 = 0.5*t37 vanishes")
+    AJ21 = 2*DW7_1
+    AJ22 = 2*DW7_2
+    t38 = CT6*DW7_2 - DW7_1*ST6
+    BJ2 = 0.5*t38
+    if not abs(BJ2) > SINGULAR_EPS:
+        raise Singular("ddm_parallel: BJ2 = 0.5*t38 vanishes")
+    VP41 = 9.81*ST4
+    VP42 = 9.81*CT4
+    W53 = dq4_t + dq5_t
+    WP53 = ddq4_t + ddq5_t
+    DV433 = dq4_t*dq4_t
+    t31 = -0.25*DV433 + VP41
+    t32 = VP42 + 0.25*ddq4_t
+    VP51 = CT5*t31 + ST5*t32
+    VP52 = CT5*t32 - ST5*t31
+    VP61 = 9.81*ST6
+    VP62 = 9.81*CT6
+    W73 = dq6_t + dq7_t
+    WP73 = ddq6_t + ddq7_t
+    DV633 = dq6_t*dq6_t
+    t33 = -0.25*DV633 + VP61
+    t34 = VP62 + 0.25*ddq6_t
+    VP71 = CT7*t33 + ST7*t34
+    VP72 = CT7*t34 - ST7*t33
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*ddq4_t
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*ddq6_t
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    FDI72 = CT7*F72 + F71*ST7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = CT5*F52 + F51*ST5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*_sign(dq4_t) + base[5]*dq4_t + N43
+    GAM5 = base[9]*_sign(dq5_t) + base[10]*dq5_t + No53
+    GAM6 = base[14]*_sign(dq6_t) + base[15]*dq6_t + N63
+    GAM7 = base[19]*_sign(dq7_t) + base[20]*dq7_t + No73
+    AS7X = CT7*base[17] - base[18]*ST7
+    JC6ZZ = 0.5*AS7X + base[16] + base[11]
+    AS5X = CT5*base[7] - base[8]*ST5
+    JC4ZZ = 0.5*AS5X + base[6] + base[1]
+    AN54Z = 0.25*AS5X + base[6]
+    AN76Z = 0.25*AS7X + base[16]
+    HX1 = GAM4*dq4_x1 + GAM5*dq5_x1 + GAM6*dq6_x1 + GAM7*dq7_x1
+    HX2 = F23 + GAM4*dq4_x2 + GAM5*dq5_x2 + GAM6*dq6_x2 + GAM7*dq7_x2
+    GB1 = tau[0]/BJ1
+    GB2 = tau[1]/BJ2
+    MK31 = AN54Z*dq5_x1 + JC4ZZ*dq4_x1
+    MK32 = AN54Z*dq5_x2 + JC4ZZ*dq4_x2
+    MK41 = AN54Z*dq4_x1 + base[6]*dq5_x1
+    MK42 = AN54Z*dq4_x2 + base[6]*dq5_x2
+    MK51 = AN76Z*dq7_x1 + JC6ZZ*dq6_x1
+    MK52 = AN76Z*dq7_x2 + JC6ZZ*dq6_x2
+    MK61 = AN76Z*dq6_x1 + base[16]*dq7_x1
+    MK62 = AN76Z*dq6_x2 + base[16]*dq7_x2
+    LX11 = MK31*dq4_x1 + MK41*dq5_x1 + MK51*dq6_x1 + MK61*dq7_x1 + base[0]
+    if not abs(LX11) > SINGULAR_EPS:
+        raise Singular("ddm_parallel: LX11 = MK31*dq4_x1 + MK41*dq5_x1 + MK51*dq6_x1 + MK61*dq7_x1 + MR2 vanishes")
+    LX12 = MK32*dq4_x1 + MK42*dq5_x1 + MK52*dq6_x1 + MK62*dq7_x1
+    LX22 = MK32*dq4_x2 + MK42*dq5_x2 + MK52*dq6_x2 + MK62*dq7_x2 + base[0]
+    DXI1 = 1.0/LX11
+    DXL21 = DXI1*LX12
+    DXD2 = -DXL21*DXL21*LX11 + LX22
+    if not abs(DXD2) > SINGULAR_EPS:
+        raise Singular("ddm_parallel: DXD2 = -DXL21**2*LX11 + LX22 vanishes")
+    DXI2 = 1.0/DXD2
+    DXY1 = AJ11*GB1 + AJ21*GB2 - HX1
+    DXY2 = AJ12*GB1 + AJ22*GB2 - DXL21*DXY1 - HX2
+    DXX2 = DXI2*DXY2
+    DXX1 = DXI1*DXY1 - DXL21*DXX2
+    xdd = np.array([DXX1, DXX2]).reshape(2)
+    return xdd
+
+
+def _batch_ddm_parallel(x, xd, tau, base):
+    """ddm_parallel on N states (NumPy arrays, leading axis N)."""
+    x = np.asarray(x, dtype=float)
+    xd = np.asarray(xd, dtype=float)
+    tau = np.asarray(tau, dtype=float)
+    N = x.shape[0]
+    q1 = x[:, 0] - 0.1
+    t1 = 0.25 + 0.2*np.sqrt(2)
+    dXL4_t = 0.25*xd[:, 1]
+    dYL4_t = 0.25*xd[:, 0]
+    ddZL4_t = xd[:, 0]*xd[:, 0] + xd[:, 1]*xd[:, 1]
+    F23 = 9.81*base[0]
+    q2 = -t1 + x[:, 1]
+    PP1_1 = q1 + 0.1
+    PP2_2 = q2 + t1
+    XL4 = 0.25*PP2_2
+    YL4 = 0.25*PP1_1
+    t2 = (0.5)*PP2_2*PP2_2 - 0.013749999999999998
+    ZL4 = (0.5)*PP1_1*PP1_1 + t2
+    t3 = XL4*XL4
+    RH4 = YL4*YL4 + t3
+    if not np.all(np.abs(RH4) > SINGULAR_EPS):
+        raise Singular("ddm_parallel: RH4 vanishes in a state")
+    HD4 = RH4 - ZL4*ZL4
+    AD4 = HD4 + np.abs(HD4)
+    if not np.all(np.abs(AD4) > SINGULAR_EPS):
+        raise Singular("ddm_parallel: AD4 vanishes in a state")
+    RD4 = np.sqrt(HD4)
+    t4 = 1.0/RH4
+    CT4 = t4*(-RD4*XL4 + YL4*ZL4)
+    ST4 = t4*(RD4*YL4 + XL4*ZL4)
+    t5 = 0.25*CT4
+    t6 = 0.25*ST4
+    DW5_1 = PP1_1 - t5
+    DW5_2 = PP2_2 - t6
+    t7 = 3.3333333333333335*CT4
+    t8 = 3.3333333333333335*ST4
+    UL5_1 = DW5_1*t7 + DW5_2*t8
+    UL5_2 = -DW5_1*t8 + DW5_2*t7
+    CT5 = 1.0*UL5_1
+    ST5 = 1.0*UL5_2
+    WL6_1 = PP1_1 - 0.2
+    YL6 = 0.25*WL6_1
+    ZL6 = (0.5)*WL6_1*WL6_1 + t2
+    RH6 = YL6*YL6 + t3
+    if not np.all(np.abs(RH6) > SINGULAR_EPS):
+        raise Singular("ddm_parallel: RH6 vanishes in a state")
+    HD6 = RH6 - ZL6*ZL6
+    AD6 = HD6 + np.abs(HD6)
+    if not np.all(np.abs(AD6) > SINGULAR_EPS):
+        raise Singular("ddm_parallel: AD6 vanishes in a state")
+    RD6 = np.sqrt(HD6)
+    t9 = 1.0/RH6
+    CT6 = t9*(RD6*XL4 + YL6*ZL6)
+    ST6 = t9*(-RD6*YL6 + XL4*ZL6)
+    t10 = 0.25*CT6
+    SL7_1 = t10 + 0.2
+    t11 = 0.25*ST6
+    DW7_1 = PP1_1 - SL7_1
+    DW7_2 = PP2_2 - t11
+    t12 = 3.3333333333333335*CT6
+    t13 = 3.3333333333333335*ST6
+    UL7_1 = DW7_1*t12 + DW7_2*t13
+    UL7_2 = -DW7_1*t13 + DW7_2*t12
+    CT7 = 1.0*UL7_1
+    ST7 = 1.0*UL7_2
+    t14 = PP2_2*xd[:, 1]
+    dZL4_t = PP1_1*xd[:, 0] + t14
+    t15 = 1.0/RD4
+    t16 = -CT4*dYL4_t - ST4*dXL4_t + dZL4_t
+    t17 = t15*t16
+    TH4__t_2 = -t15*(ddZL4_t + 2*t17*(CT4*dXL4_t - ST4*dYL4_t) + ZL4*(t16*t16)/(RD4*RD4))
+    dCT4_t = ST4*t17
+    t18 = t17*t17
+    ddCT4_t = -CT4*t18 - ST4*TH4__t_2
+    dST4_t = -CT4*t17
+    ddST4_t = CT4*TH4__t_2 - ST4*t18
+    dSL5_1_t = 0.25*dCT4_t
+    ddSL5_1_t = 0.25*ddCT4_t
+    dSL5_2_t = 0.25*dST4_t
+    ddSL5_2_t = 0.25*ddST4_t
+    dDW5_1_t = -dSL5_1_t + xd[:, 0]
+    dDW5_2_t = -dSL5_2_t + xd[:, 1]
+    t21 = 3.3333333333333335*DW5_1
+    t22 = 3.3333333333333335*DW5_2
+    dUL5_1_t = dCT4_t*t21 + dDW5_1_t*t7 + dDW5_2_t*t8 + dST4_t*t22
+    t23 = 6.666666666666667*dST4_t
+    ddUL5_1_t = 6.666666666666667*dCT4_t*dDW5_1_t + dDW5_2_t*t23 + ddCT4_t*t21 - ddSL5_1_t*t7 - ddSL5_2_t*t8 + ddST4_t*t22
+    dUL5_2_t = dCT4_t*t22 - dDW5_1_t*t8 + dDW5_2_t*t7 - dST4_t*t21
+    t35 = DW5_2*ddCT4_t + ST4*ddSL5_1_t
+    ddUL5_2_t = 6.666666666666667*dCT4_t*dDW5_2_t - dDW5_1_t*t23 - ddSL5_2_t*t7 - ddST4_t*t21 + 3.3333333333333335*t35
+    dCT5_t = 1.0*dUL5_1_t
+    ddCT5_t = 1.0*ddUL5_1_t
+    dST5_t = 1.0*dUL5_2_t
+    ddST5_t = 1.0*ddUL5_2_t
+    dq4_t = CT4*dST4_t - ST4*dCT4_t
+    ddq4_t = CT4*ddST4_t - ST4*ddCT4_t
+    dq5_t = CT5*dST5_t - ST5*dCT5_t
+    ddq5_t = CT5*ddST5_t - ST5*ddCT5_t
+    dZL6_t = WL6_1*xd[:, 0] + t14
+    t24 = 1.0/RD6
+    t25 = -CT6*dYL4_t - ST6*dXL4_t + dZL6_t
+    t26 = t24*t25
+    TH6__t_2 = t24*(ddZL4_t - 2*t26*(CT6*dXL4_t - ST6*dYL4_t) + ZL6*(t25*t25)/(RD6*RD6))
+    dCT6_t = -ST6*t26
+    t27 = t26*t26
+    ddCT6_t = -CT6*t27 - ST6*TH6__t_2
+    dST6_t = CT6*t26
+    ddST6_t = CT6*TH6__t_2 - ST6*t27
+    dSL7_1_t = 0.25*dCT6_t
+    ddSL7_1_t = 0.25*ddCT6_t
+    dSL7_2_t = 0.25*dST6_t
+    ddSL7_2_t = 0.25*ddST6_t
+    dDW7_1_t = -dSL7_1_t + xd[:, 0]
+    dDW7_2_t = -dSL7_2_t + xd[:, 1]
+    t28 = 3.3333333333333335*DW7_1
+    t29 = 3.3333333333333335*DW7_2
+    dUL7_1_t = dCT6_t*t28 + dDW7_1_t*t12 + dDW7_2_t*t13 + dST6_t*t29
+    t30 = 6.666666666666667*dST6_t
+    ddUL7_1_t = 6.666666666666667*dCT6_t*dDW7_1_t + dDW7_2_t*t30 + ddCT6_t*t28 - ddSL7_1_t*t12 - ddSL7_2_t*t13 + ddST6_t*t29
+    dUL7_2_t = dCT6_t*t29 - dDW7_1_t*t13 + dDW7_2_t*t12 - dST6_t*t28
+    t36 = DW7_2*ddCT6_t + ST6*ddSL7_1_t
+    ddUL7_2_t = 6.666666666666667*dCT6_t*dDW7_2_t - dDW7_1_t*t30 - ddSL7_2_t*t12 - ddST6_t*t28 + 3.3333333333333335*t36
+    dCT7_t = 1.0*dUL7_1_t
+    ddCT7_t = 1.0*ddUL7_1_t
+    dST7_t = 1.0*dUL7_2_t
+    ddST7_t = 1.0*ddUL7_2_t
+    dq6_t = CT6*dST6_t - ST6*dCT6_t
+    ddq6_t = CT6*ddST6_t - ST6*ddCT6_t
+    dq7_t = CT7*dST7_t - ST7*dCT7_t
+    ddq7_t = CT7*ddST7_t - ST7*ddCT7_t
+    TH4__x1 = -t15*(PP1_1 - t5)
+    dCT4_x1 = -ST4*TH4__x1
+    dST4_x1 = CT4*TH4__x1
+    dSL5_1_x1 = 0.25*dCT4_x1
+    dSL5_2_x1 = 0.25*dST4_x1
+    dDW5_1_x1 = 1 - dSL5_1_x1
+    dUL5_1_x1 = dCT4_x1*t21 + dDW5_1_x1*t7 - dSL5_2_x1*t8 + dST4_x1*t22
+    dUL5_2_x1 = 3.3333333333333335*DW5_2*dCT4_x1 - dDW5_1_x1*t8 - dSL5_2_x1*t7 - dST4_x1*t21
+    dCT5_x1 = 1.0*dUL5_1_x1
+    dST5_x1 = 1.0*dUL5_2_x1
+    dq4_x1 = CT4*dST4_x1 - ST4*dCT4_x1
+    dq5_x1 = CT5*dST5_x1 - ST5*dCT5_x1
+    TH6__x1 = t24*(WL6_1 - t10)
+    dCT6_x1 = -ST6*TH6__x1
+    dST6_x1 = CT6*TH6__x1
+    dSL7_1_x1 = 0.25*dCT6_x1
+    dSL7_2_x1 = 0.25*dST6_x1
+    dDW7_1_x1 = 1 - dSL7_1_x1
+    dUL7_1_x1 = dCT6_x1*t28 + dDW7_1_x1*t12 - dSL7_2_x1*t13 + dST6_x1*t29
+    dUL7_2_x1 = 3.3333333333333335*DW7_2*dCT6_x1 - dDW7_1_x1*t13 - dSL7_2_x1*t12 - dST6_x1*t28
+    dCT7_x1 = 1.0*dUL7_1_x1
+    dST7_x1 = 1.0*dUL7_2_x1
+    dq6_x1 = CT6*dST6_x1 - ST6*dCT6_x1
+    dq7_x1 = CT7*dST7_x1 - ST7*dCT7_x1
+    TH4__x2 = -t15*(PP2_2 - t6)
+    dCT4_x2 = -ST4*TH4__x2
+    dST4_x2 = CT4*TH4__x2
+    dSL5_1_x2 = 0.25*dCT4_x2
+    dSL5_2_x2 = 0.25*dST4_x2
+    dDW5_2_x2 = 1 - dSL5_2_x2
+    dUL5_1_x2 = dCT4_x2*t21 + dDW5_2_x2*t8 - dSL5_1_x2*t7 + dST4_x2*t22
+    dUL5_2_x2 = dCT4_x2*t22 + dDW5_2_x2*t7 + dSL5_1_x2*t8 - dST4_x2*t21
+    dCT5_x2 = 1.0*dUL5_1_x2
+    dST5_x2 = 1.0*dUL5_2_x2
+    dq4_x2 = CT4*dST4_x2 - ST4*dCT4_x2
+    dq5_x2 = CT5*dST5_x2 - ST5*dCT5_x2
+    TH6__x2 = t24*(PP2_2 - t11)
+    dCT6_x2 = -ST6*TH6__x2
+    dST6_x2 = CT6*TH6__x2
+    dSL7_1_x2 = 0.25*dCT6_x2
+    dSL7_2_x2 = 0.25*dST6_x2
+    dDW7_2_x2 = 1 - dSL7_2_x2
+    dUL7_1_x2 = dCT6_x2*t28 + dDW7_2_x2*t13 - dSL7_1_x2*t12 + dST6_x2*t29
+    dUL7_2_x2 = dCT6_x2*t29 + dDW7_2_x2*t12 + dSL7_1_x2*t13 - dST6_x2*t28
+    dCT7_x2 = 1.0*dUL7_1_x2
+    dST7_x2 = 1.0*dUL7_2_x2
+    dq6_x2 = CT6*dST6_x2 - ST6*dCT6_x2
+    dq7_x2 = CT7*dST7_x2 - ST7*dCT7_x2
+    AJ11 = 2*DW5_1
+    AJ12 = 2*DW5_2
+    t37 = CT4*DW5_2 - DW5_1*ST4
+    BJ1 = 0.5*t37
+    if not np.all(np.abs(BJ1) > SINGULAR_EPS):
+        raise Singular("ddm_parallel: BJ1 vanishes in a state")
+    AJ21 = 2*DW7_1
+    AJ22 = 2*DW7_2
+    t38 = CT6*DW7_2 - DW7_1*ST6
+    BJ2 = 0.5*t38
+    if not np.all(np.abs(BJ2) > SINGULAR_EPS):
+        raise Singular("ddm_parallel: BJ2 vanishes in a state")
+    VP41 = 9.81*ST4
+    VP42 = 9.81*CT4
+    W53 = dq4_t + dq5_t
+    WP53 = ddq4_t + ddq5_t
+    DV433 = dq4_t*dq4_t
+    t31 = -0.25*DV433 + VP41
+    t32 = VP42 + 0.25*ddq4_t
+    VP51 = CT5*t31 + ST5*t32
+    VP52 = CT5*t32 - ST5*t31
+    VP61 = 9.81*ST6
+    VP62 = 9.81*CT6
+    W73 = dq6_t + dq7_t
+    WP73 = ddq6_t + ddq7_t
+    DV633 = dq6_t*dq6_t
+    t33 = -0.25*DV633 + VP61
+    t34 = VP62 + 0.25*ddq6_t
+    VP71 = CT7*t33 + ST7*t34
+    VP72 = CT7*t34 - ST7*t33
+    No43 = base[2]*VP42 - base[3]*VP41 + base[1]*ddq4_t
+    DV533 = W53*W53
+    F51 = -DV533*base[7] - base[8]*WP53
+    F52 = -DV533*base[8] + base[7]*WP53
+    No53 = base[7]*VP52 - base[8]*VP51 + WP53*base[6]
+    No63 = base[12]*VP62 - base[13]*VP61 + base[11]*ddq6_t
+    DV733 = W73*W73
+    F71 = -DV733*base[17] - base[18]*WP73
+    F72 = -DV733*base[18] + base[17]*WP73
+    No73 = base[17]*VP72 - base[18]*VP71 + WP73*base[16]
+    FDI72 = CT7*F72 + F71*ST7
+    N63 = 0.25*FDI72 + No63 + No73
+    FDI52 = CT5*F52 + F51*ST5
+    N43 = 0.25*FDI52 + No43 + No53
+    GAM4 = base[4]*np.sign(dq4_t) + base[5]*dq4_t + N43
+    GAM5 = base[9]*np.sign(dq5_t) + base[10]*dq5_t + No53
+    GAM6 = base[14]*np.sign(dq6_t) + base[15]*dq6_t + N63
+    GAM7 = base[19]*np.sign(dq7_t) + base[20]*dq7_t + No73
+    AS7X = CT7*base[17] - base[18]*ST7
+    JC6ZZ = 0.5*AS7X + base[16] + base[11]
+    AS5X = CT5*base[7] - base[8]*ST5
+    JC4ZZ = 0.5*AS5X + base[6] + base[1]
+    AN54Z = 0.25*AS5X + base[6]
+    AN76Z = 0.25*AS7X + base[16]
+    HX1 = GAM4*dq4_x1 + GAM5*dq5_x1 + GAM6*dq6_x1 + GAM7*dq7_x1
+    HX2 = F23 + GAM4*dq4_x2 + GAM5*dq5_x2 + GAM6*dq6_x2 + GAM7*dq7_x2
+    GB1 = tau[:, 0]/BJ1
+    GB2 = tau[:, 1]/BJ2
+    MK31 = AN54Z*dq5_x1 + JC4ZZ*dq4_x1
+    MK32 = AN54Z*dq5_x2 + JC4ZZ*dq4_x2
+    MK41 = AN54Z*dq4_x1 + base[6]*dq5_x1
+    MK42 = AN54Z*dq4_x2 + base[6]*dq5_x2
+    MK51 = AN76Z*dq7_x1 + JC6ZZ*dq6_x1
+    MK52 = AN76Z*dq7_x2 + JC6ZZ*dq6_x2
+    MK61 = AN76Z*dq6_x1 + base[16]*dq7_x1
+    MK62 = AN76Z*dq6_x2 + base[16]*dq7_x2
+    LX11 = MK31*dq4_x1 + MK41*dq5_x1 + MK51*dq6_x1 + MK61*dq7_x1 + base[0]
+    if not np.all(np.abs(LX11) > SINGULAR_EPS):
+        raise Singular("ddm_parallel: LX11 vanishes in a state")
+    LX12 = MK32*dq4_x1 + MK42*dq5_x1 + MK52*dq6_x1 + MK62*dq7_x1
+    LX22 = MK32*dq4_x2 + MK42*dq5_x2 + MK52*dq6_x2 + MK62*dq7_x2 + base[0]
+    DXI1 = 1.0/LX11
+    DXL21 = DXI1*LX12
+    DXD2 = -DXL21*DXL21*LX11 + LX22
+    if not np.all(np.abs(DXD2) > SINGULAR_EPS):
+        raise Singular("ddm_parallel: DXD2 vanishes in a state")
+    DXI2 = 1.0/DXD2
+    DXY1 = AJ11*GB1 + AJ21*GB2 - HX1
+    DXY2 = AJ12*GB1 + AJ22*GB2 - DXL21*DXY1 - HX2
+    DXX2 = DXI2*DXY2
+    DXX1 = DXI1*DXY1 - DXL21*DXX2
+    xdd = _columns(N, [DXX1, DXX2]).reshape(N, 2)
+    return xdd
