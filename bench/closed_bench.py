@@ -179,6 +179,11 @@ def model_code(robot) -> tuple[str, str]:
         M = in_joint[f.ant] @ kk(*_numbers(f, values))
         if not f.is_joint:
             joint_of[f.j], in_joint[f.j] = joint_of[f.ant], M
+            if float(f.inertia["M"]) or any(float(f.inertia[k]) for k in ("XX", "YY", "ZZ")):
+                # a fixed frame's body (the five-bar's pin C) rides on its joint
+                lines.append(f"    {{ pinocchio::Inertia body; "
+                             f"{inertia_cpp('body', f.inertia)} "
+                             f"model.appendBodyToJoint({joint_of[f.ant]}, body, {_se3(M)}); }}")
             continue
         pid += 1
         joint = "JointModelRZ" if f.sigma == 0 else "JointModelPZ"
@@ -209,13 +214,14 @@ def run(path: Path, reps: int):
     robot = numeric_without_friction(robot)
     robot = dataclasses.replace(robot, gravity=tuple(
         sp.Float(-9.81) if not sp.sympify(x).is_number else x for x in robot.gravity))
-    built = codegen.build_models(robot, ("closed",), jobs=2)
+    built = codegen.build_models(robot, ("closed", "closed_dynamics"), jobs=2)
     act = [k for k, f in enumerate(robot.joints) if f.mu == 1]
     pas = [k for k, f in enumerate(robot.joints) if f.mu == 0]
     lims = [f.limits or (-np.pi, np.pi) for f in robot.actuated]
     with tempfile.TemporaryDirectory() as tmp:
         tmp = Path(tmp)
-        for name, text in codegen.render(robot, built, ("c",), models=("closed",)).items():
+        for name, text in codegen.render(robot, built, ("c",),
+                                         models=("closed", "closed_dynamics")).items():
             (tmp / name).write_text(text)
         subprocess.run(["gcc", "-std=c99", "-O2", "-c", f"{robot.name}.c", "-o", "gen.o"],
                        cwd=tmp, check=True)

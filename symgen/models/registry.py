@@ -18,6 +18,11 @@ from . import (
     inverse_geometry,
     inverse_kinematics,
     kinematics,
+    parallel_closure,
+    parallel_dgm,
+    parallel_dynamics,
+    parallel_igm,
+    parallel_jacobians,
 )
 from .robot_data import RobotData
 
@@ -48,7 +53,8 @@ class Model:
     open_only: bool = False  # meaningless for a closed structure's equivalent tree
     # not generated for a robot with mimic joints (the tree's closed forms do not apply)
     uncoupled_only: bool = False
-    # "floating" or "closed": builds nothing for a robot without a floating base or loops
+    # "floating", "closed" or "parallel": builds nothing for a robot without a floating
+    # base, loops, or a parallel table
     only: str | None = None
 
     def builds_for(self, robot) -> bool:
@@ -103,6 +109,8 @@ def _closed(d: RobotData) -> list[list[Program]]:
     r = d.robot
     if not r.closed:
         return []
+    if r.parallel:
+        return _parallel_closed(d)
     cl, g, b = d.closure, d.gyro, d.base
     c = closed_models
     regressor = c.regressor_closed(cl, dynamics.regressor(r, b))
@@ -115,6 +123,63 @@ def _closed(d: RobotData) -> list[list[Program]]:
             [c.gravity_closed(cl, dynamics.gravity(r, b))],
             [c.ddm_closed(cl, dynamics.fused_dynamics(r, g, "composite", b))],
             [c.restrict_regressor(regressor, cb)], [c.base_parameters_closed(cl, cb, b)]]
+
+
+def _parallel_closed(d: RobotData) -> list[list[Program]]:
+    """A parallel robot's closed-structure models in its actuated joints, its loops solved
+    through the platform (``parallel_closure``): the passive joints, W, the rates, the
+    DGM, and the identification models, the closed structure's base parameters found on
+    the regressor in platform coordinates (``parallel_dynamics``) which comes with them;
+    the dynamic models are ``closed_dynamics`` (another task of a parallel build)."""
+    r, st = d.robot, d.parallel
+    cl, b = d.closure, d.base
+    c, pd = closed_models, parallel_dynamics
+    full = pd.regressor_parallel_full(st, b)
+    cb = d.parallel_base(full)
+    return [[parallel_closure.passive(cl)], [parallel_closure.loop_jacobian(cl)],
+            [parallel_closure.loop_rates(cl)],
+            [c.dgm_closed(cl, geometry.dgm(r, o)) for o in ("backward", "forward")],
+            [c.restrict_regressor(c.regressor_closed(cl, dynamics.regressor(r, b)), cb)],
+            [c.base_parameters_closed(cl, cb, b)], [pd.restrict(full, cb, r)]]
+
+
+def _parallel_closed_dynamics(d: RobotData) -> list[list[Program]]:
+    """A parallel robot's closed-structure dynamics in its actuated joints (the closed
+    models' IDM, inertia matrix, gravity and DDM, through the platform); nothing for another
+    robot (their closed dynamics come with ``closed``)."""
+    r = d.robot
+    if not r.parallel:
+        return []
+    cl, g, b = d.closure, d.gyro, d.base
+    c = closed_models
+    return [[c.idm_closed(cl, dynamics.idm(r, gyro=g, base=b))],
+            [c.inertia_closed(cl, dynamics.inertia(r, "composite", b))],
+            [c.gravity_closed(cl, dynamics.gravity(r, b))],
+            [c.ddm_closed(cl, dynamics.fused_dynamics(r, g, "composite", b))]]
+
+
+def _parallel_dynamics(d: RobotData) -> list[list[Program]]:
+    """A parallel robot's dynamics in its platform coordinates (Khalil-Ibrahim's
+    projection, ``parallel_dynamics``; the regressor comes with the closed models, whose
+    base parameters it gives); nothing for another robot."""
+    if not d.robot.parallel:
+        return []
+    st, g, b = d.parallel, d.gyro, d.base
+    pd = parallel_dynamics
+    return [[pd.idm_parallel(st, g, b)], [pd.inertia_parallel(st, b)],
+            [pd.ddm_parallel(st, g, b)]]
+
+
+def _parallel(d: RobotData) -> list[list[Program]]:
+    """A parallel robot's geometric and kinematic models in its platform coordinates;
+    nothing for another robot."""
+    if not d.robot.parallel:
+        return []
+    st = d.parallel
+    j = parallel_jacobians
+    return [[parallel_igm.igm_parallel(st)], [parallel_dgm.dgm_parallel(st)],
+            [j.jacobians_parallel(st)], [j.ikm_parallel(st)], [j.dkm_parallel(st)],
+            [j.singularity_parallel(st)]]
 
 
 def _ddm(d: RobotData) -> list[list[Program]]:
@@ -210,6 +275,19 @@ MODELS: dict[str, Model] = {
     # DGM, IDM, inertia, gravity, DDM and regressor in the actuated joints
     "closed": Model(_closed, "closed-loop models in the actuated joints", dynamic=True,
                     gyro=True, only="closed"),
+    # a parallel robot's closed dynamics (IDM, inertia, gravity, DDM in the actuated
+    # joints), apart from its other closed models so that a build makes them in parallel
+    "closed_dynamics": Model(_parallel_closed_dynamics, "a parallel robot's closed-loop "
+                             "dynamics in the actuated joints", dynamic=True, gyro=True,
+                             only="parallel"),
+    # a parallel robot (table key parallel): IGM leg by leg, DGM, Gosselin-Angeles
+    # Jacobians, IKM, DKM, singularity tests in the platform coordinates, and the dynamics
+    # in them (the regressor in them comes with the closed models: it gives their base
+    # parameters)
+    "parallel": Model(_parallel, "parallel-robot models in the platform coordinates",
+                      only="parallel"),
+    "parallel_dynamics": Model(_parallel_dynamics, "parallel-robot dynamics in the platform "
+                               "coordinates", dynamic=True, gyro=True, only="parallel"),
     "dynamics": Model(lambda d: [[dynamics.fused_dynamics(d.robot, d.gyro, m, d.base)
                                   for m in ("composite", "columns")]],
                       "tau, A and Q of one state in one call, sharing intermediates",
@@ -258,11 +336,32 @@ MODELS = {k: (Model(**{**m.__dict__, "build": _in_independent_joints(m.build)})
               if m.kind == "programs" else m) for k, m in MODELS.items()}
 
 
+def massless_joints(robot) -> list[int]:
+    """Joints whose whole subtree carries no body and no rotor (every inertial parameter
+    given as 0: a parallel robot's zero-length links of universal and spherical joints at
+    the end of a leg): the tree's inertia matrix has a zero row for each, so it has no
+    direct dynamic model."""
+    import sympy as sp
+
+    def empty(f):
+        return all(sp.sympify(v) == 0 for k, v in f.inertia.items() if k not in ("FS", "FV"))
+
+    carries = {f.j: not empty(f) for f in robot.frames}
+    for f in reversed(robot.frames):
+        if carries[f.j] and f.ant:
+            carries[f.ant] = True
+    return [f.j for f in robot.joints if not carries[f.j]]
+
+
 def applicable(robot, keys) -> tuple[str, ...]:
     """``keys`` without the models a closed structure's equivalent tree, or a robot with
-    mimic joints, has no use for."""
+    mimic joints, has no use for, and without the tree's direct dynamics when a joint
+    carries no mass (``massless_joints``: its inertia matrix is singular; the closed
+    structure's is not: ``ddm_closed``)."""
+    singular = "ddm" in keys and bool(massless_joints(robot))
     return tuple(k for k in keys if not (robot.closed and MODELS[k].open_only)
-                 and not (robot.coupled and MODELS[k].uncoupled_only))
+                 and not (robot.coupled and MODELS[k].uncoupled_only)
+                 and not (singular and k == "ddm"))
 
 
 OPTIONAL = tuple(k for k, m in MODELS.items() if m.optional)
