@@ -187,11 +187,22 @@ def _columns(robot, keys):
 
 
 def _symbolic_inertia(robot_name):
-    """The table with every inertial parameter symbolic (generic values)."""
+    """The table with every inertial parameter symbolic (generic values), in block or flow
+    style; a parallel robot's virtual joints stay massless (the table must say so)."""
     import re
 
+    import yaml
+
     text = (TABLE_PATHS[robot_name]).read_text()
-    return table.loads(re.sub(r"\n    inertia: \{[^}]*\}", "", text))
+    virtual = set((yaml.safe_load(text).get("parallel") or {}).get("coordinates", []))
+    text = re.sub(r"\n    inertia: \{[^}]*\}", "", text)
+    lines = []
+    for line in text.splitlines():
+        m = re.match(r"\s*- \{j: (\d+),", line)
+        if m and int(m.group(1)) not in virtual:
+            line = re.sub(r", inertia: \{[^}]*\}", "", line)
+        lines.append(line)
+    return table.loads("\n".join(lines) + "\n")
 
 
 def test_base_parameter_count_is_regressor_rank(robot_name):

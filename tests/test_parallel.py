@@ -631,11 +631,10 @@ def test_regressor_and_base_parameters(refpar, oversampling):
         rows.append(G.T @ Y)
     sv = np.linalg.svd(np.vstack(rows), compute_uv=False)
     rank = int((sv > 1e-9 * sv[0]).sum())
-    # the tree's own count against Pinocchio's rank on open-tree states: where a massless
-    # virtual joint carries regrouped parameters of the platform (the hexapod's Euler
-    # chain: XXR5 and ZZR5 both reduce to frame 6's YY when frames 4 and 5 are given as
-    # 0), the tree's base parameters count a known-zero combination twice; the closed
-    # structure must then count the same excess, and no more
+    # the tree's own count against Pinocchio's rank on open-tree states: where massless
+    # virtual joints carry regrouped parameters of the platform (the hexapod's Euler
+    # chain: ZZR4, XXR5 and ZZR5 all reduce to frame 6's YY when frames 4 and 5 are given
+    # as 0), the ties leave one base parameter of them: no excess, in the tree or closed
     open_rows = []
     for _ in range(3 * len(chi)):
         pq, pv, pa = (np.zeros(model.nq) for _ in range(3))
@@ -643,8 +642,8 @@ def test_regressor_and_base_parameters(refpar, oversampling):
         open_rows.append(pin.computeJointTorqueRegressor(model, data, pq, pv, pa)[v_of][:, live])
     sv = np.linalg.svd(np.vstack(open_rows), compute_uv=False)
     rank_tree = int((sv > 1e-9 * sv[0]).sum())
-    assert len(chi_c) - rank == len(chi) - rank_tree
-    assert len(chi) - rank_tree == (2 if isinstance(ref, GoughStewart) else 0)
+    assert len(chi) == rank_tree
+    assert len(chi_c) == rank
     assert len(chi_c) < len(chi)
 
 

@@ -15,6 +15,14 @@
    regrouped parameters on random states: a column that vanishes is dropped, a column equal
    to a combination of kept ones (coefficients checked constant across two random
    geometries) is regrouped into them.
+3. Ties: the grouping relations of step 2's base parameters are independent functions of
+   the standard parameters only when every standard parameter is free. Where the table
+   fixes some at 0 (massless, zero-length links: the virtual joints of a parallel robot,
+   the axes of a spherical joint), a relation can be a combination of earlier ones (the
+   hexapod's Euler chain: XXR5 = -ZZR4 and ZZR5 = ZZR4, all three frame 6's YY). Such a
+   parameter is no base parameter: its slot in the Newton-Euler model holds that
+   combination of the earlier base parameters (coefficients found on the table with its
+   nonzero parameters as unknowns, checked constant across two random geometries).
 The result: the base parameters in order (frame, then XX..M, IA, FS, FV), each with its
 grouping relation in the standard parameters, and the per-frame slots the Newton-Euler
 model uses.
@@ -47,6 +55,10 @@ class BaseParameters:
     slots: dict[int, dict[str, sp.Expr]]  # frame -> key -> base symbol or 0
     eliminated: list[str] = field(default_factory=list)
     regrouped: dict[int, dict[str, sp.Expr]] = field(default_factory=dict)
+    # step 3: a parameter tied to earlier base parameters -> its expression in their symbols
+    ties: dict[str, sp.Expr] = field(default_factory=dict)
+    # frame -> key -> base symbol, tie expression or 0 (the table's fixed values not written in)
+    symbol_slots: dict[int, dict[str, sp.Expr]] = field(default_factory=dict)
 
     @property
     def symbols(self) -> list[sp.Symbol]:
@@ -165,6 +177,75 @@ class _Span:
             self.k += 1
 
 
+def _structure(robot: Robot) -> Robot:
+    """``robot`` with every inertial parameter the table does not fix at 0 an unknown
+    (its own symbol): what the ties of step 3 are found on."""
+    import dataclasses
+
+    frames = [dataclasses.replace(f, inertia={
+        k: (v if sp.sympify(v).is_zero else symbol(f"{k}{f.j}")) for k, v in f.inertia.items()})
+        for f in robot.frames]
+    return dataclasses.replace(robot, frames=tuple(frames))
+
+
+def _linear_rows(robot: Robot, values, unknowns, rng) -> np.ndarray:
+    """The coefficients of each relation in the unknowns, at one random geometry."""
+    geo = _numeric_values(robot, rng)
+    rows = np.zeros((len(values), len(unknowns)))
+    col = {u: c for c, u in enumerate(unknowns)}
+    for r, v in enumerate(values):
+        for term in sp.Add.make_args(sp.expand(sp.sympify(v).xreplace(geo))):
+            coef, rest = term.as_independent(*unknowns, as_Add=False)
+            if rest in col:
+                rows[r, col[rest]] += float(coef)
+            elif rest != 1 or coef.free_symbols:
+                raise BaseParameterError(f"grouping relation not linear: {v}")
+    return rows
+
+
+def ties(robot: Robot, names, values, seed: int = 20241) -> dict[str, sp.Expr]:
+    """Step 3: base parameters whose relation is a combination of earlier ones' for every
+    value of the parameters the table leaves nonzero; name -> the combination, in the
+    earlier base symbols. Found on two random geometries (the combination's coefficients
+    must agree: constant, then rationalized), as the dependencies of step 2."""
+    unknowns = sorted({x for v in values for x in sp.sympify(v).free_symbols}
+                      - set(robot.constant_symbols) - set(robot.parameters)
+                      - {x for g in robot.gravity for x in sp.sympify(g).free_symbols},
+                      key=lambda x: x.name)
+    if not unknowns:
+        return {}
+    rng = np.random.default_rng(seed)
+    draws = [_linear_rows(robot, values, unknowns, rng) for _ in range(2)]
+    out: dict[str, sp.Expr] = {}
+    kept: list[int] = []
+    for k in range(len(names)):
+        rows = [D[k] for D in draws]
+        if not kept or all(np.linalg.norm(r) == 0 for r in rows):
+            kept.append(k)
+            continue
+        fits = []
+        for D, r in zip(draws, rows):
+            B = D[kept].T
+            beta, *_ = np.linalg.lstsq(B, r, rcond=None)
+            fits.append((beta, np.linalg.norm(B @ beta - r) / np.linalg.norm(r)))
+        if not all(res < 1e-10 for _, res in fits) or not np.allclose(
+                fits[0][0], fits[1][0], rtol=1e-9, atol=1e-12):
+            kept.append(k)
+            continue
+        expr = sp.Integer(0)
+        for m, coef in zip(kept, fits[0][0]):
+            if abs(coef) > 1e-12:
+                exact = sp.nsimplify(coef, rational=True, tolerance=1e-12)
+                if abs(float(exact) - coef) > 1e-12 * max(1.0, abs(coef)):
+                    break  # no exact coefficient: keep the parameter
+                expr += exact * symbol(names[m])
+        else:
+            out[names[k]] = expr
+            continue
+        kept.append(k)
+    return out
+
+
 def compute(robot: Robot, samples: int = 25, seed: int = 20240) -> BaseParameters:
     P = regroup(robot)
     cands = [(f.j, k) for f in robot.frames for k in INERTIAL_KEYS if P[f.j][k] != 0]
@@ -230,9 +311,48 @@ def compute(robot: Robot, samples: int = 25, seed: int = 20240) -> BaseParameter
              if f.inertia[k] != 0 and P[f.j][k] == 0]  # regrouped into the antecedent
     elim_names = sorted(set(moved) | {f"{key}{j}" for j, key in eliminated},
                         key=lambda n: (int("".join(c for c in n if c.isdigit())), n))
-    result = BaseParameters(robot, names, values, slots, elim_names, P)
+    tied = _tied(robot, names, values, samples, seed)
+    for name, expr in tied.items():
+        k = names.index(name)
+        j, key = cands[kept[k]]
+        slots[j][key] = expr
+    keep = [k for k, n in enumerate(names) if n not in tied]
+    names, values = [names[k] for k in keep], [values[k] for k in keep]
+    symbolic = {j: dict(keys) for j, keys in slots.items()}
+    result = BaseParameters(robot, names, values, slots, elim_names, P, tied, symbolic)
+    fixed = {symbol(n): v for n, v in zip(names, values) if result.is_fixed(v)}
     for keys in slots.values():  # values fixed by the table are written in directly
         for key, s in keys.items():
-            if s != 0 and result.is_fixed(values[names.index(s.name)]):
-                keys[key] = values[names.index(s.name)]
+            if isinstance(s, sp.Symbol) and s in fixed:
+                keys[key] = fixed[s]
+            elif s != 0 and s.free_symbols & fixed.keys():
+                keys[key] = sp.expand(s.xreplace(fixed))  # a tie on fixed parameters
     return result
+
+
+def _tied(robot: Robot, names, values, samples: int, seed: int) -> dict[str, sp.Expr]:
+    """Step 3 on the table's structure: its numeric parameters as unknowns (a table of
+    numbers ties what its zeros tie), the ties kept where both sides are base parameters
+    of the table itself (matched by their frame and key)."""
+    structure = _structure(robot)
+    if all(structure.frame(f.j).inertia == f.inertia for f in robot.frames):
+        return ties(robot, names, values)
+    s = compute(structure, samples, seed)
+    if not s.ties:
+        return {}
+    here = {(j, k): n for n in names for j, k in [_position(n)]}
+    out = {}
+    for n, e in s.ties.items():
+        pos = _position(n)
+        terms = [(c, _position(x.name)) for x, c in e.as_coefficients_dict().items()]
+        if pos in here and all(q in here for _, q in terms):
+            out[here[pos]] = sp.Add(*(c * symbol(here[q]) for c, q in terms))
+    return out
+
+
+def _position(name: str) -> tuple[int, str]:
+    """(frame, key) of a base parameter's name (XXR5 -> (5, 'XX'), MY15 -> (15, 'MY'))."""
+    digits = len(name) - len(name.rstrip("0123456789"))
+    key = name[:-digits]
+    key = key[:-1] if key.endswith("R") and key[:-1] in INERTIAL_KEYS else key
+    return int(name[-digits:]), key

@@ -42,8 +42,7 @@ def _gravity_input(prog: Program, robot: Robot) -> tuple[sp.Expr, ...]:
 def _base_input(prog: Program, base: bp.BaseParameters, all_symbolic: bool = False):
     """Slots for the Newton-Euler model; the symbolic base parameters become the input."""
     if all_symbolic:
-        slots = {j: {k: (symbol(_name_in(base, j, k)) if _name_in(base, j, k) else 0)
-                     for k in INERTIAL_KEYS} for j in base.slots}
+        slots = {j: dict(keys) for j, keys in base.symbol_slots.items()}
         syms = base.symbols
     else:
         slots = base.slots
@@ -52,13 +51,6 @@ def _base_input(prog: Program, base: bp.BaseParameters, all_symbolic: bool = Fal
         prog.add_input("base", syms, "base inertial parameters, in the order of "
                        + _base_order(base), parameter=True)
     return slots
-
-
-def _name_in(base: bp.BaseParameters, j: int, k: str) -> str | None:
-    for n in (f"{k}{j}", f"{k}R{j}"):
-        if n in base.names:
-            return n
-    return None
 
 
 def _standard_input(prog: Program, robot: Robot):
@@ -378,8 +370,8 @@ def regressor(robot: Robot, base: bp.BaseParameters | None = None) -> Program:
                        f"the base parameters in the order of {robot.name.upper()}_BASE_NAMES.")
     qd, qdd = _add_rates(prog, robot, "qd", "qdd")
     g = _gravity_input(prog, robot)
-    slots = {j: {k: (symbol(_name_in(base, j, k)) if _name_in(base, j, k) else 0)
-                 for k in INERTIAL_KEYS} for j in base.slots}
+    # every base parameter a symbol, the ties in their place
+    slots = {j: dict(keys) for j, keys in base.symbol_slots.items()}
     taus = inverse_dynamics(prog, robot, slots, qd, qdd, g)
     prog.add_output("_tau", (robot.dof,), taus, "")
     chi = base.symbols
