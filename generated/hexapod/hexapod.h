@@ -96,13 +96,11 @@ extern "C" {
 #endif
 
 /*
- * Base inertial parameters (42: 42 inertial, 0 rotor inertias,
+ * Base inertial parameters (40: 40 inertial, 0 rotor inertias,
  * 0 friction), the columns of hexapod_regressor in this order, with their
  * grouping relations in the standard parameters:
  *   MR3 = 15
  *   ZZR4 = 0.460500000000000
- *   XXR5 = -0.460500000000000
- *   ZZR5 = 0.460500000000000
  *   XXR6 = 0.458250000000000
  *   ZZR6 = 0.460500000000000
  *   ZZR14 = 0.00191250000000000
@@ -143,8 +141,8 @@ extern "C" {
  *   M41 = 1
  * Without effect on the model (regrouped or eliminated): XX4, M7, XX7, YY7, ZZ7, XX14, M15, YY15, XX16, YY16, ZZ16, XX19, M20, YY20, XX21, YY21, ZZ21, XX24, M25, YY25, XX26, YY26, ZZ26, XX29, M30, YY30, XX31, YY31, ZZ31, XX34, M35, YY35, XX36, YY36, ZZ36, XX39, M40, YY40, XX41, YY41, ZZ41.
  */
-#define HEXAPOD_NBASE 42
-#define HEXAPOD_BASE_NAMES { "MR3", "ZZR4", "XXR5", "ZZR5", "XXR6", "ZZR6", "ZZR14", "XXR15", "ZZR15", "MY15", "MZ16", "M16", "ZZR19", "XXR20", "ZZR20", "MY20", "MZ21", "M21", "ZZR24", "XXR25", "ZZR25", "MY25", "MZ26", "M26", "ZZR29", "XXR30", "ZZR30", "MY30", "MZ31", "M31", "ZZR34", "XXR35", "ZZR35", "MY35", "MZ36", "M36", "ZZR39", "XXR40", "ZZR40", "MY40", "MZ41", "M41" }
+#define HEXAPOD_NBASE 40
+#define HEXAPOD_BASE_NAMES { "MR3", "ZZR4", "XXR6", "ZZR6", "ZZR14", "XXR15", "ZZR15", "MY15", "MZ16", "M16", "ZZR19", "XXR20", "ZZR20", "MY20", "MZ21", "M21", "ZZR24", "XXR25", "ZZR25", "MY25", "MZ26", "M26", "ZZR29", "XXR30", "ZZR30", "MY30", "MZ31", "M31", "ZZR34", "XXR35", "ZZR35", "MY35", "MZ36", "M36", "ZZR39", "XXR40", "ZZR40", "MY40", "MZ41", "M41" }
 /* The functions taking `base` read the symbolic ones only, in this order: */
 #define HEXAPOD_NBASE_INPUT 0
 #define HEXAPOD_BASE_INPUT_NAMES {  }
@@ -799,11 +797,11 @@ void hexapod_h_batch(int count, const double *HEXAPOD_RESTRICT q, const double *
  * in  q[36]: joint variables [q1 m, q2 m, q3 m, q4 rad, q5 rad, q6 rad, q14 rad, q15 rad, q16 m, q17 rad, q18 rad, q19 rad, q20 rad, q21 m, q22 rad, q23 rad, q24 rad, q25 rad, q26 m, q27 rad, q28 rad, q29 rad, q30 rad, q31 m, q32 rad, q33 rad, q34 rad, q35 rad, q36 m, q37 rad, q38 rad, q39 rad, q40 rad, q41 m, q42 rad, q43 rad]
  * in  qd[36]: joint velocities [rad/s or m/s]
  * in  qdd[36]: joint accelerations [rad/s^2 or m/s^2]
- * out Phi[1512]: Phi, 36 x 42 row-major; column k multiplies chi[k]
+ * out Phi[1440]: Phi, 36 x 40 row-major; column k multiplies chi[k]
  *
- * Cost: 187 mul, 119 add, 0 div, 28 fn.
+ * Cost: 187 mul, 121 add, 0 div, 28 fn.
  */
-void hexapod_regressor(const double q[36], const double qd[36], const double qdd[36], double Phi[1512]);
+void hexapod_regressor(const double q[36], const double qd[36], const double qdd[36], double Phi[1440]);
 /** hexapod_regressor_batch: hexapod_regressor on count states in one call. Row k of q, qd, qdd and of
  * every output is at k times its size (q + k * 36, ...); parameters are shared. Each state gives exactly what hexapod_regressor gives (see the build options above). */
 void hexapod_regressor_batch(int count, const double *HEXAPOD_RESTRICT q, const double *HEXAPOD_RESTRICT qd, const double *HEXAPOD_RESTRICT qdd, double *HEXAPOD_RESTRICT Phi);
@@ -886,29 +884,29 @@ int hexapod_dgm_closed_batch(int count, const double *HEXAPOD_RESTRICT qa, const
  * in  x[6]: platform coordinates (from dgm_parallel)
  * in  qda[6]: actuated joint velocities
  * in  qdda[6]: actuated joint accelerations
- * out Phi[234]: Phi_a, 6 x 39 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
+ * out Phi[222]: Phi_a, 6 x 37 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
  *
- * Cost: 3466 mul, 1910 add, 66 div, 66 fn.
+ * Cost: 3448 mul, 1906 add, 66 div, 66 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * HEXAPOD_SINGULAR_EPS); the outputs are then all zero.
  */
-int hexapod_regressor_closed(const double qa[6], const double x[6], const double qda[6], const double qdda[6], double Phi[234]);
+int hexapod_regressor_closed(const double qa[6], const double x[6], const double qda[6], const double qdda[6], double Phi[222]);
 /** hexapod_regressor_closed_batch: hexapod_regressor_closed on count states in one call. Row k of qa, qda, qdda, x and of
  * every output is at k times its size (qa + k * 6, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what hexapod_regressor_closed gives (see the build options above). */
 int hexapod_regressor_closed_batch(int count, const double *HEXAPOD_RESTRICT qa, const double *HEXAPOD_RESTRICT x, const double *HEXAPOD_RESTRICT qda, const double *HEXAPOD_RESTRICT qdda, double *HEXAPOD_RESTRICT Phi);
 
 /**
- * hexapod_base_parameters_closed: Base inertial parameters of the closed structure (39, against 42 for its equivalent tree): MR3 + 1.92363730321*M31 + 3*M36 + 1.07636269679*M41; ZZR4 + 0.211013900372*M31 + 0.18375*M36 - 0.0272639003721*M41; XXR5 - 0.211013900372*M31 - 0.18375*M36 + 0.0272639003721*M41; ZZR5 + 0.211013900372*M31 + 0.18375*M36 - 0.0272639003721*M41; XXR6 + 0.0246316692706*M31 + 0.18375*M36 + 0.159118330729*M41; ZZR6 + 0.0246316692706*M31 + 0.18375*M36 + 0.159118330729*M41; ZZR14; XXR15; ZZR15; MY15; MZ16; M16 - 0.461818651603*M31 - M36 + 0.461818651603*M41; ZZR19; XXR20; ZZR20; MY20; MZ21; M21 - 1.4618186516*M31 + 0.461818651603*M41; ZZR24; XXR25; ZZR25; MY25; MZ26; M26 + M31 - M36 - M41; ZZR29; XXR30; ZZR30; MY30; MZ31; ZZR34; XXR35; ZZR35; MY35; MZ36; ZZR39; XXR40; ZZR40; MY40; MZ41.
+ * hexapod_base_parameters_closed: Base inertial parameters of the closed structure (37, against 40 for its equivalent tree): MR3 + 1.92363730321*M31 + 3*M36 + 1.07636269679*M41; ZZR4 + 0.211013900372*M31 + 0.18375*M36 - 0.0272639003721*M41; XXR6 + 0.0246316692706*M31 + 0.18375*M36 + 0.159118330729*M41; ZZR6 + 0.0246316692706*M31 + 0.18375*M36 + 0.159118330729*M41; ZZR14; XXR15; ZZR15; MY15; MZ16; M16 - 0.461818651603*M31 - M36 + 0.461818651603*M41; ZZR19; XXR20; ZZR20; MY20; MZ21; M21 - 1.4618186516*M31 + 0.461818651603*M41; ZZR24; XXR25; ZZR25; MY25; MZ26; M26 + M31 - M36 - M41; ZZR29; XXR30; ZZR30; MY30; MZ31; ZZR34; XXR35; ZZR35; MY35; MZ36; ZZR39; XXR40; ZZR40; MY40; MZ41.
  *
- * in  chi[42]: the equivalent tree's base parameters, in the order of HEXAPOD_BASE_NAMES
- * out chi_closed[39]: the closed structure's base parameters, named after their first term: MR3, ZZR4, XXR5, ZZR5, XXR6, ZZR6, ZZR14, XXR15, ZZR15, MY15, MZ16, M16, ZZR19, XXR20, ZZR20, MY20, MZ21, M21, ZZR24, XXR25, ZZR25, MY25, MZ26, M26, ZZR29, XXR30, ZZR30, MY30, MZ31, ZZR34, XXR35, ZZR35, MY35, MZ36, ZZR39, XXR40, ZZR40, MY40, MZ41
+ * in  chi[40]: the equivalent tree's base parameters, in the order of HEXAPOD_BASE_NAMES
+ * out chi_closed[37]: the closed structure's base parameters, named after their first term: MR3, ZZR4, XXR6, ZZR6, ZZR14, XXR15, ZZR15, MY15, MZ16, M16, ZZR19, XXR20, ZZR20, MY20, MZ21, M21, ZZR24, XXR25, ZZR25, MY25, MZ26, M26, ZZR29, XXR30, ZZR30, MY30, MZ31, ZZR34, XXR35, ZZR35, MY35, MZ36, ZZR39, XXR40, ZZR40, MY40, MZ41
  *
- * Cost: 11 mul, 20 add, 0 div, 0 fn.
+ * Cost: 11 mul, 18 add, 0 div, 0 fn.
  */
-void hexapod_base_parameters_closed(const double chi[42], double chi_closed[39]);
+void hexapod_base_parameters_closed(const double chi[40], double chi_closed[37]);
 /** hexapod_base_parameters_closed_batch: hexapod_base_parameters_closed on count states in one call. Row k of chi and of
- * every output is at k times its size (chi + k * 42, ...); parameters are shared. Each state gives exactly what hexapod_base_parameters_closed gives (see the build options above). */
+ * every output is at k times its size (chi + k * 40, ...); parameters are shared. Each state gives exactly what hexapod_base_parameters_closed gives (see the build options above). */
 void hexapod_base_parameters_closed_batch(int count, const double *HEXAPOD_RESTRICT chi, double *HEXAPOD_RESTRICT chi_closed);
 
 /**
@@ -917,13 +915,13 @@ void hexapod_base_parameters_closed_batch(int count, const double *HEXAPOD_RESTR
  * in  x[6]: platform coordinates x: the virtual joints' theta or r, offsets included (frames 1, 2, 3, 4, 5, 6)
  * in  xd[6]: platform coordinate rates
  * in  xdd[6]: platform coordinate accelerations
- * out Phi[234]: Phi_x, 6 x 39 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
+ * out Phi[222]: Phi_x, 6 x 37 row-major; column k multiplies the closed structure's base parameter k (base_parameters_closed)
  *
- * Cost: 5879 mul, 3655 add, 72 div, 42 fn.
+ * Cost: 5777 mul, 3591 add, 72 div, 42 fn.
  * Returns 0, or 1 when the configuration is singular (a denominator is below
  * HEXAPOD_SINGULAR_EPS); the outputs are then all zero.
  */
-int hexapod_regressor_parallel(const double x[6], const double xd[6], const double xdd[6], double Phi[234]);
+int hexapod_regressor_parallel(const double x[6], const double xd[6], const double xdd[6], double Phi[222]);
 /** hexapod_regressor_parallel_batch: hexapod_regressor_parallel on count states in one call. Row k of x, xd, xdd and of
  * every output is at k times its size (x + k * 6, ...); parameters are shared. Returns the number
  * of singular states (their outputs zero). Each state gives exactly what hexapod_regressor_parallel gives (see the build options above). */
