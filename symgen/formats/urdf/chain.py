@@ -92,6 +92,16 @@ def _chain_pose(chain: list[Joint], q: np.ndarray) -> np.ndarray:
     return T
 
 
+class Branches(Exception):
+    """The chain asked for has mimic joints whose links branch off it: the import is a
+    tree's (``base``, ``tips``), with ``note`` first among its warnings (the package's
+    ``import_chain`` does so; this module does not import the tree's)."""
+
+    def __init__(self, base, tips: list[str], note: str):
+        super().__init__(note)
+        self.base, self.tips, self.note = base, tips, note
+
+
 def import_chain(path, base: str | None = None, tip: str | None = None,
                  name: str | None = None, gravity=None, literal_angles: bool = False,
                  strict: bool = False) -> tuple[dict, list[str]]:
@@ -148,16 +158,11 @@ def import_chain(path, base: str | None = None, tip: str | None = None,
     extra = coupling.extra_tips(base, [tip], joints, by_child, children, cps, _ancestors,
                                 joints_on)
     if extra:  # followers of chain joints carry links that move: modelled as branches
-        from .tree import import_tree
-
-        table, warnings = import_tree(path, base, extra + [tip], name, gravity,
-                                      literal_angles, strict=strict)
         followers = sorted(n for n, c in cps.items() if c.master in chain_names
                            and n not in chain_names)
-        warnings.insert(0, f"mimic joints {', '.join(followers)} follow joints of the chain: "
-                        "the links they carry are modelled, as branches of a tree with tips "
-                        f"{', '.join(extra + [tip])}")
-        return table, warnings
+        raise Branches(base, extra + [tip], (
+            f"mimic joints {', '.join(followers)} follow joints of the chain: the links they "
+            f"carry are modelled, as branches of a tree with tips {', '.join(extra + [tip])}"))
     W, order = link_poses(base, children)
     movable = [j for j in path_joints if j.type in MOVABLE]
     if not movable:
