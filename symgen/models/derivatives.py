@@ -65,6 +65,7 @@ import sympy as sp
 from ..multibody.robot import Robot, index_label, symbol
 from ..multibody.transforms import Chain
 from ..symbolic.differentiate import derivatives
+from ..symbolic.ldl import ldl_factors, ldl_substitute
 from ..symbolic.program import Program
 from ..symbolic.vectors import cross, hat
 from . import base_parameters as bp
@@ -407,35 +408,9 @@ def gravity_derivatives(robot: Robot, method: str = "recursion",
 
 # -- the LDL' factors of A, and what they solve ------------------------------------------
 
-def ldl_factors(prog: Program, A: sp.Matrix):
-    """A = L D L' written out (L unit lower triangular): (L, the inverse pivots DI); each
-    pivot DLk is a guarded denominator. The same names and expressions as
-    ``dynamics.ldl_solve``."""
-    n = A.shape[0]
-    L = sp.eye(n)
-    D = [None] * n
-    inv = [None] * n
-    for j in range(n):
-        dj = A[j, j] - sum(L[j, k] ** 2 * D[k] for k in range(j))
-        D[j] = prog.guard(f"DL{index_label(j + 1)}", dj)
-        inv[j] = prog.assign(f"DI{index_label(j + 1)}", 1 / D[j])
-        for i in range(j + 1, n):
-            lij = (A[i, j] - sum(L[i, k] * L[j, k] * D[k] for k in range(j))) * inv[j]
-            L[i, j] = prog.assign(f"L{index_label(i + 1, j + 1)}", lij)
-    return L, inv
-
-
 def ldl_apply(prog: Program, L: sp.Matrix, inv, rhs, names) -> list[sp.Expr]:
     """x with L D L' x = rhs (forward, diagonal and backward substitution), named."""
-    n = L.shape[0]
-    y = [None] * n
-    for i in range(n):
-        y[i] = prog.assign(f"Y{names[i]}", rhs[i] - sum(L[i, k] * y[k] for k in range(i)))
-    x = [None] * n
-    for i in reversed(range(n)):
-        x[i] = prog.assign(names[i], y[i] * inv[i] - sum(L[k, i] * x[k]
-                                                          for k in range(i + 1, n)))
-    return x
+    return ldl_substitute(prog, L, inv, rhs, [f"Y{n}" for n in names], names)
 
 
 def ldl_inverse(prog: Program, L: sp.Matrix, inv) -> sp.Matrix:

@@ -12,6 +12,7 @@ import sympy as sp
 
 from ..multibody.robot import INERTIAL_KEYS, Robot, index_label, symbol
 from ..symbolic.differentiate import derivatives, joint_label
+from ..symbolic.ldl import ldl_factors, ldl_substitute
 from ..symbolic.program import Program
 from . import base_parameters as bp
 from .geometry import new_program, terminal
@@ -338,27 +339,10 @@ def ldl_solve(prog: Program, A: sp.Matrix, rhs, out_names) -> list[sp.Expr]:
     """x with A x = rhs by an LDL' factorization written out (A = L D L', L unit lower
     triangular): no inverse formed; each pivot DLk is a guarded denominator. The right-hand
     side is named Rk after the factorization."""
-    n = A.shape[0]
-    L = sp.eye(n)
-    D = [None] * n
-    inv = [None] * n
-    for j in range(n):
-        dj = A[j, j] - sum(L[j, k] ** 2 * D[k] for k in range(j))
-        D[j] = prog.guard(f"DL{index_label(j + 1)}", dj)
-        inv[j] = prog.assign(f"DI{index_label(j + 1)}", 1 / D[j])
-        for i in range(j + 1, n):
-            lij = (A[i, j] - sum(L[i, k] * L[j, k] * D[k] for k in range(j))) * inv[j]
-            L[i, j] = prog.assign(f"L{index_label(i + 1, j + 1)}", lij)
+    L, inv = ldl_factors(prog, A)
     rhs = [prog.assign(f"R{index_label(k + 1)}", r) for k, r in enumerate(rhs)]
-    y = [None] * n
-    for i in range(n):
-        y[i] = prog.assign(f"Y{index_label(i + 1)}",
-                           rhs[i] - sum(L[i, k] * y[k] for k in range(i)))
-    x = [None] * n
-    for i in reversed(range(n)):
-        x[i] = prog.assign(out_names[i],
-                           y[i] * inv[i] - sum(L[k, i] * x[k] for k in range(i + 1, n)))
-    return x
+    return ldl_substitute(prog, L, inv, rhs, [f"Y{index_label(k + 1)}" for k in range(len(rhs))],
+                          out_names)
 
 
 def regressor(robot: Robot, base: bp.BaseParameters | None = None) -> Program:

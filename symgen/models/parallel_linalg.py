@@ -10,6 +10,7 @@ import itertools
 
 import sympy as sp
 
+from ..symbolic.ldl import ldl_factors, ldl_substitute
 from ..symbolic.names import index_label
 from ..symbolic.program import Program
 
@@ -35,31 +36,13 @@ def det(prog: Program, M: sp.Matrix, label: str) -> sp.Expr:
 
 
 def _ldl(prog: Program, N: sp.Matrix, label: str):
-    n = N.shape[0]
-    L = sp.eye(n)
-    inv = [None] * n
-    D = [None] * n
-    for j in range(n):
-        dj = N[j, j] - sum(L[j, k] ** 2 * D[k] for k in range(j))
-        D[j] = prog.guard(f"{label}D{index_label(j + 1)}", dj)
-        inv[j] = prog.assign(f"{label}I{index_label(j + 1)}", 1 / D[j])
-        for i in range(j + 1, n):
-            lij = (N[i, j] - sum(L[i, k] * L[j, k] * D[k] for k in range(j))) * inv[j]
-            L[i, j] = prog.assign(f"{label}L{index_label(i + 1, j + 1)}", lij)
-    return L, inv
+    return ldl_factors(prog, N, f"{label}D", f"{label}I", f"{label}L")
 
 
 def _ldl_apply(prog: Program, L, inv, b, label: str) -> list:
     n = len(b)
-    y = [None] * n
-    for i in range(n):
-        y[i] = prog.assign(f"{label}Y{index_label(i + 1)}",
-                           b[i] - sum(L[i, k] * y[k] for k in range(i)))
-    x = [None] * n
-    for i in reversed(range(n)):
-        x[i] = prog.assign(f"{label}X{index_label(i + 1)}",
-                           y[i] * inv[i] - sum(L[k, i] * x[k] for k in range(i + 1, n)))
-    return x
+    return ldl_substitute(prog, L, inv, b, [f"{label}Y{index_label(i + 1)}" for i in range(n)],
+                          [f"{label}X{index_label(i + 1)}" for i in range(n)])
 
 
 def solve(prog: Program, M: sp.Matrix, rhs: list[list], label: str,
