@@ -106,14 +106,15 @@ def check(name: str, erd: Path, samples: int, work: Path) -> dict:
 
     from symgen.codegen import build as codegen
     from symgen.description import table
-    from symgen.formats.urdf import chain as urdf
+    from symgen.formats import urdf
+    from symgen.formats.urdf.chain import to_yaml
 
     rel, base, tip = ZOO[name]
     path = erd / rel
     row = {"robot": name, "urdf": rel.split("/")[-1]}
     t0 = time.perf_counter()
     data, warnings = urdf.import_chain(path, base, tip, name)
-    text = urdf.to_yaml(data, warnings)
+    text = to_yaml(data, warnings)
     robot = table.loads(text, f"{name}.yaml")
     row["import_s"] = time.perf_counter() - t0
     row["joints"] = robot.dof

@@ -339,6 +339,7 @@ def import_urdf(urdf, base, tip, tips, whole_tree, name, gravity, floating, lite
                 strict, loops_path, actuated, passive, output, force):
     """Turn the serial chain of URDF between two links into a robot table."""
     from .formats.urdf import chain as urdf_mod
+    from .formats.urdf import import_chain
 
     g = _gravity_option(gravity)
     tip_list = [t.strip() for t in tips.split(",") if t.strip()] if tips else None
@@ -378,7 +379,7 @@ def import_urdf(urdf, base, tip, tips, whole_tree, name, gravity, floating, lite
             data, warnings = urdf_tree.import_tree(urdf, base, tip_list, name, g,
                                                    literal_angles, floating, strict)
         else:
-            data, warnings = urdf_mod.import_chain(urdf, base, tip_list[0] if tip_list
+            data, warnings = import_chain(urdf, base, tip_list[0] if tip_list
                                                    else tip, name, g, literal_angles, strict)
         text = urdf_mod.to_yaml(data, warnings)
         table.loads(text, output)  # what we write must be a valid table

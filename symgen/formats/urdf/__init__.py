@@ -10,10 +10,10 @@ from .write import export
 def import_chain(path, base: str | None = None, tip: str | None = None,
                  name: str | None = None, gravity=None, literal_angles: bool = False,
                  strict: bool = False) -> tuple[dict, list[str]]:
-    """The chain from ``base`` to ``tip`` as a table (:func:`chain.import_chain`), or the
+    """The chain from ``base`` to ``tip`` as a table (:func:`chain.chain_table`), or the
     tree it becomes when mimic joints of the chain carry links off it."""
     try:
-        return _chain.import_chain(path, base, tip, name, gravity, literal_angles, strict)
+        return _chain.chain_table(path, base, tip, name, gravity, literal_angles, strict)
     except _chain.Branches as b:
         table, warnings = import_tree(path, b.base, b.tips, name, gravity, literal_angles,
                                       strict=strict)

@@ -27,7 +27,7 @@ from . import mimic as coupling
 from .read import SNAP_LENGTH, Joint, Snaps, _err, as_read, parse
 
 MOVABLE = {"revolute": 0, "continuous": 0, "prismatic": 1}
-__all__ = ["import_chain", "as_read", "to_yaml"]
+__all__ = ["chain_table", "Branches", "as_read", "to_yaml"]
 
 
 
@@ -95,14 +95,14 @@ def _chain_pose(chain: list[Joint], q: np.ndarray) -> np.ndarray:
 class Branches(Exception):
     """The chain asked for has mimic joints whose links branch off it: the import is a
     tree's (``base``, ``tips``), with ``note`` first among its warnings (the package's
-    ``import_chain`` does so; this module does not import the tree's)."""
+    ``import_chain`` does so, the one entry point; this module does not import the tree's)."""
 
     def __init__(self, base, tips: list[str], note: str):
         super().__init__(note)
         self.base, self.tips, self.note = base, tips, note
 
 
-def import_chain(path, base: str | None = None, tip: str | None = None,
+def chain_table(path, base: str | None = None, tip: str | None = None,
                  name: str | None = None, gravity=None, literal_angles: bool = False,
                  strict: bool = False) -> tuple[dict, list[str]]:
     """The table (as plain data for YAML) and warnings. ``strict``: a link's inertia
