@@ -140,6 +140,8 @@ extern "C" {
  *   MZ41 = -0.250000000000000
  *   M41 = 1
  * Without effect on the model (regrouped or eliminated): XX4, M7, XX7, YY7, ZZ7, XX14, M15, YY15, XX16, YY16, ZZ16, XX19, M20, YY20, XX21, YY21, ZZ21, XX24, M25, YY25, XX26, YY26, ZZ26, XX29, M30, YY30, XX31, YY31, ZZ31, XX34, M35, YY35, XX36, YY36, ZZ36, XX39, M40, YY40, XX41, YY41, ZZ41.
+ * Tied to the base parameters above (the parameters the table fixes at 0 cannot tell them
+ * apart; the model uses these combinations): XXR5 = -ZZR4, ZZR5 = ZZR4.
  */
 #define HEXAPOD_NBASE 40
 #define HEXAPOD_BASE_NAMES { "MR3", "ZZR4", "XXR6", "ZZR6", "ZZR14", "XXR15", "ZZR15", "MY15", "MZ16", "M16", "ZZR19", "XXR20", "ZZR20", "MY20", "MZ21", "M21", "ZZR24", "XXR25", "ZZR25", "MY25", "MZ26", "M26", "ZZR29", "XXR30", "ZZR30", "MY30", "MZ31", "M31", "ZZR34", "XXR35", "ZZR35", "MY35", "MZ36", "M36", "ZZR39", "XXR40", "ZZR40", "MY40", "MZ41", "M41" }

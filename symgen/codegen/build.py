@@ -317,6 +317,7 @@ def _base_context(robot: Robot, built: list[BuiltModel]) -> dict | None:
         inputs=base.inputs,
         relations=[f"{n} = {v}" for n, v in zip(base.names, base.values)],
         eliminated=base.eliminated,
+        ties=[f"{n} = {e}" for n, e in base.ties.items()],
         counts=base.counts(),
     )
 
