@@ -142,12 +142,22 @@ def test_fallback_without_a_compiler_and_the_cache(tmp_path):
     assert none.returncode == 0, none.stderr
     assert none.stdout.split()[:2] == ["False", "True"]
     assert "no C compiler found" in none.stderr and "using rx90.py (NumPy)" in none.stderr
+    # a CC that is not there is said, not replaced silently by another compiler
+    missing = _run(code, {**env, "CC": str(tmp_path / "no-such-cc")})
+    assert missing.returncode == 0, missing.stderr
+    assert missing.stdout.split()[:2] == ["False", "True"]
+    assert "no-such-cc is not found" in missing.stderr
+    # CC with options: the program, then its options before SYMGEN_CFLAGS
+    with_options = _run(code, {**env, "CC": "cc -DSYMGEN_TEST_OPTION=1"})
+    assert with_options.returncode == 0 and with_options.stdout.split()[:2] == ["True", "False"]
     first = _run(code, env)
     assert first.returncode == 0, first.stderr
     assert first.stdout.split()[:2] == ["True", "False"]
     assert first.stdout.split()[2] == none.stdout.split()[2]  # the same pose either way
-    libs = list((out / "rx90" / "__pycache__").glob("rx90_compiled-*.so"))
-    assert len(libs) == 1
+    libs = sorted((out / "rx90" / "__pycache__").glob("rx90_compiled-*.so"),
+                  key=lambda p: p.stat().st_mtime_ns)
+    assert len(libs) == 2  # CC with options, and cc: one library each
+    libs = libs[-1:]  # cc's, the last compiled
     stamp = libs[0].stat().st_mtime_ns
     time.sleep(0.01)
     second = _run(code, env)

@@ -18,6 +18,7 @@ twist (v, omega) in the base frame: converted here); five-bar (Cx, Cy).
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -677,6 +678,26 @@ def test_parallel_table_errors(tmp_path, edit, where, message):
         text = text.replace(old, new)
     bad.write_text(text)
     with pytest.raises(symgen.TableError, match=f"bad.yaml:{where}.*{message}"):
+        symgen.load(bad)
+
+
+def test_parallel_table_with_a_frame_typo_gets_only_that_error(tmp_path):
+    """A typo in a leg's frame (an unknown symbol) is the one problem said: not also a
+    'parallel robot without cut frames' or a platform out of range, which the unread frames
+    would otherwise suggest; a cut frame given as the platform is said to be one."""
+    delta = (ROOT / "robots" / "delta.yaml").read_text()
+    bad = tmp_path / "bad.yaml"
+    assert "d: 0.2," in delta
+    bad.write_text(delta.replace("d: 0.2,", "d: Rb,", 1))
+    with pytest.raises(symgen.TableError) as err:
+        symgen.load(bad)
+    lines = str(err.value).splitlines()
+    assert lines and all("unknown symbol 'Rb'" in line for line in lines), lines
+    cut = max(int(m) for m in re.findall(r"\{j: (\d+),[^}]*closes", delta))
+    platform = re.search(r"platform: (\d+)", delta).group(0)
+    bad.write_text(delta.replace(platform, f"platform: {cut}"))
+    with pytest.raises(symgen.TableError, match=rf"parallel\.platform: frame {cut} .*it is a "
+                                                "cut frame"):
         symgen.load(bad)
 
 

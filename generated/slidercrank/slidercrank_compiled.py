@@ -15,6 +15,7 @@ import ctypes
 import hashlib
 import importlib.util
 import os
+import shlex
 import shutil
 import subprocess
 import sys
@@ -78,10 +79,19 @@ _FUNCTIONS = {
 
 
 def _compiler():
-    for cc in (os.environ.get("CC"), "cc", "gcc", "clang"):
-        if cc and shutil.which(cc):
-            return shutil.which(cc)
-    return None
+    """(the compiler's command, None) or (None, why): $CC as the user wrote it (a program
+    and its options), else cc, gcc or clang."""
+    given = os.environ.get("CC", "").strip()
+    if given:
+        words = shlex.split(given)
+        found = shutil.which(words[0])
+        if found is None:
+            return None, f"CC={given!r}: {words[0]} is not found"
+        return [found, *words[1:]], None
+    for cc in ("cc", "gcc", "clang"):
+        if shutil.which(cc):
+            return [shutil.which(cc)], None
+    return None, "no C compiler found (set CC)"
 
 
 def _library():
@@ -89,13 +99,13 @@ def _library():
     source = _HERE / f"{_NAME}.c"
     if not source.is_file():
         return None, f"{source} is missing (symgen build --lang c,python)"
-    cc = _compiler()
+    cc, why = _compiler()
     if cc is None:
-        return None, "no C compiler found (set CC)"
+        return None, why
     flags = os.environ.get("SYMGEN_CFLAGS", "-O2").split()
     key = hashlib.sha256()
     for part in (source.read_bytes(), (_HERE / f"{_NAME}.h").read_bytes(),
-                 cc.encode(), " ".join(flags).encode()):
+                 " ".join(cc).encode(), " ".join(flags).encode()):
         key.update(part)
         key.update(b"\0")
     name = f"{_NAME}_compiled-{key.hexdigest()[:16]}.so"
@@ -108,7 +118,7 @@ def _library():
                 os.close(fd)
             except OSError:
                 continue  # not writable: the next folder
-            cmd = [cc, "-std=c99", *flags, "-shared", "-fPIC", "-o", tmp, str(source), "-lm"]
+            cmd = [*cc, "-std=c99", *flags, "-shared", "-fPIC", "-o", tmp, str(source), "-lm"]
             done = subprocess.run(cmd, capture_output=True, text=True)
             if done.returncode != 0:
                 os.unlink(tmp)

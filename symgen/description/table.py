@@ -303,6 +303,9 @@ def _parallel(ck: Checker, node: Located, frames, cuts) -> dict:
     table form (the platform P at the end of a chain of virtual joints whose coordinates
     are the platform's; every leg a branch from the base cut on the platform), checked
     further by ``symgen.multibody.parallel`` once the loops are."""
+    # what the frames must say is checked only on frames read without a problem: a typo in
+    # a frame (its cut frame unread) must not read as a structure without loops
+    frames_read = not ck.problems
     pmap = ck.mapping(node, "parallel", ("platform", "coordinates"))
     if pmap is None:
         return {}
@@ -311,15 +314,17 @@ def _parallel(ck: Checker, node: Located, frames, cuts) -> dict:
         if key not in pmap:
             ck.error(node, f"parallel.{key}", "missing (parallel: {platform: P, "
                      "coordinates: [frames of the virtual joints, in the order of x]})")
-    if not cuts:
+    if not cuts and frames_read:
         ck.error(node, "parallel", "a parallel robot has loops: every leg ends with a cut "
                  "frame (closes) on the platform")
-    n = len(frames)
+    n = len(frames) if frames_read else 10 ** 9  # frame numbers range-checked on read frames
     if "platform" in pmap:
         p = ck.integer(pmap["platform"], "parallel.platform")
         if p is not None and not 1 <= p <= n:
+            cut = any(c.frame.j == p for c in cuts)
             ck.error(pmap["platform"], "parallel.platform", f"frame {p} is not a frame of the "
-                     f"tree (1..{n})")
+                     f"tree (1..{n})" + ("; it is a cut frame: the platform is the frame the "
+                                         "legs' cut frames close on" if cut else ""))
         elif p is not None:
             out["platform"] = p
 

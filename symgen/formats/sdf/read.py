@@ -183,7 +183,7 @@ def parse(path: str | Path, snaps: U.Snaps | None = None, model: str | None = No
           ) -> SdfModel:
     """The model of the file (``model``: its name, when a ``<world>`` holds several), its
     poses resolved into the model frame. Raises :class:`SDFError` with every problem."""
-    root, source = U._read_xml(path)
+    root, source = U._read_xml(path, "sdf")
 
     def err(at, what, message):
         return SDFError([Problem(source.path, at[0], at[1], what, message)])
@@ -460,7 +460,7 @@ def as_read(path: str | Path, literal_angles: bool = False) -> str:
     """The SDF's text with every pose angle as import-sdf reads it (author-rounded
     multiples of pi/2 exact), the rest of the file unchanged: a reference for other tools
     on the same numbers."""
-    root, source = U._read_xml(path)
+    root, source = U._read_xml(path, "sdf")
     snaps = U.Snaps(literal=literal_angles)
     edits = []
     version = _version(root.get("version")) or (1, 7)

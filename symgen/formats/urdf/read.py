@@ -215,13 +215,14 @@ class _Source:
         return self.position(m.start()), (m.start(2), m.end(2))
 
 
-def _read_xml(path) -> tuple[_Element, _Source]:
+def _read_xml(path, kind: str = "urdf") -> tuple[_Element, _Source]:
     """The root element of the file, read by expat without namespace processing (as
-    TinyXML: ``drake:member`` is a name like any other)."""
+    TinyXML: ``drake:member`` is a name like any other); ``kind`` names the file's format
+    in the messages."""
     try:
         data = Path(path).read_bytes()
     except OSError as exc:
-        raise _err(path, "urdf", f"cannot read: {exc.strerror or exc}") from None
+        raise _err(path, kind, f"cannot read: {exc.strerror or exc}") from None
     source = _Source(path, data.decode("utf-8", errors="replace"))
     parser = expat.ParserCreate()
     stack: list[_Element] = []
@@ -256,7 +257,7 @@ def _read_xml(path) -> tuple[_Element, _Source]:
     try:
         parser.Parse(data, True)
     except expat.ExpatError as exc:  # expat's column is 0-based
-        raise _err(path, "urdf", f"not well-formed XML: {expat.ErrorString(exc.code)}",
+        raise _err(path, kind, f"not well-formed XML: {expat.ErrorString(exc.code)}",
                    (exc.lineno, exc.offset + 1)) from None
     return roots[0], source
 
