@@ -684,7 +684,8 @@ def test_parallel_table_errors(tmp_path, edit, where, message):
 def test_parallel_table_with_a_frame_typo_gets_only_that_error(tmp_path):
     """A typo in a leg's frame (an unknown symbol) is the one problem said: not also a
     'parallel robot without cut frames' or a platform out of range, which the unread frames
-    would otherwise suggest; a cut frame given as the platform is said to be one."""
+    would otherwise suggest; a leg with two actuated joints or none is said at that leg; a
+    cut frame given as the platform is said to be one."""
     delta = (ROOT / "robots" / "delta.yaml").read_text()
     bad = tmp_path / "bad.yaml"
     assert "d: 0.2," in delta
@@ -693,6 +694,15 @@ def test_parallel_table_with_a_frame_typo_gets_only_that_error(tmp_path):
         symgen.load(bad)
     lines = str(err.value).splitlines()
     assert lines and all("unknown symbol 'Rb'" in line for line in lines), lines
+    # one actuated joint too many, or none, in leg 1: said at that leg (not at a joint of
+    # another leg by the structure's count of degrees of freedom)
+    for old, new, field, count in (("{j: 9, ant: 8, mu: 0,", "{j: 9, ant: 8, mu: 1,", 9, 2),
+                                   ("{j: 8, ant: 0, mu: 1,", "{j: 8, ant: 0, mu: 0,", 8, 0)):
+        assert old in delta
+        bad.write_text(delta.replace(old, new))
+        with pytest.raises(symgen.TableError, match=rf"frames\[{field}\]\.mu: leg 1 \(cut "
+                           rf"frame 20, joints 8, 9, 10, 11\) has {count} actuated joints"):
+            symgen.load(bad)
     cut = max(int(m) for m in re.findall(r"\{j: (\d+),[^}]*closes", delta))
     platform = re.search(r"platform: (\d+)", delta).group(0)
     bad.write_text(delta.replace(platform, f"platform: {cut}"))

@@ -229,7 +229,8 @@ def _build(ck: Checker, root: Located) -> Robot | None:
         ck.error(top["base"], "base", "closed loops on a floating base are not supported: "
                  "model the loops on a fixed base")
     elif cuts or robot.passive:
-        _check_loops(ck, top["frames"].value, robot)
+        if not parallel or _leg_actuators(ck, top["frames"].value, robot):
+            _check_loops(ck, top["frames"].value, robot)
     if parallel and not ck.problems:
         _check_parallel(ck, top, robot)
     return robot
@@ -280,6 +281,26 @@ def _cuts(ck: Checker, fnodes: list[Located], frames: list[Frame]
         cuts.append(Cut(frame=Frame(j=f.j, ant=f.ant, sigma=f.sigma, mu=0, q=f.q,
                                     label=f.label, **f.geometry()), closes=c))
     return tree, tuple(cuts)
+
+
+def _leg_actuators(ck: Checker, fnodes: list[Located], robot: Robot) -> bool:
+    """A parallel robot's legs have one actuated joint each, said at the leg that has not
+    (before the loops' count of degrees of freedom, which could only name a joint of some
+    leg); True when every leg has its one."""
+    ok = True
+    for k, cut in enumerate(robot.cuts):
+        joints = [j for j in robot.chain(cut.frame.ant) if robot.frame(j).is_joint]
+        acts = [j for j in joints if robot.frame(j).mu == 1]
+        if len(acts) == 1 or not joints:
+            continue
+        j = acts[-1] if acts else joints[0]
+        node = fnodes[j - 1]
+        if node.is_map() and "mu" in node.value:
+            node = node.value["mu"]
+        ck.error(node, f"frames[{j}].mu", f"leg {k + 1} (cut frame {cut.frame.j}, joints "
+                 f"{', '.join(map(str, joints))}) has {len(acts)} actuated joints: one per leg")
+        ok = False
+    return ok
 
 
 def _check_loops(ck: Checker, fnodes: list[Located], robot: Robot) -> None:
