@@ -42,6 +42,17 @@ def _csv(allowed):
     return convert
 
 
+def _model_list(ctx, param, value):
+    """--models: names of the registry, 'default' standing for the default list."""
+    items = _csv((*MODELS, "default"))(ctx, param, value)
+    out: list[str] = []
+    for m in items:
+        for name in (DEFAULT_MODELS if m == "default" else (m,)):
+            if name not in out:
+                out.append(name)
+    return tuple(out)
+
+
 def _fail(problems) -> None:
     """Bad input: one line per problem on stderr, exit code 2."""
     for pr in problems:
@@ -99,8 +110,9 @@ def main():
 @click.option("--lang", "languages", default="c,python", show_default=True,
               callback=_csv(backends.NAMES),
               help="comma-separated target languages: " + ", ".join(backends.NAMES))
-@click.option("--models", default=",".join(DEFAULT_MODELS), show_default=True,
-              callback=_csv(tuple(MODELS)), help="comma-separated models to generate")
+@click.option("--models", default="default", show_default=True,
+              callback=_model_list, help="comma-separated models to generate; 'default' is "
+              "the default list (" + ",".join(DEFAULT_MODELS) + "), e.g. default,derivatives")
 @click.option("--float", "use_float", is_flag=True, help="use float instead of double in C")
 @click.option("--check", is_flag=True,
               help="write nothing; exit 1 with a diff when the files on disk differ")

@@ -504,3 +504,23 @@ def test_no_derivative_models_for_mimic_joints(tmp_path):
     assert ("not generated for a robot with mimic joints: idm_derivatives, "
             "ddm_derivatives, gravity_derivatives") in res.err
     assert "derivatives(" not in (tmp_path / "coupled_tree" / "coupled_tree.h").read_text()
+
+
+def test_models_option_default_plus_derivatives(tmp_path):
+    """``--models default,derivatives``: the default list's files plus the derivative
+    models; ``--models default`` is what no --models gives, file for file."""
+    import sys
+
+    table_path = str(TABLE_PATHS["planar3r"])
+
+    def build(out, *models):
+        subprocess.run([sys.executable, "-m", "symgen", "build", "-q", "--lang", "python",
+                        *models, "-o", str(out), table_path], check=True, capture_output=True)
+        return {p.name: p.read_bytes() for p in (out / "planar3r").iterdir() if p.is_file()}
+
+    plain, default = build(tmp_path / "a"), build(tmp_path / "b", "--models", "default")
+    assert plain == default
+    text = build(tmp_path / "c", "--models", "default,derivatives")["planar3r.py"].decode()
+    for name in ("idm_derivatives", "ddm_derivatives", "gravity_derivatives", "def ddm(",
+                 "def igm("):
+        assert name in text, name
