@@ -33,6 +33,7 @@ sys.path.insert(0, str(ROOT / "bench"))
 
 from pinocchio_bench import (  # noqa: E402
     PINOCCHIO_FLAGS,
+    TIMING_CPP,
     include_dirs,
     inertias_code,
     joints_code,
@@ -146,14 +147,7 @@ extern "C" {
 #include "cas.h"
 }
 #define N 4096
-static double now() {
-    return std::chrono::duration<double, std::nano>(
-        std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-static double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
+""" + TIMING_CPP + r"""
 typedef Eigen::Map<const Eigen::VectorXd> Vec;
 static double qs[N][%(n)d], vs[N][%(n)d], as[N][%(n)d], out[%(nout)d], out2[%(nout)d];
 static double out3[%(nout)d];

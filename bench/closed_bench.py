@@ -29,7 +29,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
-from pinocchio_bench import include_dirs, inertia_cpp, numeric_without_friction  # noqa: E402
+from pinocchio_bench import TIMING_CPP, include_dirs, inertia_cpp, numeric_without_friction  # noqa: E402
 
 from symgen.codegen import build as codegen  # noqa: E402
 from symgen.description import table  # noqa: E402
@@ -47,14 +47,7 @@ HARNESS = r"""
 extern "C" {
 #include "%(name)s.h"
 }
-static double now() {
-    return std::chrono::duration<double, std::nano>(
-        std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-static double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
+""" + TIMING_CPP + r"""
 typedef pinocchio::RigidConstraintModel RCM;
 typedef pinocchio::RigidConstraintData RCD;
 int main() {

@@ -59,7 +59,7 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
 from builds import numeric_robot  # noqa: E402
-from pinocchio_bench import PINOCCHIO_FLAGS, include_dirs, inertias_code  # noqa: E402
+from pinocchio_bench import PINOCCHIO_FLAGS, TIMING_CPP, include_dirs, inertias_code  # noqa: E402
 from pinocchio_bench import joints_code as fixed_joints_code  # noqa: E402
 
 import symgen  # noqa: E402
@@ -398,14 +398,7 @@ extern "C" {
 %(casadi_include)s
 %(dual_decls)s
 }
-static double now() {
-    return std::chrono::duration<double, std::nano>(
-        std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-static double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
+""" + TIMING_CPP + r"""
 // timed loops of BLK states (a few hundred µs): a loop that a time slice of another
 // process interrupts is an outlier of the median, not the norm, on a loaded machine
 static double o0[NV * NV], o1[NV * NV], o2[NV * NV], o3[NV * NV];

@@ -24,7 +24,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "bench"))
 
-from pinocchio_bench import BLOCK, compile_and_time, inertia_cpp  # noqa: E402
+from pinocchio_bench import BLOCK, TIMING_CPP, compile_and_time, inertia_cpp  # noqa: E402
 
 from symgen.codegen import build as codegen  # noqa: E402
 from symgen.description import table  # noqa: E402
@@ -54,14 +54,7 @@ HARNESS = r"""
 extern "C" {
 #include "%(name)s.h"
 }
-static double now() {
-    return std::chrono::duration<double, std::nano>(
-        std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-static double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
+""" + TIMING_CPP + r"""
 int main() {
     pinocchio::Model model;
     model.addJoint(0, pinocchio::JointModelFreeFlyer(), pinocchio::SE3::Identity(), "base");

@@ -36,7 +36,7 @@ sys.path.insert(0, str(ROOT / "bench"))
 sys.path.insert(0, str(ROOT / "tests"))
 
 from helpers.loop_reference import LoopReference, PinocchioClosed  # noqa: E402
-from pinocchio_bench import PINOCCHIO_FLAGS, include_dirs  # noqa: E402
+from pinocchio_bench import PINOCCHIO_FLAGS, TIMING_CPP, include_dirs  # noqa: E402
 
 from symgen.codegen import build as codegen  # noqa: E402
 from symgen.codegen.build import python_functions  # noqa: E402
@@ -59,14 +59,7 @@ HARNESS = r"""
 extern "C" {
 #include "%(name)s.h"
 }
-static double now() {
-    return std::chrono::duration<double, std::nano>(
-        std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-static double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
+""" + TIMING_CPP + r"""
 typedef pinocchio::RigidConstraintModel RCM;
 typedef pinocchio::RigidConstraintData RCD;
 static pinocchio::SE3 se3(const double *r, const double *p) {

@@ -44,6 +44,16 @@ PAIRS = {
             ", vs[i].data(), as[i].data()"),
 }
 
+# the harnesses' clock and median (C++), shared by every bench that times against Pinocchio
+TIMING_CPP = r"""static double now() {
+    return std::chrono::duration<double, std::nano>(
+        std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+static double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}"""
+
 HARNESS = r"""
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
@@ -59,14 +69,7 @@ HARNESS = r"""
 extern "C" {
 #include "%(name)s.h"
 }
-static double now() {
-    return std::chrono::duration<double, std::nano>(
-        std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-static double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-}
+""" + TIMING_CPP + r"""
 int main() {
     pinocchio::Model model;
 %(joints)s
