@@ -69,7 +69,7 @@ from ..symbolic.ldl import ldl_factors, ldl_substitute
 from ..symbolic.program import Program
 from ..symbolic.vectors import cross, hat
 from . import base_parameters as bp
-from .dynamics import _base_input, _gravity_input, base_of
+from .dynamics import _base_input, _gravity_input, base_of, direct_dynamics_terms
 from .geometry import new_program
 from .kinematics import _add_rates
 from .newton_euler import backward, inverse_dynamics, link_wrench, link_wrenches
@@ -475,23 +475,13 @@ class Factored:
 
 def ddm_derivatives(robot: Robot, method: str = "recursion", gyro: str = "jw",
                     base: bp.BaseParameters | None = None) -> Program:
-    from .inertia import composite_inertia
-
     n = robot.dof
     prog = new_program(robot, "ddm_derivatives",
                        "Direct dynamic model and its derivatives: qdd = A^-1 (Gamma - H) by "
                        "the LDL' of A written out (as ddm), dqdd/dq = -A^-1 dtau/dq and "
                        "dqdd/dqd = -A^-1 dtau/dqd at that qdd (dtau as idm_derivatives), and "
                        "A^-1 = dqdd/dGamma from the same factors.")
-    (qd,) = _add_rates(prog, robot, "qd")
-    tau = [symbol(f"GAMIN{f.j}") for f in robot.joints]
-    prog.add_input("tau", tau, "joint torques/forces [N m or N]")
-    slots = _base_input(prog, base_of(robot, base))
-    g = _gravity_input(prog, robot)
-    H = inverse_dynamics(prog, robot, slots, qd, [0] * n, g, gyro=gyro)
-    A = composite_inertia(prog, robot, slots)
-    names = [[f"A{index_label(r + 1, c + 1)}" for c in range(n)] for r in range(n)]
-    A = prog.assign_matrix(names, A)
+    qd, tau, slots, g, H, A = direct_dynamics_terms(prog, robot, base, gyro)
     fac = Factored(prog, A, elimination_order(robot))
     rhs = [prog.assign(f"R{index_label(k + 1)}", t - h) for k, (t, h) in enumerate(zip(tau, H))]
     qdd = fac.solve(rhs, [f"QDD{index_label(k + 1)}" for k in range(n)])

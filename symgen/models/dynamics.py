@@ -311,6 +311,26 @@ def coriolis_from_newton_euler(robot: Robot, gyro: str = "jw",
     return prog
 
 
+def direct_dynamics_terms(prog: Program, robot: Robot, base: bp.BaseParameters | None,
+                          gyro: str = "jw"):
+    """What a direct dynamic model starts from, eq. [43]: its inputs (qd, the torques
+    GAMINj, the base parameters, gravity) and H(q, qd) by Newton-Euler at qdd = 0 and A(q)
+    by composite links, named Aij; (qd, tau, slots, gravity, H, A). Shared by ``ddm`` and
+    ``derivatives.ddm_derivatives``."""
+    from .inertia import composite_inertia
+
+    n = robot.dof
+    qd, = _add_rates(prog, robot, "qd")
+    tau = [symbol(f"GAMIN{f.j}") for f in robot.joints]
+    prog.add_input("tau", tau, "joint torques/forces [N m or N]")
+    slots = _base_input(prog, base_of(robot, base))
+    g = _gravity_input(prog, robot)
+    H = inverse_dynamics(prog, robot, slots, qd, [0] * n, g, gyro=gyro)
+    A = composite_inertia(prog, robot, slots)
+    names = [[f"A{index_label(r + 1, c + 1)}" for c in range(n)] for r in range(n)]
+    return qd, tau, slots, g, H, prog.assign_matrix(names, A)
+
+
 def ddm(robot: Robot, gyro: str = "jw", base: bp.BaseParameters | None = None
         ) -> Program:
     """qdd = A^-1 (Gamma - H) by an unrolled LDL' factorization of A (no inverse formed)."""
@@ -318,17 +338,7 @@ def ddm(robot: Robot, gyro: str = "jw", base: bp.BaseParameters | None = None
     prog = new_program(robot, "ddm", "Direct dynamic model qdd = A(q)^-1 (Gamma - H(q, qd)) "
                        "(eq. [43]), solved by an LDL' factorization of A written out "
                        "(no inverse formed).")
-    qd, = _add_rates(prog, robot, "qd")
-    tau = [symbol(f"GAMIN{f.j}") for f in robot.joints]
-    prog.add_input("tau", tau, "joint torques/forces [N m or N]")
-    slots = _base_input(prog, base_of(robot, base))
-    g = _gravity_input(prog, robot)
-    H = inverse_dynamics(prog, robot, slots, qd, [0] * n, g, gyro=gyro)
-    from .inertia import composite_inertia
-
-    A = composite_inertia(prog, robot, slots)
-    names = [[f"A{index_label(r + 1, c + 1)}" for c in range(n)] for r in range(n)]
-    A = prog.assign_matrix(names, A)
+    qd, tau, slots, g, H, A = direct_dynamics_terms(prog, robot, base, gyro)
     x = ldl_solve(prog, A, [t - h for t, h in zip(tau, H)],
                   [f"QDD{index_label(k + 1)}" for k in range(n)])
     prog.add_output("qdd", (n,), x, "joint accelerations [rad/s^2 or m/s^2]")
